@@ -1,0 +1,37 @@
+# SPDX-License-Identifier: MIT
+# rasterd — plain GNU make. Each area has its own fragment (*.mk) included below.
+# Build products go to $(B) so that sanitizer builds sit beside normal ones.
+
+B        ?= build
+CC       ?= cc
+PREFIX   ?= /usr/local
+DESTDIR  ?=
+CFLAGS   ?= -O2 -g
+WARN      = -std=c11 -Wall -Wextra -Wpedantic -Werror -Wshadow -Wvla
+CPPFLAGS += -D_GNU_SOURCE -MMD -MP -Iproto -Idaemon/raster -Iclient
+ALL_CFLAGS = $(WARN) $(CFLAGS)
+PKG_CONFIG ?= pkg-config
+
+# Optional libraries: HAVE_<NAME> is 1 when pkg-config finds them.
+have = $(shell $(PKG_CONFIG) --exists $(1) 2>/dev/null && echo 1)
+
+.PHONY: all check check-sanitize clean install
+all:
+
+$(B)/%.o: %.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) -c -o $@ $<
+
+include daemon/raster/raster.mk
+include $(wildcard proto/proto.mk daemon/daemon.mk client/client.mk tests/tests.mk bench/bench.mk systemd/systemd.mk)
+
+# The whole suite built with ASan and UBSan in its own tree.
+check-sanitize:
+	$(MAKE) B=build-san CC=clang \
+		CFLAGS="-O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all" \
+		LDFLAGS="-fsanitize=address,undefined" check
+
+clean:
+	rm -rf build build-san
+
+-include $(shell find $(B) -name '*.d' 2>/dev/null)

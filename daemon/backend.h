@@ -1,0 +1,65 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The output backend interface. One file per backend under daemon/backends/,
+ * one entry each in the table in backend.c (the only place with #ifdef HAVE_*).
+ *
+ * The compositor owns a RAM shadow frame in XRGB8888 (opaque 0x00RRGGBB,
+ * stride in pixels). On present, a backend converts the damaged rectangles of
+ * the shadow into its scanout format, writing them into the buffer it will
+ * show next — plus whatever damage that buffer missed since it was last
+ * shown (see damage.h) — and never reads scanout memory. Then it flips.
+ */
+#ifndef BACKEND_H
+#define BACKEND_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "raster.h"
+
+struct backend;
+
+struct backend_desc {
+	uint32_t width, height;
+	uint32_t format;	/* enum proto_format of the scanout */
+};
+
+/* How a backend tells the daemon a frame reached the screen. */
+struct backend_listener {
+	void (*presented)(void *data, uint64_t output_frame, uint64_t time_ns);
+	void *data;
+};
+
+struct backend_impl {
+	const char *name;
+	const char *usage;	/* e.g. "mem[:WxH[:FORMAT]][,file=PATH]" for --help */
+	/*
+	 * args: the text after "name:" (NULL when none). Logs the reason and
+	 * returns NULL on failure.
+	 */
+	struct backend *(*create)(const char *args, const struct backend_listener *l);
+	void (*destroy)(struct backend *b);	/* NULL-safe; restores the display */
+	void (*describe)(const struct backend *b, struct backend_desc *out);
+	/* fd to poll for readability (flip events, master changes), or -1. */
+	int (*fd)(const struct backend *b);
+	/*
+	 * Show the shadow frame; damage is the list of rectangles that changed
+	 * since the previous present (non-overlapping, inside the frame).
+	 * 0 when the flip was queued or done (the listener is called when it
+	 * is on screen, possibly before return), -EBUSY while a flip is
+	 * still pending or the display is not ours, other -errno on failure.
+	 */
+	int (*present)(struct backend *b, const uint32_t *shadow, int32_t stride,
+		       const struct raster_rect *damage, size_t ndamage);
+	/* The fd was readable: 0 or -errno. */
+	int (*dispatch)(struct backend *b);
+};
+
+/* Find a backend by the name before ':' in spec; NULL when unknown or not built. */
+const struct backend_impl *backend_find(const char *spec);
+
+/* The built-in backends, NULL-terminated, for --help. */
+extern const struct backend_impl *const backend_table[];
+
+#endif

@@ -1,0 +1,48 @@
+/* SPDX-License-Identifier: MIT */
+#include <errno.h>
+#include <stdlib.h>
+
+#include "ctx.h"
+#include "raster.h"
+
+int raster_buf_reserve(struct raster_buf *b, size_t bytes)
+{
+	if (bytes <= b->size)
+		return 0;
+	size_t size = b->size ? b->size : 4096;
+	while (size < bytes) {
+		if (size > SIZE_MAX / 2)
+			return -ENOMEM;
+		size *= 2;
+	}
+	void *data = realloc(b->data, size);
+	if (!data)
+		return -ENOMEM;
+	b->data = data;
+	b->size = size;
+	return 0;
+}
+
+struct raster_ctx *raster_ctx_create(void)
+{
+	return calloc(1, sizeof(struct raster_ctx));
+}
+
+static void buf_finish(struct raster_buf *b)
+{
+	free(b->data);
+	b->data = NULL;
+	b->size = 0;
+}
+
+void raster_ctx_destroy(struct raster_ctx *ctx)
+{
+	if (!ctx)
+		return;
+	buf_finish(&ctx->edges);
+	buf_finish(&ctx->cells);
+	buf_finish(&ctx->scan);
+	buf_finish(&ctx->outline);
+	buf_finish(&ctx->contours);
+	free(ctx);
+}

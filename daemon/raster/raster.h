@@ -1,0 +1,134 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * rasterd's rasterizer: pure functions over a pixel surface.
+ *
+ * No I/O, no globals, no allocation in per-pixel loops. Scratch memory lives
+ * in a struct raster_ctx that the caller creates once and reuses; it grows as
+ * needed between calls and is never touched per pixel.
+ *
+ * Conventions:
+ *  - Coordinates are double, in pixels, origin top-left; pixel (x, y) is the
+ *    square [x, x+1) x [y, y+1) and its centre is (x + 0.5, y + 0.5).
+ *  - Colours passed in are 0xAARRGGBB, NOT premultiplied. Surfaces hold
+ *    premultiplied ARGB32 (the same byte order as the host's uint32_t).
+ *  - Every drawing call clips to surface->clip intersected with the surface.
+ *  - Drawing calls return 0 or a negative errno: -EINVAL for NaN/Inf input or
+ *    an enum out of range (nothing is drawn then), -ENOMEM when scratch could
+ *    not grow (nothing is drawn then).
+ */
+#ifndef RASTER_H
+#define RASTER_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+/* Largest surface side the rasterizer accepts (24.8 fixed point headroom). */
+#define RASTER_MAX_DIM 16384
+
+/* Half-open integer rectangle [x0, x1) x [y0, y1). Empty when x0 >= x1 or y0 >= y1. */
+struct raster_rect {
+	int32_t x0, y0, x1, y1;
+};
+
+/* A premultiplied ARGB32 pixel surface. The caller owns pixels. */
+struct raster_surface {
+	uint32_t *pixels;
+	int32_t width, height;	/* 1 .. RASTER_MAX_DIM */
+	int32_t stride;		/* in pixels (uint32_t), >= width */
+	struct raster_rect clip;	/* drawing is limited to clip ∩ surface */
+};
+
+struct raster_point {
+	double x, y;
+};
+
+enum raster_aa {
+	RASTER_AA_NONE,		/* pixel-centre sampling, top-left rule */
+	RASTER_AA_EXACT,	/* exact area coverage (the default) */
+	RASTER_AA_GRID2,	/* regular k x k supersampling, box filter */
+	RASTER_AA_GRID4,
+	RASTER_AA_GRID8,
+	RASTER_AA_GRID16,
+	RASTER_AA_JITTER,	/* stratified 4 x 4, one jittered sample per cell */
+	RASTER_AA_STOCHASTIC,	/* 16 uniformly random samples per pixel */
+	RASTER_AA_ADAPTIVE,	/* 2 x 2 coarse, refined to 8 x 8 where samples disagree */
+	RASTER_AA_COUNT
+};
+
+enum raster_fill_rule {
+	RASTER_FILL_NONZERO,
+	RASTER_FILL_EVEN_ODD,
+	RASTER_FILL_COUNT
+};
+
+enum raster_cap {
+	RASTER_CAP_BUTT,
+	RASTER_CAP_ROUND,
+	RASTER_CAP_SQUARE,
+	RASTER_CAP_COUNT
+};
+
+enum raster_join {
+	RASTER_JOIN_MITER,
+	RASTER_JOIN_ROUND,
+	RASTER_JOIN_BEVEL,
+	RASTER_JOIN_COUNT
+};
+
+/* Everything a draw call needs besides geometry. */
+struct raster_style {
+	uint32_t color;			/* 0xAARRGGBB, not premultiplied */
+	enum raster_aa aa;
+	enum raster_fill_rule rule;
+	double line_width;		/* <= 0 or < 1 with aa none: hairline */
+	enum raster_cap cap;
+	enum raster_join join;
+	double miter_limit;		/* ratio miter length / width, >= 1 */
+	uint32_t seed;			/* for RASTER_AA_JITTER and _STOCHASTIC */
+};
+
+/* Default style: opaque white, exact AA, nonzero, hairline, butt, miter 4. */
+struct raster_style raster_style_default(void);
+
+struct raster_ctx;
+
+/* Create scratch state; NULL on allocation failure. destroy(NULL) is safe. */
+struct raster_ctx *raster_ctx_create(void);
+void raster_ctx_destroy(struct raster_ctx *ctx);
+
+/* Check a surface description: 0 or -EINVAL. */
+int raster_surface_check(const struct raster_surface *s);
+
+/* SRC: set every pixel of clip ∩ rect (all of clip when rect is NULL) to argb. */
+int raster_clear(struct raster_surface *s, const struct raster_rect *rect, uint32_t argb);
+
+/*
+ * Fill a polygon made of ncontours closed contours; contour i has counts[i]
+ * points, stored one after another in pts. Contours with fewer than 3 points
+ * draw nothing. Coverage uses style->aa and style->rule, then SRC_OVER.
+ */
+int raster_fill_polygon(struct raster_ctx *ctx, struct raster_surface *s,
+			const struct raster_point *pts, const uint32_t *counts,
+			uint32_t ncontours, const struct raster_style *style);
+
+/* Fill the axis-aligned rectangle [x, x+w) x [y, y+h); w, h may be negative. */
+int raster_fill_rect(struct raster_ctx *ctx, struct raster_surface *s,
+		     double x, double y, double w, double h,
+		     const struct raster_style *style);
+
+/*
+ * Draw a line segment. With line_width <= 1 and aa none, an aliased
+ * Bresenham hairline; with line_width <= 1 and any other aa, an antialiased
+ * 1-px hairline; wider lines are stroked outlines filled by the polygon path.
+ */
+int raster_draw_line(struct raster_ctx *ctx, struct raster_surface *s,
+		     struct raster_point a, struct raster_point b,
+		     const struct raster_style *style);
+
+/* Stroke a polyline of count points; closed joins the last point to the first. */
+int raster_stroke_polyline(struct raster_ctx *ctx, struct raster_surface *s,
+			   const struct raster_point *pts, uint32_t count,
+			   bool closed, const struct raster_style *style);
+
+#endif

@@ -1,0 +1,320 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The rasterd wire protocol: the one source of truth for the daemon and
+ * librasterd. Pure: libc only, no I/O.
+ *
+ * A stream of messages over a Unix stream socket. Every message is an 8-byte
+ * header then a payload; all fields little-endian, fixed width, 4-byte
+ * aligned; header.size counts the header too and is a multiple of 4.
+ *
+ * Requests (client to daemon) are numbered implicitly 1, 2, 3 ... per
+ * connection, HELLO being request 1. A request that fails validation or
+ * cannot be carried out is answered by an ERROR event naming its number and
+ * the connection stays usable. Only a broken frame (size < 8, size not a
+ * multiple of 4, size > PROTO_MAX_MESSAGE) closes the connection.
+ *
+ * Coordinates are float32 pixels, origin top-left, pixel centres at +0.5.
+ * NaN and Inf are rejected; any finite value is accepted. Colours are
+ * 0xAARRGGBB, not premultiplied.
+ */
+#ifndef PROTO_H
+#define PROTO_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+_Static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
+	       "the wire format is little-endian and so must the host be");
+
+#define PROTO_VERSION 1
+
+/* Hard limits, also reported in WELCOME. */
+#define PROTO_MAX_MESSAGE	(1u << 20)	/* bytes, header included */
+#define PROTO_MAX_POINTS	65536u		/* per polygon or polyline */
+#define PROTO_MAX_CONTOURS	4096u		/* per polygon */
+#define PROTO_MAX_ERROR_TEXT	200u		/* bytes of ERROR message text */
+
+struct proto_header {
+	uint16_t opcode;
+	uint16_t flags;		/* 0 unless an opcode defines a flag */
+	uint32_t size;		/* whole message, header included */
+};
+_Static_assert(sizeof(struct proto_header) == 8, "header layout");
+
+enum proto_opcode {
+	/* requests */
+	PROTO_HELLO = 1,
+	PROTO_SET_COLOR,
+	PROTO_SET_AA,
+	PROTO_SET_STROKE,
+	PROTO_SET_FILL_RULE,
+	PROTO_SET_CLIP,
+	PROTO_CLEAR,
+	PROTO_LINE,
+	PROTO_POLYLINE,
+	PROTO_POLYGON,
+	PROTO_RECT,
+	PROTO_SET_LAYER,
+	PROTO_PRESENT,
+	PROTO_SYNC,
+	PROTO_SNAPSHOT,
+	PROTO_REQUEST_END,
+
+	/* events */
+	PROTO_WELCOME = 0x8001,
+	PROTO_ERROR,
+	PROTO_PRESENTED,
+	PROTO_SYNC_DONE,
+	PROTO_SNAPSHOT_DATA,
+	PROTO_EVENT_END,
+};
+
+/* Error codes carried by ERROR. */
+enum proto_error {
+	PROTO_ERR_NONE = 0,
+	PROTO_ERR_BAD_OPCODE,	/* unknown opcode */
+	PROTO_ERR_BAD_SIZE,	/* size does not match the opcode's payload */
+	PROTO_ERR_BAD_VALUE,	/* NaN/Inf, enum out of range, bad rectangle */
+	PROTO_ERR_LIMIT,	/* over a PROTO_MAX_* or per-client limit */
+	PROTO_ERR_VERSION,	/* HELLO with an unsupported version */
+	PROTO_ERR_STATE,	/* request not allowed now (e.g. before HELLO) */
+	PROTO_ERR_NO_MEMORY,
+	PROTO_ERR_COUNT
+};
+
+/* Pixel formats (WELCOME.format, mem backend pages). */
+enum proto_format {
+	PROTO_FORMAT_XRGB8888 = 1,
+	PROTO_FORMAT_ARGB8888,
+	PROTO_FORMAT_RGB565,
+	PROTO_FORMAT_RGB888,	/* 3 bytes per pixel: B, G, R in memory order */
+	PROTO_FORMAT_XBGR8888,
+	PROTO_FORMAT_BGR565,
+	PROTO_FORMAT_END
+};
+
+/* Antialiasing modes; the numbers equal enum raster_aa. */
+enum proto_aa {
+	PROTO_AA_NONE, PROTO_AA_EXACT, PROTO_AA_GRID2, PROTO_AA_GRID4,
+	PROTO_AA_GRID8, PROTO_AA_GRID16, PROTO_AA_JITTER, PROTO_AA_STOCHASTIC,
+	PROTO_AA_ADAPTIVE, PROTO_AA_COUNT
+};
+enum proto_fill_rule { PROTO_FILL_NONZERO, PROTO_FILL_EVEN_ODD, PROTO_FILL_COUNT };
+enum proto_cap { PROTO_CAP_BUTT, PROTO_CAP_ROUND, PROTO_CAP_SQUARE, PROTO_CAP_COUNT };
+enum proto_join { PROTO_JOIN_MITER, PROTO_JOIN_ROUND, PROTO_JOIN_BEVEL, PROTO_JOIN_COUNT };
+
+struct proto_point {
+	float x, y;
+};
+_Static_assert(sizeof(struct proto_point) == 8, "point layout");
+
+/* ---- request payloads (after the header) ---- */
+
+struct proto_hello {
+	uint32_t version;
+};
+
+struct proto_set_color {
+	uint32_t argb;
+};
+
+struct proto_set_aa {
+	uint32_t mode;		/* enum proto_aa */
+	uint32_t seed;		/* for jittered and stochastic sampling */
+};
+
+struct proto_set_stroke {
+	float width;		/* <= 1: hairline */
+	uint32_t cap;		/* enum proto_cap */
+	uint32_t join;		/* enum proto_join */
+	float miter_limit;	/* >= 1 */
+};
+
+struct proto_set_fill_rule {
+	uint32_t rule;		/* enum proto_fill_rule */
+};
+
+/* Clip rectangle in layer pixels; w == 0 or h == 0 with flags bit 0 resets to the whole layer. */
+#define PROTO_CLIP_RESET 1u
+struct proto_set_clip {
+	int32_t x, y;
+	uint32_t w, h;
+};
+
+struct proto_clear {
+	uint32_t argb;		/* SRC into the clip rectangle */
+};
+
+struct proto_line {
+	struct proto_point a, b;
+};
+
+/* Followed by count points. flags bit 0: closed. */
+#define PROTO_POLYLINE_CLOSED 1u
+struct proto_polyline {
+	uint32_t count;
+};
+
+/* Followed by ncontours u32 point counts, then the points of all contours. */
+struct proto_polygon {
+	uint32_t ncontours;
+};
+
+struct proto_rect {
+	float x, y, w, h;
+};
+
+/* Where the client's layer sits on the output, and its stacking. */
+struct proto_set_layer {
+	int32_t x, y;
+	uint32_t w, h;		/* 0, 0: full output size */
+	int32_t z;		/* higher is nearer the viewer */
+	uint32_t visible;	/* 0 or 1 */
+};
+
+/* PRESENT has no payload; the n-th PRESENT of a connection is frame n. */
+
+struct proto_sync {
+	uint32_t token;
+};
+
+/* A rectangle of the composed output frame; w == 0 means the whole output. */
+struct proto_snapshot {
+	int32_t x, y;
+	uint32_t w, h;
+};
+
+/* ---- event payloads ---- */
+
+struct proto_welcome {
+	uint32_t version;
+	uint32_t width, height;
+	uint32_t format;	/* enum proto_format of the output */
+	uint32_t caps;		/* PROTO_CAP_* bits */
+	uint32_t max_message;
+	uint32_t max_points;
+	uint32_t max_contours;
+	uint32_t max_clients;
+	uint32_t max_client_memory;	/* bytes */
+};
+#define PROTO_CAPS_LAYERS	(1u << 0)
+#define PROTO_CAPS_SNAPSHOT	(1u << 1)
+
+/* Followed by len bytes of UTF-8 text (no NUL), padded to 4. */
+struct proto_error_event {
+	uint32_t request;	/* number of the failed request */
+	uint32_t code;		/* enum proto_error */
+	uint32_t len;
+};
+
+struct proto_presented {
+	uint32_t frame;		/* the connection's present number */
+	uint32_t reserved;
+	uint64_t output_frame;	/* the output's frame counter */
+	uint64_t time_ns;	/* CLOCK_MONOTONIC when it reached the screen */
+};
+
+struct proto_sync_done {
+	uint32_t token;
+};
+
+/*
+ * One band of rows of a snapshot, as opaque 0xXXRRGGBB pixels, row after
+ * row with no padding. A snapshot is sent as bands top to bottom; the
+ * last band has flags bit 0 set.
+ */
+#define PROTO_SNAPSHOT_LAST 1u
+struct proto_snapshot_data {
+	uint32_t x, y, w, h;	/* the band */
+	uint32_t total_w, total_h;	/* the whole snapshot rectangle */
+};
+
+/*
+ * A decoded request, pointing into the message buffer it came from
+ * (points and counts are unaligned-safe copies only when noted).
+ */
+struct proto_request {
+	uint16_t opcode;
+	uint16_t flags;
+	union {
+		struct proto_hello hello;
+		struct proto_set_color set_color;
+		struct proto_set_aa set_aa;
+		struct proto_set_stroke set_stroke;
+		struct proto_set_fill_rule set_fill_rule;
+		struct proto_set_clip set_clip;
+		struct proto_clear clear;
+		struct proto_line line;
+		struct proto_rect rect;
+		struct proto_set_layer set_layer;
+		struct proto_sync sync;
+		struct proto_snapshot snapshot;
+		struct {
+			uint32_t count;
+			const struct proto_point *pts;
+		} polyline;
+		struct {
+			uint32_t ncontours;
+			uint32_t npoints;	/* sum of counts */
+			const uint32_t *counts;
+			const struct proto_point *pts;
+		} polygon;
+	} u;
+};
+
+/*
+ * Frame check on a header read from the wire: 0 when a message of that size
+ * may follow, -EPROTO when the connection must be closed.
+ */
+int proto_check_header(const struct proto_header *h);
+
+/*
+ * Decode and validate one whole request (header included, len == h->size,
+ * 4-byte aligned buffer). Returns PROTO_ERR_NONE and fills req, or an error
+ * code and, in *why, a static text for the ERROR message.
+ */
+enum proto_error proto_decode_request(const void *msg, size_t len,
+				      struct proto_request *req, const char **why);
+
+/*
+ * Encode one message into buf: header, the fixed payload, then tail bytes
+ * (points, counts, text), zero-padded to 4. Returns the message size, or 0
+ * when it does not fit in cap or would exceed PROTO_MAX_MESSAGE.
+ */
+size_t proto_encode(void *buf, size_t cap, uint16_t opcode, uint16_t flags,
+		    const void *payload, size_t payload_len,
+		    const void *tail, size_t tail_len);
+
+/*
+ * A decoded event, pointing into the message buffer it came from.
+ */
+struct proto_event {
+	uint16_t opcode;
+	uint16_t flags;
+	union {
+		struct proto_welcome welcome;
+		struct {
+			struct proto_error_event e;
+			const char *text;	/* e.len bytes, not NUL-terminated */
+		} error;
+		struct proto_presented presented;
+		struct proto_sync_done sync_done;
+		struct {
+			struct proto_snapshot_data d;
+			const uint32_t *pixels;	/* d.w * d.h */
+		} snapshot;
+	} u;
+};
+
+/* Decode and validate one whole event; 0 or -EPROTO. */
+int proto_decode_event(const void *msg, size_t len, struct proto_event *ev);
+
+/* Human name of an opcode or error code, for logs and messages. */
+const char *proto_opcode_name(uint16_t opcode);
+const char *proto_error_name(uint32_t code);
+
+/* Bytes per pixel of a format, 0 for an unknown one. */
+unsigned proto_format_bpp(uint32_t format);
+
+#endif
