@@ -118,6 +118,18 @@ int raster_fill_rect(struct raster_ctx *ctx, struct raster_surface *s,
 		     const struct raster_style *style);
 
 /*
+ * The aliased hairline, defined geometrically so that A->B and B->A set the
+ * same pixels and clipping changes nothing:
+ *  1. Each endpoint is snapped to the 1/256-px grid: X = floor(256 x + 1/2),
+ *     Y = floor(256 y + 1/2), as exact integers (they may exceed 64 bits).
+ *  2. If X0 == X1 and Y0 == Y1 nothing is drawn.
+ *  3. If |X1 - X0| >= |Y1 - Y0| the line is x-major: for every integer column
+ *     i whose centre C = 256 i + 128 satisfies min(X0,X1) <= C <= max(X0,X1),
+ *     it sets pixel (i, floor(Yc / 256)) where Yc = Y0 + (C - X0)(Y1 - Y0)/(X1 - X0)
+ *     exactly (a value on a row boundary belongs to the row below it).
+ *  4. Otherwise it is y-major, the same with x and y swapped.
+ * Both endpoints are included, so a closed polyline hits shared vertices twice.
+ *
  * Draw a line segment. With line_width <= 1 and aa none, an aliased
  * Bresenham hairline; with line_width <= 1 and any other aa, an antialiased
  * 1-px hairline; wider lines are stroked outlines filled by the polygon path.
