@@ -15,8 +15,12 @@ PKG_CONFIG ?= pkg-config
 # Optional libraries: HAVE_<NAME> is 1 when pkg-config finds them.
 have = $(shell $(PKG_CONFIG) --exists $(1) 2>/dev/null && echo 1)
 
-.PHONY: all check check-sanitize clean install
+.PHONY: all check check-sanitize clean install deps-%
 all:
+
+# Install (as root) or name the Debian packages a group of targets needs.
+deps-%:
+	@.ci/deps $*
 
 $(B)/%.o: %.c
 	@mkdir -p $(dir $@)
