@@ -222,7 +222,8 @@ struct proto_sync_done {
 /*
  * One band of rows of a snapshot, as opaque 0xXXRRGGBB pixels, row after
  * row with no padding. A snapshot is sent as bands top to bottom; the
- * last band has flags bit 0 set.
+ * last band has flags bit 0 set. Bands are whole rows of the rectangle
+ * (w == total_w); x, y place the band in output coordinates.
  */
 #define PROTO_SNAPSHOT_LAST 1u
 struct proto_snapshot_data {

@@ -1,0 +1,408 @@
+// SPDX-License-Identifier: MIT
+/*
+ * Encoding, decoding and validation of rasterd messages (see proto.h).
+ * Every length field is checked against the message length with 64-bit
+ * arithmetic before anything it counts is read.
+ */
+#include <errno.h>
+#include <math.h>
+#include <string.h>
+
+#include "proto.h"
+
+#define HDR sizeof(struct proto_header)
+
+_Static_assert(sizeof(struct proto_set_stroke) == 16, "set_stroke layout");
+_Static_assert(sizeof(struct proto_set_clip) == 16, "set_clip layout");
+_Static_assert(sizeof(struct proto_line) == 16, "line layout");
+_Static_assert(sizeof(struct proto_rect) == 16, "rect layout");
+_Static_assert(sizeof(struct proto_set_layer) == 24, "set_layer layout");
+_Static_assert(sizeof(struct proto_snapshot) == 16, "snapshot layout");
+_Static_assert(sizeof(struct proto_welcome) == 40, "welcome layout");
+_Static_assert(sizeof(struct proto_error_event) == 12, "error layout");
+_Static_assert(sizeof(struct proto_presented) == 24, "presented layout");
+_Static_assert(sizeof(struct proto_snapshot_data) == 24, "snapshot_data layout");
+
+/* What the decoder of one request opcode needs to know. */
+struct request_rule {
+	size_t payload;		/* fixed payload bytes */
+	bool variable;		/* payload followed by counted data */
+	uint16_t flags;		/* flags the opcode defines */
+};
+
+static const struct request_rule request_rules[PROTO_REQUEST_END] = {
+	[PROTO_HELLO] = { sizeof(struct proto_hello), false, 0 },
+	[PROTO_SET_COLOR] = { sizeof(struct proto_set_color), false, 0 },
+	[PROTO_SET_AA] = { sizeof(struct proto_set_aa), false, 0 },
+	[PROTO_SET_STROKE] = { sizeof(struct proto_set_stroke), false, 0 },
+	[PROTO_SET_FILL_RULE] = { sizeof(struct proto_set_fill_rule), false, 0 },
+	[PROTO_SET_CLIP] = { sizeof(struct proto_set_clip), false, PROTO_CLIP_RESET },
+	[PROTO_CLEAR] = { sizeof(struct proto_clear), false, 0 },
+	[PROTO_LINE] = { sizeof(struct proto_line), false, 0 },
+	[PROTO_POLYLINE] = { sizeof(struct proto_polyline), true, PROTO_POLYLINE_CLOSED },
+	[PROTO_POLYGON] = { sizeof(struct proto_polygon), true, 0 },
+	[PROTO_RECT] = { sizeof(struct proto_rect), false, 0 },
+	[PROTO_SET_LAYER] = { sizeof(struct proto_set_layer), false, 0 },
+	[PROTO_PRESENT] = { 0, false, 0 },
+	[PROTO_SYNC] = { sizeof(struct proto_sync), false, 0 },
+	[PROTO_SNAPSHOT] = { sizeof(struct proto_snapshot), false, 0 },
+};
+
+int proto_check_header(const struct proto_header *h)
+{
+	if (h->size < HDR || h->size % 4 || h->size > PROTO_MAX_MESSAGE)
+		return -EPROTO;
+	return 0;
+}
+
+static enum proto_error fail(const char **why, enum proto_error code,
+			     const char *text)
+{
+	*why = text;
+	return code;
+}
+
+static bool finite_floats(const float *v, size_t n)
+{
+	for (size_t i = 0; i < n; i++)
+		if (!isfinite(v[i]))
+			return false;
+	return true;
+}
+
+static bool finite_points(const struct proto_point *p, size_t n)
+{
+	for (size_t i = 0; i < n; i++)
+		if (!isfinite(p[i].x) || !isfinite(p[i].y))
+			return false;
+	return true;
+}
+
+/* A rectangle size that keeps x + w within 64-bit signed arithmetic's ease. */
+static bool sane_size(uint32_t w, uint32_t h)
+{
+	return w <= INT32_MAX && h <= INT32_MAX;
+}
+
+static enum proto_error check_stroke(const struct proto_set_stroke *s,
+				     const char **why)
+{
+	if (!isfinite(s->width) || s->width < 0)
+		return fail(why, PROTO_ERR_BAD_VALUE, "stroke width must be finite and >= 0");
+	if (s->cap >= PROTO_CAP_COUNT)
+		return fail(why, PROTO_ERR_BAD_VALUE, "unknown line cap");
+	if (s->join >= PROTO_JOIN_COUNT)
+		return fail(why, PROTO_ERR_BAD_VALUE, "unknown line join");
+	if (!isfinite(s->miter_limit) || s->miter_limit < 1)
+		return fail(why, PROTO_ERR_BAD_VALUE, "miter limit must be finite and >= 1");
+	return PROTO_ERR_NONE;
+}
+
+static enum proto_error check_clip(const struct proto_request *r, const char **why)
+{
+	const struct proto_set_clip *c = &r->u.set_clip;
+
+	if (!sane_size(c->w, c->h))
+		return fail(why, PROTO_ERR_BAD_VALUE, "clip size over 2^31 - 1");
+	if ((r->flags & PROTO_CLIP_RESET) && c->w && c->h)
+		return fail(why, PROTO_ERR_BAD_VALUE, "clip reset needs w or h of 0");
+	return PROTO_ERR_NONE;
+}
+
+static enum proto_error check_rect(const struct proto_rect *q, const char **why)
+{
+	if (!finite_floats(&q->x, 4))
+		return fail(why, PROTO_ERR_BAD_VALUE, "rectangle not finite");
+	if (q->w < 0 || q->h < 0)
+		return fail(why, PROTO_ERR_BAD_VALUE, "rectangle size negative");
+	return PROTO_ERR_NONE;
+}
+
+static enum proto_error check_layer(const struct proto_set_layer *l,
+				    const char **why)
+{
+	if (!sane_size(l->w, l->h))
+		return fail(why, PROTO_ERR_BAD_VALUE, "layer size over 2^31 - 1");
+	if (!l->w != !l->h)
+		return fail(why, PROTO_ERR_BAD_VALUE, "layer w and h must both be 0 or both not");
+	if (l->visible > 1)
+		return fail(why, PROTO_ERR_BAD_VALUE, "layer visible must be 0 or 1");
+	return PROTO_ERR_NONE;
+}
+
+static enum proto_error check_snapshot(const struct proto_snapshot *s,
+				       const char **why)
+{
+	if (!sane_size(s->w, s->h))
+		return fail(why, PROTO_ERR_BAD_VALUE, "snapshot size over 2^31 - 1");
+	if (!s->w != !s->h)
+		return fail(why, PROTO_ERR_BAD_VALUE, "snapshot w and h must both be 0 or both not");
+	return PROTO_ERR_NONE;
+}
+
+/* Values of the fixed-size requests, once their size is known to be right. */
+static enum proto_error check_fixed(const struct proto_request *r, const char **why)
+{
+	switch (r->opcode) {
+	case PROTO_SET_AA:
+		if (r->u.set_aa.mode >= PROTO_AA_COUNT)
+			return fail(why, PROTO_ERR_BAD_VALUE, "unknown antialiasing mode");
+		return PROTO_ERR_NONE;
+	case PROTO_SET_STROKE:
+		return check_stroke(&r->u.set_stroke, why);
+	case PROTO_SET_FILL_RULE:
+		if (r->u.set_fill_rule.rule >= PROTO_FILL_COUNT)
+			return fail(why, PROTO_ERR_BAD_VALUE, "unknown fill rule");
+		return PROTO_ERR_NONE;
+	case PROTO_SET_CLIP:
+		return check_clip(r, why);
+	case PROTO_LINE:
+		if (!finite_floats(&r->u.line.a.x, 4))
+			return fail(why, PROTO_ERR_BAD_VALUE, "line end not finite");
+		return PROTO_ERR_NONE;
+	case PROTO_RECT:
+		return check_rect(&r->u.rect, why);
+	case PROTO_SET_LAYER:
+		return check_layer(&r->u.set_layer, why);
+	case PROTO_SNAPSHOT:
+		return check_snapshot(&r->u.snapshot, why);
+	default:
+		return PROTO_ERR_NONE;
+	}
+}
+
+static enum proto_error decode_polyline(const uint8_t *m, size_t len,
+					struct proto_request *r, const char **why)
+{
+	uint32_t count;
+
+	memcpy(&count, m + HDR, sizeof(count));
+	if (count > PROTO_MAX_POINTS)
+		return fail(why, PROTO_ERR_LIMIT, "polyline has too many points");
+	if ((uint64_t)HDR + 4 + (uint64_t)count * 8 != len)
+		return fail(why, PROTO_ERR_BAD_SIZE, "size does not match the point count");
+	r->u.polyline.count = count;
+	r->u.polyline.pts = (const struct proto_point *)(m + HDR + 4);
+	if (!finite_points(r->u.polyline.pts, count))
+		return fail(why, PROTO_ERR_BAD_VALUE, "polyline point not finite");
+	return PROTO_ERR_NONE;
+}
+
+static enum proto_error decode_polygon(const uint8_t *m, size_t len,
+				       struct proto_request *r, const char **why)
+{
+	const uint32_t *counts = (const uint32_t *)(m + HDR + 4);
+	uint64_t sum = 0;
+	uint32_t nc;
+
+	memcpy(&nc, m + HDR, sizeof(nc));
+	if (nc > PROTO_MAX_CONTOURS)
+		return fail(why, PROTO_ERR_LIMIT, "polygon has too many contours");
+	if ((uint64_t)HDR + 4 + (uint64_t)nc * 4 > len)
+		return fail(why, PROTO_ERR_BAD_SIZE, "size too small for the contour counts");
+	for (uint32_t i = 0; i < nc; i++)
+		sum += counts[i];
+	if (sum > PROTO_MAX_POINTS)
+		return fail(why, PROTO_ERR_LIMIT, "polygon has too many points");
+	if ((uint64_t)HDR + 4 + (uint64_t)nc * 4 + sum * 8 != len)
+		return fail(why, PROTO_ERR_BAD_SIZE, "size does not match the point counts");
+	r->u.polygon.ncontours = nc;
+	r->u.polygon.npoints = (uint32_t)sum;
+	r->u.polygon.counts = counts;
+	r->u.polygon.pts = (const struct proto_point *)(counts + nc);
+	if (!finite_points(r->u.polygon.pts, sum))
+		return fail(why, PROTO_ERR_BAD_VALUE, "polygon point not finite");
+	return PROTO_ERR_NONE;
+}
+
+enum proto_error proto_decode_request(const void *msg, size_t len,
+				      struct proto_request *req, const char **why)
+{
+	const uint8_t *m = msg;
+	const struct request_rule *rule;
+	struct proto_header h;
+
+	if (len < HDR)
+		return fail(why, PROTO_ERR_BAD_SIZE, "message shorter than its header");
+	memcpy(&h, m, HDR);
+	if (h.size != len || proto_check_header(&h))
+		return fail(why, PROTO_ERR_BAD_SIZE, "broken message size");
+	if (h.opcode < PROTO_HELLO || h.opcode >= PROTO_REQUEST_END)
+		return fail(why, PROTO_ERR_BAD_OPCODE, "unknown request opcode");
+	rule = &request_rules[h.opcode];
+	if (h.flags & ~rule->flags)
+		return fail(why, PROTO_ERR_BAD_VALUE, "undefined flag bits");
+	if (rule->variable ? len < HDR + rule->payload : len != HDR + rule->payload)
+		return fail(why, PROTO_ERR_BAD_SIZE, "size does not match the opcode");
+	memset(req, 0, sizeof(*req));
+	req->opcode = h.opcode;
+	req->flags = h.flags;
+	if (h.opcode == PROTO_POLYLINE)
+		return decode_polyline(m, len, req, why);
+	if (h.opcode == PROTO_POLYGON)
+		return decode_polygon(m, len, req, why);
+	memcpy(&req->u, m + HDR, rule->payload);
+	return check_fixed(req, why);
+}
+
+size_t proto_encode(void *buf, size_t cap, uint16_t opcode, uint16_t flags,
+		    const void *payload, size_t payload_len,
+		    const void *tail, size_t tail_len)
+{
+	struct proto_header h = { .opcode = opcode, .flags = flags };
+	uint8_t *b = buf;
+	size_t size;
+
+	if (payload_len > PROTO_MAX_MESSAGE || tail_len > PROTO_MAX_MESSAGE)
+		return 0;
+	size = (HDR + payload_len + tail_len + 3) & ~(size_t)3;
+	if (size > PROTO_MAX_MESSAGE || size > cap)
+		return 0;
+	h.size = (uint32_t)size;
+	memcpy(b, &h, HDR);
+	if (payload_len)
+		memcpy(b + HDR, payload, payload_len);
+	if (tail_len)
+		memcpy(b + HDR + payload_len, tail, tail_len);
+	memset(b + HDR + payload_len + tail_len, 0, size - HDR - payload_len - tail_len);
+	return size;
+}
+
+static int decode_error_event(const uint8_t *m, size_t len, struct proto_event *ev)
+{
+	struct proto_error_event *e = &ev->u.error.e;
+
+	if (len < HDR + sizeof(*e))
+		return -EPROTO;
+	memcpy(e, m + HDR, sizeof(*e));
+	if (e->len > PROTO_MAX_ERROR_TEXT)
+		return -EPROTO;
+	if (((HDR + sizeof(*e) + e->len + 3) & ~(size_t)3) != len)
+		return -EPROTO;
+	ev->u.error.text = (const char *)(m + HDR + sizeof(*e));
+	return 0;
+}
+
+static int decode_snapshot_event(const uint8_t *m, size_t len, struct proto_event *ev)
+{
+	struct proto_snapshot_data *d = &ev->u.snapshot.d;
+
+	if (len < HDR + sizeof(*d))
+		return -EPROTO;
+	memcpy(d, m + HDR, sizeof(*d));
+	/* w * h < 2^64; len is bounded, so compare pixel counts, not bytes */
+	if ((uint64_t)d->w * d->h != (len - HDR - sizeof(*d)) / 4)
+		return -EPROTO;
+	if (d->w != d->total_w || d->h > d->total_h)
+		return -EPROTO;
+	ev->u.snapshot.pixels = (const uint32_t *)(m + HDR + sizeof(*d));
+	return 0;
+}
+
+/* Copy a fixed event payload of exactly n bytes. */
+static int decode_fixed_event(const uint8_t *m, size_t len, void *dst, size_t n)
+{
+	if (len != HDR + n)
+		return -EPROTO;
+	memcpy(dst, m + HDR, n);
+	return 0;
+}
+
+int proto_decode_event(const void *msg, size_t len, struct proto_event *ev)
+{
+	const uint8_t *m = msg;
+	struct proto_header h;
+
+	if (len < HDR)
+		return -EPROTO;
+	memcpy(&h, m, HDR);
+	if (h.size != len || proto_check_header(&h))
+		return -EPROTO;
+	if (h.flags & ~(h.opcode == PROTO_SNAPSHOT_DATA ? PROTO_SNAPSHOT_LAST : 0u))
+		return -EPROTO;
+	memset(ev, 0, sizeof(*ev));
+	ev->opcode = h.opcode;
+	ev->flags = h.flags;
+	switch (h.opcode) {
+	case PROTO_WELCOME:
+		return decode_fixed_event(m, len, &ev->u.welcome, sizeof(ev->u.welcome));
+	case PROTO_ERROR:
+		return decode_error_event(m, len, ev);
+	case PROTO_PRESENTED:
+		return decode_fixed_event(m, len, &ev->u.presented, sizeof(ev->u.presented));
+	case PROTO_SYNC_DONE:
+		return decode_fixed_event(m, len, &ev->u.sync_done, sizeof(ev->u.sync_done));
+	case PROTO_SNAPSHOT_DATA:
+		return decode_snapshot_event(m, len, ev);
+	default:
+		return -EPROTO;
+	}
+}
+
+static const char *const request_names[PROTO_REQUEST_END] = {
+	[PROTO_HELLO] = "hello",
+	[PROTO_SET_COLOR] = "set_color",
+	[PROTO_SET_AA] = "set_aa",
+	[PROTO_SET_STROKE] = "set_stroke",
+	[PROTO_SET_FILL_RULE] = "set_fill_rule",
+	[PROTO_SET_CLIP] = "set_clip",
+	[PROTO_CLEAR] = "clear",
+	[PROTO_LINE] = "line",
+	[PROTO_POLYLINE] = "polyline",
+	[PROTO_POLYGON] = "polygon",
+	[PROTO_RECT] = "rect",
+	[PROTO_SET_LAYER] = "set_layer",
+	[PROTO_PRESENT] = "present",
+	[PROTO_SYNC] = "sync",
+	[PROTO_SNAPSHOT] = "snapshot",
+};
+
+static const char *const event_names[PROTO_EVENT_END - PROTO_WELCOME] = {
+	[PROTO_WELCOME - PROTO_WELCOME] = "welcome",
+	[PROTO_ERROR - PROTO_WELCOME] = "error",
+	[PROTO_PRESENTED - PROTO_WELCOME] = "presented",
+	[PROTO_SYNC_DONE - PROTO_WELCOME] = "sync_done",
+	[PROTO_SNAPSHOT_DATA - PROTO_WELCOME] = "snapshot_data",
+};
+
+const char *proto_opcode_name(uint16_t opcode)
+{
+	if (opcode >= PROTO_HELLO && opcode < PROTO_REQUEST_END)
+		return request_names[opcode];
+	if (opcode >= PROTO_WELCOME && opcode < PROTO_EVENT_END)
+		return event_names[opcode - PROTO_WELCOME];
+	return "unknown";
+}
+
+static const char *const error_names[PROTO_ERR_COUNT] = {
+	[PROTO_ERR_NONE] = "none",
+	[PROTO_ERR_BAD_OPCODE] = "bad opcode",
+	[PROTO_ERR_BAD_SIZE] = "bad size",
+	[PROTO_ERR_BAD_VALUE] = "bad value",
+	[PROTO_ERR_LIMIT] = "over a limit",
+	[PROTO_ERR_VERSION] = "unsupported version",
+	[PROTO_ERR_STATE] = "not allowed now",
+	[PROTO_ERR_NO_MEMORY] = "out of memory",
+};
+
+const char *proto_error_name(uint32_t code)
+{
+	return code < PROTO_ERR_COUNT ? error_names[code] : "unknown";
+}
+
+unsigned proto_format_bpp(uint32_t format)
+{
+	switch (format) {
+	case PROTO_FORMAT_XRGB8888:
+	case PROTO_FORMAT_ARGB8888:
+	case PROTO_FORMAT_XBGR8888:
+		return 4;
+	case PROTO_FORMAT_RGB888:
+		return 3;
+	case PROTO_FORMAT_RGB565:
+	case PROTO_FORMAT_BGR565:
+		return 2;
+	default:
+		return 0;
+	}
+}
