@@ -1,0 +1,26 @@
+# SPDX-License-Identifier: MIT
+# Guest helpers. The host listens on fd 3 (ttyS1) for one command per line
+# and answers each with one line.
+
+# host CMD ARGS: send a command, print the host's answer.
+host() {
+	echo "$*" >&3
+	read -r answer <&3
+	echo "$answer"
+}
+
+# dump NAME: the host saves what the display scans out as NAME.ppm.
+dump() {
+	host dump "$1" >/dev/null
+}
+
+# result NAME CMD...: run CMD, report "ok"/"not ok" for NAME to the host.
+result() {
+	name=$1
+	shift
+	if "$@"; then
+		host result ok "$name" >/dev/null
+	else
+		host result fail "$name" >/dev/null
+	fi
+}
