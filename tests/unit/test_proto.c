@@ -87,16 +87,15 @@ static void test_encode_pads_tail_with_zeros(void)
 
 static void test_encode_refuses_what_does_not_fit(void)
 {
-	uint32_t buf[8];
-	static uint8_t big[PROTO_MAX_MESSAGE];
+	static uint8_t src[PROTO_MAX_MESSAGE], dst[PROTO_MAX_MESSAGE];
 
-	CHECK(proto_encode(buf, 15, PROTO_LINE, 0, big, 8, NULL, 0) == 0, "cap 15 < 16");
-	CHECK(proto_encode(buf, 16, PROTO_LINE, 0, big, 8, NULL, 0) == 16, "cap 16 fits");
-	CHECK(proto_encode(big, sizeof(big), PROTO_POLYLINE, 0, big, 4, big,
+	CHECK(proto_encode(dst, 15, PROTO_LINE, 0, src, 8, NULL, 0) == 0, "cap 15 < 16");
+	CHECK(proto_encode(dst, 16, PROTO_LINE, 0, src, 8, NULL, 0) == 16, "cap 16 fits");
+	CHECK(proto_encode(dst, sizeof(dst), PROTO_POLYLINE, 0, src, 4, src,
 			   PROTO_MAX_MESSAGE - 12) == PROTO_MAX_MESSAGE, "exactly the maximum");
-	CHECK(proto_encode(big, sizeof(big), PROTO_POLYLINE, 0, big, 4, big,
+	CHECK(proto_encode(dst, sizeof(dst), PROTO_POLYLINE, 0, src, 4, src,
 			   PROTO_MAX_MESSAGE - 11) == 0, "over the maximum");
-	CHECK(proto_encode(big, sizeof(big), PROTO_POLYLINE, 0, big, 4, big,
+	CHECK(proto_encode(dst, sizeof(dst), PROTO_POLYLINE, 0, src, 4, src,
 			   SIZE_MAX - 2) == 0, "overflowing tail");
 }
 
