@@ -426,7 +426,7 @@ static void test_reject_polyline_counts(void)
 
 static void test_reject_polygon_counts(void)
 {
-	uint32_t w[8] = { 0 };
+	uint32_t w[16] = { 0 };
 	struct proto_request r;
 	struct msg m;
 
