@@ -1,0 +1,21 @@
+# SPDX-License-Identifier: MIT
+# Error against run time: gnuplot -e "csv='IN.csv'; png='OUT.png'" accuracy.gp
+# Left RMS, right max error, both in 1/255 and floored at 0.01 for the log axis.
+set datafile separator ','
+set terminal pngcairo size 1600,700 font ',10'
+set output png
+set logscale xy
+set grid
+set key top right
+set xlabel 'median ms per 1920x1080 frame'
+scenes = 'triangles stars slivers polygons lines'
+floor(v) = v > 0.01 ? v : 0.01
+pick(s, col) = strcol(1) eq s ? floor(column(col)) : NaN
+set multiplot layout 1, 2
+set ylabel 'RMS error (1/255)'
+plot for [s in scenes] csv using 3:(pick(s, 4)) every ::1 with points pt 7 title s, \
+     csv using 3:(floor($4)):2 every ::1 with labels font ',7' offset 0, 0.7 notitle
+set ylabel 'max error (1/255)'
+plot for [s in scenes] csv using 3:(pick(s, 5)) every ::1 with points pt 7 title s, \
+     csv using 3:(floor($5)):2 every ::1 with labels font ',7' offset 0, 0.7 notitle
+unset multiplot

@@ -1,0 +1,27 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The rasterizer benchmark's three parts. Each prints one line of key=value
+ * fields per measurement on stdout, starting with the part's name; where a
+ * target applies the line ends with target=... pass=yes|no.
+ */
+#ifndef BENCH_H
+#define BENCH_H
+
+#include <stdbool.h>
+
+struct bench_opts {
+	bool quick;		/* a reduced set that runs in well under 30 s */
+	unsigned reps;		/* repetitions per timing, median reported */
+	const char *csv;	/* where the accuracy part writes its CSV, or NULL */
+};
+
+/* Error against run time of every AA mode on every scene ("accuracy" lines). */
+int bench_accuracy(const struct bench_opts *o);
+
+/* Our rasterizer and cairo side by side at 1920x1080 ("bench" lines). */
+int bench_compare(const struct bench_opts *o);
+
+/* Time against vertex count and covered area, log-log slopes ("scaling" lines). */
+int bench_scaling(const struct bench_opts *o);
+
+#endif

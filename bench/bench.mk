@@ -1,0 +1,33 @@
+# SPDX-License-Identifier: MIT
+# The rasterizer benchmark, build/bench/rasterbench. cairo is its peer and a
+# bench-only dependency: when pkg-config cannot find it, `make deps-bench`
+# installs it (as root) or says how. `make bench` runs every part and writes
+# $(B)/bench/bench.txt, accuracy.csv and accuracy.png (with gnuplot);
+# `make bench-quick` runs a reduced set in under 30 s.
+BENCH_SRC := $(wildcard bench/*.c)
+BENCH_OBJ := $(BENCH_SRC:%.c=$(B)/%.o)
+BENCH_BIN := $(B)/bench/rasterbench
+BENCH_OUT := $(B)/bench
+# Deferred: evaluated after deps-bench may have installed cairo.
+CAIRO_CFLAGS = $(shell $(PKG_CONFIG) --cflags cairo 2>/dev/null)
+CAIRO_LIBS = $(shell $(PKG_CONFIG) --libs cairo 2>/dev/null)
+
+$(BENCH_OBJ): CPPFLAGS += -I. $(CAIRO_CFLAGS)
+
+$(BENCH_BIN): $(BENCH_OBJ) $(ORACLE_OBJ) $(RASTER_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $^ $(CAIRO_LIBS) -lm
+
+.PHONY: bench bench-quick bench-cairo
+bench-cairo:
+	@$(PKG_CONFIG) --exists cairo 2>/dev/null || $(MAKE) --no-print-directory deps-bench
+
+bench: bench-cairo
+	@$(MAKE) --no-print-directory $(BENCH_BIN)
+	$(BENCH_BIN) --csv $(BENCH_OUT)/accuracy.csv | tee $(BENCH_OUT)/bench.txt
+	@bench/plot $(BENCH_OUT)/accuracy.csv $(BENCH_OUT)/accuracy.png
+
+bench-quick: bench-cairo
+	@$(MAKE) --no-print-directory $(BENCH_BIN)
+	$(BENCH_BIN) --quick --csv $(BENCH_OUT)/accuracy-quick.csv | tee $(BENCH_OUT)/bench-quick.txt
+	@bench/plot $(BENCH_OUT)/accuracy-quick.csv $(BENCH_OUT)/accuracy-quick.png
