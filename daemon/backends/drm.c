@@ -1,0 +1,605 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The drm backend: KMS with two dumb buffers and page flips.
+ *
+ * Arguments: [DEVICE][:CONNECTOR][:WxH[@HZ]][,rgb565|,xrgb8888][,dither].
+ * The defaults are /dev/dri/card0, its first connected connector and that
+ * connector's preferred mode. The buffers are only ever written: each
+ * present converts into the buffer about to be shown the damage it missed
+ * (damage_ages), then queues a page flip whose event reports the frame on
+ * screen. The backend's fd is an epoll set of the DRM fd and a timer that
+ * catches a flip event that never comes.
+ *
+ * Without DRM master (another process holds it) present returns -EBUSY;
+ * once master is ours again the CRTC is set anew and both buffers are
+ * redrawn whole. The CRTC found at start is restored on exit.
+ */
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/epoll.h>
+#include <sys/mman.h>
+#include <sys/timerfd.h>
+#include <time.h>
+#include <unistd.h>
+#include <drm_fourcc.h>
+#include <xf86drm.h>
+#include <xf86drmMode.h>
+
+#include "backend.h"
+#include "convert.h"
+#include "damage.h"
+#include "log.h"
+#include "backends.h"
+#include "proto.h"
+
+#define DRM_DEFAULT_DEVICE	"/dev/dri/card0"
+#define DRM_FLIP_TIMEOUT_MS	1000
+
+struct drm_buf {
+	uint32_t handle, fb_id, pitch;
+	uint64_t size;
+	uint8_t *map;
+};
+
+struct drm_wanted {
+	char *device, *connector;
+	uint32_t width, height, hz;
+	uint32_t format;	/* enum proto_format, 0 to choose */
+	bool dither;
+};
+
+struct backend {
+	struct backend_listener listener;
+	struct backend_desc desc;
+	struct drm_wanted want;
+	int fd, epfd, timerfd;
+	uint32_t conn_id, crtc_id;
+	drmModeModeInfo mode;
+	drmModeCrtc *saved_crtc;
+	struct drm_buf buf[2];
+	unsigned front;		/* the buffer on screen (or about to be, after a set) */
+	bool flip_pending;
+	bool crtc_set;		/* our buffer is on the CRTC since we last got master */
+	uint64_t frame;
+	struct damage_ages ages;
+};
+
+static int parse_mode(const char *s, struct drm_wanted *w)
+{
+	unsigned width, height, hz = 0;
+	char end;
+	int n = sscanf(s, "%ux%u@%u%c", &width, &height, &hz, &end);
+
+	if (n == 2 && strchr(s, '@'))
+		return -EINVAL;
+	if ((n != 2 && n != 3) || !width || !height)
+		return -EINVAL;
+	w->width = width;
+	w->height = height;
+	w->hz = hz;
+	return 0;
+}
+
+static int replace(char **dst, const char *src)
+{
+	free(*dst);
+	*dst = strdup(src);
+	return *dst ? 0 : -ENOMEM;
+}
+
+/* One ':'-separated word (option false) or ','-separated option. */
+static int parse_word(struct drm_wanted *w, const char *word, bool option)
+{
+	if (option && strcmp(word, "rgb565") == 0)
+		w->format = PROTO_FORMAT_RGB565;
+	else if (option && strcmp(word, "xrgb8888") == 0)
+		w->format = PROTO_FORMAT_XRGB8888;
+	else if (option && strcmp(word, "dither") == 0)
+		w->dither = true;
+	else if (!option && word[0] == '/')
+		return replace(&w->device, word);
+	else if (!option && parse_mode(word, w) == 0)
+		return 0;
+	else if (!option)
+		return replace(&w->connector, word);
+	else {
+		log_error("drm backend: unknown option '%s' (expected rgb565, xrgb8888 or dither)",
+			  word);
+		return -EINVAL;
+	}
+	return 0;
+}
+
+static int parse_args(struct drm_wanted *w, const char *args)
+{
+	char *copy = strdup(args ? args : "");
+	bool option = false;
+	int ret = 0;
+
+	if (!copy)
+		return -ENOMEM;
+	for (char *p = copy; ret == 0 && *p; ) {
+		size_t n = strcspn(p, ":,");
+		char sep = p[n];
+
+		p[n] = '\0';
+		if (*p)
+			ret = parse_word(w, p, option);
+		option = option || sep == ',';
+		p += n + (sep ? 1 : 0);
+	}
+	free(copy);
+	if (ret == 0 && !w->device)
+		ret = replace(&w->device, DRM_DEFAULT_DEVICE);
+	return ret;
+}
+
+/* "Virtual-1", "VGA-1" …: the names the kernel and other tools use. */
+static void connector_name(const drmModeConnector *c, char *out, size_t size)
+{
+	const char *type = drmModeGetConnectorTypeName(c->connector_type);
+
+	snprintf(out, size, "%s-%u", type ? type : "Unknown", c->connector_type_id);
+}
+
+static bool connector_fits(const drmModeConnector *c, const char *wanted)
+{
+	char name[64];
+
+	if (!wanted)
+		return c->connection == DRM_MODE_CONNECTED && c->count_modes > 0;
+	connector_name(c, name, sizeof(name));
+	return strcmp(name, wanted) == 0;
+}
+
+static drmModeConnector *find_connector(int fd, const drmModeRes *res, const char *wanted)
+{
+	for (int i = 0; i < res->count_connectors; i++) {
+		drmModeConnector *c = drmModeGetConnector(fd, res->connectors[i]);
+
+		if (c && connector_fits(c, wanted))
+			return c;
+		drmModeFreeConnector(c);
+	}
+	if (wanted)
+		log_error("drm backend: no connector named %s", wanted);
+	else
+		log_error("drm backend: no connected connector with modes");
+	return NULL;
+}
+
+static bool mode_fits(const drmModeModeInfo *m, const struct drm_wanted *w)
+{
+	if (!w->width)
+		return m->type & DRM_MODE_TYPE_PREFERRED;
+	return m->hdisplay == w->width && m->vdisplay == w->height &&
+	       (!w->hz || m->vrefresh == w->hz);
+}
+
+static int pick_mode(const drmModeConnector *c, const struct drm_wanted *w,
+		     drmModeModeInfo *out)
+{
+	for (int i = 0; i < c->count_modes; i++) {
+		if (mode_fits(&c->modes[i], w)) {
+			*out = c->modes[i];
+			return 0;
+		}
+	}
+	if (!w->width && c->count_modes > 0) {
+		*out = c->modes[0];
+		return 0;
+	}
+	log_error("drm backend: mode %ux%u@%u not offered; the connector offers:",
+		  w->width, w->height, w->hz);
+	for (int i = 0; i < c->count_modes; i++)
+		log_error("drm backend:   %s@%u", c->modes[i].name, c->modes[i].vrefresh);
+	return -EINVAL;
+}
+
+/* The CRTC the connector's encoder drives, or the first one an encoder can drive. */
+static int find_crtc(int fd, const drmModeRes *res, const drmModeConnector *c)
+{
+	drmModeEncoder *enc = c->encoder_id ? drmModeGetEncoder(fd, c->encoder_id) : NULL;
+	int crtc = enc && enc->crtc_id ? (int)enc->crtc_id : -ENOENT;
+
+	drmModeFreeEncoder(enc);
+	for (int i = 0; crtc < 0 && i < c->count_encoders; i++) {
+		enc = drmModeGetEncoder(fd, c->encoders[i]);
+		for (int j = 0; enc && crtc < 0 && j < res->count_crtcs; j++) {
+			if (enc->possible_crtcs & (1u << j))
+				crtc = (int)res->crtcs[j];
+		}
+		drmModeFreeEncoder(enc);
+	}
+	if (crtc < 0)
+		log_error("drm backend: no CRTC can drive the connector");
+	return crtc;
+}
+
+static bool plane_offers(const drmModePlane *p, uint32_t fourcc)
+{
+	for (uint32_t i = 0; i < p->count_formats; i++) {
+		if (p->formats[i] == fourcc)
+			return true;
+	}
+	return false;
+}
+
+static bool plane_is_primary(int fd, uint32_t plane_id)
+{
+	drmModeObjectProperties *props =
+		drmModeObjectGetProperties(fd, plane_id, DRM_MODE_OBJECT_PLANE);
+	bool primary = false;
+
+	for (uint32_t i = 0; props && i < props->count_props; i++) {
+		drmModePropertyRes *prop = drmModeGetProperty(fd, props->props[i]);
+
+		if (prop && strcmp(prop->name, "type") == 0)
+			primary = props->prop_values[i] == DRM_PLANE_TYPE_PRIMARY;
+		drmModeFreeProperty(prop);
+	}
+	drmModeFreeObjectProperties(props);
+	return primary;
+}
+
+/* The primary plane of the CRTC with index crtc_index, or NULL. */
+static drmModePlane *primary_plane(int fd, unsigned crtc_index)
+{
+	drmModePlaneRes *planes = drmModeGetPlaneResources(fd);
+	drmModePlane *found = NULL;
+
+	for (uint32_t i = 0; planes && !found && i < planes->count_planes; i++) {
+		drmModePlane *p = drmModeGetPlane(fd, planes->planes[i]);
+
+		if (p && (p->possible_crtcs & (1u << crtc_index)) &&
+		    plane_is_primary(fd, p->plane_id))
+			found = p;
+		else
+			drmModeFreePlane(p);
+	}
+	drmModeFreePlaneResources(planes);
+	return found;
+}
+
+static unsigned crtc_index(const drmModeRes *res, uint32_t crtc_id)
+{
+	for (int i = 0; i < res->count_crtcs; i++) {
+		if (res->crtcs[i] == crtc_id)
+			return (unsigned)i;
+	}
+	return 0;
+}
+
+/*
+ * XRGB8888 unless asked otherwise, the driver prefers 16-bit dumb buffers,
+ * or the primary plane does not offer it.
+ */
+static uint32_t pick_format(struct backend *b, const drmModeRes *res)
+{
+	drmModePlane *plane = primary_plane(b->fd, crtc_index(res, b->crtc_id));
+	uint64_t depth = 0;
+	uint32_t format = PROTO_FORMAT_XRGB8888;
+
+	drmGetCap(b->fd, DRM_CAP_DUMB_PREFERRED_DEPTH, &depth);
+	if (depth == 16 || (plane && !plane_offers(plane, DRM_FORMAT_XRGB8888)))
+		format = PROTO_FORMAT_RGB565;
+	if (b->want.format)
+		format = b->want.format;
+	if (plane && !plane_offers(plane, format == PROTO_FORMAT_RGB565 ?
+				   DRM_FORMAT_RGB565 : DRM_FORMAT_XRGB8888)) {
+		log_error("drm backend: the primary plane offers neither XRGB8888 nor the format asked for");
+		format = 0;
+	}
+	drmModeFreePlane(plane);
+	return format;
+}
+
+static int buf_create(int fd, struct drm_buf *buf, const struct backend_desc *d)
+{
+	uint32_t bpp = d->format == PROTO_FORMAT_RGB565 ? 16 : 32;
+	uint32_t fourcc = bpp == 16 ? DRM_FORMAT_RGB565 : DRM_FORMAT_XRGB8888;
+	uint64_t offset;
+
+	if (drmModeCreateDumbBuffer(fd, d->width, d->height, bpp, 0, &buf->handle,
+				    &buf->pitch, &buf->size))
+		return -errno;
+	uint32_t handles[4] = { buf->handle }, pitches[4] = { buf->pitch }, offsets[4] = { 0 };
+
+	if (drmModeAddFB2(fd, d->width, d->height, fourcc, handles, pitches, offsets,
+			  &buf->fb_id, 0))
+		return -errno;
+	if (drmModeMapDumbBuffer(fd, buf->handle, &offset))
+		return -errno;
+	/* Write-only: scanout memory may be uncached and slow to read. */
+	buf->map = mmap(NULL, buf->size, PROT_WRITE, MAP_SHARED, fd, (off_t)offset);
+	if (buf->map == MAP_FAILED) {
+		buf->map = NULL;
+		return -errno;
+	}
+	return 0;
+}
+
+static void buf_destroy(int fd, struct drm_buf *buf)
+{
+	if (buf->map)
+		munmap(buf->map, buf->size);
+	if (buf->fb_id)
+		drmModeRmFB(fd, buf->fb_id);
+	if (buf->handle)
+		drmModeDestroyDumbBuffer(fd, buf->handle);
+}
+
+/* Show buffer i with our mode; needs DRM master. */
+static int set_crtc(struct backend *b, unsigned i)
+{
+	if (drmModeSetCrtc(b->fd, b->crtc_id, b->buf[i].fb_id, 0, 0,
+			   &b->conn_id, 1, &b->mode))
+		return -errno;
+	b->crtc_set = true;
+	return 0;
+}
+
+static int choose_output(struct backend *b)
+{
+	drmModeRes *res = drmModeGetResources(b->fd);
+	drmModeConnector *conn = res ? find_connector(b->fd, res, b->want.connector) : NULL;
+	int ret = -ENODEV;
+
+	if (!res)
+		log_error("drm backend: %s is not a KMS device", b->want.device);
+	if (!conn)
+		goto out;
+	ret = pick_mode(conn, &b->want, &b->mode);
+	if (ret == 0)
+		ret = find_crtc(b->fd, res, conn);
+	if (ret < 0)
+		goto out;
+	b->crtc_id = (uint32_t)ret;
+	b->conn_id = conn->connector_id;
+	b->desc = (struct backend_desc){ b->mode.hdisplay, b->mode.vdisplay, pick_format(b, res) };
+	ret = b->desc.format ? 0 : -EINVAL;
+	b->saved_crtc = drmModeGetCrtc(b->fd, b->crtc_id);
+out:
+	drmModeFreeConnector(conn);
+	drmModeFreeResources(res);
+	return ret;
+}
+
+static int open_device(struct backend *b)
+{
+	uint64_t dumb = 0;
+
+	b->fd = open(b->want.device, O_RDWR | O_CLOEXEC);
+	if (b->fd < 0) {
+		log_error("drm backend: %s: %s", b->want.device, strerror(errno));
+		return -errno;
+	}
+	if (drmGetCap(b->fd, DRM_CAP_DUMB_BUFFER, &dumb) || !dumb) {
+		log_error("drm backend: %s offers no dumb buffers", b->want.device);
+		return -ENOTSUP;
+	}
+	/* Universal planes show the primary plane and its formats. */
+	drmSetClientCap(b->fd, DRM_CLIENT_CAP_UNIVERSAL_PLANES, 1);
+	return 0;
+}
+
+static int watch(int epfd, int fd)
+{
+	struct epoll_event ev = { .events = EPOLLIN, .data.fd = fd };
+
+	return epoll_ctl(epfd, EPOLL_CTL_ADD, fd, &ev) ? -errno : 0;
+}
+
+static int open_events(struct backend *b)
+{
+	b->epfd = epoll_create1(EPOLL_CLOEXEC);
+	b->timerfd = timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC);
+	if (b->epfd < 0 || b->timerfd < 0)
+		return -errno;
+	int ret = watch(b->epfd, b->fd);
+
+	return ret ? ret : watch(b->epfd, b->timerfd);
+}
+
+static void restore_crtc(struct backend *b)
+{
+	drmModeCrtc *c = b->saved_crtc;
+
+	if (!c || !b->crtc_set || !drmIsMaster(b->fd))
+		return;
+	if (drmModeSetCrtc(b->fd, c->crtc_id, c->buffer_id, c->x, c->y, &b->conn_id, 1,
+			   c->mode_valid ? &c->mode : NULL))
+		log_warn("drm backend: could not restore the previous CRTC: %s", strerror(errno));
+}
+
+static void drm_destroy(struct backend *b)
+{
+	if (!b)
+		return;
+	if (b->fd >= 0) {
+		restore_crtc(b);
+		buf_destroy(b->fd, &b->buf[0]);
+		buf_destroy(b->fd, &b->buf[1]);
+		close(b->fd);
+	}
+	if (b->epfd >= 0)
+		close(b->epfd);
+	if (b->timerfd >= 0)
+		close(b->timerfd);
+	drmModeFreeCrtc(b->saved_crtc);
+	free(b->want.device);
+	free(b->want.connector);
+	free(b);
+}
+
+static int setup(struct backend *b, const char *args)
+{
+	int ret = parse_args(&b->want, args);
+
+	if (ret == 0)
+		ret = open_device(b);
+	if (ret == 0)
+		ret = choose_output(b);
+	for (unsigned i = 0; ret == 0 && i < 2; i++) {
+		ret = buf_create(b->fd, &b->buf[i], &b->desc);
+		if (ret)
+			log_error("drm backend: dumb buffer %ux%u: %s", b->desc.width,
+				  b->desc.height, strerror(-ret));
+	}
+	if (ret == 0)
+		ret = open_events(b);
+	return ret;
+}
+
+static struct backend *drm_create(const char *args, const struct backend_listener *l)
+{
+	struct backend *b = calloc(1, sizeof(*b));
+
+	if (!b)
+		return NULL;
+	b->fd = b->epfd = b->timerfd = -1;
+	b->listener = *l;
+	if (setup(b, args) < 0) {
+		drm_destroy(b);
+		return NULL;
+	}
+	damage_ages_init(&b->ages, 2, b->desc.width, b->desc.height);
+	/* Both buffers start black (dumb buffers are zeroed); show one now. */
+	if (set_crtc(b, b->front) < 0)
+		log_warn("drm backend: %s: no DRM master yet, waiting for it", b->want.device);
+	log_info("drm backend: %s %s %ux%u@%u %s", b->want.device,
+		 b->want.connector ? b->want.connector : "(first connected)",
+		 b->desc.width, b->desc.height, b->mode.vrefresh,
+		 b->desc.format == PROTO_FORMAT_RGB565 ? "RGB565" : "XRGB8888");
+	return b;
+}
+
+static void drm_describe(const struct backend *b, struct backend_desc *out)
+{
+	*out = b->desc;
+}
+
+static int drm_fd(const struct backend *b)
+{
+	return b->epfd;
+}
+
+static void arm_timer(struct backend *b, int ms)
+{
+	struct itimerspec t = { .it_value = { ms / 1000, (long)(ms % 1000) * 1000000 } };
+
+	timerfd_settime(b->timerfd, 0, &t, NULL);
+}
+
+/* The display is ours: master held, our CRTC set. Else -EBUSY. */
+static int ensure_master(struct backend *b)
+{
+	if (b->crtc_set && drmIsMaster(b->fd))
+		return 0;
+	if (b->crtc_set) {
+		log_warn("drm backend: lost DRM master; presents wait for it");
+		b->crtc_set = false;
+	}
+	if (!drmIsMaster(b->fd) && drmSetMaster(b->fd))
+		return -EBUSY;
+	if (set_crtc(b, b->front) < 0)
+		return -EBUSY;
+	log_info("drm backend: DRM master is ours; redrawing whole frames");
+	damage_ages_invalidate(&b->ages);
+	return 0;
+}
+
+static int drm_present(struct backend *b, const uint32_t *shadow, int32_t stride,
+		       const struct raster_rect *damage, size_t ndamage)
+{
+	unsigned back = 1 - b->front;
+	struct damage now = { 0 }, todo;
+
+	if (b->flip_pending || ensure_master(b) < 0)
+		return -EBUSY;
+	for (size_t i = 0; i < ndamage; i++)
+		damage_add(&now, damage[i]);
+	damage_ages_take(&b->ages, back, &now, &todo);
+	for (size_t i = 0; i < todo.n; i++)
+		convert_rect(b->desc.format, b->buf[back].map, b->buf[back].pitch, shadow,
+			     stride, todo.r[i], b->want.dither);
+	if (drmModePageFlip(b->fd, b->crtc_id, b->buf[back].fb_id, DRM_MODE_PAGE_FLIP_EVENT, b)) {
+		int err = errno;
+
+		/* The buffer holds the frame; a later present flips to it. */
+		damage_ages_invalidate(&b->ages);
+		log_warn("drm backend: page flip: %s", strerror(err));
+		return err == EACCES || err == EPERM || err == EBUSY ? -EBUSY : -err;
+	}
+	b->flip_pending = true;
+	arm_timer(b, DRM_FLIP_TIMEOUT_MS);
+	return 0;
+}
+
+static void flip_done(struct backend *b, uint64_t time_ns)
+{
+	b->flip_pending = false;
+	b->front = 1 - b->front;
+	arm_timer(b, 0);
+	b->listener.presented(b->listener.data, ++b->frame, time_ns);
+}
+
+static void on_flip(int fd, unsigned seq, unsigned sec, unsigned usec, void *data)
+{
+	struct backend *b = data;
+
+	(void)fd;
+	(void)seq;
+	/* A flip already given up on by the timeout reports nothing more. */
+	if (b->flip_pending)
+		flip_done(b, (uint64_t)sec * 1000000000u + (uint64_t)usec * 1000u);
+}
+
+/* No flip event in time: show the new buffer with a mode set and carry on. */
+static void flip_timed_out(struct backend *b)
+{
+	uint64_t expirations;
+	struct timespec ts;
+
+	if (read(b->timerfd, &expirations, sizeof(expirations)) < 0 || !b->flip_pending)
+		return;
+	log_warn("drm backend: no page flip event after %d ms; setting the CRTC instead",
+		 DRM_FLIP_TIMEOUT_MS);
+	if (set_crtc(b, 1 - b->front) < 0)
+		log_warn("drm backend: CRTC set after timeout: %s", strerror(errno));
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	flip_done(b, (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec);
+}
+
+static int drm_dispatch(struct backend *b)
+{
+	drmEventContext ctx = { .version = 2, .page_flip_handler = on_flip };
+	struct epoll_event ev[2];
+	int n = epoll_wait(b->epfd, ev, 2, 0);
+
+	if (n < 0)
+		return -errno;
+	for (int i = 0; i < n; i++) {
+		if (ev[i].data.fd == b->timerfd)
+			flip_timed_out(b);
+		else if (drmHandleEvent(b->fd, &ctx))
+			return -EIO;
+	}
+	return 0;
+}
+
+const struct backend_impl backend_drm = {
+	.name = "drm",
+	.usage = "drm[:DEVICE][:CONNECTOR][:WxH[@HZ]][,rgb565|,xrgb8888][,dither]  KMS "
+		 "page flips (default /dev/dri/card0, first connected connector, "
+		 "preferred mode)",
+	.create = drm_create,
+	.destroy = drm_destroy,
+	.describe = drm_describe,
+	.fd = drm_fd,
+	.present = drm_present,
+	.dispatch = drm_dispatch,
+};
