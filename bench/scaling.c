@@ -2,10 +2,10 @@
 /*
  * How time grows with the work: one polygon drawn with more and more
  * vertices at a fixed size, and with a fixed 100 vertices at a growing size.
- * The work should be edges plus covered pixels, so in the upper part of
- * each series (where the growing term dominates the fixed cost of a call)
- * the log-log slope of time against vertex count, and against covered area,
- * should be about 1 and never well above it.
+ * The work should be edges plus covered pixels, so the time beyond the
+ * series' first point should grow with an exponent (log-log slope) of at
+ * most about 1 against vertex count and against covered area: 1 where that
+ * term dominates, less where per-row or per-call costs still show.
  *
  * The polygon is a ring of n points around the canvas centre with the radius
  * alternating between r and r - d (concave at every other vertex, never the
@@ -71,31 +71,46 @@ static int time_polygon(struct raster_ctx *ctx, struct raster_surface *s,
 	return 0;
 }
 
-/* Least-squares slope of log(ms) against log(x) over points from .. npoints-1. */
-static double loglog_slope(const struct series *se, unsigned from)
+/*
+ * Growth exponent of the part of the time that grows: least-squares slope of
+ * log(ms - ms[0]) against log(x) over the points at least twice the first
+ * one's time, where the fixed cost of a call no longer dominates.
+ */
+static double growth_slope(const struct series *se, unsigned *from)
 {
-	double sx = 0, sy = 0, sxx = 0, sxy = 0;
-	unsigned n = se->npoints - from;
+	double sx = 0, sy = 0, sxx = 0, sxy = 0, t0 = se->ms[0];
+	unsigned n = 0;
 
-	for (unsigned i = from; i < se->npoints; i++) {
-		double lx = log(se->x[i]), ly = log(se->ms[i]);
+	*from = se->npoints;
+	for (unsigned i = 1; i < se->npoints; i++) {
+		double lx, ly;
 
+		if (se->ms[i] < 2 * t0)
+			continue;
+		*from = *from < i ? *from : i;
+		lx = log(se->x[i]);
+		ly = log(se->ms[i] - t0);
 		sx += lx;
 		sy += ly;
 		sxx += lx * lx;
 		sxy += lx * ly;
+		n++;
 	}
-	return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+	return n < 2 ? NAN : (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
 static void report_slope(const struct series *se, const char *mode)
 {
-	unsigned from = se->npoints / 2;
-	double slope = loglog_slope(se, from);
+	unsigned from;
+	double slope = growth_slope(se, &from);
 
-	printf("scaling series=%s mode=%s slope=%.3f slope_all=%.3f fit_from=%.0f fit_to=%.0f "
-	       "target=slope<=1.2 pass=%s\n", se->name, mode, slope, loglog_slope(se, 0),
-	       se->x[from], se->x[se->npoints - 1], slope <= 1.2 ? "yes" : "no");
+	if (isnan(slope)) {
+		printf("scaling series=%s mode=%s slope=n/a (time hardly grows)\n", se->name, mode);
+		return;
+	}
+	printf("scaling series=%s mode=%s slope=%.3f fit_from=%.0f fit_to=%.0f "
+	       "target=slope<=1.2 pass=%s\n", se->name, mode, slope, se->x[from],
+	       se->x[se->npoints - 1], slope <= 1.2 ? "yes" : "no");
 }
 
 static void report_point(const struct series *se, const char *mode, uint32_t n, double area)
