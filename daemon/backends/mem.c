@@ -1,0 +1,253 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The mem backend: a double-buffered framebuffer in a shared-memory file
+ * (layout and reader protocol in mem_format.h). Headless use and tests.
+ *
+ * Arguments: [WxH][:FORMAT][,file=PATH][,dither]; the default is an
+ * 800x480 XRGB8888 panel (a common embedded size) in /run/rasterd/rasterd.mem.
+ */
+#include <errno.h>
+#include <fcntl.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "backend.h"
+#include "convert.h"
+#include "damage.h"
+#include "log.h"
+#include "backends.h"
+#include "mem_format.h"
+#include "proto.h"
+
+#define MEM_DEFAULT_WIDTH	800
+#define MEM_DEFAULT_HEIGHT	480
+#define MEM_DEFAULT_FILE	"/run/rasterd/rasterd.mem"
+#define MEM_ALIGN		4096u
+
+struct backend {
+	struct backend_listener listener;
+	struct backend_desc desc;
+	bool dither;
+	char *path;
+	int fd;
+	void *map;
+	size_t map_size;
+	struct mem_header *hdr;
+	struct damage_ages ages;
+};
+
+static const struct {
+	const char *name;
+	uint32_t format;
+} format_names[] = {
+	{ "xrgb8888", PROTO_FORMAT_XRGB8888 },
+	{ "argb8888", PROTO_FORMAT_ARGB8888 },
+	{ "rgb565", PROTO_FORMAT_RGB565 },
+	{ "rgb888", PROTO_FORMAT_RGB888 },
+	{ "xbgr8888", PROTO_FORMAT_XBGR8888 },
+	{ "bgr565", PROTO_FORMAT_BGR565 },
+};
+
+static uint32_t format_parse(const char *name)
+{
+	for (size_t i = 0; i < sizeof(format_names) / sizeof(format_names[0]); i++) {
+		if (strcmp(name, format_names[i].name) == 0)
+			return format_names[i].format;
+	}
+	return 0;
+}
+
+static int parse_size(const char *s, struct backend_desc *desc)
+{
+	unsigned w, h;
+	char end;
+
+	if (sscanf(s, "%ux%u%c", &w, &h, &end) != 2 || w < 1 || h < 1 ||
+	    w > RASTER_MAX_DIM || h > RASTER_MAX_DIM)
+		return -EINVAL;
+	desc->width = w;
+	desc->height = h;
+	return 0;
+}
+
+/* One ':'- or ','-separated word of the arguments. */
+static int parse_word(struct backend *b, const char *word, bool option)
+{
+	if (option && strncmp(word, "file=", 5) == 0 && word[5]) {
+		free(b->path);
+		b->path = strdup(word + 5);
+		return b->path ? 0 : -ENOMEM;
+	}
+	if (option && strcmp(word, "dither") == 0) {
+		b->dither = true;
+		return 0;
+	}
+	if (!option && format_parse(word)) {
+		b->desc.format = format_parse(word);
+		return 0;
+	}
+	if (!option && parse_size(word, &b->desc) == 0)
+		return 0;
+	log_error("mem backend: bad argument '%s' (expected %s)", word,
+		  "WxH, a format, file=PATH or dither");
+	return -EINVAL;
+}
+
+static int parse_args(struct backend *b, const char *args)
+{
+	char *copy = strdup(args ? args : "");
+	bool option = false;
+	int ret = 0;
+
+	if (!copy)
+		return -ENOMEM;
+	for (char *p = copy; ret == 0 && *p; ) {
+		size_t n = strcspn(p, ":,");
+		char sep = p[n];
+
+		p[n] = '\0';
+		if (*p)
+			ret = parse_word(b, p, option);
+		option = option || sep == ',';
+		p += n + (sep ? 1 : 0);
+	}
+	free(copy);
+	return ret;
+}
+
+static uint32_t page_stride(const struct backend_desc *d)
+{
+	return (d->width * proto_format_bpp(d->format) + 3) & ~3u;
+}
+
+static int map_file(struct backend *b)
+{
+	uint32_t stride = page_stride(&b->desc);
+	size_t page = ((size_t)stride * b->desc.height + MEM_ALIGN - 1) & ~(size_t)(MEM_ALIGN - 1);
+
+	b->map_size = MEM_ALIGN + MEM_PAGES * page;
+	b->fd = open(b->path, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+	if (b->fd < 0)
+		return -errno;
+	/* Truncating first zeroes stale pages: both start black. */
+	if (ftruncate(b->fd, 0) < 0 || ftruncate(b->fd, (off_t)b->map_size) < 0)
+		return -errno;
+	b->map = mmap(NULL, b->map_size, PROT_READ | PROT_WRITE, MAP_SHARED, b->fd, 0);
+	if (b->map == MAP_FAILED) {
+		b->map = NULL;
+		return -errno;
+	}
+	b->hdr = b->map;
+	*b->hdr = (struct mem_header){
+		.magic = MEM_MAGIC, .version = MEM_VERSION,
+		.header_size = MEM_ALIGN, .page_size = (uint32_t)page,
+		.width = b->desc.width, .height = b->desc.height,
+		.stride = stride, .format = b->desc.format,
+	};
+	return 0;
+}
+
+static void mem_destroy(struct backend *b)
+{
+	if (!b)
+		return;
+	if (b->map)
+		munmap(b->map, b->map_size);
+	if (b->fd >= 0)
+		close(b->fd);
+	free(b->path);
+	free(b);
+}
+
+static struct backend *mem_create(const char *args, const struct backend_listener *l)
+{
+	struct backend *b = calloc(1, sizeof(*b));
+	int ret;
+
+	if (!b)
+		return NULL;
+	b->fd = -1;
+	b->listener = *l;
+	b->desc = (struct backend_desc){ MEM_DEFAULT_WIDTH, MEM_DEFAULT_HEIGHT,
+					 PROTO_FORMAT_XRGB8888 };
+	if (parse_args(b, args) < 0)
+		goto fail;
+	if (!b->path && !(b->path = strdup(MEM_DEFAULT_FILE)))
+		goto fail;
+	ret = map_file(b);
+	if (ret < 0) {
+		log_error("mem backend: %s: %s", b->path, strerror(-ret));
+		goto fail;
+	}
+	damage_ages_init(&b->ages, MEM_PAGES, b->desc.width, b->desc.height);
+	log_info("mem backend: %ux%u format %u in %s", b->desc.width, b->desc.height,
+		 b->desc.format, b->path);
+	return b;
+fail:
+	mem_destroy(b);
+	return NULL;
+}
+
+static void mem_describe(const struct backend *b, struct backend_desc *out)
+{
+	*out = b->desc;
+}
+
+static int mem_fd(const struct backend *b)
+{
+	(void)b;
+	return -1;
+}
+
+static uint64_t now_ns(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+}
+
+static int mem_present(struct backend *b, const uint32_t *shadow, int32_t stride,
+		       const struct raster_rect *damage, size_t ndamage)
+{
+	struct mem_header *h = b->hdr;
+	unsigned back = 1 - __atomic_load_n(&h->front, __ATOMIC_RELAXED);
+	uint8_t *page = (uint8_t *)b->map + h->header_size + (size_t)back * h->page_size;
+	struct damage now = { 0 }, todo;
+
+	for (size_t i = 0; i < ndamage; i++)
+		damage_add(&now, damage[i]);
+	damage_ages_take(&b->ages, back, &now, &todo);
+	for (size_t i = 0; i < todo.n; i++)
+		convert_rect(h->format, page, h->stride, shadow, stride, todo.r[i], b->dither);
+	__atomic_store_n(&h->front, back, __ATOMIC_RELEASE);
+	uint64_t frame = __atomic_load_n(&h->frame, __ATOMIC_RELAXED) + 1;
+	__atomic_store_n(&h->frame, frame, __ATOMIC_RELEASE);
+	/* The next present's pixel writes must not overtake the new frame number. */
+	__atomic_thread_fence(__ATOMIC_SEQ_CST);
+	b->listener.presented(b->listener.data, frame, now_ns());
+	return 0;
+}
+
+static int mem_dispatch(struct backend *b)
+{
+	(void)b;
+	return 0;
+}
+
+const struct backend_impl backend_mem = {
+	.name = "mem",
+	.usage = "mem[:WxH][:FORMAT][,file=PATH][,dither]  shared-memory framebuffer "
+		 "(default 800x480:xrgb8888, FORMAT: xrgb8888 argb8888 rgb565 rgb888 "
+		 "xbgr8888 bgr565)",
+	.create = mem_create,
+	.destroy = mem_destroy,
+	.describe = mem_describe,
+	.fd = mem_fd,
+	.present = mem_present,
+	.dispatch = mem_dispatch,
+};

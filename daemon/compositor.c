@@ -1,0 +1,158 @@
+/* SPDX-License-Identifier: MIT */
+/* Damage-driven composition of the published layers into the shadow frame. */
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "compositor.h"
+
+#define BACKGROUND 0x000000u
+
+int compositor_init(struct compositor *c, uint32_t width, uint32_t height)
+{
+	c->shadow = calloc((size_t)width * height, 4);
+	if (!c->shadow)
+		return -ENOMEM;
+	c->width = width;
+	c->height = height;
+	damage_clear(&c->damage);
+	damage_add(&c->damage, (struct raster_rect){ 0, 0, (int32_t)width, (int32_t)height });
+	return 0;
+}
+
+void compositor_finish(struct compositor *c)
+{
+	free(c->shadow);
+	c->shadow = NULL;
+}
+
+static struct raster_rect intersect(struct raster_rect a, struct raster_rect b)
+{
+	return (struct raster_rect){
+		a.x0 > b.x0 ? a.x0 : b.x0, a.y0 > b.y0 ? a.y0 : b.y0,
+		a.x1 < b.x1 ? a.x1 : b.x1, a.y1 < b.y1 ? a.y1 : b.y1,
+	};
+}
+
+static bool rect_empty(struct raster_rect r)
+{
+	return r.x0 >= r.x1 || r.y0 >= r.y1;
+}
+
+static bool rect_contains(struct raster_rect outer, struct raster_rect inner)
+{
+	return outer.x0 <= inner.x0 && outer.y0 <= inner.y0 &&
+	       outer.x1 >= inner.x1 && outer.y1 >= inner.y1;
+}
+
+void compositor_damage(struct compositor *c, const struct damage *d)
+{
+	struct raster_rect frame = { 0, 0, (int32_t)c->width, (int32_t)c->height };
+
+	for (size_t i = 0; i < d->n; i++)
+		damage_add(&c->damage, intersect(d->r[i], frame));
+}
+
+void compositor_damage_done(struct compositor *c)
+{
+	damage_clear(&c->damage);
+}
+
+static bool below(const struct layer *a, const struct layer *b)
+{
+	return a->cur.z < b->cur.z || (a->cur.z == b->cur.z && a->seq < b->seq);
+}
+
+/* Insertion sort bottom to top: few layers, often already in order. */
+static void sort_layers(const struct layer **l, size_t n)
+{
+	for (size_t i = 1; i < n; i++) {
+		const struct layer *key = l[i];
+		size_t j = i;
+
+		for (; j > 0 && below(key, l[j - 1]); j--)
+			l[j] = l[j - 1];
+		l[j] = key;
+	}
+}
+
+/* x / 255 rounded, exact for x <= 255 * 255. */
+static uint32_t div255(uint32_t x)
+{
+	return (x + 128 + ((x + 128) >> 8)) >> 8;
+}
+
+static uint32_t over(uint32_t src, uint32_t dst)
+{
+	uint32_t ia = 255 - (src >> 24);
+	uint32_t r = (src >> 16 & 0xff) + div255((dst >> 16 & 0xff) * ia);
+	uint32_t g = (src >> 8 & 0xff) + div255((dst >> 8 & 0xff) * ia);
+	uint32_t b = (src & 0xff) + div255((dst & 0xff) * ia);
+
+	return r << 16 | g << 8 | b;
+}
+
+/* SRC_OVER of layer l onto the shadow inside r (output coordinates, inside l). */
+static void blend_layer(struct compositor *c, const struct layer *l, struct raster_rect r)
+{
+	const struct raster_surface *s = &l->shown;
+
+	for (int32_t y = r.y0; y < r.y1; y++) {
+		const uint32_t *src = s->pixels + (size_t)(y - l->cur.y) * s->stride - l->cur.x;
+		uint32_t *dst = c->shadow + (size_t)y * c->width;
+
+		for (int32_t x = r.x0; x < r.x1; x++) {
+			uint32_t p = src[x];
+
+			if (p >> 24 == 0xff)
+				dst[x] = p & 0xffffff;
+			else if (p)
+				dst[x] = over(p, dst[x]);
+		}
+	}
+}
+
+static void fill(struct compositor *c, struct raster_rect r, uint32_t xrgb)
+{
+	for (int32_t y = r.y0; y < r.y1; y++) {
+		uint32_t *dst = c->shadow + (size_t)y * c->width;
+
+		for (int32_t x = r.x0; x < r.x1; x++)
+			dst[x] = xrgb;
+	}
+}
+
+/* Index of the topmost visible layer that covers r opaquely, or n when none. */
+static size_t opaque_base(const struct layer **l, size_t n, struct raster_rect r)
+{
+	for (size_t i = n; i-- > 0; ) {
+		if (l[i]->cur.visible && l[i]->shown_opaque &&
+		    rect_contains(layer_output_rect(l[i]), r))
+			return i;
+	}
+	return n;
+}
+
+static void compose_rect(struct compositor *c, const struct layer **l, size_t n,
+			 struct raster_rect r)
+{
+	size_t first = opaque_base(l, n, r);
+
+	if (first == n) {
+		fill(c, r, BACKGROUND);
+		first = 0;
+	}
+	for (size_t i = first; i < n; i++) {
+		struct raster_rect part = intersect(r, layer_output_rect(l[i]));
+
+		if (l[i]->cur.visible && !rect_empty(part))
+			blend_layer(c, l[i], part);
+	}
+}
+
+void compositor_compose(struct compositor *c, const struct layer **layers, size_t n)
+{
+	sort_layers(layers, n);
+	for (size_t i = 0; i < c->damage.n; i++)
+		compose_rect(c, layers, n, c->damage.r[i]);
+}

@@ -1,0 +1,38 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The compositor: the output's XRGB8888 shadow frame and its damage. It
+ * recomposes only damaged rectangles, from the topmost layer that covers a
+ * rectangle opaquely (or the black background) upward, in z order, with
+ * premultiplied SRC_OVER, and skips layers that do not touch a rectangle.
+ */
+#ifndef COMPOSITOR_H
+#define COMPOSITOR_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "damage.h"
+#include "layer.h"
+
+struct compositor {
+	uint32_t *shadow;	/* opaque 0x00RRGGBB, stride == width */
+	uint32_t width, height;
+	struct damage damage;	/* output area to recompose, inside the frame */
+};
+
+/* A black frame, all damaged: 0 or -ENOMEM. */
+int compositor_init(struct compositor *c, uint32_t width, uint32_t height);
+void compositor_finish(struct compositor *c);
+
+/* Mark rectangles of the output (any coordinates; clipped here) for recomposing. */
+void compositor_damage(struct compositor *c, const struct damage *d);
+
+/*
+ * Recompose the damaged area from the published state of layers (any order,
+ * invisible ones included; the array is reordered). The damage stays set
+ * for the backend; compositor_damage_done() clears it once shown.
+ */
+void compositor_compose(struct compositor *c, const struct layer **layers, size_t n);
+void compositor_damage_done(struct compositor *c);
+
+#endif

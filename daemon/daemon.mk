@@ -1,0 +1,66 @@
+# SPDX-License-Identifier: MIT
+# The daemon, $(B)/rasterd: event loop, connections, layers, compositor and
+# output backends. drm is built when pkg-config finds libdrm, fbdev when the
+# kernel headers are present; libsystemd is used when found (else the plain
+# socket activation and notify protocols). Integration tests in
+# tests/integration/ start the real daemon and join `make check`.
+CPPFLAGS += -Idaemon
+
+DAEMON_SRC := $(wildcard daemon/*.c) daemon/backends/mem.c
+DAEMON_CPPFLAGS :=
+DAEMON_LIBS :=
+
+ifeq ($(call have,libdrm),1)
+DAEMON_SRC += daemon/backends/drm.c
+DAEMON_CPPFLAGS += -DHAVE_DRM $(shell $(PKG_CONFIG) --cflags libdrm)
+DAEMON_LIBS += $(shell $(PKG_CONFIG) --libs libdrm)
+else
+$(info rasterd: libdrm not found (install libdrm-dev); building without the drm backend)
+endif
+ifneq ($(wildcard /usr/include/linux/fb.h),)
+DAEMON_SRC += daemon/backends/fbdev.c daemon/backends/fbdev_format.c
+DAEMON_CPPFLAGS += -DHAVE_FBDEV
+else
+$(info rasterd: no linux/fb.h (install linux-libc-dev); building without the fbdev backend)
+endif
+ifeq ($(call have,libsystemd),1)
+DAEMON_CPPFLAGS += -DHAVE_LIBSYSTEMD $(shell $(PKG_CONFIG) --cflags libsystemd)
+DAEMON_LIBS += $(shell $(PKG_CONFIG) --libs libsystemd)
+endif
+
+DAEMON_OBJ := $(DAEMON_SRC:%.c=$(B)/%.o)
+$(DAEMON_OBJ): CPPFLAGS += $(DAEMON_CPPFLAGS)
+
+$(B)/rasterd: $(DAEMON_OBJ) $(PROTO_LIB) $(RASTER_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $^ $(DAEMON_LIBS) -lm
+
+all: $(B)/rasterd
+
+install: $(B)/rasterd
+	install -D -m 0755 $(B)/rasterd $(DESTDIR)$(PREFIX)/bin/rasterd
+
+# Integration tests: each tests/integration/test_*.c is a program linked with
+# the other files there (the harness), the oracle, proto and the rasterizer.
+INTEG_TESTS  := $(wildcard tests/integration/test_*.c)
+INTEG_HELPER := $(filter-out $(INTEG_TESTS),$(wildcard tests/integration/*.c))
+INTEG_BIN    := $(INTEG_TESTS:tests/integration/%.c=$(B)/tests/integration/%)
+INTEG_DEPS   := $(INTEG_HELPER:%.c=$(B)/%.o) \
+		$(patsubst %.c,$(B)/%.o,$(wildcard tests/oracle/*.c)) \
+		$(PROTO_LIB) $(RASTER_LIB)
+CHECK_PROGS  += $(INTEG_BIN)
+
+$(B)/tests/integration/%.o: CPPFLAGS += -DRASTERD_BIN='"$(abspath $(B)/rasterd)"'
+$(B)/tests/integration/%: $(B)/tests/integration/%.o $(INTEG_DEPS)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $^ -lm
+
+check: $(INTEG_BIN) $(B)/rasterd
+
+# make demo: build, run the daemon on a memory framebuffer in a temporary
+# directory, draw examples/demo.c's scene and save it as demo.png.
+.PHONY: demo
+demo:
+	@.ci/deps build
+	$(MAKE) $(B)/rasterd $(B)/examples/demo
+	@sh examples/demo.sh $(B)

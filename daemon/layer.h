@@ -1,0 +1,72 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * A client's layer: where its drawing lands and what the compositor shows.
+ *
+ * Two premultiplied ARGB32 surfaces of the same size: the client draws into
+ * draw; PRESENT copies draw's pending damage into shown (only the damaged
+ * rectangles, so incremental drawing costs what it changes) and publishes
+ * the geometry set since the last present. The compositor reads only shown
+ * and the published geometry, so a half-drawn frame or a half-applied move
+ * is never on screen. Contents persist from frame to frame.
+ *
+ * A layer belongs to its connection; it goes away with it (the compositor
+ * then shows what was beneath it).
+ */
+#ifndef LAYER_H
+#define LAYER_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "damage.h"
+#include "raster.h"
+
+/* Layer offsets are limited so that output coordinates fit in int32_t. */
+#define LAYER_MAX_OFFSET (1 << 24)
+
+struct layer_geom {
+	int32_t x, y;		/* top-left on the output, |x|, |y| <= LAYER_MAX_OFFSET */
+	uint32_t w, h;
+	int32_t z;		/* higher is nearer the viewer */
+	bool visible;
+};
+
+struct layer {
+	struct raster_surface draw, shown;
+	struct damage pending;		/* layer coordinates, drawn since PRESENT */
+	bool draw_opaque, shown_opaque;	/* every pixel has alpha 255 */
+	struct layer_geom next, cur;	/* set by SET_LAYER / published */
+	uint32_t seq;			/* stacking among equal z: later on top */
+};
+
+/* Pixel bytes a layer of w x h holds (both surfaces). */
+uint64_t layer_bytes(uint32_t w, uint32_t h);
+
+/* Allocate a transparent layer with geometry g: 0 or -ENOMEM. */
+int layer_init(struct layer *l, const struct layer_geom *g, uint32_t seq);
+void layer_finish(struct layer *l);
+
+/*
+ * Set the geometry published at the next present. A new size replaces the
+ * drawing surface by a transparent one and resets its clip: 0 or -ENOMEM
+ * (then nothing changed).
+ */
+int layer_set_geometry(struct layer *l, const struct layer_geom *g);
+
+/* Record that rect (layer coordinates, clipped to the layer) was drawn. */
+void layer_damage(struct layer *l, struct raster_rect rect);
+
+/* A CLEAR of rect (already clipped) to argb: keeps the opacity flag exact. */
+void layer_note_clear(struct layer *l, struct raster_rect rect, uint32_t argb);
+
+/*
+ * PRESENT: publish the drawing and the geometry. Adds what changed on the
+ * output, in output coordinates (unclipped), to out. 0 or -ENOMEM (a new
+ * size could not be allocated; nothing was published).
+ */
+int layer_present(struct layer *l, struct damage *out);
+
+/* The published rectangle on the output (unclipped). */
+struct raster_rect layer_output_rect(const struct layer *l);
+
+#endif

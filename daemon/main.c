@@ -1,0 +1,223 @@
+/* SPDX-License-Identifier: MIT */
+/* rasterd: command line, socket setup, and the run of the server. */
+#include <errno.h>
+#include <getopt.h>
+#include <grp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "backend.h"
+#include "listener.h"
+#include "log.h"
+#include "proto.h"
+#include "server.h"
+#include "systemd.h"
+
+#define RASTERD_VERSION		"0.1.0"
+#define DEFAULT_SOCKET		"/run/rasterd/rasterd.sock"
+#define DEFAULT_SOCKET_MODE	0660
+#define DEFAULT_MAX_CLIENTS	32u
+#define MAX_MAX_CLIENTS		1024u
+
+struct options {
+	const char *backend;
+	const char *mem_file;
+	const char *socket;
+	mode_t socket_mode;
+	gid_t socket_group;
+	uint32_t max_clients;
+	char *backend_spec;	/* backend with mem_file appended, owned */
+};
+
+static void usage(FILE *f)
+{
+	fprintf(f,
+		"Usage: rasterd [OPTION]...\n"
+		"Draw clients' lines and polygons on a display, antialiased and tear-free.\n\n"
+		"  -b, --backend SPEC       output backend (default mem), one of:\n");
+	for (size_t i = 0; backend_table[i]; i++)
+		fprintf(f, "                             %s\n", backend_table[i]->usage);
+	fprintf(f,
+		"  -m, --mem-file PATH      the mem backend's file (same as ,file=PATH)\n"
+		"  -s, --socket PATH        listening socket (default $RASTERD_SOCKET or\n"
+		"                           " DEFAULT_SOCKET "); unused under socket activation\n"
+		"      --socket-mode MODE   octal file mode of the socket (default 0660)\n"
+		"      --socket-group NAME  group of the socket\n"
+		"      --max-clients N      clients at once, 1..%u (default %u)\n"
+		"  -l, --log-level LEVEL    error, warn, info (default) or debug\n"
+		"  -h, --help               show this help\n"
+		"  -V, --version            show the version\n",
+		MAX_MAX_CLIENTS, DEFAULT_MAX_CLIENTS);
+}
+
+static int bad(const char *what, const char *arg)
+{
+	fprintf(stderr, "rasterd: %s '%s' (try --help)\n", what, arg);
+	return -EINVAL;
+}
+
+static int parse_mode(const char *arg, mode_t *mode)
+{
+	char *end;
+	unsigned long v = strtoul(arg, &end, 8);
+
+	if (!*arg || *end || v > 0777)
+		return bad("bad --socket-mode (octal, at most 0777)", arg);
+	*mode = (mode_t)v;
+	return 0;
+}
+
+static int parse_group(const char *arg, gid_t *gid)
+{
+	struct group *g = getgrnam(arg);
+
+	if (!g)
+		return bad("unknown --socket-group", arg);
+	*gid = g->gr_gid;
+	return 0;
+}
+
+static int parse_clients(const char *arg, uint32_t *n)
+{
+	char *end;
+	unsigned long v = strtoul(arg, &end, 10);
+
+	if (!*arg || *end || v < 1 || v > MAX_MAX_CLIENTS)
+		return bad("bad --max-clients (1..1024)", arg);
+	*n = (uint32_t)v;
+	return 0;
+}
+
+static int parse_level(const char *arg)
+{
+	int level = log_parse_level(arg);
+
+	if (level < 0)
+		return bad("bad --log-level (error, warn, info, debug)", arg);
+	log_set_level((enum log_level)level);
+	return 0;
+}
+
+enum { OPT_SOCKET_MODE = 256, OPT_SOCKET_GROUP, OPT_MAX_CLIENTS };
+
+static const struct option long_options[] = {
+	{ "backend", required_argument, NULL, 'b' },
+	{ "mem-file", required_argument, NULL, 'm' },
+	{ "socket", required_argument, NULL, 's' },
+	{ "socket-mode", required_argument, NULL, OPT_SOCKET_MODE },
+	{ "socket-group", required_argument, NULL, OPT_SOCKET_GROUP },
+	{ "max-clients", required_argument, NULL, OPT_MAX_CLIENTS },
+	{ "log-level", required_argument, NULL, 'l' },
+	{ "help", no_argument, NULL, 'h' },
+	{ "version", no_argument, NULL, 'V' },
+	{ NULL, 0, NULL, 0 },
+};
+
+/* One option: 0, 1 to exit successfully (help, version), or -EINVAL. */
+static int parse_option(struct options *o, int opt, const char *arg)
+{
+	switch (opt) {
+	case 'b': o->backend = arg; return 0;
+	case 'm': o->mem_file = arg; return 0;
+	case 's': o->socket = arg; return 0;
+	case OPT_SOCKET_MODE: return parse_mode(arg, &o->socket_mode);
+	case OPT_SOCKET_GROUP: return parse_group(arg, &o->socket_group);
+	case OPT_MAX_CLIENTS: return parse_clients(arg, &o->max_clients);
+	case 'l': return parse_level(arg);
+	case 'h': usage(stdout); return 1;
+	case 'V': printf("rasterd %s (protocol %d)\n", RASTERD_VERSION, PROTO_VERSION); return 1;
+	default: fprintf(stderr, "rasterd: try --help\n"); return -EINVAL;
+	}
+}
+
+/* The backend spec with --mem-file folded in. */
+static int finish_options(struct options *o)
+{
+	size_t len;
+
+	if (!backend_find(o->backend))
+		return bad("unknown backend (see --help)", o->backend);
+	if (!o->mem_file)
+		return (o->backend_spec = strdup(o->backend)) ? 0 : -ENOMEM;
+	if (strncmp(o->backend, "mem", 3) != 0 || (o->backend[3] && o->backend[3] != ':'))
+		return bad("--mem-file needs the mem backend, not", o->backend);
+	len = strlen(o->backend) + strlen(o->mem_file) + 8;
+	o->backend_spec = malloc(len);
+	if (!o->backend_spec)
+		return -ENOMEM;
+	snprintf(o->backend_spec, len, "%s%s,file=%s", o->backend,
+		 o->backend[3] ? "" : ":", o->mem_file);
+	return 0;
+}
+
+static int parse_options(struct options *o, int argc, char **argv)
+{
+	const char *env = getenv("RASTERD_SOCKET");
+	int opt, ret;
+
+	*o = (struct options){ "mem", NULL, env && *env ? env : DEFAULT_SOCKET,
+			       DEFAULT_SOCKET_MODE, (gid_t)-1, DEFAULT_MAX_CLIENTS, NULL };
+	while ((opt = getopt_long(argc, argv, "b:m:s:l:hV", long_options, NULL)) != -1) {
+		ret = parse_option(o, opt, optarg);
+		if (ret != 0)
+			return ret;
+	}
+	if (optind < argc)
+		return bad("unexpected argument", argv[optind]);
+	return finish_options(o);
+}
+
+/* The listening socket: systemd's, or our own at o->socket (*created set). */
+static int open_listener(const struct options *o, bool *created)
+{
+	int fd = systemd_listen_fd();
+
+	*created = false;
+	if (fd >= 0) {
+		log_info("listening on the socket passed by systemd");
+		return fd;
+	}
+	fd = listener_open(o->socket, o->socket_mode, o->socket_group);
+	if (fd >= 0) {
+		*created = true;
+		log_info("listening on %s", o->socket);
+	}
+	return fd;
+}
+
+static int run(const struct options *o)
+{
+	struct server srv;
+	struct server_config cfg = { o->backend_spec, -1, o->max_clients };
+	bool created;
+	int ret;
+
+	cfg.listen_fd = open_listener(o, &created);
+	if (cfg.listen_fd < 0)
+		return cfg.listen_fd;
+	ret = server_init(&srv, &cfg);
+	if (ret == 0) {
+		systemd_notify("READY=1");
+		ret = server_run(&srv);
+		systemd_notify("STOPPING=1");
+	}
+	server_finish(&srv);
+	if (created)
+		unlink(o->socket);
+	return ret;
+}
+
+int main(int argc, char **argv)
+{
+	struct options o;
+	int ret = parse_options(&o, argc, argv);
+
+	if (ret == 0)
+		ret = run(&o);
+	free(o.backend_spec);
+	if (ret == 1)
+		return 0;
+	return ret < 0 ? (ret == -EINVAL ? 2 : 1) : 0;
+}

@@ -1,0 +1,408 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Requests: drawing state, drawing into the layer (each command adds its
+ * clipped bounding box to the layer's damage), layer geometry, PRESENT,
+ * SYNC and SNAPSHOT. Validation of values is proto's; what depends on
+ * the daemon's state (HELLO first, memory cap, layer limits) is here.
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "conn.h"
+#include "log.h"
+#include "request.h"
+#include "server.h"
+
+/* Bytes of pixels per snapshot band, so a band fits the event queue easily. */
+#define SNAPSHOT_BAND_BYTES (64u << 10)
+
+static void fail(struct conn *c, uint32_t code, const char *text)
+{
+	conn_send_error(c, c->requests, code, text);
+}
+
+static void fail_raster(struct conn *c, int err)
+{
+	if (err == -ENOMEM)
+		fail(c, PROTO_ERR_NO_MEMORY, "out of memory while drawing");
+	else if (err < 0)
+		fail(c, PROTO_ERR_BAD_VALUE, "the rasterizer rejected the geometry");
+}
+
+static struct raster_rect rect_intersect(struct raster_rect a, struct raster_rect b)
+{
+	return (struct raster_rect){
+		a.x0 > b.x0 ? a.x0 : b.x0, a.y0 > b.y0 ? a.y0 : b.y0,
+		a.x1 < b.x1 ? a.x1 : b.x1, a.y1 < b.y1 ? a.y1 : b.y1,
+	};
+}
+
+static struct raster_rect surface_clip(const struct raster_surface *s)
+{
+	return rect_intersect(s->clip, (struct raster_rect){ 0, 0, s->width, s->height });
+}
+
+static int32_t clamp_coord(double v, int32_t lo, int32_t hi)
+{
+	return v < lo ? lo : v > hi ? hi : (int32_t)v;
+}
+
+/* Damage the bounding box [x0, x1] x [y0, y1] grown by pad, inside the clip. */
+static void damage_box(struct conn *c, double x0, double y0, double x1, double y1, double pad)
+{
+	struct raster_rect clip = surface_clip(&c->layer.draw);
+	struct raster_rect r = {
+		clamp_coord(floor(x0 - pad), clip.x0, clip.x1),
+		clamp_coord(floor(y0 - pad), clip.y0, clip.y1),
+		clamp_coord(ceil(x1 + pad), clip.x0, clip.x1),
+		clamp_coord(ceil(y1 + pad), clip.y0, clip.y1),
+	};
+	layer_damage(&c->layer, r);
+}
+
+/* How far a stroke reaches past its points: miters, square caps, AA. */
+static double stroke_pad(const struct raster_style *st)
+{
+	double half = st->line_width > 1 ? st->line_width / 2 : 0.5;
+	double reach = st->join == RASTER_JOIN_MITER && st->miter_limit > M_SQRT2 ?
+		       st->miter_limit : M_SQRT2;
+
+	return half * reach + 1;
+}
+
+static void damage_points(struct conn *c, const struct raster_point *p, size_t n, double pad)
+{
+	double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+
+	for (size_t i = 0; i < n; i++) {
+		x0 = fmin(x0, p[i].x);
+		y0 = fmin(y0, p[i].y);
+		x1 = fmax(x1, p[i].x);
+		y1 = fmax(y1, p[i].y);
+	}
+	if (n)
+		damage_box(c, x0, y0, x1, y1, pad);
+}
+
+/* The request's points as doubles in the server's scratch buffer, or NULL. */
+static struct raster_point *convert_points(struct conn *c, const struct proto_point *p, size_t n)
+{
+	struct raster_buf *buf = &c->srv->points;
+	struct raster_point *out;
+
+	if (raster_buf_reserve(buf, (n ? n : 1) * sizeof(*out)) < 0)
+		return NULL;
+	out = buf->data;
+	for (size_t i = 0; i < n; i++)
+		out[i] = (struct raster_point){ p[i].x, p[i].y };
+	return out;
+}
+
+static void do_hello(struct conn *c, const struct proto_hello *h)
+{
+	const struct backend_desc *d = &c->srv->desc;
+	struct layer_geom g = { 0, 0, d->width, d->height, 0, true };
+	struct proto_welcome w = {
+		.version = PROTO_VERSION, .width = d->width, .height = d->height,
+		.format = d->format, .caps = PROTO_CAPS_LAYERS | PROTO_CAPS_SNAPSHOT,
+		.max_message = PROTO_MAX_MESSAGE, .max_points = PROTO_MAX_POINTS,
+		.max_contours = PROTO_MAX_CONTOURS, .max_clients = c->srv->max_clients,
+		.max_client_memory = CONN_MAX_MEMORY,
+	};
+
+	if (c->hello_done) {
+		fail(c, PROTO_ERR_STATE, "HELLO was already sent");
+		return;
+	}
+	if (h->version != PROTO_VERSION) {
+		fail(c, PROTO_ERR_VERSION, "unsupported protocol version (this daemon speaks 1)");
+		return;
+	}
+	if (layer_init(&c->layer, &g, c->srv->next_seq++) < 0) {
+		fail(c, PROTO_ERR_NO_MEMORY, "no memory for the layer");
+		return;
+	}
+	c->hello_done = true;
+	conn_send(c, PROTO_WELCOME, 0, &w, sizeof(w), NULL, 0);
+}
+
+static void do_set_clip(struct conn *c, const struct proto_request *req)
+{
+	const struct proto_set_clip *k = &req->u.set_clip;
+	struct raster_surface *s = &c->layer.draw;
+
+	if (req->flags & PROTO_CLIP_RESET) {
+		s->clip = (struct raster_rect){ 0, 0, s->width, s->height };
+		return;
+	}
+	s->clip = (struct raster_rect){
+		clamp_coord(k->x, 0, s->width), clamp_coord(k->y, 0, s->height),
+		clamp_coord((double)k->x + k->w, 0, s->width),
+		clamp_coord((double)k->y + k->h, 0, s->height),
+	};
+}
+
+static void do_clear(struct conn *c, uint32_t argb)
+{
+	struct raster_surface *s = &c->layer.draw;
+	struct raster_rect r = surface_clip(s);
+	int err = raster_clear(s, NULL, argb);
+
+	if (err < 0) {
+		fail_raster(c, err);
+		return;
+	}
+	layer_note_clear(&c->layer, r, argb);
+	layer_damage(&c->layer, r);
+}
+
+static void do_line(struct conn *c, const struct proto_line *l)
+{
+	struct raster_point a = { l->a.x, l->a.y }, b = { l->b.x, l->b.y };
+	int err = raster_draw_line(c->srv->raster, &c->layer.draw, a, b, &c->style);
+
+	if (err < 0) {
+		fail_raster(c, err);
+		return;
+	}
+	damage_box(c, fmin(a.x, b.x), fmin(a.y, b.y), fmax(a.x, b.x), fmax(a.y, b.y),
+		   stroke_pad(&c->style));
+}
+
+static void do_polyline(struct conn *c, const struct proto_request *req)
+{
+	uint32_t n = req->u.polyline.count;
+	struct raster_point *p = convert_points(c, req->u.polyline.pts, n);
+	int err;
+
+	if (!p) {
+		fail(c, PROTO_ERR_NO_MEMORY, "no memory for the points");
+		return;
+	}
+	err = raster_stroke_polyline(c->srv->raster, &c->layer.draw, p, n,
+				     req->flags & PROTO_POLYLINE_CLOSED, &c->style);
+	if (err < 0) {
+		fail_raster(c, err);
+		return;
+	}
+	damage_points(c, p, n, stroke_pad(&c->style));
+}
+
+static void do_polygon(struct conn *c, const struct proto_request *req)
+{
+	uint32_t n = req->u.polygon.npoints;
+	struct raster_point *p = convert_points(c, req->u.polygon.pts, n);
+	int err;
+
+	if (!p) {
+		fail(c, PROTO_ERR_NO_MEMORY, "no memory for the points");
+		return;
+	}
+	err = raster_fill_polygon(c->srv->raster, &c->layer.draw, p, req->u.polygon.counts,
+				  req->u.polygon.ncontours, &c->style);
+	if (err < 0) {
+		fail_raster(c, err);
+		return;
+	}
+	damage_points(c, p, n, 1);
+}
+
+static void do_rect(struct conn *c, const struct proto_rect *q)
+{
+	int err = raster_fill_rect(c->srv->raster, &c->layer.draw, q->x, q->y, q->w, q->h,
+				   &c->style);
+
+	if (err < 0) {
+		fail_raster(c, err);
+		return;
+	}
+	damage_box(c, q->x, q->y, (double)q->x + q->w, (double)q->y + q->h, 1);
+}
+
+static void do_set_layer(struct conn *c, const struct proto_set_layer *l)
+{
+	const struct backend_desc *d = &c->srv->desc;
+	struct layer_geom g = { l->x, l->y, l->w ? l->w : d->width, l->h ? l->h : d->height,
+				l->z, l->visible };
+
+	if (g.w > RASTER_MAX_DIM || g.h > RASTER_MAX_DIM) {
+		fail(c, PROTO_ERR_LIMIT, "layer side over the rasterizer's maximum");
+		return;
+	}
+	if (conn_memory(g.w, g.h, 0) > CONN_MAX_MEMORY) {
+		fail(c, PROTO_ERR_LIMIT, "layer over the per-client memory limit");
+		return;
+	}
+	if (abs(l->x) > LAYER_MAX_OFFSET || abs(l->y) > LAYER_MAX_OFFSET) {
+		fail(c, PROTO_ERR_BAD_VALUE, "layer offset too far off the output");
+		return;
+	}
+	if (layer_set_geometry(&c->layer, &g) < 0) {
+		fail(c, PROTO_ERR_NO_MEMORY, "no memory for the layer");
+		return;
+	}
+}
+
+static void do_present(struct conn *c)
+{
+	struct damage out = { 0 };
+
+	if (layer_present(&c->layer, &out) < 0) {
+		fail(c, PROTO_ERR_NO_MEMORY, "no memory to publish the layer");
+		return;
+	}
+	compositor_damage(&c->srv->comp, &out);
+	c->queued_frame = ++c->frames;
+}
+
+/* The snapshot rectangle clipped to the output; w == 0 means all of it. */
+static struct raster_rect snapshot_rect(const struct compositor *comp,
+					const struct proto_snapshot *q)
+{
+	struct raster_rect frame = { 0, 0, (int32_t)comp->width, (int32_t)comp->height };
+
+	if (!q->w)
+		return frame;
+	return (struct raster_rect){
+		clamp_coord(q->x, 0, frame.x1), clamp_coord(q->y, 0, frame.y1),
+		clamp_coord((double)q->x + q->w, 0, frame.x1),
+		clamp_coord((double)q->y + q->h, 0, frame.y1),
+	};
+}
+
+/* Copy the rectangle of the composed frame now; bands follow as the queue drains. */
+static void do_snapshot(struct conn *c, const struct proto_snapshot *q)
+{
+	const struct compositor *comp = &c->srv->comp;
+	struct raster_rect r = snapshot_rect(comp, q);
+	size_t w = (size_t)(r.x1 - r.x0);
+	uint64_t px = (uint64_t)w * (uint64_t)(r.y1 - r.y0);
+
+	if (r.x0 >= r.x1 || r.y0 >= r.y1) {
+		fail(c, PROTO_ERR_BAD_VALUE, "snapshot rectangle outside the output");
+		return;
+	}
+	if (conn_memory((uint32_t)c->layer.draw.width, (uint32_t)c->layer.draw.height, px) >
+	    CONN_MAX_MEMORY) {
+		fail(c, PROTO_ERR_LIMIT, "snapshot over the per-client memory limit");
+		return;
+	}
+	c->snap = malloc(px * 4);
+	if (!c->snap) {
+		fail(c, PROTO_ERR_NO_MEMORY, "no memory for the snapshot");
+		return;
+	}
+	for (int32_t y = r.y0; y < r.y1; y++)
+		memcpy(c->snap + (size_t)(y - r.y0) * w, comp->shadow + (size_t)y * comp->width + r.x0,
+		       w * 4);
+	c->snap_rect = r;
+	c->snap_row = r.y0;
+}
+
+bool request_snapshot_band(struct conn *c)
+{
+	struct raster_rect r = c->snap_rect;
+	uint32_t w = (uint32_t)(r.x1 - r.x0);
+	uint32_t rows = SNAPSHOT_BAND_BYTES / (4 * w);
+	struct proto_snapshot_data d;
+
+	if (c->out_len >= CONN_OUT_MAX / 2)
+		return false;
+	if (rows == 0)
+		rows = 1;
+	if (rows > (uint32_t)(r.y1 - c->snap_row))
+		rows = (uint32_t)(r.y1 - c->snap_row);
+	d = (struct proto_snapshot_data){ (uint32_t)r.x0, (uint32_t)c->snap_row, w, rows,
+					  w, (uint32_t)(r.y1 - r.y0) };
+	c->snap_row += (int32_t)rows;
+	conn_send(c, PROTO_SNAPSHOT_DATA, c->snap_row == r.y1 ? PROTO_SNAPSHOT_LAST : 0,
+		  &d, sizeof(d), c->snap + (size_t)(d.y - (uint32_t)r.y0) * w, (size_t)rows * w * 4);
+	if (c->snap_row == r.y1) {
+		free(c->snap);
+		c->snap = NULL;
+	}
+	return true;
+}
+
+/* Requests that change only the drawing state. */
+static bool set_state(struct conn *c, const struct proto_request *req)
+{
+	struct raster_style *st = &c->style;
+
+	switch (req->opcode) {
+	case PROTO_SET_COLOR:
+		st->color = req->u.set_color.argb;
+		return true;
+	case PROTO_SET_AA:
+		st->aa = (enum raster_aa)req->u.set_aa.mode;
+		st->seed = req->u.set_aa.seed;
+		return true;
+	case PROTO_SET_STROKE:
+		st->line_width = req->u.set_stroke.width;
+		st->cap = (enum raster_cap)req->u.set_stroke.cap;
+		st->join = (enum raster_join)req->u.set_stroke.join;
+		st->miter_limit = req->u.set_stroke.miter_limit;
+		return true;
+	case PROTO_SET_FILL_RULE:
+		st->rule = (enum raster_fill_rule)req->u.set_fill_rule.rule;
+		return true;
+	default:
+		return false;
+	}
+}
+
+static void draw(struct conn *c, const struct proto_request *req)
+{
+	switch (req->opcode) {
+	case PROTO_SET_CLIP:
+		do_set_clip(c, req);
+		break;
+	case PROTO_CLEAR:
+		do_clear(c, req->u.clear.argb);
+		break;
+	case PROTO_LINE:
+		do_line(c, &req->u.line);
+		break;
+	case PROTO_POLYLINE:
+		do_polyline(c, req);
+		break;
+	case PROTO_POLYGON:
+		do_polygon(c, req);
+		break;
+	case PROTO_RECT:
+		do_rect(c, &req->u.rect);
+		break;
+	case PROTO_SET_LAYER:
+		do_set_layer(c, &req->u.set_layer);
+		break;
+	case PROTO_PRESENT:
+		do_present(c);
+		break;
+	case PROTO_SNAPSHOT:
+		do_snapshot(c, &req->u.snapshot);
+		break;
+	default:
+		fail(c, PROTO_ERR_BAD_OPCODE, "request not handled by this daemon");
+		break;
+	}
+}
+
+void request_dispatch(struct conn *c, const struct proto_request *req)
+{
+	if (req->opcode == PROTO_HELLO) {
+		do_hello(c, &req->u.hello);
+		return;
+	}
+	if (!c->hello_done) {
+		fail(c, PROTO_ERR_STATE, "the first request must be HELLO");
+		return;
+	}
+	if (req->opcode == PROTO_SYNC) {
+		conn_send(c, PROTO_SYNC_DONE, 0, &req->u.sync, sizeof(req->u.sync), NULL, 0);
+		return;
+	}
+	if (!set_state(c, req))
+		draw(c, req);
+}

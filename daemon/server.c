@@ -1,0 +1,338 @@
+/* SPDX-License-Identifier: MIT */
+/* The event loop, accepting clients, composing and presenting frames. */
+#include <errno.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/epoll.h>
+#include <sys/signalfd.h>
+#include <sys/socket.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "conn.h"
+#include "log.h"
+#include "server.h"
+
+#define MAX_EVENTS 32
+
+static int watch(struct server *s, int fd, uint32_t events, void *ptr)
+{
+	struct epoll_event ev = { .events = events, .data.ptr = ptr };
+
+	if (epoll_ctl(s->epoll_fd, EPOLL_CTL_ADD, fd, &ev) < 0)
+		return -errno;
+	return 0;
+}
+
+/* Route a presented frame to every client whose frame was in it. */
+static void on_presented(void *data, uint64_t output_frame, uint64_t time_ns)
+{
+	struct server *s = data;
+
+	s->flip_pending = false;
+	compositor_damage_done(&s->comp);
+	for (uint32_t i = 0; i < s->nconns; i++) {
+		struct conn *c = s->conns[i];
+		struct proto_presented p = { c->inflight_frame, 0, output_frame, time_ns };
+
+		if (!c->inflight_frame)
+			continue;
+		conn_send(c, PROTO_PRESENTED, 0, &p, sizeof(p), NULL, 0);
+		c->inflight_frame = 0;
+	}
+}
+
+static int open_signals(struct server *s)
+{
+	sigset_t mask;
+
+	sigemptyset(&mask);
+	sigaddset(&mask, SIGTERM);
+	sigaddset(&mask, SIGINT);
+	if (sigprocmask(SIG_BLOCK, &mask, NULL) < 0)
+		return -errno;
+	signal(SIGPIPE, SIG_IGN);
+	s->signal_fd = signalfd(-1, &mask, SFD_NONBLOCK | SFD_CLOEXEC);
+	if (s->signal_fd < 0)
+		return -errno;
+	return watch(s, s->signal_fd, EPOLLIN, &s->signal_fd);
+}
+
+static int open_backend(struct server *s, const char *spec)
+{
+	struct backend_listener l = { on_presented, s };
+	const char *args = strchr(spec, ':');
+
+	s->impl = backend_find(spec);
+	if (!s->impl) {
+		log_error("unknown or not built backend '%s'", spec);
+		return -ENODEV;
+	}
+	s->backend = s->impl->create(args ? args + 1 : NULL, &l);
+	if (!s->backend)
+		return -ENODEV;
+	s->impl->describe(s->backend, &s->desc);
+	s->backend_fd = s->impl->fd(s->backend);
+	if (s->backend_fd >= 0)
+		return watch(s, s->backend_fd, EPOLLIN, &s->backend_fd);
+	return 0;
+}
+
+int server_init(struct server *s, const struct server_config *cfg)
+{
+	int ret;
+
+	memset(s, 0, sizeof(*s));
+	s->signal_fd = s->backend_fd = -1;
+	s->listen_fd = cfg->listen_fd;
+	s->max_clients = cfg->max_clients;
+	s->epoll_fd = epoll_create1(EPOLL_CLOEXEC);
+	s->conns = calloc(cfg->max_clients, sizeof(*s->conns));
+	s->layers = calloc(cfg->max_clients, sizeof(*s->layers));
+	s->raster = raster_ctx_create();
+	if (s->epoll_fd < 0 || !s->conns || !s->layers || !s->raster)
+		return -ENOMEM;
+	ret = open_signals(s);
+	if (ret == 0)
+		ret = watch(s, s->listen_fd, EPOLLIN, &s->listen_fd);
+	if (ret == 0)
+		ret = open_backend(s, cfg->backend);
+	if (ret == 0)
+		ret = compositor_init(&s->comp, s->desc.width, s->desc.height);
+	if (ret < 0)
+		log_error("cannot start: %s", strerror(-ret));
+	return ret;
+}
+
+void server_finish(struct server *s)
+{
+	for (uint32_t i = 0; i < s->nconns; i++)
+		conn_destroy(s->conns[i]);
+	free(s->conns);
+	free(s->layers);
+	if (s->impl)
+		s->impl->destroy(s->backend);
+	compositor_finish(&s->comp);
+	raster_ctx_destroy(s->raster);
+	free(s->points.data);
+	if (s->signal_fd >= 0)
+		close(s->signal_fd);
+	if (s->listen_fd >= 0)
+		close(s->listen_fd);
+	if (s->epoll_fd >= 0)
+		close(s->epoll_fd);
+}
+
+/* Tell a client over the limit why, then close it. */
+static void refuse(int fd)
+{
+	static const char text[] = "too many clients";
+	uint8_t msg[64];
+	struct proto_error_event e = { 0, PROTO_ERR_LIMIT, sizeof(text) - 1 };
+	size_t n = proto_encode(msg, sizeof(msg), PROTO_ERROR, 0, &e, sizeof(e),
+				text, sizeof(text) - 1);
+
+	if (send(fd, msg, n, MSG_DONTWAIT | MSG_NOSIGNAL) < 0)
+		log_debug("refused client did not take the error: %s", strerror(errno));
+	close(fd);
+}
+
+static void accept_client(struct server *s)
+{
+	int fd = accept4(s->listen_fd, NULL, NULL, SOCK_NONBLOCK | SOCK_CLOEXEC);
+	struct conn *c;
+
+	if (fd < 0)
+		return;
+	if (s->nconns == s->max_clients) {
+		log_warn("refusing a client: already %u", s->max_clients);
+		refuse(fd);
+		return;
+	}
+	c = conn_create(s, fd);
+	if (!c)
+		return;
+	c->events = EPOLLIN;
+	if (watch(s, fd, c->events, c) < 0) {
+		conn_destroy(c);
+		return;
+	}
+	s->conns[s->nconns++] = c;
+}
+
+static void read_signal(struct server *s)
+{
+	struct signalfd_siginfo si;
+
+	if (read(s->signal_fd, &si, sizeof(si)) == (ssize_t)sizeof(si)) {
+		log_info("signal %u: exiting", si.ssi_signo);
+		s->running = false;
+	}
+}
+
+static void conn_event(struct conn *c, uint32_t events)
+{
+	if (events & EPOLLIN)
+		conn_read(c);
+	if (events & EPOLLOUT)
+		conn_flush(c);
+	if (events & (EPOLLHUP | EPOLLERR))
+		c->dead = true;
+}
+
+static void handle_event(struct server *s, const struct epoll_event *ev)
+{
+	struct conn *c = ev->data.ptr;
+
+	if (ev->data.ptr == &s->listen_fd) {
+		accept_client(s);
+	} else if (ev->data.ptr == &s->signal_fd) {
+		read_signal(s);
+	} else if (ev->data.ptr == &s->backend_fd) {
+		if (s->impl->dispatch(s->backend) < 0)
+			log_warn("backend event handling failed");
+	} else {
+		conn_event(c, ev->events);
+	}
+}
+
+static bool frame_waiting(const struct server *s)
+{
+	for (uint32_t i = 0; i < s->nconns; i++) {
+		if (s->conns[i]->queued_frame)
+			return true;
+	}
+	return !damage_empty(&s->comp.damage);
+}
+
+/* Move the queued frames into (to_inflight) or back out of the flip. */
+static void mark_frames(struct server *s, bool to_inflight)
+{
+	for (uint32_t i = 0; i < s->nconns; i++) {
+		struct conn *c = s->conns[i];
+
+		if (to_inflight && c->queued_frame) {
+			c->inflight_frame = c->queued_frame;
+			c->queued_frame = 0;
+		} else if (!to_inflight && c->inflight_frame) {
+			c->queued_frame = c->inflight_frame;
+			c->inflight_frame = 0;
+		}
+	}
+}
+
+static uint64_t monotonic_ns(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+}
+
+/* Compose and present when a frame waits and the display is free; true when one was shown. */
+static bool present_frame(struct server *s)
+{
+	const struct damage *d = &s->comp.damage;
+	size_t n = 0;
+	int ret;
+
+	if (s->flip_pending || !frame_waiting(s))
+		return false;
+	for (uint32_t i = 0; i < s->nconns; i++) {
+		if (s->conns[i]->hello_done && !s->conns[i]->dead)
+			s->layers[n++] = &s->conns[i]->layer;
+	}
+	compositor_compose(&s->comp, s->layers, n);
+	mark_frames(s, true);
+	s->flip_pending = true;
+	ret = s->impl->present(s->backend, s->comp.shadow, (int32_t)s->comp.width, d->r, d->n);
+	if (ret == -EBUSY) {
+		s->flip_pending = false;
+		mark_frames(s, false);
+		return false;
+	}
+	if (ret < 0) {
+		/* The display failed this frame; do not hold the clients back for it. */
+		log_error("presenting a frame failed: %s", strerror(-ret));
+		on_presented(s, 0, monotonic_ns());
+	}
+	return !s->flip_pending;
+}
+
+/* Destroy closed connections; their layers leave damage behind. */
+static void reap(struct server *s)
+{
+	uint32_t kept = 0;
+
+	for (uint32_t i = 0; i < s->nconns; i++) {
+		struct conn *c = s->conns[i];
+		struct damage gone = { 0 };
+
+		if (!c->dead) {
+			s->conns[kept++] = c;
+			continue;
+		}
+		if (c->hello_done && c->layer.cur.visible) {
+			damage_add(&gone, layer_output_rect(&c->layer));
+			compositor_damage(&s->comp, &gone);
+		}
+		conn_destroy(c);
+	}
+	s->nconns = kept;
+}
+
+static void update_interest(struct server *s, struct conn *c)
+{
+	uint32_t want = conn_wanted_events(c);
+	struct epoll_event ev = { .events = want, .data.ptr = c };
+
+	if (want == c->events || c->dead)
+		return;
+	if (epoll_ctl(s->epoll_fd, EPOLL_CTL_MOD, c->fd, &ev) < 0)
+		c->dead = true;
+	c->events = want;
+}
+
+/* Let every connection work through its buffered requests; true when some have more. */
+static bool process_all(struct server *s)
+{
+	bool more = false;
+
+	for (uint32_t i = 0; i < s->nconns; i++) {
+		if (!s->conns[i]->dead)
+			more |= conn_process(s->conns[i]);
+	}
+	return more;
+}
+
+static void flush_all(struct server *s)
+{
+	for (uint32_t i = 0; i < s->nconns; i++) {
+		conn_flush(s->conns[i]);
+		update_interest(s, s->conns[i]);
+	}
+}
+
+int server_run(struct server *s)
+{
+	struct epoll_event ev[MAX_EVENTS];
+	bool busy = true;	/* show the first, black frame at once */
+
+	s->running = true;
+	while (s->running) {
+		int n = epoll_wait(s->epoll_fd, ev, MAX_EVENTS, busy ? 0 : -1);
+
+		if (n < 0 && errno != EINTR) {
+			log_error("epoll_wait: %s", strerror(errno));
+			return -errno;
+		}
+		for (int i = 0; i < n; i++)
+			handle_event(s, &ev[i]);
+		busy = process_all(s);
+		busy |= present_frame(s);
+		flush_all(s);
+		reap(s);
+	}
+	return 0;
+}

@@ -1,0 +1,53 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The daemon's state and its event loop: one thread, one epoll set over the
+ * listening socket, a signalfd, the backend's fd and the connections.
+ *
+ * Each loop turn: wait (not at all while a connection has buffered work),
+ * read and write what is ready, let every connection carry out a bounded
+ * batch of its buffered requests, compose and present when a frame is
+ * waiting and the backend is free, then destroy closed connections.
+ */
+#ifndef SERVER_H
+#define SERVER_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "backend.h"
+#include "compositor.h"
+#include "ctx.h"
+#include "raster.h"
+
+struct conn;
+
+struct server_config {
+	const char *backend;		/* "name[:args]" */
+	int listen_fd;			/* a listening socket, owned by the server */
+	uint32_t max_clients;
+};
+
+struct server {
+	int epoll_fd, listen_fd, signal_fd, backend_fd;
+	const struct backend_impl *impl;
+	struct backend *backend;
+	struct backend_desc desc;
+	struct compositor comp;
+	struct raster_ctx *raster;
+	struct raster_buf points;	/* request points converted to double */
+	struct conn **conns;
+	const struct layer **layers;	/* scratch for the compositor */
+	uint32_t nconns, max_clients;
+	uint32_t next_seq;		/* stacking order of new layers */
+	bool flip_pending;		/* presented but not yet on screen */
+	bool running;
+};
+
+/* Set up everything but the listening socket (given): 0 or -errno, logged. */
+int server_init(struct server *s, const struct server_config *cfg);
+void server_finish(struct server *s);
+
+/* Run until SIGTERM or SIGINT: 0, or -errno on a fatal error. */
+int server_run(struct server *s);
+
+#endif
