@@ -1,0 +1,84 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * librasterd internals shared by its files: the connection (conn.c), the
+ * events it receives (events.c) and a pending snapshot (snapshot.c).
+ */
+#ifndef CLIENT_H
+#define CLIENT_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "proto.h"
+#include "rasterd.h"
+
+/* Queued requests are written once they would pass this many bytes. */
+#define CONN_BATCH_BYTES (64u * 1024)
+
+/* Where the bands of the snapshot being received go. */
+struct snapshot_target {
+	uint32_t request;	/* the SNAPSHOT request's number */
+	uint32_t w, h;		/* the rectangle asked for */
+	uint32_t rows;		/* rows received so far */
+	uint32_t *pixels;	/* w * h, the caller's */
+	int result;		/* 1 while pending, then 0 or a negative errno */
+};
+
+struct rd_conn {
+	int fd;
+	int fatal;		/* first fatal error, sticky; 0 while usable */
+	uint32_t requests;	/* number of the last request queued */
+	uint32_t presents;	/* PRESENT requests queued */
+	uint32_t presented;	/* newest frame reported on screen */
+	uint64_t presented_ns;
+	uint32_t wait_frame;	/* frame rd_wait_presented() waits for */
+	uint32_t sync_token;	/* SYNC being waited for, 0 if none */
+	bool sync_done;
+	bool welcomed;
+	struct rd_info info;
+	bool refused;		/* error holds the first refusal since the last sync */
+	struct rd_error error;
+	struct snapshot_target *snapshot;	/* pending, or NULL */
+
+	uint8_t *out;		/* requests not yet written */
+	size_t out_len, out_cap;
+	uint8_t *in;		/* bytes read but not yet handled */
+	size_t in_len, in_cap;
+	uint8_t *scratch;	/* polygon counts and points made contiguous */
+	size_t scratch_cap;
+};
+
+/* Record a fatal error unless one is already there; returns the sticky one. */
+int conn_fail(struct rd_conn *c, int err);
+
+/*
+ * Queue one request (see proto_encode); flushes first when the batch is
+ * full. 0, -E2BIG (nothing queued), -ENOMEM or the fatal error.
+ */
+int conn_queue(struct rd_conn *c, uint16_t opcode, uint16_t flags,
+	       const void *payload, size_t payload_len,
+	       const void *tail, size_t tail_len);
+
+/* A buffer of at least n bytes owned by the connection, or NULL. */
+void *conn_scratch(struct rd_conn *c, size_t n);
+
+/* Write everything queued, handling events while the socket is full. */
+int conn_flush(struct rd_conn *c);
+
+/* Read what has arrived without blocking and handle every whole event. */
+int events_read(struct rd_conn *c);
+
+/*
+ * Flush, then handle events until done(c) is true: 0, -ETIMEDOUT after
+ * timeout_ms (< 0: no limit), or the fatal error.
+ */
+int events_wait(struct rd_conn *c, bool (*done)(const struct rd_conn *c),
+		int timeout_ms);
+
+/* The errno for a refusal code carried by ERROR. */
+int events_refusal_errno(uint32_t code);
+
+/* Take one band of the pending snapshot: 0 or -EPROTO. */
+int snapshot_take_band(struct rd_conn *c, const struct proto_event *ev);
+
+#endif

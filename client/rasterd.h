@@ -1,0 +1,270 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * librasterd: draw on a display owned by the rasterd daemon.
+ *
+ * A connection batches drawing commands in a send buffer and writes them
+ * when the buffer is full and on rd_present(), rd_sync(), rd_snapshot() and
+ * rd_flush(); drawing calls make no system call of their own. Commands draw
+ * into the connection's layer, which keeps its pixels between frames; a
+ * frame reaches the screen only when rd_present() publishes it.
+ *
+ * Errors are negative errno values. The daemon checks every request; a
+ * request it refuses does not break the connection: the refusal arrives
+ * later and rd_sync() reports the first one since the previous rd_sync().
+ * A fatal error (connection lost, protocol violation by the peer) is
+ * sticky: the call that meets it and every later call return it.
+ *
+ * Requests are numbered 1, 2, 3 ... per connection, the handshake being
+ * request 1; every drawing, state, layer, present, sync and snapshot call
+ * that returns 0 (or a frame number) is exactly one request, so a program
+ * can match a reported request number to its own call (rd_last_request()).
+ *
+ * A connection is not thread-safe; use it from one thread at a time.
+ * The library never prints and never raises SIGPIPE.
+ */
+#ifndef RASTERD_H
+#define RASTERD_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define RD_EXPORT __attribute__((visibility("default")))
+
+/* Longest text of a refusal reported in struct rd_error, in bytes. */
+#define RD_MAX_ERROR_TEXT 200
+
+/* The socket used when rd_connect() is given NULL and $RASTERD_SOCKET is unset. */
+#define RD_DEFAULT_SOCKET "/run/rasterd/rasterd.sock"
+
+/* How long rd_connect() and rd_connect_fd() wait for the daemon's answer. */
+#define RD_CONNECT_TIMEOUT_MS 5000
+
+struct rd_conn;
+
+struct rd_point {
+	float x, y;
+};
+
+/* Pixel formats of the display. */
+enum rd_format {
+	RD_FORMAT_XRGB8888 = 1,
+	RD_FORMAT_ARGB8888,
+	RD_FORMAT_RGB565,
+	RD_FORMAT_RGB888,
+	RD_FORMAT_XBGR8888,
+	RD_FORMAT_BGR565,
+};
+
+/* Antialiasing modes; RD_AA_EXACT (exact area coverage) is the default. */
+enum rd_aa {
+	RD_AA_NONE,		/* pixel centres only, aliased */
+	RD_AA_EXACT,		/* exact area coverage */
+	RD_AA_GRID2,		/* regular k x k supersampling */
+	RD_AA_GRID4,
+	RD_AA_GRID8,
+	RD_AA_GRID16,
+	RD_AA_JITTER,		/* jittered (stratified) samples, seeded */
+	RD_AA_STOCHASTIC,	/* random samples, seeded */
+	RD_AA_ADAPTIVE,		/* more samples only where coverage is partial */
+};
+
+enum rd_fill_rule { RD_FILL_NONZERO, RD_FILL_EVEN_ODD };
+enum rd_cap { RD_CAP_BUTT, RD_CAP_ROUND, RD_CAP_SQUARE };
+enum rd_join { RD_JOIN_MITER, RD_JOIN_ROUND, RD_JOIN_BEVEL };
+
+/* The reasons the daemon gives for refusing a request (rd_error.code). */
+enum rd_refusal {
+	RD_REFUSED_OPCODE = 1,	/* request unknown to the daemon */
+	RD_REFUSED_SIZE,	/* malformed request */
+	RD_REFUSED_VALUE,	/* NaN/Inf, value out of range, bad rectangle */
+	RD_REFUSED_LIMIT,	/* over a limit of struct rd_info */
+	RD_REFUSED_VERSION,	/* protocol version not supported */
+	RD_REFUSED_STATE,	/* not allowed now */
+	RD_REFUSED_NO_MEMORY,	/* the daemon ran out of memory */
+};
+
+/* Bits of rd_info.caps. */
+#define RD_CAPS_LAYERS		(1u << 0)
+#define RD_CAPS_SNAPSHOT	(1u << 1)
+
+/* What the daemon reported about the display and its limits. */
+struct rd_info {
+	uint32_t version;		/* protocol version */
+	uint32_t width, height;		/* pixels */
+	uint32_t format;		/* enum rd_format of the display */
+	uint32_t caps;			/* RD_CAPS_* */
+	uint32_t max_message;		/* bytes per request */
+	uint32_t max_points;		/* per polyline or polygon */
+	uint32_t max_contours;		/* per polygon */
+	uint32_t max_clients;
+	uint32_t max_client_memory;	/* bytes */
+};
+
+/* A refused request, or (request 0) the fatal error that ended the connection. */
+struct rd_error {
+	uint32_t request;			/* number of the refused request */
+	uint32_t code;				/* enum rd_refusal */
+	char message[RD_MAX_ERROR_TEXT + 1];	/* the daemon's words, NUL-terminated */
+};
+
+/*
+ * Connect to the daemon's socket at path; NULL means $RASTERD_SOCKET, or
+ * RD_DEFAULT_SOCKET when that is unset or empty. Performs the handshake and
+ * stores the new connection in *conn. Returns 0, -ENAMETOOLONG, the errno
+ * of socket()/connect(), -EPROTONOSUPPORT when the daemon speaks another
+ * protocol version, -ETIMEDOUT, -EPROTO or -ENOMEM.
+ */
+RD_EXPORT int rd_connect(const char *path, struct rd_conn **conn);
+
+/*
+ * Like rd_connect() over an already connected stream socket (one end of a
+ * socketpair, an inherited descriptor). Takes ownership of fd, also on
+ * failure, and makes it non-blocking.
+ */
+RD_EXPORT int rd_connect_fd(int fd, struct rd_conn **conn);
+
+/*
+ * Send what is still buffered (blocking, errors ignored), close the socket
+ * and free the connection. The daemon drops the connection's layer.
+ * NULL is allowed.
+ */
+RD_EXPORT void rd_disconnect(struct rd_conn *conn);
+
+/* The display and limits reported in the handshake; valid until rd_disconnect(). */
+RD_EXPORT const struct rd_info *rd_info(const struct rd_conn *conn);
+
+/*
+ * The socket, for poll() in the caller's event loop: when it is readable,
+ * call rd_dispatch(). Do not read or write it directly.
+ */
+RD_EXPORT int rd_fd(const struct rd_conn *conn);
+
+/*
+ * Read and handle the events that have arrived, without blocking. Returns
+ * the number of events handled (0 when none were waiting) or a fatal error.
+ */
+RD_EXPORT int rd_dispatch(struct rd_conn *conn);
+
+/* Write the send buffer out now (blocking until written). 0 or a fatal error. */
+RD_EXPORT int rd_flush(struct rd_conn *conn);
+
+/* The number of the last request queued on this connection (1 after connecting). */
+RD_EXPORT uint32_t rd_last_request(const struct rd_conn *conn);
+
+/*
+ * Drawing state, kept by the daemon per connection until changed. Each call
+ * queues one request and returns 0 or a fatal error; a value the daemon
+ * refuses (enum out of range, NaN, negative width, miter limit < 1) is
+ * reported by rd_sync() and leaves the state unchanged.
+ */
+
+/* Colour of the following lines, polygons and rectangles, 0xAARRGGBB, not premultiplied. */
+RD_EXPORT int rd_set_color(struct rd_conn *conn, uint32_t argb);
+
+/* Antialiasing mode; seed makes RD_AA_JITTER and RD_AA_STOCHASTIC repeatable. */
+RD_EXPORT int rd_set_aa(struct rd_conn *conn, enum rd_aa mode, uint32_t seed);
+
+/*
+ * Lines and polylines: width in pixels (<= 1: a hairline), caps, joins, and
+ * the miter limit (>= 1, the longest miter as a multiple of the width).
+ */
+RD_EXPORT int rd_set_stroke(struct rd_conn *conn, float width, enum rd_cap cap,
+			    enum rd_join join, float miter_limit);
+
+/* Which regions of a self-intersecting or multi-contour polygon are inside. */
+RD_EXPORT int rd_set_fill_rule(struct rd_conn *conn, enum rd_fill_rule rule);
+
+/* Limit drawing to a rectangle of the layer (w or h of 0: nothing is drawn). */
+RD_EXPORT int rd_set_clip(struct rd_conn *conn, int32_t x, int32_t y,
+			  uint32_t w, uint32_t h);
+
+/* Let drawing reach the whole layer again. */
+RD_EXPORT int rd_reset_clip(struct rd_conn *conn);
+
+/*
+ * Drawing commands, in layer pixels: origin top-left, pixel centres at +0.5.
+ * Each queues one request and returns 0, -EINVAL for a NULL array with a
+ * non-zero count, -E2BIG when the request would exceed the message limit
+ * (nothing is queued then), or a fatal error.
+ */
+
+/* Replace every pixel inside the clip by argb (no blending). */
+RD_EXPORT int rd_clear(struct rd_conn *conn, uint32_t argb);
+
+/* A line from (x0, y0) to (x1, y1) in the stroke state. */
+RD_EXPORT int rd_line(struct rd_conn *conn, float x0, float y0, float x1, float y1);
+
+/* Connected lines through count points; closed joins the last to the first. */
+RD_EXPORT int rd_polyline(struct rd_conn *conn, const struct rd_point *pts,
+			  uint32_t count, bool closed);
+
+/*
+ * A filled polygon of ncontours contours: counts[i] points each, taken one
+ * after the other from pts. Contours close themselves; holes and
+ * self-intersections follow the fill rule.
+ */
+RD_EXPORT int rd_polygon(struct rd_conn *conn, const struct rd_point *pts,
+			 const uint32_t *counts, uint32_t ncontours);
+
+/* A filled rectangle; w and h must be >= 0. */
+RD_EXPORT int rd_rect(struct rd_conn *conn, float x, float y, float w, float h);
+
+/*
+ * Place the connection's layer on the display at (x, y), w x h pixels
+ * (0 x 0: the display's size), stacked by z (higher is nearer the viewer),
+ * shown or hidden. Takes effect with the next rd_present().
+ */
+RD_EXPORT int rd_layer(struct rd_conn *conn, int32_t x, int32_t y, uint32_t w,
+		       uint32_t h, int32_t z, bool visible);
+
+/*
+ * Publish what has been drawn as the next frame: it reaches the screen
+ * whole or not at all. Flushes. Returns the frame number (the connection's
+ * n-th present is frame n) or a fatal error.
+ */
+RD_EXPORT int64_t rd_present(struct rd_conn *conn);
+
+/*
+ * Wait until frame (or a later one) is on the screen, handling other events
+ * meanwhile. timeout_ms < 0 waits without limit. Returns 0, -ETIMEDOUT,
+ * -EINVAL for a frame not yet presented, or a fatal error.
+ */
+RD_EXPORT int rd_wait_presented(struct rd_conn *conn, uint32_t frame, int timeout_ms);
+
+/*
+ * The newest frame known to be on the screen (0 before the first) and, if
+ * time_ns is not NULL, when it got there (CLOCK_MONOTONIC nanoseconds).
+ * Only changes while events are handled (rd_dispatch() and blocking calls).
+ */
+RD_EXPORT uint32_t rd_presented(const struct rd_conn *conn, uint64_t *time_ns);
+
+/*
+ * Round trip: wait until the daemon has handled every request queued so
+ * far. Returns 0 when none was refused since the previous rd_sync(); else
+ * the first refusal, as a negative errno (-EOPNOTSUPP, -EMSGSIZE, -EINVAL,
+ * -E2BIG, -EPROTONOSUPPORT, -EBADFD, -ENOMEM, by enum rd_refusal) with its
+ * request number, code and message in *err if err is not NULL. A fatal
+ * error is returned with err->request 0.
+ */
+RD_EXPORT int rd_sync(struct rd_conn *conn, struct rd_error *err);
+
+/*
+ * Copy a rectangle of the composed display (what is on the screen) into
+ * pixels, w * h values of 0xffRRGGBB row after row; w == 0 and h == 0 mean
+ * the whole display (rd_info() width * height values). Blocks until the
+ * copy has arrived. Returns 0, -EINVAL for w xor h being 0, the refusal's
+ * errno as in rd_sync() (e.g. a rectangle outside the display), or a fatal
+ * error.
+ */
+RD_EXPORT int rd_snapshot(struct rd_conn *conn, int32_t x, int32_t y,
+			  uint32_t w, uint32_t h, uint32_t *pixels);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
