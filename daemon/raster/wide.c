@@ -1,0 +1,216 @@
+/* SPDX-License-Identifier: MIT */
+#include <math.h>
+#include <string.h>
+
+#include "wide.h"
+
+static void normalize(struct wide *a)
+{
+	while (a->n > 0 && a->d[a->n - 1] == 0)
+		a->n--;
+	if (a->n == 0)
+		a->neg = false;
+}
+
+struct wide wide_from_i64(int64_t v)
+{
+	struct wide r = { .neg = v < 0 };
+	uint64_t m = v < 0 ? -(uint64_t)v : (uint64_t)v;
+
+	r.d[0] = (uint32_t)m;
+	r.d[1] = (uint32_t)(m >> 32);
+	r.n = 2;
+	normalize(&r);
+	return r;
+}
+
+static struct wide shift_left(const struct wide *a, int bits)
+{
+	struct wide r = { .neg = a->neg };
+	int limbs = bits / 32, sh = bits % 32;
+
+	for (int i = a->n - 1; i >= 0; i--) {
+		uint64_t v = (uint64_t)a->d[i] << sh;
+		r.d[i + limbs + 1] |= (uint32_t)(v >> 32);
+		r.d[i + limbs] |= (uint32_t)v;
+	}
+	r.n = a->n + limbs + 1;
+	normalize(&r);
+	return r;
+}
+
+/*
+ * Below 2^54, 256 x < 2^62 and v - floor(v) is exact, so the rounding is
+ * exact too. Above, x is an integer m 2^e with a 53-bit m and 256 x is exact.
+ */
+struct wide wide_snap(double x)
+{
+	if (fabs(x) < 0x1p54) {
+		double v = 256.0 * x, f = floor(v);
+
+		return wide_from_i64((int64_t)f + (v - f >= 0.5));
+	}
+	int e;
+	double m = frexp(x, &e);
+	struct wide r = wide_from_i64((int64_t)ldexp(m, 53));
+
+	return shift_left(&r, e - 53 + 8);
+}
+
+int wide_sign(const struct wide *a)
+{
+	return a->n == 0 ? 0 : a->neg ? -1 : 1;
+}
+
+static int cmp_mag(const struct wide *a, const struct wide *b)
+{
+	if (a->n != b->n)
+		return a->n < b->n ? -1 : 1;
+	for (int i = a->n - 1; i >= 0; i--) {
+		if (a->d[i] != b->d[i])
+			return a->d[i] < b->d[i] ? -1 : 1;
+	}
+	return 0;
+}
+
+int wide_cmp(const struct wide *a, const struct wide *b)
+{
+	int sa = wide_sign(a), sb = wide_sign(b);
+
+	if (sa != sb)
+		return sa < sb ? -1 : 1;
+	return sa < 0 ? -cmp_mag(a, b) : cmp_mag(a, b);
+}
+
+bool wide_fits(const struct wide *a, int bits)
+{
+	if (a->n > 2)
+		return false;
+	uint64_t m = a->d[0] | (a->n > 1 ? (uint64_t)a->d[1] << 32 : 0);
+
+	return m >> bits == 0;
+}
+
+int64_t wide_to_i64(const struct wide *a)
+{
+	const int64_t lim = INT64_C(1) << 62;
+
+	if (!wide_fits(a, 62))
+		return a->neg ? -lim : lim;
+	int64_t m = (int64_t)(a->d[0] | (a->n > 1 ? (uint64_t)a->d[1] << 32 : 0));
+
+	return a->neg ? -m : m;
+}
+
+/* |a| + |b| with the sign neg. */
+static struct wide add_mag(const struct wide *a, const struct wide *b, bool neg)
+{
+	struct wide r = { .neg = neg };
+	int n = a->n > b->n ? a->n : b->n;
+	uint64_t carry = 0;
+
+	for (int i = 0; i < n; i++) {
+		carry += (uint64_t)(i < a->n ? a->d[i] : 0) + (i < b->n ? b->d[i] : 0);
+		r.d[i] = (uint32_t)carry;
+		carry >>= 32;
+	}
+	r.d[n] = (uint32_t)carry;
+	r.n = n + 1;
+	normalize(&r);
+	return r;
+}
+
+/* |a| - |b| with the sign neg, for |a| >= |b|. */
+static struct wide sub_mag(const struct wide *a, const struct wide *b, bool neg)
+{
+	struct wide r = { .neg = neg, .n = a->n };
+	int64_t borrow = 0;
+
+	for (int i = 0; i < a->n; i++) {
+		int64_t v = (int64_t)a->d[i] - (i < b->n ? b->d[i] : 0) - borrow;
+
+		borrow = v < 0;
+		r.d[i] = (uint32_t)(v + (borrow << 32));
+	}
+	normalize(&r);
+	return r;
+}
+
+/* a + (negate ? -b : b). */
+static struct wide add_signed(const struct wide *a, const struct wide *b, bool negate)
+{
+	bool bneg = b->n != 0 && (b->neg != negate);
+
+	if (a->neg == bneg)
+		return add_mag(a, b, a->neg);
+	if (cmp_mag(a, b) >= 0)
+		return sub_mag(a, b, a->neg);
+	return sub_mag(b, a, bneg);
+}
+
+struct wide wide_add(const struct wide *a, const struct wide *b)
+{
+	return add_signed(a, b, false);
+}
+
+struct wide wide_sub(const struct wide *a, const struct wide *b)
+{
+	return add_signed(a, b, true);
+}
+
+struct wide wide_mul(const struct wide *a, const struct wide *b)
+{
+	struct wide r = { .neg = a->neg != b->neg, .n = a->n + b->n };
+
+	for (int i = 0; i < a->n; i++) {
+		uint64_t carry = 0;
+
+		for (int j = 0; j < b->n; j++) {
+			carry += (uint64_t)a->d[i] * b->d[j] + r.d[i + j];
+			r.d[i + j] = (uint32_t)carry;
+			carry >>= 32;
+		}
+		r.d[i + b->n] = (uint32_t)carry;
+	}
+	normalize(&r);
+	return r;
+}
+
+/* Binary long division of magnitudes: q = |a| / |b|, m = |a| mod |b|. */
+static void divmod_mag(const struct wide *a, const struct wide *b,
+		       struct wide *q, struct wide *m)
+{
+	struct wide rem = { .n = 0 }, quo = { .n = a->n };
+
+	for (int bit = 32 * a->n - 1; bit >= 0; bit--) {
+		rem = shift_left(&rem, 1);
+		if (a->d[bit / 32] >> (bit % 32) & 1) {
+			rem.d[0] |= 1;
+			rem.n = rem.n ? rem.n : 1;
+		}
+		if (cmp_mag(&rem, b) >= 0) {
+			rem = sub_mag(&rem, b, false);
+			quo.d[bit / 32] |= UINT32_C(1) << (bit % 32);
+		}
+	}
+	normalize(&quo);
+	*q = quo;
+	*m = rem;
+}
+
+struct wide wide_divfloor(const struct wide *a, const struct wide *b, struct wide *rem)
+{
+	struct wide q, m;
+
+	divmod_mag(a, b, &q, &m);
+	if (a->neg && m.n) {
+		struct wide one = wide_from_i64(1);
+
+		q = add_mag(&q, &one, false);
+		m = sub_mag(b, &m, false);
+	}
+	q.neg = a->neg && q.n;
+	if (rem)
+		*rem = m;
+	return q;
+}
