@@ -4,7 +4,7 @@
 scripts run rasterd on them, and compare the host's screendumps with the
 mem backend's rendering of the same scenes. Prints ok/not ok per check and
 'N passed, N failed'.
-usage: vm/check.py BUILD_DIR KERNEL INITRD"""
+usage: vm/check.py BUILD_DIR KERNEL INITRD [SCENARIO]"""
 
 import os
 import sys
@@ -13,7 +13,7 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import qemu  # noqa: E402
 
-VIRTIO = ['-vga', 'none', '-device', 'virtio-gpu-pci']
+VIRTIO = ['-vga', 'none', '-device', 'virtio-gpu-pci,xres=640,yres=480']
 CIRRUS = ['-vga', 'cirrus']
 
 
@@ -48,8 +48,8 @@ def probe_pattern(w, h):
     return (w, h, bytes(out))
 
 
-def run_guest(rep, args, name, display, mod, test, handler=None):
-    g = qemu.Guest(args.kernel, args.initrd, args.out, name, display, mod, test)
+def run_guest(rep, args, name, display, mod, test, append='', handler=None):
+    g = qemu.Guest(args.kernel, args.initrd, args.out, name, display, mod, test, append)
     t0 = time.monotonic()
     g.boot()
     done = g.serve(handler=handler)
@@ -70,20 +70,73 @@ def scenario_probe(rep, args):
               f'max error {err}')
 
 
+# vm/present.c's frames: the probe pattern, then these rectangles one by one.
+PRESENT_RECTS = [((10, 10, 60, 40), (255, 0, 0)),
+                 ((200, 100, 260, 141), (0, 255, 0)),
+                 ((33, 21, 97, 80), (0x20, 0x40, 0xc0))]
+
+
+def fill_rect(img, rect, rgb):
+    w, h, px = img
+    px = bytearray(px)
+    x0, y0, x1, y1 = rect
+    for y in range(y0, y1):
+        px[3 * (y * w + x0):3 * (y * w + x1)] = bytes(rgb) * (x1 - x0)
+    return (w, h, bytes(px))
+
+
+def check_present(rep, g, spec, tol):
+    """The full frame and each incremental present landed, within tol."""
+    dump = g.dumps.get('created')
+    if not dump:
+        rep.check(False, f'{g.name}: {spec}: screendumps taken')
+        return
+    expected = probe_pattern(dump[0], dump[1])
+    steps = [('full', expected)]
+    for i, (rect, rgb) in enumerate(PRESENT_RECTS):
+        expected = fill_rect(expected, rect, rgb)
+        steps.append((f'rect{i + 1}', expected))
+    for name, img in steps:
+        err = max_error(g.dumps[name], img) if name in g.dumps else None
+        rep.check(err is not None and err <= tol,
+                  f'{g.name}: {spec}: {name} on screen (max error {err}, allowed {tol})')
+    before, after = g.dumps.get(spec + '-before'), g.dumps.get(spec + '-after')
+    rep.check(before is not None and before == after,
+              f'{g.name}: {spec}: the console is back on screen after exit')
+
+
+def scenario_present(rep, args, name, display, mod, specs, tol):
+    """Backends driven directly: both buffers receive what they missed."""
+    for spec in specs:
+        g = run_guest(rep, args, f'{name}-{spec.split(":")[0]}', display, mod, 'present',
+                      f'vm.args={spec}')
+        check_present(rep, g, spec, tol)
+
+
 class Args:
     def __init__(self, argv):
         self.build, self.kernel, self.initrd = argv[1:4]
         self.out = os.path.join(self.build, 'vm', 'out')
+        self.only = argv[4] if len(argv) > 4 else None
 
 
 def main():
     args = Args(sys.argv)
     rep = Report()
-    for scenario in (scenario_probe,):
+    scenarios = {
+        'probe': scenario_probe,
+        'present-virtio': lambda r, a: scenario_present(r, a, 'virtio', VIRTIO, 'virtio_gpu',
+                                                        ['drm', 'fbdev'], 0),
+        'present-cirrus': lambda r, a: scenario_present(r, a, 'cirrus', CIRRUS, 'cirrus',
+                                                        ['drm', 'fbdev'], 8),
+    }
+    for name, scenario in scenarios.items():
+        if args.only and args.only not in name:
+            continue
         try:
             scenario(rep, args)
         except Exception as e:  # a broken scenario is a failure, never a skip
-            rep.check(False, scenario.__name__, repr(e))
+            rep.check(False, name, repr(e))
     print(f'{rep.passed} passed, {rep.failed} failed')
     return 1 if rep.failed else 0
 

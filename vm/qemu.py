@@ -92,17 +92,27 @@ class Guest:
         self.link.connect(self.link_path)
         self.link.settimeout(1)
 
-    def screendump(self, name):
+    def screendump(self, name, settle=1.0):
+        """What the display shows once two dumps 50 ms apart agree (drivers
+        with deferred I/O update the screen from a worker, a little later)."""
         path = os.path.join(self.outdir, f'{self.name}-{name}.ppm')
-        self.qmp.execute('screendump', filename=os.path.abspath(path))
-        self.dumps[name] = read_ppm(path)
-        return self.dumps[name]
+        deadline = time.monotonic() + settle
+        last = None
+        while True:
+            self.qmp.execute('screendump', filename=os.path.abspath(path))
+            img = read_ppm(path)
+            if img == last or time.monotonic() > deadline:
+                break
+            last = img
+            time.sleep(0.05)
+        self.dumps[name] = img
+        return img
 
     def _answer(self, words):
         if words[0] == 'dump':
             self.screendump(words[1])
         elif words[0] == 'result':
-            self.results.append((words[1] == 'ok', words[2]))
+            self.results.append((words[1] == 'ok', ' '.join(words[2:])))
         return 'ok'
 
     def serve(self, timeout=90, handler=None):

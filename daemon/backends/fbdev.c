@@ -319,6 +319,8 @@ static int fbdev_present(struct backend *b, const uint32_t *shadow, int32_t stri
 	for (size_t i = 0; i < todo.n; i++)
 		convert_rect(b->desc.format, page, b->fix.line_length, shadow, stride,
 			     todo.r[i], b->dither);
+	/* Drivers with deferred I/O show mmap writes on fsync, not at once. */
+	fsync(b->fd);
 	if (b->npages == 2)
 		ret = pan_to(b, back);
 	if (ret < 0) {
