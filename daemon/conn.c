@@ -182,15 +182,23 @@ static bool process_one(struct conn *c, size_t *pos)
 	return true;
 }
 
+/* Queue snapshot bands while the event queue has room. */
+static void send_bands(struct conn *c)
+{
+	while (c->snap && !c->dead && request_snapshot_band(c))
+		;
+}
+
 bool conn_process(struct conn *c)
 {
 	size_t pos = 0;
 	bool more = true;
 
-	while (c->snap && !c->dead && request_snapshot_band(c))
-		;
-	for (int i = 0; i < CONN_BATCH && more && !c->dead; i++)
+	for (int i = 0; i < CONN_BATCH && more && !c->dead; i++) {
+		send_bands(c);
 		more = process_one(c, &pos);
+	}
+	send_bands(c);
 	/* Messages are multiples of 4 bytes, so the buffer start stays aligned. */
 	memmove(c->in, c->in + pos, c->in_len - pos);
 	c->in_len -= pos;

@@ -64,7 +64,7 @@ static int parse_mode(const char *arg, mode_t *mode)
 	unsigned long v = strtoul(arg, &end, 8);
 
 	if (!*arg || *end || v > 0777)
-		return bad("bad --socket-mode (octal, at most 0777)", arg);
+		return bad("--socket-mode wants an octal mode up to 0777, not", arg);
 	*mode = (mode_t)v;
 	return 0;
 }
@@ -74,7 +74,7 @@ static int parse_group(const char *arg, gid_t *gid)
 	struct group *g = getgrnam(arg);
 
 	if (!g)
-		return bad("unknown --socket-group", arg);
+		return bad("--socket-group: no group named", arg);
 	*gid = g->gr_gid;
 	return 0;
 }
@@ -85,7 +85,7 @@ static int parse_clients(const char *arg, uint32_t *n)
 	unsigned long v = strtoul(arg, &end, 10);
 
 	if (!*arg || *end || v < 1 || v > MAX_MAX_CLIENTS)
-		return bad("bad --max-clients (1..1024)", arg);
+		return bad("--max-clients wants 1..1024, not", arg);
 	*n = (uint32_t)v;
 	return 0;
 }
@@ -95,7 +95,7 @@ static int parse_level(const char *arg)
 	int level = log_parse_level(arg);
 
 	if (level < 0)
-		return bad("bad --log-level (error, warn, info, debug)", arg);
+		return bad("--log-level wants error, warn, info or debug, not", arg);
 	log_set_level((enum log_level)level);
 	return 0;
 }
@@ -138,7 +138,7 @@ static int finish_options(struct options *o)
 	size_t len;
 
 	if (!backend_find(o->backend))
-		return bad("unknown backend (see --help)", o->backend);
+		return bad("unknown or not built backend", o->backend);
 	if (!o->mem_file)
 		return (o->backend_spec = strdup(o->backend)) ? 0 : -ENOMEM;
 	if (strncmp(o->backend, "mem", 3) != 0 || (o->backend[3] && o->backend[3] != ':'))

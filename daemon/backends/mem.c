@@ -241,9 +241,9 @@ static int mem_dispatch(struct backend *b)
 
 const struct backend_impl backend_mem = {
 	.name = "mem",
-	.usage = "mem[:WxH][:FORMAT][,file=PATH][,dither]  shared-memory framebuffer "
-		 "(default 800x480:xrgb8888, FORMAT: xrgb8888 argb8888 rgb565 rgb888 "
-		 "xbgr8888 bgr565)",
+	.usage = "mem[:WxH][:FORMAT][,file=PATH][,dither]  shared-memory framebuffer, default "
+		 "800x480:xrgb8888 in " MEM_DEFAULT_FILE "; FORMAT: xrgb8888 argb8888 "
+		 "rgb565 rgb888 xbgr8888 bgr565",
 	.create = mem_create,
 	.destroy = mem_destroy,
 	.describe = mem_describe,

@@ -1,0 +1,85 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Integration test harness: start the real rasterd (RASTERD_BIN) on the mem
+ * backend in a fresh temporary directory, talk to it through its socket
+ * with raw protocol messages, and read its front page from the mem file.
+ */
+#ifndef HARNESS_H
+#define HARNESS_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <sys/types.h>
+
+#include "proto.h"
+
+struct daemon {
+	pid_t pid;
+	char dir[64];
+	char socket[128];
+	char mem[128];
+};
+
+/* Start rasterd with "--backend mem:ARGS" plus extra (NULL-terminated, may be NULL); 0 or -1. */
+int daemon_start(struct daemon *d, const char *mem_args, const char *const *extra);
+/* SIGTERM it and wait: its exit status, or -1 when it did not exit cleanly. Removes the directory. */
+int daemon_stop(struct daemon *d);
+
+/* A raw protocol connection; events are read into buf. */
+struct client {
+	int fd;
+	uint32_t requests;	/* requests sent so far */
+	struct proto_welcome welcome;
+	uint8_t buf[PROTO_MAX_MESSAGE];
+	size_t len;
+	uint8_t msg[PROTO_MAX_MESSAGE] __attribute__((aligned(4)));
+};
+
+/* Connect (no HELLO); NULL on failure. */
+struct client *client_connect(const struct daemon *d);
+/* Connect and complete HELLO / WELCOME; NULL on failure. */
+struct client *client_open(const struct daemon *d);
+void client_close(struct client *c);
+
+/* Send one request; returns its request number, 0 on failure. */
+uint32_t client_send(struct client *c, uint16_t opcode, uint16_t flags,
+		     const void *payload, size_t len, const void *tail, size_t tail_len);
+/* Send raw bytes as they are; 0 or -1. */
+int client_send_raw(struct client *c, const void *bytes, size_t len);
+
+/* Next event within timeout_ms: 1 and *ev (pointing into c->msg), 0 on EOF, -1 on timeout or error. */
+int client_next_event(struct client *c, struct proto_event *ev, int timeout_ms);
+/* Skip events until one of opcode arrives: 1, or 0 / -1 like client_next_event. */
+int client_wait(struct client *c, uint16_t opcode, struct proto_event *ev, int timeout_ms);
+
+/* Convenience requests. */
+uint32_t client_color(struct client *c, uint32_t argb);
+uint32_t client_clear(struct client *c, uint32_t argb);
+uint32_t client_rect(struct client *c, float x, float y, float w, float h);
+uint32_t client_layer(struct client *c, int32_t x, int32_t y, uint32_t w, uint32_t h,
+		      int32_t z, bool visible);
+/* PRESENT and wait for its PRESENTED: the frame number, 0 on failure. */
+uint32_t client_present_wait(struct client *c);
+/* SYNC and wait for SYNC_DONE: 0 or -1. */
+int client_sync(struct client *c);
+
+/* The front page of the mem file. */
+struct front {
+	uint32_t width, height, format;
+	uint64_t frame;
+	uint32_t *xrgb;		/* width * height, expanded to 0x00RRGGBB; malloc'd */
+};
+
+/*
+ * Consistent copy of the front page, expanded to XRGB8888 with this
+ * harness's own formulas (v5 -> v5 * 255 / 31 rounded, and so on).
+ * 0 or -1. Free with front_free().
+ */
+int front_read(const struct daemon *d, struct front *f);
+void front_free(struct front *f);
+
+/* Largest per-channel difference of two 0x00RRGGBB pixels. */
+int pixel_diff(uint32_t a, uint32_t b);
+
+#endif
