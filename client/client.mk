@@ -1,0 +1,65 @@
+# SPDX-License-Identifier: MIT
+# librasterd (shared and static, only rd_* exported), its pkg-config file,
+# and rasterctl. The library's objects, proto included, are built
+# position-independent with hidden visibility in $(B)/pic; rasterd.h marks
+# the exported calls. Only rasterctl links libpng.
+BINDIR     ?= $(PREFIX)/bin
+LIBDIR     ?= $(PREFIX)/lib
+INCLUDEDIR ?= $(PREFIX)/include
+
+CLIENT_VERSION := 1.0.0
+CLIENT_SONAME  := librasterd.so.1
+CLIENT_LIB_SRC := client/conn.c client/draw.c client/events.c client/snapshot.c $(PROTO_SRC)
+CLIENT_PIC_OBJ := $(CLIENT_LIB_SRC:%.c=$(B)/pic/%.o)
+CLIENT_SO      := $(B)/librasterd.so
+CLIENT_A       := $(B)/librasterd.a
+CLIENT_PC      := $(B)/rasterd.pc
+
+PNG_CFLAGS := $(shell $(PKG_CONFIG) --cflags libpng 2>/dev/null)
+PNG_LIBS   := $(shell $(PKG_CONFIG) --libs libpng 2>/dev/null || echo -lpng)
+
+# The parts of rasterctl that tests link: the scene parser.
+RASTERCTL_LIB := $(B)/librasterctl.a
+RASTERCTL_OBJ := $(B)/client/rasterctl.o $(B)/client/pngout.o
+
+$(B)/pic/%.o: %.c
+	@mkdir -p $(dir $@)
+	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) -fPIC -fvisibility=hidden -c -o $@ $<
+
+$(B)/$(CLIENT_SONAME): $(CLIENT_PIC_OBJ)
+	$(CC) $(LDFLAGS) -shared -Wl,-soname,$(CLIENT_SONAME) -o $@ $^
+
+$(CLIENT_SO): $(B)/$(CLIENT_SONAME)
+	ln -sf $(CLIENT_SONAME) $@
+
+$(CLIENT_A): $(CLIENT_PIC_OBJ)
+	$(AR) rcs $@ $^
+
+$(CLIENT_PC): client/rasterd.pc.in
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' \
+	    -e 's|@INCLUDEDIR@|$(INCLUDEDIR)|' -e 's|@VERSION@|$(CLIENT_VERSION)|' $< > $@
+
+$(RASTERCTL_LIB): $(B)/client/scene.o
+	$(AR) rcs $@ $^
+
+$(B)/client/pngout.o: CPPFLAGS += $(PNG_CFLAGS)
+
+$(B)/rasterctl: $(RASTERCTL_OBJ) $(RASTERCTL_LIB) $(CLIENT_A)
+	$(CC) $(LDFLAGS) -o $@ $^ $(PNG_LIBS)
+
+all: $(CLIENT_SO) $(CLIENT_A) $(CLIENT_PC) $(B)/rasterctl
+
+# Client tests link the static library; the export test reads the shared one.
+TEST_LIBS += $(CLIENT_A) $(RASTERCTL_LIB)
+$(B)/tests/test_client_exports: | $(CLIENT_SO)
+
+install: install-client
+.PHONY: install-client
+install-client: $(CLIENT_SO) $(CLIENT_A) $(CLIENT_PC) $(B)/rasterctl
+	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR)/pkgconfig $(DESTDIR)$(INCLUDEDIR)
+	install -m 0755 $(B)/rasterctl $(DESTDIR)$(BINDIR)/rasterctl
+	install -m 0755 $(B)/$(CLIENT_SONAME) $(DESTDIR)$(LIBDIR)/$(CLIENT_SONAME)
+	ln -sf $(CLIENT_SONAME) $(DESTDIR)$(LIBDIR)/librasterd.so
+	install -m 0644 $(CLIENT_A) $(DESTDIR)$(LIBDIR)/librasterd.a
+	install -m 0644 $(CLIENT_PC) $(DESTDIR)$(LIBDIR)/pkgconfig/rasterd.pc
+	install -m 0644 client/rasterd.h $(DESTDIR)$(INCLUDEDIR)/rasterd.h

@@ -1,0 +1,379 @@
+// SPDX-License-Identifier: MIT
+/*
+ * rasterctl: draw on a rasterd display from the command line or from a
+ * scene file, show the display's properties, save a snapshot as PNG.
+ */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "pngout.h"
+#include "rasterd.h"
+#include "scene.h"
+
+/* How long a snapshot waits for the frames presented before it. */
+#define PRESENT_WAIT_MS 2000
+
+/* Where a request came from, to name it when the daemon refuses it. */
+struct origin {
+	uint32_t request;
+	const char *file;	/* NULL: the command line */
+	unsigned line;		/* or the argument's position */
+};
+
+struct ctl {
+	const char *socket;	/* NULL: the library's default */
+	struct rd_conn *conn;
+	struct origin *origins;
+	size_t norigins, cap;
+	bool drawn;		/* drawing not yet presented */
+	int64_t frame;		/* last frame presented, 0 if none */
+	int status;		/* exit status */
+};
+
+static void usage(FILE *f)
+{
+	fputs("usage: rasterctl [--socket PATH] COMMAND [ARGS] [COMMAND [ARGS]] ...\n"
+	      "\n"
+	      "Commands (several may follow each other; drawing left unpresented at\n"
+	      "the end is presented):\n"
+	      "  info                      show the display and the daemon's limits\n"
+	      "  clear COLOR               fill the layer (or the clip) with COLOR\n"
+	      "  line X0 Y0 X1 Y1          draw a line\n"
+	      "  poly X Y X Y ...          fill a polygon\n"
+	      "  rect X Y W H              fill a rectangle\n"
+	      "  present                   show what has been drawn\n"
+	      "  run FILE                  run a scene file ('-': standard input)\n"
+	      "  snapshot OUT.png          save the composed display as PNG\n"
+	      "  and every scene command: color, aa, stroke, fill-rule, clip, polyline,\n"
+	      "  polygon, layer, sync (see SCENE.md).\n"
+	      "\n"
+	      "COLOR is 0xRRGGBB or 0xAARRGGBB. The socket is PATH, else\n"
+	      "$RASTERD_SOCKET, else " RD_DEFAULT_SOCKET ".\n", f);
+}
+
+static int ctl_connect(struct ctl *ctl)
+{
+	int ret;
+
+	if (ctl->conn)
+		return 0;
+	ret = rd_connect(ctl->socket, &ctl->conn);
+	if (ret < 0)
+		fprintf(stderr, "rasterctl: cannot connect to %s: %s\n",
+			ctl->socket ? ctl->socket : "the daemon", strerror(-ret));
+	return ret;
+}
+
+static int remember(struct ctl *ctl, const char *file, unsigned line)
+{
+	struct origin *o;
+
+	if (ctl->norigins == ctl->cap) {
+		ctl->cap = ctl->cap ? ctl->cap * 2 : 64;
+		o = realloc(ctl->origins, ctl->cap * sizeof(*o));
+		if (!o)
+			return -ENOMEM;
+		ctl->origins = o;
+	}
+	ctl->origins[ctl->norigins++] = (struct origin){
+		rd_last_request(ctl->conn), file, line
+	};
+	return 0;
+}
+
+static void report_refusal(struct ctl *ctl, const struct rd_error *e, int err)
+{
+	const struct origin *o = NULL;
+
+	for (size_t i = 0; i < ctl->norigins; i++)
+		if (ctl->origins[i].request == e->request)
+			o = &ctl->origins[i];
+	if (o && o->file)
+		fprintf(stderr, "%s:%u: ", o->file, o->line);
+	else if (o)
+		fprintf(stderr, "rasterctl: argument %u: ", o->line);
+	else
+		fprintf(stderr, "rasterctl: request %u: ", e->request);
+	fprintf(stderr, "refused (%s): %s\n", strerror(-err), e->message);
+	ctl->status = 1;
+}
+
+/* Round trip; report a refusal and carry on, return only fatal errors. */
+static int ctl_sync(struct ctl *ctl)
+{
+	struct rd_error e;
+	int ret = rd_sync(ctl->conn, &e);
+
+	if (ret < 0 && e.request) {
+		report_refusal(ctl, &e, ret);
+		return 0;
+	}
+	return ret;
+}
+
+static int ctl_present(struct ctl *ctl)
+{
+	int64_t frame = rd_present(ctl->conn);
+
+	if (frame < 0)
+		return (int)frame;
+	ctl->frame = frame;
+	ctl->drawn = false;
+	return 0;
+}
+
+static int exec_draw(struct ctl *ctl, const struct scene_cmd *c)
+{
+	struct rd_conn *conn = ctl->conn;
+	const float *v = c->u.v;
+
+	ctl->drawn = true;
+	switch (c->op) {
+	case SCENE_CLEAR:
+		return rd_clear(conn, c->u.argb);
+	case SCENE_LINE:
+		return rd_line(conn, v[0], v[1], v[2], v[3]);
+	case SCENE_POLYLINE:
+		return rd_polyline(conn, c->pts, c->npts, c->u.closed);
+	case SCENE_POLYGON:
+		return rd_polygon(conn, c->pts, c->counts, c->ncontours);
+	case SCENE_RECT:
+		return rd_rect(conn, v[0], v[1], v[2], v[3]);
+	default:
+		return rd_layer(conn, c->u.layer.x, c->u.layer.y, c->u.layer.w,
+				c->u.layer.h, c->u.layer.z, c->u.layer.visible);
+	}
+}
+
+static int exec_state(struct ctl *ctl, const struct scene_cmd *c)
+{
+	struct rd_conn *conn = ctl->conn;
+
+	switch (c->op) {
+	case SCENE_COLOR:
+		return rd_set_color(conn, c->u.argb);
+	case SCENE_AA:
+		return rd_set_aa(conn, c->u.aa.mode, c->u.aa.seed);
+	case SCENE_STROKE:
+		return rd_set_stroke(conn, c->u.stroke.width, c->u.stroke.cap,
+				     c->u.stroke.join, c->u.stroke.miter_limit);
+	case SCENE_FILL_RULE:
+		return rd_set_fill_rule(conn, c->u.rule);
+	case SCENE_CLIP:
+		return rd_set_clip(conn, c->u.clip.x, c->u.clip.y, c->u.clip.w, c->u.clip.h);
+	case SCENE_CLIP_RESET:
+		return rd_reset_clip(conn);
+	case SCENE_PRESENT:
+		return ctl_present(ctl);
+	default:
+		return exec_draw(ctl, c);
+	}
+}
+
+/* Carry out one command; only fatal errors are returned. */
+static int exec_cmd(struct ctl *ctl, const struct scene_cmd *c, const char *file,
+		    unsigned line)
+{
+	int ret = ctl_connect(ctl);
+
+	if (ret < 0)
+		return ret;
+	if (c->op == SCENE_SYNC)
+		ret = ctl_sync(ctl);
+	else
+		ret = exec_state(ctl, c);
+	if (ret == -E2BIG) {
+		fprintf(stderr, "%s:%u: too big for one request\n", file ? file : "argument", line);
+		ctl->status = 1;
+		return 0;
+	}
+	if (ret < 0)
+		return ret;
+	return remember(ctl, file, line);
+}
+
+static int run_stream(struct ctl *ctl, FILE *f, const char *name)
+{
+	char why[SCENE_WHY_MAX];
+	struct scene_cmd cmd;
+	char *line = NULL;
+	size_t cap = 0;
+	unsigned lineno = 0;
+	int ret = 0;
+
+	while (ret >= 0 && getline(&line, &cap, f) >= 0) {
+		lineno++;
+		ret = scene_parse_line(line, &cmd, why);
+		if (ret == -EINVAL)
+			fprintf(stderr, "%s:%u: %s\n", name, lineno, why);
+		if (ret <= 0)
+			continue;
+		ret = exec_cmd(ctl, &cmd, name, lineno);
+		scene_cmd_finish(&cmd);
+	}
+	free(line);
+	if (ret == -EINVAL)
+		return 1;
+	return ret < 0 ? ret : 0;
+}
+
+/* 0, 1 for a parse error (reported), or a negative errno. */
+static int run_file(struct ctl *ctl, const char *path)
+{
+	FILE *f = strcmp(path, "-") ? fopen(path, "r") : stdin;
+	int ret;
+
+	if (!f) {
+		fprintf(stderr, "rasterctl: %s: %s\n", path, strerror(errno));
+		return 1;
+	}
+	ret = run_stream(ctl, f, f == stdin ? "<stdin>" : path);
+	if (f != stdin)
+		fclose(f);
+	return ret;
+}
+
+static const char *format_name(uint32_t format)
+{
+	static const char *const names[] = {
+		[RD_FORMAT_XRGB8888] = "XRGB8888", [RD_FORMAT_ARGB8888] = "ARGB8888",
+		[RD_FORMAT_RGB565] = "RGB565", [RD_FORMAT_RGB888] = "RGB888",
+		[RD_FORMAT_XBGR8888] = "XBGR8888", [RD_FORMAT_BGR565] = "BGR565",
+	};
+
+	if (format < sizeof(names) / sizeof(names[0]) && names[format])
+		return names[format];
+	return "unknown";
+}
+
+static int show_info(struct ctl *ctl)
+{
+	const struct rd_info *i;
+	int ret = ctl_connect(ctl);
+
+	if (ret < 0)
+		return ret;
+	i = rd_info(ctl->conn);
+	printf("display   %ux%u %s\n", i->width, i->height, format_name(i->format));
+	printf("protocol  %u\n", i->version);
+	printf("caps     %s%s\n", i->caps & RD_CAPS_LAYERS ? " layers" : "",
+	       i->caps & RD_CAPS_SNAPSHOT ? " snapshot" : "");
+	printf("limits    %u bytes per message, %u points, %u contours,\n"
+	       "          %u clients, %u bytes per client\n", i->max_message,
+	       i->max_points, i->max_contours, i->max_clients, i->max_client_memory);
+	return 0;
+}
+
+static int save_snapshot(struct ctl *ctl, const char *path)
+{
+	const struct rd_info *i;
+	uint32_t *px;
+	int ret = ctl_connect(ctl);
+
+	if (ret == 0 && ctl->drawn)
+		ret = ctl_present(ctl);
+	/* a frame that never reaches the screen (nothing changed) must not stop us */
+	if (ret == 0 && ctl->frame)
+		ret = rd_wait_presented(ctl->conn, (uint32_t)ctl->frame, PRESENT_WAIT_MS);
+	if (ret < 0 && ret != -ETIMEDOUT)
+		return ret;
+	i = rd_info(ctl->conn);
+	px = malloc((size_t)i->width * i->height * sizeof(*px) + 1);
+	if (!px)
+		return -ENOMEM;
+	ret = rd_snapshot(ctl->conn, 0, 0, 0, 0, px);
+	if (ret == 0)
+		ret = pngout_write(path, px, i->width, i->height);
+	free(px);
+	if (ret < 0)
+		fprintf(stderr, "rasterctl: snapshot %s: %s\n", path, strerror(-ret));
+	return ret < 0 ? 1 : 0;
+}
+
+static bool is_command(const char *w)
+{
+	return scene_is_command(w) || !strcmp(w, "info") || !strcmp(w, "run") ||
+	       !strcmp(w, "snapshot");
+}
+
+/* A command that takes exactly one argument. */
+static int run_one_arg(struct ctl *ctl, char **argv, int n)
+{
+	if (n != 2) {
+		fprintf(stderr, "rasterctl: %s takes one argument\n", argv[0]);
+		return 1;
+	}
+	if (!strcmp(argv[0], "run"))
+		return run_file(ctl, argv[1]);
+	return save_snapshot(ctl, argv[1]);
+}
+
+/* Run the command in argv[0 .. n-1] found at argument position pos. */
+static int run_command(struct ctl *ctl, char **argv, int n, unsigned pos)
+{
+	char why[SCENE_WHY_MAX];
+	struct scene_cmd cmd;
+	int ret;
+
+	if (!strcmp(argv[0], "info") && n > 1) {
+		fputs("rasterctl: info takes no argument\n", stderr);
+		return 1;
+	}
+	if (!strcmp(argv[0], "info"))
+		return show_info(ctl);
+	if (!strcmp(argv[0], "run") || !strcmp(argv[0], "snapshot"))
+		return run_one_arg(ctl, argv, n);
+	ret = scene_parse_words((const char *const *)argv, (size_t)n, &cmd, why);
+	if (ret == -EINVAL) {
+		fprintf(stderr, "rasterctl: %s: %s\n", argv[0], why);
+		return 1;
+	}
+	if (ret < 0)
+		return ret;
+	ret = exec_cmd(ctl, &cmd, NULL, pos);
+	scene_cmd_finish(&cmd);
+	return ret;
+}
+
+/* Present what is left, collect refusals, disconnect: the exit status. */
+static int finish(struct ctl *ctl, int ret)
+{
+	if (ctl->conn && ret == 0 && ctl->drawn)
+		ret = ctl_present(ctl);
+	if (ctl->conn && ret == 0)
+		ret = ctl_sync(ctl);
+	if (ret < 0)
+		fprintf(stderr, "rasterctl: %s\n", strerror(-ret));
+	rd_disconnect(ctl->conn);
+	free(ctl->origins);
+	return ret ? 1 : ctl->status;
+}
+
+int main(int argc, char **argv)
+{
+	struct ctl ctl = { 0 };
+	int i = 1, j, ret = 0;
+
+	if (argc > 1 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))) {
+		usage(stdout);
+		return 0;
+	}
+	if (argc > 2 && !strcmp(argv[1], "--socket")) {
+		ctl.socket = argv[2];
+		i = 3;
+	}
+	if (i >= argc || !is_command(argv[i])) {
+		if (i < argc)
+			fprintf(stderr, "rasterctl: unknown command '%s'\n", argv[i]);
+		usage(stderr);
+		return 2;
+	}
+	for (; ret == 0 && i < argc; i = j) {
+		for (j = i + 1; j < argc && !is_command(argv[j]); j++)
+			;
+		ret = run_command(&ctl, argv + i, j - i, (unsigned)i);
+	}
+	return finish(&ctl, ret);
+}

@@ -1,0 +1,416 @@
+// SPDX-License-Identifier: MIT
+/*
+ * The scene text format's parser (see scene.h and client/SCENE.md): words
+ * of a command to a struct scene_cmd, and a line to words.
+ */
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "proto.h"
+#include "scene.h"
+
+typedef int (*parse_fn)(const char *const *args, size_t n, struct scene_cmd *cmd,
+			char *why);
+
+static bool parse_float(const char *s, float *out)
+{
+	char *end;
+
+	*out = strtof(s, &end);
+	return *s && !*end && isfinite(*out);
+}
+
+/* Decimal, or hexadecimal after 0x: a leading zero does not mean octal. */
+static bool parse_long(const char *s, long long lo, long long hi, long long *out)
+{
+	bool hex = s[0] == '0' && (s[1] == 'x' || s[1] == 'X');
+	char *end;
+
+	errno = 0;
+	*out = strtoll(s, &end, hex ? 16 : 10);
+	return *s && !*end && !errno && *out >= lo && *out <= hi;
+}
+
+static bool parse_i32(const char *s, int32_t *out)
+{
+	long long v;
+
+	if (!parse_long(s, INT32_MIN, INT32_MAX, &v))
+		return false;
+	*out = (int32_t)v;
+	return true;
+}
+
+static bool parse_u32(const char *s, uint32_t *out)
+{
+	long long v;
+
+	if (!parse_long(s, 0, UINT32_MAX, &v))
+		return false;
+	*out = (uint32_t)v;
+	return true;
+}
+
+/* 0xRRGGBB (opaque) or 0xAARRGGBB. */
+static bool parse_color(const char *s, uint32_t *out)
+{
+	size_t len = strlen(s);
+
+	if (len != 8 && len != 10)
+		return false;
+	if (s[0] != '0' || (s[1] != 'x' && s[1] != 'X'))
+		return false;
+	for (size_t i = 2; i < len; i++)
+		if (!isxdigit((unsigned char)s[i]))
+			return false;
+	*out = (uint32_t)strtoul(s + 2, NULL, 16);
+	if (len == 8)
+		*out |= 0xff000000u;
+	return true;
+}
+
+static bool parse_name(const char *s, const char *const *names, unsigned n,
+		       unsigned *out)
+{
+	for (unsigned i = 0; i < n; i++) {
+		if (!strcmp(s, names[i])) {
+			*out = i;
+			return true;
+		}
+	}
+	return false;
+}
+
+__attribute__((format(printf, 2, 3)))
+static int problem(char *why, const char *fmt, ...)
+{
+	va_list ap;
+
+	va_start(ap, fmt);
+	vsnprintf(why, SCENE_WHY_MAX, fmt, ap);
+	va_end(ap);
+	return -EINVAL;
+}
+
+static int expect_args(size_t n, size_t lo, size_t hi, char *why)
+{
+	if (n >= lo && n <= hi)
+		return 0;
+	if (lo == hi)
+		return problem(why, "expected %zu arguments, got %zu", lo, n);
+	return problem(why, "expected %zu to %zu arguments, got %zu", lo, hi, n);
+}
+
+static int parse_floats(const char *const *args, size_t n, float *v, char *why)
+{
+	for (size_t i = 0; i < n; i++)
+		if (!parse_float(args[i], &v[i]))
+			return problem(why, "not a finite number: '%.40s'", args[i]);
+	return 0;
+}
+
+static int parse_color_cmd(const char *const *args, size_t n, struct scene_cmd *cmd,
+			   char *why)
+{
+	if (expect_args(n, 1, 1, why))
+		return -EINVAL;
+	if (!parse_color(args[0], &cmd->u.argb))
+		return problem(why, "not a colour (0xRRGGBB or 0xAARRGGBB): '%.40s'", args[0]);
+	return 0;
+}
+
+static const char *const aa_names[] = {
+	"none", "exact", "grid2", "grid4", "grid8", "grid16", "jitter",
+	"stochastic", "adaptive",
+};
+
+static int parse_aa(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
+{
+	unsigned mode;
+
+	if (expect_args(n, 1, 2, why))
+		return -EINVAL;
+	if (!parse_name(args[0], aa_names, sizeof(aa_names) / sizeof(aa_names[0]), &mode))
+		return problem(why, "unknown antialiasing mode '%.40s'", args[0]);
+	cmd->u.aa.mode = (enum rd_aa)mode;
+	cmd->u.aa.seed = 0;
+	if (n == 2 && !parse_u32(args[1], &cmd->u.aa.seed))
+		return problem(why, "seed is not a 32-bit unsigned number: '%.40s'", args[1]);
+	return 0;
+}
+
+static const char *const cap_names[] = { "butt", "round", "square" };
+static const char *const join_names[] = { "miter", "round", "bevel" };
+
+static int parse_stroke(const char *const *args, size_t n, struct scene_cmd *cmd,
+			char *why)
+{
+	unsigned cap = RD_CAP_BUTT, join = RD_JOIN_MITER;
+
+	if (expect_args(n, 1, 4, why))
+		return -EINVAL;
+	if (!parse_float(args[0], &cmd->u.stroke.width))
+		return problem(why, "width is not a finite number: '%.40s'", args[0]);
+	if (n > 1 && !parse_name(args[1], cap_names, 3, &cap))
+		return problem(why, "unknown cap '%.40s' (butt, round, square)", args[1]);
+	if (n > 2 && !parse_name(args[2], join_names, 3, &join))
+		return problem(why, "unknown join '%.40s' (miter, round, bevel)", args[2]);
+	cmd->u.stroke.cap = (enum rd_cap)cap;
+	cmd->u.stroke.join = (enum rd_join)join;
+	cmd->u.stroke.miter_limit = 4;
+	if (n > 3 && !parse_float(args[3], &cmd->u.stroke.miter_limit))
+		return problem(why, "miter limit is not a finite number: '%.40s'", args[3]);
+	return 0;
+}
+
+static const char *const rule_names[] = { "nonzero", "even-odd" };
+
+static int parse_fill_rule(const char *const *args, size_t n, struct scene_cmd *cmd,
+			   char *why)
+{
+	unsigned rule;
+
+	if (expect_args(n, 1, 1, why))
+		return -EINVAL;
+	if (!parse_name(args[0], rule_names, 2, &rule))
+		return problem(why, "unknown fill rule '%.40s' (nonzero, even-odd)", args[0]);
+	cmd->u.rule = (enum rd_fill_rule)rule;
+	return 0;
+}
+
+static int parse_clip(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
+{
+	if (n == 1 && !strcmp(args[0], "reset")) {
+		cmd->op = SCENE_CLIP_RESET;
+		return 0;
+	}
+	if (expect_args(n, 4, 4, why))
+		return -EINVAL;
+	if (!parse_i32(args[0], &cmd->u.clip.x) || !parse_i32(args[1], &cmd->u.clip.y))
+		return problem(why, "clip position is not two 32-bit integers");
+	if (!parse_u32(args[2], &cmd->u.clip.w) || !parse_u32(args[3], &cmd->u.clip.h))
+		return problem(why, "clip size is not two 32-bit unsigned integers");
+	return 0;
+}
+
+static int parse_four(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
+{
+	if (expect_args(n, 4, 4, why))
+		return -EINVAL;
+	return parse_floats(args, 4, cmd->u.v, why);
+}
+
+/* Points from n words, appended to cmd->pts; n must be even and non-zero. */
+static int parse_points(const char *const *args, size_t n, struct scene_cmd *cmd,
+			char *why)
+{
+	struct rd_point *p;
+
+	if (n == 0 || n % 2)
+		return problem(why, "points need an even, non-zero count of numbers");
+	if (n / 2 > PROTO_MAX_POINTS - cmd->npts)
+		return problem(why, "more than 65536 points");
+	p = realloc(cmd->pts, (cmd->npts + n / 2) * sizeof(*p));
+	if (!p)
+		return -ENOMEM;
+	cmd->pts = p;
+	for (size_t i = 0; i < n; i += 2) {
+		if (!parse_float(args[i], &p[cmd->npts].x) ||
+		    !parse_float(args[i + 1], &p[cmd->npts].y))
+			return problem(why, "not a finite number in '%.40s ...'", args[i]);
+		cmd->npts++;
+	}
+	return 0;
+}
+
+static int parse_polyline(const char *const *args, size_t n, struct scene_cmd *cmd,
+			  char *why)
+{
+	cmd->u.closed = n > 0 && !strcmp(args[0], "closed");
+	if (cmd->u.closed)
+		return parse_points(args + 1, n - 1, cmd, why);
+	return parse_points(args, n, cmd, why);
+}
+
+static int add_contour(struct scene_cmd *cmd, uint32_t count)
+{
+	uint32_t *c = realloc(cmd->counts, (cmd->ncontours + 1) * sizeof(*c));
+
+	if (!c)
+		return -ENOMEM;
+	cmd->counts = c;
+	c[cmd->ncontours++] = count;
+	return 0;
+}
+
+/* Contours separated by "|" words. */
+static int parse_polygon(const char *const *args, size_t n, struct scene_cmd *cmd,
+			 char *why)
+{
+	size_t start = 0;
+	uint32_t before;
+	int ret;
+
+	for (size_t i = 0; i <= n; i++) {
+		if (i < n && strcmp(args[i], "|"))
+			continue;
+		if (cmd->ncontours == PROTO_MAX_CONTOURS)
+			return problem(why, "more than 4096 contours");
+		before = cmd->npts;
+		ret = parse_points(args + start, i - start, cmd, why);
+		if (ret < 0)
+			return ret;
+		ret = add_contour(cmd, cmd->npts - before);
+		if (ret < 0)
+			return ret;
+		start = i + 1;
+	}
+	return 0;
+}
+
+static int parse_layer(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
+{
+	if (expect_args(n, 5, 6, why))
+		return -EINVAL;
+	if (!parse_i32(args[0], &cmd->u.layer.x) || !parse_i32(args[1], &cmd->u.layer.y))
+		return problem(why, "layer position is not two 32-bit integers");
+	if (!parse_u32(args[2], &cmd->u.layer.w) || !parse_u32(args[3], &cmd->u.layer.h))
+		return problem(why, "layer size is not two 32-bit unsigned integers");
+	if (!parse_i32(args[4], &cmd->u.layer.z))
+		return problem(why, "layer z is not a 32-bit integer: '%.40s'", args[4]);
+	cmd->u.layer.visible = n < 6 || !strcmp(args[5], "visible");
+	if (n == 6 && !cmd->u.layer.visible && strcmp(args[5], "hidden"))
+		return problem(why, "expected visible or hidden, got '%.40s'", args[5]);
+	return 0;
+}
+
+static int parse_nothing(const char *const *args, size_t n, struct scene_cmd *cmd,
+			 char *why)
+{
+	(void)args;
+	(void)cmd;
+	return expect_args(n, 0, 0, why);
+}
+
+static const struct {
+	const char *name;
+	enum scene_op op;
+	parse_fn parse;
+} commands[] = {
+	{ "color", SCENE_COLOR, parse_color_cmd },
+	{ "aa", SCENE_AA, parse_aa },
+	{ "stroke", SCENE_STROKE, parse_stroke },
+	{ "fill-rule", SCENE_FILL_RULE, parse_fill_rule },
+	{ "clip", SCENE_CLIP, parse_clip },
+	{ "clear", SCENE_CLEAR, parse_color_cmd },
+	{ "line", SCENE_LINE, parse_four },
+	{ "polyline", SCENE_POLYLINE, parse_polyline },
+	{ "polygon", SCENE_POLYGON, parse_polygon },
+	{ "poly", SCENE_POLYGON, parse_polygon },
+	{ "rect", SCENE_RECT, parse_four },
+	{ "layer", SCENE_LAYER, parse_layer },
+	{ "present", SCENE_PRESENT, parse_nothing },
+	{ "sync", SCENE_SYNC, parse_nothing },
+};
+
+#define NCOMMANDS (sizeof(commands) / sizeof(commands[0]))
+
+static int find_command(const char *word)
+{
+	for (size_t i = 0; i < NCOMMANDS; i++)
+		if (!strcmp(word, commands[i].name))
+			return (int)i;
+	return -1;
+}
+
+bool scene_is_command(const char *word)
+{
+	return find_command(word) >= 0;
+}
+
+void scene_cmd_finish(struct scene_cmd *cmd)
+{
+	free(cmd->pts);
+	free(cmd->counts);
+	cmd->pts = NULL;
+	cmd->counts = NULL;
+	cmd->npts = 0;
+	cmd->ncontours = 0;
+}
+
+int scene_parse_words(const char *const *words, size_t n, struct scene_cmd *cmd,
+		      char why[SCENE_WHY_MAX])
+{
+	int k = n ? find_command(words[0]) : -1;
+	int ret;
+
+	memset(cmd, 0, sizeof(*cmd));
+	if (k < 0)
+		return problem(why, "unknown command '%.40s'", n ? words[0] : "");
+	cmd->op = commands[k].op;
+	ret = commands[k].parse(words + 1, n - 1, cmd, why);
+	if (ret < 0)
+		scene_cmd_finish(cmd);
+	return ret;
+}
+
+/* Split line into words in place; '|' is a word of its own. */
+static int split_words(char *line, const char ***words, size_t *n)
+{
+	static const char *const bar = "|";
+	const char **w = NULL, **nw;
+	size_t cap = 0;
+	char *s = line;
+
+	*n = 0;
+	while (*s) {
+		if (isspace((unsigned char)*s)) {
+			*s++ = '\0';
+			continue;
+		}
+		if (*n == cap) {
+			cap = cap ? cap * 2 : 16;
+			nw = realloc(w, cap * sizeof(*w));
+			if (!nw) {
+				free(w);
+				return -ENOMEM;
+			}
+			w = nw;
+		}
+		w[(*n)++] = *s == '|' ? bar : s;
+		if (*s == '|') {
+			*s++ = '\0';
+			continue;
+		}
+		while (*s && !isspace((unsigned char)*s) && *s != '|')
+			s++;
+	}
+	*words = w;
+	return 0;
+}
+
+int scene_parse_line(char *line, struct scene_cmd *cmd, char why[SCENE_WHY_MAX])
+{
+	const char **words;
+	char *hash = strchr(line, '#');
+	size_t n;
+	int ret;
+
+	if (hash)
+		*hash = '\0';
+	ret = split_words(line, &words, &n);
+	if (ret < 0)
+		return ret;
+	if (n == 0) {
+		free(words);
+		return 0;
+	}
+	ret = scene_parse_words(words, n, cmd, why);
+	free(words);
+	return ret < 0 ? ret : 1;
+}

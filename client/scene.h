@@ -1,0 +1,91 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The scene text format of rasterctl (client/SCENE.md): one command per
+ * line in the protocol's vocabulary, '#' starts a comment. Parsing only;
+ * rasterctl carries the commands out. Pure: no I/O.
+ */
+#ifndef SCENE_H
+#define SCENE_H
+
+#include <stdbool.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "rasterd.h"
+
+enum scene_op {
+	SCENE_COLOR,
+	SCENE_AA,
+	SCENE_STROKE,
+	SCENE_FILL_RULE,
+	SCENE_CLIP,
+	SCENE_CLIP_RESET,
+	SCENE_CLEAR,
+	SCENE_LINE,
+	SCENE_POLYLINE,
+	SCENE_POLYGON,
+	SCENE_RECT,
+	SCENE_LAYER,
+	SCENE_PRESENT,
+	SCENE_SYNC,
+};
+
+/* One parsed command. pts and counts are owned; free with scene_cmd_finish(). */
+struct scene_cmd {
+	enum scene_op op;
+	union {
+		uint32_t argb;				/* color, clear */
+		struct {
+			enum rd_aa mode;
+			uint32_t seed;
+		} aa;
+		struct {
+			float width;
+			enum rd_cap cap;
+			enum rd_join join;
+			float miter_limit;
+		} stroke;
+		enum rd_fill_rule rule;
+		struct {
+			int32_t x, y;
+			uint32_t w, h;
+		} clip;
+		float v[4];				/* line x0 y0 x1 y1, rect x y w h */
+		struct {
+			int32_t x, y;
+			uint32_t w, h;
+			int32_t z;
+			bool visible;
+		} layer;
+		bool closed;				/* polyline */
+	} u;
+	struct rd_point *pts;		/* polyline, polygon */
+	uint32_t npts;
+	uint32_t *counts;		/* polygon: points per contour */
+	uint32_t ncontours;
+};
+
+/* Longest problem description written by the parser, NUL included. */
+#define SCENE_WHY_MAX 96
+
+/*
+ * Parse one command given as words (words[0] is its name, "poly" being
+ * accepted for "polygon"). Returns 0 and fills cmd, -EINVAL with the problem
+ * in why, or -ENOMEM.
+ */
+int scene_parse_words(const char *const *words, size_t n, struct scene_cmd *cmd,
+		      char why[SCENE_WHY_MAX]);
+
+/*
+ * Parse one line of a scene file; line is modified. Returns 1 for a command,
+ * 0 for a blank or comment line, or a negative errno as scene_parse_words().
+ */
+int scene_parse_line(char *line, struct scene_cmd *cmd, char why[SCENE_WHY_MAX]);
+
+/* Whether word names a scene command. */
+bool scene_is_command(const char *word);
+
+/* Free what a successful parse allocated. */
+void scene_cmd_finish(struct scene_cmd *cmd);
+
+#endif
