@@ -1,0 +1,28 @@
+# SPDX-License-Identifier: MIT
+# The VM suite (make check-vm, as root): real kernel display drivers in a
+# QEMU/TCG guest booted from an initramfs with a Debian 6.12 kernel. Also
+# the host-side unit test of the fbdev format logic, which joins make check.
+VM_DIR    := $(B)/vm
+VM_OBJ    := $(addprefix $(B)/daemon/,backend.o backends/mem.o backends/drm.o \
+		backends/fbdev.o backends/fbdev_format.o convert.o damage.o log.o)
+VM_TOOLS  := $(VM_DIR)/probe $(VM_DIR)/present
+
+$(B)/tests/test_fbdev_format: $(B)/daemon/backends/fbdev_format.o $(B)/daemon/convert.o
+
+# Static, so it runs before anything else of the project is in the guest.
+$(VM_DIR)/probe: vm/probe.c
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -static -o $@ $<
+
+$(VM_DIR)/present: $(B)/vm/present.o $(VM_OBJ) $(PROTO_LIB)
+	$(CC) $(LDFLAGS) -o $@ $^ $(DAEMON_LIBS)
+
+$(B)/vm/present.o: CPPFLAGS += $(DAEMON_CPPFLAGS)
+
+.PHONY: check-vm
+CI_SUITES += check-vm
+check-vm: $(VM_TOOLS) $(B)/rasterd $(B)/rasterctl
+	@.ci/deps vm
+	@kver=$$(vm/kernel.sh $(VM_DIR)) && \
+	vm/initramfs.sh $(VM_DIR)/initrd.cpio.gz $$kver $(VM_TOOLS) $(B)/rasterd $(B)/rasterctl && \
+	python3 vm/check.py $(B) $(VM_DIR)/vmlinux-$$kver $(VM_DIR)/initrd.cpio.gz
