@@ -330,6 +330,8 @@ int server_run(struct server *s)
 		for (int i = 0; i < n; i++)
 			handle_event(s, &ev[i]);
 		busy = process_all(s);
+		/* Closed layers leave their damage before the frame is composed. */
+		reap(s);
 		busy |= present_frame(s);
 		flush_all(s);
 		reap(s);

@@ -33,12 +33,17 @@ static int connect_to(const char *path)
 
 static void exec_daemon(const struct daemon *d, const char *mem_args, const char *const *extra)
 {
-	char backend[256];
-	const char *argv[32];
+	char backend[256], wrapper[256];
+	const char *argv[48];
 	int n = 0;
+	const char *w = getenv("RASTERD_WRAPPER");
 
 	snprintf(backend, sizeof(backend), "mem%s%s", mem_args && *mem_args ? ":" : "",
 		 mem_args ? mem_args : "");
+	snprintf(wrapper, sizeof(wrapper), "%s", w ? w : "");
+	for (char *save = NULL, *t = strtok_r(wrapper, " ", &save); t && n < 16;
+	     t = strtok_r(NULL, " ", &save))
+		argv[n++] = t;
 	argv[n++] = RASTERD_BIN;
 	argv[n++] = "--backend";
 	argv[n++] = backend;
@@ -48,10 +53,10 @@ static void exec_daemon(const struct daemon *d, const char *mem_args, const char
 	argv[n++] = d->socket;
 	argv[n++] = "--log-level";
 	argv[n++] = "error";
-	for (int i = 0; extra && extra[i] && n < 31; i++)
+	for (int i = 0; extra && extra[i] && n < 47; i++)
 		argv[n++] = extra[i];
 	argv[n] = NULL;
-	execv(RASTERD_BIN, (char *const *)argv);
+	execvp(argv[0], (char *const *)argv);
 	_exit(127);
 }
 
@@ -67,7 +72,7 @@ int daemon_start(struct daemon *d, const char *mem_args, const char *const *extr
 		return -1;
 	if (d->pid == 0)
 		exec_daemon(d, mem_args, extra);
-	for (int i = 0; i < 500; i++) {
+	for (int i = 0; i < 2000; i++) {
 		int fd = connect_to(d->socket);
 
 		if (fd >= 0) {
@@ -81,7 +86,22 @@ int daemon_start(struct daemon *d, const char *mem_args, const char *const *extr
 	return -1;
 }
 
-static void remove_dir(struct daemon *d)
+int daemon_signal_wait(struct daemon *d, int sig)
+{
+	int status = 0;
+
+	kill(d->pid, sig);
+	for (int i = 0; i < 2000; i++) {
+		if (waitpid(d->pid, &status, WNOHANG) == d->pid)
+			return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+		usleep(10000);
+	}
+	kill(d->pid, SIGKILL);
+	waitpid(d->pid, NULL, 0);
+	return -1;
+}
+
+void daemon_cleanup(struct daemon *d)
 {
 	unlink(d->socket);
 	unlink(d->mem);
@@ -90,21 +110,9 @@ static void remove_dir(struct daemon *d)
 
 int daemon_stop(struct daemon *d)
 {
-	int status = 0, ret = -1;
+	int ret = daemon_signal_wait(d, SIGTERM);
 
-	kill(d->pid, SIGTERM);
-	for (int i = 0; i < 500; i++) {
-		if (waitpid(d->pid, &status, WNOHANG) == d->pid) {
-			ret = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-			break;
-		}
-		usleep(10000);
-	}
-	if (ret == -1 && waitpid(d->pid, NULL, WNOHANG) == 0) {
-		kill(d->pid, SIGKILL);
-		waitpid(d->pid, NULL, 0);
-	}
-	remove_dir(d);
+	daemon_cleanup(d);
 	return ret;
 }
 

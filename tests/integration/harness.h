@@ -21,9 +21,20 @@ struct daemon {
 	char mem[128];
 };
 
-/* Start rasterd with "--backend mem:ARGS" plus extra (NULL-terminated, may be NULL); 0 or -1. */
+/*
+ * Start rasterd with "--backend mem:ARGS" plus extra (NULL-terminated, may
+ * be NULL) and wait until it accepts connections; 0 or -1. The daemon runs
+ * under $RASTERD_WRAPPER when set (e.g. "valgrind --error-exitcode=9").
+ */
 int daemon_start(struct daemon *d, const char *mem_args, const char *const *extra);
-/* SIGTERM it and wait: its exit status, or -1 when it did not exit cleanly. Removes the directory. */
+/*
+ * Send sig and wait up to 20 s: the exit status, or -1 when it was killed
+ * by a signal or did not exit (then it is SIGKILLed).
+ */
+int daemon_signal_wait(struct daemon *d, int sig);
+/* Remove the temporary directory and what the daemon left in it. */
+void daemon_cleanup(struct daemon *d);
+/* SIGTERM, wait and clean up: the exit status or -1. */
 int daemon_stop(struct daemon *d);
 
 /* A raw protocol connection; events are read into buf. */
