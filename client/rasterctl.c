@@ -53,6 +53,7 @@ static void usage(FILE *f)
 	      "$RASTERD_SOCKET, else " RD_DEFAULT_SOCKET ".\n", f);
 }
 
+/* 0, or 1 when connecting failed (reported). */
 static int ctl_connect(struct ctl *ctl)
 {
 	int ret;
@@ -60,10 +61,11 @@ static int ctl_connect(struct ctl *ctl)
 	if (ctl->conn)
 		return 0;
 	ret = rd_connect(ctl->socket, &ctl->conn);
-	if (ret < 0)
-		fprintf(stderr, "rasterctl: cannot connect to %s: %s\n",
-			ctl->socket ? ctl->socket : "the daemon", strerror(-ret));
-	return ret;
+	if (ret == 0)
+		return 0;
+	fprintf(stderr, "rasterctl: cannot connect to %s: %s\n",
+		ctl->socket ? ctl->socket : "the daemon", strerror(-ret));
+	return 1;
 }
 
 static int remember(struct ctl *ctl, const char *file, unsigned line)
@@ -172,13 +174,13 @@ static int exec_state(struct ctl *ctl, const struct scene_cmd *c)
 	}
 }
 
-/* Carry out one command; only fatal errors are returned. */
+/* Carry out one command: 0, 1 (reported) or a fatal error. */
 static int exec_cmd(struct ctl *ctl, const struct scene_cmd *c, const char *file,
 		    unsigned line)
 {
 	int ret = ctl_connect(ctl);
 
-	if (ret < 0)
+	if (ret)
 		return ret;
 	if (c->op == SCENE_SYNC)
 		ret = ctl_sync(ctl);
@@ -253,7 +255,7 @@ static int show_info(struct ctl *ctl)
 	const struct rd_info *i;
 	int ret = ctl_connect(ctl);
 
-	if (ret < 0)
+	if (ret)
 		return ret;
 	i = rd_info(ctl->conn);
 	printf("display   %ux%u %s\n", i->width, i->height, format_name(i->format));
@@ -272,7 +274,9 @@ static int save_snapshot(struct ctl *ctl, const char *path)
 	uint32_t *px;
 	int ret = ctl_connect(ctl);
 
-	if (ret == 0 && ctl->drawn)
+	if (ret)
+		return ret;
+	if (ctl->drawn)
 		ret = ctl_present(ctl);
 	/* a frame that never reaches the screen (nothing changed) must not stop us */
 	if (ret == 0 && ctl->frame)
