@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 #include <errno.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "ctx.h"
 #include "raster.h"
@@ -23,6 +24,16 @@ int raster_buf_reserve(struct raster_buf *b, size_t bytes)
 	return 0;
 }
 
+int raster_buf_reserve_zeroed(struct raster_buf *b, size_t bytes)
+{
+	size_t old = b->size;
+	int err = raster_buf_reserve(b, bytes);
+
+	if (!err && b->size != old)
+		memset(b->data, 0, b->size);
+	return err;
+}
+
 struct raster_ctx *raster_ctx_create(void)
 {
 	return calloc(1, sizeof(struct raster_ctx));
@@ -42,7 +53,12 @@ void raster_ctx_destroy(struct raster_ctx *ctx)
 	buf_finish(&ctx->edges);
 	buf_finish(&ctx->cells);
 	buf_finish(&ctx->scan);
+	buf_finish(&ctx->ring);
+	buf_finish(&ctx->ring_counts);
+	buf_finish(&ctx->order);
+	buf_finish(&ctx->bits);
 	buf_finish(&ctx->outline);
 	buf_finish(&ctx->contours);
+	buf_finish(&ctx->path);
 	free(ctx);
 }

@@ -14,11 +14,15 @@ struct raster_buf {
 /* Make b hold at least bytes; keeps contents. 0 or -ENOMEM (b unchanged). */
 int raster_buf_reserve(struct raster_buf *b, size_t bytes);
 
+/* Like raster_buf_reserve for a buffer its users keep all zero between calls. */
+int raster_buf_reserve_zeroed(struct raster_buf *b, size_t bytes);
+
 struct raster_ctx {
-	/* used by the polygon fill */
+	/* used by the polygon fill; cells, bits and scan are kept all zero */
 	struct raster_buf edges, cells, scan;
-	/* used by the stroker */
-	struct raster_buf outline, contours;
+	struct raster_buf ring, ring_counts, order, bits;
+	/* used by the stroker: the outline's points and counts, the deduplicated path */
+	struct raster_buf outline, contours, path;
 };
 
 #endif

@@ -1,0 +1,56 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * SRC_OVER of a solid colour onto premultiplied ARGB32 pixels, as inline
+ * helpers for the fill loops. Colours here are already premultiplied.
+ */
+#ifndef RASTER_BLEND_H
+#define RASTER_BLEND_H
+
+#include <stdint.h>
+
+/* Each byte of x times a / 255, correctly rounded for every input. */
+static inline uint32_t blend_mul(uint32_t x, uint32_t a)
+{
+	uint32_t rb = (x & 0x00ff00ffu) * a + 0x00800080u;
+	uint32_t ag = ((x >> 8) & 0x00ff00ffu) * a + 0x00800080u;
+
+	rb = ((rb + ((rb >> 8) & 0x00ff00ffu)) >> 8) & 0x00ff00ffu;
+	ag = (ag + ((ag >> 8) & 0x00ff00ffu)) & 0xff00ff00u;
+	return rb | ag;
+}
+
+/* 0xAARRGGBB with straight alpha to premultiplied. */
+static inline uint32_t blend_premultiply(uint32_t argb)
+{
+	return blend_mul(argb | 0xff000000u, argb >> 24);
+}
+
+/* SRC_OVER of src (premultiplied, coverage already applied) onto *d. */
+static inline void blend_pixel(uint32_t *d, uint32_t src)
+{
+	uint32_t ia = 255 - (src >> 24);
+
+	*d = ia ? src + blend_mul(*d, ia) : src;
+}
+
+/* SRC_OVER of src onto n pixels; an opaque src is a plain store. */
+static inline void blend_span(uint32_t *d, int32_t n, uint32_t src)
+{
+	uint32_t ia = 255 - (src >> 24);
+
+	if (!ia) {
+		for (int32_t i = 0; i < n; i++)
+			d[i] = src;
+		return;
+	}
+	for (int32_t i = 0; i < n; i++)
+		d[i] = src + blend_mul(d[i], ia);
+}
+
+/* src scaled by coverage cov (0 .. 255). */
+static inline uint32_t blend_cover(uint32_t src, uint32_t cov)
+{
+	return cov == 255 ? src : blend_mul(src, cov);
+}
+
+#endif

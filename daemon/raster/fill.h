@@ -1,0 +1,126 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Internal interfaces of the polygon fill. A fill runs in three steps:
+ *   polygon.c   validates the input and picks the path for style->aa;
+ *   clip.c      clamps the contours into the clip box in double precision
+ *               and converts them to closed rings in 24.8 fixed point;
+ *   fill_*.c    turn the rings into coverage and blend it onto the surface.
+ */
+#ifndef RASTER_FILL_H
+#define RASTER_FILL_H
+
+#include <math.h>
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "ctx.h"
+#include "raster.h"
+
+#define FIX_SHIFT 8
+#define FIX_ONE (1 << FIX_SHIFT)
+
+struct fix_point {
+	int32_t x, y;
+};
+
+/*
+ * A polygon clamped into box, in 24.8: ncontours closed rings of counts[i]
+ * points each (at least 3, never all collinear), no two consecutive points
+ * equal. Every point lies in box; min/max bound them all.
+ */
+struct rings {
+	const struct fix_point *pts;
+	const uint32_t *counts;
+	uint32_t ncontours, npts;
+	struct raster_rect box;
+	struct fix_point min, max;
+};
+
+/* Where and how the fill loops write. color is premultiplied. */
+struct paint {
+	struct raster_surface *s;
+	uint32_t color;
+	bool evenodd;
+};
+
+static inline uint32_t *paint_row(const struct paint *p, int32_t y)
+{
+	return p->s->pixels + (size_t)y * (size_t)p->s->stride;
+}
+
+/* Pixels to 24.8, rounded to nearest; v must be within the clip box. */
+static inline int32_t fix_round(double v)
+{
+	return (int32_t)lrint(v * FIX_ONE);
+}
+
+/* Whether winding number w is inside under the paint's rule. */
+static inline bool paint_inside(const struct paint *p, int32_t w)
+{
+	return p->evenodd ? (w & 1) : w != 0;
+}
+
+/* clip ∩ surface; the caller has checked the surface. */
+struct raster_rect surface_box(const struct raster_surface *s);
+
+/*
+ * Clamp the contours into box and convert them to rings stored in ctx.
+ * inside: every point is known to lie in box already (no clamping needed).
+ * 0 or -ENOMEM.
+ */
+int clip_rings(struct raster_ctx *ctx, const struct raster_point *pts,
+	       const uint32_t *counts, uint32_t ncontours,
+	       struct raster_rect box, bool inside, struct rings *out);
+
+/* Exact area coverage (fill_exact.c). 0 or -ENOMEM. */
+int fill_exact(struct raster_ctx *ctx, const struct rings *r, const struct paint *p);
+
+/* Pixel-centre sampling, edge table + active edge list (fill_aliased.c). */
+int fill_aliased(struct raster_ctx *ctx, const struct rings *r, const struct paint *p);
+
+/*
+ * Pixel-centre sampling of a single y-monotone ring (every convex polygon
+ * is one) by a left/right span walk; false (nothing drawn) for other rings.
+ */
+bool fill_convex(const struct rings *r, const struct paint *p);
+
+/* Supersampling for the grid, jitter, stochastic and adaptive modes. */
+int fill_super(struct raster_ctx *ctx, const struct rings *r, const struct paint *p,
+	       enum raster_aa aa, uint32_t seed);
+
+/*
+ * An edge sampled at pixel centres. Sample row r is y = r + 1/2; the edge
+ * covers rows row .. row_end - 1 (top inclusive, bottom exclusive). x is
+ * the first pixel whose centre is at or right of the crossing on the
+ * current row, so a span [x_left, x_right) applies the top-left rule.
+ */
+struct scan_edge {
+	int32_t row, row_end;
+	int32_t x, dir;		/* dir: +1 for a downward edge, -1 upward */
+	int64_t err, den;	/* x = (crossing numerator + err) / den */
+	int64_t step, step_err;	/* per row: x += step, err -= step_err */
+};
+
+/* Set up e for the segment a -> b; false when it covers no sample row. */
+bool scan_edge_init(struct scan_edge *e, struct fix_point a, struct fix_point b);
+
+/* Advance e to the next sample row. */
+static inline void scan_edge_step(struct scan_edge *e)
+{
+	e->x += (int32_t)e->step;
+	e->err -= e->step_err;
+	if (e->err < 0) {
+		e->err += e->den;
+		e->x++;
+	}
+}
+
+/*
+ * Stable counting sort of n records of size bytes by the int32_t at their
+ * start (a row in row0 .. row0 + nrows - 1). Writes record indices to
+ * order and nrows + 1 bucket starts to starts.
+ */
+void scan_order(uint32_t *order, uint32_t *starts, const void *recs, size_t size,
+		uint32_t n, int32_t row0, int32_t nrows);
+
+#endif

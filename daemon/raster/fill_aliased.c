@@ -1,0 +1,104 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Aliased fill of any rings: an edge table sorted by first sample row and an
+ * active edge list kept sorted by crossing. Each row's crossings are swept
+ * left to right accumulating the winding number, and runs that pass the
+ * fill rule become spans [left crossing, right crossing): with the crossing
+ * rounded up to the next pixel centre that is the top-left rule, so
+ * polygons sharing an edge set each pixel along it exactly once.
+ */
+#include <errno.h>
+
+#include "blend.h"
+#include "fill.h"
+
+/* Insertion sort by crossing: the order changes little from row to row. */
+static void sort_active(const struct scan_edge *e, uint32_t *act, uint32_t n)
+{
+	for (uint32_t i = 1; i < n; i++) {
+		uint32_t k = act[i], j = i;
+
+		for (; j > 0 && e[act[j - 1]].x > e[k].x; j--)
+			act[j] = act[j - 1];
+		act[j] = k;
+	}
+}
+
+static void sweep_row(const struct paint *p, const struct scan_edge *e,
+		      const uint32_t *act, uint32_t n, int32_t y)
+{
+	uint32_t *row = paint_row(p, y);
+	int32_t w = 0, x = 0;
+
+	for (uint32_t i = 0; i < n; i++) {
+		const struct scan_edge *a = &e[act[i]];
+
+		if (paint_inside(p, w) && a->x > x)
+			blend_span(row + x, a->x - x, p->color);
+		w += a->dir;
+		x = a->x;
+	}
+}
+
+/* Steps the active edges to row y + 1, dropping those that end. */
+static uint32_t step_active(struct scan_edge *e, uint32_t *act, uint32_t n, int32_t y)
+{
+	uint32_t keep = 0;
+
+	for (uint32_t i = 0; i < n; i++) {
+		if (e[act[i]].row_end <= y + 1)
+			continue;
+		scan_edge_step(&e[act[i]]);
+		act[keep++] = act[i];
+	}
+	return keep;
+}
+
+/* Builds the edges of all rings; returns how many cover a sample row. */
+static uint32_t build_edges(const struct rings *r, struct scan_edge *e)
+{
+	const struct fix_point *v = r->pts;
+	uint32_t n = 0;
+
+	for (uint32_t c = 0; c < r->ncontours; v += r->counts[c], c++) {
+		for (uint32_t i = 0; i < r->counts[c]; i++) {
+			uint32_t j = i + 1 < r->counts[c] ? i + 1 : 0;
+
+			n += scan_edge_init(&e[n], v[i], v[j]);
+		}
+	}
+	return n;
+}
+
+int fill_aliased(struct raster_ctx *ctx, const struct rings *r, const struct paint *p)
+{
+	if (raster_buf_reserve(&ctx->edges, (size_t)r->npts * sizeof(struct scan_edge)))
+		return -ENOMEM;
+
+	struct scan_edge *e = ctx->edges.data;
+	uint32_t n = build_edges(r, e);
+	int32_t row0 = INT32_MAX, row1 = INT32_MIN;
+
+	for (uint32_t i = 0; i < n; i++) {
+		row0 = e[i].row < row0 ? e[i].row : row0;
+		row1 = e[i].row_end > row1 ? e[i].row_end : row1;
+	}
+	if (!n)
+		return 0;
+	if (raster_buf_reserve(&ctx->order, (2 * (size_t)n + (size_t)(row1 - row0) + 1) *
+				sizeof(uint32_t)))
+		return -ENOMEM;
+
+	uint32_t *order = ctx->order.data, *act = order + n, *starts = act + n;
+	uint32_t na = 0;
+
+	scan_order(order, starts, e, sizeof(*e), n, row0, row1 - row0);
+	for (int32_t y = row0; y < row1; y++) {
+		for (uint32_t k = starts[y - row0]; k < starts[y - row0 + 1]; k++)
+			act[na++] = order[k];
+		sort_active(e, act, na);
+		sweep_row(p, e, act, na, y);
+		na = step_active(e, act, na, y);
+	}
+	return 0;
+}

@@ -1,0 +1,82 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Aliased fill of y-monotone rings by a left/right span walk, without an
+ * edge table or any sorting. A ring whose edges change vertical direction
+ * exactly twice consists of two chains from its top to its bottom; every
+ * convex polygon is one. Each sample row then crosses exactly one edge of
+ * each chain, and the pixels between the two crossings have winding number
+ * +-1, inside under both fill rules. The crossings come from the same
+ * scan_edge as in the edge-table path, so both paths set the same pixels.
+ */
+#include "blend.h"
+#include "fill.h"
+
+/* One chain: from the top vertex, walking the ring forwards or backwards. */
+struct chain {
+	const struct fix_point *v;
+	uint32_t n, at, back;
+	struct scan_edge e;
+};
+
+/* Moves to the chain's next edge with a sample row; false at its bottom. */
+static bool chain_next(struct chain *c)
+{
+	for (uint32_t k = 0; k < c->n; k++) {
+		uint32_t from = c->at;
+
+		c->at = c->back ? (c->at ? c->at - 1 : c->n - 1) : (c->at + 1) % c->n;
+		if (c->v[c->at].y < c->v[from].y)
+			return false;
+		if (scan_edge_init(&c->e, c->v[from], c->v[c->at]))
+			return true;
+	}
+	return false;
+}
+
+/* True when the ring changes vertical direction exactly twice; *top gets its top vertex. */
+static bool ring_monotone(const struct fix_point *v, uint32_t n, uint32_t *top)
+{
+	int changes = 0, first = 0, last = 0;
+
+	*top = 0;
+	for (uint32_t i = 0; i < n; i++) {
+		int32_t dy = v[i + 1 < n ? i + 1 : 0].y - v[i].y;
+
+		if (v[i].y < v[*top].y)
+			*top = i;
+		if (!dy)
+			continue;
+		int s = dy > 0 ? 1 : -1;
+
+		changes += first && s != last;
+		first = first ? first : s;
+		last = s;
+	}
+	return changes + (first != last) == 2;
+}
+
+bool fill_convex(const struct rings *r, const struct paint *p)
+{
+	uint32_t top;
+
+	if (r->ncontours != 1 || !ring_monotone(r->pts, r->npts, &top))
+		return false;
+
+	struct chain a = { .v = r->pts, .n = r->npts, .at = top, .back = 0 };
+	struct chain b = { .v = r->pts, .n = r->npts, .at = top, .back = 1 };
+
+	if (!chain_next(&a) || !chain_next(&b))
+		return true;
+	for (int32_t y = a.e.row;; y++) {
+		if ((a.e.row_end <= y && !chain_next(&a)) ||
+		    (b.e.row_end <= y && !chain_next(&b)))
+			return true;
+
+		int32_t x0 = a.e.x < b.e.x ? a.e.x : b.e.x;
+		int32_t x1 = a.e.x < b.e.x ? b.e.x : a.e.x;
+
+		blend_span(paint_row(p, y) + x0, x1 - x0, p->color);
+		scan_edge_step(&a.e);
+		scan_edge_step(&b.e);
+	}
+}

@@ -1,0 +1,145 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * raster_fill_polygon and raster_fill_rect: validation of every input before
+ * anything is drawn, then the path that the style and the shape need.
+ */
+#include <errno.h>
+#include <math.h>
+
+#include "blend.h"
+#include "fill.h"
+
+static int check_call(const struct raster_ctx *ctx, const struct raster_surface *s,
+		      const struct raster_style *style)
+{
+	if (!ctx || !style || (unsigned)style->aa >= RASTER_AA_COUNT ||
+	    (unsigned)style->rule >= RASTER_FILL_COUNT)
+		return -EINVAL;
+	return raster_surface_check(s);
+}
+
+/* -EINVAL unless every point is finite; *inside tells whether all lie in box. */
+static int check_points(const struct raster_point *pts, size_t n,
+			struct raster_rect box, bool *inside)
+{
+	double x0 = box.x0, y0 = box.y0, x1 = box.x1, y1 = box.y1;
+	bool in = true;
+
+	for (size_t i = 0; i < n; i++) {
+		double x = pts[i].x, y = pts[i].y;
+
+		if (!isfinite(x) || !isfinite(y))
+			return -EINVAL;
+		in = in && x >= x0 && x <= x1 && y >= y0 && y <= y1;
+	}
+	*inside = in;
+	return 0;
+}
+
+static int fill_rings(struct raster_ctx *ctx, const struct rings *r,
+		      const struct paint *p, const struct raster_style *style)
+{
+	switch (style->aa) {
+	case RASTER_AA_NONE:
+		if (fill_convex(r, p))
+			return 0;
+		return fill_aliased(ctx, r, p);
+	case RASTER_AA_EXACT:
+		return fill_exact(ctx, r, p);
+	default:
+		return fill_super(ctx, r, p, style->aa, style->seed);
+	}
+}
+
+int raster_fill_polygon(struct raster_ctx *ctx, struct raster_surface *s,
+			const struct raster_point *pts, const uint32_t *counts,
+			uint32_t ncontours, const struct raster_style *style)
+{
+	int err = check_call(ctx, s, style);
+	size_t total = 0;
+	bool inside;
+
+	if (err)
+		return err;
+	if (ncontours && !counts)
+		return -EINVAL;
+	for (uint32_t i = 0; i < ncontours; i++)
+		total += counts[i];
+	if (total && !pts)
+		return -EINVAL;
+
+	struct raster_rect box = surface_box(s);
+
+	err = check_points(pts, total, box, &inside);
+	if (err || box.x0 >= box.x1 || box.y0 >= box.y1 || !(style->color >> 24))
+		return err;
+
+	struct rings r;
+	struct paint p = {
+		.s = s,
+		.color = blend_premultiply(style->color),
+		.evenodd = style->rule == RASTER_FILL_EVEN_ODD,
+	};
+
+	err = clip_rings(ctx, pts, counts, ncontours, box, inside, &r);
+	if (err || !r.ncontours)
+		return err;
+	return fill_rings(ctx, &r, &p, style);
+}
+
+/* Pixels whose centre is at or right of the 24.8 edge x: the top-left rule. */
+static int32_t first_centre(double x)
+{
+	int32_t f = fix_round(x) - FIX_ONE / 2;
+
+	return f <= 0 ? -((-f) >> FIX_SHIFT) : ((f - 1) >> FIX_SHIFT) + 1;
+}
+
+static bool is_whole(double v)
+{
+	return v == floor(v);
+}
+
+/* SRC_OVER of the opaque-coverage pixel rectangle [x0, x1) x [y0, y1). */
+static void fill_pixels(struct raster_surface *s, int32_t x0, int32_t y0,
+			int32_t x1, int32_t y1, uint32_t color)
+{
+	uint32_t *row = s->pixels + (size_t)y0 * (size_t)s->stride;
+
+	for (int32_t y = y0; y < y1; y++, row += s->stride)
+		blend_span(row + x0, x1 - x0, color);
+}
+
+int raster_fill_rect(struct raster_ctx *ctx, struct raster_surface *s,
+		     double x, double y, double w, double h,
+		     const struct raster_style *style)
+{
+	int err = check_call(ctx, s, style);
+
+	if (err)
+		return err;
+	if (!isfinite(x) || !isfinite(y) || !isfinite(w) || !isfinite(h))
+		return -EINVAL;
+
+	struct raster_rect box = surface_box(s);
+	double x0 = fmax(fmin(x, x + w), box.x0), x1 = fmin(fmax(x, x + w), box.x1);
+	double y0 = fmax(fmin(y, y + h), box.y0), y1 = fmin(fmax(y, y + h), box.y1);
+	uint32_t color = blend_premultiply(style->color);
+
+	if (!(x0 < x1 && y0 < y1) || !color)
+		return 0;
+	if (style->aa == RASTER_AA_NONE) {
+		fill_pixels(s, first_centre(x0), first_centre(y0), first_centre(x1),
+			    first_centre(y1), color);
+		return 0;
+	}
+	if (is_whole(x0) && is_whole(x1) && is_whole(y0) && is_whole(y1)) {
+		fill_pixels(s, (int32_t)x0, (int32_t)y0, (int32_t)x1, (int32_t)y1, color);
+		return 0;
+	}
+
+	struct raster_point quad[4] = { { x0, y0 }, { x1, y0 }, { x1, y1 }, { x0, y1 } };
+	uint32_t four = 4;
+
+	return raster_fill_polygon(ctx, s, quad, &four, 1, style);
+}

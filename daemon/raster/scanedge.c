@@ -1,0 +1,79 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Edges sampled at pixel centres, shared by the aliased paths so that the
+ * edge table and the convex walk find exactly the same crossings.
+ */
+#include <string.h>
+
+#include "fill.h"
+
+/* ceil(n / d) for d > 0. */
+static int64_t ceil_div(int64_t n, int64_t d)
+{
+	int64_t q = n / d;
+
+	return q * d < n ? q + 1 : q;
+}
+
+/* floor(n / d) for d > 0. */
+static int64_t floor_div(int64_t n, int64_t d)
+{
+	int64_t q = n / d;
+
+	return q * d > n ? q - 1 : q;
+}
+
+/*
+ * On sample row r (y = 256 r + 128 in 24.8) the crossing is at x = N / dy
+ * with N = x0 dy + dx (y - y0). Pixel i is at or right of it when
+ * 256 i + 128 >= N / dy, so the first such pixel is ceil(M / D) with
+ * M = N - 128 dy and D = 256 dy; err = x D - M keeps the remainder for the
+ * step of 256 dx in M per row. All terms stay below 2^46.
+ */
+bool scan_edge_init(struct scan_edge *e, struct fix_point a, struct fix_point b)
+{
+	e->dir = 1;
+	if (a.y > b.y) {
+		struct fix_point t = a;
+
+		a = b, b = t;
+		e->dir = -1;
+	}
+	e->row = (int32_t)ceil_div(a.y - FIX_ONE / 2, FIX_ONE);
+	e->row_end = (int32_t)ceil_div(b.y - FIX_ONE / 2, FIX_ONE);
+	if (e->row >= e->row_end)
+		return false;
+
+	int64_t dx = b.x - a.x, dy = b.y - a.y;
+	int64_t y = (int64_t)e->row * FIX_ONE + FIX_ONE / 2;
+	int64_t m = a.x * dy + dx * (y - a.y) - FIX_ONE / 2 * dy;
+
+	e->den = FIX_ONE * dy;
+	e->x = (int32_t)ceil_div(m, e->den);
+	e->err = e->x * e->den - m;
+	e->step = floor_div(FIX_ONE * dx, e->den);
+	e->step_err = FIX_ONE * dx - e->step * e->den;
+	return true;
+}
+
+void scan_order(uint32_t *order, uint32_t *starts, const void *recs, size_t size,
+		uint32_t n, int32_t row0, int32_t nrows)
+{
+	const char *base = recs;
+	int32_t row;
+
+	memset(starts, 0, ((size_t)nrows + 1) * sizeof(*starts));
+	for (uint32_t i = 0; i < n; i++) {
+		memcpy(&row, base + i * size, sizeof(row));
+		starts[row - row0 + 1]++;
+	}
+	for (int32_t r = 0; r < nrows; r++)
+		starts[r + 1] += starts[r];
+	for (uint32_t i = 0; i < n; i++) {
+		memcpy(&row, base + i * size, sizeof(row));
+		order[starts[row - row0]++] = i;
+	}
+	for (int32_t r = nrows; r > 0; r--)
+		starts[r] = starts[r - 1];
+	starts[0] = 0;
+}

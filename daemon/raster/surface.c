@@ -1,0 +1,68 @@
+/* SPDX-License-Identifier: MIT */
+/* Surfaces: their validation, their drawable box, and SRC clears. */
+#include <errno.h>
+#include <string.h>
+
+#include "blend.h"
+#include "fill.h"
+
+int raster_surface_check(const struct raster_surface *s)
+{
+	if (!s || !s->pixels)
+		return -EINVAL;
+	if (s->width < 1 || s->width > RASTER_MAX_DIM ||
+	    s->height < 1 || s->height > RASTER_MAX_DIM || s->stride < s->width)
+		return -EINVAL;
+	return 0;
+}
+
+static struct raster_rect rect_meet(struct raster_rect a, struct raster_rect b)
+{
+	return (struct raster_rect){
+		a.x0 > b.x0 ? a.x0 : b.x0, a.y0 > b.y0 ? a.y0 : b.y0,
+		a.x1 < b.x1 ? a.x1 : b.x1, a.y1 < b.y1 ? a.y1 : b.y1,
+	};
+}
+
+struct raster_rect surface_box(const struct raster_surface *s)
+{
+	return rect_meet(s->clip, (struct raster_rect){ 0, 0, s->width, s->height });
+}
+
+/* n copies of v; memset when all four bytes are equal, as for 0 and ~0. */
+static void fill_words(uint32_t *d, size_t n, uint32_t v)
+{
+	if (v == (v & 0xffu) * 0x01010101u) {
+		memset(d, (int)(v & 0xffu), n * sizeof(*d));
+		return;
+	}
+	for (size_t i = 0; i < n; i++)
+		d[i] = v;
+}
+
+int raster_clear(struct raster_surface *s, const struct raster_rect *rect, uint32_t argb)
+{
+	int err = raster_surface_check(s);
+
+	if (err)
+		return err;
+
+	struct raster_rect r = surface_box(s);
+
+	if (rect)
+		r = rect_meet(r, *rect);
+	if (r.x0 >= r.x1 || r.y0 >= r.y1)
+		return 0;
+
+	uint32_t v = blend_premultiply(argb);
+	size_t w = (size_t)(r.x1 - r.x0), stride = (size_t)s->stride;
+	uint32_t *row = s->pixels + (size_t)r.y0 * stride + (size_t)r.x0;
+
+	if (w == stride) {
+		fill_words(row, w * (size_t)(r.y1 - r.y0), v);
+		return 0;
+	}
+	for (int32_t y = r.y0; y < r.y1; y++, row += stride)
+		fill_words(row, w, v);
+	return 0;
+}
