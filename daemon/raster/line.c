@@ -31,6 +31,8 @@
 #include <math.h>
 #include <stddef.h>
 
+#include "blend.h"
+#include "fill.h"
 #include "line.h"
 #include "raster.h"
 #include "wide.h"
@@ -56,35 +58,6 @@ struct seg64 {
 struct segw {
 	struct wide u0, v0, u1, dv, du;
 };
-
-static uint32_t mul255(uint32_t a, uint32_t b)
-{
-	uint32_t t = a * b + 128;
-
-	return (t + (t >> 8)) >> 8;
-}
-
-static uint32_t premultiply(uint32_t argb)
-{
-	uint32_t a = argb >> 24;
-
-	return a << 24 | mul255(argb >> 16 & 255, a) << 16 |
-	       mul255(argb >> 8 & 255, a) << 8 | mul255(argb & 255, a);
-}
-
-/* SRC_OVER of the premultiplied src. */
-static void blend(uint32_t *dst, uint32_t src)
-{
-	uint32_t ia = 255 - (src >> 24), d = *dst, out = 0;
-
-	if (ia == 0) {
-		*dst = src;
-		return;
-	}
-	for (int sh = 0; sh < 32; sh += 8)
-		out |= ((src >> sh & 255) + mul255(d >> sh & 255, ia)) << sh;
-	*dst = out;
-}
 
 static int64_t min64(int64_t a, int64_t b)
 {
@@ -121,7 +94,7 @@ static void walk64(const struct frame *f, const struct run *run,
 	if (dv < 0)
 		r = du - 1 - r;
 	for (int64_t i = run->first; i <= run->last; i++) {
-		blend(&f->pix[at], f->color);
+		blend_pixel(&f->pix[at], f->color);
 		at += f->step_u;
 		if (r >= e) {
 			r -= e;
@@ -149,7 +122,7 @@ static void walk_wide(const struct frame *f, const struct run *run,
 		r = wide_sub(&r, &one);
 	}
 	for (int64_t i = run->first; i <= run->last; i++) {
-		blend(&f->pix[at], f->color);
+		blend_pixel(&f->pix[at], f->color);
 		at += f->step_u;
 		if (wide_cmp(&r, &e) >= 0) {
 			r = wide_sub(&r, &e);
@@ -289,7 +262,7 @@ static struct frame frame_make(struct raster_surface *s, const struct raster_rec
 		.step_v = xmajor ? s->stride : 1,
 		.w = xmajor ? c->x1 - c->x0 : c->y1 - c->y0,
 		.h = xmajor ? c->y1 - c->y0 : c->x1 - c->x0,
-		.color = premultiply(argb),
+		.color = blend_premultiply(argb),
 	};
 	return f;
 }
@@ -364,12 +337,7 @@ static void aliased_wide(struct raster_surface *s, const struct raster_rect *c,
 void line_draw_aliased(struct raster_surface *s, struct raster_point a,
 		       struct raster_point b, uint32_t argb)
 {
-	struct raster_rect c = {
-		.x0 = s->clip.x0 > 0 ? s->clip.x0 : 0,
-		.y0 = s->clip.y0 > 0 ? s->clip.y0 : 0,
-		.x1 = s->clip.x1 < s->width ? s->clip.x1 : s->width,
-		.y1 = s->clip.y1 < s->height ? s->clip.y1 : s->height,
-	};
+	struct raster_rect c = surface_box(s);
 	const double near = 0x1p20;
 
 	if (c.x0 >= c.x1 || c.y0 >= c.y1)

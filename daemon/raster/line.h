@@ -18,6 +18,20 @@ int line_draw_aa(struct raster_ctx *ctx, struct raster_surface *s,
 		 struct raster_point a, struct raster_point b,
 		 const struct raster_style *style);
 
+/*
+ * Cut a -> b to the box [x0, x1] x [y0, y1] (a box near the surface, within
+ * +-2^31 px): false when nothing of it lies inside; the ends inside are
+ * left as they are. Exact to 1/512 px whatever the endpoints (line_cut.c).
+ */
+bool line_cut(struct raster_point *a, struct raster_point *b,
+	      double x0, double y0, double x1, double y1);
+
+/*
+ * Unit direction of a -> b without overflow for any finite points; false
+ * when they are equal (or too close for a direction).
+ */
+bool line_direction(struct raster_point a, struct raster_point b, struct raster_point *d);
+
 /* 0 when style's enums and numbers are usable, else -EINVAL. */
 int line_check_style(const struct raster_style *style);
 

@@ -12,7 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "check.h"
+#include "../check.h"
 #include "raster.h"
 
 #define BIG 96		/* side of the reference surface */

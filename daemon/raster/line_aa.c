@@ -1,0 +1,35 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The antialiased hairline: the segment's 1 px wide rectangle (butt ends)
+ * filled with the style's coverage mode, so with RASTER_AA_EXACT every
+ * pixel gets exactly the area of the rectangle inside it and the total
+ * coverage equals the length. The segment is first cut to the clip box
+ * grown by 2 px, so a far endpoint is never offset (an outline point of
+ * the rectangle inside the clip has its foot on the segment within 1/2 px
+ * of the clip, inside the grown box), and the cut ends lie outside the clip.
+ */
+#include "fill.h"
+#include "line.h"
+
+int line_draw_aa(struct raster_ctx *ctx, struct raster_surface *s,
+		 struct raster_point a, struct raster_point b,
+		 const struct raster_style *style)
+{
+	struct raster_rect c = surface_box(s);
+	struct raster_style fill = *style;
+	struct raster_point d;
+
+	if (c.x0 >= c.x1 || c.y0 >= c.y1 || !line_direction(a, b, &d))
+		return 0;
+	if (!line_cut(&a, &b, c.x0 - 2, c.y0 - 2, c.x1 + 2, c.y1 + 2))
+		return 0;
+	struct raster_point n = { -d.y / 2, d.x / 2 };
+	struct raster_point q[4] = {
+		{ a.x + n.x, a.y + n.y }, { b.x + n.x, b.y + n.y },
+		{ b.x - n.x, b.y - n.y }, { a.x - n.x, a.y - n.y },
+	};
+	uint32_t count = 4;
+
+	fill.rule = RASTER_FILL_NONZERO;
+	return raster_fill_polygon(ctx, s, q, &count, 1, &fill);
+}
