@@ -132,11 +132,11 @@ static int compare_scene(struct rig *r, const struct workload *w,
 	return err;
 }
 
-/* raster_clear against memset of the same bytes and cairo's SOURCE paint. */
+/* raster_clear against memset of the same memory and cairo's SOURCE paint. */
 static void compare_clear(struct rig *r)
 {
 	double ours[MAX_REPS], mem[MAX_REPS], theirs[MAX_REPS], t0;
-	size_t bytes = (size_t)r->theirs.stride * r->theirs.height * sizeof(uint32_t);
+	size_t bytes = (size_t)r->ours.stride * r->ours.height * sizeof(uint32_t);
 	struct medians m;
 	double memset_ms;
 
@@ -147,7 +147,7 @@ static void compare_clear(struct rig *r)
 		raster_clear(&r->ours, NULL, CLEAR_ARGB);
 		ours[k] = timing_now_ms() - t0;
 		t0 = timing_now_ms();
-		memset(r->theirs.pixels, 0x5a, bytes);
+		memset(r->ours.pixels, 0x5a, bytes);
 		mem[k] = timing_now_ms() - t0;
 		t0 = timing_now_ms();
 		peer_clear(r->cr, CLEAR_ARGB);

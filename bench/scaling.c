@@ -25,6 +25,7 @@
 #define PI 3.14159265358979323846
 #define MAX_REPS 64
 #define MAX_POINTS 16
+#define MAX_VERTICES 1000000
 #define COLOUR 0x80e05020u
 
 struct series {
@@ -73,8 +74,8 @@ static int time_polygon(struct raster_ctx *ctx, struct raster_surface *s,
 
 /*
  * Growth exponent of the part of the time that grows: least-squares slope of
- * log(ms - ms[0]) against log(x) over the points at least twice the first
- * one's time, where the fixed cost of a call no longer dominates.
+ * log(ms - ms[0]) against log(x) over the points at least 1.5 times the
+ * first one's time, where the fixed cost of a call no longer dominates.
  */
 static double growth_slope(const struct series *se, unsigned *from)
 {
@@ -85,7 +86,7 @@ static double growth_slope(const struct series *se, unsigned *from)
 	for (unsigned i = 1; i < se->npoints; i++) {
 		double lx, ly;
 
-		if (se->ms[i] < 2 * t0)
+		if (se->ms[i] < 1.5 * t0)
 			continue;
 		*from = *from < i ? *from : i;
 		lx = log(se->x[i]);
@@ -119,16 +120,16 @@ static void report_point(const struct series *se, const char *mode, uint32_t n, 
 	       se->name, mode, n, area, se->ms[se->npoints - 1]);
 }
 
-/* Vertex counts 10, 30, 100 ... up to max_n around a ring of radius 400. */
+/* Vertex counts 10, 30, 100 ... 1,000,000 around a ring of radius 200. */
 static int series_vertices(struct raster_ctx *ctx, struct raster_surface *s,
 			   const struct raster_style *st, const char *mode,
-			   struct raster_point *p, uint32_t max_n, unsigned reps)
+			   struct raster_point *p, unsigned reps)
 {
 	struct series se = { "vertices", 0, { 0 }, { 0 } };
 	int err;
 
-	for (uint32_t n = 10; n <= max_n && se.npoints < MAX_POINTS; ) {
-		make_ring(p, n, 400, 0.5);
+	for (uint32_t n = 10; n <= MAX_VERTICES && se.npoints < MAX_POINTS; ) {
+		make_ring(p, n, 200, 0.5);
 		se.x[se.npoints] = n;
 		err = time_polygon(ctx, s, p, n, st, reps, &se);
 		if (err)
@@ -163,8 +164,7 @@ static int series_area(struct raster_ctx *ctx, struct raster_surface *s,
 int bench_scaling(const struct bench_opts *o)
 {
 	static const enum raster_aa aa[] = { RASTER_AA_EXACT, RASTER_AA_NONE };
-	uint32_t max_n = o->quick ? 100000 : 1000000;
-	struct raster_point *p = malloc(max_n * sizeof(*p));
+	struct raster_point *p = malloc(MAX_VERTICES * sizeof(*p));
 	struct raster_ctx *ctx = raster_ctx_create();
 	struct raster_style st = raster_style_default();
 	unsigned reps = o->reps > MAX_REPS ? MAX_REPS : o->reps < 1 ? 1 : o->reps;
@@ -179,7 +179,7 @@ int bench_scaling(const struct bench_opts *o)
 		const char *mode = aa[m] == RASTER_AA_NONE ? "none" : "exact";
 
 		st.aa = aa[m];
-		err = series_vertices(ctx, &s, &st, mode, p, max_n, reps);
+		err = series_vertices(ctx, &s, &st, mode, p, reps);
 		if (!err)
 			err = series_area(ctx, &s, &st, mode, p, reps);
 	}
