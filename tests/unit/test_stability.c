@@ -323,8 +323,9 @@ static void check_rejected(double bad, int which)
 		p[which / 2].x = bad;
 	for (int aa = 0; aa < RASTER_AA_COUNT; aa++)
 		CHECK(fill(&c, p, &n, 1, aa, RASTER_FILL_EVEN_ODD) == -EINVAL, "fill aa %d accepted %g", aa, bad);
-	CHECK(line(&c, p[0], p[1], RASTER_AA_NONE) == -EINVAL, "aliased line accepted %g", bad);
-	CHECK(line(&c, p[1], p[0], RASTER_AA_EXACT) == -EINVAL, "AA line accepted %g", bad);
+	struct oracle_pt a = p[which / 2], b = p[(which / 2 + 1) % 4];
+	CHECK(line(&c, a, b, RASTER_AA_NONE) == -EINVAL, "aliased line accepted %g", bad);
+	CHECK(line(&c, b, a, RASTER_AA_EXACT) == -EINVAL, "AA line accepted %g", bad);
 	st.line_width = 3;
 	CHECK(stroke(&c, p, 4, &st) == -EINVAL, "stroke accepted %g", bad);
 	CHECK(raster_fill_rect(ctx, &c.s, p[which / 2].x, p[which / 2].y, 5, 5, &st) == -EINVAL,
@@ -572,7 +573,8 @@ static void test_shared_edge_exact_coverages_sum_to_one(void)
 }
 
 /* 9. Fill rules: an even-odd star, and stacked contours with winding up to +-3. */
-static void check_rules(const struct oracle_pt *p, const uint32_t *counts, uint32_t nc, const char *what)
+static void check_rules(const struct oracle_pt *p, const uint32_t *counts, uint32_t nc,
+			enum raster_aa aa, const char *what)
 {
 	struct canvas c = canvas_create(32, 32);
 	const enum raster_fill_rule rr[2] = { RASTER_FILL_NONZERO, RASTER_FILL_EVEN_ODD };
@@ -580,19 +582,21 @@ static void check_rules(const struct oracle_pt *p, const uint32_t *counts, uint3
 
 	for (int k = 0; k < 2; k++) {
 		clear(&c);
-		CHECK(fill(&c, p, counts, nc, RASTER_AA_EXACT, rr[k]) == 0, "fill failed");
+		CHECK(fill(&c, p, counts, nc, aa, rr[k]) == 0, "fill failed");
+		if (aa == RASTER_AA_NONE) {
+			int bad = vs_centres(&c, p, counts, nc, orr[k]);
+			CHECK(bad == 0, "%s, %s: %d pixels wrong", what, k ? "even-odd" : "nonzero", bad);
+			continue;
+		}
 		struct oracle_error e = vs_sample(&c, p, counts, nc, orr[k]);
-		CHECK(e.max <= EXACT_MAX + 0.5, "%s rule %d: max error %.2f/255 at (%d, %d)", what, k,
-		      e.max, e.max_x, e.max_y);
-		clear(&c);
-		CHECK(fill(&c, p, counts, nc, RASTER_AA_NONE, rr[k]) == 0, "fill failed");
-		CHECK(vs_centres(&c, p, counts, nc, orr[k]) == 0, "%s rule %d aliased: %d pixels wrong", what, k,
-		      vs_centres(&c, p, counts, nc, orr[k]));
+		CHECK(e.max <= EXACT_MAX + 0.5, "%s, %s: max error %.2f/255 at (%d, %d)", what,
+		      k ? "even-odd" : "nonzero", e.max, e.max_x, e.max_y);
 	}
 	canvas_destroy(&c);
 }
 
-static void test_fill_rules_on_star_and_winding_three(void)
+/* A pentagram, then three squares offset along the diagonal in three windings. */
+static void check_rule_shapes(enum raster_aa aa)
 {
 	struct oracle_pt star[5], sq[12];
 	uint32_t n5 = 5, n4[3] = { 4, 4, 4 };
@@ -601,21 +605,36 @@ static void test_fill_rules_on_star_and_winding_three(void)
 		double a = (-90 + 144 * i) * PI / 180;
 		star[i] = (struct oracle_pt){ 16.3 + 14 * cos(a), 16.1 + 14 * sin(a) };
 	}
-	check_rules(star, &n5, 1, "pentagram");
+	check_rules(star, &n5, 1, aa, "pentagram");
 	for (int k = 0; k < 3; k++) {
 		double o = 3.3 * k;
 		struct oracle_pt s[4] = { { 2.2 + o, 2.7 + o }, { 22.6 + o, 2.7 + o },
 					  { 22.6 + o, 21.4 + o }, { 2.2 + o, 21.4 + o } };
 		memcpy(sq + 4 * k, s, sizeof(s));
 	}
-	check_rules(sq, n4, 3, "three squares wound alike (winding 3)");
+	check_rules(sq, n4, 3, aa, "three squares wound alike (winding 3)");
 	for (int i = 0; i < 12; i++)
 		sq[i] = (struct oracle_pt){ sq[i].y, sq[i].x };	/* mirrored: winding -3 */
-	check_rules(sq, n4, 3, "three squares wound the other way (winding -3)");
+	check_rules(sq, n4, 3, aa, "three squares wound the other way (winding -3)");
 	struct oracle_pt t = sq[5];
 	sq[5] = sq[7];
 	sq[7] = t;		/* the middle square reversed: windings -1, 0 and +1 mix */
-	check_rules(sq, n4, 3, "mixed orientations");
+	check_rules(sq, n4, 3, aa, "mixed orientations");
+}
+
+static void test_fill_rules_aliased_on_star_and_winding_three(void)
+{
+	check_rule_shapes(RASTER_AA_NONE);
+}
+
+/*
+ * Exact coverage under the rule, also in pixels where edges of overlapping
+ * contours cross: summing signed areas per pixel and applying the rule
+ * afterwards over-counts there (two overlapping squares give 0.9, not 0.7).
+ */
+static void test_fill_rules_exact_where_contours_overlap_in_a_pixel(void)
+{
+	check_rule_shapes(RASTER_AA_EXACT);
 }
 
 /* 10. Coordinates exactly on pixel centres, pixel edges and the clip edge. */
@@ -697,47 +716,6 @@ static void test_edges_one_ulp_off_axis(void)
 	canvas_destroy(&c);
 }
 
-/* 12. A->B equals B->A and clipping changes nothing, for thousands of random lines. */
-static void test_lines_are_symmetric_and_clip_invariant(void)
-{
-	struct canvas ab = canvas_create(64, 64), ba = canvas_create(64, 64), cl = canvas_create(64, 64);
-	uint64_t seed = 42;
-	int asym = 0, clipdiff = 0, wrong = 0, aa_asym = 0;
-
-	for (int k = 0; k < 3000; k++) {
-		struct oracle_pt a = { rnd(&seed) * 200 - 68, rnd(&seed) * 200 - 68 };
-		struct oracle_pt b = { rnd(&seed) * 200 - 68, rnd(&seed) * 200 - 68 };
-		struct raster_rect r = { (int)(rnd(&seed) * 32), (int)(rnd(&seed) * 32),
-					 32 + (int)(rnd(&seed) * 33), 32 + (int)(rnd(&seed) * 33) };
-		enum raster_aa aa = k % 2 ? RASTER_AA_NONE : RASTER_AA_EXACT;
-		clear(&ab);
-		clear(&ba);
-		clear(&cl);
-		cl.s.clip = r;
-		line(&ab, a, b, aa);
-		line(&ba, b, a, aa);
-		line(&cl, a, b, aa);
-		for (int i = 0; i < 64 * 64; i++) {
-			int x = i % 64, y = i / 64;
-			bool in = x >= r.x0 && x < r.x1 && y >= r.y0 && y < r.y1;
-			uint32_t p = px(&ab, x, y), q = px(&ba, x, y);
-			int d = abs((int)(p >> 24) - (int)(q >> 24));
-			asym += aa == RASTER_AA_NONE && p != q;
-			aa_asym += aa != RASTER_AA_NONE && d > 1;
-			clipdiff += px(&cl, x, y) != (in ? p : 0);
-		}
-		if (aa == RASTER_AA_NONE)
-			wrong += vs_line(&ab, a, b) != 0;
-	}
-	CHECK(asym == 0, "aliased A->B and B->A differ in %d pixels", asym);
-	CHECK(aa_asym == 0, "antialiased A->B and B->A differ by more than 1/255 in %d pixels", aa_asym);
-	CHECK(clipdiff == 0, "clipped and unclipped lines differ in %d pixels", clipdiff);
-	CHECK(wrong == 0, "%d of 1500 aliased lines differ from Bresenham", wrong);
-	canvas_destroy(&ab);
-	canvas_destroy(&ba);
-	canvas_destroy(&cl);
-}
-
 /* Orient a contour clockwise on screen (positive shoelace) so pieces add up under nonzero. */
 static void orient(struct oracle_pt *p, int n)
 {
@@ -763,6 +741,71 @@ static void segment_rect(struct oracle_pt *out, struct oracle_pt p, struct oracl
 	out[2] = (struct oracle_pt){ q.x - nx, q.y - ny };
 	out[3] = (struct oracle_pt){ p.x - nx, p.y - ny };
 	orient(out, 4);
+}
+
+/*
+ * 12. A->B equals B->A and clipping changes nothing, for thousands of random
+ * lines: exactly for aliased lines; for antialiased ones (whose clipped
+ * rectangle snaps to 1/256 px at other points) within the tolerance that
+ * each has against the exact coverage of its 1 x length rectangle.
+ */
+static bool aa_line_exact(const struct canvas *c, struct oracle_pt a, struct oracle_pt b)
+{
+	struct oracle_pt r[4];
+	uint32_t n = 4;
+
+	if (a.x == b.x && a.y == b.y)
+		return true;
+	segment_rect(r, a, b, 0.5);
+	struct oracle_error e = vs_area(c, r, &n, 1);
+	return e.max <= EXACT_MAX;
+}
+
+static void test_lines_are_symmetric_and_clip_invariant(void)
+{
+	struct canvas ab = canvas_create(64, 64), ba = canvas_create(64, 64), cl = canvas_create(64, 64);
+	uint64_t seed = 42;
+	int asym = 0, clipdiff = 0, wrong = 0, aa_asym = 0, aa_clipdiff = 0, aa_wrong = 0;
+
+	for (int k = 0; k < 3000; k++) {
+		struct oracle_pt a = { rnd(&seed) * 200 - 68, rnd(&seed) * 200 - 68 };
+		struct oracle_pt b = { rnd(&seed) * 200 - 68, rnd(&seed) * 200 - 68 };
+		struct raster_rect r = { (int)(rnd(&seed) * 32), (int)(rnd(&seed) * 32),
+					 32 + (int)(rnd(&seed) * 33), 32 + (int)(rnd(&seed) * 33) };
+		enum raster_aa aa = k % 2 ? RASTER_AA_NONE : RASTER_AA_EXACT;
+		clear(&ab);
+		clear(&ba);
+		clear(&cl);
+		cl.s.clip = r;
+		line(&ab, a, b, aa);
+		line(&ba, b, a, aa);
+		line(&cl, a, b, aa);
+		for (int i = 0; i < 64 * 64; i++) {
+			int x = i % 64, y = i / 64;
+			bool in = x >= r.x0 && x < r.x1 && y >= r.y0 && y < r.y1;
+			uint32_t p = px(&ab, x, y), q = px(&ba, x, y);
+			int d = abs((int)(p >> 24) - (int)(q >> 24));
+			asym += aa == RASTER_AA_NONE && p != q;
+			aa_asym += aa != RASTER_AA_NONE && d > EXACT_MAX;
+			int dc = abs((int)(px(&cl, x, y) >> 24) - (int)((in ? p : 0) >> 24));
+			clipdiff += aa == RASTER_AA_NONE && px(&cl, x, y) != (in ? p : 0);
+			aa_clipdiff += aa != RASTER_AA_NONE && dc > EXACT_MAX;
+		}
+		if (aa == RASTER_AA_NONE)
+			wrong += vs_line(&ab, a, b) != 0;
+		else if (k % 20 == 0)
+			aa_wrong += !aa_line_exact(&ab, a, b);
+	}
+	CHECK(asym == 0, "aliased A->B and B->A differ in %d pixels", asym);
+	CHECK(aa_asym == 0, "antialiased A->B and B->A differ by more than 2/255 in %d pixels", aa_asym);
+	CHECK(aa_wrong == 0, "%d of 150 antialiased lines are not their 1 px wide rectangle", aa_wrong);
+	CHECK(clipdiff == 0, "clipped and unclipped aliased lines differ in %d pixels", clipdiff);
+	CHECK(aa_clipdiff == 0, "clipped and unclipped antialiased lines differ by more than 2/255 in %d pixels",
+	      aa_clipdiff);
+	CHECK(wrong == 0, "%d of 1500 aliased lines differ from Bresenham", wrong);
+	canvas_destroy(&ab);
+	canvas_destroy(&ba);
+	canvas_destroy(&cl);
 }
 
 /* 13a. A join at 0.1 degrees: the miter limit engages and it is bevelled. */
@@ -913,7 +956,8 @@ int main(void)
 	RUN(test_million_vertices_in_one_pixel);
 	RUN(test_shared_edge_is_covered_exactly_once);
 	RUN(test_shared_edge_exact_coverages_sum_to_one);
-	RUN(test_fill_rules_on_star_and_winding_three);
+	RUN(test_fill_rules_aliased_on_star_and_winding_three);
+	RUN(test_fill_rules_exact_where_contours_overlap_in_a_pixel);
 	RUN(test_vertices_on_centres_edges_and_clip_edges);
 	RUN(test_edges_one_ulp_off_axis);
 	RUN(test_lines_are_symmetric_and_clip_invariant);
