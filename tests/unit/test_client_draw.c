@@ -1,0 +1,163 @@
+// SPDX-License-Identifier: MIT
+/*
+ * librasterd drawing calls: each queues exactly one request carrying its
+ * arguments, as the fake daemon decodes it with proto; one polygon is also
+ * compared with bytes built by hand from the protocol description.
+ */
+#include <math.h>
+#include <stdlib.h>
+
+#include "../check.h"
+#include "client_peer.h"
+
+struct fixture {
+	int peer;
+	struct rd_conn *c;
+	uint32_t buf[256];
+	struct proto_request r;
+};
+
+static bool start(struct fixture *f)
+{
+	f->c = peer_start(&f->peer);
+	return f->c != NULL;
+}
+
+static void stop(struct fixture *f)
+{
+	rd_disconnect(f->c);
+	close(f->peer);
+}
+
+/* Flush and decode the next request; false unless it is valid and op. */
+static bool next(struct fixture *f, uint16_t op)
+{
+	if (rd_flush(f->c) < 0)
+		return false;
+	return peer_read(f->peer, f->buf, sizeof(f->buf), &f->r) == PROTO_ERR_NONE &&
+	       f->r.opcode == op;
+}
+
+static void test_state_calls(void)
+{
+	struct fixture f;
+
+	if (!start(&f))
+		return;
+	CHECK(rd_set_color(f.c, 0x80112233) == 0 && next(&f, PROTO_SET_COLOR) &&
+	      f.r.u.set_color.argb == 0x80112233, "color");
+	CHECK(rd_set_aa(f.c, RD_AA_JITTER, 99) == 0 && next(&f, PROTO_SET_AA) &&
+	      f.r.u.set_aa.mode == PROTO_AA_JITTER && f.r.u.set_aa.seed == 99, "aa");
+	CHECK(rd_set_stroke(f.c, 3.5f, RD_CAP_ROUND, RD_JOIN_BEVEL, 2) == 0 &&
+	      next(&f, PROTO_SET_STROKE) && f.r.u.set_stroke.width == 3.5f &&
+	      f.r.u.set_stroke.cap == PROTO_CAP_ROUND && f.r.u.set_stroke.join == PROTO_JOIN_BEVEL &&
+	      f.r.u.set_stroke.miter_limit == 2, "stroke");
+	CHECK(rd_set_fill_rule(f.c, RD_FILL_EVEN_ODD) == 0 && next(&f, PROTO_SET_FILL_RULE) &&
+	      f.r.u.set_fill_rule.rule == PROTO_FILL_EVEN_ODD, "fill rule");
+	CHECK(rd_set_clip(f.c, -3, 4, 50, 60) == 0 && next(&f, PROTO_SET_CLIP) && f.r.flags == 0 &&
+	      f.r.u.set_clip.x == -3 && f.r.u.set_clip.y == 4 && f.r.u.set_clip.w == 50 &&
+	      f.r.u.set_clip.h == 60, "clip");
+	CHECK(rd_reset_clip(f.c) == 0 && next(&f, PROTO_SET_CLIP) &&
+	      f.r.flags == PROTO_CLIP_RESET, "reset clip");
+	CHECK(rd_layer(f.c, 5, -6, 100, 80, -2, false) == 0 && next(&f, PROTO_SET_LAYER) &&
+	      f.r.u.set_layer.x == 5 && f.r.u.set_layer.y == -6 && f.r.u.set_layer.w == 100 &&
+	      f.r.u.set_layer.h == 80 && f.r.u.set_layer.z == -2 && f.r.u.set_layer.visible == 0,
+	      "layer");
+	CHECK(rd_last_request(f.c) == 8, "7 requests after HELLO: %u", rd_last_request(f.c));
+	stop(&f);
+}
+
+static void test_drawing_calls(void)
+{
+	struct rd_point pts[4] = { { 0, 0 }, { 10, 0 }, { 10, 10 }, { -1e20f, 0.25f } };
+	struct fixture f;
+
+	if (!start(&f))
+		return;
+	CHECK(rd_clear(f.c, 0xff00ff00) == 0 && next(&f, PROTO_CLEAR) &&
+	      f.r.u.clear.argb == 0xff00ff00, "clear");
+	CHECK(rd_line(f.c, 1, 2, 3, 4) == 0 && next(&f, PROTO_LINE) && f.r.u.line.a.x == 1 &&
+	      f.r.u.line.a.y == 2 && f.r.u.line.b.x == 3 && f.r.u.line.b.y == 4, "line");
+	CHECK(rd_rect(f.c, 0.5f, 1.5f, 20, 0) == 0 && next(&f, PROTO_RECT) &&
+	      f.r.u.rect.x == 0.5f && f.r.u.rect.y == 1.5f && f.r.u.rect.w == 20 &&
+	      f.r.u.rect.h == 0, "rect");
+	CHECK(rd_polyline(f.c, pts, 4, true) == 0 && next(&f, PROTO_POLYLINE) &&
+	      f.r.flags == PROTO_POLYLINE_CLOSED && f.r.u.polyline.count == 4 &&
+	      !memcmp(f.r.u.polyline.pts, pts, sizeof(pts)), "closed polyline");
+	CHECK(rd_polyline(f.c, pts, 2, false) == 0 && next(&f, PROTO_POLYLINE) &&
+	      f.r.flags == 0 && f.r.u.polyline.count == 2, "open polyline");
+	CHECK(rd_polyline(f.c, NULL, 0, false) == 0 && next(&f, PROTO_POLYLINE) &&
+	      f.r.u.polyline.count == 0, "empty polyline");
+	stop(&f);
+}
+
+static void test_polygon_wire_bytes(void)
+{
+	struct rd_point pts[4] = { { 1, 2 }, { 3, 4 }, { 5, 6 }, { 0.5f, -2 } };
+	uint32_t counts[2] = { 3, 1 };
+	/* POLYGON (10), size 8 + 4 + 2 * 4 + 4 * 8 = 52, then ncontours, counts, points */
+	static const uint32_t want[13] = {
+		10 | 0 << 16, 52, 2, 3, 1,
+		0x3f800000, 0x40000000, 0x40400000, 0x40800000,
+		0x40a00000, 0x40c00000, 0x3f000000, 0xc0000000,
+	};
+	uint32_t got[13] = { 0 };
+	struct fixture f;
+
+	if (!start(&f))
+		return;
+	CHECK(rd_polygon(f.c, pts, counts, 2) == 0 && rd_flush(f.c) == 0, "queued");
+	CHECK(peer_pending(f.peer) == 52, "%d bytes", peer_pending(f.peer));
+	CHECK(read_all(f.peer, got, sizeof(got)) && !memcmp(got, want, sizeof(want)),
+	      "bytes as the protocol describes them");
+	CHECK(rd_polygon(f.c, NULL, NULL, 0) == 0 && next(&f, PROTO_POLYGON) &&
+	      f.r.u.polygon.ncontours == 0, "empty polygon");
+	stop(&f);
+}
+
+static void test_present_numbers_frames_and_flushes(void)
+{
+	struct fixture f;
+
+	if (!start(&f))
+		return;
+	rd_line(f.c, 0, 0, 1, 1);
+	CHECK(rd_present(f.c) == 1, "first present is frame 1");
+	CHECK(peer_pending(f.peer) == 24 + 8, "present flushed line and itself: %d",
+	      peer_pending(f.peer));
+	CHECK(rd_present(f.c) == 2 && rd_present(f.c) == 3, "frames 2, 3");
+	CHECK(next(&f, PROTO_LINE) && next(&f, PROTO_PRESENT), "line then present");
+	stop(&f);
+}
+
+static void test_bad_arguments_queue_nothing(void)
+{
+	struct rd_point *big = calloc(PROTO_MAX_MESSAGE / 8, sizeof(*big));
+	uint32_t counts[2] = { 2, PROTO_MAX_MESSAGE / 8 - 2 };
+	struct fixture f;
+	uint32_t before;
+
+	if (!big || !start(&f))
+		return;
+	before = rd_last_request(f.c);
+	CHECK(rd_polyline(f.c, NULL, 3, false) == -EINVAL, "NULL points");
+	CHECK(rd_polygon(f.c, NULL, counts, 2) == -EINVAL, "NULL points in a polygon");
+	CHECK(rd_polygon(f.c, big, NULL, 2) == -EINVAL, "NULL counts");
+	CHECK(rd_polyline(f.c, big, PROTO_MAX_MESSAGE / 8, false) == -E2BIG, "over 1 MiB");
+	CHECK(rd_polygon(f.c, big, counts, 2) == -E2BIG, "polygon over 1 MiB");
+	CHECK(rd_last_request(f.c) == before, "no request numbers used");
+	CHECK(rd_flush(f.c) == 0 && peer_pending(f.peer) == 0, "nothing written");
+	CHECK(rd_line(f.c, NAN, 0, 1, 1) == 0, "values are the daemon's to check");
+	free(big);
+	stop(&f);
+}
+
+int main(void)
+{
+	RUN(test_state_calls);
+	RUN(test_drawing_calls);
+	RUN(test_polygon_wire_bytes);
+	RUN(test_present_numbers_frames_and_flushes);
+	RUN(test_bad_arguments_queue_nothing);
+	return check_done();
+}
