@@ -27,7 +27,8 @@ $(B)/%.o: %.c
 	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) -c -o $@ $<
 
 include daemon/raster/raster.mk
-include $(wildcard proto/proto.mk daemon/daemon.mk client/client.mk tests/tests.mk bench/bench.mk systemd/systemd.mk vm/vm.mk)
+include $(wildcard proto/proto.mk daemon/daemon.mk client/client.mk tests/tests.mk bench/bench.mk systemd/systemd.mk vm/vm.mk \
+	fuzz/fuzz.mk tests/hostile/hostile.mk)
 
 # The whole suite built with ASan and UBSan in its own tree.
 check-sanitize:

@@ -1,0 +1,99 @@
+// SPDX-License-Identifier: MIT
+/*
+ * Fuzz target: the protocol decoder. The input is a byte stream framed as
+ * the daemon frames it; every whole message is decoded both as a request
+ * and as an event, and what a successful decode hands out is checked to
+ * lie inside the message and within the protocol's limits.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "fuzz.h"
+#include "proto.h"
+
+static bool inside(const void *p, size_t n, const uint8_t *msg, size_t len)
+{
+	const uint8_t *b = p;
+
+	return b >= msg && n <= len && b - msg <= (ptrdiff_t)(len - n);
+}
+
+static void check_points(const struct proto_point *p, uint32_t n, const uint8_t *msg, size_t len)
+{
+	FUZZ_ASSERT(n <= PROTO_MAX_POINTS);
+	FUZZ_ASSERT(inside(p, (size_t)n * sizeof(*p), msg, len));
+	for (uint32_t i = 0; i < n; i++)
+		FUZZ_ASSERT(isfinite(p[i].x) && isfinite(p[i].y));
+}
+
+static void check_polygon(const struct proto_request *r, const uint8_t *msg, size_t len)
+{
+	uint64_t sum = 0;
+
+	FUZZ_ASSERT(r->u.polygon.ncontours <= PROTO_MAX_CONTOURS);
+	FUZZ_ASSERT(inside(r->u.polygon.counts, (size_t)r->u.polygon.ncontours * 4, msg, len));
+	for (uint32_t i = 0; i < r->u.polygon.ncontours; i++)
+		sum += r->u.polygon.counts[i];
+	FUZZ_ASSERT(sum == r->u.polygon.npoints);
+	check_points(r->u.polygon.pts, r->u.polygon.npoints, msg, len);
+}
+
+static void check_request(const uint8_t *msg, size_t len)
+{
+	struct proto_request r;
+	const char *why = NULL;
+	enum proto_error err = proto_decode_request(msg, len, &r, &why);
+
+	if (err != PROTO_ERR_NONE) {
+		FUZZ_ASSERT(err < PROTO_ERR_COUNT);
+		FUZZ_ASSERT(why && *why && strlen(why) <= PROTO_MAX_ERROR_TEXT);
+		return;
+	}
+	FUZZ_ASSERT(r.opcode >= PROTO_HELLO && r.opcode < PROTO_REQUEST_END);
+	if (r.opcode == PROTO_POLYLINE)
+		check_points(r.u.polyline.pts, r.u.polyline.count, msg, len);
+	else if (r.opcode == PROTO_POLYGON)
+		check_polygon(&r, msg, len);
+	else if (r.opcode == PROTO_RECT)
+		FUZZ_ASSERT(isfinite(r.u.rect.x) && isfinite(r.u.rect.y) &&
+			    r.u.rect.w >= 0 && r.u.rect.h >= 0);
+	else if (r.opcode == PROTO_LINE)
+		check_points(&r.u.line.a, 2, (const uint8_t *)&r.u.line, sizeof(r.u.line));
+}
+
+static void check_event(const uint8_t *msg, size_t len)
+{
+	struct proto_event ev;
+
+	if (proto_decode_event(msg, len, &ev) < 0)
+		return;
+	FUZZ_ASSERT(ev.opcode >= PROTO_WELCOME && ev.opcode < PROTO_EVENT_END);
+	if (ev.opcode == PROTO_ERROR)
+		FUZZ_ASSERT(inside(ev.u.error.text, ev.u.error.e.len, msg, len));
+	if (ev.opcode == PROTO_SNAPSHOT_DATA)
+		FUZZ_ASSERT(inside(ev.u.snapshot.pixels,
+				   (size_t)ev.u.snapshot.d.w * ev.u.snapshot.d.h * 4, msg, len));
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+	size_t pos = 0;
+	struct proto_header h;
+
+	while (size - pos >= sizeof(h)) {
+		memcpy(&h, data + pos, sizeof(h));
+		if (proto_check_header(&h) < 0 || h.size > size - pos)
+			break;
+		/* A buffer of exactly the message, so ASan sees any read past it. */
+		uint8_t *msg = malloc(h.size);
+
+		if (!msg)
+			break;
+		memcpy(msg, data + pos, h.size);
+		check_request(msg, h.size);
+		check_event(msg, h.size);
+		free(msg);
+		pos += h.size;
+	}
+	return 0;
+}

@@ -1,0 +1,215 @@
+// SPDX-License-Identifier: MIT
+/*
+ * Fuzz target: the rasterizer fed hostile geometry. The input chooses a
+ * small surface, a clip (possibly empty or off the surface), a style
+ * (enums possibly out of range, any line width and miter limit) and one
+ * call with points that are small pixel coordinates or raw doubles (huge,
+ * tiny, NaN, Inf), up to thousands of them, degenerate ones included.
+ * Properties from raster.h: the result is 0, -EINVAL or -ENOMEM; a failed
+ * call draws nothing; NaN/Inf or a bad enum fails with -EINVAL; nothing
+ * outside clip ∩ surface changes (guard columns of the stride included);
+ * every pixel stays validly premultiplied.
+ */
+#include <errno.h>
+#include <math.h>
+#include <string.h>
+
+#include "fuzz.h"
+#include "raster.h"
+
+#define MAX_SIDE	64
+#define GUARD		3	/* stride - width */
+#define MAX_POINTS	20000
+#define MAX_CONTOURS	8
+
+struct input {
+	const uint8_t *p;
+	size_t left;
+	bool bad;		/* a NaN, Inf or out-of-range enum was handed out */
+};
+
+static uint64_t take(struct input *in, size_t n)
+{
+	uint64_t v = 0;
+
+	for (size_t i = 0; i < n && in->left; i++, in->left--)
+		v |= (uint64_t)*in->p++ << (8 * i);
+	return v;
+}
+
+/* A pixel coordinate near the surface in 1/64 px, or (tag >= 200) raw bits. */
+static double take_coord(struct input *in)
+{
+	uint64_t tag = take(in, 1), bits;
+	double v;
+
+	if (tag < 200)
+		return (double)(int16_t)take(in, 2) / 64.0;
+	bits = take(in, 8);
+	memcpy(&v, &bits, sizeof(v));
+	in->bad |= !isfinite(v);
+	return v;
+}
+
+static uint32_t take_enum(struct input *in, uint32_t count)
+{
+	uint32_t v = (uint32_t)take(in, 1);
+
+	/* Mostly valid values, sometimes just past the end or far out. */
+	if (v < 240)
+		return v % count;
+	in->bad = true;
+	return v == 255 ? 0x7fffffffu : count + (v - 240);
+}
+
+static struct raster_style take_style(struct input *in, bool stroke)
+{
+	struct raster_style st = raster_style_default();
+
+	st.color = (uint32_t)take(in, 4);
+	st.aa = (enum raster_aa)take_enum(in, RASTER_AA_COUNT);
+	st.rule = (enum raster_fill_rule)take_enum(in, RASTER_FILL_COUNT);
+	st.seed = (uint32_t)take(in, 4);
+	if (!stroke)
+		return st;
+	st.cap = (enum raster_cap)take_enum(in, RASTER_CAP_COUNT);
+	st.join = (enum raster_join)take_enum(in, RASTER_JOIN_COUNT);
+	st.line_width = fabs(take_coord(in));
+	st.miter_limit = 1 + fabs(take_coord(in));
+	return st;
+}
+
+static uint32_t pattern_pixel(uint32_t i)
+{
+	uint32_t h = i * 2654435761u, a = h >> 24;
+
+	return a << 24 | ((h >> 16 & 0xff) * a / 255) << 16 | ((h >> 8 & 0xff) * a / 255) << 8 |
+	       (h & 0xff) * a / 255;
+}
+
+static bool premultiplied(uint32_t p)
+{
+	uint32_t a = p >> 24;
+
+	return (p >> 16 & 0xff) <= a && (p >> 8 & 0xff) <= a && (p & 0xff) <= a;
+}
+
+static bool in_rect(const struct raster_rect *r, int32_t x, int32_t y)
+{
+	return x >= r->x0 && x < r->x1 && y >= r->y0 && y < r->y1;
+}
+
+/* Compare the surface after the call with the pattern it started as. */
+static void check_surface(const struct raster_surface *s, int ret)
+{
+	size_t n = (size_t)s->stride * (size_t)s->height;
+
+	for (size_t i = 0; i < n; i++) {
+		int32_t x = (int32_t)(i % (size_t)s->stride), y = (int32_t)(i / (size_t)s->stride);
+		bool may_change = ret == 0 && x < s->width && in_rect(&s->clip, x, y);
+
+		FUZZ_ASSERT(may_change || s->pixels[i] == pattern_pixel((uint32_t)i));
+		FUZZ_ASSERT(premultiplied(s->pixels[i]));
+	}
+}
+
+static struct raster_point *take_points(struct input *in, uint32_t *n)
+{
+	struct raster_point *p;
+
+	*n = (uint32_t)take(in, 2) % (MAX_POINTS + 1);
+	p = calloc(*n ? *n : 1, sizeof(*p));
+	for (uint32_t i = 0; p && i < *n; i++) {
+		p[i].x = take_coord(in);
+		p[i].y = take_coord(in);
+	}
+	return p;
+}
+
+/* Split n points into contours; the last takes what the others leave. */
+static uint32_t take_contours(struct input *in, uint32_t n, uint32_t *counts)
+{
+	uint32_t k = 1 + (uint32_t)take(in, 1) % MAX_CONTOURS, used = 0;
+
+	for (uint32_t i = 0; i + 1 < k; i++) {
+		counts[i] = (uint32_t)take(in, 2) % (n - used + 1);
+		used += counts[i];
+	}
+	counts[k - 1] = n - used;
+	return k;
+}
+
+static int draw_points(struct raster_ctx *ctx, struct raster_surface *s, struct input *in,
+		       uint8_t op)
+{
+	uint32_t n, counts[MAX_CONTOURS], k;
+	struct raster_style st = take_style(in, op == 1);
+	struct raster_point *p;
+	bool closed = take(in, 1) & 1;
+	int ret;
+
+	p = take_points(in, &n);
+	if (!p)
+		return -ENOMEM;
+	if (op == 0) {
+		k = take_contours(in, n, counts);
+		ret = raster_fill_polygon(ctx, s, p, counts, k, &st);
+	} else {
+		ret = raster_stroke_polyline(ctx, s, p, n, closed, &st);
+	}
+	free(p);
+	return ret;
+}
+
+static int draw_one(struct raster_ctx *ctx, struct raster_surface *s, struct input *in)
+{
+	uint8_t op = (uint8_t)(take(in, 1) % 5);
+	struct raster_style st;
+	struct raster_point a, b;
+	double w, h;
+
+	if (op < 2)
+		return draw_points(ctx, s, in, op);
+	if (op == 4) {
+		struct raster_rect r = { (int16_t)take(in, 2), (int16_t)take(in, 2),
+					 (int16_t)take(in, 2), (int16_t)take(in, 2) };
+
+		return raster_clear(s, (take(in, 1) & 1) ? &r : NULL, (uint32_t)take(in, 4));
+	}
+	st = take_style(in, op == 2);
+	a = (struct raster_point){ take_coord(in), take_coord(in) };
+	if (op == 3) {
+		w = take_coord(in);
+		h = take_coord(in);
+		return raster_fill_rect(ctx, s, a.x, a.y, w, h, &st);
+	}
+	b = (struct raster_point){ take_coord(in), take_coord(in) };
+	return raster_draw_line(ctx, s, a, b, &st);
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+	struct input in = { data, size, false };
+	struct raster_surface s;
+	struct raster_ctx *ctx = raster_ctx_create();
+	int ret;
+
+	s.width = 1 + (int32_t)(take(&in, 1) % MAX_SIDE);
+	s.height = 1 + (int32_t)(take(&in, 1) % MAX_SIDE);
+	s.stride = s.width + GUARD;
+	s.clip = (struct raster_rect){ (int8_t)take(&in, 1), (int8_t)take(&in, 1),
+				       (int8_t)take(&in, 1), (int8_t)take(&in, 1) };
+	s.pixels = malloc((size_t)s.stride * (size_t)s.height * 4);
+	if (!ctx || !s.pixels)
+		goto out;
+	for (size_t i = 0; i < (size_t)s.stride * (size_t)s.height; i++)
+		s.pixels[i] = pattern_pixel((uint32_t)i);
+	ret = draw_one(ctx, &s, &in);
+	FUZZ_ASSERT(ret == 0 || ret == -EINVAL || ret == -ENOMEM);
+	FUZZ_ASSERT(!in.bad || ret == -EINVAL);
+	check_surface(&s, ret);
+out:
+	free(s.pixels);
+	raster_ctx_destroy(ctx);
+	return 0;
+}
