@@ -7,6 +7,21 @@
 #define RASTER_BLEND_H
 
 #include <stdint.h>
+#include <wchar.h>
+
+/* glibc's wmemset stores 32-bit words faster than a plain loop compiles to. */
+_Static_assert(sizeof(wchar_t) == sizeof(uint32_t), "wchar_t must be 32 bits");
+
+/* n copies of v. */
+static inline void blend_fill(uint32_t *d, size_t n, uint32_t v)
+{
+	if (n >= 16) {
+		wmemset((wchar_t *)d, (wchar_t)v, n);
+		return;
+	}
+	for (size_t i = 0; i < n; i++)
+		d[i] = v;
+}
 
 /* Each byte of x times a / 255, correctly rounded for every input. */
 static inline uint32_t blend_mul(uint32_t x, uint32_t a)
@@ -39,8 +54,7 @@ static inline void blend_span(uint32_t *d, int32_t n, uint32_t src)
 	uint32_t ia = 255 - (src >> 24);
 
 	if (!ia) {
-		for (int32_t i = 0; i < n; i++)
-			d[i] = src;
+		blend_fill(d, (size_t)(n > 0 ? n : 0), src);
 		return;
 	}
 	for (int32_t i = 0; i < n; i++)

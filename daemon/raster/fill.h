@@ -107,12 +107,11 @@ bool scan_edge_init(struct scan_edge *e, struct fix_point a, struct fix_point b)
 /* Advance e to the next sample row. */
 static inline void scan_edge_step(struct scan_edge *e)
 {
-	e->x += (int32_t)e->step;
-	e->err -= e->step_err;
-	if (e->err < 0) {
-		e->err += e->den;
-		e->x++;
-	}
+	int64_t err = e->err - e->step_err;
+	int64_t carry = err < 0;	/* unpredictable: kept free of branches */
+
+	e->x += (int32_t)(e->step + carry);
+	e->err = err + (e->den & -carry);
 }
 
 /*

@@ -24,6 +24,7 @@ static void sort_active(const struct scan_edge *e, uint32_t *act, uint32_t n)
 	}
 }
 
+/* Blends the runs of row y whose winding number passes the rule. */
 static void sweep_row(const struct paint *p, const struct scan_edge *e,
 		      const uint32_t *act, uint32_t n, int32_t y)
 {
@@ -32,10 +33,13 @@ static void sweep_row(const struct paint *p, const struct scan_edge *e,
 
 	for (uint32_t i = 0; i < n; i++) {
 		const struct scan_edge *a = &e[act[i]];
+		bool was = paint_inside(p, w);
 
-		if (paint_inside(p, w) && a->x > x)
-			blend_span(row + x, a->x - x, p->color);
 		w += a->dir;
+		if (was == paint_inside(p, w))
+			continue;
+		if (was && a->x > x)
+			blend_span(row + x, a->x - x, p->color);
 		x = a->x;
 	}
 }

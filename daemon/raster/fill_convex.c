@@ -67,6 +67,8 @@ bool fill_convex(const struct rings *r, const struct paint *p)
 
 	if (!chain_next(&a) || !chain_next(&b))
 		return true;
+	if (a.e.row != b.e.row)
+		return false;
 	for (int32_t y = a.e.row;; y++) {
 		if ((a.e.row_end <= y && !chain_next(&a)) ||
 		    (b.e.row_end <= y && !chain_next(&b)))

@@ -27,6 +27,9 @@
 /* Cells per band: 256 KiB of cells, which stays in the cache. */
 #define BAND_CELLS 32768
 
+/* How many rows ahead of the sweep pixels are prefetched. */
+#define PREFETCH_ROWS 4
+
 struct cell {
 	uint32_t cover, area;
 };
@@ -201,6 +204,21 @@ static uint32_t build_edges(const struct rings *rg, struct cedge *e, int32_t x0,
 	return n;
 }
 
+/*
+ * Starts loading the pixels of row r of the band, a few rows ahead of the
+ * sweep: blending small shapes is bound by the latency of those loads.
+ */
+static void prefetch_row(const struct grid *g, const struct paint *p, int32_t r)
+{
+	if (r >= g->rows || g->row0 + r >= p->s->height || g->pitch > 512)
+		return;
+
+	const uint32_t *row = paint_row(p, g->row0 + r) + g->x0;
+
+	for (int32_t x = 0; x < g->pitch; x += 16)
+		__builtin_prefetch(row + x, 1);
+}
+
 /* Rasterizes the band of the n edges in act; returns how many reach below it. */
 static uint32_t band_pass(struct grid *g, const struct paint *p, const struct cedge *e,
 			  uint32_t *act, uint32_t n, int32_t last_row)
@@ -215,8 +233,10 @@ static uint32_t band_pass(struct grid *g, const struct paint *p, const struct ce
 		if (e[act[i]].y1 > ybot)
 			act[keep++] = act[i];
 	}
-	for (int32_t r = 0; r < rows; r++)
+	for (int32_t r = 0; r < rows; r++) {
+		prefetch_row(g, p, r + PREFETCH_ROWS);
 		sweep_row(g, p, r);
+	}
 	return keep;
 }
 

@@ -1,7 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /* Surfaces: their validation, their drawable box, and SRC clears. */
 #include <errno.h>
-#include <string.h>
 
 #include "blend.h"
 #include "fill.h"
@@ -29,17 +28,6 @@ struct raster_rect surface_box(const struct raster_surface *s)
 	return rect_meet(s->clip, (struct raster_rect){ 0, 0, s->width, s->height });
 }
 
-/* n copies of v; memset when all four bytes are equal, as for 0 and ~0. */
-static void fill_words(uint32_t *d, size_t n, uint32_t v)
-{
-	if (v == (v & 0xffu) * 0x01010101u) {
-		memset(d, (int)(v & 0xffu), n * sizeof(*d));
-		return;
-	}
-	for (size_t i = 0; i < n; i++)
-		d[i] = v;
-}
-
 int raster_clear(struct raster_surface *s, const struct raster_rect *rect, uint32_t argb)
 {
 	int err = raster_surface_check(s);
@@ -59,10 +47,10 @@ int raster_clear(struct raster_surface *s, const struct raster_rect *rect, uint3
 	uint32_t *row = s->pixels + (size_t)r.y0 * stride + (size_t)r.x0;
 
 	if (w == stride) {
-		fill_words(row, w * (size_t)(r.y1 - r.y0), v);
+		blend_fill(row, w * (size_t)(r.y1 - r.y0), v);
 		return 0;
 	}
 	for (int32_t y = r.y0; y < r.y1; y++, row += stride)
-		fill_words(row, w, v);
+		blend_fill(row, w, v);
 	return 0;
 }
