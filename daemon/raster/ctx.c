@@ -60,5 +60,6 @@ void raster_ctx_destroy(struct raster_ctx *ctx)
 	buf_finish(&ctx->outline);
 	buf_finish(&ctx->contours);
 	buf_finish(&ctx->path);
+	buf_finish(&ctx->nodes);
 	free(ctx);
 }

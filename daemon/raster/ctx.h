@@ -21,8 +21,8 @@ struct raster_ctx {
 	/* used by the polygon fill; cells, bits and scan are kept all zero */
 	struct raster_buf edges, cells, scan;
 	struct raster_buf ring, ring_counts, order, bits;
-	/* used by the stroker: the outline's points and counts, the deduplicated path */
-	struct raster_buf outline, contours, path;
+	/* used by the stroker: the outline's points and counts, the deduplicated path, its runs */
+	struct raster_buf outline, contours, path, nodes;
 };
 
 #endif
