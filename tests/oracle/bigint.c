@@ -42,7 +42,7 @@ void big_pow2(struct big *r, unsigned bits)
 void big_from_double(struct big *r, int *exp, double x)
 {
 	int e;
-	double f = frexp(x, &e);	/* x = f 2^e, 0.5 <= |f| < 1 */
+	double f = frexp(x, &e); /* x = f 2^e, 0.5 <= |f| < 1 */
 
 	big_from_i64(r, (int64_t)ldexp(f, 53));
 	*exp = e - 53;
@@ -96,7 +96,7 @@ void big_abs(struct big *r, const struct big *a)
 void big_shl(struct big *r, const struct big *a, unsigned bits)
 {
 	int limbs = (int)(bits / 32), s = (int)(bits % 32);
-	struct big t = { .n = a->n + limbs + 1, .neg = a->neg };
+	struct big t = {.n = a->n + limbs + 1, .neg = a->neg};
 
 	if (a->n == 0) {
 		*r = *a;
@@ -173,7 +173,7 @@ void big_sub(struct big *r, const struct big *a, const struct big *b)
 
 void big_mul(struct big *r, const struct big *a, const struct big *b)
 {
-	struct big t = { .n = a->n + b->n, .neg = a->neg != b->neg };
+	struct big t = {.n = a->n + b->n, .neg = a->neg != b->neg};
 
 	need(t.n);
 	memset(t.d, 0, sizeof(t.d[0]) * (size_t)t.n);
@@ -253,7 +253,7 @@ double big_ratio_to_double(const struct big *n, const struct big *d, int exp)
 		big_shl(&num, &num, (unsigned)s);
 	else
 		big_shl(&den, &den, (unsigned)-s);
-	big_divmod(&q, &m, &num, &den);	/* 64 or 65 significant bits */
+	big_divmod(&q, &m, &num, &den); /* 64 or 65 significant bits */
 	for (int i = q.n - 1; i >= 0; i--)
 		v = v * 4294967296.0 + q.d[i];
 	v = ldexp(v, exp - s);

@@ -46,7 +46,7 @@ static void mark_row(struct oracle_mask *m, struct oracle_pt a, struct oracle_pt
 	int i0 = (int)fmax(0, floor(lo - NEAR - 0.5));
 	int i1 = (int)fmin(m->w - 1, ceil(hi + NEAR - 0.5));
 	for (int i = i0; i <= i1; i++) {
-		struct oracle_pt c = { i + 0.5, yc };
+		struct oracle_pt c = {i + 0.5, yc};
 		if (dist_to_segment(c, a, b) <= NEAR)
 			m->v[(size_t)j * (size_t)m->w + (size_t)i] = ORACLE_AMBIGUOUS;
 	}
@@ -71,9 +71,8 @@ static void mark_ambiguous(struct oracle_mask *m, const struct clip_poly *poly)
 	}
 }
 
-int oracle_centres(struct oracle_mask *m, const struct oracle_pt *pts,
-		   const uint32_t *counts, uint32_t ncontours,
-		   enum oracle_rule rule)
+int oracle_centres(struct oracle_mask *m, const struct oracle_pt *pts, const uint32_t *counts,
+		   uint32_t ncontours, enum oracle_rule rule)
 {
 	size_t npix;
 	uint32_t *hits;

@@ -14,7 +14,7 @@
 
 struct clip_box clip_guard_box(int w, int h)
 {
-	return (struct clip_box){ -1, -1, w + 1.0, h + 1.0 };
+	return (struct clip_box){-1, -1, w + 1.0, h + 1.0};
 }
 
 void clip_poly_init(struct clip_poly *p)
@@ -89,7 +89,7 @@ double clip_cross(double u0, double v0, double u1, double v1, double c)
 	if (u0 > u1 || (u0 == u1 && v0 > v1))
 		return clip_cross(u1, v1, u0, v0, c);
 
-	double in[5] = { u0, v0, u1, v1, c };
+	double in[5] = {u0, v0, u1, v1, c};
 	bool small = true;
 	for (int i = 0; i < 5; i++)
 		small &= fabs(in[i]) <= CLIP_DOUBLE_MAX;
@@ -103,7 +103,7 @@ double clip_cross(double u0, double v0, double u1, double v1, double c)
 
 /* One side of the box: keep points with sign * (coord - c) <= 0. */
 struct side {
-	int axis;	/* 0: x, 1: y */
+	int axis; /* 0: x, 1: y */
 	double sign, c;
 };
 
@@ -157,7 +157,10 @@ static int clip_contour(struct clip_scratch *sc, const struct oracle_pt *pts, si
 			struct clip_box box, size_t *out_n)
 {
 	const struct side sides[4] = {
-		{ 0, -1, box.x0 }, { 0, 1, box.x1 }, { 1, -1, box.y0 }, { 1, 1, box.y1 },
+		{0, -1, box.x0},
+		{0, 1, box.x1},
+		{1, -1, box.y0},
+		{1, 1, box.y1},
 	};
 
 	if (grow((void **)&sc->a, &sc->cap_a, n, sizeof(*sc->a)))
@@ -192,7 +195,7 @@ static int append(struct clip_poly *p, const struct oracle_pt *pts, size_t n)
 /* -1: disjoint from the box, 1: inside it, 0: crosses its sides. */
 static int locate(const struct oracle_pt *pts, size_t n, struct clip_box box)
 {
-	struct clip_box bb = { pts[0].x, pts[0].y, pts[0].x, pts[0].y };
+	struct clip_box bb = {pts[0].x, pts[0].y, pts[0].x, pts[0].y};
 
 	for (size_t i = 1; i < n; i++) {
 		bb.x0 = fmin(bb.x0, pts[i].x);
@@ -207,8 +210,8 @@ static int locate(const struct oracle_pt *pts, size_t n, struct clip_box box)
 	return 0;
 }
 
-static int clip_one(struct clip_poly *out, struct clip_scratch *sc,
-		    const struct oracle_pt *pts, size_t n, struct clip_box box)
+static int clip_one(struct clip_poly *out, struct clip_scratch *sc, const struct oracle_pt *pts,
+		    size_t n, struct clip_box box)
 {
 	int where = locate(pts, n, box);
 
@@ -222,10 +225,10 @@ static int clip_one(struct clip_poly *out, struct clip_scratch *sc,
 	return append(out, sc->a, n);
 }
 
-int clip_to_box(struct clip_poly *out, const struct oracle_pt *pts,
-		const uint32_t *counts, uint32_t ncontours, struct clip_box box)
+int clip_to_box(struct clip_poly *out, const struct oracle_pt *pts, const uint32_t *counts,
+		uint32_t ncontours, struct clip_box box)
 {
-	struct clip_scratch sc = { 0 };
+	struct clip_scratch sc = {0};
 	int err = 0;
 
 	out->npts = out->ncontours = 0;

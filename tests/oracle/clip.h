@@ -42,8 +42,8 @@ int clip_check(const struct oracle_pt *pts, const uint32_t *counts, uint32_t nco
  * fewer than 3 points, and those wholly outside the box, are dropped.
  * 0 or -ENOMEM.
  */
-int clip_to_box(struct clip_poly *out, const struct oracle_pt *pts,
-		const uint32_t *counts, uint32_t ncontours, struct clip_box box);
+int clip_to_box(struct clip_poly *out, const struct oracle_pt *pts, const uint32_t *counts,
+		uint32_t ncontours, struct clip_box box);
 
 /*
  * The coordinate v at u = c on the segment (u0, v0)-(u1, v1), u0 != u1.

@@ -11,8 +11,7 @@ static double channel(uint32_t argb, int shift)
 }
 
 /* Add one pixel's squared channel errors to *sum and track the maximum. */
-static void compare_pixel(uint32_t px, double c, uint32_t fg, uint32_t bg,
-			  double *sum, double *max)
+static void compare_pixel(uint32_t px, double c, uint32_t fg, uint32_t bg, double *sum, double *max)
 {
 	for (int shift = 0; shift < 32; shift += 8) {
 		double want = c * channel(fg, shift) + (1 - c) * channel(bg, shift);
@@ -22,9 +21,8 @@ static void compare_pixel(uint32_t px, double c, uint32_t fg, uint32_t bg,
 	}
 }
 
-int oracle_compare(const uint32_t *pixels, int stride,
-		   const struct oracle_image *cov, uint32_t fg, uint32_t bg,
-		   struct oracle_error *err)
+int oracle_compare(const uint32_t *pixels, int stride, const struct oracle_image *cov, uint32_t fg,
+		   uint32_t bg, struct oracle_error *err)
 {
 	double sum = 0;
 
@@ -36,8 +34,8 @@ int oracle_compare(const uint32_t *pixels, int stride,
 		for (int x = 0; x < cov->w; x++) {
 			size_t i = (size_t)y * (size_t)cov->w + (size_t)x;
 			double max = err->max;
-			compare_pixel(pixels[(size_t)y * (size_t)stride + (size_t)x],
-				      cov->cov[i], fg, bg, &sum, &max);
+			compare_pixel(pixels[(size_t)y * (size_t)stride + (size_t)x], cov->cov[i],
+				      fg, bg, &sum, &max);
 			if (max > err->max) {
 				err->max = max;
 				err->max_x = x;

@@ -37,10 +37,10 @@ static void snap(struct big *r, double v)
 
 /* A line in major/minor coordinates; plot() maps them back to x and y. */
 struct walk {
-	struct big u0, v0, u1, v1;	/* snapped endpoints, major axis u */
-	struct big ulo, uhi;		/* min and max of u0, u1 */
-	int nu, nv;			/* window extent along u and v */
-	bool transpose;			/* u is y */
+	struct big u0, v0, u1, v1; /* snapped endpoints, major axis u */
+	struct big ulo, uhi;	   /* min and max of u0, u1 */
+	int nu, nv;		   /* window extent along u and v */
+	bool transpose;		   /* u is y */
 };
 
 static void plot(struct oracle_mask *m, const struct walk *wk, int64_t u, int64_t v)
@@ -74,7 +74,7 @@ static void walk_column(struct oracle_mask *m, const struct walk *wk, int64_t u,
 	big_from_i64(&lim, wk->nv);
 	big_mul(&lim, &lim, den);
 	if (big_sign(&num) < 0 || big_cmp(&num, &lim) >= 0)
-		return;	/* the row is outside the window */
+		return; /* the row is outside the window */
 	big_divmod(&q, &r, &num, den);
 	if (big_to_i64(&q, &v))
 		plot(m, wk, u, v);

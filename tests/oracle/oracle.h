@@ -42,9 +42,9 @@ struct oracle_image {
 
 /* Values of a pixel in a struct oracle_mask. */
 enum oracle_class {
-	ORACLE_OUT,		/* not set / centre outside */
-	ORACLE_IN,		/* set / centre inside */
-	ORACLE_AMBIGUOUS,	/* centre within 1/256 px of an edge */
+	ORACLE_OUT,	  /* not set / centre outside */
+	ORACLE_IN,	  /* set / centre inside */
+	ORACLE_AMBIGUOUS, /* centre within 1/256 px of an edge */
 };
 
 /* A per-pixel classification: v[y * w + x] is an enum oracle_class. */
@@ -72,8 +72,8 @@ double oracle_image_sum(const struct oracle_image *img);
  * intersections, overlaps) use oracle_sample(). Overwrites img.
  * Cost: O(points * rows touched + strip points * pixels touched).
  */
-int oracle_area(struct oracle_image *img, const struct oracle_pt *pts,
-		const uint32_t *counts, uint32_t ncontours);
+int oracle_area(struct oracle_image *img, const struct oracle_pt *pts, const uint32_t *counts,
+		uint32_t ncontours);
 
 /*
  * Stratified coverage for any polygon and fill rule: n x n samples per
@@ -85,9 +85,8 @@ int oracle_area(struct oracle_image *img, const struct oracle_pt *pts,
  * keeps it below the 8-bit quantum. n is 1 .. 4096. Overwrites img.
  */
 #define ORACLE_SAMPLES 256
-int oracle_sample(struct oracle_image *img, const struct oracle_pt *pts,
-		  const uint32_t *counts, uint32_t ncontours,
-		  enum oracle_rule rule, int n);
+int oracle_sample(struct oracle_image *img, const struct oracle_pt *pts, const uint32_t *counts,
+		  uint32_t ncontours, enum oracle_rule rule, int n);
 
 /*
  * Aliased polygon reference: each pixel is ORACLE_IN when its centre's
@@ -96,9 +95,8 @@ int oracle_sample(struct oracle_image *img, const struct oracle_pt *pts,
  * vertices to 1/256 px and applies its top-left rule there, so either
  * answer is right). Overwrites m.
  */
-int oracle_centres(struct oracle_mask *m, const struct oracle_pt *pts,
-		   const uint32_t *counts, uint32_t ncontours,
-		   enum oracle_rule rule);
+int oracle_centres(struct oracle_mask *m, const struct oracle_pt *pts, const uint32_t *counts,
+		   uint32_t ncontours, enum oracle_rule rule);
 
 /*
  * Aliased hairline reference: sets to ORACLE_IN every pixel of the window
@@ -112,9 +110,9 @@ int oracle_line(struct oracle_mask *m, struct oracle_pt a, struct oracle_pt b);
 
 /* Error of a rendered surface against a coverage image, in 1/255 units. */
 struct oracle_error {
-	double rms;		/* over all pixels and the 4 channels */
-	double max;		/* largest channel error */
-	int max_x, max_y;	/* where max was found */
+	double rms;	  /* over all pixels and the 4 channels */
+	double max;	  /* largest channel error */
+	int max_x, max_y; /* where max was found */
 };
 
 /*
@@ -123,8 +121,7 @@ struct oracle_error {
  * premultiplied background bg would give: per channel c * fg + (1 - c) * bg.
  * The surface must be at least cov->w x cov->h.
  */
-int oracle_compare(const uint32_t *pixels, int stride,
-		   const struct oracle_image *cov, uint32_t fg, uint32_t bg,
-		   struct oracle_error *err);
+int oracle_compare(const uint32_t *pixels, int stride, const struct oracle_image *cov, uint32_t fg,
+		   uint32_t bg, struct oracle_error *err);
 
 #endif

@@ -24,12 +24,12 @@ struct crossing {
 };
 
 struct sampler {
-	const struct edge *edges;	/* sorted by y0 */
-	size_t nedges, next;		/* next: first edge not yet activated */
+	const struct edge *edges; /* sorted by y0 */
+	size_t nedges, next;	  /* next: first edge not yet activated */
 	size_t *active;
 	size_t nactive;
 	struct crossing *xs;
-	int32_t *full;			/* w + 1 difference counts of whole pixels */
+	int32_t *full; /* w + 1 difference counts of whole pixels */
 	int w, n;
 	enum oracle_rule rule;
 };
@@ -63,8 +63,8 @@ static struct edge *edges_build(const struct clip_poly *poly, size_t *count)
 			if (a.y == b.y)
 				continue;
 			bool down = a.y < b.y;
-			e[m++] = down ? (struct edge){ a.x, a.y, b.x, b.y, 1 }
-				      : (struct edge){ b.x, b.y, a.x, a.y, -1 };
+			e[m++] = down ? (struct edge){a.x, a.y, b.x, b.y, 1}
+				      : (struct edge){b.x, b.y, a.x, a.y, -1};
 		}
 	}
 	qsort(e, m, sizeof(*e), edge_cmp);
@@ -149,7 +149,7 @@ static void pixel_row(struct sampler *s, uint32_t *row, int j)
 int sample_counts(uint32_t *counts, int w, int h, const struct clip_poly *poly,
 		  enum oracle_rule rule, int n)
 {
-	struct sampler s = { .w = w, .n = n, .rule = rule };
+	struct sampler s = {.w = w, .n = n, .rule = rule};
 	struct edge *edges = edges_build(poly, &s.nedges);
 	int err = 0;
 
@@ -173,9 +173,8 @@ out:
 	return err;
 }
 
-int oracle_sample(struct oracle_image *img, const struct oracle_pt *pts,
-		  const uint32_t *counts, uint32_t ncontours,
-		  enum oracle_rule rule, int n)
+int oracle_sample(struct oracle_image *img, const struct oracle_pt *pts, const uint32_t *counts,
+		  uint32_t ncontours, enum oracle_rule rule, int n)
 {
 	size_t npix;
 	uint32_t *hits;

@@ -42,7 +42,7 @@ static double overlap(double a0, double a1, double b0, double b1)
 
 static void test_area_of_rectangle_is_product_of_overlaps(void)
 {
-	struct oracle_pt r[4] = { { 0.25, 1.75 }, { 3.5, 1.75 }, { 3.5, 2.5 }, { 0.25, 2.5 } };
+	struct oracle_pt r[4] = {{0.25, 1.75}, {3.5, 1.75}, {3.5, 2.5}, {0.25, 2.5}};
 	uint32_t n = 4;
 	struct oracle_image *img = oracle_image_create(5, 4);
 	double worst = 0;
@@ -60,7 +60,7 @@ static void test_area_of_rectangle_is_product_of_overlaps(void)
 
 static void test_area_of_diagonal_triangle_halves_the_diagonal(void)
 {
-	struct oracle_pt t[3] = { { 0, 0 }, { 6, 0 }, { 6, 6 } };
+	struct oracle_pt t[3] = {{0, 0}, {6, 0}, {6, 6}};
 	uint32_t n = 3;
 	struct oracle_image *img = oracle_image_create(6, 6);
 	double worst = 0;
@@ -86,9 +86,10 @@ static void test_area_of_random_triangles_sums_to_half_cross_product(void)
 		struct oracle_pt t[3];
 		uint32_t n = 3;
 		for (int i = 0; i < 3; i++)
-			t[i] = (struct oracle_pt){ rnd(&seed) * 24, rnd(&seed) * 24 };
+			t[i] = (struct oracle_pt){rnd(&seed) * 24, rnd(&seed) * 24};
 		double want = fabs((t[1].x - t[0].x) * (t[2].y - t[0].y) -
-				   (t[2].x - t[0].x) * (t[1].y - t[0].y)) / 2;
+				   (t[2].x - t[0].x) * (t[1].y - t[0].y)) /
+			      2;
 		CHECK(oracle_area(img, t, &n, 1) == 0, "area failed");
 		worst = fmax(worst, fabs(oracle_image_sum(img) - want));
 		for (int i = 0; i < 24 * 24; i++)
@@ -106,7 +107,7 @@ static struct oracle_pt *ngon(int n, double c, double r, bool ccw)
 
 	for (int i = 0; i < n; i++) {
 		double a = 2 * PI * i / n * (ccw ? -1 : 1);
-		p[i] = (struct oracle_pt){ c + r * cos(a), c + r * sin(a) };
+		p[i] = (struct oracle_pt){c + r * cos(a), c + r * sin(a)};
 	}
 	return p;
 }
@@ -139,15 +140,15 @@ static void test_area_ignores_orientation_and_subtracts_holes(void)
 {
 	struct oracle_pt *outer = ngon(64, 8, 7, false), *inner = ngon(64, 8, 3, true);
 	struct oracle_pt both[128];
-	uint32_t counts[2] = { 64, 64 };
+	uint32_t counts[2] = {64, 64};
 	struct oracle_image *a = oracle_image_create(16, 16), *b = oracle_image_create(16, 16);
 
 	memcpy(both, outer, sizeof(*outer) * 64);
 	memcpy(both + 64, inner, sizeof(*inner) * 64);
 	CHECK(oracle_area(a, both, counts, 2) == 0, "area failed");
 	double want = 32 * (49 - 9) * sin(2 * PI / 64);
-	CHECK(fabs(oracle_image_sum(a) - want) < 1e-9, "ring area %g, want %g",
-	      oracle_image_sum(a), want);
+	CHECK(fabs(oracle_image_sum(a) - want) < 1e-9, "ring area %g, want %g", oracle_image_sum(a),
+	      want);
 	CHECK(at(a, 8, 8) < 1e-12, "hole is covered: %g", at(a, 8, 8));
 	CHECK(oracle_area(b, inner, counts, 1) == 0, "area failed");
 	CHECK(fabs(oracle_image_sum(b) - 32 * 9 * sin(2 * PI / 64)) < 1e-9,
@@ -161,12 +162,12 @@ static void test_area_ignores_orientation_and_subtracts_holes(void)
 /* The half plane below y = x, given by a triangle whose vertices are at +-far. */
 static void test_area_with_far_vertices_is_exact(void)
 {
-	const double fars[] = { 1e9, 1e18, FLT_MAX, 1e300 };
+	const double fars[] = {1e9, 1e18, FLT_MAX, 1e300};
 	struct oracle_image *img = oracle_image_create(8, 8);
 
 	for (size_t k = 0; k < sizeof(fars) / sizeof(fars[0]); k++) {
 		double L = fars[k], worst = 0;
-		struct oracle_pt t[3] = { { -L, -L }, { L, -L }, { L, L } };
+		struct oracle_pt t[3] = {{-L, -L}, {L, -L}, {L, L}};
 		uint32_t n = 3;
 		CHECK(oracle_area(img, t, &n, 1) == 0, "area failed");
 		for (int y = 0; y < 8; y++) {
@@ -192,7 +193,8 @@ static void test_sample_agrees_with_area_on_convex_polygons(void)
 		for (int i = 0; i < 7; i++)
 			p[i].x += rnd(&seed) - 0.5;
 		CHECK(oracle_area(a, p, &n, 1) == 0, "area failed");
-		CHECK(oracle_sample(s, p, &n, 1, ORACLE_NONZERO, ORACLE_SAMPLES) == 0, "sample failed");
+		CHECK(oracle_sample(s, p, &n, 1, ORACLE_NONZERO, ORACLE_SAMPLES) == 0,
+		      "sample failed");
 		for (int i = 0; i < 256; i++)
 			worst = fmax(worst, fabs(a->cov[i] - s->cov[i]));
 		free(p);
@@ -217,7 +219,7 @@ static void test_sample_pentagram_areas_under_both_rules(void)
 
 	for (int i = 0; i < 5; i++) {
 		double a = (-90 + 144 * i) * deg;
-		star[i] = (struct oracle_pt){ c + R * cos(a), c + R * sin(a) };
+		star[i] = (struct oracle_pt){c + R * cos(a), c + R * sin(a)};
 	}
 	double whole = 5 * R * r * sin(36 * deg), inner = 2.5 * r * r * sin(72 * deg);
 	CHECK(oracle_sample(img, star, &n, 1, ORACLE_NONZERO, ORACLE_SAMPLES) == 0, "failed");
@@ -233,17 +235,17 @@ static void test_sample_pentagram_areas_under_both_rules(void)
 
 static void test_sample_winding_numbers_of_stacked_squares(void)
 {
-	struct oracle_pt cw[4] = { { 1, 1 }, { 5, 1 }, { 5, 5 }, { 1, 5 } };
-	struct oracle_pt ccw[4] = { { 1, 1 }, { 1, 5 }, { 5, 5 }, { 5, 1 } };
+	struct oracle_pt cw[4] = {{1, 1}, {5, 1}, {5, 5}, {1, 5}};
+	struct oracle_pt ccw[4] = {{1, 1}, {1, 5}, {5, 5}, {5, 1}};
 	struct oracle_pt p[12];
-	uint32_t counts[3] = { 4, 4, 4 };
+	uint32_t counts[3] = {4, 4, 4};
 	struct oracle_image *img = oracle_image_create(6, 6);
 	/* {contours, second and third orientation, nonzero, even-odd} */
 	const struct {
 		uint32_t n;
 		bool flip;
 		double nonzero, evenodd;
-	} cases[] = { { 3, false, 16, 16 }, { 2, false, 16, 0 }, { 2, true, 0, 0 }, { 3, true, 16, 16 } };
+	} cases[] = {{3, false, 16, 16}, {2, false, 16, 0}, {2, true, 0, 0}, {3, true, 16, 16}};
 
 	for (size_t k = 0; k < sizeof(cases) / sizeof(cases[0]); k++) {
 		memcpy(p, cw, sizeof(cw));
@@ -252,7 +254,8 @@ static void test_sample_winding_numbers_of_stacked_squares(void)
 		CHECK(oracle_sample(img, p, counts, cases[k].n, ORACLE_NONZERO, 16) == 0, "failed");
 		CHECK(oracle_image_sum(img) == cases[k].nonzero, "case %zu nonzero %g", k,
 		      oracle_image_sum(img));
-		CHECK(oracle_sample(img, p, counts, cases[k].n, ORACLE_EVEN_ODD, 16) == 0, "failed");
+		CHECK(oracle_sample(img, p, counts, cases[k].n, ORACLE_EVEN_ODD, 16) == 0,
+		      "failed");
 		CHECK(oracle_image_sum(img) == cases[k].evenodd, "case %zu even-odd %g", k,
 		      oracle_image_sum(img));
 	}
@@ -261,8 +264,8 @@ static void test_sample_winding_numbers_of_stacked_squares(void)
 
 static void test_centres_classify_and_flag_edges_through_centres(void)
 {
-	struct oracle_pt sq[4] = { { 1, 1 }, { 3, 1 }, { 3, 3 }, { 1, 3 } };
-	struct oracle_pt half[4] = { { 1.5, 1 }, { 3.5, 1 }, { 3.5, 3 }, { 1.5, 3 } };
+	struct oracle_pt sq[4] = {{1, 1}, {3, 1}, {3, 3}, {1, 3}};
+	struct oracle_pt half[4] = {{1.5, 1}, {3.5, 1}, {3.5, 3}, {1.5, 3}};
 	uint32_t n = 4;
 	struct oracle_mask *m = oracle_mask_create(5, 5);
 	int bad = 0;
@@ -270,7 +273,8 @@ static void test_centres_classify_and_flag_edges_through_centres(void)
 	CHECK(oracle_centres(m, sq, &n, 1, ORACLE_NONZERO) == 0, "failed");
 	for (int y = 0; y < 5; y++) {
 		for (int x = 0; x < 5; x++)
-			bad += cls(m, x, y) != ((x == 1 || x == 2) && (y == 1 || y == 2) ? ORACLE_IN : ORACLE_OUT);
+			bad += cls(m, x, y) !=
+			       ((x == 1 || x == 2) && (y == 1 || y == 2) ? ORACLE_IN : ORACLE_OUT);
 	}
 	CHECK(bad == 0, "%d pixels misclassified", bad);
 	CHECK(oracle_centres(m, half, &n, 1, ORACLE_EVEN_ODD) == 0, "failed");
@@ -313,29 +317,35 @@ static void test_line_pixels_of_hand_derived_lines(void)
 	struct oracle_mask *m = oracle_mask_create(12, 12);
 
 	/* y = 0.5 + (x - 0.5) / 2 at centres: row floor((i + 1) / 2) */
-	CHECK(oracle_line(m, (struct oracle_pt){ 0.5, 0.5 }, (struct oracle_pt){ 8.5, 4.5 }) == 0, "failed");
+	CHECK(oracle_line(m, (struct oracle_pt){0.5, 0.5}, (struct oracle_pt){8.5, 4.5}) == 0,
+	      "failed");
 	CHECK(line_mismatches(m, row_half_slope) == 0, "slope 1/2 wrong");
 	memset(m->v, 0, 144);
-	CHECK(oracle_line(m, (struct oracle_pt){ 9.7, 3.25 }, (struct oracle_pt){ 0.3, 3.25 }) == 0, "failed");
+	CHECK(oracle_line(m, (struct oracle_pt){9.7, 3.25}, (struct oracle_pt){0.3, 3.25}) == 0,
+	      "failed");
 	CHECK(line_mismatches(m, row_three) == 0, "horizontal wrong");
 	memset(m->v, 0, 144);
-	CHECK(oracle_line(m, (struct oracle_pt){ 0.5, 0.5 }, (struct oracle_pt){ 0.5, 0.5 }) == 0, "failed");
+	CHECK(oracle_line(m, (struct oracle_pt){0.5, 0.5}, (struct oracle_pt){0.5, 0.5}) == 0,
+	      "failed");
 	CHECK(memchr(m->v, ORACLE_IN, 144) == NULL, "a zero-length line set pixels");
 	oracle_mask_destroy(m);
 }
 
 static void test_line_with_far_endpoints_is_exact(void)
 {
-	const double fars[] = { 1e9, 1e18, FLT_MAX, 1e300 };
+	const double fars[] = {1e9, 1e18, FLT_MAX, 1e300};
 	struct oracle_mask *m = oracle_mask_create(12, 12);
 
 	for (size_t k = 0; k < sizeof(fars) / sizeof(fars[0]); k++) {
 		double L = fars[k];
 		memset(m->v, 0, 144);
-		CHECK(oracle_line(m, (struct oracle_pt){ -L, -L }, (struct oracle_pt){ L, L }) == 0, "failed");
+		CHECK(oracle_line(m, (struct oracle_pt){-L, -L}, (struct oracle_pt){L, L}) == 0,
+		      "failed");
 		CHECK(line_mismatches(m, row_diagonal) == 0, "far %g: diagonal wrong", L);
 		memset(m->v, 0, 144);
-		CHECK(oracle_line(m, (struct oracle_pt){ L, 3.25 }, (struct oracle_pt){ -L, 3.25 }) == 0, "failed");
+		CHECK(oracle_line(m, (struct oracle_pt){L, 3.25}, (struct oracle_pt){-L, 3.25}) ==
+			      0,
+		      "failed");
 		for (int x = 0; x < 12; x++)
 			CHECK(cls(m, x, 3) == ORACLE_IN, "far %g: column %d of row 3 unset", L, x);
 	}
@@ -352,10 +362,13 @@ static void test_line_snapping_is_exact_at_the_half(void)
 	struct oracle_mask *m = oracle_mask_create(6, 2);
 	double x = 0.5 + 1.0 / 512;
 
-	CHECK(oracle_line(m, (struct oracle_pt){ nextafter(x, 0), 0.5 }, (struct oracle_pt){ 4.5, 0.5 }) == 0, "failed");
+	CHECK(oracle_line(m, (struct oracle_pt){nextafter(x, 0), 0.5},
+			  (struct oracle_pt){4.5, 0.5}) == 0,
+	      "failed");
 	CHECK(cls(m, 0, 0) == ORACLE_IN, "endpoint snapped onto the centre is excluded");
 	memset(m->v, 0, 12);
-	CHECK(oracle_line(m, (struct oracle_pt){ x, 0.5 }, (struct oracle_pt){ 4.5, 0.5 }) == 0, "failed");
+	CHECK(oracle_line(m, (struct oracle_pt){x, 0.5}, (struct oracle_pt){4.5, 0.5}) == 0,
+	      "failed");
 	CHECK(cls(m, 0, 0) == ORACLE_OUT && cls(m, 1, 0) == ORACLE_IN,
 	      "endpoint snapped past the centre reaches it");
 	oracle_mask_destroy(m);
@@ -368,8 +381,8 @@ static void test_line_is_the_same_in_both_directions(void)
 	int bad = 0;
 
 	for (int k = 0; k < 500; k++) {
-		struct oracle_pt a = { rnd(&seed) * 48 - 8, rnd(&seed) * 48 - 8 };
-		struct oracle_pt b = { rnd(&seed) * 48 - 8, rnd(&seed) * 48 - 8 };
+		struct oracle_pt a = {rnd(&seed) * 48 - 8, rnd(&seed) * 48 - 8};
+		struct oracle_pt b = {rnd(&seed) * 48 - 8, rnd(&seed) * 48 - 8};
 		memset(ab->v, 0, 1024);
 		memset(ba->v, 0, 1024);
 		oracle_line(ab, a, b);
@@ -388,13 +401,13 @@ static void test_bigint_floor_division_and_products(void)
 
 	big_from_i64(&one, 1);
 	big_pow2(&a, 200);
-	big_sub(&a, &a, &one);		/* 2^200 - 1 = (2^100 - 1)(2^100 + 1) */
+	big_sub(&a, &a, &one); /* 2^200 - 1 = (2^100 - 1)(2^100 + 1) */
 	big_pow2(&b, 100);
 	big_add(&p, &b, &one);
 	big_sub(&b, &b, &one);
 	big_mul(&p, &p, &b);
 	CHECK(big_cmp(&p, &a) == 0, "(2^100-1)(2^100+1) != 2^200-1");
-	const int64_t cases[][2] = { { 7, 2 }, { -7, 2 }, { 7, -2 }, { -7, -2 }, { -8, 2 }, { 0, -3 } };
+	const int64_t cases[][2] = {{7, 2}, {-7, 2}, {7, -2}, {-7, -2}, {-8, 2}, {0, -3}};
 	for (size_t k = 0; k < sizeof(cases) / sizeof(cases[0]); k++) {
 		big_from_i64(&a, cases[k][0]);
 		big_from_i64(&b, cases[k][1]);

@@ -48,8 +48,10 @@ static struct canvas canvas_create(int w, int h)
 		c.buf[i] = GUARD_PX;
 	c.s = (struct raster_surface){
 		.pixels = c.buf + (size_t)GUARD * (size_t)stride + GUARD,
-		.width = w, .height = h, .stride = stride,
-		.clip = { 0, 0, w, h },
+		.width = w,
+		.height = h,
+		.stride = stride,
+		.clip = {0, 0, w, h},
 	};
 	for (int y = 0; y < h; y++)
 		memset(c.s.pixels + (size_t)y * (size_t)stride, 0, sizeof(uint32_t) * (size_t)w);
@@ -74,8 +76,8 @@ static size_t guard_damage(const struct canvas *c)
 	for (size_t i = 0; i < c->len; i++) {
 		size_t off = i - (size_t)(c->s.pixels - c->buf);
 		size_t y = off / (size_t)c->s.stride, x = off % (size_t)c->s.stride;
-		bool inside = i >= (size_t)(c->s.pixels - c->buf) &&
-			      y < (size_t)c->s.height && x < (size_t)c->s.width;
+		bool inside = i >= (size_t)(c->s.pixels - c->buf) && y < (size_t)c->s.height &&
+			      x < (size_t)c->s.width;
 		bad += !inside && c->buf[i] != GUARD_PX;
 	}
 	return bad;
@@ -121,7 +123,7 @@ static int fill(struct canvas *c, const struct oracle_pt *p, const uint32_t *cou
 	struct raster_style st = style_of(aa, rule);
 
 	for (size_t i = 0; i < n; i++)
-		rp[i] = (struct raster_point){ p[i].x, p[i].y };
+		rp[i] = (struct raster_point){p[i].x, p[i].y};
 	int ret = raster_fill_polygon(ctx, &c->s, rp, counts, ncontours, &st);
 	raster_ctx_destroy(ctx);
 	free(rp);
@@ -134,8 +136,8 @@ static int line(struct canvas *c, struct oracle_pt a, struct oracle_pt b, enum r
 	struct raster_style st = style_of(aa, RASTER_FILL_NONZERO);
 
 	st.line_width = 0;
-	int ret = raster_draw_line(ctx, &c->s, (struct raster_point){ a.x, a.y },
-				   (struct raster_point){ b.x, b.y }, &st);
+	int ret = raster_draw_line(ctx, &c->s, (struct raster_point){a.x, a.y},
+				   (struct raster_point){b.x, b.y}, &st);
 	raster_ctx_destroy(ctx);
 	return ret;
 }
@@ -147,7 +149,7 @@ static int stroke(struct canvas *c, const struct oracle_pt *p, uint32_t n,
 	struct raster_ctx *ctx = raster_ctx_create();
 
 	for (uint32_t i = 0; i < n; i++)
-		rp[i] = (struct raster_point){ p[i].x, p[i].y };
+		rp[i] = (struct raster_point){p[i].x, p[i].y};
 	int ret = raster_stroke_polyline(ctx, &c->s, rp, n, false, st);
 	raster_ctx_destroy(ctx);
 	return ret;
@@ -158,7 +160,7 @@ static struct oracle_error vs_area(const struct canvas *c, const struct oracle_p
 				   const uint32_t *counts, uint32_t ncontours)
 {
 	struct oracle_image *img = oracle_image_create(c->s.width, c->s.height);
-	struct oracle_error e = { .max = INFINITY };
+	struct oracle_error e = {.max = INFINITY};
 
 	if (oracle_area(img, p, counts, ncontours) == 0)
 		oracle_compare(c->s.pixels, c->s.stride, img, WHITE, 0, &e);
@@ -172,7 +174,7 @@ static struct oracle_error vs_sample(const struct canvas *c, const struct oracle
 				     enum oracle_rule rule)
 {
 	struct oracle_image *img = oracle_image_create(c->s.width, c->s.height);
-	struct oracle_error e = { .max = INFINITY };
+	struct oracle_error e = {.max = INFINITY};
 
 	if (oracle_sample(img, p, counts, ncontours, rule, 1024) == 0)
 		oracle_compare(c->s.pixels, c->s.stride, img, WHITE, 0, &e);
@@ -181,8 +183,8 @@ static struct oracle_error vs_sample(const struct canvas *c, const struct oracle
 }
 
 /* Pixels where an aliased fill disagrees with the unambiguous centre classes. */
-static int vs_centres(const struct canvas *c, const struct oracle_pt *p,
-		      const uint32_t *counts, uint32_t ncontours, enum oracle_rule rule)
+static int vs_centres(const struct canvas *c, const struct oracle_pt *p, const uint32_t *counts,
+		      uint32_t ncontours, enum oracle_rule rule)
 {
 	struct oracle_mask *m = oracle_mask_create(c->s.width, c->s.height);
 	int bad = 0;
@@ -194,7 +196,7 @@ static int vs_centres(const struct canvas *c, const struct oracle_pt *p,
 			uint8_t want = m->v[(size_t)y * (size_t)m->w + (size_t)x];
 			uint32_t got = px(c, x, y);
 			bad += want == ORACLE_AMBIGUOUS ? got != 0 && got != WHITE
-				: got != (want == ORACLE_IN ? WHITE : 0);
+							: got != (want == ORACLE_IN ? WHITE : 0);
 		}
 	}
 	oracle_mask_destroy(m);
@@ -208,7 +210,8 @@ static int vs_lines(const struct canvas *c, const struct oracle_mask *m)
 
 	for (int y = 0; y < m->h; y++) {
 		for (int x = 0; x < m->w; x++)
-			bad += px(c, x, y) != (m->v[(size_t)y * (size_t)m->w + (size_t)x] ? WHITE : 0);
+			bad += px(c, x, y) !=
+			       (m->v[(size_t)y * (size_t)m->w + (size_t)x] ? WHITE : 0);
 	}
 	return bad;
 }
@@ -241,22 +244,28 @@ static void clear(struct canvas *c)
 static void check_far_polygon(double L)
 {
 	/* the half plane below y = x, and a band 10 .. 40 px high across the surface */
-	struct oracle_pt tri[3] = { { -L, -L }, { L, -L }, { L, L } };
-	struct oracle_pt band[4] = { { -L, 10.25 }, { L, 20.5 }, { L, 40 }, { -L, 30 } };
+	struct oracle_pt tri[3] = {{-L, -L}, {L, -L}, {L, L}};
+	struct oracle_pt band[4] = {{-L, 10.25}, {L, 20.5}, {L, 40}, {-L, 30}};
 	uint32_t n3 = 3, n4 = 4;
 	struct canvas c = canvas_create(64, 64);
 
-	CHECK(fill(&c, tri, &n3, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO) == 0, "far %g: fill failed", L);
+	CHECK(fill(&c, tri, &n3, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO) == 0,
+	      "far %g: fill failed", L);
 	struct oracle_error e = vs_area(&c, tri, &n3, 1);
-	CHECK(e.max <= EXACT_MAX, "far %g triangle: max error %.2f/255 at (%d, %d)", L, e.max, e.max_x, e.max_y);
+	CHECK(e.max <= EXACT_MAX, "far %g triangle: max error %.2f/255 at (%d, %d)", L, e.max,
+	      e.max_x, e.max_y);
 	clear(&c);
-	CHECK(fill(&c, tri, &n3, 1, RASTER_AA_NONE, RASTER_FILL_NONZERO) == 0, "far %g: fill failed", L);
-	CHECK(vs_centres(&c, tri, &n3, 1, ORACLE_NONZERO) == 0, "far %g aliased triangle: %d pixels wrong",
-	      L, vs_centres(&c, tri, &n3, 1, ORACLE_NONZERO));
+	CHECK(fill(&c, tri, &n3, 1, RASTER_AA_NONE, RASTER_FILL_NONZERO) == 0,
+	      "far %g: fill failed", L);
+	CHECK(vs_centres(&c, tri, &n3, 1, ORACLE_NONZERO) == 0,
+	      "far %g aliased triangle: %d pixels wrong", L,
+	      vs_centres(&c, tri, &n3, 1, ORACLE_NONZERO));
 	clear(&c);
-	CHECK(fill(&c, band, &n4, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO) == 0, "far %g: fill failed", L);
+	CHECK(fill(&c, band, &n4, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO) == 0,
+	      "far %g: fill failed", L);
 	e = vs_area(&c, band, &n4, 1);
-	CHECK(e.max <= EXACT_MAX, "far %g band: max error %.2f/255 at (%d, %d)", L, e.max, e.max_x, e.max_y);
+	CHECK(e.max <= EXACT_MAX, "far %g band: max error %.2f/255 at (%d, %d)", L, e.max, e.max_x,
+	      e.max_y);
 	CHECK(guard_damage(&c) == 0, "far %g: wrote outside the surface", L);
 	canvas_destroy(&c);
 }
@@ -265,16 +274,18 @@ static void check_far_lines(double L)
 {
 	struct canvas c = canvas_create(64, 64);
 	const struct oracle_pt a[3][2] = {
-		{ { -L, -L }, { L, L } },
-		{ { L, 3.25 }, { -L, 3.25 } },
-		{ { 20.5, -L }, { 20.5, L } },
+		{{-L, -L}, {L, L}},
+		{{L, 3.25}, {-L, 3.25}},
+		{{20.5, -L}, {20.5, L}},
 	};
 
 	for (int k = 0; k < 3; k++) {
 		clear(&c);
-		CHECK(line(&c, a[k][0], a[k][1], RASTER_AA_NONE) == 0, "far %g line %d failed", L, k);
-		CHECK(vs_line(&c, a[k][0], a[k][1]) == 0, "far %g line %d: %d pixels differ from Bresenham",
-		      L, k, vs_line(&c, a[k][0], a[k][1]));
+		CHECK(line(&c, a[k][0], a[k][1], RASTER_AA_NONE) == 0, "far %g line %d failed", L,
+		      k);
+		CHECK(vs_line(&c, a[k][0], a[k][1]) == 0,
+		      "far %g line %d: %d pixels differ from Bresenham", L, k,
+		      vs_line(&c, a[k][0], a[k][1]));
 	}
 	CHECK(guard_damage(&c) == 0, "far %g: wrote outside the surface", L);
 	canvas_destroy(&c);
@@ -284,22 +295,23 @@ static void check_far_lines(double L)
 static void check_far_stroke(double L)
 {
 	struct canvas c = canvas_create(64, 32);
-	struct oracle_pt p[2] = { { -L, 10 }, { L, 20 } };
-	struct oracle_pt band[4] = { { -L, 8 }, { L, 18 }, { L, 22 }, { -L, 12 } };
+	struct oracle_pt p[2] = {{-L, 10}, {L, 20}};
+	struct oracle_pt band[4] = {{-L, 8}, {L, 18}, {L, 22}, {-L, 12}};
 	uint32_t n = 4;
 	struct raster_style st = style_of(RASTER_AA_EXACT, RASTER_FILL_NONZERO);
 
 	st.line_width = 4;
 	CHECK(stroke(&c, p, 2, &st) == 0, "far %g: stroke failed", L);
 	struct oracle_error e = vs_area(&c, band, &n, 1);
-	CHECK(e.max <= EXACT_MAX, "far %g stroke: max error %.2f/255 at (%d, %d)", L, e.max, e.max_x, e.max_y);
+	CHECK(e.max <= EXACT_MAX, "far %g stroke: max error %.2f/255 at (%d, %d)", L, e.max,
+	      e.max_x, e.max_y);
 	CHECK(guard_damage(&c) == 0, "far %g: wrote outside the surface", L);
 	canvas_destroy(&c);
 }
 
 static void test_far_vertices_draw_the_visible_part_exactly(void)
 {
-	const double fars[] = { 1e9, 1e18, FLT_MAX };
+	const double fars[] = {1e9, 1e18, FLT_MAX};
 
 	for (int k = 0; k < 3; k++) {
 		check_far_polygon(fars[k]);
@@ -312,7 +324,7 @@ static void test_far_vertices_draw_the_visible_part_exactly(void)
 static void check_rejected(double bad, int which)
 {
 	struct canvas c = canvas_create(16, 16);
-	struct oracle_pt p[4] = { { 1, 1 }, { 14, 2 }, { 13, 14 }, { 2, 12 } };
+	struct oracle_pt p[4] = {{1, 1}, {14, 2}, {13, 14}, {2, 12}};
 	uint32_t n = 4;
 	struct raster_ctx *ctx = raster_ctx_create();
 	struct raster_style st = style_of(RASTER_AA_EXACT, RASTER_FILL_NONZERO);
@@ -322,7 +334,8 @@ static void check_rejected(double bad, int which)
 	else
 		p[which / 2].x = bad;
 	for (int aa = 0; aa < RASTER_AA_COUNT; aa++)
-		CHECK(fill(&c, p, &n, 1, aa, RASTER_FILL_EVEN_ODD) == -EINVAL, "fill aa %d accepted %g", aa, bad);
+		CHECK(fill(&c, p, &n, 1, aa, RASTER_FILL_EVEN_ODD) == -EINVAL,
+		      "fill aa %d accepted %g", aa, bad);
 	struct oracle_pt a = p[which / 2], b = p[(which / 2 + 1) % 4];
 	CHECK(line(&c, a, b, RASTER_AA_NONE) == -EINVAL, "aliased line accepted %g", bad);
 	CHECK(line(&c, b, a, RASTER_AA_EXACT) == -EINVAL, "AA line accepted %g", bad);
@@ -332,14 +345,15 @@ static void check_rejected(double bad, int which)
 	      "rect accepted %g", bad);
 	CHECK(raster_fill_rect(ctx, &c.s, 2, 2, p[which / 2].x, p[which / 2].y, &st) == -EINVAL,
 	      "rect size accepted %g", bad);
-	CHECK(painted(&c) == 0 && guard_damage(&c) == 0, "a rejected call drew %zu pixels", painted(&c));
+	CHECK(painted(&c) == 0 && guard_damage(&c) == 0, "a rejected call drew %zu pixels",
+	      painted(&c));
 	raster_ctx_destroy(ctx);
 	canvas_destroy(&c);
 }
 
 static void test_nan_or_inf_vertex_is_rejected_and_draws_nothing(void)
 {
-	const double bad[3] = { NAN, INFINITY, -INFINITY };
+	const double bad[3] = {NAN, INFINITY, -INFINITY};
 
 	for (int k = 0; k < 3; k++) {
 		for (int which = 0; which < 8; which++)
@@ -350,24 +364,25 @@ static void test_nan_or_inf_vertex_is_rejected_and_draws_nothing(void)
 /* 3. Very long lines: the visible pixels are exactly the oracle's. */
 static void test_long_lines_match_exact_bresenham(void)
 {
-	const double lens[] = { 16384, 20000, 16777216, 3e7, 1e12 };
+	const double lens[] = {16384, 20000, 16777216, 3e7, 1e12};
 	struct canvas c = canvas_create(256, 256);
 	uint64_t seed = 0x5eed;
 	int bad_lines = 0, worst = 0;
 
 	for (int k = 0; k < 200; k++) {
 		double L = lens[k % 5], t = rnd(&seed) * 2 * PI;
-		struct oracle_pt m = { rnd(&seed) * 256, rnd(&seed) * 256 };
+		struct oracle_pt m = {rnd(&seed) * 256, rnd(&seed) * 256};
 		double dx = cos(t), dy = sin(t), s = L / fmax(fabs(dx), fabs(dy));
-		struct oracle_pt a = { m.x - dx * s * rnd(&seed), m.y - dy * s * rnd(&seed) };
-		struct oracle_pt b = { a.x + dx * s, a.y + dy * s };
+		struct oracle_pt a = {m.x - dx * s * rnd(&seed), m.y - dy * s * rnd(&seed)};
+		struct oracle_pt b = {a.x + dx * s, a.y + dy * s};
 		clear(&c);
 		CHECK(line(&c, a, b, RASTER_AA_NONE) == 0, "line failed");
 		int bad = vs_line(&c, a, b);
 		bad_lines += bad != 0;
 		worst = bad > worst ? bad : worst;
 	}
-	CHECK(bad_lines == 0, "%d of 200 long lines differ from Bresenham (worst: %d pixels)", bad_lines, worst);
+	CHECK(bad_lines == 0, "%d of 200 long lines differ from Bresenham (worst: %d pixels)",
+	      bad_lines, worst);
 	CHECK(guard_damage(&c) == 0, "wrote outside the surface");
 	canvas_destroy(&c);
 }
@@ -375,13 +390,13 @@ static void test_long_lines_match_exact_bresenham(void)
 /* 4. Nothing wraps: shapes at 65536 and 2^32 stay there; tiny and widest surfaces. */
 static void test_shapes_far_right_do_not_wrap_around(void)
 {
-	const double xs[] = { 65536, 65536 + 2, 4294967296.0, 4294967296.0 + 3, 1099511627776.0 };
+	const double xs[] = {65536, 65536 + 2, 4294967296.0, 4294967296.0 + 3, 1099511627776.0};
 	struct canvas c = canvas_create(64, 64);
 	struct raster_ctx *ctx = raster_ctx_create();
 
 	for (int k = 0; k < 5; k++) {
 		double x = xs[k];
-		struct oracle_pt p[3] = { { x + 1, 1 }, { x + 40, 5 }, { x + 10, 50 } };
+		struct oracle_pt p[3] = {{x + 1, 1}, {x + 40, 5}, {x + 10, 50}};
 		uint32_t n = 3;
 		struct raster_style st = style_of(RASTER_AA_EXACT, RASTER_FILL_NONZERO);
 		for (int aa = 0; aa < RASTER_AA_COUNT; aa++)
@@ -391,7 +406,8 @@ static void test_shapes_far_right_do_not_wrap_around(void)
 		CHECK(raster_fill_rect(ctx, &c.s, x, 2, 30, 30, &st) == 0, "rect failed");
 		st.line_width = 5;
 		CHECK(stroke(&c, p, 3, &st) == 0, "stroke failed");
-		CHECK(painted(&c) == 0, "a shape at x = %.0f drew %zu pixels on a 64 px surface", x, painted(&c));
+		CHECK(painted(&c) == 0, "a shape at x = %.0f drew %zu pixels on a 64 px surface", x,
+		      painted(&c));
 	}
 	CHECK(guard_damage(&c) == 0, "wrote outside the surface");
 	raster_ctx_destroy(ctx);
@@ -400,8 +416,8 @@ static void test_shapes_far_right_do_not_wrap_around(void)
 
 static void test_one_pixel_and_widest_surfaces_are_exact(void)
 {
-	struct oracle_pt half[3] = { { -1, -1 }, { 2, -1 }, { 2, 2 } };
-	struct oracle_pt wedge[3] = { { 0.3, 0.2 }, { 16383.9, 0.9 }, { 0.1, 3.7 } };
+	struct oracle_pt half[3] = {{-1, -1}, {2, -1}, {2, 2}};
+	struct oracle_pt wedge[3] = {{0.3, 0.2}, {16383.9, 0.9}, {0.1, 3.7}};
 	uint32_t n = 3;
 	struct canvas one = canvas_create(1, 1), wide = canvas_create(RASTER_MAX_DIM, 4);
 	struct canvas over = canvas_create(RASTER_MAX_DIM + 1, 1);
@@ -411,11 +427,13 @@ static void test_one_pixel_and_widest_surfaces_are_exact(void)
 	CHECK(e.max <= EXACT_MAX, "1x1: error %.2f/255", e.max);
 	CHECK(fill(&wide, wedge, &n, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO) == 0, "fill failed");
 	e = vs_area(&wide, wedge, &n, 1);
-	CHECK(e.max <= EXACT_MAX, "16384 wide: max error %.2f/255 at (%d, %d)", e.max, e.max_x, e.max_y);
+	CHECK(e.max <= EXACT_MAX, "16384 wide: max error %.2f/255 at (%d, %d)", e.max, e.max_x,
+	      e.max_y);
 	clear(&wide);
 	CHECK(line(&wide, wedge[0], wedge[1], RASTER_AA_NONE) == 0, "line failed");
 	CHECK(vs_line(&wide, wedge[0], wedge[1]) == 0, "16384 wide: line differs from Bresenham");
-	CHECK(raster_surface_check(&over.s) == -EINVAL, "a surface wider than RASTER_MAX_DIM passed");
+	CHECK(raster_surface_check(&over.s) == -EINVAL,
+	      "a surface wider than RASTER_MAX_DIM passed");
 	CHECK(fill(&over, wedge, &n, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO) == -EINVAL,
 	      "fill on a too-wide surface was accepted");
 	CHECK(guard_damage(&one) == 0 && guard_damage(&wide) == 0 && painted(&over) == 0,
@@ -429,18 +447,20 @@ static void test_one_pixel_and_widest_surfaces_are_exact(void)
 static void test_zero_area_polygons_draw_nothing(void)
 {
 	const struct oracle_pt shapes[4][4] = {
-		{ { 2, 5 }, { 20, 5 }, { 9.3, 5 }, { 30, 5 } },			/* horizontal only */
-		{ { 7.3, 7.7 }, { 7.3, 7.7 }, { 7.3, 7.7 }, { 7.3, 7.7 } },	/* all equal */
-		{ { 1, 1 }, { 10.5, 20 }, { 30, 59 }, { 5.75, 10.5 } },		/* collinear */
-		{ { 12.5, 3 }, { 12.5, 40 }, { 12.5, 3 }, { 12.5, 9 } },		/* vertical only */
+		{{2, 5}, {20, 5}, {9.3, 5}, {30, 5}},		  /* horizontal only */
+		{{7.3, 7.7}, {7.3, 7.7}, {7.3, 7.7}, {7.3, 7.7}}, /* all equal */
+		{{1, 1}, {10.5, 20}, {30, 59}, {5.75, 10.5}},	  /* collinear */
+		{{12.5, 3}, {12.5, 40}, {12.5, 3}, {12.5, 9}},	  /* vertical only */
 	};
 	uint32_t n = 4;
 	struct canvas c = canvas_create(32, 64);
 
 	for (int k = 0; k < 4; k++) {
 		for (int aa = 0; aa < RASTER_AA_COUNT; aa++) {
-			CHECK(fill(&c, shapes[k], &n, 1, aa, RASTER_FILL_NONZERO) == 0, "fill failed");
-			CHECK(fill(&c, shapes[k], &n, 1, aa, RASTER_FILL_EVEN_ODD) == 0, "fill failed");
+			CHECK(fill(&c, shapes[k], &n, 1, aa, RASTER_FILL_NONZERO) == 0,
+			      "fill failed");
+			CHECK(fill(&c, shapes[k], &n, 1, aa, RASTER_FILL_EVEN_ODD) == 0,
+			      "fill failed");
 		}
 		CHECK(painted(&c) == 0, "zero-area shape %d drew %zu pixels", k, painted(&c));
 	}
@@ -450,18 +470,20 @@ static void test_zero_area_polygons_draw_nothing(void)
 
 static void test_repeated_vertices_and_zero_length_edges_change_nothing(void)
 {
-	struct oracle_pt rep[9] = { { 3.2, 2.1 }, { 3.2, 2.1 }, { 28.7, 6.4 }, { 28.7, 6.4 },
-				    { 28.7, 6.4 }, { 17.1, 29.3 }, { 3.2, 2.1 }, { 3.2, 2.1 }, { 3.2, 2.1 } };
-	struct oracle_pt tri[3] = { { 3.2, 2.1 }, { 28.7, 6.4 }, { 17.1, 29.3 } };
+	struct oracle_pt rep[9] = {{3.2, 2.1},	 {3.2, 2.1}, {28.7, 6.4}, {28.7, 6.4}, {28.7, 6.4},
+				   {17.1, 29.3}, {3.2, 2.1}, {3.2, 2.1},  {3.2, 2.1}};
+	struct oracle_pt tri[3] = {{3.2, 2.1}, {28.7, 6.4}, {17.1, 29.3}};
 	uint32_t n9 = 9, n3 = 3;
 	struct canvas c = canvas_create(32, 32);
 
 	CHECK(fill(&c, rep, &n9, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO) == 0, "fill failed");
 	struct oracle_error e = vs_area(&c, tri, &n3, 1);
-	CHECK(e.max <= EXACT_MAX, "repeated vertices: max error %.2f/255 at (%d, %d)", e.max, e.max_x, e.max_y);
+	CHECK(e.max <= EXACT_MAX, "repeated vertices: max error %.2f/255 at (%d, %d)", e.max,
+	      e.max_x, e.max_y);
 	clear(&c);
 	CHECK(fill(&c, rep, &n9, 1, RASTER_AA_NONE, RASTER_FILL_EVEN_ODD) == 0, "fill failed");
-	CHECK(vs_centres(&c, tri, &n3, 1, ORACLE_EVEN_ODD) == 0, "repeated vertices aliased: %d pixels wrong",
+	CHECK(vs_centres(&c, tri, &n3, 1, ORACLE_EVEN_ODD) == 0,
+	      "repeated vertices aliased: %d pixels wrong",
 	      vs_centres(&c, tri, &n3, 1, ORACLE_EVEN_ODD));
 	canvas_destroy(&c);
 }
@@ -471,22 +493,26 @@ static void test_micro_sliver_coverage_is_its_area(void)
 {
 	const double w = 1e-6;
 	const struct oracle_pt slivers[3][4] = {
-		{ { 10, 10 }, { 1010, 13.5 }, { 1010, 13.5 + w }, { 10, 10 + w } },
-		{ { 500.25, 2 }, { 500.25 + w, 2 }, { 500.25 + w, 30 }, { 500.25, 30 } },
-		{ { 3, 1 }, { 1003, 30 }, { 1003 + w, 30 }, { 3 + w, 1 } },
+		{{10, 10}, {1010, 13.5}, {1010, 13.5 + w}, {10, 10 + w}},
+		{{500.25, 2}, {500.25 + w, 2}, {500.25 + w, 30}, {500.25, 30}},
+		{{3, 1}, {1003, 30}, {1003 + w, 30}, {3 + w, 1}},
 	};
 	uint32_t n = 4;
 	struct canvas c = canvas_create(1024, 32);
 
 	for (int k = 0; k < 3; k++) {
 		clear(&c);
-		CHECK(fill(&c, slivers[k], &n, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO) == 0, "fill failed");
+		CHECK(fill(&c, slivers[k], &n, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO) == 0,
+		      "fill failed");
 		struct oracle_error e = vs_area(&c, slivers[k], &n, 1);
-		CHECK(e.max <= EXACT_MAX, "sliver %d: spike of %.2f/255 at (%d, %d)", k, e.max, e.max_x, e.max_y);
+		CHECK(e.max <= EXACT_MAX, "sliver %d: spike of %.2f/255 at (%d, %d)", k, e.max,
+		      e.max_x, e.max_y);
 		clear(&c);
-		CHECK(fill(&c, slivers[k], &n, 1, RASTER_AA_NONE, RASTER_FILL_NONZERO) == 0, "fill failed");
-		CHECK(vs_centres(&c, slivers[k], &n, 1, ORACLE_NONZERO) == 0, "aliased sliver %d: %d pixels wrong",
-		      k, vs_centres(&c, slivers[k], &n, 1, ORACLE_NONZERO));
+		CHECK(fill(&c, slivers[k], &n, 1, RASTER_AA_NONE, RASTER_FILL_NONZERO) == 0,
+		      "fill failed");
+		CHECK(vs_centres(&c, slivers[k], &n, 1, ORACLE_NONZERO) == 0,
+		      "aliased sliver %d: %d pixels wrong", k,
+		      vs_centres(&c, slivers[k], &n, 1, ORACLE_NONZERO));
 	}
 	canvas_destroy(&c);
 }
@@ -501,7 +527,7 @@ static void test_million_vertices_in_one_pixel(void)
 	/* a simple star: radii alternate 0.45 and 0.1 around (2.5, 2.5) */
 	for (uint32_t i = 0; i < n; i++) {
 		double a = 2 * PI * i / n, r = i % 2 ? 0.1 : 0.45;
-		p[i] = (struct oracle_pt){ 2.5 + r * cos(a), 2.5 + r * sin(a) };
+		p[i] = (struct oracle_pt){2.5 + r * cos(a), 2.5 + r * sin(a)};
 	}
 	alarm(60);
 	CHECK(fill(&c, p, &n, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO) == 0, "fill failed");
@@ -519,9 +545,9 @@ static void test_million_vertices_in_one_pixel(void)
 /* 8. Two triangles sharing an edge: aliased, every pixel once; exact, sums to 1. */
 static void test_shared_edge_is_covered_exactly_once(void)
 {
-	const struct oracle_pt a[3] = { { 1.3, 1.7 }, { 40.2, 5.1 }, { 20.7, 58.9 } };
-	const struct oracle_pt b[3] = { { 40.2, 5.1 }, { 62.4, 50.3 }, { 20.7, 58.9 } };
-	const struct oracle_pt quad[4] = { { 1.3, 1.7 }, { 40.2, 5.1 }, { 62.4, 50.3 }, { 20.7, 58.9 } };
+	const struct oracle_pt a[3] = {{1.3, 1.7}, {40.2, 5.1}, {20.7, 58.9}};
+	const struct oracle_pt b[3] = {{40.2, 5.1}, {62.4, 50.3}, {20.7, 58.9}};
+	const struct oracle_pt quad[4] = {{1.3, 1.7}, {40.2, 5.1}, {62.4, 50.3}, {20.7, 58.9}};
 	uint32_t n3 = 3, n4 = 4;
 	struct canvas c = canvas_create(64, 64), d = canvas_create(64, 64);
 	struct raster_ctx *ctx = raster_ctx_create();
@@ -530,10 +556,10 @@ static void test_shared_edge_is_covered_exactly_once(void)
 	int twice = 0;
 
 	for (int i = 0; i < 3; i++) {
-		ra[i] = (struct raster_point){ a[i].x, a[i].y };
-		rb[i] = (struct raster_point){ b[i].x, b[i].y };
+		ra[i] = (struct raster_point){a[i].x, a[i].y};
+		rb[i] = (struct raster_point){b[i].x, b[i].y};
 	}
-	half.color = 0x80ffffffu;	/* a pixel drawn twice would reach alpha 0xc0 */
+	half.color = 0x80ffffffu; /* a pixel drawn twice would reach alpha 0xc0 */
 	raster_fill_polygon(ctx, &c.s, ra, &n3, 1, &half);
 	raster_fill_polygon(ctx, &c.s, rb, &n3, 1, &half);
 	for (int i = 0; i < 64 * 64; i++)
@@ -551,9 +577,9 @@ static void test_shared_edge_is_covered_exactly_once(void)
 
 static void test_shared_edge_exact_coverages_sum_to_one(void)
 {
-	const struct oracle_pt a[3] = { { 1.3, 1.7 }, { 40.2, 5.1 }, { 20.7, 58.9 } };
-	const struct oracle_pt b[3] = { { 40.2, 5.1 }, { 62.4, 50.3 }, { 20.7, 58.9 } };
-	const struct oracle_pt quad[4] = { { 1.3, 1.7 }, { 40.2, 5.1 }, { 62.4, 50.3 }, { 20.7, 58.9 } };
+	const struct oracle_pt a[3] = {{1.3, 1.7}, {40.2, 5.1}, {20.7, 58.9}};
+	const struct oracle_pt b[3] = {{40.2, 5.1}, {62.4, 50.3}, {20.7, 58.9}};
+	const struct oracle_pt quad[4] = {{1.3, 1.7}, {40.2, 5.1}, {62.4, 50.3}, {20.7, 58.9}};
 	uint32_t n3 = 3, n4 = 4;
 	struct canvas c = canvas_create(64, 64), d = canvas_create(64, 64);
 	struct oracle_image *img = oracle_image_create(64, 64);
@@ -577,15 +603,16 @@ static void check_rules(const struct oracle_pt *p, const uint32_t *counts, uint3
 			enum raster_aa aa, const char *what)
 {
 	struct canvas c = canvas_create(32, 32);
-	const enum raster_fill_rule rr[2] = { RASTER_FILL_NONZERO, RASTER_FILL_EVEN_ODD };
-	const enum oracle_rule orr[2] = { ORACLE_NONZERO, ORACLE_EVEN_ODD };
+	const enum raster_fill_rule rr[2] = {RASTER_FILL_NONZERO, RASTER_FILL_EVEN_ODD};
+	const enum oracle_rule orr[2] = {ORACLE_NONZERO, ORACLE_EVEN_ODD};
 
 	for (int k = 0; k < 2; k++) {
 		clear(&c);
 		CHECK(fill(&c, p, counts, nc, aa, rr[k]) == 0, "fill failed");
 		if (aa == RASTER_AA_NONE) {
 			int bad = vs_centres(&c, p, counts, nc, orr[k]);
-			CHECK(bad == 0, "%s, %s: %d pixels wrong", what, k ? "even-odd" : "nonzero", bad);
+			CHECK(bad == 0, "%s, %s: %d pixels wrong", what, k ? "even-odd" : "nonzero",
+			      bad);
 			continue;
 		}
 		struct oracle_error e = vs_sample(&c, p, counts, nc, orr[k]);
@@ -599,26 +626,28 @@ static void check_rules(const struct oracle_pt *p, const uint32_t *counts, uint3
 static void check_rule_shapes(enum raster_aa aa)
 {
 	struct oracle_pt star[5], sq[12];
-	uint32_t n5 = 5, n4[3] = { 4, 4, 4 };
+	uint32_t n5 = 5, n4[3] = {4, 4, 4};
 
 	for (int i = 0; i < 5; i++) {
 		double a = (-90 + 144 * i) * PI / 180;
-		star[i] = (struct oracle_pt){ 16.3 + 14 * cos(a), 16.1 + 14 * sin(a) };
+		star[i] = (struct oracle_pt){16.3 + 14 * cos(a), 16.1 + 14 * sin(a)};
 	}
 	check_rules(star, &n5, 1, aa, "pentagram");
 	for (int k = 0; k < 3; k++) {
 		double o = 3.3 * k;
-		struct oracle_pt s[4] = { { 2.2 + o, 2.7 + o }, { 22.6 + o, 2.7 + o },
-					  { 22.6 + o, 21.4 + o }, { 2.2 + o, 21.4 + o } };
+		struct oracle_pt s[4] = {{2.2 + o, 2.7 + o},
+					 {22.6 + o, 2.7 + o},
+					 {22.6 + o, 21.4 + o},
+					 {2.2 + o, 21.4 + o}};
 		memcpy(sq + 4 * k, s, sizeof(s));
 	}
 	check_rules(sq, n4, 3, aa, "three squares wound alike (winding 3)");
 	for (int i = 0; i < 12; i++)
-		sq[i] = (struct oracle_pt){ sq[i].y, sq[i].x };	/* mirrored: winding -3 */
+		sq[i] = (struct oracle_pt){sq[i].y, sq[i].x}; /* mirrored: winding -3 */
 	check_rules(sq, n4, 3, aa, "three squares wound the other way (winding -3)");
 	struct oracle_pt t = sq[5];
 	sq[5] = sq[7];
-	sq[7] = t;		/* the middle square reversed: windings -1, 0 and +1 mix */
+	sq[7] = t; /* the middle square reversed: windings -1, 0 and +1 mix */
 	check_rules(sq, n4, 3, aa, "mixed orientations");
 }
 
@@ -640,29 +669,31 @@ static void test_fill_rules_exact_where_contours_overlap_in_a_pixel(void)
 /* 10. Coordinates exactly on pixel centres, pixel edges and the clip edge. */
 static void test_vertices_on_centres_edges_and_clip_edges(void)
 {
-	struct oracle_pt on_centres[4] = { { 2.5, 2.5 }, { 20.5, 4.5 }, { 28.5, 27.5 }, { 6.5, 19.5 } };
-	struct oracle_pt on_edges[4] = { { 3, 4 }, { 27, 4 }, { 27, 9 }, { 3, 9 } };
-	struct oracle_pt across[4] = { { 8, 8 }, { 24, 10 }, { 24, 30 }, { 2, 20 } };
+	struct oracle_pt on_centres[4] = {{2.5, 2.5}, {20.5, 4.5}, {28.5, 27.5}, {6.5, 19.5}};
+	struct oracle_pt on_edges[4] = {{3, 4}, {27, 4}, {27, 9}, {3, 9}};
+	struct oracle_pt across[4] = {{8, 8}, {24, 10}, {24, 30}, {2, 20}};
 	uint32_t n4 = 4;
 	struct canvas c = canvas_create(32, 32);
 
-	CHECK(fill(&c, on_centres, &n4, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO) == 0, "fill failed");
+	CHECK(fill(&c, on_centres, &n4, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO) == 0,
+	      "fill failed");
 	struct oracle_error e = vs_area(&c, on_centres, &n4, 1);
 	CHECK(e.max <= EXACT_MAX, "on centres: max error %.2f/255", e.max);
 	clear(&c);
-	CHECK(fill(&c, on_centres, &n4, 1, RASTER_AA_NONE, RASTER_FILL_NONZERO) == 0, "fill failed");
-	CHECK(vs_centres(&c, on_centres, &n4, 1, ORACLE_NONZERO) == 0, "on centres, aliased: %d wrong",
-	      vs_centres(&c, on_centres, &n4, 1, ORACLE_NONZERO));
+	CHECK(fill(&c, on_centres, &n4, 1, RASTER_AA_NONE, RASTER_FILL_NONZERO) == 0,
+	      "fill failed");
+	CHECK(vs_centres(&c, on_centres, &n4, 1, ORACLE_NONZERO) == 0,
+	      "on centres, aliased: %d wrong", vs_centres(&c, on_centres, &n4, 1, ORACLE_NONZERO));
 	for (int aa = 0; aa < RASTER_AA_COUNT; aa++) {
 		clear(&c);
 		CHECK(fill(&c, on_edges, &n4, 1, aa, RASTER_FILL_NONZERO) == 0, "fill failed");
 		e = vs_area(&c, on_edges, &n4, 1);
-		CHECK(e.max == 0, "pixel-aligned rectangle, aa %d: error %.2f/255 at (%d, %d)", aa, e.max,
-		      e.max_x, e.max_y);
+		CHECK(e.max == 0, "pixel-aligned rectangle, aa %d: error %.2f/255 at (%d, %d)", aa,
+		      e.max, e.max_x, e.max_y);
 	}
 	/* clip edges at 8 and 24: a vertex on the clip corner, an edge along x = 24 */
 	clear(&c);
-	c.s.clip = (struct raster_rect){ 8, 8, 24, 24 };
+	c.s.clip = (struct raster_rect){8, 8, 24, 24};
 	CHECK(fill(&c, across, &n4, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO) == 0, "fill failed");
 	struct canvas full = canvas_create(32, 32);
 	fill(&full, across, &n4, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO);
@@ -681,9 +712,9 @@ static void test_vertices_on_centres_edges_and_clip_edges(void)
 static void check_near_axis(struct canvas *c, double v)
 {
 	double up = nextafter(v, INFINITY), dn = nextafter(v, -INFINITY);
-	struct oracle_pt vert[4] = { { 3.25, 4.75 }, { v, 4.75 }, { up, 40.5 }, { 3.25, 40.5 } };
-	struct oracle_pt horz[4] = { { 2.5, dn }, { 44.25, v }, { 44.25, 30.75 }, { 2.5, 30.75 } };
-	struct oracle_pt la = { v, 0.5 }, lb = { up, 47.5 }, lc = { 0.5, v }, ld = { 47.5, dn };
+	struct oracle_pt vert[4] = {{3.25, 4.75}, {v, 4.75}, {up, 40.5}, {3.25, 40.5}};
+	struct oracle_pt horz[4] = {{2.5, dn}, {44.25, v}, {44.25, 30.75}, {2.5, 30.75}};
+	struct oracle_pt la = {v, 0.5}, lb = {up, 47.5}, lc = {0.5, v}, ld = {47.5, dn};
 	uint32_t n = 4;
 
 	for (int k = 0; k < 2; k++) {
@@ -695,8 +726,9 @@ static void check_near_axis(struct canvas *c, double v)
 		      k ? "near-horizontal" : "near-vertical", v, e.max, e.max_x, e.max_y);
 		clear(c);
 		CHECK(fill(c, q, &n, 1, RASTER_AA_NONE, RASTER_FILL_NONZERO) == 0, "fill failed");
-		CHECK(vs_centres(c, q, &n, 1, ORACLE_NONZERO) == 0, "%s at %g, aliased: %d pixels wrong",
-		      k ? "near-horizontal" : "near-vertical", v, vs_centres(c, q, &n, 1, ORACLE_NONZERO));
+		CHECK(vs_centres(c, q, &n, 1, ORACLE_NONZERO) == 0,
+		      "%s at %g, aliased: %d pixels wrong", k ? "near-horizontal" : "near-vertical",
+		      v, vs_centres(c, q, &n, 1, ORACLE_NONZERO));
 	}
 	clear(c);
 	CHECK(line(c, la, lb, RASTER_AA_NONE) == 0 && vs_line(c, la, lb) == 0,
@@ -708,7 +740,7 @@ static void check_near_axis(struct canvas *c, double v)
 
 static void test_edges_one_ulp_off_axis(void)
 {
-	const double at[] = { 10, 10.5, 20.75, 31 + 1.0 / 512 };
+	const double at[] = {10, 10.5, 20.75, 31 + 1.0 / 512};
 	struct canvas c = canvas_create(48, 48);
 
 	for (int k = 0; k < 4; k++)
@@ -736,10 +768,10 @@ static void segment_rect(struct oracle_pt *out, struct oracle_pt p, struct oracl
 	double dx = q.x - p.x, dy = q.y - p.y, l = hypot(dx, dy);
 	double nx = -dy / l * hw, ny = dx / l * hw;
 
-	out[0] = (struct oracle_pt){ p.x + nx, p.y + ny };
-	out[1] = (struct oracle_pt){ q.x + nx, q.y + ny };
-	out[2] = (struct oracle_pt){ q.x - nx, q.y - ny };
-	out[3] = (struct oracle_pt){ p.x - nx, p.y - ny };
+	out[0] = (struct oracle_pt){p.x + nx, p.y + ny};
+	out[1] = (struct oracle_pt){q.x + nx, q.y + ny};
+	out[2] = (struct oracle_pt){q.x - nx, q.y - ny};
+	out[3] = (struct oracle_pt){p.x - nx, p.y - ny};
 	orient(out, 4);
 }
 
@@ -763,15 +795,16 @@ static bool aa_line_exact(const struct canvas *c, struct oracle_pt a, struct ora
 
 static void test_lines_are_symmetric_and_clip_invariant(void)
 {
-	struct canvas ab = canvas_create(64, 64), ba = canvas_create(64, 64), cl = canvas_create(64, 64);
+	struct canvas ab = canvas_create(64, 64), ba = canvas_create(64, 64),
+		      cl = canvas_create(64, 64);
 	uint64_t seed = 42;
 	int asym = 0, clipdiff = 0, wrong = 0, aa_asym = 0, aa_clipdiff = 0, aa_wrong = 0;
 
 	for (int k = 0; k < 3000; k++) {
-		struct oracle_pt a = { rnd(&seed) * 200 - 68, rnd(&seed) * 200 - 68 };
-		struct oracle_pt b = { rnd(&seed) * 200 - 68, rnd(&seed) * 200 - 68 };
-		struct raster_rect r = { (int)(rnd(&seed) * 32), (int)(rnd(&seed) * 32),
-					 32 + (int)(rnd(&seed) * 33), 32 + (int)(rnd(&seed) * 33) };
+		struct oracle_pt a = {rnd(&seed) * 200 - 68, rnd(&seed) * 200 - 68};
+		struct oracle_pt b = {rnd(&seed) * 200 - 68, rnd(&seed) * 200 - 68};
+		struct raster_rect r = {(int)(rnd(&seed) * 32), (int)(rnd(&seed) * 32),
+					32 + (int)(rnd(&seed) * 33), 32 + (int)(rnd(&seed) * 33)};
 		enum raster_aa aa = k % 2 ? RASTER_AA_NONE : RASTER_AA_EXACT;
 		clear(&ab);
 		clear(&ba);
@@ -797,10 +830,13 @@ static void test_lines_are_symmetric_and_clip_invariant(void)
 			aa_wrong += !aa_line_exact(&ab, a, b);
 	}
 	CHECK(asym == 0, "aliased A->B and B->A differ in %d pixels", asym);
-	CHECK(aa_asym == 0, "antialiased A->B and B->A differ by more than 2/255 in %d pixels", aa_asym);
-	CHECK(aa_wrong == 0, "%d of 150 antialiased lines are not their 1 px wide rectangle", aa_wrong);
+	CHECK(aa_asym == 0, "antialiased A->B and B->A differ by more than 2/255 in %d pixels",
+	      aa_asym);
+	CHECK(aa_wrong == 0, "%d of 150 antialiased lines are not their 1 px wide rectangle",
+	      aa_wrong);
 	CHECK(clipdiff == 0, "clipped and unclipped aliased lines differ in %d pixels", clipdiff);
-	CHECK(aa_clipdiff == 0, "clipped and unclipped antialiased lines differ by more than 2/255 in %d pixels",
+	CHECK(aa_clipdiff == 0,
+	      "clipped and unclipped antialiased lines differ by more than 2/255 in %d pixels",
 	      aa_clipdiff);
 	CHECK(wrong == 0, "%d of 1500 aliased lines differ from Bresenham", wrong);
 	canvas_destroy(&ab);
@@ -812,9 +848,9 @@ static void test_lines_are_symmetric_and_clip_invariant(void)
 static void test_sharp_miter_is_limited_to_a_bevel(void)
 {
 	const double t = 0.1 * PI / 180, hw = 2;
-	struct oracle_pt p[3] = { { 10, 32 }, { 50, 32 }, { 50 - 40 * cos(t), 32 + 40 * sin(t) } };
+	struct oracle_pt p[3] = {{10, 32}, {50, 32}, {50 - 40 * cos(t), 32 + 40 * sin(t)}};
 	struct oracle_pt o[11];
-	uint32_t counts[3] = { 4, 4, 3 };
+	uint32_t counts[3] = {4, 4, 3};
 	struct canvas c = canvas_create(64, 64);
 	struct raster_style st = style_of(RASTER_AA_EXACT, RASTER_FILL_NONZERO);
 
@@ -824,14 +860,16 @@ static void test_sharp_miter_is_limited_to_a_bevel(void)
 	CHECK(stroke(&c, p, 3, &st) == 0, "stroke failed");
 	segment_rect(o, p[0], p[1], hw);
 	segment_rect(o + 4, p[1], p[2], hw);
-	/* the bevel: the joint and the two outer corners (the first rectangle's q - n, the second's p - n) */
+	/* the bevel: the joint and the two outer corners (the first rectangle's q - n, the second's
+	 * p - n) */
 	o[8] = p[1];
-	o[9] = (struct oracle_pt){ p[1].x, p[1].y - hw };
+	o[9] = (struct oracle_pt){p[1].x, p[1].y - hw};
 	double dx = p[2].x - p[1].x, dy = p[2].y - p[1].y, l = hypot(dx, dy);
-	o[10] = (struct oracle_pt){ p[1].x - dy / l * hw, p[1].y + dx / l * hw };
+	o[10] = (struct oracle_pt){p[1].x - dy / l * hw, p[1].y + dx / l * hw};
 	orient(o + 8, 3);
 	struct oracle_error e = vs_sample(&c, o, counts, 3, ORACLE_NONZERO);
-	CHECK(e.max <= EXACT_MAX + 0.5, "0.1 degree join: max error %.2f/255 at (%d, %d)", e.max, e.max_x, e.max_y);
+	CHECK(e.max <= EXACT_MAX + 0.5, "0.1 degree join: max error %.2f/255 at (%d, %d)", e.max,
+	      e.max_x, e.max_y);
 	int beyond = 0;
 	for (int x = 53; x < 64; x++) {
 		for (int y = 0; y < 64; y++)
@@ -845,35 +883,39 @@ static void test_sharp_miter_is_limited_to_a_bevel(void)
 /* 13b. Zero-length subpaths: round cap a disc, square cap a square, butt nothing. */
 static void test_zero_length_subpaths_draw_their_caps(void)
 {
-	struct oracle_pt p[2] = { { 15.3, 14.6 }, { 15.3, 14.6 } };
-	struct oracle_pt sq[4] = { { 12.3, 11.6 }, { 18.3, 11.6 }, { 18.3, 17.6 }, { 12.3, 17.6 } };
+	struct oracle_pt p[2] = {{15.3, 14.6}, {15.3, 14.6}};
+	struct oracle_pt sq[4] = {{12.3, 11.6}, {18.3, 11.6}, {18.3, 17.6}, {12.3, 17.6}};
 	struct oracle_pt disc[256];
 	uint32_t n4 = 4, n256 = 256;
 	struct canvas c = canvas_create(32, 32);
 	struct raster_style st = style_of(RASTER_AA_EXACT, RASTER_FILL_NONZERO);
 
 	for (int i = 0; i < 256; i++)
-		disc[i] = (struct oracle_pt){ 15.3 + 3 * cos(2 * PI * i / 256), 14.6 + 3 * sin(2 * PI * i / 256) };
+		disc[i] = (struct oracle_pt){15.3 + 3 * cos(2 * PI * i / 256),
+					     14.6 + 3 * sin(2 * PI * i / 256)};
 	st.line_width = 6;
 	st.cap = RASTER_CAP_BUTT;
-	CHECK(stroke(&c, p, 2, &st) == 0 && painted(&c) == 0, "butt cap on a point drew %zu pixels", painted(&c));
+	CHECK(stroke(&c, p, 2, &st) == 0 && painted(&c) == 0, "butt cap on a point drew %zu pixels",
+	      painted(&c));
 	st.cap = RASTER_CAP_SQUARE;
 	CHECK(stroke(&c, p, 2, &st) == 0, "stroke failed");
 	struct oracle_error e = vs_area(&c, sq, &n4, 1);
-	CHECK(e.max <= EXACT_MAX, "square cap on a point: max error %.2f/255 at (%d, %d)", e.max, e.max_x, e.max_y);
+	CHECK(e.max <= EXACT_MAX, "square cap on a point: max error %.2f/255 at (%d, %d)", e.max,
+	      e.max_x, e.max_y);
 	clear(&c);
 	st.cap = RASTER_CAP_ROUND;
 	CHECK(stroke(&c, p, 2, &st) == 0, "stroke failed");
 	e = vs_area(&c, disc, &n256, 1);
 	/* a round cap may be flattened: allow 1/32 px of radial error */
-	CHECK(e.max <= 255.0 / 32 && e.rms <= 2, "round cap on a point: max %.2f/255 rms %.2f", e.max, e.rms);
+	CHECK(e.max <= 255.0 / 32 && e.rms <= 2, "round cap on a point: max %.2f/255 rms %.2f",
+	      e.max, e.rms);
 	canvas_destroy(&c);
 }
 
 static void test_zero_length_segment_inside_a_polyline_changes_nothing(void)
 {
-	struct oracle_pt p[4] = { { 4.2, 5.1 }, { 20.6, 9.3 }, { 20.6, 9.3 }, { 9.9, 27.4 } };
-	struct oracle_pt q[3] = { p[0], p[1], p[3] };
+	struct oracle_pt p[4] = {{4.2, 5.1}, {20.6, 9.3}, {20.6, 9.3}, {9.9, 27.4}};
+	struct oracle_pt q[3] = {p[0], p[1], p[3]};
 	struct canvas a = canvas_create(32, 32), b = canvas_create(32, 32);
 	struct raster_style st = style_of(RASTER_AA_EXACT, RASTER_FILL_NONZERO);
 	int differ = 0;
@@ -886,7 +928,8 @@ static void test_zero_length_segment_inside_a_polyline_changes_nothing(void)
 		stroke(&a, p, 4, &st);
 		stroke(&b, q, 3, &st);
 		for (int i = 0; i < 32 * 32; i++)
-			differ += abs((int)(px(&a, i % 32, i / 32) >> 24) - (int)(px(&b, i % 32, i / 32) >> 24)) > 1;
+			differ += abs((int)(px(&a, i % 32, i / 32) >> 24) -
+				      (int)(px(&b, i % 32, i / 32) >> 24)) > 1;
 	}
 	CHECK(differ == 0, "a repeated point changes %d pixels of the stroke", differ);
 	canvas_destroy(&a);
@@ -896,11 +939,13 @@ static void test_zero_length_segment_inside_a_polyline_changes_nothing(void)
 /* 14. A clip rectangle larger than the surface, and empty or inverted clips. */
 static void test_clip_larger_than_surface_is_cut_to_it(void)
 {
-	struct oracle_pt p[4] = { { -50.5, -20.25 }, { 90.75, 3.5 }, { 40.1, 80.3 }, { -10, 30 } };
+	struct oracle_pt p[4] = {{-50.5, -20.25}, {90.75, 3.5}, {40.1, 80.3}, {-10, 30}};
 	uint32_t n = 4;
 	struct canvas c = canvas_create(32, 32);
 	const struct raster_rect clips[3] = {
-		{ -100, -100, 1000, 1000 }, { INT32_MIN, INT32_MIN, INT32_MAX, INT32_MAX }, { -5, 0, 32, 4000 },
+		{-100, -100, 1000, 1000},
+		{INT32_MIN, INT32_MIN, INT32_MAX, INT32_MAX},
+		{-5, 0, 32, 4000},
 	};
 
 	for (int k = 0; k < 3; k++) {
@@ -909,17 +954,19 @@ static void test_clip_larger_than_surface_is_cut_to_it(void)
 		CHECK(fill(&c, p, &n, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO) == 0, "fill failed");
 		struct oracle_error e = vs_area(&c, p, &n, 1);
 		CHECK(e.max <= EXACT_MAX, "clip %d: max error %.2f/255", k, e.max);
-		CHECK(line(&c, p[0], p[2], RASTER_AA_NONE) == 0 && line(&c, p[1], p[3], RASTER_AA_EXACT) == 0,
+		CHECK(line(&c, p[0], p[2], RASTER_AA_NONE) == 0 &&
+			      line(&c, p[1], p[3], RASTER_AA_EXACT) == 0,
 		      "line failed");
 		CHECK(guard_damage(&c) == 0, "clip %d: wrote outside the surface", k);
 	}
-	const struct raster_rect empty[2] = { { 20, 5, 10, 30 }, { 40, 40, 50, 50 } };
+	const struct raster_rect empty[2] = {{20, 5, 10, 30}, {40, 40, 50, 50}};
 	for (int k = 0; k < 2; k++) {
 		clear(&c);
 		c.s.clip = empty[k];
 		fill(&c, p, &n, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO);
 		line(&c, p[0], p[2], RASTER_AA_NONE);
-		CHECK(painted(&c) == 0 && guard_damage(&c) == 0, "empty clip %d: drew %zu pixels", k, painted(&c));
+		CHECK(painted(&c) == 0 && guard_damage(&c) == 0, "empty clip %d: drew %zu pixels",
+		      k, painted(&c));
 	}
 	canvas_destroy(&c);
 }
@@ -927,14 +974,15 @@ static void test_clip_larger_than_surface_is_cut_to_it(void)
 /* 15. A polygon spanning +-1e7 with a small visible piece: that piece is right. */
 static void test_huge_polygon_visible_piece_is_exact(void)
 {
-	struct oracle_pt p[4] = { { -1e7, -1e7 + 3.3 }, { 1e7, 1e7 - 7.1 }, { 1e7 + 0.5, 1e7 + 40 }, { -1e7, 3e6 } };
+	struct oracle_pt p[4] = {
+		{-1e7, -1e7 + 3.3}, {1e7, 1e7 - 7.1}, {1e7 + 0.5, 1e7 + 40}, {-1e7, 3e6}};
 	uint32_t n = 4;
 	struct canvas c = canvas_create(64, 64);
 
 	CHECK(fill(&c, p, &n, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO) == 0, "fill failed");
 	struct oracle_error e = vs_area(&c, p, &n, 1);
-	CHECK(e.max <= EXACT_MAX && e.rms <= EXACT_RMS, "max error %.2f/255 at (%d, %d), rms %.2f", e.max,
-	      e.max_x, e.max_y, e.rms);
+	CHECK(e.max <= EXACT_MAX && e.rms <= EXACT_RMS, "max error %.2f/255 at (%d, %d), rms %.2f",
+	      e.max, e.max_x, e.max_y, e.rms);
 	clear(&c);
 	CHECK(fill(&c, p, &n, 1, RASTER_AA_NONE, RASTER_FILL_NONZERO) == 0, "fill failed");
 	CHECK(vs_centres(&c, p, &n, 1, ORACLE_NONZERO) == 0, "aliased: %d pixels wrong",
