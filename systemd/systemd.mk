@@ -1,0 +1,30 @@
+# SPDX-License-Identifier: MIT
+# systemd units (ExecStart filled in with BINDIR) and the sysusers.d entry
+# for the rasterd account. `make check-systemd` runs systemd-analyze verify
+# on units pointing at the build tree, when systemd-analyze is installed.
+BINDIR          ?= $(PREFIX)/bin
+SYSTEMD_UNITDIR ?= $(PREFIX)/lib/systemd/system
+SYSUSERSDIR     ?= $(PREFIX)/lib/sysusers.d
+
+SYSTEMD_UNITS := $(B)/systemd/rasterd.service $(B)/systemd/rasterd.socket
+
+$(B)/systemd/%: systemd/%
+	@mkdir -p $(dir $@)
+	sed 's|@BINDIR@|$(BINDIR)|g' $< > $@
+
+all: $(SYSTEMD_UNITS)
+
+install: install-systemd
+.PHONY: install-systemd check-systemd
+install-systemd: $(SYSTEMD_UNITS)
+	install -d $(DESTDIR)$(SYSTEMD_UNITDIR) $(DESTDIR)$(SYSUSERSDIR)
+	install -m 0644 $(SYSTEMD_UNITS) $(DESTDIR)$(SYSTEMD_UNITDIR)/
+	install -m 0644 systemd/rasterd.sysusers $(DESTDIR)$(SYSUSERSDIR)/rasterd.conf
+
+check-systemd: $(B)/rasterd
+	@mkdir -p $(B)/systemd-verify
+	sed 's|@BINDIR@|$(abspath $(B))|g' systemd/rasterd.service > $(B)/systemd-verify/rasterd.service
+	cp systemd/rasterd.socket $(B)/systemd-verify/rasterd.socket
+	@if command -v systemd-analyze >/dev/null; then \
+		systemd-analyze verify $(B)/systemd-verify/rasterd.socket $(B)/systemd-verify/rasterd.service; \
+	else echo "systemd-analyze not installed: units not verified"; fi
