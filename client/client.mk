@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
-# librasterd (shared and static, only rd_* exported), its pkg-config file,
-# and rasterctl. The library's objects, proto included, are built
+# librasterd (shared and static, only rd_* exported), its pkg-config file
+# (written by install), and rasterctl. The library's objects, proto included, are built
 # position-independent with hidden visibility in $(B)/pic; rasterd.h marks
 # the exported calls. Only rasterctl links libpng.
 BINDIR     ?= $(PREFIX)/bin
@@ -13,7 +13,6 @@ CLIENT_LIB_SRC := client/conn.c client/draw.c client/events.c client/snapshot.c 
 CLIENT_PIC_OBJ := $(CLIENT_LIB_SRC:%.c=$(B)/pic/%.o)
 CLIENT_SO      := $(B)/librasterd.so
 CLIENT_A       := $(B)/librasterd.a
-CLIENT_PC      := $(B)/rasterd.pc
 
 PNG_CFLAGS := $(shell $(PKG_CONFIG) --cflags libpng 2>/dev/null)
 PNG_LIBS   := $(shell $(PKG_CONFIG) --libs libpng 2>/dev/null || echo -lpng)
@@ -35,10 +34,6 @@ $(CLIENT_SO): $(B)/$(CLIENT_SONAME)
 $(CLIENT_A): $(CLIENT_PIC_OBJ)
 	$(AR) rcs $@ $^
 
-$(CLIENT_PC): client/rasterd.pc.in
-	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' \
-	    -e 's|@INCLUDEDIR@|$(INCLUDEDIR)|' -e 's|@VERSION@|$(CLIENT_VERSION)|' $< > $@
-
 $(RASTERCTL_LIB): $(B)/client/scene.o
 	$(AR) rcs $@ $^
 
@@ -47,7 +42,7 @@ $(B)/client/pngout.o: CPPFLAGS += $(PNG_CFLAGS)
 $(B)/rasterctl: $(RASTERCTL_OBJ) $(RASTERCTL_LIB) $(CLIENT_A)
 	$(CC) $(LDFLAGS) -o $@ $^ $(PNG_LIBS)
 
-all: $(CLIENT_SO) $(CLIENT_A) $(CLIENT_PC) $(B)/rasterctl
+all: $(CLIENT_SO) $(CLIENT_A) $(B)/rasterctl
 
 # Client tests link the static library; the export test reads the shared one.
 TEST_LIBS += $(CLIENT_A) $(RASTERCTL_LIB)
@@ -55,11 +50,15 @@ $(B)/tests/test_client_exports: | $(CLIENT_SO)
 
 install: install-client
 .PHONY: install-client
-install-client: $(CLIENT_SO) $(CLIENT_A) $(CLIENT_PC) $(B)/rasterctl
+# rasterd.pc is written at install time, so that it names the PREFIX given then.
+install-client: $(CLIENT_SO) $(CLIENT_A) $(B)/rasterctl
 	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR)/pkgconfig $(DESTDIR)$(INCLUDEDIR)
 	install -m 0755 $(B)/rasterctl $(DESTDIR)$(BINDIR)/rasterctl
 	install -m 0755 $(B)/$(CLIENT_SONAME) $(DESTDIR)$(LIBDIR)/$(CLIENT_SONAME)
 	ln -sf $(CLIENT_SONAME) $(DESTDIR)$(LIBDIR)/librasterd.so
 	install -m 0644 $(CLIENT_A) $(DESTDIR)$(LIBDIR)/librasterd.a
-	install -m 0644 $(CLIENT_PC) $(DESTDIR)$(LIBDIR)/pkgconfig/rasterd.pc
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' \
+	    -e 's|@INCLUDEDIR@|$(INCLUDEDIR)|' -e 's|@VERSION@|$(CLIENT_VERSION)|' \
+	    client/rasterd.pc.in > $(DESTDIR)$(LIBDIR)/pkgconfig/rasterd.pc
+	chmod 0644 $(DESTDIR)$(LIBDIR)/pkgconfig/rasterd.pc
 	install -m 0644 client/rasterd.h $(DESTDIR)$(INCLUDEDIR)/rasterd.h

@@ -1,24 +1,19 @@
 # SPDX-License-Identifier: MIT
-# systemd units (ExecStart filled in with BINDIR) and the sysusers.d entry
+# systemd units (ExecStart filled in with BINDIR at install) and the sysusers.d entry
 # for the rasterd account. `make check-systemd` runs systemd-analyze verify
 # on units pointing at the build tree, when systemd-analyze is installed.
 BINDIR          ?= $(PREFIX)/bin
 SYSTEMD_UNITDIR ?= $(PREFIX)/lib/systemd/system
 SYSUSERSDIR     ?= $(PREFIX)/lib/sysusers.d
 
-SYSTEMD_UNITS := $(B)/systemd/rasterd.service $(B)/systemd/rasterd.socket
-
-$(B)/systemd/%: systemd/%
-	@mkdir -p $(dir $@)
-	sed 's|@BINDIR@|$(BINDIR)|g' $< > $@
-
-all: $(SYSTEMD_UNITS)
-
+# The units are written at install time, so that ExecStart names the BINDIR given then.
 install: install-systemd
 .PHONY: install-systemd check-systemd
-install-systemd: $(SYSTEMD_UNITS)
+install-systemd:
 	install -d $(DESTDIR)$(SYSTEMD_UNITDIR) $(DESTDIR)$(SYSUSERSDIR)
-	install -m 0644 $(SYSTEMD_UNITS) $(DESTDIR)$(SYSTEMD_UNITDIR)/
+	sed 's|@BINDIR@|$(BINDIR)|g' systemd/rasterd.service > $(DESTDIR)$(SYSTEMD_UNITDIR)/rasterd.service
+	chmod 0644 $(DESTDIR)$(SYSTEMD_UNITDIR)/rasterd.service
+	install -m 0644 systemd/rasterd.socket $(DESTDIR)$(SYSTEMD_UNITDIR)/rasterd.socket
 	install -m 0644 systemd/rasterd.sysusers $(DESTDIR)$(SYSUSERSDIR)/rasterd.conf
 
 check-systemd: $(B)/rasterd
