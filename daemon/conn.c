@@ -89,6 +89,8 @@ void conn_flush(struct conn *c)
 		else
 			done += (size_t)n;
 	}
+	if (!done)
+		return;	/* also before the first event, when out is still NULL */
 	memmove(c->out, c->out + done, c->out_len - done);
 	c->out_len -= done;
 }
