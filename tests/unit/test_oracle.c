@@ -5,6 +5,7 @@
  * both fill rules, hand-derived Bresenham pixels, and the exact paths for
  * coordinates far beyond double's comfortable range.
  */
+#include <errno.h>
 #include <float.h>
 #include <math.h>
 #include <stdlib.h>
@@ -262,6 +263,76 @@ static void test_sample_winding_numbers_of_stacked_squares(void)
 	oracle_image_destroy(img);
 }
 
+/* A bow tie's two lobes wind +1 and -1: both rules cover them, area W H / 2. */
+static void test_sample_bow_tie_lobes_count_under_both_rules(void)
+{
+	struct oracle_pt tie[4] = {{0, 0}, {16, 16}, {16, 0}, {0, 16}};
+	uint32_t n = 4;
+	struct oracle_image *img = oracle_image_create(16, 16);
+
+	for (int rule = 0; rule < 2; rule++) {
+		CHECK(oracle_sample(img, tie, &n, 1, rule, 64) == 0, "failed");
+		CHECK(fabs(oracle_image_sum(img) - 128) < 1e-9, "rule %d: area %g, want 128", rule,
+		      oracle_image_sum(img));
+		CHECK(at(img, 2, 7) == 1 && at(img, 13, 8) == 1 && at(img, 7, 1) == 0,
+		      "rule %d: lobes or gaps wrong", rule);
+	}
+	oracle_image_destroy(img);
+}
+
+/* The far half plane of test_area_with_far_vertices_is_exact, sampled and at centres. */
+static void test_sample_and_centres_with_far_vertices_are_exact(void)
+{
+	const double L = FLT_MAX;
+	struct oracle_pt t[3] = {{-L, -L}, {L, -L}, {L, L}};
+	uint32_t n = 3;
+	struct oracle_image *img = oracle_image_create(8, 8);
+	struct oracle_mask *m = oracle_mask_create(8, 8);
+	double worst = 0;
+	int bad = 0;
+
+	CHECK(oracle_sample(img, t, &n, 1, ORACLE_EVEN_ODD, ORACLE_SAMPLES) == 0, "failed");
+	CHECK(oracle_centres(m, t, &n, 1, ORACLE_NONZERO) == 0, "failed");
+	for (int y = 0; y < 8; y++) {
+		for (int x = 0; x < 8; x++) {
+			double want = x > y ? 1 : x == y ? 0.5 : 0;
+			worst = fmax(worst, fabs(at(img, x, y) - want));
+			bad += cls(m, x, y) != (x > y	 ? ORACLE_IN
+						: x == y ? ORACLE_AMBIGUOUS
+							 : ORACLE_OUT);
+		}
+	}
+	CHECK(worst <= 1.0 / ORACLE_SAMPLES, "sampled: worst error %g", worst);
+	CHECK(bad == 0, "centres: %d pixels misclassified", bad);
+	oracle_image_destroy(img);
+	oracle_mask_destroy(m);
+}
+
+static void test_compare_reports_channel_errors(void)
+{
+	struct oracle_image *img = oracle_image_create(4, 2);
+	uint32_t px[2 * 6] = {0};
+	const uint32_t fg = 0xff4080c0u, bg = 0xff000000u;
+	struct oracle_error e;
+
+	for (int i = 0; i < 8; i++) {
+		double c = i / 7.0;
+		img->cov[i] = c;
+		uint32_t p = 0xffu << 24;
+		for (int sh = 0; sh < 24; sh += 8)
+			p |= (uint32_t)lrint(c * ((fg >> sh) & 0xff)) << sh;
+		px[(i / 4) * 6 + i % 4] = p;
+	}
+	CHECK(oracle_compare(px, 6, img, fg, bg, &e) == 0, "failed");
+	CHECK(e.max <= 0.5 && e.rms <= 0.5, "exact rendering: max %g rms %g", e.max, e.rms);
+	px[6 + 2] += 3 << 8; /* green of pixel (2, 1) three units too bright */
+	CHECK(oracle_compare(px, 6, img, fg, bg, &e) == 0, "failed");
+	CHECK(e.max >= 2.5 && e.max <= 3.5 && e.max_x == 2 && e.max_y == 1, "max %g at (%d, %d)",
+	      e.max, e.max_x, e.max_y);
+	CHECK(oracle_compare(px, 3, img, fg, bg, &e) == -EINVAL, "a short stride was accepted");
+	oracle_image_destroy(img);
+}
+
 static void test_centres_classify_and_flag_edges_through_centres(void)
 {
 	struct oracle_pt sq[4] = {{1, 1}, {3, 1}, {3, 3}, {1, 3}};
@@ -430,6 +501,9 @@ int main(void)
 	RUN(test_sample_agrees_with_area_on_convex_polygons);
 	RUN(test_sample_pentagram_areas_under_both_rules);
 	RUN(test_sample_winding_numbers_of_stacked_squares);
+	RUN(test_sample_bow_tie_lobes_count_under_both_rules);
+	RUN(test_sample_and_centres_with_far_vertices_are_exact);
+	RUN(test_compare_reports_channel_errors);
 	RUN(test_centres_classify_and_flag_edges_through_centres);
 	RUN(test_line_pixels_of_hand_derived_lines);
 	RUN(test_line_with_far_endpoints_is_exact);

@@ -291,6 +291,35 @@ static void check_far_lines(double L)
 	canvas_destroy(&c);
 }
 
+/*
+ * Every sampling mode draws a band given by far vertices exactly as the
+ * same band given by near ones: its edges rise 10 px over 2 L, so within
+ * the surface they are the rows y = 15.375 and y = 35 to within 1e-7 px.
+ */
+static void check_far_modes(double L)
+{
+	struct oracle_pt far[4] = {{-L, 10.25}, {L, 20.5}, {L, 40}, {-L, 30}};
+	struct oracle_pt near[4] = {{-1, 15.375}, {65, 15.375}, {65, 35}, {-1, 35}};
+	uint32_t n = 4;
+	struct canvas a = canvas_create(64, 64), b = canvas_create(64, 64);
+
+	for (int aa = 0; aa < RASTER_AA_COUNT; aa++) {
+		int differ = 0;
+		clear(&a);
+		clear(&b);
+		CHECK(fill(&a, far, &n, 1, aa, RASTER_FILL_NONZERO) == 0, "fill failed");
+		fill(&b, near, &n, 1, aa, RASTER_FILL_NONZERO);
+		for (int i = 0; i < 64 * 64; i++)
+			differ += abs((int)(px(&a, i % 64, i / 64) >> 24) -
+				      (int)(px(&b, i % 64, i / 64) >> 24)) > 1;
+		CHECK(differ == 0, "far %g, aa %d: %d pixels differ from the near band", L, aa,
+		      differ);
+	}
+	CHECK(guard_damage(&a) == 0, "far %g: wrote outside the surface", L);
+	canvas_destroy(&a);
+	canvas_destroy(&b);
+}
+
 /* A 4 px wide stroke from (-L, 10) to (L, 20) is the band 13 .. 17 where visible. */
 static void check_far_stroke(double L)
 {
@@ -316,6 +345,7 @@ static void test_far_vertices_draw_the_visible_part_exactly(void)
 	for (int k = 0; k < 3; k++) {
 		check_far_polygon(fars[k]);
 		check_far_lines(fars[k]);
+		check_far_modes(fars[k]);
 		check_far_stroke(fars[k]);
 	}
 }
