@@ -11,6 +11,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import memhost  # noqa: E402
 import qemu  # noqa: E402
 
 VIRTIO = ['-vga', 'none', '-device', 'virtio-gpu-pci,xres=640,yres=480']
@@ -113,6 +114,37 @@ def scenario_present(rep, args, name, display, mod, specs, tol):
         check_present(rep, g, spec, tol)
 
 
+# Checkpoints of vm/session.c that must show exactly an earlier one.
+SAME = {'unpresented': ('scene', 'drawing not yet presented stays off the screen'),
+        'after-kill': ('small3', 'a client killed mid-frame leaves the last frame')}
+
+
+def scenario_daemon(rep, args, name, display, mod, specs, memspec, append=''):
+    """rasterd on real drivers shows what it shows on the mem backend."""
+    g = run_guest(rep, args, name, display, mod, 'daemon',
+                  f'vm.args={"+".join(specs)} {append}')
+    expected, frames = memhost.run(args.build, os.path.join(args.build, 'vm', 'session'),
+                                   memspec)
+    for spec in specs:
+        b = spec.split(':')[0]
+        got = {label: g.dumps.get(f'{b}-{label}') for label in expected}
+        for label, img in expected.items():
+            what = 'the mem backend\'s frame'
+            if label == 'start' and b == 'fbdev':
+                img, what = g.dumps.get(f'{b}-console'), 'the console left as it was'
+            err = max_error(got[label], img) if got[label] and img else None
+            rep.check(err == 0, f'{name}: {b}: {label} shows {what}', f'max error {err}')
+        for label, (earlier, what) in SAME.items():
+            rep.check(got[label] is not None and got[label] == got[earlier],
+                      f'{name}: {b}: {what}')
+        rep.check(g.frames.get(b) == frames,
+                  f'{name}: {b}: {g.frames.get(b)} frames reached the screen, '
+                  f'as many as the mem backend showed ({frames})')
+        before, after = g.dumps.get(f'{b}-console'), g.dumps.get(f'{b}-console-after')
+        rep.check(before is not None and before == after,
+                  f'{name}: {b}: the console is back after the daemon exits')
+
+
 class Args:
     def __init__(self, argv):
         self.build, self.kernel, self.initrd = argv[1:4]
@@ -129,6 +161,13 @@ def main():
                                                         ['drm', 'fbdev'], 0),
         'present-cirrus': lambda r, a: scenario_present(r, a, 'cirrus', CIRRUS, 'cirrus',
                                                         ['drm', 'fbdev'], 8),
+        'daemon-virtio': lambda r, a: scenario_daemon(r, a, 'daemon-virtio', VIRTIO,
+                                                      'virtio_gpu', ['drm', 'fbdev'],
+                                                      'mem:640x480:xrgb8888'),
+        'daemon-cirrus': lambda r, a: scenario_daemon(r, a, 'daemon-cirrus', CIRRUS, 'cirrus',
+                                                      ['drm::640x480', 'fbdev'],
+                                                      'mem:640x480:rgb565',
+                                                      'video=VGA-1:640x480'),
     }
     for name, scenario in scenarios.items():
         if args.only and args.only not in name:

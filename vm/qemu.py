@@ -77,7 +77,7 @@ class Guest:
                      '-serial', f'file:{self.log}',
                      '-chardev', f'socket,id=link,path={self.link_path},server=on,wait=off',
                      '-serial', 'chardev:link'] + display
-        self.results, self.dumps = [], {}
+        self.results, self.dumps, self.frames = [], {}, {}
 
     def boot(self):
         self.proc = subprocess.Popen(self.argv, stdin=subprocess.DEVNULL,
@@ -111,6 +111,8 @@ class Guest:
     def _answer(self, words):
         if words[0] == 'dump':
             self.screendump(words[1])
+        elif words[0] == 'frames':
+            self.frames[words[1]] = int(words[2])
         elif words[0] == 'result':
             self.results.append((words[1] == 'ok', ' '.join(words[2:])))
         return 'ok'

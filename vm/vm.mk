@@ -5,7 +5,7 @@
 VM_DIR    := $(B)/vm
 VM_OBJ    := $(addprefix $(B)/daemon/,backend.o backends/mem.o backends/drm.o \
 		backends/fbdev.o backends/fbdev_format.o convert.o damage.o log.o)
-VM_TOOLS  := $(VM_DIR)/probe $(VM_DIR)/present
+VM_TOOLS  := $(VM_DIR)/probe $(VM_DIR)/present $(VM_DIR)/session
 
 $(B)/tests/test_fbdev_format: $(B)/daemon/backends/fbdev_format.o $(B)/daemon/convert.o
 
@@ -18,6 +18,9 @@ $(VM_DIR)/present: $(B)/vm/present.o $(VM_OBJ) $(PROTO_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ $(DAEMON_LIBS)
 
 $(B)/vm/present.o: CPPFLAGS += $(DAEMON_CPPFLAGS)
+
+$(VM_DIR)/session: $(B)/vm/session.o $(CLIENT_A)
+	$(CC) $(LDFLAGS) -o $@ $^
 
 .PHONY: check-vm
 CI_SUITES += check-vm

@@ -544,7 +544,10 @@ static void flip_done(struct backend *b, uint64_t time_ns)
 	b->flip_pending = false;
 	b->front = 1 - b->front;
 	arm_timer(b, 0);
-	b->listener.presented(b->listener.data, ++b->frame, time_ns);
+	b->frame++;
+	log_debug("drm backend: frame %llu on screen (buffer %u)", (unsigned long long)b->frame,
+		  b->front);
+	b->listener.presented(b->listener.data, b->frame, time_ns);
 }
 
 static void on_flip(int fd, unsigned seq, unsigned sec, unsigned usec, void *data)

@@ -329,7 +329,10 @@ static int fbdev_present(struct backend *b, const uint32_t *shadow, int32_t stri
 		return ret;
 	}
 	b->front = back;
-	b->listener.presented(b->listener.data, ++b->frame, now_ns());
+	b->frame++;
+	log_debug("fbdev backend: frame %llu on screen (page %u)", (unsigned long long)b->frame,
+		  back);
+	b->listener.presented(b->listener.data, b->frame, now_ns());
 	return 0;
 }
 

@@ -5,6 +5,7 @@
 # host CMD ARGS: send a command, print the host's answer.
 host() {
 	echo "$*" >&3
+	local answer
 	read -r answer <&3
 	echo "$answer"
 }
@@ -16,11 +17,11 @@ dump() {
 
 # result NAME CMD...: run CMD, report "ok"/"not ok" for NAME to the host.
 result() {
-	name=$1
+	local what=$1
 	shift
 	if "$@"; then
-		host result ok "$name" >/dev/null
+		host result ok "$what" >/dev/null
 	else
-		host result fail "$name" >/dev/null
+		host result fail "$what" >/dev/null
 	fi
 }
