@@ -8,6 +8,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "access.h"
 #include "backend.h"
 #include "listener.h"
 #include "log.h"
@@ -28,6 +29,8 @@ struct options {
 	mode_t socket_mode;
 	gid_t socket_group;
 	uint32_t max_clients;
+	struct access access;	/* --allow-uid, --allow-gid */
+	const char *user;	/* --user: drop to it once the display is open */
 	char *backend_spec;	/* backend with mem_file appended, owned */
 };
 
@@ -46,6 +49,10 @@ static void usage(FILE *f)
 		"      --socket-mode MODE   octal file mode of the socket (default 0660)\n"
 		"      --socket-group NAME  group of the socket\n"
 		"      --max-clients N      clients at once, 1..%u (default %u)\n"
+		"      --allow-uid USER     also let USER connect (repeatable; root always may)\n"
+		"      --allow-gid GROUP    let members of GROUP connect (repeatable;\n"
+		"                           default: the socket's group)\n"
+		"      --user USER          run as USER once the display and socket are open\n"
 		"  -l, --log-level LEVEL    error, warn, info (default) or debug\n"
 		"  -h, --help               show this help\n"
 		"  -V, --version            show the version\n",
@@ -100,7 +107,19 @@ static int parse_level(const char *arg)
 	return 0;
 }
 
-enum { OPT_SOCKET_MODE = 256, OPT_SOCKET_GROUP, OPT_MAX_CLIENTS };
+static int allow(int ret, const char *what, const char *arg)
+{
+	if (ret == -ENOSPC)
+		fprintf(stderr, "rasterd: %s: at most %d\n", what, ACCESS_MAX_IDS);
+	else if (ret < 0)
+		fprintf(stderr, "rasterd: %s: no user or group '%s'\n", what, arg);
+	return ret < 0 ? -EINVAL : 0;
+}
+
+enum {
+	OPT_SOCKET_MODE = 256, OPT_SOCKET_GROUP, OPT_MAX_CLIENTS, OPT_ALLOW_UID, OPT_ALLOW_GID,
+	OPT_USER,
+};
 
 static const struct option long_options[] = {
 	{ "backend", required_argument, NULL, 'b' },
@@ -109,6 +128,9 @@ static const struct option long_options[] = {
 	{ "socket-mode", required_argument, NULL, OPT_SOCKET_MODE },
 	{ "socket-group", required_argument, NULL, OPT_SOCKET_GROUP },
 	{ "max-clients", required_argument, NULL, OPT_MAX_CLIENTS },
+	{ "allow-uid", required_argument, NULL, OPT_ALLOW_UID },
+	{ "allow-gid", required_argument, NULL, OPT_ALLOW_GID },
+	{ "user", required_argument, NULL, OPT_USER },
 	{ "log-level", required_argument, NULL, 'l' },
 	{ "help", no_argument, NULL, 'h' },
 	{ "version", no_argument, NULL, 'V' },
@@ -125,6 +147,9 @@ static int parse_option(struct options *o, int opt, const char *arg)
 	case OPT_SOCKET_MODE: return parse_mode(arg, &o->socket_mode);
 	case OPT_SOCKET_GROUP: return parse_group(arg, &o->socket_group);
 	case OPT_MAX_CLIENTS: return parse_clients(arg, &o->max_clients);
+	case OPT_ALLOW_UID: return allow(access_allow_uid(&o->access, arg), "--allow-uid", arg);
+	case OPT_ALLOW_GID: return allow(access_allow_gid(&o->access, arg), "--allow-gid", arg);
+	case OPT_USER: o->user = arg; return 0;
 	case 'l': return parse_level(arg);
 	case 'h': usage(stdout); return 1;
 	case 'V': printf("rasterd %s (protocol %d)\n", RASTERD_VERSION, PROTO_VERSION); return 1;
@@ -158,7 +183,8 @@ static int parse_options(struct options *o, int argc, char **argv)
 	int opt, ret;
 
 	*o = (struct options){ "mem", NULL, env && *env ? env : DEFAULT_SOCKET,
-			       DEFAULT_SOCKET_MODE, (gid_t)-1, DEFAULT_MAX_CLIENTS, NULL };
+			       DEFAULT_SOCKET_MODE, (gid_t)-1, DEFAULT_MAX_CLIENTS,
+			       { { 0 }, { 0 }, 0, 0 }, NULL, NULL };
 	while ((opt = getopt_long(argc, argv, "b:m:s:l:hV", long_options, NULL)) != -1) {
 		ret = parse_option(o, opt, optarg);
 		if (ret != 0)
@@ -187,17 +213,20 @@ static int open_listener(const struct options *o, bool *created)
 	return fd;
 }
 
-static int run(const struct options *o)
+static int run(struct options *o)
 {
 	struct server srv;
-	struct server_config cfg = { o->backend_spec, -1, o->max_clients };
+	struct server_config cfg = { o->backend_spec, -1, o->max_clients, &o->access };
 	bool created;
 	int ret;
 
 	cfg.listen_fd = open_listener(o, &created);
 	if (cfg.listen_fd < 0)
 		return cfg.listen_fd;
+	access_default(&o->access, cfg.listen_fd);
 	ret = server_init(&srv, &cfg);
+	if (ret == 0 && o->user)
+		ret = access_drop(o->user);
 	if (ret == 0) {
 		systemd_notify("READY=1");
 		ret = server_run(&srv);

@@ -87,6 +87,7 @@ int server_init(struct server *s, const struct server_config *cfg)
 	s->signal_fd = s->backend_fd = -1;
 	s->listen_fd = cfg->listen_fd;
 	s->max_clients = cfg->max_clients;
+	s->access = cfg->access;
 	s->epoll_fd = epoll_create1(EPOLL_CLOEXEC);
 	s->conns = calloc(cfg->max_clients, sizeof(*s->conns));
 	s->layers = calloc(cfg->max_clients, sizeof(*s->layers));
@@ -124,14 +125,12 @@ void server_finish(struct server *s)
 		close(s->epoll_fd);
 }
 
-/* Tell a client over the limit why, then close it. */
-static void refuse(int fd)
+/* Tell a client that may not stay why, then close it. */
+static void refuse(int fd, uint32_t code, const char *text)
 {
-	static const char text[] = "too many clients";
 	uint8_t msg[64];
-	struct proto_error_event e = { 0, PROTO_ERR_LIMIT, sizeof(text) - 1 };
-	size_t n = proto_encode(msg, sizeof(msg), PROTO_ERROR, 0, &e, sizeof(e),
-				text, sizeof(text) - 1);
+	struct proto_error_event e = { 0, code, (uint32_t)strlen(text) };
+	size_t n = proto_encode(msg, sizeof(msg), PROTO_ERROR, 0, &e, sizeof(e), text, e.len);
 
 	if (send(fd, msg, n, MSG_DONTWAIT | MSG_NOSIGNAL) < 0)
 		log_debug("refused client did not take the error: %s", strerror(errno));
@@ -142,12 +141,18 @@ static void accept_client(struct server *s)
 {
 	int fd = accept4(s->listen_fd, NULL, NULL, SOCK_NONBLOCK | SOCK_CLOEXEC);
 	struct conn *c;
+	uid_t uid;
 
 	if (fd < 0)
 		return;
+	if (!access_check(s->access, fd, &uid)) {
+		log_warn("refusing uid %d: not allowed", (int)uid);
+		refuse(fd, PROTO_ERR_STATE, "not allowed to use this display");
+		return;
+	}
 	if (s->nconns == s->max_clients) {
 		log_warn("refusing a client: already %u", s->max_clients);
-		refuse(fd);
+		refuse(fd, PROTO_ERR_LIMIT, "too many clients");
 		return;
 	}
 	c = conn_create(s, fd);

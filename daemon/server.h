@@ -14,6 +14,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "access.h"
 #include "backend.h"
 #include "compositor.h"
 #include "ctx.h"
@@ -25,6 +26,7 @@ struct server_config {
 	const char *backend;		/* "name[:args]" */
 	int listen_fd;			/* a listening socket, owned by the server */
 	uint32_t max_clients;
+	const struct access *access;	/* who may connect, outlives the server */
 };
 
 struct server {
@@ -38,6 +40,7 @@ struct server {
 	struct conn **conns;
 	const struct layer **layers;	/* scratch for the compositor */
 	uint32_t nconns, max_clients;
+	const struct access *access;
 	uint32_t next_seq;		/* stacking order of new layers */
 	bool flip_pending;		/* presented but not yet on screen */
 	bool running;
