@@ -31,3 +31,19 @@ bench-quick: bench-cairo
 	@$(MAKE) --no-print-directory $(BENCH_BIN)
 	$(BENCH_BIN) --quick --csv $(BENCH_OUT)/accuracy-quick.csv | tee $(BENCH_OUT)/bench-quick.txt
 	@bench/plot $(BENCH_OUT)/accuracy-quick.csv $(BENCH_OUT)/accuracy-quick.png
+
+# The end-to-end bench (bench/e2e/): x11perf on Xvfb against rasterload, a
+# librasterd client, on the real daemon; `make bench-e2e` writes e2e.txt.
+E2E_OBJ := $(patsubst %.c,$(B)/%.o,$(wildcard bench/e2e/*.c))
+E2E_BIN := $(B)/bench/rasterload
+
+$(E2E_BIN): $(E2E_OBJ) $(CLIENT_A)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $^ -lm
+
+.PHONY: bench-e2e
+bench-e2e:
+	@command -v Xvfb >/dev/null && command -v x11perf >/dev/null || \
+		$(MAKE) --no-print-directory deps-bench
+	@$(MAKE) --no-print-directory $(E2E_BIN) $(B)/rasterd
+	bench/e2e/run $(B) | tee $(BENCH_OUT)/e2e.txt

@@ -1,0 +1,210 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * rasterload: the rasterd side of the end-to-end bench, a client that loads
+ * a running daemon through librasterd.
+ *
+ *   rasterload [--socket PATH] throughput TEST X11PERF_RATE [SECONDS]
+ *	Draw TEST's objects (see objects.h) for about SECONDS (default 2),
+ *	best of 3 runs after calibration, each run ended by a round trip so
+ *	all of it was drawn; print objects per second beside x11perf's rate.
+ *   rasterload [--socket PATH] latency full|small [FRAMES]
+ *	Per frame damage the whole display (a clear) or 1% of it (a
+ *	rectangle), wait until drawn, then time rd_present() until the
+ *	PRESENTED event arrives; print the median beside a memcpy of a frame.
+ *
+ * Times are wall-clock (CLOCK_MONOTONIC): the work happens in the daemon.
+ */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "objects.h"
+#include "rasterd.h"
+
+#define RUNS 3
+#define MAX_FRAMES 1000
+#define BLACK 0xff000000u
+#define WHITE 0xffffffffu
+
+static double now_s(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+
+	return (x > y) - (x < y);
+}
+
+static double median(double *v, size_t n)
+{
+	qsort(v, n, sizeof(*v), cmp_double);
+	return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
+
+/* Seconds to draw reps repetitions, alternating black and white, synced. */
+static int time_reps(struct rd_conn *c, const struct objects *o, uint64_t reps, double *s)
+{
+	double t0 = now_s();
+	int err = 0;
+
+	for (uint64_t i = 0; i < reps && !err; i++)
+		err = objects_draw(c, o, i % 2 ? WHITE : BLACK);
+	if (!err)
+		err = rd_sync(c, NULL);
+	*s = now_s() - t0;
+	return err;
+}
+
+/* Objects per second: the best of RUNS runs of about seconds each. */
+static int throughput(struct rd_conn *c, const struct objects *o, double seconds, double *rate)
+{
+	uint64_t reps = 1;
+	double s, best = 0;
+	int err = rd_set_aa(c, o->antialiased ? RD_AA_EXACT : RD_AA_NONE, 0);
+
+	if (!err)
+		err = rd_set_stroke(c, 0, RD_CAP_BUTT, RD_JOIN_MITER, 4);
+	while (!err && !(err = time_reps(c, o, reps, &s)) && s < 0.1)
+		reps *= 4;
+	if (err)
+		return err;
+	reps = (uint64_t)(reps * seconds / s) + 1;
+	for (int run = 0; run < RUNS && !err; run++) {
+		err = time_reps(c, o, reps, &s);
+		if (!err && reps * o->count / s > best)
+			best = reps * o->count / s;
+	}
+	*rate = best;
+	return err;
+}
+
+static int cmd_throughput(struct rd_conn *c, int argc, char **argv)
+{
+	struct objects *o = argc >= 2 ? objects_create(argv[0]) : NULL;
+	double x11 = argc >= 2 ? strtod(argv[1], NULL) : 0;
+	double seconds = argc >= 3 ? strtod(argv[2], NULL) : 2;
+	double rate;
+	int err;
+
+	if (!o)
+		return -EINVAL;
+	err = throughput(c, o, seconds, &rate);
+	if (!err)
+		printf("e2e test=%s x11perf_per_s=%.0f rasterd_per_s=%.0f ratio=%.2f\n",
+		       o->name, x11, rate, x11 > 0 ? rate / x11 : 0);
+	objects_destroy(o);
+	return err;
+}
+
+/* Median ms of a memcpy of one frame of the display's size in XRGB8888. */
+static double memcpy_ms(size_t bytes)
+{
+	char *a = malloc(bytes), *b = malloc(bytes);
+	double t[21];
+
+	if (!a || !b) {
+		free(a);
+		free(b);
+		return 0;
+	}
+	memset(a, 1, bytes);
+	memset(b, 2, bytes);
+	for (int i = 0; i < 21; i++) {
+		double t0 = now_s();
+
+		memcpy(i % 2 ? a : b, i % 2 ? b : a, bytes);
+		t[i] = (now_s() - t0) * 1e3;
+	}
+	free(a);
+	free(b);
+	return median(t, 21);
+}
+
+/* Damage (the whole display or 1% of it), sync, then time present -> presented. */
+static int present_once(struct rd_conn *c, bool full, int i, double *ms, double *screen_ms)
+{
+	const struct rd_info *info = rd_info(c);
+	uint64_t on_screen;
+	double t0;
+	int64_t frame;
+	int err;
+
+	err = rd_set_color(c, i % 2 ? WHITE : BLACK);
+	if (!err)
+		err = full ? rd_clear(c, i % 2 ? WHITE : BLACK) :
+			rd_rect(c, 0, 0, info->width / 10.0f, info->height / 10.0f);
+	if (!err)
+		err = rd_sync(c, NULL);
+	t0 = now_s();
+	frame = err ? err : rd_present(c);
+	if (frame < 0)
+		return (int)frame;
+	err = rd_wait_presented(c, (uint32_t)frame, 2000);
+	*ms = (now_s() - t0) * 1e3;
+	rd_presented(c, &on_screen);
+	*screen_ms = on_screen * 1e-6 - t0 * 1e3;
+	return err;
+}
+
+static int cmd_latency(struct rd_conn *c, int argc, char **argv)
+{
+	bool full = argc >= 1 && !strcmp(argv[0], "full");
+	int frames = argc >= 2 ? atoi(argv[1]) : 200;
+	const struct rd_info *info = rd_info(c);
+	double ms[MAX_FRAMES], screen[MAX_FRAMES], copy;
+	int err = 0;
+
+	if (argc < 1 || (!full && strcmp(argv[0], "small")) || frames < 1 || frames > MAX_FRAMES)
+		return -EINVAL;
+	for (int i = 0; i < frames && !err; i++)
+		err = present_once(c, full, i, &ms[i], &screen[i]);
+	if (err)
+		return err;
+	copy = memcpy_ms((size_t)info->width * info->height * 4);
+	printf("e2e test=latency damage=%s size=%ux%u frames=%d ms=%.3f screen_ms=%.3f "
+	       "memcpy_ms=%.3f ratio=%.2f\n", full ? "full" : "1%", info->width, info->height,
+	       frames, median(ms, frames), median(screen, frames), copy,
+	       median(ms, frames) / copy);
+	return 0;
+}
+
+int main(int argc, char **argv)
+{
+	const char *socket = NULL;
+	struct rd_conn *c;
+	int err;
+
+	if (argc >= 3 && !strcmp(argv[1], "--socket")) {
+		socket = argv[2];
+		argc -= 2;
+		argv += 2;
+	}
+	if (argc < 2) {
+		fprintf(stderr, "usage: rasterload [--socket PATH] throughput TEST X11PERF_RATE "
+			"[SECONDS] | latency full|small [FRAMES]\n");
+		return 2;
+	}
+	err = rd_connect(socket, &c);
+	if (err) {
+		fprintf(stderr, "rasterload: connect: %s\n", strerror(-err));
+		return 1;
+	}
+	if (!strcmp(argv[1], "throughput"))
+		err = cmd_throughput(c, argc - 2, argv + 2);
+	else if (!strcmp(argv[1], "latency"))
+		err = cmd_latency(c, argc - 2, argv + 2);
+	else
+		err = -EINVAL;
+	if (err)
+		fprintf(stderr, "rasterload: %s: %s\n", argv[1], strerror(-err));
+	rd_disconnect(c);
+	return err ? 1 : 0;
+}
