@@ -738,6 +738,61 @@ static void test_vertices_on_centres_edges_and_clip_edges(void)
 	canvas_destroy(&c);
 }
 
+/*
+ * Rectangles whose sides run through pixel centres: the top-left rule keeps
+ * the centres on the left and top sides and drops those on the right and
+ * bottom, so a w x h rectangle sets exactly w x h pixels, and the staircase
+ * of such steps exactly its area.
+ */
+static void test_aliased_centre_aligned_sides_follow_the_top_left_rule(void)
+{
+	struct canvas c = canvas_create(32, 32);
+	struct oracle_pt stair[8] = {{1.5, 1.5},   {9.5, 1.5},	 {9.5, 6.5},   {20.5, 6.5},
+				     {20.5, 30.5}, {14.5, 30.5}, {14.5, 12.5}, {1.5, 12.5}};
+	uint32_t n8 = 8, n4 = 4;
+	int bad = 0;
+
+	for (int w = 1; w <= 5; w++) {
+		for (int h = 1; h <= 5; h++) {
+			struct oracle_pt r[4] = {
+				{3.5, 2.5}, {3.5 + w, 2.5}, {3.5 + w, 2.5 + h}, {3.5, 2.5 + h}};
+			clear(&c);
+			fill(&c, r, &n4, 1, RASTER_AA_NONE, RASTER_FILL_NONZERO);
+			bad += painted(&c) != (size_t)(w * h) || px(&c, 3, 2) != WHITE ||
+			       px(&c, 2 + w, 1 + h) != WHITE;
+		}
+	}
+	CHECK(bad == 0, "%d of 25 centre-aligned rectangles break the top-left rule", bad);
+	clear(&c);
+	CHECK(fill(&c, stair, &n8, 1, RASTER_AA_NONE, RASTER_FILL_NONZERO) == 0, "fill failed");
+	CHECK(painted(&c) == 8 * 11 + 11 * 6 + 6 * 18, "staircase: %zu pixels set, want its area",
+	      painted(&c));
+	clear(&c);
+	CHECK(fill(&c, stair, &n8, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO) == 0, "fill failed");
+	struct oracle_error e = vs_area(&c, stair, &n8, 1);
+	CHECK(e.max <= EXACT_MAX, "staircase, exact: max error %.2f/255 at (%d, %d)", e.max,
+	      e.max_x, e.max_y);
+	canvas_destroy(&c);
+}
+
+/* Lines between pixel centres and between pixel corners, against the oracle. */
+static void test_lines_through_centres_and_corners_match_bresenham(void)
+{
+	struct canvas c = canvas_create(24, 24);
+	int bad = 0;
+
+	for (int k = 0; k < 400; k++) {
+		double off = k % 2 ? 0.5 : 0;
+		struct oracle_pt a = {k % 23 + off, (k / 23) % 23 + off};
+		struct oracle_pt b = {(k * 7) % 23 + off, (k * 13) % 23 + off};
+		clear(&c);
+		line(&c, a, b, RASTER_AA_NONE);
+		bad += vs_line(&c, a, b) != 0;
+	}
+	CHECK(bad == 0, "%d of 400 lines on centres or corners differ from Bresenham", bad);
+	canvas_destroy(&c);
+}
+
 /* 11. Edges one ulp away from vertical and horizontal. */
 static void check_near_axis(struct canvas *c, double v)
 {
@@ -1037,6 +1092,8 @@ int main(void)
 	RUN(test_fill_rules_aliased_on_star_and_winding_three);
 	RUN(test_fill_rules_exact_where_contours_overlap_in_a_pixel);
 	RUN(test_vertices_on_centres_edges_and_clip_edges);
+	RUN(test_aliased_centre_aligned_sides_follow_the_top_left_rule);
+	RUN(test_lines_through_centres_and_corners_match_bresenham);
 	RUN(test_edges_one_ulp_off_axis);
 	RUN(test_lines_are_symmetric_and_clip_invariant);
 	RUN(test_sharp_miter_is_limited_to_a_bevel);
