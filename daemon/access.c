@@ -26,7 +26,7 @@ static long parse_id(const char *name)
 	return v;
 }
 
-int access_allow_uid(struct access *a, const char *name)
+int access_allow_uid(struct access_list *a, const char *name)
 {
 	struct passwd *pw = getpwnam(name);
 	long id = pw ? (long)pw->pw_uid : parse_id(name);
@@ -39,7 +39,7 @@ int access_allow_uid(struct access *a, const char *name)
 	return 0;
 }
 
-int access_allow_gid(struct access *a, const char *name)
+int access_allow_gid(struct access_list *a, const char *name)
 {
 	struct group *gr = getgrnam(name);
 	long id = gr ? (long)gr->gr_gid : parse_id(name);
@@ -67,7 +67,7 @@ static gid_t socket_group(int listen_fd)
 	return getegid();
 }
 
-void access_default(struct access *a, int listen_fd)
+void access_default(struct access_list *a, int listen_fd)
 {
 	if (a->nuids || a->ngids)
 		return;
@@ -75,7 +75,7 @@ void access_default(struct access *a, int listen_fd)
 	log_info("allowing root and group %u", (unsigned)a->gids[0]);
 }
 
-static bool has_gid(const struct access *a, gid_t gid)
+static bool has_gid(const struct access_list *a, gid_t gid)
 {
 	for (size_t i = 0; i < a->ngids; i++) {
 		if (a->gids[i] == gid)
@@ -85,7 +85,7 @@ static bool has_gid(const struct access *a, gid_t gid)
 }
 
 /* Whether one of the peer's supplementary groups is allowed. */
-static bool peer_groups_allowed(const struct access *a, int fd)
+static bool peer_groups_allowed(const struct access_list *a, int fd)
 {
 	gid_t groups[64];
 	socklen_t len = sizeof(groups);
@@ -99,7 +99,7 @@ static bool peer_groups_allowed(const struct access *a, int fd)
 	return false;
 }
 
-bool access_check(const struct access *a, int fd, uid_t *uid)
+bool access_check(const struct access_list *a, int fd, uid_t *uid)
 {
 	struct ucred cred;
 	socklen_t len = sizeof(cred);

@@ -19,21 +19,21 @@
 
 #define ACCESS_MAX_IDS 16
 
-struct access {
+struct access_list {
 	uid_t uids[ACCESS_MAX_IDS];
 	gid_t gids[ACCESS_MAX_IDS];
 	size_t nuids, ngids;
 };
 
 /* Add a user or group, by name or number: 0, -EINVAL (unknown) or -ENOSPC. */
-int access_allow_uid(struct access *a, const char *name);
-int access_allow_gid(struct access *a, const char *name);
+int access_allow_uid(struct access_list *a, const char *name);
+int access_allow_gid(struct access_list *a, const char *name);
 
 /* With nothing allowed yet: allow the group of the socket listen_fd is bound to. */
-void access_default(struct access *a, int listen_fd);
+void access_default(struct access_list *a, int listen_fd);
 
 /* Whether the peer of the connected socket fd is allowed; *uid is set to its uid. */
-bool access_check(const struct access *a, int fd, uid_t *uid);
+bool access_check(const struct access_list *a, int fd, uid_t *uid);
 
 /*
  * Become user (name or number), with its groups, for good: 0 or -errno

@@ -29,7 +29,7 @@ struct options {
 	mode_t socket_mode;
 	gid_t socket_group;
 	uint32_t max_clients;
-	struct access access;	/* --allow-uid, --allow-gid */
+	struct access_list access;	/* --allow-uid, --allow-gid */
 	const char *user;	/* --user: drop to it once the display is open */
 	char *backend_spec;	/* backend with mem_file appended, owned */
 };

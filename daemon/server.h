@@ -26,7 +26,7 @@ struct server_config {
 	const char *backend;		/* "name[:args]" */
 	int listen_fd;			/* a listening socket, owned by the server */
 	uint32_t max_clients;
-	const struct access *access;	/* who may connect, outlives the server */
+	const struct access_list *access;	/* who may connect, outlives the server */
 };
 
 struct server {
@@ -40,7 +40,7 @@ struct server {
 	struct conn **conns;
 	const struct layer **layers;	/* scratch for the compositor */
 	uint32_t nconns, max_clients;
-	const struct access *access;
+	const struct access_list *access;
 	uint32_t next_seq;		/* stacking order of new layers */
 	bool flip_pending;		/* presented but not yet on screen */
 	bool running;
