@@ -16,7 +16,7 @@
  * contour i has counts[i] points stored one after another in pts. Contours
  * with fewer than 3 points contribute nothing.
  *
- * Every function returns 0, -EINVAL for a non-finite coordinate or a bad
+ * Every int function returns 0, -EINVAL for a non-finite coordinate or a bad
  * argument (nothing is written then), or -ENOMEM.
  */
 #ifndef ORACLE_H

@@ -163,7 +163,7 @@ static void test_area_ignores_orientation_and_subtracts_holes(void)
 /* The half plane below y = x, given by a triangle whose vertices are at +-far. */
 static void test_area_with_far_vertices_is_exact(void)
 {
-	const double fars[] = {1e9, 1e18, FLT_MAX, 1e300};
+	const double fars[] = {1e9, 1e18, FLT_MAX, 1e300, DBL_MAX};
 	struct oracle_image *img = oracle_image_create(8, 8);
 
 	for (size_t k = 0; k < sizeof(fars) / sizeof(fars[0]); k++) {
@@ -404,7 +404,7 @@ static void test_line_pixels_of_hand_derived_lines(void)
 
 static void test_line_with_far_endpoints_is_exact(void)
 {
-	const double fars[] = {1e9, 1e18, FLT_MAX, 1e300};
+	const double fars[] = {1e9, 1e18, FLT_MAX, 1e300, DBL_MAX};
 	struct oracle_mask *m = oracle_mask_create(12, 12);
 
 	for (size_t k = 0; k < sizeof(fars) / sizeof(fars[0]); k++) {
