@@ -158,10 +158,30 @@ static int pan_to(struct backend *b, unsigned page)
 	return 0;
 }
 
+/*
+ * DRM's fbdev emulation on these drivers takes a pan and reports it back,
+ * but keeps scanning out the first page (seen in QEMU screendumps, 6.12).
+ */
+static bool pan_ignored(const struct fb_fix_screeninfo *fix)
+{
+	static const char *const drivers[] = { "bochs", "cirrus" };
+
+	for (size_t i = 0; i < sizeof(drivers) / sizeof(drivers[0]); i++) {
+		if (strncmp(fix->id, drivers[i], strlen(drivers[i])) == 0)
+			return true;
+	}
+	return false;
+}
+
 /* Panning works when the driver takes the second page and reports it back. */
 static bool pan_works(struct backend *b)
 {
 	struct fb_var_screeninfo v;
+
+	if (pan_ignored(&b->fix)) {
+		log_info("fbdev backend: %.16s shows only the first page; not panning", b->fix.id);
+		return false;
+	}
 
 	if (pan_to(b, 1) < 0 || ioctl(b->fd, FBIOGET_VSCREENINFO, &v) < 0)
 		return false;
@@ -262,8 +282,8 @@ static struct backend *fbdev_create(const char *args, const struct backend_liste
 	if (map_pages(b) < 0)
 		goto fail;
 	damage_ages_init(&b->ages, b->npages, b->desc.width, b->desc.height);
-	log_info("fbdev backend: %s %ux%u format %u, line %u bytes, %s%s", b->device,
-		 b->desc.width, b->desc.height, b->desc.format, b->fix.line_length,
+	log_info("fbdev backend: %s (%.16s) %ux%u format %u, line %u bytes, %s%s", b->device,
+		 b->fix.id, b->desc.width, b->desc.height, b->desc.format, b->fix.line_length,
 		 b->npages == 2 ? "two pages, panning" : "one page, damage copy",
 		 b->vsync ? ", vsync" : "");
 	return b;

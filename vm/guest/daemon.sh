@@ -16,11 +16,11 @@ for spec in $(echo "$args" | tr + ' '); do
 	result "$name: daemon listening" [ -S "$RASTERD_SOCKET" ]
 	DUMP_PREFIX=$name- session
 	result "$name: client session ran to its end" [ $? -eq 0 ]
-	# The host compares this with the mem backend's frame count.
-	host frames "$name" "$(grep -c "$name backend: frame .* on screen" /tmp/rasterd-$name.log)" >/dev/null
 	kill -TERM $daemon
 	wait $daemon
 	result "$name: daemon exited with status 0 on SIGTERM" [ $? -eq 0 ]
+	# The host compares this with the mem backend's frame count.
+	host frames "$name" "$(grep -c "$name backend: frame .* on screen" /tmp/rasterd-$name.log)" >/dev/null
 	dump "$name-console-after"
 	result "$name: no error in the daemon log" sh -c "! grep -q ': error:' /tmp/rasterd-$name.log"
 	cat /tmp/rasterd-$name.log
