@@ -1,22 +1,27 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Wide lines and polylines: the stroke is the union of simple pieces, one
- * quadrilateral per segment, one per join (bevel triangle, miter quad or
- * disc), one per round cap (disc), square caps lengthening their segment.
- * All pieces are wound the same way and filled in one raster_fill_polygon
- * call with the nonzero rule, so overlaps count once and the result is the
- * exact outline's coverage.
+ * Wide lines and polylines as outlines filled by raster_fill_polygon with
+ * the nonzero rule. A polyline becomes one closed contour per run: the
+ * left offset line forward, the end cap, the right offset line backward,
+ * the start cap (a closed polyline: the left loop and the reversed right
+ * loop). Outer joins are miters (bevels past the miter limit), bevels or
+ * arcs; an inner join is the crossing of the two offset lines, so the
+ * contour is the outline itself with winding number 1 and exact-area
+ * coverage is exact. Only when that crossing lies beyond what is left of
+ * either segment (very sharp turns, short segments) the inner side runs
+ * through the vertex instead, leaving a region of winding 2 where a fill
+ * that sums areas overestimates the pixels along the stroke's edge.
  *
- * Far-away geometry: every piece lies within reach = w/2 max(miter limit,
- * sqrt 2) of its vertex or segment, so segments are first cut to the clip
- * box grown by reach + 2 px (the guard box), and joins and caps at vertices
- * outside it are left out: nothing of them could reach the clip. Inside
- * the clip the cut segment's quad equals the whole segment's (a covered
- * point's foot on the segment lies within w/2 of the clip, so in the guard
- * box). Segment directions come from the original points, the positions
- * from the cut ones, so no coordinate beyond the guard box is ever offset.
- * (Widths beyond 2^29 px cap the guard box at 2^30 px; such strokes cover
- * the surface wherever they pass, so far joins may then be dropped.)
+ * Far-away geometry: everything drawn for a vertex or segment lies within
+ * reach = w/2 max(miter limit, sqrt 2) of it, so segments are first cut to
+ * the clip box grown by reach + 2 px (the guard box): a vertex outside it
+ * ends a run with an invisible butt end, and nothing of its join or cap
+ * could reach the clip. Inside the clip the cut segment's outline equals
+ * the whole segment's (a covered point's foot on the segment lies within
+ * w/2 of the clip, so inside the guard box). Directions come from the
+ * original points, positions from the cut ones, so no coordinate beyond
+ * the guard box is ever offset. (Widths beyond 2^29 px cap the guard box
+ * at 2^30 px; such strokes cover the surface wherever they pass.)
  */
 #include <errno.h>
 #include <math.h>
@@ -26,32 +31,52 @@
 #include "line.h"
 #include "raster.h"
 
-/* Coverage error allowed to a disc's polygon, in px (< 1/255 per pixel). */
-#define DISC_TOLERANCE (1.0 / 512)
-#define DISC_MAX_SIDES 65536
+/* Coverage error allowed to arcs, in px (< 1/255 per pixel). */
+#define ARC_TOLERANCE (1.0 / 512)
+#define CIRCLE_MAX_SIDES 65536
 
 struct box {
 	double x0, y0, x1, y1;
 };
 
-/* The outline being built in ctx->outline (points) and ctx->contours (counts). */
+/*
+ * The outline being built: points in ctx->outline, counts in
+ * ctx->contours; start is the first point of the open contour. err is
+ * sticky: the first -ENOMEM stops all output.
+ */
 struct outline {
 	struct raster_ctx *ctx;
-	uint32_t npts, ncont;
+	uint32_t npts, ncont, start;
+	int err;
 };
 
-/* What the pieces need to know about the stroke. */
+/* What the outline needs to know about the stroke. */
 struct pen {
 	double hw;		/* half width */
 	double limit2;		/* miter limit squared, at least 1 */
+	uint32_t sides;		/* of a whole circle of radius hw */
 	enum raster_cap cap;
 	enum raster_join join;
 	struct box guard;
 };
 
-/* A segment cut to the guard box: a -> b along the unit direction d. */
+/* A vertex of a run: its point, the direction and length of the segment leaving it. */
+struct node {
+	struct raster_point p, d;
+	double len;
+};
+
+/* A run: n nodes, n - 1 segments when open, n when closed. */
+struct run {
+	const struct node *v;
+	uint32_t n;
+	bool closed, cap_a, cap_b;
+	enum raster_cap cap;
+};
+
+/* A segment cut to the guard box. */
 struct piece {
-	struct raster_point a, b, d;
+	struct raster_point a, b;
 	bool a_cut, b_cut, visible;
 };
 
@@ -65,133 +90,237 @@ static struct raster_point along(struct raster_point p, struct raster_point v, d
 	return pt(p.x + k * v.x, p.y + k * v.y);
 }
 
+static struct raster_point left(struct raster_point d)
+{
+	return pt(-d.y, d.x);
+}
+
+static struct raster_point neg(struct raster_point d)
+{
+	return pt(-d.x, -d.y);
+}
+
 static bool in_box(struct raster_point p, const struct box *b)
 {
 	return p.x >= b->x0 && p.x <= b->x1 && p.y >= b->y0 && p.y <= b->y1;
 }
 
-/* Room for a contour of n points at the end of the outline; NULL when out of memory. */
-static struct raster_point *contour_add(struct outline *o, uint32_t n)
+static void put(struct outline *o, struct raster_point p)
 {
-	struct raster_ctx *ctx = o->ctx;
-	size_t npts = (size_t)o->npts + n;
+	size_t bytes = ((size_t)o->npts + 1) * sizeof(p);
 
-	if (npts > UINT32_MAX / 2 ||
-	    raster_buf_reserve(&ctx->outline, npts * sizeof(struct raster_point)) ||
-	    raster_buf_reserve(&ctx->contours, ((size_t)o->ncont + 1) * sizeof(uint32_t)))
-		return NULL;
-	struct raster_point *p = (struct raster_point *)ctx->outline.data + o->npts;
-
-	((uint32_t *)ctx->contours.data)[o->ncont++] = n;
-	o->npts = (uint32_t)npts;
-	return p;
+	if (o->err)
+		return;
+	if (o->npts >= UINT32_MAX / 2 || raster_buf_reserve(&o->ctx->outline, bytes)) {
+		o->err = -ENOMEM;
+		return;
+	}
+	((struct raster_point *)o->ctx->outline.data)[o->npts++] = p;
 }
 
-static int emit(struct outline *o, const struct raster_point *src, uint32_t n)
+static void contour_end(struct outline *o)
 {
-	struct raster_point *p = contour_add(o, n);
+	size_t bytes = ((size_t)o->ncont + 1) * sizeof(uint32_t);
 
-	if (!p)
-		return -ENOMEM;
-	for (uint32_t i = 0; i < n; i++)
-		p[i] = src[i];
-	return 0;
+	if (o->err)
+		return;
+	if (raster_buf_reserve(&o->ctx->contours, bytes)) {
+		o->err = -ENOMEM;
+		return;
+	}
+	((uint32_t *)o->ctx->contours.data)[o->ncont++] = o->npts - o->start;
+	o->start = o->npts;
 }
 
 /*
- * Sides of a disc's inscribed polygon whose sagitta r (1 - cos(pi / n)) is
- * within DISC_TOLERANCE, capped for absurd radii.
+ * Sides of a whole circle's inscribed polygon whose sagitta
+ * r (1 - cos(pi / n)) stays within ARC_TOLERANCE, capped for absurd radii.
  */
-static uint32_t disc_sides(double r)
+static uint32_t circle_sides(double r)
 {
-	if (r <= DISC_TOLERANCE * 2)
+	if (r <= ARC_TOLERANCE * 2)
 		return 8;
-	double n = ceil(M_PI / acos(1 - DISC_TOLERANCE / r));
+	double n = ceil(M_PI / acos(1 - ARC_TOLERANCE / r));
 
-	return n < 8 ? 8 : n > DISC_MAX_SIDES ? DISC_MAX_SIDES : (uint32_t)n;
+	return n < 8 ? 8 : n > CIRCLE_MAX_SIDES ? CIRCLE_MAX_SIDES : (uint32_t)n;
 }
 
-static int emit_disc(struct outline *o, struct raster_point c, double r)
+/* The inner points of the arc around c from c + hw from, turning by phi. */
+static void arc(struct outline *o, const struct pen *pen, struct raster_point c,
+		struct raster_point from, double phi)
 {
-	uint32_t n = disc_sides(r);
-	struct raster_point *p = contour_add(o, n);
+	uint32_t steps = (uint32_t)ceil(pen->sides * fabs(phi) / (2 * M_PI));
 
-	if (!p)
-		return -ENOMEM;
-	for (uint32_t i = 0; i < n; i++) {
-		double t = 2 * M_PI * i / n;
+	for (uint32_t i = 1; i < steps; i++) {
+		double t = phi * i / steps, co = cos(t), si = sin(t);
 
-		p[i] = pt(c.x + r * cos(t), c.y + r * sin(t));
+		put(o, along(c, pt(from.x * co - from.y * si, from.x * si + from.y * co), pen->hw));
 	}
-	return 0;
 }
 
-/* The segment's rectangle, square caps lengthening the uncut ends. */
-static int emit_segment(struct outline *o, const struct pen *pen, const struct piece *s,
-			bool cap_a, bool cap_b)
+/*
+ * The outer join at p, between p + hw nin and p + hw nout (not emitted).
+ * The miter's length over the width is 1 / sin(theta / 2) =
+ * 1 / sqrt((1 + dot) / 2) for the angle theta between the segments, within
+ * the limit when (1 + dot) limit^2 >= 2.
+ */
+static void outer_join(struct outline *o, const struct pen *pen, struct raster_point p,
+		       struct raster_point nin, struct raster_point nout, double cross, double dot)
 {
-	struct raster_point n = pt(-s->d.y, s->d.x), a = s->a, b = s->b;
+	if (pen->join == RASTER_JOIN_ROUND)
+		arc(o, pen, p, nin, -fabs(atan2(cross, dot)));
+	else if (pen->join == RASTER_JOIN_MITER && (1 + dot) * pen->limit2 >= 2)
+		put(o, along(p, pt(nin.x + nout.x, nin.y + nout.y), pen->hw / (1 + dot)));
+}
+
+/*
+ * The left offset line's corner at p, from direction din to dout, with lin
+ * and lout of the two segments still free on this side. Turning left makes
+ * it the inner side: the offset lines cross at p + hw (nin + nout) / (1 +
+ * dot), which lies t = hw cross / (1 + dot) from p along both segments.
+ * Returns the length t taken from the outgoing segment (0 if none).
+ */
+static double join(struct outline *o, const struct pen *pen, struct raster_point p,
+		   struct raster_point din, struct raster_point dout, double lin, double lout)
+{
+	struct raster_point nin = left(din), nout = left(dout);
+	double cross = din.x * dout.y - din.y * dout.x, dot = din.x * dout.x + din.y * dout.y;
 	double hw = pen->hw;
 
-	if (pen->cap == RASTER_CAP_SQUARE && cap_a && !s->a_cut)
-		a = along(a, s->d, -hw);
-	if (pen->cap == RASTER_CAP_SQUARE && cap_b && !s->b_cut)
-		b = along(b, s->d, hw);
-	struct raster_point q[4] = {
-		along(a, n, hw), along(b, n, hw), along(b, n, -hw), along(a, n, -hw),
-	};
-	return emit(o, q, 4);
+	if (cross == 0 && dot > 0) {
+		put(o, along(p, nin, hw));
+		return 0;
+	}
+	if (cross > 0 && hw * cross <= (1 + dot) * fmin(lin, lout)) {
+		put(o, along(p, pt(nin.x + nout.x, nin.y + nout.y), hw / (1 + dot)));
+		return hw * cross / (1 + dot);
+	}
+	put(o, along(p, nin, hw));
+	if (cross > 0)
+		put(o, p);
+	else
+		outer_join(o, pen, p, nin, nout, cross, dot);
+	put(o, along(p, nout, hw));
+	return 0;
+}
+
+/* The cap at an end p leaving in direction d, between p + hw n and p - hw n. */
+static void cap(struct outline *o, const struct pen *pen, enum raster_cap c,
+		struct raster_point p, struct raster_point d)
+{
+	struct raster_point n = left(d);
+
+	if (c == RASTER_CAP_ROUND) {
+		arc(o, pen, p, n, -M_PI);
+	} else if (c == RASTER_CAP_SQUARE) {
+		put(o, along(along(p, n, pen->hw), d, pen->hw));
+		put(o, along(along(p, n, -pen->hw), d, pen->hw));
+	}
 }
 
 /*
- * The join at p from direction d0 to d1, on the outer side. The miter's
- * length over the width is 1 / sin(theta / 2) = 1 / sqrt((1 + d0.d1) / 2)
- * for the angle theta between the segments, so it stays within the limit
- * when (1 + d0.d1) limit^2 >= 2; otherwise it falls back to a bevel.
+ * Each side of a run is walked once; used is what the previous inner join
+ * took from the segment now entering, so that two inner joins never claim
+ * the same part of a segment (their offset corners would cross).
  */
-static int emit_join(struct outline *o, const struct pen *pen, struct raster_point p,
-		     struct raster_point d0, struct raster_point d1)
+static void open_run(struct outline *o, const struct pen *pen, const struct run *r)
 {
-	double cross = d0.x * d1.y - d0.y * d1.x, dot = d0.x * d1.x + d0.y * d1.y;
-	double side = cross > 0 ? -pen->hw : pen->hw;
-	struct raster_point o0 = pt(-d0.y, d0.x), o1 = pt(-d1.y, d1.x);
+	const struct node *v = r->v;
+	uint32_t m = r->n;
+	struct raster_point dl = v[m - 2].d;
+	double used = 0;
 
-	if (pen->join == RASTER_JOIN_ROUND)
-		return emit_disc(o, p, pen->hw);
-	if (cross == 0 && dot > 0)
-		return 0;
-	struct raster_point q[4] = { p, along(p, o0, side), p, along(p, o1, side) };
-
-	if (pen->join == RASTER_JOIN_MITER && (1 + dot) * pen->limit2 >= 2) {
-		struct raster_point m = pt(o0.x + o1.x, o0.y + o1.y);
-
-		q[2] = along(p, m, side / (1 + dot));
-		return emit(o, q, 4);
-	}
-	q[2] = q[3];
-	return emit(o, q, 3);
+	put(o, along(v[0].p, left(v[0].d), pen->hw));
+	for (uint32_t j = 1; j + 1 < m; j++)
+		used = join(o, pen, v[j].p, v[j - 1].d, v[j].d, v[j - 1].len - used, v[j].len);
+	put(o, along(v[m - 1].p, left(dl), pen->hw));
+	if (r->cap_b)
+		cap(o, pen, r->cap, v[m - 1].p, dl);
+	put(o, along(v[m - 1].p, left(dl), -pen->hw));
+	used = 0;
+	for (uint32_t j = m - 2; j > 0; j--)
+		used = join(o, pen, v[j].p, neg(v[j].d), neg(v[j - 1].d), v[j].len - used, v[j - 1].len);
+	put(o, along(v[0].p, left(v[0].d), -pen->hw));
+	if (r->cap_a)
+		cap(o, pen, r->cap, v[0].p, neg(v[0].d));
+	contour_end(o);
 }
 
-static int emit_cap(struct outline *o, const struct pen *pen, struct raster_point p)
+/*
+ * The left loop forward, then the right loop backward. The first join of a
+ * loop takes t0 from the segment that the last join leaves by.
+ */
+static void closed_run(struct outline *o, const struct pen *pen, const struct run *r)
 {
-	if (pen->cap != RASTER_CAP_ROUND || !in_box(p, &pen->guard))
-		return 0;
-	return emit_disc(o, p, pen->hw);
+	const struct node *v = r->v;
+	uint32_t m = r->n;
+	double used = 0, t0 = 0;
+
+	for (uint32_t j = 0; j < m; j++) {
+		uint32_t i = j ? j - 1 : m - 1;
+		double lout = v[j].len - (j == m - 1 ? t0 : 0);
+
+		used = join(o, pen, v[j].p, v[i].d, v[j].d, v[i].len - used, lout);
+		t0 = j ? t0 : used;
+	}
+	contour_end(o);
+	used = 0;
+	for (uint32_t k = 0; k < m; k++) {
+		uint32_t j = m - 1 - k, i = j ? j - 1 : m - 1;
+		double lout = v[i].len - (k == m - 1 ? t0 : 0);
+
+		used = join(o, pen, v[j].p, neg(v[j].d), neg(v[i].d), v[j].len - used, lout);
+		t0 = k ? t0 : used;
+	}
+	contour_end(o);
+}
+
+/* Reverse the contours from first on when their total signed area is negative. */
+static void orient(struct outline *o, uint32_t first, uint32_t first_pt)
+{
+	struct raster_point *p = (struct raster_point *)o->ctx->outline.data + first_pt;
+	const uint32_t *counts = o->ctx->contours.data;
+	double area = 0;
+
+	if (o->err)
+		return;
+	for (uint32_t c = first, at = 0; c < o->ncont; at += counts[c++]) {
+		for (uint32_t i = 0, j = counts[c] - 1; i < counts[c]; j = i++)
+			area += (p[at + j].x - p[at + i].x) * (p[at + j].y + p[at + i].y);
+	}
+	for (uint32_t c = first; area < 0 && c < o->ncont; p += counts[c++]) {
+		for (uint32_t i = 0, n = counts[c]; i < n / 2; i++) {
+			struct raster_point t = p[i];
+
+			p[i] = p[n - 1 - i];
+			p[n - 1 - i] = t;
+		}
+	}
+}
+
+static void emit_run(struct outline *o, const struct pen *pen, const struct run *r)
+{
+	uint32_t first = o->ncont, first_pt = o->npts;
+
+	if (r->closed)
+		closed_run(o, pen, r);
+	else if (r->n >= 2)
+		open_run(o, pen, r);
+	orient(o, first, first_pt);
 }
 
 /* A zero-length subpath: a dot for round and square caps, nothing for butt. */
-static int emit_dot(struct outline *o, const struct pen *pen, struct raster_point p)
+static void dot(struct outline *o, const struct pen *pen, struct raster_point p)
 {
-	double h = pen->hw;
-	struct raster_point q[4] = {
-		pt(p.x - h, p.y - h), pt(p.x + h, p.y - h), pt(p.x + h, p.y + h), pt(p.x - h, p.y + h),
-	};
+	struct raster_point d = { 1, 0 };
 
 	if (!in_box(p, &pen->guard) || pen->cap == RASTER_CAP_BUTT)
-		return 0;
-	if (pen->cap == RASTER_CAP_ROUND)
-		return emit_disc(o, p, h);
-	return emit(o, q, 4);
+		return;
+	put(o, along(p, left(d), pen->hw));
+	cap(o, pen, pen->cap, p, d);
+	put(o, along(p, left(d), -pen->hw));
+	cap(o, pen, pen->cap, p, neg(d));
+	contour_end(o);
 }
 
 /* Cut a -> b to the guard box; s->visible says whether anything is left. */
@@ -208,75 +337,93 @@ static void cut(const struct pen *pen, struct raster_point a, struct raster_poin
 				      pen->guard.x1, pen->guard.y1);
 }
 
-/* Flip every contour to positive signed area so that nonzero gives the union. */
-static void orient(struct outline *o)
+/*
+ * The open sequence u[0 .. m) split into runs at the guard box; caps says
+ * which cap its two real ends get.
+ */
+static void open_runs(struct outline *o, const struct pen *pen, const struct raster_point *u,
+		      uint32_t m, enum raster_cap caps, struct node *v)
 {
-	struct raster_point *p = o->ctx->outline.data;
-	const uint32_t *counts = o->ctx->contours.data;
+	struct run r = { .v = v, .cap = caps };
+	struct piece s = { .b_cut = true };
 
-	for (uint32_t c = 0; c < o->ncont; p += counts[c++]) {
-		uint32_t n = counts[c];
-		double area = 0;
+	for (uint32_t k = 0; k + 1 < m; k++) {
+		struct raster_point d;
 
-		for (uint32_t i = 0, j = n - 1; i < n; j = i++)
-			area += (p[j].x - p[i].x) * (p[j].y + p[i].y);
-		for (uint32_t i = 0; area < 0 && i < n / 2; i++) {
-			struct raster_point t = p[i];
-
-			p[i] = p[n - 1 - i];
-			p[n - 1 - i] = t;
+		if (!line_direction(u[k], u[k + 1], &d))
+			continue;
+		cut(pen, u[k], u[k + 1], &s);
+		if (s.visible && r.n == 0) {
+			v[r.n++].p = s.a;
+			r.cap_a = k == 0 && !s.a_cut;
+		}
+		if (s.visible) {
+			v[r.n - 1].d = d;
+			v[r.n - 1].len = hypot(s.b.x - s.a.x, s.b.y - s.a.y);
+			v[r.n++].p = s.b;
+		}
+		if (!s.visible || s.b_cut) {
+			emit_run(o, pen, &r);
+			r.n = 0;
 		}
 	}
+	r.cap_b = !s.b_cut;
+	emit_run(o, pen, &r);
 }
 
-/* Pieces of segment k of the path of n distinct points, and the join at its start. */
-static int emit_step(struct outline *o, const struct pen *pen, const struct raster_point *v,
-		     uint32_t n, bool closed, uint32_t k, struct raster_point *prev_d)
+static bool all_in(const struct pen *pen, const struct raster_point *v, uint32_t n)
 {
-	struct piece s;
-	uint32_t next = k + 1 == n ? 0 : k + 1;
-	bool first = k == 0 && !closed, last = next == n - 1 && !closed;
-	int err;
-
-	if (!line_direction(v[k], v[next], &s.d))
-		return 0;
-	cut(pen, v[k], v[next], &s);
-	if ((k > 0 || closed) && in_box(v[k], &pen->guard)) {
-		err = emit_join(o, pen, v[k], *prev_d, s.d);
-		if (err)
-			return err;
+	for (uint32_t i = 0; i < n; i++) {
+		if (!in_box(v[i], &pen->guard))
+			return false;
 	}
-	*prev_d = s.d;
-	if (!s.visible)
-		return 0;
-	return emit_segment(o, pen, &s, first, last);
+	return true;
 }
 
-static int build(struct outline *o, const struct pen *pen, const struct raster_point *v,
-		 uint32_t n, bool closed)
+/*
+ * A closed path of n >= 3 points wholly inside the guard box is one closed
+ * run; otherwise it is opened at a vertex outside the box, where its butt
+ * ends cannot be seen. A closed path of 2 points is its segment with the
+ * join standing in for the caps (round, or a bevel that adds nothing).
+ */
+static void closed_runs(struct outline *o, const struct pen *pen, struct raster_point *v,
+			uint32_t n, struct node *nodes)
 {
-	uint32_t nseg = closed ? n : n - 1;
-	struct raster_point d = { 0, 0 };
-	int err = 0;
+	uint32_t far = 0;
 
-	if (n == 1)
-		return emit_dot(o, pen, v[0]);
-	if (closed && !line_direction(v[n - 1], v[0], &d))
-		return 0;
-	for (uint32_t k = 0; k < nseg && !err; k++)
-		err = emit_step(o, pen, v, n, closed, k, &d);
-	if (!err && !closed)
-		err = emit_cap(o, pen, v[0]);
-	if (!err && !closed)
-		err = emit_cap(o, pen, v[n - 1]);
-	return err;
+	if (n == 2) {
+		open_runs(o, pen, v, 2, pen->join == RASTER_JOIN_ROUND ? RASTER_CAP_ROUND
+								: RASTER_CAP_BUTT, nodes);
+		return;
+	}
+	if (all_in(pen, v, n)) {
+		struct run r = { .v = nodes, .closed = true };
+
+		for (uint32_t k = 0; k < n; k++) {
+			struct raster_point b = v[k + 1 == n ? 0 : k + 1];
+
+			nodes[r.n].p = v[k];
+			nodes[r.n].len = hypot(b.x - v[k].x, b.y - v[k].y);
+			r.n += line_direction(v[k], b, &nodes[r.n].d);
+		}
+		emit_run(o, pen, &r);
+		return;
+	}
+	while (in_box(v[far], &pen->guard))
+		far++;
+	/* rotate v[far] to the front and repeat it at the end */
+	for (uint32_t i = 0; i < far; i++)
+		v[n + i] = v[i];
+	v[n + far] = v[far];
+	open_runs(o, pen, v + far, n + 1, RASTER_CAP_BUTT, nodes);
 }
 
 /* Copy pts without consecutive repeats (nor a closing repeat) into ctx->path. */
 static int distinct(struct raster_ctx *ctx, const struct raster_point *pts, uint32_t count,
 		    bool closed, uint32_t *n)
 {
-	if (raster_buf_reserve(&ctx->path, (size_t)count * sizeof(*pts)))
+	if (raster_buf_reserve(&ctx->path, ((size_t)count * 2 + 1) * sizeof(*pts)) ||
+	    raster_buf_reserve(&ctx->nodes, ((size_t)count + 2) * sizeof(struct node)))
 		return -ENOMEM;
 	struct raster_point *v = ctx->path.data;
 	uint32_t m = 0;
@@ -301,6 +448,7 @@ static struct pen pen_make(const struct raster_surface *s, const struct raster_s
 	return (struct pen){
 		.hw = width / 2,
 		.limit2 = limit * limit,
+		.sides = circle_sides(width / 2),
 		.cap = style->cap,
 		.join = style->join,
 		.guard = { c.x0 - reach, c.y0 - reach, c.x1 + reach, c.y1 + reach },
@@ -319,10 +467,16 @@ static int stroke(struct raster_ctx *ctx, struct raster_surface *s, const struct
 
 	if (err || n == 0)
 		return err;
-	err = build(&o, &pen, ctx->path.data, n, closed && n > 1);
-	if (err || o.ncont == 0)
-		return err;
-	orient(&o);
+	struct raster_point *v = ctx->path.data;
+
+	if (n == 1)
+		dot(&o, &pen, v[0]);
+	else if (closed)
+		closed_runs(&o, &pen, v, n, ctx->nodes.data);
+	else
+		open_runs(&o, &pen, v, n, pen.cap, ctx->nodes.data);
+	if (o.err || o.ncont == 0)
+		return o.err;
 	fill.rule = RASTER_FILL_NONZERO;
 	return raster_fill_polygon(ctx, s, ctx->outline.data, ctx->contours.data, o.ncont, &fill);
 }

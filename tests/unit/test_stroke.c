@@ -1,0 +1,516 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Wide lines, polylines and antialiased hairlines: covered areas against
+ * closed forms (rectangles, caps, joins, rings), per-pixel coverage against
+ * the oracle's exact area, and far endpoints against near ones on the same
+ * exact line.
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../check.h"
+#include "../oracle/oracle.h"
+#include "raster.h"
+
+#define SIDE 128
+
+struct canvas {
+	uint32_t px[SIDE * SIDE];
+	struct raster_surface s;
+};
+
+static struct raster_ctx *ctx;
+static struct canvas cv;
+
+static void clear(void)
+{
+	memset(cv.px, 0, sizeof(cv.px));
+	cv.s = (struct raster_surface){ .pixels = cv.px, .width = SIDE, .height = SIDE,
+					.stride = SIDE, .clip = { 0, 0, SIDE, SIDE } };
+}
+
+static struct raster_style pen(double width, enum raster_cap cap, enum raster_join join)
+{
+	struct raster_style st = raster_style_default();
+
+	st.line_width = width;
+	st.cap = cap;
+	st.join = join;
+	return st;
+}
+
+/* Covered area in px^2: opaque white on transparent black leaves coverage in alpha. */
+static double area(void)
+{
+	double sum = 0;
+
+	for (int i = 0; i < SIDE * SIDE; i++)
+		sum += (cv.px[i] >> 24) / 255.0;
+	return sum;
+}
+
+static int line(double x0, double y0, double x1, double y1, const struct raster_style *st)
+{
+	return raster_draw_line(ctx, &cv.s, (struct raster_point){ x0, y0 },
+				(struct raster_point){ x1, y1 }, st);
+}
+
+static int poly(const struct raster_point *p, uint32_t n, bool closed, const struct raster_style *st)
+{
+	return raster_stroke_polyline(ctx, &cv.s, p, n, closed, st);
+}
+
+/* Max per-pixel error (in 1/255) of the canvas against the exact area of a quadrilateral. */
+static double error_vs_quad(const struct oracle_pt q[4])
+{
+	struct oracle_image *img = oracle_image_create(SIDE, SIDE);
+	struct oracle_error err = { 0 };
+	uint32_t count = 4;
+
+	oracle_area(img, q, &count, 1);
+	oracle_compare(cv.px, SIDE, img, 0xffffffff, 0, &err);
+	oracle_image_destroy(img);
+	return err.max;
+}
+
+/* The rectangle of half width h around a -> b, as the oracle sees it. */
+static void quad_of(double ax, double ay, double bx, double by, double h, struct oracle_pt q[4])
+{
+	double len = hypot(bx - ax, by - ay), nx = -(by - ay) / len * h, ny = (bx - ax) / len * h;
+
+	q[0] = (struct oracle_pt){ ax + nx, ay + ny };
+	q[1] = (struct oracle_pt){ bx + nx, by + ny };
+	q[2] = (struct oracle_pt){ bx - nx, by - ny };
+	q[3] = (struct oracle_pt){ ax - nx, ay - ny };
+}
+
+static uint64_t rng_state = 0x2545f4914f6cdd1du;
+
+static double rnd(double lo, double hi)
+{
+	rng_state ^= rng_state << 13;
+	rng_state ^= rng_state >> 7;
+	rng_state ^= rng_state << 17;
+	return lo + (hi - lo) * (double)(rng_state >> 11) / 0x1p53;
+}
+
+/* A horizontal wide line covers exactly its rectangle, pixel by pixel. */
+static void test_horizontal_is_rectangle(void)
+{
+	struct raster_style st = pen(6.4, RASTER_CAP_BUTT, RASTER_JOIN_MITER);
+	struct oracle_pt q[4];
+
+	clear();
+	CHECK(line(10.3, 40.7, 90.9, 40.7, &st) == 0, "draw failed");
+	CHECK(fabs(area() - 80.6 * 6.4) < 0.5, "area %.3f, rectangle %.3f", area(), 80.6 * 6.4);
+	quad_of(10.3, 40.7, 90.9, 40.7, 3.2, q);
+	double e = error_vs_quad(q);
+
+	CHECK(e <= 1.0, "max pixel error %.2f/255", e);
+}
+
+/* Any wide butt line is its rotated rectangle, and so is the AA hairline at width 1. */
+static void test_random_lines_are_rectangles(void)
+{
+	double worst = 0;
+
+	for (int n = 0; n < 200; n++) {
+		double w = n % 4 ? rnd(1.5, 20) : 0.5;
+		struct raster_style st = pen(w, RASTER_CAP_BUTT, RASTER_JOIN_MITER);
+		double ax = rnd(-20, SIDE + 20), ay = rnd(-20, SIDE + 20);
+		double bx = rnd(-20, SIDE + 20), by = rnd(-20, SIDE + 20);
+		struct oracle_pt q[4];
+
+		clear();
+		line(ax, ay, bx, by, &st);
+		quad_of(ax, ay, bx, by, w > 1 ? w / 2 : 0.5, q);
+		worst = fmax(worst, error_vs_quad(q));
+	}
+	/* the fill snaps vertices to 1/256 px: up to 1.5/255 besides the 8-bit rounding */
+	CHECK(worst <= 2.0, "max pixel error %.2f/255", worst);
+}
+
+/*
+ * AA hairline: total coverage = length x 1, up to the fill's 1/256 px
+ * vertex snap (which can widen the 1 px rectangle by 1/256 along its length).
+ */
+static void test_aa_hairline_length(void)
+{
+	struct raster_style st = raster_style_default();
+	double worst = 0;
+
+	for (int n = 0; n < 200; n++) {
+		double ax = rnd(5, SIDE - 5), ay = rnd(5, SIDE - 5), bx = rnd(5, SIDE - 5), by = rnd(5, SIDE - 5);
+
+		clear();
+		line(ax, ay, bx, by, &st);
+		double len = hypot(bx - ax, by - ay);
+
+		worst = fmax(worst, fabs(area() - len) / (len / 256 + 0.05));
+	}
+	CHECK(worst <= 1, "coverage differs from length by %.2f x (length / 256 + 0.05)", worst);
+}
+
+/* Caps: round adds a half disc per end, square w^2 / 2 per end, butt nothing. */
+static void test_caps(void)
+{
+	const double w = 12, len = 60;
+	struct raster_style butt = pen(w, RASTER_CAP_BUTT, RASTER_JOIN_MITER);
+	struct raster_style round = pen(w, RASTER_CAP_ROUND, RASTER_JOIN_MITER);
+	struct raster_style square = pen(w, RASTER_CAP_SQUARE, RASTER_JOIN_MITER);
+
+	clear();
+	line(34.25, 64.5, 34.25 + len, 64.5, &butt);
+	CHECK(fabs(area() - len * w) < 0.5, "butt %.3f vs %.3f", area(), len * w);
+	clear();
+	line(34.25, 64.5, 34.25 + len, 64.5, &round);
+	double r = w / 2, want = len * w + M_PI * r * r;
+
+	CHECK(fabs(area() - want) < 0.5, "round %.3f vs %.3f", area(), want);
+	clear();
+	line(34.25, 64.5, 34.25 + len, 64.5, &square);
+	CHECK(fabs(area() - (len + w) * w) < 0.5, "square %.3f vs %.3f", area(), (len + w) * w);
+	/* the same along a diagonal, where square caps are not axis-aligned */
+	clear();
+	line(30, 30, 30 + len / M_SQRT2, 30 + len / M_SQRT2, &square);
+	CHECK(fabs(area() - (len + w) * w) < 0.5, "diagonal square %.3f vs %.3f", area(), (len + w) * w);
+	clear();
+	line(30, 30, 30 + len / M_SQRT2, 30 + len / M_SQRT2, &round);
+	CHECK(fabs(area() - want) < 0.5, "diagonal round %.3f vs %.3f", area(), want);
+}
+
+/* Zero-length segments and subpaths: a dot for round and square caps, nothing for butt. */
+static void test_dots(void)
+{
+	const double w = 10;
+	struct raster_style round = pen(w, RASTER_CAP_ROUND, RASTER_JOIN_MITER);
+	struct raster_style square = pen(w, RASTER_CAP_SQUARE, RASTER_JOIN_MITER);
+	struct raster_style butt = pen(w, RASTER_CAP_BUTT, RASTER_JOIN_MITER);
+	struct raster_point same[3] = { { 50.3, 60.1 }, { 50.3, 60.1 }, { 50.3, 60.1 } };
+
+	clear();
+	line(50.3, 60.1, 50.3, 60.1, &round);
+	CHECK(fabs(area() - M_PI * 25) < 0.3, "round dot %.3f vs %.3f", area(), M_PI * 25);
+	clear();
+	line(50.3, 60.1, 50.3, 60.1, &square);
+	CHECK(fabs(area() - w * w) < 0.3, "square dot %.3f vs %.3f", area(), w * w);
+	clear();
+	line(50.3, 60.1, 50.3, 60.1, &butt);
+	CHECK(area() == 0, "butt dot drew %.3f", area());
+	clear();
+	poly(same, 3, false, &round);
+	CHECK(fabs(area() - M_PI * 25) < 0.3, "zero-length subpath %.3f", area());
+	clear();
+	poly(same, 3, false, &butt);
+	CHECK(area() == 0, "butt zero-length subpath drew %.3f", area());
+}
+
+/*
+ * A right-angle corner of width 8: miter fills the corner square (640 px^2),
+ * bevel half of it (632), round a quarter disc (624 + 4 pi). The miter
+ * ratio of 90 degrees is sqrt 2, so a limit just below it bevels.
+ */
+static void test_joins(void)
+{
+	struct raster_point p[3] = { { 10, 10 }, { 50, 10 }, { 50, 50 } };
+	struct {
+		enum raster_join join;
+		double limit, want;
+	} cases[] = {
+		{ RASTER_JOIN_MITER, 4, 640 },
+		{ RASTER_JOIN_MITER, 1.42, 640 },
+		{ RASTER_JOIN_MITER, 1.41, 632 },
+		{ RASTER_JOIN_BEVEL, 4, 632 },
+		{ RASTER_JOIN_ROUND, 4, 624 + 4 * M_PI },
+	};
+
+	for (size_t i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
+		struct raster_style st = pen(8, RASTER_CAP_BUTT, cases[i].join);
+
+		st.miter_limit = cases[i].limit;
+		clear();
+		CHECK(poly(p, 3, false, &st) == 0, "stroke failed");
+		CHECK(fabs(area() - cases[i].want) < 0.3, "join %d limit %.2f: %.3f vs %.3f",
+		      cases[i].join, cases[i].limit, area(), cases[i].want);
+	}
+}
+
+/*
+ * At 0.1 degrees between the segments the miter would reach 1146 half
+ * widths: a limit of 4 bevels and the area stays that of the two arms; a
+ * limit of 2000 keeps the miter, whose spike fills the rest of the row.
+ */
+static void test_sharp_miter(void)
+{
+	const double w = 4, len = 80, a = 0.1 * M_PI / 180;
+	struct raster_point p[3] = { { 20, 64 }, { 20 + len, 64 }, { 20 + len - len * cos(a), 64 + len * sin(a) } };
+	struct raster_style st = pen(w, RASTER_CAP_BUTT, RASTER_JOIN_MITER);
+
+	clear();
+	poly(p, 3, false, &st);
+	double bevel = area();
+
+	CHECK(bevel <= 2 * len * w && bevel >= len * w, "bevelled area %.3f out of [%g, %g]",
+	      bevel, len * w, 2 * len * w);
+	CHECK(bevel < len * w + len * len * sin(a) + w * w, "bevelled area %.3f too big", bevel);
+	st.miter_limit = 2000;
+	clear();
+	poly(p, 3, false, &st);
+	CHECK(area() > bevel + 50, "miter %.3f not beyond bevel %.3f", area(), bevel);
+}
+
+/* A closed square ring of width 4 is outer minus inner square; open, it misses one corner. */
+static void test_closed(void)
+{
+	struct raster_point p[5] = { { 40, 40 }, { 80, 40 }, { 80, 80 }, { 40, 80 }, { 40, 40 } };
+	struct raster_style st = pen(4, RASTER_CAP_BUTT, RASTER_JOIN_MITER);
+
+	clear();
+	poly(p, 4, true, &st);
+	CHECK(fabs(area() - (44 * 44 - 36 * 36)) < 0.3, "closed %.3f vs %d", area(), 44 * 44 - 36 * 36);
+	clear();
+	poly(p, 5, true, &st);
+	CHECK(fabs(area() - (44 * 44 - 36 * 36)) < 0.3, "closed, repeated end %.3f", area());
+	clear();
+	poly(p, 5, false, &st);
+	CHECK(fabs(area() - (44 * 44 - 36 * 36 - 4)) < 0.3, "open %.3f vs %d", area(), 44 * 44 - 36 * 36 - 4);
+}
+
+/*
+ * Far endpoints on the same exact line as near ones (through the origin,
+ * slope 1/2 and 3/8 scaled by powers of two) give the same pixels.
+ */
+static void test_far_endpoints(void)
+{
+	static uint32_t near[SIDE * SIDE];
+	const double widths[] = { 0, 1, 7.5 };
+	const double scales[] = { 0x1p40, 0x1p100, 0x1p126, 0x1p900 };
+	int worst = 0;
+
+	for (int k = 0; k < 2; k++) {
+		double sx = k ? 8 : 2, sy = k ? 3 : 1;
+
+		for (int wi = 0; wi < 3; wi++) {
+			struct raster_style st = pen(widths[wi], RASTER_CAP_BUTT, RASTER_JOIN_MITER);
+
+			clear();
+			line(-sx * 256, -sy * 256, sx * 256, sy * 256, &st);
+			memcpy(near, cv.px, sizeof(near));
+			for (int si = 0; si < 4; si++) {
+				double m = scales[si];
+
+				clear();
+				CHECK(line(-sx * m, -sy * m, sx * m, sy * m, &st) == 0, "refused");
+				for (int i = 0; i < SIDE * SIDE; i++) {
+					int d = abs((int)(cv.px[i] >> 24) - (int)(near[i] >> 24));
+
+					worst = d > worst ? d : worst;
+				}
+			}
+		}
+	}
+	CHECK(worst <= 3, "far endpoints change a pixel by %d/255", worst);
+}
+
+/*
+ * The stroke as a union of independently built pieces (a rectangle per
+ * segment, a triangle, quadrilateral or disc per join, a square or disc per
+ * cap), each wound counterclockwise, sampled by the oracle under nonzero.
+ */
+struct pieces {
+	struct oracle_pt pts[8192];
+	uint32_t counts[256], npts, n;
+};
+
+static void piece_add(struct pieces *ps, const struct oracle_pt *p, uint32_t n)
+{
+	double a = 0;
+	struct oracle_pt *dst = ps->pts + ps->npts;
+
+	for (uint32_t i = 0, j = n - 1; i < n; j = i++)
+		a += p[j].x * p[i].y - p[i].x * p[j].y;
+	for (uint32_t i = 0; i < n; i++)
+		dst[i] = a >= 0 ? p[i] : p[n - 1 - i];
+	ps->counts[ps->n++] = n;
+	ps->npts += n;
+}
+
+static void piece_disc(struct pieces *ps, struct raster_point c, double r)
+{
+	struct oracle_pt p[512];
+
+	for (int i = 0; i < 512; i++)
+		p[i] = (struct oracle_pt){ c.x + r * cos(2 * M_PI * i / 512), c.y + r * sin(2 * M_PI * i / 512) };
+	piece_add(ps, p, 512);
+}
+
+static void piece_join(struct pieces *ps, struct raster_point p, struct raster_point a,
+		       struct raster_point b, double h, const struct raster_style *st)
+{
+	double ux = (p.x - a.x) / hypot(p.x - a.x, p.y - a.y), uy = (p.y - a.y) / hypot(p.x - a.x, p.y - a.y);
+	double vx = (b.x - p.x) / hypot(b.x - p.x, b.y - p.y), vy = (b.y - p.y) / hypot(b.x - p.x, b.y - p.y);
+	double side = ux * vy - uy * vx > 0 ? -h : h, dot = ux * vx + uy * vy;
+	struct oracle_pt e0 = { p.x - uy * side, p.y + ux * side }, e1 = { p.x - vy * side, p.y + vx * side };
+	/* the miter tip: where the outer edges meet */
+	double t = (e1.x - e0.x) * vy - (e1.y - e0.y) * vx, den = ux * vy - uy * vx;
+	struct oracle_pt tip = { e0.x + ux * t / den, e0.y + uy * t / den };
+	double ratio = 1 / sqrt((1 + dot) / 2);
+
+	if (st->join == RASTER_JOIN_ROUND) {
+		piece_disc(ps, p, h);
+	} else if (st->join == RASTER_JOIN_MITER && ratio <= st->miter_limit) {
+		struct oracle_pt q[4] = { { p.x, p.y }, e0, tip, e1 };
+
+		piece_add(ps, q, 4);
+	} else {
+		struct oracle_pt q[3] = { { p.x, p.y }, e0, e1 };
+
+		piece_add(ps, q, 3);
+	}
+}
+
+static void pieces_of(struct pieces *ps, const struct raster_point *v, int n,
+		      const struct raster_style *st)
+{
+	double h = st->line_width / 2;
+
+	ps->n = ps->npts = 0;
+	for (int k = 0; k + 1 < n; k++) {
+		struct oracle_pt q[4];
+		double len = hypot(v[k + 1].x - v[k].x, v[k + 1].y - v[k].y);
+		double dx = (v[k + 1].x - v[k].x) / len * h, dy = (v[k + 1].y - v[k].y) / len * h;
+		double ex0 = 0, ex1 = 0;
+
+		if (st->cap == RASTER_CAP_SQUARE) {
+			ex0 = k == 0;
+			ex1 = k + 2 == n;
+		}
+		quad_of(v[k].x - dx * ex0, v[k].y - dy * ex0, v[k + 1].x + dx * ex1, v[k + 1].y + dy * ex1, h, q);
+		piece_add(ps, q, 4);
+		if (k > 0)
+			piece_join(ps, v[k], v[k - 1], v[k + 1], h, st);
+	}
+	if (st->cap == RASTER_CAP_ROUND) {
+		piece_disc(ps, v[0], h);
+		piece_disc(ps, v[n - 1], h);
+	}
+}
+
+/*
+ * Whether segments that do not share a vertex come within gap of each
+ * other (sampled every 1/4 px): there the stroke overlaps itself, and the
+ * exact-area fill's nonzero rule sums the overlap instead of uniting it.
+ */
+static bool self_near(const struct raster_point *v, int n, double gap)
+{
+	for (int k = 0; k + 1 < n; k++)
+		for (int l = k + 2; l + 1 < n; l++)
+			for (double s = 0; s <= 1; s += 1.0 / 256)
+				for (double t = 0; t <= 1; t += 1.0 / 64) {
+					double x = v[k].x + s * (v[k + 1].x - v[k].x) - v[l].x - t * (v[l + 1].x - v[l].x);
+					double y = v[k].y + s * (v[k + 1].y - v[k].y) - v[l].y - t * (v[l + 1].y - v[l].y);
+
+					if (hypot(x, y) < gap)
+						return true;
+				}
+	return false;
+}
+
+/*
+ * Random polylines with turns of up to 120 degrees that do not come back
+ * onto themselves, against the union of their pieces.
+ */
+static void test_polylines_vs_pieces(void)
+{
+	static struct pieces ps;
+	struct oracle_image *img = oracle_image_create(SIDE, SIDE);
+	double worst = 0;
+
+	for (int n = 0; n < 40; n++) {
+		struct raster_style st = pen(rnd(2, 14), (enum raster_cap)(n % 3), (enum raster_join)(n / 3 % 3));
+		struct raster_point v[5] = { { rnd(20, SIDE - 20), rnd(20, SIDE - 20) } };
+		double ang = rnd(0, 2 * M_PI);
+		struct oracle_error err = { 0 };
+
+		st.miter_limit = rnd(1, 6);
+		do {
+			for (int i = 1; i < 5; i++) {
+				double len = rnd(st.line_width * 1.5, 40);
+
+				ang += rnd(-2 * M_PI / 3, 2 * M_PI / 3);
+				v[i] = (struct raster_point){ v[i - 1].x + len * cos(ang),
+							      v[i - 1].y + len * sin(ang) };
+			}
+		} while (self_near(v, 5, st.line_width * 1.5 + 2));
+		clear();
+		poly(v, 5, false, &st);
+		pieces_of(&ps, v, 5, &st);
+		oracle_sample(img, ps.pts, ps.counts, ps.n, ORACLE_NONZERO, ORACLE_SAMPLES);
+		oracle_compare(cv.px, SIDE, img, 0xffffffff, 0, &err);
+		if (err.max > worst)
+			worst = err.max;
+	}
+	oracle_image_destroy(img);
+	/* sampling (1/256 per edge in a pixel), the fill's vertex snap, 8-bit rounding */
+	CHECK(worst <= 3, "max pixel error %.2f/255 against the union of pieces", worst);
+}
+
+static void test_invalid(void)
+{
+	struct raster_style st = pen(5, RASTER_CAP_ROUND, RASTER_JOIN_ROUND);
+	struct raster_point p[3] = { { 10, 10 }, { NAN, 20 }, { 30, 30 } };
+
+	clear();
+	CHECK(poly(p, 3, false, &st) == -EINVAL, "NaN point accepted");
+	p[1].x = INFINITY;
+	CHECK(poly(p, 3, false, &st) == -EINVAL, "infinite point accepted");
+	st.cap = RASTER_CAP_COUNT;
+	p[1].x = 20;
+	CHECK(poly(p, 3, false, &st) == -EINVAL, "bad cap accepted");
+	st = pen(NAN, RASTER_CAP_ROUND, RASTER_JOIN_ROUND);
+	CHECK(poly(p, 3, false, &st) == -EINVAL, "NaN width accepted");
+	CHECK(area() == 0, "rejected strokes drew %.3f", area());
+}
+
+/* An aliased hairline polyline is its segments' hairlines. */
+static void test_aliased_polyline(void)
+{
+	static uint32_t each[SIDE * SIDE];
+	struct raster_style st = pen(0, RASTER_CAP_BUTT, RASTER_JOIN_MITER);
+	struct raster_point p[6];
+
+	st.aa = RASTER_AA_NONE;
+	for (int n = 0; n < 50; n++) {
+		for (int i = 0; i < 6; i++)
+			p[i] = (struct raster_point){ rnd(-10, SIDE + 10), rnd(-10, SIDE + 10) };
+		clear();
+		for (int i = 0; i < 6; i++)
+			line(p[i].x, p[i].y, p[(i + 1) % 6].x, p[(i + 1) % 6].y, &st);
+		memcpy(each, cv.px, sizeof(each));
+		clear();
+		poly(p, 6, true, &st);
+		CHECK(memcmp(each, cv.px, sizeof(each)) == 0, "closed polyline %d differs", n);
+	}
+}
+
+int main(void)
+{
+	ctx = raster_ctx_create();
+	RUN(test_horizontal_is_rectangle);
+	RUN(test_random_lines_are_rectangles);
+	RUN(test_aa_hairline_length);
+	RUN(test_caps);
+	RUN(test_dots);
+	RUN(test_joins);
+	RUN(test_sharp_miter);
+	RUN(test_closed);
+	RUN(test_far_endpoints);
+	RUN(test_polylines_vs_pieces);
+	RUN(test_invalid);
+	RUN(test_aliased_polyline);
+	raster_ctx_destroy(ctx);
+	return check_done();
+}
