@@ -240,6 +240,33 @@ static void clear(struct canvas *c)
 		       sizeof(uint32_t) * (size_t)c->s.width);
 }
 
+/* Orient a contour clockwise on screen (positive shoelace) so pieces add up under nonzero. */
+static void orient(struct oracle_pt *p, int n)
+{
+	double a = 0;
+
+	for (int i = 0; i < n; i++)
+		a += p[i].x * p[(i + 1) % n].y - p[(i + 1) % n].x * p[i].y;
+	for (int i = 0; a < 0 && i < n / 2; i++) {
+		struct oracle_pt t = p[i];
+		p[i] = p[n - 1 - i];
+		p[n - 1 - i] = t;
+	}
+}
+
+/* Segment pq as a rectangle of half-width hw (butt ends). */
+static void segment_rect(struct oracle_pt *out, struct oracle_pt p, struct oracle_pt q, double hw)
+{
+	double dx = q.x - p.x, dy = q.y - p.y, l = hypot(dx, dy);
+	double nx = -dy / l * hw, ny = dx / l * hw;
+
+	out[0] = (struct oracle_pt){p.x + nx, p.y + ny};
+	out[1] = (struct oracle_pt){q.x + nx, q.y + ny};
+	out[2] = (struct oracle_pt){q.x - nx, q.y - ny};
+	out[3] = (struct oracle_pt){p.x - nx, p.y - ny};
+	orient(out, 4);
+}
+
 /* 1. Far vertices: the visible part is right and nothing overflows or hangs. */
 static void check_far_polygon(double L)
 {
@@ -278,6 +305,12 @@ static void check_far_lines(double L)
 		{{L, 3.25}, {-L, 3.25}},
 		{{20.5, -L}, {20.5, L}},
 	};
+	/* the same lines cut to [-8, 72]^2, where a 1 px wide rectangle is representable */
+	const struct oracle_pt near[3][2] = {
+		{{-8, -8}, {72, 72}},
+		{{72, 3.25}, {-8, 3.25}},
+		{{20.5, -8}, {20.5, 72}},
+	};
 
 	for (int k = 0; k < 3; k++) {
 		clear(&c);
@@ -286,6 +319,15 @@ static void check_far_lines(double L)
 		CHECK(vs_line(&c, a[k][0], a[k][1]) == 0,
 		      "far %g line %d: %d pixels differ from Bresenham", L, k,
 		      vs_line(&c, a[k][0], a[k][1]));
+		struct oracle_pt r[4];
+		uint32_t n = 4;
+		segment_rect(r, near[k][0], near[k][1], 0.5);
+		clear(&c);
+		CHECK(line(&c, a[k][0], a[k][1], RASTER_AA_EXACT) == 0, "far %g AA line %d failed",
+		      L, k);
+		struct oracle_error e = vs_area(&c, r, &n, 1);
+		CHECK(e.max <= EXACT_MAX, "far %g AA line %d: max error %.2f/255 at (%d, %d)", L, k,
+		      e.max, e.max_x, e.max_y);
 	}
 	CHECK(guard_damage(&c) == 0, "far %g: wrote outside the surface", L);
 	canvas_destroy(&c);
@@ -320,7 +362,10 @@ static void check_far_modes(double L)
 	canvas_destroy(&b);
 }
 
-/* A 4 px wide stroke from (-L, 10) to (L, 20) is the band 13 .. 17 where visible. */
+/*
+ * The rectangle [-L, L] x [10.25, 30.25], and a 4 px wide stroke from
+ * (-L, 10) to (L, 20), which is the band 13 .. 17 where visible.
+ */
 static void check_far_stroke(double L)
 {
 	struct canvas c = canvas_create(64, 32);
@@ -329,9 +374,19 @@ static void check_far_stroke(double L)
 	uint32_t n = 4;
 	struct raster_style st = style_of(RASTER_AA_EXACT, RASTER_FILL_NONZERO);
 
+	struct oracle_pt rect[4] = {{-L, 10.25}, {L, 10.25}, {L, 30.25}, {-L, 30.25}};
+	struct raster_ctx *ctx = raster_ctx_create();
+
+	CHECK(raster_fill_rect(ctx, &c.s, -L, 10.25, 2 * L, 20, &st) == 0, "far %g: rect failed",
+	      L);
+	struct oracle_error e = vs_area(&c, rect, &n, 1);
+	CHECK(e.max <= EXACT_MAX, "far %g rect: max error %.2f/255 at (%d, %d)", L, e.max, e.max_x,
+	      e.max_y);
+	raster_ctx_destroy(ctx);
+	clear(&c);
 	st.line_width = 4;
 	CHECK(stroke(&c, p, 2, &st) == 0, "far %g: stroke failed", L);
-	struct oracle_error e = vs_area(&c, band, &n, 1);
+	e = vs_area(&c, band, &n, 1);
 	CHECK(e.max <= EXACT_MAX, "far %g stroke: max error %.2f/255 at (%d, %d)", L, e.max,
 	      e.max_x, e.max_y);
 	CHECK(guard_damage(&c) == 0, "far %g: wrote outside the surface", L);
@@ -831,33 +886,6 @@ static void test_edges_one_ulp_off_axis(void)
 	for (int k = 0; k < 4; k++)
 		check_near_axis(&c, at[k]);
 	canvas_destroy(&c);
-}
-
-/* Orient a contour clockwise on screen (positive shoelace) so pieces add up under nonzero. */
-static void orient(struct oracle_pt *p, int n)
-{
-	double a = 0;
-
-	for (int i = 0; i < n; i++)
-		a += p[i].x * p[(i + 1) % n].y - p[(i + 1) % n].x * p[i].y;
-	for (int i = 0; a < 0 && i < n / 2; i++) {
-		struct oracle_pt t = p[i];
-		p[i] = p[n - 1 - i];
-		p[n - 1 - i] = t;
-	}
-}
-
-/* Segment pq as a rectangle of half-width hw (butt ends). */
-static void segment_rect(struct oracle_pt *out, struct oracle_pt p, struct oracle_pt q, double hw)
-{
-	double dx = q.x - p.x, dy = q.y - p.y, l = hypot(dx, dy);
-	double nx = -dy / l * hw, ny = dx / l * hw;
-
-	out[0] = (struct oracle_pt){p.x + nx, p.y + ny};
-	out[1] = (struct oracle_pt){q.x + nx, q.y + ny};
-	out[2] = (struct oracle_pt){q.x - nx, q.y - ny};
-	out[3] = (struct oracle_pt){p.x - nx, p.y - ny};
-	orient(out, 4);
 }
 
 /*
