@@ -1,0 +1,35 @@
+# SPDX-License-Identifier: MIT
+# Hostile clients, access control and faults against the real daemon
+# (tests/hostile/test_*.c, with the integration harness and the probe in
+# tests/hostile/probe.c); they join make check. The soak test is
+# tests/hostile/soak.c: make check runs it small, make soak in full.
+#   make check-valgrind   the integration and hostile tests with the daemon
+#                         under valgrind memcheck: any error or leak fails
+HOSTILE_TESTS  := $(wildcard tests/hostile/test_*.c)
+HOSTILE_BIN    := $(HOSTILE_TESTS:tests/hostile/%.c=$(B)/tests/hostile/%)
+HOSTILE_DEPS   := $(B)/tests/hostile/probe.o $(INTEG_DEPS)
+SOAK_BIN       := $(B)/tests/hostile/soak
+CHECK_PROGS    += $(HOSTILE_BIN) $(SOAK_BIN)
+
+$(B)/tests/hostile/%.o: CPPFLAGS += -Itests -Itests/integration \
+	-DRASTERD_BIN='"$(abspath $(B)/rasterd)"'
+$(B)/tests/hostile/%: $(B)/tests/hostile/%.o $(HOSTILE_DEPS)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $^ -lm
+
+check: $(HOSTILE_BIN) $(SOAK_BIN) $(B)/rasterd
+
+# The full soak: 32 clients x 10,000 frames (make check runs 32 x 1,000).
+.PHONY: soak check-valgrind
+soak: $(SOAK_BIN) $(B)/rasterd
+	@RASTERD_SOAK_FRAMES=10000 tests/run $(SOAK_BIN)
+
+VALGRIND := valgrind --quiet --error-exitcode=99 --leak-check=full \
+	--show-leak-kinds=definite,indirect,possible \
+	--errors-for-leak-kinds=definite,indirect,possible
+check-valgrind: $(INTEG_BIN) $(HOSTILE_BIN) $(B)/rasterd
+	@.ci/deps check
+	@RASTERD_WRAPPER="$(VALGRIND)" tests/run $(INTEG_BIN) $(HOSTILE_BIN)
+
+CI_SUITES += check-sanitize
+CI_SUITES += check-valgrind
