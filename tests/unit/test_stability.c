@@ -1084,6 +1084,40 @@ static void test_clip_larger_than_surface_is_cut_to_it(void)
 	canvas_destroy(&c);
 }
 
+/*
+ * Random star-shaped (so simple) polygons around the surface's centre whose
+ * vertices lie anywhere from 1 px to 1e38 px away: the visible part of each
+ * is right in both the exact and the aliased path.
+ */
+static void test_random_polygons_with_far_vertices_are_exact(void)
+{
+	struct canvas c = canvas_create(48, 48);
+	struct oracle_pt p[12];
+	uint32_t n = 12;
+	uint64_t seed = 2024;
+	int bad_exact = 0, bad_aliased = 0;
+	double worst = 0;
+
+	for (int k = 0; k < 150; k++) {
+		for (uint32_t i = 0; i < n; i++) {
+			double a = 2 * PI * (i + rnd(&seed) * 0.9) / n, r = pow(10, rnd(&seed) * 38);
+			p[i] = (struct oracle_pt){24.3 + r * cos(a), 23.9 + r * sin(a)};
+		}
+		clear(&c);
+		fill(&c, p, &n, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO);
+		struct oracle_error e = vs_area(&c, p, &n, 1);
+		bad_exact += e.max > EXACT_MAX;
+		worst = fmax(worst, e.max);
+		clear(&c);
+		fill(&c, p, &n, 1, RASTER_AA_NONE, RASTER_FILL_EVEN_ODD);
+		bad_aliased += vs_centres(&c, p, &n, 1, ORACLE_EVEN_ODD) != 0;
+	}
+	CHECK(bad_exact == 0, "%d of 150 polygons off in the exact path (worst %.2f/255)",
+	      bad_exact, worst);
+	CHECK(bad_aliased == 0, "%d of 150 polygons off in the aliased path", bad_aliased);
+	canvas_destroy(&c);
+}
+
 /* 15. A polygon spanning +-1e7 with a small visible piece: that piece is right. */
 static void test_huge_polygon_visible_piece_is_exact(void)
 {
@@ -1129,5 +1163,6 @@ int main(void)
 	RUN(test_zero_length_segment_inside_a_polyline_changes_nothing);
 	RUN(test_clip_larger_than_surface_is_cut_to_it);
 	RUN(test_huge_polygon_visible_piece_is_exact);
+	RUN(test_random_polygons_with_far_vertices_are_exact);
 	return check_done();
 }
