@@ -2,7 +2,8 @@
 # Hostile clients, access control and faults against the real daemon
 # (tests/hostile/test_*.c, with the integration harness and the probe in
 # tests/hostile/probe.c); they join make check. The soak test is
-# tests/hostile/soak.c: make check runs it small, make soak in full.
+# tests/hostile/soak.c: 32 clients x 10,000 frames in make check, x 100,000
+# in make soak.
 #   make check-valgrind   the integration and hostile tests with the daemon
 #                         under valgrind memcheck: any error or leak fails
 HOSTILE_TESTS  := $(wildcard tests/hostile/test_*.c)
@@ -19,10 +20,9 @@ $(B)/tests/hostile/%: $(B)/tests/hostile/%.o $(HOSTILE_DEPS)
 
 check: $(HOSTILE_BIN) $(SOAK_BIN) $(B)/rasterd
 
-# The full soak: 32 clients x 10,000 frames (make check runs 32 x 1,000).
 .PHONY: soak check-valgrind
 soak: $(SOAK_BIN) $(B)/rasterd
-	@RASTERD_SOAK_FRAMES=10000 tests/run $(SOAK_BIN)
+	@RASTERD_SOAK_FRAMES=100000 tests/run $(SOAK_BIN)
 
 VALGRIND := valgrind --quiet --error-exitcode=99 --leak-check=full \
 	--show-leak-kinds=definite,indirect,possible \
