@@ -145,6 +145,24 @@ def scenario_daemon(rep, args, name, display, mod, specs, memspec, append=''):
                   f'{name}: {b}: the console is back after the daemon exits')
 
 
+def solid_scene(w, h):
+    """vm/guest/master.sh's frame: a clear and one opaque rectangle."""
+    img = fill_rect((w, h, bytes((0x33, 0x66, 0x99)) * (w * h)), (100, 50, 300, 170),
+                    (0xff, 0xcc, 0x00))
+    return img
+
+
+def scenario_master(rep, args):
+    """DRM master held by another process, then released."""
+    g = run_guest(rep, args, 'master', VIRTIO, 'virtio_gpu', 'master')
+    held, waiting, regained = (g.dumps.get(k) for k in ('held', 'waiting', 'regained'))
+    rep.check(held is not None and held == waiting,
+              'master: nothing reaches the screen while another process is DRM master')
+    err = max_error(regained, solid_scene(640, 480)) if regained else None
+    rep.check(err == 0, 'master: the whole frame is drawn once master is free',
+              f'max error {err}')
+
+
 class Args:
     def __init__(self, argv):
         self.build, self.kernel, self.initrd = argv[1:4]
@@ -161,6 +179,7 @@ def main():
                                                         ['drm', 'fbdev'], 0),
         'present-cirrus': lambda r, a: scenario_present(r, a, 'cirrus', CIRRUS, 'cirrus',
                                                         ['drm', 'fbdev'], 8),
+        'master': scenario_master,
         'daemon-virtio': lambda r, a: scenario_daemon(r, a, 'daemon-virtio', VIRTIO,
                                                       'virtio_gpu', ['drm', 'fbdev'],
                                                       'mem:640x480:xrgb8888'),

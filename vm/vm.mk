@@ -5,7 +5,7 @@
 VM_DIR    := $(B)/vm
 VM_OBJ    := $(addprefix $(B)/daemon/,backend.o backends/mem.o backends/drm.o \
 		backends/fbdev.o backends/fbdev_format.o convert.o damage.o log.o)
-VM_TOOLS  := $(VM_DIR)/probe $(VM_DIR)/present $(VM_DIR)/session
+VM_TOOLS  := $(VM_DIR)/probe $(VM_DIR)/present $(VM_DIR)/session $(VM_DIR)/holdmaster
 
 $(B)/tests/test_fbdev_format: $(B)/daemon/backends/fbdev_format.o $(B)/daemon/convert.o
 
@@ -21,6 +21,11 @@ $(B)/vm/present.o: CPPFLAGS += $(DAEMON_CPPFLAGS)
 
 $(VM_DIR)/session: $(B)/vm/session.o $(CLIENT_A)
 	$(CC) $(LDFLAGS) -o $@ $^
+
+$(VM_DIR)/holdmaster: $(B)/vm/holdmaster.o
+	$(CC) $(LDFLAGS) -o $@ $^ $(DAEMON_LIBS)
+
+$(B)/vm/holdmaster.o: CPPFLAGS += $(DAEMON_CPPFLAGS)
 
 .PHONY: check-vm
 CI_SUITES += check-vm

@@ -37,6 +37,7 @@
 
 #define DRM_DEFAULT_DEVICE	"/dev/dri/card0"
 #define DRM_FLIP_TIMEOUT_MS	1000
+#define DRM_MASTER_RETRY_MS	200
 
 struct drm_buf {
 	uint32_t handle, fb_id, pitch;
@@ -192,8 +193,12 @@ static int pick_mode(const drmModeConnector *c, const struct drm_wanted *w,
 		*out = c->modes[0];
 		return 0;
 	}
-	log_error("drm backend: mode %ux%u@%u not offered; the connector offers:",
-		  w->width, w->height, w->hz);
+	char rate[16] = "";
+
+	if (w->hz)
+		snprintf(rate, sizeof(rate), "@%u", w->hz);
+	log_error("drm backend: mode %ux%u%s not offered; the connector offers:",
+		  w->width, w->height, rate);
 	for (int i = 0; i < c->count_modes; i++)
 		log_error("drm backend:   %s@%u", c->modes[i].name, c->modes[i].vrefresh);
 	return -EINVAL;
@@ -494,7 +499,10 @@ static void arm_timer(struct backend *b, int ms)
 	timerfd_settime(b->timerfd, 0, &t, NULL);
 }
 
-/* The display is ours: master held, our CRTC set. Else -EBUSY. */
+/*
+ * The display is ours: master held, our CRTC set. Else -EBUSY, with the
+ * timer armed so that the daemon's next dispatch leads to another try.
+ */
 static int ensure_master(struct backend *b)
 {
 	if (b->crtc_set && drmIsMaster(b->fd))
@@ -503,10 +511,11 @@ static int ensure_master(struct backend *b)
 		log_warn("drm backend: lost DRM master; presents wait for it");
 		b->crtc_set = false;
 	}
-	if (!drmIsMaster(b->fd) && drmSetMaster(b->fd))
+	if ((!drmIsMaster(b->fd) && drmSetMaster(b->fd)) || set_crtc(b, b->front) < 0) {
+		log_debug("drm backend: display not ours: %s", strerror(errno));
+		arm_timer(b, DRM_MASTER_RETRY_MS);
 		return -EBUSY;
-	if (set_crtc(b, b->front) < 0)
-		return -EBUSY;
+	}
 	log_info("drm backend: DRM master is ours; redrawing whole frames");
 	damage_ages_invalidate(&b->ages);
 	return 0;
@@ -561,8 +570,12 @@ static void on_flip(int fd, unsigned seq, unsigned sec, unsigned usec, void *dat
 		flip_done(b, (uint64_t)sec * 1000000000u + (uint64_t)usec * 1000u);
 }
 
-/* No flip event in time: show the new buffer with a mode set and carry on. */
-static void flip_timed_out(struct backend *b)
+/*
+ * The timer: without a flip pending it only wakes the daemon to present
+ * again (and so to try for DRM master). With one, the flip event never
+ * came: show the new buffer with a mode set and carry on.
+ */
+static void timer_expired(struct backend *b)
 {
 	uint64_t expirations;
 	struct timespec ts;
@@ -587,7 +600,7 @@ static int drm_dispatch(struct backend *b)
 		return -errno;
 	for (int i = 0; i < n; i++) {
 		if (ev[i].data.fd == b->timerfd)
-			flip_timed_out(b);
+			timer_expired(b);
 		else if (drmHandleEvent(b->fd, &ctx))
 			return -EIO;
 	}
