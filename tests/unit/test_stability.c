@@ -993,6 +993,91 @@ static void test_sharp_miter_is_limited_to_a_bevel(void)
 	canvas_destroy(&c);
 }
 
+/*
+ * Random bevel-joined, butt-capped polylines: the stroke is the union of one
+ * rectangle per segment and one triangle per join on its outer side.
+ */
+static void check_bevel_stroke(struct canvas *c, const struct oracle_pt *p, int n, double hw,
+			       int *bad, double *worst)
+{
+	struct oracle_pt o[8 * 4];
+	uint32_t counts[16];
+	uint32_t nc = 0, at = 0;
+	struct raster_style st = style_of(RASTER_AA_EXACT, RASTER_FILL_NONZERO);
+
+	for (int i = 0; i + 1 < n; i++) {
+		segment_rect(o + at, p[i], p[i + 1], hw);
+		counts[nc++] = 4;
+		at += 4;
+	}
+	for (int i = 1; i + 1 < n; i++) {
+		double ax = p[i].x - p[i - 1].x, ay = p[i].y - p[i - 1].y;
+		double bx = p[i + 1].x - p[i].x, by = p[i + 1].y - p[i].y;
+		double la = hypot(ax, ay), lb = hypot(bx, by),
+		       side = ax * by - ay * bx > 0 ? -1 : 1;
+		o[at] = p[i];
+		o[at + 1] = (struct oracle_pt){p[i].x - side * ay / la * hw,
+					       p[i].y + side * ax / la * hw};
+		o[at + 2] = (struct oracle_pt){p[i].x - side * by / lb * hw,
+					       p[i].y + side * bx / lb * hw};
+		orient(o + at, 3);
+		counts[nc++] = 3;
+		at += 3;
+	}
+	st.line_width = 2 * hw;
+	st.join = RASTER_JOIN_BEVEL;
+	clear(c);
+	stroke(c, p, (uint32_t)n, &st);
+	struct oracle_error e = vs_sample(c, o, counts, nc, ORACLE_NONZERO);
+	*bad += e.max > EXACT_MAX + 0.5;
+	*worst = fmax(*worst, e.max);
+}
+
+/* Gentle turns (at most 45 degrees, segments at least 6 px): the pieces overlap only at joins. */
+static void test_gently_turning_bevel_strokes_are_their_outline(void)
+{
+	struct canvas c = canvas_create(48, 48);
+	uint64_t seed = 7;
+	int bad = 0;
+	double worst = 0;
+
+	for (int k = 0; k < 40; k++) {
+		struct oracle_pt p[5] = {{6 + rnd(&seed), 20 + rnd(&seed) * 8}};
+		double heading = (rnd(&seed) - 0.5) * PI / 4;
+		for (int i = 1; i < 5; i++) {
+			double len = 6 + rnd(&seed) * 3;
+			p[i] = (struct oracle_pt){p[i - 1].x + len * cos(heading),
+						  p[i - 1].y + len * sin(heading)};
+			heading += (rnd(&seed) - 0.5) * PI / 2;
+		}
+		check_bevel_stroke(&c, p, 5, 0.75 + rnd(&seed) * 1.75, &bad, &worst);
+	}
+	CHECK(bad == 0, "%d of 40 gently turning strokes off (worst %.2f/255)", bad, worst);
+	canvas_destroy(&c);
+}
+
+/*
+ * Random polylines that cross themselves and turn back sharply: where the
+ * overlapping pieces' edges cross inside a pixel the exact fill must still
+ * count the overlap once (see tests/KNOWN_FAILURES.md).
+ */
+static void test_self_overlapping_bevel_strokes_are_their_outline(void)
+{
+	struct canvas c = canvas_create(40, 40);
+	uint64_t seed = 99;
+	int bad = 0;
+	double worst = 0;
+
+	for (int k = 0; k < 40; k++) {
+		struct oracle_pt p[5];
+		for (int i = 0; i < 5; i++)
+			p[i] = (struct oracle_pt){4 + rnd(&seed) * 32, 4 + rnd(&seed) * 32};
+		check_bevel_stroke(&c, p, 5, 0.75 + rnd(&seed) * 2, &bad, &worst);
+	}
+	CHECK(bad == 0, "%d of 40 self-overlapping strokes off (worst %.2f/255)", bad, worst);
+	canvas_destroy(&c);
+}
+
 /* 13b. Zero-length subpaths: round cap a disc, square cap a square, butt nothing. */
 static void test_zero_length_subpaths_draw_their_caps(void)
 {
@@ -1100,7 +1185,8 @@ static void test_random_polygons_with_far_vertices_are_exact(void)
 
 	for (int k = 0; k < 150; k++) {
 		for (uint32_t i = 0; i < n; i++) {
-			double a = 2 * PI * (i + rnd(&seed) * 0.9) / n, r = pow(10, rnd(&seed) * 38);
+			double a = 2 * PI * (i + rnd(&seed) * 0.9) / n,
+			       r = pow(10, rnd(&seed) * 38);
 			p[i] = (struct oracle_pt){24.3 + r * cos(a), 23.9 + r * sin(a)};
 		}
 		clear(&c);
@@ -1159,6 +1245,8 @@ int main(void)
 	RUN(test_edges_one_ulp_off_axis);
 	RUN(test_lines_are_symmetric_and_clip_invariant);
 	RUN(test_sharp_miter_is_limited_to_a_bevel);
+	RUN(test_gently_turning_bevel_strokes_are_their_outline);
+	RUN(test_self_overlapping_bevel_strokes_are_their_outline);
 	RUN(test_zero_length_subpaths_draw_their_caps);
 	RUN(test_zero_length_segment_inside_a_polyline_changes_nothing);
 	RUN(test_clip_larger_than_surface_is_cut_to_it);
