@@ -12,6 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/mman.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -211,7 +212,7 @@ static uint64_t now_ns(void)
 	return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
 }
 
-static int mem_present(struct backend *b, const uint32_t *shadow, int32_t stride,
+static int write_frame(struct backend *b, const uint32_t *shadow, int32_t stride,
 		       const struct raster_rect *damage, size_t ndamage)
 {
 	struct mem_header *h = b->hdr;
@@ -231,6 +232,23 @@ static int mem_present(struct backend *b, const uint32_t *shadow, int32_t stride
 	__atomic_thread_fence(__ATOMIC_SEQ_CST);
 	b->listener.presented(b->listener.data, frame, now_ns());
 	return 0;
+}
+
+/*
+ * Someone else may shrink the file; touching the map past its end would
+ * kill the daemon with SIGBUS. Such a frame fails with -EIO instead (a
+ * truncation between this check and the writes is not caught).
+ */
+static int mem_present(struct backend *b, const uint32_t *shadow, int32_t stride,
+		       const struct raster_rect *damage, size_t ndamage)
+{
+	struct stat st;
+
+	if (fstat(b->fd, &st) < 0 || (uint64_t)st.st_size < b->map_size) {
+		log_error("mem backend: %s was truncated; frames are not shown", b->path);
+		return -EIO;
+	}
+	return write_frame(b, shadow, stride, damage, ndamage);
 }
 
 static int mem_dispatch(struct backend *b)
