@@ -125,10 +125,10 @@ static void walk_wide(const struct frame *f, const struct run *run,
 		blend_pixel(&f->pix[at], f->color);
 		at += f->step_u;
 		if (wide_cmp(&r, &e) >= 0) {
-			r = wide_sub(&r, &e);
+			wide_sub_in(&r, &e);
 			at += step;
 		} else {
-			r = wide_add(&r, &a);
+			wide_add_in(&r, &a);
 		}
 	}
 }

@@ -176,26 +176,81 @@ struct wide wide_mul(const struct wide *a, const struct wide *b)
 	return r;
 }
 
+/* Short division by a one-limb |b|. */
+static void divmod_short(const struct wide *a, uint32_t b, struct wide *q, struct wide *m)
+{
+	uint64_t rem = 0;
+
+	*q = (struct wide){ .n = a->n };
+	for (int i = a->n - 1; i >= 0; i--) {
+		uint64_t cur = rem << 32 | a->d[i];
+
+		q->d[i] = (uint32_t)(cur / b);
+		rem = cur % b;
+	}
+	normalize(q);
+	*m = wide_from_i64((int64_t)rem);
+}
+
+/* r = 2 r + bit, in place. */
+static void shift_in(struct wide *r, uint32_t bit)
+{
+	for (int i = 0; i < r->n; i++) {
+		uint32_t v = r->d[i];
+
+		r->d[i] = v << 1 | bit;
+		bit = v >> 31;
+	}
+	if (bit)
+		r->d[r->n++] = bit;
+}
+
+void wide_add_in(struct wide *r, const struct wide *b)
+{
+	uint64_t carry = 0;
+	int n = r->n > b->n ? r->n : b->n;
+
+	for (int i = 0; i < n; i++) {
+		carry += (uint64_t)(i < r->n ? r->d[i] : 0) + (i < b->n ? b->d[i] : 0);
+		r->d[i] = (uint32_t)carry;
+		carry >>= 32;
+	}
+	r->n = n;
+	if (carry)
+		r->d[r->n++] = (uint32_t)carry;
+}
+
+void wide_sub_in(struct wide *r, const struct wide *b)
+{
+	int64_t borrow = 0;
+
+	for (int i = 0; i < r->n; i++) {
+		int64_t v = (int64_t)r->d[i] - (i < b->n ? b->d[i] : 0) - borrow;
+
+		borrow = v < 0;
+		r->d[i] = (uint32_t)(v + (borrow << 32));
+	}
+	normalize(r);
+}
+
 /* Binary long division of magnitudes: q = |a| / |b|, m = |a| mod |b|. */
 static void divmod_mag(const struct wide *a, const struct wide *b,
 		       struct wide *q, struct wide *m)
 {
-	struct wide rem = { .n = 0 }, quo = { .n = a->n };
-
+	if (b->n == 1) {
+		divmod_short(a, b->d[0], q, m);
+		return;
+	}
+	*q = (struct wide){ .n = a->n };
+	*m = (struct wide){ .n = 0 };
 	for (int bit = 32 * a->n - 1; bit >= 0; bit--) {
-		rem = shift_left(&rem, 1);
-		if (a->d[bit / 32] >> (bit % 32) & 1) {
-			rem.d[0] |= 1;
-			rem.n = rem.n ? rem.n : 1;
-		}
-		if (cmp_mag(&rem, b) >= 0) {
-			rem = sub_mag(&rem, b, false);
-			quo.d[bit / 32] |= UINT32_C(1) << (bit % 32);
+		shift_in(m, a->d[bit / 32] >> (bit % 32) & 1);
+		if (cmp_mag(m, b) >= 0) {
+			wide_sub_in(m, b);
+			q->d[bit / 32] |= UINT32_C(1) << (bit % 32);
 		}
 	}
-	normalize(&quo);
-	*q = quo;
-	*m = rem;
+	normalize(q);
 }
 
 struct wide wide_divfloor(const struct wide *a, const struct wide *b, struct wide *rem)

@@ -35,6 +35,9 @@ int64_t wide_to_i64(const struct wide *a);
 struct wide wide_add(const struct wide *a, const struct wide *b);
 struct wide wide_sub(const struct wide *a, const struct wide *b);
 struct wide wide_mul(const struct wide *a, const struct wide *b);
+/* In place on magnitudes, for the per-pixel walk: r += |b|; r -= |b| when |r| >= |b|. */
+void wide_add_in(struct wide *r, const struct wide *b);
+void wide_sub_in(struct wide *r, const struct wide *b);
 /* floor(a / b) for b > 0; *rem (may be NULL) gets a - b floor(a / b), in [0, b). */
 struct wide wide_divfloor(const struct wide *a, const struct wide *b, struct wide *rem);
 
