@@ -18,6 +18,18 @@
  *
  * Every int function returns 0, -EINVAL for a non-finite coordinate or a bad
  * argument (nothing is written then), or -ENOMEM.
+ *
+ * Measuring an AA mode, for example: clear a w x h surface to 0, fill the
+ * polygon with opaque white, then
+ *
+ *	struct oracle_image *img = oracle_image_create(w, h);
+ *	struct oracle_error e;
+ *	oracle_sample(img, pts, counts, n, ORACLE_NONZERO, ORACLE_SAMPLES);
+ *	oracle_compare(surface->pixels, surface->stride, img, 0xffffffff, 0, &e);
+ *	(e.rms and e.max are in 1/255 units)
+ *	oracle_image_destroy(img);
+ *
+ * oracle_area() gives the same image exactly, and faster, for simple polygons.
  */
 #ifndef ORACLE_H
 #define ORACLE_H
