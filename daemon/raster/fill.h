@@ -75,6 +75,19 @@ int clip_rings(struct raster_ctx *ctx, const struct raster_point *pts,
 /* Exact area coverage (fill_exact.c). 0 or -ENOMEM. */
 int fill_exact(struct raster_ctx *ctx, const struct rings *r, const struct paint *p);
 
+/* A piece of an edge inside one pixel row: 24.8, y relative to the row's top. */
+struct row_piece {
+	int32_t x0, y0, x1, y1;	/* y0 < y1 */
+	int32_t dir;
+};
+
+/*
+ * Exact coverage 0 .. 255 of pixel x (in the pieces' x units) of a row
+ * whose n edge pieces are pc, under the rule; -1 when too many pieces
+ * meet there to afford it (fill_overlap.c).
+ */
+int overlap_coverage(const struct row_piece *pc, uint32_t n, int32_t x, bool evenodd);
+
 /* Pixel-centre sampling, edge table + active edge list (fill_aliased.c). */
 int fill_aliased(struct raster_ctx *ctx, const struct rings *r, const struct paint *p);
 

@@ -30,16 +30,11 @@
 /* How many rows ahead of the sweep pixels are prefetched. */
 #define PREFETCH_ROWS 4
 
-struct cell {
-	uint32_t cover, area;
-};
+/* tag: the first edge to reach the cell, plus a flag for a later non-neighbour. */
+#define TAG_COMPLEX 0x80000000u
 
-struct grid {
-	struct cell *cells;	/* rows x pitch */
-	uint64_t *bits;		/* rows x words: cells touched */
-	int32_t pitch, words;
-	int32_t x0, row0, rows;	/* pixel of cell 0 in the band, rows in the band */
-	int32_t xend;		/* cells from here on lie right of the clip */
+struct cell {
+	uint32_t cover, area, tag, pad;
 };
 
 /* An edge, top to bottom, x relative to the grid's left edge. */
@@ -48,13 +43,30 @@ struct cedge {
 	int32_t x0, y0, x1, y1, dir;
 };
 
+struct grid {
+	struct cell *cells;	/* rows x pitch */
+	uint64_t *bits;		/* rows x words: cells touched */
+	int32_t pitch, words;
+	int32_t x0, row0, rows;	/* pixel of cell 0 in the band, rows in the band */
+	int32_t xend;		/* cells from here on lie right of the clip */
+	const struct cedge *e;	/* the band's active edges, for complex cells */
+	const uint32_t *act;
+	uint32_t nact;
+	struct row_piece *pieces;
+};
+
 static inline void cell_add(struct grid *g, int32_t r, int32_t c, int32_t cover,
-			    int32_t area)
+			    int32_t area, uint32_t id)
 {
 	struct cell *ce = &g->cells[(size_t)r * (size_t)g->pitch + (size_t)c];
+	uint32_t first = ce->tag & ~TAG_COMPLEX;
 
 	ce->cover += (uint32_t)cover;
 	ce->area += (uint32_t)area;
+	if (!first)
+		ce->tag = id;
+	else if (id - first + 1 > 2)	/* neither the same edge nor a neighbour */
+		ce->tag |= TAG_COMPLEX;
 	g->bits[(size_t)r * (size_t)g->words + (size_t)(c >> 6)] |= 1ull << (c & 63);
 }
 
@@ -64,14 +76,14 @@ static inline void cell_add(struct grid *g, int32_t r, int32_t c, int32_t cover,
  * rounded to nearest at each boundary, and always h in total.
  */
 static void row_piece(struct grid *g, int32_t r, int32_t xa, int32_t xb, int32_t h,
-		      int32_t dir)
+		      int32_t dir, uint32_t id)
 {
 	int32_t xl = xa < xb ? xa : xb, xr = xa < xb ? xb : xa;
 	int32_t c0 = xl >> FIX_SHIFT, c1 = (xr - 1) >> FIX_SHIFT;
 	int32_t dh = dir * h;
 
 	if (c1 <= c0) {
-		cell_add(g, r, c0, dh, dh * (xl + xr - 2 * (c0 << FIX_SHIFT)));
+		cell_add(g, r, c0, dh, dh * (xl + xr - 2 * (c0 << FIX_SHIFT)), id);
 		return;
 	}
 
@@ -81,7 +93,7 @@ static void row_piece(struct grid *g, int32_t r, int32_t xa, int32_t xb, int32_t
 	int32_t lift = (h << FIX_SHIFT) / dx, mod = (h << FIX_SHIFT) % dx;
 	int32_t prev = y;
 
-	cell_add(g, r, c0, dir * y, dir * y * ((xl & (FIX_ONE - 1)) + FIX_ONE));
+	cell_add(g, r, c0, dir * y, dir * y * ((xl & (FIX_ONE - 1)) + FIX_ONE), id);
 	for (int32_t c = c0 + 1; c < c1; c++) {
 		y += lift;
 		rem += mod;
@@ -89,10 +101,10 @@ static void row_piece(struct grid *g, int32_t r, int32_t xa, int32_t xb, int32_t
 			rem -= dx;
 			y++;
 		}
-		cell_add(g, r, c, dir * (y - prev), dir * (y - prev) * FIX_ONE);
+		cell_add(g, r, c, dir * (y - prev), dir * (y - prev) * FIX_ONE, id);
 		prev = y;
 	}
-	cell_add(g, r, c1, dir * (h - prev), dir * (h - prev) * (xr - (c1 << FIX_SHIFT)));
+	cell_add(g, r, c1, dir * (h - prev), dir * (h - prev) * (xr - (c1 << FIX_SHIFT)), id);
 }
 
 /* |x - x0| at height y of e, rounded to nearest: numerator and quotient. */
@@ -106,8 +118,29 @@ static int64_t edge_offset(const struct cedge *e, int64_t adx, int32_t y, int64_
 }
 
 /* Adds the part of e between ytop and ybot (24.8, row boundaries) to the grid. */
+/*
+ * A horizontal edge adds nothing, but the winding number changes along it
+ * inside the row it crosses: its cells are tagged so that they are checked
+ * for meeting other edges like the rest.
+ */
+static void edge_flat(struct grid *g, const struct cedge *e, uint32_t id)
+{
+	int32_t xl = e->x0 < e->x1 ? e->x0 : e->x1, xr = e->x0 < e->x1 ? e->x1 : e->x0;
+
+	if (!(e->y0 & (FIX_ONE - 1)))
+		return;
+	for (int32_t c = xl >> FIX_SHIFT; c <= (xr - 1) >> FIX_SHIFT; c++)
+		cell_add(g, (e->y0 >> FIX_SHIFT) - g->row0, c, 0, 0, id);
+}
+
 static void edge_band(struct grid *g, const struct cedge *e, int32_t ytop, int32_t ybot)
 {
+	uint32_t id = (uint32_t)(e - g->e) + 1;
+
+	if (e->y0 == e->y1) {
+		edge_flat(g, e, id);
+		return;
+	}
 	int32_t y = e->y0 > ytop ? e->y0 : ytop;
 	int32_t ye = e->y1 < ybot ? e->y1 : ybot;
 	int64_t dy = e->y1 - e->y0;
@@ -122,7 +155,7 @@ static void edge_band(struct grid *g, const struct cedge *e, int32_t ytop, int32
 	for (; yn < ye; yn += FIX_ONE, r++) {
 		int32_t xn = e->x0 + sx * (int32_t)q;
 
-		row_piece(g, r, x, xn, yn - y, e->dir);
+		row_piece(g, r, x, xn, yn - y, e->dir, id);
 		x = xn;
 		y = yn;
 		q += lift;
@@ -133,7 +166,32 @@ static void edge_band(struct grid *g, const struct cedge *e, int32_t ytop, int32
 		}
 	}
 	if (ye > y)
-		row_piece(g, r, x, ye == e->y1 ? e->x1 : e->x0 + sx * (int32_t)q, ye - y, e->dir);
+		row_piece(g, r, x, ye == e->y1 ? e->x1 : e->x0 + sx * (int32_t)q, ye - y, e->dir,
+			  id);
+}
+
+/* Collects the pieces of the active edges inside grid row r; returns how many. */
+static uint32_t row_pieces(const struct grid *g, int32_t r)
+{
+	int32_t top = (g->row0 + r) << FIX_SHIFT;
+	uint32_t n = 0;
+	int64_t rem;
+
+	for (uint32_t i = 0; i < g->nact; i++) {
+		const struct cedge *e = &g->e[g->act[i]];
+		int32_t ys = e->y0 > top ? e->y0 : top;
+		int32_t ye = e->y1 < top + FIX_ONE ? e->y1 : top + FIX_ONE;
+		int64_t adx = e->x1 > e->x0 ? e->x1 - e->x0 : e->x0 - e->x1;
+		int32_t sx = e->x1 > e->x0 ? 1 : -1;
+
+		if (ys >= ye)
+			continue;
+		g->pieces[n++] = (struct row_piece){
+			e->x0 + sx * (int32_t)edge_offset(e, adx, ys, &rem), ys - top,
+			e->x0 + sx * (int32_t)edge_offset(e, adx, ye, &rem), ye - top, e->dir,
+		};
+	}
+	return n;
 }
 
 /* Coverage 0 .. 255 of a cell value in units of 1/131072 px. */
@@ -155,7 +213,7 @@ static void sweep_row(struct grid *g, const struct paint *p, int32_t r)
 	uint64_t *bits = g->bits + (size_t)r * (size_t)g->words;
 	struct cell *cells = g->cells + (size_t)r * (size_t)g->pitch;
 	uint32_t *dst = paint_row(p, g->row0 + r) + g->x0;
-	uint32_t acc = 0, cov;
+	uint32_t acc = 0, cov, npieces = UINT32_MAX;
 	int32_t next = 0;
 
 	for (int32_t w = 0; w < g->words; w++) {
@@ -166,9 +224,16 @@ static void sweep_row(struct grid *g, const struct paint *p, int32_t r)
 			cov = coverage(acc << 9, p->evenodd);
 			if (cov && c > next)
 				blend_span(dst + next, c - next, blend_cover(p->color, cov));
-			cells[c] = (struct cell){ 0, 0 };
+			cells[c] = (struct cell){ 0, 0, 0, 0 };
 			acc += ce.cover;
 			cov = coverage((acc << 9) - ce.area, p->evenodd);
+			if (ce.tag & TAG_COMPLEX) {
+				int exact;
+
+				npieces = npieces == UINT32_MAX ? row_pieces(g, r) : npieces;
+				exact = overlap_coverage(g->pieces, npieces, c, p->evenodd);
+				cov = exact < 0 ? cov : (uint32_t)exact;
+			}
 			if (cov && c < g->xend)
 				blend_pixel(dst + c, blend_cover(p->color, cov));
 			next = c + 1;
@@ -177,9 +242,9 @@ static void sweep_row(struct grid *g, const struct paint *p, int32_t r)
 	}
 }
 
-/* Builds the edges relative to the grid; returns how many there are. */
+/* Builds the edges relative to the grid, horizontal ones too; returns how many. */
 static uint32_t build_edges(const struct rings *rg, struct cedge *e, int32_t x0,
-			    int32_t row0, int32_t band_rows)
+			    int32_t row0, int32_t band_rows, int32_t nbands)
 {
 	const struct fix_point *v = rg->pts;
 	int32_t ox = x0 << FIX_SHIFT;
@@ -190,15 +255,17 @@ static uint32_t build_edges(const struct rings *rg, struct cedge *e, int32_t x0,
 			struct fix_point a = v[i], b = v[i + 1 < rg->counts[c] ? i + 1 : 0];
 			int32_t dir = a.y < b.y ? 1 : -1;
 
-			if (a.y == b.y)
-				continue;
 			if (dir < 0) {
 				struct fix_point t = a;
 
 				a = b, b = t;
 			}
-			e[n++] = (struct cedge){ ((a.y >> FIX_SHIFT) - row0) / band_rows,
-						 a.x - ox, a.y, b.x - ox, b.y, dir };
+
+			int32_t band = ((a.y >> FIX_SHIFT) - row0) / band_rows;
+
+			/* a horizontal edge on the bottom of the last row lies below it */
+			band = band < nbands ? band : nbands - 1;
+			e[n++] = (struct cedge){ band, a.x - ox, a.y, b.x - ox, b.y, dir };
 		}
 	}
 	return n;
@@ -228,15 +295,17 @@ static uint32_t band_pass(struct grid *g, const struct paint *p, const struct ce
 	int32_t ybot = (g->row0 + rows) << FIX_SHIFT;
 	uint32_t keep = 0;
 
-	for (uint32_t i = 0; i < n; i++) {
+	g->act = act;
+	g->nact = n;
+	for (uint32_t i = 0; i < n; i++)
 		edge_band(g, &e[act[i]], ytop, ybot);
-		if (e[act[i]].y1 > ybot)
-			act[keep++] = act[i];
-	}
 	for (int32_t r = 0; r < rows; r++) {
 		prefetch_row(g, p, r + PREFETCH_ROWS);
 		sweep_row(g, p, r);
 	}
+	for (uint32_t i = 0; i < n; i++)
+		if (e[act[i]].y1 > ybot)
+			act[keep++] = act[i];
 	return keep;
 }
 
@@ -249,7 +318,8 @@ static int reserve(struct raster_ctx *ctx, const struct rings *rg, struct grid *
 
 	if (raster_buf_reserve_zeroed(&ctx->cells, cells * sizeof(struct cell)) ||
 	    raster_buf_reserve_zeroed(&ctx->bits, words * sizeof(uint64_t)) ||
-	    raster_buf_reserve(&ctx->edges, rg->npts * sizeof(struct cedge)) ||
+	    raster_buf_reserve(&ctx->edges, rg->npts * (sizeof(struct cedge) +
+							sizeof(struct row_piece))) ||
 	    raster_buf_reserve(&ctx->order, order * sizeof(uint32_t)))
 		return -ENOMEM;
 	g->cells = ctx->cells.data;
@@ -276,7 +346,10 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 		return -ENOMEM;
 
 	struct cedge *e = ctx->edges.data;
-	uint32_t n = build_edges(rg, e, g.x0, row0, g.rows);
+	uint32_t n = build_edges(rg, e, g.x0, row0, g.rows, nbands);
+
+	g.e = e;
+	g.pieces = (struct row_piece *)(e + rg->npts);
 	uint32_t *order = ctx->order.data, *act = order + n, *starts = act + n;
 	uint32_t na = 0;
 

@@ -1,0 +1,169 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Exact coverage of one pixel where edges that are not neighbours meet:
+ * contours overlapping, a polygon crossing itself. Summed cover and area
+ * give the integral of the winding number over the pixel, which is the
+ * covered area only while the winding number takes at most two adjacent
+ * values there (two overlapping squares would give 0.9 instead of 0.7).
+ *
+ * Here the row's edge pieces are clamped into the pixel as in clip.c:
+ * parts left of it become vertical at its left side, parts right of it are
+ * dropped. The pixel is cut into horizontal strips at every endpoint and
+ * every crossing of two pieces; inside a strip no pieces cross, so sorting
+ * them once by x and sweeping the winding number gives the covered area as
+ * a sum of exact trapezoids.
+ */
+#include <stdlib.h>
+
+#include "fill.h"
+
+#define MAX_SEGS 24
+#define MAX_LEFT 48
+#define MAX_EVENTS (2 + 2 * (MAX_SEGS + MAX_LEFT) + MAX_SEGS * (MAX_SEGS - 1) / 2)
+
+/* A piece inside the pixel, u and v in 24.8 relative to its corner, v0 < v1. */
+struct seg {
+	double u0, v0, u1, v1;
+	int dir;
+};
+
+struct pixel {
+	struct seg seg[MAX_SEGS];	/* crossing the inside */
+	struct seg left[MAX_LEFT];	/* on the left side, u = 0 */
+	uint32_t nseg, nleft;
+	bool evenodd;
+};
+
+static bool add(struct seg *to, uint32_t *n, uint32_t max, struct seg s)
+{
+	if (s.v1 <= s.v0)
+		return true;
+	if (*n >= max)
+		return false;
+	to[(*n)++] = s;
+	return true;
+}
+
+/* Splits piece p at the pixel's sides into left, inside and right parts. */
+static bool add_piece(struct pixel *px, const struct row_piece *p, double left)
+{
+	double xa = p->x0 - left, xb = p->x1 - left;
+	double t[4] = { 0, 1, 1, 1 };
+	int nt = 1;
+
+	for (double side = 0; side <= FIX_ONE; side += FIX_ONE)
+		if ((xa - side) * (xb - side) < 0)
+			t[nt++] = (side - xa) / (xb - xa);
+	t[nt] = 1;
+	if (nt == 3 && t[1] > t[2]) {
+		double s = t[1];
+
+		t[1] = t[2], t[2] = s;
+	}
+	for (int i = 0; i < nt; i++) {
+		double ua = xa + (xb - xa) * t[i], ub = xa + (xb - xa) * t[i + 1];
+		double va = p->y0 + (p->y1 - p->y0) * t[i], vb = p->y0 + (p->y1 - p->y0) * t[i + 1];
+		double um = (ua + ub) / 2;
+		struct seg s = { ua, va, ub, vb, p->dir };
+
+		if (um >= FIX_ONE)
+			continue;
+		if (um <= 0 && !add(px->left, &px->nleft, MAX_LEFT, (struct seg){ 0, va, 0, vb, p->dir }))
+			return false;
+		if (um > 0 && !add(px->seg, &px->nseg, MAX_SEGS, s))
+			return false;
+	}
+	return true;
+}
+
+static double u_at(const struct seg *s, double v)
+{
+	return s->u0 + (s->u1 - s->u0) * (v - s->v0) / (s->v1 - s->v0);
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+
+	return (x > y) - (x < y);
+}
+
+/* Collects strip boundaries: ends of all parts and crossings of inside parts. */
+static uint32_t events(const struct pixel *px, double *ev)
+{
+	uint32_t n = 0;
+
+	ev[n++] = 0;
+	ev[n++] = FIX_ONE;
+	for (uint32_t i = 0; i < px->nleft; i++)
+		ev[n++] = px->left[i].v0, ev[n++] = px->left[i].v1;
+	for (uint32_t i = 0; i < px->nseg; i++) {
+		const struct seg *a = &px->seg[i];
+
+		ev[n++] = a->v0, ev[n++] = a->v1;
+		for (uint32_t j = 0; j < i; j++) {
+			const struct seg *b = &px->seg[j];
+			double lo = a->v0 > b->v0 ? a->v0 : b->v0, hi = a->v1 < b->v1 ? a->v1 : b->v1;
+			double d0 = u_at(a, lo) - u_at(b, lo), d1 = u_at(a, hi) - u_at(b, hi);
+
+			if (lo < hi && d0 * d1 < 0)
+				ev[n++] = lo + (hi - lo) * d0 / (d0 - d1);
+		}
+	}
+	qsort(ev, n, sizeof(*ev), cmp_double);
+	return n;
+}
+
+/* Covered area of the strip [v0, v1]. */
+static double strip_area(const struct pixel *px, double v0, double v1)
+{
+	double vm = (v0 + v1) / 2, um[MAX_SEGS], ua[MAX_SEGS], ub[MAX_SEGS];
+	int dir[MAX_SEGS], w = 0;
+	uint32_t n = 0;
+	double area = 0, prev = 0;
+
+	for (uint32_t i = 0; i < px->nleft; i++)
+		w += px->left[i].v0 <= vm && vm < px->left[i].v1 ? px->left[i].dir : 0;
+	for (uint32_t i = 0; i < px->nseg; i++) {
+		const struct seg *s = &px->seg[i];
+
+		if (s->v0 > vm || vm >= s->v1)
+			continue;
+
+		uint32_t j = n++;
+
+		for (; j > 0 && um[j - 1] > u_at(s, vm); j--)
+			um[j] = um[j - 1], ua[j] = ua[j - 1], ub[j] = ub[j - 1], dir[j] = dir[j - 1];
+		um[j] = u_at(s, vm), ua[j] = u_at(s, v0), ub[j] = u_at(s, v1), dir[j] = s->dir;
+	}
+	for (uint32_t i = 0; i <= n; i++) {
+		double next = i < n ? ua[i] + ub[i] : 2.0 * FIX_ONE;
+		bool in = px->evenodd ? (w & 1) : w != 0;
+
+		area += in ? (next - prev) / 2 * (v1 - v0) : 0;
+		prev = next;
+		w += i < n ? dir[i] : 0;
+	}
+	return area;
+}
+
+int overlap_coverage(const struct row_piece *pc, uint32_t n, int32_t x, bool evenodd)
+{
+	struct pixel px = { .evenodd = evenodd };
+	double ev[MAX_EVENTS], area = 0;
+	double left = (double)x * FIX_ONE;
+
+	for (uint32_t i = 0; i < n; i++) {
+		if ((pc[i].x0 < pc[i].x1 ? pc[i].x0 : pc[i].x1) >= left + FIX_ONE)
+			continue;
+		if (!add_piece(&px, &pc[i], left))
+			return -1;
+	}
+
+	uint32_t ne = events(&px, ev);
+
+	for (uint32_t i = 0; i + 1 < ne; i++)
+		if (ev[i + 1] > ev[i])
+			area += strip_area(&px, ev[i], ev[i + 1]);
+	return (int)(area * 255 / (FIX_ONE * FIX_ONE) + 0.5);
+}
