@@ -37,6 +37,14 @@ struct canvas {
 	size_t len;
 };
 
+/* Set every surface pixel to transparent black, leaving the guard band. */
+static void clear(struct canvas *c)
+{
+	for (int y = 0; y < c->s.height; y++)
+		memset(c->s.pixels + (size_t)y * (size_t)c->s.stride, 0,
+		       sizeof(uint32_t) * (size_t)c->s.width);
+}
+
 static struct canvas canvas_create(int w, int h)
 {
 	struct canvas c;
@@ -53,8 +61,7 @@ static struct canvas canvas_create(int w, int h)
 		.stride = stride,
 		.clip = {0, 0, w, h},
 	};
-	for (int y = 0; y < h; y++)
-		memset(c.s.pixels + (size_t)y * (size_t)stride, 0, sizeof(uint32_t) * (size_t)w);
+	clear(&c);
 	return c;
 }
 
@@ -231,13 +238,6 @@ static double rnd(uint64_t *s)
 	*s ^= *s << 25;
 	*s ^= *s >> 27;
 	return (double)((*s * 2685821657736338717ull) >> 11) / 9007199254740992.0;
-}
-
-static void clear(struct canvas *c)
-{
-	for (int y = 0; y < c->s.height; y++)
-		memset(c->s.pixels + (size_t)y * (size_t)c->s.stride, 0,
-		       sizeof(uint32_t) * (size_t)c->s.width);
 }
 
 /* Orient a contour clockwise on screen (positive shoelace) so pieces add up under nonzero. */
