@@ -350,6 +350,8 @@ void line_draw_aliased(struct raster_surface *s, struct raster_point a,
 
 int line_check_style(const struct raster_style *style)
 {
+	if (!style)
+		return -EINVAL;
 	if ((unsigned)style->aa >= RASTER_AA_COUNT ||
 	    (unsigned)style->rule >= RASTER_FILL_COUNT ||
 	    (unsigned)style->cap >= RASTER_CAP_COUNT ||

@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "../check.h"
+#include "../oracle/oracle.h"
 #include "raster.h"
 
 #define BIG 96		/* side of the reference surface */
@@ -573,6 +574,33 @@ static void test_huge_ties(void)
 	CHECK(visible > 400 * 20, "only %d pixels visible", visible);
 }
 
+/* The oracle's independent exact Bresenham agrees on lines of every magnitude. */
+static void test_vs_oracle(void)
+{
+	static struct canvas c;
+	struct oracle_mask *m = oracle_mask_create(BIG, BIG);
+	int failures = 0;
+
+	for (int n = 0; n < 1500 && m; n++) {
+		double scale = ldexp(1, (int)(rnd() % 120)) * (n % 3 == 0 ? 1e-30 : 1);
+		double ax = rnd_coord(0, BIG) + scale * (double)((int64_t)(rnd() % 2001) - 1000) / 7;
+		double ay = rnd_coord(0, BIG) + scale * (double)((int64_t)(rnd() % 2001) - 1000) / 7;
+		double bx = rnd_coord(0, BIG) - (ax - BIG / 2), by = rnd_coord(0, BIG) - (ay - BIG / 2);
+		int bad = 0;
+
+		memset(m->v, ORACLE_OUT, BIG * BIG);
+		oracle_line(m, (struct oracle_pt){ ax, ay }, (struct oracle_pt){ bx, by });
+		canvas_full(&c);
+		draw(&c, ax, ay, bx, by);
+		for (int i = 0; i < BIG * BIG; i++)
+			bad += (c.px[i] == ON) != (m->v[i] == ORACLE_IN);
+		if (bad && failures++ < 5)
+			CHECK(0, "(%a,%a)-(%a,%a): %d pixels differ from the oracle", ax, ay, bx, by, bad);
+	}
+	CHECK(m && failures == 0, "%d of 1500 lines differ from the oracle", failures);
+	oracle_mask_destroy(m);
+}
+
 static void test_nonfinite(void)
 {
 	static struct canvas c;
@@ -622,6 +650,7 @@ int main(void)
 	RUN(test_huge_endpoints);
 	RUN(test_long_lines);
 	RUN(test_huge_ties);
+	RUN(test_vs_oracle);
 	RUN(test_nonfinite);
 	RUN(test_blend);
 	raster_ctx_destroy(ctx);

@@ -399,23 +399,45 @@ static void pieces_of(struct pieces *ps, const struct raster_point *v, int n,
 	}
 }
 
+/* Distance from p to the segment a b. */
+static double point_segment(struct raster_point p, struct raster_point a, struct raster_point b)
+{
+	double dx = b.x - a.x, dy = b.y - a.y;
+	double t = fmax(0, fmin(1, ((p.x - a.x) * dx + (p.y - a.y) * dy) / (dx * dx + dy * dy)));
+
+	return hypot(p.x - a.x - t * dx, p.y - a.y - t * dy);
+}
+
+/* Whether the segments a b and c d cross (strictly). */
+static bool segments_cross(struct raster_point a, struct raster_point b,
+			   struct raster_point c, struct raster_point d)
+{
+	double d1 = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+	double d2 = (b.x - a.x) * (d.y - a.y) - (b.y - a.y) * (d.x - a.x);
+	double d3 = (d.x - c.x) * (a.y - c.y) - (d.y - c.y) * (a.x - c.x);
+	double d4 = (d.x - c.x) * (b.y - c.y) - (d.y - c.y) * (b.x - c.x);
+
+	return d1 * d2 < 0 && d3 * d4 < 0;
+}
+
 /*
  * Whether segments that do not share a vertex come within gap of each
- * other (sampled every 1/4 px): there the stroke overlaps itself, and the
- * exact-area fill's nonzero rule sums the overlap instead of uniting it.
+ * other: there the stroke overlaps itself, and the exact-area fill's
+ * nonzero rule sums the overlap instead of uniting it.
  */
 static bool self_near(const struct raster_point *v, int n, double gap)
 {
-	for (int k = 0; k + 1 < n; k++)
-		for (int l = k + 2; l + 1 < n; l++)
-			for (double s = 0; s <= 1; s += 1.0 / 256)
-				for (double t = 0; t <= 1; t += 1.0 / 64) {
-					double x = v[k].x + s * (v[k + 1].x - v[k].x) - v[l].x - t * (v[l + 1].x - v[l].x);
-					double y = v[k].y + s * (v[k + 1].y - v[k].y) - v[l].y - t * (v[l + 1].y - v[l].y);
+	for (int k = 0; k + 1 < n; k++) {
+		for (int l = k + 2; l + 1 < n; l++) {
+			double d = fmin(fmin(point_segment(v[k], v[l], v[l + 1]),
+					     point_segment(v[k + 1], v[l], v[l + 1])),
+					fmin(point_segment(v[l], v[k], v[k + 1]),
+					     point_segment(v[l + 1], v[k], v[k + 1])));
 
-					if (hypot(x, y) < gap)
-						return true;
-				}
+			if (d < gap || segments_cross(v[k], v[k + 1], v[l], v[l + 1]))
+				return true;
+		}
+	}
 	return false;
 }
 
