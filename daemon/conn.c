@@ -213,7 +213,8 @@ uint32_t conn_wanted_events(const struct conn *c)
 
 	if (c->in_len < CONN_IN_SIZE)
 		ev |= EPOLLIN;
-	if (c->out_len)
+	/* A snapshot in progress goes on as soon as the socket takes more. */
+	if (c->out_len || c->snap)
 		ev |= EPOLLOUT;
 	return ev;
 }

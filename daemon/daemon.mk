@@ -58,9 +58,16 @@ $(B)/tests/integration/%: $(B)/tests/integration/%.o $(INTEG_DEPS)
 check: $(INTEG_BIN) $(B)/rasterd
 
 # make demo: build, run the daemon on a memory framebuffer in a temporary
-# directory, draw examples/demo.c's scene and save it as demo.png.
+# directory, draw examples/demo.c's scene and save it as demo.png with
+# rasterctl. Missing build packages are installed when root (else named).
 .PHONY: demo
 demo:
-	@.ci/deps build
-	$(MAKE) $(B)/rasterd $(B)/examples/demo
+	@$(PKG_CONFIG) --exists libpng 2>/dev/null || .ci/deps build
+	$(MAKE) $(B)/rasterd $(B)/rasterctl $(B)/examples/demo
 	@sh examples/demo.sh $(B)
+
+$(B)/examples/demo: $(B)/examples/demo.o $(B)/librasterd.a
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $^ -lm
+
+all: $(B)/examples/demo

@@ -62,8 +62,8 @@ static int bind_listen(int fd, const char *path, const struct sockaddr_un *addr,
 {
 	if (bind(fd, (const struct sockaddr *)addr, sizeof(*addr)) < 0)
 		return -errno;
-	if (chmod(path, mode) < 0 || (group != (gid_t)-1 && chown(path, (uid_t)-1, group) < 0) ||
-	    listen(fd, 16) < 0) {
+	if (listen(fd, 16) < 0 || chmod(path, mode) < 0 ||
+	    (group != (gid_t)-1 && chown(path, (uid_t)-1, group) < 0)) {
 		int ret = -errno;
 
 		unlink(path);

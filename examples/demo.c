@@ -1,0 +1,216 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The demo scene of `make demo`: two clients, each with a layer. The lower
+ * one shows a gradient sky, an antialiased rosette of polygons, even-odd
+ * and nonzero stars, wide polylines with miter, round and bevel joins and
+ * a fan of hairlines; the upper one is a translucent panel with rings,
+ * placed over part of it. Once both frames are on screen it runs the
+ * command given after "--" (e.g. rasterctl snapshot demo.png) while the
+ * layers are still shown, and exits with that command's status.
+ *
+ * Usage: demo [SOCKET] [-- COMMAND [ARG]...]
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "rasterd.h"
+
+#define PI 3.14159265358979323846
+#define MAX_PTS 256
+
+static void sky(struct rd_conn *c, float w, float h)
+{
+	for (int y = 0; y < (int)h; y += 2) {
+		double t = y / h;
+		uint32_t r = (uint32_t)(18 + 40 * t), g = (uint32_t)(24 + 20 * t);
+		uint32_t b = (uint32_t)(60 + 50 * (1 - t));
+
+		rd_set_color(c, 0xff000000u | r << 16 | g << 8 | b);
+		rd_rect(c, 0, (float)y, w, 2);
+	}
+}
+
+/* Twelve overlapping translucent petals around (cx, cy). */
+static void rosette(struct rd_conn *c, float cx, float cy, float r)
+{
+	static const uint32_t colours[3] = { 0xb0ff5a5a, 0xb0ffc14d, 0xb05ad1ff };
+
+	for (int i = 0; i < 12; i++) {
+		double a = i * PI / 6;
+		struct rd_point p[4] = {
+			{ cx, cy },
+			{ (float)(cx + r * 0.55 * cos(a - 0.32)), (float)(cy + r * 0.55 * sin(a - 0.32)) },
+			{ (float)(cx + r * cos(a)), (float)(cy + r * sin(a)) },
+			{ (float)(cx + r * 0.55 * cos(a + 0.32)), (float)(cy + r * 0.55 * sin(a + 0.32)) },
+		};
+		uint32_t n = 4;
+
+		rd_set_color(c, colours[i % 3]);
+		rd_polygon(c, p, &n, 1);
+	}
+}
+
+/* A star polygon {n/k}: one self-intersecting contour. */
+static void star(struct rd_conn *c, float cx, float cy, float r, int n, int k,
+		 enum rd_fill_rule rule, uint32_t argb)
+{
+	struct rd_point p[MAX_PTS];
+	uint32_t count = (uint32_t)n;
+
+	for (int i = 0; i < n; i++) {
+		double a = -PI / 2 + 2 * PI * i * k / n;
+
+		p[i] = (struct rd_point){ (float)(cx + r * cos(a)), (float)(cy + r * sin(a)) };
+	}
+	rd_set_fill_rule(c, rule);
+	rd_set_color(c, argb);
+	rd_polygon(c, p, &count, 1);
+}
+
+/* A ring: an outer and an inner circle, filled even-odd. */
+static void ring(struct rd_conn *c, float cx, float cy, float r0, float r1, uint32_t argb)
+{
+	struct rd_point p[128];
+	uint32_t counts[2] = { 64, 64 };
+
+	for (int i = 0; i < 64; i++) {
+		double a = 2 * PI * i / 64;
+
+		p[i] = (struct rd_point){ (float)(cx + r0 * cos(a)), (float)(cy + r0 * sin(a)) };
+		p[64 + i] = (struct rd_point){ (float)(cx + r1 * cos(a)), (float)(cy + r1 * sin(a)) };
+	}
+	rd_set_fill_rule(c, RD_FILL_EVEN_ODD);
+	rd_set_color(c, argb);
+	rd_polygon(c, p, counts, 2);
+}
+
+static void zigzags(struct rd_conn *c, float x, float y)
+{
+	static const enum rd_join joins[3] = { RD_JOIN_MITER, RD_JOIN_ROUND, RD_JOIN_BEVEL };
+	static const enum rd_cap caps[3] = { RD_CAP_BUTT, RD_CAP_ROUND, RD_CAP_SQUARE };
+	static const uint32_t colours[3] = { 0xffffd166, 0xff06d6a0, 0xffef476f };
+
+	for (int j = 0; j < 3; j++) {
+		struct rd_point p[5];
+
+		for (int i = 0; i < 5; i++)
+			p[i] = (struct rd_point){ x + 26.0f + i * 42.0f,
+						  y + j * 62.0f + (i % 2 ? 8.0f : 44.0f) };
+		rd_set_stroke(c, 14, caps[j], joins[j], 4);
+		rd_set_color(c, colours[j]);
+		rd_polyline(c, p, 5, false);
+	}
+	rd_set_stroke(c, 1, RD_CAP_BUTT, RD_JOIN_MITER, 4);
+}
+
+static void fan(struct rd_conn *c, float x, float y, float r)
+{
+	rd_set_stroke(c, 1, RD_CAP_BUTT, RD_JOIN_MITER, 4);
+	rd_set_color(c, 0xe0e8f0ff);
+	for (int i = 0; i <= 24; i++) {
+		double a = PI / 2 + PI * i / 48;
+
+		rd_line(c, x, y, (float)(x + r * cos(a)), (float)(y - r * sin(a)));
+	}
+}
+
+static void draw_background(struct rd_conn *c)
+{
+	const struct rd_info *i = rd_info(c);
+	float w = (float)i->width, h = (float)i->height;
+	float s = h / 480;
+
+	rd_layer(c, 0, 0, 0, 0, 0, true);
+	sky(c, w, h);
+	rosette(c, w * 0.16f, h * 0.30f, 110 * s);
+	star(c, w * 0.42f, h * 0.28f, 95 * s, 5, 2, RD_FILL_EVEN_ODD, 0xffffe066);
+	star(c, w * 0.42f, h * 0.74f, 80 * s, 7, 3, RD_FILL_EVEN_ODD, 0xfff78c6b);
+	star(c, w * 0.16f, h * 0.77f, 80 * s, 7, 3, RD_FILL_NONZERO, 0xff83d483);
+	zigzags(c, w * 0.56f, h * 0.08f);
+	fan(c, w - 12, h - 12, 250 * s);
+}
+
+static void draw_panel(struct rd_conn *c)
+{
+	const struct rd_info *i = rd_info(c);
+	uint32_t w = i->width * 3 / 10, h = i->height * 4 / 10;
+	int32_t x = (int32_t)(i->width * 62 / 100), y = (int32_t)(i->height * 52 / 100);
+
+	rd_layer(c, x, y, w, h, 1, true);
+	rd_clear(c, 0x00000000);
+	rd_set_color(c, 0x90203a5c);
+	rd_rect(c, 0, 0, (float)w, (float)h);
+	rd_set_stroke(c, 4, RD_CAP_BUTT, RD_JOIN_ROUND, 4);
+	rd_set_color(c, 0xc0ffffff);
+	rd_polyline(c, (struct rd_point[]){ { 2, 2 }, { w - 2.0f, 2 }, { w - 2.0f, h - 2.0f },
+					    { 2, h - 2.0f } }, 4, true);
+	for (int k = 0; k < 4; k++)
+		ring(c, w / 2.0f, h / 2.0f, (float)h * (0.42f - 0.09f * k),
+		     (float)h * (0.36f - 0.09f * k), 0xa0000000u | (0x40c0ffu + 0x301000u * (uint32_t)k));
+}
+
+/* Present a frame and wait until it is on screen: 0 or -errno. */
+static int show(struct rd_conn *c)
+{
+	int64_t frame = rd_present(c);
+	struct rd_error err;
+	int ret;
+
+	if (frame < 0)
+		return (int)frame;
+	ret = rd_wait_presented(c, (uint32_t)frame, 5000);
+	if (ret == 0 && rd_sync(c, &err) < 0)
+		fprintf(stderr, "demo: request %u refused: %s\n", err.request, err.message);
+	return ret;
+}
+
+static int run_command(char **argv)
+{
+	int status;
+	pid_t pid = fork();
+
+	if (pid < 0)
+		return 1;
+	if (pid == 0) {
+		execvp(argv[0], argv);
+		fprintf(stderr, "demo: %s: %s\n", argv[0], strerror(errno));
+		_exit(127);
+	}
+	if (waitpid(pid, &status, 0) < 0 || !WIFEXITED(status))
+		return 1;
+	return WEXITSTATUS(status);
+}
+
+int main(int argc, char **argv)
+{
+	const char *path = argc > 1 && strcmp(argv[1], "--") ? argv[1] : NULL;
+	struct rd_conn *bg = NULL, *panel = NULL;
+	int cmd = 1, ret;
+
+	while (cmd < argc && strcmp(argv[cmd], "--"))
+		cmd++;
+	ret = rd_connect(path, &bg);
+	if (ret == 0)
+		ret = rd_connect(path, &panel);
+	if (ret < 0) {
+		fprintf(stderr, "demo: cannot connect to rasterd: %s\n", strerror(-ret));
+		return 1;
+	}
+	draw_background(bg);
+	draw_panel(panel);
+	ret = show(bg);
+	if (ret == 0)
+		ret = show(panel);
+	if (ret < 0)
+		fprintf(stderr, "demo: presenting failed: %s\n", strerror(-ret));
+	else if (cmd + 1 < argc)
+		ret = run_command(argv + cmd + 1);
+	rd_disconnect(panel);
+	rd_disconnect(bg);
+	return ret ? 1 : 0;
+}
