@@ -3,7 +3,7 @@
 # Build the guest's gzip cpio: busybox, the display drivers with their
 # dependencies, the given programs with every library ldd names, vm/init and
 # the guest scripts under /vm.
-# usage: vm/initramfs.sh OUT.cpio.gz KVER PROGRAM...
+# usage: vm/initramfs.sh OUT.cpio.gz KVER PROGRAM|SCRIPT.sh...
 set -eu
 out=$1
 kver=$2
@@ -30,8 +30,10 @@ cp "/lib/modules/$kver/modules.order" "/lib/modules/$kver/modules.builtin" \
    "/lib/modules/$kver/modules.builtin.modinfo" "$root/lib/modules/$kver/"
 depmod -b "$root" "$kver"
 
-# Programs keep their names under /bin; libraries keep their paths.
+# Programs keep their names under /bin, libraries their paths; scripts
+# (*.sh) join the guest scripts in /vm.
 for p in "$@"; do
+	case $p in *.sh) cp "$p" "$root/vm/"; continue ;; esac
 	cp "$p" "$root/bin/"
 	ldd "$p" 2>/dev/null | grep -o '/[^ ]*' | while read -r lib; do
 		mkdir -p "$root$(dirname "$lib")"

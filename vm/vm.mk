@@ -5,7 +5,8 @@
 VM_DIR    := $(B)/vm
 VM_OBJ    := $(addprefix $(B)/daemon/,backend.o backends/mem.o backends/drm.o \
 		backends/fbdev.o backends/fbdev_format.o convert.o damage.o log.o)
-VM_TOOLS  := $(VM_DIR)/probe $(VM_DIR)/present $(VM_DIR)/session $(VM_DIR)/holdmaster
+VM_TOOLS  := $(VM_DIR)/probe $(VM_DIR)/present $(VM_DIR)/session $(VM_DIR)/holdmaster \
+		$(VM_DIR)/vmbench
 
 $(B)/tests/test_fbdev_format: $(B)/daemon/backends/fbdev_format.o $(B)/daemon/convert.o
 
@@ -27,10 +28,23 @@ $(VM_DIR)/holdmaster: $(B)/vm/holdmaster.o
 
 $(B)/vm/holdmaster.o: CPPFLAGS += $(DAEMON_CPPFLAGS)
 
-.PHONY: check-vm
+$(VM_DIR)/vmbench: $(B)/bench/vm/vmbench.o $(CLIENT_A)
+	$(CC) $(LDFLAGS) -o $@ $^
+
+.PHONY: check-vm bench-vm vm-initrd
 CI_SUITES += check-vm
-check-vm: $(VM_TOOLS) $(B)/rasterd $(B)/rasterctl
+
+# The kernel's release is written beside the initramfs built for it.
+vm-initrd: $(VM_TOOLS) $(B)/rasterd $(B)/rasterctl
 	@.ci/deps vm
-	@kver=$$(vm/kernel.sh $(VM_DIR)) && \
-	vm/initramfs.sh $(VM_DIR)/initrd.cpio.gz $$kver $(VM_TOOLS) $(B)/rasterd $(B)/rasterctl && \
-	python3 vm/check.py $(B) $(VM_DIR)/vmlinux-$$kver $(VM_DIR)/initrd.cpio.gz
+	@kver=$$(vm/kernel.sh $(VM_DIR)) && echo $$kver > $(VM_DIR)/kver && \
+	vm/initramfs.sh $(VM_DIR)/initrd.cpio.gz $$kver $(VM_TOOLS) $(B)/rasterd $(B)/rasterctl \
+		bench/vm/bench.sh
+
+check-vm: vm-initrd
+	python3 vm/check.py $(B) $(VM_DIR)/vmlinux-$$(cat $(VM_DIR)/kver) $(VM_DIR)/initrd.cpio.gz
+
+# make bench-vm: bench/vm/run.py's table in $(B)/bench/vm.txt.
+bench-vm: vm-initrd
+	python3 bench/vm/run.py $(B) $(VM_DIR)/vmlinux-$$(cat $(VM_DIR)/kver) \
+		$(VM_DIR)/initrd.cpio.gz $(B)/bench/vm.txt

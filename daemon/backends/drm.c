@@ -63,6 +63,7 @@ struct backend {
 	struct drm_buf buf[2];
 	unsigned front;		/* the buffer on screen (or about to be, after a set) */
 	bool flip_pending;
+	uint64_t flip_bytes;	/* written into the buffer of the pending flip */
 	bool crtc_set;		/* our buffer is on the CRTC since we last got master */
 	uint64_t frame;
 	struct damage_ages ages;
@@ -532,9 +533,14 @@ static int drm_present(struct backend *b, const uint32_t *shadow, int32_t stride
 	for (size_t i = 0; i < ndamage; i++)
 		damage_add(&now, damage[i]);
 	damage_ages_take(&b->ages, back, &now, &todo);
-	for (size_t i = 0; i < todo.n; i++)
+	b->flip_bytes = 0;
+	for (size_t i = 0; i < todo.n; i++) {
 		convert_rect(b->desc.format, b->buf[back].map, b->buf[back].pitch, shadow,
 			     stride, todo.r[i], b->want.dither);
+		b->flip_bytes += (uint64_t)(todo.r[i].x1 - todo.r[i].x0) *
+				 (uint64_t)(todo.r[i].y1 - todo.r[i].y0) *
+				 proto_format_bpp(b->desc.format);
+	}
 	if (drmModePageFlip(b->fd, b->crtc_id, b->buf[back].fb_id, DRM_MODE_PAGE_FLIP_EVENT, b)) {
 		int err = errno;
 
@@ -554,8 +560,8 @@ static void flip_done(struct backend *b, uint64_t time_ns)
 	b->front = 1 - b->front;
 	arm_timer(b, 0);
 	b->frame++;
-	log_debug("drm backend: frame %llu on screen (buffer %u)", (unsigned long long)b->frame,
-		  b->front);
+	log_debug("drm backend: frame %llu on screen (buffer %u, %llu bytes written)",
+		  (unsigned long long)b->frame, b->front, (unsigned long long)b->flip_bytes);
 	b->listener.presented(b->listener.data, b->frame, time_ns);
 }
 

@@ -329,6 +329,7 @@ static int fbdev_present(struct backend *b, const uint32_t *shadow, int32_t stri
 	unsigned back = b->npages == 2 ? 1 - b->front : 0;
 	uint8_t *page = b->map + (size_t)back * b->var.yres * b->fix.line_length;
 	struct damage now = { 0 }, todo;
+	uint64_t bytes = 0;
 	int ret = 0;
 
 	for (size_t i = 0; i < ndamage; i++)
@@ -336,9 +337,12 @@ static int fbdev_present(struct backend *b, const uint32_t *shadow, int32_t stri
 	damage_ages_take(&b->ages, back, &now, &todo);
 	if (b->npages == 1)
 		wait_vsync(b);
-	for (size_t i = 0; i < todo.n; i++)
+	for (size_t i = 0; i < todo.n; i++) {
 		convert_rect(b->desc.format, page, b->fix.line_length, shadow, stride,
 			     todo.r[i], b->dither);
+		bytes += (uint64_t)(todo.r[i].x1 - todo.r[i].x0) *
+			 (uint64_t)(todo.r[i].y1 - todo.r[i].y0) * proto_format_bpp(b->desc.format);
+	}
 	/* Drivers with deferred I/O show mmap writes on fsync, not at once. */
 	fsync(b->fd);
 	if (b->npages == 2)
@@ -350,8 +354,8 @@ static int fbdev_present(struct backend *b, const uint32_t *shadow, int32_t stri
 	}
 	b->front = back;
 	b->frame++;
-	log_debug("fbdev backend: frame %llu on screen (page %u)", (unsigned long long)b->frame,
-		  back);
+	log_debug("fbdev backend: frame %llu on screen (page %u, %llu bytes written)",
+		  (unsigned long long)b->frame, back, (unsigned long long)bytes);
 	b->listener.presented(b->listener.data, b->frame, now_ns());
 	return 0;
 }
