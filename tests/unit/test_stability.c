@@ -436,6 +436,30 @@ static void check_rejected(double bad, int which)
 	canvas_destroy(&c);
 }
 
+/* Also in a contour too short to draw, and in the style's widths and limits. */
+static void check_rejected_elsewhere(double bad)
+{
+	struct canvas c = canvas_create(16, 16);
+	struct oracle_pt p[5] = {{1, 1}, {14, 2}, {13, 14}, {bad, 3}, {4, 4}};
+	uint32_t counts[2] = {3, 2};
+	struct raster_ctx *ctx = raster_ctx_create();
+	struct raster_point a = {1, 1}, b = {14, 2}, q[3] = {{1, 1}, {14, 2}, {13, 14}};
+	struct raster_style st = style_of(RASTER_AA_EXACT, RASTER_FILL_NONZERO);
+
+	CHECK(fill(&c, p, counts, 2, RASTER_AA_EXACT, RASTER_FILL_NONZERO) == -EINVAL,
+	      "%g in a two-point contour was accepted", bad);
+	st.line_width = bad;
+	CHECK(raster_draw_line(ctx, &c.s, a, b, &st) == -EINVAL, "line width %g accepted", bad);
+	st.line_width = 3;
+	st.miter_limit = bad;
+	CHECK(raster_stroke_polyline(ctx, &c.s, q, 3, false, &st) == -EINVAL,
+	      "miter limit %g accepted", bad);
+	CHECK(painted(&c) == 0 && guard_damage(&c) == 0, "a rejected call drew %zu pixels",
+	      painted(&c));
+	raster_ctx_destroy(ctx);
+	canvas_destroy(&c);
+}
+
 static void test_nan_or_inf_vertex_is_rejected_and_draws_nothing(void)
 {
 	const double bad[3] = {NAN, INFINITY, -INFINITY};
@@ -443,6 +467,7 @@ static void test_nan_or_inf_vertex_is_rejected_and_draws_nothing(void)
 	for (int k = 0; k < 3; k++) {
 		for (int which = 0; which < 8; which++)
 			check_rejected(bad[k], which);
+		check_rejected_elsewhere(bad[k]);
 	}
 }
 
