@@ -50,7 +50,7 @@ INTEG_DEPS   := $(INTEG_HELPER:%.c=$(B)/%.o) \
 		$(PROTO_LIB) $(RASTER_LIB)
 CHECK_PROGS  += $(INTEG_BIN)
 
-$(B)/tests/integration/%.o: CPPFLAGS += -DRASTERD_BIN='"$(abspath $(B)/rasterd)"'
+$(B)/tests/integration/%.o: CPPFLAGS += -Itests -Itests/oracle -DRASTERD_BIN='"$(abspath $(B)/rasterd)"'
 $(B)/tests/integration/%: $(B)/tests/integration/%.o $(INTEG_DEPS)
 	@mkdir -p $(dir $@)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
