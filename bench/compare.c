@@ -4,7 +4,7 @@
  * Each repetition draws our frame and then cairo's, so both see the same
  * load on a shared machine; the medians are compared. mean_diff (mean
  * absolute difference of the two pictures' alpha, 1/255 units) shows both
- * drew the same thing.
+ * drew the same thing. The quick run draws a fifth of each workload's shapes.
  */
 #include <errno.h>
 #include <math.h>
@@ -29,6 +29,7 @@ struct rig {
 	struct raster_ctx *ctx;
 	cairo_t *cr;
 	unsigned reps;
+	bool quick;	/* a fifth of the shapes */
 };
 
 struct medians {
@@ -117,7 +118,8 @@ static void print_scene(const struct rig *r, const struct scene *sc,
 static int compare_scene(struct rig *r, const struct workload *w,
 			 const struct raster_style *st)
 {
-	struct scene *sc = scene_create(w->id, w->count, WIDTH, HEIGHT, SEED);
+	uint32_t count = r->quick ? w->count / 5 : w->count;
+	struct scene *sc = scene_create(w->id, count, WIDTH, HEIGHT, SEED);
 	struct medians m;
 	int err;
 
@@ -181,9 +183,10 @@ static int compare_colour(struct rig *r, uint32_t argb)
 	return err;
 }
 
-static int rig_init(struct rig *r, unsigned reps)
+static int rig_init(struct rig *r, const struct bench_opts *o)
 {
-	*r = (struct rig){ .reps = reps < 5 ? 5 : reps > MAX_REPS ? MAX_REPS : reps };
+	*r = (struct rig){ .reps = o->reps < 5 ? 5 : o->reps > MAX_REPS ? MAX_REPS : o->reps,
+			   .quick = o->quick };
 	if (canvas_init(&r->ours, WIDTH, HEIGHT) || canvas_init(&r->theirs, WIDTH, HEIGHT))
 		return -ENOMEM;
 	r->ctx = raster_ctx_create();
@@ -202,7 +205,7 @@ static void rig_finish(struct rig *r)
 int bench_compare(const struct bench_opts *o)
 {
 	struct rig r;
-	int err = rig_init(&r, o->reps);
+	int err = rig_init(&r, o);
 
 	if (!err) {
 		printf("# bench: %ux%u, cairo %s, ms = median CPU ms per frame of %u repetitions, "
