@@ -14,11 +14,12 @@
  *
  * Far-away geometry: everything drawn for a vertex or segment lies within
  * reach = w/2 max(miter limit, sqrt 2) of it, so segments are first cut to
- * the clip box grown by reach + 2 px (the guard box): a vertex outside it
+ * the surface grown by reach + 2 px (the guard box; not the clip, so that
+ * the outline does not depend on the clip): a vertex outside it
  * ends a run with an invisible butt end, and nothing of its join or cap
- * could reach the clip. Inside the clip the cut segment's outline equals
+ * could reach the surface. On the surface the cut segment's outline equals
  * the whole segment's (a covered point's foot on the segment lies within
- * w/2 of the clip, so inside the guard box). Directions come from the
+ * w/2 of the surface, so inside the guard box). Directions come from the
  * original points, positions from the cut ones, so no coordinate beyond
  * the guard box is ever offset. (Widths beyond 2^29 px cap the guard box
  * at 2^30 px; such strokes cover the surface wherever they pass.)
@@ -27,7 +28,6 @@
 #include <math.h>
 
 #include "ctx.h"
-#include "fill.h"
 #include "line.h"
 #include "raster.h"
 
@@ -441,7 +441,7 @@ static int distinct(struct raster_ctx *ctx, const struct raster_point *pts, uint
 static struct pen pen_make(const struct raster_surface *s, const struct raster_style *style,
 			   double width)
 {
-	struct raster_rect c = surface_box(s);
+	struct raster_rect c = { 0, 0, s->width, s->height };
 	double limit = style->miter_limit > 1 ? style->miter_limit : 1;
 	double reach = fmin(width / 2 * (limit > M_SQRT2 ? limit : M_SQRT2) + 2, 0x1p30);
 

@@ -480,6 +480,66 @@ static void test_polylines_vs_pieces(void)
 	CHECK(worst <= 3, "max pixel error %.2f/255 against the union of pieces", worst);
 }
 
+/*
+ * Pixels of the clip where the clipped and the unclipped stroke differ by
+ * more than 1/255: with exact coverage none; aliased, only centres that the
+ * oracle calls ambiguous (within 1/256 px of an edge of the stroke's
+ * pieces), since clamping into another box rounds the cut edges anew.
+ */
+static int clip_differences(const uint32_t *full, struct raster_rect r, bool aliased,
+			    const struct pieces *ps, struct oracle_mask *m)
+{
+	int bad = 0;
+
+	if (aliased)
+		oracle_centres(m, ps->pts, ps->counts, ps->n, ORACLE_NONZERO);
+	for (int y = r.y0; y < r.y1; y++) {
+		for (int x = r.x0; x < r.x1; x++) {
+			int a = (int)(cv.px[y * SIDE + x] >> 24), b = (int)(full[y * SIDE + x] >> 24);
+
+			bad += abs(a - b) > 1 && !(aliased && m->v[y * SIDE + x] == ORACLE_AMBIGUOUS);
+		}
+	}
+	return bad;
+}
+
+/* Inside a clip window a stroke's pixels are those of the unclipped stroke. */
+static void test_clipped_equals_unclipped(void)
+{
+	static uint32_t full[SIDE * SIDE];
+	static struct pieces ps;
+	struct oracle_mask *m = oracle_mask_create(SIDE, SIDE);
+	int bad = 0, outside = 0;
+
+	for (int n = 0; n < 150; n++) {
+		struct raster_style st = pen(rnd(1.5, 16), (enum raster_cap)(n % 3), (enum raster_join)(n / 3 % 3));
+		struct raster_point v[4];
+		struct raster_rect r = { (int)rnd(0, SIDE - 2), (int)rnd(0, SIDE - 2), 0, 0 };
+
+		r.x1 = r.x0 + 1 + (int)rnd(0, SIDE - r.x0 - 1);
+		r.y1 = r.y0 + 1 + (int)rnd(0, SIDE - r.y0 - 1);
+		st.aa = n % 4 ? RASTER_AA_EXACT : RASTER_AA_NONE;
+		for (int i = 0; i < 4; i++)
+			v[i] = (struct raster_point){ rnd(-40, SIDE + 40), rnd(-40, SIDE + 40) };
+		clear();
+		poly(v, 4, false, &st);
+		memcpy(full, cv.px, sizeof(full));
+		clear();
+		cv.s.clip = r;
+		poly(v, 4, false, &st);
+		for (int i = 0; i < SIDE * SIDE; i++) {
+			int x = i % SIDE, y = i / SIDE;
+
+			outside += cv.px[i] && !(x >= r.x0 && x < r.x1 && y >= r.y0 && y < r.y1);
+		}
+		pieces_of(&ps, v, 4, &st);
+		bad += clip_differences(full, r, st.aa == RASTER_AA_NONE, &ps, m);
+	}
+	oracle_mask_destroy(m);
+	CHECK(outside == 0, "%d pixels drawn outside the clip", outside);
+	CHECK(bad == 0, "%d pixels of clipped strokes differ from the unclipped ones", bad);
+}
+
 static void test_invalid(void)
 {
 	struct raster_style st = pen(5, RASTER_CAP_ROUND, RASTER_JOIN_ROUND);
@@ -531,6 +591,7 @@ int main(void)
 	RUN(test_closed);
 	RUN(test_far_endpoints);
 	RUN(test_polylines_vs_pieces);
+	RUN(test_clipped_equals_unclipped);
 	RUN(test_invalid);
 	RUN(test_aliased_polyline);
 	raster_ctx_destroy(ctx);
