@@ -195,11 +195,12 @@ static void user_drops_privileges_after_opening(void)
 	struct probe p;
 
 	CHECK(start(&d, extra) == 0, "start");
+	/* The socket accepts before the display is open; a frame shows the drop is done. */
+	CHECK(probe_open(&p, &d) == 0 && probe_frame(&p) == 0, "no frames after the drop");
 	proc_ids(d.pid, ids, sizeof(ids));
 	snprintf(want, sizeof(want), "Uid:\t%d\t%d\t%d\t%d\nGid:\t%d\t%d\t%d\t%d\nGroups:\t%d",
 		 NOBODY, NOBODY, NOBODY, NOBODY, NOBODY, NOBODY, NOBODY, NOBODY, NOBODY);
 	CHECK(strncmp(ids, want, strlen(want)) == 0, "daemon runs with\n%s", ids);
-	CHECK(probe_open(&p, &d) == 0 && probe_frame(&p) == 0, "no frames after the drop");
 	probe_close(&p);
 	stop(&d);
 }
