@@ -34,6 +34,8 @@
 /* Coverage error allowed to arcs, in px (< 1/255 per pixel). */
 #define ARC_TOLERANCE (1.0 / 512)
 #define CIRCLE_MAX_SIDES 65536
+/* Wider strokes are drawn this wide: on any surface they cover all the same pixels near their path. */
+#define MAX_HALF_WIDTH 0x1p40
 
 struct box {
 	double x0, y0, x1, y1;
@@ -446,9 +448,9 @@ static struct pen pen_make(const struct raster_surface *s, const struct raster_s
 	double reach = fmin(width / 2 * (limit > M_SQRT2 ? limit : M_SQRT2) + 2, 0x1p30);
 
 	return (struct pen){
-		.hw = width / 2,
+		.hw = fmin(width / 2, MAX_HALF_WIDTH),
 		.limit2 = limit * limit,
-		.sides = circle_sides(width / 2),
+		.sides = circle_sides(fmin(width / 2, MAX_HALF_WIDTH)),
 		.cap = style->cap,
 		.join = style->join,
 		.guard = { c.x0 - reach, c.y0 - reach, c.x1 + reach, c.y1 + reach },
