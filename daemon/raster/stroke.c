@@ -280,12 +280,12 @@ static void closed_run(struct outline *o, const struct pen *pen, const struct ru
 /* Reverse the contours from first on when their total signed area is negative. */
 static void orient(struct outline *o, uint32_t first, uint32_t first_pt)
 {
+	if (o->err || o->ncont == first)
+		return;
 	struct raster_point *p = (struct raster_point *)o->ctx->outline.data + first_pt;
 	const uint32_t *counts = o->ctx->contours.data;
 	double area = 0;
 
-	if (o->err)
-		return;
 	for (uint32_t c = first, at = 0; c < o->ncont; at += counts[c++]) {
 		for (uint32_t i = 0, j = counts[c] - 1; i < counts[c]; j = i++)
 			area += (p[at + j].x - p[at + i].x) * (p[at + j].y + p[at + i].y);
