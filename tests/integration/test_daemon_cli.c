@@ -1,0 +1,145 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * rasterd's command line: help and version, clear errors and exit status 2
+ * for bad options, a failing backend or a socket already served, the
+ * RASTERD_SOCKET variable and the socket's file mode.
+ */
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "check.h"
+#include "harness.h"
+
+/* Run rasterd with argv[1..] (and env, may be NULL): exit status, output in out. */
+static int run(const char *const *args, const char *env, char *out, size_t cap)
+{
+	const char *argv[16] = { RASTERD_BIN };
+	int pipefd[2], status = -1;
+	size_t len = 0;
+	ssize_t n;
+	pid_t pid;
+
+	for (int i = 0; args[i] && i < 14; i++)
+		argv[i + 1] = args[i];
+	if (pipe(pipefd) < 0)
+		return -1;
+	pid = fork();
+	if (pid == 0) {
+		dup2(pipefd[1], 1);
+		dup2(pipefd[1], 2);
+		close(pipefd[0]);
+		if (env)
+			putenv((char *)env);
+		execv(RASTERD_BIN, (char *const *)argv);
+		_exit(127);
+	}
+	close(pipefd[1]);
+	while (len + 1 < cap && (n = read(pipefd[0], out + len, cap - 1 - len)) > 0)
+		len += (size_t)n;
+	out[len] = '\0';
+	close(pipefd[0]);
+	waitpid(pid, &status, 0);
+	return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+static char out[8192];
+
+static void help_and_version(void)
+{
+	CHECK(run((const char *[]){ "--help", NULL }, NULL, out, sizeof(out)) == 0, "--help status");
+	CHECK(strstr(out, "--backend") && strstr(out, "mem[") && strstr(out, "--socket"),
+	      "--help does not list the options: %s", out);
+	CHECK(run((const char *[]){ "--version", NULL }, NULL, out, sizeof(out)) == 0, "--version");
+	CHECK(strncmp(out, "rasterd ", 8) == 0, "--version says: %s", out);
+}
+
+static void bad_options_exit_2_with_a_reason(void)
+{
+	static const char *const cases[][3] = {
+		{ "--bogus", NULL, NULL },
+		{ "--backend", "nosuch", NULL },
+		{ "--max-clients", "0", NULL },
+		{ "--socket-mode", "999", NULL },
+		{ "--log-level", "loud", NULL },
+		{ "--backend", "fbdev", "--mem-file" },
+		{ "stray", NULL, NULL },
+	};
+
+	for (size_t i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
+		const char *args[5] = { cases[i][0], cases[i][1], cases[i][2], "x", NULL };
+		int status;
+
+		if (!cases[i][2])
+			args[2] = NULL;
+		status = run(args, NULL, out, sizeof(out));
+		CHECK(status == 2, "%s %s: status %d", cases[i][0], cases[i][1] ? cases[i][1] : "",
+		      status);
+		CHECK(strstr(out, "rasterd: "), "%s: no message: %s", cases[i][0], out);
+	}
+}
+
+static void failing_backend_and_busy_socket(void)
+{
+	struct daemon d;
+	char sock[160], mem[160], sock2[170];
+
+	CHECK(daemon_start(&d, "32x32", NULL) == 0, "daemon");
+	snprintf(sock, sizeof(sock), "%s", d.socket);
+	snprintf(mem, sizeof(mem), "%s.2", d.mem);
+	snprintf(sock2, sizeof(sock2), "%s.2", d.socket);
+	CHECK(run((const char *[]){ "--backend", "mem:0x0", "--mem-file", mem, "--socket", sock2,
+				    NULL }, NULL, out, sizeof(out)) == 1, "bad mem size status");
+	CHECK(access(sock2, F_OK) != 0, "socket left behind by a failed start");
+	CHECK(strstr(out, "0x0"), "bad mem size not named: %s", out);
+	CHECK(run((const char *[]){ "--backend", "mem:32x32", "--mem-file", mem, "--socket", sock,
+				    NULL }, NULL, out, sizeof(out)) == 1, "busy socket status");
+	CHECK(strstr(out, "another daemon"), "busy socket not explained: %s", out);
+	CHECK(access(sock, F_OK) == 0, "the running daemon's socket was removed");
+	unlink(mem);
+	CHECK(daemon_stop(&d) == 0, "daemon exit");
+}
+
+/* RASTERD_SOCKET and --socket-mode, seen on the socket file of a running daemon. */
+static void socket_from_environment_with_mode(void)
+{
+	char dir[] = "/tmp/rasterd-cli-XXXXXX", env[200], sock[160], mem[160];
+	struct stat st;
+	pid_t pid;
+	int status = -1;
+
+	CHECK(mkdtemp(dir), "mkdtemp");
+	snprintf(sock, sizeof(sock), "%s/env.sock", dir);
+	snprintf(mem, sizeof(mem), "%s/fb", dir);
+	snprintf(env, sizeof(env), "RASTERD_SOCKET=%s", sock);
+	pid = fork();
+	if (pid == 0) {
+		putenv(env);
+		execl(RASTERD_BIN, RASTERD_BIN, "--backend", "mem:32x32", "--mem-file", mem,
+		      "--socket-mode", "0600", "--log-level", "error", (char *)NULL);
+		_exit(127);
+	}
+	for (int i = 0; i < 500 && stat(sock, &st) < 0; i++)
+		usleep(10000);
+	CHECK(stat(sock, &st) == 0 && S_ISSOCK(st.st_mode), "no socket at $RASTERD_SOCKET");
+	CHECK((st.st_mode & 0777) == 0600, "socket mode %o", (unsigned)(st.st_mode & 0777));
+	kill(pid, SIGTERM);
+	waitpid(pid, &status, 0);
+	CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0, "exit status %#x", status);
+	CHECK(access(sock, F_OK) != 0, "socket left behind");
+	unlink(mem);
+	rmdir(dir);
+}
+
+int main(void)
+{
+	RUN(help_and_version);
+	RUN(bad_options_exit_2_with_a_reason);
+	RUN(failing_backend_and_busy_socket);
+	RUN(socket_from_environment_with_mode);
+	return check_done();
+}
