@@ -13,8 +13,6 @@
  * them once by x and sweeping the winding number gives the covered area as
  * a sum of exact trapezoids.
  */
-#include <stdlib.h>
-
 #include "fill.h"
 
 #define MAX_SEGS 24
@@ -31,6 +29,7 @@ struct pixel {
 	struct seg seg[MAX_SEGS];	/* crossing the inside */
 	struct seg left[MAX_LEFT];	/* on the left side, u = 0 */
 	uint32_t nseg, nleft;
+	int base;		/* winding of the left pieces spanning the whole row */
 	bool evenodd;
 };
 
@@ -68,7 +67,10 @@ static bool add_piece(struct pixel *px, const struct row_piece *p, double left)
 
 		if (um >= FIX_ONE)
 			continue;
-		if (um <= 0 && !add(px->left, &px->nleft, MAX_LEFT, (struct seg){ 0, va, 0, vb, p->dir }))
+		if (um <= 0 && va <= 0 && vb >= FIX_ONE)
+			px->base += p->dir;
+		else if (um <= 0 && !add(px->left, &px->nleft, MAX_LEFT,
+					 (struct seg){ 0, va, 0, vb, p->dir }))
 			return false;
 		if (um > 0 && !add(px->seg, &px->nseg, MAX_SEGS, s))
 			return false;
@@ -81,11 +83,16 @@ static double u_at(const struct seg *s, double v)
 	return s->u0 + (s->u1 - s->u0) * (v - s->v0) / (s->v1 - s->v0);
 }
 
-static int cmp_double(const void *a, const void *b)
+static void sort(double *v, uint32_t n)
 {
-	double x = *(const double *)a, y = *(const double *)b;
+	for (uint32_t i = 1; i < n; i++) {
+		double x = v[i];
+		uint32_t j = i;
 
-	return (x > y) - (x < y);
+		for (; j > 0 && v[j - 1] > x; j--)
+			v[j] = v[j - 1];
+		v[j] = x;
+	}
 }
 
 /* Collects strip boundaries: ends of all parts and crossings of inside parts. */
@@ -110,7 +117,7 @@ static uint32_t events(const struct pixel *px, double *ev)
 				ev[n++] = lo + (hi - lo) * d0 / (d0 - d1);
 		}
 	}
-	qsort(ev, n, sizeof(*ev), cmp_double);
+	sort(ev, n);
 	return n;
 }
 
@@ -118,7 +125,7 @@ static uint32_t events(const struct pixel *px, double *ev)
 static double strip_area(const struct pixel *px, double v0, double v1)
 {
 	double vm = (v0 + v1) / 2, um[MAX_SEGS], ua[MAX_SEGS], ub[MAX_SEGS];
-	int dir[MAX_SEGS], w = 0;
+	int dir[MAX_SEGS], w = px->base;
 	uint32_t n = 0;
 	double area = 0, prev = 0;
 
