@@ -341,13 +341,18 @@ static int run_command(struct ctl *ctl, char **argv, int n, unsigned pos)
 	return ret;
 }
 
-/* Present what is left, collect refusals, disconnect: the exit status. */
+/*
+ * Present what is left (unless a command failed), collect refusals of what
+ * was sent, disconnect: the exit status.
+ */
 static int finish(struct ctl *ctl, int ret)
 {
 	if (ctl->conn && ret == 0 && ctl->drawn)
 		ret = ctl_present(ctl);
-	if (ctl->conn && ret == 0)
+	if (ctl->conn && ret >= 0) {
+		ctl->status |= ret;
 		ret = ctl_sync(ctl);
+	}
 	if (ret < 0)
 		fprintf(stderr, "rasterctl: %s\n", strerror(-ret));
 	rd_disconnect(ctl->conn);
