@@ -71,3 +71,7 @@ $(B)/examples/demo: $(B)/examples/demo.o $(B)/librasterd.a
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
 
 all: $(B)/examples/demo
+
+# Unit tests of daemon modules link the module under test.
+$(B)/tests/test_damage: $(B)/daemon/damage.o
+$(B)/tests/test_convert: $(B)/daemon/convert.o
