@@ -10,10 +10,10 @@ VM_TOOLS  := $(VM_DIR)/probe $(VM_DIR)/present $(VM_DIR)/session $(VM_DIR)/holdm
 
 $(B)/tests/test_fbdev_format: $(B)/daemon/backends/fbdev_format.o $(B)/daemon/convert.o
 
-# Static, so it runs before anything else of the project is in the guest.
+# Static (so never sanitized), independent of everything else of the project.
 $(VM_DIR)/probe: vm/probe.c
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -static -o $@ $<
+	$(CC) $(WARN) -O2 -static -o $@ $<
 
 $(VM_DIR)/present: $(B)/vm/present.o $(VM_OBJ) $(PROTO_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ $(DAEMON_LIBS)

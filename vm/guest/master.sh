@@ -6,7 +6,11 @@ export RASTERD_SOCKET=/run/rasterd/rasterd.sock
 mkfifo /tmp/hold /tmp/client
 holdmaster /dev/dri/card0 < /tmp/hold > /tmp/hold.out &
 exec 5> /tmp/hold
-sleep 0.3
+i=0
+while ! grep -q master /tmp/hold.out && [ $i -lt 100 ]; do
+	sleep 0.05
+	i=$((i + 1))
+done
 result "drm: another process holds DRM master" grep -q master /tmp/hold.out
 dump held
 rasterd --backend drm --log-level debug 2> /tmp/rasterd.log 5>&- &
