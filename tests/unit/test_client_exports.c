@@ -16,7 +16,7 @@
 #define MAX_NAMES 128
 
 struct names {
-	char v[MAX_NAMES][64];
+	char v[MAX_NAMES][256];
 	size_t n;
 };
 
