@@ -1103,6 +1103,35 @@ static void test_self_overlapping_bevel_strokes_are_their_outline(void)
 	canvas_destroy(&c);
 }
 
+/*
+ * Below the limit the miter stays: a 90 degree turn (miter ratio sqrt 2 < 4)
+ * of a 4 px wide stroke has a square outer corner.
+ */
+static void test_right_angle_miter_keeps_its_corner(void)
+{
+	struct oracle_pt p[3] = {{6.3, 8.6}, {25.7, 8.6}, {25.7, 27.2}};
+	struct oracle_pt o[12];
+	uint32_t counts[3] = {4, 4, 4};
+	struct canvas c = canvas_create(32, 32);
+	struct raster_style st = style_of(RASTER_AA_EXACT, RASTER_FILL_NONZERO);
+
+	st.line_width = 4;
+	st.join = RASTER_JOIN_MITER;
+	st.miter_limit = 4;
+	CHECK(stroke(&c, p, 3, &st) == 0, "stroke failed");
+	segment_rect(o, p[0], p[1], 2);
+	segment_rect(o + 4, p[1], p[2], 2);
+	o[8] = p[1];
+	o[9] = (struct oracle_pt){25.7, 6.6};
+	o[10] = (struct oracle_pt){27.7, 6.6};
+	o[11] = (struct oracle_pt){27.7, 8.6};
+	orient(o + 8, 4);
+	struct oracle_error e = vs_sample(&c, o, counts, 3, ORACLE_NONZERO);
+	CHECK(e.max <= EXACT_MAX + 0.5, "90 degree miter: max error %.2f/255 at (%d, %d)", e.max,
+	      e.max_x, e.max_y);
+	canvas_destroy(&c);
+}
+
 /* 13b. Zero-length subpaths: round cap a disc, square cap a square, butt nothing. */
 static void test_zero_length_subpaths_draw_their_caps(void)
 {
@@ -1270,6 +1299,7 @@ int main(void)
 	RUN(test_edges_one_ulp_off_axis);
 	RUN(test_lines_are_symmetric_and_clip_invariant);
 	RUN(test_sharp_miter_is_limited_to_a_bevel);
+	RUN(test_right_angle_miter_keeps_its_corner);
 	RUN(test_gently_turning_bevel_strokes_are_their_outline);
 	RUN(test_self_overlapping_bevel_strokes_are_their_outline);
 	RUN(test_zero_length_subpaths_draw_their_caps);
