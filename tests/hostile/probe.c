@@ -8,6 +8,18 @@
 
 #include "probe.h"
 
+/* The daemon is built like this test: with ASan in check-sanitize. */
+#if defined(__SANITIZE_ADDRESS__)
+#define PROBE_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define PROBE_ASAN 1
+#endif
+#endif
+#ifndef PROBE_ASAN
+#define PROBE_ASAN 0
+#endif
+
 #define PROBE_BOUND_MS		250.0
 #define PROBE_WRAPPED_BOUND_MS	5000.0
 
@@ -101,6 +113,13 @@ long proc_rss_kb(pid_t pid)
 	if (f)
 		fclose(f);
 	return kb;
+}
+
+bool proc_rss_exact(void)
+{
+	const char *w = getenv("RASTERD_WRAPPER");
+
+	return !PROBE_ASAN && !(w && *w);
 }
 
 int proc_fd_count(pid_t pid)

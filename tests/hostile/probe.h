@@ -8,6 +8,7 @@
 #ifndef PROBE_H
 #define PROBE_H
 
+#include <stdbool.h>
 #include <stdint.h>
 #include <sys/types.h>
 
@@ -38,6 +39,8 @@ int probe_frame(struct probe *p);
 
 /* The daemon's resident set in KiB and its open fds, -1 when unknown. */
 long proc_rss_kb(pid_t pid);
+/* Whether the RSS is the daemon's own: not under valgrind nor ASan (shadow memory). */
+bool proc_rss_exact(void);
 int proc_fd_count(pid_t pid);
 
 #endif

@@ -363,8 +363,7 @@ static void memory_cap_holds(void)
 	rss1 = proc_rss_kb(d.pid);
 	printf("# a %u x %u layer: daemon RSS %ld -> %ld KiB, cap %u KiB\n", w, h, rss0,
 	       rss1, cap >> 10);
-	/* Under valgrind the RSS counts its shadow memory too. */
-	if (!getenv("RASTERD_WRAPPER"))
+	if (proc_rss_exact())
 		CHECK(rss1 - rss0 <= (long)(cap >> 10) + 4096, "RSS grew %ld KiB, cap %u KiB",
 		      rss1 - rss0, cap >> 10);
 	client_close(c);
