@@ -35,6 +35,7 @@
 #define PAD 2
 #define WHITE 0xffffffffu
 #define MAX_REPS 64
+#define MAX_SHAPE_POINTS 100	/* the most points a scene's shape has */
 
 struct mode {
 	const char *name;
@@ -166,7 +167,7 @@ static uint32_t ideal_shape(const struct scene *sc, struct oracle_pt *o)
 static int probe_reference(struct probe *pr)
 {
 	const struct scene *sc = &pr->one;
-	struct oracle_pt o[100];
+	struct oracle_pt o[MAX_SHAPE_POINTS];
 	uint32_t n = ideal_shape(sc, o);
 	enum oracle_rule rule = sc->rule == RASTER_FILL_EVEN_ODD ? ORACLE_EVEN_ODD : ORACLE_NONZERO;
 	int err = oracle_area(pr->cov, o, &n, 1);
@@ -197,6 +198,8 @@ static int probe_init(struct probe *pr, const struct scene *sc, uint32_t i)
 	int32_t w = r.x1 - r.x0, h = r.y1 - r.y0;
 
 	memset(pr, 0, sizeof(*pr));
+	if (n > MAX_SHAPE_POINTS)
+		return -E2BIG;
 	pr->first[1] = n;
 	pr->one = (struct scene){ sc->id, sc->rule, w, h, 1, pr->first, NULL };
 	pr->one.pts = malloc(n * sizeof(*pr->one.pts));
@@ -246,7 +249,7 @@ static int probe_mode(struct raster_ctx *ctx, struct probe *pr,
 	return 0;
 }
 
-/* Errors of every mode on the first o->sampled shapes of sc. */
+/* Errors of every mode on the first sampled shapes of sc. */
 static int measure_errors(struct raster_ctx *ctx, const struct scene *sc,
 			  uint32_t sampled, struct errors *e)
 {
