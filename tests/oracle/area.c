@@ -43,13 +43,14 @@ static int area_row(double *cov, int w, int j, const struct clip_poly *poly,
 	struct clip_box row = {0, j, w, j + 1};
 	int i0, i1, err;
 
-	err = clip_to_box(strip, poly->pts, poly->counts, (uint32_t)poly->ncontours, row);
+	err = oracle_clip_to_box(strip, poly->pts, poly->counts, (uint32_t)poly->ncontours, row);
 	if (err || strip->ncontours == 0)
 		return err;
 	pixel_span(strip, 0, w, &i0, &i1);
 	for (int i = i0; i < i1; i++) {
 		struct clip_box sq = {i, j, i + 1, j + 1};
-		err = clip_to_box(pix, strip->pts, strip->counts, (uint32_t)strip->ncontours, sq);
+		err = oracle_clip_to_box(pix, strip->pts, strip->counts, (uint32_t)strip->ncontours,
+					 sq);
 		if (err)
 			return err;
 		cov[i] += signed_area(pix, i, j);
@@ -64,23 +65,23 @@ int oracle_area(struct oracle_image *img, const struct oracle_pt *pts, const uin
 	struct clip_box win;
 	int j0, j1, err;
 
-	if (!img || clip_check(pts, counts, ncontours))
+	if (!img || oracle_poly_check(pts, counts, ncontours))
 		return -EINVAL;
 	win = (struct clip_box){0, 0, img->w, img->h};
-	clip_poly_init(&poly);
-	clip_poly_init(&strip);
-	clip_poly_init(&pix);
+	oracle_poly_init(&poly);
+	oracle_poly_init(&strip);
+	oracle_poly_init(&pix);
 	for (size_t i = 0; i < (size_t)img->w * (size_t)img->h; i++)
 		img->cov[i] = 0;
-	err = clip_to_box(&poly, pts, counts, ncontours, win);
+	err = oracle_clip_to_box(&poly, pts, counts, ncontours, win);
 	pixel_span(&poly, 1, img->h, &j0, &j1);
 	for (int j = j0; j < j1 && !err; j++)
 		err = area_row(img->cov + (size_t)j * (size_t)img->w, img->w, j, &poly, &strip,
 			       &pix);
 	for (size_t i = 0; i < (size_t)img->w * (size_t)img->h; i++)
 		img->cov[i] = fmin(1, fabs(img->cov[i]));
-	clip_poly_finish(&poly);
-	clip_poly_finish(&strip);
-	clip_poly_finish(&pix);
+	oracle_poly_finish(&poly);
+	oracle_poly_finish(&strip);
+	oracle_poly_finish(&pix);
 	return err;
 }

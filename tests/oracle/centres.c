@@ -80,22 +80,22 @@ int oracle_centres(struct oracle_mask *m, const struct oracle_pt *pts, const uin
 	int err;
 
 	if (!m || (rule != ORACLE_NONZERO && rule != ORACLE_EVEN_ODD) ||
-	    clip_check(pts, counts, ncontours))
+	    oracle_poly_check(pts, counts, ncontours))
 		return -EINVAL;
 	npix = (size_t)m->w * (size_t)m->h;
 	hits = malloc(npix * sizeof(*hits));
 	if (!hits)
 		return -ENOMEM;
-	clip_poly_init(&poly);
-	err = clip_to_box(&poly, pts, counts, ncontours, clip_guard_box(m->w, m->h));
+	oracle_poly_init(&poly);
+	err = oracle_clip_to_box(&poly, pts, counts, ncontours, oracle_guard_box(m->w, m->h));
 	if (!err)
-		err = sample_counts(hits, m->w, m->h, &poly, rule, 1);
+		err = oracle_sample_counts(hits, m->w, m->h, &poly, rule, 1);
 	if (!err) {
 		for (size_t i = 0; i < npix; i++)
 			m->v[i] = hits[i] ? ORACLE_IN : ORACLE_OUT;
 		mark_ambiguous(m, &poly);
 	}
-	clip_poly_finish(&poly);
+	oracle_poly_finish(&poly);
 	free(hits);
 	return err;
 }

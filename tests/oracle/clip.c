@@ -12,21 +12,21 @@
 /* Up to this magnitude the double formula is within 2^-25 px. */
 #define CLIP_DOUBLE_MAX 67108864.0
 
-struct clip_box clip_guard_box(int w, int h)
+struct clip_box oracle_guard_box(int w, int h)
 {
 	return (struct clip_box){-1, -1, w + 1.0, h + 1.0};
 }
 
-void clip_poly_init(struct clip_poly *p)
+void oracle_poly_init(struct clip_poly *p)
 {
 	memset(p, 0, sizeof(*p));
 }
 
-void clip_poly_finish(struct clip_poly *p)
+void oracle_poly_finish(struct clip_poly *p)
 {
 	free(p->pts);
 	free(p->counts);
-	clip_poly_init(p);
+	oracle_poly_init(p);
 }
 
 static int grow(void **buf, size_t *cap, size_t want, size_t elem)
@@ -44,7 +44,7 @@ static int grow(void **buf, size_t *cap, size_t want, size_t elem)
 	return 0;
 }
 
-int clip_check(const struct oracle_pt *pts, const uint32_t *counts, uint32_t ncontours)
+int oracle_poly_check(const struct oracle_pt *pts, const uint32_t *counts, uint32_t ncontours)
 {
 	size_t n = 0;
 
@@ -84,10 +84,10 @@ static double cross_exact(const double in[5])
 	return big_ratio_to_double(&num, &den, emin);
 }
 
-double clip_cross(double u0, double v0, double u1, double v1, double c)
+double oracle_clip_cross(double u0, double v0, double u1, double v1, double c)
 {
 	if (u0 > u1 || (u0 == u1 && v0 > v1))
-		return clip_cross(u1, v1, u0, v0, c);
+		return oracle_clip_cross(u1, v1, u0, v0, c);
 
 	double in[5] = {u0, v0, u1, v1, c};
 	bool small = true;
@@ -123,10 +123,10 @@ static struct oracle_pt crossing(struct oracle_pt a, struct oracle_pt b, struct 
 
 	if (s.axis) {
 		r.y = s.c;
-		r.x = clip_cross(a.y, a.x, b.y, b.x, s.c);
+		r.x = oracle_clip_cross(a.y, a.x, b.y, b.x, s.c);
 	} else {
 		r.x = s.c;
-		r.y = clip_cross(a.x, a.y, b.x, b.y, s.c);
+		r.y = oracle_clip_cross(a.x, a.y, b.x, b.y, s.c);
 	}
 	return r;
 }
@@ -225,8 +225,8 @@ static int clip_one(struct clip_poly *out, struct clip_scratch *sc, const struct
 	return append(out, sc->a, n);
 }
 
-int clip_to_box(struct clip_poly *out, const struct oracle_pt *pts, const uint32_t *counts,
-		uint32_t ncontours, struct clip_box box)
+int oracle_clip_to_box(struct clip_poly *out, const struct oracle_pt *pts, const uint32_t *counts,
+		       uint32_t ncontours, struct clip_box box)
 {
 	struct clip_scratch sc = {0};
 	int err = 0;

@@ -29,27 +29,27 @@ struct clip_box {
 };
 
 /* The box the sampling oracles clip to: one pixel beyond the w x h window. */
-struct clip_box clip_guard_box(int w, int h);
+struct clip_box oracle_guard_box(int w, int h);
 
-void clip_poly_init(struct clip_poly *p);
-void clip_poly_finish(struct clip_poly *p);
+void oracle_poly_init(struct clip_poly *p);
+void oracle_poly_finish(struct clip_poly *p);
 
 /* Check the input polygon: 0, or -EINVAL for a non-finite coordinate. */
-int clip_check(const struct oracle_pt *pts, const uint32_t *counts, uint32_t ncontours);
+int oracle_poly_check(const struct oracle_pt *pts, const uint32_t *counts, uint32_t ncontours);
 
 /*
  * Replace out's contents with the polygon clipped to box. Contours with
  * fewer than 3 points, and those wholly outside the box, are dropped.
  * 0 or -ENOMEM.
  */
-int clip_to_box(struct clip_poly *out, const struct oracle_pt *pts, const uint32_t *counts,
-		uint32_t ncontours, struct clip_box box);
+int oracle_clip_to_box(struct clip_poly *out, const struct oracle_pt *pts, const uint32_t *counts,
+		       uint32_t ncontours, struct clip_box box);
 
 /*
  * The coordinate v at u = c on the segment (u0, v0)-(u1, v1), u0 != u1.
  * Exact (correctly rounded within 2 ulp) for coordinates of any size;
  * independent of the segment's direction.
  */
-double clip_cross(double u0, double v0, double u1, double v1, double c);
+double oracle_clip_cross(double u0, double v0, double u1, double v1, double c);
 
 #endif

@@ -122,7 +122,7 @@ static void sample_row(struct sampler *s, uint32_t *row, double y)
 	size_t m = s->nactive;
 	for (size_t i = 0; i < m; i++) {
 		const struct edge *e = &s->edges[s->active[i]];
-		s->xs[i].x = clip_cross(e->y0, e->x0, e->y1, e->x1, y);
+		s->xs[i].x = oracle_clip_cross(e->y0, e->x0, e->y1, e->x1, y);
 		s->xs[i].dir = e->dir;
 	}
 	qsort(s->xs, m, sizeof(*s->xs), crossing_cmp);
@@ -146,8 +146,8 @@ static void pixel_row(struct sampler *s, uint32_t *row, int j)
 	}
 }
 
-int sample_counts(uint32_t *counts, int w, int h, const struct clip_poly *poly,
-		  enum oracle_rule rule, int n)
+int oracle_sample_counts(uint32_t *counts, int w, int h, const struct clip_poly *poly,
+			 enum oracle_rule rule, int n)
 {
 	struct sampler s = {.w = w, .n = n, .rule = rule};
 	struct edge *edges = edges_build(poly, &s.nedges);
@@ -182,19 +182,19 @@ int oracle_sample(struct oracle_image *img, const struct oracle_pt *pts, const u
 	int err;
 
 	if (!img || n < 1 || n > 4096 || (rule != ORACLE_NONZERO && rule != ORACLE_EVEN_ODD) ||
-	    clip_check(pts, counts, ncontours))
+	    oracle_poly_check(pts, counts, ncontours))
 		return -EINVAL;
 	npix = (size_t)img->w * (size_t)img->h;
 	hits = malloc(npix * sizeof(*hits));
 	if (!hits)
 		return -ENOMEM;
-	clip_poly_init(&poly);
-	err = clip_to_box(&poly, pts, counts, ncontours, clip_guard_box(img->w, img->h));
+	oracle_poly_init(&poly);
+	err = oracle_clip_to_box(&poly, pts, counts, ncontours, oracle_guard_box(img->w, img->h));
 	if (!err)
-		err = sample_counts(hits, img->w, img->h, &poly, rule, n);
+		err = oracle_sample_counts(hits, img->w, img->h, &poly, rule, n);
 	for (size_t i = 0; i < npix && !err; i++)
 		img->cov[i] = hits[i] / ((double)n * n);
-	clip_poly_finish(&poly);
+	oracle_poly_finish(&poly);
 	free(hits);
 	return err;
 }

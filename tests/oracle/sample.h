@@ -14,7 +14,7 @@
  * clipped to a box strictly containing the window. counts (w * h entries)
  * is overwritten. 0 or -ENOMEM.
  */
-int sample_counts(uint32_t *counts, int w, int h, const struct clip_poly *poly,
-		  enum oracle_rule rule, int n);
+int oracle_sample_counts(uint32_t *counts, int w, int h, const struct clip_poly *poly,
+			 enum oracle_rule rule, int n);
 
 #endif
