@@ -30,9 +30,10 @@ static int check_failures;
 	fflush(stdout); \
 } while (0)
 
+/* Failed if a test failed, or a CHECK outside any RUN (say, after the last) did. */
 static inline int check_done(void)
 {
-	return check_failures ? 1 : 0;
+	return check_failures || check_test_failed ? 1 : 0;
 }
 
 #endif
