@@ -1,14 +1,18 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * rasterd's command line: help and version, clear errors and exit status 2
- * for bad options, a failing backend or a socket already served, the
- * RASTERD_SOCKET variable and the socket's file mode.
+ * rasterd's command line and start-up: help and version, clear errors and
+ * exit status 2 for bad options, a failing backend or a socket already
+ * served, the RASTERD_SOCKET variable, the socket's file mode, and systemd
+ * socket activation with readiness notification.
  */
+#include <fcntl.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
+#include <sys/un.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -135,11 +139,79 @@ static void socket_from_environment_with_mode(void)
 	rmdir(dir);
 }
 
+static int unix_socket(int type, const char *path)
+{
+	struct sockaddr_un addr = { .sun_family = AF_UNIX };
+	int fd = socket(AF_UNIX, type | SOCK_CLOEXEC, 0);
+
+	snprintf(addr.sun_path, sizeof(addr.sun_path), "%s", path);
+	if (fd < 0 || bind(fd, (struct sockaddr *)&addr, sizeof(addr)) < 0 ||
+	    (type == SOCK_STREAM && listen(fd, 4) < 0)) {
+		if (fd >= 0)
+			close(fd);
+		return -1;
+	}
+	return fd;
+}
+
+/* The child: the listening socket as fd 3 and the systemd variables naming this process. */
+static void exec_activated(int listen_fd, const char *notify, const char *mem)
+{
+	char pid[32];
+
+	dup2(listen_fd, 3);
+	fcntl(3, F_SETFD, 0);	/* dup2 onto itself keeps close-on-exec */
+	snprintf(pid, sizeof(pid), "%d", (int)getpid());
+	setenv("LISTEN_PID", pid, 1);
+	setenv("LISTEN_FDS", "1", 1);
+	setenv("NOTIFY_SOCKET", notify, 1);
+	execl(RASTERD_BIN, RASTERD_BIN, "--backend", "mem:32x32", "--mem-file", mem,
+	      "--log-level", "error", (char *)NULL);
+	_exit(127);
+}
+
+/* Socket activation: serve the passed socket, say READY=1, leave the socket file alone. */
+static void socket_activation_and_readiness(void)
+{
+	struct daemon d = { 0 };
+	char notify[160], buf[256];
+	int lfd, nfd, status = -1;
+	struct client *c;
+	ssize_t n;
+
+	snprintf(d.dir, sizeof(d.dir), "/tmp/rasterd-sd-XXXXXX");
+	CHECK(mkdtemp(d.dir), "mkdtemp");
+	snprintf(d.socket, sizeof(d.socket), "%s/activated.sock", d.dir);
+	snprintf(d.mem, sizeof(d.mem), "%s/fb", d.dir);
+	snprintf(notify, sizeof(notify), "%s/notify", d.dir);
+	lfd = unix_socket(SOCK_STREAM, d.socket);
+	nfd = unix_socket(SOCK_DGRAM, notify);
+	CHECK(lfd >= 0 && nfd >= 0, "sockets");
+	d.pid = fork();
+	if (d.pid == 0)
+		exec_activated(lfd, notify, d.mem);
+	close(lfd);
+	n = recv(nfd, buf, sizeof(buf) - 1, 0);
+	buf[n > 0 ? n : 0] = '\0';
+	CHECK(strstr(buf, "READY=1"), "no READY=1 on NOTIFY_SOCKET: '%s'", buf);
+	c = client_open(&d);
+	CHECK(c && c->welcome.width == 32, "no handshake on the passed socket");
+	client_close(c);
+	kill(d.pid, SIGTERM);
+	waitpid(d.pid, &status, 0);
+	CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0, "exit status %#x", status);
+	CHECK(access(d.socket, F_OK) == 0, "the daemon removed systemd's socket file");
+	close(nfd);
+	unlink(notify);
+	daemon_cleanup(&d);
+}
+
 int main(void)
 {
 	RUN(help_and_version);
 	RUN(bad_options_exit_2_with_a_reason);
 	RUN(failing_backend_and_busy_socket);
 	RUN(socket_from_environment_with_mode);
+	RUN(socket_activation_and_readiness);
 	return check_done();
 }
