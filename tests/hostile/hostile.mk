@@ -24,7 +24,7 @@ check: $(HOSTILE_BIN) $(SOAK_BIN) $(B)/rasterd
 soak: $(SOAK_BIN) $(B)/rasterd
 	@RASTERD_SOAK_FRAMES=100000 tests/run $(SOAK_BIN)
 
-VALGRIND := valgrind --quiet --error-exitcode=99 --leak-check=full \
+VALGRIND := valgrind --quiet --vgdb=no --error-exitcode=99 --leak-check=full \
 	--show-leak-kinds=definite,indirect,possible \
 	--errors-for-leak-kinds=definite,indirect,possible
 check-valgrind: $(INTEG_BIN) $(HOSTILE_BIN) $(B)/rasterd

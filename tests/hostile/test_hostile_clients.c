@@ -34,6 +34,18 @@ static void others_unharmed(const char *after)
 		CHECK(probe_frame(&probe) == 0, "probe frame after %s", after);
 }
 
+/* A new client; closed ones leave their slot once the daemon has reaped them. */
+static struct client *open_when_room(void)
+{
+	struct client *c = client_open(&d);
+
+	for (int i = 0; i < 100 && !c; i++) {
+		usleep(20000);
+		c = client_open(&d);
+	}
+	return c;
+}
+
 static void expect_error(struct client *c, uint32_t request, uint32_t code, const char *what)
 {
 	struct proto_event ev;
@@ -326,11 +338,7 @@ static void one_client_too_many(void)
 	}
 	others_unharmed("max clients + 1");
 	client_close(c[0]);
-	c[0] = NULL;
-	for (int i = 0; i < 50 && !c[0]; i++) {
-		usleep(20000);
-		c[0] = client_open(&d);
-	}
+	c[0] = open_when_room();
 	CHECK(c[0], "no room after one client left");
 	for (int i = 0; i < MAX_CLIENTS - 1; i++)
 		client_close(c[i]);
@@ -343,7 +351,7 @@ static void one_client_too_many(void)
  */
 static void memory_cap_holds(void)
 {
-	struct client *c = client_open(&d);
+	struct client *c = open_when_room();
 	long rss0 = proc_rss_kb(d.pid), rss1;
 	const uint32_t w = 2048;
 	uint32_t cap, h, r;
