@@ -18,7 +18,8 @@
 /* Where the bands of the snapshot being received go. */
 struct snapshot_target {
 	uint32_t request;	/* the SNAPSHOT request's number */
-	uint32_t w, h;		/* the rectangle asked for */
+	int32_t x, y;		/* the rectangle asked for, in output pixels */
+	uint32_t w, h;
 	uint32_t rows;		/* rows received so far */
 	uint32_t *pixels;	/* w * h, the caller's */
 	int result;		/* 1 while pending, then 0 or a negative errno */

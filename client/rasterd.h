@@ -255,10 +255,10 @@ RD_EXPORT int rd_sync(struct rd_conn *conn, struct rd_error *err);
 /*
  * Copy a rectangle of the composed display (what is on the screen) into
  * pixels, w * h values of 0xffRRGGBB row after row; w == 0 and h == 0 mean
- * the whole display (rd_info() width * height values). Blocks until the
- * copy has arrived. Returns 0, -EINVAL for w xor h being 0, the refusal's
- * errno as in rd_sync() (e.g. a rectangle outside the display), or a fatal
- * error.
+ * the whole display (rd_info() width * height values). Pixels outside the
+ * display are 0xff000000. Blocks until the copy has arrived. Returns 0,
+ * -EINVAL for w xor h being 0, the refusal's errno as in rd_sync() (e.g.
+ * -EINVAL for a rectangle wholly outside the display), or a fatal error.
  */
 RD_EXPORT int rd_snapshot(struct rd_conn *conn, int32_t x, int32_t y,
 			  uint32_t w, uint32_t h, uint32_t *pixels);

@@ -8,25 +8,34 @@
 
 #include "client.h"
 
+/*
+ * Bands are rows of the asked-for rectangle clipped to the display, placed
+ * by their output coordinates; what lies outside the display stays black.
+ */
 int snapshot_take_band(struct rd_conn *c, const struct proto_event *ev)
 {
 	struct snapshot_target *t = c->snapshot;
 	const struct proto_snapshot_data *d = &ev->u.snapshot.d;
-	uint32_t *row;
-	size_t n;
+	int64_t col, row;
+	uint32_t *dst;
 
 	if (!t || t->result != 1)
 		return -EPROTO;
-	if (d->total_w != t->w || d->total_h != t->h || d->h > t->h - t->rows)
+	col = (int64_t)d->x - t->x;
+	row = (int64_t)d->y - t->y;
+	if (d->total_w > t->w || d->total_h > t->h || d->h > d->total_h - t->rows)
 		return -EPROTO;
-	row = t->pixels + (size_t)t->rows * t->w;
-	n = (size_t)d->w * d->h;
-	memcpy(row, ev->u.snapshot.pixels, n * sizeof(*row));
-	for (size_t i = 0; i < n; i++)
-		row[i] |= 0xff000000u;
+	if (col < 0 || col + d->w > t->w || row < 0 || row + d->h > t->h)
+		return -EPROTO;
+	for (uint32_t y = 0; y < d->h; y++) {
+		dst = t->pixels + (size_t)(row + y) * t->w + (size_t)col;
+		memcpy(dst, ev->u.snapshot.pixels + (size_t)y * d->w, (size_t)d->w * 4);
+		for (uint32_t x = 0; x < d->w; x++)
+			dst[x] |= 0xff000000u;
+	}
 	t->rows += d->h;
 	if (ev->flags & PROTO_SNAPSHOT_LAST)
-		t->result = t->rows == t->h ? 0 : -EPROTO;
+		t->result = t->rows == d->total_h ? 0 : -EPROTO;
 	return t->result < 0 ? t->result : 0;
 }
 
@@ -39,7 +48,8 @@ int rd_snapshot(struct rd_conn *c, int32_t x, int32_t y, uint32_t w, uint32_t h,
 		uint32_t *pixels)
 {
 	struct proto_snapshot m = { x, y, w, h };
-	struct snapshot_target t = { .w = w, .h = h, .pixels = pixels, .result = 1 };
+	struct snapshot_target t = { .x = x, .y = y, .w = w, .h = h, .pixels = pixels,
+				     .result = 1 };
 	int ret;
 
 	if (c->fatal)
@@ -47,9 +57,11 @@ int rd_snapshot(struct rd_conn *c, int32_t x, int32_t y, uint32_t w, uint32_t h,
 	if (!w != !h || !pixels)
 		return -EINVAL;
 	if (!w) {
-		t.w = c->info.width;
-		t.h = c->info.height;
+		t = (struct snapshot_target){ .w = c->info.width, .h = c->info.height,
+					      .pixels = pixels, .result = 1 };
 	}
+	for (size_t i = 0; i < (size_t)t.w * t.h; i++)
+		pixels[i] = 0xff000000u;
 	ret = conn_queue(c, PROTO_SNAPSHOT, 0, &m, sizeof(m), NULL, 0);
 	if (ret < 0)
 		return ret;

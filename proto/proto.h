@@ -179,7 +179,11 @@ struct proto_sync {
 	uint32_t token;
 };
 
-/* A rectangle of the composed output frame; w == 0 means the whole output. */
+/*
+ * A rectangle of the composed output frame; w == 0 means the whole output.
+ * It is clipped to the output: the bands' total_w, total_h are the clipped
+ * size, and a rectangle wholly outside is refused (PROTO_ERR_BAD_VALUE).
+ */
 struct proto_snapshot {
 	int32_t x, y;
 	uint32_t w, h;

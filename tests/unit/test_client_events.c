@@ -168,10 +168,11 @@ static void test_event_split_across_reads(void)
 	close(peer);
 }
 
-static void send_band(int peer, uint32_t y, uint32_t w, uint32_t h, uint32_t tw,
+/* A band at output (x, y) of w x h pixels numbered from first. */
+static void send_band(int peer, uint32_t x, uint32_t y, uint32_t w, uint32_t h, uint32_t tw,
 		      uint32_t th, bool last, uint32_t first)
 {
-	struct proto_snapshot_data d = { 1, y, w, h, tw, th };
+	struct proto_snapshot_data d = { x, y, w, h, tw, th };
 	uint32_t *px = malloc((size_t)w * h * 4 + 4);
 
 	for (size_t i = 0; i < (size_t)w * h; i++)
@@ -191,9 +192,9 @@ static void test_snapshot_gathers_bands(void)
 
 	if (!c)
 		return;
-	send_band(peer, 2, 3, 2, 3, 4, false, 0);
-	send_band(peer, 4, 3, 1, 3, 4, false, 6);
-	send_band(peer, 5, 3, 1, 3, 4, true, 9);
+	send_band(peer, 1, 2, 3, 2, 3, 4, false, 0);
+	send_band(peer, 1, 4, 3, 1, 3, 4, false, 6);
+	send_band(peer, 1, 5, 3, 1, 3, 4, true, 9);
 	CHECK(rd_snapshot(c, 1, 2, 3, 4, px) == 0, "snapshot 3x4");
 	for (uint32_t i = 0; i < 12; i++)
 		ordered = ordered && px[i] == (0xff000000u | i);
@@ -215,7 +216,7 @@ static void serve_whole_snapshot(int peer)
 	if (peer_read(peer, buf, sizeof(buf), &r) != PROTO_ERR_NONE || r.opcode != PROTO_SNAPSHOT)
 		_exit(1);
 	for (uint32_t y = 0; y < 240; y += 60)
-		send_band(peer, y, 320, 60, 320, 240, y == 180, y * 320);
+		send_band(peer, 0, y, 320, 60, 320, 240, y == 180, y * 320);
 	_exit(0);
 }
 
@@ -239,6 +240,30 @@ static void test_snapshot_of_the_whole_display(void)
 		ok = ok && px[i] == (0xff000000u | i);
 	CHECK(ok, "every pixel where it belongs");
 	free(px);
+	rd_disconnect(c);
+	close(peer);
+}
+
+/* A rectangle over the display's top-left corner comes back clipped. */
+static void test_snapshot_clipped_by_the_display(void)
+{
+	uint32_t px[12];
+	int peer;
+	struct rd_conn *c = peer_start(&peer);
+	bool ok = true;
+
+	if (!c)
+		return;
+	for (int i = 0; i < 12; i++)
+		px[i] = 0x12345678;
+	/* 4 x 3 at (-1, -1): the display holds 3 x 2 of it at (0, 0) */
+	send_band(peer, 0, 0, 3, 2, 3, 2, true, 1);
+	CHECK(rd_snapshot(c, -1, -1, 4, 3, px) == 0, "clipped snapshot");
+	for (int y = 0; y < 3; y++)
+		for (int x = 0; x < 4; x++)
+			ok = ok && px[y * 4 + x] == (x && y ? 0xff000000u | (uint32_t)((y - 1) * 3 + x) :
+						       0xff000000u);
+	CHECK(ok, "inside where it belongs, black outside");
 	rd_disconnect(c);
 	close(peer);
 }
@@ -267,8 +292,8 @@ static void test_bad_snapshot_bands_are_fatal(void)
 
 	if (!c)
 		return;
-	send_band(peer, 0, 2, 2, 2, 2, false, 0);
-	send_band(peer, 2, 2, 1, 2, 2, true, 0);	/* a third row of two */
+	send_band(peer, 0, 0, 2, 2, 2, 2, false, 0);
+	send_band(peer, 0, 2, 2, 1, 2, 2, true, 0);	/* a third row of two */
 	CHECK(rd_snapshot(c, 0, 0, 2, 2, px) == -EPROTO, "too many rows");
 	rd_disconnect(c);
 	close(peer);
@@ -276,7 +301,7 @@ static void test_bad_snapshot_bands_are_fatal(void)
 	c = peer_start(&peer);
 	if (!c)
 		return;
-	send_band(peer, 0, 2, 1, 2, 2, true, 0);
+	send_band(peer, 0, 0, 2, 1, 2, 2, true, 0);
 	CHECK(rd_snapshot(c, 0, 0, 2, 2, px) == -EPROTO, "last band too early");
 	rd_disconnect(c);
 	close(peer);
@@ -284,7 +309,15 @@ static void test_bad_snapshot_bands_are_fatal(void)
 	c = peer_start(&peer);
 	if (!c)
 		return;
-	send_band(peer, 0, 2, 2, 2, 2, true, 0);
+	send_band(peer, 1, 0, 2, 2, 2, 2, true, 0);
+	CHECK(rd_snapshot(c, 0, 0, 2, 2, px) == -EPROTO, "band beyond the right edge");
+	rd_disconnect(c);
+	close(peer);
+
+	c = peer_start(&peer);
+	if (!c)
+		return;
+	send_band(peer, 0, 0, 2, 2, 2, 2, true, 0);
 	CHECK(rd_dispatch(c) == -EPROTO, "a band nobody asked for");
 	rd_disconnect(c);
 	close(peer);
@@ -300,6 +333,7 @@ int main(void)
 	RUN(test_event_split_across_reads);
 	RUN(test_snapshot_gathers_bands);
 	RUN(test_snapshot_of_the_whole_display);
+	RUN(test_snapshot_clipped_by_the_display);
 	RUN(test_snapshot_refused);
 	RUN(test_bad_snapshot_bands_are_fatal);
 	return check_done();
