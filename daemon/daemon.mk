@@ -55,6 +55,9 @@ $(B)/tests/integration/%: $(B)/tests/integration/%.o $(INTEG_DEPS)
 	@mkdir -p $(dir $@)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
 
+# The one that drives the daemon through the client library links it too.
+$(B)/tests/integration/test_daemon_librasterd: $(B)/librasterd.a
+
 check: $(INTEG_BIN) $(B)/rasterd
 
 # make demo: build, run the daemon on a memory framebuffer in a temporary
