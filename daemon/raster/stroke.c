@@ -6,11 +6,14 @@
  * the start cap (a closed polyline: the left loop and the reversed right
  * loop). Outer joins are miters (bevels past the miter limit), bevels or
  * arcs; an inner join is the crossing of the two offset lines, so the
- * contour is the outline itself with winding number 1 and exact-area
- * coverage is exact. Only when that crossing lies beyond what is left of
- * either segment (very sharp turns, short segments) the inner side runs
- * through the vertex instead, leaving a region of winding 2 where a fill
- * that sums areas overestimates the pixels along the stroke's edge.
+ * contour is the outline itself with winding number 1. When that crossing
+ * lies beyond what is left of either segment (very sharp turns) the inner
+ * side runs through the vertex instead, and where the stroke overlaps
+ * itself the winding number is 2: still inside under nonzero, and the
+ * exact fill resolves the pixels where such regions meet. A run with a
+ * segment shorter than the width could wind a loop backwards; it is drawn
+ * as a union of positively wound pieces instead (rectangles, join wedges,
+ * half discs).
  *
  * Far-away geometry: everything drawn for a vertex or segment lies within
  * reach = w/2 max(miter limit, sqrt 2) of it, so segments are first cut to
@@ -300,13 +303,117 @@ static void orient(struct outline *o, uint32_t first, uint32_t first_pt)
 	}
 }
 
+/* Close the contour just built as one piece of a union, wound positively. */
+static void piece_end(struct outline *o)
+{
+	uint32_t first_pt = o->start;
+
+	contour_end(o);
+	orient(o, o->ncont - 1, first_pt);
+}
+
+/* The rectangle of a -> b, lengthened by hw at the ends that get square caps. */
+static void piece_segment(struct outline *o, const struct pen *pen, struct raster_point a,
+			  struct raster_point b, struct raster_point d, bool sq_a, bool sq_b)
+{
+	struct raster_point n = left(d);
+
+	a = along(a, d, sq_a ? -pen->hw : 0);
+	b = along(b, d, sq_b ? pen->hw : 0);
+	put(o, along(a, n, pen->hw));
+	put(o, along(b, n, pen->hw));
+	put(o, along(b, n, -pen->hw));
+	put(o, along(a, n, -pen->hw));
+	piece_end(o);
+}
+
+/* The join at p as a piece: the wedge between the segments' outer corners. */
+static void piece_join(struct outline *o, const struct pen *pen, struct raster_point p,
+		       struct raster_point din, struct raster_point dout)
+{
+	double cross = din.x * dout.y - din.y * dout.x, dot = din.x * dout.x + din.y * dout.y;
+
+	if (cross == 0 && dot > 0)
+		return;
+	if (cross > 0) {	/* the outer side is the left one of the way back */
+		struct raster_point t = din;
+
+		din = neg(dout);
+		dout = neg(t);
+		cross = -cross;
+	}
+	put(o, p);
+	put(o, along(p, left(din), pen->hw));
+	outer_join(o, pen, p, left(din), left(dout), cross, dot);
+	put(o, along(p, left(dout), pen->hw));
+	piece_end(o);
+}
+
+static void piece_cap(struct outline *o, const struct pen *pen, struct raster_point p,
+		      struct raster_point d)
+{
+	put(o, along(p, left(d), pen->hw));
+	cap(o, pen, RASTER_CAP_ROUND, p, d);
+	put(o, along(p, left(d), -pen->hw));
+	piece_end(o);
+}
+
+/*
+ * The run as a union of pieces, each wound positively: a rectangle per
+ * segment, a wedge per join, a half disc per round cap. The fill's nonzero
+ * rule makes their union exact whatever the run's shape.
+ */
+static void run_pieces(struct outline *o, const struct pen *pen, const struct run *r)
+{
+	const struct node *v = r->v;
+	uint32_t m = r->n, nseg = r->closed ? m : m - 1;
+	bool square = r->cap == RASTER_CAP_SQUARE, round = r->cap == RASTER_CAP_ROUND;
+
+	for (uint32_t j = 0; j < nseg; j++) {
+		uint32_t k = j + 1 == m ? 0 : j + 1;
+
+		piece_segment(o, pen, v[j].p, v[k].p, v[j].d, square && r->cap_a && j == 0,
+			      square && r->cap_b && j + 1 == nseg && !r->closed);
+	}
+	for (uint32_t j = r->closed ? 0 : 1; j < nseg; j++)
+		piece_join(o, pen, v[j].p, v[j ? j - 1 : m - 1].d, v[j].d);
+	if (round && r->cap_a)
+		piece_cap(o, pen, v[0].p, neg(v[0].d));
+	if (round && r->cap_b)
+		piece_cap(o, pen, v[m - 1].p, v[m - 2].d);
+}
+
+/*
+ * Whether the run's outline keeps winding numbers positive: every segment
+ * at least as long as the stroke is wide, so that no end edge or outer
+ * corner reaches behind a neighbouring segment's end (which would wind a
+ * loop the other way and cut a hole).
+ */
+static bool run_long(const struct pen *pen, const struct run *r)
+{
+	uint32_t nseg = r->closed ? r->n : r->n - 1;
+
+	for (uint32_t j = 0; j < nseg; j++) {
+		if (r->v[j].len < 2 * pen->hw)
+			return false;
+	}
+	return true;
+}
+
+/* The run's outline as one contour (two when closed), or as pieces when its segments are short. */
 static void emit_run(struct outline *o, const struct pen *pen, const struct run *r)
 {
 	uint32_t first = o->ncont, first_pt = o->npts;
 
+	if (!r->closed && r->n < 2)
+		return;
+	if (!run_long(pen, r)) {
+		run_pieces(o, pen, r);
+		return;
+	}
 	if (r->closed)
 		closed_run(o, pen, r);
-	else if (r->n >= 2)
+	else
 		open_run(o, pen, r);
 	orient(o, first, first_pt);
 }

@@ -321,7 +321,7 @@ static void test_far_endpoints(void)
  * cap), each wound counterclockwise, sampled by the oracle under nonzero.
  */
 struct pieces {
-	struct oracle_pt pts[8192];
+	struct oracle_pt pts[16384];
 	uint32_t counts[256], npts, n;
 };
 
@@ -338,13 +338,16 @@ static void piece_add(struct pieces *ps, const struct oracle_pt *p, uint32_t n)
 	ps->npts += n;
 }
 
-static void piece_disc(struct pieces *ps, struct raster_point c, double r)
-{
-	struct oracle_pt p[512];
 
-	for (int i = 0; i < 512; i++)
-		p[i] = (struct oracle_pt){ c.x + r * cos(2 * M_PI * i / 512), c.y + r * sin(2 * M_PI * i / 512) };
-	piece_add(ps, p, 512);
+/* The half disc at the end p of the segment from q, on the far side of p. */
+static void piece_half_disc(struct pieces *ps, struct raster_point p, struct raster_point q, double r)
+{
+	struct oracle_pt pts[257];
+	double a = atan2(q.y - p.y, q.x - p.x) + M_PI / 2;
+
+	for (int i = 0; i <= 256; i++)
+		pts[i] = (struct oracle_pt){ p.x + r * cos(a + M_PI * i / 256), p.y + r * sin(a + M_PI * i / 256) };
+	piece_add(ps, pts, 257);
 }
 
 static void piece_join(struct pieces *ps, struct raster_point p, struct raster_point a,
@@ -359,8 +362,15 @@ static void piece_join(struct pieces *ps, struct raster_point p, struct raster_p
 	struct oracle_pt tip = { e0.x + ux * t / den, e0.y + uy * t / den };
 	double ratio = 1 / sqrt((1 + dot) / 2);
 
-	if (st->join == RASTER_JOIN_ROUND) {
-		piece_disc(ps, p, h);
+	if (st->join == RASTER_JOIN_ROUND) {	/* the sector between the outer corners */
+		double a0 = atan2(e0.y - p.y, e0.x - p.x), a1 = atan2(e1.y - p.y, e1.x - p.x);
+		double sweep = remainder(a1 - a0, 2 * M_PI);
+		struct oracle_pt q[258] = { { p.x, p.y } };
+
+		for (int i = 0; i <= 256; i++)
+			q[i + 1] = (struct oracle_pt){ p.x + h * cos(a0 + sweep * i / 256),
+						       p.y + h * sin(a0 + sweep * i / 256) };
+		piece_add(ps, q, 258);
 	} else if (st->join == RASTER_JOIN_MITER && ratio <= st->miter_limit) {
 		struct oracle_pt q[4] = { { p.x, p.y }, e0, tip, e1 };
 
@@ -394,8 +404,8 @@ static void pieces_of(struct pieces *ps, const struct raster_point *v, int n,
 			piece_join(ps, v[k], v[k - 1], v[k + 1], h, st);
 	}
 	if (st->cap == RASTER_CAP_ROUND) {
-		piece_disc(ps, v[0], h);
-		piece_disc(ps, v[n - 1], h);
+		piece_half_disc(ps, v[0], v[1], h);
+		piece_half_disc(ps, v[n - 1], v[n - 2], h);
 	}
 }
 
@@ -441,6 +451,23 @@ static bool self_near(const struct raster_point *v, int n, double gap)
 	return false;
 }
 
+/* The same for a closed polyline: a rectangle per side, a join at every vertex. */
+static void pieces_closed(struct pieces *ps, const struct raster_point *v, int n,
+			  const struct raster_style *st)
+{
+	double h = st->line_width / 2;
+
+	ps->n = ps->npts = 0;
+	for (int k = 0; k < n; k++) {
+		struct raster_point a = v[k], b = v[(k + 1) % n], c = v[(k + 2) % n];
+		struct oracle_pt q[4];
+
+		quad_of(a.x, a.y, b.x, b.y, h, q);
+		piece_add(ps, q, 4);
+		piece_join(ps, b, a, c, h, st);
+	}
+}
+
 /*
  * Random polylines with turns of up to 120 degrees that do not come back
  * onto themselves, against the union of their pieces.
@@ -482,9 +509,9 @@ static void test_polylines_vs_pieces(void)
 
 /*
  * Pixels of the clip where the clipped and the unclipped stroke differ by
- * more than 1/255: with exact coverage none; aliased, only centres that the
- * oracle calls ambiguous (within 1/256 px of an edge of the stroke's
- * pieces), since clamping into another box rounds the cut edges anew.
+ * more than 2/255: with exact coverage none (the fill clamps edges into the
+ * clip and rounds the cut points to 1/256 px anew); aliased, only centres
+ * the oracle calls ambiguous (within 1/256 px of an edge of the pieces).
  */
 static int clip_differences(const uint32_t *full, struct raster_rect r, bool aliased,
 			    const struct pieces *ps, struct oracle_mask *m)
@@ -497,7 +524,7 @@ static int clip_differences(const uint32_t *full, struct raster_rect r, bool ali
 		for (int x = r.x0; x < r.x1; x++) {
 			int a = (int)(cv.px[y * SIDE + x] >> 24), b = (int)(full[y * SIDE + x] >> 24);
 
-			bad += abs(a - b) > 1 && !(aliased && m->v[y * SIDE + x] == ORACLE_AMBIGUOUS);
+			bad += abs(a - b) > 2 && !(aliased && m->v[y * SIDE + x] == ORACLE_AMBIGUOUS);
 		}
 	}
 	return bad;
@@ -538,6 +565,47 @@ static void test_clipped_equals_unclipped(void)
 	oracle_mask_destroy(m);
 	CHECK(outside == 0, "%d pixels drawn outside the clip", outside);
 	CHECK(bad == 0, "%d pixels of clipped strokes differ from the unclipped ones", bad);
+}
+
+/*
+ * Short segments, turns up to 180 degrees, self-overlaps, open and closed: against the
+ * oracle's union of pieces too, drawn with 16 x 16 supersampling so that
+ * overlaps inside a pixel cost the fill nothing and what is measured is the
+ * stroker's outline (a hole or a spur would show as a whole pixel wrong).
+ */
+static void test_degenerate_polylines_vs_pieces(void)
+{
+	static struct pieces ps;
+	struct oracle_image *img = oracle_image_create(SIDE, SIDE);
+	double worst = 0;
+
+	for (int n = 0; n < 300; n++) {
+		struct raster_style st = pen(rnd(2, 14), (enum raster_cap)(n % 3), (enum raster_join)(n / 3 % 3));
+		struct raster_point v[5] = { { rnd(20, SIDE - 20), rnd(20, SIDE - 20) } };
+		double ang = rnd(0, 2 * M_PI);
+		struct oracle_error err = { 0 };
+
+		st.aa = RASTER_AA_GRID16;
+		st.miter_limit = rnd(1, 6);
+		for (int i = 1; i < 5; i++) {
+			double len = rnd(0.5, 40);
+
+			ang += rnd(-M_PI, M_PI);
+			v[i] = (struct raster_point){ v[i - 1].x + len * cos(ang), v[i - 1].y + len * sin(ang) };
+		}
+		clear();
+		poly(v, 5, n % 4 == 0, &st);
+		if (n % 4 == 0)
+			pieces_closed(&ps, v, 5, &st);
+		else
+			pieces_of(&ps, v, 5, &st);
+		oracle_sample(img, ps.pts, ps.counts, ps.n, ORACLE_NONZERO, ORACLE_SAMPLES);
+		oracle_compare(cv.px, SIDE, img, 0xffffffff, 0, &err);
+		worst = fmax(worst, err.max);
+	}
+	oracle_image_destroy(img);
+	/* 256 samples a pixel: an edge crossing it is off by up to ~1/16 */
+	CHECK(worst <= 24, "max pixel error %.2f/255 against the union of pieces", worst);
 }
 
 static void test_invalid(void)
@@ -591,6 +659,7 @@ int main(void)
 	RUN(test_closed);
 	RUN(test_far_endpoints);
 	RUN(test_polylines_vs_pieces);
+	RUN(test_degenerate_polylines_vs_pieces);
 	RUN(test_clipped_equals_unclipped);
 	RUN(test_invalid);
 	RUN(test_aliased_polyline);
