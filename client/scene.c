@@ -359,30 +359,39 @@ int scene_parse_words(const char *const *words, size_t n, struct scene_cmd *cmd,
 	return ret;
 }
 
+struct words {
+	const char **v;
+	size_t n, cap;
+};
+
+static int push_word(struct words *w, const char *word)
+{
+	const char **v;
+
+	if (w->n == w->cap) {
+		w->cap = w->cap ? w->cap * 2 : 16;
+		v = realloc(w->v, w->cap * sizeof(*v));
+		if (!v)
+			return -ENOMEM;
+		w->v = v;
+	}
+	w->v[w->n++] = word;
+	return 0;
+}
+
 /* Split line into words in place; '|' is a word of its own. */
-static int split_words(char *line, const char ***words, size_t *n)
+static int split_words(char *line, struct words *w)
 {
 	static const char *const bar = "|";
-	const char **w = NULL, **nw;
-	size_t cap = 0;
 	char *s = line;
 
-	*n = 0;
 	while (*s) {
 		if (isspace((unsigned char)*s)) {
 			*s++ = '\0';
 			continue;
 		}
-		if (*n == cap) {
-			cap = cap ? cap * 2 : 16;
-			nw = realloc(w, cap * sizeof(*w));
-			if (!nw) {
-				free(w);
-				return -ENOMEM;
-			}
-			w = nw;
-		}
-		w[(*n)++] = *s == '|' ? bar : s;
+		if (push_word(w, *s == '|' ? bar : s) < 0)
+			return -ENOMEM;
 		if (*s == '|') {
 			*s++ = '\0';
 			continue;
@@ -390,27 +399,22 @@ static int split_words(char *line, const char ***words, size_t *n)
 		while (*s && !isspace((unsigned char)*s) && *s != '|')
 			s++;
 	}
-	*words = w;
 	return 0;
 }
 
 int scene_parse_line(char *line, struct scene_cmd *cmd, char why[SCENE_WHY_MAX])
 {
-	const char **words;
+	struct words w = { 0 };
 	char *hash = strchr(line, '#');
-	size_t n;
 	int ret;
 
 	if (hash)
 		*hash = '\0';
-	ret = split_words(line, &words, &n);
+	ret = split_words(line, &w);
+	if (ret == 0 && w.n)
+		ret = scene_parse_words(w.v, w.n, cmd, why);
+	free(w.v);
 	if (ret < 0)
 		return ret;
-	if (n == 0) {
-		free(words);
-		return 0;
-	}
-	ret = scene_parse_words(words, n, cmd, why);
-	free(words);
-	return ret < 0 ? ret : 1;
+	return w.n ? 1 : 0;
 }
