@@ -12,6 +12,15 @@ CPPFLAGS += -D_GNU_SOURCE -MMD -MP -Iproto -Idaemon/raster -Iclient
 ALL_CFLAGS = $(WARN) $(CFLAGS)
 PKG_CONFIG ?= pkg-config
 
+# Anything but clean first makes sure the build's Debian packages are there
+# (installing them as root, else naming them), so that a fresh machine needs
+# only make. Targets that need more (bench, vm, fuzz) ask for their group.
+ifneq ($(filter-out clean deps-%,$(or $(MAKECMDGOALS),all)),)
+ifneq ($(shell .ci/deps build >&2; echo $$?),0)
+$(error missing build packages, see above)
+endif
+endif
+
 # Optional libraries: HAVE_<NAME> is 1 when pkg-config finds them.
 have = $(shell $(PKG_CONFIG) --exists $(1) 2>/dev/null && echo 1)
 
