@@ -30,7 +30,7 @@ void compositor_damage(struct compositor *c, const struct damage *d);
 /*
  * Recompose the damaged area from the published state of layers (any order,
  * invisible ones included; the array is reordered). The damage stays set
- * for the backend; compositor_damage_done() clears it once shown.
+ * for the backend; compositor_damage_done() clears it once the backend took it.
  */
 void compositor_compose(struct compositor *c, const struct layer **layers, size_t n);
 void compositor_damage_done(struct compositor *c);

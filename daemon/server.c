@@ -31,7 +31,6 @@ static void on_presented(void *data, uint64_t output_frame, uint64_t time_ns)
 	struct server *s = data;
 
 	s->flip_pending = false;
-	compositor_damage_done(&s->comp);
 	for (uint32_t i = 0; i < s->nconns; i++) {
 		struct conn *c = s->conns[i];
 		struct proto_presented p = { c->inflight_frame, 0, output_frame, time_ns };
@@ -257,6 +256,8 @@ static bool present_frame(struct server *s)
 		mark_frames(s, false);
 		return false;
 	}
+	/* The backend has taken this damage; what arrives during the flip is the next frame's. */
+	compositor_damage_done(&s->comp);
 	if (ret < 0) {
 		/* The display failed this frame; do not hold the clients back for it. */
 		log_error("presenting a frame failed: %s", strerror(-ret));
