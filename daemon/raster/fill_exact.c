@@ -49,6 +49,8 @@ struct cedge {
 	uint32_t id;		/* index + 1 */
 	uint32_t wrap;		/* for a contour's first or last edge the other one's id */
 	int32_t x;		/* x where the current row's piece starts */
+	int32_t piece_row;	/* row of the piece last stored for it, and its index */
+	uint32_t piece;
 	int32_t q, rem, lift, mod;	/* |x - x0| at the next row boundary, and its step */
 };
 
@@ -160,6 +162,8 @@ static void edge_row(struct row *g, struct cedge *e, int32_t top)
 	int32_t xb = ye == e->y1 ? e->x1 : e->x0 + (e->x1 > e->x0 ? e->q : -e->q);
 
 	add_piece(g, e, e->x, xb, ye - ys);
+	e->piece_row = top;
+	e->piece = g->npieces;
 	g->pieces[g->npieces++] = (struct row_piece){ e->x, ys - top, xb, ye - top, e->dir };
 	e->x = xb;
 	e->q += e->lift;
@@ -167,6 +171,51 @@ static void edge_row(struct row *g, struct cedge *e, int32_t top)
 	if (e->rem >= dy) {
 		e->rem -= dy;
 		e->q++;
+	}
+}
+
+/* Tags the touched cells c0 .. c1 complex unless edge a or b reached them first. */
+static void tag_wedge(struct row *g, int32_t c0, int32_t c1, uint32_t a, uint32_t b)
+{
+	for (int32_t c = c0; c <= c1; c++) {
+		uint32_t first = g->cells[c].tag & ~TAG_COMPLEX;
+
+		if ((g->bits[c >> 6] >> (c & 63) & 1) && first != a && first != b)
+			g->cells[c].tag |= TAG_COMPLEX;
+	}
+}
+
+/*
+ * Below a top vertex (or above a bottom one) inside the row, the winding
+ * number left of the pixels between its two edges changes within the row,
+ * so another edge there can make three values meet in one pixel: such
+ * cells are computed exactly too. Each vertex is found from its first edge
+ * and the next one in the contour, so this is linear in the row's edges.
+ */
+static void tag_vertices(struct row *g, const struct cedge *e, const uint32_t *act,
+			 uint32_t n, int32_t top)
+{
+	const struct row_piece *pc = g->pieces;
+
+	for (uint32_t i = 0; i < n; i++) {
+		const struct cedge *a = &e[act[i]];
+		const struct cedge *b = &e[a->wrap && a->wrap < a->id ? a->wrap - 1 : a->id];
+
+		if (a->y0 == a->y1 || b->y0 == b->y1 || b->piece_row != top)
+			continue;
+
+		const struct row_piece *p = &pc[a->piece], *q = &pc[b->piece];
+		bool vtop = p->y0 > 0 && q->y0 == p->y0 && q->x0 == p->x0;
+		bool vbot = p->y1 < FIX_ONE && q->y1 == p->y1 && q->x1 == p->x1;
+
+		if (!vtop && !vbot)
+			continue;
+
+		int32_t lo = p->x0 < p->x1 ? p->x0 : p->x1, hi = p->x0 < p->x1 ? p->x1 : p->x0;
+
+		lo = q->x0 < lo ? q->x0 : q->x1 < lo ? q->x1 : lo;
+		hi = q->x0 > hi ? q->x0 : q->x1 > hi ? q->x1 : hi;
+		tag_wedge(g, lo >> FIX_SHIFT, hi >> FIX_SHIFT, a->id, b->id);
 	}
 }
 
@@ -237,7 +286,7 @@ static uint32_t build_edges(const struct rings *rg, struct cedge *e, int32_t x0,
 			int32_t row = a.y >> FIX_SHIFT < row1 ? a.y >> FIX_SHIFT : row1 - 1;
 
 			e[n] = (struct cedge){ .row = row, .x0 = a.x - ox, .y0 = a.y, .x1 = b.x - ox,
-					       .y1 = b.y, .dir = dir, .id = n + 1 };
+					       .y1 = b.y, .dir = dir, .id = n + 1, .piece_row = -1 };
 			edge_start(&e[n++]);
 		}
 		e[first - 1].wrap = n;
@@ -271,6 +320,7 @@ static uint32_t rows_pass(struct row *g, const struct paint *p, struct cedge *e,
 	g->npieces = 0;
 	for (uint32_t i = 0; i < n; i++)
 		edge_row(g, &e[act[i]], top);
+	tag_vertices(g, e, act, n, top);
 	prefetch_row(g, p, y + PREFETCH_ROWS);
 	sweep_row(g, p, y);
 	for (uint32_t i = 0; i < n; i++)
