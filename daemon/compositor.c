@@ -16,7 +16,7 @@ int compositor_init(struct compositor *c, uint32_t width, uint32_t height)
 	c->width = width;
 	c->height = height;
 	damage_clear(&c->damage);
-	damage_add(&c->damage, (struct raster_rect){ 0, 0, (int32_t)width, (int32_t)height });
+	damage_add(&c->damage, (struct raster_rect){0, 0, (int32_t)width, (int32_t)height});
 	return 0;
 }
 
@@ -29,8 +29,10 @@ void compositor_finish(struct compositor *c)
 static struct raster_rect intersect(struct raster_rect a, struct raster_rect b)
 {
 	return (struct raster_rect){
-		a.x0 > b.x0 ? a.x0 : b.x0, a.y0 > b.y0 ? a.y0 : b.y0,
-		a.x1 < b.x1 ? a.x1 : b.x1, a.y1 < b.y1 ? a.y1 : b.y1,
+		a.x0 > b.x0 ? a.x0 : b.x0,
+		a.y0 > b.y0 ? a.y0 : b.y0,
+		a.x1 < b.x1 ? a.x1 : b.x1,
+		a.y1 < b.y1 ? a.y1 : b.y1,
 	};
 }
 
@@ -41,13 +43,13 @@ static bool rect_empty(struct raster_rect r)
 
 static bool rect_contains(struct raster_rect outer, struct raster_rect inner)
 {
-	return outer.x0 <= inner.x0 && outer.y0 <= inner.y0 &&
-	       outer.x1 >= inner.x1 && outer.y1 >= inner.y1;
+	return outer.x0 <= inner.x0 && outer.y0 <= inner.y0 && outer.x1 >= inner.x1 &&
+	       outer.y1 >= inner.y1;
 }
 
 void compositor_damage(struct compositor *c, const struct damage *d)
 {
-	struct raster_rect frame = { 0, 0, (int32_t)c->width, (int32_t)c->height };
+	struct raster_rect frame = {0, 0, (int32_t)c->width, (int32_t)c->height};
 
 	for (size_t i = 0; i < d->n; i++)
 		damage_add(&c->damage, intersect(d->r[i], frame));
@@ -125,7 +127,7 @@ static void fill(struct compositor *c, struct raster_rect r, uint32_t xrgb)
 /* Index of the topmost visible layer that covers r opaquely, or n when none. */
 static size_t opaque_base(const struct layer **l, size_t n, struct raster_rect r)
 {
-	for (size_t i = n; i-- > 0; ) {
+	for (size_t i = n; i-- > 0;) {
 		if (l[i]->cur.visible && l[i]->shown_opaque &&
 		    rect_contains(layer_output_rect(l[i]), r))
 			return i;

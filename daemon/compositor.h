@@ -15,9 +15,9 @@
 #include "layer.h"
 
 struct compositor {
-	uint32_t *shadow;	/* opaque 0x00RRGGBB, stride == width */
+	uint32_t *shadow; /* opaque 0x00RRGGBB, stride == width */
 	uint32_t width, height;
-	struct damage damage;	/* output area to recompose, inside the frame */
+	struct damage damage; /* output area to recompose, inside the frame */
 };
 
 /* A black frame, all damaged: 0 or -ENOMEM. */

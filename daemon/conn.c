@@ -80,8 +80,8 @@ void conn_flush(struct conn *c)
 	size_t done = 0;
 
 	while (done < c->out_len && !c->dead) {
-		ssize_t n = send(c->fd, c->out + done, c->out_len - done,
-				 MSG_DONTWAIT | MSG_NOSIGNAL);
+		ssize_t n =
+			send(c->fd, c->out + done, c->out_len - done, MSG_DONTWAIT | MSG_NOSIGNAL);
 		if (n < 0 && (errno == EAGAIN || errno == EINTR))
 			break;
 		if (n < 0)
@@ -90,7 +90,7 @@ void conn_flush(struct conn *c)
 			done += (size_t)n;
 	}
 	if (!done)
-		return;	/* also before the first event, when out is still NULL */
+		return; /* also before the first event, when out is still NULL */
 	memmove(c->out, c->out + done, c->out_len - done);
 	c->out_len -= done;
 }
@@ -114,8 +114,8 @@ static int reserve_out(struct conn *c, size_t need)
 	return 0;
 }
 
-void conn_send(struct conn *c, uint16_t opcode, uint16_t flags,
-	       const void *payload, size_t len, const void *tail, size_t tail_len)
+void conn_send(struct conn *c, uint16_t opcode, uint16_t flags, const void *payload, size_t len,
+	       const void *tail, size_t tail_len)
 {
 	size_t need = sizeof(struct proto_header) + len + ((tail_len + 3) & ~(size_t)3);
 
@@ -126,8 +126,8 @@ void conn_send(struct conn *c, uint16_t opcode, uint16_t flags,
 		c->dead = true;
 		return;
 	}
-	c->out_len += proto_encode(c->out + c->out_len, c->out_cap - c->out_len,
-				   opcode, flags, payload, len, tail, tail_len);
+	c->out_len += proto_encode(c->out + c->out_len, c->out_cap - c->out_len, opcode, flags,
+				   payload, len, tail, tail_len);
 }
 
 void conn_send_error(struct conn *c, uint32_t request, uint32_t code, const char *text)
@@ -137,9 +137,9 @@ void conn_send_error(struct conn *c, uint32_t request, uint32_t code, const char
 
 	if (len > PROTO_MAX_ERROR_TEXT)
 		len = PROTO_MAX_ERROR_TEXT;
-	e = (struct proto_error_event){ request, code, (uint32_t)len };
-	log_debug("client pid %d: request %u: %s: %s", (int)c->pid, request,
-		  proto_error_name(code), text);
+	e = (struct proto_error_event){request, code, (uint32_t)len};
+	log_debug("client pid %d: request %u: %s: %s", (int)c->pid, request, proto_error_name(code),
+		  text);
 	conn_send(c, PROTO_ERROR, 0, &e, sizeof(e), text, len);
 }
 

@@ -26,11 +26,11 @@
 #include "proto.h"
 #include "raster.h"
 
-#define CONN_IN_SIZE	PROTO_MAX_MESSAGE
-#define CONN_OUT_MAX	(256u << 10)
-#define CONN_MAX_MEMORY	(64u << 20)
+#define CONN_IN_SIZE PROTO_MAX_MESSAGE
+#define CONN_OUT_MAX (256u << 10)
+#define CONN_MAX_MEMORY (64u << 20)
 /* Requests carried out per connection and loop turn, for fairness. */
-#define CONN_BATCH	256
+#define CONN_BATCH 256
 
 struct server;
 
@@ -39,31 +39,31 @@ struct conn {
 	int fd;
 	pid_t pid;
 	uid_t uid;
-	uint32_t events;		/* epoll interest now */
-	bool dead;			/* destroyed at the end of the loop turn */
+	uint32_t events; /* epoll interest now */
+	bool dead;	 /* destroyed at the end of the loop turn */
 
-	uint8_t *in;			/* CONN_IN_SIZE bytes, 4-byte aligned */
+	uint8_t *in; /* CONN_IN_SIZE bytes, 4-byte aligned */
 	size_t in_len;
 	uint8_t *out;
 	size_t out_len, out_cap;
 
-	uint32_t requests;		/* requests framed so far */
+	uint32_t requests; /* requests framed so far */
 	bool hello_done;
 	struct raster_style style;
-	struct layer layer;		/* valid once hello_done */
+	struct layer layer; /* valid once hello_done */
 
-	uint32_t frames;		/* PRESENTs carried out */
-	uint32_t queued_frame;		/* published, not yet composed (0: none) */
-	uint32_t inflight_frame;	/* composed, not yet on screen (0: none) */
+	uint32_t frames;	 /* PRESENTs carried out */
+	uint32_t queued_frame;	 /* published, not yet composed (0: none) */
+	uint32_t inflight_frame; /* composed, not yet on screen (0: none) */
 
-	uint32_t *snap;			/* snapshot copy being sent, or NULL */
+	uint32_t *snap; /* snapshot copy being sent, or NULL */
 	struct raster_rect snap_rect;
-	int32_t snap_row;		/* next row of snap_rect to send */
+	int32_t snap_row; /* next row of snap_rect to send */
 };
 
 /* Take over a connected socket fd: NULL (fd closed) on failure. */
 struct conn *conn_create(struct server *srv, int fd);
-void conn_destroy(struct conn *c);	/* NULL-safe */
+void conn_destroy(struct conn *c); /* NULL-safe */
 
 /* The socket is readable / writable: read or send what can be done now. */
 void conn_read(struct conn *c);
@@ -73,8 +73,8 @@ void conn_flush(struct conn *c);
 bool conn_process(struct conn *c);
 
 /* Queue an event; over CONN_OUT_MAX marks the connection dead. */
-void conn_send(struct conn *c, uint16_t opcode, uint16_t flags,
-	       const void *payload, size_t len, const void *tail, size_t tail_len);
+void conn_send(struct conn *c, uint16_t opcode, uint16_t flags, const void *payload, size_t len,
+	       const void *tail, size_t tail_len);
 void conn_send_error(struct conn *c, uint32_t request, uint32_t code, const char *text);
 
 /* The epoll interest the connection needs now (EPOLLIN, EPOLLOUT). */

@@ -11,10 +11,10 @@
 #include "proto.h"
 
 static const uint8_t bayer4[4][4] = {
-	{ 0, 8, 2, 10 },
-	{ 12, 4, 14, 6 },
-	{ 3, 11, 1, 9 },
-	{ 15, 7, 13, 5 },
+	{0, 8, 2, 10},
+	{12, 4, 14, 6},
+	{3, 11, 1, 9},
+	{15, 7, 13, 5},
 };
 
 /* An 8-bit channel v to max (31 or 63); b is the Bayer cell or -1 for rounding. */
@@ -31,8 +31,8 @@ static uint16_t pack565(uint32_t hi, uint32_t mid, uint32_t lo, int b)
 			  quantize(lo, 31, b));
 }
 
-static void row_565(uint16_t *dst, const uint32_t *src, int32_t x0, int32_t x1,
-		    int32_t y, bool dither, bool bgr)
+static void row_565(uint16_t *dst, const uint32_t *src, int32_t x0, int32_t x1, int32_t y,
+		    bool dither, bool bgr)
 {
 	for (int32_t x = x0; x < x1; x++) {
 		uint32_t p = src[x];
@@ -70,9 +70,8 @@ static void row_32(uint32_t *dst, const uint32_t *src, int32_t x0, int32_t x1, u
 	}
 }
 
-void convert_rect(uint32_t format, void *dst, size_t dst_stride,
-		  const uint32_t *src, int32_t src_stride,
-		  struct raster_rect r, bool dither)
+void convert_rect(uint32_t format, void *dst, size_t dst_stride, const uint32_t *src,
+		  int32_t src_stride, struct raster_rect r, bool dither)
 {
 	for (int32_t y = r.y0; y < r.y1; y++) {
 		const uint32_t *s = src + (size_t)y * (size_t)src_stride;

@@ -21,8 +21,10 @@ static bool rect_overlap(struct raster_rect a, struct raster_rect b)
 static struct raster_rect rect_union(struct raster_rect a, struct raster_rect b)
 {
 	struct raster_rect u = {
-		a.x0 < b.x0 ? a.x0 : b.x0, a.y0 < b.y0 ? a.y0 : b.y0,
-		a.x1 > b.x1 ? a.x1 : b.x1, a.y1 > b.y1 ? a.y1 : b.y1,
+		a.x0 < b.x0 ? a.x0 : b.x0,
+		a.y0 < b.y0 ? a.y0 : b.y0,
+		a.x1 > b.x1 ? a.x1 : b.x1,
+		a.y1 > b.y1 ? a.y1 : b.y1,
 	};
 	return u;
 }
@@ -110,9 +112,10 @@ void damage_ages_invalidate(struct damage_ages *a)
 	}
 }
 
-void damage_ages_take(struct damage_ages *a, unsigned i, const struct damage *now, struct damage *out)
+void damage_ages_take(struct damage_ages *a, unsigned i, const struct damage *now,
+		      struct damage *out)
 {
-	struct raster_rect all = { 0, 0, (int32_t)a->width, (int32_t)a->height };
+	struct raster_rect all = {0, 0, (int32_t)a->width, (int32_t)a->height};
 
 	damage_clear(out);
 	if (i >= a->nbuf)

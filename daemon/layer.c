@@ -13,7 +13,7 @@ uint64_t layer_bytes(uint32_t w, uint32_t h)
 
 static struct raster_rect full_rect(const struct raster_surface *s)
 {
-	return (struct raster_rect){ 0, 0, s->width, s->height };
+	return (struct raster_rect){0, 0, s->width, s->height};
 }
 
 static int surface_alloc(struct raster_surface *s, uint32_t w, uint32_t h)
@@ -36,27 +36,25 @@ static void copy_rect(struct raster_surface *dst, const struct raster_surface *s
 {
 	for (int32_t y = r.y0; y < r.y1; y++) {
 		memcpy(dst->pixels + (size_t)y * dst->stride + r.x0,
-		       src->pixels + (size_t)y * src->stride + r.x0,
-		       (size_t)(r.x1 - r.x0) * 4);
+		       src->pixels + (size_t)y * src->stride + r.x0, (size_t)(r.x1 - r.x0) * 4);
 	}
 }
 
 static struct raster_rect geom_rect(const struct layer_geom *g)
 {
-	return (struct raster_rect){ g->x, g->y, g->x + (int32_t)g->w, g->y + (int32_t)g->h };
+	return (struct raster_rect){g->x, g->y, g->x + (int32_t)g->w, g->y + (int32_t)g->h};
 }
 
 static bool geom_equal(const struct layer_geom *a, const struct layer_geom *b)
 {
-	return a->x == b->x && a->y == b->y && a->w == b->w && a->h == b->h &&
-	       a->z == b->z && a->visible == b->visible;
+	return a->x == b->x && a->y == b->y && a->w == b->w && a->h == b->h && a->z == b->z &&
+	       a->visible == b->visible;
 }
 
 int layer_init(struct layer *l, const struct layer_geom *g, uint32_t seq)
 {
 	memset(l, 0, sizeof(*l));
-	if (surface_alloc(&l->draw, g->w, g->h) < 0 ||
-	    surface_alloc(&l->shown, g->w, g->h) < 0) {
+	if (surface_alloc(&l->draw, g->w, g->h) < 0 || surface_alloc(&l->shown, g->w, g->h) < 0) {
 		layer_finish(l);
 		return -ENOMEM;
 	}
@@ -118,8 +116,8 @@ static void output_damage(const struct layer *l, bool moved, struct damage *out)
 	for (size_t i = 0; i < l->pending.n; i++) {
 		struct raster_rect r = l->pending.r[i];
 
-		damage_add(out, (struct raster_rect){ r.x0 + now.x0, r.y0 + now.y0,
-						      r.x1 + now.x0, r.y1 + now.y0 });
+		damage_add(out, (struct raster_rect){r.x0 + now.x0, r.y0 + now.y0, r.x1 + now.x0,
+						     r.y1 + now.y0});
 	}
 }
 

@@ -25,16 +25,16 @@
 #define LAYER_MAX_OFFSET (1 << 24)
 
 struct layer_geom {
-	int32_t x, y;		/* top-left on the output, |x|, |y| <= LAYER_MAX_OFFSET */
+	int32_t x, y; /* top-left on the output, |x|, |y| <= LAYER_MAX_OFFSET */
 	uint32_t w, h;
-	int32_t z;		/* higher is nearer the viewer */
+	int32_t z; /* higher is nearer the viewer */
 	bool visible;
 };
 
 struct layer {
 	struct raster_surface draw, shown;
 	struct damage pending;		/* layer coordinates, drawn since PRESENT */
-	bool draw_opaque, shown_opaque;	/* every pixel has alpha 255 */
+	bool draw_opaque, shown_opaque; /* every pixel has alpha 255 */
 	struct layer_geom next, cur;	/* set by SET_LAYER / published */
 	uint32_t seq;			/* stacking among equal z: later on top */
 };

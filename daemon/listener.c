@@ -57,8 +57,8 @@ static int remove_stale(const char *path, const struct sockaddr_un *addr)
 	return ret;
 }
 
-static int bind_listen(int fd, const char *path, const struct sockaddr_un *addr,
-		       mode_t mode, gid_t group)
+static int bind_listen(int fd, const char *path, const struct sockaddr_un *addr, mode_t mode,
+		       gid_t group)
 {
 	if (bind(fd, (const struct sockaddr *)addr, sizeof(*addr)) < 0)
 		return -errno;
@@ -82,8 +82,9 @@ int listener_open(const char *path, mode_t mode, gid_t group)
 		ret = remove_stale(path, &addr);
 	}
 	if (ret < 0) {
-		log_error("socket %s: %s", path, ret == -EADDRINUSE ?
-			  "another daemon is listening there" : strerror(-ret));
+		log_error("socket %s: %s", path,
+			  ret == -EADDRINUSE ? "another daemon is listening there"
+					     : strerror(-ret));
 		return ret;
 	}
 	fd = socket(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);

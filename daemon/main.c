@@ -16,11 +16,11 @@
 #include "server.h"
 #include "systemd.h"
 
-#define RASTERD_VERSION		"0.1.0"
-#define DEFAULT_SOCKET		"/run/rasterd/rasterd.sock"
-#define DEFAULT_SOCKET_MODE	0660
-#define DEFAULT_MAX_CLIENTS	32u
-#define MAX_MAX_CLIENTS		1024u
+#define RASTERD_VERSION "0.1.0"
+#define DEFAULT_SOCKET "/run/rasterd/rasterd.sock"
+#define DEFAULT_SOCKET_MODE 0660
+#define DEFAULT_MAX_CLIENTS 32u
+#define MAX_MAX_CLIENTS 1024u
 
 struct options {
 	const char *backend;
@@ -29,17 +29,16 @@ struct options {
 	mode_t socket_mode;
 	gid_t socket_group;
 	uint32_t max_clients;
-	struct access_list access;	/* --allow-uid, --allow-gid */
-	const char *user;	/* --user: drop to it once the display is open */
-	char *backend_spec;	/* backend with mem_file appended, owned */
+	struct access_list access; /* --allow-uid, --allow-gid */
+	const char *user;	   /* --user: drop to it once the display is open */
+	char *backend_spec;	   /* backend with mem_file appended, owned */
 };
 
 static void usage(FILE *f)
 {
-	fprintf(f,
-		"Usage: rasterd [OPTION]...\n"
-		"Draw clients' lines and polygons on a display, antialiased and tear-free.\n\n"
-		"  -b, --backend SPEC       output backend (default mem), one of:\n");
+	fprintf(f, "Usage: rasterd [OPTION]...\n"
+		   "Draw clients' lines and polygons on a display, antialiased and tear-free.\n\n"
+		   "  -b, --backend SPEC       output backend (default mem), one of:\n");
 	for (size_t i = 0; backend_table[i]; i++)
 		fprintf(f, "                             %s\n", backend_table[i]->usage);
 	fprintf(f,
@@ -117,43 +116,67 @@ static int allow(int ret, const char *what, const char *arg)
 }
 
 enum {
-	OPT_SOCKET_MODE = 256, OPT_SOCKET_GROUP, OPT_MAX_CLIENTS, OPT_ALLOW_UID, OPT_ALLOW_GID,
+	OPT_SOCKET_MODE = 256,
+	OPT_SOCKET_GROUP,
+	OPT_MAX_CLIENTS,
+	OPT_ALLOW_UID,
+	OPT_ALLOW_GID,
 	OPT_USER,
 };
 
 static const struct option long_options[] = {
-	{ "backend", required_argument, NULL, 'b' },
-	{ "mem-file", required_argument, NULL, 'm' },
-	{ "socket", required_argument, NULL, 's' },
-	{ "socket-mode", required_argument, NULL, OPT_SOCKET_MODE },
-	{ "socket-group", required_argument, NULL, OPT_SOCKET_GROUP },
-	{ "max-clients", required_argument, NULL, OPT_MAX_CLIENTS },
-	{ "allow-uid", required_argument, NULL, OPT_ALLOW_UID },
-	{ "allow-gid", required_argument, NULL, OPT_ALLOW_GID },
-	{ "user", required_argument, NULL, OPT_USER },
-	{ "log-level", required_argument, NULL, 'l' },
-	{ "help", no_argument, NULL, 'h' },
-	{ "version", no_argument, NULL, 'V' },
-	{ NULL, 0, NULL, 0 },
+	{"backend", required_argument, NULL, 'b'},
+	{"mem-file", required_argument, NULL, 'm'},
+	{"socket", required_argument, NULL, 's'},
+	{"socket-mode", required_argument, NULL, OPT_SOCKET_MODE},
+	{"socket-group", required_argument, NULL, OPT_SOCKET_GROUP},
+	{"max-clients", required_argument, NULL, OPT_MAX_CLIENTS},
+	{"allow-uid", required_argument, NULL, OPT_ALLOW_UID},
+	{"allow-gid", required_argument, NULL, OPT_ALLOW_GID},
+	{"user", required_argument, NULL, OPT_USER},
+	{"log-level", required_argument, NULL, 'l'},
+	{"help", no_argument, NULL, 'h'},
+	{"version", no_argument, NULL, 'V'},
+	{NULL, 0, NULL, 0},
 };
 
 /* One option: 0, 1 to exit successfully (help, version), or -EINVAL. */
 static int parse_option(struct options *o, int opt, const char *arg)
 {
 	switch (opt) {
-	case 'b': o->backend = arg; return 0;
-	case 'm': o->mem_file = arg; return 0;
-	case 's': o->socket = arg; return 0;
-	case OPT_SOCKET_MODE: return parse_mode(arg, &o->socket_mode);
-	case OPT_SOCKET_GROUP: return parse_group(arg, &o->socket_group);
-	case OPT_MAX_CLIENTS: return parse_clients(arg, &o->max_clients);
-	case OPT_ALLOW_UID: return allow(access_allow_uid(&o->access, arg), "--allow-uid", arg);
-	case OPT_ALLOW_GID: return allow(access_allow_gid(&o->access, arg), "--allow-gid", arg);
-	case OPT_USER: o->user = arg; return 0;
-	case 'l': return parse_level(arg);
-	case 'h': usage(stdout); return 1;
-	case 'V': printf("rasterd %s (protocol %d)\n", RASTERD_VERSION, PROTO_VERSION); return 1;
-	default: fprintf(stderr, "rasterd: try --help\n"); return -EINVAL;
+	case 'b':
+		o->backend = arg;
+		return 0;
+	case 'm':
+		o->mem_file = arg;
+		return 0;
+	case 's':
+		o->socket = arg;
+		return 0;
+	case OPT_SOCKET_MODE:
+		return parse_mode(arg, &o->socket_mode);
+	case OPT_SOCKET_GROUP:
+		return parse_group(arg, &o->socket_group);
+	case OPT_MAX_CLIENTS:
+		return parse_clients(arg, &o->max_clients);
+	case OPT_ALLOW_UID:
+		return allow(access_allow_uid(&o->access, arg), "--allow-uid", arg);
+	case OPT_ALLOW_GID:
+		return allow(access_allow_gid(&o->access, arg), "--allow-gid", arg);
+	case OPT_USER:
+		o->user = arg;
+		return 0;
+	case 'l':
+		return parse_level(arg);
+	case 'h':
+		usage(stdout);
+		return 1;
+	case 'V':
+		printf("rasterd %s (protocol %d)\n", RASTERD_VERSION, PROTO_VERSION);
+		return 1;
+	default:
+		fprintf(stderr, "rasterd: try --help\n");
+		return -EINVAL;
 	}
 }
 
@@ -172,8 +195,8 @@ static int finish_options(struct options *o)
 	o->backend_spec = malloc(len);
 	if (!o->backend_spec)
 		return -ENOMEM;
-	snprintf(o->backend_spec, len, "%s%s,file=%s", o->backend,
-		 o->backend[3] ? "" : ":", o->mem_file);
+	snprintf(o->backend_spec, len, "%s%s,file=%s", o->backend, o->backend[3] ? "" : ":",
+		 o->mem_file);
 	return 0;
 }
 
@@ -182,9 +205,15 @@ static int parse_options(struct options *o, int argc, char **argv)
 	const char *env = getenv("RASTERD_SOCKET");
 	int opt, ret;
 
-	*o = (struct options){ "mem", NULL, env && *env ? env : DEFAULT_SOCKET,
-			       DEFAULT_SOCKET_MODE, (gid_t)-1, DEFAULT_MAX_CLIENTS,
-			       { { 0 }, { 0 }, 0, 0 }, NULL, NULL };
+	*o = (struct options){"mem",
+			      NULL,
+			      env && *env ? env : DEFAULT_SOCKET,
+			      DEFAULT_SOCKET_MODE,
+			      (gid_t)-1,
+			      DEFAULT_MAX_CLIENTS,
+			      {{0}, {0}, 0, 0},
+			      NULL,
+			      NULL};
 	while ((opt = getopt_long(argc, argv, "b:m:s:l:hV", long_options, NULL)) != -1) {
 		ret = parse_option(o, opt, optarg);
 		if (ret != 0)
@@ -216,7 +245,7 @@ static int open_listener(const struct options *o, bool *created)
 static int run(struct options *o)
 {
 	struct server srv;
-	struct server_config cfg = { o->backend_spec, -1, o->max_clients, &o->access };
+	struct server_config cfg = {o->backend_spec, -1, o->max_clients, &o->access};
 	bool created;
 	int ret;
 

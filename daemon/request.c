@@ -34,14 +34,16 @@ static void fail_raster(struct conn *c, int err)
 static struct raster_rect rect_intersect(struct raster_rect a, struct raster_rect b)
 {
 	return (struct raster_rect){
-		a.x0 > b.x0 ? a.x0 : b.x0, a.y0 > b.y0 ? a.y0 : b.y0,
-		a.x1 < b.x1 ? a.x1 : b.x1, a.y1 < b.y1 ? a.y1 : b.y1,
+		a.x0 > b.x0 ? a.x0 : b.x0,
+		a.y0 > b.y0 ? a.y0 : b.y0,
+		a.x1 < b.x1 ? a.x1 : b.x1,
+		a.y1 < b.y1 ? a.y1 : b.y1,
 	};
 }
 
 static struct raster_rect surface_clip(const struct raster_surface *s)
 {
-	return rect_intersect(s->clip, (struct raster_rect){ 0, 0, s->width, s->height });
+	return rect_intersect(s->clip, (struct raster_rect){0, 0, s->width, s->height});
 }
 
 static int32_t clamp_coord(double v, int32_t lo, int32_t hi)
@@ -66,8 +68,8 @@ static void damage_box(struct conn *c, double x0, double y0, double x1, double y
 static double stroke_pad(const struct raster_style *st)
 {
 	double half = st->line_width > 1 ? st->line_width / 2 : 0.5;
-	double reach = st->join == RASTER_JOIN_MITER && st->miter_limit > M_SQRT2 ?
-		       st->miter_limit : M_SQRT2;
+	double reach = st->join == RASTER_JOIN_MITER && st->miter_limit > M_SQRT2 ? st->miter_limit
+										  : M_SQRT2;
 
 	return half * reach + 1;
 }
@@ -96,19 +98,24 @@ static struct raster_point *convert_points(struct conn *c, const struct proto_po
 		return NULL;
 	out = buf->data;
 	for (size_t i = 0; i < n; i++)
-		out[i] = (struct raster_point){ p[i].x, p[i].y };
+		out[i] = (struct raster_point){p[i].x, p[i].y};
 	return out;
 }
 
 static void do_hello(struct conn *c, const struct proto_hello *h)
 {
 	const struct backend_desc *d = &c->srv->desc;
-	struct layer_geom g = { 0, 0, d->width, d->height, 0, true };
+	struct layer_geom g = {0, 0, d->width, d->height, 0, true};
 	struct proto_welcome w = {
-		.version = PROTO_VERSION, .width = d->width, .height = d->height,
-		.format = d->format, .caps = PROTO_CAPS_LAYERS | PROTO_CAPS_SNAPSHOT,
-		.max_message = PROTO_MAX_MESSAGE, .max_points = PROTO_MAX_POINTS,
-		.max_contours = PROTO_MAX_CONTOURS, .max_clients = c->srv->max_clients,
+		.version = PROTO_VERSION,
+		.width = d->width,
+		.height = d->height,
+		.format = d->format,
+		.caps = PROTO_CAPS_LAYERS | PROTO_CAPS_SNAPSHOT,
+		.max_message = PROTO_MAX_MESSAGE,
+		.max_points = PROTO_MAX_POINTS,
+		.max_contours = PROTO_MAX_CONTOURS,
+		.max_clients = c->srv->max_clients,
 		.max_client_memory = CONN_MAX_MEMORY,
 	};
 
@@ -134,11 +141,12 @@ static void do_set_clip(struct conn *c, const struct proto_request *req)
 	struct raster_surface *s = &c->layer.draw;
 
 	if (req->flags & PROTO_CLIP_RESET) {
-		s->clip = (struct raster_rect){ 0, 0, s->width, s->height };
+		s->clip = (struct raster_rect){0, 0, s->width, s->height};
 		return;
 	}
 	s->clip = (struct raster_rect){
-		clamp_coord(k->x, 0, s->width), clamp_coord(k->y, 0, s->height),
+		clamp_coord(k->x, 0, s->width),
+		clamp_coord(k->y, 0, s->height),
 		clamp_coord((double)k->x + k->w, 0, s->width),
 		clamp_coord((double)k->y + k->h, 0, s->height),
 	};
@@ -160,7 +168,7 @@ static void do_clear(struct conn *c, uint32_t argb)
 
 static void do_line(struct conn *c, const struct proto_line *l)
 {
-	struct raster_point a = { l->a.x, l->a.y }, b = { l->b.x, l->b.y };
+	struct raster_point a = {l->a.x, l->a.y}, b = {l->b.x, l->b.y};
 	int err = raster_draw_line(c->srv->raster, &c->layer.draw, a, b, &c->style);
 
 	if (err < 0) {
@@ -211,8 +219,8 @@ static void do_polygon(struct conn *c, const struct proto_request *req)
 
 static void do_rect(struct conn *c, const struct proto_rect *q)
 {
-	int err = raster_fill_rect(c->srv->raster, &c->layer.draw, q->x, q->y, q->w, q->h,
-				   &c->style);
+	int err =
+		raster_fill_rect(c->srv->raster, &c->layer.draw, q->x, q->y, q->w, q->h, &c->style);
 
 	if (err < 0) {
 		fail_raster(c, err);
@@ -224,8 +232,8 @@ static void do_rect(struct conn *c, const struct proto_rect *q)
 static void do_set_layer(struct conn *c, const struct proto_set_layer *l)
 {
 	const struct backend_desc *d = &c->srv->desc;
-	struct layer_geom g = { l->x, l->y, l->w ? l->w : d->width, l->h ? l->h : d->height,
-				l->z, l->visible };
+	struct layer_geom g = {l->x, l->y,	l->w ? l->w : d->width, l->h ? l->h : d->height,
+			       l->z, l->visible};
 
 	if (g.w > RASTER_MAX_DIM || g.h > RASTER_MAX_DIM) {
 		fail(c, PROTO_ERR_LIMIT, "layer side over the rasterizer's maximum");
@@ -247,7 +255,7 @@ static void do_set_layer(struct conn *c, const struct proto_set_layer *l)
 
 static void do_present(struct conn *c)
 {
-	struct damage out = { 0 };
+	struct damage out = {0};
 
 	if (layer_present(&c->layer, &out) < 0) {
 		fail(c, PROTO_ERR_NO_MEMORY, "no memory to publish the layer");
@@ -261,12 +269,13 @@ static void do_present(struct conn *c)
 static struct raster_rect snapshot_rect(const struct compositor *comp,
 					const struct proto_snapshot *q)
 {
-	struct raster_rect frame = { 0, 0, (int32_t)comp->width, (int32_t)comp->height };
+	struct raster_rect frame = {0, 0, (int32_t)comp->width, (int32_t)comp->height};
 
 	if (!q->w)
 		return frame;
 	return (struct raster_rect){
-		clamp_coord(q->x, 0, frame.x1), clamp_coord(q->y, 0, frame.y1),
+		clamp_coord(q->x, 0, frame.x1),
+		clamp_coord(q->y, 0, frame.y1),
 		clamp_coord((double)q->x + q->w, 0, frame.x1),
 		clamp_coord((double)q->y + q->h, 0, frame.y1),
 	};
@@ -295,8 +304,8 @@ static void do_snapshot(struct conn *c, const struct proto_snapshot *q)
 		return;
 	}
 	for (int32_t y = r.y0; y < r.y1; y++)
-		memcpy(c->snap + (size_t)(y - r.y0) * w, comp->shadow + (size_t)y * comp->width + r.x0,
-		       w * 4);
+		memcpy(c->snap + (size_t)(y - r.y0) * w,
+		       comp->shadow + (size_t)y * comp->width + r.x0, w * 4);
 	c->snap_rect = r;
 	c->snap_row = r.y0;
 }
@@ -314,11 +323,11 @@ bool request_snapshot_band(struct conn *c)
 		rows = 1;
 	if (rows > (uint32_t)(r.y1 - c->snap_row))
 		rows = (uint32_t)(r.y1 - c->snap_row);
-	d = (struct proto_snapshot_data){ (uint32_t)r.x0, (uint32_t)c->snap_row, w, rows,
-					  w, (uint32_t)(r.y1 - r.y0) };
+	d = (struct proto_snapshot_data){(uint32_t)r.x0,	 (uint32_t)c->snap_row, w, rows, w,
+					 (uint32_t)(r.y1 - r.y0)};
 	c->snap_row += (int32_t)rows;
-	conn_send(c, PROTO_SNAPSHOT_DATA, c->snap_row == r.y1 ? PROTO_SNAPSHOT_LAST : 0,
-		  &d, sizeof(d), c->snap + (size_t)(d.y - (uint32_t)r.y0) * w, (size_t)rows * w * 4);
+	conn_send(c, PROTO_SNAPSHOT_DATA, c->snap_row == r.y1 ? PROTO_SNAPSHOT_LAST : 0, &d,
+		  sizeof(d), c->snap + (size_t)(d.y - (uint32_t)r.y0) * w, (size_t)rows * w * 4);
 	if (c->snap_row == r.y1) {
 		free(c->snap);
 		c->snap = NULL;

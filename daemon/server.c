@@ -18,7 +18,7 @@
 
 static int watch(struct server *s, int fd, uint32_t events, void *ptr)
 {
-	struct epoll_event ev = { .events = events, .data.ptr = ptr };
+	struct epoll_event ev = {.events = events, .data.ptr = ptr};
 
 	if (epoll_ctl(s->epoll_fd, EPOLL_CTL_ADD, fd, &ev) < 0)
 		return -errno;
@@ -33,7 +33,7 @@ static void on_presented(void *data, uint64_t output_frame, uint64_t time_ns)
 	s->flip_pending = false;
 	for (uint32_t i = 0; i < s->nconns; i++) {
 		struct conn *c = s->conns[i];
-		struct proto_presented p = { c->inflight_frame, 0, output_frame, time_ns };
+		struct proto_presented p = {c->inflight_frame, 0, output_frame, time_ns};
 
 		if (!c->inflight_frame)
 			continue;
@@ -60,7 +60,7 @@ static int open_signals(struct server *s)
 
 static int open_backend(struct server *s, const char *spec)
 {
-	struct backend_listener l = { on_presented, s };
+	struct backend_listener l = {on_presented, s};
 	const char *args = strchr(spec, ':');
 
 	s->impl = backend_find(spec);
@@ -128,7 +128,7 @@ void server_finish(struct server *s)
 static void refuse(int fd, uint32_t code, const char *text)
 {
 	uint8_t msg[64];
-	struct proto_error_event e = { 0, code, (uint32_t)strlen(text) };
+	struct proto_error_event e = {0, code, (uint32_t)strlen(text)};
 	size_t n = proto_encode(msg, sizeof(msg), PROTO_ERROR, 0, &e, sizeof(e), text, e.len);
 
 	if (send(fd, msg, n, MSG_DONTWAIT | MSG_NOSIGNAL) < 0)
@@ -273,7 +273,7 @@ static void reap(struct server *s)
 
 	for (uint32_t i = 0; i < s->nconns; i++) {
 		struct conn *c = s->conns[i];
-		struct damage gone = { 0 };
+		struct damage gone = {0};
 
 		if (!c->dead) {
 			s->conns[kept++] = c;
@@ -291,7 +291,7 @@ static void reap(struct server *s)
 static void update_interest(struct server *s, struct conn *c)
 {
 	uint32_t want = conn_wanted_events(c);
-	struct epoll_event ev = { .events = want, .data.ptr = c };
+	struct epoll_event ev = {.events = want, .data.ptr = c};
 
 	if (want == c->events || c->dead)
 		return;
@@ -323,7 +323,7 @@ static void flush_all(struct server *s)
 int server_run(struct server *s)
 {
 	struct epoll_event ev[MAX_EVENTS];
-	bool busy = true;	/* show the first, black frame at once */
+	bool busy = true; /* show the first, black frame at once */
 
 	s->running = true;
 	while (s->running) {

@@ -23,10 +23,10 @@
 struct conn;
 
 struct server_config {
-	const char *backend;		/* "name[:args]" */
-	int listen_fd;			/* a listening socket, owned by the server */
+	const char *backend; /* "name[:args]" */
+	int listen_fd;	     /* a listening socket, owned by the server */
 	uint32_t max_clients;
-	const struct access_list *access;	/* who may connect, outlives the server */
+	const struct access_list *access; /* who may connect, outlives the server */
 };
 
 struct server {
@@ -36,13 +36,13 @@ struct server {
 	struct backend_desc desc;
 	struct compositor comp;
 	struct raster_ctx *raster;
-	struct raster_buf points;	/* request points converted to double */
+	struct raster_buf points; /* request points converted to double */
 	struct conn **conns;
-	const struct layer **layers;	/* scratch for the compositor */
+	const struct layer **layers; /* scratch for the compositor */
 	uint32_t nconns, max_clients;
 	const struct access_list *access;
-	uint32_t next_seq;		/* stacking order of new layers */
-	bool flip_pending;		/* presented but not yet on screen */
+	uint32_t next_seq; /* stacking order of new layers */
+	bool flip_pending; /* presented but not yet on screen */
 	bool running;
 };
 

@@ -67,7 +67,7 @@ int systemd_listen_fd(void)
 void systemd_notify(const char *state)
 {
 	const char *path = getenv("NOTIFY_SOCKET");
-	struct sockaddr_un addr = { .sun_family = AF_UNIX };
+	struct sockaddr_un addr = {.sun_family = AF_UNIX};
 	size_t len;
 	int fd;
 

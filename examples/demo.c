@@ -38,15 +38,17 @@ static void sky(struct rd_conn *c, float w, float h)
 /* Twelve overlapping translucent petals around (cx, cy). */
 static void rosette(struct rd_conn *c, float cx, float cy, float r)
 {
-	static const uint32_t colours[3] = { 0xb0ff5a5a, 0xb0ffc14d, 0xb05ad1ff };
+	static const uint32_t colours[3] = {0xb0ff5a5a, 0xb0ffc14d, 0xb05ad1ff};
 
 	for (int i = 0; i < 12; i++) {
 		double a = i * PI / 6;
 		struct rd_point p[4] = {
-			{ cx, cy },
-			{ (float)(cx + r * 0.55 * cos(a - 0.32)), (float)(cy + r * 0.55 * sin(a - 0.32)) },
-			{ (float)(cx + r * cos(a)), (float)(cy + r * sin(a)) },
-			{ (float)(cx + r * 0.55 * cos(a + 0.32)), (float)(cy + r * 0.55 * sin(a + 0.32)) },
+			{cx, cy},
+			{(float)(cx + r * 0.55 * cos(a - 0.32)),
+			 (float)(cy + r * 0.55 * sin(a - 0.32))},
+			{(float)(cx + r * cos(a)), (float)(cy + r * sin(a))},
+			{(float)(cx + r * 0.55 * cos(a + 0.32)),
+			 (float)(cy + r * 0.55 * sin(a + 0.32))},
 		};
 		uint32_t n = 4;
 
@@ -65,7 +67,7 @@ static void star(struct rd_conn *c, float cx, float cy, float r, int n, int k,
 	for (int i = 0; i < n; i++) {
 		double a = -PI / 2 + 2 * PI * i * k / n;
 
-		p[i] = (struct rd_point){ (float)(cx + r * cos(a)), (float)(cy + r * sin(a)) };
+		p[i] = (struct rd_point){(float)(cx + r * cos(a)), (float)(cy + r * sin(a))};
 	}
 	rd_set_fill_rule(c, rule);
 	rd_set_color(c, argb);
@@ -76,13 +78,13 @@ static void star(struct rd_conn *c, float cx, float cy, float r, int n, int k,
 static void ring(struct rd_conn *c, float cx, float cy, float r0, float r1, uint32_t argb)
 {
 	struct rd_point p[128];
-	uint32_t counts[2] = { 64, 64 };
+	uint32_t counts[2] = {64, 64};
 
 	for (int i = 0; i < 64; i++) {
 		double a = 2 * PI * i / 64;
 
-		p[i] = (struct rd_point){ (float)(cx + r0 * cos(a)), (float)(cy + r0 * sin(a)) };
-		p[64 + i] = (struct rd_point){ (float)(cx + r1 * cos(a)), (float)(cy + r1 * sin(a)) };
+		p[i] = (struct rd_point){(float)(cx + r0 * cos(a)), (float)(cy + r0 * sin(a))};
+		p[64 + i] = (struct rd_point){(float)(cx + r1 * cos(a)), (float)(cy + r1 * sin(a))};
 	}
 	rd_set_fill_rule(c, RD_FILL_EVEN_ODD);
 	rd_set_color(c, argb);
@@ -91,16 +93,16 @@ static void ring(struct rd_conn *c, float cx, float cy, float r0, float r1, uint
 
 static void zigzags(struct rd_conn *c, float x, float y)
 {
-	static const enum rd_join joins[3] = { RD_JOIN_MITER, RD_JOIN_ROUND, RD_JOIN_BEVEL };
-	static const enum rd_cap caps[3] = { RD_CAP_BUTT, RD_CAP_ROUND, RD_CAP_SQUARE };
-	static const uint32_t colours[3] = { 0xffffd166, 0xff06d6a0, 0xffef476f };
+	static const enum rd_join joins[3] = {RD_JOIN_MITER, RD_JOIN_ROUND, RD_JOIN_BEVEL};
+	static const enum rd_cap caps[3] = {RD_CAP_BUTT, RD_CAP_ROUND, RD_CAP_SQUARE};
+	static const uint32_t colours[3] = {0xffffd166, 0xff06d6a0, 0xffef476f};
 
 	for (int j = 0; j < 3; j++) {
 		struct rd_point p[5];
 
 		for (int i = 0; i < 5; i++)
-			p[i] = (struct rd_point){ x + 26.0f + i * 42.0f,
-						  y + j * 62.0f + (i % 2 ? 8.0f : 44.0f) };
+			p[i] = (struct rd_point){x + 26.0f + i * 42.0f,
+						 y + j * 62.0f + (i % 2 ? 8.0f : 44.0f)};
 		rd_set_stroke(c, 14, caps[j], joins[j], 4);
 		rd_set_color(c, colours[j]);
 		rd_polyline(c, p, 5, false);
@@ -147,11 +149,13 @@ static void draw_panel(struct rd_conn *c)
 	rd_rect(c, 0, 0, (float)w, (float)h);
 	rd_set_stroke(c, 4, RD_CAP_BUTT, RD_JOIN_ROUND, 4);
 	rd_set_color(c, 0xc0ffffff);
-	rd_polyline(c, (struct rd_point[]){ { 2, 2 }, { w - 2.0f, 2 }, { w - 2.0f, h - 2.0f },
-					    { 2, h - 2.0f } }, 4, true);
+	rd_polyline(c,
+		    (struct rd_point[]){{2, 2}, {w - 2.0f, 2}, {w - 2.0f, h - 2.0f}, {2, h - 2.0f}},
+		    4, true);
 	for (int k = 0; k < 4; k++)
 		ring(c, w / 2.0f, h / 2.0f, (float)h * (0.42f - 0.09f * k),
-		     (float)h * (0.36f - 0.09f * k), 0xa0000000u | (0x40c0ffu + 0x301000u * (uint32_t)k));
+		     (float)h * (0.36f - 0.09f * k),
+		     0xa0000000u | (0x40c0ffu + 0x301000u * (uint32_t)k));
 }
 
 /* Present a frame and wait until it is on screen: 0 or -errno. */

@@ -24,10 +24,10 @@
 #include "mem_format.h"
 #include "proto.h"
 
-#define MEM_DEFAULT_WIDTH	800
-#define MEM_DEFAULT_HEIGHT	480
-#define MEM_DEFAULT_FILE	"/run/rasterd/rasterd.mem"
-#define MEM_ALIGN		4096u
+#define MEM_DEFAULT_WIDTH 800
+#define MEM_DEFAULT_HEIGHT 480
+#define MEM_DEFAULT_FILE "/run/rasterd/rasterd.mem"
+#define MEM_ALIGN 4096u
 
 struct backend {
 	struct backend_listener listener;
@@ -45,12 +45,9 @@ static const struct {
 	const char *name;
 	uint32_t format;
 } format_names[] = {
-	{ "xrgb8888", PROTO_FORMAT_XRGB8888 },
-	{ "argb8888", PROTO_FORMAT_ARGB8888 },
-	{ "rgb565", PROTO_FORMAT_RGB565 },
-	{ "rgb888", PROTO_FORMAT_RGB888 },
-	{ "xbgr8888", PROTO_FORMAT_XBGR8888 },
-	{ "bgr565", PROTO_FORMAT_BGR565 },
+	{"xrgb8888", PROTO_FORMAT_XRGB8888}, {"argb8888", PROTO_FORMAT_ARGB8888},
+	{"rgb565", PROTO_FORMAT_RGB565},     {"rgb888", PROTO_FORMAT_RGB888},
+	{"xbgr8888", PROTO_FORMAT_XBGR8888}, {"bgr565", PROTO_FORMAT_BGR565},
 };
 
 static uint32_t format_parse(const char *name)
@@ -67,8 +64,8 @@ static int parse_size(const char *s, struct backend_desc *desc)
 	unsigned w, h;
 	char end;
 
-	if (sscanf(s, "%ux%u%c", &w, &h, &end) != 2 || w < 1 || h < 1 ||
-	    w > RASTER_MAX_DIM || h > RASTER_MAX_DIM)
+	if (sscanf(s, "%ux%u%c", &w, &h, &end) != 2 || w < 1 || h < 1 || w > RASTER_MAX_DIM ||
+	    h > RASTER_MAX_DIM)
 		return -EINVAL;
 	desc->width = w;
 	desc->height = h;
@@ -106,7 +103,7 @@ static int parse_args(struct backend *b, const char *args)
 
 	if (!copy)
 		return -ENOMEM;
-	for (char *p = copy; ret == 0 && *p; ) {
+	for (char *p = copy; ret == 0 && *p;) {
 		size_t n = strcspn(p, ":,");
 		char sep = p[n];
 
@@ -144,10 +141,14 @@ static int map_file(struct backend *b)
 	}
 	b->hdr = b->map;
 	*b->hdr = (struct mem_header){
-		.magic = MEM_MAGIC, .version = MEM_VERSION,
-		.header_size = MEM_ALIGN, .page_size = (uint32_t)page,
-		.width = b->desc.width, .height = b->desc.height,
-		.stride = stride, .format = b->desc.format,
+		.magic = MEM_MAGIC,
+		.version = MEM_VERSION,
+		.header_size = MEM_ALIGN,
+		.page_size = (uint32_t)page,
+		.width = b->desc.width,
+		.height = b->desc.height,
+		.stride = stride,
+		.format = b->desc.format,
 	};
 	return 0;
 }
@@ -173,8 +174,8 @@ static struct backend *mem_create(const char *args, const struct backend_listene
 		return NULL;
 	b->fd = -1;
 	b->listener = *l;
-	b->desc = (struct backend_desc){ MEM_DEFAULT_WIDTH, MEM_DEFAULT_HEIGHT,
-					 PROTO_FORMAT_XRGB8888 };
+	b->desc =
+		(struct backend_desc){MEM_DEFAULT_WIDTH, MEM_DEFAULT_HEIGHT, PROTO_FORMAT_XRGB8888};
 	if (parse_args(b, args) < 0)
 		goto fail;
 	if (!b->path && !(b->path = strdup(MEM_DEFAULT_FILE)))
@@ -218,7 +219,7 @@ static int write_frame(struct backend *b, const uint32_t *shadow, int32_t stride
 	struct mem_header *h = b->hdr;
 	unsigned back = 1 - __atomic_load_n(&h->front, __ATOMIC_RELAXED);
 	uint8_t *page = (uint8_t *)b->map + h->header_size + (size_t)back * h->page_size;
-	struct damage now = { 0 }, todo;
+	struct damage now = {0}, todo;
 
 	for (size_t i = 0; i < ndamage; i++)
 		damage_add(&now, damage[i]);

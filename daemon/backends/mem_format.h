@@ -29,21 +29,21 @@
 
 #include <stdint.h>
 
-#define MEM_MAGIC	0x4d445352u	/* "RSDM" in memory order */
-#define MEM_VERSION	1u
-#define MEM_PAGES	2u
+#define MEM_MAGIC 0x4d445352u /* "RSDM" in memory order */
+#define MEM_VERSION 1u
+#define MEM_PAGES 2u
 
 struct mem_header {
 	uint32_t magic;
 	uint32_t version;
-	uint32_t header_size;	/* offset of page 0; a multiple of the page size */
-	uint32_t page_size;	/* bytes from one page to the next */
+	uint32_t header_size; /* offset of page 0; a multiple of the page size */
+	uint32_t page_size;   /* bytes from one page to the next */
 	uint32_t width, height;
-	uint32_t stride;	/* bytes per row, a multiple of 4 */
-	uint32_t format;	/* enum proto_format */
-	uint32_t front;		/* index of the page on screen */
+	uint32_t stride; /* bytes per row, a multiple of 4 */
+	uint32_t format; /* enum proto_format */
+	uint32_t front;	 /* index of the page on screen */
 	uint32_t reserved;
-	uint64_t frame;		/* frames shown so far */
+	uint64_t frame; /* frames shown so far */
 };
 _Static_assert(sizeof(struct mem_header) == 48, "mem header layout");
 

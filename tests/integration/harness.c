@@ -20,7 +20,7 @@
 
 static int connect_to(const char *path)
 {
-	struct sockaddr_un addr = { .sun_family = AF_UNIX };
+	struct sockaddr_un addr = {.sun_family = AF_UNIX};
 	int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
 
 	snprintf(addr.sun_path, sizeof(addr.sun_path), "%s", path);
@@ -133,7 +133,7 @@ struct client *client_connect(const struct daemon *d)
 struct client *client_open(const struct daemon *d)
 {
 	struct client *c = client_connect(d);
-	struct proto_hello h = { PROTO_VERSION };
+	struct proto_hello h = {PROTO_VERSION};
 	struct proto_event ev;
 
 	if (!c)
@@ -172,8 +172,8 @@ int client_send_raw(struct client *c, const void *bytes, size_t len)
 	return 0;
 }
 
-uint32_t client_send(struct client *c, uint16_t opcode, uint16_t flags,
-		     const void *payload, size_t len, const void *tail, size_t tail_len)
+uint32_t client_send(struct client *c, uint16_t opcode, uint16_t flags, const void *payload,
+		     size_t len, const void *tail, size_t tail_len)
 {
 	static uint8_t out[PROTO_MAX_MESSAGE];
 	size_t n = proto_encode(out, sizeof(out), opcode, flags, payload, len, tail, tail_len);
@@ -209,7 +209,7 @@ int client_next_event(struct client *c, struct proto_event *ev, int timeout_ms)
 	int ret;
 
 	while (!take_message(c, ev, &ret)) {
-		struct pollfd p = { c->fd, POLLIN, 0 };
+		struct pollfd p = {c->fd, POLLIN, 0};
 		ssize_t n;
 
 		if (poll(&p, 1, timeout_ms) != 1)
@@ -237,29 +237,29 @@ int client_wait(struct client *c, uint16_t opcode, struct proto_event *ev, int t
 
 uint32_t client_color(struct client *c, uint32_t argb)
 {
-	struct proto_set_color p = { argb };
+	struct proto_set_color p = {argb};
 
 	return client_send(c, PROTO_SET_COLOR, 0, &p, sizeof(p), NULL, 0);
 }
 
 uint32_t client_clear(struct client *c, uint32_t argb)
 {
-	struct proto_clear p = { argb };
+	struct proto_clear p = {argb};
 
 	return client_send(c, PROTO_CLEAR, 0, &p, sizeof(p), NULL, 0);
 }
 
 uint32_t client_rect(struct client *c, float x, float y, float w, float h)
 {
-	struct proto_rect p = { x, y, w, h };
+	struct proto_rect p = {x, y, w, h};
 
 	return client_send(c, PROTO_RECT, 0, &p, sizeof(p), NULL, 0);
 }
 
-uint32_t client_layer(struct client *c, int32_t x, int32_t y, uint32_t w, uint32_t h,
-		      int32_t z, bool visible)
+uint32_t client_layer(struct client *c, int32_t x, int32_t y, uint32_t w, uint32_t h, int32_t z,
+		      bool visible)
 {
-	struct proto_set_layer p = { x, y, w, h, z, visible };
+	struct proto_set_layer p = {x, y, w, h, z, visible};
 
 	return client_send(c, PROTO_SET_LAYER, 0, &p, sizeof(p), NULL, 0);
 }
@@ -277,7 +277,7 @@ uint32_t client_present_wait(struct client *c)
 
 int client_sync(struct client *c)
 {
-	struct proto_sync s = { 0x5eed };
+	struct proto_sync s = {0x5eed};
 	struct proto_event ev;
 
 	if (!client_send(c, PROTO_SYNC, 0, &s, sizeof(s), NULL, 0))
@@ -329,8 +329,8 @@ static int copy_front(const struct mem_header *h, const uint8_t *base, struct fr
 
 		for (uint32_t y = 0; y < f->height; y++) {
 			for (uint32_t x = 0; x < f->width; x++)
-				f->xrgb[y * f->width + x] = to_xrgb(page + (size_t)y * h->stride,
-								    x, f->format);
+				f->xrgb[y * f->width + x] =
+					to_xrgb(page + (size_t)y * h->stride, x, f->format);
 		}
 		__atomic_thread_fence(__ATOMIC_ACQUIRE);
 	} while (__atomic_load_n(&h->frame, __ATOMIC_RELAXED) != frame);
@@ -358,7 +358,8 @@ int front_read(const struct daemon *d, struct front *f)
 			f->format = h->format;
 			f->xrgb = malloc((size_t)h->width * h->height * 4);
 			if (h->magic == MEM_MAGIC && h->version == MEM_VERSION && f->xrgb &&
-			    h->header_size + (uint64_t)MEM_PAGES * h->page_size <= (uint64_t)st.st_size)
+			    h->header_size + (uint64_t)MEM_PAGES * h->page_size <=
+				    (uint64_t)st.st_size)
 				ret = copy_front(h, map, f);
 			munmap(map, (size_t)st.st_size);
 		}

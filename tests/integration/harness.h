@@ -40,7 +40,7 @@ int daemon_stop(struct daemon *d);
 /* A raw protocol connection; events are read into buf. */
 struct client {
 	int fd;
-	uint32_t requests;	/* requests sent so far */
+	uint32_t requests; /* requests sent so far */
 	struct proto_welcome welcome;
 	uint8_t buf[PROTO_MAX_MESSAGE];
 	size_t len;
@@ -54,12 +54,13 @@ struct client *client_open(const struct daemon *d);
 void client_close(struct client *c);
 
 /* Send one request; returns its request number, 0 on failure. */
-uint32_t client_send(struct client *c, uint16_t opcode, uint16_t flags,
-		     const void *payload, size_t len, const void *tail, size_t tail_len);
+uint32_t client_send(struct client *c, uint16_t opcode, uint16_t flags, const void *payload,
+		     size_t len, const void *tail, size_t tail_len);
 /* Send raw bytes as they are; 0 or -1. */
 int client_send_raw(struct client *c, const void *bytes, size_t len);
 
-/* Next event within timeout_ms: 1 and *ev (pointing into c->msg), 0 on EOF, -1 on timeout or error. */
+/* Next event within timeout_ms: 1 and *ev (pointing into c->msg), 0 on EOF, -1 on timeout or error.
+ */
 int client_next_event(struct client *c, struct proto_event *ev, int timeout_ms);
 /* Skip events until one of opcode arrives: 1, or 0 / -1 like client_next_event. */
 int client_wait(struct client *c, uint16_t opcode, struct proto_event *ev, int timeout_ms);
@@ -68,8 +69,8 @@ int client_wait(struct client *c, uint16_t opcode, struct proto_event *ev, int t
 uint32_t client_color(struct client *c, uint32_t argb);
 uint32_t client_clear(struct client *c, uint32_t argb);
 uint32_t client_rect(struct client *c, float x, float y, float w, float h);
-uint32_t client_layer(struct client *c, int32_t x, int32_t y, uint32_t w, uint32_t h,
-		      int32_t z, bool visible);
+uint32_t client_layer(struct client *c, int32_t x, int32_t y, uint32_t w, uint32_t h, int32_t z,
+		      bool visible);
 /* PRESENT and wait for its PRESENTED: the frame number, 0 on failure. */
 uint32_t client_present_wait(struct client *c);
 /* SYNC and wait for SYNC_DONE: 0 or -1. */
@@ -79,7 +80,7 @@ int client_sync(struct client *c);
 struct front {
 	uint32_t width, height, format;
 	uint64_t frame;
-	uint32_t *xrgb;		/* width * height, expanded to 0x00RRGGBB; malloc'd */
+	uint32_t *xrgb; /* width * height, expanded to 0x00RRGGBB; malloc'd */
 };
 
 /*

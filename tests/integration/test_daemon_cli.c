@@ -22,7 +22,7 @@
 /* Run rasterd with argv[1..] (and env, may be NULL): exit status, output in out. */
 static int run(const char *const *args, const char *env, char *out, size_t cap)
 {
-	const char *argv[16] = { RASTERD_BIN };
+	const char *argv[16] = {RASTERD_BIN};
 	int pipefd[2], status = -1;
 	size_t len = 0;
 	ssize_t n;
@@ -55,27 +55,24 @@ static char out[8192];
 
 static void help_and_version(void)
 {
-	CHECK(run((const char *[]){ "--help", NULL }, NULL, out, sizeof(out)) == 0, "--help status");
+	CHECK(run((const char *[]){"--help", NULL}, NULL, out, sizeof(out)) == 0, "--help status");
 	CHECK(strstr(out, "--backend") && strstr(out, "mem[") && strstr(out, "--socket"),
 	      "--help does not list the options: %s", out);
-	CHECK(run((const char *[]){ "--version", NULL }, NULL, out, sizeof(out)) == 0, "--version");
+	CHECK(run((const char *[]){"--version", NULL}, NULL, out, sizeof(out)) == 0, "--version");
 	CHECK(strncmp(out, "rasterd ", 8) == 0, "--version says: %s", out);
 }
 
 static void bad_options_exit_2_with_a_reason(void)
 {
 	static const char *const cases[][3] = {
-		{ "--bogus", NULL, NULL },
-		{ "--backend", "nosuch", NULL },
-		{ "--max-clients", "0", NULL },
-		{ "--socket-mode", "999", NULL },
-		{ "--log-level", "loud", NULL },
-		{ "--backend", "fbdev", "--mem-file" },
-		{ "stray", NULL, NULL },
+		{"--bogus", NULL, NULL},       {"--backend", "nosuch", NULL},
+		{"--max-clients", "0", NULL},  {"--socket-mode", "999", NULL},
+		{"--log-level", "loud", NULL}, {"--backend", "fbdev", "--mem-file"},
+		{"stray", NULL, NULL},
 	};
 
 	for (size_t i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
-		const char *args[5] = { cases[i][0], cases[i][1], cases[i][2], "x", NULL };
+		const char *args[5] = {cases[i][0], cases[i][1], cases[i][2], "x", NULL};
 		int status;
 
 		if (!cases[i][2])
@@ -96,12 +93,16 @@ static void failing_backend_and_busy_socket(void)
 	snprintf(sock, sizeof(sock), "%s", d.socket);
 	snprintf(mem, sizeof(mem), "%s.2", d.mem);
 	snprintf(sock2, sizeof(sock2), "%s.2", d.socket);
-	CHECK(run((const char *[]){ "--backend", "mem:0x0", "--mem-file", mem, "--socket", sock2,
-				    NULL }, NULL, out, sizeof(out)) == 1, "bad mem size status");
+	CHECK(run((const char *[]){"--backend", "mem:0x0", "--mem-file", mem, "--socket", sock2,
+				   NULL},
+		  NULL, out, sizeof(out)) == 1,
+	      "bad mem size status");
 	CHECK(access(sock2, F_OK) != 0, "socket left behind by a failed start");
 	CHECK(strstr(out, "0x0"), "bad mem size not named: %s", out);
-	CHECK(run((const char *[]){ "--backend", "mem:32x32", "--mem-file", mem, "--socket", sock,
-				    NULL }, NULL, out, sizeof(out)) == 1, "busy socket status");
+	CHECK(run((const char *[]){"--backend", "mem:32x32", "--mem-file", mem, "--socket", sock,
+				   NULL},
+		  NULL, out, sizeof(out)) == 1,
+	      "busy socket status");
 	CHECK(strstr(out, "another daemon"), "busy socket not explained: %s", out);
 	CHECK(access(sock, F_OK) == 0, "the running daemon's socket was removed");
 	unlink(mem);
@@ -141,7 +142,7 @@ static void socket_from_environment_with_mode(void)
 
 static int unix_socket(int type, const char *path)
 {
-	struct sockaddr_un addr = { .sun_family = AF_UNIX };
+	struct sockaddr_un addr = {.sun_family = AF_UNIX};
 	int fd = socket(AF_UNIX, type | SOCK_CLOEXEC, 0);
 
 	snprintf(addr.sun_path, sizeof(addr.sun_path), "%s", path);
@@ -160,20 +161,20 @@ static void exec_activated(int listen_fd, const char *notify, const char *mem)
 	char pid[32];
 
 	dup2(listen_fd, 3);
-	fcntl(3, F_SETFD, 0);	/* dup2 onto itself keeps close-on-exec */
+	fcntl(3, F_SETFD, 0); /* dup2 onto itself keeps close-on-exec */
 	snprintf(pid, sizeof(pid), "%d", (int)getpid());
 	setenv("LISTEN_PID", pid, 1);
 	setenv("LISTEN_FDS", "1", 1);
 	setenv("NOTIFY_SOCKET", notify, 1);
-	execl(RASTERD_BIN, RASTERD_BIN, "--backend", "mem:32x32", "--mem-file", mem,
-	      "--log-level", "error", (char *)NULL);
+	execl(RASTERD_BIN, RASTERD_BIN, "--backend", "mem:32x32", "--mem-file", mem, "--log-level",
+	      "error", (char *)NULL);
 	_exit(127);
 }
 
 /* Socket activation: serve the passed socket, say READY=1, leave the socket file alone. */
 static void socket_activation_and_readiness(void)
 {
-	struct daemon d = { 0 };
+	struct daemon d = {0};
 	char notify[160], buf[256];
 	int lfd, nfd, status = -1;
 	struct client *c;

@@ -20,7 +20,7 @@ static struct daemon d;
 struct flat_layer {
 	int x, y, w, h, z;
 	bool visible;
-	uint32_t argb;		/* not premultiplied */
+	uint32_t argb; /* not premultiplied */
 	struct client *c;
 };
 
@@ -32,7 +32,7 @@ static bool inside(const struct flat_layer *l, int x, int y)
 /* The expected pixel: layers in ascending z (ties: the order given). */
 static uint32_t expected(const struct flat_layer *ls, int n, int x, int y)
 {
-	double rgb[3] = { 0, 0, 0 };
+	double rgb[3] = {0, 0, 0};
 	int order[8];
 
 	for (int i = 0; i < n; i++)
@@ -95,9 +95,9 @@ static void paint(struct flat_layer *l)
 static void overlapping_layers_compose_in_z_order(void)
 {
 	struct flat_layer ls[3] = {
-		{ 0, 0, W, H, 0, true, 0xff203040, NULL },
-		{ 20, 10, 80, 60, 5, true, 0x80ff2000, NULL },
-		{ 60, 40, 90, 70, 3, true, 0xc01060ff, NULL },
+		{0, 0, W, H, 0, true, 0xff203040, NULL},
+		{20, 10, 80, 60, 5, true, 0x80ff2000, NULL},
+		{60, 40, 90, 70, 3, true, 0xc01060ff, NULL},
 	};
 
 	for (int i = 0; i < 3; i++) {
@@ -133,8 +133,8 @@ out:
 static void closed_client_layer_goes_away(void)
 {
 	struct flat_layer ls[2] = {
-		{ 0, 0, W, H, 0, true, 0xff405060, NULL },
-		{ 30, 30, 50, 50, 1, true, 0xffffffff, NULL },
+		{0, 0, W, H, 0, true, 0xff405060, NULL},
+		{30, 30, 50, 50, 1, true, 0xffffffff, NULL},
 	};
 
 	for (int i = 0; i < 2; i++) {

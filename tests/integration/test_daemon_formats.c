@@ -36,7 +36,7 @@ static void draw_scene(struct client *c)
 {
 	for (int y = 0; y < H; y += 16) {
 		for (int x = 0; x < W; x++) {
-			struct proto_set_clip clip = { x, y, 1, 16 };
+			struct proto_set_clip clip = {x, y, 1, 16};
 
 			client_send(c, PROTO_SET_CLIP, 0, &clip, sizeof(clip), NULL, 0);
 			client_clear(c, 0xff000000u | scene_pixel(x, y));
@@ -45,8 +45,8 @@ static void draw_scene(struct client *c)
 }
 
 struct tolerance {
-	int pixel;		/* largest per-channel error of one pixel */
-	double mean;		/* largest error of a 4x4 cell's mean, per channel */
+	int pixel;   /* largest per-channel error of one pixel */
+	double mean; /* largest error of a 4x4 cell's mean, per channel */
 };
 
 /* Largest error of the 4x4 cell means over the frame. */
@@ -65,7 +65,9 @@ static double worst_cell_mean(const uint32_t *got)
 					sum += (int)(got[y * W + x] >> s & 0xff) -
 					       (int)(scene_pixel(x, y) >> s & 0xff);
 				}
-				worst = sum / 16 > worst ? sum / 16 : -sum / 16 > worst ? -sum / 16 : worst;
+				worst = sum / 16 > worst    ? sum / 16
+					: -sum / 16 > worst ? -sum / 16
+							    : worst;
 			}
 		}
 	}
@@ -106,17 +108,35 @@ static void round_trip(const char *args, uint32_t format, struct tolerance tol)
 	CHECK(daemon_stop(&d) == 0, "%s: daemon exit", args);
 }
 
-static const struct tolerance exact = { 0, 0 };
+static const struct tolerance exact = {0, 0};
 /* 5 bits: a step is 255/31 = 8.2; rounded to nearest, off by at most half of it. */
-static const struct tolerance rounded = { 4, 4.2 };
-static const struct tolerance dithered = { 8, 2.5 };
+static const struct tolerance rounded = {4, 4.2};
+static const struct tolerance dithered = {8, 2.5};
 
-static void xrgb8888(void) { round_trip("64x48:xrgb8888", PROTO_FORMAT_XRGB8888, exact); }
-static void argb8888(void) { round_trip("64x48:argb8888", PROTO_FORMAT_ARGB8888, exact); }
-static void xbgr8888(void) { round_trip("64x48:xbgr8888", PROTO_FORMAT_XBGR8888, exact); }
-static void rgb888(void) { round_trip("64x48:rgb888", PROTO_FORMAT_RGB888, exact); }
-static void rgb565(void) { round_trip("64x48:rgb565", PROTO_FORMAT_RGB565, rounded); }
-static void bgr565(void) { round_trip("64x48:bgr565", PROTO_FORMAT_BGR565, rounded); }
+static void xrgb8888(void)
+{
+	round_trip("64x48:xrgb8888", PROTO_FORMAT_XRGB8888, exact);
+}
+static void argb8888(void)
+{
+	round_trip("64x48:argb8888", PROTO_FORMAT_ARGB8888, exact);
+}
+static void xbgr8888(void)
+{
+	round_trip("64x48:xbgr8888", PROTO_FORMAT_XBGR8888, exact);
+}
+static void rgb888(void)
+{
+	round_trip("64x48:rgb888", PROTO_FORMAT_RGB888, exact);
+}
+static void rgb565(void)
+{
+	round_trip("64x48:rgb565", PROTO_FORMAT_RGB565, rounded);
+}
+static void bgr565(void)
+{
+	round_trip("64x48:bgr565", PROTO_FORMAT_BGR565, rounded);
+}
 static void rgb565_dithered(void)
 {
 	round_trip("64x48:rgb565,dither", PROTO_FORMAT_RGB565, dithered);

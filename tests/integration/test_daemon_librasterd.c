@@ -17,14 +17,14 @@ static void draw_present_and_snapshot(void)
 {
 	struct rd_conn *c = NULL;
 	uint32_t *px = calloc(100 * 80, 4);
-	struct front f = { 0 };
+	struct front f = {0};
 	int64_t frame;
 
 	CHECK(rd_connect(d.socket, &c) == 0 && px, "connect");
 	if (!c || !px)
 		goto out;
-	CHECK(rd_info(c)->width == 100 && rd_info(c)->height == 80, "info %ux%u",
-	      rd_info(c)->width, rd_info(c)->height);
+	CHECK(rd_info(c)->width == 100 && rd_info(c)->height == 80, "info %ux%u", rd_info(c)->width,
+	      rd_info(c)->height);
 	rd_clear(c, 0xff303030);
 	rd_set_color(c, 0xffff8000);
 	rd_rect(c, 10, 10, 30, 20);
@@ -61,8 +61,10 @@ static void refusal_names_the_request(void)
 	bad = rd_last_request(c);
 	rd_rect(c, 1, 1, 5, 5);
 	CHECK(rd_sync(c, &err) < 0, "oversized layer not refused");
-	CHECK(err.request == bad && err.code == RD_REFUSED_LIMIT, "refusal of request %u code %u, "
-	      "expected %u code %u", err.request, err.code, bad, RD_REFUSED_LIMIT);
+	CHECK(err.request == bad && err.code == RD_REFUSED_LIMIT,
+	      "refusal of request %u code %u, "
+	      "expected %u code %u",
+	      err.request, err.code, bad, RD_REFUSED_LIMIT);
 	CHECK(rd_sync(c, NULL) == 0, "connection unusable after the refusal");
 	rd_disconnect(c);
 }

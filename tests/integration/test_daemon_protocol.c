@@ -21,10 +21,11 @@ static void welcome_reports_output_and_limits(void)
 	if (!c)
 		return;
 	CHECK(c->welcome.version == PROTO_VERSION, "version %u", c->welcome.version);
-	CHECK(c->welcome.width == 160 && c->welcome.height == 120, "size %ux%u",
-	      c->welcome.width, c->welcome.height);
+	CHECK(c->welcome.width == 160 && c->welcome.height == 120, "size %ux%u", c->welcome.width,
+	      c->welcome.height);
 	CHECK(c->welcome.format == PROTO_FORMAT_XRGB8888, "format %u", c->welcome.format);
-	CHECK(c->welcome.max_message == PROTO_MAX_MESSAGE, "max_message %u", c->welcome.max_message);
+	CHECK(c->welcome.max_message == PROTO_MAX_MESSAGE, "max_message %u",
+	      c->welcome.max_message);
 	CHECK(c->welcome.max_points == PROTO_MAX_POINTS, "max_points %u", c->welcome.max_points);
 	CHECK(c->welcome.max_clients == 8, "max_clients %u", c->welcome.max_clients);
 	CHECK(c->welcome.max_client_memory >= 2 * 4 * 160 * 120,
@@ -52,7 +53,7 @@ static void expect_error(struct client *c, uint32_t request, uint32_t code)
 static void request_before_hello_is_refused(void)
 {
 	struct client *c = client_connect(&d);
-	struct proto_hello h = { PROTO_VERSION + 7 };
+	struct proto_hello h = {PROTO_VERSION + 7};
 	uint32_t n;
 
 	CHECK(c, "connect failed");
@@ -73,10 +74,10 @@ static void request_before_hello_is_refused(void)
 static void bad_requests_get_errors_and_connection_works(void)
 {
 	struct client *c = client_open(&d);
-	struct proto_set_aa aa = { 99, 0 };
-	struct proto_rect nan_rect = { 0, 0, 0, 0 };
+	struct proto_set_aa aa = {99, 0};
+	struct proto_rect nan_rect = {0, 0, 0, 0};
 	uint32_t bad_aa, bad_op, bad_val, bad_size;
-	uint8_t odd[8] = { 0 };
+	uint8_t odd[8] = {0};
 
 	CHECK(c, "handshake failed");
 	if (!c)
@@ -120,8 +121,7 @@ static void front_page_changes_only_on_present(void)
 	CHECK(front_read(&d, &during) == 0, "read during");
 	CHECK(during.frame == before.frame, "frame counter moved without PRESENT: %llu -> %llu",
 	      (unsigned long long)before.frame, (unsigned long long)during.frame);
-	CHECK(before.xrgb && during.xrgb &&
-	      memcmp(before.xrgb, during.xrgb, 160 * 120 * 4) == 0,
+	CHECK(before.xrgb && during.xrgb && memcmp(before.xrgb, during.xrgb, 160 * 120 * 4) == 0,
 	      "front page changed before PRESENT");
 	CHECK(client_present_wait(c) == 2, "second present");
 	CHECK(front_read(&d, &after) == 0, "read after");
@@ -168,7 +168,7 @@ static void presented_events_arrive_in_order(void)
 static void snapshot_equals_front_page(void)
 {
 	struct client *c = client_open(&d);
-	struct proto_snapshot q = { 0, 0, 0, 0 };
+	struct proto_snapshot q = {0, 0, 0, 0};
 	uint32_t *img = calloc(160 * 120, 4);
 	struct proto_event ev;
 	struct front f;
@@ -210,7 +210,7 @@ out:
 static void broken_frame_closes_only_that_connection(void)
 {
 	struct client *bad = client_open(&d), *good = client_open(&d);
-	struct proto_header h = { PROTO_SET_COLOR, 0, 6 };
+	struct proto_header h = {PROTO_SET_COLOR, 0, 6};
 	struct proto_event ev;
 
 	CHECK(bad && good, "handshake failed");
@@ -225,7 +225,7 @@ static void broken_frame_closes_only_that_connection(void)
 
 int main(void)
 {
-	const char *extra[] = { "--max-clients", "8", NULL };
+	const char *extra[] = {"--max-clients", "8", NULL};
 
 	if (daemon_start(&d, "160x120", extra) < 0) {
 		printf("not ok - daemon_start\n");

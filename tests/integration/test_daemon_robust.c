@@ -52,7 +52,7 @@ static void doomed_client(int ready_fd)
 {
 	struct client *c = client_open(&d);
 	uint8_t *half = calloc(1, 200000);
-	struct proto_header h = { PROTO_POLYGON, 0, 400000 };
+	struct proto_header h = {PROTO_POLYGON, 0, 400000};
 
 	if (!c || !half)
 		_exit(1);
@@ -101,7 +101,7 @@ static void client_killed_mid_frame_leaves_display_consistent(void)
 static void client_that_never_reads(void)
 {
 	struct client *lazy = client_open(&d), *busy = client_open(&d);
-	struct proto_sync s = { 1 };
+	struct proto_sync s = {1};
 	struct proto_event ev;
 	int events = 0, ret;
 
@@ -138,7 +138,7 @@ static void oversized_layer_is_refused(void)
 		return;
 	n = client_layer(c, 0, 0, 16000, 16000, 0, true);
 	CHECK(client_next_event(c, &ev, 5000) == 1 && ev.opcode == PROTO_ERROR &&
-	      ev.u.error.e.request == n && ev.u.error.e.code == PROTO_ERR_LIMIT,
+		      ev.u.error.e.request == n && ev.u.error.e.code == PROTO_ERR_LIMIT,
 	      "no LIMIT error for a 16000x16000 layer");
 	CHECK(client_sync(c) == 0, "connection unusable after the refusal");
 	client_close(c);
@@ -146,7 +146,7 @@ static void oversized_layer_is_refused(void)
 
 static void too_many_clients_are_refused(void)
 {
-	struct client *c[5] = { 0 };
+	struct client *c[5] = {0};
 	struct client *extra;
 	struct proto_event ev;
 
@@ -159,7 +159,8 @@ static void too_many_clients_are_refused(void)
 	CHECK(extra, "connect");
 	if (extra) {
 		CHECK(client_next_event(extra, &ev, 5000) == 1 && ev.opcode == PROTO_ERROR &&
-		      ev.u.error.e.code == PROTO_ERR_LIMIT, "fifth client not told why");
+			      ev.u.error.e.code == PROTO_ERR_LIMIT,
+		      "fifth client not told why");
 		CHECK(client_next_event(extra, &ev, 5000) == 0, "fifth client not closed");
 	}
 	client_close(extra);
@@ -179,7 +180,7 @@ static void sigterm_exits_zero_and_removes_socket(void)
 
 int main(void)
 {
-	const char *extra[] = { "--max-clients", "4", NULL };
+	const char *extra[] = {"--max-clients", "4", NULL};
 
 	if (daemon_start(&d, "120x90", extra) < 0) {
 		printf("not ok - daemon_start\n");

@@ -32,12 +32,24 @@ static void pack(uint32_t format, uint32_t p, uint8_t out[4])
 	uint32_t r = channel(p, 16), g = channel(p, 8), b = channel(p, 0), v = 0;
 
 	switch (format) {
-	case PROTO_FORMAT_XRGB8888: v = p & 0xffffff; break;
-	case PROTO_FORMAT_ARGB8888: v = 0xff000000u | p; break;
-	case PROTO_FORMAT_XBGR8888: v = b << 16 | g << 8 | r; break;
-	case PROTO_FORMAT_RGB565: v = q(r, 31) << 11 | q(g, 63) << 5 | q(b, 31); break;
-	case PROTO_FORMAT_BGR565: v = q(b, 31) << 11 | q(g, 63) << 5 | q(r, 31); break;
-	case PROTO_FORMAT_RGB888: v = b | g << 8 | r << 16; break;
+	case PROTO_FORMAT_XRGB8888:
+		v = p & 0xffffff;
+		break;
+	case PROTO_FORMAT_ARGB8888:
+		v = 0xff000000u | p;
+		break;
+	case PROTO_FORMAT_XBGR8888:
+		v = b << 16 | g << 8 | r;
+		break;
+	case PROTO_FORMAT_RGB565:
+		v = q(r, 31) << 11 | q(g, 63) << 5 | q(b, 31);
+		break;
+	case PROTO_FORMAT_BGR565:
+		v = q(b, 31) << 11 | q(g, 63) << 5 | q(r, 31);
+		break;
+	case PROTO_FORMAT_RGB888:
+		v = b | g << 8 | r << 16;
+		break;
 	}
 	for (int i = 0; i < 4; i++)
 		out[i] = (uint8_t)(v >> (8 * i));
@@ -47,11 +59,11 @@ static void every_format_packs_like_its_definition(void)
 {
 	static const uint32_t formats[] = {
 		PROTO_FORMAT_XRGB8888, PROTO_FORMAT_ARGB8888, PROTO_FORMAT_XBGR8888,
-		PROTO_FORMAT_RGB565, PROTO_FORMAT_BGR565, PROTO_FORMAT_RGB888,
+		PROTO_FORMAT_RGB565,   PROTO_FORMAT_BGR565,   PROTO_FORMAT_RGB888,
 	};
 	static uint32_t src[W * H];
 	static uint8_t dst[H * (W * 4 + 4)];
-	struct raster_rect r = { 3, 2, 31, 20 };
+	struct raster_rect r = {3, 2, 31, 20};
 	unsigned seed = 3;
 
 	for (int i = 0; i < W * H; i++)
@@ -65,7 +77,7 @@ static void every_format_packs_like_its_definition(void)
 		convert_rect(formats[f], dst, stride, src, W, r, false);
 		for (int y = 0; y < H; y++) {
 			for (int x = 0; x < W; x++) {
-				uint8_t want[4] = { 0xab, 0xab, 0xab, 0xab };
+				uint8_t want[4] = {0xab, 0xab, 0xab, 0xab};
 				bool in = x >= r.x0 && x < r.x1 && y >= r.y0 && y < r.y1;
 
 				if (in)
@@ -82,7 +94,7 @@ static void dithering_is_unbiased(void)
 {
 	static uint32_t src[16 * 16];
 	static uint16_t dst[16 * 16];
-	struct raster_rect r = { 0, 0, 16, 16 };
+	struct raster_rect r = {0, 0, 16, 16};
 
 	for (uint32_t v = 0; v < 256; v++) {
 		double x = v * 31 / 255.0;
@@ -97,7 +109,8 @@ static void dithering_is_unbiased(void)
 				int px = cell % 4 * 4 + i % 4, py = cell / 4 * 4 + i / 4;
 				uint32_t out = dst[py * 16 + px] >> 11;
 
-				CHECK(fabs(out - x) < 1, "v %u: %u is over a step from %.3f", v, out, x);
+				CHECK(fabs(out - x) < 1, "v %u: %u is over a step from %.3f", v,
+				      out, x);
 				sum += out;
 			}
 			if (fabs(sum / 16 - x) > 1 / 32.0 + 1e-9) {

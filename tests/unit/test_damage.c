@@ -19,7 +19,7 @@ static struct raster_rect random_rect(unsigned *seed)
 	int x = rand_r(seed) % W, y = rand_r(seed) % H;
 	int w = rand_r(seed) % 20, h = rand_r(seed) % 20;
 
-	return (struct raster_rect){ x, y, x + w, y + h };
+	return (struct raster_rect){x, y, x + w, y + h};
 }
 
 /* Paint r into a W x H coverage map (clipped), adding 1 per pixel. */
@@ -35,7 +35,7 @@ static void list_is_disjoint_and_covers_what_was_added(void)
 	unsigned seed = 1;
 
 	for (int round = 0; round < 500; round++) {
-		uint8_t added[W * H] = { 0 }, listed[W * H] = { 0 };
+		uint8_t added[W * H] = {0}, listed[W * H] = {0};
 		struct damage d;
 		int n = 1 + rand_r(&seed) % 40;
 
@@ -64,8 +64,8 @@ static void empty_rectangles_add_nothing(void)
 	struct damage d;
 
 	damage_clear(&d);
-	damage_add(&d, (struct raster_rect){ 5, 5, 5, 9 });
-	damage_add(&d, (struct raster_rect){ 5, 5, 9, 4 });
+	damage_add(&d, (struct raster_rect){5, 5, 5, 9});
+	damage_add(&d, (struct raster_rect){5, 5, 9, 4});
 	CHECK(damage_empty(&d), "%zu rectangles from empty input", d.n);
 }
 
@@ -81,7 +81,7 @@ static void ages_give_each_buffer_what_it_missed(void)
 	for (int frame = 0; frame < 300; frame++) {
 		unsigned i = (unsigned)frame % 3;
 		struct damage now, out;
-		uint8_t given[W * H] = { 0 };
+		uint8_t given[W * H] = {0};
 
 		damage_clear(&now);
 		for (int k = rand_r(&seed) % 4; k > 0; k--)
