@@ -57,6 +57,16 @@ static int wait_writable(struct rd_conn *c)
 	return 0;
 }
 
+/*
+ * The daemon closed the connection: what it said before (a refusal of the
+ * whole connection, say) is still readable and may name the reason.
+ */
+static int hung_up(struct rd_conn *c)
+{
+	events_read(c);
+	return conn_fail(c, -ECONNRESET);
+}
+
 int conn_flush(struct rd_conn *c)
 {
 	size_t done = 0;
@@ -72,8 +82,10 @@ int conn_flush(struct rd_conn *c)
 		}
 		if (errno == EINTR)
 			continue;
+		if (errno == EPIPE || errno == ECONNRESET)
+			return hung_up(c);
 		if (errno != EAGAIN)
-			return conn_fail(c, errno == ECONNRESET ? -EPIPE : -errno);
+			return conn_fail(c, -errno);
 		ret = wait_writable(c);
 		if (ret < 0)
 			return ret;

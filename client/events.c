@@ -61,7 +61,9 @@ static int take_error(struct rd_conn *c, const struct proto_event *ev)
 {
 	const struct proto_error_event *e = &ev->u.error.e;
 
-	if (e->request == 0 || e->request > c->requests)
+	if (e->request == 0)
+		return e->code == PROTO_ERR_LIMIT ? -EUSERS : events_refusal_errno(e->code);
+	if (e->request > c->requests)
 		return -EPROTO;
 	if (c->snapshot && c->snapshot->request == e->request) {
 		c->snapshot->result = events_refusal_errno(e->code);

@@ -11,8 +11,9 @@
  * Errors are negative errno values. The daemon checks every request; a
  * request it refuses does not break the connection: the refusal arrives
  * later and rd_sync() reports the first one since the previous rd_sync().
- * A fatal error (connection lost, protocol violation by the peer) is
- * sticky: the call that meets it and every later call return it.
+ * A fatal error (-ECONNRESET: the connection was lost; -EPROTO: the daemon
+ * broke the protocol) is sticky: the call that meets it and every later
+ * call return it.
  *
  * Requests are numbered 1, 2, 3 ... per connection, the handshake being
  * request 1; every drawing, state, layer, present, sync and snapshot call
@@ -116,7 +117,8 @@ struct rd_error {
  * RD_DEFAULT_SOCKET when that is unset or empty. Performs the handshake and
  * stores the new connection in *conn. Returns 0, -ENAMETOOLONG, the errno
  * of socket()/connect(), -EPROTONOSUPPORT when the daemon speaks another
- * protocol version, -ETIMEDOUT, -EPROTO or -ENOMEM.
+ * protocol version, -EUSERS when it serves as many clients as it takes,
+ * -ETIMEDOUT, -EPROTO or -ENOMEM.
  */
 RD_EXPORT int rd_connect(const char *path, struct rd_conn **conn);
 

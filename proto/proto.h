@@ -207,7 +207,8 @@ struct proto_welcome {
 
 /* Followed by len bytes of UTF-8 text (no NUL), padded to 4. */
 struct proto_error_event {
-	uint32_t request;	/* number of the failed request */
+	uint32_t request;	/* number of the failed request; 0: the connection
+				 * itself is refused (e.g. too many clients) and closed */
 	uint32_t code;		/* enum proto_error */
 	uint32_t len;
 };

@@ -60,7 +60,7 @@ static void test_handshake_failures(void)
 
 	socketpair(AF_UNIX, SOCK_STREAM, 0, sv);
 	close(sv[1]);
-	CHECK(rd_connect_fd(sv[0], &c) == -EPIPE, "peer gone before HELLO");
+	CHECK(rd_connect_fd(sv[0], &c) == -ECONNRESET, "peer gone before HELLO");
 	socketpair(AF_UNIX, SOCK_STREAM, 0, sv);
 	peer_send(sv[1], PROTO_PRESENTED, 0, &p, sizeof(p), NULL, 0);
 	CHECK(rd_connect_fd(sv[0], &c) == -EPROTO, "an event before WELCOME");
@@ -161,12 +161,12 @@ static void test_fatal_error_is_sticky(void)
 		return;
 	close(peer);
 	CHECK(rd_line(c, 0, 0, 1, 1) == 0, "queued before anyone noticed");
-	CHECK(rd_flush(c) == -EPIPE, "flush meets the closed peer (no SIGPIPE)");
-	CHECK(rd_line(c, 0, 0, 1, 1) == -EPIPE, "later calls fail alike");
-	CHECK(rd_present(c) == -EPIPE, "present");
-	CHECK(rd_sync(c, &e) == -EPIPE && e.request == 0 && e.message[0], "sync: %s", e.message);
-	CHECK(rd_dispatch(c) == -EPIPE, "dispatch");
-	CHECK(rd_snapshot(c, 0, 0, 1, 1, (uint32_t[1]){ 0 }) == -EPIPE, "snapshot");
+	CHECK(rd_flush(c) == -ECONNRESET, "flush meets the closed peer (no SIGPIPE)");
+	CHECK(rd_line(c, 0, 0, 1, 1) == -ECONNRESET, "later calls fail alike");
+	CHECK(rd_present(c) == -ECONNRESET, "present");
+	CHECK(rd_sync(c, &e) == -ECONNRESET && e.request == 0 && e.message[0], "sync: %s", e.message);
+	CHECK(rd_dispatch(c) == -ECONNRESET, "dispatch");
+	CHECK(rd_snapshot(c, 0, 0, 1, 1, (uint32_t[1]){ 0 }) == -ECONNRESET, "snapshot");
 	rd_disconnect(c);
 }
 

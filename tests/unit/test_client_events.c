@@ -148,6 +148,33 @@ static void test_presented_and_waiting(void)
 	close(peer);
 }
 
+static void test_present_takes_waiting_events(void)
+{
+	int peer;
+	struct rd_conn *c = peer_start(&peer);
+
+	if (!c)
+		return;
+	CHECK(rd_present(c) == 1, "frame 1");
+	send_presented(peer, 1, 10);
+	CHECK(rd_present(c) == 2, "frame 2");
+	CHECK(rd_presented(c, NULL) == 1, "PRESENTED 1 taken without rd_dispatch");
+	rd_disconnect(c);
+	close(peer);
+}
+
+static void test_refused_connection(void)
+{
+	struct proto_error_event e = { 0, PROTO_ERR_LIMIT, 4 };
+	struct rd_conn *c = NULL;
+	int sv[2];
+
+	socketpair(AF_UNIX, SOCK_STREAM, 0, sv);
+	peer_send(sv[1], PROTO_ERROR, 0, &e, sizeof(e), "full", 4);
+	close(sv[1]);
+	CHECK(rd_connect_fd(sv[0], &c) == -EUSERS, "too many clients");
+}
+
 static void test_event_split_across_reads(void)
 {
 	uint32_t buf[16];
@@ -330,6 +357,8 @@ int main(void)
 	RUN(test_refusal_codes_map_to_errno);
 	RUN(test_error_for_an_unsent_request_is_fatal);
 	RUN(test_presented_and_waiting);
+	RUN(test_present_takes_waiting_events);
+	RUN(test_refused_connection);
 	RUN(test_event_split_across_reads);
 	RUN(test_snapshot_gathers_bands);
 	RUN(test_snapshot_of_the_whole_display);
