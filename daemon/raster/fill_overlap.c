@@ -158,12 +158,17 @@ int overlap_coverage(const struct row_piece *pc, uint32_t n, int32_t x, bool eve
 {
 	struct pixel px = { .evenodd = evenodd };
 	double ev[MAX_EVENTS], area = 0;
-	double left = (double)x * FIX_ONE;
+	int32_t left = x * FIX_ONE;
 
 	for (uint32_t i = 0; i < n; i++) {
-		if ((pc[i].x0 < pc[i].x1 ? pc[i].x0 : pc[i].x1) >= left + FIX_ONE)
+		const struct row_piece *q = &pc[i];
+		int32_t lo = q->x0 < q->x1 ? q->x0 : q->x1, hi = q->x0 < q->x1 ? q->x1 : q->x0;
+
+		if (lo >= left + FIX_ONE)
 			continue;
-		if (!add_piece(&px, &pc[i], left))
+		if (hi <= left && q->y0 == 0 && q->y1 == FIX_ONE)
+			px.base += q->dir;	/* the common case, without splitting */
+		else if (!add_piece(&px, q, left))
 			return -1;
 	}
 
