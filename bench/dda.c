@@ -43,8 +43,10 @@ void dda_line(struct raster_surface *s, double x0, double y0, double x1, double 
 		.pix = s->pixels,
 		.step_u = xmajor ? 1 : s->stride,
 		.step_v = xmajor ? s->stride : 1,
-		.u_lo = xmajor ? cx0 : cy0, .u_hi = xmajor ? cx1 : cy1,
-		.v_lo = xmajor ? cy0 : cx0, .v_hi = xmajor ? cy1 : cx1,
+		.u_lo = xmajor ? cx0 : cy0,
+		.u_hi = xmajor ? cx1 : cy1,
+		.v_lo = xmajor ? cy0 : cx0,
+		.v_hi = xmajor ? cy1 : cx1,
 		.color = blend_premultiply(argb),
 	};
 

@@ -39,10 +39,10 @@
 
 /* Where the walk writes: u and v are the line's major and minor axes. */
 struct frame {
-	uint32_t *pix;		/* the clip's top-left pixel */
-	ptrdiff_t step_u, step_v;	/* index steps along u and v */
-	int64_t w, h;		/* clip extent along u and v */
-	uint32_t color;		/* premultiplied */
+	uint32_t *pix;		  /* the clip's top-left pixel */
+	ptrdiff_t step_u, step_v; /* index steps along u and v */
+	int64_t w, h;		  /* clip extent along u and v */
+	uint32_t color;		  /* premultiplied */
 };
 
 /* Visible columns first .. last; row of the first one. */
@@ -84,8 +84,7 @@ static int64_t floordiv(int64_t a, int64_t b)
  * The walk over the run, with r the entry remainder in [0, du). du, |dv|
  * and r are below 2^62, so r + |dv| cannot overflow.
  */
-static void walk64(const struct frame *f, const struct run *run,
-		   int64_t r, int64_t du, int64_t dv)
+static void walk64(const struct frame *f, const struct run *run, int64_t r, int64_t du, int64_t dv)
 {
 	int64_t a = dv < 0 ? -dv : dv, e = du - a;
 	ptrdiff_t step = dv < 0 ? -f->step_v : f->step_v;
@@ -106,8 +105,8 @@ static void walk64(const struct frame *f, const struct run *run,
 }
 
 /* The same walk for du >= 2^62. */
-static void walk_wide(const struct frame *f, const struct run *run,
-		      struct wide r, const struct wide *du, const struct wide *dv)
+static void walk_wide(const struct frame *f, const struct run *run, struct wide r,
+		      const struct wide *du, const struct wide *dv)
 {
 	struct wide a = *dv, e;
 	ptrdiff_t step = dv->neg ? -f->step_v : f->step_v;
@@ -253,8 +252,8 @@ static void draw_wide(const struct frame *f, const struct segw *l)
 }
 
 /* The clip ∩ surface and the walk's frame for a u-major line (x-major when xmajor). */
-static struct frame frame_make(struct raster_surface *s, const struct raster_rect *c,
-			       bool xmajor, uint32_t argb)
+static struct frame frame_make(struct raster_surface *s, const struct raster_rect *c, bool xmajor,
+			       uint32_t argb)
 {
 	struct frame f = {
 		.pix = s->pixels + (ptrdiff_t)c->y0 * s->stride + c->x0,
@@ -274,8 +273,8 @@ static int64_t snap64(double x)
 	return (int64_t)f + (v - f >= 0.5);
 }
 
-static void aliased64(struct raster_surface *s, const struct raster_rect *c,
-		      struct raster_point a, struct raster_point b, uint32_t argb)
+static void aliased64(struct raster_surface *s, const struct raster_rect *c, struct raster_point a,
+		      struct raster_point b, uint32_t argb)
 {
 	int64_t x0 = snap64(a.x) - 256 * (int64_t)c->x0, y0 = snap64(a.y) - 256 * (int64_t)c->y0;
 	int64_t x1 = snap64(b.x) - 256 * (int64_t)c->x0, y1 = snap64(b.y) - 256 * (int64_t)c->y0;
@@ -285,12 +284,12 @@ static void aliased64(struct raster_surface *s, const struct raster_rect *c,
 	if (x0 == x1 && y0 == y1)
 		return;
 	if (xmajor)
-		l = (struct seg64){ .u0 = x0, .v0 = y0, .u1 = x1, .du = x1 - x0, .dv = y1 - y0 };
+		l = (struct seg64){.u0 = x0, .v0 = y0, .u1 = x1, .du = x1 - x0, .dv = y1 - y0};
 	else
-		l = (struct seg64){ .u0 = y0, .v0 = x0, .u1 = y1, .du = y1 - y0, .dv = x1 - x0 };
+		l = (struct seg64){.u0 = y0, .v0 = x0, .u1 = y1, .du = y1 - y0, .dv = x1 - x0};
 	if (l.du < 0) {
-		l = (struct seg64){ .u0 = l.u1, .v0 = l.v0 + l.dv, .u1 = l.u0,
-				    .du = -l.du, .dv = -l.dv };
+		l = (struct seg64){
+			.u0 = l.u1, .v0 = l.v0 + l.dv, .u1 = l.u0, .du = -l.du, .dv = -l.dv};
 	}
 	struct frame f = frame_make(s, c, xmajor, argb);
 
@@ -318,9 +317,9 @@ static void aliased_wide(struct raster_surface *s, const struct raster_rect *c,
 	bool xmajor = wide_cmp(&adx, &ady) >= 0;
 
 	if (xmajor)
-		l = (struct segw){ .u0 = x0, .v0 = y0, .u1 = x1, .du = dx, .dv = dy };
+		l = (struct segw){.u0 = x0, .v0 = y0, .u1 = x1, .du = dx, .dv = dy};
 	else
-		l = (struct segw){ .u0 = y0, .v0 = x0, .u1 = y1, .du = dy, .dv = dx };
+		l = (struct segw){.u0 = y0, .v0 = x0, .u1 = y1, .du = dy, .dv = dx};
 	if (l.du.neg) {
 		l.v0 = wide_add(&l.v0, &l.dv);
 		x0 = l.u0;
@@ -334,8 +333,8 @@ static void aliased_wide(struct raster_surface *s, const struct raster_rect *c,
 	draw_wide(&f, &l);
 }
 
-void line_draw_aliased(struct raster_surface *s, struct raster_point a,
-		       struct raster_point b, uint32_t argb)
+void line_draw_aliased(struct raster_surface *s, struct raster_point a, struct raster_point b,
+		       uint32_t argb)
 {
 	struct raster_rect c = surface_box(s);
 	const double near = 0x1p20;
@@ -352,10 +351,8 @@ int line_check_style(const struct raster_style *style)
 {
 	if (!style)
 		return -EINVAL;
-	if ((unsigned)style->aa >= RASTER_AA_COUNT ||
-	    (unsigned)style->rule >= RASTER_FILL_COUNT ||
-	    (unsigned)style->cap >= RASTER_CAP_COUNT ||
-	    (unsigned)style->join >= RASTER_JOIN_COUNT)
+	if ((unsigned)style->aa >= RASTER_AA_COUNT || (unsigned)style->rule >= RASTER_FILL_COUNT ||
+	    (unsigned)style->cap >= RASTER_CAP_COUNT || (unsigned)style->join >= RASTER_JOIN_COUNT)
 		return -EINVAL;
 	if (!isfinite(style->line_width) || !isfinite(style->miter_limit))
 		return -EINVAL;
@@ -367,9 +364,8 @@ static bool point_finite(struct raster_point p)
 	return isfinite(p.x) && isfinite(p.y);
 }
 
-int raster_draw_line(struct raster_ctx *ctx, struct raster_surface *s,
-		     struct raster_point a, struct raster_point b,
-		     const struct raster_style *style)
+int raster_draw_line(struct raster_ctx *ctx, struct raster_surface *s, struct raster_point a,
+		     struct raster_point b, const struct raster_style *style)
 {
 	int ret = raster_surface_check(s);
 
@@ -381,7 +377,7 @@ int raster_draw_line(struct raster_ctx *ctx, struct raster_surface *s,
 	if (!point_finite(a) || !point_finite(b))
 		return -EINVAL;
 	if (style->line_width > 1) {
-		struct raster_point pts[2] = { a, b };
+		struct raster_point pts[2] = {a, b};
 
 		return raster_stroke_polyline(ctx, s, pts, 2, false, style);
 	}

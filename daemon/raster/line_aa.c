@@ -11,9 +11,8 @@
 #include "fill.h"
 #include "line.h"
 
-int line_draw_aa(struct raster_ctx *ctx, struct raster_surface *s,
-		 struct raster_point a, struct raster_point b,
-		 const struct raster_style *style)
+int line_draw_aa(struct raster_ctx *ctx, struct raster_surface *s, struct raster_point a,
+		 struct raster_point b, const struct raster_style *style)
 {
 	struct raster_rect c = surface_box(s);
 	struct raster_style fill = *style;
@@ -23,10 +22,12 @@ int line_draw_aa(struct raster_ctx *ctx, struct raster_surface *s,
 		return 0;
 	if (!line_cut(&a, &b, c.x0 - 2, c.y0 - 2, c.x1 + 2, c.y1 + 2))
 		return 0;
-	struct raster_point n = { -d.y / 2, d.x / 2 };
+	struct raster_point n = {-d.y / 2, d.x / 2};
 	struct raster_point q[4] = {
-		{ a.x + n.x, a.y + n.y }, { b.x + n.x, b.y + n.y },
-		{ b.x - n.x, b.y - n.y }, { a.x - n.x, a.y - n.y },
+		{a.x + n.x, a.y + n.y},
+		{b.x + n.x, b.y + n.y},
+		{b.x - n.x, b.y - n.y},
+		{a.x - n.x, a.y - n.y},
 	};
 	uint32_t count = 4;
 

@@ -34,10 +34,10 @@ static bool ratio_less(const struct ratio *a, const struct ratio *b)
  * Narrow [t0, t1] to where p0 + t dp lies in [e0, e1] (all in 1/256 px);
  * false when nothing is left.
  */
-static bool narrow(struct ratio *t0, struct ratio *t1, const struct wide *p0,
-		   const struct wide *dp, const struct wide *e0, const struct wide *e1)
+static bool narrow(struct ratio *t0, struct ratio *t1, const struct wide *p0, const struct wide *dp,
+		   const struct wide *e0, const struct wide *e1)
 {
-	struct ratio lo = { wide_sub(e0, p0), *dp }, hi = { wide_sub(e1, p0), *dp };
+	struct ratio lo = {wide_sub(e0, p0), *dp}, hi = {wide_sub(e1, p0), *dp};
 
 	if (dp->n == 0)
 		return wide_cmp(p0, e0) >= 0 && wide_cmp(p0, e1) <= 0;
@@ -70,21 +70,24 @@ static double at(const struct wide *p0, const struct wide *dp, const struct rati
 	return ((double)wide_to_i64(&v) + ldexp((double)wide_to_i64(&rem), -60)) / 256;
 }
 
-static bool cut_exact(struct raster_point *a, struct raster_point *b,
-		      double x0, double y0, double x1, double y1)
+static bool cut_exact(struct raster_point *a, struct raster_point *b, double x0, double y0,
+		      double x1, double y1)
 {
 	struct wide ax = wide_snap(a->x), ay = wide_snap(a->y);
 	struct wide bx = wide_snap(b->x), by = wide_snap(b->y);
 	struct wide dx = wide_sub(&bx, &ax), dy = wide_sub(&by, &ay);
-	struct wide ex0 = wide_from_i64((int64_t)floor(x0) * 256), ex1 = wide_from_i64((int64_t)ceil(x1) * 256);
-	struct wide ey0 = wide_from_i64((int64_t)floor(y0) * 256), ey1 = wide_from_i64((int64_t)ceil(y1) * 256);
-	struct ratio t0 = { wide_from_i64(0), wide_from_i64(1) }, t1 = { wide_from_i64(1), wide_from_i64(1) };
+	struct wide ex0 = wide_from_i64((int64_t)floor(x0) * 256),
+		    ex1 = wide_from_i64((int64_t)ceil(x1) * 256);
+	struct wide ey0 = wide_from_i64((int64_t)floor(y0) * 256),
+		    ey1 = wide_from_i64((int64_t)ceil(y1) * 256);
+	struct ratio t0 = {wide_from_i64(0), wide_from_i64(1)},
+		     t1 = {wide_from_i64(1), wide_from_i64(1)};
 	struct ratio t0_start = t0, t1_start = t1;
 
 	if (!narrow(&t0, &t1, &ax, &dx, &ex0, &ex1) || !narrow(&t0, &t1, &ay, &dy, &ey0, &ey1))
 		return false;
-	struct raster_point na = { at(&ax, &dx, &t0), at(&ay, &dy, &t0) };
-	struct raster_point nb = { at(&ax, &dx, &t1), at(&ay, &dy, &t1) };
+	struct raster_point na = {at(&ax, &dx, &t0), at(&ay, &dy, &t0)};
+	struct raster_point nb = {at(&ax, &dx, &t1), at(&ay, &dy, &t1)};
 
 	if (ratio_less(&t0_start, &t0))
 		*a = na;
@@ -112,22 +115,23 @@ bool line_direction(struct raster_point a, struct raster_point b, struct raster_
 
 	if (!(len > 0))
 		return false;
-	*d = (struct raster_point){ dx / len, dy / len };
+	*d = (struct raster_point){dx / len, dy / len};
 	return true;
 }
 
-bool line_cut(struct raster_point *a, struct raster_point *b,
-	      double x0, double y0, double x1, double y1)
+bool line_cut(struct raster_point *a, struct raster_point *b, double x0, double y0, double x1,
+	      double y1)
 {
 	double dx = b->x - a->x, dy = b->y - a->y, t0 = 0, t1 = 1;
 	double far = fmax(fmax(fabs(a->x), fabs(a->y)), fmax(fabs(b->x), fabs(b->y)));
 
 	if (!(far < NEAR))
 		return cut_exact(a, b, x0, y0, x1, y1);
-	if (!narrow_double(&t0, &t1, a->x, dx, x0, x1) || !narrow_double(&t0, &t1, a->y, dy, y0, y1))
+	if (!narrow_double(&t0, &t1, a->x, dx, x0, x1) ||
+	    !narrow_double(&t0, &t1, a->y, dy, y0, y1))
 		return false;
-	struct raster_point na = { a->x + t0 * dx, a->y + t0 * dy };
-	struct raster_point nb = { a->x + t1 * dx, a->y + t1 * dy };
+	struct raster_point na = {a->x + t0 * dx, a->y + t0 * dy};
+	struct raster_point nb = {a->x + t1 * dx, a->y + t1 * dy};
 
 	if (t0 > 0)
 		*a = na;

@@ -37,7 +37,8 @@
 /* Coverage error allowed to arcs, in px (< 1/255 per pixel). */
 #define ARC_TOLERANCE (1.0 / 512)
 #define CIRCLE_MAX_SIDES 65536
-/* Wider strokes are drawn this wide: on any surface they cover all the same pixels near their path. */
+/* Wider strokes are drawn this wide: on any surface they cover all the same pixels near their path.
+ */
 #define MAX_HALF_WIDTH 0x1p40
 
 struct box {
@@ -57,9 +58,9 @@ struct outline {
 
 /* What the outline needs to know about the stroke. */
 struct pen {
-	double hw;		/* half width */
-	double limit2;		/* miter limit squared, at least 1 */
-	uint32_t sides;		/* of a whole circle of radius hw */
+	double hw;	/* half width */
+	double limit2;	/* miter limit squared, at least 1 */
+	uint32_t sides; /* of a whole circle of radius hw */
 	enum raster_cap cap;
 	enum raster_join join;
 	struct box guard;
@@ -87,7 +88,7 @@ struct piece {
 
 static struct raster_point pt(double x, double y)
 {
-	return (struct raster_point){ x, y };
+	return (struct raster_point){x, y};
 }
 
 static struct raster_point along(struct raster_point p, struct raster_point v, double k)
@@ -210,8 +211,8 @@ static double join(struct outline *o, const struct pen *pen, struct raster_point
 }
 
 /* The cap at an end p leaving in direction d, between p + hw n and p - hw n. */
-static void cap(struct outline *o, const struct pen *pen, enum raster_cap c,
-		struct raster_point p, struct raster_point d)
+static void cap(struct outline *o, const struct pen *pen, enum raster_cap c, struct raster_point p,
+		struct raster_point d)
 {
 	struct raster_point n = left(d);
 
@@ -244,7 +245,8 @@ static void open_run(struct outline *o, const struct pen *pen, const struct run 
 	put(o, along(v[m - 1].p, left(dl), -pen->hw));
 	used = 0;
 	for (uint32_t j = m - 2; j > 0; j--)
-		used = join(o, pen, v[j].p, neg(v[j].d), neg(v[j - 1].d), v[j].len - used, v[j - 1].len);
+		used = join(o, pen, v[j].p, neg(v[j].d), neg(v[j - 1].d), v[j].len - used,
+			    v[j - 1].len);
 	put(o, along(v[0].p, left(v[0].d), -pen->hw));
 	if (r->cap_a)
 		cap(o, pen, r->cap, v[0].p, neg(v[0].d));
@@ -335,7 +337,7 @@ static void piece_join(struct outline *o, const struct pen *pen, struct raster_p
 
 	if (cross == 0 && dot > 0)
 		return;
-	if (cross > 0) {	/* the outer side is the left one of the way back */
+	if (cross > 0) { /* the outer side is the left one of the way back */
 		struct raster_point t = din;
 
 		din = neg(dout);
@@ -421,7 +423,7 @@ static void emit_run(struct outline *o, const struct pen *pen, const struct run 
 /* A zero-length subpath: a dot for round and square caps, nothing for butt. */
 static void dot(struct outline *o, const struct pen *pen, struct raster_point p)
 {
-	struct raster_point d = { 1, 0 };
+	struct raster_point d = {1, 0};
 
 	if (!in_box(p, &pen->guard) || pen->cap == RASTER_CAP_BUTT)
 		return;
@@ -442,8 +444,8 @@ static void cut(const struct pen *pen, struct raster_point a, struct raster_poin
 	s->b_cut = !in_box(b, &pen->guard);
 	s->visible = true;
 	if (s->a_cut || s->b_cut)
-		s->visible = line_cut(&s->a, &s->b, pen->guard.x0, pen->guard.y0,
-				      pen->guard.x1, pen->guard.y1);
+		s->visible = line_cut(&s->a, &s->b, pen->guard.x0, pen->guard.y0, pen->guard.x1,
+				      pen->guard.y1);
 }
 
 /*
@@ -453,8 +455,8 @@ static void cut(const struct pen *pen, struct raster_point a, struct raster_poin
 static void open_runs(struct outline *o, const struct pen *pen, const struct raster_point *u,
 		      uint32_t m, enum raster_cap caps, struct node *v)
 {
-	struct run r = { .v = v, .cap = caps };
-	struct piece s = { .b_cut = true };
+	struct run r = {.v = v, .cap = caps};
+	struct piece s = {.b_cut = true};
 
 	for (uint32_t k = 0; k + 1 < m; k++) {
 		struct raster_point d;
@@ -501,12 +503,13 @@ static void closed_runs(struct outline *o, const struct pen *pen, struct raster_
 	uint32_t far = 0;
 
 	if (n == 2) {
-		open_runs(o, pen, v, 2, pen->join == RASTER_JOIN_ROUND ? RASTER_CAP_ROUND
-								: RASTER_CAP_BUTT, nodes);
+		open_runs(o, pen, v, 2,
+			  pen->join == RASTER_JOIN_ROUND ? RASTER_CAP_ROUND : RASTER_CAP_BUTT,
+			  nodes);
 		return;
 	}
 	if (all_in(pen, v, n)) {
-		struct run r = { .v = nodes, .closed = true };
+		struct run r = {.v = nodes, .closed = true};
 
 		for (uint32_t k = 0; k < n; k++) {
 			struct raster_point b = v[k + 1 == n ? 0 : k + 1];
@@ -550,7 +553,7 @@ static int distinct(struct raster_ctx *ctx, const struct raster_point *pts, uint
 static struct pen pen_make(const struct raster_surface *s, const struct raster_style *style,
 			   double width)
 {
-	struct raster_rect c = { 0, 0, s->width, s->height };
+	struct raster_rect c = {0, 0, s->width, s->height};
 	double limit = style->miter_limit > 1 ? style->miter_limit : 1;
 	double reach = fmin(width / 2 * (limit > M_SQRT2 ? limit : M_SQRT2) + 2, 0x1p30);
 
@@ -560,7 +563,7 @@ static struct pen pen_make(const struct raster_surface *s, const struct raster_s
 		.sides = circle_sides(fmin(width / 2, MAX_HALF_WIDTH)),
 		.cap = style->cap,
 		.join = style->join,
-		.guard = { c.x0 - reach, c.y0 - reach, c.x1 + reach, c.y1 + reach },
+		.guard = {c.x0 - reach, c.y0 - reach, c.x1 + reach, c.y1 + reach},
 	};
 }
 
@@ -569,7 +572,7 @@ static int stroke(struct raster_ctx *ctx, struct raster_surface *s, const struct
 		  uint32_t count, bool closed, const struct raster_style *style, double width)
 {
 	struct pen pen = pen_make(s, style, width);
-	struct outline o = { .ctx = ctx };
+	struct outline o = {.ctx = ctx};
 	struct raster_style fill = *style;
 	uint32_t n;
 	int err = distinct(ctx, pts, count, closed, &n);
@@ -609,8 +612,8 @@ static int check_call(struct raster_ctx *ctx, const struct raster_surface *s,
 }
 
 int raster_stroke_polyline(struct raster_ctx *ctx, struct raster_surface *s,
-			   const struct raster_point *pts, uint32_t count,
-			   bool closed, const struct raster_style *style)
+			   const struct raster_point *pts, uint32_t count, bool closed,
+			   const struct raster_style *style)
 {
 	int err = check_call(ctx, s, pts, count, style);
 

@@ -14,7 +14,7 @@ static void normalize(struct wide *a)
 
 struct wide wide_from_i64(int64_t v)
 {
-	struct wide r = { .neg = v < 0 };
+	struct wide r = {.neg = v < 0};
 	uint64_t m = v < 0 ? -(uint64_t)v : (uint64_t)v;
 
 	r.d[0] = (uint32_t)m;
@@ -26,7 +26,7 @@ struct wide wide_from_i64(int64_t v)
 
 static struct wide shift_left(const struct wide *a, int bits)
 {
-	struct wide r = { .neg = a->neg };
+	struct wide r = {.neg = a->neg};
 	int limbs = bits / 32, sh = bits % 32;
 
 	for (int i = a->n - 1; i >= 0; i--) {
@@ -105,7 +105,7 @@ int64_t wide_to_i64(const struct wide *a)
 /* |a| + |b| with the sign neg. */
 static struct wide add_mag(const struct wide *a, const struct wide *b, bool neg)
 {
-	struct wide r = { .neg = neg };
+	struct wide r = {.neg = neg};
 	int n = a->n > b->n ? a->n : b->n;
 	uint64_t carry = 0;
 
@@ -123,7 +123,7 @@ static struct wide add_mag(const struct wide *a, const struct wide *b, bool neg)
 /* |a| - |b| with the sign neg, for |a| >= |b|. */
 static struct wide sub_mag(const struct wide *a, const struct wide *b, bool neg)
 {
-	struct wide r = { .neg = neg, .n = a->n };
+	struct wide r = {.neg = neg, .n = a->n};
 	int64_t borrow = 0;
 
 	for (int i = 0; i < a->n; i++) {
@@ -160,7 +160,7 @@ struct wide wide_sub(const struct wide *a, const struct wide *b)
 
 struct wide wide_mul(const struct wide *a, const struct wide *b)
 {
-	struct wide r = { .neg = a->neg != b->neg, .n = a->n + b->n };
+	struct wide r = {.neg = a->neg != b->neg, .n = a->n + b->n};
 
 	for (int i = 0; i < a->n; i++) {
 		uint64_t carry = 0;
@@ -181,7 +181,7 @@ static void divmod_short(const struct wide *a, uint32_t b, struct wide *q, struc
 {
 	uint64_t rem = 0;
 
-	*q = (struct wide){ .n = a->n };
+	*q = (struct wide){.n = a->n};
 	for (int i = a->n - 1; i >= 0; i--) {
 		uint64_t cur = rem << 32 | a->d[i];
 
@@ -234,15 +234,14 @@ void wide_sub_in(struct wide *r, const struct wide *b)
 }
 
 /* Binary long division of magnitudes: q = |a| / |b|, m = |a| mod |b|. */
-static void divmod_mag(const struct wide *a, const struct wide *b,
-		       struct wide *q, struct wide *m)
+static void divmod_mag(const struct wide *a, const struct wide *b, struct wide *q, struct wide *m)
 {
 	if (b->n == 1) {
 		divmod_short(a, b->d[0], q, m);
 		return;
 	}
-	*q = (struct wide){ .n = a->n };
-	*m = (struct wide){ .n = 0 };
+	*q = (struct wide){.n = a->n};
+	*m = (struct wide){.n = 0};
 	for (int bit = 32 * a->n - 1; bit >= 0; bit--) {
 		shift_in(m, a->d[bit / 32] >> (bit % 32) & 1);
 		if (cmp_mag(m, b) >= 0) {

@@ -16,7 +16,7 @@
 #include "../oracle/oracle.h"
 #include "raster.h"
 
-#define BIG 96		/* side of the reference surface */
+#define BIG 96 /* side of the reference surface */
 #define ON 0xffffffffu
 
 struct canvas {
@@ -29,13 +29,13 @@ static struct raster_ctx *ctx;
 static void canvas_init(struct canvas *c, int w, int h, struct raster_rect clip)
 {
 	memset(c->px, 0, sizeof(c->px));
-	c->s = (struct raster_surface){ .pixels = c->px, .width = w, .height = h,
-					.stride = BIG, .clip = clip };
+	c->s = (struct raster_surface){
+		.pixels = c->px, .width = w, .height = h, .stride = BIG, .clip = clip};
 }
 
 static void canvas_full(struct canvas *c)
 {
-	canvas_init(c, BIG, BIG, (struct raster_rect){ 0, 0, BIG, BIG });
+	canvas_init(c, BIG, BIG, (struct raster_rect){0, 0, BIG, BIG});
 }
 
 static int draw(struct canvas *c, double x0, double y0, double x1, double y1)
@@ -45,8 +45,8 @@ static int draw(struct canvas *c, double x0, double y0, double x1, double y1)
 	st.aa = RASTER_AA_NONE;
 	st.color = ON;
 	st.line_width = 0;
-	return raster_draw_line(ctx, &c->s, (struct raster_point){ x0, y0 },
-				(struct raster_point){ x1, y1 }, &st);
+	return raster_draw_line(ctx, &c->s, (struct raster_point){x0, y0},
+				(struct raster_point){x1, y1}, &st);
 }
 
 /* Deterministic xorshift so failures reproduce. */
@@ -70,7 +70,7 @@ static double rnd_coord(double lo, double hi)
 
 static int64_t snap(double x)
 {
-	return (int64_t)floor(256.0 * x + 0.5);	/* exact on the 1/512 grid */
+	return (int64_t)floor(256.0 * x + 0.5); /* exact on the 1/512 grid */
 }
 
 static int64_t floor_div(int64_t a, int64_t b)
@@ -129,7 +129,7 @@ static void test_matches_definition(void)
 		double ax = rnd_coord(-20, BIG + 20), ay = rnd_coord(-20, BIG + 20);
 		double bx = rnd_coord(-20, BIG + 20), by = rnd_coord(-20, BIG + 20);
 
-		if (n % 4 == 0)		/* exact diagonals and axis-parallel lines */
+		if (n % 4 == 0) /* exact diagonals and axis-parallel lines */
 			by = ay + (n % 8 ? bx - ax : 0);
 		canvas_full(&c);
 		draw(&c, ax, ay, bx, by);
@@ -137,7 +137,8 @@ static void test_matches_definition(void)
 		int bad = diff_ref(&c, ref);
 
 		if (bad && failures++ < 5)
-			CHECK(bad == 0, "(%.9g,%.9g)-(%.9g,%.9g): %d pixels differ", ax, ay, bx, by, bad);
+			CHECK(bad == 0, "(%.9g,%.9g)-(%.9g,%.9g): %d pixels differ", ax, ay, bx, by,
+			      bad);
 	}
 	CHECK(failures == 0, "%d of 4000 lines differ from the definition", failures);
 }
@@ -185,14 +186,16 @@ static void test_octants(void)
 
 	for (int oct = 0; oct < 8; oct++) {
 		for (int n = 0; n < 200; n++) {
-			double len = 5.0037 + (double)(rnd() % 3000) / 100, t = (double)(rnd() % 1000) / 1000;
+			double len = 5.0037 + (double)(rnd() % 3000) / 100,
+			       t = (double)(rnd() % 1000) / 1000;
 			double du = len * ((oct & 1) ? -1 : 1), dv = len * t * ((oct & 2) ? -1 : 1);
 			double dx = (oct & 4) ? dv : du, dy = (oct & 4) ? du : dv;
 			double ax = 48.3, ay = 47.7;
 
 			canvas_full(&c);
 			draw(&c, ax, ay, ax + dx, ay + dy);
-			int lo = (int)ceil(fmin(ax, ax + dx) - 0.5), hi = (int)floor(fmax(ax, ax + dx) - 0.5);
+			int lo = (int)ceil(fmin(ax, ax + dx) - 0.5),
+			    hi = (int)floor(fmax(ax, ax + dx) - 0.5);
 
 			if (oct & 4) {
 				lo = (int)ceil(fmin(ay, ay + dy) - 0.5);
@@ -204,10 +207,12 @@ static void test_octants(void)
 				int count = 0;
 
 				for (int j = 0; j < BIG; j++)
-					count += (oct & 4 ? c.px[i * BIG + j] : c.px[j * BIG + i]) == ON;
+					count += (oct & 4 ? c.px[i * BIG + j]
+							  : c.px[j * BIG + i]) == ON;
 				bad += count != (i >= lo && i <= hi);
 			}
-			CHECK(bad == 0, "octant %d, d=(%g,%g): %d major columns without exactly one pixel",
+			CHECK(bad == 0,
+			      "octant %d, d=(%g,%g): %d major columns without exactly one pixel",
 			      oct, dx, dy, bad);
 		}
 	}
@@ -242,7 +247,7 @@ static void test_clipped_equals_unclipped(void)
 	for (int n = 0; n < 4000; n++) {
 		double ax = rnd_coord(-30, BIG + 30), ay = rnd_coord(-30, BIG + 30);
 		double bx = rnd_coord(-30, BIG + 30), by = rnd_coord(-30, BIG + 30);
-		struct raster_rect r = { (int)(rnd() % BIG), (int)(rnd() % BIG), 0, 0 };
+		struct raster_rect r = {(int)(rnd() % BIG), (int)(rnd() % BIG), 0, 0};
 
 		r.x1 = r.x0 + 1 + (int)(rnd() % 24);
 		r.y1 = r.y0 + 1 + (int)(rnd() % 24);
@@ -250,9 +255,9 @@ static void test_clipped_equals_unclipped(void)
 		draw(&full, ax, ay, bx, by);
 		if (n % 2)
 			canvas_init(&part, BIG, BIG, r);
-		else	/* a small surface with a clip reaching past it */
+		else /* a small surface with a clip reaching past it */
 			canvas_init(&part, r.x1 < BIG ? r.x1 : BIG, r.y1 < BIG ? r.y1 : BIG,
-				    (struct raster_rect){ r.x0, r.y0, BIG * 2, BIG * 2 });
+				    (struct raster_rect){r.x0, r.y0, BIG * 2, BIG * 2});
 		draw(&part, ax, ay, bx, by);
 		int bad = 0;
 
@@ -264,8 +269,8 @@ static void test_clipped_equals_unclipped(void)
 				bad += part.px[y * BIG + x] != (in ? full.px[y * BIG + x] : 0);
 			}
 		if (bad && failures++ < 5)
-			CHECK(0, "(%g,%g)-(%g,%g) clip [%d,%d)x[%d,%d): %d pixels differ",
-			      ax, ay, bx, by, r.x0, r.x1, r.y0, r.y1, bad);
+			CHECK(0, "(%g,%g)-(%g,%g) clip [%d,%d)x[%d,%d): %d pixels differ", ax, ay,
+			      bx, by, r.x0, r.x1, r.y0, r.y1, bad);
 	}
 	CHECK(failures == 0, "%d of 4000 clipped lines differ", failures);
 }
@@ -310,7 +315,7 @@ static int tn_len(const struct tn *a)
 
 static struct tn tn_int(int64_t v)
 {
-	struct tn r = { { 0 } };
+	struct tn r = {{0}};
 	int neg = v < 0;
 	uint64_t m = neg ? -(uint64_t)v : (uint64_t)v;
 
@@ -330,7 +335,7 @@ static struct tn tn_snap(double x)
 	int e, sign = x < 0 ? -1 : 1;
 	int64_t m = (int64_t)ldexp(fabs(frexp(x, &e)), 53);
 	int shift = e - 53 + 8;
-	struct tn r = { { 0 } };
+	struct tn r = {{0}};
 
 	for (int i = 0; i < 4; i++)
 		r.d[i + shift / 16] = sign * ((m >> (16 * i) & 0xffff) << (shift % 16));
@@ -357,7 +362,7 @@ static struct tn tn_abs(struct tn a, int *sign)
 
 static struct tn tn_mul(struct tn a, struct tn b)
 {
-	struct tn r = { { 0 } };
+	struct tn r = {{0}};
 	int sa, sb;
 
 	a = tn_abs(a, &sa);
@@ -410,7 +415,7 @@ static struct huge huge_make(double ax, double ay, double bx, double by, bool *x
 	struct huge h;
 
 	*xmajor = tn_sign(tn_mul(sum, dif)) >= 0;
-	h = *xmajor ? (struct huge){ x0, y0, x1, dx, dy } : (struct huge){ y0, x0, y1, dy, dx };
+	h = *xmajor ? (struct huge){x0, y0, x1, dx, dy} : (struct huge){y0, x0, y1, dy, dx};
 	if (tn_sign(h.du) < 0) {
 		struct tn t = h.u0;
 
@@ -423,12 +428,12 @@ static struct huge huge_make(double ax, double ay, double bx, double by, bool *x
 	return h;
 }
 
-#define IN0 8		/* the clip of the huge-line checks: [IN0, IN1)^2 */
+#define IN0 8 /* the clip of the huge-line checks: [IN0, IN1)^2 */
 #define IN1 (BIG - 8)
 
 static void canvas_inset(struct canvas *c)
 {
-	canvas_init(c, BIG, BIG, (struct raster_rect){ IN0, IN0, IN1, IN1 });
+	canvas_init(c, BIG, BIG, (struct raster_rect){IN0, IN0, IN1, IN1});
 }
 
 static bool inside(int i)
@@ -469,8 +474,8 @@ static int huge_check(const struct canvas *c, double ax, double ay, double bx, d
 
 static double rnd_huge(void)
 {
-	static const double mags[] = { 0x1p21, 0x1p24, 0x1p31, 0x1p40, 0x1p53, 0x1p64,
-				       1e30, 0x1p120, FLT_MAX, 1e300, DBL_MAX };
+	static const double mags[] = {0x1p21, 0x1p24,  0x1p31,	0x1p40, 0x1p53, 0x1p64,
+				      1e30,   0x1p120, FLT_MAX, 1e300,	DBL_MAX};
 	double m = mags[rnd() % (sizeof(mags) / sizeof(mags[0]))];
 	double f = (double)(rnd() % 1000000) / 1000000;
 
@@ -486,9 +491,10 @@ static void test_huge_endpoints(void)
 	for (int n = 0; n < 600; n++) {
 		double px = rnd_coord(0, BIG), py = rnd_coord(0, BIG);
 		double dx = rnd_huge(), dy = rnd_huge() * 0.5 * (double)(rnd() % 3);
-		double ax = px + dx, ay = py + dy, bx = px - dx * (n % 3 ? 1 : 1e-30), by = py - dy * (n % 3 ? 1 : 1e-30);
+		double ax = px + dx, ay = py + dy, bx = px - dx * (n % 3 ? 1 : 1e-30),
+		       by = py - dy * (n % 3 ? 1 : 1e-30);
 
-		if (n % 5 == 0) {	/* the classic corner cases: both coordinates extreme */
+		if (n % 5 == 0) { /* the classic corner cases: both coordinates extreme */
 			ax = -FLT_MAX;
 			ay = (n % 2 ? -1 : 1) * FLT_MAX;
 			bx = FLT_MAX;
@@ -512,7 +518,8 @@ static void test_long_lines(void)
 	int failures = 0, visible = 0;
 
 	for (int n = 0; n < 300; n++) {
-		double len = (n % 3 ? 0x1p24 : 0x1p14) * (1 + (double)(rnd() % 60)), t = (double)(rnd() % 100000) / 100000;
+		double len = (n % 3 ? 0x1p24 : 0x1p14) * (1 + (double)(rnd() % 60)),
+		       t = (double)(rnd() % 100000) / 100000;
 		double ax = rnd_coord(0, BIG) - len * t, ay = rnd_coord(0, BIG);
 		double bx = ax + len, by = ay + (double)((int64_t)(rnd() % 200) - 100) * 0.37;
 
@@ -549,7 +556,8 @@ static void test_huge_ties(void)
 	for (int n = 0; n < 400; n++) {
 		double k = ldexp(1, 50 + (int)(rnd() % 9)), q = (double)(3 + 2 * (rnd() % 3));
 		double y = 16 * (double)(rnd() % 6), sy = rnd() % 2 ? 1 : -1;
-		double ax = -q * k, ay = y - sy * 2 * k, bx = rnd() % 2 ? 0 : q * k, by = bx ? y + sy * 2 * k : y;
+		double ax = -q * k, ay = y - sy * 2 * k, bx = rnd() % 2 ? 0 : q * k,
+		       by = bx ? y + sy * 2 * k : y;
 
 		if (n % 2) {
 			double t = ax;
@@ -583,19 +591,23 @@ static void test_vs_oracle(void)
 
 	for (int n = 0; n < 1500 && m; n++) {
 		double scale = ldexp(1, (int)(rnd() % 120)) * (n % 3 == 0 ? 1e-30 : 1);
-		double ax = rnd_coord(0, BIG) + scale * (double)((int64_t)(rnd() % 2001) - 1000) / 7;
-		double ay = rnd_coord(0, BIG) + scale * (double)((int64_t)(rnd() % 2001) - 1000) / 7;
-		double bx = rnd_coord(0, BIG) - (ax - BIG / 2), by = rnd_coord(0, BIG) - (ay - BIG / 2);
+		double ax =
+			rnd_coord(0, BIG) + scale * (double)((int64_t)(rnd() % 2001) - 1000) / 7;
+		double ay =
+			rnd_coord(0, BIG) + scale * (double)((int64_t)(rnd() % 2001) - 1000) / 7;
+		double bx = rnd_coord(0, BIG) - (ax - BIG / 2),
+		       by = rnd_coord(0, BIG) - (ay - BIG / 2);
 		int bad = 0;
 
 		memset(m->v, ORACLE_OUT, BIG * BIG);
-		oracle_line(m, (struct oracle_pt){ ax, ay }, (struct oracle_pt){ bx, by });
+		oracle_line(m, (struct oracle_pt){ax, ay}, (struct oracle_pt){bx, by});
 		canvas_full(&c);
 		draw(&c, ax, ay, bx, by);
 		for (int i = 0; i < BIG * BIG; i++)
 			bad += (c.px[i] == ON) != (m->v[i] == ORACLE_IN);
 		if (bad && failures++ < 5)
-			CHECK(0, "(%a,%a)-(%a,%a): %d pixels differ from the oracle", ax, ay, bx, by, bad);
+			CHECK(0, "(%a,%a)-(%a,%a): %d pixels differ from the oracle", ax, ay, bx,
+			      by, bad);
 	}
 	CHECK(m && failures == 0, "%d of 1500 lines differ from the oracle", failures);
 	oracle_mask_destroy(m);
@@ -604,7 +616,7 @@ static void test_vs_oracle(void)
 static void test_nonfinite(void)
 {
 	static struct canvas c;
-	const double bad[] = { NAN, INFINITY, -INFINITY };
+	const double bad[] = {NAN, INFINITY, -INFINITY};
 
 	canvas_full(&c);
 	for (int i = 0; i < 3; i++) {
@@ -631,12 +643,13 @@ static void test_blend(void)
 		c.px[i] = 0xff000080;
 	st.aa = RASTER_AA_NONE;
 	st.color = 0x80ff0000;
-	raster_draw_line(ctx, &c.s, (struct raster_point){ 0.5, 3.5 },
-			 (struct raster_point){ 10.5, 3.5 }, &st);
+	raster_draw_line(ctx, &c.s, (struct raster_point){0.5, 3.5},
+			 (struct raster_point){10.5, 3.5}, &st);
 	uint32_t p = c.px[3 * BIG + 5];
 	/* 0.502 * 255 + 0.498 * 0 red, 0.498 * 128 blue, opaque */
 	CHECK(p >> 24 == 0xff && (p >> 16 & 255) >= 127 && (p >> 16 & 255) <= 129 &&
-	      (p & 255) >= 63 && (p & 255) <= 65, "blend gave %08x", p);
+		      (p & 255) >= 63 && (p & 255) <= 65,
+	      "blend gave %08x", p);
 }
 
 int main(void)

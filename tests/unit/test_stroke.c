@@ -28,8 +28,11 @@ static struct canvas cv;
 static void clear(void)
 {
 	memset(cv.px, 0, sizeof(cv.px));
-	cv.s = (struct raster_surface){ .pixels = cv.px, .width = SIDE, .height = SIDE,
-					.stride = SIDE, .clip = { 0, 0, SIDE, SIDE } };
+	cv.s = (struct raster_surface){.pixels = cv.px,
+				       .width = SIDE,
+				       .height = SIDE,
+				       .stride = SIDE,
+				       .clip = {0, 0, SIDE, SIDE}};
 }
 
 static struct raster_style pen(double width, enum raster_cap cap, enum raster_join join)
@@ -54,11 +57,12 @@ static double area(void)
 
 static int line(double x0, double y0, double x1, double y1, const struct raster_style *st)
 {
-	return raster_draw_line(ctx, &cv.s, (struct raster_point){ x0, y0 },
-				(struct raster_point){ x1, y1 }, st);
+	return raster_draw_line(ctx, &cv.s, (struct raster_point){x0, y0},
+				(struct raster_point){x1, y1}, st);
 }
 
-static int poly(const struct raster_point *p, uint32_t n, bool closed, const struct raster_style *st)
+static int poly(const struct raster_point *p, uint32_t n, bool closed,
+		const struct raster_style *st)
 {
 	return raster_stroke_polyline(ctx, &cv.s, p, n, closed, st);
 }
@@ -67,7 +71,7 @@ static int poly(const struct raster_point *p, uint32_t n, bool closed, const str
 static double error_vs_quad(const struct oracle_pt q[4])
 {
 	struct oracle_image *img = oracle_image_create(SIDE, SIDE);
-	struct oracle_error err = { 0 };
+	struct oracle_error err = {0};
 	uint32_t count = 4;
 
 	oracle_area(img, q, &count, 1);
@@ -81,10 +85,10 @@ static void quad_of(double ax, double ay, double bx, double by, double h, struct
 {
 	double len = hypot(bx - ax, by - ay), nx = -(by - ay) / len * h, ny = (bx - ax) / len * h;
 
-	q[0] = (struct oracle_pt){ ax + nx, ay + ny };
-	q[1] = (struct oracle_pt){ bx + nx, by + ny };
-	q[2] = (struct oracle_pt){ bx - nx, by - ny };
-	q[3] = (struct oracle_pt){ ax - nx, ay - ny };
+	q[0] = (struct oracle_pt){ax + nx, ay + ny};
+	q[1] = (struct oracle_pt){bx + nx, by + ny};
+	q[2] = (struct oracle_pt){bx - nx, by - ny};
+	q[3] = (struct oracle_pt){ax - nx, ay - ny};
 }
 
 static uint64_t rng_state = 0x2545f4914f6cdd1du;
@@ -143,7 +147,8 @@ static void test_aa_hairline_length(void)
 	double worst = 0;
 
 	for (int n = 0; n < 200; n++) {
-		double ax = rnd(5, SIDE - 5), ay = rnd(5, SIDE - 5), bx = rnd(5, SIDE - 5), by = rnd(5, SIDE - 5);
+		double ax = rnd(5, SIDE - 5), ay = rnd(5, SIDE - 5), bx = rnd(5, SIDE - 5),
+		       by = rnd(5, SIDE - 5);
 
 		clear();
 		line(ax, ay, bx, by, &st);
@@ -176,7 +181,8 @@ static void test_caps(void)
 	/* the same along a diagonal, where square caps are not axis-aligned */
 	clear();
 	line(30, 30, 30 + len / M_SQRT2, 30 + len / M_SQRT2, &square);
-	CHECK(fabs(area() - (len + w) * w) < 0.5, "diagonal square %.3f vs %.3f", area(), (len + w) * w);
+	CHECK(fabs(area() - (len + w) * w) < 0.5, "diagonal square %.3f vs %.3f", area(),
+	      (len + w) * w);
 	clear();
 	line(30, 30, 30 + len / M_SQRT2, 30 + len / M_SQRT2, &round);
 	CHECK(fabs(area() - want) < 0.5, "diagonal round %.3f vs %.3f", area(), want);
@@ -189,7 +195,7 @@ static void test_dots(void)
 	struct raster_style round = pen(w, RASTER_CAP_ROUND, RASTER_JOIN_MITER);
 	struct raster_style square = pen(w, RASTER_CAP_SQUARE, RASTER_JOIN_MITER);
 	struct raster_style butt = pen(w, RASTER_CAP_BUTT, RASTER_JOIN_MITER);
-	struct raster_point same[3] = { { 50.3, 60.1 }, { 50.3, 60.1 }, { 50.3, 60.1 } };
+	struct raster_point same[3] = {{50.3, 60.1}, {50.3, 60.1}, {50.3, 60.1}};
 
 	clear();
 	line(50.3, 60.1, 50.3, 60.1, &round);
@@ -215,16 +221,16 @@ static void test_dots(void)
  */
 static void test_joins(void)
 {
-	struct raster_point p[3] = { { 10, 10 }, { 50, 10 }, { 50, 50 } };
+	struct raster_point p[3] = {{10, 10}, {50, 10}, {50, 50}};
 	struct {
 		enum raster_join join;
 		double limit, want;
 	} cases[] = {
-		{ RASTER_JOIN_MITER, 4, 640 },
-		{ RASTER_JOIN_MITER, 1.42, 640 },
-		{ RASTER_JOIN_MITER, 1.41, 632 },
-		{ RASTER_JOIN_BEVEL, 4, 632 },
-		{ RASTER_JOIN_ROUND, 4, 624 + 4 * M_PI },
+		{RASTER_JOIN_MITER, 4, 640},
+		{RASTER_JOIN_MITER, 1.42, 640},
+		{RASTER_JOIN_MITER, 1.41, 632},
+		{RASTER_JOIN_BEVEL, 4, 632},
+		{RASTER_JOIN_ROUND, 4, 624 + 4 * M_PI},
 	};
 
 	for (size_t i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
@@ -246,15 +252,16 @@ static void test_joins(void)
 static void test_sharp_miter(void)
 {
 	const double w = 4, len = 80, a = 0.1 * M_PI / 180;
-	struct raster_point p[3] = { { 20, 64 }, { 20 + len, 64 }, { 20 + len - len * cos(a), 64 + len * sin(a) } };
+	struct raster_point p[3] = {
+		{20, 64}, {20 + len, 64}, {20 + len - len * cos(a), 64 + len * sin(a)}};
 	struct raster_style st = pen(w, RASTER_CAP_BUTT, RASTER_JOIN_MITER);
 
 	clear();
 	poly(p, 3, false, &st);
 	double bevel = area();
 
-	CHECK(bevel <= 2 * len * w && bevel >= len * w, "bevelled area %.3f out of [%g, %g]",
-	      bevel, len * w, 2 * len * w);
+	CHECK(bevel <= 2 * len * w && bevel >= len * w, "bevelled area %.3f out of [%g, %g]", bevel,
+	      len * w, 2 * len * w);
 	CHECK(bevel < len * w + len * len * sin(a) + w * w, "bevelled area %.3f too big", bevel);
 	st.miter_limit = 2000;
 	clear();
@@ -265,18 +272,20 @@ static void test_sharp_miter(void)
 /* A closed square ring of width 4 is outer minus inner square; open, it misses one corner. */
 static void test_closed(void)
 {
-	struct raster_point p[5] = { { 40, 40 }, { 80, 40 }, { 80, 80 }, { 40, 80 }, { 40, 40 } };
+	struct raster_point p[5] = {{40, 40}, {80, 40}, {80, 80}, {40, 80}, {40, 40}};
 	struct raster_style st = pen(4, RASTER_CAP_BUTT, RASTER_JOIN_MITER);
 
 	clear();
 	poly(p, 4, true, &st);
-	CHECK(fabs(area() - (44 * 44 - 36 * 36)) < 0.3, "closed %.3f vs %d", area(), 44 * 44 - 36 * 36);
+	CHECK(fabs(area() - (44 * 44 - 36 * 36)) < 0.3, "closed %.3f vs %d", area(),
+	      44 * 44 - 36 * 36);
 	clear();
 	poly(p, 5, true, &st);
 	CHECK(fabs(area() - (44 * 44 - 36 * 36)) < 0.3, "closed, repeated end %.3f", area());
 	clear();
 	poly(p, 5, false, &st);
-	CHECK(fabs(area() - (44 * 44 - 36 * 36 - 4)) < 0.3, "open %.3f vs %d", area(), 44 * 44 - 36 * 36 - 4);
+	CHECK(fabs(area() - (44 * 44 - 36 * 36 - 4)) < 0.3, "open %.3f vs %d", area(),
+	      44 * 44 - 36 * 36 - 4);
 }
 
 /*
@@ -286,15 +295,16 @@ static void test_closed(void)
 static void test_far_endpoints(void)
 {
 	static uint32_t near[SIDE * SIDE];
-	const double widths[] = { 0, 1, 7.5 };
-	const double scales[] = { 0x1p40, 0x1p100, 0x1p126, 0x1p900 };
+	const double widths[] = {0, 1, 7.5};
+	const double scales[] = {0x1p40, 0x1p100, 0x1p126, 0x1p900};
 	int worst = 0;
 
 	for (int k = 0; k < 2; k++) {
 		double sx = k ? 8 : 2, sy = k ? 3 : 1;
 
 		for (int wi = 0; wi < 3; wi++) {
-			struct raster_style st = pen(widths[wi], RASTER_CAP_BUTT, RASTER_JOIN_MITER);
+			struct raster_style st =
+				pen(widths[wi], RASTER_CAP_BUTT, RASTER_JOIN_MITER);
 
 			clear();
 			line(-sx * 256, -sy * 256, sx * 256, sy * 256, &st);
@@ -338,45 +348,49 @@ static void piece_add(struct pieces *ps, const struct oracle_pt *p, uint32_t n)
 	ps->npts += n;
 }
 
-
 /* The half disc at the end p of the segment from q, on the far side of p. */
-static void piece_half_disc(struct pieces *ps, struct raster_point p, struct raster_point q, double r)
+static void piece_half_disc(struct pieces *ps, struct raster_point p, struct raster_point q,
+			    double r)
 {
 	struct oracle_pt pts[257];
 	double a = atan2(q.y - p.y, q.x - p.x) + M_PI / 2;
 
 	for (int i = 0; i <= 256; i++)
-		pts[i] = (struct oracle_pt){ p.x + r * cos(a + M_PI * i / 256), p.y + r * sin(a + M_PI * i / 256) };
+		pts[i] = (struct oracle_pt){p.x + r * cos(a + M_PI * i / 256),
+					    p.y + r * sin(a + M_PI * i / 256)};
 	piece_add(ps, pts, 257);
 }
 
 static void piece_join(struct pieces *ps, struct raster_point p, struct raster_point a,
 		       struct raster_point b, double h, const struct raster_style *st)
 {
-	double ux = (p.x - a.x) / hypot(p.x - a.x, p.y - a.y), uy = (p.y - a.y) / hypot(p.x - a.x, p.y - a.y);
-	double vx = (b.x - p.x) / hypot(b.x - p.x, b.y - p.y), vy = (b.y - p.y) / hypot(b.x - p.x, b.y - p.y);
+	double ux = (p.x - a.x) / hypot(p.x - a.x, p.y - a.y),
+	       uy = (p.y - a.y) / hypot(p.x - a.x, p.y - a.y);
+	double vx = (b.x - p.x) / hypot(b.x - p.x, b.y - p.y),
+	       vy = (b.y - p.y) / hypot(b.x - p.x, b.y - p.y);
 	double side = ux * vy - uy * vx > 0 ? -h : h, dot = ux * vx + uy * vy;
-	struct oracle_pt e0 = { p.x - uy * side, p.y + ux * side }, e1 = { p.x - vy * side, p.y + vx * side };
+	struct oracle_pt e0 = {p.x - uy * side, p.y + ux * side},
+			 e1 = {p.x - vy * side, p.y + vx * side};
 	/* the miter tip: where the outer edges meet */
 	double t = (e1.x - e0.x) * vy - (e1.y - e0.y) * vx, den = ux * vy - uy * vx;
-	struct oracle_pt tip = { e0.x + ux * t / den, e0.y + uy * t / den };
+	struct oracle_pt tip = {e0.x + ux * t / den, e0.y + uy * t / den};
 	double ratio = 1 / sqrt((1 + dot) / 2);
 
-	if (st->join == RASTER_JOIN_ROUND) {	/* the sector between the outer corners */
+	if (st->join == RASTER_JOIN_ROUND) { /* the sector between the outer corners */
 		double a0 = atan2(e0.y - p.y, e0.x - p.x), a1 = atan2(e1.y - p.y, e1.x - p.x);
 		double sweep = remainder(a1 - a0, 2 * M_PI);
-		struct oracle_pt q[258] = { { p.x, p.y } };
+		struct oracle_pt q[258] = {{p.x, p.y}};
 
 		for (int i = 0; i <= 256; i++)
-			q[i + 1] = (struct oracle_pt){ p.x + h * cos(a0 + sweep * i / 256),
-						       p.y + h * sin(a0 + sweep * i / 256) };
+			q[i + 1] = (struct oracle_pt){p.x + h * cos(a0 + sweep * i / 256),
+						      p.y + h * sin(a0 + sweep * i / 256)};
 		piece_add(ps, q, 258);
 	} else if (st->join == RASTER_JOIN_MITER && ratio <= st->miter_limit) {
-		struct oracle_pt q[4] = { { p.x, p.y }, e0, tip, e1 };
+		struct oracle_pt q[4] = {{p.x, p.y}, e0, tip, e1};
 
 		piece_add(ps, q, 4);
 	} else {
-		struct oracle_pt q[3] = { { p.x, p.y }, e0, e1 };
+		struct oracle_pt q[3] = {{p.x, p.y}, e0, e1};
 
 		piece_add(ps, q, 3);
 	}
@@ -398,7 +412,8 @@ static void pieces_of(struct pieces *ps, const struct raster_point *v, int n,
 			ex0 = k == 0;
 			ex1 = k + 2 == n;
 		}
-		quad_of(v[k].x - dx * ex0, v[k].y - dy * ex0, v[k + 1].x + dx * ex1, v[k + 1].y + dy * ex1, h, q);
+		quad_of(v[k].x - dx * ex0, v[k].y - dy * ex0, v[k + 1].x + dx * ex1,
+			v[k + 1].y + dy * ex1, h, q);
 		piece_add(ps, q, 4);
 		if (k > 0)
 			piece_join(ps, v[k], v[k - 1], v[k + 1], h, st);
@@ -419,8 +434,8 @@ static double point_segment(struct raster_point p, struct raster_point a, struct
 }
 
 /* Whether the segments a b and c d cross (strictly). */
-static bool segments_cross(struct raster_point a, struct raster_point b,
-			   struct raster_point c, struct raster_point d)
+static bool segments_cross(struct raster_point a, struct raster_point b, struct raster_point c,
+			   struct raster_point d)
 {
 	double d1 = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
 	double d2 = (b.x - a.x) * (d.y - a.y) - (b.y - a.y) * (d.x - a.x);
@@ -479,10 +494,11 @@ static void test_polylines_vs_pieces(void)
 	double worst = 0;
 
 	for (int n = 0; n < 40; n++) {
-		struct raster_style st = pen(rnd(2, 14), (enum raster_cap)(n % 3), (enum raster_join)(n / 3 % 3));
-		struct raster_point v[5] = { { rnd(20, SIDE - 20), rnd(20, SIDE - 20) } };
+		struct raster_style st =
+			pen(rnd(2, 14), (enum raster_cap)(n % 3), (enum raster_join)(n / 3 % 3));
+		struct raster_point v[5] = {{rnd(20, SIDE - 20), rnd(20, SIDE - 20)}};
 		double ang = rnd(0, 2 * M_PI);
-		struct oracle_error err = { 0 };
+		struct oracle_error err = {0};
 
 		st.miter_limit = rnd(1, 6);
 		do {
@@ -490,8 +506,8 @@ static void test_polylines_vs_pieces(void)
 				double len = rnd(st.line_width * 1.5, 40);
 
 				ang += rnd(-2 * M_PI / 3, 2 * M_PI / 3);
-				v[i] = (struct raster_point){ v[i - 1].x + len * cos(ang),
-							      v[i - 1].y + len * sin(ang) };
+				v[i] = (struct raster_point){v[i - 1].x + len * cos(ang),
+							     v[i - 1].y + len * sin(ang)};
 			}
 		} while (self_near(v, 5, st.line_width * 1.5 + 2));
 		clear();
@@ -522,9 +538,11 @@ static int clip_differences(const uint32_t *full, struct raster_rect r, bool ali
 		oracle_centres(m, ps->pts, ps->counts, ps->n, ORACLE_NONZERO);
 	for (int y = r.y0; y < r.y1; y++) {
 		for (int x = r.x0; x < r.x1; x++) {
-			int a = (int)(cv.px[y * SIDE + x] >> 24), b = (int)(full[y * SIDE + x] >> 24);
+			int a = (int)(cv.px[y * SIDE + x] >> 24),
+			    b = (int)(full[y * SIDE + x] >> 24);
 
-			bad += abs(a - b) > 2 && !(aliased && m->v[y * SIDE + x] == ORACLE_AMBIGUOUS);
+			bad += abs(a - b) > 2 &&
+			       !(aliased && m->v[y * SIDE + x] == ORACLE_AMBIGUOUS);
 		}
 	}
 	return bad;
@@ -539,15 +557,16 @@ static void test_clipped_equals_unclipped(void)
 	int bad = 0, outside = 0;
 
 	for (int n = 0; n < 150; n++) {
-		struct raster_style st = pen(rnd(1.5, 16), (enum raster_cap)(n % 3), (enum raster_join)(n / 3 % 3));
+		struct raster_style st =
+			pen(rnd(1.5, 16), (enum raster_cap)(n % 3), (enum raster_join)(n / 3 % 3));
 		struct raster_point v[4];
-		struct raster_rect r = { (int)rnd(0, SIDE - 2), (int)rnd(0, SIDE - 2), 0, 0 };
+		struct raster_rect r = {(int)rnd(0, SIDE - 2), (int)rnd(0, SIDE - 2), 0, 0};
 
 		r.x1 = r.x0 + 1 + (int)rnd(0, SIDE - r.x0 - 1);
 		r.y1 = r.y0 + 1 + (int)rnd(0, SIDE - r.y0 - 1);
 		st.aa = n % 4 ? RASTER_AA_EXACT : RASTER_AA_NONE;
 		for (int i = 0; i < 4; i++)
-			v[i] = (struct raster_point){ rnd(-40, SIDE + 40), rnd(-40, SIDE + 40) };
+			v[i] = (struct raster_point){rnd(-40, SIDE + 40), rnd(-40, SIDE + 40)};
 		clear();
 		poly(v, 4, false, &st);
 		memcpy(full, cv.px, sizeof(full));
@@ -580,10 +599,11 @@ static void test_degenerate_polylines_vs_pieces(void)
 	double worst = 0;
 
 	for (int n = 0; n < 300; n++) {
-		struct raster_style st = pen(rnd(2, 14), (enum raster_cap)(n % 3), (enum raster_join)(n / 3 % 3));
-		struct raster_point v[5] = { { rnd(20, SIDE - 20), rnd(20, SIDE - 20) } };
+		struct raster_style st =
+			pen(rnd(2, 14), (enum raster_cap)(n % 3), (enum raster_join)(n / 3 % 3));
+		struct raster_point v[5] = {{rnd(20, SIDE - 20), rnd(20, SIDE - 20)}};
 		double ang = rnd(0, 2 * M_PI);
-		struct oracle_error err = { 0 };
+		struct oracle_error err = {0};
 
 		st.aa = RASTER_AA_GRID16;
 		st.miter_limit = rnd(1, 6);
@@ -591,7 +611,8 @@ static void test_degenerate_polylines_vs_pieces(void)
 			double len = rnd(0.5, 40);
 
 			ang += rnd(-M_PI, M_PI);
-			v[i] = (struct raster_point){ v[i - 1].x + len * cos(ang), v[i - 1].y + len * sin(ang) };
+			v[i] = (struct raster_point){v[i - 1].x + len * cos(ang),
+						     v[i - 1].y + len * sin(ang)};
 		}
 		clear();
 		poly(v, 5, n % 4 == 0, &st);
@@ -611,7 +632,7 @@ static void test_degenerate_polylines_vs_pieces(void)
 static void test_invalid(void)
 {
 	struct raster_style st = pen(5, RASTER_CAP_ROUND, RASTER_JOIN_ROUND);
-	struct raster_point p[3] = { { 10, 10 }, { NAN, 20 }, { 30, 30 } };
+	struct raster_point p[3] = {{10, 10}, {NAN, 20}, {30, 30}};
 
 	clear();
 	CHECK(poly(p, 3, false, &st) == -EINVAL, "NaN point accepted");
@@ -635,7 +656,7 @@ static void test_aliased_polyline(void)
 	st.aa = RASTER_AA_NONE;
 	for (int n = 0; n < 50; n++) {
 		for (int i = 0; i < 6; i++)
-			p[i] = (struct raster_point){ rnd(-10, SIDE + 10), rnd(-10, SIDE + 10) };
+			p[i] = (struct raster_point){rnd(-10, SIDE + 10), rnd(-10, SIDE + 10)};
 		clear();
 		for (int i = 0; i < 6; i++)
 			line(p[i].x, p[i].y, p[(i + 1) % 6].x, p[(i + 1) % 6].y, &st);
