@@ -776,6 +776,39 @@ static void test_fill_rules_exact_where_contours_overlap_in_a_pixel(void)
 	check_rule_shapes(RASTER_AA_EXACT);
 }
 
+/*
+ * Six random triangles of random orientation overlap in every way: windings
+ * from -6 to 6, edges of several contours crossing inside one pixel.
+ */
+static void test_random_overlapping_triangles_under_both_rules(void)
+{
+	struct canvas c = canvas_create(32, 32);
+	uint64_t seed = 5;
+	int bad_exact = 0, bad_aliased = 0;
+	double worst = 0;
+
+	for (int k = 0; k < 60; k++) {
+		struct oracle_pt p[18];
+		uint32_t counts[6] = {3, 3, 3, 3, 3, 3};
+		enum oracle_rule rule = k % 2 ? ORACLE_EVEN_ODD : ORACLE_NONZERO;
+		enum raster_fill_rule rr = k % 2 ? RASTER_FILL_EVEN_ODD : RASTER_FILL_NONZERO;
+		for (int i = 0; i < 18; i++)
+			p[i] = (struct oracle_pt){2 + rnd(&seed) * 28, 2 + rnd(&seed) * 28};
+		clear(&c);
+		fill(&c, p, counts, 6, RASTER_AA_EXACT, rr);
+		struct oracle_error e = vs_sample(&c, p, counts, 6, rule);
+		bad_exact += e.max > EXACT_MAX + 0.5;
+		worst = fmax(worst, e.max);
+		clear(&c);
+		fill(&c, p, counts, 6, RASTER_AA_NONE, rr);
+		bad_aliased += vs_centres(&c, p, counts, 6, rule) != 0;
+	}
+	CHECK(bad_exact == 0, "exact: %d of 60 sets of triangles off (worst %.2f/255)", bad_exact,
+	      worst);
+	CHECK(bad_aliased == 0, "aliased: %d of 60 sets of triangles off", bad_aliased);
+	canvas_destroy(&c);
+}
+
 /* 10. Coordinates exactly on pixel centres, pixel edges and the clip edge. */
 static void test_vertices_on_centres_edges_and_clip_edges(void)
 {
@@ -1293,6 +1326,7 @@ int main(void)
 	RUN(test_shared_edge_exact_coverages_sum_to_one);
 	RUN(test_fill_rules_aliased_on_star_and_winding_three);
 	RUN(test_fill_rules_exact_where_contours_overlap_in_a_pixel);
+	RUN(test_random_overlapping_triangles_under_both_rules);
 	RUN(test_vertices_on_centres_edges_and_clip_edges);
 	RUN(test_aliased_centre_aligned_sides_follow_the_top_left_rule);
 	RUN(test_lines_through_centres_and_corners_match_bresenham);
