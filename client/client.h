@@ -63,7 +63,7 @@ int conn_queue(struct rd_conn *c, uint16_t opcode, uint16_t flags,
 /* A buffer of at least n bytes owned by the connection, or NULL. */
 void *conn_scratch(struct rd_conn *c, size_t n);
 
-/* Write everything queued, handling events while the socket is full. */
+/* Write everything queued, handling events meanwhile and the waiting ones after. */
 int conn_flush(struct rd_conn *c);
 
 /* Read what has arrived without blocking and handle every whole event. */

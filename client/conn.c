@@ -91,6 +91,9 @@ int conn_flush(struct rd_conn *c)
 			return ret;
 	}
 	c->out_len = 0;
+	/* take waiting events (PRESENTED, refusals) so the daemon's queue for us stays short */
+	if (!c->fatal)
+		events_read(c);
 	return c->fatal;
 }
 

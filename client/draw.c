@@ -138,9 +138,6 @@ int64_t rd_present(struct rd_conn *c)
 		return ret;
 	c->presents++;
 	ret = conn_flush(c);
-	/* take PRESENTED events as they come so the daemon's queue for us stays short */
-	if (ret == 0)
-		ret = events_read(c);
 	if (ret < 0)
 		return ret;
 	return c->presents;
