@@ -108,36 +108,42 @@ static struct raster_style mode_style(const struct mode *m)
 	return st;
 }
 
-static void draw_mode(struct raster_ctx *ctx, struct raster_surface *s,
-		      const struct scene *sc, const struct mode *m)
+static int draw_mode(struct raster_ctx *ctx, struct raster_surface *s,
+		     const struct scene *sc, const struct mode *m)
 {
 	struct raster_style st = mode_style(m);
 
-	if (m->dda)
-		draw_scene_dda(s, sc, st.color);
-	else
-		draw_scene(ctx, s, sc, &st);
+	if (!m->dda)
+		return draw_scene(ctx, s, sc, &st);
+	draw_scene_dda(s, sc, st.color);
+	return 0;
 }
 
-/* Median ms per frame; a mode slower than budget_ms per frame is timed once. */
-static double time_mode(struct raster_ctx *ctx, struct raster_surface *s,
-			const struct scene *sc, const struct mode *m,
-			unsigned reps, double budget_ms, unsigned *done)
+/*
+ * Median ms per frame of up to reps frames into *ms; after 3 frames it stops
+ * once budget_ms is spent, and a mode slower than that per frame is timed once.
+ */
+static int time_mode(struct raster_ctx *ctx, struct raster_surface *s,
+		     const struct scene *sc, const struct mode *m, unsigned reps,
+		     double budget_ms, double *ms, unsigned *done)
 {
 	double t[MAX_REPS], spent = 0, t0;
 	unsigned n = 0;
+	int err = 0;
 
-	while (n < reps && (n < 3 || spent < budget_ms)) {
+	reps = reps > MAX_REPS ? MAX_REPS : reps < 1 ? 1 : reps;
+	while (!err && n < reps && (n < 3 || spent < budget_ms)) {
 		canvas_zero(s);
 		t0 = timing_now_ms();
-		draw_mode(ctx, s, sc, m);
+		err = draw_mode(ctx, s, sc, m);
 		t[n] = timing_now_ms() - t0;
 		spent += t[n++];
 		if (n == 1 && t[0] > budget_ms)
 			break;
 	}
 	*done = n;
-	return timing_median(t, n);
+	*ms = timing_median(t, n);
+	return err;
 }
 
 /* The ideal shape as an oracle polygon: a polygon, or a line's 1-px rectangle. */
@@ -237,8 +243,9 @@ static int probe_mode(struct raster_ctx *ctx, struct probe *pr,
 	int err;
 
 	canvas_zero(&pr->win);
-	draw_mode(ctx, &pr->win, &pr->one, m);
-	err = oracle_compare(pr->win.pixels, pr->win.stride, pr->cov, WHITE, 0, &oe);
+	err = draw_mode(ctx, &pr->win, &pr->one, m);
+	if (!err)
+		err = oracle_compare(pr->win.pixels, pr->win.stride, pr->cov, WHITE, 0, &oe);
 	if (err)
 		return err;
 	e->sumsq += oe.rms * oe.rms * pr->win.width * pr->win.height;
@@ -299,13 +306,15 @@ static int accuracy_scene(struct raster_ctx *ctx, struct raster_surface *s,
 
 	for (size_t m = 0; m < NMODES && !err; m++)
 		if (applies(&modes[m], sc))
-			ms[m] = time_mode(ctx, s, sc, &modes[m], o->reps,
-					  o->quick ? 300 : 3000, &reps[m]);
+			err = time_mode(ctx, s, sc, &modes[m], o->reps, o->quick ? 300 : 3000,
+					&ms[m], &reps[m]);
 	if (!err)
 		err = measure_errors(ctx, esc, w->sampled, e);
 	for (size_t m = 0; m < NMODES && !err; m++)
 		if (applies(&modes[m], sc))
 			report(csv, w, sc, &modes[m], ms[m], reps[m], &e[m]);
+	if (err)
+		fprintf(stderr, "accuracy: scene %s: %s\n", scene_name(w->id), strerror(-err));
 	scene_destroy(esc);
 	scene_destroy(sc);
 	return err;
