@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # systemd units (ExecStart filled in with BINDIR at install) and the sysusers.d entry
-# for the rasterd account. `make check-systemd` runs systemd-analyze verify
-# on units pointing at the build tree, when systemd-analyze is installed.
+# for the rasterd account. systemd/verify-units (in `make check`, or alone
+# as `make check-systemd`) runs systemd-analyze verify when it is installed.
 BINDIR          ?= $(PREFIX)/bin
 SYSTEMD_UNITDIR ?= $(PREFIX)/lib/systemd/system
 SYSUSERSDIR     ?= $(PREFIX)/lib/sysusers.d
@@ -16,10 +16,7 @@ install-systemd:
 	install -m 0644 systemd/rasterd.socket $(DESTDIR)$(SYSTEMD_UNITDIR)/rasterd.socket
 	install -m 0644 systemd/rasterd.sysusers $(DESTDIR)$(SYSUSERSDIR)/rasterd.conf
 
-check-systemd: $(B)/rasterd
-	@mkdir -p $(B)/systemd-verify
-	sed 's|@BINDIR@|$(abspath $(B))|g' systemd/rasterd.service > $(B)/systemd-verify/rasterd.service
-	cp systemd/rasterd.socket $(B)/systemd-verify/rasterd.socket
-	@if command -v systemd-analyze >/dev/null; then \
-		systemd-analyze verify $(B)/systemd-verify/rasterd.socket $(B)/systemd-verify/rasterd.service; \
-	else echo "systemd-analyze not installed: units not verified"; fi
+# systemd-analyze verify, as one of the tests of `make check`.
+CHECK_PROGS += systemd/verify-units
+check-systemd:
+	@systemd/verify-units
