@@ -143,6 +143,19 @@ static void test_matches_definition(void)
 	CHECK(failures == 0, "%d of 4000 lines differ from the definition", failures);
 }
 
+/* A line from a whole or half pixel with slope +-1/2, +-1/4 or +-1, x-major or (yx) y-major. */
+static void tie_line(double l[4], bool yx)
+{
+	double len = (double)(rnd() % 80) / 2, k = 1.0 / (double)(1 << (rnd() % 3));
+	double a = (double)(rnd() % (2 * BIG)) / 2 - 8, b = (double)(rnd() % (2 * BIG)) / 2 - 8;
+	double da = len, db = (rnd() % 2 ? k : -k) * len;
+
+	l[0] = a;
+	l[1] = b;
+	l[2] = a + (yx ? db : da);
+	l[3] = b + (yx ? da : db);
+}
+
 /* Ties everywhere: endpoints on whole and half pixels, slopes 1/2, 1/4, 1. */
 static void test_symmetric(void)
 {
@@ -150,33 +163,39 @@ static void test_symmetric(void)
 	int failures = 0;
 
 	for (int n = 0; n < 6000; n++) {
-		double ax, ay, bx, by;
+		double l[4];
 
 		if (n % 2) {
-			ax = (double)(rnd() % (2 * BIG)) / 2 - 8;
-			ay = (double)(rnd() % (2 * BIG)) / 2 - 8;
-			double len = (double)(rnd() % 80) / 2, k = 1.0 / (double)(1 << (rnd() % 3));
-
-			bx = ax + len;
-			by = ay + (rnd() % 2 ? k : -k) * len;
-			if (n % 4 == 1) {
-				double t = bx - ax;
-
-				bx = ax + (by - ay);
-				by = ay + t;
-			}
+			tie_line(l, n % 4 == 1);
 		} else {
-			ax = rnd_coord(-10, BIG + 10), ay = rnd_coord(-10, BIG + 10);
-			bx = rnd_coord(-10, BIG + 10), by = rnd_coord(-10, BIG + 10);
+			for (int i = 0; i < 4; i++)
+				l[i] = rnd_coord(-10, BIG + 10);
 		}
 		canvas_full(&c);
 		canvas_full(&d);
-		draw(&c, ax, ay, bx, by);
-		draw(&d, bx, by, ax, ay);
+		draw(&c, l[0], l[1], l[2], l[3]);
+		draw(&d, l[2], l[3], l[0], l[1]);
 		if (memcmp(c.px, d.px, sizeof(c.px)) && failures++ < 5)
-			CHECK(0, "(%g,%g)-(%g,%g) differs from its reverse", ax, ay, bx, by);
+			CHECK(0, "(%g,%g)-(%g,%g) differs from its reverse", l[0], l[1], l[2],
+			      l[3]);
 	}
 	CHECK(failures == 0, "%d of 6000 lines differ from their reverse", failures);
+}
+
+/* Major columns (rows when ymajor) in [lo, hi] that do not hold exactly one pixel, and others that
+ * hold any. */
+static int column_errors(const struct canvas *c, bool ymajor, int lo, int hi)
+{
+	int bad = 0;
+
+	for (int i = 0; i < BIG; i++) {
+		int count = 0;
+
+		for (int j = 0; j < BIG; j++)
+			count += (ymajor ? c->px[i * BIG + j] : c->px[j * BIG + i]) == ON;
+		bad += count != (i >= lo && i <= hi);
+	}
+	return bad;
 }
 
 /* Exactly one pixel per major-axis column inside the line's extent, in all octants. */
@@ -184,37 +203,21 @@ static void test_octants(void)
 {
 	static struct canvas c;
 
-	for (int oct = 0; oct < 8; oct++) {
-		for (int n = 0; n < 200; n++) {
-			double len = 5.0037 + (double)(rnd() % 3000) / 100,
-			       t = (double)(rnd() % 1000) / 1000;
-			double du = len * ((oct & 1) ? -1 : 1), dv = len * t * ((oct & 2) ? -1 : 1);
-			double dx = (oct & 4) ? dv : du, dy = (oct & 4) ? du : dv;
-			double ax = 48.3, ay = 47.7;
+	for (int n = 0; n < 1600; n++) {
+		int oct = n % 8;
+		double len = 5.0037 + (double)(rnd() % 3000) / 100,
+		       t = (double)(rnd() % 1000) / 1000;
+		double du = len * ((oct & 1) ? -1 : 1), dv = len * t * ((oct & 2) ? -1 : 1);
+		double dx = (oct & 4) ? dv : du, dy = (oct & 4) ? du : dv;
+		double ax = 48.3, ay = 47.7, u = (oct & 4) ? ay : ax, d = (oct & 4) ? dy : dx;
 
-			canvas_full(&c);
-			draw(&c, ax, ay, ax + dx, ay + dy);
-			int lo = (int)ceil(fmin(ax, ax + dx) - 0.5),
-			    hi = (int)floor(fmax(ax, ax + dx) - 0.5);
+		canvas_full(&c);
+		draw(&c, ax, ay, ax + dx, ay + dy);
+		int bad = column_errors(&c, oct & 4, (int)ceil(fmin(u, u + d) - 0.5),
+					(int)floor(fmax(u, u + d) - 0.5));
 
-			if (oct & 4) {
-				lo = (int)ceil(fmin(ay, ay + dy) - 0.5);
-				hi = (int)floor(fmax(ay, ay + dy) - 0.5);
-			}
-			int bad = 0;
-
-			for (int i = 0; i < BIG; i++) {
-				int count = 0;
-
-				for (int j = 0; j < BIG; j++)
-					count += (oct & 4 ? c.px[i * BIG + j]
-							  : c.px[j * BIG + i]) == ON;
-				bad += count != (i >= lo && i <= hi);
-			}
-			CHECK(bad == 0,
-			      "octant %d, d=(%g,%g): %d major columns without exactly one pixel",
-			      oct, dx, dy, bad);
-		}
+		CHECK(bad == 0, "octant %d, d=(%g,%g): %d major columns without exactly one pixel",
+		      oct, dx, dy, bad);
 	}
 }
 

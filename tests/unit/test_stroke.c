@@ -292,6 +292,19 @@ static void test_closed(void)
  * Far endpoints on the same exact line as near ones (through the origin,
  * slope 1/2 and 3/8 scaled by powers of two) give the same pixels.
  */
+/* Largest alpha difference between the canvas and a saved image. */
+static int max_difference(const uint32_t *img)
+{
+	int worst = 0;
+
+	for (int i = 0; i < SIDE * SIDE; i++) {
+		int d = abs((int)(cv.px[i] >> 24) - (int)(img[i] >> 24));
+
+		worst = d > worst ? d : worst;
+	}
+	return worst;
+}
+
 static void test_far_endpoints(void)
 {
 	static uint32_t near[SIDE * SIDE];
@@ -299,28 +312,16 @@ static void test_far_endpoints(void)
 	const double scales[] = {0x1p40, 0x1p100, 0x1p126, 0x1p900};
 	int worst = 0;
 
-	for (int k = 0; k < 2; k++) {
-		double sx = k ? 8 : 2, sy = k ? 3 : 1;
+	for (int n = 0; n < 24; n++) {
+		double sx = n % 2 ? 8 : 2, sy = n % 2 ? 3 : 1, m = scales[n / 6];
+		struct raster_style st = pen(widths[n / 2 % 3], RASTER_CAP_BUTT, RASTER_JOIN_MITER);
 
-		for (int wi = 0; wi < 3; wi++) {
-			struct raster_style st =
-				pen(widths[wi], RASTER_CAP_BUTT, RASTER_JOIN_MITER);
-
-			clear();
-			line(-sx * 256, -sy * 256, sx * 256, sy * 256, &st);
-			memcpy(near, cv.px, sizeof(near));
-			for (int si = 0; si < 4; si++) {
-				double m = scales[si];
-
-				clear();
-				CHECK(line(-sx * m, -sy * m, sx * m, sy * m, &st) == 0, "refused");
-				for (int i = 0; i < SIDE * SIDE; i++) {
-					int d = abs((int)(cv.px[i] >> 24) - (int)(near[i] >> 24));
-
-					worst = d > worst ? d : worst;
-				}
-			}
-		}
+		clear();
+		line(-sx * 256, -sy * 256, sx * 256, sy * 256, &st);
+		memcpy(near, cv.px, sizeof(near));
+		clear();
+		CHECK(line(-sx * m, -sy * m, sx * m, sy * m, &st) == 0, "refused");
+		worst = max_difference(near) > worst ? max_difference(near) : worst;
 	}
 	CHECK(worst <= 3, "far endpoints change a pixel by %d/255", worst);
 }
@@ -483,6 +484,21 @@ static void pieces_closed(struct pieces *ps, const struct raster_point *v, int n
 	}
 }
 
+/* Five points from near the middle, segments minlen .. 40 long, turns up to maxturn. */
+static void random_polyline(struct raster_point v[5], double minlen, double maxturn)
+{
+	double ang = rnd(0, 2 * M_PI);
+
+	v[0] = (struct raster_point){rnd(20, SIDE - 20), rnd(20, SIDE - 20)};
+	for (int i = 1; i < 5; i++) {
+		double len = rnd(minlen, 40);
+
+		ang += rnd(-maxturn, maxturn);
+		v[i] = (struct raster_point){v[i - 1].x + len * cos(ang),
+					     v[i - 1].y + len * sin(ang)};
+	}
+}
+
 /*
  * Random polylines with turns of up to 120 degrees that do not come back
  * onto themselves, against the union of their pieces.
@@ -496,20 +512,13 @@ static void test_polylines_vs_pieces(void)
 	for (int n = 0; n < 40; n++) {
 		struct raster_style st =
 			pen(rnd(2, 14), (enum raster_cap)(n % 3), (enum raster_join)(n / 3 % 3));
-		struct raster_point v[5] = {{rnd(20, SIDE - 20), rnd(20, SIDE - 20)}};
-		double ang = rnd(0, 2 * M_PI);
+		struct raster_point v[5];
 		struct oracle_error err = {0};
 
 		st.miter_limit = rnd(1, 6);
-		do {
-			for (int i = 1; i < 5; i++) {
-				double len = rnd(st.line_width * 1.5, 40);
-
-				ang += rnd(-2 * M_PI / 3, 2 * M_PI / 3);
-				v[i] = (struct raster_point){v[i - 1].x + len * cos(ang),
-							     v[i - 1].y + len * sin(ang)};
-			}
-		} while (self_near(v, 5, st.line_width * 1.5 + 2));
+		do
+			random_polyline(v, st.line_width * 1.5, 2 * M_PI / 3);
+		while (self_near(v, 5, st.line_width * 1.5 + 2));
 		clear();
 		poly(v, 5, false, &st);
 		pieces_of(&ps, v, 5, &st);
@@ -601,19 +610,12 @@ static void test_degenerate_polylines_vs_pieces(void)
 	for (int n = 0; n < 300; n++) {
 		struct raster_style st =
 			pen(rnd(2, 14), (enum raster_cap)(n % 3), (enum raster_join)(n / 3 % 3));
-		struct raster_point v[5] = {{rnd(20, SIDE - 20), rnd(20, SIDE - 20)}};
-		double ang = rnd(0, 2 * M_PI);
+		struct raster_point v[5];
 		struct oracle_error err = {0};
 
 		st.aa = RASTER_AA_GRID16;
 		st.miter_limit = rnd(1, 6);
-		for (int i = 1; i < 5; i++) {
-			double len = rnd(0.5, 40);
-
-			ang += rnd(-M_PI, M_PI);
-			v[i] = (struct raster_point){v[i - 1].x + len * cos(ang),
-						     v[i - 1].y + len * sin(ang)};
-		}
+		random_polyline(v, 0.5, M_PI);
 		clear();
 		poly(v, 5, n % 4 == 0, &st);
 		if (n % 4 == 0)
