@@ -7,6 +7,8 @@
  */
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "check.h"
 #include "harness.h"
@@ -207,6 +209,56 @@ out:
 	client_close(c);
 }
 
+/* Alternate full-screen black and white frames on c as fast as they are shown. */
+static void flicker(struct client *c, int frames)
+{
+	for (int i = 0; i < frames; i++) {
+		client_clear(c, i % 2 ? 0xffffffff : 0xff000000);
+		client_present_wait(c);
+	}
+	_exit(0);
+}
+
+/* Whether the front page is one colour; false also when it cannot be read. */
+static bool front_uniform(const struct daemon *dd, uint32_t n)
+{
+	struct front f;
+	bool same = front_read(dd, &f) == 0;
+
+	for (uint32_t i = 1; same && i < n; i++)
+		same = f.xrgb[i] == f.xrgb[0];
+	front_free(&f);
+	return same;
+}
+
+/*
+ * A reader in another process, following the mem file's protocol, never
+ * sees a torn frame while a client flips between black and white.
+ */
+static void front_page_is_never_torn(void)
+{
+	struct daemon big;
+	struct client *c;
+	int torn = 0, reads = 0, status;
+	pid_t pid;
+
+	CHECK(daemon_start(&big, "800x480", NULL) == 0, "daemon");
+	c = client_open(&big);
+	CHECK(c, "setup");
+	if (!c)
+		goto out;
+	pid = fork();
+	if (pid == 0)
+		flicker(c, 400);
+	for (; waitpid(pid, &status, WNOHANG) == 0; reads++)
+		torn += !front_uniform(&big, 800 * 480);
+	CHECK(torn == 0, "%d of %d copies of the front page were torn", torn, reads);
+	CHECK(reads > 10, "only %d reads", reads);
+	client_close(c);
+out:
+	CHECK(daemon_stop(&big) == 0, "daemon exit");
+}
+
 static void broken_frame_closes_only_that_connection(void)
 {
 	struct client *bad = client_open(&d), *good = client_open(&d);
@@ -237,6 +289,7 @@ int main(void)
 	RUN(front_page_changes_only_on_present);
 	RUN(presented_events_arrive_in_order);
 	RUN(snapshot_equals_front_page);
+	RUN(front_page_is_never_torn);
 	RUN(broken_frame_closes_only_that_connection);
 	CHECK(daemon_stop(&d) == 0, "daemon did not exit cleanly");
 	return check_done();
