@@ -10,9 +10,9 @@
  * exact area coverage of the ideal shape: the polygon, or for a line the
  * 1-px-wide rectangle from end to end. rms is over all pixels of those
  * boxes and all channels, max the largest channel error, both in 1/255.
- * Where the oracle is too slow at full size (polygons spanning the screen)
- * the error is measured on the same kind of scene on a smaller canvas,
- * named by err_canvas. The aliased modes also count mismatch: pixels whose
+ * The oracle needs about 0.4 s per polygon spanning the whole 1920x1080
+ * canvas, so the quick run measures those polygons' error on a smaller
+ * canvas, named by err_canvas and said in a comment line. The aliased modes also count mismatch: pixels whose
  * set/unset state differs from the oracle's pixel-centre test (polygons) or
  * its exact Bresenham (lines), centres within 1/256 px of an edge excluded.
  */
@@ -62,15 +62,15 @@ struct workload {
 	enum scene_id id;
 	uint32_t count, quick_count;	/* shapes per timed frame */
 	uint32_t sampled;		/* shapes whose error is measured */
-	int32_t err_w, err_h;		/* canvas of those shapes */
+	int32_t quick_shrink;		/* the quick run's error canvas is this much smaller */
 };
 
 static const struct workload workloads[] = {
-	{ SCENE_TRIANGLES, 10000, 2000, 300, WIDTH, HEIGHT },
-	{ SCENE_STARS, 1000, 200, 40, WIDTH, HEIGHT },
-	{ SCENE_SLIVERS, 2000, 500, 200, WIDTH, HEIGHT },
-	{ SCENE_POLYGONS, 100, 10, 4, 480, 270 },
-	{ SCENE_LINES, 10000, 2000, 300, WIDTH, HEIGHT },
+	{ SCENE_TRIANGLES, 10000, 2000, 300, 1 },
+	{ SCENE_STARS, 1000, 200, 40, 1 },
+	{ SCENE_SLIVERS, 2000, 500, 200, 1 },
+	{ SCENE_POLYGONS, 100, 10, 4, 4 },
+	{ SCENE_LINES, 10000, 2000, 300, 1 },
 };
 
 /* Error of one mode summed over the sampled shapes. */
@@ -273,7 +273,7 @@ static int measure_errors(struct raster_ctx *ctx, const struct scene *sc,
 	return err;
 }
 
-static void report(FILE *csv, const struct workload *w, const struct scene *sc,
+static void report(FILE *csv, const struct scene *sc, const struct scene *esc,
 		   const struct mode *m, double ms, unsigned reps, const struct errors *e)
 {
 	double rms = sqrt(e->sumsq / (double)e->pixels);
@@ -281,7 +281,7 @@ static void report(FILE *csv, const struct workload *w, const struct scene *sc,
 
 	printf("accuracy scene=%s mode=%s shapes=%u ms=%.3f reps=%u rms=%.4f max=%.3f "
 	       "err_shapes=%u err_canvas=%dx%d", scene_name(sc->id), mode_label(m, sc),
-	       sc->nshapes, ms, reps, rms, e->max, w->sampled, w->err_w, w->err_h);
+	       sc->nshapes, ms, reps, rms, e->max, esc->nshapes, esc->width, esc->height);
 	if (m->aa == RASTER_AA_NONE)
 		printf(" mismatch=%llu", (unsigned long long)e->mismatch);
 	if (target)
@@ -298,7 +298,8 @@ static int accuracy_scene(struct raster_ctx *ctx, struct raster_surface *s,
 {
 	uint32_t count = o->quick ? w->quick_count : w->count;
 	struct scene *sc = scene_create(w->id, count, WIDTH, HEIGHT, SEED);
-	struct scene *esc = scene_create(w->id, w->sampled, w->err_w, w->err_h, SEED);
+	int32_t shrink = o->quick ? w->quick_shrink : 1;
+	struct scene *esc = scene_create(w->id, w->sampled, WIDTH / shrink, HEIGHT / shrink, SEED);
 	struct errors e[NMODES] = { 0 };
 	double ms[NMODES];
 	unsigned reps[NMODES];
@@ -310,9 +311,12 @@ static int accuracy_scene(struct raster_ctx *ctx, struct raster_surface *s,
 					&ms[m], &reps[m]);
 	if (!err)
 		err = measure_errors(ctx, esc, w->sampled, e);
+	if (!err && shrink > 1)
+		printf("# accuracy: %s: error measured on %dx%d, the oracle being slow at %dx%d\n",
+		       scene_name(w->id), esc->width, esc->height, WIDTH, HEIGHT);
 	for (size_t m = 0; m < NMODES && !err; m++)
 		if (applies(&modes[m], sc))
-			report(csv, w, sc, &modes[m], ms[m], reps[m], &e[m]);
+			report(csv, sc, esc, &modes[m], ms[m], reps[m], &e[m]);
 	if (err)
 		fprintf(stderr, "accuracy: scene %s: %s\n", scene_name(w->id), strerror(-err));
 	scene_destroy(esc);
