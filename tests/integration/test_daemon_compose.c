@@ -3,13 +3,17 @@
  * Composition of several clients' layers: overlapping translucent layers in
  * z order, restacking, hiding and an opaque layer covering the others,
  * against an expected frame computed here pixel by pixel in floating point
- * (non-premultiplied SRC_OVER onto a black background).
+ * (non-premultiplied SRC_OVER onto a black background); and antialiased
+ * drawing in a translucent layer against the rasterizer's own layers
+ * blended here.
  */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "check.h"
 #include "harness.h"
+#include "raster.h"
 
 #define W 160
 #define H 120
@@ -155,6 +159,86 @@ static void closed_client_layer_goes_away(void)
 	client_close(ls[0].c);
 }
 
+static void send_triangle(struct client *c, const struct proto_point p[3])
+{
+	uint8_t tail[4 + 3 * sizeof(struct proto_point)];
+	struct proto_polygon poly = {1};
+	uint32_t n = 3;
+
+	memcpy(tail, &n, 4);
+	memcpy(tail + 4, p, 3 * sizeof(*p));
+	client_send(c, PROTO_POLYGON, 0, &poly, sizeof(poly), tail, sizeof(tail));
+}
+
+static void draw_triangle(struct raster_ctx *ctx, struct raster_surface *s, uint32_t argb,
+			  const struct proto_point p[3])
+{
+	struct raster_style st = raster_style_default();
+	struct raster_point q[3];
+	uint32_t n = 3;
+
+	for (int i = 0; i < 3; i++)
+		q[i] = (struct raster_point){p[i].x, p[i].y};
+	st.color = argb;
+	raster_fill_polygon(ctx, s, q, &n, 1, &st);
+}
+
+/*
+ * Antialiased drawing in a translucent layer over an opaque one: the shown
+ * frame is the rasterizer's two layers blended here in floating point.
+ */
+static void antialiased_translucent_layer_over_opaque(void)
+{
+	static const struct proto_point back[3] = {{5.5f, 3.25f}, {150.75f, 60.5f}, {20.125f, 115}};
+	static const struct proto_point front[3] = {
+		{2.5f, 60.75f}, {50.25f, 1.5f}, {97.5f, 66.25f}};
+	struct client *a = client_open(&d), *b = client_open(&d);
+	uint32_t *pa = calloc(W * H, 4), *pb = calloc(100 * 70, 4);
+	struct raster_surface sa = {pa, W, H, W, {0, 0, W, H}};
+	struct raster_surface sb = {pb, 100, 70, 100, {0, 0, 100, 70}};
+	struct raster_ctx *ctx = raster_ctx_create();
+	struct front f = {0};
+	int worst = 0;
+
+	CHECK(a && b && pa && pb && ctx, "setup");
+	if (!a || !b || !pa || !pb || !ctx)
+		goto out;
+	raster_clear(&sa, NULL, 0xff204060);
+	draw_triangle(ctx, &sa, 0xffffd080, back);
+	draw_triangle(ctx, &sb, 0x9040ff90, front);
+	client_clear(a, 0xff204060);
+	client_color(a, 0xffffd080);
+	send_triangle(a, back);
+	client_layer(b, 30, 20, 100, 70, 1, true);
+	client_color(b, 0x9040ff90);
+	send_triangle(b, front);
+	CHECK(client_present_wait(a) > 0 && client_present_wait(b) > 0, "present");
+	CHECK(front_read(&d, &f) == 0, "front page");
+	for (int y = 0; f.xrgb && y < H; y++) {
+		for (int x = 0; x < W; x++) {
+			bool in = x >= 30 && x < 130 && y >= 20 && y < 90;
+			uint32_t top = in ? pb[(y - 20) * 100 + x - 30] : 0, want = 0;
+			double ia = 1 - (top >> 24) / 255.0;
+
+			for (int sh = 0; sh < 24; sh += 8) {
+				double v = (top >> sh & 0xff) + (pa[y * W + x] >> sh & 0xff) * ia;
+
+				want |= (uint32_t)lround(v) << sh;
+			}
+			int e = pixel_diff(f.xrgb[y * W + x], want);
+			worst = e > worst ? e : worst;
+		}
+	}
+	CHECK(f.xrgb && worst <= 1, "largest difference from the blended layers: %d", worst);
+out:
+	front_free(&f);
+	raster_ctx_destroy(ctx);
+	free(pa);
+	free(pb);
+	client_close(a);
+	client_close(b);
+}
+
 int main(void)
 {
 	if (daemon_start(&d, "160x120", NULL) < 0) {
@@ -163,6 +247,7 @@ int main(void)
 	}
 	RUN(overlapping_layers_compose_in_z_order);
 	RUN(closed_client_layer_goes_away);
+	RUN(antialiased_translucent_layer_over_opaque);
 	CHECK(daemon_stop(&d) == 0, "daemon did not exit cleanly");
 	return check_done();
 }
