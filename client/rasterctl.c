@@ -108,11 +108,11 @@ static int ctl_sync(struct ctl *ctl)
 	struct rd_error e;
 	int ret = rd_sync(ctl->conn, &e);
 
-	if (ret < 0 && e.request) {
+	if (ret < 0 && e.request)
 		report_refusal(ctl, &e, ret);
-		return 0;
-	}
-	return ret;
+	/* every request so far is settled: their origins are not needed again */
+	ctl->norigins = 0;
+	return ret < 0 && e.request ? 0 : ret;
 }
 
 static int ctl_present(struct ctl *ctl)
