@@ -138,7 +138,18 @@ int raster_draw_line(struct raster_ctx *ctx, struct raster_surface *s,
 		     struct raster_point a, struct raster_point b,
 		     const struct raster_style *style);
 
-/* Stroke a polyline of count points; closed joins the last point to the first. */
+/*
+ * Stroke a polyline of count points; closed joins the last point to the first.
+ * Widths as in raster_draw_line: <= 1 with aa none, aliased hairlines per
+ * segment; <= 1 otherwise, a 1 px wide stroke. The stroke is the union of
+ * each segment's w-wide rectangle, at every inner vertex the join on the
+ * outer side (miter while miter length / w <= miter_limit, else bevel; round:
+ * the circular sector between the two outer corners), and at the two ends
+ * of an open polyline the caps (round: a half disc; square: the rectangle
+ * lengthened by w/2). Repeated consecutive points count once; a polyline
+ * whose points are all equal draws a dot (disc or axis-aligned square of
+ * side w) with round or square caps, nothing with butt caps.
+ */
 int raster_stroke_polyline(struct raster_ctx *ctx, struct raster_surface *s,
 			   const struct raster_point *pts, uint32_t count,
 			   bool closed, const struct raster_style *style);
