@@ -57,15 +57,18 @@ static int remove_stale(const char *path, const struct sockaddr_un *addr)
 	return ret;
 }
 
+/* The socket file is created with mode already (via the umask), so it is never more open. */
 static int bind_listen(int fd, const char *path, const struct sockaddr_un *addr, mode_t mode,
 		       gid_t group)
 {
-	if (bind(fd, (const struct sockaddr *)addr, sizeof(*addr)) < 0)
-		return -errno;
-	if (listen(fd, 16) < 0 || chmod(path, mode) < 0 ||
-	    (group != (gid_t)-1 && chown(path, (uid_t)-1, group) < 0)) {
-		int ret = -errno;
+	mode_t old = umask(~mode & 0777);
+	int ret = bind(fd, (const struct sockaddr *)addr, sizeof(*addr));
 
+	umask(old);
+	if (ret < 0)
+		return -errno;
+	if ((group != (gid_t)-1 && chown(path, (uid_t)-1, group) < 0) || listen(fd, 16) < 0) {
+		ret = -errno;
 		unlink(path);
 		return ret;
 	}

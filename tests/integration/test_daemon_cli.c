@@ -6,6 +6,7 @@
  * socket activation with readiness notification.
  */
 #include <fcntl.h>
+#include <grp.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -109,15 +110,22 @@ static void failing_backend_and_busy_socket(void)
 	CHECK(daemon_stop(&d) == 0, "daemon exit");
 }
 
-/* RASTERD_SOCKET and --socket-mode, seen on the socket file of a running daemon. */
+/*
+ * RASTERD_SOCKET, --socket-mode and (as root) --socket-group, seen on the
+ * socket file as soon as it exists; SIGINT ends the daemon cleanly.
+ */
 static void socket_from_environment_with_mode(void)
 {
+	/* root can give the socket any group; others only one of their own */
+	struct group *g = geteuid() == 0 ? getgrnam("nogroup") : getgrgid(getegid());
+	char group[64];
 	char dir[] = "/tmp/rasterd-cli-XXXXXX", env[200], sock[160], mem[160];
 	struct stat st;
 	pid_t pid;
 	int status = -1;
 
-	CHECK(mkdtemp(dir), "mkdtemp");
+	CHECK(mkdtemp(dir) && g, "setup");
+	snprintf(group, sizeof(group), "%s", g ? g->gr_name : "root");
 	snprintf(sock, sizeof(sock), "%s/env.sock", dir);
 	snprintf(mem, sizeof(mem), "%s/fb", dir);
 	snprintf(env, sizeof(env), "RASTERD_SOCKET=%s", sock);
@@ -125,14 +133,16 @@ static void socket_from_environment_with_mode(void)
 	if (pid == 0) {
 		putenv(env);
 		execl(RASTERD_BIN, RASTERD_BIN, "--backend", "mem:32x32", "--mem-file", mem,
-		      "--socket-mode", "0600", "--log-level", "error", (char *)NULL);
+		      "--socket-mode", "0640", "--log-level", "error", "--socket-group", group,
+		      (char *)NULL);
 		_exit(127);
 	}
 	for (int i = 0; i < 500 && stat(sock, &st) < 0; i++)
 		usleep(10000);
 	CHECK(stat(sock, &st) == 0 && S_ISSOCK(st.st_mode), "no socket at $RASTERD_SOCKET");
-	CHECK((st.st_mode & 0777) == 0600, "socket mode %o", (unsigned)(st.st_mode & 0777));
-	kill(pid, SIGTERM);
+	CHECK((st.st_mode & 0777) == 0640, "socket mode %o", (unsigned)(st.st_mode & 0777));
+	CHECK(g && st.st_gid == g->gr_gid, "socket group %u", (unsigned)st.st_gid);
+	kill(pid, SIGINT);
 	waitpid(pid, &status, 0);
 	CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0, "exit status %#x", status);
 	CHECK(access(sock, F_OK) != 0, "socket left behind");
