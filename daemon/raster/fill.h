@@ -75,7 +75,11 @@ int clip_rings(struct raster_ctx *ctx, const struct raster_point *pts,
 /* Exact area coverage (fill_exact.c). 0 or -ENOMEM. */
 int fill_exact(struct raster_ctx *ctx, const struct rings *r, const struct paint *p);
 
-/* A piece of an edge inside one pixel row: 24.8, y relative to the row's top. */
+/* The exact fill's cells subdivide a pixel into 1024 x 1024 units. */
+#define CELL_SHIFT 10
+#define CELL_ONE (1 << CELL_SHIFT)
+
+/* A piece of an edge inside one pixel row, in cell units, y from the row's top. */
 struct row_piece {
 	int32_t x0, y0, x1, y1;	/* y0 < y1 */
 	int32_t dir;

@@ -2,11 +2,12 @@
 /*
  * Exact area coverage, the idea of FreeType's "gray" rasterizer: each edge
  * adds to the pixel cells it passes through the height it spans there
- * (cover) and twice the area left of it inside the cell (area), both in 24.8
- * units. Sweeping a row from the left, the running sum of covers is 256
- * times the winding number right of the cells seen so far, so a cell's
- * coverage is 512 (covers to its left + its cover) - its area, in units of
- * 1/131072 px, and the pixels between cells share the running sum.
+ * (cover) and twice the area left of it inside the cell (area), in units of
+ * 1/1024 px (CELL_ONE). Sweeping a row from the left, the running sum of
+ * covers is CELL_ONE times the winding number right of the cells seen so
+ * far, so a cell's coverage is 2 CELL_ONE (covers to its left + its cover)
+ * - its area, in units of 1/FULL px, and the pixels between cells share the
+ * running sum.
  *
  * Rows are processed top to bottom with an active edge list; each active
  * edge walks down by a DDA, so its x at every row boundary costs no
@@ -23,13 +24,21 @@
  * purpose only.
  *
  * Cover and area are summed modulo 2^32: even-odd coverage only depends on
- * the sum modulo 2^18 and stays exact; nonzero coverage is exact up to a
- * winding number of 16383 inside one pixel.
+ * the sum modulo 2 FULL = 2^22 and stays exact; nonzero coverage is exact up
+ * to a winding number of 1023 inside one pixel.
  */
 #include <errno.h>
 
 #include "blend.h"
 #include "fill.h"
+
+/*
+ * Past the vertices, snapped to 24.8, cells work in 1/1024 px so that the
+ * rounding of row crossings and of heights split between cells stays a
+ * quarter of the snapping's.
+ */
+#define FINE (CELL_SHIFT - FIX_SHIFT)
+#define FULL (2u << (2 * CELL_SHIFT))	/* a cell value of one whole pixel */
 
 /* How many rows ahead of the sweep pixels are prefetched. */
 #define PREFETCH_ROWS 4
@@ -51,7 +60,7 @@ struct cedge {
 	int32_t x;		/* x where the current row's piece starts */
 	int32_t piece_row;	/* row of the piece last stored for it, and its index */
 	uint32_t piece;
-	int32_t q, rem, lift, mod;	/* |x - x0| at the next row boundary, and its step */
+	int64_t q, rem, lift, mod;	/* |x - x0| at the next row boundary, and its step */
 };
 
 /* The cells of one row over the bounding box, and the row's edge pieces. */
@@ -63,7 +72,19 @@ struct row {
 	int32_t xend;		/* cells from here on lie right of the clip */
 	struct row_piece *pieces;
 	uint32_t npieces;
+	const struct cedge *e;	/* all edges, by id - 1 */
 };
+
+/* Whether edges with ids a != b meet at a vertex of their contour. */
+static bool neighbours(const struct cedge *e, uint32_t a, uint32_t b)
+{
+	const struct cedge *lo = &e[(a < b ? a : b) - 1];
+	uint32_t hi = a < b ? b : a;
+
+	if (hi == lo->id + 1)	/* unless lo ends its contour and hi starts the next */
+		return !(lo->wrap && lo->wrap < lo->id);
+	return lo->wrap == hi;
+}
 
 static inline void cell_add(struct row *g, int32_t c, int32_t cover, int32_t area,
 			    const struct cedge *e)
@@ -75,7 +96,7 @@ static inline void cell_add(struct row *g, int32_t c, int32_t cover, int32_t are
 	ce->area += (uint32_t)area;
 	if (!first)
 		ce->tag = e->id;
-	else if (e->id - first + 1 > 2 && first != e->wrap)
+	else if (first != e->id && !neighbours(g->e, first, e->id))
 		ce->tag |= TAG_COMPLEX;
 	g->bits[c >> 6] |= 1ull << (c & 63);
 }
@@ -89,21 +110,21 @@ static void add_piece(struct row *g, const struct cedge *e, int32_t xa, int32_t 
 		      int32_t h)
 {
 	int32_t xl = xa < xb ? xa : xb, xr = xa < xb ? xb : xa;
-	int32_t c0 = xl >> FIX_SHIFT, c1 = (xr - 1) >> FIX_SHIFT;
+	int32_t c0 = xl >> CELL_SHIFT, c1 = (xr - 1) >> CELL_SHIFT;
 	int32_t dir = e->dir, dh = dir * h;
 
 	if (c1 <= c0) {
-		cell_add(g, c0, dh, dh * (xl + xr - 2 * (c0 << FIX_SHIFT)), e);
+		cell_add(g, c0, dh, dh * (xl + xr - 2 * (c0 << CELL_SHIFT)), e);
 		return;
 	}
 
 	int32_t dx = xr - xl;
-	int32_t num = h * (((c0 + 1) << FIX_SHIFT) - xl) + dx / 2;
+	int32_t num = h * (((c0 + 1) << CELL_SHIFT) - xl) + dx / 2;
 	int32_t y = num / dx, rem = num % dx;
-	int32_t lift = (h << FIX_SHIFT) / dx, mod = (h << FIX_SHIFT) % dx;
+	int32_t lift = (h << CELL_SHIFT) / dx, mod = (h << CELL_SHIFT) % dx;
 	int32_t prev = y;
 
-	cell_add(g, c0, dir * y, dir * y * ((xl & (FIX_ONE - 1)) + FIX_ONE), e);
+	cell_add(g, c0, dir * y, dir * y * ((xl & (CELL_ONE - 1)) + CELL_ONE), e);
 	for (int32_t c = c0 + 1; c < c1; c++) {
 		y += lift;
 		rem += mod;
@@ -111,10 +132,10 @@ static void add_piece(struct row *g, const struct cedge *e, int32_t xa, int32_t 
 			rem -= dx;
 			y++;
 		}
-		cell_add(g, c, dir * (y - prev), dir * (y - prev) * FIX_ONE, e);
+		cell_add(g, c, dir * (y - prev), dir * (y - prev) * CELL_ONE, e);
 		prev = y;
 	}
-	cell_add(g, c1, dir * (h - prev), dir * (h - prev) * (xr - (c1 << FIX_SHIFT)), e);
+	cell_add(g, c1, dir * (h - prev), dir * (h - prev) * (xr - (c1 << CELL_SHIFT)), e);
 }
 
 /* Prepares the walk: |x - x0| at the first row boundary below y0, rounded. */
@@ -122,15 +143,15 @@ static void edge_start(struct cedge *e)
 {
 	int32_t dy = e->y1 - e->y0;
 	int32_t adx = e->x1 > e->x0 ? e->x1 - e->x0 : e->x0 - e->x1;
-	int64_t num = (int64_t)adx * (FIX_ONE - (e->y0 & (FIX_ONE - 1))) + dy / 2;
+	int64_t num = (int64_t)adx * (CELL_ONE - (e->y0 & (CELL_ONE - 1))) + dy / 2;
 
 	e->x = e->x0;
 	if (!dy)
 		return;
-	e->q = (int32_t)(num / dy);
-	e->rem = (int32_t)(num % dy);
-	e->lift = (adx << FIX_SHIFT) / dy;
-	e->mod = (adx << FIX_SHIFT) % dy;
+	e->q = num / dy;
+	e->rem = num % dy;
+	e->lift = ((int64_t)adx << CELL_SHIFT) / dy;
+	e->mod = ((int64_t)adx << CELL_SHIFT) % dy;
 }
 
 /*
@@ -142,9 +163,9 @@ static void edge_flat(struct row *g, const struct cedge *e)
 {
 	int32_t xl = e->x0 < e->x1 ? e->x0 : e->x1, xr = e->x0 < e->x1 ? e->x1 : e->x0;
 
-	if (!(e->y0 & (FIX_ONE - 1)))
+	if (!(e->y0 & (CELL_ONE - 1)))
 		return;
-	for (int32_t c = xl >> FIX_SHIFT; c <= (xr - 1) >> FIX_SHIFT; c++)
+	for (int32_t c = xl >> CELL_SHIFT; c <= (xr - 1) >> CELL_SHIFT; c++)
 		cell_add(g, c, 0, 0, e);
 }
 
@@ -157,9 +178,9 @@ static void edge_row(struct row *g, struct cedge *e, int32_t top)
 	}
 
 	int32_t ys = e->y0 > top ? e->y0 : top;
-	int32_t ye = e->y1 < top + FIX_ONE ? e->y1 : top + FIX_ONE;
+	int32_t ye = e->y1 < top + CELL_ONE ? e->y1 : top + CELL_ONE;
 	int32_t dy = e->y1 - e->y0;
-	int32_t xb = ye == e->y1 ? e->x1 : e->x0 + (e->x1 > e->x0 ? e->q : -e->q);
+	int32_t xb = ye == e->y1 ? e->x1 : e->x0 + (int32_t)(e->x1 > e->x0 ? e->q : -e->q);
 
 	add_piece(g, e, e->x, xb, ye - ys);
 	e->piece_row = top;
@@ -206,7 +227,7 @@ static void tag_vertices(struct row *g, const struct cedge *e, const uint32_t *a
 
 		const struct row_piece *p = &pc[a->piece], *q = &pc[b->piece];
 		bool vtop = p->y0 > 0 && q->y0 == p->y0 && q->x0 == p->x0;
-		bool vbot = p->y1 < FIX_ONE && q->y1 == p->y1 && q->x1 == p->x1;
+		bool vbot = p->y1 < CELL_ONE && q->y1 == p->y1 && q->x1 == p->x1;
 
 		if (!vtop && !vbot)
 			continue;
@@ -215,22 +236,41 @@ static void tag_vertices(struct row *g, const struct cedge *e, const uint32_t *a
 
 		lo = q->x0 < lo ? q->x0 : q->x1 < lo ? q->x1 : lo;
 		hi = q->x0 > hi ? q->x0 : q->x1 > hi ? q->x1 : hi;
-		tag_wedge(g, lo >> FIX_SHIFT, hi >> FIX_SHIFT, a->id, b->id);
+		tag_wedge(g, lo >> CELL_SHIFT, hi >> CELL_SHIFT, a->id, b->id);
 	}
 }
 
-/* Coverage 0 .. 255 of a cell value in units of 1/131072 px. */
+/* Coverage 0 .. 255 of a cell value in units of 1/FULL px. */
 static inline uint32_t coverage(uint32_t v, bool evenodd)
 {
 	uint32_t a = (int32_t)v < 0 ? -v : v;
 
 	if (evenodd) {
-		a &= 0x3ffff;
-		a = a > 0x20000 ? 0x40000 - a : a;
-	} else if (a > 0x20000) {
-		a = 0x20000;
+		a &= 2 * FULL - 1;
+		a = a > FULL ? 2 * FULL - a : a;
+	} else if (a > FULL) {
+		a = FULL;
 	}
-	return (a * 255 + 0x10000) >> 17;
+	return (a * 255 + FULL / 2) >> (2 * CELL_SHIFT + 1);
+}
+
+/*
+ * Pixels next .. c - 1, which no edge reaches. When the covers left of them
+ * are not whole rows the winding number there changes within the row, and
+ * they all share the exact coverage of the first.
+ */
+static void span(const struct row *g, const struct paint *p, uint32_t *dst, int32_t next,
+		 int32_t c, uint32_t acc)
+{
+	uint32_t cov = coverage(acc << (CELL_SHIFT + 1), p->evenodd);
+
+	if (acc & (CELL_ONE - 1)) {
+		int exact = overlap_coverage(g->pieces, g->npieces, next, p->evenodd);
+
+		cov = exact < 0 ? cov : (uint32_t)exact;
+	}
+	if (cov)
+		blend_span(dst + next, c - next, blend_cover(p->color, cov));
 }
 
 static void sweep_row(struct row *g, const struct paint *p, int32_t y)
@@ -244,13 +284,15 @@ static void sweep_row(struct row *g, const struct paint *p, int32_t y)
 			int32_t c = w * 64 + __builtin_ctzll(m);
 			struct cell ce = g->cells[c];
 
-			cov = coverage(acc << 9, p->evenodd);
-			if (cov && c > next)
-				blend_span(dst + next, c - next, blend_cover(p->color, cov));
+			if (c > next)
+				span(g, p, dst, next, c, acc);
 			g->cells[c] = (struct cell){ 0, 0, 0, 0 };
+			/* covers to the left not in whole rows: the winding there varies */
+			bool step = acc & (CELL_ONE - 1);
+
 			acc += ce.cover;
-			cov = coverage((acc << 9) - ce.area, p->evenodd);
-			if (ce.tag & TAG_COMPLEX) {
+			cov = coverage((acc << (CELL_SHIFT + 1)) - ce.area, p->evenodd);
+			if ((ce.tag & TAG_COMPLEX) || step) {
 				int exact = overlap_coverage(g->pieces, g->npieces, c, p->evenodd);
 
 				cov = exact < 0 ? cov : (uint32_t)exact;
@@ -285,8 +327,9 @@ static uint32_t build_edges(const struct rings *rg, struct cedge *e, int32_t x0,
 			/* a horizontal edge on the bottom of the last row lies below it */
 			int32_t row = a.y >> FIX_SHIFT < row1 ? a.y >> FIX_SHIFT : row1 - 1;
 
-			e[n] = (struct cedge){ .row = row, .x0 = a.x - ox, .y0 = a.y, .x1 = b.x - ox,
-					       .y1 = b.y, .dir = dir, .id = n + 1, .piece_row = -1 };
+			e[n] = (struct cedge){ .row = row, .x0 = (a.x - ox) << FINE, .y0 = a.y << FINE,
+					       .x1 = (b.x - ox) << FINE, .y1 = b.y << FINE, .dir = dir,
+					       .id = n + 1, .piece_row = -1 };
 			edge_start(&e[n++]);
 		}
 		e[first - 1].wrap = n;
@@ -314,7 +357,7 @@ static void prefetch_row(const struct row *g, const struct paint *p, int32_t y)
 static uint32_t rows_pass(struct row *g, const struct paint *p, struct cedge *e,
 			  uint32_t *act, uint32_t n, int32_t y)
 {
-	int32_t top = y << FIX_SHIFT;
+	int32_t top = y << CELL_SHIFT;
 	uint32_t keep = 0;
 
 	g->npieces = 0;
@@ -324,7 +367,7 @@ static uint32_t rows_pass(struct row *g, const struct paint *p, struct cedge *e,
 	prefetch_row(g, p, y + PREFETCH_ROWS);
 	sweep_row(g, p, y);
 	for (uint32_t i = 0; i < n; i++)
-		if (e[act[i]].y1 > top + FIX_ONE)
+		if (e[act[i]].y1 > top + CELL_ONE)
 			act[keep++] = act[i];
 	return keep;
 }
@@ -363,6 +406,7 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 	uint32_t na = 0;
 
 	g.pieces = (struct row_piece *)(e + rg->npts);
+	g.e = e;
 	scan_order(order, starts, e, sizeof(*e), n, row0, row1 - row0);
 	for (int32_t y = row0; y < row0 + PREFETCH_ROWS; y++)
 		prefetch_row(&g, p, y);

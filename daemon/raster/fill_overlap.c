@@ -19,7 +19,7 @@
 #define MAX_LEFT 48
 #define MAX_EVENTS (2 + 2 * (MAX_SEGS + MAX_LEFT) + MAX_SEGS * (MAX_SEGS - 1) / 2)
 
-/* A piece inside the pixel, u and v in 24.8 relative to its corner, v0 < v1. */
+/* A piece inside the pixel, u and v in cell units from its corner, v0 < v1. */
 struct seg {
 	double u0, v0, u1, v1;
 	int dir;
@@ -50,7 +50,7 @@ static bool add_piece(struct pixel *px, const struct row_piece *p, double left)
 	double t[4] = { 0, 1, 1, 1 };
 	int nt = 1;
 
-	for (double side = 0; side <= FIX_ONE; side += FIX_ONE)
+	for (double side = 0; side <= CELL_ONE; side += CELL_ONE)
 		if ((xa - side) * (xb - side) < 0)
 			t[nt++] = (side - xa) / (xb - xa);
 	t[nt] = 1;
@@ -65,9 +65,9 @@ static bool add_piece(struct pixel *px, const struct row_piece *p, double left)
 		double um = (ua + ub) / 2;
 		struct seg s = { ua, va, ub, vb, p->dir };
 
-		if (um >= FIX_ONE)
+		if (um >= CELL_ONE)
 			continue;
-		if (um <= 0 && va <= 0 && vb >= FIX_ONE)
+		if (um <= 0 && va <= 0 && vb >= CELL_ONE)
 			px->base += p->dir;
 		else if (um <= 0 && !add(px->left, &px->nleft, MAX_LEFT,
 					 (struct seg){ 0, va, 0, vb, p->dir }))
@@ -101,7 +101,7 @@ static uint32_t events(const struct pixel *px, double *ev)
 	uint32_t n = 0;
 
 	ev[n++] = 0;
-	ev[n++] = FIX_ONE;
+	ev[n++] = CELL_ONE;
 	for (uint32_t i = 0; i < px->nleft; i++)
 		ev[n++] = px->left[i].v0, ev[n++] = px->left[i].v1;
 	for (uint32_t i = 0; i < px->nseg; i++) {
@@ -144,7 +144,7 @@ static double strip_area(const struct pixel *px, double v0, double v1)
 		um[j] = u_at(s, vm), ua[j] = u_at(s, v0), ub[j] = u_at(s, v1), dir[j] = s->dir;
 	}
 	for (uint32_t i = 0; i <= n; i++) {
-		double next = i < n ? ua[i] + ub[i] : 2.0 * FIX_ONE;
+		double next = i < n ? ua[i] + ub[i] : 2.0 * CELL_ONE;
 		bool in = px->evenodd ? (w & 1) : w != 0;
 
 		area += in ? (next - prev) / 2 * (v1 - v0) : 0;
@@ -158,15 +158,15 @@ int overlap_coverage(const struct row_piece *pc, uint32_t n, int32_t x, bool eve
 {
 	struct pixel px = { .evenodd = evenodd };
 	double ev[MAX_EVENTS], area = 0;
-	int32_t left = x * FIX_ONE;
+	int32_t left = x * CELL_ONE;
 
 	for (uint32_t i = 0; i < n; i++) {
 		const struct row_piece *q = &pc[i];
 		int32_t lo = q->x0 < q->x1 ? q->x0 : q->x1, hi = q->x0 < q->x1 ? q->x1 : q->x0;
 
-		if (lo >= left + FIX_ONE)
+		if (lo >= left + CELL_ONE)
 			continue;
-		if (hi <= left && q->y0 == 0 && q->y1 == FIX_ONE)
+		if (hi <= left && q->y0 == 0 && q->y1 == CELL_ONE)
 			px.base += q->dir;	/* the common case, without splitting */
 		else if (!add_piece(&px, q, left))
 			return -1;
@@ -177,5 +177,5 @@ int overlap_coverage(const struct row_piece *pc, uint32_t n, int32_t x, bool eve
 	for (uint32_t i = 0; i + 1 < ne; i++)
 		if (ev[i + 1] > ev[i])
 			area += strip_area(&px, ev[i], ev[i + 1]);
-	return (int)(area * 255 / (FIX_ONE * FIX_ONE) + 0.5);
+	return (int)(area * 255 / (CELL_ONE * CELL_ONE) + 0.5);
 }
