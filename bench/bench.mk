@@ -22,14 +22,17 @@ $(BENCH_BIN): $(BENCH_OBJ) $(ORACLE_OBJ) $(RASTER_LIB)
 bench-cairo:
 	@$(PKG_CONFIG) --exists cairo 2>/dev/null || $(MAKE) --no-print-directory deps-bench
 
+# Run a command, show its output and keep it in a file, and fail when it fails.
+bench_tee = { $(1); echo $$? > $(2).rc; } | tee $(2); exit $$(cat $(2).rc)
+
 bench: bench-cairo
 	@$(MAKE) --no-print-directory $(BENCH_BIN)
-	$(BENCH_BIN) --csv $(BENCH_OUT)/accuracy.csv | tee $(BENCH_OUT)/bench.txt
+	@$(call bench_tee,$(BENCH_BIN) --csv $(BENCH_OUT)/accuracy.csv,$(BENCH_OUT)/bench.txt)
 	@bench/plot $(BENCH_OUT)/accuracy.csv $(BENCH_OUT)/accuracy.png
 
 bench-quick: bench-cairo
 	@$(MAKE) --no-print-directory $(BENCH_BIN)
-	$(BENCH_BIN) --quick --csv $(BENCH_OUT)/accuracy-quick.csv | tee $(BENCH_OUT)/bench-quick.txt
+	@$(call bench_tee,$(BENCH_BIN) --quick --csv $(BENCH_OUT)/accuracy-quick.csv,$(BENCH_OUT)/bench-quick.txt)
 	@bench/plot $(BENCH_OUT)/accuracy-quick.csv $(BENCH_OUT)/accuracy-quick.png
 
 # The end-to-end bench (bench/e2e/): x11perf on Xvfb against rasterload, a
@@ -46,4 +49,5 @@ bench-e2e:
 	@command -v Xvfb >/dev/null && command -v x11perf >/dev/null || \
 		$(MAKE) --no-print-directory deps-bench
 	@$(MAKE) --no-print-directory $(E2E_BIN) $(B)/rasterd
-	bench/e2e/run $(B) | tee $(BENCH_OUT)/e2e.txt
+	@mkdir -p $(BENCH_OUT)
+	@$(call bench_tee,bench/e2e/run $(B),$(BENCH_OUT)/e2e.txt)
