@@ -574,14 +574,19 @@ static void test_clipped_equals_unclipped(void)
 		r.x1 = r.x0 + 1 + (int)rnd(0, SIDE - r.x0 - 1);
 		r.y1 = r.y0 + 1 + (int)rnd(0, SIDE - r.y0 - 1);
 		st.aa = n % 4 ? RASTER_AA_EXACT : RASTER_AA_NONE;
+		st.line_width = n % 4 == 1 ? 0 : st.line_width; /* an antialiased hairline */
 		for (int i = 0; i < 4; i++)
 			v[i] = (struct raster_point){rnd(-40, SIDE + 40), rnd(-40, SIDE + 40)};
 		clear();
 		poly(v, 4, false, &st);
+		if (st.aa != RASTER_AA_NONE)
+			line(v[0].x, v[0].y, v[3].x, v[3].y, &st);
 		memcpy(full, cv.px, sizeof(full));
 		clear();
 		cv.s.clip = r;
 		poly(v, 4, false, &st);
+		if (st.aa != RASTER_AA_NONE)
+			line(v[0].x, v[0].y, v[3].x, v[3].y, &st);
 		for (int i = 0; i < SIDE * SIDE; i++) {
 			int x = i % SIDE, y = i / SIDE;
 
