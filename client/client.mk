@@ -44,9 +44,11 @@ $(B)/rasterctl: $(RASTERCTL_OBJ) $(RASTERCTL_LIB) $(CLIENT_A)
 
 all: $(CLIENT_SO) $(CLIENT_A) $(B)/rasterctl
 
-# Client tests link the static library; the export test reads the shared one.
+# Client tests link the static library; the export test reads the shared
+# one, the rasterctl test runs the tool.
 TEST_LIBS += $(CLIENT_A) $(RASTERCTL_LIB)
 $(B)/tests/test_client_exports: | $(CLIENT_SO)
+$(B)/tests/test_client_rasterctl: | $(B)/rasterctl
 
 install: install-client
 .PHONY: install-client

@@ -221,9 +221,8 @@ int events_wait(struct rd_conn *c, bool (*done)(const struct rd_conn *c),
 	struct pollfd p = { .fd = c->fd, .events = POLLIN };
 	int ret, wait;
 
-	ret = conn_flush(c);
-	if (ret < 0)
-		return ret;
+	/* what the flush reads may already be the answer, even from a closing peer */
+	conn_flush(c);
 	while (!done(c)) {
 		if (c->fatal)
 			return c->fatal;

@@ -121,6 +121,21 @@ static void test_error_for_an_unsent_request_is_fatal(void)
 	close(peer);
 }
 
+/* A daemon that answers and hangs up: the answer still counts. */
+static void test_answer_before_hangup(void)
+{
+	int peer;
+	struct rd_conn *c = peer_start(&peer);
+
+	if (!c)
+		return;
+	send_sync_done(peer, 2);
+	close(peer);
+	CHECK(rd_sync(c, NULL) == 0, "SYNC_DONE read after the hangup");
+	CHECK(rd_line(c, 0, 0, 1, 1) == -ECONNRESET, "then the connection is gone");
+	rd_disconnect(c);
+}
+
 static void test_presented_and_waiting(void)
 {
 	uint64_t t = 0;
@@ -356,6 +371,7 @@ int main(void)
 	RUN(test_sync_reports_the_first_refusal);
 	RUN(test_refusal_codes_map_to_errno);
 	RUN(test_error_for_an_unsent_request_is_fatal);
+	RUN(test_answer_before_hangup);
 	RUN(test_presented_and_waiting);
 	RUN(test_present_takes_waiting_events);
 	RUN(test_refused_connection);

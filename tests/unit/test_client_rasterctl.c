@@ -1,0 +1,195 @@
+// SPDX-License-Identifier: MIT
+/*
+ * rasterctl as a program against a fake daemon on a listening socket: the
+ * requests its command line turns into, its exit status, and how it names
+ * a refused request. The binary is the one beside this program's
+ * directory ($(B)/rasterctl).
+ */
+#include <fcntl.h>
+#include <libgen.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <sys/un.h>
+#include <sys/wait.h>
+
+#include "../check.h"
+#include "client_peer.h"
+
+struct run {
+	char sock[108];
+	int lfd;
+	int fd;		/* the accepted connection */
+	int err;	/* read end of rasterctl's stderr */
+	pid_t pid;
+};
+
+static void tool_path(char *buf, size_t cap)
+{
+	char self[400];
+	ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
+
+	self[n > 0 ? n : 0] = '\0';
+	snprintf(buf, cap, "%s/../rasterctl", dirname(self));
+}
+
+/* Listen, start rasterctl --socket SOCK with args, accept its connection. */
+static bool start(struct run *r, const char *const *args, size_t n)
+{
+	struct sockaddr_un a = { .sun_family = AF_UNIX };
+	struct pollfd p[2];
+	char tool[512];
+	const char *argv[32] = { "rasterctl", "--socket", r->sock };
+	int pipefd[2];
+
+	snprintf(r->sock, sizeof(r->sock), "/tmp/rd-ctl-%d.sock", (int)getpid());
+	strcpy(a.sun_path, r->sock);
+	unlink(r->sock);
+	r->lfd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+	if (bind(r->lfd, (struct sockaddr *)&a, sizeof(a)) || listen(r->lfd, 1) || pipe(pipefd))
+		return false;
+	tool_path(tool, sizeof(tool));
+	for (size_t i = 0; i < n && i < 28; i++)
+		argv[3 + i] = args[i];
+	r->pid = fork();
+	if (r->pid == 0) {
+		dup2(pipefd[1], 2);
+		execv(tool, (char *const *)argv);
+		_exit(127);
+	}
+	close(pipefd[1]);
+	r->err = pipefd[0];
+	/* it connects, or it complains (or exits) without connecting */
+	p[0] = (struct pollfd){ .fd = r->lfd, .events = POLLIN };
+	p[1] = (struct pollfd){ .fd = r->err, .events = POLLIN };
+	r->fd = -1;
+	if (poll(p, 2, 10000) > 0 && (p[0].revents & POLLIN))
+		r->fd = accept(r->lfd, NULL, NULL);
+	return r->fd >= 0;
+}
+
+/* Wait for rasterctl; its exit status (-1 if it did not exit), stderr in buf. */
+static int finish(struct run *r, char *buf, size_t cap)
+{
+	int status = -1;
+	ssize_t n;
+
+	if (r->fd >= 0)
+		close(r->fd);
+	waitpid(r->pid, &status, 0);
+	n = read(r->err, buf, cap - 1);
+	buf[n > 0 ? n : 0] = '\0';
+	close(r->err);
+	close(r->lfd);
+	unlink(r->sock);
+	return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+static bool expect(struct run *r, uint16_t op, struct proto_request *req)
+{
+	static uint32_t buf[PROTO_MAX_MESSAGE / 4];
+
+	return peer_read(r->fd, buf, sizeof(buf), req) == PROTO_ERR_NONE && req->opcode == op;
+}
+
+static void welcome(struct run *r)
+{
+	struct proto_welcome w = peer_welcome();
+	struct proto_request req;
+
+	if (expect(r, PROTO_HELLO, &req))
+		peer_send(r->fd, PROTO_WELCOME, 0, &w, sizeof(w), NULL, 0);
+}
+
+/* Answer the SYNC that rasterctl ends with. */
+static bool answer_sync(struct run *r)
+{
+	struct proto_request req;
+	struct proto_sync_done s;
+
+	if (!expect(r, PROTO_SYNC, &req))
+		return false;
+	s.token = req.u.sync.token;
+	return peer_send(r->fd, PROTO_SYNC_DONE, 0, &s, sizeof(s), NULL, 0);
+}
+
+static void test_commands_become_requests(void)
+{
+	static const char *const args[] = {
+		"clear", "0xff000040", "line", "0", "0", "10", "5.5",
+		"poly", "0", "0", "4", "0", "4", "4", "present",
+	};
+	struct proto_request q;
+	struct run r;
+	char err[512];
+
+	if (!start(&r, args, sizeof(args) / sizeof(args[0])))
+		return;
+	welcome(&r);
+	CHECK(expect(&r, PROTO_CLEAR, &q) && q.u.clear.argb == 0xff000040, "clear");
+	CHECK(expect(&r, PROTO_LINE, &q) && q.u.line.b.x == 10 && q.u.line.b.y == 5.5f, "line");
+	CHECK(expect(&r, PROTO_POLYGON, &q) && q.u.polygon.ncontours == 1 &&
+	      q.u.polygon.npoints == 3 && q.u.polygon.pts[2].y == 4, "poly");
+	CHECK(expect(&r, PROTO_PRESENT, &q), "present");
+	CHECK(answer_sync(&r), "a final sync");
+	CHECK(finish(&r, err, sizeof(err)) == 0, "exit 0; stderr: %s", err);
+}
+
+static void test_unpresented_drawing_is_presented(void)
+{
+	static const char *const args[] = { "rect", "1", "2", "3", "4" };
+	struct proto_request q;
+	struct run r;
+	char err[512];
+
+	if (!start(&r, args, 5))
+		return;
+	welcome(&r);
+	CHECK(expect(&r, PROTO_RECT, &q) && q.u.rect.w == 3, "rect");
+	CHECK(expect(&r, PROTO_PRESENT, &q), "presented at the end");
+	CHECK(answer_sync(&r), "sync");
+	CHECK(finish(&r, err, sizeof(err)) == 0, "exit 0; stderr: %s", err);
+}
+
+static void test_refusal_names_the_argument(void)
+{
+	static const char *const args[] = { "color", "0xffffffff", "rect", "0", "0", "-1", "1" };
+	struct proto_error_event e = { 3, PROTO_ERR_BAD_VALUE, 8 };
+	struct proto_request q;
+	uint32_t buf[16];
+	struct run r;
+	char err[512];
+
+	if (!start(&r, args, 7))
+		return;
+	welcome(&r);
+	CHECK(expect(&r, PROTO_SET_COLOR, &q), "color");
+	/* the fake daemon refuses what proto refuses, like the daemon */
+	CHECK(peer_read(r.fd, buf, sizeof(buf), &q) == PROTO_ERR_BAD_VALUE &&
+	      q.opcode == PROTO_RECT, "a rect proto refuses");
+	peer_send(r.fd, PROTO_ERROR, 0, &e, sizeof(e), "negative", 8);
+	CHECK(expect(&r, PROTO_PRESENT, &q) && answer_sync(&r), "present, sync");
+	CHECK(finish(&r, err, sizeof(err)) == 1, "exit 1");
+	CHECK(strstr(err, "argument 5") && strstr(err, "negative"), "stderr: %s", err);
+}
+
+static void test_parse_error_before_connecting(void)
+{
+	static const char *const args[] = { "line", "0", "0", "x", "1" };
+	struct run r;
+	char err[512];
+
+	CHECK(!start(&r, args, 5), "never connects");
+	CHECK(finish(&r, err, sizeof(err)) == 1, "exit 1");
+	CHECK(strstr(err, "'x'") != NULL, "names the word: %s", err);
+}
+
+int main(void)
+{
+	signal(SIGPIPE, SIG_IGN);
+	RUN(test_commands_become_requests);
+	RUN(test_unpresented_drawing_is_presented);
+	RUN(test_refusal_names_the_argument);
+	RUN(test_parse_error_before_connecting);
+	return check_done();
+}
