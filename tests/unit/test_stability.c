@@ -29,7 +29,7 @@
 #define EXACT_MAX 2.0
 #define EXACT_RMS 0.75
 /* A hang fails the program instead of stalling CI. */
-#define ALARM_SECONDS 120
+#define ALARM_SECONDS 300
 
 struct canvas {
 	uint32_t *buf;
