@@ -83,6 +83,11 @@ static int throughput(struct rd_conn *c, const struct objects *o, double seconds
 			best = reps * o->count / s;
 	}
 	*rate = best;
+	if (!err) {	/* show the last run to whoever looks at the display */
+		int64_t frame = rd_present(c);
+
+		err = frame < 0 ? (int)frame : 0;
+	}
 	return err;
 }
 
