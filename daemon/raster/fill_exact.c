@@ -254,25 +254,6 @@ static inline uint32_t coverage(uint32_t v, bool evenodd)
 	return (a * 255 + FULL / 2) >> (2 * CELL_SHIFT + 1);
 }
 
-/*
- * Pixels next .. c - 1, which no edge reaches. When the covers left of them
- * are not whole rows the winding number there changes within the row, and
- * they all share the exact coverage of the first.
- */
-static void span(const struct row *g, const struct paint *p, uint32_t *dst, int32_t next,
-		 int32_t c, uint32_t acc)
-{
-	uint32_t cov = coverage(acc << (CELL_SHIFT + 1), p->evenodd);
-
-	if (acc & (CELL_ONE - 1)) {
-		int exact = overlap_coverage(g->pieces, g->npieces, next, p->evenodd);
-
-		cov = exact < 0 ? cov : (uint32_t)exact;
-	}
-	if (cov)
-		blend_span(dst + next, c - next, blend_cover(p->color, cov));
-}
-
 static void sweep_row(struct row *g, const struct paint *p, int32_t y)
 {
 	uint32_t *dst = paint_row(p, y) + g->x0;
@@ -284,15 +265,13 @@ static void sweep_row(struct row *g, const struct paint *p, int32_t y)
 			int32_t c = w * 64 + __builtin_ctzll(m);
 			struct cell ce = g->cells[c];
 
-			if (c > next)
-				span(g, p, dst, next, c, acc);
+			cov = coverage(acc << (CELL_SHIFT + 1), p->evenodd);
+			if (cov && c > next)
+				blend_span(dst + next, c - next, blend_cover(p->color, cov));
 			g->cells[c] = (struct cell){ 0, 0, 0, 0 };
-			/* covers to the left not in whole rows: the winding there varies */
-			bool step = acc & (CELL_ONE - 1);
-
 			acc += ce.cover;
 			cov = coverage((acc << (CELL_SHIFT + 1)) - ce.area, p->evenodd);
-			if ((ce.tag & TAG_COMPLEX) || step) {
+			if (ce.tag & TAG_COMPLEX) {
 				int exact = overlap_coverage(g->pieces, g->npieces, c, p->evenodd);
 
 				cov = exact < 0 ? cov : (uint32_t)exact;
