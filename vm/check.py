@@ -177,15 +177,16 @@ def main():
         'probe': scenario_probe,
         'present-virtio': lambda r, a: scenario_present(r, a, 'virtio', VIRTIO, 'virtio_gpu',
                                                         ['drm', 'fbdev'], 0),
+        # RGB565, dithered: within one 5-bit step (255 / 31) of the 8-bit frame.
         'present-cirrus': lambda r, a: scenario_present(r, a, 'cirrus', CIRRUS, 'cirrus',
-                                                        ['drm', 'fbdev'], 8),
+                                                        ['drm', 'fbdev'], 9),
         'master': scenario_master,
         'daemon-virtio': lambda r, a: scenario_daemon(r, a, 'daemon-virtio', VIRTIO,
                                                       'virtio_gpu', ['drm', 'fbdev'],
                                                       'mem:640x480:xrgb8888'),
         'daemon-cirrus': lambda r, a: scenario_daemon(r, a, 'daemon-cirrus', CIRRUS, 'cirrus',
                                                       ['drm::640x480', 'fbdev'],
-                                                      'mem:640x480:rgb565',
+                                                      'mem:640x480:rgb565,dither',
                                                       'video=VGA-1:640x480'),
     }
     for name, scenario in scenarios.items():

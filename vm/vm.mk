@@ -44,7 +44,12 @@ vm-initrd: $(VM_TOOLS) $(B)/rasterd $(B)/rasterctl
 check-vm: vm-initrd
 	python3 vm/check.py $(B) $(VM_DIR)/vmlinux-$$(cat $(VM_DIR)/kver) $(VM_DIR)/initrd.cpio.gz
 
-# make bench-vm: bench/vm/run.py's table in $(B)/bench/vm.txt.
-bench-vm: vm-initrd
+# RGB565 dithering against the 8-bit frame, on the host.
+$(B)/bench/dither: $(B)/bench/vm/dither.o $(B)/daemon/convert.o
+	$(CC) $(LDFLAGS) -o $@ $^ -lm
+
+# make bench-vm: bench/vm/run.py's table and the dithering one in $(B)/bench/vm.txt.
+bench-vm: vm-initrd $(B)/bench/dither
 	python3 bench/vm/run.py $(B) $(VM_DIR)/vmlinux-$$(cat $(VM_DIR)/kver) \
 		$(VM_DIR)/initrd.cpio.gz $(B)/bench/vm.txt
+	$(B)/bench/dither | tee -a $(B)/bench/vm.txt

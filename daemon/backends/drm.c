@@ -2,7 +2,8 @@
 /*
  * The drm backend: KMS with two dumb buffers and page flips.
  *
- * Arguments: [DEVICE][:CONNECTOR][:WxH[@HZ]][,rgb565|,xrgb8888][,dither].
+ * Arguments: [DEVICE][:CONNECTOR][:WxH[@HZ]][,rgb565|,xrgb8888][,nodither].
+ * RGB565 is dithered (4x4 ordered) unless nodither is given.
  * The defaults are /dev/dri/card0, its first connected connector and that
  * connector's preferred mode. The buffers are only ever written: each
  * present converts into the buffer about to be shown the damage it missed
@@ -99,8 +100,8 @@ static int parse_word(struct drm_wanted *w, const char *word, bool option)
 		w->format = PROTO_FORMAT_RGB565;
 	else if (option && strcmp(word, "xrgb8888") == 0)
 		w->format = PROTO_FORMAT_XRGB8888;
-	else if (option && strcmp(word, "dither") == 0)
-		w->dither = true;
+	else if (option && strcmp(word, "nodither") == 0)
+		w->dither = false;
 	else if (!option && word[0] == '/')
 		return replace(&w->device, word);
 	else if (!option && parse_mode(word, w) == 0)
@@ -108,7 +109,7 @@ static int parse_word(struct drm_wanted *w, const char *word, bool option)
 	else if (!option)
 		return replace(&w->connector, word);
 	else {
-		log_error("drm backend: unknown option '%s' (expected rgb565, xrgb8888 or dither)",
+		log_error("drm backend: unknown option '%s' (expected rgb565, xrgb8888 or nodither)",
 			  word);
 		return -EINVAL;
 	}
@@ -468,6 +469,7 @@ static struct backend *drm_create(const char *args, const struct backend_listene
 		return NULL;
 	b->fd = b->epfd = b->timerfd = -1;
 	b->listener = *l;
+	b->want.dither = true;
 	if (setup(b, args) < 0) {
 		drm_destroy(b);
 		return NULL;
@@ -615,9 +617,9 @@ static int drm_dispatch(struct backend *b)
 
 const struct backend_impl backend_drm = {
 	.name = "drm",
-	.usage = "drm[:DEVICE][:CONNECTOR][:WxH[@HZ]][,rgb565|,xrgb8888][,dither]  KMS "
+	.usage = "drm[:DEVICE][:CONNECTOR][:WxH[@HZ]][,rgb565|,xrgb8888][,nodither]  KMS "
 		 "page flips (default /dev/dri/card0, first connected connector, "
-		 "preferred mode)",
+		 "preferred mode; RGB565 dithered)",
 	.create = drm_create,
 	.destroy = drm_destroy,
 	.describe = drm_describe,

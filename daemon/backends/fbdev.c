@@ -2,7 +2,8 @@
 /*
  * The fbdev backend: a Linux framebuffer device.
  *
- * Arguments: [/dev/fbN][,nopan][,dither]; the default is /dev/fb0.
+ * Arguments: [/dev/fbN][,nopan][,nodither]; the default is /dev/fb0.
+ * 16-bit formats are dithered (4x4 ordered) unless nodither is given.
  * The format comes from the mode's bitfields (fbdev_format.h). When the
  * virtual screen holds two pages (asking the driver for them if needed)
  * and panning to the second one reads back, frames are drawn into the
@@ -54,8 +55,8 @@ struct backend {
 
 static int parse_word(struct backend *b, const char *word, bool option)
 {
-	if (option && strcmp(word, "dither") == 0) {
-		b->dither = true;
+	if (option && strcmp(word, "nodither") == 0) {
+		b->dither = false;
 		return 0;
 	}
 	if (option && strcmp(word, "nopan") == 0) {
@@ -67,7 +68,7 @@ static int parse_word(struct backend *b, const char *word, bool option)
 		b->device = strdup(word);
 		return b->device ? 0 : -ENOMEM;
 	}
-	log_error("fbdev backend: bad argument '%s' (expected /dev/fbN, nopan or dither)", word);
+	log_error("fbdev backend: bad argument '%s' (expected /dev/fbN, nopan or nodither)", word);
 	return -EINVAL;
 }
 
@@ -275,6 +276,7 @@ static struct backend *fbdev_create(const char *args, const struct backend_liste
 		return NULL;
 	b->fd = b->tty = -1;
 	b->listener = *l;
+	b->dither = true;
 	if (parse_args(b, args) < 0 || open_device(b) < 0)
 		goto fail;
 	console_take(b);
@@ -368,7 +370,8 @@ static int fbdev_dispatch(struct backend *b)
 
 const struct backend_impl backend_fbdev = {
 	.name = "fbdev",
-	.usage = "fbdev[:/dev/fbN][,nopan][,dither]  Linux framebuffer (default /dev/fb0)",
+	.usage = "fbdev[:/dev/fbN][,nopan][,nodither]  Linux framebuffer (default /dev/fb0; "
+		 "16-bit formats dithered)",
 	.create = fbdev_create,
 	.destroy = fbdev_destroy,
 	.describe = fbdev_describe,
