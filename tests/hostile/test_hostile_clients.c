@@ -344,6 +344,51 @@ static void one_client_too_many(void)
 		client_close(c[i]);
 }
 
+/* A child sends the costliest geometry the limits allow: the largest random polygon and polyline. */
+static void costly_child(int ready_fd)
+{
+	struct client *c = client_open(&d);
+	uint32_t n = PROTO_MAX_POINTS, poly[2] = { 1, PROTO_MAX_POINTS };
+	struct proto_point *pts = malloc((size_t)n * sizeof(*pts));
+	struct proto_set_stroke st = { 3, PROTO_CAP_ROUND, PROTO_JOIN_ROUND, 4 };
+	struct proto_polyline pl = { n };
+
+	if (!c || !pts)
+		_exit(1);
+	srand(1);
+	for (uint32_t i = 0; i < n; i++)
+		pts[i] = (struct proto_point){ (float)(rand() % (W * 64)) / 64,
+					       (float)(rand() % (H * 64)) / 64 };
+	client_color(c, 0x40ffffff);
+	client_send(c, PROTO_POLYGON, 0, poly, sizeof(poly), pts, (size_t)n * sizeof(*pts));
+	client_send(c, PROTO_SET_STROKE, 0, &st, sizeof(st), NULL, 0);
+	client_send(c, PROTO_POLYLINE, PROTO_POLYLINE_CLOSED, &pl, sizeof(pl), pts,
+		    (size_t)n * sizeof(*pts));
+	client_send(c, PROTO_SYNC, 0, &(struct proto_sync){ 1 }, sizeof(struct proto_sync), NULL, 0);
+	if (write(ready_fd, "s", 1) != 1)
+		_exit(1);
+	_exit(client_wait(c, PROTO_SYNC_DONE, &(struct proto_event){ 0 }, 600000) == 1 ? 0 : 2);
+}
+
+/* One request may cost the daemon no more than others can wait for a frame. */
+static void costly_geometry_does_not_stall_others(void)
+{
+	int ready[2], status = -1;
+	pid_t pid;
+	char b;
+
+	CHECK(pipe(ready) == 0, "pipe");
+	pid = fork();
+	if (pid == 0)
+		costly_child(ready[1]);
+	CHECK(pid > 0 && read(ready[0], &b, 1) == 1, "costly client never sent");
+	others_unharmed("a 65,536-point random polygon and polyline");
+	waitpid(pid, &status, 0);
+	close(ready[0]);
+	close(ready[1]);
+	CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0, "costly client status %#x", status);
+}
+
 /*
  * The largest layer the cap allows works, one row more is refused, and the
  * daemon's RSS grows by no more than the cap (conn.h: a client holds the
@@ -403,6 +448,7 @@ int main(void)
 	RUN(rapid_connects);
 	RUN(one_client_too_many);
 	RUN(memory_cap_holds);
+	RUN(costly_geometry_does_not_stall_others);
 	printf("# probe: %u frames, slowest %.1f ms (bound %.0f ms)\n", probe.frames, probe.max_ms,
 	       probe_bound_ms());
 	probe_close(&probe);
