@@ -84,6 +84,8 @@ int rd_polyline(struct rd_conn *c, const struct rd_point *pts, uint32_t count,
 
 	if (count && !pts)
 		return -EINVAL;
+	if (count > PROTO_MAX_MESSAGE / sizeof(*pts))
+		return -E2BIG;
 	return conn_queue(c, PROTO_POLYLINE, closed ? PROTO_POLYLINE_CLOSED : 0,
 			  &m, sizeof(m), pts, (size_t)count * sizeof(*pts));
 }
@@ -92,18 +94,23 @@ int rd_polygon(struct rd_conn *c, const struct rd_point *pts,
 	       const uint32_t *counts, uint32_t ncontours)
 {
 	struct proto_polygon m = { ncontours };
-	size_t npts = 0, clen = (size_t)ncontours * 4, plen;
+	uint64_t npts = 0;
+	size_t clen, plen;
 	uint8_t *tail;
 
 	if (ncontours && !counts)
 		return -EINVAL;
+	if (ncontours > PROTO_MAX_MESSAGE / 4)
+		return -E2BIG;
 	for (uint32_t i = 0; i < ncontours; i++)
 		npts += counts[i];
 	if (npts && !pts)
 		return -EINVAL;
-	if (npts > PROTO_MAX_MESSAGE / sizeof(*pts) || clen > PROTO_MAX_MESSAGE)
+	if (npts > PROTO_MAX_MESSAGE / sizeof(*pts))
 		return -E2BIG;
-	plen = npts * sizeof(*pts);
+	/* both bounded by the message size: no overflow, even with a 32-bit size_t */
+	clen = (size_t)ncontours * 4;
+	plen = (size_t)npts * sizeof(*pts);
 	/* the counts and the points travel as one tail */
 	tail = conn_scratch(c, clen + plen);
 	if (!tail && clen + plen)
