@@ -267,6 +267,8 @@ int rd_sync(struct rd_conn *c, struct rd_error *err)
 	struct proto_sync s = { c->requests + 1 };
 	int ret;
 
+	if (err)
+		*err = (struct rd_error){ 0 };
 	ret = conn_queue(c, PROTO_SYNC, 0, &s, sizeof(s), NULL, 0);
 	if (ret == 0) {
 		c->sync_token = s.token;

@@ -249,8 +249,8 @@ RD_EXPORT uint32_t rd_presented(const struct rd_conn *conn, uint64_t *time_ns);
  * far. Returns 0 when none was refused since the previous rd_sync(); else
  * the first refusal, as a negative errno (-EOPNOTSUPP, -EMSGSIZE, -EINVAL,
  * -E2BIG, -EPROTONOSUPPORT, -EBADFD, -ENOMEM, by enum rd_refusal) with its
- * request number, code and message in *err if err is not NULL. A fatal
- * error is returned with err->request 0.
+ * request number, code and message in *err if err is not NULL. Any other
+ * error (a fatal one, -ENOMEM) leaves err->request 0.
  */
 RD_EXPORT int rd_sync(struct rd_conn *conn, struct rd_error *err);
 
