@@ -29,9 +29,9 @@ static const struct {
 	struct raster_rect r;
 	uint32_t rgb;
 } rects[] = {
-	{ { 10, 10, 60, 40 }, 0xff0000 },
-	{ { 200, 100, 260, 141 }, 0x00ff00 },
-	{ { 33, 21, 97, 80 }, 0x2040c0 },
+	{{10, 10, 60, 40}, 0xff0000},
+	{{200, 100, 260, 141}, 0x00ff00},
+	{{33, 21, 97, 80}, 0x2040c0},
 };
 
 static void on_presented(void *data, uint64_t frame, uint64_t time_ns)
@@ -79,7 +79,7 @@ static int present_wait(const struct backend_impl *impl, struct backend *b, stru
 {
 	uint64_t want = s->frames + 1;
 	int ret = impl->present(b, px, (int32_t)w, damage, 1);
-	struct pollfd p = { .fd = impl->fd(b), .events = POLLIN };
+	struct pollfd p = {.fd = impl->fd(b), .events = POLLIN};
 
 	while (ret == 0 && s->frames < want) {
 		if (poll(&p, 1, 3000) != 1)
@@ -96,7 +96,7 @@ static int run(const struct backend_impl *impl, struct backend *b, struct state 
 
 	impl->describe(b, &d);
 	uint32_t *px = calloc((size_t)d.width * d.height, 4);
-	struct raster_rect all = { 0, 0, (int32_t)d.width, (int32_t)d.height };
+	struct raster_rect all = {0, 0, (int32_t)d.width, (int32_t)d.height};
 	int ret = px ? 0 : -ENOMEM;
 
 	printf("present: %ux%u format %u\n", d.width, d.height, d.format);
@@ -122,8 +122,8 @@ static int run(const struct backend_impl *impl, struct backend *b, struct state 
 int main(int argc, char **argv)
 {
 	const struct backend_impl *impl = argc > 1 ? backend_find(argv[1]) : NULL;
-	struct state s = { .in_order = true };
-	struct backend_listener l = { on_presented, &s };
+	struct state s = {.in_order = true};
+	struct backend_listener l = {on_presented, &s};
 
 	if (!impl) {
 		fprintf(stderr, "usage: present SPEC (a drm or fbdev backend)\n");

@@ -41,14 +41,15 @@ int main(int argc, char **argv)
 	struct fb_fix_screeninfo fix;
 	int fd = open(argc > 1 ? argv[1] : "/dev/fb0", O_RDWR);
 
-	if (fd < 0 || ioctl(fd, FBIOGET_VSCREENINFO, &var) || ioctl(fd, FBIOGET_FSCREENINFO, &fix)) {
+	if (fd < 0 || ioctl(fd, FBIOGET_VSCREENINFO, &var) ||
+	    ioctl(fd, FBIOGET_FSCREENINFO, &fix)) {
 		perror("probe");
 		return 1;
 	}
-	printf("probe: %ux%u virtual %ux%u bpp %u line %u r%u/%u g%u/%u b%u/%u smem %u\n",
-	       var.xres, var.yres, var.xres_virtual, var.yres_virtual, var.bits_per_pixel,
-	       fix.line_length, var.red.offset, var.red.length, var.green.offset,
-	       var.green.length, var.blue.offset, var.blue.length, fix.smem_len);
+	printf("probe: %ux%u virtual %ux%u bpp %u line %u r%u/%u g%u/%u b%u/%u smem %u\n", var.xres,
+	       var.yres, var.xres_virtual, var.yres_virtual, var.bits_per_pixel, fix.line_length,
+	       var.red.offset, var.red.length, var.green.offset, var.green.length, var.blue.offset,
+	       var.blue.length, fix.smem_len);
 	if (var.bits_per_pixel < 16 || var.bits_per_pixel % 8) {
 		fprintf(stderr, "probe: %u bpp not supported\n", var.bits_per_pixel);
 		return 1;

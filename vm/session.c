@@ -21,8 +21,8 @@
 
 #include "rasterd.h"
 
-#define LINK_FD		3
-#define WAIT_MS		5000
+#define LINK_FD 3
+#define WAIT_MS 5000
 
 /* $DUMP_PREFIX names the backend in the guest's dumps. */
 static int checkpoint(const char *name)
@@ -46,16 +46,19 @@ static int show(struct rd_conn *c)
 
 static void draw_scene(struct rd_conn *c)
 {
-	static const struct rd_point tri[] = { { 40, 40 }, { 600, 80 }, { 320, 440 } };
+	static const struct rd_point tri[] = {{40, 40}, {600, 80}, {320, 440}};
 	static const struct rd_point zigzag[] = {
-		{ 20, 460 }, { 200, 300 }, { 400, 420 }, { 620, 240 },
+		{20, 460},
+		{200, 300},
+		{400, 420},
+		{620, 240},
 	};
 	static const struct rd_point frame[] = {
-		{ 400, 200 }, { 620, 200 }, { 620, 460 }, { 400, 460 },
-		{ 450, 250 }, { 570, 250 }, { 570, 410 }, { 450, 410 },
+		{400, 200}, {620, 200}, {620, 460}, {400, 460},
+		{450, 250}, {570, 250}, {570, 410}, {450, 410},
 	};
-	static const uint32_t frame_counts[] = { 4, 4 };
-	static const uint32_t one[] = { 3 };
+	static const uint32_t frame_counts[] = {4, 4};
+	static const uint32_t one[] = {3};
 
 	rd_clear(c, 0xff102030);
 	rd_set_aa(c, RD_AA_EXACT, 0);
@@ -76,8 +79,8 @@ static void draw_scene(struct rd_conn *c)
 /* Three small presents: each buffer gets what it missed. */
 static int small_damage(struct rd_conn *c)
 {
-	static const struct rd_point tip[] = { { 50.5f, 10 }, { 58, 10 }, { 54, 18.5f } };
-	static const uint32_t one[] = { 3 };
+	static const struct rd_point tip[] = {{50.5f, 10}, {58, 10}, {54, 18.5f}};
+	static const uint32_t one[] = {3};
 	int ret;
 
 	rd_set_color(c, 0xffffffff);
@@ -99,8 +102,8 @@ static int small_damage(struct rd_conn *c)
 /* A second client draws over everything, then dies before presenting. */
 static int killed_client(void)
 {
-	static const struct rd_point half[] = { { 0, 0 }, { 640, 0 }, { 320, 480 } };
-	static const uint32_t one[] = { 3 };
+	static const struct rd_point half[] = {{0, 0}, {640, 0}, {320, 480}};
+	static const uint32_t one[] = {3};
 	int ready[2], status;
 	char c;
 

@@ -22,7 +22,7 @@
 
 static uint32_t ramp(int x, int y)
 {
-	uint32_t v = 64 + (uint32_t)(x * 32 / W);	/* 32 levels over the width */
+	uint32_t v = 64 + (uint32_t)(x * 32 / W); /* 32 levels over the width */
 
 	(void)y;
 	return v << 16 | v << 8 | v;
@@ -36,7 +36,7 @@ static uint32_t gradient(int x, int y)
 
 static uint32_t flat(int x, int y)
 {
-	static const uint32_t colours[] = { 0x102030, 0xe0c040, 0x40a0ff, 0xff8000 };
+	static const uint32_t colours[] = {0x102030, 0xe0c040, 0x40a0ff, 0xff8000};
 
 	return colours[(x / 80 + y / 60) % 4];
 }
@@ -56,8 +56,8 @@ static double channel(uint32_t p, int c)
 }
 
 /* Mean over the BLUR x BLUR cell at (x, y) of channel c, of both frames. */
-static void blurred(const uint32_t *src, const uint16_t *dst, int x, int y, int c,
-		    double *a, double *b)
+static void blurred(const uint32_t *src, const uint16_t *dst, int x, int y, int c, double *a,
+		    double *b)
 {
 	double rgb[3];
 
@@ -121,14 +121,15 @@ int main(void)
 	static const struct {
 		const char *name;
 		uint32_t (*pixel)(int, int);
-	} frames[] = { { "slow ramp", ramp }, { "gradient", gradient }, { "flat colours", flat } };
+	} frames[] = {{"slow ramp", ramp}, {"gradient", gradient}, {"flat colours", flat}};
 	uint32_t *src = malloc(sizeof(uint32_t) * W * H);
 	uint16_t *dst = malloc(sizeof(uint16_t) * W * H);
-	struct raster_rect all = { 0, 0, W, H };
+	struct raster_rect all = {0, 0, W, H};
 
 	if (!src || !dst)
 		return 1;
-	printf("# RGB565 against the 8-bit frame (%dx%d); blurred = %dx%d box mean; band in pixels\n",
+	printf("# RGB565 against the 8-bit frame (%dx%d); blurred = %dx%d box mean; band in "
+	       "pixels\n",
 	       W, H, BLUR, BLUR);
 	printf("%-13s %-8s %10s %12s %6s\n", "frame", "dither", "rms pixel", "rms blurred", "band");
 	for (size_t f = 0; f < sizeof(frames) / sizeof(frames[0]); f++) {
@@ -138,8 +139,9 @@ int main(void)
 		}
 		for (int d = 0; d < 2; d++) {
 			convert_rect(PROTO_FORMAT_RGB565, dst, W * 2, src, W, all, d);
-			printf("%-13s %-8s %10.3f %12.3f %6d\n", frames[f].name, d ? "ordered" : "none",
-			       rms_pixel(src, dst), rms_blurred(src, dst), widest_band(src, dst));
+			printf("%-13s %-8s %10.3f %12.3f %6d\n", frames[f].name,
+			       d ? "ordered" : "none", rms_pixel(src, dst), rms_blurred(src, dst),
+			       widest_band(src, dst));
 		}
 	}
 	free(src);

@@ -105,8 +105,9 @@ int main(int argc, char **argv)
 	double secs = (double)(now_ns() - t0) / 1e9;
 
 	printf("%s frames %u presents_per_s %.1f latency_mean_ms %.3f latency_max_ms %.3f "
-	       "memcpy_frame_ms %.3f\n", argv[1], frames, frames / secs, sum / 1e6 / frames,
-	       max / 1e6, memcpy_ns(info->width, info->height) / 1e6);
+	       "memcpy_frame_ms %.3f\n",
+	       argv[1], frames, frames / secs, sum / 1e6 / frames, max / 1e6,
+	       memcpy_ns(info->width, info->height) / 1e6);
 	rd_disconnect(c);
 	return 0;
 }

@@ -36,9 +36,9 @@
 #include "backends.h"
 #include "proto.h"
 
-#define DRM_DEFAULT_DEVICE	"/dev/dri/card0"
-#define DRM_FLIP_TIMEOUT_MS	1000
-#define DRM_MASTER_RETRY_MS	200
+#define DRM_DEFAULT_DEVICE "/dev/dri/card0"
+#define DRM_FLIP_TIMEOUT_MS 1000
+#define DRM_MASTER_RETRY_MS 200
 
 struct drm_buf {
 	uint32_t handle, fb_id, pitch;
@@ -49,7 +49,7 @@ struct drm_buf {
 struct drm_wanted {
 	char *device, *connector;
 	uint32_t width, height, hz;
-	uint32_t format;	/* enum proto_format, 0 to choose */
+	uint32_t format; /* enum proto_format, 0 to choose */
 	bool dither;
 };
 
@@ -62,10 +62,10 @@ struct backend {
 	drmModeModeInfo mode;
 	drmModeCrtc *saved_crtc;
 	struct drm_buf buf[2];
-	unsigned front;		/* the buffer on screen (or about to be, after a set) */
+	unsigned front; /* the buffer on screen (or about to be, after a set) */
 	bool flip_pending;
-	uint64_t flip_bytes;	/* written into the buffer of the pending flip */
-	bool crtc_set;		/* our buffer is on the CRTC since we last got master */
+	uint64_t flip_bytes; /* written into the buffer of the pending flip */
+	bool crtc_set;	     /* our buffer is on the CRTC since we last got master */
 	uint64_t frame;
 	struct damage_ages ages;
 };
@@ -109,8 +109,9 @@ static int parse_word(struct drm_wanted *w, const char *word, bool option)
 	else if (!option)
 		return replace(&w->connector, word);
 	else {
-		log_error("drm backend: unknown option '%s' (expected rgb565, xrgb8888 or nodither)",
-			  word);
+		log_error(
+			"drm backend: unknown option '%s' (expected rgb565, xrgb8888 or nodither)",
+			word);
 		return -EINVAL;
 	}
 	return 0;
@@ -124,7 +125,7 @@ static int parse_args(struct drm_wanted *w, const char *args)
 
 	if (!copy)
 		return -ENOMEM;
-	for (char *p = copy; ret == 0 && *p; ) {
+	for (char *p = copy; ret == 0 && *p;) {
 		size_t n = strcspn(p, ":,");
 		char sep = p[n];
 
@@ -182,8 +183,7 @@ static bool mode_fits(const drmModeModeInfo *m, const struct drm_wanted *w)
 	       (!w->hz || m->vrefresh == w->hz);
 }
 
-static int pick_mode(const drmModeConnector *c, const struct drm_wanted *w,
-		     drmModeModeInfo *out)
+static int pick_mode(const drmModeConnector *c, const struct drm_wanted *w, drmModeModeInfo *out)
 {
 	for (int i = 0; i < c->count_modes; i++) {
 		if (mode_fits(&c->modes[i], w)) {
@@ -199,8 +199,8 @@ static int pick_mode(const drmModeConnector *c, const struct drm_wanted *w,
 
 	if (w->hz)
 		snprintf(rate, sizeof(rate), "@%u", w->hz);
-	log_error("drm backend: mode %ux%u%s not offered; the connector offers:",
-		  w->width, w->height, rate);
+	log_error("drm backend: mode %ux%u%s not offered; the connector offers:", w->width,
+		  w->height, rate);
 	for (int i = 0; i < c->count_modes; i++)
 		log_error("drm backend:   %s@%u", c->modes[i].name, c->modes[i].vrefresh);
 	return -EINVAL;
@@ -295,9 +295,10 @@ static uint32_t pick_format(struct backend *b, const drmModeRes *res)
 		format = PROTO_FORMAT_RGB565;
 	if (b->want.format)
 		format = b->want.format;
-	if (plane && !plane_offers(plane, format == PROTO_FORMAT_RGB565 ?
-				   DRM_FORMAT_RGB565 : DRM_FORMAT_XRGB8888)) {
-		log_error("drm backend: the primary plane offers neither XRGB8888 nor the format asked for");
+	if (plane && !plane_offers(plane, format == PROTO_FORMAT_RGB565 ? DRM_FORMAT_RGB565
+									: DRM_FORMAT_XRGB8888)) {
+		log_error("drm backend: the primary plane offers neither XRGB8888 nor the format "
+			  "asked for");
 		format = 0;
 	}
 	drmModeFreePlane(plane);
@@ -310,13 +311,13 @@ static int buf_create(int fd, struct drm_buf *buf, const struct backend_desc *d)
 	uint32_t fourcc = bpp == 16 ? DRM_FORMAT_RGB565 : DRM_FORMAT_XRGB8888;
 	uint64_t offset;
 
-	if (drmModeCreateDumbBuffer(fd, d->width, d->height, bpp, 0, &buf->handle,
-				    &buf->pitch, &buf->size))
+	if (drmModeCreateDumbBuffer(fd, d->width, d->height, bpp, 0, &buf->handle, &buf->pitch,
+				    &buf->size))
 		return -errno;
-	uint32_t handles[4] = { buf->handle }, pitches[4] = { buf->pitch }, offsets[4] = { 0 };
+	uint32_t handles[4] = {buf->handle}, pitches[4] = {buf->pitch}, offsets[4] = {0};
 
-	if (drmModeAddFB2(fd, d->width, d->height, fourcc, handles, pitches, offsets,
-			  &buf->fb_id, 0))
+	if (drmModeAddFB2(fd, d->width, d->height, fourcc, handles, pitches, offsets, &buf->fb_id,
+			  0))
 		return -errno;
 	if (drmModeMapDumbBuffer(fd, buf->handle, &offset))
 		return -errno;
@@ -342,8 +343,7 @@ static void buf_destroy(int fd, struct drm_buf *buf)
 /* Show buffer i with our mode; needs DRM master. */
 static int set_crtc(struct backend *b, unsigned i)
 {
-	if (drmModeSetCrtc(b->fd, b->crtc_id, b->buf[i].fb_id, 0, 0,
-			   &b->conn_id, 1, &b->mode))
+	if (drmModeSetCrtc(b->fd, b->crtc_id, b->buf[i].fb_id, 0, 0, &b->conn_id, 1, &b->mode))
 		return -errno;
 	b->crtc_set = true;
 	return 0;
@@ -366,7 +366,7 @@ static int choose_output(struct backend *b)
 		goto out;
 	b->crtc_id = (uint32_t)ret;
 	b->conn_id = conn->connector_id;
-	b->desc = (struct backend_desc){ b->mode.hdisplay, b->mode.vdisplay, pick_format(b, res) };
+	b->desc = (struct backend_desc){b->mode.hdisplay, b->mode.vdisplay, pick_format(b, res)};
 	ret = b->desc.format ? 0 : -EINVAL;
 	b->saved_crtc = drmModeGetCrtc(b->fd, b->crtc_id);
 out:
@@ -395,7 +395,7 @@ static int open_device(struct backend *b)
 
 static int watch(int epfd, int fd)
 {
-	struct epoll_event ev = { .events = EPOLLIN, .data.fd = fd };
+	struct epoll_event ev = {.events = EPOLLIN, .data.fd = fd};
 
 	return epoll_ctl(epfd, EPOLL_CTL_ADD, fd, &ev) ? -errno : 0;
 }
@@ -411,14 +411,16 @@ static int open_events(struct backend *b)
 	return ret ? ret : watch(b->epfd, b->timerfd);
 }
 
+/* Put back the CRTC as found: its framebuffer and mode, or switched off. */
 static void restore_crtc(struct backend *b)
 {
 	drmModeCrtc *c = b->saved_crtc;
+	bool on = c && c->mode_valid && c->buffer_id;
 
 	if (!c || !b->crtc_set || !drmIsMaster(b->fd))
 		return;
-	if (drmModeSetCrtc(b->fd, c->crtc_id, c->buffer_id, c->x, c->y, &b->conn_id, 1,
-			   c->mode_valid ? &c->mode : NULL))
+	if (drmModeSetCrtc(b->fd, c->crtc_id, on ? c->buffer_id : 0, c->x, c->y,
+			   on ? &b->conn_id : NULL, on ? 1 : 0, on ? &c->mode : NULL))
 		log_warn("drm backend: could not restore the previous CRTC: %s", strerror(errno));
 }
 
@@ -479,8 +481,8 @@ static struct backend *drm_create(const char *args, const struct backend_listene
 	if (set_crtc(b, b->front) < 0)
 		log_warn("drm backend: %s: no DRM master yet, waiting for it", b->want.device);
 	log_info("drm backend: %s %s %ux%u@%u %s", b->want.device,
-		 b->want.connector ? b->want.connector : "(first connected)",
-		 b->desc.width, b->desc.height, b->mode.vrefresh,
+		 b->want.connector ? b->want.connector : "(first connected)", b->desc.width,
+		 b->desc.height, b->mode.vrefresh,
 		 b->desc.format == PROTO_FORMAT_RGB565 ? "RGB565" : "XRGB8888");
 	return b;
 }
@@ -497,7 +499,7 @@ static int drm_fd(const struct backend *b)
 
 static void arm_timer(struct backend *b, int ms)
 {
-	struct itimerspec t = { .it_value = { ms / 1000, (long)(ms % 1000) * 1000000 } };
+	struct itimerspec t = {.it_value = {ms / 1000, (long)(ms % 1000) * 1000000}};
 
 	timerfd_settime(b->timerfd, 0, &t, NULL);
 }
@@ -528,7 +530,7 @@ static int drm_present(struct backend *b, const uint32_t *shadow, int32_t stride
 		       const struct raster_rect *damage, size_t ndamage)
 {
 	unsigned back = 1 - b->front;
-	struct damage now = { 0 }, todo;
+	struct damage now = {0}, todo;
 
 	if (b->flip_pending || ensure_master(b) < 0)
 		return -EBUSY;
@@ -537,8 +539,8 @@ static int drm_present(struct backend *b, const uint32_t *shadow, int32_t stride
 	damage_ages_take(&b->ages, back, &now, &todo);
 	b->flip_bytes = 0;
 	for (size_t i = 0; i < todo.n; i++) {
-		convert_rect(b->desc.format, b->buf[back].map, b->buf[back].pitch, shadow,
-			     stride, todo.r[i], b->want.dither);
+		convert_rect(b->desc.format, b->buf[back].map, b->buf[back].pitch, shadow, stride,
+			     todo.r[i], b->want.dither);
 		b->flip_bytes += (uint64_t)(todo.r[i].x1 - todo.r[i].x0) *
 				 (uint64_t)(todo.r[i].y1 - todo.r[i].y0) *
 				 proto_format_bpp(b->desc.format);
@@ -600,7 +602,7 @@ static void timer_expired(struct backend *b)
 
 static int drm_dispatch(struct backend *b)
 {
-	drmEventContext ctx = { .version = 2, .page_flip_handler = on_flip };
+	drmEventContext ctx = {.version = 2, .page_flip_handler = on_flip};
 	struct epoll_event ev[2];
 	int n = epoll_wait(b->epfd, ev, 2, 0);
 

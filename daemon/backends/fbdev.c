@@ -31,8 +31,8 @@
 #include "fbdev_format.h"
 #include "proto.h"
 
-#define FBDEV_DEFAULT_DEVICE	"/dev/fb0"
-#define FBDEV_CONSOLE		"/dev/tty0"
+#define FBDEV_DEFAULT_DEVICE "/dev/fb0"
+#define FBDEV_CONSOLE "/dev/tty0"
 
 struct backend {
 	struct backend_listener listener;
@@ -43,7 +43,7 @@ struct backend {
 	struct fb_var_screeninfo saved_var, var;
 	struct fb_fix_screeninfo fix;
 	bool var_changed;
-	int tty;		/* the console, or -1 without one */
+	int tty; /* the console, or -1 without one */
 	int saved_kd_mode;
 	uint8_t *map;
 	size_t map_size;
@@ -80,7 +80,7 @@ static int parse_args(struct backend *b, const char *args)
 
 	if (!copy)
 		return -ENOMEM;
-	for (char *p = copy; ret == 0 && *p; ) {
+	for (char *p = copy; ret == 0 && *p;) {
 		size_t n = strcspn(p, ":,");
 		char sep = p[n];
 
@@ -165,7 +165,7 @@ static int pan_to(struct backend *b, unsigned page)
  */
 static bool pan_ignored(const struct fb_fix_screeninfo *fix)
 {
-	static const char *const drivers[] = { "bochs", "cirrus" };
+	static const char *const drivers[] = {"bochs", "cirrus"};
 
 	for (size_t i = 0; i < sizeof(drivers) / sizeof(drivers[0]); i++) {
 		if (strncmp(fix->id, drivers[i], strlen(drivers[i])) == 0)
@@ -236,13 +236,14 @@ static int open_device(struct backend *b)
 		return ret;
 	}
 	b->saved_var = b->var;
-	b->desc = (struct backend_desc){ b->var.xres, b->var.yres, fbdev_format(&b->var, &b->fix, &why) };
+	b->desc = (struct backend_desc){b->var.xres, b->var.yres,
+					fbdev_format(&b->var, &b->fix, &why)};
 	if (!b->desc.format) {
 		log_error("fbdev backend: %s is %s (%u bpp, r%u:%u g%u:%u b%u:%u); "
-			  "rasterd needs 16, 24 or 32-bit packed true colour", b->device, why,
-			  b->var.bits_per_pixel, b->var.red.offset, b->var.red.length,
-			  b->var.green.offset, b->var.green.length, b->var.blue.offset,
-			  b->var.blue.length);
+			  "rasterd needs 16, 24 or 32-bit packed true colour",
+			  b->device, why, b->var.bits_per_pixel, b->var.red.offset,
+			  b->var.red.length, b->var.green.offset, b->var.green.length,
+			  b->var.blue.offset, b->var.blue.length);
 		return -ENOTSUP;
 	}
 	return 0;
@@ -330,7 +331,7 @@ static int fbdev_present(struct backend *b, const uint32_t *shadow, int32_t stri
 {
 	unsigned back = b->npages == 2 ? 1 - b->front : 0;
 	uint8_t *page = b->map + (size_t)back * b->var.yres * b->fix.line_length;
-	struct damage now = { 0 }, todo;
+	struct damage now = {0}, todo;
 	uint64_t bytes = 0;
 	int ret = 0;
 
@@ -340,8 +341,8 @@ static int fbdev_present(struct backend *b, const uint32_t *shadow, int32_t stri
 	if (b->npages == 1)
 		wait_vsync(b);
 	for (size_t i = 0; i < todo.n; i++) {
-		convert_rect(b->desc.format, page, b->fix.line_length, shadow, stride,
-			     todo.r[i], b->dither);
+		convert_rect(b->desc.format, page, b->fix.line_length, shadow, stride, todo.r[i],
+			     b->dither);
 		bytes += (uint64_t)(todo.r[i].x1 - todo.r[i].x0) *
 			 (uint64_t)(todo.r[i].y1 - todo.r[i].y0) * proto_format_bpp(b->desc.format);
 	}

@@ -14,19 +14,19 @@ struct layout {
 
 /* Little-endian pixel words; RGB888 is B, G, R in memory, i.e. 0xRRGGBB. */
 static const struct layout layouts[] = {
-	{ 32, 16, 8, 8, 8, 0, 8, PROTO_FORMAT_XRGB8888 },
-	{ 32, 0, 8, 8, 8, 16, 8, PROTO_FORMAT_XBGR8888 },
-	{ 24, 16, 8, 8, 8, 0, 8, PROTO_FORMAT_RGB888 },
-	{ 16, 11, 5, 5, 6, 0, 5, PROTO_FORMAT_RGB565 },
-	{ 16, 0, 5, 5, 6, 11, 5, PROTO_FORMAT_BGR565 },
+	{32, 16, 8, 8, 8, 0, 8, PROTO_FORMAT_XRGB8888},
+	{32, 0, 8, 8, 8, 16, 8, PROTO_FORMAT_XBGR8888},
+	{24, 16, 8, 8, 8, 0, 8, PROTO_FORMAT_RGB888},
+	{16, 11, 5, 5, 6, 0, 5, PROTO_FORMAT_RGB565},
+	{16, 0, 5, 5, 6, 11, 5, PROTO_FORMAT_BGR565},
 };
 
 static bool layout_fits(const struct layout *l, const struct fb_var_screeninfo *v)
 {
-	return v->bits_per_pixel == l->bpp &&
-	       v->red.offset == l->r_off && v->red.length == l->r_len &&
-	       v->green.offset == l->g_off && v->green.length == l->g_len &&
-	       v->blue.offset == l->b_off && v->blue.length == l->b_len;
+	return v->bits_per_pixel == l->bpp && v->red.offset == l->r_off &&
+	       v->red.length == l->r_len && v->green.offset == l->g_off &&
+	       v->green.length == l->g_len && v->blue.offset == l->b_off &&
+	       v->blue.length == l->b_len;
 }
 
 /* An alpha channel in the top byte of a 32-bit pixel: write it opaque. */
@@ -37,8 +37,7 @@ static uint32_t with_alpha(uint32_t format, const struct fb_var_screeninfo *v)
 	return format;
 }
 
-static const char *refusal(const struct fb_var_screeninfo *var,
-			   const struct fb_fix_screeninfo *fix)
+static const char *refusal(const struct fb_var_screeninfo *var, const struct fb_fix_screeninfo *fix)
 {
 	if (fix->type != FB_TYPE_PACKED_PIXELS)
 		return "not a packed-pixel framebuffer";
@@ -57,8 +56,8 @@ static const char *refusal(const struct fb_var_screeninfo *var,
 	return NULL;
 }
 
-uint32_t fbdev_format(const struct fb_var_screeninfo *var,
-		      const struct fb_fix_screeninfo *fix, const char **why)
+uint32_t fbdev_format(const struct fb_var_screeninfo *var, const struct fb_fix_screeninfo *fix,
+		      const char **why)
 {
 	*why = refusal(var, fix);
 	if (*why)

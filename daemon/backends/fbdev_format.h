@@ -11,7 +11,7 @@
  * saying what is unsupported (palette, below 16 bpp, odd bitfields ...).
  * Decided from the bitfields, never from bits_per_pixel alone.
  */
-uint32_t fbdev_format(const struct fb_var_screeninfo *var,
-		      const struct fb_fix_screeninfo *fix, const char **why);
+uint32_t fbdev_format(const struct fb_var_screeninfo *var, const struct fb_fix_screeninfo *fix,
+		      const char **why);
 
 #endif

@@ -19,17 +19,14 @@ struct mode {
 };
 
 static const struct mode supported[] = {
-	{ "xrgb8888", 32, 16, 8, 8, 8, 0, 8, 0, 0 },
-	{ "argb8888", 32, 16, 8, 8, 8, 0, 8, 24, 8 },
-	{ "xbgr8888", 32, 0, 8, 8, 8, 16, 8, 0, 0 },
-	{ "rgb888", 24, 16, 8, 8, 8, 0, 8, 0, 0 },
-	{ "rgb565", 16, 11, 5, 5, 6, 0, 5, 0, 0 },
-	{ "bgr565", 16, 0, 5, 5, 6, 11, 5, 0, 0 },
+	{"xrgb8888", 32, 16, 8, 8, 8, 0, 8, 0, 0}, {"argb8888", 32, 16, 8, 8, 8, 0, 8, 24, 8},
+	{"xbgr8888", 32, 0, 8, 8, 8, 16, 8, 0, 0}, {"rgb888", 24, 16, 8, 8, 8, 0, 8, 0, 0},
+	{"rgb565", 16, 11, 5, 5, 6, 0, 5, 0, 0},   {"bgr565", 16, 0, 5, 5, 6, 11, 5, 0, 0},
 };
 
 static const uint32_t colours[] = {
-	0x000000, 0xffffff, 0xff0000, 0x00ff00, 0x0000ff, 0x123456, 0x808080,
-	0x7f7f7f, 0x04080c, 0xfbf7f3, 0x010203, 0xc0ffee,
+	0x000000, 0xffffff, 0xff0000, 0x00ff00, 0x0000ff, 0x123456,
+	0x808080, 0x7f7f7f, 0x04080c, 0xfbf7f3, 0x010203, 0xc0ffee,
 };
 #define NCOLOURS (sizeof(colours) / sizeof(colours[0]))
 
@@ -41,10 +38,10 @@ static void screeninfo(const struct mode *m, uint32_t xres, struct fb_var_screen
 	v->xres = xres;
 	v->yres = 1;
 	v->bits_per_pixel = m->bpp;
-	v->red = (struct fb_bitfield){ m->r_off, m->r_len, 0 };
-	v->green = (struct fb_bitfield){ m->g_off, m->g_len, 0 };
-	v->blue = (struct fb_bitfield){ m->b_off, m->b_len, 0 };
-	v->transp = (struct fb_bitfield){ m->a_off, m->a_len, 0 };
+	v->red = (struct fb_bitfield){m->r_off, m->r_len, 0};
+	v->green = (struct fb_bitfield){m->g_off, m->g_len, 0};
+	v->blue = (struct fb_bitfield){m->b_off, m->b_len, 0};
+	v->transp = (struct fb_bitfield){m->a_off, m->a_len, 0};
 	f->type = FB_TYPE_PACKED_PIXELS;
 	f->visual = FB_VISUAL_TRUECOLOR;
 	f->line_length = xres * m->bpp / 8;
@@ -83,7 +80,7 @@ static void test_bitfields_give_the_layout_they_describe(void)
 			continue;
 		memset(got, 0xa5, sizeof(got));
 		convert_rect(format, got, f.line_length, colours, NCOLOURS,
-			     (struct raster_rect){ 0, 0, NCOLOURS, 1 }, false);
+			     (struct raster_rect){0, 0, NCOLOURS, 1}, false);
 		for (size_t c = 0; c < NCOLOURS; c++) {
 			uint32_t p = oracle_pixel(m, colours[c]);
 
@@ -132,9 +129,9 @@ static void greyscale(struct fb_var_screeninfo *v, struct fb_fix_screeninfo *f)
 
 static void test_refuses_what_it_cannot_show(void)
 {
-	static const struct mode rgb555 = { "rgb555", 16, 10, 5, 5, 5, 0, 5, 0, 0 };
-	static const struct mode rgb332 = { "rgb332", 8, 5, 3, 2, 3, 0, 2, 0, 0 };
-	static const struct mode rgb444 = { "xrgb4444 in 32 bpp", 32, 8, 4, 4, 4, 0, 4, 0, 0 };
+	static const struct mode rgb555 = {"rgb555", 16, 10, 5, 5, 5, 0, 5, 0, 0};
+	static const struct mode rgb332 = {"rgb332", 8, 5, 3, 2, 3, 0, 2, 0, 0};
+	static const struct mode rgb444 = {"xrgb4444 in 32 bpp", 32, 8, 4, 4, 4, 0, 4, 0, 0};
 
 	/* Same bpp as RGB565, other bitfields: bpp alone must not decide. */
 	test_refuses("RGB555", &rgb555, NULL);
