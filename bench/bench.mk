@@ -24,15 +24,19 @@ bench-cairo:
 
 # Run a command, show its output and keep it in a file, and fail when it fails.
 bench_tee = { $(1); echo $$? > $(2).rc; } | tee $(2); exit $$(cat $(2).rc)
+# Count the targets met and missed in a bench output file.
+bench_tally = echo "bench: $$(grep -c 'pass=yes' $(1)) targets met, $$(grep -c 'pass=no' $(1)) missed"
 
 bench: bench-cairo
 	@$(MAKE) --no-print-directory $(BENCH_BIN)
 	@$(call bench_tee,$(BENCH_BIN) --csv $(BENCH_OUT)/accuracy.csv,$(BENCH_OUT)/bench.txt)
+	@$(call bench_tally,$(BENCH_OUT)/bench.txt)
 	@bench/plot $(BENCH_OUT)/accuracy.csv $(BENCH_OUT)/accuracy.png
 
 bench-quick: bench-cairo
 	@$(MAKE) --no-print-directory $(BENCH_BIN)
 	@$(call bench_tee,$(BENCH_BIN) --quick --csv $(BENCH_OUT)/accuracy-quick.csv,$(BENCH_OUT)/bench-quick.txt)
+	@$(call bench_tally,$(BENCH_OUT)/bench-quick.txt)
 	@bench/plot $(BENCH_OUT)/accuracy-quick.csv $(BENCH_OUT)/accuracy-quick.png
 
 # The end-to-end bench (bench/e2e/): x11perf on Xvfb against rasterload, a
