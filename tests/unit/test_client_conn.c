@@ -4,6 +4,7 @@
  * handshake, batching (no write per command), flushing a full batch,
  * requests bigger than a batch, and sticky fatal errors.
  */
+#include <fcntl.h>
 #include <stdlib.h>
 #include <sys/un.h>
 #include <sys/wait.h>
@@ -242,6 +243,30 @@ static void test_connect_by_path(void)
 	unsetenv("RASTERD_SOCKET");
 }
 
+static bool fd_open(int fd)
+{
+	return fcntl(fd, F_GETFD) >= 0;
+}
+
+static void test_descriptors_are_closed(void)
+{
+	struct proto_welcome w = peer_welcome();
+	struct rd_conn *c = NULL;
+	int sv[2], fd, peer;
+
+	CHECK(peer_connect(&w, &peer, &c) == 0, "connects");
+	fd = rd_fd(c);
+	rd_disconnect(c);
+	CHECK(!fd_open(fd), "rd_disconnect closes the socket");
+	close(peer);
+	socketpair(AF_UNIX, SOCK_STREAM, 0, sv);
+	w.version = 9;
+	peer_send(sv[1], PROTO_WELCOME, 0, &w, sizeof(w), NULL, 0);
+	CHECK(rd_connect_fd(sv[0], &c) < 0 && !fd_open(sv[0]), "a failed handshake closes it too");
+	close(sv[1]);
+	rd_disconnect(NULL);
+}
+
 int main(void)
 {
 	RUN(test_handshake_sends_hello_and_keeps_welcome);
@@ -254,5 +279,6 @@ int main(void)
 	RUN(test_protocol_violation_is_fatal);
 	RUN(test_peer_hangup_is_reported);
 	RUN(test_connect_by_path);
+	RUN(test_descriptors_are_closed);
 	return check_done();
 }
