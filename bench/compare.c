@@ -7,7 +7,6 @@
  * drew the same thing. The quick run draws a fifth of each workload's shapes.
  */
 #include <errno.h>
-#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>

@@ -17,7 +17,6 @@
 #ifndef BENCH_SCENE_H
 #define BENCH_SCENE_H
 
-#include <stdbool.h>
 #include <stdint.h>
 
 #include "raster.h"
