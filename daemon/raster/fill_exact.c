@@ -48,7 +48,6 @@
 struct cell {
 	uint32_t cover, area;
 	uint32_t tag;		/* id of the first edge here, | TAG_COMPLEX */
-	uint32_t pad;
 };
 
 /* An edge, top to bottom, x relative to the grid's left, and its walk down. */
@@ -268,7 +267,7 @@ static void sweep_row(struct row *g, const struct paint *p, int32_t y)
 			cov = coverage(acc << (CELL_SHIFT + 1), p->evenodd);
 			if (cov && c > next)
 				blend_span(dst + next, c - next, blend_cover(p->color, cov));
-			g->cells[c] = (struct cell){ 0, 0, 0, 0 };
+			g->cells[c] = (struct cell){ 0, 0, 0 };
 			acc += ce.cover;
 			cov = coverage((acc << (CELL_SHIFT + 1)) - ce.area, p->evenodd);
 			if (ce.tag & TAG_COMPLEX) {
