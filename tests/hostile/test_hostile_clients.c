@@ -448,7 +448,11 @@ int main(void)
 	RUN(rapid_connects);
 	RUN(one_client_too_many);
 	RUN(memory_cap_holds);
-	RUN(costly_geometry_does_not_stall_others);
+	/* Under valgrind this one request alone would take many minutes. */
+	if (getenv("RASTERD_WRAPPER"))
+		printf("ok - costly_geometry_does_not_stall_others # SKIP under a wrapper\n");
+	else
+		RUN(costly_geometry_does_not_stall_others);
 	printf("# probe: %u frames, slowest %.1f ms (bound %.0f ms)\n", probe.frames, probe.max_ms,
 	       probe_bound_ms());
 	probe_close(&probe);
