@@ -205,15 +205,13 @@ static int parse_options(struct options *o, int argc, char **argv)
 	const char *env = getenv("RASTERD_SOCKET");
 	int opt, ret;
 
-	*o = (struct options){"mem",
-			      NULL,
-			      env && *env ? env : DEFAULT_SOCKET,
-			      DEFAULT_SOCKET_MODE,
-			      (gid_t)-1,
-			      DEFAULT_MAX_CLIENTS,
-			      {{0}, {0}, 0, 0},
-			      NULL,
-			      NULL};
+	*o = (struct options){
+		.backend = "mem",
+		.socket = env && *env ? env : DEFAULT_SOCKET,
+		.socket_mode = DEFAULT_SOCKET_MODE,
+		.socket_group = (gid_t)-1,
+		.max_clients = DEFAULT_MAX_CLIENTS,
+	};
 	while ((opt = getopt_long(argc, argv, "b:m:s:l:hV", long_options, NULL)) != -1) {
 		ret = parse_option(o, opt, optarg);
 		if (ret != 0)
