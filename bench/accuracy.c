@@ -12,9 +12,9 @@
  * boxes and all channels, max the largest channel error, both in 1/255.
  * The oracle needs about 0.4 s per polygon spanning the whole 1920x1080
  * canvas, so the quick run measures those polygons' error on a smaller
- * canvas, named by err_canvas and said in a comment line. The aliased modes also count mismatch: pixels whose
- * set/unset state differs from the oracle's pixel-centre test (polygons) or
- * its exact Bresenham (lines), centres within 1/256 px of an edge excluded.
+ * canvas, named by err_canvas and said in a comment line. The aliased modes also count mismatch:
+ * pixels whose set/unset state differs from the oracle's pixel-centre test (polygons) or its exact
+ * Bresenham (lines), centres within 1/256 px of an edge excluded.
  */
 #include <errno.h>
 #include <math.h>
@@ -35,42 +35,35 @@
 #define PAD 2
 #define WHITE 0xffffffffu
 #define MAX_REPS 64
-#define MAX_SHAPE_POINTS 100	/* the most points a scene's shape has */
+#define MAX_SHAPE_POINTS 100 /* the most points a scene's shape has */
 
 struct mode {
 	const char *name;
 	enum raster_aa aa;
-	bool dda;	/* the floating-point DDA instead of raster_draw_line */
+	bool dda; /* the floating-point DDA instead of raster_draw_line */
 };
 
 static const struct mode modes[] = {
-	{ "none", RASTER_AA_NONE, false },
-	{ "exact", RASTER_AA_EXACT, false },
-	{ "grid2", RASTER_AA_GRID2, false },
-	{ "grid4", RASTER_AA_GRID4, false },
-	{ "grid8", RASTER_AA_GRID8, false },
-	{ "grid16", RASTER_AA_GRID16, false },
-	{ "jitter", RASTER_AA_JITTER, false },
-	{ "stochastic", RASTER_AA_STOCHASTIC, false },
-	{ "adaptive", RASTER_AA_ADAPTIVE, false },
-	{ "dda", RASTER_AA_NONE, true },
+	{"none", RASTER_AA_NONE, false},	 {"exact", RASTER_AA_EXACT, false},
+	{"grid2", RASTER_AA_GRID2, false},	 {"grid4", RASTER_AA_GRID4, false},
+	{"grid8", RASTER_AA_GRID8, false},	 {"grid16", RASTER_AA_GRID16, false},
+	{"jitter", RASTER_AA_JITTER, false},	 {"stochastic", RASTER_AA_STOCHASTIC, false},
+	{"adaptive", RASTER_AA_ADAPTIVE, false}, {"dda", RASTER_AA_NONE, true},
 };
 
 #define NMODES (sizeof(modes) / sizeof(modes[0]))
 
 struct workload {
 	enum scene_id id;
-	uint32_t count, quick_count;	/* shapes per timed frame */
-	uint32_t sampled;		/* shapes whose error is measured */
-	int32_t quick_shrink;		/* the quick run's error canvas is this much smaller */
+	uint32_t count, quick_count; /* shapes per timed frame */
+	uint32_t sampled;	     /* shapes whose error is measured */
+	int32_t quick_shrink;	     /* the quick run's error canvas is this much smaller */
 };
 
 static const struct workload workloads[] = {
-	{ SCENE_TRIANGLES, 10000, 2000, 300, 1 },
-	{ SCENE_STARS, 1000, 200, 40, 1 },
-	{ SCENE_SLIVERS, 2000, 500, 200, 1 },
-	{ SCENE_POLYGONS, 100, 10, 4, 4 },
-	{ SCENE_LINES, 10000, 2000, 300, 1 },
+	{SCENE_TRIANGLES, 10000, 2000, 300, 1}, {SCENE_STARS, 1000, 200, 40, 1},
+	{SCENE_SLIVERS, 2000, 500, 200, 1},	{SCENE_POLYGONS, 100, 10, 4, 4},
+	{SCENE_LINES, 10000, 2000, 300, 1},
 };
 
 /* Error of one mode summed over the sampled shapes. */
@@ -81,7 +74,7 @@ struct errors {
 
 /* One shape moved into its own window, with the oracle's answers for it. */
 struct probe {
-	struct scene one;		/* a scene of just this shape */
+	struct scene one; /* a scene of just this shape */
 	uint32_t first[2];
 	struct raster_surface win;
 	struct oracle_image *cov;
@@ -108,8 +101,8 @@ static struct raster_style mode_style(const struct mode *m)
 	return st;
 }
 
-static int draw_mode(struct raster_ctx *ctx, struct raster_surface *s,
-		     const struct scene *sc, const struct mode *m)
+static int draw_mode(struct raster_ctx *ctx, struct raster_surface *s, const struct scene *sc,
+		     const struct mode *m)
 {
 	struct raster_style st = mode_style(m);
 
@@ -123,9 +116,9 @@ static int draw_mode(struct raster_ctx *ctx, struct raster_surface *s,
  * Median ms per frame of up to reps frames into *ms; after 3 frames it stops
  * once budget_ms is spent, and a mode slower than that per frame is timed once.
  */
-static int time_mode(struct raster_ctx *ctx, struct raster_surface *s,
-		     const struct scene *sc, const struct mode *m, unsigned reps,
-		     double budget_ms, double *ms, unsigned *done)
+static int time_mode(struct raster_ctx *ctx, struct raster_surface *s, const struct scene *sc,
+		     const struct mode *m, unsigned reps, double budget_ms, double *ms,
+		     unsigned *done)
 {
 	double t[MAX_REPS], spent = 0, t0;
 	unsigned n = 0;
@@ -154,7 +147,7 @@ static uint32_t ideal_shape(const struct scene *sc, struct oracle_pt *o)
 
 	if (sc->id != SCENE_LINES) {
 		for (uint32_t j = 0; j < scene_npoints(sc, 0); j++)
-			o[j] = (struct oracle_pt){ p[j].x, p[j].y };
+			o[j] = (struct oracle_pt){p[j].x, p[j].y};
 		return scene_npoints(sc, 0);
 	}
 	dx = p[1].x - p[0].x;
@@ -162,10 +155,10 @@ static uint32_t ideal_shape(const struct scene *sc, struct oracle_pt *o)
 	len = hypot(dx, dy);
 	dx *= 0.5 / len;
 	dy *= 0.5 / len;
-	o[0] = (struct oracle_pt){ p[0].x - dy, p[0].y + dx };
-	o[1] = (struct oracle_pt){ p[1].x - dy, p[1].y + dx };
-	o[2] = (struct oracle_pt){ p[1].x + dy, p[1].y - dx };
-	o[3] = (struct oracle_pt){ p[0].x + dy, p[0].y - dx };
+	o[0] = (struct oracle_pt){p[0].x - dy, p[0].y + dx};
+	o[1] = (struct oracle_pt){p[1].x - dy, p[1].y + dx};
+	o[2] = (struct oracle_pt){p[1].x + dy, p[1].y - dx};
+	o[3] = (struct oracle_pt){p[0].x + dy, p[0].y - dx};
 	return 4;
 }
 
@@ -184,8 +177,8 @@ static int probe_reference(struct probe *pr)
 		n = scene_npoints(sc, 0);
 		return oracle_centres(pr->mask, o, &n, 1, rule);
 	}
-	return oracle_line(pr->mask, (struct oracle_pt){ sc->pts[0].x, sc->pts[0].y },
-			   (struct oracle_pt){ sc->pts[1].x, sc->pts[1].y });
+	return oracle_line(pr->mask, (struct oracle_pt){sc->pts[0].x, sc->pts[0].y},
+			   (struct oracle_pt){sc->pts[1].x, sc->pts[1].y});
 }
 
 static void probe_finish(struct probe *pr)
@@ -207,7 +200,7 @@ static int probe_init(struct probe *pr, const struct scene *sc, uint32_t i)
 	if (n > MAX_SHAPE_POINTS)
 		return -E2BIG;
 	pr->first[1] = n;
-	pr->one = (struct scene){ sc->id, sc->rule, w, h, 1, pr->first, NULL };
+	pr->one = (struct scene){sc->id, sc->rule, w, h, 1, pr->first, NULL};
 	pr->one.pts = malloc(n * sizeof(*pr->one.pts));
 	pr->cov = oracle_image_create(w, h);
 	pr->mask = oracle_mask_create(w, h);
@@ -236,8 +229,8 @@ static uint64_t count_mismatch(const struct raster_surface *s, const struct orac
 	return bad;
 }
 
-static int probe_mode(struct raster_ctx *ctx, struct probe *pr,
-		      const struct mode *m, struct errors *e)
+static int probe_mode(struct raster_ctx *ctx, struct probe *pr, const struct mode *m,
+		      struct errors *e)
 {
 	struct oracle_error oe;
 	int err;
@@ -257,8 +250,8 @@ static int probe_mode(struct raster_ctx *ctx, struct probe *pr,
 }
 
 /* Errors of every mode on the first sampled shapes of sc. */
-static int measure_errors(struct raster_ctx *ctx, const struct scene *sc,
-			  uint32_t sampled, struct errors *e)
+static int measure_errors(struct raster_ctx *ctx, const struct scene *sc, uint32_t sampled,
+			  struct errors *e)
 {
 	struct probe pr;
 	int err = 0;
@@ -273,23 +266,24 @@ static int measure_errors(struct raster_ctx *ctx, const struct scene *sc,
 	return err;
 }
 
-static void report(FILE *csv, const struct scene *sc, const struct scene *esc,
-		   const struct mode *m, double ms, unsigned reps, const struct errors *e)
+static void report(FILE *csv, const struct scene *sc, const struct scene *esc, const struct mode *m,
+		   double ms, unsigned reps, const struct errors *e)
 {
 	double rms = sqrt(e->sumsq / (double)e->pixels);
 	bool target = m->aa == RASTER_AA_EXACT && sc->id != SCENE_LINES;
 
 	printf("accuracy scene=%s mode=%s shapes=%u ms=%.3f reps=%u rms=%.4f max=%.3f "
-	       "err_shapes=%u err_canvas=%dx%d", scene_name(sc->id), mode_label(m, sc),
-	       sc->nshapes, ms, reps, rms, e->max, esc->nshapes, esc->width, esc->height);
+	       "err_shapes=%u err_canvas=%dx%d",
+	       scene_name(sc->id), mode_label(m, sc), sc->nshapes, ms, reps, rms, e->max,
+	       esc->nshapes, esc->width, esc->height);
 	if (m->aa == RASTER_AA_NONE)
 		printf(" mismatch=%llu", (unsigned long long)e->mismatch);
 	if (target)
 		printf(" target=max<=1.5 pass=%s", e->max <= 1.5 ? "yes" : "no");
 	printf("\n");
 	if (csv)
-		fprintf(csv, "%s,%s,%.6f,%.6f,%.6f,%llu\n", scene_name(sc->id),
-			mode_label(m, sc), ms, rms, e->max, (unsigned long long)e->mismatch);
+		fprintf(csv, "%s,%s,%.6f,%.6f,%.6f,%llu\n", scene_name(sc->id), mode_label(m, sc),
+			ms, rms, e->max, (unsigned long long)e->mismatch);
 }
 
 /* Time every mode on the full scene, then measure the errors. */
@@ -300,7 +294,7 @@ static int accuracy_scene(struct raster_ctx *ctx, struct raster_surface *s,
 	struct scene *sc = scene_create(w->id, count, WIDTH, HEIGHT, SEED);
 	int32_t shrink = o->quick ? w->quick_shrink : 1;
 	struct scene *esc = scene_create(w->id, w->sampled, WIDTH / shrink, HEIGHT / shrink, SEED);
-	struct errors e[NMODES] = { 0 };
+	struct errors e[NMODES] = {0};
 	double ms[NMODES];
 	unsigned reps[NMODES];
 	int err = sc && esc ? 0 : -ENOMEM;
@@ -338,7 +332,8 @@ int bench_accuracy(const struct bench_opts *o)
 	if (csv)
 		fprintf(csv, "scene,mode,ms,rms,max,mismatch\n");
 	printf("# accuracy: ms = median CPU ms per %dx%d frame; rms, max in 1/255 against "
-	       "the oracle's exact coverage, per shape, on err_canvas\n", WIDTH, HEIGHT);
+	       "the oracle's exact coverage, per shape, on err_canvas\n",
+	       WIDTH, HEIGHT);
 	for (size_t w = 0; w < sizeof(workloads) / sizeof(workloads[0]) && !err; w++)
 		err = accuracy_scene(ctx, &s, &workloads[w], o, csv);
 	if (csv)

@@ -10,9 +10,9 @@
 #include <stdbool.h>
 
 struct bench_opts {
-	bool quick;		/* a reduced set that runs in well under 30 s */
-	unsigned reps;		/* repetitions per timing, median reported */
-	const char *csv;	/* where the accuracy part writes its CSV, or NULL */
+	bool quick;	 /* a reduced set that runs in well under 30 s */
+	unsigned reps;	 /* repetitions per timing, median reported */
+	const char *csv; /* where the accuracy part writes its CSV, or NULL */
 };
 
 /* Error against run time of every AA mode on every scene ("accuracy" lines). */

@@ -14,7 +14,7 @@ static size_t canvas_bytes(const struct raster_surface *s)
 
 int canvas_init(struct raster_surface *s, int32_t width, int32_t height)
 {
-	*s = (struct raster_surface){ NULL, width, height, width, { 0, 0, width, height } };
+	*s = (struct raster_surface){NULL, width, height, width, {0, 0, width, height}};
 	s->pixels = aligned_alloc(64, canvas_bytes(s));
 	if (!s->pixels)
 		return -ENOMEM;
@@ -31,5 +31,5 @@ void canvas_finish(struct raster_surface *s)
 void canvas_zero(struct raster_surface *s)
 {
 	memset(s->pixels, 0, canvas_bytes(s));
-	s->clip = (struct raster_rect){ 0, 0, s->width, s->height };
+	s->clip = (struct raster_rect){0, 0, s->width, s->height};
 }

@@ -28,7 +28,7 @@ struct rig {
 	struct raster_ctx *ctx;
 	cairo_t *cr;
 	unsigned reps;
-	bool quick;	/* a fifth of the shapes */
+	bool quick; /* a fifth of the shapes */
 };
 
 struct medians {
@@ -39,10 +39,10 @@ static const struct workload {
 	enum scene_id id;
 	uint32_t count;
 } workloads[] = {
-	{ SCENE_LINES, 10000 },
-	{ SCENE_TRIANGLES, 10000 },
-	{ SCENE_STARS, 1000 },
-	{ SCENE_POLYGONS, 100 },
+	{SCENE_LINES, 10000},
+	{SCENE_TRIANGLES, 10000},
+	{SCENE_STARS, 1000},
+	{SCENE_POLYGONS, 100},
 };
 
 static double time_ours(struct rig *r, const struct scene *sc, const struct raster_style *st)
@@ -66,8 +66,8 @@ static double time_theirs(struct rig *r, const struct scene *sc, uint32_t argb, 
 }
 
 /* One untimed frame each first: it grows scratch memory and checks the input. */
-static int measure_scene(struct rig *r, const struct scene *sc,
-			 const struct raster_style *st, struct medians *m)
+static int measure_scene(struct rig *r, const struct scene *sc, const struct raster_style *st,
+			 struct medians *m)
 {
 	double ours[MAX_REPS], theirs[MAX_REPS];
 	bool aa = st->aa != RASTER_AA_NONE;
@@ -101,8 +101,8 @@ static double mean_diff(const struct raster_surface *a, const struct raster_surf
 	return sum / ((double)a->width * a->height);
 }
 
-static void print_scene(const struct rig *r, const struct scene *sc,
-			const struct raster_style *st, const struct medians *m)
+static void print_scene(const struct rig *r, const struct scene *sc, const struct raster_style *st,
+			const struct medians *m)
 {
 	double ratio = m->theirs / m->ours;
 	double target = st->aa == RASTER_AA_NONE ? 1.5 : 3.0;
@@ -114,8 +114,7 @@ static void print_scene(const struct rig *r, const struct scene *sc,
 	       mean_diff(&r->ours, &r->theirs), target, ratio >= target ? "yes" : "no");
 }
 
-static int compare_scene(struct rig *r, const struct workload *w,
-			 const struct raster_style *st)
+static int compare_scene(struct rig *r, const struct workload *w, const struct raster_style *st)
 {
 	uint32_t count = r->quick ? w->count / 5 : w->count;
 	struct scene *sc = scene_create(w->id, count, WIDTH, HEIGHT, SEED);
@@ -142,7 +141,7 @@ static void compare_clear(struct rig *r)
 	double memset_ms;
 
 	for (unsigned i = 0; i <= r->reps; i++) {
-		unsigned k = i ? i - 1 : 0;	/* i == 0 is the untimed warm-up */
+		unsigned k = i ? i - 1 : 0; /* i == 0 is the untimed warm-up */
 
 		t0 = timing_now_ms();
 		raster_clear(&r->ours, NULL, CLEAR_ARGB);
@@ -166,7 +165,7 @@ static void compare_clear(struct rig *r)
 /* Both AA settings of every workload in one colour. */
 static int compare_colour(struct rig *r, uint32_t argb)
 {
-	static const enum raster_aa modes[] = { RASTER_AA_EXACT, RASTER_AA_NONE };
+	static const enum raster_aa modes[] = {RASTER_AA_EXACT, RASTER_AA_NONE};
 	struct raster_style st = raster_style_default();
 	int err = 0;
 
@@ -184,8 +183,10 @@ static int compare_colour(struct rig *r, uint32_t argb)
 
 static int rig_init(struct rig *r, const struct bench_opts *o)
 {
-	*r = (struct rig){ .reps = o->reps < 5 ? 5 : o->reps > MAX_REPS ? MAX_REPS : o->reps,
-			   .quick = o->quick };
+	*r = (struct rig){.reps = o->reps < 5	       ? 5
+				  : o->reps > MAX_REPS ? MAX_REPS
+						       : o->reps,
+			  .quick = o->quick};
 	if (canvas_init(&r->ours, WIDTH, HEIGHT) || canvas_init(&r->theirs, WIDTH, HEIGHT))
 		return -ENOMEM;
 	r->ctx = raster_ctx_create();
@@ -208,7 +209,8 @@ int bench_compare(const struct bench_opts *o)
 
 	if (!err) {
 		printf("# bench: %ux%u, cairo %s, ms = median CPU ms per frame of %u repetitions, "
-		       "ratio = cairo_ms / ms\n", WIDTH, HEIGHT, cairo_version_string(), r.reps);
+		       "ratio = cairo_ms / ms\n",
+		       WIDTH, HEIGHT, cairo_version_string(), r.reps);
 		compare_clear(&r);
 		err = compare_colour(&r, 0x80e05020u);
 	}

@@ -2,8 +2,8 @@
 #include "dda.h"
 #include "draw.h"
 
-int draw_shape(struct raster_ctx *ctx, struct raster_surface *s,
-	       const struct scene *sc, uint32_t i, const struct raster_style *style)
+int draw_shape(struct raster_ctx *ctx, struct raster_surface *s, const struct scene *sc, uint32_t i,
+	       const struct raster_style *style)
 {
 	const struct raster_point *p = scene_points(sc, i);
 	uint32_t n = scene_npoints(sc, i);
@@ -15,8 +15,8 @@ int draw_shape(struct raster_ctx *ctx, struct raster_surface *s,
 	return raster_fill_polygon(ctx, s, p, &n, 1, &st);
 }
 
-int draw_scene(struct raster_ctx *ctx, struct raster_surface *s,
-	       const struct scene *sc, const struct raster_style *style)
+int draw_scene(struct raster_ctx *ctx, struct raster_surface *s, const struct scene *sc,
+	       const struct raster_style *style)
 {
 	for (uint32_t i = 0; i < sc->nshapes; i++) {
 		int err = draw_shape(ctx, s, sc, i, style);

@@ -10,12 +10,12 @@
  * Shape i of sc: a polygon through raster_fill_polygon with the scene's fill
  * rule, or a line through raster_draw_line. style->rule is ignored.
  */
-int draw_shape(struct raster_ctx *ctx, struct raster_surface *s,
-	       const struct scene *sc, uint32_t i, const struct raster_style *style);
+int draw_shape(struct raster_ctx *ctx, struct raster_surface *s, const struct scene *sc, uint32_t i,
+	       const struct raster_style *style);
 
 /* Every shape of sc; the first error stops it. */
-int draw_scene(struct raster_ctx *ctx, struct raster_surface *s,
-	       const struct scene *sc, const struct raster_style *style);
+int draw_scene(struct raster_ctx *ctx, struct raster_surface *s, const struct scene *sc,
+	       const struct raster_style *style);
 
 /* Every line of a line scene with the floating-point DDA of bench/dda.h. */
 void draw_scene_dda(struct raster_surface *s, const struct scene *sc, uint32_t argb);

@@ -20,9 +20,9 @@ struct part {
 };
 
 static const struct part parts[] = {
-	{ "accuracy", bench_accuracy },
-	{ "compare", bench_compare },
-	{ "scaling", bench_scaling },
+	{"accuracy", bench_accuracy},
+	{"compare", bench_compare},
+	{"scaling", bench_scaling},
 };
 
 #define NPARTS (sizeof(parts) / sizeof(parts[0]))
@@ -30,7 +30,7 @@ static const struct part parts[] = {
 static int usage(void)
 {
 	fprintf(stderr, "usage: rasterbench [--quick] [--reps N] [--csv FILE] "
-		"[accuracy|compare|scaling]...\n");
+			"[accuracy|compare|scaling]...\n");
 	return 2;
 }
 
@@ -54,7 +54,7 @@ static int run_part(const struct part *p, const struct bench_opts *o)
 
 int main(int argc, char **argv)
 {
-	struct bench_opts o = { false, 0, NULL };
+	struct bench_opts o = {false, 0, NULL};
 	const struct part *todo[16];
 	size_t ntodo = 0;
 	int failed = 0;

@@ -6,9 +6,8 @@ cairo_t *peer_create(struct raster_surface *s)
 	cairo_surface_t *cs;
 	cairo_t *cr;
 
-	cs = cairo_image_surface_create_for_data((unsigned char *)s->pixels,
-						 CAIRO_FORMAT_ARGB32, s->width, s->height,
-						 s->stride * 4);
+	cs = cairo_image_surface_create_for_data((unsigned char *)s->pixels, CAIRO_FORMAT_ARGB32,
+						 s->width, s->height, s->stride * 4);
 	if (cairo_surface_status(cs) != CAIRO_STATUS_SUCCESS) {
 		cairo_surface_destroy(cs);
 		return NULL;
@@ -55,8 +54,8 @@ void peer_draw_scene(cairo_t *cr, const struct scene *sc, uint32_t argb, bool an
 	set_colour(cr, argb);
 	cairo_set_operator(cr, CAIRO_OPERATOR_OVER);
 	cairo_set_antialias(cr, antialias ? CAIRO_ANTIALIAS_DEFAULT : CAIRO_ANTIALIAS_NONE);
-	cairo_set_fill_rule(cr, sc->rule == RASTER_FILL_EVEN_ODD ?
-			    CAIRO_FILL_RULE_EVEN_ODD : CAIRO_FILL_RULE_WINDING);
+	cairo_set_fill_rule(cr, sc->rule == RASTER_FILL_EVEN_ODD ? CAIRO_FILL_RULE_EVEN_ODD
+								 : CAIRO_FILL_RULE_WINDING);
 	cairo_set_line_width(cr, 1);
 	cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
 	for (uint32_t i = 0; i < sc->nshapes; i++) {

@@ -15,7 +15,7 @@
 
 /* A cairo context drawing into s->pixels; NULL on failure. */
 cairo_t *peer_create(struct raster_surface *s);
-void peer_destroy(cairo_t *cr);	/* NULL-safe */
+void peer_destroy(cairo_t *cr); /* NULL-safe */
 
 /*
  * Every shape of sc in colour argb (0xAARRGGBB, not premultiplied), filled

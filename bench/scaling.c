@@ -39,7 +39,7 @@ static void make_ring(struct raster_point *p, uint32_t n, double r, double d)
 	for (uint32_t i = 0; i < n; i++) {
 		double a = 2 * PI * i / n, k = i % 2 ? r - d : r;
 
-		p[i] = (struct raster_point){ WIDTH / 2.0 + k * cos(a), HEIGHT / 2.0 + k * sin(a) };
+		p[i] = (struct raster_point){WIDTH / 2.0 + k * cos(a), HEIGHT / 2.0 + k * sin(a)};
 	}
 }
 
@@ -54,8 +54,8 @@ static double ring_area(const struct raster_point *p, uint32_t n)
 
 /* Append the median time of drawing p to se; the untimed first draw grows scratch. */
 static int time_polygon(struct raster_ctx *ctx, struct raster_surface *s,
-			const struct raster_point *p, uint32_t n,
-			const struct raster_style *st, unsigned reps, struct series *se)
+			const struct raster_point *p, uint32_t n, const struct raster_style *st,
+			unsigned reps, struct series *se)
 {
 	double t[MAX_REPS], t0;
 	int err = raster_fill_polygon(ctx, s, p, &n, 1, st);
@@ -110,25 +110,26 @@ static void report_slope(const struct series *se, const char *mode)
 		return;
 	}
 	printf("scaling series=%s mode=%s slope=%.3f fit_from=%.0f fit_to=%.0f "
-	       "target=slope<=1.2 pass=%s\n", se->name, mode, slope, se->x[from],
-	       se->x[se->npoints - 1], slope <= 1.2 ? "yes" : "no");
+	       "target=slope<=1.2 pass=%s\n",
+	       se->name, mode, slope, se->x[from], se->x[se->npoints - 1],
+	       slope <= 1.2 ? "yes" : "no");
 }
 
 static void report_point(const struct series *se, const char *mode, uint32_t n, double area)
 {
-	printf("scaling series=%s mode=%s vertices=%u area=%.0f ms=%.4f\n",
-	       se->name, mode, n, area, se->ms[se->npoints - 1]);
+	printf("scaling series=%s mode=%s vertices=%u area=%.0f ms=%.4f\n", se->name, mode, n, area,
+	       se->ms[se->npoints - 1]);
 }
 
 /* Vertex counts 10, 30, 100 ... 1,000,000 around a ring of radius 200. */
 static int series_vertices(struct raster_ctx *ctx, struct raster_surface *s,
-			   const struct raster_style *st, const char *mode,
-			   struct raster_point *p, unsigned reps)
+			   const struct raster_style *st, const char *mode, struct raster_point *p,
+			   unsigned reps)
 {
-	struct series se = { "vertices", 0, { 0 }, { 0 } };
+	struct series se = {"vertices", 0, {0}, {0}};
 	int err;
 
-	for (uint32_t n = 10; n <= MAX_VERTICES && se.npoints < MAX_POINTS; ) {
+	for (uint32_t n = 10; n <= MAX_VERTICES && se.npoints < MAX_POINTS;) {
 		make_ring(p, n, 200, 0.5);
 		se.x[se.npoints] = n;
 		err = time_polygon(ctx, s, p, n, st, reps, &se);
@@ -143,10 +144,10 @@ static int series_vertices(struct raster_ctx *ctx, struct raster_surface *s,
 
 /* 100 vertices, radius 4 to 512 px: covered area grows 16384-fold. */
 static int series_area(struct raster_ctx *ctx, struct raster_surface *s,
-		       const struct raster_style *st, const char *mode,
-		       struct raster_point *p, unsigned reps)
+		       const struct raster_style *st, const char *mode, struct raster_point *p,
+		       unsigned reps)
 {
-	struct series se = { "area", 0, { 0 }, { 0 } };
+	struct series se = {"area", 0, {0}, {0}};
 	int err;
 
 	for (double r = 4; r <= 512; r *= 2) {
@@ -163,7 +164,7 @@ static int series_area(struct raster_ctx *ctx, struct raster_surface *s,
 
 int bench_scaling(const struct bench_opts *o)
 {
-	static const enum raster_aa aa[] = { RASTER_AA_EXACT, RASTER_AA_NONE };
+	static const enum raster_aa aa[] = {RASTER_AA_EXACT, RASTER_AA_NONE};
 	struct raster_point *p = malloc(MAX_VERTICES * sizeof(*p));
 	struct raster_ctx *ctx = raster_ctx_create();
 	struct raster_style st = raster_style_default();

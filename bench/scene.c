@@ -32,13 +32,13 @@ static struct raster_point rng_centre(struct rng *r, const struct scene *sc, dou
 	double mx = fmin(margin, sc->width / 2.0);
 	double my = fmin(margin, sc->height / 2.0);
 
-	return (struct raster_point){ rng_range(r, mx, sc->width - mx),
-				      rng_range(r, my, sc->height - my) };
+	return (struct raster_point){rng_range(r, mx, sc->width - mx),
+				     rng_range(r, my, sc->height - my)};
 }
 
 static struct raster_point polar(struct raster_point c, double radius, double angle)
 {
-	return (struct raster_point){ c.x + radius * cos(angle), c.y + radius * sin(angle) };
+	return (struct raster_point){c.x + radius * cos(angle), c.y + radius * sin(angle)};
 }
 
 static void gen_triangle(struct rng *r, const struct scene *sc, struct raster_point *p)
@@ -104,11 +104,11 @@ struct scene_kind {
 };
 
 static const struct scene_kind kinds[SCENE_COUNT] = {
-	[SCENE_TRIANGLES] = { "triangles", 3, RASTER_FILL_NONZERO, gen_triangle },
-	[SCENE_STARS] = { "stars", 20, RASTER_FILL_EVEN_ODD, gen_star },
-	[SCENE_SLIVERS] = { "slivers", 3, RASTER_FILL_NONZERO, gen_sliver },
-	[SCENE_POLYGONS] = { "polygons", 100, RASTER_FILL_NONZERO, gen_polygon },
-	[SCENE_LINES] = { "lines", 2, RASTER_FILL_NONZERO, gen_line },
+	[SCENE_TRIANGLES] = {"triangles", 3, RASTER_FILL_NONZERO, gen_triangle},
+	[SCENE_STARS] = {"stars", 20, RASTER_FILL_EVEN_ODD, gen_star},
+	[SCENE_SLIVERS] = {"slivers", 3, RASTER_FILL_NONZERO, gen_sliver},
+	[SCENE_POLYGONS] = {"polygons", 100, RASTER_FILL_NONZERO, gen_polygon},
+	[SCENE_LINES] = {"lines", 2, RASTER_FILL_NONZERO, gen_line},
 };
 
 const char *scene_name(enum scene_id id)
@@ -116,16 +116,16 @@ const char *scene_name(enum scene_id id)
 	return kinds[id].name;
 }
 
-struct scene *scene_create(enum scene_id id, uint32_t count,
-			   int32_t width, int32_t height, uint64_t seed)
+struct scene *scene_create(enum scene_id id, uint32_t count, int32_t width, int32_t height,
+			   uint64_t seed)
 {
 	const struct scene_kind *k = &kinds[id];
 	struct scene *sc = calloc(1, sizeof(*sc));
-	struct rng r = { seed ^ ((uint64_t)id << 56) };
+	struct rng r = {seed ^ ((uint64_t)id << 56)};
 
 	if (!sc)
 		return NULL;
-	*sc = (struct scene){ id, k->rule, width, height, count, NULL, NULL };
+	*sc = (struct scene){id, k->rule, width, height, count, NULL, NULL};
 	sc->first = malloc((count + 1) * sizeof(*sc->first));
 	sc->pts = malloc((size_t)count * k->npoints * sizeof(*sc->pts));
 	if (!sc->first || !sc->pts) {
@@ -159,6 +159,6 @@ struct raster_rect scene_bounds(const struct scene *sc, uint32_t i, int32_t pad)
 		x1 = fmax(x1, p[j].x);
 		y1 = fmax(y1, p[j].y);
 	}
-	return (struct raster_rect){ (int32_t)floor(x0) - pad, (int32_t)floor(y0) - pad,
-				     (int32_t)ceil(x1) + pad, (int32_t)ceil(y1) + pad };
+	return (struct raster_rect){(int32_t)floor(x0) - pad, (int32_t)floor(y0) - pad,
+				    (int32_t)ceil(x1) + pad, (int32_t)ceil(y1) + pad};
 }

@@ -33,9 +33,9 @@ enum scene_id {
 struct scene {
 	enum scene_id id;
 	enum raster_fill_rule rule;
-	int32_t width, height;		/* the canvas the shapes were placed in */
+	int32_t width, height; /* the canvas the shapes were placed in */
 	uint32_t nshapes;
-	uint32_t *first;		/* shape i is pts[first[i] .. first[i + 1]) */
+	uint32_t *first; /* shape i is pts[first[i] .. first[i + 1]) */
 	struct raster_point *pts;
 };
 
@@ -43,9 +43,9 @@ struct scene {
  * Create count shapes of kind id inside a width x height canvas (at least
  * 8 x 8), the same ones for the same seed. NULL on allocation failure.
  */
-struct scene *scene_create(enum scene_id id, uint32_t count,
-			   int32_t width, int32_t height, uint64_t seed);
-void scene_destroy(struct scene *sc);	/* NULL-safe */
+struct scene *scene_create(enum scene_id id, uint32_t count, int32_t width, int32_t height,
+			   uint64_t seed);
+void scene_destroy(struct scene *sc); /* NULL-safe */
 
 const char *scene_name(enum scene_id id);
 

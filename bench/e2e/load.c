@@ -83,7 +83,7 @@ static int throughput(struct rd_conn *c, const struct objects *o, double seconds
 			best = reps * o->count / s;
 	}
 	*rate = best;
-	if (!err) {	/* show the last run to whoever looks at the display */
+	if (!err) { /* show the last run to whoever looks at the display */
 		int64_t frame = rd_present(c);
 
 		err = frame < 0 ? (int)frame : 0;
@@ -103,8 +103,8 @@ static int cmd_throughput(struct rd_conn *c, int argc, char **argv)
 		return -EINVAL;
 	err = throughput(c, o, seconds, &rate);
 	if (!err)
-		printf("e2e test=%s x11perf_per_s=%.0f rasterd_per_s=%.0f ratio=%.2f\n",
-		       o->name, x11, rate, x11 > 0 ? rate / x11 : 0);
+		printf("e2e test=%s x11perf_per_s=%.0f rasterd_per_s=%.0f ratio=%.2f\n", o->name,
+		       x11, rate, x11 > 0 ? rate / x11 : 0);
 	objects_destroy(o);
 	return err;
 }
@@ -144,8 +144,8 @@ static int present_once(struct rd_conn *c, bool full, int i, double *ms, double 
 
 	err = rd_set_color(c, i % 2 ? WHITE : BLACK);
 	if (!err)
-		err = full ? rd_clear(c, i % 2 ? WHITE : BLACK) :
-			rd_rect(c, 0, 0, info->width / 10.0f, info->height / 10.0f);
+		err = full ? rd_clear(c, i % 2 ? WHITE : BLACK)
+			   : rd_rect(c, 0, 0, info->width / 10.0f, info->height / 10.0f);
 	if (!err)
 		err = rd_sync(c, NULL);
 	t0 = now_s();
@@ -175,9 +175,9 @@ static int cmd_latency(struct rd_conn *c, int argc, char **argv)
 		return err;
 	copy = memcpy_ms((size_t)info->width * info->height * 4);
 	printf("e2e test=latency damage=%s size=%ux%u frames=%d ms=%.3f screen_ms=%.3f "
-	       "memcpy_ms=%.3f ratio=%.2f\n", full ? "full" : "1%", info->width, info->height,
-	       frames, median(ms, frames), median(screen, frames), copy,
-	       median(ms, frames) / copy);
+	       "memcpy_ms=%.3f ratio=%.2f\n",
+	       full ? "full" : "1%", info->width, info->height, frames, median(ms, frames),
+	       median(screen, frames), copy, median(ms, frames) / copy);
 	return 0;
 }
 
@@ -194,7 +194,7 @@ int main(int argc, char **argv)
 	}
 	if (argc < 2) {
 		fprintf(stderr, "usage: rasterload [--socket PATH] throughput TEST X11PERF_RATE "
-			"[SECONDS] | latency full|small [FRAMES]\n");
+				"[SECONDS] | latency full|small [FRAMES]\n");
 		return 2;
 	}
 	err = rd_connect(socket, &c);

@@ -16,13 +16,13 @@ static const struct test {
 	int size;
 	uint32_t count;
 } tests[] = {
-	{ "seg10", SEG, 10, 1000 },
-	{ "seg100", SEG, 100, 1000 },
-	{ "seg500", SEG, 500, 1000 },
-	{ "triangle10", TRIANGLE, 10, 1000 },
-	{ "triangle100", TRIANGLE, 100, 100 },
-	{ "aatrap10", AATRAP, 10, 1000 },
-	{ "aatrap100", AATRAP, 100, 100 },
+	{"seg10", SEG, 10, 1000},
+	{"seg100", SEG, 100, 1000},
+	{"seg500", SEG, 500, 1000},
+	{"triangle10", TRIANGLE, 10, 1000},
+	{"triangle100", TRIANGLE, 100, 100},
+	{"aatrap10", AATRAP, 10, 1000},
+	{"aatrap100", AATRAP, 100, 100},
 };
 
 /* Cells of side cell px, column after column, wrapping inside AREA. */
@@ -42,8 +42,8 @@ static void gen_seg(const struct test *t, uint32_t i, struct rd_point *p)
 	cell_origin(i, t->size + 2, &x, &y);
 	x += r + 1;
 	y += r + 1;
-	p[0] = (struct rd_point){ (float)(x - r * cos(a)), (float)(y - r * sin(a)) };
-	p[1] = (struct rd_point){ (float)(x + r * cos(a)), (float)(y + r * sin(a)) };
+	p[0] = (struct rd_point){(float)(x - r * cos(a)), (float)(y - r * sin(a))};
+	p[1] = (struct rd_point){(float)(x + r * cos(a)), (float)(y + r * sin(a))};
 }
 
 static void gen_triangle(const struct test *t, uint32_t i, struct rd_point *p)
@@ -56,8 +56,8 @@ static void gen_triangle(const struct test *t, uint32_t i, struct rd_point *p)
 	for (int j = 0; j < 3; j++) {
 		double a = phi + j * 2 * PI / 3;
 
-		p[j] = (struct rd_point){ (float)(x + cell / 2 + r * cos(a)),
-					  (float)(y + cell / 2 + r * sin(a)) };
+		p[j] = (struct rd_point){(float)(x + cell / 2 + r * cos(a)),
+					 (float)(y + cell / 2 + r * sin(a))};
 	}
 }
 
@@ -68,10 +68,10 @@ static void gen_trap(const struct test *t, uint32_t i, struct rd_point *p)
 
 	cell_origin(i, 2 * t->size, &x, &y);
 	x += s;
-	p[0] = (struct rd_point){ x - skew, y };
-	p[1] = (struct rd_point){ x - skew + s, y };
-	p[2] = (struct rd_point){ x + skew, y + s };
-	p[3] = (struct rd_point){ x + skew - s, y + s };
+	p[0] = (struct rd_point){x - skew, y};
+	p[1] = (struct rd_point){x - skew + s, y};
+	p[2] = (struct rd_point){x + skew, y + s};
+	p[3] = (struct rd_point){x + skew - s, y + s};
 }
 
 static void generate(const struct test *t, struct objects *o)
@@ -90,7 +90,7 @@ static void generate(const struct test *t, struct objects *o)
 
 struct objects *objects_create(const char *name)
 {
-	static const uint32_t npoints[] = { [SEG] = 2, [TRIANGLE] = 3, [AATRAP] = 4 };
+	static const uint32_t npoints[] = {[SEG] = 2, [TRIANGLE] = 3, [AATRAP] = 4};
 	const struct test *t = NULL;
 	struct objects *o;
 
@@ -99,8 +99,8 @@ struct objects *objects_create(const char *name)
 			t = &tests[i];
 	if (!t || !(o = calloc(1, sizeof(*o))))
 		return NULL;
-	*o = (struct objects){ t->name, t->kind == SEG, t->kind == AATRAP, t->count,
-			       npoints[t->kind], NULL };
+	*o = (struct objects){t->name,	t->kind == SEG,	  t->kind == AATRAP,
+			      t->count, npoints[t->kind], NULL};
 	o->pts = malloc(o->count * o->npoints * sizeof(*o->pts));
 	if (!o->pts) {
 		free(o);

@@ -20,16 +20,16 @@
 
 struct objects {
 	const char *name;
-	bool lines;		/* two points each, else a polygon */
+	bool lines; /* two points each, else a polygon */
 	bool antialiased;
-	uint32_t count;		/* objects per repetition */
-	uint32_t npoints;	/* points per object */
-	struct rd_point *pts;	/* count * npoints */
+	uint32_t count;	      /* objects per repetition */
+	uint32_t npoints;     /* points per object */
+	struct rd_point *pts; /* count * npoints */
 };
 
 /* The objects of x11perf test name (without the dash); NULL if unknown or out of memory. */
 struct objects *objects_create(const char *name);
-void objects_destroy(struct objects *o);	/* NULL-safe */
+void objects_destroy(struct objects *o); /* NULL-safe */
 
 /* Queue one repetition: every object once, in colour argb. 0 or a fatal error. */
 int objects_draw(struct rd_conn *conn, const struct objects *o, uint32_t argb);
