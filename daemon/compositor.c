@@ -2,7 +2,6 @@
 /* Damage-driven composition of the published layers into the shadow frame. */
 #include <errno.h>
 #include <stdlib.h>
-#include <string.h>
 
 #include "compositor.h"
 

@@ -11,7 +11,6 @@
 #include <string.h>
 
 #include "conn.h"
-#include "log.h"
 #include "request.h"
 #include "server.h"
 
