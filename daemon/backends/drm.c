@@ -295,10 +295,11 @@ static uint32_t pick_format(struct backend *b, const drmModeRes *res)
 		format = PROTO_FORMAT_RGB565;
 	if (b->want.format)
 		format = b->want.format;
-	if (plane && !plane_offers(plane, format == PROTO_FORMAT_RGB565 ? DRM_FORMAT_RGB565
-									: DRM_FORMAT_XRGB8888)) {
-		log_error("drm backend: the primary plane offers neither XRGB8888 nor the format "
-			  "asked for");
+	bool rgb565 = format == PROTO_FORMAT_RGB565;
+
+	if (plane && !plane_offers(plane, rgb565 ? DRM_FORMAT_RGB565 : DRM_FORMAT_XRGB8888)) {
+		log_error("drm backend: the primary plane does not offer %s",
+			  rgb565 ? "RGB565" : "XRGB8888 (nor is RGB565 preferred)");
 		format = 0;
 	}
 	drmModeFreePlane(plane);

@@ -46,5 +46,6 @@ refuses() {
 result "drm: a mode the connector does not offer is refused by name" \
 	refuses drm::1234x567 "mode 1234x567 not offered"
 result "drm: an unknown connector is refused by name" refuses drm:HDMI-A-7 "no connector named HDMI-A-7"
+result "drm: a format the plane does not offer is refused" refuses drm:,rgb565 "does not offer RGB565"
 result "drm: a missing device is refused" refuses drm:/dev/dri/card9 "card9: No such file"
 result "fbdev: a missing device is refused" refuses fbdev:/dev/fb9 "fb9: No such file"
