@@ -148,12 +148,17 @@ uint64_t conn_memory(uint32_t w, uint32_t h, uint64_t snap_px)
 	return CONN_IN_SIZE + CONN_OUT_MAX + layer_bytes(w, h) + 4 * snap_px;
 }
 
-/* What stops this connection from carrying out its next request now. */
+/*
+ * What stops this connection from carrying out its next request now: a
+ * snapshot still being sent, or a frame of its own still waiting to be
+ * composed (the next PRESENT waits for it; so does a SNAPSHOT, which then
+ * shows that frame).
+ */
 static bool held(const struct conn *c, const struct proto_header *h)
 {
 	if (c->snap)
 		return true;
-	return h->opcode == PROTO_PRESENT && c->queued_frame;
+	return (h->opcode == PROTO_PRESENT || h->opcode == PROTO_SNAPSHOT) && c->queued_frame;
 }
 
 /* Frame and carry out the request at the start of the input; false when none could be. */

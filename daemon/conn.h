@@ -11,8 +11,9 @@
  * the connection. Snapshot bands are queued only as the queue drains.
  *
  * A connection whose previous frame still waits to be composed holds its
- * next PRESENT (and what follows) until then, so every frame is shown and
- * PRESENTED events arrive in order. Owned by the server.
+ * next PRESENT or SNAPSHOT (and what follows) until then, so every frame is
+ * shown, PRESENTED events arrive in order and a snapshot shows the
+ * connection's last presented frame. Owned by the server.
  */
 #ifndef CONN_H
 #define CONN_H

@@ -166,7 +166,10 @@ static void presented_events_arrive_in_order(void)
 	client_close(c);
 }
 
-/* Every band of a snapshot, reassembled; the pixels must equal the front page. */
+/*
+ * Every band of a snapshot, reassembled, equals the front page; a SNAPSHOT
+ * sent right behind a PRESENT already shows that frame.
+ */
 static void snapshot_equals_front_page(void)
 {
 	struct client *c = client_open(&d);
@@ -183,7 +186,7 @@ static void snapshot_equals_front_page(void)
 	client_clear(c, 0xff204060);
 	client_color(c, 0xffc0ffee);
 	client_rect(c, 30, 20, 70, 60);
-	CHECK(client_present_wait(c) > 0, "present");
+	client_send(c, PROTO_PRESENT, 0, NULL, 0, NULL, 0);
 	client_send(c, PROTO_SNAPSHOT, 0, &q, sizeof(q), NULL, 0);
 	while (!last && client_wait(c, PROTO_SNAPSHOT_DATA, &ev, 5000) == 1) {
 		const struct proto_snapshot_data *b = &ev.u.snapshot.d;
