@@ -156,9 +156,13 @@ static double strip_area(const struct pixel *px, double v0, double v1)
 
 int overlap_coverage(const struct row_piece *pc, uint32_t n, int32_t x, bool evenodd)
 {
-	struct pixel px = { .evenodd = evenodd };
+	struct pixel px;	/* only the counts need zeroing, not ~3 KiB of arrays */
 	double ev[MAX_EVENTS], area = 0;
 	int32_t left = x * CELL_ONE;
+
+	px.nseg = px.nleft = 0;
+	px.base = 0;
+	px.evenodd = evenodd;
 
 	for (uint32_t i = 0; i < n; i++) {
 		const struct row_piece *q = &pc[i];
