@@ -49,11 +49,11 @@ def probe_pattern(w, h):
     return (w, h, bytes(out))
 
 
-def run_guest(rep, args, name, display, mod, test, append='', handler=None):
+def run_guest(rep, args, name, display, mod, test, append='', handler=None, timeout=90):
     g = qemu.Guest(args.kernel, args.initrd, args.out, name, display, mod, test, append)
     t0 = time.monotonic()
     g.boot()
-    done = g.serve(handler=handler)
+    done = g.serve(timeout=timeout, handler=handler)
     g.shutdown()
     rep.check(done, f'{name}: guest ran to the end ({time.monotonic() - t0:.1f} s)',
               'see ' + g.log)
@@ -106,11 +106,11 @@ def check_present(rep, g, spec, tol):
               f'{g.name}: {spec}: the console is back on screen after exit')
 
 
-def scenario_present(rep, args, name, display, mod, specs, tol):
+def scenario_present(rep, args, name, display, mod, specs, tol, append=''):
     """Backends driven directly: both buffers receive what they missed."""
     for spec in specs:
         g = run_guest(rep, args, f'{name}-{spec.split(":")[0]}', display, mod, 'present',
-                      f'vm.args={spec}')
+                      f'vm.args={spec} {append}')
         check_present(rep, g, spec, tol)
 
 
@@ -163,6 +163,12 @@ def scenario_master(rep, args):
               f'max error {err}')
 
 
+def scenario_valgrind(rep, args):
+    """Memcheck on the backends and the daemon in the guest (opt-in: slow)."""
+    run_guest(rep, args, 'valgrind', VIRTIO, 'virtio_gpu', 'valgrind', 'vm.args=drm+fbdev',
+              timeout=1500)
+
+
 class Args:
     def __init__(self, argv):
         self.build, self.kernel, self.initrd = argv[1:4]
@@ -180,6 +186,9 @@ def main():
         # RGB565, dithered: within one 5-bit step (255 / 31) of the 8-bit frame.
         'present-cirrus': lambda r, a: scenario_present(r, a, 'cirrus', CIRRUS, 'cirrus',
                                                         ['drm', 'fbdev'], 9),
+        # cirrus's fbdev emulation in 24 bpp: RGB888, three bytes a pixel.
+        'present-cirrus-rgb888': lambda r, a: scenario_present(
+            r, a, 'cirrus-rgb888', CIRRUS, 'cirrus', ['fbdev'], 0, 'video=VGA-1:640x480-24'),
         'master': scenario_master,
         'daemon-virtio': lambda r, a: scenario_daemon(r, a, 'daemon-virtio', VIRTIO,
                                                       'virtio_gpu', ['drm', 'fbdev'],
@@ -189,6 +198,10 @@ def main():
                                                       'mem:640x480:rgb565,dither',
                                                       'video=VGA-1:640x480'),
     }
+    # Only when asked for by name.
+    opt_in = {'valgrind': scenario_valgrind}
+    if args.only in opt_in:
+        scenarios = {args.only: opt_in[args.only]}
     for name, scenario in scenarios.items():
         if args.only and args.only not in name:
             continue

@@ -31,7 +31,7 @@ $(B)/vm/holdmaster.o: CPPFLAGS += $(DAEMON_CPPFLAGS)
 $(VM_DIR)/vmbench: $(B)/bench/vm/vmbench.o $(CLIENT_A)
 	$(CC) $(LDFLAGS) -o $@ $^
 
-.PHONY: check-vm bench-vm vm-initrd
+.PHONY: check-vm check-vm-valgrind bench-vm vm-initrd
 CI_SUITES += check-vm
 
 # The kernel's release is written beside the initramfs built for it.
@@ -43,6 +43,13 @@ vm-initrd: $(VM_TOOLS) $(B)/rasterd $(B)/rasterctl
 
 check-vm: vm-initrd
 	python3 vm/check.py $(B) $(VM_DIR)/vmlinux-$$(cat $(VM_DIR)/kver) $(VM_DIR)/initrd.cpio.gz
+
+# make check-vm-valgrind: memcheck in the guest, minutes under TCG, so not in CI.
+check-vm-valgrind: vm-initrd
+	vm/valgrind-cpio.sh $(VM_DIR)/valgrind.cpio.gz
+	cat $(VM_DIR)/initrd.cpio.gz $(VM_DIR)/valgrind.cpio.gz > $(VM_DIR)/initrd-valgrind.cpio.gz
+	python3 vm/check.py $(B) $(VM_DIR)/vmlinux-$$(cat $(VM_DIR)/kver) \
+		$(VM_DIR)/initrd-valgrind.cpio.gz valgrind
 
 # RGB565 dithering against the 8-bit frame, on the host.
 $(B)/bench/dither: $(B)/bench/vm/dither.o $(B)/daemon/convert.o
