@@ -172,6 +172,11 @@ static void sigterm_exits_zero_and_removes_socket(void)
 {
 	struct client *c = client_open(&d);
 
+	/* The clients closed just before leave their slots once reaped (slow under valgrind). */
+	for (int i = 0; i < 100 && !c; i++) {
+		usleep(20000);
+		c = client_open(&d);
+	}
 	CHECK(c, "setup");
 	CHECK(daemon_signal_wait(&d, SIGTERM) == 0, "exit status not 0");
 	CHECK(access(d.socket, F_OK) != 0, "socket file left behind");
