@@ -7,7 +7,6 @@
  * within probe_bound_ms(), and the daemon must not grow past the memory a
  * client may hold.
  */
-#include <errno.h>
 #include <math.h>
 #include <signal.h>
 #include <stdlib.h>
