@@ -3,6 +3,7 @@
 #include <errno.h>
 #include <getopt.h>
 #include <grp.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -245,8 +246,11 @@ static int run(struct options *o)
 	struct server srv;
 	struct server_config cfg = {o->backend_spec, -1, o->max_clients, &o->access};
 	bool created;
+	sigset_t stop;
 	int ret;
 
+	server_signal_mask(&stop);
+	sigprocmask(SIG_BLOCK, &stop, NULL);
 	cfg.listen_fd = open_listener(o, &created);
 	if (cfg.listen_fd < 0)
 		return cfg.listen_fd;

@@ -11,6 +11,7 @@
 #ifndef SERVER_H
 #define SERVER_H
 
+#include <signal.h>
 #include <stdbool.h>
 #include <stdint.h>
 
@@ -49,6 +50,12 @@ struct server {
 /* Set up everything but the listening socket (given): 0 or -errno, logged. */
 int server_init(struct server *s, const struct server_config *cfg);
 void server_finish(struct server *s);
+
+/*
+ * The signals that stop the server (SIGTERM, SIGINT). Blocking them before
+ * anything else lets a stop request during start-up end in a clean exit.
+ */
+void server_signal_mask(sigset_t *mask);
 
 /* Run until SIGTERM or SIGINT: 0, or -errno on a fatal error. */
 int server_run(struct server *s);

@@ -5,6 +5,7 @@
  * frames published only by PRESENT, PRESENTED in order, snapshots equal to
  * the front page, and broken frames closing only their own connection.
  */
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
@@ -212,24 +213,25 @@ out:
 	client_close(c);
 }
 
-/* Alternate full-screen black and white frames on c as fast as they are shown. */
-static void flicker(struct client *c, int frames)
+/* Alternate full-screen black and white frames on c as fast as they are shown, until killed. */
+static void flicker(struct client *c)
 {
-	for (int i = 0; i < frames; i++) {
+	for (int i = 0;; i++) {
 		client_clear(c, i % 2 ? 0xffffffff : 0xff000000);
-		client_present_wait(c);
+		if (!client_present_wait(c))
+			_exit(1);
 	}
-	_exit(0);
 }
 
 /* Whether the front page is one colour; false also when it cannot be read. */
-static bool front_uniform(const struct daemon *dd, uint32_t n)
+static bool front_uniform(const struct daemon *dd, uint32_t n, uint64_t *frame)
 {
 	struct front f;
 	bool same = front_read(dd, &f) == 0;
 
 	for (uint32_t i = 1; same && i < n; i++)
 		same = f.xrgb[i] == f.xrgb[0];
+	*frame = f.frame;
 	front_free(&f);
 	return same;
 }
@@ -242,7 +244,8 @@ static void front_page_is_never_torn(void)
 {
 	struct daemon big;
 	struct client *c;
-	int torn = 0, reads = 0, status;
+	uint64_t first = 0, last = 0;
+	int torn = 0;
 	pid_t pid;
 
 	CHECK(daemon_start(&big, "800x480", NULL) == 0, "daemon");
@@ -252,11 +255,14 @@ static void front_page_is_never_torn(void)
 		goto out;
 	pid = fork();
 	if (pid == 0)
-		flicker(c, 400);
-	for (; waitpid(pid, &status, WNOHANG) == 0; reads++)
-		torn += !front_uniform(&big, 800 * 480);
-	CHECK(torn == 0, "%d of %d copies of the front page were torn", torn, reads);
-	CHECK(reads > 10, "only %d reads", reads);
+		flicker(c);
+	for (int i = 0; i < 150; i++)
+		torn += !front_uniform(&big, 800 * 480, i ? &last : &first);
+	kill(pid, SIGKILL);
+	waitpid(pid, NULL, 0);
+	CHECK(torn == 0, "%d of 150 copies of the front page were torn", torn);
+	CHECK(last > first, "no frame was shown while reading (frames %llu..%llu)",
+	      (unsigned long long)first, (unsigned long long)last);
 	client_close(c);
 out:
 	CHECK(daemon_stop(&big) == 0, "daemon exit");
