@@ -139,7 +139,7 @@ struct client *client_open(const struct daemon *d)
 	if (!c)
 		return NULL;
 	if (!client_send(c, PROTO_HELLO, 0, &h, sizeof(h), NULL, 0) ||
-	    client_next_event(c, &ev, 5000) != 1 || ev.opcode != PROTO_WELCOME) {
+	    client_next_event(c, &ev, HARNESS_TIMEOUT_MS) != 1 || ev.opcode != PROTO_WELCOME) {
 		client_close(c);
 		return NULL;
 	}
@@ -270,7 +270,7 @@ uint32_t client_present_wait(struct client *c)
 
 	if (!client_send(c, PROTO_PRESENT, 0, NULL, 0, NULL, 0))
 		return 0;
-	if (client_wait(c, PROTO_PRESENTED, &ev, 5000) != 1)
+	if (client_wait(c, PROTO_PRESENTED, &ev, HARNESS_TIMEOUT_MS) != 1)
 		return 0;
 	return ev.u.presented.frame;
 }
@@ -282,7 +282,7 @@ int client_sync(struct client *c)
 
 	if (!client_send(c, PROTO_SYNC, 0, &s, sizeof(s), NULL, 0))
 		return -1;
-	if (client_wait(c, PROTO_SYNC_DONE, &ev, 5000) != 1)
+	if (client_wait(c, PROTO_SYNC_DONE, &ev, HARNESS_TIMEOUT_MS) != 1)
 		return -1;
 	return ev.u.sync_done.token == s.token ? 0 : -1;
 }

@@ -14,6 +14,9 @@
 
 #include "proto.h"
 
+/* How long the tests wait for an answer: generous, the daemon may run under valgrind. */
+#define HARNESS_TIMEOUT_MS 20000
+
 struct daemon {
 	pid_t pid;
 	char dir[64];

@@ -137,7 +137,7 @@ static void socket_from_environment_with_mode(void)
 		      (char *)NULL);
 		_exit(127);
 	}
-	for (int i = 0; i < 500 && stat(sock, &st) < 0; i++)
+	for (int i = 0; i < HARNESS_TIMEOUT_MS / 10 && stat(sock, &st) < 0; i++)
 		usleep(10000);
 	CHECK(stat(sock, &st) == 0 && S_ISSOCK(st.st_mode), "no socket at $RASTERD_SOCKET");
 	CHECK((st.st_mode & 0777) == 0640, "socket mode %o", (unsigned)(st.st_mode & 0777));

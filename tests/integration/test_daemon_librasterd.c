@@ -30,7 +30,7 @@ static void draw_present_and_snapshot(void)
 	rd_rect(c, 10, 10, 30, 20);
 	frame = rd_present(c);
 	CHECK(frame == 1, "frame %lld", (long long)frame);
-	CHECK(rd_wait_presented(c, 1, 5000) == 0, "frame 1 never presented");
+	CHECK(rd_wait_presented(c, 1, HARNESS_TIMEOUT_MS) == 0, "frame 1 never presented");
 	CHECK(front_read(&d, &f) == 0, "front page");
 	CHECK(f.xrgb && f.xrgb[15 * 100 + 15] == 0xff8000 && f.xrgb[0] == 0x303030,
 	      "front page %#x %#x", f.xrgb ? f.xrgb[15 * 100 + 15] : 0, f.xrgb ? f.xrgb[0] : 0);

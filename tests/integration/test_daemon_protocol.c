@@ -40,7 +40,7 @@ static void welcome_reports_output_and_limits(void)
 static void expect_error(struct client *c, uint32_t request, uint32_t code)
 {
 	struct proto_event ev;
-	int ret = client_next_event(c, &ev, 5000);
+	int ret = client_next_event(c, &ev, HARNESS_TIMEOUT_MS);
 
 	CHECK(ret == 1 && ev.opcode == PROTO_ERROR, "no ERROR for request %u (ret %d, opcode %#x)",
 	      request, ret, ret == 1 ? ev.opcode : 0);
@@ -69,7 +69,7 @@ static void request_before_hello_is_refused(void)
 	h.version = PROTO_VERSION;
 	client_send(c, PROTO_HELLO, 0, &h, sizeof(h), NULL, 0);
 	struct proto_event ev;
-	CHECK(client_next_event(c, &ev, 5000) == 1 && ev.opcode == PROTO_WELCOME,
+	CHECK(client_next_event(c, &ev, HARNESS_TIMEOUT_MS) == 1 && ev.opcode == PROTO_WELCOME,
 	      "no WELCOME after a refused HELLO");
 	client_close(c);
 }
@@ -153,7 +153,7 @@ static void presented_events_arrive_in_order(void)
 		client_clear(c, 0xff000000u | (uint32_t)i * 5);
 		client_send(c, PROTO_PRESENT, 0, NULL, 0, NULL, 0);
 	}
-	while (expect <= 40 && client_wait(c, PROTO_PRESENTED, &ev, 5000) == 1) {
+	while (expect <= 40 && client_wait(c, PROTO_PRESENTED, &ev, HARNESS_TIMEOUT_MS) == 1) {
 		CHECK(ev.u.presented.frame == expect, "PRESENTED frame %u, expected %u",
 		      ev.u.presented.frame, expect);
 		CHECK(ev.u.presented.output_frame > last_output, "output frame %llu after %llu",
@@ -189,7 +189,7 @@ static void snapshot_equals_front_page(void)
 	client_rect(c, 30, 20, 70, 60);
 	client_send(c, PROTO_PRESENT, 0, NULL, 0, NULL, 0);
 	client_send(c, PROTO_SNAPSHOT, 0, &q, sizeof(q), NULL, 0);
-	while (!last && client_wait(c, PROTO_SNAPSHOT_DATA, &ev, 5000) == 1) {
+	while (!last && client_wait(c, PROTO_SNAPSHOT_DATA, &ev, HARNESS_TIMEOUT_MS) == 1) {
 		const struct proto_snapshot_data *b = &ev.u.snapshot.d;
 
 		CHECK(b->total_w == 160 && b->total_h == 120 && b->y == rows,
@@ -277,7 +277,8 @@ static void broken_frame_closes_only_that_connection(void)
 	CHECK(bad && good, "handshake failed");
 	if (bad && good) {
 		client_send_raw(bad, &h, sizeof(h));
-		CHECK(client_next_event(bad, &ev, 5000) == 0, "broken frame did not close");
+		CHECK(client_next_event(bad, &ev, HARNESS_TIMEOUT_MS) == 0,
+		      "broken frame did not close");
 		CHECK(client_sync(good) == 0, "other client broken too");
 	}
 	client_close(bad);

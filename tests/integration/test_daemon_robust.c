@@ -19,10 +19,10 @@
 
 static struct daemon d;
 
-/* Poll the front page until every pixel is xrgb: true when it got there. */
+/* Poll the front page until every pixel is xrgb: true when it got there in time. */
 static bool front_becomes(uint32_t xrgb)
 {
-	for (int i = 0; i < 200; i++) {
+	for (int i = 0; i < HARNESS_TIMEOUT_MS / 10; i++) {
 		struct front f;
 		bool all = front_read(&d, &f) == 0;
 
@@ -117,7 +117,7 @@ static void client_that_never_reads(void)
 		if (!client_send(lazy, PROTO_SYNC, 0, &s, sizeof(s), NULL, 0))
 			break;
 	}
-	while ((ret = client_next_event(lazy, &ev, 5000)) == 1)
+	while ((ret = client_next_event(lazy, &ev, HARNESS_TIMEOUT_MS)) == 1)
 		events++;
 	CHECK(ret == 0, "flooding client not disconnected (ret %d after %d events)", ret, events);
 	CHECK(events < 200000, "all %d events delivered: the queue is unbounded", events);
@@ -137,7 +137,7 @@ static void oversized_layer_is_refused(void)
 	if (!c)
 		return;
 	n = client_layer(c, 0, 0, 16000, 16000, 0, true);
-	CHECK(client_next_event(c, &ev, 5000) == 1 && ev.opcode == PROTO_ERROR &&
+	CHECK(client_next_event(c, &ev, HARNESS_TIMEOUT_MS) == 1 && ev.opcode == PROTO_ERROR &&
 		      ev.u.error.e.request == n && ev.u.error.e.code == PROTO_ERR_LIMIT,
 	      "no LIMIT error for a 16000x16000 layer");
 	CHECK(client_sync(c) == 0, "connection unusable after the refusal");
@@ -158,10 +158,11 @@ static void too_many_clients_are_refused(void)
 	extra = client_connect(&d);
 	CHECK(extra, "connect");
 	if (extra) {
-		CHECK(client_next_event(extra, &ev, 5000) == 1 && ev.opcode == PROTO_ERROR &&
-			      ev.u.error.e.code == PROTO_ERR_LIMIT,
+		CHECK(client_next_event(extra, &ev, HARNESS_TIMEOUT_MS) == 1 &&
+			      ev.opcode == PROTO_ERROR && ev.u.error.e.code == PROTO_ERR_LIMIT,
 		      "fifth client not told why");
-		CHECK(client_next_event(extra, &ev, 5000) == 0, "fifth client not closed");
+		CHECK(client_next_event(extra, &ev, HARNESS_TIMEOUT_MS) == 0,
+		      "fifth client not closed");
 	}
 	client_close(extra);
 	for (int i = 0; i < 4; i++)
