@@ -12,13 +12,20 @@
 #include "blend.h"
 #include "fill.h"
 
+/* An active edge: its crossing kept beside its index, for a compact sort. */
+struct slot {
+	int32_t x;
+	uint32_t i;
+};
+
 /* Insertion sort by crossing: the order changes little from row to row. */
-static void sort_active(const struct scan_edge *e, uint32_t *act, uint32_t n)
+static void sort_active(struct slot *act, uint32_t n)
 {
 	for (uint32_t i = 1; i < n; i++) {
-		uint32_t k = act[i], j = i;
+		struct slot k = act[i];
+		uint32_t j = i;
 
-		for (; j > 0 && e[act[j - 1]].x > e[k].x; j--)
+		for (; j > 0 && act[j - 1].x > k.x; j--)
 			act[j] = act[j - 1];
 		act[j] = k;
 	}
@@ -26,34 +33,35 @@ static void sort_active(const struct scan_edge *e, uint32_t *act, uint32_t n)
 
 /* Blends the runs of row y whose winding number passes the rule. */
 static void sweep_row(const struct paint *p, const struct scan_edge *e,
-		      const uint32_t *act, uint32_t n, int32_t y)
+		      const struct slot *act, uint32_t n, int32_t y)
 {
 	uint32_t *row = paint_row(p, y);
 	int32_t w = 0, x = 0;
 
 	for (uint32_t i = 0; i < n; i++) {
-		const struct scan_edge *a = &e[act[i]];
 		bool was = paint_inside(p, w);
 
-		w += a->dir;
+		w += e[act[i].i].dir;
 		if (was == paint_inside(p, w))
 			continue;
-		if (was && a->x > x)
-			blend_span(row + x, a->x - x, p->color);
-		x = a->x;
+		if (was && act[i].x > x)
+			blend_span(row + x, act[i].x - x, p->color);
+		x = act[i].x;
 	}
 }
 
 /* Steps the active edges to row y + 1, dropping those that end. */
-static uint32_t step_active(struct scan_edge *e, uint32_t *act, uint32_t n, int32_t y)
+static uint32_t step_active(struct scan_edge *e, struct slot *act, uint32_t n, int32_t y)
 {
 	uint32_t keep = 0;
 
 	for (uint32_t i = 0; i < n; i++) {
-		if (e[act[i]].row_end <= y + 1)
+		struct scan_edge *a = &e[act[i].i];
+
+		if (a->row_end <= y + 1)
 			continue;
-		scan_edge_step(&e[act[i]]);
-		act[keep++] = act[i];
+		scan_edge_step(a);
+		act[keep++] = (struct slot){ a->x, act[i].i };
 	}
 	return keep;
 }
@@ -89,18 +97,19 @@ int fill_aliased(struct raster_ctx *ctx, const struct rings *r, const struct pai
 	}
 	if (!n)
 		return 0;
-	if (raster_buf_reserve(&ctx->order, (2 * (size_t)n + (size_t)(row1 - row0) + 1) *
+	if (raster_buf_reserve(&ctx->order, (3 * (size_t)n + (size_t)(row1 - row0) + 1) *
 				sizeof(uint32_t)))
 		return -ENOMEM;
 
-	uint32_t *order = ctx->order.data, *act = order + n, *starts = act + n;
+	uint32_t *order = ctx->order.data, *starts = order + n;
+	struct slot *act = (struct slot *)(starts + (row1 - row0) + 1);
 	uint32_t na = 0;
 
 	scan_order(order, starts, e, sizeof(*e), n, row0, row1 - row0);
 	for (int32_t y = row0; y < row1; y++) {
-		for (uint32_t k = starts[y - row0]; k < starts[y - row0 + 1]; k++)
-			act[na++] = order[k];
-		sort_active(e, act, na);
+		for (uint32_t k = starts[y - row0]; k < starts[y - row0 + 1]; k++, na++)
+			act[na] = (struct slot){ e[order[k]].x, order[k] };
+		sort_active(act, na);
 		sweep_row(p, e, act, na, y);
 		na = step_active(e, act, na, y);
 	}
