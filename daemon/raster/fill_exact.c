@@ -71,6 +71,7 @@ struct row {
 	int32_t xend;		/* cells from here on lie right of the clip */
 	struct row_piece *pieces;
 	uint32_t npieces;
+	uint32_t vertices;	/* pieces ending inside the row */
 	const struct cedge *e;	/* all edges, by id - 1 */
 };
 
@@ -184,6 +185,7 @@ static void edge_row(struct row *g, struct cedge *e, int32_t top)
 	add_piece(g, e, e->x, xb, ye - ys);
 	e->piece_row = top;
 	e->piece = g->npieces;
+	g->vertices += ys > top || ye < top + CELL_ONE;
 	g->pieces[g->npieces++] = (struct row_piece){ e->x, ys - top, xb, ye - top, e->dir };
 	e->x = xb;
 	e->q += e->lift;
@@ -338,10 +340,11 @@ static uint32_t rows_pass(struct row *g, const struct paint *p, struct cedge *e,
 	int32_t top = y << CELL_SHIFT;
 	uint32_t keep = 0;
 
-	g->npieces = 0;
+	g->npieces = g->vertices = 0;
 	for (uint32_t i = 0; i < n; i++)
 		edge_row(g, &e[act[i]], top);
-	tag_vertices(g, e, act, n, top);
+	if (g->vertices)
+		tag_vertices(g, e, act, n, top);
 	prefetch_row(g, p, y + PREFETCH_ROWS);
 	sweep_row(g, p, y);
 	for (uint32_t i = 0; i < n; i++)
