@@ -44,7 +44,8 @@ vm-initrd: $(VM_TOOLS) $(B)/rasterd $(B)/rasterctl
 check-vm: vm-initrd
 	python3 vm/check.py $(B) $(VM_DIR)/vmlinux-$$(cat $(VM_DIR)/kver) $(VM_DIR)/initrd.cpio.gz
 
-# make check-vm-valgrind: memcheck in the guest, minutes under TCG, so not in CI.
+# make check-vm-valgrind: memcheck in the guest (about a minute), a suite of its own.
+CI_SUITES += check-vm-valgrind
 check-vm-valgrind: vm-initrd
 	vm/valgrind-cpio.sh $(VM_DIR)/valgrind.cpio.gz
 	cat $(VM_DIR)/initrd.cpio.gz $(VM_DIR)/valgrind.cpio.gz > $(VM_DIR)/initrd-valgrind.cpio.gz
