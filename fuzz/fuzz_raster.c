@@ -19,7 +19,7 @@
 
 #define MAX_SIDE	64
 #define GUARD		3	/* stride - width */
-#define MAX_POINTS	4096	/* more only slows the search down (see KNOWN_FAILURES.md) */
+#define MAX_POINTS	4096	/* more only slows the search (tests/hostile/README.md) */
 #define MAX_CONTOURS	8
 
 struct input {

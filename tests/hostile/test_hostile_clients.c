@@ -369,7 +369,7 @@ static void costly_child(int ready_fd)
 	_exit(client_wait(c, PROTO_SYNC_DONE, &(struct proto_event){ 0 }, 600000) == 1 ? 0 : 2);
 }
 
-/* One request may cost the daemon no more than others can wait for a frame. */
+/* One request may cost the daemon no more than others can wait for a frame (fails: README.md). */
 static void costly_geometry_does_not_stall_others(void)
 {
 	int ready[2], status = -1;
