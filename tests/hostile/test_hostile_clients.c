@@ -343,7 +343,7 @@ static void one_client_too_many(void)
 		client_close(c[i]);
 }
 
-/* A child sends the costliest geometry the limits allow: the largest random polygon and polyline. */
+/* A child sends the costliest geometry allowed: the largest random polygon and polyline. */
 static void costly_child(int ready_fd)
 {
 	struct client *c = client_open(&d);
