@@ -61,8 +61,8 @@ static gid_t socket_group(int listen_fd)
 
 	memset(&addr, 0, sizeof(addr));
 	if (getsockname(listen_fd, (struct sockaddr *)&addr, &len) == 0 &&
-	    addr.sun_family == AF_UNIX && addr.sun_path[0] &&
-	    len <= sizeof(addr) && stat(addr.sun_path, &st) == 0)
+	    addr.sun_family == AF_UNIX && addr.sun_path[0] && len <= sizeof(addr) &&
+	    stat(addr.sun_path, &st) == 0)
 		return st.st_gid;
 	return getegid();
 }

@@ -18,16 +18,16 @@
 #include "log.h"
 #include "server.h"
 
-#define FUZZ_WIDTH	64
-#define FUZZ_HEIGHT	48
+#define FUZZ_WIDTH 64
+#define FUZZ_HEIGHT 48
 /* Bytes the socket hands over at once, so requests straddle reads. */
-#define FUZZ_CHUNK	4093
+#define FUZZ_CHUNK 4093
 
 static int server_setup(struct server *s)
 {
 	memset(s, 0, sizeof(*s));
 	s->epoll_fd = s->listen_fd = s->signal_fd = s->backend_fd = -1;
-	s->desc = (struct backend_desc){ FUZZ_WIDTH, FUZZ_HEIGHT, PROTO_FORMAT_XRGB8888 };
+	s->desc = (struct backend_desc){FUZZ_WIDTH, FUZZ_HEIGHT, PROTO_FORMAT_XRGB8888};
 	s->max_clients = 1;
 	s->raster = raster_ctx_create();
 	if (!s->raster || compositor_init(&s->comp, FUZZ_WIDTH, FUZZ_HEIGHT) < 0) {
@@ -47,7 +47,7 @@ static void server_teardown(struct server *s)
 /* What the server loop does with a published frame: compose it and show it at once. */
 static void present(struct server *s, struct conn *c)
 {
-	const struct layer *layers[1] = { &c->layer };
+	const struct layer *layers[1] = {&c->layer};
 
 	if (!c->queued_frame)
 		return;

@@ -55,8 +55,8 @@ static void check_request(const uint8_t *msg, size_t len)
 	else if (r.opcode == PROTO_POLYGON)
 		check_polygon(&r, msg, len);
 	else if (r.opcode == PROTO_RECT)
-		FUZZ_ASSERT(isfinite(r.u.rect.x) && isfinite(r.u.rect.y) &&
-			    r.u.rect.w >= 0 && r.u.rect.h >= 0);
+		FUZZ_ASSERT(isfinite(r.u.rect.x) && isfinite(r.u.rect.y) && r.u.rect.w >= 0 &&
+			    r.u.rect.h >= 0);
 	else if (r.opcode == PROTO_LINE)
 		check_points(&r.u.line.a, 2, (const uint8_t *)&r.u.line, sizeof(r.u.line));
 }

@@ -17,15 +17,15 @@
 #include "fuzz.h"
 #include "raster.h"
 
-#define MAX_SIDE	64
-#define GUARD		3	/* stride - width */
-#define MAX_POINTS	4096	/* more only slows the search (tests/hostile/README.md) */
-#define MAX_CONTOURS	8
+#define MAX_SIDE 64
+#define GUARD 3		/* stride - width */
+#define MAX_POINTS 4096 /* more only slows the search (tests/hostile/README.md) */
+#define MAX_CONTOURS 8
 
 struct input {
 	const uint8_t *p;
 	size_t left;
-	bool bad;		/* a NaN, Inf or out-of-range enum was handed out */
+	bool bad; /* a NaN, Inf or out-of-range enum was handed out */
 };
 
 static uint64_t take(struct input *in, size_t n)
@@ -171,25 +171,25 @@ static int draw_one(struct raster_ctx *ctx, struct raster_surface *s, struct inp
 	if (op < 2)
 		return draw_points(ctx, s, in, op);
 	if (op == 4) {
-		struct raster_rect r = { (int16_t)take(in, 2), (int16_t)take(in, 2),
-					 (int16_t)take(in, 2), (int16_t)take(in, 2) };
+		struct raster_rect r = {(int16_t)take(in, 2), (int16_t)take(in, 2),
+					(int16_t)take(in, 2), (int16_t)take(in, 2)};
 
 		return raster_clear(s, (take(in, 1) & 1) ? &r : NULL, (uint32_t)take(in, 4));
 	}
 	st = take_style(in, op == 2);
-	a = (struct raster_point){ take_coord(in), take_coord(in) };
+	a = (struct raster_point){take_coord(in), take_coord(in)};
 	if (op == 3) {
 		w = take_coord(in);
 		h = take_coord(in);
 		return raster_fill_rect(ctx, s, a.x, a.y, w, h, &st);
 	}
-	b = (struct raster_point){ take_coord(in), take_coord(in) };
+	b = (struct raster_point){take_coord(in), take_coord(in)};
 	return raster_draw_line(ctx, s, a, b, &st);
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-	struct input in = { data, size, false };
+	struct input in = {data, size, false};
 	struct raster_surface s;
 	struct raster_ctx *ctx = raster_ctx_create();
 	int ret;
@@ -197,8 +197,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	s.width = 1 + (int32_t)(take(&in, 1) % MAX_SIDE);
 	s.height = 1 + (int32_t)(take(&in, 1) % MAX_SIDE);
 	s.stride = s.width + GUARD;
-	s.clip = (struct raster_rect){ (int8_t)take(&in, 1), (int8_t)take(&in, 1),
-				       (int8_t)take(&in, 1), (int8_t)take(&in, 1) };
+	s.clip = (struct raster_rect){(int8_t)take(&in, 1), (int8_t)take(&in, 1),
+				      (int8_t)take(&in, 1), (int8_t)take(&in, 1)};
 	s.pixels = malloc((size_t)s.stride * (size_t)s.height * 4);
 	if (!ctx || !s.pixels)
 		goto out;

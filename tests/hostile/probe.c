@@ -20,8 +20,8 @@
 #define PROBE_ASAN 0
 #endif
 
-#define PROBE_BOUND_MS		250.0
-#define PROBE_WRAPPED_BOUND_MS	5000.0
+#define PROBE_BOUND_MS 250.0
+#define PROBE_WRAPPED_BOUND_MS 5000.0
 
 double probe_bound_ms(void)
 {

@@ -18,7 +18,7 @@ struct probe {
 	struct client *c;
 	const struct daemon *d;
 	uint32_t frames;
-	double max_ms;		/* slowest round trip so far */
+	double max_ms; /* slowest round trip so far */
 };
 
 /*

@@ -14,8 +14,8 @@
 #include "check.h"
 #include "probe.h"
 
-#define CLIENTS	32
-#define WARMUP	100
+#define CLIENTS 32
+#define WARMUP 100
 /* RSS may move by allocator noise, not by a leak per frame. */
 #define RSS_SLACK_KB 1024
 
@@ -25,7 +25,7 @@ static long frames = 10000;
 
 static int send_frame(struct client *cl, int i, long n)
 {
-	struct proto_rect r = { (float)(i % 8 * 8 + n % 6), (float)(i / 8 * 8 + n / 6 % 6), 2, 2 };
+	struct proto_rect r = {(float)(i % 8 * 8 + n % 6), (float)(i / 8 * 8 + n / 6 % 6), 2, 2};
 
 	if (!client_color(cl, 0xff000000u | (uint32_t)(n * 40503u + (uint32_t)i)) ||
 	    !client_send(cl, PROTO_RECT, 0, &r, sizeof(r), NULL, 0) ||
@@ -57,7 +57,8 @@ static int run_rounds(long from, long to)
 		}
 		for (int i = 0; i < CLIENTS; i++) {
 			if (wait_presented(c[i], n + 1) < 0) {
-				printf("#   client %d frame %ld not presented in order\n", i, n + 1);
+				printf("#   client %d frame %ld not presented in order\n", i,
+				       n + 1);
 				return -1;
 			}
 		}
@@ -108,7 +109,7 @@ static void daemon_exits_cleanly(void)
 
 int main(void)
 {
-	const char *extra[] = { "--max-clients", "32", NULL };
+	const char *extra[] = {"--max-clients", "32", NULL};
 	const char *env = getenv("RASTERD_SOAK_FRAMES");
 
 	if (env && atol(env) > WARMUP)

@@ -20,20 +20,20 @@
 #include "check.h"
 #include "probe.h"
 
-#define NOBODY		65534	/* Debian's nobody and nogroup */
-#define OTHER_UID	65533
-#define EXTRA_GID	4242
+#define NOBODY 65534 /* Debian's nobody and nogroup */
+#define OTHER_UID 65533
+#define EXTRA_GID 4242
 
 /* What a peer saw, as the child's exit status. */
 enum outcome { WELCOMED, CONNECT_DENIED, REFUSED, OTHER };
 
-static const char *const outcome_names[] = { "welcomed", "connect denied", "refused", "other" };
+static const char *const outcome_names[] = {"welcomed", "connect denied", "refused", "other"};
 
 static enum outcome try_hello(const char *path)
 {
 	struct daemon fake;
 	struct client *c;
-	struct proto_hello h = { PROTO_VERSION };
+	struct proto_hello h = {PROTO_VERSION};
 	struct proto_event ev;
 	bool refused;
 
@@ -100,7 +100,7 @@ static const char *nogroup_name(void)
 
 static void socket_mode_and_group_applied(void)
 {
-	const char *extra[] = { "--socket-mode", "0620", "--socket-group", nogroup_name(), NULL };
+	const char *extra[] = {"--socket-mode", "0620", "--socket-group", nogroup_name(), NULL};
 	struct daemon d;
 	struct stat st;
 
@@ -123,7 +123,7 @@ static void other_user_kept_out_by_mode(void)
 
 static void other_user_refused_by_peercred(void)
 {
-	const char *extra[] = { "--socket-mode", "0666", NULL };
+	const char *extra[] = {"--socket-mode", "0666", NULL};
 	struct daemon d;
 	struct probe p;
 
@@ -136,7 +136,7 @@ static void other_user_refused_by_peercred(void)
 
 static void allow_uid_admits_that_user_only(void)
 {
-	const char *extra[] = { "--socket-mode", "0666", "--allow-uid", "65534", NULL };
+	const char *extra[] = {"--socket-mode", "0666", "--allow-uid", "65534", NULL};
 	struct daemon d;
 
 	CHECK(start(&d, extra) == 0, "start");
@@ -147,7 +147,7 @@ static void allow_uid_admits_that_user_only(void)
 
 static void allow_gid_admits_supplementary_members(void)
 {
-	const char *extra[] = { "--socket-mode", "0666", "--allow-gid", "4242", NULL };
+	const char *extra[] = {"--socket-mode", "0666", "--allow-gid", "4242", NULL};
 	const gid_t extra_gid = EXTRA_GID;
 	struct daemon d;
 
@@ -160,7 +160,7 @@ static void allow_gid_admits_supplementary_members(void)
 
 static void default_allows_the_socket_group(void)
 {
-	const char *extra[] = { "--socket-group", nogroup_name(), NULL };
+	const char *extra[] = {"--socket-group", nogroup_name(), NULL};
 	struct daemon d;
 
 	CHECK(start(&d, extra) == 0, "start");
@@ -189,7 +189,7 @@ static void proc_ids(pid_t pid, char *out, size_t cap)
 
 static void user_drops_privileges_after_opening(void)
 {
-	const char *extra[] = { "--user", "65534", NULL };
+	const char *extra[] = {"--user", "65534", NULL};
 	char ids[512], want[128];
 	struct daemon d;
 	struct probe p;

@@ -74,7 +74,7 @@ static bool closed_by_daemon(struct client *c)
 static void raw_header(uint16_t opcode, uint32_t size, const char *what)
 {
 	struct client *c = client_open(&d);
-	struct proto_header h = { opcode, 0, size };
+	struct proto_header h = {opcode, 0, size};
 
 	CHECK(c, "%s: setup", what);
 	if (!c)
@@ -105,11 +105,11 @@ static void crafted(struct client *c, const void *msg, size_t len, uint32_t code
 static void malformed_requests_get_errors(void)
 {
 	struct client *c = client_open(&d);
-	uint32_t unknown[2] = { 0x000003e7, 8 }, short_color[2] = { PROTO_SET_COLOR, 8 };
-	uint32_t long_color[4] = { PROTO_SET_COLOR, 16, 0xffffffff, 0 };
-	uint32_t polyline[5] = { PROTO_POLYLINE, 20, 5, 0, 0 };
-	uint32_t polygon[8] = { PROTO_POLYGON, 32, 1, 4, 0, 0, 0, 0 };
-	uint32_t flags[3] = { PROTO_SET_COLOR | 0x00ff0000u, 12, 0 };
+	uint32_t unknown[2] = {0x000003e7, 8}, short_color[2] = {PROTO_SET_COLOR, 8};
+	uint32_t long_color[4] = {PROTO_SET_COLOR, 16, 0xffffffff, 0};
+	uint32_t polyline[5] = {PROTO_POLYLINE, 20, 5, 0, 0};
+	uint32_t polygon[8] = {PROTO_POLYGON, 32, 1, 4, 0, 0, 0, 0};
+	uint32_t flags[3] = {PROTO_SET_COLOR | 0x00ff0000u, 12, 0};
 
 	CHECK(c, "setup");
 	if (!c)
@@ -133,8 +133,8 @@ static void over_limits_get_errors(void)
 	struct proto_point *pts = calloc(n, sizeof(*pts));
 	uint32_t *counts = calloc(PROTO_MAX_CONTOURS + 1, 4);
 	uint8_t *msg = malloc(PROTO_MAX_MESSAGE);
-	struct proto_polygon pg = { PROTO_MAX_CONTOURS + 1 };
-	struct proto_polyline pl = { n };
+	struct proto_polygon pg = {PROTO_MAX_CONTOURS + 1};
+	struct proto_polyline pl = {n};
 	uint32_t r;
 
 	CHECK(c && pts && counts && msg, "setup");
@@ -163,13 +163,13 @@ out:
 static void bad_values_get_errors(void)
 {
 	struct client *c = client_open(&d);
-	struct proto_line nan_line = { { NAN, 1 }, { 2, 3 } };
-	struct proto_rect inf_rect = { 0, 0, INFINITY, 1 };
-	struct proto_set_aa aa = { PROTO_AA_COUNT, 0 };
-	struct proto_set_stroke st = { 2, PROTO_CAP_COUNT, 0, 4 };
-	struct proto_set_fill_rule fr = { 0xffffffffu };
-	struct proto_point pts[3] = { { 0, 0 }, { -INFINITY, 5 }, { 5, 5 } };
-	struct proto_polyline pl = { 3 };
+	struct proto_line nan_line = {{NAN, 1}, {2, 3}};
+	struct proto_rect inf_rect = {0, 0, INFINITY, 1};
+	struct proto_set_aa aa = {PROTO_AA_COUNT, 0};
+	struct proto_set_stroke st = {2, PROTO_CAP_COUNT, 0, 4};
+	struct proto_set_fill_rule fr = {0xffffffffu};
+	struct proto_point pts[3] = {{0, 0}, {-INFINITY, 5}, {5, 5}};
+	struct proto_polyline pl = {3};
 	uint32_t r;
 
 	CHECK(c, "setup");
@@ -197,7 +197,7 @@ static void half_message_then_stall(void)
 {
 	struct client *c = client_open(&d);
 	uint8_t *half = calloc(1, PROTO_MAX_MESSAGE / 2);
-	struct proto_header h = { PROTO_POLYLINE, 0, PROTO_MAX_MESSAGE };
+	struct proto_header h = {PROTO_POLYLINE, 0, PROTO_MAX_MESSAGE};
 
 	CHECK(c && half, "setup");
 	if (c && half) {
@@ -214,7 +214,7 @@ static void half_message_then_stall(void)
 static void flood_child(void)
 {
 	struct client *c = client_open(&d);
-	struct proto_rect r = { 1, 1, 2, 2 };
+	struct proto_rect r = {1, 1, 2, 2};
 
 	if (!c)
 		_exit(1);
@@ -247,8 +247,8 @@ static void request_flood_is_fair(void)
 static void never_reading_client_is_disconnected(void)
 {
 	struct client *c = client_open(&d);
-	struct proto_sync s = { 7 };
-	struct timeval tv = { 10, 0 };
+	struct proto_sync s = {7};
+	struct timeval tv = {10, 0};
 	long rss0 = proc_rss_kb(d.pid), rss1;
 	bool refused = false;
 
@@ -276,9 +276,10 @@ static void killed_mid_message(void)
 	pid = fork();
 	if (pid == 0) {
 		struct client *c = client_open(&d);
-		uint32_t half[5] = { PROTO_POLYGON, 4096, 1, 500, 0 };
+		uint32_t half[5] = {PROTO_POLYGON, 4096, 1, 500, 0};
 
-		if (!c || client_send_raw(c, half, sizeof(half)) < 0 || write(ready[1], "r", 1) != 1)
+		if (!c || client_send_raw(c, half, sizeof(half)) < 0 ||
+		    write(ready[1], "r", 1) != 1)
 			_exit(1);
 		pause();
 		_exit(0);
@@ -294,8 +295,8 @@ static void killed_mid_message(void)
 static void rapid_connects(void)
 {
 	int fds0 = proc_fd_count(d.pid), fds1;
-	struct proto_hello hello = { PROTO_VERSION };
-	uint32_t half[3] = { PROTO_RECT, 24, 0 };
+	struct proto_hello hello = {PROTO_VERSION};
+	uint32_t half[3] = {PROTO_RECT, 24, 0};
 
 	for (int i = 0; i < 1000; i++) {
 		struct client *c = client_connect(&d);
@@ -317,7 +318,7 @@ static void rapid_connects(void)
 
 static void one_client_too_many(void)
 {
-	struct client *c[MAX_CLIENTS] = { 0 }, *extra;
+	struct client *c[MAX_CLIENTS] = {0}, *extra;
 	struct proto_event ev;
 	int n = 0;
 
@@ -329,7 +330,7 @@ static void one_client_too_many(void)
 	CHECK(extra, "connect");
 	if (extra) {
 		CHECK(client_next_event(extra, &ev, 5000) == 1 && ev.opcode == PROTO_ERROR &&
-		      ev.u.error.e.code == PROTO_ERR_LIMIT && ev.u.error.e.request == 0,
+			      ev.u.error.e.code == PROTO_ERR_LIMIT && ev.u.error.e.request == 0,
 		      "client %d not told it is one too many", MAX_CLIENTS + 1);
 		CHECK(client_next_event(extra, &ev, 5000) == 0, "client %d not closed",
 		      MAX_CLIENTS + 1);
@@ -347,26 +348,26 @@ static void one_client_too_many(void)
 static void costly_child(int ready_fd)
 {
 	struct client *c = client_open(&d);
-	uint32_t n = PROTO_MAX_POINTS, poly[2] = { 1, PROTO_MAX_POINTS };
+	uint32_t n = PROTO_MAX_POINTS, poly[2] = {1, PROTO_MAX_POINTS};
 	struct proto_point *pts = malloc((size_t)n * sizeof(*pts));
-	struct proto_set_stroke st = { 3, PROTO_CAP_ROUND, PROTO_JOIN_ROUND, 4 };
-	struct proto_polyline pl = { n };
+	struct proto_set_stroke st = {3, PROTO_CAP_ROUND, PROTO_JOIN_ROUND, 4};
+	struct proto_polyline pl = {n};
 
 	if (!c || !pts)
 		_exit(1);
 	srand(1);
 	for (uint32_t i = 0; i < n; i++)
-		pts[i] = (struct proto_point){ (float)(rand() % (W * 64)) / 64,
-					       (float)(rand() % (H * 64)) / 64 };
+		pts[i] = (struct proto_point){(float)(rand() % (W * 64)) / 64,
+					      (float)(rand() % (H * 64)) / 64};
 	client_color(c, 0x40ffffff);
 	client_send(c, PROTO_POLYGON, 0, poly, sizeof(poly), pts, (size_t)n * sizeof(*pts));
 	client_send(c, PROTO_SET_STROKE, 0, &st, sizeof(st), NULL, 0);
 	client_send(c, PROTO_POLYLINE, PROTO_POLYLINE_CLOSED, &pl, sizeof(pl), pts,
 		    (size_t)n * sizeof(*pts));
-	client_send(c, PROTO_SYNC, 0, &(struct proto_sync){ 1 }, sizeof(struct proto_sync), NULL, 0);
+	client_send(c, PROTO_SYNC, 0, &(struct proto_sync){1}, sizeof(struct proto_sync), NULL, 0);
 	if (write(ready_fd, "s", 1) != 1)
 		_exit(1);
-	_exit(client_wait(c, PROTO_SYNC_DONE, &(struct proto_event){ 0 }, 600000) == 1 ? 0 : 2);
+	_exit(client_wait(c, PROTO_SYNC_DONE, &(struct proto_event){0}, 600000) == 1 ? 0 : 2);
 }
 
 /* One request may cost the daemon no more than others can wait for a frame (fails: README.md). */
@@ -413,8 +414,8 @@ static void memory_cap_holds(void)
 	client_clear(c, 0x80ffffff);
 	CHECK(client_present_wait(c), "%u x %u layer not presented", w, h);
 	rss1 = proc_rss_kb(d.pid);
-	printf("# a %u x %u layer: daemon RSS %ld -> %ld KiB, cap %u KiB\n", w, h, rss0,
-	       rss1, cap >> 10);
+	printf("# a %u x %u layer: daemon RSS %ld -> %ld KiB, cap %u KiB\n", w, h, rss0, rss1,
+	       cap >> 10);
 	if (proc_rss_exact())
 		CHECK(rss1 - rss0 <= (long)(cap >> 10) + 4096, "RSS grew %ld KiB, cap %u KiB",
 		      rss1 - rss0, cap >> 10);
@@ -429,7 +430,7 @@ static void daemon_exits_cleanly(void)
 
 int main(void)
 {
-	const char *extra[] = { "--max-clients", "8", NULL };
+	const char *extra[] = {"--max-clients", "8", NULL};
 
 	signal(SIGPIPE, SIG_IGN);
 	if (daemon_start(&d, "64x48", extra) < 0 || probe_open(&probe, &d) < 0) {

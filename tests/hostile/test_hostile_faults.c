@@ -25,14 +25,14 @@ static void drawer(const struct daemon *d, int seed)
 {
 	struct client *c = client_open(d);
 	struct proto_point pts[64];
-	struct proto_polyline pl = { 64 };
-	uint32_t polygon[2] = { 1, 64 };	/* one contour of 64 points */
+	struct proto_polyline pl = {64};
+	uint32_t polygon[2] = {1, 64}; /* one contour of 64 points */
 
 	if (!c)
 		_exit(1);
 	for (int i = 0; i < 64; i++)
-		pts[i] = (struct proto_point){ 32 + 40 * cosf(i * 2.9f + seed),
-					       24 + 30 * sinf(i * 2.9f) };
+		pts[i] = (struct proto_point){32 + 40 * cosf(i * 2.9f + seed),
+					      24 + 30 * sinf(i * 2.9f)};
 	for (;;) {
 		client_color(c, 0x80000000u | (uint32_t)rand());
 		if (!client_send(c, PROTO_POLYGON, 0, polygon, sizeof(polygon), pts, sizeof(pts)) ||
@@ -46,7 +46,7 @@ static void drawer(const struct daemon *d, int seed)
 
 static void sigterm_under_load_exits_cleanly(void)
 {
-	const char *extra[] = { "--max-clients", "16", NULL };
+	const char *extra[] = {"--max-clients", "16", NULL};
 	pid_t kids[DRAWERS];
 	struct daemon d;
 	struct probe p;
@@ -135,7 +135,7 @@ static int run_on(const char *mem, char *log, size_t cap)
 
 static void unusable_mem_file_fails_start(void)
 {
-	static const char *const files[] = { "/nonexistent/rasterd/fb", "/tmp", "/dev/null" };
+	static const char *const files[] = {"/nonexistent/rasterd/fb", "/tmp", "/dev/null"};
 	char log[4096];
 
 	for (size_t i = 0; i < sizeof(files) / sizeof(files[0]); i++) {
