@@ -60,6 +60,21 @@ static bool img_same(const struct img *a, const struct img *b)
 	return a->s.stride == b->s.stride && !memcmp(a->px, b->px, n * sizeof(uint32_t));
 }
 
+/* Largest difference of the blue channel between a and b over the surface. */
+static int max_diff(const struct img *a, const struct img *b)
+{
+	int worst = 0;
+
+	for (int y = 0; y < a->s.height; y++) {
+		for (int x = 0; x < a->s.width; x++) {
+			int d = abs((int)(px(a, x, y) & 0xff) - (int)(px(b, x, y) & 0xff));
+
+			worst = d > worst ? d : worst;
+		}
+	}
+	return worst;
+}
+
 static int fill(struct img *im, const struct raster_point *p, const uint32_t *counts,
 		uint32_t nc, enum raster_aa aa, enum raster_fill_rule rule, uint32_t color)
 {
@@ -279,15 +294,8 @@ static void test_exact_rules_on_stars_and_winding_3(void)
 			fill(&im, q, three, 3, RASTER_AA_EXACT, r, WHITE);
 			fill(&one, q, three, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO, WHITE);
 			/* winding 3 is inside under both rules: the same as winding 1 */
-			int off = 0;
+			int off = max_diff(&im, &one);
 
-			for (int y = 0; y < 32; y++) {
-				for (int x = 0; x < 32; x++) {
-					int d = abs((int)(px(&im, x, y) & 0xff) - (int)(px(&one, x, y) & 0xff));
-
-					off = d > off ? d : off;
-				}
-			}
 			CHECK(off <= 1, "winding %d rule %d: %d/255 away from winding 1", 3 * sign, r,
 			      off);
 			img_free(&im);
@@ -335,6 +343,21 @@ static void test_exact_overlapping_contours(void)
 	printf("#   exact vs sampling oracle on overlapping triangles: max %.3f/255\n", worst);
 }
 
+/* Pixels set where the oracle says out or unset where it says in. */
+static int centre_mismatches(const struct img *im, const struct oracle_mask *m)
+{
+	int bad = 0;
+
+	for (int y = 0; y < m->h; y++) {
+		for (int x = 0; x < m->w; x++) {
+			uint8_t c = m->v[y * m->w + x];
+
+			bad += c != ORACLE_AMBIGUOUS && (px(im, x, y) != 0) != (c == ORACLE_IN);
+		}
+	}
+	return bad;
+}
+
 /* Random polygons, both rules: pixel centres against the oracle's classes. */
 static void test_aliased_matches_centre_oracle(void)
 {
@@ -359,17 +382,8 @@ static void test_aliased_matches_centre_oracle(void)
 		CHECK(oracle_centres(m, o, &n, 1, rule == RASTER_FILL_EVEN_ODD ? ORACLE_EVEN_ODD
 										: ORACLE_NONZERO) == 0,
 		      "oracle");
-		for (int y = 0; y < 32; y++) {
-			for (int x = 0; x < 32; x++) {
-				uint8_t c = m->v[y * 32 + x];
-				bool set = px(&im, x, y) != 0;
-
-				checked++;
-				if (c == ORACLE_AMBIGUOUS)
-					continue;
-				bad += set != (c == ORACLE_IN);
-			}
-		}
+		bad += centre_mismatches(&im, m);
+		checked += 32 * 32;
 		free(o);
 		oracle_mask_destroy(m);
 		img_free(&im);
@@ -442,6 +456,20 @@ static void count_triangle(int *hits, int w, int h, struct raster_point a,
 	img_free(&im);
 }
 
+/* Vertex (i, j) of an n x n mesh of cells from -4: jittered inside, snapped if asked. */
+static struct raster_point mesh_vertex(int i, int j, int n, double cell, bool snap)
+{
+	double x = -4 + i * cell, y = -4 + j * cell;
+
+	if (i > 0 && i < n && j > 0 && j < n) {
+		x += rnd_in(-cell / 4, cell / 4);
+		y += rnd_in(-cell / 4, cell / 4);
+	}
+	if (snap)	/* onto the half-pixel grid: vertices on centres and edges */
+		x = round(x * 2) / 2, y = round(y * 2) / 2;
+	return (struct raster_point){ x, y };
+}
+
 /*
  * Top-left rule: a jittered grid mesh reaching past the surface, with
  * vertices often on pixel centres and edges, sets every pixel exactly once.
@@ -456,19 +484,9 @@ static void test_mesh_sets_every_pixel_once(void)
 		int hits[W * W] = { 0 };
 		double cell = (W + 8.0) / N;
 
-		for (int i = 0; i <= N; i++) {
-			for (int j = 0; j <= N; j++) {
-				double x = -4 + i * cell, y = -4 + j * cell;
-
-				if (i > 0 && i < N && j > 0 && j < N) {
-					x += rnd_in(-cell / 4, cell / 4);
-					y += rnd_in(-cell / 4, cell / 4);
-				}
-				if (m % 2)	/* snap to the half-pixel grid */
-					x = round(x * 2) / 2, y = round(y * 2) / 2;
-				v[i][j] = (struct raster_point){ x, y };
-			}
-		}
+		for (int i = 0; i <= N; i++)
+			for (int j = 0; j <= N; j++)
+				v[i][j] = mesh_vertex(i, j, N, cell, m % 2);
 		for (int i = 0; i < N; i++) {
 			for (int j = 0; j < N; j++) {
 				bool flip = (i + j + m) & 1;
@@ -821,17 +839,45 @@ static void test_exact_on_special_positions(void)
 	}
 }
 
+/*
+ * Draws p with and without clip r in mode aa: nothing outside r, and inside
+ * at most tol away. The cut edges are rounded on their own, so a sample
+ * within 1/256 px of an edge may flip, at most one per sub-row of a pixel
+ * (adaptive may then refine a pixel or not); exact differs by rounding.
+ */
+static void check_clip(const struct raster_point *p, uint32_t n, int rule, struct raster_rect r,
+		       enum raster_aa aa, int k)
+{
+	static const int tol[RASTER_AA_COUNT] = { 255, 1, 128, 64, 32, 16, 64, 255, 255 };
+	struct img full = img_new(32, 32, BLACK), cl = img_new(32, 32, BLACK);
+	bool wider = r.x0 <= 0 && r.y0 <= 0 && r.x1 >= 32 && r.y1 >= 32;
+	int worst = 0, outside = 0;
+
+	cl.s.clip = r;
+	fill(&full, p, &n, 1, aa, rule, WHITE);
+	fill(&cl, p, &n, 1, aa, rule, WHITE);
+	for (int y = 0; y < 32; y++) {
+		for (int x = 0; x < 32; x++) {
+			bool in = x >= r.x0 && x < r.x1 && y >= r.y0 && y < r.y1;
+			int a = (int)(px(&cl, x, y) & 0xff);
+			int d = abs(a - (int)(px(&full, x, y) & 0xff));
+
+			outside += !in && a != 0;
+			worst = in && d > worst ? d : worst;
+		}
+	}
+	CHECK(!outside, "case %d aa %d: %d pixels outside the clip drawn", k, aa, outside);
+	CHECK(worst <= (wider ? 0 : tol[aa]), "case %d clip %d,%d,%d,%d aa %d: off by %d/255", k,
+	      r.x0, r.y0, r.x1, r.y1, aa, worst);
+	img_free(&full);
+	img_free(&cl);
+}
+
 /* A clip leaves outside pixels untouched and draws the same inside. */
 static void test_clipped_equals_unclipped(void)
 {
 	struct raster_rect clips[] = { { 5, 7, 21, 19 }, { -100, -50, 1000, 1000 }, { 0, 0, 1, 1 },
 				       { 30, 0, 32, 32 } };
-	/*
-	 * The cut edges are rounded on their own, so a sample within 1/256 px
-	 * of an edge may flip, at most one per sub-row of a pixel (adaptive may
-	 * then refine a pixel or not); exact may differ by its rounding.
-	 */
-	static const int tol[RASTER_AA_COUNT] = { 255, 1, 128, 64, 32, 16, 64, 255, 255 };
 
 	for (int k = 0; k < 40; k++) {
 		struct raster_point p[9];
@@ -839,33 +885,9 @@ static void test_clipped_equals_unclipped(void)
 
 		for (uint32_t i = 0; i < n; i++)
 			p[i] = (struct raster_point){ rnd_in(-8, 40), rnd_in(-8, 40) };
-		for (int c = 0; c < 4; c++) {
-			for (int aa = 0; aa < RASTER_AA_COUNT; aa++) {
-				struct img full = img_new(32, 32, BLACK), cl = img_new(32, 32, BLACK);
-				struct raster_rect r = clips[c];
-				int worst = 0, outside = 0;
-
-				cl.s.clip = r;
-				fill(&full, p, &n, 1, aa, k & 1, WHITE);
-				fill(&cl, p, &n, 1, aa, k & 1, WHITE);
-				for (int y = 0; y < 32; y++) {
-					for (int x = 0; x < 32; x++) {
-						bool in = x >= r.x0 && x < r.x1 && y >= r.y0 && y < r.y1;
-						int a = (int)(px(&cl, x, y) & 0xff);
-						int d = abs(a - (int)(px(&full, x, y) & 0xff));
-
-						outside += !in && a != 0;
-						worst = in && d > worst ? d : worst;
-					}
-				}
-				CHECK(!outside, "case %d clip %d aa %d: %d pixels outside drawn", k, c, aa,
-				      outside);
-				CHECK(worst <= (c == 1 ? 0 : tol[aa]),
-				      "case %d clip %d aa %d: off by %d/255", k, c, aa, worst);
-				img_free(&full);
-				img_free(&cl);
-			}
-		}
+		for (int c = 0; c < 4; c++)
+			for (int aa = 0; aa < RASTER_AA_COUNT; aa++)
+				check_clip(p, n, k & 1, clips[c], aa, k);
 	}
 }
 
