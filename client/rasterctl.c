@@ -45,7 +45,8 @@ static void usage(FILE *f)
 	      "  rect X Y W H              fill a rectangle\n"
 	      "  present                   show what has been drawn\n"
 	      "  run FILE                  run a scene file ('-': standard input)\n"
-	      "  snapshot OUT.png          save the composed display as PNG\n"
+	      "  snapshot OUT.png [X Y W H]\n"
+	      "                            save the composed display (or a part) as PNG\n"
 	      "  and every scene command: color, aa, stroke, fill-rule, clip, polyline,\n"
 	      "  polygon, layer, sync (see SCENE.md).\n"
 	      "\n"
@@ -268,7 +269,26 @@ static int show_info(struct ctl *ctl)
 	return 0;
 }
 
-static int save_snapshot(struct ctl *ctl, const char *path)
+/* The rectangle of a snapshot; w == 0: the whole display. */
+struct area {
+	int32_t x, y;
+	uint32_t w, h;
+};
+
+/* Present pending drawing and wait for it, so the snapshot shows it. */
+static int settle(struct ctl *ctl)
+{
+	int ret = 0;
+
+	if (ctl->drawn)
+		ret = ctl_present(ctl);
+	/* a display that stalls must not stall rasterctl */
+	if (ret == 0 && ctl->frame)
+		ret = rd_wait_presented(ctl->conn, (uint32_t)ctl->frame, PRESENT_WAIT_MS);
+	return ret == -ETIMEDOUT ? 0 : ret;
+}
+
+static int save_snapshot(struct ctl *ctl, const char *path, struct area a)
 {
 	const struct rd_info *i;
 	uint32_t *px;
@@ -276,24 +296,44 @@ static int save_snapshot(struct ctl *ctl, const char *path)
 
 	if (ret)
 		return ret;
-	if (ctl->drawn)
-		ret = ctl_present(ctl);
-	/* a frame that never reaches the screen (nothing changed) must not stop us */
-	if (ret == 0 && ctl->frame)
-		ret = rd_wait_presented(ctl->conn, (uint32_t)ctl->frame, PRESENT_WAIT_MS);
-	if (ret < 0 && ret != -ETIMEDOUT)
+	ret = settle(ctl);
+	if (ret < 0)
 		return ret;
 	i = rd_info(ctl->conn);
-	px = malloc((size_t)i->width * i->height * sizeof(*px) + 1);
+	if (!a.w)
+		a = (struct area){ 0, 0, i->width, i->height };
+	px = malloc((size_t)a.w * a.h * sizeof(*px));
 	if (!px)
 		return -ENOMEM;
-	ret = rd_snapshot(ctl->conn, 0, 0, 0, 0, px);
+	ret = rd_snapshot(ctl->conn, a.x, a.y, a.w, a.h, px);
 	if (ret == 0)
-		ret = pngout_write(path, px, i->width, i->height);
+		ret = pngout_write(path, px, a.w, a.h);
 	free(px);
 	if (ret < 0)
 		fprintf(stderr, "rasterctl: snapshot %s: %s\n", path, strerror(-ret));
 	return ret < 0 ? 1 : 0;
+}
+
+/* snapshot OUT.png [X Y W H]; the rectangle is read as a clip's would be. */
+static int run_snapshot(struct ctl *ctl, char **argv, int n)
+{
+	const char *words[5] = { "clip" };
+	char why[SCENE_WHY_MAX];
+	struct scene_cmd cmd;
+
+	if (n == 2)
+		return save_snapshot(ctl, argv[1], (struct area){ 0 });
+	if (n != 6) {
+		fputs("rasterctl: snapshot takes OUT.png [X Y W H]\n", stderr);
+		return 1;
+	}
+	memcpy(words + 1, argv + 2, 4 * sizeof(*words));
+	if (scene_parse_words(words, 5, &cmd, why) < 0 || !cmd.u.clip.w || !cmd.u.clip.h) {
+		fputs("rasterctl: snapshot: X Y W H must be integers, W and H > 0\n", stderr);
+		return 1;
+	}
+	return save_snapshot(ctl, argv[1], (struct area){ cmd.u.clip.x, cmd.u.clip.y,
+							 cmd.u.clip.w, cmd.u.clip.h });
 }
 
 static bool is_command(const char *w)
@@ -302,16 +342,13 @@ static bool is_command(const char *w)
 	       !strcmp(w, "snapshot");
 }
 
-/* A command that takes exactly one argument. */
-static int run_one_arg(struct ctl *ctl, char **argv, int n)
+static int run_run(struct ctl *ctl, char **argv, int n)
 {
 	if (n != 2) {
-		fprintf(stderr, "rasterctl: %s takes one argument\n", argv[0]);
+		fputs("rasterctl: run takes one FILE\n", stderr);
 		return 1;
 	}
-	if (!strcmp(argv[0], "run"))
-		return run_file(ctl, argv[1]);
-	return save_snapshot(ctl, argv[1]);
+	return run_file(ctl, argv[1]);
 }
 
 /* Run the command in argv[0 .. n-1] found at argument position pos. */
@@ -327,8 +364,10 @@ static int run_command(struct ctl *ctl, char **argv, int n, unsigned pos)
 	}
 	if (!strcmp(argv[0], "info"))
 		return show_info(ctl);
-	if (!strcmp(argv[0], "run") || !strcmp(argv[0], "snapshot"))
-		return run_one_arg(ctl, argv, n);
+	if (!strcmp(argv[0], "run"))
+		return run_run(ctl, argv, n);
+	if (!strcmp(argv[0], "snapshot"))
+		return run_snapshot(ctl, argv, n);
 	ret = scene_parse_words((const char *const *)argv, (size_t)n, &cmd, why);
 	if (ret == -EINVAL) {
 		fprintf(stderr, "rasterctl: %s: %s\n", argv[0], why);

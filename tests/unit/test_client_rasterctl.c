@@ -173,6 +173,35 @@ static void test_refusal_names_the_argument(void)
 	CHECK(strstr(err, "argument 5") && strstr(err, "negative"), "stderr: %s", err);
 }
 
+static void test_snapshot_of_a_rectangle(void)
+{
+	static const char *const args[] = { "snapshot", "/tmp/rd-ctl-test.png", "-1", "2", "3", "1" };
+	static const uint8_t png_magic[8] = { 0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n' };
+	struct proto_snapshot_data d = { 0, 2, 2, 1, 2, 1 };
+	uint32_t px[2] = { 0x00ff0000, 0x0000ff00 };
+	struct proto_request q;
+	uint8_t head[8] = { 0 };
+	struct run r;
+	char err[512];
+	int fd;
+
+	unlink(args[1]);
+	if (!start(&r, args, 6))
+		return;
+	welcome(&r);
+	CHECK(expect(&r, PROTO_SNAPSHOT, &q) && q.u.snapshot.x == -1 && q.u.snapshot.y == 2 &&
+	      q.u.snapshot.w == 3 && q.u.snapshot.h == 1, "snapshot request");
+	/* clipped by the display: 2 x 1 at (0, 2) */
+	peer_send(r.fd, PROTO_SNAPSHOT_DATA, PROTO_SNAPSHOT_LAST, &d, sizeof(d), px, sizeof(px));
+	CHECK(answer_sync(&r), "sync");
+	CHECK(finish(&r, err, sizeof(err)) == 0, "exit 0; stderr: %s", err);
+	fd = open(args[1], O_RDONLY);
+	CHECK(fd >= 0 && read(fd, head, 8) == 8 && !memcmp(head, png_magic, 8), "a PNG file");
+	if (fd >= 0)
+		close(fd);
+	unlink(args[1]);
+}
+
 static void test_parse_error_before_connecting(void)
 {
 	static const char *const args[] = { "line", "0", "0", "x", "1" };
@@ -190,6 +219,7 @@ int main(void)
 	RUN(test_commands_become_requests);
 	RUN(test_unpresented_drawing_is_presented);
 	RUN(test_refusal_names_the_argument);
+	RUN(test_snapshot_of_a_rectangle);
 	RUN(test_parse_error_before_connecting);
 	return check_done();
 }
