@@ -59,6 +59,7 @@ struct backend {
 	struct drm_wanted want;
 	int fd, epfd, timerfd;
 	uint32_t conn_id, crtc_id;
+	char conn_name[32];
 	drmModeModeInfo mode;
 	drmModeCrtc *saved_crtc;
 	struct drm_buf buf[2];
@@ -367,6 +368,7 @@ static int choose_output(struct backend *b)
 		goto out;
 	b->crtc_id = (uint32_t)ret;
 	b->conn_id = conn->connector_id;
+	connector_name(conn, b->conn_name, sizeof(b->conn_name));
 	b->desc = (struct backend_desc){b->mode.hdisplay, b->mode.vdisplay, pick_format(b, res)};
 	ret = b->desc.format ? 0 : -EINVAL;
 	b->saved_crtc = drmModeGetCrtc(b->fd, b->crtc_id);
@@ -481,8 +483,7 @@ static struct backend *drm_create(const char *args, const struct backend_listene
 	/* Both buffers start black (dumb buffers are zeroed); show one now. */
 	if (set_crtc(b, b->front) < 0)
 		log_warn("drm backend: %s: no DRM master yet, waiting for it", b->want.device);
-	log_info("drm backend: %s %s %ux%u@%u %s", b->want.device,
-		 b->want.connector ? b->want.connector : "(first connected)", b->desc.width,
+	log_info("drm backend: %s %s %ux%u@%u %s", b->want.device, b->conn_name, b->desc.width,
 		 b->desc.height, b->mode.vrefresh,
 		 b->desc.format == PROTO_FORMAT_RGB565 ? "RGB565" : "XRGB8888");
 	return b;
