@@ -33,6 +33,7 @@
 
 #define FBDEV_DEFAULT_DEVICE "/dev/fb0"
 #define FBDEV_CONSOLE "/dev/tty0"
+#define FBDEV_VSYNC_MAX_NS 100000000u /* 100 ms */
 
 struct backend {
 	struct backend_listener listener;
@@ -191,6 +192,14 @@ static bool pan_works(struct backend *b)
 	return pan_to(b, 0) == 0 && moved;
 }
 
+static uint64_t now_ns(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+}
+
 static void choose_paging(struct backend *b)
 {
 	uint32_t arg = 0;
@@ -203,8 +212,15 @@ static void choose_paging(struct backend *b)
 	}
 	if (b->var.yoffset != 0)
 		pan_to(b, 0);
-	/* A driver without vblank support refuses at once. */
-	b->vsync = b->npages == 1 && ioctl(b->fd, FBIO_WAITFORVSYNC, &arg) == 0;
+	if (b->npages == 2)
+		return;
+	/*
+	 * A driver without vblank support refuses at once; one whose wait
+	 * takes longer than a few frames at 30 Hz would slow every present.
+	 */
+	uint64_t t0 = now_ns();
+
+	b->vsync = ioctl(b->fd, FBIO_WAITFORVSYNC, &arg) == 0 && now_ns() - t0 < FBDEV_VSYNC_MAX_NS;
 }
 
 static int map_pages(struct backend *b)
@@ -304,14 +320,6 @@ static int fbdev_fd(const struct backend *b)
 {
 	(void)b;
 	return -1;
-}
-
-static uint64_t now_ns(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
 }
 
 /* Before writing the only page: wait for the vertical blank, if it ever worked. */
