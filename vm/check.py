@@ -7,6 +7,7 @@ mem backend's rendering of the same scenes. Prints ok/not ok per check and
 usage: vm/check.py BUILD_DIR KERNEL INITRD [SCENARIO]"""
 
 import os
+import re
 import sys
 import time
 
@@ -109,7 +110,8 @@ def check_present(rep, g, spec, tol):
 def scenario_present(rep, args, name, display, mod, specs, tol, append=''):
     """Backends driven directly: both buffers receive what they missed."""
     for spec in specs:
-        g = run_guest(rep, args, f'{name}-{spec.split(":")[0]}', display, mod, 'present',
+        tag = re.sub('[^a-z0-9]+', '-', spec).strip('-')
+        g = run_guest(rep, args, f'{name}-{tag}', display, mod, 'present',
                       f'vm.args={spec} {append}')
         check_present(rep, g, spec, tol)
 
@@ -184,8 +186,9 @@ def main():
         'present-virtio': lambda r, a: scenario_present(r, a, 'virtio', VIRTIO, 'virtio_gpu',
                                                         ['drm', 'fbdev'], 0),
         # RGB565, dithered: within one 5-bit step (255 / 31) of the 8-bit frame.
+        # drm:,xrgb8888 overrides cirrus's preferred 16-bit depth.
         'present-cirrus': lambda r, a: scenario_present(r, a, 'cirrus', CIRRUS, 'cirrus',
-                                                        ['drm', 'fbdev'], 9),
+                                                        ['drm', 'fbdev', 'drm:,xrgb8888'], 9),
         # cirrus's fbdev emulation in 24 bpp: RGB888, three bytes a pixel.
         'present-cirrus-rgb888': lambda r, a: scenario_present(
             r, a, 'cirrus-rgb888', CIRRUS, 'cirrus', ['fbdev'], 0, 'video=VGA-1:640x480-24'),
