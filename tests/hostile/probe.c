@@ -21,13 +21,16 @@
 #endif
 
 #define PROBE_BOUND_MS 250.0
+#define PROBE_ASAN_BOUND_MS 1000.0
 #define PROBE_WRAPPED_BOUND_MS 5000.0
 
 double probe_bound_ms(void)
 {
 	const char *w = getenv("RASTERD_WRAPPER");
 
-	return w && *w ? PROBE_WRAPPED_BOUND_MS : PROBE_BOUND_MS;
+	if (w && *w)
+		return PROBE_WRAPPED_BOUND_MS;
+	return PROBE_ASAN ? PROBE_ASAN_BOUND_MS : PROBE_BOUND_MS;
 }
 
 int probe_open(struct probe *p, const struct daemon *d)

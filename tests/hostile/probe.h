@@ -23,7 +23,7 @@ struct probe {
 
 /*
  * The bound on a frame's PRESENT -> PRESENTED round trip that the probe
- * holds the daemon to, in ms; larger under $RASTERD_WRAPPER (valgrind).
+ * holds the daemon to, in ms; larger under ASan and $RASTERD_WRAPPER (valgrind).
  */
 double probe_bound_ms(void);
 
