@@ -8,6 +8,7 @@
  * polygons sharing an edge set each pixel along it exactly once.
  */
 #include <errno.h>
+#include <stdlib.h>
 
 #include "blend.h"
 #include "fill.h"
@@ -29,6 +30,36 @@ static void sort_active(struct slot *act, uint32_t n)
 			act[j] = act[j - 1];
 		act[j] = k;
 	}
+}
+
+static int slot_cmp(const void *a, const void *b)
+{
+	const struct slot *p = a, *q = b;
+
+	return (p->x > q->x) - (p->x < q->x);
+}
+
+/*
+ * Merges the k edges starting on this row, staged in add[], into the sorted
+ * act[0, na). Sorting the newcomers first keeps a row with many of them
+ * O(k log k + na) rather than O(k na) by insertion. Backwards, so a write
+ * (at i + j - 1 >= i) never lands on an active edge not yet read.
+ */
+static uint32_t merge_starting(struct slot *act, uint32_t na, struct slot *add, uint32_t k)
+{
+	uint32_t i = na, j = k, out = na + k;
+
+	if (k > 16)
+		qsort(add, k, sizeof(*add), slot_cmp);
+	else
+		sort_active(add, k);
+	while (j > 0) {
+		if (i > 0 && act[i - 1].x > add[j - 1].x)
+			act[--out] = act[--i];
+		else
+			act[--out] = add[--j];
+	}
+	return na + k;
 }
 
 /* Blends the runs of row y whose winding number passes the rule. */
@@ -97,19 +128,22 @@ int fill_aliased(struct raster_ctx *ctx, const struct rings *r, const struct pai
 	}
 	if (!n)
 		return 0;
-	if (raster_buf_reserve(&ctx->order, (3 * (size_t)n + (size_t)(row1 - row0) + 1) *
+	if (raster_buf_reserve(&ctx->order, (5 * (size_t)n + (size_t)(row1 - row0) + 1) *
 				sizeof(uint32_t)))
 		return -ENOMEM;
 
 	uint32_t *order = ctx->order.data, *starts = order + n;
-	struct slot *act = (struct slot *)(starts + (row1 - row0) + 1);
+	struct slot *act = (struct slot *)(starts + (row1 - row0) + 1), *add = act + n;
 	uint32_t na = 0;
 
 	scan_order(order, starts, e, sizeof(*e), n, row0, row1 - row0);
 	for (int32_t y = row0; y < row1; y++) {
-		for (uint32_t k = starts[y - row0]; k < starts[y - row0 + 1]; k++, na++)
-			act[na] = (struct slot){ e[order[k]].x, order[k] };
+		uint32_t k0 = starts[y - row0], k = starts[y - row0 + 1] - k0;
+
 		sort_active(act, na);
+		for (uint32_t m = 0; m < k; m++)
+			add[m] = (struct slot){ e[order[k0 + m]].x, order[k0 + m] };
+		na = merge_starting(act, na, add, k);
 		sweep_row(p, e, act, na, y);
 		na = step_active(e, act, na, y);
 	}
