@@ -7,6 +7,7 @@
 #define RASTER_BLEND_H
 
 #include <stdint.h>
+#include <string.h>
 #include <wchar.h>
 
 /* glibc's wmemset stores 32-bit words faster than a plain loop compiles to. */
@@ -48,16 +49,42 @@ static inline void blend_pixel(uint32_t *d, uint32_t src)
 	*d = ia ? src + blend_mul(*d, ia) : src;
 }
 
+/*
+ * Four pixels as one vector (GCC and clang extensions, SSE2 or NEON code),
+ * and the same pixels as the eight 16-bit lanes that blend_mul's halves are.
+ */
+typedef uint32_t blend_v4 __attribute__((vector_size(16)));
+typedef uint16_t blend_v8 __attribute__((vector_size(16)));
+
+/* blend_mul of four pixels, lane by lane: the products fit 16 bits. */
+static inline blend_v4 blend_mul4(blend_v4 x, uint16_t a)
+{
+	blend_v8 rb = ((blend_v8)x & 0xff) * a + 0x80;
+	blend_v8 ag = ((blend_v8)x >> 8) * a + 0x80;
+
+	rb = (rb + (rb >> 8)) >> 8;
+	ag = (ag + (ag >> 8)) & 0xff00;
+	return (blend_v4)(rb | ag);
+}
+
 /* SRC_OVER of src onto n pixels; an opaque src is a plain store. */
 static inline void blend_span(uint32_t *d, int32_t n, uint32_t src)
 {
 	uint32_t ia = 255 - (src >> 24);
+	int32_t i = 0;
 
 	if (!ia) {
 		blend_fill(d, (size_t)(n > 0 ? n : 0), src);
 		return;
 	}
-	for (int32_t i = 0; i < n; i++)
+	for (; i + 4 <= n; i += 4) {
+		blend_v4 v;
+
+		memcpy(&v, d + i, sizeof(v));
+		v = blend_mul4(v, (uint16_t)ia) + src;
+		memcpy(d + i, &v, sizeof(v));
+	}
+	for (; i < n; i++)
 		d[i] = src + blend_mul(d[i], ia);
 }
 
