@@ -21,7 +21,8 @@
  * reached it; when an edge that is neither that one nor its neighbour in
  * the contour arrives too, the cell is computed exactly from the row's
  * pieces instead (fill_overlap.c). Horizontal edges reach cells for this
- * purpose only.
+ * purpose only. A single convex ring (every triangle, every stroked
+ * segment) has winding numbers 0 and 1 only, so none of this is needed.
  *
  * Cover and area are summed modulo 2^32: even-odd coverage only depends on
  * the sum modulo 2 FULL = 2^22 and stays exact; nonzero coverage is exact up
@@ -73,6 +74,7 @@ struct row {
 	uint32_t npieces;
 	uint32_t vertices;	/* pieces ending inside the row */
 	const struct cedge *e;	/* all edges, by id - 1 */
+	bool convex;		/* one convex ring: no cell needs tagging */
 };
 
 /* Whether edges with ids a != b meet at a vertex of their contour. */
@@ -94,11 +96,13 @@ static inline void cell_add(struct row *g, int32_t c, int32_t cover, int32_t are
 
 	ce->cover += (uint32_t)cover;
 	ce->area += (uint32_t)area;
+	g->bits[c >> 6] |= 1ull << (c & 63);
+	if (g->convex)
+		return;
 	if (!first)
 		ce->tag = e->id;
 	else if (first != e->id && !neighbours(g->e, first, e->id))
 		ce->tag |= TAG_COMPLEX;
-	g->bits[c >> 6] |= 1ull << (c & 63);
 }
 
 /*
@@ -173,7 +177,8 @@ static void edge_flat(struct row *g, const struct cedge *e)
 static void edge_row(struct row *g, struct cedge *e, int32_t top)
 {
 	if (e->y0 == e->y1) {
-		edge_flat(g, e);
+		if (!g->convex)
+			edge_flat(g, e);
 		return;
 	}
 
@@ -343,7 +348,7 @@ static uint32_t rows_pass(struct row *g, const struct paint *p, struct cedge *e,
 	g->npieces = g->vertices = 0;
 	for (uint32_t i = 0; i < n; i++)
 		edge_row(g, &e[act[i]], top);
-	if (g->vertices)
+	if (g->vertices && !g->convex)
 		tag_vertices(g, e, act, n, top);
 	prefetch_row(g, p, y + PREFETCH_ROWS);
 	sweep_row(g, p, y);
@@ -351,6 +356,51 @@ static uint32_t rows_pass(struct row *g, const struct paint *p, struct cedge *e,
 		if (e[act[i]].y1 > top + CELL_ONE)
 			act[keep++] = act[i];
 	return keep;
+}
+
+static int sign(int64_t v)
+{
+	return (v > 0) - (v < 0);
+}
+
+/* Notes the sign s of a step in one axis, counting changes; zeros are ignored. */
+static void count_turn(int s, int *first, int *last, uint32_t *changes)
+{
+	if (!s)
+		return;
+	if (!*first)
+		*first = s;
+	else if (s != *last)
+		(*changes)++;
+	*last = s;
+}
+
+/*
+ * Whether the rings are one convex polygon: every turn the same way (or
+ * straight on) and each axis changing direction at most twice around it,
+ * which rules out a ring turning round twice, as a pentagram does.
+ */
+static bool rings_convex(const struct rings *rg)
+{
+	const struct fix_point *v = rg->pts;
+	uint32_t n = rg->npts, xs = 0, ys = 0;
+	int turn = 0, fx = 0, lx = 0, fy = 0, ly = 0;
+
+	if (rg->ncontours != 1)
+		return false;
+	for (uint32_t i = 0; i < n; i++) {
+		uint32_t j = i + 1 < n ? i + 1 : i + 1 - n, k = i + 2 < n ? i + 2 : i + 2 - n;
+		int64_t ux = v[j].x - v[i].x, uy = v[j].y - v[i].y;
+		int64_t wx = v[k].x - v[j].x, wy = v[k].y - v[j].y;
+		int s = sign(ux * wy - uy * wx);
+
+		if (s ? turn && s != turn : ux * wx + uy * wy <= 0)
+			return false;
+		turn = s ? s : turn;
+		count_turn(sign(ux), &fx, &lx, &xs);
+		count_turn(sign(uy), &fy, &ly, &ys);
+	}
+	return xs + (fx != lx) <= 2 && ys + (fy != ly) <= 2;
 }
 
 static int reserve(struct raster_ctx *ctx, const struct rings *rg, const struct row *g,
@@ -379,6 +429,7 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 	if (reserve(ctx, rg, &g, row1 - row0))
 		return -ENOMEM;
 	g.cells = ctx->cells.data;
+	g.convex = rings_convex(rg);
 	g.bits = ctx->bits.data;
 
 	struct cedge *e = ctx->edges.data;
