@@ -15,6 +15,13 @@
  */
 #include "fill.h"
 
+/*
+ * Past this many pieces in the row, the pixel keeps its summed coverage:
+ * resolving a pixel costs O(pieces in the row), and a polygon whose every
+ * row holds thousands of crossing edges (random points) would otherwise
+ * cost pixels x pieces, seconds of a one-threaded daemon for one request.
+ */
+#define MAX_ROW_PIECES 256
 #define MAX_SEGS 24
 #define MAX_LEFT 48
 #define MAX_EVENTS (2 + 2 * (MAX_SEGS + MAX_LEFT) + MAX_SEGS * (MAX_SEGS - 1) / 2)
@@ -160,6 +167,8 @@ int overlap_coverage(const struct row_piece *pc, uint32_t n, int32_t x, bool eve
 	double ev[MAX_EVENTS], area = 0;
 	int32_t left = x * CELL_ONE;
 
+	if (n > MAX_ROW_PIECES)
+		return -1;
 	px.nseg = px.nleft = 0;
 	px.base = 0;
 	px.evenodd = evenodd;
