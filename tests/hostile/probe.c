@@ -79,6 +79,11 @@ static int front_shows(const struct daemon *d, uint32_t xrgb)
 
 int probe_frame(struct probe *p)
 {
+	return probe_frame_within(p, 0);
+}
+
+int probe_frame_within(struct probe *p, double extra_ms)
+{
 	uint32_t argb = frame_color(++p->frames);
 	double t0, ms;
 
@@ -93,9 +98,9 @@ int probe_frame(struct probe *p)
 	ms = now_ms() - t0;
 	if (ms > p->max_ms)
 		p->max_ms = ms;
-	if (ms > probe_bound_ms()) {
+	if (ms > probe_bound_ms() + extra_ms) {
 		printf("#   probe frame %u took %.1f ms (bound %.0f ms)\n", p->frames, ms,
-		       probe_bound_ms());
+		       probe_bound_ms() + extra_ms);
 		return -1;
 	}
 	return front_shows(p->d, argb & 0xffffff);

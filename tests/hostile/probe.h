@@ -36,6 +36,8 @@ void probe_close(struct probe *p);
  * front page shows the colour, else -1 (with a # line saying why).
  */
 int probe_frame(struct probe *p);
+/* The same, allowing extra_ms on top of the bound (a request known to cost that). */
+int probe_frame_within(struct probe *p, double extra_ms);
 
 /* The daemon's resident set in KiB and its open fds, -1 when unknown. */
 long proc_rss_kb(pid_t pid);
