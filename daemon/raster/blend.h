@@ -56,8 +56,11 @@ static inline void blend_pixel(uint32_t *d, uint32_t src)
 typedef uint32_t blend_v4 __attribute__((vector_size(16)));
 typedef uint16_t blend_v8 __attribute__((vector_size(16)));
 
-/* blend_mul of four pixels, lane by lane: the products fit 16 bits. */
-static inline blend_v4 blend_mul4(blend_v4 x, uint16_t a)
+/*
+ * blend_mul of four pixels by the factors a, one per 16-bit lane (each
+ * pixel's factor in both its lanes): the products fit 16 bits.
+ */
+static inline blend_v4 blend_mul4(blend_v4 x, blend_v8 a)
 {
 	blend_v8 rb = ((blend_v8)x & 0xff) * a + 0x80;
 	blend_v8 ag = ((blend_v8)x >> 8) * a + 0x80;
@@ -81,7 +84,7 @@ static inline void blend_span(uint32_t *d, int32_t n, uint32_t src)
 		blend_v4 v;
 
 		memcpy(&v, d + i, sizeof(v));
-		v = blend_mul4(v, (uint16_t)ia) + src;
+		v = blend_mul4(v, (blend_v8){ 0 } + (uint16_t)ia) + src;
 		memcpy(d + i, &v, sizeof(v));
 	}
 	for (; i < n; i++)
@@ -92,6 +95,28 @@ static inline void blend_span(uint32_t *d, int32_t n, uint32_t src)
 static inline uint32_t blend_cover(uint32_t src, uint32_t cov)
 {
 	return cov == 255 ? src : blend_mul(src, cov);
+}
+
+/*
+ * SRC_OVER of src scaled by coverage m[i] onto d[i] for n pixels, four at
+ * a time: the same as blend_pixel(d + i, blend_cover(src, m[i])) for each.
+ */
+static inline void blend_mask(uint32_t *d, const uint8_t *m, int32_t n, uint32_t src)
+{
+	blend_v4 s = (blend_v4){ 0 } + src;
+	int32_t i = 0;
+
+	for (; i + 4 <= n; i += 4) {
+		blend_v4 a = { m[i], m[i + 1], m[i + 2], m[i + 3] };
+		blend_v4 c = blend_mul4(s, (blend_v8)(a | a << 16)), ia = 255 - (c >> 24), v;
+
+		memcpy(&v, d + i, sizeof(v));
+		v = c + blend_mul4(v, (blend_v8)(ia | ia << 16));
+		memcpy(d + i, &v, sizeof(v));
+	}
+	for (; i < n; i++)
+		if (m[i])
+			blend_pixel(d + i, blend_cover(src, m[i]));
 }
 
 #endif

@@ -22,13 +22,19 @@
  * the contour arrives too, the cell is computed exactly from the row's
  * pieces instead (fill_overlap.c). Horizontal edges reach cells for this
  * purpose only. A single convex ring (every triangle, every stroked
- * segment) has winding numbers 0 and 1 only, so none of this is needed.
+ * segment) has winding numbers 0 and 1 only, so none of this is needed;
+ * when it is also narrow, its cells are kept instead as a dense row of
+ * differences whose running sum is the coverage value of each pixel, and
+ * the row between its leftmost and rightmost cell is swept and blended
+ * four pixels at a time, without bitmap, tags or per-cell branches.
  *
  * Cover and area are summed modulo 2^32: even-odd coverage only depends on
  * the sum modulo 2 FULL = 2^22 and stays exact; nonzero coverage is exact up
  * to a winding number of 1023 inside one pixel.
  */
 #include <errno.h>
+#include <stdint.h>
+#include <string.h>
 
 #include "blend.h"
 #include "fill.h"
@@ -45,6 +51,9 @@
 #define PREFETCH_ROWS 4
 
 #define TAG_COMPLEX 0x80000000u
+
+/* Convex rings at most this many pixels wide take the dense row. */
+#define DENSE_PITCH 256
 
 struct cell {
 	uint32_t cover, area;
@@ -75,6 +84,9 @@ struct row {
 	uint32_t vertices;	/* pieces ending inside the row */
 	const struct cedge *e;	/* all edges, by id - 1 */
 	bool convex;		/* one convex ring: no cell needs tagging */
+	uint32_t *diff;		/* for a narrow convex ring, pitch + 1 differences */
+	uint8_t *mask;		/* and the coverage of its pixels in the row */
+	int32_t lo, hi;		/* the cells of the row's pieces */
 };
 
 /* Whether edges with ids a != b meet at a vertex of their contour. */
@@ -94,6 +106,11 @@ static inline void cell_add(struct row *g, int32_t c, int32_t cover, int32_t are
 	struct cell *ce = &g->cells[c];
 	uint32_t first = ce->tag & ~TAG_COMPLEX;
 
+	if (g->diff) {
+		g->diff[c] += ((uint32_t)cover << (CELL_SHIFT + 1)) - (uint32_t)area;
+		g->diff[c + 1] += (uint32_t)area;
+		return;
+	}
 	ce->cover += (uint32_t)cover;
 	ce->area += (uint32_t)area;
 	g->bits[c >> 6] |= 1ull << (c & 63);
@@ -117,6 +134,8 @@ static void add_piece(struct row *g, const struct cedge *e, int32_t xa, int32_t 
 	int32_t c0 = xl >> CELL_SHIFT, c1 = (xr - 1) >> CELL_SHIFT;
 	int32_t dir = e->dir, dh = dir * h;
 
+	g->lo = c0 < g->lo ? c0 : g->lo;
+	g->hi = c1 > g->hi ? c1 : c0 > g->hi ? c0 : g->hi;	/* c1 < c0 on a cell side */
 	if (c1 <= c0) {
 		cell_add(g, c0, dh, dh * (xl + xr - 2 * (c0 << CELL_SHIFT)), e);
 		return;
@@ -290,6 +309,26 @@ static void sweep_row(struct row *g, const struct paint *p, int32_t y)
 	}
 }
 
+/* The row of a narrow convex ring: running sums of the differences, zeroed as read. */
+static void sweep_dense(struct row *g, const struct paint *p, int32_t y)
+{
+	uint32_t *dst = paint_row(p, y) + g->x0;
+	int32_t lo = g->lo, hi = g->hi;
+	uint32_t v = 0;
+
+	if (lo > hi)	/* only horizontal edges in the row */
+		return;
+	for (int32_t c = lo; c <= hi; c++) {
+		v += g->diff[c];
+		g->diff[c] = 0;
+		g->mask[c] = c < g->xend ? (uint8_t)coverage(v, p->evenodd) : 0;
+	}
+	g->diff[hi + 1] = 0;
+	blend_mask(dst + lo, g->mask + lo, hi - lo + 1, p->color);
+	g->lo = INT32_MAX;
+	g->hi = INT32_MIN;
+}
+
 /* Builds the edges relative to the grid, horizontal ones too; returns how many. */
 static uint32_t build_edges(const struct rings *rg, struct cedge *e, int32_t x0, int32_t row1)
 {
@@ -351,7 +390,10 @@ static uint32_t rows_pass(struct row *g, const struct paint *p, struct cedge *e,
 	if (g->vertices && !g->convex)
 		tag_vertices(g, e, act, n, top);
 	prefetch_row(g, p, y + PREFETCH_ROWS);
-	sweep_row(g, p, y);
+	if (g->diff)
+		sweep_dense(g, p, y);
+	else
+		sweep_row(g, p, y);
 	for (uint32_t i = 0; i < n; i++)
 		if (e[act[i]].y1 > top + CELL_ONE)
 			act[keep++] = act[i];
@@ -412,7 +454,8 @@ static int reserve(struct raster_ctx *ctx, const struct rings *rg, const struct 
 	    raster_buf_reserve_zeroed(&ctx->bits, (size_t)g->words * sizeof(uint64_t)) ||
 	    raster_buf_reserve(&ctx->edges, rg->npts * (sizeof(struct cedge) +
 							sizeof(struct row_piece))) ||
-	    raster_buf_reserve(&ctx->order, order * sizeof(uint32_t)))
+	    raster_buf_reserve(&ctx->order, order * sizeof(uint32_t) +
+			       (size_t)(g->pitch + 1) * (sizeof(uint32_t) + 1)))
 		return -ENOMEM;
 	return 0;
 }
@@ -421,7 +464,7 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 {
 	int32_t row0 = rg->min.y >> FIX_SHIFT;
 	int32_t row1 = (rg->max.y + FIX_ONE - 1) >> FIX_SHIFT;
-	struct row g = { .x0 = rg->min.x >> FIX_SHIFT };
+	struct row g = { .x0 = rg->min.x >> FIX_SHIFT, .lo = INT32_MAX, .hi = INT32_MIN };
 
 	g.xend = rg->box.x1 - g.x0;
 	g.pitch = (rg->max.x >> FIX_SHIFT) - g.x0 + 1;
@@ -438,6 +481,11 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 	uint32_t na = 0;
 
 	g.pieces = (struct row_piece *)(e + rg->npts);
+	if (g.convex && g.pitch <= DENSE_PITCH) {
+		g.diff = order + 2 * (size_t)rg->npts + (size_t)(row1 - row0) + 1;
+		g.mask = (uint8_t *)(g.diff + g.pitch + 1);
+		memset(g.diff, 0, (size_t)(g.pitch + 1) * sizeof(uint32_t));
+	}
 	g.e = e;
 	scan_order(order, starts, e, sizeof(*e), n, row0, row1 - row0);
 	for (int32_t y = row0; y < row0 + PREFETCH_ROWS; y++)
