@@ -56,6 +56,15 @@ struct backend_impl {
 	int (*dispatch)(struct backend *b);
 };
 
+/*
+ * Walk a backend's argument text: words separated by ':' (positional) or
+ * ',' (options: every word after the first ','), calling word() for each
+ * non-empty one with option telling which. Stops at the first non-zero
+ * return and returns it; -ENOMEM when the text cannot be copied.
+ */
+int backend_parse_args(const char *args, int (*word)(void *data, const char *word, bool option),
+		       void *data);
+
 /* Find a backend by the name before ':' in spec; NULL when unknown or not built. */
 const struct backend_impl *backend_find(const char *spec);
 

@@ -95,8 +95,10 @@ static int replace(char **dst, const char *src)
 }
 
 /* One ':'-separated word (option false) or ','-separated option. */
-static int parse_word(struct drm_wanted *w, const char *word, bool option)
+static int parse_word(void *data, const char *word, bool option)
 {
+	struct drm_wanted *w = data;
+
 	if (option && strcmp(word, "rgb565") == 0)
 		w->format = PROTO_FORMAT_RGB565;
 	else if (option && strcmp(word, "xrgb8888") == 0)
@@ -120,23 +122,8 @@ static int parse_word(struct drm_wanted *w, const char *word, bool option)
 
 static int parse_args(struct drm_wanted *w, const char *args)
 {
-	char *copy = strdup(args ? args : "");
-	bool option = false;
-	int ret = 0;
+	int ret = backend_parse_args(args, parse_word, w);
 
-	if (!copy)
-		return -ENOMEM;
-	for (char *p = copy; ret == 0 && *p;) {
-		size_t n = strcspn(p, ":,");
-		char sep = p[n];
-
-		p[n] = '\0';
-		if (*p)
-			ret = parse_word(w, p, option);
-		option = option || sep == ',';
-		p += n + (sep ? 1 : 0);
-	}
-	free(copy);
 	if (ret == 0 && !w->device)
 		ret = replace(&w->device, DRM_DEFAULT_DEVICE);
 	return ret;

@@ -54,8 +54,10 @@ struct backend {
 	struct damage_ages ages;
 };
 
-static int parse_word(struct backend *b, const char *word, bool option)
+static int parse_word(void *data, const char *word, bool option)
 {
+	struct backend *b = data;
+
 	if (option && strcmp(word, "nodither") == 0) {
 		b->dither = false;
 		return 0;
@@ -75,23 +77,8 @@ static int parse_word(struct backend *b, const char *word, bool option)
 
 static int parse_args(struct backend *b, const char *args)
 {
-	char *copy = strdup(args ? args : "");
-	bool option = false;
-	int ret = 0;
+	int ret = backend_parse_args(args, parse_word, b);
 
-	if (!copy)
-		return -ENOMEM;
-	for (char *p = copy; ret == 0 && *p;) {
-		size_t n = strcspn(p, ":,");
-		char sep = p[n];
-
-		p[n] = '\0';
-		if (*p)
-			ret = parse_word(b, p, option);
-		option = option || sep == ',';
-		p += n + (sep ? 1 : 0);
-	}
-	free(copy);
 	if (ret == 0 && !b->device && !(b->device = strdup(FBDEV_DEFAULT_DEVICE)))
 		ret = -ENOMEM;
 	return ret;

@@ -73,8 +73,10 @@ static int parse_size(const char *s, struct backend_desc *desc)
 }
 
 /* One ':'- or ','-separated word of the arguments. */
-static int parse_word(struct backend *b, const char *word, bool option)
+static int parse_word(void *data, const char *word, bool option)
 {
+	struct backend *b = data;
+
 	if (option && strncmp(word, "file=", 5) == 0 && word[5]) {
 		free(b->path);
 		b->path = strdup(word + 5);
@@ -93,28 +95,6 @@ static int parse_word(struct backend *b, const char *word, bool option)
 	log_error("mem backend: bad argument '%s' (expected %s)", word,
 		  "WxH, a format, file=PATH or dither");
 	return -EINVAL;
-}
-
-static int parse_args(struct backend *b, const char *args)
-{
-	char *copy = strdup(args ? args : "");
-	bool option = false;
-	int ret = 0;
-
-	if (!copy)
-		return -ENOMEM;
-	for (char *p = copy; ret == 0 && *p;) {
-		size_t n = strcspn(p, ":,");
-		char sep = p[n];
-
-		p[n] = '\0';
-		if (*p)
-			ret = parse_word(b, p, option);
-		option = option || sep == ',';
-		p += n + (sep ? 1 : 0);
-	}
-	free(copy);
-	return ret;
 }
 
 static uint32_t page_stride(const struct backend_desc *d)
@@ -176,7 +156,7 @@ static struct backend *mem_create(const char *args, const struct backend_listene
 	b->listener = *l;
 	b->desc =
 		(struct backend_desc){MEM_DEFAULT_WIDTH, MEM_DEFAULT_HEIGHT, PROTO_FORMAT_XRGB8888};
-	if (parse_args(b, args) < 0)
+	if (backend_parse_args(args, parse_word, b) < 0)
 		goto fail;
 	if (!b->path && !(b->path = strdup(MEM_DEFAULT_FILE)))
 		goto fail;
