@@ -85,7 +85,7 @@ struct row {
 	const struct cedge *e;	/* all edges, by id - 1 */
 	bool convex;		/* one convex ring: no cell needs tagging */
 	uint32_t *diff;		/* for a narrow convex ring, pitch + 1 differences */
-	uint8_t *mask;		/* and the coverage of its pixels in the row */
+	uint8_t *mask;		/* and the coverage of its pixels in the row, + 4 */
 	int32_t lo, hi;		/* the cells of the row's pieces */
 };
 
@@ -149,12 +149,12 @@ static void add_piece(struct row *g, const struct cedge *e, int32_t xa, int32_t 
 
 	cell_add(g, c0, dir * y, dir * y * ((xl & (CELL_ONE - 1)) + CELL_ONE), e);
 	for (int32_t c = c0 + 1; c < c1; c++) {
-		y += lift;
+		int32_t carry;
+
 		rem += mod;
-		if (rem >= dx) {
-			rem -= dx;
-			y++;
-		}
+		carry = rem >= dx;	/* unpredictable: kept free of branches */
+		rem -= dx & -carry;
+		y += lift + carry;
 		cell_add(g, c, dir * (y - prev), dir * (y - prev) * CELL_ONE, e);
 		prev = y;
 	}
@@ -207,17 +207,18 @@ static void edge_row(struct row *g, struct cedge *e, int32_t top)
 	int32_t xb = ye == e->y1 ? e->x1 : e->x0 + (int32_t)(e->x1 > e->x0 ? e->q : -e->q);
 
 	add_piece(g, e, e->x, xb, ye - ys);
-	e->piece_row = top;
-	e->piece = g->npieces;
-	g->vertices += ys > top || ye < top + CELL_ONE;
-	g->pieces[g->npieces++] = (struct row_piece){ e->x, ys - top, xb, ye - top, e->dir };
-	e->x = xb;
-	e->q += e->lift;
-	e->rem += e->mod;
-	if (e->rem >= dy) {
-		e->rem -= dy;
-		e->q++;
+	if (!g->convex) {	/* the pieces serve the overlap checks only */
+		e->piece_row = top;
+		e->piece = g->npieces;
+		g->vertices += ys > top || ye < top + CELL_ONE;
+		g->pieces[g->npieces++] = (struct row_piece){ e->x, ys - top, xb, ye - top, e->dir };
 	}
+	e->x = xb;
+
+	int64_t rem = e->rem + e->mod, carry = rem >= dy;	/* free of branches */
+
+	e->rem = rem - (dy & -carry);
+	e->q += e->lift + carry;
 }
 
 /* Tags the touched cells c0 .. c1 complex unless edge a or b reached them first. */
@@ -324,7 +325,14 @@ static void sweep_dense(struct row *g, const struct paint *p, int32_t y)
 		g->mask[c] = c < g->xend ? (uint8_t)coverage(v, p->evenodd) : 0;
 	}
 	g->diff[hi + 1] = 0;
-	blend_mask(dst + lo, g->mask + lo, hi - lo + 1, p->color);
+
+	int32_t n = hi - lo + 1, whole = (n + 3) & ~3;
+
+	if (lo + whole <= g->xend) {	/* zero coverage leaves a pixel as it was */
+		g->mask[hi + 1] = g->mask[hi + 2] = g->mask[hi + 3] = 0;
+		n = whole;
+	}
+	blend_mask(dst + lo, g->mask + lo, n, p->color);
 	g->lo = INT32_MAX;
 	g->hi = INT32_MIN;
 }
@@ -455,7 +463,7 @@ static int reserve(struct raster_ctx *ctx, const struct rings *rg, const struct 
 	    raster_buf_reserve(&ctx->edges, rg->npts * (sizeof(struct cedge) +
 							sizeof(struct row_piece))) ||
 	    raster_buf_reserve(&ctx->order, order * sizeof(uint32_t) +
-			       (size_t)(g->pitch + 1) * (sizeof(uint32_t) + 1)))
+			       (size_t)(g->pitch + 1) * sizeof(uint32_t) + (size_t)g->pitch + 4))
 		return -ENOMEM;
 	return 0;
 }
