@@ -1,5 +1,8 @@
 /* SPDX-License-Identifier: MIT */
-/* Layers: a drawing surface, a published surface, damage-only publication. */
+/*
+ * Layers: a drawing surface, a published surface, publication by swapping
+ * them, and a lazy catch-up of the drawing surface before it is drawn again.
+ */
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
@@ -78,11 +81,27 @@ int layer_set_geometry(struct layer *l, const struct layer_geom *g)
 		if (surface_alloc(&l->draw, g->w, g->h) < 0)
 			return -ENOMEM;
 		l->draw_opaque = false;
+		damage_clear(&l->stale);
 		damage_clear(&l->pending);
 		damage_add(&l->pending, full_rect(&l->draw));
 	}
 	l->next = *g;
 	return 0;
+}
+
+static bool rect_inside(struct raster_rect inner, struct raster_rect outer)
+{
+	return outer.x0 <= inner.x0 && outer.y0 <= inner.y0 && outer.x1 >= inner.x1 &&
+	       outer.y1 >= inner.y1;
+}
+
+void layer_begin_draw(struct layer *l, bool overwrites_clip)
+{
+	for (size_t i = 0; i < l->stale.n; i++) {
+		if (!overwrites_clip || !rect_inside(l->stale.r[i], l->draw.clip))
+			copy_rect(&l->draw, &l->shown, l->stale.r[i]);
+	}
+	damage_clear(&l->stale);
 }
 
 void layer_damage(struct layer *l, struct raster_rect rect)
@@ -121,6 +140,20 @@ static void output_damage(const struct layer *l, bool moved, struct damage *out)
 	}
 }
 
+/*
+ * Swap the pixels of draw and shown (their clips stay): shown now holds the
+ * drawing, and draw holds the previous frame, which lacks this present's
+ * damage until layer_begin_draw() copies it back.
+ */
+static void swap_pixels(struct layer *l)
+{
+	uint32_t *p = l->draw.pixels;
+
+	l->draw.pixels = l->shown.pixels;
+	l->shown.pixels = p;
+	l->stale = l->pending;
+}
+
 int layer_present(struct layer *l, struct damage *out)
 {
 	bool moved = !geom_equal(&l->cur, &l->next);
@@ -129,8 +162,10 @@ int layer_present(struct layer *l, struct damage *out)
 		if (surface_alloc(&l->shown, (uint32_t)l->draw.width, (uint32_t)l->draw.height) < 0)
 			return -ENOMEM;
 	}
-	for (size_t i = 0; i < l->pending.n; i++)
-		copy_rect(&l->shown, &l->draw, l->pending.r[i]);
+	if (l->pending.n) {
+		layer_begin_draw(l, false);
+		swap_pixels(l);
+	}
 	l->shown_opaque = l->draw_opaque;
 	output_damage(l, moved, out);
 	l->cur = l->next;

@@ -3,9 +3,11 @@
  * A client's layer: where its drawing lands and what the compositor shows.
  *
  * Two premultiplied ARGB32 surfaces of the same size: the client draws into
- * draw; PRESENT copies draw's pending damage into shown (only the damaged
- * rectangles, so incremental drawing costs what it changes) and publishes
- * the geometry set since the last present. The compositor reads only shown
+ * draw; PRESENT swaps the pixels of draw and shown (O(1)) and publishes the
+ * geometry set since the last present. The new drawing surface then lacks
+ * the damage just presented ("stale"); it is copied back from shown only
+ * before the next drawing command, and not at all where that command
+ * overwrites it, so incremental drawing costs what it changes. The compositor reads only shown
  * and the published geometry, so a half-drawn frame or a half-applied move
  * is never on screen. Contents persist from frame to frame.
  *
@@ -34,6 +36,7 @@ struct layer_geom {
 struct layer {
 	struct raster_surface draw, shown;
 	struct damage pending;		/* layer coordinates, drawn since PRESENT */
+	struct damage stale;		/* where draw lags shown (layer coordinates) */
 	bool draw_opaque, shown_opaque; /* every pixel has alpha 255 */
 	struct layer_geom next, cur;	/* set by SET_LAYER / published */
 	uint32_t seq;			/* stacking among equal z: later on top */
@@ -52,6 +55,13 @@ void layer_finish(struct layer *l);
  * (then nothing changed).
  */
 int layer_set_geometry(struct layer *l, const struct layer_geom *g);
+
+/*
+ * Call before a drawing command writes draw: brings it up to date with the
+ * published contents. overwrites_clip: the command sets every pixel inside
+ * draw's clip (a CLEAR), so what lies inside need not be copied.
+ */
+void layer_begin_draw(struct layer *l, bool overwrites_clip);
 
 /* Record that rect (layer coordinates, clipped to the layer) was drawn. */
 void layer_damage(struct layer *l, struct raster_rect rect);

@@ -361,8 +361,17 @@ static bool set_state(struct conn *c, const struct proto_request *req)
 	}
 }
 
+/* Requests that write the drawing surface's pixels. */
+static bool writes_pixels(uint32_t opcode)
+{
+	return opcode == PROTO_CLEAR || opcode == PROTO_LINE || opcode == PROTO_POLYLINE ||
+	       opcode == PROTO_POLYGON || opcode == PROTO_RECT;
+}
+
 static void draw(struct conn *c, const struct proto_request *req)
 {
+	if (writes_pixels(req->opcode))
+		layer_begin_draw(&c->layer, req->opcode == PROTO_CLEAR);
 	switch (req->opcode) {
 	case PROTO_SET_CLIP:
 		do_set_clip(c, req);
