@@ -2,6 +2,7 @@
 /* Damage-driven composition of the published layers into the shadow frame. */
 #include <errno.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "compositor.h"
 
@@ -93,32 +94,68 @@ static uint32_t over(uint32_t src, uint32_t dst)
 	return r << 16 | g << 8 | b;
 }
 
+/* Four pixels as one vector (GCC and clang extensions, SSE2 or NEON code). */
+typedef uint32_t pixels4 __attribute__((vector_size(16)));
+
+/*
+ * Opaque source row: copy, dropping the alpha byte (the shadow is
+ * 0x00RRGGBB), eight pixels a step so that it runs at memory speed.
+ */
+static void copy_row(uint32_t *restrict dst, const uint32_t *restrict src, int32_t n)
+{
+	const pixels4 mask = {0xffffffu, 0xffffffu, 0xffffffu, 0xffffffu};
+	int32_t x = 0;
+
+	for (; x + 8 <= n; x += 8) {
+		pixels4 a, b;
+
+		memcpy(&a, src + x, sizeof(a));
+		memcpy(&b, src + x + 4, sizeof(b));
+		a &= mask;
+		b &= mask;
+		memcpy(dst + x, &a, sizeof(a));
+		memcpy(dst + x + 4, &b, sizeof(b));
+	}
+	for (; x < n; x++)
+		dst[x] = src[x] & 0xffffffu;
+}
+
+static void blend_row(uint32_t *restrict dst, const uint32_t *restrict src, int32_t n)
+{
+	for (int32_t x = 0; x < n; x++) {
+		uint32_t p = src[x];
+
+		if (p >> 24 == 0xff)
+			dst[x] = p & 0xffffff;
+		else if (p)
+			dst[x] = over(p, dst[x]);
+	}
+}
+
 /* SRC_OVER of layer l onto the shadow inside r (output coordinates, inside l). */
 static void blend_layer(struct compositor *c, const struct layer *l, struct raster_rect r)
 {
 	const struct raster_surface *s = &l->shown;
+	int32_t n = r.x1 - r.x0;
 
 	for (int32_t y = r.y0; y < r.y1; y++) {
-		const uint32_t *src = s->pixels + (size_t)(y - l->cur.y) * s->stride - l->cur.x;
-		uint32_t *dst = c->shadow + (size_t)y * c->width;
+		const uint32_t *src =
+			s->pixels + (size_t)(y - l->cur.y) * s->stride + (r.x0 - l->cur.x);
+		uint32_t *dst = c->shadow + (size_t)y * c->width + r.x0;
 
-		for (int32_t x = r.x0; x < r.x1; x++) {
-			uint32_t p = src[x];
-
-			if (p >> 24 == 0xff)
-				dst[x] = p & 0xffffff;
-			else if (p)
-				dst[x] = over(p, dst[x]);
-		}
+		if (l->shown_opaque)
+			copy_row(dst, src, n);
+		else
+			blend_row(dst, src, n);
 	}
 }
 
 static void fill(struct compositor *c, struct raster_rect r, uint32_t xrgb)
 {
 	for (int32_t y = r.y0; y < r.y1; y++) {
-		uint32_t *dst = c->shadow + (size_t)y * c->width;
+		uint32_t *dst = c->shadow + (size_t)y * c->width + r.x0;
 
-		for (int32_t x = r.x0; x < r.x1; x++)
+		for (int32_t x = 0; x < r.x1 - r.x0; x++)
 			dst[x] = xrgb;
 	}
 }
