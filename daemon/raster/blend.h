@@ -98,25 +98,28 @@ static inline uint32_t blend_cover(uint32_t src, uint32_t cov)
 }
 
 /*
- * SRC_OVER of src scaled by coverage m[i] onto d[i] for n pixels, four at
- * a time: the same as blend_pixel(d + i, blend_cover(src, m[i])) for each.
+ * SRC_OVER of src scaled by coverage onto d[i] for n pixels, four at a
+ * time; m[i] is pixel i's coverage (0 .. 255) times 0x10001, in both
+ * halves. The same as blend_pixel(d + i, blend_cover(src, cov)) for each.
  */
-static inline void blend_mask(uint32_t *d, const uint8_t *m, int32_t n, uint32_t src)
+static inline void blend_mask(uint32_t *d, const uint32_t *m, int32_t n, uint32_t src)
 {
 	blend_v4 s = (blend_v4){ 0 } + src;
 	int32_t i = 0;
 
 	for (; i + 4 <= n; i += 4) {
-		blend_v4 a = { m[i], m[i + 1], m[i + 2], m[i + 3] };
-		blend_v4 c = blend_mul4(s, (blend_v8)(a | a << 16)), ia = 255 - (c >> 24), v;
+		blend_v4 a, c, ia, v;
 
+		memcpy(&a, m + i, sizeof(a));
+		c = blend_mul4(s, (blend_v8)a);
+		ia = 255 - (c >> 24);
 		memcpy(&v, d + i, sizeof(v));
 		v = c + blend_mul4(v, (blend_v8)(ia | ia << 16));
 		memcpy(d + i, &v, sizeof(v));
 	}
 	for (; i < n; i++)
 		if (m[i])
-			blend_pixel(d + i, blend_cover(src, m[i]));
+			blend_pixel(d + i, blend_cover(src, m[i] & 0xff));
 }
 
 #endif

@@ -85,7 +85,7 @@ struct row {
 	const struct cedge *e;	/* all edges, by id - 1 */
 	bool convex;		/* one convex ring: no cell needs tagging */
 	uint32_t *diff;		/* for a narrow convex ring, pitch + 1 differences */
-	uint8_t *mask;		/* and the coverage of its pixels in the row, + 4 */
+	uint32_t *mask;		/* and its pixels' coverage as blend_mask takes it, + 4 */
 	int32_t lo, hi;		/* the cells of the row's pieces */
 };
 
@@ -320,9 +320,14 @@ static void sweep_dense(struct row *g, const struct paint *p, int32_t y)
 	if (lo > hi)	/* only horizontal edges in the row */
 		return;
 	for (int32_t c = lo; c <= hi; c++) {
+		uint32_t a;
+
 		v += g->diff[c];
 		g->diff[c] = 0;
-		g->mask[c] = c < g->xend ? (uint8_t)coverage(v, p->evenodd) : 0;
+		a = (int32_t)v < 0 ? -v : v;
+		a = a < FULL ? a : FULL;	/* winding 0 or 1: both rules agree */
+		a = (a * 255 + FULL / 2) >> (2 * CELL_SHIFT + 1);
+		g->mask[c] = c < g->xend ? a * 0x10001u : 0;
 	}
 	g->diff[hi + 1] = 0;
 
@@ -463,7 +468,7 @@ static int reserve(struct raster_ctx *ctx, const struct rings *rg, const struct 
 	    raster_buf_reserve(&ctx->edges, rg->npts * (sizeof(struct cedge) +
 							sizeof(struct row_piece))) ||
 	    raster_buf_reserve(&ctx->order, order * sizeof(uint32_t) +
-			       (size_t)(g->pitch + 1) * sizeof(uint32_t) + (size_t)g->pitch + 4))
+			       (size_t)(2 * g->pitch + 5) * sizeof(uint32_t)))
 		return -ENOMEM;
 	return 0;
 }
@@ -491,7 +496,7 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 	g.pieces = (struct row_piece *)(e + rg->npts);
 	if (g.convex && g.pitch <= DENSE_PITCH) {
 		g.diff = order + 2 * (size_t)rg->npts + (size_t)(row1 - row0) + 1;
-		g.mask = (uint8_t *)(g.diff + g.pitch + 1);
+		g.mask = g.diff + g.pitch + 1;
 		memset(g.diff, 0, (size_t)(g.pitch + 1) * sizeof(uint32_t));
 	}
 	g.e = e;
