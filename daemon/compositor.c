@@ -2,9 +2,9 @@
 /* Damage-driven composition of the published layers into the shadow frame. */
 #include <errno.h>
 #include <stdlib.h>
-#include <string.h>
 
 #include "compositor.h"
+#include "convert.h"
 
 #define BACKGROUND 0x000000u
 
@@ -15,6 +15,10 @@ int compositor_init(struct compositor *c, uint32_t width, uint32_t height)
 		return -ENOMEM;
 	c->width = width;
 	c->height = height;
+	c->frame = c->shadow;
+	c->frame_stride = (int32_t)width;
+	c->direct = NULL;
+	damage_clear(&c->lag);
 	damage_clear(&c->damage);
 	damage_add(&c->damage, (struct raster_rect){0, 0, (int32_t)width, (int32_t)height});
 	return 0;
@@ -94,32 +98,6 @@ static uint32_t over(uint32_t src, uint32_t dst)
 	return r << 16 | g << 8 | b;
 }
 
-/* Four pixels as one vector (GCC and clang extensions, SSE2 or NEON code). */
-typedef uint32_t pixels4 __attribute__((vector_size(16)));
-
-/*
- * Opaque source row: copy, dropping the alpha byte (the shadow is
- * 0x00RRGGBB), eight pixels a step so that it runs at memory speed.
- */
-static void copy_row(uint32_t *restrict dst, const uint32_t *restrict src, int32_t n)
-{
-	const pixels4 mask = {0xffffffu, 0xffffffu, 0xffffffu, 0xffffffu};
-	int32_t x = 0;
-
-	for (; x + 8 <= n; x += 8) {
-		pixels4 a, b;
-
-		memcpy(&a, src + x, sizeof(a));
-		memcpy(&b, src + x + 4, sizeof(b));
-		a &= mask;
-		b &= mask;
-		memcpy(dst + x, &a, sizeof(a));
-		memcpy(dst + x + 4, &b, sizeof(b));
-	}
-	for (; x < n; x++)
-		dst[x] = src[x] & 0xffffffu;
-}
-
 static void blend_row(uint32_t *restrict dst, const uint32_t *restrict src, int32_t n)
 {
 	for (int32_t x = 0; x < n; x++) {
@@ -144,7 +122,7 @@ static void blend_layer(struct compositor *c, const struct layer *l, struct rast
 		uint32_t *dst = c->shadow + (size_t)y * c->width + r.x0;
 
 		if (l->shown_opaque)
-			copy_row(dst, src, n);
+			convert_row_xrgb(dst, src, (size_t)n);
 		else
 			blend_row(dst, src, n);
 	}
@@ -188,9 +166,61 @@ static void compose_rect(struct compositor *c, const struct layer **l, size_t n,
 	}
 }
 
+/* The layer whose published surface is the whole frame, or NULL. */
+static const struct layer *direct_layer(const struct compositor *c, const struct layer **l,
+					size_t n)
+{
+	struct raster_rect frame = {0, 0, (int32_t)c->width, (int32_t)c->height};
+	size_t top = n;
+
+	for (size_t i = n; i-- > 0 && top == n;) {
+		if (l[i]->cur.visible && !rect_empty(intersect(layer_output_rect(l[i]), frame)))
+			top = i;
+	}
+	if (top == n || !l[top]->shown_opaque || !rect_contains(layer_output_rect(l[top]), frame))
+		return NULL;
+	return l[top];
+}
+
 void compositor_compose(struct compositor *c, const struct layer **layers, size_t n)
 {
+	const struct layer *d;
+
 	sort_layers(layers, n);
-	for (size_t i = 0; i < c->damage.n; i++)
-		compose_rect(c, layers, n, c->damage.r[i]);
+	d = direct_layer(c, layers, n);
+	if (d) {
+		/* The layer covers the frame: its offsets are <= 0. */
+		c->frame = d->shown.pixels + (size_t)-d->cur.y * (size_t)d->shown.stride +
+			   (size_t)-d->cur.x;
+		c->frame_stride = d->shown.stride;
+		c->direct = d;
+		damage_add_all(&c->lag, &c->damage);
+		return;
+	}
+	damage_add_all(&c->lag, &c->damage);
+	for (size_t i = 0; i < c->lag.n; i++)
+		compose_rect(c, layers, n, c->lag.r[i]);
+	damage_clear(&c->lag);
+	c->frame = c->shadow;
+	c->frame_stride = (int32_t)c->width;
+	c->direct = NULL;
+}
+
+void compositor_catch_up(struct compositor *c)
+{
+	if (!c->direct)
+		return;
+	for (size_t i = 0; i < c->lag.n; i++) {
+		struct raster_rect r = c->lag.r[i];
+
+		for (int32_t y = r.y0; y < r.y1; y++) {
+			convert_row_xrgb(c->shadow + (size_t)y * c->width + r.x0,
+					 c->frame + (size_t)y * (size_t)c->frame_stride + r.x0,
+					 (size_t)(r.x1 - r.x0));
+		}
+	}
+	damage_clear(&c->lag);
+	c->frame = c->shadow;
+	c->frame_stride = (int32_t)c->width;
+	c->direct = NULL;
 }

@@ -4,6 +4,11 @@
  * recomposes only damaged rectangles, from the topmost layer that covers a
  * rectangle opaquely (or the black background) upward, in z order, with
  * premultiplied SRC_OVER, and skips layers that do not touch a rectangle.
+ *
+ * When one opaque layer covers the whole output and nothing visible lies
+ * above it, that layer's published surface is the frame: the backend reads
+ * it directly (its X byte is the layer's alpha, which conversion ignores)
+ * and the shadow catches up afterwards, off the present path.
  */
 #ifndef COMPOSITOR_H
 #define COMPOSITOR_H
@@ -18,6 +23,10 @@ struct compositor {
 	uint32_t *shadow; /* opaque 0x00RRGGBB, stride == width */
 	uint32_t width, height;
 	struct damage damage; /* output area to recompose, inside the frame */
+	const uint32_t *frame; /* what to present: shadow, or a layer's pixels */
+	int32_t frame_stride;  /* in pixels */
+	const struct layer *direct; /* the layer frame points into, or NULL */
+	struct damage lag;	    /* where the shadow lags the frame */
 };
 
 /* A black frame, all damaged: 0 or -ENOMEM. */
@@ -34,5 +43,11 @@ void compositor_damage(struct compositor *c, const struct damage *d);
  */
 void compositor_compose(struct compositor *c, const struct layer **layers, size_t n);
 void compositor_damage_done(struct compositor *c);
+
+/*
+ * Bring the shadow up to the frame last composed (after the backend took
+ * it, before any layer is published or destroyed again).
+ */
+void compositor_catch_up(struct compositor *c);
 
 #endif

@@ -54,10 +54,32 @@ static void row_888(uint8_t *dst, const uint32_t *src, int32_t x0, int32_t x1)
 	}
 }
 
+/* Four pixels as one vector (GCC and clang extensions, SSE2 or NEON code). */
+typedef uint32_t pixels4 __attribute__((vector_size(16)));
+
+void convert_row_xrgb(uint32_t *restrict dst, const uint32_t *restrict src, size_t n)
+{
+	const pixels4 mask = {0xffffffu, 0xffffffu, 0xffffffu, 0xffffffu};
+	size_t x = 0;
+
+	for (; x + 8 <= n; x += 8) {
+		pixels4 a, b;
+
+		memcpy(&a, src + x, sizeof(a));
+		memcpy(&b, src + x + 4, sizeof(b));
+		a &= mask;
+		b &= mask;
+		memcpy(dst + x, &a, sizeof(a));
+		memcpy(dst + x + 4, &b, sizeof(b));
+	}
+	for (; x < n; x++)
+		dst[x] = src[x] & 0xffffffu;
+}
+
 static void row_32(uint32_t *dst, const uint32_t *src, int32_t x0, int32_t x1, uint32_t format)
 {
 	if (format == PROTO_FORMAT_XRGB8888) {
-		memcpy(dst + x0, src + x0, (size_t)(x1 - x0) * 4);
+		convert_row_xrgb(dst + x0, src + x0, (size_t)(x1 - x0));
 		return;
 	}
 	for (int32_t x = x0; x < x1; x++) {

@@ -255,7 +255,7 @@ static bool present_frame(struct server *s)
 	compositor_compose(&s->comp, s->layers, n);
 	mark_frames(s, true);
 	s->flip_pending = true;
-	ret = s->impl->present(s->backend, s->comp.shadow, (int32_t)s->comp.width, d->r, d->n);
+	ret = s->impl->present(s->backend, s->comp.frame, s->comp.frame_stride, d->r, d->n);
 	if (ret == -EBUSY) {
 		s->flip_pending = false;
 		mark_frames(s, false);
@@ -345,6 +345,8 @@ int server_run(struct server *s)
 		reap(s);
 		busy |= present_frame(s);
 		flush_all(s);
+		/* After PRESENTED went out, before a layer is destroyed or published again. */
+		compositor_catch_up(&s->comp);
 		reap(s);
 	}
 	return 0;
