@@ -52,8 +52,14 @@
 
 #define TAG_COMPLEX 0x80000000u
 
-/* Convex rings at most this many pixels wide take the dense row. */
+/*
+ * Convex rings at most this many pixels wide, with at most this many
+ * pixels per row away from their edges, take the dense row: its cost per
+ * pixel is several times a span's, its cost per cell a fraction of the
+ * sparse sweep's.
+ */
 #define DENSE_PITCH 256
+#define DENSE_WIDTH 16
 
 struct cell {
 	uint32_t cover, area;
@@ -458,6 +464,22 @@ static bool rings_convex(const struct rings *rg)
 	return xs + (fx != lx) <= 2 && ys + (fy != ly) <= 2;
 }
 
+/*
+ * Whether the ring, known convex, has few pixels away from its edges: its
+ * area less the edges' cells, about twice its width and twice its height.
+ */
+static bool ring_thin(const struct rings *rg, int32_t pitch, int32_t nrows)
+{
+	const struct fix_point *v = rg->pts;
+	double area2 = 0;
+
+	for (uint32_t i = 1; i + 1 < rg->npts; i++)
+		area2 += (double)(v[i].x - v[0].x) * (v[i + 1].y - v[0].y) -
+			 (double)(v[i].y - v[0].y) * (v[i + 1].x - v[0].x);
+	return fabs(area2) / (2.0 * FIX_ONE * FIX_ONE) - 2.0 * (pitch + nrows) <=
+	       (double)DENSE_WIDTH * nrows;
+}
+
 static int reserve(struct raster_ctx *ctx, const struct rings *rg, const struct row *g,
 		   int32_t nrows)
 {
@@ -494,7 +516,7 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 	uint32_t na = 0;
 
 	g.pieces = (struct row_piece *)(e + rg->npts);
-	if (g.convex && g.pitch <= DENSE_PITCH) {
+	if (g.convex && g.pitch <= DENSE_PITCH && ring_thin(rg, g.pitch, row1 - row0)) {
 		g.diff = order + 2 * (size_t)rg->npts + (size_t)(row1 - row0) + 1;
 		g.mask = g.diff + g.pitch + 1;
 		memset(g.diff, 0, (size_t)(g.pitch + 1) * sizeof(uint32_t));
