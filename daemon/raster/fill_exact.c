@@ -286,6 +286,15 @@ static inline uint32_t coverage(uint32_t v, bool evenodd)
 	return (a * 255 + FULL / 2) >> (2 * CELL_SHIFT + 1);
 }
 
+/* The n pixels at d between touched cells, all with the running sum acc. */
+static inline void sweep_span(const struct paint *p, uint32_t *d, int32_t n, uint32_t acc)
+{
+	uint32_t cov = coverage(acc << (CELL_SHIFT + 1), p->evenodd);
+
+	if (cov)
+		blend_span(d, n, blend_cover(p->color, cov));
+}
+
 static void sweep_row(struct row *g, const struct paint *p, int32_t y)
 {
 	uint32_t *dst = paint_row(p, y) + g->x0;
@@ -297,9 +306,8 @@ static void sweep_row(struct row *g, const struct paint *p, int32_t y)
 			int32_t c = w * 64 + __builtin_ctzll(m);
 			struct cell ce = g->cells[c];
 
-			cov = coverage(acc << (CELL_SHIFT + 1), p->evenodd);
-			if (cov && c > next)
-				blend_span(dst + next, c - next, blend_cover(p->color, cov));
+			if (c > next)
+				sweep_span(p, dst + next, c - next, acc);
 			g->cells[c] = (struct cell){ 0, 0, 0 };
 			acc += ce.cover;
 			cov = coverage((acc << (CELL_SHIFT + 1)) - ce.area, p->evenodd);
