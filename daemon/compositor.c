@@ -2,6 +2,7 @@
 /* Damage-driven composition of the published layers into the shadow frame. */
 #include <errno.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "compositor.h"
 #include "convert.h"
@@ -98,7 +99,7 @@ static uint32_t over(uint32_t src, uint32_t dst)
 	return r << 16 | g << 8 | b;
 }
 
-static void blend_row(uint32_t *restrict dst, const uint32_t *restrict src, int32_t n)
+static void blend_pixels(uint32_t *restrict dst, const uint32_t *restrict src, int32_t n)
 {
 	for (int32_t x = 0; x < n; x++) {
 		uint32_t p = src[x];
@@ -108,6 +109,31 @@ static void blend_row(uint32_t *restrict dst, const uint32_t *restrict src, int3
 		else if (p)
 			dst[x] = over(p, dst[x]);
 	}
+}
+
+/* Four pixels as one vector (GCC and clang extensions, SSE2 or NEON code). */
+typedef uint32_t pixels4 __attribute__((vector_size(16)));
+
+/*
+ * Four pixels a step: all opaque ones are copied and all transparent ones
+ * skipped without a per-pixel test; only mixed groups blend pixel by pixel.
+ */
+static void blend_row(uint32_t *restrict dst, const uint32_t *restrict src, int32_t n)
+{
+	int32_t x = 0;
+
+	for (; x + 4 <= n; x += 4) {
+		pixels4 p, a;
+
+		memcpy(&p, src + x, sizeof(p));
+		a = p >> 24;
+		if ((a[0] & a[1] & a[2] & a[3]) == 0xff) {
+			p &= 0xffffff;
+			memcpy(dst + x, &p, sizeof(p));
+		} else if (p[0] | p[1] | p[2] | p[3])
+			blend_pixels(dst + x, src + x, 4);
+	}
+	blend_pixels(dst + x, src + x, n - x);
 }
 
 /* SRC_OVER of layer l onto the shadow inside r (output coordinates, inside l). */
