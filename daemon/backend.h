@@ -8,6 +8,9 @@
  * the shadow into its scanout format, writing them into the buffer it will
  * show next — plus whatever damage that buffer missed since it was last
  * shown (see damage.h) — and never reads scanout memory. Then it flips.
+ * The frame handed to present may also be an opaque layer's surface, whose
+ * X byte is 0xff: backends read it only through convert_rect(), which
+ * ignores the X byte.
  */
 #ifndef BACKEND_H
 #define BACKEND_H
