@@ -129,6 +129,29 @@ static inline void cell_add(struct row *g, int32_t c, int32_t cover, int32_t are
 }
 
 /*
+ * The whole cells c0 .. c1 - 1 that a piece h high and dx wide crosses,
+ * whose height up to c0 is y (and rem / dx); returns the height up to c1.
+ */
+static int32_t add_middle(struct row *g, const struct cedge *e, int32_t c0, int32_t c1,
+			  int32_t y, int32_t rem, int32_t h, int32_t dx)
+{
+	int32_t lift = (h << CELL_SHIFT) / dx, mod = (h << CELL_SHIFT) % dx;
+	int32_t dir = e->dir, prev = y;
+
+	for (int32_t c = c0; c < c1; c++) {
+		int32_t carry;
+
+		rem += mod;
+		carry = rem >= dx;	/* unpredictable: kept free of branches */
+		rem -= dx & -carry;
+		y += lift + carry;
+		cell_add(g, c, dir * (y - prev), dir * (y - prev) * CELL_ONE, e);
+		prev = y;
+	}
+	return y;
+}
+
+/*
  * The piece of edge e inside the row, from x = xa to x = xb, h > 0 high,
  * split at cell boundaries. A piece spans height in proportion to its
  * width, rounded to nearest at each boundary, and always h in total.
@@ -149,22 +172,12 @@ static void add_piece(struct row *g, const struct cedge *e, int32_t xa, int32_t 
 
 	int32_t dx = xr - xl;
 	int32_t num = h * (((c0 + 1) << CELL_SHIFT) - xl) + dx / 2;
-	int32_t y = num / dx, rem = num % dx;
-	int32_t lift = (h << CELL_SHIFT) / dx, mod = (h << CELL_SHIFT) % dx;
-	int32_t prev = y;
+	int32_t y = num / dx;
 
 	cell_add(g, c0, dir * y, dir * y * ((xl & (CELL_ONE - 1)) + CELL_ONE), e);
-	for (int32_t c = c0 + 1; c < c1; c++) {
-		int32_t carry;
-
-		rem += mod;
-		carry = rem >= dx;	/* unpredictable: kept free of branches */
-		rem -= dx & -carry;
-		y += lift + carry;
-		cell_add(g, c, dir * (y - prev), dir * (y - prev) * CELL_ONE, e);
-		prev = y;
-	}
-	cell_add(g, c1, dir * (h - prev), dir * (h - prev) * (xr - (c1 << CELL_SHIFT)), e);
+	if (c1 > c0 + 1)	/* the second division only for a piece crossing 3+ cells */
+		y = add_middle(g, e, c0 + 1, c1, y, num % dx, h, dx);
+	cell_add(g, c1, dir * (h - y), dir * (h - y) * (xr - (c1 << CELL_SHIFT)), e);
 }
 
 /* Prepares the walk: |x - x0| at the first row boundary below y0, rounded. */
