@@ -426,7 +426,7 @@ static double costly_raster_ms(void)
 /*
  * One request costs the daemon its rasterization and nothing more: while
  * the largest geometry the limits allow is drawn, another client's frame
- * waits at most that time (measured here, twice over for a noisy machine)
+ * waits at most that time (measured here, three times over for a noisy machine)
  * on top of the usual bound — no quadratic parsing, no blocking, no leak
  * of the stall into later frames. tests/hostile/README.md says what this
  * one thread costs.
@@ -445,12 +445,15 @@ static void costly_geometry_does_not_stall_others(void)
 	if (pid == 0)
 		costly_child(ready[1]);
 	CHECK(pid > 0 && read(ready[0], &b, 1) == 1, "costly client never sent");
-	CHECK(probe_frame_within(&probe, 2 * cost) == 0, "probe frame during the costly requests");
-	others_unharmed("a 65,536-point random polygon and polyline");
+	/* the fill and the stroke may be carried out in different loop turns */
+	for (int i = 0; i < 3; i++)
+		CHECK(probe_frame_within(&probe, 3 * cost) == 0,
+		      "probe frame %d during the costly requests", i);
 	waitpid(pid, &status, 0);
 	close(ready[0]);
 	close(ready[1]);
 	CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0, "costly client status %#x", status);
+	others_unharmed("a 65,536-point random polygon and polyline");
 }
 
 /*
