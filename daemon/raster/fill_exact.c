@@ -358,13 +358,16 @@ static void sweep_dense(struct row *g, const struct paint *p, int32_t y)
 	}
 	g->diff[hi + 1] = 0;
 
-	int32_t n = hi - lo + 1, whole = (n + 3) & ~3;
+	/* cells from xend on lie right of the clip, maybe past the surface */
+	int32_t n = (hi < g->xend ? hi + 1 : g->xend) - lo, whole = (n + 3) & ~3;
 
-	if (lo + whole <= g->xend) {	/* zero coverage leaves a pixel as it was */
-		g->mask[hi + 1] = g->mask[hi + 2] = g->mask[hi + 3] = 0;
+	if (n > 0 && lo + whole <= g->xend) {	/* zero coverage leaves a pixel as it was */
+		for (int32_t c = lo + n; c < lo + whole; c++)
+			g->mask[c] = 0;
 		n = whole;
 	}
-	blend_mask(dst + lo, g->mask + lo, n, p->color);
+	if (n > 0)
+		blend_mask(dst + lo, g->mask + lo, n, p->color);
 	g->lo = INT32_MAX;
 	g->hi = INT32_MIN;
 }
