@@ -196,19 +196,40 @@ static void send_bands(struct conn *c)
 		;
 }
 
+/*
+ * Whether the unprocessed input should move to the buffer's start: when
+ * that moves no more than has been consumed since (so a flood of small
+ * requests costs O(1) per byte, not a megabyte per batch), or when the
+ * first pending message cannot be completed where it is.
+ */
+static bool compact_now(const struct conn *c)
+{
+	size_t left = c->in_len - c->in_pos;
+	struct proto_header h;
+
+	if (c->in_pos >= left)
+		return true;
+	if (left < sizeof(h))
+		return CONN_IN_SIZE - c->in_pos < sizeof(h);
+	memcpy(&h, c->in + c->in_pos, sizeof(h));
+	return h.size > CONN_IN_SIZE - c->in_pos;
+}
+
 bool conn_process(struct conn *c)
 {
-	size_t pos = 0;
 	bool more = true;
 
 	for (int i = 0; i < CONN_BATCH && more && !c->dead; i++) {
 		send_bands(c);
-		more = process_one(c, &pos);
+		more = process_one(c, &c->in_pos);
 	}
 	send_bands(c);
-	/* Messages are multiples of 4 bytes, so the buffer start stays aligned. */
-	memmove(c->in, c->in + pos, c->in_len - pos);
-	c->in_len -= pos;
+	if (c->in_pos && compact_now(c)) {
+		/* Messages are multiples of 4 bytes, so the buffer start stays aligned. */
+		memmove(c->in, c->in + c->in_pos, c->in_len - c->in_pos);
+		c->in_len -= c->in_pos;
+		c->in_pos = 0;
+	}
 	return more && !c->dead;
 }
 

@@ -44,7 +44,7 @@ struct conn {
 	bool dead;	 /* destroyed at the end of the loop turn */
 
 	uint8_t *in; /* CONN_IN_SIZE bytes, 4-byte aligned */
-	size_t in_len;
+	size_t in_pos, in_len; /* in[in_pos, in_len) is not carried out yet */
 	uint8_t *out;
 	size_t out_len, out_cap;
 

@@ -81,14 +81,14 @@ static void check_memory(const struct conn *c)
 static void run(struct server *s, struct conn *c, int peer)
 {
 	for (;;) {
-		size_t before = c->in_len;
+		size_t before = c->in_len - c->in_pos;
 		bool more = conn_process(c);
 
 		present(s, c);
 		conn_flush(c);
 		drain(peer);
 		check_memory(c);
-		if (c->dead || (!more && !c->snap && c->in_len == before))
+		if (c->dead || (!more && !c->snap && c->in_len - c->in_pos == before))
 			return;
 	}
 }
