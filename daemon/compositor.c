@@ -31,21 +31,6 @@ void compositor_finish(struct compositor *c)
 	c->shadow = NULL;
 }
 
-static struct raster_rect intersect(struct raster_rect a, struct raster_rect b)
-{
-	return (struct raster_rect){
-		a.x0 > b.x0 ? a.x0 : b.x0,
-		a.y0 > b.y0 ? a.y0 : b.y0,
-		a.x1 < b.x1 ? a.x1 : b.x1,
-		a.y1 < b.y1 ? a.y1 : b.y1,
-	};
-}
-
-static bool rect_empty(struct raster_rect r)
-{
-	return r.x0 >= r.x1 || r.y0 >= r.y1;
-}
-
 static bool rect_contains(struct raster_rect outer, struct raster_rect inner)
 {
 	return outer.x0 <= inner.x0 && outer.y0 <= inner.y0 && outer.x1 >= inner.x1 &&
@@ -57,7 +42,7 @@ void compositor_damage(struct compositor *c, const struct damage *d)
 	struct raster_rect frame = {0, 0, (int32_t)c->width, (int32_t)c->height};
 
 	for (size_t i = 0; i < d->n; i++)
-		damage_add(&c->damage, intersect(d->r[i], frame));
+		damage_add(&c->damage, raster_rect_intersect(d->r[i], frame));
 }
 
 void compositor_damage_done(struct compositor *c)
@@ -185,9 +170,9 @@ static void compose_rect(struct compositor *c, const struct layer **l, size_t n,
 		first = 0;
 	}
 	for (size_t i = first; i < n; i++) {
-		struct raster_rect part = intersect(r, layer_output_rect(l[i]));
+		struct raster_rect part = raster_rect_intersect(r, layer_output_rect(l[i]));
 
-		if (l[i]->cur.visible && !rect_empty(part))
+		if (l[i]->cur.visible && !raster_rect_empty(part))
 			blend_layer(c, l[i], part);
 	}
 }
@@ -200,7 +185,9 @@ static const struct layer *direct_layer(const struct compositor *c, const struct
 	size_t top = n;
 
 	for (size_t i = n; i-- > 0 && top == n;) {
-		if (l[i]->cur.visible && !rect_empty(intersect(layer_output_rect(l[i]), frame)))
+		struct raster_rect part = raster_rect_intersect(layer_output_rect(l[i]), frame);
+
+		if (l[i]->cur.visible && !raster_rect_empty(part))
 			top = i;
 	}
 	if (top == n || !l[top]->shown_opaque || !rect_contains(layer_output_rect(l[top]), frame))

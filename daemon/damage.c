@@ -8,11 +8,6 @@
 
 #include "damage.h"
 
-static bool rect_empty(struct raster_rect r)
-{
-	return r.x0 >= r.x1 || r.y0 >= r.y1;
-}
-
 static bool rect_overlap(struct raster_rect a, struct raster_rect b)
 {
 	return a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
@@ -64,7 +59,7 @@ void damage_add(struct damage *d, struct raster_rect r)
 {
 	size_t i = 0;
 
-	if (rect_empty(r))
+	if (raster_rect_empty(r))
 		return;
 	while (i < d->n) {
 		if (rect_overlap(d->r[i], r)) {

@@ -30,19 +30,9 @@ static void fail_raster(struct conn *c, int err)
 		fail(c, PROTO_ERR_BAD_VALUE, "the rasterizer rejected the geometry");
 }
 
-static struct raster_rect rect_intersect(struct raster_rect a, struct raster_rect b)
-{
-	return (struct raster_rect){
-		a.x0 > b.x0 ? a.x0 : b.x0,
-		a.y0 > b.y0 ? a.y0 : b.y0,
-		a.x1 < b.x1 ? a.x1 : b.x1,
-		a.y1 < b.y1 ? a.y1 : b.y1,
-	};
-}
-
 static struct raster_rect surface_clip(const struct raster_surface *s)
 {
-	return rect_intersect(s->clip, (struct raster_rect){0, 0, s->width, s->height});
+	return raster_rect_intersect(s->clip, (struct raster_rect){0, 0, s->width, s->height});
 }
 
 static int32_t clamp_coord(double v, int32_t lo, int32_t hi)

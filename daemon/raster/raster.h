@@ -31,6 +31,14 @@ struct raster_rect {
 	int32_t x0, y0, x1, y1;
 };
 
+/* The rectangle common to a and b (empty when they do not meet). */
+struct raster_rect raster_rect_intersect(struct raster_rect a, struct raster_rect b);
+
+static inline bool raster_rect_empty(struct raster_rect r)
+{
+	return r.x0 >= r.x1 || r.y0 >= r.y1;
+}
+
 /* A premultiplied ARGB32 pixel surface. The caller owns pixels. */
 struct raster_surface {
 	uint32_t *pixels;

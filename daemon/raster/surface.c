@@ -15,7 +15,7 @@ int raster_surface_check(const struct raster_surface *s)
 	return 0;
 }
 
-static struct raster_rect rect_meet(struct raster_rect a, struct raster_rect b)
+struct raster_rect raster_rect_intersect(struct raster_rect a, struct raster_rect b)
 {
 	return (struct raster_rect){
 		a.x0 > b.x0 ? a.x0 : b.x0, a.y0 > b.y0 ? a.y0 : b.y0,
@@ -25,7 +25,7 @@ static struct raster_rect rect_meet(struct raster_rect a, struct raster_rect b)
 
 struct raster_rect surface_box(const struct raster_surface *s)
 {
-	return rect_meet(s->clip, (struct raster_rect){ 0, 0, s->width, s->height });
+	return raster_rect_intersect(s->clip, (struct raster_rect){ 0, 0, s->width, s->height });
 }
 
 int raster_clear(struct raster_surface *s, const struct raster_rect *rect, uint32_t argb)
@@ -38,7 +38,7 @@ int raster_clear(struct raster_surface *s, const struct raster_rect *rect, uint3
 	struct raster_rect r = surface_box(s);
 
 	if (rect)
-		r = rect_meet(r, *rect);
+		r = raster_rect_intersect(r, *rect);
 	if (r.x0 >= r.x1 || r.y0 >= r.y1)
 		return 0;
 
