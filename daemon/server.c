@@ -56,7 +56,11 @@ static int open_signals(struct server *s)
 	server_signal_mask(&mask);
 	if (sigprocmask(SIG_BLOCK, &mask, NULL) < 0)
 		return -errno;
+	/* no configuration to reload: these must not end the daemon */
 	signal(SIGPIPE, SIG_IGN);
+	signal(SIGHUP, SIG_IGN);
+	signal(SIGUSR1, SIG_IGN);
+	signal(SIGUSR2, SIG_IGN);
 	s->signal_fd = signalfd(-1, &mask, SFD_NONBLOCK | SFD_CLOEXEC);
 	if (s->signal_fd < 0)
 		return -errno;
@@ -105,7 +109,7 @@ int server_init(struct server *s, const struct server_config *cfg)
 		ret = open_backend(s, cfg->backend);
 	if (ret == 0)
 		ret = compositor_init(&s->comp, s->desc.width, s->desc.height);
-	if (ret < 0)
+	if (ret < 0 && ret != -ENODEV)	/* the backend has said why it failed */
 		log_error("cannot start: %s", strerror(-ret));
 	return ret;
 }
