@@ -14,9 +14,11 @@ PKG_CONFIG ?= pkg-config
 
 # Anything but clean first makes sure the build's Debian packages are there
 # (installing them as root, else naming them), so that a fresh machine needs
-# only make. Targets that need more (bench, vm, fuzz) ask for their group.
+# only make. Targets that need more (bench, fuzz) ask for their group; the
+# VM targets' group is installed here, since libdrm decides what is built.
 ifneq ($(filter-out clean deps-%,$(or $(MAKECMDGOALS),all)),)
-ifneq ($(shell .ci/deps build >&2; echo $$?),0)
+ifneq ($(shell .ci/deps build $(if $(filter check-vm% bench-vm vm-initrd,$(MAKECMDGOALS)),vm) >&2; \
+	echo $$?),0)
 $(error missing build packages, see above)
 endif
 endif

@@ -36,7 +36,6 @@ CI_SUITES += check-vm
 
 # The kernel's release is written beside the initramfs built for it.
 vm-initrd: $(VM_TOOLS) $(B)/rasterd $(B)/rasterctl
-	@.ci/deps vm
 	@kver=$$(vm/kernel.sh $(VM_DIR)) && echo $$kver > $(VM_DIR)/kver && \
 	vm/initramfs.sh $(VM_DIR)/initrd.cpio.gz $$kver $(VM_TOOLS) $(B)/rasterd $(B)/rasterctl \
 		bench/vm/bench.sh

@@ -16,11 +16,23 @@ for spec in $(echo "$args" | tr + ' '); do
 	result "$name: daemon listening" [ -S "$RASTERD_SOCKET" ]
 	DUMP_PREFIX=$name- session
 	result "$name: client session ran to its end" [ $? -eq 0 ]
+	# The last frames (the session's layers going away) may still wait
+	# for their flip: count once none has come for half a second, as the
+	# host counts the mem backend's frames once they have settled.
+	frames=-1
+	i=0
+	while [ $i -lt 20 ]; do
+		now=$(grep -c "$name backend: frame .* on screen" /tmp/rasterd-$name.log)
+		[ "$now" = "$frames" ] && break
+		frames=$now
+		sleep 0.5
+		i=$((i + 1))
+	done
 	kill -TERM $daemon
 	wait $daemon
 	result "$name: daemon exited with status 0 on SIGTERM" [ $? -eq 0 ]
 	# The host compares this with the mem backend's frame count.
-	host frames "$name" "$(grep -c "$name backend: frame .* on screen" /tmp/rasterd-$name.log)" >/dev/null
+	host frames "$name" "$frames" >/dev/null
 	dump "$name-console-after"
 	result "$name: no error in the daemon log" sh -c "! grep -q ': error:' /tmp/rasterd-$name.log"
 	cat /tmp/rasterd-$name.log
