@@ -19,15 +19,7 @@ for spec in $(echo "$args" | tr + ' '); do
 	# The last frames (the session's layers going away) may still wait
 	# for their flip: count once none has come for half a second, as the
 	# host counts the mem backend's frames once they have settled.
-	frames=-1
-	i=0
-	while [ $i -lt 20 ]; do
-		now=$(grep -c "$name backend: frame .* on screen" /tmp/rasterd-$name.log)
-		[ "$now" = "$frames" ] && break
-		frames=$now
-		sleep 0.5
-		i=$((i + 1))
-	done
+	frames=$(settled /tmp/rasterd-$name.log "$name backend: frame .* on screen")
 	kill -TERM $daemon
 	wait $daemon
 	result "$name: daemon exited with status 0 on SIGTERM" [ $? -eq 0 ]

@@ -25,3 +25,17 @@ result() {
 		host result fail "$what" >/dev/null
 	fi
 }
+
+# settled LOG PATTERN: wait until lines matching PATTERN in LOG have stopped
+# coming for half a second (10 s at most); print how many there are.
+settled() {
+	local count=-1 now i=0
+	while [ $i -lt 20 ]; do
+		now=$(grep -c "$2" "$1")
+		[ "$now" = "$count" ] && [ "$now" -gt 0 ] && break
+		count=$now
+		sleep 0.5
+		i=$((i + 1))
+	done
+	echo "$now"
+}

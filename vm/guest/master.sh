@@ -23,10 +23,16 @@ echo "color 0xffffcc00" >&6
 echo "rect 100 50 200 120" >&6
 echo "present" >&6
 echo "sync" >&6
-sleep 1
+# The daemon has composed the frame and found the display taken.
+i=0
+while ! grep -q 'display not ours' /tmp/rasterd.log && [ $i -lt 200 ]; do
+	sleep 0.05
+	i=$((i + 1))
+done
+sleep 0.5
 dump waiting
 exec 5>&-
-sleep 1
+settled /tmp/rasterd.log 'drm backend: frame .* on screen' >/dev/null
 dump regained
 result "drm: the daemon waited for DRM master" grep -q 'no DRM master yet' /tmp/rasterd.log
 result "drm: the daemon took DRM master once free" grep -q 'DRM master is ours' /tmp/rasterd.log
