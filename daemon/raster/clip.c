@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * Clipping polygons to the clip box in double precision, then converting
- * them to 24.8 fixed point.
+ * them to fixed point (24.8, or 22.10 for the exact fill).
  *
  * Instead of cutting contours, every boundary point is clamped into the box:
  * f(x, y) = (clamp(x, x0, x1), clamp(y, y0, y1)). The straight homotopy from
@@ -13,7 +13,7 @@
  * x1 lie right of every pixel drawn. f is linear between the points where
  * an edge crosses a side of the box, so each edge is split there, giving at
  * most five points per edge; clamped coordinates are at most RASTER_MAX_DIM,
- * far inside the 24.8 range. No guard band is needed: the artificial
+ * 2^24 even in 22.10, far inside 32 bits. No guard band is needed: the artificial
  * vertical edges lie on whole pixel boundaries, where they contribute
  * exactly full or no coverage.
  */
@@ -95,6 +95,7 @@ struct emitter {
 	struct fix_point *pts, *start;
 	double x0, y0, x1, y1;
 	struct fix_point min, max;
+	int32_t shift;
 };
 
 static void emit_fix(struct emitter *em, int32_t x, int32_t y)
@@ -108,7 +109,7 @@ static void emit(struct emitter *em, double x, double y)
 {
 	x = fmin(fmax(x, em->x0), em->x1);
 	y = fmin(fmax(y, em->y0), em->y1);
-	emit_fix(em, fix_round(x), fix_round(y));
+	emit_fix(em, fix_round(x, em->shift), fix_round(y, em->shift));
 }
 
 /* Emits the points where the in-band piece e -> x of p -> q meets x = c. */
@@ -188,7 +189,7 @@ static void clip_contour(struct emitter *em, const struct raster_point *c, uint3
 {
 	if (inside) {
 		for (uint32_t i = 0; i < n; i++)
-			emit_fix(em, fix_round(c[i].x), fix_round(c[i].y));
+			emit_fix(em, fix_round(c[i].x, em->shift), fix_round(c[i].y, em->shift));
 		return;
 	}
 	emit(em, c[n - 1].x, c[n - 1].y);
@@ -196,9 +197,9 @@ static void clip_contour(struct emitter *em, const struct raster_point *c, uint3
 		clip_edge(em, i ? c[i - 1] : c[n - 1], c[i]);
 }
 
-int clip_rings(struct raster_ctx *ctx, const struct raster_point *pts,
-	       const uint32_t *counts, uint32_t ncontours,
-	       struct raster_rect box, bool inside, struct rings *out)
+int clip_rings_fixed(struct raster_ctx *ctx, const struct raster_point *pts,
+		     const uint32_t *counts, uint32_t ncontours,
+		     struct raster_rect box, bool inside, int32_t shift, struct rings *out)
 {
 	size_t total = 0;
 
@@ -211,7 +212,7 @@ int clip_rings(struct raster_ctx *ctx, const struct raster_point *pts,
 
 	struct emitter em = {
 		.pts = ctx->ring.data, .x0 = box.x0, .y0 = box.y0, .x1 = box.x1, .y1 = box.y1,
-		.min = { INT32_MAX, INT32_MAX }, .max = { INT32_MIN, INT32_MIN },
+		.min = { INT32_MAX, INT32_MAX }, .max = { INT32_MIN, INT32_MIN }, .shift = shift,
 	};
 	uint32_t *rc = ctx->ring_counts.data;
 
@@ -227,8 +228,16 @@ int clip_rings(struct raster_ctx *ctx, const struct raster_point *pts,
 	out->pts = ctx->ring.data;
 	out->counts = rc;
 	out->npts = (uint32_t)(em.pts - out->pts);
+	out->shift = shift;
 	out->box = box;
 	out->min = em.min;
 	out->max = em.max;
 	return 0;
+}
+
+int clip_rings(struct raster_ctx *ctx, const struct raster_point *pts,
+	       const uint32_t *counts, uint32_t ncontours,
+	       struct raster_rect box, bool inside, struct rings *out)
+{
+	return clip_rings_fixed(ctx, pts, counts, ncontours, box, inside, FIX_SHIFT, out);
 }

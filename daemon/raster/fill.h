@@ -3,7 +3,8 @@
  * Internal interfaces of the polygon fill. A fill runs in three steps:
  *   polygon.c   validates the input and picks the path for style->aa;
  *   clip.c      clamps the contours into the clip box in double precision
- *               and converts them to closed rings in 24.8 fixed point;
+ *               and converts them to closed rings in fixed point: 24.8, or
+ *               22.10 for the exact fill, whose cells are 1/1024 px;
  *   fill_*.c    turn the rings into coverage and blend it onto the surface.
  */
 #ifndef RASTER_FILL_H
@@ -24,14 +25,17 @@ struct fix_point {
 };
 
 /*
- * A polygon clamped into box, in 24.8: ncontours closed rings of counts[i]
- * points each (at least 3, never all collinear), no two consecutive points
- * equal. Every point lies in box; min/max bound them all.
+ * A polygon clamped into box, in fixed point with shift fraction bits:
+ * ncontours closed rings of counts[i] points each (at least 3, never all
+ * collinear), no two consecutive points equal. Every point lies in box;
+ * min/max bound them all. Coordinates lie in 0 .. RASTER_MAX_DIM << shift,
+ * at most 2^24 (the bounds in raster.h).
  */
 struct rings {
 	const struct fix_point *pts;
 	const uint32_t *counts;
 	uint32_t ncontours, npts;
+	int32_t shift;		/* FIX_SHIFT or CELL_SHIFT */
 	struct raster_rect box;
 	struct fix_point min, max;
 };
@@ -48,10 +52,10 @@ static inline uint32_t *paint_row(const struct paint *p, int32_t y)
 	return p->s->pixels + (size_t)y * (size_t)p->s->stride;
 }
 
-/* Pixels to 24.8, rounded to nearest; v must be within the clip box. */
-static inline int32_t fix_round(double v)
+/* Pixels to fixed point with shift fraction bits, rounded to nearest; v within the clip box. */
+static inline int32_t fix_round(double v, int32_t shift)
 {
-	return (int32_t)lrint(v * FIX_ONE);
+	return (int32_t)lrint(v * (double)(1 << shift));
 }
 
 /* Whether winding number w is inside under the paint's rule. */
@@ -64,10 +68,15 @@ static inline bool paint_inside(const struct paint *p, int32_t w)
 struct raster_rect surface_box(const struct raster_surface *s);
 
 /*
- * Clamp the contours into box and convert them to rings stored in ctx.
- * inside: every point is known to lie in box already (no clamping needed).
- * 0 or -ENOMEM.
+ * Clamp the contours into box and convert them to rings stored in ctx, with
+ * shift fraction bits (FIX_SHIFT or CELL_SHIFT). inside: every point is
+ * known to lie in box already (no clamping needed). 0 or -ENOMEM.
  */
+int clip_rings_fixed(struct raster_ctx *ctx, const struct raster_point *pts,
+		     const uint32_t *counts, uint32_t ncontours,
+		     struct raster_rect box, bool inside, int32_t shift, struct rings *out);
+
+/* clip_rings_fixed to 24.8. */
 int clip_rings(struct raster_ctx *ctx, const struct raster_point *pts,
 	       const uint32_t *counts, uint32_t ncontours,
 	       struct raster_rect box, bool inside, struct rings *out);

@@ -40,11 +40,11 @@
 #include "fill.h"
 
 /*
- * Past the vertices, snapped to 24.8, cells work in 1/1024 px so that the
- * rounding of row crossings and of heights split between cells stays a
- * quarter of the snapping's.
+ * Cells work in 1/1024 px, the units the vertices are snapped to by
+ * polygon.c (rings in 24.8 are refined to them), so that the rounding of
+ * row crossings and of heights split between cells adds little to the
+ * snapping's.
  */
-#define FINE (CELL_SHIFT - FIX_SHIFT)
 #define FULL (2u << (2 * CELL_SHIFT))	/* a cell value of one whole pixel */
 
 /* How many rows ahead of the sweep pixels are prefetched. */
@@ -376,7 +376,7 @@ static void sweep_dense(struct row *g, const struct paint *p, int32_t y)
 static uint32_t build_edges(const struct rings *rg, struct cedge *e, int32_t x0, int32_t row1)
 {
 	const struct fix_point *v = rg->pts;
-	int32_t ox = x0 << FIX_SHIFT;
+	int32_t fine = CELL_SHIFT - rg->shift, ox = x0 << rg->shift;
 	uint32_t n = 0;
 
 	for (uint32_t c = 0; c < rg->ncontours; v += rg->counts[c], c++) {
@@ -392,10 +392,10 @@ static uint32_t build_edges(const struct rings *rg, struct cedge *e, int32_t x0,
 				a = b, b = t;
 			}
 			/* a horizontal edge on the bottom of the last row lies below it */
-			int32_t row = a.y >> FIX_SHIFT < row1 ? a.y >> FIX_SHIFT : row1 - 1;
+			int32_t row = a.y >> rg->shift < row1 ? a.y >> rg->shift : row1 - 1;
 
-			e[n] = (struct cedge){ .row = row, .x0 = (a.x - ox) << FINE, .y0 = a.y << FINE,
-					       .x1 = (b.x - ox) << FINE, .y1 = b.y << FINE, .dir = dir,
+			e[n] = (struct cedge){ .row = row, .x0 = (a.x - ox) << fine, .y0 = a.y << fine,
+					       .x1 = (b.x - ox) << fine, .y1 = b.y << fine, .dir = dir,
 					       .id = n + 1, .piece_row = -1 };
 			edge_start(&e[n++]);
 		}
@@ -500,7 +500,7 @@ static bool ring_thin(const struct rings *rg, int32_t pitch, int32_t nrows)
 	for (uint32_t i = 1; i + 1 < rg->npts; i++)
 		area2 += (double)(v[i].x - v[0].x) * (v[i + 1].y - v[0].y) -
 			 (double)(v[i].y - v[0].y) * (v[i + 1].x - v[0].x);
-	return fabs(area2) / (2.0 * FIX_ONE * FIX_ONE) - 2.0 * (pitch + nrows) <=
+	return ldexp(fabs(area2), -2 * rg->shift - 1) - 2.0 * (pitch + nrows) <=
 	       (double)DENSE_WIDTH * nrows;
 }
 
@@ -521,12 +521,13 @@ static int reserve(struct raster_ctx *ctx, const struct rings *rg, const struct 
 
 int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct paint *p)
 {
-	int32_t row0 = rg->min.y >> FIX_SHIFT;
-	int32_t row1 = (rg->max.y + FIX_ONE - 1) >> FIX_SHIFT;
-	struct row g = { .x0 = rg->min.x >> FIX_SHIFT, .lo = INT32_MAX, .hi = INT32_MIN };
+	int32_t one = 1 << rg->shift;
+	int32_t row0 = rg->min.y >> rg->shift;
+	int32_t row1 = (rg->max.y + one - 1) >> rg->shift;
+	struct row g = { .x0 = rg->min.x >> rg->shift, .lo = INT32_MAX, .hi = INT32_MIN };
 
 	g.xend = rg->box.x1 - g.x0;
-	g.pitch = (rg->max.x >> FIX_SHIFT) - g.x0 + 1;
+	g.pitch = (rg->max.x >> rg->shift) - g.x0 + 1;
 	g.words = (g.pitch + 63) / 64;
 	if (reserve(ctx, rg, &g, row1 - row0))
 		return -ENOMEM;

@@ -81,7 +81,9 @@ int raster_fill_polygon(struct raster_ctx *ctx, struct raster_surface *s,
 		.evenodd = style->rule == RASTER_FILL_EVEN_ODD,
 	};
 
-	err = clip_rings(ctx, pts, counts, ncontours, box, inside, &r);
+	/* the exact fill's cells are finer than 24.8: its vertices are snapped to them */
+	err = clip_rings_fixed(ctx, pts, counts, ncontours, box, inside,
+			       style->aa == RASTER_AA_EXACT ? CELL_SHIFT : FIX_SHIFT, &r);
 	if (err || !r.ncontours)
 		return err;
 	return fill_rings(ctx, &r, &p, style);
@@ -90,7 +92,7 @@ int raster_fill_polygon(struct raster_ctx *ctx, struct raster_surface *s,
 /* Pixels whose centre is at or right of the 24.8 edge x: the top-left rule. */
 static int32_t first_centre(double x)
 {
-	int32_t f = fix_round(x) - FIX_ONE / 2;
+	int32_t f = fix_round(x, FIX_SHIFT) - FIX_ONE / 2;
 
 	return f <= 0 ? -((-f) >> FIX_SHIFT) : ((f - 1) >> FIX_SHIFT) + 1;
 }

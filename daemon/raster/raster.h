@@ -23,7 +23,13 @@
 #include <stddef.h>
 #include <stdint.h>
 
-/* Largest surface side the rasterizer accepts (24.8 fixed point headroom). */
+/*
+ * Largest surface side the rasterizer accepts. Geometry is clipped in
+ * double first, then snapped to 24.8 fixed point (22.10, the 1/1024-px
+ * cells, for exact AA): clipped coordinates are at most 2^14 px, 2^22 in
+ * 24.8 and 2^24 in 22.10, so a difference of two fits 32 bits and a
+ * product of two differences 64 bits, whatever the input's magnitude.
+ */
 #define RASTER_MAX_DIM 16384
 
 /* Half-open integer rectangle [x0, x1) x [y0, y1). Empty when x0 >= x1 or y0 >= y1. */
