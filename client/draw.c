@@ -90,28 +90,27 @@ int rd_polyline(struct rd_conn *c, const struct rd_point *pts, uint32_t count,
 			  &m, sizeof(m), pts, (size_t)count * sizeof(*pts));
 }
 
-int rd_polygon(struct rd_conn *c, const struct rd_point *pts,
-	       const uint32_t *counts, uint32_t ncontours)
+/* Queue POLYGON or POLYGONS: n point counts, then the points, as one tail. */
+static int queue_runs(struct rd_conn *c, uint16_t opcode, const struct rd_point *pts,
+		      const uint32_t *counts, uint32_t n)
 {
-	struct proto_polygon m = { ncontours };
 	uint64_t npts = 0;
 	size_t clen, plen;
 	uint8_t *tail;
 
-	if (ncontours && !counts)
+	if (n && !counts)
 		return -EINVAL;
-	if (ncontours > PROTO_MAX_MESSAGE / 4)
+	if (n > PROTO_MAX_MESSAGE / 4)
 		return -E2BIG;
-	for (uint32_t i = 0; i < ncontours; i++)
+	for (uint32_t i = 0; i < n; i++)
 		npts += counts[i];
 	if (npts && !pts)
 		return -EINVAL;
 	if (npts > PROTO_MAX_MESSAGE / sizeof(*pts))
 		return -E2BIG;
 	/* both bounded by the message size: no overflow, even with a 32-bit size_t */
-	clen = (size_t)ncontours * 4;
+	clen = (size_t)n * 4;
 	plen = (size_t)npts * sizeof(*pts);
-	/* the counts and the points travel as one tail */
 	tail = conn_scratch(c, clen + plen);
 	if (!tail && clen + plen)
 		return -ENOMEM;
@@ -119,7 +118,32 @@ int rd_polygon(struct rd_conn *c, const struct rd_point *pts,
 		memcpy(tail, counts, clen);
 	if (plen)
 		memcpy(tail + clen, pts, plen);
-	return conn_queue(c, PROTO_POLYGON, 0, &m, sizeof(m), tail, clen + plen);
+	return conn_queue(c, opcode, 0, &n, sizeof(n), tail, clen + plen);
+}
+
+int rd_polygon(struct rd_conn *c, const struct rd_point *pts,
+	       const uint32_t *counts, uint32_t ncontours)
+{
+	return queue_runs(c, PROTO_POLYGON, pts, counts, ncontours);
+}
+
+int rd_polygons(struct rd_conn *c, const struct rd_point *pts,
+		const uint32_t *counts, uint32_t npolygons)
+{
+	return queue_runs(c, PROTO_POLYGONS, pts, counts, npolygons);
+}
+
+int rd_segments(struct rd_conn *c, const struct rd_point *ends, uint32_t count)
+{
+	struct proto_segments m = { count };
+
+	_Static_assert(sizeof(struct proto_line) == 2 * sizeof(*ends), "segment layout");
+	if (count && !ends)
+		return -EINVAL;
+	if (count > PROTO_MAX_MESSAGE / sizeof(struct proto_line))
+		return -E2BIG;
+	return conn_queue(c, PROTO_SEGMENTS, 0, &m, sizeof(m), ends,
+			  (size_t)count * sizeof(struct proto_line));
 }
 
 int rd_rect(struct rd_conn *c, float x, float y, float w, float h)

@@ -212,6 +212,25 @@ RD_EXPORT int rd_polyline(struct rd_conn *conn, const struct rd_point *pts,
 RD_EXPORT int rd_polygon(struct rd_conn *conn, const struct rd_point *pts,
 			 const uint32_t *counts, uint32_t ncontours);
 
+/*
+ * Batches: one request for many objects, each drawn exactly as its own
+ * call would draw it, in order (the daemon refuses a batch whole when any
+ * of it is invalid). Limits: rd_info() max_points / 2 segments, max_contours
+ * polygons and max_points points in all.
+ */
+
+/* count independent lines in the stroke state, ends[2i] to ends[2i + 1]. */
+RD_EXPORT int rd_segments(struct rd_conn *conn, const struct rd_point *ends,
+			  uint32_t count);
+
+/*
+ * npolygons polygons of one contour each, counts[i] points each, taken one
+ * after the other from pts; each is filled on its own, as rd_polygon() with
+ * one contour would fill it.
+ */
+RD_EXPORT int rd_polygons(struct rd_conn *conn, const struct rd_point *pts,
+			  const uint32_t *counts, uint32_t npolygons);
+
 /* A filled rectangle; w and h must be >= 0. */
 RD_EXPORT int rd_rect(struct rd_conn *conn, float x, float y, float w, float h);
 

@@ -206,6 +206,100 @@ static void do_polygon(struct conn *c, const struct proto_request *req)
 	damage_points(c, p, n, 1);
 }
 
+/*
+ * The damage of a batch: the union of consecutive objects' boxes, handed to
+ * the layer when the next box would make it cover much more than the boxes
+ * themselves (so objects far apart do not damage all between them).
+ */
+struct batch_damage {
+	double x0, y0, x1, y1;
+	double area; /* sum of the boxes' areas */
+};
+
+#define BATCH_DAMAGE_SLACK 4096.0 /* px² a union may waste for free */
+
+static const struct batch_damage batch_damage_none = {INFINITY, INFINITY, -INFINITY, -INFINITY, 0};
+
+static void batch_damage_flush(struct conn *c, struct batch_damage *d)
+{
+	if (d->x0 <= d->x1)
+		damage_box(c, d->x0, d->y0, d->x1, d->y1, 0);
+	*d = batch_damage_none;
+}
+
+static void batch_damage_add(struct conn *c, struct batch_damage *d, double x0, double y0,
+			     double x1, double y1)
+{
+	double ux0 = fmin(d->x0, x0), uy0 = fmin(d->y0, y0);
+	double ux1 = fmax(d->x1, x1), uy1 = fmax(d->y1, y1);
+	double area = (x1 - x0) * (y1 - y0);
+
+	if ((ux1 - ux0) * (uy1 - uy0) > 2 * (d->area + area) + BATCH_DAMAGE_SLACK) {
+		batch_damage_flush(c, d);
+		ux0 = x0, uy0 = y0, ux1 = x1, uy1 = y1;
+	}
+	*d = (struct batch_damage){ux0, uy0, ux1, uy1, d->area + area};
+}
+
+static void do_segments(struct conn *c, const struct proto_request *req)
+{
+	const struct proto_line *l = req->u.segments.lines;
+	double pad = stroke_pad(&c->style);
+	struct batch_damage d = batch_damage_none;
+
+	for (uint32_t i = 0; i < req->u.segments.count; i++) {
+		struct raster_point a = {l[i].a.x, l[i].a.y}, b = {l[i].b.x, l[i].b.y};
+		int err = raster_draw_line(c->srv->raster, &c->layer.draw, a, b, &c->style);
+
+		if (err < 0) {
+			fail_raster(c, err);
+			break;
+		}
+		batch_damage_add(c, &d, fmin(a.x, b.x) - pad, fmin(a.y, b.y) - pad,
+				 fmax(a.x, b.x) + pad, fmax(a.y, b.y) + pad);
+	}
+	batch_damage_flush(c, &d);
+}
+
+/* The box of n points, false when n is 0. */
+static bool points_box(const struct raster_point *p, size_t n, double box[4])
+{
+	box[0] = box[1] = INFINITY;
+	box[2] = box[3] = -INFINITY;
+	for (size_t i = 0; i < n; i++) {
+		box[0] = fmin(box[0], p[i].x);
+		box[1] = fmin(box[1], p[i].y);
+		box[2] = fmax(box[2], p[i].x);
+		box[3] = fmax(box[3], p[i].y);
+	}
+	return n > 0;
+}
+
+static void do_polygons(struct conn *c, const struct proto_request *req)
+{
+	const uint32_t *counts = req->u.polygon.counts;
+	struct raster_point *p = convert_points(c, req->u.polygon.pts, req->u.polygon.npoints);
+	struct batch_damage d = batch_damage_none;
+	double box[4];
+
+	if (!p) {
+		fail(c, PROTO_ERR_NO_MEMORY, "no memory for the points");
+		return;
+	}
+	for (uint32_t i = 0; i < req->u.polygon.ncontours; p += counts[i++]) {
+		int err = raster_fill_polygon(c->srv->raster, &c->layer.draw, p, &counts[i], 1,
+					      &c->style);
+
+		if (err < 0) {
+			fail_raster(c, err);
+			break;
+		}
+		if (points_box(p, counts[i], box))
+			batch_damage_add(c, &d, box[0] - 1, box[1] - 1, box[2] + 1, box[3] + 1);
+	}
+	batch_damage_flush(c, &d);
+}
+
 static void do_rect(struct conn *c, const struct proto_rect *q)
 {
 	int err =
@@ -355,7 +449,8 @@ static bool set_state(struct conn *c, const struct proto_request *req)
 static bool writes_pixels(uint32_t opcode)
 {
 	return opcode == PROTO_CLEAR || opcode == PROTO_LINE || opcode == PROTO_POLYLINE ||
-	       opcode == PROTO_POLYGON || opcode == PROTO_RECT;
+	       opcode == PROTO_POLYGON || opcode == PROTO_RECT || opcode == PROTO_SEGMENTS ||
+	       opcode == PROTO_POLYGONS;
 }
 
 static void draw(struct conn *c, const struct proto_request *req)
@@ -380,6 +475,12 @@ static void draw(struct conn *c, const struct proto_request *req)
 		break;
 	case PROTO_RECT:
 		do_rect(c, &req->u.rect);
+		break;
+	case PROTO_SEGMENTS:
+		do_segments(c, req);
+		break;
+	case PROTO_POLYGONS:
+		do_polygons(c, req);
 		break;
 	case PROTO_SET_LAYER:
 		do_set_layer(c, &req->u.set_layer);

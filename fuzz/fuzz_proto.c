@@ -52,8 +52,11 @@ static void check_request(const uint8_t *msg, size_t len)
 	FUZZ_ASSERT(r.opcode >= PROTO_HELLO && r.opcode < PROTO_REQUEST_END);
 	if (r.opcode == PROTO_POLYLINE)
 		check_points(r.u.polyline.pts, r.u.polyline.count, msg, len);
-	else if (r.opcode == PROTO_POLYGON)
+	else if (r.opcode == PROTO_POLYGON || r.opcode == PROTO_POLYGONS)
 		check_polygon(&r, msg, len);
+	else if (r.opcode == PROTO_SEGMENTS)
+		check_points((const struct proto_point *)r.u.segments.lines,
+			     2 * r.u.segments.count, msg, len);
 	else if (r.opcode == PROTO_RECT)
 		FUZZ_ASSERT(isfinite(r.u.rect.x) && isfinite(r.u.rect.y) && r.u.rect.w >= 0 &&
 			    r.u.rect.h >= 0);

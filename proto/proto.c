@@ -46,6 +46,8 @@ static const struct request_rule request_rules[PROTO_REQUEST_END] = {
 	[PROTO_PRESENT] = { 0, false, 0 },
 	[PROTO_SYNC] = { sizeof(struct proto_sync), false, 0 },
 	[PROTO_SNAPSHOT] = { sizeof(struct proto_snapshot), false, 0 },
+	[PROTO_SEGMENTS] = { sizeof(struct proto_segments), true, 0 },
+	[PROTO_POLYGONS] = { sizeof(struct proto_polygons), true, 0 },
 };
 
 int proto_check_header(const struct proto_header *h)
@@ -188,8 +190,43 @@ static enum proto_error decode_polyline(const uint8_t *m, size_t len,
 	return PROTO_ERR_NONE;
 }
 
-static enum proto_error decode_polygon(const uint8_t *m, size_t len,
-				       struct proto_request *r, const char **why)
+static enum proto_error decode_segments(const uint8_t *m, size_t len,
+					struct proto_request *r, const char **why)
+{
+	uint32_t count;
+
+	memcpy(&count, m + HDR, sizeof(count));
+	if (count > PROTO_MAX_SEGMENTS)
+		return fail(why, PROTO_ERR_LIMIT, "too many segments");
+	if ((uint64_t)HDR + 4 + (uint64_t)count * sizeof(struct proto_line) != len)
+		return fail(why, PROTO_ERR_BAD_SIZE, "size does not match the segment count");
+	r->u.segments.count = count;
+	r->u.segments.lines = (const struct proto_line *)(m + HDR + 4);
+	if (!finite_points((const struct proto_point *)(m + HDR + 4), 2 * (size_t)count))
+		return fail(why, PROTO_ERR_BAD_VALUE, "segment end not finite");
+	return PROTO_ERR_NONE;
+}
+
+/* What decode_runs says about each way a POLYGON or POLYGONS can be wrong. */
+struct runs_text {
+	const char *too_many_runs, *too_small, *too_many_points, *mismatch, *not_finite;
+};
+
+static const struct runs_text polygon_text = {
+	"polygon has too many contours", "size too small for the contour counts",
+	"polygon has too many points", "size does not match the point counts",
+	"polygon point not finite",
+};
+
+static const struct runs_text polygons_text = {
+	"too many polygons", "size too small for the polygon counts",
+	"polygons have too many points in all", "size does not match the point counts",
+	"polygon point not finite",
+};
+
+/* n u32 point counts, then the points of all of them: POLYGON and POLYGONS. */
+static enum proto_error decode_runs(const uint8_t *m, size_t len, struct proto_request *r,
+				    const struct runs_text *text, const char **why)
 {
 	const uint32_t *counts = (const uint32_t *)(m + HDR + 4);
 	uint64_t sum = 0;
@@ -197,21 +234,21 @@ static enum proto_error decode_polygon(const uint8_t *m, size_t len,
 
 	memcpy(&nc, m + HDR, sizeof(nc));
 	if (nc > PROTO_MAX_CONTOURS)
-		return fail(why, PROTO_ERR_LIMIT, "polygon has too many contours");
+		return fail(why, PROTO_ERR_LIMIT, text->too_many_runs);
 	if ((uint64_t)HDR + 4 + (uint64_t)nc * 4 > len)
-		return fail(why, PROTO_ERR_BAD_SIZE, "size too small for the contour counts");
+		return fail(why, PROTO_ERR_BAD_SIZE, text->too_small);
 	for (uint32_t i = 0; i < nc; i++)
 		sum += counts[i];
 	if (sum > PROTO_MAX_POINTS)
-		return fail(why, PROTO_ERR_LIMIT, "polygon has too many points");
+		return fail(why, PROTO_ERR_LIMIT, text->too_many_points);
 	if ((uint64_t)HDR + 4 + (uint64_t)nc * 4 + sum * 8 != len)
-		return fail(why, PROTO_ERR_BAD_SIZE, "size does not match the point counts");
+		return fail(why, PROTO_ERR_BAD_SIZE, text->mismatch);
 	r->u.polygon.ncontours = nc;
 	r->u.polygon.npoints = (uint32_t)sum;
 	r->u.polygon.counts = counts;
 	r->u.polygon.pts = (const struct proto_point *)(counts + nc);
 	if (!finite_points(r->u.polygon.pts, sum))
-		return fail(why, PROTO_ERR_BAD_VALUE, "polygon point not finite");
+		return fail(why, PROTO_ERR_BAD_VALUE, text->not_finite);
 	return PROTO_ERR_NONE;
 }
 
@@ -240,7 +277,11 @@ enum proto_error proto_decode_request(const void *msg, size_t len,
 	if (h.opcode == PROTO_POLYLINE)
 		return decode_polyline(m, len, req, why);
 	if (h.opcode == PROTO_POLYGON)
-		return decode_polygon(m, len, req, why);
+		return decode_runs(m, len, req, &polygon_text, why);
+	if (h.opcode == PROTO_POLYGONS)
+		return decode_runs(m, len, req, &polygons_text, why);
+	if (h.opcode == PROTO_SEGMENTS)
+		return decode_segments(m, len, req, why);
 	memcpy(&req->u, m + HDR, rule->payload);
 	return check_fixed(req, why);
 }
@@ -355,6 +396,8 @@ static const char *const request_names[PROTO_REQUEST_END] = {
 	[PROTO_PRESENT] = "present",
 	[PROTO_SYNC] = "sync",
 	[PROTO_SNAPSHOT] = "snapshot",
+	[PROTO_SEGMENTS] = "segments",
+	[PROTO_POLYGONS] = "polygons",
 };
 
 static const char *const event_names[PROTO_EVENT_END - PROTO_WELCOME] = {

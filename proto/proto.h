@@ -32,7 +32,8 @@ _Static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
 /* Hard limits, also reported in WELCOME. */
 #define PROTO_MAX_MESSAGE	(1u << 20)	/* bytes, header included */
 #define PROTO_MAX_POINTS	65536u		/* per polygon or polyline */
-#define PROTO_MAX_CONTOURS	4096u		/* per polygon */
+#define PROTO_MAX_CONTOURS	4096u		/* per polygon; polygons per POLYGONS */
+#define PROTO_MAX_SEGMENTS	(PROTO_MAX_POINTS / 2)	/* per SEGMENTS: a polyline's ends */
 #define PROTO_MAX_ERROR_TEXT	200u		/* bytes of ERROR message text */
 
 struct proto_header {
@@ -59,6 +60,8 @@ enum proto_opcode {
 	PROTO_PRESENT,
 	PROTO_SYNC,
 	PROTO_SNAPSHOT,
+	PROTO_SEGMENTS,
+	PROTO_POLYGONS,
 	PROTO_REQUEST_END,
 
 	/* events */
@@ -165,6 +168,28 @@ struct proto_rect {
 	float x, y, w, h;
 };
 
+/*
+ * Batches, so that many small objects cost one request: each object is
+ * drawn with the current state exactly as its own LINE or POLYGON request
+ * would draw it, one after the other. A batch is refused whole (nothing is
+ * drawn) when any of it fails validation.
+ */
+
+/* Followed by count struct proto_line: independent segments (as LINE). */
+struct proto_segments {
+	uint32_t count;		/* <= PROTO_MAX_SEGMENTS */
+};
+
+/*
+ * POLYGON's layout, followed by count u32 point counts, then the points of
+ * all polygons; but each count is a polygon of its own, one contour, filled
+ * alone (as POLYGON with ncontours 1). At most PROTO_MAX_CONTOURS polygons
+ * and PROTO_MAX_POINTS points in all.
+ */
+struct proto_polygons {
+	uint32_t count;
+};
+
 /* Where the client's layer sits on the output, and its stacking. */
 struct proto_set_layer {
 	int32_t x, y;
@@ -260,6 +285,11 @@ struct proto_request {
 			uint32_t count;
 			const struct proto_point *pts;
 		} polyline;
+		struct {
+			uint32_t count;
+			const struct proto_line *lines;
+		} segments;
+		/* POLYGON; also POLYGONS, with ncontours the number of polygons */
 		struct {
 			uint32_t ncontours;
 			uint32_t npoints;	/* sum of counts */

@@ -10,19 +10,20 @@
 
 enum kind { SEG, TRIANGLE, AATRAP };
 
+/* count and batch as x11perf's: POLY = 1000 per request, triangles one each. */
 static const struct test {
 	const char *name;
 	enum kind kind;
 	int size;
-	uint32_t count;
+	uint32_t count, batch;
 } tests[] = {
-	{"seg10", SEG, 10, 1000},
-	{"seg100", SEG, 100, 1000},
-	{"seg500", SEG, 500, 1000},
-	{"triangle10", TRIANGLE, 10, 1000},
-	{"triangle100", TRIANGLE, 100, 100},
-	{"aatrap10", AATRAP, 10, 1000},
-	{"aatrap100", AATRAP, 100, 100},
+	{"seg10", SEG, 10, 1000, 1000},
+	{"seg100", SEG, 100, 1000, 1000},
+	{"seg500", SEG, 500, 1000, 1000},
+	{"triangle10", TRIANGLE, 10, 1000, 1},
+	{"triangle100", TRIANGLE, 100, 100, 1},
+	{"aatrap10", AATRAP, 10, 1000, 1000},
+	{"aatrap100", AATRAP, 100, 1000, 1000},
 };
 
 /* Cells of side cell px, column after column, wrapping inside AREA. */
@@ -99,13 +100,16 @@ struct objects *objects_create(const char *name)
 			t = &tests[i];
 	if (!t || !(o = calloc(1, sizeof(*o))))
 		return NULL;
-	*o = (struct objects){t->name,	t->kind == SEG,	  t->kind == AATRAP,
-			      t->count, npoints[t->kind], NULL};
+	*o = (struct objects){t->name, t->kind == SEG, t->kind == AATRAP, t->count, t->batch,
+			      npoints[t->kind], NULL, NULL};
 	o->pts = malloc(o->count * o->npoints * sizeof(*o->pts));
-	if (!o->pts) {
-		free(o);
+	o->counts = malloc(o->batch * sizeof(*o->counts));
+	if (!o->pts || !o->counts) {
+		objects_destroy(o);
 		return NULL;
 	}
+	for (uint32_t i = 0; i < o->batch; i++)
+		o->counts[i] = o->npoints;
 	generate(t, o);
 	return o;
 }
@@ -115,6 +119,7 @@ void objects_destroy(struct objects *o)
 	if (!o)
 		return;
 	free(o->pts);
+	free(o->counts);
 	free(o);
 }
 
@@ -122,11 +127,14 @@ int objects_draw(struct rd_conn *conn, const struct objects *o, uint32_t argb)
 {
 	int err = rd_set_color(conn, argb);
 
-	for (uint32_t i = 0; i < o->count && !err; i++) {
+	for (uint32_t i = 0; i < o->count && !err; i += o->batch) {
 		const struct rd_point *p = o->pts + i * o->npoints;
+		uint32_t n = o->count - i < o->batch ? o->count - i : o->batch;
 
 		if (o->lines)
-			err = rd_line(conn, p[0].x, p[0].y, p[1].x, p[1].y);
+			err = rd_segments(conn, p, n);
+		else if (o->batch > 1)
+			err = rd_polygons(conn, p, o->counts, n);
 		else
 			err = rd_polygon(conn, p, &o->npoints, 1);
 	}

@@ -9,6 +9,11 @@
  *             (x11perf -triangleN: "NxN equivalent triangle")
  *  aatrapN    antialiased trapezoids N px high and N px wide with a
  *             varying skew (x11perf -aatrapN: Render trapezoids)
+ *
+ * sent as x11perf sends them: segments and trapezoids 1000 to a request
+ * (rd_segments, rd_polygons; x11perf's PolySegment and Render trapezoid
+ * requests carry its POLY = 1000 objects), triangles one request each
+ * (rd_polygon; x11perf's XFillPolygon).
  */
 #ifndef E2E_OBJECTS_H
 #define E2E_OBJECTS_H
@@ -23,8 +28,10 @@ struct objects {
 	bool lines; /* two points each, else a polygon */
 	bool antialiased;
 	uint32_t count;	      /* objects per repetition */
+	uint32_t batch;	      /* objects per request */
 	uint32_t npoints;     /* points per object */
 	struct rd_point *pts; /* count * npoints */
+	uint32_t *counts;     /* batch copies of npoints, for rd_polygons */
 };
 
 /* The objects of x11perf test name (without the dash); NULL if unknown or out of memory. */

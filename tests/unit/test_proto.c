@@ -472,8 +472,12 @@ static size_t sample_requests(struct msg *out)
 	for (uint16_t op = PROTO_HELLO; op < PROTO_REQUEST_END; op++) {
 		if (op == PROTO_POLYLINE)
 			out[n++] = make(op, 0, &three, 4, pts, sizeof(pts));
-		else if (op == PROTO_POLYGON)
-			out[n++] = polygon_msg(counts, 2, pts);
+		else if (op == PROTO_POLYGON || op == PROTO_POLYGONS) {
+			out[n] = polygon_msg(counts, 2, pts);
+			memcpy(out[n++].buf, &op, 2); /* POLYGONS has POLYGON's layout */
+		}
+		else if (op == PROTO_SEGMENTS)
+			out[n++] = make(op, 0, (uint32_t[1]){ 1 }, 4, f, 16);
 		else if (op == PROTO_LINE || op == PROTO_RECT)
 			out[n++] = make(op, 0, f, 16, NULL, 0);
 		else if (op == PROTO_SET_STROKE)
