@@ -121,10 +121,15 @@ SAME = {'unpresented': ('scene', 'drawing not yet presented stays off the screen
         'after-kill': ('small3', 'a client killed mid-frame leaves the last frame')}
 
 
-def scenario_daemon(rep, args, name, display, mod, specs, memspec, append=''):
-    """rasterd on real drivers shows what it shows on the mem backend."""
+def scenario_daemon(rep, args, name, display, mod, specs, memspec, fbdev_pages, append=''):
+    """rasterd on real drivers shows what it shows on the mem backend;
+    fbdev_pages is how its log must say fbdev buffers the frames."""
     g = run_guest(rep, args, name, display, mod, 'daemon',
                   f'vm.args={"+".join(specs)} {append}')
+    with open(g.log, errors='replace') as f:
+        started = [line for line in f if 'fbdev backend: /dev/fb0' in line]
+    rep.check(len(started) == 1 and fbdev_pages in started[0], f'{name}: fbdev: {fbdev_pages}',
+              repr(started))
     expected, frames = memhost.run(args.build, os.path.join(args.build, 'vm', 'session'),
                                    memspec)
     for spec in specs:
@@ -195,10 +200,12 @@ def main():
         'master': scenario_master,
         'daemon-virtio': lambda r, a: scenario_daemon(r, a, 'daemon-virtio', VIRTIO,
                                                       'virtio_gpu', ['drm', 'fbdev'],
-                                                      'mem:640x480:xrgb8888'),
+                                                      'mem:640x480:xrgb8888',
+                                                      'two pages, panning'),
         'daemon-cirrus': lambda r, a: scenario_daemon(r, a, 'daemon-cirrus', CIRRUS, 'cirrus',
                                                       ['drm::640x480', 'fbdev'],
                                                       'mem:640x480:rgb565,dither',
+                                                      'one page, damage copy',
                                                       'video=VGA-1:640x480'),
     }
     # Only when asked for by name.
