@@ -98,28 +98,17 @@ static inline uint32_t blend_cover(uint32_t src, uint32_t cov)
 }
 
 /*
- * SRC_OVER of src scaled by coverage onto d[i] for n pixels, four at a
- * time; m[i] is pixel i's coverage (0 .. 255) times 0x10001, in both
+ * SRC_OVER of src (four copies in s) scaled by coverage onto the four
+ * pixels at d; lane i of a is pixel i's coverage (0 .. 255) in both 16-bit
  * halves. The same as blend_pixel(d + i, blend_cover(src, cov)) for each.
  */
-static inline void blend_mask(uint32_t *d, const uint32_t *m, int32_t n, uint32_t src)
+static inline void blend_cover4(uint32_t *d, blend_v4 a, blend_v4 s)
 {
-	blend_v4 s = (blend_v4){ 0 } + src;
-	int32_t i = 0;
+	blend_v4 c = blend_mul4(s, (blend_v8)a), ia = 255 - (c >> 24), v;
 
-	for (; i + 4 <= n; i += 4) {
-		blend_v4 a, c, ia, v;
-
-		memcpy(&a, m + i, sizeof(a));
-		c = blend_mul4(s, (blend_v8)a);
-		ia = 255 - (c >> 24);
-		memcpy(&v, d + i, sizeof(v));
-		v = c + blend_mul4(v, (blend_v8)(ia | ia << 16));
-		memcpy(d + i, &v, sizeof(v));
-	}
-	for (; i < n; i++)
-		if (m[i])
-			blend_pixel(d + i, blend_cover(src, m[i] & 0xff));
+	memcpy(&v, d, sizeof(v));
+	v = c + blend_mul4(v, (blend_v8)(ia | ia << 16));
+	memcpy(d, &v, sizeof(v));
 }
 
 #endif

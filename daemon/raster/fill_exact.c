@@ -26,7 +26,9 @@
  * when it is also narrow, its cells are kept instead as a dense row of
  * differences whose running sum is the coverage value of each pixel, and
  * the row between its leftmost and rightmost cell is swept and blended
- * four pixels at a time, without bitmap, tags or per-cell branches.
+ * four pixels at a time, without bitmap, tags or per-cell branches, the
+ * four coverages going from registers to the blend (a store of each and a
+ * load of the four would stall on store forwarding).
  *
  * Cover and area are summed modulo 2^32: even-odd coverage only depends on
  * the sum modulo 2 FULL = 2^22 and stays exact; nonzero coverage is exact up
@@ -60,6 +62,8 @@
  */
 #define DENSE_PITCH 256
 #define DENSE_WIDTH 16
+/* The dense row reads differences up to three cells past its last one, plus one. */
+#define DENSE_PAD 4
 
 struct cell {
 	uint32_t cover, area;
@@ -90,8 +94,7 @@ struct row {
 	uint32_t vertices;	/* pieces ending inside the row */
 	const struct cedge *e;	/* all edges, by id - 1 */
 	bool convex;		/* one convex ring: no cell needs tagging */
-	uint32_t *diff;		/* for a narrow convex ring, pitch + 1 differences */
-	uint32_t *mask;		/* and its pixels' coverage as blend_mask takes it, + 4 */
+	uint32_t *diff;		/* for a narrow convex ring, pitch + DENSE_PAD differences */
 	int32_t lo, hi;		/* the cells of the row's pieces */
 };
 
@@ -337,37 +340,67 @@ static void sweep_row(struct row *g, const struct paint *p, int32_t y)
 	}
 }
 
-/* The row of a narrow convex ring: running sums of the differences, zeroed as read. */
+/* Coverage 0 .. 255 of dense cell c, the running sum v stepped past it; zeroes c. */
+static inline uint32_t dense_step(struct row *g, int32_t c, uint32_t *v)
+{
+	uint32_t a;
+
+	*v += g->diff[c];
+	g->diff[c] = 0;
+	a = (int32_t)*v < 0 ? -*v : *v;
+	a = a < FULL ? a : FULL;	/* winding 0 or 1: both rules agree */
+	return (a * 255 + FULL / 2) >> (2 * CELL_SHIFT + 1);
+}
+
+typedef int32_t dense_v4 __attribute__((vector_size(16)));
+
+/*
+ * dense_step of cells c .. c + 3 at once, as blend_cover4 takes them: the
+ * running sums by two shifted adds, v the sum before them in every lane.
+ */
+static inline blend_v4 dense_step4(struct row *g, int32_t c, dense_v4 *v)
+{
+	const dense_v4 zero = { 0 };
+	dense_v4 x, m;
+
+	memcpy(&x, g->diff + c, sizeof(x));
+	memcpy(g->diff + c, &zero, sizeof(zero));
+	x += __builtin_shufflevector(x, zero, 4, 0, 1, 2);
+	x += __builtin_shufflevector(x, zero, 4, 4, 0, 1);
+	x += *v;
+	*v = __builtin_shufflevector(x, x, 3, 3, 3, 3);
+	m = x >> 31;
+	x = (x ^ m) - m;
+	m = x > (int32_t)FULL;	/* winding 0 or 1: both rules agree */
+	x = (x & ~m) | ((int32_t)FULL & m);
+	x = ((x << 8) - x + (int32_t)(FULL / 2)) >> (2 * CELL_SHIFT + 1);
+	return (blend_v4)(x | x << 16);
+}
+
+/*
+ * The row of a narrow convex ring: running sums of the differences, zeroed
+ * as read. Cells from xend on lie right of the clip, maybe past the
+ * surface, and are never blended; a group of four may run past the last
+ * cell while it stays left of xend, zero coverage leaving a pixel as it was.
+ */
 static void sweep_dense(struct row *g, const struct paint *p, int32_t y)
 {
 	uint32_t *dst = paint_row(p, y) + g->x0;
-	int32_t lo = g->lo, hi = g->hi;
-	uint32_t v = 0;
+	int32_t c = g->lo, hi = g->hi, end = hi < g->xend ? hi + 1 : g->xend;
+	blend_v4 s = (blend_v4){ 0 } + p->color;
+	dense_v4 v4 = { 0 };
+	uint32_t v;
 
-	if (lo > hi)	/* only horizontal edges in the row */
-		return;
-	for (int32_t c = lo; c <= hi; c++) {
-		uint32_t a;
+	for (; c < end && c + 4 <= g->xend; c += 4)
+		blend_cover4(dst + c, dense_step4(g, c, &v4), s);
+	for (v = (uint32_t)v4[0]; c < end; c++) {
+		uint32_t a = dense_step(g, c, &v);
 
-		v += g->diff[c];
+		if (a)
+			blend_pixel(dst + c, blend_cover(p->color, a));
+	}
+	for (; c <= hi + 1; c++)	/* right of the clip: only zeroed */
 		g->diff[c] = 0;
-		a = (int32_t)v < 0 ? -v : v;
-		a = a < FULL ? a : FULL;	/* winding 0 or 1: both rules agree */
-		a = (a * 255 + FULL / 2) >> (2 * CELL_SHIFT + 1);
-		g->mask[c] = c < g->xend ? a * 0x10001u : 0;
-	}
-	g->diff[hi + 1] = 0;
-
-	/* cells from xend on lie right of the clip, maybe past the surface */
-	int32_t n = (hi < g->xend ? hi + 1 : g->xend) - lo, whole = (n + 3) & ~3;
-
-	if (n > 0 && lo + whole <= g->xend) {	/* zero coverage leaves a pixel as it was */
-		for (int32_t c = lo + n; c < lo + whole; c++)
-			g->mask[c] = 0;
-		n = whole;
-	}
-	if (n > 0)
-		blend_mask(dst + lo, g->mask + lo, n, p->color);
 	g->lo = INT32_MAX;
 	g->hi = INT32_MIN;
 }
@@ -513,8 +546,8 @@ static int reserve(struct raster_ctx *ctx, const struct rings *rg, const struct 
 	    raster_buf_reserve_zeroed(&ctx->bits, (size_t)g->words * sizeof(uint64_t)) ||
 	    raster_buf_reserve(&ctx->edges, rg->npts * (sizeof(struct cedge) +
 							sizeof(struct row_piece))) ||
-	    raster_buf_reserve(&ctx->order, order * sizeof(uint32_t) +
-			       (size_t)(2 * g->pitch + 5) * sizeof(uint32_t)))
+	    raster_buf_reserve(&ctx->order, (order + (size_t)g->pitch + DENSE_PAD) *
+			       sizeof(uint32_t)))
 		return -ENOMEM;
 	return 0;
 }
@@ -543,8 +576,7 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 	g.pieces = (struct row_piece *)(e + rg->npts);
 	if (g.convex && g.pitch <= DENSE_PITCH && ring_thin(rg, g.pitch, row1 - row0)) {
 		g.diff = order + 2 * (size_t)rg->npts + (size_t)(row1 - row0) + 1;
-		g.mask = g.diff + g.pitch + 1;
-		memset(g.diff, 0, (size_t)(g.pitch + 1) * sizeof(uint32_t));
+		memset(g.diff, 0, (size_t)(g.pitch + DENSE_PAD) * sizeof(uint32_t));
 	}
 	g.e = e;
 	scan_order(order, starts, e, sizeof(*e), n, row0, row1 - row0);
