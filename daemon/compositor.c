@@ -121,8 +121,12 @@ static void blend_row(uint32_t *restrict dst, const uint32_t *restrict src, int3
 	blend_pixels(dst + x, src + x, n - x);
 }
 
-/* SRC_OVER of layer l onto the shadow inside r (output coordinates, inside l). */
-static void blend_layer(struct compositor *c, const struct layer *l, struct raster_rect r)
+/*
+ * SRC_OVER of layer l onto the shadow inside r (output coordinates, inside
+ * l), or a copy of it (copy: l is opaque, or lies on the black background).
+ */
+static void blend_layer(struct compositor *c, const struct layer *l, struct raster_rect r,
+			bool copy)
 {
 	const struct raster_surface *s = &l->shown;
 	int32_t n = r.x1 - r.x0;
@@ -132,7 +136,7 @@ static void blend_layer(struct compositor *c, const struct layer *l, struct rast
 			s->pixels + (size_t)(y - l->cur.y) * s->stride + (r.x0 - l->cur.x);
 		uint32_t *dst = c->shadow + (size_t)y * c->width + r.x0;
 
-		if (l->shown_opaque)
+		if (copy)
 			convert_row_xrgb(dst, src, (size_t)n);
 		else
 			blend_row(dst, src, n);
@@ -160,20 +164,39 @@ static size_t opaque_base(const struct layer **l, size_t n, struct raster_rect r
 	return n;
 }
 
+/* Index of the lowest visible layer from i on that touches r, or n when none. */
+static size_t touching(const struct layer **l, size_t i, size_t n, struct raster_rect r)
+{
+	for (; i < n; i++) {
+		if (l[i]->cur.visible &&
+		    !raster_rect_empty(raster_rect_intersect(r, layer_output_rect(l[i]))))
+			return i;
+	}
+	return n;
+}
+
+/*
+ * A premultiplied pixel over black is its own colour: a layer covering r
+ * with nothing beneath it is copied, not blended onto a cleared background.
+ */
+_Static_assert(BACKGROUND == 0, "the background is black");
+
 static void compose_rect(struct compositor *c, const struct layer **l, size_t n,
 			 struct raster_rect r)
 {
-	size_t first = opaque_base(l, n, r);
+	size_t i = opaque_base(l, n, r);
+	bool copy = i < n;
 
-	if (first == n) {
-		fill(c, r, BACKGROUND);
-		first = 0;
+	if (!copy) {
+		i = touching(l, 0, n, r);
+		copy = i < n && rect_contains(layer_output_rect(l[i]), r);
+		if (!copy)
+			fill(c, r, BACKGROUND);
 	}
-	for (size_t i = first; i < n; i++) {
-		struct raster_rect part = raster_rect_intersect(r, layer_output_rect(l[i]));
-
-		if (l[i]->cur.visible && !raster_rect_empty(part))
-			blend_layer(c, l[i], part);
+	for (; i < n; i = touching(l, i + 1, n, r)) {
+		blend_layer(c, l[i], raster_rect_intersect(r, layer_output_rect(l[i])),
+			    copy || l[i]->shown_opaque);
+		copy = false;
 	}
 }
 
