@@ -227,11 +227,22 @@ static void batch_damage_flush(struct conn *c, struct batch_damage *d)
 	*d = batch_damage_none;
 }
 
+/* Of finite values (fmin and fmax are library calls that care for NaN). */
+static double min_d(double a, double b)
+{
+	return a < b ? a : b;
+}
+
+static double max_d(double a, double b)
+{
+	return a > b ? a : b;
+}
+
 static void batch_damage_add(struct conn *c, struct batch_damage *d, double x0, double y0,
 			     double x1, double y1)
 {
-	double ux0 = fmin(d->x0, x0), uy0 = fmin(d->y0, y0);
-	double ux1 = fmax(d->x1, x1), uy1 = fmax(d->y1, y1);
+	double ux0 = min_d(d->x0, x0), uy0 = min_d(d->y0, y0);
+	double ux1 = max_d(d->x1, x1), uy1 = max_d(d->y1, y1);
 	double area = (x1 - x0) * (y1 - y0);
 
 	if ((ux1 - ux0) * (uy1 - uy0) > 2 * (d->area + area) + BATCH_DAMAGE_SLACK) {
@@ -255,8 +266,8 @@ static void do_segments(struct conn *c, const struct proto_request *req)
 			fail_raster(c, err);
 			break;
 		}
-		batch_damage_add(c, &d, fmin(a.x, b.x) - pad, fmin(a.y, b.y) - pad,
-				 fmax(a.x, b.x) + pad, fmax(a.y, b.y) + pad);
+		batch_damage_add(c, &d, min_d(a.x, b.x) - pad, min_d(a.y, b.y) - pad,
+				 max_d(a.x, b.x) + pad, max_d(a.y, b.y) + pad);
 	}
 	batch_damage_flush(c, &d);
 }
@@ -267,10 +278,10 @@ static bool points_box(const struct raster_point *p, size_t n, double box[4])
 	box[0] = box[1] = INFINITY;
 	box[2] = box[3] = -INFINITY;
 	for (size_t i = 0; i < n; i++) {
-		box[0] = fmin(box[0], p[i].x);
-		box[1] = fmin(box[1], p[i].y);
-		box[2] = fmax(box[2], p[i].x);
-		box[3] = fmax(box[3], p[i].y);
+		box[0] = min_d(box[0], p[i].x);
+		box[1] = min_d(box[1], p[i].y);
+		box[2] = max_d(box[2], p[i].x);
+		box[3] = max_d(box[3], p[i].y);
 	}
 	return n > 0;
 }

@@ -25,7 +25,9 @@
  * floor division. All of that is exact: int64 when every endpoint is
  * within 2^20 px (products then stay below 2^61), struct wide otherwise;
  * the loop runs in int64 whenever DU < 2^62. Work is proportional to the
- * visible pixels whatever the line's length.
+ * visible pixels whatever the line's length. A line with both ends inside
+ * the clip, the common case, needs none of that: its columns and rows are
+ * all visible and its entry takes no division (draw_inside64).
  */
 #include <errno.h>
 #include <math.h>
@@ -88,19 +90,18 @@ static void walk64(const struct frame *f, const struct run *run, int64_t r, int6
 {
 	int64_t a = dv < 0 ? -dv : dv, e = du - a;
 	ptrdiff_t step = dv < 0 ? -f->step_v : f->step_v;
-	ptrdiff_t at = run->first * f->step_u + run->row * f->step_v;
+	ptrdiff_t at = run->first * f->step_u + run->row * f->step_v, step_u = f->step_u;
+	uint32_t *pix = f->pix, color = f->color; /* locals: the stores cannot change them */
 
 	if (dv < 0)
 		r = du - 1 - r;
+	/* without branches: a line's steps follow no pattern a predictor learns */
 	for (int64_t i = run->first; i <= run->last; i++) {
-		blend_pixel(&f->pix[at], f->color);
-		at += f->step_u;
-		if (r >= e) {
-			r -= e;
-			at += step;
-		} else {
-			r += a;
-		}
+		int64_t minor = -(int64_t)(r >= e); /* all ones: a step along v */
+
+		blend_pixel(&pix[at], color);
+		r += a - (minor & du); /* r - e when stepping, else r + a */
+		at += step_u + (minor & step);
 	}
 }
 
@@ -169,6 +170,41 @@ static void draw64(const struct frame *f, const struct seg64 *l)
 	if (run.row < 0 || run.row >= f->h)
 		return;
 	walk64(f, &run, (n - run.row * d) / 256, l->du, l->dv);
+}
+
+/*
+ * A line whose ends lie inside the frame (the clip): every column between
+ * them is visible and so is its row, so nothing is clipped and the entry
+ * needs no division. With V0 = 256 a + b and t = C - U0 in [0, 256) for the
+ * first column, N = 256 DU a + M with M = b DU + t DV in (-256 DU, 512 DU),
+ * so q is a - 1, a or a + 1 and R = N - 256 DU q follows from M.
+ */
+static bool inside64(const struct frame *f, const struct seg64 *l)
+{
+	int64_t v1 = l->v0 + l->dv, uw = 256 * f->w, vh = 256 * f->h;
+
+	return l->u0 >= 0 && l->u1 < uw && l->v0 >= 0 && l->v0 < vh && v1 >= 0 && v1 < vh;
+}
+
+static void draw_inside64(const struct frame *f, const struct seg64 *l)
+{
+	struct run run = {
+		.first = -floordiv(128 - l->u0, 256),
+		.last = floordiv(l->u1 - 128, 256),
+		.row = l->v0 / 256,
+	};
+	int64_t d = 256 * l->du, m = l->v0 % 256 * l->du + (256 * run.first + 128 - l->u0) * l->dv;
+
+	if (run.first > run.last)
+		return;
+	if (m < 0) {
+		m += d;
+		run.row--;
+	} else if (m >= d) {
+		m -= d;
+		run.row++;
+	}
+	walk64(f, &run, m / 256, l->du, l->dv);
 }
 
 static struct wide wide_affine(int64_t k, int64_t c, const struct wide *x)
@@ -266,11 +302,14 @@ static struct frame frame_make(struct raster_surface *s, const struct raster_rec
 	return f;
 }
 
+/* floor(256 x + 1/2) for |x| < 2^20, floor done on integers (no libm call, no SSE4.1). */
 static int64_t snap64(double x)
 {
-	double v = 256.0 * x, f = floor(v);
+	double v = 256.0 * x;
+	int64_t f = (int64_t)v; /* towards zero */
 
-	return (int64_t)f + (v - f >= 0.5);
+	f -= (double)f > v;
+	return f + (v - (double)f >= 0.5);
 }
 
 static void aliased64(struct raster_surface *s, const struct raster_rect *c, struct raster_point a,
@@ -293,7 +332,10 @@ static void aliased64(struct raster_surface *s, const struct raster_rect *c, str
 	}
 	struct frame f = frame_make(s, c, xmajor, argb);
 
-	draw64(&f, &l);
+	if (inside64(&f, &l))
+		draw_inside64(&f, &l);
+	else
+		draw64(&f, &l);
 }
 
 static struct wide snap_wide(double x, int32_t origin)
