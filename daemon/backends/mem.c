@@ -104,6 +104,7 @@ static uint32_t page_stride(const struct backend_desc *d)
 
 static int map_file(struct backend *b)
 {
+	int ret;
 	uint32_t stride = page_stride(&b->desc);
 	size_t page = ((size_t)stride * b->desc.height + MEM_ALIGN - 1) & ~(size_t)(MEM_ALIGN - 1);
 
@@ -111,14 +112,26 @@ static int map_file(struct backend *b)
 	b->fd = open(b->path, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
 	if (b->fd < 0)
 		return -errno;
-	/* Truncating first zeroes stale pages: both start black. */
-	if (ftruncate(b->fd, 0) < 0 || ftruncate(b->fd, (off_t)b->map_size) < 0)
+	/*
+	 * Truncating first zeroes stale pages: both start black. Allocating
+	 * the blocks now reports a full file system here, not as SIGBUS in
+	 * a frame.
+	 */
+	if (ftruncate(b->fd, 0) < 0)
 		return -errno;
+	ret = posix_fallocate(b->fd, 0, (off_t)b->map_size);
+	if (ret)
+		return -ret;
 	b->map = mmap(NULL, b->map_size, PROT_READ | PROT_WRITE, MAP_SHARED, b->fd, 0);
 	if (b->map == MAP_FAILED) {
 		b->map = NULL;
 		return -errno;
 	}
+	/*
+	 * The file is all zeros: writing them faults every page in now rather
+	 * than in the first frames' conversion (a frame's worth of faults).
+	 */
+	memset((uint8_t *)b->map + MEM_ALIGN, 0, MEM_PAGES * page);
 	b->hdr = b->map;
 	*b->hdr = (struct mem_header){
 		.magic = MEM_MAGIC,

@@ -287,8 +287,8 @@ static void direct_and_composed_frames_on_both_pages(void)
 	CHECK(client_present_wait(ls[0].c) > 0, "first clear");
 	model_frame(ls, 2, prev_img);
 	CHECK(pages_read(&prev) == 0, "read pages");
-	prev = (struct pages){prev.front, prev.frame, {NULL, NULL}};
 	pages_free(&prev);
+	prev.px[0] = prev.px[1] = NULL;
 
 	send_clear(&ls[0], 0xff405060);
 	flip_check(ls, 2, &ls[0], prev_img, &prev, "direct: full clear");
