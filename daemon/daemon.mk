@@ -57,6 +57,7 @@ $(B)/tests/integration/%: $(B)/tests/integration/%.o $(INTEG_DEPS)
 
 # The one that drives the daemon through the client library links it too.
 $(B)/tests/integration/test_daemon_librasterd: $(B)/librasterd.a
+$(B)/tests/integration/test_daemon_client_api: $(B)/librasterd.a
 
 check: $(INTEG_BIN) $(B)/rasterd
 
