@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/inotify.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
 #include <time.h>
@@ -35,6 +36,8 @@ struct backend {
 	bool dither;
 	char *path;
 	int fd;
+	int watch_fd;	/* inotify on the file, or -1: then its size is checked every frame */
+	bool whole;	/* the file is still as long as the map */
 	void *map;
 	size_t map_size;
 	struct mem_header *hdr;
@@ -146,6 +149,27 @@ static int map_file(struct backend *b)
 	return 0;
 }
 
+static bool file_whole(const struct backend *b)
+{
+	struct stat st;
+
+	return fstat(b->fd, &st) == 0 && (uint64_t)st.st_size >= b->map_size;
+}
+
+/* Without a watch (no inotify, or out of instances) the size is checked every frame. */
+static void watch_file(struct backend *b)
+{
+	b->whole = true;
+	b->watch_fd = inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
+	if (b->watch_fd >= 0 && inotify_add_watch(b->watch_fd, b->path, IN_MODIFY) >= 0)
+		return;
+	log_warn("mem backend: cannot watch %s (%s); checking its size every frame", b->path,
+		 strerror(errno));
+	if (b->watch_fd >= 0)
+		close(b->watch_fd);
+	b->watch_fd = -1;
+}
+
 static void mem_destroy(struct backend *b)
 {
 	if (!b)
@@ -154,6 +178,8 @@ static void mem_destroy(struct backend *b)
 		munmap(b->map, b->map_size);
 	if (b->fd >= 0)
 		close(b->fd);
+	if (b->watch_fd >= 0)
+		close(b->watch_fd);
 	free(b->path);
 	free(b);
 }
@@ -165,7 +191,7 @@ static struct backend *mem_create(const char *args, const struct backend_listene
 
 	if (!b)
 		return NULL;
-	b->fd = -1;
+	b->fd = b->watch_fd = -1;
 	b->listener = *l;
 	b->desc =
 		(struct backend_desc){MEM_DEFAULT_WIDTH, MEM_DEFAULT_HEIGHT, PROTO_FORMAT_XRGB8888};
@@ -178,6 +204,7 @@ static struct backend *mem_create(const char *args, const struct backend_listene
 		log_error("mem backend: %s: %s", b->path, strerror(-ret));
 		goto fail;
 	}
+	watch_file(b);
 	damage_ages_init(&b->ages, MEM_PAGES, b->desc.width, b->desc.height);
 	log_info("mem backend: %ux%u format %u in %s", b->desc.width, b->desc.height,
 		 b->desc.format, b->path);
@@ -194,8 +221,7 @@ static void mem_describe(const struct backend *b, struct backend_desc *out)
 
 static int mem_fd(const struct backend *b)
 {
-	(void)b;
-	return -1;
+	return b->watch_fd;
 }
 
 static uint64_t now_ns(void)
@@ -230,25 +256,34 @@ static int write_frame(struct backend *b, const uint32_t *shadow, int32_t stride
 
 /*
  * Someone else may shrink the file; touching the map past its end would
- * kill the daemon with SIGBUS. Such a frame fails with -EIO instead (a
- * truncation between this check and the writes is not caught).
+ * kill the daemon with SIGBUS. Frames then fail with -EIO instead. The size
+ * is checked when inotify reports a change to the file (the daemon's own
+ * writes through the map report none), not at every frame: a truncation
+ * after the events of the loop turn that presents was read is not caught.
  */
 static int mem_present(struct backend *b, const uint32_t *shadow, int32_t stride,
 		       const struct raster_rect *damage, size_t ndamage)
 {
-	struct stat st;
-
-	if (fstat(b->fd, &st) < 0 || (uint64_t)st.st_size < b->map_size) {
+	if (b->watch_fd < 0)
+		b->whole = file_whole(b);
+	if (!b->whole) {
 		log_error("mem backend: %s was truncated; frames are not shown", b->path);
 		return -EIO;
 	}
 	return write_frame(b, shadow, stride, damage, ndamage);
 }
 
+/* The file changed: drain the events, look at its size again. */
 static int mem_dispatch(struct backend *b)
 {
-	(void)b;
-	return 0;
+	char events[4096] __attribute__((aligned(__alignof__(struct inotify_event))));
+	ssize_t n;
+
+	do
+		n = read(b->watch_fd, events, sizeof(events));
+	while (n > 0);
+	b->whole = file_whole(b);
+	return n < 0 && errno != EAGAIN ? -errno : 0;
 }
 
 const struct backend_impl backend_mem = {
