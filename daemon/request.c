@@ -254,21 +254,24 @@ static void batch_damage_add(struct conn *c, struct batch_damage *d, double x0, 
 
 static void do_segments(struct conn *c, const struct proto_request *req)
 {
-	const struct proto_line *l = req->u.segments.lines;
+	uint32_t n = req->u.segments.count;
+	/* the ends of the segments, as proto_line is two proto_points */
+	struct raster_point *p =
+		convert_points(c, (const struct proto_point *)req->u.segments.lines, 2 * (size_t)n);
 	double pad = stroke_pad(&c->style);
 	struct batch_damage d = batch_damage_none;
+	int err;
 
-	for (uint32_t i = 0; i < req->u.segments.count; i++) {
-		struct raster_point a = {l[i].a.x, l[i].a.y}, b = {l[i].b.x, l[i].b.y};
-		int err = raster_draw_line(c->srv->raster, &c->layer.draw, a, b, &c->style);
-
-		if (err < 0) {
-			fail_raster(c, err);
-			break;
-		}
-		batch_damage_add(c, &d, min_d(a.x, b.x) - pad, min_d(a.y, b.y) - pad,
-				 max_d(a.x, b.x) + pad, max_d(a.y, b.y) + pad);
+	if (!p) {
+		fail(c, PROTO_ERR_NO_MEMORY, "no memory for the points");
+		return;
 	}
+	err = raster_draw_lines(c->srv->raster, &c->layer.draw, p, n, &c->style);
+	if (err < 0)
+		fail_raster(c, err); /* what was drawn before the failure is damaged below */
+	for (uint32_t i = 0; i < n; i++, p += 2)
+		batch_damage_add(c, &d, min_d(p[0].x, p[1].x) - pad, min_d(p[0].y, p[1].y) - pad,
+				 max_d(p[0].x, p[1].x) + pad, max_d(p[0].y, p[1].y) + pad);
 	batch_damage_flush(c, &d);
 }
 

@@ -287,19 +287,30 @@ static void draw_wide(const struct frame *f, const struct segw *l)
 		walk_wide(f, &run, r, &l->du, &l->dv);
 }
 
-/* The clip ∩ surface and the walk's frame for a u-major line (x-major when xmajor). */
-static struct frame frame_make(struct raster_surface *s, const struct raster_rect *c, bool xmajor,
-			       uint32_t argb)
+/*
+ * Where a batch of lines draws: the clip ∩ surface, and the walk's frames
+ * for y-major (frame[0]) and x-major (frame[1]) lines, colour premultiplied.
+ */
+struct target {
+	struct raster_surface *s;
+	struct raster_rect c;
+	struct frame frame[2];
+};
+
+/* false when the clip ∩ surface is empty. */
+static bool target_make(struct raster_surface *s, uint32_t argb, struct target *t)
 {
-	struct frame f = {
-		.pix = s->pixels + (ptrdiff_t)c->y0 * s->stride + c->x0,
-		.step_u = xmajor ? 1 : s->stride,
-		.step_v = xmajor ? s->stride : 1,
-		.w = xmajor ? c->x1 - c->x0 : c->y1 - c->y0,
-		.h = xmajor ? c->y1 - c->y0 : c->x1 - c->x0,
-		.color = blend_premultiply(argb),
-	};
-	return f;
+	struct raster_rect c = surface_box(s);
+	uint32_t *pix = s->pixels + (ptrdiff_t)c.y0 * s->stride + c.x0;
+	uint32_t color = blend_premultiply(argb);
+
+	if (c.x0 >= c.x1 || c.y0 >= c.y1)
+		return false;
+	t->s = s;
+	t->c = c;
+	t->frame[0] = (struct frame){pix, s->stride, 1, c.y1 - c.y0, c.x1 - c.x0, color};
+	t->frame[1] = (struct frame){pix, 1, s->stride, c.x1 - c.x0, c.y1 - c.y0, color};
+	return true;
 }
 
 /* floor(256 x + 1/2) for |x| < 2^20, floor done on integers (no libm call, no SSE4.1). */
@@ -312,12 +323,13 @@ static int64_t snap64(double x)
 	return f + (v - (double)f >= 0.5);
 }
 
-static void aliased64(struct raster_surface *s, const struct raster_rect *c, struct raster_point a,
-		      struct raster_point b, uint32_t argb)
+static void aliased64(const struct target *t, struct raster_point a, struct raster_point b)
 {
-	int64_t x0 = snap64(a.x) - 256 * (int64_t)c->x0, y0 = snap64(a.y) - 256 * (int64_t)c->y0;
-	int64_t x1 = snap64(b.x) - 256 * (int64_t)c->x0, y1 = snap64(b.y) - 256 * (int64_t)c->y0;
+	int64_t ox = 256 * (int64_t)t->c.x0, oy = 256 * (int64_t)t->c.y0;
+	int64_t x0 = snap64(a.x) - ox, y0 = snap64(a.y) - oy;
+	int64_t x1 = snap64(b.x) - ox, y1 = snap64(b.y) - oy;
 	bool xmajor = abs64(x1 - x0) >= abs64(y1 - y0);
+	const struct frame *f = &t->frame[xmajor];
 	struct seg64 l;
 
 	if (x0 == x1 && y0 == y1)
@@ -330,12 +342,10 @@ static void aliased64(struct raster_surface *s, const struct raster_rect *c, str
 		l = (struct seg64){
 			.u0 = l.u1, .v0 = l.v0 + l.dv, .u1 = l.u0, .du = -l.du, .dv = -l.dv};
 	}
-	struct frame f = frame_make(s, c, xmajor, argb);
-
-	if (inside64(&f, &l))
-		draw_inside64(&f, &l);
+	if (inside64(f, &l))
+		draw_inside64(f, &l);
 	else
-		draw64(&f, &l);
+		draw64(f, &l);
 }
 
 static struct wide snap_wide(double x, int32_t origin)
@@ -345,11 +355,10 @@ static struct wide snap_wide(double x, int32_t origin)
 	return wide_sub(&v, &o);
 }
 
-static void aliased_wide(struct raster_surface *s, const struct raster_rect *c,
-			 struct raster_point a, struct raster_point b, uint32_t argb)
+static void aliased_wide(const struct target *t, struct raster_point a, struct raster_point b)
 {
-	struct wide x0 = snap_wide(a.x, c->x0), y0 = snap_wide(a.y, c->y0);
-	struct wide x1 = snap_wide(b.x, c->x0), y1 = snap_wide(b.y, c->y0);
+	struct wide x0 = snap_wide(a.x, t->c.x0), y0 = snap_wide(a.y, t->c.y0);
+	struct wide x1 = snap_wide(b.x, t->c.x0), y1 = snap_wide(b.y, t->c.y0);
 	struct wide dx = wide_sub(&x1, &x0), dy = wide_sub(&y1, &y0), adx = dx, ady = dy;
 	struct segw l;
 
@@ -370,23 +379,26 @@ static void aliased_wide(struct raster_surface *s, const struct raster_rect *c,
 		l.du.neg = false;
 		l.dv.neg = l.dv.n && !l.dv.neg;
 	}
-	struct frame f = frame_make(s, c, xmajor, argb);
+	draw_wide(&t->frame[xmajor], &l);
+}
 
-	draw_wide(&f, &l);
+static void aliased(const struct target *t, struct raster_point a, struct raster_point b)
+{
+	const double near = 0x1p20;
+
+	if (fabs(a.x) < near && fabs(a.y) < near && fabs(b.x) < near && fabs(b.y) < near)
+		aliased64(t, a, b);
+	else
+		aliased_wide(t, a, b);
 }
 
 void line_draw_aliased(struct raster_surface *s, struct raster_point a, struct raster_point b,
 		       uint32_t argb)
 {
-	struct raster_rect c = surface_box(s);
-	const double near = 0x1p20;
+	struct target t;
 
-	if (c.x0 >= c.x1 || c.y0 >= c.y1)
-		return;
-	if (fabs(a.x) < near && fabs(a.y) < near && fabs(b.x) < near && fabs(b.y) < near)
-		aliased64(s, &c, a, b, argb);
-	else
-		aliased_wide(s, &c, a, b, argb);
+	if (target_make(s, argb, &t))
+		aliased(&t, a, b);
 }
 
 int line_check_style(const struct raster_style *style)
@@ -426,5 +438,32 @@ int raster_draw_line(struct raster_ctx *ctx, struct raster_surface *s, struct ra
 	if (style->aa != RASTER_AA_NONE)
 		return line_draw_aa(ctx, s, a, b, style);
 	line_draw_aliased(s, a, b, style->color);
+	return 0;
+}
+
+int raster_draw_lines(struct raster_ctx *ctx, struct raster_surface *s,
+		      const struct raster_point *ends, size_t count,
+		      const struct raster_style *style)
+{
+	int ret = raster_surface_check(s);
+	struct target t;
+
+	if (ret)
+		return ret;
+	ret = line_check_style(style);
+	if (ret)
+		return ret;
+	for (size_t i = 0; i < 2 * count; i++)
+		if (!point_finite(ends[i]))
+			return -EINVAL;
+	if (style->line_width > 1 || style->aa != RASTER_AA_NONE) {
+		for (size_t i = 0; i < count && !ret; i++)
+			ret = raster_draw_line(ctx, s, ends[2 * i], ends[2 * i + 1], style);
+		return ret;
+	}
+	if (!target_make(s, style->color, &t))
+		return 0;
+	for (size_t i = 0; i < count; i++)
+		aliased(&t, ends[2 * i], ends[2 * i + 1]);
 	return 0;
 }

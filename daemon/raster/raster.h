@@ -153,6 +153,16 @@ int raster_draw_line(struct raster_ctx *ctx, struct raster_surface *s,
 		     const struct raster_style *style);
 
 /*
+ * count lines, ends[2i] to ends[2i + 1], each exactly as raster_draw_line
+ * draws it, in order; the surface, the style and every point are checked
+ * first (nothing is drawn when one is bad). Cheaper per line than one call
+ * each. On -ENOMEM the lines before the failing one are drawn.
+ */
+int raster_draw_lines(struct raster_ctx *ctx, struct raster_surface *s,
+		      const struct raster_point *ends, size_t count,
+		      const struct raster_style *style);
+
+/*
  * Stroke a polyline of count points; closed joins the last point to the first.
  * Widths as in raster_draw_line: <= 1 with aa none, aliased hairlines per
  * segment; <= 1 otherwise, a 1 px wide stroke. The stroke is the union of
