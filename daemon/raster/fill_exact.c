@@ -21,14 +21,15 @@
  * reached it; when an edge that is neither that one nor its neighbour in
  * the contour arrives too, the cell is computed exactly from the row's
  * pieces instead (fill_overlap.c). Horizontal edges reach cells for this
- * purpose only. A single convex ring (every triangle, every stroked
- * segment) has winding numbers 0 and 1 only, so none of this is needed;
- * when it is also narrow, its cells are kept instead as a dense row of
- * differences whose running sum is the coverage value of each pixel, and
- * the row between its leftmost and rightmost cell is swept and blended
- * four pixels at a time, without bitmap, tags or per-cell branches, the
- * four coverages going from registers to the blend (a store of each and a
- * load of the four would stall on store forwarding).
+ * purpose only. A single simple ring (every triangle, every stroked
+ * segment, a star outline) has winding numbers 0 and 1 only, so none of
+ * this is needed; when it is convex and narrow, its cells are kept
+ * instead as a dense row of differences whose running sum is the coverage
+ * value of each pixel, and the row between its leftmost and rightmost
+ * cell is swept and blended four pixels at a time, without bitmap, tags
+ * or per-cell branches, the four coverages going from registers to the
+ * blend (a store of each and a load of the four would stall on store
+ * forwarding).
  *
  * Cover and area are summed modulo 2^32: even-odd coverage only depends on
  * the sum modulo 2 FULL = 2^22 and stays exact; nonzero coverage is exact up
@@ -93,7 +94,7 @@ struct row {
 	uint32_t npieces;
 	uint32_t vertices;	/* pieces ending inside the row */
 	const struct cedge *e;	/* all edges, by id - 1 */
-	bool convex;		/* one convex ring: no cell needs tagging */
+	bool simple;		/* one simple ring: no cell needs tagging */
 	uint32_t *diff;		/* for a narrow convex ring, pitch + DENSE_PAD differences */
 	int32_t lo, hi;		/* the cells of the row's pieces */
 };
@@ -123,7 +124,7 @@ static inline void cell_add(struct row *g, int32_t c, int32_t cover, int32_t are
 	ce->cover += (uint32_t)cover;
 	ce->area += (uint32_t)area;
 	g->bits[c >> 6] |= 1ull << (c & 63);
-	if (g->convex)
+	if (g->simple)
 		return;
 	if (!first)
 		ce->tag = e->id;
@@ -218,7 +219,7 @@ static void edge_flat(struct row *g, const struct cedge *e)
 static void edge_row(struct row *g, struct cedge *e, int32_t top)
 {
 	if (e->y0 == e->y1) {
-		if (!g->convex)
+		if (!g->simple)
 			edge_flat(g, e);
 		return;
 	}
@@ -229,7 +230,7 @@ static void edge_row(struct row *g, struct cedge *e, int32_t top)
 	int32_t xb = ye == e->y1 ? e->x1 : e->x0 + (int32_t)(e->x1 > e->x0 ? e->q : -e->q);
 
 	add_piece(g, e, e->x, xb, ye - ys);
-	if (!g->convex) {	/* the pieces serve the overlap checks only */
+	if (!g->simple) {	/* the pieces serve the overlap checks only */
 		e->piece_row = top;
 		e->piece = g->npieces;
 		g->vertices += ys > top || ye < top + CELL_ONE;
@@ -463,7 +464,7 @@ static uint32_t rows_pass(struct row *g, const struct paint *p, struct cedge *e,
 	g->npieces = g->vertices = 0;
 	for (uint32_t i = 0; i < n; i++)
 		edge_row(g, &e[act[i]], top);
-	if (g->vertices && !g->convex)
+	if (g->vertices && !g->simple)
 		tag_vertices(g, e, act, n, top);
 	prefetch_row(g, p, y + PREFETCH_ROWS);
 	if (g->diff)
@@ -521,6 +522,57 @@ static bool rings_convex(const struct rings *rg)
 	return xs + (fx != lx) <= 2 && ys + (fy != ly) <= 2;
 }
 
+/* Twice the signed area of the triangle a b c: its sign is the turn a -> b -> c. */
+static int64_t orient(struct fix_point a, struct fix_point b, struct fix_point c)
+{
+	return (int64_t)(b.x - a.x) * (c.y - a.y) - (int64_t)(b.y - a.y) * (c.x - a.x);
+}
+
+/* Whether segments a b and c d share a point; also true for some that only come close. */
+static bool segments_meet(struct fix_point a, struct fix_point b, struct fix_point c,
+			  struct fix_point d)
+{
+	if ((a.x < c.x && a.x < d.x && b.x < c.x && b.x < d.x) ||
+	    (a.x > c.x && a.x > d.x && b.x > c.x && b.x > d.x) ||
+	    (a.y < c.y && a.y < d.y && b.y < c.y && b.y < d.y) ||
+	    (a.y > c.y && a.y > d.y && b.y > c.y && b.y > d.y))
+		return false;
+
+	int s1 = sign(orient(c, d, a)), s2 = sign(orient(c, d, b));
+	int s3 = sign(orient(a, b, c)), s4 = sign(orient(a, b, d));
+
+	return s1 * s2 <= 0 && s3 * s4 <= 0;	/* touching or collinear counts */
+}
+
+/* Rings with more points than this are not tested for being simple. */
+#define SIMPLE_MAX_POINTS 128
+
+/*
+ * Whether the rings are one simple polygon: no two edges meet except
+ * neighbours at their common vertex, and those do not fold back onto each
+ * other. Then the winding number is 0 or +-1 everywhere. Exact on the
+ * fixed-point ring, O(n^2) for n <= SIMPLE_MAX_POINTS, false beyond.
+ */
+static bool ring_simple(const struct rings *rg)
+{
+	const struct fix_point *v = rg->pts;
+	uint32_t n = rg->npts;
+
+	if (rg->ncontours != 1 || n > SIMPLE_MAX_POINTS)
+		return false;
+	for (uint32_t i = 0; i < n; i++) {
+		struct fix_point a = v[i], b = v[(i + 1) % n], c = v[(i + 2) % n];
+
+		if (!orient(a, b, c) && (int64_t)(b.x - a.x) * (c.x - b.x) +
+					   (int64_t)(b.y - a.y) * (c.y - b.y) < 0)
+			return false;
+		for (uint32_t j = i + 2; j < n; j++)
+			if ((j + 1) % n != i && segments_meet(a, b, v[j], v[(j + 1) % n]))
+				return false;
+	}
+	return true;
+}
+
 /*
  * Whether the ring, known convex, has few pixels away from its edges: its
  * area less the edges' cells, about twice its width and twice its height.
@@ -565,7 +617,9 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 	if (reserve(ctx, rg, &g, row1 - row0))
 		return -ENOMEM;
 	g.cells = ctx->cells.data;
-	g.convex = rings_convex(rg);
+	bool convex = rings_convex(rg);
+
+	g.simple = convex || ring_simple(rg);
 	g.bits = ctx->bits.data;
 
 	struct cedge *e = ctx->edges.data;
@@ -574,7 +628,7 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 	uint32_t na = 0;
 
 	g.pieces = (struct row_piece *)(e + rg->npts);
-	if (g.convex && g.pitch <= DENSE_PITCH && ring_thin(rg, g.pitch, row1 - row0)) {
+	if (convex && g.pitch <= DENSE_PITCH && ring_thin(rg, g.pitch, row1 - row0)) {
 		g.diff = order + 2 * (size_t)rg->npts + (size_t)(row1 - row0) + 1;
 		memset(g.diff, 0, (size_t)(g.pitch + DENSE_PAD) * sizeof(uint32_t));
 	}

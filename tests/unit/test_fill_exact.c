@@ -4,6 +4,9 @@
  * its cells): slivers stay within the 8-bit rounding of the exact area
  * oracle, and surfaces of the largest side, with vertices at the far end
  * of the fixed-point range or far outside it, neither overflow nor wrap.
+ * Simple rings skip the checks for edges meeting in a cell: they stay
+ * exact, and rings that are simple but for one touch, fold or second turn
+ * are still computed exactly (against the sampling oracle).
  */
 #include <float.h>
 #include <math.h>
@@ -19,6 +22,8 @@
 #define BLACK 0xff000000u
 /* 8-bit rounding (1/2) plus what snapping to 1/1024 px may add. */
 #define FINE_MAX 1.0
+/* Against the sampling oracle, whose own error is up to 1/256 per edge in a pixel. */
+#define SAMPLED_MAX 2.0
 
 static struct raster_ctx *ctx;
 
@@ -33,9 +38,12 @@ static double rnd_in(double lo, double hi)
 	return lo + (hi - lo) * (double)((rng * 2685821657736338717ull) >> 11) * 0x1p-53;
 }
 
-/* Max error (1/255) of the exact fill of p, white on black, against the area oracle. */
-static struct oracle_error exact_error(int w, int h, const struct raster_point *p, uint32_t n,
-				       enum raster_fill_rule rule)
+/*
+ * Max error (1/255) of the exact fill of p, white on black, against the
+ * area oracle, or the sampling oracle when sampled.
+ */
+static struct oracle_error oracle_error(int w, int h, const struct raster_point *p, uint32_t n,
+					enum raster_fill_rule rule, bool sampled)
 {
 	struct raster_surface s = { malloc(sizeof(uint32_t) * (size_t)w * (size_t)h), w, h, w,
 				    { 0, 0, w, h } };
@@ -50,12 +58,20 @@ static struct oracle_error exact_error(int w, int h, const struct raster_point *
 		o[i] = (struct oracle_pt){ p[i].x, p[i].y };
 	st.rule = rule;
 	CHECK(raster_fill_polygon(ctx, &s, p, &n, 1, &st) == 0, "fill");
-	CHECK(oracle_area(cov, o, &n, 1) == 0, "oracle");
+	CHECK((sampled ? oracle_sample(cov, o, &n, 1, rule == RASTER_FILL_EVEN_ODD ?
+						  ORACLE_EVEN_ODD : ORACLE_NONZERO, ORACLE_SAMPLES)
+		       : oracle_area(cov, o, &n, 1)) == 0, "oracle");
 	CHECK(oracle_compare(s.pixels, s.stride, cov, WHITE, BLACK, &e) == 0, "compare");
 	oracle_image_destroy(cov);
 	free(o);
 	free(s.pixels);
 	return e;
+}
+
+static struct oracle_error exact_error(int w, int h, const struct raster_point *p, uint32_t n,
+				       enum raster_fill_rule rule)
+{
+	return oracle_error(w, h, p, n, rule, false);
 }
 
 /*
@@ -114,11 +130,62 @@ static void test_largest_side_no_overflow(void)
 	}
 }
 
+/* Random star-shaped polygons: simple, concave, 4 to 60 vertices. */
+static void test_simple_rings_within_rounding(void)
+{
+	for (int k = 0; k < 120; k++) {
+		struct raster_point p[60];
+		uint32_t n = 4 + (uint32_t)(k % 57);
+
+		for (uint32_t i = 0; i < n; i++) {
+			double a = (i + rnd_in(0.05, 0.95)) * 2 * PI / n, r = rnd_in(2, 29);
+
+			p[i] = (struct raster_point){ 32 + r * cos(a), 32 + r * sin(a) };
+		}
+		for (int rule = 0; rule < RASTER_FILL_COUNT; rule++) {
+			struct oracle_error e = exact_error(64, 64, p, n, rule);
+
+			CHECK(e.max <= FINE_MAX, "case %d rule %d: max %.3f at %d,%d", k, rule, e.max,
+			      e.max_x, e.max_y);
+		}
+	}
+}
+
+/*
+ * One ring through a vertex twice (two triangles meeting at a point), one
+ * with a zero-width spike folding back on itself, one going round a square
+ * twice (winding 2, a hole under even-odd): none is simple, so cells where
+ * its edges meet are computed exactly.
+ */
+static void test_nearly_simple_rings_exact(void)
+{
+	struct raster_point touch[6] = { { 4.2, 4.1 }, { 27.7, 4.6 }, { 16.3, 16.4 },
+					 { 28.1, 27.9 }, { 4.4, 27.3 }, { 16.3, 16.4 } };
+	struct raster_point spike[7] = { { 4.3, 4.2 }, { 20.6, 4.2 }, { 20.6, 1.3 }, { 20.6, 4.2 },
+					 { 27.9, 4.2 }, { 27.9, 27.6 }, { 4.3, 27.6 } };
+	struct raster_point twice[8] = { { 5.3, 6.1 }, { 26.7, 5.2 }, { 25.9, 27.4 }, { 6.2, 26.6 },
+					 { 5.3, 6.1 }, { 26.7, 5.2 }, { 25.9, 27.4 }, { 6.2, 26.6 } };
+	const struct { const struct raster_point *p; uint32_t n; const char *name; } rings[] = {
+		{ touch, 6, "touch" }, { spike, 7, "spike" }, { twice, 8, "twice" },
+	};
+
+	for (int k = 0; k < 3; k++) {
+		for (int rule = 0; rule < RASTER_FILL_COUNT; rule++) {
+			struct oracle_error e = oracle_error(32, 32, rings[k].p, rings[k].n, rule, true);
+
+			CHECK(e.max <= SAMPLED_MAX, "%s rule %d: max %.3f at %d,%d", rings[k].name,
+			      rule, e.max, e.max_x, e.max_y);
+		}
+	}
+}
+
 int main(void)
 {
 	ctx = raster_ctx_create();
 	RUN(test_slivers_within_rounding);
 	RUN(test_largest_side_no_overflow);
+	RUN(test_simple_rings_within_rounding);
+	RUN(test_nearly_simple_rings_exact);
 	raster_ctx_destroy(ctx);
 	return check_done();
 }
