@@ -48,7 +48,7 @@ static void usage(FILE *f)
 	      "  snapshot OUT.png [X Y W H]\n"
 	      "                            save the composed display (or a part) as PNG\n"
 	      "  and every scene command: color, aa, stroke, fill-rule, clip, polyline,\n"
-	      "  polygon, layer, sync (see SCENE.md).\n"
+	      "  polygon, segments, polygons, layer, sync (see SCENE.md).\n"
 	      "\n"
 	      "COLOR is 0xRRGGBB or 0xAARRGGBB. The socket is PATH, else\n"
 	      "$RASTERD_SOCKET, else " RD_DEFAULT_SOCKET ".\n", f);
@@ -142,6 +142,10 @@ static int exec_draw(struct ctl *ctl, const struct scene_cmd *c)
 		return rd_polyline(conn, c->pts, c->npts, c->u.closed);
 	case SCENE_POLYGON:
 		return rd_polygon(conn, c->pts, c->counts, c->ncontours);
+	case SCENE_SEGMENTS:
+		return rd_segments(conn, c->pts, c->npts / 2);
+	case SCENE_POLYGONS:
+		return rd_polygons(conn, c->pts, c->counts, c->ncontours);
 	case SCENE_RECT:
 		return rd_rect(conn, v[0], v[1], v[2], v[3]);
 	default:

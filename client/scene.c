@@ -273,6 +273,15 @@ static int parse_polygon(const char *const *args, size_t n, struct scene_cmd *cm
 	return 0;
 }
 
+/* Segments: four numbers each, x0 y0 x1 y1; their ends become cmd->pts. */
+static int parse_segments(const char *const *args, size_t n, struct scene_cmd *cmd,
+			  char *why)
+{
+	if (n % 4)
+		return problem(why, "segments need four numbers each (X0 Y0 X1 Y1)");
+	return parse_points(args, n, cmd, why);
+}
+
 static int parse_layer(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
 {
 	if (expect_args(n, 5, 6, why))
@@ -312,6 +321,8 @@ static const struct {
 	{ "polyline", SCENE_POLYLINE, parse_polyline },
 	{ "polygon", SCENE_POLYGON, parse_polygon },
 	{ "poly", SCENE_POLYGON, parse_polygon },
+	{ "segments", SCENE_SEGMENTS, parse_segments },
+	{ "polygons", SCENE_POLYGONS, parse_polygon },
 	{ "rect", SCENE_RECT, parse_four },
 	{ "layer", SCENE_LAYER, parse_layer },
 	{ "present", SCENE_PRESENT, parse_nothing },

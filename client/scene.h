@@ -24,6 +24,8 @@ enum scene_op {
 	SCENE_LINE,
 	SCENE_POLYLINE,
 	SCENE_POLYGON,
+	SCENE_SEGMENTS,
+	SCENE_POLYGONS,
 	SCENE_RECT,
 	SCENE_LAYER,
 	SCENE_PRESENT,
@@ -59,9 +61,9 @@ struct scene_cmd {
 		} layer;
 		bool closed;				/* polyline */
 	} u;
-	struct rd_point *pts;		/* polyline, polygon */
+	struct rd_point *pts;		/* polyline, polygon(s), segments' ends */
 	uint32_t npts;
-	uint32_t *counts;		/* polygon: points per contour */
+	uint32_t *counts;		/* polygon: points per contour; polygons: per polygon */
 	uint32_t ncontours;
 };
 

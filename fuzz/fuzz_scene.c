@@ -22,7 +22,7 @@ static void check_cmd(const struct scene_cmd *cmd)
 	FUZZ_ASSERT(cmd->npts <= PROTO_MAX_POINTS);
 	if (cmd->op == SCENE_POLYLINE)
 		FUZZ_ASSERT(cmd->pts || cmd->npts == 0);
-	if (cmd->op != SCENE_POLYGON)
+	if (cmd->op != SCENE_POLYGON && cmd->op != SCENE_POLYGONS)
 		return;
 	FUZZ_ASSERT(cmd->ncontours <= PROTO_MAX_CONTOURS);
 	for (uint32_t i = 0; i < cmd->ncontours; i++)
