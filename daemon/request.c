@@ -40,6 +40,17 @@ static int32_t clamp_coord(double v, int32_t lo, int32_t hi)
 	return v < lo ? lo : v > hi ? hi : (int32_t)v;
 }
 
+/* Of finite values (fmin and fmax are library calls that care for NaN). */
+static double min_d(double a, double b)
+{
+	return a < b ? a : b;
+}
+
+static double max_d(double a, double b)
+{
+	return a > b ? a : b;
+}
+
 /* Damage the bounding box [x0, x1] x [y0, y1] grown by pad, inside the clip. */
 static void damage_box(struct conn *c, double x0, double y0, double x1, double y1, double pad)
 {
@@ -63,18 +74,26 @@ static double stroke_pad(const struct raster_style *st)
 	return half * reach + 1;
 }
 
+/* The box of n points, false when n is 0. */
+static bool points_box(const struct raster_point *p, size_t n, double box[4])
+{
+	box[0] = box[1] = INFINITY;
+	box[2] = box[3] = -INFINITY;
+	for (size_t i = 0; i < n; i++) {
+		box[0] = min_d(box[0], p[i].x);
+		box[1] = min_d(box[1], p[i].y);
+		box[2] = max_d(box[2], p[i].x);
+		box[3] = max_d(box[3], p[i].y);
+	}
+	return n > 0;
+}
+
 static void damage_points(struct conn *c, const struct raster_point *p, size_t n, double pad)
 {
-	double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+	double box[4];
 
-	for (size_t i = 0; i < n; i++) {
-		x0 = fmin(x0, p[i].x);
-		y0 = fmin(y0, p[i].y);
-		x1 = fmax(x1, p[i].x);
-		y1 = fmax(y1, p[i].y);
-	}
-	if (n)
-		damage_box(c, x0, y0, x1, y1, pad);
+	if (points_box(p, n, box))
+		damage_box(c, box[0], box[1], box[2], box[3], pad);
 }
 
 /* The request's points as doubles in the server's scratch buffer, or NULL. */
@@ -164,7 +183,7 @@ static void do_line(struct conn *c, const struct proto_line *l)
 		fail_raster(c, err);
 		return;
 	}
-	damage_box(c, fmin(a.x, b.x), fmin(a.y, b.y), fmax(a.x, b.x), fmax(a.y, b.y),
+	damage_box(c, min_d(a.x, b.x), min_d(a.y, b.y), max_d(a.x, b.x), max_d(a.y, b.y),
 		   stroke_pad(&c->style));
 }
 
@@ -227,17 +246,6 @@ static void batch_damage_flush(struct conn *c, struct batch_damage *d)
 	*d = batch_damage_none;
 }
 
-/* Of finite values (fmin and fmax are library calls that care for NaN). */
-static double min_d(double a, double b)
-{
-	return a < b ? a : b;
-}
-
-static double max_d(double a, double b)
-{
-	return a > b ? a : b;
-}
-
 static void batch_damage_add(struct conn *c, struct batch_damage *d, double x0, double y0,
 			     double x1, double y1)
 {
@@ -273,20 +281,6 @@ static void do_segments(struct conn *c, const struct proto_request *req)
 		batch_damage_add(c, &d, min_d(p[0].x, p[1].x) - pad, min_d(p[0].y, p[1].y) - pad,
 				 max_d(p[0].x, p[1].x) + pad, max_d(p[0].y, p[1].y) + pad);
 	batch_damage_flush(c, &d);
-}
-
-/* The box of n points, false when n is 0. */
-static bool points_box(const struct raster_point *p, size_t n, double box[4])
-{
-	box[0] = box[1] = INFINITY;
-	box[2] = box[3] = -INFINITY;
-	for (size_t i = 0; i < n; i++) {
-		box[0] = min_d(box[0], p[i].x);
-		box[1] = min_d(box[1], p[i].y);
-		box[2] = max_d(box[2], p[i].x);
-		box[3] = max_d(box[3], p[i].y);
-	}
-	return n > 0;
 }
 
 static void do_polygons(struct conn *c, const struct proto_request *req)
