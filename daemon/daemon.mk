@@ -55,9 +55,15 @@ $(B)/tests/integration/%: $(B)/tests/integration/%.o $(INTEG_DEPS)
 	@mkdir -p $(dir $@)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
 
-# The one that drives the daemon through the client library links it too.
+# The ones that drive the daemon through the client library link it too.
 $(B)/tests/integration/test_daemon_librasterd: $(B)/librasterd.a
 $(B)/tests/integration/test_daemon_client_api: $(B)/librasterd.a
+# The rasterctl one runs $(B)/rasterctl and reads its PNGs with libpng.
+$(B)/tests/integration/test_daemon_rasterctl.o: CPPFLAGS += \
+	-DRASTERCTL_BIN='"$(abspath $(B)/rasterctl)"' $(PNG_CFLAGS)
+$(B)/tests/integration/test_daemon_rasterctl: $(B)/tests/integration/test_daemon_rasterctl.o \
+		$(INTEG_DEPS) $(B)/librasterd.a | $(B)/rasterctl
+	$(CC) $(LDFLAGS) -o $@ $^ $(PNG_LIBS) -lm
 
 check: $(INTEG_BIN) $(B)/rasterd
 

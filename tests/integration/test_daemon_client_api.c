@@ -375,7 +375,7 @@ static void check_composed(struct layer *ls, int n, const char *what)
 
 			worst = e > worst ? e : worst;
 			if (e > 2 && bad++ == 0)
-				CHECK(0, "%s: pixel (%d, %d) is %#08x, expected %#08x", what, x, y,
+				CHECK(0, "%s: pixel (%d, %d) is 0x%06x, expected 0x%06x", what, x, y,
 				      f.xrgb[y * W + x], want);
 		}
 	}
@@ -567,7 +567,7 @@ static void front_page_unchanged_until_present(void)
 			uint32_t want = in_b ? 0xffffff : 0x0000c0;
 
 			if (f2.xrgb[y * W + x] != want) {
-				CHECK(0, "pixel (%d, %d) is %#08x, expected %#08x beside the other frame",
+				CHECK(0, "pixel (%d, %d) is 0x%06x, expected 0x%06x beside the other frame",
 				      x, y, f2.xrgb[y * W + x], want);
 				y = H;
 				break;
