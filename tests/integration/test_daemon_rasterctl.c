@@ -227,6 +227,9 @@ static const char every_command[] =
 	"aa adaptive\n"
 	"polygon 120 5 138 8 125 20\n"
 	"aa exact\n"
+	"color 0x9000ff80\n"
+	"segments 5 5 60 40 10 50 70 10\n"
+	"polygons 20 30 60 30 40 70 | 30 40 70 40 50 80\n"
 	"present\n"
 	"sync\n"
 	"layer 8 6 140 100 -1 hidden\n"
@@ -257,7 +260,10 @@ static void draw_every_command(struct rd_conn *c)
 		{RD_AA_ADAPTIVE, 0, {{120, 5}, {138, 8}, {125, 20}}},
 	};
 	static const struct rd_point dart[] = {{90, 40}, {110, 45}, {95, 58}};
-	static const uint32_t three = 3, five = 5;
+	static const struct rd_point ends[] = {{5, 5}, {60, 40}, {10, 50}, {70, 10}};
+	static const struct rd_point pair[] = {{20, 30}, {60, 30}, {40, 70},
+					       {30, 40}, {70, 40}, {50, 80}};
+	static const uint32_t three = 3, five = 5, pair_counts[] = {3, 3};
 
 	rd_layer(c, 8, 6, 140, 100, 2, true);
 	rd_clear(c, 0xff101820);
@@ -290,6 +296,9 @@ static void draw_every_command(struct rd_conn *c)
 		rd_polygon(c, small[i].p, &three, 1);
 	}
 	rd_set_aa(c, RD_AA_EXACT, 0);
+	rd_set_color(c, 0x9000ff80);
+	rd_segments(c, ends, 2);
+	rd_polygons(c, pair, pair_counts, 2);
 	rd_present(c);
 	rd_sync(c, NULL);
 	rd_layer(c, 8, 6, 140, 100, -1, false);
