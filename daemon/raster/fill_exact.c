@@ -23,13 +23,13 @@
  * pieces instead (fill_overlap.c). Horizontal edges reach cells for this
  * purpose only. A single simple ring (every triangle, every stroked
  * segment, a star outline) has winding numbers 0 and 1 only, so none of
- * this is needed; when it is convex and narrow, its cells are kept
- * instead as a dense row of differences whose running sum is the coverage
- * value of each pixel, and the row between its leftmost and rightmost
- * cell is swept and blended four pixels at a time, without bitmap, tags
- * or per-cell branches, the four coverages going from registers to the
- * blend (a store of each and a load of the four would stall on store
- * forwarding).
+ * this is needed; when it is also narrow, with few pixels for its edges'
+ * cells, its cells are kept instead as a dense row of differences whose
+ * running sum is the coverage value of each pixel, and the row between
+ * its leftmost and rightmost cell is swept and blended four pixels at a
+ * time, without bitmap, tags or per-cell branches, the four coverages
+ * going from registers to the blend (a store of each and a load of the
+ * four would stall on store forwarding).
  *
  * Cover and area are summed modulo 2^32: even-odd coverage only depends on
  * the sum modulo 2 FULL = 2^22 and stays exact; nonzero coverage is exact up
@@ -56,13 +56,13 @@
 #define TAG_COMPLEX 0x80000000u
 
 /*
- * Convex rings at most this many pixels wide, with at most this many
- * pixels per row away from their edges, take the dense row: its cost per
+ * Simple rings at most this many pixels wide, with at most this many
+ * pixels per cell their edges cross, take the dense row: its cost per
  * pixel is several times a span's, its cost per cell a fraction of the
  * sparse sweep's.
  */
 #define DENSE_PITCH 256
-#define DENSE_WIDTH 16
+#define DENSE_AREA 5
 /* The dense row reads differences up to three cells past its last one, plus one. */
 #define DENSE_PAD 4
 
@@ -95,7 +95,7 @@ struct row {
 	uint32_t vertices;	/* pieces ending inside the row */
 	const struct cedge *e;	/* all edges, by id - 1 */
 	bool simple;		/* one simple ring: no cell needs tagging */
-	uint32_t *diff;		/* for a narrow convex ring, pitch + DENSE_PAD differences */
+	uint32_t *diff;		/* for a narrow simple ring, pitch + DENSE_PAD differences */
 	int32_t lo, hi;		/* the cells of the row's pieces */
 };
 
@@ -379,7 +379,7 @@ static inline blend_v4 dense_step4(struct row *g, int32_t c, dense_v4 *v)
 }
 
 /*
- * The row of a narrow convex ring: running sums of the differences, zeroed
+ * The row of a narrow simple ring: running sums of the differences, zeroed
  * as read. Cells from xend on lie right of the clip, maybe past the
  * surface, and are never blended; a group of four may run past the last
  * cell while it stays left of xend, zero coverage leaving a pixel as it was.
@@ -574,19 +574,22 @@ static bool ring_simple(const struct rings *rg)
 }
 
 /*
- * Whether the ring, known convex, has few pixels away from its edges: its
- * area less the edges' cells, about twice its width and twice its height.
+ * Whether the ring, known simple, has few pixels for the cells its edges
+ * cross: its area at most DENSE_AREA times their length |dx| + |dy|.
  */
-static bool ring_thin(const struct rings *rg, int32_t pitch, int32_t nrows)
+static bool ring_edgy(const struct rings *rg)
 {
 	const struct fix_point *v = rg->pts;
-	double area2 = 0;
+	uint32_t n = rg->npts;
+	double area2 = 0, cells = 0;
 
-	for (uint32_t i = 1; i + 1 < rg->npts; i++)
-		area2 += (double)(v[i].x - v[0].x) * (v[i + 1].y - v[0].y) -
-			 (double)(v[i].y - v[0].y) * (v[i + 1].x - v[0].x);
-	return ldexp(fabs(area2), -2 * rg->shift - 1) - 2.0 * (pitch + nrows) <=
-	       (double)DENSE_WIDTH * nrows;
+	for (uint32_t i = 0; i < n; i++) {
+		struct fix_point a = v[i], b = v[i + 1 < n ? i + 1 : 0];
+
+		area2 += (double)a.x * b.y - (double)a.y * b.x;
+		cells += fabs((double)b.x - a.x) + fabs((double)b.y - a.y);
+	}
+	return fabs(area2) / 2 <= DENSE_AREA * cells * (1 << rg->shift);
 }
 
 static int reserve(struct raster_ctx *ctx, const struct rings *rg, const struct row *g,
@@ -617,9 +620,7 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 	if (reserve(ctx, rg, &g, row1 - row0))
 		return -ENOMEM;
 	g.cells = ctx->cells.data;
-	bool convex = rings_convex(rg);
-
-	g.simple = convex || ring_simple(rg);
+	g.simple = rings_convex(rg) || ring_simple(rg);
 	g.bits = ctx->bits.data;
 
 	struct cedge *e = ctx->edges.data;
@@ -628,7 +629,7 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 	uint32_t na = 0;
 
 	g.pieces = (struct row_piece *)(e + rg->npts);
-	if (convex && g.pitch <= DENSE_PITCH && ring_thin(rg, g.pitch, row1 - row0)) {
+	if (g.simple && g.pitch <= DENSE_PITCH && ring_edgy(rg)) {
 		g.diff = order + 2 * (size_t)rg->npts + (size_t)(row1 - row0) + 1;
 		memset(g.diff, 0, (size_t)(g.pitch + DENSE_PAD) * sizeof(uint32_t));
 	}

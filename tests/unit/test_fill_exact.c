@@ -130,20 +130,24 @@ static void test_largest_side_no_overflow(void)
 	}
 }
 
-/* Random star-shaped polygons: simple, concave, 4 to 60 vertices. */
+/*
+ * Random star-shaped polygons: simple, concave, 4 to 60 vertices, some
+ * crossing the sides of a surface whose width is no multiple of four.
+ */
 static void test_simple_rings_within_rounding(void)
 {
 	for (int k = 0; k < 120; k++) {
 		struct raster_point p[60];
 		uint32_t n = 4 + (uint32_t)(k % 57);
+		double cx = rnd_in(10, 51), cy = rnd_in(10, 54), rmax = rnd_in(6, 29);
 
 		for (uint32_t i = 0; i < n; i++) {
-			double a = (i + rnd_in(0.05, 0.95)) * 2 * PI / n, r = rnd_in(2, 29);
+			double a = (i + rnd_in(0.05, 0.95)) * 2 * PI / n, r = rnd_in(1, rmax);
 
-			p[i] = (struct raster_point){ 32 + r * cos(a), 32 + r * sin(a) };
+			p[i] = (struct raster_point){ cx + r * cos(a), cy + r * sin(a) };
 		}
 		for (int rule = 0; rule < RASTER_FILL_COUNT; rule++) {
-			struct oracle_error e = exact_error(64, 64, p, n, rule);
+			struct oracle_error e = exact_error(61, 64, p, n, rule);
 
 			CHECK(e.max <= FINE_MAX, "case %d rule %d: max %.3f at %d,%d", k, rule, e.max,
 			      e.max_x, e.max_y);
