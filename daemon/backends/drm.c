@@ -374,7 +374,12 @@ static int open_device(struct backend *b)
 		log_error("drm backend: %s: %s", b->want.device, strerror(errno));
 		return -errno;
 	}
-	if (drmGetCap(b->fd, DRM_CAP_DUMB_BUFFER, &dumb) || !dumb) {
+	if (drmGetCap(b->fd, DRM_CAP_DUMB_BUFFER, &dumb)) {
+		log_error("drm backend: %s is not a DRM device (%s)", b->want.device,
+			  strerror(errno));
+		return -ENODEV;
+	}
+	if (!dumb) {
 		log_error("drm backend: %s offers no dumb buffers", b->want.device);
 		return -ENOTSUP;
 	}

@@ -234,6 +234,10 @@ static int open_device(struct backend *b)
 
 	b->fd = open(b->device, O_RDWR | O_CLOEXEC);
 	ret = b->fd < 0 ? -errno : read_mode(b);
+	if (ret == -ENOTTY || ret == -EINVAL) {
+		log_error("fbdev backend: %s is not a framebuffer device", b->device);
+		return -ENODEV;
+	}
 	if (ret < 0) {
 		log_error("fbdev backend: %s: %s", b->device, strerror(-ret));
 		return ret;

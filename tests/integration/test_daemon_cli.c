@@ -110,6 +110,31 @@ static void failing_backend_and_busy_socket(void)
 	CHECK(daemon_stop(&d) == 0, "daemon exit");
 }
 
+/* A display backend pointed at something else names what is wrong. */
+static void wrong_kind_of_device(void)
+{
+	static const char *const cases[][3] = {
+		{"fbdev[", "fbdev:/dev/null", "/dev/null is not a framebuffer device"},
+		{"drm[", "drm:/dev/null", "/dev/null is not a DRM device"},
+	};
+	char help[8192], sock[64] = "/tmp/rasterd-test-wrong-XXXXXX";
+
+	CHECK(run((const char *[]){"--help", NULL}, NULL, help, sizeof(help)) == 0, "--help");
+	CHECK(mkdtemp(sock) != NULL, "temporary directory");
+	strcat(sock, "/s");
+	for (size_t i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
+		if (!strstr(help, cases[i][0])) /* backend not built */
+			continue;
+		CHECK(run((const char *[]){"--backend", cases[i][1], "--socket", sock, NULL}, NULL,
+			  out, sizeof(out)) == 1,
+		      "%s: exit status", cases[i][1]);
+		CHECK(strstr(out, cases[i][2]) != NULL, "%s: not said: %s", cases[i][1], out);
+		CHECK(access(sock, F_OK) != 0, "%s: socket left behind", cases[i][1]);
+	}
+	*strrchr(sock, '/') = 0;
+	rmdir(sock);
+}
+
 /*
  * RASTERD_SOCKET, --socket-mode and (as root) --socket-group, seen on the
  * socket file as soon as it exists; SIGINT ends the daemon cleanly.
@@ -222,6 +247,7 @@ int main(void)
 	RUN(help_and_version);
 	RUN(bad_options_exit_2_with_a_reason);
 	RUN(failing_backend_and_busy_socket);
+	RUN(wrong_kind_of_device);
 	RUN(socket_from_environment_with_mode);
 	RUN(socket_activation_and_readiness);
 	return check_done();

@@ -55,3 +55,6 @@ result "drm: an unknown connector is refused by name" refuses drm:HDMI-A-7 "no c
 result "drm: a format the plane does not offer is refused" refuses drm:,rgb565 "does not offer RGB565"
 result "drm: a missing device is refused" refuses drm:/dev/dri/card9 "card9: No such file"
 result "fbdev: a missing device is refused" refuses fbdev:/dev/fb9 "fb9: No such file"
+result "drm: a framebuffer device is refused as not DRM" refuses drm:/dev/fb0 "is not a DRM device"
+result "fbdev: a DRM device is refused as not a framebuffer" refuses fbdev:/dev/dri/card0 \
+	"is not a framebuffer device"
