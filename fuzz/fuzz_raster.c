@@ -4,7 +4,13 @@
  * small surface, a clip (possibly empty or off the surface), a style
  * (enums possibly out of range, any line width and miter limit) and one
  * call with points that are small pixel coordinates or raw doubles (huge,
- * tiny, NaN, Inf), up to thousands of them, degenerate ones included.
+ * tiny, NaN, Inf), up to thousands of them, degenerate ones included; or
+ * (op bytes 250 and up) a polygon or polyline of up to 2^21 points made from
+ * a seed: a jittered circle, one wound three times, a line or one point,
+ * of any scale from 2^-100 to 2^99 px about any centre; strokes of them
+ * at most 4 px wide and of 1,024 points (a
+ * million segments shorter than the width overlap a million times and only
+ * time the fuzzer out).
  * Properties from raster.h: the result is 0, -EINVAL or -ENOMEM; a failed
  * call draws nothing; NaN/Inf or a bad enum fails with -EINVAL; nothing
  * outside clip ∩ surface changes (guard columns of the stride included);
@@ -21,6 +27,8 @@
 #define GUARD 3		/* stride - width */
 #define MAX_POINTS 4096 /* more only slows the search (tests/hostile/README.md) */
 #define MAX_CONTOURS 8
+#define MAX_GENERATED (1u << 21)
+#define MAX_GENERATED_STROKE 1024u
 
 struct input {
 	const uint8_t *p;
@@ -126,6 +134,39 @@ static struct raster_point *take_points(struct input *in, uint32_t *n)
 	return p;
 }
 
+static uint64_t xorshift(uint64_t *x)
+{
+	*x ^= *x << 13;
+	*x ^= *x >> 7;
+	*x ^= *x << 17;
+	return *x;
+}
+
+/* Up to max points of one shape, scaled and placed by the input. */
+static struct raster_point *generate_points(struct input *in, uint32_t max, uint32_t *n)
+{
+	uint32_t shape = (uint32_t)take(in, 1) % 4;
+	double scale = ldexp(1.0, (int)(take(in, 1) % 200) - 100);
+	double cx = take_coord(in), cy = take_coord(in);
+	uint64_t seed = take(in, 8) | 1;
+	struct raster_point *p;
+
+	*n = (uint32_t)take(in, 3) % (max + 1);
+	p = malloc((*n ? *n : 1) * sizeof(*p));
+	for (uint32_t i = 0; p && i < *n; i++) {
+		double t = 2 * M_PI * i / *n * (shape == 1 ? 3 : 1);
+		double jitter = (double)(xorshift(&seed) % 1024) / 8192, r = scale * (1 + jitter);
+
+		if (shape == 2)
+			p[i] = (struct raster_point){cx + scale * i / *n, cy - 0.5 * scale * i / *n};
+		else if (shape == 3)
+			p[i] = (struct raster_point){cx + scale * jitter * 0x1p-40, cy};
+		else
+			p[i] = (struct raster_point){cx + r * cos(t), cy + r * sin(t)};
+	}
+	return p;
+}
+
 /* Split n points into contours; the last takes what the others leave. */
 static uint32_t take_contours(struct input *in, uint32_t n, uint32_t *counts)
 {
@@ -139,16 +180,23 @@ static uint32_t take_contours(struct input *in, uint32_t n, uint32_t *counts)
 	return k;
 }
 
+/* op 0 fills, 1 strokes taken points; 2 fills, 3 strokes generated ones. */
 static int draw_points(struct raster_ctx *ctx, struct raster_surface *s, struct input *in,
 		       uint8_t op)
 {
 	uint32_t n, counts[MAX_CONTOURS], k;
-	struct raster_style st = take_style(in, op == 1);
+	struct raster_style st = take_style(in, op & 1);
 	struct raster_point *p;
 	bool closed = take(in, 1) & 1;
 	int ret;
 
-	p = take_points(in, &n);
+	if (op < 2)
+		p = take_points(in, &n);
+	else
+		p = generate_points(in, op == 2 ? MAX_GENERATED : MAX_GENERATED_STROKE, &n);
+	if (op >= 2)
+		st.line_width = fmin(st.line_width, 4);
+	op &= 1;
 	if (!p)
 		return -ENOMEM;
 	if (op == 0) {
@@ -163,11 +211,13 @@ static int draw_points(struct raster_ctx *ctx, struct raster_surface *s, struct 
 
 static int draw_one(struct raster_ctx *ctx, struct raster_surface *s, struct input *in)
 {
-	uint8_t op = (uint8_t)(take(in, 1) % 5);
+	uint8_t byte = (uint8_t)take(in, 1), op = byte % 5;
 	struct raster_style st;
 	struct raster_point a, b;
 	double w, h;
 
+	if (byte >= 250)
+		return draw_points(ctx, s, in, 2 + (byte & 1));
 	if (op < 2)
 		return draw_points(ctx, s, in, op);
 	if (op == 4) {
