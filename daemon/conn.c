@@ -179,12 +179,15 @@ static bool process_one(struct conn *c, size_t *pos)
 	}
 	if (c->in_len - *pos < h.size || held(c, &h))
 		return false;
-	c->requests++;
+	if (band_active(&c->band) && !band_turn(&c->band))
+		return false;
+	if (!band_active(&c->band))
+		c->requests++;
 	err = proto_decode_request(c->in + *pos, h.size, &req, &why);
 	if (err != PROTO_ERR_NONE)
 		conn_send_error(c, c->requests, err, why);
-	else
-		request_dispatch(c, &req);
+	else if (!request_dispatch(c, &req))
+		return false;
 	*pos += h.size;
 	return true;
 }
@@ -230,7 +233,7 @@ bool conn_process(struct conn *c)
 		c->in_len -= c->in_pos;
 		c->in_pos = 0;
 	}
-	return more && !c->dead;
+	return (more || band_active(&c->band)) && !c->dead;
 }
 
 uint32_t conn_wanted_events(const struct conn *c)

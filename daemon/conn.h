@@ -23,6 +23,7 @@
 #include <stdint.h>
 #include <sys/types.h>
 
+#include "band.h"
 #include "layer.h"
 #include "proto.h"
 #include "raster.h"
@@ -52,6 +53,7 @@ struct conn {
 	bool hello_done;
 	struct raster_style style;
 	struct layer layer; /* valid once hello_done */
+	struct band band;   /* the request at in_pos, when it is drawn band by band */
 
 	uint32_t frames;	 /* PRESENTs carried out */
 	uint32_t queued_frame;	 /* published, not yet composed (0: none) */
@@ -70,7 +72,10 @@ void conn_destroy(struct conn *c); /* NULL-safe */
 void conn_read(struct conn *c);
 void conn_flush(struct conn *c);
 
-/* Carry out up to CONN_BATCH buffered requests; true when more could run now. */
+/*
+ * Carry out up to CONN_BATCH buffered requests, or one band of a long
+ * draw; true when more could run now.
+ */
 bool conn_process(struct conn *c);
 
 /* Queue an event; over CONN_OUT_MAX marks the connection dead. */

@@ -64,6 +64,8 @@ $(B)/tests/integration/test_daemon_rasterctl.o: CPPFLAGS += \
 $(B)/tests/integration/test_daemon_rasterctl: $(B)/tests/integration/test_daemon_rasterctl.o \
 		$(INTEG_DEPS) $(B)/librasterd.a | $(B)/rasterctl
 	$(CC) $(LDFLAGS) -o $@ $^ $(PNG_LIBS) -lm
+# The one of long draws checks its geometry with the daemon's cost model.
+$(B)/tests/integration/test_daemon_bands: $(B)/daemon/band.o
 
 check: $(INTEG_BIN) $(B)/rasterd
 
@@ -84,4 +86,5 @@ all: $(B)/examples/demo
 
 # Unit tests of daemon modules link the module under test.
 $(B)/tests/test_damage: $(B)/daemon/damage.o
+$(B)/tests/test_band: $(B)/daemon/band.o
 $(B)/tests/test_convert: $(B)/daemon/convert.o

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "band.h"
 #include "conn.h"
 #include "request.h"
 #include "server.h"
@@ -19,6 +20,7 @@
 
 static void fail(struct conn *c, uint32_t code, const char *text)
 {
+	band_end(&c->band);
 	conn_send_error(c, c->requests, code, text);
 }
 
@@ -505,20 +507,40 @@ static void draw(struct conn *c, const struct proto_request *req)
 	}
 }
 
-void request_dispatch(struct conn *c, const struct proto_request *req)
+/* One band of a long draw (band.h), or all of a short one: true when it is done. */
+static bool draw_band(struct conn *c, const struct proto_request *req)
+{
+	struct raster_surface *s = &c->layer.draw;
+	struct raster_rect clip = surface_clip(s);
+	uint64_t prep, cost;
+
+	if (!band_active(&c->band)) {
+		cost = band_cost(req, &c->style, clip, &prep);
+		if (!band_begin(&c->band, clip, cost, prep)) {
+			draw(c, req);
+			return true;
+		}
+	}
+	clip = s->clip;
+	s->clip = band_next(&c->band);
+	draw(c, req);
+	s->clip = clip;
+	return !band_active(&c->band);
+}
+
+bool request_dispatch(struct conn *c, const struct proto_request *req)
 {
 	if (req->opcode == PROTO_HELLO) {
 		do_hello(c, &req->u.hello);
-		return;
+		return true;
 	}
 	if (!c->hello_done) {
 		fail(c, PROTO_ERR_STATE, "the first request must be HELLO");
-		return;
+		return true;
 	}
 	if (req->opcode == PROTO_SYNC) {
 		conn_send(c, PROTO_SYNC_DONE, 0, &req->u.sync, sizeof(req->u.sync), NULL, 0);
-		return;
+		return true;
 	}
-	if (!set_state(c, req))
-		draw(c, req);
+	return set_state(c, req) || draw_band(c, req);
 }

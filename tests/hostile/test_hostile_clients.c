@@ -424,12 +424,11 @@ static double costly_raster_ms(void)
 }
 
 /*
- * One request costs the daemon its rasterization and nothing more: while
- * the largest geometry the limits allow is drawn, another client's frame
- * waits at most that time (measured here, three times over for a noisy machine)
- * on top of the usual bound — no quadratic parsing, no blocking, no leak
- * of the stall into later frames. tests/hostile/README.md says what this
- * one thread costs.
+ * The largest geometry the limits allow is drawn in bands of rows over
+ * several loop turns (daemon/band.h): while it is drawn, another client's
+ * frame waits for no more than half of what drawing it in one go costs
+ * (measured here) on top of the usual bound, and the costly client still
+ * gets all of it drawn. tests/hostile/README.md gives the figures.
  */
 static void costly_geometry_does_not_stall_others(void)
 {
@@ -445,9 +444,8 @@ static void costly_geometry_does_not_stall_others(void)
 	if (pid == 0)
 		costly_child(ready[1]);
 	CHECK(pid > 0 && read(ready[0], &b, 1) == 1, "costly client never sent");
-	/* the fill and the stroke may be carried out in different loop turns */
 	for (int i = 0; i < 3; i++)
-		CHECK(probe_frame_within(&probe, 3 * cost) == 0,
+		CHECK(probe_frame_within(&probe, cost / 2) == 0,
 		      "probe frame %d during the costly requests", i);
 	waitpid(pid, &status, 0);
 	close(ready[0]);

@@ -1,0 +1,101 @@
+/* SPDX-License-Identifier: MIT */
+#include <math.h>
+
+#include "band.h"
+
+/* Rows of clip that [min(a, b) - pad, max(a, b) + pad] meets. */
+static uint64_t rows_met(double a, double b, double pad, struct raster_rect clip)
+{
+	double lo = fmax(fmin(a, b) - pad, clip.y0), hi = fmin(fmax(a, b) + pad, clip.y1);
+
+	return hi >= lo ? (uint64_t)(hi - lo) + 1 : 0;
+}
+
+/* The closed contours of a fill: one edge from each point to the next. */
+static uint64_t fill_cost(const struct proto_point *p, const uint32_t *counts, uint32_t n,
+			  struct raster_rect clip)
+{
+	uint64_t cost = 0;
+
+	for (uint32_t i = 0; i < n; p += counts[i++]) {
+		for (uint32_t j = 0; j < counts[i]; j++)
+			cost += rows_met(p[j].y, p[(j + 1) % counts[i]].y, 0, clip);
+	}
+	return cost;
+}
+
+/* A stroked segment: its two sides, and a join or cap at its end. */
+static uint64_t segment_cost(struct proto_point a, struct proto_point b, double pad,
+			     struct raster_rect clip)
+{
+	return 2 * rows_met(a.y, b.y, pad, clip) + rows_met(b.y, b.y, pad, clip);
+}
+
+static uint64_t stroke_cost(const struct proto_request *req, double pad, struct raster_rect clip)
+{
+	const struct proto_point *p = req->u.polyline.pts;
+	uint32_t n = req->u.polyline.count;
+	uint64_t cost = 0;
+
+	for (uint32_t i = 0; i + 1 < n; i++)
+		cost += segment_cost(p[i], p[i + 1], pad, clip);
+	if (n > 1 && (req->flags & PROTO_POLYLINE_CLOSED))
+		cost += segment_cost(p[n - 1], p[0], pad, clip);
+	return cost;
+}
+
+uint64_t band_cost(const struct proto_request *req, const struct raster_style *st,
+		   struct raster_rect clip, uint64_t *prep)
+{
+	double pad = (st->line_width > 1 ? st->line_width / 2 : 0.5) + 1;
+	const struct proto_line *l = req->u.segments.lines;
+	uint64_t cost = 0;
+
+	switch (req->opcode) {
+	case PROTO_POLYGON:
+	case PROTO_POLYGONS:
+		*prep = (uint64_t)req->u.polygon.npoints * BAND_PREP_FILL;
+		return fill_cost(req->u.polygon.pts, req->u.polygon.counts,
+				 req->u.polygon.ncontours, clip);
+	case PROTO_POLYLINE:
+		*prep = (uint64_t)req->u.polyline.count * BAND_PREP_STROKE;
+		return stroke_cost(req, pad, clip);
+	case PROTO_SEGMENTS:
+		*prep = (uint64_t)req->u.segments.count * 2 * BAND_PREP_STROKE;
+		for (uint32_t i = 0; i < req->u.segments.count; i++)
+			cost += segment_cost(l[i].a, l[i].b, pad, clip) +
+				rows_met(l[i].a.y, l[i].a.y, pad, clip);
+		return cost;
+	default:
+		*prep = 0;
+		return 0;
+	}
+}
+
+bool band_begin(struct band *b, struct raster_rect clip, uint64_t cost, uint64_t prep)
+{
+	int64_t h = (int64_t)clip.y1 - clip.y0;
+	uint64_t n = cost / BAND_EDGE_ROWS;
+
+	if (prep && n > cost / prep)
+		n = cost / prep;
+	if (n < 2 || h < 2 || clip.x0 >= clip.x1)
+		return false;
+	if (n > (uint64_t)h)
+		n = (uint64_t)h;
+	*b = (struct band){.clip = clip, .next = clip.y0,
+			   .rows = (int32_t)((h + (int64_t)n - 1) / (int64_t)n)};
+	return true;
+}
+
+struct raster_rect band_next(struct band *b)
+{
+	struct raster_rect r = b->clip;
+
+	r.y0 = b->next;
+	r.y1 = b->clip.y1 - r.y0 > b->rows ? r.y0 + b->rows : b->clip.y1;
+	b->next = r.y1;
+	if (b->next >= b->clip.y1)
+		b->rows = 0;
+	return r;
+}
