@@ -95,13 +95,19 @@ static void walk64(const struct frame *f, const struct run *run, int64_t r, int6
 
 	if (dv < 0)
 		r = du - 1 - r;
-	/* without branches: a line's steps follow no pattern a predictor learns */
+	/*
+	 * A branch, not a select: the steps along v recur with the slope, so
+	 * they are mostly predicted, and r then waits on no compare.
+	 */
 	for (int64_t i = run->first; i <= run->last; i++) {
-		int64_t minor = -(int64_t)(r >= e); /* all ones: a step along v */
-
 		blend_pixel(&pix[at], color);
-		r += a - (minor & du); /* r - e when stepping, else r + a */
-		at += step_u + (minor & step);
+		at += step_u;
+		if (r >= e) {
+			r -= e;
+			at += step;
+		} else {
+			r += a;
+		}
 	}
 }
 
