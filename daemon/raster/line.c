@@ -27,7 +27,9 @@
  * the loop runs in int64 whenever DU < 2^62. Work is proportional to the
  * visible pixels whatever the line's length. A line with both ends inside
  * the clip, the common case, needs none of that: its columns and rows are
- * all visible and its entry takes no division (draw_inside64).
+ * all visible and its entry takes no division (draw_inside64); nor does one
+ * wholly beyond one side of the clip (outside64), as when a long request is
+ * drawn in bands of rows.
  */
 #include <errno.h>
 #include <math.h>
@@ -192,6 +194,14 @@ static bool inside64(const struct frame *f, const struct seg64 *l)
 	return l->u0 >= 0 && l->u1 < uw && l->v0 >= 0 && l->v0 < vh && v1 >= 0 && v1 < vh;
 }
 
+/* A line beyond one side of the frame: none of its columns or rows is visible. */
+static bool outside64(const struct frame *f, const struct seg64 *l)
+{
+	int64_t v1 = l->v0 + l->dv, uw = 256 * f->w, vh = 256 * f->h;
+
+	return l->u1 < 0 || l->u0 >= uw || (l->v0 < 0 && v1 < 0) || (l->v0 >= vh && v1 >= vh);
+}
+
 static void draw_inside64(const struct frame *f, const struct seg64 *l)
 {
 	struct run run = {
@@ -350,7 +360,7 @@ static void aliased64(const struct target *t, struct raster_point a, struct rast
 	}
 	if (inside64(f, &l))
 		draw_inside64(f, &l);
-	else
+	else if (!outside64(f, &l))
 		draw64(f, &l);
 }
 
