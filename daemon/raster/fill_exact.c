@@ -544,21 +544,28 @@ static bool segments_meet(struct fix_point a, struct fix_point b, struct fix_poi
 	return s1 * s2 <= 0 && s3 * s4 <= 0;	/* touching or collinear counts */
 }
 
-/* Rings with more points than this are not tested for being simple. */
+/*
+ * A ring of n points is tested for being simple only while n is at most
+ * SIMPLE_MAX_POINTS and n^2 at most SIMPLE_COST times the length of its
+ * edges in px, so that the test costs less than the cells it can save
+ * work on.
+ */
 #define SIMPLE_MAX_POINTS 128
+#define SIMPLE_COST 16
 
 /*
- * Whether the rings are one simple polygon: no two edges meet except
- * neighbours at their common vertex, and those do not fold back onto each
- * other. Then the winding number is 0 or +-1 everywhere. Exact on the
- * fixed-point ring, O(n^2) for n <= SIMPLE_MAX_POINTS, false beyond.
+ * Whether the ring, of edges length px long, is a simple polygon: no two
+ * edges meet except neighbours at their common vertex, and those do not
+ * fold back onto each other. Then the winding number is 0 or +-1
+ * everywhere. Exact on the fixed-point ring, O(n^2); false, untested, for
+ * rings with too many points for their length.
  */
-static bool ring_simple(const struct rings *rg)
+static bool ring_simple(const struct rings *rg, double length)
 {
 	const struct fix_point *v = rg->pts;
 	uint32_t n = rg->npts;
 
-	if (rg->ncontours != 1 || n > SIMPLE_MAX_POINTS)
+	if (n > SIMPLE_MAX_POINTS || (double)n * n > SIMPLE_COST * length)
 		return false;
 	for (uint32_t i = 0; i < n; i++) {
 		struct fix_point a = v[i], b = v[(i + 1) % n], c = v[(i + 2) % n];
@@ -574,22 +581,23 @@ static bool ring_simple(const struct rings *rg)
 }
 
 /*
- * Whether the ring, known simple, has few pixels for the cells its edges
- * cross: its area at most DENSE_AREA times their length |dx| + |dy|.
+ * The area of one ring, in px^2, and the length |dx| + |dy| of its edges
+ * in px, about the number of cells they cross.
  */
-static bool ring_edgy(const struct rings *rg)
+static void ring_measure(const struct rings *rg, double *area, double *length)
 {
 	const struct fix_point *v = rg->pts;
 	uint32_t n = rg->npts;
-	double area2 = 0, cells = 0;
+	double area2 = 0, len = 0;
 
 	for (uint32_t i = 0; i < n; i++) {
 		struct fix_point a = v[i], b = v[i + 1 < n ? i + 1 : 0];
 
 		area2 += (double)a.x * b.y - (double)a.y * b.x;
-		cells += fabs((double)b.x - a.x) + fabs((double)b.y - a.y);
+		len += fabs((double)b.x - a.x) + fabs((double)b.y - a.y);
 	}
-	return fabs(area2) / 2 <= DENSE_AREA * cells * (1 << rg->shift);
+	*area = ldexp(fabs(area2) / 2, -2 * rg->shift);
+	*length = ldexp(len, -rg->shift);
 }
 
 static int reserve(struct raster_ctx *ctx, const struct rings *rg, const struct row *g,
@@ -620,7 +628,11 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 	if (reserve(ctx, rg, &g, row1 - row0))
 		return -ENOMEM;
 	g.cells = ctx->cells.data;
-	g.simple = rings_convex(rg) || ring_simple(rg);
+	double area = 0, length = 0;
+
+	if (rg->ncontours == 1)
+		ring_measure(rg, &area, &length);
+	g.simple = rings_convex(rg) || (rg->ncontours == 1 && ring_simple(rg, length));
 	g.bits = ctx->bits.data;
 
 	struct cedge *e = ctx->edges.data;
@@ -629,7 +641,7 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 	uint32_t na = 0;
 
 	g.pieces = (struct row_piece *)(e + rg->npts);
-	if (g.simple && g.pitch <= DENSE_PITCH && ring_edgy(rg)) {
+	if (g.simple && g.pitch <= DENSE_PITCH && area <= DENSE_AREA * length) {
 		g.diff = order + 2 * (size_t)rg->npts + (size_t)(row1 - row0) + 1;
 		memset(g.diff, 0, (size_t)(g.pitch + DENSE_PAD) * sizeof(uint32_t));
 	}
