@@ -24,30 +24,49 @@ static uint64_t fill_cost(const struct proto_point *p, const uint32_t *counts, u
 	return cost;
 }
 
-/* A stroked segment: its two sides, and a join or cap at its end. */
-static uint64_t segment_cost(struct proto_point a, struct proto_point b, double pad,
+/* How a stroke's segments are drawn. */
+struct pen {
+	double pad;    /* half width and AA */
+	bool hairline; /* aliased, 1 px: by pixels, not by an outline */
+};
+
+/*
+ * A segment: an aliased hairline by its pixels in the clip's rows; a wider
+ * or antialiased one by its outline's two sides and a join or cap at its end.
+ */
+static uint64_t segment_cost(struct proto_point a, struct proto_point b, const struct pen *pen,
 			     struct raster_rect clip)
 {
-	return 2 * rows_met(a.y, b.y, pad, clip) + rows_met(b.y, b.y, pad, clip);
+	if (pen->hairline) {
+		double dx = fabs((double)b.x - a.x), dy = fabs((double)b.y - a.y);
+		double rows = (double)rows_met(a.y, b.y, 0, clip);
+
+		return (uint64_t)(fmin(rows * fmax(1, dx / fmax(dy, 1)), dx + rows) /
+				  BAND_HAIRLINE_PIXELS);
+	}
+	return 2 * rows_met(a.y, b.y, pen->pad, clip) + rows_met(b.y, b.y, pen->pad, clip);
 }
 
-static uint64_t stroke_cost(const struct proto_request *req, double pad, struct raster_rect clip)
+static uint64_t stroke_cost(const struct proto_request *req, const struct pen *pen,
+			    struct raster_rect clip)
 {
 	const struct proto_point *p = req->u.polyline.pts;
 	uint32_t n = req->u.polyline.count;
 	uint64_t cost = 0;
 
 	for (uint32_t i = 0; i + 1 < n; i++)
-		cost += segment_cost(p[i], p[i + 1], pad, clip);
+		cost += segment_cost(p[i], p[i + 1], pen, clip);
 	if (n > 1 && (req->flags & PROTO_POLYLINE_CLOSED))
-		cost += segment_cost(p[n - 1], p[0], pad, clip);
+		cost += segment_cost(p[n - 1], p[0], pen, clip);
 	return cost;
 }
 
 uint64_t band_cost(const struct proto_request *req, const struct raster_style *st,
 		   struct raster_rect clip, uint64_t *prep)
 {
-	double pad = (st->line_width > 1 ? st->line_width / 2 : 0.5) + 1;
+	struct pen pen = {(st->line_width > 1 ? st->line_width / 2 : 0.5) + 1,
+			  st->line_width <= 1 && st->aa == RASTER_AA_NONE};
+	uint64_t per_point = pen.hairline ? 1 : BAND_PREP_STROKE;
 	const struct proto_line *l = req->u.segments.lines;
 	uint64_t cost = 0;
 
@@ -58,13 +77,13 @@ uint64_t band_cost(const struct proto_request *req, const struct raster_style *s
 		return fill_cost(req->u.polygon.pts, req->u.polygon.counts,
 				 req->u.polygon.ncontours, clip);
 	case PROTO_POLYLINE:
-		*prep = (uint64_t)req->u.polyline.count * BAND_PREP_STROKE;
-		return stroke_cost(req, pad, clip);
+		*prep = (uint64_t)req->u.polyline.count * per_point;
+		return stroke_cost(req, &pen, clip);
 	case PROTO_SEGMENTS:
-		*prep = (uint64_t)req->u.segments.count * 2 * BAND_PREP_STROKE;
+		*prep = (uint64_t)req->u.segments.count * 2 * per_point;
 		for (uint32_t i = 0; i < req->u.segments.count; i++)
-			cost += segment_cost(l[i].a, l[i].b, pad, clip) +
-				rows_met(l[i].a.y, l[i].a.y, pad, clip);
+			cost += segment_cost(l[i].a, l[i].b, &pen, clip) +
+				(pen.hairline ? 0 : rows_met(l[i].a.y, l[i].a.y, pen.pad, clip));
 		return cost;
 	default:
 		*prep = 0;
@@ -83,7 +102,8 @@ bool band_begin(struct band *b, struct raster_rect clip, uint64_t cost, uint64_t
 		return false;
 	if (n > (uint64_t)h)
 		n = (uint64_t)h;
-	*b = (struct band){.clip = clip, .next = clip.y0,
+	*b = (struct band){.clip = clip,
+			   .next = clip.y0,
 			   .rows = (int32_t)((h + (int64_t)n - 1) / (int64_t)n)};
 	return true;
 }

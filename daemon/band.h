@@ -14,10 +14,11 @@
  * The cost model, in edge rows: for each edge of the geometry the rows of
  * the clip it crosses (a stroke has two sides per segment, each grown by
  * the half width, and a join or cap per point), which is what the scan
- * converter's work grows with; plus, per band, the preparation of the
- * whole geometry again (clipping and sorting it, building a stroke's
- * outline), BAND_PREP_FILL or BAND_PREP_STROKE edge rows a point (both
- * measured on 65,536 random points). A request over BAND_EDGE_ROWS is split
+ * converter's work grows with; an aliased hairline costs its pixels, of
+ * which BAND_HAIRLINE_PIXELS make an edge row. Plus, per band, preparing
+ * the whole geometry again (clipping and sorting it, building a stroke's
+ * outline): BAND_PREP_FILL or BAND_PREP_STROKE edge rows a point (both
+ * measured on 65,536 random points), one for a hairline's. A request over BAND_EDGE_ROWS is split
  * into bands of about BAND_EDGE_ROWS each, as long as the preparation of
  * all bands costs no more than the drawing: the longest turn is then
  * bounded by a few BAND_EDGE_ROWS for fills and by the preparation of the
@@ -35,6 +36,7 @@
 #define BAND_EDGE_ROWS (1u << 17)
 #define BAND_PREP_FILL 2
 #define BAND_PREP_STROKE 4
+#define BAND_HAIRLINE_PIXELS 8
 
 struct band {
 	struct raster_rect clip; /* the request's clip */

@@ -21,7 +21,8 @@ static void bands_cover_the_rows_once_in_order(void)
 {
 	for (int t = 0; t < 2000; t++) {
 		struct raster_rect clip = random_clip(), r;
-		uint64_t cost = (uint64_t)rand() * (rand() % 64 + 1), prep = (uint64_t)(rand() % 4096);
+		uint64_t cost = (uint64_t)rand() * (rand() % 64 + 1),
+			 prep = (uint64_t)(rand() % 4096);
 		struct band b;
 		int32_t y = clip.y0;
 		int n = 0, bad = 0;
@@ -95,9 +96,51 @@ static void cost_counts_rows_inside_the_clip(void)
 	/* each edge crosses a third of the rows on average */
 	CHECK(inside > 500 * 25 && inside < 500 * 45, "500 edges over 100 rows: cost %llu",
 	      (unsigned long long)inside);
-	CHECK(polygon_cost(0, 0, 640, 300, clip) < polygon_cost(0, 0, 640, 300,
-								(struct raster_rect){0, 0, 640, 300}),
+	CHECK(polygon_cost(0, 0, 640, 300, clip) <
+		      polygon_cost(0, 0, 640, 300, (struct raster_rect){0, 0, 640, 300}),
 	      "a narrower clip costs as much");
+}
+
+/* Cost and preparation of count aliased hairlines (or 3 px wide AA lines) of dx x dy. */
+static void segments(uint32_t count, float dx, float dy, bool wide, uint64_t *cost, uint64_t *prep)
+{
+	static struct proto_line l[32768];
+	struct proto_request req = {.opcode = PROTO_SEGMENTS};
+	struct raster_style st = raster_style_default();
+
+	st.aa = wide ? RASTER_AA_EXACT : RASTER_AA_NONE;
+	st.line_width = wide ? 3 : 1;
+	for (uint32_t i = 0; i < count; i++)
+		l[i] = (struct proto_line){{(float)(i % 1000), (float)(i % 500)},
+					   {(float)(i % 1000) + dx, (float)(i % 500) + dy}};
+	req.u.segments.count = count;
+	req.u.segments.lines = l;
+	*cost = band_cost(&req, &st, (struct raster_rect){0, 0, 1920, 1080}, prep);
+}
+
+static void hairlines_cost_their_pixels(void)
+{
+	uint64_t cost, prep, wide_cost, wide_prep;
+	struct band b;
+
+	/* x11perf -seg500: 1,000 aliased lines of 500 px a request */
+	segments(1000, 400, 300, false, &cost, &prep);
+	CHECK(!band_begin(&b, (struct raster_rect){0, 0, 1920, 1080}, cost, prep),
+	      "1,000 hairlines of 500 px split (cost %llu)", (unsigned long long)cost);
+	segments(1000, 400, 300, true, &wide_cost, &wide_prep);
+	CHECK(wide_cost > 4 * cost && wide_prep >= 4 * prep,
+	      "a wide line costs no more than a hairline: %llu vs %llu",
+	      (unsigned long long)wide_cost, (unsigned long long)cost);
+	CHECK(cost > 1000 * 500 / BAND_HAIRLINE_PIXELS / 2 &&
+		      cost < 1000 * 500 / BAND_HAIRLINE_PIXELS * 2,
+	      "1,000 lines of 500 pixels cost %llu", (unsigned long long)cost);
+	/* x-major and y-major lines of the same length cost the same */
+	segments(1000, 500, 20, false, &wide_cost, &wide_prep);
+	CHECK(wide_cost > cost / 2 && wide_cost < cost * 2, "flat lines cost %llu, steep %llu",
+	      (unsigned long long)wide_cost, (unsigned long long)cost);
+	segments(32768, 1500, 1000, false, &cost, &prep);
+	CHECK(band_begin(&b, (struct raster_rect){0, 0, 1920, 1080}, cost, prep),
+	      "32,768 hairlines of 1,800 px not split (cost %llu)", (unsigned long long)cost);
 }
 
 int main(void)
@@ -105,5 +148,6 @@ int main(void)
 	RUN(bands_cover_the_rows_once_in_order);
 	RUN(short_draws_are_not_split);
 	RUN(cost_counts_rows_inside_the_clip);
+	RUN(hairlines_cost_their_pixels);
 	return check_done();
 }
