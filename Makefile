@@ -11,6 +11,8 @@ WARN      = -std=c11 -Wall -Wextra -Wpedantic -Werror -Wshadow -Wvla
 CPPFLAGS += -D_GNU_SOURCE -MMD -MP -Iproto -Idaemon/raster -Iclient
 ALL_CFLAGS = $(WARN) $(CFLAGS)
 PKG_CONFIG ?= pkg-config
+# One version for the daemon, the library's rasterd.pc and rasterctl.
+VERSION  := 0.1.0
 
 # Anything but clean first makes sure the build's Debian packages are there
 # (installing them as root, else naming them), so that a fresh machine needs

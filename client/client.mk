@@ -7,7 +7,7 @@ BINDIR     ?= $(PREFIX)/bin
 LIBDIR     ?= $(PREFIX)/lib
 INCLUDEDIR ?= $(PREFIX)/include
 
-CLIENT_VERSION := 1.0.0
+CLIENT_VERSION := $(VERSION)
 CLIENT_SONAME  := librasterd.so.1
 CLIENT_LIB_SRC := client/conn.c client/draw.c client/events.c client/snapshot.c $(PROTO_SRC)
 CLIENT_PIC_OBJ := $(CLIENT_LIB_SRC:%.c=$(B)/pic/%.o)
@@ -31,8 +31,14 @@ $(B)/$(CLIENT_SONAME): $(CLIENT_PIC_OBJ)
 $(CLIENT_SO): $(B)/$(CLIENT_SONAME)
 	ln -sf $(CLIENT_SONAME) $@
 
+# The static library is one relocatable object whose hidden symbols are made
+# local, so that it too exports only rd_* (proto_* and the internals would
+# otherwise clash with an application's own names).
 $(CLIENT_A): $(CLIENT_PIC_OBJ)
-	$(AR) rcs $@ $^
+	$(CC) -r -nostdlib -o $(B)/pic/librasterd.o $^
+	objcopy --localize-hidden $(B)/pic/librasterd.o
+	rm -f $@
+	$(AR) rcs $@ $(B)/pic/librasterd.o
 
 $(RASTERCTL_LIB): $(B)/client/scene.o
 	$(AR) rcs $@ $^

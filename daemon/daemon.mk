@@ -30,6 +30,7 @@ endif
 
 DAEMON_OBJ := $(DAEMON_SRC:%.c=$(B)/%.o)
 $(DAEMON_OBJ): CPPFLAGS += $(DAEMON_CPPFLAGS)
+$(B)/daemon/main.o: CPPFLAGS += -DRASTERD_VERSION='"$(VERSION)"'
 
 $(B)/rasterd: $(DAEMON_OBJ) $(PROTO_LIB) $(RASTER_LIB)
 	@mkdir -p $(dir $@)

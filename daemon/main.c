@@ -17,7 +17,6 @@
 #include "server.h"
 #include "systemd.h"
 
-#define RASTERD_VERSION "0.1.0"
 #define DEFAULT_SOCKET "/run/rasterd/rasterd.sock"
 #define DEFAULT_SOCKET_MODE 0660
 #define DEFAULT_MAX_CLIENTS 32u

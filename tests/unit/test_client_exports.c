@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 /*
- * librasterd.so exports exactly the calls rasterd.h declares with
- * RD_EXPORT: compared through `nm -D` on the built library (found beside
- * this program's directory) and a scan of the header (run from the
- * source tree, as `make check` does).
+ * librasterd.so and librasterd.a export exactly the calls rasterd.h
+ * declares with RD_EXPORT: compared through nm on the built libraries
+ * (found beside this program's directory) and a scan of the header (run
+ * from the source tree, as `make check` does).
  */
 #include <libgen.h>
 #include <stdbool.h>
@@ -34,13 +34,13 @@ static void add(struct names *s, const char *name)
 		snprintf(s->v[s->n++], sizeof(s->v[0]), "%s", name);
 }
 
-/* Global defined dynamic symbols of the library, by nm. */
-static bool exported(const char *lib, struct names *out)
+/* Global defined symbols of the library, by nm: dynamic ones of a shared one. */
+static bool exported(const char *lib, bool shared, struct names *out)
 {
 	char cmd[600], line[256], type, name[200];
 	FILE *p;
 
-	snprintf(cmd, sizeof(cmd), "nm -D --defined-only '%s'", lib);
+	snprintf(cmd, sizeof(cmd), "nm %s --defined-only '%s'", shared ? "-D" : "-g", lib);
 	p = popen(cmd, "r");
 	if (!p)
 		return false;
@@ -72,23 +72,23 @@ static bool declared(const char *header, struct names *out)
 	return true;
 }
 
-/* The library beside this program's directory: $(B)/tests/.. */
-static void library_path(char *buf, size_t cap)
+/* The library beside this program's directory: $(B)/tests/../NAME */
+static void library_path(char *buf, size_t cap, const char *name)
 {
 	char self[400];
 	ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
 
 	self[n > 0 ? n : 0] = '\0';
-	snprintf(buf, cap, "%s/../librasterd.so", dirname(self));
+	snprintf(buf, cap, "%s/../%s", dirname(self), name);
 }
 
-static void test_only_declared_calls_are_exported(void)
+static void only_declared_calls_are_exported(const char *name, bool shared)
 {
 	struct names exp = { 0 }, decl = { 0 };
 	char lib[512];
 
-	library_path(lib, sizeof(lib));
-	CHECK(exported(lib, &exp), "nm -D %s", lib);
+	library_path(lib, sizeof(lib), name);
+	CHECK(exported(lib, shared, &exp), "nm %s", lib);
 	CHECK(declared("client/rasterd.h", &decl), "read client/rasterd.h");
 	CHECK(decl.n >= 25, "only %zu declarations found", decl.n);
 	for (size_t i = 0; i < exp.n; i++)
@@ -98,8 +98,19 @@ static void test_only_declared_calls_are_exported(void)
 	CHECK(!has(&exp, "proto_encode") && !has(&exp, "conn_queue"), "internals hidden");
 }
 
+static void shared_library_exports_only_declared_calls(void)
+{
+	only_declared_calls_are_exported("librasterd.so", true);
+}
+
+static void static_library_exports_only_declared_calls(void)
+{
+	only_declared_calls_are_exported("librasterd.a", false);
+}
+
 int main(void)
 {
-	RUN(test_only_declared_calls_are_exported);
+	RUN(shared_library_exports_only_declared_calls);
+	RUN(static_library_exports_only_declared_calls);
 	return check_done();
 }
