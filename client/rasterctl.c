@@ -306,6 +306,12 @@ static int save_snapshot(struct ctl *ctl, const char *path, struct area a)
 	i = rd_info(ctl->conn);
 	if (!a.w)
 		a = (struct area){ 0, 0, i->width, i->height };
+	/* The daemon copies a snapshot within the client's memory: ask no more. */
+	if ((uint64_t)a.w * a.h * sizeof(*px) > i->max_client_memory) {
+		fprintf(stderr, "rasterctl: snapshot %s: %ux%u px is more than the daemon's %u MiB "
+			"per client\n", path, a.w, a.h, i->max_client_memory >> 20);
+		return 1;
+	}
 	px = malloc((size_t)a.w * a.h * sizeof(*px));
 	if (!px)
 		return -ENOMEM;

@@ -564,6 +564,22 @@ static void snapshot_png_is_the_front_page(void)
 }
 
 /*
+ * A snapshot bigger than the daemon could copy is refused at once, by size,
+ * before rasterctl allocates it; no PNG is written.
+ */
+static void oversized_snapshot_is_refused(void)
+{
+	char err[1024], png[128];
+
+	snprintf(png, sizeof(png), "%s/huge.png", dir);
+	CHECK(ctl_run((const char *const[]){"snapshot", png, "0", "0", "4294967295", "1", NULL},
+		      err, sizeof(err)) == 1,
+	      "exit status");
+	CHECK(strstr(err, "per client") != NULL, "not explained: %s", err);
+	CHECK(access(png, F_OK) != 0, "a PNG was written");
+}
+
+/*
  * A line that does not parse stops the run with FILE:LINE and exit status 1:
  * the lines after it are not run, so the broken file does what the file cut
  * before that line does (same frames shown, same display at the end).
@@ -661,6 +677,7 @@ int main(void)
 	RUN(piped_frames_match_the_oracle);
 	RUN(one_shot_commands_match_the_oracle);
 	RUN(snapshot_png_is_the_front_page);
+	RUN(oversized_snapshot_is_refused);
 	RUN(bad_line_stops_the_run_there);
 	RUN(refused_line_is_named_and_the_rest_drawn);
 	CHECK(daemon_stop(&d) == 0, "daemon did not exit cleanly");
