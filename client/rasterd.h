@@ -141,7 +141,10 @@ RD_EXPORT const struct rd_info *rd_info(const struct rd_conn *conn);
 
 /*
  * The socket, for poll() in the caller's event loop: when it is readable,
- * call rd_dispatch(). Do not read or write it directly.
+ * call rd_dispatch(). Do not read or write it directly. Every call that
+ * writes (rd_present() and other flushes) also handles the events already
+ * waiting, so check rd_presented() before poll(): the PRESENTED awaited may
+ * have been handled then, leaving the socket with nothing to read.
  */
 RD_EXPORT int rd_fd(const struct rd_conn *conn);
 
