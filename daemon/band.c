@@ -40,8 +40,10 @@ static uint64_t segment_cost(struct proto_point a, struct proto_point b, const s
 	if (pen->hairline) {
 		double dx = fabs((double)b.x - a.x), dy = fabs((double)b.y - a.y);
 		double rows = (double)rows_met(a.y, b.y, 0, clip);
+		/* no more columns than the clip has: the rest is not drawn */
+		double cols = fmin(dx, (double)clip.x1 - clip.x0);
 
-		return (uint64_t)(fmin(rows * fmax(1, dx / fmax(dy, 1)), dx + rows) /
+		return (uint64_t)(fmin(rows * fmax(1, dx / fmax(dy, 1)), cols + rows) /
 				  BAND_HAIRLINE_PIXELS);
 	}
 	return 2 * rows_met(a.y, b.y, pen->pad, clip) + rows_met(b.y, b.y, pen->pad, clip);

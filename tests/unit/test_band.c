@@ -138,6 +138,10 @@ static void hairlines_cost_their_pixels(void)
 	segments(1000, 500, 20, false, &wide_cost, &wide_prep);
 	CHECK(wide_cost > cost / 2 && wide_cost < cost * 2, "flat lines cost %llu, steep %llu",
 	      (unsigned long long)wide_cost, (unsigned long long)cost);
+	/* far beyond the surface: bounded by the clip's columns, no overflow */
+	segments(1000, 1e30f, 0.5f, false, &cost, &prep);
+	CHECK(cost <= 1000 * (1920 + 2) / BAND_HAIRLINE_PIXELS, "lines to 1e30 cost %llu",
+	      (unsigned long long)cost);
 	segments(32768, 1500, 1000, false, &cost, &prep);
 	CHECK(band_begin(&b, (struct raster_rect){0, 0, 1920, 1080}, cost, prep),
 	      "32,768 hairlines of 1,800 px not split (cost %llu)", (unsigned long long)cost);
