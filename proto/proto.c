@@ -433,6 +433,26 @@ const char *proto_error_name(uint32_t code)
 	return code < PROTO_ERR_COUNT ? error_names[code] : "unknown";
 }
 
+static const char *const format_names[PROTO_FORMAT_END] = {
+	[PROTO_FORMAT_XRGB8888] = "xrgb8888", [PROTO_FORMAT_ARGB8888] = "argb8888",
+	[PROTO_FORMAT_RGB565] = "rgb565",     [PROTO_FORMAT_RGB888] = "rgb888",
+	[PROTO_FORMAT_XBGR8888] = "xbgr8888", [PROTO_FORMAT_BGR565] = "bgr565",
+};
+
+const char *proto_format_name(uint32_t format)
+{
+	return format && format < PROTO_FORMAT_END ? format_names[format] : "unknown";
+}
+
+uint32_t proto_format_parse(const char *name)
+{
+	for (uint32_t f = 1; f < PROTO_FORMAT_END; f++) {
+		if (strcmp(name, format_names[f]) == 0)
+			return f;
+	}
+	return 0;
+}
+
 unsigned proto_format_bpp(uint32_t format)
 {
 	switch (format) {

@@ -352,5 +352,11 @@ const char *proto_error_name(uint32_t code);
 
 /* Bytes per pixel of a format, 0 for an unknown one. */
 unsigned proto_format_bpp(uint32_t format);
+/* A format's name as options spell it ("xrgb8888"), and back (0: none). */
+const char *proto_format_name(uint32_t format);
+uint32_t proto_format_parse(const char *name);
+/* The names, for messages. */
+#define PROTO_FORMAT_LIST "xrgb8888, argb8888, rgb565, rgb888, xbgr8888, bgr565"
+
 
 #endif

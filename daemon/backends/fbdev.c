@@ -292,8 +292,9 @@ static struct backend *fbdev_create(const char *args, const struct backend_liste
 	if (map_pages(b) < 0)
 		goto fail;
 	damage_ages_init(&b->ages, b->npages, b->desc.width, b->desc.height);
-	log_info("fbdev backend: %s (%.16s) %ux%u format %u, line %u bytes, %s%s", b->device,
-		 b->fix.id, b->desc.width, b->desc.height, b->desc.format, b->fix.line_length,
+	log_info("fbdev backend: %s (%.16s) %ux%u %s, line %u bytes, %s%s", b->device,
+		 b->fix.id, b->desc.width, b->desc.height, proto_format_name(b->desc.format),
+		 b->fix.line_length,
 		 b->npages == 2 ? "two pages, panning" : "one page, damage copy",
 		 b->vsync ? ", vsync" : "");
 	return b;

@@ -44,24 +44,6 @@ struct backend {
 	struct damage_ages ages;
 };
 
-static const struct {
-	const char *name;
-	uint32_t format;
-} format_names[] = {
-	{"xrgb8888", PROTO_FORMAT_XRGB8888}, {"argb8888", PROTO_FORMAT_ARGB8888},
-	{"rgb565", PROTO_FORMAT_RGB565},     {"rgb888", PROTO_FORMAT_RGB888},
-	{"xbgr8888", PROTO_FORMAT_XBGR8888}, {"bgr565", PROTO_FORMAT_BGR565},
-};
-
-static uint32_t format_parse(const char *name)
-{
-	for (size_t i = 0; i < sizeof(format_names) / sizeof(format_names[0]); i++) {
-		if (strcmp(name, format_names[i].name) == 0)
-			return format_names[i].format;
-	}
-	return 0;
-}
-
 static int parse_size(const char *s, struct backend_desc *desc)
 {
 	unsigned w, h;
@@ -89,14 +71,14 @@ static int parse_word(void *data, const char *word, bool option)
 		b->dither = true;
 		return 0;
 	}
-	if (!option && format_parse(word)) {
-		b->desc.format = format_parse(word);
+	if (!option && proto_format_parse(word)) {
+		b->desc.format = proto_format_parse(word);
 		return 0;
 	}
 	if (!option && parse_size(word, &b->desc) == 0)
 		return 0;
-	log_error("mem backend: bad argument '%s' (expected %s)", word,
-		  "WxH, a format, file=PATH or dither");
+	log_error("mem backend: bad argument '%s' (expected WxH with sides 1 to %d, a format: "
+		  PROTO_FORMAT_LIST "; file=PATH or dither)", word, RASTER_MAX_DIM);
 	return -EINVAL;
 }
 
@@ -206,8 +188,8 @@ static struct backend *mem_create(const char *args, const struct backend_listene
 	}
 	watch_file(b);
 	damage_ages_init(&b->ages, MEM_PAGES, b->desc.width, b->desc.height);
-	log_info("mem backend: %ux%u format %u in %s", b->desc.width, b->desc.height,
-		 b->desc.format, b->path);
+	log_info("mem backend: %ux%u %s in %s", b->desc.width, b->desc.height,
+		 proto_format_name(b->desc.format), b->path);
 	return b;
 fail:
 	mem_destroy(b);
