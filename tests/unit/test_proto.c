@@ -650,6 +650,17 @@ static void test_names_and_formats(void)
 	CHECK(proto_format_bpp(PROTO_FORMAT_RGB565) == 2, "rgb565");
 	CHECK(proto_format_bpp(PROTO_FORMAT_BGR565) == 2, "bgr565");
 	CHECK(proto_format_bpp(0) == 0 && proto_format_bpp(PROTO_FORMAT_END) == 0, "unknown");
+	for (uint32_t f = 1; f < PROTO_FORMAT_END; f++)
+		CHECK(proto_format_parse(proto_format_name(f)) == f &&
+			      strstr(PROTO_FORMAT_LIST, proto_format_name(f)),
+		      "format %u named %s", f, proto_format_name(f));
+	CHECK(!strcmp(proto_format_name(0), "unknown") &&
+		      !strcmp(proto_format_name(PROTO_FORMAT_END), "unknown"),
+	      "unknown format named");
+	CHECK(proto_format_parse("rgb999") == 0 && proto_format_parse("unknown") == 0 &&
+		      proto_format_parse("") == 0,
+	      "a name that is no format parsed");
+	CHECK(!strcmp(proto_format_name(PROTO_FORMAT_RGB565), "rgb565"), "rgb565 spelt");
 }
 
 int main(void)
