@@ -61,8 +61,13 @@ static int take_error(struct rd_conn *c, const struct proto_event *ev)
 {
 	const struct proto_error_event *e = &ev->u.error.e;
 
+	/* Request 0: the connection itself is refused, or ended. */
+	if (e->request == 0 && e->code == PROTO_ERR_LIMIT)
+		return -EUSERS;
+	if (e->request == 0 && e->code == PROTO_ERR_STATE)
+		return -EACCES;
 	if (e->request == 0)
-		return e->code == PROTO_ERR_LIMIT ? -EUSERS : events_refusal_errno(e->code);
+		return events_refusal_errno(e->code);
 	if (e->request > c->requests)
 		return -EPROTO;
 	if (c->snapshot && c->snapshot->request == e->request) {

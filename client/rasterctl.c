@@ -65,7 +65,11 @@ static int ctl_connect(struct ctl *ctl)
 	if (ret == 0)
 		return 0;
 	fprintf(stderr, "rasterctl: cannot connect to %s: %s\n",
-		ctl->socket ? ctl->socket : "the daemon", strerror(-ret));
+		ctl->socket ? ctl->socket : "the daemon",
+		ret == -EACCES	 ? "the daemon does not admit this user (see its --allow-uid, "
+				   "--allow-gid)"
+		: ret == -EUSERS ? "the daemon serves as many clients as it takes (--max-clients)"
+				 : strerror(-ret));
 	return 1;
 }
 

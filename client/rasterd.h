@@ -118,7 +118,8 @@ struct rd_error {
  * stores the new connection in *conn. Returns 0, -ENAMETOOLONG, the errno
  * of socket()/connect(), -EPROTONOSUPPORT when the daemon speaks another
  * protocol version, -EUSERS when it serves as many clients as it takes,
- * -ETIMEDOUT, -EPROTO or -ENOMEM.
+ * -EACCES when it does not admit this user (its allow-list), -ETIMEDOUT,
+ * -EPROTO or -ENOMEM.
  */
 RD_EXPORT int rd_connect(const char *path, struct rd_conn **conn);
 

@@ -190,6 +190,18 @@ static void test_refused_connection(void)
 	CHECK(rd_connect_fd(sv[0], &c) == -EUSERS, "too many clients");
 }
 
+static void test_user_not_admitted(void)
+{
+	struct proto_error_event e = { 0, PROTO_ERR_STATE, 8 };
+	struct rd_conn *c = NULL;
+	int sv[2];
+
+	socketpair(AF_UNIX, SOCK_STREAM, 0, sv);
+	peer_send(sv[1], PROTO_ERROR, 0, &e, sizeof(e), "not you.", 8);
+	close(sv[1]);
+	CHECK(rd_connect_fd(sv[0], &c) == -EACCES, "a user the daemon does not admit");
+}
+
 static void test_event_split_across_reads(void)
 {
 	uint32_t buf[16];
@@ -375,6 +387,7 @@ int main(void)
 	RUN(test_presented_and_waiting);
 	RUN(test_present_takes_waiting_events);
 	RUN(test_refused_connection);
+	RUN(test_user_not_admitted);
 	RUN(test_event_split_across_reads);
 	RUN(test_snapshot_gathers_bands);
 	RUN(test_snapshot_of_the_whole_display);
