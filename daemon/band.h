@@ -4,8 +4,10 @@
  * would keep it busy for long (a huge random polygon, a wide stroke of
  * thousands of long crossing segments) is carried out over several loop
  * turns, one band of the clip's rows per turn, and the other clients are
- * served between bands. Band by band gives exactly the pixels of all at
- * once: the rasterizer's clip changes no pixel inside it (tests/integration/
+ * served between bands. Band by band gives the pixels of all at once but
+ * where the rasterizer's rounding of the points at which a clip cuts edges
+ * decides: two 8-bit steps of coverage at most, and aliased pixels whose
+ * centre lies within 1/256 px of an edge (tests/integration/
  * test_daemon_bands.c). The connection's later requests wait for the last
  * band, and bands are drawn every other loop turn.
  *

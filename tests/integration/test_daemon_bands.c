@@ -3,10 +3,13 @@
  * Long draws carried out band by band (daemon/band.h) show what the
  * rasterizer draws in one go: each geometry here is one the daemon splits
  * (checked with its own cost model), drawn through the real daemon and, as
- * the reference, by the rasterizer in this process, unsplit. The
- * rasterizer clamps geometry into the surface, never the clip, and a clip
- * only limits the rows and pixels it visits, so the two are equal pixel
- * for pixel.
+ * the reference, by the rasterizer in this process, unsplit. The clip of a
+ * band cuts edges at its rows, and each cut point is snapped to the
+ * rasterizer's grid, so the two may differ where that rounding decides:
+ * by two 8-bit steps of coverage at most (one of rounding, one from the
+ * cut points, each moved by under 1/2048 px, in pixels crossed by dozens
+ * of edges), and in aliased fills at pixels whose centre is within 1/256 px
+ * of an edge (the oracle's ambiguous pixels). Nowhere else.
  */
 #include <stdlib.h>
 #include <string.h>
@@ -14,6 +17,7 @@
 #include "band.h"
 #include "check.h"
 #include "harness.h"
+#include "oracle.h"
 
 #define W 160
 #define H 120
@@ -104,13 +108,49 @@ static void send_draw(struct client *c, const struct geometry *g)
 	}
 }
 
-/* Pixels of the daemon's picture that differ from the reference (XRGB: alpha unused). */
-static int differences(const uint32_t *ref, const uint32_t *got)
+static int channel_diff(uint32_t a, uint32_t b)
 {
+	int most = 0;
+
+	for (int sh = 0; sh < 24; sh += 8) {
+		int diff = abs((int)(a >> sh & 255) - (int)(b >> sh & 255));
+
+		most = diff > most ? diff : most;
+	}
+	return most;
+}
+
+/*
+ * Pixels of the daemon's picture that differ from the reference more than
+ * rounding allows: AA by more than two steps; aliased fills anywhere but at
+ * the oracle's ambiguous pixels (ambiguous for every polygon of g).
+ */
+static int differences(const struct geometry *g, const struct raster_style *st,
+		       const uint32_t *ref, const uint32_t *got)
+{
+	struct oracle_mask *m = NULL;
+	struct oracle_pt *p = NULL;
 	int bad = 0;
 
-	for (int i = 0; i < W * H; i++)
-		bad += ((ref[i] ^ got[i]) & 0xffffff) != 0;
+	if (st->aa == RASTER_AA_NONE) {
+		m = oracle_mask_create(W, H);
+		p = malloc(sizeof(*p) * g->n);
+		for (uint32_t i = 0; p && i < g->n; i++)
+			p[i] = (struct oracle_pt){g->pts[i].x, g->pts[i].y};
+		if (!m || !p ||
+		    oracle_centres(m, p, g->counts, g->ncounts,
+				   st->rule == RASTER_FILL_EVEN_ODD ? ORACLE_EVEN_ODD
+								    : ORACLE_NONZERO) < 0)
+			bad = -1;
+	}
+	for (int i = 0; bad >= 0 && i < W * H; i++) {
+		int diff = channel_diff(ref[i], got[i]);
+
+		if (m ? diff && m->v[i] != ORACLE_AMBIGUOUS : diff > 2)
+			bad++;
+	}
+	oracle_mask_destroy(m);
+	free(p);
 	return bad;
 }
 
@@ -168,8 +208,9 @@ static void check_banded(const char *what, const struct geometry *g, uint32_t aa
 	CHECK(client_sync(c) == 0, "%s: no error", what);
 	CHECK(client_present_wait(c) != 0, "%s: presented", what);
 	CHECK(front_read(&d, &f) == 0, "%s: front page", what);
-	bad = f.xrgb ? differences(px, f.xrgb) : -1;
-	CHECK(bad == 0, "%s: %d pixels differ from the unsplit drawing", what, bad);
+	bad = f.xrgb ? differences(g, &st, px, f.xrgb) : -1;
+	CHECK(bad == 0, "%s: %d pixels differ from the unsplit drawing beyond rounding", what,
+	      bad);
 	front_free(&f);
 	client_close(c);
 }
