@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Clipping polygons to a box (the surface) in double precision, then converting
+ * Clipping polygons to the clip box in double precision, then converting
  * them to fixed point (24.8, or 22.10 for the exact fill).
  *
  * Instead of cutting contours, every boundary point is clamped into the box:

@@ -2,12 +2,10 @@
 /*
  * Internal interfaces of the polygon fill. A fill runs in three steps:
  *   polygon.c   validates the input and picks the path for style->aa;
- *   clip.c      clamps the contours into the surface in double precision
+ *   clip.c      clamps the contours into the clip box in double precision
  *               and converts them to closed rings in fixed point: 24.8, or
  *               22.10 for the exact fill, whose cells are 1/1024 px;
- *   fill_*.c    turn the rings into coverage and blend it onto the surface,
- *               visiting only the rows and pixels of surface_box: the same
- *               rings give the same pixels inside it whatever the clip.
+ *   fill_*.c    turn the rings into coverage and blend it onto the surface.
  */
 #ifndef RASTER_FILL_H
 #define RASTER_FILL_H
@@ -129,12 +127,8 @@ struct scan_edge {
 	int64_t step, step_err;	/* per row: x += step, err -= step_err */
 };
 
-/*
- * Set up e for the segment a -> b on the sample rows row0 .. row1 - 1 only;
- * false when it covers none of them.
- */
-bool scan_edge_init(struct scan_edge *e, struct fix_point a, struct fix_point b,
-		    int32_t row0, int32_t row1);
+/* Set up e for the segment a -> b; false when it covers no sample row. */
+bool scan_edge_init(struct scan_edge *e, struct fix_point a, struct fix_point b);
 
 /* Advance e to the next sample row. */
 static inline void scan_edge_step(struct scan_edge *e)

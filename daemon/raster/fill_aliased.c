@@ -5,10 +5,7 @@
  * left to right accumulating the winding number, and runs that pass the
  * fill rule become spans [left crossing, right crossing): with the crossing
  * rounded up to the next pixel centre that is the top-left rule, so
- * polygons sharing an edge set each pixel along it exactly once. Only the
- * rows of the clip are visited and only its pixels written; a row's
- * crossings do not depend on where the walk began, so a clip changes no
- * pixel inside it.
+ * polygons sharing an edge set each pixel along it exactly once.
  */
 #include <errno.h>
 #include <stdlib.h>
@@ -65,9 +62,9 @@ static uint32_t merge_starting(struct slot *act, uint32_t na, struct slot *add, 
 	return na + k;
 }
 
-/* Blends the runs of row y whose winding number passes the rule, inside [x0, x1). */
+/* Blends the runs of row y whose winding number passes the rule. */
 static void sweep_row(const struct paint *p, const struct scan_edge *e,
-		      const struct slot *act, uint32_t n, int32_t y, int32_t x0, int32_t x1)
+		      const struct slot *act, uint32_t n, int32_t y)
 {
 	uint32_t *row = paint_row(p, y);
 	int32_t w = 0, x = 0;
@@ -78,11 +75,8 @@ static void sweep_row(const struct paint *p, const struct scan_edge *e,
 		w += e[act[i].i].dir;
 		if (was == paint_inside(p, w))
 			continue;
-
-		int32_t lo = x > x0 ? x : x0, hi = act[i].x < x1 ? act[i].x : x1;
-
-		if (was && hi > lo)
-			blend_span(row + lo, hi - lo, p->color);
+		if (was && act[i].x > x)
+			blend_span(row + x, act[i].x - x, p->color);
 		x = act[i].x;
 	}
 }
@@ -103,8 +97,8 @@ static uint32_t step_active(struct scan_edge *e, struct slot *act, uint32_t n, i
 	return keep;
 }
 
-/* Builds the edges of all rings; returns how many cover a sample row in clip. */
-static uint32_t build_edges(const struct rings *r, struct scan_edge *e, struct raster_rect clip)
+/* Builds the edges of all rings; returns how many cover a sample row. */
+static uint32_t build_edges(const struct rings *r, struct scan_edge *e)
 {
 	const struct fix_point *v = r->pts;
 	uint32_t n = 0;
@@ -113,7 +107,7 @@ static uint32_t build_edges(const struct rings *r, struct scan_edge *e, struct r
 		for (uint32_t i = 0; i < r->counts[c]; i++) {
 			uint32_t j = i + 1 < r->counts[c] ? i + 1 : 0;
 
-			n += scan_edge_init(&e[n], v[i], v[j], clip.y0, clip.y1);
+			n += scan_edge_init(&e[n], v[i], v[j]);
 		}
 	}
 	return n;
@@ -124,9 +118,8 @@ int fill_aliased(struct raster_ctx *ctx, const struct rings *r, const struct pai
 	if (raster_buf_reserve(&ctx->edges, (size_t)r->npts * sizeof(struct scan_edge)))
 		return -ENOMEM;
 
-	struct raster_rect clip = surface_box(p->s);
 	struct scan_edge *e = ctx->edges.data;
-	uint32_t n = build_edges(r, e, clip);
+	uint32_t n = build_edges(r, e);
 	int32_t row0 = INT32_MAX, row1 = INT32_MIN;
 
 	for (uint32_t i = 0; i < n; i++) {
@@ -151,7 +144,7 @@ int fill_aliased(struct raster_ctx *ctx, const struct rings *r, const struct pai
 		for (uint32_t m = 0; m < k; m++)
 			add[m] = (struct slot){ e[order[k0 + m]].x, order[k0 + m] };
 		na = merge_starting(act, na, add, k);
-		sweep_row(p, e, act, na, y, clip.x0, clip.x1);
+		sweep_row(p, e, act, na, y);
 		na = step_active(e, act, na, y);
 	}
 	return 0;

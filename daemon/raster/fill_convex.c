@@ -6,8 +6,7 @@
  * convex polygon is one. Each sample row then crosses exactly one edge of
  * each chain, and the pixels between the two crossings have winding number
  * +-1, inside under both fill rules. The crossings come from the same
- * scan_edge as in the edge-table path, so both paths set the same pixels,
- * and as there the walk starts at the clip's first row.
+ * scan_edge as in the edge-table path, so both paths set the same pixels.
  */
 #include "blend.h"
 #include "fill.h"
@@ -16,11 +15,10 @@
 struct chain {
 	const struct fix_point *v;
 	uint32_t n, at, back;
-	int32_t row0, row1;	/* the clip's rows */
 	struct scan_edge e;
 };
 
-/* Moves to the chain's next edge with a sample row in the clip; false at its bottom. */
+/* Moves to the chain's next edge with a sample row; false at its bottom. */
 static bool chain_next(struct chain *c)
 {
 	for (uint32_t k = 0; k < c->n; k++) {
@@ -29,7 +27,7 @@ static bool chain_next(struct chain *c)
 		c->at = c->back ? (c->at ? c->at - 1 : c->n - 1) : (c->at + 1) % c->n;
 		if (c->v[c->at].y < c->v[from].y)
 			return false;
-		if (scan_edge_init(&c->e, c->v[from], c->v[c->at], c->row0, c->row1))
+		if (scan_edge_init(&c->e, c->v[from], c->v[c->at]))
 			return true;
 	}
 	return false;
@@ -59,14 +57,13 @@ static bool ring_monotone(const struct fix_point *v, uint32_t n, uint32_t *top)
 
 bool fill_convex(const struct rings *r, const struct paint *p)
 {
-	struct raster_rect clip = surface_box(p->s);
 	uint32_t top;
 
 	if (r->ncontours != 1 || !ring_monotone(r->pts, r->npts, &top))
 		return false;
 
-	struct chain a = { r->pts, r->npts, top, 0, clip.y0, clip.y1, { 0 } };
-	struct chain b = { r->pts, r->npts, top, 1, clip.y0, clip.y1, { 0 } };
+	struct chain a = { .v = r->pts, .n = r->npts, .at = top, .back = 0 };
+	struct chain b = { .v = r->pts, .n = r->npts, .at = top, .back = 1 };
 
 	if (!chain_next(&a) || !chain_next(&b))
 		return true;
@@ -80,10 +77,7 @@ bool fill_convex(const struct rings *r, const struct paint *p)
 		int32_t x0 = a.e.x < b.e.x ? a.e.x : b.e.x;
 		int32_t x1 = a.e.x < b.e.x ? b.e.x : a.e.x;
 
-		x0 = x0 > clip.x0 ? x0 : clip.x0;
-		x1 = x1 < clip.x1 ? x1 : clip.x1;
-		if (x1 > x0)
-			blend_span(paint_row(p, y) + x0, x1 - x0, p->color);
+		blend_span(paint_row(p, y) + x0, x1 - x0, p->color);
 		scan_edge_step(&a.e);
 		scan_edge_step(&b.e);
 	}

@@ -89,7 +89,7 @@ struct row {
 	uint64_t *bits;
 	int32_t pitch, words;
 	int32_t x0;		/* pixel of cell 0 */
-	int32_t xbeg, xend;	/* cells before xbeg lie left of the clip, from xend on right */
+	int32_t xend;		/* cells from here on lie right of the clip */
 	struct row_piece *pieces;
 	uint32_t npieces;
 	uint32_t vertices;	/* pieces ending inside the row */
@@ -184,22 +184,16 @@ static void add_piece(struct row *g, const struct cedge *e, int32_t xa, int32_t 
 	cell_add(g, c1, dir * (h - y), dir * (h - y) * (xr - (c1 << CELL_SHIFT)), e);
 }
 
-/*
- * Prepares the walk from the row whose top is top (that of y0's row, or a
- * later one): x there and |x - x0| at the next row boundary, each rounded
- * from the endpoints alone, as the walk down from y0 would have them.
- */
-static void edge_start(struct cedge *e, int32_t top)
+/* Prepares the walk: |x - x0| at the first row boundary below y0, rounded. */
+static void edge_start(struct cedge *e)
 {
-	int64_t dy = e->y1 - e->y0, d = top - e->y0;
-	int64_t adx = e->x1 > e->x0 ? e->x1 - e->x0 : e->x0 - e->x1;
-	int64_t num = adx * (d + CELL_ONE) + dy / 2;
+	int32_t dy = e->y1 - e->y0;
+	int32_t adx = e->x1 > e->x0 ? e->x1 - e->x0 : e->x0 - e->x1;
+	int64_t num = (int64_t)adx * (CELL_ONE - (e->y0 & (CELL_ONE - 1))) + dy / 2;
 
 	e->x = e->x0;
 	if (!dy)
 		return;
-	if (d > 0)
-		e->x += (int32_t)((e->x1 > e->x0 ? 1 : -1) * ((adx * d + dy / 2) / dy));
 	e->q = num / dy;
 	e->rem = num % dy;
 	e->lift = ((int64_t)adx << CELL_SHIFT) / dy;
@@ -329,19 +323,17 @@ static void sweep_row(struct row *g, const struct paint *p, int32_t y)
 			int32_t c = w * 64 + __builtin_ctzll(m);
 			struct cell ce = g->cells[c];
 
-			int32_t lo = next > g->xbeg ? next : g->xbeg, hi = c < g->xend ? c : g->xend;
-
-			if (hi > lo)
-				sweep_span(p, dst + lo, hi - lo, acc);
+			if (c > next)
+				sweep_span(p, dst + next, c - next, acc);
 			g->cells[c] = (struct cell){ 0, 0, 0 };
 			acc += ce.cover;
 			cov = coverage((acc << (CELL_SHIFT + 1)) - ce.area, p->evenodd);
-			if ((ce.tag & TAG_COMPLEX) && c >= g->xbeg && c < g->xend) {
+			if (ce.tag & TAG_COMPLEX) {
 				int exact = overlap_coverage(g->pieces, g->npieces, c, p->evenodd);
 
 				cov = exact < 0 ? cov : (uint32_t)exact;
 			}
-			if (cov && c >= g->xbeg && c < g->xend)
+			if (cov && c < g->xend)
 				blend_pixel(dst + c, blend_cover(p->color, cov));
 			next = c + 1;
 		}
@@ -388,24 +380,18 @@ static inline blend_v4 dense_step4(struct row *g, int32_t c, dense_v4 *v)
 
 /*
  * The row of a narrow simple ring: running sums of the differences, zeroed
- * as read. Cells before xbeg lie left of the clip and are only summed,
- * those from xend on right of it, maybe past the surface, and are never
- * blended; a group of four may run past the last cell while it stays left
- * of xend, zero coverage leaving a pixel as it was.
+ * as read. Cells from xend on lie right of the clip, maybe past the
+ * surface, and are never blended; a group of four may run past the last
+ * cell while it stays left of xend, zero coverage leaving a pixel as it was.
  */
 static void sweep_dense(struct row *g, const struct paint *p, int32_t y)
 {
 	uint32_t *dst = paint_row(p, y) + g->x0;
 	int32_t c = g->lo, hi = g->hi, end = hi < g->xend ? hi + 1 : g->xend;
 	blend_v4 s = (blend_v4){ 0 } + p->color;
-	uint32_t v = 0;
-
-	for (; c < end && c < g->xbeg; c++)	/* left of the clip: only summed */
-		dense_step(g, c, &v);
-
 	dense_v4 v4 = { 0 };
+	uint32_t v;
 
-	v4 += (int32_t)v;
 	for (; c < end && c + 4 <= g->xend; c += 4)
 		blend_cover4(dst + c, dense_step4(g, c, &v4), s);
 	for (v = (uint32_t)v4[0]; c < end; c++) {
@@ -420,13 +406,8 @@ static void sweep_dense(struct row *g, const struct paint *p, int32_t y)
 	g->hi = INT32_MIN;
 }
 
-/*
- * Builds the edges relative to the grid, horizontal ones too; returns how
- * many. Only rows r0 .. r1 - 1 are walked: an edge from above r0 starts
- * there, one that ends above it or starts at r1 or below gets row r1.
- */
-static uint32_t build_edges(const struct rings *rg, struct cedge *e, int32_t x0, int32_t row1,
-			    int32_t r0, int32_t r1)
+/* Builds the edges relative to the grid, horizontal ones too; returns how many. */
+static uint32_t build_edges(const struct rings *rg, struct cedge *e, int32_t x0, int32_t row1)
 {
 	const struct fix_point *v = rg->pts;
 	int32_t fine = CELL_SHIFT - rg->shift, ox = x0 << rg->shift;
@@ -447,14 +428,10 @@ static uint32_t build_edges(const struct rings *rg, struct cedge *e, int32_t x0,
 			/* a horizontal edge on the bottom of the last row lies below it */
 			int32_t row = a.y >> rg->shift < row1 ? a.y >> rg->shift : row1 - 1;
 
-			if (row < r0)
-				row = b.y << fine > r0 << CELL_SHIFT ? r0 : r1;
-			e[n] = (struct cedge){ .row = row < r1 ? row : r1, .x0 = (a.x - ox) << fine,
-					       .y0 = a.y << fine, .x1 = (b.x - ox) << fine,
-					       .y1 = b.y << fine, .dir = dir, .id = n + 1,
-					       .piece_row = -1 };
-			edge_start(&e[n], e[n].row << CELL_SHIFT);
-			n++;
+			e[n] = (struct cedge){ .row = row, .x0 = (a.x - ox) << fine, .y0 = a.y << fine,
+					       .x1 = (b.x - ox) << fine, .y1 = b.y << fine, .dir = dir,
+					       .id = n + 1, .piece_row = -1 };
+			edge_start(&e[n++]);
 		}
 		e[first - 1].wrap = n;
 		e[n - 1].wrap = first;
@@ -640,23 +617,15 @@ static int reserve(struct raster_ctx *ctx, const struct rings *rg, const struct 
 
 int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct paint *p)
 {
-	struct raster_rect clip = surface_box(p->s);
 	int32_t one = 1 << rg->shift;
+	int32_t row0 = rg->min.y >> rg->shift;
 	int32_t row1 = (rg->max.y + one - 1) >> rg->shift;
-	int32_t r0 = rg->min.y >> rg->shift, r1 = row1 < clip.y1 ? row1 : clip.y1;
 	struct row g = { .x0 = rg->min.x >> rg->shift, .lo = INT32_MAX, .hi = INT32_MIN };
 
-	r0 = r0 > clip.y0 ? r0 : clip.y0;
-	if (r0 >= r1)
-		return 0;
-	g.xbeg = clip.x0 - g.x0;
-	g.xend = clip.x1 - g.x0;
+	g.xend = rg->box.x1 - g.x0;
 	g.pitch = (rg->max.x >> rg->shift) - g.x0 + 1;
 	g.words = (g.pitch + 63) / 64;
-	/* the rows of the clip, and one for the edges outside them */
-	int32_t nrows = r1 - r0 + 1;
-
-	if (reserve(ctx, rg, &g, nrows))
+	if (reserve(ctx, rg, &g, row1 - row0))
 		return -ENOMEM;
 	g.cells = ctx->cells.data;
 	double area = 0, length = 0;
@@ -667,21 +636,21 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 	g.bits = ctx->bits.data;
 
 	struct cedge *e = ctx->edges.data;
-	uint32_t n = build_edges(rg, e, g.x0, row1, r0, r1);
+	uint32_t n = build_edges(rg, e, g.x0, row1);
 	uint32_t *order = ctx->order.data, *act = order + n, *starts = act + n;
 	uint32_t na = 0;
 
 	g.pieces = (struct row_piece *)(e + rg->npts);
 	if (g.simple && g.pitch <= DENSE_PITCH && area <= DENSE_AREA * length) {
-		g.diff = order + 2 * (size_t)rg->npts + (size_t)nrows + 1;
+		g.diff = order + 2 * (size_t)rg->npts + (size_t)(row1 - row0) + 1;
 		memset(g.diff, 0, (size_t)(g.pitch + DENSE_PAD) * sizeof(uint32_t));
 	}
 	g.e = e;
-	scan_order(order, starts, e, sizeof(*e), n, r0, nrows);
-	for (int32_t y = r0; y < r0 + PREFETCH_ROWS; y++)
+	scan_order(order, starts, e, sizeof(*e), n, row0, row1 - row0);
+	for (int32_t y = row0; y < row0 + PREFETCH_ROWS; y++)
 		prefetch_row(&g, p, y);
-	for (int32_t y = r0; y < r1; y++) {
-		for (uint32_t k = starts[y - r0]; k < starts[y - r0 + 1]; k++)
+	for (int32_t y = row0; y < row1; y++) {
+		for (uint32_t k = starts[y - row0]; k < starts[y - row0 + 1]; k++)
 			act[na++] = order[k];
 		if (na)
 			na = rows_pass(&g, p, e, act, na, y);

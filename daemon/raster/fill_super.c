@@ -16,8 +16,7 @@
  *  - adaptive: a 2 x 2 grid first, then an 8 x 8 grid only in pixels whose
  *    four coarse samples disagree.
  * Random positions come from a hash of style->seed and the sample's pixel
- * and index, so a seed gives the same picture whatever else is drawn, and
- * whatever the clip, which only limits the rows and pixels counted.
+ * and index, so a seed gives the same picture whatever else is drawn.
  */
 #include <errno.h>
 
@@ -47,7 +46,6 @@ struct sampler {
 	uint16_t *count;	/* samples inside, per pixel; zero between rows */
 	const uint16_t *coarse;	/* when set, only pixels with 1 .. 3 coarse samples */
 	int32_t xmin, xmax;	/* pixels counted on this row */
-	int32_t cx0, cx1;	/* the clip's columns: only they are counted */
 };
 
 /* A 32-bit integer hash with good avalanche (lowbias32). */
@@ -88,15 +86,11 @@ static int32_t sub_col(const struct pattern *pt, int32_t x, int32_t y, int32_t j
 	return (m * FIX_ONE + FIX_ONE / 2) / pt->cols;
 }
 
-/* Counts the samples of sub-row j of row y in [lo, hi) (24.8), in the clip. */
+/* Counts the samples of sub-row j of row y in [lo, hi) (24.8). */
 static void count_run(struct sampler *sm, int32_t y, int32_t j, int32_t lo, int32_t hi)
 {
 	int32_t xa = lo >> FIX_SHIFT, xb = (hi - 1) >> FIX_SHIFT;
 
-	xa = xa > sm->cx0 ? xa : sm->cx0;
-	xb = xb < sm->cx1 - 1 ? xb : sm->cx1 - 1;
-	if (xa > xb)
-		return;
 	sm->xmin = xa < sm->xmin ? xa : sm->xmin;
 	sm->xmax = xb > sm->xmax ? xb : sm->xmax;
 	for (int32_t x = xa; x <= xb; x++) {
@@ -220,11 +214,7 @@ static struct pattern pattern_of(enum raster_aa aa, uint32_t seed)
 	}
 }
 
-/*
- * The edges reaching into rows row0 .. row1 - 1; those starting above row0
- * start there, as every crossing is computed from the endpoints.
- */
-static uint32_t build_edges(const struct rings *r, struct sedge *e, int32_t row0, int32_t row1)
+static uint32_t build_edges(const struct rings *r, struct sedge *e)
 {
 	const struct fix_point *v = r->pts;
 	uint32_t n = 0;
@@ -241,13 +231,8 @@ static uint32_t build_edges(const struct rings *r, struct sedge *e, int32_t row0
 
 				a = b, b = t;
 			}
-			int32_t top = a.y >> FIX_SHIFT, end = ((b.y - 1) >> FIX_SHIFT) + 1;
-
-			top = top > row0 ? top : row0;
-			end = end < row1 ? end : row1;
-			if (top < end)
-				e[n++] = (struct sedge){ top, end, a.x, a.y, b.x - a.x, b.y - a.y,
-							 dir, 0, false };
+			e[n++] = (struct sedge){ a.y >> FIX_SHIFT, ((b.y - 1) >> FIX_SHIFT) + 1,
+						 a.x, a.y, b.x - a.x, b.y - a.y, dir, 0, false };
 		}
 	}
 	return n;
@@ -278,15 +263,9 @@ static void sample_rows(struct sampler *sm, const uint32_t *order, const uint32_
 int fill_super(struct raster_ctx *ctx, const struct rings *r, const struct paint *p,
 	       enum raster_aa aa, uint32_t seed)
 {
-	struct raster_rect clip = surface_box(p->s);
 	int32_t row0 = r->min.y >> FIX_SHIFT;
 	int32_t row1 = ((r->max.y - 1) >> FIX_SHIFT) + 1;
 	size_t width = (size_t)r->box.x1;
-
-	row0 = row0 > clip.y0 ? row0 : clip.y0;
-	row1 = row1 < clip.y1 ? row1 : clip.y1;
-	if (row0 >= row1)
-		return 0;
 
 	if (raster_buf_reserve(&ctx->edges, r->npts * sizeof(struct sedge)) ||
 	    raster_buf_reserve(&ctx->order, (2 * (size_t)r->npts + (size_t)(row1 - row0) + 1) *
@@ -296,9 +275,9 @@ int fill_super(struct raster_ctx *ctx, const struct rings *r, const struct paint
 
 	struct sampler sm = {
 		.p = p, .mode = aa, .pt = pattern_of(aa, seed), .e = ctx->edges.data,
-		.count = ctx->scan.data, .cx0 = clip.x0, .cx1 = clip.x1,
+		.count = ctx->scan.data,
 	};
-	uint32_t n = build_edges(r, sm.e, row0, row1);
+	uint32_t n = build_edges(r, sm.e);
 	uint32_t *order = ctx->order.data, *starts = order + 2 * (size_t)n;
 
 	sm.act = order + n;

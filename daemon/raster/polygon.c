@@ -68,15 +68,10 @@ int raster_fill_polygon(struct raster_ctx *ctx, struct raster_surface *s,
 	if (total && !pts)
 		return -EINVAL;
 
-	/*
-	 * The contours are clamped into the surface, never the clip: the clip
-	 * only limits the rows and pixels the fills visit, so it changes no
-	 * pixel inside it.
-	 */
-	struct raster_rect box = { 0, 0, s->width, s->height }, clip = surface_box(s);
+	struct raster_rect box = surface_box(s);
 
 	err = check_points(pts, total, box, &inside);
-	if (err || clip.x0 >= clip.x1 || clip.y0 >= clip.y1 || !(style->color >> 24))
+	if (err || box.x0 >= box.x1 || box.y0 >= box.y1 || !(style->color >> 24))
 		return err;
 
 	struct rings r;

@@ -28,11 +28,9 @@ static int64_t floor_div(int64_t n, int64_t d)
  * with N = x0 dy + dx (y - y0). Pixel i is at or right of it when
  * 256 i + 128 >= N / dy, so the first such pixel is ceil(M / D) with
  * M = N - 128 dy and D = 256 dy; err = x D - M keeps the remainder for the
- * step of 256 dx in M per row. All terms stay below 2^46. Starting at a
- * later row gives the state that stepping down to it would, exactly.
+ * step of 256 dx in M per row. All terms stay below 2^46.
  */
-bool scan_edge_init(struct scan_edge *e, struct fix_point a, struct fix_point b,
-		    int32_t row0, int32_t row1)
+bool scan_edge_init(struct scan_edge *e, struct fix_point a, struct fix_point b)
 {
 	e->dir = 1;
 	if (a.y > b.y) {
@@ -43,8 +41,6 @@ bool scan_edge_init(struct scan_edge *e, struct fix_point a, struct fix_point b,
 	}
 	e->row = (int32_t)ceil_div(a.y - FIX_ONE / 2, FIX_ONE);
 	e->row_end = (int32_t)ceil_div(b.y - FIX_ONE / 2, FIX_ONE);
-	e->row = e->row > row0 ? e->row : row0;
-	e->row_end = e->row_end < row1 ? e->row_end : row1;
 	if (e->row >= e->row_end)
 		return false;
 
