@@ -31,8 +31,9 @@ struct pen {
 };
 
 /*
- * A segment: an aliased hairline by its pixels in the clip's rows; a wider
- * or antialiased one by its outline's two sides and a join or cap at its end.
+ * A segment: an aliased hairline by its pixels in the clip's rows (summed,
+ * then made edge rows); a wider or antialiased one by its outline's two
+ * sides and a join or cap at its end.
  */
 static uint64_t segment_cost(struct proto_point a, struct proto_point b, const struct pen *pen,
 			     struct raster_rect clip)
@@ -43,8 +44,7 @@ static uint64_t segment_cost(struct proto_point a, struct proto_point b, const s
 		/* no more columns than the clip has: the rest is not drawn */
 		double cols = fmin(dx, (double)clip.x1 - clip.x0);
 
-		return (uint64_t)(fmin(rows * fmax(1, dx / fmax(dy, 1)), cols + rows) /
-				  BAND_HAIRLINE_PIXELS);
+		return (uint64_t)fmin(rows * fmax(1, dx / fmax(dy, 1)), cols + rows);
 	}
 	return 2 * rows_met(a.y, b.y, pen->pad, clip) + rows_met(b.y, b.y, pen->pad, clip);
 }
@@ -80,13 +80,14 @@ uint64_t band_cost(const struct proto_request *req, const struct raster_style *s
 				 req->u.polygon.ncontours, clip);
 	case PROTO_POLYLINE:
 		*prep = (uint64_t)req->u.polyline.count * per_point;
-		return stroke_cost(req, &pen, clip);
+		cost = stroke_cost(req, &pen, clip);
+		return pen.hairline ? cost / BAND_HAIRLINE_PIXELS : cost;
 	case PROTO_SEGMENTS:
 		*prep = (uint64_t)req->u.segments.count * 2 * per_point;
 		for (uint32_t i = 0; i < req->u.segments.count; i++)
 			cost += segment_cost(l[i].a, l[i].b, &pen, clip) +
 				(pen.hairline ? 0 : rows_met(l[i].a.y, l[i].a.y, pen.pad, clip));
-		return cost;
+		return pen.hairline ? cost / BAND_HAIRLINE_PIXELS : cost;
 	default:
 		*prep = 0;
 		return 0;

@@ -142,6 +142,10 @@ static void hairlines_cost_their_pixels(void)
 	segments(1000, 1e30f, 0.5f, false, &cost, &prep);
 	CHECK(cost <= 1000 * (1920 + 2) / BAND_HAIRLINE_PIXELS, "lines to 1e30 cost %llu",
 	      (unsigned long long)cost);
+	/* short ones add up: 32,768 lines of 5 px are some 20,000 edge rows, not 0 */
+	segments(32768, 4, 3, false, &cost, &prep);
+	CHECK(cost >= 32768 * 4 / BAND_HAIRLINE_PIXELS, "32,768 lines of 5 px cost %llu",
+	      (unsigned long long)cost);
 	segments(32768, 1500, 1000, false, &cost, &prep);
 	CHECK(band_begin(&b, (struct raster_rect){0, 0, 1920, 1080}, cost, prep),
 	      "32,768 hairlines of 1,800 px not split (cost %llu)", (unsigned long long)cost);
