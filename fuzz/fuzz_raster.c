@@ -147,11 +147,14 @@ static struct raster_point *generate_points(struct input *in, uint32_t max, uint
 {
 	uint32_t shape = (uint32_t)take(in, 1) % 4;
 	double scale = ldexp(1.0, (int)(take(in, 1) % 200) - 100);
+	bool bad = in->bad;
 	double cx = take_coord(in), cy = take_coord(in);
 	uint64_t seed = take(in, 8) | 1;
 	struct raster_point *p;
 
 	*n = (uint32_t)take(in, 3) % (max + 1);
+	if (*n == 0) /* a NaN centre reaches no point */
+		in->bad = bad;
 	p = malloc((*n ? *n : 1) * sizeof(*p));
 	for (uint32_t i = 0; p && i < *n; i++) {
 		double t = 2 * M_PI * i / *n * (shape == 1 ? 3 : 1);
@@ -194,8 +197,8 @@ static int draw_points(struct raster_ctx *ctx, struct raster_surface *s, struct 
 		p = take_points(in, &n);
 	else
 		p = generate_points(in, op == 2 ? MAX_GENERATED : MAX_GENERATED_STROKE, &n);
-	if (op >= 2)
-		st.line_width = fmin(st.line_width, 4);
+	if (op >= 2 && st.line_width > 4) /* a NaN width stays NaN: the call must refuse it */
+		st.line_width = 4;
 	op &= 1;
 	if (!p)
 		return -ENOMEM;
