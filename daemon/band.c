@@ -2,11 +2,12 @@
 #include <math.h>
 
 #include "band.h"
+#include "minmax.h"
 
 /* Rows of clip that [min(a, b) - pad, max(a, b) + pad] meets. */
 static uint64_t rows_met(double a, double b, double pad, struct raster_rect clip)
 {
-	double lo = fmax(fmin(a, b) - pad, clip.y0), hi = fmin(fmax(a, b) + pad, clip.y1);
+	double lo = max_d(min_d(a, b) - pad, clip.y0), hi = min_d(max_d(a, b) + pad, clip.y1);
 
 	return hi >= lo ? (uint64_t)(hi - lo) + 1 : 0;
 }
@@ -42,9 +43,9 @@ static uint64_t segment_cost(struct proto_point a, struct proto_point b, const s
 		double dx = fabs((double)b.x - a.x), dy = fabs((double)b.y - a.y);
 		double rows = (double)rows_met(a.y, b.y, 0, clip);
 		/* no more columns than the clip has: the rest is not drawn */
-		double cols = fmin(dx, (double)clip.x1 - clip.x0);
+		double cols = min_d(dx, (double)clip.x1 - clip.x0);
 
-		return (uint64_t)fmin(rows * fmax(1, dx / fmax(dy, 1)), cols + rows);
+		return (uint64_t)min_d(rows * max_d(1, dx / max_d(dy, 1)), cols + rows);
 	}
 	return 2 * rows_met(a.y, b.y, pen->pad, clip) + rows_met(b.y, b.y, pen->pad, clip);
 }

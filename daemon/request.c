@@ -12,6 +12,7 @@
 
 #include "band.h"
 #include "conn.h"
+#include "minmax.h"
 #include "request.h"
 #include "server.h"
 
@@ -40,17 +41,6 @@ static struct raster_rect surface_clip(const struct raster_surface *s)
 static int32_t clamp_coord(double v, int32_t lo, int32_t hi)
 {
 	return v < lo ? lo : v > hi ? hi : (int32_t)v;
-}
-
-/* Of finite values (fmin and fmax are library calls that care for NaN). */
-static double min_d(double a, double b)
-{
-	return a < b ? a : b;
-}
-
-static double max_d(double a, double b)
-{
-	return a > b ? a : b;
 }
 
 /* Damage the bounding box [x0, x1] x [y0, y1] grown by pad, inside the clip. */
