@@ -8,7 +8,7 @@ PREFIX   ?= /usr/local
 DESTDIR  ?=
 CFLAGS   ?= -O2 -g
 WARN      = -std=c11 -Wall -Wextra -Wpedantic -Werror -Wshadow -Wvla
-CPPFLAGS += -D_GNU_SOURCE -MMD -MP -Iproto -Idaemon/raster -Iclient
+CPPFLAGS += -D_GNU_SOURCE -MMD -MP -Iproto -Iraster/include -Iclient
 ALL_CFLAGS = $(WARN) $(CFLAGS)
 PKG_CONFIG ?= pkg-config
 # One version for the daemon, the library's rasterd.pc and rasterctl.
@@ -39,7 +39,7 @@ $(B)/%.o: %.c
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) -c -o $@ $<
 
-include daemon/raster/raster.mk
+include raster/raster.mk
 include $(wildcard proto/proto.mk daemon/daemon.mk client/client.mk tests/tests.mk bench/bench.mk systemd/systemd.mk vm/vm.mk \
 	fuzz/fuzz.mk tests/hostile/hostile.mk)
 

@@ -88,16 +88,12 @@ static void damage_points(struct conn *c, const struct raster_point *p, size_t n
 		damage_box(c, box[0], box[1], box[2], box[3], pad);
 }
 
-/* The request's points as doubles in the server's scratch buffer, or NULL. */
+/* The request's points as doubles in the rasterizer's point buffer, or NULL. */
 static struct raster_point *convert_points(struct conn *c, const struct proto_point *p, size_t n)
 {
-	struct raster_buf *buf = &c->srv->points;
-	struct raster_point *out;
+	struct raster_point *out = raster_ctx_points(c->srv->raster, n);
 
-	if (raster_buf_reserve(buf, (n ? n : 1) * sizeof(*out)) < 0)
-		return NULL;
-	out = buf->data;
-	for (size_t i = 0; i < n; i++)
+	for (size_t i = 0; out && i < n; i++)
 		out[i] = (struct raster_point){p[i].x, p[i].y};
 	return out;
 }

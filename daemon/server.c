@@ -124,7 +124,6 @@ void server_finish(struct server *s)
 		s->impl->destroy(s->backend);
 	compositor_finish(&s->comp);
 	raster_ctx_destroy(s->raster);
-	free(s->points.data);
 	if (s->signal_fd >= 0)
 		close(s->signal_fd);
 	if (s->listen_fd >= 0)

@@ -18,7 +18,6 @@
 #include "access.h"
 #include "backend.h"
 #include "compositor.h"
-#include "ctx.h"
 #include "raster.h"
 
 struct conn;
@@ -37,7 +36,6 @@ struct server {
 	struct backend_desc desc;
 	struct compositor comp;
 	struct raster_ctx *raster;
-	struct raster_buf points; /* request points converted to double */
 	struct conn **conns;
 	const struct layer **layers; /* scratch for the compositor */
 	uint32_t nconns, max_clients;

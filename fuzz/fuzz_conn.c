@@ -41,7 +41,6 @@ static void server_teardown(struct server *s)
 {
 	compositor_finish(&s->comp);
 	raster_ctx_destroy(s->raster);
-	free(s->points.data);
 }
 
 /* What the server loop does with a published frame: compose it and show it at once. */

@@ -313,6 +313,26 @@ int proto_check_header(const struct proto_header *h);
 enum proto_error proto_decode_request(const void *msg, size_t len,
 				      struct proto_request *req, const char **why);
 
+/* Bytes of a message with payload_len bytes of payload and tail_len of tail: header, both, padding to 4. */
+static inline size_t proto_message_size(size_t payload_len, size_t tail_len)
+{
+	return (sizeof(struct proto_header) + payload_len + tail_len + 3) & ~(size_t)3;
+}
+
+/*
+ * The capacity a buffer of cap bytes (0: none yet) grows to so that it
+ * holds need bytes: doubling, from at least min, so that filling a buffer
+ * costs O(1) per byte.
+ */
+static inline size_t proto_buffer_grow(size_t cap, size_t need, size_t min)
+{
+	if (cap < min)
+		cap = min;
+	while (cap < need)
+		cap *= 2;
+	return cap;
+}
+
 /*
  * Encode one message into buf: header, the fixed payload, then tail bytes
  * (points, counts, text), zero-padded to 4. Returns the message size, or 0

@@ -15,14 +15,6 @@ int raster_surface_check(const struct raster_surface *s)
 	return 0;
 }
 
-struct raster_rect raster_rect_intersect(struct raster_rect a, struct raster_rect b)
-{
-	return (struct raster_rect){
-		a.x0 > b.x0 ? a.x0 : b.x0, a.y0 > b.y0 ? a.y0 : b.y0,
-		a.x1 < b.x1 ? a.x1 : b.x1, a.y1 < b.y1 ? a.y1 : b.y1,
-	};
-}
-
 struct raster_rect surface_box(const struct raster_surface *s)
 {
 	return raster_rect_intersect(s->clip, (struct raster_rect){ 0, 0, s->width, s->height });

@@ -23,6 +23,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "rect.h"
+
 /*
  * Largest surface side the rasterizer accepts. Geometry is clipped in
  * double first, then snapped to 24.8 fixed point (22.10, the 1/1024-px
@@ -31,19 +33,6 @@
  * product of two differences 64 bits, whatever the input's magnitude.
  */
 #define RASTER_MAX_DIM 16384
-
-/* Half-open integer rectangle [x0, x1) x [y0, y1). Empty when x0 >= x1 or y0 >= y1. */
-struct raster_rect {
-	int32_t x0, y0, x1, y1;
-};
-
-/* The rectangle common to a and b (empty when they do not meet). */
-struct raster_rect raster_rect_intersect(struct raster_rect a, struct raster_rect b);
-
-static inline bool raster_rect_empty(struct raster_rect r)
-{
-	return r.x0 >= r.x1 || r.y0 >= r.y1;
-}
 
 /* A premultiplied ARGB32 pixel surface. The caller owns pixels. */
 struct raster_surface {
@@ -105,11 +94,30 @@ struct raster_style {
 /* Default style: opaque white, exact AA, nonzero, hairline, butt, miter 4. */
 struct raster_style raster_style_default(void);
 
+/* 0 when every enum of style is in range and its numbers are finite, else -EINVAL. */
+int raster_style_check(const struct raster_style *style);
+
+/* Half the width a stroke of style covers: line_width / 2, or 1/2 for a hairline. */
+double raster_style_half_width(const struct raster_style *style);
+
+/*
+ * How far past its points a stroke of style may set pixels: the half width
+ * times what a miter or a square cap adds, plus one pixel of antialiasing.
+ */
+double raster_style_reach(const struct raster_style *style);
+
 struct raster_ctx;
 
 /* Create scratch state; NULL on allocation failure. destroy(NULL) is safe. */
 struct raster_ctx *raster_ctx_create(void);
 void raster_ctx_destroy(struct raster_ctx *ctx);
+
+/*
+ * Room for n points in ctx for the caller to fill and pass to a drawing
+ * call (no drawing call uses it as scratch); valid until the next call of
+ * this function. NULL on allocation failure.
+ */
+struct raster_point *raster_ctx_points(struct raster_ctx *ctx, size_t n);
 
 /* Check a surface description: 0 or -EINVAL. */
 int raster_surface_check(const struct raster_surface *s);

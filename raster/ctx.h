@@ -23,6 +23,8 @@ struct raster_ctx {
 	struct raster_buf ring, ring_counts, order, bits;
 	/* used by the stroker: the outline's points and counts, the deduplicated path, its runs */
 	struct raster_buf outline, contours, path, nodes;
+	/* the caller's points, raster_ctx_points */
+	struct raster_buf points;
 };
 
 #endif

@@ -61,5 +61,13 @@ void raster_ctx_destroy(struct raster_ctx *ctx)
 	buf_finish(&ctx->contours);
 	buf_finish(&ctx->path);
 	buf_finish(&ctx->nodes);
+	buf_finish(&ctx->points);
 	free(ctx);
+}
+
+struct raster_point *raster_ctx_points(struct raster_ctx *ctx, size_t n)
+{
+	if (raster_buf_reserve(&ctx->points, (n ? n : 1) * sizeof(struct raster_point)) < 0)
+		return NULL;
+	return ctx->points.data;
 }
