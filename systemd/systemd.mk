@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: MIT
 # systemd units (ExecStart filled in with BINDIR at install) and the sysusers.d entry
-# for the rasterd account. systemd/verify-units (in `make check`, or alone
-# as `make check-systemd`) runs systemd-analyze verify when it is installed.
+# for the rasterd account. systemd/verify-units and systemd/security-score
+# (in `make check`, or alone as `make check-systemd`) run systemd-analyze
+# verify and security when it is installed.
 BINDIR          ?= $(PREFIX)/bin
 SYSTEMD_UNITDIR ?= $(PREFIX)/lib/systemd/system
 SYSUSERSDIR     ?= $(PREFIX)/lib/sysusers.d
@@ -16,7 +17,9 @@ install-systemd:
 	install -m 0644 systemd/rasterd.socket $(DESTDIR)$(SYSTEMD_UNITDIR)/rasterd.socket
 	install -m 0644 systemd/rasterd.sysusers $(DESTDIR)$(SYSUSERSDIR)/rasterd.conf
 
-# systemd-analyze verify, as one of the tests of `make check`.
-CHECK_PROGS += systemd/verify-units
+# systemd-analyze verify, and the installed service's exposure level
+# (systemd-analyze security), as tests of `make check`.
+CHECK_PROGS += systemd/verify-units systemd/security-score
 check-systemd:
 	@systemd/verify-units
+	@systemd/security-score
