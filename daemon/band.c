@@ -67,7 +67,7 @@ static uint64_t stroke_cost(const struct proto_request *req, const struct pen *p
 uint64_t band_cost(const struct proto_request *req, const struct raster_style *st,
 		   struct raster_rect clip, uint64_t *prep)
 {
-	struct pen pen = {(st->line_width > 1 ? st->line_width / 2 : 0.5) + 1,
+	struct pen pen = {raster_style_half_width(st) + 1,
 			  st->line_width <= 1 && st->aa == RASTER_AA_NONE};
 	uint64_t per_point = pen.hairline ? 1 : BAND_PREP_STROKE;
 	const struct proto_line *l = req->u.segments.lines;

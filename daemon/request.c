@@ -33,37 +33,17 @@ static void fail_raster(struct conn *c, int err)
 		fail(c, PROTO_ERR_BAD_VALUE, "the rasterizer rejected the geometry");
 }
 
+/* What the rasterizer draws into on s: its clip inside the surface. */
 static struct raster_rect surface_clip(const struct raster_surface *s)
 {
-	return raster_rect_intersect(s->clip, (struct raster_rect){0, 0, s->width, s->height});
-}
-
-static int32_t clamp_coord(double v, int32_t lo, int32_t hi)
-{
-	return v < lo ? lo : v > hi ? hi : (int32_t)v;
+	return raster_rect_intersect(s->clip, raster_rect_of_size(s->width, s->height));
 }
 
 /* Damage the bounding box [x0, x1] x [y0, y1] grown by pad, inside the clip. */
 static void damage_box(struct conn *c, double x0, double y0, double x1, double y1, double pad)
 {
-	struct raster_rect clip = surface_clip(&c->layer.draw);
-	struct raster_rect r = {
-		clamp_coord(floor(x0 - pad), clip.x0, clip.x1),
-		clamp_coord(floor(y0 - pad), clip.y0, clip.y1),
-		clamp_coord(ceil(x1 + pad), clip.x0, clip.x1),
-		clamp_coord(ceil(y1 + pad), clip.y0, clip.y1),
-	};
-	layer_damage(&c->layer, r);
-}
-
-/* How far a stroke reaches past its points: miters, square caps, AA. */
-static double stroke_pad(const struct raster_style *st)
-{
-	double half = st->line_width > 1 ? st->line_width / 2 : 0.5;
-	double reach = st->join == RASTER_JOIN_MITER && st->miter_limit > M_SQRT2 ? st->miter_limit
-										  : M_SQRT2;
-
-	return half * reach + 1;
+	layer_damage(&c->layer, raster_rect_cover(x0 - pad, y0 - pad, x1 + pad, y1 + pad,
+						  surface_clip(&c->layer.draw)));
 }
 
 /* The box of n points, false when n is 0. */
@@ -136,16 +116,13 @@ static void do_set_clip(struct conn *c, const struct proto_request *req)
 	const struct proto_set_clip *k = &req->u.set_clip;
 	struct raster_surface *s = &c->layer.draw;
 
+	struct raster_rect all = raster_rect_of_size(s->width, s->height);
+
 	if (req->flags & PROTO_CLIP_RESET) {
-		s->clip = (struct raster_rect){0, 0, s->width, s->height};
+		s->clip = all;
 		return;
 	}
-	s->clip = (struct raster_rect){
-		clamp_coord(k->x, 0, s->width),
-		clamp_coord(k->y, 0, s->height),
-		clamp_coord((double)k->x + k->w, 0, s->width),
-		clamp_coord((double)k->y + k->h, 0, s->height),
-	};
+	s->clip = raster_rect_cover(k->x, k->y, (double)k->x + k->w, (double)k->y + k->h, all);
 }
 
 static void do_clear(struct conn *c, uint32_t argb)
@@ -172,7 +149,7 @@ static void do_line(struct conn *c, const struct proto_line *l)
 		return;
 	}
 	damage_box(c, min_d(a.x, b.x), min_d(a.y, b.y), max_d(a.x, b.x), max_d(a.y, b.y),
-		   stroke_pad(&c->style));
+		   raster_style_reach(&c->style));
 }
 
 static void do_polyline(struct conn *c, const struct proto_request *req)
@@ -191,7 +168,7 @@ static void do_polyline(struct conn *c, const struct proto_request *req)
 		fail_raster(c, err);
 		return;
 	}
-	damage_points(c, p, n, stroke_pad(&c->style));
+	damage_points(c, p, n, raster_style_reach(&c->style));
 }
 
 static void do_polygon(struct conn *c, const struct proto_request *req)
@@ -254,7 +231,7 @@ static void do_segments(struct conn *c, const struct proto_request *req)
 	/* the ends of the segments, as proto_line is two proto_points */
 	struct raster_point *p =
 		convert_points(c, (const struct proto_point *)req->u.segments.lines, 2 * (size_t)n);
-	double pad = stroke_pad(&c->style);
+	double pad = raster_style_reach(&c->style);
 	struct batch_damage d = batch_damage_none;
 	int err;
 
@@ -348,16 +325,11 @@ static void do_present(struct conn *c)
 static struct raster_rect snapshot_rect(const struct compositor *comp,
 					const struct proto_snapshot *q)
 {
-	struct raster_rect frame = {0, 0, (int32_t)comp->width, (int32_t)comp->height};
+	struct raster_rect frame = raster_rect_of_size((int32_t)comp->width, (int32_t)comp->height);
 
 	if (!q->w)
 		return frame;
-	return (struct raster_rect){
-		clamp_coord(q->x, 0, frame.x1),
-		clamp_coord(q->y, 0, frame.y1),
-		clamp_coord((double)q->x + q->w, 0, frame.x1),
-		clamp_coord((double)q->y + q->h, 0, frame.y1),
-	};
+	return raster_rect_cover(q->x, q->y, (double)q->x + q->w, (double)q->y + q->h, frame);
 }
 
 /* Copy the rectangle of the composed frame now; bands follow as the queue drains. */
@@ -413,6 +385,30 @@ bool request_snapshot_band(struct conn *c)
 	}
 	return true;
 }
+
+/* The drawing state takes the protocol's enums as they are. */
+#define SAME_ENUM(name) _Static_assert((int)PROTO_##name == (int)RASTER_##name, #name)
+SAME_ENUM(AA_NONE);
+SAME_ENUM(AA_EXACT);
+SAME_ENUM(AA_GRID2);
+SAME_ENUM(AA_GRID4);
+SAME_ENUM(AA_GRID8);
+SAME_ENUM(AA_GRID16);
+SAME_ENUM(AA_JITTER);
+SAME_ENUM(AA_STOCHASTIC);
+SAME_ENUM(AA_ADAPTIVE);
+SAME_ENUM(AA_COUNT);
+SAME_ENUM(FILL_NONZERO);
+SAME_ENUM(FILL_EVEN_ODD);
+SAME_ENUM(FILL_COUNT);
+SAME_ENUM(CAP_BUTT);
+SAME_ENUM(CAP_ROUND);
+SAME_ENUM(CAP_SQUARE);
+SAME_ENUM(CAP_COUNT);
+SAME_ENUM(JOIN_MITER);
+SAME_ENUM(JOIN_ROUND);
+SAME_ENUM(JOIN_BEVEL);
+SAME_ENUM(JOIN_COUNT);
 
 /* Requests that change only the drawing state. */
 static bool set_state(struct conn *c, const struct proto_request *req)
