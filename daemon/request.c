@@ -11,21 +11,20 @@
 #include <string.h>
 
 #include "band.h"
+#include "client.h"
 #include "conn.h"
+#include "frame.h"
 #include "minmax.h"
 #include "request.h"
-#include "server.h"
+#include "snapshot.h"
 
-/* Bytes of pixels per snapshot band, so a band fits the event queue easily. */
-#define SNAPSHOT_BAND_BYTES (64u << 10)
-
-static void fail(struct conn *c, uint32_t code, const char *text)
+static void fail(struct client *c, uint32_t code, const char *text)
 {
 	band_end(&c->band);
-	conn_send_error(c, c->requests, code, text);
+	conn_send_error(c->conn, c->requests, code, text);
 }
 
-static void fail_raster(struct conn *c, int err)
+static void fail_raster(struct client *c, int err)
 {
 	if (err == -ENOMEM)
 		fail(c, PROTO_ERR_NO_MEMORY, "out of memory while drawing");
@@ -40,7 +39,7 @@ static struct raster_rect surface_clip(const struct raster_surface *s)
 }
 
 /* Damage the bounding box [x0, x1] x [y0, y1] grown by pad, inside the clip. */
-static void damage_box(struct conn *c, double x0, double y0, double x1, double y1, double pad)
+static void damage_box(struct client *c, double x0, double y0, double x1, double y1, double pad)
 {
 	layer_damage(&c->layer, raster_rect_cover(x0 - pad, y0 - pad, x1 + pad, y1 + pad,
 						  surface_clip(&c->layer.draw)));
@@ -60,7 +59,7 @@ static bool points_box(const struct raster_point *p, size_t n, double box[4])
 	return n > 0;
 }
 
-static void damage_points(struct conn *c, const struct raster_point *p, size_t n, double pad)
+static void damage_points(struct client *c, const struct raster_point *p, size_t n, double pad)
 {
 	double box[4];
 
@@ -69,18 +68,19 @@ static void damage_points(struct conn *c, const struct raster_point *p, size_t n
 }
 
 /* The request's points as doubles in the rasterizer's point buffer, or NULL. */
-static struct raster_point *convert_points(struct conn *c, const struct proto_point *p, size_t n)
+static struct raster_point *convert_points(const struct request_env *env,
+					   const struct proto_point *p, size_t n)
 {
-	struct raster_point *out = raster_ctx_points(c->srv->raster, n);
+	struct raster_point *out = raster_ctx_points(env->raster, n);
 
 	for (size_t i = 0; out && i < n; i++)
 		out[i] = (struct raster_point){p[i].x, p[i].y};
 	return out;
 }
 
-static void do_hello(struct conn *c, const struct proto_hello *h)
+static void do_hello(const struct request_env *env, struct client *c, const struct proto_hello *h)
 {
-	const struct backend_desc *d = &c->srv->desc;
+	const struct backend_desc *d = env->desc;
 	struct layer_geom g = {0, 0, d->width, d->height, 0, true};
 	struct proto_welcome w = {
 		.version = PROTO_VERSION,
@@ -91,7 +91,7 @@ static void do_hello(struct conn *c, const struct proto_hello *h)
 		.max_message = PROTO_MAX_MESSAGE,
 		.max_points = PROTO_MAX_POINTS,
 		.max_contours = PROTO_MAX_CONTOURS,
-		.max_clients = c->srv->max_clients,
+		.max_clients = env->max_clients,
 		.max_client_memory = CONN_MAX_MEMORY,
 	};
 
@@ -103,15 +103,15 @@ static void do_hello(struct conn *c, const struct proto_hello *h)
 		fail(c, PROTO_ERR_VERSION, "unsupported protocol version (this daemon speaks 1)");
 		return;
 	}
-	if (layer_init(&c->layer, &g, c->srv->next_seq++) < 0) {
+	if (layer_init(&c->layer, &g, (*env->next_seq)++) < 0) {
 		fail(c, PROTO_ERR_NO_MEMORY, "no memory for the layer");
 		return;
 	}
 	c->hello_done = true;
-	conn_send(c, PROTO_WELCOME, 0, &w, sizeof(w), NULL, 0);
+	conn_send(c->conn, PROTO_WELCOME, 0, &w, sizeof(w), NULL, 0);
 }
 
-static void do_set_clip(struct conn *c, const struct proto_request *req)
+static void do_set_clip(struct client *c, const struct proto_request *req)
 {
 	const struct proto_set_clip *k = &req->u.set_clip;
 	struct raster_surface *s = &c->layer.draw;
@@ -125,7 +125,7 @@ static void do_set_clip(struct conn *c, const struct proto_request *req)
 	s->clip = raster_rect_cover(k->x, k->y, (double)k->x + k->w, (double)k->y + k->h, all);
 }
 
-static void do_clear(struct conn *c, uint32_t argb)
+static void do_clear(struct client *c, uint32_t argb)
 {
 	struct raster_surface *s = &c->layer.draw;
 	struct raster_rect r = surface_clip(s);
@@ -139,10 +139,10 @@ static void do_clear(struct conn *c, uint32_t argb)
 	layer_damage(&c->layer, r);
 }
 
-static void do_line(struct conn *c, const struct proto_line *l)
+static void do_line(const struct request_env *env, struct client *c, const struct proto_line *l)
 {
 	struct raster_point a = {l->a.x, l->a.y}, b = {l->b.x, l->b.y};
-	int err = raster_draw_line(c->srv->raster, &c->layer.draw, a, b, &c->style);
+	int err = raster_draw_line(env->raster, &c->layer.draw, a, b, &c->style);
 
 	if (err < 0) {
 		fail_raster(c, err);
@@ -152,17 +152,18 @@ static void do_line(struct conn *c, const struct proto_line *l)
 		   raster_style_reach(&c->style));
 }
 
-static void do_polyline(struct conn *c, const struct proto_request *req)
+static void do_polyline(const struct request_env *env, struct client *c,
+			const struct proto_request *req)
 {
 	uint32_t n = req->u.polyline.count;
-	struct raster_point *p = convert_points(c, req->u.polyline.pts, n);
+	struct raster_point *p = convert_points(env, req->u.polyline.pts, n);
 	int err;
 
 	if (!p) {
 		fail(c, PROTO_ERR_NO_MEMORY, "no memory for the points");
 		return;
 	}
-	err = raster_stroke_polyline(c->srv->raster, &c->layer.draw, p, n,
+	err = raster_stroke_polyline(env->raster, &c->layer.draw, p, n,
 				     req->flags & PROTO_POLYLINE_CLOSED, &c->style);
 	if (err < 0) {
 		fail_raster(c, err);
@@ -171,17 +172,18 @@ static void do_polyline(struct conn *c, const struct proto_request *req)
 	damage_points(c, p, n, raster_style_reach(&c->style));
 }
 
-static void do_polygon(struct conn *c, const struct proto_request *req)
+static void do_polygon(const struct request_env *env, struct client *c,
+		       const struct proto_request *req)
 {
 	uint32_t n = req->u.polygon.npoints;
-	struct raster_point *p = convert_points(c, req->u.polygon.pts, n);
+	struct raster_point *p = convert_points(env, req->u.polygon.pts, n);
 	int err;
 
 	if (!p) {
 		fail(c, PROTO_ERR_NO_MEMORY, "no memory for the points");
 		return;
 	}
-	err = raster_fill_polygon(c->srv->raster, &c->layer.draw, p, req->u.polygon.counts,
+	err = raster_fill_polygon(env->raster, &c->layer.draw, p, req->u.polygon.counts,
 				  req->u.polygon.ncontours, &c->style);
 	if (err < 0) {
 		fail_raster(c, err);
@@ -204,14 +206,14 @@ struct batch_damage {
 
 static const struct batch_damage batch_damage_none = {INFINITY, INFINITY, -INFINITY, -INFINITY, 0};
 
-static void batch_damage_flush(struct conn *c, struct batch_damage *d)
+static void batch_damage_flush(struct client *c, struct batch_damage *d)
 {
 	if (d->x0 <= d->x1)
 		damage_box(c, d->x0, d->y0, d->x1, d->y1, 0);
 	*d = batch_damage_none;
 }
 
-static void batch_damage_add(struct conn *c, struct batch_damage *d, double x0, double y0,
+static void batch_damage_add(struct client *c, struct batch_damage *d, double x0, double y0,
 			     double x1, double y1)
 {
 	double ux0 = min_d(d->x0, x0), uy0 = min_d(d->y0, y0);
@@ -225,12 +227,13 @@ static void batch_damage_add(struct conn *c, struct batch_damage *d, double x0, 
 	*d = (struct batch_damage){ux0, uy0, ux1, uy1, d->area + area};
 }
 
-static void do_segments(struct conn *c, const struct proto_request *req)
+static void do_segments(const struct request_env *env, struct client *c,
+			const struct proto_request *req)
 {
 	uint32_t n = req->u.segments.count;
 	/* the ends of the segments, as proto_line is two proto_points */
-	struct raster_point *p =
-		convert_points(c, (const struct proto_point *)req->u.segments.lines, 2 * (size_t)n);
+	struct raster_point *p = convert_points(
+		env, (const struct proto_point *)req->u.segments.lines, 2 * (size_t)n);
 	double pad = raster_style_reach(&c->style);
 	struct batch_damage d = batch_damage_none;
 	int err;
@@ -239,7 +242,7 @@ static void do_segments(struct conn *c, const struct proto_request *req)
 		fail(c, PROTO_ERR_NO_MEMORY, "no memory for the points");
 		return;
 	}
-	err = raster_draw_lines(c->srv->raster, &c->layer.draw, p, n, &c->style);
+	err = raster_draw_lines(env->raster, &c->layer.draw, p, n, &c->style);
 	if (err < 0)
 		fail_raster(c, err); /* what was drawn before the failure is damaged below */
 	for (uint32_t i = 0; i < n; i++, p += 2)
@@ -248,10 +251,11 @@ static void do_segments(struct conn *c, const struct proto_request *req)
 	batch_damage_flush(c, &d);
 }
 
-static void do_polygons(struct conn *c, const struct proto_request *req)
+static void do_polygons(const struct request_env *env, struct client *c,
+			const struct proto_request *req)
 {
 	const uint32_t *counts = req->u.polygon.counts;
-	struct raster_point *p = convert_points(c, req->u.polygon.pts, req->u.polygon.npoints);
+	struct raster_point *p = convert_points(env, req->u.polygon.pts, req->u.polygon.npoints);
 	struct batch_damage d = batch_damage_none;
 	double box[4];
 
@@ -260,7 +264,7 @@ static void do_polygons(struct conn *c, const struct proto_request *req)
 		return;
 	}
 	for (uint32_t i = 0; i < req->u.polygon.ncontours; p += counts[i++]) {
-		int err = raster_fill_polygon(c->srv->raster, &c->layer.draw, p, &counts[i], 1,
+		int err = raster_fill_polygon(env->raster, &c->layer.draw, p, &counts[i], 1,
 					      &c->style);
 
 		if (err < 0) {
@@ -273,10 +277,9 @@ static void do_polygons(struct conn *c, const struct proto_request *req)
 	batch_damage_flush(c, &d);
 }
 
-static void do_rect(struct conn *c, const struct proto_rect *q)
+static void do_rect(const struct request_env *env, struct client *c, const struct proto_rect *q)
 {
-	int err =
-		raster_fill_rect(c->srv->raster, &c->layer.draw, q->x, q->y, q->w, q->h, &c->style);
+	int err = raster_fill_rect(env->raster, &c->layer.draw, q->x, q->y, q->w, q->h, &c->style);
 
 	if (err < 0) {
 		fail_raster(c, err);
@@ -285,9 +288,10 @@ static void do_rect(struct conn *c, const struct proto_rect *q)
 	damage_box(c, q->x, q->y, (double)q->x + q->w, (double)q->y + q->h, 1);
 }
 
-static void do_set_layer(struct conn *c, const struct proto_set_layer *l)
+static void do_set_layer(const struct request_env *env, struct client *c,
+			 const struct proto_set_layer *l)
 {
-	const struct backend_desc *d = &c->srv->desc;
+	const struct backend_desc *d = env->desc;
 	struct layer_geom g = {l->x, l->y,	l->w ? l->w : d->width, l->h ? l->h : d->height,
 			       l->z, l->visible};
 
@@ -295,7 +299,7 @@ static void do_set_layer(struct conn *c, const struct proto_set_layer *l)
 		fail(c, PROTO_ERR_LIMIT, "layer side over the rasterizer's maximum");
 		return;
 	}
-	if (conn_memory(g.w, g.h, 0) > CONN_MAX_MEMORY) {
+	if (conn_memory(layer_bytes(g.w, g.h)) > CONN_MAX_MEMORY) {
 		fail(c, PROTO_ERR_LIMIT, "layer over the per-client memory limit");
 		return;
 	}
@@ -309,7 +313,7 @@ static void do_set_layer(struct conn *c, const struct proto_set_layer *l)
 	}
 }
 
-static void do_present(struct conn *c)
+static void do_present(const struct request_env *env, struct client *c)
 {
 	struct damage out = {0};
 
@@ -317,73 +321,27 @@ static void do_present(struct conn *c)
 		fail(c, PROTO_ERR_NO_MEMORY, "no memory to publish the layer");
 		return;
 	}
-	compositor_damage(&c->srv->comp, &out);
-	c->queued_frame = ++c->frames;
+	compositor_damage(env->comp, &out);
+	frame_publish(&c->frames);
 }
 
-/* The snapshot rectangle clipped to the output; w == 0 means all of it. */
-static struct raster_rect snapshot_rect(const struct compositor *comp,
-					const struct proto_snapshot *q)
+/* Copy the rectangle of the composed frame now; bands follow as the event queue drains. */
+static void do_snapshot(const struct request_env *env, struct client *c,
+			const struct proto_snapshot *q)
 {
-	struct raster_rect frame = raster_rect_of_size((int32_t)comp->width, (int32_t)comp->height);
+	struct raster_rect r = snapshot_area(env->comp, q);
+	uint64_t layer = layer_bytes((uint32_t)c->layer.draw.width, (uint32_t)c->layer.draw.height);
 
-	if (!q->w)
-		return frame;
-	return raster_rect_cover(q->x, q->y, (double)q->x + q->w, (double)q->y + q->h, frame);
-}
-
-/* Copy the rectangle of the composed frame now; bands follow as the queue drains. */
-static void do_snapshot(struct conn *c, const struct proto_snapshot *q)
-{
-	const struct compositor *comp = &c->srv->comp;
-	struct raster_rect r = snapshot_rect(comp, q);
-	size_t w = (size_t)(r.x1 - r.x0);
-	uint64_t px = (uint64_t)w * (uint64_t)(r.y1 - r.y0);
-
-	if (r.x0 >= r.x1 || r.y0 >= r.y1) {
+	if (raster_rect_empty(r)) {
 		fail(c, PROTO_ERR_BAD_VALUE, "snapshot rectangle outside the output");
 		return;
 	}
-	if (conn_memory((uint32_t)c->layer.draw.width, (uint32_t)c->layer.draw.height, px) >
-	    CONN_MAX_MEMORY) {
+	if (conn_memory(layer + snapshot_bytes(r)) > CONN_MAX_MEMORY) {
 		fail(c, PROTO_ERR_LIMIT, "snapshot over the per-client memory limit");
 		return;
 	}
-	c->snap = malloc(px * 4);
-	if (!c->snap) {
+	if (snapshot_take(&c->snapshot, env->comp, r) < 0)
 		fail(c, PROTO_ERR_NO_MEMORY, "no memory for the snapshot");
-		return;
-	}
-	for (int32_t y = r.y0; y < r.y1; y++)
-		memcpy(c->snap + (size_t)(y - r.y0) * w,
-		       comp->shadow + (size_t)y * comp->width + r.x0, w * 4);
-	c->snap_rect = r;
-	c->snap_row = r.y0;
-}
-
-bool request_snapshot_band(struct conn *c)
-{
-	struct raster_rect r = c->snap_rect;
-	uint32_t w = (uint32_t)(r.x1 - r.x0);
-	uint32_t rows = SNAPSHOT_BAND_BYTES / (4 * w);
-	struct proto_snapshot_data d;
-
-	if (c->out_len >= CONN_OUT_MAX / 2)
-		return false;
-	if (rows == 0)
-		rows = 1;
-	if (rows > (uint32_t)(r.y1 - c->snap_row))
-		rows = (uint32_t)(r.y1 - c->snap_row);
-	d = (struct proto_snapshot_data){(uint32_t)r.x0,	 (uint32_t)c->snap_row, w, rows, w,
-					 (uint32_t)(r.y1 - r.y0)};
-	c->snap_row += (int32_t)rows;
-	conn_send(c, PROTO_SNAPSHOT_DATA, c->snap_row == r.y1 ? PROTO_SNAPSHOT_LAST : 0, &d,
-		  sizeof(d), c->snap + (size_t)(d.y - (uint32_t)r.y0) * w, (size_t)rows * w * 4);
-	if (c->snap_row == r.y1) {
-		free(c->snap);
-		c->snap = NULL;
-	}
-	return true;
 }
 
 /* The drawing state takes the protocol's enums as they are. */
@@ -411,7 +369,7 @@ SAME_ENUM(JOIN_BEVEL);
 SAME_ENUM(JOIN_COUNT);
 
 /* Requests that change only the drawing state. */
-static bool set_state(struct conn *c, const struct proto_request *req)
+static bool set_state(struct client *c, const struct proto_request *req)
 {
 	struct raster_style *st = &c->style;
 
@@ -445,7 +403,7 @@ static bool writes_pixels(uint32_t opcode)
 	       opcode == PROTO_POLYGONS;
 }
 
-static void draw(struct conn *c, const struct proto_request *req)
+static void draw(const struct request_env *env, struct client *c, const struct proto_request *req)
 {
 	if (writes_pixels(req->opcode))
 		layer_begin_draw(&c->layer, req->opcode == PROTO_CLEAR);
@@ -457,31 +415,31 @@ static void draw(struct conn *c, const struct proto_request *req)
 		do_clear(c, req->u.clear.argb);
 		break;
 	case PROTO_LINE:
-		do_line(c, &req->u.line);
+		do_line(env, c, &req->u.line);
 		break;
 	case PROTO_POLYLINE:
-		do_polyline(c, req);
+		do_polyline(env, c, req);
 		break;
 	case PROTO_POLYGON:
-		do_polygon(c, req);
+		do_polygon(env, c, req);
 		break;
 	case PROTO_RECT:
-		do_rect(c, &req->u.rect);
+		do_rect(env, c, &req->u.rect);
 		break;
 	case PROTO_SEGMENTS:
-		do_segments(c, req);
+		do_segments(env, c, req);
 		break;
 	case PROTO_POLYGONS:
-		do_polygons(c, req);
+		do_polygons(env, c, req);
 		break;
 	case PROTO_SET_LAYER:
-		do_set_layer(c, &req->u.set_layer);
+		do_set_layer(env, c, &req->u.set_layer);
 		break;
 	case PROTO_PRESENT:
-		do_present(c);
+		do_present(env, c);
 		break;
 	case PROTO_SNAPSHOT:
-		do_snapshot(c, &req->u.snapshot);
+		do_snapshot(env, c, &req->u.snapshot);
 		break;
 	default:
 		fail(c, PROTO_ERR_BAD_OPCODE, "request not handled by this daemon");
@@ -490,7 +448,8 @@ static void draw(struct conn *c, const struct proto_request *req)
 }
 
 /* One band of a long draw (band.h), or all of a short one: true when it is done. */
-static bool draw_band(struct conn *c, const struct proto_request *req)
+static bool draw_band(const struct request_env *env, struct client *c,
+		      const struct proto_request *req)
 {
 	struct raster_surface *s = &c->layer.draw;
 	struct raster_rect clip = surface_clip(s);
@@ -499,21 +458,22 @@ static bool draw_band(struct conn *c, const struct proto_request *req)
 	if (!band_active(&c->band)) {
 		cost = band_cost(req, &c->style, clip, &prep);
 		if (!band_begin(&c->band, clip, cost, prep)) {
-			draw(c, req);
+			draw(env, c, req);
 			return true;
 		}
 	}
 	clip = s->clip;
 	s->clip = band_next(&c->band);
-	draw(c, req);
+	draw(env, c, req);
 	s->clip = clip;
 	return !band_active(&c->band);
 }
 
-bool request_dispatch(struct conn *c, const struct proto_request *req)
+bool request_dispatch(const struct request_env *env, struct client *c,
+		      const struct proto_request *req)
 {
 	if (req->opcode == PROTO_HELLO) {
-		do_hello(c, &req->u.hello);
+		do_hello(env, c, &req->u.hello);
 		return true;
 	}
 	if (!c->hello_done) {
@@ -521,8 +481,8 @@ bool request_dispatch(struct conn *c, const struct proto_request *req)
 		return true;
 	}
 	if (req->opcode == PROTO_SYNC) {
-		conn_send(c, PROTO_SYNC_DONE, 0, &req->u.sync, sizeof(req->u.sync), NULL, 0);
+		conn_send(c->conn, PROTO_SYNC_DONE, 0, &req->u.sync, sizeof(req->u.sync), NULL, 0);
 		return true;
 	}
-	return set_state(c, req) || draw_band(c, req);
+	return set_state(c, req) || draw_band(env, c, req);
 }

@@ -1,19 +1,37 @@
 /* SPDX-License-Identifier: MIT */
-/* Carrying out decoded requests on a connection's state and layer. */
+/*
+ * Carrying out decoded requests on a client's drawing state and layer.
+ * What a request needs beyond its client is the environment: the
+ * rasterizer's scratch state, the compositor (damage, the composed frame
+ * for SNAPSHOT), the output's description and the stacking order of new
+ * layers. Owned by the server, which passes it in.
+ */
 #ifndef REQUEST_H
 #define REQUEST_H
 
-#include "conn.h"
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "backend.h"
+#include "client.h"
+#include "compositor.h"
 #include "proto.h"
+#include "raster.h"
+
+struct request_env {
+	struct raster_ctx *raster;
+	struct compositor *comp;
+	const struct backend_desc *desc;
+	uint32_t *next_seq; /* stacking order of the next new layer */
+	uint32_t max_clients;
+};
 
 /*
  * Carry out request number c->requests; failures are answered by ERROR.
  * False when only a band of a long draw was done (band.h): the same
  * request is to be dispatched again, in a later loop turn.
  */
-bool request_dispatch(struct conn *c, const struct proto_request *req);
-
-/* Queue the next snapshot band if the event queue has room; true when one was queued. */
-bool request_snapshot_band(struct conn *c);
+bool request_dispatch(const struct request_env *env, struct client *c,
+		      const struct proto_request *req);
 
 #endif

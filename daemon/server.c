@@ -10,7 +10,9 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "client.h"
 #include "conn.h"
+#include "frame.h"
 #include "log.h"
 #include "server.h"
 
@@ -25,21 +27,24 @@ static int watch(struct server *s, int fd, uint32_t events, void *ptr)
 	return 0;
 }
 
-/* Route a presented frame to every client whose frame was in it. */
+void server_send_presented(struct client *const *clients, uint32_t n, uint64_t output_frame,
+			   uint64_t time_ns)
+{
+	for (uint32_t i = 0; i < n; i++) {
+		struct proto_presented p = {frame_take_presented(&clients[i]->frames), 0,
+					    output_frame, time_ns};
+
+		if (p.frame)
+			conn_send(clients[i]->conn, PROTO_PRESENTED, 0, &p, sizeof(p), NULL, 0);
+	}
+}
+
 static void on_presented(void *data, uint64_t output_frame, uint64_t time_ns)
 {
 	struct server *s = data;
 
 	s->flip_pending = false;
-	for (uint32_t i = 0; i < s->nconns; i++) {
-		struct conn *c = s->conns[i];
-		struct proto_presented p = {c->inflight_frame, 0, output_frame, time_ns};
-
-		if (!c->inflight_frame)
-			continue;
-		conn_send(c, PROTO_PRESENTED, 0, &p, sizeof(p), NULL, 0);
-		c->inflight_frame = 0;
-	}
+	server_send_presented(s->clients, s->nclients, output_frame, time_ns);
 }
 
 void server_signal_mask(sigset_t *mask)
@@ -97,10 +102,11 @@ int server_init(struct server *s, const struct server_config *cfg)
 	s->max_clients = cfg->max_clients;
 	s->access = cfg->access;
 	s->epoll_fd = epoll_create1(EPOLL_CLOEXEC);
-	s->conns = calloc(cfg->max_clients, sizeof(*s->conns));
+	s->clients = calloc(cfg->max_clients, sizeof(*s->clients));
 	s->layers = calloc(cfg->max_clients, sizeof(*s->layers));
 	s->raster = raster_ctx_create();
-	if (s->epoll_fd < 0 || !s->conns || !s->layers || !s->raster)
+	s->env = (struct request_env){s->raster, &s->comp, &s->desc, &s->next_seq, s->max_clients};
+	if (s->epoll_fd < 0 || !s->clients || !s->layers || !s->raster)
 		return -ENOMEM;
 	ret = open_signals(s);
 	if (ret == 0)
@@ -116,9 +122,9 @@ int server_init(struct server *s, const struct server_config *cfg)
 
 void server_finish(struct server *s)
 {
-	for (uint32_t i = 0; i < s->nconns; i++)
-		conn_destroy(s->conns[i]);
-	free(s->conns);
+	for (uint32_t i = 0; i < s->nclients; i++)
+		client_destroy(s->clients[i]);
+	free(s->clients);
 	free(s->layers);
 	if (s->impl)
 		s->impl->destroy(s->backend);
@@ -147,7 +153,7 @@ static void refuse(int fd, uint32_t code, const char *text)
 static void accept_client(struct server *s)
 {
 	int fd = accept4(s->listen_fd, NULL, NULL, SOCK_NONBLOCK | SOCK_CLOEXEC);
-	struct conn *c;
+	struct client *c;
 	uid_t uid;
 
 	if (fd < 0)
@@ -157,20 +163,20 @@ static void accept_client(struct server *s)
 		refuse(fd, PROTO_ERR_STATE, "not allowed to use this display");
 		return;
 	}
-	if (s->nconns == s->max_clients) {
+	if (s->nclients == s->max_clients) {
 		log_warn("refusing a client: already %u", s->max_clients);
 		refuse(fd, PROTO_ERR_LIMIT, "too many clients");
 		return;
 	}
-	c = conn_create(s, fd);
+	c = client_create(fd);
 	if (!c)
 		return;
-	c->events = EPOLLIN;
-	if (watch(s, fd, c->events, c) < 0) {
-		conn_destroy(c);
+	c->conn->events = EPOLLIN;
+	if (watch(s, fd, c->conn->events, c) < 0) {
+		client_destroy(c);
 		return;
 	}
-	s->conns[s->nconns++] = c;
+	s->clients[s->nclients++] = c;
 }
 
 static void read_signal(struct server *s)
@@ -195,7 +201,7 @@ static void conn_event(struct conn *c, uint32_t events)
 
 static void handle_event(struct server *s, const struct epoll_event *ev)
 {
-	struct conn *c = ev->data.ptr;
+	struct client *c = ev->data.ptr;
 
 	if (ev->data.ptr == &s->listen_fd) {
 		accept_client(s);
@@ -205,33 +211,41 @@ static void handle_event(struct server *s, const struct epoll_event *ev)
 		if (s->impl->dispatch(s->backend) < 0)
 			log_warn("backend event handling failed");
 	} else {
-		conn_event(c, ev->events);
+		conn_event(c->conn, ev->events);
 	}
 }
 
-static bool frame_waiting(const struct server *s)
+static bool frame_waiting(const struct compositor *comp, struct client *const *clients, uint32_t n)
 {
-	for (uint32_t i = 0; i < s->nconns; i++) {
-		if (s->conns[i]->queued_frame)
+	for (uint32_t i = 0; i < n; i++) {
+		if (frame_is_queued(&clients[i]->frames))
 			return true;
 	}
-	return !damage_empty(&s->comp.damage);
+	return !damage_empty(&comp->damage);
 }
 
-/* Move the queued frames into (to_inflight) or back out of the flip. */
-static void mark_frames(struct server *s, bool to_inflight)
+bool server_compose(struct compositor *comp, struct client *const *clients, uint32_t n,
+		    const struct layer **layers)
 {
-	for (uint32_t i = 0; i < s->nconns; i++) {
-		struct conn *c = s->conns[i];
+	size_t nlayers = 0;
 
-		if (to_inflight && c->queued_frame) {
-			c->inflight_frame = c->queued_frame;
-			c->queued_frame = 0;
-		} else if (!to_inflight && c->inflight_frame) {
-			c->queued_frame = c->inflight_frame;
-			c->inflight_frame = 0;
-		}
+	if (!frame_waiting(comp, clients, n))
+		return false;
+	for (uint32_t i = 0; i < n; i++) {
+		if (clients[i]->hello_done && !clients[i]->conn->dead)
+			layers[nlayers++] = &clients[i]->layer;
 	}
+	compositor_compose(comp, layers, nlayers);
+	for (uint32_t i = 0; i < n; i++)
+		frame_compose(&clients[i]->frames);
+	return true;
+}
+
+/* The backend did not take the composed frame: the clients' frames in it wait again. */
+static void frames_back(struct server *s)
+{
+	for (uint32_t i = 0; i < s->nclients; i++)
+		frame_back(&s->clients[i]->frames);
 }
 
 static uint64_t monotonic_ns(void)
@@ -246,22 +260,15 @@ static uint64_t monotonic_ns(void)
 static bool present_frame(struct server *s)
 {
 	const struct damage *d = &s->comp.damage;
-	size_t n = 0;
 	int ret;
 
-	if (s->flip_pending || !frame_waiting(s))
+	if (s->flip_pending || !server_compose(&s->comp, s->clients, s->nclients, s->layers))
 		return false;
-	for (uint32_t i = 0; i < s->nconns; i++) {
-		if (s->conns[i]->hello_done && !s->conns[i]->dead)
-			s->layers[n++] = &s->conns[i]->layer;
-	}
-	compositor_compose(&s->comp, s->layers, n);
-	mark_frames(s, true);
 	s->flip_pending = true;
 	ret = s->impl->present(s->backend, s->comp.frame, s->comp.frame_stride, d->r, d->n);
 	if (ret == -EBUSY) {
 		s->flip_pending = false;
-		mark_frames(s, false);
+		frames_back(s);
 		return false;
 	}
 	/* The backend has taken this damage; what arrives during the flip is the next frame's. */
@@ -279,33 +286,33 @@ static void reap(struct server *s)
 {
 	uint32_t kept = 0;
 
-	for (uint32_t i = 0; i < s->nconns; i++) {
-		struct conn *c = s->conns[i];
+	for (uint32_t i = 0; i < s->nclients; i++) {
+		struct client *c = s->clients[i];
 		struct damage gone = {0};
 
-		if (!c->dead) {
-			s->conns[kept++] = c;
+		if (!c->conn->dead) {
+			s->clients[kept++] = c;
 			continue;
 		}
 		if (c->hello_done && c->layer.cur.visible) {
 			damage_add(&gone, layer_output_rect(&c->layer));
 			compositor_damage(&s->comp, &gone);
 		}
-		conn_destroy(c);
+		client_destroy(c);
 	}
-	s->nconns = kept;
+	s->nclients = kept;
 }
 
-static void update_interest(struct server *s, struct conn *c)
+static void update_interest(struct server *s, struct client *c)
 {
-	uint32_t want = conn_wanted_events(c);
+	uint32_t want = client_wanted_events(c);
 	struct epoll_event ev = {.events = want, .data.ptr = c};
 
-	if (want == c->events || c->dead)
+	if (want == c->conn->events || c->conn->dead)
 		return;
-	if (epoll_ctl(s->epoll_fd, EPOLL_CTL_MOD, c->fd, &ev) < 0)
-		c->dead = true;
-	c->events = want;
+	if (epoll_ctl(s->epoll_fd, EPOLL_CTL_MOD, c->conn->fd, &ev) < 0)
+		c->conn->dead = true;
+	c->conn->events = want;
 }
 
 /* Let every connection work through its buffered requests; true when some have more. */
@@ -313,18 +320,18 @@ static bool process_all(struct server *s)
 {
 	bool more = false;
 
-	for (uint32_t i = 0; i < s->nconns; i++) {
-		if (!s->conns[i]->dead)
-			more |= conn_process(s->conns[i]);
+	for (uint32_t i = 0; i < s->nclients; i++) {
+		if (!s->clients[i]->conn->dead)
+			more |= client_process(s->clients[i], &s->env);
 	}
 	return more;
 }
 
 static void flush_all(struct server *s)
 {
-	for (uint32_t i = 0; i < s->nconns; i++) {
-		conn_flush(s->conns[i]);
-		update_interest(s, s->conns[i]);
+	for (uint32_t i = 0; i < s->nclients; i++) {
+		conn_flush(s->clients[i]->conn);
+		update_interest(s, s->clients[i]);
 	}
 }
 

@@ -19,8 +19,9 @@
 #include "backend.h"
 #include "compositor.h"
 #include "raster.h"
+#include "request.h"
 
-struct conn;
+struct client;
 
 struct server_config {
 	const char *backend; /* "name[:args]" */
@@ -36,12 +37,13 @@ struct server {
 	struct backend_desc desc;
 	struct compositor comp;
 	struct raster_ctx *raster;
-	struct conn **conns;
+	struct client **clients;
 	const struct layer **layers; /* scratch for the compositor */
-	uint32_t nconns, max_clients;
+	uint32_t nclients, max_clients;
 	const struct access_list *access;
-	uint32_t next_seq; /* stacking order of new layers */
-	bool flip_pending; /* presented but not yet on screen */
+	uint32_t next_seq;	/* stacking order of new layers */
+	struct request_env env; /* what requests reach of the above */
+	bool flip_pending;	/* presented but not yet on screen */
 	bool running;
 };
 
@@ -57,5 +59,19 @@ void server_signal_mask(sigset_t *mask);
 
 /* Run until SIGTERM or SIGINT: 0, or -errno on a fatal error. */
 int server_run(struct server *s);
+
+/*
+ * The steps of presenting that need no backend, so that they can be run
+ * without one. Compose: when a frame waits (a client's published frame
+ * or the compositor's damage), recompose from the layers of the live
+ * clients[0, n) that said HELLO (layers: room for n) and move their
+ * queued frames in flight; false when nothing waits. Send presented:
+ * output_frame is on screen, PRESENTED to each client whose frame was in
+ * it.
+ */
+bool server_compose(struct compositor *comp, struct client *const *clients, uint32_t n,
+		    const struct layer **layers);
+void server_send_presented(struct client *const *clients, uint32_t n, uint64_t output_frame,
+			   uint64_t time_ns);
 
 #endif

@@ -1,21 +1,28 @@
 // SPDX-License-Identifier: MIT
 /*
- * Fuzz target: the daemon's per-connection path, in process. The input is
+ * Fuzz target: the daemon's per-client path, in process. The input is
  * what a client writes to its socket; it goes through the real framing,
- * decoding, dispatch, drawing, presenting and event queue of daemon/conn.c
- * and daemon/request.c on a small output, in chunks as the socket would
- * deliver them. The events are read off a socketpair like a client would.
- * After every step the connection must stay within the per-client memory
- * cap and its event queue within CONN_OUT_MAX.
+ * decoding, dispatch, drawing and event queue of daemon/conn.c,
+ * daemon/client.c and daemon/request.c on a small output, in chunks as the
+ * socket would deliver them, and its frames through the server's own
+ * compose and PRESENTED steps (server_compose, server_send_presented).
+ * No backend: what a backend does with a composed frame (conversion, a
+ * file or a device) is not this target's, and without one no file or
+ * device is opened per input; every frame counts as shown at once. The
+ * events are read off a socketpair like a client would. After every step
+ * the client must stay within the per-client memory cap and its event
+ * queue within CONN_OUT_MAX.
  */
 #include <errno.h>
 #include <string.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
-#include "conn.h"
+/* the daemon's client.h; "client.h" alone names the client library's */
+#include "../daemon/client.h"
 #include "fuzz.h"
 #include "log.h"
+#include "request.h"
 #include "server.h"
 
 #define FUZZ_WIDTH 64
@@ -23,36 +30,42 @@
 /* Bytes the socket hands over at once, so requests straddle reads. */
 #define FUZZ_CHUNK 4093
 
-static int server_setup(struct server *s)
+/* What the server gives the requests: its output, compositor and rasterizer state. */
+struct output {
+	struct backend_desc desc;
+	struct compositor comp;
+	uint32_t next_seq;
+	uint64_t frame; /* output frames shown */
+	struct request_env env;
+};
+
+static int output_init(struct output *o)
 {
-	memset(s, 0, sizeof(*s));
-	s->epoll_fd = s->listen_fd = s->signal_fd = s->backend_fd = -1;
-	s->desc = (struct backend_desc){FUZZ_WIDTH, FUZZ_HEIGHT, PROTO_FORMAT_XRGB8888};
-	s->max_clients = 1;
-	s->raster = raster_ctx_create();
-	if (!s->raster || compositor_init(&s->comp, FUZZ_WIDTH, FUZZ_HEIGHT) < 0) {
-		raster_ctx_destroy(s->raster);
+	memset(o, 0, sizeof(*o));
+	o->desc = (struct backend_desc){FUZZ_WIDTH, FUZZ_HEIGHT, PROTO_FORMAT_XRGB8888};
+	o->env = (struct request_env){raster_ctx_create(), &o->comp, &o->desc, &o->next_seq, 1};
+	if (!o->env.raster || compositor_init(&o->comp, FUZZ_WIDTH, FUZZ_HEIGHT) < 0) {
+		raster_ctx_destroy(o->env.raster);
 		return -ENOMEM;
 	}
 	return 0;
 }
 
-static void server_teardown(struct server *s)
+static void output_finish(struct output *o)
 {
-	compositor_finish(&s->comp);
-	raster_ctx_destroy(s->raster);
+	compositor_finish(&o->comp);
+	raster_ctx_destroy(o->env.raster);
 }
 
-/* What the server loop does with a published frame: compose it and show it at once. */
-static void present(struct server *s, struct conn *c)
+/* The server loop's present step with a display that shows every frame at once. */
+static void present(struct output *o, struct client *c)
 {
-	const struct layer *layers[1] = {&c->layer};
+	const struct layer *layers[1];
 
-	if (!c->queued_frame)
+	if (!server_compose(&o->comp, &c, 1, layers))
 		return;
-	compositor_compose(&s->comp, layers, 1);
-	compositor_damage_done(&s->comp);
-	c->queued_frame = 0;
+	compositor_damage_done(&o->comp);
+	server_send_presented(&c, 1, ++o->frame, 0);
 }
 
 static void drain(int fd)
@@ -63,66 +76,70 @@ static void drain(int fd)
 		;
 }
 
-static void check_memory(const struct conn *c)
+static void check_memory(const struct client *c)
 {
-	uint64_t snap = 0;
+	uint64_t held = 0;
 
-	FUZZ_ASSERT(c->out_cap <= CONN_OUT_MAX);
-	if (c->snap)
-		snap = (uint64_t)(c->snap_rect.x1 - c->snap_rect.x0) *
-		       (uint64_t)(c->snap_rect.y1 - c->snap_rect.y0);
+	FUZZ_ASSERT(c->conn->out_cap <= CONN_OUT_MAX);
+	if (snapshot_active(&c->snapshot))
+		held += snapshot_bytes(c->snapshot.rect);
 	if (c->hello_done)
-		FUZZ_ASSERT(conn_memory((uint32_t)c->layer.draw.width,
-					(uint32_t)c->layer.draw.height, snap) <= CONN_MAX_MEMORY);
+		held += layer_bytes((uint32_t)c->layer.draw.width, (uint32_t)c->layer.draw.height);
+	FUZZ_ASSERT(conn_memory(held) <= CONN_MAX_MEMORY);
 }
 
-/* Carry out what is buffered until the connection waits for more input. */
-static void run(struct server *s, struct conn *c, int peer)
+/* Carry out what is buffered until the client waits for more input. */
+static void run(struct output *o, struct client *c, int peer)
 {
-	for (;;) {
-		size_t before = c->in_len - c->in_pos;
-		bool more = conn_process(c);
+	struct conn *conn = c->conn;
 
-		present(s, c);
-		conn_flush(c);
+	for (;;) {
+		size_t before = conn->in_len - conn->in_pos;
+		bool more = client_process(c, &o->env);
+
+		present(o, c);
+		conn_flush(conn);
+		compositor_catch_up(&o->comp);
 		drain(peer);
 		check_memory(c);
-		if (c->dead || (!more && !c->snap && c->in_len - c->in_pos == before))
+		if (conn->dead || (!more && !snapshot_active(&c->snapshot) &&
+				   conn->in_len - conn->in_pos == before))
 			return;
 	}
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-	struct server s;
-	struct conn *c;
+	struct output o;
+	struct client *c;
 	int sv[2];
 	size_t pos = 0;
 
 	log_set_level(LOG_LEVEL_ERROR);
-	if (server_setup(&s) < 0)
+	if (output_init(&o) < 0)
 		return 0;
 	if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0, sv) < 0) {
-		server_teardown(&s);
+		output_finish(&o);
 		return 0;
 	}
-	c = conn_create(&s, sv[0]);
-	while (c && !c->dead && pos < size) {
+	c = client_create(sv[0]);
+	while (c && !c->conn->dead && pos < size) {
+		struct conn *conn = c->conn;
 		size_t n = size - pos;
 
 		if (n > FUZZ_CHUNK)
 			n = FUZZ_CHUNK;
-		if (n > CONN_IN_SIZE - c->in_len)
-			n = CONN_IN_SIZE - c->in_len;
+		if (n > CONN_IN_SIZE - conn->in_len)
+			n = CONN_IN_SIZE - conn->in_len;
 		/* A full input buffer always holds a request that can run: no stall. */
 		FUZZ_ASSERT(n > 0);
-		memcpy(c->in + c->in_len, data + pos, n);
-		c->in_len += n;
+		memcpy(conn->in + conn->in_len, data + pos, n);
+		conn->in_len += n;
 		pos += n;
-		run(&s, c, sv[1]);
+		run(&o, c, sv[1]);
 	}
-	conn_destroy(c);
+	client_destroy(c);
 	close(sv[1]);
-	server_teardown(&s);
+	output_finish(&o);
 	return 0;
 }

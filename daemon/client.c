@@ -1,0 +1,96 @@
+/* SPDX-License-Identifier: MIT */
+/* A client's batches: taking its messages in turn, holding, dispatch, snapshot bands. */
+#include <stdlib.h>
+#include <sys/epoll.h>
+
+#include "client.h"
+#include "request.h"
+
+struct client *client_create(int fd)
+{
+	struct conn *conn = conn_create(fd);
+	struct client *c;
+
+	if (!conn)
+		return NULL;
+	c = calloc(1, sizeof(*c));
+	if (!c) {
+		conn_destroy(conn);
+		return NULL;
+	}
+	c->conn = conn;
+	c->style = raster_style_default();
+	return c;
+}
+
+void client_destroy(struct client *c)
+{
+	if (!c)
+		return;
+	if (c->hello_done)
+		layer_finish(&c->layer);
+	snapshot_finish(&c->snapshot);
+	conn_destroy(c->conn);
+	free(c);
+}
+
+/*
+ * What stops this client from carrying out its next request now: a
+ * snapshot still being sent, or a frame of its own still waiting to be
+ * composed (the next PRESENT waits for it; so does a SNAPSHOT, which then
+ * shows that frame).
+ */
+static bool held(const struct client *c, const struct proto_header *h)
+{
+	if (snapshot_active(&c->snapshot))
+		return true;
+	return (h->opcode == PROTO_PRESENT || h->opcode == PROTO_SNAPSHOT) &&
+	       frame_is_queued(&c->frames);
+}
+
+/* Carry out the request at the head of the input; false when none could be. */
+static bool process_one(struct client *c, const struct request_env *env)
+{
+	struct conn *conn = c->conn;
+	struct proto_header h;
+	struct proto_request req;
+	const char *why = "";
+	enum proto_error err;
+
+	if (!conn_next(conn, &h) || held(c, &h))
+		return false;
+	if (band_active(&c->band) && !band_turn(&c->band))
+		return false;
+	if (!band_active(&c->band))
+		c->requests++;
+	err = proto_decode_request(conn->in + conn->in_pos, h.size, &req, &why);
+	if (err != PROTO_ERR_NONE)
+		conn_send_error(conn, c->requests, err, why);
+	else if (!request_dispatch(env, c, &req))
+		return false;
+	conn_consume(conn, h.size);
+	return true;
+}
+
+bool client_process(struct client *c, const struct request_env *env)
+{
+	bool more = true;
+
+	for (int i = 0; i < CLIENT_BATCH && more && !c->conn->dead; i++) {
+		snapshot_send(&c->snapshot, c->conn);
+		more = process_one(c, env);
+	}
+	snapshot_send(&c->snapshot, c->conn);
+	conn_compact(c->conn);
+	return (more || band_active(&c->band)) && !c->conn->dead;
+}
+
+uint32_t client_wanted_events(const struct client *c)
+{
+	uint32_t ev = conn_wanted_events(c->conn);
+
+	/* A snapshot in progress goes on as soon as the socket takes more. */
+	if (snapshot_active(&c->snapshot))
+		ev |= EPOLLOUT;
+	return ev;
+}

@@ -1,0 +1,55 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * One client: its transport, its drawing state and layer, a long draw in
+ * progress, its frames and a snapshot being sent; and the carrying out of
+ * its buffered requests in bounded batches.
+ *
+ * A client whose previous frame still waits to be composed holds its next
+ * PRESENT or SNAPSHOT (and what follows) until then, so every frame is
+ * shown, PRESENTED events arrive in order and a snapshot shows the
+ * client's last presented frame; while a snapshot is being sent, its
+ * further requests wait. Owned by the server.
+ */
+#ifndef CLIENT_H
+#define CLIENT_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "band.h"
+#include "conn.h"
+#include "frame.h"
+#include "layer.h"
+#include "raster.h"
+#include "snapshot.h"
+
+/* Requests carried out per client and loop turn, for fairness. */
+#define CLIENT_BATCH 256
+
+struct request_env;
+
+struct client {
+	struct conn *conn;
+	uint32_t requests; /* requests framed so far */
+	bool hello_done;
+	struct raster_style style;
+	struct layer layer; /* valid once hello_done */
+	struct band band;   /* the request at the input's head, when it is drawn band by band */
+	struct frames frames;
+	struct snapshot snapshot;
+};
+
+/* Take over a connected socket fd: NULL (fd closed) on failure. */
+struct client *client_create(int fd);
+void client_destroy(struct client *c); /* NULL-safe */
+
+/*
+ * Carry out up to CLIENT_BATCH buffered requests, or one band of a long
+ * draw, in env; true when more could run now.
+ */
+bool client_process(struct client *c, const struct request_env *env);
+
+/* The epoll interest the client needs now (EPOLLIN, EPOLLOUT). */
+uint32_t client_wanted_events(const struct client *c);
+
+#endif
