@@ -183,6 +183,23 @@ void conn_send_error(struct conn *c, uint32_t request, uint32_t code, const char
 	conn_send(c, PROTO_ERROR, 0, &e, sizeof(e), text, e.len);
 }
 
+size_t conn_encode_error(uint8_t *buf, uint32_t request, uint32_t code, const char *text)
+{
+	struct proto_error_event e = error_event(request, code, text);
+
+	return proto_encode(buf, CONN_ERROR_MAX, PROTO_ERROR, 0, &e, sizeof(e), text, e.len);
+}
+
+void conn_refuse(int fd, uint32_t code, const char *text)
+{
+	uint8_t msg[CONN_ERROR_MAX];
+	size_t n = conn_encode_error(msg, 0, code, text);
+
+	if (send(fd, msg, n, MSG_DONTWAIT | MSG_NOSIGNAL) < 0)
+		log_debug("refused client did not take the error: %s", strerror(errno));
+	close(fd);
+}
+
 uint32_t conn_wanted_events(const struct conn *c)
 {
 	uint32_t ev = 0;

@@ -27,6 +27,10 @@
 #define CONN_OUT_MAX (256u << 10)
 #define CONN_MAX_MEMORY (64u << 20)
 
+/* Room for any ERROR event: proto_message_size() of the payload and the longest text. */
+#define CONN_ERROR_MAX                                                                             \
+	(sizeof(struct proto_header) + sizeof(struct proto_error_event) + PROTO_MAX_ERROR_TEXT + 3)
+
 struct conn {
 	int fd;
 	pid_t pid;
@@ -72,6 +76,15 @@ void conn_send(struct conn *c, uint16_t opcode, uint16_t flags, const void *payl
 	       const void *tail, size_t tail_len);
 /* Queue ERROR {request, code, text}; the text is cut at PROTO_MAX_ERROR_TEXT bytes. */
 void conn_send_error(struct conn *c, uint32_t request, uint32_t code, const char *text);
+
+/*
+ * Encode ERROR {request, code, text} into buf (CONN_ERROR_MAX bytes), the
+ * text cut like conn_send_error's: the message's size.
+ */
+size_t conn_encode_error(uint8_t *buf, uint32_t request, uint32_t code, const char *text);
+
+/* Tell a socket that may not become a connection why (ERROR {0, code, text}), then close it. */
+void conn_refuse(int fd, uint32_t code, const char *text);
 
 /* The epoll interest the transport needs now (EPOLLIN, EPOLLOUT). */
 uint32_t conn_wanted_events(const struct conn *c);

@@ -89,3 +89,13 @@ all: $(B)/examples/demo
 $(B)/tests/test_damage: $(B)/daemon/damage.o
 $(B)/tests/test_band: $(B)/daemon/band.o
 $(B)/tests/test_convert: $(B)/daemon/convert.o
+
+# The transport's and the requests' unit tests link the daemon objects they
+# drive, ahead of the libraries those use.
+DAEMON_CLIENT_OBJ := $(addprefix $(B)/daemon/,client.o request.o snapshot.o conn.o band.o \
+		       layer.o compositor.o convert.o damage.o log.o)
+$(B)/tests/test_conn: $(B)/tests/unit/test_conn.o $(B)/daemon/conn.o $(B)/daemon/log.o $(PROTO_LIB)
+	$(CC) $(LDFLAGS) -o $@ $^ -lm
+$(B)/tests/test_request: $(B)/tests/unit/test_request.o $(DAEMON_CLIENT_OBJ) $(PROTO_LIB) \
+		$(RASTER_LIB)
+	$(CC) $(LDFLAGS) -o $@ $^ -lm

@@ -138,18 +138,6 @@ void server_finish(struct server *s)
 		close(s->epoll_fd);
 }
 
-/* Tell a client that may not stay why, then close it. */
-static void refuse(int fd, uint32_t code, const char *text)
-{
-	uint8_t msg[64];
-	struct proto_error_event e = {0, code, (uint32_t)strlen(text)};
-	size_t n = proto_encode(msg, sizeof(msg), PROTO_ERROR, 0, &e, sizeof(e), text, e.len);
-
-	if (send(fd, msg, n, MSG_DONTWAIT | MSG_NOSIGNAL) < 0)
-		log_debug("refused client did not take the error: %s", strerror(errno));
-	close(fd);
-}
-
 static void accept_client(struct server *s)
 {
 	int fd = accept4(s->listen_fd, NULL, NULL, SOCK_NONBLOCK | SOCK_CLOEXEC);
@@ -160,12 +148,12 @@ static void accept_client(struct server *s)
 		return;
 	if (!access_check(s->access, fd, &uid)) {
 		log_warn("refusing uid %d: not allowed", (int)uid);
-		refuse(fd, PROTO_ERR_STATE, "not allowed to use this display");
+		conn_refuse(fd, PROTO_ERR_STATE, "not allowed to use this display");
 		return;
 	}
 	if (s->nclients == s->max_clients) {
 		log_warn("refusing a client: already %u", s->max_clients);
-		refuse(fd, PROTO_ERR_LIMIT, "too many clients");
+		conn_refuse(fd, PROTO_ERR_LIMIT, "too many clients");
 		return;
 	}
 	c = client_create(fd);
