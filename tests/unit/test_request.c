@@ -1,0 +1,232 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Requests (daemon/request.h) carried out through their environment on a
+ * client with a small output, the events read back off a socketpair:
+ * HELLO comes first and once, state requests set the drawing style, a
+ * draw damages its box grown by the stroke's reach, PRESENT publishes a
+ * frame to the compositor, SYNC is answered and SNAPSHOT copies the frame.
+ */
+#include <string.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+/* the daemon's client.h; "client.h" alone names the client library's */
+#include "../../daemon/client.h"
+#include "daemon_peer.h"
+#include "log.h"
+#include "request.h"
+#include "../check.h"
+
+#define W 32
+#define H 24
+
+struct rig {
+	struct backend_desc desc;
+	struct compositor comp;
+	uint32_t next_seq;
+	struct request_env env;
+	struct client *c;
+	int peer;
+	uint8_t msg[4096] __attribute__((aligned(4)));
+	uint8_t ev_buf[8192] __attribute__((aligned(4)));
+};
+
+static struct rig rig;
+
+static int rig_open(void)
+{
+	int sv[2];
+
+	memset(&rig, 0, sizeof(rig));
+	rig.desc = (struct backend_desc){W, H, PROTO_FORMAT_XRGB8888};
+	rig.env = (struct request_env){raster_ctx_create(), &rig.comp, &rig.desc, &rig.next_seq, 3};
+	if (!rig.env.raster || compositor_init(&rig.comp, W, H) < 0)
+		return -1;
+	compositor_damage_done(&rig.comp); /* the first, black frame is not these tests' */
+	if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK, 0, sv) < 0)
+		return -1;
+	rig.peer = sv[1];
+	rig.c = client_create(sv[0]);
+	return rig.c ? 0 : -1;
+}
+
+static void rig_close(void)
+{
+	client_destroy(rig.c);
+	close(rig.peer);
+	compositor_finish(&rig.comp);
+	raster_ctx_destroy(rig.env.raster);
+}
+
+/* Carry out one request as the client's batch would: its dispatch result. */
+static bool request(uint16_t opcode, uint16_t flags, const void *payload, size_t len)
+{
+	size_t n = proto_encode(rig.msg, sizeof(rig.msg), opcode, flags, payload, len, NULL, 0);
+	struct proto_request req;
+	const char *why;
+
+	if (!n || proto_decode_request(rig.msg, n, &req, &why) != PROTO_ERR_NONE) {
+		CHECK(0, "request %s not encoded", proto_opcode_name(opcode));
+		return false;
+	}
+	rig.c->requests++;
+	return request_dispatch(&rig.env, rig.c, &req);
+}
+
+/* The next event the client was sent, or opcode 0. */
+static struct proto_event next_event(void)
+{
+	struct proto_event ev = {0};
+
+	conn_flush(rig.c->conn);
+	if (!peer_event(rig.peer, rig.ev_buf, sizeof(rig.ev_buf), &ev))
+		ev.opcode = 0;
+	return ev;
+}
+
+static void hello(void)
+{
+	struct proto_hello h = {PROTO_VERSION};
+
+	request(PROTO_HELLO, 0, &h, sizeof(h));
+	CHECK(next_event().opcode == PROTO_WELCOME, "no WELCOME");
+}
+
+static bool is_rect(struct raster_rect r, int32_t x0, int32_t y0, int32_t x1, int32_t y1)
+{
+	return r.x0 == x0 && r.y0 == y0 && r.x1 == x1 && r.y1 == y1;
+}
+
+static void hello_comes_first_and_once(void)
+{
+	struct proto_set_color color = {0xff00ff00};
+	struct proto_hello h = {PROTO_VERSION};
+	struct proto_event ev;
+
+	CHECK(rig_open() == 0, "setup");
+	request(PROTO_SET_COLOR, 0, &color, sizeof(color));
+	ev = next_event();
+	CHECK(ev.opcode == PROTO_ERROR && ev.u.error.e.request == 1 &&
+		      ev.u.error.e.code == PROTO_ERR_STATE,
+	      "a request before HELLO not refused with STATE");
+	CHECK(rig.c->style.color != 0xff00ff00, "a request before HELLO set the colour");
+	request(PROTO_HELLO, 0, &h, sizeof(h));
+	ev = next_event();
+	CHECK(ev.opcode == PROTO_WELCOME && ev.u.welcome.width == W && ev.u.welcome.height == H &&
+		      ev.u.welcome.max_clients == 3 &&
+		      ev.u.welcome.max_client_memory == CONN_MAX_MEMORY,
+	      "WELCOME does not describe the environment's output");
+	CHECK(rig.c->hello_done && rig.next_seq == 1 && rig.c->layer.draw.width == W,
+	      "HELLO made no layer of the output's size, or did not take a stacking number");
+	request(PROTO_HELLO, 0, &h, sizeof(h));
+	ev = next_event();
+	CHECK(ev.opcode == PROTO_ERROR && ev.u.error.e.request == 3 &&
+		      ev.u.error.e.code == PROTO_ERR_STATE,
+	      "a second HELLO not refused");
+	rig_close();
+}
+
+static void state_requests_set_the_style(void)
+{
+	struct proto_set_color color = {0x80102030};
+	struct proto_set_stroke stroke = {3, PROTO_CAP_ROUND, PROTO_JOIN_BEVEL, 2};
+	struct proto_set_aa aa = {PROTO_AA_GRID4, 9};
+	struct proto_set_fill_rule rule = {PROTO_FILL_EVEN_ODD};
+	const struct raster_style *st;
+
+	CHECK(rig_open() == 0, "setup");
+	hello();
+	request(PROTO_SET_COLOR, 0, &color, sizeof(color));
+	request(PROTO_SET_STROKE, 0, &stroke, sizeof(stroke));
+	request(PROTO_SET_AA, 0, &aa, sizeof(aa));
+	request(PROTO_SET_FILL_RULE, 0, &rule, sizeof(rule));
+	st = &rig.c->style;
+	CHECK(st->color == 0x80102030, "colour %08x", st->color);
+	CHECK(st->line_width == 3 && st->cap == RASTER_CAP_ROUND && st->join == RASTER_JOIN_BEVEL &&
+		      st->miter_limit == 2,
+	      "stroke not set");
+	CHECK(st->aa == RASTER_AA_GRID4 && st->seed == 9, "antialiasing not set");
+	CHECK(st->rule == RASTER_FILL_EVEN_ODD, "fill rule not set");
+	CHECK(rig.c->conn->out_len == 0, "a state request was answered");
+	rig_close();
+}
+
+static void a_draw_damages_its_box(void)
+{
+	struct proto_rect rect = {4, 5, 6, 3};
+	struct proto_line line = {{2, 20}, {8, 20}};
+	const struct damage *d;
+
+	CHECK(rig_open() == 0, "setup");
+	d = &rig.c->layer.pending;
+	hello();
+	request(PROTO_RECT, 0, &rect, sizeof(rect));
+	/* the box grown by a pixel of antialiasing, outward to whole pixels */
+	CHECK(d->n == 1 && is_rect(d->r[0], 3, 4, 11, 9),
+	      "RECT damaged %zu rects, first %d,%d-%d,%d", d->n, d->r[0].x0, d->r[0].y0, d->r[0].x1,
+	      d->r[0].y1);
+	CHECK(rig.c->layer.draw.pixels[6 * W + 6] != 0, "RECT drew nothing");
+	damage_clear(&rig.c->layer.pending);
+	request(PROTO_LINE, 0, &line, sizeof(line));
+	/* a hairline with the default miter limit 4 reaches 1/2 * 4 + 1 px past its points */
+	CHECK(d->n == 1 && is_rect(d->r[0], 0, 17, 11, 23), "LINE damaged %d,%d-%d,%d", d->r[0].x0,
+	      d->r[0].y0, d->r[0].x1, d->r[0].y1);
+	rig_close();
+}
+
+static void present_publishes_a_frame(void)
+{
+	struct proto_rect rect = {1, 1, 4, 4};
+
+	CHECK(rig_open() == 0, "setup");
+	hello();
+	request(PROTO_RECT, 0, &rect, sizeof(rect));
+	CHECK(!frame_is_queued(&rig.c->frames) && damage_empty(&rig.comp.damage),
+	      "a draw published something");
+	request(PROTO_PRESENT, 0, NULL, 0);
+	CHECK(frame_is_queued(&rig.c->frames) && rig.c->frames.queued == 1,
+	      "PRESENT queued no frame 1");
+	CHECK(!damage_empty(&rig.comp.damage) && rig.comp.damage.r[0].x0 == 0 &&
+		      rig.comp.damage.r[0].x1 == 6,
+	      "PRESENT did not hand the drawn box to the compositor");
+	rig_close();
+}
+
+static void sync_is_answered(void)
+{
+	struct proto_sync sync = {42};
+	struct proto_event ev;
+
+	CHECK(rig_open() == 0, "setup");
+	hello();
+	CHECK(request(PROTO_SYNC, 0, &sync, sizeof(sync)), "SYNC not done at once");
+	ev = next_event();
+	CHECK(ev.opcode == PROTO_SYNC_DONE && ev.u.sync_done.token == 42, "no SYNC_DONE 42");
+	rig_close();
+}
+
+static void snapshot_copies_the_composed_frame(void)
+{
+	struct proto_snapshot q = {W - 2, 1, 10, 2};
+
+	CHECK(rig_open() == 0, "setup");
+	hello();
+	rig.comp.shadow[1 * W + W - 1] = 0x00123456;
+	request(PROTO_SNAPSHOT, 0, &q, sizeof(q));
+	CHECK(snapshot_active(&rig.c->snapshot) && is_rect(rig.c->snapshot.rect, W - 2, 1, W, 3),
+	      "SNAPSHOT not clipped to the output");
+	CHECK(rig.c->snapshot.pixels[1] == 0x00123456, "the copy is not the frame's");
+	rig_close();
+}
+
+int main(void)
+{
+	log_set_level(LOG_LEVEL_ERROR);
+	RUN(hello_comes_first_and_once);
+	RUN(state_requests_set_the_style);
+	RUN(a_draw_damages_its_box);
+	RUN(present_publishes_a_frame);
+	RUN(sync_is_answered);
+	RUN(snapshot_copies_the_composed_frame);
+	return check_done();
+}
