@@ -9,6 +9,11 @@
 
 #define BACKGROUND 0x000000u
 
+static struct raster_rect frame_rect(const struct compositor *c)
+{
+	return raster_rect_of_size((int32_t)c->width, (int32_t)c->height);
+}
+
 int compositor_init(struct compositor *c, uint32_t width, uint32_t height)
 {
 	c->shadow = calloc((size_t)width * height, 4);
@@ -21,7 +26,7 @@ int compositor_init(struct compositor *c, uint32_t width, uint32_t height)
 	c->direct = NULL;
 	damage_clear(&c->lag);
 	damage_clear(&c->damage);
-	damage_add(&c->damage, (struct raster_rect){0, 0, (int32_t)width, (int32_t)height});
+	damage_add(&c->damage, frame_rect(c));
 	return 0;
 }
 
@@ -31,15 +36,9 @@ void compositor_finish(struct compositor *c)
 	c->shadow = NULL;
 }
 
-static bool rect_contains(struct raster_rect outer, struct raster_rect inner)
-{
-	return outer.x0 <= inner.x0 && outer.y0 <= inner.y0 && outer.x1 >= inner.x1 &&
-	       outer.y1 >= inner.y1;
-}
-
 void compositor_damage(struct compositor *c, const struct damage *d)
 {
-	struct raster_rect frame = {0, 0, (int32_t)c->width, (int32_t)c->height};
+	struct raster_rect frame = frame_rect(c);
 
 	for (size_t i = 0; i < d->n; i++)
 		damage_add(&c->damage, raster_rect_intersect(d->r[i], frame));
@@ -158,7 +157,7 @@ static size_t opaque_base(const struct layer **l, size_t n, struct raster_rect r
 {
 	for (size_t i = n; i-- > 0;) {
 		if (l[i]->cur.visible && l[i]->shown_opaque &&
-		    rect_contains(layer_output_rect(l[i]), r))
+		    raster_rect_contains(layer_output_rect(l[i]), r))
 			return i;
 	}
 	return n;
@@ -168,8 +167,7 @@ static size_t opaque_base(const struct layer **l, size_t n, struct raster_rect r
 static size_t touching(const struct layer **l, size_t i, size_t n, struct raster_rect r)
 {
 	for (; i < n; i++) {
-		if (l[i]->cur.visible &&
-		    !raster_rect_empty(raster_rect_intersect(r, layer_output_rect(l[i]))))
+		if (l[i]->cur.visible && raster_rect_overlap(r, layer_output_rect(l[i])))
 			return i;
 	}
 	return n;
@@ -189,7 +187,7 @@ static void compose_rect(struct compositor *c, const struct layer **l, size_t n,
 
 	if (!copy) {
 		i = touching(l, 0, n, r);
-		copy = i < n && rect_contains(layer_output_rect(l[i]), r);
+		copy = i < n && raster_rect_contains(layer_output_rect(l[i]), r);
 		if (!copy)
 			fill(c, r, BACKGROUND);
 	}
@@ -204,16 +202,15 @@ static void compose_rect(struct compositor *c, const struct layer **l, size_t n,
 static const struct layer *direct_layer(const struct compositor *c, const struct layer **l,
 					size_t n)
 {
-	struct raster_rect frame = {0, 0, (int32_t)c->width, (int32_t)c->height};
+	struct raster_rect frame = frame_rect(c);
 	size_t top = n;
 
 	for (size_t i = n; i-- > 0 && top == n;) {
-		struct raster_rect part = raster_rect_intersect(layer_output_rect(l[i]), frame);
-
-		if (l[i]->cur.visible && !raster_rect_empty(part))
+		if (l[i]->cur.visible && raster_rect_overlap(layer_output_rect(l[i]), frame))
 			top = i;
 	}
-	if (top == n || !l[top]->shown_opaque || !rect_contains(layer_output_rect(l[top]), frame))
+	if (top == n || !l[top]->shown_opaque ||
+	    !raster_rect_contains(layer_output_rect(l[top]), frame))
 		return NULL;
 	return l[top];
 }

@@ -7,7 +7,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "raster.h"
+#include "rect.h"
 
 /*
  * Convert rectangle r of src (XRGB8888, stride in pixels) into dst, a buffer

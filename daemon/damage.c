@@ -4,30 +4,10 @@
  * which keeps the list non-overlapping at the cost of some over-drawing;
  * a full list merges the new rectangle into the neighbour that grows least.
  */
+#include <stdint.h>
 #include <string.h>
 
 #include "damage.h"
-
-static bool rect_overlap(struct raster_rect a, struct raster_rect b)
-{
-	return a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
-}
-
-static struct raster_rect rect_union(struct raster_rect a, struct raster_rect b)
-{
-	struct raster_rect u = {
-		a.x0 < b.x0 ? a.x0 : b.x0,
-		a.y0 < b.y0 ? a.y0 : b.y0,
-		a.x1 > b.x1 ? a.x1 : b.x1,
-		a.y1 > b.y1 ? a.y1 : b.y1,
-	};
-	return u;
-}
-
-static int64_t rect_area(struct raster_rect r)
-{
-	return (int64_t)(r.x1 - r.x0) * (r.y1 - r.y0);
-}
 
 static void remove_at(struct damage *d, size_t i)
 {
@@ -41,7 +21,8 @@ static size_t cheapest_merge(const struct damage *d, struct raster_rect r)
 	int64_t best_cost = INT64_MAX;
 
 	for (size_t i = 0; i < d->n; i++) {
-		int64_t cost = rect_area(rect_union(d->r[i], r)) - rect_area(d->r[i]);
+		int64_t cost =
+			raster_rect_area(raster_rect_union(d->r[i], r)) - raster_rect_area(d->r[i]);
 		if (cost < best_cost) {
 			best_cost = cost;
 			best = i;
@@ -62,8 +43,8 @@ void damage_add(struct damage *d, struct raster_rect r)
 	if (raster_rect_empty(r))
 		return;
 	while (i < d->n) {
-		if (rect_overlap(d->r[i], r)) {
-			r = rect_union(d->r[i], r);
+		if (raster_rect_overlap(d->r[i], r)) {
+			r = raster_rect_union(d->r[i], r);
 			remove_at(d, i);
 			i = 0;
 		} else {
@@ -72,7 +53,7 @@ void damage_add(struct damage *d, struct raster_rect r)
 	}
 	if (d->n == DAMAGE_MAX_RECTS) {
 		i = cheapest_merge(d, r);
-		r = rect_union(d->r[i], r);
+		r = raster_rect_union(d->r[i], r);
 		remove_at(d, i);
 		damage_add(d, r);
 		return;
@@ -110,7 +91,7 @@ void damage_ages_invalidate(struct damage_ages *a)
 void damage_ages_take(struct damage_ages *a, unsigned i, const struct damage *now,
 		      struct damage *out)
 {
-	struct raster_rect all = {0, 0, (int32_t)a->width, (int32_t)a->height};
+	struct raster_rect all = raster_rect_of_size((int32_t)a->width, (int32_t)a->height);
 
 	damage_clear(out);
 	if (i >= a->nbuf)

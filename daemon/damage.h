@@ -10,7 +10,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "raster.h"
+#include "rect.h"
 
 /* At most this many rectangles; past it they merge into their bounding box. */
 #define DAMAGE_MAX_RECTS 16

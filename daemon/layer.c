@@ -14,11 +14,6 @@ uint64_t layer_bytes(uint32_t w, uint32_t h)
 	return 2 * 4 * (uint64_t)w * h;
 }
 
-static struct raster_rect full_rect(const struct raster_surface *s)
-{
-	return (struct raster_rect){0, 0, s->width, s->height};
-}
-
 static int surface_alloc(struct raster_surface *s, uint32_t w, uint32_t h)
 {
 	uint32_t *pixels = calloc((size_t)w * h, 4);
@@ -30,7 +25,7 @@ static int surface_alloc(struct raster_surface *s, uint32_t w, uint32_t h)
 	s->width = (int32_t)w;
 	s->height = (int32_t)h;
 	s->stride = (int32_t)w;
-	s->clip = full_rect(s);
+	s->clip = raster_rect_of_size(s->width, s->height);
 	return 0;
 }
 
@@ -83,22 +78,16 @@ int layer_set_geometry(struct layer *l, const struct layer_geom *g)
 		l->draw_opaque = false;
 		damage_clear(&l->stale);
 		damage_clear(&l->pending);
-		damage_add(&l->pending, full_rect(&l->draw));
+		damage_add(&l->pending, raster_rect_of_size(l->draw.width, l->draw.height));
 	}
 	l->next = *g;
 	return 0;
 }
 
-static bool rect_inside(struct raster_rect inner, struct raster_rect outer)
-{
-	return outer.x0 <= inner.x0 && outer.y0 <= inner.y0 && outer.x1 >= inner.x1 &&
-	       outer.y1 >= inner.y1;
-}
-
 void layer_begin_draw(struct layer *l, bool overwrites_clip)
 {
 	for (size_t i = 0; i < l->stale.n; i++) {
-		if (!overwrites_clip || !rect_inside(l->stale.r[i], l->draw.clip))
+		if (!overwrites_clip || !raster_rect_contains(l->draw.clip, l->stale.r[i]))
 			copy_rect(&l->draw, &l->shown, l->stale.r[i]);
 	}
 	damage_clear(&l->stale);
@@ -113,8 +102,7 @@ void layer_note_clear(struct layer *l, struct raster_rect rect, uint32_t argb)
 {
 	if (argb >> 24 != 0xff)
 		l->draw_opaque = false;
-	else if (rect.x0 <= 0 && rect.y0 <= 0 && rect.x1 >= l->draw.width &&
-		 rect.y1 >= l->draw.height)
+	else if (raster_rect_contains(rect, raster_rect_of_size(l->draw.width, l->draw.height)))
 		l->draw_opaque = true;
 }
 
