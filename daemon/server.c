@@ -10,6 +10,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "clock.h"
 #include "conn.h"
 #include "log.h"
 #include "server.h"
@@ -234,14 +235,6 @@ static void mark_frames(struct server *s, bool to_inflight)
 	}
 }
 
-static uint64_t monotonic_ns(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
-}
-
 /* Compose and present when a frame waits and the display is free; true when one was shown. */
 static bool present_frame(struct server *s)
 {
@@ -269,7 +262,7 @@ static bool present_frame(struct server *s)
 	if (ret < 0) {
 		/* The display failed this frame; do not hold the clients back for it. */
 		log_error("presenting a frame failed: %s", strerror(-ret));
-		on_presented(s, 0, monotonic_ns());
+		on_presented(s, 0, clock_now_ns());
 	}
 	return !s->flip_pending;
 }

@@ -23,13 +23,13 @@
 #include <sys/epoll.h>
 #include <sys/mman.h>
 #include <sys/timerfd.h>
-#include <time.h>
 #include <unistd.h>
 #include <drm_fourcc.h>
 #include <xf86drm.h>
 #include <xf86drmMode.h>
 
 #include "backend.h"
+#include "clock.h"
 #include "convert.h"
 #include "damage.h"
 #include "log.h"
@@ -582,7 +582,6 @@ static void on_flip(int fd, unsigned seq, unsigned sec, unsigned usec, void *dat
 static void timer_expired(struct backend *b)
 {
 	uint64_t expirations;
-	struct timespec ts;
 
 	if (read(b->timerfd, &expirations, sizeof(expirations)) < 0 || !b->flip_pending)
 		return;
@@ -590,8 +589,7 @@ static void timer_expired(struct backend *b)
 		 DRM_FLIP_TIMEOUT_MS);
 	if (set_crtc(b, 1 - b->front) < 0)
 		log_warn("drm backend: CRTC set after timeout: %s", strerror(errno));
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	flip_done(b, (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec);
+	flip_done(b, clock_now_ns());
 }
 
 static int drm_dispatch(struct backend *b)

@@ -20,10 +20,10 @@
 #include <string.h>
 #include <sys/ioctl.h>
 #include <sys/mman.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "backend.h"
+#include "clock.h"
 #include "convert.h"
 #include "damage.h"
 #include "log.h"
@@ -179,14 +179,6 @@ static bool pan_works(struct backend *b)
 	return pan_to(b, 0) == 0 && moved;
 }
 
-static uint64_t now_ns(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
-}
-
 static void choose_paging(struct backend *b)
 {
 	uint32_t arg = 0;
@@ -205,9 +197,9 @@ static void choose_paging(struct backend *b)
 	 * A driver without vblank support refuses at once; one whose wait
 	 * takes longer than a few frames at 30 Hz would slow every present.
 	 */
-	uint64_t t0 = now_ns();
+	uint64_t t0 = clock_now_ns();
 
-	b->vsync = ioctl(b->fd, FBIO_WAITFORVSYNC, &arg) == 0 && now_ns() - t0 < FBDEV_VSYNC_MAX_NS;
+	b->vsync = ioctl(b->fd, FBIO_WAITFORVSYNC, &arg) == 0 && clock_now_ns() - t0 < FBDEV_VSYNC_MAX_NS;
 }
 
 static int map_pages(struct backend *b)
@@ -359,7 +351,7 @@ static int fbdev_present(struct backend *b, const uint32_t *shadow, int32_t stri
 	b->frame++;
 	log_debug("fbdev backend: frame %llu on screen (page %u, %llu bytes written)",
 		  (unsigned long long)b->frame, back, (unsigned long long)bytes);
-	b->listener.presented(b->listener.data, b->frame, now_ns());
+	b->listener.presented(b->listener.data, b->frame, clock_now_ns());
 	return 0;
 }
 

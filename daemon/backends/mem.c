@@ -14,10 +14,10 @@
 #include <sys/inotify.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "backend.h"
+#include "clock.h"
 #include "convert.h"
 #include "damage.h"
 #include "log.h"
@@ -206,14 +206,6 @@ static int mem_fd(const struct backend *b)
 	return b->watch_fd;
 }
 
-static uint64_t now_ns(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
-}
-
 static int write_frame(struct backend *b, const uint32_t *shadow, int32_t stride,
 		       const struct raster_rect *damage, size_t ndamage)
 {
@@ -232,7 +224,7 @@ static int write_frame(struct backend *b, const uint32_t *shadow, int32_t stride
 	__atomic_store_n(&h->frame, frame, __ATOMIC_RELEASE);
 	/* The next present's pixel writes must not overtake the new frame number. */
 	__atomic_thread_fence(__ATOMIC_SEQ_CST);
-	b->listener.presented(b->listener.data, frame, now_ns());
+	b->listener.presented(b->listener.data, frame, clock_now_ns());
 	return 0;
 }
 
