@@ -2,10 +2,10 @@
 /* Damage-driven composition of the published layers into the shadow frame. */
 #include <errno.h>
 #include <stdlib.h>
-#include <string.h>
 
 #include "compositor.h"
 #include "convert.h"
+#include "raster.h"
 
 #define BACKGROUND 0x000000u
 
@@ -67,59 +67,6 @@ static void sort_layers(const struct layer **l, size_t n)
 	}
 }
 
-/* x / 255 rounded, exact for x <= 255 * 255. */
-static uint32_t div255(uint32_t x)
-{
-	return (x + 128 + ((x + 128) >> 8)) >> 8;
-}
-
-static uint32_t over(uint32_t src, uint32_t dst)
-{
-	uint32_t ia = 255 - (src >> 24);
-	uint32_t r = (src >> 16 & 0xff) + div255((dst >> 16 & 0xff) * ia);
-	uint32_t g = (src >> 8 & 0xff) + div255((dst >> 8 & 0xff) * ia);
-	uint32_t b = (src & 0xff) + div255((dst & 0xff) * ia);
-
-	return r << 16 | g << 8 | b;
-}
-
-static void blend_pixels(uint32_t *restrict dst, const uint32_t *restrict src, int32_t n)
-{
-	for (int32_t x = 0; x < n; x++) {
-		uint32_t p = src[x];
-
-		if (p >> 24 == 0xff)
-			dst[x] = p & 0xffffff;
-		else if (p)
-			dst[x] = over(p, dst[x]);
-	}
-}
-
-/* Four pixels as one vector (GCC and clang extensions, SSE2 or NEON code). */
-typedef uint32_t pixels4 __attribute__((vector_size(16)));
-
-/*
- * Four pixels a step: all opaque ones are copied and all transparent ones
- * skipped without a per-pixel test; only mixed groups blend pixel by pixel.
- */
-static void blend_row(uint32_t *restrict dst, const uint32_t *restrict src, int32_t n)
-{
-	int32_t x = 0;
-
-	for (; x + 4 <= n; x += 4) {
-		pixels4 p, a;
-
-		memcpy(&p, src + x, sizeof(p));
-		a = p >> 24;
-		if ((a[0] & a[1] & a[2] & a[3]) == 0xff) {
-			p &= 0xffffff;
-			memcpy(dst + x, &p, sizeof(p));
-		} else if (p[0] | p[1] | p[2] | p[3])
-			blend_pixels(dst + x, src + x, 4);
-	}
-	blend_pixels(dst + x, src + x, n - x);
-}
-
 /*
  * SRC_OVER of layer l onto the shadow inside r (output coordinates, inside
  * l), or a copy of it (copy: l is opaque, or lies on the black background).
@@ -138,7 +85,7 @@ static void blend_layer(struct compositor *c, const struct layer *l, struct rast
 		if (copy)
 			convert_row_xrgb(dst, src, (size_t)n);
 		else
-			blend_row(dst, src, n);
+			raster_compose_row(dst, src, (size_t)n);
 	}
 }
 

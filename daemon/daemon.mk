@@ -89,3 +89,5 @@ all: $(B)/examples/demo
 $(B)/tests/test_damage: $(B)/daemon/damage.o
 $(B)/tests/test_band: $(B)/daemon/band.o
 $(B)/tests/test_convert: $(B)/daemon/convert.o
+$(B)/tests/test_compositor: $(B)/daemon/compositor.o $(B)/daemon/layer.o $(B)/daemon/damage.o \
+	$(B)/daemon/convert.o

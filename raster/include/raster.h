@@ -186,4 +186,12 @@ int raster_stroke_polyline(struct raster_ctx *ctx, struct raster_surface *s,
 			   const struct raster_point *pts, uint32_t count,
 			   bool closed, const struct raster_style *style);
 
+/*
+ * SRC_OVER of n premultiplied ARGB32 pixels src (every channel <= its
+ * alpha) onto the n XRGB pixels dst (X byte 0), leaving it 0: dst becomes
+ * src + dst * (255 - alpha) / 255 per channel, correctly rounded. For a
+ * compositor's rows: opaque and transparent runs cost a copy and a skip.
+ */
+void raster_compose_row(uint32_t *restrict dst, const uint32_t *restrict src, size_t n);
+
 #endif
