@@ -1,11 +1,13 @@
 /* SPDX-License-Identifier: MIT */
-/* The table of output backends built into this daemon. */
+/* The table of output backends built into this daemon, and what they share. */
 #include <errno.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "backend.h"
 #include "backends/backends.h"
+#include "convert.h"
+#include "proto.h"
 
 const struct backend_impl *const backend_table[] = {
 	&backend_mem,
@@ -51,4 +53,18 @@ int backend_parse_args(const char *args, int (*word)(void *data, const char *wor
 	}
 	free(copy);
 	return ret;
+}
+
+uint64_t backend_upload(struct damage_ages *ages, unsigned i, const struct damage *damage,
+			const uint32_t *frame, int32_t stride, const struct backend_target *t)
+{
+	struct damage todo;
+	uint64_t pixels = 0;
+
+	damage_ages_take(ages, i, damage, &todo);
+	for (size_t k = 0; k < todo.n; k++) {
+		convert_rect(t->format, t->pixels, t->stride, frame, stride, todo.r[k], t->dither);
+		pixels += (uint64_t)raster_rect_area(todo.r[k]);
+	}
+	return pixels * proto_format_bpp(t->format);
 }

@@ -7,10 +7,10 @@
  * stride in pixels). On present, a backend converts the damaged rectangles of
  * the shadow into its scanout format, writing them into the buffer it will
  * show next — plus whatever damage that buffer missed since it was last
- * shown (see damage.h) — and never reads scanout memory. Then it flips.
- * The frame handed to present may also be an opaque layer's surface, whose
- * X byte is 0xff: backends read it only through convert_rect(), which
- * ignores the X byte.
+ * shown (see damage.h) — and never reads scanout memory: backend_upload()
+ * does that for every backend. Then it flips. The frame handed to present
+ * may also be an opaque layer's surface, whose X byte is 0xff: it is read
+ * only through convert_rect(), which ignores the X byte.
  */
 #ifndef BACKEND_H
 #define BACKEND_H
@@ -19,7 +19,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "raster.h"
+#include "damage.h"
 
 struct backend;
 
@@ -47,14 +47,14 @@ struct backend_impl {
 	/* fd to poll for readability (flip events, master changes), or -1. */
 	int (*fd)(const struct backend *b);
 	/*
-	 * Show the shadow frame; damage is the list of rectangles that changed
-	 * since the previous present (non-overlapping, inside the frame).
+	 * Show the frame; damage lists the rectangles that changed since the
+	 * previous present (non-overlapping, inside the frame).
 	 * 0 when the flip was queued or done (the listener is called when it
 	 * is on screen, possibly before return), -EBUSY while a flip is
 	 * still pending or the display is not ours, other -errno on failure.
 	 */
-	int (*present)(struct backend *b, const uint32_t *shadow, int32_t stride,
-		       const struct raster_rect *damage, size_t ndamage);
+	int (*present)(struct backend *b, const uint32_t *frame, int32_t stride,
+		       const struct damage *damage);
 	/* The fd was readable: 0 or -errno. */
 	int (*dispatch)(struct backend *b);
 };
@@ -67,6 +67,23 @@ struct backend_impl {
  */
 int backend_parse_args(const char *args, int (*word)(void *data, const char *word, bool option),
 		       void *data);
+
+/* One scanout buffer as a present writes it (never reads it). */
+struct backend_target {
+	uint8_t *pixels;
+	size_t stride;	 /* bytes per row */
+	uint32_t format; /* enum proto_format */
+	bool dither;	 /* ordered dithering for 16-bit formats */
+};
+
+/*
+ * The upload of a present into scanout buffer i of those ages tracks: the
+ * rectangles it needs (damage plus what it missed since it was last
+ * written, see damage_ages_take()) converted from frame (XRGB8888, stride
+ * in pixels) into t. Returns the bytes written.
+ */
+uint64_t backend_upload(struct damage_ages *ages, unsigned i, const struct damage *damage,
+			const uint32_t *frame, int32_t stride, const struct backend_target *t);
 
 /* Find a backend by the name before ':' in spec; NULL when unknown or not built. */
 const struct backend_impl *backend_find(const char *spec);

@@ -251,7 +251,7 @@ static bool present_frame(struct server *s)
 	compositor_compose(&s->comp, s->layers, n);
 	mark_frames(s, true);
 	s->flip_pending = true;
-	ret = s->impl->present(s->backend, s->comp.frame, s->comp.frame_stride, d->r, d->n);
+	ret = s->impl->present(s->backend, s->comp.frame, s->comp.frame_stride, d);
 	if (ret == -EBUSY) {
 		s->flip_pending = false;
 		mark_frames(s, false);

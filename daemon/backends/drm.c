@@ -30,7 +30,6 @@
 
 #include "backend.h"
 #include "clock.h"
-#include "convert.h"
 #include "damage.h"
 #include "log.h"
 #include "backends.h"
@@ -520,25 +519,16 @@ static int ensure_master(struct backend *b)
 	return 0;
 }
 
-static int drm_present(struct backend *b, const uint32_t *shadow, int32_t stride,
-		       const struct raster_rect *damage, size_t ndamage)
+static int drm_present(struct backend *b, const uint32_t *frame, int32_t stride,
+		       const struct damage *damage)
 {
 	unsigned back = 1 - b->front;
-	struct damage now = {0}, todo;
+	struct backend_target buf = {b->buf[back].map, b->buf[back].pitch, b->desc.format,
+				     b->want.dither};
 
 	if (b->flip_pending || ensure_master(b) < 0)
 		return -EBUSY;
-	for (size_t i = 0; i < ndamage; i++)
-		damage_add(&now, damage[i]);
-	damage_ages_take(&b->ages, back, &now, &todo);
-	b->flip_bytes = 0;
-	for (size_t i = 0; i < todo.n; i++) {
-		convert_rect(b->desc.format, b->buf[back].map, b->buf[back].pitch, shadow, stride,
-			     todo.r[i], b->want.dither);
-		b->flip_bytes += (uint64_t)(todo.r[i].x1 - todo.r[i].x0) *
-				 (uint64_t)(todo.r[i].y1 - todo.r[i].y0) *
-				 proto_format_bpp(b->desc.format);
-	}
+	b->flip_bytes = backend_upload(&b->ages, back, damage, frame, stride, &buf);
 	if (drmModePageFlip(b->fd, b->crtc_id, b->buf[back].fb_id, DRM_MODE_PAGE_FLIP_EVENT, b)) {
 		int err = errno;
 

@@ -24,7 +24,6 @@
 
 #include "backend.h"
 #include "clock.h"
-#include "convert.h"
 #include "damage.h"
 #include "log.h"
 #include "backends.h"
@@ -318,26 +317,22 @@ static void wait_vsync(struct backend *b)
 	}
 }
 
-static int fbdev_present(struct backend *b, const uint32_t *shadow, int32_t stride,
-			 const struct raster_rect *damage, size_t ndamage)
+static int fbdev_present(struct backend *b, const uint32_t *frame, int32_t stride,
+			 const struct damage *damage)
 {
 	unsigned back = b->npages == 2 ? 1 - b->front : 0;
-	uint8_t *page = b->map + (size_t)back * b->var.yres * b->fix.line_length;
-	struct damage now = {0}, todo;
-	uint64_t bytes = 0;
+	struct backend_target page = {
+		b->map + (size_t)back * b->var.yres * b->fix.line_length,
+		b->fix.line_length,
+		b->desc.format,
+		b->dither,
+	};
+	uint64_t bytes;
 	int ret = 0;
 
-	for (size_t i = 0; i < ndamage; i++)
-		damage_add(&now, damage[i]);
-	damage_ages_take(&b->ages, back, &now, &todo);
 	if (b->npages == 1)
 		wait_vsync(b);
-	for (size_t i = 0; i < todo.n; i++) {
-		convert_rect(b->desc.format, page, b->fix.line_length, shadow, stride, todo.r[i],
-			     b->dither);
-		bytes += (uint64_t)(todo.r[i].x1 - todo.r[i].x0) *
-			 (uint64_t)(todo.r[i].y1 - todo.r[i].y0) * proto_format_bpp(b->desc.format);
-	}
+	bytes = backend_upload(&b->ages, back, damage, frame, stride, &page);
 	/* Drivers with deferred I/O show mmap writes on fsync, not at once. */
 	fsync(b->fd);
 	if (b->npages == 2)

@@ -18,12 +18,12 @@
 
 #include "backend.h"
 #include "clock.h"
-#include "convert.h"
 #include "damage.h"
 #include "log.h"
 #include "backends.h"
 #include "mem_format.h"
 #include "proto.h"
+#include "raster.h"
 
 #define MEM_DEFAULT_WIDTH 800
 #define MEM_DEFAULT_HEIGHT 480
@@ -206,25 +206,25 @@ static int mem_fd(const struct backend *b)
 	return b->watch_fd;
 }
 
-static int write_frame(struct backend *b, const uint32_t *shadow, int32_t stride,
-		       const struct raster_rect *damage, size_t ndamage)
+static int write_frame(struct backend *b, const uint32_t *frame, int32_t stride,
+		       const struct damage *damage)
 {
 	struct mem_header *h = b->hdr;
 	unsigned back = 1 - __atomic_load_n(&h->front, __ATOMIC_RELAXED);
-	uint8_t *page = (uint8_t *)b->map + h->header_size + (size_t)back * h->page_size;
-	struct damage now = {0}, todo;
+	struct backend_target page = {
+		(uint8_t *)b->map + h->header_size + (size_t)back * h->page_size,
+		h->stride,
+		h->format,
+		b->dither,
+	};
 
-	for (size_t i = 0; i < ndamage; i++)
-		damage_add(&now, damage[i]);
-	damage_ages_take(&b->ages, back, &now, &todo);
-	for (size_t i = 0; i < todo.n; i++)
-		convert_rect(h->format, page, h->stride, shadow, stride, todo.r[i], b->dither);
+	backend_upload(&b->ages, back, damage, frame, stride, &page);
 	__atomic_store_n(&h->front, back, __ATOMIC_RELEASE);
-	uint64_t frame = __atomic_load_n(&h->frame, __ATOMIC_RELAXED) + 1;
-	__atomic_store_n(&h->frame, frame, __ATOMIC_RELEASE);
+	uint64_t number = __atomic_load_n(&h->frame, __ATOMIC_RELAXED) + 1;
+	__atomic_store_n(&h->frame, number, __ATOMIC_RELEASE);
 	/* The next present's pixel writes must not overtake the new frame number. */
 	__atomic_thread_fence(__ATOMIC_SEQ_CST);
-	b->listener.presented(b->listener.data, frame, clock_now_ns());
+	b->listener.presented(b->listener.data, number, clock_now_ns());
 	return 0;
 }
 
@@ -235,8 +235,8 @@ static int write_frame(struct backend *b, const uint32_t *shadow, int32_t stride
  * writes through the map report none), not at every frame: a truncation
  * after the events of the loop turn that presents was read is not caught.
  */
-static int mem_present(struct backend *b, const uint32_t *shadow, int32_t stride,
-		       const struct raster_rect *damage, size_t ndamage)
+static int mem_present(struct backend *b, const uint32_t *frame, int32_t stride,
+		       const struct damage *damage)
 {
 	if (b->watch_fd < 0)
 		b->whole = file_whole(b);
@@ -244,7 +244,7 @@ static int mem_present(struct backend *b, const uint32_t *shadow, int32_t stride
 		log_error("mem backend: %s was truncated; frames are not shown", b->path);
 		return -EIO;
 	}
-	return write_frame(b, shadow, stride, damage, ndamage);
+	return write_frame(b, frame, stride, damage);
 }
 
 /* The file changed: drain the events, look at its size again. */
