@@ -1,7 +1,5 @@
 /* SPDX-License-Identifier: MIT */
 /* The table of output backends built into this daemon, and what they share. */
-#include <errno.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "backend.h"
@@ -30,29 +28,6 @@ const struct backend_impl *backend_find(const char *spec)
 			return backend_table[i];
 	}
 	return NULL;
-}
-
-int backend_parse_args(const char *args, int (*word)(void *data, const char *word, bool option),
-		       void *data)
-{
-	char *copy = strdup(args ? args : "");
-	bool option = false;
-	int ret = 0;
-
-	if (!copy)
-		return -ENOMEM;
-	for (char *p = copy; ret == 0 && *p;) {
-		size_t n = strcspn(p, ":,");
-		char sep = p[n];
-
-		p[n] = '\0';
-		if (*p)
-			ret = word(data, p, option);
-		option = option || sep == ',';
-		p += n + (sep ? 1 : 0);
-	}
-	free(copy);
-	return ret;
 }
 
 uint64_t backend_upload(struct damage_ages *ages, unsigned i, const struct damage *damage,

@@ -59,15 +59,6 @@ struct backend_impl {
 	int (*dispatch)(struct backend *b);
 };
 
-/*
- * Walk a backend's argument text: words separated by ':' (positional) or
- * ',' (options: every word after the first ','), calling word() for each
- * non-empty one with option telling which. Stops at the first non-zero
- * return and returns it; -ENOMEM when the text cannot be copied.
- */
-int backend_parse_args(const char *args, int (*word)(void *data, const char *word, bool option),
-		       void *data);
-
 /* One scanout buffer as a present writes it (never reads it). */
 struct backend_target {
 	uint8_t *pixels;

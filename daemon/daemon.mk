@@ -6,7 +6,7 @@
 # tests/integration/ start the real daemon and join `make check`.
 CPPFLAGS += -Idaemon
 
-DAEMON_SRC := $(wildcard daemon/*.c) daemon/backends/mem.c
+DAEMON_SRC := $(wildcard daemon/*.c) daemon/backends/mem.c daemon/backends/spec.c
 DAEMON_CPPFLAGS :=
 DAEMON_LIBS :=
 
@@ -91,3 +91,5 @@ $(B)/tests/test_band: $(B)/daemon/band.o
 $(B)/tests/test_convert: $(B)/daemon/convert.o
 $(B)/tests/test_compositor: $(B)/daemon/compositor.o $(B)/daemon/layer.o $(B)/daemon/damage.o \
 	$(B)/daemon/convert.o
+# spec.o needs proto after it: the library is linked before these objects.
+$(B)/tests/test_backend: $(B)/daemon/backends/spec.o $(B)/daemon/log.o $(B)/proto/proto.o

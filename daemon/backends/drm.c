@@ -2,7 +2,7 @@
 /*
  * The drm backend: KMS with two dumb buffers and page flips.
  *
- * Arguments: [DEVICE][:CONNECTOR][:WxH[@HZ]][,rgb565|,xrgb8888][,nodither].
+ * Arguments (spec.h): [DEVICE][:CONNECTOR][:WxH[@HZ]][,rgb565|,xrgb8888][,nodither].
  * RGB565 is dithered (4x4 ordered) unless nodither is given.
  * The defaults are /dev/dri/card0, its first connected connector and that
  * connector's preferred mode. The buffers are only ever written: each
@@ -34,8 +34,8 @@
 #include "log.h"
 #include "backends.h"
 #include "proto.h"
+#include "spec.h"
 
-#define DRM_DEFAULT_DEVICE "/dev/dri/card0"
 #define DRM_FLIP_TIMEOUT_MS 1000
 #define DRM_MASTER_RETRY_MS 200
 
@@ -45,17 +45,10 @@ struct drm_buf {
 	uint8_t *map;
 };
 
-struct drm_wanted {
-	char *device, *connector;
-	uint32_t width, height, hz;
-	uint32_t format; /* enum proto_format, 0 to choose */
-	bool dither;
-};
-
 struct backend {
 	struct backend_listener listener;
 	struct backend_desc desc;
-	struct drm_wanted want;
+	struct drm_spec want;
 	int fd, epfd, timerfd;
 	uint32_t conn_id, crtc_id;
 	char conn_name[32];
@@ -69,64 +62,6 @@ struct backend {
 	uint64_t frame;
 	struct damage_ages ages;
 };
-
-static int parse_mode(const char *s, struct drm_wanted *w)
-{
-	unsigned width, height, hz = 0;
-	char end;
-	int n = sscanf(s, "%ux%u@%u%c", &width, &height, &hz, &end);
-
-	if (n == 2 && strchr(s, '@'))
-		return -EINVAL;
-	if ((n != 2 && n != 3) || !width || !height)
-		return -EINVAL;
-	w->width = width;
-	w->height = height;
-	w->hz = hz;
-	return 0;
-}
-
-static int replace(char **dst, const char *src)
-{
-	free(*dst);
-	*dst = strdup(src);
-	return *dst ? 0 : -ENOMEM;
-}
-
-/* One ':'-separated word (option false) or ','-separated option. */
-static int parse_word(void *data, const char *word, bool option)
-{
-	struct drm_wanted *w = data;
-
-	if (option && strcmp(word, "rgb565") == 0)
-		w->format = PROTO_FORMAT_RGB565;
-	else if (option && strcmp(word, "xrgb8888") == 0)
-		w->format = PROTO_FORMAT_XRGB8888;
-	else if (option && strcmp(word, "nodither") == 0)
-		w->dither = false;
-	else if (!option && word[0] == '/')
-		return replace(&w->device, word);
-	else if (!option && parse_mode(word, w) == 0)
-		return 0;
-	else if (!option)
-		return replace(&w->connector, word);
-	else {
-		log_error(
-			"drm backend: unknown option '%s' (expected rgb565, xrgb8888 or nodither)",
-			word);
-		return -EINVAL;
-	}
-	return 0;
-}
-
-static int parse_args(struct drm_wanted *w, const char *args)
-{
-	int ret = backend_parse_args(args, parse_word, w);
-
-	if (ret == 0 && !w->device)
-		ret = replace(&w->device, DRM_DEFAULT_DEVICE);
-	return ret;
-}
 
 /* "Virtual-1", "VGA-1" …: the names the kernel and other tools use. */
 static void connector_name(const drmModeConnector *c, char *out, size_t size)
@@ -162,7 +97,7 @@ static drmModeConnector *find_connector(int fd, const drmModeRes *res, const cha
 	return NULL;
 }
 
-static bool mode_fits(const drmModeModeInfo *m, const struct drm_wanted *w)
+static bool mode_fits(const drmModeModeInfo *m, const struct drm_spec *w)
 {
 	if (!w->width)
 		return m->type & DRM_MODE_TYPE_PREFERRED;
@@ -170,7 +105,7 @@ static bool mode_fits(const drmModeModeInfo *m, const struct drm_wanted *w)
 	       (!w->hz || m->vrefresh == w->hz);
 }
 
-static int pick_mode(const drmModeConnector *c, const struct drm_wanted *w, drmModeModeInfo *out)
+static int pick_mode(const drmModeConnector *c, const struct drm_spec *w, drmModeModeInfo *out)
 {
 	for (int i = 0; i < c->count_modes; i++) {
 		if (mode_fits(&c->modes[i], w)) {
@@ -433,14 +368,13 @@ static void drm_destroy(struct backend *b)
 	if (b->timerfd >= 0)
 		close(b->timerfd);
 	drmModeFreeCrtc(b->saved_crtc);
-	free(b->want.device);
-	free(b->want.connector);
+	spec_finish_drm(&b->want);
 	free(b);
 }
 
 static int setup(struct backend *b, const char *args)
 {
-	int ret = parse_args(&b->want, args);
+	int ret = spec_parse_drm(args, &b->want);
 
 	if (ret == 0)
 		ret = open_device(b);
@@ -465,7 +399,6 @@ static struct backend *drm_create(const char *args, const struct backend_listene
 		return NULL;
 	b->fd = b->epfd = b->timerfd = -1;
 	b->listener = *l;
-	b->want.dither = true;
 	if (setup(b, args) < 0) {
 		drm_destroy(b);
 		return NULL;

@@ -2,7 +2,7 @@
 /*
  * The fbdev backend: a Linux framebuffer device.
  *
- * Arguments: [/dev/fbN][,nopan][,nodither]; the default is /dev/fb0.
+ * Arguments (spec.h): [/dev/fbN][,nopan][,nodither]; the default is /dev/fb0.
  * 16-bit formats are dithered (4x4 ordered) unless nodither is given.
  * The format comes from the mode's bitfields (fbdev_format.h). When the
  * virtual screen holds two pages (asking the driver for them if needed)
@@ -29,16 +29,15 @@
 #include "backends.h"
 #include "fbdev_format.h"
 #include "proto.h"
+#include "spec.h"
 
-#define FBDEV_DEFAULT_DEVICE "/dev/fb0"
 #define FBDEV_CONSOLE "/dev/tty0"
 #define FBDEV_VSYNC_MAX_NS 100000000u /* 100 ms */
 
 struct backend {
 	struct backend_listener listener;
 	struct backend_desc desc;
-	char *device;
-	bool dither, nopan;
+	struct fbdev_spec spec;
 	int fd;
 	struct fb_var_screeninfo saved_var, var;
 	struct fb_fix_screeninfo fix;
@@ -52,36 +51,6 @@ struct backend {
 	uint64_t frame;
 	struct damage_ages ages;
 };
-
-static int parse_word(void *data, const char *word, bool option)
-{
-	struct backend *b = data;
-
-	if (option && strcmp(word, "nodither") == 0) {
-		b->dither = false;
-		return 0;
-	}
-	if (option && strcmp(word, "nopan") == 0) {
-		b->nopan = true;
-		return 0;
-	}
-	if (!option && word[0] == '/') {
-		free(b->device);
-		b->device = strdup(word);
-		return b->device ? 0 : -ENOMEM;
-	}
-	log_error("fbdev backend: bad argument '%s' (expected /dev/fbN, nopan or nodither)", word);
-	return -EINVAL;
-}
-
-static int parse_args(struct backend *b, const char *args)
-{
-	int ret = backend_parse_args(args, parse_word, b);
-
-	if (ret == 0 && !b->device && !(b->device = strdup(FBDEV_DEFAULT_DEVICE)))
-		ret = -ENOMEM;
-	return ret;
-}
 
 /* Graphics mode keeps the console from drawing text over our frames. */
 static void console_take(struct backend *b)
@@ -183,7 +152,7 @@ static void choose_paging(struct backend *b)
 	uint32_t arg = 0;
 
 	b->npages = 1;
-	if (!b->nopan) {
+	if (!b->spec.nopan) {
 		grow_virtual(b);
 		if (two_pages_fit(b) && pan_works(b))
 			b->npages = 2;
@@ -205,14 +174,14 @@ static int map_pages(struct backend *b)
 {
 	b->map_size = (size_t)b->fix.line_length * b->var.yres * b->npages;
 	if (b->map_size > b->fix.smem_len) {
-		log_error("fbdev backend: %s has %u bytes, a page needs %zu", b->device,
+		log_error("fbdev backend: %s has %u bytes, a page needs %zu", b->spec.device,
 			  b->fix.smem_len, b->map_size);
 		return -ENOSPC;
 	}
 	b->map = mmap(NULL, b->map_size, PROT_WRITE, MAP_SHARED, b->fd, 0);
 	if (b->map == MAP_FAILED) {
 		b->map = NULL;
-		log_error("fbdev backend: mmap %s: %s", b->device, strerror(errno));
+		log_error("fbdev backend: mmap %s: %s", b->spec.device, strerror(errno));
 		return -errno;
 	}
 	return 0;
@@ -223,14 +192,14 @@ static int open_device(struct backend *b)
 	const char *why;
 	int ret;
 
-	b->fd = open(b->device, O_RDWR | O_CLOEXEC);
+	b->fd = open(b->spec.device, O_RDWR | O_CLOEXEC);
 	ret = b->fd < 0 ? -errno : read_mode(b);
 	if (ret == -ENOTTY || ret == -EINVAL) {
-		log_error("fbdev backend: %s is not a framebuffer device", b->device);
+		log_error("fbdev backend: %s is not a framebuffer device", b->spec.device);
 		return -ENODEV;
 	}
 	if (ret < 0) {
-		log_error("fbdev backend: %s: %s", b->device, strerror(-ret));
+		log_error("fbdev backend: %s: %s", b->spec.device, strerror(-ret));
 		return ret;
 	}
 	b->saved_var = b->var;
@@ -239,7 +208,7 @@ static int open_device(struct backend *b)
 	if (!b->desc.format) {
 		log_error("fbdev backend: %s is %s (%u bpp, r%u:%u g%u:%u b%u:%u); "
 			  "rasterd needs 16, 24 or 32-bit packed true colour",
-			  b->device, why, b->var.bits_per_pixel, b->var.red.offset,
+			  b->spec.device, why, b->var.bits_per_pixel, b->var.red.offset,
 			  b->var.red.length, b->var.green.offset, b->var.green.length,
 			  b->var.blue.offset, b->var.blue.length);
 		return -ENOTSUP;
@@ -263,7 +232,7 @@ static void fbdev_destroy(struct backend *b)
 	console_give_back(b);
 	if (b->fd >= 0)
 		close(b->fd);
-	free(b->device);
+	spec_finish_fbdev(&b->spec);
 	free(b);
 }
 
@@ -275,15 +244,14 @@ static struct backend *fbdev_create(const char *args, const struct backend_liste
 		return NULL;
 	b->fd = b->tty = -1;
 	b->listener = *l;
-	b->dither = true;
-	if (parse_args(b, args) < 0 || open_device(b) < 0)
+	if (spec_parse_fbdev(args, &b->spec) < 0 || open_device(b) < 0)
 		goto fail;
 	console_take(b);
 	choose_paging(b);
 	if (map_pages(b) < 0)
 		goto fail;
 	damage_ages_init(&b->ages, b->npages, b->desc.width, b->desc.height);
-	log_info("fbdev backend: %s (%.16s) %ux%u %s, line %u bytes, %s%s", b->device,
+	log_info("fbdev backend: %s (%.16s) %ux%u %s, line %u bytes, %s%s", b->spec.device,
 		 b->fix.id, b->desc.width, b->desc.height, proto_format_name(b->desc.format),
 		 b->fix.line_length,
 		 b->npages == 2 ? "two pages, panning" : "one page, damage copy",
@@ -325,7 +293,7 @@ static int fbdev_present(struct backend *b, const uint32_t *frame, int32_t strid
 		b->map + (size_t)back * b->var.yres * b->fix.line_length,
 		b->fix.line_length,
 		b->desc.format,
-		b->dither,
+		b->spec.dither,
 	};
 	uint64_t bytes;
 	int ret = 0;

@@ -3,12 +3,11 @@
  * The mem backend: a double-buffered framebuffer in a shared-memory file
  * (layout and reader protocol in mem_format.h). Headless use and tests.
  *
- * Arguments: [WxH][:FORMAT][,file=PATH][,dither]; the default is an
+ * Arguments (spec.h): [WxH][:FORMAT][,file=PATH][,dither]; the default is an
  * 800x480 XRGB8888 panel (a common embedded size) in /run/rasterd/rasterd.mem.
  */
 #include <errno.h>
 #include <fcntl.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/inotify.h>
@@ -23,18 +22,14 @@
 #include "backends.h"
 #include "mem_format.h"
 #include "proto.h"
-#include "raster.h"
+#include "spec.h"
 
-#define MEM_DEFAULT_WIDTH 800
-#define MEM_DEFAULT_HEIGHT 480
-#define MEM_DEFAULT_FILE "/run/rasterd/rasterd.mem"
 #define MEM_ALIGN 4096u
 
 struct backend {
 	struct backend_listener listener;
 	struct backend_desc desc;
-	bool dither;
-	char *path;
+	struct mem_spec spec;
 	int fd;
 	int watch_fd;	/* inotify on the file, or -1: then its size is checked every frame */
 	bool whole;	/* the file is still as long as the map */
@@ -43,44 +38,6 @@ struct backend {
 	struct mem_header *hdr;
 	struct damage_ages ages;
 };
-
-static int parse_size(const char *s, struct backend_desc *desc)
-{
-	unsigned w, h;
-	char end;
-
-	if (sscanf(s, "%ux%u%c", &w, &h, &end) != 2 || w < 1 || h < 1 || w > RASTER_MAX_DIM ||
-	    h > RASTER_MAX_DIM)
-		return -EINVAL;
-	desc->width = w;
-	desc->height = h;
-	return 0;
-}
-
-/* One ':'- or ','-separated word of the arguments. */
-static int parse_word(void *data, const char *word, bool option)
-{
-	struct backend *b = data;
-
-	if (option && strncmp(word, "file=", 5) == 0 && word[5]) {
-		free(b->path);
-		b->path = strdup(word + 5);
-		return b->path ? 0 : -ENOMEM;
-	}
-	if (option && strcmp(word, "dither") == 0) {
-		b->dither = true;
-		return 0;
-	}
-	if (!option && proto_format_parse(word)) {
-		b->desc.format = proto_format_parse(word);
-		return 0;
-	}
-	if (!option && parse_size(word, &b->desc) == 0)
-		return 0;
-	log_error("mem backend: bad argument '%s' (expected WxH with sides 1 to %d, a format: "
-		  PROTO_FORMAT_LIST "; file=PATH or dither)", word, RASTER_MAX_DIM);
-	return -EINVAL;
-}
 
 static uint32_t page_stride(const struct backend_desc *d)
 {
@@ -94,7 +51,7 @@ static int map_file(struct backend *b)
 	size_t page = ((size_t)stride * b->desc.height + MEM_ALIGN - 1) & ~(size_t)(MEM_ALIGN - 1);
 
 	b->map_size = MEM_ALIGN + MEM_PAGES * page;
-	b->fd = open(b->path, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+	b->fd = open(b->spec.path, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
 	if (b->fd < 0)
 		return -errno;
 	/*
@@ -143,9 +100,9 @@ static void watch_file(struct backend *b)
 {
 	b->whole = true;
 	b->watch_fd = inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
-	if (b->watch_fd >= 0 && inotify_add_watch(b->watch_fd, b->path, IN_MODIFY) >= 0)
+	if (b->watch_fd >= 0 && inotify_add_watch(b->watch_fd, b->spec.path, IN_MODIFY) >= 0)
 		return;
-	log_warn("mem backend: cannot watch %s (%s); checking its size every frame", b->path,
+	log_warn("mem backend: cannot watch %s (%s); checking its size every frame", b->spec.path,
 		 strerror(errno));
 	if (b->watch_fd >= 0)
 		close(b->watch_fd);
@@ -162,7 +119,7 @@ static void mem_destroy(struct backend *b)
 		close(b->fd);
 	if (b->watch_fd >= 0)
 		close(b->watch_fd);
-	free(b->path);
+	spec_finish_mem(&b->spec);
 	free(b);
 }
 
@@ -175,21 +132,18 @@ static struct backend *mem_create(const char *args, const struct backend_listene
 		return NULL;
 	b->fd = b->watch_fd = -1;
 	b->listener = *l;
-	b->desc =
-		(struct backend_desc){MEM_DEFAULT_WIDTH, MEM_DEFAULT_HEIGHT, PROTO_FORMAT_XRGB8888};
-	if (backend_parse_args(args, parse_word, b) < 0)
+	if (spec_parse_mem(args, &b->spec) < 0)
 		goto fail;
-	if (!b->path && !(b->path = strdup(MEM_DEFAULT_FILE)))
-		goto fail;
+	b->desc = (struct backend_desc){b->spec.width, b->spec.height, b->spec.format};
 	ret = map_file(b);
 	if (ret < 0) {
-		log_error("mem backend: %s: %s", b->path, strerror(-ret));
+		log_error("mem backend: %s: %s", b->spec.path, strerror(-ret));
 		goto fail;
 	}
 	watch_file(b);
 	damage_ages_init(&b->ages, MEM_PAGES, b->desc.width, b->desc.height);
 	log_info("mem backend: %ux%u %s in %s", b->desc.width, b->desc.height,
-		 proto_format_name(b->desc.format), b->path);
+		 proto_format_name(b->desc.format), b->spec.path);
 	return b;
 fail:
 	mem_destroy(b);
@@ -215,7 +169,7 @@ static int write_frame(struct backend *b, const uint32_t *frame, int32_t stride,
 		(uint8_t *)b->map + h->header_size + (size_t)back * h->page_size,
 		h->stride,
 		h->format,
-		b->dither,
+		b->spec.dither,
 	};
 
 	backend_upload(&b->ages, back, damage, frame, stride, &page);
@@ -241,7 +195,7 @@ static int mem_present(struct backend *b, const uint32_t *frame, int32_t stride,
 	if (b->watch_fd < 0)
 		b->whole = file_whole(b);
 	if (!b->whole) {
-		log_error("mem backend: %s was truncated; frames are not shown", b->path);
+		log_error("mem backend: %s was truncated; frames are not shown", b->spec.path);
 		return -EIO;
 	}
 	return write_frame(b, frame, stride, damage);
