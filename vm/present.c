@@ -78,7 +78,8 @@ static int present_wait(const struct backend_impl *impl, struct backend *b, stru
 			const uint32_t *px, uint32_t w, const struct raster_rect *damage)
 {
 	uint64_t want = s->frames + 1;
-	int ret = impl->present(b, px, (int32_t)w, damage, 1);
+	struct damage one = {1, {*damage}};
+	int ret = impl->present(b, px, (int32_t)w, &one);
 	struct pollfd p = {.fd = impl->fd(b), .events = POLLIN};
 
 	while (ret == 0 && s->frames < want) {
