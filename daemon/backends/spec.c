@@ -46,6 +46,17 @@ static int replace(char **dst, const char *src)
 	return *dst ? 0 : -ENOMEM;
 }
 
+/* Walk args with word(), then give *path its default when no word set it. */
+static int parse(const char *args, int (*word)(void *data, const char *word, bool option),
+		 void *data, char **path, const char *fallback)
+{
+	int ret = walk_words(args, word, data);
+
+	if (ret == 0 && !*path)
+		ret = replace(path, fallback);
+	return ret;
+}
+
 static int mem_size(const char *s, struct mem_spec *m)
 {
 	unsigned w, h;
@@ -83,14 +94,9 @@ static int mem_word(void *data, const char *word, bool option)
 
 int spec_parse_mem(const char *args, struct mem_spec *out)
 {
-	int ret;
-
 	*out = (struct mem_spec){MEM_DEFAULT_WIDTH, MEM_DEFAULT_HEIGHT, PROTO_FORMAT_XRGB8888, NULL,
 				 false};
-	ret = walk_words(args, mem_word, out);
-	if (ret == 0 && !out->path)
-		ret = replace(&out->path, MEM_DEFAULT_FILE);
-	return ret;
+	return parse(args, mem_word, out, &out->path, MEM_DEFAULT_FILE);
 }
 
 void spec_finish_mem(struct mem_spec *s)
@@ -142,13 +148,8 @@ static int drm_word(void *data, const char *word, bool option)
 
 int spec_parse_drm(const char *args, struct drm_spec *out)
 {
-	int ret;
-
 	*out = (struct drm_spec){.dither = true};
-	ret = walk_words(args, drm_word, out);
-	if (ret == 0 && !out->device)
-		ret = replace(&out->device, DRM_DEFAULT_DEVICE);
-	return ret;
+	return parse(args, drm_word, out, &out->device, DRM_DEFAULT_DEVICE);
 }
 
 void spec_finish_drm(struct drm_spec *s)
@@ -178,13 +179,8 @@ static int fbdev_word(void *data, const char *word, bool option)
 
 int spec_parse_fbdev(const char *args, struct fbdev_spec *out)
 {
-	int ret;
-
 	*out = (struct fbdev_spec){.dither = true};
-	ret = walk_words(args, fbdev_word, out);
-	if (ret == 0 && !out->device)
-		ret = replace(&out->device, FBDEV_DEFAULT_DEVICE);
-	return ret;
+	return parse(args, fbdev_word, out, &out->device, FBDEV_DEFAULT_DEVICE);
 }
 
 void spec_finish_fbdev(struct fbdev_spec *s)
