@@ -1,11 +1,11 @@
 /* SPDX-License-Identifier: MIT */
-/* The table of output backends built into this daemon. */
-#include <errno.h>
-#include <stdlib.h>
+/* The table of output backends built into this daemon, and what they share. */
 #include <string.h>
 
 #include "backend.h"
 #include "backends/backends.h"
+#include "convert.h"
+#include "proto.h"
 
 const struct backend_impl *const backend_table[] = {
 	&backend_mem,
@@ -30,25 +30,16 @@ const struct backend_impl *backend_find(const char *spec)
 	return NULL;
 }
 
-int backend_parse_args(const char *args, int (*word)(void *data, const char *word, bool option),
-		       void *data)
+uint64_t backend_upload(struct damage_ages *ages, unsigned i, const struct damage *damage,
+			const uint32_t *frame, int32_t stride, const struct backend_target *t)
 {
-	char *copy = strdup(args ? args : "");
-	bool option = false;
-	int ret = 0;
+	struct damage todo;
+	uint64_t pixels = 0;
 
-	if (!copy)
-		return -ENOMEM;
-	for (char *p = copy; ret == 0 && *p;) {
-		size_t n = strcspn(p, ":,");
-		char sep = p[n];
-
-		p[n] = '\0';
-		if (*p)
-			ret = word(data, p, option);
-		option = option || sep == ',';
-		p += n + (sep ? 1 : 0);
+	damage_ages_take(ages, i, damage, &todo);
+	for (size_t k = 0; k < todo.n; k++) {
+		convert_rect(t->format, t->pixels, t->stride, frame, stride, todo.r[k], t->dither);
+		pixels += (uint64_t)raster_rect_area(todo.r[k]);
 	}
-	free(copy);
-	return ret;
+	return pixels * proto_format_bpp(t->format);
 }

@@ -2,12 +2,17 @@
 /* Damage-driven composition of the published layers into the shadow frame. */
 #include <errno.h>
 #include <stdlib.h>
-#include <string.h>
 
 #include "compositor.h"
 #include "convert.h"
+#include "raster.h"
 
 #define BACKGROUND 0x000000u
+
+static struct raster_rect frame_rect(const struct compositor *c)
+{
+	return raster_rect_of_size((int32_t)c->width, (int32_t)c->height);
+}
 
 int compositor_init(struct compositor *c, uint32_t width, uint32_t height)
 {
@@ -21,7 +26,7 @@ int compositor_init(struct compositor *c, uint32_t width, uint32_t height)
 	c->direct = NULL;
 	damage_clear(&c->lag);
 	damage_clear(&c->damage);
-	damage_add(&c->damage, (struct raster_rect){0, 0, (int32_t)width, (int32_t)height});
+	damage_add(&c->damage, frame_rect(c));
 	return 0;
 }
 
@@ -31,15 +36,9 @@ void compositor_finish(struct compositor *c)
 	c->shadow = NULL;
 }
 
-static bool rect_contains(struct raster_rect outer, struct raster_rect inner)
-{
-	return outer.x0 <= inner.x0 && outer.y0 <= inner.y0 && outer.x1 >= inner.x1 &&
-	       outer.y1 >= inner.y1;
-}
-
 void compositor_damage(struct compositor *c, const struct damage *d)
 {
-	struct raster_rect frame = {0, 0, (int32_t)c->width, (int32_t)c->height};
+	struct raster_rect frame = frame_rect(c);
 
 	for (size_t i = 0; i < d->n; i++)
 		damage_add(&c->damage, raster_rect_intersect(d->r[i], frame));
@@ -68,59 +67,6 @@ static void sort_layers(const struct layer **l, size_t n)
 	}
 }
 
-/* x / 255 rounded, exact for x <= 255 * 255. */
-static uint32_t div255(uint32_t x)
-{
-	return (x + 128 + ((x + 128) >> 8)) >> 8;
-}
-
-static uint32_t over(uint32_t src, uint32_t dst)
-{
-	uint32_t ia = 255 - (src >> 24);
-	uint32_t r = (src >> 16 & 0xff) + div255((dst >> 16 & 0xff) * ia);
-	uint32_t g = (src >> 8 & 0xff) + div255((dst >> 8 & 0xff) * ia);
-	uint32_t b = (src & 0xff) + div255((dst & 0xff) * ia);
-
-	return r << 16 | g << 8 | b;
-}
-
-static void blend_pixels(uint32_t *restrict dst, const uint32_t *restrict src, int32_t n)
-{
-	for (int32_t x = 0; x < n; x++) {
-		uint32_t p = src[x];
-
-		if (p >> 24 == 0xff)
-			dst[x] = p & 0xffffff;
-		else if (p)
-			dst[x] = over(p, dst[x]);
-	}
-}
-
-/* Four pixels as one vector (GCC and clang extensions, SSE2 or NEON code). */
-typedef uint32_t pixels4 __attribute__((vector_size(16)));
-
-/*
- * Four pixels a step: all opaque ones are copied and all transparent ones
- * skipped without a per-pixel test; only mixed groups blend pixel by pixel.
- */
-static void blend_row(uint32_t *restrict dst, const uint32_t *restrict src, int32_t n)
-{
-	int32_t x = 0;
-
-	for (; x + 4 <= n; x += 4) {
-		pixels4 p, a;
-
-		memcpy(&p, src + x, sizeof(p));
-		a = p >> 24;
-		if ((a[0] & a[1] & a[2] & a[3]) == 0xff) {
-			p &= 0xffffff;
-			memcpy(dst + x, &p, sizeof(p));
-		} else if (p[0] | p[1] | p[2] | p[3])
-			blend_pixels(dst + x, src + x, 4);
-	}
-	blend_pixels(dst + x, src + x, n - x);
-}
-
 /*
  * SRC_OVER of layer l onto the shadow inside r (output coordinates, inside
  * l), or a copy of it (copy: l is opaque, or lies on the black background).
@@ -139,7 +85,7 @@ static void blend_layer(struct compositor *c, const struct layer *l, struct rast
 		if (copy)
 			convert_row_xrgb(dst, src, (size_t)n);
 		else
-			blend_row(dst, src, n);
+			raster_compose_row(dst, src, (size_t)n);
 	}
 }
 
@@ -158,7 +104,7 @@ static size_t opaque_base(const struct layer **l, size_t n, struct raster_rect r
 {
 	for (size_t i = n; i-- > 0;) {
 		if (l[i]->cur.visible && l[i]->shown_opaque &&
-		    rect_contains(layer_output_rect(l[i]), r))
+		    raster_rect_contains(layer_output_rect(l[i]), r))
 			return i;
 	}
 	return n;
@@ -168,8 +114,7 @@ static size_t opaque_base(const struct layer **l, size_t n, struct raster_rect r
 static size_t touching(const struct layer **l, size_t i, size_t n, struct raster_rect r)
 {
 	for (; i < n; i++) {
-		if (l[i]->cur.visible &&
-		    !raster_rect_empty(raster_rect_intersect(r, layer_output_rect(l[i]))))
+		if (l[i]->cur.visible && raster_rect_overlap(r, layer_output_rect(l[i])))
 			return i;
 	}
 	return n;
@@ -189,7 +134,7 @@ static void compose_rect(struct compositor *c, const struct layer **l, size_t n,
 
 	if (!copy) {
 		i = touching(l, 0, n, r);
-		copy = i < n && rect_contains(layer_output_rect(l[i]), r);
+		copy = i < n && raster_rect_contains(layer_output_rect(l[i]), r);
 		if (!copy)
 			fill(c, r, BACKGROUND);
 	}
@@ -204,16 +149,15 @@ static void compose_rect(struct compositor *c, const struct layer **l, size_t n,
 static const struct layer *direct_layer(const struct compositor *c, const struct layer **l,
 					size_t n)
 {
-	struct raster_rect frame = {0, 0, (int32_t)c->width, (int32_t)c->height};
+	struct raster_rect frame = frame_rect(c);
 	size_t top = n;
 
 	for (size_t i = n; i-- > 0 && top == n;) {
-		struct raster_rect part = raster_rect_intersect(layer_output_rect(l[i]), frame);
-
-		if (l[i]->cur.visible && !raster_rect_empty(part))
+		if (l[i]->cur.visible && raster_rect_overlap(layer_output_rect(l[i]), frame))
 			top = i;
 	}
-	if (top == n || !l[top]->shown_opaque || !rect_contains(layer_output_rect(l[top]), frame))
+	if (top == n || !l[top]->shown_opaque ||
+	    !raster_rect_contains(layer_output_rect(l[top]), frame))
 		return NULL;
 	return l[top];
 }

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "client.h"
+#include "clock.h"
 #include "conn.h"
 #include "frame.h"
 #include "log.h"
@@ -236,14 +237,6 @@ static void frames_back(struct server *s)
 		frame_back(&s->clients[i]->frames);
 }
 
-static uint64_t monotonic_ns(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
-}
-
 /* Compose and present when a frame waits and the display is free; true when one was shown. */
 static bool present_frame(struct server *s)
 {
@@ -253,7 +246,7 @@ static bool present_frame(struct server *s)
 	if (s->flip_pending || !server_compose(&s->comp, s->clients, s->nclients, s->layers))
 		return false;
 	s->flip_pending = true;
-	ret = s->impl->present(s->backend, s->comp.frame, s->comp.frame_stride, d->r, d->n);
+	ret = s->impl->present(s->backend, s->comp.frame, s->comp.frame_stride, d);
 	if (ret == -EBUSY) {
 		s->flip_pending = false;
 		frames_back(s);
@@ -264,7 +257,7 @@ static bool present_frame(struct server *s)
 	if (ret < 0) {
 		/* The display failed this frame; do not hold the clients back for it. */
 		log_error("presenting a frame failed: %s", strerror(-ret));
-		on_presented(s, 0, monotonic_ns());
+		on_presented(s, 0, clock_now_ns());
 	}
 	return !s->flip_pending;
 }

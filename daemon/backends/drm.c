@@ -2,7 +2,7 @@
 /*
  * The drm backend: KMS with two dumb buffers and page flips.
  *
- * Arguments: [DEVICE][:CONNECTOR][:WxH[@HZ]][,rgb565|,xrgb8888][,nodither].
+ * Arguments (spec.h): [DEVICE][:CONNECTOR][:WxH[@HZ]][,rgb565|,xrgb8888][,nodither].
  * RGB565 is dithered (4x4 ordered) unless nodither is given.
  * The defaults are /dev/dri/card0, its first connected connector and that
  * connector's preferred mode. The buffers are only ever written: each
@@ -23,20 +23,19 @@
 #include <sys/epoll.h>
 #include <sys/mman.h>
 #include <sys/timerfd.h>
-#include <time.h>
 #include <unistd.h>
 #include <drm_fourcc.h>
 #include <xf86drm.h>
 #include <xf86drmMode.h>
 
 #include "backend.h"
-#include "convert.h"
+#include "clock.h"
 #include "damage.h"
 #include "log.h"
 #include "backends.h"
 #include "proto.h"
+#include "spec.h"
 
-#define DRM_DEFAULT_DEVICE "/dev/dri/card0"
 #define DRM_FLIP_TIMEOUT_MS 1000
 #define DRM_MASTER_RETRY_MS 200
 
@@ -46,17 +45,10 @@ struct drm_buf {
 	uint8_t *map;
 };
 
-struct drm_wanted {
-	char *device, *connector;
-	uint32_t width, height, hz;
-	uint32_t format; /* enum proto_format, 0 to choose */
-	bool dither;
-};
-
 struct backend {
 	struct backend_listener listener;
 	struct backend_desc desc;
-	struct drm_wanted want;
+	struct drm_spec want;
 	int fd, epfd, timerfd;
 	uint32_t conn_id, crtc_id;
 	char conn_name[32];
@@ -70,64 +62,6 @@ struct backend {
 	uint64_t frame;
 	struct damage_ages ages;
 };
-
-static int parse_mode(const char *s, struct drm_wanted *w)
-{
-	unsigned width, height, hz = 0;
-	char end;
-	int n = sscanf(s, "%ux%u@%u%c", &width, &height, &hz, &end);
-
-	if (n == 2 && strchr(s, '@'))
-		return -EINVAL;
-	if ((n != 2 && n != 3) || !width || !height)
-		return -EINVAL;
-	w->width = width;
-	w->height = height;
-	w->hz = hz;
-	return 0;
-}
-
-static int replace(char **dst, const char *src)
-{
-	free(*dst);
-	*dst = strdup(src);
-	return *dst ? 0 : -ENOMEM;
-}
-
-/* One ':'-separated word (option false) or ','-separated option. */
-static int parse_word(void *data, const char *word, bool option)
-{
-	struct drm_wanted *w = data;
-
-	if (option && strcmp(word, "rgb565") == 0)
-		w->format = PROTO_FORMAT_RGB565;
-	else if (option && strcmp(word, "xrgb8888") == 0)
-		w->format = PROTO_FORMAT_XRGB8888;
-	else if (option && strcmp(word, "nodither") == 0)
-		w->dither = false;
-	else if (!option && word[0] == '/')
-		return replace(&w->device, word);
-	else if (!option && parse_mode(word, w) == 0)
-		return 0;
-	else if (!option)
-		return replace(&w->connector, word);
-	else {
-		log_error(
-			"drm backend: unknown option '%s' (expected rgb565, xrgb8888 or nodither)",
-			word);
-		return -EINVAL;
-	}
-	return 0;
-}
-
-static int parse_args(struct drm_wanted *w, const char *args)
-{
-	int ret = backend_parse_args(args, parse_word, w);
-
-	if (ret == 0 && !w->device)
-		ret = replace(&w->device, DRM_DEFAULT_DEVICE);
-	return ret;
-}
 
 /* "Virtual-1", "VGA-1" …: the names the kernel and other tools use. */
 static void connector_name(const drmModeConnector *c, char *out, size_t size)
@@ -163,7 +97,7 @@ static drmModeConnector *find_connector(int fd, const drmModeRes *res, const cha
 	return NULL;
 }
 
-static bool mode_fits(const drmModeModeInfo *m, const struct drm_wanted *w)
+static bool mode_fits(const drmModeModeInfo *m, const struct drm_spec *w)
 {
 	if (!w->width)
 		return m->type & DRM_MODE_TYPE_PREFERRED;
@@ -171,7 +105,7 @@ static bool mode_fits(const drmModeModeInfo *m, const struct drm_wanted *w)
 	       (!w->hz || m->vrefresh == w->hz);
 }
 
-static int pick_mode(const drmModeConnector *c, const struct drm_wanted *w, drmModeModeInfo *out)
+static int pick_mode(const drmModeConnector *c, const struct drm_spec *w, drmModeModeInfo *out)
 {
 	for (int i = 0; i < c->count_modes; i++) {
 		if (mode_fits(&c->modes[i], w)) {
@@ -434,14 +368,13 @@ static void drm_destroy(struct backend *b)
 	if (b->timerfd >= 0)
 		close(b->timerfd);
 	drmModeFreeCrtc(b->saved_crtc);
-	free(b->want.device);
-	free(b->want.connector);
+	spec_finish_drm(&b->want);
 	free(b);
 }
 
 static int setup(struct backend *b, const char *args)
 {
-	int ret = parse_args(&b->want, args);
+	int ret = spec_parse_drm(args, &b->want);
 
 	if (ret == 0)
 		ret = open_device(b);
@@ -466,7 +399,6 @@ static struct backend *drm_create(const char *args, const struct backend_listene
 		return NULL;
 	b->fd = b->epfd = b->timerfd = -1;
 	b->listener = *l;
-	b->want.dither = true;
 	if (setup(b, args) < 0) {
 		drm_destroy(b);
 		return NULL;
@@ -520,25 +452,16 @@ static int ensure_master(struct backend *b)
 	return 0;
 }
 
-static int drm_present(struct backend *b, const uint32_t *shadow, int32_t stride,
-		       const struct raster_rect *damage, size_t ndamage)
+static int drm_present(struct backend *b, const uint32_t *frame, int32_t stride,
+		       const struct damage *damage)
 {
 	unsigned back = 1 - b->front;
-	struct damage now = {0}, todo;
+	struct backend_target buf = {b->buf[back].map, b->buf[back].pitch, b->desc.format,
+				     b->want.dither};
 
 	if (b->flip_pending || ensure_master(b) < 0)
 		return -EBUSY;
-	for (size_t i = 0; i < ndamage; i++)
-		damage_add(&now, damage[i]);
-	damage_ages_take(&b->ages, back, &now, &todo);
-	b->flip_bytes = 0;
-	for (size_t i = 0; i < todo.n; i++) {
-		convert_rect(b->desc.format, b->buf[back].map, b->buf[back].pitch, shadow, stride,
-			     todo.r[i], b->want.dither);
-		b->flip_bytes += (uint64_t)(todo.r[i].x1 - todo.r[i].x0) *
-				 (uint64_t)(todo.r[i].y1 - todo.r[i].y0) *
-				 proto_format_bpp(b->desc.format);
-	}
+	b->flip_bytes = backend_upload(&b->ages, back, damage, frame, stride, &buf);
 	if (drmModePageFlip(b->fd, b->crtc_id, b->buf[back].fb_id, DRM_MODE_PAGE_FLIP_EVENT, b)) {
 		int err = errno;
 
@@ -582,7 +505,6 @@ static void on_flip(int fd, unsigned seq, unsigned sec, unsigned usec, void *dat
 static void timer_expired(struct backend *b)
 {
 	uint64_t expirations;
-	struct timespec ts;
 
 	if (read(b->timerfd, &expirations, sizeof(expirations)) < 0 || !b->flip_pending)
 		return;
@@ -590,8 +512,7 @@ static void timer_expired(struct backend *b)
 		 DRM_FLIP_TIMEOUT_MS);
 	if (set_crtc(b, 1 - b->front) < 0)
 		log_warn("drm backend: CRTC set after timeout: %s", strerror(errno));
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	flip_done(b, (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec);
+	flip_done(b, clock_now_ns());
 }
 
 static int drm_dispatch(struct backend *b)

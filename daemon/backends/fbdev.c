@@ -2,7 +2,7 @@
 /*
  * The fbdev backend: a Linux framebuffer device.
  *
- * Arguments: [/dev/fbN][,nopan][,nodither]; the default is /dev/fb0.
+ * Arguments (spec.h): [/dev/fbN][,nopan][,nodither]; the default is /dev/fb0.
  * 16-bit formats are dithered (4x4 ordered) unless nodither is given.
  * The format comes from the mode's bitfields (fbdev_format.h). When the
  * virtual screen holds two pages (asking the driver for them if needed)
@@ -20,26 +20,24 @@
 #include <string.h>
 #include <sys/ioctl.h>
 #include <sys/mman.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "backend.h"
-#include "convert.h"
+#include "clock.h"
 #include "damage.h"
 #include "log.h"
 #include "backends.h"
 #include "fbdev_format.h"
 #include "proto.h"
+#include "spec.h"
 
-#define FBDEV_DEFAULT_DEVICE "/dev/fb0"
 #define FBDEV_CONSOLE "/dev/tty0"
 #define FBDEV_VSYNC_MAX_NS 100000000u /* 100 ms */
 
 struct backend {
 	struct backend_listener listener;
 	struct backend_desc desc;
-	char *device;
-	bool dither, nopan;
+	struct fbdev_spec spec;
 	int fd;
 	struct fb_var_screeninfo saved_var, var;
 	struct fb_fix_screeninfo fix;
@@ -53,36 +51,6 @@ struct backend {
 	uint64_t frame;
 	struct damage_ages ages;
 };
-
-static int parse_word(void *data, const char *word, bool option)
-{
-	struct backend *b = data;
-
-	if (option && strcmp(word, "nodither") == 0) {
-		b->dither = false;
-		return 0;
-	}
-	if (option && strcmp(word, "nopan") == 0) {
-		b->nopan = true;
-		return 0;
-	}
-	if (!option && word[0] == '/') {
-		free(b->device);
-		b->device = strdup(word);
-		return b->device ? 0 : -ENOMEM;
-	}
-	log_error("fbdev backend: bad argument '%s' (expected /dev/fbN, nopan or nodither)", word);
-	return -EINVAL;
-}
-
-static int parse_args(struct backend *b, const char *args)
-{
-	int ret = backend_parse_args(args, parse_word, b);
-
-	if (ret == 0 && !b->device && !(b->device = strdup(FBDEV_DEFAULT_DEVICE)))
-		ret = -ENOMEM;
-	return ret;
-}
 
 /* Graphics mode keeps the console from drawing text over our frames. */
 static void console_take(struct backend *b)
@@ -179,20 +147,12 @@ static bool pan_works(struct backend *b)
 	return pan_to(b, 0) == 0 && moved;
 }
 
-static uint64_t now_ns(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
-}
-
 static void choose_paging(struct backend *b)
 {
 	uint32_t arg = 0;
 
 	b->npages = 1;
-	if (!b->nopan) {
+	if (!b->spec.nopan) {
 		grow_virtual(b);
 		if (two_pages_fit(b) && pan_works(b))
 			b->npages = 2;
@@ -205,23 +165,23 @@ static void choose_paging(struct backend *b)
 	 * A driver without vblank support refuses at once; one whose wait
 	 * takes longer than a few frames at 30 Hz would slow every present.
 	 */
-	uint64_t t0 = now_ns();
+	uint64_t t0 = clock_now_ns();
 
-	b->vsync = ioctl(b->fd, FBIO_WAITFORVSYNC, &arg) == 0 && now_ns() - t0 < FBDEV_VSYNC_MAX_NS;
+	b->vsync = ioctl(b->fd, FBIO_WAITFORVSYNC, &arg) == 0 && clock_now_ns() - t0 < FBDEV_VSYNC_MAX_NS;
 }
 
 static int map_pages(struct backend *b)
 {
 	b->map_size = (size_t)b->fix.line_length * b->var.yres * b->npages;
 	if (b->map_size > b->fix.smem_len) {
-		log_error("fbdev backend: %s has %u bytes, a page needs %zu", b->device,
+		log_error("fbdev backend: %s has %u bytes, a page needs %zu", b->spec.device,
 			  b->fix.smem_len, b->map_size);
 		return -ENOSPC;
 	}
 	b->map = mmap(NULL, b->map_size, PROT_WRITE, MAP_SHARED, b->fd, 0);
 	if (b->map == MAP_FAILED) {
 		b->map = NULL;
-		log_error("fbdev backend: mmap %s: %s", b->device, strerror(errno));
+		log_error("fbdev backend: mmap %s: %s", b->spec.device, strerror(errno));
 		return -errno;
 	}
 	return 0;
@@ -232,14 +192,14 @@ static int open_device(struct backend *b)
 	const char *why;
 	int ret;
 
-	b->fd = open(b->device, O_RDWR | O_CLOEXEC);
+	b->fd = open(b->spec.device, O_RDWR | O_CLOEXEC);
 	ret = b->fd < 0 ? -errno : read_mode(b);
 	if (ret == -ENOTTY || ret == -EINVAL) {
-		log_error("fbdev backend: %s is not a framebuffer device", b->device);
+		log_error("fbdev backend: %s is not a framebuffer device", b->spec.device);
 		return -ENODEV;
 	}
 	if (ret < 0) {
-		log_error("fbdev backend: %s: %s", b->device, strerror(-ret));
+		log_error("fbdev backend: %s: %s", b->spec.device, strerror(-ret));
 		return ret;
 	}
 	b->saved_var = b->var;
@@ -248,7 +208,7 @@ static int open_device(struct backend *b)
 	if (!b->desc.format) {
 		log_error("fbdev backend: %s is %s (%u bpp, r%u:%u g%u:%u b%u:%u); "
 			  "rasterd needs 16, 24 or 32-bit packed true colour",
-			  b->device, why, b->var.bits_per_pixel, b->var.red.offset,
+			  b->spec.device, why, b->var.bits_per_pixel, b->var.red.offset,
 			  b->var.red.length, b->var.green.offset, b->var.green.length,
 			  b->var.blue.offset, b->var.blue.length);
 		return -ENOTSUP;
@@ -272,7 +232,7 @@ static void fbdev_destroy(struct backend *b)
 	console_give_back(b);
 	if (b->fd >= 0)
 		close(b->fd);
-	free(b->device);
+	spec_finish_fbdev(&b->spec);
 	free(b);
 }
 
@@ -284,15 +244,14 @@ static struct backend *fbdev_create(const char *args, const struct backend_liste
 		return NULL;
 	b->fd = b->tty = -1;
 	b->listener = *l;
-	b->dither = true;
-	if (parse_args(b, args) < 0 || open_device(b) < 0)
+	if (spec_parse_fbdev(args, &b->spec) < 0 || open_device(b) < 0)
 		goto fail;
 	console_take(b);
 	choose_paging(b);
 	if (map_pages(b) < 0)
 		goto fail;
 	damage_ages_init(&b->ages, b->npages, b->desc.width, b->desc.height);
-	log_info("fbdev backend: %s (%.16s) %ux%u %s, line %u bytes, %s%s", b->device,
+	log_info("fbdev backend: %s (%.16s) %ux%u %s, line %u bytes, %s%s", b->spec.device,
 		 b->fix.id, b->desc.width, b->desc.height, proto_format_name(b->desc.format),
 		 b->fix.line_length,
 		 b->npages == 2 ? "two pages, panning" : "one page, damage copy",
@@ -326,26 +285,22 @@ static void wait_vsync(struct backend *b)
 	}
 }
 
-static int fbdev_present(struct backend *b, const uint32_t *shadow, int32_t stride,
-			 const struct raster_rect *damage, size_t ndamage)
+static int fbdev_present(struct backend *b, const uint32_t *frame, int32_t stride,
+			 const struct damage *damage)
 {
 	unsigned back = b->npages == 2 ? 1 - b->front : 0;
-	uint8_t *page = b->map + (size_t)back * b->var.yres * b->fix.line_length;
-	struct damage now = {0}, todo;
-	uint64_t bytes = 0;
+	struct backend_target page = {
+		b->map + (size_t)back * b->var.yres * b->fix.line_length,
+		b->fix.line_length,
+		b->desc.format,
+		b->spec.dither,
+	};
+	uint64_t bytes;
 	int ret = 0;
 
-	for (size_t i = 0; i < ndamage; i++)
-		damage_add(&now, damage[i]);
-	damage_ages_take(&b->ages, back, &now, &todo);
 	if (b->npages == 1)
 		wait_vsync(b);
-	for (size_t i = 0; i < todo.n; i++) {
-		convert_rect(b->desc.format, page, b->fix.line_length, shadow, stride, todo.r[i],
-			     b->dither);
-		bytes += (uint64_t)(todo.r[i].x1 - todo.r[i].x0) *
-			 (uint64_t)(todo.r[i].y1 - todo.r[i].y0) * proto_format_bpp(b->desc.format);
-	}
+	bytes = backend_upload(&b->ages, back, damage, frame, stride, &page);
 	/* Drivers with deferred I/O show mmap writes on fsync, not at once. */
 	fsync(b->fd);
 	if (b->npages == 2)
@@ -359,7 +314,7 @@ static int fbdev_present(struct backend *b, const uint32_t *shadow, int32_t stri
 	b->frame++;
 	log_debug("fbdev backend: frame %llu on screen (page %u, %llu bytes written)",
 		  (unsigned long long)b->frame, back, (unsigned long long)bytes);
-	b->listener.presented(b->listener.data, b->frame, now_ns());
+	b->listener.presented(b->listener.data, b->frame, clock_now_ns());
 	return 0;
 }
 
