@@ -417,18 +417,6 @@ void line_draw_aliased(struct raster_surface *s, struct raster_point a, struct r
 		aliased(&t, a, b);
 }
 
-int line_check_style(const struct raster_style *style)
-{
-	if (!style)
-		return -EINVAL;
-	if ((unsigned)style->aa >= RASTER_AA_COUNT || (unsigned)style->rule >= RASTER_FILL_COUNT ||
-	    (unsigned)style->cap >= RASTER_CAP_COUNT || (unsigned)style->join >= RASTER_JOIN_COUNT)
-		return -EINVAL;
-	if (!isfinite(style->line_width) || !isfinite(style->miter_limit))
-		return -EINVAL;
-	return 0;
-}
-
 static bool point_finite(struct raster_point p)
 {
 	return isfinite(p.x) && isfinite(p.y);
@@ -441,7 +429,7 @@ int raster_draw_line(struct raster_ctx *ctx, struct raster_surface *s, struct ra
 
 	if (ret)
 		return ret;
-	ret = line_check_style(style);
+	ret = raster_style_check(style);
 	if (ret)
 		return ret;
 	if (!point_finite(a) || !point_finite(b))
@@ -466,7 +454,7 @@ int raster_draw_lines(struct raster_ctx *ctx, struct raster_surface *s,
 
 	if (ret)
 		return ret;
-	ret = line_check_style(style);
+	ret = raster_style_check(style);
 	if (ret)
 		return ret;
 	for (size_t i = 0; i < 2 * count; i++)

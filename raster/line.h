@@ -31,7 +31,4 @@ bool line_cut(struct raster_point *a, struct raster_point *b, double x0, double 
  */
 bool line_direction(struct raster_point a, struct raster_point b, struct raster_point *d);
 
-/* 0 when style's enums and numbers are usable, else -EINVAL. */
-int line_check_style(const struct raster_style *style);
-
 #endif

@@ -12,8 +12,11 @@
 static int check_call(const struct raster_ctx *ctx, const struct raster_surface *s,
 		      const struct raster_style *style)
 {
-	if (!ctx || !style || (unsigned)style->aa >= RASTER_AA_COUNT ||
-	    (unsigned)style->rule >= RASTER_FILL_COUNT)
+	int err = raster_style_check(style);
+
+	if (err)
+		return err;
+	if (!ctx)
 		return -EINVAL;
 	return raster_surface_check(s);
 }

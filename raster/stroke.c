@@ -603,7 +603,7 @@ static int check_call(struct raster_ctx *ctx, const struct raster_surface *s,
 		return err;
 	if (!ctx || !style || (count && !pts))
 		return -EINVAL;
-	err = line_check_style(style);
+	err = raster_style_check(style);
 	for (uint32_t i = 0; i < count && !err; i++) {
 		if (!isfinite(pts[i].x) || !isfinite(pts[i].y))
 			err = -EINVAL;
