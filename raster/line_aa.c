@@ -11,7 +11,8 @@
  * on the clip.
  */
 #include "fill.h"
-#include "line.h"
+#include "line_aa.h"
+#include "line_cut.h"
 
 int line_draw_aa(struct raster_ctx *ctx, struct raster_surface *s, struct raster_point a,
 		 struct raster_point b, const struct raster_style *style)

@@ -13,7 +13,7 @@
  */
 #include <math.h>
 
-#include "line.h"
+#include "line_cut.h"
 #include "wide.h"
 
 #define NEAR 0x1p26

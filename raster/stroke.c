@@ -31,8 +31,10 @@
 #include <math.h>
 
 #include "ctx.h"
-#include "line.h"
+#include "hairline.h"
+#include "line_cut.h"
 #include "raster.h"
+#include "stroke.h"
 
 /* Coverage error allowed to arcs, in px (< 1/255 per pixel). */
 #define ARC_TOLERANCE (1.0 / 512)
@@ -611,6 +613,21 @@ static int check_call(struct raster_ctx *ctx, const struct raster_surface *s,
 	return err;
 }
 
+int stroke_polyline(struct raster_ctx *ctx, struct raster_surface *s,
+		    const struct raster_point *pts, uint32_t count, bool closed,
+		    const struct raster_style *style)
+{
+	if (style->line_width > 1)
+		return stroke(ctx, s, pts, count, closed, style, style->line_width);
+	if (style->aa != RASTER_AA_NONE)
+		return stroke(ctx, s, pts, count, closed, style, 1);
+	for (uint32_t i = 0; i + 1 < count; i++)
+		hairline_draw(s, pts[i], pts[i + 1], style->color);
+	if (closed && count > 2)
+		hairline_draw(s, pts[count - 1], pts[0], style->color);
+	return 0;
+}
+
 int raster_stroke_polyline(struct raster_ctx *ctx, struct raster_surface *s,
 			   const struct raster_point *pts, uint32_t count, bool closed,
 			   const struct raster_style *style)
@@ -619,13 +636,5 @@ int raster_stroke_polyline(struct raster_ctx *ctx, struct raster_surface *s,
 
 	if (err || count == 0)
 		return err;
-	if (style->line_width > 1)
-		return stroke(ctx, s, pts, count, closed, style, style->line_width);
-	if (style->aa != RASTER_AA_NONE)
-		return stroke(ctx, s, pts, count, closed, style, 1);
-	for (uint32_t i = 0; i + 1 < count; i++)
-		line_draw_aliased(s, pts[i], pts[i + 1], style->color);
-	if (closed && count > 2)
-		line_draw_aliased(s, pts[count - 1], pts[0], style->color);
-	return 0;
+	return stroke_polyline(ctx, s, pts, count, closed, style);
 }

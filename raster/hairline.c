@@ -1,0 +1,427 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The aliased hairline of raster.h: Bresenham's decision variable, entered
+ * exactly at the first visible pixel, so clipping changes nothing.
+ *
+ * After snapping, the line is written in its major axis u and minor axis v,
+ * relative to the clip's corner (a shift by whole pixels changes no floor),
+ * with DU = U1 - U0 > 0 and |DV| <= DU. Column i, centre C = 256 i + 128,
+ * gets the row q(i) = floor(N(i) / 256 DU) with N(i) = V0 DU + (C - U0) DV,
+ * which is the definition's floor(Yc / 256) multiplied out.
+ *
+ * The loop: N(i + 1) = N(i) + 256 DV. With R = N - 256 DU q in [0, 256 DU),
+ * a step adds 256 DV to R and moves q by one when R leaves [0, 256 DU). All
+ * terms of that test but R mod 256 are multiples of 256 and R mod 256 never
+ * changes, so r = floor(R / 256) in [0, DU) takes the same decisions with
+ * DV and DU in place of 256 DV and 256 DU. For DV >= 0 the step is "if
+ * r >= E then r -= E, q += 1 else r += DV" with E = DU - DV: r stays in
+ * [0, DU), so nothing wider than DU is ever formed. For DV < 0 the mirror
+ * r' = DU - 1 - r obeys the same rule with |DV|, q moving by -1.
+ *
+ * The entry: the visible columns are those with U0 <= C <= U1, inside the
+ * clip's u range, and whose row lies inside the clip's v range; q is
+ * monotonic, so the last condition is a range found by one division per
+ * clip edge (first_col). Then q and r of the first column come from one
+ * floor division. All of that is exact: int64 when every endpoint is
+ * within 2^20 px (products then stay below 2^61), struct wide otherwise;
+ * the loop runs in int64 whenever DU < 2^62. Work is proportional to the
+ * visible pixels whatever the line's length. A line with both ends inside
+ * the clip, the common case, needs none of that: its columns and rows are
+ * all visible and its entry takes no division (draw_inside64); nor does one
+ * wholly beyond one side of the clip (outside64), as when a long request is
+ * drawn in bands of rows.
+ */
+#include <math.h>
+#include <stddef.h>
+
+#include "blend.h"
+#include "fill.h"
+#include "hairline.h"
+#include "wide.h"
+
+/* Where the walk writes: u and v are the line's major and minor axes. */
+struct frame {
+	uint32_t *pix;		  /* the clip's top-left pixel */
+	ptrdiff_t step_u, step_v; /* index steps along u and v */
+	int64_t w, h;		  /* clip extent along u and v */
+	uint32_t color;		  /* premultiplied */
+};
+
+/* Visible columns first .. last; row of the first one. */
+struct run {
+	int64_t first, last, row;
+};
+
+/* The snapped line in its frame, u0 < u1, |dv| <= du. */
+struct seg64 {
+	int64_t u0, v0, u1, dv, du;
+};
+
+struct segw {
+	struct wide u0, v0, u1, dv, du;
+};
+
+static int64_t min64(int64_t a, int64_t b)
+{
+	return a < b ? a : b;
+}
+
+static int64_t max64(int64_t a, int64_t b)
+{
+	return a > b ? a : b;
+}
+
+static int64_t abs64(int64_t a)
+{
+	return a < 0 ? -a : a;
+}
+
+/* floor(a / b) for b > 0. */
+static int64_t floordiv(int64_t a, int64_t b)
+{
+	return a / b - (a % b < 0);
+}
+
+/*
+ * The walk over the run, with r the entry remainder in [0, du). du, |dv|
+ * and r are below 2^62, so r + |dv| cannot overflow.
+ */
+static void walk64(const struct frame *f, const struct run *run, int64_t r, int64_t du, int64_t dv)
+{
+	int64_t a = dv < 0 ? -dv : dv, e = du - a;
+	ptrdiff_t step = dv < 0 ? -f->step_v : f->step_v;
+	ptrdiff_t at = run->first * f->step_u + run->row * f->step_v, step_u = f->step_u;
+	uint32_t *pix = f->pix, color = f->color; /* locals: the stores cannot change them */
+
+	if (dv < 0)
+		r = du - 1 - r;
+	/*
+	 * A branch, not a select: the steps along v recur with the slope, so
+	 * they are mostly predicted, and r then waits on no compare.
+	 */
+	for (int64_t i = run->first; i <= run->last; i++) {
+		blend_pixel(&pix[at], color);
+		at += step_u;
+		if (r >= e) {
+			r -= e;
+			at += step;
+		} else {
+			r += a;
+		}
+	}
+}
+
+/* The same walk for du >= 2^62. */
+static void walk_wide(const struct frame *f, const struct run *run, struct wide r,
+		      const struct wide *du, const struct wide *dv)
+{
+	struct wide a = *dv, e;
+	ptrdiff_t step = dv->neg ? -f->step_v : f->step_v;
+	ptrdiff_t at = run->first * f->step_u + run->row * f->step_v;
+
+	a.neg = false;
+	e = wide_sub(du, &a);
+	if (dv->neg) {
+		struct wide one = wide_from_i64(1);
+
+		r = wide_sub(du, &r);
+		r = wide_sub(&r, &one);
+	}
+	for (int64_t i = run->first; i <= run->last; i++) {
+		blend_pixel(&f->pix[at], f->color);
+		at += f->step_u;
+		if (wide_cmp(&r, &e) >= 0) {
+			wide_sub_in(&r, &e);
+			at += step;
+		} else {
+			wide_add_in(&r, &a);
+		}
+	}
+}
+
+/* First column whose row is >= k (dv > 0) or < k (dv < 0). */
+static int64_t first_col64(const struct seg64 *l, int64_t k)
+{
+	int64_t p = (256 * k - l->v0) * l->du;
+	int64_t t = l->dv > 0 ? -floordiv(-p, l->dv) : floordiv(-p, -l->dv) + 1;
+
+	return -floordiv(128 - l->u0 - t, 256);
+}
+
+/* Narrow [first, last] to the columns whose rows lie in [0, h). */
+static void clip_rows64(const struct seg64 *l, int64_t h, struct run *run)
+{
+	int64_t lo = l->dv > 0 ? 0 : h, hi = l->dv > 0 ? h : 0;
+
+	if (l->dv == 0)
+		return;
+	run->first = max64(run->first, first_col64(l, lo));
+	run->last = min64(run->last, first_col64(l, hi) - 1);
+}
+
+static void draw64(const struct frame *f, const struct seg64 *l)
+{
+	struct run run = {
+		.first = max64(0, -floordiv(128 - l->u0, 256)),
+		.last = min64(f->w - 1, floordiv(l->u1 - 128, 256)),
+	};
+
+	clip_rows64(l, f->h, &run);
+	if (run.first > run.last)
+		return;
+	int64_t d = 256 * l->du;
+	int64_t n = l->v0 * l->du + (256 * run.first + 128 - l->u0) * l->dv;
+
+	run.row = floordiv(n, d);
+	if (run.row < 0 || run.row >= f->h)
+		return;
+	walk64(f, &run, (n - run.row * d) / 256, l->du, l->dv);
+}
+
+/*
+ * A line whose ends lie inside the frame (the clip): every column between
+ * them is visible and so is its row, so nothing is clipped and the entry
+ * needs no division. With V0 = 256 a + b and t = C - U0 in [0, 256) for the
+ * first column, N = 256 DU a + M with M = b DU + t DV in (-256 DU, 512 DU),
+ * so q is a - 1, a or a + 1 and R = N - 256 DU q follows from M.
+ */
+static bool inside64(const struct frame *f, const struct seg64 *l)
+{
+	int64_t v1 = l->v0 + l->dv, uw = 256 * f->w, vh = 256 * f->h;
+
+	return l->u0 >= 0 && l->u1 < uw && l->v0 >= 0 && l->v0 < vh && v1 >= 0 && v1 < vh;
+}
+
+/* A line beyond one side of the frame: none of its columns or rows is visible. */
+static bool outside64(const struct frame *f, const struct seg64 *l)
+{
+	int64_t v1 = l->v0 + l->dv, uw = 256 * f->w, vh = 256 * f->h;
+
+	return l->u1 < 0 || l->u0 >= uw || (l->v0 < 0 && v1 < 0) || (l->v0 >= vh && v1 >= vh);
+}
+
+static void draw_inside64(const struct frame *f, const struct seg64 *l)
+{
+	struct run run = {
+		.first = -floordiv(128 - l->u0, 256),
+		.last = floordiv(l->u1 - 128, 256),
+		.row = l->v0 / 256,
+	};
+	int64_t d = 256 * l->du, m = l->v0 % 256 * l->du + (256 * run.first + 128 - l->u0) * l->dv;
+
+	if (run.first > run.last)
+		return;
+	if (m < 0) {
+		m += d;
+		run.row--;
+	} else if (m >= d) {
+		m -= d;
+		run.row++;
+	}
+	walk64(f, &run, m / 256, l->du, l->dv);
+}
+
+static struct wide wide_affine(int64_t k, int64_t c, const struct wide *x)
+{
+	struct wide kk = wide_from_i64(k), cc = wide_from_i64(c);
+
+	kk = wide_mul(&kk, x);
+	return wide_add(&kk, &cc);
+}
+
+/* first_col64 in wide arithmetic, clamped to +-2^62. */
+static int64_t first_col_wide(const struct segw *l, int64_t k)
+{
+	struct wide p = wide_affine(-1, 256 * k, &l->v0), t, n;
+	struct wide c256 = wide_from_i64(256), one = wide_from_i64(1);
+
+	p = wide_mul(&p, &l->du);
+	p.neg = p.n && !p.neg;
+	if (l->dv.neg) {
+		struct wide adv = l->dv;
+
+		adv.neg = false;
+		t = wide_divfloor(&p, &adv, NULL);
+		t = wide_add(&t, &one);
+	} else {
+		t = wide_divfloor(&p, &l->dv, NULL);
+		t.neg = t.n && !t.neg;
+	}
+	n = wide_affine(-1, 128, &l->u0);
+	n = wide_sub(&n, &t);
+	n = wide_divfloor(&n, &c256, NULL);
+	return -wide_to_i64(&n);
+}
+
+static void clip_rows_wide(const struct segw *l, int64_t h, struct run *run)
+{
+	int64_t lo = l->dv.neg ? h : 0, hi = l->dv.neg ? 0 : h;
+
+	if (l->dv.n == 0)
+		return;
+	run->first = max64(run->first, first_col_wide(l, lo));
+	run->last = min64(run->last, first_col_wide(l, hi) - 1);
+}
+
+/* Column range of U0 <= C <= U1, clamped to [0, w). */
+static void columns_wide(const struct segw *l, int64_t w, struct run *run)
+{
+	struct wide c256 = wide_from_i64(256), x;
+
+	x = wide_affine(-1, 128, &l->u0);
+	x = wide_divfloor(&x, &c256, NULL);
+	run->first = max64(0, -wide_to_i64(&x));
+	x = wide_affine(1, -128, &l->u1);
+	x = wide_divfloor(&x, &c256, NULL);
+	run->last = min64(w - 1, wide_to_i64(&x));
+}
+
+static void draw_wide(const struct frame *f, const struct segw *l)
+{
+	struct run run;
+	struct wide n, d, q, r, c256 = wide_from_i64(256);
+
+	columns_wide(l, f->w, &run);
+	clip_rows_wide(l, f->h, &run);
+	if (run.first > run.last)
+		return;
+	d = wide_mul(&c256, &l->du);
+	n = wide_affine(-1, 256 * run.first + 128, &l->u0);
+	n = wide_mul(&n, &l->dv);
+	q = wide_mul(&l->v0, &l->du);
+	n = wide_add(&n, &q);
+	q = wide_divfloor(&n, &d, &r);
+	if (q.neg || !wide_fits(&q, 31) || wide_to_i64(&q) >= f->h)
+		return;
+	run.row = wide_to_i64(&q);
+	r = wide_divfloor(&r, &c256, NULL);
+	if (wide_fits(&l->du, 62))
+		walk64(f, &run, wide_to_i64(&r), wide_to_i64(&l->du), wide_to_i64(&l->dv));
+	else
+		walk_wide(f, &run, r, &l->du, &l->dv);
+}
+
+/*
+ * Where a batch of lines draws: the clip ∩ surface, and the walk's frames
+ * for y-major (frame[0]) and x-major (frame[1]) lines, colour premultiplied.
+ */
+struct target {
+	struct raster_surface *s;
+	struct raster_rect c;
+	struct frame frame[2];
+};
+
+/* false when the clip ∩ surface is empty. */
+static bool target_make(struct raster_surface *s, uint32_t argb, struct target *t)
+{
+	struct raster_rect c = surface_box(s);
+	uint32_t *pix = s->pixels + (ptrdiff_t)c.y0 * s->stride + c.x0;
+	uint32_t color = blend_premultiply(argb);
+
+	if (c.x0 >= c.x1 || c.y0 >= c.y1)
+		return false;
+	t->s = s;
+	t->c = c;
+	t->frame[0] = (struct frame){pix, s->stride, 1, c.y1 - c.y0, c.x1 - c.x0, color};
+	t->frame[1] = (struct frame){pix, 1, s->stride, c.x1 - c.x0, c.y1 - c.y0, color};
+	return true;
+}
+
+/* floor(256 x + 1/2) for |x| < 2^20, floor done on integers (no libm call, no SSE4.1). */
+static int64_t snap64(double x)
+{
+	double v = 256.0 * x;
+	int64_t f = (int64_t)v; /* towards zero */
+
+	f -= (double)f > v;
+	return f + (v - (double)f >= 0.5);
+}
+
+static void aliased64(const struct target *t, struct raster_point a, struct raster_point b)
+{
+	int64_t ox = 256 * (int64_t)t->c.x0, oy = 256 * (int64_t)t->c.y0;
+	int64_t x0 = snap64(a.x) - ox, y0 = snap64(a.y) - oy;
+	int64_t x1 = snap64(b.x) - ox, y1 = snap64(b.y) - oy;
+	bool xmajor = abs64(x1 - x0) >= abs64(y1 - y0);
+	const struct frame *f = &t->frame[xmajor];
+	struct seg64 l;
+
+	if (x0 == x1 && y0 == y1)
+		return;
+	if (xmajor)
+		l = (struct seg64){.u0 = x0, .v0 = y0, .u1 = x1, .du = x1 - x0, .dv = y1 - y0};
+	else
+		l = (struct seg64){.u0 = y0, .v0 = x0, .u1 = y1, .du = y1 - y0, .dv = x1 - x0};
+	if (l.du < 0) {
+		l = (struct seg64){
+			.u0 = l.u1, .v0 = l.v0 + l.dv, .u1 = l.u0, .du = -l.du, .dv = -l.dv};
+	}
+	if (inside64(f, &l))
+		draw_inside64(f, &l);
+	else if (!outside64(f, &l))
+		draw64(f, &l);
+}
+
+static struct wide snap_wide(double x, int32_t origin)
+{
+	struct wide v = wide_snap(x), o = wide_from_i64(256 * (int64_t)origin);
+
+	return wide_sub(&v, &o);
+}
+
+static void aliased_wide(const struct target *t, struct raster_point a, struct raster_point b)
+{
+	struct wide x0 = snap_wide(a.x, t->c.x0), y0 = snap_wide(a.y, t->c.y0);
+	struct wide x1 = snap_wide(b.x, t->c.x0), y1 = snap_wide(b.y, t->c.y0);
+	struct wide dx = wide_sub(&x1, &x0), dy = wide_sub(&y1, &y0), adx = dx, ady = dy;
+	struct segw l;
+
+	if (dx.n == 0 && dy.n == 0)
+		return;
+	adx.neg = ady.neg = false;
+	bool xmajor = wide_cmp(&adx, &ady) >= 0;
+
+	if (xmajor)
+		l = (struct segw){.u0 = x0, .v0 = y0, .u1 = x1, .du = dx, .dv = dy};
+	else
+		l = (struct segw){.u0 = y0, .v0 = x0, .u1 = y1, .du = dy, .dv = dx};
+	if (l.du.neg) {
+		l.v0 = wide_add(&l.v0, &l.dv);
+		x0 = l.u0;
+		l.u0 = l.u1;
+		l.u1 = x0;
+		l.du.neg = false;
+		l.dv.neg = l.dv.n && !l.dv.neg;
+	}
+	draw_wide(&t->frame[xmajor], &l);
+}
+
+static void aliased(const struct target *t, struct raster_point a, struct raster_point b)
+{
+	const double near = 0x1p20;
+
+	if (fabs(a.x) < near && fabs(a.y) < near && fabs(b.x) < near && fabs(b.y) < near)
+		aliased64(t, a, b);
+	else
+		aliased_wide(t, a, b);
+}
+
+void hairline_draw(struct raster_surface *s, struct raster_point a, struct raster_point b,
+		   uint32_t argb)
+{
+	struct target t;
+
+	if (target_make(s, argb, &t))
+		aliased(&t, a, b);
+}
+
+void hairline_draw_lines(struct raster_surface *s, const struct raster_point *ends, size_t count,
+			 uint32_t argb)
+{
+	struct target t;
+
+	if (!target_make(s, argb, &t))
+		return;
+	for (size_t i = 0; i < count; i++)
+		aliased(&t, ends[2 * i], ends[2 * i + 1]);
+}

@@ -1,0 +1,23 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The aliased hairline of raster.h's definition (hairline.c), for the line
+ * dispatch and the stroker. Input is already checked: a checked surface,
+ * finite points; argb is 0xAARRGGBB, not premultiplied.
+ */
+#ifndef RASTER_HAIRLINE_H
+#define RASTER_HAIRLINE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "raster.h"
+
+/* The line a -> b, SRC_OVER inside the clip. */
+void hairline_draw(struct raster_surface *s, struct raster_point a, struct raster_point b,
+		   uint32_t argb);
+
+/* count lines ends[2i] -> ends[2i + 1], in order; cheaper per line than one call each. */
+void hairline_draw_lines(struct raster_surface *s, const struct raster_point *ends, size_t count,
+			 uint32_t argb);
+
+#endif
