@@ -23,7 +23,7 @@
  * monotonic, so the last condition is a range found by one division per
  * clip edge (first_col). Then q and r of the first column come from one
  * floor division. All of that is exact: int64 when every endpoint is
- * within 2^20 px (products then stay below 2^61), struct wide otherwise;
+ * within 2^20 px (products then stay below 2^61), struct bigint otherwise;
  * the loop runs in int64 whenever DU < 2^62. Work is proportional to the
  * visible pixels whatever the line's length. A line with both ends inside
  * the clip, the common case, needs none of that: its columns and rows are
@@ -34,10 +34,10 @@
 #include <math.h>
 #include <stddef.h>
 
+#include "bigint.h"
 #include "blend.h"
 #include "fill.h"
 #include "hairline.h"
-#include "wide.h"
 
 /* Where the walk writes: u and v are the line's major and minor axes. */
 struct frame {
@@ -58,7 +58,7 @@ struct seg64 {
 };
 
 struct segw {
-	struct wide u0, v0, u1, dv, du;
+	struct bigint u0, v0, u1, dv, du;
 };
 
 static int64_t min64(int64_t a, int64_t b)
@@ -112,29 +112,29 @@ static void walk64(const struct frame *f, const struct run *run, int64_t r, int6
 }
 
 /* The same walk for du >= 2^62. */
-static void walk_wide(const struct frame *f, const struct run *run, struct wide r,
-		      const struct wide *du, const struct wide *dv)
+static void walk_wide(const struct frame *f, const struct run *run, struct bigint r,
+		      const struct bigint *du, const struct bigint *dv)
 {
-	struct wide a = *dv, e;
+	struct bigint a = *dv, e;
 	ptrdiff_t step = dv->neg ? -f->step_v : f->step_v;
 	ptrdiff_t at = run->first * f->step_u + run->row * f->step_v;
 
 	a.neg = false;
-	e = wide_sub(du, &a);
+	e = bigint_sub(du, &a);
 	if (dv->neg) {
-		struct wide one = wide_from_i64(1);
+		struct bigint one = bigint_from_i64(1);
 
-		r = wide_sub(du, &r);
-		r = wide_sub(&r, &one);
+		r = bigint_sub(du, &r);
+		r = bigint_sub(&r, &one);
 	}
 	for (int64_t i = run->first; i <= run->last; i++) {
 		blend_pixel(&f->pix[at], f->color);
 		at += f->step_u;
-		if (wide_cmp(&r, &e) >= 0) {
-			wide_sub_in(&r, &e);
+		if (bigint_cmp(&r, &e) >= 0) {
+			bigint_sub_in(&r, &e);
 			at += step;
 		} else {
-			wide_add_in(&r, &a);
+			bigint_add_in(&r, &a);
 		}
 	}
 }
@@ -221,36 +221,36 @@ static void draw_inside64(const struct frame *f, const struct seg64 *l)
 	walk64(f, &run, m / 256, l->du, l->dv);
 }
 
-static struct wide wide_affine(int64_t k, int64_t c, const struct wide *x)
+static struct bigint affine_wide(int64_t k, int64_t c, const struct bigint *x)
 {
-	struct wide kk = wide_from_i64(k), cc = wide_from_i64(c);
+	struct bigint kk = bigint_from_i64(k), cc = bigint_from_i64(c);
 
-	kk = wide_mul(&kk, x);
-	return wide_add(&kk, &cc);
+	kk = bigint_mul(&kk, x);
+	return bigint_add(&kk, &cc);
 }
 
-/* first_col64 in wide arithmetic, clamped to +-2^62. */
+/* first_col64 in bigint arithmetic, clamped to +-2^62. */
 static int64_t first_col_wide(const struct segw *l, int64_t k)
 {
-	struct wide p = wide_affine(-1, 256 * k, &l->v0), t, n;
-	struct wide c256 = wide_from_i64(256), one = wide_from_i64(1);
+	struct bigint p = affine_wide(-1, 256 * k, &l->v0), t, n;
+	struct bigint c256 = bigint_from_i64(256), one = bigint_from_i64(1);
 
-	p = wide_mul(&p, &l->du);
+	p = bigint_mul(&p, &l->du);
 	p.neg = p.n && !p.neg;
 	if (l->dv.neg) {
-		struct wide adv = l->dv;
+		struct bigint adv = l->dv;
 
 		adv.neg = false;
-		t = wide_divfloor(&p, &adv, NULL);
-		t = wide_add(&t, &one);
+		t = bigint_divfloor(&p, &adv, NULL);
+		t = bigint_add(&t, &one);
 	} else {
-		t = wide_divfloor(&p, &l->dv, NULL);
+		t = bigint_divfloor(&p, &l->dv, NULL);
 		t.neg = t.n && !t.neg;
 	}
-	n = wide_affine(-1, 128, &l->u0);
-	n = wide_sub(&n, &t);
-	n = wide_divfloor(&n, &c256, NULL);
-	return -wide_to_i64(&n);
+	n = affine_wide(-1, 128, &l->u0);
+	n = bigint_sub(&n, &t);
+	n = bigint_divfloor(&n, &c256, NULL);
+	return -bigint_to_i64(&n);
 }
 
 static void clip_rows_wide(const struct segw *l, int64_t h, struct run *run)
@@ -266,37 +266,37 @@ static void clip_rows_wide(const struct segw *l, int64_t h, struct run *run)
 /* Column range of U0 <= C <= U1, clamped to [0, w). */
 static void columns_wide(const struct segw *l, int64_t w, struct run *run)
 {
-	struct wide c256 = wide_from_i64(256), x;
+	struct bigint c256 = bigint_from_i64(256), x;
 
-	x = wide_affine(-1, 128, &l->u0);
-	x = wide_divfloor(&x, &c256, NULL);
-	run->first = max64(0, -wide_to_i64(&x));
-	x = wide_affine(1, -128, &l->u1);
-	x = wide_divfloor(&x, &c256, NULL);
-	run->last = min64(w - 1, wide_to_i64(&x));
+	x = affine_wide(-1, 128, &l->u0);
+	x = bigint_divfloor(&x, &c256, NULL);
+	run->first = max64(0, -bigint_to_i64(&x));
+	x = affine_wide(1, -128, &l->u1);
+	x = bigint_divfloor(&x, &c256, NULL);
+	run->last = min64(w - 1, bigint_to_i64(&x));
 }
 
 static void draw_wide(const struct frame *f, const struct segw *l)
 {
 	struct run run;
-	struct wide n, d, q, r, c256 = wide_from_i64(256);
+	struct bigint n, d, q, r, c256 = bigint_from_i64(256);
 
 	columns_wide(l, f->w, &run);
 	clip_rows_wide(l, f->h, &run);
 	if (run.first > run.last)
 		return;
-	d = wide_mul(&c256, &l->du);
-	n = wide_affine(-1, 256 * run.first + 128, &l->u0);
-	n = wide_mul(&n, &l->dv);
-	q = wide_mul(&l->v0, &l->du);
-	n = wide_add(&n, &q);
-	q = wide_divfloor(&n, &d, &r);
-	if (q.neg || !wide_fits(&q, 31) || wide_to_i64(&q) >= f->h)
+	d = bigint_mul(&c256, &l->du);
+	n = affine_wide(-1, 256 * run.first + 128, &l->u0);
+	n = bigint_mul(&n, &l->dv);
+	q = bigint_mul(&l->v0, &l->du);
+	n = bigint_add(&n, &q);
+	q = bigint_divfloor(&n, &d, &r);
+	if (q.neg || !bigint_fits(&q, 31) || bigint_to_i64(&q) >= f->h)
 		return;
-	run.row = wide_to_i64(&q);
-	r = wide_divfloor(&r, &c256, NULL);
-	if (wide_fits(&l->du, 62))
-		walk64(f, &run, wide_to_i64(&r), wide_to_i64(&l->du), wide_to_i64(&l->dv));
+	run.row = bigint_to_i64(&q);
+	r = bigint_divfloor(&r, &c256, NULL);
+	if (bigint_fits(&l->du, 62))
+		walk64(f, &run, bigint_to_i64(&r), bigint_to_i64(&l->du), bigint_to_i64(&l->dv));
 	else
 		walk_wide(f, &run, r, &l->du, &l->dv);
 }
@@ -362,31 +362,31 @@ static void aliased64(const struct target *t, struct raster_point a, struct rast
 		draw64(f, &l);
 }
 
-static struct wide snap_wide(double x, int32_t origin)
+static struct bigint snap_wide(double x, int32_t origin)
 {
-	struct wide v = wide_snap(x), o = wide_from_i64(256 * (int64_t)origin);
+	struct bigint v = bigint_snap(x), o = bigint_from_i64(256 * (int64_t)origin);
 
-	return wide_sub(&v, &o);
+	return bigint_sub(&v, &o);
 }
 
 static void aliased_wide(const struct target *t, struct raster_point a, struct raster_point b)
 {
-	struct wide x0 = snap_wide(a.x, t->c.x0), y0 = snap_wide(a.y, t->c.y0);
-	struct wide x1 = snap_wide(b.x, t->c.x0), y1 = snap_wide(b.y, t->c.y0);
-	struct wide dx = wide_sub(&x1, &x0), dy = wide_sub(&y1, &y0), adx = dx, ady = dy;
+	struct bigint x0 = snap_wide(a.x, t->c.x0), y0 = snap_wide(a.y, t->c.y0);
+	struct bigint x1 = snap_wide(b.x, t->c.x0), y1 = snap_wide(b.y, t->c.y0);
+	struct bigint dx = bigint_sub(&x1, &x0), dy = bigint_sub(&y1, &y0), adx = dx, ady = dy;
 	struct segw l;
 
 	if (dx.n == 0 && dy.n == 0)
 		return;
 	adx.neg = ady.neg = false;
-	bool xmajor = wide_cmp(&adx, &ady) >= 0;
+	bool xmajor = bigint_cmp(&adx, &ady) >= 0;
 
 	if (xmajor)
 		l = (struct segw){.u0 = x0, .v0 = y0, .u1 = x1, .du = dx, .dv = dy};
 	else
 		l = (struct segw){.u0 = y0, .v0 = x0, .u1 = y1, .du = dy, .dv = dx};
 	if (l.du.neg) {
-		l.v0 = wide_add(&l.v0, &l.dv);
+		l.v0 = bigint_add(&l.v0, &l.dv);
 		x0 = l.u0;
 		l.u0 = l.u1;
 		l.u1 = x0;

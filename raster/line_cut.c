@@ -13,34 +13,34 @@
  */
 #include <math.h>
 
+#include "bigint.h"
 #include "line_cut.h"
-#include "wide.h"
 
 #define NEAR 0x1p26
 
 /* t = n / d with d > 0. */
 struct ratio {
-	struct wide n, d;
+	struct bigint n, d;
 };
 
 static bool ratio_less(const struct ratio *a, const struct ratio *b)
 {
-	struct wide l = wide_mul(&a->n, &b->d), r = wide_mul(&b->n, &a->d);
+	struct bigint l = bigint_mul(&a->n, &b->d), r = bigint_mul(&b->n, &a->d);
 
-	return wide_cmp(&l, &r) < 0;
+	return bigint_cmp(&l, &r) < 0;
 }
 
 /*
  * Narrow [t0, t1] to where p0 + t dp lies in [e0, e1] (all in 1/256 px);
  * false when nothing is left.
  */
-static bool narrow(struct ratio *t0, struct ratio *t1, const struct wide *p0, const struct wide *dp,
-		   const struct wide *e0, const struct wide *e1)
+static bool narrow(struct ratio *t0, struct ratio *t1, const struct bigint *p0,
+		   const struct bigint *dp, const struct bigint *e0, const struct bigint *e1)
 {
-	struct ratio lo = {wide_sub(e0, p0), *dp}, hi = {wide_sub(e1, p0), *dp};
+	struct ratio lo = {bigint_sub(e0, p0), *dp}, hi = {bigint_sub(e1, p0), *dp};
 
 	if (dp->n == 0)
-		return wide_cmp(p0, e0) >= 0 && wide_cmp(p0, e1) <= 0;
+		return bigint_cmp(p0, e0) >= 0 && bigint_cmp(p0, e1) <= 0;
 	if (dp->neg) {
 		struct ratio t = lo;
 
@@ -58,30 +58,30 @@ static bool narrow(struct ratio *t0, struct ratio *t1, const struct wide *p0, co
 }
 
 /* (p0 + t dp) / 256 rounded to double. */
-static double at(const struct wide *p0, const struct wide *dp, const struct ratio *t)
+static double at(const struct bigint *p0, const struct bigint *dp, const struct ratio *t)
 {
-	struct wide v = wide_mul(p0, &t->d), w = wide_mul(&t->n, dp), rem;
-	struct wide scale = wide_from_i64(INT64_C(1) << 60);
+	struct bigint v = bigint_mul(p0, &t->d), w = bigint_mul(&t->n, dp), rem;
+	struct bigint scale = bigint_from_i64(INT64_C(1) << 60);
 
-	v = wide_add(&v, &w);
-	v = wide_divfloor(&v, &t->d, &rem);
-	rem = wide_mul(&rem, &scale);
-	rem = wide_divfloor(&rem, &t->d, NULL);
-	return ((double)wide_to_i64(&v) + ldexp((double)wide_to_i64(&rem), -60)) / 256;
+	v = bigint_add(&v, &w);
+	v = bigint_divfloor(&v, &t->d, &rem);
+	rem = bigint_mul(&rem, &scale);
+	rem = bigint_divfloor(&rem, &t->d, NULL);
+	return ((double)bigint_to_i64(&v) + ldexp((double)bigint_to_i64(&rem), -60)) / 256;
 }
 
 static bool cut_exact(struct raster_point *a, struct raster_point *b, double x0, double y0,
 		      double x1, double y1)
 {
-	struct wide ax = wide_snap(a->x), ay = wide_snap(a->y);
-	struct wide bx = wide_snap(b->x), by = wide_snap(b->y);
-	struct wide dx = wide_sub(&bx, &ax), dy = wide_sub(&by, &ay);
-	struct wide ex0 = wide_from_i64((int64_t)floor(x0) * 256),
-		    ex1 = wide_from_i64((int64_t)ceil(x1) * 256);
-	struct wide ey0 = wide_from_i64((int64_t)floor(y0) * 256),
-		    ey1 = wide_from_i64((int64_t)ceil(y1) * 256);
-	struct ratio t0 = {wide_from_i64(0), wide_from_i64(1)},
-		     t1 = {wide_from_i64(1), wide_from_i64(1)};
+	struct bigint ax = bigint_snap(a->x), ay = bigint_snap(a->y);
+	struct bigint bx = bigint_snap(b->x), by = bigint_snap(b->y);
+	struct bigint dx = bigint_sub(&bx, &ax), dy = bigint_sub(&by, &ay);
+	struct bigint ex0 = bigint_from_i64((int64_t)floor(x0) * 256),
+		      ex1 = bigint_from_i64((int64_t)ceil(x1) * 256);
+	struct bigint ey0 = bigint_from_i64((int64_t)floor(y0) * 256),
+		      ey1 = bigint_from_i64((int64_t)ceil(y1) * 256);
+	struct ratio t0 = {bigint_from_i64(0), bigint_from_i64(1)},
+		     t1 = {bigint_from_i64(1), bigint_from_i64(1)};
 	struct ratio t0_start = t0, t1_start = t1;
 
 	if (!narrow(&t0, &t1, &ax, &dx, &ex0, &ex1) || !narrow(&t0, &t1, &ay, &dy, &ey0, &ey1))

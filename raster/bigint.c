@@ -2,9 +2,9 @@
 #include <math.h>
 #include <string.h>
 
-#include "wide.h"
+#include "bigint.h"
 
-static void normalize(struct wide *a)
+static void normalize(struct bigint *a)
 {
 	while (a->n > 0 && a->d[a->n - 1] == 0)
 		a->n--;
@@ -12,9 +12,9 @@ static void normalize(struct wide *a)
 		a->neg = false;
 }
 
-struct wide wide_from_i64(int64_t v)
+struct bigint bigint_from_i64(int64_t v)
 {
-	struct wide r = {.neg = v < 0};
+	struct bigint r = {.neg = v < 0};
 	uint64_t m = v < 0 ? -(uint64_t)v : (uint64_t)v;
 
 	r.d[0] = (uint32_t)m;
@@ -24,9 +24,9 @@ struct wide wide_from_i64(int64_t v)
 	return r;
 }
 
-static struct wide shift_left(const struct wide *a, int bits)
+static struct bigint shift_left(const struct bigint *a, int bits)
 {
-	struct wide r = {.neg = a->neg};
+	struct bigint r = {.neg = a->neg};
 	int limbs = bits / 32, sh = bits % 32;
 
 	for (int i = a->n - 1; i >= 0; i--) {
@@ -43,26 +43,26 @@ static struct wide shift_left(const struct wide *a, int bits)
  * Below 2^54, 256 x < 2^62 and v - floor(v) is exact, so the rounding is
  * exact too. Above, x is an integer m 2^e with a 53-bit m and 256 x is exact.
  */
-struct wide wide_snap(double x)
+struct bigint bigint_snap(double x)
 {
 	if (fabs(x) < 0x1p54) {
 		double v = 256.0 * x, f = floor(v);
 
-		return wide_from_i64((int64_t)f + (v - f >= 0.5));
+		return bigint_from_i64((int64_t)f + (v - f >= 0.5));
 	}
 	int e;
 	double m = frexp(x, &e);
-	struct wide r = wide_from_i64((int64_t)ldexp(m, 53));
+	struct bigint r = bigint_from_i64((int64_t)ldexp(m, 53));
 
 	return shift_left(&r, e - 53 + 8);
 }
 
-int wide_sign(const struct wide *a)
+int bigint_sign(const struct bigint *a)
 {
 	return a->n == 0 ? 0 : a->neg ? -1 : 1;
 }
 
-static int cmp_mag(const struct wide *a, const struct wide *b)
+static int cmp_mag(const struct bigint *a, const struct bigint *b)
 {
 	if (a->n != b->n)
 		return a->n < b->n ? -1 : 1;
@@ -73,16 +73,16 @@ static int cmp_mag(const struct wide *a, const struct wide *b)
 	return 0;
 }
 
-int wide_cmp(const struct wide *a, const struct wide *b)
+int bigint_cmp(const struct bigint *a, const struct bigint *b)
 {
-	int sa = wide_sign(a), sb = wide_sign(b);
+	int sa = bigint_sign(a), sb = bigint_sign(b);
 
 	if (sa != sb)
 		return sa < sb ? -1 : 1;
 	return sa < 0 ? -cmp_mag(a, b) : cmp_mag(a, b);
 }
 
-bool wide_fits(const struct wide *a, int bits)
+bool bigint_fits(const struct bigint *a, int bits)
 {
 	if (a->n > 2)
 		return false;
@@ -91,11 +91,11 @@ bool wide_fits(const struct wide *a, int bits)
 	return m >> bits == 0;
 }
 
-int64_t wide_to_i64(const struct wide *a)
+int64_t bigint_to_i64(const struct bigint *a)
 {
 	const int64_t lim = INT64_C(1) << 62;
 
-	if (!wide_fits(a, 62))
+	if (!bigint_fits(a, 62))
 		return a->neg ? -lim : lim;
 	int64_t m = (int64_t)(a->d[0] | (a->n > 1 ? (uint64_t)a->d[1] << 32 : 0));
 
@@ -103,9 +103,9 @@ int64_t wide_to_i64(const struct wide *a)
 }
 
 /* |a| + |b| with the sign neg. */
-static struct wide add_mag(const struct wide *a, const struct wide *b, bool neg)
+static struct bigint add_mag(const struct bigint *a, const struct bigint *b, bool neg)
 {
-	struct wide r = {.neg = neg};
+	struct bigint r = {.neg = neg};
 	int n = a->n > b->n ? a->n : b->n;
 	uint64_t carry = 0;
 
@@ -121,9 +121,9 @@ static struct wide add_mag(const struct wide *a, const struct wide *b, bool neg)
 }
 
 /* |a| - |b| with the sign neg, for |a| >= |b|. */
-static struct wide sub_mag(const struct wide *a, const struct wide *b, bool neg)
+static struct bigint sub_mag(const struct bigint *a, const struct bigint *b, bool neg)
 {
-	struct wide r = {.neg = neg, .n = a->n};
+	struct bigint r = {.neg = neg, .n = a->n};
 	int64_t borrow = 0;
 
 	for (int i = 0; i < a->n; i++) {
@@ -137,7 +137,7 @@ static struct wide sub_mag(const struct wide *a, const struct wide *b, bool neg)
 }
 
 /* a + (negate ? -b : b). */
-static struct wide add_signed(const struct wide *a, const struct wide *b, bool negate)
+static struct bigint add_signed(const struct bigint *a, const struct bigint *b, bool negate)
 {
 	bool bneg = b->n != 0 && (b->neg != negate);
 
@@ -148,19 +148,19 @@ static struct wide add_signed(const struct wide *a, const struct wide *b, bool n
 	return sub_mag(b, a, bneg);
 }
 
-struct wide wide_add(const struct wide *a, const struct wide *b)
+struct bigint bigint_add(const struct bigint *a, const struct bigint *b)
 {
 	return add_signed(a, b, false);
 }
 
-struct wide wide_sub(const struct wide *a, const struct wide *b)
+struct bigint bigint_sub(const struct bigint *a, const struct bigint *b)
 {
 	return add_signed(a, b, true);
 }
 
-struct wide wide_mul(const struct wide *a, const struct wide *b)
+struct bigint bigint_mul(const struct bigint *a, const struct bigint *b)
 {
-	struct wide r = {.neg = a->neg != b->neg, .n = a->n + b->n};
+	struct bigint r = {.neg = a->neg != b->neg, .n = a->n + b->n};
 
 	for (int i = 0; i < a->n; i++) {
 		uint64_t carry = 0;
@@ -177,11 +177,11 @@ struct wide wide_mul(const struct wide *a, const struct wide *b)
 }
 
 /* Short division by a one-limb |b|. */
-static void divmod_short(const struct wide *a, uint32_t b, struct wide *q, struct wide *m)
+static void divmod_short(const struct bigint *a, uint32_t b, struct bigint *q, struct bigint *m)
 {
 	uint64_t rem = 0;
 
-	*q = (struct wide){.n = a->n};
+	*q = (struct bigint){.n = a->n};
 	for (int i = a->n - 1; i >= 0; i--) {
 		uint64_t cur = rem << 32 | a->d[i];
 
@@ -189,11 +189,11 @@ static void divmod_short(const struct wide *a, uint32_t b, struct wide *q, struc
 		rem = cur % b;
 	}
 	normalize(q);
-	*m = wide_from_i64((int64_t)rem);
+	*m = bigint_from_i64((int64_t)rem);
 }
 
 /* r = 2 r + bit, in place. */
-static void shift_in(struct wide *r, uint32_t bit)
+static void shift_in(struct bigint *r, uint32_t bit)
 {
 	for (int i = 0; i < r->n; i++) {
 		uint32_t v = r->d[i];
@@ -205,7 +205,7 @@ static void shift_in(struct wide *r, uint32_t bit)
 		r->d[r->n++] = bit;
 }
 
-void wide_add_in(struct wide *r, const struct wide *b)
+void bigint_add_in(struct bigint *r, const struct bigint *b)
 {
 	uint64_t carry = 0;
 	int n = r->n > b->n ? r->n : b->n;
@@ -220,7 +220,7 @@ void wide_add_in(struct wide *r, const struct wide *b)
 		r->d[r->n++] = (uint32_t)carry;
 }
 
-void wide_sub_in(struct wide *r, const struct wide *b)
+void bigint_sub_in(struct bigint *r, const struct bigint *b)
 {
 	int64_t borrow = 0;
 
@@ -234,31 +234,32 @@ void wide_sub_in(struct wide *r, const struct wide *b)
 }
 
 /* Binary long division of magnitudes: q = |a| / |b|, m = |a| mod |b|. */
-static void divmod_mag(const struct wide *a, const struct wide *b, struct wide *q, struct wide *m)
+static void divmod_mag(const struct bigint *a, const struct bigint *b, struct bigint *q,
+		       struct bigint *m)
 {
 	if (b->n == 1) {
 		divmod_short(a, b->d[0], q, m);
 		return;
 	}
-	*q = (struct wide){.n = a->n};
-	*m = (struct wide){.n = 0};
+	*q = (struct bigint){.n = a->n};
+	*m = (struct bigint){.n = 0};
 	for (int bit = 32 * a->n - 1; bit >= 0; bit--) {
 		shift_in(m, a->d[bit / 32] >> (bit % 32) & 1);
 		if (cmp_mag(m, b) >= 0) {
-			wide_sub_in(m, b);
+			bigint_sub_in(m, b);
 			q->d[bit / 32] |= UINT32_C(1) << (bit % 32);
 		}
 	}
 	normalize(q);
 }
 
-struct wide wide_divfloor(const struct wide *a, const struct wide *b, struct wide *rem)
+struct bigint bigint_divfloor(const struct bigint *a, const struct bigint *b, struct bigint *rem)
 {
-	struct wide q, m;
+	struct bigint q, m;
 
 	divmod_mag(a, b, &q, &m);
 	if (a->neg && m.n) {
-		struct wide one = wide_from_i64(1);
+		struct bigint one = bigint_from_i64(1);
 
 		q = add_mag(&q, &one, false);
 		m = sub_mag(b, &m, false);
