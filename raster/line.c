@@ -19,6 +19,13 @@ static bool point_finite(struct raster_point p)
 	return isfinite(p.x) && isfinite(p.y);
 }
 
+static int check_call(const struct raster_surface *s, const struct raster_style *style)
+{
+	int ret = raster_surface_check(s);
+
+	return ret ? ret : raster_style_check(style);
+}
+
 /* One line of checked input. */
 static int draw(struct raster_ctx *ctx, struct raster_surface *s, struct raster_point a,
 		struct raster_point b, const struct raster_style *style)
@@ -37,11 +44,8 @@ static int draw(struct raster_ctx *ctx, struct raster_surface *s, struct raster_
 int raster_draw_line(struct raster_ctx *ctx, struct raster_surface *s, struct raster_point a,
 		     struct raster_point b, const struct raster_style *style)
 {
-	int ret = raster_surface_check(s);
+	int ret = check_call(s, style);
 
-	if (ret)
-		return ret;
-	ret = raster_style_check(style);
 	if (ret)
 		return ret;
 	if (!point_finite(a) || !point_finite(b))
@@ -53,11 +57,8 @@ int raster_draw_lines(struct raster_ctx *ctx, struct raster_surface *s,
 		      const struct raster_point *ends, size_t count,
 		      const struct raster_style *style)
 {
-	int ret = raster_surface_check(s);
+	int ret = check_call(s, style);
 
-	if (ret)
-		return ret;
-	ret = raster_style_check(style);
 	if (ret)
 		return ret;
 	for (size_t i = 0; i < 2 * count; i++)
