@@ -53,22 +53,13 @@ int big_sign(const struct big *a)
 	return a->n == 0 ? 0 : a->neg ? -1 : 1;
 }
 
-static int mag_cmp(const struct big *a, const struct big *b)
-{
-	if (a->n != b->n)
-		return a->n < b->n ? -1 : 1;
-	for (int i = a->n - 1; i >= 0; i--) {
-		if (a->d[i] != b->d[i])
-			return a->d[i] < b->d[i] ? -1 : 1;
-	}
-	return 0;
-}
-
+/* The sign of a - b: the oracle orders numbers only by subtracting them. */
 int big_cmp(const struct big *a, const struct big *b)
 {
-	if (a->neg != b->neg)
-		return a->neg ? -1 : 1;
-	return a->neg ? -mag_cmp(a, b) : mag_cmp(a, b);
+	struct big d;
+
+	big_sub(&d, a, b);
+	return big_sign(&d);
 }
 
 int big_bitlen(const struct big *a)
@@ -129,17 +120,22 @@ static void mag_add(struct big *r, const struct big *a, const struct big *b)
 	r->n = n + 1;
 }
 
-/* |r| = |a| - |b| where |a| >= |b| */
-static void mag_sub(struct big *r, const struct big *a, const struct big *b)
+/*
+ * |r| = |a| - |b| modulo 2^(32 n), n the longer length, untrimmed. Returns
+ * the borrow out of the top limb: 1 exactly when |a| < |b|.
+ */
+static int mag_sub(struct big *r, const struct big *a, const struct big *b)
 {
+	int n = a->n > b->n ? a->n : b->n;
 	int64_t borrow = 0;
 
-	for (int i = 0; i < a->n; i++) {
-		int64_t v = (int64_t)a->d[i] - (i < b->n ? b->d[i] : 0) - borrow;
+	for (int i = 0; i < n; i++) {
+		int64_t v = (int64_t)(i < a->n ? a->d[i] : 0) - (i < b->n ? b->d[i] : 0) - borrow;
 		borrow = v < 0;
 		r->d[i] = (uint32_t)(v + (borrow ? (int64_t)1 << 32 : 0));
 	}
-	r->n = a->n;
+	r->n = n;
+	return (int)borrow;
 }
 
 /* r = a + (b_neg ? -|b| : |b|) */
@@ -150,8 +146,7 @@ static void add_signed(struct big *r, const struct big *a, const struct big *b, 
 	if (a->neg == b_neg) {
 		mag_add(&t, a, b);
 		t.neg = a->neg;
-	} else if (mag_cmp(a, b) >= 0) {
-		mag_sub(&t, a, b);
+	} else if (!mag_sub(&t, a, b)) {
 		t.neg = a->neg;
 	} else {
 		mag_sub(&t, b, a);
@@ -193,18 +188,19 @@ void big_mul(struct big *r, const struct big *a, const struct big *b)
 /* Truncating division of magnitudes, one quotient bit at a time. */
 static void mag_divmod(struct big *q, struct big *m, const struct big *a, const struct big *b)
 {
-	struct big rem = *a, one, bit, sh;
+	struct big rem = *a, one, bit, sh, diff;
 	int top = big_bitlen(a) - big_bitlen(b);
 
 	rem.neg = false;
+	diff.neg = false;
 	big_from_i64(q, 0);
 	big_from_i64(&one, 1);
 	for (int i = top; i >= 0; i--) {
 		big_shl(&sh, b, (unsigned)i);
-		sh.neg = false;
-		if (mag_cmp(&rem, &sh) < 0)
-			continue;
-		big_sub(&rem, &rem, &sh);
+		if (mag_sub(&diff, &rem, &sh))
+			continue; /* the trial subtraction borrowed: rem < b 2^i */
+		trim(&diff);
+		rem = diff;
 		big_shl(&bit, &one, (unsigned)i);
 		big_add(q, q, &bit);
 	}
