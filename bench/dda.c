@@ -2,8 +2,41 @@
 #include <math.h>
 #include <stdbool.h>
 
-#include "blend.h"
 #include "dda.h"
+
+/*
+ * The baseline blends by itself, one channel at a time, as a plain DDA
+ * would: it is the rasterizer's peer and sees only raster.h. Inline, its
+ * cost per pixel is the Bresenham walk's for the opaque colours the bench
+ * draws (one store); a public blend function called per pixel would make
+ * the baseline pay a call the walk it is compared with does not.
+ */
+
+/* c a / 255, correctly rounded, for c and a in 0 .. 255. */
+static uint32_t channel_mul(uint32_t c, uint32_t a)
+{
+	uint32_t t = c * a + 128;
+
+	return (t + (t >> 8)) >> 8;
+}
+
+/* Every channel of p times a / 255. */
+static uint32_t pixel_mul(uint32_t p, uint32_t a)
+{
+	uint32_t r = 0;
+
+	for (int shift = 0; shift < 32; shift += 8)
+		r |= channel_mul(p >> shift & 0xff, a) << shift;
+	return r;
+}
+
+/* SRC_OVER of the premultiplied src onto *d. */
+static void src_over(uint32_t *d, uint32_t src)
+{
+	uint32_t ia = 255 - (src >> 24);
+
+	*d = ia ? src + pixel_mul(*d, ia) : src;
+}
 
 /* The pixels the walk may write: clip ∩ surface, along the major axis u and minor v. */
 struct walk {
@@ -30,7 +63,7 @@ static void dda_walk(const struct walk *w, double u0, double v0, double u1, doub
 		double row = floor(v);
 
 		if (row >= w->v_lo && row < w->v_hi)
-			blend_pixel(&w->pix[(long)u * w->step_u + (long)row * w->step_v], w->color);
+			src_over(&w->pix[(long)u * w->step_u + (long)row * w->step_v], w->color);
 	}
 }
 
@@ -47,7 +80,7 @@ void dda_line(struct raster_surface *s, double x0, double y0, double x1, double 
 		.u_hi = xmajor ? cx1 : cy1,
 		.v_lo = xmajor ? cy0 : cx0,
 		.v_hi = xmajor ? cy1 : cx1,
-		.color = blend_premultiply(argb),
+		.color = pixel_mul(argb | 0xff000000u, argb >> 24),
 	};
 
 	if (!isfinite(x0) || !isfinite(y0) || !isfinite(x1) || !isfinite(y1))

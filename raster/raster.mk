@@ -16,4 +16,3 @@ all: $(RASTER_LIB)
 
 # The internals a unit test reaches into.
 $(B)/tests/unit/test_fill.o: CPPFLAGS += $(RASTER_PRIVATE)
-$(B)/bench/dda.o: CPPFLAGS += $(RASTER_PRIVATE)
