@@ -14,5 +14,29 @@ $(RASTER_LIB): $(RASTER_SRC:%.c=$(B)/%.o)
 
 all: $(RASTER_LIB)
 
-# The internals a unit test reaches into.
-$(B)/tests/unit/test_fill.o: CPPFLAGS += $(RASTER_PRIVATE)
+# Files outside raster/ that test its internals: only these see the private
+# headers, through RASTER_PRIVATE.
+RASTER_PRIVATE_USERS := tests/unit/test_fill.c
+$(RASTER_PRIVATE_USERS:%.c=$(B)/%.o): CPPFLAGS += $(RASTER_PRIVATE)
+
+# Part of make check: no other file outside raster/ includes a private
+# header, whether by its name (a header beside raster's sources) or by a
+# path into raster/ other than raster/include/. An include found beside the
+# including file is resolved there first, as the compiler does.
+.PHONY: check-raster-private
+check: check-raster-private
+check-raster-private:
+	@bad=$$(grep -rHE --include='*.[ch]' --exclude-dir=raster --exclude-dir=.git \
+		--exclude-dir='build*' --exclude-dir='$(B)' '^[[:space:]]*#[[:space:]]*include[[:space:]]*"' . | \
+	sed -E 's|^\./||; s|^([^:]*):[^"]*"([^"]*)".*|\1 \2|' | \
+	while read -r f h; do \
+		case " $(RASTER_PRIVATE_USERS) " in *" $$f "*) continue ;; esac; \
+		p=$$h; \
+		if [ -e "$$(dirname "$$f")/$$h" ]; then \
+			p=$$(realpath -m --relative-to=. "$$(dirname "$$f")/$$h"); \
+		elif [ -e "raster/$$h" ]; then \
+			p=raster/$$h; \
+		fi; \
+		case $$p in raster/include/*) ;; raster/*) echo "$$f: includes raster's private \"$$h\"" ;; esac; \
+	done); \
+	if [ -n "$$bad" ]; then echo "$$bad" >&2; exit 1; fi
