@@ -22,8 +22,8 @@ static int check_call(const struct raster_ctx *ctx, const struct raster_surface 
 }
 
 /* -EINVAL unless every point is finite; *inside tells whether all lie in box. */
-static int check_points(const struct raster_point *pts, size_t n,
-			struct raster_rect box, bool *inside)
+static int check_points(const struct raster_point *pts, size_t n, struct raster_rect box,
+			bool *inside)
 {
 	double x0 = box.x0, y0 = box.y0, x1 = box.x1, y1 = box.y1;
 	bool in = true;
@@ -39,8 +39,8 @@ static int check_points(const struct raster_point *pts, size_t n,
 	return 0;
 }
 
-static int fill_rings(struct raster_ctx *ctx, const struct rings *r,
-		      const struct paint *p, const struct raster_style *style)
+static int fill_rings(struct raster_ctx *ctx, const struct rings *r, const struct paint *p,
+		      const struct raster_style *style)
 {
 	switch (style->aa) {
 	case RASTER_AA_NONE:
@@ -55,8 +55,8 @@ static int fill_rings(struct raster_ctx *ctx, const struct rings *r,
 }
 
 int raster_fill_polygon(struct raster_ctx *ctx, struct raster_surface *s,
-			const struct raster_point *pts, const uint32_t *counts,
-			uint32_t ncontours, const struct raster_style *style)
+			const struct raster_point *pts, const uint32_t *counts, uint32_t ncontours,
+			const struct raster_style *style)
 {
 	int err = check_call(ctx, s, style);
 	size_t total = 0;
@@ -106,8 +106,8 @@ static bool is_whole(double v)
 }
 
 /* SRC_OVER of the opaque-coverage pixel rectangle [x0, x1) x [y0, y1). */
-static void fill_pixels(struct raster_surface *s, int32_t x0, int32_t y0,
-			int32_t x1, int32_t y1, uint32_t color)
+static void fill_pixels(struct raster_surface *s, int32_t x0, int32_t y0, int32_t x1, int32_t y1,
+			uint32_t color)
 {
 	uint32_t *row = s->pixels + (size_t)y0 * (size_t)s->stride;
 
@@ -115,9 +115,8 @@ static void fill_pixels(struct raster_surface *s, int32_t x0, int32_t y0,
 		blend_span(row + x0, x1 - x0, color);
 }
 
-int raster_fill_rect(struct raster_ctx *ctx, struct raster_surface *s,
-		     double x, double y, double w, double h,
-		     const struct raster_style *style)
+int raster_fill_rect(struct raster_ctx *ctx, struct raster_surface *s, double x, double y, double w,
+		     double h, const struct raster_style *style)
 {
 	int err = check_call(ctx, s, style);
 
@@ -143,7 +142,7 @@ int raster_fill_rect(struct raster_ctx *ctx, struct raster_surface *s,
 		return 0;
 	}
 
-	struct raster_point quad[4] = { { x0, y0 }, { x1, y0 }, { x1, y1 }, { x0, y1 } };
+	struct raster_point quad[4] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
 	uint32_t four = 4;
 
 	return raster_fill_polygon(ctx, s, quad, &four, 1, style);
