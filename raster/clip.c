@@ -208,7 +208,7 @@ int clip_rings_fixed(struct raster_ctx *ctx, const struct raster_point *pts,
 	if (total > UINT32_MAX / 6 ||
 	    raster_buf_reserve(&ctx->ring, (5 * total + ncontours) * sizeof(struct fix_point)) ||
 	    raster_buf_reserve(&ctx->ring_counts, ncontours * sizeof(uint32_t)))
-		return -ENOMEM;
+		return raster_mem_error(&ctx->mem);
 
 	struct emitter em = {
 		.pts = ctx->ring.data, .x0 = box.x0, .y0 = box.y0, .x1 = box.x1, .y1 = box.y1,

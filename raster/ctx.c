@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 #include <errno.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -16,9 +17,13 @@ int raster_buf_reserve(struct raster_buf *b, size_t bytes)
 			return -ENOMEM;
 		size *= 2;
 	}
+	b->mem->over = size - b->size > b->mem->limit - b->mem->used;
+	if (b->mem->over)
+		return -E2BIG;
 	void *data = realloc(b->data, size);
 	if (!data)
 		return -ENOMEM;
+	b->mem->used += size - b->size;
 	b->data = data;
 	b->size = size;
 	return 0;
@@ -34,13 +39,40 @@ int raster_buf_reserve_zeroed(struct raster_buf *b, size_t bytes)
 	return err;
 }
 
+/* Every buffer of a context, for what applies to all of them. */
+static const size_t buf_offsets[] = {
+	offsetof(struct raster_ctx, edges),	  offsetof(struct raster_ctx, cells),
+	offsetof(struct raster_ctx, scan),	  offsetof(struct raster_ctx, ring),
+	offsetof(struct raster_ctx, ring_counts), offsetof(struct raster_ctx, order),
+	offsetof(struct raster_ctx, bits),	  offsetof(struct raster_ctx, outline),
+	offsetof(struct raster_ctx, contours),	  offsetof(struct raster_ctx, path),
+	offsetof(struct raster_ctx, nodes),	  offsetof(struct raster_ctx, points),
+};
+#define NBUFS (sizeof(buf_offsets) / sizeof(buf_offsets[0]))
+_Static_assert(NBUFS * sizeof(struct raster_buf) + sizeof(struct raster_mem) ==
+		       sizeof(struct raster_ctx),
+	       "every buffer is listed");
+
+static struct raster_buf *buf_at(struct raster_ctx *ctx, size_t i)
+{
+	return (struct raster_buf *)((char *)ctx + buf_offsets[i]);
+}
+
 struct raster_ctx *raster_ctx_create(void)
 {
-	return calloc(1, sizeof(struct raster_ctx));
+	struct raster_ctx *ctx = calloc(1, sizeof(struct raster_ctx));
+
+	if (!ctx)
+		return NULL;
+	ctx->mem.limit = SIZE_MAX;
+	for (size_t i = 0; i < NBUFS; i++)
+		buf_at(ctx, i)->mem = &ctx->mem;
+	return ctx;
 }
 
 static void buf_finish(struct raster_buf *b)
 {
+	b->mem->used -= b->size;
 	free(b->data);
 	b->data = NULL;
 	b->size = 0;
@@ -50,19 +82,27 @@ void raster_ctx_destroy(struct raster_ctx *ctx)
 {
 	if (!ctx)
 		return;
-	buf_finish(&ctx->edges);
-	buf_finish(&ctx->cells);
-	buf_finish(&ctx->scan);
-	buf_finish(&ctx->ring);
-	buf_finish(&ctx->ring_counts);
-	buf_finish(&ctx->order);
-	buf_finish(&ctx->bits);
-	buf_finish(&ctx->outline);
-	buf_finish(&ctx->contours);
-	buf_finish(&ctx->path);
-	buf_finish(&ctx->nodes);
-	buf_finish(&ctx->points);
+	for (size_t i = 0; i < NBUFS; i++)
+		buf_finish(buf_at(ctx, i));
 	free(ctx);
+}
+
+size_t raster_ctx_bytes(const struct raster_ctx *ctx)
+{
+	return ctx->mem.used;
+}
+
+void raster_ctx_set_limit(struct raster_ctx *ctx, size_t bytes)
+{
+	ctx->mem.limit = bytes;
+}
+
+void raster_ctx_trim(struct raster_ctx *ctx, size_t keep)
+{
+	for (size_t i = 0; i < NBUFS; i++) {
+		if (buf_at(ctx, i)->size > keep)
+			buf_finish(buf_at(ctx, i));
+	}
 }
 
 struct raster_point *raster_ctx_points(struct raster_ctx *ctx, size_t n)

@@ -3,15 +3,33 @@
 #ifndef RASTER_CTX_H
 #define RASTER_CTX_H
 
+#include <errno.h>
+#include <stdbool.h>
 #include <stddef.h>
 
-/* A growable byte buffer; size is its capacity in bytes. */
+/* What a context's buffers hold in all, how much they may, and whether the limit stopped the last failed growth. */
+struct raster_mem {
+	size_t used, limit;
+	bool over;
+};
+
+/* The error of the last failed raster_buf_reserve on a buffer counted in m. */
+static inline int raster_mem_error(const struct raster_mem *m)
+{
+	return m->over ? -E2BIG : -ENOMEM;
+}
+
+/* A growable byte buffer; size is its capacity in bytes, counted in *mem. */
 struct raster_buf {
 	void *data;
 	size_t size;
+	struct raster_mem *mem;
 };
 
-/* Make b hold at least bytes; keeps contents. 0 or -ENOMEM (b unchanged). */
+/*
+ * Make b hold at least bytes; keeps contents. 0, -E2BIG when its context's
+ * limit does not leave room, or -ENOMEM (b unchanged either way).
+ */
 int raster_buf_reserve(struct raster_buf *b, size_t bytes);
 
 /* Like raster_buf_reserve for a buffer its users keep all zero between calls. */
@@ -25,6 +43,7 @@ struct raster_ctx {
 	struct raster_buf outline, contours, path, nodes;
 	/* the caller's points, raster_ctx_points */
 	struct raster_buf points;
+	struct raster_mem mem;
 };
 
 #endif

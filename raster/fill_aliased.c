@@ -116,7 +116,7 @@ static uint32_t build_edges(const struct rings *r, struct scan_edge *e)
 int fill_aliased(struct raster_ctx *ctx, const struct rings *r, const struct paint *p)
 {
 	if (raster_buf_reserve(&ctx->edges, (size_t)r->npts * sizeof(struct scan_edge)))
-		return -ENOMEM;
+		return raster_mem_error(&ctx->mem);
 
 	struct scan_edge *e = ctx->edges.data;
 	uint32_t n = build_edges(r, e);
@@ -130,7 +130,7 @@ int fill_aliased(struct raster_ctx *ctx, const struct rings *r, const struct pai
 		return 0;
 	if (raster_buf_reserve(&ctx->order, (5 * (size_t)n + (size_t)(row1 - row0) + 1) *
 				sizeof(uint32_t)))
-		return -ENOMEM;
+		return raster_mem_error(&ctx->mem);
 
 	uint32_t *order = ctx->order.data, *starts = order + n;
 	struct slot *act = (struct slot *)(starts + (row1 - row0) + 1), *add = act + n;

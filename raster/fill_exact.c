@@ -611,7 +611,7 @@ static int reserve(struct raster_ctx *ctx, const struct rings *rg, const struct 
 							sizeof(struct row_piece))) ||
 	    raster_buf_reserve(&ctx->order, (order + (size_t)g->pitch + DENSE_PAD) *
 			       sizeof(uint32_t)))
-		return -ENOMEM;
+		return raster_mem_error(&ctx->mem);
 	return 0;
 }
 
@@ -625,8 +625,10 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 	g.xend = rg->box.x1 - g.x0;
 	g.pitch = (rg->max.x >> rg->shift) - g.x0 + 1;
 	g.words = (g.pitch + 63) / 64;
-	if (reserve(ctx, rg, &g, row1 - row0))
-		return -ENOMEM;
+	int err = reserve(ctx, rg, &g, row1 - row0);
+
+	if (err)
+		return err;
 	g.cells = ctx->cells.data;
 	double area = 0, length = 0;
 

@@ -271,7 +271,7 @@ int fill_super(struct raster_ctx *ctx, const struct rings *r, const struct paint
 	    raster_buf_reserve(&ctx->order, (2 * (size_t)r->npts + (size_t)(row1 - row0) + 1) *
 				sizeof(uint32_t)) ||
 	    raster_buf_reserve_zeroed(&ctx->scan, 2 * width * sizeof(uint16_t)))
-		return -ENOMEM;
+		return raster_mem_error(&ctx->mem);
 
 	struct sampler sm = {
 		.p = p, .mode = aa, .pt = pattern_of(aa, seed), .e = ctx->edges.data,

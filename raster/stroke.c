@@ -50,7 +50,7 @@ struct box {
 /*
  * The outline being built: points in ctx->outline, counts in
  * ctx->contours; start is the first point of the open contour. err is
- * sticky: the first -ENOMEM stops all output.
+ * sticky: the first -ENOMEM or -E2BIG stops all output.
  */
 struct outline {
 	struct raster_ctx *ctx;
@@ -119,8 +119,12 @@ static void put(struct outline *o, struct raster_point p)
 
 	if (o->err)
 		return;
-	if (o->npts >= UINT32_MAX / 2 || raster_buf_reserve(&o->ctx->outline, bytes)) {
+	if (o->npts >= UINT32_MAX / 2) {
 		o->err = -ENOMEM;
+		return;
+	}
+	if (raster_buf_reserve(&o->ctx->outline, bytes)) {
+		o->err = raster_mem_error(&o->ctx->mem);
 		return;
 	}
 	((struct raster_point *)o->ctx->outline.data)[o->npts++] = p;
@@ -133,7 +137,7 @@ static void contour_end(struct outline *o)
 	if (o->err)
 		return;
 	if (raster_buf_reserve(&o->ctx->contours, bytes)) {
-		o->err = -ENOMEM;
+		o->err = raster_mem_error(&o->ctx->mem);
 		return;
 	}
 	((uint32_t *)o->ctx->contours.data)[o->ncont++] = o->npts - o->start;
@@ -538,7 +542,7 @@ static int distinct(struct raster_ctx *ctx, const struct raster_point *pts, uint
 {
 	if (raster_buf_reserve(&ctx->path, ((size_t)count * 2 + 1) * sizeof(*pts)) ||
 	    raster_buf_reserve(&ctx->nodes, ((size_t)count + 2) * sizeof(struct node)))
-		return -ENOMEM;
+		return raster_mem_error(&ctx->mem);
 	struct raster_point *v = ctx->path.data;
 	uint32_t m = 0;
 

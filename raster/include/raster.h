@@ -14,7 +14,8 @@
  *  - Every drawing call clips to surface->clip intersected with the surface.
  *  - Drawing calls return 0 or a negative errno: -EINVAL for NaN/Inf input or
  *    an enum out of range (nothing is drawn then), -ENOMEM when scratch could
- *    not grow (nothing is drawn then).
+ *    not grow, -E2BIG when it would pass the context's limit (nothing is
+ *    drawn then either).
  */
 #ifndef RASTER_H
 #define RASTER_H
@@ -118,6 +119,19 @@ void raster_ctx_destroy(struct raster_ctx *ctx);
  * this function. NULL on allocation failure.
  */
 struct raster_point *raster_ctx_points(struct raster_ctx *ctx, size_t n);
+
+/* Bytes of scratch memory ctx holds now. */
+size_t raster_ctx_bytes(const struct raster_ctx *ctx);
+
+/*
+ * Let ctx's scratch grow to at most bytes in all (no limit when created).
+ * A drawing call whose scratch would pass it fails with -E2BIG where it
+ * would otherwise fail with -ENOMEM, and so does raster_ctx_points.
+ */
+void raster_ctx_set_limit(struct raster_ctx *ctx, size_t bytes);
+
+/* Free every scratch buffer larger than keep bytes (it grows again when needed). */
+void raster_ctx_trim(struct raster_ctx *ctx, size_t keep);
 
 /* Check a surface description: 0 or -EINVAL. */
 int raster_surface_check(const struct raster_surface *s);
