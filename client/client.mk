@@ -1,8 +1,9 @@
 # SPDX-License-Identifier: MIT
-# librasterd (shared and static, only rd_* exported), its pkg-config file
-# (written by install), and rasterctl. The library's objects, proto included, are built
+# librasterd (shared and static, only rd_* exported) and its pkg-config file
+# (written by install). The library's objects, proto included, are built
 # position-independent with hidden visibility in $(B)/pic; rasterd.h marks
-# the exported calls. Only rasterctl links libpng.
+# the exported calls. rasterctl, a user of the library's public API, has its
+# own fragment in client/rasterctl/.
 BINDIR     ?= $(PREFIX)/bin
 LIBDIR     ?= $(PREFIX)/lib
 INCLUDEDIR ?= $(PREFIX)/include
@@ -13,13 +14,6 @@ CLIENT_LIB_SRC := client/conn.c client/draw.c client/events.c client/snapshot.c 
 CLIENT_PIC_OBJ := $(CLIENT_LIB_SRC:%.c=$(B)/pic/%.o)
 CLIENT_SO      := $(B)/librasterd.so
 CLIENT_A       := $(B)/librasterd.a
-
-PNG_CFLAGS := $(shell $(PKG_CONFIG) --cflags libpng 2>/dev/null)
-PNG_LIBS   := $(shell $(PKG_CONFIG) --libs libpng 2>/dev/null || echo -lpng)
-
-# The parts of rasterctl that tests link: the scene parser.
-RASTERCTL_LIB := $(B)/librasterctl.a
-RASTERCTL_OBJ := $(B)/client/rasterctl.o $(B)/client/pngout.o
 
 $(B)/pic/%.o: %.c
 	@mkdir -p $(dir $@)
@@ -40,28 +34,17 @@ $(CLIENT_A): $(CLIENT_PIC_OBJ)
 	rm -f $@
 	$(AR) rcs $@ $(B)/pic/librasterd.o
 
-$(RASTERCTL_LIB): $(B)/client/scene.o
-	$(AR) rcs $@ $^
+all: $(CLIENT_SO) $(CLIENT_A)
 
-$(B)/client/pngout.o: CPPFLAGS += $(PNG_CFLAGS)
-
-$(B)/rasterctl: $(RASTERCTL_OBJ) $(RASTERCTL_LIB) $(CLIENT_A)
-	$(CC) $(LDFLAGS) -o $@ $^ $(PNG_LIBS)
-
-all: $(CLIENT_SO) $(CLIENT_A) $(B)/rasterctl
-
-# Client tests link the static library; the export test reads the shared
-# one, the rasterctl test runs the tool.
-TEST_LIBS += $(CLIENT_A) $(RASTERCTL_LIB)
+# Client tests link the static library; the export test reads the shared one.
+TEST_LIBS += $(CLIENT_A)
 $(B)/tests/test_client_exports: | $(CLIENT_SO)
-$(B)/tests/test_client_rasterctl: | $(B)/rasterctl
 
 install: install-client
 .PHONY: install-client
 # rasterd.pc is written at install time, so that it names the PREFIX given then.
-install-client: $(CLIENT_SO) $(CLIENT_A) $(B)/rasterctl
-	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR)/pkgconfig $(DESTDIR)$(INCLUDEDIR)
-	install -m 0755 $(B)/rasterctl $(DESTDIR)$(BINDIR)/rasterctl
+install-client: $(CLIENT_SO) $(CLIENT_A)
+	install -d $(DESTDIR)$(LIBDIR)/pkgconfig $(DESTDIR)$(INCLUDEDIR)
 	install -m 0755 $(B)/$(CLIENT_SONAME) $(DESTDIR)$(LIBDIR)/$(CLIENT_SONAME)
 	ln -sf $(CLIENT_SONAME) $(DESTDIR)$(LIBDIR)/librasterd.so
 	install -m 0644 $(CLIENT_A) $(DESTDIR)$(LIBDIR)/librasterd.a
@@ -70,3 +53,5 @@ install-client: $(CLIENT_SO) $(CLIENT_A) $(B)/rasterctl
 	    client/rasterd.pc.in > $(DESTDIR)$(LIBDIR)/pkgconfig/rasterd.pc
 	chmod 0644 $(DESTDIR)$(LIBDIR)/pkgconfig/rasterd.pc
 	install -m 0644 client/rasterd.h $(DESTDIR)$(INCLUDEDIR)/rasterd.h
+
+include client/rasterctl/rasterctl.mk

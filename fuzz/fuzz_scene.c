@@ -11,7 +11,7 @@
 
 #include "fuzz.h"
 #include "proto.h"
-#include "scene.h"
+#include "rasterctl/scene.h"
 
 static void check_cmd(const struct scene_cmd *cmd)
 {

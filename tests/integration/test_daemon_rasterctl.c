@@ -2,7 +2,7 @@
 /*
  * rasterctl (RASTERCTL_BIN) against the real daemon, found through
  * $RASTERD_SOCKET, checked on the front page: a scene file using every
- * command of client/SCENE.md shows what the same calls through librasterd
+ * command of client/rasterctl/SCENE.md shows what the same calls through librasterd
  * show on a second daemon, pixel for pixel; scenes piped in frame after
  * frame and the one-shot commands match the oracle; `snapshot` writes a PNG
  * of the front page; a line that does not parse stops the run there, and a

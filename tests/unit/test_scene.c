@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 /*
- * rasterctl's scene parser: every command of the format (client/SCENE.md)
+ * rasterctl's scene parser: every command of the format (client/rasterctl/SCENE.md)
  * parsed to the values the format defines, and each kind of mistake
  * rejected with a reason.
  */
@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "../check.h"
-#include "scene.h"
+#include "rasterctl/scene.h"
 
 /* Parse a copy of text as one line. */
 static int parse(const char *text, struct scene_cmd *cmd, char *why)

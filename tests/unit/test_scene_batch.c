@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "../check.h"
-#include "scene.h"
+#include "rasterctl/scene.h"
 
 /* Parse a copy of text as one line. */
 static int parse(const char *text, struct scene_cmd *cmd, char *why)

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 /*
- * The scene text format's parser (see scene.h and client/SCENE.md): words
+ * The scene text format's parser (see scene.h and client/rasterctl/SCENE.md): words
  * of a command to a struct scene_cmd, and a line to words.
  */
 #include <ctype.h>

@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * The scene text format of rasterctl (client/SCENE.md): one command per
+ * The scene text format of rasterctl (client/rasterctl/SCENE.md): one command per
  * line in the protocol's vocabulary, '#' starts a comment. Parsing only;
  * rasterctl carries the commands out. Pure: no I/O.
  */
