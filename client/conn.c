@@ -111,8 +111,8 @@ static int reserve(struct rd_conn *c, size_t n)
 	}
 	if (n <= c->out_cap - c->out_len)
 		return 0;
-	/* only a request bigger than a batch makes the buffer grow past one */
-	cap = c->out_len + n > CONN_BATCH_BYTES ? c->out_len + n : CONN_BATCH_BYTES;
+	/* doubling from one batch: only a request bigger than a batch grows it past one */
+	cap = proto_buffer_grow(c->out_cap, c->out_len + n, CONN_BATCH_BYTES);
 	p = realloc(c->out, cap);
 	if (!p)
 		return -ENOMEM;
@@ -130,9 +130,11 @@ int conn_queue(struct rd_conn *c, uint16_t opcode, uint16_t flags,
 
 	if (c->fatal)
 		return c->fatal;
-	if (tail_len > PROTO_MAX_MESSAGE || payload_len + tail_len > PROTO_MAX_MESSAGE - 8)
+	if (payload_len > PROTO_MAX_MESSAGE || tail_len > PROTO_MAX_MESSAGE)
 		return -E2BIG;
-	size = (8 + payload_len + tail_len + 3) & ~(size_t)3;
+	size = proto_message_size(payload_len, tail_len);
+	if (size > PROTO_MAX_MESSAGE)
+		return -E2BIG;
 	ret = reserve(c, size);
 	if (ret < 0)
 		return ret;

@@ -296,7 +296,7 @@ size_t proto_encode(void *buf, size_t cap, uint16_t opcode, uint16_t flags,
 
 	if (payload_len > PROTO_MAX_MESSAGE || tail_len > PROTO_MAX_MESSAGE)
 		return 0;
-	size = (HDR + payload_len + tail_len + 3) & ~(size_t)3;
+	size = proto_message_size(payload_len, tail_len);
 	if (size > PROTO_MAX_MESSAGE || size > cap)
 		return 0;
 	h.size = (uint32_t)size;
@@ -318,7 +318,7 @@ static int decode_error_event(const uint8_t *m, size_t len, struct proto_event *
 	memcpy(e, m + HDR, sizeof(*e));
 	if (e->len > PROTO_MAX_ERROR_TEXT)
 		return -EPROTO;
-	if (((HDR + sizeof(*e) + e->len + 3) & ~(size_t)3) != len)
+	if (proto_message_size(sizeof(*e), e->len) != len)
 		return -EPROTO;
 	ev->u.error.text = (const char *)(m + HDR + sizeof(*e));
 	return 0;

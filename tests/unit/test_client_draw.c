@@ -6,6 +6,7 @@
  */
 #include <math.h>
 #include <stdlib.h>
+#include <sys/wait.h>
 
 #include "../check.h"
 #include "client_peer.h"
@@ -152,12 +153,61 @@ static void test_bad_arguments_queue_nothing(void)
 	stop(&f);
 }
 
+/* Read one request of exactly the message limit from fd: 0 when it is a whole POLYGON. */
+static int read_largest(int fd)
+{
+	uint8_t *buf = malloc(PROTO_MAX_MESSAGE);
+	struct proto_header h;
+	bool whole = buf && read_all(fd, &h, sizeof(h)) && h.size == PROTO_MAX_MESSAGE &&
+		     h.opcode == PROTO_POLYGON && read_all(fd, buf, h.size - sizeof(h));
+
+	free(buf);
+	return whole ? 0 : 1;
+}
+
+/*
+ * One contour of 131,070 points makes a POLYGON of exactly 1 MiB, header,
+ * count and contour size included: it is sent whole; one point more is
+ * refused without using a request number.
+ */
+static void test_message_of_the_limit_is_sent_and_one_more_point_refused(void)
+{
+	uint32_t count = (PROTO_MAX_MESSAGE - sizeof(struct proto_header) - 8) / 8;
+	struct rd_point *pts = calloc(count + 1, sizeof(*pts));
+	struct fixture f;
+	int status = -1;
+	uint32_t before;
+	pid_t pid;
+
+	if (!pts || !start(&f))
+		return;
+	before = rd_last_request(f.c);
+	CHECK(rd_polygon(f.c, pts, &count, 1) == 0, "1 MiB polygon queued");
+	CHECK(rd_last_request(f.c) == before + 1, "one request");
+	count++;
+	CHECK(rd_polygon(f.c, pts, &count, 1) == -E2BIG, "one point more is over the limit");
+	CHECK(rd_last_request(f.c) == before + 1, "no request number used");
+	pid = fork();
+	if (pid == 0) {
+		close(rd_fd(f.c));
+		_exit(read_largest(f.peer));
+	}
+	CHECK(pid > 0 && rd_flush(f.c) == 0, "written");
+	/* the reader sees the end of the stream if it waits for more than was written */
+	stop(&f);
+	waitpid(pid, &status, 0);
+	CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0,
+	      "the peer read no whole 1 MiB polygon");
+	free(pts);
+}
+
 int main(void)
 {
 	RUN(test_state_calls);
 	RUN(test_drawing_calls);
 	RUN(test_polygon_wire_bytes);
 	RUN(test_present_numbers_frames_and_flushes);
+	RUN(test_message_of_the_limit_is_sent_and_one_more_point_refused);
 	RUN(test_bad_arguments_queue_nothing);
 	return check_done();
 }
