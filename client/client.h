@@ -1,7 +1,10 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * librasterd internals shared by its files: the connection (conn.c), the
- * events it receives (events.c) and a pending snapshot (snapshot.c).
+ * events it receives (events.c) and a reply awaited in events (snapshot.c).
+ * conn.c and events.c call each other (a write that meets a full socket
+ * reads events meanwhile; waiting for an event flushes first); the other
+ * files call into those two only.
  */
 #ifndef CLIENT_H
 #define CLIENT_H
@@ -15,14 +18,18 @@
 /* Queued requests are written once they would pass this many bytes. */
 #define CONN_BATCH_BYTES (64u * 1024)
 
-/* Where the bands of the snapshot being received go. */
-struct snapshot_target {
-	uint32_t request;	/* the SNAPSHOT request's number */
-	int32_t x, y;		/* the rectangle asked for, in output pixels */
-	uint32_t w, h;
-	uint32_t rows;		/* rows received so far */
-	uint32_t *pixels;	/* w * h, the caller's */
+/*
+ * A request answered by a run of events (SNAPSHOT, by its SNAPSHOT_DATA
+ * bands), owned by the call that waits for the answer (snapshot.c):
+ * events.c hands it each event of the answer and a refusal of the request,
+ * and knows nothing of what the answer means.
+ */
+struct conn_reply {
+	uint32_t request;	/* the request's number */
+	uint16_t opcode;	/* the event that carries the answer */
 	int result;		/* 1 while pending, then 0 or a negative errno */
+	/* Take one event of the answer: 0, or a negative errno, fatal to the connection. */
+	int (*take)(struct conn_reply *r, const struct proto_event *ev);
 };
 
 struct rd_conn {
@@ -39,7 +46,7 @@ struct rd_conn {
 	struct rd_info info;
 	bool refused;		/* error holds the first refusal since the last sync */
 	struct rd_error error;
-	struct snapshot_target *snapshot;	/* pending, or NULL */
+	struct conn_reply *reply; /* awaited, or NULL */
 
 	uint8_t *out;		/* requests not yet written */
 	size_t out_len, out_cap;
@@ -78,8 +85,5 @@ int events_wait(struct rd_conn *c, bool (*done)(const struct rd_conn *c),
 
 /* The errno for a refusal code carried by ERROR. */
 int events_refusal_errno(uint32_t code);
-
-/* Take one band of the pending snapshot: 0 or -EPROTO. */
-int snapshot_take_band(struct rd_conn *c, const struct proto_event *ev);
 
 #endif

@@ -70,8 +70,8 @@ static int take_error(struct rd_conn *c, const struct proto_event *ev)
 		return events_refusal_errno(e->code);
 	if (e->request > c->requests)
 		return -EPROTO;
-	if (c->snapshot && c->snapshot->request == e->request) {
-		c->snapshot->result = events_refusal_errno(e->code);
+	if (c->reply && c->reply->request == e->request) {
+		c->reply->result = events_refusal_errno(e->code);
 		return 0;
 	}
 	if (c->refused)
@@ -103,6 +103,16 @@ static int take_sync_done(struct rd_conn *c, const struct proto_sync_done *s)
 	return 0;
 }
 
+/* Any other event answers the awaited reply, or is unasked for. */
+static int take_reply(struct rd_conn *c, const struct proto_event *ev)
+{
+	struct conn_reply *r = c->reply;
+
+	if (!r || r->opcode != ev->opcode || r->result != 1)
+		return -EPROTO;
+	return r->take(r, ev);
+}
+
 static int take_event(struct rd_conn *c, const void *msg, size_t len)
 {
 	struct proto_event ev;
@@ -120,10 +130,8 @@ static int take_event(struct rd_conn *c, const void *msg, size_t len)
 		return take_presented(c, &ev.u.presented);
 	case PROTO_SYNC_DONE:
 		return take_sync_done(c, &ev.u.sync_done);
-	case PROTO_SNAPSHOT_DATA:
-		return snapshot_take_band(c, &ev);
 	default:
-		return -EPROTO;
+		return take_reply(c, &ev);
 	}
 }
 

@@ -8,19 +8,26 @@
 
 #include "client.h"
 
+/* Where the bands of the snapshot being received go. */
+struct snapshot_target {
+	struct conn_reply reply; /* first: take_band() gets the target from it */
+	int32_t x, y;		 /* the rectangle asked for, in output pixels */
+	uint32_t w, h;
+	uint32_t rows;	  /* rows received so far */
+	uint32_t *pixels; /* w * h, the caller's */
+};
+
 /*
  * Bands are rows of the asked-for rectangle clipped to the display, placed
  * by their output coordinates; what lies outside the display stays black.
  */
-int snapshot_take_band(struct rd_conn *c, const struct proto_event *ev)
+static int take_band(struct conn_reply *r, const struct proto_event *ev)
 {
-	struct snapshot_target *t = c->snapshot;
+	struct snapshot_target *t = (struct snapshot_target *)r;
 	const struct proto_snapshot_data *d = &ev->u.snapshot.d;
 	int64_t col, row;
 	uint32_t *dst;
 
-	if (!t || t->result != 1)
-		return -EPROTO;
 	col = (int64_t)d->x - t->x;
 	row = (int64_t)d->y - t->y;
 	if (d->total_w > t->w || d->total_h > t->h || d->h > d->total_h - t->rows)
@@ -35,21 +42,20 @@ int snapshot_take_band(struct rd_conn *c, const struct proto_event *ev)
 	}
 	t->rows += d->h;
 	if (ev->flags & PROTO_SNAPSHOT_LAST)
-		t->result = t->rows == d->total_h ? 0 : -EPROTO;
-	return t->result < 0 ? t->result : 0;
+		r->result = t->rows == d->total_h ? 0 : -EPROTO;
+	return r->result < 0 ? r->result : 0;
 }
 
 static bool snapshot_over(const struct rd_conn *c)
 {
-	return c->snapshot->result != 1;
+	return c->reply->result != 1;
 }
 
 int rd_snapshot(struct rd_conn *c, int32_t x, int32_t y, uint32_t w, uint32_t h,
 		uint32_t *pixels)
 {
 	struct proto_snapshot m = { x, y, w, h };
-	struct snapshot_target t = { .x = x, .y = y, .w = w, .h = h, .pixels = pixels,
-				     .result = 1 };
+	struct snapshot_target t = {.x = x, .y = y, .w = w, .h = h, .pixels = pixels};
 	int ret;
 
 	if (c->fatal)
@@ -57,17 +63,20 @@ int rd_snapshot(struct rd_conn *c, int32_t x, int32_t y, uint32_t w, uint32_t h,
 	if (!w != !h || !pixels)
 		return -EINVAL;
 	if (!w) {
-		t = (struct snapshot_target){ .w = c->info.width, .h = c->info.height,
-					      .pixels = pixels, .result = 1 };
+		t = (struct snapshot_target){
+			.w = c->info.width, .h = c->info.height, .pixels = pixels};
 	}
 	for (size_t i = 0; i < (size_t)t.w * t.h; i++)
 		pixels[i] = 0xff000000u;
 	ret = conn_queue(c, PROTO_SNAPSHOT, 0, &m, sizeof(m), NULL, 0);
 	if (ret < 0)
 		return ret;
-	t.request = c->requests;
-	c->snapshot = &t;
+	t.reply = (struct conn_reply){.request = c->requests,
+				      .opcode = PROTO_SNAPSHOT_DATA,
+				      .result = 1,
+				      .take = take_band};
+	c->reply = &t.reply;
 	ret = events_wait(c, snapshot_over, -1);
-	c->snapshot = NULL;
-	return ret < 0 ? ret : t.result;
+	c->reply = NULL;
+	return ret < 0 ? ret : t.reply.result;
 }
