@@ -2,16 +2,32 @@
 # Every tests/unit/test_*.c is one test program linked with the oracle, the
 # rasterizer and (when built) proto and the client library. Integration tests
 # live in tests/integration/ and are added to CHECK_PROGS by their fragment.
+#
+# make check runs CHECK_PROGS TEST_JOBS at a time (default 2, the build
+# machine's cores), then CHECK_SERIAL one at a time: the programs that
+# measure latency against a bound, which other tests running beside them
+# would make miss it. Those are the hostile-client tests of
+# tests/hostile/ (the probe's frames must reach the screen within 250 ms);
+# everything else starts its daemons on sockets in a directory of its own
+# (tests/integration/harness.c, mkdtemp) and may run beside anything. A
+# program still running after TEST_TIMEOUT seconds (default 300) is killed
+# and counted as failed. See tests/run.
 ORACLE_SRC := $(wildcard tests/oracle/*.c)
 ORACLE_OBJ := $(ORACLE_SRC:%.c=$(B)/%.o)
 UNIT_SRC   := $(wildcard tests/unit/test_*.c)
 UNIT_BIN   := $(UNIT_SRC:tests/unit/%.c=$(B)/tests/%)
 TEST_LIBS  ?=
 CHECK_PROGS += $(UNIT_BIN)
+CHECK_SERIAL ?=
+TEST_JOBS    ?= 2
+TEST_TIMEOUT ?= 300
+
+# Test objects are kept, so that a second make check builds nothing.
+.SECONDARY:
 
 $(B)/tests/%: $(B)/tests/unit/%.o $(ORACLE_OBJ) $(TEST_LIBS) $(RASTER_LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
 
 check: $(UNIT_BIN)
-	@tests/run $(CHECK_PROGS)
+	@TEST_JOBS=$(TEST_JOBS) TEST_TIMEOUT=$(TEST_TIMEOUT) tests/run $(CHECK_PROGS) -- $(CHECK_SERIAL)

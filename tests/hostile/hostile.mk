@@ -3,14 +3,17 @@
 # (tests/hostile/test_*.c, with the integration harness and the probe in
 # tests/hostile/probe.c); they join make check. The soak test is
 # tests/hostile/soak.c: 32 clients x 10,000 frames in make check, x 100,000
-# in make soak.
+# in make soak. The hostile tests time the probe's frames, so make check
+# runs them one at a time after the rest (CHECK_SERIAL, tests/tests.mk); the
+# soak has no bound on time and runs beside the others.
 #   make check-valgrind   the integration and hostile tests with the daemon
 #                         under valgrind memcheck: any error or leak fails
 HOSTILE_TESTS  := $(wildcard tests/hostile/test_*.c)
 HOSTILE_BIN    := $(HOSTILE_TESTS:tests/hostile/%.c=$(B)/tests/hostile/%)
 HOSTILE_DEPS   := $(B)/tests/hostile/probe.o $(INTEG_DEPS)
 SOAK_BIN       := $(B)/tests/hostile/soak
-CHECK_PROGS    += $(HOSTILE_BIN) $(SOAK_BIN)
+CHECK_PROGS    += $(SOAK_BIN)
+CHECK_SERIAL   += $(HOSTILE_BIN)
 
 $(B)/tests/hostile/%.o: CPPFLAGS += -Itests -Itests/integration \
 	-DRASTERD_BIN='"$(abspath $(B)/rasterd)"'
@@ -27,9 +30,11 @@ soak: $(SOAK_BIN) $(B)/rasterd
 VALGRIND := valgrind --quiet --vgdb=no --error-exitcode=99 --leak-check=full \
 	--show-leak-kinds=definite,indirect,possible \
 	--errors-for-leak-kinds=definite,indirect,possible
+# A daemon under valgrind is slow: each program may take 600 s.
 check-valgrind: $(INTEG_BIN) $(HOSTILE_BIN) $(B)/rasterd
 	@.ci/deps check
-	@RASTERD_WRAPPER="$(VALGRIND)" tests/run $(INTEG_BIN) $(HOSTILE_BIN)
+	@RASTERD_WRAPPER="$(VALGRIND)" TEST_JOBS=$(TEST_JOBS) TEST_TIMEOUT=600 \
+		tests/run $(INTEG_BIN) -- $(HOSTILE_BIN)
 
 CI_SUITES += check-sanitize
 CI_SUITES += check-valgrind
