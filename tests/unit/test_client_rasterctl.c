@@ -175,16 +175,18 @@ static void test_refusal_names_the_argument(void)
 
 static void test_snapshot_of_a_rectangle(void)
 {
-	static const char *const args[] = { "snapshot", "/tmp/rd-ctl-test.png", "-1", "2", "3", "1" };
 	static const uint8_t png_magic[8] = { 0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n' };
 	struct proto_snapshot_data d = { 0, 2, 2, 1, 2, 1 };
 	uint32_t px[2] = { 0x00ff0000, 0x0000ff00 };
 	struct proto_request q;
 	uint8_t head[8] = { 0 };
 	struct run r;
-	char err[512];
+	char err[512], png[64];
+	const char *const args[] = {"snapshot", png, "-1", "2", "3", "1"};
 	int fd;
 
+	/* of this process, so that two runs of the suite side by side do not share it */
+	snprintf(png, sizeof(png), "/tmp/rd-ctl-%d.png", (int)getpid());
 	unlink(args[1]);
 	if (!start(&r, args, 6))
 		return;
