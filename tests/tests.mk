@@ -29,5 +29,8 @@ $(B)/tests/%: $(B)/tests/unit/%.o $(ORACLE_OBJ) $(TEST_LIBS) $(RASTER_LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
 
+# The allow-list test links the daemon's access.c (and the log it writes to).
+$(B)/tests/test_access: $(B)/daemon/access.o $(B)/daemon/log.o
+
 check: $(UNIT_BIN)
 	@TEST_JOBS=$(TEST_JOBS) TEST_TIMEOUT=$(TEST_TIMEOUT) tests/run $(CHECK_PROGS) -- $(CHECK_SERIAL)
