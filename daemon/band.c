@@ -13,14 +13,16 @@ static uint64_t rows_met(double a, double b, double pad, struct raster_rect clip
 }
 
 /* The closed contours of a fill: one edge from each point to the next. */
-static uint64_t fill_cost(const struct proto_point *p, const uint32_t *counts, uint32_t n,
-			  struct raster_rect clip)
+static uint64_t fill_cost(const struct proto_points *p, bool f64, const uint32_t *counts,
+			  uint32_t n, struct raster_rect clip)
 {
 	uint64_t cost = 0;
 
-	for (uint32_t i = 0; i < n; p += counts[i++]) {
+	for (size_t i = 0, k = 0; i < n; k += counts[i++]) {
 		for (uint32_t j = 0; j < counts[i]; j++)
-			cost += rows_met(p[j].y, p[(j + 1) % counts[i]].y, 0, clip);
+			cost += rows_met(proto_points_get(p, f64, k + j).y,
+					 proto_points_get(p, f64, k + (j + 1) % counts[i]).y, 0,
+					 clip);
 	}
 	return cost;
 }
@@ -36,11 +38,11 @@ struct pen {
  * then made edge rows); a wider or antialiased one by its outline's two
  * sides and a join or cap at its end.
  */
-static uint64_t segment_cost(struct proto_point a, struct proto_point b, const struct pen *pen,
+static uint64_t segment_cost(struct proto_point64 a, struct proto_point64 b, const struct pen *pen,
 			     struct raster_rect clip)
 {
 	if (pen->hairline) {
-		double dx = fabs((double)b.x - a.x), dy = fabs((double)b.y - a.y);
+		double dx = fabs(b.x - a.x), dy = fabs(b.y - a.y);
 		double rows = (double)rows_met(a.y, b.y, 0, clip);
 		/* no more columns than the clip has: the rest is not drawn */
 		double cols = min_d(dx, (double)clip.x1 - clip.x0);
@@ -53,14 +55,17 @@ static uint64_t segment_cost(struct proto_point a, struct proto_point b, const s
 static uint64_t stroke_cost(const struct proto_request *req, const struct pen *pen,
 			    struct raster_rect clip)
 {
-	const struct proto_point *p = req->u.polyline.pts;
+	const struct proto_points *p = req->u.polyline.pts;
+	bool f64 = proto_request_f64(req);
 	uint32_t n = req->u.polyline.count;
 	uint64_t cost = 0;
 
 	for (uint32_t i = 0; i + 1 < n; i++)
-		cost += segment_cost(p[i], p[i + 1], pen, clip);
+		cost += segment_cost(proto_points_get(p, f64, i), proto_points_get(p, f64, i + 1),
+				     pen, clip);
 	if (n > 1 && (req->flags & PROTO_POLYLINE_CLOSED))
-		cost += segment_cost(p[n - 1], p[0], pen, clip);
+		cost += segment_cost(proto_points_get(p, f64, n - 1), proto_points_get(p, f64, 0),
+				     pen, clip);
 	return cost;
 }
 
@@ -70,14 +75,15 @@ uint64_t band_cost(const struct proto_request *req, const struct raster_style *s
 	struct pen pen = {raster_style_half_width(st) + 1,
 			  st->line_width <= 1 && st->aa == RASTER_AA_NONE};
 	uint64_t per_point = pen.hairline ? 1 : BAND_PREP_STROKE;
-	const struct proto_line *l = req->u.segments.lines;
+	const struct proto_points *l = req->u.segments.pts;
+	bool f64 = proto_request_f64(req);
 	uint64_t cost = 0;
 
 	switch (req->opcode) {
 	case PROTO_POLYGON:
 	case PROTO_POLYGONS:
 		*prep = (uint64_t)req->u.polygon.npoints * BAND_PREP_FILL;
-		return fill_cost(req->u.polygon.pts, req->u.polygon.counts,
+		return fill_cost(req->u.polygon.pts, f64, req->u.polygon.counts,
 				 req->u.polygon.ncontours, clip);
 	case PROTO_POLYLINE:
 		*prep = (uint64_t)req->u.polyline.count * per_point;
@@ -85,9 +91,13 @@ uint64_t band_cost(const struct proto_request *req, const struct raster_style *s
 		return pen.hairline ? cost / BAND_HAIRLINE_PIXELS : cost;
 	case PROTO_SEGMENTS:
 		*prep = (uint64_t)req->u.segments.count * 2 * per_point;
-		for (uint32_t i = 0; i < req->u.segments.count; i++)
-			cost += segment_cost(l[i].a, l[i].b, &pen, clip) +
-				(pen.hairline ? 0 : rows_met(l[i].a.y, l[i].a.y, pen.pad, clip));
+		for (uint32_t i = 0; i < req->u.segments.count; i++) {
+			struct proto_point64 a = proto_points_get(l, f64, 2 * (size_t)i);
+			struct proto_point64 b = proto_points_get(l, f64, 2 * (size_t)i + 1);
+
+			cost += segment_cost(a, b, &pen, clip) +
+				(pen.hairline ? 0 : rows_met(a.y, a.y, pen.pad, clip));
+		}
 		return pen.hairline ? cost / BAND_HAIRLINE_PIXELS : cost;
 	default:
 		*prep = 0;

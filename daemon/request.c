@@ -66,14 +66,19 @@ static void damage_points(struct client *c, const struct raster_point *p, size_t
 		damage_box(c, box[0], box[1], box[2], box[3], pad);
 }
 
-/* The request's points as doubles in the rasterizer's point buffer, or NULL. */
+/* n points of the request as doubles in the rasterizer's point buffer, or NULL. */
 static struct raster_point *convert_points(const struct request_env *env,
-					   const struct proto_point *p, size_t n)
+					   const struct proto_request *req,
+					   const struct proto_points *p, size_t n)
 {
 	struct raster_point *out = raster_ctx_points(env->raster, n);
+	bool f64 = proto_request_f64(req);
 
-	for (size_t i = 0; out && i < n; i++)
-		out[i] = (struct raster_point){p[i].x, p[i].y};
+	for (size_t i = 0; out && i < n; i++) {
+		struct proto_point64 q = proto_points_get(p, f64, i);
+
+		out[i] = (struct raster_point){q.x, q.y};
+	}
 	return out;
 }
 
@@ -138,7 +143,7 @@ static void do_clear(struct client *c, uint32_t argb)
 	layer_damage(&c->layer, r);
 }
 
-static void do_line(const struct request_env *env, struct client *c, const struct proto_line *l)
+static void do_line(const struct request_env *env, struct client *c, const struct proto_line64 *l)
 {
 	struct raster_point a = {l->a.x, l->a.y}, b = {l->b.x, l->b.y};
 	int err = raster_draw_line(env->raster, &c->layer.draw, a, b, &c->style);
@@ -155,7 +160,7 @@ static void do_polyline(const struct request_env *env, struct client *c,
 			const struct proto_request *req)
 {
 	uint32_t n = req->u.polyline.count;
-	struct raster_point *p = convert_points(env, req->u.polyline.pts, n);
+	struct raster_point *p = convert_points(env, req, req->u.polyline.pts, n);
 	int err;
 
 	if (!p) {
@@ -175,7 +180,7 @@ static void do_polygon(const struct request_env *env, struct client *c,
 		       const struct proto_request *req)
 {
 	uint32_t n = req->u.polygon.npoints;
-	struct raster_point *p = convert_points(env, req->u.polygon.pts, n);
+	struct raster_point *p = convert_points(env, req, req->u.polygon.pts, n);
 	int err;
 
 	if (!p) {
@@ -230,9 +235,7 @@ static void do_segments(const struct request_env *env, struct client *c,
 			const struct proto_request *req)
 {
 	uint32_t n = req->u.segments.count;
-	/* the ends of the segments, as proto_line is two proto_points */
-	struct raster_point *p = convert_points(
-		env, (const struct proto_point *)req->u.segments.lines, 2 * (size_t)n);
+	struct raster_point *p = convert_points(env, req, req->u.segments.pts, 2 * (size_t)n);
 	double pad = raster_style_reach(&c->style);
 	struct batch_damage d = batch_damage_none;
 	int err;
@@ -254,7 +257,8 @@ static void do_polygons(const struct request_env *env, struct client *c,
 			const struct proto_request *req)
 {
 	const uint32_t *counts = req->u.polygon.counts;
-	struct raster_point *p = convert_points(env, req->u.polygon.pts, req->u.polygon.npoints);
+	struct raster_point *p =
+		convert_points(env, req, req->u.polygon.pts, req->u.polygon.npoints);
 	struct batch_damage d = batch_damage_none;
 	double box[4];
 
@@ -276,7 +280,7 @@ static void do_polygons(const struct request_env *env, struct client *c,
 	batch_damage_flush(c, &d);
 }
 
-static void do_rect(const struct request_env *env, struct client *c, const struct proto_rect *q)
+static void do_rect(const struct request_env *env, struct client *c, const struct proto_rect64 *q)
 {
 	int err = raster_fill_rect(env->raster, &c->layer.draw, q->x, q->y, q->w, q->h, &c->style);
 
@@ -284,7 +288,7 @@ static void do_rect(const struct request_env *env, struct client *c, const struc
 		fail_raster(c, err);
 		return;
 	}
-	damage_box(c, q->x, q->y, (double)q->x + q->w, (double)q->y + q->h, 1);
+	damage_box(c, q->x, q->y, q->x + q->w, q->y + q->h, 1);
 }
 
 static void do_set_layer(const struct request_env *env, struct client *c,

@@ -18,12 +18,22 @@ static bool inside(const void *p, size_t n, const uint8_t *msg, size_t len)
 	return b >= msg && n <= len && b - msg <= (ptrdiff_t)(len - n);
 }
 
-static void check_points(const struct proto_point *p, uint32_t n, const uint8_t *msg, size_t len)
+static bool finite_point(struct proto_point64 p)
 {
+	return isfinite(p.x) && isfinite(p.y);
+}
+
+/* n points of r, in its encoding, inside the message and finite. */
+static void check_points(const struct proto_request *r, const struct proto_points *p, uint32_t n,
+			 const uint8_t *msg, size_t len)
+{
+	bool f64 = proto_request_f64(r);
+	size_t size = f64 ? sizeof(struct proto_point64) : sizeof(struct proto_point);
+
 	FUZZ_ASSERT(n <= PROTO_MAX_POINTS);
-	FUZZ_ASSERT(inside(p, (size_t)n * sizeof(*p), msg, len));
+	FUZZ_ASSERT(inside(p, (size_t)n * size, msg, len));
 	for (uint32_t i = 0; i < n; i++)
-		FUZZ_ASSERT(isfinite(p[i].x) && isfinite(p[i].y));
+		FUZZ_ASSERT(finite_point(proto_points_get(p, f64, i)));
 }
 
 static void check_polygon(const struct proto_request *r, const uint8_t *msg, size_t len)
@@ -35,7 +45,7 @@ static void check_polygon(const struct proto_request *r, const uint8_t *msg, siz
 	for (uint32_t i = 0; i < r->u.polygon.ncontours; i++)
 		sum += r->u.polygon.counts[i];
 	FUZZ_ASSERT(sum == r->u.polygon.npoints);
-	check_points(r->u.polygon.pts, r->u.polygon.npoints, msg, len);
+	check_points(r, r->u.polygon.pts, r->u.polygon.npoints, msg, len);
 }
 
 static void check_request(const uint8_t *msg, size_t len)
@@ -51,17 +61,16 @@ static void check_request(const uint8_t *msg, size_t len)
 	}
 	FUZZ_ASSERT(r.opcode >= PROTO_HELLO && r.opcode < PROTO_REQUEST_END);
 	if (r.opcode == PROTO_POLYLINE)
-		check_points(r.u.polyline.pts, r.u.polyline.count, msg, len);
+		check_points(&r, r.u.polyline.pts, r.u.polyline.count, msg, len);
 	else if (r.opcode == PROTO_POLYGON || r.opcode == PROTO_POLYGONS)
 		check_polygon(&r, msg, len);
 	else if (r.opcode == PROTO_SEGMENTS)
-		check_points((const struct proto_point *)r.u.segments.lines,
-			     2 * r.u.segments.count, msg, len);
+		check_points(&r, r.u.segments.pts, 2 * r.u.segments.count, msg, len);
 	else if (r.opcode == PROTO_RECT)
 		FUZZ_ASSERT(isfinite(r.u.rect.x) && isfinite(r.u.rect.y) && r.u.rect.w >= 0 &&
 			    r.u.rect.h >= 0);
 	else if (r.opcode == PROTO_LINE)
-		check_points(&r.u.line.a, 2, (const uint8_t *)&r.u.line, sizeof(r.u.line));
+		FUZZ_ASSERT(finite_point(r.u.line.a) && finite_point(r.u.line.b));
 }
 
 static void check_event(const uint8_t *msg, size_t len)

@@ -15,7 +15,9 @@
 _Static_assert(sizeof(struct proto_set_stroke) == 16, "set_stroke layout");
 _Static_assert(sizeof(struct proto_set_clip) == 16, "set_clip layout");
 _Static_assert(sizeof(struct proto_line) == 16, "line layout");
+_Static_assert(sizeof(struct proto_line64) == 32, "line64 layout");
 _Static_assert(sizeof(struct proto_rect) == 16, "rect layout");
+_Static_assert(sizeof(struct proto_rect64) == 32, "rect64 layout");
 _Static_assert(sizeof(struct proto_set_layer) == 24, "set_layer layout");
 _Static_assert(sizeof(struct proto_snapshot) == 16, "snapshot layout");
 _Static_assert(sizeof(struct proto_welcome) == 40, "welcome layout");
@@ -26,28 +28,34 @@ _Static_assert(sizeof(struct proto_snapshot_data) == 24, "snapshot_data layout")
 /* What the decoder of one request opcode needs to know. */
 struct request_rule {
 	size_t payload;		/* fixed payload bytes */
+	size_t payload64;	/* the same with PROTO_F64, when flags has it */
 	bool variable;		/* payload followed by counted data */
 	uint16_t flags;		/* flags the opcode defines */
 };
 
+#define F64 PROTO_F64
+
 static const struct request_rule request_rules[PROTO_REQUEST_END] = {
-	[PROTO_HELLO] = { sizeof(struct proto_hello), false, 0 },
-	[PROTO_SET_COLOR] = { sizeof(struct proto_set_color), false, 0 },
-	[PROTO_SET_AA] = { sizeof(struct proto_set_aa), false, 0 },
-	[PROTO_SET_STROKE] = { sizeof(struct proto_set_stroke), false, 0 },
-	[PROTO_SET_FILL_RULE] = { sizeof(struct proto_set_fill_rule), false, 0 },
-	[PROTO_SET_CLIP] = { sizeof(struct proto_set_clip), false, PROTO_CLIP_RESET },
-	[PROTO_CLEAR] = { sizeof(struct proto_clear), false, 0 },
-	[PROTO_LINE] = { sizeof(struct proto_line), false, 0 },
-	[PROTO_POLYLINE] = { sizeof(struct proto_polyline), true, PROTO_POLYLINE_CLOSED },
-	[PROTO_POLYGON] = { sizeof(struct proto_polygon), true, 0 },
-	[PROTO_RECT] = { sizeof(struct proto_rect), false, 0 },
-	[PROTO_SET_LAYER] = { sizeof(struct proto_set_layer), false, 0 },
-	[PROTO_PRESENT] = { 0, false, 0 },
-	[PROTO_SYNC] = { sizeof(struct proto_sync), false, 0 },
-	[PROTO_SNAPSHOT] = { sizeof(struct proto_snapshot), false, 0 },
-	[PROTO_SEGMENTS] = { sizeof(struct proto_segments), true, 0 },
-	[PROTO_POLYGONS] = { sizeof(struct proto_polygons), true, 0 },
+	[PROTO_HELLO] = {sizeof(struct proto_hello), 0, false, 0},
+	[PROTO_SET_COLOR] = {sizeof(struct proto_set_color), 0, false, 0},
+	[PROTO_SET_AA] = {sizeof(struct proto_set_aa), 0, false, 0},
+	[PROTO_SET_STROKE] = {sizeof(struct proto_set_stroke), 0, false, 0},
+	[PROTO_SET_FILL_RULE] = {sizeof(struct proto_set_fill_rule), 0, false, 0},
+	[PROTO_SET_CLIP] = {sizeof(struct proto_set_clip), 0, false, PROTO_CLIP_RESET},
+	[PROTO_CLEAR] = {sizeof(struct proto_clear), 0, false, 0},
+	[PROTO_LINE] = {sizeof(struct proto_line), sizeof(struct proto_line64), false, F64},
+	[PROTO_POLYLINE] = {sizeof(struct proto_polyline), sizeof(struct proto_polyline), true,
+			    PROTO_POLYLINE_CLOSED | F64},
+	[PROTO_POLYGON] = {sizeof(struct proto_polygon), sizeof(struct proto_polygon), true, F64},
+	[PROTO_RECT] = {sizeof(struct proto_rect), sizeof(struct proto_rect64), false, F64},
+	[PROTO_SET_LAYER] = {sizeof(struct proto_set_layer), 0, false, 0},
+	[PROTO_PRESENT] = {0, 0, false, 0},
+	[PROTO_SYNC] = {sizeof(struct proto_sync), 0, false, 0},
+	[PROTO_SNAPSHOT] = {sizeof(struct proto_snapshot), 0, false, 0},
+	[PROTO_SEGMENTS] = {sizeof(struct proto_segments), sizeof(struct proto_segments), true,
+			    F64},
+	[PROTO_POLYGONS] = {sizeof(struct proto_polygons), sizeof(struct proto_polygons), true,
+			    F64},
 };
 
 int proto_check_header(const struct proto_header *h)
@@ -64,20 +72,24 @@ static enum proto_error fail(const char **why, enum proto_error code,
 	return code;
 }
 
-static bool finite_floats(const float *v, size_t n)
+static bool finite_point(struct proto_point64 p)
+{
+	return isfinite(p.x) && isfinite(p.y);
+}
+
+/* n points in the request's encoding (float32 widens to double exactly, NaN and Inf too). */
+static bool finite_points(const struct proto_request *r, const struct proto_points *p, size_t n)
 {
 	for (size_t i = 0; i < n; i++)
-		if (!isfinite(v[i]))
+		if (!finite_point(proto_points_get(p, proto_request_f64(r), i)))
 			return false;
 	return true;
 }
 
-static bool finite_points(const struct proto_point *p, size_t n)
+/* Bytes of one point in the request's encoding. */
+static uint64_t point_size(const struct proto_request *r)
 {
-	for (size_t i = 0; i < n; i++)
-		if (!isfinite(p[i].x) || !isfinite(p[i].y))
-			return false;
-	return true;
+	return proto_request_f64(r) ? sizeof(struct proto_point64) : sizeof(struct proto_point);
 }
 
 /* A rectangle size that keeps x + w within 64-bit signed arithmetic's ease. */
@@ -111,9 +123,10 @@ static enum proto_error check_clip(const struct proto_request *r, const char **w
 	return PROTO_ERR_NONE;
 }
 
-static enum proto_error check_rect(const struct proto_rect *q, const char **why)
+static enum proto_error check_rect(const struct proto_rect64 *q, const char **why)
 {
-	if (!finite_floats(&q->x, 4))
+	if (!finite_point((struct proto_point64){q->x, q->y}) ||
+	    !finite_point((struct proto_point64){q->w, q->h}))
 		return fail(why, PROTO_ERR_BAD_VALUE, "rectangle not finite");
 	if (q->w < 0 || q->h < 0)
 		return fail(why, PROTO_ERR_BAD_VALUE, "rectangle size negative");
@@ -159,7 +172,7 @@ static enum proto_error check_fixed(const struct proto_request *r, const char **
 	case PROTO_SET_CLIP:
 		return check_clip(r, why);
 	case PROTO_LINE:
-		if (!finite_floats(&r->u.line.a.x, 4))
+		if (!finite_point(r->u.line.a) || !finite_point(r->u.line.b))
 			return fail(why, PROTO_ERR_BAD_VALUE, "line end not finite");
 		return PROTO_ERR_NONE;
 	case PROTO_RECT:
@@ -181,11 +194,11 @@ static enum proto_error decode_polyline(const uint8_t *m, size_t len,
 	memcpy(&count, m + HDR, sizeof(count));
 	if (count > PROTO_MAX_POINTS)
 		return fail(why, PROTO_ERR_LIMIT, "polyline has too many points");
-	if ((uint64_t)HDR + 4 + (uint64_t)count * 8 != len)
+	if ((uint64_t)HDR + 4 + (uint64_t)count * point_size(r) != len)
 		return fail(why, PROTO_ERR_BAD_SIZE, "size does not match the point count");
 	r->u.polyline.count = count;
-	r->u.polyline.pts = (const struct proto_point *)(m + HDR + 4);
-	if (!finite_points(r->u.polyline.pts, count))
+	r->u.polyline.pts = (const struct proto_points *)(m + HDR + 4);
+	if (!finite_points(r, r->u.polyline.pts, count))
 		return fail(why, PROTO_ERR_BAD_VALUE, "polyline point not finite");
 	return PROTO_ERR_NONE;
 }
@@ -198,11 +211,11 @@ static enum proto_error decode_segments(const uint8_t *m, size_t len,
 	memcpy(&count, m + HDR, sizeof(count));
 	if (count > PROTO_MAX_SEGMENTS)
 		return fail(why, PROTO_ERR_LIMIT, "too many segments");
-	if ((uint64_t)HDR + 4 + (uint64_t)count * sizeof(struct proto_line) != len)
+	if ((uint64_t)HDR + 4 + (uint64_t)count * 2 * point_size(r) != len)
 		return fail(why, PROTO_ERR_BAD_SIZE, "size does not match the segment count");
 	r->u.segments.count = count;
-	r->u.segments.lines = (const struct proto_line *)(m + HDR + 4);
-	if (!finite_points((const struct proto_point *)(m + HDR + 4), 2 * (size_t)count))
+	r->u.segments.pts = (const struct proto_points *)(m + HDR + 4);
+	if (!finite_points(r, r->u.segments.pts, 2 * (size_t)count))
 		return fail(why, PROTO_ERR_BAD_VALUE, "segment end not finite");
 	return PROTO_ERR_NONE;
 }
@@ -241,15 +254,29 @@ static enum proto_error decode_runs(const uint8_t *m, size_t len, struct proto_r
 		sum += counts[i];
 	if (sum > PROTO_MAX_POINTS)
 		return fail(why, PROTO_ERR_LIMIT, text->too_many_points);
-	if ((uint64_t)HDR + 4 + (uint64_t)nc * 4 + sum * 8 != len)
+	if ((uint64_t)HDR + 4 + (uint64_t)nc * 4 + sum * point_size(r) != len)
 		return fail(why, PROTO_ERR_BAD_SIZE, text->mismatch);
 	r->u.polygon.ncontours = nc;
 	r->u.polygon.npoints = (uint32_t)sum;
 	r->u.polygon.counts = counts;
-	r->u.polygon.pts = (const struct proto_point *)(counts + nc);
-	if (!finite_points(r->u.polygon.pts, sum))
+	r->u.polygon.pts = (const struct proto_points *)(counts + nc);
+	if (!finite_points(r, r->u.polygon.pts, sum))
 		return fail(why, PROTO_ERR_BAD_VALUE, text->not_finite);
 	return PROTO_ERR_NONE;
+}
+
+/* LINE and RECT: two pairs of coordinates, copied out as doubles. */
+static enum proto_error decode_pairs(const uint8_t *m, struct proto_request *r, const char **why)
+{
+	const struct proto_points *pts = (const struct proto_points *)(m + HDR);
+	struct proto_point64 p = proto_points_get(pts, proto_request_f64(r), 0);
+	struct proto_point64 q = proto_points_get(pts, proto_request_f64(r), 1);
+
+	if (r->opcode == PROTO_LINE)
+		r->u.line = (struct proto_line64){p, q};
+	else
+		r->u.rect = (struct proto_rect64){p.x, p.y, q.x, q.y};
+	return check_fixed(r, why);
 }
 
 enum proto_error proto_decode_request(const void *msg, size_t len,
@@ -258,6 +285,7 @@ enum proto_error proto_decode_request(const void *msg, size_t len,
 	const uint8_t *m = msg;
 	const struct request_rule *rule;
 	struct proto_header h;
+	size_t payload;
 
 	if (len < HDR)
 		return fail(why, PROTO_ERR_BAD_SIZE, "message shorter than its header");
@@ -269,7 +297,8 @@ enum proto_error proto_decode_request(const void *msg, size_t len,
 	rule = &request_rules[h.opcode];
 	if (h.flags & ~rule->flags)
 		return fail(why, PROTO_ERR_BAD_VALUE, "undefined flag bits");
-	if (rule->variable ? len < HDR + rule->payload : len != HDR + rule->payload)
+	payload = h.flags & PROTO_F64 ? rule->payload64 : rule->payload;
+	if (rule->variable ? len < HDR + payload : len != HDR + payload)
 		return fail(why, PROTO_ERR_BAD_SIZE, "size does not match the opcode");
 	memset(req, 0, sizeof(*req));
 	req->opcode = h.opcode;
@@ -282,6 +311,8 @@ enum proto_error proto_decode_request(const void *msg, size_t len,
 		return decode_runs(m, len, req, &polygons_text, why);
 	if (h.opcode == PROTO_SEGMENTS)
 		return decode_segments(m, len, req, why);
+	if (h.opcode == PROTO_LINE || h.opcode == PROTO_RECT)
+		return decode_pairs(m, req, why);
 	memcpy(&req->u, m + HDR, rule->payload);
 	return check_fixed(req, why);
 }

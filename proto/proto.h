@@ -13,8 +13,10 @@
  * the connection stays usable. Only a broken frame (size < 8, size not a
  * multiple of 4, size > PROTO_MAX_MESSAGE) closes the connection.
  *
- * Coordinates are float32 pixels, origin top-left, pixel centres at +0.5.
- * NaN and Inf are rejected; any finite value is accepted. Colours are
+ * Coordinates are pixels, origin top-left, pixel centres at +0.5, as float32
+ * or, in a request with PROTO_F64 set, as float64 (IEEE double), so that a
+ * client can send a value float32 cannot hold and have that drawn. NaN and
+ * Inf are rejected in both; any finite value is accepted. Colours are
  * 0xAARRGGBB, not premultiplied.
  */
 #ifndef PROTO_H
@@ -23,6 +25,7 @@
 #include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 _Static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
 	       "the wire format is little-endian and so must the host be");
@@ -35,6 +38,11 @@ _Static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
 #define PROTO_MAX_CONTOURS	4096u		/* per polygon; polygons per POLYGONS */
 #define PROTO_MAX_SEGMENTS	(PROTO_MAX_POINTS / 2)	/* per SEGMENTS: a polyline's ends */
 #define PROTO_MAX_ERROR_TEXT	200u		/* bytes of ERROR message text */
+/*
+ * The point limits count points whatever their encoding; a float64 point
+ * takes 16 bytes, so a float64 request reaches PROTO_MAX_MESSAGE first:
+ * at most 65535 points in a POLYLINE, fewer in a POLYGON(S) with counts.
+ */
 
 struct proto_header {
 	uint16_t opcode;
@@ -107,10 +115,27 @@ enum proto_fill_rule { PROTO_FILL_NONZERO, PROTO_FILL_EVEN_ODD, PROTO_FILL_COUNT
 enum proto_cap { PROTO_CAP_BUTT, PROTO_CAP_ROUND, PROTO_CAP_SQUARE, PROTO_CAP_COUNT };
 enum proto_join { PROTO_JOIN_MITER, PROTO_JOIN_ROUND, PROTO_JOIN_BEVEL, PROTO_JOIN_COUNT };
 
+/*
+ * Header flag of the requests that carry coordinates (LINE, POLYLINE,
+ * POLYGON, RECT, SEGMENTS, POLYGONS; any later one may take it too): every
+ * coordinate of the payload is a float64, struct proto_point64 in place of
+ * struct proto_point (and four doubles for RECT's x, y, w, h); counts stay
+ * u32. Messages stay 4-byte aligned, so a double may sit at an offset that
+ * is not a multiple of 8. A request that does not take the flag refuses it
+ * as any undefined flag (PROTO_ERR_BAD_VALUE).
+ */
+#define PROTO_F64 (1u << 15)
+
 struct proto_point {
 	float x, y;
 };
 _Static_assert(sizeof(struct proto_point) == 8, "point layout");
+
+/* A point with PROTO_F64; also how a decoded request hands out every point. */
+struct proto_point64 {
+	double x, y;
+};
+_Static_assert(sizeof(struct proto_point64) == 16, "point64 layout");
 
 /* ---- request payloads (after the header) ---- */
 
@@ -149,23 +174,36 @@ struct proto_clear {
 	uint32_t argb;		/* SRC into the clip rectangle */
 };
 
+/* With PROTO_F64: struct proto_line64. */
 struct proto_line {
 	struct proto_point a, b;
 };
 
-/* Followed by count points. flags bit 0: closed. */
+struct proto_line64 {
+	struct proto_point64 a, b;
+};
+
+/* Followed by count points (float64 ones with PROTO_F64). flags bit 0: closed. */
 #define PROTO_POLYLINE_CLOSED 1u
 struct proto_polyline {
 	uint32_t count;
 };
 
-/* Followed by ncontours u32 point counts, then the points of all contours. */
+/*
+ * Followed by ncontours u32 point counts, then the points of all contours
+ * (float64 ones with PROTO_F64).
+ */
 struct proto_polygon {
 	uint32_t ncontours;
 };
 
+/* With PROTO_F64: struct proto_rect64. */
 struct proto_rect {
 	float x, y, w, h;
+};
+
+struct proto_rect64 {
+	double x, y, w, h;
 };
 
 /*
@@ -175,16 +213,19 @@ struct proto_rect {
  * drawn) when any of it fails validation.
  */
 
-/* Followed by count struct proto_line: independent segments (as LINE). */
+/*
+ * Followed by count struct proto_line (struct proto_line64 with PROTO_F64):
+ * independent segments (as LINE).
+ */
 struct proto_segments {
 	uint32_t count;		/* <= PROTO_MAX_SEGMENTS */
 };
 
 /*
  * POLYGON's layout, followed by count u32 point counts, then the points of
- * all polygons; but each count is a polygon of its own, one contour, filled
- * alone (as POLYGON with ncontours 1). At most PROTO_MAX_CONTOURS polygons
- * and PROTO_MAX_POINTS points in all.
+ * all polygons (float64 ones with PROTO_F64); but each count is a polygon
+ * of its own, one contour, filled alone (as POLYGON with ncontours 1). At
+ * most PROTO_MAX_CONTOURS polygons and PROTO_MAX_POINTS points in all.
  */
 struct proto_polygons {
 	uint32_t count;
@@ -262,8 +303,17 @@ struct proto_snapshot_data {
 };
 
 /*
- * A decoded request, pointing into the message buffer it came from
- * (points and counts are unaligned-safe copies only when noted).
+ * Points left in a message, float32 or float64: an incomplete type, so that
+ * they are read only through proto_points_get() and never as an array of
+ * one encoding.
+ */
+struct proto_points;
+
+/*
+ * A decoded request, pointing into the message buffer it came from. LINE
+ * and RECT are copied out as doubles whatever their encoding; the points of
+ * POLYLINE, POLYGON(S) and SEGMENTS stay in the message, in the encoding
+ * flags & PROTO_F64 says, and are read with proto_points_get().
  */
 struct proto_request {
 	uint16_t opcode;
@@ -276,28 +326,54 @@ struct proto_request {
 		struct proto_set_fill_rule set_fill_rule;
 		struct proto_set_clip set_clip;
 		struct proto_clear clear;
-		struct proto_line line;
-		struct proto_rect rect;
+		struct proto_line64 line;
+		struct proto_rect64 rect;
 		struct proto_set_layer set_layer;
 		struct proto_sync sync;
 		struct proto_snapshot snapshot;
 		struct {
 			uint32_t count;
-			const struct proto_point *pts;
+			const struct proto_points *pts; /* count points */
 		} polyline;
 		struct {
 			uint32_t count;
-			const struct proto_line *lines;
+			const struct proto_points *pts; /* 2 * count: each segment's a, b */
 		} segments;
 		/* POLYGON; also POLYGONS, with ncontours the number of polygons */
 		struct {
 			uint32_t ncontours;
 			uint32_t npoints;	/* sum of counts */
 			const uint32_t *counts;
-			const struct proto_point *pts;
+			const struct proto_points *pts; /* npoints points */
 		} polygon;
 	} u;
 };
+
+/* Whether a decoded request's points are float64 ones. */
+static inline bool proto_request_f64(const struct proto_request *req)
+{
+	return req->flags & PROTO_F64;
+}
+
+/*
+ * Point i of pts, struct proto_point64 when f64 (proto_request_f64()) and
+ * struct proto_point when not, as doubles. Read bytewise: pts needs no
+ * alignment beyond the message's 4 bytes.
+ */
+static inline struct proto_point64 proto_points_get(const struct proto_points *pts, bool f64,
+						    size_t i)
+{
+	const uint8_t *b = (const uint8_t *)pts;
+	struct proto_point64 d;
+	struct proto_point f;
+
+	if (f64) {
+		memcpy(&d, b + i * sizeof(d), sizeof(d));
+		return d;
+	}
+	memcpy(&f, b + i * sizeof(f), sizeof(f));
+	return (struct proto_point64){f.x, f.y};
+}
 
 /*
  * Frame check on a header read from the wire: 0 when a message of that size

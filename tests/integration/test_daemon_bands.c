@@ -47,12 +47,14 @@ static struct proto_request as_request(const struct geometry *g)
 	struct proto_request r = {.opcode = g->opcode, .flags = g->flags};
 
 	if (g->opcode == PROTO_POLYLINE)
-		r.u.polyline.count = g->n, r.u.polyline.pts = g->pts;
+		r.u.polyline.count = g->n, r.u.polyline.pts = (const struct proto_points *)g->pts;
 	else if (g->opcode == PROTO_SEGMENTS)
-		r.u.segments.count = g->n / 2, r.u.segments.lines = (const struct proto_line *)g->pts;
+		r.u.segments.count = g->n / 2,
+		r.u.segments.pts = (const struct proto_points *)g->pts;
 	else
 		r.u.polygon.ncontours = g->ncounts, r.u.polygon.npoints = g->n,
-		r.u.polygon.counts = g->counts, r.u.polygon.pts = g->pts;
+		r.u.polygon.counts = g->counts,
+		r.u.polygon.pts = (const struct proto_points *)g->pts;
 	return r;
 }
 

@@ -78,7 +78,7 @@ static uint64_t polygon_cost(float x0, float y0, float w, float h, struct raster
 	req.u.polygon.ncontours = 1;
 	req.u.polygon.npoints = 500;
 	req.u.polygon.counts = counts;
-	req.u.polygon.pts = p;
+	req.u.polygon.pts = (const struct proto_points *)p;
 	return band_cost(&req, &st, clip, &prep);
 }
 
@@ -114,7 +114,7 @@ static void segments(uint32_t count, float dx, float dy, bool wide, uint64_t *co
 		l[i] = (struct proto_line){{(float)(i % 1000), (float)(i % 500)},
 					   {(float)(i % 1000) + dx, (float)(i % 500) + dy}};
 	req.u.segments.count = count;
-	req.u.segments.lines = l;
+	req.u.segments.pts = (const struct proto_points *)l;
 	*cost = band_cost(&req, &st, (struct raster_rect){0, 0, 1920, 1080}, prep);
 }
 

@@ -20,6 +20,14 @@ static bool next(struct rd_conn *c, int peer, uint16_t op, struct proto_request 
 	return peer_read(peer, buf, sizeof(buf), r) == PROTO_ERR_NONE && r->opcode == op;
 }
 
+/* Whether end i of a decoded SEGMENTS is p. */
+static bool same_point(const struct proto_request *r, int i, struct rd_point p)
+{
+	struct proto_point64 q = proto_points_get(r->u.segments.pts, proto_request_f64(r), i);
+
+	return q.x == p.x && q.y == p.y;
+}
+
 static void test_segments_carry_their_ends(void)
 {
 	struct rd_point ends[6] = {{1, 2}, {3, 4}, {-5, 6.5f}, {7, 8}, {1e20f, 0}, {0, -1e20f}};
@@ -34,10 +42,8 @@ static void test_segments_carry_their_ends(void)
 	CHECK(rd_segments(c, ends, 3) == 0 && rd_last_request(c) == before + 1, "one request");
 	CHECK(next(c, peer, PROTO_SEGMENTS, &r) && r.u.segments.count == 3, "decodes");
 	for (int i = 0; i < 3; i++)
-		CHECK(r.u.segments.lines[i].a.x == ends[2 * i].x &&
-			      r.u.segments.lines[i].a.y == ends[2 * i].y &&
-			      r.u.segments.lines[i].b.x == ends[2 * i + 1].x &&
-			      r.u.segments.lines[i].b.y == ends[2 * i + 1].y,
+		CHECK(same_point(&r, 2 * i, ends[2 * i]) &&
+			      same_point(&r, 2 * i + 1, ends[2 * i + 1]),
 		      "segment %d", i);
 	CHECK(rd_segments(c, NULL, 0) == 0 && next(c, peer, PROTO_SEGMENTS, &r) &&
 		      r.u.segments.count == 0,

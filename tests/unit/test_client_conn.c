@@ -123,7 +123,7 @@ static void read_polyline(int peer, uint32_t n)
 	if (r.opcode != PROTO_POLYLINE || r.u.polyline.count != n)
 		_exit(2);
 	for (uint32_t i = 0; i < n; i++)
-		if (r.u.polyline.pts[i].x != (float)i)
+		if (proto_points_get(r.u.polyline.pts, proto_request_f64(&r), i).x != (float)i)
 			_exit(3);
 	_exit(0);
 }

@@ -129,7 +129,9 @@ static void test_commands_become_requests(void)
 	CHECK(expect(&r, PROTO_CLEAR, &q) && q.u.clear.argb == 0xff000040, "clear");
 	CHECK(expect(&r, PROTO_LINE, &q) && q.u.line.b.x == 10 && q.u.line.b.y == 5.5f, "line");
 	CHECK(expect(&r, PROTO_POLYGON, &q) && q.u.polygon.ncontours == 1 &&
-	      q.u.polygon.npoints == 3 && q.u.polygon.pts[2].y == 4, "poly");
+		      q.u.polygon.npoints == 3 &&
+		      proto_points_get(q.u.polygon.pts, proto_request_f64(&q), 2).y == 4,
+	      "poly");
 	CHECK(expect(&r, PROTO_PRESENT, &q), "present");
 	CHECK(answer_sync(&r), "a final sync");
 	CHECK(finish(&r, err, sizeof(err)) == 0, "exit 0; stderr: %s", err);

@@ -6,6 +6,7 @@
  * past its end.
  */
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -158,9 +159,295 @@ static void test_round_trip_fixed_requests(void)
 		CHECK(m.len == 8 + cases[i].n, "%s: len %zu", proto_opcode_name(cases[i].op), m.len);
 		CHECK(e == PROTO_ERR_NONE, "%s: %s", proto_opcode_name(cases[i].op), proto_error_name(e));
 		CHECK(r.opcode == cases[i].op, "opcode %u", r.opcode);
-		CHECK(cases[i].n == 0 || !memcmp(&r.u, cases[i].p, cases[i].n),
+		CHECK(cases[i].n == 0 || cases[i].op == PROTO_LINE || cases[i].op == PROTO_RECT ||
+			      !memcmp(&r.u, cases[i].p, cases[i].n),
 		      "%s: payload differs", proto_opcode_name(cases[i].op));
 	}
+}
+
+/*
+ * ---- float64 coordinates (PROTO_F64) ----
+ *
+ * Values float32 cannot hold (a half beyond 2^24, a fraction beyond 2^53
+ * / 8, beyond float's range) beside ones it can.
+ */
+static const double f64_values[] = {
+	10000030.5, 1e15 + 0.375, -10000030.5,	-1e15 - 0.125, 0.1,	  1e300,
+	-7,	    2.5,	  123456789.25, -0.0,	       3.0000001, 1e-300,
+};
+#define NF64 (sizeof(f64_values) / sizeof(f64_values[0]))
+
+/* Point i of a sequence taken from f64_values, the same for every request (1: RECT's w, h >= 0). */
+static struct proto_point64 f64_point(size_t i)
+{
+	return (struct proto_point64){f64_values[i % NF64], f64_values[(i * 5 + 3) % NF64]};
+}
+
+/* The float a value narrows to in a float32 request (past float's range: the largest float). */
+static float narrow(double v)
+{
+	return fabs(v) <= FLT_MAX ? (float)v : copysignf(FLT_MAX, (float)(v > 0) - 0.5f);
+}
+
+/* n such points as float64 or, narrowed, as float32: the bytes written. */
+static size_t write_points(uint8_t *dst, size_t n, bool f64)
+{
+	for (size_t i = 0; i < n; i++) {
+		struct proto_point64 d = f64_point(i);
+		struct proto_point f = {narrow(d.x), narrow(d.y)};
+
+		if (f64)
+			memcpy(dst + i * sizeof(d), &d, sizeof(d));
+		else
+			memcpy(dst + i * sizeof(f), &f, sizeof(f));
+	}
+	return n * (f64 ? sizeof(struct proto_point64) : sizeof(struct proto_point));
+}
+
+/* A request of npts points of op, in either encoding; polygons get the runs counts. */
+static struct msg points_msg(uint16_t op, bool f64, const uint32_t *runs, uint32_t nruns,
+			     size_t npts)
+{
+	uint16_t flags = f64 ? PROTO_F64 : 0;
+	uint8_t tail[MAXMSG];
+	uint32_t count = op == PROTO_SEGMENTS ? (uint32_t)npts / 2 : (uint32_t)npts;
+	size_t off = 0;
+
+	if (op == PROTO_LINE || op == PROTO_RECT)
+		return make(op, flags, NULL, 0, tail, write_points(tail, 2, f64));
+	if (runs) {
+		count = nruns;
+		memcpy(tail, runs, nruns * 4);
+		off = nruns * 4;
+	}
+	off += write_points(tail + off, npts, f64);
+	return make(op, flags, &count, 4, tail, off);
+}
+
+/* The points a decoded request hands out, as doubles: their number. */
+static size_t request_points(const struct proto_request *r, struct proto_point64 *out)
+{
+	const struct proto_points *pts = r->u.polyline.pts;
+	size_t n = r->u.polyline.count;
+
+	switch (r->opcode) {
+	case PROTO_LINE:
+		out[0] = r->u.line.a;
+		out[1] = r->u.line.b;
+		return 2;
+	case PROTO_RECT:
+		out[0] = (struct proto_point64){r->u.rect.x, r->u.rect.y};
+		out[1] = (struct proto_point64){r->u.rect.w, r->u.rect.h};
+		return 2;
+	case PROTO_SEGMENTS:
+		pts = r->u.segments.pts;
+		n = 2 * (size_t)r->u.segments.count;
+		break;
+	case PROTO_POLYGON:
+	case PROTO_POLYGONS:
+		pts = r->u.polygon.pts;
+		n = r->u.polygon.npoints;
+		break;
+	}
+	for (size_t i = 0; i < n; i++)
+		out[i] = proto_points_get(pts, proto_request_f64(r), i);
+	return n;
+}
+
+/*
+ * Decode m from a heap copy that starts offset bytes past an 8-aligned
+ * address (4 puts every double that an aligned message has at a multiple
+ * of 8 at an odd multiple of 4, and the other way round), and read its
+ * points out before the copy goes.
+ */
+static enum proto_error decode_points_at(const struct msg *m, size_t offset,
+					 struct proto_request *r, struct proto_point64 *out,
+					 size_t *n)
+{
+	uint8_t *copy = malloc(m->len + 8);
+	const char *why = NULL;
+	enum proto_error e;
+
+	memcpy(copy + offset, m->buf, m->len);
+	e = proto_decode_request(copy + offset, m->len, r, &why);
+	*n = e == PROTO_ERR_NONE ? request_points(r, out) : 0;
+	if (e != PROTO_ERR_NONE && (!why || !*why))
+		e = PROTO_ERR_COUNT;
+	free(copy);
+	return e;
+}
+
+static const uint16_t point_ops[] = {PROTO_LINE,     PROTO_RECT,    PROTO_POLYLINE,
+				     PROTO_SEGMENTS, PROTO_POLYGON, PROTO_POLYGONS};
+
+/* A sample of op: two points (LINE, RECT), three segments, runs of 3, 0 and 4 points. */
+static struct msg point_sample(uint16_t op, bool f64, size_t *npts)
+{
+	static const uint32_t runs[3] = {3, 0, 4};
+	bool polygons = op == PROTO_POLYGON || op == PROTO_POLYGONS;
+
+	*npts = op == PROTO_LINE || op == PROTO_RECT ? 2 : op == PROTO_SEGMENTS ? 6 : 7;
+	return points_msg(op, f64, polygons ? runs : NULL, 3, *npts);
+}
+
+/*
+ * Every request with points, in both encodings, decoded at both alignments:
+ * float64 hands out the very doubles sent, float32 the floats they narrow
+ * to; the float32 message is the one the protocol had before PROTO_F64.
+ */
+static void test_round_trip_points_in_both_encodings(void)
+{
+	for (size_t k = 0; k < sizeof(point_ops) / sizeof(point_ops[0]); k++) {
+		for (int f64 = 0; f64 < 2; f64++) {
+			size_t npts, n, bad = 0;
+			struct msg m = point_sample(point_ops[k], f64, &npts);
+			const char *name = proto_opcode_name(point_ops[k]);
+			struct proto_point64 got[8];
+			struct proto_request r;
+
+			for (size_t off = 0; off <= 4; off += 4) {
+				CHECK(decode_points_at(&m, off, &r, got, &n) == PROTO_ERR_NONE &&
+					      n == npts,
+				      "%s f64 %d at +%zu: %zu points", name, f64, off, n);
+				for (size_t i = 0; i < n; i++) {
+					struct proto_point64 w = f64_point(i);
+
+					if (!f64)
+						w = (struct proto_point64){narrow(w.x),
+									   narrow(w.y)};
+					bad += memcmp(&got[i], &w, sizeof(w)) != 0;
+				}
+			}
+			CHECK(bad == 0, "%s f64 %d: %zu points differ", name, f64, bad);
+			CHECK(r.flags == (f64 ? PROTO_F64 : 0), "%s flags %#x", name, r.flags);
+		}
+	}
+}
+
+static void test_encode_f64_line_matches_hand_built_bytes(void)
+{
+	/* LINE (8), flags 0x8000, size 40, then 0.5 -2 10000030.5 1e15 */
+	static const uint8_t want[40] = {
+		8,    0,    0,	  0x80, 40, 0, 0,    0,	   0,	 0,    0,    0,	   0, 0,
+		0xe0, 0x3f, 0,	  0,	0,  0, 0,    0,	   0,	 0xc0, 0,    0,	   0, 0xd0,
+		0xd3, 0x12, 0x63, 0x41, 0,  0, 0x34, 0x26, 0xf5, 0x6b, 0x0c, 0x43,
+	};
+	const double v[4] = {0.5, -2, 10000030.5, 1e15};
+	struct msg m = make(PROTO_LINE, PROTO_F64, v, sizeof(v), NULL, 0);
+	struct proto_request r;
+
+	CHECK(m.len == 40 && !memcmp(m.buf, want, 40), "bytes differ");
+	CHECK(decode(&m, &r) == PROTO_ERR_NONE && r.u.line.b.x == 10000030.5 &&
+		      r.u.line.b.y == 1e15,
+	      "decoded");
+}
+
+/* A float64 payload sized as float32 (or the other way), or a point short or over: BAD_SIZE. */
+static void test_reject_f64_sizes(void)
+{
+	uint8_t tail[MAXMSG] = {0};
+	uint32_t three = 3, counts[2] = {1, 2};
+	struct proto_request r;
+	struct msg m;
+
+	for (int k = 0; k < 2; k++) {
+		uint16_t op = k ? PROTO_RECT : PROTO_LINE;
+
+		m = make(op, PROTO_F64, tail, 16, NULL, 0);
+		CHECK(decode(&m, &r) == PROTO_ERR_BAD_SIZE, "%s f64 of 16 bytes",
+		      proto_opcode_name(op));
+		m = make(op, 0, tail, 32, NULL, 0);
+		CHECK(decode(&m, &r) == PROTO_ERR_BAD_SIZE, "%s f32 of 32 bytes",
+		      proto_opcode_name(op));
+		m = make(op, PROTO_F64, tail, 36, NULL, 0);
+		CHECK(decode(&m, &r) == PROTO_ERR_BAD_SIZE, "%s f64 of 36 bytes",
+		      proto_opcode_name(op));
+	}
+	m = make(PROTO_POLYLINE, PROTO_F64, &three, 4, tail, 3 * 8);
+	CHECK(decode(&m, &r) == PROTO_ERR_BAD_SIZE, "f64 polyline with float32 points");
+	m = make(PROTO_POLYLINE, PROTO_F64, &three, 4, tail, 2 * 16 + 8);
+	CHECK(decode(&m, &r) == PROTO_ERR_BAD_SIZE, "f64 polyline half a point short");
+	m = make(PROTO_POLYLINE, PROTO_F64, &three, 4, tail, 4 * 16);
+	CHECK(decode(&m, &r) == PROTO_ERR_BAD_SIZE, "f64 polyline a point over");
+	m = make(PROTO_POLYLINE, 0, &three, 4, tail, 3 * 16);
+	CHECK(decode(&m, &r) == PROTO_ERR_BAD_SIZE, "f32 polyline with float64 points");
+	memcpy(tail, counts, 8);
+	m = make(PROTO_POLYGON, PROTO_F64, (uint32_t[1]){2}, 4, tail, 8 + 3 * 8);
+	CHECK(decode(&m, &r) == PROTO_ERR_BAD_SIZE, "f64 polygon with float32 points");
+	m = make(PROTO_POLYGON, PROTO_F64, (uint32_t[1]){2}, 4, tail, 8 + 3 * 16 + 4);
+	CHECK(decode(&m, &r) == PROTO_ERR_BAD_SIZE, "f64 polygon a word over");
+	m = make(PROTO_POLYGON, PROTO_F64, (uint32_t[1]){2}, 4, tail, 8 + 3 * 16);
+	CHECK(decode(&m, &r) == PROTO_ERR_NONE && r.u.polygon.npoints == 3, "f64 polygon");
+}
+
+/* NaN, Inf or -Inf in any coordinate of a float64 request is refused; 1e300 is not. */
+static void test_reject_non_finite_f64(void)
+{
+	const double bad[] = {NAN, INFINITY, -INFINITY};
+
+	for (size_t k = 0; k < sizeof(point_ops) / sizeof(point_ops[0]); k++) {
+		size_t npts, n, refused = 0, tried = 0;
+		struct msg m = point_sample(point_ops[k], true, &npts);
+		size_t first = m.len - npts * sizeof(struct proto_point64);
+		struct proto_point64 got[8];
+		struct proto_request r;
+
+		for (size_t at = first; at < m.len; at += sizeof(double), tried++) {
+			struct msg t = m;
+
+			memcpy((uint8_t *)t.buf + at, &bad[tried % 3], sizeof(double));
+			refused += decode_points_at(&t, 4, &r, got, &n) == PROTO_ERR_BAD_VALUE;
+		}
+		CHECK(tried == 2 * npts && refused == tried, "%s: %zu of %zu refused",
+		      proto_opcode_name(point_ops[k]), refused, tried);
+	}
+}
+
+/* PROTO_F64 on a request without coordinates is an undefined flag. */
+static void test_reject_f64_where_undefined(void)
+{
+	uint32_t zero[8] = {0};
+
+	for (uint16_t op = PROTO_HELLO; op < PROTO_REQUEST_END; op++) {
+		bool takes = false;
+
+		for (size_t k = 0; k < sizeof(point_ops) / sizeof(point_ops[0]); k++)
+			takes |= point_ops[k] == op;
+		if (takes)
+			continue;
+		for (size_t len = 0; len <= 24; len += 4) {
+			struct msg m = make(op, PROTO_F64, zero, len, NULL, 0);
+			struct proto_request r;
+
+			CHECK(decode(&m, &r) == PROTO_ERR_BAD_VALUE, "%s with %zu bytes",
+			      proto_opcode_name(op), len);
+		}
+	}
+}
+
+/*
+ * The point limit counts points in either encoding, but a float64 polyline
+ * reaches the message limit first: 65535 points fit in one, 65536 do not.
+ */
+static void test_f64_points_within_the_message_limit(void)
+{
+	static uint32_t msg[PROTO_MAX_MESSAGE / 4];
+	static uint8_t pts[PROTO_MAX_POINTS * 16];
+	uint32_t count = PROTO_MAX_POINTS - 1;
+	struct proto_request r;
+	const char *why;
+	size_t len;
+
+	len = proto_encode(msg, sizeof(msg), PROTO_POLYLINE, PROTO_F64, &count, 4, pts,
+			   (size_t)count * 16);
+	CHECK(len == 12 + (size_t)count * 16, "65535 points: len %zu", len);
+	CHECK(proto_decode_request(msg, len, &r, &why) == PROTO_ERR_NONE &&
+		      r.u.polyline.count == count,
+	      "65535 float64 points decode");
+	count++;
+	CHECK(proto_encode(msg, sizeof(msg), PROTO_POLYLINE, PROTO_F64, &count, 4, pts,
+			   (size_t)count * 16) == 0,
+	      "65536 float64 points make a message over the limit");
 }
 
 static void test_round_trip_polyline(void)
@@ -469,6 +756,8 @@ static size_t sample_requests(struct msg *out)
 	struct proto_set_stroke st = { 2, PROTO_CAP_SQUARE, PROTO_JOIN_ROUND, 4 };
 	size_t n = 0;
 
+	for (size_t k = 0; k < sizeof(point_ops) / sizeof(point_ops[0]); k++)
+		out[n++] = point_sample(point_ops[k], true, &(size_t){0});
 	for (uint16_t op = PROTO_HELLO; op < PROTO_REQUEST_END; op++) {
 		if (op == PROTO_POLYLINE)
 			out[n++] = make(op, 0, &three, 4, pts, sizeof(pts));
@@ -498,7 +787,7 @@ static size_t sample_requests(struct msg *out)
 
 static void test_truncated_requests_are_rejected(void)
 {
-	struct msg all[PROTO_REQUEST_END];
+	static struct msg all[PROTO_REQUEST_END + sizeof(point_ops) / sizeof(point_ops[0])];
 	size_t n = sample_requests(all);
 
 	for (size_t i = 0; i < n; i++) {
@@ -670,6 +959,12 @@ int main(void)
 	RUN(test_encode_refuses_what_does_not_fit);
 	RUN(test_check_header);
 	RUN(test_round_trip_fixed_requests);
+	RUN(test_round_trip_points_in_both_encodings);
+	RUN(test_encode_f64_line_matches_hand_built_bytes);
+	RUN(test_reject_f64_sizes);
+	RUN(test_reject_non_finite_f64);
+	RUN(test_reject_f64_where_undefined);
+	RUN(test_f64_points_within_the_message_limit);
 	RUN(test_round_trip_polyline);
 	RUN(test_round_trip_polygon);
 	RUN(test_polygon_at_the_limits);

@@ -3,8 +3,8 @@
  * proto: the batched requests SEGMENTS and POLYGONS. Round trips, both at
  * their limits, and every malformed form (wrong counts, too many, NaN and
  * Inf anywhere, undefined flags) refused with the error code proto.h
- * documents; test_proto.c truncates them at every byte with the other
- * requests. Messages are decoded from exact-size heap copies so that
+ * documents, and float64 batches; test_proto.c truncates them at every byte
+ * with the other requests. Messages are decoded from exact-size heap copies so that
  * sanitizers catch any read past their end.
  */
 #include <math.h>
@@ -56,8 +56,8 @@ static void test_segments_round_trip(void)
 	      "decodes");
 	CHECK(r.opcode == PROTO_SEGMENTS && r.u.segments.count == 3, "count %u",
 	      r.u.segments.count);
-	CHECK(!memcmp(r.u.segments.lines, l, sizeof(l)), "segments differ");
-	CHECK((const uint8_t *)r.u.segments.lines == (const uint8_t *)copy + 12,
+	CHECK(!memcmp(r.u.segments.pts, l, sizeof(l)), "segments differ");
+	CHECK((const uint8_t *)r.u.segments.pts == (const uint8_t *)copy + 12,
 	      "segments do not point into the message");
 	free(copy);
 	CHECK(decode_only(PROTO_SEGMENTS, 0, 0, NULL, 0) == PROTO_ERR_NONE, "no segments");
@@ -203,8 +203,8 @@ static void test_polygons_wrong_counts(void)
 	CHECK(round_trip(PROTO_POLYGONS, 0, 0, NULL, 0, 4, &r, &copy) == PROTO_ERR_BAD_SIZE,
 	      "no count");
 	free(copy);
-	CHECK(decode_only(PROTO_POLYGONS, 0x8000, 0, NULL, 0) == PROTO_ERR_BAD_VALUE,
-	      "flag 0x8000");
+	CHECK(decode_only(PROTO_POLYGONS, 0x4000, 0, NULL, 0) == PROTO_ERR_BAD_VALUE,
+	      "flag 0x4000");
 }
 
 static void test_polygons_not_finite(void)
@@ -222,6 +222,42 @@ static void test_polygons_not_finite(void)
 	}
 }
 
+/*
+ * Batches of float64 points: 16 bytes a point, so a count sized for float32
+ * points is refused, and the message limit comes before the point limits
+ * (32767 segments fit in one message, PROTO_MAX_SEGMENTS do not).
+ */
+static void test_batches_in_float64(void)
+{
+	static double ends[PROTO_MAX_SEGMENTS * 4];
+	const uint32_t counts[2] = {3, 1};
+	uint8_t tail[8 + 4 * 16] = {0};
+	uint32_t most = (PROTO_MAX_MESSAGE - 12) / 32;
+	struct proto_request r;
+	void *copy;
+
+	ends[4 * most - 1] = 10000030.5;
+	CHECK(round_trip(PROTO_SEGMENTS, PROTO_F64, most, ends, (size_t)most * 32, 0, &r, &copy) ==
+			      PROTO_ERR_NONE &&
+		      r.u.segments.count == most &&
+		      proto_points_get(r.u.segments.pts, true, 2 * most - 1).y == 10000030.5,
+	      "32767 float64 segments");
+	free(copy);
+	CHECK(proto_encode(msg, sizeof(msg), PROTO_SEGMENTS, PROTO_F64, &most, 4, ends,
+			   (size_t)PROTO_MAX_SEGMENTS * 32) == 0,
+	      "PROTO_MAX_SEGMENTS float64 segments fit no message");
+	CHECK(decode_only(PROTO_SEGMENTS, PROTO_F64, 2, ends, 2 * 16) == PROTO_ERR_BAD_SIZE,
+	      "float64 segments sized as float32");
+	memcpy(tail, counts, sizeof(counts));
+	CHECK(decode_only(PROTO_POLYGONS, PROTO_F64, 2, tail, sizeof(tail)) == PROTO_ERR_NONE,
+	      "float64 polygons");
+	CHECK(decode_only(PROTO_POLYGONS, PROTO_F64, 2, tail, 8 + 4 * 8) == PROTO_ERR_BAD_SIZE,
+	      "float64 polygons sized as float32");
+	CHECK(decode_only(PROTO_POLYGONS, PROTO_F64 | 1, 2, tail, sizeof(tail)) ==
+		      PROTO_ERR_BAD_VALUE,
+	      "an undefined flag beside PROTO_F64");
+}
+
 int main(void)
 {
 	RUN(test_segments_round_trip);
@@ -232,5 +268,6 @@ int main(void)
 	RUN(test_polygons_at_the_limits);
 	RUN(test_polygons_wrong_counts);
 	RUN(test_polygons_not_finite);
+	RUN(test_batches_in_float64);
 	return check_done();
 }
