@@ -1,9 +1,13 @@
 // SPDX-License-Identifier: MIT
 /*
  * Drawing state, drawing commands, the layer and present: each call encodes
- * one request into the connection's send buffer.
+ * one request into the connection's send buffer. The float and the double
+ * drawing calls share one encoder of coordinates, which picks the wire's
+ * float32 or float64 by the values.
  */
 #include <errno.h>
+#include <float.h>
+#include <math.h>
 #include <string.h>
 
 #include "client.h"
@@ -12,6 +16,7 @@ _Static_assert((int)RD_AA_ADAPTIVE == (int)PROTO_AA_ADAPTIVE, "aa modes");
 _Static_assert((int)RD_FILL_EVEN_ODD == (int)PROTO_FILL_EVEN_ODD, "fill rules");
 _Static_assert((int)RD_CAP_SQUARE == (int)PROTO_CAP_SQUARE, "caps");
 _Static_assert((int)RD_JOIN_BEVEL == (int)PROTO_JOIN_BEVEL, "joins");
+_Static_assert(sizeof(struct rd_dpoint) == sizeof(struct proto_point64), "double points");
 
 /* Queue a request that has a fixed payload and nothing after it. */
 static int queue_fixed(struct rd_conn *c, uint16_t opcode, const void *payload,
@@ -70,33 +75,172 @@ int rd_clear(struct rd_conn *c, uint32_t argb)
 	return queue_fixed(c, PROTO_CLEAR, &m, sizeof(m));
 }
 
+/*
+ * Coordinates as a caller gave them: n floats, or n doubles (two per
+ * point; RECT's x, y, w, h are four).
+ */
+struct coords {
+	const void *v;
+	size_t n;
+	bool dbl;
+};
+
+/* Whether the double v is a float exactly (out of float's range it is not). */
+static bool is_float(double v)
+{
+	return fabs(v) <= FLT_MAX && (double)(float)v == v;
+}
+
+static double coord(struct coords v, size_t i)
+{
+	double d;
+
+	memcpy(&d, (const uint8_t *)v.v + i * sizeof(d), sizeof(d));
+	return d;
+}
+
+/* Whether the coordinates travel as float64: doubles, one of them not a float. */
+static bool coords_f64(struct coords v)
+{
+	for (size_t i = 0; v.dbl && i < v.n; i++)
+		if (!is_float(coord(v, i)))
+			return true;
+	return false;
+}
+
+/* Write the coordinates to dst as float64 when f64, else as float32. */
+static void coords_write(uint8_t *dst, struct coords v, bool f64)
+{
+	if (v.dbl == f64) {
+		memcpy(dst, v.v, v.n * (f64 ? sizeof(double) : sizeof(float)));
+		return;
+	}
+	for (size_t i = 0; i < v.n; i++) {
+		float f = (float)coord(v, i);
+
+		memcpy(dst + i * sizeof(f), &f, sizeof(f));
+	}
+}
+
+/* A request made of coordinates: a u32 count, counts of points, then the coordinates. */
+struct coords_request {
+	uint16_t opcode, flags;
+	const uint32_t *count; /* the payload; NULL for LINE and RECT */
+	const uint32_t *runs;  /* POLYGON(S): *count point counts; else NULL */
+	struct coords v;
+};
+
+/*
+ * Queue q with its coordinates as float32 when each survives the narrowing
+ * and as float64 (PROTO_F64) when not, so the daemon draws the numbers the
+ * caller gave. Copies through the scratch buffer only when the parts are
+ * not one array already or the values must be narrowed.
+ */
+static int queue_coords(struct rd_conn *c, const struct coords_request *q)
+{
+	bool f64 = coords_f64(q->v);
+	uint16_t flags = q->flags | (f64 ? PROTO_F64 : 0);
+	size_t hlen = q->count ? sizeof(*q->count) : 0;
+	size_t rlen = q->runs ? (size_t)*q->count * sizeof(*q->runs) : 0;
+	size_t vlen;
+	uint8_t *tail;
+
+	/* runs are bounded by the caller; n by this: no overflow, even with a 32-bit size_t */
+	if (q->v.n > PROTO_MAX_MESSAGE / sizeof(float))
+		return -E2BIG;
+	vlen = q->v.n * (f64 ? sizeof(double) : sizeof(float));
+	if (hlen + rlen + vlen > PROTO_MAX_MESSAGE)
+		return -E2BIG;
+	if (!q->runs && f64 == q->v.dbl)
+		return conn_queue(c, q->opcode, flags, q->count, hlen, q->v.v, vlen);
+	tail = conn_scratch(c, rlen + vlen);
+	if (!tail && rlen + vlen)
+		return -ENOMEM;
+	if (rlen)
+		memcpy(tail, q->runs, rlen);
+	if (vlen)
+		coords_write(tail + rlen, q->v, f64);
+	return conn_queue(c, q->opcode, flags, q->count, hlen, tail, rlen + vlen);
+}
+
+/* LINE or RECT: four coordinates and nothing else. */
+static int queue_four(struct rd_conn *c, uint16_t opcode, const void *v, bool dbl)
+{
+	struct coords_request q = {opcode, 0, NULL, NULL, {v, 4, dbl}};
+
+	return queue_coords(c, &q);
+}
+
 int rd_line(struct rd_conn *c, float x0, float y0, float x1, float y1)
 {
-	struct proto_line m = { { x0, y0 }, { x1, y1 } };
+	const float v[4] = {x0, y0, x1, y1};
 
-	return queue_fixed(c, PROTO_LINE, &m, sizeof(m));
+	return queue_four(c, PROTO_LINE, v, false);
 }
 
-int rd_polyline(struct rd_conn *c, const struct rd_point *pts, uint32_t count,
-		bool closed)
+int rd_line_d(struct rd_conn *c, double x0, double y0, double x1, double y1)
 {
-	struct proto_polyline m = { count };
+	const double v[4] = {x0, y0, x1, y1};
 
-	if (count && !pts)
+	return queue_four(c, PROTO_LINE, v, true);
+}
+
+int rd_rect(struct rd_conn *c, float x, float y, float w, float h)
+{
+	const float v[4] = {x, y, w, h};
+
+	return queue_four(c, PROTO_RECT, v, false);
+}
+
+int rd_rect_d(struct rd_conn *c, double x, double y, double w, double h)
+{
+	const double v[4] = {x, y, w, h};
+
+	return queue_four(c, PROTO_RECT, v, true);
+}
+
+/* POLYLINE or SEGMENTS: a count, then npts points. */
+static int queue_points(struct rd_conn *c, uint16_t opcode, uint16_t flags, uint32_t count,
+			const void *pts, uint64_t npts, bool dbl)
+{
+	struct coords_request q = {opcode, flags, &count, NULL, {pts, 0, dbl}};
+
+	if (npts && !pts)
 		return -EINVAL;
-	if (count > PROTO_MAX_MESSAGE / sizeof(*pts))
+	if (npts > PROTO_MAX_MESSAGE / sizeof(struct proto_point))
 		return -E2BIG;
-	return conn_queue(c, PROTO_POLYLINE, closed ? PROTO_POLYLINE_CLOSED : 0,
-			  &m, sizeof(m), pts, (size_t)count * sizeof(*pts));
+	q.v.n = (size_t)npts * 2;
+	return queue_coords(c, &q);
 }
 
-/* Queue POLYGON or POLYGONS: n point counts, then the points, as one tail. */
-static int queue_runs(struct rd_conn *c, uint16_t opcode, const struct rd_point *pts,
-		      const uint32_t *counts, uint32_t n)
+int rd_polyline(struct rd_conn *c, const struct rd_point *pts, uint32_t count, bool closed)
 {
+	return queue_points(c, PROTO_POLYLINE, closed ? PROTO_POLYLINE_CLOSED : 0, count, pts,
+			    count, false);
+}
+
+int rd_polyline_d(struct rd_conn *c, const struct rd_dpoint *pts, uint32_t count, bool closed)
+{
+	return queue_points(c, PROTO_POLYLINE, closed ? PROTO_POLYLINE_CLOSED : 0, count, pts,
+			    count, true);
+}
+
+int rd_segments(struct rd_conn *c, const struct rd_point *ends, uint32_t count)
+{
+	return queue_points(c, PROTO_SEGMENTS, 0, count, ends, 2 * (uint64_t)count, false);
+}
+
+int rd_segments_d(struct rd_conn *c, const struct rd_dpoint *ends, uint32_t count)
+{
+	return queue_points(c, PROTO_SEGMENTS, 0, count, ends, 2 * (uint64_t)count, true);
+}
+
+/* POLYGON or POLYGONS: n point counts, then the points. */
+static int queue_runs(struct rd_conn *c, uint16_t opcode, const void *pts, const uint32_t *counts,
+		      uint32_t n, bool dbl)
+{
+	struct coords_request q = {opcode, 0, &n, counts, {pts, 0, dbl}};
 	uint64_t npts = 0;
-	size_t clen, plen;
-	uint8_t *tail;
 
 	if (n && !counts)
 		return -EINVAL;
@@ -106,51 +250,34 @@ static int queue_runs(struct rd_conn *c, uint16_t opcode, const struct rd_point 
 		npts += counts[i];
 	if (npts && !pts)
 		return -EINVAL;
-	if (npts > PROTO_MAX_MESSAGE / sizeof(*pts))
+	if (npts > PROTO_MAX_MESSAGE / sizeof(struct proto_point))
 		return -E2BIG;
-	/* both bounded by the message size: no overflow, even with a 32-bit size_t */
-	clen = (size_t)n * 4;
-	plen = (size_t)npts * sizeof(*pts);
-	tail = conn_scratch(c, clen + plen);
-	if (!tail && clen + plen)
-		return -ENOMEM;
-	if (clen)
-		memcpy(tail, counts, clen);
-	if (plen)
-		memcpy(tail + clen, pts, plen);
-	return conn_queue(c, opcode, 0, &n, sizeof(n), tail, clen + plen);
+	q.v.n = (size_t)npts * 2;
+	return queue_coords(c, &q);
 }
 
-int rd_polygon(struct rd_conn *c, const struct rd_point *pts,
-	       const uint32_t *counts, uint32_t ncontours)
+int rd_polygon(struct rd_conn *c, const struct rd_point *pts, const uint32_t *counts,
+	       uint32_t ncontours)
 {
-	return queue_runs(c, PROTO_POLYGON, pts, counts, ncontours);
+	return queue_runs(c, PROTO_POLYGON, pts, counts, ncontours, false);
 }
 
-int rd_polygons(struct rd_conn *c, const struct rd_point *pts,
-		const uint32_t *counts, uint32_t npolygons)
+int rd_polygon_d(struct rd_conn *c, const struct rd_dpoint *pts, const uint32_t *counts,
+		 uint32_t ncontours)
 {
-	return queue_runs(c, PROTO_POLYGONS, pts, counts, npolygons);
+	return queue_runs(c, PROTO_POLYGON, pts, counts, ncontours, true);
 }
 
-int rd_segments(struct rd_conn *c, const struct rd_point *ends, uint32_t count)
+int rd_polygons(struct rd_conn *c, const struct rd_point *pts, const uint32_t *counts,
+		uint32_t npolygons)
 {
-	struct proto_segments m = { count };
-
-	_Static_assert(sizeof(struct proto_line) == 2 * sizeof(*ends), "segment layout");
-	if (count && !ends)
-		return -EINVAL;
-	if (count > PROTO_MAX_MESSAGE / sizeof(struct proto_line))
-		return -E2BIG;
-	return conn_queue(c, PROTO_SEGMENTS, 0, &m, sizeof(m), ends,
-			  (size_t)count * sizeof(struct proto_line));
+	return queue_runs(c, PROTO_POLYGONS, pts, counts, npolygons, false);
 }
 
-int rd_rect(struct rd_conn *c, float x, float y, float w, float h)
+int rd_polygons_d(struct rd_conn *c, const struct rd_dpoint *pts, const uint32_t *counts,
+		  uint32_t npolygons)
 {
-	struct proto_rect m = { x, y, w, h };
-
-	return queue_fixed(c, PROTO_RECT, &m, sizeof(m));
+	return queue_runs(c, PROTO_POLYGONS, pts, counts, npolygons, true);
 }
 
 int rd_layer(struct rd_conn *c, int32_t x, int32_t y, uint32_t w, uint32_t h,

@@ -50,6 +50,11 @@ struct rd_point {
 	float x, y;
 };
 
+/* A point for the double drawing calls (rd_line_d() ...). */
+struct rd_dpoint {
+	double x, y;
+};
+
 /* Pixel formats of the display. */
 enum rd_format {
 	RD_FORMAT_XRGB8888 = 1,
@@ -196,6 +201,15 @@ RD_EXPORT int rd_reset_clip(struct rd_conn *conn);
  * Each queues one request and returns 0, -EINVAL for a NULL array with a
  * non-zero count, -E2BIG when the request would exceed the message limit
  * (nothing is queued then), or a fatal error.
+ *
+ * Every call that takes coordinates has a double twin, named with _d and
+ * taking doubles (struct rd_dpoint), that draws exactly the numbers it is
+ * given: it sends them as float32 when every one of the request's values is
+ * a float exactly (so the bytes are the float call's), else as float64,
+ * which takes twice the bytes, so such a request reaches the message limit
+ * at half the points (65535 in a polyline, fewer with polygon counts). The
+ * float calls send float32 always. NaN and Inf are the daemon's to refuse
+ * (RD_REFUSED_VALUE) in either.
  */
 
 /* Replace every pixel inside the clip by argb (no blending). */
@@ -203,10 +217,13 @@ RD_EXPORT int rd_clear(struct rd_conn *conn, uint32_t argb);
 
 /* A line from (x0, y0) to (x1, y1) in the stroke state. */
 RD_EXPORT int rd_line(struct rd_conn *conn, float x0, float y0, float x1, float y1);
+RD_EXPORT int rd_line_d(struct rd_conn *conn, double x0, double y0, double x1, double y1);
 
 /* Connected lines through count points; closed joins the last to the first. */
 RD_EXPORT int rd_polyline(struct rd_conn *conn, const struct rd_point *pts,
 			  uint32_t count, bool closed);
+RD_EXPORT int rd_polyline_d(struct rd_conn *conn, const struct rd_dpoint *pts, uint32_t count,
+			    bool closed);
 
 /*
  * A filled polygon of ncontours contours: counts[i] points each, taken one
@@ -215,6 +232,8 @@ RD_EXPORT int rd_polyline(struct rd_conn *conn, const struct rd_point *pts,
  */
 RD_EXPORT int rd_polygon(struct rd_conn *conn, const struct rd_point *pts,
 			 const uint32_t *counts, uint32_t ncontours);
+RD_EXPORT int rd_polygon_d(struct rd_conn *conn, const struct rd_dpoint *pts,
+			   const uint32_t *counts, uint32_t ncontours);
 
 /*
  * Batches: one request for many objects, each drawn exactly as its own
@@ -226,6 +245,7 @@ RD_EXPORT int rd_polygon(struct rd_conn *conn, const struct rd_point *pts,
 /* count independent lines in the stroke state, ends[2i] to ends[2i + 1]. */
 RD_EXPORT int rd_segments(struct rd_conn *conn, const struct rd_point *ends,
 			  uint32_t count);
+RD_EXPORT int rd_segments_d(struct rd_conn *conn, const struct rd_dpoint *ends, uint32_t count);
 
 /*
  * npolygons polygons of one contour each, counts[i] points each, taken one
@@ -234,9 +254,12 @@ RD_EXPORT int rd_segments(struct rd_conn *conn, const struct rd_point *ends,
  */
 RD_EXPORT int rd_polygons(struct rd_conn *conn, const struct rd_point *pts,
 			  const uint32_t *counts, uint32_t npolygons);
+RD_EXPORT int rd_polygons_d(struct rd_conn *conn, const struct rd_dpoint *pts,
+			    const uint32_t *counts, uint32_t npolygons);
 
 /* A filled rectangle; w and h must be >= 0. */
 RD_EXPORT int rd_rect(struct rd_conn *conn, float x, float y, float w, float h);
+RD_EXPORT int rd_rect_d(struct rd_conn *conn, double x, double y, double w, double h);
 
 /*
  * Place the connection's layer on the display at (x, y), w x h pixels

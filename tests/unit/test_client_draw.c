@@ -2,7 +2,9 @@
 /*
  * librasterd drawing calls: each queues exactly one request carrying its
  * arguments, as the fake daemon decodes it with proto; one polygon is also
- * compared with bytes built by hand from the protocol description.
+ * compared with bytes built by hand from the protocol description. The
+ * double calls send their float twin's bytes when float32 holds the values,
+ * float64 when it does not.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -201,6 +203,137 @@ static void test_message_of_the_limit_is_sent_and_one_more_point_refused(void)
 	free(pts);
 }
 
+/* Flush and read the next request's bytes into buf (256 words): its size, 0 on failure. */
+static size_t next_bytes(struct fixture *f, uint32_t *buf)
+{
+	struct proto_header h;
+
+	if (rd_flush(f->c) < 0 || !read_all(f->peer, &h, sizeof(h)) || h.size > 1024)
+		return 0;
+	memcpy(buf, &h, sizeof(h));
+	return read_all(f->peer, buf + 2, h.size - sizeof(h)) ? h.size : 0;
+}
+
+/*
+ * Each double call given values that are floats exactly sends the very
+ * bytes of its float twin (float32, no flag).
+ */
+static void test_double_calls_send_float32_when_it_holds_the_values(void)
+{
+	static const struct rd_point fp[4] = {{0.5f, -3}, {1e30f, 7.25f}, {-1e-30f, 0}, {5, 6}};
+	static const struct rd_dpoint dp[4] = {
+		{0.5, -3}, {(double)1e30f, 7.25}, {(double)-1e-30f, 0}, {5, 6}};
+	static const uint32_t counts[2] = {3, 1};
+	uint32_t a[256], b[256];
+	struct fixture f;
+	int same = 0;
+	size_t n;
+
+	if (!start(&f))
+		return;
+	rd_line(f.c, 1, 2.5f, -3, 1e30f);
+	n = next_bytes(&f, a);
+	rd_line_d(f.c, 1, 2.5, -3, (double)1e30f);
+	same += n == 24 && next_bytes(&f, b) == n && !memcmp(a, b, n);
+	rd_rect(f.c, 0.25f, 1, 2, 3);
+	n = next_bytes(&f, a);
+	rd_rect_d(f.c, 0.25, 1, 2, 3);
+	same += n == 24 && next_bytes(&f, b) == n && !memcmp(a, b, n);
+	rd_polyline(f.c, fp, 4, true);
+	n = next_bytes(&f, a);
+	rd_polyline_d(f.c, dp, 4, true);
+	same += n && next_bytes(&f, b) == n && !memcmp(a, b, n);
+	rd_segments(f.c, fp, 2);
+	n = next_bytes(&f, a);
+	rd_segments_d(f.c, dp, 2);
+	same += n && next_bytes(&f, b) == n && !memcmp(a, b, n);
+	rd_polygon(f.c, fp, counts, 2);
+	n = next_bytes(&f, a);
+	rd_polygon_d(f.c, dp, counts, 2);
+	same += n && next_bytes(&f, b) == n && !memcmp(a, b, n);
+	rd_polygons(f.c, fp, counts, 2);
+	n = next_bytes(&f, a);
+	rd_polygons_d(f.c, dp, counts, 2);
+	same += n && next_bytes(&f, b) == n && !memcmp(a, b, n);
+	CHECK(same == 6, "%d of 6 double calls sent their float call's bytes", same);
+	stop(&f);
+}
+
+/* Whether the decoded request has PROTO_F64 and its n points are want's. */
+static bool carries(const struct proto_request *r, const struct proto_points *pts,
+		    const struct rd_dpoint *want, size_t n)
+{
+	for (size_t i = 0; i < n; i++) {
+		struct proto_point64 p = proto_points_get(pts, proto_request_f64(r), i);
+
+		if (p.x != want[i].x || p.y != want[i].y)
+			return false;
+	}
+	return proto_request_f64(r);
+}
+
+/*
+ * One value that is not a float (past 2^24 with a half, 1e15 with a
+ * fraction, past float's range) makes a request float64, whole; NaN goes
+ * as it is, for the daemon to refuse.
+ */
+static void test_double_calls_send_float64_when_float32_loses_a_value(void)
+{
+	static const struct rd_dpoint p[4] = {
+		{1, 2}, {3, 10000030.5}, {1e15 + 0.25, -4}, {1e39, 0}};
+	static const uint32_t counts[2] = {1, 3};
+	const struct rd_dpoint line[2] = {{10000030.5, 0}, {1, 2}}, rect[2] = {{0, 0.1}, {1, 1}};
+	struct fixture f;
+
+	if (!start(&f))
+		return;
+	CHECK(rd_line_d(f.c, 10000030.5, 0, 1, 2) == 0 && next(&f, PROTO_LINE) &&
+		      f.r.flags == PROTO_F64 && f.r.u.line.a.x == line[0].x && f.r.u.line.b.y == 2,
+	      "line");
+	CHECK(rd_rect_d(f.c, rect[0].x, rect[0].y, 1, 1) == 0 && next(&f, PROTO_RECT) &&
+		      f.r.flags == PROTO_F64 && f.r.u.rect.y == 0.1 && f.r.u.rect.w == 1,
+	      "rect");
+	CHECK(rd_polyline_d(f.c, p, 4, true) == 0 && next(&f, PROTO_POLYLINE) &&
+		      f.r.flags == (PROTO_F64 | PROTO_POLYLINE_CLOSED) &&
+		      carries(&f.r, f.r.u.polyline.pts, p, 4),
+	      "polyline");
+	CHECK(rd_segments_d(f.c, p, 2) == 0 && next(&f, PROTO_SEGMENTS) &&
+		      f.r.u.segments.count == 2 && carries(&f.r, f.r.u.segments.pts, p, 4),
+	      "segments");
+	CHECK(rd_polygon_d(f.c, p, counts, 2) == 0 && next(&f, PROTO_POLYGON) &&
+		      f.r.u.polygon.npoints == 4 && carries(&f.r, f.r.u.polygon.pts, p, 4),
+	      "polygon");
+	CHECK(rd_polygons_d(f.c, p + 2, counts, 1) == 0 && next(&f, PROTO_POLYGONS) &&
+		      f.r.u.polygon.npoints == 1 && carries(&f.r, f.r.u.polygon.pts, p + 2, 1),
+	      "polygons");
+	CHECK(rd_line_d(f.c, NAN, 0, 1, 1) == 0 && rd_flush(f.c) == 0 &&
+		      peer_pending(f.peer) == 8 + 32,
+	      "NaN is sent, as float64");
+	stop(&f);
+}
+
+/* Float64 takes twice the bytes: a polyline of 65536 such points is over 1 MiB. */
+static void test_double_calls_refuse_what_float64_makes_too_big(void)
+{
+	struct rd_dpoint *big = calloc(PROTO_MAX_POINTS, sizeof(*big));
+	uint32_t count = PROTO_MAX_POINTS;
+	struct fixture f;
+	uint32_t before;
+
+	if (!big || !start(&f))
+		return;
+	big[7].x = 0.1;
+	before = rd_last_request(f.c);
+	CHECK(rd_polyline_d(f.c, big, PROTO_MAX_POINTS, false) == -E2BIG, "polyline");
+	CHECK(rd_polygon_d(f.c, big, &count, 1) == -E2BIG, "polygon");
+	CHECK(rd_segments_d(f.c, big, PROTO_MAX_POINTS / 2) == -E2BIG, "segments");
+	CHECK(rd_polyline_d(f.c, NULL, 1, false) == -EINVAL, "NULL points");
+	CHECK(rd_last_request(f.c) == before && rd_flush(f.c) == 0 && peer_pending(f.peer) == 0,
+	      "nothing queued");
+	free(big);
+	stop(&f);
+}
+
 int main(void)
 {
 	RUN(test_state_calls);
@@ -209,5 +342,8 @@ int main(void)
 	RUN(test_present_numbers_frames_and_flushes);
 	RUN(test_message_of_the_limit_is_sent_and_one_more_point_refused);
 	RUN(test_bad_arguments_queue_nothing);
+	RUN(test_double_calls_send_float32_when_it_holds_the_values);
+	RUN(test_double_calls_send_float64_when_float32_loses_a_value);
+	RUN(test_double_calls_refuse_what_float64_makes_too_big);
 	return check_done();
 }
