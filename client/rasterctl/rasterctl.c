@@ -134,24 +134,24 @@ static int ctl_present(struct ctl *ctl)
 static int exec_draw(struct ctl *ctl, const struct scene_cmd *c)
 {
 	struct rd_conn *conn = ctl->conn;
-	const float *v = c->u.v;
+	const double *v = c->u.v;
 
 	ctl->drawn = true;
 	switch (c->op) {
 	case SCENE_CLEAR:
 		return rd_clear(conn, c->u.argb);
 	case SCENE_LINE:
-		return rd_line(conn, v[0], v[1], v[2], v[3]);
+		return rd_line_d(conn, v[0], v[1], v[2], v[3]);
 	case SCENE_POLYLINE:
-		return rd_polyline(conn, c->pts, c->npts, c->u.closed);
+		return rd_polyline_d(conn, c->pts, c->npts, c->u.closed);
 	case SCENE_POLYGON:
-		return rd_polygon(conn, c->pts, c->counts, c->ncontours);
+		return rd_polygon_d(conn, c->pts, c->counts, c->ncontours);
 	case SCENE_SEGMENTS:
-		return rd_segments(conn, c->pts, c->npts / 2);
+		return rd_segments_d(conn, c->pts, c->npts / 2);
 	case SCENE_POLYGONS:
-		return rd_polygons(conn, c->pts, c->counts, c->ncontours);
+		return rd_polygons_d(conn, c->pts, c->counts, c->ncontours);
 	case SCENE_RECT:
-		return rd_rect(conn, v[0], v[1], v[2], v[3]);
+		return rd_rect_d(conn, v[0], v[1], v[2], v[3]);
 	default:
 		return rd_layer(conn, c->u.layer.x, c->u.layer.y, c->u.layer.w,
 				c->u.layer.h, c->u.layer.z, c->u.layer.visible);

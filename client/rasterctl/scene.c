@@ -25,6 +25,15 @@ static bool parse_float(const char *s, float *out)
 	return *s && !*end && isfinite(*out);
 }
 
+/* A coordinate: the double nearest to what is written, not the float. */
+static bool parse_coord(const char *s, double *out)
+{
+	char *end;
+
+	*out = strtod(s, &end);
+	return *s && !*end && isfinite(*out);
+}
+
 /* Decimal, or hexadecimal after 0x: a leading zero does not mean octal. */
 static bool parse_long(const char *s, long long lo, long long hi, long long *out)
 {
@@ -106,10 +115,10 @@ static int expect_args(size_t n, size_t lo, size_t hi, char *why)
 	return problem(why, "expected %zu to %zu arguments, got %zu", lo, hi, n);
 }
 
-static int parse_floats(const char *const *args, size_t n, float *v, char *why)
+static int parse_coords(const char *const *args, size_t n, double *v, char *why)
 {
 	for (size_t i = 0; i < n; i++)
-		if (!parse_float(args[i], &v[i]))
+		if (!parse_coord(args[i], &v[i]))
 			return problem(why, "not a finite number: '%.40s'", args[i]);
 	return 0;
 }
@@ -202,14 +211,14 @@ static int parse_four(const char *const *args, size_t n, struct scene_cmd *cmd, 
 {
 	if (expect_args(n, 4, 4, why))
 		return -EINVAL;
-	return parse_floats(args, 4, cmd->u.v, why);
+	return parse_coords(args, 4, cmd->u.v, why);
 }
 
 /* Points from n words, appended to cmd->pts; n must be even and non-zero. */
 static int parse_points(const char *const *args, size_t n, struct scene_cmd *cmd,
 			char *why)
 {
-	struct rd_point *p;
+	struct rd_dpoint *p;
 
 	if (n == 0 || n % 2)
 		return problem(why, "points need an even, non-zero count of numbers");
@@ -220,8 +229,8 @@ static int parse_points(const char *const *args, size_t n, struct scene_cmd *cmd
 		return -ENOMEM;
 	cmd->pts = p;
 	for (size_t i = 0; i < n; i += 2) {
-		if (!parse_float(args[i], &p[cmd->npts].x) ||
-		    !parse_float(args[i + 1], &p[cmd->npts].y))
+		if (!parse_coord(args[i], &p[cmd->npts].x) ||
+		    !parse_coord(args[i + 1], &p[cmd->npts].y))
 			return problem(why, "not a finite number in '%.40s ...'", args[i]);
 		cmd->npts++;
 	}

@@ -1,8 +1,9 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * The scene text format of rasterctl (client/rasterctl/SCENE.md): one command per
- * line in the protocol's vocabulary, '#' starts a comment. Parsing only;
- * rasterctl carries the commands out. Pure: no I/O.
+ * line in the protocol's vocabulary, '#' starts a comment. Coordinates are
+ * parsed as doubles, so that they are drawn as written (librasterd's _d
+ * calls). Parsing only; rasterctl carries the commands out. Pure: no I/O.
  */
 #ifndef SCENE_H
 #define SCENE_H
@@ -52,7 +53,7 @@ struct scene_cmd {
 			int32_t x, y;
 			uint32_t w, h;
 		} clip;
-		float v[4];				/* line x0 y0 x1 y1, rect x y w h */
+		double v[4]; /* line x0 y0 x1 y1, rect x y w h */
 		struct {
 			int32_t x, y;
 			uint32_t w, h;
@@ -61,7 +62,7 @@ struct scene_cmd {
 		} layer;
 		bool closed;				/* polyline */
 	} u;
-	struct rd_point *pts;		/* polyline, polygon(s), segments' ends */
+	struct rd_dpoint *pts; /* polyline, polygon(s), segments' ends */
 	uint32_t npts;
 	uint32_t *counts;		/* polygon: points per contour; polygons: per polygon */
 	uint32_t ncontours;

@@ -118,12 +118,15 @@ static void test_line_and_rect(void)
 	struct scene_cmd cmd;
 
 	CHECK(parse("line 0.5 -1e3 1e30 7", &cmd, why) == 1 && cmd.op == SCENE_LINE, "%s", why);
-	CHECK(cmd.u.v[0] == 0.5f && cmd.u.v[1] == -1000.0f && cmd.u.v[2] == 1e30f &&
-	      cmd.u.v[3] == 7.0f, "line values");
+	CHECK(cmd.u.v[0] == 0.5 && cmd.u.v[1] == -1000.0 && cmd.u.v[2] == 1e30 && cmd.u.v[3] == 7.0,
+	      "line values");
 	CHECK(parse("rect 1 2 3 4", &cmd, why) == 1 && cmd.op == SCENE_RECT, "%s", why);
 	CHECK(cmd.u.v[0] == 1 && cmd.u.v[1] == 2 && cmd.u.v[2] == 3 && cmd.u.v[3] == 4, "rect");
 	CHECK(parse("line 0 0 1", &cmd, why) == -EINVAL, "three numbers");
-	CHECK(parse("line 0 0 1 1e39", &cmd, why) == -EINVAL, "overflows float");
+	CHECK(parse("line 0 0 1 1e309", &cmd, why) == -EINVAL, "overflows double");
+	CHECK(parse("line 10000030.5 -1e39 1e15 0.1", &cmd, why) == 1 && cmd.u.v[0] == 10000030.5 &&
+		      cmd.u.v[1] == -1e39 && cmd.u.v[2] == 1e15 && cmd.u.v[3] == 0.1,
+	      "coordinates float32 cannot hold are kept as doubles");
 	CHECK(parse("rect 0 0 1 2x", &cmd, why) == -EINVAL, "trailing garbage");
 	CHECK(strstr(why, "2x") != NULL, "reason names the word: %s", why);
 }
