@@ -2,7 +2,8 @@
 /*
  * librasterd against the real daemon, checked on the front page: lines,
  * multi-contour polygons under both fill rules and wide strokes against the
- * oracle; three clients' layers composed in z order with SRC_OVER computed
+ * oracle, and shapes from far off the display drawn through the double
+ * calls where their doubles say; three clients' layers composed in z order with SRC_OVER computed
  * here from the premultiplied formula; a frame that cannot reach the screen
  * timing out in rd_wait_presented(); PRESENTED events taken from a poll()
  * loop with rd_fd() and rd_dispatch(); unpresented drawing never shown.
@@ -159,6 +160,121 @@ static void aa_polygons_match_the_oracle(void)
 	oracle_image_destroy(img);
 	free(oh);
 	free(ot);
+}
+
+/*
+ * Shapes drawn from far off the display, at values float32 cannot hold, with
+ * one edge crossing the display: a triangle whose other edges lie ~1e7 or
+ * ~1e15 px away, or a line between two such ends. Slopes are +-1, so the
+ * part of a line near the display is exact in double (below).
+ */
+struct far_shape {
+	const char *name;
+	bool line;
+	struct rd_dpoint p[3]; /* the triangle, or the line's ends */
+};
+
+static const struct far_shape far_shapes[] = {
+	/* y < x + 20.75; float32 rounds it to a line 0.25 px higher mid-display */
+	{"polygon at 1e7 + 0.5",
+	 false,
+	 {{-10000000.5, -9999979.75}, {10000000.5, 10000021.25}, {10000000.5, -10000000.5}}},
+	/* x + y > 100.375; float32 makes it x + y > 0 */
+	{"polygon at 1e15",
+	 false,
+	 {{-1e15, 1e15 + 100.375}, {1e15, -1e15 + 100.375}, {1e15, 1e15}}},
+	/* y = x + 41; float32 makes it y = x + 40 */
+	{"line at 1e7 + 0.5", true, {{-10000000.5, -9999959.5}, {10000001.5, 10000042.5}}},
+	/* x + y = 140.625; float32 makes it x + y = 0 */
+	{"line at 1e15", true, {{-1e15, 1e15 + 140.625}, {1e15, -1e15 + 140.625}}},
+};
+
+/* y of the line through a, b at x: exact here, every term a multiple of 1/8 below 2^53. */
+static double line_y(struct rd_dpoint a, struct rd_dpoint b, double x)
+{
+	return a.y + (x - a.x) * ((b.y - a.y) / (b.x - a.x));
+}
+
+/* The exact coverage of s: a 1 px wide hairline is its rectangle, cut 10 px off the display. */
+static int far_oracle(struct oracle_image *img, const struct far_shape *s)
+{
+	struct oracle_pt o[4];
+	uint32_t n = 3;
+
+	for (uint32_t i = 0; !s->line && i < n; i++)
+		o[i] = (struct oracle_pt){s->p[i].x, s->p[i].y};
+	if (s->line) {
+		double x0 = -10, x1 = W + 10, y0 = line_y(s->p[0], s->p[1], x0);
+		double y1 = line_y(s->p[0], s->p[1], x1), len = hypot(x1 - x0, y1 - y0);
+		double nx = -(y1 - y0) / len / 2, ny = (x1 - x0) / len / 2;
+
+		o[0] = (struct oracle_pt){x0 + nx, y0 + ny};
+		o[1] = (struct oracle_pt){x1 + nx, y1 + ny};
+		o[2] = (struct oracle_pt){x1 - nx, y1 - ny};
+		o[3] = (struct oracle_pt){x0 - nx, y0 - ny};
+		n = 4;
+	}
+	return oracle_area(img, o, &n, 1);
+}
+
+/* Draw s through the double calls, or the float ones with its values narrowed. */
+static void far_draw(struct rd_conn *c, const struct far_shape *s, bool f64)
+{
+	struct rd_point p[3];
+	uint32_t three = 3;
+
+	for (int i = 0; i < 3; i++)
+		p[i] = (struct rd_point){(float)s->p[i].x, (float)s->p[i].y};
+	if (s->line && f64)
+		rd_line_d(c, s->p[0].x, s->p[0].y, s->p[1].x, s->p[1].y);
+	else if (s->line)
+		rd_line(c, p[0].x, p[0].y, p[1].x, p[1].y);
+	else if (f64)
+		rd_polygon_d(c, s->p, &three, 1);
+	else
+		rd_polygon(c, p, &three, 1);
+}
+
+/* Largest error (1/255) of s drawn in float64 or float32 against its exact coverage. */
+static double far_error(const struct far_shape *s, bool f64, struct oracle_image *img)
+{
+	struct rd_conn *c = canvas(RD_AA_EXACT);
+	struct front f = {0};
+	double worst = 255;
+
+	if (!c)
+		return worst;
+	far_draw(c, s, f64);
+	CHECK(show(c, &f) && rd_sync(c, NULL) == 0, "%s: not shown", s->name);
+	CHECK(far_oracle(img, s) == 0, "%s: oracle", s->name);
+	worst = worst_vs_coverage(&f, img);
+	front_free(&f);
+	rd_disconnect(c);
+	return worst;
+}
+
+/*
+ * Through the double calls, vertices at +-1e7 + 0.5 and +-1e15 with
+ * fractions float32 cannot hold are drawn where they are: within 1.5/255 of
+ * the exact coverage of the same doubles. Their float32 narrowing moves
+ * the edges (a quarter pixel to the whole display), which this measure sees.
+ */
+static void far_coordinates_are_drawn_as_given(void)
+{
+	struct oracle_image *img = oracle_image_create(W, H);
+
+	CHECK(img, "setup");
+	for (size_t i = 0; img && i < sizeof(far_shapes) / sizeof(far_shapes[0]); i++) {
+		const struct far_shape *s = &far_shapes[i];
+		double e64 = far_error(s, true, img), e32 = far_error(s, false, img);
+
+		printf("#   %s: float64 %.2f/255, float32 %.2f/255 off the exact coverage\n",
+		       s->name, e64, e32);
+		CHECK(e64 <= 1.5, "%s: float64 %.2f/255 off", s->name, e64);
+		CHECK(e32 > 1.5, "%s: float32 only %.2f/255 off: the shape does not tell", s->name,
+		      e32);
+	}
+	oracle_image_destroy(img);
 }
 
 /* Aliased fills: every pixel whose centre is inside under the rule, no other. */
@@ -595,6 +711,7 @@ int main(void)
 		return 1;
 	}
 	RUN(aa_polygons_match_the_oracle);
+	RUN(far_coordinates_are_drawn_as_given);
 	RUN(aliased_polygons_set_pixel_centres);
 	RUN(aliased_lines_are_exact_bresenham);
 	RUN(wide_strokes_match_their_outlines);

@@ -3,7 +3,8 @@
  * rasterctl (RASTERCTL_BIN) against the real daemon, found through
  * $RASTERD_SOCKET, checked on the front page: a scene file using every
  * command of client/rasterctl/SCENE.md shows what the same calls through librasterd
- * show on a second daemon, pixel for pixel; scenes piped in frame after
+ * show on a second daemon, pixel for pixel, and so does one with coordinates
+ * float32 cannot hold against the double calls; scenes piped in frame after
  * frame and the one-shot commands match the oracle; `snapshot` writes a PNG
  * of the front page; a line that does not parse stops the run there, and a
  * refused request is named by its line while the rest is drawn.
@@ -333,6 +334,87 @@ static void scene_file_equals_the_same_calls(void)
 	rd_disconnect(c);
 }
 
+/*
+ * Coordinates float32 cannot hold (1e7 + 0.5, 1e15 + 100.375 ...), with
+ * edges crossing the display, in a scene file and in one-shot commands.
+ */
+static const char far_scene[] =
+	"clear 0x000000\n"
+	"color 0xc0ffffff\n"
+	"polygon -10000000.5 -9999979.75 10000000.5 10000021.25 10000000.5 -10000000.5\n"
+	"color 0x80ff8000\n"
+	"polygon -1e15 1000000000000100.375 1e15 -999999999999899.625 1e15 1e15\n"
+	"color 0xff00ff00\n"
+	"segments -1e15 1000000000000140.625 1e15 -999999999999859.375\n"
+	"rect -10000000.5 60.5 10000050.75 20\n";
+static const char *const far_line[] = {"line", "-10000000.5", "-9999959.5", "10000001.5",
+				       "10000042.5"};
+
+/* far_scene and far_line through librasterd's double calls, or its float ones. */
+static void draw_far(struct rd_conn *c, bool f64)
+{
+	static const struct rd_dpoint near7[3] = {
+		{-10000000.5, -9999979.75}, {10000000.5, 10000021.25}, {10000000.5, -10000000.5}};
+	static const struct rd_dpoint far15[3] = {
+		{-1e15, 1e15 + 100.375}, {1e15, -1e15 + 100.375}, {1e15, 1e15}};
+	static const struct rd_dpoint ends[2] = {{-1e15, 1e15 + 140.625}, {1e15, -1e15 + 140.625}};
+	struct rd_point p[3], q[3], e[2];
+	uint32_t three = 3;
+
+	for (int i = 0; i < 3; i++) {
+		p[i] = (struct rd_point){(float)near7[i].x, (float)near7[i].y};
+		q[i] = (struct rd_point){(float)far15[i].x, (float)far15[i].y};
+		e[i % 2] = (struct rd_point){(float)ends[i % 2].x, (float)ends[i % 2].y};
+	}
+	rd_clear(c, 0xff000000);
+	rd_set_color(c, 0xc0ffffff);
+	f64 ? rd_polygon_d(c, near7, &three, 1) : rd_polygon(c, p, &three, 1);
+	rd_set_color(c, 0x80ff8000);
+	f64 ? rd_polygon_d(c, far15, &three, 1) : rd_polygon(c, q, &three, 1);
+	rd_set_color(c, 0xff00ff00);
+	f64 ? rd_segments_d(c, ends, 1) : rd_segments(c, e, 1);
+	f64 ? rd_rect_d(c, -10000000.5, 60.5, 10000050.75, 20)
+	    : rd_rect(c, -10000000.5f, 60.5f, 10000050.75f, 20);
+	f64 ? rd_line_d(c, -10000000.5, -9999959.5, 10000001.5, 10000042.5)
+	    : rd_line(c, -10000000.5f, -9999959.5f, 10000001.5f, 10000042.5f);
+}
+
+/*
+ * A scene file and a one-shot command with such coordinates show what the
+ * double calls show, pixel for pixel, which is not what the float calls show.
+ */
+static void far_coordinates_equal_the_double_calls(void)
+{
+	const char *file = write_file("far.scene", far_scene);
+	const char *args[] = {"run",	   file,	far_line[0], far_line[1],
+			      far_line[2], far_line[3], far_line[4], "present",
+			      "run",	   "-",		NULL};
+	struct rd_conn *c = NULL;
+	struct front want = {0}, narrowed = {0}, got = {0};
+	struct ctl r;
+	char err[512];
+
+	CHECK(rd_connect(ref.socket, &c) == 0, "connect to the reference daemon");
+	if (!c)
+		return;
+	draw_far(c, false);
+	CHECK(ref_show(c, &narrowed), "float32 reference frame");
+	draw_far(c, true);
+	CHECK(ref_show(c, &want), "float64 reference frame");
+	CHECK(want.xrgb && narrowed.xrgb && !same_as(&want, &narrowed),
+	      "float32 draws the scene alike: it does not tell");
+	CHECK(ctl_start(&r, args), "start rasterctl");
+	CHECK(want.xrgb && front_wait(&d, &got, same_as, &want),
+	      "the far scene's frame never equalled the double calls'");
+	check_same(&got, &want, "far scene against the double calls");
+	CHECK(ctl_finish(&r, err, sizeof(err)) == 0 && !*err, "rasterctl failed: %s", err);
+	settled_black();
+	front_free(&got);
+	front_free(&want);
+	front_free(&narrowed);
+	rd_disconnect(c);
+}
+
 /* Largest channel difference (1/255) of white-on-black f from coverage img. */
 static double worst_vs_coverage(const struct front *f, const struct oracle_image *img)
 {
@@ -649,8 +731,9 @@ static void refused_line_is_named_and_the_rest_drawn(void)
 
 static void remove_dir(void)
 {
-	static const char *const files[] = {"every.scene", "whole.png",	 "part.png",
-					    "cut.scene",   "broken.scene", "refused.scene"};
+	static const char *const files[] = {"every.scene", "whole.png",	   "part.png",
+					    "cut.scene",   "broken.scene", "refused.scene",
+					    "far.scene"};
 	char path[128];
 
 	for (size_t i = 0; i < sizeof(files) / sizeof(files[0]); i++) {
@@ -674,6 +757,7 @@ int main(void)
 		return 1;
 	}
 	RUN(scene_file_equals_the_same_calls);
+	RUN(far_coordinates_equal_the_double_calls);
 	RUN(piped_frames_match_the_oracle);
 	RUN(one_shot_commands_match_the_oracle);
 	RUN(snapshot_png_is_the_front_page);
