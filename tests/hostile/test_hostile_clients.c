@@ -171,6 +171,7 @@ static void bad_values_get_errors(void)
 	struct proto_set_stroke st = {2, PROTO_CAP_COUNT, 0, 4};
 	struct proto_set_fill_rule fr = {0xffffffffu};
 	struct proto_point pts[3] = {{0, 0}, {-INFINITY, 5}, {5, 5}};
+	struct proto_point64 pts64[3] = {{0, 0}, {1e300, 5}, {5, NAN}};
 	struct proto_polyline pl = {3};
 	uint32_t r;
 
@@ -183,6 +184,8 @@ static void bad_values_get_errors(void)
 	expect_error(c, r, PROTO_ERR_BAD_VALUE, "Inf width");
 	r = client_send(c, PROTO_POLYLINE, 0, &pl, sizeof(pl), pts, sizeof(pts));
 	expect_error(c, r, PROTO_ERR_BAD_VALUE, "-Inf point");
+	r = client_send(c, PROTO_POLYLINE, PROTO_F64, &pl, sizeof(pl), pts64, sizeof(pts64));
+	expect_error(c, r, PROTO_ERR_BAD_VALUE, "NaN float64 point");
 	r = client_send(c, PROTO_SET_AA, 0, &aa, sizeof(aa), NULL, 0);
 	expect_error(c, r, PROTO_ERR_BAD_VALUE, "AA mode out of range");
 	r = client_send(c, PROTO_SET_STROKE, 0, &st, sizeof(st), NULL, 0);
