@@ -85,10 +85,13 @@ struct coords {
 	bool dbl;
 };
 
-/* Whether the double v is a float exactly (out of float's range it is not). */
+/*
+ * Whether float32 carries the double v as it is: a float exactly (out of
+ * float's range it is not), or NaN or Inf, which the daemon refuses alike.
+ */
 static bool is_float(double v)
 {
-	return fabs(v) <= FLT_MAX && (double)(float)v == v;
+	return !isfinite(v) || (fabs(v) <= FLT_MAX && (double)(float)v == v);
 }
 
 static double coord(struct coords v, size_t i)
@@ -164,39 +167,32 @@ static int queue_coords(struct rd_conn *c, const struct coords_request *q)
 }
 
 /* LINE or RECT: four coordinates and nothing else. */
-static int queue_four(struct rd_conn *c, uint16_t opcode, const void *v, bool dbl)
+static int queue_four(struct rd_conn *c, uint16_t opcode, const double v[4])
 {
-	struct coords_request q = {opcode, 0, NULL, NULL, {v, 4, dbl}};
+	struct coords_request q = {opcode, 0, NULL, NULL, {v, 4, true}};
 
 	return queue_coords(c, &q);
 }
 
+/* Floats are doubles that float32 carries: the float calls are their twins'. */
 int rd_line(struct rd_conn *c, float x0, float y0, float x1, float y1)
 {
-	const float v[4] = {x0, y0, x1, y1};
-
-	return queue_four(c, PROTO_LINE, v, false);
-}
-
-int rd_line_d(struct rd_conn *c, double x0, double y0, double x1, double y1)
-{
-	const double v[4] = {x0, y0, x1, y1};
-
-	return queue_four(c, PROTO_LINE, v, true);
+	return rd_line_d(c, x0, y0, x1, y1);
 }
 
 int rd_rect(struct rd_conn *c, float x, float y, float w, float h)
 {
-	const float v[4] = {x, y, w, h};
+	return rd_rect_d(c, x, y, w, h);
+}
 
-	return queue_four(c, PROTO_RECT, v, false);
+int rd_line_d(struct rd_conn *c, double x0, double y0, double x1, double y1)
+{
+	return queue_four(c, PROTO_LINE, (const double[4]){x0, y0, x1, y1});
 }
 
 int rd_rect_d(struct rd_conn *c, double x, double y, double w, double h)
 {
-	const double v[4] = {x, y, w, h};
-
-	return queue_four(c, PROTO_RECT, v, true);
+	return queue_four(c, PROTO_RECT, (const double[4]){x, y, w, h});
 }
 
 /* POLYLINE or SEGMENTS: a count, then npts points. */

@@ -208,8 +208,8 @@ RD_EXPORT int rd_reset_clip(struct rd_conn *conn);
  * a float exactly (so the bytes are the float call's), else as float64,
  * which takes twice the bytes, so such a request reaches the message limit
  * at half the points (65535 in a polyline, fewer with polygon counts). The
- * float calls send float32 always. NaN and Inf are the daemon's to refuse
- * (RD_REFUSED_VALUE) in either.
+ * float calls send float32 always. NaN and Inf go as float32 and are the
+ * daemon's to refuse (RD_REFUSED_VALUE).
  */
 
 /* Replace every pixel inside the clip by argb (no blending). */

@@ -274,8 +274,8 @@ static bool carries(const struct proto_request *r, const struct proto_points *pt
 
 /*
  * One value that is not a float (past 2^24 with a half, 1e15 with a
- * fraction, past float's range) makes a request float64, whole; NaN goes
- * as it is, for the daemon to refuse.
+ * fraction, past float's range) makes a request float64, whole; NaN and
+ * Inf go as float32, for the daemon to refuse.
  */
 static void test_double_calls_send_float64_when_float32_loses_a_value(void)
 {
@@ -306,9 +306,9 @@ static void test_double_calls_send_float64_when_float32_loses_a_value(void)
 	CHECK(rd_polygons_d(f.c, p + 2, counts, 1) == 0 && next(&f, PROTO_POLYGONS) &&
 		      f.r.u.polygon.npoints == 1 && carries(&f.r, f.r.u.polygon.pts, p + 2, 1),
 	      "polygons");
-	CHECK(rd_line_d(f.c, NAN, 0, 1, 1) == 0 && rd_flush(f.c) == 0 &&
-		      peer_pending(f.peer) == 8 + 32,
-	      "NaN is sent, as float64");
+	CHECK(rd_line_d(f.c, NAN, 0, 1, INFINITY) == 0 && rd_flush(f.c) == 0 &&
+		      peer_pending(f.peer) == 8 + 16,
+	      "NaN and Inf are sent, as float32");
 	stop(&f);
 }
 
