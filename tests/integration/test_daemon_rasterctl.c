@@ -185,6 +185,23 @@ static bool ref_show(struct rd_conn *c, struct front *f)
 	       rd_sync(c, NULL) == 0 && front_read(&ref, f) == 0;
 }
 
+/* Run rasterctl with args until d shows want, pixel for pixel; it must succeed silently. */
+static void check_shows(const char *const *args, const struct front *want, const char *what)
+{
+	struct front got = {0};
+	struct ctl r;
+	char err[512];
+
+	CHECK(ctl_start(&r, args), "%s: start rasterctl", what);
+	CHECK(want->xrgb && front_wait(&d, &got, same_as, want),
+	      "%s: the frame never equalled the calls'", what);
+	check_same(&got, want, what);
+	CHECK(ctl_finish(&r, err, sizeof(err)) == 0 && !*err, "%s: rasterctl failed: %s", what,
+	      err);
+	settled_black();
+	front_free(&got);
+}
+
 /* Every command and argument form of SCENE.md, comments and blank lines. */
 static const char every_command[] =
 	"# every command of SCENE.md\n"
@@ -314,22 +331,14 @@ static void scene_file_equals_the_same_calls(void)
 	const char *file = write_file("every.scene", every_command);
 	const char *args[] = {"run", file, "run", "-", NULL};
 	struct rd_conn *c = NULL;
-	struct front want = {0}, got = {0};
-	struct ctl r;
-	char err[512];
+	struct front want = {0};
 
 	CHECK(rd_connect(ref.socket, &c) == 0, "connect to the reference daemon");
 	if (!c)
 		return;
 	draw_every_command(c);
 	CHECK(ref_show(c, &want), "reference frame");
-	CHECK(ctl_start(&r, args), "start rasterctl");
-	CHECK(want.xrgb && front_wait(&d, &got, same_as, &want),
-	      "the scene file's frame never equalled the calls'");
-	check_same(&got, &want, "scene file against librasterd");
-	CHECK(ctl_finish(&r, err, sizeof(err)) == 0 && !*err, "rasterctl failed: %s", err);
-	settled_black();
-	front_free(&got);
+	check_shows(args, &want, "scene file against librasterd");
 	front_free(&want);
 	rd_disconnect(c);
 }
@@ -390,9 +399,7 @@ static void far_coordinates_equal_the_double_calls(void)
 			      far_line[2], far_line[3], far_line[4], "present",
 			      "run",	   "-",		NULL};
 	struct rd_conn *c = NULL;
-	struct front want = {0}, narrowed = {0}, got = {0};
-	struct ctl r;
-	char err[512];
+	struct front want = {0}, narrowed = {0};
 
 	CHECK(rd_connect(ref.socket, &c) == 0, "connect to the reference daemon");
 	if (!c)
@@ -403,13 +410,7 @@ static void far_coordinates_equal_the_double_calls(void)
 	CHECK(ref_show(c, &want), "float64 reference frame");
 	CHECK(want.xrgb && narrowed.xrgb && !same_as(&want, &narrowed),
 	      "float32 draws the scene alike: it does not tell");
-	CHECK(ctl_start(&r, args), "start rasterctl");
-	CHECK(want.xrgb && front_wait(&d, &got, same_as, &want),
-	      "the far scene's frame never equalled the double calls'");
-	check_same(&got, &want, "far scene against the double calls");
-	CHECK(ctl_finish(&r, err, sizeof(err)) == 0 && !*err, "rasterctl failed: %s", err);
-	settled_black();
-	front_free(&got);
+	check_shows(args, &want, "far scene against the double calls");
 	front_free(&want);
 	front_free(&narrowed);
 	rd_disconnect(c);
