@@ -3,7 +3,7 @@
  * The transport of one client: a non-blocking socket with a fixed input
  * buffer (one largest message) framed by the message header, and a bounded
  * queue of events. It knows messages, not what they ask for: the client
- * (client.h) takes the complete messages one by one and queues the events
+ * (session.h) takes the complete messages one by one and queues the events
  * it answers with.
  *
  * Memory per client (reported in WELCOME as max_client_memory) is the

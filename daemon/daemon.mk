@@ -92,11 +92,11 @@ $(B)/tests/test_convert: $(B)/daemon/convert.o
 
 # The transport's and the requests' unit tests link the daemon objects they
 # drive, ahead of the libraries those use.
-DAEMON_CLIENT_OBJ := $(addprefix $(B)/daemon/,client.o request.o snapshot.o conn.o band.o \
+DAEMON_SESSION_OBJ := $(addprefix $(B)/daemon/,session.o request.o snapshot.o conn.o band.o \
 		       layer.o compositor.o convert.o damage.o log.o)
 $(B)/tests/test_conn: $(B)/tests/unit/test_conn.o $(B)/daemon/conn.o $(B)/daemon/log.o $(PROTO_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
-$(B)/tests/test_request: $(B)/tests/unit/test_request.o $(DAEMON_CLIENT_OBJ) $(PROTO_LIB) \
+$(B)/tests/test_request: $(B)/tests/unit/test_request.o $(DAEMON_SESSION_OBJ) $(PROTO_LIB) \
 		$(RASTER_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
 $(B)/tests/test_compositor: $(B)/daemon/compositor.o $(B)/daemon/layer.o $(B)/daemon/damage.o \

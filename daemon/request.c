@@ -10,7 +10,7 @@
 #include <stdlib.h>
 
 #include "band.h"
-#include "client.h"
+#include "session.h"
 #include "conn.h"
 #include "frame.h"
 #include "minmax.h"

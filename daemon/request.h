@@ -13,7 +13,7 @@
 #include <stdint.h>
 
 #include "backend.h"
-#include "client.h"
+#include "session.h"
 #include "compositor.h"
 #include "proto.h"
 #include "raster.h"

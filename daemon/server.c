@@ -10,12 +10,12 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "client.h"
 #include "clock.h"
 #include "conn.h"
 #include "frame.h"
 #include "log.h"
 #include "server.h"
+#include "session.h"
 
 #define MAX_EVENTS 32
 
@@ -124,7 +124,7 @@ int server_init(struct server *s, const struct server_config *cfg)
 void server_finish(struct server *s)
 {
 	for (uint32_t i = 0; i < s->nclients; i++)
-		client_destroy(s->clients[i]);
+		session_destroy(s->clients[i]);
 	free(s->clients);
 	free(s->layers);
 	if (s->impl)
@@ -157,12 +157,12 @@ static void accept_client(struct server *s)
 		conn_refuse(fd, PROTO_ERR_LIMIT, "too many clients");
 		return;
 	}
-	c = client_create(fd);
+	c = session_create(fd);
 	if (!c)
 		return;
 	c->conn->events = EPOLLIN;
 	if (watch(s, fd, c->conn->events, c) < 0) {
-		client_destroy(c);
+		session_destroy(c);
 		return;
 	}
 	s->clients[s->nclients++] = c;
@@ -279,14 +279,14 @@ static void reap(struct server *s)
 			damage_add(&gone, layer_output_rect(&c->layer));
 			compositor_damage(&s->comp, &gone);
 		}
-		client_destroy(c);
+		session_destroy(c);
 	}
 	s->nclients = kept;
 }
 
 static void update_interest(struct server *s, struct client *c)
 {
-	uint32_t want = client_wanted_events(c);
+	uint32_t want = session_wanted_events(c);
 	struct epoll_event ev = {.events = want, .data.ptr = c};
 
 	if (want == c->conn->events || c->conn->dead)
@@ -303,7 +303,7 @@ static bool process_all(struct server *s)
 
 	for (uint32_t i = 0; i < s->nclients; i++) {
 		if (!s->clients[i]->conn->dead)
-			more |= client_process(s->clients[i], &s->env);
+			more |= session_process(s->clients[i], &s->env);
 	}
 	return more;
 }

@@ -3,7 +3,7 @@
  * Fuzz target: the daemon's per-client path, in process. The input is
  * what a client writes to its socket; it goes through the real framing,
  * decoding, dispatch, drawing and event queue of daemon/conn.c,
- * daemon/client.c and daemon/request.c on a small output, in chunks as the
+ * daemon/session.c and daemon/request.c on a small output, in chunks as the
  * socket would deliver them, and its frames through the server's own
  * compose and PRESENTED steps (server_compose, server_send_presented).
  * No backend: what a backend does with a composed frame (conversion, a
@@ -18,11 +18,10 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
-/* the daemon's client.h; "client.h" alone names the client library's */
-#include "../daemon/client.h"
 #include "fuzz.h"
 #include "log.h"
 #include "request.h"
+#include "session.h"
 #include "server.h"
 
 #define FUZZ_WIDTH 64
@@ -95,7 +94,7 @@ static void run(struct output *o, struct client *c, int peer)
 
 	for (;;) {
 		size_t before = conn->in_len - conn->in_pos;
-		bool more = client_process(c, &o->env);
+		bool more = session_process(c, &o->env);
 
 		present(o, c);
 		conn_flush(conn);
@@ -122,7 +121,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		output_finish(&o);
 		return 0;
 	}
-	c = client_create(sv[0]);
+	c = session_create(sv[0]);
 	while (c && !c->conn->dead && pos < size) {
 		struct conn *conn = c->conn;
 		size_t n = size - pos;
@@ -138,7 +137,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		pos += n;
 		run(&o, c, sv[1]);
 	}
-	client_destroy(c);
+	session_destroy(c);
 	close(sv[1]);
 	output_finish(&o);
 	return 0;

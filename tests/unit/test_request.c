@@ -10,11 +10,10 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
-/* the daemon's client.h; "client.h" alone names the client library's */
-#include "../../daemon/client.h"
 #include "daemon_peer.h"
 #include "log.h"
 #include "request.h"
+#include "session.h"
 #include "../check.h"
 
 #define W 32
@@ -46,13 +45,13 @@ static int rig_open(void)
 	if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK, 0, sv) < 0)
 		return -1;
 	rig.peer = sv[1];
-	rig.c = client_create(sv[0]);
+	rig.c = session_create(sv[0]);
 	return rig.c ? 0 : -1;
 }
 
 static void rig_close(void)
 {
-	client_destroy(rig.c);
+	session_destroy(rig.c);
 	close(rig.peer);
 	compositor_finish(&rig.comp);
 	raster_ctx_destroy(rig.env.raster);

@@ -3,10 +3,10 @@
 #include <stdlib.h>
 #include <sys/epoll.h>
 
-#include "client.h"
 #include "request.h"
+#include "session.h"
 
-struct client *client_create(int fd)
+struct client *session_create(int fd)
 {
 	struct conn *conn = conn_create(fd);
 	struct client *c;
@@ -23,7 +23,7 @@ struct client *client_create(int fd)
 	return c;
 }
 
-void client_destroy(struct client *c)
+void session_destroy(struct client *c)
 {
 	if (!c)
 		return;
@@ -72,11 +72,11 @@ static bool process_one(struct client *c, const struct request_env *env)
 	return true;
 }
 
-bool client_process(struct client *c, const struct request_env *env)
+bool session_process(struct client *c, const struct request_env *env)
 {
 	bool more = true;
 
-	for (int i = 0; i < CLIENT_BATCH && more && !c->conn->dead; i++) {
+	for (int i = 0; i < SESSION_BATCH && more && !c->conn->dead; i++) {
 		snapshot_send(&c->snapshot, c->conn);
 		more = process_one(c, env);
 	}
@@ -85,7 +85,7 @@ bool client_process(struct client *c, const struct request_env *env)
 	return (more || band_active(&c->band)) && !c->conn->dead;
 }
 
-uint32_t client_wanted_events(const struct client *c)
+uint32_t session_wanted_events(const struct client *c)
 {
 	uint32_t ev = conn_wanted_events(c->conn);
 

@@ -1,8 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * One client: its transport, its drawing state and layer, a long draw in
- * progress, its frames and a snapshot being sent; and the carrying out of
- * its buffered requests in bounded batches.
+ * One client's session (struct client): its transport, its drawing state
+ * and layer, a long draw in progress, its frames and a snapshot being
+ * sent; and the carrying out of its buffered requests in bounded batches.
  *
  * A client whose previous frame still waits to be composed holds its next
  * PRESENT or SNAPSHOT (and what follows) until then, so every frame is
@@ -10,8 +10,8 @@
  * client's last presented frame; while a snapshot is being sent, its
  * further requests wait. Owned by the server.
  */
-#ifndef CLIENT_H
-#define CLIENT_H
+#ifndef SESSION_H
+#define SESSION_H
 
 #include <stdbool.h>
 #include <stdint.h>
@@ -24,7 +24,7 @@
 #include "snapshot.h"
 
 /* Requests carried out per client and loop turn, for fairness. */
-#define CLIENT_BATCH 256
+#define SESSION_BATCH 256
 
 struct request_env;
 
@@ -40,16 +40,16 @@ struct client {
 };
 
 /* Take over a connected socket fd: NULL (fd closed) on failure. */
-struct client *client_create(int fd);
-void client_destroy(struct client *c); /* NULL-safe */
+struct client *session_create(int fd);
+void session_destroy(struct client *c); /* NULL-safe */
 
 /*
- * Carry out up to CLIENT_BATCH buffered requests, or one band of a long
+ * Carry out up to SESSION_BATCH buffered requests, or one band of a long
  * draw, in env; true when more could run now.
  */
-bool client_process(struct client *c, const struct request_env *env);
+bool session_process(struct client *c, const struct request_env *env);
 
 /* The epoll interest the client needs now (EPOLLIN, EPOLLOUT). */
-uint32_t client_wanted_events(const struct client *c);
+uint32_t session_wanted_events(const struct client *c);
 
 #endif
