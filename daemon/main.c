@@ -21,6 +21,9 @@
 #define DEFAULT_SOCKET_MODE 0660
 #define DEFAULT_MAX_CLIENTS 32u
 #define MAX_MAX_CLIENTS 1024u
+#define DEFAULT_HELLO_TIMEOUT_MS 3000u
+#define MIN_HELLO_TIMEOUT_MS 100u
+#define MAX_HELLO_TIMEOUT_MS 60000u
 
 struct options {
 	const char *backend;
@@ -29,6 +32,8 @@ struct options {
 	mode_t socket_mode;
 	gid_t socket_group;
 	uint32_t max_clients;
+	uint32_t max_clients_per_uid; /* 0: as max_clients */
+	uint32_t hello_timeout_ms;
 	struct access_list access; /* --allow-uid, --allow-gid */
 	const char *user;	   /* --user: drop to it once the display is open */
 	char *backend_spec;	   /* backend with mem_file appended, owned */
@@ -48,6 +53,11 @@ static void usage(FILE *f)
 		"      --socket-mode MODE   octal file mode of the socket (default 0660)\n"
 		"      --socket-group NAME  group of the socket\n"
 		"      --max-clients N      clients at once, 1..%u (default %u)\n"
+		"      --max-clients-per-uid N\n"
+		"                           clients of one user at once (default: as\n"
+		"                           --max-clients, no share)\n"
+		"      --hello-timeout MS   close a connection that has not sent HELLO\n"
+		"                           within MS ms, %u..%u (default %u)\n"
 		"      --allow-uid USER     also let USER connect (repeatable; root always may)\n"
 		"      --allow-gid GROUP    let members of GROUP connect (repeatable;\n"
 		"                           default: the socket's group)\n"
@@ -55,7 +65,8 @@ static void usage(FILE *f)
 		"  -l, --log-level LEVEL    error, warn, info (default) or debug\n"
 		"  -h, --help               show this help\n"
 		"  -V, --version            show the version\n",
-		MAX_MAX_CLIENTS, DEFAULT_MAX_CLIENTS);
+		MAX_MAX_CLIENTS, DEFAULT_MAX_CLIENTS, MIN_HELLO_TIMEOUT_MS, MAX_HELLO_TIMEOUT_MS,
+		DEFAULT_HELLO_TIMEOUT_MS);
 }
 
 static int bad(const char *what, const char *arg)
@@ -85,13 +96,17 @@ static int parse_group(const char *arg, gid_t *gid)
 	return 0;
 }
 
-static int parse_clients(const char *arg, uint32_t *n)
+/* A decimal number in lo..hi for option opt. */
+static int parse_number(const char *opt, const char *arg, uint32_t lo, uint32_t hi, uint32_t *n)
 {
 	char *end;
 	unsigned long v = strtoul(arg, &end, 10);
 
-	if (!*arg || *end || v < 1 || v > MAX_MAX_CLIENTS)
-		return bad("--max-clients wants 1..1024, not", arg);
+	if (!*arg || *end || v < lo || v > hi) {
+		fprintf(stderr, "rasterd: %s wants %u..%u, not '%s' (try --help)\n", opt, lo, hi,
+			arg);
+		return -EINVAL;
+	}
 	*n = (uint32_t)v;
 	return 0;
 }
@@ -119,6 +134,8 @@ enum {
 	OPT_SOCKET_MODE = 256,
 	OPT_SOCKET_GROUP,
 	OPT_MAX_CLIENTS,
+	OPT_MAX_CLIENTS_PER_UID,
+	OPT_HELLO_TIMEOUT,
 	OPT_ALLOW_UID,
 	OPT_ALLOW_GID,
 	OPT_USER,
@@ -131,6 +148,8 @@ static const struct option long_options[] = {
 	{"socket-mode", required_argument, NULL, OPT_SOCKET_MODE},
 	{"socket-group", required_argument, NULL, OPT_SOCKET_GROUP},
 	{"max-clients", required_argument, NULL, OPT_MAX_CLIENTS},
+	{"max-clients-per-uid", required_argument, NULL, OPT_MAX_CLIENTS_PER_UID},
+	{"hello-timeout", required_argument, NULL, OPT_HELLO_TIMEOUT},
 	{"allow-uid", required_argument, NULL, OPT_ALLOW_UID},
 	{"allow-gid", required_argument, NULL, OPT_ALLOW_GID},
 	{"user", required_argument, NULL, OPT_USER},
@@ -158,7 +177,13 @@ static int parse_option(struct options *o, int opt, const char *arg)
 	case OPT_SOCKET_GROUP:
 		return parse_group(arg, &o->socket_group);
 	case OPT_MAX_CLIENTS:
-		return parse_clients(arg, &o->max_clients);
+		return parse_number("--max-clients", arg, 1, MAX_MAX_CLIENTS, &o->max_clients);
+	case OPT_MAX_CLIENTS_PER_UID:
+		return parse_number("--max-clients-per-uid", arg, 1, MAX_MAX_CLIENTS,
+				    &o->max_clients_per_uid);
+	case OPT_HELLO_TIMEOUT:
+		return parse_number("--hello-timeout", arg, MIN_HELLO_TIMEOUT_MS,
+				    MAX_HELLO_TIMEOUT_MS, &o->hello_timeout_ms);
 	case OPT_ALLOW_UID:
 		return allow(access_allow_uid(&o->access, arg), "--allow-uid", arg);
 	case OPT_ALLOW_GID:
@@ -211,6 +236,7 @@ static int parse_options(struct options *o, int argc, char **argv)
 		.socket_mode = DEFAULT_SOCKET_MODE,
 		.socket_group = (gid_t)-1,
 		.max_clients = DEFAULT_MAX_CLIENTS,
+		.hello_timeout_ms = DEFAULT_HELLO_TIMEOUT_MS,
 	};
 	while ((opt = getopt_long(argc, argv, "b:m:s:l:hV", long_options, NULL)) != -1) {
 		ret = parse_option(o, opt, optarg);
@@ -219,6 +245,8 @@ static int parse_options(struct options *o, int argc, char **argv)
 	}
 	if (optind < argc)
 		return bad("unexpected argument", argv[optind]);
+	if (!o->max_clients_per_uid || o->max_clients_per_uid > o->max_clients)
+		o->max_clients_per_uid = o->max_clients;
 	return finish_options(o);
 }
 
@@ -243,7 +271,14 @@ static int open_listener(const struct options *o, bool *created)
 static int run(struct options *o)
 {
 	struct server srv;
-	struct server_config cfg = {o->backend_spec, -1, o->max_clients, &o->access};
+	struct server_config cfg = {
+		.backend = o->backend_spec,
+		.listen_fd = -1,
+		.max_clients = o->max_clients,
+		.max_clients_per_uid = o->max_clients_per_uid,
+		.hello_timeout_ms = o->hello_timeout_ms,
+		.access = &o->access,
+	};
 	bool created;
 	sigset_t stop;
 	int ret;

@@ -101,6 +101,8 @@ int server_init(struct server *s, const struct server_config *cfg)
 	s->signal_fd = s->backend_fd = -1;
 	s->listen_fd = cfg->listen_fd;
 	s->max_clients = cfg->max_clients;
+	s->max_per_uid = cfg->max_clients_per_uid;
+	s->hello_timeout_ns = (uint64_t)cfg->hello_timeout_ms * 1000000u;
 	s->access = cfg->access;
 	s->epoll_fd = epoll_create1(EPOLL_CLOEXEC);
 	s->clients = calloc(cfg->max_clients, sizeof(*s->clients));
@@ -116,7 +118,7 @@ int server_init(struct server *s, const struct server_config *cfg)
 		ret = open_backend(s, cfg->backend);
 	if (ret == 0)
 		ret = compositor_init(&s->comp, s->desc.width, s->desc.height);
-	if (ret < 0 && ret != -ENODEV)	/* the backend has said why it failed */
+	if (ret < 0 && ret != -ENODEV) /* the backend has said why it failed */
 		log_error("cannot start: %s", strerror(-ret));
 	return ret;
 }
@@ -139,6 +141,15 @@ void server_finish(struct server *s)
 		close(s->epoll_fd);
 }
 
+static uint32_t clients_of(const struct server *s, uid_t uid)
+{
+	uint32_t n = 0;
+
+	for (uint32_t i = 0; i < s->nclients; i++)
+		n += s->clients[i]->conn->uid == uid;
+	return n;
+}
+
 static void accept_client(struct server *s)
 {
 	int fd = accept4(s->listen_fd, NULL, NULL, SOCK_NONBLOCK | SOCK_CLOEXEC);
@@ -157,9 +168,15 @@ static void accept_client(struct server *s)
 		conn_refuse(fd, PROTO_ERR_LIMIT, "too many clients");
 		return;
 	}
+	if (clients_of(s, uid) >= s->max_per_uid) {
+		log_warn("refusing uid %d: already %u of its clients", (int)uid, s->max_per_uid);
+		conn_refuse(fd, PROTO_ERR_LIMIT, "too many clients for this user");
+		return;
+	}
 	c = session_create(fd);
 	if (!c)
 		return;
+	c->hello_deadline_ns = clock_now_ns() + s->hello_timeout_ns;
 	c->conn->events = EPOLLIN;
 	if (watch(s, fd, c->conn->events, c) < 0) {
 		session_destroy(c);
@@ -201,6 +218,44 @@ static void handle_event(struct server *s, const struct epoll_event *ev)
 			log_warn("backend event handling failed");
 	} else {
 		conn_event(c->conn, ev->events);
+	}
+}
+
+static bool handshake_pending(const struct client *c)
+{
+	return !c->hello_done && c->hello_deadline_ns && !c->conn->dead;
+}
+
+/* How long the loop may wait for the next handshake deadline: ms, 0 if past, -1 if none. */
+static int handshake_wait_ms(const struct server *s)
+{
+	uint64_t now = clock_now_ns(), next = UINT64_MAX;
+
+	for (uint32_t i = 0; i < s->nclients; i++) {
+		const struct client *c = s->clients[i];
+
+		if (handshake_pending(c) && c->hello_deadline_ns < next)
+			next = c->hello_deadline_ns;
+	}
+	if (next == UINT64_MAX)
+		return -1;
+	/* Rounded up, so that the wait does not end just before the deadline. */
+	return next <= now ? 0 : (int)((next - now + 999999) / 1000000);
+}
+
+/* Close the connections that have not completed HELLO by their deadline, telling them why. */
+static void expire_handshakes(struct server *s)
+{
+	uint64_t now = clock_now_ns();
+
+	for (uint32_t i = 0; i < s->nclients; i++) {
+		struct conn *conn = s->clients[i]->conn;
+
+		if (!handshake_pending(s->clients[i]) || s->clients[i]->hello_deadline_ns > now)
+			continue;
+		conn_send_error(conn, 0, PROTO_ERR_STATE, "no HELLO within the handshake timeout");
+		conn_flush(conn);
+		conn->dead = true;
 	}
 }
 
@@ -323,7 +378,7 @@ int server_run(struct server *s)
 
 	s->running = true;
 	while (s->running) {
-		int n = epoll_wait(s->epoll_fd, ev, MAX_EVENTS, busy ? 0 : -1);
+		int n = epoll_wait(s->epoll_fd, ev, MAX_EVENTS, busy ? 0 : handshake_wait_ms(s));
 
 		if (n < 0 && errno != EINTR) {
 			log_error("epoll_wait: %s", strerror(errno));
@@ -331,6 +386,7 @@ int server_run(struct server *s)
 		}
 		for (int i = 0; i < n; i++)
 			handle_event(s, &ev[i]);
+		expire_handshakes(s);
 		busy = process_all(s);
 		/* Closed layers leave their damage before the frame is composed. */
 		reap(s);

@@ -3,10 +3,12 @@
  * The daemon's state and its event loop: one thread, one epoll set over the
  * listening socket, a signalfd, the backend's fd and the connections.
  *
- * Each loop turn: wait (not at all while a connection has buffered work),
- * read and write what is ready, let every connection carry out a bounded
- * batch of its buffered requests, compose and present when a frame is
- * waiting and the backend is free, then destroy closed connections.
+ * Each loop turn: wait (not at all while a connection has buffered work,
+ * else until the earliest handshake deadline or for ever), read and write
+ * what is ready, close connections whose HELLO is overdue, let every
+ * connection carry out a bounded batch of its buffered requests, compose
+ * and present when a frame is waiting and the backend is free, then
+ * destroy closed connections.
  */
 #ifndef SERVER_H
 #define SERVER_H
@@ -27,6 +29,8 @@ struct server_config {
 	const char *backend; /* "name[:args]" */
 	int listen_fd;	     /* a listening socket, owned by the server */
 	uint32_t max_clients;
+	uint32_t max_clients_per_uid;	  /* clients of one uid at once */
+	uint32_t hello_timeout_ms;	  /* from accept to HELLO carried out */
 	const struct access_list *access; /* who may connect, outlives the server */
 };
 
@@ -39,7 +43,8 @@ struct server {
 	struct raster_ctx *raster;
 	struct client **clients;
 	const struct layer **layers; /* scratch for the compositor */
-	uint32_t nclients, max_clients;
+	uint32_t nclients, max_clients, max_per_uid;
+	uint64_t hello_timeout_ns;
 	const struct access_list *access;
 	uint32_t next_seq;	/* stacking order of new layers */
 	struct request_env env; /* what requests reach of the above */

@@ -32,6 +32,7 @@ struct client {
 	struct conn *conn;
 	uint32_t requests; /* requests framed so far */
 	bool hello_done;
+	uint64_t hello_deadline_ns; /* clock_now_ns() by which HELLO must be done; 0: none */
 	struct raster_style style;
 	struct layer layer; /* valid once hello_done */
 	struct band band;   /* the request at the input's head, when it is drawn band by band */

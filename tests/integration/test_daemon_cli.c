@@ -66,10 +66,16 @@ static void help_and_version(void)
 static void bad_options_exit_2_with_a_reason(void)
 {
 	static const char *const cases[][3] = {
-		{"--bogus", NULL, NULL},       {"--backend", "nosuch", NULL},
-		{"--max-clients", "0", NULL},  {"--socket-mode", "999", NULL},
-		{"--log-level", "loud", NULL}, {"--backend", "fbdev", "--mem-file"},
+		{"--bogus", NULL, NULL},
+		{"--backend", "nosuch", NULL},
+		{"--max-clients", "0", NULL},
+		{"--socket-mode", "999", NULL},
+		{"--log-level", "loud", NULL},
+		{"--backend", "fbdev", "--mem-file"},
 		{"stray", NULL, NULL},
+		{"--hello-timeout", "99", NULL},
+		{"--hello-timeout", "60001", NULL},
+		{"--max-clients-per-uid", "0", NULL},
 	};
 
 	for (size_t i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
