@@ -58,12 +58,15 @@ void conn_read(struct conn *c)
 
 	if (room > CONN_READ_CHUNK)
 		room = CONN_READ_CHUNK;
-	if (room == 0 || c->dead)
+	if (room == 0 || c->dead || c->eof)
 		return;
 	n = recv(c->fd, c->in + c->in_len, room, MSG_DONTWAIT);
 	if (n > 0) {
 		c->in_len += (size_t)n;
-	} else if (n == 0 || (errno != EAGAIN && errno != EINTR)) {
+	} else if (n == 0) {
+		log_debug("client pid %d: end of its requests", (int)c->pid);
+		c->eof = true;
+	} else if (errno != EAGAIN && errno != EINTR) {
 		c->dead = true;
 	}
 }
@@ -88,11 +91,20 @@ void conn_flush(struct conn *c)
 	c->out_len -= done;
 }
 
-bool conn_next(struct conn *c, struct proto_header *h)
+bool conn_has_message(const struct conn *c)
 {
 	size_t left = c->in_len - c->in_pos;
+	struct proto_header h;
 
-	if (left < sizeof(*h))
+	if (left < sizeof(h))
+		return false;
+	memcpy(&h, c->in + c->in_pos, sizeof(h));
+	return proto_check_header(&h) < 0 || left >= h.size;
+}
+
+bool conn_next(struct conn *c, struct proto_header *h)
+{
+	if (!conn_has_message(c))
 		return false;
 	memcpy(h, c->in + c->in_pos, sizeof(*h));
 	if (proto_check_header(h) < 0) {
@@ -100,7 +112,7 @@ bool conn_next(struct conn *c, struct proto_header *h)
 		c->dead = true;
 		return false;
 	}
-	return left >= h->size;
+	return true;
 }
 
 /*
@@ -204,7 +216,7 @@ uint32_t conn_wanted_events(const struct conn *c)
 {
 	uint32_t ev = 0;
 
-	if (c->in_len < CONN_IN_SIZE)
+	if (c->in_len < CONN_IN_SIZE && !c->eof)
 		ev |= EPOLLIN;
 	if (c->out_len)
 		ev |= EPOLLOUT;

@@ -11,7 +11,10 @@
  * (its layer's surfaces, a pending snapshot copy): conn_memory() of that
  * may not pass CONN_MAX_MEMORY. An event queue that would pass
  * CONN_OUT_MAX (a client that does not read its events) marks the
- * connection dead. Owned by its client.
+ * connection dead. EOF on the read side (the peer shut its write side or
+ * is gone) only ends reading: what was received is still taken, and events
+ * are still sent, until the client closes the connection. Owned by its
+ * client.
  */
 #ifndef CONN_H
 #define CONN_H
@@ -37,6 +40,7 @@ struct conn {
 	uid_t uid;
 	uint32_t events; /* epoll interest now */
 	bool dead;	 /* destroyed at the end of the loop turn */
+	bool eof;	 /* the peer sends no more: nothing left to read */
 
 	uint8_t *in;	       /* CONN_IN_SIZE bytes, 4-byte aligned */
 	size_t in_pos, in_len; /* in[in_pos, in_len) is not consumed yet */
@@ -48,9 +52,12 @@ struct conn {
 struct conn *conn_create(int fd);
 void conn_destroy(struct conn *c); /* NULL-safe; closes the fd */
 
-/* The socket is readable / writable: read or send what can be done now. */
+/* The socket is readable / writable: read (up to EOF) or send what can be done now. */
 void conn_read(struct conn *c);
 void conn_flush(struct conn *c);
+
+/* Whether the input starts with a complete message, or with a broken header. */
+bool conn_has_message(const struct conn *c);
 
 /*
  * The complete message at the head of the input: true and its header in
@@ -86,7 +93,7 @@ size_t conn_encode_error(uint8_t *buf, uint32_t request, uint32_t code, const ch
 /* Tell a socket that may not become a connection why (ERROR {0, code, text}), then close it. */
 void conn_refuse(int fd, uint32_t code, const char *text);
 
-/* The epoll interest the transport needs now (EPOLLIN, EPOLLOUT). */
+/* The epoll interest the transport needs now (EPOLLIN until EOF, EPOLLOUT). */
 uint32_t conn_wanted_events(const struct conn *c);
 
 /* Bytes of memory a connection holds with held bytes of client state beside its buffers. */

@@ -30,6 +30,12 @@ static inline bool frame_is_queued(const struct frames *f)
 	return f->queued != 0;
 }
 
+/* Whether a frame is queued or in flight: its PRESENTED is still to come. */
+static inline bool frame_is_owed(const struct frames *f)
+{
+	return f->queued != 0 || f->inflight != 0;
+}
+
 /* The output frame was composed: the queued frame is in it. */
 static inline void frame_compose(struct frames *f)
 {

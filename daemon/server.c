@@ -363,11 +363,16 @@ static bool process_all(struct server *s)
 	return more;
 }
 
+/* Send what is queued; a client done after EOF is closed. */
 static void flush_all(struct server *s)
 {
 	for (uint32_t i = 0; i < s->nclients; i++) {
-		conn_flush(s->clients[i]->conn);
-		update_interest(s, s->clients[i]);
+		struct client *c = s->clients[i];
+
+		conn_flush(c->conn);
+		if (session_done(c))
+			c->conn->dead = true;
+		update_interest(s, c);
 	}
 }
 
@@ -386,6 +391,9 @@ int server_run(struct server *s)
 		}
 		for (int i = 0; i < n; i++)
 			handle_event(s, &ev[i]);
+		/* A stop request does not wait for another band of a long draw. */
+		if (!s->running)
+			break;
 		expire_handshakes(s);
 		busy = process_all(s);
 		/* Closed layers leave their damage before the frame is composed. */

@@ -8,7 +8,8 @@
  * what is ready, close connections whose HELLO is overdue, let every
  * connection carry out a bounded batch of its buffered requests, compose
  * and present when a frame is waiting and the backend is free, then
- * destroy closed connections.
+ * destroy closed connections (also those done after EOF). A stop signal
+ * ends the loop right after the waiting, before any more drawing.
  */
 #ifndef SERVER_H
 #define SERVER_H

@@ -85,6 +85,13 @@ bool session_process(struct client *c, const struct request_env *env)
 	return (more || band_active(&c->band)) && !c->conn->dead;
 }
 
+bool session_done(const struct client *c)
+{
+	/* A band in progress keeps its request at the input's head. */
+	return c->conn->eof && !conn_has_message(c->conn) && !frame_is_owed(&c->frames) &&
+	       !snapshot_active(&c->snapshot) && c->conn->out_len == 0;
+}
+
 uint32_t session_wanted_events(const struct client *c)
 {
 	uint32_t ev = conn_wanted_events(c->conn);

@@ -8,7 +8,13 @@
  * PRESENT or SNAPSHOT (and what follows) until then, so every frame is
  * shown, PRESENTED events arrive in order and a snapshot shows the
  * client's last presented frame; while a snapshot is being sent, its
- * further requests wait. Owned by the server.
+ * further requests wait.
+ *
+ * After EOF on the client's read side, its complete requests are still
+ * carried out and what they owe is delivered (ERRORs, SYNC_DONE, PRESENTED
+ * for its frames, every snapshot band); an incomplete trailing message is
+ * dropped. Then the client is done and the server closes it. Owned by the
+ * server.
  */
 #ifndef SESSION_H
 #define SESSION_H
@@ -49,6 +55,13 @@ void session_destroy(struct client *c); /* NULL-safe */
  * draw, in env; true when more could run now.
  */
 bool session_process(struct client *c, const struct request_env *env);
+
+/*
+ * Whether the client, past EOF, has nothing left to carry out and owes
+ * nothing: no complete request buffered, no frame waiting for PRESENTED,
+ * no snapshot band, no event queued.
+ */
+bool session_done(const struct client *c);
 
 /* The epoll interest the client needs now (EPOLLIN, EPOLLOUT). */
 uint32_t session_wanted_events(const struct client *c);

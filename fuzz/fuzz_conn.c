@@ -11,7 +11,8 @@
  * device is opened per input; every frame counts as shown at once. The
  * events are read off a socketpair like a client would. After every step
  * the client must stay within the per-client memory cap and its event
- * queue within CONN_OUT_MAX.
+ * queue within CONN_OUT_MAX. At the end the peer shuts its write side:
+ * the client must then carry out and answer what it holds and be done.
  */
 #include <errno.h>
 #include <string.h>
@@ -107,6 +108,21 @@ static void run(struct output *o, struct client *c, int peer)
 	}
 }
 
+/* EOF after the input: what is left runs, is answered, and the session is done. */
+static void half_close(struct output *o, struct client *c, int peer)
+{
+	shutdown(peer, SHUT_WR);
+	conn_read(c->conn);
+	if (!c->conn->eof)
+		return; /* a full input buffer is not read: its requests run first */
+	run(o, c, peer);
+	for (int i = 0; i < 4 && c->conn->out_len; i++) {
+		conn_flush(c->conn);
+		drain(peer);
+	}
+	FUZZ_ASSERT(c->conn->dead || session_done(c));
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
 	struct output o;
@@ -137,6 +153,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		pos += n;
 		run(&o, c, sv[1]);
 	}
+	if (c && !c->conn->dead)
+		half_close(&o, c, sv[1]);
 	session_destroy(c);
 	close(sv[1]);
 	output_finish(&o);
