@@ -12,6 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -118,6 +119,19 @@ static void refused(struct client *c, const char *text)
 	}
 	CHECK(client_next_event(c, &ev, 5000) == 0, "refused connection not closed");
 	client_close(c);
+}
+
+/* Wait until what the daemon sends to fd stops growing: its socket is full. */
+static void wait_until_full(int fd)
+{
+	int prev = -1, n = 0;
+
+	for (int i = 0; i < 100; i++) {
+		if (ioctl(fd, FIONREAD, &n) < 0 || (n > 0 && n == prev))
+			return;
+		prev = n;
+		usleep((useconds_t)(20000 * time_scale()));
+	}
 }
 
 /* Requests put together to go out in one write. */
@@ -337,9 +351,11 @@ static void half_close_keeps_snapshot(const struct daemon *d, bool stall)
 	c = send_then_half_close(d, &b);
 	if (!c)
 		return;
-	/* The daemon now waits for the socket to drain: neither read interest nor a busy loop. */
-	if (stall)
+	/* With the socket full the daemon waits for it to drain: no read interest, no busy loop. */
+	if (stall) {
+		wait_until_full(c->fd);
 		stays_idle(d->pid, 300, 3, "a half-closed client that does not read");
+	}
 	while ((ret = client_next_event(c, &ev, 5000 * (int)time_scale())) == 1) {
 		if (ev.opcode != PROTO_SNAPSHOT_DATA)
 			continue;
