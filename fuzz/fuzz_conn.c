@@ -3,7 +3,7 @@
  * Fuzz target: the daemon's per-client path, in process. The input is
  * what a client writes to its socket; it goes through the real framing,
  * decoding, dispatch, drawing and event queue of daemon/conn.c,
- * daemon/client.c and daemon/request.c on a small output, in chunks as the
+ * daemon/session.c and daemon/request.c on a small output, in chunks as the
  * socket would deliver them, and its frames through the server's own
  * compose and PRESENTED steps (server_compose, server_send_presented).
  * No backend: what a backend does with a composed frame (conversion, a
@@ -11,18 +11,18 @@
  * device is opened per input; every frame counts as shown at once. The
  * events are read off a socketpair like a client would. After every step
  * the client must stay within the per-client memory cap and its event
- * queue within CONN_OUT_MAX.
+ * queue within CONN_OUT_MAX. At the end the peer shuts its write side:
+ * the client must then carry out and answer what it holds and be done.
  */
 #include <errno.h>
 #include <string.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
-/* the daemon's client.h; "client.h" alone names the client library's */
-#include "../daemon/client.h"
 #include "fuzz.h"
 #include "log.h"
 #include "request.h"
+#include "session.h"
 #include "server.h"
 
 #define FUZZ_WIDTH 64
@@ -95,7 +95,7 @@ static void run(struct output *o, struct client *c, int peer)
 
 	for (;;) {
 		size_t before = conn->in_len - conn->in_pos;
-		bool more = client_process(c, &o->env);
+		bool more = session_process(c, &o->env);
 
 		present(o, c);
 		conn_flush(conn);
@@ -106,6 +106,21 @@ static void run(struct output *o, struct client *c, int peer)
 				   conn->in_len - conn->in_pos == before))
 			return;
 	}
+}
+
+/* EOF after the input: what is left runs, is answered, and the session is done. */
+static void half_close(struct output *o, struct client *c, int peer)
+{
+	shutdown(peer, SHUT_WR);
+	conn_read(c->conn);
+	if (!c->conn->eof)
+		return; /* a full input buffer is not read: its requests run first */
+	run(o, c, peer);
+	for (int i = 0; i < 4 && c->conn->out_len; i++) {
+		conn_flush(c->conn);
+		drain(peer);
+	}
+	FUZZ_ASSERT(c->conn->dead || session_done(c));
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
@@ -122,7 +137,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		output_finish(&o);
 		return 0;
 	}
-	c = client_create(sv[0]);
+	c = session_create(sv[0]);
 	while (c && !c->conn->dead && pos < size) {
 		struct conn *conn = c->conn;
 		size_t n = size - pos;
@@ -138,7 +153,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		pos += n;
 		run(&o, c, sv[1]);
 	}
-	client_destroy(c);
+	if (c && !c->conn->dead)
+		half_close(&o, c, sv[1]);
+	session_destroy(c);
 	close(sv[1]);
 	output_finish(&o);
 	return 0;

@@ -1,0 +1,69 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * One client's session (struct client): its transport, its drawing state
+ * and layer, a long draw in progress, its frames and a snapshot being
+ * sent; and the carrying out of its buffered requests in bounded batches.
+ *
+ * A client whose previous frame still waits to be composed holds its next
+ * PRESENT or SNAPSHOT (and what follows) until then, so every frame is
+ * shown, PRESENTED events arrive in order and a snapshot shows the
+ * client's last presented frame; while a snapshot is being sent, its
+ * further requests wait.
+ *
+ * After EOF on the client's read side, its complete requests are still
+ * carried out and what they owe is delivered (ERRORs, SYNC_DONE, PRESENTED
+ * for its frames, every snapshot band); an incomplete trailing message is
+ * dropped. Then the client is done and the server closes it. Owned by the
+ * server.
+ */
+#ifndef SESSION_H
+#define SESSION_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "band.h"
+#include "conn.h"
+#include "frame.h"
+#include "layer.h"
+#include "raster.h"
+#include "snapshot.h"
+
+/* Requests carried out per client and loop turn, for fairness. */
+#define SESSION_BATCH 256
+
+struct request_env;
+
+struct client {
+	struct conn *conn;
+	uint32_t requests; /* requests framed so far */
+	bool hello_done;
+	uint64_t hello_deadline_ns; /* clock_now_ns() by which HELLO must be done; 0: none */
+	struct raster_style style;
+	struct layer layer; /* valid once hello_done */
+	struct band band;   /* the request at the input's head, when it is drawn band by band */
+	struct frames frames;
+	struct snapshot snapshot;
+};
+
+/* Take over a connected socket fd: NULL (fd closed) on failure. */
+struct client *session_create(int fd);
+void session_destroy(struct client *c); /* NULL-safe */
+
+/*
+ * Carry out up to SESSION_BATCH buffered requests, or one band of a long
+ * draw, in env; true when more could run now.
+ */
+bool session_process(struct client *c, const struct request_env *env);
+
+/*
+ * Whether the client, past EOF, has nothing left to carry out and owes
+ * nothing: no complete request buffered, no frame waiting for PRESENTED,
+ * no snapshot band, no event queued.
+ */
+bool session_done(const struct client *c);
+
+/* The epoll interest the client needs now (EPOLLIN, EPOLLOUT). */
+uint32_t session_wanted_events(const struct client *c);
+
+#endif
