@@ -8,7 +8,7 @@ PREFIX   ?= /usr/local
 DESTDIR  ?=
 CFLAGS   ?= -O2 -g
 WARN      = -std=c11 -Wall -Wextra -Wpedantic -Werror -Wshadow -Wvla
-CPPFLAGS += -D_GNU_SOURCE -MMD -MP -Iproto -Iraster/include -Iclient
+CPPFLAGS += -D_GNU_SOURCE -MMD -MP -Iproto -Iraster/include
 ALL_CFLAGS = $(WARN) $(CFLAGS)
 PKG_CONFIG ?= pkg-config
 # One version for the daemon, the library's rasterd.pc and rasterctl.
@@ -38,6 +38,13 @@ deps-%:
 $(B)/%.o: %.c
 	@mkdir -p $(dir $@)
 	$(CC) $(CPPFLAGS) $(ALL_CFLAGS) -c -o $@ $<
+
+# Whose headers each part may include, beyond proto/ and raster's public
+# face: the daemon its own, the client library and rasterctl the library's;
+# the tests, fuzzers, benchmarks, the VM tools and the example everything.
+$(B)/daemon/%.o: CPPFLAGS += -Idaemon
+$(B)/client/%.o $(B)/pic/client/%.o: CPPFLAGS += -Iclient
+$(B)/tests/%.o $(B)/fuzz/%.o $(B)/bench/%.o $(B)/vm/%.o $(B)/examples/%.o: CPPFLAGS += -Idaemon -Iclient
 
 include raster/raster.mk
 include $(wildcard proto/proto.mk daemon/daemon.mk client/client.mk tests/tests.mk bench/bench.mk systemd/systemd.mk vm/vm.mk \

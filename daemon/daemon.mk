@@ -4,7 +4,6 @@
 # kernel headers are present; libsystemd is used when found (else the plain
 # socket activation and notify protocols). Integration tests in
 # tests/integration/ start the real daemon and join `make check`.
-CPPFLAGS += -Idaemon
 
 DAEMON_SRC := $(wildcard daemon/*.c) daemon/backends/mem.c daemon/backends/spec.c
 DAEMON_CPPFLAGS :=

@@ -17,7 +17,8 @@ int raster_buf_reserve(struct raster_buf *b, size_t bytes)
 			return -ENOMEM;
 		size *= 2;
 	}
-	b->mem->over = size - b->size > b->mem->limit - b->mem->used;
+	b->mem->over = b->mem->used > b->mem->limit ||
+		       size - b->size > b->mem->limit - b->mem->used;
 	if (b->mem->over)
 		return -E2BIG;
 	void *data = realloc(b->data, size);

@@ -83,6 +83,8 @@ static void limit_refuses_before_drawing(void)
 	CHECK(raster_ctx_points(ctx, 1 << 20) == NULL, "points over the limit: none");
 	raster_ctx_set_limit(ctx, SIZE_MAX);
 	CHECK(raster_fill_polygon(ctx, &s, p, &n, 1, &st) == 0, "drawn once the limit is lifted");
+	raster_ctx_set_limit(ctx, raster_ctx_bytes(ctx) / 2);
+	CHECK(raster_ctx_points(ctx, 1 << 20) == NULL, "a limit below what is held stops growth");
 	CHECK(!all_zero(), "and something is drawn");
 	free(p);
 	raster_ctx_destroy(ctx);
