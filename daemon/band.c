@@ -1,125 +1,468 @@
 /* SPDX-License-Identifier: MIT */
+#include <errno.h>
 #include <math.h>
+#include <stdlib.h>
 
 #include "band.h"
 #include "minmax.h"
 
-/* Rows of clip that [min(a, b) - pad, max(a, b) + pad] meets. */
-static uint64_t rows_met(double a, double b, double pad, struct raster_rect clip)
-{
-	double lo = max_d(min_d(a, b) - pad, clip.y0), hi = min_d(max_d(a, b) + pad, clip.y1);
+/*
+ * What the rasterizer's steps cost, in band.h's units (measured on
+ * 65,536-point requests and full-surface strokes, see band.h).
+ */
+#define COST_EDGE_ROW 40     /* an exact fill's edge in a row, */
+#define COST_CELL 3	     /* and each further cell it visits there */
+#define COST_PIXEL 0.25	     /* a pixel of a fill's box, blended */
+#define COST_FILL_COLUMN 8   /* a fill call, per column of the clip */
+#define COST_FILL_POINT 150  /* a fill's point, clipped and converted */
+#define COST_SORT 0.45	     /* a sampled fill's first sort of a band, per (edges in a row)^2 */
+#define COST_STROKE_POINT 60 /* a stroke's point, joined and offset */
+#define COST_STROKE_CALL 100 /* a stroke of its own (a segment) */
+#define COST_ARC_POINT 25    /* a point of a round join or cap */
+#define COST_HAIR_PIXEL 2    /* a pixel of an aliased hairline */
+#define COST_HAIR_LINE 30    /* an aliased hairline, cut to the surface */
 
-	return hi >= lo ? (uint64_t)(hi - lo) + 1 : 0;
+/* The stroker's: coverage error allowed to arcs, and most sides of a circle. */
+#define ARC_TOLERANCE (1.0 / 512)
+#define CIRCLE_MAX_SIDES 65536.0
+
+/* The refusals name the limit passed. */
+#define WHY_ROW                                                                                    \
+	"draw over the cost limit: its finest band (one row) takes over 100 ms (BAND_TURN_MAX)"
+#define WHY_REQUEST "draw over the cost limit: over 10 s in all (BAND_REQUEST_MAX)"
+
+/* The difference array of the clip's row costs. */
+struct profile {
+	struct raster_rect clip;
+	uint64_t *d;	 /* clip height + 1 entries */
+	uint64_t *edges; /* the same, counting a sampled fill's edges per row */
+	double edge_row; /* a sampled fill's edge in a row; 0: exact cells */
+	double pixel;	 /* a pixel of a fill's box */
+	uint64_t prep;
+};
+
+/* Add cost to each of the rows [y0, y1] of the clip (clamped; none if outside). */
+static void add_rows(struct profile *pf, double y0, double y1, double cost)
+{
+	double lo = max_d(floor(y0), pf->clip.y0), hi = min_d(floor(y1), pf->clip.y1 - 1.0);
+	uint64_t c = (uint64_t)ceil(min_d(cost, 0x1p52));
+
+	if (!(lo <= hi) || c == 0)
+		return;
+	pf->d[(int32_t)lo - pf->clip.y0] += c;
+	pf->d[(int32_t)hi - pf->clip.y0 + 1] -= c;
 }
 
-/* The closed contours of a fill: one edge from each point to the next. */
-static uint64_t fill_cost(const struct proto_point *p, const uint32_t *counts, uint32_t n,
-			  struct raster_rect clip)
+/*
+ * How a fill's edges cost under an AA mode: an edge in a row (its sub-rows'
+ * crossings and their sorting, measured on random polygons), 0 for the
+ * exact fill's cells.
+ */
+static double edge_row_cost(enum raster_aa aa)
 {
-	uint64_t cost = 0;
+	static const double cost[RASTER_AA_COUNT] = {
+		[RASTER_AA_NONE] = 30,	       [RASTER_AA_GRID2] = 250,	   [RASTER_AA_GRID4] = 450,
+		[RASTER_AA_GRID8] = 550,       [RASTER_AA_GRID16] = 1600,  [RASTER_AA_JITTER] = 750,
+		[RASTER_AA_STOCHASTIC] = 1100, [RASTER_AA_ADAPTIVE] = 550,
+	};
 
-	for (uint32_t i = 0; i < n; p += counts[i++]) {
-		for (uint32_t j = 0; j < counts[i]; j++)
-			cost += rows_met(p[j].y, p[(j + 1) % counts[i]].y, 0, clip);
+	return (unsigned)aa < RASTER_AA_COUNT ? cost[aa] : 1600;
+}
+
+/* A pixel of a fill's box: blended, and counted on each sub-row of a sampled fill. */
+static double pixel_cost(enum raster_aa aa)
+{
+	static const double rows[RASTER_AA_COUNT] = {
+		[RASTER_AA_GRID2] = 2,	      [RASTER_AA_GRID4] = 4,  [RASTER_AA_GRID8] = 8,
+		[RASTER_AA_GRID16] = 16,      [RASTER_AA_JITTER] = 4, [RASTER_AA_STOCHASTIC] = 16,
+		[RASTER_AA_ADAPTIVE] = 2 + 8,
+	};
+
+	return COST_PIXEL * (1 + ((unsigned)aa < RASTER_AA_COUNT ? rows[aa] : 16) * 2);
+}
+
+/* One more edge in each of the rows [y0, y1] of a sampled fill. */
+static void add_count(struct profile *pf, double y0, double y1)
+{
+	double lo = max_d(floor(y0), pf->clip.y0), hi = min_d(floor(y1), pf->clip.y1 - 1.0);
+
+	if (!(lo <= hi))
+		return;
+	pf->edges[(int32_t)lo - pf->clip.y0]++;
+	pf->edges[(int32_t)hi - pf->clip.y0 + 1]--;
+}
+
+/*
+ * An edge a -> b of a fill: in each row it crosses inside the clip, its
+ * cells there (its columns inside the clip over those rows, plus one), or
+ * a crossing per sub-row.
+ */
+static void add_edge(struct profile *pf, struct raster_point a, struct raster_point b)
+{
+	double ylo = max_d(min_d(a.y, b.y), pf->clip.y0), yhi = min_d(max_d(a.y, b.y), pf->clip.y1);
+	double dy = b.y - a.y, rows, cols, xa, xb;
+
+	if (!(ylo <= yhi) || yhi == pf->clip.y0)
+		return;
+	rows = max_d(ceil(yhi) - floor(ylo), 1);
+	if (pf->edge_row > 0) {
+		add_rows(pf, ylo, yhi, pf->edge_row);
+		add_count(pf, ylo, yhi);
+		return;
 	}
-	return cost;
+	xa = dy == 0 ? a.x : a.x + (b.x - a.x) * ((ylo - a.y) / dy);
+	xb = dy == 0 ? b.x : a.x + (b.x - a.x) * ((yhi - a.y) / dy);
+	xa = max_d(min_d(xa, pf->clip.x1), pf->clip.x0);
+	xb = max_d(min_d(xb, pf->clip.x1), pf->clip.x0);
+	cols = xa > xb ? xa - xb : xb - xa;
+	add_rows(pf, ylo, yhi, COST_EDGE_ROW + cols / rows * COST_CELL);
 }
 
-/* How a stroke's segments are drawn. */
+/* The pixels of a fill's box [x0, x1] x [y0, y1] in each of its rows. */
+static void add_box(struct profile *pf, double x0, double y0, double x1, double y1)
+{
+	double w = min_d(x1, pf->clip.x1) - max_d(x0, pf->clip.x0);
+	double rows = min_d(y1, pf->clip.y1) - max_d(y0, pf->clip.y0) + 1;
+
+	if (w >= 0 && rows >= 1)
+		add_rows(pf, y0, y1,
+			 (w + 2) * pf->pixel +
+				 COST_FILL_COLUMN * ((double)pf->clip.x1 - pf->clip.x0) / rows);
+}
+
+/* The box of points so far, box[4]: grown by p. */
+static void grow_box(double box[4], struct proto_point p)
+{
+	box[0] = min_d(box[0], p.x);
+	box[1] = min_d(box[1], p.y);
+	box[2] = max_d(box[2], p.x);
+	box[3] = max_d(box[3], p.y);
+}
+
+#define NO_BOX                                                                                     \
+	{                                                                                          \
+		INFINITY, INFINITY, -INFINITY, -INFINITY                                           \
+	}
+
+static struct raster_point rpt(struct proto_point p)
+{
+	return (struct raster_point){p.x, p.y};
+}
+
+/* The closed contours of a fill: one edge from each point to the next; one box per call. */
+static void fill_profile(struct profile *pf, const struct proto_request *req)
+{
+	const struct proto_point *p = req->u.polygon.pts;
+	const uint32_t *counts = req->u.polygon.counts;
+	bool each = req->opcode == PROTO_POLYGONS;
+	double all[4] = NO_BOX;
+
+	for (uint32_t i = 0; i < req->u.polygon.ncontours; p += counts[i++]) {
+		double box[4] = NO_BOX;
+
+		for (uint32_t j = 0; j < counts[i]; j++) {
+			add_edge(pf, rpt(p[j]), rpt(p[j + 1 == counts[i] ? 0 : j + 1]));
+			grow_box(each ? box : all, p[j]);
+		}
+		if (each && counts[i] >= 3)
+			add_box(pf, box[0], box[1], box[2], box[3]);
+	}
+	if (!each)
+		add_box(pf, all[0], all[1], all[2], all[3]);
+	pf->prep += (uint64_t)req->u.polygon.npoints * COST_FILL_POINT;
+}
+
+/* A stroke of some width: what its outline is made of, and where it is built. */
 struct pen {
-	double pad;    /* half width and AA */
+	double hw;	 /* half width */
+	double sides;	 /* of a whole circle of radius hw, as the stroker makes it */
+	double guard[4]; /* the surface grown by the reach: joins and caps outside are not built */
+	bool round_join, round_cap;
 	bool hairline; /* aliased, 1 px: by pixels, not by an outline */
 };
 
-/*
- * A segment: an aliased hairline by its pixels in the clip's rows (summed,
- * then made edge rows); a wider or antialiased one by its outline's two
- * sides and a join or cap at its end.
- */
-static uint64_t segment_cost(struct proto_point a, struct proto_point b, const struct pen *pen,
-			     struct raster_rect clip)
+/* The stroker's sides of a circle of radius r (raster/stroke.c's circle_sides). */
+static double circle_sides(double r)
 {
-	if (pen->hairline) {
-		double dx = fabs((double)b.x - a.x), dy = fabs((double)b.y - a.y);
-		double rows = (double)rows_met(a.y, b.y, 0, clip);
-		/* no more columns than the clip has: the rest is not drawn */
-		double cols = min_d(dx, (double)clip.x1 - clip.x0);
+	double n;
 
-		return (uint64_t)min_d(rows * max_d(1, dx / max_d(dy, 1)), cols + rows);
-	}
-	return 2 * rows_met(a.y, b.y, pen->pad, clip) + rows_met(b.y, b.y, pen->pad, clip);
+	if (r <= ARC_TOLERANCE * 2)
+		return 8;
+	n = ceil(M_PI / acos(1 - ARC_TOLERANCE / r));
+	return n < 8 ? 8 : min_d(n, CIRCLE_MAX_SIDES);
 }
 
-static uint64_t stroke_cost(const struct proto_request *req, const struct pen *pen,
-			    struct raster_rect clip)
+static struct pen pen_make(const struct raster_style *st, const struct raster_surface *s)
+{
+	double hw = max_d(raster_style_half_width(st), 0.5);
+	double reach = min_d(hw * max_d(st->miter_limit, M_SQRT2) + 2, 0x1p30);
+	struct pen pen = {
+		.hw = min_d(hw, 0x1p40),
+		.sides = circle_sides(min_d(hw, 0x1p40)),
+		.guard = {-reach, -reach, s->width + reach, s->height + reach},
+		.round_join = st->join == RASTER_JOIN_ROUND,
+		.round_cap = st->cap == RASTER_CAP_ROUND,
+		.hairline = st->line_width <= 1 && st->aa == RASTER_AA_NONE,
+	};
+
+	return pen;
+}
+
+static bool in_guard(const struct pen *pen, struct proto_point p)
+{
+	return p.x >= pen->guard[0] && p.y >= pen->guard[1] && p.x <= pen->guard[2] &&
+	       p.y <= pen->guard[3];
+}
+
+/* An aliased hairline: its pixels in the clip's rows, a crossing per row at least. */
+static void hairline_profile(struct profile *pf, struct proto_point a, struct proto_point b)
+{
+	double dx = fabs((double)b.x - a.x), dy = fabs((double)b.y - a.y);
+	double per_row = min_d(dy >= 1 ? dx / dy : dx, (double)pf->clip.x1 - pf->clip.x0) + 1;
+
+	add_rows(pf, min_d(a.y, b.y), max_d(a.y, b.y), per_row * COST_HAIR_PIXEL);
+	pf->prep += COST_HAIR_LINE;
+}
+
+/*
+ * A round join or cap at p turning by the angle whose cosine is dot (a cap:
+ * -1): its points in the preparation, two edges over its disc's rows.
+ */
+static void arc_profile(struct profile *pf, const struct pen *pen, struct proto_point p, double dot)
+{
+	double turns = 0.5, points;
+
+	if (!in_guard(pen, p))
+		return;
+	if (dot > -1 && pen->sides > 64)
+		turns = acos(min_d(dot, 1)) / (2 * M_PI);
+	points = ceil(pen->sides * turns);
+	pf->prep += (uint64_t)points * COST_ARC_POINT;
+	add_rows(pf, p.y - pen->hw, p.y + pen->hw,
+		 (2 + points / (2 * pen->hw + 1)) * max_d(pf->edge_row, COST_EDGE_ROW));
+}
+
+/*
+ * A wide segment a -> b (a unit direction u): the four edges of its
+ * rectangle, and the pixels it covers in each row it crosses (boxed,
+ * unless one fill holds the whole stroke).
+ */
+static void segment_profile(struct profile *pf, const struct pen *pen, struct proto_point a,
+			    struct proto_point b, bool own_fill)
+{
+	double dx = (double)b.x - a.x, dy = (double)b.y - a.y, len = hypot(dx, dy);
+	double ux = len > 0 ? dx / len : 1, uy = len > 0 ? dy / len : 0, hw = pen->hw;
+	double nx = -uy * hw, ny = ux * hw, span, y0, y1, rows;
+	struct raster_point q[4] = {{a.x + nx, a.y + ny},
+				    {b.x + nx, b.y + ny},
+				    {b.x - nx, b.y - ny},
+				    {a.x - nx, a.y - ny}};
+
+	for (int i = 0; i < 4; i++)
+		add_edge(pf, q[i], q[(i + 1) % 4]);
+	pf->prep += 2 * COST_STROKE_POINT;
+	if (!own_fill)
+		return;
+	pf->prep += COST_STROKE_CALL;
+	span = min_d(fabs(dx) + 2 * hw, (double)pf->clip.x1 - pf->clip.x0);
+	if (fabs(uy) > 1e-9)
+		span = min_d(span, 2 * hw / fabs(uy) + fabs(ux / uy) + 1);
+	y0 = min_d(a.y, b.y) - hw, y1 = max_d(a.y, b.y) + hw;
+	rows = min_d(y1, pf->clip.y1) - max_d(y0, pf->clip.y0) + 1;
+	if (rows >= 1)
+		add_rows(pf, y0, y1,
+			 (span + 2) * pf->pixel +
+				 COST_FILL_COLUMN * ((double)pf->clip.x1 - pf->clip.x0) / rows);
+}
+
+/* The cosine of the turn at b from a -> b to b -> c (1 when a side is empty). */
+static double turn_dot(struct proto_point a, struct proto_point b, struct proto_point c)
+{
+	double ux = (double)b.x - a.x, uy = (double)b.y - a.y;
+	double vx = (double)c.x - b.x, vy = (double)c.y - b.y;
+	double n = hypot(ux, uy) * hypot(vx, vy);
+
+	return n > 0 ? (ux * vx + uy * vy) / n : 1;
+}
+
+/* A polyline: one fill of its outline, a join at each inner point, caps when open. */
+static void polyline_profile(struct profile *pf, const struct pen *pen,
+			     const struct proto_request *req)
 {
 	const struct proto_point *p = req->u.polyline.pts;
 	uint32_t n = req->u.polyline.count;
-	uint64_t cost = 0;
+	bool closed = (req->flags & PROTO_POLYLINE_CLOSED) && n > 2;
+	double box[4] = NO_BOX;
 
-	for (uint32_t i = 0; i + 1 < n; i++)
-		cost += segment_cost(p[i], p[i + 1], pen, clip);
-	if (n > 1 && (req->flags & PROTO_POLYLINE_CLOSED))
-		cost += segment_cost(p[n - 1], p[0], pen, clip);
-	return cost;
+	for (uint32_t i = 0; i + 1 < n || (closed && i < n); i++) {
+		struct proto_point b = p[i + 1 == n ? 0 : i + 1];
+
+		grow_box(box, b);
+		if (pen->hairline) {
+			hairline_profile(pf, p[i], b);
+			continue;
+		}
+		segment_profile(pf, pen, p[i], b, false);
+		if (pen->round_join && (i + 2 < n || closed))
+			arc_profile(pf, pen, b, turn_dot(p[i], b, p[(i + 2) % n]));
+	}
+	if (pen->hairline || n == 0)
+		return;
+	if (pen->round_cap && !closed) {
+		arc_profile(pf, pen, p[0], -1);
+		arc_profile(pf, pen, p[n - 1], -1);
+	}
+	grow_box(box, p[0]);
+	add_box(pf, box[0] - pen->hw, box[1] - pen->hw, box[2] + pen->hw, box[3] + pen->hw);
 }
 
-uint64_t band_cost(const struct proto_request *req, const struct raster_style *st,
-		   struct raster_rect clip, uint64_t *prep)
+/* Segments: each its own fill with two caps, or an aliased hairline. */
+static void segments_profile(struct profile *pf, const struct pen *pen,
+			     const struct proto_request *req)
 {
-	struct pen pen = {raster_style_half_width(st) + 1,
-			  st->line_width <= 1 && st->aa == RASTER_AA_NONE};
-	uint64_t per_point = pen.hairline ? 1 : BAND_PREP_STROKE;
 	const struct proto_line *l = req->u.segments.lines;
-	uint64_t cost = 0;
 
-	switch (req->opcode) {
-	case PROTO_POLYGON:
-	case PROTO_POLYGONS:
-		*prep = (uint64_t)req->u.polygon.npoints * BAND_PREP_FILL;
-		return fill_cost(req->u.polygon.pts, req->u.polygon.counts,
-				 req->u.polygon.ncontours, clip);
-	case PROTO_POLYLINE:
-		*prep = (uint64_t)req->u.polyline.count * per_point;
-		cost = stroke_cost(req, &pen, clip);
-		return pen.hairline ? cost / BAND_HAIRLINE_PIXELS : cost;
-	case PROTO_SEGMENTS:
-		*prep = (uint64_t)req->u.segments.count * 2 * per_point;
-		for (uint32_t i = 0; i < req->u.segments.count; i++)
-			cost += segment_cost(l[i].a, l[i].b, &pen, clip) +
-				(pen.hairline ? 0 : rows_met(l[i].a.y, l[i].a.y, pen.pad, clip));
-		return pen.hairline ? cost / BAND_HAIRLINE_PIXELS : cost;
-	default:
-		*prep = 0;
-		return 0;
+	for (uint32_t i = 0; i < req->u.segments.count; i++) {
+		if (pen->hairline) {
+			hairline_profile(pf, l[i].a, l[i].b);
+			continue;
+		}
+		segment_profile(pf, pen, l[i].a, l[i].b, true);
+		if (pen->round_cap) {
+			arc_profile(pf, pen, l[i].a, -1);
+			arc_profile(pf, pen, l[i].b, -1);
+		}
 	}
 }
 
-bool band_begin(struct band *b, struct raster_rect clip, uint64_t cost, uint64_t prep)
+/* The requests whose draws band_profile knows. */
+static bool splittable(uint16_t opcode)
 {
-	int64_t h = (int64_t)clip.y1 - clip.y0;
-	uint64_t n = cost / BAND_EDGE_ROWS;
+	return opcode == PROTO_POLYGON || opcode == PROTO_POLYGONS || opcode == PROTO_POLYLINE ||
+	       opcode == PROTO_SEGMENTS;
+}
 
-	if (prep && n > cost / prep)
-		n = cost / prep;
-	if (n < 2 || h < 2 || clip.x0 >= clip.x1)
+static struct raster_rect surface_clip(const struct raster_surface *s)
+{
+	return raster_rect_intersect(s->clip, raster_rect_of_size(s->width, s->height));
+}
+
+bool band_profile(const struct proto_request *req, const struct raster_style *st,
+		  const struct raster_surface *s, uint64_t *rows, uint64_t *prep)
+{
+	struct profile pf = {.clip = surface_clip(s), .d = rows};
+	struct pen pen = pen_make(st, s);
+	int32_t h = pf.clip.y1 - pf.clip.y0;
+	uint64_t sum = 0, count = 0, most = 0;
+
+	if (!splittable(req->opcode))
 		return false;
-	if (n > (uint64_t)h)
-		n = (uint64_t)h;
-	*b = (struct band){.clip = clip,
-			   .next = clip.y0,
-			   .rows = (int32_t)((h + (int64_t)n - 1) / (int64_t)n)};
+	*prep = 0;
+	if (h <= 0)
+		return true;
+	pf.edges = rows + h + 1;
+	pf.edge_row = st->aa == RASTER_AA_EXACT ? 0 : edge_row_cost(st->aa);
+	pf.pixel = st->aa == RASTER_AA_EXACT || st->aa == RASTER_AA_NONE ? COST_PIXEL
+									 : pixel_cost(st->aa);
+	for (int32_t i = 0; i <= 2 * h + 1; i++)
+		rows[i] = 0;
+	if (pf.clip.x0 >= pf.clip.x1)
+		return true;
+	if (req->opcode == PROTO_POLYGON || req->opcode == PROTO_POLYGONS)
+		fill_profile(&pf, req);
+	else if (req->opcode == PROTO_POLYLINE)
+		polyline_profile(&pf, &pen, req);
+	else
+		segments_profile(&pf, &pen, req);
+	for (int32_t i = 0; i < h; i++) {
+		rows[i] = sum += rows[i];
+		count += pf.edges[i];
+		most = count > most ? count : most;
+	}
+	/* a sampled fill sorts a band's first row's edges from scratch */
+	if (st->aa != RASTER_AA_EXACT && st->aa != RASTER_AA_NONE)
+		pf.prep += (uint64_t)(COST_SORT * (double)most * (double)most);
+	*prep = pf.prep;
 	return true;
+}
+
+/* The rows a band may draw beside its preparation: see band.h. */
+static uint64_t band_target(uint64_t prep)
+{
+	uint64_t t = prep < BAND_BUDGET / 2 ? BAND_BUDGET - prep : prep;
+
+	return t + prep > BAND_TURN_MAX ? BAND_TURN_MAX - prep : t;
+}
+
+int band_cut(struct band *b, struct raster_rect clip, const uint64_t *rows, uint64_t prep,
+	     const char **why)
+{
+	int32_t h = clip.y1 - clip.y0;
+	uint64_t total = prep, most = 0, t = band_target(prep), acc = 0;
+
+	b->clip = clip;
+	b->count = b->next = 0;
+	for (int32_t i = 0; i < h; i++) {
+		total += rows[i];
+		most = rows[i] > most ? rows[i] : most;
+	}
+	if (total <= BAND_BUDGET)
+		return 0;
+	if (prep + most > BAND_TURN_MAX) {
+		*why = WHY_ROW;
+		return -E2BIG;
+	}
+	if (h < 2)
+		return 0;
+	for (int32_t i = 0; i < h; i++) {
+		if (acc > 0 && acc + rows[i] > t) {
+			if (b->count + 1 >= BAND_MAX_BANDS)
+				break;
+			b->ends[b->count++] = (uint16_t)i;
+			acc = 0;
+			total += prep;
+		}
+		acc += rows[i];
+	}
+	b->ends[b->count++] = (uint16_t)h;
+	if (total > BAND_REQUEST_MAX || b->ends[b->count - 1] != h) {
+		b->count = 0;
+		*why = WHY_REQUEST;
+		return -E2BIG;
+	}
+	return 0;
+}
+
+int band_plan(struct band *b, const struct proto_request *req, const struct raster_style *st,
+	      const struct raster_surface *s, size_t room, const char **why)
+{
+	struct raster_rect clip = surface_clip(s);
+	size_t bytes = 2 * ((size_t)(clip.y1 - clip.y0) + 1) * sizeof(uint64_t);
+	uint64_t *rows, prep;
+	int err;
+
+	b->count = b->next = 0;
+	if (!splittable(req->opcode) || raster_rect_empty(clip))
+		return 0;
+	if (bytes > room) {
+		*why = "draw over the per-client memory limit";
+		return -E2BIG;
+	}
+	rows = malloc(bytes);
+	if (!rows)
+		return -ENOMEM;
+	band_profile(req, st, s, rows, &prep);
+	err = band_cut(b, clip, rows, prep, why);
+	free(rows);
+	return err;
 }
 
 struct raster_rect band_next(struct band *b)
 {
 	struct raster_rect r = b->clip;
 
-	r.y0 = b->next;
-	r.y1 = b->clip.y1 - r.y0 > b->rows ? r.y0 + b->rows : b->clip.y1;
-	b->next = r.y1;
-	if (b->next >= b->clip.y1)
-		b->rows = 0;
+	r.y0 = b->clip.y0 + (b->next ? b->ends[b->next - 1] : 0);
+	r.y1 = b->clip.y0 + b->ends[b->next];
+	b->next++;
 	return r;
 }

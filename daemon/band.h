@@ -1,63 +1,105 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Long draws in bands of rows. The daemon is one thread, so a request that
- * would keep it busy for long (a huge random polygon, a wide stroke of
- * thousands of long crossing segments) is carried out over several loop
- * turns, one band of the clip's rows per turn, and the other clients are
- * served between bands. Band by band gives the pixels of all at once but
- * where the rasterizer's rounding of the points at which a clip cuts edges
- * decides: two 8-bit steps of coverage at most, and aliased pixels whose
- * centre lies within 1/256 px of an edge (tests/integration/
- * test_daemon_bands.c). The connection's later requests wait for the last
- * band, and bands are drawn every other loop turn.
+ * Long draws in bands of rows, and the refusal of draws that no split
+ * bounds. The daemon is one thread, so a request that would keep it busy
+ * for long (a huge random polygon, a wide stroke of thousands of long
+ * crossing segments) is carried out over several loop turns, one band of
+ * the clip's rows per turn, and the other clients are served between
+ * bands. Band by band gives the pixels of all at once but where the
+ * rasterizer's rounding of the points at which a clip cuts edges decides:
+ * two 8-bit steps of coverage at most, and aliased pixels whose centre
+ * lies within 1/256 px of an edge (tests/integration/test_daemon_bands.c).
+ * The connection's later requests wait for the last band, and bands are
+ * drawn every other loop turn.
  *
- * The cost model, in edge rows: for each edge of the geometry the rows of
- * the clip it crosses (a stroke has two sides per segment, each grown by
- * the half width, and a join or cap per point), which is what the scan
- * converter's work grows with; an aliased hairline costs its pixels, of
- * which BAND_HAIRLINE_PIXELS make an edge row. Plus, per band, preparing
- * the whole geometry again (clipping and sorting it, building a stroke's
- * outline): BAND_PREP_FILL or BAND_PREP_STROKE edge rows a point (both
- * measured on 65,536 random points), one for a hairline's. A request over BAND_EDGE_ROWS is split
- * into bands of about BAND_EDGE_ROWS each, as long as the preparation of
- * all bands costs no more than the drawing: the longest turn is then
- * bounded by a few BAND_EDGE_ROWS for fills and by the preparation of the
- * largest stroke the limits allow (see tests/hostile/README.md).
+ * The cost model, in units of about a nanosecond of CPU on the machine the
+ * constants were measured on (2 shared cores; the calibration is described
+ * in tests/hostile/README.md). Each row of the clip gets a cost, summed in
+ * a difference array over the clip's rows (O(points + rows)):
+ *  - each edge of a fill adds, to each row it crosses, the cells the scan
+ *    converter visits there: its columns inside the clip over its rows,
+ *    plus one (exact AA); or one crossing per sub-row of the AA mode;
+ *  - a stroke's segment adds its outline's edges (two sides grown by the
+ *    half width, two ends), a round join or cap two edges over the rows of
+ *    its disc, and the pixels the stroke covers in each row;
+ *  - every fill call adds the pixels of its bounding box in each row
+ *    (blending costs too: a translucent full-surface stroke repeated
+ *    32,768 times is 1.2e10 blends);
+ *  - an aliased hairline adds its pixels.
+ * Beside the rows, the preparation of one band: the whole geometry is
+ * clipped again, and a stroke's outline built again, for every band; a
+ * round join or cap costs the points the stroker makes of it (its sides
+ * per circle from the stroker's tolerance, raster/stroke.c).
+ *
+ * A draw whose preparation and rows cost at most BAND_BUDGET is drawn at
+ * once. Otherwise its rows are cut into bands where their cost reaches
+ * the budget left by the preparation (rows of unequal cost get unequal
+ * bands; while the preparation is over half the budget, a band draws as
+ * much as it prepares, so that the split at most doubles the work). A draw
+ * that no split keeps within BAND_TURN_MAX a loop turn (one row and the
+ * preparation cost more), or whose bands would cost more than
+ * BAND_REQUEST_MAX in all, is refused before anything is drawn.
  */
 #ifndef BAND_H
 #define BAND_H
 
 #include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #include "proto.h"
 #include "raster.h"
 
-#define BAND_EDGE_ROWS (1u << 17)
-#define BAND_PREP_FILL 2
-#define BAND_PREP_STROKE 4
-#define BAND_HAIRLINE_PIXELS 8
+/* The work of one loop turn: about 10 ms. */
+#define BAND_BUDGET 10000000u
+/* The most one band may cost, a single row's included: about 100 ms. */
+#define BAND_TURN_MAX (10 * (uint64_t)BAND_BUDGET)
+/* The most all bands of a request may cost: about 10 s. */
+#define BAND_REQUEST_MAX (1000 * (uint64_t)BAND_BUDGET)
+/*
+ * Bands are at least half the budget's rows or a whole row, and two
+ * consecutive ones cost over that: so many at most, or the request is
+ * over BAND_REQUEST_MAX.
+ */
+#define BAND_MAX_BANDS (4 * BAND_REQUEST_MAX / BAND_BUDGET + 2)
 
 struct band {
 	struct raster_rect clip; /* the request's clip */
-	int32_t next;		 /* first row of the next band */
-	int32_t rows;		 /* rows per band; 0: no draw in progress */
+	uint32_t count, next;	 /* bands planned, the next one; count 0: no draw in progress */
 	bool waited;		 /* the loop turn since the last band was the others' */
+	uint16_t ends[BAND_MAX_BANDS]; /* each band's end, in rows from clip.y0 */
 };
 
 /*
- * Edge rows of drawing req with style st inside clip (0 for requests never
- * split), and in *prep those of preparing its geometry for one band.
+ * The cost of drawing req with style st into the surface's clip: each
+ * row's in rows[i] (row clip.y0 + i, where clip is the clip ∩ surface,
+ * at most RASTER_MAX_DIM rows; rows has 2 (rows + 1) entries, the rest is
+ * scratch), and in *prep that of preparing its geometry for one band.
+ * False for requests never split (nothing written).
  */
-uint64_t band_cost(const struct proto_request *req, const struct raster_style *st,
-		   struct raster_rect clip, uint64_t *prep);
+bool band_profile(const struct proto_request *req, const struct raster_style *st,
+		  const struct raster_surface *s, uint64_t *rows, uint64_t *prep);
 
-/* Split the draw into bands when its costs call for it: true when it did. */
-bool band_begin(struct band *b, struct raster_rect clip, uint64_t cost, uint64_t prep);
+/*
+ * Cut the rows of clip, of costs rows[] and preparation prep, into bands:
+ * 0 and b set (split, or not: band_active), or -E2BIG when no split keeps
+ * the draw within the bounds, and *why names the one it passes.
+ */
+int band_cut(struct band *b, struct raster_rect clip, const uint64_t *rows, uint64_t prep,
+	     const char **why);
+
+/*
+ * Plan the draw of req with st into s: 0 (split when band_active),
+ * -E2BIG (*why names the limit) or -ENOMEM. The row costs take 16 bytes
+ * per row of the clip (256 KiB at most), freed before it returns; more
+ * than room is -E2BIG.
+ */
+int band_plan(struct band *b, const struct proto_request *req, const struct raster_style *st,
+	      const struct raster_surface *s, size_t room, const char **why);
 
 static inline bool band_active(const struct band *b)
 {
-	return b->rows > 0;
+	return b->next < b->count;
 }
 
 /*
@@ -77,7 +119,7 @@ struct raster_rect band_next(struct band *b);
 /* Stop the split (a band failed). */
 static inline void band_end(struct band *b)
 {
-	b->rows = 0;
+	b->count = b->next = 0;
 }
 
 #endif

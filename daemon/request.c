@@ -6,6 +6,7 @@
  * the daemon's state (HELLO first, memory cap, layer limits) is here.
  */
 #include <errno.h>
+#include <malloc.h>
 #include <math.h>
 #include <stdlib.h>
 
@@ -25,7 +26,9 @@ static void fail(struct client *c, uint32_t code, const char *text)
 
 static void fail_raster(struct client *c, int err)
 {
-	if (err == -ENOMEM)
+	if (err == -E2BIG)
+		fail(c, PROTO_ERR_LIMIT, "draw over the per-client memory limit");
+	else if (err == -ENOMEM)
 		fail(c, PROTO_ERR_NO_MEMORY, "out of memory while drawing");
 	else if (err < 0)
 		fail(c, PROTO_ERR_BAD_VALUE, "the rasterizer rejected the geometry");
@@ -64,6 +67,54 @@ static void damage_points(struct client *c, const struct raster_point *p, size_t
 
 	if (points_box(p, n, box))
 		damage_box(c, box[0], box[1], box[2], box[3], pad);
+}
+
+/* Scratch the rasterizer holds beyond this after a request is given back to the system. */
+#define SCRATCH_KEEP (4u << 20)
+/* What trimming keeps: buffers up to this size each. */
+#define SCRATCH_TRIM_TO (256u << 10)
+
+/*
+ * Bytes the client may still have the rasterizer's scratch hold: the
+ * per-client memory limit less what it holds (conn.h).
+ */
+static size_t memory_left(const struct client *c)
+{
+	uint64_t held = layer_bytes((uint32_t)c->layer.draw.width, (uint32_t)c->layer.draw.height);
+	uint64_t used;
+
+	if (snapshot_active(&c->snapshot))
+		held += snapshot_bytes(c->snapshot.rect);
+	used = conn_memory(held);
+	return used < CONN_MAX_MEMORY ? (size_t)(CONN_MAX_MEMORY - used) : 0;
+}
+
+/* Limit the scratch to what the client may still use (all of it is the client's while it draws). */
+static void scratch_limit(const struct request_env *env, const struct client *c)
+{
+	size_t left = memory_left(c);
+
+	if (raster_ctx_bytes(env->raster) > left)
+		raster_ctx_trim(env->raster, 0);
+	raster_ctx_set_limit(env->raster, left);
+}
+
+/* After a draw: scratch over SCRATCH_KEEP goes back to the system. */
+static void scratch_release(const struct request_env *env)
+{
+	if (raster_ctx_bytes(env->raster) <= SCRATCH_KEEP)
+		return;
+	raster_ctx_trim(env->raster, SCRATCH_TRIM_TO);
+	malloc_trim(0);
+}
+
+/* The points could not be converted: over the client's memory limit, or out of memory. */
+static void fail_points(const struct request_env *env, struct client *c, size_t n)
+{
+	bool over =
+		raster_ctx_bytes(env->raster) + n * sizeof(struct raster_point) > memory_left(c);
+
+	fail_raster(c, over ? -E2BIG : -ENOMEM);
 }
 
 /* The request's points as doubles in the rasterizer's point buffer, or NULL. */
@@ -159,7 +210,7 @@ static void do_polyline(const struct request_env *env, struct client *c,
 	int err;
 
 	if (!p) {
-		fail(c, PROTO_ERR_NO_MEMORY, "no memory for the points");
+		fail_points(env, c, n);
 		return;
 	}
 	err = raster_stroke_polyline(env->raster, &c->layer.draw, p, n,
@@ -179,7 +230,7 @@ static void do_polygon(const struct request_env *env, struct client *c,
 	int err;
 
 	if (!p) {
-		fail(c, PROTO_ERR_NO_MEMORY, "no memory for the points");
+		fail_points(env, c, n);
 		return;
 	}
 	err = raster_fill_polygon(env->raster, &c->layer.draw, p, req->u.polygon.counts,
@@ -238,7 +289,7 @@ static void do_segments(const struct request_env *env, struct client *c,
 	int err;
 
 	if (!p) {
-		fail(c, PROTO_ERR_NO_MEMORY, "no memory for the points");
+		fail_points(env, c, 2 * (size_t)n);
 		return;
 	}
 	err = raster_draw_lines(env->raster, &c->layer.draw, p, n, &c->style);
@@ -259,7 +310,7 @@ static void do_polygons(const struct request_env *env, struct client *c,
 	double box[4];
 
 	if (!p) {
-		fail(c, PROTO_ERR_NO_MEMORY, "no memory for the points");
+		fail_points(env, c, req->u.polygon.npoints);
 		return;
 	}
 	for (uint32_t i = 0; i < req->u.polygon.ncontours; p += counts[i++]) {
@@ -404,8 +455,10 @@ static bool writes_pixels(uint32_t opcode)
 
 static void draw(const struct request_env *env, struct client *c, const struct proto_request *req)
 {
-	if (writes_pixels(req->opcode))
+	if (writes_pixels(req->opcode)) {
 		layer_begin_draw(&c->layer, req->opcode == PROTO_CLEAR);
+		scratch_limit(env, c);
+	}
 	switch (req->opcode) {
 	case PROTO_SET_CLIP:
 		do_set_clip(c, req);
@@ -444,6 +497,7 @@ static void draw(const struct request_env *env, struct client *c, const struct p
 		fail(c, PROTO_ERR_BAD_OPCODE, "request not handled by this daemon");
 		break;
 	}
+	scratch_release(env);
 }
 
 /* One band of a long draw (band.h), or all of a short one: true when it is done. */
@@ -451,15 +505,20 @@ static bool draw_band(const struct request_env *env, struct client *c,
 		      const struct proto_request *req)
 {
 	struct raster_surface *s = &c->layer.draw;
-	struct raster_rect clip = surface_clip(s);
-	uint64_t prep, cost;
+	struct raster_rect clip;
+	const char *why = "";
+	int err;
 
 	if (!band_active(&c->band)) {
-		cost = band_cost(req, &c->style, clip, &prep);
-		if (!band_begin(&c->band, clip, cost, prep)) {
+		err = band_plan(&c->band, req, &c->style, s, memory_left(c), &why);
+		if (err == -E2BIG)
+			fail(c, PROTO_ERR_LIMIT, why);
+		else if (err < 0)
+			fail(c, PROTO_ERR_NO_MEMORY, "no memory to plan the draw");
+		else if (!band_active(&c->band))
 			draw(env, c, req);
+		if (!band_active(&c->band))
 			return true;
-		}
 	}
 	clip = s->clip;
 	s->clip = band_next(&c->band);

@@ -11,6 +11,7 @@
  * of edges), and in aliased fills at pixels whose centre is within 1/256 px
  * of an edge (the oracle's ambiguous pixels). Nowhere else.
  */
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -49,7 +50,8 @@ static struct proto_request as_request(const struct geometry *g)
 	if (g->opcode == PROTO_POLYLINE)
 		r.u.polyline.count = g->n, r.u.polyline.pts = g->pts;
 	else if (g->opcode == PROTO_SEGMENTS)
-		r.u.segments.count = g->n / 2, r.u.segments.lines = (const struct proto_line *)g->pts;
+		r.u.segments.count = g->n / 2,
+		r.u.segments.lines = (const struct proto_line *)g->pts;
 	else
 		r.u.polygon.ncontours = g->ncounts, r.u.polygon.npoints = g->n,
 		r.u.polygon.counts = g->counts, r.u.polygon.pts = g->pts;
@@ -72,7 +74,8 @@ static int reference(const struct geometry *g, const struct raster_style *st,
 	s.clip = clip;
 	if (err) {
 	} else if (g->opcode == PROTO_POLYLINE) {
-		err = raster_stroke_polyline(ctx, &s, p, g->n, g->flags & PROTO_POLYLINE_CLOSED, st);
+		err = raster_stroke_polyline(ctx, &s, p, g->n, g->flags & PROTO_POLYLINE_CLOSED,
+					     st);
 	} else if (g->opcode == PROTO_SEGMENTS) {
 		for (uint32_t i = 0; i + 1 < g->n && !err; i += 2)
 			err = raster_draw_line(ctx, &s, p[i], p[i + 1], st);
@@ -125,8 +128,8 @@ static int channel_diff(uint32_t a, uint32_t b)
  * rounding allows: AA by more than two steps; aliased fills anywhere but at
  * the oracle's ambiguous pixels (ambiguous for every polygon of g).
  */
-static int differences(const struct geometry *g, const struct raster_style *st,
-		       const uint32_t *ref, const uint32_t *got)
+static int differences(const struct geometry *g, const struct raster_style *st, const uint32_t *ref,
+		       const uint32_t *got)
 {
 	struct oracle_mask *m = NULL;
 	struct oracle_pt *p = NULL;
@@ -167,8 +170,9 @@ static void check_banded(const char *what, const struct geometry *g, uint32_t aa
 	static uint32_t px[W * H];
 	struct client *c = client_open(&d);
 	struct front f = {0};
-	struct band b;
-	uint64_t prep, cost;
+	static struct band b;
+	struct raster_surface surf = {px, W, H, W, {0, 0, W, H}};
+	const char *why = "";
 	int bands = 0, bad = 0;
 
 	st.color = 0xc0ffa020;
@@ -183,11 +187,10 @@ static void check_banded(const char *what, const struct geometry *g, uint32_t aa
 	if (clip)
 		r = (struct raster_rect){clip->x, clip->y, clip->x + (int32_t)clip->w,
 					 clip->y + (int32_t)clip->h};
-	cost = band_cost(&req, &st, r, &prep);
-	if (band_begin(&b, r, cost, prep)) {
-		while (band_active(&b) && ++bands)
-			band_next(&b);
-	}
+	surf.clip = r;
+	CHECK(band_plan(&b, &req, &st, &surf, SIZE_MAX, &why) == 0, "%s: refused: %s", what, why);
+	while (band_active(&b) && ++bands)
+		band_next(&b);
 	CHECK(bands >= 3, "%s: the daemon splits it into %d bands, expected 3 or more", what,
 	      bands);
 	CHECK(reference(g, &st, r, px) == 0, "%s: reference drawing", what);
@@ -209,8 +212,7 @@ static void check_banded(const char *what, const struct geometry *g, uint32_t aa
 	CHECK(client_present_wait(c) != 0, "%s: presented", what);
 	CHECK(front_read(&d, &f) == 0, "%s: front page", what);
 	bad = f.xrgb ? differences(g, &st, px, f.xrgb) : -1;
-	CHECK(bad == 0, "%s: %d pixels differ from the unsplit drawing beyond rounding", what,
-	      bad);
+	CHECK(bad == 0, "%s: %d pixels differ from the unsplit drawing beyond rounding", what, bad);
 	front_free(&f);
 	client_close(c);
 }
@@ -222,8 +224,7 @@ static void polygon_nonzero_exact(void)
 	g = (struct geometry){.opcode = PROTO_POLYGON, .ncounts = 1};
 	random_points(&g, 12000, 1);
 	g.counts[0] = g.n;
-	check_banded("polygon, exact, nonzero", &g, PROTO_AA_EXACT, PROTO_FILL_NONZERO, NULL,
-		     NULL);
+	check_banded("polygon, exact, nonzero", &g, PROTO_AA_EXACT, PROTO_FILL_NONZERO, NULL, NULL);
 }
 
 static void polygon_evenodd_aliased_clipped(void)
@@ -231,8 +232,8 @@ static void polygon_evenodd_aliased_clipped(void)
 	g = (struct geometry){.opcode = PROTO_POLYGON, .ncounts = 3};
 	random_points(&g, 15000, 2);
 	g.counts[0] = 5000, g.counts[1] = 7000, g.counts[2] = 3000;
-	check_banded("polygon, aliased, even-odd, clipped", &g, PROTO_AA_NONE,
-		     PROTO_FILL_EVEN_ODD, NULL, &(struct proto_set_clip){13, 7, 131, 97});
+	check_banded("polygon, aliased, even-odd, clipped", &g, PROTO_AA_NONE, PROTO_FILL_EVEN_ODD,
+		     NULL, &(struct proto_set_clip){13, 7, 131, 97});
 }
 
 static void polygons_exact(void)

@@ -1,85 +1,144 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * The split of long draws into bands (daemon/band.h): the bands cover the
- * clip's rows once each, in order; short draws and one-row clips are not
- * split; no more bands than the preparation allows; and the cost model
- * counts only rows inside the clip.
+ * The cost model and the split of long draws (daemon/band.h): the bands
+ * cover the clip's rows once each, in order, and none costs more than the
+ * budget unless it is a single row; what no split bounds is refused; the
+ * profile counts only rows inside the clip, hairlines by their pixels,
+ * round caps by the points the stroker makes of them; the flat polygon
+ * that lies in one row is refused, and heavy legitimate draws are not.
  */
+#include <errno.h>
+#include <stdint.h>
 #include <stdlib.h>
 
 #include "band.h"
 #include "../check.h"
 
-static struct raster_rect random_clip(void)
-{
-	int32_t y0 = rand() % 2000 - 1000, x0 = rand() % 100;
+static uint64_t rows[2 * (RASTER_MAX_DIM + 1)];
+static struct band b;
 
-	return (struct raster_rect){x0, y0, x0 + 1 + rand() % 300, y0 + 1 + rand() % 3000};
+static uint64_t sum(const uint64_t *r, int32_t n)
+{
+	uint64_t s = 0;
+
+	for (int32_t i = 0; i < n; i++)
+		s += r[i];
+	return s;
 }
 
-static void bands_cover_the_rows_once_in_order(void)
+/* Random row costs around the budget, with a few rows far heavier. */
+static void random_rows(int32_t h)
+{
+	for (int32_t i = 0; i < h; i++)
+		rows[i] = (uint64_t)(rand() % 1000) * (BAND_BUDGET / 4000) +
+			  (rand() % 50 == 0 ? BAND_BUDGET * (uint64_t)(rand() % 5) : 0);
+}
+
+static void bands_cover_the_rows_once_within_the_budget(void)
 {
 	for (int t = 0; t < 2000; t++) {
-		struct raster_rect clip = random_clip(), r;
-		uint64_t cost = (uint64_t)rand() * (rand() % 64 + 1),
-			 prep = (uint64_t)(rand() % 4096);
-		struct band b;
+		int32_t y0 = rand() % 2000 - 1000, h = 2 + rand() % 3000;
+		struct raster_rect clip = {0, y0, 1 + rand() % 300, y0 + h}, r;
+		uint64_t prep = (uint64_t)(rand() % 4) * (BAND_BUDGET / 8);
+		const char *why = "";
 		int32_t y = clip.y0;
-		int n = 0, bad = 0;
+		int n = 0, bad = 0, over = 0;
 
-		if (!band_begin(&b, clip, cost, prep))
+		random_rows(h);
+		if (band_cut(&b, clip, rows, prep, &why) < 0 || !band_active(&b))
 			continue;
 		while (band_active(&b)) {
 			r = band_next(&b);
 			bad += r.y0 != y || r.y1 <= r.y0 || r.x0 != clip.x0 || r.x1 != clip.x1;
+			over += r.y1 - r.y0 > 1 &&
+				prep + sum(rows + (r.y0 - clip.y0), r.y1 - r.y0) > BAND_BUDGET;
 			y = r.y1;
 			n++;
 		}
 		CHECK(!bad && y == clip.y1, "clip rows %d..%d: bands end at %d, %d wrong", clip.y0,
 		      clip.y1, y, bad);
-		CHECK(n >= 2 && (uint64_t)n <= cost / BAND_EDGE_ROWS + 1 &&
-			      (!prep || (uint64_t)n <= cost / prep + 1),
-		      "%d bands for cost %llu, preparation %llu", n, (unsigned long long)cost,
-		      (unsigned long long)prep);
+		CHECK(!over, "%d of %d bands over the budget", over, n);
 	}
 }
 
 static void short_draws_are_not_split(void)
 {
 	struct raster_rect clip = {0, 0, 1920, 1080};
-	struct band b;
+	const char *why = "";
 
-	CHECK(!band_begin(&b, clip, BAND_EDGE_ROWS, 0), "a draw of the budget split");
-	CHECK(!band_begin(&b, clip, 100 * (uint64_t)BAND_EDGE_ROWS, 100 * (uint64_t)BAND_EDGE_ROWS),
-	      "split although every band would prepare as much as it draws");
-	CHECK(!band_begin(&b, (struct raster_rect){0, 5, 1920, 6}, 1000 * (uint64_t)BAND_EDGE_ROWS,
-			  0),
-	      "a one-row clip split");
-	CHECK(!band_begin(&b, (struct raster_rect){7, 0, 7, 1080}, 1000 * (uint64_t)BAND_EDGE_ROWS,
-			  0),
-	      "an empty clip split");
-	CHECK(band_begin(&b, clip, 1000 * (uint64_t)BAND_EDGE_ROWS, 0) && b.rows == 2,
-	      "1000 budgets over 1080 rows: %d rows a band, expected 2", b.rows);
+	for (int i = 0; i < 1080; i++)
+		rows[i] = BAND_BUDGET / 2160;
+	CHECK(band_cut(&b, clip, rows, 0, &why) == 0 && !band_active(&b),
+	      "a draw of the budget split");
+	rows[0] = BAND_TURN_MAX;
+	CHECK(band_cut(&b, (struct raster_rect){0, 5, 1920, 6}, rows, 0, &why) == 0 &&
+		      !band_active(&b),
+	      "a one-row clip of the most a turn may cost split or refused");
 }
 
-/* A polygon of n random points within [x0, x0 + w) x [y0, y0 + h). */
+static void what_no_split_bounds_is_refused(void)
+{
+	struct raster_rect clip = {0, 0, 800, 480};
+	const char *why = "";
+
+	for (int i = 0; i < 480; i++)
+		rows[i] = BAND_BUDGET / 100;
+	rows[200] = BAND_TURN_MAX + 1;
+	CHECK(band_cut(&b, clip, rows, 0, &why) == -E2BIG && !band_active(&b),
+	      "a row over the most a turn may cost accepted");
+	rows[200] = BAND_TURN_MAX / 2;
+	CHECK(band_cut(&b, clip, rows, BAND_TURN_MAX / 2 + 1, &why) == -E2BIG,
+	      "a row and the preparation over the most a turn may cost accepted");
+	CHECK(band_cut(&b, clip, rows, 0, &why) == 0 && band_active(&b), "a heavy row refused: %s",
+	      why);
+	for (int i = 0; i < 480; i++)
+		rows[i] = BAND_REQUEST_MAX / 400;
+	CHECK(band_cut(&b, clip, rows, 0, &why) == -E2BIG && !band_active(&b),
+	      "a request over the most a request may cost accepted");
+}
+
+/* A request of n points p (segments: n / 2 lines) drawn with st into a w x h clip. */
+static int plan(uint16_t opcode, const struct proto_point *p, uint32_t n, uint32_t ncontours,
+		const struct raster_style *st, struct raster_rect clip, uint64_t *cost,
+		uint64_t *prep)
+{
+	static uint32_t counts[PROTO_MAX_CONTOURS];
+	struct raster_surface s = {NULL, clip.x1, clip.y1, clip.x1, clip};
+	struct proto_request req = {.opcode = opcode};
+	const char *why = "";
+
+	for (uint32_t i = 0; i < ncontours; i++)
+		counts[i] = n / ncontours;
+	if (opcode == PROTO_SEGMENTS)
+		req.u.segments.count = n / 2, req.u.segments.lines = (const struct proto_line *)p;
+	else if (opcode == PROTO_POLYLINE)
+		req.u.polyline.count = n, req.u.polyline.pts = p;
+	else
+		req.u.polygon.ncontours = ncontours, req.u.polygon.npoints = n,
+		req.u.polygon.counts = counts, req.u.polygon.pts = p;
+	band_profile(&req, st, &s, rows, prep);
+	*cost = sum(rows, clip.y1 - clip.y0);
+	return band_plan(&b, &req, st, &s, SIZE_MAX, &why);
+}
+
+static struct proto_point pts[PROTO_MAX_POINTS];
+
+static void random_points(uint32_t n, float x0, float y0, float w, float h)
+{
+	srand(7);
+	for (uint32_t i = 0; i < n; i++)
+		pts[i] = (struct proto_point){x0 + w * (float)rand() / (float)RAND_MAX,
+					      y0 + h * (float)rand() / (float)RAND_MAX};
+}
+
 static uint64_t polygon_cost(float x0, float y0, float w, float h, struct raster_rect clip)
 {
-	static struct proto_point p[500];
-	static const uint32_t counts[] = {500};
-	struct proto_request req = {.opcode = PROTO_POLYGON};
 	struct raster_style st = raster_style_default();
-	uint64_t prep;
+	uint64_t cost, prep;
 
-	srand(7);
-	for (int i = 0; i < 500; i++)
-		p[i] = (struct proto_point){x0 + w * (float)rand() / (float)RAND_MAX,
-					    y0 + h * (float)rand() / (float)RAND_MAX};
-	req.u.polygon.ncontours = 1;
-	req.u.polygon.npoints = 500;
-	req.u.polygon.counts = counts;
-	req.u.polygon.pts = p;
-	return band_cost(&req, &st, clip, &prep);
+	random_points(500, x0, y0, w, h);
+	plan(PROTO_POLYGON, pts, 500, 1, &st, clip, &cost, &prep);
+	return cost;
 }
 
 static void cost_counts_rows_inside_the_clip(void)
@@ -89,73 +148,105 @@ static void cost_counts_rows_inside_the_clip(void)
 
 	CHECK(polygon_cost(0, 300, 640, 100, clip) == 0, "rows below the clip counted");
 	CHECK(polygon_cost(0, -500, 640, 550, clip) == 0, "rows above the clip counted");
-	CHECK(polygon_cost(5000, 100, 640, 100, clip) == inside,
-	      "the cost depends on columns: %llu vs %llu",
-	      (unsigned long long)polygon_cost(5000, 100, 640, 100, clip),
-	      (unsigned long long)inside);
-	/* each edge crosses a third of the rows on average */
-	CHECK(inside > 500 * 25 && inside < 500 * 45, "500 edges over 100 rows: cost %llu",
-	      (unsigned long long)inside);
 	CHECK(polygon_cost(0, 0, 640, 300, clip) <
 		      polygon_cost(0, 0, 640, 300, (struct raster_rect){0, 0, 640, 300}),
 	      "a narrower clip costs as much");
-}
-
-/* Cost and preparation of count aliased hairlines (or 3 px wide AA lines) of dx x dy. */
-static void segments(uint32_t count, float dx, float dy, bool wide, uint64_t *cost, uint64_t *prep)
-{
-	static struct proto_line l[32768];
-	struct proto_request req = {.opcode = PROTO_SEGMENTS};
-	struct raster_style st = raster_style_default();
-
-	st.aa = wide ? RASTER_AA_EXACT : RASTER_AA_NONE;
-	st.line_width = wide ? 3 : 1;
-	for (uint32_t i = 0; i < count; i++)
-		l[i] = (struct proto_line){{(float)(i % 1000), (float)(i % 500)},
-					   {(float)(i % 1000) + dx, (float)(i % 500) + dy}};
-	req.u.segments.count = count;
-	req.u.segments.lines = l;
-	*cost = band_cost(&req, &st, (struct raster_rect){0, 0, 1920, 1080}, prep);
+	/* edges right of the clip are clamped to its side: a row each, no cells */
+	CHECK(polygon_cost(20000, 100, 640, 100, clip) < inside,
+	      "edges right of the clip cost as much as those inside: %llu vs %llu",
+	      (unsigned long long)polygon_cost(20000, 100, 640, 100, clip),
+	      (unsigned long long)inside);
 }
 
 static void hairlines_cost_their_pixels(void)
 {
-	uint64_t cost, prep, wide_cost, wide_prep;
-	struct band b;
+	struct raster_style st = raster_style_default();
+	struct raster_rect clip = {0, 0, 1920, 1080};
+	uint64_t longer, shorter, far, prep;
 
-	/* x11perf -seg500: 1,000 aliased lines of 500 px a request */
-	segments(1000, 400, 300, false, &cost, &prep);
-	CHECK(!band_begin(&b, (struct raster_rect){0, 0, 1920, 1080}, cost, prep),
-	      "1,000 hairlines of 500 px split (cost %llu)", (unsigned long long)cost);
-	segments(1000, 400, 300, true, &wide_cost, &wide_prep);
-	CHECK(wide_cost > 4 * cost && wide_prep >= 4 * prep,
-	      "a wide line costs no more than a hairline: %llu vs %llu",
-	      (unsigned long long)wide_cost, (unsigned long long)cost);
-	CHECK(cost > 1000 * 500 / BAND_HAIRLINE_PIXELS / 2 &&
-		      cost < 1000 * 500 / BAND_HAIRLINE_PIXELS * 2,
-	      "1,000 lines of 500 pixels cost %llu", (unsigned long long)cost);
-	/* x-major and y-major lines of the same length cost the same */
-	segments(1000, 500, 20, false, &wide_cost, &wide_prep);
-	CHECK(wide_cost > cost / 2 && wide_cost < cost * 2, "flat lines cost %llu, steep %llu",
-	      (unsigned long long)wide_cost, (unsigned long long)cost);
-	/* far beyond the surface: bounded by the clip's columns, no overflow */
-	segments(1000, 1e30f, 0.5f, false, &cost, &prep);
-	CHECK(cost <= 1000 * (1920 + 2) / BAND_HAIRLINE_PIXELS, "lines to 1e30 cost %llu",
+	st.aa = RASTER_AA_NONE;
+	for (uint32_t i = 0; i < 2000; i += 2) {
+		pts[i] = (struct proto_point){(float)(i % 1000), (float)(i % 500)};
+		pts[i + 1] = (struct proto_point){pts[i].x + 400, pts[i].y + 300};
+	}
+	plan(PROTO_SEGMENTS, pts, 2000, 1, &st, clip, &longer, &prep);
+	CHECK(!band_active(&b), "1,000 hairlines of 500 px split");
+	for (uint32_t i = 0; i < 2000; i += 2)
+		pts[i + 1] = (struct proto_point){pts[i].x + 40, pts[i].y + 30};
+	plan(PROTO_SEGMENTS, pts, 2000, 1, &st, clip, &shorter, &prep);
+	CHECK(shorter * 5 < longer && shorter * 20 > longer,
+	      "lines ten times as long cost %llu against %llu", (unsigned long long)longer,
+	      (unsigned long long)shorter);
+	for (uint32_t i = 0; i < 2000; i += 2)
+		pts[i + 1] = (struct proto_point){1e30f, pts[i].y + 0.5f};
+	plan(PROTO_SEGMENTS, pts, 2000, 1, &st, clip, &far, &prep);
+	CHECK(far <= 1000 * 4 * 1924, "lines to 1e30 cost %llu", (unsigned long long)far);
+}
+
+static void round_caps_cost_their_points(void)
+{
+	struct raster_style st = raster_style_default();
+	struct raster_rect clip = {0, 0, 800, 480};
+	uint64_t cost, wide, narrow;
+
+	st.line_width = 1e7f;
+	st.cap = RASTER_CAP_ROUND;
+	random_points(8, 0, 0, 800, 480);
+	plan(PROTO_SEGMENTS, pts, 8, 1, &st, clip, &cost, &wide);
+	st.line_width = 3;
+	plan(PROTO_SEGMENTS, pts, 8, 1, &st, clip, &cost, &narrow);
+	/* 65,536 sides a circle at width 1e7: 32,768 points a cap, 8 caps */
+	CHECK(wide > 8 * 32768 * 20 && wide > 500 * narrow,
+	      "caps of width 1e7 prepare for %llu, of width 3 for %llu", (unsigned long long)wide,
+	      (unsigned long long)narrow);
+}
+
+static void flat_polygon_is_refused(void)
+{
+	struct raster_style st = raster_style_default();
+	uint64_t cost, prep;
+
+	for (uint32_t i = 0; i < PROTO_MAX_POINTS; i++)
+		pts[i] = (struct proto_point){(float)(i % 2) * 16384,
+					      200.25f + (float)(i % 4) * 0.125f};
+	CHECK(plan(PROTO_POLYGON, pts, PROTO_MAX_POINTS, 1, &st,
+		   (struct raster_rect){0, 0, 16384, 480}, &cost, &prep) == -E2BIG,
+	      "65,536 edges in one row of 16,384 px accepted (cost %llu)",
 	      (unsigned long long)cost);
-	/* short ones add up: 32,768 lines of 5 px are some 20,000 edge rows, not 0 */
-	segments(32768, 4, 3, false, &cost, &prep);
-	CHECK(cost >= 32768 * 4 / BAND_HAIRLINE_PIXELS, "32,768 lines of 5 px cost %llu",
+}
+
+static void heavy_legitimate_draws_are_planned(void)
+{
+	struct raster_style st = raster_style_default();
+	struct raster_rect full = {0, 0, 1920, 1080};
+	uint64_t cost, prep;
+
+	random_points(PROTO_MAX_POINTS, 0, 0, 1920, 1080);
+	CHECK(plan(PROTO_POLYGON, pts, PROTO_MAX_POINTS, 1, &st, full, &cost, &prep) == 0 &&
+		      band_active(&b),
+	      "a random polygon of 65,536 points over 1920 x 1080 not split (cost %llu)",
 	      (unsigned long long)cost);
-	segments(32768, 1500, 1000, false, &cost, &prep);
-	CHECK(band_begin(&b, (struct raster_rect){0, 0, 1920, 1080}, cost, prep),
-	      "32,768 hairlines of 1,800 px not split (cost %llu)", (unsigned long long)cost);
+	CHECK(plan(PROTO_POLYGONS, pts, PROTO_MAX_POINTS, PROTO_MAX_CONTOURS, &st, full, &cost,
+		   &prep) == 0,
+	      "4,096 random polygons refused (cost %llu)", (unsigned long long)cost);
+	for (uint32_t i = 0; i < PROTO_MAX_POINTS; i += 2)
+		pts[i + 1] = (struct proto_point){pts[i].x + 4, pts[i].y + 3};
+	st.line_width = 3;
+	st.cap = RASTER_CAP_ROUND;
+	CHECK(plan(PROTO_SEGMENTS, pts, PROTO_MAX_POINTS, 1, &st, full, &cost, &prep) == 0,
+	      "32,768 short wide segments refused (cost %llu, preparation %llu)",
+	      (unsigned long long)cost, (unsigned long long)prep);
 }
 
 int main(void)
 {
-	RUN(bands_cover_the_rows_once_in_order);
+	RUN(bands_cover_the_rows_once_within_the_budget);
 	RUN(short_draws_are_not_split);
+	RUN(what_no_split_bounds_is_refused);
 	RUN(cost_counts_rows_inside_the_clip);
 	RUN(hairlines_cost_their_pixels);
+	RUN(round_caps_cost_their_points);
+	RUN(flat_polygon_is_refused);
+	RUN(heavy_legitimate_draws_are_planned);
 	return check_done();
 }
