@@ -353,7 +353,8 @@ static void do_set_layer(const struct request_env *env, struct client *c,
 		fail(c, PROTO_ERR_LIMIT, "layer over the per-client memory limit");
 		return;
 	}
-	if (abs(l->x) > LAYER_MAX_OFFSET || abs(l->y) > LAYER_MAX_OFFSET) {
+	if (l->x < -LAYER_MAX_OFFSET || l->x > LAYER_MAX_OFFSET || l->y < -LAYER_MAX_OFFSET ||
+	    l->y > LAYER_MAX_OFFSET) {
 		fail(c, PROTO_ERR_BAD_VALUE, "layer offset too far off the output");
 		return;
 	}
