@@ -1,0 +1,428 @@
+// SPDX-License-Identifier: MIT
+/*
+ * Legal requests that cost as much as the limits allow, against the real
+ * daemon on its default output (mem, 800x480, default options), each with
+ * a well-behaved client presenting frames in a loop beside it (a child
+ * process): that client's frames must keep reaching the screen promptly
+ * (p99 and max of PRESENT -> PRESENTED), the attacker must get its answer
+ * (drawn, or LIMIT at once), a new client must be welcomed promptly, and
+ * the daemon's memory must come back once the attacker leaves.
+ * tests/hostile/README.md states the bounds.
+ */
+#include <math.h>
+#include <signal.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "check.h"
+#include "probe.h"
+
+#define W 800
+#define H 480
+/* The bounds on the well-behaved client's frames, in ms, without ASan or valgrind. */
+#define FRAME_P99_MS 100.0
+#define FRAME_MAX_MS 250.0
+#define WELCOME_MS 100.0
+#define SIGTERM_MS 100.0
+/* Memory the daemon may keep after an attacker leaves, over its idle RSS. */
+#define RSS_SLACK_KB (8 << 10)
+/* How long an attacker may wait for its answer. */
+#define ANSWER_MS 60000
+#define MAX_SAMPLES 65536
+
+static struct daemon d;
+static long idle_rss_kb;
+
+static double now_ms(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+}
+
+/* The bounds scale with the probe's: ASan and valgrind are slower. */
+static double scaled(double ms)
+{
+	return ms * probe_bound_ms() / 250.0;
+}
+
+/* The well-behaved client in a child process, and what it measured. */
+struct watch {
+	pid_t pid;
+	int stop_fd, result_fd;
+};
+
+struct watch_result {
+	uint32_t frames, failed;
+	double p99_ms, max_ms;
+};
+
+static int cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+
+	return (x > y) - (x < y);
+}
+
+/* Frames until stop_fd becomes readable; then the figures go to out_fd. */
+static void watch_loop(int stop_fd, int out_fd)
+{
+	static double ms[MAX_SAMPLES];
+	struct watch_result r = {0};
+	struct client *c = client_open(&d);
+	char byte;
+
+	if (c)
+		client_layer(c, 0, 0, 0, 0, 1 << 30, true);
+	while (c && r.frames < MAX_SAMPLES && recv(stop_fd, &byte, 1, MSG_DONTWAIT) < 0) {
+		double t0;
+
+		client_clear(c, 0xff000000u | (r.frames * 2654435761u & 0xffffff));
+		t0 = now_ms();
+		if (client_present_wait(c) == 0) {
+			r.failed++;
+			break;
+		}
+		ms[r.frames++] = now_ms() - t0;
+	}
+	qsort(ms, r.frames, sizeof(ms[0]), cmp_double);
+	if (r.frames) {
+		r.p99_ms = ms[(size_t)(r.frames * 0.99)];
+		r.max_ms = ms[r.frames - 1];
+	}
+	r.failed += !c;
+	if (write(out_fd, &r, sizeof(r)) != (ssize_t)sizeof(r))
+		_exit(1);
+	client_close(c);
+	_exit(0);
+}
+
+static int watch_start(struct watch *w)
+{
+	int stop[2], result[2];
+
+	if (socketpair(AF_UNIX, SOCK_STREAM, 0, stop) < 0 || pipe(result) < 0)
+		return -1;
+	w->pid = fork();
+	if (w->pid == 0) {
+		close(stop[0]);
+		close(result[0]);
+		watch_loop(stop[1], result[1]);
+	}
+	close(stop[1]);
+	close(result[1]);
+	w->stop_fd = stop[0];
+	w->result_fd = result[0];
+	usleep(200000); /* a few frames before the attack */
+	return w->pid > 0 ? 0 : -1;
+}
+
+/* Stop the watch and check its figures against the bounds. */
+static void watch_finish(struct watch *w, const char *what)
+{
+	struct watch_result r = {0};
+	ssize_t n;
+
+	if (write(w->stop_fd, "x", 1) != 1)
+		CHECK(0, "%s: cannot stop the watch", what);
+	n = read(w->result_fd, &r, sizeof(r));
+	waitpid(w->pid, NULL, 0);
+	close(w->stop_fd);
+	close(w->result_fd);
+	CHECK(n == (ssize_t)sizeof(r) && r.frames > 0 && !r.failed,
+	      "%s: the other client's frames stopped (%u frames, %u failed)", what, r.frames,
+	      r.failed);
+	printf("# %s: other client %u frames, p99 %.1f ms, max %.1f ms\n", what, r.frames, r.p99_ms,
+	       r.max_ms);
+	CHECK(r.p99_ms <= scaled(FRAME_P99_MS), "%s: other client's p99 %.1f ms > %.0f ms", what,
+	      r.p99_ms, scaled(FRAME_P99_MS));
+	CHECK(r.max_ms <= scaled(FRAME_MAX_MS), "%s: other client's max %.1f ms > %.0f ms", what,
+	      r.max_ms, scaled(FRAME_MAX_MS));
+}
+
+/* A new client's HELLO -> WELCOME now. */
+static void welcome_prompt(const char *what)
+{
+	double t0 = now_ms(), ms;
+	struct client *c = client_open(&d);
+
+	ms = now_ms() - t0;
+	CHECK(c != NULL, "%s: a new client was not welcomed", what);
+	CHECK(ms <= scaled(WELCOME_MS), "%s: HELLO -> WELCOME took %.1f ms > %.0f ms", what, ms,
+	      scaled(WELCOME_MS));
+	client_close(c);
+}
+
+/*
+ * SYNC after the attack: SYNC_DONE within ANSWER_MS, each ERROR before it
+ * being a LIMIT (the request refused at once) and nothing else.
+ */
+static void answered(struct client *c, const char *what)
+{
+	struct proto_sync sync = {77};
+	struct proto_event ev;
+	double t0 = now_ms();
+	int ret;
+
+	client_send(c, PROTO_SYNC, 0, &sync, sizeof(sync), NULL, 0);
+	while ((ret = client_next_event(c, &ev, ANSWER_MS)) == 1 && ev.opcode != PROTO_SYNC_DONE) {
+		if (ev.opcode == PROTO_ERROR) {
+			printf("# %s: ERROR %s: %.*s\n", what, proto_error_name(ev.u.error.e.code),
+			       (int)ev.u.error.e.len, ev.u.error.text);
+			CHECK(ev.u.error.e.code == PROTO_ERR_LIMIT,
+			      "%s: refused with %s, not LIMIT", what,
+			      proto_error_name(ev.u.error.e.code));
+		}
+	}
+	CHECK(ret == 1, "%s: no SYNC_DONE within %d ms", what, ANSWER_MS);
+	printf("# %s: answered in %.0f ms\n", what, now_ms() - t0);
+}
+
+/* The daemon's RSS once the attacker has left, against its idle RSS. */
+static void memory_returned(const char *what)
+{
+	long kb;
+
+	if (!proc_rss_exact())
+		return;
+	usleep(100000);
+	kb = proc_rss_kb(d.pid);
+	printf("# %s: RSS %ld kB after, idle %ld kB\n", what, kb, idle_rss_kb);
+	CHECK(kb >= 0 && kb <= idle_rss_kb + RSS_SLACK_KB, "%s: RSS %ld kB, idle %ld kB", what, kb,
+	      idle_rss_kb);
+}
+
+static uint32_t rng_state = 12345;
+
+static float rnd(float max)
+{
+	rng_state = rng_state * 1664525u + 1013904223u;
+	return (float)(rng_state >> 8) / (float)(1u << 24) * max;
+}
+
+static void set_stroke(struct client *c, float width, uint32_t cap, uint32_t join)
+{
+	struct proto_set_aa aa = {PROTO_AA_EXACT, 0};
+	struct proto_set_stroke st = {width, cap, join, 4};
+
+	client_send(c, PROTO_SET_AA, 0, &aa, sizeof(aa), NULL, 0);
+	client_send(c, PROTO_SET_STROKE, 0, &st, sizeof(st), NULL, 0);
+}
+
+/* One attack: the watch beside it, a new client during it, the answer after it. */
+static void attack(const char *what, void (*send_attack)(struct client *c, uint32_t n), uint32_t n)
+{
+	struct watch w;
+	struct client *c = client_open(&d);
+
+	CHECK(c != NULL, "%s: attacker not welcomed", what);
+	if (!c || watch_start(&w) < 0)
+		return;
+	send_attack(c, n);
+	usleep(50000);
+	welcome_prompt(what);
+	answered(c, what);
+	watch_finish(&w, what);
+	client_close(c);
+	memory_returned(what);
+}
+
+static void wide_segments(struct client *c, uint32_t n)
+{
+	struct proto_segments s = {n};
+	struct proto_line *l = malloc(n * sizeof(*l));
+
+	for (uint32_t i = 0; i < n; i++)
+		l[i] = (struct proto_line){{rnd(W), rnd(H)}, {rnd(W), rnd(H)}};
+	set_stroke(c, 1e7f, PROTO_CAP_ROUND, PROTO_JOIN_ROUND);
+	client_send(c, PROTO_SEGMENTS, 0, &s, sizeof(s), l, n * sizeof(*l));
+	free(l);
+}
+
+static void wide_round_strokes_4096_segments(void)
+{
+	attack("width 1e7, 4,096 segments", wide_segments, 4096);
+}
+
+static void wide_round_strokes_32768_segments(void)
+{
+	attack("width 1e7, 32,768 segments", wide_segments, 32768);
+}
+
+/* A polyline whose points zigzag within a pixel: a round join at every one. */
+static void zigzag(struct client *c, uint32_t n, float width)
+{
+	struct proto_polyline pl = {n};
+	struct proto_point *p = malloc(n * sizeof(*p));
+
+	for (uint32_t i = 0; i < n; i++)
+		p[i] = (struct proto_point){400 + (float)(i % 2) * 0.5f, 240 + (float)(i % 3)};
+	set_stroke(c, width, PROTO_CAP_ROUND, PROTO_JOIN_ROUND);
+	client_send(c, PROTO_POLYLINE, 0, &pl, sizeof(pl), p, n * sizeof(*p));
+	free(p);
+}
+
+static void zigzag_1e7(struct client *c, uint32_t n)
+{
+	zigzag(c, n, 1e7f);
+}
+
+static void zigzag_1000(struct client *c, uint32_t n)
+{
+	zigzag(c, n, 1000);
+}
+
+static void zigzag_300(struct client *c, uint32_t n)
+{
+	zigzag(c, n, 300);
+}
+
+static void wide_polyline_memory_is_bounded(void)
+{
+	attack("width 1e7, polyline of 65,536", zigzag_1e7, 65536);
+	attack("width 1000, polyline of 16,384", zigzag_1000, 16384);
+	attack("width 300, polyline of 65,536", zigzag_300, 65536);
+}
+
+/* One contour whose every edge lies inside one row, across a 16,384-px layer. */
+static void flat(struct client *c, uint32_t n)
+{
+	struct proto_set_layer layer = {0, 0, 16384, H, 0, 1};
+	struct proto_set_aa aa = {PROTO_AA_EXACT, 0};
+	struct proto_polygon pg = {1};
+	size_t tail = 4 + n * sizeof(struct proto_point);
+	uint8_t *buf = malloc(tail);
+	struct proto_point *p = (struct proto_point *)(buf + 4);
+
+	memcpy(buf, &n, 4);
+	for (uint32_t i = 0; i < n; i++)
+		p[i] = (struct proto_point){(float)(i % 2) * 16384,
+					    200.25f + (float)(i % 4) * 0.125f};
+	client_send(c, PROTO_SET_LAYER, 0, &layer, sizeof(layer), NULL, 0);
+	client_send(c, PROTO_SET_AA, 0, &aa, sizeof(aa), NULL, 0);
+	client_send(c, PROTO_POLYGON, 0, &pg, sizeof(pg), buf, tail);
+	free(buf);
+}
+
+static void flat_polygons_are_refused(void)
+{
+	attack("flat polygon of 65,536 on 16,384 px", flat, 65536);
+}
+
+/* Random polygons of n points over the output, drawn band by band, sent count times. */
+static void random_polygons(struct client *c, uint32_t n, int count)
+{
+	struct proto_set_aa aa = {PROTO_AA_EXACT, 0};
+	struct proto_polygon pg = {1};
+	size_t tail = 4 + n * sizeof(struct proto_point);
+	uint8_t *buf = malloc(tail);
+	struct proto_point *p = (struct proto_point *)(buf + 4);
+
+	memcpy(buf, &n, 4);
+	for (uint32_t i = 0; i < n; i++)
+		p[i] = (struct proto_point){rnd(W), rnd(H)};
+	client_send(c, PROTO_SET_AA, 0, &aa, sizeof(aa), NULL, 0);
+	for (int i = 0; i < count; i++)
+		client_send(c, PROTO_POLYGON, 0, &pg, sizeof(pg), buf, tail);
+	free(buf);
+}
+
+/*
+ * SIGTERM while the longest draws the daemon accepts are in progress (a
+ * queue of 65,536-point random polygons, drawn band by band): it exits
+ * within a band or so.
+ */
+static void sigterm_during_a_long_draw_ends_promptly(void)
+{
+	const char *const extra[] = {NULL};
+	struct daemon d2;
+	struct client *c;
+	double t0, ms;
+	int status;
+
+	if (daemon_start(&d2, "800x480", extra) < 0) {
+		CHECK(0, "second daemon_start");
+		return;
+	}
+	c = client_open(&d2);
+	CHECK(c != NULL, "attacker not welcomed");
+	if (c)
+		random_polygons(c, 65536, 8);
+	usleep(300000);
+	t0 = now_ms();
+	status = daemon_stop(&d2);
+	ms = now_ms() - t0;
+	printf("# SIGTERM during long draws: exit %d in %.1f ms\n", status, ms);
+	CHECK(status == 0, "exit status %d", status);
+	CHECK(ms <= scaled(SIGTERM_MS), "SIGTERM -> exit took %.1f ms > %.0f ms", ms,
+	      scaled(SIGTERM_MS));
+	client_close(c);
+}
+
+/*
+ * The first ERROR before the SYNC_DONE of a SYNC sent now: 1 and *ev, 0
+ * when none came, -1 when SYNC_DONE did not come either.
+ */
+static int error_before_sync(struct client *c, struct proto_event *ev)
+{
+	struct proto_sync sync = {1};
+	struct proto_event e;
+	int found = 0, ret;
+
+	client_send(c, PROTO_SYNC, 0, &sync, sizeof(sync), NULL, 0);
+	while ((ret = client_next_event(c, &e, HARNESS_TIMEOUT_MS)) == 1) {
+		if (e.opcode == PROTO_SYNC_DONE)
+			return found;
+		if (e.opcode == PROTO_ERROR && !found) {
+			*ev = e;
+			found = 1;
+		}
+	}
+	return -1;
+}
+
+static void layer_offset_int32_min_refused(void)
+{
+	struct client *c = client_open(&d);
+	struct proto_set_layer l[2] = {{INT32_MIN, 0, 16, 16, 0, 1}, {0, INT32_MIN, 16, 16, 0, 1}};
+	struct proto_event ev;
+
+	for (int i = 0; c && i < 2; i++) {
+		uint32_t req = client_send(c, PROTO_SET_LAYER, 0, &l[i], sizeof(l[i]), NULL, 0);
+
+		if (error_before_sync(c, &ev) != 1) {
+			CHECK(0, "offset %d: accepted", i);
+			continue;
+		}
+		CHECK(ev.u.error.e.request == req && ev.u.error.e.code == PROTO_ERR_BAD_VALUE,
+		      "offset %d: request %u code %s", i, ev.u.error.e.request,
+		      proto_error_name(ev.u.error.e.code));
+	}
+	CHECK(c && client_sync(c) == 0, "the connection stays usable");
+	client_close(c);
+}
+
+int main(void)
+{
+	const char *const extra[] = {NULL};
+
+	signal(SIGPIPE, SIG_IGN);
+	if (daemon_start(&d, "800x480", extra) < 0) {
+		printf("not ok - daemon_start\n");
+		return 1;
+	}
+	idle_rss_kb = proc_rss_kb(d.pid);
+	RUN(layer_offset_int32_min_refused);
+	RUN(wide_round_strokes_4096_segments);
+	RUN(wide_round_strokes_32768_segments);
+	RUN(wide_polyline_memory_is_bounded);
+	RUN(flat_polygons_are_refused);
+	RUN(sigterm_during_a_long_draw_ends_promptly);
+	CHECK(daemon_stop(&d) == 0, "daemon exits cleanly");
+	return check_done();
+}
