@@ -26,6 +26,9 @@
 #define ARC_TOLERANCE (1.0 / 512)
 #define CIRCLE_MAX_SIDES 65536.0
 
+/* Requests of at most so many points may be drawn without a profile (surely_cheap). */
+#define SURELY_CHEAP_POINTS 64
+
 /* The refusals name the limit passed. */
 #define WHY_ROW                                                                                    \
 	"draw over the cost limit: its finest band (one row) takes over 100 ms (BAND_TURN_MAX)"
@@ -433,6 +436,37 @@ int band_cut(struct band *b, struct raster_rect clip, const uint64_t *rows, uint
 	return 0;
 }
 
+/*
+ * Whether a bound of the cost, found without a profile, is within the
+ * budget: every edge over every row of the clip, every pixel of the clip
+ * per fill call, every round join or cap a whole circle. Small requests
+ * are drawn at once without profiling.
+ */
+static bool surely_cheap(const struct proto_request *req, const struct raster_style *st,
+			 const struct raster_surface *s, struct raster_rect clip)
+{
+	double w = (double)clip.x1 - clip.x0 + 2, h = (double)clip.y1 - clip.y0 + 1;
+	double edge = max_d(edge_row_cost(st->aa), COST_EDGE_ROW) * h + COST_CELL * w;
+	double n, fills = 1, per_point = COST_FILL_POINT;
+	struct pen pen = pen_make(st, s);
+
+	if (req->opcode == PROTO_POLYGON || req->opcode == PROTO_POLYGONS) {
+		n = req->u.polygon.npoints;
+		fills = req->opcode == PROTO_POLYGONS ? req->u.polygon.ncontours : 1;
+	} else {
+		n = req->opcode == PROTO_POLYLINE ? req->u.polyline.count
+						  : 2.0 * req->u.segments.count;
+		fills = req->opcode == PROTO_POLYLINE ? 1 : n;
+		edge = 2 * edge + (pen.sides + 2) * max_d(edge_row_cost(st->aa), COST_EDGE_ROW);
+		per_point = COST_STROKE_POINT + COST_STROKE_CALL + pen.sides * COST_ARC_POINT;
+	}
+	if (n > SURELY_CHEAP_POINTS)
+		return false;
+	return n * (edge + per_point) +
+		       fills * (w * h * pixel_cost(st->aa) + COST_FILL_COLUMN * w) <=
+	       BAND_BUDGET;
+}
+
 int band_plan(struct band *b, const struct proto_request *req, const struct raster_style *st,
 	      const struct raster_surface *s, size_t room, const char **why)
 {
@@ -442,7 +476,7 @@ int band_plan(struct band *b, const struct proto_request *req, const struct rast
 	int err;
 
 	b->count = b->next = 0;
-	if (!splittable(req->opcode) || raster_rect_empty(clip))
+	if (!splittable(req->opcode) || raster_rect_empty(clip) || surely_cheap(req, st, s, clip))
 		return 0;
 	if (bytes > room) {
 		*why = "draw over the per-client memory limit";
