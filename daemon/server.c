@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* The event loop, accepting clients, composing and presenting frames. */
 #include <errno.h>
+#include <malloc.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
@@ -116,7 +117,7 @@ int server_init(struct server *s, const struct server_config *cfg)
 		ret = open_backend(s, cfg->backend);
 	if (ret == 0)
 		ret = compositor_init(&s->comp, s->desc.width, s->desc.height);
-	if (ret < 0 && ret != -ENODEV)	/* the backend has said why it failed */
+	if (ret < 0 && ret != -ENODEV) /* the backend has said why it failed */
 		log_error("cannot start: %s", strerror(-ret));
 	return ret;
 }
@@ -262,10 +263,13 @@ static bool present_frame(struct server *s)
 	return !s->flip_pending;
 }
 
-/* Destroy closed connections; their layers leave damage behind. */
+/*
+ * Destroy closed connections; their layers leave damage behind, and the
+ * memory they held goes back to the system.
+ */
 static void reap(struct server *s)
 {
-	uint32_t kept = 0;
+	uint32_t kept = 0, gone_clients = 0;
 
 	for (uint32_t i = 0; i < s->nclients; i++) {
 		struct client *c = s->clients[i];
@@ -280,8 +284,11 @@ static void reap(struct server *s)
 			compositor_damage(&s->comp, &gone);
 		}
 		client_destroy(c);
+		gone_clients++;
 	}
 	s->nclients = kept;
+	if (gone_clients)
+		malloc_trim(0);
 }
 
 static void update_interest(struct server *s, struct client *c)
