@@ -288,20 +288,23 @@ static void closed_run(struct outline *o, const struct pen *pen, const struct ru
 	contour_end(o);
 }
 
-/* Reverse the contours from first on when their total signed area is negative. */
-static void orient(struct outline *o, uint32_t first, uint32_t first_pt)
+/*
+ * Reverse the contours from first on. All the contours of a stroke must
+ * wind one way, so that the nonzero rule unites its runs and pieces
+ * instead of cancelling them; all are built wound negatively (the left
+ * offset line forward and the right one back, joins and caps turning from
+ * left to right), and are filled wound positively. Their signed area could
+ * not tell the way: an arc clamped onto the view box's border changes the
+ * area outside the view, and may change its sign.
+ */
+static void reverse(struct outline *o, uint32_t first, uint32_t first_pt)
 {
 	if (o->err || o->ncont == first)
 		return;
 	struct raster_point *p = (struct raster_point *)o->ctx->outline.data + first_pt;
 	const uint32_t *counts = o->ctx->contours.data;
-	double area = 0;
 
-	for (uint32_t c = first, at = 0; c < o->ncont; at += counts[c++]) {
-		for (uint32_t i = 0, j = counts[c] - 1; i < counts[c]; j = i++)
-			area += (p[at + j].x - p[at + i].x) * (p[at + j].y + p[at + i].y);
-	}
-	for (uint32_t c = first; area < 0 && c < o->ncont; p += counts[c++]) {
+	for (uint32_t c = first; c < o->ncont; p += counts[c++]) {
 		for (uint32_t i = 0, n = counts[c]; i < n / 2; i++) {
 			struct raster_point t = p[i];
 
@@ -317,7 +320,7 @@ static void piece_end(struct outline *o)
 	uint32_t first_pt = o->start;
 
 	contour_end(o);
-	orient(o, o->ncont - 1, first_pt);
+	reverse(o, o->ncont - 1, first_pt);
 }
 
 /* The rectangle of a -> b, lengthened by hw at the ends that get square caps. */
@@ -423,7 +426,7 @@ static void emit_run(struct outline *o, const struct pen *pen, const struct run 
 		closed_run(o, pen, r);
 	else
 		open_run(o, pen, r);
-	orient(o, first, first_pt);
+	reverse(o, first, first_pt);
 }
 
 /* A zero-length subpath: a dot for round and square caps, nothing for butt. */
