@@ -26,19 +26,22 @@
  * original points, positions from the cut ones, so no coordinate beyond
  * the guard box is ever offset. (Widths beyond 2^29 px cap the guard box
  * at 2^30 px; such strokes cover the surface wherever they pass.)
+ *
+ * Arcs (round joins and caps, the round dot) are flattened to within
+ * 1/512 px only inside the view box, the surface grown by 2 px (again not
+ * the clip), and clamped onto its border elsewhere (arc.c): a round join
+ * of a stroke 10^7 px wide costs a few points, not a whole circle's.
  */
 #include <errno.h>
 #include <math.h>
 
+#include "arc.h"
 #include "ctx.h"
 #include "hairline.h"
 #include "line_cut.h"
 #include "raster.h"
 #include "stroke.h"
 
-/* Coverage error allowed to arcs, in px (< 1/255 per pixel). */
-#define ARC_TOLERANCE (1.0 / 512)
-#define CIRCLE_MAX_SIDES 65536
 /* Wider strokes are drawn this wide: on any surface they cover all the same pixels near their path.
  */
 #define MAX_HALF_WIDTH 0x1p40
@@ -60,12 +63,13 @@ struct outline {
 
 /* What the outline needs to know about the stroke. */
 struct pen {
-	double hw;	/* half width */
-	double limit2;	/* miter limit squared, at least 1 */
-	uint32_t sides; /* of a whole circle of radius hw */
+	double hw;     /* half width */
+	double limit2; /* miter limit squared, at least 1 */
+	double sides;  /* of a whole circle of radius hw, arc_sides */
 	enum raster_cap cap;
 	enum raster_join join;
 	struct box guard;
+	struct arc_view view;
 };
 
 /* A vertex of a run: its point, the direction and length of the segment leaving it. */
@@ -144,30 +148,20 @@ static void contour_end(struct outline *o)
 	o->start = o->npts;
 }
 
-/*
- * Sides of a whole circle's inscribed polygon whose sagitta
- * r (1 - cos(pi / n)) stays within ARC_TOLERANCE, capped for absurd radii.
- */
-static uint32_t circle_sides(double r)
+/* put for arc_flatten's sink. */
+static void put_point(void *o, struct raster_point p)
 {
-	if (r <= ARC_TOLERANCE * 2)
-		return 8;
-	double n = ceil(M_PI / acos(1 - ARC_TOLERANCE / r));
-
-	return n < 8 ? 8 : n > CIRCLE_MAX_SIDES ? CIRCLE_MAX_SIDES : (uint32_t)n;
+	put(o, p);
 }
 
 /* The inner points of the arc around c from c + hw from, turning by phi. */
 static void arc(struct outline *o, const struct pen *pen, struct raster_point c,
 		struct raster_point from, double phi)
 {
-	uint32_t steps = (uint32_t)ceil(pen->sides * fabs(phi) / (2 * M_PI));
+	struct arc a = {.c = c, .from = from, .r = pen->hw, .phi = phi};
+	struct arc_sink sink = {.put = put_point, .data = o};
 
-	for (uint32_t i = 1; i < steps; i++) {
-		double t = phi * i / steps, co = cos(t), si = sin(t);
-
-		put(o, along(c, pt(from.x * co - from.y * si, from.x * si + from.y * co), pen->hw));
-	}
+	arc_flatten(&a, pen->sides, &pen->view, &sink);
 }
 
 /*
@@ -569,10 +563,11 @@ static struct pen pen_make(const struct raster_surface *s, const struct raster_s
 	return (struct pen){
 		.hw = fmin(width / 2, MAX_HALF_WIDTH),
 		.limit2 = limit * limit,
-		.sides = circle_sides(fmin(width / 2, MAX_HALF_WIDTH)),
+		.sides = arc_sides(fmin(width / 2, MAX_HALF_WIDTH)),
 		.cap = style->cap,
 		.join = style->join,
 		.guard = {c.x0 - reach, c.y0 - reach, c.x1 + reach, c.y1 + reach},
+		.view = {c.x0 - 2, c.y0 - 2, c.x1 + 2, c.y1 + 2},
 	};
 }
 
