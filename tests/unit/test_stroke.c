@@ -2,14 +2,16 @@
 /*
  * Wide lines, polylines and antialiased hairlines: covered areas against
  * closed forms (rectangles, caps, joins, rings), per-pixel coverage against
- * the oracle's exact area, and far endpoints against near ones on the same
- * exact line.
+ * the oracle's exact area, far endpoints against near ones on the same
+ * exact line, and round caps and joins far wider than the canvas against
+ * their discs, a larger surface and a bound on their outline.
  */
 #include <errno.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "../check.h"
 #include "../oracle/oracle.h"
@@ -636,6 +638,197 @@ static void test_degenerate_polylines_vs_pieces(void)
 	CHECK(worst <= 24, "max pixel error %.2f/255 against the union of pieces", worst);
 }
 
+/* The unit vector at angle a. */
+static struct raster_point unit(double a)
+{
+	return (struct raster_point){cos(a), sin(a)};
+}
+
+static struct raster_point step(struct raster_point p, struct raster_point d, double k)
+{
+	return (struct raster_point){p.x + k * d.x, p.y + k * d.y};
+}
+
+/*
+ * The disc of radius r around c, as far as it reaches the canvas grown by
+ * 4 px, when c lies outside that box: the sector from c spanning the box's
+ * corners, its arc cut into chords of sagitta 10^-6 px.
+ */
+static void piece_disc_near(struct pieces *ps, struct raster_point c, double r)
+{
+	static struct oracle_pt q[4096];
+	const double lo = -4, hi = SIDE + 4;
+	double mid = atan2(SIDE / 2.0 - c.y, SIDE / 2.0 - c.x), a0 = 0, a1 = 0;
+
+	if (hypot(fmax(fmax(lo - c.x, c.x - hi), 0), fmax(fmax(lo - c.y, c.y - hi), 0)) >= r)
+		return;
+	for (int k = 0; k < 4; k++) {
+		double a = remainder(atan2((k / 2 ? hi : lo) - c.y, (k % 2 ? hi : lo) - c.x) - mid,
+				     2 * M_PI);
+
+		a0 = fmin(a0, a);
+		a1 = fmax(a1, a);
+	}
+	a0 -= (a1 - a0) / 64;
+	a1 += (a1 - a0) / 64;
+	int n = (int)ceil((a1 - a0) * r / sqrt(8e-6 * r));
+
+	CHECK(n < 4095, "disc of radius %g needs %d chords", r, n);
+	n = n < 4095 ? n : 4094;
+	q[0] = (struct oracle_pt){c.x, c.y};
+	for (int i = 0; i <= n; i++) {
+		struct raster_point p = step(c, unit(mid + a0 + (a1 - a0) * i / n), r);
+
+		q[i + 1] = (struct oracle_pt){p.x, p.y};
+	}
+	piece_add(ps, q, (uint32_t)n + 2);
+}
+
+/*
+ * A round-capped, round-joined polyline whose segments are longer than it
+ * is wide, near the canvas: its rectangles and the discs at its points.
+ */
+static void pieces_round(struct pieces *ps, const struct raster_point *v, int n, double r)
+{
+	ps->n = ps->npts = 0;
+	for (int k = 0; k + 1 < n; k++) {
+		struct oracle_pt q[4];
+
+		quad_of(v[k].x, v[k].y, v[k + 1].x, v[k + 1].y, r, q);
+		piece_add(ps, q, 4);
+	}
+	for (int k = 0; k < n; k++)
+		piece_disc_near(ps, v[k], r);
+}
+
+/* Max error (in 1/255) of a round polyline of radius r against its rectangles and discs. */
+static double round_error(const struct raster_point *v, int n, double r)
+{
+	static struct pieces ps;
+	struct oracle_image *img = oracle_image_create(SIDE, SIDE);
+	struct raster_style st = pen(2 * r, RASTER_CAP_ROUND, RASTER_JOIN_ROUND);
+	struct oracle_error err = {0};
+
+	clear();
+	CHECK(poly(v, (uint32_t)n, false, &st) == 0, "stroke of width %g refused", 2 * r);
+	pieces_round(&ps, v, n, r);
+	oracle_sample(img, ps.pts, ps.counts, ps.n, ORACLE_NONZERO, 4096);
+	oracle_compare(cv.px, SIDE, img, 0xffffffff, 0, &err);
+	oracle_image_destroy(img);
+	return err.max;
+}
+
+/*
+ * Round caps and joins millions of pixels wide whose rims cross the canvas
+ * are flattened to within 1/512 px there, whatever the radius: a segment
+ * 10^7 px wide with its cap's rim through the canvas, and polylines
+ * 2 x 10^4 px wide with a join's or a cap's rim through it, against their
+ * rectangles and discs sampled 4096 x 4096 a pixel.
+ */
+static void test_huge_round_caps_and_joins(void)
+{
+	double worst = 0;
+
+	for (int n = 0; n < 12; n++) {
+		double r = n < 4 ? 5e6 : 1e4, u = rnd(0, 2 * M_PI), turn = rnd(0.3, 1.2);
+		struct raster_point q = {rnd(20, SIDE - 20), rnd(20, SIDE - 20)}, v[3];
+
+		/* the rim passes near q, on the far side of v[0] or v[1] from the rest */
+		if (n < 8) {
+			v[0] = step(q, unit(u), -(r + rnd(-20, 20)));
+			v[1] = step(v[0], unit(u + rnd(-1, 1)), -4 * r);
+			v[2] = step(v[1], unit(rnd(0, 2 * M_PI)), 4 * r);
+		} else {
+			v[1] = step(q, unit(u), -(r + rnd(-20, 20)));
+			v[0] = step(v[1], unit(u + turn), -4 * r);
+			v[2] = step(v[1], unit(u - turn), -4 * r);
+		}
+		worst = fmax(worst, round_error(v, n < 4 ? 2 : 3, r));
+	}
+	CHECK(worst <= 1.5, "max pixel error %.2f/255 against rectangles and discs", worst);
+}
+
+/*
+ * The outline of a round-joined zigzag 10^7 px wide of 65,536 points costs
+ * a few points a join, not a whole circle's: on an 800 x 480 surface, drawn
+ * as a band that holds none of it (the outline is built all the same), the
+ * context stays within 32 MiB, which leaves its outline at most 2^20
+ * points (16 a point of the polyline; half of the rest is the copy of the
+ * path and its nodes).
+ */
+static void test_wide_zigzag_cost(void)
+{
+	static uint32_t px[800 * 480];
+	static struct raster_point p[65536];
+	struct raster_surface s = {.pixels = px, .width = 800, .height = 480, .stride = 800};
+	struct raster_style st = pen(1e7, RASTER_CAP_ROUND, RASTER_JOIN_ROUND);
+	struct raster_ctx *c = raster_ctx_create();
+	struct timespec t0, t1;
+
+	for (int i = 0; i < 65536; i++)
+		p[i] = (struct raster_point){400 + (i % 2) * 0.5, 240 + i % 3};
+	s.clip = (struct raster_rect){0, 480, 800, 960};
+	raster_ctx_set_limit(c, 32u << 20);
+	clock_gettime(CLOCK_MONOTONIC, &t0);
+	int err = raster_stroke_polyline(c, &s, p, 65536, false, &st);
+
+	clock_gettime(CLOCK_MONOTONIC, &t1);
+	printf("# zigzag outline: %.1f ms, context %.1f MiB\n",
+	       (t1.tv_sec - t0.tv_sec) * 1e3 + (t1.tv_nsec - t0.tv_nsec) / 1e6,
+	       raster_ctx_bytes(c) / 1048576.0);
+	CHECK(err == 0, "zigzag refused: %d", err);
+	CHECK(raster_ctx_bytes(c) <= 32u << 20, "context holds %zu bytes", raster_ctx_bytes(c));
+	raster_ctx_destroy(c);
+}
+
+/*
+ * Round strokes of radii 1 .. 10^6 whose first point lies within 0.2 .. 1.1
+ * radii of the canvas's edge, inside or outside, its cap (or dot) and the
+ * join after it turned anywhere: the canvas gets the pixels that the same
+ * stroke, moved by (2048, 2048), gives the window [2048, 2048 + SIDE)^2 of a
+ * surface 4224 px square, whose view box clamps the arcs elsewhere or not
+ * at all, within 1/255 and the fill's rounding. (A piece of the stroke
+ * oriented by its clamped area would come out wound the wrong way here.)
+ */
+static void test_caps_at_the_edge_vs_larger_surface(void)
+{
+	const int off = 2048, big = SIDE + 2 * off;
+	uint32_t *px = calloc((size_t)big * big, sizeof(*px));
+	struct raster_surface s = {.pixels = px, .width = big, .height = big, .stride = big};
+	int worst = 0;
+
+	s.clip = (struct raster_rect){off, off, off + SIDE, off + SIDE};
+	for (int n = 0; n < 300; n++) {
+		double r = pow(10, rnd(0, 6)), g = rnd(0, 2 * M_PI), side = rnd(0, SIDE);
+		struct raster_point e = n % 4 < 2 ? (struct raster_point){n % 2 ? SIDE : 0, side}
+						  : (struct raster_point){side, n % 2 ? SIDE : 0};
+		struct raster_style st = pen(2 * r, RASTER_CAP_ROUND, RASTER_JOIN_ROUND);
+		struct raster_point v[3], w[3];
+		uint32_t count = 1 + n % 3;
+
+		v[0] = step(e, unit(g), -r * rnd(0.2, 1.1));
+		v[1] = step(v[0], unit(rnd(0, 2 * M_PI)), rnd(0.3, 3) * r);
+		v[2] = step(v[1], unit(rnd(0, 2 * M_PI)), rnd(0.5, 3) * r);
+		for (int i = 0; i < 3; i++)
+			w[i] = (struct raster_point){v[i].x + off, v[i].y + off};
+		clear();
+		poly(v, count, false, &st);
+		for (int y = off; y < off + SIDE; y++)
+			memset(px + (size_t)y * big + off, 0, SIDE * sizeof(*px));
+		raster_stroke_polyline(ctx, &s, w, count, false, &st);
+		for (int y = 0; y < SIDE; y++) {
+			for (int x = 0; x < SIDE; x++) {
+				int a = (int)(cv.px[y * SIDE + x] >> 24),
+				    b = (int)(px[(size_t)(y + off) * big + x + off] >> 24);
+
+				worst = abs(a - b) > worst ? abs(a - b) : worst;
+			}
+		}
+	}
+	free(px);
+	CHECK(worst <= 2, "a pixel differs by %d/255 from the larger surface's", worst);
+}
+
 static void test_invalid(void)
 {
 	struct raster_style st = pen(5, RASTER_CAP_ROUND, RASTER_JOIN_ROUND);
@@ -689,6 +882,9 @@ int main(void)
 	RUN(test_polylines_vs_pieces);
 	RUN(test_degenerate_polylines_vs_pieces);
 	RUN(test_clipped_equals_unclipped);
+	RUN(test_huge_round_caps_and_joins);
+	RUN(test_wide_zigzag_cost);
+	RUN(test_caps_at_the_edge_vs_larger_surface);
 	RUN(test_invalid);
 	RUN(test_aliased_polyline);
 	raster_ctx_destroy(ctx);
