@@ -22,9 +22,8 @@
 #define COST_HAIR_PIXEL 2    /* a pixel of an aliased hairline */
 #define COST_HAIR_LINE 30    /* an aliased hairline, cut to the surface */
 
-/* The stroker's: coverage error allowed to arcs, and most sides of a circle. */
-#define ARC_TOLERANCE (1.0 / 512)
-#define CIRCLE_MAX_SIDES 65536.0
+/* Points of a round join or cap that do not grow with its turn: where it is clamped to the view. */
+#define ARC_FIXED_POINTS 14
 
 /* Requests of at most so many points may be drawn without a profile (surely_cheap). */
 #define SURELY_CHEAP_POINTS 64
@@ -181,23 +180,12 @@ static void fill_profile(struct profile *pf, const struct proto_request *req)
 
 /* A stroke of some width: what its outline is made of, and where it is built. */
 struct pen {
-	double hw;	 /* half width */
-	double sides;	 /* of a whole circle of radius hw, as the stroker makes it */
+	double hw;	   /* half width */
+	double cap_points; /* of a round cap or a half-turn join, as the stroker makes them */
 	double guard[4]; /* the surface grown by the reach: joins and caps outside are not built */
 	bool round_join, round_cap;
 	bool hairline; /* aliased, 1 px: by pixels, not by an outline */
 };
-
-/* The stroker's sides of a circle of radius r (raster/stroke.c's circle_sides). */
-static double circle_sides(double r)
-{
-	double n;
-
-	if (r <= ARC_TOLERANCE * 2)
-		return 8;
-	n = ceil(M_PI / acos(1 - ARC_TOLERANCE / r));
-	return n < 8 ? 8 : min_d(n, CIRCLE_MAX_SIDES);
-}
 
 static struct pen pen_make(const struct raster_style *st, const struct raster_surface *s)
 {
@@ -205,7 +193,7 @@ static struct pen pen_make(const struct raster_style *st, const struct raster_su
 	double reach = min_d(hw * max_d(st->miter_limit, M_SQRT2) + 2, 0x1p30);
 	struct pen pen = {
 		.hw = min_d(hw, 0x1p40),
-		.sides = circle_sides(min_d(hw, 0x1p40)),
+		.cap_points = raster_stroke_arc_points(st, s, M_PI),
 		.guard = {-reach, -reach, s->width + reach, s->height + reach},
 		.round_join = st->join == RASTER_JOIN_ROUND,
 		.round_cap = st->cap == RASTER_CAP_ROUND,
@@ -238,13 +226,12 @@ static void hairline_profile(struct profile *pf, struct proto_point64 a, struct 
 static void arc_profile(struct profile *pf, const struct pen *pen, struct proto_point64 p,
 			double dot)
 {
-	double turns = 0.5, points;
+	/* a join's share of a half turn's points; its clamped ones are charged whole */
+	double turn = dot > -1 ? acos(min_d(dot, 1)) / M_PI : 1;
+	double points = ARC_FIXED_POINTS + ceil((pen->cap_points - ARC_FIXED_POINTS) * turn);
 
 	if (!in_guard(pen, p))
 		return;
-	if (dot > -1 && pen->sides > 64)
-		turns = acos(min_d(dot, 1)) / (2 * M_PI);
-	points = ceil(pen->sides * turns);
 	pf->prep += (uint64_t)points * COST_ARC_POINT;
 	add_rows(pf, p.y - pen->hw, p.y + pen->hw,
 		 (2 + points / (2 * pen->hw + 1)) * max_d(pf->edge_row, COST_EDGE_ROW));
@@ -469,8 +456,10 @@ static bool surely_cheap(const struct proto_request *req, const struct raster_st
 		n = req->opcode == PROTO_POLYLINE ? req->u.polyline.count
 						  : 2.0 * req->u.segments.count;
 		fills = req->opcode == PROTO_POLYLINE ? 1 : n;
-		edge = 2 * edge + (pen.sides + 2) * max_d(edge_row_cost(st->aa), COST_EDGE_ROW);
-		per_point = COST_STROKE_POINT + COST_STROKE_CALL + pen.sides * COST_ARC_POINT;
+		edge = 2 * edge +
+		       (2 * pen.cap_points + 2) * max_d(edge_row_cost(st->aa), COST_EDGE_ROW);
+		per_point =
+			COST_STROKE_POINT + COST_STROKE_CALL + 2 * pen.cap_points * COST_ARC_POINT;
 	}
 	if (n > SURELY_CHEAP_POINTS)
 		return false;

@@ -230,3 +230,16 @@ void arc_flatten(const struct arc *a, double sides, const struct arc_view *view,
 	}
 	flush_clamped(&o);
 }
+
+/*
+ * The chords lie on stretches inside the view, whose length is at most
+ * the view's perimeter L (see ARC_MAX_STEPS), so they turn by L / r in
+ * all; every break may add a point (a stretch's rounding, a clamped end).
+ */
+double arc_points_bound(double r, double sides, double turn, const struct arc_view *view)
+{
+	double perimeter = 2 * ((view->x1 - view->x0) + (view->y1 - view->y0));
+	double seen = fmin(fabs(turn), perimeter / r);
+
+	return ceil(sides * seen / (2 * M_PI)) + ARC_MAX_BREAKS;
+}

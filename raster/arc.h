@@ -44,4 +44,11 @@ double arc_sides(double r);
 void arc_flatten(const struct arc *a, double sides, const struct arc_view *view,
 		 const struct arc_sink *sink);
 
+/*
+ * About how many points arc_flatten sends for an arc of radius r turning
+ * by turn radians (0 … 2 pi), wherever it lies relative to view: its
+ * chords inside the view, and a point for each place it may break.
+ */
+double arc_points_bound(double r, double sides, double turn, const struct arc_view *view);
+
 #endif

@@ -571,6 +571,14 @@ static struct pen pen_make(const struct raster_surface *s, const struct raster_s
 	};
 }
 
+double raster_stroke_arc_points(const struct raster_style *style, const struct raster_surface *s,
+				double turn)
+{
+	struct pen pen = pen_make(s, style, 2 * raster_style_half_width(style));
+
+	return arc_points_bound(pen.hw, pen.sides, turn, &pen.view);
+}
+
 /* The stroke of width w as one nonzero polygon fill. */
 static int stroke(struct raster_ctx *ctx, struct raster_surface *s, const struct raster_point *pts,
 		  uint32_t count, bool closed, const struct raster_style *style, double width)

@@ -25,9 +25,11 @@ TEST_TIMEOUT ?= 300
 # Test objects are kept, so that a second make check builds nothing.
 .SECONDARY:
 
+# Objects first, the libraries after them, so that a module a test links
+# (added as a prerequisite elsewhere) finds what it needs in them.
 $(B)/tests/%: $(B)/tests/unit/%.o $(ORACLE_OBJ) $(TEST_LIBS) $(RASTER_LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(LDFLAGS) -o $@ $^ -lm
+	$(CC) $(LDFLAGS) -o $@ $(filter %.o,$^) $(filter %.a,$^) -lm
 
 # The allow-list test links the daemon's access.c (and the log it writes to).
 $(B)/tests/test_access: $(B)/daemon/access.o $(B)/daemon/log.o

@@ -201,6 +201,17 @@ int raster_stroke_polyline(struct raster_ctx *ctx, struct raster_surface *s,
 			   bool closed, const struct raster_style *style);
 
 /*
+ * About how many outline points raster_stroke_polyline makes for one
+ * round join turning by turn radians (0 … pi), or a round cap (pi), of a
+ * stroke in style on s: round arcs are flattened to within 1/512 px where
+ * they can be seen and clamped onto the surface's border elsewhere, so a
+ * stroke millions of pixels wide costs about what its visible part does.
+ * For a cost model; s need only have its size set.
+ */
+double raster_stroke_arc_points(const struct raster_style *style, const struct raster_surface *s,
+				double turn);
+
+/*
  * SRC_OVER of n premultiplied ARGB32 pixels src (every channel <= its
  * alpha) onto the n XRGB pixels dst (X byte 0), leaving it 0: dst becomes
  * src + dst * (255 - alpha) / 255 per channel, correctly rounded. For a

@@ -195,10 +195,14 @@ static void round_caps_cost_their_points(void)
 	plan(PROTO_SEGMENTS, pts, 8, 1, &st, clip, &cost, &wide);
 	st.line_width = 3;
 	plan(PROTO_SEGMENTS, pts, 8, 1, &st, clip, &cost, &narrow);
-	/* 65,536 sides a circle at width 1e7: 32,768 points a cap, 8 caps */
-	CHECK(wide > 8 * 32768 * 20 && wide > 500 * narrow,
-	      "caps of width 1e7 prepare for %llu, of width 3 for %llu", (unsigned long long)wide,
-	      (unsigned long long)narrow);
+	/* flattened where seen, clamped elsewhere: a cap of width 1e7 is a handful of points */
+	CHECK(wide < 4 * narrow, "caps of width 1e7 prepare for %llu, of width 3 for %llu",
+	      (unsigned long long)wide, (unsigned long long)narrow);
+	st.line_width = 2000;
+	plan(PROTO_SEGMENTS, pts, 8, 1, &st, clip, &cost, &wide);
+	/* radius 1,000: the arcs are seen over most of the surface, hundreds of points each */
+	CHECK(wide > 10 * narrow, "caps of width 2000 prepare for %llu, of width 3 for %llu",
+	      (unsigned long long)wide, (unsigned long long)narrow);
 }
 
 static void flat_polygon_is_refused(void)
