@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: MIT
 # Hostile clients, access control and faults against the real daemon
-# (tests/hostile/test_*.c, with the integration harness and the probe in
-# tests/hostile/probe.c); they join make check. The soak test is
+# (tests/hostile/test_*.c, with the integration harness, the probe in
+# tests/hostile/probe.c and the measuring of an attack in
+# tests/hostile/attack.c); they join make check. The soak test is
 # tests/hostile/soak.c: 32 clients x 10,000 frames in make check, x 100,000
 # in make soak. The hostile tests time the probe's frames, so make check
 # runs them one at a time after the rest (CHECK_SERIAL, tests/tests.mk); the
@@ -10,7 +11,7 @@
 #                         under valgrind memcheck: any error or leak fails
 HOSTILE_TESTS  := $(wildcard tests/hostile/test_*.c)
 HOSTILE_BIN    := $(HOSTILE_TESTS:tests/hostile/%.c=$(B)/tests/hostile/%)
-HOSTILE_DEPS   := $(B)/tests/hostile/probe.o $(INTEG_DEPS)
+HOSTILE_DEPS   := $(B)/tests/hostile/probe.o $(B)/tests/hostile/attack.o $(INTEG_DEPS)
 SOAK_BIN       := $(B)/tests/hostile/soak
 CHECK_PROGS    += $(SOAK_BIN)
 CHECK_SERIAL   += $(HOSTILE_BIN)

@@ -13,12 +13,10 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/socket.h>
-#include <sys/wait.h>
-#include <time.h>
 #include <unistd.h>
 
 #include "check.h"
+#include "attack.h"
 #include "probe.h"
 
 #define W 800
@@ -32,130 +30,34 @@
 #define RSS_SLACK_KB (8 << 10)
 /* How long an attacker may wait for its answer. */
 #define ANSWER_MS 60000
-#define MAX_SAMPLES 65536
 
 static struct daemon d;
 static long idle_rss_kb;
 
-static double now_ms(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
-}
-
-/* The bounds scale with the probe's: ASan and valgrind are slower. */
-static double scaled(double ms)
-{
-	return ms * probe_bound_ms() / 250.0;
-}
-
-/* The well-behaved client in a child process, and what it measured. */
-struct watch {
-	pid_t pid;
-	int stop_fd, result_fd;
-};
-
-struct watch_result {
-	uint32_t frames, failed;
-	double p99_ms, max_ms;
-};
-
-static int cmp_double(const void *a, const void *b)
-{
-	double x = *(const double *)a, y = *(const double *)b;
-
-	return (x > y) - (x < y);
-}
-
-/* Frames until stop_fd becomes readable; then the figures go to out_fd. */
-static void watch_loop(int stop_fd, int out_fd)
-{
-	static double ms[MAX_SAMPLES];
-	struct watch_result r = {0};
-	struct client *c = client_open(&d);
-	char byte;
-
-	if (c)
-		client_layer(c, 0, 0, 0, 0, 1 << 30, true);
-	while (c && r.frames < MAX_SAMPLES && recv(stop_fd, &byte, 1, MSG_DONTWAIT) < 0) {
-		double t0;
-
-		client_clear(c, 0xff000000u | (r.frames * 2654435761u & 0xffffff));
-		t0 = now_ms();
-		if (client_present_wait(c) == 0) {
-			r.failed++;
-			break;
-		}
-		ms[r.frames++] = now_ms() - t0;
-	}
-	qsort(ms, r.frames, sizeof(ms[0]), cmp_double);
-	if (r.frames) {
-		r.p99_ms = ms[(size_t)(r.frames * 0.99)];
-		r.max_ms = ms[r.frames - 1];
-	}
-	r.failed += !c;
-	if (write(out_fd, &r, sizeof(r)) != (ssize_t)sizeof(r))
-		_exit(1);
-	client_close(c);
-	_exit(0);
-}
-
-static int watch_start(struct watch *w)
-{
-	int stop[2], result[2];
-
-	if (socketpair(AF_UNIX, SOCK_STREAM, 0, stop) < 0 || pipe(result) < 0)
-		return -1;
-	w->pid = fork();
-	if (w->pid == 0) {
-		close(stop[0]);
-		close(result[0]);
-		watch_loop(stop[1], result[1]);
-	}
-	close(stop[1]);
-	close(result[1]);
-	w->stop_fd = stop[0];
-	w->result_fd = result[0];
-	usleep(200000); /* a few frames before the attack */
-	return w->pid > 0 ? 0 : -1;
-}
-
 /* Stop the watch and check its figures against the bounds. */
-static void watch_finish(struct watch *w, const char *what)
+static void watch_check(struct watch *w, const char *what)
 {
-	struct watch_result r = {0};
-	ssize_t n;
+	struct watch_result r;
+	int ret = watch_finish(w, &r);
 
-	if (write(w->stop_fd, "x", 1) != 1)
-		CHECK(0, "%s: cannot stop the watch", what);
-	n = read(w->result_fd, &r, sizeof(r));
-	waitpid(w->pid, NULL, 0);
-	close(w->stop_fd);
-	close(w->result_fd);
-	CHECK(n == (ssize_t)sizeof(r) && r.frames > 0 && !r.failed,
-	      "%s: the other client's frames stopped (%u frames, %u failed)", what, r.frames,
-	      r.failed);
+	CHECK(ret == 0, "%s: the other client's frames stopped (%u frames, %u failed)", what,
+	      r.frames, r.failed);
 	printf("# %s: other client %u frames, p99 %.1f ms, max %.1f ms\n", what, r.frames, r.p99_ms,
 	       r.max_ms);
-	CHECK(r.p99_ms <= scaled(FRAME_P99_MS), "%s: other client's p99 %.1f ms > %.0f ms", what,
-	      r.p99_ms, scaled(FRAME_P99_MS));
-	CHECK(r.max_ms <= scaled(FRAME_MAX_MS), "%s: other client's max %.1f ms > %.0f ms", what,
-	      r.max_ms, scaled(FRAME_MAX_MS));
+	CHECK(r.p99_ms <= attack_scaled(FRAME_P99_MS), "%s: other client's p99 %.1f ms > %.0f ms",
+	      what, r.p99_ms, attack_scaled(FRAME_P99_MS));
+	CHECK(r.max_ms <= attack_scaled(FRAME_MAX_MS), "%s: other client's max %.1f ms > %.0f ms",
+	      what, r.max_ms, attack_scaled(FRAME_MAX_MS));
 }
 
 /* A new client's HELLO -> WELCOME now. */
 static void welcome_prompt(const char *what)
 {
-	double t0 = now_ms(), ms;
-	struct client *c = client_open(&d);
+	double ms = attack_welcome_ms(&d);
 
-	ms = now_ms() - t0;
-	CHECK(c != NULL, "%s: a new client was not welcomed", what);
-	CHECK(ms <= scaled(WELCOME_MS), "%s: HELLO -> WELCOME took %.1f ms > %.0f ms", what, ms,
-	      scaled(WELCOME_MS));
-	client_close(c);
+	CHECK(ms >= 0, "%s: a new client was not welcomed", what);
+	CHECK(ms <= attack_scaled(WELCOME_MS), "%s: HELLO -> WELCOME took %.1f ms > %.0f ms", what,
+	      ms, attack_scaled(WELCOME_MS));
 }
 
 /*
@@ -164,36 +66,26 @@ static void welcome_prompt(const char *what)
  */
 static void answered(struct client *c, const char *what)
 {
-	struct proto_sync sync = {77};
-	struct proto_event ev;
-	double t0 = now_ms();
-	int ret;
+	struct attack_answer a;
+	int ret = attack_answered(c, ANSWER_MS, &a);
 
-	client_send(c, PROTO_SYNC, 0, &sync, sizeof(sync), NULL, 0);
-	while ((ret = client_next_event(c, &ev, ANSWER_MS)) == 1 && ev.opcode != PROTO_SYNC_DONE) {
-		if (ev.opcode == PROTO_ERROR) {
-			printf("# %s: ERROR %s: %.*s\n", what, proto_error_name(ev.u.error.e.code),
-			       (int)ev.u.error.e.len, ev.u.error.text);
-			CHECK(ev.u.error.e.code == PROTO_ERR_LIMIT,
-			      "%s: refused with %s, not LIMIT", what,
-			      proto_error_name(ev.u.error.e.code));
-		}
-	}
-	CHECK(ret == 1, "%s: no SYNC_DONE within %d ms", what, ANSWER_MS);
-	printf("# %s: answered in %.0f ms\n", what, now_ms() - t0);
+	if (a.errors)
+		printf("# %s: ERROR %s: %s\n", what, proto_error_name(a.first_code), a.first_text);
+	CHECK(!a.other_code, "%s: refused with %s, not LIMIT", what,
+	      proto_error_name(a.other_code));
+	CHECK(ret == 0, "%s: no SYNC_DONE within %d ms", what, ANSWER_MS);
+	printf("# %s: answered in %.0f ms\n", what, a.ms);
 }
 
 /* The daemon's RSS once the attacker has left, against its idle RSS. */
 static void memory_returned(const char *what)
 {
-	long kb;
+	long kb = attack_rss_after_kb(&d);
 
-	if (!proc_rss_exact())
+	if (kb < 0)
 		return;
-	usleep(100000);
-	kb = proc_rss_kb(d.pid);
 	printf("# %s: RSS %ld kB after, idle %ld kB\n", what, kb, idle_rss_kb);
-	CHECK(kb >= 0 && kb <= idle_rss_kb + RSS_SLACK_KB, "%s: RSS %ld kB, idle %ld kB", what, kb,
+	CHECK(kb <= idle_rss_kb + RSS_SLACK_KB, "%s: RSS %ld kB, idle %ld kB", what, kb,
 	      idle_rss_kb);
 }
 
@@ -221,13 +113,13 @@ static void attack(const char *what, void (*send_attack)(struct client *c, uint3
 	struct client *c = client_open(&d);
 
 	CHECK(c != NULL, "%s: attacker not welcomed", what);
-	if (!c || watch_start(&w) < 0)
+	if (!c || watch_start(&w, &d) < 0)
 		return;
 	send_attack(c, n);
 	usleep(50000);
 	welcome_prompt(what);
 	answered(c, what);
-	watch_finish(&w, what);
+	watch_check(&w, what);
 	client_close(c);
 	memory_returned(what);
 }
@@ -354,13 +246,13 @@ static void sigterm_during_a_long_draw_ends_promptly(void)
 	if (c)
 		random_polygons(c, 65536, 8);
 	usleep(300000);
-	t0 = now_ms();
+	t0 = attack_now_ms();
 	status = daemon_stop(&d2);
-	ms = now_ms() - t0;
+	ms = attack_now_ms() - t0;
 	printf("# SIGTERM during long draws: exit %d in %.1f ms\n", status, ms);
 	CHECK(status == 0, "exit status %d", status);
-	CHECK(ms <= scaled(SIGTERM_MS), "SIGTERM -> exit took %.1f ms > %.0f ms", ms,
-	      scaled(SIGTERM_MS));
+	CHECK(ms <= attack_scaled(SIGTERM_MS), "SIGTERM -> exit took %.1f ms > %.0f ms", ms,
+	      attack_scaled(SIGTERM_MS));
 	client_close(c);
 }
 
