@@ -12,6 +12,8 @@
 HOSTILE_TESTS  := $(wildcard tests/hostile/test_*.c)
 HOSTILE_BIN    := $(HOSTILE_TESTS:tests/hostile/%.c=$(B)/tests/hostile/%)
 HOSTILE_DEPS   := $(B)/tests/hostile/probe.o $(B)/tests/hostile/attack.o $(INTEG_DEPS)
+# The generator of adversarial requests (tests/hostile/gen.c) serves its own test only.
+$(B)/tests/hostile/test_hostile_generated: $(B)/tests/hostile/gen.o
 SOAK_BIN       := $(B)/tests/hostile/soak
 CHECK_PROGS    += $(SOAK_BIN)
 CHECK_SERIAL   += $(HOSTILE_BIN)

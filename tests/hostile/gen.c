@@ -1,0 +1,534 @@
+// SPDX-License-Identifier: MIT
+/* Adversarial legal requests: the state requests, then one draw of a family. */
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdbool.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "gen.h"
+#include "proto.h"
+
+/* The most pixels a generated layer has: 56 MiB at 8 bytes a pixel, within the memory cap. */
+#define GEN_LAYER_PIXELS (7u << 20)
+#define GEN_MAX_SIDE 16384
+#define GEN_PI 3.14159265358979323846
+
+static const char *const family_names[GEN_FAMILY_COUNT] = {
+	[GEN_STROKE_POLYLINE] = "stroke polyline", [GEN_STROKE_SEGMENTS] = "stroke segments",
+	[GEN_LONG_SEGMENTS] = "long segments",	   [GEN_FLAT_POLYGON] = "flat polygon",
+	[GEN_TALL_POLYGON] = "tall polygon",	   [GEN_HUGE_POLYGON] = "huge polygon",
+	[GEN_TINY_POLYGON] = "tiny polygon",	   [GEN_MANY_CONTOURS] = "many contours",
+	[GEN_POLYGONS_BATCH] = "polygons batch",   [GEN_ZIGZAG] = "zigzag",
+};
+static const char *const aa_names[PROTO_AA_COUNT] = {
+	"none", "exact", "grid2", "grid4", "grid8", "grid16", "jitter", "stochastic", "adaptive",
+};
+static const char *const cap_names[PROTO_CAP_COUNT] = {"butt", "round", "square"};
+static const char *const join_names[PROTO_JOIN_COUNT] = {"miter", "round", "bevel"};
+
+const char *gen_family_name(enum gen_family f)
+{
+	return f < GEN_FAMILY_COUNT ? family_names[f] : "?";
+}
+
+struct box {
+	double x0, y0, x1, y1;
+};
+
+/* One request being built: its randomness, the layer it draws on, its geometry. */
+struct build {
+	uint64_t rng;
+	struct gen_request *r;
+	double w, h; /* the layer */
+	bool f64;
+	int err;
+	struct proto_point64 *pts; /* PROTO_MAX_POINTS */
+	uint32_t *counts;	   /* PROTO_MAX_CONTOURS */
+	uint32_t npts, ncounts;
+};
+
+/* splitmix64: every request's stream starts from its seed and index alone. */
+static uint64_t rng_next(struct build *b)
+{
+	uint64_t z = (b->rng += 0x9e3779b97f4a7c15u);
+
+	z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9u;
+	z = (z ^ (z >> 27)) * 0x94d049bb133111ebu;
+	return z ^ (z >> 31);
+}
+
+static double uniform(struct build *b)
+{
+	return (double)(rng_next(b) >> 11) * 0x1p-53;
+}
+
+static double between(struct build *b, double lo, double hi)
+{
+	return lo + (hi - lo) * uniform(b);
+}
+
+static double log_between(struct build *b, double lo, double hi)
+{
+	return exp(between(b, log(lo), log(hi)));
+}
+
+static uint32_t below(struct build *b, uint32_t n)
+{
+	return (uint32_t)(rng_next(b) % n);
+}
+
+static bool chance(struct build *b, double p)
+{
+	return uniform(b) < p;
+}
+
+/* A count in [lo, hi], log-uniform, and hi itself a quarter of the time: costs are at the limits.
+ */
+static uint32_t count_between(struct build *b, uint32_t lo, uint32_t hi)
+{
+	double n;
+
+	if (hi <= lo || chance(b, 0.25))
+		return hi > lo ? hi : lo;
+	n = floor(log_between(b, lo, (double)hi + 1));
+	return n < lo ? lo : n > hi ? hi : (uint32_t)n;
+}
+
+static void say(struct build *b, const char *fmt, ...)
+{
+	struct gen_request *r = b->r;
+	size_t len = strlen(r->what);
+	va_list ap;
+
+	if (len + 1 >= sizeof(r->what))
+		return;
+	va_start(ap, fmt);
+	vsnprintf(r->what + len, sizeof(r->what) - len, fmt, ap);
+	va_end(ap);
+}
+
+/* Append one message; a message over the limits is the generator's own error. */
+static void put(struct build *b, uint16_t opcode, uint16_t flags, const void *payload,
+		size_t payload_len, const void *tail, size_t tail_len)
+{
+	struct gen_request *r = b->r;
+	size_t need = r->len + proto_message_size(payload_len, tail_len), n;
+
+	if (b->err)
+		return;
+	if (need > r->cap) {
+		size_t cap = proto_buffer_grow(r->cap, need, 4096);
+		uint8_t *p = realloc(r->bytes, cap);
+
+		if (!p) {
+			b->err = -ENOMEM;
+			return;
+		}
+		r->bytes = p;
+		r->cap = cap;
+	}
+	n = proto_encode(r->bytes + r->len, r->cap - r->len, opcode, flags, payload, payload_len,
+			 tail, tail_len);
+	if (!n) {
+		b->err = -EMSGSIZE;
+		return;
+	}
+	r->len += n;
+	r->messages++;
+}
+
+/* The most points a request of opcode takes after nc counts, in the build's encoding. */
+static uint32_t max_points(const struct build *b, uint16_t opcode, uint32_t nc)
+{
+	size_t size = b->f64 ? sizeof(struct proto_point64) : sizeof(struct proto_point);
+	size_t room = (PROTO_MAX_MESSAGE - sizeof(struct proto_header) - 4 - 4 * (size_t)nc) / size;
+
+	if (opcode == PROTO_SEGMENTS)
+		room &= ~(size_t)1;
+	return room < PROTO_MAX_POINTS ? (uint32_t)room : PROTO_MAX_POINTS;
+}
+
+/* POLYLINE, SEGMENTS, POLYGON or POLYGONS of the build's counts and points. */
+static void put_geometry(struct build *b, uint16_t opcode, uint16_t flags)
+{
+	size_t size = b->f64 ? sizeof(struct proto_point64) : sizeof(struct proto_point);
+	size_t head = 4 * (size_t)b->ncounts, len = head + size * b->npts;
+	uint8_t *tail = malloc(len ? len : 1);
+	uint32_t count = b->ncounts;
+
+	if (!tail) {
+		b->err = -ENOMEM;
+		return;
+	}
+	if (opcode == PROTO_POLYLINE || opcode == PROTO_SEGMENTS)
+		count = opcode == PROTO_POLYLINE ? b->npts : b->npts / 2;
+	memcpy(tail, b->counts, head);
+	for (uint32_t i = 0; i < b->npts; i++) {
+		struct proto_point f = {(float)b->pts[i].x, (float)b->pts[i].y};
+
+		if (b->f64)
+			memcpy(tail + head + i * size, &b->pts[i], size);
+		else
+			memcpy(tail + head + i * size, &f, size);
+	}
+	put(b, opcode, flags | (b->f64 ? PROTO_F64 : 0), &count, sizeof(count), tail, len);
+	free(tail);
+	say(b, ", %u points%s", b->npts, b->f64 ? " (f64)" : "");
+}
+
+/* Sometimes a layer up to 16,384 wide, within the memory cap. */
+static void put_layer(struct build *b)
+{
+	uint32_t w = chance(b, 0.4) ? GEN_MAX_SIDE : (uint32_t)log_between(b, 1, GEN_MAX_SIDE);
+	uint32_t hmax = GEN_LAYER_PIXELS / w < GEN_MAX_SIDE ? GEN_LAYER_PIXELS / w : GEN_MAX_SIDE;
+	uint32_t h = chance(b, 0.3) ? hmax : (uint32_t)log_between(b, 1, hmax);
+	struct proto_set_layer l = {(int32_t)below(b, 1600) - 800,
+				    (int32_t)below(b, 960) - 480,
+				    w,
+				    h,
+				    -(int32_t)below(b, 100),
+				    1};
+
+	put(b, PROTO_SET_LAYER, 0, &l, sizeof(l), NULL, 0);
+	b->w = w;
+	b->h = h;
+	say(b, ", layer %ux%u at %d,%d", w, h, l.x, l.y);
+}
+
+/* Sometimes a clip, down to a row or a column. */
+static void put_clip(struct build *b)
+{
+	struct proto_set_clip k = {(int32_t)between(b, -b->w / 4, b->w),
+				   (int32_t)between(b, -b->h / 4, b->h),
+				   (uint32_t)log_between(b, 1, 2 * b->w + 1),
+				   (uint32_t)log_between(b, 1, 2 * b->h + 1)};
+
+	put(b, PROTO_SET_CLIP, 0, &k, sizeof(k), NULL, 0);
+	say(b, ", clip %ux%u at %d,%d", k.w, k.h, k.x, k.y);
+}
+
+/* The state every draw sets: layer and clip sometimes, AA, fill rule, colour, encoding. */
+static void put_state(struct build *b)
+{
+	static const uint32_t alphas[] = {0xff, 0x80, 0x01};
+	struct proto_set_aa aa = {below(b, PROTO_AA_COUNT), (uint32_t)rng_next(b)};
+	struct proto_set_fill_rule rule = {below(b, PROTO_FILL_COUNT)};
+	uint32_t alpha = chance(b, 0.75) ? alphas[below(b, 3)] : below(b, 256);
+	struct proto_set_color color = {alpha << 24 | ((uint32_t)rng_next(b) & 0xffffff)};
+
+	if (chance(b, 0.15))
+		put_layer(b);
+	if (chance(b, 0.15))
+		put_clip(b);
+	put(b, PROTO_SET_AA, 0, &aa, sizeof(aa), NULL, 0);
+	put(b, PROTO_SET_FILL_RULE, 0, &rule, sizeof(rule), NULL, 0);
+	put(b, PROTO_SET_COLOR, 0, &color, sizeof(color), NULL, 0);
+	b->f64 = chance(b, 0.3);
+	say(b, ", aa %s, %s, alpha %u", aa_names[aa.mode], rule.rule ? "even-odd" : "nonzero",
+	    alpha);
+}
+
+/* A stroke of width 1e-3 ... 1e7 (log-uniform; 1e7 itself a tenth of the time), any cap and join.
+ */
+static void put_stroke(struct build *b)
+{
+	float width = chance(b, 0.1) ? 1e7f : (float)log_between(b, 1e-3, 1e7);
+	struct proto_set_stroke st = {width, below(b, PROTO_CAP_COUNT), below(b, PROTO_JOIN_COUNT),
+				      (float)log_between(b, 1, 1e4)};
+
+	put(b, PROTO_SET_STROKE, 0, &st, sizeof(st), NULL, 0);
+	say(b, ", width %g, cap %s, join %s, miter %g", st.width, cap_names[st.cap],
+	    join_names[st.join], st.miter_limit);
+}
+
+static struct box layer_box(const struct build *b)
+{
+	return (struct box){0, 0, b->w, b->h};
+}
+
+/* A box about the layer's centre reaching +-reach. */
+static struct box reach_box(const struct build *b, double reach)
+{
+	return (struct box){b->w / 2 - reach, b->h / 2 - reach, b->w / 2 + reach, b->h / 2 + reach};
+}
+
+/* How far huge geometry reaches: float32 to 1e7, float64 to 1e15. */
+static double huge_reach(struct build *b)
+{
+	return log_between(b, 1e3, b->f64 && chance(b, 0.5) ? 1e15 : 1e7);
+}
+
+/*
+ * n points in box: scattered, a random walk, or a star winding turns
+ * times about its centre (radii alternating: many crossings).
+ */
+static void shape(struct build *b, struct proto_point64 *p, uint32_t n, struct box box)
+{
+	double w = box.x1 - box.x0, h = box.y1 - box.y0;
+	uint32_t kind = below(b, 3), turns = chance(b, 0.5) ? 1 : count_between(b, 1, 1000);
+	double step = log_between(b, 1e-3, 1 + (w > h ? w : h));
+	struct proto_point64 at = {between(b, box.x0, box.x1), between(b, box.y0, box.y1)};
+
+	for (uint32_t i = 0; i < n; i++) {
+		double a = 2 * GEN_PI * turns * i / n, r = i % 2 ? 0.5 : uniform(b) * 0.5;
+
+		if (kind == 0) {
+			at = (struct proto_point64){between(b, box.x0, box.x1),
+						    between(b, box.y0, box.y1)};
+		} else if (kind == 1) {
+			at.x = fmin(fmax(at.x + between(b, -step, step), box.x0), box.x1);
+			at.y = fmin(fmax(at.y + between(b, -step, step), box.y0), box.y1);
+		} else {
+			at = (struct proto_point64){box.x0 + w * (0.5 + r * cos(a)),
+						    box.y0 + h * (0.5 + r * sin(a))};
+		}
+		p[i] = at;
+	}
+}
+
+static void stroke_polyline(struct build *b)
+{
+	bool closed = chance(b, 0.5);
+	double reach = log_between(b, 1, 1e7);
+
+	put_stroke(b);
+	b->npts = count_between(b, 2, max_points(b, PROTO_POLYLINE, 0));
+	shape(b, b->pts, b->npts, chance(b, 0.6) ? layer_box(b) : reach_box(b, reach));
+	put_geometry(b, PROTO_POLYLINE, closed ? PROTO_POLYLINE_CLOSED : 0);
+	say(b, ", %s", closed ? "closed" : "open");
+}
+
+/*
+ * count segments from a point of box at a length of up to len in any
+ * direction, or (through) of len both ways about it.
+ */
+static void segment_points(struct build *b, uint32_t count, struct box box, double len,
+			   bool through)
+{
+	b->npts = 2 * count;
+	for (uint32_t i = 0; i < b->npts; i += 2) {
+		double a = between(b, 0, 2 * GEN_PI), l = through ? len : log_between(b, 1e-3, len);
+		struct proto_point64 c = {between(b, box.x0, box.x1), between(b, box.y0, box.y1)};
+
+		if (chance(b, 0.2))
+			a = below(b, 8) * GEN_PI / 4; /* axis-aligned and diagonal ones too */
+		b->pts[i] = (struct proto_point64){c.x + l * cos(a), c.y + l * sin(a)};
+		b->pts[i + 1] =
+			through ? (struct proto_point64){c.x - l * cos(a), c.y - l * sin(a)} : c;
+	}
+}
+
+static uint32_t segment_count(struct build *b)
+{
+	return count_between(b, 1, max_points(b, PROTO_SEGMENTS, 0) / 2);
+}
+
+/* LINE of the build's first two points. */
+static void put_line(struct build *b)
+{
+	if (b->f64) {
+		struct proto_line64 l = {b->pts[0], b->pts[1]};
+
+		put(b, PROTO_LINE, PROTO_F64, &l, sizeof(l), NULL, 0);
+	} else {
+		struct proto_line l = {{(float)b->pts[0].x, (float)b->pts[0].y},
+				       {(float)b->pts[1].x, (float)b->pts[1].y}};
+
+		put(b, PROTO_LINE, 0, &l, sizeof(l), NULL, 0);
+	}
+	say(b, ", one LINE%s", b->f64 ? " (f64)" : "");
+}
+
+static void stroke_segments(struct build *b)
+{
+	double len = log_between(b, 1e-3, 2e3);
+
+	put_stroke(b);
+	segment_points(b, segment_count(b), layer_box(b), len, false);
+	put_geometry(b, PROTO_SEGMENTS, 0);
+	say(b, ", lengths up to %g", len);
+}
+
+/* Segments through the layer reaching +-1e7 (1e15 in float64) both ways; or one LINE. */
+static void long_segments(struct build *b)
+{
+	double reach = huge_reach(b);
+
+	put_stroke(b);
+	if (chance(b, 0.15)) {
+		segment_points(b, 1, layer_box(b), reach, true);
+		put_line(b);
+	} else {
+		segment_points(b, segment_count(b), layer_box(b), reach, true);
+		put_geometry(b, PROTO_SEGMENTS, 0);
+	}
+	say(b, ", reach %g", reach);
+}
+
+/* Edges within one or a few rows (tall: columns), across the layer or +-1e7. */
+static void flat(struct build *b, bool tall)
+{
+	static const double spans[] = {0, 1.0 / 256, 1.0 / 16, 0.5, 1, 3};
+	double span = spans[below(b, 6)], across = b->w, along = b->h, lo = 0;
+	bool alternate = chance(b, 0.5);
+	double at;
+
+	if (tall) {
+		across = b->h;
+		along = b->w;
+	}
+	if (chance(b, 0.3)) {
+		lo = -1e7;
+		across = 2e7;
+	}
+	at = floor(between(b, 0, along)) + (chance(b, 0.5) ? 0.5 : between(b, 0, 1));
+	b->npts = count_between(b, 3, max_points(b, PROTO_POLYGON, 1));
+	b->counts[0] = b->npts;
+	b->ncounts = 1;
+	for (uint32_t i = 0; i < b->npts; i++) {
+		double u = alternate ? lo + across * (i % 2) : between(b, lo, lo + across);
+		double v = at + (alternate ? span * (i % 4) / 3 : between(b, 0, span));
+
+		b->pts[i] = tall ? (struct proto_point64){v, u} : (struct proto_point64){u, v};
+	}
+	put_geometry(b, PROTO_POLYGON, 0);
+	say(b, ", %s within %g px at %g across %g", tall ? "columns" : "rows", span, at, across);
+}
+
+static void flat_polygon(struct build *b)
+{
+	flat(b, false);
+}
+
+static void tall_polygon(struct build *b)
+{
+	flat(b, true);
+}
+
+static void huge_polygon(struct build *b)
+{
+	double reach = huge_reach(b);
+
+	b->npts = count_between(b, 3, max_points(b, PROTO_POLYGON, 1));
+	b->counts[0] = b->npts;
+	b->ncounts = 1;
+	shape(b, b->pts, b->npts, reach_box(b, reach));
+	put_geometry(b, PROTO_POLYGON, 0);
+	say(b, ", reach %g", reach);
+}
+
+static void tiny_polygon(struct build *b)
+{
+	double size = log_between(b, 1e-6, 1);
+	double x = between(b, 0, b->w), y = between(b, 0, b->h);
+
+	b->npts = count_between(b, 3, max_points(b, PROTO_POLYGON, 1));
+	b->counts[0] = b->npts;
+	b->ncounts = 1;
+	shape(b, b->pts, b->npts, (struct box){x, y, x + size, y + size});
+	put_geometry(b, PROTO_POLYGON, 0);
+	say(b, ", within %g px at %g,%g", size, x, y);
+}
+
+/*
+ * Up to PROTO_MAX_CONTOURS contours of equal counts: each in a box of its
+ * own somewhere on the layer, or all over the whole layer (or beyond).
+ */
+static void contours(struct build *b, uint16_t opcode)
+{
+	uint32_t nc = count_between(b, 1, PROTO_MAX_CONTOURS);
+	uint32_t each = count_between(b, 1, max_points(b, opcode, nc) / nc);
+	double size = log_between(b, 1e-3, 2 * (b->w > b->h ? b->w : b->h));
+	bool everywhere = chance(b, 0.3);
+
+	b->ncounts = nc;
+	b->npts = nc * each;
+	for (uint32_t i = 0; i < nc; i++) {
+		double x = between(b, -size / 2, b->w), y = between(b, -size / 2, b->h);
+		struct box box =
+			everywhere ? reach_box(b, size) : (struct box){x, y, x + size, y + size};
+
+		b->counts[i] = each;
+		shape(b, b->pts + (size_t)i * each, each, box);
+	}
+	put_geometry(b, opcode, 0);
+	say(b, ", %u of %u points, %s %g px", nc, each, everywhere ? "all over" : "each within",
+	    size);
+}
+
+static void many_contours(struct build *b)
+{
+	contours(b, PROTO_POLYGON);
+}
+
+static void polygons_batch(struct build *b)
+{
+	contours(b, PROTO_POLYGONS);
+}
+
+/* Points going back and forth between two or three places, each repeated. */
+static void zigzag(struct build *b)
+{
+	bool stroke = chance(b, 0.6);
+	uint32_t places = 2 + below(b, 2), repeat = count_between(b, 1, 8);
+	double size = log_between(b, 1e-3, 100);
+	double x = between(b, 0, b->w), y = between(b, 0, b->h);
+	struct proto_point64 at[3];
+
+	for (uint32_t i = 0; i < places; i++)
+		at[i] = (struct proto_point64){x + between(b, 0, size), y + between(b, 0, size)};
+	if (stroke)
+		put_stroke(b);
+	b->npts = count_between(b, 3, max_points(b, stroke ? PROTO_POLYLINE : PROTO_POLYGON, 1));
+	for (uint32_t i = 0; i < b->npts; i++)
+		b->pts[i] = at[i / repeat % places];
+	b->counts[0] = b->npts;
+	b->ncounts = !stroke;
+	put_geometry(b, stroke ? PROTO_POLYLINE : PROTO_POLYGON, 0);
+	say(b, ", %s between %u places within %g px, each %u times", stroke ? "stroked" : "filled",
+	    places, size, repeat);
+}
+
+static void (*const families[GEN_FAMILY_COUNT])(struct build *b) = {
+	[GEN_STROKE_POLYLINE] = stroke_polyline, [GEN_STROKE_SEGMENTS] = stroke_segments,
+	[GEN_LONG_SEGMENTS] = long_segments,	 [GEN_FLAT_POLYGON] = flat_polygon,
+	[GEN_TALL_POLYGON] = tall_polygon,	 [GEN_HUGE_POLYGON] = huge_polygon,
+	[GEN_TINY_POLYGON] = tiny_polygon,	 [GEN_MANY_CONTOURS] = many_contours,
+	[GEN_POLYGONS_BATCH] = polygons_batch,	 [GEN_ZIGZAG] = zigzag,
+};
+
+int gen_request(struct gen_request *r, uint64_t seed, uint64_t index, uint32_t width,
+		uint32_t height)
+{
+	struct build b = {
+		.rng = seed * 0x2545f4914f6cdd1du ^ index, .r = r, .w = width, .h = height};
+
+	r->len = 0;
+	r->messages = 0;
+	r->what[0] = '\0';
+	b.pts = malloc(PROTO_MAX_POINTS * sizeof(*b.pts));
+	b.counts = malloc(PROTO_MAX_CONTOURS * sizeof(*b.counts));
+	if (!b.pts || !b.counts) {
+		b.err = -ENOMEM;
+		goto out;
+	}
+	rng_next(&b);
+	r->family = below(&b, GEN_FAMILY_COUNT);
+	say(&b, "%s", family_names[r->family]);
+	put_state(&b);
+	families[r->family](&b);
+out:
+	free(b.pts);
+	free(b.counts);
+	return b.err;
+}
+
+void gen_request_finish(struct gen_request *r)
+{
+	free(r->bytes);
+	r->bytes = NULL;
+	r->len = r->cap = 0;
+}

@@ -1,0 +1,286 @@
+// SPDX-License-Identifier: MIT
+/*
+ * Generated adversarial legal requests (tests/hostile/gen.c) against the
+ * real daemon on its default output (mem, 800x480), one attacker client
+ * per request, with a well-behaved client presenting frames beside them
+ * all (a child process). Each request must leave the other client's
+ * slowest frame within its bound, a new client welcomed promptly, and the
+ * attacker answered (drawn, or refused with LIMIT) within ANSWER_MS; over
+ * the whole run the other client's p99 must hold, and the daemon's RSS
+ * must come back to idle. A failure names the seed, the request's index,
+ * its family and its parameters; tests/hostile/README.md says how to
+ * replay it.
+ *
+ *   RASTERD_GEN_SEED=N     the seed (default GEN_DEFAULT_SEED)
+ *   RASTERD_GEN_SECONDS=S  how long to generate (default GEN_DEFAULT_SECONDS)
+ *   RASTERD_GEN_REQUEST=I  only request I of the seed
+ *   RASTERD_GEN_VERBOSE=1  every request told, not only the failed ones
+ *   test_hostile_generated --corpus DIR SEED COUNT
+ *                          write requests 0 .. COUNT-1 of SEED, each after
+ *                          a HELLO, as fuzz_conn inputs into DIR
+ */
+#include <errno.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "attack.h"
+#include "check.h"
+#include "gen.h"
+#include "probe.h"
+
+#define W 800
+#define H 480
+/* The bounds, in ms, without ASan or valgrind: per request, then over the run. */
+#define FRAME_MAX_MS 250.0
+#define WELCOME_MS 250.0
+#define ANSWER_MS 15000.0
+#define FRAME_P99_MS 100.0
+/* Memory the daemon may keep after the run, over its idle RSS. */
+#define RSS_SLACK_KB (8 << 10)
+#define GEN_DEFAULT_SEED 1
+#define GEN_DEFAULT_SECONDS 20.0
+/* The failed requests told in full; the rest are counted. */
+#define GEN_MAX_TOLD 20
+/* fuzz_conn's output (fuzz/fuzz_conn.c). */
+#define FUZZ_W 64
+#define FUZZ_H 48
+
+static struct daemon d;
+
+/* What the requests of one family met. */
+struct family_stats {
+	uint32_t requests, refused, failed;
+	double frame_ms, answer_ms; /* the slowest */
+	uint64_t frame_index, answer_index;
+};
+
+struct run {
+	uint64_t seed;
+	struct watch w;
+	struct gen_request r;
+	struct family_stats family[GEN_FAMILY_COUNT];
+	uint32_t requests, failed;
+	bool stopped; /* the other client's frames stopped: nothing after counts */
+	double welcome_ms;
+	bool verbose; /* every request told */
+};
+
+static double env_double(const char *name, double fallback)
+{
+	const char *v = getenv(name);
+
+	return v && *v ? strtod(v, NULL) : fallback;
+}
+
+static void note(struct run *run, uint64_t index, const struct attack_answer *a, double frame_ms,
+		 bool failed)
+{
+	struct family_stats *f = &run->family[run->r.family];
+
+	f->requests++;
+	f->refused += a->errors > 0;
+	f->failed += failed;
+	if (frame_ms > f->frame_ms) {
+		f->frame_ms = frame_ms;
+		f->frame_index = index;
+	}
+	if (a->ms > f->answer_ms) {
+		f->answer_ms = a->ms;
+		f->answer_index = index;
+	}
+	run->requests++;
+	run->failed += failed;
+}
+
+/* Add "; text" to the problems of a request. */
+__attribute__((format(printf, 3, 4))) static void problem(char *buf, size_t size, const char *fmt,
+							  ...)
+{
+	size_t len = strlen(buf);
+	va_list ap;
+
+	va_start(ap, fmt);
+	vsnprintf(buf + len, size - len, fmt, ap);
+	va_end(ap);
+}
+
+/* Request index of the run's seed, sent by a new attacker and measured. */
+static void attack_one(struct run *run, uint64_t index)
+{
+	struct attack_answer a = {0};
+	char problems[512] = "";
+	double welcome, frame;
+	struct client *c;
+	int answered, watched;
+
+	if (gen_request(&run->r, run->seed, index, W, H) < 0) {
+		CHECK(0, "seed %llu request %llu: the generator failed",
+		      (unsigned long long)run->seed, (unsigned long long)index);
+		return;
+	}
+	c = client_open(&d);
+	if (!c || client_send_raw(c, run->r.bytes, run->r.len) < 0) {
+		CHECK(0, "seed %llu request %llu: attacker not welcomed or cut off",
+		      (unsigned long long)run->seed, (unsigned long long)index);
+		client_close(c);
+		return;
+	}
+	welcome = attack_welcome_ms(&d);
+	answered = attack_answered(c, (int)attack_scaled(ANSWER_MS), &a);
+	client_close(c);
+	watched = watch_window(&run->w, &frame);
+	if (answered < 0)
+		problem(problems, sizeof(problems), "; no SYNC_DONE within %.0f ms (bound %.0f)",
+			a.ms, attack_scaled(ANSWER_MS));
+	if (a.other_code)
+		problem(problems, sizeof(problems), "; refused with %s, not LIMIT",
+			proto_error_name(a.other_code));
+	if (watched < 0)
+		problem(problems, sizeof(problems),
+			"; the other client's frames stopped (the run ends here)");
+	else if (frame > attack_scaled(FRAME_MAX_MS))
+		problem(problems, sizeof(problems),
+			"; the other client's frame took %.1f ms > %.0f", frame,
+			attack_scaled(FRAME_MAX_MS));
+	if (welcome < 0 || welcome > attack_scaled(WELCOME_MS))
+		problem(problems, sizeof(problems), "; a new client's WELCOME took %.1f ms > %.0f",
+			welcome, attack_scaled(WELCOME_MS));
+	if (welcome > run->welcome_ms)
+		run->welcome_ms = welcome;
+	note(run, index, &a, frame, problems[0] != '\0');
+	run->stopped = watched < 0;
+	if ((problems[0] && run->failed <= GEN_MAX_TOLD) || run->verbose)
+		printf("#   seed %llu request %llu (%s%s%s; answered in %.0f ms, other frame %.1f "
+		       "ms): %s\n",
+		       (unsigned long long)run->seed, (unsigned long long)index, run->r.what,
+		       a.errors ? ", ERROR " : "", a.errors ? a.first_text : "", a.ms, frame,
+		       problems[0] ? problems + 2 : "ok");
+	CHECK(!problems[0], "seed %llu request %llu: %s", (unsigned long long)run->seed,
+	      (unsigned long long)index, gen_family_name(run->r.family));
+}
+
+static void print_stats(const struct run *run)
+{
+	for (int i = 0; i < GEN_FAMILY_COUNT; i++) {
+		const struct family_stats *f = &run->family[i];
+
+		if (!f->requests)
+			continue;
+		printf("# %-16s %5u requests, %5u refused, %u failed; slowest other frame %.1f ms "
+		       "(request %llu), slowest answer %.0f ms (request %llu)\n",
+		       gen_family_name(i), f->requests, f->refused, f->failed, f->frame_ms,
+		       (unsigned long long)f->frame_index, f->answer_ms,
+		       (unsigned long long)f->answer_index);
+	}
+}
+
+/* The daemon's RSS against idle (the watch still on), then the watch's figures over the run. */
+static void run_finish(struct run *run, long idle_kb)
+{
+	long kb = attack_rss_after_kb(&d);
+	struct watch_result wr;
+	int ret = watch_finish(&run->w, &wr);
+
+	print_stats(run);
+	printf("# %u requests, %u failed; other client %u frames, p99 %.1f ms, max %.1f ms; "
+	       "slowest WELCOME %.1f ms\n",
+	       run->requests, run->failed, wr.frames, wr.p99_ms, wr.max_ms, run->welcome_ms);
+	CHECK(ret == 0, "the other client's frames stopped (%u frames, %u failed)", wr.frames,
+	      wr.failed);
+	CHECK(wr.p99_ms <= attack_scaled(FRAME_P99_MS),
+	      "seed %llu: other client's p99 %.1f ms > %.0f ms", (unsigned long long)run->seed,
+	      wr.p99_ms, attack_scaled(FRAME_P99_MS));
+	if (kb < 0)
+		return;
+	printf("# RSS %ld kB after, idle %ld kB\n", kb, idle_kb);
+	CHECK(kb <= idle_kb + RSS_SLACK_KB, "seed %llu: RSS %ld kB, idle %ld kB",
+	      (unsigned long long)run->seed, kb, idle_kb);
+}
+
+/*
+ * Requests of the seed for the seconds given (or the one request asked
+ * for), each by an attacker of its own, the watch beside them all.
+ */
+static void generated_requests_are_bounded(void)
+{
+	uint64_t seed = (uint64_t)env_double("RASTERD_GEN_SEED", GEN_DEFAULT_SEED);
+	double secs = env_double("RASTERD_GEN_SECONDS", GEN_DEFAULT_SECONDS);
+	const char *only = getenv("RASTERD_GEN_REQUEST");
+	static struct run run;
+	double end = attack_now_ms() + secs * 1e3;
+	long idle_kb;
+
+	memset(&run, 0, sizeof(run));
+	run.seed = seed;
+	run.verbose = env_double("RASTERD_GEN_VERBOSE", 0) != 0;
+	printf("# seed %llu, %s (replay: RASTERD_GEN_SEED=%llu RASTERD_GEN_REQUEST=I)\n",
+	       (unsigned long long)seed, only && *only ? "one request" : "for a time",
+	       (unsigned long long)seed);
+	if (watch_start(&run.w, &d) < 0) {
+		CHECK(0, "the watch did not start");
+		return;
+	}
+	idle_kb = proc_rss_kb(d.pid); /* with the watch's layer */
+	if (only && *only)
+		attack_one(&run, strtoull(only, NULL, 10));
+	for (uint64_t i = 0; !(only && *only) && !run.stopped && attack_now_ms() < end; i++)
+		attack_one(&run, i);
+	gen_request_finish(&run.r);
+	run_finish(&run, idle_kb);
+}
+
+/* fuzz_conn inputs: HELLO, then request i of seed for its small output. */
+static int write_corpus(const char *dir, uint64_t seed, uint64_t count)
+{
+	struct proto_hello hello = {PROTO_VERSION};
+	struct gen_request r = {0};
+	uint8_t head[16];
+	size_t head_len =
+		proto_encode(head, sizeof(head), PROTO_HELLO, 0, &hello, sizeof(hello), NULL, 0);
+
+	for (uint64_t i = 0; i < count; i++) {
+		char path[4096];
+		FILE *f;
+
+		if (gen_request(&r, seed, i, FUZZ_W, FUZZ_H) < 0)
+			return 1;
+		snprintf(path, sizeof(path), "%s/gen-%llu-%llu", dir, (unsigned long long)seed,
+			 (unsigned long long)i);
+		f = fopen(path, "wb");
+		if (!f || fwrite(head, 1, head_len, f) != head_len ||
+		    fwrite(r.bytes, 1, r.len, f) != r.len || fclose(f) != 0) {
+			fprintf(stderr, "%s: %s\n", path, strerror(errno));
+			return 1;
+		}
+		printf("%s: %s\n", path, r.what);
+	}
+	gen_request_finish(&r);
+	return 0;
+}
+
+int main(int argc, char **argv)
+{
+	const char *const extra[] = {NULL};
+	const char *w = getenv("RASTERD_WRAPPER");
+
+	if (argc == 5 && strcmp(argv[1], "--corpus") == 0)
+		return write_corpus(argv[2], strtoull(argv[3], NULL, 10),
+				    strtoull(argv[4], NULL, 10));
+	if (w && *w) {
+		printf("ok - generated_requests_are_bounded # skipped: under a wrapper (valgrind) "
+		       "every draw is 20-50 times slower\n");
+		return 0;
+	}
+	signal(SIGPIPE, SIG_IGN);
+	if (daemon_start(&d, "800x480", extra) < 0) {
+		printf("not ok - daemon_start\n");
+		return 1;
+	}
+	RUN(generated_requests_are_bounded);
+	CHECK(daemon_stop(&d) == 0, "daemon exits cleanly");
+	return check_done();
+}
