@@ -4,10 +4,13 @@
 #   make fuzz [FUZZ_TIME=s]  each target for FUZZ_TIME seconds (default 60),
 #                            in build-fuzz with clang, ASan and UBSan
 #   make fuzz-ci             the same for 60 s each, one test per target
+# An input taking over FUZZ_TIMEOUT seconds (default 10) fails the target
+# like a crash does: a slow input is a hole in the daemon's cost bounds.
 # make check replays the corpora and regressions through the same entry
 # points, linked with fuzz/replay.c instead of libFuzzer.
 FUZZ_TARGETS := proto conn raster scene
 FUZZ_TIME    ?= 60
+FUZZ_TIMEOUT ?= 10
 FUZZ_FLAGS   := -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined \
 		-fno-sanitize-recover=all
 
@@ -47,6 +50,6 @@ fuzz-ci:
 	$(MAKE) fuzz FUZZ_TIME=60
 
 fuzz-run: $(FUZZ_TARGETS:%=$(B)/fuzz/fuzz-%)
-	@fuzz/run $(FUZZ_TIME) $(B)/fuzz $(FUZZ_TARGETS)
+	@FUZZ_TIMEOUT=$(FUZZ_TIMEOUT) fuzz/run $(FUZZ_TIME) $(B)/fuzz $(FUZZ_TARGETS)
 
 CI_SUITES += fuzz-ci
