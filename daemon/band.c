@@ -83,15 +83,15 @@ static double pixel_cost(enum raster_aa aa)
 	return COST_PIXEL * (1 + ((unsigned)aa < RASTER_AA_COUNT ? rows[aa] : 16) * 2);
 }
 
-/* One more edge in each of the rows [y0, y1] of a sampled fill. */
-static void add_count(struct profile *pf, double y0, double y1)
+/* n more edges in each of the rows [y0, y1] of a sampled fill. */
+static void add_count(struct profile *pf, double y0, double y1, uint64_t n)
 {
 	double lo = max_d(floor(y0), pf->clip.y0), hi = min_d(floor(y1), pf->clip.y1 - 1.0);
 
 	if (!(lo <= hi))
 		return;
-	pf->edges[(int32_t)lo - pf->clip.y0]++;
-	pf->edges[(int32_t)hi - pf->clip.y0 + 1]--;
+	pf->edges[(int32_t)lo - pf->clip.y0] += n;
+	pf->edges[(int32_t)hi - pf->clip.y0 + 1] -= n;
 }
 
 /*
@@ -109,7 +109,7 @@ static void add_edge(struct profile *pf, struct raster_point a, struct raster_po
 	rows = max_d(ceil(yhi) - floor(ylo), 1);
 	if (pf->edge_row > 0) {
 		add_rows(pf, ylo, yhi, pf->edge_row);
-		add_count(pf, ylo, yhi);
+		add_count(pf, ylo, yhi, 1);
 		return;
 	}
 	xa = dy == 0 ? a.x : a.x + (b.x - a.x) * ((ylo - a.y) / dy);
@@ -233,6 +233,9 @@ static void arc_profile(struct profile *pf, const struct pen *pen, struct proto_
 	if (!in_guard(pen, p))
 		return;
 	pf->prep += (uint64_t)points * COST_ARC_POINT;
+	/* for a sampled fill's sort: its edges may all span the disc's rows (clamped to the border) */
+	if (pf->edge_row)
+		add_count(pf, p.y - pen->hw, p.y + pen->hw, (uint64_t)points);
 	add_rows(pf, p.y - pen->hw, p.y + pen->hw,
 		 (2 + points / (2 * pen->hw + 1)) * max_d(pf->edge_row, COST_EDGE_ROW));
 }
@@ -271,10 +274,9 @@ static void segment_profile(struct profile *pf, const struct pen *pen, struct pr
 }
 
 /* The cosine of the turn at b from a -> b to b -> c (1 when a side is empty). */
-static double turn_dot(struct proto_point64 a, struct proto_point64 b, struct proto_point64 c)
+/* The cosine of the turn from direction u to v (1 when either is nothing). */
+static double turn_dot(double ux, double uy, double vx, double vy)
 {
-	double ux = b.x - a.x, uy = b.y - a.y;
-	double vx = c.x - b.x, vy = c.y - b.y;
 	double n = hypot(ux, uy) * hypot(vx, vy);
 
 	return n > 0 ? (ux * vx + uy * vy) / n : 1;
@@ -288,29 +290,39 @@ static void polyline_profile(struct profile *pf, const struct pen *pen,
 	bool f64 = proto_request_f64(req);
 	uint32_t n = req->u.polyline.count;
 	bool closed = (req->flags & PROTO_POLYLINE_CLOSED) && n > 2;
-	double box[4] = NO_BOX;
+	double box[4] = NO_BOX, dx = 0, dy = 0, fx = 0, fy = 0;
+	struct proto_point64 first = n ? proto_points_get(pts, f64, 0) : (struct proto_point64){0};
+	struct proto_point64 a = first;
 
-	for (uint32_t i = 0; i + 1 < n || (closed && i < n); i++) {
-		struct proto_point64 a = proto_points_get(pts, f64, i);
-		struct proto_point64 b = proto_points_get(pts, f64, i + 1 == n ? 0 : i + 1);
+	/* as the stroker does, repeated points count once: a join is between distinct neighbours */
+	for (uint32_t i = 1; i < n + closed; i++) {
+		struct proto_point64 b = proto_points_get(pts, f64, i == n ? 0 : i);
 
+		if (b.x == a.x && b.y == a.y)
+			continue;
 		grow_box(box, b);
 		if (pen->hairline) {
 			hairline_profile(pf, a, b);
+			a = b;
 			continue;
 		}
 		segment_profile(pf, pen, a, b, false);
-		if (pen->round_join && (i + 2 < n || closed))
-			arc_profile(pf, pen, b,
-				    turn_dot(a, b, proto_points_get(pts, f64, (i + 2) % n)));
+		if (pen->round_join && (dx || dy))
+			arc_profile(pf, pen, a, turn_dot(dx, dy, b.x - a.x, b.y - a.y));
+		if (!fx && !fy)
+			fx = b.x - a.x, fy = b.y - a.y;
+		dx = b.x - a.x, dy = b.y - a.y;
+		a = b;
 	}
 	if (pen->hairline || n == 0)
 		return;
+	if (pen->round_join && closed)
+		arc_profile(pf, pen, first, turn_dot(dx, dy, fx, fy));
 	if (pen->round_cap && !closed) {
-		arc_profile(pf, pen, proto_points_get(pts, f64, 0), -1);
-		arc_profile(pf, pen, proto_points_get(pts, f64, n - 1), -1);
+		arc_profile(pf, pen, first, -1);
+		arc_profile(pf, pen, a, -1);
 	}
-	grow_box(box, proto_points_get(pts, f64, 0));
+	grow_box(box, first);
 	add_box(pf, box[0] - pen->hw, box[1] - pen->hw, box[2] + pen->hw, box[3] + pen->hw);
 }
 
