@@ -136,8 +136,15 @@ static void wide_segments(struct client *c, uint32_t n)
 	free(l);
 }
 
+/* Drawn, in bands for about 3 s: under valgrind, 20-50 times that, so left to the native runs. */
 static void wide_round_strokes_4096_segments(void)
 {
+	const char *w = getenv("RASTERD_WRAPPER");
+
+	if (w && *w) {
+		printf("# skipped under a wrapper: the draw takes minutes there\n");
+		return;
+	}
 	attack("width 1e7, 4,096 segments", wide_segments, 4096);
 }
 
