@@ -228,3 +228,14 @@ long attack_rss_after_kb(const struct daemon *d)
 	usleep(100000);
 	return proc_rss_kb(d->pid);
 }
+
+struct proto_point *attack_costly_points(uint32_t w, uint32_t h)
+{
+	struct proto_point *pts = malloc((size_t)PROTO_MAX_POINTS * sizeof(*pts));
+
+	srand(1);
+	for (uint32_t i = 0; pts && i < PROTO_MAX_POINTS; i++)
+		pts[i] = (struct proto_point){(float)((uint32_t)rand() % (w * 64)) / 64,
+					      (float)((uint32_t)rand() % (h * 64)) / 64};
+	return pts;
+}

@@ -66,4 +66,11 @@ int attack_answered(struct client *c, int timeout_ms, struct attack_answer *a);
  */
 long attack_rss_after_kb(const struct daemon *d);
 
+/*
+ * PROTO_MAX_POINTS random points over a w x h output in 1/64 px (the same
+ * ones for every call), the costliest geometry a request may carry;
+ * malloc'd, NULL on failure.
+ */
+struct proto_point *attack_costly_points(uint32_t w, uint32_t h);
+
 #endif

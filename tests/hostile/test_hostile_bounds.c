@@ -188,10 +188,10 @@ static void wide_polyline_memory_is_bounded(void)
 	attack("width 300, polyline of 65,536", zigzag_300, 65536);
 }
 
-/* One contour whose every edge lies inside one row, across a 16,384-px layer. */
-static void flat(struct client *c, uint32_t n)
+/* POLYGON of one contour of n points made by at(i), sent count times with exact AA. */
+static void send_polygon(struct client *c, uint32_t n, struct proto_point (*at)(uint32_t i),
+			 int count)
 {
-	struct proto_set_layer layer = {0, 0, 16384, H, 0, 1};
 	struct proto_set_aa aa = {PROTO_AA_EXACT, 0};
 	struct proto_polygon pg = {1};
 	size_t tail = 4 + n * sizeof(struct proto_point);
@@ -200,12 +200,25 @@ static void flat(struct client *c, uint32_t n)
 
 	memcpy(buf, &n, 4);
 	for (uint32_t i = 0; i < n; i++)
-		p[i] = (struct proto_point){(float)(i % 2) * 16384,
-					    200.25f + (float)(i % 4) * 0.125f};
-	client_send(c, PROTO_SET_LAYER, 0, &layer, sizeof(layer), NULL, 0);
+		p[i] = at(i);
 	client_send(c, PROTO_SET_AA, 0, &aa, sizeof(aa), NULL, 0);
-	client_send(c, PROTO_POLYGON, 0, &pg, sizeof(pg), buf, tail);
+	for (int i = 0; i < count; i++)
+		client_send(c, PROTO_POLYGON, 0, &pg, sizeof(pg), buf, tail);
 	free(buf);
+}
+
+/* Every edge inside one row, across a 16,384-px layer. */
+static struct proto_point flat_point(uint32_t i)
+{
+	return (struct proto_point){(float)(i % 2) * 16384, 200.25f + (float)(i % 4) * 0.125f};
+}
+
+static void flat(struct client *c, uint32_t n)
+{
+	struct proto_set_layer layer = {0, 0, 16384, H, 0, 1};
+
+	client_send(c, PROTO_SET_LAYER, 0, &layer, sizeof(layer), NULL, 0);
+	send_polygon(c, n, flat_point, 1);
 }
 
 static void flat_polygons_are_refused(void)
@@ -213,22 +226,10 @@ static void flat_polygons_are_refused(void)
 	attack("flat polygon of 65,536 on 16,384 px", flat, 65536);
 }
 
-/* Random polygons of n points over the output, drawn band by band, sent count times. */
-static void random_polygons(struct client *c, uint32_t n, int count)
+static struct proto_point random_point(uint32_t i)
 {
-	struct proto_set_aa aa = {PROTO_AA_EXACT, 0};
-	struct proto_polygon pg = {1};
-	size_t tail = 4 + n * sizeof(struct proto_point);
-	uint8_t *buf = malloc(tail);
-	struct proto_point *p = (struct proto_point *)(buf + 4);
-
-	memcpy(buf, &n, 4);
-	for (uint32_t i = 0; i < n; i++)
-		p[i] = (struct proto_point){rnd(W), rnd(H)};
-	client_send(c, PROTO_SET_AA, 0, &aa, sizeof(aa), NULL, 0);
-	for (int i = 0; i < count; i++)
-		client_send(c, PROTO_POLYGON, 0, &pg, sizeof(pg), buf, tail);
-	free(buf);
+	(void)i;
+	return (struct proto_point){rnd(W), rnd(H)};
 }
 
 /*
@@ -251,7 +252,7 @@ static void sigterm_during_a_long_draw_ends_promptly(void)
 	c = client_open(&d2);
 	CHECK(c != NULL, "attacker not welcomed");
 	if (c)
-		random_polygons(c, 65536, 8);
+		send_polygon(c, 65536, random_point, 8);
 	usleep(300000);
 	t0 = attack_now_ms();
 	status = daemon_stop(&d2);

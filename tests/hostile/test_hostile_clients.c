@@ -18,6 +18,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "attack.h"
 #include "probe.h"
 #include "raster.h"
 
@@ -350,23 +351,11 @@ static void one_client_too_many(void)
 }
 
 /* A child sends the costliest geometry allowed: the largest random polygon and polyline. */
-/* The costly client's geometry: PROTO_MAX_POINTS random points over the output. */
-static struct proto_point *costly_points(void)
-{
-	struct proto_point *pts = malloc((size_t)PROTO_MAX_POINTS * sizeof(*pts));
-
-	srand(1);
-	for (uint32_t i = 0; pts && i < PROTO_MAX_POINTS; i++)
-		pts[i] = (struct proto_point){(float)(rand() % (W * 64)) / 64,
-					      (float)(rand() % (H * 64)) / 64};
-	return pts;
-}
-
 static void costly_child(int ready_fd)
 {
 	struct client *c = client_open(&d);
 	uint32_t n = PROTO_MAX_POINTS, poly[2] = {1, PROTO_MAX_POINTS};
-	struct proto_point *pts = costly_points();
+	struct proto_point *pts = attack_costly_points(W, H);
 	struct proto_set_stroke st = {3, PROTO_CAP_ROUND, PROTO_JOIN_ROUND, 4};
 	struct proto_polyline pl = {n};
 
@@ -402,7 +391,7 @@ static double costly_raster_ms(void)
 	struct raster_surface s = {px, W, H, W, {0, 0, W, H}};
 	struct raster_style st = raster_style_default();
 	struct raster_ctx *ctx = raster_ctx_create();
-	struct proto_point *pts = costly_points();
+	struct proto_point *pts = attack_costly_points(W, H);
 	struct raster_point *rp = malloc((size_t)PROTO_MAX_POINTS * sizeof(*rp));
 	uint32_t n = PROTO_MAX_POINTS;
 	struct timespec t0;

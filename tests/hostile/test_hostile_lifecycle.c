@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "check.h"
+#include "attack.h"
 #include "probe.h"
 
 #define W 800
@@ -412,18 +413,6 @@ static void half_close_delivers_what_is_owed(void)
 	stop(&d);
 }
 
-/* PROTO_MAX_POINTS random points over the output, the costliest geometry allowed. */
-static struct proto_point *costly_points(void)
-{
-	struct proto_point *pts = malloc((size_t)PROTO_MAX_POINTS * sizeof(*pts));
-
-	srand(1);
-	for (uint32_t i = 0; pts && i < PROTO_MAX_POINTS; i++)
-		pts[i] = (struct proto_point){(float)(rand() % (W * 64)) / 64,
-					      (float)(rand() % (H * 64)) / 64};
-	return pts;
-}
-
 /*
  * A child sends the costliest geometry the limits allow, drawn band by
  * band: a polygon of them, or (stroke) a closed width-3 round polyline;
@@ -432,7 +421,7 @@ static struct proto_point *costly_points(void)
 static void costly_child(const struct daemon *d, int ready_fd, bool stroke)
 {
 	struct client *c = client_open(d);
-	struct proto_point *pts = costly_points();
+	struct proto_point *pts = attack_costly_points(W, H);
 	uint32_t n = PROTO_MAX_POINTS, poly[2] = {1, PROTO_MAX_POINTS};
 	struct proto_set_stroke st = {3, PROTO_CAP_ROUND, PROTO_JOIN_ROUND, 4};
 	struct proto_set_aa aa = {PROTO_AA_EXACT, 0};
