@@ -41,7 +41,15 @@ struct profile {
 	double edge_row; /* a sampled fill's edge in a row; 0: exact cells */
 	double pixel;	 /* a pixel of a fill's box */
 	uint64_t prep;
+	double points, call_points; /* the fill call's points so far, the most of any call */
 };
+
+/* A fill call's geometry is complete: its points are what its scratch grows with. */
+static void call_end(struct profile *pf)
+{
+	pf->call_points = max_d(pf->call_points, pf->points);
+	pf->points = 0;
+}
 
 /* Add cost to each of the rows [y0, y1] of the clip (clamped; none if outside). */
 static void add_rows(struct profile *pf, double y0, double y1, double cost)
@@ -170,12 +178,16 @@ static void fill_profile(struct profile *pf, const struct proto_request *req)
 						      k + (j + 1 == counts[i] ? 0 : j + 1))));
 			grow_box(each ? box : all, a);
 		}
+		pf->points += counts[i];
+		if (each)
+			call_end(pf);
 		if (each && counts[i] >= 3)
 			add_box(pf, box[0], box[1], box[2], box[3]);
 	}
 	if (!each)
 		add_box(pf, all[0], all[1], all[2], all[3]);
 	pf->prep += (uint64_t)req->u.polygon.npoints * COST_FILL_POINT;
+	call_end(pf);
 }
 
 /* A stroke of some width: what its outline is made of, and where it is built. */
@@ -183,6 +195,8 @@ struct pen {
 	double hw;	   /* half width */
 	double cap_points; /* of a round cap or a half-turn join, as the stroker makes them */
 	double guard[4]; /* the surface grown by the reach: joins and caps outside are not built */
+	double view[4];	 /* the surface grown by 2 px: arcs wholly inside are flattened, not clamped
+			  */
 	bool round_join, round_cap;
 	bool hairline; /* aliased, 1 px: by pixels, not by an outline */
 };
@@ -195,6 +209,7 @@ static struct pen pen_make(const struct raster_style *st, const struct raster_su
 		.hw = min_d(hw, 0x1p40),
 		.cap_points = raster_stroke_arc_points(st, s, M_PI),
 		.guard = {-reach, -reach, s->width + reach, s->height + reach},
+		.view = {-2, -2, s->width + 2, s->height + 2},
 		.round_join = st->join == RASTER_JOIN_ROUND,
 		.round_cap = st->cap == RASTER_CAP_ROUND,
 		.hairline = st->line_width <= 1 && st->aa == RASTER_AA_NONE,
@@ -226,14 +241,20 @@ static void hairline_profile(struct profile *pf, struct proto_point64 a, struct 
 static void arc_profile(struct profile *pf, const struct pen *pen, struct proto_point64 p,
 			double dot)
 {
-	/* a join's share of a half turn's points; its clamped ones are charged whole */
+	/* a join's share of a half turn's chords, and where it may cross the view's border its
+	 * breaks */
 	double turn = dot > -1 ? acos(min_d(dot, 1)) / M_PI : 1;
-	double points = ARC_FIXED_POINTS + ceil((pen->cap_points - ARC_FIXED_POINTS) * turn);
+	bool inside = p.x - pen->hw >= pen->view[0] && p.y - pen->hw >= pen->view[1] &&
+		      p.x + pen->hw <= pen->view[2] && p.y + pen->hw <= pen->view[3];
+	double points =
+		(inside ? 0 : ARC_FIXED_POINTS) + ceil((pen->cap_points - ARC_FIXED_POINTS) * turn);
 
 	if (!in_guard(pen, p))
 		return;
 	pf->prep += (uint64_t)points * COST_ARC_POINT;
-	/* for a sampled fill's sort: its edges may all span the disc's rows (clamped to the border) */
+	pf->points += points;
+	/* for a sampled fill's sort: its edges may all span the disc's rows (clamped to the border)
+	 */
 	if (pf->edge_row)
 		add_count(pf, p.y - pen->hw, p.y + pen->hw, (uint64_t)points);
 	add_rows(pf, p.y - pen->hw, p.y + pen->hw,
@@ -259,6 +280,7 @@ static void segment_profile(struct profile *pf, const struct pen *pen, struct pr
 	for (int i = 0; i < 4; i++)
 		add_edge(pf, q[i], q[(i + 1) % 4]);
 	pf->prep += 2 * COST_STROKE_POINT;
+	pf->points += 4;
 	if (!own_fill)
 		return;
 	pf->prep += COST_STROKE_CALL;
@@ -324,6 +346,7 @@ static void polyline_profile(struct profile *pf, const struct pen *pen,
 	}
 	grow_box(box, first);
 	add_box(pf, box[0] - pen->hw, box[1] - pen->hw, box[2] + pen->hw, box[3] + pen->hw);
+	call_end(pf);
 }
 
 /* Segments: each its own fill with two caps, or an aliased hairline. */
@@ -346,6 +369,7 @@ static void segments_profile(struct profile *pf, const struct pen *pen,
 			arc_profile(pf, pen, a, -1);
 			arc_profile(pf, pen, b, -1);
 		}
+		call_end(pf);
 	}
 }
 
@@ -362,7 +386,7 @@ static struct raster_rect surface_clip(const struct raster_surface *s)
 }
 
 bool band_profile(const struct proto_request *req, const struct raster_style *st,
-		  const struct raster_surface *s, uint64_t *rows, uint64_t *prep)
+		  const struct raster_surface *s, uint64_t *rows, uint64_t *prep, double *points)
 {
 	struct profile pf = {.clip = surface_clip(s), .d = rows};
 	struct pen pen = pen_make(st, s);
@@ -372,6 +396,7 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 	if (!splittable(req->opcode))
 		return false;
 	*prep = 0;
+	*points = 0;
 	if (h <= 0)
 		return true;
 	pf.edges = rows + h + 1;
@@ -397,6 +422,7 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 	if (st->aa != RASTER_AA_EXACT && st->aa != RASTER_AA_NONE)
 		pf.prep += (uint64_t)(COST_SORT * (double)most * (double)most);
 	*prep = pf.prep;
+	*points = pf.call_points;
 	return true;
 }
 
@@ -486,6 +512,7 @@ int band_plan(struct band *b, const struct proto_request *req, const struct rast
 	struct raster_rect clip = surface_clip(s);
 	size_t bytes = 2 * ((size_t)(clip.y1 - clip.y0) + 1) * sizeof(uint64_t);
 	uint64_t *rows, prep;
+	double points;
 	int err;
 
 	b->count = b->next = 0;
@@ -498,9 +525,13 @@ int band_plan(struct band *b, const struct proto_request *req, const struct rast
 	rows = malloc(bytes);
 	if (!rows)
 		return -ENOMEM;
-	band_profile(req, st, s, rows, &prep);
+	band_profile(req, st, s, rows, &prep, &points);
 	err = band_cut(b, clip, rows, prep, why);
 	free(rows);
+	if (!err && points * BAND_BYTES_PER_POINT > (double)(room - bytes)) {
+		*why = "draw over the per-client memory limit";
+		err = -E2BIG;
+	}
 	return err;
 }
 

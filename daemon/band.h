@@ -53,6 +53,8 @@
 /* The work of one loop turn: about 10 ms. */
 #define BAND_BUDGET 10000000u
 /* The most one band may cost, a single row's included: about 100 ms. */
+/* Rasterizer scratch per point of a fill call, for refusing draws over the memory limit at once. */
+#define BAND_BYTES_PER_POINT 256
 #define BAND_TURN_MAX (10 * (uint64_t)BAND_BUDGET)
 /* The most all bands of a request may cost: about 10 s. */
 #define BAND_REQUEST_MAX (1000 * (uint64_t)BAND_BUDGET)
@@ -74,11 +76,12 @@ struct band {
  * The cost of drawing req with style st into the surface's clip: each
  * row's in rows[i] (row clip.y0 + i, where clip is the clip ∩ surface,
  * at most RASTER_MAX_DIM rows; rows has 2 (rows + 1) entries, the rest is
- * scratch), and in *prep that of preparing its geometry for one band.
+ * scratch), in *prep that of preparing its geometry for one band, and in
+ * *points the most points one fill call of it holds (a stroke's outline).
  * False for requests never split (nothing written).
  */
 bool band_profile(const struct proto_request *req, const struct raster_style *st,
-		  const struct raster_surface *s, uint64_t *rows, uint64_t *prep);
+		  const struct raster_surface *s, uint64_t *rows, uint64_t *prep, double *points);
 
 /*
  * Cut the rows of clip, of costs rows[] and preparation prep, into bands:
@@ -92,7 +95,10 @@ int band_cut(struct band *b, struct raster_rect clip, const uint64_t *rows, uint
  * Plan the draw of req with st into s: 0 (split when band_active),
  * -E2BIG (*why names the limit) or -ENOMEM. The row costs take 16 bytes
  * per row of the clip (256 KiB at most), freed before it returns; more
- * than room is -E2BIG.
+ * than room is -E2BIG, and so is a draw whose fill calls would need more
+ * scratch than room, at BAND_BYTES_PER_POINT a point of geometry (the
+ * rasterizer's clipped rings, edges and a stroke's outline: 160-210 bytes
+ * a point measured on random fills, about 370 on wide round strokes).
  */
 int band_plan(struct band *b, const struct proto_request *req, const struct raster_style *st,
 	      const struct raster_surface *s, size_t room, const char **why);

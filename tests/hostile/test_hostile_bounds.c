@@ -136,16 +136,49 @@ static void wide_segments(struct client *c, uint32_t n)
 	free(l);
 }
 
-/* Drawn, in bands for about 3 s: under valgrind, 20-50 times that, so left to the native runs. */
-static void wide_round_strokes_4096_segments(void)
+/*
+ * Whether the daemon runs under valgrind: draws that take seconds take
+ * minutes there, so those attacks are left to the native runs.
+ */
+static bool skipped_when_wrapped(void)
 {
 	const char *w = getenv("RASTERD_WRAPPER");
 
-	if (w && *w) {
+	if (w && *w)
 		printf("# skipped under a wrapper: the draw takes minutes there\n");
+	return w && *w;
+}
+
+/* Drawn, in bands for about 3 s. */
+static void wide_round_strokes_4096_segments(void)
+{
+	if (!skipped_when_wrapped())
+		attack("width 1e7, 4,096 segments", wide_segments, 4096);
+}
+
+/*
+ * Round strokes of width 3 through random points over the output: 65,536
+ * points need about 460 MB of the rasterizer's scratch (outline, rings,
+ * edges), over the client's 64 MiB, and are refused at once; 8,192 are
+ * drawn, in bands.
+ */
+static void round_stroke(struct client *c, uint32_t n)
+{
+	struct proto_polyline pl = {n};
+	struct proto_point *p = attack_costly_points(W, H);
+
+	set_stroke(c, 3, PROTO_CAP_ROUND, PROTO_JOIN_ROUND);
+	if (p)
+		client_send(c, PROTO_POLYLINE, 0, &pl, sizeof(pl), p, n * sizeof(*p));
+	free(p);
+}
+
+static void long_round_strokes_keep_others_prompt(void)
+{
+	if (skipped_when_wrapped())
 		return;
-	}
-	attack("width 1e7, 4,096 segments", wide_segments, 4096);
+	attack("width 3, round, 65,536 random points", round_stroke, PROTO_MAX_POINTS);
+	attack("width 3, round, 8,192 random points", round_stroke, 8192);
 }
 
 static void wide_round_strokes_32768_segments(void)
@@ -320,6 +353,7 @@ int main(void)
 	RUN(layer_offset_int32_min_refused);
 	RUN(wide_round_strokes_4096_segments);
 	RUN(wide_round_strokes_32768_segments);
+	RUN(long_round_strokes_keep_others_prompt);
 	RUN(wide_polyline_memory_is_bounded);
 	RUN(flat_polygons_are_refused);
 	RUN(sigterm_during_a_long_draw_ends_promptly);

@@ -97,6 +97,10 @@ static void what_no_split_bounds_is_refused(void)
 	      "a request over the most a request may cost accepted");
 }
 
+/* What plan() gives band_plan as the client's room, and what band_profile found of its points. */
+static size_t plan_room = SIZE_MAX;
+static double plan_points;
+
 /* A request of n points p (segments: n / 2 lines) drawn with st into a w x h clip. */
 static int plan(uint16_t opcode, const struct proto_point *p, uint32_t n, uint32_t ncontours,
 		const struct raster_style *st, struct raster_rect clip, uint64_t *cost,
@@ -116,9 +120,9 @@ static int plan(uint16_t opcode, const struct proto_point *p, uint32_t n, uint32
 	else
 		req.u.polygon.ncontours = ncontours, req.u.polygon.npoints = n,
 		req.u.polygon.counts = counts, req.u.polygon.pts = (const struct proto_points *)p;
-	band_profile(&req, st, &s, rows, prep);
+	band_profile(&req, st, &s, rows, prep, &plan_points);
 	*cost = sum(rows, clip.y1 - clip.y0);
-	return band_plan(&b, &req, st, &s, SIZE_MAX, &why);
+	return band_plan(&b, &req, st, &s, plan_room, &why);
 }
 
 static struct proto_point pts[PROTO_MAX_POINTS];
@@ -242,6 +246,32 @@ static void heavy_legitimate_draws_are_planned(void)
 	      (unsigned long long)cost, (unsigned long long)prep);
 }
 
+static void memory_is_judged_before_drawing(void)
+{
+	struct raster_style st = raster_style_default();
+	struct raster_rect clip = {0, 0, 800, 480};
+	uint64_t cost, prep;
+	double polygon;
+
+	random_points(PROTO_MAX_POINTS, 0, 0, 800, 480);
+	plan(PROTO_POLYGON, pts, PROTO_MAX_POINTS, 1, &st, clip, &cost, &prep);
+	polygon = plan_points;
+	CHECK(polygon == PROTO_MAX_POINTS, "a polygon's fill holds its %u points, not %.0f",
+	      PROTO_MAX_POINTS, polygon);
+	plan_room = (size_t)(polygon * BAND_BYTES_PER_POINT / 2);
+	CHECK(plan(PROTO_POLYGON, pts, PROTO_MAX_POINTS, 1, &st, clip, &cost, &prep) == -E2BIG,
+	      "a polygon of 65,536 points accepted with room for half its scratch");
+	plan(PROTO_POLYGONS, pts, PROTO_MAX_POINTS, PROTO_MAX_CONTOURS, &st, clip, &cost, &prep);
+	CHECK(plan_points == PROTO_MAX_POINTS / PROTO_MAX_CONTOURS,
+	      "polygons filled one by one hold one's points at a time, not %.0f", plan_points);
+	st.line_width = 3;
+	st.join = RASTER_JOIN_ROUND;
+	plan(PROTO_POLYLINE, pts, PROTO_MAX_POINTS, 1, &st, clip, &cost, &prep);
+	CHECK(plan_points > 4 * polygon, "a round stroke's outline: %.0f points for %u",
+	      plan_points, PROTO_MAX_POINTS);
+	plan_room = SIZE_MAX;
+}
+
 int main(void)
 {
 	RUN(bands_cover_the_rows_once_within_the_budget);
@@ -252,5 +282,6 @@ int main(void)
 	RUN(round_caps_cost_their_points);
 	RUN(flat_polygon_is_refused);
 	RUN(heavy_legitimate_draws_are_planned);
+	RUN(memory_is_judged_before_drawing);
 	return check_done();
 }
