@@ -21,6 +21,9 @@
 #define COST_ARC_POINT 25    /* a point of a round join or cap */
 #define COST_HAIR_PIXEL 2    /* a pixel of an aliased hairline */
 #define COST_HAIR_LINE 30    /* an aliased hairline, cut to the surface */
+#define COST_FAR_CUT                                                                               \
+	5000 /* a line or segment with an end beyond the guard box, cut exactly in each band */
+#define COST_LONG_CALL 4000 /* a segment's fill call in each band, when it spans many of them */
 
 /* Points of a round join or cap that do not grow with its turn: where it is clamped to the view. */
 #define ARC_FIXED_POINTS 14
@@ -225,13 +228,16 @@ static bool in_guard(const struct pen *pen, struct proto_point64 p)
 }
 
 /* An aliased hairline: its pixels in the clip's rows, a crossing per row at least. */
-static void hairline_profile(struct profile *pf, struct proto_point64 a, struct proto_point64 b)
+static void hairline_profile(struct profile *pf, const struct pen *pen, struct proto_point64 a,
+			     struct proto_point64 b)
 {
 	double dx = fabs(b.x - a.x), dy = fabs(b.y - a.y);
 	double per_row = min_d(dy >= 1 ? dx / dy : dx, (double)pf->clip.x1 - pf->clip.x0) + 1;
 
 	add_rows(pf, min_d(a.y, b.y), max_d(a.y, b.y), per_row * COST_HAIR_PIXEL);
 	pf->prep += COST_HAIR_LINE;
+	if (!in_guard(pen, a) || !in_guard(pen, b))
+		pf->prep += COST_FAR_CUT;
 }
 
 /*
@@ -281,6 +287,8 @@ static void segment_profile(struct profile *pf, const struct pen *pen, struct pr
 		add_edge(pf, q[i], q[(i + 1) % 4]);
 	pf->prep += 2 * COST_STROKE_POINT;
 	pf->points += 4;
+	if (!in_guard(pen, a) || !in_guard(pen, b))
+		pf->prep += COST_FAR_CUT;
 	if (!own_fill)
 		return;
 	pf->prep += COST_STROKE_CALL;
@@ -289,6 +297,9 @@ static void segment_profile(struct profile *pf, const struct pen *pen, struct pr
 		span = min_d(span, 2 * hw / fabs(uy) + fabs(ux / uy) + 1);
 	y0 = min_d(a.y, b.y) - hw, y1 = max_d(a.y, b.y) + hw;
 	rows = min_d(y1, pf->clip.y1) - max_d(y0, pf->clip.y0) + 1;
+	/* a call spanning a quarter of the rows or more is made again in every band it meets */
+	if (rows >= ((double)pf->clip.y1 - pf->clip.y0) / 4)
+		pf->prep += COST_LONG_CALL;
 	if (rows >= 1)
 		add_rows(pf, y0, y1,
 			 (span + 2) * pf->pixel +
@@ -324,7 +335,7 @@ static void polyline_profile(struct profile *pf, const struct pen *pen,
 			continue;
 		grow_box(box, b);
 		if (pen->hairline) {
-			hairline_profile(pf, a, b);
+			hairline_profile(pf, pen, a, b);
 			a = b;
 			continue;
 		}
@@ -361,7 +372,7 @@ static void segments_profile(struct profile *pf, const struct pen *pen,
 		struct proto_point64 b = proto_points_get(l, f64, 2 * (size_t)i + 1);
 
 		if (pen->hairline) {
-			hairline_profile(pf, a, b);
+			hairline_profile(pf, pen, a, b);
 			continue;
 		}
 		segment_profile(pf, pen, a, b, true);

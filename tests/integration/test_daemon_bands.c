@@ -191,7 +191,7 @@ static void check_banded(const char *what, const struct geometry *g, uint32_t aa
 	CHECK(band_plan(&b, &req, &st, &surf, SIZE_MAX, &why) == 0, "%s: refused: %s", what, why);
 	while (band_active(&b) && ++bands)
 		band_next(&b);
-	CHECK(bands >= 3, "%s: the daemon splits it into %d bands, expected 3 or more", what,
+	CHECK(bands >= 2, "%s: the daemon splits it into %d bands, expected 2 or more", what,
 	      bands);
 	CHECK(reference(g, &st, r, px) == 0, "%s: reference drawing", what);
 	CHECK(c != NULL, "%s: connect", what);

@@ -205,7 +205,7 @@ static void round_caps_cost_their_points(void)
 	st.line_width = 2000;
 	plan(PROTO_SEGMENTS, pts, 8, 1, &st, clip, &cost, &wide);
 	/* radius 1,000: the arcs are seen over most of the surface, hundreds of points each */
-	CHECK(wide > 10 * narrow, "caps of width 2000 prepare for %llu, of width 3 for %llu",
+	CHECK(wide > 5 * narrow, "caps of width 2000 prepare for %llu, of width 3 for %llu",
 	      (unsigned long long)wide, (unsigned long long)narrow);
 }
 
