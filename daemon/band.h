@@ -69,6 +69,7 @@ struct band {
 	struct raster_rect clip; /* the request's clip */
 	uint32_t count, next;	 /* bands planned, the next one; count 0: no draw in progress */
 	bool waited;		 /* the loop turn since the last band was the others' */
+	uint64_t spent_ns;	 /* CPU time of the bands drawn so far */
 	uint16_t ends[BAND_MAX_BANDS]; /* each band's end, in rows from clip.y0 */
 };
 

@@ -24,6 +24,10 @@
 #define DEFAULT_HELLO_TIMEOUT_MS 3000u
 #define MIN_HELLO_TIMEOUT_MS 100u
 #define MAX_HELLO_TIMEOUT_MS 60000u
+/* CPU time a request's bands may take: past the cost model's 10 s, a ceiling for what it misses. */
+#define DEFAULT_MAX_DRAW_MS 12000u
+#define MIN_MAX_DRAW_MS 100u
+#define MAX_MAX_DRAW_MS 600000u
 
 struct options {
 	const char *backend;
@@ -34,6 +38,7 @@ struct options {
 	uint32_t max_clients;
 	uint32_t max_clients_per_uid; /* 0: as max_clients */
 	uint32_t hello_timeout_ms;
+	uint32_t max_draw_ms;
 	struct access_list access; /* --allow-uid, --allow-gid */
 	const char *user;	   /* --user: drop to it once the display is open */
 	char *backend_spec;	   /* backend with mem_file appended, owned */
@@ -58,6 +63,8 @@ static void usage(FILE *f)
 		"                           --max-clients, no share)\n"
 		"      --hello-timeout MS   close a connection that has not sent HELLO\n"
 		"                           within MS ms, %u..%u (default %u)\n"
+		"      --max-draw-ms MS     stop a request drawn in bands once they have taken\n"
+		"                           MS ms of CPU in all, %u..%u (default %u)\n"
 		"      --allow-uid USER     also let USER connect (repeatable; root always may)\n"
 		"      --allow-gid GROUP    let members of GROUP connect (repeatable;\n"
 		"                           default: the socket's group)\n"
@@ -66,7 +73,7 @@ static void usage(FILE *f)
 		"  -h, --help               show this help\n"
 		"  -V, --version            show the version\n",
 		MAX_MAX_CLIENTS, DEFAULT_MAX_CLIENTS, MIN_HELLO_TIMEOUT_MS, MAX_HELLO_TIMEOUT_MS,
-		DEFAULT_HELLO_TIMEOUT_MS);
+		DEFAULT_HELLO_TIMEOUT_MS, MIN_MAX_DRAW_MS, MAX_MAX_DRAW_MS, DEFAULT_MAX_DRAW_MS);
 }
 
 static int bad(const char *what, const char *arg)
@@ -136,6 +143,7 @@ enum {
 	OPT_MAX_CLIENTS,
 	OPT_MAX_CLIENTS_PER_UID,
 	OPT_HELLO_TIMEOUT,
+	OPT_MAX_DRAW,
 	OPT_ALLOW_UID,
 	OPT_ALLOW_GID,
 	OPT_USER,
@@ -150,6 +158,7 @@ static const struct option long_options[] = {
 	{"max-clients", required_argument, NULL, OPT_MAX_CLIENTS},
 	{"max-clients-per-uid", required_argument, NULL, OPT_MAX_CLIENTS_PER_UID},
 	{"hello-timeout", required_argument, NULL, OPT_HELLO_TIMEOUT},
+	{"max-draw-ms", required_argument, NULL, OPT_MAX_DRAW},
 	{"allow-uid", required_argument, NULL, OPT_ALLOW_UID},
 	{"allow-gid", required_argument, NULL, OPT_ALLOW_GID},
 	{"user", required_argument, NULL, OPT_USER},
@@ -184,6 +193,9 @@ static int parse_option(struct options *o, int opt, const char *arg)
 	case OPT_HELLO_TIMEOUT:
 		return parse_number("--hello-timeout", arg, MIN_HELLO_TIMEOUT_MS,
 				    MAX_HELLO_TIMEOUT_MS, &o->hello_timeout_ms);
+	case OPT_MAX_DRAW:
+		return parse_number("--max-draw-ms", arg, MIN_MAX_DRAW_MS, MAX_MAX_DRAW_MS,
+				    &o->max_draw_ms);
 	case OPT_ALLOW_UID:
 		return allow(access_allow_uid(&o->access, arg), "--allow-uid", arg);
 	case OPT_ALLOW_GID:
@@ -237,6 +249,7 @@ static int parse_options(struct options *o, int argc, char **argv)
 		.socket_group = (gid_t)-1,
 		.max_clients = DEFAULT_MAX_CLIENTS,
 		.hello_timeout_ms = DEFAULT_HELLO_TIMEOUT_MS,
+		.max_draw_ms = DEFAULT_MAX_DRAW_MS,
 	};
 	while ((opt = getopt_long(argc, argv, "b:m:s:l:hV", long_options, NULL)) != -1) {
 		ret = parse_option(o, opt, optarg);
@@ -277,6 +290,7 @@ static int run(struct options *o)
 		.max_clients = o->max_clients,
 		.max_clients_per_uid = o->max_clients_per_uid,
 		.hello_timeout_ms = o->hello_timeout_ms,
+		.max_draw_ms = o->max_draw_ms,
 		.access = &o->access,
 	};
 	bool created;

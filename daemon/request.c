@@ -10,6 +10,7 @@
 #include <math.h>
 
 #include "band.h"
+#include "clock.h"
 #include "conn.h"
 #include "frame.h"
 #include "minmax.h"
@@ -511,6 +512,7 @@ static bool draw_band(const struct request_env *env, struct client *c,
 	struct raster_surface *s = &c->layer.draw;
 	struct raster_rect clip;
 	const char *why = "";
+	uint64_t t0;
 	int err;
 
 	if (!band_active(&c->band)) {
@@ -523,11 +525,18 @@ static bool draw_band(const struct request_env *env, struct client *c,
 			draw(env, c, req);
 		if (!band_active(&c->band))
 			return true;
+		c->band.spent_ns = 0;
 	}
 	clip = s->clip;
 	s->clip = band_next(&c->band);
+	t0 = clock_cpu_ns();
 	draw(env, c, req);
+	c->band.spent_ns += clock_cpu_ns() - t0;
 	s->clip = clip;
+	/* what the cost model missed is stopped here: the rows drawn stay, the rest is not */
+	if (band_active(&c->band) && c->band.spent_ns > env->max_draw_ns)
+		fail(c, PROTO_ERR_LIMIT,
+		     "draw stopped part way: over its CPU time (--max-draw-ms)");
 	return !band_active(&c->band);
 }
 

@@ -24,6 +24,7 @@ struct request_env {
 	const struct backend_desc *desc;
 	uint32_t *next_seq; /* stacking order of the next new layer */
 	uint32_t max_clients;
+	uint64_t max_draw_ns; /* CPU time a request's bands may take in all, then LIMIT */
 };
 
 /*

@@ -109,7 +109,9 @@ int server_init(struct server *s, const struct server_config *cfg)
 	s->clients = calloc(cfg->max_clients, sizeof(*s->clients));
 	s->layers = calloc(cfg->max_clients, sizeof(*s->layers));
 	s->raster = raster_ctx_create();
-	s->env = (struct request_env){s->raster, &s->comp, &s->desc, &s->next_seq, s->max_clients};
+	s->env = (struct request_env){s->raster,      &s->comp,
+				      &s->desc,	      &s->next_seq,
+				      s->max_clients, (uint64_t)cfg->max_draw_ms * 1000000u};
 	if (s->epoll_fd < 0 || !s->clients || !s->layers || !s->raster)
 		return -ENOMEM;
 	ret = open_signals(s);

@@ -32,6 +32,7 @@ struct server_config {
 	uint32_t max_clients;
 	uint32_t max_clients_per_uid;	  /* clients of one uid at once */
 	uint32_t hello_timeout_ms;	  /* from accept to HELLO carried out */
+	uint32_t max_draw_ms;		  /* CPU time one request's bands may take */
 	const struct access_list *access; /* who may connect, outlives the server */
 };
 

@@ -340,6 +340,38 @@ static void layer_offset_int32_min_refused(void)
 	client_close(c);
 }
 
+/*
+ * What the cost model lets through is still stopped once its bands have
+ * taken --max-draw-ms of CPU: LIMIT, the rows drawn so far kept, the
+ * connection usable.
+ */
+static void draw_past_its_cpu_time_is_stopped(void)
+{
+	const char *const extra[] = {"--max-draw-ms", "100", NULL};
+	struct proto_event ev;
+	struct daemon d2;
+	struct client *c;
+	int ret;
+
+	if (daemon_start(&d2, "800x480", extra) < 0) {
+		CHECK(0, "daemon_start with --max-draw-ms 100");
+		return;
+	}
+	c = client_open(&d2);
+	CHECK(c != NULL, "client");
+	if (c) {
+		send_polygon(c, 65536, random_point, 1);
+		ret = error_before_sync(c, &ev);
+		CHECK(ret == 1 && ev.u.error.e.code == PROTO_ERR_LIMIT &&
+			      memmem(ev.u.error.text, ev.u.error.e.len, "part way", 8) != NULL,
+		      "a 65,536-point polygon drawn in bands for over 100 ms of CPU: %s",
+		      ret == 1 ? proto_error_name(ev.u.error.e.code) : "no ERROR");
+		CHECK(client_sync(c) == 0, "the connection stays usable");
+		client_close(c);
+	}
+	CHECK(daemon_stop(&d2) == 0, "the daemon exits cleanly");
+}
+
 int main(void)
 {
 	const char *const extra[] = {NULL};
@@ -357,6 +389,7 @@ int main(void)
 	RUN(wide_polyline_memory_is_bounded);
 	RUN(flat_polygons_are_refused);
 	RUN(sigterm_during_a_long_draw_ends_promptly);
+	RUN(draw_past_its_cpu_time_is_stopped);
 	CHECK(daemon_stop(&d) == 0, "daemon exits cleanly");
 	return check_done();
 }

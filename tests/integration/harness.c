@@ -53,6 +53,11 @@ static void exec_daemon(const struct daemon *d, const char *mem_args, const char
 	argv[n++] = d->socket;
 	argv[n++] = "--log-level";
 	argv[n++] = "error";
+	/* under valgrind a draw takes 20-50 times its CPU time: the ceiling is for native runs */
+	if (w && *w) {
+		argv[n++] = "--max-draw-ms";
+		argv[n++] = "600000";
+	}
 	for (int i = 0; extra && extra[i] && n < 47; i++)
 		argv[n++] = extra[i];
 	argv[n] = NULL;
