@@ -19,58 +19,57 @@ _Static_assert((int)RD_JOIN_BEVEL == (int)PROTO_JOIN_BEVEL, "joins");
 _Static_assert(sizeof(struct rd_dpoint) == sizeof(struct proto_point64), "double points");
 
 /* Queue a request that has a fixed payload and nothing after it. */
-static int queue_fixed(struct rd_conn *c, uint16_t opcode, const void *payload,
-		       size_t len)
+static int queue_fixed(struct rd_conn *c, uint16_t opcode, const void *payload, size_t len)
 {
 	return conn_queue(c, opcode, 0, payload, len, NULL, 0);
 }
 
 int rd_set_color(struct rd_conn *c, uint32_t argb)
 {
-	struct proto_set_color m = { argb };
+	struct proto_set_color m = {argb};
 
 	return queue_fixed(c, PROTO_SET_COLOR, &m, sizeof(m));
 }
 
 int rd_set_aa(struct rd_conn *c, enum rd_aa mode, uint32_t seed)
 {
-	struct proto_set_aa m = { (uint32_t)mode, seed };
+	struct proto_set_aa m = {(uint32_t)mode, seed};
 
 	return queue_fixed(c, PROTO_SET_AA, &m, sizeof(m));
 }
 
-int rd_set_stroke(struct rd_conn *c, float width, enum rd_cap cap,
-		  enum rd_join join, float miter_limit)
+int rd_set_stroke(struct rd_conn *c, float width, enum rd_cap cap, enum rd_join join,
+		  float miter_limit)
 {
-	struct proto_set_stroke m = { width, (uint32_t)cap, (uint32_t)join, miter_limit };
+	struct proto_set_stroke m = {width, (uint32_t)cap, (uint32_t)join, miter_limit};
 
 	return queue_fixed(c, PROTO_SET_STROKE, &m, sizeof(m));
 }
 
 int rd_set_fill_rule(struct rd_conn *c, enum rd_fill_rule rule)
 {
-	struct proto_set_fill_rule m = { (uint32_t)rule };
+	struct proto_set_fill_rule m = {(uint32_t)rule};
 
 	return queue_fixed(c, PROTO_SET_FILL_RULE, &m, sizeof(m));
 }
 
 int rd_set_clip(struct rd_conn *c, int32_t x, int32_t y, uint32_t w, uint32_t h)
 {
-	struct proto_set_clip m = { x, y, w, h };
+	struct proto_set_clip m = {x, y, w, h};
 
 	return queue_fixed(c, PROTO_SET_CLIP, &m, sizeof(m));
 }
 
 int rd_reset_clip(struct rd_conn *c)
 {
-	struct proto_set_clip m = { 0, 0, 0, 0 };
+	struct proto_set_clip m = {0, 0, 0, 0};
 
 	return conn_queue(c, PROTO_SET_CLIP, PROTO_CLIP_RESET, &m, sizeof(m), NULL, 0);
 }
 
 int rd_clear(struct rd_conn *c, uint32_t argb)
 {
-	struct proto_clear m = { argb };
+	struct proto_clear m = {argb};
 
 	return queue_fixed(c, PROTO_CLEAR, &m, sizeof(m));
 }
@@ -167,32 +166,33 @@ static int queue_coords(struct rd_conn *c, const struct coords_request *q)
 }
 
 /* LINE or RECT: four coordinates and nothing else. */
-static int queue_four(struct rd_conn *c, uint16_t opcode, const double v[4])
+static int queue_four(struct rd_conn *c, uint16_t opcode, struct coords v)
 {
-	struct coords_request q = {opcode, 0, NULL, NULL, {v, 4, true}};
+	struct coords_request q = {opcode, 0, NULL, NULL, v};
 
 	return queue_coords(c, &q);
 }
 
-/* Floats are doubles that float32 carries: the float calls are their twins'. */
 int rd_line(struct rd_conn *c, float x0, float y0, float x1, float y1)
 {
-	return rd_line_d(c, x0, y0, x1, y1);
+	return queue_four(c, PROTO_LINE,
+			  (struct coords){(const float[4]){x0, y0, x1, y1}, 4, false});
 }
 
 int rd_rect(struct rd_conn *c, float x, float y, float w, float h)
 {
-	return rd_rect_d(c, x, y, w, h);
+	return queue_four(c, PROTO_RECT, (struct coords){(const float[4]){x, y, w, h}, 4, false});
 }
 
 int rd_line_d(struct rd_conn *c, double x0, double y0, double x1, double y1)
 {
-	return queue_four(c, PROTO_LINE, (const double[4]){x0, y0, x1, y1});
+	return queue_four(c, PROTO_LINE,
+			  (struct coords){(const double[4]){x0, y0, x1, y1}, 4, true});
 }
 
 int rd_rect_d(struct rd_conn *c, double x, double y, double w, double h)
 {
-	return queue_four(c, PROTO_RECT, (const double[4]){x, y, w, h});
+	return queue_four(c, PROTO_RECT, (struct coords){(const double[4]){x, y, w, h}, 4, true});
 }
 
 /* POLYLINE or SEGMENTS: a count, then npts points. */
@@ -276,10 +276,10 @@ int rd_polygons_d(struct rd_conn *c, const struct rd_dpoint *pts, const uint32_t
 	return queue_runs(c, PROTO_POLYGONS, pts, counts, npolygons, true);
 }
 
-int rd_layer(struct rd_conn *c, int32_t x, int32_t y, uint32_t w, uint32_t h,
-	     int32_t z, bool visible)
+int rd_layer(struct rd_conn *c, int32_t x, int32_t y, uint32_t w, uint32_t h, int32_t z,
+	     bool visible)
 {
-	struct proto_set_layer m = { x, y, w, h, z, visible };
+	struct proto_set_layer m = {x, y, w, h, z, visible};
 
 	return queue_fixed(c, PROTO_SET_LAYER, &m, sizeof(m));
 }

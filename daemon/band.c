@@ -412,8 +412,7 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 		return true;
 	pf.edges = rows + h + 1;
 	pf.edge_row = st->aa == RASTER_AA_EXACT ? 0 : edge_row_cost(st->aa);
-	pf.pixel = st->aa == RASTER_AA_EXACT || st->aa == RASTER_AA_NONE ? COST_PIXEL
-									 : pixel_cost(st->aa);
+	pf.pixel = pixel_cost(st->aa);
 	for (int32_t i = 0; i <= 2 * h + 1; i++)
 		rows[i] = 0;
 	if (pf.clip.x0 >= pf.clip.x1)

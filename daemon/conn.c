@@ -104,7 +104,9 @@ bool conn_has_message(const struct conn *c)
 
 bool conn_next(struct conn *c, struct proto_header *h)
 {
-	if (!conn_has_message(c))
+	size_t left = c->in_len - c->in_pos;
+
+	if (left < sizeof(*h))
 		return false;
 	memcpy(h, c->in + c->in_pos, sizeof(*h));
 	if (proto_check_header(h) < 0) {
@@ -112,7 +114,7 @@ bool conn_next(struct conn *c, struct proto_header *h)
 		c->dead = true;
 		return false;
 	}
-	return true;
+	return left >= h->size;
 }
 
 /*

@@ -502,7 +502,6 @@ static void draw(const struct request_env *env, struct client *c, const struct p
 		fail(c, PROTO_ERR_BAD_OPCODE, "request not handled by this daemon");
 		break;
 	}
-	scratch_release(env);
 }
 
 /* One band of a long draw (band.h), or all of a short one: true when it is done. */
@@ -523,8 +522,10 @@ static bool draw_band(const struct request_env *env, struct client *c,
 			fail(c, PROTO_ERR_NO_MEMORY, "no memory to plan the draw");
 		else if (!band_active(&c->band))
 			draw(env, c, req);
-		if (!band_active(&c->band))
+		if (!band_active(&c->band)) {
+			scratch_release(env);
 			return true;
+		}
 		c->band.spent_ns = 0;
 	}
 	clip = s->clip;
@@ -537,7 +538,10 @@ static bool draw_band(const struct request_env *env, struct client *c,
 	if (band_active(&c->band) && c->band.spent_ns > env->max_draw_ns)
 		fail(c, PROTO_ERR_LIMIT,
 		     "draw stopped part way: over its CPU time (--max-draw-ms)");
-	return !band_active(&c->band);
+	if (band_active(&c->band))
+		return false;
+	scratch_release(env);
+	return true;
 }
 
 bool request_dispatch(const struct request_env *env, struct client *c,

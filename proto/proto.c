@@ -80,8 +80,10 @@ static bool finite_point(struct proto_point64 p)
 /* n points in the request's encoding (float32 widens to double exactly, NaN and Inf too). */
 static bool finite_points(const struct proto_request *r, const struct proto_points *p, size_t n)
 {
+	bool f64 = proto_request_f64(r);
+
 	for (size_t i = 0; i < n; i++)
-		if (!finite_point(proto_points_get(p, proto_request_f64(r), i)))
+		if (!finite_point(proto_points_get(p, f64, i)))
 			return false;
 	return true;
 }

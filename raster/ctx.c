@@ -12,6 +12,8 @@ int raster_buf_reserve(struct raster_buf *b, size_t bytes)
 	if (bytes <= b->size)
 		return 0;
 	size_t size = b->size ? b->size : 4096;
+
+	b->mem->over = false;
 	while (size < bytes) {
 		if (size > SIZE_MAX / 2)
 			return -ENOMEM;
