@@ -4,8 +4,9 @@
 #   make fuzz [FUZZ_TIME=s]  each target for FUZZ_TIME seconds (default 60),
 #                            in build-fuzz with clang, ASan and UBSan
 #   make fuzz-ci             the same for 60 s each, one test per target
-# An input taking over FUZZ_TIMEOUT seconds (default 10) fails the target
-# like a crash does: a slow input is a hole in the daemon's cost bounds.
+# A conn input taking over FUZZ_TIMEOUT seconds (default 10) fails the target
+# like a crash does: a slow input is a hole in the daemon's cost bounds
+# (the other targets fail past 25 s, a hang; see fuzz/run).
 # make check replays the corpora and regressions through the same entry
 # points, linked with fuzz/replay.c instead of libFuzzer.
 FUZZ_TARGETS := proto conn raster scene
