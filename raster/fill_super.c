@@ -43,6 +43,7 @@ struct sampler {
 	struct pattern pt;	/* the current pass's; adaptive has two */
 	struct sedge *e;
 	uint32_t *act, na;
+	uint32_t *tmp;		/* na entries of scratch for sorting act */
 	uint16_t *count;	/* samples inside, per pixel; zero between rows */
 	const uint16_t *coarse;	/* when set, only pixels with 1 .. 3 coarse samples */
 	int32_t xmin, xmax;	/* pixels counted on this row */
@@ -110,8 +111,47 @@ static void count_run(struct sampler *sm, int32_t y, int32_t j, int32_t lo, int3
 	}
 }
 
+/* Stable bottom-up merge sort of act by edge crossing, through tmp: O(n log n) for any order. */
+static void merge_active(struct sampler *sm)
+{
+	uint32_t *src = sm->act, *dst = sm->tmp, n = sm->na;
+
+	for (uint32_t w = 1; w < n; w *= 2) {
+		for (uint32_t lo = 0; lo < n; lo += 2 * w) {
+			uint32_t mid = lo + w < n ? lo + w : n, hi = lo + 2 * w < n ? lo + 2 * w : n;
+			uint32_t a = lo, b = mid, k = lo;
+
+			while (a < mid && b < hi)
+				dst[k++] = sm->e[src[b]].c < sm->e[src[a]].c ? src[b++] : src[a++];
+			while (a < mid)
+				dst[k++] = src[a++];
+			while (b < hi)
+				dst[k++] = src[b++];
+		}
+		uint32_t *t = src;
+
+		src = dst;
+		dst = t;
+	}
+	if (src != sm->act)
+		memcpy(sm->act, src, n * sizeof(*src));
+}
+
+/*
+ * Stable, so the order of equal crossings is the same either way: insertion
+ * for the usual nearly sorted list, a merge sort when many are out of order
+ * (a first sub-row, or thousands of crossing edges).
+ */
 static void sort_active(struct sampler *sm)
 {
+	uint32_t descents = 0;
+
+	for (uint32_t i = 1; i < sm->na; i++)
+		descents += sm->e[sm->act[i - 1]].c > sm->e[sm->act[i]].c;
+	if (descents > 32) {
+		merge_active(sm);
+		return;
+	}
 	for (uint32_t i = 1; i < sm->na; i++) {
 		uint32_t k = sm->act[i], j = i;
 
@@ -268,7 +308,7 @@ int fill_super(struct raster_ctx *ctx, const struct rings *r, const struct paint
 	size_t width = (size_t)r->box.x1;
 
 	if (raster_buf_reserve(&ctx->edges, r->npts * sizeof(struct sedge)) ||
-	    raster_buf_reserve(&ctx->order, (2 * (size_t)r->npts + (size_t)(row1 - row0) + 1) *
+	    raster_buf_reserve(&ctx->order, (3 * (size_t)r->npts + (size_t)(row1 - row0) + 1) *
 				sizeof(uint32_t)) ||
 	    raster_buf_reserve_zeroed(&ctx->scan, 2 * width * sizeof(uint16_t)))
 		return raster_mem_error(&ctx->mem);
@@ -278,9 +318,10 @@ int fill_super(struct raster_ctx *ctx, const struct rings *r, const struct paint
 		.count = ctx->scan.data,
 	};
 	uint32_t n = build_edges(r, sm.e);
-	uint32_t *order = ctx->order.data, *starts = order + 2 * (size_t)n;
+	uint32_t *order = ctx->order.data, *starts = order + 3 * (size_t)n;
 
 	sm.act = order + n;
+	sm.tmp = order + 2 * (size_t)n;
 	scan_order(order, starts, sm.e, sizeof(*sm.e), n, row0, row1 - row0);
 	sample_rows(&sm, order, starts, row0, row1, sm.count + width);
 	return 0;
