@@ -80,6 +80,13 @@ enum raster_join {
 	RASTER_JOIN_COUNT
 };
 
+/* How raster_fill_polygon turns a polygon into pixels. */
+enum raster_fill_method {
+	RASTER_METHOD_SCANLINE,	  /* edge table and active edges (the default) */
+	RASTER_METHOD_TESSELLATE, /* raster_tessellate's triangles, filled as one mesh */
+	RASTER_METHOD_COUNT
+};
+
 /* Everything a draw call needs besides geometry. */
 struct raster_style {
 	uint32_t color;			/* 0xAARRGGBB, not premultiplied */
@@ -90,9 +97,10 @@ struct raster_style {
 	enum raster_join join;
 	double miter_limit;		/* ratio miter length / width, >= 1 */
 	uint32_t seed;			/* for RASTER_AA_JITTER and _STOCHASTIC */
+	enum raster_fill_method method;	/* for raster_fill_polygon */
 };
 
-/* Default style: opaque white, exact AA, nonzero, hairline, butt, miter 4. */
+/* Default style: opaque white, exact AA, nonzero, scanline, hairline, butt, miter 4. */
 struct raster_style raster_style_default(void);
 
 /* 0 when every enum of style is in range and its numbers are finite, else -EINVAL. */
@@ -210,6 +218,123 @@ int raster_stroke_polyline(struct raster_ctx *ctx, struct raster_surface *s,
  */
 double raster_stroke_arc_points(const struct raster_style *style, const struct raster_surface *s,
 				double turn);
+
+/* ---- Triangle meshes, shading and depth ---- */
+
+/* The attributes a mesh's vertices carry beyond x and y. */
+#define RASTER_VERTEX_COLOR (1u << 0) /* per-vertex colour; without it style->color */
+#define RASTER_VERTEX_Z (1u << 1)     /* depth; without it 0 */
+#define RASTER_VERTEX_W (1u << 2)     /* perspective w > 0; without it 1 */
+#define RASTER_VERTEX_UV (1u << 3)    /* texture coordinates, carried for textures */
+#define RASTER_VERTEX_ALL 0xfu
+
+/*
+ * A vertex: its position in pixels, and the attributes the mesh's attrs
+ * name (the others are ignored). Colour is 0xAARRGGBB, not premultiplied;
+ * its four channels are interpolated straight, then premultiplied per pixel.
+ * With RASTER_VERTEX_W every attribute, z included, is interpolated
+ * perspective-correctly (a/w and 1/w are linear in screen space); without
+ * it linearly in screen space.
+ */
+struct raster_vertex {
+	double x, y;
+	double z, w;
+	double u, v;
+	uint32_t color;
+};
+
+enum raster_topology {
+	RASTER_TRIANGLES,	/* indices 3i, 3i+1, 3i+2 */
+	RASTER_TRIANGLE_STRIP,	/* i, i+1, i+2 */
+	RASTER_TRIANGLE_FAN,	/* 0, i+1, i+2 */
+	RASTER_TOPOLOGY_COUNT
+};
+
+struct raster_mesh {
+	const struct raster_vertex *vertices;
+	uint32_t nvertices;
+	uint32_t attrs;			/* RASTER_VERTEX_* bits */
+	const uint32_t *indices;	/* NULL: 0, 1, ..., nindices - 1 */
+	uint32_t nindices;		/* a list's is a multiple of 3 */
+	enum raster_topology topology;
+};
+
+enum raster_depth_func {
+	RASTER_DEPTH_NEVER,
+	RASTER_DEPTH_LESS,
+	RASTER_DEPTH_LEQUAL,
+	RASTER_DEPTH_EQUAL,
+	RASTER_DEPTH_GREATER,
+	RASTER_DEPTH_GEQUAL,
+	RASTER_DEPTH_NOTEQUAL,
+	RASTER_DEPTH_ALWAYS,
+	RASTER_DEPTH_FUNC_COUNT
+};
+
+/*
+ * A depth buffer: one float per pixel of the surface it is drawn with (the
+ * same width and height), the value a fragment's z is compared with.
+ */
+struct raster_depth {
+	float *z;
+	int32_t width, height;
+	int32_t stride;		/* in floats, >= width */
+};
+
+/* How a draw uses a depth buffer: the fragment passes when z func stored. */
+struct raster_depth_test {
+	enum raster_depth_func func;
+	bool write;		/* a passing fragment stores its z */
+};
+
+/* Set every value of depth inside rect (all of it when rect is NULL) to z: 0 or -EINVAL. */
+int raster_depth_clear(struct raster_depth *depth, const struct raster_rect *rect, float z);
+
+/*
+ * Draw a triangle mesh with style's colour (when the vertices carry none),
+ * aa mode and seed, and SRC_OVER. A mesh is one shape: every pixel is
+ * blended once, with the mesh's coverage there, so triangles that share
+ * an edge or a vertex leave no seam and blend nothing twice; a pixel
+ * centre inside the union of the triangles (the top-left rule on shared
+ * edges) is drawn exactly once in aa none. Each pixel's colour is the
+ * interpolated colour, at its centre, of the triangle that owns it: the
+ * last one in the mesh's order to contain the centre and pass the depth
+ * test (with depth writes, the nearest); at pixels whose centre no
+ * triangle contains, a triangle touching the pixel, evaluated at its
+ * point nearest the centre. Degenerate triangles draw nothing.
+ *
+ * depth NULL: no depth test. Otherwise the test is made once per pixel, at
+ * its centre, in every aa mode: pixels whose centre lies inside write
+ * their z when test->write; the antialiased pixels of the silhouette, whose
+ * centre lies outside every triangle, are tested and never write.
+ * Surfaces that meet inside a mesh or a depth buffer are resolved at pixel
+ * centres (aliased); the mesh's outline is antialiased.
+ *
+ * Every vertex, index and enum is checked first: -EINVAL (nothing drawn)
+ * for an index out of range, NaN or Inf in an attribute the mesh carries,
+ * w <= 0, a list's count not a multiple of 3, a depth buffer whose size is
+ * not the surface's.
+ */
+int raster_draw_mesh(struct raster_ctx *ctx, struct raster_surface *s,
+		     const struct raster_mesh *mesh, const struct raster_style *style,
+		     struct raster_depth *depth, const struct raster_depth_test *test);
+
+/* ---- Tessellation ---- */
+
+struct raster_triangle {
+	struct raster_point a, b, c;	/* counter-clockwise on screen (y down): positive area */
+};
+
+/*
+ * Decompose the region that ncontours contours (as raster_fill_polygon
+ * takes them) enclose under rule into triangles that do not overlap and
+ * whose union is the region: concave contours, holes, self-intersections.
+ * *tris points into ctx's scratch, valid until the next call with ctx;
+ * *count may be 0. 0, -EINVAL (NaN/Inf), -ENOMEM or -E2BIG.
+ */
+int raster_tessellate(struct raster_ctx *ctx, const struct raster_point *pts,
+		      const uint32_t *counts, uint32_t ncontours, enum raster_fill_rule rule,
+		      const struct raster_triangle **tris, size_t *count);
 
 /*
  * SRC_OVER of n premultiplied ARGB32 pixels src (every channel <= its
