@@ -70,6 +70,12 @@ enum proto_opcode {
 	PROTO_SNAPSHOT,
 	PROTO_SEGMENTS,
 	PROTO_POLYGONS,
+	PROTO_MESH,
+	PROTO_SET_DEPTH,
+	PROTO_CLEAR_DEPTH,
+	PROTO_FREE_BUFFERS,
+	PROTO_SET_FILL_METHOD,
+	PROTO_TESSELLATE,
 	PROTO_REQUEST_END,
 
 	/* events */
@@ -78,6 +84,7 @@ enum proto_opcode {
 	PROTO_PRESENTED,
 	PROTO_SYNC_DONE,
 	PROTO_SNAPSHOT_DATA,
+	PROTO_TRIANGLES,
 	PROTO_EVENT_END,
 };
 
@@ -114,6 +121,14 @@ enum proto_aa {
 enum proto_fill_rule { PROTO_FILL_NONZERO, PROTO_FILL_EVEN_ODD, PROTO_FILL_COUNT };
 enum proto_cap { PROTO_CAP_BUTT, PROTO_CAP_ROUND, PROTO_CAP_SQUARE, PROTO_CAP_COUNT };
 enum proto_join { PROTO_JOIN_MITER, PROTO_JOIN_ROUND, PROTO_JOIN_BEVEL, PROTO_JOIN_COUNT };
+/* The numbers equal enum raster_fill_method, raster_topology and raster_depth_func. */
+enum proto_fill_method { PROTO_METHOD_SCANLINE, PROTO_METHOD_TESSELLATE, PROTO_METHOD_COUNT };
+enum proto_topology { PROTO_TOPO_LIST, PROTO_TOPO_STRIP, PROTO_TOPO_FAN, PROTO_TOPO_COUNT };
+enum proto_depth_func {
+	PROTO_DEPTH_NEVER, PROTO_DEPTH_LESS, PROTO_DEPTH_LEQUAL, PROTO_DEPTH_EQUAL,
+	PROTO_DEPTH_GREATER, PROTO_DEPTH_GEQUAL, PROTO_DEPTH_NOTEQUAL, PROTO_DEPTH_ALWAYS,
+	PROTO_DEPTH_FUNC_COUNT
+};
 
 /*
  * Header flag of the requests that carry coordinates (LINE, POLYLINE,
@@ -231,6 +246,68 @@ struct proto_polygons {
 	uint32_t count;
 };
 
+/*
+ * A triangle mesh, drawn as one shape with the current colour (for
+ * vertices without one), AA mode and depth state (raster.h,
+ * raster_draw_mesh). Followed by nvertices vertices, then nindices
+ * indices of index_size bytes each (u16 or u32), zero-padded to 4.
+ * nindices 0: no index array, the vertices are taken in order. Each vertex
+ * is x, y, then z when attrs has PROTO_VERTEX_Z, w with PROTO_VERTEX_W,
+ * u, v with PROTO_VERTEX_UV, each a float32 (float64 with PROTO_F64), and
+ * last a u32 0xAARRGGBB colour with PROTO_VERTEX_COLOR. Refused whole
+ * (PROTO_ERR_BAD_VALUE, nothing drawn): an index >= nvertices, NaN or Inf,
+ * w <= 0, an unknown attribute bit, topology or index size, a list whose
+ * count (nindices, or nvertices without indices) is not a multiple of 3;
+ * PROTO_ERR_BAD_SIZE when the counts do not match the payload.
+ */
+#define PROTO_VERTEX_COLOR (1u << 0)
+#define PROTO_VERTEX_Z (1u << 1)
+#define PROTO_VERTEX_W (1u << 2)
+#define PROTO_VERTEX_UV (1u << 3)
+#define PROTO_VERTEX_ALL 0xfu
+struct proto_mesh {
+	uint32_t nvertices;
+	uint32_t nindices;
+	uint16_t attrs;		/* PROTO_VERTEX_* */
+	uint8_t topology;	/* enum proto_topology */
+	uint8_t index_size;	/* 2 or 4; 0 when nindices is 0 */
+};
+
+/*
+ * The depth state of later MESH requests. enable 0: no depth test and no
+ * depth buffer is needed. Otherwise the layer's depth buffer, allocated
+ * (every value FLT_MAX, the farthest) at the first draw or CLEAR_DEPTH
+ * that uses it, is tested with func and written when write is 1.
+ */
+struct proto_set_depth {
+	uint32_t enable;	/* 0 or 1 */
+	uint32_t func;		/* enum proto_depth_func */
+	uint32_t write;		/* 0 or 1 */
+};
+
+/* Set the layer's depth values inside the clip rectangle to z (finite). */
+struct proto_clear_depth {
+	float z;
+};
+
+/* Free the layer's extra buffers named by the bits (allocated again at their next use). */
+#define PROTO_BUFFER_DEPTH (1u << 0)
+#define PROTO_BUFFER_ALL PROTO_BUFFER_DEPTH
+struct proto_free_buffers {
+	uint32_t buffers;
+};
+
+struct proto_set_fill_method {
+	uint32_t method;	/* enum proto_fill_method */
+};
+
+/*
+ * TESSELLATE has POLYGON's layout (struct proto_polygon, counts, points;
+ * PROTO_F64 allowed) and draws nothing: the polygon under the current fill
+ * rule is decomposed into triangles (raster_tessellate), answered by
+ * TRIANGLES events.
+ */
+
 /* Where the client's layer sits on the output, and its stacking. */
 struct proto_set_layer {
 	int32_t x, y;
@@ -270,6 +347,8 @@ struct proto_welcome {
 };
 #define PROTO_CAPS_LAYERS	(1u << 0)
 #define PROTO_CAPS_SNAPSHOT	(1u << 1)
+#define PROTO_CAPS_MESH		(1u << 2)	/* MESH, SET_DEPTH, CLEAR_DEPTH, FREE_BUFFERS */
+#define PROTO_CAPS_TESSELLATE	(1u << 3)	/* TESSELLATE, SET_FILL_METHOD */
 
 /* Followed by len bytes of UTF-8 text (no NUL), padded to 4. */
 struct proto_error_event {
@@ -303,6 +382,20 @@ struct proto_snapshot_data {
 };
 
 /*
+ * Triangles of a TESSELLATE, followed by count triangles of six float64
+ * (a.x, a.y, b.x, b.y, c.x, c.y; positive area with y down). A
+ * tessellation is sent in as many events as it needs, in order; the last
+ * has flags bit 0 set (one event with count 0 when there are none).
+ */
+#define PROTO_TRIANGLES_LAST 1u
+struct proto_triangles {
+	uint32_t request;	/* the TESSELLATE's request number */
+	uint32_t count;
+	uint32_t total;		/* triangles of the whole tessellation */
+	uint32_t reserved;
+};
+
+/*
  * Points left in a message, float32 or float64: an incomplete type, so that
  * they are read only through proto_points_get() and never as an array of
  * one encoding.
@@ -331,6 +424,17 @@ struct proto_request {
 		struct proto_set_layer set_layer;
 		struct proto_sync sync;
 		struct proto_snapshot snapshot;
+		struct proto_set_depth set_depth;
+		struct proto_clear_depth clear_depth;
+		struct proto_free_buffers free_buffers;
+		struct proto_set_fill_method set_fill_method;
+		/* MESH: read with proto_vertex_get() and proto_index_get() */
+		struct {
+			struct proto_mesh m;
+			uint32_t vertex_size;	/* bytes per vertex on the wire */
+			const uint8_t *vertices;
+			const uint8_t *indices;	/* NULL when m.nindices is 0 */
+		} mesh;
 		struct {
 			uint32_t count;
 			const struct proto_points *pts; /* count points */
@@ -339,7 +443,7 @@ struct proto_request {
 			uint32_t count;
 			const struct proto_points *pts; /* 2 * count: each segment's a, b */
 		} segments;
-		/* POLYGON; also POLYGONS, with ncontours the number of polygons */
+		/* POLYGON and TESSELLATE; also POLYGONS, with ncontours the number of polygons */
 		struct {
 			uint32_t ncontours;
 			uint32_t npoints;	/* sum of counts */
@@ -373,6 +477,32 @@ static inline struct proto_point64 proto_points_get(const struct proto_points *p
 	}
 	memcpy(&f, b + i * sizeof(f), sizeof(f));
 	return (struct proto_point64){f.x, f.y};
+}
+
+/* A MESH vertex as doubles: the attributes it does not carry are z 0, w 1, u v 0, colour 0. */
+struct proto_vertex64 {
+	double x, y, z, w, u, v;
+	uint32_t color;
+};
+
+/* Vertex i of a decoded MESH request. */
+struct proto_vertex64 proto_vertex_get(const struct proto_request *req, uint32_t i);
+
+/* Index i of a decoded MESH request (i itself when it has no index array). */
+static inline uint32_t proto_index_get(const struct proto_request *req, uint32_t i)
+{
+	const uint8_t *b = req->u.mesh.indices;
+	uint16_t s;
+	uint32_t l;
+
+	if (!b)
+		return i;
+	if (req->u.mesh.m.index_size == 2) {
+		memcpy(&s, b + 2 * (size_t)i, 2);
+		return s;
+	}
+	memcpy(&l, b + 4 * (size_t)i, 4);
+	return l;
 }
 
 /*
@@ -436,6 +566,10 @@ struct proto_event {
 			struct proto_snapshot_data d;
 			const uint32_t *pixels;	/* d.w * d.h */
 		} snapshot;
+		struct {
+			struct proto_triangles t;
+			const uint8_t *coords;	/* 6 * t.count float64, 4-byte aligned: read with memcpy */
+		} triangles;
 	} u;
 };
 
