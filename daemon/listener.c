@@ -2,6 +2,7 @@
 /* The listening socket on a path: parent directory, stale sockets, mode and group. */
 #include <errno.h>
 #include <fcntl.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/socket.h>
@@ -57,22 +58,40 @@ static int remove_stale(const char *path, const struct sockaddr_un *addr)
 	return ret;
 }
 
-/* The socket file is created with mode already (via the umask), so it is never more open. */
+/*
+ * Bind fd at path with mode (through the umask, so the file is never more
+ * open) and group. It is bound under a temporary name beside path, given
+ * its group and made to listen, and only then linked to path: a client
+ * that finds path finds it ready, with its mode and group, and an existing
+ * path is never replaced (link fails). A path too long for a temporary
+ * name beside it is bound directly.
+ */
 static int bind_listen(int fd, const char *path, const struct sockaddr_un *addr, mode_t mode,
 		       gid_t group)
 {
+	struct sockaddr_un tmp;
+	char name[sizeof(tmp.sun_path)];
+	bool direct = snprintf(name, sizeof(name), "%s.%ld~", path, (long)getpid()) >=
+		      (int)sizeof(name);
 	mode_t old = umask(~mode & 0777);
-	int ret = bind(fd, (const struct sockaddr *)addr, sizeof(*addr));
+	int ret;
 
+	if (direct)
+		tmp = *addr;
+	else
+		make_address(name, &tmp);
+	if (!direct)
+		unlink(name);
+	ret = bind(fd, (const struct sockaddr *)&tmp, sizeof(tmp));
 	umask(old);
 	if (ret < 0)
 		return -errno;
-	if ((group != (gid_t)-1 && chown(path, (uid_t)-1, group) < 0) || listen(fd, 16) < 0) {
+	if ((group != (gid_t)-1 && chown(tmp.sun_path, (uid_t)-1, group) < 0) ||
+	    listen(fd, 16) < 0 || (!direct && link(name, path) < 0))
 		ret = -errno;
-		unlink(path);
-		return ret;
-	}
-	return 0;
+	if (!direct || ret < 0)
+		unlink(tmp.sun_path);
+	return ret;
 }
 
 int listener_open(const char *path, mode_t mode, gid_t group)
