@@ -13,7 +13,7 @@
 #include "access.h"
 #include "log.h"
 
-/* A decimal id, or -1 when name is not one. */
+/* A decimal id (digits only: no sign, no space), or -1 when name is not one. */
 static long parse_id(const char *name)
 {
 	char *end;
@@ -21,7 +21,7 @@ static long parse_id(const char *name)
 
 	errno = 0;
 	v = strtol(name, &end, 10);
-	if (!*name || *end || errno || v < 0 || v > 0x7fffffffL)
+	if (*name < '0' || *name > '9' || *end || errno || v > 0x7fffffffL)
 		return -1;
 	return v;
 }

@@ -67,7 +67,7 @@ static void names_are_looked_up(void)
 static void unknown_names_and_bad_numbers_are_refused(void)
 {
 	static const char *const bad[] = {
-		"no-such-user-of-rasterd", "", "-1", "12x", "7 ", "2147483648",
+		"no-such-user-of-rasterd", "", "-1", "12x", "7 ", " 7", "+7", "2147483648",
 		"99999999999999999999"};
 	struct access_list a = {0};
 
