@@ -109,7 +109,7 @@ static void interrupted_syscalls_are_resumed(void)
 }
 
 /* Run the daemon on a mem file that cannot work: its exit status, its stderr in log. */
-static int run_on(const char *mem, char *log, size_t cap)
+static int run_on(const char *mem, const char *sock, char *log, size_t cap)
 {
 	int out[2], status = -1;
 	ssize_t n, len = 0;
@@ -121,7 +121,7 @@ static int run_on(const char *mem, char *log, size_t cap)
 	if (pid == 0) {
 		dup2(out[1], 2);
 		execl(RASTERD_BIN, RASTERD_BIN, "--backend", "mem:32x32", "--mem-file", mem,
-		      "--socket", "/tmp/rasterd-fault-test.sock", (char *)NULL);
+		      "--socket", sock, (char *)NULL);
 		_exit(127);
 	}
 	close(out[1]);
@@ -136,16 +136,19 @@ static int run_on(const char *mem, char *log, size_t cap)
 static void unusable_mem_file_fails_start(void)
 {
 	static const char *const files[] = {"/nonexistent/rasterd/fb", "/tmp", "/dev/null"};
-	char log[4096];
+	char dir[] = "/tmp/rasterd-fault-XXXXXX", sock[64], log[4096];
 
+	CHECK(mkdtemp(dir) != NULL, "mkdtemp: %s", strerror(errno));
+	snprintf(sock, sizeof(sock), "%s/sock", dir);
 	for (size_t i = 0; i < sizeof(files) / sizeof(files[0]); i++) {
-		int status = run_on(files[i], log, sizeof(log));
+		int status = run_on(files[i], sock, log, sizeof(log));
 
 		CHECK(status == 1, "%s: exit status %d, expected 1", files[i], status);
 		CHECK(strstr(log, "error: mem backend: ") && strstr(log, files[i]),
 		      "%s: no log line naming it:\n%s", files[i], log);
 	}
-	CHECK(access("/tmp/rasterd-fault-test.sock", F_OK) != 0, "socket left behind");
+	CHECK(access(sock, F_OK) != 0, "socket left behind");
+	CHECK(rmdir(dir) == 0, "%s: %s", dir, strerror(errno));
 }
 
 /* The daemon's stderr into a file of ours while it starts. */
