@@ -50,6 +50,10 @@ static const size_t buf_offsets[] = {
 	offsetof(struct raster_ctx, bits),	  offsetof(struct raster_ctx, outline),
 	offsetof(struct raster_ctx, contours),	  offsetof(struct raster_ctx, path),
 	offsetof(struct raster_ctx, nodes),	  offsetof(struct raster_ctx, points),
+	offsetof(struct raster_ctx, tess_edges),  offsetof(struct raster_ctx, tess_nodes),
+	offsetof(struct raster_ctx, tess_links),  offsetof(struct raster_ctx, tess_ends),
+	offsetof(struct raster_ctx, tess_heap),	  offsetof(struct raster_ctx, tess_traps),
+	offsetof(struct raster_ctx, tess_out),	  offsetof(struct raster_ctx, tess_counts),
 };
 #define NBUFS (sizeof(buf_offsets) / sizeof(buf_offsets[0]))
 _Static_assert(NBUFS * sizeof(struct raster_buf) + sizeof(struct raster_mem) ==
