@@ -140,6 +140,9 @@ static inline void scan_edge_step(struct scan_edge *e)
 	e->err = err + (e->den & -carry);
 }
 
+/* Advance e by rows >= 0 sample rows at once, exactly as that many scan_edge_steps. */
+void scan_edge_skip(struct scan_edge *e, int32_t rows);
+
 /*
  * Stable counting sort of n records of size bytes by the int32_t at their
  * start (a row in row0 .. row0 + nrows - 1). Writes record indices to

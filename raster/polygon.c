@@ -8,6 +8,7 @@
 
 #include "blend.h"
 #include "fill.h"
+#include "tessellate.h"
 
 static int check_call(const struct raster_ctx *ctx, const struct raster_surface *s,
 		      const struct raster_style *style)
@@ -89,6 +90,8 @@ int raster_fill_polygon(struct raster_ctx *ctx, struct raster_surface *s,
 			       style->aa == RASTER_AA_EXACT ? CELL_SHIFT : FIX_SHIFT, &r);
 	if (err || !r.ncontours)
 		return err;
+	if (style->method == RASTER_METHOD_TESSELLATE)
+		return fill_tessellated(ctx, &r, &p, style->aa, style->seed);
 	return fill_rings(ctx, &r, &p, style);
 }
 

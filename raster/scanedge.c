@@ -56,6 +56,15 @@ bool scan_edge_init(struct scan_edge *e, struct fix_point a, struct fix_point b)
 	return true;
 }
 
+void scan_edge_skip(struct scan_edge *e, int32_t rows)
+{
+	int64_t k = rows;
+	int64_t q = ceil_div(e->step_err * k - e->err, e->den);
+
+	e->x += (int32_t)(e->step * k + q);
+	e->err = q * e->den + e->err - e->step_err * k;
+}
+
 void scan_order(uint32_t *order, uint32_t *starts, const void *recs, size_t size,
 		uint32_t n, int32_t row0, int32_t nrows)
 {

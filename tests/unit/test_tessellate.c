@@ -1,0 +1,427 @@
+// SPDX-License-Identifier: MIT
+/*
+ * raster_tessellate and the fill method RASTER_METHOD_TESSELLATE against
+ * oracles computed here: the winding number of a point (triangles that
+ * contain it: one inside, none outside), shoelace areas, and the scanline
+ * fill's pixels for the same polygon and style.
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../check.h"
+#include "raster.h"
+
+#define MAXPTS 4096
+#define PI 3.14159265358979323846
+
+struct poly {
+	struct raster_point p[MAXPTS];
+	uint32_t counts[8];
+	uint32_t nc, n;
+	bool simple;		/* no two edges cross: the area is the shoelace's */
+};
+
+static uint64_t rng = 0x1234567887654321u;
+
+static double rnd(void)
+{
+	rng ^= rng >> 12;
+	rng ^= rng << 25;
+	rng ^= rng >> 27;
+	return (double)((rng * 2685821657736338717ull) >> 11) / 9007199254740992.0;
+}
+
+static void add_contour(struct poly *q, const struct raster_point *p, uint32_t n)
+{
+	memcpy(q->p + q->n, p, n * sizeof(*p));
+	q->counts[q->nc++] = n;
+	q->n += n;
+}
+
+/* A star-shaped contour about (cx, cy): n points at increasing angles, radii in [r0, r1]. */
+static void star(struct poly *q, double cx, double cy, uint32_t n, double r0, double r1,
+		 bool alternate, bool reverse)
+{
+	struct raster_point p[MAXPTS];
+
+	for (uint32_t i = 0; i < n; i++) {
+		double a = 2 * PI * (reverse ? n - i : i) / n;
+		double r = alternate ? (i & 1 ? r0 : r1) : r0 + (r1 - r0) * rnd();
+
+		p[i] = (struct raster_point){ cx + r * cos(a), cy + r * sin(a) };
+	}
+	add_contour(q, p, n);
+}
+
+/* Kind 0 convex, 1 concave, 2 star, 3 with holes, 4 self-intersecting, within [0, size). */
+static void make_poly(struct poly *q, int kind, double size)
+{
+	double c = size / 2, r = size * 0.45;
+
+	q->nc = q->n = 0;
+	q->simple = kind < 4;
+	switch (kind) {
+	case 0:
+		star(q, c, c, 3 + (uint32_t)(rnd() * 20), r, r, false, rnd() < 0.5);
+		break;
+	case 1:
+		star(q, c, c, 5 + (uint32_t)(rnd() * 60), r * 0.2, r, false, rnd() < 0.5);
+		break;
+	case 2:
+		star(q, c, c, 2 * (3 + (uint32_t)(rnd() * 30)), r * 0.4, r, true, rnd() < 0.5);
+		break;
+	case 3:
+		star(q, c, c, 4 + (uint32_t)(rnd() * 30), r * 0.8, r, false, false);
+		star(q, c - r * 0.3, c, 3 + (uint32_t)(rnd() * 10), r * 0.1, r * 0.25, false, true);
+		star(q, c + r * 0.35, c, 3 + (uint32_t)(rnd() * 10), r * 0.1, r * 0.25, false, true);
+		break;
+	default: {
+		struct raster_point p[64];
+		uint32_t n = 3 + (uint32_t)(rnd() * 40);
+
+		for (uint32_t i = 0; i < n; i++)
+			p[i] = (struct raster_point){ size * rnd(), size * rnd() };
+		add_contour(q, p, n);
+		if (rnd() < 0.5) {
+			n = 3 + (uint32_t)(rnd() * 10);
+			for (uint32_t i = 0; i < n; i++)
+				p[i] = (struct raster_point){ size * rnd(), size * rnd() };
+			add_contour(q, p, n);
+		}
+	}
+	}
+}
+
+/* The winding number of (x, y) around q, by signed crossings of the ray to +x. */
+static int winding(const struct poly *q, double x, double y)
+{
+	const struct raster_point *p = q->p;
+	int w = 0;
+
+	for (uint32_t c = 0; c < q->nc; p += q->counts[c], c++) {
+		for (uint32_t i = 0; i < q->counts[c]; i++) {
+			struct raster_point a = p[i], b = p[(i + 1) % q->counts[c]];
+			double s = (b.x - a.x) * (y - a.y) - (b.y - a.y) * (x - a.x);
+
+			if (a.y <= y && b.y > y && s > 0)
+				w++;
+			else if (b.y <= y && a.y > y && s < 0)
+				w--;
+		}
+	}
+	return w;
+}
+
+/* Distance from (x, y) to the nearest edge of q. */
+static double edge_distance(const struct poly *q, double x, double y)
+{
+	const struct raster_point *p = q->p;
+	double d = INFINITY;
+
+	for (uint32_t c = 0; c < q->nc; p += q->counts[c], c++) {
+		for (uint32_t i = 0; i < q->counts[c]; i++) {
+			struct raster_point a = p[i], b = p[(i + 1) % q->counts[c]];
+			double dx = b.x - a.x, dy = b.y - a.y, l2 = dx * dx + dy * dy;
+			double t = l2 > 0 ? fmin(fmax(((x - a.x) * dx + (y - a.y) * dy) / l2, 0), 1) : 0;
+
+			d = fmin(d, hypot(x - a.x - t * dx, y - a.y - t * dy));
+		}
+	}
+	return d;
+}
+
+static double cross(struct raster_point a, struct raster_point b, struct raster_point c)
+{
+	return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+}
+
+static bool strictly_inside(const struct raster_triangle *t, double x, double y)
+{
+	struct raster_point p = { x, y };
+
+	return cross(t->a, t->b, p) > 0 && cross(t->b, t->c, p) > 0 && cross(t->c, t->a, p) > 0;
+}
+
+static double shoelace(const struct poly *q)
+{
+	const struct raster_point *p = q->p;
+	double s = 0;
+
+	for (uint32_t c = 0; c < q->nc; p += q->counts[c], c++) {
+		double a = 0;
+
+		for (uint32_t i = 0; i < q->counts[c]; i++) {
+			struct raster_point u = p[i], v = p[(i + 1) % q->counts[c]];
+
+			a += u.x * v.y - v.x * u.y;
+		}
+		s += a / 2;
+	}
+	return fabs(s);
+}
+
+struct verdict {
+	int bad_tri, bad_points, points;
+	double area;
+};
+
+/* Checks the triangles of q under rule at random points and a grid's centres. */
+static struct verdict judge(const struct poly *q, enum raster_fill_rule rule,
+			    const struct raster_triangle *t, size_t n, double size, double eps)
+{
+	struct verdict v = { 0 };
+
+	for (size_t i = 0; i < n; i++) {
+		double a = cross(t[i].a, t[i].b, t[i].c);
+
+		v.bad_tri += !(a > 0) || !isfinite(t[i].a.x + t[i].a.y + t[i].b.x + t[i].b.y +
+						   t[i].c.x + t[i].c.y);
+		v.area += a / 2;
+	}
+	for (int k = 0; k < 1024 + 32 * 32; k++) {
+		double x = k < 1024 ? size * rnd() : size * ((k - 1024) % 32 + 0.5) / 32;
+		double y = k < 1024 ? size * rnd() : size * ((k - 1024) / 32 + 0.5) / 32;
+		int w = winding(q, x, y);
+		int in = rule == RASTER_FILL_EVEN_ODD ? (w & 1) : w != 0, hits = 0;
+
+		if (edge_distance(q, x, y) < eps)
+			continue;
+		for (size_t i = 0; i < n; i++)
+			hits += strictly_inside(&t[i], x, y);
+		v.points++;
+		v.bad_points += hits != in;
+	}
+	return v;
+}
+
+/* Every kind of polygon, both rules: one triangle over inside points, none outside. */
+static void test_triangles_cover_the_region_once(void)
+{
+	struct raster_ctx *ctx = raster_ctx_create();
+	static struct poly q;
+	int bad = 0, badtri = 0, badarea = 0, tried = 0;
+
+	for (int it = 0; it < 200; it++) {
+		int kind = it % 5;
+		enum raster_fill_rule rule = (it / 5) & 1 ? RASTER_FILL_EVEN_ODD : RASTER_FILL_NONZERO;
+		const struct raster_triangle *t;
+		size_t n;
+
+		make_poly(&q, kind, 100);
+		CHECK(raster_tessellate(ctx, q.p, q.counts, q.nc, rule, &t, &n) == 0, "failed");
+
+		struct verdict v = judge(&q, rule, t, n, 100, 1e-6);
+
+		tried += v.points;
+		bad += v.bad_points;
+		badtri += v.bad_tri;
+		if (q.simple && fabs(v.area - shoelace(&q)) > 1e-9 * shoelace(&q) + 1e-9)
+			badarea++;
+	}
+	CHECK(bad == 0, "%d of %d points covered wrongly", bad, tried);
+	CHECK(badtri == 0, "%d triangles without positive area or not finite", badtri);
+	CHECK(badarea == 0, "%d simple polygons whose triangles' area is not theirs", badarea);
+	raster_ctx_destroy(ctx);
+}
+
+/* The same at scales from 1e-200 to 1e200, where only relative precision is left. */
+static void test_extreme_scales(void)
+{
+	struct raster_ctx *ctx = raster_ctx_create();
+	static struct poly q;
+	int bad = 0;
+	const double scales[] = { 1e-200, 1e-9, 1e9, 1e200 };
+
+	for (int it = 0; it < 40; it++) {
+		double s = scales[it % 4];
+		const struct raster_triangle *t;
+		size_t n;
+
+		make_poly(&q, (it / 4) % 5, 100 * s);
+		CHECK(raster_tessellate(ctx, q.p, q.counts, q.nc, RASTER_FILL_NONZERO, &t, &n) == 0,
+		      "failed");
+
+		struct verdict v = judge(&q, RASTER_FILL_NONZERO, t, n, 100 * s, 1e-6 * s);
+
+		bad += v.bad_points + v.bad_tri;
+	}
+	CHECK(bad == 0, "%d points or triangles wrong", bad);
+	raster_ctx_destroy(ctx);
+}
+
+/* Collinear overlapping edges, vertices on edges, repeated points, near-horizontal edges. */
+static void test_degenerate_contours(void)
+{
+	struct raster_ctx *ctx = raster_ctx_create();
+	static struct poly q;
+	static const struct raster_point shapes[][8] = {
+		{ { 0, 0 }, { 10, 0 }, { 10, 10 }, { 0, 10 }, { 0, 0 }, { 10, 0 }, { 10, 10 }, { 0, 10 } },
+		{ { 0, 0 }, { 10, 0 }, { 10, 5 }, { 5, 5 }, { 10, 5 }, { 10, 10 }, { 0, 10 }, { 0, 0 } },
+		{ { 0, 0 }, { 20, 1e-12 }, { 20, 10 }, { 10, 5 }, { 0, 10 - 1e-13 }, { 0, 5 }, { 0, 5 }, { 0, 5 } },
+		{ { 0, 0 }, { 10, 10 }, { 10, 0 }, { 0, 10 }, { 5, 5 }, { 5, 0 }, { 5, 10 }, { 5, 5 } },
+		{ { 3, 3 }, { 3, 3 }, { 3, 3 }, { 7, 3 }, { 7, 3 }, { 7, 7 }, { 3, 7 }, { 3, 3 } },
+	};
+	int bad = 0;
+
+	for (size_t s = 0; s < sizeof(shapes) / sizeof(shapes[0]); s++) {
+		for (int rule = 0; rule < 2; rule++) {
+			const struct raster_triangle *t;
+			size_t n;
+
+			q.nc = q.n = 0;
+			add_contour(&q, shapes[s], 8);
+			CHECK(raster_tessellate(ctx, q.p, q.counts, q.nc, rule, &t, &n) == 0, "failed");
+
+			struct verdict v = judge(&q, rule, t, n, 20, 1e-6);
+
+			bad += v.bad_points + v.bad_tri;
+		}
+	}
+	CHECK(bad == 0, "%d points or triangles wrong", bad);
+	raster_ctx_destroy(ctx);
+}
+
+/* NaN and Inf, missing pointers, a rule out of range: -EINVAL. The limit: -E2BIG. */
+static void test_bad_input_and_limit(void)
+{
+	struct raster_ctx *ctx = raster_ctx_create();
+	struct raster_point p[3] = { { 0, 0 }, { 1, 0 }, { NAN, 1 } };
+	uint32_t three = 3;
+	const struct raster_triangle *t;
+	size_t n;
+	static struct poly q;
+
+	CHECK(raster_tessellate(ctx, p, &three, 1, RASTER_FILL_NONZERO, &t, &n) == -EINVAL, "NaN");
+	p[2].x = INFINITY;
+	CHECK(raster_tessellate(ctx, p, &three, 1, RASTER_FILL_NONZERO, &t, &n) == -EINVAL, "Inf");
+	p[2].x = 0;
+	CHECK(raster_tessellate(ctx, p, &three, 1, RASTER_FILL_COUNT, &t, &n) == -EINVAL, "rule");
+	CHECK(raster_tessellate(ctx, NULL, &three, 1, RASTER_FILL_NONZERO, &t, &n) == -EINVAL, "pts");
+	CHECK(raster_tessellate(NULL, p, &three, 1, RASTER_FILL_NONZERO, &t, &n) == -EINVAL, "ctx");
+	CHECK(raster_tessellate(ctx, p, &three, 1, RASTER_FILL_NONZERO, &t, &n) == 0 && n == 1,
+	      "one triangle: %zu", n);
+	CHECK(raster_tessellate(ctx, p, NULL, 0, RASTER_FILL_NONZERO, &t, &n) == 0 && n == 0,
+	      "nothing");
+
+	struct raster_ctx *small = raster_ctx_create();
+
+	make_poly(&q, 2, 100);
+	raster_ctx_set_limit(small, 4096);
+	CHECK(raster_tessellate(small, q.p, q.counts, q.nc, RASTER_FILL_NONZERO, &t, &n) == -E2BIG,
+	      "limit");
+	raster_ctx_destroy(small);
+	raster_ctx_destroy(ctx);
+}
+
+#define W 96
+#define H 80
+
+struct fill_case {
+	enum raster_aa aa;
+	enum raster_fill_rule rule;
+	struct raster_rect clip;
+	uint32_t seed;
+};
+
+/* Largest channel difference between the scanline and tessellated fills of q. */
+static int fill_difference(struct raster_ctx *ctx, const struct poly *q, struct fill_case fc,
+			   int *err)
+{
+	static uint32_t a[W * H], b[W * H];
+	struct raster_surface s = { a, W, H, W, fc.clip };
+	struct raster_style st = raster_style_default();
+	int worst = 0;
+
+	st.color = 0xffffffffu;
+	st.aa = fc.aa;
+	st.rule = fc.rule;
+	st.seed = fc.seed;
+	memset(a, 0, sizeof(a));
+	memset(b, 0, sizeof(b));
+	*err = raster_fill_polygon(ctx, &s, q->p, q->counts, q->nc, &st);
+	s.pixels = b;
+	st.method = RASTER_METHOD_TESSELLATE;
+	*err = *err ? *err : raster_fill_polygon(ctx, &s, q->p, q->counts, q->nc, &st);
+	for (size_t i = 0; i < W * H; i++) {
+		int d = abs((int)(a[i] & 0xff) - (int)(b[i] & 0xff));
+
+		worst = d > worst ? d : worst;
+	}
+	return worst;
+}
+
+/* Random placement: shifted, scaled (from tiny to 1e9), sometimes squashed flat. */
+static void place(struct poly *q, int it)
+{
+	double s = it % 7 == 0 ? 2e7 : it % 7 == 1 ? 0.02 : 1;
+	double ox = it % 7 == 0 ? -1e9 * rnd() : rnd() * 10 - 5, oy = rnd() * 10 - 5;
+	double squash = it % 5 == 0 ? 1e-3 : 1;
+
+	for (uint32_t i = 0; i < q->n; i++) {
+		q->p[i].x = q->p[i].x * s + ox;
+		q->p[i].y = (q->p[i].y - 50) * s * squash + 40 + oy;
+	}
+}
+
+/* Aliased: the tessellated fill sets exactly the scanline fill's pixels. */
+static void test_aliased_fill_is_the_scanline_fill(void)
+{
+	struct raster_ctx *ctx = raster_ctx_create();
+	static struct poly q;
+	int bad = 0, err = 0;
+
+	for (int it = 0; it < 400; it++) {
+		struct fill_case fc = { RASTER_AA_NONE, it & 1, { 0, 0, W, H }, 0 };
+
+		if (it % 3 == 0)
+			fc.clip = (struct raster_rect){ 7, 5, 70, 61 };
+		make_poly(&q, (it / 2) % 5, 100);
+		place(&q, it);
+		bad += fill_difference(ctx, &q, fc, &err) != 0;
+		CHECK(err == 0, "fill failed: %d", err);
+	}
+	CHECK(bad == 0, "%d of 400 polygons differ", bad);
+	raster_ctx_destroy(ctx);
+}
+
+/* Antialiased, every mode: within 1/255 of the scanline fill (same seed). */
+static void test_antialiased_fill_is_within_one_level(void)
+{
+	struct raster_ctx *ctx = raster_ctx_create();
+	static struct poly q;
+	int err = 0;
+
+	for (enum raster_aa aa = RASTER_AA_EXACT; aa < RASTER_AA_COUNT; aa++) {
+		int worst = 0, over = 0;
+
+		for (int it = 0; it < 60; it++) {
+			struct fill_case fc = { aa, it & 1, { 0, 0, W, H }, (uint32_t)it };
+			int d;
+
+			if (it % 3 == 0)
+				fc.clip = (struct raster_rect){ 7, 5, 70, 61 };
+			make_poly(&q, (it / 2) % 5, 100);
+			place(&q, it);
+			d = fill_difference(ctx, &q, fc, &err);
+			worst = d > worst ? d : worst;
+			over += d > 1;
+			CHECK(err == 0, "fill failed: %d", err);
+		}
+		CHECK(over == 0, "aa %d: %d of 60 polygons off by more than 1/255 (worst %d)", aa,
+		      over, worst);
+	}
+	raster_ctx_destroy(ctx);
+}
+
+int main(void)
+{
+	RUN(test_triangles_cover_the_region_once);
+	RUN(test_extreme_scales);
+	RUN(test_degenerate_contours);
+	RUN(test_bad_input_and_limit);
+	RUN(test_aliased_fill_is_the_scanline_fill);
+	RUN(test_antialiased_fill_is_within_one_level);
+	return check_done();
+}
