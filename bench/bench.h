@@ -24,4 +24,15 @@ int bench_compare(const struct bench_opts *o);
 /* Time against vertex count and covered area, log-log slopes ("scaling" lines). */
 int bench_scaling(const struct bench_opts *o);
 
+/*
+ * Growth exponent of the part of the time ms[i] that grows with x[i]: the
+ * least-squares slope of log(ms - ms[0]) against log(x) over the points at
+ * least 1.5 times the first one's time, where a call's fixed cost no longer
+ * dominates; *from is the first of them. NaN when fewer than two are.
+ */
+double scaling_slope(const double *x, const double *ms, unsigned npoints, unsigned *from);
+
+/* Tessellated against scanline fills, and time and triangles against vertex count ("tessellate" lines). */
+int bench_tessellate(const struct bench_opts *o);
+
 #endif

@@ -72,25 +72,20 @@ static int time_polygon(struct raster_ctx *ctx, struct raster_surface *s,
 	return 0;
 }
 
-/*
- * Growth exponent of the part of the time that grows: least-squares slope of
- * log(ms - ms[0]) against log(x) over the points at least 1.5 times the
- * first one's time, where the fixed cost of a call no longer dominates.
- */
-static double growth_slope(const struct series *se, unsigned *from)
+double scaling_slope(const double *x, const double *ms, unsigned npoints, unsigned *from)
 {
-	double sx = 0, sy = 0, sxx = 0, sxy = 0, t0 = se->ms[0];
+	double sx = 0, sy = 0, sxx = 0, sxy = 0, t0 = ms[0];
 	unsigned n = 0;
 
-	*from = se->npoints;
-	for (unsigned i = 1; i < se->npoints; i++) {
+	*from = npoints;
+	for (unsigned i = 1; i < npoints; i++) {
 		double lx, ly;
 
-		if (se->ms[i] < 1.5 * t0)
+		if (ms[i] < 1.5 * t0)
 			continue;
 		*from = *from < i ? *from : i;
-		lx = log(se->x[i]);
-		ly = log(se->ms[i] - t0);
+		lx = log(x[i]);
+		ly = log(ms[i] - t0);
 		sx += lx;
 		sy += ly;
 		sxx += lx * lx;
@@ -103,7 +98,7 @@ static double growth_slope(const struct series *se, unsigned *from)
 static void report_slope(const struct series *se, const char *mode)
 {
 	unsigned from;
-	double slope = growth_slope(se, &from);
+	double slope = scaling_slope(se->x, se->ms, se->npoints, &from);
 
 	if (isnan(slope)) {
 		printf("scaling series=%s mode=%s slope=n/a (time hardly grows)\n", se->name, mode);
