@@ -322,7 +322,7 @@ int raster_draw_mesh(struct raster_ctx *ctx, struct raster_surface *s,
 /* ---- Tessellation ---- */
 
 struct raster_triangle {
-	struct raster_point a, b, c;	/* counter-clockwise on screen (y down): positive area */
+	struct raster_point a, b, c;	/* (b - a) x (c - a) > 0: clockwise as seen on screen (y down) */
 };
 
 /*
