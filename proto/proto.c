@@ -24,6 +24,9 @@ _Static_assert(sizeof(struct proto_welcome) == 40, "welcome layout");
 _Static_assert(sizeof(struct proto_error_event) == 12, "error layout");
 _Static_assert(sizeof(struct proto_presented) == 24, "presented layout");
 _Static_assert(sizeof(struct proto_snapshot_data) == 24, "snapshot_data layout");
+_Static_assert(sizeof(struct proto_mesh) == 12, "mesh layout");
+_Static_assert(sizeof(struct proto_set_depth) == 12, "set_depth layout");
+_Static_assert(sizeof(struct proto_triangles) == 16, "triangles layout");
 
 /* What the decoder of one request opcode needs to know. */
 struct request_rule {
@@ -56,6 +59,13 @@ static const struct request_rule request_rules[PROTO_REQUEST_END] = {
 			    F64},
 	[PROTO_POLYGONS] = {sizeof(struct proto_polygons), sizeof(struct proto_polygons), true,
 			    F64},
+	[PROTO_MESH] = {sizeof(struct proto_mesh), sizeof(struct proto_mesh), true, F64},
+	[PROTO_SET_DEPTH] = {sizeof(struct proto_set_depth), 0, false, 0},
+	[PROTO_CLEAR_DEPTH] = {sizeof(struct proto_clear_depth), 0, false, 0},
+	[PROTO_FREE_BUFFERS] = {sizeof(struct proto_free_buffers), 0, false, 0},
+	[PROTO_SET_FILL_METHOD] = {sizeof(struct proto_set_fill_method), 0, false, 0},
+	[PROTO_TESSELLATE] = {sizeof(struct proto_polygon), sizeof(struct proto_polygon), true,
+			      F64},
 };
 
 int proto_check_header(const struct proto_header *h)
@@ -157,6 +167,17 @@ static enum proto_error check_snapshot(const struct proto_snapshot *s,
 	return PROTO_ERR_NONE;
 }
 
+static enum proto_error check_depth(const struct proto_set_depth *d, const char **why)
+{
+	if (d->enable > 1)
+		return fail(why, PROTO_ERR_BAD_VALUE, "depth enable must be 0 or 1");
+	if (d->func >= PROTO_DEPTH_FUNC_COUNT)
+		return fail(why, PROTO_ERR_BAD_VALUE, "unknown depth function");
+	if (d->write > 1)
+		return fail(why, PROTO_ERR_BAD_VALUE, "depth write must be 0 or 1");
+	return PROTO_ERR_NONE;
+}
+
 /* Values of the fixed-size requests, once their size is known to be right. */
 static enum proto_error check_fixed(const struct proto_request *r, const char **why)
 {
@@ -183,6 +204,20 @@ static enum proto_error check_fixed(const struct proto_request *r, const char **
 		return check_layer(&r->u.set_layer, why);
 	case PROTO_SNAPSHOT:
 		return check_snapshot(&r->u.snapshot, why);
+	case PROTO_SET_DEPTH:
+		return check_depth(&r->u.set_depth, why);
+	case PROTO_CLEAR_DEPTH:
+		if (!isfinite(r->u.clear_depth.z))
+			return fail(why, PROTO_ERR_BAD_VALUE, "depth clear value not finite");
+		return PROTO_ERR_NONE;
+	case PROTO_FREE_BUFFERS:
+		if (r->u.free_buffers.buffers & ~PROTO_BUFFER_ALL)
+			return fail(why, PROTO_ERR_BAD_VALUE, "unknown buffer bits");
+		return PROTO_ERR_NONE;
+	case PROTO_SET_FILL_METHOD:
+		if (r->u.set_fill_method.method >= PROTO_METHOD_COUNT)
+			return fail(why, PROTO_ERR_BAD_VALUE, "unknown fill method");
+		return PROTO_ERR_NONE;
 	default:
 		return PROTO_ERR_NONE;
 	}
@@ -267,6 +302,111 @@ static enum proto_error decode_runs(const uint8_t *m, size_t len, struct proto_r
 	return PROTO_ERR_NONE;
 }
 
+/* Bytes of one MESH vertex: its coordinates in the request's encoding, then a u32 colour. */
+static uint32_t vertex_size(uint16_t attrs, bool f64)
+{
+	uint32_t coords = 2 + !!(attrs & PROTO_VERTEX_Z) + !!(attrs & PROTO_VERTEX_W) +
+			  2 * !!(attrs & PROTO_VERTEX_UV);
+
+	return coords * (f64 ? 8 : 4) + (attrs & PROTO_VERTEX_COLOR ? 4 : 0);
+}
+
+/* One coordinate of a vertex at b, as a double: the bytes after it. */
+static const uint8_t *read_coord(const uint8_t *b, bool f64, double *out)
+{
+	float f;
+
+	if (f64) {
+		memcpy(out, b, sizeof(*out));
+		return b + sizeof(*out);
+	}
+	memcpy(&f, b, sizeof(f));
+	*out = f;
+	return b + sizeof(f);
+}
+
+struct proto_vertex64 proto_vertex_get(const struct proto_request *req, uint32_t i)
+{
+	const uint8_t *b = req->u.mesh.vertices + (size_t)i * req->u.mesh.vertex_size;
+	uint16_t attrs = req->u.mesh.m.attrs;
+	bool f64 = proto_request_f64(req);
+	struct proto_vertex64 v = {.w = 1};
+
+	b = read_coord(b, f64, &v.x);
+	b = read_coord(b, f64, &v.y);
+	if (attrs & PROTO_VERTEX_Z)
+		b = read_coord(b, f64, &v.z);
+	if (attrs & PROTO_VERTEX_W)
+		b = read_coord(b, f64, &v.w);
+	if (attrs & PROTO_VERTEX_UV) {
+		b = read_coord(b, f64, &v.u);
+		b = read_coord(b, f64, &v.v);
+	}
+	if (attrs & PROTO_VERTEX_COLOR)
+		memcpy(&v.color, b, sizeof(v.color));
+	return v;
+}
+
+/* The fields of a MESH header on their own, before any count is trusted. */
+static enum proto_error check_mesh_header(const struct proto_mesh *h, const char **why)
+{
+	if (h->attrs & ~PROTO_VERTEX_ALL)
+		return fail(why, PROTO_ERR_BAD_VALUE, "unknown vertex attribute bits");
+	if (h->topology >= PROTO_TOPO_COUNT)
+		return fail(why, PROTO_ERR_BAD_VALUE, "unknown mesh topology");
+	if (h->nindices ? h->index_size != 2 && h->index_size != 4 : h->index_size != 0)
+		return fail(why, PROTO_ERR_BAD_VALUE,
+			    "index size must be 2 or 4 with indices, 0 without");
+	return PROTO_ERR_NONE;
+}
+
+/* The indices and vertices of a MESH whose size is known to be right. */
+static enum proto_error check_mesh_data(const struct proto_request *r, const char **why)
+{
+	const struct proto_mesh *h = &r->u.mesh.m;
+	uint32_t count = h->nindices ? h->nindices : h->nvertices;
+
+	if (h->topology == PROTO_TOPO_LIST && count % 3)
+		return fail(why, PROTO_ERR_BAD_VALUE,
+			    "triangle list count is not a multiple of 3");
+	for (uint32_t i = 0; i < h->nindices; i++)
+		if (proto_index_get(r, i) >= h->nvertices)
+			return fail(why, PROTO_ERR_BAD_VALUE, "mesh index out of range");
+	for (uint32_t i = 0; i < h->nvertices; i++) {
+		struct proto_vertex64 v = proto_vertex_get(r, i);
+
+		if (!finite_point((struct proto_point64){v.x, v.y}) ||
+		    !finite_point((struct proto_point64){v.z, v.w}) ||
+		    !finite_point((struct proto_point64){v.u, v.v}))
+			return fail(why, PROTO_ERR_BAD_VALUE, "mesh vertex not finite");
+		if (v.w <= 0)
+			return fail(why, PROTO_ERR_BAD_VALUE, "mesh vertex w <= 0");
+	}
+	return PROTO_ERR_NONE;
+}
+
+static enum proto_error decode_mesh(const uint8_t *m, size_t len, struct proto_request *r,
+				    const char **why)
+{
+	struct proto_mesh *h = &r->u.mesh.m;
+	enum proto_error e;
+	uint64_t vbytes, ibytes;
+
+	memcpy(h, m + HDR, sizeof(*h));
+	e = check_mesh_header(h, why);
+	if (e != PROTO_ERR_NONE)
+		return e;
+	r->u.mesh.vertex_size = vertex_size(h->attrs, proto_request_f64(r));
+	vbytes = (uint64_t)h->nvertices * r->u.mesh.vertex_size;
+	ibytes = ((uint64_t)h->nindices * h->index_size + 3) & ~(uint64_t)3;
+	if (HDR + sizeof(*h) + vbytes + ibytes != len)
+		return fail(why, PROTO_ERR_BAD_SIZE,
+			    "size does not match the vertex and index counts");
+	r->u.mesh.vertices = m + HDR + sizeof(*h);
+	r->u.mesh.indices = h->nindices ? r->u.mesh.vertices + vbytes : NULL;
+	return check_mesh_data(r, why);
+}
+
 /* LINE and RECT: two pairs of coordinates, copied out as doubles. */
 static enum proto_error decode_pairs(const uint8_t *m, struct proto_request *r, const char **why)
 {
@@ -307,12 +447,14 @@ enum proto_error proto_decode_request(const void *msg, size_t len,
 	req->flags = h.flags;
 	if (h.opcode == PROTO_POLYLINE)
 		return decode_polyline(m, len, req, why);
-	if (h.opcode == PROTO_POLYGON)
+	if (h.opcode == PROTO_POLYGON || h.opcode == PROTO_TESSELLATE)
 		return decode_runs(m, len, req, &polygon_text, why);
 	if (h.opcode == PROTO_POLYGONS)
 		return decode_runs(m, len, req, &polygons_text, why);
 	if (h.opcode == PROTO_SEGMENTS)
 		return decode_segments(m, len, req, why);
+	if (h.opcode == PROTO_MESH)
+		return decode_mesh(m, len, req, why);
 	if (h.opcode == PROTO_LINE || h.opcode == PROTO_RECT)
 		return decode_pairs(m, req, why);
 	memcpy(&req->u, m + HDR, rule->payload);
@@ -373,6 +515,34 @@ static int decode_snapshot_event(const uint8_t *m, size_t len, struct proto_even
 	return 0;
 }
 
+static int decode_triangles_event(const uint8_t *m, size_t len, struct proto_event *ev)
+{
+	struct proto_triangles *t = &ev->u.triangles.t;
+
+	if (len < HDR + sizeof(*t))
+		return -EPROTO;
+	memcpy(t, m + HDR, sizeof(*t));
+	if (HDR + sizeof(*t) + (uint64_t)t->count * 6 * sizeof(double) != len)
+		return -EPROTO;
+	if (t->count > t->total)
+		return -EPROTO;
+	ev->u.triangles.coords = m + HDR + sizeof(*t);
+	return 0;
+}
+
+/* The flags an event opcode defines. */
+static uint16_t event_flags(uint16_t opcode)
+{
+	switch (opcode) {
+	case PROTO_SNAPSHOT_DATA:
+		return PROTO_SNAPSHOT_LAST;
+	case PROTO_TRIANGLES:
+		return PROTO_TRIANGLES_LAST;
+	default:
+		return 0;
+	}
+}
+
 /* Copy a fixed event payload of exactly n bytes. */
 static int decode_fixed_event(const uint8_t *m, size_t len, void *dst, size_t n)
 {
@@ -392,7 +562,7 @@ int proto_decode_event(const void *msg, size_t len, struct proto_event *ev)
 	memcpy(&h, m, HDR);
 	if (h.size != len || proto_check_header(&h))
 		return -EPROTO;
-	if (h.flags & ~(h.opcode == PROTO_SNAPSHOT_DATA ? PROTO_SNAPSHOT_LAST : 0u))
+	if (h.flags & ~event_flags(h.opcode))
 		return -EPROTO;
 	memset(ev, 0, sizeof(*ev));
 	ev->opcode = h.opcode;
@@ -408,6 +578,8 @@ int proto_decode_event(const void *msg, size_t len, struct proto_event *ev)
 		return decode_fixed_event(m, len, &ev->u.sync_done, sizeof(ev->u.sync_done));
 	case PROTO_SNAPSHOT_DATA:
 		return decode_snapshot_event(m, len, ev);
+	case PROTO_TRIANGLES:
+		return decode_triangles_event(m, len, ev);
 	default:
 		return -EPROTO;
 	}
@@ -431,6 +603,12 @@ static const char *const request_names[PROTO_REQUEST_END] = {
 	[PROTO_SNAPSHOT] = "snapshot",
 	[PROTO_SEGMENTS] = "segments",
 	[PROTO_POLYGONS] = "polygons",
+	[PROTO_MESH] = "mesh",
+	[PROTO_SET_DEPTH] = "set_depth",
+	[PROTO_CLEAR_DEPTH] = "clear_depth",
+	[PROTO_FREE_BUFFERS] = "free_buffers",
+	[PROTO_SET_FILL_METHOD] = "set_fill_method",
+	[PROTO_TESSELLATE] = "tessellate",
 };
 
 static const char *const event_names[PROTO_EVENT_END - PROTO_WELCOME] = {
@@ -439,6 +617,7 @@ static const char *const event_names[PROTO_EVENT_END - PROTO_WELCOME] = {
 	[PROTO_PRESENTED - PROTO_WELCOME] = "presented",
 	[PROTO_SYNC_DONE - PROTO_WELCOME] = "sync_done",
 	[PROTO_SNAPSHOT_DATA - PROTO_WELCOME] = "snapshot_data",
+	[PROTO_TRIANGLES - PROTO_WELCOME] = "triangles",
 };
 
 const char *proto_opcode_name(uint16_t opcode)

@@ -409,7 +409,8 @@ static void test_reject_f64_where_undefined(void)
 	uint32_t zero[8] = {0};
 
 	for (uint16_t op = PROTO_HELLO; op < PROTO_REQUEST_END; op++) {
-		bool takes = false;
+		/* MESH and TESSELLATE take the flag too: test_proto_mesh.c */
+		bool takes = op == PROTO_MESH || op == PROTO_TESSELLATE;
 
 		for (size_t k = 0; k < sizeof(point_ops) / sizeof(point_ops[0]); k++)
 			takes |= point_ops[k] == op;
@@ -754,6 +755,10 @@ static size_t sample_requests(struct msg *out)
 	uint32_t p[6] = { 1, 1, 1, 1, 1, 1 };
 	float f[4] = { 1, 2, 3, 4 };
 	struct proto_set_stroke st = { 2, PROTO_CAP_SQUARE, PROTO_JOIN_ROUND, 4 };
+	/* a strip of three coloured vertices through three u16 indices */
+	struct proto_mesh mesh = { 3, 3, PROTO_VERTEX_COLOR, PROTO_TOPO_STRIP, 2 };
+	uint32_t mesh_tail[3 * 3 + 2] = { 0, 0, 1, 0x3f800000, 0, 2, 0, 0x3f800000, 3,
+					  0x00010000, 2 };
 	size_t n = 0;
 
 	for (size_t k = 0; k < sizeof(point_ops) / sizeof(point_ops[0]); k++)
@@ -761,10 +766,14 @@ static size_t sample_requests(struct msg *out)
 	for (uint16_t op = PROTO_HELLO; op < PROTO_REQUEST_END; op++) {
 		if (op == PROTO_POLYLINE)
 			out[n++] = make(op, 0, &three, 4, pts, sizeof(pts));
-		else if (op == PROTO_POLYGON || op == PROTO_POLYGONS) {
+		else if (op == PROTO_POLYGON || op == PROTO_POLYGONS || op == PROTO_TESSELLATE) {
 			out[n] = polygon_msg(counts, 2, pts);
-			memcpy(out[n++].buf, &op, 2); /* POLYGONS has POLYGON's layout */
+			memcpy(out[n++].buf, &op, 2); /* POLYGONS and TESSELLATE have POLYGON's layout */
 		}
+		else if (op == PROTO_MESH)
+			out[n++] = make(op, 0, &mesh, sizeof(mesh), mesh_tail, sizeof(mesh_tail));
+		else if (op == PROTO_SET_DEPTH)
+			out[n++] = make(op, 0, p, 12, NULL, 0);
 		else if (op == PROTO_SEGMENTS)
 			out[n++] = make(op, 0, (uint32_t[1]){ 1 }, 4, f, 16);
 		else if (op == PROTO_LINE || op == PROTO_RECT)
@@ -925,6 +934,11 @@ static void test_names_and_formats(void)
 {
 	CHECK(!strcmp(proto_opcode_name(PROTO_POLYGON), "polygon"), "polygon");
 	CHECK(!strcmp(proto_opcode_name(PROTO_SNAPSHOT_DATA), "snapshot_data"), "snapshot_data");
+	CHECK(!strcmp(proto_opcode_name(PROTO_MESH), "mesh"), "mesh");
+	CHECK(!strcmp(proto_opcode_name(PROTO_TESSELLATE), "tessellate"), "tessellate");
+	CHECK(!strcmp(proto_opcode_name(PROTO_TRIANGLES), "triangles"), "triangles");
+	for (uint16_t op = PROTO_WELCOME; op < PROTO_EVENT_END; op++)
+		CHECK(strcmp(proto_opcode_name(op), "unknown"), "event %#x named", op);
 	CHECK(!strcmp(proto_opcode_name(0), "unknown"), "0");
 	CHECK(!strcmp(proto_opcode_name(PROTO_EVENT_END), "unknown"), "event end");
 	for (uint16_t op = PROTO_HELLO; op < PROTO_REQUEST_END; op++)
