@@ -48,6 +48,25 @@ static void check_polygon(const struct proto_request *r, const uint8_t *msg, siz
 	check_points(r, r->u.polygon.pts, r->u.polygon.npoints, msg, len);
 }
 
+/* A decoded mesh: its arrays inside the message, every index in range, every vertex sane. */
+static void check_mesh(const struct proto_request *r, const uint8_t *msg, size_t len)
+{
+	const struct proto_mesh *m = &r->u.mesh.m;
+
+	FUZZ_ASSERT(inside(r->u.mesh.vertices, (size_t)m->nvertices * r->u.mesh.vertex_size, msg,
+			   len));
+	FUZZ_ASSERT(!m->nindices ||
+		    inside(r->u.mesh.indices, (size_t)m->nindices * m->index_size, msg, len));
+	for (uint32_t i = 0; i < m->nindices; i++)
+		FUZZ_ASSERT(proto_index_get(r, i) < m->nvertices);
+	for (uint32_t i = 0; i < m->nvertices; i++) {
+		struct proto_vertex64 v = proto_vertex_get(r, i);
+
+		FUZZ_ASSERT(finite_point((struct proto_point64){v.x, v.y}) && isfinite(v.z) &&
+			    isfinite(v.u) && isfinite(v.v) && isfinite(v.w) && v.w > 0);
+	}
+}
+
 static void check_request(const uint8_t *msg, size_t len)
 {
 	struct proto_request r;
@@ -62,8 +81,11 @@ static void check_request(const uint8_t *msg, size_t len)
 	FUZZ_ASSERT(r.opcode >= PROTO_HELLO && r.opcode < PROTO_REQUEST_END);
 	if (r.opcode == PROTO_POLYLINE)
 		check_points(&r, r.u.polyline.pts, r.u.polyline.count, msg, len);
-	else if (r.opcode == PROTO_POLYGON || r.opcode == PROTO_POLYGONS)
+	else if (r.opcode == PROTO_POLYGON || r.opcode == PROTO_POLYGONS ||
+		 r.opcode == PROTO_TESSELLATE)
 		check_polygon(&r, msg, len);
+	else if (r.opcode == PROTO_MESH)
+		check_mesh(&r, msg, len);
 	else if (r.opcode == PROTO_SEGMENTS)
 		check_points(&r, r.u.segments.pts, 2 * r.u.segments.count, msg, len);
 	else if (r.opcode == PROTO_RECT)
@@ -85,6 +107,9 @@ static void check_event(const uint8_t *msg, size_t len)
 	if (ev.opcode == PROTO_SNAPSHOT_DATA)
 		FUZZ_ASSERT(inside(ev.u.snapshot.pixels,
 				   (size_t)ev.u.snapshot.d.w * ev.u.snapshot.d.h * 4, msg, len));
+	if (ev.opcode == PROTO_TRIANGLES)
+		FUZZ_ASSERT(inside(ev.u.triangles.coords, (size_t)ev.u.triangles.t.count * 48, msg,
+				   len));
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
