@@ -1,10 +1,11 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * librasterd internals shared by its files: the connection (conn.c), the
- * events it receives (events.c) and a reply awaited in events (snapshot.c).
- * conn.c and events.c call each other (a write that meets a full socket
- * reads events meanwhile; waiting for an event flushes first); the other
- * files call into those two only.
+ * events it receives (events.c), the requests drawn (draw.c) and the
+ * replies awaited in events (snapshot.c, tessellate.c). conn.c and
+ * events.c call each other (a write that meets a full socket reads events
+ * meanwhile; waiting for an event flushes first); the other files call into
+ * those two, and tessellate.c into draw.c's encoder of polygons.
  */
 #ifndef CLIENT_H
 #define CLIENT_H
@@ -20,14 +21,15 @@
 
 /*
  * A request answered by a run of events (SNAPSHOT, by its SNAPSHOT_DATA
- * bands), owned by the call that waits for the answer (snapshot.c):
- * events.c hands it each event of the answer and a refusal of the request,
- * and knows nothing of what the answer means.
+ * bands; TESSELLATE, by TRIANGLES), owned by the call that waits for the
+ * answer: events.c hands it each event of the answer and a refusal of the
+ * request, and knows nothing of what the answer means.
  */
 struct conn_reply {
 	uint32_t request;	/* the request's number */
 	uint16_t opcode;	/* the event that carries the answer */
 	int result;		/* 1 while pending, then 0 or a negative errno */
+	struct rd_error *error;	/* where a refusal is described, or NULL */
 	/* Take one event of the answer: 0, or a negative errno, fatal to the connection. */
 	int (*take)(struct conn_reply *r, const struct proto_event *ev);
 };
@@ -82,6 +84,14 @@ int events_read(struct rd_conn *c);
  */
 int events_wait(struct rd_conn *c, bool (*done)(const struct rd_conn *c),
 		int timeout_ms);
+
+/*
+ * Queue a POLYGON-shaped request (POLYGON, POLYGONS, TESSELLATE): n point
+ * counts, then the points, struct rd_point or (dbl) struct rd_dpoint, in
+ * the encoding the values need. As rd_polygon()'s errors.
+ */
+int draw_queue_runs(struct rd_conn *c, uint16_t opcode, const void *pts, const uint32_t *counts,
+		    uint32_t n, bool dbl);
 
 /* The errno for a refusal code carried by ERROR. */
 int events_refusal_errno(uint32_t code);

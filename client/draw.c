@@ -3,7 +3,7 @@
  * Drawing state, drawing commands, the layer and present: each call encodes
  * one request into the connection's send buffer. The float and the double
  * drawing calls share one encoder of coordinates, which picks the wire's
- * float32 or float64 by the values.
+ * float32 or float64 by the values; meshes pick theirs the same way.
  */
 #include <errno.h>
 #include <float.h>
@@ -17,6 +17,14 @@ _Static_assert((int)RD_FILL_EVEN_ODD == (int)PROTO_FILL_EVEN_ODD, "fill rules");
 _Static_assert((int)RD_CAP_SQUARE == (int)PROTO_CAP_SQUARE, "caps");
 _Static_assert((int)RD_JOIN_BEVEL == (int)PROTO_JOIN_BEVEL, "joins");
 _Static_assert(sizeof(struct rd_dpoint) == sizeof(struct proto_point64), "double points");
+_Static_assert((int)RD_TRIANGLE_FAN == (int)PROTO_TOPO_FAN, "topologies");
+_Static_assert((int)RD_DEPTH_ALWAYS == (int)PROTO_DEPTH_ALWAYS, "depth functions");
+_Static_assert((int)RD_METHOD_TESSELLATE == (int)PROTO_METHOD_TESSELLATE, "fill methods");
+_Static_assert(RD_VERTEX_COLOR == PROTO_VERTEX_COLOR && RD_VERTEX_Z == PROTO_VERTEX_Z &&
+		       RD_VERTEX_W == PROTO_VERTEX_W && RD_VERTEX_UV == PROTO_VERTEX_UV &&
+		       RD_VERTEX_ALL == PROTO_VERTEX_ALL,
+	       "vertex attributes");
+_Static_assert(RD_BUFFER_DEPTH == PROTO_BUFFER_DEPTH, "buffers");
 
 /* Queue a request that has a fixed payload and nothing after it. */
 static int queue_fixed(struct rd_conn *c, uint16_t opcode, const void *payload, size_t len)
@@ -65,6 +73,34 @@ int rd_reset_clip(struct rd_conn *c)
 	struct proto_set_clip m = {0, 0, 0, 0};
 
 	return conn_queue(c, PROTO_SET_CLIP, PROTO_CLIP_RESET, &m, sizeof(m), NULL, 0);
+}
+
+int rd_set_depth(struct rd_conn *c, bool enable, enum rd_depth_func func, bool write)
+{
+	struct proto_set_depth m = {enable, (uint32_t)func, write};
+
+	return queue_fixed(c, PROTO_SET_DEPTH, &m, sizeof(m));
+}
+
+int rd_clear_depth(struct rd_conn *c, float z)
+{
+	struct proto_clear_depth m = {z};
+
+	return queue_fixed(c, PROTO_CLEAR_DEPTH, &m, sizeof(m));
+}
+
+int rd_free_buffers(struct rd_conn *c, uint32_t buffers)
+{
+	struct proto_free_buffers m = {buffers};
+
+	return queue_fixed(c, PROTO_FREE_BUFFERS, &m, sizeof(m));
+}
+
+int rd_set_fill_method(struct rd_conn *c, enum rd_fill_method method)
+{
+	struct proto_set_fill_method m = {(uint32_t)method};
+
+	return queue_fixed(c, PROTO_SET_FILL_METHOD, &m, sizeof(m));
 }
 
 int rd_clear(struct rd_conn *c, uint32_t argb)
@@ -231,9 +267,8 @@ int rd_segments_d(struct rd_conn *c, const struct rd_dpoint *ends, uint32_t coun
 	return queue_points(c, PROTO_SEGMENTS, 0, count, ends, 2 * (uint64_t)count, true);
 }
 
-/* POLYGON or POLYGONS: n point counts, then the points. */
-static int queue_runs(struct rd_conn *c, uint16_t opcode, const void *pts, const uint32_t *counts,
-		      uint32_t n, bool dbl)
+int draw_queue_runs(struct rd_conn *c, uint16_t opcode, const void *pts, const uint32_t *counts,
+		    uint32_t n, bool dbl)
 {
 	struct coords_request q = {opcode, 0, &n, counts, {pts, 0, dbl}};
 	uint64_t npts = 0;
@@ -255,25 +290,115 @@ static int queue_runs(struct rd_conn *c, uint16_t opcode, const void *pts, const
 int rd_polygon(struct rd_conn *c, const struct rd_point *pts, const uint32_t *counts,
 	       uint32_t ncontours)
 {
-	return queue_runs(c, PROTO_POLYGON, pts, counts, ncontours, false);
+	return draw_queue_runs(c, PROTO_POLYGON, pts, counts, ncontours, false);
 }
 
 int rd_polygon_d(struct rd_conn *c, const struct rd_dpoint *pts, const uint32_t *counts,
 		 uint32_t ncontours)
 {
-	return queue_runs(c, PROTO_POLYGON, pts, counts, ncontours, true);
+	return draw_queue_runs(c, PROTO_POLYGON, pts, counts, ncontours, true);
 }
 
 int rd_polygons(struct rd_conn *c, const struct rd_point *pts, const uint32_t *counts,
 		uint32_t npolygons)
 {
-	return queue_runs(c, PROTO_POLYGONS, pts, counts, npolygons, false);
+	return draw_queue_runs(c, PROTO_POLYGONS, pts, counts, npolygons, false);
 }
 
 int rd_polygons_d(struct rd_conn *c, const struct rd_dpoint *pts, const uint32_t *counts,
 		  uint32_t npolygons)
 {
-	return queue_runs(c, PROTO_POLYGONS, pts, counts, npolygons, true);
+	return draw_queue_runs(c, PROTO_POLYGONS, pts, counts, npolygons, true);
+}
+
+/* Whether a vertex sends a coordinate that float32 does not hold. */
+static bool vertex_f64(const struct rd_vertex *v, uint32_t attrs)
+{
+	if (!is_float(v->x) || !is_float(v->y))
+		return true;
+	if ((attrs & RD_VERTEX_Z) && !is_float(v->z))
+		return true;
+	if ((attrs & RD_VERTEX_W) && !is_float(v->w))
+		return true;
+	return (attrs & RD_VERTEX_UV) && (!is_float(v->u) || !is_float(v->v));
+}
+
+static bool vertices_f64(const struct rd_vertex *v, uint32_t n, uint32_t attrs)
+{
+	for (uint32_t i = 0; i < n; i++)
+		if (vertex_f64(&v[i], attrs))
+			return true;
+	return false;
+}
+
+/* The wire's index size: u16 when every index fits, else u32; 0 without indices. */
+static uint8_t index_size(const uint32_t *idx, uint32_t n)
+{
+	for (uint32_t i = 0; i < n; i++)
+		if (idx[i] > UINT16_MAX)
+			return 4;
+	return n ? 2 : 0;
+}
+
+/* Bytes of a mesh's vertices and indices (the tail of its request) in the encoding f64 says. */
+static uint64_t mesh_bytes(const struct proto_mesh *m, bool f64)
+{
+	return (uint64_t)m->nvertices * proto_vertex_size(m->attrs, f64) +
+	       (uint64_t)m->nindices * m->index_size;
+}
+
+/* Whether a mesh request with a tail of len bytes fits in a message. */
+static bool mesh_fits(uint64_t len)
+{
+	return len <= PROTO_MAX_MESSAGE &&
+	       proto_message_size(sizeof(struct proto_mesh), (size_t)len) <= PROTO_MAX_MESSAGE;
+}
+
+/* The vertices and indices of m as the wire has them, to dst (proto_encode pads them). */
+static void mesh_write(uint8_t *dst, const struct proto_mesh *m, bool f64,
+		       const struct rd_vertex *v, const uint32_t *idx)
+{
+	for (uint32_t i = 0; i < m->nvertices; i++) {
+		struct proto_vertex64 p = {v[i].x, v[i].y, v[i].z, v[i].w,
+					   v[i].u, v[i].v, v[i].color};
+
+		dst = proto_vertex_put(dst, &p, m->attrs, f64);
+	}
+	for (uint32_t i = 0; i < m->nindices; i++) {
+		uint16_t s = (uint16_t)idx[i];
+
+		memcpy(dst, m->index_size == 2 ? (const void *)&s : (const void *)&idx[i],
+		       m->index_size);
+		dst += m->index_size;
+	}
+}
+
+int rd_mesh(struct rd_conn *c, const struct rd_vertex *v, uint32_t nv, const uint32_t *idx,
+	    uint32_t ni, enum rd_topology topology, uint32_t attrs)
+{
+	struct proto_mesh m = {nv, ni, (uint16_t)attrs, (uint8_t)topology, 0};
+	uint64_t len;
+	uint8_t *tail;
+	bool f64;
+
+	if ((nv && !v) || (ni && !idx) || (attrs & ~RD_VERTEX_ALL) ||
+	    (unsigned)topology > RD_TRIANGLE_FAN)
+		return -EINVAL;
+	/* the smallest encoding first, so that a mesh far too big is not scanned */
+	m.index_size = ni ? 2 : 0;
+	if (!mesh_fits(mesh_bytes(&m, false)))
+		return -E2BIG;
+	m.index_size = index_size(idx, ni);
+	f64 = vertices_f64(v, nv, attrs);
+	len = mesh_bytes(&m, f64);
+	if (!mesh_fits(len))
+		return -E2BIG;
+	tail = conn_scratch(c, (size_t)len);
+	if (!tail && len)
+		return -ENOMEM;
+	if (len)
+		mesh_write(tail, &m, f64, v, idx);
+	return conn_queue(c, PROTO_MESH, f64 ? PROTO_F64 : 0, &m, sizeof(m), tail, (size_t)len);
 }
 
 int rd_layer(struct rd_conn *c, int32_t x, int32_t y, uint32_t w, uint32_t h, int32_t z,

@@ -57,6 +57,17 @@ static int take_welcome(struct rd_conn *c, const struct proto_welcome *w)
 	return 0;
 }
 
+/* A refusal as struct rd_error has it. */
+static void describe(struct rd_error *err, const struct proto_event *ev)
+{
+	const struct proto_error_event *e = &ev->u.error.e;
+
+	err->request = e->request;
+	err->code = e->code;
+	memcpy(err->message, ev->u.error.text, e->len);
+	err->message[e->len] = '\0';
+}
+
 static int take_error(struct rd_conn *c, const struct proto_event *ev)
 {
 	const struct proto_error_event *e = &ev->u.error.e;
@@ -72,15 +83,14 @@ static int take_error(struct rd_conn *c, const struct proto_event *ev)
 		return -EPROTO;
 	if (c->reply && c->reply->request == e->request) {
 		c->reply->result = events_refusal_errno(e->code);
+		if (c->reply->error)
+			describe(c->reply->error, ev);
 		return 0;
 	}
 	if (c->refused)
 		return 0;
 	c->refused = true;
-	c->error.request = e->request;
-	c->error.code = e->code;
-	memcpy(c->error.message, ev->u.error.text, e->len);
-	c->error.message[e->len] = '\0';
+	describe(&c->error, ev);
 	return 0;
 }
 

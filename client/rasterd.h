@@ -96,6 +96,55 @@ enum rd_refusal {
 /* Bits of rd_info.caps. */
 #define RD_CAPS_LAYERS		(1u << 0)
 #define RD_CAPS_SNAPSHOT	(1u << 1)
+#define RD_CAPS_MESH		(1u << 2)	/* rd_mesh, rd_set_depth, rd_clear_depth, rd_free_buffers */
+#define RD_CAPS_TESSELLATE	(1u << 3)	/* rd_tessellate, rd_set_fill_method */
+
+/* What the vertices of a mesh carry beyond x and y (rd_mesh's attrs). */
+#define RD_VERTEX_COLOR	(1u << 0)	/* colour; without it the current colour */
+#define RD_VERTEX_Z	(1u << 1)	/* depth; without it 0 */
+#define RD_VERTEX_W	(1u << 2)	/* perspective w > 0; without it 1 */
+#define RD_VERTEX_UV	(1u << 3)	/* texture coordinates */
+#define RD_VERTEX_ALL	0xfu
+
+/*
+ * A mesh vertex: position in layer pixels and the attributes the mesh's
+ * attrs name (the others are not sent). Colour is 0xAARRGGBB, not
+ * premultiplied, interpolated across each triangle; with RD_VERTEX_W every
+ * attribute is interpolated perspective-correctly.
+ */
+struct rd_vertex {
+	double x, y;
+	double z, w;
+	double u, v;
+	uint32_t color;
+};
+
+/* How a mesh's vertices (or its indices) make triangles. */
+enum rd_topology {
+	RD_TRIANGLES,		/* 3i, 3i+1, 3i+2: a count that is a multiple of 3 */
+	RD_TRIANGLE_STRIP,	/* i, i+1, i+2 */
+	RD_TRIANGLE_FAN,	/* 0, i+1, i+2 */
+};
+
+/* The depth test: a mesh's pixel passes when its z FUNC the stored z. */
+enum rd_depth_func {
+	RD_DEPTH_NEVER, RD_DEPTH_LESS, RD_DEPTH_LEQUAL, RD_DEPTH_EQUAL,
+	RD_DEPTH_GREATER, RD_DEPTH_GEQUAL, RD_DEPTH_NOTEQUAL, RD_DEPTH_ALWAYS,
+};
+
+/* How polygons are filled: the same coverage, reached two ways. */
+enum rd_fill_method {
+	RD_METHOD_SCANLINE,	/* edge lists and spans (the default) */
+	RD_METHOD_TESSELLATE,	/* triangles of rd_tessellate(), filled as one mesh */
+};
+
+/* The layer's extra buffers (rd_free_buffers()). */
+#define RD_BUFFER_DEPTH	(1u << 0)
+
+/* A triangle of rd_tessellate(): counter-clockwise on screen (y down), positive area. */
+struct rd_triangle {
+	struct rd_dpoint a, b, c;
+};
 
 /* What the daemon reported about the display and its limits. */
 struct rd_info {
@@ -256,6 +305,79 @@ RD_EXPORT int rd_polygons(struct rd_conn *conn, const struct rd_point *pts,
 			  const uint32_t *counts, uint32_t npolygons);
 RD_EXPORT int rd_polygons_d(struct rd_conn *conn, const struct rd_dpoint *pts,
 			    const uint32_t *counts, uint32_t npolygons);
+
+/*
+ * A triangle mesh of nvertices vertices, drawn as one shape in the current
+ * colour (for vertices without RD_VERTEX_COLOR), aa mode and depth state:
+ * triangles that share an edge leave no seam and blend no pixel twice.
+ * indices: nindices indices into vertices, taken by topology; NULL with
+ * nindices 0: the vertices in order. attrs (RD_VERTEX_* bits) says which
+ * of each vertex's attributes are sent. The indices travel as u16 when
+ * every one is below 65536, else as u32; the coordinates as float32 when
+ * each of x, y and the attributes sent is a float exactly, else as float64.
+ *
+ * A mesh travels in one request of at most rd_info() max_message bytes: 20
+ * bytes, then per vertex 4 (8 in float64) bytes per coordinate (x, y; z; w;
+ * u, v) plus 4 for a colour, then 2 or 4 per index, padded to 4. A mesh
+ * over that is refused with -E2BIG and not split: a split mesh would be
+ * several shapes, whose shared edges are blended twice in the antialiased
+ * modes; to draw one that large, send it in parts (rd_mesh() per part) and
+ * accept those seams, or draw with RD_AA_NONE, where parts meet exactly.
+ *
+ * 0, -EINVAL (a NULL array with a non-zero count, attrs beyond
+ * RD_VERTEX_ALL, topology out of range), -E2BIG, -ENOMEM or a fatal error.
+ * The daemon refuses (RD_REFUSED_VALUE, via rd_sync(), nothing drawn) an
+ * index >= nvertices, NaN or Inf in a coordinate sent, w <= 0, and an
+ * RD_TRIANGLES count (nindices, or nvertices without indices) that is not
+ * a multiple of 3.
+ */
+RD_EXPORT int rd_mesh(struct rd_conn *conn, const struct rd_vertex *vertices, uint32_t nvertices,
+		      const uint32_t *indices, uint32_t nindices, enum rd_topology topology,
+		      uint32_t attrs);
+
+/*
+ * The depth state of later meshes. enable false: no depth test, and no
+ * depth buffer is needed. Otherwise the layer's depth buffer (allocated at
+ * its first use, every value FLT_MAX, the farthest) is tested with func
+ * and, when write, written by the pixels that pass. Polygons, lines and
+ * rectangles neither test nor write it. 0 or a fatal error; the daemon
+ * refuses a func out of range.
+ */
+RD_EXPORT int rd_set_depth(struct rd_conn *conn, bool enable, enum rd_depth_func func,
+			   bool write);
+
+/* Set the layer's depth values inside the clip to z; NaN and Inf are refused by the daemon. */
+RD_EXPORT int rd_clear_depth(struct rd_conn *conn, float z);
+
+/*
+ * Free the layer's extra buffers named by buffers (RD_BUFFER_* bits; the
+ * daemon refuses others), e.g. the depth buffer once no mesh needs it; a
+ * later use allocates it again, cleared. 0 or a fatal error.
+ */
+RD_EXPORT int rd_free_buffers(struct rd_conn *conn, uint32_t buffers);
+
+/* How later polygons are filled (enum rd_fill_method); the daemon refuses others. */
+RD_EXPORT int rd_set_fill_method(struct rd_conn *conn, enum rd_fill_method method);
+
+/*
+ * Decompose a polygon (as rd_polygon_d() takes it) under the current fill
+ * rule into triangles that do not overlap and whose union is the polygon's
+ * region, drawing nothing. Blocks until the daemon's answer has arrived.
+ * On success *tris is a malloc'd array of *count triangles (NULL when
+ * *count is 0) that the caller frees. Coordinates travel as rd_polygon_d()
+ * sends them, within the same limits.
+ *
+ * 0; -EINVAL for a NULL array with a non-zero count or a NULL tris or
+ * count; -E2BIG when the request would exceed the message limit; the
+ * refusal's errno as rd_sync() gives it (-EINVAL for NaN or Inf, -E2BIG
+ * over the daemon's limits, -EOPNOTSUPP from a daemon without
+ * RD_CAPS_TESSELLATE), with the request number, code and the daemon's
+ * words in *err when err is not NULL; -ENOMEM; or a fatal error. *tris is
+ * NULL and *count 0 on every error.
+ */
+RD_EXPORT int rd_tessellate(struct rd_conn *conn, const struct rd_dpoint *pts,
+			    const uint32_t *counts, uint32_t ncontours, struct rd_triangle **tris,
+			    uint32_t *count, struct rd_error *err);
 
 /* A filled rectangle; w and h must be >= 0. */
 RD_EXPORT int rd_rect(struct rd_conn *conn, float x, float y, float w, float h);

@@ -302,8 +302,8 @@ static enum proto_error decode_runs(const uint8_t *m, size_t len, struct proto_r
 	return PROTO_ERR_NONE;
 }
 
-/* Bytes of one MESH vertex: its coordinates in the request's encoding, then a u32 colour. */
-static uint32_t vertex_size(uint16_t attrs, bool f64)
+/* A vertex's coordinates in the request's encoding, then a u32 colour. */
+uint32_t proto_vertex_size(uint16_t attrs, bool f64)
 {
 	uint32_t coords = 2 + !!(attrs & PROTO_VERTEX_Z) + !!(attrs & PROTO_VERTEX_W) +
 			  2 * !!(attrs & PROTO_VERTEX_UV);
@@ -345,6 +345,37 @@ struct proto_vertex64 proto_vertex_get(const struct proto_request *req, uint32_t
 	if (attrs & PROTO_VERTEX_COLOR)
 		memcpy(&v.color, b, sizeof(v.color));
 	return v;
+}
+
+static uint8_t *put_coord(uint8_t *b, double d, bool f64)
+{
+	float f = (float)d;
+
+	if (f64) {
+		memcpy(b, &d, sizeof(d));
+		return b + sizeof(d);
+	}
+	memcpy(b, &f, sizeof(f));
+	return b + sizeof(f);
+}
+
+uint8_t *proto_vertex_put(uint8_t *b, const struct proto_vertex64 *v, uint16_t attrs, bool f64)
+{
+	b = put_coord(b, v->x, f64);
+	b = put_coord(b, v->y, f64);
+	if (attrs & PROTO_VERTEX_Z)
+		b = put_coord(b, v->z, f64);
+	if (attrs & PROTO_VERTEX_W)
+		b = put_coord(b, v->w, f64);
+	if (attrs & PROTO_VERTEX_UV) {
+		b = put_coord(b, v->u, f64);
+		b = put_coord(b, v->v, f64);
+	}
+	if (attrs & PROTO_VERTEX_COLOR) {
+		memcpy(b, &v->color, sizeof(v->color));
+		b += sizeof(v->color);
+	}
+	return b;
 }
 
 /* The fields of a MESH header on their own, before any count is trusted. */
@@ -396,7 +427,7 @@ static enum proto_error decode_mesh(const uint8_t *m, size_t len, struct proto_r
 	e = check_mesh_header(h, why);
 	if (e != PROTO_ERR_NONE)
 		return e;
-	r->u.mesh.vertex_size = vertex_size(h->attrs, proto_request_f64(r));
+	r->u.mesh.vertex_size = proto_vertex_size(h->attrs, proto_request_f64(r));
 	vbytes = (uint64_t)h->nvertices * r->u.mesh.vertex_size;
 	ibytes = ((uint64_t)h->nindices * h->index_size + 3) & ~(uint64_t)3;
 	if (HDR + sizeof(*h) + vbytes + ibytes != len)

@@ -488,6 +488,16 @@ struct proto_vertex64 {
 /* Vertex i of a decoded MESH request. */
 struct proto_vertex64 proto_vertex_get(const struct proto_request *req, uint32_t i);
 
+/* Bytes of one MESH vertex carrying attrs (PROTO_VERTEX_* bits), in float64 when f64. */
+uint32_t proto_vertex_size(uint16_t attrs, bool f64);
+
+/*
+ * Write v as a MESH vertex carrying attrs (float32 coordinates narrowed
+ * from the doubles unless f64) to dst: proto_vertex_size() bytes, any
+ * alignment. Returns the byte after it.
+ */
+uint8_t *proto_vertex_put(uint8_t *dst, const struct proto_vertex64 *v, uint16_t attrs, bool f64);
+
 /* Index i of a decoded MESH request (i itself when it has no index array). */
 static inline uint32_t proto_index_get(const struct proto_request *req, uint32_t i)
 {

@@ -12,6 +12,7 @@
 #include <errno.h>
 #include <float.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -238,6 +239,23 @@ static void test_mesh_matches_hand_built_bytes(void)
 	CHECK(len == sizeof(want) && !memcmp(buf, want, sizeof(want)), "len %zu or bytes differ",
 	      len);
 	CHECK(decode_len(len) == PROTO_ERR_NONE, "decodes");
+}
+
+/* proto_vertex_put writes the bytes this file lays out by hand, proto_vertex_size of them. */
+static void test_vertex_put_matches_the_layout(void)
+{
+	for (uint16_t attrs = 0; attrs <= PROTO_VERTEX_ALL; attrs++) {
+		for (int f64 = 0; f64 < 2; f64++) {
+			struct mesh_spec s = {attrs, PROTO_TOPO_LIST, 0, f64, 1, 0, &six[3], NULL};
+			uint8_t want[64], got[64];
+			size_t n = mesh_tail(want, &s);
+			uint8_t *end = proto_vertex_put(got, &six[3], attrs, f64);
+
+			CHECK(end - got == (ptrdiff_t)proto_vertex_size(attrs, f64) &&
+				      (size_t)(end - got) == n && !memcmp(got, want, n),
+			      "attrs %#x f64 %d: %td bytes", attrs, f64, end - got);
+		}
+	}
 }
 
 /* The largest u16 index addresses vertex 65535 of 65536. */
@@ -641,6 +659,7 @@ int main(void)
 {
 	RUN(test_mesh_round_trip);
 	RUN(test_mesh_matches_hand_built_bytes);
+	RUN(test_vertex_put_matches_the_layout);
 	RUN(test_mesh_u16_index_at_its_limit);
 	RUN(test_mesh_refuses_bad_headers);
 	RUN(test_mesh_refuses_counts_that_do_not_match);
