@@ -22,7 +22,14 @@ static void check_cmd(const struct scene_cmd *cmd)
 	FUZZ_ASSERT(cmd->npts <= PROTO_MAX_POINTS);
 	if (cmd->op == SCENE_POLYLINE)
 		FUZZ_ASSERT(cmd->pts || cmd->npts == 0);
-	if (cmd->op != SCENE_POLYGON && cmd->op != SCENE_POLYGONS)
+	for (uint32_t i = 0; i < cmd->nvertices; i++)
+		FUZZ_ASSERT(isfinite(cmd->vertices[i].x) && isfinite(cmd->vertices[i].y) &&
+			    isfinite(cmd->vertices[i].z) && cmd->vertices[i].w == 1);
+	for (uint32_t i = 0; i < cmd->nindices; i++)
+		FUZZ_ASSERT(cmd->indices[i] < cmd->nvertices);
+	if (cmd->op == SCENE_MESH && cmd->u.mesh.topology == RD_TRIANGLES)
+		FUZZ_ASSERT((cmd->nindices ? cmd->nindices : cmd->nvertices) % 3 == 0);
+	if (cmd->op != SCENE_POLYGON && cmd->op != SCENE_POLYGONS && cmd->op != SCENE_TESSELLATE)
 		return;
 	FUZZ_ASSERT(cmd->ncontours <= PROTO_MAX_CONTOURS);
 	for (uint32_t i = 0; i < cmd->ncontours; i++)

@@ -47,8 +47,15 @@ static void usage(FILE *f)
 	      "  run FILE                  run a scene file ('-': standard input)\n"
 	      "  snapshot OUT.png [X Y W H]\n"
 	      "                            save the composed display (or a part) as PNG\n"
+	      "  mesh list|strip|fan X,Y[,Z][,COLOR] ... [| INDEX ...]\n"
+	      "                            draw a triangle mesh\n"
+	      "  triangle X0 Y0 C0 X1 Y1 C1 X2 Y2 C2\n"
+	      "                            draw a triangle shaded between corner colours\n"
+	      "  tessellate X Y X Y ... [| X Y ...]\n"
+	      "                            print a polygon's triangles, one per line\n"
 	      "  and every scene command: color, aa, stroke, fill-rule, clip, polyline,\n"
-	      "  polygon, segments, polygons, layer, sync (see SCENE.md).\n"
+	      "  polygon, segments, polygons, layer, depth, cleardepth, freebuffers,\n"
+	      "  method, sync (see SCENE.md).\n"
 	      "\n"
 	      "COLOR is 0xRRGGBB or 0xAARRGGBB. The socket is PATH, else\n"
 	      "$RASTERD_SOCKET, else " RD_DEFAULT_SOCKET ".\n", f);
@@ -152,6 +159,9 @@ static int exec_draw(struct ctl *ctl, const struct scene_cmd *c)
 		return rd_polygons_d(conn, c->pts, c->counts, c->ncontours);
 	case SCENE_RECT:
 		return rd_rect_d(conn, v[0], v[1], v[2], v[3]);
+	case SCENE_MESH:
+		return rd_mesh(conn, c->vertices, c->nvertices, c->indices, c->nindices,
+			       c->u.mesh.topology, c->u.mesh.attrs);
 	default:
 		return rd_layer(conn, c->u.layer.x, c->u.layer.y, c->u.layer.w,
 				c->u.layer.h, c->u.layer.z, c->u.layer.visible);
@@ -176,11 +186,63 @@ static int exec_state(struct ctl *ctl, const struct scene_cmd *c)
 		return rd_set_clip(conn, c->u.clip.x, c->u.clip.y, c->u.clip.w, c->u.clip.h);
 	case SCENE_CLIP_RESET:
 		return rd_reset_clip(conn);
+	case SCENE_DEPTH:
+		return rd_set_depth(conn, c->u.depth.enable, c->u.depth.func, c->u.depth.write);
+	case SCENE_CLEAR_DEPTH:
+		return rd_clear_depth(conn, c->u.z);
+	case SCENE_FREE_BUFFERS:
+		return rd_free_buffers(conn, c->u.buffers);
+	case SCENE_METHOD:
+		return rd_set_fill_method(conn, c->u.method);
 	case SCENE_PRESENT:
 		return ctl_present(ctl);
 	default:
 		return exec_draw(ctl, c);
 	}
+}
+
+/* A double as the shortest of %.15g, %.16g, %.17g that reads back as it. */
+static void print_double(double d, char sep)
+{
+	char s[32];
+
+	for (int prec = 15; prec <= 17; prec++) {
+		snprintf(s, sizeof(s), "%.*g", prec, d);
+		if (strtod(s, NULL) == d)
+			break;
+	}
+	printf("%s%c", s, sep);
+}
+
+/*
+ * Print the triangles of a polygon, one per line: ax ay bx by cx cy. A
+ * refusal is reported like any other, at once: 0, or a fatal error.
+ */
+static int ctl_tessellate(struct ctl *ctl, const struct scene_cmd *c, const char *file,
+			  unsigned line)
+{
+	struct rd_triangle *t;
+	struct rd_error e;
+	uint32_t n;
+	int ret = rd_tessellate(ctl->conn, c->pts, c->counts, c->ncontours, &t, &n, &e);
+
+	if (ret < 0 && e.request) {
+		if (file)
+			fprintf(stderr, "%s:%u: ", file, line);
+		else
+			fprintf(stderr, "rasterctl: argument %u: ", line);
+		fprintf(stderr, "tessellate refused (%s): %s\n", strerror(-ret), e.message);
+		ctl->status = 1;
+		return 0;
+	}
+	for (uint32_t i = 0; ret == 0 && i < n; i++) {
+		const double v[6] = {t[i].a.x, t[i].a.y, t[i].b.x, t[i].b.y, t[i].c.x, t[i].c.y};
+
+		for (int k = 0; k < 6; k++)
+			print_double(v[k], k < 5 ? ' ' : '\n');
+	}
+	free(t);
+	return ret;
 }
 
 /* Carry out one command: 0, 1 (reported) or a fatal error. */
@@ -193,6 +255,8 @@ static int exec_cmd(struct ctl *ctl, const struct scene_cmd *c, const char *file
 		return ret;
 	if (c->op == SCENE_SYNC)
 		ret = ctl_sync(ctl);
+	else if (c->op == SCENE_TESSELLATE)
+		ret = ctl_tessellate(ctl, c, file, line);
 	else
 		ret = exec_state(ctl, c);
 	if (ret == -E2BIG) {
@@ -269,8 +333,10 @@ static int show_info(struct ctl *ctl)
 	i = rd_info(ctl->conn);
 	printf("display   %ux%u %s\n", i->width, i->height, format_name(i->format));
 	printf("protocol  %u\n", i->version);
-	printf("caps     %s%s\n", i->caps & RD_CAPS_LAYERS ? " layers" : "",
-	       i->caps & RD_CAPS_SNAPSHOT ? " snapshot" : "");
+	printf("caps     %s%s%s%s\n", i->caps & RD_CAPS_LAYERS ? " layers" : "",
+	       i->caps & RD_CAPS_SNAPSHOT ? " snapshot" : "",
+	       i->caps & RD_CAPS_MESH ? " mesh" : "",
+	       i->caps & RD_CAPS_TESSELLATE ? " tessellate" : "");
 	printf("limits    %u bytes per message, %u points, %u contours,\n"
 	       "          %u clients, %u bytes per client\n", i->max_message,
 	       i->max_points, i->max_contours, i->max_clients, i->max_client_memory);

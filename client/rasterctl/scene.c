@@ -307,6 +307,205 @@ static int parse_layer(const char *const *args, size_t n, struct scene_cmd *cmd,
 	return 0;
 }
 
+static const char *const func_names[] = {
+	"never", "less", "lequal", "equal", "greater", "gequal", "notequal", "always",
+};
+#define FUNC_LIST "never, less, lequal, equal, greater, gequal, notequal, always"
+
+/* on|off [FUNC] [write|nowrite]: on alone is less, write. */
+static int parse_depth(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
+{
+	size_t i = 1;
+	unsigned func = RD_DEPTH_LESS;
+	bool named = false;
+
+	if (expect_args(n, 1, 3, why))
+		return -EINVAL;
+	if (strcmp(args[0], "on") && strcmp(args[0], "off"))
+		return problem(why, "expected on or off, got '%.40s'", args[0]);
+	cmd->u.depth.enable = !strcmp(args[0], "on");
+	cmd->u.depth.write = true;
+	if (i < n && parse_name(args[i], func_names, 8, &func)) {
+		named = true;
+		i++;
+	}
+	cmd->u.depth.func = (enum rd_depth_func)func;
+	if (i < n && (!strcmp(args[i], "write") || !strcmp(args[i], "nowrite")))
+		cmd->u.depth.write = !strcmp(args[i++], "write");
+	if (i < n && (named || i > 1))
+		return problem(why, "expected write or nowrite, got '%.40s'", args[i]);
+	if (i < n)
+		return problem(why, "unknown depth function '%.16s' (" FUNC_LIST ")", args[i]);
+	return 0;
+}
+
+static int parse_clear_depth(const char *const *args, size_t n, struct scene_cmd *cmd,
+			     char *why)
+{
+	if (expect_args(n, 1, 1, why))
+		return -EINVAL;
+	if (!parse_float(args[0], &cmd->u.z))
+		return problem(why, "depth is not a finite number: '%.40s'", args[0]);
+	return 0;
+}
+
+static const char *const buffer_names[] = {"depth"};
+
+/* One or more buffer names, each a RD_BUFFER_* bit. */
+static int parse_free_buffers(const char *const *args, size_t n, struct scene_cmd *cmd,
+			      char *why)
+{
+	unsigned b;
+
+	if (n == 0)
+		return problem(why, "expected buffer names (depth)");
+	for (size_t i = 0; i < n; i++) {
+		if (!parse_name(args[i], buffer_names, 1, &b))
+			return problem(why, "unknown buffer '%.40s' (depth)", args[i]);
+		cmd->u.buffers |= 1u << b;
+	}
+	return 0;
+}
+
+static const char *const method_names[] = {"scanline", "tessellate"};
+
+static int parse_method(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
+{
+	unsigned m;
+
+	if (expect_args(n, 1, 1, why))
+		return -EINVAL;
+	if (!parse_name(args[0], method_names, 2, &m))
+		return problem(why, "unknown fill method '%.40s' (scanline, tessellate)", args[0]);
+	cmd->u.method = (enum rd_fill_method)m;
+	return 0;
+}
+
+/* Vertices and indices a mesh may have: more cannot fit in one request. */
+#define MESH_MAX_VERTICES (PROTO_MAX_MESSAGE / 8)
+#define MESH_MAX_INDICES (PROTO_MAX_MESSAGE / 2)
+
+/* The fields of a vertex word X,Y[,Z][,COLOR]: the attributes it has, or -1. */
+static int parse_vertex(const char *word, struct rd_vertex *v)
+{
+	char buf[128], *f[5], *save;
+	size_t n = 0;
+	uint32_t attrs = 0;
+
+	if (strlen(word) >= sizeof(buf))
+		return -1;
+	strcpy(buf, word);
+	for (char *t = strtok_r(buf, ",", &save); t && n < 5; t = strtok_r(NULL, ",", &save))
+		f[n++] = t;
+	if (n < 2 || n > 4 || word[0] == ',' || word[strlen(word) - 1] == ',' ||
+	    strstr(word, ",,"))
+		return -1;
+	*v = (struct rd_vertex){.w = 1};
+	if (!parse_coord(f[0], &v->x) || !parse_coord(f[1], &v->y))
+		return -1;
+	for (size_t i = 2; i < n; i++) {
+		bool colour = f[i][0] == '0' && (f[i][1] == 'x' || f[i][1] == 'X');
+
+		if (colour && i == n - 1 && parse_color(f[i], &v->color))
+			attrs |= RD_VERTEX_COLOR;
+		else if (!colour && i == 2 && parse_coord(f[i], &v->z))
+			attrs |= RD_VERTEX_Z;
+		else
+			return -1;
+	}
+	return (int)attrs;
+}
+
+static int parse_vertices(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
+{
+	int attrs;
+
+	if (n == 0)
+		return problem(why, "expected vertices X,Y[,Z][,COLOR]");
+	if (n > MESH_MAX_VERTICES)
+		return problem(why, "more than %u vertices", MESH_MAX_VERTICES);
+	cmd->vertices = malloc(n * sizeof(*cmd->vertices));
+	if (!cmd->vertices)
+		return -ENOMEM;
+	for (size_t i = 0; i < n; i++) {
+		attrs = parse_vertex(args[i], &cmd->vertices[i]);
+		if (attrs < 0)
+			return problem(why, "not a vertex X,Y[,Z][,COLOR]: '%.40s'", args[i]);
+		if (i && (uint32_t)attrs != cmd->u.mesh.attrs)
+			return problem(why, "vertex '%.40s' has other fields than the first", args[i]);
+		cmd->u.mesh.attrs = (uint32_t)attrs;
+	}
+	cmd->nvertices = (uint32_t)n;
+	return 0;
+}
+
+static int parse_indices(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
+{
+	if (n == 0)
+		return problem(why, "expected indices after '|'");
+	if (n > MESH_MAX_INDICES)
+		return problem(why, "more than %u indices", MESH_MAX_INDICES);
+	cmd->indices = malloc(n * sizeof(*cmd->indices));
+	if (!cmd->indices)
+		return -ENOMEM;
+	for (size_t i = 0; i < n; i++) {
+		if (!parse_u32(args[i], &cmd->indices[i]))
+			return problem(why, "not an index: '%.40s'", args[i]);
+		if (cmd->indices[i] >= cmd->nvertices)
+			return problem(why, "index %u is past the last of %u vertices",
+				       cmd->indices[i], cmd->nvertices);
+	}
+	cmd->nindices = (uint32_t)n;
+	return 0;
+}
+
+static const char *const topology_names[] = {"list", "strip", "fan"};
+
+/* list|strip|fan VERTEX ... [| INDEX ...] */
+static int parse_mesh(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
+{
+	size_t bar = 1;
+	unsigned topo;
+	int ret;
+
+	if (n == 0 || !parse_name(args[0], topology_names, 3, &topo))
+		return problem(why, "unknown topology '%.40s' (list, strip, fan)", n ? args[0] : "");
+	cmd->u.mesh.topology = (enum rd_topology)topo;
+	while (bar < n && strcmp(args[bar], "|"))
+		bar++;
+	ret = parse_vertices(args + 1, bar - 1, cmd, why);
+	if (ret == 0 && bar < n)
+		ret = parse_indices(args + bar + 1, n - bar - 1, cmd, why);
+	if (ret == 0 && topo == RD_TRIANGLES && (cmd->nindices ? cmd->nindices : cmd->nvertices) % 3)
+		return problem(why, "a list takes 3 %s per triangle",
+			       cmd->nindices ? "indices" : "vertices");
+	return ret;
+}
+
+/* X0 Y0 C0 X1 Y1 C1 X2 Y2 C2: one Gouraud-shaded triangle, a list of three. */
+static int parse_triangle(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
+{
+	if (expect_args(n, 9, 9, why))
+		return -EINVAL;
+	cmd->vertices = calloc(3, sizeof(*cmd->vertices));
+	if (!cmd->vertices)
+		return -ENOMEM;
+	for (size_t i = 0; i < 3; i++) {
+		struct rd_vertex *v = &cmd->vertices[i];
+
+		v->w = 1;
+		if (!parse_coord(args[3 * i], &v->x) || !parse_coord(args[3 * i + 1], &v->y))
+			return problem(why, "corner %zu is not two finite numbers", i);
+		if (!parse_color(args[3 * i + 2], &v->color))
+			return problem(why, "not a colour (0xRRGGBB or 0xAARRGGBB): '%.40s'",
+				       args[3 * i + 2]);
+	}
+	cmd->nvertices = 3;
+	cmd->u.mesh.topology = RD_TRIANGLES;
+	cmd->u.mesh.attrs = RD_VERTEX_COLOR;
+	return 0;
+}
+
 static int parse_nothing(const char *const *args, size_t n, struct scene_cmd *cmd,
 			 char *why)
 {
@@ -336,6 +535,13 @@ static const struct {
 	{ "layer", SCENE_LAYER, parse_layer },
 	{ "present", SCENE_PRESENT, parse_nothing },
 	{ "sync", SCENE_SYNC, parse_nothing },
+	{ "depth", SCENE_DEPTH, parse_depth },
+	{ "cleardepth", SCENE_CLEAR_DEPTH, parse_clear_depth },
+	{ "freebuffers", SCENE_FREE_BUFFERS, parse_free_buffers },
+	{ "method", SCENE_METHOD, parse_method },
+	{ "mesh", SCENE_MESH, parse_mesh },
+	{ "triangle", SCENE_MESH, parse_triangle },
+	{ "tessellate", SCENE_TESSELLATE, parse_polygon },
 };
 
 #define NCOMMANDS (sizeof(commands) / sizeof(commands[0]))
@@ -357,10 +563,16 @@ void scene_cmd_finish(struct scene_cmd *cmd)
 {
 	free(cmd->pts);
 	free(cmd->counts);
+	free(cmd->vertices);
+	free(cmd->indices);
 	cmd->pts = NULL;
 	cmd->counts = NULL;
+	cmd->vertices = NULL;
+	cmd->indices = NULL;
 	cmd->npts = 0;
 	cmd->ncontours = 0;
+	cmd->nvertices = 0;
+	cmd->nindices = 0;
 }
 
 int scene_parse_words(const char *const *words, size_t n, struct scene_cmd *cmd,

@@ -31,9 +31,15 @@ enum scene_op {
 	SCENE_LAYER,
 	SCENE_PRESENT,
 	SCENE_SYNC,
+	SCENE_DEPTH,
+	SCENE_CLEAR_DEPTH,
+	SCENE_FREE_BUFFERS,
+	SCENE_METHOD,
+	SCENE_MESH,		/* also "triangle": a list of three coloured vertices */
+	SCENE_TESSELLATE,
 };
 
-/* One parsed command. pts and counts are owned; free with scene_cmd_finish(). */
+/* One parsed command. Its arrays are owned; free with scene_cmd_finish(). */
 struct scene_cmd {
 	enum scene_op op;
 	union {
@@ -61,11 +67,26 @@ struct scene_cmd {
 			bool visible;
 		} layer;
 		bool closed;				/* polyline */
+		struct {
+			bool enable, write;
+			enum rd_depth_func func;
+		} depth;
+		float z;				/* cleardepth */
+		uint32_t buffers;			/* freebuffers: RD_BUFFER_* */
+		enum rd_fill_method method;
+		struct {
+			enum rd_topology topology;
+			uint32_t attrs;			/* RD_VERTEX_COLOR, RD_VERTEX_Z */
+		} mesh;
 	} u;
 	struct rd_dpoint *pts; /* polyline, polygon(s), segments' ends */
 	uint32_t npts;
-	uint32_t *counts;		/* polygon: points per contour; polygons: per polygon */
+	uint32_t *counts;		/* polygon, tessellate: points per contour; polygons: per polygon */
 	uint32_t ncontours;
+	struct rd_vertex *vertices;	/* mesh */
+	uint32_t nvertices;
+	uint32_t *indices;		/* mesh; NULL: the vertices in order */
+	uint32_t nindices;
 };
 
 /* Longest problem description written by the parser, NUL included. */

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 /*
  * rasterctl as a program against a fake daemon on a listening socket: the
- * requests its command line turns into, its exit status, and how it names
- * a refused request. The binary is the one beside this program's
+ * requests its command line turns into, what it prints, its exit status,
+ * and how it names a refused request. The binary is the one beside this program's
  * directory ($(B)/rasterctl).
  */
 #include <fcntl.h>
@@ -21,6 +21,8 @@ struct run {
 	int lfd;
 	int fd;		/* the accepted connection */
 	int err;	/* read end of rasterctl's stderr */
+	int out;	/* and of its stdout */
+	char printed[1024];	/* its stdout, once finished */
 	pid_t pid;
 };
 
@@ -40,13 +42,14 @@ static bool start(struct run *r, const char *const *args, size_t n)
 	struct pollfd p[2];
 	char tool[512];
 	const char *argv[32] = { "rasterctl", "--socket", r->sock };
-	int pipefd[2];
+	int pipefd[2], outfd[2];
 
 	snprintf(r->sock, sizeof(r->sock), "/tmp/rd-ctl-%d.sock", (int)getpid());
 	strcpy(a.sun_path, r->sock);
 	unlink(r->sock);
 	r->lfd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
-	if (bind(r->lfd, (struct sockaddr *)&a, sizeof(a)) || listen(r->lfd, 1) || pipe(pipefd))
+	if (bind(r->lfd, (struct sockaddr *)&a, sizeof(a)) || listen(r->lfd, 1) || pipe(pipefd) ||
+	    pipe(outfd))
 		return false;
 	tool_path(tool, sizeof(tool));
 	for (size_t i = 0; i < n && i < 28; i++)
@@ -54,11 +57,14 @@ static bool start(struct run *r, const char *const *args, size_t n)
 	r->pid = fork();
 	if (r->pid == 0) {
 		dup2(pipefd[1], 2);
+		dup2(outfd[1], 1);
 		execv(tool, (char *const *)argv);
 		_exit(127);
 	}
 	close(pipefd[1]);
+	close(outfd[1]);
 	r->err = pipefd[0];
+	r->out = outfd[0];
 	/* it connects, or it complains (or exits) without connecting */
 	p[0] = (struct pollfd){ .fd = r->lfd, .events = POLLIN };
 	p[1] = (struct pollfd){ .fd = r->err, .events = POLLIN };
@@ -68,18 +74,28 @@ static bool start(struct run *r, const char *const *args, size_t n)
 	return r->fd >= 0;
 }
 
-/* Wait for rasterctl; its exit status (-1 if it did not exit), stderr in buf. */
+/* The whole of what fd carries until it closes, NUL-terminated, into buf. */
+static void read_rest(int fd, char *buf, size_t cap)
+{
+	size_t len = 0;
+	ssize_t n;
+
+	while (len < cap - 1 && (n = read(fd, buf + len, cap - 1 - len)) > 0)
+		len += (size_t)n;
+	buf[len] = '\0';
+	close(fd);
+}
+
+/* Wait for rasterctl; its exit status (-1 if it did not exit), stderr in buf, stdout in r. */
 static int finish(struct run *r, char *buf, size_t cap)
 {
 	int status = -1;
-	ssize_t n;
 
 	if (r->fd >= 0)
 		close(r->fd);
 	waitpid(r->pid, &status, 0);
-	n = read(r->err, buf, cap - 1);
-	buf[n > 0 ? n : 0] = '\0';
-	close(r->err);
+	read_rest(r->err, buf, cap);
+	read_rest(r->out, r->printed, sizeof(r->printed));
 	close(r->lfd);
 	unlink(r->sock);
 	return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -217,6 +233,99 @@ static void test_parse_error_before_connecting(void)
 	CHECK(strstr(err, "'x'") != NULL, "names the word: %s", err);
 }
 
+static void test_mesh_and_depth_commands(void)
+{
+	static const char *const args[] = {
+		"depth", "on", "lequal", "nowrite", "cleardepth", "0.5", "freebuffers", "depth",
+		"method", "tessellate", "mesh", "strip", "0,0,0xff0000", "10,0,0x00ff00",
+		"0,10,0x800000ff", "|", "2", "1", "0", "triangle", "0", "0", "0xffffff", "4", "0",
+		"0x000000", "0", "4", "0x808080",
+	};
+	struct proto_request q;
+	struct run r;
+	char err[512];
+
+	if (!start(&r, args, sizeof(args) / sizeof(args[0])))
+		return;
+	welcome(&r);
+	CHECK(expect(&r, PROTO_SET_DEPTH, &q) && q.u.set_depth.enable == 1 &&
+		      q.u.set_depth.func == PROTO_DEPTH_LEQUAL && q.u.set_depth.write == 0,
+	      "depth");
+	CHECK(expect(&r, PROTO_CLEAR_DEPTH, &q) && q.u.clear_depth.z == 0.5f, "cleardepth");
+	CHECK(expect(&r, PROTO_FREE_BUFFERS, &q) && q.u.free_buffers.buffers == PROTO_BUFFER_DEPTH,
+	      "freebuffers");
+	CHECK(expect(&r, PROTO_SET_FILL_METHOD, &q) &&
+		      q.u.set_fill_method.method == PROTO_METHOD_TESSELLATE,
+	      "method");
+	CHECK(expect(&r, PROTO_MESH, &q) && q.u.mesh.m.topology == PROTO_TOPO_STRIP &&
+		      q.u.mesh.m.attrs == PROTO_VERTEX_COLOR && q.u.mesh.m.nvertices == 3 &&
+		      q.u.mesh.m.nindices == 3 && proto_index_get(&q, 0) == 2 &&
+		      proto_vertex_get(&q, 1).x == 10 && proto_vertex_get(&q, 2).color == 0x800000ff,
+	      "mesh");
+	CHECK(expect(&r, PROTO_MESH, &q) && q.u.mesh.m.topology == PROTO_TOPO_LIST &&
+		      q.u.mesh.m.nvertices == 3 && q.u.mesh.m.nindices == 0 &&
+		      proto_vertex_get(&q, 1).color == 0xff000000 && proto_vertex_get(&q, 2).y == 4,
+	      "triangle");
+	CHECK(expect(&r, PROTO_PRESENT, &q) && answer_sync(&r), "present, sync");
+	CHECK(finish(&r, err, sizeof(err)) == 0, "exit 0; stderr: %s", err);
+}
+
+/* TESSELLATE answered with two triangles: printed one per line, six numbers each. */
+static void test_tessellate_prints_triangles(void)
+{
+	static const char *const args[] = {"tessellate", "0", "0", "10", "0", "10", "10",
+					   "0", "10.1"};
+	const double c[12] = {0, 0, 10, 0, 10, 10, 0, 0, 10, 10, 0, 10.1};
+	struct proto_triangles t = {2, 2, 2, 0};
+	struct proto_request q;
+	struct run r;
+	char err[512];
+
+	if (!start(&r, args, sizeof(args) / sizeof(args[0])))
+		return;
+	welcome(&r);
+	CHECK(expect(&r, PROTO_TESSELLATE, &q) && q.u.polygon.ncontours == 1 &&
+		      q.u.polygon.npoints == 4 && proto_request_f64(&q) &&
+		      proto_points_get(q.u.polygon.pts, true, 3).y == 10.1,
+	      "tessellate, 10.1 as float64");
+	peer_send(r.fd, PROTO_TRIANGLES, PROTO_TRIANGLES_LAST, &t, sizeof(t), c, sizeof(c));
+	CHECK(answer_sync(&r), "sync, with no present");
+	CHECK(finish(&r, err, sizeof(err)) == 0, "exit 0; stderr: %s", err);
+	CHECK(!strcmp(r.printed, "0 0 10 0 10 10\n0 0 10 10 0 10.1\n"), "stdout: %s", r.printed);
+}
+
+static void test_tessellate_refused(void)
+{
+	static const char *const args[] = {"tessellate", "0", "0", "1e300", "0", "0", "1"};
+	struct proto_error_event e = {2, PROTO_ERR_LIMIT, 9};
+	struct proto_request q;
+	struct run r;
+	char err[512];
+
+	if (!start(&r, args, sizeof(args) / sizeof(args[0])))
+		return;
+	welcome(&r);
+	CHECK(expect(&r, PROTO_TESSELLATE, &q), "tessellate");
+	peer_send(r.fd, PROTO_ERROR, 0, &e, sizeof(e), "too large", 9);
+	CHECK(answer_sync(&r), "sync");
+	CHECK(finish(&r, err, sizeof(err)) == 1, "exit 1");
+	CHECK(strstr(err, "argument 3") && strstr(err, "tessellate refused") &&
+		      strstr(err, "too large"),
+	      "stderr: %s", err);
+	CHECK(r.printed[0] == '\0', "nothing printed: %s", r.printed);
+}
+
+static void test_unknown_values_list_the_known(void)
+{
+	static const char *const args[] = {"method", "spans"};
+	struct run r;
+	char err[512];
+
+	CHECK(!start(&r, args, 2), "never connects");
+	CHECK(finish(&r, err, sizeof(err)) == 1, "exit 1");
+	CHECK(strstr(err, "'spans'") && strstr(err, "scanline, tessellate"), "stderr: %s", err);
+}
+
 int main(void)
 {
 	signal(SIGPIPE, SIG_IGN);
@@ -225,5 +334,9 @@ int main(void)
 	RUN(test_refusal_names_the_argument);
 	RUN(test_snapshot_of_a_rectangle);
 	RUN(test_parse_error_before_connecting);
+	RUN(test_mesh_and_depth_commands);
+	RUN(test_tessellate_prints_triangles);
+	RUN(test_tessellate_refused);
+	RUN(test_unknown_values_list_the_known);
 	return check_done();
 }
