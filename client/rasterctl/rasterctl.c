@@ -499,7 +499,9 @@ int main(int argc, char **argv)
 		return 2;
 	}
 	for (; ret == 0 && i < argc; i = j) {
-		for (j = i + 1; j < argc && !is_command(argv[j]); j++)
+		for (j = i + 1; j < argc && (!is_command(argv[j]) ||
+					    (j == i + 1 && scene_is_argument(argv[i], argv[j])));
+		     j++)
 			;
 		ret = run_command(&ctl, argv + i, j - i, (unsigned)i);
 	}

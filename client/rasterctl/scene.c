@@ -559,6 +559,17 @@ bool scene_is_command(const char *word)
 	return find_command(word) >= 0;
 }
 
+bool scene_is_argument(const char *cmd, const char *word)
+{
+	unsigned k;
+
+	if (!strcmp(cmd, "method"))
+		return parse_name(word, method_names, 2, &k);
+	if (!strcmp(cmd, "freebuffers"))
+		return parse_name(word, buffer_names, 1, &k);
+	return false;
+}
+
 void scene_cmd_finish(struct scene_cmd *cmd)
 {
 	free(cmd->pts);

@@ -109,6 +109,14 @@ int scene_parse_line(char *line, struct scene_cmd *cmd, char why[SCENE_WHY_MAX])
 /* Whether word names a scene command. */
 bool scene_is_command(const char *word);
 
+/*
+ * Whether word, as the first argument of the command named cmd, is one of
+ * its names that also name a command ("method tessellate", "freebuffers
+ * depth"): where commands follow each other unseparated, as on rasterctl's
+ * command line, it is that argument and starts no command.
+ */
+bool scene_is_argument(const char *cmd, const char *word);
+
 /* Free what a successful parse allocated. */
 void scene_cmd_finish(struct scene_cmd *cmd);
 

@@ -41,7 +41,7 @@ static bool start(struct run *r, const char *const *args, size_t n)
 	struct sockaddr_un a = { .sun_family = AF_UNIX };
 	struct pollfd p[2];
 	char tool[512];
-	const char *argv[32] = { "rasterctl", "--socket", r->sock };
+	const char *argv[48] = { "rasterctl", "--socket", r->sock };
 	int pipefd[2], outfd[2];
 
 	snprintf(r->sock, sizeof(r->sock), "/tmp/rd-ctl-%d.sock", (int)getpid());
@@ -52,7 +52,7 @@ static bool start(struct run *r, const char *const *args, size_t n)
 	    pipe(outfd))
 		return false;
 	tool_path(tool, sizeof(tool));
-	for (size_t i = 0; i < n && i < 28; i++)
+	for (size_t i = 0; i < n && i < 44; i++)
 		argv[3 + i] = args[i];
 	r->pid = fork();
 	if (r->pid == 0) {

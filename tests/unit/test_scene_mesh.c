@@ -162,6 +162,11 @@ static void test_tessellate(void)
 		      scene_is_command("cleardepth") && scene_is_command("freebuffers") &&
 		      scene_is_command("method"),
 	      "the new commands are commands");
+	CHECK(scene_is_argument("method", "tessellate") && scene_is_argument("freebuffers", "depth"),
+	      "the names that are commands too are arguments after method and freebuffers");
+	CHECK(!scene_is_argument("method", "depth") && !scene_is_argument("color", "depth") &&
+		      !scene_is_argument("freebuffers", "tessellate"),
+	      "but no other command's");
 }
 
 int main(void)
