@@ -52,26 +52,27 @@ int access_allow_gid(struct access_list *a, const char *name)
 	return 0;
 }
 
-/* The group of the socket file listen_fd is bound to; our own when unknown. */
-static gid_t socket_group(int listen_fd)
+/* The group of the socket file at path, or the one listen_fd is bound to (path NULL); our own when unknown. */
+static gid_t socket_group(int listen_fd, const char *path)
 {
 	struct sockaddr_un addr;
 	socklen_t len = sizeof(addr);
 	struct stat st;
 
 	memset(&addr, 0, sizeof(addr));
-	if (getsockname(listen_fd, (struct sockaddr *)&addr, &len) == 0 &&
-	    addr.sun_family == AF_UNIX && addr.sun_path[0] && len <= sizeof(addr) &&
-	    stat(addr.sun_path, &st) == 0)
+	if (!path && getsockname(listen_fd, (struct sockaddr *)&addr, &len) == 0 &&
+	    addr.sun_family == AF_UNIX && addr.sun_path[0] && len <= sizeof(addr))
+		path = addr.sun_path;
+	if (path && stat(path, &st) == 0)
 		return st.st_gid;
 	return getegid();
 }
 
-void access_default(struct access_list *a, int listen_fd)
+void access_default(struct access_list *a, int listen_fd, const char *path)
 {
 	if (a->nuids || a->ngids)
 		return;
-	a->gids[a->ngids++] = socket_group(listen_fd);
+	a->gids[a->ngids++] = socket_group(listen_fd, path);
 	log_info("allowing root and group %u", (unsigned)a->gids[0]);
 }
 

@@ -29,8 +29,12 @@ struct access_list {
 int access_allow_uid(struct access_list *a, const char *name);
 int access_allow_gid(struct access_list *a, const char *name);
 
-/* With nothing allowed yet: allow the group of the socket listen_fd is bound to. */
-void access_default(struct access_list *a, int listen_fd);
+/*
+ * With nothing allowed yet: allow the group of the socket file at path, or
+ * with path NULL of the one listen_fd is bound to (a socket passed by
+ * systemd; one of our own is bound under a temporary name, listener.c).
+ */
+void access_default(struct access_list *a, int listen_fd, const char *path);
 
 /* Whether the peer of the connected socket fd is allowed; *uid is set to its uid. */
 bool access_check(const struct access_list *a, int fd, uid_t *uid);

@@ -302,7 +302,7 @@ static int run(struct options *o)
 	cfg.listen_fd = open_listener(o, &created);
 	if (cfg.listen_fd < 0)
 		return cfg.listen_fd;
-	access_default(&o->access, cfg.listen_fd);
+	access_default(&o->access, cfg.listen_fd, created ? o->socket : NULL);
 	ret = server_init(&srv, &cfg);
 	if (ret == 0 && o->user)
 		ret = access_drop(o->user);

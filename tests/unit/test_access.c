@@ -254,10 +254,10 @@ static void default_is_the_socket_files_group(void)
 	if (geteuid() == 0)
 		CHECK(chown(addr.sun_path, (uid_t)-1, PEER_GROUP) == 0, "chown");
 	CHECK(stat(addr.sun_path, &st) == 0, "stat");
-	access_default(&a, fd);
+	access_default(&a, fd, NULL);
 	CHECK(a.nuids == 0 && a.ngids == 1 && a.gids[0] == st.st_gid, "group %u, not %u",
 	      (unsigned)(a.ngids ? a.gids[0] : 0), (unsigned)st.st_gid);
-	access_default(&set, fd);
+	access_default(&set, fd, NULL);
 	CHECK(set.nuids == 1 && set.ngids == 0, "a list given is kept as it is");
 	unlink(addr.sun_path);
 	rmdir(dir);
