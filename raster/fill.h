@@ -84,6 +84,35 @@ int clip_rings(struct raster_ctx *ctx, const struct raster_point *pts,
 /* Exact area coverage (fill_exact.c). 0 or -ENOMEM. */
 int fill_exact(struct raster_ctx *ctx, const struct rings *r, const struct paint *p);
 
+/*
+ * The part y0 <= y < y1 of a ring's edge top -> bottom (top.y < bottom.y,
+ * top.y <= y0 < y1 <= bottom.y) in the rings' fixed point, counted with
+ * winding number dir. A fill of parts computes every crossing of a part
+ * from its whole edge, with the arithmetic it uses for the edge in a
+ * ring, so a part lies on its edge as exactly as the edge itself.
+ */
+struct edge_part {
+	struct fix_point top, bottom;
+	int32_t y0, y1;
+	int32_t dir;
+};
+
+/*
+ * n parts bounding a region of winding number 0 or 1 (the sides of
+ * trapezoids that do not overlap), in box; min and max bound the ends of
+ * their edges, shift is the rings' (FIX_SHIFT or CELL_SHIFT).
+ */
+struct parts {
+	const struct edge_part *e;
+	uint32_t n;
+	int32_t shift;
+	struct raster_rect box;
+	struct fix_point min, max;
+};
+
+/* fill_exact of the region the parts bound. 0 or -ENOMEM. */
+int fill_exact_parts(struct raster_ctx *ctx, const struct parts *pt, const struct paint *p);
+
 /* The exact fill's cells subdivide a pixel into 1024 x 1024 units. */
 #define CELL_SHIFT 10
 #define CELL_ONE (1 << CELL_SHIFT)
@@ -113,6 +142,13 @@ bool fill_convex(const struct rings *r, const struct paint *p);
 /* Supersampling for the grid, jitter, stochastic and adaptive modes. */
 int fill_super(struct raster_ctx *ctx, const struct rings *r, const struct paint *p,
 	       enum raster_aa aa, uint32_t seed);
+
+/*
+ * fill_super of the region the 24.8 parts bound: a sample is inside
+ * exactly where it is inside the parts' rings.
+ */
+int fill_super_parts(struct raster_ctx *ctx, const struct parts *pt, const struct paint *p,
+		     enum raster_aa aa, uint32_t seed);
 
 /*
  * An edge sampled at pixel centres. Sample row r is y = r + 1/2; the edge

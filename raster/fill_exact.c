@@ -37,6 +37,7 @@
  */
 #include <errno.h>
 #include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "blend.h"
@@ -71,7 +72,10 @@ struct cell {
 	uint32_t tag;		/* id of the first edge here, | TAG_COMPLEX */
 };
 
-/* An edge, top to bottom, x relative to the grid's left, and its walk down. */
+/*
+ * An edge, or a part of one, top to bottom, x relative to the grid's left,
+ * and its walk down: x at each row boundary is the whole edge's, rounded.
+ */
 struct cedge {
 	int32_t row;		/* first pixel row; the sort key */
 	int32_t x0, y0, x1, y1, dir;
@@ -80,6 +84,7 @@ struct cedge {
 	int32_t x;		/* x where the current row's piece starts */
 	int32_t piece_row;	/* row of the piece last stored for it, and its index */
 	uint32_t piece;
+	int32_t dy;		/* the whole edge's height: y1 - y0 unless a part */
 	int64_t q, rem, lift, mod;	/* |x - x0| at the next row boundary, and its step */
 };
 
@@ -184,20 +189,28 @@ static void add_piece(struct row *g, const struct cedge *e, int32_t xa, int32_t 
 	cell_add(g, c1, dir * (h - y), dir * (h - y) * (xr - (c1 << CELL_SHIFT)), e);
 }
 
-/* Prepares the walk: |x - x0| at the first row boundary below y0, rounded. */
-static void edge_start(struct cedge *e)
+/* |x - x at the top| of an edge adx wide and dy > 0 high, at height h below its top, rounded. */
+static int64_t edge_run(int64_t adx, int32_t dy, int64_t h)
 {
-	int32_t dy = e->y1 - e->y0;
-	int32_t adx = e->x1 > e->x0 ? e->x1 - e->x0 : e->x0 - e->x1;
-	int64_t num = (int64_t)adx * (CELL_ONE - (e->y0 & (CELL_ONE - 1))) + dy / 2;
+	return (adx * h + dy / 2) / dy;
+}
+
+/*
+ * Prepares the walk of e, which lies on an edge adx wide whose top is at
+ * y = top: |x - x0| at the first row boundary below y0, rounded.
+ */
+static void edge_start(struct cedge *e, int32_t top, int64_t adx)
+{
+	int32_t dy = e->dy;
+	int64_t num = adx * ((e->y0 | (CELL_ONE - 1)) + 1 - top) + dy / 2;
 
 	e->x = e->x0;
 	if (!dy)
 		return;
-	e->q = num / dy;
+	e->q = num / dy - edge_run(adx, dy, e->y0 - top);
 	e->rem = num % dy;
-	e->lift = ((int64_t)adx << CELL_SHIFT) / dy;
-	e->mod = ((int64_t)adx << CELL_SHIFT) % dy;
+	e->lift = (adx << CELL_SHIFT) / dy;
+	e->mod = (adx << CELL_SHIFT) % dy;
 }
 
 /*
@@ -226,7 +239,7 @@ static void edge_row(struct row *g, struct cedge *e, int32_t top)
 
 	int32_t ys = e->y0 > top ? e->y0 : top;
 	int32_t ye = e->y1 < top + CELL_ONE ? e->y1 : top + CELL_ONE;
-	int32_t dy = e->y1 - e->y0;
+	int32_t dy = e->dy;
 	int32_t xb = ye == e->y1 ? e->x1 : e->x0 + (int32_t)(e->x1 > e->x0 ? e->q : -e->q);
 
 	add_piece(g, e, e->x, xb, ye - ys);
@@ -406,7 +419,7 @@ static void sweep_dense(struct row *g, const struct paint *p, int32_t y)
 	g->hi = INT32_MIN;
 }
 
-/* Builds the edges relative to the grid, horizontal ones too; returns how many. */
+/* Builds the rings' edges relative to the grid, horizontal ones too; returns how many. */
 static uint32_t build_edges(const struct rings *rg, struct cedge *e, int32_t x0, int32_t row1)
 {
 	const struct fix_point *v = rg->pts;
@@ -430,13 +443,44 @@ static uint32_t build_edges(const struct rings *rg, struct cedge *e, int32_t x0,
 
 			e[n] = (struct cedge){ .row = row, .x0 = (a.x - ox) << fine, .y0 = a.y << fine,
 					       .x1 = (b.x - ox) << fine, .y1 = b.y << fine, .dir = dir,
-					       .id = n + 1, .piece_row = -1 };
-			edge_start(&e[n++]);
+					       .id = n + 1, .piece_row = -1, .dy = (b.y - a.y) << fine };
+			edge_start(&e[n], e[n].y0, (int64_t)abs(b.x - a.x) << fine);
+			n++;
 		}
 		e[first - 1].wrap = n;
 		e[n - 1].wrap = first;
 	}
 	return n;
+}
+
+/*
+ * Builds the parts' edges relative to the grid, each between its ends'
+ * xs as the walk of its whole edge rounds them; and the area the parts
+ * bound and their length, as ring_measure measures a ring.
+ */
+static void part_edges(const struct parts *pt, struct cedge *e, int32_t left, double *area,
+		       double *length)
+{
+	int32_t fine = CELL_SHIFT - pt->shift, ox = left << pt->shift;
+	double area2 = 0, len = 0;
+
+	for (uint32_t i = 0; i < pt->n; i++) {
+		const struct edge_part *a = &pt->e[i];
+		int32_t top = a->top.y << fine, dy = (a->bottom.y - a->top.y) << fine;
+		int32_t y0 = a->y0 << fine, y1 = a->y1 << fine, tx = (a->top.x - ox) << fine;
+		int64_t dx = (int64_t)(a->bottom.x - a->top.x) << fine, adx = dx < 0 ? -dx : dx;
+		int32_t x0 = tx + (int32_t)(dx < 0 ? -1 : 1) * (int32_t)edge_run(adx, dy, y0 - top);
+		int32_t x1 = tx + (int32_t)(dx < 0 ? -1 : 1) * (int32_t)edge_run(adx, dy, y1 - top);
+
+		e[i] = (struct cedge){ .row = y0 >> CELL_SHIFT, .x0 = x0, .y0 = y0, .x1 = x1,
+				       .y1 = y1, .dir = a->dir, .id = i + 1, .piece_row = -1,
+				       .dy = dy };
+		edge_start(&e[i], top, adx);
+		area2 += (double)a->dir * ((double)x0 + x1) * (y1 - y0);
+		len += fabs((double)x1 - x0) + (y1 - y0);
+	}
+	*area = ldexp(fabs(area2) / 2, -2 * CELL_SHIFT);
+	*length = ldexp(len, -CELL_SHIFT);
 }
 
 /*
@@ -600,62 +644,97 @@ static void ring_measure(const struct rings *rg, double *area, double *length)
 	*length = ldexp(len, -rg->shift);
 }
 
-static int reserve(struct raster_ctx *ctx, const struct rings *rg, const struct row *g,
-		   int32_t nrows)
+static int reserve(struct raster_ctx *ctx, uint32_t n, const struct row *g, int32_t nrows)
 {
-	size_t order = 2 * (size_t)rg->npts + (size_t)nrows + 1;
+	size_t order = 2 * (size_t)n + (size_t)nrows + 1;
 
 	if (raster_buf_reserve_zeroed(&ctx->cells, (size_t)g->pitch * sizeof(struct cell)) ||
 	    raster_buf_reserve_zeroed(&ctx->bits, (size_t)g->words * sizeof(uint64_t)) ||
-	    raster_buf_reserve(&ctx->edges, rg->npts * (sizeof(struct cedge) +
-							sizeof(struct row_piece))) ||
+	    raster_buf_reserve(&ctx->edges, n * (sizeof(struct cedge) + sizeof(struct row_piece))) ||
 	    raster_buf_reserve(&ctx->order, (order + (size_t)g->pitch + DENSE_PAD) *
 			       sizeof(uint32_t)))
 		return raster_mem_error(&ctx->mem);
 	return 0;
 }
 
+/* The grid of cells over min .. max (with shift fraction bits), clipped by box. */
+static struct row grid_of(struct raster_rect box, struct fix_point min, struct fix_point max,
+			  int32_t shift)
+{
+	struct row g = { .x0 = min.x >> shift, .lo = INT32_MAX, .hi = INT32_MIN };
+
+	g.xend = box.x1 - g.x0;
+	g.pitch = (max.x >> shift) - g.x0 + 1;
+	g.words = (g.pitch + 63) / 64;
+	return g;
+}
+
+/*
+ * Sweeps rows row0 .. row1 - 1 of the n edges in ctx->edges, which
+ * reserve has made room for; dense: through the dense row.
+ */
+static void sweep_edges(struct raster_ctx *ctx, struct row *g, uint32_t n, int32_t row0,
+			int32_t row1, bool dense, const struct paint *p)
+{
+	struct cedge *e = ctx->edges.data;
+	uint32_t *order = ctx->order.data, *act = order + n, *starts = act + n;
+	uint32_t na = 0;
+
+	g->cells = ctx->cells.data;
+	g->bits = ctx->bits.data;
+	g->pieces = (struct row_piece *)(e + n);
+	g->e = e;
+	if (dense) {
+		g->diff = starts + (row1 - row0) + 1;
+		memset(g->diff, 0, (size_t)(g->pitch + DENSE_PAD) * sizeof(uint32_t));
+	}
+	scan_order(order, starts, e, sizeof(*e), n, row0, row1 - row0);
+	for (int32_t y = row0; y < row0 + PREFETCH_ROWS; y++)
+		prefetch_row(g, p, y);
+	for (int32_t y = row0; y < row1; y++) {
+		for (uint32_t k = starts[y - row0]; k < starts[y - row0 + 1]; k++)
+			act[na++] = order[k];
+		if (na)
+			na = rows_pass(g, p, e, act, na, y);
+	}
+}
+
 int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct paint *p)
 {
-	int32_t one = 1 << rg->shift;
 	int32_t row0 = rg->min.y >> rg->shift;
-	int32_t row1 = (rg->max.y + one - 1) >> rg->shift;
-	struct row g = { .x0 = rg->min.x >> rg->shift, .lo = INT32_MAX, .hi = INT32_MIN };
-
-	g.xend = rg->box.x1 - g.x0;
-	g.pitch = (rg->max.x >> rg->shift) - g.x0 + 1;
-	g.words = (g.pitch + 63) / 64;
-	int err = reserve(ctx, rg, &g, row1 - row0);
+	int32_t row1 = (rg->max.y + (1 << rg->shift) - 1) >> rg->shift;
+	struct row g = grid_of(rg->box, rg->min, rg->max, rg->shift);
+	int err = reserve(ctx, rg->npts, &g, row1 - row0);
 
 	if (err)
 		return err;
-	g.cells = ctx->cells.data;
 	double area = 0, length = 0;
 
 	if (rg->ncontours == 1)
 		ring_measure(rg, &area, &length);
 	g.simple = rings_convex(rg) || (rg->ncontours == 1 && ring_simple(rg, length));
-	g.bits = ctx->bits.data;
 
-	struct cedge *e = ctx->edges.data;
-	uint32_t n = build_edges(rg, e, g.x0, row1);
-	uint32_t *order = ctx->order.data, *act = order + n, *starts = act + n;
-	uint32_t na = 0;
+	uint32_t n = build_edges(rg, ctx->edges.data, g.x0, row1);
 
-	g.pieces = (struct row_piece *)(e + rg->npts);
-	if (g.simple && g.pitch <= DENSE_PITCH && area <= DENSE_AREA * length) {
-		g.diff = order + 2 * (size_t)rg->npts + (size_t)(row1 - row0) + 1;
-		memset(g.diff, 0, (size_t)(g.pitch + DENSE_PAD) * sizeof(uint32_t));
-	}
-	g.e = e;
-	scan_order(order, starts, e, sizeof(*e), n, row0, row1 - row0);
-	for (int32_t y = row0; y < row0 + PREFETCH_ROWS; y++)
-		prefetch_row(&g, p, y);
-	for (int32_t y = row0; y < row1; y++) {
-		for (uint32_t k = starts[y - row0]; k < starts[y - row0 + 1]; k++)
-			act[na++] = order[k];
-		if (na)
-			na = rows_pass(&g, p, e, act, na, y);
-	}
+	sweep_edges(ctx, &g, n, row0, row1,
+		    g.simple && g.pitch <= DENSE_PITCH && area <= DENSE_AREA * length, p);
+	return 0;
+}
+
+/* Winding numbers 0 and 1 only: no cell needs the exact overlap. */
+int fill_exact_parts(struct raster_ctx *ctx, const struct parts *pt, const struct paint *p)
+{
+	int32_t row0 = pt->min.y >> pt->shift;
+	int32_t row1 = (pt->max.y + (1 << pt->shift) - 1) >> pt->shift;
+	struct row g = grid_of(pt->box, pt->min, pt->max, pt->shift);
+	int err = reserve(ctx, pt->n, &g, row1 - row0);
+	double area, length;
+
+	if (err)
+		return err;
+	part_edges(pt, ctx->edges.data, g.x0, &area, &length);
+	g.simple = true;
+	sweep_edges(ctx, &g, pt->n, row0, row1, g.pitch <= DENSE_PITCH && area <= DENSE_AREA * length,
+		    p);
 	return 0;
 }

@@ -29,10 +29,11 @@ struct pattern {
 	uint32_t seed;
 };
 
-/* An edge, top to bottom, and its crossing with the current sub-row. */
+/* An edge, top to bottom, the sub-rows it counts on, and its crossing with the current one. */
 struct sedge {
 	int32_t row, row_end;	/* pixel rows it reaches into; row is the sort key */
 	int32_t x0, y0, dx, dy, dir;
+	int32_t ya, yb;		/* sub-rows ya <= y < yb (24.8): the edge's, or a part's */
 	int32_t c;		/* first 24.8 x at or right of the crossing */
 	bool on;		/* whether it crosses the current sub-row */
 };
@@ -171,7 +172,7 @@ static void sample_sub_row(struct sampler *sm, int32_t y, int32_t j)
 		int64_t n = (int64_t)e->x0 * e->dy + (int64_t)e->dx * (ys - e->y0);
 		int64_t c = n / e->dy;
 
-		e->on = e->y0 <= ys && ys < e->y0 + e->dy;
+		e->on = e->ya <= ys && ys < e->yb;
 		if (e->on)
 			e->c = (int32_t)(c * e->dy < n ? c + 1 : c);
 	}
@@ -254,7 +255,15 @@ static struct pattern pattern_of(enum raster_aa aa, uint32_t seed)
 	}
 }
 
-static uint32_t build_edges(const struct rings *r, struct sedge *e)
+/* The edge top -> bottom counted with dir on the sub-rows ya <= y < yb. */
+static struct sedge sedge_of(struct fix_point top, struct fix_point bottom, int32_t ya, int32_t yb,
+			     int32_t dir)
+{
+	return (struct sedge){ ya >> FIX_SHIFT, ((yb - 1) >> FIX_SHIFT) + 1, top.x, top.y,
+			       bottom.x - top.x, bottom.y - top.y, dir, ya, yb, 0, false };
+}
+
+static uint32_t ring_edges(const struct rings *r, struct sedge *e)
 {
 	const struct fix_point *v = r->pts;
 	uint32_t n = 0;
@@ -262,17 +271,11 @@ static uint32_t build_edges(const struct rings *r, struct sedge *e)
 	for (uint32_t c = 0; c < r->ncontours; v += r->counts[c], c++) {
 		for (uint32_t i = 0; i < r->counts[c]; i++) {
 			struct fix_point a = v[i], b = v[i + 1 < r->counts[c] ? i + 1 : 0];
-			int32_t dir = a.y < b.y ? 1 : -1;
 
-			if (a.y == b.y)
-				continue;
-			if (dir < 0) {
-				struct fix_point t = a;
-
-				a = b, b = t;
-			}
-			e[n++] = (struct sedge){ a.y >> FIX_SHIFT, ((b.y - 1) >> FIX_SHIFT) + 1,
-						 a.x, a.y, b.x - a.x, b.y - a.y, dir, 0, false };
+			if (a.y < b.y)
+				e[n++] = sedge_of(a, b, a.y, b.y, 1);
+			else if (a.y > b.y)
+				e[n++] = sedge_of(b, a, b.y, a.y, -1);
 		}
 	}
 	return n;
@@ -300,15 +303,11 @@ static void sample_rows(struct sampler *sm, const uint32_t *order, const uint32_
 	}
 }
 
-int fill_super(struct raster_ctx *ctx, const struct rings *r, const struct paint *p,
-	       enum raster_aa aa, uint32_t seed)
+/* Samples the n edges in ctx->edges over rows row0 .. row1 - 1 of pixels 0 .. width - 1. */
+static int sample_edges(struct raster_ctx *ctx, uint32_t n, int32_t row0, int32_t row1,
+			size_t width, const struct paint *p, enum raster_aa aa, uint32_t seed)
 {
-	int32_t row0 = r->min.y >> FIX_SHIFT;
-	int32_t row1 = ((r->max.y - 1) >> FIX_SHIFT) + 1;
-	size_t width = (size_t)r->box.x1;
-
-	if (raster_buf_reserve(&ctx->edges, r->npts * sizeof(struct sedge)) ||
-	    raster_buf_reserve(&ctx->order, (3 * (size_t)r->npts + (size_t)(row1 - row0) + 1) *
+	if (raster_buf_reserve(&ctx->order, (3 * (size_t)n + (size_t)(row1 - row0) + 1) *
 				sizeof(uint32_t)) ||
 	    raster_buf_reserve_zeroed(&ctx->scan, 2 * width * sizeof(uint16_t)))
 		return raster_mem_error(&ctx->mem);
@@ -317,7 +316,6 @@ int fill_super(struct raster_ctx *ctx, const struct rings *r, const struct paint
 		.p = p, .mode = aa, .pt = pattern_of(aa, seed), .e = ctx->edges.data,
 		.count = ctx->scan.data,
 	};
-	uint32_t n = build_edges(r, sm.e);
 	uint32_t *order = ctx->order.data, *starts = order + 3 * (size_t)n;
 
 	sm.act = order + n;
@@ -325,4 +323,30 @@ int fill_super(struct raster_ctx *ctx, const struct rings *r, const struct paint
 	scan_order(order, starts, sm.e, sizeof(*sm.e), n, row0, row1 - row0);
 	sample_rows(&sm, order, starts, row0, row1, sm.count + width);
 	return 0;
+}
+
+int fill_super(struct raster_ctx *ctx, const struct rings *r, const struct paint *p,
+	       enum raster_aa aa, uint32_t seed)
+{
+	if (raster_buf_reserve(&ctx->edges, r->npts * sizeof(struct sedge)))
+		return raster_mem_error(&ctx->mem);
+	return sample_edges(ctx, ring_edges(r, ctx->edges.data), r->min.y >> FIX_SHIFT,
+			    ((r->max.y - 1) >> FIX_SHIFT) + 1, (size_t)r->box.x1, p, aa, seed);
+}
+
+int fill_super_parts(struct raster_ctx *ctx, const struct parts *pt, const struct paint *p,
+		     enum raster_aa aa, uint32_t seed)
+{
+	if (raster_buf_reserve(&ctx->edges, pt->n * sizeof(struct sedge)))
+		return raster_mem_error(&ctx->mem);
+
+	struct sedge *e = ctx->edges.data;
+
+	for (uint32_t i = 0; i < pt->n; i++) {
+		const struct edge_part *a = &pt->e[i];
+
+		e[i] = sedge_of(a->top, a->bottom, a->y0, a->y1, a->dir);
+	}
+	return sample_edges(ctx, pt->n, pt->min.y >> FIX_SHIFT, ((pt->max.y - 1) >> FIX_SHIFT) + 1,
+			    (size_t)pt->box.x1, p, aa, seed);
 }

@@ -69,52 +69,50 @@ static void fill_trap(const struct paint *p, const struct tess_edge *e, const st
 	}
 }
 
-/* Appends tri's rounded ring unless rounding left it without area; returns its points. */
-static uint32_t tri_ring(struct fix_point *out, const struct raster_triangle *t, struct rings *r)
+/*
+ * A y of the sweep (exact in double at ring vertices, rounded at
+ * crossings), within lo .. hi, in the rings' fixed point: rounded up, so
+ * that a supersampling row at integer y lies in [part_y(y0), part_y(y1))
+ * exactly when it lies in [y0, y1); the exact fill is as well served by
+ * any rounding that both sides of a trapezoid and the one below share.
+ */
+static int32_t part_y(double y, double lo, double hi)
 {
-	struct fix_point a = { (int32_t)lrint(t->a.x), (int32_t)lrint(t->a.y) };
-	struct fix_point b = { (int32_t)lrint(t->b.x), (int32_t)lrint(t->b.y) };
-	struct fix_point c = { (int32_t)lrint(t->c.x), (int32_t)lrint(t->c.y) };
-	int64_t area = (int64_t)(b.x - a.x) * (c.y - a.y) - (int64_t)(b.y - a.y) * (c.x - a.x);
-
-	if (area <= 0)
-		return 0;
-	out[0] = a, out[1] = b, out[2] = c;
-	for (int i = 0; i < 3; i++) {
-		r->min.x = out[i].x < r->min.x ? out[i].x : r->min.x;
-		r->min.y = out[i].y < r->min.y ? out[i].y : r->min.y;
-		r->max.x = out[i].x > r->max.x ? out[i].x : r->max.x;
-		r->max.y = out[i].y > r->max.y ? out[i].y : r->max.y;
-	}
-	return 3;
+	return (int32_t)ceil(fmin(fmax(y, lo), hi));
 }
 
-/* The trapezoids' triangles as rings in ctx, for the antialiased fills. */
-static int tri_rings(struct raster_ctx *ctx, const struct rings *in, const struct tess_trap *traps,
-		     size_t n, struct rings *out)
+static struct edge_part part_of(const struct tess_edge *e, int32_t y0, int32_t y1, int32_t dir)
 {
-	if (2 * n > UINT32_MAX / 3 ||
-	    raster_buf_reserve(&ctx->tess_out, (6 * n + 1) * sizeof(struct fix_point)) ||
-	    raster_buf_reserve(&ctx->tess_counts, (2 * n + 1) * sizeof(uint32_t)))
+	return (struct edge_part){ { (int32_t)e->x0, (int32_t)e->y0 },
+				   { (int32_t)e->x1, (int32_t)e->y1 }, y0, y1, dir };
+}
+
+/*
+ * The trapezoids' sides as parts in ctx: each its left edge counted +1 and
+ * its right edge -1 over its rows, for the antialiased fills.
+ */
+static int trap_parts(struct raster_ctx *ctx, const struct rings *r, const struct tess_trap *traps,
+		      size_t n, struct parts *out)
+{
+	const struct tess_edge *e = ctx->tess_edges.data;
+
+	if (n > UINT32_MAX / 2 ||
+	    raster_buf_reserve(&ctx->tess_out, (2 * n + 1) * sizeof(struct edge_part)))
 		return raster_mem_error(&ctx->mem);
 
-	struct fix_point *pts = ctx->tess_out.data;
-	uint32_t *counts = ctx->tess_counts.data;
+	struct edge_part *pt = ctx->tess_out.data;
 
-	*out = (struct rings){ .pts = pts, .counts = counts, .shift = in->shift, .box = in->box,
-			       .min = { INT32_MAX, INT32_MAX }, .max = { INT32_MIN, INT32_MIN } };
+	*out = (struct parts){ .e = pt, .shift = r->shift, .box = r->box, .min = r->min,
+			       .max = r->max };
 	for (size_t i = 0; i < n; i++) {
-		struct raster_triangle t[2];
-		unsigned k = tess_trap_triangles(ctx->tess_edges.data, &traps[i], 0, t);
+		const struct tess_edge *l = &e[traps[i].left], *rt = &e[traps[i].right];
+		double lo = fmax(l->y0, rt->y0), hi = fmin(l->y1, rt->y1);
+		int32_t y0 = part_y(traps[i].y0, lo, hi), y1 = part_y(traps[i].y1, lo, hi);
 
-		for (unsigned j = 0; j < k; j++) {
-			uint32_t m = tri_ring(pts + out->npts, &t[j], out);
-
-			if (m) {
-				counts[out->ncontours++] = m;
-				out->npts += m;
-			}
-		}
+		if (y0 >= y1)
+			continue;
+		pt[out->n++] = part_of(l, y0, y1, 1);
+		pt[out->n++] = part_of(rt, y0, y1, -1);
 	}
 	return 0;
 }
@@ -138,14 +136,14 @@ int fill_tessellated(struct raster_ctx *ctx, const struct rings *r, const struct
 		return 0;
 	}
 
-	struct rings tr;
+	struct parts pt;
 	struct paint nonzero = *p;
 
-	err = tri_rings(ctx, r, traps, n, &tr);
-	if (err || !tr.ncontours)
+	err = trap_parts(ctx, r, traps, n, &pt);
+	if (err || !pt.n)
 		return err;
 	nonzero.evenodd = false;
 	if (aa == RASTER_AA_EXACT)
-		return fill_exact(ctx, &tr, &nonzero);
-	return fill_super(ctx, &tr, &nonzero, aa, seed);
+		return fill_exact_parts(ctx, &pt, &nonzero);
+	return fill_super_parts(ctx, &pt, &nonzero, aa, seed);
 }

@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "../check.h"
+#include "../oracle/oracle.h"
 #include "raster.h"
 
 #define MAXPTS 4096
@@ -328,10 +329,64 @@ struct fill_case {
 	uint32_t seed;
 };
 
-struct difference {
-	int worst;		/* largest channel difference */
-	long off, covered;	/* pixels more than 1/255 apart, pixels either fill covers */
+/*
+ * Where the exact scanline fill is wrong: more edges meet in a pixel than
+ * it resolves exactly (fill_overlap.c), and it keeps their summed coverage.
+ */
+struct scanline_miss {
+	int pixels;		/* more than 1/255 off the sampled oracle */
+	double tess_error;	/* the tessellated fill's largest error there, in 1/255 */
 };
+
+struct difference {
+	int worst;		/* largest channel difference, but at misses */
+	struct scanline_miss miss;
+};
+
+/* The sampled coverage of q at pixel i, 0 .. 255; img is filled on first use. */
+static double oracle_at(struct oracle_image **img, const struct poly *q, struct fill_case fc,
+			size_t i)
+{
+	static struct oracle_pt p[MAXPTS];
+
+	if (!*img) {
+		*img = oracle_image_create(W, H);
+		for (uint32_t k = 0; k < q->n; k++)
+			p[k] = (struct oracle_pt){ q->p[k].x, q->p[k].y };
+		oracle_sample(*img, p, q->counts, q->nc,
+			      fc.rule == RASTER_FILL_EVEN_ODD ? ORACLE_EVEN_ODD : ORACLE_NONZERO,
+			      ORACLE_SAMPLES);
+	}
+	return i % W >= (size_t)fc.clip.x0 && i % W < (size_t)fc.clip.x1 &&
+	       i / W >= (size_t)fc.clip.y0 && i / W < (size_t)fc.clip.y1 ?
+		       (*img)->cov[i] * 255 : 0;
+}
+
+/*
+ * How the scanline fill (a) and the tessellated fill (b) of q differ; in
+ * the exact mode, pixels more than 1/255 apart are checked against the
+ * sampled oracle, and those where the scanline fill is off it are misses.
+ */
+static struct difference compare_fills(const uint32_t *a, const uint32_t *b, const struct poly *q,
+				       struct fill_case fc)
+{
+	struct oracle_image *img = NULL;
+	struct difference df = { 0 };
+
+	for (size_t i = 0; i < W * H; i++) {
+		int d = abs((int)(a[i] & 0xff) - (int)(b[i] & 0xff));
+		double o = d > 1 && fc.aa == RASTER_AA_EXACT ? oracle_at(&img, q, fc, i) : -1;
+
+		if (o >= 0 && fabs((a[i] & 0xff) - o) > 1) {
+			df.miss.pixels++;
+			df.miss.tess_error = fmax(df.miss.tess_error, fabs((b[i] & 0xff) - o));
+		} else {
+			df.worst = d > df.worst ? d : df.worst;
+		}
+	}
+	oracle_image_destroy(img);
+	return df;
+}
 
 /* How the scanline and tessellated fills of q differ. */
 static struct difference fill_difference(struct raster_ctx *ctx, const struct poly *q,
@@ -340,7 +395,6 @@ static struct difference fill_difference(struct raster_ctx *ctx, const struct po
 	static uint32_t a[W * H], b[W * H];
 	struct raster_surface s = { a, W, H, W, fc.clip };
 	struct raster_style st = raster_style_default();
-	struct difference df = { 0 };
 
 	st.color = 0xffffffffu;
 	st.aa = fc.aa;
@@ -352,14 +406,7 @@ static struct difference fill_difference(struct raster_ctx *ctx, const struct po
 	s.pixels = b;
 	st.method = RASTER_METHOD_TESSELLATE;
 	*err = *err ? *err : raster_fill_polygon(ctx, &s, q->p, q->counts, q->nc, &st);
-	for (size_t i = 0; i < W * H; i++) {
-		int d = abs((int)(a[i] & 0xff) - (int)(b[i] & 0xff));
-
-		df.worst = d > df.worst ? d : df.worst;
-		df.off += d > 1;
-		df.covered += (a[i] | b[i]) != 0;
-	}
-	return df;
+	return compare_fills(a, b, q, fc);
 }
 
 /* Random placement: shifted, scaled (from tiny to 1e9), sometimes squashed flat. */
@@ -397,22 +444,23 @@ static void test_aliased_fill_is_the_scanline_fill(void)
 }
 
 /*
- * Antialiased, every mode (same seed): exact within 1/255 of the scanline
- * fill unless the polygon is tiny (2 px with dozens of crossings, where
- * the triangles' rounded corners add up); in every mode at most 2% of the
- * covered pixels more than 1/255 apart, the samples near rounded corners.
+ * Antialiased, every mode (same seed), every kind and placement of polygon,
+ * tiny ones with dozens of crossings in a pixel too: the supersampled
+ * tessellated fills set exactly the scanline fill's pixels (the same
+ * samples decided by the same edge arithmetic); the exact one is within
+ * 1/255 of it (the two round their cells apart), but where the scanline
+ * fill is off the sampled oracle: there it is within 1/255 of the oracle.
  */
-static void test_antialiased_fill_is_close(void)
+static void test_antialiased_fill_is_the_scanline_fill(void)
 {
 	struct raster_ctx *ctx = raster_ctx_create();
 	static struct poly q;
-	int err = 0;
+	int err = 0, misses = 0;
 
 	for (enum raster_aa aa = RASTER_AA_EXACT; aa < RASTER_AA_COUNT; aa++) {
-		long off = 0, covered = 0;
 		int worst = 0;
 
-		for (int it = 0; it < 60; it++) {
+		for (int it = 0; it < 140; it++) {
 			struct fill_case fc = { aa, it & 1, { 0, 0, W, H }, (uint32_t)it };
 			struct difference d;
 
@@ -422,15 +470,14 @@ static void test_antialiased_fill_is_close(void)
 			place(&q, it);
 			d = fill_difference(ctx, &q, fc, &err);
 			CHECK(err == 0, "fill failed: %d", err);
-			off += d.off;
-			covered += d.covered;
-			if (it % 7 != 1)
-				worst = d.worst > worst ? d.worst : worst;
+			CHECK(d.miss.tess_error <= 1, "aa %d, polygon %d: %.2f/255 off the oracle", aa,
+			      it, d.miss.tess_error);
+			worst = d.worst > worst ? d.worst : worst;
+			misses += d.miss.pixels;
 		}
-		CHECK(aa != RASTER_AA_EXACT || worst <= 1, "exact: %d/255 apart", worst);
-		CHECK(off * 50 <= covered, "aa %d: %ld of %ld pixels more than 1/255 apart", aa, off,
-		      covered);
+		CHECK(worst <= (aa == RASTER_AA_EXACT), "aa %d: %d/255 apart", aa, worst);
 	}
+	CHECK(misses > 0, "no pixel where the scanline fill misses: the oracle went untested");
 	raster_ctx_destroy(ctx);
 }
 
@@ -441,6 +488,6 @@ int main(void)
 	RUN(test_degenerate_contours);
 	RUN(test_bad_input_and_limit);
 	RUN(test_aliased_fill_is_the_scanline_fill);
-	RUN(test_antialiased_fill_is_close);
+	RUN(test_antialiased_fill_is_the_scanline_fill);
 	return check_done();
 }
