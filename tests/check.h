@@ -22,11 +22,14 @@ static int check_failures;
 	} \
 } while (0)
 
-#define RUN(fn) do { \
+#define RUN(fn) RUN_NAMED(fn(), #fn)
+
+/* RUN of the expression call, reported as the test name. */
+#define RUN_NAMED(call, name) do { \
 	check_test_failed = 0; \
-	fn(); \
+	call; \
 	check_failures += check_test_failed; \
-	fprintf(stdout, "%s - %s\n", check_test_failed ? "not ok" : "ok", #fn); \
+	fprintf(stdout, "%s - %s\n", check_test_failed ? "not ok" : "ok", name); \
 	fflush(stdout); \
 } while (0)
 

@@ -31,10 +31,14 @@
 /* A hang fails the program instead of stalling CI. */
 #define ALARM_SECONDS 300
 
+/* RUN of a test that takes the fill method m, named for it. */
+#define RUN_METHOD(fn, m) RUN_NAMED(fn(m), m ? #fn " (tessellate)" : #fn)
+
 struct canvas {
 	uint32_t *buf;
 	struct raster_surface s;
 	size_t len;
+	enum raster_fill_method method;	/* of every polygon fill on it, strokes and AA lines too */
 };
 
 /* Set every surface pixel to transparent black, leaving the guard band. */
@@ -45,7 +49,7 @@ static void clear(struct canvas *c)
 		       sizeof(uint32_t) * (size_t)c->s.width);
 }
 
-static struct canvas canvas_create(int w, int h)
+static struct canvas canvas_create(int w, int h, enum raster_fill_method m)
 {
 	struct canvas c;
 	int stride = w + 2 * GUARD;
@@ -61,6 +65,7 @@ static struct canvas canvas_create(int w, int h)
 		.stride = stride,
 		.clip = {0, 0, w, h},
 	};
+	c.method = m;
 	clear(&c);
 	return c;
 }
@@ -102,13 +107,16 @@ static size_t painted(const struct canvas *c)
 	return n;
 }
 
-static struct raster_style style_of(enum raster_aa aa, enum raster_fill_rule rule)
+/* Opaque white, aa, rule and the canvas's fill method. */
+static struct raster_style style_of(const struct canvas *c, enum raster_aa aa,
+				    enum raster_fill_rule rule)
 {
 	struct raster_style st = raster_style_default();
 
 	st.color = WHITE;
 	st.aa = aa;
 	st.rule = rule;
+	st.method = c->method;
 	return st;
 }
 
@@ -127,7 +135,7 @@ static int fill(struct canvas *c, const struct oracle_pt *p, const uint32_t *cou
 	size_t n = total_points(counts, ncontours);
 	struct raster_point *rp = malloc((n ? n : 1) * sizeof(*rp));
 	struct raster_ctx *ctx = raster_ctx_create();
-	struct raster_style st = style_of(aa, rule);
+	struct raster_style st = style_of(c, aa, rule);
 
 	for (size_t i = 0; i < n; i++)
 		rp[i] = (struct raster_point){p[i].x, p[i].y};
@@ -140,7 +148,7 @@ static int fill(struct canvas *c, const struct oracle_pt *p, const uint32_t *cou
 static int line(struct canvas *c, struct oracle_pt a, struct oracle_pt b, enum raster_aa aa)
 {
 	struct raster_ctx *ctx = raster_ctx_create();
-	struct raster_style st = style_of(aa, RASTER_FILL_NONZERO);
+	struct raster_style st = style_of(c, aa, RASTER_FILL_NONZERO);
 
 	st.line_width = 0;
 	int ret = raster_draw_line(ctx, &c->s, (struct raster_point){a.x, a.y},
@@ -268,13 +276,13 @@ static void segment_rect(struct oracle_pt *out, struct oracle_pt p, struct oracl
 }
 
 /* 1. Far vertices: the visible part is right and nothing overflows or hangs. */
-static void check_far_polygon(double L)
+static void check_far_polygon(double L, enum raster_fill_method m)
 {
 	/* the half plane below y = x, and a band 10 .. 40 px high across the surface */
 	struct oracle_pt tri[3] = {{-L, -L}, {L, -L}, {L, L}};
 	struct oracle_pt band[4] = {{-L, 10.25}, {L, 20.5}, {L, 40}, {-L, 30}};
 	uint32_t n3 = 3, n4 = 4;
-	struct canvas c = canvas_create(64, 64);
+	struct canvas c = canvas_create(64, 64, m);
 
 	CHECK(fill(&c, tri, &n3, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO) == 0,
 	      "far %g: fill failed", L);
@@ -297,9 +305,9 @@ static void check_far_polygon(double L)
 	canvas_destroy(&c);
 }
 
-static void check_far_lines(double L)
+static void check_far_lines(double L, enum raster_fill_method m)
 {
-	struct canvas c = canvas_create(64, 64);
+	struct canvas c = canvas_create(64, 64, m);
 	const struct oracle_pt a[3][2] = {
 		{{-L, -L}, {L, L}},
 		{{L, 3.25}, {-L, 3.25}},
@@ -338,12 +346,12 @@ static void check_far_lines(double L)
  * same band given by near ones: its edges rise 10 px over 2 L, so within
  * the surface they are the rows y = 15.375 and y = 35 to within 1e-7 px.
  */
-static void check_far_modes(double L)
+static void check_far_modes(double L, enum raster_fill_method m)
 {
 	struct oracle_pt far[4] = {{-L, 10.25}, {L, 20.5}, {L, 40}, {-L, 30}};
 	struct oracle_pt near[4] = {{-1, 15.375}, {65, 15.375}, {65, 35}, {-1, 35}};
 	uint32_t n = 4;
-	struct canvas a = canvas_create(64, 64), b = canvas_create(64, 64);
+	struct canvas a = canvas_create(64, 64, m), b = canvas_create(64, 64, m);
 
 	for (int aa = 0; aa < RASTER_AA_COUNT; aa++) {
 		int differ = 0;
@@ -366,13 +374,13 @@ static void check_far_modes(double L)
  * The rectangle [-L, L] x [10.25, 30.25], and a 4 px wide stroke from
  * (-L, 10) to (L, 20), which is the band 13 .. 17 where visible.
  */
-static void check_far_stroke(double L)
+static void check_far_stroke(double L, enum raster_fill_method m)
 {
-	struct canvas c = canvas_create(64, 32);
+	struct canvas c = canvas_create(64, 32, m);
 	struct oracle_pt p[2] = {{-L, 10}, {L, 20}};
 	struct oracle_pt band[4] = {{-L, 8}, {L, 18}, {L, 22}, {-L, 12}};
 	uint32_t n = 4;
-	struct raster_style st = style_of(RASTER_AA_EXACT, RASTER_FILL_NONZERO);
+	struct raster_style st = style_of(&c, RASTER_AA_EXACT, RASTER_FILL_NONZERO);
 
 	struct oracle_pt rect[4] = {{-L, 10.25}, {L, 10.25}, {L, 30.25}, {-L, 30.25}};
 	struct raster_ctx *ctx = raster_ctx_create();
@@ -393,26 +401,26 @@ static void check_far_stroke(double L)
 	canvas_destroy(&c);
 }
 
-static void test_far_vertices_draw_the_visible_part_exactly(void)
+static void test_far_vertices_draw_the_visible_part_exactly(enum raster_fill_method m)
 {
 	const double fars[] = {1e9, 1e18, FLT_MAX};
 
 	for (int k = 0; k < 3; k++) {
-		check_far_polygon(fars[k]);
-		check_far_lines(fars[k]);
-		check_far_modes(fars[k]);
-		check_far_stroke(fars[k]);
+		check_far_polygon(fars[k], m);
+		check_far_lines(fars[k], m);
+		check_far_modes(fars[k], m);
+		check_far_stroke(fars[k], m);
 	}
 }
 
 /* 2. NaN or Inf anywhere: -EINVAL and not one pixel changes. */
-static void check_rejected(double bad, int which)
+static void check_rejected(double bad, int which, enum raster_fill_method m)
 {
-	struct canvas c = canvas_create(16, 16);
+	struct canvas c = canvas_create(16, 16, m);
 	struct oracle_pt p[4] = {{1, 1}, {14, 2}, {13, 14}, {2, 12}};
 	uint32_t n = 4;
 	struct raster_ctx *ctx = raster_ctx_create();
-	struct raster_style st = style_of(RASTER_AA_EXACT, RASTER_FILL_NONZERO);
+	struct raster_style st = style_of(&c, RASTER_AA_EXACT, RASTER_FILL_NONZERO);
 
 	if (which & 1)
 		p[which / 2].y = bad;
@@ -437,14 +445,14 @@ static void check_rejected(double bad, int which)
 }
 
 /* Also in a contour too short to draw, and in the style's widths and limits. */
-static void check_rejected_elsewhere(double bad)
+static void check_rejected_elsewhere(double bad, enum raster_fill_method m)
 {
-	struct canvas c = canvas_create(16, 16);
+	struct canvas c = canvas_create(16, 16, m);
 	struct oracle_pt p[5] = {{1, 1}, {14, 2}, {13, 14}, {bad, 3}, {4, 4}};
 	uint32_t counts[2] = {3, 2};
 	struct raster_ctx *ctx = raster_ctx_create();
 	struct raster_point a = {1, 1}, b = {14, 2}, q[3] = {{1, 1}, {14, 2}, {13, 14}};
-	struct raster_style st = style_of(RASTER_AA_EXACT, RASTER_FILL_NONZERO);
+	struct raster_style st = style_of(&c, RASTER_AA_EXACT, RASTER_FILL_NONZERO);
 
 	CHECK(fill(&c, p, counts, 2, RASTER_AA_EXACT, RASTER_FILL_NONZERO) == -EINVAL,
 	      "%g in a two-point contour was accepted", bad);
@@ -460,14 +468,14 @@ static void check_rejected_elsewhere(double bad)
 	canvas_destroy(&c);
 }
 
-static void test_nan_or_inf_vertex_is_rejected_and_draws_nothing(void)
+static void test_nan_or_inf_vertex_is_rejected_and_draws_nothing(enum raster_fill_method m)
 {
 	const double bad[3] = {NAN, INFINITY, -INFINITY};
 
 	for (int k = 0; k < 3; k++) {
 		for (int which = 0; which < 8; which++)
-			check_rejected(bad[k], which);
-		check_rejected_elsewhere(bad[k]);
+			check_rejected(bad[k], which, m);
+		check_rejected_elsewhere(bad[k], m);
 	}
 }
 
@@ -475,7 +483,7 @@ static void test_nan_or_inf_vertex_is_rejected_and_draws_nothing(void)
 static void test_long_lines_match_exact_bresenham(void)
 {
 	const double lens[] = {16384, 20000, 16777216, 3e7, 1e12};
-	struct canvas c = canvas_create(256, 256);
+	struct canvas c = canvas_create(256, 256, RASTER_METHOD_SCANLINE);
 	uint64_t seed = 0x5eed;
 	int bad_lines = 0, worst = 0;
 
@@ -498,17 +506,17 @@ static void test_long_lines_match_exact_bresenham(void)
 }
 
 /* 4. Nothing wraps: shapes at 65536 and 2^32 stay there; tiny and widest surfaces. */
-static void test_shapes_far_right_do_not_wrap_around(void)
+static void test_shapes_far_right_do_not_wrap_around(enum raster_fill_method m)
 {
 	const double xs[] = {65536, 65536 + 2, 4294967296.0, 4294967296.0 + 3, 1099511627776.0};
-	struct canvas c = canvas_create(64, 64);
+	struct canvas c = canvas_create(64, 64, m);
 	struct raster_ctx *ctx = raster_ctx_create();
 
 	for (int k = 0; k < 5; k++) {
 		double x = xs[k];
 		struct oracle_pt p[3] = {{x + 1, 1}, {x + 40, 5}, {x + 10, 50}};
 		uint32_t n = 3;
-		struct raster_style st = style_of(RASTER_AA_EXACT, RASTER_FILL_NONZERO);
+		struct raster_style st = style_of(&c, RASTER_AA_EXACT, RASTER_FILL_NONZERO);
 		for (int aa = 0; aa < RASTER_AA_COUNT; aa++)
 			CHECK(fill(&c, p, &n, 1, aa, RASTER_FILL_NONZERO) == 0, "fill failed");
 		CHECK(line(&c, p[0], p[2], RASTER_AA_NONE) == 0, "line failed");
@@ -524,13 +532,13 @@ static void test_shapes_far_right_do_not_wrap_around(void)
 	canvas_destroy(&c);
 }
 
-static void test_one_pixel_and_widest_surfaces_are_exact(void)
+static void test_one_pixel_and_widest_surfaces_are_exact(enum raster_fill_method m)
 {
 	struct oracle_pt half[3] = {{-1, -1}, {2, -1}, {2, 2}};
 	struct oracle_pt wedge[3] = {{0.3, 0.2}, {16383.9, 0.9}, {0.1, 3.7}};
 	uint32_t n = 3;
-	struct canvas one = canvas_create(1, 1), wide = canvas_create(RASTER_MAX_DIM, 4);
-	struct canvas over = canvas_create(RASTER_MAX_DIM + 1, 1);
+	struct canvas one = canvas_create(1, 1, m), wide = canvas_create(RASTER_MAX_DIM, 4, m);
+	struct canvas over = canvas_create(RASTER_MAX_DIM + 1, 1, m);
 
 	CHECK(fill(&one, half, &n, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO) == 0, "fill failed");
 	struct oracle_error e = vs_area(&one, half, &n, 1);
@@ -554,7 +562,7 @@ static void test_one_pixel_and_widest_surfaces_are_exact(void)
 }
 
 /* 5. Degenerate polygons draw nothing (zero area), or exactly their area. */
-static void test_zero_area_polygons_draw_nothing(void)
+static void test_zero_area_polygons_draw_nothing(enum raster_fill_method m)
 {
 	const struct oracle_pt shapes[4][4] = {
 		{{2, 5}, {20, 5}, {9.3, 5}, {30, 5}},		  /* horizontal only */
@@ -563,7 +571,7 @@ static void test_zero_area_polygons_draw_nothing(void)
 		{{12.5, 3}, {12.5, 40}, {12.5, 3}, {12.5, 9}},	  /* vertical only */
 	};
 	uint32_t n = 4;
-	struct canvas c = canvas_create(32, 64);
+	struct canvas c = canvas_create(32, 64, m);
 
 	for (int k = 0; k < 4; k++) {
 		for (int aa = 0; aa < RASTER_AA_COUNT; aa++) {
@@ -578,13 +586,13 @@ static void test_zero_area_polygons_draw_nothing(void)
 	canvas_destroy(&c);
 }
 
-static void test_repeated_vertices_and_zero_length_edges_change_nothing(void)
+static void test_repeated_vertices_and_zero_length_edges_change_nothing(enum raster_fill_method m)
 {
 	struct oracle_pt rep[9] = {{3.2, 2.1},	 {3.2, 2.1}, {28.7, 6.4}, {28.7, 6.4}, {28.7, 6.4},
 				   {17.1, 29.3}, {3.2, 2.1}, {3.2, 2.1},  {3.2, 2.1}};
 	struct oracle_pt tri[3] = {{3.2, 2.1}, {28.7, 6.4}, {17.1, 29.3}};
 	uint32_t n9 = 9, n3 = 3;
-	struct canvas c = canvas_create(32, 32);
+	struct canvas c = canvas_create(32, 32, m);
 
 	CHECK(fill(&c, rep, &n9, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO) == 0, "fill failed");
 	struct oracle_error e = vs_area(&c, tri, &n3, 1);
@@ -599,7 +607,7 @@ static void test_repeated_vertices_and_zero_length_edges_change_nothing(void)
 }
 
 /* 6. A sliver 1e-6 px wide and 1000 px long: coverage ~ its area, no spikes. */
-static void test_micro_sliver_coverage_is_its_area(void)
+static void test_micro_sliver_coverage_is_its_area(enum raster_fill_method m)
 {
 	const double w = 1e-6;
 	const struct oracle_pt slivers[3][4] = {
@@ -608,7 +616,7 @@ static void test_micro_sliver_coverage_is_its_area(void)
 		{{3, 1}, {1003, 30}, {1003 + w, 30}, {3 + w, 1}},
 	};
 	uint32_t n = 4;
-	struct canvas c = canvas_create(1024, 32);
+	struct canvas c = canvas_create(1024, 32, m);
 
 	for (int k = 0; k < 3; k++) {
 		clear(&c);
@@ -628,11 +636,11 @@ static void test_micro_sliver_coverage_is_its_area(void)
 }
 
 /* 7. A million vertices inside one pixel: the right coverage, and quickly. */
-static void test_million_vertices_in_one_pixel(void)
+static void test_million_vertices_in_one_pixel(enum raster_fill_method m)
 {
 	const uint32_t n = 1000000;
 	struct oracle_pt *p = malloc(sizeof(*p) * n);
-	struct canvas c = canvas_create(5, 5);
+	struct canvas c = canvas_create(5, 5, m);
 
 	/* a simple star: radii alternate 0.45 and 0.1 around (2.5, 2.5) */
 	for (uint32_t i = 0; i < n; i++) {
@@ -653,15 +661,15 @@ static void test_million_vertices_in_one_pixel(void)
 }
 
 /* 8. Two triangles sharing an edge: aliased, every pixel once; exact, sums to 1. */
-static void test_shared_edge_is_covered_exactly_once(void)
+static void test_shared_edge_is_covered_exactly_once(enum raster_fill_method m)
 {
 	const struct oracle_pt a[3] = {{1.3, 1.7}, {40.2, 5.1}, {20.7, 58.9}};
 	const struct oracle_pt b[3] = {{40.2, 5.1}, {62.4, 50.3}, {20.7, 58.9}};
 	const struct oracle_pt quad[4] = {{1.3, 1.7}, {40.2, 5.1}, {62.4, 50.3}, {20.7, 58.9}};
 	uint32_t n3 = 3, n4 = 4;
-	struct canvas c = canvas_create(64, 64), d = canvas_create(64, 64);
+	struct canvas c = canvas_create(64, 64, m), d = canvas_create(64, 64, m);
 	struct raster_ctx *ctx = raster_ctx_create();
-	struct raster_style half = style_of(RASTER_AA_NONE, RASTER_FILL_NONZERO);
+	struct raster_style half = style_of(&c, RASTER_AA_NONE, RASTER_FILL_NONZERO);
 	struct raster_point ra[3], rb[3];
 	int twice = 0;
 
@@ -685,13 +693,13 @@ static void test_shared_edge_is_covered_exactly_once(void)
 	canvas_destroy(&d);
 }
 
-static void test_shared_edge_exact_coverages_sum_to_one(void)
+static void test_shared_edge_exact_coverages_sum_to_one(enum raster_fill_method m)
 {
 	const struct oracle_pt a[3] = {{1.3, 1.7}, {40.2, 5.1}, {20.7, 58.9}};
 	const struct oracle_pt b[3] = {{40.2, 5.1}, {62.4, 50.3}, {20.7, 58.9}};
 	const struct oracle_pt quad[4] = {{1.3, 1.7}, {40.2, 5.1}, {62.4, 50.3}, {20.7, 58.9}};
 	uint32_t n3 = 3, n4 = 4;
-	struct canvas c = canvas_create(64, 64), d = canvas_create(64, 64);
+	struct canvas c = canvas_create(64, 64, m), d = canvas_create(64, 64, m);
 	struct oracle_image *img = oracle_image_create(64, 64);
 	double worst = 0;
 
@@ -710,9 +718,9 @@ static void test_shared_edge_exact_coverages_sum_to_one(void)
 
 /* 9. Fill rules: an even-odd star, and stacked contours with winding up to +-3. */
 static void check_rules(const struct oracle_pt *p, const uint32_t *counts, uint32_t nc,
-			enum raster_aa aa, const char *what)
+			enum raster_aa aa, const char *what, enum raster_fill_method m)
 {
-	struct canvas c = canvas_create(32, 32);
+	struct canvas c = canvas_create(32, 32, m);
 	const enum raster_fill_rule rr[2] = {RASTER_FILL_NONZERO, RASTER_FILL_EVEN_ODD};
 	const enum oracle_rule orr[2] = {ORACLE_NONZERO, ORACLE_EVEN_ODD};
 
@@ -733,7 +741,7 @@ static void check_rules(const struct oracle_pt *p, const uint32_t *counts, uint3
 }
 
 /* A pentagram, then three squares offset along the diagonal in three windings. */
-static void check_rule_shapes(enum raster_aa aa)
+static void check_rule_shapes(enum raster_aa aa, enum raster_fill_method m)
 {
 	struct oracle_pt star[5], sq[12];
 	uint32_t n5 = 5, n4[3] = {4, 4, 4};
@@ -742,7 +750,7 @@ static void check_rule_shapes(enum raster_aa aa)
 		double a = (-90 + 144 * i) * PI / 180;
 		star[i] = (struct oracle_pt){16.3 + 14 * cos(a), 16.1 + 14 * sin(a)};
 	}
-	check_rules(star, &n5, 1, aa, "pentagram");
+	check_rules(star, &n5, 1, aa, "pentagram", m);
 	for (int k = 0; k < 3; k++) {
 		double o = 3.3 * k;
 		struct oracle_pt s[4] = {{2.2 + o, 2.7 + o},
@@ -751,19 +759,19 @@ static void check_rule_shapes(enum raster_aa aa)
 					 {2.2 + o, 21.4 + o}};
 		memcpy(sq + 4 * k, s, sizeof(s));
 	}
-	check_rules(sq, n4, 3, aa, "three squares wound alike (winding 3)");
+	check_rules(sq, n4, 3, aa, "three squares wound alike (winding 3)", m);
 	for (int i = 0; i < 12; i++)
 		sq[i] = (struct oracle_pt){sq[i].y, sq[i].x}; /* mirrored: winding -3 */
-	check_rules(sq, n4, 3, aa, "three squares wound the other way (winding -3)");
+	check_rules(sq, n4, 3, aa, "three squares wound the other way (winding -3)", m);
 	struct oracle_pt t = sq[5];
 	sq[5] = sq[7];
 	sq[7] = t; /* the middle square reversed: windings -1, 0 and +1 mix */
-	check_rules(sq, n4, 3, aa, "mixed orientations");
+	check_rules(sq, n4, 3, aa, "mixed orientations", m);
 }
 
-static void test_fill_rules_aliased_on_star_and_winding_three(void)
+static void test_fill_rules_aliased_on_star_and_winding_three(enum raster_fill_method m)
 {
-	check_rule_shapes(RASTER_AA_NONE);
+	check_rule_shapes(RASTER_AA_NONE, m);
 }
 
 /*
@@ -771,18 +779,18 @@ static void test_fill_rules_aliased_on_star_and_winding_three(void)
  * contours cross: summing signed areas per pixel and applying the rule
  * afterwards over-counts there (two overlapping squares give 0.9, not 0.7).
  */
-static void test_fill_rules_exact_where_contours_overlap_in_a_pixel(void)
+static void test_fill_rules_exact_where_contours_overlap_in_a_pixel(enum raster_fill_method m)
 {
-	check_rule_shapes(RASTER_AA_EXACT);
+	check_rule_shapes(RASTER_AA_EXACT, m);
 }
 
 /*
  * Six random triangles of random orientation overlap in every way: windings
  * from -6 to 6, edges of several contours crossing inside one pixel.
  */
-static void test_random_overlapping_triangles_under_both_rules(void)
+static void test_random_overlapping_triangles_under_both_rules(enum raster_fill_method m)
 {
-	struct canvas c = canvas_create(32, 32);
+	struct canvas c = canvas_create(32, 32, m);
 	uint64_t seed = 5;
 	int bad_exact = 0, bad_aliased = 0;
 	double worst = 0;
@@ -810,13 +818,13 @@ static void test_random_overlapping_triangles_under_both_rules(void)
 }
 
 /* 10. Coordinates exactly on pixel centres, pixel edges and the clip edge. */
-static void test_vertices_on_centres_edges_and_clip_edges(void)
+static void test_vertices_on_centres_edges_and_clip_edges(enum raster_fill_method m)
 {
 	struct oracle_pt on_centres[4] = {{2.5, 2.5}, {20.5, 4.5}, {28.5, 27.5}, {6.5, 19.5}};
 	struct oracle_pt on_edges[4] = {{3, 4}, {27, 4}, {27, 9}, {3, 9}};
 	struct oracle_pt across[4] = {{8, 8}, {24, 10}, {24, 30}, {2, 20}};
 	uint32_t n4 = 4;
-	struct canvas c = canvas_create(32, 32);
+	struct canvas c = canvas_create(32, 32, m);
 
 	CHECK(fill(&c, on_centres, &n4, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO) == 0,
 	      "fill failed");
@@ -838,7 +846,7 @@ static void test_vertices_on_centres_edges_and_clip_edges(void)
 	clear(&c);
 	c.s.clip = (struct raster_rect){8, 8, 24, 24};
 	CHECK(fill(&c, across, &n4, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO) == 0, "fill failed");
-	struct canvas full = canvas_create(32, 32);
+	struct canvas full = canvas_create(32, 32, m);
 	fill(&full, across, &n4, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO);
 	int bad = 0;
 	for (int i = 0; i < 32 * 32; i++) {
@@ -857,9 +865,9 @@ static void test_vertices_on_centres_edges_and_clip_edges(void)
  * bottom, so a w x h rectangle sets exactly w x h pixels, and the staircase
  * of such steps exactly its area.
  */
-static void test_aliased_centre_aligned_sides_follow_the_top_left_rule(void)
+static void test_aliased_centre_aligned_sides_follow_the_top_left_rule(enum raster_fill_method m)
 {
-	struct canvas c = canvas_create(32, 32);
+	struct canvas c = canvas_create(32, 32, m);
 	struct oracle_pt stair[8] = {{1.5, 1.5},   {9.5, 1.5},	 {9.5, 6.5},   {20.5, 6.5},
 				     {20.5, 30.5}, {14.5, 30.5}, {14.5, 12.5}, {1.5, 12.5}};
 	uint32_t n8 = 8, n4 = 4;
@@ -891,7 +899,7 @@ static void test_aliased_centre_aligned_sides_follow_the_top_left_rule(void)
 /* Lines between pixel centres and between pixel corners, against the oracle. */
 static void test_lines_through_centres_and_corners_match_bresenham(void)
 {
-	struct canvas c = canvas_create(24, 24);
+	struct canvas c = canvas_create(24, 24, RASTER_METHOD_SCANLINE);
 	int bad = 0;
 
 	for (int k = 0; k < 400; k++) {
@@ -936,10 +944,10 @@ static void check_near_axis(struct canvas *c, double v)
 	      "near-horizontal line at %g differs from Bresenham", v);
 }
 
-static void test_edges_one_ulp_off_axis(void)
+static void test_edges_one_ulp_off_axis(enum raster_fill_method m)
 {
 	const double at[] = {10, 10.5, 20.75, 31 + 1.0 / 512};
-	struct canvas c = canvas_create(48, 48);
+	struct canvas c = canvas_create(48, 48, m);
 
 	for (int k = 0; k < 4; k++)
 		check_near_axis(&c, at[k]);
@@ -964,10 +972,10 @@ static bool aa_line_exact(const struct canvas *c, struct oracle_pt a, struct ora
 	return e.max <= EXACT_MAX;
 }
 
-static void test_lines_are_symmetric_and_clip_invariant(void)
+static void test_lines_are_symmetric_and_clip_invariant(enum raster_fill_method m)
 {
-	struct canvas ab = canvas_create(64, 64), ba = canvas_create(64, 64),
-		      cl = canvas_create(64, 64);
+	struct canvas ab = canvas_create(64, 64, m), ba = canvas_create(64, 64, m),
+		      cl = canvas_create(64, 64, m);
 	uint64_t seed = 42;
 	int asym = 0, clipdiff = 0, wrong = 0, aa_asym = 0, aa_clipdiff = 0, aa_wrong = 0;
 
@@ -1016,14 +1024,14 @@ static void test_lines_are_symmetric_and_clip_invariant(void)
 }
 
 /* 13a. A join at 0.1 degrees: the miter limit engages and it is bevelled. */
-static void test_sharp_miter_is_limited_to_a_bevel(void)
+static void test_sharp_miter_is_limited_to_a_bevel(enum raster_fill_method m)
 {
 	const double t = 0.1 * PI / 180, hw = 2;
 	struct oracle_pt p[3] = {{10, 32}, {50, 32}, {50 - 40 * cos(t), 32 + 40 * sin(t)}};
 	struct oracle_pt o[11];
 	uint32_t counts[3] = {4, 4, 3};
-	struct canvas c = canvas_create(64, 64);
-	struct raster_style st = style_of(RASTER_AA_EXACT, RASTER_FILL_NONZERO);
+	struct canvas c = canvas_create(64, 64, m);
+	struct raster_style st = style_of(&c, RASTER_AA_EXACT, RASTER_FILL_NONZERO);
 
 	st.line_width = 2 * hw;
 	st.join = RASTER_JOIN_MITER;
@@ -1061,7 +1069,7 @@ static void check_bevel_stroke(struct canvas *c, const struct oracle_pt *p, int 
 	struct oracle_pt o[8 * 4];
 	uint32_t counts[16];
 	uint32_t nc = 0, at = 0;
-	struct raster_style st = style_of(RASTER_AA_EXACT, RASTER_FILL_NONZERO);
+	struct raster_style st = style_of(c, RASTER_AA_EXACT, RASTER_FILL_NONZERO);
 
 	for (int i = 0; i + 1 < n; i++) {
 		segment_rect(o + at, p[i], p[i + 1], hw);
@@ -1092,9 +1100,9 @@ static void check_bevel_stroke(struct canvas *c, const struct oracle_pt *p, int 
 }
 
 /* Gentle turns (at most 45 degrees, segments at least 6 px): the pieces overlap only at joins. */
-static void test_gently_turning_bevel_strokes_are_their_outline(void)
+static void test_gently_turning_bevel_strokes_are_their_outline(enum raster_fill_method m)
 {
-	struct canvas c = canvas_create(48, 48);
+	struct canvas c = canvas_create(48, 48, m);
 	uint64_t seed = 7;
 	int bad = 0;
 	double worst = 0;
@@ -1119,9 +1127,9 @@ static void test_gently_turning_bevel_strokes_are_their_outline(void)
  * overlapping pieces' edges cross inside a pixel the exact fill must still
  * count the overlap once (see tests/KNOWN_FAILURES.md).
  */
-static void test_self_overlapping_bevel_strokes_are_their_outline(void)
+static void test_self_overlapping_bevel_strokes_are_their_outline(enum raster_fill_method m)
 {
-	struct canvas c = canvas_create(40, 40);
+	struct canvas c = canvas_create(40, 40, m);
 	uint64_t seed = 99;
 	int bad = 0;
 	double worst = 0;
@@ -1140,13 +1148,13 @@ static void test_self_overlapping_bevel_strokes_are_their_outline(void)
  * Below the limit the miter stays: a 90 degree turn (miter ratio sqrt 2 < 4)
  * of a 4 px wide stroke has a square outer corner.
  */
-static void test_right_angle_miter_keeps_its_corner(void)
+static void test_right_angle_miter_keeps_its_corner(enum raster_fill_method m)
 {
 	struct oracle_pt p[3] = {{6.3, 8.6}, {25.7, 8.6}, {25.7, 27.2}};
 	struct oracle_pt o[12];
 	uint32_t counts[3] = {4, 4, 4};
-	struct canvas c = canvas_create(32, 32);
-	struct raster_style st = style_of(RASTER_AA_EXACT, RASTER_FILL_NONZERO);
+	struct canvas c = canvas_create(32, 32, m);
+	struct raster_style st = style_of(&c, RASTER_AA_EXACT, RASTER_FILL_NONZERO);
 
 	st.line_width = 4;
 	st.join = RASTER_JOIN_MITER;
@@ -1166,14 +1174,14 @@ static void test_right_angle_miter_keeps_its_corner(void)
 }
 
 /* 13b. Zero-length subpaths: round cap a disc, square cap a square, butt nothing. */
-static void test_zero_length_subpaths_draw_their_caps(void)
+static void test_zero_length_subpaths_draw_their_caps(enum raster_fill_method m)
 {
 	struct oracle_pt p[2] = {{15.3, 14.6}, {15.3, 14.6}};
 	struct oracle_pt sq[4] = {{12.3, 11.6}, {18.3, 11.6}, {18.3, 17.6}, {12.3, 17.6}};
 	struct oracle_pt disc[256];
 	uint32_t n4 = 4, n256 = 256;
-	struct canvas c = canvas_create(32, 32);
-	struct raster_style st = style_of(RASTER_AA_EXACT, RASTER_FILL_NONZERO);
+	struct canvas c = canvas_create(32, 32, m);
+	struct raster_style st = style_of(&c, RASTER_AA_EXACT, RASTER_FILL_NONZERO);
 
 	for (int i = 0; i < 256; i++)
 		disc[i] = (struct oracle_pt){15.3 + 3 * cos(2 * PI * i / 256),
@@ -1197,12 +1205,12 @@ static void test_zero_length_subpaths_draw_their_caps(void)
 	canvas_destroy(&c);
 }
 
-static void test_zero_length_segment_inside_a_polyline_changes_nothing(void)
+static void test_zero_length_segment_inside_a_polyline_changes_nothing(enum raster_fill_method m)
 {
 	struct oracle_pt p[4] = {{4.2, 5.1}, {20.6, 9.3}, {20.6, 9.3}, {9.9, 27.4}};
 	struct oracle_pt q[3] = {p[0], p[1], p[3]};
-	struct canvas a = canvas_create(32, 32), b = canvas_create(32, 32);
-	struct raster_style st = style_of(RASTER_AA_EXACT, RASTER_FILL_NONZERO);
+	struct canvas a = canvas_create(32, 32, m), b = canvas_create(32, 32, m);
+	struct raster_style st = style_of(&a, RASTER_AA_EXACT, RASTER_FILL_NONZERO);
 	int differ = 0;
 
 	st.line_width = 3.5;
@@ -1222,11 +1230,11 @@ static void test_zero_length_segment_inside_a_polyline_changes_nothing(void)
 }
 
 /* 14. A clip rectangle larger than the surface, and empty or inverted clips. */
-static void test_clip_larger_than_surface_is_cut_to_it(void)
+static void test_clip_larger_than_surface_is_cut_to_it(enum raster_fill_method m)
 {
 	struct oracle_pt p[4] = {{-50.5, -20.25}, {90.75, 3.5}, {40.1, 80.3}, {-10, 30}};
 	uint32_t n = 4;
-	struct canvas c = canvas_create(32, 32);
+	struct canvas c = canvas_create(32, 32, m);
 	const struct raster_rect clips[3] = {
 		{-100, -100, 1000, 1000},
 		{INT32_MIN, INT32_MIN, INT32_MAX, INT32_MAX},
@@ -1261,9 +1269,9 @@ static void test_clip_larger_than_surface_is_cut_to_it(void)
  * vertices lie anywhere from 1 px to 1e38 px away: the visible part of each
  * is right in both the exact and the aliased path.
  */
-static void test_random_polygons_with_far_vertices_are_exact(void)
+static void test_random_polygons_with_far_vertices_are_exact(enum raster_fill_method m)
 {
-	struct canvas c = canvas_create(48, 48);
+	struct canvas c = canvas_create(48, 48, m);
 	struct oracle_pt p[12];
 	uint32_t n = 12;
 	uint64_t seed = 2024;
@@ -1292,12 +1300,12 @@ static void test_random_polygons_with_far_vertices_are_exact(void)
 }
 
 /* 15. A polygon spanning +-1e7 with a small visible piece: that piece is right. */
-static void test_huge_polygon_visible_piece_is_exact(void)
+static void test_huge_polygon_visible_piece_is_exact(enum raster_fill_method m)
 {
 	struct oracle_pt p[4] = {
 		{-1e7, -1e7 + 3.3}, {1e7, 1e7 - 7.1}, {1e7 + 0.5, 1e7 + 40}, {-1e7, 3e6}};
 	uint32_t n = 4;
-	struct canvas c = canvas_create(64, 64);
+	struct canvas c = canvas_create(64, 64, m);
 
 	CHECK(fill(&c, p, &n, 1, RASTER_AA_EXACT, RASTER_FILL_NONZERO) == 0, "fill failed");
 	struct oracle_error e = vs_area(&c, p, &n, 1);
@@ -1313,33 +1321,35 @@ static void test_huge_polygon_visible_piece_is_exact(void)
 int main(void)
 {
 	alarm(ALARM_SECONDS);
-	RUN(test_far_vertices_draw_the_visible_part_exactly);
-	RUN(test_nan_or_inf_vertex_is_rejected_and_draws_nothing);
 	RUN(test_long_lines_match_exact_bresenham);
-	RUN(test_shapes_far_right_do_not_wrap_around);
-	RUN(test_one_pixel_and_widest_surfaces_are_exact);
-	RUN(test_zero_area_polygons_draw_nothing);
-	RUN(test_repeated_vertices_and_zero_length_edges_change_nothing);
-	RUN(test_micro_sliver_coverage_is_its_area);
-	RUN(test_million_vertices_in_one_pixel);
-	RUN(test_shared_edge_is_covered_exactly_once);
-	RUN(test_shared_edge_exact_coverages_sum_to_one);
-	RUN(test_fill_rules_aliased_on_star_and_winding_three);
-	RUN(test_fill_rules_exact_where_contours_overlap_in_a_pixel);
-	RUN(test_random_overlapping_triangles_under_both_rules);
-	RUN(test_vertices_on_centres_edges_and_clip_edges);
-	RUN(test_aliased_centre_aligned_sides_follow_the_top_left_rule);
 	RUN(test_lines_through_centres_and_corners_match_bresenham);
-	RUN(test_edges_one_ulp_off_axis);
-	RUN(test_lines_are_symmetric_and_clip_invariant);
-	RUN(test_sharp_miter_is_limited_to_a_bevel);
-	RUN(test_right_angle_miter_keeps_its_corner);
-	RUN(test_gently_turning_bevel_strokes_are_their_outline);
-	RUN(test_self_overlapping_bevel_strokes_are_their_outline);
-	RUN(test_zero_length_subpaths_draw_their_caps);
-	RUN(test_zero_length_segment_inside_a_polyline_changes_nothing);
-	RUN(test_clip_larger_than_surface_is_cut_to_it);
-	RUN(test_huge_polygon_visible_piece_is_exact);
-	RUN(test_random_polygons_with_far_vertices_are_exact);
+	for (int m = 0; m < RASTER_METHOD_COUNT; m++) {
+		RUN_METHOD(test_far_vertices_draw_the_visible_part_exactly, m);
+		RUN_METHOD(test_nan_or_inf_vertex_is_rejected_and_draws_nothing, m);
+		RUN_METHOD(test_shapes_far_right_do_not_wrap_around, m);
+		RUN_METHOD(test_one_pixel_and_widest_surfaces_are_exact, m);
+		RUN_METHOD(test_zero_area_polygons_draw_nothing, m);
+		RUN_METHOD(test_repeated_vertices_and_zero_length_edges_change_nothing, m);
+		RUN_METHOD(test_micro_sliver_coverage_is_its_area, m);
+		RUN_METHOD(test_million_vertices_in_one_pixel, m);
+		RUN_METHOD(test_shared_edge_is_covered_exactly_once, m);
+		RUN_METHOD(test_shared_edge_exact_coverages_sum_to_one, m);
+		RUN_METHOD(test_fill_rules_aliased_on_star_and_winding_three, m);
+		RUN_METHOD(test_fill_rules_exact_where_contours_overlap_in_a_pixel, m);
+		RUN_METHOD(test_random_overlapping_triangles_under_both_rules, m);
+		RUN_METHOD(test_vertices_on_centres_edges_and_clip_edges, m);
+		RUN_METHOD(test_aliased_centre_aligned_sides_follow_the_top_left_rule, m);
+		RUN_METHOD(test_edges_one_ulp_off_axis, m);
+		RUN_METHOD(test_lines_are_symmetric_and_clip_invariant, m);
+		RUN_METHOD(test_sharp_miter_is_limited_to_a_bevel, m);
+		RUN_METHOD(test_right_angle_miter_keeps_its_corner, m);
+		RUN_METHOD(test_gently_turning_bevel_strokes_are_their_outline, m);
+		RUN_METHOD(test_self_overlapping_bevel_strokes_are_their_outline, m);
+		RUN_METHOD(test_zero_length_subpaths_draw_their_caps, m);
+		RUN_METHOD(test_zero_length_segment_inside_a_polyline_changes_nothing, m);
+		RUN_METHOD(test_clip_larger_than_surface_is_cut_to_it, m);
+		RUN_METHOD(test_huge_polygon_visible_piece_is_exact, m);
+		RUN_METHOD(test_random_polygons_with_far_vertices_are_exact, m);
+	}
 	return check_done();
 }
