@@ -468,9 +468,10 @@ static void part_edges(const struct parts *pt, struct cedge *e, int32_t left, do
 		const struct edge_part *a = &pt->e[i];
 		int32_t top = a->top.y << fine, dy = (a->bottom.y - a->top.y) << fine;
 		int32_t y0 = a->y0 << fine, y1 = a->y1 << fine, tx = (a->top.x - ox) << fine;
-		int64_t dx = (int64_t)(a->bottom.x - a->top.x) << fine, adx = dx < 0 ? -dx : dx;
-		int32_t x0 = tx + (int32_t)(dx < 0 ? -1 : 1) * (int32_t)edge_run(adx, dy, y0 - top);
-		int32_t x1 = tx + (int32_t)(dx < 0 ? -1 : 1) * (int32_t)edge_run(adx, dy, y1 - top);
+		int64_t adx = (int64_t)abs(a->bottom.x - a->top.x) << fine;
+		int32_t sx = a->bottom.x < a->top.x ? -1 : 1;
+		int32_t x0 = tx + sx * (int32_t)edge_run(adx, dy, y0 - top);
+		int32_t x1 = tx + sx * (int32_t)edge_run(adx, dy, y1 - top);
 
 		e[i] = (struct cedge){ .row = y0 >> CELL_SHIFT, .x0 = x0, .y0 = y0, .x1 = x1,
 				       .y1 = y1, .dir = a->dir, .id = i + 1, .piece_row = -1,
