@@ -53,7 +53,7 @@ static const size_t buf_offsets[] = {
 	offsetof(struct raster_ctx, tess_edges),  offsetof(struct raster_ctx, tess_nodes),
 	offsetof(struct raster_ctx, tess_links),  offsetof(struct raster_ctx, tess_ends),
 	offsetof(struct raster_ctx, tess_heap),	  offsetof(struct raster_ctx, tess_traps),
-	offsetof(struct raster_ctx, tess_out),	  offsetof(struct raster_ctx, tess_counts),
+	offsetof(struct raster_ctx, tess_out),
 };
 #define NBUFS (sizeof(buf_offsets) / sizeof(buf_offsets[0]))
 _Static_assert(NBUFS * sizeof(struct raster_buf) + sizeof(struct raster_mem) ==

@@ -43,9 +43,9 @@ struct raster_ctx {
 	struct raster_buf outline, contours, path, nodes;
 	/* the caller's points, raster_ctx_points */
 	struct raster_buf points;
-	/* used by the tessellation: its sweep, then the triangles (or the rings they fill) */
+	/* used by the tessellation: its sweep, then the triangles or the fill method's edge parts */
 	struct raster_buf tess_edges, tess_nodes, tess_links, tess_ends, tess_heap, tess_traps;
-	struct raster_buf tess_out, tess_counts;
+	struct raster_buf tess_out;
 	struct raster_mem mem;
 };
 

@@ -6,6 +6,9 @@
  *               and converts them to closed rings in fixed point: 24.8, or
  *               22.10 for the exact fill, whose cells are 1/1024 px;
  *   fill_*.c    turn the rings into coverage and blend it onto the surface.
+ * The tessellating method (tessellate_fill.c) sweeps the rings into
+ * trapezoids first and hands the exact and supersampling fills the parts
+ * of ring edges that bound them (struct edge_part) instead of the rings.
  */
 #ifndef RASTER_FILL_H
 #define RASTER_FILL_H
@@ -110,7 +113,11 @@ struct parts {
 	struct fix_point min, max;
 };
 
-/* fill_exact of the region the parts bound. 0 or -ENOMEM. */
+/*
+ * fill_exact of the region the parts bound: a part walks its whole edge's
+ * xs at row boundaries and starts and ends where that walk's rounding puts
+ * its edge, so parts that meet there share the point. 0 or -ENOMEM.
+ */
 int fill_exact_parts(struct raster_ctx *ctx, const struct parts *pt, const struct paint *p);
 
 /* The exact fill's cells subdivide a pixel into 1024 x 1024 units. */
@@ -144,8 +151,9 @@ int fill_super(struct raster_ctx *ctx, const struct rings *r, const struct paint
 	       enum raster_aa aa, uint32_t seed);
 
 /*
- * fill_super of the region the 24.8 parts bound: a sample is inside
- * exactly where it is inside the parts' rings.
+ * fill_super of the region the 24.8 parts bound: each part's crossings
+ * are its whole edge's, so a sample is inside exactly where it is inside
+ * the rings whose trapezoids' sides the parts are. 0 or -ENOMEM.
  */
 int fill_super_parts(struct raster_ctx *ctx, const struct parts *pt, const struct paint *p,
 		     enum raster_aa aa, uint32_t seed);

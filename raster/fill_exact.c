@@ -31,6 +31,10 @@
  * going from registers to the blend (a store of each and a load of the
  * four would stall on store forwarding).
  *
+ * The edges come from rings, or from parts of ring edges that bound
+ * winding numbers 0 and 1 only (fill_exact_parts): simple, whatever their
+ * number; a part's walk is its whole edge's, started at its first row.
+ *
  * Cover and area are summed modulo 2^32: even-odd coverage only depends on
  * the sum modulo 2 FULL = 2^22 and stays exact; nonzero coverage is exact up
  * to a winding number of 1023 inside one pixel.

@@ -17,6 +17,9 @@
  *    four coarse samples disagree.
  * Random positions come from a hash of style->seed and the sample's pixel
  * and index, so a seed gives the same picture whatever else is drawn.
+ *
+ * The edges come from rings, or from parts of ring edges (fill_super_parts):
+ * a part counts only on its sub-rows, its crossings those of its whole edge.
  */
 #include <errno.h>
 

@@ -9,11 +9,18 @@
  * so the pixels are the scanline fill's (the trapezoids of a row, between
  * consecutive edges that pass the rule, make up its spans).
  *
- * Antialiased, the trapezoids' triangles, all of positive area, become one
- * nonzero shape of 3-point rings for the aa mode's fill: triangles that
- * share an edge share its rounded points, so their coverages sum exactly;
- * only where a corner of one lies on another's edge may rounding leave a
- * sliver of half a fixed-point unit.
+ * Antialiased, each trapezoid gives the aa mode's fill its left ring edge
+ * over its rows, counted +1, and its right one, counted -1 (struct
+ * edge_part), rather than triangles whose corners are rounded off the
+ * edges. The supersampling fills compute a part's crossings from its whole
+ * edge, as for the ring, so they decide every sample exactly as the
+ * scanline fill does and set its pixels. The exact fill walks a part along
+ * its whole edge's row-boundary xs and cuts it only where a trapezoid
+ * begins or ends, at a y rounded up to its cells and an x rounded as the
+ * walk rounds it, shared by the parts that meet there: each cut lies within
+ * a cell unit of the edge. The parts bound winding numbers 0 and 1 only, so
+ * no cell needs the overlap computation, and pixels where the scanline fill
+ * keeps a summed coverage (too many edges meet in them) come out exact.
  */
 #include <math.h>
 

@@ -80,10 +80,17 @@ enum raster_join {
 	RASTER_JOIN_COUNT
 };
 
-/* How raster_fill_polygon turns a polygon into pixels. */
+/*
+ * How raster_fill_polygon turns a polygon into pixels. The tessellating
+ * method sweeps the polygon into raster_tessellate's trapezoids and fills
+ * each between its two edges; its pixels are the scanline method's in the
+ * aliased and every supersampling mode (the same seed), and within 1/255
+ * of them in the exact mode, except in pixels where so many edges meet
+ * that the scanline method keeps their summed coverage: there it is exact.
+ */
 enum raster_fill_method {
 	RASTER_METHOD_SCANLINE,	  /* edge table and active edges (the default) */
-	RASTER_METHOD_TESSELLATE, /* raster_tessellate's triangles, filled as one mesh */
+	RASTER_METHOD_TESSELLATE, /* trapezoids of the sweep, each filled between its edges */
 	RASTER_METHOD_COUNT
 };
 
