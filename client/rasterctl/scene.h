@@ -31,9 +31,15 @@ enum scene_op {
 	SCENE_LAYER,
 	SCENE_PRESENT,
 	SCENE_SYNC,
+	SCENE_DEPTH,
+	SCENE_CLEAR_DEPTH,
+	SCENE_FREE_BUFFERS,
+	SCENE_METHOD,
+	SCENE_MESH,		/* also "triangle": a list of three coloured vertices */
+	SCENE_TESSELLATE,
 };
 
-/* One parsed command. pts and counts are owned; free with scene_cmd_finish(). */
+/* One parsed command. Its arrays are owned; free with scene_cmd_finish(). */
 struct scene_cmd {
 	enum scene_op op;
 	union {
@@ -61,11 +67,26 @@ struct scene_cmd {
 			bool visible;
 		} layer;
 		bool closed;				/* polyline */
+		struct {
+			bool enable, write;
+			enum rd_depth_func func;
+		} depth;
+		float z;				/* cleardepth */
+		uint32_t buffers;			/* freebuffers: RD_BUFFER_* */
+		enum rd_fill_method method;
+		struct {
+			enum rd_topology topology;
+			uint32_t attrs;			/* RD_VERTEX_COLOR, RD_VERTEX_Z */
+		} mesh;
 	} u;
 	struct rd_dpoint *pts; /* polyline, polygon(s), segments' ends */
 	uint32_t npts;
-	uint32_t *counts;		/* polygon: points per contour; polygons: per polygon */
+	uint32_t *counts;		/* polygon, tessellate: points per contour; polygons: per polygon */
 	uint32_t ncontours;
+	struct rd_vertex *vertices;	/* mesh */
+	uint32_t nvertices;
+	uint32_t *indices;		/* mesh; NULL: the vertices in order */
+	uint32_t nindices;
 };
 
 /* Longest problem description written by the parser, NUL included. */
@@ -87,6 +108,14 @@ int scene_parse_line(char *line, struct scene_cmd *cmd, char why[SCENE_WHY_MAX])
 
 /* Whether word names a scene command. */
 bool scene_is_command(const char *word);
+
+/*
+ * Whether word, as the first argument of the command named cmd, is one of
+ * its names that also name a command ("method tessellate", "freebuffers
+ * depth"): where commands follow each other unseparated, as on rasterctl's
+ * command line, it is that argument and starts no command.
+ */
+bool scene_is_argument(const char *cmd, const char *word);
 
 /* Free what a successful parse allocated. */
 void scene_cmd_finish(struct scene_cmd *cmd);
