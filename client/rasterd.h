@@ -3,8 +3,9 @@
  * librasterd: draw on a display owned by the rasterd daemon.
  *
  * A connection batches drawing commands in a send buffer and writes them
- * when the buffer is full and on rd_present(), rd_sync(), rd_snapshot() and
- * rd_flush(); drawing calls make no system call of their own. Commands draw
+ * when the buffer is full and on rd_present(), rd_sync(), rd_snapshot(),
+ * rd_tessellate() and rd_flush(); drawing calls make no system call of their
+ * own. Commands draw
  * into the connection's layer, which keeps its pixels between frames; a
  * frame reaches the screen only when rd_present() publishes it.
  *
@@ -16,8 +17,8 @@
  * call return it.
  *
  * Requests are numbered 1, 2, 3 ... per connection, the handshake being
- * request 1; every drawing, state, layer, present, sync and snapshot call
- * that returns 0 (or a frame number) is exactly one request, so a program
+ * request 1; every drawing, state, layer, present, sync, snapshot and
+ * tessellate call that returns 0 (or a frame number) is exactly one request, so a program
  * can match a reported request number to its own call (rd_last_request()).
  *
  * A connection is not thread-safe; use it from one thread at a time.

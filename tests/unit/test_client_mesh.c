@@ -285,8 +285,13 @@ static void test_mesh_of_the_limit_is_sent_and_more_refused(void)
 	CHECK(rd_mesh(f.c, v, nv, idx, 2, RD_TRIANGLE_STRIP, 0) == 0, "1 MiB mesh queued");
 	pid = fork();
 	if (pid == 0) {
+		int ret;
+
 		close(rd_fd(f.c));
-		_exit(read_largest(f.peer));
+		ret = read_largest(f.peer);
+
+		free(v);
+		_exit(ret);
 	}
 	CHECK(pid > 0 && rd_flush(f.c) == 0, "written");
 	stop(&f);
