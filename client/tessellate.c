@@ -18,10 +18,10 @@ _Static_assert(sizeof(struct rd_triangle) == 6 * sizeof(double), "triangle layou
 struct tessellation {
 	struct conn_reply reply; /* first: take_triangles() gets the target from it */
 	struct rd_triangle *tris;
-	uint32_t count;		 /* triangles received so far */
-	uint32_t total;		 /* of the whole tessellation, as its first event says */
+	uint32_t count; /* triangles received so far */
+	uint32_t total; /* of the whole tessellation, as its first event says */
 	size_t cap;
-	int failed;		 /* -ENOMEM: the rest is read and dropped */
+	int failed; /* -ENOMEM: the rest is read and dropped */
 };
 
 /* Room for n triangles: 0 or -ENOMEM. */
