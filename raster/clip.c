@@ -197,6 +197,15 @@ static void clip_contour(struct emitter *em, const struct raster_point *c, uint3
 		clip_edge(em, i ? c[i - 1] : c[n - 1], c[i]);
 }
 
+int clip_rings_reserve(struct raster_ctx *ctx, size_t total, uint32_t ncontours)
+{
+	if (total > UINT32_MAX / 6 ||
+	    raster_buf_reserve(&ctx->ring, (5 * total + ncontours) * sizeof(struct fix_point)) ||
+	    raster_buf_reserve(&ctx->ring_counts, ncontours * sizeof(uint32_t)))
+		return raster_mem_error(&ctx->mem);
+	return 0;
+}
+
 int clip_rings_fixed(struct raster_ctx *ctx, const struct raster_point *pts,
 		     const uint32_t *counts, uint32_t ncontours,
 		     struct raster_rect box, bool inside, int32_t shift, struct rings *out)
@@ -205,10 +214,11 @@ int clip_rings_fixed(struct raster_ctx *ctx, const struct raster_point *pts,
 
 	for (uint32_t i = 0; i < ncontours; i++)
 		total += counts[i];
-	if (total > UINT32_MAX / 6 ||
-	    raster_buf_reserve(&ctx->ring, (5 * total + ncontours) * sizeof(struct fix_point)) ||
-	    raster_buf_reserve(&ctx->ring_counts, ncontours * sizeof(uint32_t)))
-		return raster_mem_error(&ctx->mem);
+
+	int err = clip_rings_reserve(ctx, total, ncontours);
+
+	if (err)
+		return err;
 
 	struct emitter em = {
 		.pts = ctx->ring.data, .x0 = box.x0, .y0 = box.y0, .x1 = box.x1, .y1 = box.y1,

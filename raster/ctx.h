@@ -43,6 +43,11 @@ struct raster_ctx {
 	struct raster_buf outline, contours, path, nodes;
 	/* the caller's points, raster_ctx_points */
 	struct raster_buf points;
+	/*
+	 * used by the mesh: its triangles, their order and strips, the union
+	 * outlines of its strips, working space; mask and owner are kept all zero
+	 */
+	struct raster_buf mesh_tris, mesh_order, mesh_rings, mesh_work, mesh_mask, mesh_owner;
 	struct raster_mem mem;
 };
 

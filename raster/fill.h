@@ -40,16 +40,21 @@ struct rings {
 	struct fix_point min, max;
 };
 
-/* Where and how the fill loops write. color is premultiplied. */
+/*
+ * Where and how the fill loops write. color is premultiplied. row0 is the
+ * row that s->pixels starts at: 0 for a surface, the first row of a strip
+ * for a scratch buffer holding only some rows (the mesh's coverage mask).
+ */
 struct paint {
 	struct raster_surface *s;
 	uint32_t color;
 	bool evenodd;
+	int32_t row0;
 };
 
 static inline uint32_t *paint_row(const struct paint *p, int32_t y)
 {
-	return p->s->pixels + (size_t)y * (size_t)p->s->stride;
+	return p->s->pixels + (size_t)(y - p->row0) * (size_t)p->s->stride;
 }
 
 /* Pixels to fixed point with shift fraction bits, rounded to nearest; v within the clip box. */
@@ -76,6 +81,13 @@ int clip_rings_fixed(struct raster_ctx *ctx, const struct raster_point *pts,
 		     const uint32_t *counts, uint32_t ncontours,
 		     struct raster_rect box, bool inside, int32_t shift, struct rings *out);
 
+/*
+ * Reserves what clip_rings_fixed needs for total points in ncontours
+ * contours, so that a caller can make sure of it before drawing anything.
+ * 0 or -ENOMEM / -E2BIG.
+ */
+int clip_rings_reserve(struct raster_ctx *ctx, size_t total, uint32_t ncontours);
+
 /* clip_rings_fixed to 24.8. */
 int clip_rings(struct raster_ctx *ctx, const struct raster_point *pts,
 	       const uint32_t *counts, uint32_t ncontours,
@@ -83,6 +95,12 @@ int clip_rings(struct raster_ctx *ctx, const struct raster_point *pts,
 
 /* Exact area coverage (fill_exact.c). 0 or -ENOMEM. */
 int fill_exact(struct raster_ctx *ctx, const struct rings *r, const struct paint *p);
+
+/*
+ * Reserves what fill_exact needs for rings of npts points whose box is
+ * pitch pixels wide (max.x - min.x in pixels, plus one) and nrows high.
+ */
+int fill_exact_reserve(struct raster_ctx *ctx, uint32_t npts, int32_t pitch, int32_t nrows);
 
 /* The exact fill's cells subdivide a pixel into 1024 x 1024 units. */
 #define CELL_SHIFT 10
@@ -113,6 +131,18 @@ bool fill_convex(const struct rings *r, const struct paint *p);
 /* Supersampling for the grid, jitter, stochastic and adaptive modes. */
 int fill_super(struct raster_ctx *ctx, const struct rings *r, const struct paint *p,
 	       enum raster_aa aa, uint32_t seed);
+
+/*
+ * fill_super of the pixel rows y0 .. y1 - 1 only: the rings may reach
+ * past them (clamped to r->box as ever) and are sampled exactly as a fill
+ * of all their rows samples those rows, so rows filled band by band equal
+ * one fill, sample for sample.
+ */
+int fill_super_rows(struct raster_ctx *ctx, const struct rings *r, const struct paint *p,
+		    enum raster_aa aa, uint32_t seed, int32_t y0, int32_t y1);
+
+/* Reserves what fill_super needs for npts points, nrows rows, a box reaching x = width. */
+int fill_super_reserve(struct raster_ctx *ctx, uint32_t npts, int32_t nrows, int32_t width);
 
 /*
  * An edge sampled at pixel centres. Sample row r is y = r + 1/2; the edge

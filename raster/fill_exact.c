@@ -600,16 +600,16 @@ static void ring_measure(const struct rings *rg, double *area, double *length)
 	*length = ldexp(len, -rg->shift);
 }
 
-static int reserve(struct raster_ctx *ctx, const struct rings *rg, const struct row *g,
-		   int32_t nrows)
+int fill_exact_reserve(struct raster_ctx *ctx, uint32_t npts, int32_t pitch, int32_t nrows)
 {
-	size_t order = 2 * (size_t)rg->npts + (size_t)nrows + 1;
+	size_t order = 2 * (size_t)npts + (size_t)nrows + 1;
+	size_t words = ((size_t)pitch + 63) / 64;
 
-	if (raster_buf_reserve_zeroed(&ctx->cells, (size_t)g->pitch * sizeof(struct cell)) ||
-	    raster_buf_reserve_zeroed(&ctx->bits, (size_t)g->words * sizeof(uint64_t)) ||
-	    raster_buf_reserve(&ctx->edges, rg->npts * (sizeof(struct cedge) +
-							sizeof(struct row_piece))) ||
-	    raster_buf_reserve(&ctx->order, (order + (size_t)g->pitch + DENSE_PAD) *
+	if (raster_buf_reserve_zeroed(&ctx->cells, (size_t)pitch * sizeof(struct cell)) ||
+	    raster_buf_reserve_zeroed(&ctx->bits, words * sizeof(uint64_t)) ||
+	    raster_buf_reserve(&ctx->edges, npts * (sizeof(struct cedge) +
+						    sizeof(struct row_piece))) ||
+	    raster_buf_reserve(&ctx->order, (order + (size_t)pitch + DENSE_PAD) *
 			       sizeof(uint32_t)))
 		return raster_mem_error(&ctx->mem);
 	return 0;
@@ -625,7 +625,7 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 	g.xend = rg->box.x1 - g.x0;
 	g.pitch = (rg->max.x >> rg->shift) - g.x0 + 1;
 	g.words = (g.pitch + 63) / 64;
-	int err = reserve(ctx, rg, &g, row1 - row0);
+	int err = fill_exact_reserve(ctx, rg->npts, g.pitch, row1 - row0);
 
 	if (err)
 		return err;

@@ -254,7 +254,8 @@ static struct pattern pattern_of(enum raster_aa aa, uint32_t seed)
 	}
 }
 
-static uint32_t build_edges(const struct rings *r, struct sedge *e)
+/* The edges reaching into rows row0 .. row1 - 1, each starting there at the earliest. */
+static uint32_t build_edges(const struct rings *r, struct sedge *e, int32_t row0, int32_t row1)
 {
 	const struct fix_point *v = r->pts;
 	uint32_t n = 0;
@@ -271,8 +272,12 @@ static uint32_t build_edges(const struct rings *r, struct sedge *e)
 
 				a = b, b = t;
 			}
-			e[n++] = (struct sedge){ a.y >> FIX_SHIFT, ((b.y - 1) >> FIX_SHIFT) + 1,
-						 a.x, a.y, b.x - a.x, b.y - a.y, dir, 0, false };
+			int32_t row = a.y >> FIX_SHIFT, end = ((b.y - 1) >> FIX_SHIFT) + 1;
+
+			if (end <= row0 || row >= row1)
+				continue;
+			e[n++] = (struct sedge){ row > row0 ? row : row0, end, a.x, a.y,
+						 b.x - a.x, b.y - a.y, dir, 0, false };
 		}
 	}
 	return n;
@@ -300,24 +305,38 @@ static void sample_rows(struct sampler *sm, const uint32_t *order, const uint32_
 	}
 }
 
-int fill_super(struct raster_ctx *ctx, const struct rings *r, const struct paint *p,
-	       enum raster_aa aa, uint32_t seed)
+int fill_super_reserve(struct raster_ctx *ctx, uint32_t npts, int32_t nrows, int32_t width)
+{
+	if (raster_buf_reserve(&ctx->edges, npts * sizeof(struct sedge)) ||
+	    raster_buf_reserve(&ctx->order, (3 * (size_t)npts + (size_t)nrows + 1) *
+				sizeof(uint32_t)) ||
+	    raster_buf_reserve_zeroed(&ctx->scan, 2 * (size_t)width * sizeof(uint16_t)))
+		return raster_mem_error(&ctx->mem);
+	return 0;
+}
+
+int fill_super_rows(struct raster_ctx *ctx, const struct rings *r, const struct paint *p,
+		    enum raster_aa aa, uint32_t seed, int32_t y0, int32_t y1)
 {
 	int32_t row0 = r->min.y >> FIX_SHIFT;
 	int32_t row1 = ((r->max.y - 1) >> FIX_SHIFT) + 1;
 	size_t width = (size_t)r->box.x1;
 
-	if (raster_buf_reserve(&ctx->edges, r->npts * sizeof(struct sedge)) ||
-	    raster_buf_reserve(&ctx->order, (3 * (size_t)r->npts + (size_t)(row1 - row0) + 1) *
-				sizeof(uint32_t)) ||
-	    raster_buf_reserve_zeroed(&ctx->scan, 2 * width * sizeof(uint16_t)))
-		return raster_mem_error(&ctx->mem);
+	row0 = row0 > y0 ? row0 : y0;
+	row1 = row1 < y1 ? row1 : y1;
+	if (row0 >= row1)
+		return 0;
+
+	int err = fill_super_reserve(ctx, r->npts, row1 - row0, r->box.x1);
+
+	if (err)
+		return err;
 
 	struct sampler sm = {
 		.p = p, .mode = aa, .pt = pattern_of(aa, seed), .e = ctx->edges.data,
 		.count = ctx->scan.data,
 	};
-	uint32_t n = build_edges(r, sm.e);
+	uint32_t n = build_edges(r, sm.e, row0, row1);
 	uint32_t *order = ctx->order.data, *starts = order + 3 * (size_t)n;
 
 	sm.act = order + n;
@@ -325,4 +344,10 @@ int fill_super(struct raster_ctx *ctx, const struct rings *r, const struct paint
 	scan_order(order, starts, sm.e, sizeof(*sm.e), n, row0, row1 - row0);
 	sample_rows(&sm, order, starts, row0, row1, sm.count + width);
 	return 0;
+}
+
+int fill_super(struct raster_ctx *ctx, const struct rings *r, const struct paint *p,
+	       enum raster_aa aa, uint32_t seed)
+{
+	return fill_super_rows(ctx, r, p, aa, seed, INT32_MIN, INT32_MAX);
 }

@@ -273,7 +273,11 @@ enum raster_depth_func {
 
 /*
  * A depth buffer: one float per pixel of the surface it is drawn with (the
- * same width and height), the value a fragment's z is compared with.
+ * same width and height), the value a fragment's z is compared with. A
+ * fragment's z is the vertices' z interpolated (perspective-correctly with
+ * W), rounded to float and stored as it is: with z an eye-space depth,
+ * depths are resolved to float's precision (some 2^-24 of the depth) near
+ * and far alike, whatever the ratio of far to near (there is no z/w).
  */
 struct raster_depth {
 	float *z;
@@ -287,7 +291,10 @@ struct raster_depth_test {
 	bool write;		/* a passing fragment stores its z */
 };
 
-/* Set every value of depth inside rect (all of it when rect is NULL) to z: 0 or -EINVAL. */
+/*
+ * Set every value of depth inside rect (all of it when rect is NULL) to z:
+ * 0, or -EINVAL for a bad buffer or a z that is not finite.
+ */
 int raster_depth_clear(struct raster_depth *depth, const struct raster_rect *rect, float z);
 
 /*
@@ -301,7 +308,12 @@ int raster_depth_clear(struct raster_depth *depth, const struct raster_rect *rec
  * last one in the mesh's order to contain the centre and pass the depth
  * test (with depth writes, the nearest); at pixels whose centre no
  * triangle contains, a triangle touching the pixel, evaluated at its
- * point nearest the centre. Degenerate triangles draw nothing.
+ * point nearest the centre (the nearest such triangle). In
+ * RASTER_AA_ADAPTIVE with per-vertex colour, colour is sampled too: a pixel
+ * where the triangles touching it differ in colour by more than a few
+ * 1/255 gets the mean over its covered part, each triangle weighted by its
+ * area there. Degenerate triangles (no area once snapped to 1/256 px)
+ * draw nothing.
  *
  * depth NULL: no depth test. Otherwise the test is made once per pixel, at
  * its centre, in every aa mode: pixels whose centre lies inside write
@@ -312,8 +324,10 @@ int raster_depth_clear(struct raster_depth *depth, const struct raster_rect *rec
  *
  * Every vertex, index and enum is checked first: -EINVAL (nothing drawn)
  * for an index out of range, NaN or Inf in an attribute the mesh carries,
- * w <= 0, a list's count not a multiple of 3, a depth buffer whose size is
- * not the surface's.
+ * w <= 0, a list's count not a multiple of 3, an unknown attribute bit, a
+ * depth buffer whose size is not the surface's or that comes without a
+ * test. All scratch is reserved before anything is drawn, so -ENOMEM and
+ * -E2BIG leave the surface and the depth buffer as they were too.
  */
 int raster_draw_mesh(struct raster_ctx *ctx, struct raster_surface *s,
 		     const struct raster_mesh *mesh, const struct raster_style *style,
