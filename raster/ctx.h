@@ -46,6 +46,11 @@ struct raster_ctx {
 	/* used by the tessellation: its sweep, then the triangles or the fill method's edge parts */
 	struct raster_buf tess_edges, tess_nodes, tess_links, tess_ends, tess_heap, tess_traps;
 	struct raster_buf tess_out;
+	/*
+	 * used by the mesh: its triangles, their order and strips, the union
+	 * outlines of its strips, working space; mask and owner are kept all zero
+	 */
+	struct raster_buf mesh_tris, mesh_order, mesh_rings, mesh_work, mesh_mask, mesh_owner;
 	struct raster_mem mem;
 };
 

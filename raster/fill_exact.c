@@ -649,14 +649,16 @@ static void ring_measure(const struct rings *rg, double *area, double *length)
 	*length = ldexp(len, -rg->shift);
 }
 
-static int reserve(struct raster_ctx *ctx, uint32_t n, const struct row *g, int32_t nrows)
+int fill_exact_reserve(struct raster_ctx *ctx, uint32_t npts, int32_t pitch, int32_t nrows)
 {
-	size_t order = 2 * (size_t)n + (size_t)nrows + 1;
+	size_t order = 2 * (size_t)npts + (size_t)nrows + 1;
+	size_t words = ((size_t)pitch + 63) / 64;
 
-	if (raster_buf_reserve_zeroed(&ctx->cells, (size_t)g->pitch * sizeof(struct cell)) ||
-	    raster_buf_reserve_zeroed(&ctx->bits, (size_t)g->words * sizeof(uint64_t)) ||
-	    raster_buf_reserve(&ctx->edges, n * (sizeof(struct cedge) + sizeof(struct row_piece))) ||
-	    raster_buf_reserve(&ctx->order, (order + (size_t)g->pitch + DENSE_PAD) *
+	if (raster_buf_reserve_zeroed(&ctx->cells, (size_t)pitch * sizeof(struct cell)) ||
+	    raster_buf_reserve_zeroed(&ctx->bits, words * sizeof(uint64_t)) ||
+	    raster_buf_reserve(&ctx->edges,
+			       npts * (sizeof(struct cedge) + sizeof(struct row_piece))) ||
+	    raster_buf_reserve(&ctx->order, (order + (size_t)pitch + DENSE_PAD) *
 			       sizeof(uint32_t)))
 		return raster_mem_error(&ctx->mem);
 	return 0;
@@ -709,7 +711,7 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 	int32_t row0 = rg->min.y >> rg->shift;
 	int32_t row1 = (rg->max.y + (1 << rg->shift) - 1) >> rg->shift;
 	struct row g = grid_of(rg->box, rg->min, rg->max, rg->shift);
-	int err = reserve(ctx, rg->npts, &g, row1 - row0);
+	int err = fill_exact_reserve(ctx, rg->npts, g.pitch, row1 - row0);
 
 	if (err)
 		return err;
@@ -732,7 +734,7 @@ int fill_exact_parts(struct raster_ctx *ctx, const struct parts *pt, const struc
 	int32_t row0 = pt->min.y >> pt->shift;
 	int32_t row1 = (pt->max.y + (1 << pt->shift) - 1) >> pt->shift;
 	struct row g = grid_of(pt->box, pt->min, pt->max, pt->shift);
-	int err = reserve(ctx, pt->n, &g, row1 - row0);
+	int err = fill_exact_reserve(ctx, pt->n, g.pitch, row1 - row0);
 	double area, length;
 
 	if (err)

@@ -266,7 +266,8 @@ static struct sedge sedge_of(struct fix_point top, struct fix_point bottom, int3
 			       bottom.x - top.x, bottom.y - top.y, dir, ya, yb, 0, false };
 }
 
-static uint32_t ring_edges(const struct rings *r, struct sedge *e)
+/* The edges of r reaching into rows row0 .. row1 - 1, each starting there at the earliest. */
+static uint32_t ring_edges(const struct rings *r, struct sedge *e, int32_t row0, int32_t row1)
 {
 	const struct fix_point *v = r->pts;
 	uint32_t n = 0;
@@ -274,11 +275,15 @@ static uint32_t ring_edges(const struct rings *r, struct sedge *e)
 	for (uint32_t c = 0; c < r->ncontours; v += r->counts[c], c++) {
 		for (uint32_t i = 0; i < r->counts[c]; i++) {
 			struct fix_point a = v[i], b = v[i + 1 < r->counts[c] ? i + 1 : 0];
+			struct sedge s;
 
-			if (a.y < b.y)
-				e[n++] = sedge_of(a, b, a.y, b.y, 1);
-			else if (a.y > b.y)
-				e[n++] = sedge_of(b, a, b.y, a.y, -1);
+			if (a.y == b.y)
+				continue;
+			s = a.y < b.y ? sedge_of(a, b, a.y, b.y, 1) : sedge_of(b, a, b.y, a.y, -1);
+			if (s.row_end <= row0 || s.row >= row1)
+				continue;
+			s.row = s.row > row0 ? s.row : row0;
+			e[n++] = s;
 		}
 	}
 	return n;
@@ -306,15 +311,23 @@ static void sample_rows(struct sampler *sm, const uint32_t *order, const uint32_
 	}
 }
 
-/* Samples the n edges in ctx->edges over rows row0 .. row1 - 1 of pixels 0 .. width - 1. */
-static int sample_edges(struct raster_ctx *ctx, uint32_t n, int32_t row0, int32_t row1,
-			size_t width, const struct paint *p, enum raster_aa aa, uint32_t seed)
+int fill_super_reserve(struct raster_ctx *ctx, uint32_t npts, int32_t nrows, int32_t width)
 {
-	if (raster_buf_reserve(&ctx->order, (3 * (size_t)n + (size_t)(row1 - row0) + 1) *
+	if (raster_buf_reserve(&ctx->edges, npts * sizeof(struct sedge)) ||
+	    raster_buf_reserve(&ctx->order, (3 * (size_t)npts + (size_t)nrows + 1) *
 				sizeof(uint32_t)) ||
-	    raster_buf_reserve_zeroed(&ctx->scan, 2 * width * sizeof(uint16_t)))
+	    raster_buf_reserve_zeroed(&ctx->scan, 2 * (size_t)width * sizeof(uint16_t)))
 		return raster_mem_error(&ctx->mem);
+	return 0;
+}
 
+/*
+ * Samples the n edges in ctx->edges over rows row0 .. row1 - 1 of pixels
+ * 0 .. width - 1, fill_super_reserve having made room for them.
+ */
+static void sample_edges(struct raster_ctx *ctx, uint32_t n, int32_t row0, int32_t row1,
+			 size_t width, const struct paint *p, enum raster_aa aa, uint32_t seed)
+{
 	struct sampler sm = {
 		.p = p, .mode = aa, .pt = pattern_of(aa, seed), .e = ctx->edges.data,
 		.count = ctx->scan.data,
@@ -325,23 +338,42 @@ static int sample_edges(struct raster_ctx *ctx, uint32_t n, int32_t row0, int32_
 	sm.tmp = order + 2 * (size_t)n;
 	scan_order(order, starts, sm.e, sizeof(*sm.e), n, row0, row1 - row0);
 	sample_rows(&sm, order, starts, row0, row1, sm.count + width);
+}
+
+int fill_super_rows(struct raster_ctx *ctx, const struct rings *r, const struct paint *p,
+		    enum raster_aa aa, uint32_t seed, int32_t y0, int32_t y1)
+{
+	int32_t row0 = r->min.y >> FIX_SHIFT;
+	int32_t row1 = ((r->max.y - 1) >> FIX_SHIFT) + 1;
+
+	row0 = row0 > y0 ? row0 : y0;
+	row1 = row1 < y1 ? row1 : y1;
+	if (row0 >= row1)
+		return 0;
+
+	int err = fill_super_reserve(ctx, r->npts, row1 - row0, r->box.x1);
+
+	if (err)
+		return err;
+	sample_edges(ctx, ring_edges(r, ctx->edges.data, row0, row1), row0, row1,
+		     (size_t)r->box.x1, p, aa, seed);
 	return 0;
 }
 
 int fill_super(struct raster_ctx *ctx, const struct rings *r, const struct paint *p,
 	       enum raster_aa aa, uint32_t seed)
 {
-	if (raster_buf_reserve(&ctx->edges, r->npts * sizeof(struct sedge)))
-		return raster_mem_error(&ctx->mem);
-	return sample_edges(ctx, ring_edges(r, ctx->edges.data), r->min.y >> FIX_SHIFT,
-			    ((r->max.y - 1) >> FIX_SHIFT) + 1, (size_t)r->box.x1, p, aa, seed);
+	return fill_super_rows(ctx, r, p, aa, seed, INT32_MIN, INT32_MAX);
 }
 
 int fill_super_parts(struct raster_ctx *ctx, const struct parts *pt, const struct paint *p,
 		     enum raster_aa aa, uint32_t seed)
 {
-	if (raster_buf_reserve(&ctx->edges, pt->n * sizeof(struct sedge)))
-		return raster_mem_error(&ctx->mem);
+	int32_t row0 = pt->min.y >> FIX_SHIFT, row1 = ((pt->max.y - 1) >> FIX_SHIFT) + 1;
+	int err = fill_super_reserve(ctx, pt->n, row1 - row0, pt->box.x1);
+
+	if (err)
+		return err;
 
 	struct sedge *e = ctx->edges.data;
 
@@ -350,6 +382,6 @@ int fill_super_parts(struct raster_ctx *ctx, const struct parts *pt, const struc
 
 		e[i] = sedge_of(a->top, a->bottom, a->y0, a->y1, a->dir);
 	}
-	return sample_edges(ctx, pt->n, pt->min.y >> FIX_SHIFT, ((pt->max.y - 1) >> FIX_SHIFT) + 1,
-			    (size_t)pt->box.x1, p, aa, seed);
+	sample_edges(ctx, pt->n, row0, row1, (size_t)pt->box.x1, p, aa, seed);
+	return 0;
 }
