@@ -92,14 +92,14 @@ $(B)/tests/test_convert: $(B)/daemon/convert.o
 # The transport's and the requests' unit tests link the daemon objects they
 # drive, ahead of the libraries those use.
 DAEMON_SESSION_OBJ := $(addprefix $(B)/daemon/,session.o request.o snapshot.o conn.o band.o \
-		       layer.o compositor.o convert.o damage.o log.o)
+		       layer.o buffers.o compositor.o convert.o damage.o log.o)
 $(B)/tests/test_conn: $(B)/tests/unit/test_conn.o $(B)/daemon/conn.o $(B)/daemon/log.o $(PROTO_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
 $(B)/tests/test_request: $(B)/tests/unit/test_request.o $(DAEMON_SESSION_OBJ) $(PROTO_LIB) \
 		$(RASTER_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
-$(B)/tests/test_compositor: $(B)/daemon/compositor.o $(B)/daemon/layer.o $(B)/daemon/damage.o \
-	$(B)/daemon/convert.o
+$(B)/tests/test_compositor: $(B)/daemon/compositor.o $(B)/daemon/layer.o $(B)/daemon/buffers.o \
+	$(B)/daemon/damage.o $(B)/daemon/convert.o
 # spec.o needs proto after it: the library is linked before these objects.
 $(B)/tests/test_backend: $(B)/daemon/backends/spec.o $(B)/daemon/log.o $(B)/proto/proto.o
-$(B)/tests/test_layer: $(B)/daemon/layer.o $(B)/daemon/damage.o
+$(B)/tests/test_layer: $(B)/daemon/layer.o $(B)/daemon/buffers.o $(B)/daemon/damage.o

@@ -14,6 +14,13 @@ uint64_t layer_bytes(uint32_t w, uint32_t h)
 	return 2 * 4 * (uint64_t)w * h;
 }
 
+uint64_t layer_memory(const struct layer *l, uint32_t w, uint32_t h)
+{
+	bool same = w == (uint32_t)l->draw.width && h == (uint32_t)l->draw.height;
+
+	return layer_bytes(w, h) + (same ? buffers_bytes(&l->buffers) : 0);
+}
+
 static int surface_alloc(struct raster_surface *s, uint32_t w, uint32_t h)
 {
 	uint32_t *pixels = calloc((size_t)w * h, 4);
@@ -66,6 +73,7 @@ void layer_finish(struct layer *l)
 	free(l->draw.pixels);
 	free(l->shown.pixels);
 	l->draw.pixels = l->shown.pixels = NULL;
+	buffers_finish(&l->buffers);
 }
 
 int layer_set_geometry(struct layer *l, const struct layer_geom *g)
@@ -75,6 +83,7 @@ int layer_set_geometry(struct layer *l, const struct layer_geom *g)
 	if (resize) {
 		if (surface_alloc(&l->draw, g->w, g->h) < 0)
 			return -ENOMEM;
+		buffers_finish(&l->buffers);
 		l->draw_opaque = false;
 		damage_clear(&l->stale);
 		damage_clear(&l->pending);

@@ -11,6 +11,10 @@
  * and the published geometry, so a half-drawn frame or a half-applied move
  * is never on screen. Contents persist from frame to frame.
  *
+ * Beside the pixels, the extra buffers draws may use (buffers.h: the depth
+ * buffer), allocated at their first use and freed with the layer or when
+ * its size changes.
+ *
  * A layer belongs to its connection; it goes away with it (the compositor
  * then shows what was beneath it).
  */
@@ -20,6 +24,7 @@
 #include <stdbool.h>
 #include <stdint.h>
 
+#include "buffers.h"
 #include "damage.h"
 #include "raster.h"
 
@@ -40,10 +45,17 @@ struct layer {
 	bool draw_opaque, shown_opaque; /* every pixel has alpha 255 */
 	struct layer_geom next, cur;	/* set by SET_LAYER / published */
 	uint32_t seq;			/* stacking among equal z: later on top */
+	struct layer_buffers buffers;	/* the size of draw */
 };
 
 /* Pixel bytes a layer of w x h holds (both surfaces). */
 uint64_t layer_bytes(uint32_t w, uint32_t h);
+
+/*
+ * Bytes l holds once its size is w x h: both surfaces, and its extra
+ * buffers unless that is a new size (they are freed then).
+ */
+uint64_t layer_memory(const struct layer *l, uint32_t w, uint32_t h);
 
 /* Allocate a transparent layer with geometry g: 0 or -ENOMEM. */
 int layer_init(struct layer *l, const struct layer_geom *g, uint32_t seq);
@@ -51,7 +63,8 @@ void layer_finish(struct layer *l);
 
 /*
  * Set the geometry published at the next present. A new size replaces the
- * drawing surface by a transparent one and resets its clip: 0 or -ENOMEM
+ * drawing surface by a transparent one, resets its clip and frees the extra
+ * buffers: 0 or -ENOMEM
  * (then nothing changed).
  */
 int layer_set_geometry(struct layer *l, const struct layer_geom *g);

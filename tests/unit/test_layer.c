@@ -5,8 +5,12 @@
  * the old and the new place); present publishes the drawn pixels; the
  * drawing surface catches up with the published one in begin_draw, except
  * inside the clip when the command overwrites it; opacity follows CLEARs;
- * a new size starts transparent and damaged whole.
+ * a new size starts transparent and damaged whole. The extra buffers: none
+ * (no memory) until first used, a depth buffer of the drawing surface's
+ * size filled with FLT_MAX, counted in the layer's memory, freed by name,
+ * with a new size and with the layer.
  */
+#include <float.h>
 #include <string.h>
 
 #include "../check.h"
@@ -200,6 +204,66 @@ static void a_new_size_starts_transparent_and_damaged_whole(void)
 	layer_finish(&l);
 }
 
+static void a_layer_without_depth_holds_no_buffer_memory(void)
+{
+	struct layer l;
+	struct layer_geom g = {0, 0, 10, 6, 0, true};
+
+	init(&l, 0, 0, 10, 6);
+	CHECK(buffers_bytes(&l.buffers) == 0 && !l.buffers.depth.z, "a buffer before first use");
+	CHECK(layer_memory(&l, 10, 6) == layer_bytes(10, 6) && layer_bytes(10, 6) == 8 * 60,
+	      "the layer holds %llu bytes, not its two surfaces' 480",
+	      (unsigned long long)layer_memory(&l, 10, 6));
+	draw_rect(&l, raster_rect_of_size(10, 6), 0xff00ff00u);
+	CHECK(layer_set_geometry(&l, &g) == 0 && layer_memory(&l, 10, 6) == 480,
+	      "drawing or moving allocated a buffer");
+	layer_finish(&l);
+}
+
+static void the_depth_buffer_is_the_surfaces_size_and_farthest(void)
+{
+	struct layer l;
+	struct raster_depth *d;
+	bool far = true;
+
+	init(&l, 0, 0, 7, 3);
+	d = buffers_depth(&l.buffers, 7, 3);
+	CHECK(d && d == &l.buffers.depth && d->width == 7 && d->height == 3 && d->stride >= 7,
+	      "depth buffer not of the surface's size");
+	for (int i = 0; d && i < 3 * d->stride; i++)
+		far = far && (i % d->stride >= 7 || d->z[i] == FLT_MAX);
+	CHECK(far, "a new depth buffer is not FLT_MAX everywhere");
+	CHECK(buffers_bytes(&l.buffers) == 4 * 21 && buffers_depth_bytes(7, 3) == 84,
+	      "depth buffer counted as %llu bytes", (unsigned long long)buffers_bytes(&l.buffers));
+	CHECK(layer_memory(&l, 7, 3) == layer_bytes(7, 3) + 84, "the layer does not count it");
+	CHECK(layer_memory(&l, 8, 3) == layer_bytes(8, 3),
+	      "a new size would keep the buffer in the count");
+	d->z[4] = 0.5f;
+	CHECK(buffers_depth(&l.buffers, 7, 3) == d && d->z[4] == 0.5f,
+	      "a second use allocated the buffer again");
+	layer_finish(&l);
+	CHECK(!l.buffers.depth.z && buffers_bytes(&l.buffers) == 0, "finish kept the buffer");
+}
+
+static void buffers_go_by_name_and_with_a_new_size(void)
+{
+	struct layer l;
+	struct layer_geom same = {3, 3, 6, 4, 1, true}, bigger = {0, 0, 9, 4, 0, true};
+
+	init(&l, 0, 0, 6, 4);
+	CHECK(buffers_depth(&l.buffers, 6, 4), "allocate");
+	buffers_free(&l.buffers, 0);
+	CHECK(l.buffers.depth.z && buffers_bytes(&l.buffers) == 96, "no bit freed the depth buffer");
+	buffers_free(&l.buffers, PROTO_BUFFER_DEPTH);
+	CHECK(!l.buffers.depth.z && buffers_bytes(&l.buffers) == 0, "FREE_BUFFERS kept it");
+	CHECK(buffers_depth(&l.buffers, 6, 4), "allocate again");
+	CHECK(layer_set_geometry(&l, &same) == 0 && buffers_bytes(&l.buffers) == 96,
+	      "a move without a new size freed the buffer");
+	CHECK(layer_set_geometry(&l, &bigger) == 0 && !l.buffers.depth.z,
+	      "a new size kept a buffer of the old size");
+	layer_finish(&l);
+}
+
 int main(void)
 {
 	RUN(geometry_is_published_by_present);
@@ -210,5 +274,8 @@ int main(void)
 	RUN(a_clear_of_the_clip_skips_the_copy_inside_it);
 	RUN(opacity_follows_clears);
 	RUN(a_new_size_starts_transparent_and_damaged_whole);
+	RUN(a_layer_without_depth_holds_no_buffer_memory);
+	RUN(the_depth_buffer_is_the_surfaces_size_and_farthest);
+	RUN(buffers_go_by_name_and_with_a_new_size);
 	return check_done();
 }
