@@ -1,13 +1,15 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * Requests: drawing state, drawing into the layer (each command adds its
- * clipped bounding box to the layer's damage), layer geometry, PRESENT,
- * SYNC and SNAPSHOT. Validation of values is proto's; what depends on
- * the daemon's state (HELLO first, memory cap, layer limits) is here.
+ * clipped bounding box to the layer's damage), the layer's depth buffer,
+ * layer geometry, PRESENT, SYNC, SNAPSHOT and TESSELLATE. Validation of
+ * values is proto's; what depends on the daemon's state (HELLO first,
+ * memory cap, layer limits) is here.
  */
 #include <errno.h>
 #include <malloc.h>
 #include <math.h>
+#include <stdio.h>
 
 #include "band.h"
 #include "clock.h"
@@ -24,14 +26,24 @@ static void fail(struct client *c, uint32_t code, const char *text)
 	conn_send_error(c->conn, c->requests, code, text);
 }
 
-static void fail_raster(struct client *c, int err)
+/* A refusal of the request named name: "NAME: text". */
+static void fail_named(struct client *c, const char *name, uint32_t code, const char *text)
+{
+	char buf[PROTO_MAX_ERROR_TEXT + 1];
+
+	snprintf(buf, sizeof(buf), "%s: %s", name, text);
+	fail(c, code, buf);
+}
+
+/* The rasterizer's err answered for the request named name. */
+static void fail_raster(struct client *c, const char *name, int err)
 {
 	if (err == -E2BIG)
-		fail(c, PROTO_ERR_LIMIT, "draw over the per-client memory limit");
+		fail_named(c, name, PROTO_ERR_LIMIT, "over the per-client memory limit");
 	else if (err == -ENOMEM)
-		fail(c, PROTO_ERR_NO_MEMORY, "out of memory while drawing");
+		fail_named(c, name, PROTO_ERR_NO_MEMORY, "out of memory while drawing");
 	else if (err < 0)
-		fail(c, PROTO_ERR_BAD_VALUE, "the rasterizer rejected the geometry");
+		fail_named(c, name, PROTO_ERR_BAD_VALUE, "the rasterizer rejected the geometry");
 }
 
 /* What the rasterizer draws into on s: its clip inside the surface. */
@@ -47,17 +59,24 @@ static void damage_box(struct client *c, double x0, double y0, double x1, double
 						  surface_clip(&c->layer.draw)));
 }
 
+#define NO_BOX {INFINITY, INFINITY, -INFINITY, -INFINITY}
+
+/* A box [x0, y0, x1, y1] grown to hold (x, y). */
+static void box_grow(double box[4], double x, double y)
+{
+	box[0] = min_d(box[0], x);
+	box[1] = min_d(box[1], y);
+	box[2] = max_d(box[2], x);
+	box[3] = max_d(box[3], y);
+}
+
 /* The box of n points, false when n is 0. */
 static bool points_box(const struct raster_point *p, size_t n, double box[4])
 {
 	box[0] = box[1] = INFINITY;
 	box[2] = box[3] = -INFINITY;
-	for (size_t i = 0; i < n; i++) {
-		box[0] = min_d(box[0], p[i].x);
-		box[1] = min_d(box[1], p[i].y);
-		box[2] = max_d(box[2], p[i].x);
-		box[3] = max_d(box[3], p[i].y);
-	}
+	for (size_t i = 0; i < n; i++)
+		box_grow(box, p[i].x, p[i].y);
 	return n > 0;
 }
 
@@ -80,7 +99,8 @@ static void damage_points(struct client *c, const struct raster_point *p, size_t
  */
 static size_t memory_left(const struct client *c)
 {
-	uint64_t held = layer_bytes((uint32_t)c->layer.draw.width, (uint32_t)c->layer.draw.height);
+	uint64_t held = layer_memory(&c->layer, (uint32_t)c->layer.draw.width,
+				     (uint32_t)c->layer.draw.height);
 	uint64_t used;
 
 	if (snapshot_active(&c->snapshot))
@@ -108,13 +128,22 @@ static void scratch_release(const struct request_env *env)
 	malloc_trim(0);
 }
 
-/* The points could not be converted: over the client's memory limit, or out of memory. */
-static void fail_points(const struct request_env *env, struct client *c, size_t n)
+/*
+ * The request's geometry (bytes of it) could not be converted: over the
+ * client's memory limit, or out of memory.
+ */
+static void fail_convert(const struct request_env *env, struct client *c, const char *name,
+			 size_t bytes)
 {
-	bool over =
-		raster_ctx_bytes(env->raster) + n * sizeof(struct raster_point) > memory_left(c);
+	bool over = raster_ctx_bytes(env->raster) + bytes > memory_left(c);
 
-	fail_raster(c, over ? -E2BIG : -ENOMEM);
+	fail_raster(c, name, over ? -E2BIG : -ENOMEM);
+}
+
+static void fail_points(const struct request_env *env, struct client *c, const char *name,
+			size_t n)
+{
+	fail_convert(env, c, name, n * sizeof(struct raster_point));
 }
 
 /* n points of the request as doubles in the rasterizer's point buffer, or NULL. */
@@ -142,7 +171,8 @@ static void do_hello(const struct request_env *env, struct client *c, const stru
 		.width = d->width,
 		.height = d->height,
 		.format = d->format,
-		.caps = PROTO_CAPS_LAYERS | PROTO_CAPS_SNAPSHOT,
+		.caps = PROTO_CAPS_LAYERS | PROTO_CAPS_SNAPSHOT | PROTO_CAPS_MESH |
+			PROTO_CAPS_TESSELLATE,
 		.max_message = PROTO_MAX_MESSAGE,
 		.max_points = PROTO_MAX_POINTS,
 		.max_contours = PROTO_MAX_CONTOURS,
@@ -187,7 +217,7 @@ static void do_clear(struct client *c, uint32_t argb)
 	int err = raster_clear(s, NULL, argb);
 
 	if (err < 0) {
-		fail_raster(c, err);
+		fail_raster(c, "CLEAR", err);
 		return;
 	}
 	layer_note_clear(&c->layer, r, argb);
@@ -200,7 +230,7 @@ static void do_line(const struct request_env *env, struct client *c, const struc
 	int err = raster_draw_line(env->raster, &c->layer.draw, a, b, &c->style);
 
 	if (err < 0) {
-		fail_raster(c, err);
+		fail_raster(c, "LINE", err);
 		return;
 	}
 	damage_box(c, min_d(a.x, b.x), min_d(a.y, b.y), max_d(a.x, b.x), max_d(a.y, b.y),
@@ -215,13 +245,13 @@ static void do_polyline(const struct request_env *env, struct client *c,
 	int err;
 
 	if (!p) {
-		fail_points(env, c, n);
+		fail_points(env, c, "POLYLINE", n);
 		return;
 	}
 	err = raster_stroke_polyline(env->raster, &c->layer.draw, p, n,
 				     req->flags & PROTO_POLYLINE_CLOSED, &c->style);
 	if (err < 0) {
-		fail_raster(c, err);
+		fail_raster(c, "POLYLINE", err);
 		return;
 	}
 	damage_points(c, p, n, raster_style_reach(&c->style));
@@ -235,13 +265,13 @@ static void do_polygon(const struct request_env *env, struct client *c,
 	int err;
 
 	if (!p) {
-		fail_points(env, c, n);
+		fail_points(env, c, "POLYGON", n);
 		return;
 	}
 	err = raster_fill_polygon(env->raster, &c->layer.draw, p, req->u.polygon.counts,
 				  req->u.polygon.ncontours, &c->style);
 	if (err < 0) {
-		fail_raster(c, err);
+		fail_raster(c, "POLYGON", err);
 		return;
 	}
 	damage_points(c, p, n, 1);
@@ -292,12 +322,12 @@ static void do_segments(const struct request_env *env, struct client *c,
 	int err;
 
 	if (!p) {
-		fail_points(env, c, 2 * (size_t)n);
+		fail_points(env, c, "SEGMENTS", 2 * (size_t)n);
 		return;
 	}
 	err = raster_draw_lines(env->raster, &c->layer.draw, p, n, &c->style);
 	if (err < 0)
-		fail_raster(c, err); /* what was drawn before the failure is damaged below */
+		fail_raster(c, "SEGMENTS", err); /* what was drawn before the failure is damaged below */
 	for (uint32_t i = 0; i < n; i++, p += 2)
 		batch_damage_add(c, &d, min_d(p[0].x, p[1].x) - pad, min_d(p[0].y, p[1].y) - pad,
 				 max_d(p[0].x, p[1].x) + pad, max_d(p[0].y, p[1].y) + pad);
@@ -314,7 +344,7 @@ static void do_polygons(const struct request_env *env, struct client *c,
 	double box[4];
 
 	if (!p) {
-		fail_points(env, c, req->u.polygon.npoints);
+		fail_points(env, c, "POLYGONS", req->u.polygon.npoints);
 		return;
 	}
 	for (uint32_t i = 0; i < req->u.polygon.ncontours; p += counts[i++]) {
@@ -322,7 +352,7 @@ static void do_polygons(const struct request_env *env, struct client *c,
 					      &c->style);
 
 		if (err < 0) {
-			fail_raster(c, err);
+			fail_raster(c, "POLYGONS", err);
 			break;
 		}
 		if (points_box(p, counts[i], box))
@@ -336,10 +366,178 @@ static void do_rect(const struct request_env *env, struct client *c, const struc
 	int err = raster_fill_rect(env->raster, &c->layer.draw, q->x, q->y, q->w, q->h, &c->style);
 
 	if (err < 0) {
-		fail_raster(c, err);
+		fail_raster(c, "RECT", err);
 		return;
 	}
 	damage_box(c, q->x, q->y, q->x + q->w, q->y + q->h, 1);
+}
+
+/*
+ * The layer's depth buffer, allocated at its first use by the request
+ * named name when the client's memory allows: NULL (answered) if not.
+ */
+static struct raster_depth *depth_buffer(struct client *c, const char *name)
+{
+	struct layer *l = &c->layer;
+	uint32_t w = (uint32_t)l->draw.width, h = (uint32_t)l->draw.height;
+	struct raster_depth *d;
+
+	if (l->buffers.depth.z)
+		return &l->buffers.depth;
+	if (buffers_depth_bytes(w, h) > memory_left(c)) {
+		fail_named(c, name, PROTO_ERR_LIMIT, "depth buffer over the per-client memory limit");
+		return NULL;
+	}
+	d = buffers_depth(&l->buffers, w, h);
+	if (!d)
+		fail_named(c, name, PROTO_ERR_NO_MEMORY, "no memory for the depth buffer");
+	return d;
+}
+
+/* The layer buffers req will use exist: false when that was refused (answered). */
+static bool buffers_ready(struct client *c, const struct proto_request *req)
+{
+	if (req->opcode == PROTO_MESH && c->depth.enabled)
+		return depth_buffer(c, "MESH") != NULL;
+	if (req->opcode == PROTO_CLEAR_DEPTH)
+		return depth_buffer(c, "CLEAR_DEPTH") != NULL;
+	return true;
+}
+
+_Static_assert(PROTO_VERTEX_COLOR == RASTER_VERTEX_COLOR && PROTO_VERTEX_Z == RASTER_VERTEX_Z &&
+		       PROTO_VERTEX_W == RASTER_VERTEX_W && PROTO_VERTEX_UV == RASTER_VERTEX_UV,
+	       "vertex attributes");
+_Static_assert((int)PROTO_TOPO_LIST == (int)RASTER_TRIANGLES &&
+		       (int)PROTO_TOPO_STRIP == (int)RASTER_TRIANGLE_STRIP &&
+		       (int)PROTO_TOPO_FAN == (int)RASTER_TRIANGLE_FAN,
+	       "topologies");
+
+/* Scratch bytes of a converted mesh: its vertices, then its indices. */
+static size_t mesh_bytes(uint32_t nvertices, uint32_t nindices)
+{
+	return (size_t)nvertices * sizeof(struct raster_vertex) + (size_t)nindices * 4;
+}
+
+/*
+ * The request's mesh as the rasterizer takes it, its vertices and indices
+ * converted into the rasterizer's point buffer (free to the caller and
+ * untouched by drawing calls, raster.h): false when it could not grow.
+ */
+static bool convert_mesh(const struct request_env *env, const struct proto_request *req,
+			 struct raster_mesh *m)
+{
+	const struct proto_mesh *pm = &req->u.mesh.m;
+	size_t bytes = mesh_bytes(pm->nvertices, pm->nindices);
+	struct raster_point *buf = raster_ctx_points(
+		env->raster, (bytes + sizeof(struct raster_point) - 1) / sizeof(struct raster_point));
+	struct raster_vertex *v = (struct raster_vertex *)buf;
+	uint32_t *idx = (uint32_t *)(v + pm->nvertices);
+
+	if (!buf)
+		return false;
+	for (uint32_t i = 0; i < pm->nvertices; i++) {
+		struct proto_vertex64 q = proto_vertex_get(req, i);
+
+		v[i] = (struct raster_vertex){q.x, q.y, q.z, q.w, q.u, q.v, q.color};
+	}
+	for (uint32_t i = 0; i < pm->nindices; i++)
+		idx[i] = proto_index_get(req, i);
+	*m = (struct raster_mesh){v,
+				  pm->nvertices,
+				  pm->attrs,
+				  pm->nindices ? idx : NULL,
+				  pm->nindices ? pm->nindices : pm->nvertices,
+				  (enum raster_topology)pm->topology};
+	return true;
+}
+
+static void do_mesh(const struct request_env *env, struct client *c,
+		    const struct proto_request *req)
+{
+	struct depth_state *ds = &c->depth;
+	struct raster_mesh m;
+	double box[4] = NO_BOX;
+	int err;
+
+	if (!convert_mesh(env, req, &m)) {
+		fail_convert(env, c, "MESH", mesh_bytes(req->u.mesh.m.nvertices, req->u.mesh.m.nindices));
+		return;
+	}
+	err = raster_draw_mesh(env->raster, &c->layer.draw, &m, &c->style,
+			       ds->enabled ? &c->layer.buffers.depth : NULL, &ds->test);
+	if (err < 0) {
+		fail_raster(c, "MESH", err);
+		return;
+	}
+	for (uint32_t i = 0; i < m.nvertices; i++)
+		box_grow(box, m.vertices[i].x, m.vertices[i].y);
+	if (m.nvertices)
+		damage_box(c, box[0], box[1], box[2], box[3], 1);
+}
+
+static void do_clear_depth(struct client *c, float z)
+{
+	struct raster_rect r = surface_clip(&c->layer.draw);
+	int err = raster_depth_clear(&c->layer.buffers.depth, &r, z);
+
+	if (err < 0)
+		fail_named(c, "CLEAR_DEPTH", PROTO_ERR_BAD_VALUE, "the rasterizer rejected the value");
+}
+
+/* The tessellation's triangles, in events of at most PROTO_MAX_MESSAGE. */
+#define TRIANGLES_PER_EVENT                                                                        \
+	((PROTO_MAX_MESSAGE - sizeof(struct proto_header) - sizeof(struct proto_triangles)) /       \
+	 sizeof(struct raster_triangle))
+
+_Static_assert(sizeof(struct raster_triangle) == 6 * sizeof(double),
+	       "a triangle is sent as its six coordinates");
+
+/* Bytes the TRIANGLES events of n triangles take in the event queue. */
+static size_t triangles_bytes(size_t n)
+{
+	size_t events = n ? (n + TRIANGLES_PER_EVENT - 1) / TRIANGLES_PER_EVENT : 1;
+
+	return events * (sizeof(struct proto_header) + sizeof(struct proto_triangles)) +
+	       n * sizeof(struct raster_triangle);
+}
+
+/*
+ * TESSELLATE: the polygon's triangles under the current fill rule, all
+ * queued at once. A tessellation whose events (with room for an ERROR
+ * after them) do not fit in the event queue now is refused.
+ */
+static void do_tessellate(const struct request_env *env, struct client *c,
+			  const struct proto_request *req)
+{
+	uint32_t n = req->u.polygon.npoints;
+	struct raster_point *p = convert_points(env, req, req->u.polygon.pts, n);
+	const struct raster_triangle *t;
+	size_t count, sent = 0;
+	int err;
+
+	if (!p) {
+		fail_points(env, c, "TESSELLATE", n);
+		return;
+	}
+	err = raster_tessellate(env->raster, p, req->u.polygon.counts, req->u.polygon.ncontours,
+				c->style.rule, &t, &count);
+	if (err < 0) {
+		fail_raster(c, "TESSELLATE", err);
+		return;
+	}
+	if (c->conn->out_len + triangles_bytes(count) + CONN_ERROR_MAX > CONN_OUT_MAX) {
+		fail_named(c, "TESSELLATE", PROTO_ERR_LIMIT,
+			   "too many triangles for the event queue (256 KiB)");
+		return;
+	}
+	do {
+		size_t k = count - sent < TRIANGLES_PER_EVENT ? count - sent : TRIANGLES_PER_EVENT;
+		struct proto_triangles e = {c->requests, (uint32_t)k, (uint32_t)count, 0};
+
+		conn_send(c->conn, PROTO_TRIANGLES, sent + k == count ? PROTO_TRIANGLES_LAST : 0, &e,
+			  sizeof(e), t + sent, k * sizeof(*t));
+		sent += k;
+	} while (sent < count);
 }
 
 static void do_set_layer(const struct request_env *env, struct client *c,
@@ -353,7 +551,7 @@ static void do_set_layer(const struct request_env *env, struct client *c,
 		fail(c, PROTO_ERR_LIMIT, "layer side over the rasterizer's maximum");
 		return;
 	}
-	if (conn_memory(layer_bytes(g.w, g.h)) > CONN_MAX_MEMORY) {
+	if (conn_memory(layer_memory(&c->layer, g.w, g.h)) > CONN_MAX_MEMORY) {
 		fail(c, PROTO_ERR_LIMIT, "layer over the per-client memory limit");
 		return;
 	}
@@ -385,7 +583,8 @@ static void do_snapshot(const struct request_env *env, struct client *c,
 			const struct proto_snapshot *q)
 {
 	struct raster_rect r = snapshot_area(env->comp, q);
-	uint64_t layer = layer_bytes((uint32_t)c->layer.draw.width, (uint32_t)c->layer.draw.height);
+	uint64_t layer = layer_memory(&c->layer, (uint32_t)c->layer.draw.width,
+				      (uint32_t)c->layer.draw.height);
 
 	if (raster_rect_empty(r)) {
 		fail(c, PROTO_ERR_BAD_VALUE, "snapshot rectangle outside the output");
@@ -422,6 +621,18 @@ SAME_ENUM(JOIN_MITER);
 SAME_ENUM(JOIN_ROUND);
 SAME_ENUM(JOIN_BEVEL);
 SAME_ENUM(JOIN_COUNT);
+SAME_ENUM(METHOD_SCANLINE);
+SAME_ENUM(METHOD_TESSELLATE);
+SAME_ENUM(METHOD_COUNT);
+SAME_ENUM(DEPTH_NEVER);
+SAME_ENUM(DEPTH_LESS);
+SAME_ENUM(DEPTH_LEQUAL);
+SAME_ENUM(DEPTH_EQUAL);
+SAME_ENUM(DEPTH_GREATER);
+SAME_ENUM(DEPTH_GEQUAL);
+SAME_ENUM(DEPTH_NOTEQUAL);
+SAME_ENUM(DEPTH_ALWAYS);
+SAME_ENUM(DEPTH_FUNC_COUNT);
 
 /* Requests that change only the drawing state. */
 static bool set_state(struct client *c, const struct proto_request *req)
@@ -445,6 +656,14 @@ static bool set_state(struct client *c, const struct proto_request *req)
 	case PROTO_SET_FILL_RULE:
 		st->rule = (enum raster_fill_rule)req->u.set_fill_rule.rule;
 		return true;
+	case PROTO_SET_FILL_METHOD:
+		st->method = (enum raster_fill_method)req->u.set_fill_method.method;
+		return true;
+	case PROTO_SET_DEPTH:
+		c->depth = (struct depth_state){
+			req->u.set_depth.enable != 0,
+			{(enum raster_depth_func)req->u.set_depth.func, req->u.set_depth.write != 0}};
+		return true;
 	default:
 		return false;
 	}
@@ -455,15 +674,21 @@ static bool writes_pixels(uint32_t opcode)
 {
 	return opcode == PROTO_CLEAR || opcode == PROTO_LINE || opcode == PROTO_POLYLINE ||
 	       opcode == PROTO_POLYGON || opcode == PROTO_RECT || opcode == PROTO_SEGMENTS ||
-	       opcode == PROTO_POLYGONS;
+	       opcode == PROTO_POLYGONS || opcode == PROTO_MESH;
+}
+
+/* Requests that use the rasterizer's scratch. */
+static bool uses_scratch(uint32_t opcode)
+{
+	return writes_pixels(opcode) || opcode == PROTO_TESSELLATE;
 }
 
 static void draw(const struct request_env *env, struct client *c, const struct proto_request *req)
 {
-	if (writes_pixels(req->opcode)) {
+	if (writes_pixels(req->opcode))
 		layer_begin_draw(&c->layer, req->opcode == PROTO_CLEAR);
+	if (uses_scratch(req->opcode))
 		scratch_limit(env, c);
-	}
 	switch (req->opcode) {
 	case PROTO_SET_CLIP:
 		do_set_clip(c, req);
@@ -488,6 +713,18 @@ static void draw(const struct request_env *env, struct client *c, const struct p
 		break;
 	case PROTO_POLYGONS:
 		do_polygons(env, c, req);
+		break;
+	case PROTO_MESH:
+		do_mesh(env, c, req);
+		break;
+	case PROTO_CLEAR_DEPTH:
+		do_clear_depth(c, req->u.clear_depth.z);
+		break;
+	case PROTO_FREE_BUFFERS:
+		buffers_free(&c->layer.buffers, req->u.free_buffers.buffers);
+		break;
+	case PROTO_TESSELLATE:
+		do_tessellate(env, c, req);
 		break;
 	case PROTO_SET_LAYER:
 		do_set_layer(env, c, &req->u.set_layer);
@@ -515,6 +752,8 @@ static bool draw_band(const struct request_env *env, struct client *c,
 	int err;
 
 	if (!band_active(&c->band)) {
+		if (!buffers_ready(c, req))
+			return true;
 		err = band_plan(&c->band, req, &c->style, s, memory_left(c), &why);
 		if (err == -E2BIG)
 			fail(c, PROTO_ERR_LIMIT, why);

@@ -20,6 +20,7 @@ struct client *session_create(int fd)
 	}
 	c->conn = conn;
 	c->style = raster_style_default();
+	c->depth = (struct depth_state){false, {RASTER_DEPTH_LESS, true}};
 	return c;
 }
 

@@ -34,12 +34,19 @@
 
 struct request_env;
 
+/* The depth state of a client's MESH draws (SET_DEPTH): off, LESS and writing at first. */
+struct depth_state {
+	bool enabled; /* MESH tests and writes the layer's depth buffer */
+	struct raster_depth_test test;
+};
+
 struct client {
 	struct conn *conn;
 	uint32_t requests; /* requests framed so far */
 	bool hello_done;
 	uint64_t hello_deadline_ns; /* clock_now_ns() by which HELLO must be done; 0: none */
 	struct raster_style style;
+	struct depth_state depth;
 	struct layer layer; /* valid once hello_done */
 	struct band band;   /* the request at the input's head, when it is drawn band by band */
 	struct frames frames;
