@@ -24,6 +24,12 @@
 #define COST_FAR_CUT                                                                               \
 	5000 /* a line or segment with an end beyond the guard box, cut exactly in each band */
 #define COST_LONG_CALL 4000 /* a segment's fill call in each band, when it spans many of them */
+#define COST_VERTEX 20	    /* a mesh vertex, converted in each band */
+#define COST_TRIANGLE 60    /* a mesh triangle, set up and binned in each band */
+#define COST_SHADE 1	    /* a pixel of a triangle's box: its attributes and depth test */
+#define COST_MESH_PIXEL 1   /* a pixel of the mesh's box: its mask resolved and blended */
+#define COST_TESS_POINT 200 /* a tessellated point, per log2 of the points */
+#define COST_TESS_PAIR 20   /* a pair of a tessellation's edges that share rows */
 
 /* Points of a round join or cap that do not grow with its turn: where it is clamped to the view. */
 #define ARC_FIXED_POINTS 14
@@ -45,6 +51,7 @@ struct profile {
 	double pixel;	 /* a pixel of a fill's box */
 	uint64_t prep;
 	double points, call_points; /* the fill call's points so far, the most of any call */
+	bool tessellated;	    /* fills are raster_tessellate's triangles drawn as a mesh */
 };
 
 /* A fill call's geometry is complete: its points are what its scratch grows with. */
@@ -162,6 +169,22 @@ static struct raster_point rpt(struct proto_point64 p)
 	return (struct raster_point){p.x, p.y};
 }
 
+/*
+ * A fill of n points through its tessellation: about n triangles, each of
+ * which may span the box [x0, x1] x [y0, y1] (a fan of slivers does), and
+ * their setup. The tessellation itself is band_plan's (tessellate_cost).
+ */
+static void add_triangles(struct profile *pf, const double box[4], uint32_t n)
+{
+	double w = min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0);
+
+	if (!pf->tessellated || n < 3)
+		return;
+	if (w >= 0)
+		add_rows(pf, box[1], box[3], (double)n * (w + 2) * (pf->pixel + COST_SHADE));
+	pf->prep += (uint64_t)n * COST_TRIANGLE;
+}
+
 /* The closed contours of a fill: one edge from each point to the next; one box per call. */
 static void fill_profile(struct profile *pf, const struct proto_request *req)
 {
@@ -184,11 +207,15 @@ static void fill_profile(struct profile *pf, const struct proto_request *req)
 		pf->points += counts[i];
 		if (each)
 			call_end(pf);
-		if (each && counts[i] >= 3)
+		if (each && counts[i] >= 3) {
 			add_box(pf, box[0], box[1], box[2], box[3]);
+			add_triangles(pf, box, counts[i]);
+		}
 	}
-	if (!each)
+	if (!each) {
 		add_box(pf, all[0], all[1], all[2], all[3]);
+		add_triangles(pf, all, req->u.polygon.npoints);
+	}
 	pf->prep += (uint64_t)req->u.polygon.npoints * COST_FILL_POINT;
 	call_end(pf);
 }
@@ -384,11 +411,74 @@ static void segments_profile(struct profile *pf, const struct pen *pen,
 	}
 }
 
+/* The vertices of triangle i of a mesh request, in the order its topology gives. */
+static void mesh_triangle(const struct proto_request *req, uint32_t i, struct proto_point64 t[3])
+{
+	uint8_t topo = req->u.mesh.m.topology;
+	uint32_t k[3] = {3 * i, 3 * i + 1, 3 * i + 2};
+
+	if (topo != PROTO_TOPO_LIST)
+		k[0] = topo == PROTO_TOPO_FAN ? 0 : i, k[1] = i + 1, k[2] = i + 2;
+	for (int j = 0; j < 3; j++) {
+		struct proto_vertex64 v = proto_vertex_get(req, proto_index_get(req, k[j]));
+
+		t[j] = (struct proto_point64){v.x, v.y};
+	}
+}
+
+/* Triangles of a mesh request. */
+static uint32_t mesh_triangles(const struct proto_request *req)
+{
+	const struct proto_mesh *m = &req->u.mesh.m;
+	uint32_t n = m->nindices ? m->nindices : m->nvertices;
+
+	if (m->topology == PROTO_TOPO_LIST)
+		return n / 3;
+	return n >= 3 ? n - 2 : 0;
+}
+
+/*
+ * A mesh: each triangle's edges in the rows they cross, and the pixels of
+ * its box in each of its rows (coverage, attributes, depth test); the
+ * mesh's box resolved and blended once; the vertices converted and the
+ * triangles binned again in every band.
+ */
+static void mesh_profile(struct profile *pf, const struct proto_request *req)
+{
+	uint32_t n = mesh_triangles(req);
+	double all[4] = NO_BOX, shade = pf->pixel + COST_SHADE;
+
+	for (uint32_t i = 0; i < n; i++) {
+		struct proto_point64 t[3];
+		double box[4] = NO_BOX, w;
+
+		mesh_triangle(req, i, t);
+		for (int j = 0; j < 3; j++) {
+			add_edge(pf, rpt(t[j]), rpt(t[(j + 1) % 3]));
+			grow_box(box, t[j]);
+		}
+		w = min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0);
+		if (w >= 0)
+			add_rows(pf, box[1], box[3], (w + 2) * shade);
+		grow_box(all, (struct proto_point64){box[0], box[1]});
+		grow_box(all, (struct proto_point64){box[2], box[3]});
+	}
+	if (n) {
+		double w = min_d(all[2], pf->clip.x1) - max_d(all[0], pf->clip.x0);
+
+		if (w >= 0)
+			add_rows(pf, all[1], all[3], (w + 2) * COST_MESH_PIXEL);
+	}
+	pf->prep += (uint64_t)n * COST_TRIANGLE + (uint64_t)req->u.mesh.m.nvertices * COST_VERTEX;
+	pf->points = (double)n + req->u.mesh.m.nvertices;
+	call_end(pf);
+}
+
 /* The requests whose draws band_profile knows. */
 static bool splittable(uint16_t opcode)
 {
 	return opcode == PROTO_POLYGON || opcode == PROTO_POLYGONS || opcode == PROTO_POLYLINE ||
-	       opcode == PROTO_SEGMENTS;
+	       opcode == PROTO_SEGMENTS || opcode == PROTO_MESH;
 }
 
 static struct raster_rect surface_clip(const struct raster_surface *s)
@@ -413,6 +503,7 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 	pf.edges = rows + h + 1;
 	pf.edge_row = st->aa == RASTER_AA_EXACT ? 0 : edge_row_cost(st->aa);
 	pf.pixel = pixel_cost(st->aa);
+	pf.tessellated = st->method == RASTER_METHOD_TESSELLATE;
 	for (int32_t i = 0; i <= 2 * h + 1; i++)
 		rows[i] = 0;
 	if (pf.clip.x0 >= pf.clip.x1)
@@ -421,6 +512,8 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 		fill_profile(&pf, req);
 	else if (req->opcode == PROTO_POLYLINE)
 		polyline_profile(&pf, &pen, req);
+	else if (req->opcode == PROTO_MESH)
+		mesh_profile(&pf, req);
 	else
 		segments_profile(&pf, &pen, req);
 	for (int32_t i = 0; i < h; i++) {
@@ -500,6 +593,12 @@ static bool surely_cheap(const struct proto_request *req, const struct raster_st
 	if (req->opcode == PROTO_POLYGON || req->opcode == PROTO_POLYGONS) {
 		n = req->u.polygon.npoints;
 		fills = req->opcode == PROTO_POLYGONS ? req->u.polygon.ncontours : 1;
+		if (st->method == RASTER_METHOD_TESSELLATE)
+			return false;
+	} else if (req->opcode == PROTO_MESH) {
+		n = mesh_triangles(req);
+		edge = 3 * edge + w * h * (pixel_cost(st->aa) + COST_SHADE);
+		per_point = COST_TRIANGLE + 3 * COST_VERTEX;
 	} else {
 		n = req->opcode == PROTO_POLYLINE ? req->u.polyline.count
 						  : 2.0 * req->u.segments.count;
@@ -516,16 +615,119 @@ static bool surely_cheap(const struct proto_request *req, const struct raster_st
 	       BAND_BUDGET;
 }
 
+static int compare_d(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+
+	return (x > y) - (x < y);
+}
+
+/* Entries of the sorted v[0, n) that are <= x (strict: < x). */
+static size_t count_below(const double *v, size_t n, double x, bool strict)
+{
+	size_t lo = 0, hi = n;
+
+	while (lo < hi) {
+		size_t mid = lo + (hi - lo) / 2;
+
+		if (v[mid] < x || (!strict && v[mid] == x))
+			lo = mid + 1;
+		else
+			hi = mid;
+	}
+	return lo;
+}
+
+/*
+ * Pairs of a polygon request's edges whose rows overlap, a bound on the
+ * crossings a tessellation must find (a random polygon of 65,536 points
+ * has about 10^9): from the edges' sorted tops and bottoms, O(n log n),
+ * 16 bytes a point of scratch, -ENOMEM.
+ */
+static int edge_pairs(const struct proto_request *req, double *pairs)
+{
+	const struct proto_points *p = req->u.polygon.pts;
+	const uint32_t *counts = req->u.polygon.counts;
+	bool f64 = proto_request_f64(req);
+	size_t n = req->u.polygon.npoints, e = 0;
+	double *lo = malloc(2 * (n ? n : 1) * sizeof(double)), *hi = lo + n, sum = 0;
+
+	if (!lo)
+		return -ENOMEM;
+	for (size_t i = 0, k = 0; i < req->u.polygon.ncontours; k += counts[i++]) {
+		for (uint32_t j = 0; j < counts[i]; j++, e++) {
+			double a = proto_points_get(p, f64, k + j).y;
+			double b = proto_points_get(p, f64, k + (j + 1 == counts[i] ? 0 : j + 1)).y;
+
+			lo[e] = min_d(a, b), hi[e] = max_d(a, b);
+		}
+	}
+	qsort(lo, n, sizeof(double), compare_d);
+	qsort(hi, n, sizeof(double), compare_d);
+	/* the others starting at or above an edge's bottom, less those ended above its top */
+	for (size_t i = 0; i < n; i++)
+		sum += (double)count_below(lo, n, hi[i], false) -
+		       (double)count_below(hi, n, lo[i], true) - 1;
+	free(lo);
+	*pairs = sum / 2;
+	return 0;
+}
+
+/* Refusals of tessellations. */
+#define WHY_TESSELLATE                                                                             \
+	"over the cost limit: its edges share rows in too many pairs, a tessellation over 100 ms "   \
+	"(BAND_TURN_MAX)"
+
+static int tessellate_cost(const struct proto_request *req, size_t room, uint64_t *cost)
+{
+	double n = req->u.polygon.npoints, pairs;
+	int err;
+
+	if (2 * n * sizeof(double) > room)
+		return -E2BIG;
+	err = edge_pairs(req, &pairs);
+	if (err < 0)
+		return err;
+	*cost = (uint64_t)min_d(n * log2(n + 2) * COST_TESS_POINT + pairs * COST_TESS_PAIR, 0x1p62);
+	return 0;
+}
+
+/* A tessellation (TESSELLATE, or a fill by its triangles): in prep, or -E2BIG. */
+static int plan_tessellation(const struct proto_request *req, size_t room, uint64_t *prep,
+			     const char **why)
+{
+	uint64_t cost;
+	int err = tessellate_cost(req, room, &cost);
+
+	if (err == -E2BIG)
+		*why = "over the per-client memory limit";
+	if (err < 0)
+		return err;
+	if (cost > BAND_TURN_MAX) {
+		*why = WHY_TESSELLATE;
+		return -E2BIG;
+	}
+	*prep = cost;
+	return 0;
+}
+
 int band_plan(struct band *b, const struct proto_request *req, const struct raster_style *st,
 	      const struct raster_surface *s, size_t room, const char **why)
 {
 	struct raster_rect clip = surface_clip(s);
 	size_t bytes = 2 * ((size_t)(clip.y1 - clip.y0) + 1) * sizeof(uint64_t);
-	uint64_t *rows, prep;
+	bool fill = req->opcode == PROTO_POLYGON || req->opcode == PROTO_POLYGONS;
+	uint64_t *rows, prep, tess = 0;
 	double points;
 	int err;
 
 	b->count = b->next = 0;
+	if (req->opcode == PROTO_TESSELLATE ||
+	    (fill && st->method == RASTER_METHOD_TESSELLATE && !raster_rect_empty(clip))) {
+		err = plan_tessellation(req, room, &tess, why);
+		if (err < 0 || req->opcode == PROTO_TESSELLATE)
+			return err;
+	}
 	if (!splittable(req->opcode) || raster_rect_empty(clip) || surely_cheap(req, st, s, clip))
 		return 0;
 	if (bytes > room) {
@@ -536,7 +738,7 @@ int band_plan(struct band *b, const struct proto_request *req, const struct rast
 	if (!rows)
 		return -ENOMEM;
 	band_profile(req, st, s, rows, &prep, &points);
-	err = band_cut(b, clip, rows, prep, why);
+	err = band_cut(b, clip, rows, prep + tess, why);
 	free(rows);
 	if (!err && points * BAND_BYTES_PER_POINT > (double)(room - bytes)) {
 		*why = "draw over the per-client memory limit";

@@ -25,11 +25,22 @@
  *  - every fill call adds the pixels of its bounding box in each row
  *    (blending costs too: a translucent full-surface stroke repeated
  *    32,768 times is 1.2e10 blends);
- *  - an aliased hairline adds its pixels.
+ *  - an aliased hairline adds its pixels;
+ *  - a mesh's triangle adds its three edges as a fill's, and the pixels
+ *    of its bounding box (clipped) in each of its rows, for coverage,
+ *    shading and the depth test; the mesh's box adds its pixels once (the
+ *    mask resolved and blended);
+ *  - a fill drawn by its tessellation (SET_FILL_METHOD) adds its points'
+ *    count of triangles, each over the fill's box (a fan of slivers may).
  * Beside the rows, the preparation of one band: the whole geometry is
  * clipped again, and a stroke's outline built again, for every band; a
  * round join or cap costs the points the stroker makes of it (its sides
- * per circle from the stroker's tolerance, raster/stroke.c).
+ * per circle from the stroker's tolerance, raster/stroke.c); a mesh's
+ * vertices are converted and its triangles set up and binned again; a
+ * tessellation is made again, n log n in its n points plus the pairs of
+ * its edges whose rows overlap (a bound on the crossings it must find).
+ * TESSELLATE itself draws nothing and is not split: it is refused when
+ * its tessellation would pass BAND_TURN_MAX.
  *
  * A draw whose preparation and rows cost at most BAND_BUDGET is drawn at
  * once. Otherwise its rows are cut into bands where their cost reaches

@@ -756,9 +756,10 @@ static bool draw_band(const struct request_env *env, struct client *c,
 			return true;
 		err = band_plan(&c->band, req, &c->style, s, memory_left(c), &why);
 		if (err == -E2BIG)
-			fail(c, PROTO_ERR_LIMIT, why);
+			fail_named(c, proto_opcode_name(req->opcode), PROTO_ERR_LIMIT, why);
 		else if (err < 0)
-			fail(c, PROTO_ERR_NO_MEMORY, "no memory to plan the draw");
+			fail_named(c, proto_opcode_name(req->opcode), PROTO_ERR_NO_MEMORY,
+				   "no memory to plan the draw");
 		else if (!band_active(&c->band))
 			draw(env, c, req);
 		if (!band_active(&c->band)) {
@@ -775,8 +776,8 @@ static bool draw_band(const struct request_env *env, struct client *c,
 	s->clip = clip;
 	/* what the cost model missed is stopped here: the rows drawn stay, the rest is not */
 	if (band_active(&c->band) && c->band.spent_ns > env->max_draw_ns)
-		fail(c, PROTO_ERR_LIMIT,
-		     "draw stopped part way: over its CPU time (--max-draw-ms)");
+		fail_named(c, proto_opcode_name(req->opcode), PROTO_ERR_LIMIT,
+			   "draw stopped part way: over its CPU time (--max-draw-ms)");
 	if (band_active(&c->band))
 		return false;
 	scratch_release(env);
