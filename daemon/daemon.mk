@@ -66,6 +66,7 @@ $(B)/tests/integration/test_daemon_rasterctl: $(B)/tests/integration/test_daemon
 	$(CC) $(LDFLAGS) -o $@ $^ $(PNG_LIBS) -lm
 # The one of long draws checks its geometry with the daemon's cost model.
 $(B)/tests/integration/test_daemon_bands: $(B)/daemon/band.o
+$(B)/tests/integration/test_daemon_mesh: $(B)/daemon/band.o
 
 check: $(INTEG_BIN) $(B)/rasterd
 
