@@ -28,8 +28,11 @@
 #define COST_TRIANGLE 60    /* a mesh triangle, set up and binned in each band */
 #define COST_SHADE 1	    /* a pixel of a triangle's box: its attributes and depth test */
 #define COST_MESH_PIXEL 1   /* a pixel of the mesh's box: its mask resolved and blended */
-#define COST_TESS_POINT 200 /* a tessellated point, per log2 of the points */
-#define COST_TESS_PAIR 20   /* a pair of a tessellation's edges that share rows */
+#define COST_TESS_POINT 50  /* a tessellated point, per log2 of the points */
+#define COST_TESS_PAIR 400  /* a pair of a tessellation's edges that share rows (may cross) */
+#define TESS_EDGES 3	    /* a tessellating fill's edges in a row, per edge of the polygon */
+/* The most a tessellation does within BAND_TESS_SCRATCH (measured: 25-80 ms) */
+#define TESS_WORK_MAX (8 * (uint64_t)BAND_BUDGET)
 
 /* Points of a round join or cap that do not grow with its turn: where it is clamped to the view. */
 #define ARC_FIXED_POINTS 14
@@ -51,7 +54,7 @@ struct profile {
 	double pixel;	 /* a pixel of a fill's box */
 	uint64_t prep;
 	double points, call_points; /* the fill call's points so far, the most of any call */
-	bool tessellated;	    /* fills are raster_tessellate's triangles drawn as a mesh */
+	double edge_weight;	    /* a fill's edge counts so many times (tessellated fills) */
 };
 
 /* A fill call's geometry is complete: its points are what its scratch grows with. */
@@ -126,8 +129,8 @@ static void add_edge(struct profile *pf, struct raster_point a, struct raster_po
 		return;
 	rows = max_d(ceil(yhi) - floor(ylo), 1);
 	if (pf->edge_row > 0) {
-		add_rows(pf, ylo, yhi, pf->edge_row);
-		add_count(pf, ylo, yhi, 1);
+		add_rows(pf, ylo, yhi, pf->edge_row * pf->edge_weight);
+		add_count(pf, ylo, yhi, (uint64_t)pf->edge_weight);
 		return;
 	}
 	xa = dy == 0 ? a.x : a.x + (b.x - a.x) * ((ylo - a.y) / dy);
@@ -135,7 +138,7 @@ static void add_edge(struct profile *pf, struct raster_point a, struct raster_po
 	xa = max_d(min_d(xa, pf->clip.x1), pf->clip.x0);
 	xb = max_d(min_d(xb, pf->clip.x1), pf->clip.x0);
 	cols = xa > xb ? xa - xb : xb - xa;
-	add_rows(pf, ylo, yhi, COST_EDGE_ROW + cols / rows * COST_CELL);
+	add_rows(pf, ylo, yhi, (COST_EDGE_ROW + cols / rows * COST_CELL) * pf->edge_weight);
 }
 
 /* The pixels of a fill's box [x0, x1] x [y0, y1] in each of its rows. */
@@ -169,22 +172,6 @@ static struct raster_point rpt(struct proto_point64 p)
 	return (struct raster_point){p.x, p.y};
 }
 
-/*
- * A fill of n points through its tessellation: about n triangles, each of
- * which may span the box [x0, x1] x [y0, y1] (a fan of slivers does), and
- * their setup. The tessellation itself is band_plan's (tessellate_cost).
- */
-static void add_triangles(struct profile *pf, const double box[4], uint32_t n)
-{
-	double w = min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0);
-
-	if (!pf->tessellated || n < 3)
-		return;
-	if (w >= 0)
-		add_rows(pf, box[1], box[3], (double)n * (w + 2) * (pf->pixel + COST_SHADE));
-	pf->prep += (uint64_t)n * COST_TRIANGLE;
-}
-
 /* The closed contours of a fill: one edge from each point to the next; one box per call. */
 static void fill_profile(struct profile *pf, const struct proto_request *req)
 {
@@ -207,15 +194,11 @@ static void fill_profile(struct profile *pf, const struct proto_request *req)
 		pf->points += counts[i];
 		if (each)
 			call_end(pf);
-		if (each && counts[i] >= 3) {
+		if (each && counts[i] >= 3)
 			add_box(pf, box[0], box[1], box[2], box[3]);
-			add_triangles(pf, box, counts[i]);
-		}
 	}
-	if (!each) {
+	if (!each)
 		add_box(pf, all[0], all[1], all[2], all[3]);
-		add_triangles(pf, all, req->u.polygon.npoints);
-	}
 	pf->prep += (uint64_t)req->u.polygon.npoints * COST_FILL_POINT;
 	call_end(pf);
 }
@@ -503,7 +486,7 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 	pf.edges = rows + h + 1;
 	pf.edge_row = st->aa == RASTER_AA_EXACT ? 0 : edge_row_cost(st->aa);
 	pf.pixel = pixel_cost(st->aa);
-	pf.tessellated = st->method == RASTER_METHOD_TESSELLATE;
+	pf.edge_weight = st->method == RASTER_METHOD_TESSELLATE ? TESS_EDGES : 1;
 	for (int32_t i = 0; i <= 2 * h + 1; i++)
 		rows[i] = 0;
 	if (pf.clip.x0 >= pf.clip.x1)
@@ -673,11 +656,12 @@ static int edge_pairs(const struct proto_request *req, double *pairs)
 	return 0;
 }
 
-/* Refusals of tessellations. */
-#define WHY_TESSELLATE                                                                             \
-	"over the cost limit: its edges share rows in too many pairs, a tessellation over 100 ms "   \
-	"(BAND_TURN_MAX)"
-
+/*
+ * A tessellating fill's tessellation, made again in every band: n log n in
+ * its points and each pair of edges that may cross, at most what
+ * BAND_TESS_SCRATCH lets it do. 0, -E2BIG (its scratch is over room) or
+ * -ENOMEM.
+ */
 static int tessellate_cost(const struct proto_request *req, size_t room, uint64_t *cost)
 {
 	double n = req->u.polygon.npoints, pairs;
@@ -688,26 +672,8 @@ static int tessellate_cost(const struct proto_request *req, size_t room, uint64_
 	err = edge_pairs(req, &pairs);
 	if (err < 0)
 		return err;
-	*cost = (uint64_t)min_d(n * log2(n + 2) * COST_TESS_POINT + pairs * COST_TESS_PAIR, 0x1p62);
-	return 0;
-}
-
-/* A tessellation (TESSELLATE, or a fill by its triangles): in prep, or -E2BIG. */
-static int plan_tessellation(const struct proto_request *req, size_t room, uint64_t *prep,
-			     const char **why)
-{
-	uint64_t cost;
-	int err = tessellate_cost(req, room, &cost);
-
-	if (err == -E2BIG)
-		*why = "over the per-client memory limit";
-	if (err < 0)
-		return err;
-	if (cost > BAND_TURN_MAX) {
-		*why = WHY_TESSELLATE;
-		return -E2BIG;
-	}
-	*prep = cost;
+	*cost = (uint64_t)min_d(n * log2(n + 2) * COST_TESS_POINT + pairs * COST_TESS_PAIR,
+				(double)TESS_WORK_MAX);
 	return 0;
 }
 
@@ -722,10 +688,11 @@ int band_plan(struct band *b, const struct proto_request *req, const struct rast
 	int err;
 
 	b->count = b->next = 0;
-	if (req->opcode == PROTO_TESSELLATE ||
-	    (fill && st->method == RASTER_METHOD_TESSELLATE && !raster_rect_empty(clip))) {
-		err = plan_tessellation(req, room, &tess, why);
-		if (err < 0 || req->opcode == PROTO_TESSELLATE)
+	if (fill && st->method == RASTER_METHOD_TESSELLATE && !raster_rect_empty(clip)) {
+		err = tessellate_cost(req, room, &tess);
+		if (err == -E2BIG)
+			*why = "draw over the per-client memory limit";
+		if (err < 0)
 			return err;
 	}
 	if (!splittable(req->opcode) || raster_rect_empty(clip) || surely_cheap(req, st, s, clip))

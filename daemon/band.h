@@ -30,17 +30,23 @@
  *    of its bounding box (clipped) in each of its rows, for coverage,
  *    shading and the depth test; the mesh's box adds its pixels once (the
  *    mask resolved and blended);
- *  - a fill drawn by its tessellation (SET_FILL_METHOD) adds its points'
- *    count of triangles, each over the fill's box (a fan of slivers may).
+ *  - a fill drawn by its tessellation (SET_FILL_METHOD) counts each edge
+ *    three times (trapezoid sides and their diagonals).
  * Beside the rows, the preparation of one band: the whole geometry is
  * clipped again, and a stroke's outline built again, for every band; a
  * round join or cap costs the points the stroker makes of it (its sides
  * per circle from the stroker's tolerance, raster/stroke.c); a mesh's
  * vertices are converted and its triangles set up and binned again; a
  * tessellation is made again, n log n in its n points plus the pairs of
- * its edges whose rows overlap (a bound on the crossings it must find).
- * TESSELLATE itself draws nothing and is not split: it is refused when
- * its tessellation would pass BAND_TURN_MAX.
+ * its edges whose rows overlap (a bound on the crossings it must find),
+ * at most what BAND_TESS_SCRATCH lets it do.
+ *
+ * A tessellation's work grows with its crossings (a random polygon of
+ * 65,536 points has about 10^9), and so does its scratch, at no less than
+ * one byte per 6 ns measured: every tessellation (TESSELLATE, which draws
+ * nothing and is not split, and each band of a tessellating fill) may use
+ * BAND_TESS_SCRATCH of scratch, no more, which ends the worst within
+ * BAND_TURN_MAX (-E2BIG after 25-80 ms here).
  *
  * A draw whose preparation and rows cost at most BAND_BUDGET is drawn at
  * once. Otherwise its rows are cut into bands where their cost reaches
@@ -63,6 +69,8 @@
 
 /* The work of one loop turn: about 10 ms. */
 #define BAND_BUDGET 10000000u
+/* The rasterizer scratch a tessellation may use: it bounds its work (see above). */
+#define BAND_TESS_SCRATCH (8u << 20)
 /* The most one band may cost, a single row's included: about 100 ms. */
 /* Rasterizer scratch per point of a fill call, for refusing draws over the memory limit at once. */
 #define BAND_BYTES_PER_POINT 256

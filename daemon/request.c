@@ -39,7 +39,9 @@ static void fail_named(struct client *c, const char *name, uint32_t code, const 
 static void fail_raster(struct client *c, const char *name, int err)
 {
 	if (err == -E2BIG)
-		fail_named(c, name, PROTO_ERR_LIMIT, "over the per-client memory limit");
+		fail_named(c, name, PROTO_ERR_LIMIT,
+			   "over the scratch it may use (the per-client memory limit; a "
+			   "tessellation's 8 MiB, which bounds its work)");
 	else if (err == -ENOMEM)
 		fail_named(c, name, PROTO_ERR_NO_MEMORY, "out of memory while drawing");
 	else if (err < 0)
@@ -109,12 +111,27 @@ static size_t memory_left(const struct client *c)
 	return used < CONN_MAX_MEMORY ? (size_t)(CONN_MAX_MEMORY - used) : 0;
 }
 
-/* Limit the scratch to what the client may still use (all of it is the client's while it draws). */
-static void scratch_limit(const struct request_env *env, const struct client *c)
+/* Whether req makes a tessellation (TESSELLATE, or a fill by the tessellate method). */
+static bool tessellates(const struct client *c, const struct proto_request *req)
+{
+	return req->opcode == PROTO_TESSELLATE ||
+	       ((req->opcode == PROTO_POLYGON || req->opcode == PROTO_POLYGONS) &&
+		c->style.method == RASTER_METHOD_TESSELLATE);
+}
+
+/*
+ * Limit the scratch to what the client may still use (all of it is the
+ * client's while it draws); a tessellation's to BAND_TESS_SCRATCH in all,
+ * whatever earlier draws left, which bounds its work (band.h).
+ */
+static void scratch_limit(const struct request_env *env, const struct client *c,
+			  const struct proto_request *req)
 {
 	size_t left = memory_left(c);
 
-	if (raster_ctx_bytes(env->raster) > left)
+	if (tessellates(c, req) && left > BAND_TESS_SCRATCH)
+		left = BAND_TESS_SCRATCH;
+	if (raster_ctx_bytes(env->raster) > left || tessellates(c, req))
 		raster_ctx_trim(env->raster, 0);
 	raster_ctx_set_limit(env->raster, left);
 }
@@ -688,7 +705,7 @@ static void draw(const struct request_env *env, struct client *c, const struct p
 	if (writes_pixels(req->opcode))
 		layer_begin_draw(&c->layer, req->opcode == PROTO_CLEAR);
 	if (uses_scratch(req->opcode))
-		scratch_limit(env, c);
+		scratch_limit(env, c, req);
 	switch (req->opcode) {
 	case PROTO_SET_CLIP:
 		do_set_clip(c, req);

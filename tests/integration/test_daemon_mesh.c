@@ -823,9 +823,9 @@ static void tessellations_cover_the_polygon(void)
 
 /*
  * Tessellations no loop turn could make (a random polygon of 65,536
- * points: about 10^9 crossings) or whose triangles do not fit the event
- * queue (a circle of 20,000 points) are refused with LIMIT, naming the
- * request, quickly.
+ * points: about 10^9 crossings, stopped by the tessellation's scratch
+ * bound) or whose triangles do not fit the event queue (a circle of
+ * 10,000 points) are refused with LIMIT, naming the request, quickly.
  */
 static void oversized_tessellations_are_refused(void)
 {
@@ -849,14 +849,14 @@ static void oversized_tessellations_are_refused(void)
 	      t.a.text, t.events);
 	CHECK(t1.tv_sec - t0.tv_sec < 2, "the refusal took over a second");
 	free(t.tri);
-	n = 20000;
+	n = 10000;
 	for (uint32_t i = 0; i < n; i++)
 		p[i] = (struct proto_point){(float)(80 + 50 * cos(2 * M_PI * i / n)),
 					    (float)(60 + 50 * sin(2 * M_PI * i / n))};
 	tessellate(c, p, &n, 1, PROTO_FILL_NONZERO, &t);
 	CHECK(t.a.errors == 1 && t.a.code == PROTO_ERR_LIMIT && names(t.a.text, "tessellate") &&
-		      t.events == 0,
-	      "a circle of 20,000 points: %d errors, '%s', %u events", t.a.errors, t.a.text,
+		      names(t.a.text, "event queue") && t.events == 0,
+	      "a circle of 10,000 points: %d errors, '%s', %u events", t.a.errors, t.a.text,
 	      t.events);
 	free(t.tri);
 	client_close(c);
