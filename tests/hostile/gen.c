@@ -22,6 +22,7 @@ static const char *const family_names[GEN_FAMILY_COUNT] = {
 	[GEN_TALL_POLYGON] = "tall polygon",	   [GEN_HUGE_POLYGON] = "huge polygon",
 	[GEN_TINY_POLYGON] = "tiny polygon",	   [GEN_MANY_CONTOURS] = "many contours",
 	[GEN_POLYGONS_BATCH] = "polygons batch",   [GEN_ZIGZAG] = "zigzag",
+	[GEN_MESH] = "mesh",			   [GEN_TESSELLATE] = "tessellate",
 };
 static const char *const aa_names[PROTO_AA_COUNT] = {
 	"none", "exact", "grid2", "grid4", "grid8", "grid16", "jitter", "stochastic", "adaptive",
@@ -492,12 +493,198 @@ static void zigzag(struct build *b)
 	    places, size, repeat);
 }
 
+/* A mesh being built: its vertices (those of b->pts, with z, w and colour) and indices. */
+struct gen_mesh {
+	struct proto_mesh h;
+	double *z, *w;
+	uint32_t *idx; /* h.nindices */
+};
+
+/* Bytes of a vertex of attrs in the build's encoding. */
+static size_t vertex_bytes(const struct build *b, uint16_t attrs)
+{
+	size_t coords = 2 + !!(attrs & PROTO_VERTEX_Z) + !!(attrs & PROTO_VERTEX_W) +
+			2 * !!(attrs & PROTO_VERTEX_UV);
+
+	return coords * (b->f64 ? 8 : 4) + (attrs & PROTO_VERTEX_COLOR ? 4 : 0);
+}
+
+static size_t put_coord(const struct build *b, uint8_t *at, double v)
+{
+	float f = (float)v;
+
+	memcpy(at, b->f64 ? (const void *)&v : (const void *)&f, b->f64 ? 8 : 4);
+	return b->f64 ? 8 : 4;
+}
+
+/* MESH of the build's points as vertices and m's attributes and indices. */
+static void put_mesh(struct build *b, const struct gen_mesh *m)
+{
+	size_t vb = vertex_bytes(b, m->h.attrs), ib = (size_t)m->h.nindices * m->h.index_size;
+	size_t len = vb * m->h.nvertices + ((ib + 3) & ~(size_t)3), n = 0;
+	uint8_t *tail = calloc(len ? len : 1, 1);
+
+	if (!tail) {
+		b->err = -ENOMEM;
+		return;
+	}
+	for (uint32_t i = 0; i < m->h.nvertices; i++) {
+		uint32_t color = (uint32_t)rng_next(b);
+
+		n += put_coord(b, tail + n, b->pts[i].x);
+		n += put_coord(b, tail + n, b->pts[i].y);
+		if (m->h.attrs & PROTO_VERTEX_Z)
+			n += put_coord(b, tail + n, m->z[i]);
+		if (m->h.attrs & PROTO_VERTEX_W)
+			n += put_coord(b, tail + n, m->w[i]);
+		if (m->h.attrs & PROTO_VERTEX_UV) {
+			n += put_coord(b, tail + n, uniform(b));
+			n += put_coord(b, tail + n, uniform(b));
+		}
+		if (m->h.attrs & PROTO_VERTEX_COLOR) {
+			memcpy(tail + n, &color, 4);
+			n += 4;
+		}
+	}
+	for (uint32_t i = 0; i < m->h.nindices; i++) {
+		uint16_t s16 = (uint16_t)m->idx[i];
+
+		memcpy(tail + n, m->h.index_size == 2 ? (const void *)&s16 : (const void *)&m->idx[i],
+		       m->h.index_size);
+		n += m->h.index_size;
+	}
+	put(b, PROTO_MESH, b->f64 ? PROTO_F64 : 0, &m->h, sizeof(m->h), tail, len);
+	free(tail);
+}
+
+/* Sometimes a depth state (any func and write flag) and a CLEAR_DEPTH before a mesh. */
+static void put_depth(struct build *b)
+{
+	struct proto_set_depth sd = {chance(b, 0.6), below(b, PROTO_DEPTH_FUNC_COUNT),
+				     chance(b, 0.7)};
+	struct proto_clear_depth cd = {(float)between(b, -1, 2)};
+
+	put(b, PROTO_SET_DEPTH, 0, &sd, sizeof(sd), NULL, 0);
+	if (sd.enable && chance(b, 0.3))
+		put(b, PROTO_CLEAR_DEPTH, 0, &cd, sizeof(cd), NULL, 0);
+	say(b, ", depth %s func %u write %u", sd.enable ? "on" : "off", sd.func, sd.write);
+}
+
+/*
+ * Mesh vertices: scattered over the layer, far beyond it (to +-1e7, 1e15
+ * in float64), all over the layer (full-surface triangles of a few
+ * vertices), or a fan of slivers from one corner to the far side.
+ */
+static uint32_t mesh_vertices(struct build *b, uint32_t n, const char **kind)
+{
+	uint32_t k = below(b, 4);
+
+	if (k == 0) {
+		*kind = "scattered";
+		shape(b, b->pts, n, layer_box(b));
+	} else if (k == 1) {
+		*kind = "huge";
+		shape(b, b->pts, n, reach_box(b, huge_reach(b)));
+	} else if (k == 2) {
+		*kind = "full-surface";
+		n = n < 8 ? n : 8;
+		shape(b, b->pts, n, reach_box(b, 2 * (b->w > b->h ? b->w : b->h)));
+	} else {
+		*kind = "slivers";
+		b->pts[0] = (struct proto_point64){0, 0};
+		for (uint32_t i = 1; i < n; i++)
+			b->pts[i] = (struct proto_point64){b->w, b->h * i / n};
+	}
+	return n;
+}
+
+/*
+ * MESH of any topology, attributes and index size, as many triangles as a
+ * message holds (u16 indices over a few full-surface vertices: 80,000 of
+ * them), with any depth state.
+ */
+static void mesh(struct build *b)
+{
+	static const char *const topo[] = {"list", "strip", "fan"};
+	struct gen_mesh m = {.h = {.attrs = (uint16_t)below(b, 16), .topology = (uint8_t)below(b, 3)}};
+	uint32_t most, n, count;
+	const char *kind;
+	size_t vb;
+
+	put_depth(b);
+	if (chance(b, 0.7))
+		m.h.attrs |= PROTO_VERTEX_COLOR;
+	vb = vertex_bytes(b, m.h.attrs);
+	m.h.index_size = chance(b, 0.5) ? (uint8_t)(2 + 2 * below(b, 2)) : 0;
+	most = (uint32_t)((PROTO_MAX_MESSAGE - 64) / (vb + m.h.index_size));
+	most = most < PROTO_MAX_POINTS ? most : PROTO_MAX_POINTS;
+	n = mesh_vertices(b, count_between(b, 3, most), &kind);
+	m.h.nvertices = n;
+	count = m.h.index_size ? (uint32_t)((PROTO_MAX_MESSAGE - 64 - vb * n) / m.h.index_size)
+			       : n;
+	count = count_between(b, 3, count);
+	if (m.h.topology == PROTO_TOPO_LIST)
+		count -= count % 3;
+	m.z = malloc(sizeof(double) * n);
+	m.w = malloc(sizeof(double) * n);
+	m.idx = malloc(sizeof(uint32_t) * (m.h.index_size ? count : 1));
+	if (!m.z || !m.w || !m.idx) {
+		b->err = -ENOMEM;
+		goto out;
+	}
+	for (uint32_t i = 0; i < n; i++)
+		m.z[i] = between(b, -1, 2), m.w[i] = log_between(b, 1e-3, 1e3);
+	if (m.h.index_size) {
+		m.h.nindices = count; /* n <= PROTO_MAX_POINTS: every index fits u16 */
+		for (uint32_t i = 0; i < count; i++)
+			m.idx[i] = below(b, n);
+	} else if (m.h.topology == PROTO_TOPO_LIST) {
+		m.h.nvertices = n - n % 3;
+	}
+	put_mesh(b, &m);
+	say(b, ", %s %s of %u vertices, %u indices of %u bytes, attrs %#x%s", kind,
+	    topo[m.h.topology], m.h.nvertices, m.h.nindices, m.h.index_size, m.h.attrs,
+	    b->f64 ? " (f64)" : "");
+out:
+	free(m.z);
+	free(m.w);
+	free(m.idx);
+}
+
+/*
+ * TESSELLATE of contours scattered, walked or wound over the layer or far
+ * beyond (a random polygon of 65,536 points has about 10^9 crossings); or
+ * such a POLYGON filled by the tessellate method.
+ */
+static void tessellate(struct build *b)
+{
+	bool fill = chance(b, 0.4);
+	uint16_t opcode = fill ? PROTO_POLYGON : PROTO_TESSELLATE;
+	uint32_t nc = chance(b, 0.7) ? 1 : count_between(b, 1, PROTO_MAX_CONTOURS);
+	uint32_t each = count_between(b, 3, max_points(b, opcode, nc) / nc);
+	struct box box = chance(b, 0.7) ? layer_box(b) : reach_box(b, huge_reach(b));
+
+	if (fill)
+		put(b, PROTO_SET_FILL_METHOD, 0, &(struct proto_set_fill_method){1},
+		    sizeof(struct proto_set_fill_method), NULL, 0);
+	b->ncounts = nc;
+	b->npts = nc * each;
+	for (uint32_t i = 0; i < nc; i++) {
+		b->counts[i] = each;
+		shape(b, b->pts + (size_t)i * each, each, box);
+	}
+	put_geometry(b, opcode, 0);
+	say(b, ", %s, %u contours of %u points over %g px", fill ? "filled" : "TESSELLATE", nc,
+	    each, box.x1 - box.x0);
+}
+
 static void (*const families[GEN_FAMILY_COUNT])(struct build *b) = {
 	[GEN_STROKE_POLYLINE] = stroke_polyline, [GEN_STROKE_SEGMENTS] = stroke_segments,
 	[GEN_LONG_SEGMENTS] = long_segments,	 [GEN_FLAT_POLYGON] = flat_polygon,
 	[GEN_TALL_POLYGON] = tall_polygon,	 [GEN_HUGE_POLYGON] = huge_polygon,
 	[GEN_TINY_POLYGON] = tiny_polygon,	 [GEN_MANY_CONTOURS] = many_contours,
 	[GEN_POLYGONS_BATCH] = polygons_batch,	 [GEN_ZIGZAG] = zigzag,
+	[GEN_MESH] = mesh,			 [GEN_TESSELLATE] = tessellate,
 };
 
 int gen_request(struct gen_request *r, uint64_t seed, uint64_t index, uint32_t width,

@@ -4,9 +4,10 @@
  * every limit of proto/proto.h, from families chosen to cost the daemon
  * what its cost model (daemon/band.h) may not foresee: wide strokes with
  * every cap and join, flat, tall, huge and tiny polygons, many contours
- * and batches, segments spanning +-1e7, zigzags of repeated points, at
- * every antialiasing mode and fill rule, sometimes on a wide layer or in a
- * narrow clip. A request is a function of its seed and index only, so
+ * and batches, segments spanning +-1e7, zigzags of repeated points,
+ * triangle meshes (full-surface, slivers, huge, depth tested) and
+ * tessellations, at every antialiasing mode and fill rule, sometimes on a
+ * wide layer or in a narrow clip. A request is a function of its seed and index only, so
  * that one can be built again alone to replay it.
  */
 #ifndef GEN_H
@@ -26,6 +27,8 @@ enum gen_family {
 	GEN_MANY_CONTOURS,
 	GEN_POLYGONS_BATCH,
 	GEN_ZIGZAG,
+	GEN_MESH,
+	GEN_TESSELLATE,
 	GEN_FAMILY_COUNT
 };
 
