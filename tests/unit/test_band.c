@@ -6,6 +6,11 @@
  * profile counts only rows inside the clip, hairlines by their pixels,
  * round caps by the points the stroker makes of them; the flat polygon
  * that lies in one row is refused, and heavy legitimate draws are not.
+ * Meshes cost their triangles' rows (only those), a full-layer mesh of a
+ * message's worth of triangles is refused and huge coordinates cost no
+ * more than the layer; a fill by tessellation costs more than the
+ * scanline one, and a random polygon of 65,536 points by tessellation is
+ * never drawn in one turn.
  */
 #include <errno.h>
 #include <stdint.h>
@@ -272,6 +277,83 @@ static void memory_is_judged_before_drawing(void)
 	plan_room = SIZE_MAX;
 }
 
+/* A MESH request of n triangles (a list over the vertices v, indices idx of u16) in clip. */
+static int plan_mesh(const float *v, uint32_t nv, const uint16_t *idx, uint32_t ni,
+		     struct raster_rect clip, uint64_t *cost, uint64_t *prep)
+{
+	struct raster_style st = raster_style_default();
+	struct raster_surface s = {NULL, clip.x1, clip.y1, clip.x1, clip};
+	struct proto_request req = {.opcode = PROTO_MESH};
+	const char *why = "";
+
+	req.u.mesh.m = (struct proto_mesh){nv, ni, 0, PROTO_TOPO_LIST, idx ? 2 : 0};
+	req.u.mesh.vertex_size = 8;
+	req.u.mesh.vertices = (const uint8_t *)v;
+	req.u.mesh.indices = (const uint8_t *)idx;
+	band_profile(&req, &st, &s, rows, prep, &plan_points);
+	*cost = sum(rows, clip.y1 - clip.y0);
+	return band_plan(&b, &req, &st, &s, plan_room, &why);
+}
+
+static void meshes_cost_their_triangles_rows(void)
+{
+	struct raster_rect clip = {0, 0, 200, 100};
+	float one[6] = {10, 10.5f, 190, 15, 20, 20.5f}, two[12] = {10, 10.5f, 190, 15, 20, 20.5f,
+								   10, 10.5f, 190, 15, 20, 20.5f};
+	uint64_t c1, c2, prep;
+	int inside = 0, outside = 0;
+
+	plan_mesh(one, 3, NULL, 0, clip, &c1, &prep);
+	for (int y = 0; y < 100; y++) {
+		inside += y >= 10 && y <= 20 && rows[y] > 180;
+		outside += (y < 10 || y > 20) && rows[y] != 0;
+	}
+	CHECK(inside == 11 && outside == 0,
+	      "a triangle over rows 10-20: %d of its rows cost its box, %d others cost", inside,
+	      outside);
+	plan_mesh(two, 6, NULL, 0, clip, &c2, &prep);
+	CHECK(c2 > c1 + c1 / 2, "a second triangle over the first costs little: %llu for %llu",
+	      (unsigned long long)c2, (unsigned long long)c1);
+}
+
+static void meshes_of_full_layer_triangles_are_refused(void)
+{
+	static uint16_t idx[240000];
+	float full[6] = {-1000, -1000, 3000, -1000, -1000, 3000};
+	float huge[6] = {-1e30f, -1e30f, 1e30f, -1e30f, -1e30f, 1e30f};
+	struct raster_rect clip = {0, 0, 800, 480};
+	uint64_t cost, prep, hcost;
+
+	for (uint32_t i = 0; i < 240000; i++)
+		idx[i] = (uint16_t)(i % 3);
+	CHECK(plan_mesh(full, 3, idx, 240000, clip, &cost, &prep) == -E2BIG,
+	      "80,000 full-layer triangles accepted (cost %llu)", (unsigned long long)cost);
+	CHECK(plan_mesh(full, 3, idx, 3000, clip, &cost, &prep) == 0 && band_active(&b),
+	      "1,000 full-layer triangles not split (cost %llu)", (unsigned long long)cost);
+	plan_mesh(huge, 3, idx, 3000, clip, &hcost, &prep);
+	CHECK(hcost <= cost + cost / 8,
+	      "triangles reaching 1e30 cost %llu, those reaching 3000 px %llu",
+	      (unsigned long long)hcost, (unsigned long long)cost);
+}
+
+static void tessellating_fills_cost_more(void)
+{
+	struct raster_style st = raster_style_default();
+	struct raster_rect full = {0, 0, 800, 480};
+	uint64_t scan, tess, prep;
+
+	random_points(500, 0, 0, 800, 480);
+	plan(PROTO_POLYGON, pts, 500, 1, &st, full, &scan, &prep);
+	st.method = RASTER_METHOD_TESSELLATE;
+	plan(PROTO_POLYGON, pts, 500, 1, &st, full, &tess, &prep);
+	CHECK(tess > 2 * scan, "a tessellating fill's rows cost %llu, the scanline's %llu",
+	      (unsigned long long)tess, (unsigned long long)scan);
+	random_points(PROTO_MAX_POINTS, 0, 0, 800, 480);
+	CHECK(plan(PROTO_POLYGON, pts, PROTO_MAX_POINTS, 1, &st, full, &tess, &prep) == -E2BIG ||
+		      band_active(&b),
+	      "a random polygon of 65,536 points drawn by tessellation in one turn");
+}
+
 int main(void)
 {
 	RUN(bands_cover_the_rows_once_within_the_budget);
@@ -283,5 +365,8 @@ int main(void)
 	RUN(flat_polygon_is_refused);
 	RUN(heavy_legitimate_draws_are_planned);
 	RUN(memory_is_judged_before_drawing);
+	RUN(meshes_cost_their_triangles_rows);
+	RUN(meshes_of_full_layer_triangles_are_refused);
+	RUN(tessellating_fills_cost_more);
 	return check_done();
 }
