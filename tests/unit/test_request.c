@@ -5,7 +5,14 @@
  * HELLO comes first and once, state requests set the drawing style, a
  * draw damages its box grown by the stroke's reach, PRESENT publishes a
  * frame to the compositor, SYNC is answered and SNAPSHOT copies the frame.
+ * WELCOME offers meshes and tessellation; the depth state and fill method
+ * are drawing state; a MESH without depth holds no depth buffer and one
+ * with depth allocates it (counted in the layer's memory); CLEAR_DEPTH
+ * sets the clip's values, FREE_BUFFERS drops the buffer; TESSELLATE is
+ * answered by TRIANGLES covering the polygon's area.
  */
+#include <float.h>
+#include <math.h>
 #include <string.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -219,6 +226,135 @@ static void snapshot_copies_the_composed_frame(void)
 	rig_close();
 }
 
+static void welcome_offers_meshes_and_tessellation(void)
+{
+	struct proto_hello h = {PROTO_VERSION};
+	struct proto_event ev;
+
+	CHECK(rig_open() == 0, "setup");
+	request(PROTO_HELLO, 0, &h, sizeof(h));
+	ev = next_event();
+	CHECK(ev.opcode == PROTO_WELCOME && (ev.u.welcome.caps & PROTO_CAPS_MESH) &&
+		      (ev.u.welcome.caps & PROTO_CAPS_TESSELLATE),
+	      "WELCOME caps %#x", ev.u.welcome.caps);
+	rig_close();
+}
+
+static void depth_and_fill_method_are_drawing_state(void)
+{
+	struct proto_set_depth depth = {1, PROTO_DEPTH_GREATER, 0};
+	struct proto_set_fill_method method = {PROTO_METHOD_TESSELLATE};
+
+	CHECK(rig_open() == 0, "setup");
+	hello();
+	CHECK(!rig.c->depth.enabled && rig.c->depth.test.func == RASTER_DEPTH_LESS &&
+		      rig.c->depth.test.write && rig.c->style.method == RASTER_METHOD_SCANLINE,
+	      "the default state is not depth off, LESS, writing, scanline");
+	request(PROTO_SET_DEPTH, 0, &depth, sizeof(depth));
+	request(PROTO_SET_FILL_METHOD, 0, &method, sizeof(method));
+	CHECK(rig.c->depth.enabled && rig.c->depth.test.func == RASTER_DEPTH_GREATER &&
+		      !rig.c->depth.test.write,
+	      "SET_DEPTH not taken");
+	CHECK(rig.c->style.method == RASTER_METHOD_TESSELLATE, "SET_FILL_METHOD not taken");
+	CHECK(buffers_bytes(&rig.c->layer.buffers) == 0, "enabling depth allocated a buffer");
+	CHECK(rig.c->conn->out_len == 0, "a state request was answered");
+	rig_close();
+}
+
+/* A MESH of one triangle of the default colour, x and y only. */
+static void mesh_request(void)
+{
+	struct {
+		struct proto_mesh m;
+		float v[6];
+	} mesh = {{3, 0, 0, PROTO_TOPO_LIST, 0}, {4, 4, 20, 5, 6, 15}};
+
+	request(PROTO_MESH, 0, &mesh, sizeof(mesh));
+}
+
+static void meshes_hold_a_depth_buffer_only_with_depth(void)
+{
+	struct proto_set_depth depth = {1, PROTO_DEPTH_LESS, 1};
+	const struct damage *d;
+
+	CHECK(rig_open() == 0, "setup");
+	hello();
+	d = &rig.c->layer.pending;
+	mesh_request();
+	CHECK(rig.c->conn->out_len == 0, "MESH answered");
+	CHECK(rig.c->layer.draw.pixels[8 * W + 8] != 0, "MESH drew nothing");
+	CHECK(d->n == 1 && is_rect(d->r[0], 3, 3, 21, 16), "MESH damaged %d,%d-%d,%d",
+	      d->r[0].x0, d->r[0].y0, d->r[0].x1, d->r[0].y1);
+	CHECK(buffers_bytes(&rig.c->layer.buffers) == 0 &&
+		      layer_memory(&rig.c->layer, W, H) == layer_bytes(W, H),
+	      "a MESH without depth holds %llu bytes of buffers",
+	      (unsigned long long)buffers_bytes(&rig.c->layer.buffers));
+	request(PROTO_SET_DEPTH, 0, &depth, sizeof(depth));
+	mesh_request();
+	CHECK(rig.c->layer.buffers.depth.z && rig.c->layer.buffers.depth.width == W &&
+		      layer_memory(&rig.c->layer, W, H) == layer_bytes(W, H) + 4 * W * H,
+	      "a MESH with depth did not allocate a counted depth buffer of the layer's size");
+	CHECK(rig.c->layer.buffers.depth.z[8 * W + 8] == 0,
+	      "the triangle's z 0 was not written where it was drawn");
+	rig_close();
+}
+
+static void clear_depth_sets_the_clip_and_free_buffers_drops_it(void)
+{
+	struct proto_set_clip clip = {2, 3, 5, 4};
+	struct proto_clear_depth z = {0.25f};
+	struct proto_free_buffers all = {PROTO_BUFFER_ALL};
+	int wrong = 0;
+
+	CHECK(rig_open() == 0, "setup");
+	hello();
+	request(PROTO_SET_CLIP, 0, &clip, sizeof(clip));
+	request(PROTO_CLEAR_DEPTH, 0, &z, sizeof(z));
+	CHECK(rig.c->conn->out_len == 0, "CLEAR_DEPTH answered");
+	for (int y = 0; rig.c->layer.buffers.depth.z && y < H; y++) {
+		for (int x = 0; x < W; x++) {
+			bool in = x >= 2 && x < 7 && y >= 3 && y < 7;
+			float v = rig.c->layer.buffers.depth.z[y * W + x];
+
+			wrong += in ? v != 0.25f : v != FLT_MAX;
+		}
+	}
+	CHECK(rig.c->layer.buffers.depth.z && wrong == 0,
+	      "CLEAR_DEPTH: %d values not 0.25 in the clip and FLT_MAX outside", wrong);
+	request(PROTO_FREE_BUFFERS, 0, &all, sizeof(all));
+	CHECK(!rig.c->layer.buffers.depth.z && buffers_bytes(&rig.c->layer.buffers) == 0,
+	      "FREE_BUFFERS kept the depth buffer");
+	rig_close();
+}
+
+static void tessellate_answers_triangles_of_the_polygon(void)
+{
+	struct {
+		uint32_t ncontours, count;
+		float p[8];
+	} square = {1, 4, {2, 2, 12, 2, 12, 12, 2, 12}};
+	struct proto_event ev;
+	double area = 0;
+
+	CHECK(rig_open() == 0, "setup");
+	hello();
+	request(PROTO_TESSELLATE, 0, &square, sizeof(square));
+	ev = next_event();
+	CHECK(ev.opcode == PROTO_TRIANGLES && ev.u.triangles.t.request == rig.c->requests &&
+		      ev.u.triangles.t.count == ev.u.triangles.t.total &&
+		      ev.u.triangles.t.count >= 2 && (ev.flags & PROTO_TRIANGLES_LAST),
+	      "TESSELLATE of a square not answered by one last TRIANGLES event");
+	for (uint32_t i = 0; ev.opcode == PROTO_TRIANGLES && i < ev.u.triangles.t.count; i++) {
+		double v[6];
+
+		memcpy(v, ev.u.triangles.coords + 48 * (size_t)i, sizeof(v));
+		area += ((v[2] - v[0]) * (v[5] - v[1]) - (v[4] - v[0]) * (v[3] - v[1])) / 2;
+	}
+	CHECK(fabs(area - 100) < 1e-9, "the triangles cover %.9f px², not the square's 100", area);
+	CHECK(damage_empty(&rig.c->layer.pending), "TESSELLATE damaged the layer");
+	rig_close();
+}
+
 int main(void)
 {
 	log_set_level(LOG_LEVEL_ERROR);
@@ -228,5 +364,10 @@ int main(void)
 	RUN(present_publishes_a_frame);
 	RUN(sync_is_answered);
 	RUN(snapshot_copies_the_composed_frame);
+	RUN(welcome_offers_meshes_and_tessellation);
+	RUN(depth_and_fill_method_are_drawing_state);
+	RUN(meshes_hold_a_depth_buffer_only_with_depth);
+	RUN(clear_depth_sets_the_clip_and_free_buffers_drops_it);
+	RUN(tessellate_answers_triangles_of_the_polygon);
 	return check_done();
 }
