@@ -20,32 +20,32 @@
 #include "session.h"
 #include "snapshot.h"
 
-static void fail(struct client *c, uint32_t code, const char *text)
+/* A refusal of the request at hand, naming it: "mesh: text". */
+static void fail(struct client *c, uint16_t opcode, uint32_t code, const char *text)
 {
 	band_end(&c->band);
-	conn_send_error(c->conn, c->requests, code, text);
+	request_refuse(c, opcode, code, text);
 }
 
-/* A refusal of the request named name: "NAME: text". */
-static void fail_named(struct client *c, const char *name, uint32_t code, const char *text)
+void request_refuse(struct client *c, uint16_t opcode, uint32_t code, const char *text)
 {
 	char buf[PROTO_MAX_ERROR_TEXT + 1];
 
-	snprintf(buf, sizeof(buf), "%s: %s", name, text);
-	fail(c, code, buf);
+	snprintf(buf, sizeof(buf), "%s: %s", proto_opcode_name(opcode), text);
+	conn_send_error(c->conn, c->requests, code, buf);
 }
 
-/* The rasterizer's err answered for the request named name. */
-static void fail_raster(struct client *c, const char *name, int err)
+/* The rasterizer's err answered for the request of opcode. */
+static void fail_raster(struct client *c, uint16_t opcode, int err)
 {
 	if (err == -E2BIG)
-		fail_named(c, name, PROTO_ERR_LIMIT,
-			   "over the scratch it may use (the per-client memory limit; a "
-			   "tessellation's 8 MiB, which bounds its work)");
+		fail(c, opcode, PROTO_ERR_LIMIT,
+		     "over the scratch it may use (the per-client memory limit; a "
+		     "tessellation's 8 MiB, which bounds its work)");
 	else if (err == -ENOMEM)
-		fail_named(c, name, PROTO_ERR_NO_MEMORY, "out of memory while drawing");
+		fail(c, opcode, PROTO_ERR_NO_MEMORY, "out of memory while drawing");
 	else if (err < 0)
-		fail_named(c, name, PROTO_ERR_BAD_VALUE, "the rasterizer rejected the geometry");
+		fail(c, opcode, PROTO_ERR_BAD_VALUE, "the rasterizer rejected the geometry");
 }
 
 /* What the rasterizer draws into on s: its clip inside the surface. */
@@ -61,7 +61,10 @@ static void damage_box(struct client *c, double x0, double y0, double x1, double
 						  surface_clip(&c->layer.draw)));
 }
 
-#define NO_BOX {INFINITY, INFINITY, -INFINITY, -INFINITY}
+#define NO_BOX                                                                                     \
+	{                                                                                          \
+		INFINITY, INFINITY, -INFINITY, -INFINITY                                           \
+	}
 
 /* A box [x0, y0, x1, y1] grown to hold (x, y). */
 static void box_grow(double box[4], double x, double y)
@@ -149,18 +152,17 @@ static void scratch_release(const struct request_env *env)
  * The request's geometry (bytes of it) could not be converted: over the
  * client's memory limit, or out of memory.
  */
-static void fail_convert(const struct request_env *env, struct client *c, const char *name,
+static void fail_convert(const struct request_env *env, struct client *c, uint16_t opcode,
 			 size_t bytes)
 {
 	bool over = raster_ctx_bytes(env->raster) + bytes > memory_left(c);
 
-	fail_raster(c, name, over ? -E2BIG : -ENOMEM);
+	fail_raster(c, opcode, over ? -E2BIG : -ENOMEM);
 }
 
-static void fail_points(const struct request_env *env, struct client *c, const char *name,
-			size_t n)
+static void fail_points(const struct request_env *env, struct client *c, uint16_t opcode, size_t n)
 {
-	fail_convert(env, c, name, n * sizeof(struct raster_point));
+	fail_convert(env, c, opcode, n * sizeof(struct raster_point));
 }
 
 /* n points of the request as doubles in the rasterizer's point buffer, or NULL. */
@@ -198,15 +200,16 @@ static void do_hello(const struct request_env *env, struct client *c, const stru
 	};
 
 	if (c->hello_done) {
-		fail(c, PROTO_ERR_STATE, "HELLO was already sent");
+		fail(c, PROTO_HELLO, PROTO_ERR_STATE, "HELLO was already sent");
 		return;
 	}
 	if (h->version != PROTO_VERSION) {
-		fail(c, PROTO_ERR_VERSION, "unsupported protocol version (this daemon speaks 1)");
+		fail(c, PROTO_HELLO, PROTO_ERR_VERSION,
+		     "unsupported protocol version (this daemon speaks 1)");
 		return;
 	}
 	if (layer_init(&c->layer, &g, (*env->next_seq)++) < 0) {
-		fail(c, PROTO_ERR_NO_MEMORY, "no memory for the layer");
+		fail(c, PROTO_HELLO, PROTO_ERR_NO_MEMORY, "no memory for the layer");
 		return;
 	}
 	c->hello_done = true;
@@ -234,7 +237,7 @@ static void do_clear(struct client *c, uint32_t argb)
 	int err = raster_clear(s, NULL, argb);
 
 	if (err < 0) {
-		fail_raster(c, "CLEAR", err);
+		fail_raster(c, PROTO_CLEAR, err);
 		return;
 	}
 	layer_note_clear(&c->layer, r, argb);
@@ -247,7 +250,7 @@ static void do_line(const struct request_env *env, struct client *c, const struc
 	int err = raster_draw_line(env->raster, &c->layer.draw, a, b, &c->style);
 
 	if (err < 0) {
-		fail_raster(c, "LINE", err);
+		fail_raster(c, PROTO_LINE, err);
 		return;
 	}
 	damage_box(c, min_d(a.x, b.x), min_d(a.y, b.y), max_d(a.x, b.x), max_d(a.y, b.y),
@@ -262,13 +265,13 @@ static void do_polyline(const struct request_env *env, struct client *c,
 	int err;
 
 	if (!p) {
-		fail_points(env, c, "POLYLINE", n);
+		fail_points(env, c, PROTO_POLYLINE, n);
 		return;
 	}
 	err = raster_stroke_polyline(env->raster, &c->layer.draw, p, n,
 				     req->flags & PROTO_POLYLINE_CLOSED, &c->style);
 	if (err < 0) {
-		fail_raster(c, "POLYLINE", err);
+		fail_raster(c, PROTO_POLYLINE, err);
 		return;
 	}
 	damage_points(c, p, n, raster_style_reach(&c->style));
@@ -282,13 +285,13 @@ static void do_polygon(const struct request_env *env, struct client *c,
 	int err;
 
 	if (!p) {
-		fail_points(env, c, "POLYGON", n);
+		fail_points(env, c, PROTO_POLYGON, n);
 		return;
 	}
 	err = raster_fill_polygon(env->raster, &c->layer.draw, p, req->u.polygon.counts,
 				  req->u.polygon.ncontours, &c->style);
 	if (err < 0) {
-		fail_raster(c, "POLYGON", err);
+		fail_raster(c, PROTO_POLYGON, err);
 		return;
 	}
 	damage_points(c, p, n, 1);
@@ -339,12 +342,13 @@ static void do_segments(const struct request_env *env, struct client *c,
 	int err;
 
 	if (!p) {
-		fail_points(env, c, "SEGMENTS", 2 * (size_t)n);
+		fail_points(env, c, PROTO_SEGMENTS, 2 * (size_t)n);
 		return;
 	}
 	err = raster_draw_lines(env->raster, &c->layer.draw, p, n, &c->style);
 	if (err < 0)
-		fail_raster(c, "SEGMENTS", err); /* what was drawn before the failure is damaged below */
+		/* what was drawn before the failure is damaged below */
+		fail_raster(c, PROTO_SEGMENTS, err);
 	for (uint32_t i = 0; i < n; i++, p += 2)
 		batch_damage_add(c, &d, min_d(p[0].x, p[1].x) - pad, min_d(p[0].y, p[1].y) - pad,
 				 max_d(p[0].x, p[1].x) + pad, max_d(p[0].y, p[1].y) + pad);
@@ -361,7 +365,7 @@ static void do_polygons(const struct request_env *env, struct client *c,
 	double box[4];
 
 	if (!p) {
-		fail_points(env, c, "POLYGONS", req->u.polygon.npoints);
+		fail_points(env, c, PROTO_POLYGONS, req->u.polygon.npoints);
 		return;
 	}
 	for (uint32_t i = 0; i < req->u.polygon.ncontours; p += counts[i++]) {
@@ -369,7 +373,7 @@ static void do_polygons(const struct request_env *env, struct client *c,
 					      &c->style);
 
 		if (err < 0) {
-			fail_raster(c, "POLYGONS", err);
+			fail_raster(c, PROTO_POLYGONS, err);
 			break;
 		}
 		if (points_box(p, counts[i], box))
@@ -383,7 +387,7 @@ static void do_rect(const struct request_env *env, struct client *c, const struc
 	int err = raster_fill_rect(env->raster, &c->layer.draw, q->x, q->y, q->w, q->h, &c->style);
 
 	if (err < 0) {
-		fail_raster(c, "RECT", err);
+		fail_raster(c, PROTO_RECT, err);
 		return;
 	}
 	damage_box(c, q->x, q->y, q->x + q->w, q->y + q->h, 1);
@@ -393,7 +397,7 @@ static void do_rect(const struct request_env *env, struct client *c, const struc
  * The layer's depth buffer, allocated at its first use by the request
  * named name when the client's memory allows: NULL (answered) if not.
  */
-static struct raster_depth *depth_buffer(struct client *c, const char *name)
+static struct raster_depth *depth_buffer(struct client *c, uint16_t opcode)
 {
 	struct layer *l = &c->layer;
 	uint32_t w = (uint32_t)l->draw.width, h = (uint32_t)l->draw.height;
@@ -402,22 +406,20 @@ static struct raster_depth *depth_buffer(struct client *c, const char *name)
 	if (l->buffers.depth.z)
 		return &l->buffers.depth;
 	if (buffers_depth_bytes(w, h) > memory_left(c)) {
-		fail_named(c, name, PROTO_ERR_LIMIT, "depth buffer over the per-client memory limit");
+		fail(c, opcode, PROTO_ERR_LIMIT, "depth buffer over the per-client memory limit");
 		return NULL;
 	}
 	d = buffers_depth(&l->buffers, w, h);
 	if (!d)
-		fail_named(c, name, PROTO_ERR_NO_MEMORY, "no memory for the depth buffer");
+		fail(c, opcode, PROTO_ERR_NO_MEMORY, "no memory for the depth buffer");
 	return d;
 }
 
 /* The layer buffers req will use exist: false when that was refused (answered). */
 static bool buffers_ready(struct client *c, const struct proto_request *req)
 {
-	if (req->opcode == PROTO_MESH && c->depth.enabled)
-		return depth_buffer(c, "MESH") != NULL;
-	if (req->opcode == PROTO_CLEAR_DEPTH)
-		return depth_buffer(c, "CLEAR_DEPTH") != NULL;
+	if ((req->opcode == PROTO_MESH && c->depth.enabled) || req->opcode == PROTO_CLEAR_DEPTH)
+		return depth_buffer(c, req->opcode) != NULL;
 	return true;
 }
 
@@ -445,8 +447,9 @@ static bool convert_mesh(const struct request_env *env, const struct proto_reque
 {
 	const struct proto_mesh *pm = &req->u.mesh.m;
 	size_t bytes = mesh_bytes(pm->nvertices, pm->nindices);
-	struct raster_point *buf = raster_ctx_points(
-		env->raster, (bytes + sizeof(struct raster_point) - 1) / sizeof(struct raster_point));
+	struct raster_point *buf =
+		raster_ctx_points(env->raster, (bytes + sizeof(struct raster_point) - 1) /
+						       sizeof(struct raster_point));
 	struct raster_vertex *v = (struct raster_vertex *)buf;
 	uint32_t *idx = (uint32_t *)(v + pm->nvertices);
 
@@ -477,13 +480,14 @@ static void do_mesh(const struct request_env *env, struct client *c,
 	int err;
 
 	if (!convert_mesh(env, req, &m)) {
-		fail_convert(env, c, "MESH", mesh_bytes(req->u.mesh.m.nvertices, req->u.mesh.m.nindices));
+		fail_convert(env, c, PROTO_MESH,
+			     mesh_bytes(req->u.mesh.m.nvertices, req->u.mesh.m.nindices));
 		return;
 	}
 	err = raster_draw_mesh(env->raster, &c->layer.draw, &m, &c->style,
 			       ds->enabled ? &c->layer.buffers.depth : NULL, &ds->test);
 	if (err < 0) {
-		fail_raster(c, "MESH", err);
+		fail_raster(c, PROTO_MESH, err);
 		return;
 	}
 	for (uint32_t i = 0; i < m.nvertices; i++)
@@ -498,12 +502,13 @@ static void do_clear_depth(struct client *c, float z)
 	int err = raster_depth_clear(&c->layer.buffers.depth, &r, z);
 
 	if (err < 0)
-		fail_named(c, "CLEAR_DEPTH", PROTO_ERR_BAD_VALUE, "the rasterizer rejected the value");
+		fail(c, PROTO_CLEAR_DEPTH, PROTO_ERR_BAD_VALUE,
+		     "the rasterizer rejected the value");
 }
 
 /* The tessellation's triangles, in events of at most PROTO_MAX_MESSAGE. */
 #define TRIANGLES_PER_EVENT                                                                        \
-	((PROTO_MAX_MESSAGE - sizeof(struct proto_header) - sizeof(struct proto_triangles)) /       \
+	((PROTO_MAX_MESSAGE - sizeof(struct proto_header) - sizeof(struct proto_triangles)) /      \
 	 sizeof(struct raster_triangle))
 
 _Static_assert(sizeof(struct raster_triangle) == 6 * sizeof(double),
@@ -533,26 +538,26 @@ static void do_tessellate(const struct request_env *env, struct client *c,
 	int err;
 
 	if (!p) {
-		fail_points(env, c, "TESSELLATE", n);
+		fail_points(env, c, PROTO_TESSELLATE, n);
 		return;
 	}
 	err = raster_tessellate(env->raster, p, req->u.polygon.counts, req->u.polygon.ncontours,
 				c->style.rule, &t, &count);
 	if (err < 0) {
-		fail_raster(c, "TESSELLATE", err);
+		fail_raster(c, PROTO_TESSELLATE, err);
 		return;
 	}
 	if (c->conn->out_len + triangles_bytes(count) + CONN_ERROR_MAX > CONN_OUT_MAX) {
-		fail_named(c, "TESSELLATE", PROTO_ERR_LIMIT,
-			   "too many triangles for the event queue (256 KiB)");
+		fail(c, PROTO_TESSELLATE, PROTO_ERR_LIMIT,
+		     "too many triangles for the event queue (256 KiB)");
 		return;
 	}
 	do {
 		size_t k = count - sent < TRIANGLES_PER_EVENT ? count - sent : TRIANGLES_PER_EVENT;
 		struct proto_triangles e = {c->requests, (uint32_t)k, (uint32_t)count, 0};
 
-		conn_send(c->conn, PROTO_TRIANGLES, sent + k == count ? PROTO_TRIANGLES_LAST : 0, &e,
-			  sizeof(e), t + sent, k * sizeof(*t));
+		conn_send(c->conn, PROTO_TRIANGLES, sent + k == count ? PROTO_TRIANGLES_LAST : 0,
+			  &e, sizeof(e), t + sent, k * sizeof(*t));
 		sent += k;
 	} while (sent < count);
 }
@@ -565,20 +570,22 @@ static void do_set_layer(const struct request_env *env, struct client *c,
 			       l->z, l->visible};
 
 	if (g.w > RASTER_MAX_DIM || g.h > RASTER_MAX_DIM) {
-		fail(c, PROTO_ERR_LIMIT, "layer side over the rasterizer's maximum");
+		fail(c, PROTO_SET_LAYER, PROTO_ERR_LIMIT,
+		     "layer side over the rasterizer's maximum");
 		return;
 	}
 	if (conn_memory(layer_memory(&c->layer, g.w, g.h)) > CONN_MAX_MEMORY) {
-		fail(c, PROTO_ERR_LIMIT, "layer over the per-client memory limit");
+		fail(c, PROTO_SET_LAYER, PROTO_ERR_LIMIT, "layer over the per-client memory limit");
 		return;
 	}
 	if (l->x < -LAYER_MAX_OFFSET || l->x > LAYER_MAX_OFFSET || l->y < -LAYER_MAX_OFFSET ||
 	    l->y > LAYER_MAX_OFFSET) {
-		fail(c, PROTO_ERR_BAD_VALUE, "layer offset too far off the output");
+		fail(c, PROTO_SET_LAYER, PROTO_ERR_BAD_VALUE,
+		     "layer offset too far off the output");
 		return;
 	}
 	if (layer_set_geometry(&c->layer, &g) < 0) {
-		fail(c, PROTO_ERR_NO_MEMORY, "no memory for the layer");
+		fail(c, PROTO_SET_LAYER, PROTO_ERR_NO_MEMORY, "no memory for the layer");
 		return;
 	}
 }
@@ -588,7 +595,7 @@ static void do_present(const struct request_env *env, struct client *c)
 	struct damage out = {0};
 
 	if (layer_present(&c->layer, &out) < 0) {
-		fail(c, PROTO_ERR_NO_MEMORY, "no memory to publish the layer");
+		fail(c, PROTO_PRESENT, PROTO_ERR_NO_MEMORY, "no memory to publish the layer");
 		return;
 	}
 	compositor_damage(env->comp, &out);
@@ -604,15 +611,17 @@ static void do_snapshot(const struct request_env *env, struct client *c,
 				      (uint32_t)c->layer.draw.height);
 
 	if (raster_rect_empty(r)) {
-		fail(c, PROTO_ERR_BAD_VALUE, "snapshot rectangle outside the output");
+		fail(c, PROTO_SNAPSHOT, PROTO_ERR_BAD_VALUE,
+		     "snapshot rectangle outside the output");
 		return;
 	}
 	if (conn_memory(layer + snapshot_bytes(r)) > CONN_MAX_MEMORY) {
-		fail(c, PROTO_ERR_LIMIT, "snapshot over the per-client memory limit");
+		fail(c, PROTO_SNAPSHOT, PROTO_ERR_LIMIT,
+		     "snapshot over the per-client memory limit");
 		return;
 	}
 	if (snapshot_take(&c->snapshot, env->comp, r) < 0)
-		fail(c, PROTO_ERR_NO_MEMORY, "no memory for the snapshot");
+		fail(c, PROTO_SNAPSHOT, PROTO_ERR_NO_MEMORY, "no memory for the snapshot");
 }
 
 /* The drawing state takes the protocol's enums as they are. */
@@ -677,9 +686,9 @@ static bool set_state(struct client *c, const struct proto_request *req)
 		st->method = (enum raster_fill_method)req->u.set_fill_method.method;
 		return true;
 	case PROTO_SET_DEPTH:
-		c->depth = (struct depth_state){
-			req->u.set_depth.enable != 0,
-			{(enum raster_depth_func)req->u.set_depth.func, req->u.set_depth.write != 0}};
+		c->depth = (struct depth_state){req->u.set_depth.enable != 0,
+						{(enum raster_depth_func)req->u.set_depth.func,
+						 req->u.set_depth.write != 0}};
 		return true;
 	default:
 		return false;
@@ -753,7 +762,7 @@ static void draw(const struct request_env *env, struct client *c, const struct p
 		do_snapshot(env, c, &req->u.snapshot);
 		break;
 	default:
-		fail(c, PROTO_ERR_BAD_OPCODE, "request not handled by this daemon");
+		fail(c, req->opcode, PROTO_ERR_BAD_OPCODE, "request not handled by this daemon");
 		break;
 	}
 }
@@ -773,10 +782,9 @@ static bool draw_band(const struct request_env *env, struct client *c,
 			return true;
 		err = band_plan(&c->band, req, &c->style, s, memory_left(c), &why);
 		if (err == -E2BIG)
-			fail_named(c, proto_opcode_name(req->opcode), PROTO_ERR_LIMIT, why);
+			fail(c, req->opcode, PROTO_ERR_LIMIT, why);
 		else if (err < 0)
-			fail_named(c, proto_opcode_name(req->opcode), PROTO_ERR_NO_MEMORY,
-				   "no memory to plan the draw");
+			fail(c, req->opcode, PROTO_ERR_NO_MEMORY, "no memory to plan the draw");
 		else if (!band_active(&c->band))
 			draw(env, c, req);
 		if (!band_active(&c->band)) {
@@ -793,8 +801,8 @@ static bool draw_band(const struct request_env *env, struct client *c,
 	s->clip = clip;
 	/* what the cost model missed is stopped here: the rows drawn stay, the rest is not */
 	if (band_active(&c->band) && c->band.spent_ns > env->max_draw_ns)
-		fail_named(c, proto_opcode_name(req->opcode), PROTO_ERR_LIMIT,
-			   "draw stopped part way: over its CPU time (--max-draw-ms)");
+		fail(c, req->opcode, PROTO_ERR_LIMIT,
+		     "draw stopped part way: over its CPU time (--max-draw-ms)");
 	if (band_active(&c->band))
 		return false;
 	scratch_release(env);
@@ -809,7 +817,7 @@ bool request_dispatch(const struct request_env *env, struct client *c,
 		return true;
 	}
 	if (!c->hello_done) {
-		fail(c, PROTO_ERR_STATE, "the first request must be HELLO");
+		fail(c, req->opcode, PROTO_ERR_STATE, "the first request must be HELLO");
 		return true;
 	}
 	if (req->opcode == PROTO_SYNC) {

@@ -35,4 +35,10 @@ struct request_env {
 bool request_dispatch(const struct request_env *env, struct client *c,
 		      const struct proto_request *req);
 
+/*
+ * Answer request number c->requests, of opcode, by ERROR {code,
+ * "name: text"}: every refusal names its request.
+ */
+void request_refuse(struct client *c, uint16_t opcode, uint32_t code, const char *text);
+
 #endif

@@ -66,7 +66,7 @@ static bool process_one(struct client *c, const struct request_env *env)
 		c->requests++;
 	err = proto_decode_request(conn->in + conn->in_pos, h.size, &req, &why);
 	if (err != PROTO_ERR_NONE)
-		conn_send_error(conn, c->requests, err, why);
+		request_refuse(c, h.opcode, err, why);
 	else if (!request_dispatch(env, c, &req))
 		return false;
 	conn_consume(conn, h.size);

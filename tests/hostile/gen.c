@@ -17,12 +17,18 @@
 #define GEN_PI 3.14159265358979323846
 
 static const char *const family_names[GEN_FAMILY_COUNT] = {
-	[GEN_STROKE_POLYLINE] = "stroke polyline", [GEN_STROKE_SEGMENTS] = "stroke segments",
-	[GEN_LONG_SEGMENTS] = "long segments",	   [GEN_FLAT_POLYGON] = "flat polygon",
-	[GEN_TALL_POLYGON] = "tall polygon",	   [GEN_HUGE_POLYGON] = "huge polygon",
-	[GEN_TINY_POLYGON] = "tiny polygon",	   [GEN_MANY_CONTOURS] = "many contours",
-	[GEN_POLYGONS_BATCH] = "polygons batch",   [GEN_ZIGZAG] = "zigzag",
-	[GEN_MESH] = "mesh",			   [GEN_TESSELLATE] = "tessellate",
+	[GEN_STROKE_POLYLINE] = "stroke polyline",
+	[GEN_STROKE_SEGMENTS] = "stroke segments",
+	[GEN_LONG_SEGMENTS] = "long segments",
+	[GEN_FLAT_POLYGON] = "flat polygon",
+	[GEN_TALL_POLYGON] = "tall polygon",
+	[GEN_HUGE_POLYGON] = "huge polygon",
+	[GEN_TINY_POLYGON] = "tiny polygon",
+	[GEN_MANY_CONTOURS] = "many contours",
+	[GEN_POLYGONS_BATCH] = "polygons batch",
+	[GEN_ZIGZAG] = "zigzag",
+	[GEN_MESH] = "mesh",
+	[GEN_TESSELLATE] = "tessellate",
 };
 static const char *const aa_names[PROTO_AA_COUNT] = {
 	"none", "exact", "grid2", "grid4", "grid8", "grid16", "jitter", "stochastic", "adaptive",
@@ -549,7 +555,8 @@ static void put_mesh(struct build *b, const struct gen_mesh *m)
 	for (uint32_t i = 0; i < m->h.nindices; i++) {
 		uint16_t s16 = (uint16_t)m->idx[i];
 
-		memcpy(tail + n, m->h.index_size == 2 ? (const void *)&s16 : (const void *)&m->idx[i],
+		memcpy(tail + n,
+		       m->h.index_size == 2 ? (const void *)&s16 : (const void *)&m->idx[i],
 		       m->h.index_size);
 		n += m->h.index_size;
 	}
@@ -606,7 +613,8 @@ static uint32_t mesh_vertices(struct build *b, uint32_t n, const char **kind)
 static void mesh(struct build *b)
 {
 	static const char *const topo[] = {"list", "strip", "fan"};
-	struct gen_mesh m = {.h = {.attrs = (uint16_t)below(b, 16), .topology = (uint8_t)below(b, 3)}};
+	struct gen_mesh m = {
+		.h = {.attrs = (uint16_t)below(b, 16), .topology = (uint8_t)below(b, 3)}};
 	uint32_t most, n, count;
 	const char *kind;
 	size_t vb;
@@ -620,8 +628,7 @@ static void mesh(struct build *b)
 	most = most < PROTO_MAX_POINTS ? most : PROTO_MAX_POINTS;
 	n = mesh_vertices(b, count_between(b, 3, most), &kind);
 	m.h.nvertices = n;
-	count = m.h.index_size ? (uint32_t)((PROTO_MAX_MESSAGE - 64 - vb * n) / m.h.index_size)
-			       : n;
+	count = m.h.index_size ? (uint32_t)((PROTO_MAX_MESSAGE - 64 - vb * n) / m.h.index_size) : n;
 	count = count_between(b, 3, count);
 	if (m.h.topology == PROTO_TOPO_LIST)
 		count -= count % 3;
@@ -679,12 +686,18 @@ static void tessellate(struct build *b)
 }
 
 static void (*const families[GEN_FAMILY_COUNT])(struct build *b) = {
-	[GEN_STROKE_POLYLINE] = stroke_polyline, [GEN_STROKE_SEGMENTS] = stroke_segments,
-	[GEN_LONG_SEGMENTS] = long_segments,	 [GEN_FLAT_POLYGON] = flat_polygon,
-	[GEN_TALL_POLYGON] = tall_polygon,	 [GEN_HUGE_POLYGON] = huge_polygon,
-	[GEN_TINY_POLYGON] = tiny_polygon,	 [GEN_MANY_CONTOURS] = many_contours,
-	[GEN_POLYGONS_BATCH] = polygons_batch,	 [GEN_ZIGZAG] = zigzag,
-	[GEN_MESH] = mesh,			 [GEN_TESSELLATE] = tessellate,
+	[GEN_STROKE_POLYLINE] = stroke_polyline,
+	[GEN_STROKE_SEGMENTS] = stroke_segments,
+	[GEN_LONG_SEGMENTS] = long_segments,
+	[GEN_FLAT_POLYGON] = flat_polygon,
+	[GEN_TALL_POLYGON] = tall_polygon,
+	[GEN_HUGE_POLYGON] = huge_polygon,
+	[GEN_TINY_POLYGON] = tiny_polygon,
+	[GEN_MANY_CONTOURS] = many_contours,
+	[GEN_POLYGONS_BATCH] = polygons_batch,
+	[GEN_ZIGZAG] = zigzag,
+	[GEN_MESH] = mesh,
+	[GEN_TESSELLATE] = tessellate,
 };
 
 int gen_request(struct gen_request *r, uint64_t seed, uint64_t index, uint32_t width,

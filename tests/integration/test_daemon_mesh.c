@@ -105,7 +105,8 @@ static int reference(const struct tmesh *m, const struct raster_style *st,
 	int err = ctx && v ? raster_clear(&s, NULL, BACKGROUND) : -1;
 
 	for (uint32_t i = 0; v && i < m->nv; i++)
-		v[i] = (struct raster_vertex){m->v[i].x, m->v[i].y, m->v[i].z, 1, 0, 0, m->v[i].color};
+		v[i] = (struct raster_vertex){m->v[i].x, m->v[i].y, m->v[i].z,	  1,
+					      0,	 0,	    m->v[i].color};
 	if (!err) {
 		struct raster_mesh rm = {v,
 					 m->nv,
@@ -287,8 +288,7 @@ static bool split_by_daemon(const struct tmesh *m, uint32_t aa)
 	st.aa = (enum raster_aa)aa;
 	if (!n || proto_decode_request(msg, n, &req, &why) != PROTO_ERR_NONE)
 		return false;
-	return band_plan(&b, &req, &st, &s, 32u << 20, &why) == 0 && band_active(&b) &&
-	       b.count > 2;
+	return band_plan(&b, &req, &st, &s, 32u << 20, &why) == 0 && band_active(&b) && b.count > 2;
 }
 
 static void a_mesh_in_bands_equals_it_at_once(void)
@@ -304,7 +304,8 @@ static void a_mesh_in_bands_equals_it_at_once(void)
 		CHECK(split_by_daemon(&m, aa[k]), "aa %u: the cost model does not split the mesh",
 		      aa[k]);
 		bad = through_daemon(&m, aa[k], true, ref);
-		CHECK(bad == 0, "aa %u, depth LESS: %d pixels of the banded mesh differ", aa[k], bad);
+		CHECK(bad == 0, "aa %u, depth LESS: %d pixels of the banded mesh differ", aa[k],
+		      bad);
 		mesh_free(&m);
 	}
 }
@@ -345,8 +346,13 @@ static double z_b(double x)
 /* Send triangle A or B (0 or 1) of pierce. */
 static void send_pierce(struct client *c, int which)
 {
-	struct tmesh m = {PROTO_VERTEX_COLOR | PROTO_VERTEX_Z, PROTO_TOPO_LIST, 0, 3, 0,
-			  pierce + 3 * which, NULL};
+	struct tmesh m = {PROTO_VERTEX_COLOR | PROTO_VERTEX_Z,
+			  PROTO_TOPO_LIST,
+			  0,
+			  3,
+			  0,
+			  pierce + 3 * which,
+			  NULL};
 
 	send_mesh(c, &m);
 }
@@ -579,7 +585,9 @@ static void refused(const char *what, const struct tmesh *m, uint32_t code)
 
 static void bad_meshes_draw_nothing(void)
 {
-	struct tvert v[4] = {{10, 10, 0, COLOR_A}, {100, 10, 0, COLOR_A}, {10, 100, 0, COLOR_A},
+	struct tvert v[4] = {{10, 10, 0, COLOR_A},
+			     {100, 10, 0, COLOR_A},
+			     {10, 100, 0, COLOR_A},
 			     {100, 100, 0, COLOR_A}};
 	uint32_t idx[6] = {0, 1, 2, 1, 2, 4};
 	struct tmesh m = {PROTO_VERTEX_COLOR, PROTO_TOPO_LIST, 2, 4, 6, v, idx};
@@ -643,8 +651,8 @@ static void hostile_meshes_are_bounded(void)
 		m.v[i] = i ? (struct tvert){W, H * (float)i / m.nv, 0, 0xff80ff80}
 			   : (struct tvert){0, 0, 0, 0xff80ff80};
 	ms = timed(c, &m, &a);
-	CHECK(a.synced && (a.errors == 0 || a.code == PROTO_ERR_LIMIT),
-	      "a fan of slivers: '%s'", a.text);
+	CHECK(a.synced && (a.errors == 0 || a.code == PROTO_ERR_LIMIT), "a fan of slivers: '%s'",
+	      a.text);
 	printf("# a fan of 100,000 slivers: %s in %.0f ms\n", a.errors ? "refused" : "drawn", ms);
 	mesh_free(&m);
 
@@ -654,8 +662,8 @@ static void hostile_meshes_are_bounded(void)
 		m.v[i] = (struct tvert){(i & 1) ? 1e30f : -1e30f, (i & 2) ? 1e30f : -1e29f, 0,
 					0xff8080ff};
 	ms = timed(c, &m, &a);
-	CHECK(a.synced && (a.errors == 0 || a.code == PROTO_ERR_LIMIT),
-	      "huge coordinates: '%s'", a.text);
+	CHECK(a.synced && (a.errors == 0 || a.code == PROTO_ERR_LIMIT), "huge coordinates: '%s'",
+	      a.text);
 	printf("# a strip of 3,998 triangles reaching 1e30: %s in %.0f ms\n",
 	       a.errors ? "refused" : "drawn", ms);
 	mesh_free(&m);
@@ -683,8 +691,7 @@ static void tessellate(struct client *c, const struct proto_point *p, const uint
 	*t = (struct tess){.in_order = true};
 	client_send(c, PROTO_SET_FILL_RULE, 0, &(struct proto_set_fill_rule){rule},
 		    sizeof(struct proto_set_fill_rule), NULL, 0);
-	n = client_send(c, PROTO_TESSELLATE, 0, head, (1 + ncontours) * 4, p,
-			npoints * sizeof(*p));
+	n = client_send(c, PROTO_TESSELLATE, 0, head, (1 + ncontours) * 4, p, npoints * sizeof(*p));
 	client_send(c, PROTO_SYNC, 0, &(struct proto_sync){9}, sizeof(struct proto_sync), NULL, 0);
 	while (client_next_event(c, &ev, HARNESS_TIMEOUT_MS) == 1 && ev.opcode != PROTO_SYNC_DONE) {
 		if (ev.opcode == PROTO_ERROR && t->a.errors++ == 0) {
@@ -798,11 +805,12 @@ static void check_tessellation(const char *what, const struct proto_point *p,
 
 static void tessellations_cover_the_polygon(void)
 {
-	static const struct proto_point star[10] = {
-		{80, 5},     {92.3f, 40}, {150, 42}, {103, 65}, {121, 113},
-		{80, 84.5f}, {39, 113},	  {57, 65},  {10, 42},	{67.7f, 40}};
-	static const struct proto_point holed[8] = {{10, 10},  {150, 10}, {150, 110}, {10, 110},
-						    {40.5f, 30}, {40.5f, 90}, {120, 90}, {120, 30}};
+	static const struct proto_point star[10] = {{80, 5},	{92.3f, 40}, {150, 42}, {103, 65},
+						    {121, 113}, {80, 84.5f}, {39, 113}, {57, 65},
+						    {10, 42},	{67.7f, 40}};
+	static const struct proto_point holed[8] = {{10, 10},  {150, 10},   {150, 110},
+						    {10, 110}, {40.5f, 30}, {40.5f, 90},
+						    {120, 90}, {120, 30}};
 	static const struct proto_point crossed[5] = {
 		{20, 20}, {140, 100}, {140, 20}, {20, 100}, {80, 3}};
 	uint32_t ten = 10, eight[2] = {4, 4}, five = 5;
@@ -845,8 +853,8 @@ static void oversized_tessellations_are_refused(void)
 	clock_gettime(CLOCK_MONOTONIC, &t1);
 	CHECK(t.a.errors == 1 && t.a.code == PROTO_ERR_LIMIT && names(t.a.text, "tessellate") &&
 		      t.events == 0,
-	      "a random polygon of 65,536 points: %d errors, '%s', %u events", t.a.errors,
-	      t.a.text, t.events);
+	      "a random polygon of 65,536 points: %d errors, '%s', %u events", t.a.errors, t.a.text,
+	      t.events);
 	CHECK(t1.tv_sec - t0.tv_sec < 2, "the refusal took over a second");
 	free(t.tri);
 	n = 10000;

@@ -298,8 +298,8 @@ static int plan_mesh(const float *v, uint32_t nv, const uint16_t *idx, uint32_t 
 static void meshes_cost_their_triangles_rows(void)
 {
 	struct raster_rect clip = {0, 0, 200, 100};
-	float one[6] = {10, 10.5f, 190, 15, 20, 20.5f}, two[12] = {10, 10.5f, 190, 15, 20, 20.5f,
-								   10, 10.5f, 190, 15, 20, 20.5f};
+	float one[6] = {10, 10.5f, 190, 15, 20, 20.5f},
+	      two[12] = {10, 10.5f, 190, 15, 20, 20.5f, 10, 10.5f, 190, 15, 20, 20.5f};
 	uint64_t c1, c2, prep;
 	int inside = 0, outside = 0;
 

@@ -253,7 +253,8 @@ static void buffers_go_by_name_and_with_a_new_size(void)
 	init(&l, 0, 0, 6, 4);
 	CHECK(buffers_depth(&l.buffers, 6, 4), "allocate");
 	buffers_free(&l.buffers, 0);
-	CHECK(l.buffers.depth.z && buffers_bytes(&l.buffers) == 96, "no bit freed the depth buffer");
+	CHECK(l.buffers.depth.z && buffers_bytes(&l.buffers) == 96,
+	      "no bit freed the depth buffer");
 	buffers_free(&l.buffers, PROTO_BUFFER_DEPTH);
 	CHECK(!l.buffers.depth.z && buffers_bytes(&l.buffers) == 0, "FREE_BUFFERS kept it");
 	CHECK(buffers_depth(&l.buffers, 6, 4), "allocate again");

@@ -283,8 +283,8 @@ static void meshes_hold_a_depth_buffer_only_with_depth(void)
 	mesh_request();
 	CHECK(rig.c->conn->out_len == 0, "MESH answered");
 	CHECK(rig.c->layer.draw.pixels[8 * W + 8] != 0, "MESH drew nothing");
-	CHECK(d->n == 1 && is_rect(d->r[0], 3, 3, 21, 16), "MESH damaged %d,%d-%d,%d",
-	      d->r[0].x0, d->r[0].y0, d->r[0].x1, d->r[0].y1);
+	CHECK(d->n == 1 && is_rect(d->r[0], 3, 3, 21, 16), "MESH damaged %d,%d-%d,%d", d->r[0].x0,
+	      d->r[0].y0, d->r[0].x1, d->r[0].y1);
 	CHECK(buffers_bytes(&rig.c->layer.buffers) == 0 &&
 		      layer_memory(&rig.c->layer, W, H) == layer_bytes(W, H),
 	      "a MESH without depth holds %llu bytes of buffers",
