@@ -622,22 +622,24 @@ static size_t count_below(const double *v, size_t n, double x, bool strict)
 }
 
 /*
- * Pairs of a polygon request's edges whose rows overlap, a bound on the
- * crossings a tessellation must find (a random polygon of 65,536 points
- * has about 10^9): from the edges' sorted tops and bottoms, O(n log n),
- * 16 bytes a point of scratch, -ENOMEM.
+ * Pairs of the edges of contours [c0, c1) of a polygon request (points
+ * from k on, n of them) whose rows overlap, a bound on the crossings a
+ * tessellation must find (a random polygon of 65,536 points has about
+ * 10^9): from the edges' sorted tops and bottoms, O(n log n), 16 bytes a
+ * point of scratch, -ENOMEM.
  */
-static int edge_pairs(const struct proto_request *req, double *pairs)
+static int edge_pairs(const struct proto_request *req, uint32_t c0, uint32_t c1, size_t k, size_t n,
+		      double *pairs)
 {
 	const struct proto_points *p = req->u.polygon.pts;
 	const uint32_t *counts = req->u.polygon.counts;
 	bool f64 = proto_request_f64(req);
-	size_t n = req->u.polygon.npoints, e = 0;
 	double *lo = malloc(2 * (n ? n : 1) * sizeof(double)), *hi = lo + n, sum = 0;
+	size_t e = 0;
 
 	if (!lo)
 		return -ENOMEM;
-	for (size_t i = 0, k = 0; i < req->u.polygon.ncontours; k += counts[i++]) {
+	for (uint32_t i = c0; i < c1; k += counts[i++]) {
 		for (uint32_t j = 0; j < counts[i]; j++, e++) {
 			double a = proto_points_get(p, f64, k + j).y;
 			double b = proto_points_get(p, f64, k + (j + 1 == counts[i] ? 0 : j + 1)).y;
@@ -657,23 +659,36 @@ static int edge_pairs(const struct proto_request *req, double *pairs)
 }
 
 /*
- * A tessellating fill's tessellation, made again in every band: n log n in
- * its points and each pair of edges that may cross, at most what
- * BAND_TESS_SCRATCH lets it do. 0, -E2BIG (its scratch is over room) or
- * -ENOMEM.
+ * A tessellating fill's tessellations, made again in every band (one, or
+ * one per polygon of POLYGONS): each n log n in its points and each pair
+ * of its edges that may cross, at most what BAND_TESS_SCRATCH lets it do.
+ * 0, -E2BIG (its scratch is over room) or -ENOMEM.
  */
 static int tessellate_cost(const struct proto_request *req, size_t room, uint64_t *cost)
 {
-	double n = req->u.polygon.npoints, pairs;
-	int err;
+	const uint32_t *counts = req->u.polygon.counts;
+	bool each = req->opcode == PROTO_POLYGONS;
+	uint32_t nc = req->u.polygon.ncontours;
+	double sum = 0;
 
-	if (2 * n * sizeof(double) > room)
+	if (2.0 * req->u.polygon.npoints * sizeof(double) > room)
 		return -E2BIG;
-	err = edge_pairs(req, &pairs);
-	if (err < 0)
-		return err;
-	*cost = (uint64_t)min_d(n * log2(n + 2) * COST_TESS_POINT + pairs * COST_TESS_PAIR,
-				(double)TESS_WORK_MAX);
+	for (uint32_t i = 0, k = 0; i < nc; k += counts[i++]) {
+		uint32_t end = each ? i + 1 : nc;
+		double n = 0, pairs;
+		int err;
+
+		for (uint32_t j = i; j < end; j++)
+			n += counts[j];
+		err = edge_pairs(req, i, end, k, (size_t)n, &pairs);
+		if (err < 0)
+			return err;
+		sum += min_d(n * log2(n + 2) * COST_TESS_POINT + pairs * COST_TESS_PAIR,
+			     (double)TESS_WORK_MAX);
+		if (!each)
+			break;
+	}
+	*cost = (uint64_t)min_d(sum, 0x1p62);
 	return 0;
 }
 

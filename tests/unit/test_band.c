@@ -9,8 +9,9 @@
  * Meshes cost their triangles' rows (only those), a full-layer mesh of a
  * message's worth of triangles is refused and huge coordinates cost no
  * more than the layer; a fill by tessellation costs more than the
- * scanline one, and a random polygon of 65,536 points by tessellation is
- * never drawn in one turn.
+ * scanline one, a random polygon of 65,536 points by tessellation is
+ * never drawn in one turn, and a batch of 8 such polygons, each at its
+ * tessellation's bound, is refused.
  */
 #include <errno.h>
 #include <stdint.h>
@@ -352,6 +353,9 @@ static void tessellating_fills_cost_more(void)
 	CHECK(plan(PROTO_POLYGON, pts, PROTO_MAX_POINTS, 1, &st, full, &tess, &prep) == -E2BIG ||
 		      band_active(&b),
 	      "a random polygon of 65,536 points drawn by tessellation in one turn");
+	/* each polygon of a batch is tessellated on its own, each up to its scratch bound */
+	CHECK(plan(PROTO_POLYGONS, pts, PROTO_MAX_POINTS, 8, &st, full, &tess, &prep) == -E2BIG,
+	      "8 random polygons of 8,192 points tessellated in one band");
 }
 
 int main(void)
