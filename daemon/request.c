@@ -773,6 +773,7 @@ static bool draw_band(const struct request_env *env, struct client *c,
 {
 	struct raster_surface *s = &c->layer.draw;
 	struct raster_rect clip;
+	bool had_depth = c->layer.buffers.depth.z != NULL;
 	const char *why = "";
 	uint64_t t0;
 	int err;
@@ -781,6 +782,9 @@ static bool draw_band(const struct request_env *env, struct client *c,
 		if (!buffers_ready(c, req))
 			return true;
 		err = band_plan(&c->band, req, &c->style, s, memory_left(c), &why);
+		/* a refused draw leaves no depth buffer it brought */
+		if (err < 0 && !had_depth)
+			buffers_free(&c->layer.buffers, PROTO_BUFFER_DEPTH);
 		if (err == -E2BIG)
 			fail(c, req->opcode, PROTO_ERR_LIMIT, why);
 		else if (err < 0)

@@ -33,7 +33,7 @@ struct rig {
 	struct request_env env;
 	struct client *c;
 	int peer;
-	uint8_t msg[4096] __attribute__((aligned(4)));
+	uint8_t msg[PROTO_MAX_MESSAGE] __attribute__((aligned(4)));
 	uint8_t ev_buf[8192] __attribute__((aligned(4)));
 };
 
@@ -299,6 +299,34 @@ static void meshes_hold_a_depth_buffer_only_with_depth(void)
 	rig_close();
 }
 
+/* 80,000 triangles over the whole of an 800 x 480 layer: refused by the cost model. */
+static void a_refused_mesh_leaves_no_depth_buffer(void)
+{
+	static struct {
+		struct proto_mesh m;
+		float v[6];
+		uint16_t idx[240000];
+	} big = {{3, 240000, 0, PROTO_TOPO_LIST, 2}, {-1000, -1000, 3000, -1000, -1000, 3000}, {0}};
+	struct proto_set_layer layer = {0, 0, 800, 480, 0, 1};
+	struct proto_set_depth depth = {1, PROTO_DEPTH_LESS, 1};
+	struct proto_event ev;
+
+	for (uint32_t i = 0; i < 240000; i++)
+		big.idx[i] = (uint16_t)(i % 3);
+	CHECK(rig_open() == 0, "setup");
+	hello();
+	request(PROTO_SET_LAYER, 0, &layer, sizeof(layer));
+	request(PROTO_SET_DEPTH, 0, &depth, sizeof(depth));
+	request(PROTO_MESH, 0, &big, sizeof(big));
+	ev = next_event();
+	CHECK(ev.opcode == PROTO_ERROR && ev.u.error.e.code == PROTO_ERR_LIMIT &&
+		      ev.u.error.e.len > 5 && memcmp(ev.u.error.text, "mesh:", 5) == 0,
+	      "80,000 full-layer triangles not refused with a LIMIT naming the mesh");
+	CHECK(!rig.c->layer.buffers.depth.z && buffers_bytes(&rig.c->layer.buffers) == 0,
+	      "the refused mesh left its depth buffer");
+	rig_close();
+}
+
 static void clear_depth_sets_the_clip_and_free_buffers_drops_it(void)
 {
 	struct proto_set_clip clip = {2, 3, 5, 4};
@@ -367,6 +395,7 @@ int main(void)
 	RUN(welcome_offers_meshes_and_tessellation);
 	RUN(depth_and_fill_method_are_drawing_state);
 	RUN(meshes_hold_a_depth_buffer_only_with_depth);
+	RUN(a_refused_mesh_leaves_no_depth_buffer);
 	RUN(clear_depth_sets_the_clip_and_free_buffers_drops_it);
 	RUN(tessellate_answers_triangles_of_the_polygon);
 	return check_done();
