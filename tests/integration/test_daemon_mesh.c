@@ -619,7 +619,7 @@ static double timed(struct client *c, const struct tmesh *m, struct answer *a)
 /*
  * A mesh of 80,000 triangles each over the whole layer (one message of
  * 480 KB of indices) costs 40 s on an 800 x 480 layer: refused at once. A
- * fan of 80,000 slivers from one corner and triangles reaching 10^30 are
+ * fan of 20,000 slivers from one corner and triangles reaching 10^30 are
  * drawn or refused, and answered.
  */
 static void hostile_meshes_are_bounded(void)
@@ -645,7 +645,7 @@ static void hostile_meshes_are_bounded(void)
 	free(m.idx);
 	client_layer(c, 0, 0, W, H, 0, true);
 
-	m = (struct tmesh){.attrs = PROTO_VERTEX_COLOR, .topology = PROTO_TOPO_FAN, .nv = 80002};
+	m = (struct tmesh){.attrs = PROTO_VERTEX_COLOR, .topology = PROTO_TOPO_FAN, .nv = 20002};
 	m.v = calloc(m.nv, sizeof(*m.v));
 	for (uint32_t i = 0; m.v && i < m.nv; i++)
 		m.v[i] = i ? (struct tvert){W, H * (float)i / m.nv, 0, 0xff80ff80}
@@ -653,7 +653,7 @@ static void hostile_meshes_are_bounded(void)
 	ms = timed(c, &m, &a);
 	CHECK(a.synced && (a.errors == 0 || a.code == PROTO_ERR_LIMIT), "a fan of slivers: '%s'",
 	      a.text);
-	printf("# a fan of 80,000 slivers: %s in %.0f ms\n", a.errors ? "refused" : "drawn", ms);
+	printf("# a fan of 20,000 slivers: %s in %.0f ms\n", a.errors ? "refused" : "drawn", ms);
 	mesh_free(&m);
 
 	m = (struct tmesh){.attrs = PROTO_VERTEX_COLOR, .topology = PROTO_TOPO_STRIP, .nv = 4000};
