@@ -453,7 +453,8 @@ static void mesh_profile(struct profile *pf, const struct proto_request *req)
 			add_rows(pf, all[1], all[3], (w + 2) * COST_MESH_PIXEL);
 	}
 	pf->prep += (uint64_t)n * COST_TRIANGLE + (uint64_t)req->u.mesh.m.nvertices * COST_VERTEX;
-	pf->points = (double)n + req->u.mesh.m.nvertices;
+	/* scratch: a triangle's setup as a point's, and the converted vertices (56 bytes each) */
+	pf->points = (double)n + req->u.mesh.m.nvertices * 56.0 / BAND_BYTES_PER_POINT;
 	call_end(pf);
 }
 
