@@ -51,9 +51,10 @@ INTEG_DEPS   := $(INTEG_HELPER:%.c=$(B)/%.o) \
 CHECK_PROGS  += $(INTEG_BIN)
 
 $(B)/tests/integration/%.o: CPPFLAGS += -Itests -Itests/oracle -DRASTERD_BIN='"$(abspath $(B)/rasterd)"'
+# Objects first, the libraries after them (a daemon object a test adds needs them too).
 $(B)/tests/integration/%: $(B)/tests/integration/%.o $(INTEG_DEPS)
 	@mkdir -p $(dir $@)
-	$(CC) $(LDFLAGS) -o $@ $^ -lm
+	$(CC) $(LDFLAGS) -o $@ $(filter %.o,$^) $(filter %.a,$^) -lm
 
 # The ones that drive the daemon through the client library link it too.
 $(B)/tests/integration/test_daemon_librasterd: $(B)/librasterd.a
