@@ -8,7 +8,7 @@ set logscale xy
 set grid
 set key top right
 set xlabel 'median ms per 1920x1080 frame'
-scenes = 'triangles stars slivers polygons lines'
+scenes = 'triangles stars slivers polygons lines gouraud gouraud_persp'
 atleast(v) = v > 0.01 ? v : 0.01
 pick(s, col) = strcol(1) eq s ? atleast(column(col)) : NaN
 set multiplot layout 1, 2

@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * The rasterizer benchmark's three parts. Each prints one line of key=value
+ * The rasterizer benchmark's parts. Each prints one line of key=value
  * fields per measurement on stdout, starting with the part's name; where a
  * target applies the line ends with target=... pass=yes|no.
  */
@@ -23,5 +23,8 @@ int bench_compare(const struct bench_opts *o);
 
 /* Time against vertex count and covered area, log-log slopes ("scaling" lines). */
 int bench_scaling(const struct bench_opts *o);
+
+/* Gouraud meshes against cairo's mesh pattern, the depth test's cost, shading error ("mesh" lines). */
+int bench_mesh(const struct bench_opts *o);
 
 #endif

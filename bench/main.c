@@ -2,9 +2,9 @@
 /*
  * rasterbench: the rasterizer's benchmark.
  *
- *   rasterbench [--quick] [--reps N] [--csv FILE] [accuracy|compare|scaling]...
+ *   rasterbench [--quick] [--reps N] [--csv FILE] [accuracy|compare|scaling|mesh]...
  *
- * Runs the named parts in order (all three when none is named) and exits
+ * Runs the named parts in order (all of them when none is named) and exits
  * non-zero when a part could not run; missed targets are reported with
  * pass=no, not by the exit status.
  */
@@ -23,6 +23,7 @@ static const struct part parts[] = {
 	{"accuracy", bench_accuracy},
 	{"compare", bench_compare},
 	{"scaling", bench_scaling},
+	{"mesh", bench_mesh},
 };
 
 #define NPARTS (sizeof(parts) / sizeof(parts[0]))
@@ -30,7 +31,7 @@ static const struct part parts[] = {
 static int usage(void)
 {
 	fprintf(stderr, "usage: rasterbench [--quick] [--reps N] [--csv FILE] "
-			"[accuracy|compare|scaling]...\n");
+			"[accuracy|compare|scaling|mesh]...\n");
 	return 2;
 }
 
