@@ -40,15 +40,23 @@
 struct mode {
 	const char *name;
 	enum raster_aa aa;
-	bool dda; /* the floating-point DDA instead of raster_draw_line */
+	bool dda;			/* the floating-point DDA instead of raster_draw_line */
+	enum raster_fill_method method; /* of the polygon scenes */
 };
 
 static const struct mode modes[] = {
-	{"none", RASTER_AA_NONE, false},	 {"exact", RASTER_AA_EXACT, false},
-	{"grid2", RASTER_AA_GRID2, false},	 {"grid4", RASTER_AA_GRID4, false},
-	{"grid8", RASTER_AA_GRID8, false},	 {"grid16", RASTER_AA_GRID16, false},
-	{"jitter", RASTER_AA_JITTER, false},	 {"stochastic", RASTER_AA_STOCHASTIC, false},
-	{"adaptive", RASTER_AA_ADAPTIVE, false}, {"dda", RASTER_AA_NONE, true},
+	{"none", RASTER_AA_NONE, false, RASTER_METHOD_SCANLINE},
+	{"exact", RASTER_AA_EXACT, false, RASTER_METHOD_SCANLINE},
+	{"grid2", RASTER_AA_GRID2, false, RASTER_METHOD_SCANLINE},
+	{"grid4", RASTER_AA_GRID4, false, RASTER_METHOD_SCANLINE},
+	{"grid8", RASTER_AA_GRID8, false, RASTER_METHOD_SCANLINE},
+	{"grid16", RASTER_AA_GRID16, false, RASTER_METHOD_SCANLINE},
+	{"jitter", RASTER_AA_JITTER, false, RASTER_METHOD_SCANLINE},
+	{"stochastic", RASTER_AA_STOCHASTIC, false, RASTER_METHOD_SCANLINE},
+	{"adaptive", RASTER_AA_ADAPTIVE, false, RASTER_METHOD_SCANLINE},
+	{"dda", RASTER_AA_NONE, true, RASTER_METHOD_SCANLINE},
+	{"tess-none", RASTER_AA_NONE, false, RASTER_METHOD_TESSELLATE},
+	{"tess-exact", RASTER_AA_EXACT, false, RASTER_METHOD_TESSELLATE},
 };
 
 #define NMODES (sizeof(modes) / sizeof(modes[0]))
@@ -81,8 +89,11 @@ struct probe {
 	struct oracle_mask *mask;
 };
 
+/* The DDA draws lines only, tessellation fills polygons only. */
 static bool applies(const struct mode *m, const struct scene *sc)
 {
+	if (m->method == RASTER_METHOD_TESSELLATE)
+		return sc->id != SCENE_LINES;
 	return !m->dda || sc->id == SCENE_LINES;
 }
 
@@ -98,6 +109,7 @@ static struct raster_style mode_style(const struct mode *m)
 	st.color = WHITE;
 	st.aa = m->aa;
 	st.seed = SEED;
+	st.method = m->method;
 	return st;
 }
 
