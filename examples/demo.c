@@ -2,8 +2,9 @@
 /*
  * The demo scene of `make demo`: two clients, each with a layer. The lower
  * one shows a gradient sky, an antialiased rosette of polygons, even-odd
- * and nonzero stars, wide polylines with miter, round and bevel joins and
- * a fan of hairlines; the upper one is a translucent panel with rings,
+ * and nonzero stars, wide polylines with miter, round and bevel joins, a
+ * fan of hairlines and a Gouraud-shaded cube in perspective, cut by a
+ * translucent plane through the depth buffer; the upper one is a translucent panel with rings,
  * placed over part of it. Once both frames are on screen it runs the
  * command given after "--" (e.g. rasterctl snapshot demo.png) while the
  * layers are still shown, and exits with that command's status.
@@ -121,6 +122,61 @@ static void fan(struct rd_conn *c, float x, float y, float r)
 	}
 }
 
+/* A point of the cube's world, turned and projected: pixels, and the eye depth as z and w. */
+static struct rd_vertex project(const double p[3], float cx, float cy, float size, uint32_t argb)
+{
+	const double ay = 0.65, ax = -0.45, eye = 4.2, focal = 3.0;
+	double x = p[0] * cos(ay) + p[2] * sin(ay), z = -p[0] * sin(ay) + p[2] * cos(ay);
+	double y = p[1] * cos(ax) - z * sin(ax);
+	double depth = eye + p[1] * sin(ax) + z * cos(ax);
+
+	return (struct rd_vertex){.x = cx + size * focal * x / depth,
+				  .y = cy - size * focal * y / depth,
+				  .z = depth,
+				  .w = depth,
+				  .color = argb};
+}
+
+/*
+ * A unit cube, each face with its own four corner colours, and a tilted
+ * square through it, drawn as meshes with depth: the faces hide one
+ * another and the plane shows only where it is nearer than the cube.
+ */
+static void cube(struct rd_conn *c, float cx, float cy, float size)
+{
+	static const int faces[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1},
+					{2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
+	static const uint32_t corners[8] = {0xffff5a5a, 0xffffc14d, 0xff5ad1ff, 0xff83d483,
+					    0xffb07cff, 0xffffffff, 0xff3050ff, 0xffff7ad9};
+	static const uint32_t plane_colours[4] = {0xa0ffe066, 0xa0ffffff, 0xa006d6a0, 0xa05ad1ff};
+	struct rd_vertex v[24], q[4];
+	uint32_t idx[36];
+
+	for (int f = 0; f < 6; f++) {
+		for (int k = 0; k < 4; k++) {
+			int i = faces[f][k];
+			double p[3] = {i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1};
+
+			v[4 * f + k] = project(p, cx, cy, size, corners[(i + f) % 8]);
+		}
+		uint32_t b = 4 * (uint32_t)f, tri[6] = {b, b + 1, b + 2, b, b + 2, b + 3};
+
+		memcpy(idx + 6 * f, tri, sizeof(tri));
+	}
+	for (int k = 0; k < 4; k++) {
+		double a = PI / 4 + k * PI / 2;
+		double p[3] = {1.9 * cos(a), 0.35 * cos(a) - 0.25, 1.9 * sin(a)};
+
+		q[k] = project(p, cx, cy, size, plane_colours[k]);
+	}
+	rd_set_depth(c, true, RD_DEPTH_LESS, true);
+	rd_mesh(c, v, 24, idx, 36, RD_TRIANGLES, RD_VERTEX_COLOR | RD_VERTEX_Z | RD_VERTEX_W);
+	rd_mesh(c, q, 4, (const uint32_t[]){0, 1, 2, 0, 2, 3}, 6, RD_TRIANGLES,
+		RD_VERTEX_COLOR | RD_VERTEX_Z | RD_VERTEX_W);
+	rd_set_depth(c, false, RD_DEPTH_LESS, true);
+	rd_free_buffers(c, RD_BUFFER_DEPTH);
+}
+
 static void draw_background(struct rd_conn *c)
 {
 	const struct rd_info *i = rd_info(c);
@@ -135,6 +191,7 @@ static void draw_background(struct rd_conn *c)
 	star(c, w * 0.16f, h * 0.77f, 80 * s, 7, 3, RD_FILL_NONZERO, 0xff83d483);
 	zigzags(c, w * 0.56f, h * 0.08f);
 	fan(c, w - 12, h - 12, 250 * s);
+	cube(c, w * 0.905f, h * 0.25f, 34 * s);
 }
 
 static void draw_panel(struct rd_conn *c)
