@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * The rasterizer benchmark's three parts. Each prints one line of key=value
+ * The rasterizer benchmark's parts. Each prints one line of key=value
  * fields per measurement on stdout, starting with the part's name; where a
  * target applies the line ends with target=... pass=yes|no.
  */
@@ -34,5 +34,8 @@ double scaling_slope(const double *x, const double *ms, unsigned npoints, unsign
 
 /* Tessellated against scanline fills, and time and triangles against vertex count ("tessellate" lines). */
 int bench_tessellate(const struct bench_opts *o);
+
+/* Gouraud meshes against cairo's mesh pattern, the depth test's cost, shading error ("mesh" lines). */
+int bench_mesh(const struct bench_opts *o);
 
 #endif

@@ -2,7 +2,7 @@
 /*
  * rasterbench: the rasterizer's benchmark.
  *
- *   rasterbench [--quick] [--reps N] [--csv FILE] [accuracy|compare|scaling|tessellate]...
+ *   rasterbench [--quick] [--reps N] [--csv FILE] [accuracy|compare|scaling|tessellate|mesh]...
  *
  * Runs the named parts in order (all of them when none is named) and exits
  * non-zero when a part could not run; missed targets are reported with
@@ -24,6 +24,7 @@ static const struct part parts[] = {
 	{"compare", bench_compare},
 	{"scaling", bench_scaling},
 	{"tessellate", bench_tessellate},
+	{"mesh", bench_mesh},
 };
 
 #define NPARTS (sizeof(parts) / sizeof(parts[0]))
@@ -31,7 +32,7 @@ static const struct part parts[] = {
 static int usage(void)
 {
 	fprintf(stderr, "usage: rasterbench [--quick] [--reps N] [--csv FILE] "
-			"[accuracy|compare|scaling|tessellate]...\n");
+			"[accuracy|compare|scaling|tessellate|mesh]...\n");
 	return 2;
 }
 
