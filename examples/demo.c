@@ -191,7 +191,7 @@ static void draw_background(struct rd_conn *c)
 	star(c, w * 0.16f, h * 0.77f, 80 * s, 7, 3, RD_FILL_NONZERO, 0xff83d483);
 	zigzags(c, w * 0.56f, h * 0.08f);
 	fan(c, w - 12, h - 12, 250 * s);
-	cube(c, w * 0.905f, h * 0.25f, 34 * s);
+	cube(c, w * 0.9f, h * 0.235f, 46 * s);
 }
 
 static void draw_panel(struct rd_conn *c)
