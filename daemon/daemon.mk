@@ -66,7 +66,9 @@ $(B)/tests/integration/test_daemon_rasterctl: $(B)/tests/integration/test_daemon
 	$(CC) $(LDFLAGS) -o $@ $^ $(PNG_LIBS) -lm
 # The one of long draws checks its geometry with the daemon's cost model.
 $(B)/tests/integration/test_daemon_bands: $(B)/daemon/band.o
-$(B)/tests/integration/test_daemon_mesh: $(B)/daemon/band.o
+$(B)/tests/integration/test_daemon_mesh: $(B)/tests/integration/test_daemon_mesh.o \
+		$(B)/daemon/band.o $(INTEG_DEPS)
+	$(CC) $(LDFLAGS) -o $@ $^ -lm
 
 check: $(INTEG_BIN) $(B)/rasterd
 

@@ -322,7 +322,7 @@ static struct tvert pierce[6];
 
 static void pierce_make(void)
 {
-	float x0 = -W, x1 = 2 * W, y0 = -H, y1 = 3 * H;
+	float x0 = -3 * W, x1 = 4 * W, y0 = -H, y1 = 4 * H;
 
 	/* both triangles are one plane each: z is linear in x alone */
 	pierce[0] = (struct tvert){x0, y0, 0, COLOR_A};
@@ -335,7 +335,7 @@ static void pierce_make(void)
 
 static double z_a(double x)
 {
-	return (x + W) / (3.0 * W);
+	return (x + 3 * W) / (7.0 * W);
 }
 
 static double z_b(double x)
@@ -398,10 +398,12 @@ static uint32_t only_b(double x)
 	return COLOR_B;
 }
 
-/* CLEAR_DEPTH to 0.5 over x < 40: B passes LESS there only where its z < 0.5. */
+/* CLEAR_DEPTH to 0.5 over x < 40 after A: B passes LESS there only where its z < 0.5. */
 static uint32_t b_after_clear(double x)
 {
-	return x >= 40 || z_b(x) < 0.5 ? COLOR_B : COLOR_A;
+	if (x >= 40)
+		return nearer(x);
+	return z_b(x) < 0.5 ? COLOR_B : COLOR_A;
 }
 
 /* Draw A then B under the depth state set by setup; bad pixels against want. */
@@ -533,10 +535,11 @@ static void depth_memory_counts_and_is_zero_unused(void)
 	client_layer(c, 0, 0, w, h, 0, true);
 	CHECK(snapshot(c, &code) == 1, "a snapshot beside a layer without depth refused (%u)",
 	      code);
-	set_depth(c, 1, PROTO_DEPTH_LESS, 1);
-	send_mesh(c, &m);
+	/* CLEAR_DEPTH brings the depth buffer without a draw's scratch */
+	client_send(c, PROTO_CLEAR_DEPTH, 0, &(struct proto_clear_depth){1},
+		    sizeof(struct proto_clear_depth), NULL, 0);
 	a = sync_answer(c);
-	CHECK(a.errors == 0, "MESH with a depth buffer that fits refused: %s", a.text);
+	CHECK(a.errors == 0, "CLEAR_DEPTH with a depth buffer that fits refused: %s", a.text);
 	code = 0;
 	CHECK(snapshot(c, &code) == 0 && code == PROTO_ERR_LIMIT,
 	      "a snapshot beside the depth buffer not refused by the memory limit");
@@ -547,6 +550,7 @@ static void depth_memory_counts_and_is_zero_unused(void)
 	/* a layer of 8 bytes a pixel that has no room for 4 more */
 	h = LEFT / 10 / w;
 	client_layer(c, 0, 0, w, h, 0, true);
+	set_depth(c, 1, PROTO_DEPTH_LESS, 1);
 	send_mesh(c, &m);
 	a = sync_answer(c);
 	CHECK(a.errors == 1 && a.code == PROTO_ERR_LIMIT && names(a.text, "mesh"),
