@@ -23,14 +23,15 @@
 #define COST_HAIR_LINE 30    /* an aliased hairline, cut to the surface */
 #define COST_FAR_CUT                                                                               \
 	5000 /* a line or segment with an end beyond the guard box, cut exactly in each band */
-#define COST_LONG_CALL 4000 /* a segment's fill call in each band, when it spans many of them */
-#define COST_VERTEX 20	    /* a mesh vertex, converted in each band */
-#define COST_TRIANGLE 60    /* a mesh triangle, set up and binned in each band */
-#define COST_SHADE 1	    /* a pixel of a triangle's box: its attributes and depth test */
-#define COST_MESH_PIXEL 1   /* a pixel of the mesh's box: its mask resolved and blended */
-#define COST_TESS_POINT 50  /* a tessellated point, per log2 of the points */
-#define COST_TESS_PAIR 400  /* a pair of a tessellation's edges that share rows (may cross) */
-#define TESS_EDGES 3	    /* a tessellating fill's edges in a row, per edge of the polygon */
+#define COST_LONG_CALL 4000   /* a segment's fill call in each band, when it spans many of them */
+#define COST_VERTEX 20	      /* a mesh vertex, converted in each band */
+#define COST_TRIANGLE 60      /* a mesh triangle, set up and binned in each band */
+#define COST_SHADE 0.1	      /* a pixel of a triangle's box: its owner, attributes and depth */
+#define COST_TRIANGLE_AA 3000 /* an antialiased triangle's share of its strip's outline */
+#define COST_MESH_PIXEL 1     /* a pixel of the mesh's box: its mask resolved and blended */
+#define COST_TESS_POINT 50    /* a tessellated point, per log2 of the points */
+#define COST_TESS_PAIR 400    /* a pair of a tessellation's edges that share rows (may cross) */
+#define TESS_EDGES 3	      /* a tessellating fill's edges in a row, per edge of the polygon */
 /* The most a tessellation does within BAND_TESS_SCRATCH (measured: 25-80 ms) */
 #define TESS_WORK_MAX (8 * (uint64_t)BAND_BUDGET)
 
@@ -55,6 +56,7 @@ struct profile {
 	uint64_t prep;
 	double points, call_points; /* the fill call's points so far, the most of any call */
 	double edge_weight;	    /* a fill's edge counts so many times (tessellated fills) */
+	double triangle;	    /* a mesh triangle's outline work over its rows (antialiased) */
 };
 
 /* A fill call's geometry is complete: its points are what its scratch grows with. */
@@ -442,7 +444,9 @@ static void mesh_profile(struct profile *pf, const struct proto_request *req)
 		}
 		w = min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0);
 		if (w >= 0)
-			add_rows(pf, box[1], box[3], (w + 2) * shade);
+			add_rows(pf, box[1], box[3],
+				 (w + 2) * shade +
+					 pf->triangle / max_d(ceil(box[3]) - floor(box[1]), 1));
 		grow_box(all, (struct proto_point64){box[0], box[1]});
 		grow_box(all, (struct proto_point64){box[2], box[3]});
 	}
@@ -488,6 +492,7 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 	pf.edge_row = st->aa == RASTER_AA_EXACT ? 0 : edge_row_cost(st->aa);
 	pf.pixel = pixel_cost(st->aa);
 	pf.edge_weight = st->method == RASTER_METHOD_TESSELLATE ? TESS_EDGES : 1;
+	pf.triangle = st->aa == RASTER_AA_NONE ? 0 : COST_TRIANGLE_AA;
 	for (int32_t i = 0; i <= 2 * h + 1; i++)
 		rows[i] = 0;
 	if (pf.clip.x0 >= pf.clip.x1)
