@@ -85,7 +85,8 @@ static void check_memory(const struct client *c)
 	if (snapshot_active(&c->snapshot))
 		held += snapshot_bytes(c->snapshot.rect);
 	if (c->hello_done)
-		held += layer_bytes((uint32_t)c->layer.draw.width, (uint32_t)c->layer.draw.height);
+		held += layer_memory(&c->layer, (uint32_t)c->layer.draw.width,
+				     (uint32_t)c->layer.draw.height);
 	FUZZ_ASSERT(conn_memory(held) <= CONN_MAX_MEMORY);
 }
 

@@ -132,6 +132,23 @@ static int check(const struct raster_ctx *ctx, const struct raster_surface *s,
 	return 0;
 }
 
+/*
+ * The box cut down to the rows and columns the triangles touch, so that a
+ * small mesh on a large surface gets strips (and scratch) of its own size.
+ */
+static void shrink_box(struct mesh *m)
+{
+	struct raster_rect reach = {INT32_MAX, INT32_MAX, INT32_MIN, INT32_MIN};
+
+	for (uint32_t i = 0; i < m->ntri; i++) {
+		const struct mesh_tri *t = &m->tri[i];
+
+		reach = raster_rect_union(reach, (struct raster_rect){t->col0, t->row0, t->col1,
+								      t->row1});
+	}
+	m->box = raster_rect_intersect(m->box, reach);
+}
+
 /* Sets up the triangles that reach the box; returns how many, or an error. */
 static int64_t setup(struct raster_ctx *ctx, struct mesh *m, const struct raster_mesh *mesh)
 {
@@ -157,6 +174,7 @@ static int64_t setup(struct raster_ctx *ctx, struct mesh *m, const struct raster
 	}
 	m->pool = pool;
 	m->ntri = n;
+	shrink_box(m);
 	return n;
 }
 

@@ -59,6 +59,7 @@ struct mesh_tri {
 	uint32_t poly;		/* with npts > 3: its corners, at pool + poly */
 	struct fix_point p[3];	/* with npts == 3: its snapped corners */
 	int32_t row0, row1;	/* the rows of the box it touches, with MESH_EPS */
+	int32_t col0, col1;	/* and its columns */
 	uint8_t npts;		/* 3, or up to MESH_POLY_MAX once clipped */
 	int8_t sign;		/* the snapped polygon's orientation: +1 or -1 */
 	bool flip;		/* the vertices run clockwise in double: reversed for the mask */
@@ -74,7 +75,7 @@ struct mesh {
 	struct mesh_tri *tri;
 	const struct fix_point *pool;
 	uint32_t ntri;
-	struct raster_rect box;		/* clip ∩ surface */
+	struct raster_rect box;		/* clip ∩ surface, then cut to what the triangles touch */
 	int32_t width, height;		/* the surface's */
 	enum raster_aa aa;
 	uint32_t color;			/* style->color straight, for a mesh without COLOR */

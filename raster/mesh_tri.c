@@ -225,6 +225,8 @@ bool mesh_tri_setup(const struct mesh *m, const uint32_t v[3], struct mesh_tri *
 	t->row1 = t->row1 < m->box.y1 ? t->row1 : m->box.y1;
 	if (t->row0 >= t->row1 || c1 <= m->box.x0 || c0 >= m->box.x1)
 		return false;
+	t->col0 = c0 > m->box.x0 ? c0 : m->box.x0;
+	t->col1 = c1 < m->box.x1 ? c1 : m->box.x1;
 	t->npts = (uint8_t)n;
 	t->sign = a > 0 ? 1 : -1;
 	if (n > 3) {

@@ -1173,6 +1173,29 @@ static void test_scratch_limit(void)
 	tmesh_free(&t);
 }
 
+/* A small mesh on a large surface takes scratch of its own size, not the surface's. */
+static void test_small_mesh_small_scratch(void)
+{
+	struct tmesh t = grid_mesh(2, 2, 2000.4, 1500.2, 12.2, 11.3, 0.3, NULL);
+	struct raster_mesh m = as_mesh(&t, RASTER_VERTEX_COLOR);
+
+	for (int aa = 0; aa < RASTER_AA_COUNT; aa++) {
+		struct raster_ctx *c = raster_ctx_create();
+		struct img im = img_new(4096, 2048, BLACK);
+		struct raster_style st = raster_style_default();
+
+		st.aa = (enum raster_aa)aa;
+		CHECK(raster_draw_mesh(c, &im.s, &m, &st, NULL, NULL) == 0, "%s: draw", aa_name[aa]);
+		printf("# %s: a 12 x 11 px mesh on 4096 x 2048: %zu bytes of scratch\n", aa_name[aa],
+		       raster_ctx_bytes(c));
+		CHECK(raster_ctx_bytes(c) < (256u << 10), "%s: %zu bytes of scratch", aa_name[aa],
+		      raster_ctx_bytes(c));
+		img_free(&im);
+		raster_ctx_destroy(c);
+	}
+	tmesh_free(&t);
+}
+
 /* ---- speed ---- */
 
 static double now_ms(void)
@@ -1272,6 +1295,7 @@ int main(void)
 	RUN(test_huge_and_tiny);
 	RUN(test_bad_input);
 	RUN(test_scratch_limit);
+	RUN(test_small_mesh_small_scratch);
 	RUN(test_speed);
 	raster_ctx_destroy(ctx);
 	return check_done();
