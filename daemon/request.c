@@ -439,21 +439,18 @@ static size_t mesh_bytes(uint32_t nvertices, uint32_t nindices)
 
 /*
  * The request's mesh as the rasterizer takes it, its vertices and indices
- * converted into the rasterizer's point buffer (free to the caller and
- * untouched by drawing calls, raster.h): false when it could not grow.
+ * converted into the room the rasterizer's context keeps for its caller
+ * (raster_ctx_room, untouched by drawing calls): false when it could not grow.
  */
 static bool convert_mesh(const struct request_env *env, const struct proto_request *req,
 			 struct raster_mesh *m)
 {
 	const struct proto_mesh *pm = &req->u.mesh.m;
 	size_t bytes = mesh_bytes(pm->nvertices, pm->nindices);
-	struct raster_point *buf =
-		raster_ctx_points(env->raster, (bytes + sizeof(struct raster_point) - 1) /
-						       sizeof(struct raster_point));
-	struct raster_vertex *v = (struct raster_vertex *)buf;
-	uint32_t *idx = (uint32_t *)(v + pm->nvertices);
+	struct raster_vertex *v = raster_ctx_room(env->raster, bytes);
+	uint32_t *idx = v ? (uint32_t *)(v + pm->nvertices) : NULL;
 
-	if (!buf)
+	if (!v)
 		return false;
 	for (uint32_t i = 0; i < pm->nvertices; i++) {
 		struct proto_vertex64 q = proto_vertex_get(req, i);

@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 #include <errno.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -115,9 +116,16 @@ void raster_ctx_trim(struct raster_ctx *ctx, size_t keep)
 	}
 }
 
-struct raster_point *raster_ctx_points(struct raster_ctx *ctx, size_t n)
+void *raster_ctx_room(struct raster_ctx *ctx, size_t bytes)
 {
-	if (raster_buf_reserve(&ctx->points, (n ? n : 1) * sizeof(struct raster_point)) < 0)
+	if (raster_buf_reserve(&ctx->points, bytes ? bytes : 1) < 0)
 		return NULL;
 	return ctx->points.data;
+}
+
+struct raster_point *raster_ctx_points(struct raster_ctx *ctx, size_t n)
+{
+	if (n > SIZE_MAX / sizeof(struct raster_point))
+		return NULL;
+	return raster_ctx_room(ctx, n * sizeof(struct raster_point));
 }

@@ -135,6 +135,13 @@ void raster_ctx_destroy(struct raster_ctx *ctx);
  */
 struct raster_point *raster_ctx_points(struct raster_ctx *ctx, size_t n);
 
+/*
+ * The same room as bytes of any data of the caller's (a mesh's vertices
+ * and indices, say), aligned for any type: raster_ctx_points's buffer,
+ * valid until the next call of either. NULL on allocation failure.
+ */
+void *raster_ctx_room(struct raster_ctx *ctx, size_t bytes);
+
 /* Bytes of scratch memory ctx holds now. */
 size_t raster_ctx_bytes(const struct raster_ctx *ctx);
 

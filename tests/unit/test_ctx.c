@@ -5,6 +5,7 @@
  */
 #include <errno.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -81,7 +82,13 @@ static void limit_refuses_before_drawing(void)
 	CHECK(raster_stroke_polyline(ctx, &s, p, NPTS, true, &st) == -E2BIG,
 	      "a stroke over the limit: -E2BIG");
 	CHECK(raster_ctx_points(ctx, 1 << 20) == NULL, "points over the limit: none");
+	CHECK(raster_ctx_room(ctx, 16 << 20) == NULL, "room over the limit: none");
+	CHECK(raster_ctx_points(ctx, SIZE_MAX / 8) == NULL, "a point count whose bytes overflow: none");
 	raster_ctx_set_limit(ctx, SIZE_MAX);
+	CHECK(raster_ctx_room(ctx, 1000) == (void *)raster_ctx_points(ctx, 10),
+	      "room and points are one buffer");
+	CHECK((uintptr_t)raster_ctx_room(ctx, 24) % _Alignof(max_align_t) == 0,
+	      "room aligned for any type");
 	CHECK(raster_fill_polygon(ctx, &s, p, &n, 1, &st) == 0, "drawn once the limit is lifted");
 	raster_ctx_set_limit(ctx, raster_ctx_bytes(ctx) / 2);
 	CHECK(raster_ctx_points(ctx, 1 << 20) == NULL, "a limit below what is held stops growth");
