@@ -11,10 +11,14 @@
  * at most 4 px wide and of 1,024 points (a
  * million segments shorter than the width overlap a million times and only
  * time the fuzzer out).
+ * Op bytes 240 to 249 draw a triangle mesh of up to 512 vertices (any
+ * attributes, topology and indices, sometimes out of range, with or without
+ * a depth buffer) or tessellate a polygon.
  * Properties from raster.h: the result is 0, -EINVAL or -ENOMEM; a failed
  * call draws nothing; NaN/Inf or a bad enum fails with -EINVAL; nothing
- * outside clip ∩ surface changes (guard columns of the stride included);
- * every pixel stays validly premultiplied.
+ * outside clip ∩ surface changes (guard columns of the stride included),
+ * in the depth buffer neither; every pixel stays validly premultiplied;
+ * a tessellation's triangles are finite and of positive area.
  */
 #include <errno.h>
 #include <math.h>
@@ -29,6 +33,7 @@
 #define MAX_CONTOURS 8
 #define MAX_GENERATED (1u << 21)
 #define MAX_GENERATED_STROKE 1024u
+#define MAX_MESH 512u
 
 struct input {
 	const uint8_t *p;
@@ -212,6 +217,122 @@ static int draw_points(struct raster_ctx *ctx, struct raster_surface *s, struct 
 	return ret;
 }
 
+/* A double from the input: a small pixel coordinate or raw bits, NaN and Inf included. */
+static double take_raw(struct input *in)
+{
+	bool bad = in->bad;
+	double v = take_coord(in);
+
+	in->bad = bad;
+	return v;
+}
+
+/*
+ * A mesh from the input, flagging what raster_draw_mesh must refuse: an
+ * attribute bit past RASTER_VERTEX_ALL, a topology out of range, a list
+ * not of whole triangles, an index past the vertices, NaN or Inf in an
+ * attribute the mesh carries, w <= 0.
+ */
+static void take_mesh(struct input *in, struct raster_mesh *m, struct raster_vertex *v,
+		      uint32_t *idx)
+{
+	uint32_t nv = (uint32_t)take(in, 2) % (MAX_MESH + 1), ni = 0;
+	uint32_t attrs = (uint32_t)take(in, 1) & 0x1f;
+	uint32_t topo = take_enum(in, RASTER_TOPOLOGY_COUNT);
+	bool indexed = take(in, 1) & 1;
+
+	in->bad |= attrs > RASTER_VERTEX_ALL;
+	for (uint32_t i = 0; i < nv; i++) {
+		v[i] = (struct raster_vertex){take_raw(in), take_raw(in), 0, 1, 0, 0, 0};
+		if (attrs & RASTER_VERTEX_Z)
+			v[i].z = take_raw(in);
+		if (attrs & RASTER_VERTEX_W)
+			v[i].w = take_raw(in);
+		if (attrs & RASTER_VERTEX_UV)
+			v[i].u = take_raw(in), v[i].v = take_raw(in);
+		v[i].color = (uint32_t)take(in, 4);
+		in->bad |= !isfinite(v[i].x) || !isfinite(v[i].y) || !isfinite(v[i].z) ||
+			   !(v[i].w > 0 && isfinite(v[i].w)) || !isfinite(v[i].u) || !isfinite(v[i].v);
+	}
+	if (indexed) {
+		ni = (uint32_t)take(in, 2) % (2 * MAX_MESH + 1);
+		for (uint32_t i = 0; i < ni; i++) {
+			idx[i] = (uint32_t)take(in, 2) % (nv + 2);
+			in->bad |= idx[i] >= nv;
+		}
+	}
+	*m = (struct raster_mesh){v, nv, attrs, indexed ? idx : NULL, indexed ? ni : nv,
+				  (enum raster_topology)topo};
+	in->bad |= topo == RASTER_TRIANGLES && m->nindices % 3;
+}
+
+/* Every triangle finite and turning the way raster.h says, (b - a) x (c - a) > 0. */
+static void check_triangles(const struct raster_triangle *t, size_t n)
+{
+	for (size_t i = 0; i < n; i++) {
+		double ux = t[i].b.x - t[i].a.x, uy = t[i].b.y - t[i].a.y;
+		double vx = t[i].c.x - t[i].a.x, vy = t[i].c.y - t[i].a.y;
+
+		FUZZ_ASSERT(isfinite(t[i].a.x) && isfinite(t[i].a.y) && isfinite(t[i].b.x) &&
+			    isfinite(t[i].b.y) && isfinite(t[i].c.x) && isfinite(t[i].c.y));
+		FUZZ_ASSERT(ux * vy - uy * vx > 0);
+	}
+}
+
+/* A mesh (odd op) or a tessellation (even op); the depth buffer is checked like the surface. */
+static int draw_mesh(struct raster_ctx *ctx, struct raster_surface *s, struct input *in,
+		     uint8_t op)
+{
+	static struct raster_vertex v[MAX_MESH];
+	static uint32_t idx[2 * MAX_MESH];
+	size_t nz = (size_t)s->width * (size_t)s->height;
+	float *z = malloc(nz * sizeof(*z));
+	struct raster_depth depth = {z, s->width, s->height, s->width};
+	struct raster_depth_test test;
+	struct raster_style st;
+	struct raster_mesh m;
+	bool with_depth;
+	int ret;
+
+	if (!z)
+		return -ENOMEM;
+	if (!(op & 1)) {
+		const struct raster_triangle *t;
+		uint32_t n, counts[MAX_CONTOURS], k;
+		struct raster_point *p = take_points(in, &n);
+		enum raster_fill_rule rule = (enum raster_fill_rule)take_enum(in, RASTER_FILL_COUNT);
+		size_t count = 0;
+
+		free(z);
+		if (!p)
+			return -ENOMEM;
+		k = take_contours(in, n, counts);
+		ret = raster_tessellate(ctx, p, counts, k, rule, &t, &count);
+		FUZZ_ASSERT(ret == 0 || ret == -EINVAL || ret == -ENOMEM || ret == -E2BIG);
+		if (ret == 0)
+			check_triangles(t, count);
+		free(p);
+		return ret == -E2BIG ? -ENOMEM : ret;
+	}
+	st = take_style(in, false);
+	with_depth = take(in, 1) & 1;
+	test = (struct raster_depth_test){RASTER_DEPTH_LESS, take(in, 1) & 1};
+	if (with_depth) /* an out-of-range function only counts where a test is made */
+		test.func = (enum raster_depth_func)take_enum(in, RASTER_DEPTH_FUNC_COUNT);
+	for (size_t i = 0; i < nz; i++)
+		z[i] = (float)(i % 7) / 7;
+	take_mesh(in, &m, v, idx);
+	ret = raster_draw_mesh(ctx, s, &m, &st, with_depth ? &depth : NULL, &test);
+	for (size_t i = 0; i < nz; i++) {
+		int32_t x = (int32_t)(i % (size_t)s->width), y = (int32_t)(i / (size_t)s->width);
+
+		FUZZ_ASSERT((ret == 0 && with_depth && in_rect(&s->clip, x, y)) ||
+			    z[i] == (float)(i % 7) / 7);
+	}
+	free(z);
+	return ret;
+}
+
 static int draw_one(struct raster_ctx *ctx, struct raster_surface *s, struct input *in)
 {
 	uint8_t byte = (uint8_t)take(in, 1), op = byte % 5;
@@ -221,6 +342,8 @@ static int draw_one(struct raster_ctx *ctx, struct raster_surface *s, struct inp
 
 	if (byte >= 250)
 		return draw_points(ctx, s, in, 2 + (byte & 1));
+	if (byte >= 240)
+		return draw_mesh(ctx, s, in, byte);
 	if (op < 2)
 		return draw_points(ctx, s, in, op);
 	if (op == 4) {

@@ -47,20 +47,6 @@
  */
 #define REFINE_THRESHOLD 8.0
 
-static inline int64_t ceil_div(int64_t n, int64_t d)
-{
-	int64_t q = n / d;
-
-	return q * d < n ? q + 1 : q;
-}
-
-static inline int64_t floor_div(int64_t n, int64_t d)
-{
-	int64_t q = n / d;
-
-	return q * d > n ? q - 1 : q;
-}
-
 static inline int32_t min32(int32_t a, int32_t b)
 {
 	return a < b ? a : b;
@@ -314,35 +300,17 @@ static bool contains(const struct dpt *q, uint32_t np, int sign, double x, doubl
 
 /* ---- pass 1: owners at pixel centres ---- */
 
-/*
- * scan_edge_init's edge (the same crossings, the same rule) starting at
- * sample row from at the earliest: the crossing is computed at that row
- * directly rather than stepped to.
- */
+/* scan_edge_init's edge started at sample row from at the earliest (scan_edge_skip, exact). */
 static bool edge_from(struct scan_edge *e, struct fix_point a, struct fix_point b, int32_t from)
 {
-	e->dir = 1;
-	if (a.y > b.y) {
-		struct fix_point t = a;
-
-		a = b, b = t;
-		e->dir = -1;
-	}
-	e->row = (int32_t)ceil_div(a.y - FIX_ONE / 2, FIX_ONE);
-	e->row_end = (int32_t)ceil_div(b.y - FIX_ONE / 2, FIX_ONE);
-	e->row = e->row > from ? e->row : from;
-	if (e->row >= e->row_end)
+	if (!scan_edge_init(e, a, b))
 		return false;
-
-	int64_t dx = b.x - a.x, dy = b.y - a.y;
-	int64_t y = (int64_t)e->row * FIX_ONE + FIX_ONE / 2;
-	int64_t m = a.x * dy + dx * (y - a.y) - FIX_ONE / 2 * dy;
-
-	e->den = FIX_ONE * dy;
-	e->x = (int32_t)ceil_div(m, e->den);
-	e->err = e->x * e->den - m;
-	e->step = floor_div(FIX_ONE * dx, e->den);
-	e->step_err = FIX_ONE * dx - e->step * e->den;
+	if (e->row < from) {
+		if (from >= e->row_end)
+			return false;
+		scan_edge_skip(e, from - e->row);
+		e->row = from;
+	}
 	return true;
 }
 

@@ -120,27 +120,17 @@ static void test_depth_clear(void)
 	free(b.z);
 }
 
-/* The reference comparison: a fragment at z passes against stored d. */
+/*
+ * The reference comparison: a fragment at z passes against stored d when
+ * the function admits how z compares with d (bits: less 1, equal 2,
+ * greater 4), in the order of enum raster_depth_func.
+ */
 static bool ref_pass(enum raster_depth_func f, float z, float d)
 {
-	switch (f) {
-	case RASTER_DEPTH_NEVER:
-		return false;
-	case RASTER_DEPTH_LESS:
-		return z < d;
-	case RASTER_DEPTH_LEQUAL:
-		return z <= d;
-	case RASTER_DEPTH_EQUAL:
-		return z == d;
-	case RASTER_DEPTH_GREATER:
-		return z > d;
-	case RASTER_DEPTH_GEQUAL:
-		return z >= d;
-	case RASTER_DEPTH_NOTEQUAL:
-		return z != d;
-	default:
-		return true;
-	}
+	static const unsigned admits[RASTER_DEPTH_FUNC_COUNT] = {0, 1, 3, 2, 4, 6, 5, 7};
+	unsigned how = z < d ? 1 : z == d ? 2 : 4;
+
+	return admits[f] & how;
 }
 
 /* A quad over the whole w x h surface at depth z (two triangles sharing a diagonal). */
