@@ -33,6 +33,7 @@
 #include "bench.h"
 #include "canvas.h"
 #include "peer.h"
+#include "rng.h"
 #include "scene.h"
 #include "timing.h"
 
@@ -40,25 +41,6 @@
 #define HEIGHT 1080
 #define MAX_REPS 64
 #define SEED 5
-
-struct rng {
-	uint64_t state;
-};
-
-/* splitmix64 */
-static uint64_t rng_next(struct rng *r)
-{
-	uint64_t z = (r->state += 0x9e3779b97f4a7c15ull);
-
-	z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-	z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-	return z ^ (z >> 31);
-}
-
-static double rng_unit(struct rng *r)
-{
-	return (double)(rng_next(r) >> 11) * 0x1p-53;
-}
 
 /* A grid mesh of cols x rows cells of cw x ch px from (x0, y0), two triangles a cell. */
 struct grid {
@@ -95,7 +77,7 @@ static int grid_init(struct grid *g, int32_t cols, int32_t rows, double x0, doub
 				.x = x,
 				.y = y,
 				.z = 0.5 + 0.25 * sin(x / 97.0) * cos(y / 61.0) + y / (4.0 * HEIGHT),
-				.w = 0.5 + 1.5 * rng_unit(&r),
+				.w = 0.5 + 1.5 * rng_range(&r, 0, 1),
 				.color = 0xff000000u | (uint32_t)(rng_next(&r) & 0xffffffu),
 			};
 		}
@@ -327,8 +309,8 @@ static int bench_gouraud(struct rig *r)
 		for (int32_t i = 1; i < cols; i++) {
 			struct raster_vertex *p = &g.v[grid_vertex(&g, i, j)];
 
-			p->x += 8 * rng_unit(&rg) - 4;
-			p->y += 8 * rng_unit(&rg) - 4;
+			p->x += 8 * rng_range(&rg, 0, 1) - 4;
+			p->y += 8 * rng_range(&rg, 0, 1) - 4;
 		}
 	if (!err)
 		err = compare_gouraud(r, "gouraud", &g.mesh, true);

@@ -2,29 +2,10 @@
 #include <math.h>
 #include <stdlib.h>
 
+#include "rng.h"
 #include "scene.h"
 
 #define PI 3.14159265358979323846
-
-struct rng {
-	uint64_t state;
-};
-
-/* splitmix64: small, fast and good enough to place shapes. */
-static uint64_t rng_next(struct rng *r)
-{
-	uint64_t z = (r->state += 0x9e3779b97f4a7c15ull);
-
-	z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-	z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-	return z ^ (z >> 31);
-}
-
-/* Uniform in [lo, hi). */
-static double rng_range(struct rng *r, double lo, double hi)
-{
-	return lo + (hi - lo) * (double)(rng_next(r) >> 11) * 0x1p-53;
-}
 
 /* A random point at least margin px inside the canvas (or its centre). */
 static struct raster_point rng_centre(struct rng *r, const struct scene *sc, double margin)
