@@ -266,16 +266,23 @@ static void take_mesh(struct input *in, struct raster_mesh *m, struct raster_ver
 	in->bad |= topo == RASTER_TRIANGLES && m->nindices % 3;
 }
 
-/* Every triangle finite and turning the way raster.h says, (b - a) x (c - a) > 0. */
+/*
+ * Every triangle finite and turning the way raster.h says, (b - a) x (c - a)
+ * > 0: in long double, so that products of coordinates near DBL_MAX do not
+ * overflow, and wherever that sign can be told from its rounding (a sliver
+ * from 1e265 to 1e178 px has a cross product below it).
+ */
 static void check_triangles(const struct raster_triangle *t, size_t n)
 {
 	for (size_t i = 0; i < n; i++) {
-		double ux = t[i].b.x - t[i].a.x, uy = t[i].b.y - t[i].a.y;
-		double vx = t[i].c.x - t[i].a.x, vy = t[i].c.y - t[i].a.y;
+		long double ux = (long double)t[i].b.x - t[i].a.x, uy = (long double)t[i].b.y - t[i].a.y;
+		long double vx = (long double)t[i].c.x - t[i].a.x, vy = (long double)t[i].c.y - t[i].a.y;
 
 		FUZZ_ASSERT(isfinite(t[i].a.x) && isfinite(t[i].a.y) && isfinite(t[i].b.x) &&
 			    isfinite(t[i].b.y) && isfinite(t[i].c.x) && isfinite(t[i].c.y));
-		FUZZ_ASSERT(ux * vy - uy * vx > 0);
+		long double cross = ux * vy - uy * vx, scale = fabsl(ux * vy) + fabsl(uy * vx);
+
+		FUZZ_ASSERT(cross > 0 || fabsl(cross) <= 1e-15L * scale);
 	}
 }
 

@@ -417,7 +417,8 @@ static int setup(struct sweep *s, uint32_t n, struct end **ends)
 		(*ends)[2 * i] = (struct end){ s->e[i].y0, s->e[i].x0, i, 0 };
 		(*ends)[2 * i + 1] = (struct end){ s->e[i].y1, s->e[i].x1, i, 1 };
 	}
-	qsort(*ends, 2 * (size_t)n, sizeof(struct end), end_cmp);
+	if (n)
+		qsort(*ends, 2 * (size_t)n, sizeof(struct end), end_cmp);
 	return 0;
 }
 
