@@ -54,7 +54,7 @@ static const size_t buf_offsets[] = {
 	offsetof(struct raster_ctx, tess_edges),  offsetof(struct raster_ctx, tess_nodes),
 	offsetof(struct raster_ctx, tess_links),  offsetof(struct raster_ctx, tess_ends),
 	offsetof(struct raster_ctx, tess_heap),	  offsetof(struct raster_ctx, tess_traps),
-	offsetof(struct raster_ctx, tess_out),
+	offsetof(struct raster_ctx, tess_sites),  offsetof(struct raster_ctx, tess_out),
 	offsetof(struct raster_ctx, mesh_tris),	  offsetof(struct raster_ctx, mesh_order),
 	offsetof(struct raster_ctx, mesh_rings),  offsetof(struct raster_ctx, mesh_work),
 	offsetof(struct raster_ctx, mesh_mask),	  offsetof(struct raster_ctx, mesh_owner),

@@ -45,7 +45,7 @@ struct raster_ctx {
 	struct raster_buf points;
 	/* used by the tessellation: its sweep, then the triangles or the fill method's edge parts */
 	struct raster_buf tess_edges, tess_nodes, tess_links, tess_ends, tess_heap, tess_traps;
-	struct raster_buf tess_out;
+	struct raster_buf tess_sites, tess_out;
 	/*
 	 * used by the mesh: its triangles, their order and strips, the union
 	 * outlines of its strips, working space; mask and owner are kept all zero

@@ -16,12 +16,16 @@
  * region that goes on between the same two edges is one trapezoid, and a
  * simple polygon gives O(n) of them. All in O((n + k) log n) for k crossings.
  *
- * Ends at the same y are handled point by point, left to right: the edges
- * that end there leave, those that start there join, and the winding
- * numbers are brought up to date rightwards only as far as they change
- * (they change between two points only under a horizontal edge, whose
- * crossings with other edges they are), so many points on one line do not
- * cost a walk over the whole line each.
+ * Ends at the same y are handled line by line: the edges that end there
+ * leave, those that start there join, and each node that joined or whose
+ * left neighbour left is marked. The x order of the active edges at the
+ * sweep line may disagree with the list's by rounding, so the winding
+ * numbers are then brought up to date by list order alone: the marked
+ * nodes are sorted by their rank in the list (each link knows how many
+ * nodes it spans), and from each one the numbers are set rightwards as far
+ * as nodes are marked or change (they change past the last mark only under
+ * a horizontal edge, whose crossings with other edges they are), so many
+ * points on one line do not cost a walk over the whole line each.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -31,13 +35,20 @@
 #define MAX_LEVEL 20
 #define NIL UINT32_MAX
 #define HEAD 0u
+#define LINK_SIZE 3	/* next, prev and span of each level */
 
 /* A skip list node: an active edge and the region right of it. */
 struct node {
 	double top;		/* where that region began */
 	int64_t w;		/* its winding number */
-	uint32_t edge, link;	/* link: its 2 * height next/prev entries in links */
+	uint32_t edge, link;	/* link: its LINK_SIZE * height entries in links */
 	uint32_t height;
+	bool marked;		/* its winding number is to be set on this line */
+};
+
+/* A marked node and its position in the list. */
+struct site {
+	uint32_t rank, node;
 };
 
 /* Edges a (left) and b (right) cross at y. */
@@ -58,7 +69,8 @@ struct sweep {
 	uint32_t *ln;
 	uint32_t free;		/* unused nodes, chained through edge */
 	struct raster_ctx *ctx;
-	size_t nheap, ntraps;
+	struct site *sites;
+	size_t nheap, ntraps, nsites;
 	double y;
 	bool evenodd;
 	int err;
@@ -91,12 +103,18 @@ double tess_edge_x(const struct tess_edge *e, double y)
 
 static uint32_t *next_at(const struct sweep *s, uint32_t u, uint32_t l)
 {
-	return &s->ln[s->nd[u].link + 2 * l];
+	return &s->ln[s->nd[u].link + LINK_SIZE * l];
 }
 
 static uint32_t *prev_at(const struct sweep *s, uint32_t u, uint32_t l)
 {
-	return &s->ln[s->nd[u].link + 2 * l + 1];
+	return &s->ln[s->nd[u].link + LINK_SIZE * l + 1];
+}
+
+/* How many level 0 steps the level l link of u takes (to NIL: the nodes after u, plus one). */
+static uint32_t *span_at(const struct sweep *s, uint32_t u, uint32_t l)
+{
+	return &s->ln[s->nd[u].link + LINK_SIZE * l + 2];
 }
 
 static uint32_t next0(const struct sweep *s, uint32_t u)
@@ -107,11 +125,6 @@ static uint32_t next0(const struct sweep *s, uint32_t u)
 static const struct tess_edge *edge_of(const struct sweep *s, uint32_t u)
 {
 	return &s->e[s->nd[u].edge];
-}
-
-static double node_x(const struct sweep *s, uint32_t u, double y)
-{
-	return tess_edge_x(edge_of(s, u), y);
 }
 
 static bool inside(const struct sweep *s, int64_t w)
@@ -240,126 +253,176 @@ static void cross(struct sweep *s, struct crossing c)
 	check_pair(s, v, next0(s, v));
 }
 
-/* Where a search goes: the point (x, y), and below it the edge e (NULL: none). */
-struct key {
-	double x, y;
-	const struct tess_edge *e;
-};
-
-/* Whether node u lies before k: left of the point, or through it and left of e below. */
-static bool before(const struct sweep *s, uint32_t u, const struct key *k)
+/* Whether node u lies before edge e at y: left of its top, or through it and left of e below. */
+static bool before(const struct sweep *s, uint32_t u, const struct tess_edge *e, double y)
 {
 	const struct tess_edge *f = edge_of(s, u);
-	double x = tess_edge_x(f, k->y);
+	double x = tess_edge_x(f, y);
 
-	if (x != k->x || !k->e)
-		return x < k->x;
-	return (f->x1 - f->x0) * (k->e->y1 - k->e->y0) <= (k->e->x1 - k->e->x0) * (f->y1 - f->y0);
+	if (x != e->x0)
+		return x < e->x0;
+	return (f->x1 - f->x0) * (e->y1 - e->y0) <= (e->x1 - e->x0) * (f->y1 - f->y0);
 }
 
-/* The last node before k (or HEAD); update, when set, gets it at every level. */
-static uint32_t find(const struct sweep *s, const struct key *k, uint32_t *update)
+/* The last node before e at every level (update) and their ranks. */
+static void find(const struct sweep *s, const struct tess_edge *e, double y, uint32_t *update,
+		 uint32_t *rank)
 {
-	uint32_t u = HEAD;
+	uint32_t u = HEAD, r = 0;
 
 	for (uint32_t l = MAX_LEVEL; l-- > 0;) {
 		uint32_t v;
 
-		while ((v = *next_at(s, u, l)) != NIL && before(s, v, k))
+		while ((v = *next_at(s, u, l)) != NIL && before(s, v, e, y)) {
+			r += *span_at(s, u, l);
 			u = v;
-		if (update)
-			update[l] = u;
+		}
+		update[l] = u;
+		rank[l] = r;
 	}
-	return u;
+}
+
+/* The position of u in the list (HEAD's is 0), climbing back to HEAD. */
+static uint32_t rank_of(const struct sweep *s, uint32_t u)
+{
+	uint32_t r = 0;
+
+	while (u != HEAD) {
+		uint32_t l = s->nd[u].height - 1;
+
+		u = *prev_at(s, u, l);
+		r += *span_at(s, u, l);
+	}
+	return r;
+}
+
+/* Marks u, to have its winding number set once the line is done. */
+static void mark(struct sweep *s, uint32_t u)
+{
+	if (u == NIL || s->nd[u].marked)
+		return;
+	s->nd[u].marked = true;
+	s->sites[s->nsites++] = (struct site){ 0, u };
 }
 
 static void insert_edge(struct sweep *s, uint32_t edge, double y)
 {
-	const struct tess_edge *e = &s->e[edge];
-	struct key k = { e->x0, y, e };
-	uint32_t update[MAX_LEVEL], u = s->free;
+	uint32_t update[MAX_LEVEL], rank[MAX_LEVEL], u = s->free;
 	struct node *n = &s->nd[u];
 
 	s->free = n->edge;
-	find(s, &k, update);
+	find(s, &s->e[edge], y, update, rank);
 	close_region(s, update[0]);
 	n->edge = edge;
 	n->top = y;
-	n->w = INT64_MIN;	/* set by the walk that follows */
+	n->marked = false;
 	s->e[edge].node = u;
-	for (uint32_t l = 0; l < n->height; l++) {
-		uint32_t v = *next_at(s, update[l], l);
+	for (uint32_t l = 0; l < MAX_LEVEL; l++) {
+		uint32_t *span = span_at(s, update[l], l), v = *next_at(s, update[l], l);
+		uint32_t d = rank[0] + 1 - rank[l];
 
+		if (l >= n->height) {
+			++*span;
+			continue;
+		}
+		*span_at(s, u, l) = *span + 1 - d;
+		*span = d;
 		*next_at(s, u, l) = v;
 		*prev_at(s, u, l) = update[l];
 		*next_at(s, update[l], l) = u;
 		if (v != NIL)
 			*prev_at(s, v, l) = u;
 	}
+	mark(s, u);
 }
 
 static void remove_edge(struct sweep *s, uint32_t edge)
 {
-	uint32_t u = s->e[edge].node;
+	uint32_t u = s->e[edge].node, p = u;
 
 	close_region(s, *prev_at(s, u, 0));
 	close_region(s, u);
-	for (uint32_t l = 0; l < s->nd[u].height; l++) {
-		uint32_t p = *prev_at(s, u, l), v = *next_at(s, u, l);
+	for (uint32_t l = 0; l < MAX_LEVEL; l++) {
+		if (l >= s->nd[u].height) {
+			while (s->nd[p].height <= l)
+				p = *prev_at(s, p, s->nd[p].height - 1);
+			--*span_at(s, p, l);
+			continue;
+		}
+		uint32_t v = *next_at(s, u, l);
 
+		p = *prev_at(s, u, l);
 		*next_at(s, p, l) = v;
+		*span_at(s, p, l) += *span_at(s, u, l) - 1;
 		if (v != NIL)
 			*prev_at(s, v, l) = p;
 	}
+	s->nd[u].marked = false;
+	mark(s, next0(s, u));
 	s->e[edge].node = NIL;
 	s->nd[u].edge = s->free;
 	s->free = u;
 }
 
-/*
- * Brings winding numbers up to date right of a, the last node left of the
- * point at x: through the point, then on while they change, up to the next
- * point at qx (which goes on from there itself).
- */
-static void walk(struct sweep *s, uint32_t a, double x, double qx)
+static int site_cmp(const void *pa, const void *pb)
 {
-	int64_t w = s->nd[a].w;
+	const struct site *a = pa, *b = pb;
 
-	for (uint32_t u = next0(s, a); u != NIL; u = next0(s, u)) {
-		double ux = node_x(s, u, s->y);
+	return (a->rank > b->rank) - (a->rank < b->rank);
+}
+
+/*
+ * Sets the winding numbers from the marked node u rightwards, as far as
+ * nodes are marked or change, and schedules the crossings of the marked
+ * nodes with their neighbours.
+ */
+static void settle(struct sweep *s, uint32_t u)
+{
+	int64_t w = s->nd[*prev_at(s, u, 0)].w;
+
+	for (; u != NIL; u = next0(s, u)) {
+		struct node *n = &s->nd[u];
 		int64_t uw = w + edge_of(s, u)->dir;
-		bool changed = uw != s->nd[u].w;
+		uint32_t v = next0(s, u);
 
-		if (ux > x && (!changed || ux >= qx))
+		if (!n->marked && uw == n->w)
 			return;
-		if (changed) {
-			close_region(s, u);
-			s->nd[u].w = uw;
+		if (n->marked) {
+			check_pair(s, *prev_at(s, u, 0), u);
+			if (v == NIL || !s->nd[v].marked)
+				check_pair(s, u, v);
 		}
+		if (uw != n->w)
+			close_region(s, u);
+		n->w = uw;
+		n->marked = false;
 		w = uw;
 	}
 }
 
-/* The ends ends[i, j) at one point; qx: the x of the next point on this line. */
-static void point(struct sweep *s, const struct end *ends, size_t i, size_t j, double qx)
+/* The ends ends[i, j), all on one line. */
+static void line(struct sweep *s, const struct end *ends, size_t i, size_t j)
 {
-	struct key k = { ends[i].x, ends[i].y, NULL };
+	size_t live = 0;
 
+	s->nsites = 0;
 	for (size_t m = i; m < j; m++) {
 		if (ends[m].last)
 			remove_edge(s, ends[m].edge);
 		else
 			insert_edge(s, ends[m].edge, ends[m].y);
 	}
+	for (size_t m = 0; m < s->nsites; m++) {
+		uint32_t u = s->sites[m].node;
 
-	uint32_t a = find(s, &k, NULL);
-
-	walk(s, a, k.x, qx);
-	for (uint32_t u = a, v; !s->err; u = v) {
-		v = next0(s, u);
-		check_pair(s, u, v);
-		if (v == NIL || node_x(s, v, s->y) > k.x)
-			break;
+		if (s->nd[u].marked)
+			s->sites[live++] = (struct site){ rank_of(s, u), u };
+	}
+	if (live > 1)
+		qsort(s->sites, live, sizeof(struct site), site_cmp);
+	for (size_t m = 0; m < live; m++) {
+		if (s->nd[s->sites[m].node].marked)
+			settle(s, s->sites[m].node);
 	}
 }
 
@@ -388,7 +451,7 @@ static uint32_t set_heights(struct node *nd, uint32_t n)
 			h++;
 		nd[i] = (struct node){ .height = i == HEAD ? MAX_LEVEL : h, .link = links,
 				       .edge = i + 1 <= n ? i + 1 : NIL };
-		links += 2 * nd[i].height;
+		links += LINK_SIZE * nd[i].height;
 	}
 	return links;
 }
@@ -397,19 +460,23 @@ static int setup(struct sweep *s, uint32_t n, struct end **ends)
 {
 	struct raster_ctx *ctx = s->ctx;
 
-	if (n > (UINT32_MAX - 2 * MAX_LEVEL) / (2 * MAX_LEVEL) ||
+	if (n > (UINT32_MAX - LINK_SIZE * MAX_LEVEL) / (LINK_SIZE * MAX_LEVEL) ||
 	    raster_buf_reserve(&ctx->tess_nodes, ((size_t)n + 1) * sizeof(struct node)) ||
-	    raster_buf_reserve(&ctx->tess_ends, 2 * (size_t)n * sizeof(struct end)))
+	    raster_buf_reserve(&ctx->tess_ends, 2 * (size_t)n * sizeof(struct end)) ||
+	    raster_buf_reserve(&ctx->tess_sites, 2 * (size_t)n * sizeof(struct site)))
 		return raster_mem_error(&ctx->mem);
 	s->nd = ctx->tess_nodes.data;
+	s->sites = ctx->tess_sites.data;
 
 	uint32_t links = set_heights(s->nd, n);
 
 	if (raster_buf_reserve(&ctx->tess_links, (size_t)links * sizeof(uint32_t)))
 		return raster_mem_error(&ctx->mem);
 	s->ln = ctx->tess_links.data;
-	for (uint32_t l = 0; l < MAX_LEVEL; l++)
+	for (uint32_t l = 0; l < MAX_LEVEL; l++) {
 		*next_at(s, HEAD, l) = NIL;
+		*span_at(s, HEAD, l) = 1;
+	}
 	s->nd[HEAD].w = 0;
 	s->free = n ? 1 : NIL;
 	*ends = ctx->tess_ends.data;
@@ -442,12 +509,12 @@ int tess_sweep(struct raster_ctx *ctx, uint32_t n, bool evenodd,
 		if (i == nends)
 			break;
 		s.y = yv;
-		for (size_t j = i; i < nends && ends[i].y == yv; j = i) {
-			while (i < nends && ends[i].y == yv && ends[i].x == ends[j].x)
-				i++;
-			point(&s, ends, j, i,
-			      i < nends && ends[i].y == yv ? ends[i].x : INFINITY);
-		}
+
+		size_t j = i;
+
+		while (i < nends && ends[i].y == yv)
+			i++;
+		line(&s, ends, j, i);
 	}
 	*traps = ctx->tess_traps.data;
 	*count = s.ntraps;
