@@ -529,16 +529,19 @@ unsigned tess_trap_triangles(const struct tess_edge *e, const struct tess_trap *
 		{ tess_edge_x(l, t->y0), t->y0 }, { tess_edge_x(r, t->y0), t->y0 },
 		{ tess_edge_x(r, t->y1), t->y1 }, { tess_edge_x(l, t->y1), t->y1 },
 	};
-	/* twice the areas of (0, 1, 2) and (0, 2, 3) */
-	double a0 = (p[1].x - p[0].x) * (p[2].y - p[0].y);
-	double a1 = (p[2].x - p[3].x) * (p[3].y - p[0].y);
+	/*
+	 * y0 < y1, so (0, 1, 2) and (0, 2, 3) have positive area where the
+	 * width at y0 and at y1 is positive: compared, not multiplied by the
+	 * height, a product that underflows to 0 for coordinates 2^-870.
+	 */
+	bool top = p[1].x > p[0].x, bottom = p[2].x > p[3].x;
 	unsigned n = 0;
 
 	for (int i = 0; i < 4; i++)
 		p[i] = (struct raster_point){ ldexp(p[i].x, exp), ldexp(p[i].y, exp) };
-	if (a0 > 0)
+	if (top)
 		out[n++] = (struct raster_triangle){ p[0], p[1], p[2] };
-	if (a1 > 0)
+	if (bottom)
 		out[n++] = (struct raster_triangle){ p[0], p[2], p[3] };
 	return n;
 }
