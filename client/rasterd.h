@@ -142,7 +142,7 @@ enum rd_fill_method {
 /* The layer's extra buffers (rd_free_buffers()). */
 #define RD_BUFFER_DEPTH	(1u << 0)
 
-/* A triangle of rd_tessellate(): counter-clockwise on screen (y down), positive area. */
+/* A triangle of rd_tessellate(): (b - a) x (c - a) > 0, clockwise as seen on screen (y down). */
 struct rd_triangle {
 	struct rd_dpoint a, b, c;
 };

@@ -383,7 +383,7 @@ struct proto_snapshot_data {
 
 /*
  * Triangles of a TESSELLATE, followed by count triangles of six float64
- * (a.x, a.y, b.x, b.y, c.x, c.y; positive area with y down). A
+ * (a.x, a.y, b.x, b.y, c.x, c.y; (b - a) x (c - a) > 0, clockwise on a y-down screen). A
  * tessellation is sent in as many events as it needs, in order; the last
  * has flags bit 0 set (one event with count 0 when there are none).
  */
