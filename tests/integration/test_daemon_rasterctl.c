@@ -149,16 +149,32 @@ static bool same_as(const struct front *f, const void *arg)
 	return !memcmp(f->xrgb, ((const struct front *)arg)->xrgb, (size_t)W * H * 4);
 }
 
-/* Once rasterctl has gone its layer goes: the display turns black (the frame count then). */
+/*
+ * Once rasterctl has gone its layer goes: the display turns black. The
+ * frame count then, once no frame has come for a while (SETTLE_MS, ten
+ * times that under a wrapper such as valgrind), so that a late frame of
+ * the layer going away is not counted against the next run.
+ */
+#define SETTLE_MS 300
 static uint64_t settled_black(void)
 {
 	static const uint32_t black = 0;
+	int quiet_ms = getenv("RASTERD_WRAPPER") ? 10 * SETTLE_MS : SETTLE_MS;
 	struct front f;
 	bool ok = front_wait(&d, &f, is_uniform, &black);
 	uint64_t frame = f.frame;
 
 	CHECK(ok, "the display did not return to black after rasterctl exited");
 	front_free(&f);
+	for (int still = 0; ok && still < quiet_ms; still += 50) {
+		usleep(50 * 1000);
+		if (front_read(&d, &f) != 0)
+			break;
+		if (f.frame != frame)
+			still = -50;
+		frame = f.frame;
+		front_free(&f);
+	}
 	return frame;
 }
 
