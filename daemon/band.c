@@ -534,6 +534,8 @@ int band_cut(struct band *b, struct raster_rect clip, const uint64_t *rows, uint
 
 	b->clip = clip;
 	b->count = b->next = 0;
+	b->parts = 1;
+	b->row = clip.y0;
 	for (int32_t i = 0; i < h; i++) {
 		total += rows[i];
 		most = rows[i] > most ? rows[i] : most;
@@ -738,9 +740,22 @@ int band_plan(struct band *b, const struct proto_request *req, const struct rast
 struct raster_rect band_next(struct band *b)
 {
 	struct raster_rect r = b->clip;
+	int32_t start = b->clip.y0 + (b->next ? b->ends[b->next - 1] : 0);
+	int32_t end = b->clip.y0 + b->ends[b->next];
+	int32_t step = (end - start + (int32_t)b->parts - 1) / (int32_t)b->parts;
 
-	r.y0 = b->clip.y0 + (b->next ? b->ends[b->next - 1] : 0);
-	r.y1 = b->clip.y0 + b->ends[b->next];
-	b->next++;
+	r.y0 = b->row > start ? b->row : start;
+	r.y1 = r.y0 + step < end ? r.y0 + step : end;
+	b->row = r.y1;
+	if (r.y1 == end)
+		b->next++;
 	return r;
+}
+
+void band_took(struct band *b, uint64_t ns)
+{
+	if (ns > BAND_SPLIT_OVER && b->parts < BAND_MAX_PARTS)
+		b->parts *= 2;
+	else if (ns < BAND_SPLIT_UNDER && b->parts > 1)
+		b->parts /= 2;
 }

@@ -89,6 +89,8 @@ struct band {
 	uint32_t count, next;	 /* bands planned, the next one; count 0: no draw in progress */
 	bool waited;		 /* the loop turn since the last band was the others' */
 	uint64_t spent_ns;	 /* CPU time of the bands drawn so far */
+	uint32_t parts;		 /* each planned band is drawn in so many parts (band_took) */
+	int32_t row;		 /* where the next part of the current planned band starts */
 	uint16_t ends[BAND_MAX_BANDS]; /* each band's end, in rows from clip.y0 */
 };
 
@@ -139,8 +141,24 @@ static inline bool band_turn(struct band *b)
 	return !b->waited;
 }
 
-/* The clip of the next band, now counted as drawn; the last one ends the split. */
+/*
+ * The clip of the next band, now counted as drawn; the last one ends the
+ * split. A planned band is handed out in b->parts parts of equal rows.
+ */
 struct raster_rect band_next(struct band *b);
+
+/*
+ * Where the cost model was wrong: a band that took ns of CPU over
+ * BAND_SPLIT_OVER has the planned bands after it drawn in twice as many
+ * parts (at most BAND_MAX_PARTS), one under BAND_SPLIT_UNDER in half as
+ * many; so a draw the model underrates (pixels where many crossing edges
+ * meet, which the exact fill resolves one by one) keeps the other clients'
+ * waits near the budget after its first bands, for more preparation in all.
+ */
+#define BAND_SPLIT_OVER (3 * (uint64_t)BAND_BUDGET)
+#define BAND_SPLIT_UNDER ((uint64_t)BAND_BUDGET / 2)
+#define BAND_MAX_PARTS 16u
+void band_took(struct band *b, uint64_t ns);
 
 /* Stop the split (a band failed). */
 static inline void band_end(struct band *b)

@@ -772,7 +772,7 @@ static bool draw_band(const struct request_env *env, struct client *c,
 	struct raster_rect clip;
 	bool had_depth = c->layer.buffers.depth.z != NULL;
 	const char *why = "";
-	uint64_t t0;
+	uint64_t t0, took;
 	int err;
 
 	if (!band_active(&c->band)) {
@@ -798,7 +798,9 @@ static bool draw_band(const struct request_env *env, struct client *c,
 	s->clip = band_next(&c->band);
 	t0 = clock_cpu_ns();
 	draw(env, c, req);
-	c->band.spent_ns += clock_cpu_ns() - t0;
+	took = clock_cpu_ns() - t0;
+	c->band.spent_ns += took;
+	band_took(&c->band, took);
 	s->clip = clip;
 	/* what the cost model missed is stopped here: the rows drawn stay, the rest is not */
 	if (band_active(&c->band) && c->band.spent_ns > env->max_draw_ns)

@@ -94,15 +94,39 @@ static double cross_at(double a0, double b0, double a1, double b1, double c)
 struct emitter {
 	struct fix_point *pts, *start;
 	double x0, y0, x1, y1;
+	struct fix_point lo, hi; /* the box's corners in fixed point */
 	struct fix_point min, max;
 	int32_t shift;
 };
 
+/*
+ * Whether a, b, c lie on one side of the box's border: then the edges
+ * a -> b -> c add up to a -> c (horizontal ones add nothing, vertical ones
+ * on one line the signed rows between their ends), so b can go. What lies
+ * outside the box collapses to a few points on its border, and a fill of
+ * one band of a long outline holds little more than what crosses the band.
+ */
+static bool on_one_side(const struct emitter *em, struct fix_point a, struct fix_point b,
+			struct fix_point c)
+{
+	if (a.y == b.y && b.y == c.y)
+		return b.y == em->lo.y || b.y == em->hi.y;
+	return a.x == b.x && b.x == c.x && (b.x == em->lo.x || b.x == em->hi.x);
+}
+
 static void emit_fix(struct emitter *em, int32_t x, int32_t y)
 {
+	struct fix_point p = { x, y };
+
 	if (em->pts > em->start && em->pts[-1].x == x && em->pts[-1].y == y)
 		return;
-	*em->pts++ = (struct fix_point){ x, y };
+	if (em->pts - em->start >= 2 && on_one_side(em, em->pts[-2], em->pts[-1], p)) {
+		em->pts[-1] = p;
+		if (em->pts[-2].x == x && em->pts[-2].y == y)
+			em->pts--;
+		return;
+	}
+	*em->pts++ = p;
 }
 
 static void emit(struct emitter *em, double x, double y)
@@ -222,6 +246,8 @@ int clip_rings_fixed(struct raster_ctx *ctx, const struct raster_point *pts,
 
 	struct emitter em = {
 		.pts = ctx->ring.data, .x0 = box.x0, .y0 = box.y0, .x1 = box.x1, .y1 = box.y1,
+		.lo = { box.x0 * (1 << shift), box.y0 * (1 << shift) },
+		.hi = { box.x1 * (1 << shift), box.y1 * (1 << shift) },
 		.min = { INT32_MAX, INT32_MAX }, .max = { INT32_MIN, INT32_MIN }, .shift = shift,
 	};
 	uint32_t *rc = ctx->ring_counts.data;

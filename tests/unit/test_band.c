@@ -67,6 +67,38 @@ static void bands_cover_the_rows_once_within_the_budget(void)
 	}
 }
 
+/*
+ * Bands that take longer than the model said are split in parts after
+ * them, quicker ones joined again; the parts still cover every row once.
+ */
+static void slow_bands_are_split_after_them(void)
+{
+	for (int t = 0; t < 500; t++) {
+		int32_t h = 100 + rand() % 2000;
+		struct raster_rect clip = {0, 0, 64, h}, r;
+		const char *why = "";
+		int32_t y = 0;
+		uint32_t most = 1;
+		int bad = 0, n = 0, slow = rand() % 40;
+
+		random_rows(h);
+		if (band_cut(&b, clip, rows, 0, &why) < 0 || !band_active(&b))
+			continue;
+		while (band_active(&b)) {
+			r = band_next(&b);
+			bad += r.y0 != y || r.y1 <= r.y0;
+			/* the first slow bands are slower than the model by far, the rest quick */
+			band_took(&b, n++ < slow ? 4 * BAND_SPLIT_OVER : BAND_SPLIT_UNDER / 2);
+			CHECK(b.parts <= BAND_MAX_PARTS, "%u parts", b.parts);
+			most = b.parts > most ? b.parts : most;
+			y = r.y1;
+		}
+		CHECK(!bad && y == clip.y1, "rows 0..%d: bands end at %d, %d wrong", h, y, bad);
+		CHECK(slow < 5 || most == BAND_MAX_PARTS, "%d slow bands: at most %u parts", slow,
+		      most);
+	}
+}
+
 static void short_draws_are_not_split(void)
 {
 	struct raster_rect clip = {0, 0, 1920, 1080};
@@ -361,6 +393,7 @@ static void tessellating_fills_cost_more(void)
 int main(void)
 {
 	RUN(bands_cover_the_rows_once_within_the_budget);
+	RUN(slow_bands_are_split_after_them);
 	RUN(short_draws_are_not_split);
 	RUN(what_no_split_bounds_is_refused);
 	RUN(cost_counts_rows_inside_the_clip);
