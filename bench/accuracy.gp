@@ -13,9 +13,9 @@ atleast(v) = v > 0.01 ? v : 0.01
 pick(s, col) = strcol(1) eq s ? atleast(column(col)) : NaN
 set multiplot layout 1, 2
 set ylabel 'RMS error (1/255)'
-plot for [s in scenes] csv using 3:(pick(s, 4)) every ::1 with points pt 7 title s, \
+plot for [s in scenes] csv using 3:(pick(s, 4)) every ::1 with points pt 7 title s noenhanced, \
      csv using 3:(atleast($4)):2 every ::1 with labels font ',7' offset 0, 0.7 notitle
 set ylabel 'max error (1/255)'
-plot for [s in scenes] csv using 3:(pick(s, 5)) every ::1 with points pt 7 title s, \
+plot for [s in scenes] csv using 3:(pick(s, 5)) every ::1 with points pt 7 title s noenhanced, \
      csv using 3:(atleast($5)):2 every ::1 with labels font ',7' offset 0, 0.7 notitle
 unset multiplot
