@@ -16,6 +16,7 @@
 #include <string.h>
 
 #include "../check.h"
+#include "../image.h"
 #include "raster.h"
 
 #define BLACK 0xff000000u
@@ -23,27 +24,6 @@
 #define BLUE 0xff0000ffu
 
 static struct raster_ctx *ctx;
-
-struct img {
-	uint32_t *px;
-	struct raster_surface s;
-};
-
-static struct img img_new(int w, int h, uint32_t bg)
-{
-	int stride = w + 3;
-	struct img im = { .px = malloc(sizeof(uint32_t) * (size_t)stride * (size_t)h) };
-
-	for (size_t i = 0; i < (size_t)stride * (size_t)h; i++)
-		im.px[i] = bg;
-	im.s = (struct raster_surface){ im.px, w, h, stride, { 0, 0, w, h } };
-	return im;
-}
-
-static uint32_t px(const struct img *im, int x, int y)
-{
-	return im->px[(size_t)y * (size_t)im->s.stride + (size_t)x];
-}
 
 struct zbuf {
 	float *z;
@@ -184,7 +164,7 @@ static void test_depth_functions(void)
 				CHECK(!wrong_z, "func %d write %d aa %d: %d depth values wrong", f, write, aa,
 				      wrong_z);
 				free(b.z);
-				free(im.px);
+				img_free(&im);
 			}
 		}
 	}

@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "../check.h"
+#include "../image.h"
 #include "../oracle/oracle.h"
 #include "fill.h"
 #include "raster.h"
@@ -25,40 +26,6 @@
 #define EXACT_MAX 2.0
 
 static struct raster_ctx *ctx;
-
-/* A surface with its own pixels, stride wider than the width. */
-struct img {
-	uint32_t *px;
-	struct raster_surface s;
-};
-
-static struct img img_new(int w, int h, uint32_t bg)
-{
-	int stride = w + 3;
-	struct img im = { .px = malloc(sizeof(uint32_t) * (size_t)stride * (size_t)h) };
-
-	for (size_t i = 0; i < (size_t)stride * (size_t)h; i++)
-		im.px[i] = bg;
-	im.s = (struct raster_surface){ im.px, w, h, stride, { 0, 0, w, h } };
-	return im;
-}
-
-static void img_free(struct img *im)
-{
-	free(im->px);
-}
-
-static uint32_t px(const struct img *im, int x, int y)
-{
-	return im->px[(size_t)y * (size_t)im->s.stride + (size_t)x];
-}
-
-static bool img_same(const struct img *a, const struct img *b)
-{
-	size_t n = (size_t)a->s.stride * (size_t)a->s.height;
-
-	return a->s.stride == b->s.stride && !memcmp(a->px, b->px, n * sizeof(uint32_t));
-}
 
 /* Largest difference of the blue channel between a and b over the surface. */
 static int max_diff(const struct img *a, const struct img *b)

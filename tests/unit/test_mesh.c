@@ -20,6 +20,7 @@
 #include <time.h>
 
 #include "../check.h"
+#include "../image.h"
 #include "raster.h"
 
 #define PI 3.14159265358979323846
@@ -29,38 +30,6 @@
 static struct raster_ctx *ctx;
 
 /* ---- images ---- */
-
-struct img {
-	uint32_t *px;
-	struct raster_surface s;
-};
-
-static struct img img_new(int w, int h, uint32_t bg)
-{
-	int stride = w + 5;
-	struct img im = { .px = malloc(sizeof(uint32_t) * (size_t)stride * (size_t)h) };
-
-	for (size_t i = 0; i < (size_t)stride * (size_t)h; i++)
-		im.px[i] = bg;
-	im.s = (struct raster_surface){ im.px, w, h, stride, { 0, 0, w, h } };
-	return im;
-}
-
-static void img_free(struct img *im)
-{
-	free(im->px);
-}
-
-static uint32_t px(const struct img *im, int x, int y)
-{
-	return im->px[(size_t)y * (size_t)im->s.stride + (size_t)x];
-}
-
-static bool img_same(const struct img *a, const struct img *b)
-{
-	return !memcmp(a->px, b->px,
-		       sizeof(uint32_t) * (size_t)a->s.stride * (size_t)a->s.height);
-}
 
 static int chan_diff(uint32_t a, uint32_t b)
 {
