@@ -114,4 +114,31 @@ static inline struct rd_conn *peer_start(int *peer)
 	return c;
 }
 
+/* A library connection and the peer that plays the daemon, with the last request it decoded. */
+struct peer_fixture {
+	int peer;
+	struct rd_conn *c;
+	struct proto_request r;
+};
+
+static inline bool fixture_start(struct peer_fixture *f)
+{
+	f->c = peer_start(&f->peer);
+	return f->c != NULL;
+}
+
+static inline void fixture_stop(struct peer_fixture *f)
+{
+	rd_disconnect(f->c);
+	close(f->peer);
+}
+
+/* Flush and decode the next request into buf (cap bytes); false unless it is valid and op. */
+static inline bool fixture_next(struct peer_fixture *f, uint32_t *buf, size_t cap, uint16_t op)
+{
+	if (rd_flush(f->c) < 0)
+		return false;
+	return peer_read(f->peer, buf, cap, &f->r) == PROTO_ERR_NONE && f->r.opcode == op;
+}
+
 #endif

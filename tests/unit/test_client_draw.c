@@ -13,39 +13,19 @@
 #include "../check.h"
 #include "client_peer.h"
 
-struct fixture {
-	int peer;
-	struct rd_conn *c;
-	uint32_t buf[256];
-	struct proto_request r;
-};
-
-static bool start(struct fixture *f)
-{
-	f->c = peer_start(&f->peer);
-	return f->c != NULL;
-}
-
-static void stop(struct fixture *f)
-{
-	rd_disconnect(f->c);
-	close(f->peer);
-}
+static uint32_t req_buf[256];
 
 /* Flush and decode the next request; false unless it is valid and op. */
-static bool next(struct fixture *f, uint16_t op)
+static bool next(struct peer_fixture *f, uint16_t op)
 {
-	if (rd_flush(f->c) < 0)
-		return false;
-	return peer_read(f->peer, f->buf, sizeof(f->buf), &f->r) == PROTO_ERR_NONE &&
-	       f->r.opcode == op;
+	return fixture_next(f, req_buf, sizeof(req_buf), op);
 }
 
 static void test_state_calls(void)
 {
-	struct fixture f;
+	struct peer_fixture f;
 
-	if (!start(&f))
+	if (!fixture_start(&f))
 		return;
 	CHECK(rd_set_color(f.c, 0x80112233) == 0 && next(&f, PROTO_SET_COLOR) &&
 	      f.r.u.set_color.argb == 0x80112233, "color");
@@ -67,15 +47,15 @@ static void test_state_calls(void)
 	      f.r.u.set_layer.h == 80 && f.r.u.set_layer.z == -2 && f.r.u.set_layer.visible == 0,
 	      "layer");
 	CHECK(rd_last_request(f.c) == 8, "7 requests after HELLO: %u", rd_last_request(f.c));
-	stop(&f);
+	fixture_stop(&f);
 }
 
 static void test_drawing_calls(void)
 {
 	struct rd_point pts[4] = { { 0, 0 }, { 10, 0 }, { 10, 10 }, { -1e20f, 0.25f } };
-	struct fixture f;
+	struct peer_fixture f;
 
-	if (!start(&f))
+	if (!fixture_start(&f))
 		return;
 	CHECK(rd_clear(f.c, 0xff00ff00) == 0 && next(&f, PROTO_CLEAR) &&
 	      f.r.u.clear.argb == 0xff00ff00, "clear");
@@ -91,7 +71,7 @@ static void test_drawing_calls(void)
 	      f.r.flags == 0 && f.r.u.polyline.count == 2, "open polyline");
 	CHECK(rd_polyline(f.c, NULL, 0, false) == 0 && next(&f, PROTO_POLYLINE) &&
 	      f.r.u.polyline.count == 0, "empty polyline");
-	stop(&f);
+	fixture_stop(&f);
 }
 
 static void test_polygon_wire_bytes(void)
@@ -105,9 +85,9 @@ static void test_polygon_wire_bytes(void)
 		0x40a00000, 0x40c00000, 0x3f000000, 0xc0000000,
 	};
 	uint32_t got[13] = { 0 };
-	struct fixture f;
+	struct peer_fixture f;
 
-	if (!start(&f))
+	if (!fixture_start(&f))
 		return;
 	CHECK(rd_polygon(f.c, pts, counts, 2) == 0 && rd_flush(f.c) == 0, "queued");
 	CHECK(peer_pending(f.peer) == 52, "%d bytes", peer_pending(f.peer));
@@ -115,14 +95,14 @@ static void test_polygon_wire_bytes(void)
 	      "bytes as the protocol describes them");
 	CHECK(rd_polygon(f.c, NULL, NULL, 0) == 0 && next(&f, PROTO_POLYGON) &&
 	      f.r.u.polygon.ncontours == 0, "empty polygon");
-	stop(&f);
+	fixture_stop(&f);
 }
 
 static void test_present_numbers_frames_and_flushes(void)
 {
-	struct fixture f;
+	struct peer_fixture f;
 
-	if (!start(&f))
+	if (!fixture_start(&f))
 		return;
 	rd_line(f.c, 0, 0, 1, 1);
 	CHECK(rd_present(f.c) == 1, "first present is frame 1");
@@ -130,17 +110,17 @@ static void test_present_numbers_frames_and_flushes(void)
 	      peer_pending(f.peer));
 	CHECK(rd_present(f.c) == 2 && rd_present(f.c) == 3, "frames 2, 3");
 	CHECK(next(&f, PROTO_LINE) && next(&f, PROTO_PRESENT), "line then present");
-	stop(&f);
+	fixture_stop(&f);
 }
 
 static void test_bad_arguments_queue_nothing(void)
 {
 	struct rd_point *big = calloc(PROTO_MAX_MESSAGE / 8, sizeof(*big));
 	uint32_t counts[2] = { 2, PROTO_MAX_MESSAGE / 8 - 2 };
-	struct fixture f;
+	struct peer_fixture f;
 	uint32_t before;
 
-	if (!big || !start(&f))
+	if (!big || !fixture_start(&f))
 		return;
 	before = rd_last_request(f.c);
 	CHECK(rd_polyline(f.c, NULL, 3, false) == -EINVAL, "NULL points");
@@ -152,7 +132,7 @@ static void test_bad_arguments_queue_nothing(void)
 	CHECK(rd_flush(f.c) == 0 && peer_pending(f.peer) == 0, "nothing written");
 	CHECK(rd_line(f.c, NAN, 0, 1, 1) == 0, "values are the daemon's to check");
 	free(big);
-	stop(&f);
+	fixture_stop(&f);
 }
 
 /* Read one request of exactly the message limit from fd: 0 when it is a whole POLYGON. */
@@ -176,12 +156,12 @@ static void test_message_of_the_limit_is_sent_and_one_more_point_refused(void)
 {
 	uint32_t count = (PROTO_MAX_MESSAGE - sizeof(struct proto_header) - 8) / 8;
 	struct rd_point *pts = calloc(count + 1, sizeof(*pts));
-	struct fixture f;
+	struct peer_fixture f;
 	int status = -1;
 	uint32_t before;
 	pid_t pid;
 
-	if (!pts || !start(&f))
+	if (!pts || !fixture_start(&f))
 		return;
 	before = rd_last_request(f.c);
 	CHECK(rd_polygon(f.c, pts, &count, 1) == 0, "1 MiB polygon queued");
@@ -196,7 +176,7 @@ static void test_message_of_the_limit_is_sent_and_one_more_point_refused(void)
 	}
 	CHECK(pid > 0 && rd_flush(f.c) == 0, "written");
 	/* the reader sees the end of the stream if it waits for more than was written */
-	stop(&f);
+	fixture_stop(&f);
 	waitpid(pid, &status, 0);
 	CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0,
 	      "the peer read no whole 1 MiB polygon");
@@ -204,7 +184,7 @@ static void test_message_of_the_limit_is_sent_and_one_more_point_refused(void)
 }
 
 /* Flush and read the next request's bytes into buf (256 words): its size, 0 on failure. */
-static size_t next_bytes(struct fixture *f, uint32_t *buf)
+static size_t next_bytes(struct peer_fixture *f, uint32_t *buf)
 {
 	struct proto_header h;
 
@@ -225,11 +205,11 @@ static void test_double_calls_send_float32_when_it_holds_the_values(void)
 		{0.5, -3}, {(double)1e30f, 7.25}, {(double)-1e-30f, 0}, {5, 6}};
 	static const uint32_t counts[2] = {3, 1};
 	uint32_t a[256], b[256];
-	struct fixture f;
+	struct peer_fixture f;
 	int same = 0;
 	size_t n;
 
-	if (!start(&f))
+	if (!fixture_start(&f))
 		return;
 	rd_line(f.c, 1, 2.5f, -3, 1e30f);
 	n = next_bytes(&f, a);
@@ -256,7 +236,7 @@ static void test_double_calls_send_float32_when_it_holds_the_values(void)
 	rd_polygons_d(f.c, dp, counts, 2);
 	same += n && next_bytes(&f, b) == n && !memcmp(a, b, n);
 	CHECK(same == 6, "%d of 6 double calls sent their float call's bytes", same);
-	stop(&f);
+	fixture_stop(&f);
 }
 
 /* Whether the decoded request has PROTO_F64 and its n points are want's. */
@@ -283,9 +263,9 @@ static void test_double_calls_send_float64_when_float32_loses_a_value(void)
 		{1, 2}, {3, 10000030.5}, {1e15 + 0.25, -4}, {1e39, 0}};
 	static const uint32_t counts[2] = {1, 3};
 	const struct rd_dpoint line[2] = {{10000030.5, 0}, {1, 2}}, rect[2] = {{0, 0.1}, {1, 1}};
-	struct fixture f;
+	struct peer_fixture f;
 
-	if (!start(&f))
+	if (!fixture_start(&f))
 		return;
 	CHECK(rd_line_d(f.c, 10000030.5, 0, 1, 2) == 0 && next(&f, PROTO_LINE) &&
 		      f.r.flags == PROTO_F64 && f.r.u.line.a.x == line[0].x && f.r.u.line.b.y == 2,
@@ -309,7 +289,7 @@ static void test_double_calls_send_float64_when_float32_loses_a_value(void)
 	CHECK(rd_line_d(f.c, NAN, 0, 1, INFINITY) == 0 && rd_flush(f.c) == 0 &&
 		      peer_pending(f.peer) == 8 + 16,
 	      "NaN and Inf are sent, as float32");
-	stop(&f);
+	fixture_stop(&f);
 }
 
 /* Float64 takes twice the bytes: a polyline of 65536 such points is over 1 MiB. */
@@ -317,10 +297,10 @@ static void test_double_calls_refuse_what_float64_makes_too_big(void)
 {
 	struct rd_dpoint *big = calloc(PROTO_MAX_POINTS, sizeof(*big));
 	uint32_t count = PROTO_MAX_POINTS;
-	struct fixture f;
+	struct peer_fixture f;
 	uint32_t before;
 
-	if (!big || !start(&f))
+	if (!big || !fixture_start(&f))
 		return;
 	big[7].x = 0.1;
 	before = rd_last_request(f.c);
@@ -331,7 +311,7 @@ static void test_double_calls_refuse_what_float64_makes_too_big(void)
 	CHECK(rd_last_request(f.c) == before && rd_flush(f.c) == 0 && peer_pending(f.peer) == 0,
 	      "nothing queued");
 	free(big);
-	stop(&f);
+	fixture_stop(&f);
 }
 
 int main(void)

@@ -16,37 +16,17 @@
 
 static uint32_t buf[PROTO_MAX_MESSAGE / 4];
 
-struct fixture {
-	int peer;
-	struct rd_conn *c;
-	struct proto_request r;
-};
-
-static bool start(struct fixture *f)
-{
-	f->c = peer_start(&f->peer);
-	return f->c != NULL;
-}
-
-static void stop(struct fixture *f)
-{
-	rd_disconnect(f->c);
-	close(f->peer);
-}
-
 /* Flush and decode the next request; false unless it is valid and op. */
-static bool next(struct fixture *f, uint16_t op)
+static bool next(struct peer_fixture *f, uint16_t op)
 {
-	if (rd_flush(f->c) < 0)
-		return false;
-	return peer_read(f->peer, buf, sizeof(buf), &f->r) == PROTO_ERR_NONE && f->r.opcode == op;
+	return fixture_next(f, buf, sizeof(buf), op);
 }
 
 static void test_depth_and_method_calls(void)
 {
-	struct fixture f;
+	struct peer_fixture f;
 
-	if (!start(&f))
+	if (!fixture_start(&f))
 		return;
 	CHECK(rd_set_depth(f.c, true, RD_DEPTH_GEQUAL, false) == 0 && next(&f, PROTO_SET_DEPTH) &&
 		      f.r.u.set_depth.enable == 1 && f.r.u.set_depth.func == PROTO_DEPTH_GEQUAL &&
@@ -71,7 +51,7 @@ static void test_depth_and_method_calls(void)
 		      peer_read(f.peer, buf, sizeof(buf), &f.r) == PROTO_ERR_BAD_VALUE,
 	      "method 7 sent, refused by proto");
 	CHECK(rd_last_request(f.c) == 7, "six requests after HELLO: %u", rd_last_request(f.c));
-	stop(&f);
+	fixture_stop(&f);
 }
 
 static const struct rd_vertex quad[4] = {
@@ -106,9 +86,9 @@ static bool same_vertices(const struct proto_request *r, const struct rd_vertex 
 static void test_mesh_sends_what_it_is_given(void)
 {
 	static const uint32_t idx[6] = {0, 1, 2, 2, 1, 3};
-	struct fixture f;
+	struct peer_fixture f;
 
-	if (!start(&f))
+	if (!fixture_start(&f))
 		return;
 	for (uint32_t attrs = 0; attrs <= RD_VERTEX_ALL; attrs++) {
 		CHECK(rd_mesh(f.c, quad, 4, idx, 6, RD_TRIANGLES, attrs) == 0 && next(&f, PROTO_MESH),
@@ -132,14 +112,14 @@ static void test_mesh_sends_what_it_is_given(void)
 	CHECK(rd_mesh(f.c, NULL, 0, NULL, 0, RD_TRIANGLES, 0) == 0 && next(&f, PROTO_MESH) &&
 		      f.r.u.mesh.m.nvertices == 0,
 	      "an empty mesh");
-	stop(&f);
+	fixture_stop(&f);
 }
 
 /*
  * Queue and flush a mesh too big for the socket's buffer from a child,
  * while this process reads it: whether it arrived as a valid MESH.
  */
-static bool next_big_mesh(struct fixture *f, const struct rd_vertex *v, uint32_t nv,
+static bool next_big_mesh(struct peer_fixture *f, const struct rd_vertex *v, uint32_t nv,
 			  const uint32_t *idx, uint32_t ni)
 {
 	int status = -1;
@@ -160,9 +140,9 @@ static void test_mesh_picks_index_size_and_encoding(void)
 	static struct rd_vertex many[65537];
 	uint32_t idx[3] = {0, 65535, 2};
 	struct rd_vertex v[3] = {quad[0], quad[1], quad[2]};
-	struct fixture f;
+	struct peer_fixture f;
 
-	if (!start(&f))
+	if (!fixture_start(&f))
 		return;
 	for (uint32_t i = 0; i < 65537; i++)
 		many[i] = (struct rd_vertex){i % 300, i / 300, 0, 1, 0, 0, 0};
@@ -193,7 +173,7 @@ static void test_mesh_picks_index_size_and_encoding(void)
 		      next(&f, PROTO_MESH) && proto_request_f64(&f.r) &&
 		      proto_vertex_get(&f.r, 0).v == 1e300,
 	      "v beyond float's range");
-	stop(&f);
+	fixture_stop(&f);
 }
 
 /* One coloured vertex through three u16 indices of a strip, as proto.h lays it out. */
@@ -208,25 +188,25 @@ static void test_mesh_wire_bytes(void)
 	};
 	const struct rd_vertex v = {1, -10, 7, 7, 7, 7, 0x11223344};
 	uint8_t got[sizeof(want)];
-	struct fixture f;
+	struct peer_fixture f;
 
-	if (!start(&f))
+	if (!fixture_start(&f))
 		return;
 	CHECK(rd_mesh(f.c, &v, 1, (const uint32_t[3]){0, 0, 0}, 3, RD_TRIANGLE_STRIP,
 		      RD_VERTEX_COLOR) == 0 &&
 		      rd_flush(f.c) == 0 && peer_pending(f.peer) == (int)sizeof(want) &&
 		      read_all(f.peer, got, sizeof(got)) && !memcmp(got, want, sizeof(want)),
 	      "bytes differ");
-	stop(&f);
+	fixture_stop(&f);
 }
 
 static void test_mesh_bad_arguments_queue_nothing(void)
 {
 	static const uint32_t idx[3] = {0, 1, 2};
-	struct fixture f;
+	struct peer_fixture f;
 	uint32_t before;
 
-	if (!start(&f))
+	if (!fixture_start(&f))
 		return;
 	before = rd_last_request(f.c);
 	CHECK(rd_mesh(f.c, NULL, 3, NULL, 0, RD_TRIANGLES, 0) == -EINVAL, "NULL vertices");
@@ -241,7 +221,7 @@ static void test_mesh_bad_arguments_queue_nothing(void)
 	CHECK(rd_mesh(f.c, quad, 2, idx, 3, RD_TRIANGLES, 0) == 0 && rd_flush(f.c) == 0 &&
 		      peer_read(f.peer, buf, sizeof(buf), &f.r) == PROTO_ERR_BAD_VALUE,
 	      "an index out of range is the daemon's to refuse");
-	stop(&f);
+	fixture_stop(&f);
 }
 
 /* Child: read one request of exactly the message limit; 0 when it is a valid MESH. */
@@ -265,12 +245,12 @@ static void test_mesh_of_the_limit_is_sent_and_more_refused(void)
 	uint32_t nv = (PROTO_MAX_MESSAGE - 20 - 4) / 8;
 	struct rd_vertex *v = calloc(nv + 1, sizeof(*v));
 	const uint32_t idx[2] = {0, 1};
-	struct fixture f;
+	struct peer_fixture f;
 	int status = -1;
 	uint32_t before;
 	pid_t pid;
 
-	if (!v || !start(&f))
+	if (!v || !fixture_start(&f))
 		return;
 	before = rd_last_request(f.c);
 	CHECK(rd_mesh(f.c, v, nv + 1, NULL, 0, RD_TRIANGLE_STRIP, 0) == -E2BIG,
@@ -294,7 +274,7 @@ static void test_mesh_of_the_limit_is_sent_and_more_refused(void)
 		_exit(ret);
 	}
 	CHECK(pid > 0 && rd_flush(f.c) == 0, "written");
-	stop(&f);
+	fixture_stop(&f);
 	waitpid(pid, &status, 0);
 	CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0, "the peer read no 1 MiB mesh");
 	free(v);
@@ -325,11 +305,11 @@ static void test_tessellate_gathers_triangles(void)
 	const struct rd_dpoint pts[5] = {{0, 0}, {10, 0}, {0, 10}, {1, 1}, {2, 10000030.5}};
 	const uint32_t counts[2] = {3, 2};
 	struct rd_triangle *tris = NULL;
-	struct fixture f;
+	struct peer_fixture f;
 	uint32_t n = 99;
 	bool ok = true;
 
-	if (!start(&f))
+	if (!fixture_start(&f))
 		return;
 	/* TESSELLATE will be request 2: two triangles, then one, coordinates 0.25, 1.25 ... */
 	send_triangles(f.peer, 2, 2, 3, false, 0.25);
@@ -354,7 +334,7 @@ static void test_tessellate_gathers_triangles(void)
 	CHECK(peer_read(f.peer, buf, sizeof(buf), &f.r) == PROTO_ERR_NONE &&
 		      f.r.opcode == PROTO_TESSELLATE && !proto_request_f64(&f.r),
 	      "float32 when it holds the points");
-	stop(&f);
+	fixture_stop(&f);
 }
 
 static void test_tessellate_refused(void)
@@ -363,11 +343,11 @@ static void test_tessellate_refused(void)
 	const uint32_t three = 3;
 	struct proto_error_event e = {2, PROTO_ERR_BAD_VALUE, 24};
 	struct rd_triangle *tris = (struct rd_triangle *)buf;
-	struct fixture f;
+	struct peer_fixture f;
 	struct rd_error err;
 	uint32_t n = 5;
 
-	if (!start(&f))
+	if (!fixture_start(&f))
 		return;
 	peer_send(f.peer, PROTO_ERROR, 0, &e, sizeof(e), "polygon point not finite", 24);
 	CHECK(rd_tessellate(f.c, pts, &three, 1, &tris, &n, &err) == -EINVAL,
@@ -381,7 +361,7 @@ static void test_tessellate_refused(void)
 	CHECK(rd_tessellate(f.c, pts, &three, 1, NULL, &n, NULL) == -EINVAL, "NULL tris");
 	CHECK(rd_tessellate(f.c, NULL, &three, 1, &tris, &n, NULL) == -EINVAL, "NULL points");
 	CHECK(rd_last_request(f.c) == 3, "no request queued for bad arguments");
-	stop(&f);
+	fixture_stop(&f);
 }
 
 /* A tessellation answered by events that break the protocol: fatal. */
@@ -390,16 +370,16 @@ static void check_broken(void (*send)(int peer), const char *what)
 	const struct rd_dpoint pts[3] = {{0, 0}, {10, 0}, {0, 10}};
 	const uint32_t three = 3;
 	struct rd_triangle *tris;
-	struct fixture f;
+	struct peer_fixture f;
 	uint32_t n;
 
-	if (!start(&f))
+	if (!fixture_start(&f))
 		return;
 	send(f.peer);
 	CHECK(rd_tessellate(f.c, pts, &three, 1, &tris, &n, NULL) == -EPROTO && !tris && n == 0,
 	      "%s", what);
 	CHECK(rd_set_depth(f.c, false, RD_DEPTH_LESS, false) == -EPROTO, "%s: sticky", what);
-	stop(&f);
+	fixture_stop(&f);
 }
 
 static void send_wrong_request(int peer)
@@ -445,17 +425,17 @@ static void test_triangles_unasked_for(void)
 	const struct rd_dpoint pts[3] = {{0, 0}, {10, 0}, {0, 10}};
 	const uint32_t three = 3;
 	struct rd_triangle *tris;
-	struct fixture f;
+	struct peer_fixture f;
 	uint32_t n;
 
-	if (!start(&f))
+	if (!fixture_start(&f))
 		return;
 	send_unasked(f.peer);
 	CHECK(rd_tessellate(f.c, pts, &three, 1, &tris, &n, NULL) == 0 && n == 1,
 	      "the answer taken");
 	free(tris);
 	CHECK(rd_dispatch(f.c) == -EPROTO, "the second answer is not asked for");
-	stop(&f);
+	fixture_stop(&f);
 }
 
 int main(void)
