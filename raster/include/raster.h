@@ -94,6 +94,34 @@ enum raster_fill_method {
 	RASTER_METHOD_COUNT
 };
 
+/*
+ * How a draw's pixels combine with the surface, all premultiplied. With s
+ * the draw's colour at a pixel (its texel, modulated by the vertex colour,
+ * for a textured mesh or an image), c its coverage there (0 .. 1), s' = c s
+ * (every channel, alpha too), d the surface's pixel and a_x the alpha of x:
+ *   SRC_OVER  d = s' + d (1 - a_s')           (the default)
+ *   SRC       d = s' + d (1 - c)              (replace, blended at the edge)
+ *   ADD       d = min(1, s' + d)
+ *   MULTIPLY  d = s' d + s' (1 - a_d) + d (1 - a_s')
+ *   SCREEN    d = s' + d - s' d
+ *   DST_OUT   d = d (1 - a_s')                (erase where the draw covers)
+ * per channel, the alpha channel by the same formula, each within 1/255 of
+ * the double-precision result. Every operator but SRC is linear in s', so
+ * coverage weighs the operator's result against d exactly as SRC's lerp
+ * does. Each pixel of a draw is combined once (a mesh, a polygon, a stroke
+ * are each one shape), except the pixels where an aliased polyline's
+ * segments meet, which each of them sets.
+ */
+enum raster_blend {
+	RASTER_BLEND_SRC_OVER,
+	RASTER_BLEND_SRC,
+	RASTER_BLEND_ADD,
+	RASTER_BLEND_MULTIPLY,
+	RASTER_BLEND_SCREEN,
+	RASTER_BLEND_DST_OUT,
+	RASTER_BLEND_COUNT
+};
+
 /* Everything a draw call needs besides geometry. */
 struct raster_style {
 	uint32_t color;			/* 0xAARRGGBB, not premultiplied */
@@ -105,9 +133,10 @@ struct raster_style {
 	double miter_limit;		/* ratio miter length / width, >= 1 */
 	uint32_t seed;			/* for RASTER_AA_JITTER and _STOCHASTIC */
 	enum raster_fill_method method;	/* for raster_fill_polygon */
+	enum raster_blend blend;	/* every draw call's operator */
 };
 
-/* Default style: opaque white, exact AA, nonzero, scanline, hairline, butt, miter 4. */
+/* Default style: opaque white, exact AA, nonzero, scanline, hairline, butt, miter 4, SRC_OVER. */
 struct raster_style raster_style_default(void);
 
 /* 0 when every enum of style is in range and its numbers are finite, else -EINVAL. */
@@ -164,7 +193,7 @@ int raster_clear(struct raster_surface *s, const struct raster_rect *rect, uint3
 /*
  * Fill a polygon made of ncontours closed contours; contour i has counts[i]
  * points, stored one after another in pts. Contours with fewer than 3 points
- * draw nothing. Coverage uses style->aa and style->rule, then SRC_OVER.
+ * draw nothing. Coverage uses style->aa and style->rule, then style->blend.
  */
 int raster_fill_polygon(struct raster_ctx *ctx, struct raster_surface *s,
 			const struct raster_point *pts, const uint32_t *counts,
@@ -264,6 +293,78 @@ enum raster_topology {
 	RASTER_TOPOLOGY_COUNT
 };
 
+/* ---- Textures ---- */
+
+/*
+ * A texture: premultiplied ARGB32 texels (every channel <= its alpha),
+ * owned by the caller, 1 .. RASTER_MAX_DIM a side. Texture coordinates
+ * are normalized: (0, 0) is the texture's top-left corner, (1, 1) its
+ * bottom-right one, so texel (i, j) covers [i/w, (i+1)/w) x [j/h, (j+1)/h)
+ * and its centre is ((i + 1/2)/w, (j + 1/2)/h).
+ *
+ * mipmaps, for RASTER_FILTER_TRILINEAR: raster_mipmap_bytes() of memory
+ * that raster_mipmap_build() filled from these texels, or NULL (trilinear
+ * then samples as bilinear). Level k (1, 2, ...) is max(1, w >> k) by
+ * max(1, h >> k), each texel the box-filtered mean of the texels of level
+ * k - 1 it covers, down to 1 x 1.
+ *
+ * opaque: the caller vouches that every alpha is 255 (draws may then copy
+ * in place of blending).
+ */
+struct raster_texture {
+	const uint32_t *pixels;
+	int32_t width, height;
+	int32_t stride;		/* in texels, >= width */
+	const uint32_t *mipmaps;
+	bool opaque;
+};
+
+enum raster_filter {
+	RASTER_FILTER_NEAREST,	 /* the texel whose square holds the sample point */
+	RASTER_FILTER_BILINEAR,	 /* the four nearest texel centres, weighted */
+	RASTER_FILTER_TRILINEAR, /* bilinear in the two mip levels of the pixel's footprint, blended */
+	RASTER_FILTER_COUNT
+};
+/*
+ * Trilinear's level of detail at a pixel is log2 of rho, the longer of
+ * the two vectors (du/dx, dv/dx) and (du/dy, dv/dy) in texels per pixel
+ * (exact derivatives of the interpolated coordinates at the pixel
+ * centre): rho <= 1 samples level 0 bilinearly (magnification), a
+ * fractional level l between levels floor(l) and floor(l) + 1 blends their
+ * bilinear samples by the fraction, and a level past the last samples the
+ * last.
+ */
+
+/* What a coordinate outside 0 .. 1 samples. */
+enum raster_wrap {
+	RASTER_WRAP_CLAMP,	/* the nearest edge texel */
+	RASTER_WRAP_REPEAT,	/* the texture tiled */
+	RASTER_WRAP_MIRROR,	/* tiled, every other copy mirrored */
+	RASTER_WRAP_COUNT
+};
+
+/* A texture and how it is sampled. */
+struct raster_sampler {
+	const struct raster_texture *texture;
+	enum raster_filter filter;
+	enum raster_wrap wrap_u, wrap_v;
+};
+
+/* 0 when the texture's description is valid (pixels set, sizes in range), else -EINVAL. */
+int raster_texture_check(const struct raster_texture *t);
+
+/* Bytes of the mip levels 1 .. of a w x h texture (0 for 1 x 1). */
+size_t raster_mipmap_bytes(int32_t width, int32_t height);
+
+/*
+ * Fill mem (raster_mipmap_bytes() of t's size) with t's mip levels, where
+ * they depend on the texels in dirty (all of them when dirty is NULL): a
+ * texture updated in part rebuilds the levels over that part alone.
+ * 0 or -EINVAL.
+ */
+int raster_mipmap_build(const struct raster_texture *t, uint32_t *mem,
+			const struct raster_rect *dirty);
+
 struct raster_mesh {
 	const struct raster_vertex *vertices;
 	uint32_t nvertices;
@@ -271,6 +372,14 @@ struct raster_mesh {
 	const uint32_t *indices;	/* NULL: 0, 1, ..., nindices - 1 */
 	uint32_t nindices;		/* a list's is a multiple of 3 */
 	enum raster_topology topology;
+	/*
+	 * NULL: untextured. Otherwise attrs must have RASTER_VERTEX_UV and
+	 * each pixel's colour is the texture sampled at the pixel centre's
+	 * (u, v) (perspective-correct with RASTER_VERTEX_W), times the
+	 * pixel's colour as an untextured mesh has it (per channel, /255):
+	 * white leaves the texels as they are.
+	 */
+	const struct raster_sampler *sampler;
 };
 
 enum raster_depth_func {
@@ -313,7 +422,7 @@ int raster_depth_clear(struct raster_depth *depth, const struct raster_rect *rec
 
 /*
  * Draw a triangle mesh with style's colour (when the vertices carry none),
- * aa mode and seed, and SRC_OVER. A mesh is one shape: every pixel is
+ * aa mode, seed and blend, textured when mesh->sampler is set. A mesh is one shape: every pixel is
  * blended once, with the mesh's coverage there, so triangles that share
  * an edge or a vertex leave no seam and blend nothing twice; a pixel
  * centre inside the union of the triangles (the top-left rule on shared
@@ -346,6 +455,23 @@ int raster_depth_clear(struct raster_depth *depth, const struct raster_rect *rec
 int raster_draw_mesh(struct raster_ctx *ctx, struct raster_surface *s,
 		     const struct raster_mesh *mesh, const struct raster_style *style,
 		     struct raster_depth *depth, const struct raster_depth_test *test);
+
+/*
+ * Draw the texture into the quad q[0] q[1] q[2] q[3], which the texture's
+ * corners (0, 0), (1, 0), (1, 1), (0, 1) map to, with sampler's filter
+ * (its wrap applies only to samples a filter takes past the texture's
+ * edge), style's aa mode, seed and blend. The mapping is the projective
+ * one of the unit square onto the quad (affine for a parallelogram, the
+ * identity's scale and shift for an axis-aligned rectangle), exact for a
+ * quad in perspective; a quad that is not convex, or whose corners are
+ * not in order around it, is -EINVAL. The texels are not modulated by
+ * style->color. A quad that maps texels 1:1 onto whole pixels draws them
+ * as they are (copied where the texture is opaque and the blend SRC_OVER
+ * or SRC). 0, -EINVAL (nothing drawn), -ENOMEM or -E2BIG.
+ */
+int raster_draw_image(struct raster_ctx *ctx, struct raster_surface *s,
+		      const struct raster_sampler *sampler, const struct raster_point q[4],
+		      const struct raster_style *style);
 
 /* ---- Tessellation ---- */
 
