@@ -91,7 +91,7 @@ static int grid_init(struct grid *g, int32_t cols, int32_t rows, double x0, doub
 			*p++ = a, *p++ = c, *p++ = d;
 		}
 	g->mesh = (struct raster_mesh){g->v, (uint32_t)nv, attrs, g->idx,
-				       (uint32_t)(p - g->idx), RASTER_TRIANGLES};
+				       (uint32_t)(p - g->idx), RASTER_TRIANGLES, NULL};
 	return 0;
 }
 
@@ -329,7 +329,7 @@ static int bench_gouraud(struct rig *r)
 	if (!err)
 		err = compare_gouraud(r, "gouraud_scattered",
 				      &(struct raster_mesh){v, count * 3, RASTER_VERTEX_COLOR, idx,
-							    count * 3, RASTER_TRIANGLES},
+							    count * 3, RASTER_TRIANGLES, NULL},
 				      false);
 	grid_finish(&g);
 	free(idx);

@@ -464,7 +464,8 @@ static bool convert_mesh(const struct request_env *env, const struct proto_reque
 				  pm->attrs,
 				  pm->nindices ? idx : NULL,
 				  pm->nindices ? pm->nindices : pm->nvertices,
-				  (enum raster_topology)pm->topology};
+				  (enum raster_topology)pm->topology,
+				  NULL};
 	return true;
 }
 

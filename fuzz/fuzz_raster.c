@@ -262,7 +262,7 @@ static void take_mesh(struct input *in, struct raster_mesh *m, struct raster_ver
 		}
 	}
 	*m = (struct raster_mesh){v, nv, attrs, indexed ? idx : NULL, indexed ? ni : nv,
-				  (enum raster_topology)topo};
+				  (enum raster_topology)topo, NULL};
 	in->bad |= topo == RASTER_TRIANGLES && m->nindices % 3;
 }
 

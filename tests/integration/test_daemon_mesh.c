@@ -113,7 +113,7 @@ static int reference(const struct tmesh *m, const struct raster_style *st,
 					 m->attrs,
 					 m->index_size ? m->idx : NULL,
 					 m->index_size ? m->ni : m->nv,
-					 (enum raster_topology)m->topology};
+					 (enum raster_topology)m->topology, NULL};
 
 		err = raster_draw_mesh(ctx, &s, &rm, st, test ? depth : NULL, test);
 	}

@@ -136,7 +136,7 @@ static void test_depth_functions(void)
 	const float stored[] = { 0.25f, 0.5f, 0.75f, -INFINITY, INFINITY, FLT_MAX, -FLT_MAX,
 				 0.5f, 0x1.000002p-1f, 0x1.fffffep-2f };
 	struct raster_vertex v[4];
-	struct raster_mesh m = { v, 4, RASTER_VERTEX_Z, quad_idx, 6, RASTER_TRIANGLES };
+	struct raster_mesh m = { v, 4, RASTER_VERTEX_Z, quad_idx, 6, RASTER_TRIANGLES, NULL };
 
 	quad(v, 40, 30, 0.5);
 	for (int f = 0; f < RASTER_DEPTH_FUNC_COUNT; f++) {
@@ -229,7 +229,7 @@ static void test_interpenetrating(void)
 			struct img im = img_new(100, 90, BLACK);
 			struct zbuf b = zbuf_new(100, 90, FLT_MAX);
 			uint32_t ia[3] = { 0, 1, 2 }, ib[3] = { 3, 4, 5 }, iab[6] = { 0, 1, 2, 3, 4, 5 };
-			struct raster_mesh ma = { v, 6, RASTER_VERTEX_Z | RASTER_VERTEX_COLOR, ia, 3, RASTER_TRIANGLES };
+			struct raster_mesh ma = { v, 6, RASTER_VERTEX_Z | RASTER_VERTEX_COLOR, ia, 3, RASTER_TRIANGLES, NULL };
 			struct raster_mesh mb = ma, mab = ma;
 			enum raster_aa mode_aa = aa ? RASTER_AA_EXACT : RASTER_AA_NONE;
 			int wrong = 0, checked = 0;
@@ -305,7 +305,7 @@ static void test_interpenetrating_perspective(void)
 	struct img im = img_new(120, 100, BLACK);
 	struct zbuf b = zbuf_new(120, 100, FLT_MAX);
 	struct raster_mesh m = { v, 8, RASTER_VERTEX_Z | RASTER_VERTEX_W | RASTER_VERTEX_COLOR, idx, 12,
-				 RASTER_TRIANGLES };
+				 RASTER_TRIANGLES, NULL };
 	int wrong = 0, checked = 0;
 	double worst_z = 0;
 
@@ -377,10 +377,10 @@ static void test_order_independence(void)
 		struct raster_vertex *va = random_tris(n, 80, 60), *vb = random_tris(n, 80, 60);
 		struct raster_vertex *vab = malloc(sizeof(*vab) * 6 * n), *vba = malloc(sizeof(*vba) * 6 * n);
 		uint32_t attrs = RASTER_VERTEX_Z | RASTER_VERTEX_COLOR | (k & 1 ? RASTER_VERTEX_W : 0);
-		struct raster_mesh ma = { va, 3 * n, attrs, NULL, 3 * n, RASTER_TRIANGLES };
-		struct raster_mesh mb = { vb, 3 * n, attrs, NULL, 3 * n, RASTER_TRIANGLES };
-		struct raster_mesh mab = { vab, 6 * n, attrs, NULL, 6 * n, RASTER_TRIANGLES };
-		struct raster_mesh mba = { vba, 6 * n, attrs, NULL, 6 * n, RASTER_TRIANGLES };
+		struct raster_mesh ma = { va, 3 * n, attrs, NULL, 3 * n, RASTER_TRIANGLES, NULL };
+		struct raster_mesh mb = { vb, 3 * n, attrs, NULL, 3 * n, RASTER_TRIANGLES, NULL };
+		struct raster_mesh mab = { vab, 6 * n, attrs, NULL, 6 * n, RASTER_TRIANGLES, NULL };
+		struct raster_mesh mba = { vba, 6 * n, attrs, NULL, 6 * n, RASTER_TRIANGLES, NULL };
 		struct img i1 = img_new(80, 60, BLACK), i2 = img_new(80, 60, BLACK);
 		struct img i3 = img_new(80, 60, BLACK), i4 = img_new(80, 60, BLACK);
 		struct zbuf z1 = zbuf_new(80, 60, FLT_MAX), z2 = zbuf_new(80, 60, FLT_MAX);
@@ -427,7 +427,7 @@ static void test_stored_z(void)
 						       .z = rnd() * 100 - 20, .w = 0.1 + 10 * rnd() };
 
 		struct raster_mesh m = { v, 3, RASTER_VERTEX_Z | (persp ? RASTER_VERTEX_W : 0), NULL, 3,
-					 RASTER_TRIANGLES };
+					 RASTER_TRIANGLES, NULL };
 		struct img im = img_new(50, 40, BLACK);
 		struct zbuf b = zbuf_new(50, 40, NAN);
 		long double ax = v[0].x, ay = v[0].y, bx = v[1].x, by = v[1].y, cx = v[2].x, cy = v[2].y;
@@ -485,7 +485,7 @@ static void test_depth_with_aa(void)
 	struct raster_vertex v[3] = { { .x = 5.3, .y = 4.1, .z = 0.5, .w = 1 },
 				      { .x = 55.8, .y = 12.6, .z = 0.5, .w = 1 },
 				      { .x = 20.2, .y = 47.9, .z = 0.5, .w = 1 } };
-	struct raster_mesh m = { v, 3, RASTER_VERTEX_Z, NULL, 3, RASTER_TRIANGLES };
+	struct raster_mesh m = { v, 3, RASTER_VERTEX_Z, NULL, 3, RASTER_TRIANGLES, NULL };
 
 	for (int aa = 1; aa < RASTER_AA_COUNT; aa++) {
 		struct img im = img_new(64, 56, BLACK), al = img_new(64, 56, BLACK), ref = img_new(64, 56, BLACK);
@@ -537,7 +537,7 @@ static void test_depth_with_aa(void)
 static bool resolved(struct img *im, struct zbuf *b, double d, double sep)
 {
 	struct raster_vertex v[4];
-	struct raster_mesh m = { v, 4, RASTER_VERTEX_Z | RASTER_VERTEX_W, quad_idx, 6, RASTER_TRIANGLES };
+	struct raster_mesh m = { v, 4, RASTER_VERTEX_Z | RASTER_VERTEX_W, quad_idx, 6, RASTER_TRIANGLES, NULL };
 
 	raster_depth_clear(&b->d, NULL, FLT_MAX);
 	quad(v, 8, 8, d + sep);

@@ -100,7 +100,7 @@ static void tmesh_free(struct tmesh *t)
 
 static struct raster_mesh as_mesh(const struct tmesh *t, uint32_t attrs)
 {
-	return (struct raster_mesh){ t->v, t->nv, attrs, t->idx, t->ni, RASTER_TRIANGLES };
+	return (struct raster_mesh){ t->v, t->nv, attrs, t->idx, t->ni, RASTER_TRIANGLES, NULL };
 }
 
 static int draw(struct img *im, const struct raster_mesh *m, enum raster_aa aa, uint32_t color)
@@ -296,7 +296,7 @@ static void drawn_counts(const struct tmesh *t, int w, int h, int *counts)
 
 	memset(counts, 0, sizeof(int) * (size_t)w * (size_t)h);
 	for (uint32_t k = 0; k + 2 < t->ni; k += 3) {
-		struct raster_mesh m = { t->v, t->nv, 0, t->idx + k, 3, RASTER_TRIANGLES };
+		struct raster_mesh m = { t->v, t->nv, 0, t->idx + k, 3, RASTER_TRIANGLES, NULL };
 		double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
 
 		CHECK(draw(&im, &m, RASTER_AA_NONE, WHITE) == 0, "triangle %u", k / 3);
@@ -653,7 +653,7 @@ static void test_gouraud_colour(void)
 	struct raster_vertex v[3] = { { .x = -3e8, .y = 20.2, .w = 1, .color = 0xff102030u },
 				      { .x = 3e8, .y = 20.7, .w = 1, .color = 0xff405060u },
 				      { .x = 50.1, .y = 20.3, .w = 1, .color = 0xff708090u } };
-	struct raster_mesh m = { v, 3, RASTER_VERTEX_COLOR, NULL, 3, RASTER_TRIANGLES };
+	struct raster_mesh m = { v, 3, RASTER_VERTEX_COLOR, NULL, 3, RASTER_TRIANGLES, NULL };
 	struct img im = img_new(100, 40, 0);
 	int out_of_range = 0;
 
@@ -728,7 +728,7 @@ static void test_adaptive_colour(void)
 		{ .x = 93.9, .y = 88.2, .w = 1, .color = 0xff0000ffu },
 		{ .x = 11.6, .y = 91.4, .w = 1, .color = 0xff0000ffu },
 	};
-	struct raster_mesh m = { v, 6, RASTER_VERTEX_COLOR, NULL, 6, RASTER_TRIANGLES };
+	struct raster_mesh m = { v, 6, RASTER_VERTEX_COLOR, NULL, 6, RASTER_TRIANGLES, NULL };
 	struct img ad = img_new(100, 100, 0), gr = img_new(100, 100, 0);
 	double worst = 0, worst_grid = 0, sum = 0;
 	int n = 0;
@@ -857,8 +857,8 @@ static void test_strip_and_fan_equal_list(void)
 		}
 		for (int aa = 0; aa < RASTER_AA_COUNT; aa++) {
 			struct img a = img_new(100, 72, BLACK), b = img_new(100, 72, BLACK);
-			struct raster_mesh ms = { v, 40, RASTER_VERTEX_COLOR, NULL, 40, (enum raster_topology)topo };
-			struct raster_mesh ml = { v, 40, RASTER_VERTEX_COLOR, list, 3 * 38, RASTER_TRIANGLES };
+			struct raster_mesh ms = { v, 40, RASTER_VERTEX_COLOR, NULL, 40, (enum raster_topology)topo, NULL };
+			struct raster_mesh ml = { v, 40, RASTER_VERTEX_COLOR, list, 3 * 38, RASTER_TRIANGLES, NULL };
 
 			CHECK(draw(&a, &ms, aa, WHITE) == 0, "topology %d", topo);
 			CHECK(draw(&b, &ml, aa, WHITE) == 0, "list");
@@ -993,7 +993,7 @@ static void test_bad_input(void)
 	struct raster_depth depth = { dz, 32, 32, 32 };
 	struct raster_depth_test test = { RASTER_DEPTH_LESS, true };
 	struct raster_style st = raster_style_default();
-	struct raster_mesh good = { v, 4, 0, idx, 6, RASTER_TRIANGLES };
+	struct raster_mesh good = { v, 4, 0, idx, 6, RASTER_TRIANGLES, NULL };
 	struct raster_mesh m;
 	int n = 0;
 
