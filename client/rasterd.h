@@ -100,6 +100,9 @@ enum rd_refusal {
 #define RD_CAPS_MESH		(1u << 2)	/* rd_mesh, rd_set_depth, rd_clear_depth, rd_free_buffers */
 #define RD_CAPS_TESSELLATE	(1u << 3)	/* rd_tessellate, rd_set_fill_method */
 
+#define RD_CAPS_TEXTURE		(1u << 4)	/* textures, rd_set_texture, rd_image */
+#define RD_CAPS_BLEND		(1u << 5)	/* rd_set_blend */
+
 /* What the vertices of a mesh carry beyond x and y (rd_mesh's attrs). */
 #define RD_VERTEX_COLOR	(1u << 0)	/* colour; without it the current colour */
 #define RD_VERTEX_Z	(1u << 1)	/* depth; without it 0 */
@@ -137,6 +140,41 @@ enum rd_depth_func {
 enum rd_fill_method {
 	RD_METHOD_SCANLINE,	/* edge lists and spans (the default) */
 	RD_METHOD_TESSELLATE,	/* triangles of rd_tessellate(), filled as one mesh */
+};
+
+/*
+ * Texel formats of the pixels a client gives a texture. ARGB8888 ones are
+ * 0xAARRGGBB uint32_t (straight or premultiplied alpha); RGB565 a uint16_t,
+ * opaque; A8 one byte of alpha, the texel white at that alpha (a mesh's
+ * colour tints it).
+ */
+enum rd_texel_format {
+	RD_TEXEL_ARGB8888 = 1,
+	RD_TEXEL_ARGB8888_PREMUL,
+	RD_TEXEL_RGB565,
+	RD_TEXEL_A8,
+};
+
+/* How a texture is sampled between and across its texels. */
+enum rd_filter {
+	RD_FILTER_NEAREST,	/* the texel under the sample point */
+	RD_FILTER_BILINEAR,	/* the four nearest texels, weighted */
+	RD_FILTER_TRILINEAR,	/* bilinear in the two mip levels the pixel's footprint lies between */
+};
+
+/* What a texture coordinate outside 0 .. 1 samples. */
+enum rd_wrap { RD_WRAP_CLAMP, RD_WRAP_REPEAT, RD_WRAP_MIRROR };
+
+/*
+ * How drawing combines with the layer (premultiplied; s the drawn colour
+ * times its coverage, d the layer's pixel): SRC_OVER s + d(1 - a_s), SRC
+ * replaces (blended by coverage at the edge), ADD min(1, s + d), MULTIPLY
+ * s d + s(1 - a_d) + d(1 - a_s), SCREEN s + d - s d, DST_OUT d(1 - a_s)
+ * (erases where the drawing covers).
+ */
+enum rd_blend {
+	RD_BLEND_SRC_OVER, RD_BLEND_SRC, RD_BLEND_ADD, RD_BLEND_MULTIPLY, RD_BLEND_SCREEN,
+	RD_BLEND_DST_OUT,
 };
 
 /* The layer's extra buffers (rd_free_buffers()). */
@@ -379,6 +417,93 @@ RD_EXPORT int rd_set_fill_method(struct rd_conn *conn, enum rd_fill_method metho
 RD_EXPORT int rd_tessellate(struct rd_conn *conn, const struct rd_dpoint *pts,
 			    const uint32_t *counts, uint32_t ncontours, struct rd_triangle **tris,
 			    uint32_t *count, struct rd_error *err);
+
+/* How later drawing of every kind combines with the layer (enum rd_blend); rd_clear() replaces. */
+RD_EXPORT int rd_set_blend(struct rd_conn *conn, enum rd_blend op);
+
+/*
+ * Textures belong to the connection, named by ids the client picks (any
+ * but 0), and count against its memory limit (rd_info() max_client_memory:
+ * 4 bytes a texel, plus a third more once a trilinear draw needed mip
+ * levels). Making a texture with an id in use replaces that texture.
+ * Sides are 1 .. 16384 texels.
+ */
+
+/*
+ * Make texture id, width x height texels, in the daemon's memory, and
+ * upload pixels to it (rows stride bytes apart, in format); NULL pixels:
+ * every texel transparent black. The texels travel through the socket in
+ * as many requests as the message limit needs (one TEXTURE, then
+ * TEXTURE_DATA bands of rows), so rd_last_request() names the last of them.
+ * 0, -EINVAL (id 0, a size out of range, an unknown format, a stride
+ * shorter than a row), -ENOMEM or a fatal error.
+ */
+RD_EXPORT int rd_texture(struct rd_conn *conn, uint32_t id, uint32_t width, uint32_t height,
+			 enum rd_texel_format format, const void *pixels, uint32_t stride);
+
+/*
+ * Write a rectangle of texture id made by rd_texture(): w x h texels at
+ * (x, y), from pixels (rows stride bytes apart) in the texture's format;
+ * also sent in as many requests as it needs. The daemon refuses a
+ * rectangle outside the texture, another format, and a texture of
+ * rd_texture_memfd(). 0, -EINVAL, -ENOMEM or a fatal error.
+ */
+RD_EXPORT int rd_texture_update(struct rd_conn *conn, uint32_t id, uint32_t x, uint32_t y,
+				uint32_t w, uint32_t h, enum rd_texel_format format,
+				const void *pixels, uint32_t stride);
+
+/*
+ * Make texture id from texels the client keeps in a memfd: row j at byte
+ * offset + j * stride of fd. The descriptor is passed to the daemon (the
+ * caller keeps its own and may close it after this call), which maps it
+ * read-only and copies nothing through the socket. The memfd must be
+ * sealed against shrinking (F_SEAL_SHRINK) and hold every row; add
+ * F_SEAL_WRITE for pixels that never change, or keep writing them and
+ * call rd_texture_damage() for what changed. Flushes. 0, -EINVAL (as
+ * rd_texture(), or fd < 0), or a fatal error; the daemon refuses (via
+ * rd_sync()) a descriptor that is not such a memfd.
+ */
+RD_EXPORT int rd_texture_memfd(struct rd_conn *conn, uint32_t id, uint32_t width,
+			       uint32_t height, enum rd_texel_format format, int fd,
+			       uint64_t offset, uint32_t stride);
+
+/*
+ * Tell the daemon that the texels of rectangle (x, y, w, h) of memfd
+ * texture id changed (later draws see them). 0, -EINVAL or a fatal error.
+ */
+RD_EXPORT int rd_texture_damage(struct rd_conn *conn, uint32_t id, uint32_t x, uint32_t y,
+				uint32_t w, uint32_t h);
+
+/* Free texture id (a memfd texture is unmapped). 0, -EINVAL for id 0, or a fatal error. */
+RD_EXPORT int rd_free_texture(struct rd_conn *conn, uint32_t id);
+
+/*
+ * The texture of later meshes whose vertices carry RD_VERTEX_UV (id 0:
+ * none), its filter and its wraps: each pixel is the texture at the
+ * pixel's (u, v) times the mesh's colour there (white leaves the texels
+ * as they are). The daemon refuses a textured mesh while id names no
+ * texture. 0 or a fatal error.
+ */
+RD_EXPORT int rd_set_texture(struct rd_conn *conn, uint32_t id, enum rd_filter filter,
+			     enum rd_wrap wrap_u, enum rd_wrap wrap_v);
+
+/*
+ * Draw texture id into the rectangle x, y, w, h of the layer (w, h >= 0),
+ * filtered by filter, in the current AA mode, clip and blend; the colour
+ * does not tint it. A texture drawn at its own size at whole pixels is
+ * copied texel for texel.
+ */
+RD_EXPORT int rd_image(struct rd_conn *conn, uint32_t id, double x, double y, double w,
+		       double h, enum rd_filter filter);
+
+/*
+ * Draw texture id into any convex quad: the texture's top-left, top-right,
+ * bottom-right and bottom-left corners go to q[0] .. q[3], mapped
+ * projectively (a quad in perspective is drawn exactly). The daemon
+ * refuses a quad that is not convex or not in order.
+ */
+RD_EXPORT int rd_image_quad(struct rd_conn *conn, uint32_t id, const struct rd_dpoint q[4],
+			    enum rd_filter filter);
 
 /* A filled rectangle; w and h must be >= 0. */
 RD_EXPORT int rd_rect(struct rd_conn *conn, float x, float y, float w, float h);

@@ -27,6 +27,11 @@ _Static_assert(sizeof(struct proto_snapshot_data) == 24, "snapshot_data layout")
 _Static_assert(sizeof(struct proto_mesh) == 12, "mesh layout");
 _Static_assert(sizeof(struct proto_set_depth) == 12, "set_depth layout");
 _Static_assert(sizeof(struct proto_triangles) == 16, "triangles layout");
+_Static_assert(sizeof(struct proto_texture) == 16, "texture layout");
+_Static_assert(sizeof(struct proto_texture_rect) == 24, "texture_rect layout");
+_Static_assert(sizeof(struct proto_texture_memfd) == 32, "texture_memfd layout");
+_Static_assert(sizeof(struct proto_set_texture) == 16, "set_texture layout");
+_Static_assert(sizeof(struct proto_image) == 8, "image layout");
 
 /* What the decoder of one request opcode needs to know. */
 struct request_rule {
@@ -66,6 +71,15 @@ static const struct request_rule request_rules[PROTO_REQUEST_END] = {
 	[PROTO_SET_FILL_METHOD] = {sizeof(struct proto_set_fill_method), 0, false, 0},
 	[PROTO_TESSELLATE] = {sizeof(struct proto_polygon), sizeof(struct proto_polygon), true,
 			      F64},
+	[PROTO_TEXTURE] = {sizeof(struct proto_texture), 0, false, 0},
+	[PROTO_TEXTURE_DATA] = {sizeof(struct proto_texture_rect), 0, true, 0},
+	[PROTO_TEXTURE_MEMFD] = {sizeof(struct proto_texture_memfd), 0, false, 0},
+	[PROTO_TEXTURE_DAMAGE] = {sizeof(struct proto_texture_rect), 0, false, 0},
+	[PROTO_FREE_TEXTURE] = {sizeof(struct proto_free_texture), 0, false, 0},
+	[PROTO_SET_TEXTURE] = {sizeof(struct proto_set_texture), 0, false, 0},
+	[PROTO_IMAGE] = {sizeof(struct proto_image) + 4 * sizeof(struct proto_point),
+			 sizeof(struct proto_image) + 4 * sizeof(struct proto_point64), false, F64},
+	[PROTO_SET_BLEND] = {sizeof(struct proto_set_blend), 0, false, 0},
 };
 
 int proto_check_header(const struct proto_header *h)
@@ -178,6 +192,83 @@ static enum proto_error check_depth(const struct proto_set_depth *d, const char 
 	return PROTO_ERR_NONE;
 }
 
+/* A texture's size and format, as TEXTURE and TEXTURE_MEMFD give them. */
+static enum proto_error check_texture_size(uint32_t id, uint32_t w, uint32_t h, uint32_t format,
+					   const char **why)
+{
+	if (!id)
+		return fail(why, PROTO_ERR_BAD_VALUE, "texture id 0 names no texture");
+	if (!w || !h || w > PROTO_MAX_TEXTURE_DIM || h > PROTO_MAX_TEXTURE_DIM)
+		return fail(why, PROTO_ERR_LIMIT, "texture size must be 1 .. 16384 a side");
+	if (!proto_texel_bpp(format))
+		return fail(why, PROTO_ERR_BAD_VALUE, "unknown texel format");
+	return PROTO_ERR_NONE;
+}
+
+/* TEXTURE_MEMFD's rows: each inside an offset a file can have. */
+static enum proto_error check_memfd(const struct proto_texture_memfd *t, const char **why)
+{
+	enum proto_error e = check_texture_size(t->id, t->width, t->height, t->format, why);
+	uint64_t row = (uint64_t)t->width * proto_texel_bpp(t->format);
+
+	if (e != PROTO_ERR_NONE)
+		return e;
+	if (t->stride < row)
+		return fail(why, PROTO_ERR_BAD_VALUE, "memfd stride shorter than a row");
+	if (t->reserved)
+		return fail(why, PROTO_ERR_BAD_VALUE, "memfd reserved field must be 0");
+	/* offset < 2^62 and the rows < 2^46 bytes: the sum fits an off_t */
+	if (t->offset >> 62)
+		return fail(why, PROTO_ERR_BAD_VALUE, "memfd offset too large");
+	return PROTO_ERR_NONE;
+}
+
+/* A rectangle of a texture (its size is checked against the texture by the daemon). */
+static enum proto_error check_texture_rect(const struct proto_texture_rect *t, const char **why)
+{
+	if (!t->id)
+		return fail(why, PROTO_ERR_BAD_VALUE, "texture id 0 names no texture");
+	if (!t->w || !t->h || t->x > PROTO_MAX_TEXTURE_DIM || t->y > PROTO_MAX_TEXTURE_DIM ||
+	    t->w > PROTO_MAX_TEXTURE_DIM - t->x || t->h > PROTO_MAX_TEXTURE_DIM - t->y)
+		return fail(why, PROTO_ERR_BAD_VALUE, "texture rectangle empty or past 16384");
+	return PROTO_ERR_NONE;
+}
+
+static enum proto_error check_set_texture(const struct proto_set_texture *t, const char **why)
+{
+	if (t->filter >= PROTO_FILTER_COUNT)
+		return fail(why, PROTO_ERR_BAD_VALUE, "unknown texture filter");
+	if (t->wrap_u >= PROTO_WRAP_COUNT || t->wrap_v >= PROTO_WRAP_COUNT)
+		return fail(why, PROTO_ERR_BAD_VALUE, "unknown texture wrap");
+	return PROTO_ERR_NONE;
+}
+
+/* Values of the texture requests of a fixed size. */
+static enum proto_error check_texture_fixed(const struct proto_request *r, const char **why)
+{
+	switch (r->opcode) {
+	case PROTO_TEXTURE:
+		return check_texture_size(r->u.texture.id, r->u.texture.width,
+					  r->u.texture.height, r->u.texture.format, why);
+	case PROTO_TEXTURE_MEMFD:
+		return check_memfd(&r->u.texture_memfd, why);
+	case PROTO_TEXTURE_DAMAGE:
+		if (r->u.texture_data.r.format)
+			return fail(why, PROTO_ERR_BAD_VALUE, "texture damage format must be 0");
+		return check_texture_rect(&r->u.texture_data.r, why);
+	case PROTO_FREE_TEXTURE:
+		if (!r->u.free_texture.id)
+			return fail(why, PROTO_ERR_BAD_VALUE, "texture id 0 names no texture");
+		return PROTO_ERR_NONE;
+	case PROTO_SET_TEXTURE:
+		return check_set_texture(&r->u.set_texture, why);
+	default:
+		if (r->u.set_blend.op >= PROTO_BLEND_COUNT)
+			return fail(why, PROTO_ERR_BAD_VALUE, "unknown blend operator");
+		return PROTO_ERR_NONE;
+	}
+}
+
 /* Values of the fixed-size requests, once their size is known to be right. */
 static enum proto_error check_fixed(const struct proto_request *r, const char **why)
 {
@@ -218,6 +309,13 @@ static enum proto_error check_fixed(const struct proto_request *r, const char **
 		if (r->u.set_fill_method.method >= PROTO_METHOD_COUNT)
 			return fail(why, PROTO_ERR_BAD_VALUE, "unknown fill method");
 		return PROTO_ERR_NONE;
+	case PROTO_TEXTURE:
+	case PROTO_TEXTURE_MEMFD:
+	case PROTO_TEXTURE_DAMAGE:
+	case PROTO_FREE_TEXTURE:
+	case PROTO_SET_TEXTURE:
+	case PROTO_SET_BLEND:
+		return check_texture_fixed(r, why);
 	default:
 		return PROTO_ERR_NONE;
 	}
@@ -438,6 +536,46 @@ static enum proto_error decode_mesh(const uint8_t *m, size_t len, struct proto_r
 	return check_mesh_data(r, why);
 }
 
+/* TEXTURE_DATA: the rectangle, then its rows of texels. */
+static enum proto_error decode_texture_data(const uint8_t *m, size_t len,
+					    struct proto_request *r, const char **why)
+{
+	struct proto_texture_rect *t = &r->u.texture_data.r;
+	enum proto_error e;
+	uint64_t bytes;
+
+	memcpy(t, m + HDR, sizeof(*t));
+	e = check_texture_rect(t, why);
+	if (e != PROTO_ERR_NONE)
+		return e;
+	if (!proto_texel_bpp(t->format))
+		return fail(why, PROTO_ERR_BAD_VALUE, "unknown texel format");
+	bytes = (uint64_t)t->w * t->h * proto_texel_bpp(t->format);
+	if (HDR + sizeof(*t) + ((bytes + 3) & ~(uint64_t)3) != len)
+		return fail(why, PROTO_ERR_BAD_SIZE, "size does not match the texel rectangle");
+	r->u.texture_data.texels = m + HDR + sizeof(*t);
+	return PROTO_ERR_NONE;
+}
+
+/* IMAGE: the texture and filter, then the quad's corners as doubles. */
+static enum proto_error decode_image(const uint8_t *m, struct proto_request *r, const char **why)
+{
+	const struct proto_points *pts =
+		(const struct proto_points *)(m + HDR + sizeof(struct proto_image));
+
+	memcpy(&r->u.image.i, m + HDR, sizeof(r->u.image.i));
+	for (size_t i = 0; i < 4; i++) {
+		r->u.image.q[i] = proto_points_get(pts, proto_request_f64(r), i);
+		if (!finite_point(r->u.image.q[i]))
+			return fail(why, PROTO_ERR_BAD_VALUE, "image corner not finite");
+	}
+	if (!r->u.image.i.id)
+		return fail(why, PROTO_ERR_BAD_VALUE, "texture id 0 names no texture");
+	if (r->u.image.i.filter >= PROTO_FILTER_COUNT)
+		return fail(why, PROTO_ERR_BAD_VALUE, "unknown texture filter");
+	return PROTO_ERR_NONE;
+}
+
 /* LINE and RECT: two pairs of coordinates, copied out as doubles. */
 static enum proto_error decode_pairs(const uint8_t *m, struct proto_request *r, const char **why)
 {
@@ -488,6 +626,10 @@ enum proto_error proto_decode_request(const void *msg, size_t len,
 		return decode_mesh(m, len, req, why);
 	if (h.opcode == PROTO_LINE || h.opcode == PROTO_RECT)
 		return decode_pairs(m, req, why);
+	if (h.opcode == PROTO_TEXTURE_DATA)
+		return decode_texture_data(m, len, req, why);
+	if (h.opcode == PROTO_IMAGE)
+		return decode_image(m, req, why);
 	memcpy(&req->u, m + HDR, rule->payload);
 	return check_fixed(req, why);
 }
@@ -640,6 +782,14 @@ static const char *const request_names[PROTO_REQUEST_END] = {
 	[PROTO_FREE_BUFFERS] = "free_buffers",
 	[PROTO_SET_FILL_METHOD] = "set_fill_method",
 	[PROTO_TESSELLATE] = "tessellate",
+	[PROTO_TEXTURE] = "texture",
+	[PROTO_TEXTURE_DATA] = "texture_data",
+	[PROTO_TEXTURE_MEMFD] = "texture_memfd",
+	[PROTO_TEXTURE_DAMAGE] = "texture_damage",
+	[PROTO_FREE_TEXTURE] = "free_texture",
+	[PROTO_SET_TEXTURE] = "set_texture",
+	[PROTO_IMAGE] = "image",
+	[PROTO_SET_BLEND] = "set_blend",
 };
 
 static const char *const event_names[PROTO_EVENT_END - PROTO_WELCOME] = {
@@ -708,6 +858,21 @@ unsigned proto_format_bpp(uint32_t format)
 	case PROTO_FORMAT_RGB565:
 	case PROTO_FORMAT_BGR565:
 		return 2;
+	default:
+		return 0;
+	}
+}
+
+unsigned proto_texel_bpp(uint32_t format)
+{
+	switch (format) {
+	case PROTO_TEXEL_ARGB8888:
+	case PROTO_TEXEL_ARGB8888_PREMUL:
+		return 4;
+	case PROTO_TEXEL_RGB565:
+		return 2;
+	case PROTO_TEXEL_A8:
+		return 1;
 	default:
 		return 0;
 	}

@@ -76,6 +76,14 @@ enum proto_opcode {
 	PROTO_FREE_BUFFERS,
 	PROTO_SET_FILL_METHOD,
 	PROTO_TESSELLATE,
+	PROTO_TEXTURE,
+	PROTO_TEXTURE_DATA,
+	PROTO_TEXTURE_MEMFD,
+	PROTO_TEXTURE_DAMAGE,
+	PROTO_FREE_TEXTURE,
+	PROTO_SET_TEXTURE,
+	PROTO_IMAGE,
+	PROTO_SET_BLEND,
 	PROTO_REQUEST_END,
 
 	/* events */
@@ -129,6 +137,32 @@ enum proto_depth_func {
 	PROTO_DEPTH_GREATER, PROTO_DEPTH_GEQUAL, PROTO_DEPTH_NOTEQUAL, PROTO_DEPTH_ALWAYS,
 	PROTO_DEPTH_FUNC_COUNT
 };
+
+/* The numbers equal enum raster_filter, raster_wrap and raster_blend. */
+enum proto_filter { PROTO_FILTER_NEAREST, PROTO_FILTER_BILINEAR, PROTO_FILTER_TRILINEAR,
+		    PROTO_FILTER_COUNT };
+enum proto_wrap { PROTO_WRAP_CLAMP, PROTO_WRAP_REPEAT, PROTO_WRAP_MIRROR, PROTO_WRAP_COUNT };
+enum proto_blend {
+	PROTO_BLEND_SRC_OVER, PROTO_BLEND_SRC, PROTO_BLEND_ADD, PROTO_BLEND_MULTIPLY,
+	PROTO_BLEND_SCREEN, PROTO_BLEND_DST_OUT, PROTO_BLEND_COUNT
+};
+
+/*
+ * Texel formats of a texture's pixels as a client sends them. ARGB8888
+ * ones are 0xAARRGGBB u32s (straight or premultiplied alpha); RGB565 is a
+ * u16, opaque; A8 is one byte of alpha, the texel white at that alpha (so
+ * that a colour modulating it tints it).
+ */
+enum proto_texel_format {
+	PROTO_TEXEL_ARGB8888 = 1,
+	PROTO_TEXEL_ARGB8888_PREMUL,
+	PROTO_TEXEL_RGB565,
+	PROTO_TEXEL_A8,
+	PROTO_TEXEL_END
+};
+
+/* Largest texture side. */
+#define PROTO_MAX_TEXTURE_DIM 16384u
 
 /*
  * Header flag of the requests that carry coordinates (LINE, POLYLINE,
@@ -308,6 +342,83 @@ struct proto_set_fill_method {
  * TRIANGLES events.
  */
 
+/*
+ * Textures: per connection, named by the client's ids (any u32 but 0),
+ * their memory counted against the client's memory limit. Another TEXTURE
+ * or TEXTURE_MEMFD with an id in use replaces that texture.
+ *
+ * TEXTURE makes a width x height texture of format, every texel
+ * transparent black, in the daemon's memory; TEXTURE_DATA then writes a
+ * rectangle of it (a large image takes several, a video-like client
+ * updates a part): struct proto_texture_rect, followed by h rows of w
+ * texels each in the texture's format (4, 2 or 1 bytes a texel), rows
+ * packed with no padding, zero-padded to 4 at the end. The rectangle must
+ * lie inside the texture and format must be the texture's.
+ */
+struct proto_texture {
+	uint32_t id;
+	uint32_t width, height;	/* 1 .. PROTO_MAX_TEXTURE_DIM */
+	uint32_t format;	/* enum proto_texel_format */
+};
+
+struct proto_texture_rect {
+	uint32_t id;
+	uint32_t format;	/* the texture's; TEXTURE_DAMAGE: 0 */
+	uint32_t x, y, w, h;	/* w, h >= 1 */
+};
+
+/*
+ * TEXTURE_MEMFD: a texture whose texels are in a memfd the client passes
+ * with this message (one descriptor, SCM_RIGHTS), mapped by the daemon
+ * read-only, not copied through the socket: row j starts at byte
+ * offset + j * stride. The memfd must carry F_SEAL_SHRINK and be large
+ * enough for every row, so that no later shrink can take the pages from
+ * under the daemon; without F_SEAL_WRITE the client may keep writing it,
+ * and names what it changed with TEXTURE_DAMAGE (the daemon then refreshes
+ * what it derives from those texels). A message that needs a descriptor
+ * and has none, a descriptor that is not such a memfd, and a descriptor
+ * sent with any other message are refused (the descriptor closed).
+ */
+struct proto_texture_memfd {
+	uint32_t id;
+	uint32_t width, height;	/* 1 .. PROTO_MAX_TEXTURE_DIM */
+	uint32_t format;	/* enum proto_texel_format */
+	uint32_t stride;	/* bytes, >= width * bytes per texel */
+	uint32_t reserved;	/* 0 */
+	uint64_t offset;	/* bytes */
+};
+
+struct proto_free_texture {
+	uint32_t id;
+};
+
+/*
+ * The texture of later MESH requests whose vertices carry PROTO_VERTEX_UV
+ * (id 0: none), and how it is sampled (raster.h, struct raster_sampler).
+ * A mesh drawn while the id names no texture is refused.
+ */
+struct proto_set_texture {
+	uint32_t id;
+	uint32_t filter;	/* enum proto_filter */
+	uint32_t wrap_u, wrap_v;	/* enum proto_wrap */
+};
+
+/*
+ * Draw texture id into a quad (raster.h, raster_draw_image): followed by
+ * its four corners, which the texture's (0,0) (1,0) (1,1) (0,1) corners
+ * map to, as four points (float64 ones with PROTO_F64). The current AA
+ * mode, clip and blend apply; the current colour does not.
+ */
+struct proto_image {
+	uint32_t id;
+	uint32_t filter;	/* enum proto_filter */
+};
+
+/* How later drawing combines with the layer (enum proto_blend); CLEAR is always SRC. */
+struct proto_set_blend {
+	uint32_t op;
+};
+
 /* Where the client's layer sits on the output, and its stacking. */
 struct proto_set_layer {
 	int32_t x, y;
@@ -349,6 +460,8 @@ struct proto_welcome {
 #define PROTO_CAPS_SNAPSHOT	(1u << 1)
 #define PROTO_CAPS_MESH		(1u << 2)	/* MESH, SET_DEPTH, CLEAR_DEPTH, FREE_BUFFERS */
 #define PROTO_CAPS_TESSELLATE	(1u << 3)	/* TESSELLATE, SET_FILL_METHOD */
+#define PROTO_CAPS_TEXTURE	(1u << 4)	/* the texture requests and IMAGE */
+#define PROTO_CAPS_BLEND	(1u << 5)	/* SET_BLEND */
 
 /* Followed by len bytes of UTF-8 text (no NUL), padded to 4. */
 struct proto_error_event {
@@ -428,6 +541,20 @@ struct proto_request {
 		struct proto_clear_depth clear_depth;
 		struct proto_free_buffers free_buffers;
 		struct proto_set_fill_method set_fill_method;
+		struct proto_texture texture;
+		struct proto_texture_memfd texture_memfd;
+		struct proto_free_texture free_texture;
+		struct proto_set_texture set_texture;
+		struct proto_set_blend set_blend;
+		/* TEXTURE_DATA (texels: h rows of w texels) and TEXTURE_DAMAGE (texels NULL) */
+		struct {
+			struct proto_texture_rect r;
+			const uint8_t *texels;
+		} texture_data;
+		struct {
+			struct proto_image i;
+			struct proto_point64 q[4];
+		} image;
 		/* MESH: read with proto_vertex_get() and proto_index_get() */
 		struct {
 			struct proto_mesh m;
@@ -589,6 +716,9 @@ int proto_decode_event(const void *msg, size_t len, struct proto_event *ev);
 /* Human name of an opcode or error code, for logs and messages. */
 const char *proto_opcode_name(uint16_t opcode);
 const char *proto_error_name(uint32_t code);
+
+/* Bytes per texel of a texel format, 0 for an unknown one. */
+unsigned proto_texel_bpp(uint32_t format);
 
 /* Bytes per pixel of a format, 0 for an unknown one. */
 unsigned proto_format_bpp(uint32_t format);

@@ -409,8 +409,8 @@ static void test_reject_f64_where_undefined(void)
 	uint32_t zero[8] = {0};
 
 	for (uint16_t op = PROTO_HELLO; op < PROTO_REQUEST_END; op++) {
-		/* MESH and TESSELLATE take the flag too: test_proto_mesh.c */
-		bool takes = op == PROTO_MESH || op == PROTO_TESSELLATE;
+		/* MESH, TESSELLATE (test_proto_mesh.c) and IMAGE (test_proto_texture.c) take it too */
+		bool takes = op == PROTO_MESH || op == PROTO_TESSELLATE || op == PROTO_IMAGE;
 
 		for (size_t k = 0; k < sizeof(point_ops) / sizeof(point_ops[0]); k++)
 			takes |= point_ops[k] == op;
@@ -560,7 +560,7 @@ static void test_reject_wrong_fixed_sizes(void)
 		struct proto_request r;
 		struct msg m;
 
-		if (op == PROTO_POLYLINE || op == PROTO_POLYGON)
+		if (op == PROTO_POLYLINE || op == PROTO_POLYGON || op == PROTO_TEXTURE_DATA)
 			continue;
 		m = make(op, 0, zero, 0, NULL, 0);
 		if (op != PROTO_PRESENT)
@@ -753,7 +753,7 @@ static size_t sample_requests(struct msg *out)
 	uint32_t counts[2] = { 1, 2 };
 	uint32_t three = 3;
 	uint32_t p[6] = { 1, 1, 1, 1, 1, 1 };
-	float f[4] = { 1, 2, 3, 4 };
+	float f[8] = { 1, 2, 3, 4, 5, 6, 7, 8 };
 	struct proto_set_stroke st = { 2, PROTO_CAP_SQUARE, PROTO_JOIN_ROUND, 4 };
 	/* a strip of three coloured vertices through three u16 indices */
 	struct proto_mesh mesh = { 3, 3, PROTO_VERTEX_COLOR, PROTO_TOPO_STRIP, 2 };
@@ -774,6 +774,16 @@ static size_t sample_requests(struct msg *out)
 			out[n++] = make(op, 0, &mesh, sizeof(mesh), mesh_tail, sizeof(mesh_tail));
 		else if (op == PROTO_SET_DEPTH)
 			out[n++] = make(op, 0, p, 12, NULL, 0);
+		else if (op == PROTO_TEXTURE || op == PROTO_SET_TEXTURE)
+			out[n++] = make(op, 0, p, 16, NULL, 0);
+		else if (op == PROTO_TEXTURE_DATA)
+			out[n++] = make(op, 0, p, 24, &three, 4);
+		else if (op == PROTO_TEXTURE_DAMAGE)
+			out[n++] = make(op, 0, (uint32_t[6]){ 1, 0, 0, 0, 1, 1 }, 24, NULL, 0);
+		else if (op == PROTO_TEXTURE_MEMFD)
+			out[n++] = make(op, 0, (uint32_t[8]){ 1, 1, 1, 1, 4 }, 32, NULL, 0);
+		else if (op == PROTO_IMAGE)
+			out[n++] = make(op, 0, p, 8, f, sizeof(f));
 		else if (op == PROTO_SEGMENTS)
 			out[n++] = make(op, 0, (uint32_t[1]){ 1 }, 4, f, 16);
 		else if (op == PROTO_LINE || op == PROTO_RECT)
