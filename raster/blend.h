@@ -1,14 +1,20 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * SRC_OVER of a solid colour onto premultiplied ARGB32 pixels, as inline
- * helpers for the fill loops. Colours here are already premultiplied.
+ * Blending onto premultiplied ARGB32 pixels: SRC_OVER of a solid colour as
+ * inline helpers for the fill loops, and every operator of raster.h through
+ * blend_op_span and blend_op_pixel, which take SRC_OVER's inline path and
+ * hand the other operators to blend.c. Colours here are already
+ * premultiplied (every channel <= alpha); coverage is 0 .. 255.
  */
 #ifndef RASTER_BLEND_H
 #define RASTER_BLEND_H
 
+#include <stdbool.h>
 #include <stdint.h>
 #include <string.h>
 #include <wchar.h>
+
+#include "raster.h"
 
 /* glibc's wmemset stores 32-bit words faster than a plain loop compiles to. */
 _Static_assert(sizeof(wchar_t) == sizeof(uint32_t), "wchar_t must be 32 bits");
@@ -109,6 +115,44 @@ static inline void blend_cover4(uint32_t *d, blend_v4 a, blend_v4 s)
 	memcpy(&v, d, sizeof(v));
 	v = c + blend_mul4(v, (blend_v8)(ia | ia << 16));
 	memcpy(d, &v, sizeof(v));
+}
+
+/*
+ * The operators of raster.h (blend.c), op any of them: src at coverage
+ * cov onto d, or onto n pixels at d. Every channel is within 1/2 of the
+ * exact result in 1/255 units but SRC_OVER's, which is blend_pixel of
+ * blend_cover, bit for bit.
+ */
+uint32_t blend_any(uint32_t d, uint32_t src, uint32_t cov, enum raster_blend op);
+void blend_any_span(uint32_t *d, int32_t n, uint32_t src, uint32_t cov, enum raster_blend op);
+
+/* op of src at coverage cov onto n pixels: SRC_OVER inline, as blend_span of blend_cover. */
+static inline void blend_op_span(uint32_t *d, int32_t n, uint32_t src, uint32_t cov,
+				 enum raster_blend op)
+{
+	if (op == RASTER_BLEND_SRC_OVER)
+		blend_span(d, n, blend_cover(src, cov));
+	else
+		blend_any_span(d, n, src, cov, op);
+}
+
+/* op of src at coverage cov onto *d: SRC_OVER inline, as blend_pixel of blend_cover. */
+static inline void blend_op_pixel(uint32_t *d, uint32_t src, uint32_t cov, enum raster_blend op)
+{
+	if (op == RASTER_BLEND_SRC_OVER)
+		blend_pixel(d, blend_cover(src, cov));
+	else
+		*d = blend_any(*d, src, cov, op);
+}
+
+/*
+ * Whether drawing the colour argb (straight alpha) with op can change a
+ * pixel: a transparent colour leaves every pixel as it was, except under
+ * SRC, which makes what it covers transparent.
+ */
+static inline bool blend_visible(uint32_t argb, enum raster_blend op)
+{
+	return (argb >> 24) || op == RASTER_BLEND_SRC;
 }
 
 #endif

@@ -44,13 +44,15 @@ struct rings {
 };
 
 /*
- * Where and how the fill loops write. color is premultiplied. row0 is the
- * row that s->pixels starts at: 0 for a surface, the first row of a strip
- * for a scratch buffer holding only some rows (the mesh's coverage mask).
+ * Where and how the fill loops write. color is premultiplied, op the
+ * operator it is blended with (blend.h). row0 is the row that s->pixels
+ * starts at: 0 for a surface, the first row of a strip for a scratch
+ * buffer holding only some rows (the mesh's coverage mask).
  */
 struct paint {
 	struct raster_surface *s;
 	uint32_t color;
+	enum raster_blend op;
 	bool evenodd;
 	int32_t row0;
 };

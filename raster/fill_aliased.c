@@ -76,7 +76,7 @@ static void sweep_row(const struct paint *p, const struct scan_edge *e,
 		if (was == paint_inside(p, w))
 			continue;
 		if (was && act[i].x > x)
-			blend_span(row + x, act[i].x - x, p->color);
+			blend_op_span(row + x, act[i].x - x, p->color, 255, p->op);
 		x = act[i].x;
 	}
 }

@@ -77,7 +77,7 @@ bool fill_convex(const struct rings *r, const struct paint *p)
 		int32_t x0 = a.e.x < b.e.x ? a.e.x : b.e.x;
 		int32_t x1 = a.e.x < b.e.x ? b.e.x : a.e.x;
 
-		blend_span(paint_row(p, y) + x0, x1 - x0, p->color);
+		blend_op_span(paint_row(p, y) + x0, x1 - x0, p->color, 255, p->op);
 		scan_edge_step(&a.e);
 		scan_edge_step(&b.e);
 	}

@@ -326,7 +326,7 @@ static inline void sweep_span(const struct paint *p, uint32_t *d, int32_t n, uin
 	uint32_t cov = coverage(acc << (CELL_SHIFT + 1), p->evenodd);
 
 	if (cov)
-		blend_span(d, n, blend_cover(p->color, cov));
+		blend_op_span(d, n, p->color, cov, p->op);
 }
 
 static void sweep_row(struct row *g, const struct paint *p, int32_t y)
@@ -351,7 +351,7 @@ static void sweep_row(struct row *g, const struct paint *p, int32_t y)
 				cov = exact < 0 ? cov : (uint32_t)exact;
 			}
 			if (cov && c < g->xend)
-				blend_pixel(dst + c, blend_cover(p->color, cov));
+				blend_op_pixel(dst + c, p->color, cov, p->op);
 			next = c + 1;
 		}
 		g->bits[w] = 0;
@@ -408,14 +408,16 @@ static void sweep_dense(struct row *g, const struct paint *p, int32_t y)
 	blend_v4 s = (blend_v4){ 0 } + p->color;
 	dense_v4 v4 = { 0 };
 	uint32_t v;
+	/* four cells at a time under SRC_OVER, one by one under the other operators */
+	int32_t quads = p->op == RASTER_BLEND_SRC_OVER ? g->xend : c;
 
-	for (; c < end && c + 4 <= g->xend; c += 4)
+	for (; c < end && c + 4 <= quads; c += 4)
 		blend_cover4(dst + c, dense_step4(g, c, &v4), s);
 	for (v = (uint32_t)v4[0]; c < end; c++) {
 		uint32_t a = dense_step(g, c, &v);
 
 		if (a)
-			blend_pixel(dst + c, blend_cover(p->color, a));
+			blend_op_pixel(dst + c, p->color, a, p->op);
 	}
 	for (; c <= hi + 1; c++)	/* right of the clip: only zeroed */
 		g->diff[c] = 0;

@@ -212,8 +212,8 @@ static void emit_row(struct sampler *sm, int32_t y, uint32_t total)
 			sm->count[end++] = 0;
 		sm->count[x] = 0;
 		if (v)
-			blend_span(dst + x, end - x,
-				   blend_cover(sm->p->color, (v * 255u + total / 2) / total));
+			blend_op_span(dst + x, end - x, sm->p->color,
+				      (v * 255u + total / 2) / total, sm->p->op);
 		x = end;
 	}
 }

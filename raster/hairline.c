@@ -45,6 +45,7 @@ struct frame {
 	ptrdiff_t step_u, step_v; /* index steps along u and v */
 	int64_t w, h;		  /* clip extent along u and v */
 	uint32_t color;		  /* premultiplied */
+	enum raster_blend op;
 };
 
 /* Visible columns first .. last; row of the first one. */
@@ -83,10 +84,13 @@ static int64_t floordiv(int64_t a, int64_t b)
 }
 
 /*
- * The walk over the run, with r the entry remainder in [0, du). du, |dv|
- * and r are below 2^62, so r + |dv| cannot overflow.
+ * The walk over the run, with r the entry remainder in [0, du), blending
+ * with op (inlined, so that walk64 has a loop of its own for SRC_OVER).
+ * du, |dv| and r are below 2^62, so r + |dv| cannot overflow.
  */
-static void walk64(const struct frame *f, const struct run *run, int64_t r, int64_t du, int64_t dv)
+static inline __attribute__((always_inline)) void
+walk64_op(const struct frame *f, const struct run *run, int64_t r, int64_t du, int64_t dv,
+	  enum raster_blend op)
 {
 	int64_t a = dv < 0 ? -dv : dv, e = du - a;
 	ptrdiff_t step = dv < 0 ? -f->step_v : f->step_v;
@@ -100,7 +104,7 @@ static void walk64(const struct frame *f, const struct run *run, int64_t r, int6
 	 * they are mostly predicted, and r then waits on no compare.
 	 */
 	for (int64_t i = run->first; i <= run->last; i++) {
-		blend_pixel(&pix[at], color);
+		blend_op_pixel(&pix[at], color, 255, op);
 		at += step_u;
 		if (r >= e) {
 			r -= e;
@@ -109,6 +113,14 @@ static void walk64(const struct frame *f, const struct run *run, int64_t r, int6
 			r += a;
 		}
 	}
+}
+
+static void walk64(const struct frame *f, const struct run *run, int64_t r, int64_t du, int64_t dv)
+{
+	if (f->op == RASTER_BLEND_SRC_OVER)
+		walk64_op(f, run, r, du, dv, RASTER_BLEND_SRC_OVER);
+	else
+		walk64_op(f, run, r, du, dv, f->op);
 }
 
 /* The same walk for du >= 2^62. */
@@ -128,7 +140,7 @@ static void walk_wide(const struct frame *f, const struct run *run, struct bigin
 		r = bigint_sub(&r, &one);
 	}
 	for (int64_t i = run->first; i <= run->last; i++) {
-		blend_pixel(&f->pix[at], f->color);
+		blend_op_pixel(&f->pix[at], f->color, 255, f->op);
 		at += f->step_u;
 		if (bigint_cmp(&r, &e) >= 0) {
 			bigint_sub_in(&r, &e);
@@ -312,7 +324,8 @@ struct target {
 };
 
 /* false when the clip ∩ surface is empty. */
-static bool target_make(struct raster_surface *s, uint32_t argb, struct target *t)
+static bool target_make(struct raster_surface *s, uint32_t argb, enum raster_blend op,
+			struct target *t)
 {
 	struct raster_rect c = surface_box(s);
 	uint32_t *pix = s->pixels + (ptrdiff_t)c.y0 * s->stride + c.x0;
@@ -322,8 +335,8 @@ static bool target_make(struct raster_surface *s, uint32_t argb, struct target *
 		return false;
 	t->s = s;
 	t->c = c;
-	t->frame[0] = (struct frame){pix, s->stride, 1, c.y1 - c.y0, c.x1 - c.x0, color};
-	t->frame[1] = (struct frame){pix, 1, s->stride, c.x1 - c.x0, c.y1 - c.y0, color};
+	t->frame[0] = (struct frame){pix, s->stride, 1, c.y1 - c.y0, c.x1 - c.x0, color, op};
+	t->frame[1] = (struct frame){pix, 1, s->stride, c.x1 - c.x0, c.y1 - c.y0, color, op};
 	return true;
 }
 
@@ -407,20 +420,20 @@ static void aliased(const struct target *t, struct raster_point a, struct raster
 }
 
 void hairline_draw(struct raster_surface *s, struct raster_point a, struct raster_point b,
-		   uint32_t argb)
+		   uint32_t argb, enum raster_blend op)
 {
 	struct target t;
 
-	if (target_make(s, argb, &t))
+	if (target_make(s, argb, op, &t))
 		aliased(&t, a, b);
 }
 
 void hairline_draw_lines(struct raster_surface *s, const struct raster_point *ends, size_t count,
-			 uint32_t argb)
+			 uint32_t argb, enum raster_blend op)
 {
 	struct target t;
 
-	if (!target_make(s, argb, &t))
+	if (!target_make(s, argb, op, &t))
 		return;
 	for (size_t i = 0; i < count; i++)
 		aliased(&t, ends[2 * i], ends[2 * i + 1]);

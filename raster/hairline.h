@@ -2,7 +2,7 @@
 /*
  * The aliased hairline of raster.h's definition (hairline.c), for the line
  * dispatch and the stroker. Input is already checked: a checked surface,
- * finite points; argb is 0xAARRGGBB, not premultiplied.
+ * finite points; argb is 0xAARRGGBB, not premultiplied, blended with op.
  */
 #ifndef RASTER_HAIRLINE_H
 #define RASTER_HAIRLINE_H
@@ -12,12 +12,12 @@
 
 #include "raster.h"
 
-/* The line a -> b, SRC_OVER inside the clip. */
+/* The line a -> b inside the clip. */
 void hairline_draw(struct raster_surface *s, struct raster_point a, struct raster_point b,
-		   uint32_t argb);
+		   uint32_t argb, enum raster_blend op);
 
 /* count lines ends[2i] -> ends[2i + 1], in order; cheaper per line than one call each. */
 void hairline_draw_lines(struct raster_surface *s, const struct raster_point *ends, size_t count,
-			 uint32_t argb);
+			 uint32_t argb, enum raster_blend op);
 
 #endif

@@ -37,7 +37,7 @@ static int draw(struct raster_ctx *ctx, struct raster_surface *s, struct raster_
 	}
 	if (style->aa != RASTER_AA_NONE)
 		return line_draw_aa(ctx, s, a, b, style);
-	hairline_draw(s, a, b, style->color);
+	hairline_draw(s, a, b, style->color, style->blend);
 	return 0;
 }
 
@@ -69,6 +69,6 @@ int raster_draw_lines(struct raster_ctx *ctx, struct raster_surface *s,
 			ret = draw(ctx, s, ends[2 * i], ends[2 * i + 1], style);
 		return ret;
 	}
-	hairline_draw_lines(s, ends, count, style->color);
+	hairline_draw_lines(s, ends, count, style->color, style->blend);
 	return 0;
 }

@@ -29,6 +29,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "blend.h"
 #include "mesh.h"
 
 /* About how much scratch a strip's pixels use, for its height. */
@@ -377,7 +378,8 @@ static void fill_mask(struct raster_ctx *ctx, const struct mesh *m, const struct
 		.pixels = st->mask, .width = m->box.x1, .height = st->y1, .stride = st->mstride,
 		.clip = { m->box.x0, st->y0, m->box.x1, st->y1 },
 	};
-	struct paint p = { .s = &ms, .color = 0xffffffffu, .evenodd = false, .row0 = st->y0 };
+	struct paint p = { .s = &ms, .color = 0xffffffffu, .op = RASTER_BLEND_SRC_OVER,
+			   .evenodd = false, .row0 = st->y0 };
 	struct raster_rect box = { m->box.x0, exact ? st->y0 : 0, m->box.x1,
 				   exact ? st->y1 : m->height };
 
@@ -466,9 +468,10 @@ int raster_draw_mesh(struct raster_ctx *ctx, struct raster_surface *s,
 	struct mesh m = {
 		.vx = mesh->vertices, .attrs = mesh->attrs, .box = surface_box(s),
 		.width = s->width, .height = s->height, .aa = style->aa, .color = style->color,
-		.depth = depth,
+		.depth = depth, .blend = style->blend,
 	};
-	bool visible = (mesh->attrs & RASTER_VERTEX_COLOR) || (style->color >> 24);
+	bool visible = (mesh->attrs & RASTER_VERTEX_COLOR) ||
+		       blend_visible(style->color, style->blend);
 
 	if (depth) {
 		m.func = test->func;

@@ -78,6 +78,7 @@ struct mesh {
 	struct raster_rect box;		/* clip ∩ surface, then cut to what the triangles touch */
 	int32_t width, height;		/* the surface's */
 	enum raster_aa aa;
+	enum raster_blend blend;	/* style->blend, each pixel's operator */
 	uint32_t color;			/* style->color straight, for a mesh without COLOR */
 	struct raster_depth *depth;	/* NULL: no test */
 	enum raster_depth_func func;

@@ -992,7 +992,7 @@ static inline uint32_t premul4(vf4 v)
  * evaluated in double and made perspective-correct.
  */
 static void shade_run(const struct mesh_stri *s, uint32_t *dst, const uint32_t *mask, int32_t x0,
-		      int32_t x1, int32_t y)
+		      int32_t x1, int32_t y, enum raster_blend op)
 {
 	if (s->persp) {
 		double c[4];
@@ -1003,7 +1003,7 @@ static void shade_run(const struct mesh_stri *s, uint32_t *dst, const uint32_t *
 			if (!cov)
 				continue;
 			interp_color(&s->ip, x + 0.5, y + 0.5, c);
-			blend_pixel(dst + x, blend_cover(premul(c), cov));
+			blend_op_pixel(dst + x, premul(c), cov, op);
 		}
 		return;
 	}
@@ -1016,7 +1016,7 @@ static void shade_run(const struct mesh_stri *s, uint32_t *dst, const uint32_t *
 		vf4 v = c + g * (float)(x - xr);
 
 		if (cov)
-			blend_pixel(dst + x, blend_cover(premul4(vf4_min(vf4_max(v, lo), hi)), cov));
+			blend_op_pixel(dst + x, premul4(vf4_min(vf4_max(v, lo), hi)), cov, op);
 	}
 }
 
@@ -1081,7 +1081,7 @@ void mesh_shade_pass(const struct mesh *m, struct strip *st, struct raster_surfa
 				if (o != MESH_HIDDEN && cov) {
 					uint32_t c = flat ? flat_c : pixel_color(st, o, cand ? cs : NULL, x, y);
 
-					blend_pixel(dst + x, blend_cover(c, cov));
+					blend_op_pixel(dst + x, c, cov, m->blend);
 				}
 				x++;
 				continue;
@@ -1090,16 +1090,16 @@ void mesh_shade_pass(const struct mesh *m, struct strip *st, struct raster_surfa
 				end++;
 			memset(own + (x - bx0), 0, (size_t)(end - x) * sizeof(*own));
 			if (flat && !aa) {
-				blend_span(dst + x, end - x, flat_c);
+				blend_op_span(dst + x, end - x, flat_c, 255, m->blend);
 			} else if (flat) {
 				for (int32_t i = x; i < end; i++) {
 					uint32_t cov = mask[i] >> 24;
 
 					if (cov)
-						blend_pixel(dst + i, blend_cover(flat_c, cov));
+						blend_op_pixel(dst + i, flat_c, cov, m->blend);
 				}
 			} else {
-				shade_run(&st->tri[o - 1], dst, mask, x, end, y);
+				shade_run(&st->tri[o - 1], dst, mask, x, end, y, m->blend);
 			}
 			x = end;
 		}

@@ -75,13 +75,15 @@ int raster_fill_polygon(struct raster_ctx *ctx, struct raster_surface *s,
 	struct raster_rect box = surface_box(s);
 
 	err = check_points(pts, total, box, &inside);
-	if (err || box.x0 >= box.x1 || box.y0 >= box.y1 || !(style->color >> 24))
+	if (err || box.x0 >= box.x1 || box.y0 >= box.y1 ||
+	    !blend_visible(style->color, style->blend))
 		return err;
 
 	struct rings r;
 	struct paint p = {
 		.s = s,
 		.color = blend_premultiply(style->color),
+		.op = style->blend,
 		.evenodd = style->rule == RASTER_FILL_EVEN_ODD,
 	};
 
@@ -108,14 +110,14 @@ static bool is_whole(double v)
 	return v == floor(v);
 }
 
-/* SRC_OVER of the opaque-coverage pixel rectangle [x0, x1) x [y0, y1). */
+/* op of color over the pixel rectangle [x0, x1) x [y0, y1), all of it covered. */
 static void fill_pixels(struct raster_surface *s, int32_t x0, int32_t y0, int32_t x1, int32_t y1,
-			uint32_t color)
+			uint32_t color, enum raster_blend op)
 {
 	uint32_t *row = s->pixels + (size_t)y0 * (size_t)s->stride;
 
 	for (int32_t y = y0; y < y1; y++, row += s->stride)
-		blend_span(row + x0, x1 - x0, color);
+		blend_op_span(row + x0, x1 - x0, color, 255, op);
 }
 
 int raster_fill_rect(struct raster_ctx *ctx, struct raster_surface *s, double x, double y, double w,
@@ -133,15 +135,16 @@ int raster_fill_rect(struct raster_ctx *ctx, struct raster_surface *s, double x,
 	double y0 = fmax(fmin(y, y + h), box.y0), y1 = fmin(fmax(y, y + h), box.y1);
 	uint32_t color = blend_premultiply(style->color);
 
-	if (!(x0 < x1 && y0 < y1) || !color)
+	if (!(x0 < x1 && y0 < y1) || !blend_visible(style->color, style->blend))
 		return 0;
 	if (style->aa == RASTER_AA_NONE) {
 		fill_pixels(s, first_centre(x0), first_centre(y0), first_centre(x1),
-			    first_centre(y1), color);
+			    first_centre(y1), color, style->blend);
 		return 0;
 	}
 	if (is_whole(x0) && is_whole(x1) && is_whole(y0) && is_whole(y1)) {
-		fill_pixels(s, (int32_t)x0, (int32_t)y0, (int32_t)x1, (int32_t)y1, color);
+		fill_pixels(s, (int32_t)x0, (int32_t)y0, (int32_t)x1, (int32_t)y1, color,
+			    style->blend);
 		return 0;
 	}
 

@@ -632,9 +632,9 @@ int stroke_polyline(struct raster_ctx *ctx, struct raster_surface *s,
 	if (style->aa != RASTER_AA_NONE)
 		return stroke(ctx, s, pts, count, closed, style, 1);
 	for (uint32_t i = 0; i + 1 < count; i++)
-		hairline_draw(s, pts[i], pts[i + 1], style->color);
+		hairline_draw(s, pts[i], pts[i + 1], style->color, style->blend);
 	if (closed && count > 2)
-		hairline_draw(s, pts[count - 1], pts[0], style->color);
+		hairline_draw(s, pts[count - 1], pts[0], style->color, style->blend);
 	return 0;
 }
 

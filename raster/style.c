@@ -17,6 +17,7 @@ struct raster_style raster_style_default(void)
 		.miter_limit = 4.0,
 		.seed = 0,
 		.method = RASTER_METHOD_SCANLINE,
+		.blend = RASTER_BLEND_SRC_OVER,
 	};
 }
 
@@ -26,7 +27,8 @@ int raster_style_check(const struct raster_style *style)
 		return -EINVAL;
 	if ((unsigned)style->aa >= RASTER_AA_COUNT || (unsigned)style->rule >= RASTER_FILL_COUNT ||
 	    (unsigned)style->cap >= RASTER_CAP_COUNT || (unsigned)style->join >= RASTER_JOIN_COUNT ||
-	    (unsigned)style->method >= RASTER_METHOD_COUNT)
+	    (unsigned)style->method >= RASTER_METHOD_COUNT ||
+	    (unsigned)style->blend >= RASTER_BLEND_COUNT)
 		return -EINVAL;
 	if (!isfinite(style->line_width) || !isfinite(style->miter_limit))
 		return -EINVAL;

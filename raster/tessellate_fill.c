@@ -70,7 +70,7 @@ static void fill_trap(const struct paint *p, const struct tess_edge *e, const st
 		return;
 	for (; y < y1; y++) {
 		if (r.x > l.x)
-			blend_span(paint_row(p, y) + l.x, r.x - l.x, p->color);
+			blend_op_span(paint_row(p, y) + l.x, r.x - l.x, p->color, 255, p->op);
 		scan_edge_step(&l);
 		scan_edge_step(&r);
 	}
