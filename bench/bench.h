@@ -38,4 +38,7 @@ int bench_tessellate(const struct bench_opts *o);
 /* Gouraud meshes against cairo's mesh pattern, the depth test's cost, shading error ("mesh" lines). */
 int bench_mesh(const struct bench_opts *o);
 
+/* Each blend operator against SRC_OVER and against cairo's same operator ("blend" lines). */
+int bench_blend(const struct bench_opts *o);
+
 #endif

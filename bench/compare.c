@@ -61,7 +61,7 @@ static double time_theirs(struct rig *r, const struct scene *sc, uint32_t argb, 
 
 	canvas_zero(&r->theirs);
 	t0 = timing_now_ms();
-	peer_draw_scene(r->cr, sc, argb, aa);
+	peer_draw_scene(r->cr, sc, argb, aa, CAIRO_OPERATOR_OVER);
 	return timing_now_ms() - t0;
 }
 

@@ -2,7 +2,7 @@
 /*
  * rasterbench: the rasterizer's benchmark.
  *
- *   rasterbench [--quick] [--reps N] [--csv FILE] [accuracy|compare|scaling|tessellate|mesh]...
+ *   rasterbench [--quick] [--reps N] [--csv FILE] [accuracy|compare|scaling|tessellate|mesh|blend]...
  *
  * Runs the named parts in order (all of them when none is named) and exits
  * non-zero when a part could not run; missed targets are reported with
@@ -25,6 +25,7 @@ static const struct part parts[] = {
 	{"scaling", bench_scaling},
 	{"tessellate", bench_tessellate},
 	{"mesh", bench_mesh},
+	{"blend", bench_blend},
 };
 
 #define NPARTS (sizeof(parts) / sizeof(parts[0]))
@@ -32,7 +33,7 @@ static const struct part parts[] = {
 static int usage(void)
 {
 	fprintf(stderr, "usage: rasterbench [--quick] [--reps N] [--csv FILE] "
-			"[accuracy|compare|scaling|tessellate|mesh]...\n");
+			"[accuracy|compare|scaling|tessellate|mesh|blend]...\n");
 	return 2;
 }
 

@@ -45,14 +45,15 @@ static void add_shape(cairo_t *cr, const struct scene *sc, uint32_t i)
 		cairo_close_path(cr);
 }
 
-void peer_draw_scene(cairo_t *cr, const struct scene *sc, uint32_t argb, bool antialias)
+void peer_draw_scene(cairo_t *cr, const struct scene *sc, uint32_t argb, bool antialias,
+		     cairo_operator_t op)
 {
 	bool lines = sc->id == SCENE_LINES;
 
 	/* The caller may have written to the pixels since the last call. */
 	cairo_surface_mark_dirty(cairo_get_target(cr));
 	set_colour(cr, argb);
-	cairo_set_operator(cr, CAIRO_OPERATOR_OVER);
+	cairo_set_operator(cr, op);
 	cairo_set_antialias(cr, antialias ? CAIRO_ANTIALIAS_DEFAULT : CAIRO_ANTIALIAS_NONE);
 	cairo_set_fill_rule(cr, sc->rule == RASTER_FILL_EVEN_ODD ? CAIRO_FILL_RULE_EVEN_ODD
 								 : CAIRO_FILL_RULE_WINDING);
@@ -65,6 +66,18 @@ void peer_draw_scene(cairo_t *cr, const struct scene *sc, uint32_t argb, bool an
 		else
 			cairo_fill(cr);
 	}
+	cairo_surface_flush(cairo_get_target(cr));
+}
+
+void peer_fill_rect(cairo_t *cr, double x, double y, double w, double h, uint32_t argb,
+		    cairo_operator_t op)
+{
+	cairo_surface_mark_dirty(cairo_get_target(cr));
+	set_colour(cr, argb);
+	cairo_set_operator(cr, op);
+	cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
+	cairo_rectangle(cr, x, y, w, h);
+	cairo_fill(cr);
 	cairo_surface_flush(cairo_get_target(cr));
 }
 

@@ -18,11 +18,17 @@ cairo_t *peer_create(struct raster_surface *s);
 void peer_destroy(cairo_t *cr); /* NULL-safe */
 
 /*
- * Every shape of sc in colour argb (0xAARRGGBB, not premultiplied), filled
- * with the scene's rule or stroked 1 px wide with butt caps; antialias false
- * is CAIRO_ANTIALIAS_NONE, true cairo's default antialiasing.
+ * Every shape of sc in colour argb (0xAARRGGBB, not premultiplied) with
+ * operator op, filled with the scene's rule or stroked 1 px wide with butt
+ * caps; antialias false is CAIRO_ANTIALIAS_NONE, true cairo's default
+ * antialiasing.
  */
-void peer_draw_scene(cairo_t *cr, const struct scene *sc, uint32_t argb, bool antialias);
+void peer_draw_scene(cairo_t *cr, const struct scene *sc, uint32_t argb, bool antialias,
+		     cairo_operator_t op);
+
+/* The rectangle [x, x + w) x [y, y + h) filled in argb with op, antialiased. */
+void peer_fill_rect(cairo_t *cr, double x, double y, double w, double h, uint32_t argb,
+		    cairo_operator_t op);
 
 /* Replace every pixel by argb (CAIRO_OPERATOR_SOURCE paint). */
 void peer_clear(cairo_t *cr, uint32_t argb);

@@ -2,7 +2,8 @@
 /*
  * Fuzz target: the rasterizer fed hostile geometry. The input chooses a
  * small surface, a clip (possibly empty or off the surface), a style
- * (enums possibly out of range, any line width and miter limit) and one
+ * (enums possibly out of range, the blend operator too, any line width
+ * and miter limit) and one
  * call with points that are small pixel coordinates or raw doubles (huge,
  * tiny, NaN, Inf), up to thousands of them, degenerate ones included; or
  * (op bytes 250 and up) a polygon or polyline of up to 2^21 points made from
@@ -18,6 +19,10 @@
  * call draws nothing; NaN/Inf or a bad enum fails with -EINVAL; nothing
  * outside clip ∩ surface changes (guard columns of the stride included),
  * in the depth buffer neither; every pixel stays validly premultiplied;
+ * the operator moves each pixel only the way its formula can (SRC_OVER
+ * and MULTIPLY never lower alpha, ADD and SCREEN no channel, DST_OUT
+ * raises none, SRC leaves each channel between the pixel's and the
+ * colour's where the colour is the style's);
  * a tessellation's triangles are finite and of positive area.
  */
 #include <errno.h>
@@ -39,6 +44,10 @@ struct input {
 	const uint8_t *p;
 	size_t left;
 	bool bad; /* a NaN, Inf or out-of-range enum was handed out */
+	/* the last style's operator (RASTER_BLEND_COUNT: none, as for a clear) and colour */
+	enum raster_blend blend;
+	uint32_t argb;
+	bool flat; /* the draw's colour is the style's */
 };
 
 static uint64_t take(struct input *in, size_t n)
@@ -83,12 +92,17 @@ static struct raster_style take_style(struct input *in, bool stroke)
 	st.aa = (enum raster_aa)take_enum(in, RASTER_AA_COUNT);
 	st.rule = (enum raster_fill_rule)take_enum(in, RASTER_FILL_COUNT);
 	st.seed = (uint32_t)take(in, 4);
-	if (!stroke)
-		return st;
-	st.cap = (enum raster_cap)take_enum(in, RASTER_CAP_COUNT);
-	st.join = (enum raster_join)take_enum(in, RASTER_JOIN_COUNT);
-	st.line_width = fabs(take_coord(in));
-	st.miter_limit = 1 + fabs(take_coord(in));
+	if (stroke) {
+		st.cap = (enum raster_cap)take_enum(in, RASTER_CAP_COUNT);
+		st.join = (enum raster_join)take_enum(in, RASTER_JOIN_COUNT);
+		st.line_width = fabs(take_coord(in));
+		st.miter_limit = 1 + fabs(take_coord(in));
+	}
+	/* last, so that the older corpus keeps its meaning up to here */
+	st.blend = (enum raster_blend)take_enum(in, RASTER_BLEND_COUNT);
+	in->blend = st.blend;
+	in->argb = st.color;
+	in->flat = true;
 	return st;
 }
 
@@ -112,17 +126,58 @@ static bool in_rect(const struct raster_rect *r, int32_t x, int32_t y)
 	return x >= r->x0 && x < r->x1 && y >= r->y0 && y < r->y1;
 }
 
+/* Channel k (0 blue .. 3 alpha) of p. */
+static uint32_t chan(uint32_t p, int k)
+{
+	return p >> 8 * k & 255;
+}
+
+/* Whether a draw with the input's operator may have turned pixel d into r. */
+static bool op_allows(const struct input *in, uint32_t d, uint32_t r)
+{
+	uint32_t a = in->argb >> 24;
+	bool ok = true;
+
+	for (int k = 0; k < 4; k++) {
+		/* the colour premultiplied, correctly rounded as raster.h has it */
+		uint32_t s = k == 3 ? a : (chan(in->argb, k) * a * 2 + 255) / 510;
+		uint32_t dc = chan(d, k), rc = chan(r, k);
+
+		switch (in->blend) {
+		case RASTER_BLEND_SRC_OVER:
+		case RASTER_BLEND_MULTIPLY:
+			ok &= k < 3 || rc >= dc;
+			break;
+		case RASTER_BLEND_SRC:
+			ok &= !in->flat || (rc >= (s < dc ? s : dc) && rc <= (s > dc ? s : dc));
+			break;
+		case RASTER_BLEND_ADD:
+		case RASTER_BLEND_SCREEN:
+			ok &= rc >= dc;
+			break;
+		case RASTER_BLEND_DST_OUT:
+			ok &= rc <= dc;
+			break;
+		default:
+			break;
+		}
+	}
+	return ok;
+}
+
 /* Compare the surface after the call with the pattern it started as. */
-static void check_surface(const struct raster_surface *s, int ret)
+static void check_surface(const struct raster_surface *s, const struct input *in, int ret)
 {
 	size_t n = (size_t)s->stride * (size_t)s->height;
 
 	for (size_t i = 0; i < n; i++) {
 		int32_t x = (int32_t)(i % (size_t)s->stride), y = (int32_t)(i / (size_t)s->stride);
 		bool may_change = ret == 0 && x < s->width && in_rect(&s->clip, x, y);
+		uint32_t was = pattern_pixel((uint32_t)i);
 
-		FUZZ_ASSERT(may_change || s->pixels[i] == pattern_pixel((uint32_t)i));
+		FUZZ_ASSERT(may_change || s->pixels[i] == was);
 		FUZZ_ASSERT(premultiplied(s->pixels[i]));
+		FUZZ_ASSERT(op_allows(in, was, s->pixels[i]));
 	}
 }
 
@@ -329,6 +384,7 @@ static int draw_mesh(struct raster_ctx *ctx, struct raster_surface *s, struct in
 	for (size_t i = 0; i < nz; i++)
 		z[i] = (float)(i % 7) / 7;
 	take_mesh(in, &m, v, idx);
+	in->flat = !(m.attrs & RASTER_VERTEX_COLOR);
 	ret = raster_draw_mesh(ctx, s, &m, &st, with_depth ? &depth : NULL, &test);
 	for (size_t i = 0; i < nz; i++) {
 		int32_t x = (int32_t)(i % (size_t)s->width), y = (int32_t)(i / (size_t)s->width);
@@ -372,7 +428,7 @@ static int draw_one(struct raster_ctx *ctx, struct raster_surface *s, struct inp
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-	struct input in = {data, size, false};
+	struct input in = {data, size, false, RASTER_BLEND_COUNT, 0, false};
 	struct raster_surface s;
 	struct raster_ctx *ctx = raster_ctx_create();
 	int ret;
@@ -390,7 +446,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	ret = draw_one(ctx, &s, &in);
 	FUZZ_ASSERT(ret == 0 || ret == -EINVAL || ret == -ENOMEM);
 	FUZZ_ASSERT(!in.bad || ret == -EINVAL);
-	check_surface(&s, ret);
+	check_surface(&s, &in, ret);
 out:
 	free(s.pixels);
 	raster_ctx_destroy(ctx);

@@ -9,8 +9,36 @@
  * bounds the result's channel by its alpha, so results stay premultiplied.
  * SRC_OVER is blend_pixel of blend_cover, the fill loops' own arithmetic,
  * so that both paths give the same pixels.
+ *
+ * At full coverage s' = s is whole and every result is a sum of products
+ * of bytes over 255, so runs go four pixels at a time in 16-bit lanes, as
+ * blend_mul4 does, with the same single rounding: the same pixels as one
+ * by one.
  */
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 #include "blend.h"
+
+typedef uint8_t blend_v16 __attribute__((vector_size(16)));
+typedef int16_t blend_s8 __attribute__((vector_size(16)));
+
+#ifdef __SSE2__
+/* Bytes added, saturated at 255: one instruction with SSE2. */
+static inline blend_v16 add_saturated(blend_v16 a, blend_v16 b)
+{
+	return (blend_v16)_mm_adds_epu8((__m128i)a, (__m128i)b);
+}
+#else
+/* Bytes added, saturated at 255: a sum that wraps is below b. */
+static inline blend_v16 add_saturated(blend_v16 a, blend_v16 b)
+{
+	blend_v16 r = a + b;
+
+	return r | (blend_v16)(r < b);
+}
+#endif
 
 /* The draw's colour at one coverage, as the operators take it. */
 struct term {
@@ -68,8 +96,8 @@ static inline uint32_t op_add(uint32_t d, const struct term *t)
 }
 
 /*
- * s' (d + 1 - a_d) + d (1 - a_s'); at most 1 for a premultiplied d,
- * clamped for any other.
+ * s' (d + 1 - a_d) + d (1 - a_s'), at most 1 for a premultiplied d; a
+ * channel of d past its alpha counts as the alpha.
  */
 static inline uint32_t op_multiply(uint32_t d, const struct term *t)
 {
@@ -77,9 +105,9 @@ static inline uint32_t op_multiply(uint32_t d, const struct term *t)
 
 	for (int k = 0; k < 4; k++) {
 		uint32_t dc = d >> 8 * k & 255;
-		uint32_t v = div65025(t->s[k] * (dc + 255 - da) + dc * t->ia);
 
-		out |= (v < 255 ? v : 255) << 8 * k;
+		dc = dc < da ? dc : da;
+		out |= div65025(t->s[k] * (dc + 255 - da) + dc * t->ia) << 8 * k;
 	}
 	return out;
 }
@@ -107,14 +135,100 @@ static inline uint32_t op_dst_out(uint32_t d, const struct term *t)
 	return out;
 }
 
-typedef uint32_t op_fn(uint32_t d, const struct term *t);
-
-/* One operator over a run: inlined with f known, so that f is too. */
-static inline __attribute__((always_inline)) void run(uint32_t *d, int32_t n,
-						      const struct term *t, op_fn *f)
+/* Per 16-bit lane (channels B, R of rb and G, A of ag): n / 255 rounded, n <= 65025, as blend_mul. */
+static inline blend_v4 div255_4(blend_v8 rb, blend_v8 ag)
 {
-	for (int32_t i = 0; i < n; i++)
+	rb += 0x80;
+	ag += 0x80;
+	rb = (rb + (rb >> 8)) >> 8;
+	ag = (ag + (ag >> 8)) & 0xff00;
+	return (blend_v4)(rb | ag);
+}
+
+/* A pixel's two lane factors: channel lo in its low 16-bit lane, hi in its high one. */
+static inline blend_v8 lanes(uint32_t lo, uint32_t hi)
+{
+	return (blend_v8)((blend_v4){ 0 } + (lo | hi << 16));
+}
+
+/* The channels B, R (rb) or G, A (ag) of s, each in its lane. */
+static inline blend_v8 lanes_rb(uint32_t s)
+{
+	return lanes(s & 255, s >> 16 & 255);
+}
+
+static inline blend_v8 lanes_ag(uint32_t s)
+{
+	return lanes(s >> 8 & 255, s >> 24);
+}
+
+/* ADD at full coverage: bytes added, saturated. */
+static inline blend_v4 solid_add(blend_v4 d, const struct term *t)
+{
+	return (blend_v4)add_saturated((blend_v16)d, (blend_v16)((blend_v4){ 0 } + t->src));
+}
+
+/* MULTIPLY at full coverage: (s (d + 255 - a_d) + d (255 - a_s)) / 255. */
+static inline blend_v4 solid_multiply(blend_v4 d, const struct term *t)
+{
+	blend_v4 a4 = d >> 24;
+	blend_v8 da = (blend_v8)(a4 | a4 << 16), ia = (blend_v8){ 0 } + (uint16_t)(255 - (t->src >> 24));
+	blend_v8 rb = (blend_v8)d & 0xff, ag = (blend_v8)d >> 8, m;
+
+	/* channels past their alpha count as the alpha, as op_multiply has them (signed: bytes) */
+	m = (blend_v8)((blend_s8)rb > (blend_s8)da);
+	rb = (rb & ~m) | (da & m);
+	m = (blend_v8)((blend_s8)ag > (blend_s8)da);
+	ag = (ag & ~m) | (da & m);
+	return div255_4(lanes_rb(t->src) * (rb + 255 - da) + rb * ia,
+			lanes_ag(t->src) * (ag + 255 - da) + ag * ia);
+}
+
+/* SCREEN at full coverage: s + d (255 - s) / 255, channel by channel. */
+static inline blend_v4 solid_screen(blend_v4 d, const struct term *t)
+{
+	blend_v8 rb = (blend_v8)d & 0xff, ag = (blend_v8)d >> 8;
+
+	return div255_4(rb * (255 - lanes_rb(t->src)), ag * (255 - lanes_ag(t->src))) + t->src;
+}
+
+/* DST_OUT at full coverage: d (255 - a_s) / 255. */
+static inline blend_v4 solid_dst_out(blend_v4 d, const struct term *t)
+{
+	return blend_mul4(d, (blend_v8){ 0 } + (uint16_t)(255 - (t->src >> 24)));
+}
+
+typedef uint32_t op_fn(uint32_t d, const struct term *t);
+typedef blend_v4 op4_fn(blend_v4 d, const struct term *t);
+
+/*
+ * One operator over a run, four pixels at a time by f4 when given (full
+ * coverage), the rest by f: inlined with f and f4 known, so that they are.
+ */
+static inline __attribute__((always_inline)) void run4(uint32_t *d, int32_t n,
+						       const struct term *t, op4_fn *f4, op_fn *f)
+{
+	int32_t i = 0;
+
+	for (; f4 && i + 4 <= n; i += 4) {
+		blend_v4 v;
+
+		memcpy(&v, d + i, sizeof(v));
+		v = f4(v, t);
+		memcpy(d + i, &v, sizeof(v));
+	}
+	for (; i < n; i++)
 		d[i] = f(d[i], t);
+}
+
+/* The operator f over a run, four at a time by f4 at full coverage: both inlined. */
+static inline __attribute__((always_inline)) void run(uint32_t *d, int32_t n,
+						      const struct term *t, op4_fn *f4, op_fn *f)
+{
+	if (t->cov == 255)
+		run4(d, n, t, f4, f);
+	else
+		run4(d, n, t, NULL, f);
 }
 
 void blend_any_span(uint32_t *d, int32_t n, uint32_t src, uint32_t cov, enum raster_blend op)
@@ -126,22 +240,22 @@ void blend_any_span(uint32_t *d, int32_t n, uint32_t src, uint32_t cov, enum ras
 		if (cov == 255)
 			blend_fill(d, (size_t)(n > 0 ? n : 0), src);
 		else
-			run(d, n, &t, op_src);
+			run4(d, n, &t, NULL, op_src);
 		break;
 	case RASTER_BLEND_ADD:
-		run(d, n, &t, op_add);
+		run(d, n, &t, solid_add, op_add);
 		break;
 	case RASTER_BLEND_MULTIPLY:
-		run(d, n, &t, op_multiply);
+		run(d, n, &t, solid_multiply, op_multiply);
 		break;
 	case RASTER_BLEND_SCREEN:
-		run(d, n, &t, op_screen);
+		run(d, n, &t, solid_screen, op_screen);
 		break;
 	case RASTER_BLEND_DST_OUT:
-		run(d, n, &t, op_dst_out);
+		run(d, n, &t, solid_dst_out, op_dst_out);
 		break;
 	default:
-		run(d, n, &t, op_src_over);
+		run4(d, n, &t, NULL, op_src_over);
 		break;
 	}
 }

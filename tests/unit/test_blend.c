@@ -184,24 +184,39 @@ static void test_operators_match_double_reference(void)
 	}
 }
 
-/* A channel past its alpha in d (no premultiplied pixel): the result still stays in its byte. */
+/*
+ * A channel past its alpha in d (no premultiplied pixel): every channel
+ * still gets its own formula (MULTIPLY's, whose result could pass 1, with
+ * such a channel taken as the alpha), no carry into the next; a run four
+ * pixels at a time gives the pixels one by one do.
+ */
 static void test_non_premultiplied_destination_stays_in_bytes(void)
 {
 	int bad = 0;
 
 	for (size_t o = 0; o < NOPS; o++) {
 		for (int i = 0; i < 100000; i++) {
-			uint32_t d = rnd32(), s = rnd_premul(), cov = rnd32() % 256;
-			uint32_t got = blend_any(d, s, cov, ops[o]);
+			uint32_t d[5], e[5], s = rnd_premul(), cov = i % 3 ? rnd32() % 256 : 255;
 			double sp[4];
 
+			for (int k = 0; k < 5; k++)
+				d[k] = e[k] = rnd32();
+			blend_op_span(e, 5, s, cov, ops[o]);
 			covered(s, cov, sp);
-			/* a carry between channels would be off by far more than rounding */
-			for (int k = 0; k < 4; k++) {
-				double want = 255 * formula(ops[o], sp[k] / 255, sp[3] / 255, cov / 255.0,
-							    ch(d, k) / 255.0, ch(d, 3) / 255.0);
+			for (int j = 0; j < 5; j++) {
+				uint32_t got = blend_any(d[j], s, cov, ops[o]), da = ch(d[j], 3);
 
-				bad += fabs(ch(got, k) - fmin(255, want)) > 1.5;
+				bad += got != e[j];
+				for (int k = 0; k < 4; k++) {
+					uint32_t dc = ch(d[j], k);
+					double want;
+
+					if (ops[o] == RASTER_BLEND_MULTIPLY)
+						dc = dc < da ? dc : da;
+					want = 255 * formula(ops[o], sp[k] / 255, sp[3] / 255,
+							     cov / 255.0, dc / 255.0, da / 255.0);
+					bad += fabs(ch(got, k) - want) > bound(ops[o], cov);
+				}
 			}
 		}
 	}
