@@ -106,9 +106,10 @@ enum raster_fill_method {
  *   SCREEN    d = s' + d - s' d
  *   DST_OUT   d = d (1 - a_s')                (erase where the draw covers)
  * per channel, the alpha channel by the same formula, each within 1/255 of
- * the double-precision result. Every operator but SRC is linear in s', so
- * coverage weighs the operator's result against d exactly as SRC's lerp
- * does. Each pixel of a draw is combined once (a mesh, a polygon, a stroke
+ * the double-precision result (SRC_OVER at partial coverage within 1.5/255:
+ * it rounds s' to whole 1/255 first). Every operator but SRC is linear in
+ * s', so coverage weighs the operator's result against d exactly as SRC's
+ * lerp does. Each pixel of a draw is combined once (a mesh, a polygon, a stroke
  * are each one shape), except the pixels where an aliased polyline's
  * segments meet, which each of them sets.
  */
