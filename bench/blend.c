@@ -133,8 +133,8 @@ static int run_scene(struct rig *r)
 		printf("blend scene=%s mode=exact op=%s alpha=%.2f ms=%.3f src_over_ms=%.3f "
 		       "cost=%.2f cairo_ms=%.3f ratio=%.2f mean_diff=%.3f target=%s pass=%s\n",
 		       name, ops[o].name, (ARGB >> 24) / 255.0, ms, src_over_ms, cost, cairo_ms,
-		       ratio, mean_diff(&r->ours, &r->theirs), r->sc ? "cost<=2.0" : "ms<=1.2*cairo_ms",
-		       pass ? "yes" : "no");
+		       ratio, mean_diff(&r->ours, &r->theirs),
+		       r->sc ? "cost<=2.0" : "ms<=1.2*cairo_ms", pass ? "yes" : "no");
 	}
 	return 0;
 }
@@ -185,8 +185,8 @@ int bench_blend(const struct bench_opts *o)
 	int err = rig_init(&r, o);
 
 	if (!err) {
-		sc = scene_create(SCENE_POLYGONS, o->quick ? POLYGONS / 5 : POLYGONS, WIDTH,
-				  HEIGHT, SEED);
+		sc = scene_create(SCENE_POLYGONS, o->quick ? POLYGONS / 5 : POLYGONS, WIDTH, HEIGHT,
+				  SEED);
 		err = sc ? 0 : -ENOMEM;
 	}
 	if (!err) {

@@ -42,10 +42,10 @@ static inline blend_v16 add_saturated(blend_v16 a, blend_v16 b)
 
 /* The draw's colour at one coverage, as the operators take it. */
 struct term {
-	uint32_t src, cov;	/* the colour; coverage 0 .. 255 */
-	uint32_t covered;	/* s' rounded to 1/255: blend_cover(src, cov) */
-	uint32_t s[4];		/* s' exact, 1/65025 units, channel k at bit 8k (s[3] alpha) */
-	uint32_t ia;		/* 65025 - s[3]: 1 - a_s' */
+	uint32_t src, cov; /* the colour; coverage 0 .. 255 */
+	uint32_t covered;  /* s' rounded to 1/255: blend_cover(src, cov) */
+	uint32_t s[4];	   /* s' exact, 1/65025 units, channel k at bit 8k (s[3] alpha) */
+	uint32_t ia;	   /* 65025 - s[3]: 1 - a_s' */
 };
 
 static struct term term_make(uint32_t src, uint32_t cov)
@@ -135,7 +135,8 @@ static inline uint32_t op_dst_out(uint32_t d, const struct term *t)
 	return out;
 }
 
-/* Per 16-bit lane (channels B, R of rb and G, A of ag): n / 255 rounded, n <= 65025, as blend_mul. */
+/* Per 16-bit lane (channels B, R of rb and G, A of ag): n / 255 rounded, n <= 65025, as blend_mul.
+ */
 static inline blend_v4 div255_4(blend_v8 rb, blend_v8 ag)
 {
 	rb += 0x80;
@@ -148,7 +149,7 @@ static inline blend_v4 div255_4(blend_v8 rb, blend_v8 ag)
 /* A pixel's two lane factors: channel lo in its low 16-bit lane, hi in its high one. */
 static inline blend_v8 lanes(uint32_t lo, uint32_t hi)
 {
-	return (blend_v8)((blend_v4){ 0 } + (lo | hi << 16));
+	return (blend_v8)((blend_v4){0} + (lo | hi << 16));
 }
 
 /* The channels B, R (rb) or G, A (ag) of s, each in its lane. */
@@ -165,14 +166,15 @@ static inline blend_v8 lanes_ag(uint32_t s)
 /* ADD at full coverage: bytes added, saturated. */
 static inline blend_v4 solid_add(blend_v4 d, const struct term *t)
 {
-	return (blend_v4)add_saturated((blend_v16)d, (blend_v16)((blend_v4){ 0 } + t->src));
+	return (blend_v4)add_saturated((blend_v16)d, (blend_v16)((blend_v4){0} + t->src));
 }
 
 /* MULTIPLY at full coverage: (s (d + 255 - a_d) + d (255 - a_s)) / 255. */
 static inline blend_v4 solid_multiply(blend_v4 d, const struct term *t)
 {
 	blend_v4 a4 = d >> 24;
-	blend_v8 da = (blend_v8)(a4 | a4 << 16), ia = (blend_v8){ 0 } + (uint16_t)(255 - (t->src >> 24));
+	blend_v8 da = (blend_v8)(a4 | a4 << 16),
+		 ia = (blend_v8){0} + (uint16_t)(255 - (t->src >> 24));
 	blend_v8 rb = (blend_v8)d & 0xff, ag = (blend_v8)d >> 8, m;
 
 	/* channels past their alpha count as the alpha, as op_multiply has them (signed: bytes) */
@@ -195,7 +197,7 @@ static inline blend_v4 solid_screen(blend_v4 d, const struct term *t)
 /* DST_OUT at full coverage: d (255 - a_s) / 255. */
 static inline blend_v4 solid_dst_out(blend_v4 d, const struct term *t)
 {
-	return blend_mul4(d, (blend_v8){ 0 } + (uint16_t)(255 - (t->src >> 24)));
+	return blend_mul4(d, (blend_v8){0} + (uint16_t)(255 - (t->src >> 24)));
 }
 
 typedef uint32_t op_fn(uint32_t d, const struct term *t);
@@ -205,8 +207,8 @@ typedef blend_v4 op4_fn(blend_v4 d, const struct term *t);
  * One operator over a run, four pixels at a time by f4 when given (full
  * coverage), the rest by f: inlined with f and f4 known, so that they are.
  */
-static inline __attribute__((always_inline)) void run4(uint32_t *d, int32_t n,
-						       const struct term *t, op4_fn *f4, op_fn *f)
+static inline __attribute__((always_inline)) void run4(uint32_t *d, int32_t n, const struct term *t,
+						       op4_fn *f4, op_fn *f)
 {
 	int32_t i = 0;
 
@@ -222,8 +224,8 @@ static inline __attribute__((always_inline)) void run4(uint32_t *d, int32_t n,
 }
 
 /* The operator f over a run, four at a time by f4 at full coverage: both inlined. */
-static inline __attribute__((always_inline)) void run(uint32_t *d, int32_t n,
-						      const struct term *t, op4_fn *f4, op_fn *f)
+static inline __attribute__((always_inline)) void run(uint32_t *d, int32_t n, const struct term *t,
+						      op4_fn *f4, op_fn *f)
 {
 	if (t->cov == 255)
 		run4(d, n, t, f4, f);

@@ -115,8 +115,7 @@ static double formula(enum raster_blend op, double sp, double spa, double c, dou
 }
 
 /* Largest channel error, in 1/255, of got against the formula of s' (0 .. 255 each) at c over d. */
-static double error_of(uint32_t got, enum raster_blend op, const double sp[4], double c,
-		       uint32_t d)
+static double error_of(uint32_t got, enum raster_blend op, const double sp[4], double c, uint32_t d)
 {
 	double worst = 0;
 
@@ -178,8 +177,10 @@ static void test_operators_match_double_reference(void)
 							 covs[i], &worst);
 		for (int i = 0; i < 400000; i++)
 			bad += check_any(ops[o], rnd_premul(), rnd_premul(), rnd32() % 256, &worst);
-		CHECK(bad == 0, "%s: %d results off the formula, not premultiplied or not the "
-			       "destination at zero coverage (worst %.3f/255)", op_names[o], bad, worst);
+		CHECK(bad == 0,
+		      "%s: %d results off the formula, not premultiplied or not the "
+		      "destination at zero coverage (worst %.3f/255)",
+		      op_names[o], bad, worst);
 		printf("# %s: worst channel error %.3f/255\n", op_names[o], worst);
 	}
 }
@@ -264,7 +265,7 @@ static void test_src_over_helpers_equal_blend_pixel(void)
 			c4[k] |= c4[k] << 16;
 			blend_op_pixel(&r[k], s, c4[k] & 255, RASTER_BLEND_SRC_OVER);
 		}
-		blend_v4 a, sv = (blend_v4){ 0 } + s;
+		blend_v4 a, sv = (blend_v4){0} + s;
 
 		memcpy(&a, c4, sizeof(a));
 		blend_cover4(q, a, sv);
@@ -462,8 +463,8 @@ static void shot_free(struct shot *sh)
  * is d's exactly. Returns the pixels that fail; *edge counts the partly
  * covered ones.
  */
-static int check_shot(const struct shot *sh, const struct img *d, enum raster_blend op,
-		      double tol, int *edge)
+static int check_shot(const struct shot *sh, const struct img *d, enum raster_blend op, double tol,
+		      int *edge)
 {
 	int bad = !all_premultiplied(&sh->r);
 
@@ -518,8 +519,8 @@ static void random_poly(struct poly *pl, enum raster_aa aa)
 			random_convex(pl->p + n, k, rnd_in(0, W), rnd_in(0, H), rnd_in(2, 20));
 		} else {
 			for (uint32_t i = 0; i < k; i++)
-				pl->p[n + i] = (struct raster_point){rnd_in(-6, W + 6),
-								     rnd_in(-6, H + 6)};
+				pl->p[n + i] =
+					(struct raster_point){rnd_in(-6, W + 6), rnd_in(-6, H + 6)};
 		}
 		pl->counts[c] = k;
 		n += k;
@@ -550,7 +551,8 @@ static void test_edge_pixels_take_their_coverage(void)
 			random_poly(&pl, RASTER_AA_EXACT);
 			pl.nc = 1;
 			pl.st.method = k % 2 ? RASTER_METHOD_TESSELLATE : RASTER_METHOD_SCANLINE;
-			random_convex(pl.p, pl.counts[0], rnd_in(5, 35), rnd_in(5, 27), rnd_in(1, 16));
+			random_convex(pl.p, pl.counts[0], rnd_in(5, 35), rnd_in(5, 27),
+				      rnd_in(1, 16));
 			CHECK(shoot(draw_poly, &pl, &d, argb, ops[o], &sh) == 0, "draw");
 
 			/* the exact s' of the colour at the draw's own coverage */
@@ -650,8 +652,8 @@ static void test_rects_take_the_operator(void)
 	int edge = 0, bad;
 
 	for (int i = 0; i < 60; i++) {
-		rc[i] = (struct rect){rnd_in(-5, 30), rnd_in(-5, 25), rnd_in(-30, 40), rnd_in(-25, 30),
-				      (enum raster_aa)(i % RASTER_AA_COUNT)};
+		rc[i] = (struct rect){rnd_in(-5, 30), rnd_in(-5, 25), rnd_in(-30, 40),
+				      rnd_in(-25, 30), (enum raster_aa)(i % RASTER_AA_COUNT)};
 		if (i % 3 == 0)
 			rc[i] = (struct rect){floor(rc[i].x), floor(rc[i].y), floor(rc[i].w),
 					      floor(rc[i].h), rc[i].aa};
@@ -665,7 +667,7 @@ static void test_rects_take_the_operator(void)
 struct line {
 	struct raster_point p[12];
 	uint32_t n;
-	int call;		/* 0 draw_line, 1 draw_lines, 2 stroke_polyline */
+	int call; /* 0 draw_line, 1 draw_lines, 2 stroke_polyline */
 	bool closed;
 	struct raster_style st;
 };
@@ -704,8 +706,8 @@ static void random_line(struct line *l, int i)
 			l->st.aa = RASTER_AA_NONE;
 		if ((i / 3) % 8 == 1) {
 			/* ends 2^56 px away: the aliased walk's wide integers */
-			struct raster_point m = {W / 2.0, H / 2.0}, u = {l->p[1].x - l->p[0].x,
-									 l->p[1].y - l->p[0].y};
+			struct raster_point m = {W / 2.0, H / 2.0},
+					    u = {l->p[1].x - l->p[0].x, l->p[1].y - l->p[0].y};
 
 			l->p[0] = (struct raster_point){m.x - u.x * 0x1p56, m.y - u.y * 0x1p56};
 			l->p[1] = (struct raster_point){m.x + u.x * 0x1p56, m.y + u.y * 0x1p56};
@@ -783,11 +785,13 @@ static void random_mesh(struct mesh_shape *ms, int i)
 	uint32_t n = 3 * (1 + rnd32() % 8);
 
 	for (uint32_t k = 0; k < n; k++)
-		ms->v[k] = (struct raster_vertex){rnd_in(-4, W + 4), rnd_in(-4, H + 4), rnd_in(0, 1),
-						  rnd_in(0.5, 4), 0, 0, rnd_argb()};
+		ms->v[k] = (struct raster_vertex){
+			rnd_in(-4, W + 4), rnd_in(-4, H + 4), rnd_in(0, 1), rnd_in(0.5, 4), 0, 0,
+			rnd_argb()};
 	for (int k = 0; k < W * H; k++)
 		ms->z[k] = (float)rnd_in(0.2, 1);
-	ms->m = (struct raster_mesh){ms->v, n, RASTER_VERTEX_COLOR, NULL, n, RASTER_TRIANGLES, NULL};
+	ms->m = (struct raster_mesh){ms->v, n, RASTER_VERTEX_COLOR, NULL, n, RASTER_TRIANGLES,
+				     NULL};
 	if (i % 3 == 1)
 		ms->m.attrs |= RASTER_VERTEX_W;
 	ms->depth = i % 4 == 2;
@@ -850,7 +854,8 @@ static void test_each_pixel_combined_once(void)
 		for (int s = 0; s < 3; s++) {
 			struct img want = img_new(W, H, 0);
 
-			CHECK(draw[s](&want, shape[s], argb, RASTER_BLEND_SRC_OVER, false) == 0, "draw");
+			CHECK(draw[s](&want, shape[s], argb, RASTER_BLEND_SRC_OVER, false) == 0,
+			      "draw");
 			for (size_t o = 1; o < NOPS; o++) {
 				struct img got = img_new(W, H, 0), zero = img_new(W, H, 0);
 				bool erase = ops[o] == RASTER_BLEND_DST_OUT;
@@ -916,7 +921,8 @@ static void test_bands_equal_one_draw(void)
 				CHECK(draw[s](&two, shape[s], argb, ops[o], false) == 0, "draw");
 				two.s.clip = (struct raster_rect){0, cut, W, H};
 				CHECK(draw[s](&two, shape[s], argb, ops[o], false) == 0, "draw");
-				bad += max_diff(&one, &two) > (s && ms->st.aa == RASTER_AA_EXACT ? 2 : 0);
+				bad += max_diff(&one, &two) >
+				       (s && ms->st.aa == RASTER_AA_EXACT ? 2 : 0);
 				img_free(&one);
 				img_free(&two);
 			}
@@ -934,8 +940,8 @@ static void test_src_transparent_and_dst_out_erase(void)
 {
 	static const uint32_t colours[] = {0x00000000u, 0x00ff8040u};
 	struct raster_point a = {4.5, 6.5}, b = {30.5, 6.5}, ends[2] = {a, b};
-	struct raster_vertex v[3] = {{2, 2, 0, 1, 0, 0, 0}, {38, 4, 0, 1, 0, 0, 0},
-				     {20, 30, 0, 1, 0, 0, 0}};
+	struct raster_vertex v[3] = {
+		{2, 2, 0, 1, 0, 0, 0}, {38, 4, 0, 1, 0, 0, 0}, {20, 30, 0, 1, 0, 0, 0}};
 	struct raster_mesh m = {v, 3, 0, NULL, 3, RASTER_TRIANGLES, NULL};
 	int bad = 0;
 
@@ -957,11 +963,12 @@ static void test_src_transparent_and_dst_out_erase(void)
 			/* pixels inside become transparent, others keep d */
 			for (int y = 0; y < H; y++) {
 				for (int x = 0; x < W; x++) {
-					bool in = call == 0   ? x >= 3 && x < 23 && y >= 5 && y < 14
+					bool in = call == 0  ? x >= 3 && x < 23 && y >= 5 && y < 14
 						  : call < 3 ? y == 6 && x >= 4 && x <= 30
 							     : px(&r, x, y) != px(&d, x, y);
 
-					bad += in ? px(&r, x, y) != 0 : px(&r, x, y) != px(&d, x, y);
+					bad += in ? px(&r, x, y) != 0
+						  : px(&r, x, y) != px(&d, x, y);
 				}
 			}
 			img_free(&d);
@@ -977,8 +984,8 @@ static void test_bad_operator_refused(void)
 	static const uint32_t bad_ops[] = {RASTER_BLEND_COUNT, RASTER_BLEND_COUNT + 1, 0x7fffffffu,
 					   0xffffffffu};
 	struct raster_point p[4] = {{1, 1}, {30, 2}, {20, 25}, {3, 20}};
-	struct raster_vertex v[3] = {{2, 2, 0, 1, 0, 0, WHITE}, {38, 4, 0, 1, 0, 0, WHITE},
-				     {20, 30, 0, 1, 0, 0, WHITE}};
+	struct raster_vertex v[3] = {
+		{2, 2, 0, 1, 0, 0, WHITE}, {38, 4, 0, 1, 0, 0, WHITE}, {20, 30, 0, 1, 0, 0, WHITE}};
 	struct raster_mesh m = {v, 3, RASTER_VERTEX_COLOR, NULL, 3, RASTER_TRIANGLES, NULL};
 	uint32_t four = 4;
 	int wrong = 0;
