@@ -175,8 +175,11 @@ static void test_operators_match_double_reference(void)
 				for (size_t i = 0; i < sizeof(covs) / sizeof(covs[0]); i++)
 					bad += check_any(ops[o], dv * 0x01010101u, sv * 0x01010101u,
 							 covs[i], &worst);
-		for (int i = 0; i < 400000; i++)
-			bad += check_any(ops[o], rnd_premul(), rnd_premul(), rnd32() % 256, &worst);
+		for (int i = 0; i < 400000; i++) {
+			uint32_t d = rnd_premul(), s = rnd_premul(), cov = rnd32() % 256;
+
+			bad += check_any(ops[o], d, s, cov, &worst);
+		}
 		CHECK(bad == 0,
 		      "%s: %d results off the formula, not premultiplied or not the "
 		      "destination at zero coverage (worst %.3f/255)",
