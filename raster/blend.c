@@ -135,8 +135,7 @@ static inline uint32_t op_dst_out(uint32_t d, const struct term *t)
 	return out;
 }
 
-/* Per 16-bit lane (channels B, R of rb and G, A of ag): n / 255 rounded, n <= 65025, as blend_mul.
- */
+/* Each 16-bit lane n <= 65025 of rb (channels B, R) and ag (G, A) over 255, as blend_mul. */
 static inline blend_v4 div255_4(blend_v8 rb, blend_v8 ag)
 {
 	rb += 0x80;
@@ -173,8 +172,8 @@ static inline blend_v4 solid_add(blend_v4 d, const struct term *t)
 static inline blend_v4 solid_multiply(blend_v4 d, const struct term *t)
 {
 	blend_v4 a4 = d >> 24;
-	blend_v8 da = (blend_v8)(a4 | a4 << 16),
-		 ia = (blend_v8){0} + (uint16_t)(255 - (t->src >> 24));
+	blend_v8 da = (blend_v8)(a4 | a4 << 16);
+	blend_v8 ia = (blend_v8){0} + (uint16_t)(255 - (t->src >> 24));
 	blend_v8 rb = (blend_v8)d & 0xff, ag = (blend_v8)d >> 8, m;
 
 	/* channels past their alpha count as the alpha, as op_multiply has them (signed: bytes) */
