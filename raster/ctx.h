@@ -51,6 +51,8 @@ struct raster_ctx {
 	 * outlines of its strips, working space; mask and owner are kept all zero
 	 */
 	struct raster_buf mesh_tris, mesh_order, mesh_rings, mesh_work, mesh_mask, mesh_owner;
+	/* used by raster_draw_image: a scaled rectangle's texels per column and per row */
+	struct raster_buf image;
 	struct raster_mem mem;
 };
 

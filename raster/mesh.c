@@ -117,6 +117,8 @@ static int check(const struct raster_ctx *ctx, const struct raster_surface *s,
 	} else if (mesh->nindices > mesh->nvertices) {
 		return -EINVAL;
 	}
+	if (mesh->sampler && (!(mesh->attrs & RASTER_VERTEX_UV) || tex_sampler_check(mesh->sampler)))
+		return -EINVAL;
 	err = check_vertices(mesh);
 	if (err)
 		return err;
@@ -356,6 +358,8 @@ static int reserve_strips(struct raster_ctx *ctx, const struct mesh *m, const st
 	size_t work = ((2 * h * sizeof(int32_t) + 15) & ~(size_t)15) +
 		      (size_t)b->most * sizeof(struct mesh_stri);
 
+	if (m->tex)
+		work += (size_t)b->most * sizeof(struct mesh_ttri);
 	if (m->aa != RASTER_AA_NONE) {
 		work += h * w * sizeof(float);
 		if (raster_buf_reserve_zeroed(&ctx->mesh_mask,
@@ -425,7 +429,8 @@ static void draw_strips(struct raster_ctx *ctx, const struct mesh *m, struct bin
 	st.hi = st.lo + h;
 	st.tri = (struct mesh_stri *)((char *)ctx->mesh_work.data +
 				      ((2 * h * sizeof(int32_t) + 15) & ~(size_t)15));
-	st.best = (float *)(st.tri + b->most);
+	st.ttri = (struct mesh_ttri *)(st.tri + b->most);
+	st.best = (float *)(st.ttri + (m->tex ? b->most : 0));
 	st.cand = st.own + h * (size_t)w;
 	b->nact = 0;
 	for (uint32_t s_i = 0; s_i < b->nstrips; s_i++) {
@@ -463,10 +468,11 @@ int raster_draw_mesh(struct raster_ctx *ctx, struct raster_surface *s,
 	if (err)
 		return err;
 
+	struct tex tex;
 	struct mesh m = {
 		.vx = mesh->vertices, .attrs = mesh->attrs, .box = surface_box(s),
 		.width = s->width, .height = s->height, .aa = style->aa, .color = style->color,
-		.depth = depth,
+		.depth = depth, .tex = mesh->sampler ? &tex : NULL,
 	};
 	bool visible = (mesh->attrs & RASTER_VERTEX_COLOR) || (style->color >> 24);
 
@@ -474,6 +480,8 @@ int raster_draw_mesh(struct raster_ctx *ctx, struct raster_surface *s,
 		m.func = test->func;
 		m.write = test->write;
 	}
+	if (mesh->sampler)
+		tex_init(&tex, mesh->sampler);
 	m.refine = m.aa == RASTER_AA_ADAPTIVE && (mesh->attrs & RASTER_VERTEX_COLOR);
 	if (raster_rect_empty(m.box) || !tri_count(mesh) || !(visible || (depth && m.write)))
 		return 0;

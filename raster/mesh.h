@@ -12,6 +12,9 @@
  *   mesh_pass.c  the passes over a strip: owners at pixel centres (with the
  *                depth test), touching triangles at the antialiased border,
  *                then one blend per pixel;
+ *   mesh_texture.c  a textured triangle's texture coordinates at a point
+ *                (perspective-correct with W, with their exact derivatives)
+ *                and its texels for a run of pixels;
  *   depth.c      depth buffers: their check and raster_depth_clear.
  *
  * Everything here takes input that mesh.c has checked.
@@ -24,6 +27,7 @@
 
 #include "fill.h"
 #include "raster.h"
+#include "texture.h"
 
 /*
  * Triangles are clipped in double to the surface grown by this many pixels
@@ -83,6 +87,7 @@ struct mesh {
 	enum raster_depth_func func;
 	bool write;
 	bool refine;			/* adaptive with per-vertex colour: colour samples */
+	const struct tex *tex;		/* NULL: untextured */
 };
 
 /* A triangle's attributes: A, R, G, B (straight, 0 .. 255) and z. */
@@ -107,6 +112,23 @@ struct mesh_interp {
 typedef float mesh_vf4 __attribute__((vector_size(16)));
 
 /*
+ * A textured triangle's texture coordinates, from its barycentric planes
+ * (those of mesh_tri) and its vertices' u, v relative to v[0]: without W
+ * the planes u0 + ux (x - bx) + uy (y - by) and likewise v; with W the
+ * weights made perspective-correct as for the other attributes. Either
+ * way clamped to the vertices' range.
+ */
+struct mesh_ttri {
+	const struct tex *tex;
+	double bx, by, l1x, l1y, l2x, l2y;
+	double u0, du1, du2, v0, dv1, dv2;
+	double ux, uy, vx, vy;
+	double ulo, uhi, vlo, vhi;
+	double q0, q1, q2;	/* 1 / w with W */
+	bool persp;
+};
+
+/*
  * A triangle of a strip's active list, set up for its passes. With
  * colour and without W, its colour planes also in single precision for
  * the runs of pixels it owns: at (x, y) the straight channels (lanes B, G,
@@ -121,7 +143,8 @@ struct mesh_stri {
 	int8_t sign;
 	const struct mesh_tri *t;
 	const struct fix_point *p;
-	struct mesh_interp ip;	/* with colour or a depth test */
+	const struct mesh_ttri *tt;	/* textured: its texture coordinates, else NULL */
+	struct mesh_interp ip;	/* with colour, a depth test or a texture */
 };
 
 /*
@@ -145,6 +168,7 @@ struct strip {
 	uint32_t nact;
 	struct mesh_stri *tri;	/* nact of them, set up by mesh_strip_setup */
 	const uint8_t *border;	/* per active triangle: has an edge on the outline */
+	struct mesh_ttri *ttri;	/* textured: nact of them, beside tri */
 };
 
 static inline const struct fix_point *mesh_tri_pts(const struct mesh *m, const struct mesh_tri *t)
@@ -191,6 +215,12 @@ bool mesh_tri_setup(const struct mesh *m, const uint32_t v[3], struct mesh_tri *
 		    struct fix_point *pool, uint32_t *npool);
 
 /*
+ * The barycentric planes (bx .. l2y) of t, whose vertices are v, as
+ * mesh_tri_setup makes them.
+ */
+void mesh_tri_planes(struct mesh_tri *t, const struct raster_vertex *const v[3]);
+
+/*
  * Bytes of working space mesh_ring_build needs for n triangles, and the
  * outline of the union of triangles act[0 .. n) (their double vertices,
  * each triangle counter-clockwise): the edges left when every edge two of
@@ -206,6 +236,34 @@ size_t mesh_ring_bytes(uint32_t n);
 void mesh_ring_build(void *work, const struct mesh *m, const uint32_t *act, uint32_t n,
 		     const struct raster_point **pts, const uint32_t **counts, uint32_t *nrings,
 		     uint8_t *border);
+
+/*
+ * Textured triangles (mesh_texture.c). mesh_tex_setup makes tt from t's
+ * planes and its vertices v for sampling tex, perspective-correct when
+ * persp. mesh_tex_at is the sample at (x, y); mesh_tex_row the samples at
+ * the centres of pixels x0 .. x1 - 1 of row y, into out[0 ..).
+ */
+void mesh_tex_setup(const struct tex *tex, const struct mesh_tri *t,
+		    const struct raster_vertex *const v[3], bool persp, struct mesh_ttri *tt);
+uint32_t mesh_tex_at(const struct mesh_ttri *tt, double x, double y);
+void mesh_tex_row(const struct mesh_ttri *tt, int32_t x0, int32_t x1, int32_t y, uint32_t *out);
+
+/* v clamped to lo .. hi; NaN to lo. */
+static inline double mesh_clamp(double v, double lo, double hi)
+{
+	v = v > lo ? v : lo;
+	return v < hi ? v : hi;
+}
+
+/* Texture coordinates at (x, y) of a triangle without W, clamped: shared by image.c's tables. */
+static inline void mesh_tex_plane(const struct mesh_ttri *tt, double x, double y, double *u,
+				  double *v)
+{
+	double dx = x - tt->bx, dy = y - tt->by;
+
+	*u = mesh_clamp(tt->u0 + tt->ux * dx + tt->uy * dy, tt->ulo, tt->uhi);
+	*v = mesh_clamp(tt->v0 + tt->vx * dx + tt->vy * dy, tt->vlo, tt->vhi);
+}
 
 /*
  * The passes over a strip (mesh_pass.c), in this order, after setting up

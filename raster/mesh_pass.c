@@ -190,8 +190,8 @@ static inline uint32_t premul(const double c[4])
 
 void mesh_strip_setup(const struct mesh *m, struct strip *st)
 {
-	bool color = m->attrs & RASTER_VERTEX_COLOR, planes = color || m->depth;
-	bool runs = color && !(m->attrs & RASTER_VERTEX_W);
+	bool color = m->attrs & RASTER_VERTEX_COLOR, planes = color || m->depth || m->tex;
+	bool runs = (color || m->tex) && !(m->attrs & RASTER_VERTEX_W);
 
 	for (uint32_t k = 0; k < st->nact; k++) {
 		struct mesh_stri *s = &st->tri[k];
@@ -210,6 +210,14 @@ void mesh_strip_setup(const struct mesh *m, struct strip *st)
 		s->np = s->t->npts;
 		s->sign = s->t->sign;
 		s->persp = m->attrs & RASTER_VERTEX_W;
+		s->tt = NULL;
+		if (m->tex) {
+			const struct raster_vertex *v[3] = { &m->vx[s->t->v[0]], &m->vx[s->t->v[1]],
+							     &m->vx[s->t->v[2]] };
+
+			mesh_tex_setup(m->tex, s->t, v, s->persp, &st->ttri[k]);
+			s->tt = &st->ttri[k];
+		}
 		if (!planes)
 			continue;
 
@@ -982,6 +990,47 @@ static inline uint32_t premul4(vf4 v)
 	return out;
 }
 
+/* Texels sampled per part of a textured run, on the stack. */
+#define TEX_RUN 64
+
+/*
+ * shade_run of a textured triangle: each pixel's colour, exactly as
+ * shade_run has it, times the pixel's texel (mesh_texture.c). A colour
+ * that does not vary (lo == hi in every channel, as for a mesh without
+ * per-vertex colour) is that of every pixel.
+ */
+static void shade_run_tex(const struct mesh_stri *s, uint32_t *dst, const uint32_t *mask,
+			  int32_t x0, int32_t x1, int32_t y)
+{
+	vf4 c = s->persp ? (vf4){ 0 } : s->fc + s->fgy * (float)(y - s->yr);
+	vf4 g = s->fgx, lo = s->flo, hi = s->fhi;
+	uint32_t tx[TEX_RUN], col = premul(s->ip.lo);
+	int32_t xr = s->xr;
+	bool fixed = true;
+
+	for (int k = 0; k < 4; k++)
+		fixed = fixed && s->ip.lo[k] == s->ip.hi[k];
+	for (int32_t a = x0; a < x1; a += TEX_RUN) {
+		int32_t b = min32(a + TEX_RUN, x1);
+
+		mesh_tex_row(s->tt, a, b, y, tx);
+		for (int32_t x = a; x < b; x++) {
+			uint32_t cov = mask ? mask[x] >> 24 : 255;
+			double cs[4];
+
+			if (!cov)
+				continue;
+			if (!fixed && s->persp) {
+				interp_color(&s->ip, x + 0.5, y + 0.5, cs);
+				col = premul(cs);
+			} else if (!fixed) {
+				col = premul4(vf4_min(vf4_max(c + g * (float)(x - xr), lo), hi));
+			}
+			blend_pixel(dst + x, blend_cover(tex_modulate(tx[x - a], col), cov));
+		}
+	}
+}
+
 /*
  * Pixels x0 .. x1 - 1 of row y, all owned by one triangle (at their
  * centres), Gouraud-shaded. Each pixel's value depends on its place alone,
@@ -994,6 +1043,10 @@ static inline uint32_t premul4(vf4 v)
 static void shade_run(const struct mesh_stri *s, uint32_t *dst, const uint32_t *mask, int32_t x0,
 		      int32_t x1, int32_t y)
 {
+	if (s->tt) {
+		shade_run_tex(s, dst, mask, x0, x1, y);
+		return;
+	}
 	if (s->persp) {
 		double c[4];
 
@@ -1020,17 +1073,22 @@ static void shade_run(const struct mesh_stri *s, uint32_t *dst, const uint32_t *
 	}
 }
 
-/* A pixel on its own: a fallback owner's, or one with adaptive colour samples. */
+/*
+ * A pixel on its own: a fallback owner's, or one with adaptive colour
+ * samples; textured, times the texel where its colour was taken (the
+ * centre, or the fallback's point nearest it).
+ */
 static uint32_t pixel_color(const struct strip *st, uint32_t o, const uint32_t *cs, int32_t x,
 			    int32_t y)
 {
 	uint32_t id = o & ~MESH_FALLBACK;
 	const struct mesh_stri *t = &st->tri[id - 1];
+	struct dpt at = { x + 0.5, y + 0.5 };
 	double col[4];
 	uint32_t c;
 
 	if (o & MESH_FALLBACK) {
-		struct dpt q[MESH_POLY_MAX], at;
+		struct dpt q[MESH_POLY_MAX];
 
 		nearest(q, poly_of(t, q), t->sign, x + 0.5, y + 0.5, &at);
 		interp_color(&t->ip, at.x, at.y, col);
@@ -1040,12 +1098,12 @@ static uint32_t pixel_color(const struct strip *st, uint32_t o, const uint32_t *
 	c = premul(col);
 	if (cs && cs[0])
 		c = refine(st, id, cs, x, y, col, c);
-	return c;
+	return t->tt ? tex_modulate(mesh_tex_at(t->tt, at.x, at.y), c) : c;
 }
 
 void mesh_shade_pass(const struct mesh *m, struct strip *st, struct raster_surface *s)
 {
-	bool aa = m->aa != RASTER_AA_NONE, flat = !(m->attrs & RASTER_VERTEX_COLOR);
+	bool aa = m->aa != RASTER_AA_NONE, flat = !(m->attrs & RASTER_VERTEX_COLOR) && !m->tex;
 	uint32_t flat_c = blend_premultiply(m->color);
 	int32_t bx0 = m->box.x0;
 

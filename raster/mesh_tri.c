@@ -156,8 +156,12 @@ static int32_t floor_div256(int64_t v)
 	return (int32_t)(v >= 0 ? v / FIX_ONE : -((-v + FIX_ONE - 1) / FIX_ONE));
 }
 
-/* The barycentric planes of the vertices as given; flat (all weight on v[0]) if degenerate. */
-static void planes(struct mesh_tri *t, const struct dpt *v)
+/*
+ * The barycentric planes of the vertices as given; flat (all weight on
+ * v[0]) if degenerate. Returns the determinant, whose sign is the
+ * vertices' turn.
+ */
+static double planes(struct mesh_tri *t, const struct dpt *v)
 {
 	double e1x = v[1].x - v[0].x, e1y = v[1].y - v[0].y;
 	double e2x = v[2].x - v[0].x, e2y = v[2].y - v[0].y;
@@ -173,7 +177,16 @@ static void planes(struct mesh_tri *t, const struct dpt *v)
 	if (!(d != 0 && isfinite(t->l1x) && isfinite(t->l1y) && isfinite(t->l2x) &&
 	      isfinite(t->l2y)))
 		t->l1x = t->l1y = t->l2x = t->l2y = 0;
-	t->flip = d < 0 || (d == 0 && t->sign < 0);
+	return d;
+}
+
+void mesh_tri_planes(struct mesh_tri *t, const struct raster_vertex *const v[3])
+{
+	struct dpt d[3];
+
+	for (int k = 0; k < 3; k++)
+		d[k] = (struct dpt){ v[k]->x, v[k]->y };
+	planes(t, d);
 }
 
 bool mesh_tri_setup(const struct mesh *m, const uint32_t v[3], struct mesh_tri *t,
@@ -233,6 +246,8 @@ bool mesh_tri_setup(const struct mesh *m, const uint32_t v[3], struct mesh_tri *
 		t->poly = *npool;
 		*npool += n;
 	}
-	planes(t, d);
+	double det = planes(t, d);
+
+	t->flip = det < 0 || (det == 0 && t->sign < 0);
 	return true;
 }
