@@ -16,7 +16,8 @@ all: $(RASTER_LIB)
 
 # Files outside raster/ that test its internals: only these see the private
 # headers, through RASTER_PRIVATE.
-RASTER_PRIVATE_USERS := tests/unit/test_fill.c tests/unit/test_bigint.c tests/unit/test_line_cut.c
+RASTER_PRIVATE_USERS := tests/unit/test_fill.c tests/unit/test_bigint.c tests/unit/test_line_cut.c \
+	tests/unit/test_texture.c
 $(RASTER_PRIVATE_USERS:%.c=$(B)/%.o): CPPFLAGS += $(RASTER_PRIVATE)
 
 # Part of make check: no other file outside raster/ includes a private
