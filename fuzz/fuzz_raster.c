@@ -13,12 +13,18 @@
  * time the fuzzer out).
  * Op bytes 240 to 249 draw a triangle mesh of up to 512 vertices (any
  * attributes, topology and indices, sometimes out of range, with or without
- * a depth buffer) or tessellate a polygon.
+ * a depth buffer) or tessellate a polygon. Op bytes 230 to 239 draw such a
+ * mesh textured, or an image into a quad of any four corners, with a
+ * texture of up to 8 x 8 texels (sometimes a bad one) and its mip levels,
+ * any filter and wraps (sometimes out of range).
  * Properties from raster.h: the result is 0, -EINVAL or -ENOMEM; a failed
  * call draws nothing; NaN/Inf or a bad enum fails with -EINVAL; nothing
  * outside clip ∩ surface changes (guard columns of the stride included),
  * in the depth buffer neither; every pixel stays validly premultiplied;
- * a tessellation's triangles are finite and of positive area.
+ * a tessellation's triangles are finite and of positive area; an image is
+ * drawn when its quad is clearly convex with its corners in order and
+ * refused when clearly not; a partial mip rebuild of unchanged texels
+ * changes no level.
  */
 #include <errno.h>
 #include <math.h>
@@ -340,6 +346,116 @@ static int draw_mesh(struct raster_ctx *ctx, struct raster_surface *s, struct in
 	return ret;
 }
 
+#define MAX_TEX_SIDE 8
+
+/* A texture and its sampler from the input, flagging a bad one (raster_texture_check's). */
+struct fuzz_tex {
+	uint32_t px[MAX_TEX_SIDE * (MAX_TEX_SIDE + 2)];
+	uint32_t mips[MAX_TEX_SIDE * MAX_TEX_SIDE], again[MAX_TEX_SIDE * MAX_TEX_SIDE];
+	struct raster_texture t;
+	struct raster_sampler s;
+};
+
+static void take_texture(struct input *in, struct fuzz_tex *ft)
+{
+	int32_t w = 1 + (int32_t)(take(in, 1) % MAX_TEX_SIDE), h = 1 + (int32_t)(take(in, 1) % MAX_TEX_SIDE);
+	int32_t stride = w + (int32_t)(take(in, 1) % 3);
+	uint32_t seed = (uint32_t)take(in, 4), flags = (uint32_t)take(in, 1);
+	bool opaque = flags & 1;
+	size_t bytes;
+
+	for (int32_t i = 0; i < stride * h; i++)
+		ft->px[i] = opaque ? pattern_pixel((uint32_t)i ^ seed) | 0xff000000u
+				   : pattern_pixel((uint32_t)i * (seed | 1));
+	ft->t = (struct raster_texture){ft->px, w, h, stride, NULL, opaque};
+	bytes = raster_mipmap_bytes(w, h);
+	if (flags & 2) {
+		struct raster_rect d = {(int8_t)take(in, 1), (int8_t)take(in, 1), (int8_t)take(in, 1),
+					(int8_t)take(in, 1)};
+
+		FUZZ_ASSERT(raster_mipmap_build(&ft->t, ft->mips, NULL) == 0);
+		memcpy(ft->again, ft->mips, bytes);
+		FUZZ_ASSERT(raster_mipmap_build(&ft->t, ft->again, &d) == 0);
+		FUZZ_ASSERT(!memcmp(ft->again, ft->mips, bytes));
+		for (size_t i = 0; i < bytes / 4; i++)
+			FUZZ_ASSERT(premultiplied(ft->mips[i]) && (!opaque || ft->mips[i] >> 24 == 255));
+		ft->t.mipmaps = ft->mips;
+	}
+	if (flags >= 240) { /* a bad description */
+		in->bad = true;
+		if (flags & 4)
+			ft->t.pixels = NULL;
+		else if (flags & 8)
+			ft->t.stride = w - 1;
+		else
+			ft->t.width = flags & 16 ? 0 : RASTER_MAX_DIM + 1;
+	}
+	ft->s = (struct raster_sampler){&ft->t, (enum raster_filter)take_enum(in, RASTER_FILTER_COUNT),
+					(enum raster_wrap)take_enum(in, RASTER_WRAP_COUNT),
+					(enum raster_wrap)take_enum(in, RASTER_WRAP_COUNT)};
+}
+
+/*
+ * Whether quad q is clearly convex with its corners in order (1), clearly
+ * not (-1), or too near the border to tell from double's rounding (0): the
+ * turns at its corners, in long double, against the square of its size.
+ */
+static int quad_verdict(const struct raster_point q[4])
+{
+	long double turn[4], size = 0;
+	int pos = 0, neg = 0;
+
+	for (int i = 0; i < 4; i++) {
+		const struct raster_point *a = &q[i], *b = &q[(i + 1) & 3], *c = &q[(i + 2) & 3];
+		long double ux = (long double)b->x - a->x, uy = (long double)b->y - a->y;
+		long double vx = (long double)c->x - b->x, vy = (long double)c->y - b->y;
+
+		turn[i] = ux * vy - uy * vx;
+		size = fmaxl(size, fmaxl(fabsl(ux), fabsl(uy)));
+	}
+	for (int i = 0; i < 4; i++) {
+		pos += turn[i] > 1e-6L * size * size;
+		neg += turn[i] < -1e-6L * size * size;
+	}
+	if (pos == 4 || neg == 4)
+		return 1;
+	return pos && neg ? -1 : 0;
+}
+
+/* A textured mesh (odd op) or an image. */
+static int draw_textured(struct raster_ctx *ctx, struct raster_surface *s, struct input *in,
+			 uint8_t op)
+{
+	static struct raster_vertex v[MAX_MESH];
+	static uint32_t idx[2 * MAX_MESH];
+	static struct fuzz_tex ft;
+	struct raster_style st = take_style(in, false);
+	struct raster_point q[4];
+	struct raster_mesh m;
+	int ret;
+
+	st.blend = (enum raster_blend)(take(in, 1) % RASTER_BLEND_COUNT);
+	take_texture(in, &ft);
+	if (op & 1) {
+		take_mesh(in, &m, v, idx);
+		in->bad |= !(m.attrs & RASTER_VERTEX_UV);
+		m.sampler = &ft.s;
+		return raster_draw_mesh(ctx, s, &m, &st, NULL, NULL);
+	}
+	for (int i = 0; i < 4; i++) {
+		q[i].x = take_coord(in);
+		q[i].y = take_coord(in);
+	}
+	ret = raster_draw_image(ctx, s, &ft.s, q, &st);
+	if (!in->bad) {
+		int verdict = quad_verdict(q);
+
+		FUZZ_ASSERT(verdict != 1 || ret == 0 || ret == -ENOMEM);
+		FUZZ_ASSERT(verdict != -1 || ret == -EINVAL);
+	}
+	return ret;
+}
+
 static int draw_one(struct raster_ctx *ctx, struct raster_surface *s, struct input *in)
 {
 	uint8_t byte = (uint8_t)take(in, 1), op = byte % 5;
@@ -351,6 +467,8 @@ static int draw_one(struct raster_ctx *ctx, struct raster_surface *s, struct inp
 		return draw_points(ctx, s, in, 2 + (byte & 1));
 	if (byte >= 240)
 		return draw_mesh(ctx, s, in, byte);
+	if (byte >= 230)
+		return draw_textured(ctx, s, in, byte);
 	if (op < 2)
 		return draw_points(ctx, s, in, op);
 	if (op == 4) {
