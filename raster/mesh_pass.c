@@ -17,8 +17,9 @@
  *     per-vertex colour, the touching triangles are also kept per pixel
  *     for the colour samples.
  *  3. shade: every pixel once: the owner's colour interpolated at the
- *     centre (or at the point nearest it), times the mask's coverage
- *     (255 without antialiasing), SRC_OVER with blend.h's rounding. The
+ *     centre (or at the point nearest it), textured times the texel
+ *     sampled there (mesh_texture.c), times the mask's coverage (255
+ *     without antialiasing), SRC_OVER with blend.h's rounding. The
  *     passes' scratch is zeroed again as it is read.
  *
  * Colour and z are interpolated in double relative to a vertex (without

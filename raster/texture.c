@@ -86,6 +86,59 @@ void tex_init(struct tex *t, const struct raster_sampler *s)
 
 /* ---- sampling ---- */
 
+/*
+ * x reduced to a range whose floor fits 32 bits without changing what the
+ * wrap makes of it: clamped just past the edges, or moved by whole
+ * periods (fmod is exact). NaN and infinities go to 0.
+ */
+static double reduce(double x, int32_t n, enum raster_wrap w)
+{
+	if (fabs(x) < 0x1p30)
+		return x;
+	if (w == RASTER_WRAP_CLAMP)
+		return x < 0 ? -1.0 : x > 0 ? (double)n : 0.0;
+	x = fmod(x, w == RASTER_WRAP_REPEAT ? (double)n : 2.0 * n);
+	return isfinite(x) ? x : 0.0;
+}
+
+/* floor(x) for |x| < 2^30. */
+static int32_t floor32(double x)
+{
+	int32_t i = (int32_t)x;
+
+	return i > x ? i - 1 : i;
+}
+
+/* Texel index i of an axis of n texels under the wrap, for |i| <= 2^30. */
+static int32_t wrap(int32_t i, int32_t n, enum raster_wrap w)
+{
+	if (i >= 0 && i < n)
+		return i;
+	if (w == RASTER_WRAP_CLAMP)
+		return i < 0 ? 0 : n - 1;
+	if (w == RASTER_WRAP_REPEAT) {
+		i %= n;
+		return i < 0 ? i + n : i;
+	}
+	i %= 2 * n;
+	i = i < 0 ? i + 2 * n : i;
+	return i < n ? i : 2 * n - 1 - i;
+}
+
+int32_t tex_index_wrapped(double x, int32_t n, enum raster_wrap w)
+{
+	return wrap(floor32(reduce(x, n, w)), n, w);
+}
+
+struct tex_tap tex_tap_wrapped(double x, int32_t n, enum raster_wrap w)
+{
+	int32_t i;
+
+	x = reduce(x, n, w);
+	i = floor32(x);
+	return (struct tex_tap){ wrap(i, n, w), wrap(i + 1, n, w), (float)(x - i) };
+}
+
 double tex_lod(const struct tex *t, const double d[4])
 {
 	double w = t->lv[0].w, h = t->lv[0].h;

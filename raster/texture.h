@@ -71,48 +71,21 @@ struct tex_tap {
 };
 
 /*
- * x reduced to a range whose floor fits 32 bits without changing what the
- * wrap makes of it: clamped just past the edges, or moved by whole
- * periods (fmod is exact). NaN and infinities go to 0.
+ * The texel holding x (in texels) on an axis of n under the wrap, and
+ * the two texels either side of x - 1/2 with the second's weight, where
+ * they fall past the edge or x is far (texture.c).
  */
-static inline double tex_reduce(double x, int32_t n, enum raster_wrap w)
-{
-	if (fabs(x) < 0x1p30)
-		return x;
-	if (w == RASTER_WRAP_CLAMP)
-		return x < 0 ? -1.0 : x > 0 ? (double)n : 0.0;
-	x = fmod(x, w == RASTER_WRAP_REPEAT ? (double)n : 2.0 * n);
-	return isfinite(x) ? x : 0.0;
-}
-
-/* floor(x) for |x| < 2^30. */
-static inline int32_t tex_floor(double x)
-{
-	int32_t i = (int32_t)x;
-
-	return i > x ? i - 1 : i;
-}
-
-/* Texel index i of an axis of n texels under the wrap, for |i| < 2^31 - 2n. */
-static inline int32_t tex_wrap(int32_t i, int32_t n, enum raster_wrap w)
-{
-	if ((uint32_t)i < (uint32_t)n)
-		return i;
-	if (w == RASTER_WRAP_CLAMP)
-		return i < 0 ? 0 : n - 1;
-	if (w == RASTER_WRAP_REPEAT) {
-		i %= n;
-		return i < 0 ? i + n : i;
-	}
-	i %= 2 * n;
-	i = i < 0 ? i + 2 * n : i;
-	return i < n ? i : 2 * n - 1 - i;
-}
+int32_t tex_index_wrapped(double x, int32_t n, enum raster_wrap w);
+struct tex_tap tex_tap_wrapped(double x, int32_t n, enum raster_wrap w);
 
 /* The texel holding coordinate u on an axis of n texels: floor(u n), wrapped. */
 static inline int32_t tex_index(double u, int32_t n, enum raster_wrap w)
 {
-	return tex_wrap(tex_floor(tex_reduce(u * n, n, w)), n, w);
+	double x = u * n;
+
+	if (x >= 0 && x < n)
+		return (int32_t)x;
+	return tex_index_wrapped(x, n, w);
 }
 
 /*
@@ -122,10 +95,14 @@ static inline int32_t tex_index(double u, int32_t n, enum raster_wrap w)
  */
 static inline struct tex_tap tex_tap(double u, int32_t n, enum raster_wrap w)
 {
-	double x = tex_reduce(u * n - 0.5, n, w);
-	int32_t i = tex_floor(x);
+	double x = u * n - 0.5;
 
-	return (struct tex_tap){ tex_wrap(i, n, w), tex_wrap(i + 1, n, w), (float)(x - i) };
+	if (x >= 0 && x < n - 1) {
+		int32_t i = (int32_t)x;
+
+		return (struct tex_tap){ i, i + 1, (float)(x - i) };
+	}
+	return tex_tap_wrapped(x, n, w);
 }
 
 typedef float tex_vf4 __attribute__((vector_size(16)));
