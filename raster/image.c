@@ -162,6 +162,8 @@ static bool draw_one_to_one(struct raster_surface *s, const struct raster_textur
 	bool copy = t->opaque && (op == RASTER_BLEND_SRC_OVER || op == RASTER_BLEND_SRC);
 	int32_t n = box.x1 - box.x0;
 
+	if (raster_rect_empty(box))
+		return true;
 	for (int32_t r = box.y0; r < box.y1; r++) {
 		const uint32_t *src = t->pixels + (size_t)(r - y0) * (size_t)t->stride +
 				      (size_t)(box.x0 - x0);
