@@ -3,14 +3,14 @@
  * Textures as the drawing calls sample them (texture.c): a checked
  * sampler with its mip levels found, the texels a filter takes for a
  * coordinate under its wrap, and the samples, in single precision, of
- * premultiplied texels. The per-axis steps are inline so that a draw
+ * premultiplied texels. The per-axis steps are shared, so that a draw
  * that tabulates them per column and per row (image.c) takes exactly the
- * texels and weights the per-pixel sample does.
+ * texels and weights the per-pixel sample does; they are inline where a
+ * texel falls inside the texture, the wraps out of line.
  */
 #ifndef RASTER_TEXTURE_H
 #define RASTER_TEXTURE_H
 
-#include <math.h>
 #include <stdint.h>
 #include <string.h>
 
