@@ -30,6 +30,8 @@
 #define COST_TRIANGLE_AA 3000 /* an antialiased triangle's share of its strip's outline */
 #define COST_MESH_PIXEL 1     /* a pixel of the mesh's box: its mask resolved and blended */
 #define COST_TESS_POINT 50    /* a tessellated point, per log2 of the points */
+#define COST_IMAGE 500	      /* an image, its quad mapped and set up, in each band */
+#define COST_COPY_PIXEL 0.3   /* a pixel of an image copied 1:1 (opaque, SRC_OVER or SRC) */
 #define COST_TESS_PAIR 400    /* a pair of a tessellation's edges that share rows (may cross) */
 #define TESS_EDGES 3	      /* a tessellating fill's edges in a row, per edge of the polygon */
 /* The most a tessellation does within BAND_TESS_SCRATCH (measured: 25-80 ms) */
@@ -57,6 +59,7 @@ struct profile {
 	double points, call_points; /* the fill call's points so far, the most of any call */
 	double edge_weight;	    /* a fill's edge counts so many times (tessellated fills) */
 	double triangle;	    /* a mesh triangle's outline work over its rows (antialiased) */
+	double sample;		    /* a textured pixel's sampling (0: none) */
 };
 
 /* A fill call's geometry is complete: its points are what its scratch grows with. */
@@ -104,6 +107,23 @@ static double pixel_cost(enum raster_aa aa)
 	};
 
 	return COST_PIXEL * (1 + ((unsigned)aa < RASTER_AA_COUNT ? rows[aa] : 16) * 2);
+}
+
+/*
+ * A texel sample of a filter, per pixel drawn (measured on images and
+ * textured meshes over 800 x 480, see band.h); 0 without a texture.
+ */
+static double sample_cost(const struct raster_sampler *smp)
+{
+	static const double cost[RASTER_FILTER_COUNT] = {
+		[RASTER_FILTER_NEAREST] = 2,
+		[RASTER_FILTER_BILINEAR] = 6,
+		[RASTER_FILTER_TRILINEAR] = 14,
+	};
+
+	if (!smp)
+		return 0;
+	return (unsigned)smp->filter < RASTER_FILTER_COUNT ? cost[smp->filter] : cost[2];
 }
 
 /* n more edges in each of the rows [y0, y1] of a sampled fill. */
@@ -431,7 +451,7 @@ static uint32_t mesh_triangles(const struct proto_request *req)
 static void mesh_profile(struct profile *pf, const struct proto_request *req)
 {
 	uint32_t n = mesh_triangles(req);
-	double all[4] = NO_BOX, shade = pf->pixel + COST_SHADE;
+	double all[4] = NO_BOX, shade = pf->pixel + COST_SHADE + pf->sample;
 
 	for (uint32_t i = 0; i < n; i++) {
 		struct proto_point64 t[3];
@@ -462,11 +482,52 @@ static void mesh_profile(struct profile *pf, const struct proto_request *req)
 	call_end(pf);
 }
 
+/*
+ * Whether an IMAGE's quad maps the texture's texels 1:1 onto whole pixels:
+ * an axis-aligned rectangle of the texture's size at whole coordinates.
+ */
+static bool image_one_to_one(const struct proto_request *req, const struct raster_texture *t)
+{
+	const struct proto_point64 *q = req->u.image.q;
+
+	return q[0].x == floor(q[0].x) && q[0].y == floor(q[0].y) && q[1].y == q[0].y &&
+	       q[3].x == q[0].x && q[2].x == q[1].x && q[2].y == q[3].y &&
+	       q[1].x - q[0].x == t->width && q[3].y - q[0].y == t->height;
+}
+
+/*
+ * An image: its quad's four edges as a fill's, and every pixel of its box
+ * in each of its rows sampled and blended, or copied when it is 1:1 and
+ * opaque under SRC_OVER or SRC; its quad set up again in every band.
+ */
+static void image_profile(struct profile *pf, const struct proto_request *req,
+			  const struct raster_style *st, const struct raster_sampler *smp)
+{
+	const struct proto_point64 *q = req->u.image.q;
+	double box[4] = NO_BOX, w, pixel = pf->pixel + pf->sample;
+
+	for (int i = 0; i < 4; i++) {
+		add_edge(pf, rpt(q[i]), rpt(q[(i + 1) % 4]));
+		grow_box(box, q[i]);
+	}
+	if (image_one_to_one(req, smp->texture))
+		pixel = smp->texture->opaque && (st->blend == RASTER_BLEND_SRC_OVER ||
+						 st->blend == RASTER_BLEND_SRC)
+				? COST_COPY_PIXEL
+				: COST_PIXEL;
+	w = min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0);
+	if (w >= 0)
+		add_rows(pf, box[1], box[3], (w + 2) * pixel);
+	pf->prep += COST_IMAGE;
+	pf->points += 4;
+	call_end(pf);
+}
+
 /* The requests whose draws band_profile knows. */
 static bool splittable(uint16_t opcode)
 {
 	return opcode == PROTO_POLYGON || opcode == PROTO_POLYGONS || opcode == PROTO_POLYLINE ||
-	       opcode == PROTO_SEGMENTS || opcode == PROTO_MESH;
+	       opcode == PROTO_SEGMENTS || opcode == PROTO_MESH || opcode == PROTO_IMAGE;
 }
 
 static struct raster_rect surface_clip(const struct raster_surface *s)
@@ -475,14 +536,15 @@ static struct raster_rect surface_clip(const struct raster_surface *s)
 }
 
 bool band_profile(const struct proto_request *req, const struct raster_style *st,
-		  const struct raster_surface *s, uint64_t *rows, uint64_t *prep, double *points)
+		  const struct raster_sampler *smp, const struct raster_surface *s, uint64_t *rows,
+		  uint64_t *prep, double *points)
 {
 	struct profile pf = {.clip = surface_clip(s), .d = rows};
 	struct pen pen = pen_make(st, s);
 	int32_t h = pf.clip.y1 - pf.clip.y0;
 	uint64_t sum = 0, count = 0, most = 0;
 
-	if (!splittable(req->opcode))
+	if (!splittable(req->opcode) || (req->opcode == PROTO_IMAGE && !smp))
 		return false;
 	*prep = 0;
 	*points = 0;
@@ -493,6 +555,7 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 	pf.pixel = pixel_cost(st->aa);
 	pf.edge_weight = st->method == RASTER_METHOD_TESSELLATE ? TESS_EDGES : 1;
 	pf.triangle = st->aa == RASTER_AA_NONE ? 0 : COST_TRIANGLE_AA;
+	pf.sample = sample_cost(smp);
 	for (int32_t i = 0; i <= 2 * h + 1; i++)
 		rows[i] = 0;
 	if (pf.clip.x0 >= pf.clip.x1)
@@ -503,6 +566,8 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 		polyline_profile(&pf, &pen, req);
 	else if (req->opcode == PROTO_MESH)
 		mesh_profile(&pf, req);
+	else if (req->opcode == PROTO_IMAGE)
+		image_profile(&pf, req, st, smp);
 	else
 		segments_profile(&pf, &pen, req);
 	for (int32_t i = 0; i < h; i++) {
@@ -574,7 +639,8 @@ int band_cut(struct band *b, struct raster_rect clip, const uint64_t *rows, uint
  * are drawn at once without profiling.
  */
 static bool surely_cheap(const struct proto_request *req, const struct raster_style *st,
-			 const struct raster_surface *s, struct raster_rect clip)
+			 const struct raster_sampler *smp, const struct raster_surface *s,
+			 struct raster_rect clip)
 {
 	double w = (double)clip.x1 - clip.x0 + 2, h = (double)clip.y1 - clip.y0 + 1;
 	double edge = max_d(edge_row_cost(st->aa), COST_EDGE_ROW) * h + COST_CELL * w;
@@ -588,8 +654,12 @@ static bool surely_cheap(const struct proto_request *req, const struct raster_st
 			return false;
 	} else if (req->opcode == PROTO_MESH) {
 		n = mesh_triangles(req);
-		edge = 3 * edge + w * h * (pixel_cost(st->aa) + COST_SHADE);
+		edge = 3 * edge + w * h * (pixel_cost(st->aa) + COST_SHADE + sample_cost(smp));
 		per_point = COST_TRIANGLE + 3 * COST_VERTEX;
+	} else if (req->opcode == PROTO_IMAGE) {
+		n = 1;
+		edge = 4 * edge + w * h * sample_cost(smp);
+		per_point = COST_IMAGE;
 	} else {
 		n = req->opcode == PROTO_POLYLINE ? req->u.polyline.count
 						  : 2.0 * req->u.segments.count;
@@ -701,7 +771,8 @@ static int tessellate_cost(const struct proto_request *req, size_t room, uint64_
 }
 
 int band_plan(struct band *b, const struct proto_request *req, const struct raster_style *st,
-	      const struct raster_surface *s, size_t room, const char **why)
+	      const struct raster_sampler *smp, const struct raster_surface *s, size_t room,
+	      const char **why)
 {
 	struct raster_rect clip = surface_clip(s);
 	size_t bytes = 2 * ((size_t)(clip.y1 - clip.y0) + 1) * sizeof(uint64_t);
@@ -718,7 +789,8 @@ int band_plan(struct band *b, const struct proto_request *req, const struct rast
 		if (err < 0)
 			return err;
 	}
-	if (!splittable(req->opcode) || raster_rect_empty(clip) || surely_cheap(req, st, s, clip))
+	if (!splittable(req->opcode) || (req->opcode == PROTO_IMAGE && !smp) ||
+	    raster_rect_empty(clip) || surely_cheap(req, st, smp, s, clip))
 		return 0;
 	if (bytes > room) {
 		*why = "draw over the per-client memory limit";
@@ -727,7 +799,7 @@ int band_plan(struct band *b, const struct proto_request *req, const struct rast
 	rows = malloc(bytes);
 	if (!rows)
 		return -ENOMEM;
-	band_profile(req, st, s, rows, &prep, &points);
+	band_profile(req, st, smp, s, rows, &prep, &points);
 	err = band_cut(b, clip, rows, prep + tess, why);
 	free(rows);
 	if (!err && points * BAND_BYTES_PER_POINT > (double)(room - bytes)) {

@@ -103,7 +103,8 @@ struct band {
  * False for requests never split (nothing written).
  */
 bool band_profile(const struct proto_request *req, const struct raster_style *st,
-		  const struct raster_surface *s, uint64_t *rows, uint64_t *prep, double *points);
+		  const struct raster_sampler *smp, const struct raster_surface *s, uint64_t *rows,
+		  uint64_t *prep, double *points);
 
 /*
  * Cut the rows of clip, of costs rows[] and preparation prep, into bands:
@@ -123,7 +124,8 @@ int band_cut(struct band *b, struct raster_rect clip, const uint64_t *rows, uint
  * a point measured on random fills, about 370 on wide round strokes).
  */
 int band_plan(struct band *b, const struct proto_request *req, const struct raster_style *st,
-	      const struct raster_surface *s, size_t room, const char **why);
+	      const struct raster_sampler *smp, const struct raster_surface *s, size_t room,
+	      const char **why);
 
 static inline bool band_active(const struct band *b)
 {

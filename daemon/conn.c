@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
-/* Connection I/O: bounded buffers, framing, event queue. */
+/* Connection I/O: bounded buffers, framing, passed descriptors, event queue. */
 #include <errno.h>
+#include <stdalign.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/epoll.h>
@@ -45,22 +46,64 @@ void conn_destroy(struct conn *c)
 	if (!c)
 		return;
 	log_debug("client pid %d disconnected", (int)c->pid);
+	for (uint32_t i = 0; i < c->nfds; i++)
+		close(c->fds[i].fd);
 	close(c->fd);
 	free(c->in);
 	free(c->out);
 	free(c);
 }
 
+/* Whether reading waits: the descriptor FIFO is full and a message that may take one waits. */
+static bool fds_full(const struct conn *c)
+{
+	return c->nfds == CONN_MAX_FDS && conn_has_message(c);
+}
+
+/* Queue the descriptors of a read that returned the stream bytes [begin, end). */
+static void take_rights(struct conn *c, struct msghdr *msg, uint64_t begin, uint64_t end)
+{
+	for (struct cmsghdr *h = CMSG_FIRSTHDR(msg); h; h = CMSG_NXTHDR(msg, h)) {
+		size_t n = (h->cmsg_len - CMSG_LEN(0)) / sizeof(int);
+		const uint8_t *data = CMSG_DATA(h);
+
+		if (h->cmsg_level != SOL_SOCKET || h->cmsg_type != SCM_RIGHTS)
+			continue;
+		for (size_t i = 0; i < n; i++) {
+			int fd;
+
+			memcpy(&fd, data + i * sizeof(fd), sizeof(fd));
+			if (!(msg->msg_flags & MSG_CTRUNC) && c->nfds < CONN_MAX_FDS) {
+				c->fds[c->nfds++] = (struct conn_fd){fd, begin, end};
+				continue;
+			}
+			log_debug("client pid %d: a passed descriptor closed (%s)", (int)c->pid,
+				  msg->msg_flags & MSG_CTRUNC ? "too many in one message"
+							      : "too many waiting");
+			close(fd);
+		}
+	}
+}
+
 void conn_read(struct conn *c)
 {
 	size_t room = CONN_IN_SIZE - c->in_len;
+	alignas(struct cmsghdr) uint8_t ctl[CMSG_SPACE(CONN_MAX_FDS * sizeof(int))];
+	struct iovec iov;
+	struct msghdr msg = {.msg_iov = &iov, .msg_iovlen = 1};
+	uint64_t begin = c->consumed + (c->in_len - c->in_pos);
 	ssize_t n;
 
 	if (room > CONN_READ_CHUNK)
 		room = CONN_READ_CHUNK;
-	if (room == 0 || c->dead || c->eof)
+	if (room == 0 || c->dead || c->eof || fds_full(c))
 		return;
-	n = recv(c->fd, c->in + c->in_len, room, MSG_DONTWAIT);
+	iov = (struct iovec){c->in + c->in_len, room};
+	msg.msg_control = ctl;
+	msg.msg_controllen = sizeof(ctl);
+	n = recvmsg(c->fd, &msg, MSG_DONTWAIT | MSG_CMSG_CLOEXEC);
+	if (n >= 0)
+		take_rights(c, &msg, begin, begin + (size_t)n);
 	if (n > 0) {
 		c->in_len += (size_t)n;
 	} else if (n == 0) {
@@ -69,6 +112,37 @@ void conn_read(struct conn *c)
 	} else if (errno != EAGAIN && errno != EINTR) {
 		c->dead = true;
 	}
+}
+
+/* Drop the oldest descriptor from the FIFO. */
+static void fds_shift(struct conn *c)
+{
+	memmove(c->fds, c->fds + 1, (c->nfds - 1) * sizeof(c->fds[0]));
+	c->nfds--;
+}
+
+void conn_expire_fds(struct conn *c)
+{
+	/* a read's data ends after its descriptors' first byte: consumed past it, that message is done */
+	while (c->nfds && c->fds[0].end <= c->consumed) {
+		log_debug("client pid %d: a descriptor came with a message that takes none; closed",
+			  (int)c->pid);
+		close(c->fds[0].fd);
+		fds_shift(c);
+	}
+}
+
+int conn_take_fd(struct conn *c, size_t size)
+{
+	int fd;
+
+	conn_expire_fds(c);
+	/* one whose read began past this message came with a later one */
+	if (!c->nfds || c->fds[0].begin >= c->consumed + size)
+		return -1;
+	fd = c->fds[0].fd;
+	fds_shift(c);
+	return fd;
 }
 
 void conn_flush(struct conn *c)
@@ -218,7 +292,7 @@ uint32_t conn_wanted_events(const struct conn *c)
 {
 	uint32_t ev = 0;
 
-	if (c->in_len < CONN_IN_SIZE && !c->eof)
+	if (c->in_len < CONN_IN_SIZE && !c->eof && !fds_full(c))
 		ev |= EPOLLIN;
 	if (c->out_len)
 		ev |= EPOLLOUT;

@@ -1,10 +1,11 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * Requests: drawing state, drawing into the layer (each command adds its
- * clipped bounding box to the layer's damage), the layer's depth buffer,
- * layer geometry, PRESENT, SYNC, SNAPSHOT and TESSELLATE. Validation of
+ * clipped bounding box to the layer's damage), textured meshes and IMAGE,
+ * the layer's depth buffer, layer geometry, PRESENT, SYNC, SNAPSHOT and
+ * TESSELLATE; the texture requests are request_texture.c's. Validation of
  * values is proto's; what depends on the daemon's state (HELLO first,
- * memory cap, layer limits) is here.
+ * memory cap, layer limits, textures that exist) is here.
  */
 #include <errno.h>
 #include <malloc.h>
@@ -104,13 +105,8 @@ static void damage_points(struct client *c, const struct raster_point *p, size_t
  */
 static size_t memory_left(const struct client *c)
 {
-	uint64_t held = layer_memory(&c->layer, (uint32_t)c->layer.draw.width,
-				     (uint32_t)c->layer.draw.height);
-	uint64_t used;
+	uint64_t used = session_memory(c);
 
-	if (snapshot_active(&c->snapshot))
-		held += snapshot_bytes(c->snapshot.rect);
-	used = conn_memory(held);
 	return used < CONN_MAX_MEMORY ? (size_t)(CONN_MAX_MEMORY - used) : 0;
 }
 
@@ -191,7 +187,7 @@ static void do_hello(const struct request_env *env, struct client *c, const stru
 		.height = d->height,
 		.format = d->format,
 		.caps = PROTO_CAPS_LAYERS | PROTO_CAPS_SNAPSHOT | PROTO_CAPS_MESH |
-			PROTO_CAPS_TESSELLATE,
+			PROTO_CAPS_TESSELLATE | PROTO_CAPS_TEXTURE | PROTO_CAPS_BLEND,
 		.max_message = PROTO_MAX_MESSAGE,
 		.max_points = PROTO_MAX_POINTS,
 		.max_contours = PROTO_MAX_CONTOURS,
@@ -443,7 +439,7 @@ static size_t mesh_bytes(uint32_t nvertices, uint32_t nindices)
  * (raster_ctx_room, untouched by drawing calls): false when it could not grow.
  */
 static bool convert_mesh(const struct request_env *env, const struct proto_request *req,
-			 struct raster_mesh *m)
+			 const struct raster_sampler *sampler, struct raster_mesh *m)
 {
 	const struct proto_mesh *pm = &req->u.mesh.m;
 	size_t bytes = mesh_bytes(pm->nvertices, pm->nindices);
@@ -465,19 +461,19 @@ static bool convert_mesh(const struct request_env *env, const struct proto_reque
 				  pm->nindices ? idx : NULL,
 				  pm->nindices ? pm->nindices : pm->nvertices,
 				  (enum raster_topology)pm->topology,
-				  NULL};
+				  sampler};
 	return true;
 }
 
 static void do_mesh(const struct request_env *env, struct client *c,
-		    const struct proto_request *req)
+		    const struct proto_request *req, const struct raster_sampler *sampler)
 {
 	struct depth_state *ds = &c->depth;
 	struct raster_mesh m;
 	double box[4] = NO_BOX;
 	int err;
 
-	if (!convert_mesh(env, req, &m)) {
+	if (!convert_mesh(env, req, sampler, &m)) {
 		fail_convert(env, c, PROTO_MESH,
 			     mesh_bytes(req->u.mesh.m.nvertices, req->u.mesh.m.nindices));
 		return;
@@ -492,6 +488,30 @@ static void do_mesh(const struct request_env *env, struct client *c,
 		box_grow(box, m.vertices[i].x, m.vertices[i].y);
 	if (m.nvertices)
 		damage_box(c, box[0], box[1], box[2], box[3], 1);
+}
+
+/* IMAGE: the texture into the quad; its damage the quad's box. */
+static void do_image(const struct request_env *env, struct client *c,
+		     const struct proto_request *req, const struct raster_sampler *sampler)
+{
+	struct raster_point q[4];
+	double box[4];
+	int err;
+
+	for (int i = 0; i < 4; i++)
+		q[i] = (struct raster_point){req->u.image.q[i].x, req->u.image.q[i].y};
+	err = raster_draw_image(env->raster, &c->layer.draw, sampler, q, &c->style);
+	if (err == -EINVAL) {
+		/* proto checked every number: what is left to refuse is the quad's shape */
+		fail(c, PROTO_IMAGE, PROTO_ERR_BAD_VALUE, "quad not convex");
+		return;
+	}
+	if (err < 0) {
+		fail_raster(c, PROTO_IMAGE, err);
+		return;
+	}
+	points_box(q, 4, box);
+	damage_box(c, box[0], box[1], box[2], box[3], 0);
 }
 
 static void do_clear_depth(struct client *c, float z)
@@ -572,7 +592,8 @@ static void do_set_layer(const struct request_env *env, struct client *c,
 		     "layer side over the rasterizer's maximum");
 		return;
 	}
-	if (conn_memory(layer_memory(&c->layer, g.w, g.h)) > CONN_MAX_MEMORY) {
+	if (conn_memory(layer_memory(&c->layer, g.w, g.h) + textures_bytes(&c->textures)) >
+	    CONN_MAX_MEMORY) {
 		fail(c, PROTO_SET_LAYER, PROTO_ERR_LIMIT, "layer over the per-client memory limit");
 		return;
 	}
@@ -605,15 +626,14 @@ static void do_snapshot(const struct request_env *env, struct client *c,
 			const struct proto_snapshot *q)
 {
 	struct raster_rect r = snapshot_area(env->comp, q);
-	uint64_t layer = layer_memory(&c->layer, (uint32_t)c->layer.draw.width,
-				      (uint32_t)c->layer.draw.height);
+	uint64_t held = session_memory(c);
 
 	if (raster_rect_empty(r)) {
 		fail(c, PROTO_SNAPSHOT, PROTO_ERR_BAD_VALUE,
 		     "snapshot rectangle outside the output");
 		return;
 	}
-	if (conn_memory(layer + snapshot_bytes(r)) > CONN_MAX_MEMORY) {
+	if (held + snapshot_bytes(r) > CONN_MAX_MEMORY) {
 		fail(c, PROTO_SNAPSHOT, PROTO_ERR_LIMIT,
 		     "snapshot over the per-client memory limit");
 		return;
@@ -657,6 +677,21 @@ SAME_ENUM(DEPTH_GEQUAL);
 SAME_ENUM(DEPTH_NOTEQUAL);
 SAME_ENUM(DEPTH_ALWAYS);
 SAME_ENUM(DEPTH_FUNC_COUNT);
+SAME_ENUM(FILTER_NEAREST);
+SAME_ENUM(FILTER_BILINEAR);
+SAME_ENUM(FILTER_TRILINEAR);
+SAME_ENUM(FILTER_COUNT);
+SAME_ENUM(WRAP_CLAMP);
+SAME_ENUM(WRAP_REPEAT);
+SAME_ENUM(WRAP_MIRROR);
+SAME_ENUM(WRAP_COUNT);
+SAME_ENUM(BLEND_SRC_OVER);
+SAME_ENUM(BLEND_SRC);
+SAME_ENUM(BLEND_ADD);
+SAME_ENUM(BLEND_MULTIPLY);
+SAME_ENUM(BLEND_SCREEN);
+SAME_ENUM(BLEND_DST_OUT);
+SAME_ENUM(BLEND_COUNT);
 
 /* Requests that change only the drawing state. */
 static bool set_state(struct client *c, const struct proto_request *req)
@@ -688,6 +723,16 @@ static bool set_state(struct client *c, const struct proto_request *req)
 						{(enum raster_depth_func)req->u.set_depth.func,
 						 req->u.set_depth.write != 0}};
 		return true;
+	case PROTO_SET_TEXTURE:
+		c->binding = (struct texture_binding){
+			req->u.set_texture.id,
+			{NULL, (enum raster_filter)req->u.set_texture.filter,
+			 (enum raster_wrap)req->u.set_texture.wrap_u,
+			 (enum raster_wrap)req->u.set_texture.wrap_v}};
+		return true;
+	case PROTO_SET_BLEND:
+		st->blend = (enum raster_blend)req->u.set_blend.op;
+		return true;
 	default:
 		return false;
 	}
@@ -698,7 +743,7 @@ static bool writes_pixels(uint32_t opcode)
 {
 	return opcode == PROTO_CLEAR || opcode == PROTO_LINE || opcode == PROTO_POLYLINE ||
 	       opcode == PROTO_POLYGON || opcode == PROTO_RECT || opcode == PROTO_SEGMENTS ||
-	       opcode == PROTO_POLYGONS || opcode == PROTO_MESH;
+	       opcode == PROTO_POLYGONS || opcode == PROTO_MESH || opcode == PROTO_IMAGE;
 }
 
 /* Requests that use the rasterizer's scratch. */
@@ -707,7 +752,8 @@ static bool uses_scratch(uint32_t opcode)
 	return writes_pixels(opcode) || opcode == PROTO_TESSELLATE;
 }
 
-static void draw(const struct request_env *env, struct client *c, const struct proto_request *req)
+static void draw(const struct request_env *env, struct client *c, const struct proto_request *req,
+		 const struct raster_sampler *sampler)
 {
 	if (writes_pixels(req->opcode))
 		layer_begin_draw(&c->layer, req->opcode == PROTO_CLEAR);
@@ -739,7 +785,10 @@ static void draw(const struct request_env *env, struct client *c, const struct p
 		do_polygons(env, c, req);
 		break;
 	case PROTO_MESH:
-		do_mesh(env, c, req);
+		do_mesh(env, c, req, sampler);
+		break;
+	case PROTO_IMAGE:
+		do_image(env, c, req, sampler);
 		break;
 	case PROTO_CLEAR_DEPTH:
 		do_clear_depth(c, req->u.clear_depth.z);
@@ -765,31 +814,109 @@ static void draw(const struct request_env *env, struct client *c, const struct p
 	}
 }
 
+/*
+ * The texture req samples (IMAGE's, or for a MESH whose vertices carry UV
+ * the one SET_TEXTURE bound), in *smp with how: NULL when there is no
+ * texture of that id; *id is 0 when it samples none.
+ */
+static struct texture *draw_texture(const struct client *c, const struct proto_request *req,
+				    struct raster_sampler *smp, uint32_t *id)
+{
+	struct texture *t;
+
+	*id = 0;
+	*smp = c->binding.sampler;
+	if (req->opcode == PROTO_IMAGE) {
+		*id = req->u.image.i.id;
+		*smp = (struct raster_sampler){NULL, (enum raster_filter)req->u.image.i.filter,
+					       RASTER_WRAP_CLAMP, RASTER_WRAP_CLAMP};
+	} else if (req->opcode == PROTO_MESH && (req->u.mesh.m.attrs & PROTO_VERTEX_UV)) {
+		*id = c->binding.id;
+	}
+	t = *id ? textures_find(&c->textures, *id) : NULL;
+	smp->texture = t ? &t->tex : NULL;
+	return t;
+}
+
+/*
+ * Texture id, t, that a draw samples with smp exists, with the mip levels
+ * a trilinear filter needs built (*brought: t when they were allocated
+ * now). False when refused (answered).
+ */
+static bool texture_ready(struct client *c, uint16_t opcode, uint32_t id, struct texture *t,
+			  const struct raster_sampler *smp, struct texture **brought)
+{
+	char text[64];
+	uint64_t need;
+
+	*brought = NULL;
+	if (id && !t) {
+		snprintf(text, sizeof(text), "texture %u does not exist", id);
+		fail(c, opcode, PROTO_ERR_STATE, text);
+		return false;
+	}
+	if (!t || smp->filter != RASTER_FILTER_TRILINEAR)
+		return true;
+	need = texture_mipmap_need(t);
+	if (need > memory_left(c)) {
+		fail(c, opcode, PROTO_ERR_LIMIT, "mip levels over the per-client memory limit");
+		return false;
+	}
+	if (texture_mipmaps(t) < 0) {
+		fail(c, opcode, PROTO_ERR_NO_MEMORY, "no memory for the mip levels");
+		return false;
+	}
+	*brought = need ? t : NULL;
+	return true;
+}
+
+/*
+ * Before a draw's first band: what it needs exists (texture id, t, and its
+ * mip levels; the depth buffer) and its bands are planned. False when it
+ * is refused (answered); a refused draw leaves nothing it brought.
+ */
+static bool draw_prepare(struct client *c, const struct proto_request *req, uint32_t id,
+			 struct texture *t, const struct raster_sampler *smp)
+{
+	bool had_depth = c->layer.buffers.depth.z != NULL;
+	struct texture *brought = NULL;
+	const char *why = "";
+	int err = -EINVAL;
+
+	if (!texture_ready(c, req->opcode, id, t, smp, &brought))
+		return false;
+	if (buffers_ready(c, req)) {
+		err = band_plan(&c->band, req, &c->style, t ? smp : NULL, &c->layer.draw,
+				memory_left(c), &why);
+		if (err == -E2BIG)
+			fail(c, req->opcode, PROTO_ERR_LIMIT, why);
+		else if (err < 0)
+			fail(c, req->opcode, PROTO_ERR_NO_MEMORY, "no memory to plan the draw");
+	}
+	if (err < 0 && !had_depth)
+		buffers_free(&c->layer.buffers, PROTO_BUFFER_DEPTH);
+	if (err < 0 && brought)
+		texture_free_mipmaps(brought);
+	return err == 0;
+}
+
 /* One band of a long draw (band.h), or all of a short one: true when it is done. */
 static bool draw_band(const struct request_env *env, struct client *c,
 		      const struct proto_request *req)
 {
 	struct raster_surface *s = &c->layer.draw;
+	struct raster_sampler smp;
+	uint32_t id;
+	struct texture *t = draw_texture(c, req, &smp, &id);
+	const struct raster_sampler *sampler = t ? &smp : NULL;
 	struct raster_rect clip;
-	bool had_depth = c->layer.buffers.depth.z != NULL;
-	const char *why = "";
 	uint64_t t0, took;
-	int err;
 
 	if (!band_active(&c->band)) {
-		if (!buffers_ready(c, req))
+		if (!draw_prepare(c, req, id, t, &smp))
 			return true;
-		err = band_plan(&c->band, req, &c->style, s, memory_left(c), &why);
-		/* a refused draw leaves no depth buffer it brought */
-		if (err < 0 && !had_depth)
-			buffers_free(&c->layer.buffers, PROTO_BUFFER_DEPTH);
-		if (err == -E2BIG)
-			fail(c, req->opcode, PROTO_ERR_LIMIT, why);
-		else if (err < 0)
-			fail(c, req->opcode, PROTO_ERR_NO_MEMORY, "no memory to plan the draw");
-		else if (!band_active(&c->band))
-			draw(env, c, req);
 		if (!band_active(&c->band)) {
+			draw(env, c, req, sampler);
 			scratch_release(env);
 			return true;
 		}
@@ -798,7 +925,7 @@ static bool draw_band(const struct request_env *env, struct client *c,
 	clip = s->clip;
 	s->clip = band_next(&c->band);
 	t0 = clock_cpu_ns();
-	draw(env, c, req);
+	draw(env, c, req, sampler);
 	took = clock_cpu_ns() - t0;
 	c->band.spent_ns += took;
 	band_took(&c->band, took);
@@ -828,5 +955,5 @@ bool request_dispatch(const struct request_env *env, struct client *c,
 		conn_send(c->conn, PROTO_SYNC_DONE, 0, &req->u.sync, sizeof(req->u.sync), NULL, 0);
 		return true;
 	}
-	return set_state(c, req) || draw_band(env, c, req);
+	return set_state(c, req) || request_texture(c, req) || draw_band(env, c, req);
 }

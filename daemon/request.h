@@ -36,6 +36,12 @@ bool request_dispatch(const struct request_env *env, struct client *c,
 		      const struct proto_request *req);
 
 /*
+ * Carry out a texture request (TEXTURE, TEXTURE_DATA, TEXTURE_MEMFD,
+ * TEXTURE_DAMAGE, FREE_TEXTURE; request_texture.c): false for any other.
+ */
+bool request_texture(struct client *c, const struct proto_request *req);
+
+/*
  * Answer request number c->requests, of opcode, by ERROR {code,
  * "name: text"}: every refusal names its request.
  */

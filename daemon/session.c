@@ -21,6 +21,8 @@ struct client *session_create(int fd)
 	c->conn = conn;
 	c->style = raster_style_default();
 	c->depth = (struct depth_state){false, {RASTER_DEPTH_LESS, true}};
+	c->binding.sampler = (struct raster_sampler){NULL, RASTER_FILTER_NEAREST, RASTER_WRAP_CLAMP,
+						     RASTER_WRAP_CLAMP};
 	return c;
 }
 
@@ -31,6 +33,7 @@ void session_destroy(struct client *c)
 	if (c->hello_done)
 		layer_finish(&c->layer);
 	snapshot_finish(&c->snapshot);
+	textures_finish(&c->textures);
 	conn_destroy(c->conn);
 	free(c);
 }
@@ -91,6 +94,18 @@ bool session_done(const struct client *c)
 	/* A band in progress keeps its request at the input's head. */
 	return c->conn->eof && !conn_has_message(c->conn) && !frame_is_owed(&c->frames) &&
 	       !snapshot_active(&c->snapshot) && c->conn->out_len == 0;
+}
+
+uint64_t session_memory(const struct client *c)
+{
+	uint64_t held = textures_bytes(&c->textures);
+
+	if (c->hello_done)
+		held += layer_memory(&c->layer, (uint32_t)c->layer.draw.width,
+				     (uint32_t)c->layer.draw.height);
+	if (snapshot_active(&c->snapshot))
+		held += snapshot_bytes(c->snapshot.rect);
+	return conn_memory(held);
 }
 
 uint32_t session_wanted_events(const struct client *c)

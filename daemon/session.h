@@ -1,8 +1,9 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * One client's session (struct client): its transport, its drawing state
- * and layer, a long draw in progress, its frames and a snapshot being
- * sent; and the carrying out of its buffered requests in bounded batches.
+ * and layer, its textures, a long draw in progress, its frames and a
+ * snapshot being sent; and the carrying out of its buffered requests in
+ * bounded batches.
  *
  * A client whose previous frame still waits to be composed holds its next
  * PRESENT or SNAPSHOT (and what follows) until then, so every frame is
@@ -28,6 +29,7 @@
 #include "layer.h"
 #include "raster.h"
 #include "snapshot.h"
+#include "texture.h"
 
 /* Requests carried out per client and loop turn, for fairness. */
 #define SESSION_BATCH 256
@@ -40,6 +42,12 @@ struct depth_state {
 	struct raster_depth_test test;
 };
 
+/* The texture of a client's textured meshes (SET_TEXTURE): id 0, none, at first. */
+struct texture_binding {
+	uint32_t id;
+	struct raster_sampler sampler; /* its filter and wraps; texture NULL */
+};
+
 struct client {
 	struct conn *conn;
 	uint32_t requests; /* requests framed so far */
@@ -47,6 +55,8 @@ struct client {
 	uint64_t hello_deadline_ns; /* clock_now_ns() by which HELLO must be done; 0: none */
 	struct raster_style style;
 	struct depth_state depth;
+	struct texture_binding binding;
+	struct textures textures;
 	struct layer layer; /* valid once hello_done */
 	struct band band;   /* the request at the input's head, when it is drawn band by band */
 	struct frames frames;
@@ -69,6 +79,12 @@ bool session_process(struct client *c, const struct request_env *env);
  * no snapshot band, no event queued.
  */
 bool session_done(const struct client *c);
+
+/*
+ * Bytes the client holds (conn_memory() of its layer with its buffers, a
+ * snapshot being sent and its textures), to compare with CONN_MAX_MEMORY.
+ */
+uint64_t session_memory(const struct client *c);
 
 /* The epoll interest the client needs now (EPOLLIN, EPOLLOUT). */
 uint32_t session_wanted_events(const struct client *c);

@@ -188,7 +188,7 @@ static void check_banded(const char *what, const struct geometry *g, uint32_t aa
 		r = (struct raster_rect){clip->x, clip->y, clip->x + (int32_t)clip->w,
 					 clip->y + (int32_t)clip->h};
 	surf.clip = r;
-	CHECK(band_plan(&b, &req, &st, &surf, SIZE_MAX, &why) == 0, "%s: refused: %s", what, why);
+	CHECK(band_plan(&b, &req, &st, NULL, &surf, SIZE_MAX, &why) == 0, "%s: refused: %s", what, why);
 	while (band_active(&b) && ++bands)
 		band_next(&b);
 	CHECK(bands >= 2, "%s: the daemon splits it into %d bands, expected 2 or more", what,

@@ -288,7 +288,7 @@ static bool split_by_daemon(const struct tmesh *m, uint32_t aa)
 	st.aa = (enum raster_aa)aa;
 	if (!n || proto_decode_request(msg, n, &req, &why) != PROTO_ERR_NONE)
 		return false;
-	return band_plan(&b, &req, &st, &s, 32u << 20, &why) == 0 && band_active(&b) && b.count > 2;
+	return band_plan(&b, &req, &st, NULL, &s, 32u << 20, &why) == 0 && band_active(&b) && b.count > 2;
 }
 
 static void a_mesh_in_bands_equals_it_at_once(void)

@@ -158,9 +158,9 @@ static int plan(uint16_t opcode, const struct proto_point *p, uint32_t n, uint32
 	else
 		req.u.polygon.ncontours = ncontours, req.u.polygon.npoints = n,
 		req.u.polygon.counts = counts, req.u.polygon.pts = (const struct proto_points *)p;
-	band_profile(&req, st, &s, rows, prep, &plan_points);
+	band_profile(&req, st, NULL, &s, rows, prep, &plan_points);
 	*cost = sum(rows, clip.y1 - clip.y0);
-	return band_plan(&b, &req, st, &s, plan_room, &why);
+	return band_plan(&b, &req, st, NULL, &s, plan_room, &why);
 }
 
 static struct proto_point pts[PROTO_MAX_POINTS];
@@ -323,9 +323,9 @@ static int plan_mesh(const float *v, uint32_t nv, const uint16_t *idx, uint32_t 
 	req.u.mesh.vertex_size = 8;
 	req.u.mesh.vertices = (const uint8_t *)v;
 	req.u.mesh.indices = (const uint8_t *)idx;
-	band_profile(&req, &st, &s, rows, prep, &plan_points);
+	band_profile(&req, &st, NULL, &s, rows, prep, &plan_points);
 	*cost = sum(rows, clip.y1 - clip.y0);
-	return band_plan(&b, &req, &st, &s, plan_room, &why);
+	return band_plan(&b, &req, &st, NULL, &s, plan_room, &why);
 }
 
 static void meshes_cost_their_triangles_rows(void)
