@@ -93,6 +93,7 @@ all: $(B)/examples/demo
 $(B)/tests/test_damage: $(B)/daemon/damage.o
 $(B)/tests/test_band: $(B)/daemon/band.o
 $(B)/tests/test_convert: $(B)/daemon/convert.o
+$(B)/tests/test_texture: $(B)/daemon/texture.o
 
 # The transport's and the requests' unit tests link the daemon objects they
 # drive, ahead of the libraries those use.
