@@ -5,10 +5,18 @@
  * should and keeps messages 4-byte aligned, an event queue over
  * CONN_OUT_MAX marks the connection dead, and ERROR texts (queued or sent
  * to a refused socket) are cut at PROTO_MAX_ERROR_TEXT bytes, never lost.
+ * Passed descriptors go to the message they came with, in order; the
+ * FIFO's bound stops reading rather than drop one; one that came with a
+ * consumed message, a truncated control message's and those left at the
+ * end are closed (a pipe's read end sees EOF once the test closes its own
+ * write end: no copy is left open).
  */
+#include <fcntl.h>
 #include <stdint.h>
 #include <string.h>
+#include <sys/epoll.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "conn.h"
@@ -230,6 +238,130 @@ static void a_refusal_carries_the_longest_text_whole(void)
 	close(sv[1]);
 }
 
+/* Send bytes with n descriptors in one sendmsg(), then let the connection read once. */
+static void deliver_fds(struct pair *p, const void *bytes, size_t len, const int *fds, int n)
+{
+	union {
+		struct cmsghdr h;
+		char buf[CMSG_SPACE(8 * sizeof(int))];
+	} ctl;
+	struct iovec iov = {(void *)bytes, len};
+	struct msghdr m = {.msg_iov = &iov, .msg_iovlen = 1};
+	struct cmsghdr *h;
+
+	memset(&ctl, 0, sizeof(ctl));
+	m.msg_control = ctl.buf;
+	m.msg_controllen = CMSG_SPACE((size_t)n * sizeof(int));
+	h = CMSG_FIRSTHDR(&m);
+	h->cmsg_level = SOL_SOCKET;
+	h->cmsg_type = SCM_RIGHTS;
+	h->cmsg_len = CMSG_LEN((size_t)n * sizeof(int));
+	memcpy(CMSG_DATA(h), fds, (size_t)n * sizeof(int));
+	CHECK(sendmsg(p->peer, &m, 0) == (ssize_t)len, "sendmsg");
+	conn_read(p->c);
+}
+
+/* A pipe whose read end does not block. */
+static void pipe_of(int fds[2])
+{
+	CHECK(pipe2(fds, O_NONBLOCK | O_CLOEXEC) == 0, "pipe");
+}
+
+/*
+ * Close the test's write end of pipe p: true when that was the last one
+ * (the read end sees EOF), so no copy of it is open anywhere else.
+ */
+static bool last_writer_closed(int p[2])
+{
+	char b;
+	bool eof;
+
+	close(p[1]);
+	eof = read(p[0], &b, 1) == 0;
+	close(p[0]);
+	return eof;
+}
+
+/* Whether fds a and b are the same open file. */
+static bool same_file(int a, int b)
+{
+	struct stat x, y;
+
+	return fstat(a, &x) == 0 && fstat(b, &y) == 0 && x.st_ino == y.st_ino &&
+	       x.st_dev == y.st_dev;
+}
+
+static void each_message_takes_the_descriptor_it_came_with(void)
+{
+	uint8_t msgs[6][64];
+	size_t n = sync_request(msgs[0], 0);
+	int pipes[6][2];
+	struct proto_header h;
+	struct pair p;
+
+	CHECK(pair_open(&p) == 0, "setup");
+	for (int i = 0; i < 6; i++) {
+		sync_request(msgs[i], (uint32_t)i);
+		pipe_of(pipes[i]);
+		deliver_fds(&p, msgs[i], n, &pipes[i][1], 1);
+	}
+	/* a read stops after the data that brings descriptors: four reads, then the bound */
+	CHECK(p.c->nfds == CONN_MAX_FDS && p.c->in_len == CONN_MAX_FDS * n,
+	      "%u descriptors and %zu bytes read", p.c->nfds, p.c->in_len);
+	CHECK(!(conn_wanted_events(p.c) & EPOLLIN), "reading while the FIFO is full");
+	conn_read(p.c);
+	CHECK(p.c->in_len == CONN_MAX_FDS * n, "read past the FIFO's bound");
+	for (int i = 0; i < 6; i++) {
+		int fd;
+
+		if (!conn_next(p.c, &h)) {
+			conn_read(p.c);
+			CHECK(conn_next(p.c, &h), "message %d not read once the FIFO had room", i);
+		}
+		fd = conn_take_fd(p.c, h.size);
+		CHECK(fd >= 0 && same_file(fd, pipes[i][1]), "message %d took descriptor %d", i, fd);
+		CHECK(conn_take_fd(p.c, h.size) < 0, "message %d took a second one", i);
+		conn_consume(p.c, h.size);
+		close(fd);
+		CHECK(last_writer_closed(pipes[i]), "pipe %d still open elsewhere", i);
+	}
+	pair_close(&p);
+}
+
+static void descriptors_no_message_takes_are_closed(void)
+{
+	uint8_t msg[64];
+	size_t n = sync_request(msg, 1);
+	int a[2], b[2], many[2], five[5];
+	struct proto_header h;
+	struct pair p;
+
+	CHECK(pair_open(&p) == 0, "setup");
+	pipe_of(a);
+	pipe_of(b);
+	pipe_of(many);
+	/* with a SYNC, consumed: closed, and not the next message's */
+	deliver_fds(&p, msg, n, &a[1], 1);
+	deliver(&p, msg, n);
+	CHECK(conn_next(p.c, &h), "first SYNC");
+	conn_consume(p.c, h.size);
+	CHECK(conn_next(p.c, &h) && conn_take_fd(p.c, h.size) < 0,
+	      "a later message took the first one's descriptor");
+	conn_consume(p.c, h.size);
+	CHECK(last_writer_closed(a), "a consumed message's descriptor left open");
+	/* more than CONN_MAX_FDS in one message: the control message is cut, all closed */
+	for (int i = 0; i < 5; i++)
+		five[i] = many[1];
+	deliver_fds(&p, msg, n, five, 5);
+	CHECK(p.c->nfds == 0, "%u of a truncated control message kept", p.c->nfds);
+	CHECK(last_writer_closed(many), "a truncated control message's descriptor left open");
+	/* still queued when the connection goes */
+	deliver_fds(&p, msg, n, &b[1], 1);
+	CHECK(p.c->nfds == 1, "the last one not queued");
+	pair_close(&p);
+	CHECK(last_writer_closed(b), "a queued descriptor left open by conn_destroy");
+}
+
 int main(void)
 {
 	log_set_level(LOG_LEVEL_ERROR);
@@ -240,5 +372,7 @@ int main(void)
 	RUN(an_event_queue_over_its_bound_marks_dead);
 	RUN(error_text_is_cut_at_the_protocol_limit);
 	RUN(a_refusal_carries_the_longest_text_whole);
+	RUN(each_message_takes_the_descriptor_it_came_with);
+	RUN(descriptors_no_message_takes_are_closed);
 	return check_done();
 }

@@ -5,7 +5,8 @@
  * HELLO comes first and once, state requests set the drawing style, a
  * draw damages its box grown by the stroke's reach, PRESENT publishes a
  * frame to the compositor, SYNC is answered and SNAPSHOT copies the frame.
- * WELCOME offers meshes and tessellation; the depth state and fill method
+ * WELCOME offers meshes, tessellation, textures and blending; SET_BLEND
+ * and SET_TEXTURE are drawing state; the depth state and fill method
  * are drawing state; a MESH without depth holds no depth buffer and one
  * with depth allocates it (counted in the layer's memory); CLEAR_DEPTH
  * sets the clip's values, FREE_BUFFERS drops the buffer; TESSELLATE is
@@ -139,10 +140,21 @@ static void state_requests_set_the_style(void)
 	struct proto_set_stroke stroke = {3, PROTO_CAP_ROUND, PROTO_JOIN_BEVEL, 2};
 	struct proto_set_aa aa = {PROTO_AA_GRID4, 9};
 	struct proto_set_fill_rule rule = {PROTO_FILL_EVEN_ODD};
+	struct proto_set_blend blend = {PROTO_BLEND_DST_OUT};
+	struct proto_set_texture tex = {77, PROTO_FILTER_TRILINEAR, PROTO_WRAP_MIRROR,
+					PROTO_WRAP_REPEAT};
+	const struct raster_sampler *smp;
 	const struct raster_style *st;
 
 	CHECK(rig_open() == 0, "setup");
+	smp = &rig.c->binding.sampler;
 	hello();
+	request(PROTO_SET_BLEND, 0, &blend, sizeof(blend));
+	request(PROTO_SET_TEXTURE, 0, &tex, sizeof(tex));
+	CHECK(rig.c->style.blend == RASTER_BLEND_DST_OUT, "blend %d", rig.c->style.blend);
+	CHECK(rig.c->binding.id == 77 && smp->filter == RASTER_FILTER_TRILINEAR &&
+		      smp->wrap_u == RASTER_WRAP_MIRROR && smp->wrap_v == RASTER_WRAP_REPEAT,
+	      "texture binding not set");
 	request(PROTO_SET_COLOR, 0, &color, sizeof(color));
 	request(PROTO_SET_STROKE, 0, &stroke, sizeof(stroke));
 	request(PROTO_SET_AA, 0, &aa, sizeof(aa));
@@ -226,7 +238,7 @@ static void snapshot_copies_the_composed_frame(void)
 	rig_close();
 }
 
-static void welcome_offers_meshes_and_tessellation(void)
+static void welcome_offers_meshes_tessellation_textures_and_blending(void)
 {
 	struct proto_hello h = {PROTO_VERSION};
 	struct proto_event ev;
@@ -235,7 +247,8 @@ static void welcome_offers_meshes_and_tessellation(void)
 	request(PROTO_HELLO, 0, &h, sizeof(h));
 	ev = next_event();
 	CHECK(ev.opcode == PROTO_WELCOME && (ev.u.welcome.caps & PROTO_CAPS_MESH) &&
-		      (ev.u.welcome.caps & PROTO_CAPS_TESSELLATE),
+		      (ev.u.welcome.caps & PROTO_CAPS_TESSELLATE) &&
+		      (ev.u.welcome.caps & PROTO_CAPS_TEXTURE) && (ev.u.welcome.caps & PROTO_CAPS_BLEND),
 	      "WELCOME caps %#x", ev.u.welcome.caps);
 	rig_close();
 }
@@ -392,7 +405,7 @@ int main(void)
 	RUN(present_publishes_a_frame);
 	RUN(sync_is_answered);
 	RUN(snapshot_copies_the_composed_frame);
-	RUN(welcome_offers_meshes_and_tessellation);
+	RUN(welcome_offers_meshes_tessellation_textures_and_blending);
 	RUN(depth_and_fill_method_are_drawing_state);
 	RUN(meshes_hold_a_depth_buffer_only_with_depth);
 	RUN(a_refused_mesh_leaves_no_depth_buffer);
