@@ -84,6 +84,18 @@
  */
 #define BAND_MAX_BANDS (4 * BAND_REQUEST_MAX / BAND_BUDGET + 2)
 
+/*
+ * Texture work outside the bands, per texel, in the same units: a client's
+ * texels converted (TEXTURE_DATA, a converted memfd texture when it is
+ * made and at each TEXTURE_DAMAGE) or scanned for opacity (a sealed one
+ * sampled in place), and mip levels built over them. A client's batch of
+ * requests ends for the loop turn once such work passes BAND_BUDGET
+ * (session.c), so that a flood of small requests each converting a large
+ * texture is spread over turns.
+ */
+#define BAND_COST_TEXEL_CONVERT 2
+#define BAND_COST_TEXEL_MIPMAP 3
+
 struct band {
 	struct raster_rect clip; /* the request's clip */
 	uint32_t count, next;	 /* bands planned, the next one; count 0: no draw in progress */

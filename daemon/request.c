@@ -858,6 +858,10 @@ static bool texture_ready(struct client *c, uint16_t opcode, uint32_t id, struct
 	if (!t || smp->filter != RASTER_FILTER_TRILINEAR)
 		return true;
 	need = texture_mipmap_need(t);
+	c->turn_work += (uint64_t)raster_rect_area(need ? raster_rect_of_size(t->tex.width,
+									     t->tex.height)
+							: t->mip_dirty) *
+			BAND_COST_TEXEL_MIPMAP;
 	if (need > memory_left(c)) {
 		fail(c, opcode, PROTO_ERR_LIMIT, "mip levels over the per-client memory limit");
 		return false;

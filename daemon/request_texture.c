@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <unistd.h>
 
+#include "band.h"
 #include "request.h"
 #include "texture.h"
 
@@ -99,8 +100,10 @@ static void do_texture_data(struct client *c, const struct proto_request *req)
 	else if (!inside(t, r))
 		request_refuse(c, PROTO_TEXTURE_DATA, PROTO_ERR_BAD_VALUE,
 			       "rectangle outside the texture");
-	else
+	else {
 		texture_write(t, r, req->u.texture_data.texels);
+		c->turn_work += (uint64_t)r->w * r->h * BAND_COST_TEXEL_CONVERT;
+	}
 }
 
 /* TEXTURE_MEMFD with fd, checked, mapped and put in the table (or answered). */
@@ -119,6 +122,9 @@ static void memfd_texture(struct client *c, const struct proto_texture_memfd *m,
 	if (!room_for(c, PROTO_TEXTURE_MEMFD, m->id, texture_memfd_bytes(m)))
 		return;
 	t = texture_create_memfd(fd, m, sealed);
+	/* converted, or scanned for opacity when sealed */
+	if (t && (t->texels || sealed))
+		c->turn_work += (uint64_t)m->width * m->height * BAND_COST_TEXEL_CONVERT;
 	if (!t && errno == ENOMEM)
 		request_refuse(c, PROTO_TEXTURE_MEMFD, PROTO_ERR_NO_MEMORY,
 			       "no memory for the texture");
@@ -154,8 +160,11 @@ static void do_texture_damage(struct client *c, const struct proto_texture_rect 
 	else if (!inside(t, r))
 		request_refuse(c, PROTO_TEXTURE_DAMAGE, PROTO_ERR_BAD_VALUE,
 			       "rectangle outside the texture");
-	else
+	else {
 		texture_damage(t, r);
+		if (t->texels && !t->sealed)
+			c->turn_work += (uint64_t)r->w * r->h * BAND_COST_TEXEL_CONVERT;
+	}
 }
 
 bool request_texture(struct client *c, const struct proto_request *req)

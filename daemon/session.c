@@ -80,7 +80,9 @@ bool session_process(struct client *c, const struct request_env *env)
 {
 	bool more = true;
 
-	for (int i = 0; i < SESSION_BATCH && more && !c->conn->dead; i++) {
+	c->turn_work = 0;
+	for (int i = 0; i < SESSION_BATCH && more && !c->conn->dead && c->turn_work < BAND_BUDGET;
+	     i++) {
 		snapshot_send(&c->snapshot, c->conn);
 		more = process_one(c, env);
 	}

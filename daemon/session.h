@@ -61,6 +61,7 @@ struct client {
 	struct band band;   /* the request at the input's head, when it is drawn band by band */
 	struct frames frames;
 	struct snapshot snapshot;
+	uint64_t turn_work; /* texture work this loop turn (band.h): the batch ends past BAND_BUDGET */
 };
 
 /* Take over a connected socket fd: NULL (fd closed) on failure. */
@@ -68,8 +69,9 @@ struct client *session_create(int fd);
 void session_destroy(struct client *c); /* NULL-safe */
 
 /*
- * Carry out up to SESSION_BATCH buffered requests, or one band of a long
- * draw, in env; true when more could run now.
+ * Carry out up to SESSION_BATCH buffered requests (fewer once their
+ * texture work passes BAND_BUDGET), or one band of a long draw, in env;
+ * true when more could run now.
  */
 bool session_process(struct client *c, const struct request_env *env);
 
