@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 /* Adversarial legal requests: the state requests, then one draw of a family. */
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdbool.h>
@@ -29,6 +30,7 @@ static const char *const family_names[GEN_FAMILY_COUNT] = {
 	[GEN_ZIGZAG] = "zigzag",
 	[GEN_MESH] = "mesh",
 	[GEN_TESSELLATE] = "tessellate",
+	[GEN_TEXTURE] = "texture",
 };
 static const char *const aa_names[PROTO_AA_COUNT] = {
 	"none", "exact", "grid2", "grid4", "grid8", "grid16", "jitter", "stochastic", "adaptive",
@@ -685,6 +687,193 @@ static void tessellate(struct build *b)
 	    each, box.x1 - box.x0);
 }
 
+/* One of the ids 1 .. n. */
+static uint32_t texture_id(struct build *b, uint32_t n)
+{
+	return 1 + below(b, n);
+}
+
+/*
+ * Bytes a texture may take on the build's layer, with room to spare (the
+ * daemon's memory limit less the input buffer, the event queue and the
+ * layer, and 2 MiB): one larger may be refused, and is not drawn.
+ */
+static double texture_room(const struct build *b)
+{
+	return (64 << 20) - (1 << 20) - (256 << 10) - 8 * b->w * b->h - (2 << 20);
+}
+
+/* TEXTURE of w x h of format, then TEXTURE_DATA bands of rows, a message's worth each. */
+static double big_texture(struct build *b, uint32_t id)
+{
+	uint32_t format = 1 + below(b, PROTO_TEXEL_END - 1), bpp = proto_texel_bpp(format);
+	struct proto_texture t = {id, chance(b, 0.25) ? 16384 : (uint32_t)log_between(b, 1, 16384),
+				  chance(b, 0.25) ? 16384 : (uint32_t)log_between(b, 1, 16384),
+				  format};
+	uint32_t room = (PROTO_MAX_MESSAGE - 64) / (t.width * bpp), bands = count_between(b, 0, 16);
+	uint8_t *rows = malloc(PROTO_MAX_MESSAGE);
+
+	put(b, PROTO_TEXTURE, 0, &t, sizeof(t), NULL, 0);
+	for (uint32_t i = 0; rows && i < bands; i++) {
+		struct proto_texture_rect r = {id, format, 0, below(b, t.height), t.width, 0};
+
+		r.h = t.height - r.y < room ? t.height - r.y : room;
+		for (size_t k = 0; k < (size_t)r.w * r.h * bpp; k++)
+			rows[k] = (uint8_t)rng_next(b);
+		put(b, PROTO_TEXTURE_DATA, 0, &r, sizeof(r), rows, (size_t)r.w * r.h * bpp);
+	}
+	free(rows);
+	say(b, ", texture %ux%u format %u, %u bands", t.width, t.height, format, bands);
+	return 4.0 * t.width * t.height;
+}
+
+/*
+ * TEXTURE_MEMFD of a sparse memfd the sender makes: up to 4096 a side,
+ * rows up to 4 GiB apart from an offset up to 2^40 (in place or
+ * converted), the file exactly as long or longer, sealed against shrinking
+ * and sometimes writing; *damages whole-texture TEXTURE_DAMAGEs of
+ * damage_all are to follow when it fits. Its bytes in the daemon.
+ */
+static struct proto_texture_rect damage_all;
+
+static double memfd_texture(struct build *b, uint32_t id, uint32_t *damages)
+{
+	uint32_t format = 1 + below(b, PROTO_TEXEL_END - 1), bpp = proto_texel_bpp(format);
+	struct proto_texture_memfd m = {id, (uint32_t)log_between(b, 1, 4096),
+					(uint32_t)log_between(b, 1, 4096), format, 0, 0, 0};
+	uint64_t row = (uint64_t)m.width * bpp, end;
+
+	m.stride = (uint32_t)row;
+	if (chance(b, 0.3))
+		m.stride = (uint32_t)fmin(row + log_between(b, 1, 4294967295.0 - row), 4294967292.0);
+	if (chance(b, 0.5))
+		m.stride &= ~3u;
+	m.stride = m.stride < row ? (uint32_t)row : m.stride;
+	m.offset = chance(b, 0.5) ? 0 : (uint64_t)log_between(b, 1, 0x1p40);
+	if (chance(b, 0.5))
+		m.offset &= ~(uint64_t)3;
+	end = m.offset + (uint64_t)(m.height - 1) * m.stride + row;
+	b->r->memfd_at = (long)b->r->len;
+	b->r->memfd_size = chance(b, 0.7) ? end : end + (uint64_t)log_between(b, 1, 0x1p30);
+	b->r->memfd_seals = F_SEAL_SHRINK | (chance(b, 0.5) ? F_SEAL_WRITE : 0);
+	put(b, PROTO_TEXTURE_MEMFD, 0, &m, sizeof(m), NULL, 0);
+	*damages = chance(b, 0.5) ? 0 : count_between(b, 1, 200);
+	say(b, ", memfd %ux%u format %u stride %u offset %llu of %llu bytes%s, %u damages",
+	    m.width, m.height, format, m.stride, (unsigned long long)m.offset,
+	    (unsigned long long)b->r->memfd_size,
+	    b->r->memfd_seals & F_SEAL_WRITE ? " sealed" : "", *damages);
+	damage_all = (struct proto_texture_rect){id, 0, 0, 0, m.width, m.height};
+	/* its mapping from the page its rows start in, and its copy unless sampled in place */
+	return (double)(end - (m.offset & ~(uint64_t)4095)) +
+	       (format == PROTO_TEXEL_ARGB8888_PREMUL && m.offset % 4 == 0 && m.stride % 4 == 0
+			? 0
+			: 4.0 * m.width * m.height);
+}
+
+/* Four corners in order around a convex quad: on an ellipse, at increasing angles. */
+static void convex_quad(struct build *b, struct proto_point64 q[4])
+{
+	uint32_t kind = below(b, 4);
+	double r = kind == 0 ? log_between(b, 1e-2, 1) : kind == 1 ? huge_reach(b) : b->w;
+	double cx = between(b, 0, b->w), cy = between(b, 0, b->h), ry = r * log_between(b, 0.1, 10);
+	double a = between(b, 0, 2 * GEN_PI);
+
+	if (kind == 3) { /* the layer's own rectangle, 1:1 or not */
+		q[0] = (struct proto_point64){0, 0}, q[1] = (struct proto_point64){b->w, 0};
+		q[2] = (struct proto_point64){b->w, b->h}, q[3] = (struct proto_point64){0, b->h};
+		return;
+	}
+	for (int i = 0; i < 4; i++) {
+		q[i] = (struct proto_point64){cx + r * cos(a), cy + ry * sin(a)};
+		a += between(b, GEN_PI / 6, GEN_PI / 2);
+	}
+}
+
+/* IMAGE of id into a convex quad, any filter. */
+static void put_image(struct build *b, uint32_t id)
+{
+	struct proto_point64 q[4];
+	struct proto_image i = {id, below(b, PROTO_FILTER_COUNT)};
+	uint8_t tail[64];
+	size_t n = 0;
+
+	convex_quad(b, q);
+	for (int k = 0; k < 4; k++) {
+		n += put_coord(b, tail + n, q[k].x);
+		n += put_coord(b, tail + n, q[k].y);
+	}
+	put(b, PROTO_IMAGE, b->f64 ? PROTO_F64 : 0, &i, sizeof(i), tail, n);
+}
+
+/* A textured quad mesh of id (two triangles, u v beyond 0 .. 1 for the wraps, w sometimes). */
+static void put_textured_mesh(struct build *b, uint32_t id)
+{
+	struct proto_set_texture st = {id, below(b, PROTO_FILTER_COUNT), below(b, PROTO_WRAP_COUNT),
+				       below(b, PROTO_WRAP_COUNT)};
+	struct gen_mesh m = {.h = {4, 6, PROTO_VERTEX_UV, PROTO_TOPO_LIST, 4}};
+	uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
+	double z[4] = {0}, w[4];
+
+	put(b, PROTO_SET_TEXTURE, 0, &st, sizeof(st), NULL, 0);
+	if (chance(b, 0.5))
+		m.h.attrs |= PROTO_VERTEX_W;
+	convex_quad(b, b->pts);
+	for (int i = 0; i < 4; i++)
+		w[i] = log_between(b, 1e-3, 1e3);
+	m.z = z, m.w = w, m.idx = idx;
+	put_mesh(b, &m);
+}
+
+/*
+ * Textures: a huge one (up to 16,384 a side, over the memory limit or
+ * not, written in bands of a message each), many small ones (up to past
+ * the 1,024 a client), or a memfd one; then up to 64 IMAGEs of them into
+ * quads tiny, huge, over the layer or the layer's own rectangle, with any
+ * filter (a trilinear minification builds mip levels), or textured
+ * meshes; under any blend operator.
+ */
+static void textures(struct build *b)
+{
+	uint32_t kind = below(b, 3), n = 1, draws = count_between(b, 1, 64), damages = 0, id = 1;
+	struct proto_set_blend blend = {below(b, PROTO_BLEND_COUNT)};
+	struct proto_texture spare = {2, 4, 4, PROTO_TEXEL_A8};
+
+	put(b, PROTO_SET_BLEND, 0, &blend, sizeof(blend), NULL, 0);
+	if (kind != 1) {
+		/* drawn when the big one does not fit (its refusal is a LIMIT; a draw of it would not be) */
+		put(b, PROTO_TEXTURE, 0, &spare, sizeof(spare), NULL, 0);
+		if ((kind == 0 ? big_texture(b, 1) : memfd_texture(b, 1, &damages)) > texture_room(b))
+			id = 2;
+		for (uint32_t i = 0; id == 1 && i < damages; i++)
+			put(b, PROTO_TEXTURE_DAMAGE, 0, &damage_all, sizeof(damage_all), NULL, 0);
+	} else {
+		n = count_between(b, 1, 1100);
+		for (uint32_t i = 1; i <= n; i++) {
+			struct proto_texture t = {i, (uint32_t)log_between(b, 1, 64),
+						  (uint32_t)log_between(b, 1, 64),
+						  1 + below(b, PROTO_TEXEL_END - 1)};
+
+			put(b, PROTO_TEXTURE, 0, &t, sizeof(t), NULL, 0);
+		}
+		n = n < 1024 ? n : 1024; /* those past the limit are refused: draw the others */
+		say(b, ", %u textures", n);
+	}
+	for (uint32_t i = 0; i < draws; i++) {
+		uint32_t t = kind == 1 ? texture_id(b, n) : id;
+
+		if (chance(b, 0.8))
+			put_image(b, t);
+		else
+			put_textured_mesh(b, t);
+		if (kind == 2 && damages && id == 1 && chance(b, 0.5)) {
+			struct proto_texture_rect r = {1, 0, 0, 0, 1, 1};
+
+			put(b, PROTO_TEXTURE_DAMAGE, 0, &r, sizeof(r), NULL, 0);
+		}
+	}
+	say(b, ", %u draws, blend %u%s", draws, blend.op, b->f64 ? " (f64)" : "");
+}
+
 static void (*const families[GEN_FAMILY_COUNT])(struct build *b) = {
 	[GEN_STROKE_POLYLINE] = stroke_polyline,
 	[GEN_STROKE_SEGMENTS] = stroke_segments,
@@ -698,6 +887,7 @@ static void (*const families[GEN_FAMILY_COUNT])(struct build *b) = {
 	[GEN_ZIGZAG] = zigzag,
 	[GEN_MESH] = mesh,
 	[GEN_TESSELLATE] = tessellate,
+	[GEN_TEXTURE] = textures,
 };
 
 int gen_request(struct gen_request *r, uint64_t seed, uint64_t index, uint32_t width,
@@ -709,6 +899,7 @@ int gen_request(struct gen_request *r, uint64_t seed, uint64_t index, uint32_t w
 	r->len = 0;
 	r->messages = 0;
 	r->what[0] = '\0';
+	r->memfd_at = -1;
 	b.pts = malloc(PROTO_MAX_POINTS * sizeof(*b.pts));
 	b.counts = malloc(PROTO_MAX_CONTOURS * sizeof(*b.counts));
 	if (!b.pts || !b.counts) {

@@ -5,8 +5,9 @@
  * what its cost model (daemon/band.h) may not foresee: wide strokes with
  * every cap and join, flat, tall, huge and tiny polygons, many contours
  * and batches, segments spanning +-1e7, zigzags of repeated points,
- * triangle meshes (full-surface, slivers, huge, depth tested) and
- * tessellations, at every antialiasing mode and fill rule, sometimes on a
+ * triangle meshes (full-surface, slivers, huge, depth tested),
+ * tessellations, and textures (huge, many, memfds) drawn as images and
+ * textured meshes, at every antialiasing mode and fill rule, sometimes on a
  * wide layer or in a narrow clip. A request is a function of its seed and index only, so
  * that one can be built again alone to replay it.
  */
@@ -29,6 +30,7 @@ enum gen_family {
 	GEN_ZIGZAG,
 	GEN_MESH,
 	GEN_TESSELLATE,
+	GEN_TEXTURE,
 	GEN_FAMILY_COUNT
 };
 
@@ -39,6 +41,13 @@ struct gen_request {
 	uint8_t *bytes; /* the messages, malloc'd */
 	size_t len, cap;
 	uint32_t messages; /* in bytes */
+	/*
+	 * A memfd the sender makes and passes (SCM_RIGHTS) with the message
+	 * at bytes[memfd_at] (a TEXTURE_MEMFD); memfd_at -1: none.
+	 */
+	long memfd_at;
+	uint64_t memfd_size; /* sparse: ftruncate()d, its pages never written */
+	unsigned memfd_seals;
 };
 
 const char *gen_family_name(enum gen_family f);

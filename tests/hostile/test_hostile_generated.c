@@ -20,11 +20,14 @@
  *                          a HELLO, as fuzz_conn inputs into DIR
  */
 #include <errno.h>
+#include <fcntl.h>
 #include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include "attack.h"
@@ -108,6 +111,46 @@ __attribute__((format(printf, 3, 4))) static void problem(char *buf, size_t size
 	va_end(ap);
 }
 
+/*
+ * Send the request's bytes; the memfd it names (gen.h) made here, sparse
+ * and sealed, and passed with its TEXTURE_MEMFD: 0 or -1.
+ */
+static int send_request(struct client *c, const struct gen_request *r)
+{
+	union {
+		struct cmsghdr h;
+		char buf[CMSG_SPACE(sizeof(int))];
+	} ctl;
+	struct iovec iov;
+	struct msghdr m = {.msg_iov = &iov, .msg_iovlen = 1};
+	size_t at = (size_t)r->memfd_at;
+	struct cmsghdr *h;
+	ssize_t n;
+	int fd, ret = -1;
+
+	if (r->memfd_at < 0)
+		return client_send_raw(c, r->bytes, r->len);
+	fd = memfd_create("rasterd-gen", MFD_CLOEXEC | MFD_ALLOW_SEALING);
+	if (fd < 0 || ftruncate(fd, (off_t)r->memfd_size) < 0 ||
+	    fcntl(fd, F_ADD_SEALS, r->memfd_seals) < 0 || client_send_raw(c, r->bytes, at) < 0)
+		goto out;
+	memset(&ctl, 0, sizeof(ctl));
+	iov = (struct iovec){r->bytes + at, r->len - at};
+	m.msg_control = ctl.buf;
+	m.msg_controllen = sizeof(ctl.buf);
+	h = CMSG_FIRSTHDR(&m);
+	*h = (struct cmsghdr){.cmsg_len = CMSG_LEN(sizeof(int)), .cmsg_level = SOL_SOCKET,
+			      .cmsg_type = SCM_RIGHTS};
+	memcpy(CMSG_DATA(h), &fd, sizeof(fd));
+	n = sendmsg(c->fd, &m, MSG_NOSIGNAL);
+	if (n > 0)
+		ret = client_send_raw(c, r->bytes + at + n, r->len - at - (size_t)n);
+out:
+	if (fd >= 0)
+		close(fd);
+	return ret;
+}
+
 /* Request index of the run's seed, sent by a new attacker and measured. */
 static void attack_one(struct run *run, uint64_t index)
 {
@@ -123,7 +166,7 @@ static void attack_one(struct run *run, uint64_t index)
 		return;
 	}
 	c = client_open(&d);
-	if (!c || client_send_raw(c, run->r.bytes, run->r.len) < 0) {
+	if (!c || send_request(c, &run->r) < 0) {
 		CHECK(0, "seed %llu request %llu: attacker not welcomed or cut off",
 		      (unsigned long long)run->seed, (unsigned long long)index);
 		client_close(c);
