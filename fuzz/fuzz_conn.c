@@ -10,7 +10,7 @@
  * file or a device) is not this target's, and without one no file or
  * device is opened per input; every frame counts as shown at once. The
  * events are read off a socketpair like a client would. After every step
- * the client must stay within the per-client memory cap and its event
+ * the client (its textures too) must stay within the per-client memory cap and its event
  * queue within CONN_OUT_MAX. At the end the peer shuts its write side:
  * the client must then carry out and answer what it holds and be done.
  */
@@ -82,6 +82,7 @@ static void check_memory(const struct client *c)
 	uint64_t held = 0;
 
 	FUZZ_ASSERT(c->conn->out_cap <= CONN_OUT_MAX);
+	held += textures_bytes(&c->textures);
 	if (snapshot_active(&c->snapshot))
 		held += snapshot_bytes(c->snapshot.rect);
 	if (c->hello_done)

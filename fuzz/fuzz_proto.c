@@ -3,7 +3,8 @@
  * Fuzz target: the protocol decoder. The input is a byte stream framed as
  * the daemon frames it; every whole message is decoded both as a request
  * and as an event, and what a successful decode hands out is checked to
- * lie inside the message and within the protocol's limits.
+ * lie inside the message and within the protocol's limits (textures'
+ * sides, rectangles and rows, image corners finite, enums in range).
  */
 #include <math.h>
 #include <string.h>
@@ -67,6 +68,38 @@ static void check_mesh(const struct proto_request *r, const uint8_t *msg, size_t
 	}
 }
 
+/* A decoded texture rectangle: id set, not empty, within 16384; TEXTURE_DATA's rows inside. */
+static void check_texture_rect(const struct proto_request *r, const uint8_t *msg, size_t len)
+{
+	const struct proto_texture_rect *t = &r->u.texture_data.r;
+
+	FUZZ_ASSERT(t->id && t->w && t->h && t->x + (uint64_t)t->w <= PROTO_MAX_TEXTURE_DIM &&
+		    t->y + (uint64_t)t->h <= PROTO_MAX_TEXTURE_DIM);
+	if (r->opcode == PROTO_TEXTURE_DAMAGE) {
+		FUZZ_ASSERT(!t->format && !r->u.texture_data.texels);
+		return;
+	}
+	FUZZ_ASSERT(proto_texel_bpp(t->format) &&
+		    inside(r->u.texture_data.texels,
+			   (size_t)t->w * t->h * proto_texel_bpp(t->format), msg, len));
+}
+
+/* A decoded TEXTURE or TEXTURE_MEMFD: id, sides and format in range; a memfd's rows sane. */
+static void check_texture(const struct proto_request *r)
+{
+	const struct proto_texture_memfd *m = &r->u.texture_memfd;
+	uint32_t id = r->opcode == PROTO_TEXTURE ? r->u.texture.id : m->id;
+	uint32_t w = r->opcode == PROTO_TEXTURE ? r->u.texture.width : m->width;
+	uint32_t h = r->opcode == PROTO_TEXTURE ? r->u.texture.height : m->height;
+	uint32_t f = r->opcode == PROTO_TEXTURE ? r->u.texture.format : m->format;
+
+	FUZZ_ASSERT(id && w && h && w <= PROTO_MAX_TEXTURE_DIM && h <= PROTO_MAX_TEXTURE_DIM &&
+		    proto_texel_bpp(f));
+	if (r->opcode == PROTO_TEXTURE_MEMFD)
+		FUZZ_ASSERT(m->stride >= (uint64_t)w * proto_texel_bpp(f) && !m->reserved &&
+			    !(m->offset >> 62));
+}
+
 static void check_request(const uint8_t *msg, size_t len)
 {
 	struct proto_request r;
@@ -93,6 +126,20 @@ static void check_request(const uint8_t *msg, size_t len)
 			    r.u.rect.h >= 0);
 	else if (r.opcode == PROTO_LINE)
 		FUZZ_ASSERT(finite_point(r.u.line.a) && finite_point(r.u.line.b));
+	else if (r.opcode == PROTO_TEXTURE_DATA || r.opcode == PROTO_TEXTURE_DAMAGE)
+		check_texture_rect(&r, msg, len);
+	else if (r.opcode == PROTO_TEXTURE || r.opcode == PROTO_TEXTURE_MEMFD)
+		check_texture(&r);
+	else if (r.opcode == PROTO_IMAGE)
+		FUZZ_ASSERT(r.u.image.i.id && r.u.image.i.filter < PROTO_FILTER_COUNT &&
+			    finite_point(r.u.image.q[0]) && finite_point(r.u.image.q[1]) &&
+			    finite_point(r.u.image.q[2]) && finite_point(r.u.image.q[3]));
+	else if (r.opcode == PROTO_SET_TEXTURE)
+		FUZZ_ASSERT(r.u.set_texture.filter < PROTO_FILTER_COUNT &&
+			    r.u.set_texture.wrap_u < PROTO_WRAP_COUNT &&
+			    r.u.set_texture.wrap_v < PROTO_WRAP_COUNT);
+	else if (r.opcode == PROTO_SET_BLEND)
+		FUZZ_ASSERT(r.u.set_blend.op < PROTO_BLEND_COUNT);
 }
 
 static void check_event(const uint8_t *msg, size_t len)
