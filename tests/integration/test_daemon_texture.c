@@ -34,6 +34,18 @@
 #include "check.h"
 #include "harness.h"
 
+/* The daemon is built like this test: with ASan, its allocator keeps what is freed. */
+#if defined(__SANITIZE_ADDRESS__)
+#define TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define TEST_ASAN 1
+#endif
+#endif
+#ifndef TEST_ASAN
+#define TEST_ASAN 0
+#endif
+
 #define W 64
 #define H 48
 #define TW 40
@@ -672,7 +684,7 @@ static void textures_go_with_their_client(void)
 	struct client *c = client_open(&d), *other = client_open(&d);
 	size_t bytes = (size_t)TW * TH * 4;
 	struct proto_texture_memfd m = {50, TW, TH, PROTO_TEXEL_ARGB8888_PREMUL, TW * 4, 0, 0};
-	bool measure = !getenv("RASTERD_WRAPPER"); /* valgrind keeps freed memory */
+	bool measure = !getenv("RASTERD_WRAPPER") && !TEST_ASAN; /* their allocators keep it */
 	long idle, full, after;
 	int fd = memfd("rasterd-test-gone", bytes, NULL, 0, 0, F_SEAL_SHRINK | F_SEAL_WRITE);
 

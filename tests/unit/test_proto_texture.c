@@ -113,16 +113,28 @@ static void texture_sizes_formats_and_ids(void)
 	      "F64 taken");
 }
 
-/* TEXTURE_DATA of r with bytes of texels following (the count its w, h, format need, or not). */
+/*
+ * TEXTURE_DATA of r with bytes of texels following (the count its w, h,
+ * format need, or not); *same: the decoded rectangle and texels are the
+ * message's.
+ */
 static enum proto_error data_code(const struct proto_texture_rect *r, size_t bytes,
-				  struct proto_request *req)
+				  struct proto_request *req, bool *same)
 {
 	static uint8_t texels[1u << 20];
+	struct msg m;
 	const char *why;
+	enum proto_error e;
 
 	for (size_t i = 0; i < bytes && i < sizeof(texels); i++)
 		texels[i] = (uint8_t)(i * 7 + 1);
-	return decode(build(PROTO_TEXTURE_DATA, 0, r, sizeof(*r), texels, bytes), req, &why);
+	m = build(PROTO_TEXTURE_DATA, 0, r, sizeof(*r), texels, bytes);
+	e = proto_decode_request(m.b, m.len, req, &why);
+	*same = e == PROTO_ERR_NONE && !memcmp(&req->u.texture_data.r, r, sizeof(*r)) &&
+		req->u.texture_data.texels == m.b + 8 + sizeof(*r) &&
+		!memcmp(req->u.texture_data.texels, texels, bytes);
+	free(m.b);
+	return e;
 }
 
 static void texture_data_carries_its_rows(void)
@@ -133,18 +145,15 @@ static void texture_data_carries_its_rows(void)
 		/* 5 x 3 texels: 15, 30 or 60 bytes, padded to 4 */
 		struct proto_texture_rect r = {9, f, 16379, 2, 5, 3};
 		size_t bytes = 15u * proto_texel_bpp(f);
-		bool same = true;
+		bool same;
 
-		CHECK(data_code(&r, bytes, &req) == PROTO_ERR_NONE, "format %u", f);
-		for (size_t i = 0; i < bytes; i++)
-			same &= req.u.texture_data.texels[i] == (uint8_t)(i * 7 + 1);
-		CHECK(same && req.u.texture_data.r.x == 16379 && req.u.texture_data.r.h == 3,
-		      "format %u: texels or rectangle not the message's", f);
+		CHECK(data_code(&r, bytes, &req, &same) == PROTO_ERR_NONE, "format %u", f);
+		CHECK(same, "format %u: texels or rectangle not the message's", f);
 		/* one padding word more or less: the rows do not match */
-		CHECK(data_code(&r, ((bytes + 3) & ~(size_t)3) + 4, &req) == PROTO_ERR_BAD_SIZE,
+		CHECK(data_code(&r, ((bytes + 3) & ~(size_t)3) + 4, &req, &same) == PROTO_ERR_BAD_SIZE,
 		      "format %u: a word long", f);
 		if (bytes > 4)
-			CHECK(data_code(&r, ((bytes + 3) & ~(size_t)3) - 4, &req) ==
+			CHECK(data_code(&r, ((bytes + 3) & ~(size_t)3) - 4, &req, &same) ==
 				      PROTO_ERR_BAD_SIZE,
 			      "format %u: a word short", f);
 	}
@@ -156,11 +165,15 @@ static void texture_data_carries_its_rows(void)
 		{1, PROTO_TEXEL_A8, 0, 0, 1, 16385},  {1, PROTO_TEXEL_A8, UINT32_MAX, 0, 2, 1},
 		{1, PROTO_TEXEL_A8, 2, 0, UINT32_MAX, 1},
 	};
+	bool same;
+
 	for (size_t i = 0; i < sizeof(bad) / sizeof(bad[0]); i++)
-		CHECK(data_code(&bad[i], 4, &req) == PROTO_ERR_BAD_VALUE, "bad rectangle %zu", i);
+		CHECK(data_code(&bad[i], 4, &req, &same) == PROTO_ERR_BAD_VALUE, "bad rectangle %zu",
+		      i);
 	/* 16384 x 16384 ARGB is a GiB: no message holds it, and the count does not wrap */
 	struct proto_texture_rect huge = {1, PROTO_TEXEL_ARGB8888, 0, 0, 16384, 16384};
-	CHECK(data_code(&huge, 1u << 20, &req) == PROTO_ERR_BAD_SIZE, "a GiB of texels");
+	CHECK(data_code(&huge, (1u << 20) - 64, &req, &same) == PROTO_ERR_BAD_SIZE,
+	      "a GiB of texels");
 	struct proto_texture_rect r = {1, PROTO_TEXEL_A8, 0, 0, 1, 1};
 	CHECK(code_of(PROTO_TEXTURE_DATA, 0, &r, 20, NULL, 0) == PROTO_ERR_BAD_SIZE,
 	      "shorter than its rectangle");

@@ -156,7 +156,7 @@ static void memfd_textures_count_their_mapping(void)
 	struct proto_texture_memfd m = {2, 5, 3, PROTO_TEXEL_ARGB8888_PREMUL, 24, 0, 0};
 	struct texture *t;
 	const char *why = "";
-	bool sealed;
+	bool sealed = false;
 	int fd;
 
 	for (int i = 0; i < 18; i++)
