@@ -32,6 +32,9 @@
 #define COST_TESS_POINT 50    /* a tessellated point, per log2 of the points */
 #define COST_IMAGE 500	      /* an image, its quad mapped and set up, in each band */
 #define COST_COPY_PIXEL 0.3   /* a pixel of an image copied 1:1 (opaque, SRC_OVER or SRC) */
+#define COST_SAMPLE_NEAREST 2	/* a pixel's texel, nearest */
+#define COST_SAMPLE_BILINEAR 6	/* four texels weighted */
+#define COST_SAMPLE_TRILINEAR 14 /* two levels' four, weighted, and the level of detail */
 #define COST_TESS_PAIR 400    /* a pair of a tessellation's edges that share rows (may cross) */
 #define TESS_EDGES 3	      /* a tessellating fill's edges in a row, per edge of the polygon */
 /* The most a tessellation does within BAND_TESS_SCRATCH (measured: 25-80 ms) */
@@ -110,15 +113,15 @@ static double pixel_cost(enum raster_aa aa)
 }
 
 /*
- * A texel sample of a filter, per pixel drawn (measured on images and
- * textured meshes over 800 x 480, see band.h); 0 without a texture.
+ * A texel sample of a filter, per pixel drawn (see band.h); 0 without a
+ * texture.
  */
 static double sample_cost(const struct raster_sampler *smp)
 {
 	static const double cost[RASTER_FILTER_COUNT] = {
-		[RASTER_FILTER_NEAREST] = 2,
-		[RASTER_FILTER_BILINEAR] = 6,
-		[RASTER_FILTER_TRILINEAR] = 14,
+		[RASTER_FILTER_NEAREST] = COST_SAMPLE_NEAREST,
+		[RASTER_FILTER_BILINEAR] = COST_SAMPLE_BILINEAR,
+		[RASTER_FILTER_TRILINEAR] = COST_SAMPLE_TRILINEAR,
 	};
 
 	if (!smp)

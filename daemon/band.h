@@ -31,12 +31,19 @@
  *    shading and the depth test; the mesh's box adds its pixels once (the
  *    mask resolved and blended);
  *  - a fill drawn by its tessellation (SET_FILL_METHOD) counts each edge
- *    three times (trapezoid sides and their diagonals).
+ *    three times (trapezoid sides and their diagonals);
+ *  - an image (IMAGE) adds its quad's four edges as a fill's, and every
+ *    pixel of its box (clipped) in each of its rows, sampled by its filter
+ *    (COST_SAMPLE_*) and blended; one whose quad maps the texels 1:1 onto
+ *    whole pixels costs a blend a pixel, or a copy (COST_COPY_PIXEL) when
+ *    the texture is opaque and the operator SRC_OVER or SRC; a textured
+ *    mesh's triangles add the sample to each pixel of their boxes.
  * Beside the rows, the preparation of one band: the whole geometry is
  * clipped again, and a stroke's outline built again, for every band; a
  * round join or cap costs the points the stroker makes of it (its sides
  * per circle from the stroker's tolerance, raster/stroke.c); a mesh's
- * vertices are converted and its triangles set up and binned again; a
+ * vertices are converted and its triangles set up and binned again; an
+ * image's quad mapped and set up again (COST_IMAGE); a
  * tessellation is made again, n log n in its n points plus the pairs of
  * its edges whose rows overlap (a bound on the crossings it must find),
  * at most what BAND_TESS_SCRATCH lets it do.
@@ -107,7 +114,9 @@ struct band {
 };
 
 /*
- * The cost of drawing req with style st into the surface's clip: each
+ * The cost of drawing req with style st, sampling through smp (NULL: no
+ * texture; an IMAGE is profiled only with its sampler), into the
+ * surface's clip: each
  * row's in rows[i] (row clip.y0 + i, where clip is the clip ∩ surface,
  * at most RASTER_MAX_DIM rows; rows has 2 (rows + 1) entries, the rest is
  * scratch), in *prep that of preparing its geometry for one band, and in
