@@ -32,6 +32,7 @@
 #define COST_TESS_POINT 50    /* a tessellated point, per log2 of the points */
 #define COST_IMAGE 500	      /* an image, its quad mapped and set up, in each band */
 #define COST_COPY_PIXEL 0.3   /* a pixel of an image copied 1:1 (opaque, SRC_OVER or SRC) */
+#define COST_TEXEL_BLEND 1    /* a pixel of an image 1:1 otherwise: its texel blended */
 #define COST_SAMPLE_NEAREST 2	/* a pixel's texel, nearest */
 #define COST_SAMPLE_BILINEAR 6	/* four texels weighted */
 #define COST_SAMPLE_TRILINEAR 14 /* two levels' four, weighted, and the level of detail */
@@ -517,7 +518,7 @@ static void image_profile(struct profile *pf, const struct proto_request *req,
 		pixel = smp->texture->opaque && (st->blend == RASTER_BLEND_SRC_OVER ||
 						 st->blend == RASTER_BLEND_SRC)
 				? COST_COPY_PIXEL
-				: COST_PIXEL;
+				: COST_TEXEL_BLEND;
 	w = min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0);
 	if (w >= 0)
 		add_rows(pf, box[1], box[3], (w + 2) * pixel);

@@ -35,7 +35,7 @@
  *  - an image (IMAGE) adds its quad's four edges as a fill's, and every
  *    pixel of its box (clipped) in each of its rows, sampled by its filter
  *    (COST_SAMPLE_*) and blended; one whose quad maps the texels 1:1 onto
- *    whole pixels costs a blend a pixel, or a copy (COST_COPY_PIXEL) when
+ *    whole pixels costs a texel blended a pixel, or a copy (COST_COPY_PIXEL) when
  *    the texture is opaque and the operator SRC_OVER or SRC; a textured
  *    mesh's triangles add the sample to each pixel of their boxes.
  * Beside the rows, the preparation of one band: the whole geometry is

@@ -11,11 +11,15 @@
  * more than the layer; a fill by tessellation costs more than the
  * scanline one, a random polygon of 65,536 points by tessellation is
  * never drawn in one turn, and a batch of 8 such polygons, each at its
- * tessellation's bound, is refused.
+ * tessellation's bound, is refused. An image costs its box's rows only,
+ * a 1:1 opaque one less than a translucent one and that less than one
+ * scaled and filtered, filters in order, a quad to 10^15 no more than the
+ * layer's; a textured mesh more than the same mesh untextured.
  */
 #include <errno.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "band.h"
 #include "../check.h"
@@ -390,6 +394,95 @@ static void tessellating_fills_cost_more(void)
 	      "8 random polygons of 8,192 points tessellated in one band");
 }
 
+/* The whole profile's cost of an IMAGE of t into q with filter and blend on a 640 x 480 layer. */
+static uint64_t image_cost(const struct raster_texture *t, const double q[8],
+			   enum raster_filter filter, enum raster_blend blend, uint64_t *row_cost)
+{
+	uint32_t px[1];
+	struct raster_surface s = {px, 640, 480, 640, {0, 0, 640, 480}};
+	struct raster_style st = raster_style_default();
+	struct raster_sampler smp = {t, filter, RASTER_WRAP_CLAMP, RASTER_WRAP_CLAMP};
+	struct proto_request req = {.opcode = PROTO_IMAGE};
+	uint64_t prep;
+	double points;
+
+	st.blend = blend;
+	req.u.image.i = (struct proto_image){1, (uint32_t)filter};
+	for (int i = 0; i < 4; i++)
+		req.u.image.q[i] = (struct proto_point64){q[2 * i], q[2 * i + 1]};
+	CHECK(band_profile(&req, &st, &smp, &s, rows, &prep, &points), "image not profiled");
+	if (row_cost)
+		*row_cost = rows[*row_cost];
+	return sum(rows, 480) + prep;
+}
+
+static void images_cost_their_pixels_by_filter(void)
+{
+	uint32_t texels[1];
+	struct raster_texture opaque = {texels, 200, 100, 200, NULL, true}, clear = opaque;
+	const double one[8] = {10, 250, 210, 250, 210, 350, 10, 350};
+	const double scaled[8] = {10, 250, 310, 250, 310, 400, 10, 400};
+	const double layer[8] = {0, 0, 640, 0, 640, 480, 0, 480};
+	const double huge[8] = {-1e15, -1e15, 1e15, -1e15, 1e15, 1e15, -1e15, 1e15};
+	uint64_t copy, blend, near, bil, tri, r0 = 300, r1 = 300, out = 100;
+
+	clear.opaque = false;
+	copy = image_cost(&opaque, one, RASTER_FILTER_BILINEAR, RASTER_BLEND_SRC_OVER, &out);
+	blend = image_cost(&clear, one, RASTER_FILTER_BILINEAR, RASTER_BLEND_SRC_OVER, NULL);
+	CHECK(out == 0, "a row outside the image costs %llu", (unsigned long long)out);
+	CHECK(copy < blend, "1:1 opaque %llu, translucent %llu", (unsigned long long)copy,
+	      (unsigned long long)blend);
+	CHECK(image_cost(&opaque, one, RASTER_FILTER_BILINEAR, RASTER_BLEND_ADD, NULL) == blend,
+	      "a 1:1 opaque image under ADD is copied");
+	near = image_cost(&clear, scaled, RASTER_FILTER_NEAREST, RASTER_BLEND_SRC_OVER, NULL);
+	bil = image_cost(&clear, scaled, RASTER_FILTER_BILINEAR, RASTER_BLEND_SRC_OVER, NULL);
+	tri = image_cost(&clear, scaled, RASTER_FILTER_TRILINEAR, RASTER_BLEND_SRC_OVER, NULL);
+	CHECK(blend < near && near < bil && bil < tri, "1:1 %llu, nearest %llu, bilinear %llu, "
+	      "trilinear %llu", (unsigned long long)blend, (unsigned long long)near,
+	      (unsigned long long)bil, (unsigned long long)tri);
+	image_cost(&clear, layer, RASTER_FILTER_TRILINEAR, RASTER_BLEND_SRC_OVER, &r0);
+	image_cost(&clear, huge, RASTER_FILTER_TRILINEAR, RASTER_BLEND_SRC_OVER, &r1);
+	CHECK(r1 <= r0 + 100, "a row of a 10^15 quad %llu, of the layer's %llu",
+	      (unsigned long long)r1, (unsigned long long)r0);
+}
+
+static void textured_meshes_cost_their_samples(void)
+{
+	const float v[8] = {0, 0, 640, 0, 640, 480, 0, 480};
+	const uint16_t idx[6] = {0, 1, 2, 0, 2, 3};
+	uint32_t texels[1], px[1];
+	struct raster_texture t = {texels, 64, 64, 64, NULL, false};
+	struct raster_sampler smp = {&t, RASTER_FILTER_TRILINEAR, RASTER_WRAP_REPEAT,
+				     RASTER_WRAP_CLAMP};
+	struct raster_surface s = {px, 640, 480, 640, {0, 0, 640, 480}};
+	struct raster_style st = raster_style_default();
+	uint8_t msg[256] __attribute__((aligned(4)));
+	struct proto_mesh m = {4, 6, PROTO_VERTEX_UV, PROTO_TOPO_LIST, 2};
+	uint8_t tail[4 * 16 + 12];
+	struct proto_request req;
+	const char *why;
+	uint64_t prep, plain, textured;
+	double points;
+
+	for (int i = 0; i < 4; i++) {
+		float uv[2] = {(float)(i == 1 || i == 2), (float)(i >= 2)};
+
+		memcpy(tail + 16 * i, v + 2 * i, 8);
+		memcpy(tail + 16 * i + 8, uv, 8);
+	}
+	memcpy(tail + 64, idx, sizeof(idx));
+	CHECK(proto_decode_request(msg, proto_encode(msg, sizeof(msg), PROTO_MESH, 0, &m, sizeof(m),
+						     tail, sizeof(tail)),
+				   &req, &why) == PROTO_ERR_NONE,
+	      "mesh: %s", why);
+	band_profile(&req, &st, NULL, &s, rows, &prep, &points);
+	plain = sum(rows, 480) + prep;
+	band_profile(&req, &st, &smp, &s, rows, &prep, &points);
+	textured = sum(rows, 480) + prep;
+	CHECK(textured > plain + 640 * 480, "textured %llu, untextured %llu",
+	      (unsigned long long)textured, (unsigned long long)plain);
+}
+
 int main(void)
 {
 	RUN(bands_cover_the_rows_once_within_the_budget);
@@ -405,5 +498,7 @@ int main(void)
 	RUN(meshes_cost_their_triangles_rows);
 	RUN(meshes_of_full_layer_triangles_are_refused);
 	RUN(tessellating_fills_cost_more);
+	RUN(images_cost_their_pixels_by_filter);
+	RUN(textured_meshes_cost_their_samples);
 	return check_done();
 }
