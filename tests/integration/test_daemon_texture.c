@@ -875,19 +875,21 @@ static void blend_operators_follow_their_formulas(void)
 }
 
 /*
- * A perspective image over a larger output, bilinear: the daemon cuts it
+ * A perspective image over a larger output, trilinear: the daemon cuts it
  * into bands (checked with its cost model) and the picture equals the
  * rasterizer's drawing it at once here, within the rounding at the cut
  * rows (two 8-bit steps, as test_daemon_bands.c allows).
  */
 static void an_image_drawn_in_bands_equals_it_drawn_at_once(void)
 {
-	enum { BW = 800, BH = 480, SW = 97, SH = 61 };
+	enum { BW = 1280, BH = 960, SW = 97, SH = 61 };
 	struct daemon big;
 	static uint32_t tex[SW * SH], ref[BW * BH];
-	const float q[8] = {-20, 30, 820, -5, 700, 470, 90, 500};
+	const float q[8] = {-20, 30, 1300, -5, 1100, 950, 90, 1000};
 	struct raster_texture t = {tex, SW, SH, SW, NULL, false};
-	struct raster_sampler smp = {&t, RASTER_FILTER_BILINEAR, RASTER_WRAP_CLAMP, RASTER_WRAP_CLAMP};
+	struct raster_sampler smp = {&t, RASTER_FILTER_TRILINEAR, RASTER_WRAP_CLAMP,
+				     RASTER_WRAP_CLAMP};
+	uint32_t *mips = malloc(raster_mipmap_bytes(SW, SH));
 	struct raster_surface s = {ref, BW, BH, BW, {0, 0, BW, BH}};
 	struct raster_style st = raster_style_default();
 	struct raster_point rq[4];
@@ -902,7 +904,9 @@ static void an_image_drawn_in_bands_equals_it_drawn_at_once(void)
 	random_texels(texels, TW * TH, 8);
 	for (int i = 0; i < SW * SH; i++)
 		tex[i] = ((uint32_t)rand() | 0xff000000u);
-	req.u.image.i = (struct proto_image){1, PROTO_FILTER_BILINEAR};
+	CHECK(mips && raster_mipmap_build(&t, mips, NULL) == 0, "mip levels");
+	t.mipmaps = mips;
+	req.u.image.i = (struct proto_image){1, PROTO_FILTER_TRILINEAR};
 	for (int i = 0; i < 4; i++) {
 		req.u.image.q[i] = (struct proto_point64){q[2 * i], q[2 * i + 1]};
 		rq[i] = (struct raster_point){q[2 * i], q[2 * i + 1]};
@@ -915,8 +919,9 @@ static void an_image_drawn_in_bands_equals_it_drawn_at_once(void)
 		      raster_draw_image(ctx, &s, &smp, rq, &st) == 0,
 	      "reference drawing");
 	raster_ctx_destroy(ctx);
-	if (daemon_start(&big, "800x480", NULL) < 0) {
-		CHECK(0, "start the 800 x 480 daemon");
+	free(mips);
+	if (daemon_start(&big, "1280x960", NULL) < 0) {
+		CHECK(0, "start the 1280 x 960 daemon");
 		return;
 	}
 	c = client_open(&big);
@@ -926,7 +931,7 @@ static void an_image_drawn_in_bands_equals_it_drawn_at_once(void)
 		for (int y = 0; y < SH; y += 20)
 			texture_data(c, 1, PROTO_TEXEL_ARGB8888_PREMUL, 0, (uint32_t)y, SW,
 				     y + 20 <= SH ? 20 : SH - (uint32_t)y, tex + y * SW, SW);
-		image(c, 1, PROTO_FILTER_BILINEAR, q);
+		image(c, 1, PROTO_FILTER_TRILINEAR, q);
 		if (all_ok(c, "banded image") && client_present_wait(c) && front_read(&big, &f) == 0) {
 			for (int i = 0; i < BW * BH; i++)
 				bad += pixel_diff(f.xrgb[i], ref[i] & 0xffffff) > 2;
@@ -935,7 +940,7 @@ static void an_image_drawn_in_bands_equals_it_drawn_at_once(void)
 		client_close(c);
 	}
 	CHECK(c && bad == 0, "%d pixels differ from the image drawn at once beyond rounding", bad);
-	CHECK(daemon_stop(&big) == 0, "the 800 x 480 daemon did not exit cleanly");
+	CHECK(daemon_stop(&big) == 0, "the 1280 x 960 daemon did not exit cleanly");
 }
 
 int main(void)
