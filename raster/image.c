@@ -157,7 +157,8 @@ static bool draw_one_to_one(struct raster_surface *s, const struct raster_textur
 	    y != floor(y) || q[1].x != x + t->width || q[3].y != y + t->height)
 		return false;
 
-	struct raster_rect box = raster_rect_cover(x, y, x + t->width, y + t->height, surface_box(s));
+	struct raster_rect box =
+		raster_rect_cover(x, y, x + t->width, y + t->height, surface_box(s));
 	int64_t x0 = (int64_t)x, y0 = (int64_t)y;
 	bool copy = t->opaque && (op == RASTER_BLEND_SRC_OVER || op == RASTER_BLEND_SRC);
 	int32_t n = box.x1 - box.x0;
@@ -189,6 +190,12 @@ static int32_t first_centre(double v, int32_t lim)
 	return (f - FIX_ONE / 2 + FIX_ONE - 1) >> FIX_SHIFT;
 }
 
+/* What a column's or a row's coordinate samples: its texel (in i0), or its bilinear taps. */
+static struct tex_tap axis_tap(bool nearest, double u, int32_t n, enum raster_wrap w)
+{
+	return nearest ? (struct tex_tap){ tex_index(u, n, w), 0, 0 } : tex_tap(u, n, w);
+}
+
 /*
  * An axis-aligned rectangle sampled nearest or bilinear, each pixel drawn
  * being fully covered (aliased, or whole-pixel edges): the general path's
@@ -218,12 +225,13 @@ static int draw_scaled(struct raster_ctx *ctx, struct raster_surface *s, const s
 
 	const double d[4] = { tt.ux, tt.vx, tt.uy, tt.vy };
 
-	if (tt.uy != 0 || tt.vx != 0 || !(tx->filter == RASTER_FILTER_NEAREST || tex_bilinear_at(tx, d)))
+	if (tt.uy != 0 || tt.vx != 0 ||
+	    !(tx->filter == RASTER_FILTER_NEAREST || tex_bilinear_at(tx, d)))
 		return 0;
 
-	struct raster_rect box = raster_rect_intersect(
-		surface_box(s), (struct raster_rect){ first_centre(lx, s->width), first_centre(ly, s->height),
-						      first_centre(hx, s->width), first_centre(hy, s->height) });
+	struct raster_rect centres = { first_centre(lx, s->width), first_centre(ly, s->height),
+				       first_centre(hx, s->width), first_centre(hy, s->height) };
+	struct raster_rect box = raster_rect_intersect(surface_box(s), centres);
 
 	if (raster_rect_empty(box))
 		return 1;
@@ -240,13 +248,11 @@ static int draw_scaled(struct raster_ctx *ctx, struct raster_surface *s, const s
 
 	for (int32_t x = box.x0; x < box.x1; x++) {
 		mesh_tex_plane(&tt, x + 0.5, box.y0 + 0.5, &u, &vv);
-		col[x - box.x0] = nearest ? (struct tex_tap){ tex_index(u, l->w, tx->wrap_u), 0, 0 }
-					  : tex_tap(u, l->w, tx->wrap_u);
+		col[x - box.x0] = axis_tap(nearest, u, l->w, tx->wrap_u);
 	}
 	for (int32_t y = box.y0; y < box.y1; y++) {
 		mesh_tex_plane(&tt, box.x0 + 0.5, y + 0.5, &u, &vv);
-		row[y - box.y0] = nearest ? (struct tex_tap){ tex_index(vv, l->h, tx->wrap_v), 0, 0 }
-					  : tex_tap(vv, l->h, tx->wrap_v);
+		row[y - box.y0] = axis_tap(nearest, vv, l->h, tx->wrap_v);
 	}
 	for (int32_t y = box.y0; y < box.y1; y++) {
 		uint32_t *dst = s->pixels + (size_t)y * (size_t)s->stride + box.x0;

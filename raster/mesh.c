@@ -117,7 +117,8 @@ static int check(const struct raster_ctx *ctx, const struct raster_surface *s,
 	} else if (mesh->nindices > mesh->nvertices) {
 		return -EINVAL;
 	}
-	if (mesh->sampler && (!(mesh->attrs & RASTER_VERTEX_UV) || tex_sampler_check(mesh->sampler)))
+	if (mesh->sampler &&
+	    (!(mesh->attrs & RASTER_VERTEX_UV) || tex_sampler_check(mesh->sampler)))
 		return -EINVAL;
 	err = check_vertices(mesh);
 	if (err)

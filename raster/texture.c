@@ -32,8 +32,8 @@ int tex_sampler_check(const struct raster_sampler *s)
 {
 	if (!s || raster_texture_check(s->texture))
 		return -EINVAL;
-	if ((unsigned)s->filter >= RASTER_FILTER_COUNT || (unsigned)s->wrap_u >= RASTER_WRAP_COUNT ||
-	    (unsigned)s->wrap_v >= RASTER_WRAP_COUNT)
+	if ((unsigned)s->filter >= RASTER_FILTER_COUNT ||
+	    (unsigned)s->wrap_u >= RASTER_WRAP_COUNT || (unsigned)s->wrap_v >= RASTER_WRAP_COUNT)
 		return -EINVAL;
 	return 0;
 }
