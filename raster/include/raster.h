@@ -377,7 +377,9 @@ struct raster_mesh {
 	 * each pixel's colour is the texture sampled at the pixel centre's
 	 * (u, v) (perspective-correct with RASTER_VERTEX_W), times the
 	 * pixel's colour as an untextured mesh has it (per channel, /255):
-	 * white leaves the texels as they are.
+	 * white leaves the texels as they are. A pixel whose colour is taken
+	 * at the point of a triangle nearest its centre (see below) samples
+	 * the texture at that point's (u, v).
 	 */
 	const struct raster_sampler *sampler;
 };
