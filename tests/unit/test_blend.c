@@ -9,7 +9,8 @@
  * covers the pixel; edge pixels against the formula at the coverage the
  * draw has there; every call, AA mode and fill method honouring the
  * operator (a draw with op over D equals the formula applied to the same
- * draw SRC_OVER onto transparent black); each pixel combined once (onto
+ * draw SRC_OVER onto transparent black), images on each of their paths and
+ * textured meshes too, with every filter and wrap; each pixel combined once (onto
  * transparent black every operator but DST_OUT gives the SRC_OVER pixels
  * exactly, however often the shape overlaps itself); bands equal one draw;
  * bad operators refused. Every result is checked to stay premultiplied.
@@ -827,6 +828,106 @@ static void test_meshes_take_the_operator(void)
 	CHECK(bad == 0, "%d pixels of flat meshes off the formula", bad);
 }
 
+/* A texture of TEX x TEX texels: random premultiplied ones, and all white for the coverage. */
+#define TEX 8
+static uint32_t texels[TEX * TEX], white_texels[TEX * TEX];
+static uint32_t mips[TEX * TEX], white_mips[TEX * TEX];
+
+struct image_shape {
+	struct raster_point q[4];
+	struct raster_sampler s;
+	struct raster_style st;
+	struct mesh_shape *mesh; /* NULL: raster_draw_image of q */
+};
+
+static int draw_textured(struct img *im, const void *shape, uint32_t argb, enum raster_blend op,
+			 bool white)
+{
+	const struct image_shape *is = shape;
+	struct raster_texture t = {white ? white_texels : texels, TEX, TEX, TEX,
+				   white ? white_mips : mips, white};
+	struct raster_sampler sm = is->s;
+	struct raster_style st = is->st;
+
+	sm.texture = &t;
+	st.blend = op;
+	if (!is->mesh)
+		return raster_draw_image(ctx, &im->s, &sm, is->q, &st);
+
+	struct mesh_shape ms = *is->mesh;
+
+	ms.m.sampler = &sm;
+	return draw_mesh(im, &ms, argb, op, white);
+}
+
+/* Quads that take each path of raster_draw_image: texels 1:1, scaled rectangles, any quad. */
+static void random_image(struct image_shape *is, int i)
+{
+	double x = floor(rnd_in(-6, W - 2)), y = floor(rnd_in(-6, H - 2));
+	double w = i % 3 == 0 ? TEX : rnd_in(3, 30), h = i % 3 == 0 ? TEX : rnd_in(3, 30);
+
+	if (i % 2) { /* whole-pixel edges, for the scaled rectangles in every AA mode */
+		w = ceil(w);
+		h = ceil(h);
+	}
+	double a = rnd_in(0, 6.283), c = cos(a), sn = sin(a);
+
+	is->mesh = NULL;
+	is->st = style_of(0, (enum raster_aa)(rnd32() % RASTER_AA_COUNT), RASTER_BLEND_SRC_OVER);
+	is->st.seed = rnd32();
+	is->s = (struct raster_sampler){NULL, (enum raster_filter)(rnd32() % RASTER_FILTER_COUNT),
+					(enum raster_wrap)(rnd32() % RASTER_WRAP_COUNT),
+					(enum raster_wrap)(rnd32() % RASTER_WRAP_COUNT)};
+	if (i % 3 == 2) { /* turned about its centre */
+		double cx = x + w / 2, cy = y + h / 2, hx[4] = {-1, 1, 1, -1}, hy[4] = {-1, -1, 1, 1};
+
+		for (int k = 0; k < 4; k++)
+			is->q[k] = (struct raster_point){cx + c * hx[k] * w / 2 - sn * hy[k] * h / 2,
+							 cy + sn * hx[k] * w / 2 + c * hy[k] * h / 2};
+		return;
+	}
+	is->q[0] = (struct raster_point){x, y};
+	is->q[1] = (struct raster_point){x + w, y};
+	is->q[2] = (struct raster_point){x + w, y + h};
+	is->q[3] = (struct raster_point){x, y + h};
+}
+
+static void test_images_and_textured_meshes_take_the_operator(void)
+{
+	static struct image_shape is[RASTER_AA_COUNT * 12];
+	static struct mesh_shape ms[RASTER_AA_COUNT * 6];
+	struct raster_texture t = {texels, TEX, TEX, TEX, NULL, false};
+	struct raster_texture tw = {white_texels, TEX, TEX, TEX, NULL, true};
+	const void *shapes[RASTER_AA_COUNT * 12];
+	int edge = 0, bad, n = RASTER_AA_COUNT * 12;
+
+	for (int k = 0; k < TEX * TEX; k++) {
+		texels[k] = rnd_premul();
+		white_texels[k] = WHITE;
+	}
+	CHECK(raster_mipmap_bytes(TEX, TEX) <= sizeof(mips), "mip levels fit");
+	CHECK(raster_mipmap_build(&t, mips, NULL) == 0 && raster_mipmap_build(&tw, white_mips, NULL) == 0,
+	      "mip levels built");
+	for (int i = 0; i < n; i++) {
+		random_image(&is[i], i);
+		if (i % 4 == 3) { /* a textured mesh with u, v from the vertices' places */
+			struct mesh_shape *m = &ms[i / 4];
+
+			random_mesh(m, i / 4);
+			m->m.attrs |= RASTER_VERTEX_UV;
+			for (uint32_t k = 0; k < m->m.nvertices; k++) {
+				m->v[k].u = m->v[k].x / 16;
+				m->v[k].v = m->v[k].y / 16;
+			}
+			is[i].mesh = m;
+		}
+		shapes[i] = &is[i];
+	}
+	bad = property(draw_textured, shapes, n, &edge);
+	CHECK(bad == 0, "%d pixels off the formula", bad);
+	CHECK(edge > 1000, "only %d edge pixels", edge);
+}
+
 /*
  * Onto transparent black every operator but DST_OUT leaves exactly s'
  * (what SRC_OVER leaves), DST_OUT leaves 0: a pixel combined twice would
@@ -1030,6 +1131,7 @@ int main(void)
 	RUN(test_rects_take_the_operator);
 	RUN(test_lines_and_strokes_take_the_operator);
 	RUN(test_meshes_take_the_operator);
+	RUN(test_images_and_textured_meshes_take_the_operator);
 	RUN(test_each_pixel_combined_once);
 	RUN(test_bands_equal_one_draw);
 	RUN(test_src_transparent_and_dst_out_erase);
