@@ -330,10 +330,19 @@ static int accuracy_scene(struct raster_ctx *ctx, struct raster_surface *s,
 	return err;
 }
 
+FILE *accuracy_csv_open(const char *path, bool fresh)
+{
+	FILE *csv = path ? fopen(path, fresh ? "w" : "a") : NULL;
+
+	if (csv && ftell(csv) == 0)
+		fprintf(csv, "scene,mode,ms,rms,max,mismatch\n");
+	return csv;
+}
+
 int bench_accuracy(const struct bench_opts *o)
 {
 	struct raster_ctx *ctx = raster_ctx_create();
-	FILE *csv = o->csv ? fopen(o->csv, "w") : NULL;
+	FILE *csv = accuracy_csv_open(o->csv, true);
 	struct raster_surface s;
 	int err = canvas_init(&s, WIDTH, HEIGHT);
 
@@ -341,8 +350,6 @@ int bench_accuracy(const struct bench_opts *o)
 		err = -ENOMEM;
 	if (o->csv && !csv)
 		err = -errno;
-	if (csv)
-		fprintf(csv, "scene,mode,ms,rms,max,mismatch\n");
 	printf("# accuracy: ms = median CPU ms per %dx%d frame; rms, max in 1/255 against "
 	       "the oracle's exact coverage, per shape, on err_canvas\n",
 	       WIDTH, HEIGHT);

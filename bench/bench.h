@@ -8,6 +8,7 @@
 #define BENCH_H
 
 #include <stdbool.h>
+#include <stdio.h>
 
 struct bench_opts {
 	bool quick;	 /* a reduced set that runs in well under 30 s */
@@ -17,6 +18,13 @@ struct bench_opts {
 
 /* Error against run time of every AA mode on every scene ("accuracy" lines). */
 int bench_accuracy(const struct bench_opts *o);
+
+/*
+ * The accuracy CSV (scene,mode,ms,rms,max,mismatch) at path, emptied when
+ * fresh, else opened to add rows; its header written when it is empty.
+ * NULL when path is NULL or on failure (errno set).
+ */
+FILE *accuracy_csv_open(const char *path, bool fresh);
 
 /* Our rasterizer and cairo side by side at 1920x1080 ("bench" lines). */
 int bench_compare(const struct bench_opts *o);
@@ -37,5 +45,8 @@ int bench_tessellate(const struct bench_opts *o);
 
 /* Gouraud meshes against cairo's mesh pattern, the depth test's cost, shading error ("mesh" lines). */
 int bench_mesh(const struct bench_opts *o);
+
+/* Images and textured meshes against cairo and memcpy, filters' error ("texture" lines). */
+int bench_texture(const struct bench_opts *o);
 
 #endif

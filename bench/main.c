@@ -2,7 +2,8 @@
 /*
  * rasterbench: the rasterizer's benchmark.
  *
- *   rasterbench [--quick] [--reps N] [--csv FILE] [accuracy|compare|scaling|tessellate|mesh]...
+ *   rasterbench [--quick] [--reps N] [--csv FILE]
+ *               [accuracy|compare|scaling|tessellate|mesh|texture]...
  *
  * Runs the named parts in order (all of them when none is named) and exits
  * non-zero when a part could not run; missed targets are reported with
@@ -25,6 +26,7 @@ static const struct part parts[] = {
 	{"scaling", bench_scaling},
 	{"tessellate", bench_tessellate},
 	{"mesh", bench_mesh},
+	{"texture", bench_texture},
 };
 
 #define NPARTS (sizeof(parts) / sizeof(parts[0]))
@@ -32,7 +34,7 @@ static const struct part parts[] = {
 static int usage(void)
 {
 	fprintf(stderr, "usage: rasterbench [--quick] [--reps N] [--csv FILE] "
-			"[accuracy|compare|scaling|tessellate|mesh]...\n");
+			"[accuracy|compare|scaling|tessellate|mesh|texture]...\n");
 	return 2;
 }
 

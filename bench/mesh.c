@@ -418,14 +418,12 @@ static void rig_finish(struct rig *r)
 
 int bench_mesh(const struct bench_opts *o)
 {
-	FILE *csv = o->csv ? fopen(o->csv, "a") : NULL;
+	FILE *csv = accuracy_csv_open(o->csv, false);
 	struct rig r;
 	int err = rig_init(&r, o);
 
 	if (o->csv && !csv)
 		err = -errno;
-	if (csv && ftell(csv) == 0)
-		fprintf(csv, "scene,mode,ms,rms,max,mismatch\n");
 	if (!err)
 		err = bench_gouraud(&r);
 	if (!err)

@@ -76,3 +76,15 @@ void peer_clear(cairo_t *cr, uint32_t argb)
 	cairo_paint(cr);
 	cairo_surface_flush(cairo_get_target(cr));
 }
+
+cairo_surface_t *peer_texture(const struct raster_texture *t)
+{
+	cairo_surface_t *cs =
+		cairo_image_surface_create_for_data((unsigned char *)t->pixels, CAIRO_FORMAT_ARGB32,
+						    t->width, t->height, t->stride * 4);
+
+	if (cairo_surface_status(cs) == CAIRO_STATUS_SUCCESS)
+		return cs;
+	cairo_surface_destroy(cs);
+	return NULL;
+}

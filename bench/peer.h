@@ -27,4 +27,11 @@ void peer_draw_scene(cairo_t *cr, const struct scene *sc, uint32_t argb, bool an
 /* Replace every pixel by argb (CAIRO_OPERATOR_SOURCE paint). */
 void peer_clear(cairo_t *cr, uint32_t argb);
 
+/*
+ * A cairo image surface over t's texels (premultiplied ARGB32, as cairo
+ * keeps them), sharing their memory; NULL on failure. Free it with
+ * cairo_surface_destroy before the texels.
+ */
+cairo_surface_t *peer_texture(const struct raster_texture *t);
+
 #endif
