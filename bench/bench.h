@@ -49,4 +49,7 @@ int bench_mesh(const struct bench_opts *o);
 /* Images and textured meshes against cairo and memcpy, filters' error ("texture" lines). */
 int bench_texture(const struct bench_opts *o);
 
+/* Each blend operator against SRC_OVER and against cairo's same operator ("blend" lines). */
+int bench_blend(const struct bench_opts *o);
+
 #endif

@@ -3,7 +3,7 @@
  * rasterbench: the rasterizer's benchmark.
  *
  *   rasterbench [--quick] [--reps N] [--csv FILE]
- *               [accuracy|compare|scaling|tessellate|mesh|texture]...
+ *               [accuracy|compare|scaling|tessellate|mesh|blend|texture]...
  *
  * Runs the named parts in order (all of them when none is named) and exits
  * non-zero when a part could not run; missed targets are reported with
@@ -26,6 +26,7 @@ static const struct part parts[] = {
 	{"scaling", bench_scaling},
 	{"tessellate", bench_tessellate},
 	{"mesh", bench_mesh},
+	{"blend", bench_blend},
 	{"texture", bench_texture},
 };
 
@@ -34,7 +35,7 @@ static const struct part parts[] = {
 static int usage(void)
 {
 	fprintf(stderr, "usage: rasterbench [--quick] [--reps N] [--csv FILE] "
-			"[accuracy|compare|scaling|tessellate|mesh|texture]...\n");
+			"[accuracy|compare|scaling|tessellate|mesh|blend|texture]...\n");
 	return 2;
 }
 
