@@ -104,16 +104,6 @@ static int measure(struct rig *r, const struct op *op, double *ours_ms, double *
 	return err;
 }
 
-static double mean_diff(const struct raster_surface *a, const struct raster_surface *b)
-{
-	double sum = 0;
-
-	for (size_t i = 0; i < (size_t)WIDTH * HEIGHT; i++)
-		for (int k = 0; k < 32; k += 8)
-			sum += abs((int)(a->pixels[i] >> k & 255) - (int)(b->pixels[i] >> k & 255));
-	return sum / (4.0 * WIDTH * HEIGHT);
-}
-
 static int run_scene(struct rig *r)
 {
 	const char *name = r->sc ? "polygons" : "rect";
@@ -133,7 +123,7 @@ static int run_scene(struct rig *r)
 		printf("blend scene=%s mode=exact op=%s alpha=%.2f ms=%.3f src_over_ms=%.3f "
 		       "cost=%.2f cairo_ms=%.3f ratio=%.2f mean_diff=%.3f target=%s pass=%s\n",
 		       name, ops[o].name, (ARGB >> 24) / 255.0, ms, src_over_ms, cost, cairo_ms,
-		       ratio, mean_diff(&r->ours, &r->theirs),
+		       ratio, canvas_diff(&r->ours, &r->theirs, NULL),
 		       r->sc ? "cost<=2.0" : "ms<=1.2*cairo_ms", pass ? "yes" : "no");
 	}
 	return 0;

@@ -33,3 +33,25 @@ void canvas_zero(struct raster_surface *s)
 	memset(s->pixels, 0, canvas_bytes(s));
 	s->clip = (struct raster_rect){0, 0, s->width, s->height};
 }
+
+double canvas_diff(const struct raster_surface *a, const struct raster_surface *b, double *max)
+{
+	double sum = 0;
+	int worst = 0;
+
+	for (int32_t y = 0; y < a->height; y++) {
+		const uint32_t *pa = a->pixels + (size_t)y * a->stride;
+		const uint32_t *pb = b->pixels + (size_t)y * b->stride;
+
+		for (int32_t x = 0; x < a->width; x++)
+			for (int k = 0; k < 32; k += 8) {
+				int d = abs((int)(pa[x] >> k & 255) - (int)(pb[x] >> k & 255));
+
+				sum += d;
+				worst = d > worst ? d : worst;
+			}
+	}
+	if (max)
+		*max = worst;
+	return sum / (4.0 * a->width * a->height);
+}

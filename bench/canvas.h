@@ -16,4 +16,10 @@ void canvas_finish(struct raster_surface *s);
 /* Set every pixel to 0 (transparent black) and the clip to the whole surface. */
 void canvas_zero(struct raster_surface *s);
 
+/*
+ * The mean absolute difference of every channel of two pictures of the
+ * same size, in 1/255; the largest into *max unless max is NULL.
+ */
+double canvas_diff(const struct raster_surface *a, const struct raster_surface *b, double *max);
+
 #endif

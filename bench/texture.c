@@ -70,32 +70,6 @@ void texture_pair_zero_theirs(struct texture_pair *p)
 	cairo_surface_mark_dirty(cairo_get_target(p->cr));
 }
 
-static double channel(uint32_t argb, int c)
-{
-	return (double)(argb >> (24 - 8 * c) & 255);
-}
-
-/* Mean difference of every channel of the two pictures, and the largest, in 1/255. */
-static double mean_diff(const struct raster_surface *a, const struct raster_surface *b, double *max)
-{
-	double sum = 0;
-
-	*max = 0;
-	for (int32_t y = 0; y < a->height; y++)
-		for (int32_t x = 0; x < a->width; x++) {
-			uint32_t pa = a->pixels[(size_t)y * a->stride + x];
-			uint32_t pb = b->pixels[(size_t)y * b->stride + x];
-
-			for (int c = 0; c < 4; c++) {
-				double d = fabs(channel(pa, c) - channel(pb, c));
-
-				sum += d;
-				*max = fmax(*max, d);
-			}
-		}
-	return sum / (4.0 * a->width * a->height);
-}
-
 /* A quad's corners (where the texture's corners go) and cairo's user-to-texel matrix. */
 struct quad {
 	struct raster_point q[4];
@@ -203,7 +177,7 @@ static double quad_frame(struct texture_rig *r, struct texture_pair *p, const st
 static int time_quads(struct texture_rig *r, struct texture_pair *p, struct quad_job *j,
 		      double ms[QUADS_WAYS], double diff[2])
 {
-	double t[QUADS_WAYS][TEXTURE_MAX_REPS], max;
+	double t[QUADS_WAYS][TEXTURE_MAX_REPS];
 	int err = 0;
 
 	for (unsigned i = 0; !err && i <= r->reps; i++)
@@ -213,7 +187,7 @@ static int time_quads(struct texture_rig *r, struct texture_pair *p, struct quad
 		ms[w] = timing_median(t[w], r->reps);
 	for (int w = 0; !err && w < 2; w++) {
 		quad_frame(r, p, j, (enum quad_way)w, &err);
-		diff[w] = mean_diff(&p->ours, &p->theirs, &max);
+		diff[w] = canvas_diff(&p->ours, &p->theirs, NULL);
 	}
 	return err;
 }
@@ -391,7 +365,7 @@ static int splash_alpha(struct texture_rig *r, struct texture_pair *p, struct sp
 
 	if (err)
 		return err;
-	diff = mean_diff(&p->ours, &p->theirs, &max);
+	diff = canvas_diff(&p->ours, &p->theirs, &max);
 	printf("texture scene=splash alpha=varied size=%dx%d at=%d,%d ms=%.3f cairo_ms=%.3f "
 	       "ratio=%.2f memcpy_ms=%.3f mean_diff=%.3f max_diff=%.0f target=ratio>=1.5 pass=%s\n",
 	       j->img->tex.width, j->img->tex.height, SPLASH_X, SPLASH_Y, ms[SPLASH_OURS],
