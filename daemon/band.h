@@ -31,12 +31,19 @@
  *    shading and the depth test; the mesh's box adds its pixels once (the
  *    mask resolved and blended);
  *  - a fill drawn by its tessellation (SET_FILL_METHOD) counts each edge
- *    three times (trapezoid sides and their diagonals).
+ *    three times (trapezoid sides and their diagonals);
+ *  - an image (IMAGE) adds its quad's four edges as a fill's, and every
+ *    pixel of its box (clipped) in each of its rows, sampled by its filter
+ *    (COST_SAMPLE_*) and blended; one whose quad maps the texels 1:1 onto
+ *    whole pixels costs a texel blended a pixel, or a copy (COST_COPY_PIXEL) when
+ *    the texture is opaque and the operator SRC_OVER or SRC; a textured
+ *    mesh's triangles add the sample to each pixel of their boxes.
  * Beside the rows, the preparation of one band: the whole geometry is
  * clipped again, and a stroke's outline built again, for every band; a
  * round join or cap costs the points the stroker makes of it (its sides
  * per circle from the stroker's tolerance, raster/stroke.c); a mesh's
- * vertices are converted and its triangles set up and binned again; a
+ * vertices are converted and its triangles set up and binned again; an
+ * image's quad mapped and set up again (COST_IMAGE); a
  * tessellation is made again, n log n in its n points plus the pairs of
  * its edges whose rows overlap (a bound on the crossings it must find),
  * at most what BAND_TESS_SCRATCH lets it do.
@@ -84,6 +91,18 @@
  */
 #define BAND_MAX_BANDS (4 * BAND_REQUEST_MAX / BAND_BUDGET + 2)
 
+/*
+ * Texture work outside the bands, per texel, in the same units: a client's
+ * texels converted (TEXTURE_DATA, a converted memfd texture when it is
+ * made and at each TEXTURE_DAMAGE) or scanned for opacity (a sealed one
+ * sampled in place), and mip levels built over them. A client's batch of
+ * requests ends for the loop turn once such work passes BAND_BUDGET
+ * (session.c), so that a flood of small requests each converting a large
+ * texture is spread over turns.
+ */
+#define BAND_COST_TEXEL_CONVERT 2
+#define BAND_COST_TEXEL_MIPMAP 3
+
 struct band {
 	struct raster_rect clip; /* the request's clip */
 	uint32_t count, next;	 /* bands planned, the next one; count 0: no draw in progress */
@@ -95,7 +114,9 @@ struct band {
 };
 
 /*
- * The cost of drawing req with style st into the surface's clip: each
+ * The cost of drawing req with style st, sampling through smp (NULL: no
+ * texture; an IMAGE is profiled only with its sampler), into the
+ * surface's clip: each
  * row's in rows[i] (row clip.y0 + i, where clip is the clip ∩ surface,
  * at most RASTER_MAX_DIM rows; rows has 2 (rows + 1) entries, the rest is
  * scratch), in *prep that of preparing its geometry for one band, and in
@@ -103,7 +124,8 @@ struct band {
  * False for requests never split (nothing written).
  */
 bool band_profile(const struct proto_request *req, const struct raster_style *st,
-		  const struct raster_surface *s, uint64_t *rows, uint64_t *prep, double *points);
+		  const struct raster_sampler *smp, const struct raster_surface *s, uint64_t *rows,
+		  uint64_t *prep, double *points);
 
 /*
  * Cut the rows of clip, of costs rows[] and preparation prep, into bands:
@@ -123,7 +145,8 @@ int band_cut(struct band *b, struct raster_rect clip, const uint64_t *rows, uint
  * a point measured on random fills, about 370 on wide round strokes).
  */
 int band_plan(struct band *b, const struct proto_request *req, const struct raster_style *st,
-	      const struct raster_surface *s, size_t room, const char **why);
+	      const struct raster_sampler *smp, const struct raster_surface *s, size_t room,
+	      const char **why);
 
 static inline bool band_active(const struct band *b)
 {
