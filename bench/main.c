@@ -2,7 +2,8 @@
 /*
  * rasterbench: the rasterizer's benchmark.
  *
- *   rasterbench [--quick] [--reps N] [--csv FILE] [accuracy|compare|scaling|tessellate|mesh|blend]...
+ *   rasterbench [--quick] [--reps N] [--csv FILE]
+ *               [accuracy|compare|scaling|tessellate|mesh|blend|texture]...
  *
  * Runs the named parts in order (all of them when none is named) and exits
  * non-zero when a part could not run; missed targets are reported with
@@ -26,6 +27,7 @@ static const struct part parts[] = {
 	{"tessellate", bench_tessellate},
 	{"mesh", bench_mesh},
 	{"blend", bench_blend},
+	{"texture", bench_texture},
 };
 
 #define NPARTS (sizeof(parts) / sizeof(parts[0]))
@@ -33,7 +35,7 @@ static const struct part parts[] = {
 static int usage(void)
 {
 	fprintf(stderr, "usage: rasterbench [--quick] [--reps N] [--csv FILE] "
-			"[accuracy|compare|scaling|tessellate|mesh|blend]...\n");
+			"[accuracy|compare|scaling|tessellate|mesh|blend|texture]...\n");
 	return 2;
 }
 
