@@ -118,6 +118,35 @@ static bool axis_rect(const struct raster_point q[4])
 }
 
 /*
+ * SRC_OVER of n texels onto a row, one to one, eight at a time in two
+ * vectors, blend_pixel's arithmetic per lane (an opaque texel leaves
+ * itself, a transparent one the pixel, exactly). Without a test per group:
+ * an image's translucent texels rarely come in runs of eight opaque or
+ * transparent ones, and the branch cost more than it saved.
+ */
+static void over_row(uint32_t *d, const uint32_t *t, int32_t n)
+{
+	int32_t i = 0;
+
+	for (; i + 8 <= n; i += 8) {
+		blend_v4 s0, s1, v0, v1, i0, i1;
+
+		memcpy(&s0, t + i, sizeof(s0));
+		memcpy(&s1, t + i + 4, sizeof(s1));
+		memcpy(&v0, d + i, sizeof(v0));
+		memcpy(&v1, d + i + 4, sizeof(v1));
+		i0 = 255 - (s0 >> 24);
+		i1 = 255 - (s1 >> 24);
+		v0 = s0 + blend_mul4(v0, (blend_v8)(i0 | i0 << 16));
+		v1 = s1 + blend_mul4(v1, (blend_v8)(i1 | i1 << 16));
+		memcpy(d + i, &v0, sizeof(v0));
+		memcpy(d + i + 4, &v1, sizeof(v1));
+	}
+	for (; i < n; i++)
+		blend_pixel(d + i, t[i]);
+}
+
+/*
  * n texels onto a row, one to one: opaque runs copied where the operator
  * makes them the result (SRC_OVER, SRC), transparent runs skipped where
  * it leaves the pixel as it was (every operator but SRC), the rest blended.
@@ -172,6 +201,8 @@ static bool draw_one_to_one(struct raster_surface *s, const struct raster_textur
 
 		if (copy)
 			memcpy(dst, src, (size_t)n * sizeof(*dst));
+		else if (op == RASTER_BLEND_SRC_OVER)
+			over_row(dst, src, n);
 		else
 			blend_row(dst, src, n, op);
 	}
