@@ -1,11 +1,12 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * librasterd internals shared by its files: the connection (conn.c), the
- * events it receives (events.c), the requests drawn (draw.c) and the
- * replies awaited in events (snapshot.c, tessellate.c). conn.c and
- * events.c call each other (a write that meets a full socket reads events
- * meanwhile; waiting for an event flushes first); the other files call into
- * those two, and tessellate.c into draw.c's encoder of polygons.
+ * events it receives (events.c), the requests drawn (draw.c), textures and
+ * images (texture.c) and the replies awaited in events (snapshot.c,
+ * tessellate.c). conn.c and events.c call each other (a write that meets a
+ * full socket reads events meanwhile; waiting for an event flushes first);
+ * the other files call into those two, tessellate.c into draw.c's encoder
+ * of polygons and texture.c into its encoder of coordinates.
  */
 #ifndef CLIENT_H
 #define CLIENT_H
@@ -69,6 +70,14 @@ int conn_queue(struct rd_conn *c, uint16_t opcode, uint16_t flags,
 	       const void *payload, size_t payload_len,
 	       const void *tail, size_t tail_len);
 
+/*
+ * Write everything queued, then queue one request of a fixed payload and
+ * write it at once with fd passed alongside (SCM_RIGHTS, one descriptor),
+ * attached to the request's first byte and sent once whatever the socket
+ * takes in each write. 0, -ENOMEM or the fatal error.
+ */
+int conn_queue_fd(struct rd_conn *c, uint16_t opcode, const void *payload, size_t len, int fd);
+
 /* A buffer of at least n bytes owned by the connection, or NULL. */
 void *conn_scratch(struct rd_conn *c, size_t n);
 
@@ -92,6 +101,14 @@ int events_wait(struct rd_conn *c, bool (*done)(const struct rd_conn *c),
  */
 int draw_queue_runs(struct rd_conn *c, uint16_t opcode, const void *pts, const uint32_t *counts,
 		    uint32_t n, bool dbl);
+
+/*
+ * Queue a request of a fixed payload (len bytes) followed by n coordinates,
+ * doubles when dbl else floats: as float32 when each is a float exactly,
+ * else as float64 (PROTO_F64). As rd_line()'s errors.
+ */
+int draw_queue_coords(struct rd_conn *c, uint16_t opcode, const void *payload, size_t len,
+		      const void *v, size_t n, bool dbl);
 
 /* The errno for a refusal code carried by ERROR. */
 int events_refusal_errno(uint32_t code);

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 /*
  * A connection to the daemon: the socket, the handshake, and the send
- * buffer that batches requests so that drawing calls make no system call.
+ * buffer that batches requests so that drawing calls make no system call;
+ * a request that passes a descriptor is written at once, the descriptor
+ * with its first byte.
  */
 #include <errno.h>
 #include <fcntl.h>
@@ -9,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/socket.h>
+#include <sys/uio.h>
 #include <sys/un.h>
 #include <unistd.h>
 
@@ -67,15 +70,47 @@ static int hung_up(struct rd_conn *c)
 	return conn_fail(c, -ECONNRESET);
 }
 
-int conn_flush(struct rd_conn *c)
+/*
+ * One write of the send buffer from byte done: with fd (when >= 0) passed
+ * alongside as SCM_RIGHTS, else plain. A stream socket attaches the
+ * descriptor to the first byte this write takes, or, when it takes none
+ * (EAGAIN, EINTR), to no byte: it goes with the next attempt.
+ */
+static ssize_t send_from(struct rd_conn *c, size_t done, int fd)
+{
+	union {
+		struct cmsghdr h;
+		char buf[CMSG_SPACE(sizeof(int))];
+	} ctl;
+	struct iovec iov = {c->out + done, c->out_len - done};
+	struct msghdr m = {.msg_iov = &iov, .msg_iovlen = 1};
+	struct cmsghdr *h;
+
+	if (fd < 0)
+		return send(c->fd, iov.iov_base, iov.iov_len, MSG_NOSIGNAL | MSG_DONTWAIT);
+	memset(&ctl, 0, sizeof(ctl));
+	m.msg_control = ctl.buf;
+	m.msg_controllen = sizeof(ctl.buf);
+	h = CMSG_FIRSTHDR(&m);
+	h->cmsg_level = SOL_SOCKET;
+	h->cmsg_type = SCM_RIGHTS;
+	h->cmsg_len = CMSG_LEN(sizeof(int));
+	memcpy(CMSG_DATA(h), &fd, sizeof(int));
+	return sendmsg(c->fd, &m, MSG_NOSIGNAL | MSG_DONTWAIT);
+}
+
+/*
+ * Write the send buffer, handling events meanwhile and the waiting ones
+ * after; fd (when >= 0) travels with its first byte, once.
+ */
+static int write_out(struct rd_conn *c, int fd)
 {
 	size_t done = 0;
 	ssize_t n;
 	int ret;
 
 	while (!c->fatal && done < c->out_len) {
-		n = send(c->fd, c->out + done, c->out_len - done,
-			 MSG_NOSIGNAL | MSG_DONTWAIT);
+		n = send_from(c, done, done ? -1 : fd);
 		if (n > 0) {
 			done += (size_t)n;
 			continue;
@@ -95,6 +130,11 @@ int conn_flush(struct rd_conn *c)
 	if (!c->fatal)
 		events_read(c);
 	return c->fatal;
+}
+
+int conn_flush(struct rd_conn *c)
+{
+	return write_out(c, -1);
 }
 
 /* Room for n more bytes in the send buffer, writing the batch out if full. */
@@ -142,6 +182,18 @@ int conn_queue(struct rd_conn *c, uint16_t opcode, uint16_t flags,
 				   opcode, flags, payload, payload_len, tail, tail_len);
 	c->requests++;
 	return 0;
+}
+
+int conn_queue_fd(struct rd_conn *c, uint16_t opcode, const void *payload, size_t len, int fd)
+{
+	int ret = conn_flush(c);
+
+	if (ret < 0)
+		return ret;
+	ret = conn_queue(c, opcode, 0, payload, len, NULL, 0);
+	if (ret < 0)
+		return ret;
+	return write_out(c, fd);
 }
 
 static bool welcomed(const struct rd_conn *c)

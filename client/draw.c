@@ -25,6 +25,7 @@ _Static_assert(RD_VERTEX_COLOR == PROTO_VERTEX_COLOR && RD_VERTEX_Z == PROTO_VER
 		       RD_VERTEX_ALL == PROTO_VERTEX_ALL,
 	       "vertex attributes");
 _Static_assert(RD_BUFFER_DEPTH == PROTO_BUFFER_DEPTH, "buffers");
+_Static_assert((int)RD_BLEND_DST_OUT == (int)PROTO_BLEND_DST_OUT, "blend operators");
 
 /* Queue a request that has a fixed payload and nothing after it. */
 static int queue_fixed(struct rd_conn *c, uint16_t opcode, const void *payload, size_t len)
@@ -103,6 +104,13 @@ int rd_set_fill_method(struct rd_conn *c, enum rd_fill_method method)
 	return queue_fixed(c, PROTO_SET_FILL_METHOD, &m, sizeof(m));
 }
 
+int rd_set_blend(struct rd_conn *c, enum rd_blend op)
+{
+	struct proto_set_blend m = {(uint32_t)op};
+
+	return queue_fixed(c, PROTO_SET_BLEND, &m, sizeof(m));
+}
+
 int rd_clear(struct rd_conn *c, uint32_t argb)
 {
 	struct proto_clear m = {argb};
@@ -160,11 +168,17 @@ static void coords_write(uint8_t *dst, struct coords v, bool f64)
 	}
 }
 
-/* A request made of coordinates: a u32 count, counts of points, then the coordinates. */
+/*
+ * A request made of coordinates: a fixed payload (a u32 count; IMAGE's id
+ * and filter; none for LINE and RECT), counts of points, then the
+ * coordinates.
+ */
 struct coords_request {
 	uint16_t opcode, flags;
-	const uint32_t *count; /* the payload; NULL for LINE and RECT */
-	const uint32_t *runs;  /* POLYGON(S): *count point counts; else NULL */
+	const void *head; /* the payload, head_len bytes; NULL when none */
+	size_t head_len;
+	const uint32_t *runs; /* POLYGON(S): nruns point counts; else NULL */
+	uint32_t nruns;
 	struct coords v;
 };
 
@@ -178,8 +192,8 @@ static int queue_coords(struct rd_conn *c, const struct coords_request *q)
 {
 	bool f64 = coords_f64(q->v);
 	uint16_t flags = q->flags | (f64 ? PROTO_F64 : 0);
-	size_t hlen = q->count ? sizeof(*q->count) : 0;
-	size_t rlen = q->runs ? (size_t)*q->count * sizeof(*q->runs) : 0;
+	size_t hlen = q->head_len;
+	size_t rlen = (size_t)q->nruns * sizeof(*q->runs);
 	size_t vlen;
 	uint8_t *tail;
 
@@ -190,7 +204,7 @@ static int queue_coords(struct rd_conn *c, const struct coords_request *q)
 	if (hlen + rlen + vlen > PROTO_MAX_MESSAGE)
 		return -E2BIG;
 	if (!q->runs && f64 == q->v.dbl)
-		return conn_queue(c, q->opcode, flags, q->count, hlen, q->v.v, vlen);
+		return conn_queue(c, q->opcode, flags, q->head, hlen, q->v.v, vlen);
 	tail = conn_scratch(c, rlen + vlen);
 	if (!tail && rlen + vlen)
 		return -ENOMEM;
@@ -198,15 +212,21 @@ static int queue_coords(struct rd_conn *c, const struct coords_request *q)
 		memcpy(tail, q->runs, rlen);
 	if (vlen)
 		coords_write(tail + rlen, q->v, f64);
-	return conn_queue(c, q->opcode, flags, q->count, hlen, tail, rlen + vlen);
+	return conn_queue(c, q->opcode, flags, q->head, hlen, tail, rlen + vlen);
+}
+
+int draw_queue_coords(struct rd_conn *c, uint16_t opcode, const void *payload, size_t len,
+		      const void *v, size_t n, bool dbl)
+{
+	struct coords_request q = {opcode, 0, payload, len, NULL, 0, {v, n, dbl}};
+
+	return queue_coords(c, &q);
 }
 
 /* LINE or RECT: four coordinates and nothing else. */
 static int queue_four(struct rd_conn *c, uint16_t opcode, struct coords v)
 {
-	struct coords_request q = {opcode, 0, NULL, NULL, v};
-
-	return queue_coords(c, &q);
+	return draw_queue_coords(c, opcode, NULL, 0, v.v, v.n, v.dbl);
 }
 
 int rd_line(struct rd_conn *c, float x0, float y0, float x1, float y1)
@@ -235,7 +255,7 @@ int rd_rect_d(struct rd_conn *c, double x, double y, double w, double h)
 static int queue_points(struct rd_conn *c, uint16_t opcode, uint16_t flags, uint32_t count,
 			const void *pts, uint64_t npts, bool dbl)
 {
-	struct coords_request q = {opcode, flags, &count, NULL, {pts, 0, dbl}};
+	struct coords_request q = {opcode, flags, &count, sizeof(count), NULL, 0, {pts, 0, dbl}};
 
 	if (npts && !pts)
 		return -EINVAL;
@@ -270,7 +290,7 @@ int rd_segments_d(struct rd_conn *c, const struct rd_dpoint *ends, uint32_t coun
 int draw_queue_runs(struct rd_conn *c, uint16_t opcode, const void *pts, const uint32_t *counts,
 		    uint32_t n, bool dbl)
 {
-	struct coords_request q = {opcode, 0, &n, counts, {pts, 0, dbl}};
+	struct coords_request q = {opcode, 0, &n, sizeof(n), counts, n, {pts, 0, dbl}};
 	uint64_t npts = 0;
 
 	if (n && !counts)

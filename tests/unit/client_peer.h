@@ -3,7 +3,8 @@
  * A fake daemon for the librasterd tests: the other end of a socketpair,
  * driven by the test itself. Events a call will wait for are written
  * before the call (the socket holds them), and the requests the library
- * wrote are read back and decoded with proto.
+ * wrote are read back (with the descriptors passed along) and decoded with
+ * proto.
  */
 #ifndef TESTS_CLIENT_PEER_H
 #define TESTS_CLIENT_PEER_H
@@ -12,6 +13,7 @@
 #include <string.h>
 #include <sys/ioctl.h>
 #include <sys/socket.h>
+#include <sys/uio.h>
 #include <unistd.h>
 
 #include "proto.h"
@@ -47,37 +49,92 @@ static inline int peer_pending(int fd)
 	return n;
 }
 
-static inline bool read_all(int fd, void *buf, size_t n)
+/* Descriptors that came with the bytes read (SCM_RIGHTS), in order; those past v are closed. */
+#define PEER_MAX_FDS 4
+struct peer_fds {
+	int v[PEER_MAX_FDS];
+	int n;		/* received, kept or not */
+	int with_header; /* of them, those that came with a message's header */
+};
+
+/* Take the descriptors of one recvmsg into fds (or close them when fds is NULL). */
+static inline void take_fds(struct msghdr *m, struct peer_fds *fds)
 {
+	for (struct cmsghdr *h = CMSG_FIRSTHDR(m); h; h = CMSG_NXTHDR(m, h)) {
+		size_t k = (h->cmsg_len - CMSG_LEN(0)) / sizeof(int);
+
+		for (size_t i = 0; h->cmsg_level == SOL_SOCKET && h->cmsg_type == SCM_RIGHTS && i < k;
+		     i++) {
+			int got;
+
+			memcpy(&got, CMSG_DATA(h) + i * sizeof(int), sizeof(int));
+			if (fds && fds->n < PEER_MAX_FDS)
+				fds->v[fds->n] = got;
+			else
+				close(got);
+			if (fds)
+				fds->n++;
+		}
+	}
+}
+
+/* Read n bytes, taking the descriptors that come with them into fds (NULL: closed). */
+static inline bool recv_all(int fd, void *buf, size_t n, struct peer_fds *fds)
+{
+	union {
+		struct cmsghdr h;
+		char buf[CMSG_SPACE(PEER_MAX_FDS * sizeof(int))];
+	} ctl;
 	uint8_t *p = buf;
 	ssize_t r;
 
 	while (n) {
-		r = read(fd, p, n);
+		struct iovec iov = {p, n};
+		struct msghdr m = {.msg_iov = &iov, .msg_iovlen = 1, .msg_control = ctl.buf,
+				   .msg_controllen = sizeof(ctl.buf)};
+
+		r = recvmsg(fd, &m, MSG_CMSG_CLOEXEC);
 		if (r <= 0)
 			return false;
+		take_fds(&m, fds);
 		p += r;
 		n -= (size_t)r;
 	}
 	return true;
 }
 
+static inline bool read_all(int fd, void *buf, size_t n)
+{
+	return recv_all(fd, buf, n, NULL);
+}
+
 /*
- * Read one request into buf (blocking) and decode it into r: the decode
+ * Read one request into buf (blocking) and decode it into r, taking the
+ * descriptors that come with it into fds (NULL: closed): the decode
  * result, or PROTO_ERR_COUNT when no whole message could be read.
  */
-static inline enum proto_error peer_read(int fd, uint32_t *buf, size_t cap,
-					 struct proto_request *r)
+static inline enum proto_error peer_read_fds(int fd, uint32_t *buf, size_t cap,
+					     struct proto_request *r, struct peer_fds *fds)
 {
 	struct proto_header h;
 	const char *why;
+	int before = fds ? fds->n : 0;
 
-	if (!read_all(fd, buf, sizeof(h)))
+	if (!recv_all(fd, buf, sizeof(h), fds))
 		return PROTO_ERR_COUNT;
+	if (fds)
+		fds->with_header += fds->n - before;
 	memcpy(&h, buf, sizeof(h));
-	if (h.size < sizeof(h) || h.size > cap || !read_all(fd, (uint8_t *)buf + 8, h.size - 8))
+	if (h.size < sizeof(h) || h.size > cap ||
+	    !recv_all(fd, (uint8_t *)buf + 8, h.size - 8, fds))
 		return PROTO_ERR_COUNT;
 	return proto_decode_request(buf, h.size, r, &why);
+}
+
+static inline enum proto_error peer_read(int fd, uint32_t *buf, size_t cap,
+					 struct proto_request *r)
+{
+	return peer_read_fds(fd, buf, cap, r, NULL);
 }
 
 /*
@@ -97,21 +154,28 @@ static inline int peer_connect(const struct proto_welcome *w, int *peer, struct 
 	return rd_connect_fd(sv[0], conn);
 }
 
-/* Connect with the default WELCOME and consume the HELLO. */
-static inline struct rd_conn *peer_start(int *peer)
+/* Connect with WELCOME w and consume the HELLO. */
+static inline struct rd_conn *peer_start_with(const struct proto_welcome *w, int *peer)
 {
-	struct proto_welcome w = peer_welcome();
 	struct proto_request r;
 	struct rd_conn *c = NULL;
 	uint32_t buf[4];
 
-	if (peer_connect(&w, peer, &c) < 0)
+	if (peer_connect(w, peer, &c) < 0)
 		return NULL;
 	if (peer_read(*peer, buf, sizeof(buf), &r) != PROTO_ERR_NONE || r.opcode != PROTO_HELLO) {
 		rd_disconnect(c);
 		return NULL;
 	}
 	return c;
+}
+
+/* Connect with the default WELCOME and consume the HELLO. */
+static inline struct rd_conn *peer_start(int *peer)
+{
+	struct proto_welcome w = peer_welcome();
+
+	return peer_start_with(&w, peer);
 }
 
 /* A library connection and the peer that plays the daemon, with the last request it decoded. */
@@ -124,6 +188,13 @@ struct peer_fixture {
 static inline bool fixture_start(struct peer_fixture *f)
 {
 	f->c = peer_start(&f->peer);
+	return f->c != NULL;
+}
+
+/* The same with WELCOME w (a daemon's own limits, say). */
+static inline bool fixture_start_with(struct peer_fixture *f, const struct proto_welcome *w)
+{
+	f->c = peer_start_with(w, &f->peer);
 	return f->c != NULL;
 }
 
