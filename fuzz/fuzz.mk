@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-# Fuzzing: four libFuzzer targets (fuzz/fuzz_*.c) with seed corpora in
+# Fuzzing: five libFuzzer targets (fuzz/fuzz_*.c) with seed corpora in
 # fuzz/corpus/NAME and every crash ever found in fuzz/regressions/NAME.
 #   make fuzz [FUZZ_TIME=s]  each target for FUZZ_TIME seconds (default 60),
 #                            in build-fuzz with clang, ASan and UBSan
@@ -9,7 +9,7 @@
 # (the other targets fail past 25 s, a hang; see fuzz/run).
 # make check replays the corpora and regressions through the same entry
 # points, linked with fuzz/replay.c instead of libFuzzer.
-FUZZ_TARGETS := proto conn raster scene
+FUZZ_TARGETS := proto conn raster scene png
 FUZZ_TIME    ?= 60
 FUZZ_TIMEOUT ?= 10
 FUZZ_FLAGS   := -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined \
@@ -19,7 +19,9 @@ FUZZ_DEPS_proto  := $(PROTO_LIB)
 FUZZ_DEPS_conn   := $(filter-out $(B)/daemon/main.o,$(DAEMON_OBJ)) $(PROTO_LIB) $(RASTER_LIB)
 FUZZ_DEPS_raster := $(RASTER_LIB)
 FUZZ_DEPS_scene  := $(B)/client/rasterctl/scene.o $(PROTO_LIB)
+FUZZ_DEPS_png    := $(B)/client/rasterctl/pngin.o
 FUZZ_LIBS        := $(DAEMON_LIBS) -lm
+FUZZ_LIBS_png    := $(PNG_LIBS) $(ZLIB_LIBS)
 
 FUZZ_REPLAY := $(FUZZ_TARGETS:%=$(B)/fuzz/replay-%)
 CHECK_PROGS += $(FUZZ_REPLAY)
@@ -34,10 +36,10 @@ $(B)/fuzz/replay-%.o: fuzz/replay.c
 # a tree built with FUZZ_FLAGS, see the fuzz target).
 define FUZZ_RULES
 $(B)/fuzz/replay-$(1): $(B)/fuzz/fuzz_$(1).o $(B)/fuzz/replay-$(1).o $(FUZZ_DEPS_$(1))
-	$$(CC) $$(LDFLAGS) -o $$@ $$^ $$(FUZZ_LIBS)
+	$$(CC) $$(LDFLAGS) -o $$@ $$^ $$(FUZZ_LIBS) $$(FUZZ_LIBS_$(1))
 
 $(B)/fuzz/fuzz-$(1): $(B)/fuzz/fuzz_$(1).o $(FUZZ_DEPS_$(1))
-	$$(CC) $$(LDFLAGS) -fsanitize=fuzzer -o $$@ $$^ $$(FUZZ_LIBS)
+	$$(CC) $$(LDFLAGS) -fsanitize=fuzzer -o $$@ $$^ $$(FUZZ_LIBS) $$(FUZZ_LIBS_$(1))
 endef
 $(foreach t,$(FUZZ_TARGETS),$(eval $(call FUZZ_RULES,$(t))))
 

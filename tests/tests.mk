@@ -26,10 +26,11 @@ TEST_TIMEOUT ?= 300
 .SECONDARY:
 
 # Objects first, the libraries after them, so that a module a test links
-# (added as a prerequisite elsewhere) finds what it needs in them.
+# (added as a prerequisite elsewhere) finds what it needs in them; then the
+# system libraries a test names in its own TEST_LDLIBS.
 $(B)/tests/%: $(B)/tests/unit/%.o $(ORACLE_OBJ) $(TEST_LIBS) $(RASTER_LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(LDFLAGS) -o $@ $(filter %.o,$^) $(filter %.a,$^) -lm
+	$(CC) $(LDFLAGS) -o $@ $(filter %.o,$^) $(filter %.a,$^) -lm $(TEST_LDLIBS)
 
 # The allow-list test links the daemon's access.c (and the log it writes to).
 $(B)/tests/test_access: $(B)/daemon/access.o $(B)/daemon/log.o

@@ -2,18 +2,26 @@
 # rasterctl: the command-line tool and scene files. It is a user of
 # librasterd like any other, linked with the static library and seeing only
 # rasterd.h (and proto.h's limits in the scene parser). Only rasterctl links
-# libpng.
+# libpng (its PNG reader and writer), and the PNG reader's test and fuzz
+# target, which also use zlib's crc32.
 PNG_CFLAGS := $(shell $(PKG_CONFIG) --cflags libpng 2>/dev/null)
 PNG_LIBS   := $(shell $(PKG_CONFIG) --libs libpng 2>/dev/null || echo -lpng)
+ZLIB_LIBS  := $(shell $(PKG_CONFIG) --libs zlib 2>/dev/null || echo -lz)
 
 # The part of rasterctl that tests and the fuzzer link: the scene parser.
 RASTERCTL_LIB := $(B)/librasterctl.a
-RASTERCTL_OBJ := $(B)/client/rasterctl/rasterctl.o $(B)/client/rasterctl/pngout.o
+RASTERCTL_OBJ := $(B)/client/rasterctl/rasterctl.o $(B)/client/rasterctl/pngout.o \
+		 $(B)/client/rasterctl/pngin.o
 
 $(RASTERCTL_LIB): $(B)/client/rasterctl/scene.o
 	$(AR) rcs $@ $^
 
-$(B)/client/rasterctl/pngout.o: CPPFLAGS += $(PNG_CFLAGS)
+$(B)/client/rasterctl/pngout.o $(B)/client/rasterctl/pngin.o: CPPFLAGS += $(PNG_CFLAGS)
+
+# The PNG reader's test writes its PNGs with libpng and links the reader.
+$(B)/tests/unit/test_png.o: CPPFLAGS += $(PNG_CFLAGS)
+$(B)/tests/test_png: $(B)/client/rasterctl/pngin.o
+$(B)/tests/test_png: TEST_LDLIBS = $(PNG_LIBS) $(ZLIB_LIBS)
 
 $(B)/rasterctl: $(RASTERCTL_OBJ) $(RASTERCTL_LIB) $(CLIENT_A)
 	$(CC) $(LDFLAGS) -o $@ $^ $(PNG_LIBS)
