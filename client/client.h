@@ -78,6 +78,13 @@ int conn_queue(struct rd_conn *c, uint16_t opcode, uint16_t flags,
  */
 int conn_queue_fd(struct rd_conn *c, uint16_t opcode, const void *payload, size_t len, int fd);
 
+/*
+ * Make room for a request of n bytes now (flushing what is queued when it
+ * would not fit the batch), so that requests of up to n bytes queued next
+ * need no allocation: 0, -ENOMEM or the fatal error.
+ */
+int conn_reserve(struct rd_conn *c, size_t n);
+
 /* A buffer of at least n bytes owned by the connection, or NULL. */
 void *conn_scratch(struct rd_conn *c, size_t n);
 

@@ -161,6 +161,13 @@ static int reserve(struct rd_conn *c, size_t n)
 	return 0;
 }
 
+int conn_reserve(struct rd_conn *c, size_t n)
+{
+	if (c->fatal)
+		return c->fatal;
+	return reserve(c, n);
+}
+
 int conn_queue(struct rd_conn *c, uint16_t opcode, uint16_t flags,
 	       const void *payload, size_t payload_len,
 	       const void *tail, size_t tail_len)

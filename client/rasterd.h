@@ -20,6 +20,8 @@
  * request 1; every drawing, state, layer, present, sync, snapshot and
  * tessellate call that returns 0 (or a frame number) is exactly one request, so a program
  * can match a reported request number to its own call (rd_last_request()).
+ * rd_texture() and rd_texture_update() are the exceptions: one request per
+ * band of texels, rd_last_request() naming the last.
  *
  * A connection is not thread-safe; use it from one thread at a time.
  * The library never prints and never raises SIGPIPE.
@@ -432,11 +434,15 @@ RD_EXPORT int rd_set_blend(struct rd_conn *conn, enum rd_blend op);
 /*
  * Make texture id, width x height texels, in the daemon's memory, and
  * upload pixels to it (rows stride bytes apart, in format); NULL pixels:
- * every texel transparent black. The texels travel through the socket in
- * as many requests as the message limit needs (one TEXTURE, then
- * TEXTURE_DATA bands of rows), so rd_last_request() names the last of them.
- * 0, -EINVAL (id 0, a size out of range, an unknown format, a stride
- * shorter than a row), -ENOMEM or a fatal error.
+ * every texel transparent black (stride unused). The texels travel through
+ * the socket in as many requests as the message limit (rd_info()
+ * max_message) needs: one TEXTURE, then TEXTURE_DATA bands of as many
+ * whole rows as fit one message (rows packed, the stride's padding not
+ * sent); a row longer than a message goes in pieces of one row. So
+ * rd_last_request() names the last of them. 0, -EINVAL (id 0, a size out
+ * of range, an unknown format, a stride shorter than a row), -E2BIG (a
+ * daemon's message limit too small for one texel), -ENOMEM (nothing is
+ * queued on any of these), or a fatal error.
  */
 RD_EXPORT int rd_texture(struct rd_conn *conn, uint32_t id, uint32_t width, uint32_t height,
 			 enum rd_texel_format format, const void *pixels, uint32_t stride);
@@ -444,9 +450,11 @@ RD_EXPORT int rd_texture(struct rd_conn *conn, uint32_t id, uint32_t width, uint
 /*
  * Write a rectangle of texture id made by rd_texture(): w x h texels at
  * (x, y), from pixels (rows stride bytes apart) in the texture's format;
- * also sent in as many requests as it needs. The daemon refuses a
+ * also sent in bands as rd_texture() sends them. The daemon refuses a
  * rectangle outside the texture, another format, and a texture of
- * rd_texture_memfd(). 0, -EINVAL, -ENOMEM or a fatal error.
+ * rd_texture_memfd(). 0, -EINVAL (id 0, NULL pixels, w or h 0, a
+ * rectangle reaching past 16384, an unknown format, a stride shorter than
+ * a row), -E2BIG and -ENOMEM as rd_texture(), or a fatal error.
  */
 RD_EXPORT int rd_texture_update(struct rd_conn *conn, uint32_t id, uint32_t x, uint32_t y,
 				uint32_t w, uint32_t h, enum rd_texel_format format,
@@ -459,9 +467,11 @@ RD_EXPORT int rd_texture_update(struct rd_conn *conn, uint32_t id, uint32_t x, u
  * read-only and copies nothing through the socket. The memfd must be
  * sealed against shrinking (F_SEAL_SHRINK) and hold every row; add
  * F_SEAL_WRITE for pixels that never change, or keep writing them and
- * call rd_texture_damage() for what changed. Flushes. 0, -EINVAL (as
- * rd_texture(), or fd < 0), or a fatal error; the daemon refuses (via
- * rd_sync()) a descriptor that is not such a memfd.
+ * call rd_texture_damage() for what changed. Flushes what was queued
+ * before, then writes this request with the descriptor attached to its
+ * first byte. 0, -EINVAL (as rd_texture(), or fd < 0), -EBADF (fd not
+ * open), -ENOMEM or a fatal error; the daemon refuses (via rd_sync()) a
+ * descriptor that is not such a memfd.
  */
 RD_EXPORT int rd_texture_memfd(struct rd_conn *conn, uint32_t id, uint32_t width,
 			       uint32_t height, enum rd_texel_format format, int fd,
@@ -469,7 +479,8 @@ RD_EXPORT int rd_texture_memfd(struct rd_conn *conn, uint32_t id, uint32_t width
 
 /*
  * Tell the daemon that the texels of rectangle (x, y, w, h) of memfd
- * texture id changed (later draws see them). 0, -EINVAL or a fatal error.
+ * texture id changed (later draws see them). 0, -EINVAL (id 0, w or h 0,
+ * a rectangle reaching past 16384) or a fatal error.
  */
 RD_EXPORT int rd_texture_damage(struct rd_conn *conn, uint32_t id, uint32_t x, uint32_t y,
 				uint32_t w, uint32_t h);
@@ -488,10 +499,13 @@ RD_EXPORT int rd_set_texture(struct rd_conn *conn, uint32_t id, enum rd_filter f
 			     enum rd_wrap wrap_u, enum rd_wrap wrap_v);
 
 /*
- * Draw texture id into the rectangle x, y, w, h of the layer (w, h >= 0),
- * filtered by filter, in the current AA mode, clip and blend; the colour
- * does not tint it. A texture drawn at its own size at whole pixels is
- * copied texel for texel.
+ * Draw texture id into the rectangle x, y, w, h of the layer, filtered by
+ * filter, in the current AA mode, clip and blend; the colour does not tint
+ * it. A texture drawn at its own size at whole pixels is copied texel for
+ * texel. Sent as rd_image_quad() of the corners (x, y), (x + w, y),
+ * (x + w, y + h), (x, y + h), computed in double. -EINVAL for w < 0 or
+ * h < 0 (the quad would be the image mirrored or turned, not refused);
+ * NaN and Inf go to the daemon to refuse.
  */
 RD_EXPORT int rd_image(struct rd_conn *conn, uint32_t id, double x, double y, double w,
 		       double h, enum rd_filter filter);
@@ -499,8 +513,10 @@ RD_EXPORT int rd_image(struct rd_conn *conn, uint32_t id, double x, double y, do
 /*
  * Draw texture id into any convex quad: the texture's top-left, top-right,
  * bottom-right and bottom-left corners go to q[0] .. q[3], mapped
- * projectively (a quad in perspective is drawn exactly). The daemon
- * refuses a quad that is not convex or not in order.
+ * projectively (a quad in perspective is drawn exactly). The corners
+ * travel as float32 when each is a float exactly, else as float64, like
+ * the _d calls' coordinates. -EINVAL for a NULL q; the daemon refuses a
+ * quad that is not convex or not in order, id 0 and an unknown filter.
  */
 RD_EXPORT int rd_image_quad(struct rd_conn *conn, uint32_t id, const struct rd_dpoint q[4],
 			    enum rd_filter filter);

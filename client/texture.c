@@ -78,24 +78,48 @@ static int queue_piece(struct rd_conn *c, const struct texels *t, uint32_t col, 
 }
 
 /*
- * Send t in bands of as many whole rows as fit one message; a row longer
- * than that (only under a daemon's small message limit) in pieces of one
- * row, each as long as fits.
+ * How t is cut: bands of *rows whole rows (as many as fit one message), or,
+ * for a row longer than that (only under a daemon's small message limit),
+ * pieces of one row, *cols texels each (*rows 0).
  */
-static int queue_texels(struct rd_conn *c, const struct texels *t)
+static void cut(const struct rd_conn *c, const struct texels *t, uint32_t *rows, uint32_t *cols)
 {
 	size_t room = band_room(c), line = (size_t)t->w * t->bpp;
+
+	*rows = line > room ? 0 : room / line < t->h ? (uint32_t)(room / line) : t->h;
+	*cols = *rows ? t->w : (uint32_t)(room / t->bpp);
+}
+
+/*
+ * Allocate now what sending t needs (the send buffer's room for its
+ * largest request, the scratch to pack rows), so that no request of it is
+ * queued unless all can be: 0, -E2BIG (no texel fits a message), -ENOMEM
+ * or the fatal error.
+ */
+static int prepare(struct rd_conn *c, const struct texels *t)
+{
+	size_t line = (size_t)t->w * t->bpp, largest;
+	uint32_t rows, cols;
+
+	if (band_room(c) < t->bpp)
+		return -E2BIG;
+	cut(c, t, &rows, &cols);
+	largest = rows ? rows * line : (size_t)cols * t->bpp;
+	if (rows > 1 && line != t->stride && !conn_scratch(c, largest))
+		return -ENOMEM;
+	return conn_reserve(c, proto_message_size(sizeof(struct proto_texture_rect), largest));
+}
+
+/* Queue t's requests as cut() cuts it. */
+static int queue_texels(struct rd_conn *c, const struct texels *t)
+{
 	uint32_t rows, cols;
 	int ret = 0;
 
-	if (line <= room) {
-		rows = room / line < t->h ? (uint32_t)(room / line) : t->h;
-		for (uint32_t y = 0; ret == 0 && y < t->h; y += rows)
-			ret = queue_piece(c, t, 0, y, t->w, t->h - y < rows ? t->h - y : rows);
-		return ret;
-	}
-	cols = (uint32_t)(room / t->bpp);
-	for (uint32_t y = 0; ret == 0 && y < t->h; y++)
+	cut(c, t, &rows, &cols);
+	for (uint32_t y = 0; rows && ret == 0 && y < t->h; y += rows)
+		ret = queue_piece(c, t, 0, y, t->w, t->h - y < rows ? t->h - y : rows);
+	for (uint32_t y = 0; !rows && ret == 0 && y < t->h; y++)
 		for (uint32_t x = 0; ret == 0 && x < t->w; x += cols)
 			ret = queue_piece(c, t, x, y, t->w - x < cols ? t->w - x : cols, 1);
 	return ret;
@@ -114,9 +138,9 @@ int rd_texture(struct rd_conn *c, uint32_t id, uint32_t width, uint32_t height,
 	if (!texture_ok(id, width, height, format) ||
 	    (pixels && stride < (uint64_t)width * t.bpp))
 		return -EINVAL;
-	if (pixels && band_room(c) < t.bpp)
-		return -E2BIG;
-	ret = conn_queue(c, PROTO_TEXTURE, 0, &m, sizeof(m), NULL, 0);
+	ret = pixels ? prepare(c, &t) : 0;
+	if (ret == 0)
+		ret = conn_queue(c, PROTO_TEXTURE, 0, &m, sizeof(m), NULL, 0);
 	if (ret < 0 || !pixels)
 		return ret;
 	return queue_texels(c, &t);
@@ -126,15 +150,16 @@ int rd_texture_update(struct rd_conn *c, uint32_t id, uint32_t x, uint32_t y, ui
 		      uint32_t h, enum rd_texel_format format, const void *pixels,
 		      uint32_t stride)
 {
-	struct texels t = {id, (uint32_t)format, proto_texel_bpp((uint32_t)format), x, y, w, h, pixels, stride};
+	struct texels t = {id, (uint32_t)format, proto_texel_bpp((uint32_t)format),
+			   x, y, w, h, pixels, stride};
+	int ret;
 
 	if (c->fatal)
 		return c->fatal;
 	if (!rect_ok(id, x, y, w, h) || !t.bpp || !pixels || stride < (uint64_t)w * t.bpp)
 		return -EINVAL;
-	if (band_room(c) < t.bpp)
-		return -E2BIG;
-	return queue_texels(c, &t);
+	ret = prepare(c, &t);
+	return ret < 0 ? ret : queue_texels(c, &t);
 }
 
 int rd_texture_memfd(struct rd_conn *c, uint32_t id, uint32_t width, uint32_t height,

@@ -3,7 +3,8 @@
  * Fuzz target: rasterctl's scene-file parser. The input is a scene file;
  * each line goes through scene_parse_line() as rasterctl reads it. A parsed
  * command must be one the protocol can carry: finite coordinates, counts
- * that add up and stay within the protocol's limits; a refusal must say why.
+ * that add up and stay within the protocol's limits, the file of an image
+ * or texture named, texture ids the scene may use; a refusal must say why.
  */
 #include <errno.h>
 #include <math.h>
@@ -24,7 +25,22 @@ static void check_cmd(const struct scene_cmd *cmd)
 		FUZZ_ASSERT(cmd->pts || cmd->npts == 0);
 	for (uint32_t i = 0; i < cmd->nvertices; i++)
 		FUZZ_ASSERT(isfinite(cmd->vertices[i].x) && isfinite(cmd->vertices[i].y) &&
-			    isfinite(cmd->vertices[i].z) && cmd->vertices[i].w == 1);
+			    isfinite(cmd->vertices[i].z) && cmd->vertices[i].w == 1 &&
+			    isfinite(cmd->vertices[i].u) && isfinite(cmd->vertices[i].v));
+	if (cmd->op == SCENE_IMAGE)
+		FUZZ_ASSERT(isfinite(cmd->u.image.x) && isfinite(cmd->u.image.y) &&
+			    isfinite(cmd->u.image.w) && isfinite(cmd->u.image.h) &&
+			    cmd->u.image.w >= 0 && cmd->u.image.h >= 0 &&
+			    (unsigned)cmd->u.image.filter <= RD_FILTER_TRILINEAR);
+	if (cmd->op == SCENE_IMAGE || cmd->op == SCENE_TEXTURE)
+		FUZZ_ASSERT(cmd->file && cmd->file[0]);
+	else
+		FUZZ_ASSERT(!cmd->file);
+	if (cmd->op == SCENE_TEXTURE || cmd->op == SCENE_TEXTURE_FREE)
+		FUZZ_ASSERT(cmd->u.texture.id && cmd->u.texture.id != SCENE_IMAGE_TEXTURE);
+	if (cmd->op == SCENE_TEXTURE_USE)
+		FUZZ_ASSERT(cmd->u.texture.id != SCENE_IMAGE_TEXTURE &&
+			    (unsigned)cmd->u.texture.wrap_v <= RD_WRAP_MIRROR);
 	for (uint32_t i = 0; i < cmd->nindices; i++)
 		FUZZ_ASSERT(cmd->indices[i] < cmd->nvertices);
 	if (cmd->op == SCENE_MESH && cmd->u.mesh.topology == RD_TRIANGLES)

@@ -17,8 +17,8 @@
 /* Where the bytes come from, and where a failure is described. */
 struct source {
 	FILE *f;		/* NULL: from data */
-	const uint8_t *data;
-	size_t len, pos;
+	const uint8_t *data;	/* len bytes */
+	size_t len, pos;	/* pos: bytes read so far, from either */
 	int err;		/* errno of a failed read, else 0 */
 	char *why;		/* PNGIN_WHY_MAX bytes */
 };
@@ -41,19 +41,24 @@ static void on_warning(png_structp png, png_const_charp msg)
 static void read_bytes(png_structp png, png_bytep out, size_t n)
 {
 	struct source *s = png_get_io_ptr(png);
+	size_t got = n;
 
 	if (s->f) {
-		if (fread(out, 1, n, s->f) == n)
-			return;
-		if (ferror(s->f)) {
+		got = fread(out, 1, n, s->f);
+		if (got < n && ferror(s->f)) {
 			s->err = errno ? errno : EIO;
 			png_error(png, strerror(s->err));
 		}
-	} else if (s->len - s->pos >= n) {
+	} else if (s->len - s->pos < n) {
+		got = s->len - s->pos;
+	} else {
 		memcpy(out, s->data + s->pos, n);
-		s->pos += n;
-		return;
 	}
+	s->pos += got;
+	if (got == n)
+		return;
+	if (s->pos < 8)
+		png_error(png, "too short to be a PNG file");
 	png_error(png, "truncated: the file ends before the image does");
 }
 

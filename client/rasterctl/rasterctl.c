@@ -1,23 +1,26 @@
 // SPDX-License-Identifier: MIT
 /*
  * rasterctl: draw on a rasterd display from the command line or from a
- * scene file, show the display's properties, save a snapshot as PNG.
+ * scene file, draw PNG files and texture meshes with them, show the
+ * display's properties, save a snapshot as PNG.
  */
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "pngin.h"
 #include "pngout.h"
 #include "rasterd.h"
 #include "scene.h"
+#include "upload.h"
 
 /* How long a snapshot waits for the frames presented before it. */
 #define PRESENT_WAIT_MS 2000
 
-/* Where a request came from, to name it when the daemon refuses it. */
+/* Where requests came from, to name them when the daemon refuses one. */
 struct origin {
-	uint32_t request;
+	uint32_t first, last;	/* the command's requests */
 	const char *file;	/* NULL: the command line */
 	unsigned line;		/* or the argument's position */
 };
@@ -47,12 +50,22 @@ static void usage(FILE *f)
 	      "  run FILE                  run a scene file ('-': standard input)\n"
 	      "  snapshot OUT.png [X Y W H]\n"
 	      "                            save the composed display (or a part) as PNG\n"
-	      "  mesh list|strip|fan X,Y[,Z][,COLOR] ... [| INDEX ...]\n"
+	      "  mesh list|strip|fan X,Y[,Z][,COLOR][@U,V] ... [| INDEX ...]\n"
 	      "                            draw a triangle mesh\n"
 	      "  triangle X0 Y0 C0 X1 Y1 C1 X2 Y2 C2\n"
 	      "                            draw a triangle shaded between corner colours\n"
 	      "  tessellate X Y X Y ... [| X Y ...]\n"
 	      "                            print a polygon's triangles, one per line\n"
+	      "  image FILE.png X Y [W H] [--filter nearest|bilinear|trilinear]\n"
+	      "                            draw a PNG file into the rectangle (default: its\n"
+	      "                            own size at X Y; filter bilinear)\n"
+	      "  blend src-over|src|add|multiply|screen|dst-out\n"
+	      "                            how later drawing combines with the layer\n"
+	      "  texture ID FILE.png       make texture ID (1 .. 4294967294) of a PNG file\n"
+	      "  texture-use ID|none [FILTER [WRAP_U [WRAP_V]]]\n"
+	      "                            texture meshes whose vertices have @U,V\n"
+	      "                            (wraps clamp|repeat|mirror; bilinear clamp)\n"
+	      "  texture-free ID           free texture ID\n"
 	      "  and every scene command: color, aa, stroke, fill-rule, clip, polyline,\n"
 	      "  polygon, segments, polygons, layer, depth, cleardepth, freebuffers,\n"
 	      "  method, sync (see SCENE.md).\n"
@@ -80,7 +93,8 @@ static int ctl_connect(struct ctl *ctl)
 	return 1;
 }
 
-static int remember(struct ctl *ctl, const char *file, unsigned line)
+/* Note that the requests from first to the last queued came from file:line. */
+static int remember(struct ctl *ctl, uint32_t first, const char *file, unsigned line)
 {
 	struct origin *o;
 
@@ -92,7 +106,7 @@ static int remember(struct ctl *ctl, const char *file, unsigned line)
 		ctl->origins = o;
 	}
 	ctl->origins[ctl->norigins++] = (struct origin){
-		rd_last_request(ctl->conn), file, line
+		first, rd_last_request(ctl->conn), file, line
 	};
 	return 0;
 }
@@ -102,7 +116,7 @@ static void report_refusal(struct ctl *ctl, const struct rd_error *e, int err)
 	const struct origin *o = NULL;
 
 	for (size_t i = 0; i < ctl->norigins; i++)
-		if (ctl->origins[i].request == e->request)
+		if (ctl->origins[i].first <= e->request && e->request <= ctl->origins[i].last)
 			o = &ctl->origins[i];
 	if (o && o->file)
 		fprintf(stderr, "%s:%u: ", o->file, o->line);
@@ -194,6 +208,13 @@ static int exec_state(struct ctl *ctl, const struct scene_cmd *c)
 		return rd_free_buffers(conn, c->u.buffers);
 	case SCENE_METHOD:
 		return rd_set_fill_method(conn, c->u.method);
+	case SCENE_BLEND:
+		return rd_set_blend(conn, c->u.blend);
+	case SCENE_TEXTURE_USE:
+		return rd_set_texture(conn, c->u.texture.id, c->u.texture.filter,
+				      c->u.texture.wrap_u, c->u.texture.wrap_v);
+	case SCENE_TEXTURE_FREE:
+		return rd_free_texture(conn, c->u.texture.id);
 	case SCENE_PRESENT:
 		return ctl_present(ctl);
 	default:
@@ -245,20 +266,73 @@ static int ctl_tessellate(struct ctl *ctl, const struct scene_cmd *c, const char
 	return ret;
 }
 
-/* Carry out one command: 0, 1 (reported) or a fatal error. */
+/*
+ * Read the PNG file a command names into img (nothing when it names none):
+ * 0, or 1 when it cannot be read (reported, naming the file).
+ */
+static int read_png(const struct scene_cmd *c, const char *file, unsigned line,
+		    struct pngin_image *img)
+{
+	char why[PNGIN_WHY_MAX];
+	int ret;
+
+	*img = (struct pngin_image){0};
+	if (!c->file)
+		return 0;
+	ret = pngin_read_file(c->file, img, why);
+	if (ret == 0)
+		return 0;
+	if (file)
+		fprintf(stderr, "%s:%u: ", file, line);
+	else
+		fputs("rasterctl: ", stderr);
+	fprintf(stderr, "%s: %s%s\n", c->file, ret == -EINVAL ? "not a valid PNG: " : "", why);
+	return 1;
+}
+
+/* Make a texture of img; for `image`, draw it and free it. 0 or a negative errno. */
+static int exec_texture(struct ctl *ctl, const struct scene_cmd *c,
+			const struct pngin_image *img)
+{
+	uint32_t id = c->op == SCENE_IMAGE ? SCENE_IMAGE_TEXTURE : c->u.texture.id;
+	int ret = upload_texture(ctl->conn, id, img);
+
+	if (ret < 0 || c->op == SCENE_TEXTURE)
+		return ret;
+	ctl->drawn = true;
+	ret = rd_image(ctl->conn, id, c->u.image.x, c->u.image.y,
+		       c->u.image.sized ? c->u.image.w : img->w,
+		       c->u.image.sized ? c->u.image.h : img->h, c->u.image.filter);
+	return ret < 0 ? ret : rd_free_texture(ctl->conn, id);
+}
+
+/*
+ * Carry out one command: 0, 1 (reported: the run stops) or a fatal error.
+ * A PNG it names is read before anything is sent.
+ */
 static int exec_cmd(struct ctl *ctl, const struct scene_cmd *c, const char *file,
 		    unsigned line)
 {
-	int ret = ctl_connect(ctl);
+	struct pngin_image img;
+	uint32_t first;
+	int ret = read_png(c, file, line, &img);
 
-	if (ret)
+	if (ret == 0)
+		ret = ctl_connect(ctl);
+	if (ret) {
+		free(img.px);
 		return ret;
+	}
+	first = rd_last_request(ctl->conn) + 1;
 	if (c->op == SCENE_SYNC)
 		ret = ctl_sync(ctl);
 	else if (c->op == SCENE_TESSELLATE)
 		ret = ctl_tessellate(ctl, c, file, line);
+	else if (c->file)
+		ret = exec_texture(ctl, c, &img);
 	else
 		ret = exec_state(ctl, c);
+	free(img.px);
 	if (ret == -E2BIG) {
 		fprintf(stderr, "%s:%u: too big for one request\n", file ? file : "argument", line);
 		ctl->status = 1;
@@ -266,7 +340,7 @@ static int exec_cmd(struct ctl *ctl, const struct scene_cmd *c, const char *file
 	}
 	if (ret < 0)
 		return ret;
-	return remember(ctl, file, line);
+	return remember(ctl, first, file, line);
 }
 
 static int run_stream(struct ctl *ctl, FILE *f, const char *name)
@@ -278,7 +352,7 @@ static int run_stream(struct ctl *ctl, FILE *f, const char *name)
 	unsigned lineno = 0;
 	int ret = 0;
 
-	while (ret >= 0 && getline(&line, &cap, f) >= 0) {
+	while (ret == 0 && getline(&line, &cap, f) >= 0) {
 		lineno++;
 		ret = scene_parse_line(line, &cmd, why);
 		if (ret == -EINVAL)
@@ -289,12 +363,10 @@ static int run_stream(struct ctl *ctl, FILE *f, const char *name)
 		scene_cmd_finish(&cmd);
 	}
 	free(line);
-	if (ret == -EINVAL)
-		return 1;
-	return ret < 0 ? ret : 0;
+	return ret == -EINVAL ? 1 : ret;
 }
 
-/* 0, 1 for a parse error (reported), or a negative errno. */
+/* 0, 1 for a command that failed (reported), or a negative errno. */
 static int run_file(struct ctl *ctl, const char *path)
 {
 	FILE *f = strcmp(path, "-") ? fopen(path, "r") : stdin;
@@ -333,10 +405,12 @@ static int show_info(struct ctl *ctl)
 	i = rd_info(ctl->conn);
 	printf("display   %ux%u %s\n", i->width, i->height, format_name(i->format));
 	printf("protocol  %u\n", i->version);
-	printf("caps     %s%s%s%s\n", i->caps & RD_CAPS_LAYERS ? " layers" : "",
+	printf("caps     %s%s%s%s%s%s\n", i->caps & RD_CAPS_LAYERS ? " layers" : "",
 	       i->caps & RD_CAPS_SNAPSHOT ? " snapshot" : "",
 	       i->caps & RD_CAPS_MESH ? " mesh" : "",
-	       i->caps & RD_CAPS_TESSELLATE ? " tessellate" : "");
+	       i->caps & RD_CAPS_TESSELLATE ? " tessellate" : "",
+	       i->caps & RD_CAPS_TEXTURE ? " texture" : "",
+	       i->caps & RD_CAPS_BLEND ? " blend" : "");
 	printf("limits    %u bytes per message, %u points, %u contours,\n"
 	       "          %u clients, %u bytes per client\n", i->max_message,
 	       i->max_points, i->max_contours, i->max_clients, i->max_client_memory);

@@ -11,12 +11,16 @@ ZLIB_LIBS  := $(shell $(PKG_CONFIG) --libs zlib 2>/dev/null || echo -lz)
 # The part of rasterctl that tests and the fuzzer link: the scene parser.
 RASTERCTL_LIB := $(B)/librasterctl.a
 RASTERCTL_OBJ := $(B)/client/rasterctl/rasterctl.o $(B)/client/rasterctl/pngout.o \
-		 $(B)/client/rasterctl/pngin.o
+		 $(B)/client/rasterctl/pngin.o $(B)/client/rasterctl/upload.o
 
 $(RASTERCTL_LIB): $(B)/client/rasterctl/scene.o
 	$(AR) rcs $@ $^
 
 $(B)/client/rasterctl/pngout.o $(B)/client/rasterctl/pngin.o: CPPFLAGS += $(PNG_CFLAGS)
+
+# The rasterctl test writes PNGs for it to draw with libpng.
+$(B)/tests/unit/test_client_rasterctl.o: CPPFLAGS += $(PNG_CFLAGS)
+$(B)/tests/test_client_rasterctl: TEST_LDLIBS = $(PNG_LIBS)
 
 # The PNG reader's test writes its PNGs with libpng and links the reader.
 $(B)/tests/unit/test_png.o: CPPFLAGS += $(PNG_CFLAGS)

@@ -385,22 +385,42 @@ static int parse_method(const char *const *args, size_t n, struct scene_cmd *cmd
 #define MESH_MAX_VERTICES (PROTO_MAX_MESSAGE / 8)
 #define MESH_MAX_INDICES (PROTO_MAX_MESSAGE / 2)
 
-/* The fields of a vertex word X,Y[,Z][,COLOR]: the attributes it has, or -1. */
+/* The texture coordinates U,V after a vertex word's '@': 0, or -1. */
+static int parse_uv(char *s, struct rd_vertex *v)
+{
+	char *comma = strchr(s, ',');
+
+	if (!comma)
+		return -1;
+	*comma = '\0';
+	return parse_coord(s, &v->u) && parse_coord(comma + 1, &v->v) ? 0 : -1;
+}
+
+/* The fields of a vertex word X,Y[,Z][,COLOR][@U,V]: the attributes it has, or -1. */
 static int parse_vertex(const char *word, struct rd_vertex *v)
 {
-	char buf[128], *f[5], *save;
-	size_t n = 0;
+	char buf[128], *f[5], *save, *at;
+	size_t n = 0, len;
 	uint32_t attrs = 0;
 
 	if (strlen(word) >= sizeof(buf))
 		return -1;
 	strcpy(buf, word);
+	*v = (struct rd_vertex){.w = 1};
+	at = strchr(buf, '@');
+	if (at) {
+		*at = '\0';
+		if (parse_uv(at + 1, v) < 0)
+			return -1;
+		attrs |= RD_VERTEX_UV;
+	}
+	len = strlen(buf);
+	if (!len || buf[0] == ',' || buf[len - 1] == ',' || strstr(buf, ",,"))
+		return -1;
 	for (char *t = strtok_r(buf, ",", &save); t && n < 5; t = strtok_r(NULL, ",", &save))
 		f[n++] = t;
-	if (n < 2 || n > 4 || word[0] == ',' || word[strlen(word) - 1] == ',' ||
-	    strstr(word, ",,"))
+	if (n < 2 || n > 4)
 		return -1;
-	*v = (struct rd_vertex){.w = 1};
 	if (!parse_coord(f[0], &v->x) || !parse_coord(f[1], &v->y))
 		return -1;
 	for (size_t i = 2; i < n; i++) {
@@ -421,7 +441,7 @@ static int parse_vertices(const char *const *args, size_t n, struct scene_cmd *c
 	int attrs;
 
 	if (n == 0)
-		return problem(why, "expected vertices X,Y[,Z][,COLOR]");
+		return problem(why, "expected vertices X,Y[,Z][,COLOR][@U,V]");
 	if (n > MESH_MAX_VERTICES)
 		return problem(why, "more than %u vertices", MESH_MAX_VERTICES);
 	cmd->vertices = malloc(n * sizeof(*cmd->vertices));
@@ -430,7 +450,7 @@ static int parse_vertices(const char *const *args, size_t n, struct scene_cmd *c
 	for (size_t i = 0; i < n; i++) {
 		attrs = parse_vertex(args[i], &cmd->vertices[i]);
 		if (attrs < 0)
-			return problem(why, "not a vertex X,Y[,Z][,COLOR]: '%.40s'", args[i]);
+			return problem(why, "not a vertex X,Y[,Z][,COLOR][@U,V]: '%.40s'", args[i]);
 		if (i && (uint32_t)attrs != cmd->u.mesh.attrs)
 			return problem(why, "vertex '%.40s' has other fields than the first", args[i]);
 		cmd->u.mesh.attrs = (uint32_t)attrs;
@@ -506,6 +526,144 @@ static int parse_triangle(const char *const *args, size_t n, struct scene_cmd *c
 	return 0;
 }
 
+static const char *const blend_names[] = {"src-over", "src",	"add",
+					   "multiply", "screen", "dst-out"};
+#define BLEND_LIST "src-over, src, add, multiply, screen, dst-out"
+
+static int parse_blend(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
+{
+	unsigned op;
+
+	if (expect_args(n, 1, 1, why))
+		return -EINVAL;
+	if (!parse_name(args[0], blend_names, 6, &op))
+		return problem(why, "unknown blend operator '%.16s' (" BLEND_LIST ")", args[0]);
+	cmd->u.blend = (enum rd_blend)op;
+	return 0;
+}
+
+static const char *const filter_names[] = {"nearest", "bilinear", "trilinear"};
+#define FILTER_LIST "nearest, bilinear, trilinear"
+static const char *const wrap_names[] = {"clamp", "repeat", "mirror"};
+#define WRAP_LIST "clamp, repeat, mirror"
+
+static int parse_filter(const char *s, enum rd_filter *out, char *why)
+{
+	unsigned f;
+
+	if (!parse_name(s, filter_names, 3, &f))
+		return problem(why, "unknown filter '%.40s' (" FILTER_LIST ")", s);
+	*out = (enum rd_filter)f;
+	return 0;
+}
+
+/* A file's path, owned by cmd. */
+static int take_file(const char *path, struct scene_cmd *cmd, char *why)
+{
+	if (!*path)
+		return problem(why, "the file name is empty");
+	cmd->file = strdup(path);
+	return cmd->file ? 0 : -ENOMEM;
+}
+
+/* Whether s is all a number, finite or not (strtod's "inf" and "nan" too). */
+static bool is_number(const char *s)
+{
+	char *end;
+
+	strtod(s, &end);
+	return *s && !*end;
+}
+
+/*
+ * Strip a trailing FILTER or --filter FILTER off args: the words left, or
+ * -EINVAL. A last word that is no number and no filter is an unknown one.
+ */
+static int strip_filter(const char *const *args, size_t n, size_t min, enum rd_filter *f,
+			char *why)
+{
+	*f = RD_FILTER_BILINEAR;
+	if (n > min && !strcmp(args[n - 1], "--filter"))
+		return problem(why, "--filter needs a filter (" FILTER_LIST ")");
+	if (n <= min || is_number(args[n - 1]))
+		return (int)n;
+	if (parse_filter(args[n - 1], f, why) < 0)
+		return -EINVAL;
+	return n > min + 1 && !strcmp(args[n - 2], "--filter") ? (int)n - 2 : (int)n - 1;
+}
+
+/* FILE X Y [W H] [[--filter] nearest|bilinear|trilinear] */
+static int parse_image(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
+{
+	double v[4];
+	int left = strip_filter(args, n, 1, &cmd->u.image.filter, why);
+
+	if (left < 0)
+		return -EINVAL;
+	if (left != 3 && left != 5)
+		return problem(why, "expected FILE X Y [W H] [FILTER]");
+	if (parse_coords(args + 1, (size_t)left - 1, v, why))
+		return -EINVAL;
+	cmd->u.image.x = v[0];
+	cmd->u.image.y = v[1];
+	cmd->u.image.sized = left == 5;
+	if (cmd->u.image.sized && (v[2] < 0 || v[3] < 0))
+		return problem(why, "image size must be >= 0");
+	cmd->u.image.w = cmd->u.image.sized ? v[2] : 0;
+	cmd->u.image.h = cmd->u.image.sized ? v[3] : 0;
+	return take_file(args[0], cmd, why);
+}
+
+/* A texture id of the scene: 1 .. SCENE_IMAGE_TEXTURE - 1, or 0 / none when none is allowed. */
+static int parse_texture_id(const char *s, bool none, uint32_t *id, char *why)
+{
+	if (none && !strcmp(s, "none")) {
+		*id = 0;
+		return 0;
+	}
+	if (!parse_u32(s, id) || (*id == 0 && !none) || *id == SCENE_IMAGE_TEXTURE)
+		return problem(why, "texture id must be 1 .. 4294967294%s: '%.24s'",
+			       none ? " or none" : "", s);
+	return 0;
+}
+
+/* texture ID FILE */
+static int parse_texture(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
+{
+	if (expect_args(n, 2, 2, why) || parse_texture_id(args[0], false, &cmd->u.texture.id, why))
+		return -EINVAL;
+	return take_file(args[1], cmd, why);
+}
+
+/* texture-use ID|none [FILTER [WRAP_U [WRAP_V]]]: bilinear, clamp; WRAP_V as WRAP_U */
+static int parse_texture_use(const char *const *args, size_t n, struct scene_cmd *cmd,
+			     char *why)
+{
+	unsigned wu = RD_WRAP_CLAMP, wv;
+
+	if (expect_args(n, 1, 4, why) || parse_texture_id(args[0], true, &cmd->u.texture.id, why))
+		return -EINVAL;
+	cmd->u.texture.filter = RD_FILTER_BILINEAR;
+	if (n > 1 && parse_filter(args[1], &cmd->u.texture.filter, why))
+		return -EINVAL;
+	if (n > 2 && !parse_name(args[2], wrap_names, 3, &wu))
+		return problem(why, "unknown wrap '%.40s' (" WRAP_LIST ")", args[2]);
+	wv = wu;
+	if (n > 3 && !parse_name(args[3], wrap_names, 3, &wv))
+		return problem(why, "unknown wrap '%.40s' (" WRAP_LIST ")", args[3]);
+	cmd->u.texture.wrap_u = (enum rd_wrap)wu;
+	cmd->u.texture.wrap_v = (enum rd_wrap)wv;
+	return 0;
+}
+
+static int parse_texture_free(const char *const *args, size_t n, struct scene_cmd *cmd,
+			      char *why)
+{
+	if (expect_args(n, 1, 1, why))
+		return -EINVAL;
+	return parse_texture_id(args[0], false, &cmd->u.texture.id, why);
+}
+
 static int parse_nothing(const char *const *args, size_t n, struct scene_cmd *cmd,
 			 char *why)
 {
@@ -542,6 +700,11 @@ static const struct {
 	{ "mesh", SCENE_MESH, parse_mesh },
 	{ "triangle", SCENE_MESH, parse_triangle },
 	{ "tessellate", SCENE_TESSELLATE, parse_polygon },
+	{ "blend", SCENE_BLEND, parse_blend },
+	{ "image", SCENE_IMAGE, parse_image },
+	{ "texture", SCENE_TEXTURE, parse_texture },
+	{ "texture-use", SCENE_TEXTURE_USE, parse_texture_use },
+	{ "texture-free", SCENE_TEXTURE_FREE, parse_texture_free },
 };
 
 #define NCOMMANDS (sizeof(commands) / sizeof(commands[0]))
@@ -567,7 +730,7 @@ bool scene_is_argument(const char *cmd, const char *word)
 		return parse_name(word, method_names, 2, &k);
 	if (!strcmp(cmd, "freebuffers"))
 		return parse_name(word, buffer_names, 1, &k);
-	return false;
+	return !strcmp(cmd, "image");
 }
 
 void scene_cmd_finish(struct scene_cmd *cmd)
@@ -576,6 +739,8 @@ void scene_cmd_finish(struct scene_cmd *cmd)
 	free(cmd->counts);
 	free(cmd->vertices);
 	free(cmd->indices);
+	free(cmd->file);
+	cmd->file = NULL;
 	cmd->pts = NULL;
 	cmd->counts = NULL;
 	cmd->vertices = NULL;

@@ -3,7 +3,8 @@
  * The scene text format of rasterctl (client/rasterctl/SCENE.md): one command per
  * line in the protocol's vocabulary, '#' starts a comment. Coordinates are
  * parsed as doubles, so that they are drawn as written (librasterd's _d
- * calls). Parsing only; rasterctl carries the commands out. Pure: no I/O.
+ * calls). Parsing only; rasterctl carries the commands out (and reads the
+ * files that `image` and `texture` name). Pure: no I/O.
  */
 #ifndef SCENE_H
 #define SCENE_H
@@ -37,7 +38,18 @@ enum scene_op {
 	SCENE_METHOD,
 	SCENE_MESH,		/* also "triangle": a list of three coloured vertices */
 	SCENE_TESSELLATE,
+	SCENE_BLEND,
+	SCENE_IMAGE,		/* a PNG file drawn through texture SCENE_IMAGE_TEXTURE */
+	SCENE_TEXTURE,		/* a texture made from a PNG file */
+	SCENE_TEXTURE_USE,	/* the texture of meshes with uv */
+	SCENE_TEXTURE_FREE,
 };
+
+/*
+ * The texture id `image` draws a file through (made, drawn, freed); the
+ * ids of `texture` are 1 .. SCENE_IMAGE_TEXTURE - 1.
+ */
+#define SCENE_IMAGE_TEXTURE 0xffffffffu
 
 /* One parsed command. Its arrays are owned; free with scene_cmd_finish(). */
 struct scene_cmd {
@@ -76,9 +88,21 @@ struct scene_cmd {
 		enum rd_fill_method method;
 		struct {
 			enum rd_topology topology;
-			uint32_t attrs;			/* RD_VERTEX_COLOR, RD_VERTEX_Z */
+			uint32_t attrs;			/* RD_VERTEX_COLOR, _Z, _UV */
 		} mesh;
+		enum rd_blend blend;
+		struct {
+			double x, y, w, h;
+			bool sized;			/* w, h given; else the image's own */
+			enum rd_filter filter;
+		} image;
+		struct {
+			uint32_t id;			/* texture-use: 0 for none */
+			enum rd_filter filter;		/* texture-use */
+			enum rd_wrap wrap_u, wrap_v;	/* texture-use */
+		} texture;				/* texture, texture-use, texture-free */
 	} u;
+	char *file;			/* image, texture: the PNG file's path */
 	struct rd_dpoint *pts; /* polyline, polygon(s), segments' ends */
 	uint32_t npts;
 	uint32_t *counts;		/* polygon, tessellate: points per contour; polygons: per polygon */
@@ -112,8 +136,9 @@ bool scene_is_command(const char *word);
 /*
  * Whether word, as the first argument of the command named cmd, is one of
  * its names that also name a command ("method tessellate", "freebuffers
- * depth"): where commands follow each other unseparated, as on rasterctl's
- * command line, it is that argument and starts no command.
+ * depth") or is its file ("image FILE", whatever FILE is called): where
+ * commands follow each other unseparated, as on rasterctl's command line,
+ * it is that argument and starts no command.
  */
 bool scene_is_argument(const char *cmd, const char *word);
 

@@ -2,14 +2,20 @@
 /*
  * rasterctl as a program against a fake daemon on a listening socket: the
  * requests its command line turns into, what it prints, its exit status,
- * and how it names a refused request. The binary is the one beside this program's
- * directory ($(B)/rasterctl).
+ * and how it names a refused request. PNG files written by libpng here are
+ * uploaded as the texels they hold, inline or (large) in a sealed memfd,
+ * drawn and freed; one that cannot be read stops rasterctl with the file
+ * named before anything is drawn. The binary is the one beside this
+ * program's directory ($(B)/rasterctl).
  */
 #include <fcntl.h>
 #include <libgen.h>
+#include <png.h>
 #include <poll.h>
 #include <signal.h>
 #include <stdlib.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <sys/un.h>
 #include <sys/wait.h>
 
@@ -326,6 +332,291 @@ static void test_unknown_values_list_the_known(void)
 	CHECK(strstr(err, "'spans'") && strstr(err, "scanline, tessellate"), "stderr: %s", err);
 }
 
+/* This process's own file name for name, in /tmp (two suites may run side by side). */
+static const char *tmp_path(const char *name)
+{
+	static char path[8][96];
+	static int k;
+	char *p = path[k++ % 8];
+
+	snprintf(p, sizeof(path[0]), "/tmp/rd-ctl-%d-%s", (int)getpid(), name);
+	return p;
+}
+
+/* w x h pixels 0xAARRGGBB of the test's own, straight alpha. */
+static uint32_t *pixels(uint32_t w, uint32_t h, uint32_t seed)
+{
+	uint32_t *px = malloc((size_t)w * h * 4);
+
+	for (size_t i = 0; px && i < (size_t)w * h; i++)
+		px[i] = (uint32_t)((i + seed) * 2654435761u) ^ (uint32_t)(i >> 3);
+	return px;
+}
+
+/* px as an 8-bit RGBA PNG written by libpng (its simplified API) at path. */
+static bool write_png(const char *path, const uint32_t *px, uint32_t w, uint32_t h)
+{
+	png_image img = {.version = PNG_IMAGE_VERSION, .width = w, .height = h,
+			 .format = PNG_FORMAT_BGRA};
+
+	/* BGRA bytes are the little-endian 0xAARRGGBB of the wire */
+	return px && png_image_write_to_file(&img, path, 0, px, (png_int_32)w * 4, NULL);
+}
+
+/* The TEXTURE_DATA bands of texture id, w x h ARGB8888, read and compared with px. */
+static bool texels_arrive(struct run *r, uint32_t id, const uint32_t *px, uint32_t w, uint32_t h)
+{
+	struct proto_request q;
+	uint32_t row = 0;
+
+	while (row < h) {
+		const struct proto_texture_rect *t = &q.u.texture_data.r;
+
+		if (!expect(r, PROTO_TEXTURE_DATA, &q) || t->id != id ||
+		    t->format != PROTO_TEXEL_ARGB8888 || t->x != 0 || t->w != w || t->y != row ||
+		    memcmp(q.u.texture_data.texels, px + (size_t)row * w, (size_t)t->w * t->h * 4))
+			return false;
+		row += t->h;
+	}
+	return true;
+}
+
+/* An IMAGE of id with filter into the rectangle x, y, w, h: its corners clockwise. */
+static bool image_arrives(struct run *r, uint32_t id, uint32_t filter, double x, double y,
+			  double w, double h)
+{
+	const double want[8] = {x, y, x + w, y, x + w, y + h, x, y + h};
+	struct proto_request q;
+
+	if (!expect(r, PROTO_IMAGE, &q) || q.u.image.i.id != id || q.u.image.i.filter != filter)
+		return false;
+	for (int i = 0; i < 4; i++)
+		if (q.u.image.q[i].x != want[2 * i] || q.u.image.q[i].y != want[2 * i + 1])
+			return false;
+	return true;
+}
+
+static bool freed(struct run *r, uint32_t id)
+{
+	struct proto_request q;
+
+	return expect(r, PROTO_FREE_TEXTURE, &q) && q.u.free_texture.id == id;
+}
+
+/* A small PNG goes through the socket, is drawn at its size with bilinear, and is freed. */
+static void test_image_small_inline(void)
+{
+	const uint32_t w = 5, h = 3;
+	uint32_t *px = pixels(w, h, 1);
+	const char *png = tmp_path("small.png");
+	const char *const args[] = {"image", png, "3", "4.5"};
+	struct proto_request q;
+	struct run r;
+	char err[512];
+
+	CHECK(write_png(png, px, w, h), "write %s", png);
+	CHECK(start(&r, args, 4), "connects");
+	welcome(&r);
+	CHECK(expect(&r, PROTO_TEXTURE, &q) && q.u.texture.id == 0xffffffffu &&
+		      q.u.texture.width == w && q.u.texture.height == h &&
+		      q.u.texture.format == PROTO_TEXEL_ARGB8888,
+	      "TEXTURE");
+	CHECK(texels_arrive(&r, 0xffffffffu, px, w, h), "the file's pixels as texels");
+	CHECK(image_arrives(&r, 0xffffffffu, PROTO_FILTER_BILINEAR, 3, 4.5, w, h),
+	      "IMAGE at its own size");
+	CHECK(freed(&r, 0xffffffffu), "FREE_TEXTURE");
+	CHECK(expect(&r, PROTO_PRESENT, &q) && answer_sync(&r), "present, sync");
+	CHECK(finish(&r, err, sizeof(err)) == 0, "exit 0; stderr: %s", err);
+	unlink(png);
+	free(px);
+}
+
+/*
+ * A PNG of more than 256 KiB goes in a memfd sealed against shrinking,
+ * growing and writing, holding exactly its pixels, passed once.
+ */
+static void test_image_large_in_a_sealed_memfd(void)
+{
+	static uint32_t buf[64];
+	const uint32_t w = 300, h = 250;
+	uint32_t *px = pixels(w, h, 2);
+	const char *png = tmp_path("large.png");
+	const char *const args[] = {"image", png, "0", "-1", "10", "20.25", "--filter", "nearest"};
+	const struct proto_texture_memfd *m;
+	struct peer_fds fds = {0};
+	struct proto_request q;
+	struct stat st = {0};
+	struct run r;
+	void *map = MAP_FAILED;
+	char err[512];
+	int seals = -1;
+
+	CHECK(write_png(png, px, w, h) && (size_t)w * h * 4 > 256 * 1024, "write %s", png);
+	CHECK(start(&r, args, 8), "connects");
+	welcome(&r);
+	m = &q.u.texture_memfd;
+	CHECK(peer_read_fds(r.fd, buf, sizeof(buf), &q, &fds) == PROTO_ERR_NONE &&
+		      q.opcode == PROTO_TEXTURE_MEMFD && m->id == 0xffffffffu && m->width == w &&
+		      m->height == h && m->format == PROTO_TEXEL_ARGB8888 && m->stride == w * 4 &&
+		      m->offset == 0,
+	      "TEXTURE_MEMFD");
+	CHECK(fds.n == 1 && fds.with_header == 1, "%d descriptors", fds.n);
+	if (fds.n == 1) {
+		seals = fcntl(fds.v[0], F_GET_SEALS);
+		fstat(fds.v[0], &st);
+		map = mmap(NULL, (size_t)w * h * 4, PROT_READ, MAP_SHARED, fds.v[0], 0);
+	}
+	CHECK(seals >= 0 && (seals & (F_SEAL_SHRINK | F_SEAL_GROW | F_SEAL_WRITE)) ==
+				    (F_SEAL_SHRINK | F_SEAL_GROW | F_SEAL_WRITE),
+	      "seals %#x", seals);
+	CHECK(st.st_size == (off_t)w * h * 4, "%lld bytes", (long long)st.st_size);
+	CHECK(map != MAP_FAILED && !memcmp(map, px, (size_t)w * h * 4), "the memfd holds the pixels");
+	CHECK(image_arrives(&r, 0xffffffffu, PROTO_FILTER_NEAREST, 0, -1, 10, 20.25),
+	      "IMAGE into the rectangle, nearest");
+	CHECK(freed(&r, 0xffffffffu), "FREE_TEXTURE");
+	CHECK(expect(&r, PROTO_PRESENT, &q) && answer_sync(&r), "present, sync");
+	CHECK(finish(&r, err, sizeof(err)) == 0, "exit 0; stderr: %s", err);
+	if (map != MAP_FAILED)
+		munmap(map, (size_t)w * h * 4);
+	for (int i = 0; i < fds.n && i < PEER_MAX_FDS; i++)
+		close(fds.v[i]);
+	unlink(png);
+	free(px);
+}
+
+/* rasterctl with args: never connecting, exit 1, stderr naming file and saying reason. */
+static void check_unreadable(const char *const *args, size_t n, const char *file,
+			     const char *reason)
+{
+	struct run r;
+	char err[512];
+
+	CHECK(!start(&r, args, n), "%s: never connects", file);
+	CHECK(finish(&r, err, sizeof(err)) == 1, "%s: exit 1", file);
+	CHECK(strstr(err, file) && strstr(err, reason), "%s: stderr: %s", file, err);
+}
+
+/*
+ * A missing, truncated or non-PNG file is named with the reason, exit 1,
+ * before connecting; after other drawing, nothing more is sent and nothing
+ * presented.
+ */
+static void test_unreadable_png_stops_before_drawing(void)
+{
+	uint32_t *px = pixels(40, 30, 3);
+	const char *good = tmp_path("good.png"), *cut = tmp_path("cut.png");
+	const char *text = tmp_path("text.png"), *missing = tmp_path("missing.png");
+	const char *const a1[] = {"image", missing, "0", "0"};
+	const char *const a2[] = {"image", cut, "0", "0"};
+	const char *const a3[] = {"image", text, "0", "0"};
+	const char *scene = tmp_path("cut.scene");
+	const char *const a4[] = {"run", scene};
+	const char *const a5[] = {"clear", "0xff0000", "image", cut, "0", "0", "rect", "0", "0", "1", "1"};
+	struct proto_request q;
+	struct stat st;
+	struct run r;
+	char err[512];
+	FILE *f;
+
+	CHECK(write_png(good, px, 40, 30) && stat(good, &st) == 0 && truncate(good, 0) == 0,
+	      "setup");
+	CHECK(write_png(cut, px, 40, 30) && truncate(cut, st.st_size / 2) == 0, "cut");
+	f = fopen(text, "w");
+	CHECK(f && fputs("P3 not a PNG but a PPM header\n", f) >= 0 && !fclose(f), "text");
+	unlink(missing);
+	check_unreadable(a1, 4, missing, "No such file or directory");
+	check_unreadable(a2, 4, cut, "truncated");
+	check_unreadable(a3, 4, text, "Not a PNG file");
+	f = fopen(scene, "w");
+	CHECK(f && fprintf(f, "clear 0xff000000\ntexture 3 %s\nrect 0 0 1 1\n", cut) > 0 &&
+		      !fclose(f),
+	      "scene");
+	CHECK(start(&r, a4, 2), "connects for the scene's clear");
+	welcome(&r);
+	CHECK(expect(&r, PROTO_CLEAR, &q), "clear");
+	CHECK(answer_sync(&r), "then only the final sync: the run stops at the texture");
+	CHECK(finish(&r, err, sizeof(err)) == 1, "exit 1");
+	CHECK(strstr(err, ":2: ") && strstr(err, cut) && strstr(err, "truncated"), "stderr: %s",
+	      err);
+	CHECK(start(&r, a5, 11), "connects for the clear");
+	welcome(&r);
+	CHECK(expect(&r, PROTO_CLEAR, &q), "clear");
+	CHECK(answer_sync(&r), "then only the final sync: no texture, no rect, no present");
+	CHECK(finish(&r, err, sizeof(err)) == 1, "exit 1");
+	CHECK(strstr(err, cut) && strstr(err, "not a valid PNG") && strstr(err, "truncated"),
+	      "stderr: %s", err);
+	unlink(good);
+	unlink(cut);
+	unlink(text);
+	unlink(scene);
+	free(px);
+}
+
+/* blend, texture, texture-use, a mesh with uv, texture-free: their requests, in order. */
+static void test_texture_commands_and_blend(void)
+{
+	const uint32_t w = 4, h = 4;
+	uint32_t *px = pixels(w, h, 4);
+	const char *png = tmp_path("tex.png");
+	const char *const args[] = {"blend", "multiply", "texture", "7", png, "texture-use", "7",
+				    "nearest", "repeat", "mirror", "mesh", "list", "0,0@0,0",
+				    "10,0@1.5,0", "0,10@0,-0.25", "texture-free", "7", "blend",
+				    "src-over"};
+	struct proto_request q;
+	struct run r;
+	char err[512];
+
+	CHECK(write_png(png, px, w, h), "write %s", png);
+	CHECK(start(&r, args, sizeof(args) / sizeof(args[0])), "connects");
+	welcome(&r);
+	CHECK(expect(&r, PROTO_SET_BLEND, &q) && q.u.set_blend.op == PROTO_BLEND_MULTIPLY, "blend");
+	CHECK(expect(&r, PROTO_TEXTURE, &q) && q.u.texture.id == 7 && q.u.texture.width == w,
+	      "texture 7");
+	CHECK(texels_arrive(&r, 7, px, w, h), "its texels");
+	CHECK(expect(&r, PROTO_SET_TEXTURE, &q) && q.u.set_texture.id == 7 &&
+		      q.u.set_texture.filter == PROTO_FILTER_NEAREST &&
+		      q.u.set_texture.wrap_u == PROTO_WRAP_REPEAT &&
+		      q.u.set_texture.wrap_v == PROTO_WRAP_MIRROR,
+	      "texture-use");
+	CHECK(expect(&r, PROTO_MESH, &q) && q.u.mesh.m.attrs == PROTO_VERTEX_UV &&
+		      q.u.mesh.m.nvertices == 3 && proto_vertex_get(&q, 1).u == 1.5 &&
+		      proto_vertex_get(&q, 2).v == -0.25 && proto_vertex_get(&q, 1).x == 10,
+	      "a mesh with uv");
+	CHECK(freed(&r, 7), "texture-free");
+	CHECK(expect(&r, PROTO_SET_BLEND, &q) && q.u.set_blend.op == PROTO_BLEND_SRC_OVER, "blend");
+	CHECK(expect(&r, PROTO_PRESENT, &q) && answer_sync(&r), "present, sync");
+	CHECK(finish(&r, err, sizeof(err)) == 0, "exit 0; stderr: %s", err);
+	unlink(png);
+	free(px);
+}
+
+/* A refusal of any of an image's requests (here its TEXTURE) names the image's argument. */
+static void test_refused_texture_names_the_image(void)
+{
+	uint32_t *px = pixels(6, 2, 5);
+	const char *png = tmp_path("refused.png");
+	const char *const args[] = {"color", "0xffffffff", "image", png, "1", "1"};
+	struct proto_error_event e = {3, PROTO_ERR_NO_MEMORY, 9};
+	struct proto_request q;
+	struct run r;
+	char err[512];
+
+	CHECK(write_png(png, px, 6, 2), "write %s", png);
+	CHECK(start(&r, args, 6), "connects");
+	welcome(&r);
+	CHECK(expect(&r, PROTO_SET_COLOR, &q) && expect(&r, PROTO_TEXTURE, &q) &&
+		      texels_arrive(&r, 0xffffffffu, px, 6, 2) &&
+		      image_arrives(&r, 0xffffffffu, PROTO_FILTER_BILINEAR, 1, 1, 6, 2) &&
+		      freed(&r, 0xffffffffu) && expect(&r, PROTO_PRESENT, &q),
+	      "the image's requests");
+	peer_send(r.fd, PROTO_ERROR, 0, &e, sizeof(e), "no memory", 9);
+	CHECK(answer_sync(&r), "sync");
+	CHECK(finish(&r, err, sizeof(err)) == 1, "exit 1");
+	CHECK(strstr(err, "argument 5") && strstr(err, "no memory"), "stderr: %s", err);
+	unlink(png);
+	free(px);
+}
+
 int main(void)
 {
 	signal(SIGPIPE, SIG_IGN);
@@ -338,5 +629,10 @@ int main(void)
 	RUN(test_tessellate_prints_triangles);
 	RUN(test_tessellate_refused);
 	RUN(test_unknown_values_list_the_known);
+	RUN(test_image_small_inline);
+	RUN(test_image_large_in_a_sealed_memfd);
+	RUN(test_unreadable_png_stops_before_drawing);
+	RUN(test_texture_commands_and_blend);
+	RUN(test_refused_texture_names_the_image);
 	return check_done();
 }

@@ -572,7 +572,7 @@ static void test_files(void)
 	p = path_in_dir("cut.png");
 	for (size_t len = 0; len < m.len; len += 1 + len / 3)
 		CHECK(write_file(p, m.p, len) && pngin_read_file(p, &img, why) == -EINVAL &&
-			      !img.px && strstr(why, "truncated"),
+			      !img.px && strstr(why, len < 8 ? "too short" : "truncated"),
 		      "cut to %zu: %s", len, why);
 	CHECK(pngin_read_file(path_in_dir("missing.png"), &img, why) == -ENOENT && !img.px &&
 		      !strcmp(why, strerror(ENOENT)),
@@ -585,7 +585,7 @@ static void test_files(void)
 	      "text: %s", why);
 	p = path_in_dir("empty.png");
 	CHECK(write_file(p, "", 0) && pngin_read_file(p, &img, why) == -EINVAL && !img.px &&
-		      strstr(why, "truncated"),
+		      strstr(why, "too short to be a PNG file"),
 	      "empty: %s", why);
 	free(m.p);
 	free(mem.px);
