@@ -1,0 +1,268 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The blend operators of raster.h, per channel in integers. With s the
+ * colour, c the coverage and d the pixel, all in 1/255 units, s' = s c /
+ * 255 is kept exact as s c, in units of 1/65025, and each operator's result
+ * is formed exactly in units of 1/65025 (SRC's in 1/255^2) and rounded once:
+ * every channel is within 1/2 of the double-precision result. The results
+ * are monotonic in every input, and a channel <= alpha in both inputs
+ * bounds the result's channel by its alpha, so results stay premultiplied.
+ * SRC_OVER is blend_pixel of blend_cover, the fill loops' own arithmetic,
+ * so that both paths give the same pixels.
+ *
+ * At full coverage s' = s is whole and every result is a sum of products
+ * of bytes over 255, so runs go four pixels at a time in 16-bit lanes, as
+ * blend_mul4 does, with the same single rounding: the same pixels as one
+ * by one.
+ */
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
+#include "blend.h"
+
+typedef uint8_t blend_v16 __attribute__((vector_size(16)));
+typedef int16_t blend_s8 __attribute__((vector_size(16)));
+
+#ifdef __SSE2__
+/* Bytes added, saturated at 255: one instruction with SSE2. */
+static inline blend_v16 add_saturated(blend_v16 a, blend_v16 b)
+{
+	return (blend_v16)_mm_adds_epu8((__m128i)a, (__m128i)b);
+}
+#else
+/* Bytes added, saturated at 255: a sum that wraps is below b. */
+static inline blend_v16 add_saturated(blend_v16 a, blend_v16 b)
+{
+	blend_v16 r = a + b;
+
+	return r | (blend_v16)(r < b);
+}
+#endif
+
+/* The draw's colour at one coverage, as the operators take it. */
+struct term {
+	uint32_t src, cov; /* the colour; coverage 0 .. 255 */
+	uint32_t covered;  /* s' rounded to 1/255: blend_cover(src, cov) */
+	uint32_t s[4];	   /* s' exact, 1/65025 units, channel k at bit 8k (s[3] alpha) */
+	uint32_t ia;	   /* 65025 - s[3]: 1 - a_s' */
+};
+
+static struct term term_make(uint32_t src, uint32_t cov)
+{
+	struct term t = {.src = src, .cov = cov, .covered = blend_cover(src, cov)};
+
+	for (int k = 0; k < 4; k++)
+		t.s[k] = (src >> 8 * k & 255) * cov;
+	t.ia = 65025 - t.s[3];
+	return t;
+}
+
+/* n / 65025 rounded to nearest (never a tie: 65025 is odd), n < 2^32 - 32512. */
+static inline uint32_t div65025(uint32_t n)
+{
+	return (n + 32512) / 65025;
+}
+
+static inline uint32_t op_src_over(uint32_t d, const struct term *t)
+{
+	uint32_t ia = 255 - (t->covered >> 24);
+
+	return ia ? t->covered + blend_mul(d, ia) : t->covered;
+}
+
+/* s c + d (255 - c) rounded from 1/255^2 to 1/255: two channels a word, as blend_mul. */
+static inline uint32_t op_src(uint32_t d, const struct term *t)
+{
+	uint32_t c = t->cov, ic = 255 - c;
+	uint32_t rb = (t->src & 0x00ff00ffu) * c + (d & 0x00ff00ffu) * ic + 0x00800080u;
+	uint32_t ag = (t->src >> 8 & 0x00ff00ffu) * c + (d >> 8 & 0x00ff00ffu) * ic + 0x00800080u;
+
+	rb = ((rb + ((rb >> 8) & 0x00ff00ffu)) >> 8) & 0x00ff00ffu;
+	ag = (ag + ((ag >> 8) & 0x00ff00ffu)) & 0xff00ff00u;
+	return rb | ag;
+}
+
+/* s' (rounded: d is whole) plus d, each channel saturated at 255. */
+static inline uint32_t op_add(uint32_t d, const struct term *t)
+{
+	uint32_t rb = (t->covered & 0x00ff00ffu) + (d & 0x00ff00ffu);
+	uint32_t ag = (t->covered >> 8 & 0x00ff00ffu) + (d >> 8 & 0x00ff00ffu);
+
+	/* a lane past 255 has bit 8 set: turn it into 0xff */
+	rb |= 0x01000100u - (rb >> 8 & 0x00010001u);
+	ag |= 0x01000100u - (ag >> 8 & 0x00010001u);
+	return (rb & 0x00ff00ffu) | (ag & 0x00ff00ffu) << 8;
+}
+
+/*
+ * s' (d + 1 - a_d) + d (1 - a_s'), at most 1 for a premultiplied d; a
+ * channel of d past its alpha counts as the alpha.
+ */
+static inline uint32_t op_multiply(uint32_t d, const struct term *t)
+{
+	uint32_t da = d >> 24, out = 0;
+
+	for (int k = 0; k < 4; k++) {
+		uint32_t dc = d >> 8 * k & 255;
+
+		dc = dc < da ? dc : da;
+		out |= div65025(t->s[k] * (dc + 255 - da) + dc * t->ia) << 8 * k;
+	}
+	return out;
+}
+
+/* s' + d (1 - s'), channel by channel. */
+static inline uint32_t op_screen(uint32_t d, const struct term *t)
+{
+	uint32_t out = 0;
+
+	for (int k = 0; k < 4; k++) {
+		uint32_t dc = d >> 8 * k & 255;
+
+		out |= div65025(255 * t->s[k] + dc * (65025 - t->s[k])) << 8 * k;
+	}
+	return out;
+}
+
+/* d (1 - a_s'). */
+static inline uint32_t op_dst_out(uint32_t d, const struct term *t)
+{
+	uint32_t out = 0;
+
+	for (int k = 0; k < 4; k++)
+		out |= div65025((d >> 8 * k & 255) * t->ia) << 8 * k;
+	return out;
+}
+
+/* Each 16-bit lane n <= 65025 of rb (channels B, R) and ag (G, A) over 255, as blend_mul. */
+static inline blend_v4 div255_4(blend_v8 rb, blend_v8 ag)
+{
+	rb += 0x80;
+	ag += 0x80;
+	rb = (rb + (rb >> 8)) >> 8;
+	ag = (ag + (ag >> 8)) & 0xff00;
+	return (blend_v4)(rb | ag);
+}
+
+/* A pixel's two lane factors: channel lo in its low 16-bit lane, hi in its high one. */
+static inline blend_v8 lanes(uint32_t lo, uint32_t hi)
+{
+	return (blend_v8)((blend_v4){0} + (lo | hi << 16));
+}
+
+/* The channels B, R (rb) or G, A (ag) of s, each in its lane. */
+static inline blend_v8 lanes_rb(uint32_t s)
+{
+	return lanes(s & 255, s >> 16 & 255);
+}
+
+static inline blend_v8 lanes_ag(uint32_t s)
+{
+	return lanes(s >> 8 & 255, s >> 24);
+}
+
+/* ADD at full coverage: bytes added, saturated. */
+static inline blend_v4 solid_add(blend_v4 d, const struct term *t)
+{
+	return (blend_v4)add_saturated((blend_v16)d, (blend_v16)((blend_v4){0} + t->src));
+}
+
+/* MULTIPLY at full coverage: (s (d + 255 - a_d) + d (255 - a_s)) / 255. */
+static inline blend_v4 solid_multiply(blend_v4 d, const struct term *t)
+{
+	blend_v4 a4 = d >> 24;
+	blend_v8 da = (blend_v8)(a4 | a4 << 16);
+	blend_v8 ia = (blend_v8){0} + (uint16_t)(255 - (t->src >> 24));
+	blend_v8 rb = (blend_v8)d & 0xff, ag = (blend_v8)d >> 8, m;
+
+	/* channels past their alpha count as the alpha, as op_multiply has them (signed: bytes) */
+	m = (blend_v8)((blend_s8)rb > (blend_s8)da);
+	rb = (rb & ~m) | (da & m);
+	m = (blend_v8)((blend_s8)ag > (blend_s8)da);
+	ag = (ag & ~m) | (da & m);
+	return div255_4(lanes_rb(t->src) * (rb + 255 - da) + rb * ia,
+			lanes_ag(t->src) * (ag + 255 - da) + ag * ia);
+}
+
+/* SCREEN at full coverage: s + d (255 - s) / 255, channel by channel. */
+static inline blend_v4 solid_screen(blend_v4 d, const struct term *t)
+{
+	blend_v8 rb = (blend_v8)d & 0xff, ag = (blend_v8)d >> 8;
+
+	return div255_4(rb * (255 - lanes_rb(t->src)), ag * (255 - lanes_ag(t->src))) + t->src;
+}
+
+/* DST_OUT at full coverage: d (255 - a_s) / 255. */
+static inline blend_v4 solid_dst_out(blend_v4 d, const struct term *t)
+{
+	return blend_mul4(d, (blend_v8){0} + (uint16_t)(255 - (t->src >> 24)));
+}
+
+typedef uint32_t op_fn(uint32_t d, const struct term *t);
+typedef blend_v4 op4_fn(blend_v4 d, const struct term *t);
+
+/*
+ * One operator over a run, four pixels at a time by f4 when given (full
+ * coverage), the rest by f: inlined with f and f4 known, so that they are.
+ */
+static inline __attribute__((always_inline)) void run4(uint32_t *d, int32_t n, const struct term *t,
+						       op4_fn *f4, op_fn *f)
+{
+	int32_t i = 0;
+
+	for (; f4 && i + 4 <= n; i += 4) {
+		blend_v4 v;
+
+		memcpy(&v, d + i, sizeof(v));
+		v = f4(v, t);
+		memcpy(d + i, &v, sizeof(v));
+	}
+	for (; i < n; i++)
+		d[i] = f(d[i], t);
+}
+
+/* The operator f over a run, four at a time by f4 at full coverage: both inlined. */
+static inline __attribute__((always_inline)) void run(uint32_t *d, int32_t n, const struct term *t,
+						      op4_fn *f4, op_fn *f)
+{
+	if (t->cov == 255)
+		run4(d, n, t, f4, f);
+	else
+		run4(d, n, t, NULL, f);
+}
+
+void blend_any_span(uint32_t *d, int32_t n, uint32_t src, uint32_t cov, enum raster_blend op)
+{
+	struct term t = term_make(src, cov);
+
+	switch (op) {
+	case RASTER_BLEND_SRC:
+		if (cov == 255)
+			blend_fill(d, (size_t)(n > 0 ? n : 0), src);
+		else
+			run4(d, n, &t, NULL, op_src);
+		break;
+	case RASTER_BLEND_ADD:
+		run(d, n, &t, solid_add, op_add);
+		break;
+	case RASTER_BLEND_MULTIPLY:
+		run(d, n, &t, solid_multiply, op_multiply);
+		break;
+	case RASTER_BLEND_SCREEN:
+		run(d, n, &t, solid_screen, op_screen);
+		break;
+	case RASTER_BLEND_DST_OUT:
+		run(d, n, &t, solid_dst_out, op_dst_out);
+		break;
+	default:
+		run4(d, n, &t, NULL, op_src_over);
+		break;
+	}
+}
+
+uint32_t blend_any(uint32_t d, uint32_t src, uint32_t cov, enum raster_blend op)
+{
+	blend_any_span(&d, 1, src, cov, op);
+	return d;
+}
