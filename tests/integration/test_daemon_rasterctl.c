@@ -7,7 +7,8 @@
  * float32 cannot hold against the double calls; scenes piped in frame after
  * frame and the one-shot commands match the oracle; `snapshot` writes a PNG
  * of the front page; a line that does not parse stops the run there, and a
- * refused request is named by its line while the rest is drawn.
+ * refused request is named by its line while the rest is drawn; an
+ * unreadable PNG exits 1 naming it, and nothing is shown.
  *
  * rasterctl's layer lives as long as its connection, so each run ends with
  * `run -` on a pipe that is held open until the front page has been read.
@@ -746,11 +747,80 @@ static void refused_line_is_named_and_the_rest_drawn(void)
 	rd_disconnect(c);
 }
 
+/* w x h opaque pixels 0xffRRGGBB of the test's own. */
+static uint32_t *opaque_pixels(uint32_t w, uint32_t h, uint32_t seed)
+{
+	uint32_t *px = malloc((size_t)w * h * 4);
+
+	for (size_t i = 0; px && i < (size_t)w * h; i++)
+		px[i] = 0xff000000u | (((uint32_t)(i + seed) * 2654435761u) >> 8);
+	return px;
+}
+
+/* px (0xAARRGGBB) as an 8-bit RGBA PNG written by libpng at dir/name: its path. */
+static const char *write_png(const char *name, const uint32_t *px, uint32_t w, uint32_t h)
+{
+	png_image img = {.version = PNG_IMAGE_VERSION, .width = w, .height = h,
+			 .format = PNG_FORMAT_BGRA};
+	const char *path = write_file(name, "");
+
+	/* BGRA bytes are the little-endian 0xAARRGGBB */
+	CHECK(px && png_image_write_to_file(&img, path, 0, px, (png_int_32)w * 4, NULL),
+	      "write %s", path);
+	return path;
+}
+
+/*
+ * A truncated PNG, a missing one and one that is text, after a clear: exit
+ * 1 naming the file, and nothing shown: as many frames come as when
+ * rasterctl connects and draws nothing (`sync`), the display stays black.
+ */
+static void unreadable_png_draws_nothing(void)
+{
+	uint32_t *px = opaque_pixels(64, 64, 5);
+	static char buf[64 * 1024];
+	char good[128], cut[128], text[128], missing[128], err[512];
+	const char *files[3] = {cut, missing, text};
+	uint64_t before, after, idle;
+	FILE *in, *out;
+	size_t n = 0;
+
+	/* write_file's paths are reused: keep copies */
+	snprintf(good, sizeof(good), "%s", write_png("whole-png.png", px, 64, 64));
+	snprintf(cut, sizeof(cut), "%s", write_file("cut.png", ""));
+	snprintf(text, sizeof(text), "%s", write_file("text.png", "not a PNG\n"));
+	snprintf(missing, sizeof(missing), "%s/missing.png", dir);
+	in = fopen(good, "rb");
+	out = fopen(cut, "wb");
+	n = in ? fread(buf, 1, sizeof(buf), in) : 0;
+	CHECK(n > 100 && n < sizeof(buf) && out && fwrite(buf, 1, n / 2, out) == n / 2,
+	      "cut a PNG of %zu bytes", n);
+	if (in)
+		fclose(in);
+	if (out)
+		fclose(out);
+	before = settled_black();
+	CHECK(ctl_run((const char *[]){"sync", NULL}, err, sizeof(err)) == 0, "sync: %s", err);
+	idle = settled_black() - before;
+	for (int i = 0; i < 3; i++) {
+		const char *args[] = {"clear", "0xffffff", "image", files[i], "0", "0", NULL};
+
+		before = settled_black();
+		CHECK(ctl_run(args, err, sizeof(err)) == 1, "%s: exit status not 1", files[i]);
+		CHECK(strstr(err, files[i]) != NULL, "%s: not named: %s", files[i], err);
+		after = settled_black();
+		CHECK(after - before == idle, "%s: %llu frames shown, %llu without drawing", files[i],
+		      (unsigned long long)(after - before), (unsigned long long)idle);
+	}
+	free(px);
+}
+
 static void remove_dir(void)
 {
-	static const char *const files[] = {"every.scene", "whole.png",	   "part.png",
-					    "cut.scene",   "broken.scene", "refused.scene",
-					    "far.scene"};
+	static const char *const files[] = {"every.scene",   "whole.png",     "part.png",
+					    "cut.scene",     "broken.scene",  "refused.scene",
+					    "far.scene",     "whole-png.png", "cut.png",
+					    "text.png"};
 	char path[128];
 
 	for (size_t i = 0; i < sizeof(files) / sizeof(files[0]); i++) {
@@ -781,6 +851,7 @@ int main(void)
 	RUN(oversized_snapshot_is_refused);
 	RUN(bad_line_stops_the_run_there);
 	RUN(refused_line_is_named_and_the_rest_drawn);
+	RUN(unreadable_png_draws_nothing);
 	CHECK(daemon_stop(&d) == 0, "daemon did not exit cleanly");
 	CHECK(daemon_stop(&ref) == 0, "reference daemon did not exit cleanly");
 	remove_dir();
