@@ -65,8 +65,9 @@ $(B)/tests/integration/test_daemon_rasterctl.o: CPPFLAGS += \
 $(B)/tests/integration/test_daemon_rasterctl: $(B)/tests/integration/test_daemon_rasterctl.o \
 		$(INTEG_DEPS) $(B)/librasterd.a | $(B)/rasterctl
 	$(CC) $(LDFLAGS) -o $@ $^ $(PNG_LIBS) -lm
-# The one of long draws checks its geometry with the daemon's cost model.
+# The ones of long draws check their geometry with the daemon's cost model.
 $(B)/tests/integration/test_daemon_bands: $(B)/daemon/band.o
+$(B)/tests/integration/test_daemon_texture: $(B)/daemon/band.o
 $(B)/tests/integration/test_daemon_mesh: $(B)/tests/integration/test_daemon_mesh.o \
 		$(B)/daemon/band.o $(INTEG_DEPS)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
@@ -92,11 +93,13 @@ all: $(B)/examples/demo
 $(B)/tests/test_damage: $(B)/daemon/damage.o
 $(B)/tests/test_band: $(B)/daemon/band.o
 $(B)/tests/test_convert: $(B)/daemon/convert.o
+$(B)/tests/test_textures: $(B)/daemon/textures.o
 
 # The transport's and the requests' unit tests link the daemon objects they
 # drive, ahead of the libraries those use.
 DAEMON_SESSION_OBJ := $(addprefix $(B)/daemon/,session.o request.o snapshot.o conn.o band.o \
-		       layer.o buffers.o compositor.o convert.o damage.o log.o)
+		       layer.o buffers.o compositor.o convert.o damage.o log.o \
+		       textures.o request_texture.o)
 $(B)/tests/test_conn: $(B)/tests/unit/test_conn.o $(B)/daemon/conn.o $(B)/daemon/log.o $(PROTO_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
 $(B)/tests/test_request: $(B)/tests/unit/test_request.o $(DAEMON_SESSION_OBJ) $(PROTO_LIB) \
