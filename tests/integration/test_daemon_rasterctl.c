@@ -7,8 +7,11 @@
  * float32 cannot hold against the double calls; scenes piped in frame after
  * frame and the one-shot commands match the oracle; `snapshot` writes a PNG
  * of the front page; a line that does not parse stops the run there, and a
- * refused request is named by its line while the rest is drawn; an
- * unreadable PNG exits 1 naming it, and nothing is shown.
+ * refused request is named by its line while the rest is drawn. `image` of
+ * a PNG written here by libpng shows exactly its pixels, small (through
+ * the socket) and large (in a memfd); a scene of textures, textured meshes
+ * and blend operators shows what the same calls show; an unreadable PNG
+ * exits 1 naming it, and nothing is shown.
  *
  * rasterctl's layer lives as long as its connection, so each run ends with
  * `run -` on a pipe that is held open until the front page has been read.
@@ -770,6 +773,151 @@ static const char *write_png(const char *name, const uint32_t *px, uint32_t w, u
 	return path;
 }
 
+/* What the display shows with px (w x h, opaque) at x, y over black. */
+struct placed {
+	const uint32_t *px;
+	int32_t x, y;
+	uint32_t w, h;
+};
+
+static uint32_t placed_at(const struct placed *p, int i)
+{
+	int64_t u = i % W - p->x, v = i / W - p->y;
+
+	if (u < 0 || v < 0 || u >= p->w || v >= p->h)
+		return 0;
+	return p->px[v * p->w + u] & 0xffffff;
+}
+
+static int placed_mismatches(const struct front *f, const struct placed *p)
+{
+	int bad = 0;
+
+	for (int i = 0; i < W * H; i++)
+		bad += f->xrgb[i] != placed_at(p, i);
+	return bad;
+}
+
+static bool shows_placed(const struct front *f, const void *p)
+{
+	return placed_mismatches(f, p) == 0;
+}
+
+/*
+ * `image FILE X Y` shows the file's pixels exactly where it was put: a
+ * 40 x 30 PNG (through the socket) inside the display, and a 300 x 260 one
+ * (300 KiB, in a memfd) reaching off its top-left.
+ */
+static void image_shows_the_files_pixels(void)
+{
+	uint32_t *small = opaque_pixels(40, 30, 1), *large = opaque_pixels(300, 260, 2);
+	const char *sp = write_png("small.png", small, 40, 30);
+	const char *lp = write_png("large.png", large, 300, 260);
+	const struct placed at_small = {small, 13, 21, 40, 30}, at_large = {large, -50, -70, 300, 260};
+	const char *small_args[] = {"image", sp, "13", "21", "present", "run", "-", NULL};
+	const char *large_args[] = {"image", lp,	"-50", "-70", "--filter",
+				    "nearest", "present", "run", "-",	  NULL};
+	struct front f = {0};
+	struct ctl r;
+	char err[512];
+
+	CHECK(ctl_start(&r, small_args), "start rasterctl");
+	CHECK(front_wait(&d, &f, shows_placed, &at_small), "small: %d pixels differ",
+	      f.xrgb ? placed_mismatches(&f, &at_small) : -1);
+	front_free(&f);
+	CHECK(ctl_finish(&r, err, sizeof(err)) == 0 && !*err, "small: rasterctl failed: %s", err);
+	settled_black();
+	CHECK(ctl_start(&r, large_args), "start rasterctl");
+	CHECK(front_wait(&d, &f, shows_placed, &at_large), "large: %d pixels differ",
+	      f.xrgb ? placed_mismatches(&f, &at_large) : -1);
+	front_free(&f);
+	CHECK(ctl_finish(&r, err, sizeof(err)) == 0 && !*err, "large: rasterctl failed: %s", err);
+	settled_black();
+	free(small);
+	free(large);
+}
+
+/* A scene of blend operators, images, a texture and a textured mesh. */
+static const char texture_scene[] =
+	"clear 0x204060\n"
+	"image %s 5 5\n"
+	"image %s 60 10 50 40 nearest\n"
+	"blend multiply\n"
+	"image %s 30.5 20.25 70 60 trilinear\n"
+	"blend add\n"
+	"texture 9 %s\n"
+	"texture-use 9 bilinear repeat mirror\n"
+	"mesh strip 10,70,0xffffff@0,0 90,75,0xffff80@2,0 15,115,0x80ffff@0,1.5 "
+	"95,110,0xffffff@2,1.5\n"
+	"texture-free 9\n"
+	"blend dst-out\n"
+	"color 0x80000000\n"
+	"rect 100 60 30 30\n"
+	"blend src-over\n"
+	"present\n";
+
+static void draw_texture_scene(struct rd_conn *c, const uint32_t *a, const uint32_t *b)
+{
+	const struct rd_vertex v[4] = {
+		{10, 70, 0, 1, 0, 0, 0xffffffff}, {90, 75, 0, 1, 2, 0, 0xffffff80},
+		{15, 115, 0, 1, 0, 1.5, 0xff80ffff}, {95, 110, 0, 1, 2, 1.5, 0xffffffff}};
+	const uint32_t img = 0xffffffffu;
+
+	rd_clear(c, 0xff204060);
+	rd_texture(c, img, 40, 30, RD_TEXEL_ARGB8888, a, 40 * 4);
+	rd_image(c, img, 5, 5, 40, 30, RD_FILTER_BILINEAR);
+	rd_free_texture(c, img);
+	rd_texture(c, img, 24, 16, RD_TEXEL_ARGB8888, b, 24 * 4);
+	rd_image(c, img, 60, 10, 50, 40, RD_FILTER_NEAREST);
+	rd_free_texture(c, img);
+	rd_set_blend(c, RD_BLEND_MULTIPLY);
+	rd_texture(c, img, 24, 16, RD_TEXEL_ARGB8888, b, 24 * 4);
+	rd_image(c, img, 30.5, 20.25, 70, 60, RD_FILTER_TRILINEAR);
+	rd_free_texture(c, img);
+	rd_set_blend(c, RD_BLEND_ADD);
+	rd_texture(c, 9, 40, 30, RD_TEXEL_ARGB8888, a, 40 * 4);
+	rd_set_texture(c, 9, RD_FILTER_BILINEAR, RD_WRAP_REPEAT, RD_WRAP_MIRROR);
+	rd_mesh(c, v, 4, NULL, 0, RD_TRIANGLE_STRIP, RD_VERTEX_COLOR | RD_VERTEX_UV);
+	rd_free_texture(c, 9);
+	rd_set_blend(c, RD_BLEND_DST_OUT);
+	rd_set_color(c, 0x80000000);
+	rd_rect(c, 100, 60, 30, 30);
+	rd_set_blend(c, RD_BLEND_SRC_OVER);
+}
+
+/* The scene shows what the same librasterd calls show, pixel for pixel. */
+static void texture_scene_equals_the_same_calls(void)
+{
+	uint32_t *a = opaque_pixels(40, 30, 3), *b = opaque_pixels(24, 16, 4);
+	char text[sizeof(texture_scene) + 4 * 128];
+	const char *file, *pa, *pb;
+	struct rd_conn *c = NULL;
+	struct front want = {0};
+
+	/* some texels transparent and half, so that blending shows */
+	for (int i = 0; b && i < 24 * 16; i += 3)
+		b[i] = (b[i] & 0xffffff) | (uint32_t)(i * 37 % 256) << 24;
+	pa = write_png("a.png", a, 40, 30);
+	pb = write_png("b.png", b, 24, 16);
+	snprintf(text, sizeof(text), texture_scene, pa, pb, pb, pa);
+	file = write_file("texture.scene", text);
+	CHECK(rd_connect(ref.socket, &c) == 0, "connect to the reference daemon");
+	if (c && a && b) {
+		draw_texture_scene(c, a, b);
+		CHECK(ref_show(c, &want), "reference frame");
+		CHECK(rd_sync(c, NULL) == 0, "the reference calls were refused");
+		{
+			const char *run_args[] = {"run", file, "run", "-", NULL};
+
+			check_shows(run_args, &want, "texture scene against librasterd");
+		}
+	}
+	front_free(&want);
+	rd_disconnect(c);
+	free(a);
+	free(b);
+}
+
 /*
  * A truncated PNG, a missing one and one that is text, after a clear: exit
  * 1 naming the file, and nothing shown: as many frames come as when
@@ -819,8 +967,9 @@ static void remove_dir(void)
 {
 	static const char *const files[] = {"every.scene",   "whole.png",     "part.png",
 					    "cut.scene",     "broken.scene",  "refused.scene",
-					    "far.scene",     "whole-png.png", "cut.png",
-					    "text.png"};
+					    "far.scene",     "small.png",     "large.png",
+					    "a.png",	     "b.png",	      "texture.scene",
+					    "whole-png.png", "cut.png",	      "text.png"};
 	char path[128];
 
 	for (size_t i = 0; i < sizeof(files) / sizeof(files[0]); i++) {
@@ -851,6 +1000,8 @@ int main(void)
 	RUN(oversized_snapshot_is_refused);
 	RUN(bad_line_stops_the_run_there);
 	RUN(refused_line_is_named_and_the_rest_drawn);
+	RUN(image_shows_the_files_pixels);
+	RUN(texture_scene_equals_the_same_calls);
 	RUN(unreadable_png_draws_nothing);
 	CHECK(daemon_stop(&d) == 0, "daemon did not exit cleanly");
 	CHECK(daemon_stop(&ref) == 0, "reference daemon did not exit cleanly");
