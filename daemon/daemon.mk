@@ -83,9 +83,10 @@ demo:
 	$(MAKE) $(B)/rasterd $(B)/rasterctl $(B)/examples/demo
 	@sh examples/demo.sh $(B)
 
-$(B)/examples/demo: $(B)/examples/demo.o $(B)/librasterd.a
+# The demo reads its logo with rasterctl's PNG reader.
+$(B)/examples/demo: $(B)/examples/demo.o $(B)/client/rasterctl/pngin.o $(B)/librasterd.a
 	@mkdir -p $(dir $@)
-	$(CC) $(LDFLAGS) -o $@ $^ -lm
+	$(CC) $(LDFLAGS) -o $@ $^ $(PNG_LIBS) -lm
 
 all: $(B)/examples/demo
 

@@ -4,21 +4,24 @@
  * one shows a gradient sky, an antialiased rosette of polygons, even-odd
  * and nonzero stars, wide polylines with miter, round and bevel joins, a
  * fan of hairlines and a Gouraud-shaded cube in perspective, cut by a
- * translucent plane through the depth buffer; the upper one is a translucent panel with rings,
- * placed over part of it. Once both frames are on screen it runs the
+ * translucent plane through the depth buffer, the cube's faces tinting a
+ * brick texture, and a PNG logo with an alpha channel; the upper one is a
+ * translucent panel with rings, placed over part of it. Once both frames are on screen it runs the
  * command given after "--" (e.g. rasterctl snapshot demo.png) while the
  * layers are still shown, and exits with that command's status.
  *
- * Usage: demo [SOCKET] [-- COMMAND [ARG]...]
+ * Usage: demo [--logo FILE.png] [SOCKET] [-- COMMAND [ARG]...]
  */
 #include <errno.h>
 #include <math.h>
+#include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "rasterctl/pngin.h"
 #include "rasterd.h"
 
 #define PI 3.14159265358979323846
@@ -122,6 +125,32 @@ static void fan(struct rd_conn *c, float x, float y, float r)
 	}
 }
 
+/* The cube's texture id, and its side in texels. */
+#define TILE_TEXTURE 1
+#define TILE 64
+
+/*
+ * A grey tile of four bricks with dark mortar and a lit bevel, for the
+ * faces' colours to tint: texels 0xAARRGGBB, straight alpha.
+ */
+static void tile(struct rd_conn *c)
+{
+	static uint32_t t[TILE * TILE];
+
+	for (int y = 0; y < TILE; y++) {
+		for (int x = 0; x < TILE; x++) {
+			int row = y / (TILE / 4), bx = (x + (row % 2) * TILE / 4) % (TILE / 2);
+			int by = y % (TILE / 4);
+			bool mortar = bx < 2 || by < 2;
+			uint32_t v = mortar ? 70 : (uint32_t)(200 + 40 * (by < 5) - 30 * (by > 13));
+
+			v = v > 255 ? 255 : v;
+			t[y * TILE + x] = 0xff000000u | v << 16 | v << 8 | v;
+		}
+	}
+	rd_texture(c, TILE_TEXTURE, TILE, TILE, RD_TEXEL_ARGB8888, t, TILE * 4);
+}
+
 /* A point of the cube's world, turned and projected: pixels, and the eye depth as z and w. */
 static struct rd_vertex project(const double p[3], float cx, float cy, float size, uint32_t argb)
 {
@@ -158,6 +187,8 @@ static void cube(struct rd_conn *c, float cx, float cy, float size)
 			double p[3] = {i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1};
 
 			v[4 * f + k] = project(p, cx, cy, size, corners[(i + f) % 8]);
+			v[4 * f + k].u = k == 1 || k == 2 ? 2 : 0;
+			v[4 * f + k].v = k >= 2 ? 2 : 0;
 		}
 		uint32_t b = 4 * (uint32_t)f, tri[6] = {b, b + 1, b + 2, b, b + 2, b + 3};
 
@@ -169,15 +200,39 @@ static void cube(struct rd_conn *c, float cx, float cy, float size)
 
 		q[k] = project(p, cx, cy, size, plane_colours[k]);
 	}
+	tile(c);
+	rd_set_texture(c, TILE_TEXTURE, RD_FILTER_TRILINEAR, RD_WRAP_REPEAT, RD_WRAP_REPEAT);
 	rd_set_depth(c, true, RD_DEPTH_LESS, true);
-	rd_mesh(c, v, 24, idx, 36, RD_TRIANGLES, RD_VERTEX_COLOR | RD_VERTEX_Z | RD_VERTEX_W);
+	rd_mesh(c, v, 24, idx, 36, RD_TRIANGLES,
+		RD_VERTEX_COLOR | RD_VERTEX_Z | RD_VERTEX_W | RD_VERTEX_UV);
+	rd_set_texture(c, 0, RD_FILTER_NEAREST, RD_WRAP_CLAMP, RD_WRAP_CLAMP);
+	rd_free_texture(c, TILE_TEXTURE);
 	rd_mesh(c, q, 4, (const uint32_t[]){0, 1, 2, 0, 2, 3}, 6, RD_TRIANGLES,
 		RD_VERTEX_COLOR | RD_VERTEX_Z | RD_VERTEX_W);
 	rd_set_depth(c, false, RD_DEPTH_LESS, true);
 	rd_free_buffers(c, RD_BUFFER_DEPTH);
 }
 
-static void draw_background(struct rd_conn *c)
+#define LOGO_TEXTURE 2
+
+/* The PNG at path drawn at its own size at (x, y), its alpha blended: 0, or 1 with a message. */
+static int logo(struct rd_conn *c, const char *path, float x, float y)
+{
+	struct pngin_image img;
+	char why[PNGIN_WHY_MAX];
+
+	if (pngin_read_file(path, &img, why) < 0) {
+		fprintf(stderr, "demo: %s: %s\n", path, why);
+		return 1;
+	}
+	rd_texture(c, LOGO_TEXTURE, img.w, img.h, RD_TEXEL_ARGB8888, img.px, img.w * 4);
+	rd_image(c, LOGO_TEXTURE, x, y, img.w, img.h, RD_FILTER_BILINEAR);
+	rd_free_texture(c, LOGO_TEXTURE);
+	free(img.px);
+	return 0;
+}
+
+static int draw_background(struct rd_conn *c, const char *logo_path)
 {
 	const struct rd_info *i = rd_info(c);
 	float w = (float)i->width, h = (float)i->height;
@@ -187,11 +242,12 @@ static void draw_background(struct rd_conn *c)
 	sky(c, w, h);
 	rosette(c, w * 0.16f, h * 0.30f, 110 * s);
 	star(c, w * 0.42f, h * 0.28f, 95 * s, 5, 2, RD_FILL_EVEN_ODD, 0xffffe066);
-	star(c, w * 0.42f, h * 0.74f, 80 * s, 7, 3, RD_FILL_EVEN_ODD, 0xfff78c6b);
+	star(c, w * 0.42f, h * 0.665f, 80 * s, 7, 3, RD_FILL_EVEN_ODD, 0xfff78c6b);
 	star(c, w * 0.16f, h * 0.77f, 80 * s, 7, 3, RD_FILL_NONZERO, 0xff83d483);
 	zigzags(c, w * 0.56f, h * 0.08f);
 	fan(c, w - 12, h - 12, 250 * s);
 	cube(c, w * 0.9f, h * 0.235f, 46 * s);
+	return logo_path ? logo(c, logo_path, floorf(w * 0.3f), floorf(h * 0.845f)) : 0;
 }
 
 static void draw_panel(struct rd_conn *c)
@@ -249,12 +305,20 @@ static int run_command(char **argv)
 
 int main(int argc, char **argv)
 {
-	const char *path = argc > 1 && strcmp(argv[1], "--") ? argv[1] : NULL;
+	const char *path = NULL, *logo_path = NULL;
 	struct rd_conn *bg = NULL, *panel = NULL;
 	int cmd = 1, ret;
 
-	while (cmd < argc && strcmp(argv[cmd], "--"))
-		cmd++;
+	if (cmd + 1 < argc && strcmp(argv[cmd], "--logo") == 0) {
+		logo_path = argv[cmd + 1];
+		cmd += 2;
+	}
+	if (cmd < argc && strcmp(argv[cmd], "--"))
+		path = argv[cmd++];
+	if (cmd < argc && strcmp(argv[cmd], "--")) {
+		fprintf(stderr, "usage: demo [--logo FILE.png] [SOCKET] [-- COMMAND [ARG]...]\n");
+		return 2;
+	}
 	ret = rd_connect(path, &bg);
 	if (ret == 0)
 		ret = rd_connect(path, &panel);
@@ -262,7 +326,11 @@ int main(int argc, char **argv)
 		fprintf(stderr, "demo: cannot connect to rasterd: %s\n", strerror(-ret));
 		return 1;
 	}
-	draw_background(bg);
+	if (draw_background(bg, logo_path)) {
+		rd_disconnect(panel);
+		rd_disconnect(bg);
+		return 1;
+	}
 	draw_panel(panel);
 	ret = show(bg);
 	if (ret == 0)

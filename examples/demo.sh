@@ -16,7 +16,7 @@ while [ ! -S "$dir/sock" ]; do
 	[ "$i" -le 200 ] || { echo "demo: rasterd did not start" >&2; exit 1; }
 	sleep 0.05
 done
-RASTERD_SOCKET="$dir/sock" "$b/examples/demo" -- "$b/rasterctl" snapshot demo.png
+RASTERD_SOCKET="$dir/sock" "$b/examples/demo" --logo examples/logo.png -- "$b/rasterctl" snapshot demo.png
 kill -TERM "$pid"
 wait "$pid"
 echo "demo: wrote demo.png"
