@@ -41,4 +41,7 @@ int bench_mesh(const struct bench_opts *o);
 /* Each blend operator against SRC_OVER and against cairo's same operator ("blend" lines). */
 int bench_blend(const struct bench_opts *o);
 
+/* The daemon's cost model against image, textured mesh and texture work times ("cost" lines). */
+int bench_cost(const struct bench_opts *o);
+
 #endif

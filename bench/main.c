@@ -2,7 +2,7 @@
 /*
  * rasterbench: the rasterizer's benchmark.
  *
- *   rasterbench [--quick] [--reps N] [--csv FILE] [accuracy|compare|scaling|tessellate|mesh|blend]...
+ *   rasterbench [--quick] [--reps N] [--csv FILE] [accuracy|compare|scaling|tessellate|mesh|blend|cost]...
  *
  * Runs the named parts in order (all of them when none is named) and exits
  * non-zero when a part could not run; missed targets are reported with
@@ -26,6 +26,7 @@ static const struct part parts[] = {
 	{"tessellate", bench_tessellate},
 	{"mesh", bench_mesh},
 	{"blend", bench_blend},
+	{"cost", bench_cost},
 };
 
 #define NPARTS (sizeof(parts) / sizeof(parts[0]))
@@ -33,7 +34,7 @@ static const struct part parts[] = {
 static int usage(void)
 {
 	fprintf(stderr, "usage: rasterbench [--quick] [--reps N] [--csv FILE] "
-			"[accuracy|compare|scaling|tessellate|mesh|blend]...\n");
+			"[accuracy|compare|scaling|tessellate|mesh|blend|cost]...\n");
 	return 2;
 }
 

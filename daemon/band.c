@@ -30,16 +30,40 @@
 #define COST_TRIANGLE_AA 3000 /* an antialiased triangle's share of its strip's outline */
 #define COST_MESH_PIXEL 1     /* a pixel of the mesh's box: its mask resolved and blended */
 #define COST_TESS_POINT 50    /* a tessellated point, per log2 of the points */
-#define COST_IMAGE 500	      /* an image, its quad mapped and set up, in each band */
-#define COST_COPY_PIXEL 0.3   /* a pixel of an image copied 1:1 (opaque, SRC_OVER or SRC) */
-#define COST_TEXEL_BLEND 1    /* a pixel of an image 1:1 otherwise: its texel blended */
-#define COST_SAMPLE_NEAREST 2	/* a pixel's texel, nearest */
-#define COST_SAMPLE_BILINEAR 6	/* four texels weighted */
-#define COST_SAMPLE_TRILINEAR 14 /* two levels' four, weighted, and the level of detail */
 #define COST_TESS_PAIR 400    /* a pair of a tessellation's edges that share rows (may cross) */
 #define TESS_EDGES 3	      /* a tessellating fill's edges in a row, per edge of the polygon */
 /* The most a tessellation does within BAND_TESS_SCRATCH (measured: 25-80 ms) */
 #define TESS_WORK_MAX (8 * (uint64_t)BAND_BUDGET)
+
+/*
+ * Images and textured meshes, per pixel drawn (measured with rasterbench
+ * cost on 800 x 480, each an upper bound of what it stands for within
+ * about 1.2 to 2 times; see band.h).
+ */
+#define COST_IMAGE 500		/* an image, its quad mapped and set up, in each band */
+#define COST_COPY_PIXEL 0.2	/* 1:1, opaque, SRC_OVER or SRC: a row copied (0.11-0.13 ns) */
+#define COST_TEXEL_BLEND 2.7	/* 1:1 otherwise: a texel blended (SRC_OVER 2.2 ns) */
+#define COST_SCALED_NEAREST 4	/* an axis-aligned image from tables of taps (2.1-2.9 ns) */
+#define COST_SCALED_BILINEAR 9	/* the same, bilinear (5.2-7.3 ns) */
+#define COST_TRILINEAR_MAGNIFIED 21 /* an image's trilinear sample that is bilinear (17-18 ns) */
+/* Textures over this many bytes miss the cache once minified on both axes. */
+#define FAR_BYTES (1u << 20)
+
+/* What a texel sample of a filter costs a pixel, on each path. */
+struct sample_cost {
+	double image;	   /* an image's general path, its texels in the texture */
+	double mesh;	   /* a textured mesh's pixel, its texels in the texture */
+	double wrapped;	   /* a textured mesh's pixel whose triangle reaches past 0 .. 1 */
+	double far_slope;  /* minified on both axes, per log2 of the texels a pixel steps over 2 */
+	double far_most;   /* at most so much for that */
+	double persp;	   /* perspective (W): the division and its derivatives */
+};
+
+static const struct sample_cost sample_costs[RASTER_FILTER_COUNT] = {
+	[RASTER_FILTER_NEAREST] = {7, 17, 17, 3.5, 28, 6},
+	[RASTER_FILTER_BILINEAR] = {13, 26, 36, 14, 95, 8},
+	[RASTER_FILTER_TRILINEAR] = {46, 48, 72, 0, 0, 18},
+};
 
 /* Points of a round join or cap that do not grow with its turn: where it is clamped to the view. */
 #define ARC_FIXED_POINTS 14
@@ -63,7 +87,8 @@ struct profile {
 	double points, call_points; /* the fill call's points so far, the most of any call */
 	double edge_weight;	    /* a fill's edge counts so many times (tessellated fills) */
 	double triangle;	    /* a mesh triangle's outline work over its rows (antialiased) */
-	double sample;		    /* a textured pixel's sampling (0: none) */
+	const struct raster_sampler *smp; /* the texture sampled, or NULL */
+	double op;			  /* what the blend operator adds to a pixel blended alone */
 };
 
 /* A fill call's geometry is complete: its points are what its scratch grows with. */
@@ -113,21 +138,61 @@ static double pixel_cost(enum raster_aa aa)
 	return COST_PIXEL * (1 + ((unsigned)aa < RASTER_AA_COUNT ? rows[aa] : 16) * 2);
 }
 
-/*
- * A texel sample of a filter, per pixel drawn (see band.h); 0 without a
- * texture.
- */
-static double sample_cost(const struct raster_sampler *smp)
+/* What a blend operator adds to a pixel blended on its own (blend_op_pixel), over SRC_OVER. */
+static double op_cost(enum raster_blend op)
 {
-	static const double cost[RASTER_FILTER_COUNT] = {
-		[RASTER_FILTER_NEAREST] = COST_SAMPLE_NEAREST,
-		[RASTER_FILTER_BILINEAR] = COST_SAMPLE_BILINEAR,
-		[RASTER_FILTER_TRILINEAR] = COST_SAMPLE_TRILINEAR,
+	static const double cost[RASTER_BLEND_COUNT] = {
+		[RASTER_BLEND_SRC] = 12,    [RASTER_BLEND_ADD] = 14,	 [RASTER_BLEND_MULTIPLY] = 19,
+		[RASTER_BLEND_SCREEN] = 20, [RASTER_BLEND_DST_OUT] = 14,
 	};
 
-	if (!smp)
+	return (unsigned)op < RASTER_BLEND_COUNT ? cost[op] : 20;
+}
+
+/*
+ * A pixel of an image's general path (its quad drawn as a textured mesh of
+ * two triangles) under an AA mode, its sample and operator apart: the
+ * supersampling modes resolve more samples of the mask per pixel.
+ */
+static double image_aa_cost(enum raster_aa aa)
+{
+	static const double cost[RASTER_AA_COUNT] = {
+		[RASTER_AA_NONE] = 5.5,	    [RASTER_AA_EXACT] = 5.5,	  [RASTER_AA_GRID2] = 7,
+		[RASTER_AA_GRID4] = 8.5,    [RASTER_AA_GRID8] = 12,	  [RASTER_AA_GRID16] = 18,
+		[RASTER_AA_JITTER] = 10,    [RASTER_AA_STOCHASTIC] = 18, [RASTER_AA_ADAPTIVE] = 14,
+	};
+
+	return (unsigned)aa < RASTER_AA_COUNT ? cost[aa] : 18;
+}
+
+static const struct sample_cost *filter_cost(const struct raster_sampler *smp)
+{
+	return &sample_costs[(unsigned)smp->filter < RASTER_FILTER_COUNT ? smp->filter
+									  : RASTER_FILTER_TRILINEAR];
+}
+
+/*
+ * What a sample of smp adds once minified so that a pixel steps rho
+ * texels on both of the texture's axes (no texel of a cache line is used
+ * twice), in a texture over FAR_BYTES; trilinear samples the level that
+ * fits the step and adds nothing. NaN costs the most.
+ */
+static double far_cost(const struct raster_sampler *smp, double rho)
+{
+	const struct sample_cost *c = filter_cost(smp);
+	const struct raster_texture *t = smp->texture;
+
+	if (4 * (uint64_t)t->stride * (uint64_t)t->height <= FAR_BYTES || rho <= 2)
 		return 0;
-	return (unsigned)smp->filter < RASTER_FILTER_COUNT ? cost[smp->filter] : cost[2];
+	return rho > 2 ? min_d(c->far_slope * log2(rho / 2), c->far_most) : c->far_most;
+}
+
+/* The widest a pixel's sample of smp may cost on a textured mesh (surely_cheap). */
+static double mesh_sample_most(const struct raster_sampler *smp)
+{
+	const struct sample_cost *c = filter_cost(smp);
+
+	return c->wrapped + c->far_most + c->persp;
 }
 
 /* n more edges in each of the rows [y0, y1] of a sampled fill. */
@@ -177,6 +242,71 @@ static void add_box(struct profile *pf, double x0, double y0, double x1, double 
 		add_rows(pf, y0, y1,
 			 (w + 2) * pf->pixel +
 				 COST_FILL_COLUMN * ((double)pf->clip.x1 - pf->clip.x0) / rows);
+}
+
+/* The width of the convex polygon p[0, n) at height y (-Inf outside it). */
+static double width_at(const struct raster_point *p, int n, double y)
+{
+	double x0 = INFINITY, x1 = -INFINITY;
+
+	for (int i = 0; i < n; i++) {
+		struct raster_point a = p[i], b = p[(i + 1) % n];
+		double x;
+
+		if (!(y >= min_d(a.y, b.y) && y <= max_d(a.y, b.y)))
+			continue;
+		if (a.y == b.y) {
+			x0 = min_d(x0, min_d(a.x, b.x));
+			x1 = max_d(x1, max_d(a.x, b.x));
+			continue;
+		}
+		x = a.x + (b.x - a.x) * ((y - a.y) / (b.y - a.y));
+		x0 = min_d(x0, x);
+		x1 = max_d(x1, x);
+	}
+	return x1 - x0;
+}
+
+/* Parts of rows each slab of a convex polygon is costed in (add_convex). */
+#define CONVEX_PARTS 4
+
+/*
+ * The pixels the convex polygon p[0, n) (n <= 4) covers in each row of the
+ * clip, at per_px each. Between consecutive corners' heights its width is
+ * linear, so each such slab is cut into up to CONVEX_PARTS parts of whole
+ * rows, each costed at its wider end (at most the clip's width and the
+ * polygon's box in it), two pixels more for the antialiased edges.
+ */
+static void add_convex(struct profile *pf, const struct raster_point *p, int n, double per_px)
+{
+	double ys[4], x0 = INFINITY, x1 = -INFINITY, most;
+
+	for (int i = 0; i < n; i++) {
+		double y = p[i].y;
+		int j = i;
+
+		for (; j > 0 && ys[j - 1] > y; j--)
+			ys[j] = ys[j - 1];
+		ys[j] = y;
+		x0 = min_d(x0, p[i].x);
+		x1 = max_d(x1, p[i].x);
+	}
+	most = min_d(x1, pf->clip.x1) - max_d(x0, pf->clip.x0);
+	if (!(most >= 0) || !(per_px > 0))
+		return;
+	for (int i = 0; i + 1 < n; i++) {
+		double ya = max_d(ys[i], pf->clip.y0), yb = min_d(ys[i + 1], pf->clip.y1);
+		double r0 = floor(ya), rows = ceil(yb) - r0;
+		int parts = rows < CONVEX_PARTS ? 1 : CONVEX_PARTS;
+
+		for (int k = 0; ya < yb && k < parts; k++) {
+			double rs = r0 + floor(rows * k / parts), re = r0 + floor(rows * (k + 1) / parts);
+			double w = max_d(width_at(p, n, max_d(ya, rs)), width_at(p, n, min_d(yb, re)));
+
+			if (re > rs)
+				add_rows(pf, rs, re - 1, (min_d(w, most) + 2) * per_px);
+		}
+	}
 }
 
 /* The box of points so far, box[4]: grown by p. */
@@ -421,18 +551,15 @@ static void segments_profile(struct profile *pf, const struct pen *pen,
 }
 
 /* The vertices of triangle i of a mesh request, in the order its topology gives. */
-static void mesh_triangle(const struct proto_request *req, uint32_t i, struct proto_point64 t[3])
+static void mesh_triangle(const struct proto_request *req, uint32_t i, struct proto_vertex64 t[3])
 {
 	uint8_t topo = req->u.mesh.m.topology;
 	uint32_t k[3] = {3 * i, 3 * i + 1, 3 * i + 2};
 
 	if (topo != PROTO_TOPO_LIST)
 		k[0] = topo == PROTO_TOPO_FAN ? 0 : i, k[1] = i + 1, k[2] = i + 2;
-	for (int j = 0; j < 3; j++) {
-		struct proto_vertex64 v = proto_vertex_get(req, proto_index_get(req, k[j]));
-
-		t[j] = (struct proto_point64){v.x, v.y};
-	}
+	for (int j = 0; j < 3; j++)
+		t[j] = proto_vertex_get(req, proto_index_get(req, k[j]));
 }
 
 /* Triangles of a mesh request. */
@@ -447,30 +574,75 @@ static uint32_t mesh_triangles(const struct proto_request *req)
 }
 
 /*
+ * Texels a pixel of the triangle t steps over along the texture's two
+ * axes, the fewer of them: its uv's affine derivatives on screen, scaled
+ * to the texture (perspective apart). Infinite for a triangle of no area.
+ */
+static double triangle_rho(const struct proto_vertex64 t[3], const struct raster_texture *tex)
+{
+	double ex1 = t[1].x - t[0].x, ey1 = t[1].y - t[0].y, ex2 = t[2].x - t[0].x;
+	double ey2 = t[2].y - t[0].y, det = ex1 * ey2 - ey1 * ex2;
+	double du1 = t[1].u - t[0].u, du2 = t[2].u - t[0].u, dv1 = t[1].v - t[0].v;
+	double dv2 = t[2].v - t[0].v;
+	double ru = max_d(fabs(du1 * ey2 - du2 * ey1), fabs(du2 * ex1 - du1 * ex2)) * tex->width;
+	double rv = max_d(fabs(dv1 * ey2 - dv2 * ey1), fabs(dv2 * ex1 - dv1 * ex2)) * tex->height;
+
+	return det != 0 ? min_d(ru, rv) / fabs(det) : INFINITY;
+}
+
+/* Whether a vertex of t has u or v outside 0 .. 1 (its samples take the wrap's path). */
+static bool triangle_wraps(const struct proto_vertex64 t[3])
+{
+	for (int j = 0; j < 3; j++)
+		if (!(t[j].u >= 0 && t[j].u <= 1 && t[j].v >= 0 && t[j].v <= 1))
+			return true;
+	return false;
+}
+
+/*
+ * What the texture adds to each pixel a textured triangle t covers: its
+ * sample (in the texture or past it), far taps, perspective.
+ */
+static double triangle_sample(const struct profile *pf, const struct proto_vertex64 t[3],
+			      bool persp)
+{
+	const struct sample_cost *c = filter_cost(pf->smp);
+
+	return (triangle_wraps(t) ? c->wrapped : c->mesh) +
+	       far_cost(pf->smp, triangle_rho(t, pf->smp->texture)) + (persp ? c->persp : 0);
+}
+
+/*
  * A mesh: each triangle's edges in the rows they cross, and the pixels of
- * its box in each of its rows (coverage, attributes, depth test); the
- * mesh's box resolved and blended once; the vertices converted and the
- * triangles binned again in every band.
+ * its box in each of its rows (coverage, attributes, depth test); textured,
+ * the pixels it covers sampled; the mesh's box resolved and blended once;
+ * the vertices converted and the triangles binned again in every band.
  */
 static void mesh_profile(struct profile *pf, const struct proto_request *req)
 {
 	uint32_t n = mesh_triangles(req);
-	double all[4] = NO_BOX, shade = pf->pixel + COST_SHADE + pf->sample;
+	bool persp = req->u.mesh.m.attrs & PROTO_VERTEX_W;
+	double all[4] = NO_BOX, shade = pf->pixel + COST_SHADE + pf->op;
 
 	for (uint32_t i = 0; i < n; i++) {
-		struct proto_point64 t[3];
+		struct proto_vertex64 t[3];
+		struct raster_point q[3];
 		double box[4] = NO_BOX, w;
 
 		mesh_triangle(req, i, t);
 		for (int j = 0; j < 3; j++) {
-			add_edge(pf, rpt(t[j]), rpt(t[(j + 1) % 3]));
-			grow_box(box, t[j]);
+			q[j] = (struct raster_point){t[j].x, t[j].y};
+			grow_box(box, (struct proto_point64){t[j].x, t[j].y});
 		}
+		for (int j = 0; j < 3; j++)
+			add_edge(pf, q[j], q[(j + 1) % 3]);
 		w = min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0);
 		if (w >= 0)
 			add_rows(pf, box[1], box[3],
 				 (w + 2) * shade +
 					 pf->triangle / max_d(ceil(box[3]) - floor(box[1]), 1));
+		if (pf->smp && w >= 0)
+			add_convex(pf, q, 3, triangle_sample(pf, t, persp));
 		grow_box(all, (struct proto_point64){box[0], box[1]});
 		grow_box(all, (struct proto_point64){box[2], box[3]});
 	}
@@ -486,6 +658,12 @@ static void mesh_profile(struct profile *pf, const struct proto_request *req)
 	call_end(pf);
 }
 
+/* Whether q is an axis-aligned rectangle with q0 q1 along x, as raster_draw_image asks. */
+static bool axis_rect(const struct proto_point64 q[4])
+{
+	return q[0].y == q[1].y && q[1].x == q[2].x && q[2].y == q[3].y && q[3].x == q[0].x;
+}
+
 /*
  * Whether an IMAGE's quad maps the texture's texels 1:1 onto whole pixels:
  * an axis-aligned rectangle of the texture's size at whole coordinates.
@@ -494,37 +672,107 @@ static bool image_one_to_one(const struct proto_request *req, const struct raste
 {
 	const struct proto_point64 *q = req->u.image.q;
 
-	return q[0].x == floor(q[0].x) && q[0].y == floor(q[0].y) && q[1].y == q[0].y &&
-	       q[3].x == q[0].x && q[2].x == q[1].x && q[2].y == q[3].y &&
+	return axis_rect(q) && q[0].x == floor(q[0].x) && q[0].y == floor(q[0].y) &&
 	       q[1].x - q[0].x == t->width && q[3].y - q[0].y == t->height;
 }
 
 /*
- * An image: its quad's four edges as a fill's, and every pixel of its box
- * in each of its rows sampled and blended, or copied when it is 1:1 and
- * opaque under SRC_OVER or SRC; its quad set up again in every band.
+ * Texels a pixel of the quad q steps over along the texture's axes, the
+ * more (*hi) and the fewer (*lo) of them: the texture's sides over the
+ * shorter of the quad's sides that each maps to.
+ */
+static void quad_rho(const struct proto_point64 q[4], const struct raster_texture *t, double *lo,
+		     double *hi)
+{
+	double u = min_d(hypot(q[1].x - q[0].x, q[1].y - q[0].y),
+			 hypot(q[2].x - q[3].x, q[2].y - q[3].y));
+	double v = min_d(hypot(q[3].x - q[0].x, q[3].y - q[0].y),
+			 hypot(q[2].x - q[1].x, q[2].y - q[1].y));
+	double ru = u > 0 ? t->width / u : INFINITY, rv = v > 0 ? t->height / v : INFINITY;
+
+	*lo = min_d(ru, rv);
+	*hi = max_d(ru, rv);
+}
+
+/*
+ * Whether raster_draw_image draws q from tables of taps: an axis-aligned
+ * rectangle, every pixel drawn wholly covered (aliased, or whole
+ * coordinates), a filter that samples as nearest or bilinear there
+ * (trilinear when magnified, rho at most 1; taken at 0.999 here, where
+ * the rasterizer's rounding cannot decide otherwise).
+ */
+static bool image_scaled(const struct proto_point64 q[4], const struct raster_style *st,
+			 const struct raster_sampler *smp, double rho)
+{
+	bool whole = true;
+
+	for (int i = 0; i < 4; i++)
+		whole = whole && q[i].x == floor(q[i].x) && q[i].y == floor(q[i].y);
+	return axis_rect(q) && (st->aa == RASTER_AA_NONE || whole) &&
+	       (smp->filter != RASTER_FILTER_TRILINEAR || !smp->texture->mipmaps || rho < 0.999);
+}
+
+/*
+ * Whether the quad is a parallelogram up to rounding (2^-40 of its size),
+ * which the rasterizer draws affine, without w.
+ */
+static bool parallelogram(const struct proto_point64 q[4])
+{
+	double dx = q[2].x - q[1].x - (q[3].x - q[0].x), dy = q[2].y - q[1].y - (q[3].y - q[0].y);
+	double size = 0;
+
+	for (int i = 1; i < 4; i++)
+		size = max_d(size, max_d(fabs(q[i].x - q[0].x), fabs(q[i].y - q[0].y)));
+	return max_d(fabs(dx), fabs(dy)) <= size * 0x1p-40;
+}
+
+/*
+ * An image, by the rasterizer's path for it: texels 1:1 copied or blended
+ * over its box's rows; an axis-aligned rectangle sampled from tables over
+ * them; otherwise its quad's four edges as a fill's, and the pixels it
+ * covers in each row sampled, shaded under the AA mode and blended. Its
+ * quad set up again in every band.
  */
 static void image_profile(struct profile *pf, const struct proto_request *req,
 			  const struct raster_style *st, const struct raster_sampler *smp)
 {
 	const struct proto_point64 *q = req->u.image.q;
-	double box[4] = NO_BOX, w, pixel = pf->pixel + pf->sample;
+	const struct raster_texture *t = smp->texture;
+	const struct sample_cost *c = filter_cost(smp);
+	double box[4] = NO_BOX, w, lo, hi, pixel;
+	struct raster_point p[4];
 
 	for (int i = 0; i < 4; i++) {
-		add_edge(pf, rpt(q[i]), rpt(q[(i + 1) % 4]));
 		grow_box(box, q[i]);
+		p[i] = rpt(q[i]);
 	}
-	if (image_one_to_one(req, smp->texture))
-		pixel = smp->texture->opaque && (st->blend == RASTER_BLEND_SRC_OVER ||
-						 st->blend == RASTER_BLEND_SRC)
-				? COST_COPY_PIXEL
-				: COST_TEXEL_BLEND;
-	w = min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0);
-	if (w >= 0)
-		add_rows(pf, box[1], box[3], (w + 2) * pixel);
+	quad_rho(q, t, &lo, &hi);
 	pf->prep += COST_IMAGE;
 	pf->points += 4;
 	call_end(pf);
+	if (image_one_to_one(req, t) || image_scaled(q, st, smp, hi)) {
+		if (image_one_to_one(req, t))
+			pixel = t->opaque && (st->blend == RASTER_BLEND_SRC_OVER ||
+					      st->blend == RASTER_BLEND_SRC)
+					? COST_COPY_PIXEL
+					: COST_TEXEL_BLEND + pf->op;
+		else
+			pixel = (smp->filter == RASTER_FILTER_NEAREST ? COST_SCALED_NEAREST
+								      : COST_SCALED_BILINEAR) +
+				pf->op;
+		w = min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0);
+		if (w >= 0)
+			add_rows(pf, box[1], box[3], (w + 2) * pixel);
+		return;
+	}
+	for (int i = 0; i < 4; i++)
+		add_edge(pf, p[i], p[(i + 1) % 4]);
+	pixel = image_aa_cost(st->aa) + pf->op + far_cost(smp, lo) +
+		(smp->filter == RASTER_FILTER_TRILINEAR && hi <= 1 ? COST_TRILINEAR_MAGNIFIED
+								   : c->image);
+	if (!parallelogram(q))
+		pixel += c->persp;
+	add_convex(pf, p, 4, pixel);
 }
 
 /* The requests whose draws band_profile knows. */
@@ -559,7 +807,8 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 	pf.pixel = pixel_cost(st->aa);
 	pf.edge_weight = st->method == RASTER_METHOD_TESSELLATE ? TESS_EDGES : 1;
 	pf.triangle = st->aa == RASTER_AA_NONE ? 0 : COST_TRIANGLE_AA;
-	pf.sample = sample_cost(smp);
+	pf.smp = smp;
+	pf.op = op_cost(st->blend);
 	for (int32_t i = 0; i <= 2 * h + 1; i++)
 		rows[i] = 0;
 	if (pf.clip.x0 >= pf.clip.x1)
@@ -658,11 +907,14 @@ static bool surely_cheap(const struct proto_request *req, const struct raster_st
 			return false;
 	} else if (req->opcode == PROTO_MESH) {
 		n = mesh_triangles(req);
-		edge = 3 * edge + w * h * (pixel_cost(st->aa) + COST_SHADE + sample_cost(smp));
+		edge = 3 * edge + w * h * (pixel_cost(st->aa) + COST_SHADE + op_cost(st->blend) +
+					   (smp ? mesh_sample_most(smp) : 0));
 		per_point = COST_TRIANGLE + 3 * COST_VERTEX;
 	} else if (req->opcode == PROTO_IMAGE) {
 		n = 1;
-		edge = 4 * edge + w * h * sample_cost(smp);
+		edge = 4 * edge + w * h * (image_aa_cost(st->aa) + op_cost(st->blend) +
+					   filter_cost(smp)->image + filter_cost(smp)->far_most +
+					   filter_cost(smp)->persp);
 		per_point = COST_IMAGE;
 	} else {
 		n = req->opcode == PROTO_POLYLINE ? req->u.polyline.count

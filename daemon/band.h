@@ -92,16 +92,29 @@
 #define BAND_MAX_BANDS (4 * BAND_REQUEST_MAX / BAND_BUDGET + 2)
 
 /*
- * Texture work outside the bands, per texel, in the same units: a client's
- * texels converted (TEXTURE_DATA, a converted memfd texture when it is
- * made and at each TEXTURE_DAMAGE) or scanned for opacity (a sealed one
- * sampled in place), and mip levels built over them. A client's batch of
- * requests ends for the loop turn once such work passes BAND_BUDGET
- * (session.c), so that a flood of small requests each converting a large
- * texture is spread over turns.
+ * Texture work outside the bands, in the same units (rasterbench cost):
+ * a client's texel converted (TEXTURE_DATA, a memfd texture's copy when it
+ * is made and at each TEXTURE_DAMAGE), into memory the texture has just
+ * allocated, by format (2.4, 2.3, 1.8-1.9 and 0.7 ns measured); a texel
+ * scanned where it is (a sealed in-place one's opacity, any in-place
+ * one's pages faulted in); a page of a client's memfd read, which may be
+ * a hole the kernel fills with a new zeroed page in the daemon's name
+ * (10-12 us measured, the most a page costs); a texel of a mip level,
+ * the mean of four texels of an even level below (2.4 ns) or box filtered
+ * from up to nine of an odd one (57 ns). textures.h carries this work
+ * out a part of rows at a time, each part within what the loop turn has
+ * left of BAND_BUDGET (one row at least), and a client's later requests
+ * wait for it; a client's batch of requests ends for the loop turn once
+ * such work, and its draws' time, pass BAND_BUDGET (session.c).
  */
-#define BAND_COST_TEXEL_CONVERT 2
-#define BAND_COST_TEXEL_MIPMAP 3
+#define BAND_COST_TEXEL_ARGB8888 3.2
+#define BAND_COST_TEXEL_PREMUL 3.0
+#define BAND_COST_TEXEL_RGB565 2.5
+#define BAND_COST_TEXEL_A8 1.0
+#define BAND_COST_TEXEL_SCAN 0.5
+#define BAND_COST_PAGE 15000
+#define BAND_COST_MIP_EVEN 3
+#define BAND_COST_MIP_ODD 70
 
 struct band {
 	struct raster_rect clip; /* the request's clip */

@@ -839,17 +839,18 @@ static struct texture *draw_texture(const struct client *c, const struct proto_r
 }
 
 /*
- * Texture id, t, that a draw samples with smp exists, with the mip levels
- * a trilinear filter needs built (*brought: t when they were allocated
- * now). False when refused (answered).
+ * Texture id, t, that a draw samples with smp exists, and the mip levels a
+ * trilinear filter needs are allocated (c->brought: t, when that was now)
+ * and built, or are being built: *wait, the draw waits for them (c->busy).
+ * False when refused (answered).
  */
 static bool texture_ready(struct client *c, uint16_t opcode, uint32_t id, struct texture *t,
-			  const struct raster_sampler *smp, struct texture **brought)
+			  const struct raster_sampler *smp, bool *wait)
 {
 	char text[64];
 	uint64_t need;
 
-	*brought = NULL;
+	*wait = false;
 	if (id && !t) {
 		snprintf(text, sizeof(text), "texture %u does not exist", id);
 		fail(c, opcode, PROTO_ERR_STATE, text);
@@ -858,10 +859,6 @@ static bool texture_ready(struct client *c, uint16_t opcode, uint32_t id, struct
 	if (!t || smp->filter != RASTER_FILTER_TRILINEAR)
 		return true;
 	need = texture_mipmap_need(t);
-	c->turn_work += (uint64_t)raster_rect_area(need ? raster_rect_of_size(t->tex.width,
-									     t->tex.height)
-							: t->mip_dirty) *
-			BAND_COST_TEXEL_MIPMAP;
 	if (need > memory_left(c)) {
 		fail(c, opcode, PROTO_ERR_LIMIT, "mip levels over the per-client memory limit");
 		return false;
@@ -870,26 +867,33 @@ static bool texture_ready(struct client *c, uint16_t opcode, uint32_t id, struct
 		fail(c, opcode, PROTO_ERR_NO_MEMORY, "no memory for the mip levels");
 		return false;
 	}
-	*brought = need ? t : NULL;
+	if (need)
+		c->brought = t;
+	if (texture_busy(t, true)) {
+		c->busy = t;
+		c->busy_levels = true;
+		*wait = true;
+	}
 	return true;
 }
 
 /*
  * Before a draw's first band: what it needs exists (texture id, t, and its
- * mip levels; the depth buffer) and its bands are planned. False when it
- * is refused (answered); a refused draw leaves nothing it brought.
+ * mip levels; the depth buffer) and its bands are planned, or it waits for
+ * its texture's levels (*wait). False when it is refused (answered); a
+ * refused draw leaves nothing it brought.
  */
 static bool draw_prepare(struct client *c, const struct proto_request *req, uint32_t id,
-			 struct texture *t, const struct raster_sampler *smp)
+			 struct texture *t, const struct raster_sampler *smp, bool *wait)
 {
 	bool had_depth = c->layer.buffers.depth.z != NULL;
-	struct texture *brought = NULL;
+	bool ready = texture_ready(c, req->opcode, id, t, smp, wait);
 	const char *why = "";
 	int err = -EINVAL;
 
-	if (!texture_ready(c, req->opcode, id, t, smp, &brought))
-		return false;
-	if (buffers_ready(c, req)) {
+	if (ready && *wait)
+		return true;
+	if (ready && buffers_ready(c, req)) {
 		err = band_plan(&c->band, req, &c->style, t ? smp : NULL, &c->layer.draw,
 				memory_left(c), &why);
 		if (err == -E2BIG)
@@ -899,8 +903,9 @@ static bool draw_prepare(struct client *c, const struct proto_request *req, uint
 	}
 	if (err < 0 && !had_depth)
 		buffers_free(&c->layer.buffers, PROTO_BUFFER_DEPTH);
-	if (err < 0 && brought)
-		texture_free_mipmaps(brought);
+	if (err < 0 && c->brought)
+		texture_free_mipmaps(c->brought);
+	c->brought = NULL;
 	return err == 0;
 }
 
@@ -915,12 +920,18 @@ static bool draw_band(const struct request_env *env, struct client *c,
 	const struct raster_sampler *sampler = t ? &smp : NULL;
 	struct raster_rect clip;
 	uint64_t t0, took;
+	bool wait;
 
 	if (!band_active(&c->band)) {
-		if (!draw_prepare(c, req, id, t, &smp))
+		if (!draw_prepare(c, req, id, t, &smp, &wait))
 			return true;
+		if (wait)
+			return false;
 		if (!band_active(&c->band)) {
+			/* what it took counts against the turn: the client's batch ends past the budget */
+			t0 = clock_now_ns();
 			draw(env, c, req, sampler);
+			c->turn_work += clock_now_ns() - t0;
 			scratch_release(env);
 			return true;
 		}

@@ -55,12 +55,23 @@ static bool room_for(struct client *c, uint16_t opcode, uint32_t id, uint64_t by
 	return true;
 }
 
-/* Into the table, or destroyed (answered). */
-static void put(struct client *c, uint16_t opcode, struct texture *t)
+/* Into the table, or destroyed (answered): false then. */
+static bool put(struct client *c, uint16_t opcode, struct texture *t)
 {
 	if (textures_put(&c->textures, t) < 0) {
 		texture_destroy(t);
 		request_refuse(c, opcode, PROTO_ERR_NO_MEMORY, "no memory for the texture");
+		return false;
+	}
+	return true;
+}
+
+/* t has texels to read: the client's later requests wait for them (session.c). */
+static void read_later(struct client *c, struct texture *t)
+{
+	if (texture_busy(t, false)) {
+		c->busy = t;
+		c->busy_levels = false;
 	}
 }
 
@@ -102,7 +113,7 @@ static void do_texture_data(struct client *c, const struct proto_request *req)
 			       "rectangle outside the texture");
 	else {
 		texture_write(t, r, req->u.texture_data.texels);
-		c->turn_work += (uint64_t)r->w * r->h * BAND_COST_TEXEL_CONVERT;
+		c->turn_work += texture_convert_cost(t->format, (uint64_t)r->w * r->h);
 	}
 }
 
@@ -122,17 +133,14 @@ static void memfd_texture(struct client *c, const struct proto_texture_memfd *m,
 	if (!room_for(c, PROTO_TEXTURE_MEMFD, m->id, texture_memfd_bytes(m)))
 		return;
 	t = texture_create_memfd(fd, m, sealed);
-	/* converted, or scanned for opacity when sealed */
-	if (t && (t->texels || sealed))
-		c->turn_work += (uint64_t)m->width * m->height * BAND_COST_TEXEL_CONVERT;
 	if (!t && errno == ENOMEM)
 		request_refuse(c, PROTO_TEXTURE_MEMFD, PROTO_ERR_NO_MEMORY,
 			       "no memory for the texture");
 	else if (!t)
 		request_refuse(c, PROTO_TEXTURE_MEMFD, PROTO_ERR_BAD_VALUE,
 			       "the memfd cannot be mapped for reading");
-	else
-		put(c, PROTO_TEXTURE_MEMFD, t);
+	else if (put(c, PROTO_TEXTURE_MEMFD, t))
+		read_later(c, t);
 }
 
 static void do_texture_memfd(struct client *c, const struct proto_texture_memfd *m)
@@ -162,8 +170,7 @@ static void do_texture_damage(struct client *c, const struct proto_texture_rect 
 			       "rectangle outside the texture");
 	else {
 		texture_damage(t, r);
-		if (t->texels && !t->sealed)
-			c->turn_work += (uint64_t)r->w * r->h * BAND_COST_TEXEL_CONVERT;
+		read_later(c, t);
 	}
 }
 

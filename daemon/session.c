@@ -3,6 +3,7 @@
 #include <stdlib.h>
 #include <sys/epoll.h>
 
+#include "clock.h"
 #include "request.h"
 #include "session.h"
 
@@ -21,6 +22,7 @@ struct client *session_create(int fd)
 	c->conn = conn;
 	c->style = raster_style_default();
 	c->depth = (struct depth_state){false, {RASTER_DEPTH_LESS, true}};
+	c->busy_slow = 1;
 	c->binding.sampler = (struct raster_sampler){NULL, RASTER_FILTER_NEAREST, RASTER_WRAP_CLAMP,
 						     RASTER_WRAP_CLAMP};
 	return c;
@@ -65,15 +67,43 @@ static bool process_one(struct client *c, const struct request_env *env)
 		return false;
 	if (band_active(&c->band) && !band_turn(&c->band))
 		return false;
-	if (!band_active(&c->band))
+	if (!c->again)
 		c->requests++;
 	err = proto_decode_request(conn->in + conn->in_pos, h.size, &req, &why);
+	c->again = false;
 	if (err != PROTO_ERR_NONE)
 		request_refuse(c, h.opcode, err, why);
 	else if (!request_dispatch(env, c, &req))
-		return false;
+		c->again = true;
+	if (c->again)
+		return c->busy != NULL; /* its texture's work goes on now, a band the next turn */
 	conn_consume(conn, h.size);
 	return true;
+}
+
+/*
+ * Some of the texture work in progress, within what the turn has left:
+ * false when it is done. Where a part took longer than the model said
+ * (page faults the machine makes dearer, a loaded machine), the later
+ * parts of the work are made smaller by as much, up to BUSY_SLOW_MAX.
+ */
+#define BUSY_SLOW_MAX 16.0
+
+static bool texture_step(struct client *c)
+{
+	uint64_t left = c->turn_work < BAND_BUDGET ? BAND_BUDGET - c->turn_work : 0;
+	uint64_t t0 = clock_now_ns(), cost, took;
+
+	cost = texture_work(c->busy, c->busy_levels, (uint64_t)((double)left / c->busy_slow));
+	took = clock_now_ns() - t0;
+	c->turn_work += took > cost ? took : cost;
+	if (cost && took > cost * c->busy_slow)
+		c->busy_slow = took < cost * BUSY_SLOW_MAX ? (double)took / cost : BUSY_SLOW_MAX;
+	if (texture_busy(c->busy, c->busy_levels))
+		return true;
+	c->busy = NULL;
+	c->busy_slow = 1;
+	return false;
 }
 
 bool session_process(struct client *c, const struct request_env *env)
@@ -84,11 +114,12 @@ bool session_process(struct client *c, const struct request_env *env)
 	for (int i = 0; i < SESSION_BATCH && more && !c->conn->dead && c->turn_work < BAND_BUDGET;
 	     i++) {
 		snapshot_send(&c->snapshot, c->conn);
-		more = process_one(c, env);
+		if (!c->busy || !texture_step(c))
+			more = process_one(c, env);
 	}
 	snapshot_send(&c->snapshot, c->conn);
 	conn_compact(c->conn);
-	return (more || band_active(&c->band)) && !c->conn->dead;
+	return (more || band_active(&c->band) || c->busy) && !c->conn->dead;
 }
 
 bool session_done(const struct client *c)

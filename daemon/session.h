@@ -61,7 +61,14 @@ struct client {
 	struct band band;   /* the request at the input's head, when it is drawn band by band */
 	struct frames frames;
 	struct snapshot snapshot;
-	uint64_t turn_work; /* texture work this loop turn (band.h): the batch ends past BAND_BUDGET */
+	uint64_t turn_work; /* texture work and draws this loop turn (band.h): the batch ends past
+			       BAND_BUDGET */
+	bool again;	    /* the request at the input's head was begun and is not done */
+	struct texture *busy; /* a texture whose work (textures.h) is in progress: the later
+				 requests wait for it */
+	bool busy_levels;     /* its mip levels are built too (a trilinear draw waits for them) */
+	double busy_slow;     /* its parts took so many times what the model said (1 at first) */
+	struct texture *brought; /* whose levels the draw at the input's head allocated */
 };
 
 /* Take over a connected socket fd: NULL (fd closed) on failure. */
@@ -69,9 +76,9 @@ struct client *session_create(int fd);
 void session_destroy(struct client *c); /* NULL-safe */
 
 /*
- * Carry out up to SESSION_BATCH buffered requests (fewer once their
- * texture work passes BAND_BUDGET), or one band of a long draw, in env;
- * true when more could run now.
+ * Carry out the texture work in progress and up to SESSION_BATCH buffered
+ * requests (fewer once that work and their draws pass BAND_BUDGET), or
+ * one band of a long draw, in env; true when more could run now.
  */
 bool session_process(struct client *c, const struct request_env *env);
 

@@ -3,6 +3,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <linux/magic.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/mman.h>
@@ -10,6 +11,7 @@
 #include <sys/vfs.h>
 #include <unistd.h>
 
+#include "band.h"
 #include "textures.h"
 
 /* round(x / 255) for x in 0 .. 255 * 255, exactly. */
@@ -79,6 +81,16 @@ uint32_t texture_convert(uint32_t *dst, const uint8_t *src, uint32_t n, uint32_t
 		translucent += p >> 24 != 255;
 	}
 	return translucent;
+}
+
+uint64_t texture_convert_cost(uint32_t format, uint64_t n)
+{
+	double per = format == PROTO_TEXEL_ARGB8888	    ? BAND_COST_TEXEL_ARGB8888
+		     : format == PROTO_TEXEL_ARGB8888_PREMUL ? BAND_COST_TEXEL_PREMUL
+		     : format == PROTO_TEXEL_RGB565	    ? BAND_COST_TEXEL_RGB565
+							    : BAND_COST_TEXEL_A8;
+
+	return (uint64_t)ceil(per * (double)n);
 }
 
 static uint32_t count_translucent(const uint32_t *p, uint32_t n)
@@ -205,17 +217,12 @@ static void convert_memfd(struct texture *t, uint32_t x, uint32_t y, uint32_t w,
 	convert_rect(t, t->rows + (size_t)y * t->stride + x * bpp, t->stride, x, y, w, h);
 }
 
-/* A texture sampled in place: opaque only when sealed and so scanned once. */
+/* A texture sampled in place, its rows to be scanned (opaque only when sealed). */
 static void sample_in_place(struct texture *t)
 {
-	uint64_t translucent = 0;
-
 	t->tex.pixels = (const uint32_t *)(const void *)t->rows;
 	t->tex.stride = (int32_t)(t->stride / 4);
-	for (int32_t j = 0; t->sealed && j < t->tex.height; j++)
-		translucent += count_translucent(t->tex.pixels + (size_t)j * (uint32_t)t->tex.stride,
-						 (uint32_t)t->tex.width);
-	t->tex.opaque = t->sealed && translucent == 0;
+	t->tex.opaque = false;
 }
 
 struct texture *texture_create_memfd(int fd, const struct proto_texture_memfd *m, bool sealed)
@@ -237,6 +244,7 @@ struct texture *texture_create_memfd(int fd, const struct proto_texture_memfd *m
 	}
 	t->map = map;
 	t->rows = t->map + (m->offset - start);
+	t->unread = raster_rect_of_size(t->tex.width, t->tex.height);
 	if (in_place(m)) {
 		sample_in_place(t);
 		return t;
@@ -245,14 +253,6 @@ struct texture *texture_create_memfd(int fd, const struct proto_texture_memfd *m
 		texture_destroy(t);
 		errno = ENOMEM;
 		return NULL;
-	}
-	convert_memfd(t, 0, 0, m->width, m->height);
-	if (sealed) {
-		/* nothing can change: the copy is all that is needed */
-		munmap(t->map, t->map_len);
-		t->map = NULL;
-		t->rows = NULL;
-		t->map_len = 0;
 	}
 	return t;
 }
@@ -276,11 +276,15 @@ void texture_write(struct texture *t, const struct proto_texture_rect *r, const 
 
 void texture_damage(struct texture *t, const struct proto_texture_rect *r)
 {
+	struct raster_rect d = {(int32_t)r->x, (int32_t)r->y, (int32_t)(r->x + r->w),
+				(int32_t)(r->y + r->h)};
+
 	if (t->sealed)
 		return;
-	if (t->texels)
-		convert_memfd(t, r->x, r->y, r->w, r->h);
-	mark_dirty(t, r);
+	if (!t->texels)
+		mark_dirty(t, r);
+	else if (!raster_rect_empty(d))
+		t->unread = raster_rect_empty(t->unread) ? d : raster_rect_union(t->unread, d);
 }
 
 uint64_t texture_bytes(const struct texture *t)
@@ -300,28 +304,148 @@ uint64_t texture_mipmap_need(const struct texture *t)
 int texture_mipmaps(struct texture *t)
 {
 	size_t bytes = raster_mipmap_bytes(t->tex.width, t->tex.height);
-	int err;
 
-	if (!bytes)
+	if (!bytes || t->mipmaps)
 		return 0; /* 1 x 1: level 0 is all there is */
-	if (!t->mipmaps) {
-		t->mipmaps = malloc(bytes);
-		if (!t->mipmaps)
-			return -ENOMEM;
-		err = raster_mipmap_build(&t->tex, t->mipmaps, NULL);
-		if (err < 0) {
-			texture_free_mipmaps(t);
-			return err;
-		}
-		t->tex.mipmaps = t->mipmaps;
-		t->mip_dirty = (struct raster_rect){0, 0, 0, 0};
-		return 0;
+	t->mipmaps = malloc(bytes);
+	if (!t->mipmaps)
+		return -ENOMEM;
+	t->tex.mipmaps = t->mipmaps;
+	t->mip_dirty = raster_rect_of_size(t->tex.width, t->tex.height);
+	return 0;
+}
+
+bool texture_busy(const struct texture *t, bool levels)
+{
+	return !raster_rect_empty(t->unread) ||
+	       (levels && t->mipmaps && !raster_rect_empty(t->mip_dirty));
+}
+
+/*
+ * Pages of the client's memory that k rows of w bytes, stride apart,
+ * touch at most: each row's own (one more where it starts inside a page),
+ * or those of their whole span when rows share pages.
+ */
+static double row_pages(uint32_t k, uint64_t w, uint64_t stride)
+{
+	double own = (double)k * (double)(w / 4096 + 2);
+	double span = ((double)(k - 1) * (double)stride + (double)w) / 4096 + 2;
+
+	return own < span ? own : span;
+}
+
+/* What reading k rows of the unread rectangle costs: each texel, each page faulted in. */
+static double read_cost(const struct texture *t, uint32_t k)
+{
+	uint32_t w = (uint32_t)(t->unread.x1 - t->unread.x0);
+	uint64_t bpp = t->texels ? proto_texel_bpp(t->format) : 4;
+	double texels = (double)k * w;
+
+	return (t->texels ? (double)texture_convert_cost(t->format, (uint64_t)texels)
+			  : texels * BAND_COST_TEXEL_SCAN) +
+	       row_pages(k, w * bpp, t->stride) * BAND_COST_PAGE;
+}
+
+/*
+ * What building the mip levels over k rows of the dirty rectangle costs,
+ * at most: each level's part is half the one below it and two texels (the
+ * box filter's reach), within the level; an even level's texels are the
+ * mean of four, an odd one's box filtered (raster/texture.c).
+ */
+static double mip_cost(const struct texture *t, uint32_t k)
+{
+	double w = t->mip_dirty.x1 - t->mip_dirty.x0, h = k, sum = 0;
+	int32_t lw = t->tex.width, lh = t->tex.height;
+
+	while (lw > 1 || lh > 1) {
+		int32_t nw = lw > 1 ? lw / 2 : 1, nh = lh > 1 ? lh / 2 : 1;
+		bool even = lw == 2 * nw && lh == 2 * nh;
+
+		w = fmin(nw, w / 2 + 2);
+		h = fmin(nh, h / 2 + 2);
+		sum += w * h * (even ? BAND_COST_MIP_EVEN : BAND_COST_MIP_ODD);
+		lw = nw, lh = nh;
 	}
-	if (raster_rect_empty(t->mip_dirty))
-		return 0;
-	err = raster_mipmap_build(&t->tex, t->mipmaps, &t->mip_dirty);
-	t->mip_dirty = (struct raster_rect){0, 0, 0, 0};
-	return err;
+	return sum;
+}
+
+/* The most rows of left whose cost(t, rows) is within budget, one at least. */
+static uint32_t rows_within(const struct texture *t, uint32_t left, uint64_t budget,
+			    double (*cost)(const struct texture *, uint32_t))
+{
+	uint32_t k = left;
+	double c;
+
+	while (k > 1 && (c = cost(t, k)) > (double)budget) {
+		double fit = (double)k * (double)budget / c;
+
+		k = fit < k - 1 ? (uint32_t)fit : k - 1;
+		k = k ? k : 1;
+	}
+	return k;
+}
+
+/* Read rows of the unread rectangle: converted into the owned texels, or scanned in place. */
+static uint64_t read_rows(struct texture *t, uint64_t budget)
+{
+	struct raster_rect *u = &t->unread;
+	uint32_t w = (uint32_t)(u->x1 - u->x0);
+	uint32_t k = rows_within(t, (uint32_t)(u->y1 - u->y0), budget, read_cost);
+	uint64_t cost = (uint64_t)read_cost(t, k);
+
+	if (t->texels) {
+		convert_memfd(t, (uint32_t)u->x0, (uint32_t)u->y0, w, k);
+		mark_dirty(t, &(struct proto_texture_rect){t->id, t->format, (uint32_t)u->x0,
+							  (uint32_t)u->y0, w, k});
+	}
+	for (uint32_t j = 0; !t->texels && j < k; j++)
+		t->translucent += count_translucent(t->tex.pixels + (size_t)(u->y0 + (int32_t)j) *
+									(uint32_t)t->tex.stride +
+							    u->x0,
+						    w);
+	u->y0 += (int32_t)k;
+	if (!raster_rect_empty(*u))
+		return cost;
+	*u = (struct raster_rect){0, 0, 0, 0};
+	if (!t->texels) {
+		t->tex.opaque = t->sealed && t->translucent == 0;
+	} else if (t->sealed) {
+		/* nothing can change: the copy is all that is needed */
+		munmap(t->map, t->map_len);
+		t->map = NULL;
+		t->rows = NULL;
+		t->map_len = 0;
+	}
+	return cost;
+}
+
+/*
+ * Build the mip levels over rows of the dirty rectangle. Parts built in
+ * order from its top give the levels of it built at once: a texel of a
+ * level is built again with every part that changes one it depends on,
+ * the last time after all of them.
+ */
+static uint64_t build_rows(struct texture *t, uint64_t budget)
+{
+	struct raster_rect *d = &t->mip_dirty, part = *d;
+	uint32_t k = rows_within(t, (uint32_t)(d->y1 - d->y0), budget, mip_cost);
+	uint64_t cost = (uint64_t)mip_cost(t, k);
+
+	part.y1 = part.y0 + (int32_t)k;
+	raster_mipmap_build(&t->tex, t->mipmaps, &part);
+	d->y0 = part.y1;
+	if (raster_rect_empty(*d))
+		*d = (struct raster_rect){0, 0, 0, 0};
+	return cost;
+}
+
+uint64_t texture_work(struct texture *t, bool levels, uint64_t budget)
+{
+	if (!raster_rect_empty(t->unread))
+		return read_rows(t, budget);
+	if (levels && t->mipmaps && !raster_rect_empty(t->mip_dirty))
+		return build_rows(t, budget);
+	return 0;
 }
 
 void texture_free_mipmaps(struct texture *t)

@@ -32,6 +32,14 @@
  * rectangle, whose levels are rebuilt before the next draw that needs
  * them.
  *
+ * Reading a memfd's texels (converting them, or scanning those sampled in
+ * place, which faults their pages in) and building mip levels is work that
+ * may take far longer than a loop turn: it is left pending when a texture
+ * is made, damaged or needs its levels, and carried out by texture_work()
+ * a part of rows at a time, each part costed by band.h's
+ * BAND_COST_TEXEL_* and BAND_COST_PAGE. Until texture_busy() is false the
+ * texture must not be sampled (its client's later requests wait).
+ *
  * Memory: texture_bytes() is every byte a texture holds, owned texels,
  * mip levels and the length of a mapping (its pages are the client's, but
  * the daemon's reads fault them in: a hole punched in an unsealed memfd
@@ -65,6 +73,7 @@ struct texture {
 	uint32_t stride;     /* bytes from one of its rows to the next */
 	uint32_t *mipmaps;   /* levels 1 ..; NULL until a trilinear draw needs them */
 	struct raster_rect mip_dirty; /* texels changed since the levels were built */
+	struct raster_rect unread;    /* the client's texels still to read (texture_work) */
 };
 
 /* A client's textures, sorted by id. */
@@ -78,6 +87,9 @@ struct textures {
  * premultiplied ARGB32 at dst: how many of them have alpha < 255.
  */
 uint32_t texture_convert(uint32_t *dst, const uint8_t *src, uint32_t n, uint32_t format);
+
+/* What converting n texels of format costs, in band.h's units. */
+uint64_t texture_convert_cost(uint32_t format, uint64_t n);
 
 /* Bytes of the owned texels of a w x h texture. */
 uint64_t texture_texel_bytes(uint32_t w, uint32_t h);
@@ -98,14 +110,18 @@ uint64_t texture_memfd_bytes(const struct proto_texture_memfd *m);
 
 /*
  * The texture of m over fd (checked by texture_memfd_check; the caller
- * still closes fd): NULL and errno when it cannot be mapped or converted.
+ * still closes fd), its texels still to read (texture_busy): NULL and
+ * errno when it cannot be mapped or its copy allocated.
  */
 struct texture *texture_create_memfd(int fd, const struct proto_texture_memfd *m, bool sealed);
 
 /* Write texels (r->w x r->h, packed, in the texture's format) at r, inside an inline texture. */
 void texture_write(struct texture *t, const struct proto_texture_rect *r, const uint8_t *texels);
 
-/* The client changed the texels of r, inside a memfd texture: later draws see them. */
+/*
+ * The client changed the texels of r, inside a memfd texture: later draws
+ * see them, once a converted one has read them again (texture_busy).
+ */
 void texture_damage(struct texture *t, const struct proto_texture_rect *r);
 
 /* Bytes the texture holds now. */
@@ -114,8 +130,23 @@ uint64_t texture_bytes(const struct texture *t);
 /* Bytes texture_mipmaps() would allocate now (0 when the levels exist). */
 uint64_t texture_mipmap_need(const struct texture *t);
 
-/* Allocate the mip levels if they are not yet, and build what is dirty: 0 or -ENOMEM. */
+/*
+ * Allocate the mip levels if they are not yet, all of them to be built
+ * (texture_busy with levels): 0 or -ENOMEM.
+ */
 int texture_mipmaps(struct texture *t);
+
+/*
+ * Whether work is left before t may be sampled: the client's texels to
+ * read, and with levels, mip levels to build.
+ */
+bool texture_busy(const struct texture *t, bool levels);
+
+/*
+ * Carry out some of that work, in order: rows of it, as many as cost at
+ * most budget (band.h's units) by the model, one at least. What they cost.
+ */
+uint64_t texture_work(struct texture *t, bool levels, uint64_t budget);
 
 /* Free the mip levels (they come back at the next trilinear draw). */
 void texture_free_mipmaps(struct texture *t);

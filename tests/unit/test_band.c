@@ -13,8 +13,12 @@
  * never drawn in one turn, and a batch of 8 such polygons, each at its
  * tessellation's bound, is refused. An image costs its box's rows only,
  * a 1:1 opaque one less than a translucent one and that less than one
- * scaled and filtered, filters in order, a quad to 10^15 no more than the
- * layer's; a textured mesh more than the same mesh untextured.
+ * scaled and filtered, filters in order (a magnified trilinear rectangle
+ * as a bilinear one, the rasterizer's path for it), any operator but
+ * SRC_OVER more, a rotated quad more than the rectangle of its box's size
+ * and each of its rows by the pixels it covers there, a quad to 10^15 no
+ * more than the layer's; a textured mesh more than the same mesh
+ * untextured, its triangles' texels far apart more than near.
  */
 #include <errno.h>
 #include <stdint.h>
@@ -420,52 +424,77 @@ static void images_cost_their_pixels_by_filter(void)
 {
 	uint32_t texels[1];
 	struct raster_texture opaque = {texels, 200, 100, 200, NULL, true}, clear = opaque;
+	struct raster_texture mipped = clear;
 	const double one[8] = {10, 250, 210, 250, 210, 350, 10, 350};
 	const double scaled[8] = {10, 250, 310, 250, 310, 400, 10, 400};
+	const double small[8] = {10, 250, 110, 250, 110, 300, 10, 300};
 	const double layer[8] = {0, 0, 640, 0, 640, 480, 0, 480};
 	const double huge[8] = {-1e15, -1e15, 1e15, -1e15, 1e15, 1e15, -1e15, 1e15};
-	uint64_t copy, blend, near, bil, tri, r0 = 300, r1 = 300, out = 100;
+	/* a square of side 200 turned by 45 degrees: 141 px either side of its centre */
+	const double diamond[8] = {300, 100, 441.4, 241.4, 300, 382.8, 158.6, 241.4};
+	uint64_t copy, blend, near, bil, tri, r0 = 300, r1 = 300, out = 100, top = 110, mid = 241;
 
 	clear.opaque = false;
+	mipped.mipmaps = texels;
 	copy = image_cost(&opaque, one, RASTER_FILTER_BILINEAR, RASTER_BLEND_SRC_OVER, &out);
 	blend = image_cost(&clear, one, RASTER_FILTER_BILINEAR, RASTER_BLEND_SRC_OVER, NULL);
 	CHECK(out == 0, "a row outside the image costs %llu", (unsigned long long)out);
 	CHECK(copy < blend, "1:1 opaque %llu, translucent %llu", (unsigned long long)copy,
 	      (unsigned long long)blend);
-	CHECK(image_cost(&opaque, one, RASTER_FILTER_BILINEAR, RASTER_BLEND_ADD, NULL) == blend,
-	      "a 1:1 opaque image under ADD is copied");
+	CHECK(image_cost(&opaque, one, RASTER_FILTER_BILINEAR, RASTER_BLEND_ADD, NULL) ==
+			      image_cost(&clear, one, RASTER_FILTER_BILINEAR, RASTER_BLEND_ADD, NULL) &&
+		      image_cost(&clear, one, RASTER_FILTER_BILINEAR, RASTER_BLEND_ADD, NULL) > blend,
+	      "a 1:1 opaque image under ADD is blended as a translucent one, over SRC_OVER's");
 	near = image_cost(&clear, scaled, RASTER_FILTER_NEAREST, RASTER_BLEND_SRC_OVER, NULL);
 	bil = image_cost(&clear, scaled, RASTER_FILTER_BILINEAR, RASTER_BLEND_SRC_OVER, NULL);
-	tri = image_cost(&clear, scaled, RASTER_FILTER_TRILINEAR, RASTER_BLEND_SRC_OVER, NULL);
-	CHECK(blend < near && near < bil && bil < tri, "1:1 %llu, nearest %llu, bilinear %llu, "
-	      "trilinear %llu", (unsigned long long)blend, (unsigned long long)near,
+	tri = image_cost(&mipped, scaled, RASTER_FILTER_TRILINEAR, RASTER_BLEND_SRC_OVER, NULL);
+	CHECK(blend < near && near < bil && bil == tri, "1:1 %llu, nearest %llu, bilinear %llu, "
+	      "magnified trilinear %llu", (unsigned long long)blend, (unsigned long long)near,
 	      (unsigned long long)bil, (unsigned long long)tri);
+	/* minified, trilinear samples two levels where bilinear takes its tables */
+	CHECK(image_cost(&mipped, small, RASTER_FILTER_TRILINEAR, RASTER_BLEND_SRC_OVER, NULL) >
+		      2 * image_cost(&mipped, small, RASTER_FILTER_BILINEAR, RASTER_BLEND_SRC_OVER,
+				     NULL),
+	      "a minified trilinear rectangle costs no more than a bilinear one");
+	for (int op = RASTER_BLEND_SRC; op < RASTER_BLEND_COUNT; op++)
+		CHECK(image_cost(&clear, scaled, RASTER_FILTER_NEAREST, (enum raster_blend)op, NULL) >
+			      near,
+		      "operator %d costs no more than SRC_OVER", op);
+	/* the diamond covers its box's middle row across, its top row at a point */
+	image_cost(&clear, diamond, RASTER_FILTER_BILINEAR, RASTER_BLEND_SRC_OVER, &top);
+	image_cost(&clear, diamond, RASTER_FILTER_BILINEAR, RASTER_BLEND_SRC_OVER, &mid);
+	CHECK(top * 4 < mid, "the diamond's row at its top %llu, at its middle %llu",
+	      (unsigned long long)top, (unsigned long long)mid);
+	CHECK(image_cost(&clear, diamond, RASTER_FILTER_BILINEAR, RASTER_BLEND_SRC_OVER, NULL) * 3 <
+		      image_cost(&clear,
+				 (const double[8]){158.6, 100, 441.4, 100, 441.4, 382.8, 158.6, 382.8},
+				 RASTER_FILTER_BILINEAR, RASTER_BLEND_SRC_OVER, NULL) *
+			      2,
+	      "the diamond (half its box) costs over two thirds of its box");
 	image_cost(&clear, layer, RASTER_FILTER_TRILINEAR, RASTER_BLEND_SRC_OVER, &r0);
 	image_cost(&clear, huge, RASTER_FILTER_TRILINEAR, RASTER_BLEND_SRC_OVER, &r1);
 	CHECK(r1 <= r0 + 100, "a row of a 10^15 quad %llu, of the layer's %llu",
 	      (unsigned long long)r1, (unsigned long long)r0);
 }
 
-static void textured_meshes_cost_their_samples(void)
+/* The whole profile's cost of a quad mesh over the 640 x 480 layer, u v over 0 .. k, sampling smp. */
+static uint64_t quad_mesh_cost(double k, const struct raster_sampler *smp)
 {
 	const float v[8] = {0, 0, 640, 0, 640, 480, 0, 480};
 	const uint16_t idx[6] = {0, 1, 2, 0, 2, 3};
-	uint32_t texels[1], px[1];
-	struct raster_texture t = {texels, 64, 64, 64, NULL, false};
-	struct raster_sampler smp = {&t, RASTER_FILTER_TRILINEAR, RASTER_WRAP_REPEAT,
-				     RASTER_WRAP_CLAMP};
+	uint32_t px[1];
 	struct raster_surface s = {px, 640, 480, 640, {0, 0, 640, 480}};
 	struct raster_style st = raster_style_default();
-	uint8_t msg[256] __attribute__((aligned(4)));
+	static uint8_t msg[256] __attribute__((aligned(4)));
 	struct proto_mesh m = {4, 6, PROTO_VERTEX_UV, PROTO_TOPO_LIST, 2};
 	uint8_t tail[4 * 16 + 12];
 	struct proto_request req;
 	const char *why;
-	uint64_t prep, plain, textured;
+	uint64_t prep;
 	double points;
 
 	for (int i = 0; i < 4; i++) {
-		float uv[2] = {(float)(i == 1 || i == 2), (float)(i >= 2)};
+		float uv[2] = {(float)(k * (i == 1 || i == 2)), (float)(k * (i >= 2))};
 
 		memcpy(tail + 16 * i, v + 2 * i, 8);
 		memcpy(tail + 16 * i + 8, uv, 8);
@@ -475,12 +504,32 @@ static void textured_meshes_cost_their_samples(void)
 						     tail, sizeof(tail)),
 				   &req, &why) == PROTO_ERR_NONE,
 	      "mesh: %s", why);
-	band_profile(&req, &st, NULL, &s, rows, &prep, &points);
-	plain = sum(rows, 480) + prep;
-	band_profile(&req, &st, &smp, &s, rows, &prep, &points);
-	textured = sum(rows, 480) + prep;
+	band_profile(&req, &st, smp, &s, rows, &prep, &points);
+	return sum(rows, 480) + prep;
+}
+
+static void textured_meshes_cost_their_samples(void)
+{
+	uint32_t texels[1];
+	struct raster_texture t = {texels, 64, 64, 64, NULL, false}, big = t;
+	struct raster_sampler smp = {&t, RASTER_FILTER_TRILINEAR, RASTER_WRAP_REPEAT,
+				     RASTER_WRAP_CLAMP};
+	struct raster_sampler far = {&big, RASTER_FILTER_BILINEAR, RASTER_WRAP_REPEAT,
+				     RASTER_WRAP_REPEAT};
+	uint64_t plain = quad_mesh_cost(1, NULL), textured = quad_mesh_cost(1, &smp);
+
+	big.width = big.stride = 4096;
+	big.height = 2048;
 	CHECK(textured > plain + 640 * 480, "textured %llu, untextured %llu",
 	      (unsigned long long)textured, (unsigned long long)plain);
+	CHECK(quad_mesh_cost(8, &smp) > textured, "u v past 0 .. 1 cost no more");
+	/* 64 times over a 32 MiB texture: every tap a cache line of its own */
+	CHECK(quad_mesh_cost(64, &far) > quad_mesh_cost(1, &far) + 640 * 480 * 40,
+	      "far taps %llu, near ones %llu", (unsigned long long)quad_mesh_cost(64, &far),
+	      (unsigned long long)quad_mesh_cost(1, &far));
+	t.width = t.stride = 4096;
+	CHECK(quad_mesh_cost(64, &smp) <= quad_mesh_cost(8, &smp) + 1000,
+	      "trilinear samples the level that fits: no far taps");
 }
 
 int main(void)

@@ -6,8 +6,12 @@
  * v * 255 / 31, A8 as white at its alpha); the count of translucent texels
  * and so opacity kept exact through writes; a memfd texture's bytes its
  * mapping from the page its rows start in (and its copy when converted);
- * mip levels rebuilt where texels changed, to the box mean in double; and
- * the table keeping textures by id, replacing and freeing them.
+ * mip levels rebuilt where texels changed, to the box mean in double; the
+ * work split into parts (a memfd's texels read a row at a time, mip levels
+ * built a row of level 0 at a time, even and odd sizes, whole and over a
+ * dirty rectangle) giving what the rasterizer builds at once, each part
+ * within its budget by the model unless it is one row; and the table
+ * keeping textures by id, replacing and freeing them.
  */
 #include <fcntl.h>
 #include <math.h>
@@ -16,8 +20,37 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include "band.h"
 #include "textures.h"
 #include "../check.h"
+
+/* Rows of t's work left: the client's texels to read, then its levels to build. */
+static int32_t rows_left(const struct texture *t)
+{
+	const struct raster_rect *r = raster_rect_empty(t->unread) ? &t->mip_dirty : &t->unread;
+
+	return raster_rect_empty(*r) ? 0 : r->y1 - r->y0;
+}
+
+/*
+ * Carry out t's work in parts of budget: how many parts, 0 when a part of
+ * more than one row passed its budget or one did not take rows_each rows
+ * (0: any).
+ */
+static int work_all(struct texture *t, bool levels, uint64_t budget, int32_t rows_each)
+{
+	int parts = 0, bad = 0;
+
+	while (texture_busy(t, levels) && parts < 1000000) {
+		int32_t before = rows_left(t);
+		uint64_t cost = texture_work(t, levels, budget);
+		int32_t done = before - (texture_busy(t, false) || levels ? rows_left(t) : 0);
+
+		parts++;
+		bad += (cost > budget && done > 1) || (rows_each && done != rows_each);
+	}
+	return bad ? 0 : parts;
+}
 
 static uint32_t ch(uint32_t p, int s)
 {
@@ -170,6 +203,8 @@ static void memfd_textures_count_their_mapping(void)
 	CHECK(texture_memfd_bytes(&m) == 8 + 2 * 24 + 20, "in place: %lu bytes",
 	      (unsigned long)texture_memfd_bytes(&m));
 	t = texture_create_memfd(fd, &m, sealed);
+	CHECK(t && texture_busy(t, false) && !t->tex.opaque, "its rows are to be scanned");
+	CHECK(t && work_all(t, false, BAND_BUDGET, 0) == 1, "scanned in one part");
 	CHECK(t && !t->texels && t->tex.pixels[t->tex.stride + 1] == rows[7] && t->tex.opaque,
 	      "sampled in place, opaque");
 	CHECK(t && texture_bytes(t) == texture_memfd_bytes(&m), "in place: holds its mapping");
@@ -180,6 +215,8 @@ static void memfd_textures_count_their_mapping(void)
 	      (unsigned long)texture_memfd_bytes(&m));
 	m.offset = (uint64_t)page + 8;
 	t = texture_create_memfd(fd, &m, sealed);
+	CHECK(t && t->map && texture_busy(t, false), "its rows are to be converted");
+	CHECK(t && work_all(t, false, 0, 1) == 3, "converted a row at a time");
 	CHECK(t && t->texels && !t->map && t->tex.pixels[6] == rows[7] && t->tex.opaque,
 	      "converted and unmapped, sealed");
 	CHECK(t && texture_bytes(t) == 5 * 3 * 4, "converted: holds its texels alone");
@@ -211,13 +248,17 @@ static void mip_levels_are_rebuilt_where_texels_changed(void)
 	texture_write(t, &(struct proto_texture_rect){3, PROTO_TEXEL_ARGB8888, 0, 0, 8, 8},
 		      (const uint8_t *)texels);
 	CHECK(texture_mipmap_need(t) == raster_mipmap_bytes(8, 8), "levels needed");
-	CHECK(texture_mipmaps(t) == 0 && t->tex.mipmaps && texture_mipmap_need(t) == 0,
-	      "levels built");
+	CHECK(texture_mipmaps(t) == 0 && t->tex.mipmaps && texture_mipmap_need(t) == 0 &&
+		      texture_busy(t, true) && !texture_busy(t, false),
+	      "levels allocated, to be built");
+	CHECK(work_all(t, true, BAND_BUDGET, 0) == 1, "levels built in one part");
 	CHECK(texture_bytes(t) == 256 + raster_mipmap_bytes(8, 8), "the levels counted");
 	texture_write(t, &(struct proto_texture_rect){3, PROTO_TEXEL_ARGB8888, 4, 2, 2, 2},
 		      (const uint8_t *)patch);
 	CHECK(!raster_rect_empty(t->mip_dirty), "a write marks the levels dirty");
-	CHECK(texture_mipmaps(t) == 0 && raster_rect_empty(t->mip_dirty), "rebuilt");
+	CHECK(texture_mipmaps(t) == 0 && work_all(t, true, BAND_BUDGET, 0) == 1 &&
+		      raster_rect_empty(t->mip_dirty),
+	      "rebuilt");
 	for (int j = 0; j < 4; j++)
 		for (int i = 0; i < 4; i++)
 			for (int s = 0; s < 32; s += 8)
@@ -227,6 +268,148 @@ static void mip_levels_are_rebuilt_where_texels_changed(void)
 	texture_free_mipmaps(t);
 	CHECK(!t->tex.mipmaps && texture_bytes(t) == 256, "levels freed");
 	texture_destroy(t);
+}
+
+/* Random premultiplied texels, w x h, as ARGB8888_PREMUL bytes. */
+static void random_premultiplied(uint32_t *p, size_t n, uint32_t seed)
+{
+	for (size_t i = 0; i < n; i++) {
+		uint32_t a, v;
+
+		seed = seed * 1103515245u + 12345u;
+		v = seed >> 1;
+		a = v >> 23;
+		p[i] = a << 24 | (v % (a + 1)) << 16 | (v / 7 % (a + 1)) << 8 | (v / 13 % (a + 1));
+	}
+}
+
+/*
+ * Mip levels built in parts (one row of level 0 each, then a budget of a
+ * few rows) equal those the rasterizer builds at once, for even, odd and
+ * mixed sizes, whole and over a dirty rectangle after a write.
+ */
+static void mip_levels_built_in_parts_are_built_at_once(void)
+{
+	static const int32_t sizes[][2] = {{64, 32}, {63, 37}, {1, 45}, {50, 1}, {96, 33}};
+
+	for (size_t k = 0; k < sizeof(sizes) / sizeof(*sizes); k++) {
+		int32_t w = sizes[k][0], h = sizes[k][1];
+		struct texture *t = texture_create(1, (uint32_t)w, (uint32_t)h,
+						   PROTO_TEXEL_ARGB8888_PREMUL);
+		size_t n = raster_mipmap_bytes(w, h) / 4;
+		uint32_t *src = malloc((size_t)w * h * 4), *ref = malloc(n * 4 + 4);
+		int parts;
+
+		if (!t || !src || !ref)
+			return;
+		random_premultiplied(src, (size_t)w * h, (uint32_t)k);
+		texture_write(t, &(struct proto_texture_rect){1, PROTO_TEXEL_ARGB8888_PREMUL, 0, 0,
+							      (uint32_t)w, (uint32_t)h},
+			      (const uint8_t *)src);
+		CHECK(texture_mipmaps(t) == 0, "levels of %dx%d", w, h);
+		parts = work_all(t, true, 0, 1);
+		CHECK(parts == h, "%dx%d: %d parts of one row, %d rows", w, h, parts, h);
+		raster_mipmap_build(&t->tex, ref, NULL);
+		CHECK(memcmp(ref, t->mipmaps, n * 4) == 0, "%dx%d: levels in rows differ", w, h);
+		/* a rectangle written again, rebuilt in parts of the model's few rows */
+		random_premultiplied(src, (size_t)w * h, (uint32_t)k + 100);
+		texture_write(t, &(struct proto_texture_rect){1, PROTO_TEXEL_ARGB8888_PREMUL,
+							      (uint32_t)w / 3, (uint32_t)h / 4,
+							      (uint32_t)(w - w / 3), (uint32_t)(h + 1) / 2},
+			      (const uint8_t *)src);
+		parts = work_all(t, true, (uint64_t)(4 * w * BAND_COST_MIP_ODD), 0);
+		CHECK(parts >= 1, "%dx%d: a part over its budget", w, h);
+		raster_mipmap_build(&t->tex, ref, NULL);
+		CHECK(memcmp(ref, t->mipmaps, n * 4) == 0, "%dx%d: levels rebuilt in parts differ",
+		      w, h);
+		free(ref);
+		free(src);
+		texture_destroy(t);
+	}
+}
+
+/*
+ * A memfd texture of random texels, converted (ARGB8888) or scanned in
+ * place (premultiplied), read in parts of one row each and in parts of a
+ * budget of some rows: the texels of every row as converting them at once
+ * gives, and translucent.
+ */
+static void memfd_texels_read_in_parts_are_read_at_once(void)
+{
+	enum { W = 37, H = 29, STRIDE = 41 * 4 };
+	static uint32_t rows[H * STRIDE / 4];
+	static const uint32_t formats[] = {PROTO_TEXEL_ARGB8888, PROTO_TEXEL_ARGB8888_PREMUL};
+
+	random_premultiplied(rows, sizeof(rows) / 4, 9);
+	for (size_t f = 0; f < 2; f++) {
+		struct proto_texture_memfd m = {1, W, H, formats[f], STRIDE, 0, 8};
+		int fd = memfd_of(8 + sizeof(rows), rows, sizeof(rows), 8, F_SEAL_SHRINK);
+		const char *why = "";
+		bool sealed = true;
+
+		if (fd < 0 || texture_memfd_check(fd, &m, &sealed, &why) < 0) {
+			CHECK(0, "memfd: %s", why);
+			if (fd >= 0)
+				close(fd);
+			continue;
+		}
+		for (int pass = 0; pass < 2; pass++) {
+			struct texture *t = texture_create_memfd(fd, &m, sealed);
+			int parts = t ? work_all(t, false, pass ? 40000 : 0, pass ? 0 : 1) : 0;
+			uint32_t ref[W];
+			int bad = 0;
+
+			CHECK(pass ? parts > 1 && parts < H : parts == H,
+			      "format %u: %d parts of %s", formats[f], parts,
+			      pass ? "a budget" : "a row");
+			for (int y = 0; t && y < H; y++) {
+				texture_convert(ref, (const uint8_t *)rows + y * STRIDE, W, formats[f]);
+				bad += memcmp(ref, t->tex.pixels + y * t->tex.stride, sizeof(ref)) != 0;
+			}
+			CHECK(t && bad == 0 && !t->tex.opaque && (t->texels != NULL) == !f,
+			      "format %u: %d rows differ from their conversion", formats[f], bad);
+			texture_destroy(t);
+		}
+		close(fd);
+	}
+}
+
+/* A damaged rectangle of a converted memfd texture is read again, in parts of a row, and only it. */
+static void memfd_damage_is_read_in_parts(void)
+{
+	enum { W = 16, H = 12 };
+	uint32_t before[W * H], after[W * H], ref[W];
+	struct proto_texture_memfd m = {1, W, H, PROTO_TEXEL_ARGB8888, W * 4, 0, 4};
+	const char *why = "";
+	struct texture *t = NULL;
+	bool sealed = true;
+	int bad = 0, fd;
+
+	random_premultiplied(before, W * H, 3);
+	random_premultiplied(after, W * H, 4);
+	fd = memfd_of(4 + sizeof(before), before, sizeof(before), 4, F_SEAL_SHRINK);
+	if (fd >= 0 && texture_memfd_check(fd, &m, &sealed, &why) == 0)
+		t = texture_create_memfd(fd, &m, sealed);
+	CHECK(t && work_all(t, false, BAND_BUDGET, 0) == 1, "read at once: %s", why);
+	if (t && pwrite(fd, after, sizeof(after), 4) == (ssize_t)sizeof(after)) {
+		texture_damage(t, &(struct proto_texture_rect){1, 0, 3, 2, 9, 7});
+		CHECK(texture_busy(t, false) && work_all(t, false, 0, 1) == 7,
+		      "7 damaged rows read a row at a time");
+		for (int y = 0; y < H; y++) {
+			for (int x = 0; x < W; x++) {
+				bool inside = x >= 3 && x < 12 && y >= 2 && y < 9;
+
+				texture_convert(ref, (const uint8_t *)((inside ? after : before) +
+								       y * W + x),
+						1, PROTO_TEXEL_ARGB8888);
+				bad += t->tex.pixels[y * W + x] != ref[0];
+			}
+		}
+		CHECK(bad == 0, "%d texels not what the damage makes them", bad);
+	}
+	texture_destroy(t);
+	if (fd >= 0)
+		close(fd);
 }
 
 static void the_table_keeps_replaces_and_frees_by_id(void)
@@ -263,6 +446,9 @@ int main(void)
 	RUN(opacity_follows_every_write);
 	RUN(memfd_textures_count_their_mapping);
 	RUN(mip_levels_are_rebuilt_where_texels_changed);
+	RUN(mip_levels_built_in_parts_are_built_at_once);
+	RUN(memfd_texels_read_in_parts_are_read_at_once);
+	RUN(memfd_damage_is_read_in_parts);
 	RUN(the_table_keeps_replaces_and_frees_by_id);
 	return check_done();
 }

@@ -1,0 +1,537 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The daemon's cost model against the rasterizer ("cost" lines): each
+ * image and textured-mesh path timed on the daemon's default 800 x 480
+ * layer beside what daemon/band.c estimates for it (band_profile, its
+ * rows and one band's preparation), and the texture work outside the
+ * bands (conversion per format, a memfd's conversion with its page
+ * faults, the opacity scan, mip levels) beside BAND_COST_TEXEL_*.
+ * ms is the median CPU time of the repetitions, model_ms the estimate in
+ * band.h's units (about a nanosecond here), ratio = model_ms / ms. The
+ * model is to be an upper bound within about twice the truth: target
+ * 1 <= ratio <= 2.5 (the margin over 2 is the machine's noise).
+ *
+ * Textures: 64 x 64 (in cache), the layer's size (1:1, opaque or not)
+ * and 4096 x 2048 (32 MiB, minified, each sample a cache miss), of random
+ * translucent texels unless opaque. Quads: the texture 1:1, the layer's
+ * rectangle (the scaled fast paths under nearest and bilinear), the same
+ * inset by a quarter pixel (the general path once antialiased), a square
+ * rotated by 30 degrees over the layer and a trapezoid in perspective.
+ */
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include "band.h"
+#include "bench.h"
+#include "canvas.h"
+#include "proto.h"
+#include "rng.h"
+#include "textures.h"
+#include "timing.h"
+
+#define WIDTH 800
+#define HEIGHT 480
+#define MAX_REPS 64
+#define SEED 7
+#define RATIO_LO 1.0
+#define RATIO_HI 2.5
+
+enum tex_kind { TEX_SMALL, TEX_LAYER, TEX_LAYER_OPAQUE, TEX_BIG, TEX_WIDE, TEX_KINDS };
+enum quad_kind {
+	QUAD_ONE,
+	QUAD_AXIS,
+	QUAD_INSET,
+	QUAD_ROTATED,
+	QUAD_PERSP,
+	QUAD_DIAMOND,
+	QUAD_SLIVER
+};
+
+static const int32_t tex_size[TEX_KINDS][2] = {
+	[TEX_SMALL] = {64, 64},
+	[TEX_LAYER] = {WIDTH, HEIGHT},
+	[TEX_LAYER_OPAQUE] = {WIDTH, HEIGHT},
+	[TEX_BIG] = {4096, 2048},
+	[TEX_WIDE] = {16384, 512},
+};
+static const char *const tex_name[TEX_KINDS] = {"64x64", "layer", "layer_opaque", "4096x2048",
+						"16384x512"};
+static const char *const quad_name[] = {"one",	 "axis",    "inset", "rotated",
+					"persp", "diamond", "sliver"};
+static const char *const filter_name[] = {"nearest", "bilinear", "trilinear"};
+static const char *const aa_name[RASTER_AA_COUNT] = {
+	"none", "exact", "grid2", "grid4", "grid8", "grid16", "jitter", "stochastic", "adaptive"};
+static const char *const op_name[RASTER_BLEND_COUNT] = {"src_over", "src",    "add",
+							"multiply", "screen", "dst_out"};
+
+struct rig {
+	struct raster_surface s;
+	uint32_t *bg;
+	struct raster_ctx *ctx;
+	struct raster_texture tex[TEX_KINDS];
+	uint64_t *rows;
+	unsigned reps;
+	unsigned within, lines;
+};
+
+/* Random premultiplied texels, translucent (alpha 1 .. 254) unless opaque. */
+static uint32_t *random_texels(struct rng *g, size_t n, bool opaque)
+{
+	uint32_t *p = malloc(n * sizeof(*p));
+
+	for (size_t i = 0; p && i < n; i++) {
+		uint64_t v = rng_next(g);
+		uint32_t a = opaque ? 255 : 1 + (uint32_t)(v & 255) % 254, t = a << 24;
+
+		for (int c = 0; c < 3; c++)
+			t |= (uint32_t)((v >> (16 + 8 * c) & 255) * a / 255) << 8 * c;
+		p[i] = t;
+	}
+	return p;
+}
+
+static int rig_init(struct rig *r, const struct bench_opts *o)
+{
+	struct rng g = {SEED};
+
+	*r = (struct rig){.reps = o->reps < 5 ? 5 : o->reps > MAX_REPS ? MAX_REPS : o->reps};
+	if (canvas_init(&r->s, WIDTH, HEIGHT))
+		return -ENOMEM;
+	r->bg = random_texels(&g, (size_t)WIDTH * HEIGHT, false);
+	r->ctx = raster_ctx_create();
+	r->rows = malloc(2 * (HEIGHT + 1) * sizeof(*r->rows));
+	if (!r->bg || !r->ctx || !r->rows)
+		return -ENOMEM;
+	for (int k = 0; k < TEX_KINDS; k++) {
+		int32_t w = tex_size[k][0], h = tex_size[k][1];
+		uint32_t *px = random_texels(&g, (size_t)w * h, k == TEX_LAYER_OPAQUE);
+		uint32_t *mips = malloc(raster_mipmap_bytes(w, h));
+		struct raster_texture t = {px, w, h, w, mips, k == TEX_LAYER_OPAQUE};
+
+		r->tex[k] = t;
+		if (!px || !mips || raster_mipmap_build(&t, mips, NULL))
+			return -ENOMEM;
+	}
+	return 0;
+}
+
+static void rig_finish(struct rig *r)
+{
+	for (int k = 0; k < TEX_KINDS; k++) {
+		free((void *)r->tex[k].pixels);
+		free((void *)r->tex[k].mipmaps);
+	}
+	free(r->rows);
+	raster_ctx_destroy(r->ctx);
+	free(r->bg);
+	canvas_finish(&r->s);
+}
+
+static void quad_of(enum quad_kind k, const struct raster_texture *t, struct raster_point q[4])
+{
+	double c = cos(M_PI / 6), s = sin(M_PI / 6), h = 0.5 * hypot(WIDTH, HEIGHT);
+	double x0 = 0, y0 = 0, x1 = WIDTH, y1 = HEIGHT;
+
+	if (k == QUAD_ONE)
+		x1 = t->width, y1 = t->height;
+	if (k == QUAD_INSET)
+		x0 = y0 = 0.25, x1 -= 0.25, y1 -= 0.25;
+	q[0] = (struct raster_point){x0, y0}, q[1] = (struct raster_point){x1, y0};
+	q[2] = (struct raster_point){x1, y1}, q[3] = (struct raster_point){x0, y1};
+	if (k == QUAD_PERSP)
+		q[0].x = WIDTH / 4.0, q[1].x = 3 * WIDTH / 4.0;
+	if (k == QUAD_DIAMOND) {
+		q[0] = (struct raster_point){400, 40}, q[1] = (struct raster_point){600, 240};
+		q[2] = (struct raster_point){400, 440}, q[3] = (struct raster_point){200, 240};
+	}
+	if (k == QUAD_SLIVER) {
+		q[0] = (struct raster_point){0, 0}, q[1] = (struct raster_point){4, 0};
+		q[2] = (struct raster_point){800, 480}, q[3] = (struct raster_point){796, 480};
+	}
+	if (k != QUAD_ROTATED)
+		return;
+	for (int i = 0; i < 4; i++) {
+		double dx = (i == 1 || i == 2 ? h : -h), dy = (i >= 2 ? h : -h);
+
+		q[i] = (struct raster_point){WIDTH / 2.0 + c * dx - s * dy,
+					     HEIGHT / 2.0 + s * dx + c * dy};
+	}
+}
+
+/* The model's cost of req: its rows and one band's preparation, in ms. */
+static double model_ms(struct rig *r, const struct proto_request *req,
+		       const struct raster_style *st, const struct raster_sampler *smp)
+{
+	uint64_t prep, sum = 0;
+	double points;
+
+	band_profile(req, st, smp, &r->s, r->rows, &prep, &points);
+	for (int32_t i = 0; i < HEIGHT; i++)
+		sum += r->rows[i];
+	return (double)(sum + prep) * 1e-6;
+}
+
+/* One measurement of a draw against its estimate: its line. */
+static void report(struct rig *r, const char *what, double ms, double model)
+{
+	double ratio = model / ms;
+	bool pass = ratio >= RATIO_LO && ratio <= RATIO_HI;
+
+	r->lines++;
+	r->within += pass;
+	printf("cost %s ms=%.3f model_ms=%.3f ratio=%.2f target=%.1f<=ratio<=%.1f pass=%s\n", what,
+	       ms, model, ratio, RATIO_LO, RATIO_HI, pass ? "yes" : "no");
+}
+
+/* A draw to time: an image, or a mesh. */
+struct draw {
+	const struct raster_sampler *smp;
+	const struct raster_style *st;
+	const struct raster_point *q; /* the image's quad, or NULL */
+	const struct raster_mesh *mesh;
+};
+
+/* Median ms of the draw over the background, copied back (untimed) before each. */
+static int time_draw(struct rig *r, const struct draw *d, double *ms)
+{
+	double v[MAX_REPS + 1];
+	int err = 0;
+
+	for (unsigned i = 0; i <= r->reps && !err; i++) {
+		double t0;
+
+		memcpy(r->s.pixels, r->bg, sizeof(uint32_t) * WIDTH * HEIGHT);
+		t0 = timing_now_ms();
+		err = d->q ? raster_draw_image(r->ctx, &r->s, d->smp, d->q, d->st)
+			   : raster_draw_mesh(r->ctx, &r->s, d->mesh, d->st, NULL, NULL);
+		v[i] = timing_now_ms() - t0;
+	}
+	*ms = timing_median(v + 1, r->reps); /* v[0] is the warm-up */
+	return err;
+}
+
+static int image(struct rig *r, enum tex_kind tk, enum quad_kind qk, enum raster_filter f,
+		 enum raster_aa aa, enum raster_blend op)
+{
+	struct raster_sampler smp = {&r->tex[tk], f, RASTER_WRAP_CLAMP, RASTER_WRAP_CLAMP};
+	struct raster_style st = raster_style_default();
+	struct proto_request req = {.opcode = PROTO_IMAGE};
+	struct raster_point q[4];
+	struct draw d = {&smp, &st, q, NULL};
+	char what[160];
+	double ms;
+	int err;
+
+	st.aa = aa;
+	st.blend = op;
+	quad_of(qk, &r->tex[tk], q);
+	req.u.image.i = (struct proto_image){1, (uint32_t)f};
+	for (int i = 0; i < 4; i++)
+		req.u.image.q[i] = (struct proto_point64){q[i].x, q[i].y};
+	err = time_draw(r, &d, &ms);
+	if (err)
+		return err;
+	snprintf(what, sizeof(what), "draw=image quad=%s texture=%s filter=%s aa=%s op=%s",
+		 quad_name[qk], tex_name[tk], filter_name[f], aa_name[aa], op_name[op]);
+	report(r, what, ms, model_ms(r, &req, &st, &smp));
+	return 0;
+}
+
+/* Cells of the textured mesh a side: 2 * MESH_CELLS^2 triangles over the layer. */
+#define MESH_CELLS 16
+
+/*
+ * A grid mesh over the layer (its inner vertices moved at random by up
+ * to a third of a cell), u v over 0 .. repeat, w at random in 1 .. 4 when
+ * persp; the request as the wire has it, decoded into req over msg.
+ */
+static int textured_mesh(struct rig *r, enum tex_kind tk, enum raster_filter f, enum raster_aa aa,
+			 double repeat, bool persp)
+{
+	enum { NV = (MESH_CELLS + 1) * (MESH_CELLS + 1), NI = 6 * MESH_CELLS * MESH_CELLS };
+	static struct raster_vertex v[NV];
+	static uint32_t idx[NI];
+	static uint8_t msg[NV * 20 + NI * 4 + 64] __attribute__((aligned(4)));
+	uint8_t tail[NV * 20 + NI * 4];
+	struct raster_sampler smp = {tk < TEX_KINDS ? &r->tex[tk] : NULL, f, RASTER_WRAP_REPEAT,
+				     RASTER_WRAP_MIRROR};
+	const struct raster_sampler *sp = tk < TEX_KINDS ? &smp : NULL;
+	struct raster_style st = raster_style_default();
+	uint16_t attrs = PROTO_VERTEX_UV | (persp ? PROTO_VERTEX_W : 0);
+	struct proto_mesh pm = {NV, NI, attrs, PROTO_TOPO_LIST, 4};
+	uint32_t vs = proto_vertex_size(attrs, false), n = 0;
+	struct raster_mesh m = {v,   NV, RASTER_VERTEX_UV | (persp ? RASTER_VERTEX_W : 0),
+				idx, NI, RASTER_TRIANGLES,
+				sp};
+	struct draw d = {sp, &st, NULL, &m};
+	struct rng g = {SEED};
+	struct proto_request req;
+	const char *why;
+	char what[160];
+	double ms;
+	int err;
+
+	for (int j = 0; j <= MESH_CELLS; j++) {
+		for (int i = 0; i <= MESH_CELLS; i++) {
+			bool inner = i > 0 && j > 0 && i < MESH_CELLS && j < MESH_CELLS;
+			float f32[5] = {(float)((i + (inner ? rng_range(&g, -0.3, 0.3) : 0)) *
+						WIDTH / MESH_CELLS),
+					(float)((j + (inner ? rng_range(&g, -0.3, 0.3) : 0)) *
+						HEIGHT / MESH_CELLS),
+					persp ? (float)rng_range(&g, 1, 4) : 1.0f,
+					(float)(repeat * i / MESH_CELLS),
+					(float)(repeat * j / MESH_CELLS)};
+			uint32_t k = (uint32_t)(j * (MESH_CELLS + 1) + i);
+
+			memcpy(tail + k * vs, f32, 8);
+			memcpy(tail + k * vs + 8, persp ? f32 + 2 : f32 + 3, vs - 8);
+			v[k] = (struct raster_vertex){f32[0], f32[1], 0,	  f32[2],
+						      f32[3], f32[4], 0xffffffffu};
+		}
+	}
+	for (uint32_t j = 0; j < MESH_CELLS; j++) {
+		for (uint32_t i = 0; i < MESH_CELLS; i++) {
+			uint32_t a = j * (MESH_CELLS + 1) + i, b = a + 1, c = a + MESH_CELLS + 1;
+			uint32_t e[6] = {a, b, c + 1, a, c + 1, c};
+
+			memcpy(idx + n, e, sizeof(e));
+			n += 6;
+		}
+	}
+	memcpy(tail + NV * vs, idx, sizeof(idx));
+	if (proto_decode_request(msg,
+				 proto_encode(msg, sizeof(msg), PROTO_MESH, 0, &pm, sizeof(pm),
+					      tail, NV * vs + sizeof(idx)),
+				 &req, &why) != PROTO_ERR_NONE)
+		return -EINVAL;
+	st.aa = aa;
+	err = time_draw(r, &d, &ms);
+	if (err)
+		return err;
+	snprintf(what, sizeof(what), "draw=mesh triangles=%d texture=%s filter=%s aa=%s uv=0..%g%s",
+		 NI / 3, tk < TEX_KINDS ? tex_name[tk] : "none", sp ? filter_name[f] : "none",
+		 aa_name[aa], repeat, persp ? " w=1..4" : "");
+	report(r, what, ms, model_ms(r, &req, &st, sp));
+	return 0;
+}
+
+/* Images: 1:1 by operator, the scaled fast paths, the general path by filter, AA and operator. */
+static int images(struct rig *r, bool quick)
+{
+	int err = image(r, TEX_LAYER_OPAQUE, QUAD_ONE, RASTER_FILTER_BILINEAR, RASTER_AA_EXACT,
+			RASTER_BLEND_SRC_OVER);
+
+	for (int op = 0; op < RASTER_BLEND_COUNT && !err; op++)
+		err = image(r, TEX_LAYER, QUAD_ONE, RASTER_FILTER_BILINEAR, RASTER_AA_EXACT,
+			    (enum raster_blend)op);
+	for (int tk = TEX_SMALL; tk <= TEX_BIG && !err; tk += TEX_BIG - TEX_SMALL)
+		for (int f = 0; f < RASTER_FILTER_COUNT && !err; f++)
+			err = image(r, (enum tex_kind)tk, QUAD_AXIS, (enum raster_filter)f,
+				    RASTER_AA_NONE, RASTER_BLEND_SRC_OVER);
+	for (int tk = TEX_SMALL; tk <= TEX_BIG && !err; tk += TEX_BIG - TEX_SMALL)
+		for (int f = 0; f < RASTER_FILTER_COUNT && !err; f++)
+			for (int aa = 0; aa < RASTER_AA_COUNT && !err; aa++)
+				if (!quick || aa <= RASTER_AA_GRID4)
+					err = image(r, (enum tex_kind)tk, QUAD_ROTATED,
+						    (enum raster_filter)f, (enum raster_aa)aa,
+						    RASTER_BLEND_SRC_OVER);
+	for (int f = 0; f < RASTER_FILTER_COUNT && !err; f++) {
+		err = image(r, TEX_WIDE, QUAD_ROTATED, (enum raster_filter)f, RASTER_AA_NONE,
+			    RASTER_BLEND_SRC_OVER);
+		if (!err)
+			err = image(r, TEX_WIDE, QUAD_AXIS, (enum raster_filter)f, RASTER_AA_NONE,
+				    RASTER_BLEND_SRC_OVER);
+	}
+	for (int op = 0; op < RASTER_BLEND_COUNT && !err; op++)
+		err = image(r, TEX_SMALL, QUAD_ROTATED, RASTER_FILTER_BILINEAR, RASTER_AA_EXACT,
+			    (enum raster_blend)op);
+	for (int qk = QUAD_DIAMOND; qk <= QUAD_SLIVER && !err; qk++)
+		for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_GRID16 && !err; aa += 5)
+			err = image(r, TEX_SMALL, (enum quad_kind)qk, RASTER_FILTER_BILINEAR,
+				    (enum raster_aa)aa, RASTER_BLEND_SRC_OVER);
+	for (int f = 0; f < RASTER_FILTER_COUNT && !err; f++) {
+		err = image(r, TEX_SMALL, QUAD_INSET, (enum raster_filter)f, RASTER_AA_EXACT,
+			    RASTER_BLEND_SRC_OVER);
+		for (int tk = TEX_SMALL; tk <= TEX_BIG && !err; tk += TEX_BIG - TEX_SMALL)
+			err = image(r, (enum tex_kind)tk, QUAD_PERSP, (enum raster_filter)f,
+				    RASTER_AA_EXACT, RASTER_BLEND_SRC_OVER);
+	}
+	return err;
+}
+
+static int meshes(struct rig *r, bool quick)
+{
+	static const enum raster_aa modes[] = {RASTER_AA_NONE, RASTER_AA_EXACT, RASTER_AA_GRID4,
+					       RASTER_AA_GRID16, RASTER_AA_ADAPTIVE};
+	int err = 0;
+
+	for (size_t a = 0; a < (quick ? 2 : sizeof(modes) / sizeof(*modes)) && !err; a++)
+		err = textured_mesh(r, TEX_KINDS, RASTER_FILTER_NEAREST, modes[a], 1, false);
+	for (int tk = TEX_SMALL; tk <= TEX_BIG && !err; tk += TEX_BIG - TEX_SMALL)
+		for (int f = 0; f < RASTER_FILTER_COUNT && !err; f++)
+			for (size_t a = 0; a < (quick ? 2 : sizeof(modes) / sizeof(*modes)) && !err;
+			     a++)
+				err = textured_mesh(r, (enum tex_kind)tk, (enum raster_filter)f,
+						    modes[a], tk == TEX_SMALL ? 8 : 1, false);
+	for (int f = 0; f < RASTER_FILTER_COUNT && !err; f++) {
+		err = textured_mesh(r, TEX_WIDE, (enum raster_filter)f, RASTER_AA_EXACT, 1, false);
+		if (!err)
+			err = textured_mesh(r, TEX_BIG, (enum raster_filter)f, RASTER_AA_EXACT, 1,
+					    true);
+		for (double rep = 2; rep <= 1024 && !err; rep *= 2)
+			err = textured_mesh(r, TEX_BIG, (enum raster_filter)f, RASTER_AA_EXACT, rep,
+					    false);
+	}
+	return err;
+}
+
+/* Median ms of converting n texels of a format's random bytes, as TEXTURE_DATA does. */
+static void conversions(struct rig *r)
+{
+	enum { N = 2048 * 2048 };
+	static const char *const name[] = {"", "argb8888", "argb8888_premul", "rgb565", "a8"};
+	uint8_t *src = malloc((size_t)N * 4);
+	struct rng g = {SEED};
+
+	for (size_t i = 0; src && i < (size_t)N * 4; i += 8) {
+		uint64_t v = rng_next(&g);
+
+		memcpy(src + i, &v, 8);
+	}
+	for (uint32_t f = 1; src && f < PROTO_TEXEL_END; f++) {
+		double v[MAX_REPS];
+		char what[96];
+
+		for (unsigned i = 0; i < r->reps; i++) {
+			/* into new memory, as a new texture's first write is */
+			uint32_t *dst = calloc(N, 4);
+			double t0 = timing_now_ms();
+
+			if (dst)
+				texture_convert(dst, src, N, f);
+			v[i] = timing_now_ms() - t0;
+			free(dst);
+		}
+		snprintf(what, sizeof(what), "work=convert format=%s texels=%d", name[f], N);
+		report(r, what, timing_median(v, r->reps), N * 1e-6 * BAND_COST_TEXEL_CONVERT);
+	}
+	free(src);
+}
+
+/*
+ * A memfd texture of w x h A8 texels (converted) or premultiplied ones
+ * (sampled in place, scanned when sealed) made from a sparse memfd, its
+ * pages faulted in by the reading: the median ms.
+ */
+static void memfd_textures(struct rig *r)
+{
+	static const struct {
+		uint32_t format;
+		bool seal_write;
+		const char *what;
+	} kinds[] = {
+		{PROTO_TEXEL_A8, false, "work=memfd format=a8 converted"},
+		{PROTO_TEXEL_ARGB8888, true, "work=memfd format=argb8888 converted sealed"},
+		{PROTO_TEXEL_ARGB8888_PREMUL, true,
+		 "work=memfd format=argb8888_premul scanned sealed"},
+	};
+
+	for (size_t k = 0; k < sizeof(kinds) / sizeof(*kinds); k++) {
+		struct proto_texture_memfd m = {1, 2048, 2048, kinds[k].format, 0, 0, 0};
+		double v[MAX_REPS];
+		char what[128];
+		unsigned n = 0;
+
+		m.stride = m.width * proto_texel_bpp(m.format);
+		for (unsigned i = 0; i < r->reps; i++) {
+			int fd = memfd_create("cost", MFD_CLOEXEC | MFD_ALLOW_SEALING);
+			struct texture *t = NULL;
+			bool sealed;
+			const char *why;
+			double t0;
+
+			if (fd < 0 || ftruncate(fd, (off_t)m.stride * m.height) < 0 ||
+			    fcntl(fd, F_ADD_SEALS,
+				  F_SEAL_SHRINK | (kinds[k].seal_write ? F_SEAL_WRITE : 0)) < 0 ||
+			    texture_memfd_check(fd, &m, &sealed, &why) < 0) {
+				if (fd >= 0)
+					close(fd);
+				continue;
+			}
+			t0 = timing_now_ms();
+			t = texture_create_memfd(fd, &m, sealed);
+			v[n] = timing_now_ms() - t0;
+			n += t != NULL;
+			texture_destroy(t);
+			close(fd);
+		}
+		if (!n)
+			continue;
+		snprintf(what, sizeof(what), "%s texels=%u", kinds[k].what, m.width * m.height);
+		report(r, what, timing_median(v, n),
+		       (double)m.width * m.height * 1e-6 * BAND_COST_TEXEL_CONVERT);
+	}
+}
+
+/* Mip levels of an even and an odd texture, whole and over a dirty square. */
+static void mipmaps(struct rig *r)
+{
+	static const struct {
+		int32_t side, dirty;
+	} kinds[] = {{2048, 0}, {2047, 0}, {2048, 256}, {2047, 256}};
+
+	for (size_t k = 0; k < sizeof(kinds) / sizeof(*kinds); k++) {
+		int32_t n = kinds[k].side, dn = kinds[k].dirty;
+		struct rng g = {SEED};
+		uint32_t *px = random_texels(&g, (size_t)n * n, false);
+		uint32_t *mips = malloc(raster_mipmap_bytes(n, n));
+		struct raster_texture t = {px, n, n, n, NULL, false};
+		struct raster_rect d = {n / 3, n / 3, n / 3 + dn, n / 3 + dn};
+		double v[MAX_REPS], texels = dn ? (double)dn * dn : (double)n * n;
+		char what[96];
+
+		for (unsigned i = 0; px && mips && i < r->reps; i++) {
+			double t0 = timing_now_ms();
+
+			raster_mipmap_build(&t, mips, dn ? &d : NULL);
+			v[i] = timing_now_ms() - t0;
+		}
+		if (px && mips) {
+			snprintf(what, sizeof(what), "work=mipmap side=%d dirty=%d texels=%.0f", n,
+				 dn, texels);
+			report(r, what, timing_median(v, r->reps),
+			       texels * 1e-6 * BAND_COST_TEXEL_MIPMAP);
+		}
+		free(mips);
+		free(px);
+	}
+}
+
+int bench_cost(const struct bench_opts *o)
+{
+	struct rig r;
+	int err = rig_init(&r, o);
+
+	if (!err) {
+		printf("# cost: the daemon's cost model (daemon/band.c) against the rasterizer on "
+		       "%ux%u, ms = median CPU ms of %u repetitions, ratio = model_ms / ms\n",
+		       WIDTH, HEIGHT, r.reps);
+		err = images(&r, o->quick);
+	}
+	if (!err)
+		err = meshes(&r, o->quick);
+	if (!err) {
+		conversions(&r);
+		memfd_textures(&r);
+		mipmaps(&r);
+		printf("cost summary lines=%u within=%u\n", r.lines, r.within);
+	}
+	rig_finish(&r);
+	return err;
+}
