@@ -189,6 +189,17 @@ static void report(struct rig *r, const char *what, double ms, double model)
 	       ms, model, ratio, RATIO_LO, RATIO_HI, pass ? "yes" : "no");
 }
 
+/* A measurement against a bound the model keeps far above it: only ratio >= 1 is the target. */
+static void report_bound(struct rig *r, const char *what, double ms, double model)
+{
+	double ratio = model / ms;
+
+	r->lines++;
+	r->within += ratio >= RATIO_LO;
+	printf("cost %s ms=%.3f model_ms=%.3f ratio=%.2f target=%.1f<=ratio pass=%s\n", what, ms,
+	       model, ratio, RATIO_LO, ratio >= RATIO_LO ? "yes" : "no");
+}
+
 /* A draw to time: an image, or a mesh. */
 struct draw {
 	const struct raster_sampler *smp;
@@ -391,10 +402,14 @@ static int meshes(struct rig *r, bool quick)
 	return err;
 }
 
-/* Median ms of converting n texels of a format's random bytes, as TEXTURE_DATA does. */
+/*
+ * Median ms of converting 2048 x 2048 texels of a format's random bytes
+ * into a new texture, as TEXTURE_DATA does (the texture's memory faulted
+ * in by the writing), against texture_convert_cost.
+ */
 static void conversions(struct rig *r)
 {
-	enum { N = 2048 * 2048 };
+	enum { SIDE = 2048, N = SIDE * SIDE };
 	static const char *const name[] = {"", "argb8888", "argb8888_premul", "rgb565", "a8"};
 	uint8_t *src = malloc((size_t)N * 4);
 	struct rng g = {SEED};
@@ -405,58 +420,86 @@ static void conversions(struct rig *r)
 		memcpy(src + i, &v, 8);
 	}
 	for (uint32_t f = 1; src && f < PROTO_TEXEL_END; f++) {
+		struct proto_texture_rect rect = {1, f, 0, 0, SIDE, SIDE};
 		double v[MAX_REPS];
 		char what[96];
 
 		for (unsigned i = 0; i < r->reps; i++) {
-			/* into new memory, as a new texture's first write is */
-			uint32_t *dst = calloc(N, 4);
+			struct texture *t = texture_create(1, SIDE, SIDE, f);
 			double t0 = timing_now_ms();
 
-			if (dst)
-				texture_convert(dst, src, N, f);
+			if (t)
+				texture_write(t, &rect, src);
 			v[i] = timing_now_ms() - t0;
-			free(dst);
+			texture_destroy(t);
 		}
 		snprintf(what, sizeof(what), "work=convert format=%s texels=%d", name[f], N);
-		report(r, what, timing_median(v, r->reps), N * 1e-6 * BAND_COST_TEXEL_CONVERT);
+		report(r, what, timing_median(v, r->reps),
+		       (double)texture_convert_cost(f, N) * 1e-6);
 	}
 	free(src);
 }
 
+/* Carry out t's work in parts of BAND_BUDGET, as the daemon does: what the model said, in ms. */
+static double work_all(struct texture *t, bool levels)
+{
+	uint64_t sum = 0;
+
+	while (texture_busy(t, levels))
+		sum += texture_work(t, levels, BAND_BUDGET);
+	return (double)sum * 1e-6;
+}
+
+/* Write len bytes of texels into fd from its start, as a client fills its memfd: 0 or -1. */
+static int write_all(int fd, size_t len)
+{
+	static uint8_t buf[1 << 16];
+
+	memset(buf, 0x5a, sizeof(buf));
+	for (size_t at = 0; at < len; at += sizeof(buf))
+		if (pwrite(fd, buf, len - at < sizeof(buf) ? len - at : sizeof(buf), (off_t)at) < 0)
+			return -1;
+	return 0;
+}
+
 /*
- * A memfd texture of w x h A8 texels (converted) or premultiplied ones
- * (sampled in place, scanned when sealed) made from a sparse memfd, its
- * pages faulted in by the reading: the median ms.
+ * Memfd textures of 2048 x 2048 texels made and read (converted, or
+ * scanned in place) in parts as the daemon does, from a sparse memfd
+ * whose every page is a hole the reading fills (the model's case), and
+ * from one the client wrote (its pages there: the model's bound is far
+ * above, target ratio >= 1 only): the median ms.
  */
 static void memfd_textures(struct rig *r)
 {
 	static const struct {
 		uint32_t format;
-		bool seal_write;
+		bool seal_write, written;
 		const char *what;
 	} kinds[] = {
-		{PROTO_TEXEL_A8, false, "work=memfd format=a8 converted"},
-		{PROTO_TEXEL_ARGB8888, true, "work=memfd format=argb8888 converted sealed"},
-		{PROTO_TEXEL_ARGB8888_PREMUL, true,
-		 "work=memfd format=argb8888_premul scanned sealed"},
+		{PROTO_TEXEL_A8, false, false, "format=a8 converted"},
+		{PROTO_TEXEL_ARGB8888, true, false, "format=argb8888 converted sealed"},
+		{PROTO_TEXEL_ARGB8888_PREMUL, true, false, "format=argb8888_premul scanned sealed"},
+		{PROTO_TEXEL_ARGB8888_PREMUL, false, false, "format=argb8888_premul scanned"},
+		{PROTO_TEXEL_A8, false, true, "format=a8 converted written"},
 	};
 
 	for (size_t k = 0; k < sizeof(kinds) / sizeof(*kinds); k++) {
 		struct proto_texture_memfd m = {1, 2048, 2048, kinds[k].format, 0, 0, 0};
-		double v[MAX_REPS];
+		double v[MAX_REPS], model = 0;
 		char what[128];
 		unsigned n = 0;
 
 		m.stride = m.width * proto_texel_bpp(m.format);
 		for (unsigned i = 0; i < r->reps; i++) {
 			int fd = memfd_create("cost", MFD_CLOEXEC | MFD_ALLOW_SEALING);
+			size_t len = (size_t)m.stride * m.height;
 			struct texture *t = NULL;
 			bool sealed;
 			const char *why;
 			double t0;
 
-			if (fd < 0 || ftruncate(fd, (off_t)m.stride * m.height) < 0 ||
+			if (fd < 0 || ftruncate(fd, (off_t)len) < 0 ||
+			    (kinds[k].written && write_all(fd, len) < 0) ||
 			    fcntl(fd, F_ADD_SEALS,
 				  F_SEAL_SHRINK | (kinds[k].seal_write ? F_SEAL_WRITE : 0)) < 0 ||
 			    texture_memfd_check(fd, &m, &sealed, &why) < 0) {
@@ -466,6 +509,7 @@ static void memfd_textures(struct rig *r)
 			}
 			t0 = timing_now_ms();
 			t = texture_create_memfd(fd, &m, sealed);
+			model = t ? work_all(t, false) : 0;
 			v[n] = timing_now_ms() - t0;
 			n += t != NULL;
 			texture_destroy(t);
@@ -473,13 +517,19 @@ static void memfd_textures(struct rig *r)
 		}
 		if (!n)
 			continue;
-		snprintf(what, sizeof(what), "%s texels=%u", kinds[k].what, m.width * m.height);
-		report(r, what, timing_median(v, n),
-		       (double)m.width * m.height * 1e-6 * BAND_COST_TEXEL_CONVERT);
+		snprintf(what, sizeof(what), "work=memfd %s texels=%u", kinds[k].what,
+			 m.width * m.height);
+		if (kinds[k].written)
+			report_bound(r, what, timing_median(v, n), model);
+		else
+			report(r, what, timing_median(v, n), model);
 	}
 }
 
-/* Mip levels of an even and an odd texture, whole and over a dirty square. */
+/*
+ * Mip levels of an even and an odd texture allocated and built in parts as
+ * the daemon does, whole and again over a dirty square: the median ms.
+ */
 static void mipmaps(struct rig *r)
 {
 	static const struct {
@@ -490,25 +540,39 @@ static void mipmaps(struct rig *r)
 		int32_t n = kinds[k].side, dn = kinds[k].dirty;
 		struct rng g = {SEED};
 		uint32_t *px = random_texels(&g, (size_t)n * n, false);
-		uint32_t *mips = malloc(raster_mipmap_bytes(n, n));
-		struct raster_texture t = {px, n, n, n, NULL, false};
-		struct raster_rect d = {n / 3, n / 3, n / 3 + dn, n / 3 + dn};
-		double v[MAX_REPS], texels = dn ? (double)dn * dn : (double)n * n;
+		struct texture *t =
+			texture_create(1, (uint32_t)n, (uint32_t)n, PROTO_TEXEL_ARGB8888_PREMUL);
+		struct proto_texture_rect all = {
+			1, PROTO_TEXEL_ARGB8888_PREMUL, 0, 0, (uint32_t)n, (uint32_t)n};
+		struct proto_texture_rect d = {1,
+					       PROTO_TEXEL_ARGB8888_PREMUL,
+					       (uint32_t)n / 3,
+					       (uint32_t)n / 3,
+					       (uint32_t)dn,
+					       (uint32_t)dn};
+		double v[MAX_REPS], model = 0;
 		char what[96];
 
-		for (unsigned i = 0; px && mips && i < r->reps; i++) {
-			double t0 = timing_now_ms();
+		if (!px || !t) {
+			free(px);
+			texture_destroy(t);
+			continue;
+		}
+		texture_write(t, &all, (const uint8_t *)px);
+		for (unsigned i = 0; i < r->reps; i++) {
+			double t0;
 
-			raster_mipmap_build(&t, mips, dn ? &d : NULL);
+			if (!dn)
+				texture_free_mipmaps(t);
+			else if (texture_mipmaps(t) == 0 && work_all(t, true) >= 0)
+				texture_write(t, &d, (const uint8_t *)px);
+			t0 = timing_now_ms();
+			model = texture_mipmaps(t) == 0 ? work_all(t, true) : 0;
 			v[i] = timing_now_ms() - t0;
 		}
-		if (px && mips) {
-			snprintf(what, sizeof(what), "work=mipmap side=%d dirty=%d texels=%.0f", n,
-				 dn, texels);
-			report(r, what, timing_median(v, r->reps),
-			       texels * 1e-6 * BAND_COST_TEXEL_MIPMAP);
-		}
-		free(mips);
+		snprintf(what, sizeof(what), "work=mipmap side=%d dirty=%d", n, dn);
+		report(r, what, timing_median(v, r->reps), model);
+		texture_destroy(t);
 		free(px);
 	}
 }

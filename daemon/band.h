@@ -107,10 +107,10 @@
  * wait for it; a client's batch of requests ends for the loop turn once
  * such work, and its draws' time, pass BAND_BUDGET (session.c).
  */
-#define BAND_COST_TEXEL_ARGB8888 3.2
-#define BAND_COST_TEXEL_PREMUL 3.0
-#define BAND_COST_TEXEL_RGB565 2.5
-#define BAND_COST_TEXEL_A8 1.0
+#define BAND_COST_TEXEL_ARGB8888 3.6
+#define BAND_COST_TEXEL_PREMUL 3.4
+#define BAND_COST_TEXEL_RGB565 2.8
+#define BAND_COST_TEXEL_A8 1.6
 #define BAND_COST_TEXEL_SCAN 0.5
 #define BAND_COST_PAGE 15000
 #define BAND_COST_MIP_EVEN 3
