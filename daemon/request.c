@@ -928,7 +928,7 @@ static bool draw_band(const struct request_env *env, struct client *c,
 		if (wait)
 			return false;
 		if (!band_active(&c->band)) {
-			/* what it took counts against the turn: the client's batch ends past the budget */
+			/* its time counts against the turn: the batch ends past the budget */
 			t0 = clock_now_ns();
 			draw(env, c, req, sampler);
 			c->turn_work += clock_now_ns() - t0;

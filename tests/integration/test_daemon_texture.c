@@ -15,8 +15,12 @@
  * they go with their client (the memfd's mapping gone from the daemon's
  * maps, the memory back); a textured mesh samples its texture, a mesh
  * naming a texture that does not exist is refused; SET_BLEND's operators
- * on known pixels equal their formulas in double within 1/255; and an
- * image drawn band by band equals it drawn at once by the rasterizer here.
+ * on known pixels equal their formulas in double within 1/255; an image
+ * drawn band by band equals it drawn at once by the rasterizer here; and a
+ * memfd texture too large to convert in one loop turn, whose mip levels
+ * too are built in parts, shows every texel 1:1 (its first and last rows
+ * and columns) and, minified trilinear, what the rasterizer draws here
+ * from the levels built at once.
  */
 #include <dirent.h>
 #include <errno.h>
@@ -33,6 +37,7 @@
 #include "band.h"
 #include "check.h"
 #include "harness.h"
+#include "textures.h"
 
 /* The daemon is built like this test: with ASan, its allocator keeps what is freed. */
 #if defined(__SANITIZE_ADDRESS__)
@@ -943,6 +948,116 @@ static void an_image_drawn_in_bands_equals_it_drawn_at_once(void)
 	CHECK(daemon_stop(&big) == 0, "the 1280 x 960 daemon did not exit cleanly");
 }
 
+/* Parts texture_work takes for t's work at BAND_BUDGET each, as the daemon's loop turns do. */
+static int parts_of(struct texture *t, bool levels)
+{
+	int parts = 0;
+
+	while (texture_busy(t, levels) && parts < 100000) {
+		texture_work(t, levels, BAND_BUDGET);
+		parts++;
+	}
+	return parts;
+}
+
+/*
+ * The TW x TH corner of the big texture's texels at (x, y), 1:1 at TX, TY:
+ * the pixels that differ from them premultiplied over black.
+ */
+static int corner_diffs(struct client *c, const uint32_t *big, uint32_t bw, uint32_t bh,
+			uint32_t x, uint32_t y)
+{
+	const float q[8] = {(float)TX - x,	(float)TY - y,	    (float)TX - x + bw, (float)TY - y,
+			    (float)TX - x + bw, (float)TY - y + bh, (float)TX - x,	(float)TY - y + bh};
+	struct front f;
+	int bad = -1;
+
+	client_clear(c, 0xff000000);
+	client_send(c, PROTO_SET_CLIP, 0, &(struct proto_set_clip){TX, TY, TW, TH}, 16, NULL, 0);
+	image(c, 31, PROTO_FILTER_NEAREST, q);
+	client_send(c, PROTO_SET_CLIP, PROTO_CLIP_RESET, &(struct proto_set_clip){0, 0, 0, 0}, 16,
+		    NULL, 0);
+	for (uint32_t j = 0; j < TH; j++)
+		for (uint32_t i = 0; i < TW; i++)
+			want[j * TW + i] = premul_ref(big[(size_t)(y + j) * bw + x + i]);
+	if (all_ok(c, "1:1 corner") && shown(c, &f) == 0) {
+		bad = image_diffs(&f, want);
+		front_free(&f);
+	}
+	return bad;
+}
+
+/*
+ * A converted memfd texture whose reading the daemon splits over loop
+ * turns (counted here with its model), and whose mip levels too: every
+ * corner of it drawn 1:1 shows its texels, and drawn minified trilinear
+ * over the layer it is what the rasterizer draws from the same texels and
+ * levels built at once.
+ */
+static void a_texture_read_in_parts_draws_all_its_texels(void)
+{
+	enum { BW = 2049, BH = 1537 };
+	size_t bytes = (size_t)BW * BH * 4;
+	uint32_t *big = malloc(bytes), ref[W * H];
+	struct proto_texture_memfd m = {31, BW, BH, PROTO_TEXEL_ARGB8888, BW * 4, 0, 0};
+	const float q[8] = {-3.5f, 2, 61, -1, 66.25f, 47, 1, 44};
+	struct raster_point rq[4];
+	struct raster_surface s = {ref, W, H, W, {0, 0, W, H}};
+	struct raster_style st = raster_style_default();
+	struct raster_ctx *ctx = raster_ctx_create();
+	struct client *c = black_client();
+	struct texture *t = NULL;
+	uint32_t *levels = NULL;
+	const char *why = "";
+	bool sealed = true;
+	int fd = -1, bad = 0;
+	struct front f;
+
+	if (big) {
+		random_texels(big, (size_t)BW * BH, 11);
+		fd = memfd("rasterd-test-big", bytes, big, bytes, 0, F_SEAL_SHRINK);
+	}
+	if (fd >= 0 && texture_memfd_check(fd, &m, &sealed, &why) == 0)
+		t = texture_create_memfd(fd, &m, sealed);
+	CHECK(t && parts_of(t, false) >= 3, "its reading is not split into 3 parts or more");
+	CHECK(t && texture_mipmaps(t) == 0 && parts_of(t, true) >= 3,
+	      "its mip levels are not built in 3 parts or more");
+	levels = t ? malloc(raster_mipmap_bytes(BW, BH)) : NULL;
+	for (int i = 0; i < 4; i++)
+		rq[i] = (struct raster_point){q[2 * i], q[2 * i + 1]};
+	if (!c || !t || !levels || !ctx || raster_mipmap_build(&t->tex, levels, NULL) < 0) {
+		CHECK(0, "setup");
+	} else {
+		struct raster_sampler smp = {&t->tex, RASTER_FILTER_TRILINEAR, RASTER_WRAP_CLAMP,
+					     RASTER_WRAP_CLAMP};
+
+		t->tex.mipmaps = levels;
+		raster_clear(&s, NULL, 0xff000000);
+		CHECK(raster_draw_image(ctx, &s, &smp, rq, &st) == 0, "reference drawing");
+		texture_memfd(c, &m, fd);
+		CHECK(corner_diffs(c, big, BW, BH, BW - TW, BH - TH) == 0 &&
+			      corner_diffs(c, big, BW, BH, 0, 0) == 0 &&
+			      corner_diffs(c, big, BW, BH, BW - TW, 0) == 0 &&
+			      corner_diffs(c, big, BW, BH, 0, BH - TH) == 0,
+		      "a corner of the texture read in parts is not its texels");
+		client_clear(c, 0xff000000);
+		image(c, 31, PROTO_FILTER_TRILINEAR, q);
+		if (all_ok(c, "minified trilinear") && shown(c, &f) == 0) {
+			for (int i = 0; i < W * H; i++)
+				bad += f.xrgb[i] != (ref[i] & 0xffffff);
+			front_free(&f);
+			CHECK(bad == 0, "%d pixels differ from the levels built at once", bad);
+		}
+	}
+	free(levels);
+	texture_destroy(t);
+	raster_ctx_destroy(ctx);
+	if (fd >= 0)
+		close(fd);
+	free(big);
+	client_close(c);
+}
+
 int main(void)
 {
 	if (daemon_start(&d, "64x48", NULL) < 0) {
@@ -962,6 +1077,7 @@ int main(void)
 	RUN(images_of_missing_textures_and_bad_quads_are_refused);
 	RUN(blend_operators_follow_their_formulas);
 	RUN(an_image_drawn_in_bands_equals_it_drawn_at_once);
+	RUN(a_texture_read_in_parts_draws_all_its_texels);
 	CHECK(daemon_stop(&d) == 0, "daemon did not exit cleanly");
 	return check_done();
 }
