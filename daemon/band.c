@@ -40,23 +40,23 @@
  * cost on 800 x 480, each an upper bound of what it stands for within
  * about 1.2 to 2 times; see band.h).
  */
-#define COST_IMAGE 500		/* an image, its quad mapped and set up, in each band */
-#define COST_COPY_PIXEL 0.2	/* 1:1, opaque, SRC_OVER or SRC: a row copied (0.11-0.13 ns) */
-#define COST_TEXEL_BLEND 2.7	/* 1:1 otherwise: a texel blended (SRC_OVER 2.2 ns) */
-#define COST_SCALED_NEAREST 4	/* an axis-aligned image from tables of taps (2.1-2.9 ns) */
-#define COST_SCALED_BILINEAR 9	/* the same, bilinear (5.2-7.3 ns) */
+#define COST_IMAGE 500		    /* an image, its quad mapped and set up, in each band */
+#define COST_COPY_PIXEL 0.2	    /* 1:1, opaque, SRC_OVER or SRC: a row copied (0.11-0.13 ns) */
+#define COST_TEXEL_BLEND 2.7	    /* 1:1 otherwise: a texel blended (SRC_OVER 2.2 ns) */
+#define COST_SCALED_NEAREST 4	    /* an axis-aligned image from tables of taps (2.1-2.9 ns) */
+#define COST_SCALED_BILINEAR 9	    /* the same, bilinear (5.2-7.3 ns) */
 #define COST_TRILINEAR_MAGNIFIED 21 /* an image's trilinear sample that is bilinear (17-18 ns) */
 /* Textures over this many bytes miss the cache once minified on both axes. */
 #define FAR_BYTES (1u << 20)
 
 /* What a texel sample of a filter costs a pixel, on each path. */
 struct sample_cost {
-	double image;	   /* an image's general path, its texels in the texture */
-	double mesh;	   /* a textured mesh's pixel, its texels in the texture */
-	double wrapped;	   /* a textured mesh's pixel whose triangle reaches past 0 .. 1 */
-	double far_slope;  /* minified on both axes, per log2 of the texels a pixel steps over 2 */
-	double far_most;   /* at most so much for that */
-	double persp;	   /* perspective (W): the division and its derivatives */
+	double image;	  /* an image's general path, its texels in the texture */
+	double mesh;	  /* a textured mesh's pixel, its texels in the texture */
+	double wrapped;	  /* a textured mesh's pixel whose triangle reaches past 0 .. 1 */
+	double far_slope; /* minified on both axes, per log2 of the texels a pixel steps over 2 */
+	double far_most;  /* at most so much for that */
+	double persp;	  /* perspective (W): the division and its derivatives */
 };
 
 static const struct sample_cost sample_costs[RASTER_FILTER_COUNT] = {
@@ -88,7 +88,8 @@ struct profile {
 	double edge_weight;	    /* a fill's edge counts so many times (tessellated fills) */
 	double triangle;	    /* a mesh triangle's outline work over its rows (antialiased) */
 	const struct raster_sampler *smp; /* the texture sampled, or NULL */
-	double op;			  /* what the blend operator adds to a pixel blended alone */
+	/* what the blend operator adds to a pixel blended on its own */
+	double op;
 };
 
 /* A fill call's geometry is complete: its points are what its scratch grows with. */
@@ -142,8 +143,9 @@ static double pixel_cost(enum raster_aa aa)
 static double op_cost(enum raster_blend op)
 {
 	static const double cost[RASTER_BLEND_COUNT] = {
-		[RASTER_BLEND_SRC] = 12,    [RASTER_BLEND_ADD] = 14,	 [RASTER_BLEND_MULTIPLY] = 19,
-		[RASTER_BLEND_SCREEN] = 20, [RASTER_BLEND_DST_OUT] = 14,
+		[RASTER_BLEND_SRC] = 12,      [RASTER_BLEND_ADD] = 14,
+		[RASTER_BLEND_MULTIPLY] = 19, [RASTER_BLEND_SCREEN] = 20,
+		[RASTER_BLEND_DST_OUT] = 14,
 	};
 
 	return (unsigned)op < RASTER_BLEND_COUNT ? cost[op] : 20;
@@ -157,9 +159,9 @@ static double op_cost(enum raster_blend op)
 static double image_aa_cost(enum raster_aa aa)
 {
 	static const double cost[RASTER_AA_COUNT] = {
-		[RASTER_AA_NONE] = 5.5,	    [RASTER_AA_EXACT] = 5.5,	  [RASTER_AA_GRID2] = 7,
-		[RASTER_AA_GRID4] = 8.5,    [RASTER_AA_GRID8] = 12,	  [RASTER_AA_GRID16] = 18,
-		[RASTER_AA_JITTER] = 10,    [RASTER_AA_STOCHASTIC] = 18, [RASTER_AA_ADAPTIVE] = 14,
+		[RASTER_AA_NONE] = 5.5,	 [RASTER_AA_EXACT] = 5.5,     [RASTER_AA_GRID2] = 7,
+		[RASTER_AA_GRID4] = 8.5, [RASTER_AA_GRID8] = 12,      [RASTER_AA_GRID16] = 18,
+		[RASTER_AA_JITTER] = 10, [RASTER_AA_STOCHASTIC] = 18, [RASTER_AA_ADAPTIVE] = 14,
 	};
 
 	return (unsigned)aa < RASTER_AA_COUNT ? cost[aa] : 18;
@@ -168,7 +170,7 @@ static double image_aa_cost(enum raster_aa aa)
 static const struct sample_cost *filter_cost(const struct raster_sampler *smp)
 {
 	return &sample_costs[(unsigned)smp->filter < RASTER_FILTER_COUNT ? smp->filter
-									  : RASTER_FILTER_TRILINEAR];
+									 : RASTER_FILTER_TRILINEAR];
 }
 
 /*
@@ -300,8 +302,10 @@ static void add_convex(struct profile *pf, const struct raster_point *p, int n, 
 		int parts = rows < CONVEX_PARTS ? 1 : CONVEX_PARTS;
 
 		for (int k = 0; ya < yb && k < parts; k++) {
-			double rs = r0 + floor(rows * k / parts), re = r0 + floor(rows * (k + 1) / parts);
-			double w = max_d(width_at(p, n, max_d(ya, rs)), width_at(p, n, min_d(yb, re)));
+			double rs = r0 + floor(rows * k / parts),
+			       re = r0 + floor(rows * (k + 1) / parts);
+			double w =
+				max_d(width_at(p, n, max_d(ya, rs)), width_at(p, n, min_d(yb, re)));
 
 			if (re > rs)
 				add_rows(pf, rs, re - 1, (min_d(w, most) + 2) * per_px);
@@ -906,15 +910,17 @@ static bool surely_cheap(const struct proto_request *req, const struct raster_st
 		if (st->method == RASTER_METHOD_TESSELLATE)
 			return false;
 	} else if (req->opcode == PROTO_MESH) {
+		double px = pixel_cost(st->aa) + COST_SHADE + op_cost(st->blend);
+
 		n = mesh_triangles(req);
-		edge = 3 * edge + w * h * (pixel_cost(st->aa) + COST_SHADE + op_cost(st->blend) +
-					   (smp ? mesh_sample_most(smp) : 0));
+		edge = 3 * edge + w * h * (px + (smp ? mesh_sample_most(smp) : 0));
 		per_point = COST_TRIANGLE + 3 * COST_VERTEX;
 	} else if (req->opcode == PROTO_IMAGE) {
+		const struct sample_cost *c = filter_cost(smp);
+		double px = image_aa_cost(st->aa) + op_cost(st->blend) + c->image + c->persp;
+
 		n = 1;
-		edge = 4 * edge + w * h * (image_aa_cost(st->aa) + op_cost(st->blend) +
-					   filter_cost(smp)->image + filter_cost(smp)->far_most +
-					   filter_cost(smp)->persp);
+		edge = 4 * edge + w * h * (px + c->far_most);
 		per_point = COST_IMAGE;
 	} else {
 		n = req->opcode == PROTO_POLYLINE ? req->u.polyline.count

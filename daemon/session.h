@@ -61,9 +61,9 @@ struct client {
 	struct band band;   /* the request at the input's head, when it is drawn band by band */
 	struct frames frames;
 	struct snapshot snapshot;
-	uint64_t turn_work; /* texture work and draws this loop turn (band.h): the batch ends past
-			       BAND_BUDGET */
-	bool again;	    /* the request at the input's head was begun and is not done */
+	uint64_t turn_work;   /* texture work and draws this loop turn (band.h): the batch ends past
+				 BAND_BUDGET */
+	bool again;	      /* the request at the input's head was begun and is not done */
 	struct texture *busy; /* a texture whose work (textures.h) is in progress: the later
 				 requests wait for it */
 	bool busy_levels;     /* its mip levels are built too (a trilinear draw waits for them) */

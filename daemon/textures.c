@@ -85,10 +85,10 @@ uint32_t texture_convert(uint32_t *dst, const uint8_t *src, uint32_t n, uint32_t
 
 uint64_t texture_convert_cost(uint32_t format, uint64_t n)
 {
-	double per = format == PROTO_TEXEL_ARGB8888	    ? BAND_COST_TEXEL_ARGB8888
+	double per = format == PROTO_TEXEL_ARGB8888	     ? BAND_COST_TEXEL_ARGB8888
 		     : format == PROTO_TEXEL_ARGB8888_PREMUL ? BAND_COST_TEXEL_PREMUL
-		     : format == PROTO_TEXEL_RGB565	    ? BAND_COST_TEXEL_RGB565
-							    : BAND_COST_TEXEL_A8;
+		     : format == PROTO_TEXEL_RGB565	     ? BAND_COST_TEXEL_RGB565
+							     : BAND_COST_TEXEL_A8;
 
 	return (uint64_t)ceil(per * (double)n);
 }
@@ -396,13 +396,13 @@ static uint64_t read_rows(struct texture *t, uint64_t budget)
 	if (t->texels) {
 		convert_memfd(t, (uint32_t)u->x0, (uint32_t)u->y0, w, k);
 		mark_dirty(t, &(struct proto_texture_rect){t->id, t->format, (uint32_t)u->x0,
-							  (uint32_t)u->y0, w, k});
+							   (uint32_t)u->y0, w, k});
 	}
 	for (uint32_t j = 0; !t->texels && j < k; j++)
-		t->translucent += count_translucent(t->tex.pixels + (size_t)(u->y0 + (int32_t)j) *
-									(uint32_t)t->tex.stride +
-							    u->x0,
-						    w);
+		t->translucent += count_translucent(
+			t->tex.pixels + (size_t)(u->y0 + (int32_t)j) * (uint32_t)t->tex.stride +
+				u->x0,
+			w);
 	u->y0 += (int32_t)k;
 	if (!raster_rect_empty(*u))
 		return cost;

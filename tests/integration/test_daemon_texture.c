@@ -964,11 +964,12 @@ static int parts_of(struct texture *t, bool levels)
  * The TW x TH corner of the big texture's texels at (x, y), 1:1 at TX, TY:
  * the pixels that differ from them premultiplied over black.
  */
-static int corner_diffs(struct client *c, const uint32_t *big, uint32_t bw, uint32_t bh,
-			uint32_t x, uint32_t y)
+static int corner_diffs(struct client *c, const uint32_t *big, uint32_t bw, uint32_t bh, uint32_t x,
+			uint32_t y)
 {
-	const float q[8] = {(float)TX - x,	(float)TY - y,	    (float)TX - x + bw, (float)TY - y,
-			    (float)TX - x + bw, (float)TY - y + bh, (float)TX - x,	(float)TY - y + bh};
+	const float q[8] = {(float)TX - x, (float)TY - y,      (float)TX - x + bw,
+			    (float)TY - y, (float)TX - x + bw, (float)TY - y + bh,
+			    (float)TX - x, (float)TY - y + bh};
 	struct front f;
 	int bad = -1;
 

@@ -442,23 +442,27 @@ static void images_cost_their_pixels_by_filter(void)
 	CHECK(copy < blend, "1:1 opaque %llu, translucent %llu", (unsigned long long)copy,
 	      (unsigned long long)blend);
 	CHECK(image_cost(&opaque, one, RASTER_FILTER_BILINEAR, RASTER_BLEND_ADD, NULL) ==
-			      image_cost(&clear, one, RASTER_FILTER_BILINEAR, RASTER_BLEND_ADD, NULL) &&
-		      image_cost(&clear, one, RASTER_FILTER_BILINEAR, RASTER_BLEND_ADD, NULL) > blend,
+			      image_cost(&clear, one, RASTER_FILTER_BILINEAR, RASTER_BLEND_ADD,
+					 NULL) &&
+		      image_cost(&clear, one, RASTER_FILTER_BILINEAR, RASTER_BLEND_ADD, NULL) >
+			      blend,
 	      "a 1:1 opaque image under ADD is blended as a translucent one, over SRC_OVER's");
 	near = image_cost(&clear, scaled, RASTER_FILTER_NEAREST, RASTER_BLEND_SRC_OVER, NULL);
 	bil = image_cost(&clear, scaled, RASTER_FILTER_BILINEAR, RASTER_BLEND_SRC_OVER, NULL);
 	tri = image_cost(&mipped, scaled, RASTER_FILTER_TRILINEAR, RASTER_BLEND_SRC_OVER, NULL);
-	CHECK(blend < near && near < bil && bil == tri, "1:1 %llu, nearest %llu, bilinear %llu, "
-	      "magnified trilinear %llu", (unsigned long long)blend, (unsigned long long)near,
-	      (unsigned long long)bil, (unsigned long long)tri);
+	CHECK(blend < near && near < bil && bil == tri,
+	      "1:1 %llu, nearest %llu, bilinear %llu, "
+	      "magnified trilinear %llu",
+	      (unsigned long long)blend, (unsigned long long)near, (unsigned long long)bil,
+	      (unsigned long long)tri);
 	/* minified, trilinear samples two levels where bilinear takes its tables */
 	CHECK(image_cost(&mipped, small, RASTER_FILTER_TRILINEAR, RASTER_BLEND_SRC_OVER, NULL) >
 		      2 * image_cost(&mipped, small, RASTER_FILTER_BILINEAR, RASTER_BLEND_SRC_OVER,
 				     NULL),
 	      "a minified trilinear rectangle costs no more than a bilinear one");
 	for (int op = RASTER_BLEND_SRC; op < RASTER_BLEND_COUNT; op++)
-		CHECK(image_cost(&clear, scaled, RASTER_FILTER_NEAREST, (enum raster_blend)op, NULL) >
-			      near,
+		CHECK(image_cost(&clear, scaled, RASTER_FILTER_NEAREST, (enum raster_blend)op,
+				 NULL) > near,
 		      "operator %d costs no more than SRC_OVER", op);
 	/* the diamond covers its box's middle row across, its top row at a point */
 	image_cost(&clear, diamond, RASTER_FILTER_BILINEAR, RASTER_BLEND_SRC_OVER, &top);
@@ -466,9 +470,10 @@ static void images_cost_their_pixels_by_filter(void)
 	CHECK(top * 4 < mid, "the diamond's row at its top %llu, at its middle %llu",
 	      (unsigned long long)top, (unsigned long long)mid);
 	CHECK(image_cost(&clear, diamond, RASTER_FILTER_BILINEAR, RASTER_BLEND_SRC_OVER, NULL) * 3 <
-		      image_cost(&clear,
-				 (const double[8]){158.6, 100, 441.4, 100, 441.4, 382.8, 158.6, 382.8},
-				 RASTER_FILTER_BILINEAR, RASTER_BLEND_SRC_OVER, NULL) *
+		      image_cost(
+			      &clear,
+			      (const double[8]){158.6, 100, 441.4, 100, 441.4, 382.8, 158.6, 382.8},
+			      RASTER_FILTER_BILINEAR, RASTER_BLEND_SRC_OVER, NULL) *
 			      2,
 	      "the diamond (half its box) costs over two thirds of its box");
 	image_cost(&clear, layer, RASTER_FILTER_TRILINEAR, RASTER_BLEND_SRC_OVER, &r0);
@@ -477,7 +482,8 @@ static void images_cost_their_pixels_by_filter(void)
 	      (unsigned long long)r1, (unsigned long long)r0);
 }
 
-/* The whole profile's cost of a quad mesh over the 640 x 480 layer, u v over 0 .. k, sampling smp. */
+/* The whole profile's cost of a quad mesh over the 640 x 480 layer, u v over 0 .. k, sampling smp.
+ */
 static uint64_t quad_mesh_cost(double k, const struct raster_sampler *smp)
 {
 	const float v[8] = {0, 0, 640, 0, 640, 480, 0, 480};

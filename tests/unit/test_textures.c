@@ -294,8 +294,8 @@ static void mip_levels_built_in_parts_are_built_at_once(void)
 
 	for (size_t k = 0; k < sizeof(sizes) / sizeof(*sizes); k++) {
 		int32_t w = sizes[k][0], h = sizes[k][1];
-		struct texture *t = texture_create(1, (uint32_t)w, (uint32_t)h,
-						   PROTO_TEXEL_ARGB8888_PREMUL);
+		struct texture *t =
+			texture_create(1, (uint32_t)w, (uint32_t)h, PROTO_TEXEL_ARGB8888_PREMUL);
 		size_t n = raster_mipmap_bytes(w, h) / 4;
 		uint32_t *src = malloc((size_t)w * h * 4), *ref = malloc(n * 4 + 4);
 		int parts;
@@ -303,8 +303,9 @@ static void mip_levels_built_in_parts_are_built_at_once(void)
 		if (!t || !src || !ref)
 			return;
 		random_premultiplied(src, (size_t)w * h, (uint32_t)k);
-		texture_write(t, &(struct proto_texture_rect){1, PROTO_TEXEL_ARGB8888_PREMUL, 0, 0,
-							      (uint32_t)w, (uint32_t)h},
+		texture_write(t,
+			      &(struct proto_texture_rect){1, PROTO_TEXEL_ARGB8888_PREMUL, 0, 0,
+							   (uint32_t)w, (uint32_t)h},
 			      (const uint8_t *)src);
 		CHECK(texture_mipmaps(t) == 0, "levels of %dx%d", w, h);
 		parts = work_all(t, true, 0, 1);
@@ -313,9 +314,11 @@ static void mip_levels_built_in_parts_are_built_at_once(void)
 		CHECK(memcmp(ref, t->mipmaps, n * 4) == 0, "%dx%d: levels in rows differ", w, h);
 		/* a rectangle written again, rebuilt in parts of the model's few rows */
 		random_premultiplied(src, (size_t)w * h, (uint32_t)k + 100);
-		texture_write(t, &(struct proto_texture_rect){1, PROTO_TEXEL_ARGB8888_PREMUL,
-							      (uint32_t)w / 3, (uint32_t)h / 4,
-							      (uint32_t)(w - w / 3), (uint32_t)(h + 1) / 2},
+		texture_write(t,
+			      &(struct proto_texture_rect){1, PROTO_TEXEL_ARGB8888_PREMUL,
+							   (uint32_t)w / 3, (uint32_t)h / 4,
+							   (uint32_t)(w - w / 3),
+							   (uint32_t)(h + 1) / 2},
 			      (const uint8_t *)src);
 		parts = work_all(t, true, (uint64_t)(4 * w * BAND_COST_MIP_ODD), 0);
 		CHECK(parts >= 1, "%dx%d: a part over its budget", w, h);
@@ -363,8 +366,10 @@ static void memfd_texels_read_in_parts_are_read_at_once(void)
 			      "format %u: %d parts of %s", formats[f], parts,
 			      pass ? "a budget" : "a row");
 			for (int y = 0; t && y < H; y++) {
-				texture_convert(ref, (const uint8_t *)rows + y * STRIDE, W, formats[f]);
-				bad += memcmp(ref, t->tex.pixels + y * t->tex.stride, sizeof(ref)) != 0;
+				texture_convert(ref, (const uint8_t *)rows + y * STRIDE, W,
+						formats[f]);
+				bad += memcmp(ref, t->tex.pixels + y * t->tex.stride,
+					      sizeof(ref)) != 0;
 			}
 			CHECK(t && bad == 0 && !t->tex.opaque && (t->texels != NULL) == !f,
 			      "format %u: %d rows differ from their conversion", formats[f], bad);
@@ -374,7 +379,8 @@ static void memfd_texels_read_in_parts_are_read_at_once(void)
 	}
 }
 
-/* A damaged rectangle of a converted memfd texture is read again, in parts of a row, and only it. */
+/* A damaged rectangle of a converted memfd texture is read again, in parts of a row, and only it.
+ */
 static void memfd_damage_is_read_in_parts(void)
 {
 	enum { W = 16, H = 12 };
@@ -399,9 +405,10 @@ static void memfd_damage_is_read_in_parts(void)
 			for (int x = 0; x < W; x++) {
 				bool inside = x >= 3 && x < 12 && y >= 2 && y < 9;
 
-				texture_convert(ref, (const uint8_t *)((inside ? after : before) +
-								       y * W + x),
-						1, PROTO_TEXEL_ARGB8888);
+				texture_convert(
+					ref,
+					(const uint8_t *)((inside ? after : before) + y * W + x), 1,
+					PROTO_TEXEL_ARGB8888);
 				bad += t->tex.pixels[y * W + x] != ref[0];
 			}
 		}
