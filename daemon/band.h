@@ -14,7 +14,8 @@
  *
  * The cost model, in units of about a nanosecond of CPU on the machine the
  * constants were measured on (2 shared cores; the calibration is described
- * in tests/hostile/README.md). Each row of the clip gets a cost, summed in
+ * in tests/hostile/README.md, and `rasterbench cost` measures the image,
+ * textured-mesh and texture work terms against the model). Each row of the clip gets a cost, summed in
  * a difference array over the clip's rows (O(points + rows)):
  *  - each edge of a fill adds, to each row it crosses, the cells the scan
  *    converter visits there: its columns inside the clip over its rows,
@@ -32,12 +33,36 @@
  *    mask resolved and blended);
  *  - a fill drawn by its tessellation (SET_FILL_METHOD) counts each edge
  *    three times (trapezoid sides and their diagonals);
- *  - an image (IMAGE) adds its quad's four edges as a fill's, and every
- *    pixel of its box (clipped) in each of its rows, sampled by its filter
- *    (COST_SAMPLE_*) and blended; one whose quad maps the texels 1:1 onto
- *    whole pixels costs a texel blended a pixel, or a copy (COST_COPY_PIXEL) when
- *    the texture is opaque and the operator SRC_OVER or SRC; a textured
- *    mesh's triangles add the sample to each pixel of their boxes.
+ *  - an image (IMAGE) costs what the rasterizer's path for it does
+ *    (measured with `rasterbench cost` on 800 x 480, the estimate 1.2-2.3
+ *    times the time there): texels 1:1 on whole pixels, each pixel of its
+ *    box (clipped) a row copied (0.2, opaque under SRC_OVER or SRC) or a
+ *    texel blended (2.7, and the operator's cost); an axis-aligned
+ *    rectangle sampled nearest or bilinear (trilinear when magnified)
+ *    aliased or on whole pixels, each pixel of its box from tables of taps
+ *    (4 and 9, and the operator); any other quad, drawn as a textured mesh
+ *    of two triangles, its four edges as a fill's and each pixel it covers
+ *    in each row (its width between its corners is linear in y: each slab
+ *    between two corners' heights is costed in four parts of rows at
+ *    their wider ends, clipped) at the AA mode's cost (5.5 aliased or
+ *    exact, 7, 8.5, 12, 18 for grid 2, 4, 8, 16, 10 jitter, 18
+ *    stochastic, 14 adaptive: more samples of the mask resolved), plus the
+ *    filter's sample (7 nearest, 13 bilinear, 46 trilinear, 21 when it is
+ *    magnified and so bilinear), perspective where the quad is no
+ *    parallelogram (6, 8, 18), far taps and the operator;
+ *  - a blend operator other than SRC_OVER adds to each pixel an image or
+ *    a mesh blends on its own 12 (SRC), 14 (ADD, DST_OUT), 19 (MULTIPLY),
+ *    20 (SCREEN);
+ *  - a textured mesh's triangle adds, to each pixel it covers (as an
+ *    image's quad), its sample: 17 nearest, 26 bilinear, 48 trilinear
+ *    with its u v within 0 .. 1, 17, 36, 72 past them (the wrap's path),
+ *    perspective (W) 6, 8, 18 more;
+ *  - far taps: a nearest or bilinear sample of a texture over 1 MiB
+ *    minified so that a pixel steps over rho texels along both of its
+ *    axes (rho the fewer: a quad's side over the texture's, a triangle's
+ *    u v derivatives), each tap a cache line of its own, adds 3.5 or 14
+ *    per log2(rho / 2), at most 28 or 95 (39 and 112 ns a pixel measured
+ *    at rho 5,000); trilinear samples the level that fits and adds none.
  * Beside the rows, the preparation of one band: the whole geometry is
  * clipped again, and a stroke's outline built again, for every band; a
  * round join or cap costs the points the stroker makes of it (its sides
@@ -78,9 +103,9 @@
 #define BAND_BUDGET 10000000u
 /* The rasterizer scratch a tessellation may use: it bounds its work (see above). */
 #define BAND_TESS_SCRATCH (8u << 20)
-/* The most one band may cost, a single row's included: about 100 ms. */
 /* Rasterizer scratch per point of a fill call, for refusing draws over the memory limit at once. */
 #define BAND_BYTES_PER_POINT 256
+/* The most one band may cost, a single row's included: about 100 ms. */
 #define BAND_TURN_MAX (10 * (uint64_t)BAND_BUDGET)
 /* The most all bands of a request may cost: about 10 s. */
 #define BAND_REQUEST_MAX (1000 * (uint64_t)BAND_BUDGET)
@@ -92,20 +117,24 @@
 #define BAND_MAX_BANDS (4 * BAND_REQUEST_MAX / BAND_BUDGET + 2)
 
 /*
- * Texture work outside the bands, in the same units (rasterbench cost):
- * a client's texel converted (TEXTURE_DATA, a memfd texture's copy when it
- * is made and at each TEXTURE_DAMAGE), into memory the texture has just
- * allocated, by format (2.4, 2.3, 1.8-1.9 and 0.7 ns measured); a texel
- * scanned where it is (a sealed in-place one's opacity, any in-place
- * one's pages faulted in); a page of a client's memfd read, which may be
- * a hole the kernel fills with a new zeroed page in the daemon's name
- * (10-12 us measured, the most a page costs); a texel of a mip level,
- * the mean of four texels of an even level below (2.4 ns) or box filtered
- * from up to nine of an odd one (57 ns). textures.h carries this work
- * out a part of rows at a time, each part within what the loop turn has
- * left of BAND_BUDGET (one row at least), and a client's later requests
- * wait for it; a client's batch of requests ends for the loop turn once
- * such work, and its draws' time, pass BAND_BUDGET (session.c).
+ * Texture work outside the bands, in the same units (rasterbench cost),
+ * each 1.2-1.7 times what it stands for here: a client's texel converted
+ * (TEXTURE_DATA, a memfd texture's copy when it is made and at each
+ * TEXTURE_DAMAGE) into memory the texture has just allocated, its pages
+ * faulted in by the writing, by format (2.9, 2.7, 2.2-2.4 and 1.1 ns
+ * measured for ARGB8888, premultiplied, RGB565 and A8); a texel scanned
+ * where it is (a sealed in-place one's opacity, any in-place one's pages
+ * faulted in); a page of a client's memfd read, which may be a hole the
+ * kernel fills with a new zeroed page in the daemon's name (10-12 us
+ * measured, the most a page costs; a page the client wrote costs a third
+ * of that); a texel of a mip level, the mean of four texels of an even
+ * level below (2.4 ns) or box filtered from up to nine of an odd one
+ * (57 ns). textures.h carries this work out a part of rows at a time,
+ * each part within what the loop turn has left of BAND_BUDGET by the
+ * model (one row at least; smaller where earlier parts took longer than
+ * the model said), and the client's later requests wait for it; a
+ * client's batch of requests ends for the loop turn once such work and
+ * the time of its draws pass BAND_BUDGET (session.c).
  */
 #define BAND_COST_TEXEL_ARGB8888 3.6
 #define BAND_COST_TEXEL_PREMUL 3.4

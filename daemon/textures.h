@@ -19,10 +19,12 @@
  * client keeps them premultiplied (a channel over its alpha draws wrong
  * colours in its own layer, nowhere else). Other formats and alignments
  * are converted into owned texels at creation and again, for the
- * rectangle named, at each TEXTURE_DAMAGE. With F_SEAL_WRITE the texels
- * never change: a converted one is unmapped once converted, and one in
- * place is scanned once for opacity; without it the client may write the
- * memfd and names what it changed with TEXTURE_DAMAGE.
+ * rectangle named, at each TEXTURE_DAMAGE. Texels sampled in place are
+ * scanned once when the texture is made (their pages faulted in then,
+ * not by the first draw). With F_SEAL_WRITE the texels never change: a
+ * converted one is unmapped once converted, and one in place is opaque
+ * when the scan found it so; without it the client may write the memfd
+ * and names what it changed with TEXTURE_DAMAGE.
  *
  * opaque (every alpha 255, so draws may copy) is known exactly for owned
  * texels, which count those under 255; in place, only for sealed ones.
