@@ -703,7 +703,11 @@ static double texture_room(const struct build *b)
 	return (64 << 20) - (1 << 20) - (256 << 10) - 8 * b->w * b->h - (2 << 20);
 }
 
-/* TEXTURE of w x h of format, then TEXTURE_DATA bands of rows, a message's worth each. */
+/*
+ * TEXTURE of w x h of format, then TEXTURE_DATA bands of rows, a message's
+ * worth each, sent when the texture fits (bands of one refused would name
+ * a texture that does not exist, an ERROR STATE by design).
+ */
 static double big_texture(struct build *b, uint32_t id)
 {
 	uint32_t format = 1 + below(b, PROTO_TEXEL_END - 1), bpp = proto_texel_bpp(format);
@@ -720,7 +724,8 @@ static double big_texture(struct build *b, uint32_t id)
 		r.h = t.height - r.y < room ? t.height - r.y : room;
 		for (size_t k = 0; k < (size_t)r.w * r.h * bpp; k++)
 			rows[k] = (uint8_t)rng_next(b);
-		put(b, PROTO_TEXTURE_DATA, 0, &r, sizeof(r), rows, (size_t)r.w * r.h * bpp);
+		if (4.0 * t.width * t.height <= texture_room(b))
+			put(b, PROTO_TEXTURE_DATA, 0, &r, sizeof(r), rows, (size_t)r.w * r.h * bpp);
 	}
 	free(rows);
 	say(b, ", texture %ux%u format %u, %u bands", t.width, t.height, format, bands);
