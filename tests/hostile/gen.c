@@ -98,11 +98,11 @@ static bool chance(struct build *b, double p)
  */
 static uint32_t count_between(struct build *b, uint32_t lo, uint32_t hi)
 {
-	double n;
+	double shift = lo ? 0 : 1, n; /* from 0, log-uniform over 1 .. hi + 1 less one */
 
 	if (hi <= lo || chance(b, 0.25))
 		return hi > lo ? hi : lo;
-	n = floor(log_between(b, lo, (double)hi + 1));
+	n = floor(log_between(b, lo + shift, hi + 1 + shift)) - shift;
 	return n < lo ? lo : n > hi ? hi : (uint32_t)n;
 }
 
