@@ -3,7 +3,7 @@
  * rasterbench: the rasterizer's benchmark.
  *
  *   rasterbench [--quick] [--reps N] [--csv FILE]
- *               [accuracy|compare|scaling|tessellate|mesh|blend|texture]...
+ *               [accuracy|compare|scaling|tessellate|mesh|blend|texture|cost]...
  *
  * Runs the named parts in order (all of them when none is named) and exits
  * non-zero when a part could not run; missed targets are reported with
@@ -28,6 +28,7 @@ static const struct part parts[] = {
 	{"mesh", bench_mesh},
 	{"blend", bench_blend},
 	{"texture", bench_texture},
+	{"cost", bench_cost},
 };
 
 #define NPARTS (sizeof(parts) / sizeof(parts[0]))
@@ -35,7 +36,7 @@ static const struct part parts[] = {
 static int usage(void)
 {
 	fprintf(stderr, "usage: rasterbench [--quick] [--reps N] [--csv FILE] "
-			"[accuracy|compare|scaling|tessellate|mesh|blend|texture]...\n");
+			"[accuracy|compare|scaling|tessellate|mesh|blend|texture|cost]...\n");
 	return 2;
 }
 
