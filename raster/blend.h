@@ -103,18 +103,25 @@ static inline uint32_t blend_cover(uint32_t src, uint32_t cov)
 	return cov == 255 ? src : blend_mul(src, cov);
 }
 
-/*
- * SRC_OVER of src (four copies in s) scaled by coverage onto the four
- * pixels at d; lane i of a is pixel i's coverage (0 .. 255) in both 16-bit
- * halves. The same as blend_pixel(d + i, blend_cover(src, cov)) for each.
- */
-static inline void blend_cover4(uint32_t *d, blend_v4 a, blend_v4 s)
+/* blend_pixel of the four pixels c onto the four at d. */
+static inline void blend_over4(uint32_t *d, blend_v4 c)
 {
-	blend_v4 c = blend_mul4(s, (blend_v8)a), ia = 255 - (c >> 24), v;
+	blend_v4 ia = 255 - (c >> 24), v;
 
 	memcpy(&v, d, sizeof(v));
 	v = c + blend_mul4(v, (blend_v8)(ia | ia << 16));
 	memcpy(d, &v, sizeof(v));
+}
+
+/*
+ * SRC_OVER of the colours s (one per lane, or four copies of one) scaled
+ * by coverage onto the four pixels at d; lane i of a is pixel i's coverage
+ * (0 .. 255) in both 16-bit halves. The same as blend_pixel(d + i,
+ * blend_cover(s[i], cov)) for each.
+ */
+static inline void blend_cover4(uint32_t *d, blend_v4 a, blend_v4 s)
+{
+	blend_over4(d, blend_mul4(s, (blend_v8)a));
 }
 
 /*
@@ -143,6 +150,37 @@ static inline void blend_op_pixel(uint32_t *d, uint32_t src, uint32_t cov, enum 
 		blend_pixel(d, blend_cover(src, cov));
 	else
 		*d = blend_any(*d, src, cov, op);
+}
+
+/*
+ * op of n colours src[i] onto d[i], at coverage mask[i] >> 24 (255 when
+ * mask is NULL): blend_op_pixel of each, SRC_OVER four at a time.
+ */
+static inline void blend_op_pixels(uint32_t *d, const uint32_t *src, const uint32_t *mask,
+				   int32_t n, enum raster_blend op)
+{
+	int32_t i = 0;
+
+	if (op == RASTER_BLEND_SRC_OVER) {
+		for (; i + 4 <= n; i += 4) {
+			blend_v4 s, m;
+
+			memcpy(&s, src + i, sizeof(s));
+			if (!mask) {
+				blend_over4(d + i, s);
+				continue;
+			}
+			memcpy(&m, mask + i, sizeof(m));
+			m >>= 24;
+			blend_cover4(d + i, m | m << 16, s);
+		}
+	}
+	for (; i < n; i++) {
+		uint32_t cov = mask ? mask[i] >> 24 : 255;
+
+		if (cov)
+			blend_op_pixel(d + i, src[i], cov, op);
+	}
 }
 
 /*

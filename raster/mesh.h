@@ -127,6 +127,12 @@ struct mesh_ttri {
 	double ulo, uhi, vlo, vhi;
 	double q0, q1, q2;	/* 1 / w with W */
 	bool persp;
+	/*
+	 * Without W, bilinear from level 0 everywhere (the filter, or a
+	 * magnified trilinear) and |u w|, |v h| below 2^15 texels: rows are
+	 * sampled two pixels at a time, their taps in 32 bits.
+	 */
+	bool pairs;
 };
 
 /*
@@ -256,14 +262,18 @@ static inline double mesh_clamp(double v, double lo, double hi)
 	return v < hi ? v : hi;
 }
 
-/* Texture coordinates at (x, y) of a triangle without W, clamped: shared by image.c's tables. */
+/*
+ * Texture coordinates at (x, y) of a triangle without W, clamped: the
+ * row's term first, as mesh_tex_row steps along a row; shared by image.c's
+ * tables (of an axis-aligned rectangle, whose ux or vx is 0).
+ */
 static inline void mesh_tex_plane(const struct mesh_ttri *tt, double x, double y, double *u,
 				  double *v)
 {
 	double dx = x - tt->bx, dy = y - tt->by;
 
-	*u = mesh_clamp(tt->u0 + tt->ux * dx + tt->uy * dy, tt->ulo, tt->uhi);
-	*v = mesh_clamp(tt->v0 + tt->vx * dx + tt->vy * dy, tt->vlo, tt->vhi);
+	*u = mesh_clamp(tt->u0 + tt->uy * dy + tt->ux * dx, tt->ulo, tt->uhi);
+	*v = mesh_clamp(tt->v0 + tt->vy * dy + tt->vx * dx, tt->vlo, tt->vhi);
 }
 
 /*

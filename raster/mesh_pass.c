@@ -996,9 +996,10 @@ static inline uint32_t premul4(vf4 v)
 
 /*
  * shade_run of a textured triangle: each pixel's colour, exactly as
- * shade_run has it, times the pixel's texel (mesh_texture.c). A colour
- * that does not vary (lo == hi in every channel, as for a mesh without
- * per-vertex colour) is that of every pixel.
+ * shade_run has it, times the pixel's texel (mesh_texture.c), blended a
+ * part at a time. A colour that does not vary (lo == hi in every channel,
+ * as for a mesh without per-vertex colour) is that of every pixel, and
+ * white (an image's) leaves the texels as they are.
  */
 static void shade_run_tex(const struct mesh_stri *s, uint32_t *dst, const uint32_t *mask,
 			  int32_t x0, int32_t x1, int32_t y, enum raster_blend op)
@@ -1015,11 +1016,10 @@ static void shade_run_tex(const struct mesh_stri *s, uint32_t *dst, const uint32
 		int32_t b = min32(a + TEX_RUN, x1);
 
 		mesh_tex_row(s->tt, a, b, y, tx);
-		for (int32_t x = a; x < b; x++) {
-			uint32_t cov = mask ? mask[x] >> 24 : 255;
+		for (int32_t x = a; x < b && !(fixed && col == 0xffffffffu); x++) {
 			double cs[4];
 
-			if (!cov)
+			if (mask && !(mask[x] >> 24))
 				continue;
 			if (!fixed && s->persp) {
 				interp_color(&s->ip, x + 0.5, y + 0.5, cs);
@@ -1027,8 +1027,9 @@ static void shade_run_tex(const struct mesh_stri *s, uint32_t *dst, const uint32
 			} else if (!fixed) {
 				col = premul4(vf4_min(vf4_max(c + g * (float)(x - xr), lo), hi));
 			}
-			blend_op_pixel(dst + x, tex_modulate(tx[x - a], col), cov, op);
+			tx[x - a] = tex_modulate(tx[x - a], col);
 		}
+		blend_op_pixels(dst + a, tx, mask ? mask + a : NULL, b - a, op);
 	}
 }
 

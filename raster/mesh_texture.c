@@ -11,10 +11,25 @@
  * l1x (q1 - q0) + l2x (q2 - q0), dL1/dx = (l1x q1 - L1 s_x) / s, and
  * likewise for L2 and y. Each pixel's coordinates follow from its place
  * alone, so a clip or a strip changes none of them.
+ *
+ * A row of a triangle without W samples bilinear two pixels at a time:
+ * each pixel's u, v by mesh_tex_plane's own double arithmetic from its
+ * place, the taps by tex_tap's, in vector lanes; the texels of both taps
+ * inside the texture as two 64-bit loads, else wrapped one by one; the
+ * mean by tex_mix2. So each pixel is the one tex_sample gives at its
+ * centre, bit for bit, whatever run it is part of.
  */
 #include <math.h>
+#include <string.h>
+
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "mesh.h"
+
+/* Below this many texels in magnitude, a tap's place in 1/65536 texel fits 32 bits. */
+#define PAIRS_REACH 32767.0
 
 void mesh_tex_setup(const struct tex *tex, const struct mesh_tri *t,
 		    const struct raster_vertex *const v[3], bool persp, struct mesh_ttri *tt)
@@ -33,11 +48,19 @@ void mesh_tex_setup(const struct tex *tex, const struct mesh_tri *t,
 	tt->vlo = fmin(fmin(v[0]->v, v[1]->v), v[2]->v);
 	tt->vhi = fmax(fmax(v[0]->v, v[1]->v), v[2]->v);
 	tt->persp = persp;
+	tt->pairs = false;
 	if (persp) {
 		tt->q0 = 1 / v[0]->w;
 		tt->q1 = 1 / v[1]->w;
 		tt->q2 = 1 / v[2]->w;
+		return;
 	}
+
+	const double d[4] = { tt->ux, tt->vx, tt->uy, tt->vy };
+	double w = tex->lv[0].w, h = tex->lv[0].h;
+
+	tt->pairs = tex->filter != RASTER_FILTER_NEAREST && tex_bilinear_at(tex, d) &&
+		    fmax(-tt->ulo, tt->uhi) * w < PAIRS_REACH && fmax(-tt->vlo, tt->vhi) * h < PAIRS_REACH;
 }
 
 /*
@@ -89,11 +112,107 @@ uint32_t mesh_tex_at(const struct mesh_ttri *tt, double x, double y)
 	return tex_sample(tt->tex, u, v, d);
 }
 
+typedef double vd2 __attribute__((vector_size(16)));
+typedef int32_t vi4 __attribute__((vector_size(16)));
+
+#ifdef __SSE2__
+/* mesh_clamp of both lanes: maxpd and minpd take the second operand for NaN, as it does. */
+static inline vd2 clamp2(vd2 x, vd2 lo, vd2 hi)
+{
+	return _mm_min_pd(_mm_max_pd(x, lo), hi);
+}
+#else
+typedef int64_t vl2 __attribute__((vector_size(16)));
+
+/* mesh_clamp of both lanes. */
+static inline vd2 clamp2(vd2 x, vd2 lo, vd2 hi)
+{
+	vl2 m = x > lo;
+
+	x = (vd2)(((vl2)x & m) | ((vl2)lo & ~m));
+	m = x < hi;
+	return (vd2)(((vl2)x & m) | ((vl2)hi & ~m));
+}
+#endif
+
+/*
+ * The texel pairs of taps i, i + 1 and j, j + 1 (tex_tap's, unwrapped) of
+ * level l (a copy, which the stores of a row cannot change): two loads
+ * when all four lie inside, else wrapped one by one.
+ */
+static inline void texel_pairs(const struct tex *t, struct tex_level l, int32_t i, int32_t j,
+			       uint64_t *top, uint64_t *bottom)
+{
+	if ((uint32_t)i < (uint32_t)(l.w - 1) && (uint32_t)j < (uint32_t)(l.h - 1)) {
+		const uint32_t *p = l.px + (size_t)j * (size_t)l.stride + (size_t)i;
+
+		memcpy(top, p, sizeof(*top));
+		memcpy(bottom, p + l.stride, sizeof(*bottom));
+		return;
+	}
+
+	int32_t i0 = tex_wrap(i, l.w, t->wrap_u), i1 = tex_wrap(i + 1, l.w, t->wrap_u);
+
+	*top = tex_pair(&l, i0, i1, tex_wrap(j, l.h, t->wrap_v));
+	*bottom = tex_pair(&l, i0, i1, tex_wrap(j + 1, l.h, t->wrap_v));
+}
+
+/* The bilinear sample at the centre of pixel (x, y), as tex_sample has it. */
+static uint32_t bilinear_at(const struct mesh_ttri *tt, int32_t x, int32_t y)
+{
+	double u, v;
+
+	mesh_tex_plane(tt, x + 0.5, y + 0.5, &u, &v);
+	return tex_pack(tex_bilinear(tt->tex, 0, u, v));
+}
+
+/*
+ * A row of a triangle with pairs set, two pixels at a time: u, v as
+ * mesh_tex_plane has them, then tex_tap's a - 2^15 rounded (the bias's
+ * low 32 bits are the place in 1/65536 texel, |a| < 2^31 here).
+ */
+static void row_pairs(const struct mesh_ttri *tt, int32_t x0, int32_t x1, int32_t y, uint32_t *out)
+{
+	const struct tex *t = tt->tex;
+	const struct tex_level l = t->lv[0];
+	double dy = y + 0.5 - tt->by;
+	vd2 ru = (vd2){ 0 } + (tt->u0 + tt->uy * dy), rv = (vd2){ 0 } + (tt->v0 + tt->vy * dy);
+	vd2 ux = (vd2){ 0 } + tt->ux, vx = (vd2){ 0 } + tt->vx, bx = (vd2){ 0 } + tt->bx;
+	vd2 ulo = (vd2){ 0 } + tt->ulo, uhi = (vd2){ 0 } + tt->uhi;
+	vd2 vlo = (vd2){ 0 } + tt->vlo, vhi = (vd2){ 0 } + tt->vhi;
+	vd2 nu = (vd2){ 0 } + l.w * 65536.0, nv = (vd2){ 0 } + l.h * 65536.0;
+	vd2 xc = { x0 + 0.5, x0 + 1.5 };
+	int32_t x = x0;
+
+	for (; x + 2 <= x1; x += 2, xc += 2.0) {
+		vd2 dx = xc - bx;
+		vd2 u = clamp2(ru + ux * dx, ulo, uhi), v = clamp2(rv + vx * dx, vlo, vhi);
+		vd2 au = u * nu - 32768.0 + TEX_ROUND_BIAS, av = v * nv - 32768.0 + TEX_ROUND_BIAS;
+		vi4 q = __builtin_shufflevector((vi4)au, (vi4)av, 0, 4, 2, 6);	/* i0 j0 i1 j1, 16.16 */
+		tex_vu16 f = (tex_vu16)(q & 0xffff);
+		tex_vu16 wx = __builtin_shufflevector(f, f, 0, 0, 0, 0, 4, 4, 4, 4);
+		tex_vu16 wy = __builtin_shufflevector(f, f, 2, 2, 2, 2, 6, 6, 6, 6);
+		uint64_t top0, bottom0, top1, bottom1, r;
+
+		q >>= 16;
+		texel_pairs(t, l, q[0], q[1], &top0, &bottom0);
+		texel_pairs(t, l, q[2], q[3], &top1, &bottom1);
+		r = tex_pack2(tex_mix2(top0, bottom0, top1, bottom1, wx, wy));
+		memcpy(out + (x - x0), &r, sizeof(r));
+	}
+	if (x < x1)
+		out[x - x0] = bilinear_at(tt, x, y);
+}
+
 void mesh_tex_row(const struct mesh_ttri *tt, int32_t x0, int32_t x1, int32_t y, uint32_t *out)
 {
 	const struct tex *t = tt->tex;
 	double yc = y + 0.5, u, v, d[4];
 
+	if (tt->pairs) {
+		row_pairs(tt, x0, x1, y, out);
+		return;
+	}
 	/* the filter chosen once per run */
 	switch (t->filter) {
 	case RASTER_FILTER_NEAREST:

@@ -109,34 +109,17 @@ static int32_t floor32(double x)
 	return i > x ? i - 1 : i;
 }
 
-/* Texel index i of an axis of n texels under the wrap, for |i| <= 2^30. */
-static int32_t wrap(int32_t i, int32_t n, enum raster_wrap w)
-{
-	if (i >= 0 && i < n)
-		return i;
-	if (w == RASTER_WRAP_CLAMP)
-		return i < 0 ? 0 : n - 1;
-	if (w == RASTER_WRAP_REPEAT) {
-		i %= n;
-		return i < 0 ? i + n : i;
-	}
-	i %= 2 * n;
-	i = i < 0 ? i + 2 * n : i;
-	return i < n ? i : 2 * n - 1 - i;
-}
-
 int32_t tex_index_wrapped(double x, int32_t n, enum raster_wrap w)
 {
-	return wrap(floor32(reduce(x, n, w)), n, w);
+	return tex_wrap(floor32(reduce(x, n, w)), n, w);
 }
 
-struct tex_tap tex_tap_wrapped(double x, int32_t n, enum raster_wrap w)
+struct tex_tap tex_tap_wrapped(double a, int32_t n, enum raster_wrap w)
 {
-	int32_t i;
+	int64_t x = tex_round(reduce(a / 65536.0 - 0.5, n, w) * 65536.0);
+	int32_t i = (int32_t)(x >> 16);
 
-	x = reduce(x, n, w);
-	i = floor32(x);
-	return (struct tex_tap){ wrap(i, n, w), wrap(i + 1, n, w), (float)(x - i) };
+	return (struct tex_tap){ tex_wrap(i, n, w), tex_wrap(i + 1, n, w), (uint32_t)x & 0xffff };
 }
 
 double tex_lod(const struct tex *t, const double d[4])
@@ -154,6 +137,38 @@ bool tex_bilinear_at(const struct tex *t, const double d[4])
 	       (t->filter == RASTER_FILTER_TRILINEAR && (t->nlv == 1 || !(tex_lod(t, d) > 0)));
 }
 
+typedef float vf4 __attribute__((vector_size(16)));
+typedef int32_t vi4 __attribute__((vector_size(16)));
+typedef uint16_t vu16x4 __attribute__((vector_size(8)));
+typedef uint8_t vu8x4 __attribute__((vector_size(4)));
+
+/* The first pixel of 8.8 lanes, in units of a channel. */
+static vf4 channels(tex_vu16 v)
+{
+	vu16x4 p = __builtin_shufflevector(v, v, 0, 1, 2, 3);
+
+	return __builtin_convertvector(p, vf4) * (1.0f / 256);
+}
+
+/*
+ * Trilinear's blend of two levels' samples a and b by f: rounded to
+ * nearest, colour channels held to the alpha first, so that
+ * single-precision rounding never makes an invalid pixel.
+ */
+static uint32_t mix_levels(tex_vu16 a, tex_vu16 b, float f)
+{
+	vf4 x = channels(a), v = x + (channels(b) - x) * f;
+	vf4 al = { v[3], v[3], v[3], v[3] };
+	vi4 m = v < al;
+	vu8x4 q;
+	uint32_t out;
+
+	v = (vf4)(((vi4)v & m) | ((vi4)al & ~m));
+	q = __builtin_convertvector(__builtin_convertvector(v + 0.5f, vi4), vu8x4);
+	memcpy(&out, &q, sizeof(out));
+	return out;
+}
+
 uint32_t tex_sample(const struct tex *t, double u, double v, const double d[4])
 {
 	if (t->filter == RASTER_FILTER_NEAREST)
@@ -169,10 +184,8 @@ uint32_t tex_sample(const struct tex *t, double u, double v, const double d[4])
 		return tex_pack(tex_bilinear(t, t->nlv - 1, u, v));
 
 	int32_t k = (int32_t)lod;
-	float f = (float)(lod - k);
-	tex_vf4 a = tex_bilinear(t, k, u, v), b = tex_bilinear(t, k + 1, u, v);
 
-	return tex_pack(a + (b - a) * f);
+	return mix_levels(tex_bilinear(t, k, u, v), tex_bilinear(t, k + 1, u, v), (float)(lod - k));
 }
 
 /* ---- mip levels ---- */

@@ -6,7 +6,19 @@
  * premultiplied texels. The per-axis steps are shared, so that a draw
  * that tabulates them per column and per row (image.c) takes exactly the
  * texels and weights the per-pixel sample does; they are inline where a
- * texel falls inside the texture, the wraps out of line.
+ * texel falls inside the texture, far coordinates out of line.
+ *
+ * Bilinear is integer arithmetic on 16-bit lanes, two pixels to a vector
+ * (GCC and clang vector extensions, SSE2 or NEON code): a coordinate
+ * x = u n - 1/2 is rounded to 1/65536 texel, its whole part the first
+ * texel, its fraction w the second's weight, and each lerp of channels
+ * held as c 256 (8.8) is a + hi(b w) - hi(a w), hi(p) = floor(p / 2^16),
+ * then rounded once to 8 bits. Each lerp stays within its two ends and
+ * is within 1/256 of exact (the two floors), so the mean of four texels is
+ * within 2/256, and rounding x moves it by at most 255 / 2^17 per axis:
+ * a sample is within 1/2 + 3/256 of 1/255 of the double-precision rule,
+ * monotonic in every texel (so premultiplied), and a mean of equal texels
+ * is that texel.
  */
 #ifndef RASTER_TEXTURE_H
 #define RASTER_TEXTURE_H
@@ -64,19 +76,38 @@ bool tex_bilinear_at(const struct tex *t, const double d[4]);
 
 /* ---- the steps of a sample, inline ---- */
 
-/* A bilinear filter's two texels along an axis and the weight of the second. */
+/*
+ * A bilinear filter's two texels along an axis and the weight of the
+ * second, in 1/65536 (0 .. 65535).
+ */
 struct tex_tap {
 	int32_t i0, i1;
-	float f;
+	uint32_t w;
 };
+
+/* Texel index i of an axis of n texels under the wrap, for |i| <= 2^30 + 1. */
+static inline int32_t tex_wrap(int32_t i, int32_t n, enum raster_wrap w)
+{
+	if (i >= 0 && i < n)
+		return i;
+	if (w == RASTER_WRAP_CLAMP)
+		return i < 0 ? 0 : n - 1;
+	if (w == RASTER_WRAP_REPEAT) {
+		i %= n;
+		return i < 0 ? i + n : i;
+	}
+	i %= 2 * n;
+	i = i < 0 ? i + 2 * n : i;
+	return i < n ? i : 2 * n - 1 - i;
+}
 
 /*
  * The texel holding x (in texels) on an axis of n under the wrap, and
- * the two texels either side of x - 1/2 with the second's weight, where
- * they fall past the edge or x is far (texture.c).
+ * the taps of u n 2^16 (tex_tap's a), for coordinates past 2^30 texels
+ * (texture.c).
  */
 int32_t tex_index_wrapped(double x, int32_t n, enum raster_wrap w);
-struct tex_tap tex_tap_wrapped(double x, int32_t n, enum raster_wrap w);
+struct tex_tap tex_tap_wrapped(double a, int32_t n, enum raster_wrap w);
 
 /* The texel holding coordinate u on an axis of n texels: floor(u n), wrapped. */
 static inline int32_t tex_index(double u, int32_t n, enum raster_wrap w)
@@ -88,78 +119,163 @@ static inline int32_t tex_index(double u, int32_t n, enum raster_wrap w)
 	return tex_index_wrapped(x, n, w);
 }
 
+/* The bits of 1.5 2^52, whose units are whole: x + 1.5 2^52 rounds x to an integer. */
+#define TEX_ROUND_BIAS 0x1.8p52
+#define TEX_ROUND_BITS 0x4338000000000000u
+
+/* x rounded to an integer, ties to even, for |x| < 2^51. */
+static inline int64_t tex_round(double x)
+{
+	double t = x + TEX_ROUND_BIAS;
+	uint64_t b;
+
+	memcpy(&b, &t, sizeof(b));
+	return (int64_t)(b - TEX_ROUND_BITS);
+}
+
 /*
  * The two texel centres either side of coordinate u (centres at
- * (i + 1/2) / n): x = u n - 1/2, texels floor(x) and floor(x) + 1 wrapped,
- * the second weighted by x - floor(x).
+ * (i + 1/2) / n): with a = u (n 2^16), x = a - 2^15 rounded is the place
+ * in 1/65536 texel from the first centre, texels floor(x / 2^16) and the
+ * next, wrapped, the second weighted by x mod 2^16. The row loops of
+ * mesh_texture.c take the same steps two pixels at a time.
  */
 static inline struct tex_tap tex_tap(double u, int32_t n, enum raster_wrap w)
 {
-	double x = u * n - 0.5;
+	double a = u * (n * 65536.0);
 
-	if (x >= 0 && x < n - 1) {
-		int32_t i = (int32_t)x;
+	if (!(a > -0x1p46 && a < 0x1p46))
+		return tex_tap_wrapped(a, n, w);
 
-		return (struct tex_tap){ i, i + 1, (float)(x - i) };
-	}
-	return tex_tap_wrapped(x, n, w);
-}
+	int64_t x = tex_round(a - 32768.0);
+	int32_t i = (int32_t)(x >> 16);
+	uint32_t f = (uint32_t)x & 0xffff;
 
-typedef float tex_vf4 __attribute__((vector_size(16)));
-typedef int32_t tex_vi4 __attribute__((vector_size(16)));
-typedef uint8_t tex_vu8x4 __attribute__((vector_size(4)));
-
-/* A texel's channels, lanes B, G, R, A (the bytes in memory order). */
-static inline tex_vf4 tex_unpack(uint32_t p)
-{
-#ifdef __SSE2__
-	__m128i z = _mm_setzero_si128(), v = _mm_cvtsi32_si128((int)p);
-
-	return (tex_vf4)_mm_cvtepi32_ps(_mm_unpacklo_epi16(_mm_unpacklo_epi8(v, z), z));
-#else
-	tex_vu8x4 b;
-
-	memcpy(&b, &p, sizeof(p));
-	return __builtin_convertvector(b, tex_vf4);
-#endif
+	if (i >= 0 && i < n - 1)
+		return (struct tex_tap){ i, i + 1, f };
+	return (struct tex_tap){ tex_wrap(i, n, w), tex_wrap(i + 1, n, w), f };
 }
 
 /*
- * Channels back to a premultiplied texel, rounded to nearest; colour
- * channels are held to the alpha first, so that single-precision rounding
- * never makes an invalid pixel.
+ * Channels in 16-bit lanes, two pixels: lanes 0 .. 3 the first's B, G, R,
+ * A (a pixel's bytes in memory order), 4 .. 7 the second's.
  */
-static inline uint32_t tex_pack(tex_vf4 v)
-{
-	tex_vf4 a = { v[3], v[3], v[3], v[3] };
-	tex_vi4 m = v < a;
-	tex_vi4 q;
-	uint32_t out;
+typedef uint16_t tex_vu16 __attribute__((vector_size(16)));
+typedef uint8_t tex_vu8 __attribute__((vector_size(16)));
+typedef uint32_t tex_vu32 __attribute__((vector_size(16)));
+typedef uint64_t tex_vu64 __attribute__((vector_size(16)));
 
-	v = (tex_vf4)(((tex_vi4)v & m) | ((tex_vi4)a & ~m));
-	q = __builtin_convertvector(v + 0.5f, tex_vi4);
 #ifdef __SSE2__
-	__m128i w = _mm_packs_epi32((__m128i)q, (__m128i)q);
-
-	out = (uint32_t)_mm_cvtsi128_si32(_mm_packus_epi16(w, w));
-#else
-	tex_vu8x4 b = __builtin_convertvector(q, tex_vu8x4);
-
-	memcpy(&out, &b, sizeof(out));
-#endif
-	return out;
+/* floor(a b / 2^16) per lane: one instruction with SSE2. */
+static inline tex_vu16 tex_mulhi(tex_vu16 a, tex_vu16 b)
+{
+	return (tex_vu16)_mm_mulhi_epu16((__m128i)a, (__m128i)b);
 }
 
-/* The bilinear mean of level l's four texels at taps x and y, unrounded. */
-static inline tex_vf4 tex_bilerp(const struct tex_level *l, struct tex_tap x, struct tex_tap y)
+/* Lanes of 0 .. 255 to bytes, the first pixel's in the low word. */
+static inline uint64_t tex_bytes(tex_vu16 v)
 {
-	const uint32_t *r0 = l->px + (size_t)y.i0 * (size_t)l->stride;
-	const uint32_t *r1 = l->px + (size_t)y.i1 * (size_t)l->stride;
-	tex_vf4 a = tex_unpack(r0[x.i0]), b = tex_unpack(r0[x.i1]);
-	tex_vf4 c = tex_unpack(r1[x.i0]), d = tex_unpack(r1[x.i1]);
-	tex_vf4 top = a + (b - a) * x.f, bottom = c + (d - c) * x.f;
+	__m128i b = _mm_packus_epi16((__m128i)v, (__m128i)v);
+	uint64_t out;
 
-	return top + (bottom - top) * y.f;
+	memcpy(&out, &b, sizeof(out));
+	return out;
+}
+#else
+typedef uint32_t tex_vu32x8 __attribute__((vector_size(32)));
+typedef uint8_t tex_vu8x8 __attribute__((vector_size(8)));
+
+/* floor(a b / 2^16) per lane. */
+static inline tex_vu16 tex_mulhi(tex_vu16 a, tex_vu16 b)
+{
+	tex_vu32x8 p = __builtin_convertvector(a, tex_vu32x8) * __builtin_convertvector(b, tex_vu32x8);
+
+	return __builtin_convertvector(p >> 16, tex_vu16);
+}
+
+/* Lanes of 0 .. 255 to bytes, the first pixel's in the low word. */
+static inline uint64_t tex_bytes(tex_vu16 v)
+{
+	tex_vu8x8 b = __builtin_convertvector(v, tex_vu8x8);
+	uint64_t out;
+
+	memcpy(&out, &b, sizeof(out));
+	return out;
+}
+#endif
+
+/*
+ * a + (b - a) w / 2^16 per lane of 8.8 channels, as a - hi(a w) + hi(b w):
+ * between a and b, within 1/256 of exact. w is 0 .. 65535.
+ */
+static inline tex_vu16 tex_lerp(tex_vu16 a, tex_vu16 b, tex_vu16 w)
+{
+	return a - tex_mulhi(a, w) + tex_mulhi(b, w);
+}
+
+/* The bytes c of the low half of v as lanes c << 8: 8.8 channels. */
+static inline tex_vu16 tex_widen_lo(tex_vu8 v)
+{
+	const tex_vu8 z = { 0 };
+
+	return (tex_vu16)__builtin_shufflevector(z, v, 0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6,
+						 22, 7, 23);
+}
+
+/* The bytes c of the high half of v as lanes c << 8. */
+static inline tex_vu16 tex_widen_hi(tex_vu8 v)
+{
+	const tex_vu8 z = { 0 };
+
+	return (tex_vu16)__builtin_shufflevector(z, v, 8, 24, 9, 25, 10, 26, 11, 27, 12, 28, 13, 29,
+						 14, 30, 15, 31);
+}
+
+/*
+ * The bilinear means of two pixels in 8.8, unrounded: for each, its
+ * texels a = (i0, j0) and b = (i1, j0) as one word (a in the low half),
+ * "top", and c, d of row j1 likewise, "bottom"; wx and wy the weights of
+ * i1 and j1, each pixel's in its four lanes.
+ */
+static inline tex_vu16 tex_mix2(uint64_t top0, uint64_t bottom0, uint64_t top1,
+				uint64_t bottom1, tex_vu16 wx, tex_vu16 wy)
+{
+	tex_vu32 t = (tex_vu32)(tex_vu64){ top0, top1 }, b = (tex_vu32)(tex_vu64){ bottom0, bottom1 };
+	tex_vu8 left = (tex_vu8)__builtin_shufflevector(t, b, 0, 2, 4, 6);	/* a0 a1 c0 c1 */
+	tex_vu8 right = (tex_vu8)__builtin_shufflevector(t, b, 1, 3, 5, 7);	/* b0 b1 d0 d1 */
+	tex_vu16 above = tex_lerp(tex_widen_lo(left), tex_widen_lo(right), wx);
+	tex_vu16 below = tex_lerp(tex_widen_hi(left), tex_widen_hi(right), wx);
+
+	return tex_lerp(above, below, wy);
+}
+
+/* Two pixels' 8.8 channels rounded to premultiplied texels, the first in the low word. */
+static inline uint64_t tex_pack2(tex_vu16 v)
+{
+	return tex_bytes((v + 128) >> 8);
+}
+
+/* The first pixel of tex_pack2. */
+static inline uint32_t tex_pack(tex_vu16 v)
+{
+	return (uint32_t)tex_pack2(v);
+}
+
+/* Texels (i0, j) and (i1, j) of level l as one word, the first in the low half. */
+static inline uint64_t tex_pair(const struct tex_level *l, int32_t i0, int32_t i1, int32_t j)
+{
+	const uint32_t *r = l->px + (size_t)j * (size_t)l->stride;
+
+	return r[i0] | (uint64_t)r[i1] << 32;
+}
+
+/* The bilinear mean of level l's four texels at taps x and y, in 8.8 (lanes 0 .. 3), unrounded. */
+static inline tex_vu16 tex_bilerp(const struct tex_level *l, struct tex_tap x, struct tex_tap y)
+{
+	uint64_t top = tex_pair(l, x.i0, x.i1, y.i0), bottom = tex_pair(l, x.i0, x.i1, y.i1);
+	tex_vu16 wx = (tex_vu16){ 0 } + (uint16_t)x.w, wy = (tex_vu16){ 0 } + (uint16_t)y.w;
+
+	return tex_mix2(top, bottom, top, bottom, wx, wy);
 }
 
 /* The nearest filter's texel at (u, v). */
@@ -171,8 +287,8 @@ static inline uint32_t tex_nearest(const struct tex *t, double u, double v)
 		     (size_t)tex_index(u, l->w, t->wrap_u)];
 }
 
-/* The bilinear sample of level k at (u, v), unrounded. */
-static inline tex_vf4 tex_bilinear(const struct tex *t, int32_t k, double u, double v)
+/* The bilinear sample of level k at (u, v), in 8.8 (lanes 0 .. 3), unrounded. */
+static inline tex_vu16 tex_bilinear(const struct tex *t, int32_t k, double u, double v)
 {
 	const struct tex_level *l = &t->lv[k];
 
