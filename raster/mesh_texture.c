@@ -135,6 +135,16 @@ static inline vd2 clamp2(vd2 x, vd2 lo, vd2 hi)
 }
 #endif
 
+/* The texel pairs of taps i, i + 1 and j, j + 1 of level l, wrapped. */
+static void texel_pairs_wrapped(const struct tex *t, const struct tex_level *l, int32_t i,
+				int32_t j, uint64_t *top, uint64_t *bottom)
+{
+	int32_t i0 = tex_wrap(i, l->w, t->wrap_u), i1 = tex_wrap(i + 1, l->w, t->wrap_u);
+
+	*top = tex_pair(l, i0, i1, tex_wrap(j, l->h, t->wrap_v));
+	*bottom = tex_pair(l, i0, i1, tex_wrap(j + 1, l->h, t->wrap_v));
+}
+
 /*
  * The texel pairs of taps i, i + 1 and j, j + 1 (tex_tap's, unwrapped) of
  * level l (a copy, which the stores of a row cannot change): two loads
@@ -150,11 +160,7 @@ static inline void texel_pairs(const struct tex *t, struct tex_level l, int32_t 
 		memcpy(bottom, p + l.stride, sizeof(*bottom));
 		return;
 	}
-
-	int32_t i0 = tex_wrap(i, l.w, t->wrap_u), i1 = tex_wrap(i + 1, l.w, t->wrap_u);
-
-	*top = tex_pair(&l, i0, i1, tex_wrap(j, l.h, t->wrap_v));
-	*bottom = tex_pair(&l, i0, i1, tex_wrap(j + 1, l.h, t->wrap_v));
+	texel_pairs_wrapped(t, &l, i, j, top, bottom);
 }
 
 /* The bilinear sample at the centre of pixel (x, y), as tex_sample has it. */
@@ -228,9 +234,21 @@ void mesh_tex_row(const struct mesh_ttri *tt, int32_t x0, int32_t x1, int32_t y,
 		}
 		break;
 	default:
+		if (tt->persp) {
+			for (int32_t x = x0; x < x1; x++) {
+				uv_at(tt, x + 0.5, yc, &u, &v, d);
+				out[x - x0] = tex_sample(t, u, v, d);
+			}
+			break;
+		}
+		/* without W the footprint, so the level of detail, is the triangle's */
+		uv_at(tt, x0 + 0.5, yc, &u, &v, d);
+
+		double lod = tex_lod(t, d);
+
 		for (int32_t x = x0; x < x1; x++) {
-			uv_at(tt, x + 0.5, yc, &u, &v, d);
-			out[x - x0] = tex_sample(t, u, v, d);
+			mesh_tex_plane(tt, x + 0.5, yc, &u, &v);
+			out[x - x0] = tex_trilinear(t, u, v, lod);
 		}
 		break;
 	}

@@ -114,6 +114,10 @@ int32_t tex_index_wrapped(double x, int32_t n, enum raster_wrap w)
 	return tex_wrap(floor32(reduce(x, n, w)), n, w);
 }
 
+/*
+ * The place a - 2^15 of tex_tap is (a / 2^16 - 1/2) 2^16 exactly, so that
+ * near coordinates, which reduce leaves alone, round to the same taps.
+ */
 struct tex_tap tex_tap_wrapped(double a, int32_t n, enum raster_wrap w)
 {
 	int64_t x = tex_round(reduce(a / 65536.0 - 0.5, n, w) * 65536.0);
@@ -139,34 +143,91 @@ bool tex_bilinear_at(const struct tex *t, const double d[4])
 
 typedef float vf4 __attribute__((vector_size(16)));
 typedef int32_t vi4 __attribute__((vector_size(16)));
+
+#ifdef __SSE2__
+/* The 8.8 lanes of each pixel, in units of a channel. */
+static inline void channels(tex_vu16 v, vf4 *first, vf4 *second)
+{
+	__m128i z = _mm_setzero_si128();
+
+	*first = _mm_cvtepi32_ps(_mm_unpacklo_epi16((__m128i)v, z)) * (1.0f / 256);
+	*second = _mm_cvtepi32_ps(_mm_unpackhi_epi16((__m128i)v, z)) * (1.0f / 256);
+}
+
+/* Four lanes of 0 .. 255 to a pixel's bytes. */
+static inline uint32_t bytes4(vi4 q)
+{
+	__m128i w = _mm_packs_epi32((__m128i)q, (__m128i)q);
+
+	return (uint32_t)_mm_cvtsi128_si32(_mm_packus_epi16(w, w));
+}
+#else
 typedef uint16_t vu16x4 __attribute__((vector_size(8)));
 typedef uint8_t vu8x4 __attribute__((vector_size(4)));
 
-/* The first pixel of 8.8 lanes, in units of a channel. */
-static vf4 channels(tex_vu16 v)
+/* The 8.8 lanes of each pixel, in units of a channel. */
+static inline void channels(tex_vu16 v, vf4 *first, vf4 *second)
 {
-	vu16x4 p = __builtin_shufflevector(v, v, 0, 1, 2, 3);
+	vu16x4 a = __builtin_shufflevector(v, v, 0, 1, 2, 3), b = __builtin_shufflevector(v, v, 4, 5, 6, 7);
 
-	return __builtin_convertvector(p, vf4) * (1.0f / 256);
+	*first = __builtin_convertvector(a, vf4) * (1.0f / 256);
+	*second = __builtin_convertvector(b, vf4) * (1.0f / 256);
+}
+
+/* Four lanes of 0 .. 255 to a pixel's bytes. */
+static inline uint32_t bytes4(vi4 q)
+{
+	vu8x4 b = __builtin_convertvector(q, vu8x4);
+	uint32_t out;
+
+	memcpy(&out, &b, sizeof(out));
+	return out;
+}
+#endif
+
+/* The bilinear samples at (u, v) of levels k and k + 1, one pixel each of tex_mix2. */
+static tex_vu16 levels_at(const struct tex *t, int32_t k, double u, double v)
+{
+	const struct tex_level *a = &t->lv[k], *b = &t->lv[k + 1];
+	struct tex_tap ax = tex_tap(u, a->w, t->wrap_u), ay = tex_tap(v, a->h, t->wrap_v);
+	struct tex_tap bx = tex_tap(u, b->w, t->wrap_u), by = tex_tap(v, b->h, t->wrap_v);
+	uint16_t fa = (uint16_t)ax.w, fb = (uint16_t)bx.w, ga = (uint16_t)ay.w, gb = (uint16_t)by.w;
+
+	return tex_mix2(tex_pair(a, ax.i0, ax.i1, ay.i0), tex_pair(a, ax.i0, ax.i1, ay.i1),
+			tex_pair(b, bx.i0, bx.i1, by.i0), tex_pair(b, bx.i0, bx.i1, by.i1),
+			(tex_vu16){ fa, fa, fa, fa, fb, fb, fb, fb },
+			(tex_vu16){ ga, ga, ga, ga, gb, gb, gb, gb });
 }
 
 /*
- * Trilinear's blend of two levels' samples a and b by f: rounded to
+ * Trilinear's blend of the two levels' samples in v by f: rounded to
  * nearest, colour channels held to the alpha first, so that
  * single-precision rounding never makes an invalid pixel.
  */
-static uint32_t mix_levels(tex_vu16 a, tex_vu16 b, float f)
+static uint32_t mix_levels(tex_vu16 v, float f)
 {
-	vf4 x = channels(a), v = x + (channels(b) - x) * f;
-	vf4 al = { v[3], v[3], v[3], v[3] };
-	vi4 m = v < al;
-	vu8x4 q;
-	uint32_t out;
+	vf4 a, b;
 
-	v = (vf4)(((vi4)v & m) | ((vi4)al & ~m));
-	q = __builtin_convertvector(__builtin_convertvector(v + 0.5f, vi4), vu8x4);
-	memcpy(&out, &q, sizeof(out));
-	return out;
+	channels(v, &a, &b);
+	a += (b - a) * f;
+
+	vf4 al = { a[3], a[3], a[3], a[3] };
+	vi4 m = a < al;
+
+	a = (vf4)(((vi4)a & m) | ((vi4)al & ~m));
+	return bytes4(__builtin_convertvector(a + 0.5f, vi4));
+}
+
+uint32_t tex_trilinear(const struct tex *t, double u, double v, double lod)
+{
+	if (t->nlv == 1 || !(lod > 0)) /* magnified, or no footprint to tell */
+		return tex_pack(tex_bilinear(t, 0, u, v));
+	if (!(lod < t->nlv - 1))
+		return tex_pack(tex_bilinear(t, t->nlv - 1, u, v));
+
+	int32_t k = (int32_t)lod;
+
+	return mix_levels(levels_at(t, k, u, v), (float)(lod - k));
 }
 
 uint32_t tex_sample(const struct tex *t, double u, double v, const double d[4])
@@ -175,17 +236,7 @@ uint32_t tex_sample(const struct tex *t, double u, double v, const double d[4])
 		return tex_nearest(t, u, v);
 	if (t->filter == RASTER_FILTER_BILINEAR || t->nlv == 1)
 		return tex_pack(tex_bilinear(t, 0, u, v));
-
-	double lod = tex_lod(t, d);
-
-	if (!(lod > 0)) /* magnified, or no footprint to tell */
-		return tex_pack(tex_bilinear(t, 0, u, v));
-	if (!(lod < t->nlv - 1))
-		return tex_pack(tex_bilinear(t, t->nlv - 1, u, v));
-
-	int32_t k = (int32_t)lod;
-
-	return mix_levels(tex_bilinear(t, k, u, v), tex_bilinear(t, k + 1, u, v), (float)(lod - k));
+	return tex_trilinear(t, u, v, tex_lod(t, d));
 }
 
 /* ---- mip levels ---- */

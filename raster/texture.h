@@ -71,6 +71,12 @@ double tex_lod(const struct tex *t, const double d[4]);
  */
 uint32_t tex_sample(const struct tex *t, double u, double v, const double d[4]);
 
+/*
+ * The trilinear sample of t at (u, v) for level of detail lod (tex_lod's,
+ * which a footprint that does not vary gives once for all its pixels).
+ */
+uint32_t tex_trilinear(const struct tex *t, double u, double v, double lod);
+
 /* Whether t samples as bilinear from level 0 wherever the derivatives are d. */
 bool tex_bilinear_at(const struct tex *t, const double d[4]);
 
@@ -103,8 +109,8 @@ static inline int32_t tex_wrap(int32_t i, int32_t n, enum raster_wrap w)
 
 /*
  * The texel holding x (in texels) on an axis of n under the wrap, and
- * the taps of u n 2^16 (tex_tap's a), for coordinates past 2^30 texels
- * (texture.c).
+ * tex_tap's taps for a = u n 2^16 where they do not both lie inside the
+ * texture or u n is past 2^30 (texture.c).
  */
 int32_t tex_index_wrapped(double x, int32_t n, enum raster_wrap w);
 struct tex_tap tex_tap_wrapped(double a, int32_t n, enum raster_wrap w);
@@ -144,16 +150,14 @@ static inline struct tex_tap tex_tap(double u, int32_t n, enum raster_wrap w)
 {
 	double a = u * (n * 65536.0);
 
-	if (!(a > -0x1p46 && a < 0x1p46))
-		return tex_tap_wrapped(a, n, w);
+	if (a > -0x1p46 && a < 0x1p46) {
+		int64_t x = tex_round(a - 32768.0);
+		int32_t i = (int32_t)(x >> 16);
 
-	int64_t x = tex_round(a - 32768.0);
-	int32_t i = (int32_t)(x >> 16);
-	uint32_t f = (uint32_t)x & 0xffff;
-
-	if (i >= 0 && i < n - 1)
-		return (struct tex_tap){ i, i + 1, f };
-	return (struct tex_tap){ tex_wrap(i, n, w), tex_wrap(i + 1, n, w), f };
+		if (i >= 0 && i < n - 1)
+			return (struct tex_tap){ i, i + 1, (uint32_t)x & 0xffff };
+	}
+	return tex_tap_wrapped(a, n, w);
 }
 
 /*
