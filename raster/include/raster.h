@@ -327,6 +327,12 @@ enum raster_filter {
 	RASTER_FILTER_COUNT
 };
 /*
+ * Every channel of a bilinear sample is within 1/2 + 3/256 (in 1/255) of
+ * the filter's rule in exact arithmetic, the 1/2 being the rounding to 8
+ * bits; a trilinear one within 2^-13 more (its blend of two levels in
+ * single precision). Samples are premultiplied, and texels all equal give
+ * that texel exactly.
+ *
  * Trilinear's level of detail at a pixel is log2 of rho, the longer of
  * the two vectors (du/dx, dv/dx) and (du/dy, dv/dy) in texels per pixel
  * (exact derivatives of the interpolated coordinates at the pixel

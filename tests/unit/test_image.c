@@ -378,7 +378,8 @@ static void test_perspective_exact(void)
 		}
 		printf("# perspective %s: %ld channels, error max %.4f mean %.4f (in 1/255)\n", names[f], n,
 		       worst, sum / (double)n);
-		CHECK(worst <= 0.5 + 1.0 / 64, "%s: off by %.3f", names[f], worst);
+		/* raster.h's bound: 1/2 + 3/256, trilinear 2^-13 more */
+		CHECK(worst <= 0.5 + 3.0 / 256 + 1.0 / 8192, "%s: off by %.4f", names[f], worst);
 		CHECK(n > 100000, "%s: only %ld channels", names[f], n);
 		CHECK(!outside_drawn, "%s: %ld pixels outside drawn", names[f], outside_drawn);
 	}
