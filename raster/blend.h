@@ -163,10 +163,14 @@ static inline void blend_op_pixels(uint32_t *d, const uint32_t *src, const uint3
 
 	if (op == RASTER_BLEND_SRC_OVER) {
 		for (; i + 4 <= n; i += 4) {
+			const uint64_t full = 0xff000000ff000000u;
 			blend_v4 s, m;
+			uint64_t h[2];
 
 			memcpy(&s, src + i, sizeof(s));
-			if (!mask) {
+			if (mask)
+				memcpy(h, mask + i, sizeof(h));
+			if (!mask || (h[0] & h[1] & full) == full) {
 				blend_over4(d + i, s);
 				continue;
 			}

@@ -444,10 +444,8 @@ static inline void own_span(const struct mesh *m, struct strip *st, uint32_t id,
 		return;
 	}
 
-	uint32_t *own = st->own + (size_t)(y - st->y0) * (size_t)st->w + (x0 - m->box.x0);
-
-	for (int32_t i = 0; i < x1 - x0; i++)
-		own[i] = id;
+	blend_fill(st->own + (size_t)(y - st->y0) * (size_t)st->w + (x0 - m->box.x0),
+		   (size_t)(x1 - x0), id);
 }
 
 /*
@@ -1103,6 +1101,27 @@ static uint32_t pixel_color(const struct strip *st, uint32_t o, const uint32_t *
 	return t->tt ? tex_modulate(mesh_tex_at(t->tt, at.x, at.y), c) : c;
 }
 
+/* The end of the run of owner o in own[x .. hi) (own[x] is o), four entries a step. */
+static int32_t run_end(const uint32_t *own, int32_t x, int32_t hi, uint32_t o)
+{
+	const blend_v4 o4 = (blend_v4){ 0 } + o;
+	int32_t end = x + 1;
+
+	for (; end + 4 <= hi; end += 4) {
+		blend_v4 v;
+		uint64_t d[2];
+
+		memcpy(&v, own + end, sizeof(v));
+		v ^= o4;
+		memcpy(d, &v, sizeof(d));
+		if (d[0] | d[1])
+			break;
+	}
+	while (end < hi && own[end] == o)
+		end++;
+	return end;
+}
+
 void mesh_shade_pass(const struct mesh *m, struct strip *st, struct raster_surface *s)
 {
 	bool aa = m->aa != RASTER_AA_NONE, flat = !(m->attrs & RASTER_VERTEX_COLOR) && !m->tex;
@@ -1146,8 +1165,7 @@ void mesh_shade_pass(const struct mesh *m, struct strip *st, struct raster_surfa
 				x++;
 				continue;
 			}
-			while (end < hi && own[end - bx0] == o)
-				end++;
+			end = run_end(own - bx0, x, hi, o);
 			memset(own + (x - bx0), 0, (size_t)(end - x) * sizeof(*own));
 			if (flat && !aa) {
 				blend_op_span(dst + x, end - x, flat_c, 255, m->blend);

@@ -135,10 +135,11 @@ static inline vd2 clamp2(vd2 x, vd2 lo, vd2 hi)
 }
 #endif
 
-/* The texel pairs of taps i, i + 1 and j, j + 1 of level l, wrapped. */
-static void texel_pairs_wrapped(const struct tex *t, const struct tex_level *l, int32_t i,
-				int32_t j, uint64_t *top, uint64_t *bottom)
+/* The texel pairs of taps i, i + 1 and j, j + 1 of t's level 0, wrapped. */
+static void texel_pairs_wrapped(const struct tex *t, int32_t i, int32_t j, uint64_t *top,
+				uint64_t *bottom)
 {
+	const struct tex_level *l = &t->lv[0];
 	int32_t i0 = tex_wrap(i, l->w, t->wrap_u), i1 = tex_wrap(i + 1, l->w, t->wrap_u);
 
 	*top = tex_pair(l, i0, i1, tex_wrap(j, l->h, t->wrap_v));
@@ -147,7 +148,7 @@ static void texel_pairs_wrapped(const struct tex *t, const struct tex_level *l, 
 
 /*
  * The texel pairs of taps i, i + 1 and j, j + 1 (tex_tap's, unwrapped) of
- * level l (a copy, which the stores of a row cannot change): two loads
+ * level 0, l (a copy, which the stores of a row cannot change): two loads
  * when all four lie inside, else wrapped one by one.
  */
 static inline void texel_pairs(const struct tex *t, struct tex_level l, int32_t i, int32_t j,
@@ -160,7 +161,7 @@ static inline void texel_pairs(const struct tex *t, struct tex_level l, int32_t 
 		memcpy(bottom, p + l.stride, sizeof(*bottom));
 		return;
 	}
-	texel_pairs_wrapped(t, &l, i, j, top, bottom);
+	texel_pairs_wrapped(t, i, j, top, bottom);
 }
 
 /* The bilinear sample at the centre of pixel (x, y), as tex_sample has it. */
