@@ -1104,7 +1104,7 @@ static uint32_t pixel_color(const struct strip *st, uint32_t o, const uint32_t *
 /* The end of the run of owner o in own[x .. hi) (own[x] is o), four entries a step. */
 static int32_t run_end(const uint32_t *own, int32_t x, int32_t hi, uint32_t o)
 {
-	const blend_v4 o4 = (blend_v4){ 0 } + o;
+	const blend_v4 o4 = (blend_v4){0} + o;
 	int32_t end = x + 1;
 
 	for (; end + 4 <= hi; end += 4) {

@@ -56,11 +56,12 @@ void mesh_tex_setup(const struct tex *tex, const struct mesh_tri *t,
 		return;
 	}
 
-	const double d[4] = { tt->ux, tt->vx, tt->uy, tt->vy };
+	const double d[4] = {tt->ux, tt->vx, tt->uy, tt->vy};
 	double w = tex->lv[0].w, h = tex->lv[0].h;
 
 	tt->pairs = tex->filter != RASTER_FILTER_NEAREST && tex_bilinear_at(tex, d) &&
-		    fmax(-tt->ulo, tt->uhi) * w < PAIRS_REACH && fmax(-tt->vlo, tt->vhi) * h < PAIRS_REACH;
+		    fmax(-tt->ulo, tt->uhi) * w < PAIRS_REACH &&
+		    fmax(-tt->vlo, tt->vhi) * h < PAIRS_REACH;
 }
 
 /*
@@ -183,19 +184,20 @@ static void row_pairs(const struct mesh_ttri *tt, int32_t x0, int32_t x1, int32_
 	const struct tex *t = tt->tex;
 	const struct tex_level l = t->lv[0];
 	double dy = y + 0.5 - tt->by;
-	vd2 ru = (vd2){ 0 } + (tt->u0 + tt->uy * dy), rv = (vd2){ 0 } + (tt->v0 + tt->vy * dy);
-	vd2 ux = (vd2){ 0 } + tt->ux, vx = (vd2){ 0 } + tt->vx, bx = (vd2){ 0 } + tt->bx;
-	vd2 ulo = (vd2){ 0 } + tt->ulo, uhi = (vd2){ 0 } + tt->uhi;
-	vd2 vlo = (vd2){ 0 } + tt->vlo, vhi = (vd2){ 0 } + tt->vhi;
-	vd2 nu = (vd2){ 0 } + l.w * 65536.0, nv = (vd2){ 0 } + l.h * 65536.0;
-	vd2 xc = { x0 + 0.5, x0 + 1.5 };
+	vd2 ru = (vd2){0} + (tt->u0 + tt->uy * dy), rv = (vd2){0} + (tt->v0 + tt->vy * dy);
+	vd2 ux = (vd2){0} + tt->ux, vx = (vd2){0} + tt->vx, bx = (vd2){0} + tt->bx;
+	vd2 ulo = (vd2){0} + tt->ulo, uhi = (vd2){0} + tt->uhi;
+	vd2 vlo = (vd2){0} + tt->vlo, vhi = (vd2){0} + tt->vhi;
+	vd2 nu = (vd2){0} + l.w * 65536.0, nv = (vd2){0} + l.h * 65536.0;
+	vd2 xc = {x0 + 0.5, x0 + 1.5};
 	int32_t x = x0;
 
 	for (; x + 2 <= x1; x += 2, xc += 2.0) {
 		vd2 dx = xc - bx;
 		vd2 u = clamp2(ru + ux * dx, ulo, uhi), v = clamp2(rv + vx * dx, vlo, vhi);
 		vd2 au = u * nu - 32768.0 + TEX_ROUND_BIAS, av = v * nv - 32768.0 + TEX_ROUND_BIAS;
-		vi4 q = __builtin_shufflevector((vi4)au, (vi4)av, 0, 4, 2, 6);	/* i0 j0 i1 j1, 16.16 */
+		/* the low halves: i0 j0 i1 j1 in 16.16 */
+		vi4 q = __builtin_shufflevector((vi4)au, (vi4)av, 0, 4, 2, 6);
 		tex_vu16 f = (tex_vu16)(q & 0xffff);
 		tex_vu16 wx = __builtin_shufflevector(f, f, 0, 0, 0, 0, 4, 4, 4, 4);
 		tex_vu16 wy = __builtin_shufflevector(f, f, 2, 2, 2, 2, 6, 6, 6, 6);

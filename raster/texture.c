@@ -123,7 +123,7 @@ struct tex_tap tex_tap_wrapped(double a, int32_t n, enum raster_wrap w)
 	int64_t x = tex_round(reduce(a / 65536.0 - 0.5, n, w) * 65536.0);
 	int32_t i = (int32_t)(x >> 16);
 
-	return (struct tex_tap){ tex_wrap(i, n, w), tex_wrap(i + 1, n, w), (uint32_t)x & 0xffff };
+	return (struct tex_tap){tex_wrap(i, n, w), tex_wrap(i + 1, n, w), (uint32_t)x & 0xffff};
 }
 
 double tex_lod(const struct tex *t, const double d[4])
@@ -168,7 +168,8 @@ typedef uint8_t vu8x4 __attribute__((vector_size(4)));
 /* The 8.8 lanes of each pixel, in units of a channel. */
 static inline void channels(tex_vu16 v, vf4 *first, vf4 *second)
 {
-	vu16x4 a = __builtin_shufflevector(v, v, 0, 1, 2, 3), b = __builtin_shufflevector(v, v, 4, 5, 6, 7);
+	vu16x4 a = __builtin_shufflevector(v, v, 0, 1, 2, 3),
+	       b = __builtin_shufflevector(v, v, 4, 5, 6, 7);
 
 	*first = __builtin_convertvector(a, vf4) * (1.0f / 256);
 	*second = __builtin_convertvector(b, vf4) * (1.0f / 256);
@@ -195,8 +196,8 @@ static tex_vu16 levels_at(const struct tex *t, int32_t k, double u, double v)
 
 	return tex_mix2(tex_pair(a, ax.i0, ax.i1, ay.i0), tex_pair(a, ax.i0, ax.i1, ay.i1),
 			tex_pair(b, bx.i0, bx.i1, by.i0), tex_pair(b, bx.i0, bx.i1, by.i1),
-			(tex_vu16){ fa, fa, fa, fa, fb, fb, fb, fb },
-			(tex_vu16){ ga, ga, ga, ga, gb, gb, gb, gb });
+			(tex_vu16){fa, fa, fa, fa, fb, fb, fb, fb},
+			(tex_vu16){ga, ga, ga, ga, gb, gb, gb, gb});
 }
 
 /*
@@ -211,7 +212,7 @@ static uint32_t mix_levels(tex_vu16 v, float f)
 	channels(v, &a, &b);
 	a += (b - a) * f;
 
-	vf4 al = { a[3], a[3], a[3], a[3] };
+	vf4 al = {a[3], a[3], a[3], a[3]};
 	vi4 m = a < al;
 
 	a = (vf4)(((vi4)a & m) | ((vi4)al & ~m));

@@ -155,7 +155,7 @@ static inline struct tex_tap tex_tap(double u, int32_t n, enum raster_wrap w)
 		int32_t i = (int32_t)(x >> 16);
 
 		if (i >= 0 && i < n - 1)
-			return (struct tex_tap){ i, i + 1, (uint32_t)x & 0xffff };
+			return (struct tex_tap){i, i + 1, (uint32_t)x & 0xffff};
 	}
 	return tex_tap_wrapped(a, n, w);
 }
@@ -192,7 +192,8 @@ typedef uint8_t tex_vu8x8 __attribute__((vector_size(8)));
 /* floor(a b / 2^16) per lane. */
 static inline tex_vu16 tex_mulhi(tex_vu16 a, tex_vu16 b)
 {
-	tex_vu32x8 p = __builtin_convertvector(a, tex_vu32x8) * __builtin_convertvector(b, tex_vu32x8);
+	tex_vu32x8 p =
+		__builtin_convertvector(a, tex_vu32x8) * __builtin_convertvector(b, tex_vu32x8);
 
 	return __builtin_convertvector(p >> 16, tex_vu16);
 }
@@ -220,7 +221,7 @@ static inline tex_vu16 tex_lerp(tex_vu16 a, tex_vu16 b, tex_vu16 w)
 /* The bytes c of the low half of v as lanes c << 8: 8.8 channels. */
 static inline tex_vu16 tex_widen_lo(tex_vu8 v)
 {
-	const tex_vu8 z = { 0 };
+	const tex_vu8 z = {0};
 
 	return (tex_vu16)__builtin_shufflevector(z, v, 0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6,
 						 22, 7, 23);
@@ -229,7 +230,7 @@ static inline tex_vu16 tex_widen_lo(tex_vu8 v)
 /* The bytes c of the high half of v as lanes c << 8. */
 static inline tex_vu16 tex_widen_hi(tex_vu8 v)
 {
-	const tex_vu8 z = { 0 };
+	const tex_vu8 z = {0};
 
 	return (tex_vu16)__builtin_shufflevector(z, v, 8, 24, 9, 25, 10, 26, 11, 27, 12, 28, 13, 29,
 						 14, 30, 15, 31);
@@ -241,12 +242,12 @@ static inline tex_vu16 tex_widen_hi(tex_vu8 v)
  * "top", and c, d of row j1 likewise, "bottom"; wx and wy the weights of
  * i1 and j1, each pixel's in its four lanes.
  */
-static inline tex_vu16 tex_mix2(uint64_t top0, uint64_t bottom0, uint64_t top1,
-				uint64_t bottom1, tex_vu16 wx, tex_vu16 wy)
+static inline tex_vu16 tex_mix2(uint64_t top0, uint64_t bottom0, uint64_t top1, uint64_t bottom1,
+				tex_vu16 wx, tex_vu16 wy)
 {
-	tex_vu32 t = (tex_vu32)(tex_vu64){ top0, top1 }, b = (tex_vu32)(tex_vu64){ bottom0, bottom1 };
-	tex_vu8 left = (tex_vu8)__builtin_shufflevector(t, b, 0, 2, 4, 6);	/* a0 a1 c0 c1 */
-	tex_vu8 right = (tex_vu8)__builtin_shufflevector(t, b, 1, 3, 5, 7);	/* b0 b1 d0 d1 */
+	tex_vu32 t = (tex_vu32)(tex_vu64){top0, top1}, b = (tex_vu32)(tex_vu64){bottom0, bottom1};
+	tex_vu8 left = (tex_vu8)__builtin_shufflevector(t, b, 0, 2, 4, 6);  /* a0 a1 c0 c1 */
+	tex_vu8 right = (tex_vu8)__builtin_shufflevector(t, b, 1, 3, 5, 7); /* b0 b1 d0 d1 */
 	tex_vu16 above = tex_lerp(tex_widen_lo(left), tex_widen_lo(right), wx);
 	tex_vu16 below = tex_lerp(tex_widen_hi(left), tex_widen_hi(right), wx);
 
@@ -277,7 +278,7 @@ static inline uint64_t tex_pair(const struct tex_level *l, int32_t i0, int32_t i
 static inline tex_vu16 tex_bilerp(const struct tex_level *l, struct tex_tap x, struct tex_tap y)
 {
 	uint64_t top = tex_pair(l, x.i0, x.i1, y.i0), bottom = tex_pair(l, x.i0, x.i1, y.i1);
-	tex_vu16 wx = (tex_vu16){ 0 } + (uint16_t)x.w, wy = (tex_vu16){ 0 } + (uint16_t)y.w;
+	tex_vu16 wx = (tex_vu16){0} + (uint16_t)x.w, wy = (tex_vu16){0} + (uint16_t)y.w;
 
 	return tex_mix2(top, bottom, top, bottom, wx, wy);
 }

@@ -552,9 +552,9 @@ static void test_trilinear(void)
 			worst = fmax(worst, off_by(got, ref));
 			n++;
 			CHECK(off_by(got, ref) <= 0.5 + TRILINEAR_SLACK && valid_premul(got),
-			      "%dx%d%s d %g %g %g %g at (%g, %g): %08x, off by %.3f", x.t.width, x.t.height,
-			      x.mips ? "" : " no mipmaps", d[0], d[1], d[2], d[3], u, v, got,
-			      off_by(got, ref));
+			      "%dx%d%s d %g %g %g %g at (%g, %g): %08x, off by %.3f", x.t.width,
+			      x.t.height, x.mips ? "" : " no mipmaps", d[0], d[1], d[2], d[3], u, v,
+			      got, off_by(got, ref));
 		}
 		ttex_free(&x);
 	}
@@ -849,22 +849,24 @@ static void test_mesh_trilinear_lod(void)
 }
 
 /*
- * A bilinear mean of texels a, b, c, d (one channel each) at weights fx,
- * fy whose every lerp rounds the wrong way by almost a unit: texels 0 and
- * 255 side by side, all fractions, all within the bound, and equal texels
- * give themselves back exactly.
+ * Bilinear's integer lerps where their floors lose most: every 2 x 2
+ * texture of extreme and middle channels (0 and 255 side by side, 1, 254,
+ * 127, 128) at the texel centres, halfway between them and at random
+ * fractions, within the bound; equal texels give themselves back exactly.
  */
 static void test_bilinear_worst_cases(void)
 {
-	static const uint32_t levels[] = { 0x00000000u, 0xffffffffu, 0x01010101u, 0xfefefefeu,
-					   0x80808080u, 0x7f7f7f7fu, 0xff000000u, 0xff00ff00u };
+	static const uint32_t levels[] = {0x00000000u, 0xffffffffu, 0x01010101u, 0xfefefefeu,
+					  0x80808080u, 0x7f7f7f7fu, 0xff000000u, 0xff00ff00u};
 	double worst = 0;
 	int n = 0;
 
 	for (int q = 0; q < 8 * 8 * 8 * 8; q++) {
-		uint32_t texels[4] = { levels[q & 7], levels[q >> 3 & 7], levels[q >> 6 & 7], levels[q >> 9] };
-		struct raster_texture tx = { texels, 2, 2, 2, NULL, false };
-		struct raster_sampler s = { &tx, RASTER_FILTER_BILINEAR, RASTER_WRAP_CLAMP, RASTER_WRAP_CLAMP };
+		uint32_t texels[4] = {levels[q & 7], levels[q >> 3 & 7], levels[q >> 6 & 7],
+				      levels[q >> 9]};
+		struct raster_texture tx = {texels, 2, 2, 2, NULL, false};
+		struct raster_sampler s = {&tx, RASTER_FILTER_BILINEAR, RASTER_WRAP_CLAMP,
+					   RASTER_WRAP_CLAMP};
 		struct tex t;
 		bool valid = true;
 
@@ -885,20 +887,23 @@ static void test_bilinear_worst_cases(void)
 			worst = fmax(worst, off_by(got, ref));
 			n++;
 			CHECK(off_by(got, ref) <= 0.5 + BILINEAR_SLACK && valid_premul(got),
-			      "texels %08x %08x %08x %08x at (%.17g, %.17g): %08x, off by %.4f", texels[0],
-			      texels[1], texels[2], texels[3], u, v, got, off_by(got, ref));
-			if (texels[0] == texels[1] && texels[1] == texels[2] && texels[2] == texels[3])
+			      "texels %08x %08x %08x %08x at (%.17g, %.17g): %08x, off by %.4f",
+			      texels[0], texels[1], texels[2], texels[3], u, v, got,
+			      off_by(got, ref));
+			if (texels[0] == texels[1] && texels[1] == texels[2] &&
+			    texels[2] == texels[3])
 				CHECK(got == texels[0], "equal texels %08x: %08x", texels[0], got);
 		}
 	}
-	printf("# %d bilinear samples of extreme texels: at most %.4f from the reference\n", n, worst);
+	printf("# %d bilinear samples of extreme texels: at most %.4f from the reference\n", n,
+	       worst);
 }
 
 /* The triangle of vertices v, set up for sampling t as a mesh does it. */
 static void ttri_of(const struct tex *t, const struct raster_vertex v[3], bool persp,
 		    struct mesh_ttri *tt)
 {
-	const struct raster_vertex *vp[3] = { &v[0], &v[1], &v[2] };
+	const struct raster_vertex *vp[3] = {&v[0], &v[1], &v[2]};
 	struct mesh_tri tri;
 
 	mesh_tri_planes(&tri, vp);
@@ -916,7 +921,8 @@ static int row_differs(const struct mesh_ttri *tt, int32_t x0, int32_t x1, int32
 		uint32_t one = mesh_tex_at(tt, x + 0.5, y + 0.5);
 
 		if (out[x - x0] != one && bad++ < 3)
-			CHECK(false, "row %d..%d at %d,%d: %08x, alone %08x", x0, x1, x, y, out[x - x0], one);
+			CHECK(false, "row %d..%d at %d,%d: %08x, alone %08x", x0, x1, x, y,
+			      out[x - x0], one);
 	}
 	return bad;
 }
@@ -935,8 +941,9 @@ static void test_rows_equal_samples(void)
 
 	for (int iter = 0; iter < 800; iter++) {
 		struct ttex x = ttex_new(rnd_int(1, 70), rnd_int(1, 70), iter & 1);
-		struct raster_sampler s = { &x.t, (enum raster_filter)rnd_int(0, 2),
-					    (enum raster_wrap)rnd_int(0, 2), (enum raster_wrap)rnd_int(0, 2) };
+		struct raster_sampler s = {&x.t, (enum raster_filter)rnd_int(0, 2),
+					   (enum raster_wrap)rnd_int(0, 2),
+					   (enum raster_wrap)rnd_int(0, 2)};
 		bool persp = iter % 4 == 3;
 		/* a span of u, v: a few textures, or some 2^15 texels either side */
 		double span = iter % 5 == 4 ? rnd_in(30000, 34000) / x.t.width : rnd_in(0.2, 3);
@@ -948,9 +955,13 @@ static void test_rows_equal_samples(void)
 			ttex_mips(&x);
 		tex_init(&t, &s);
 		for (int k = 0; k < 3; k++)
-			v[k] = (struct raster_vertex){ rnd_in(-20, 100), rnd_in(-20, 100), 0,
-						       persp ? exp(rnd_in(-1, 1)) : 1, rnd_in(-span, span),
-						       rnd_in(-span, span), 0 };
+			v[k] = (struct raster_vertex){rnd_in(-20, 100),
+						      rnd_in(-20, 100),
+						      0,
+						      persp ? exp(rnd_in(-1, 1)) : 1,
+						      rnd_in(-span, span),
+						      rnd_in(-span, span),
+						      0};
 		ttri_of(&t, v, persp, &tt);
 		pairs += tt.pairs;
 		far += !persp && span > 100 && !tt.pairs;
@@ -963,7 +974,8 @@ static void test_rows_equal_samples(void)
 		ttex_free(&x);
 	}
 	CHECK(!bad, "%d pixels of %d rows differ from their samples", bad, rows);
-	CHECK(pairs > 100 && far > 20, "paths: %d triangles by pairs, %d past their reach", pairs, far);
+	CHECK(pairs > 100 && far > 20, "paths: %d triangles by pairs, %d past their reach", pairs,
+	      far);
 }
 
 /*
@@ -975,18 +987,19 @@ static void test_rows_equal_samples(void)
 static void test_rows_at_rounding_ties(void)
 {
 	struct ttex x = ttex_new(8, 8, false);
-	struct raster_sampler s = { &x.t, RASTER_FILTER_BILINEAR, RASTER_WRAP_REPEAT,
-				    RASTER_WRAP_MIRROR };
+	struct raster_sampler s = {&x.t, RASTER_FILTER_BILINEAR, RASTER_WRAP_REPEAT,
+				   RASTER_WRAP_MIRROR};
 	struct tex t;
 	int bad = 0;
 
 	tex_init(&t, &s);
 	for (int k = 0; k < 64; k++) {
 		/* u n 2^16 - 2^15 = (x + 1/2) / 2 + c: a half at every even x for c = 1/4 + k */
-		double c = 0.25 + k * 8192.0 - 40000, u0 = (c + 32768.0) / 524288.0, s0 = 1.0 / 1048576;
-		struct raster_vertex v[3] = { { 0, 0, 0, 1, u0, u0, 0 },
-					      { 64, 0, 0, 1, u0 + 64 * s0, u0, 0 },
-					      { 0, 64, 0, 1, u0, u0 + 64 * s0, 0 } };
+		double c = 0.25 + k * 8192.0 - 40000, u0 = (c + 32768.0) / 524288.0,
+		       s0 = 1.0 / 1048576;
+		struct raster_vertex v[3] = {{0, 0, 0, 1, u0, u0, 0},
+					     {64, 0, 0, 1, u0 + 64 * s0, u0, 0},
+					     {0, 64, 0, 1, u0, u0 + 64 * s0, 0}};
 		struct mesh_ttri tt;
 
 		ttri_of(&t, v, false, &tt);
@@ -998,8 +1011,8 @@ static void test_rows_at_rounding_ties(void)
 				uint32_t got = mesh_tex_at(&tt, xx + 0.5, y + 0.5);
 
 				ref_sample(&s, u, vv, NULL, ref);
-				CHECK(off_by(got, ref) <= 0.5 + BILINEAR_SLACK, "tie %d at %d,%d: off by %.4f", k,
-				      xx, y, off_by(got, ref));
+				CHECK(off_by(got, ref) <= 0.5 + BILINEAR_SLACK,
+				      "tie %d at %d,%d: off by %.4f", k, xx, y, off_by(got, ref));
 			}
 		}
 	}
@@ -1021,38 +1034,45 @@ static void test_mesh_affine_samples(void)
 	for (int iter = 0; iter < 120; iter++) {
 		struct ttex x = ttex_new(rnd_int(2, 64), rnd_int(2, 64), iter & 1);
 		enum raster_filter f = iter & 2 ? RASTER_FILTER_TRILINEAR : RASTER_FILTER_BILINEAR;
-		struct raster_sampler s = { &x.t, f, (enum raster_wrap)(iter % 3),
-					    (enum raster_wrap)(iter / 3 % 3) };
+		struct raster_sampler s = {&x.t, f, (enum raster_wrap)(iter % 3),
+					   (enum raster_wrap)(iter / 3 % 3)};
 		struct img im = img_new(96, 96, 0);
 		struct raster_style st = style_of(RASTER_AA_NONE, 0xffffffffu);
-		double cx = rnd_in(30, 66), cy = rnd_in(30, 66), h = rnd_in(5, 40), a = rnd_in(0, 6.3);
+		double cx = rnd_in(30, 66), cy = rnd_in(30, 66), h = rnd_in(5, 40),
+		       a = rnd_in(0, 6.3);
 		double span = rnd_in(0.3, 3), off = rnd_in(-1, 1);
-		static const double corner[4][2] = { { -1, -1 }, { 1, -1 }, { 1, 1 }, { -1, 1 } };
+		static const double corner[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
 		struct raster_vertex v[4];
-		uint32_t idx[6] = { 0, 1, 2, 0, 2, 3 };
+		uint32_t idx[6] = {0, 1, 2, 0, 2, 3};
 
 		if (iter % 3 == 0)
 			ttex_mips(&x);
 		for (int k = 0; k < 4; k++) {
 			double lx = corner[k][0] * h, ly = corner[k][1] * h;
 
-			v[k] = (struct raster_vertex){ cx + cos(a) * lx - sin(a) * ly,
-						       cy + sin(a) * lx + cos(a) * ly, 0, 1,
-						       off + span * (k == 1 || k == 2),
-						       off + span * (k >= 2), 0 };
+			v[k] = (struct raster_vertex){cx + cos(a) * lx - sin(a) * ly,
+						      cy + sin(a) * lx + cos(a) * ly,
+						      0,
+						      1,
+						      off + span * (k == 1 || k == 2),
+						      off + span * (k >= 2),
+						      0};
 		}
-		if (iter % 4 == 3)	/* a random triangle */
+		if (iter % 4 == 3) /* a random triangle */
 			for (int k = 0; k < 3; k++)
-				v[k] = (struct raster_vertex){ rnd_in(-10, 106), rnd_in(-10, 106), 0, 1,
-							       rnd_in(-2, 3), rnd_in(-2, 3), 0 };
+				v[k] = (struct raster_vertex){
+					rnd_in(-10, 106), rnd_in(-10, 106), 0, 1,
+					rnd_in(-2, 3),	  rnd_in(-2, 3),    0};
 
-		struct raster_mesh m = { v, 4, RASTER_VERTEX_UV, idx, iter % 4 == 3 ? 3 : 6,
-					 RASTER_TRIANGLES, &s };
+		struct raster_mesh m = {
+			v, 4, RASTER_VERTEX_UV, idx, iter % 4 == 3 ? 3 : 6, RASTER_TRIANGLES, &s};
 
 		CHECK(raster_draw_mesh(ctx, &im.s, &m, &st, NULL, NULL) == 0, "draw");
 		for (int t = 0; t < (int)m.nindices / 3; t++) {
-			const struct raster_vertex *p[3] = { &v[idx[3 * t]], &v[idx[3 * t + 1]], &v[idx[3 * t + 2]] };
-			double d = (p[1]->x - p[0]->x) * (p[2]->y - p[0]->y) - (p[1]->y - p[0]->y) * (p[2]->x - p[0]->x);
+			const struct raster_vertex *p[3] = {&v[idx[3 * t]], &v[idx[3 * t + 1]],
+							    &v[idx[3 * t + 2]]};
+			double d = (p[1]->x - p[0]->x) * (p[2]->y - p[0]->y) -
+				   (p[1]->y - p[0]->y) * (p[2]->x - p[0]->x);
 
 			if (fabs(d) < 1)
 				continue;
@@ -1062,42 +1082,51 @@ static void test_mesh_affine_samples(void)
 			double b2x = -(p[1]->y - p[0]->y) / d, b2y = (p[1]->x - p[0]->x) / d;
 			double du1 = p[1]->u - p[0]->u, du2 = p[2]->u - p[0]->u;
 			double dv1 = p[1]->v - p[0]->v, dv2 = p[2]->v - p[0]->v;
-			double jac[4] = { b1x * du1 + b2x * du2, b1x * dv1 + b2x * dv2, b1y * du1 + b2y * du2,
-					  b1y * dv1 + b2y * dv2 };
+			double jac[4] = {b1x * du1 + b2x * du2, b1x * dv1 + b2x * dv2,
+					 b1y * du1 + b2y * du2, b1y * dv1 + b2y * dv2};
 
 			for (int y = 0; y < 96; y++) {
 				for (int xx = 0; xx < 96; xx++) {
-					double qx = xx + 0.5, qy = y + 0.5, b[3], e = INFINITY, ref[4];
+					double qx = xx + 0.5, qy = y + 0.5, b[3], e = INFINITY,
+					       ref[4];
 
-					b[1] = ((qx - p[0]->x) * (p[2]->y - p[0]->y) - (qy - p[0]->y) * (p[2]->x - p[0]->x)) / d;
-					b[2] = ((p[1]->x - p[0]->x) * (qy - p[0]->y) - (p[1]->y - p[0]->y) * (qx - p[0]->x)) / d;
+					b[1] = ((qx - p[0]->x) * (p[2]->y - p[0]->y) -
+						(qy - p[0]->y) * (p[2]->x - p[0]->x)) /
+					       d;
+					b[2] = ((p[1]->x - p[0]->x) * (qy - p[0]->y) -
+						(p[1]->y - p[0]->y) * (qx - p[0]->x)) /
+					       d;
 					b[0] = 1 - b[1] - b[2];
 					for (int k = 0; k < 3; k++) {
-						const struct raster_vertex *e0 = p[k], *e1 = p[(k + 1) % 3];
+						const struct raster_vertex *e0 = p[k],
+									   *e1 = p[(k + 1) % 3];
 
-						e = fmin(e, fabs((e1->x - e0->x) * (qy - e0->y) - (e1->y - e0->y) * (qx - e0->x)) /
-								    hypot(e1->x - e0->x, e1->y - e0->y));
+						e = fmin(e, fabs((e1->x - e0->x) * (qy - e0->y) -
+								 (e1->y - e0->y) * (qx - e0->x)) /
+								    hypot(e1->x - e0->x,
+									  e1->y - e0->y));
 					}
 					if (b[0] < 0 || b[1] < 0 || b[2] < 0 || e < 1.0 / 64)
 						continue;
-					ref_sample(&s, p[0]->u + b[1] * du1 + b[2] * du2, p[0]->v + b[1] * dv1 + b[2] * dv2,
-						   jac, ref);
+					ref_sample(&s, p[0]->u + b[1] * du1 + b[2] * du2,
+						   p[0]->v + b[1] * dv1 + b[2] * dv2, jac, ref);
 
 					double err = off_by(px(&im, xx, y), ref);
 
 					worst = fmax(worst, err);
 					sum += err;
 					n++;
-					CHECK(err <= 0.5 + TRILINEAR_SLACK, "mesh %d pixel %d,%d: %08x, off by %.4f", iter, xx,
-					      y, px(&im, xx, y), err);
+					CHECK(err <= 0.5 + TRILINEAR_SLACK,
+					      "mesh %d pixel %d,%d: %08x, off by %.4f", iter, xx, y,
+					      px(&im, xx, y), err);
 				}
 			}
 		}
 		img_free(&im);
 		ttex_free(&x);
 	}
-	printf("# %ld affine textured pixels: at most %.4f from the reference, %.4f on average\n", n,
-	       worst, sum / (double)n);
+	printf("# %ld affine textured pixels: at most %.4f from the reference, %.4f on average\n",
+	       n, worst, sum / (double)n);
 	CHECK(n > 100000, "only %ld pixels checked", n);
 }
 
