@@ -244,8 +244,8 @@ void mesh_tex_row(const struct mesh_ttri *tt, int32_t x0, int32_t x1, int32_t y,
 			}
 			break;
 		}
-		/* without W the footprint, so the level of detail, is the triangle's */
-		uv_at(tt, x0 + 0.5, yc, &u, &v, d);
+		/* without W the footprint, so the level of detail, is the triangle's (uv_at's d) */
+		d[0] = tt->ux, d[1] = tt->vx, d[2] = tt->uy, d[3] = tt->vy;
 
 		double lod = tex_lod(t, d);
 

@@ -2,11 +2,12 @@
 /*
  * Textures as the drawing calls sample them (texture.c): a checked
  * sampler with its mip levels found, the texels a filter takes for a
- * coordinate under its wrap, and the samples, in single precision, of
- * premultiplied texels. The per-axis steps are shared, so that a draw
- * that tabulates them per column and per row (image.c) takes exactly the
- * texels and weights the per-pixel sample does; they are inline where a
- * texel falls inside the texture, far coordinates out of line.
+ * coordinate under its wrap, and the samples of premultiplied texels.
+ * The per-axis steps are shared, so that a draw that tabulates them per
+ * column and per row (image.c) or steps them along a row (mesh_texture.c)
+ * takes exactly the texels and weights the per-pixel sample does; they
+ * are inline where both texels fall inside the texture, edges and far
+ * coordinates out of line.
  *
  * Bilinear is integer arithmetic on 16-bit lanes, two pixels to a vector
  * (GCC and clang vector extensions, SSE2 or NEON code): a coordinate
