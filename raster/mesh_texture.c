@@ -12,11 +12,12 @@
  * likewise for L2 and y. Each pixel's coordinates follow from its place
  * alone, so a clip or a strip changes none of them.
  *
- * A row of a triangle without W samples bilinear two pixels at a time:
- * each pixel's u, v by mesh_tex_plane's own double arithmetic from its
- * place, the taps by tex_tap's, in vector lanes; the texels of both taps
- * inside the texture as two 64-bit loads, else wrapped one by one; the
- * mean by tex_mix2. So each pixel is the one tex_sample gives at its
+ * A row of a triangle without W goes two pixels at a time: each pixel's
+ * u, v by mesh_tex_plane's own double arithmetic from its place, in
+ * vector lanes; nearest then gathers tex_nearest's texels; bilinear takes
+ * the taps by tex_tap's arithmetic, in lanes too, the texels of both taps
+ * inside the texture as two 64-bit loads (else wrapped one by one) and
+ * the mean by tex_mix2. So each pixel is the one tex_sample gives at its
  * centre, bit for bit, whatever run it is part of.
  */
 #include <math.h>
@@ -174,6 +175,68 @@ static uint32_t bilinear_at(const struct mesh_ttri *tt, int32_t x, int32_t y)
 	return tex_pack(tex_bilinear(tt->tex, 0, u, v));
 }
 
+/* A row's planes in lanes: mesh_tex_plane's terms, the row's first. */
+struct row_planes {
+	vd2 ru, rv, ux, vx, bx, ulo, uhi, vlo, vhi;
+};
+
+static struct row_planes row_planes(const struct mesh_ttri *tt, int32_t y)
+{
+	double dy = y + 0.5 - tt->by;
+
+	return (struct row_planes){
+		.ru = (vd2){0} + (tt->u0 + tt->uy * dy),
+		.rv = (vd2){0} + (tt->v0 + tt->vy * dy),
+		.ux = (vd2){0} + tt->ux,
+		.vx = (vd2){0} + tt->vx,
+		.bx = (vd2){0} + tt->bx,
+		.ulo = (vd2){0} + tt->ulo,
+		.uhi = (vd2){0} + tt->uhi,
+		.vlo = (vd2){0} + tt->vlo,
+		.vhi = (vd2){0} + tt->vhi,
+	};
+}
+
+/* u, v at centres xc, as mesh_tex_plane has them. */
+static inline void row_uv(const struct row_planes *p, vd2 xc, vd2 *u, vd2 *v)
+{
+	vd2 dx = xc - p->bx;
+
+	*u = clamp2(p->ru + p->ux * dx, p->ulo, p->uhi);
+	*v = clamp2(p->rv + p->vx * dx, p->vlo, p->vhi);
+}
+
+/* A row of a triangle without W, nearest: tex_nearest's texels, two pixels a step. */
+static void row_nearest(const struct mesh_ttri *tt, int32_t x0, int32_t x1, int32_t y,
+			uint32_t *out)
+{
+	const struct tex *t = tt->tex;
+	const struct tex_level l = t->lv[0];
+	const struct row_planes p = row_planes(tt, y);
+	vd2 nu = (vd2){0} + (double)l.w, nv = (vd2){0} + (double)l.h;
+	vd2 xc = {x0 + 0.5, x0 + 1.5};
+	int32_t x = x0;
+
+	for (; x + 2 <= x1; x += 2, xc += 2.0) {
+		vd2 u, v;
+
+		row_uv(&p, xc, &u, &v);
+		u *= nu, v *= nv;
+		for (int k = 0; k < 2; k++) {
+			size_t i = (size_t)tex_texel(u[k], l.w, t->wrap_u);
+			size_t j = (size_t)tex_texel(v[k], l.h, t->wrap_v);
+
+			out[x - x0 + k] = l.px[j * (size_t)l.stride + i];
+		}
+	}
+	if (x < x1) {
+		double u, v;
+
+		mesh_tex_plane(tt, x + 0.5, y + 0.5, &u, &v);
+		out[x - x0] = tex_nearest(t, u, v);
+	}
+}
+
 /*
  * A row of a triangle with pairs set, two pixels at a time: u, v as
  * mesh_tex_plane has them, then tex_tap's a - 2^15 rounded (the bias's
@@ -183,18 +246,16 @@ static void row_pairs(const struct mesh_ttri *tt, int32_t x0, int32_t x1, int32_
 {
 	const struct tex *t = tt->tex;
 	const struct tex_level l = t->lv[0];
-	double dy = y + 0.5 - tt->by;
-	vd2 ru = (vd2){0} + (tt->u0 + tt->uy * dy), rv = (vd2){0} + (tt->v0 + tt->vy * dy);
-	vd2 ux = (vd2){0} + tt->ux, vx = (vd2){0} + tt->vx, bx = (vd2){0} + tt->bx;
-	vd2 ulo = (vd2){0} + tt->ulo, uhi = (vd2){0} + tt->uhi;
-	vd2 vlo = (vd2){0} + tt->vlo, vhi = (vd2){0} + tt->vhi;
+	const struct row_planes p = row_planes(tt, y);
 	vd2 nu = (vd2){0} + l.w * 65536.0, nv = (vd2){0} + l.h * 65536.0;
 	vd2 xc = {x0 + 0.5, x0 + 1.5};
 	int32_t x = x0;
 
 	for (; x + 2 <= x1; x += 2, xc += 2.0) {
-		vd2 dx = xc - bx;
-		vd2 u = clamp2(ru + ux * dx, ulo, uhi), v = clamp2(rv + vx * dx, vlo, vhi);
+		vd2 u, v;
+
+		row_uv(&p, xc, &u, &v);
+
 		vd2 au = u * nu - 32768.0 + TEX_ROUND_BIAS, av = v * nv - 32768.0 + TEX_ROUND_BIAS;
 		/* the low halves: i0 j0 i1 j1 in 16.16 */
 		vi4 q = __builtin_shufflevector((vi4)au, (vi4)av, 0, 4, 2, 6);
@@ -220,6 +281,10 @@ void mesh_tex_row(const struct mesh_ttri *tt, int32_t x0, int32_t x1, int32_t y,
 
 	if (tt->pairs) {
 		row_pairs(tt, x0, x1, y, out);
+		return;
+	}
+	if (!tt->persp && t->filter == RASTER_FILTER_NEAREST) {
+		row_nearest(tt, x0, x1, y, out);
 		return;
 	}
 	/* the filter chosen once per run */

@@ -116,14 +116,18 @@ static inline int32_t tex_wrap(int32_t i, int32_t n, enum raster_wrap w)
 int32_t tex_index_wrapped(double x, int32_t n, enum raster_wrap w);
 struct tex_tap tex_tap_wrapped(double a, int32_t n, enum raster_wrap w);
 
-/* The texel holding coordinate u on an axis of n texels: floor(u n), wrapped. */
-static inline int32_t tex_index(double u, int32_t n, enum raster_wrap w)
+/* The texel holding x (in texels) on an axis of n texels: floor(x), wrapped. */
+static inline int32_t tex_texel(double x, int32_t n, enum raster_wrap w)
 {
-	double x = u * n;
-
 	if (x >= 0 && x < n)
 		return (int32_t)x;
 	return tex_index_wrapped(x, n, w);
+}
+
+/* The texel holding coordinate u on an axis of n texels: floor(u n), wrapped. */
+static inline int32_t tex_index(double u, int32_t n, enum raster_wrap w)
+{
+	return tex_texel(u * n, n, w);
 }
 
 /* The bits of 1.5 2^52, whose units are whole: x + 1.5 2^52 rounds x to an integer. */
