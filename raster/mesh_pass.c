@@ -444,10 +444,8 @@ static inline void own_span(const struct mesh *m, struct strip *st, uint32_t id,
 		return;
 	}
 
-	uint32_t *own = st->own + (size_t)(y - st->y0) * (size_t)st->w + (x0 - m->box.x0);
-
-	for (int32_t i = 0; i < x1 - x0; i++)
-		own[i] = id;
+	blend_fill(st->own + (size_t)(y - st->y0) * (size_t)st->w + (x0 - m->box.x0),
+		   (size_t)(x1 - x0), id);
 }
 
 /*
@@ -996,9 +994,10 @@ static inline uint32_t premul4(vf4 v)
 
 /*
  * shade_run of a textured triangle: each pixel's colour, exactly as
- * shade_run has it, times the pixel's texel (mesh_texture.c). A colour
- * that does not vary (lo == hi in every channel, as for a mesh without
- * per-vertex colour) is that of every pixel.
+ * shade_run has it, times the pixel's texel (mesh_texture.c), blended a
+ * part at a time. A colour that does not vary (lo == hi in every channel,
+ * as for a mesh without per-vertex colour) is that of every pixel, and
+ * white (an image's) leaves the texels as they are.
  */
 static void shade_run_tex(const struct mesh_stri *s, uint32_t *dst, const uint32_t *mask,
 			  int32_t x0, int32_t x1, int32_t y, enum raster_blend op)
@@ -1015,11 +1014,10 @@ static void shade_run_tex(const struct mesh_stri *s, uint32_t *dst, const uint32
 		int32_t b = min32(a + TEX_RUN, x1);
 
 		mesh_tex_row(s->tt, a, b, y, tx);
-		for (int32_t x = a; x < b; x++) {
-			uint32_t cov = mask ? mask[x] >> 24 : 255;
+		for (int32_t x = a; x < b && !(fixed && col == 0xffffffffu); x++) {
 			double cs[4];
 
-			if (!cov)
+			if (mask && !(mask[x] >> 24))
 				continue;
 			if (!fixed && s->persp) {
 				interp_color(&s->ip, x + 0.5, y + 0.5, cs);
@@ -1027,8 +1025,9 @@ static void shade_run_tex(const struct mesh_stri *s, uint32_t *dst, const uint32
 			} else if (!fixed) {
 				col = premul4(vf4_min(vf4_max(c + g * (float)(x - xr), lo), hi));
 			}
-			blend_op_pixel(dst + x, tex_modulate(tx[x - a], col), cov, op);
+			tx[x - a] = tex_modulate(tx[x - a], col);
 		}
+		blend_op_pixels(dst + a, tx, mask ? mask + a : NULL, b - a, op);
 	}
 }
 
@@ -1102,6 +1101,27 @@ static uint32_t pixel_color(const struct strip *st, uint32_t o, const uint32_t *
 	return t->tt ? tex_modulate(mesh_tex_at(t->tt, at.x, at.y), c) : c;
 }
 
+/* The end of the run of owner o in own[x .. hi) (own[x] is o), four entries a step. */
+static int32_t run_end(const uint32_t *own, int32_t x, int32_t hi, uint32_t o)
+{
+	const blend_v4 o4 = (blend_v4){0} + o;
+	int32_t end = x + 1;
+
+	for (; end + 4 <= hi; end += 4) {
+		blend_v4 v;
+		uint64_t d[2];
+
+		memcpy(&v, own + end, sizeof(v));
+		v ^= o4;
+		memcpy(d, &v, sizeof(d));
+		if (d[0] | d[1])
+			break;
+	}
+	while (end < hi && own[end] == o)
+		end++;
+	return end;
+}
+
 void mesh_shade_pass(const struct mesh *m, struct strip *st, struct raster_surface *s)
 {
 	bool aa = m->aa != RASTER_AA_NONE, flat = !(m->attrs & RASTER_VERTEX_COLOR) && !m->tex;
@@ -1145,8 +1165,7 @@ void mesh_shade_pass(const struct mesh *m, struct strip *st, struct raster_surfa
 				x++;
 				continue;
 			}
-			while (end < hi && own[end - bx0] == o)
-				end++;
+			end = run_end(own - bx0, x, hi, o);
 			memset(own + (x - bx0), 0, (size_t)(end - x) * sizeof(*own));
 			if (flat && !aa) {
 				blend_op_span(dst + x, end - x, flat_c, 255, m->blend);
