@@ -30,7 +30,8 @@ static void check_cmd(const struct scene_cmd *cmd)
 	if (cmd->op == SCENE_IMAGE)
 		FUZZ_ASSERT(isfinite(cmd->u.image.x) && isfinite(cmd->u.image.y) &&
 			    isfinite(cmd->u.image.w) && isfinite(cmd->u.image.h) &&
-			    cmd->u.image.w >= 0 && cmd->u.image.h >= 0 &&
+			    (cmd->u.image.sized ? cmd->u.image.w > 0 && cmd->u.image.h > 0
+						: cmd->u.image.w == 0 && cmd->u.image.h == 0) &&
 			    (unsigned)cmd->u.image.filter <= RD_FILTER_TRILINEAR);
 	if (cmd->op == SCENE_IMAGE || cmd->op == SCENE_TEXTURE)
 		FUZZ_ASSERT(cmd->file && cmd->file[0]);

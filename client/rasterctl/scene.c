@@ -607,8 +607,9 @@ static int parse_image(const char *const *args, size_t n, struct scene_cmd *cmd,
 	cmd->u.image.x = v[0];
 	cmd->u.image.y = v[1];
 	cmd->u.image.sized = left == 5;
-	if (cmd->u.image.sized && (v[2] < 0 || v[3] < 0))
-		return problem(why, "image size must be >= 0");
+	/* an empty rectangle is a degenerate quad, which the daemon refuses */
+	if (cmd->u.image.sized && (v[2] <= 0 || v[3] <= 0))
+		return problem(why, "image size must be > 0");
 	cmd->u.image.w = cmd->u.image.sized ? v[2] : 0;
 	cmd->u.image.h = cmd->u.image.sized ? v[3] : 0;
 	return take_file(args[0], cmd, why);

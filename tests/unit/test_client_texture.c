@@ -120,7 +120,7 @@ static void test_image_is_a_quad_in_the_smallest_encoding(void)
 		      !proto_request_f64(&f.r) && f.r.u.image.i.id == 2 && same_quad(&f.r, quad, false),
 	      "a quad of floats, in its order");
 	CHECK(rd_image(f.c, 1, 3, 4, 0, 0, RD_FILTER_BILINEAR) == 0 && next(&f, PROTO_IMAGE),
-	      "an empty rectangle is sent: the daemon's to draw or refuse");
+	      "an empty rectangle is sent: a degenerate quad, the daemon's to refuse");
 	CHECK(rd_image(f.c, 1, NAN, 4, 1, 1, RD_FILTER_BILINEAR) == 0 && rd_flush(f.c) == 0 &&
 		      peer_read(f.peer, buf, sizeof(buf), &f.r) == PROTO_ERR_BAD_VALUE &&
 		      message_size() == 8 + 8 + 32,

@@ -72,8 +72,8 @@ static void test_image(void)
 	      "a rectangle and --filter: %s", why);
 	CHECK(parse("image 5 1 2") == 1 && !strcmp(cmd.file, "5") && cmd.u.image.y == 2,
 	      "a file named by a number: %s", why);
-	CHECK(parse("image a.png 0 0 0 0") == 1 && cmd.u.image.sized && cmd.u.image.w == 0,
-	      "an empty rectangle: %s", why);
+	CHECK(refused("image a.png 0 0 0 1", "> 0"), "0 wide, which the daemon refuses: %s", why);
+	CHECK(refused("image a.png 0 0 1 0", "> 0"), "0 high: %s", why);
 	CHECK(refused("image a.png 1 2 linear", "nearest, bilinear, trilinear"), "%s", why);
 	CHECK(refused("image a.png 1 2 --filter", "--filter needs"), "%s", why);
 	CHECK(refused("image a.png 1 2 --filter nearest bilinear", "'--filter'"), "two filters: %s",
@@ -82,8 +82,8 @@ static void test_image(void)
 	CHECK(refused("image a.png 1 2 3", "expected FILE X Y"), "three: %s", why);
 	CHECK(refused("image a.png 1 2 3 4 5", "expected FILE X Y"), "five: %s", why);
 	CHECK(refused("image", "expected FILE X Y"), "nothing: %s", why);
-	CHECK(refused("image a.png 1 2 -3 4", ">= 0"), "negative width: %s", why);
-	CHECK(refused("image a.png 1 2 3 -0.5", ">= 0"), "negative height: %s", why);
+	CHECK(refused("image a.png 1 2 -3 4", "> 0"), "negative width: %s", why);
+	CHECK(refused("image a.png 1 2 3 -0.5", "> 0"), "negative height: %s", why);
 	CHECK(refused("image a.png 1 inf", "finite"), "Inf: %s", why);
 	CHECK(refused("image a.png 1 2 3 nan", "finite"), "NaN: %s", why);
 	CHECK(refused("image a.png 1 2 1e999 4", "finite"), "past double: %s", why);
