@@ -505,8 +505,8 @@ RD_EXPORT int rd_set_texture(struct rd_conn *conn, uint32_t id, enum rd_filter f
  * texel. Sent as rd_image_quad() of the corners (x, y), (x + w, y),
  * (x + w, y + h), (x, y + h), computed in double. -EINVAL for w < 0 or
  * h < 0 (the quad would be the image mirrored or turned, not refused);
- * NaN, Inf and a w or h of 0 (a degenerate quad) go to the daemon, which
- * refuses them (RD_REFUSED_VALUE).
+ * a w or h of 0 draws nothing, as rd_rect() does; NaN and Inf go to the
+ * daemon, which refuses them (RD_REFUSED_VALUE).
  */
 RD_EXPORT int rd_image(struct rd_conn *conn, uint32_t id, double x, double y, double w,
 		       double h, enum rd_filter filter);

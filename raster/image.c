@@ -38,9 +38,10 @@ static const double corner_uv[4][2] = { { 0, 0 }, { 1, 0 }, { 1, 1 }, { 0, 1 } }
  * The corners' w, normalized to the largest (1), from the quad's four
  * areas in double, scaled by powers of two so that huge and tiny quads
  * neither overflow nor underflow; false when the quad is not strictly
- * convex with its corners in order around it.
+ * convex with its corners in order around it, *flat too when it has no
+ * area at all (its corners on one line: a rectangle of width or height 0).
  */
-static bool quad_w(const struct raster_point q[4], double w[4])
+static bool quad_w(const struct raster_point q[4], double w[4], bool *flat)
 {
 	double big = 0, spread = 0, k, x[4], y[4], a[4], top = 0;
 	int e;
@@ -53,7 +54,8 @@ static bool quad_w(const struct raster_point q[4], double w[4])
 		y[i] = q[i].y * k - q[0].y * k;
 		spread = fmax(spread, fmax(fabs(x[i]), fabs(y[i])));
 	}
-	if (!(spread > 0))
+	*flat = !(spread > 0);
+	if (*flat)
 		return false;
 	frexp(spread, &e);
 	for (int i = 0; i < 4; i++) {
@@ -66,6 +68,7 @@ static bool quad_w(const struct raster_point q[4], double w[4])
 		a[i] = (x[l] - x[j]) * (y[m] - y[j]) - (y[l] - y[j]) * (x[m] - x[j]);
 		top = fmax(top, fabs(a[i]));
 	}
+	*flat = top == 0;
 	for (int i = 0; i < 4; i++) {
 		if (!(a[i] * a[0] > 0))
 			return false;
@@ -80,13 +83,17 @@ static int check(const struct raster_ctx *ctx, const struct raster_surface *s,
 		 const struct raster_sampler *sampler, const struct raster_point q[4],
 		 const struct raster_style *style, double w[4])
 {
+	bool flat;
+
 	if (raster_style_check(style) || !ctx || raster_surface_check(s) ||
 	    tex_sampler_check(sampler) || !q)
 		return -EINVAL;
 	for (int i = 0; i < 4; i++)
 		if (!isfinite(q[i].x) || !isfinite(q[i].y))
 			return -EINVAL;
-	return quad_w(q, w) ? 0 : -EINVAL;
+	if (quad_w(q, w, &flat))
+		return 0;
+	return flat ? 1 : -EINVAL;
 }
 
 /* The general path: the quad as a textured mesh of two triangles sharing q0 q2. */
@@ -310,7 +317,7 @@ int raster_draw_image(struct raster_ctx *ctx, struct raster_surface *s,
 	struct tex tx;
 
 	if (err)
-		return err;
+		return err < 0 ? err : 0; /* 1: a quad with no area draws nothing */
 	if (raster_rect_empty(surface_box(s)))
 		return 0;
 	if (draw_one_to_one(s, sampler->texture, q, style->blend))

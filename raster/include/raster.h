@@ -473,8 +473,9 @@ int raster_draw_mesh(struct raster_ctx *ctx, struct raster_surface *s,
  * one of the unit square onto the quad (affine for a parallelogram, the
  * identity's scale and shift for an axis-aligned rectangle), exact for a
  * quad in perspective; a quad that is not convex, or whose corners are
- * not in order around it, is -EINVAL. The texels are not modulated by
- * style->color. A quad that maps texels 1:1 onto whole pixels draws them
+ * not in order around it, is -EINVAL; one with no area at all (its corners
+ * on one line, as a rectangle of width or height 0) draws nothing. The
+ * texels are not modulated by style->color. A quad that maps texels 1:1 onto whole pixels draws them
  * as they are (copied where the texture is opaque and the blend SRC_OVER
  * or SRC). 0, -EINVAL (nothing drawn), -ENOMEM or -E2BIG.
  */

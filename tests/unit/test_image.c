@@ -736,14 +736,22 @@ static void test_bad_input(void)
 	QUAD(P(2, 2), P(30, 3), P(10, 10), P(4, 27), "not convex (a dart)");
 	QUAD(P(2, 2), P(16, 2), P(30, 2), P(16, 20), "three corners in a line");
 	QUAD(P(2, 2), P(30, 2), P(30, 2), P(4, 27), "two corners the same");
-	QUAD(P(5, 5), P(5, 5), P(5, 5), P(5, 5), "one point");
-	QUAD(P(2, 2), P(30, 2), P(30, 2), P(2, 2), "no height");
+	/* no area at all: nothing drawn, and no error (a rectangle of width 0) */
+	CHECK(raster_draw_image(ctx, &im.s, &good,
+				(struct raster_point[4]){ P(5, 5), P(5, 5), P(5, 5), P(5, 5) }, &st) == 0,
+	      "one point");
+	CHECK(raster_draw_image(ctx, &im.s, &good,
+				(struct raster_point[4]){ P(2, 2), P(30, 2), P(30, 2), P(2, 2) }, &st) == 0,
+	      "no height");
+	CHECK(raster_draw_image(ctx, &im.s, &good,
+				(struct raster_point[4]){ P(7, 2), P(7, 2), P(7, 9), P(7, 9) }, &st) == 0,
+	      "no width");
 	QUAD(P(0, 0), P(10, 0), P(0, 10), P(10, 10), "a rectangle's corners crossed");
 #undef BAD
 #undef QUAD
 #undef P
-	CHECK(img_same(&im, &z), "refused images drew");
-	CHECK(n == 45, "%d cases", n);
+	CHECK(img_same(&im, &z), "refused and empty images drew");
+	CHECK(n == 43, "%d cases", n);
 
 	/* either turn of the corners is in order; a rectangle too */
 	struct raster_point rev[4] = { ok[3], ok[2], ok[1], ok[0] };
