@@ -25,25 +25,8 @@
 
 static struct raster_ctx *ctx;
 
-static uint64_t rng = 0x6a09e667f3bcc909ull;
-
-static double rnd(void)
-{
-	rng ^= rng << 13;
-	rng ^= rng >> 7;
-	rng ^= rng << 17;
-	return (double)(rng >> 11) / 9007199254740992.0;
-}
-
-static double rnd_in(double lo, double hi)
-{
-	return lo + (hi - lo) * rnd();
-}
-
-static int rnd_int(int lo, int hi)
-{
-	return lo + (int)(rnd() * (hi - lo + 1));
-}
+#define RNG_SEED 0x6a09e667f3bcc909ull
+#include "../rng.h"
 
 static uint32_t rnd_texel(bool opaque)
 {

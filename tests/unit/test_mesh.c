@@ -64,20 +64,8 @@ static int max_diff(const struct img *a, const struct img *b)
 
 /* ---- random numbers ---- */
 
-static uint64_t rng = 0x9e3779b97f4a7c15ull;
-
-static double rnd(void)
-{
-	rng ^= rng << 13;
-	rng ^= rng >> 7;
-	rng ^= rng << 17;
-	return (double)(rng >> 11) / 9007199254740992.0;
-}
-
-static double rnd_in(double lo, double hi)
-{
-	return lo + (hi - lo) * rnd();
-}
+#define RNG_SEED 0x9e3779b97f4a7c15ull
+#include "../rng.h"
 
 static uint32_t rnd_color(void)
 {
