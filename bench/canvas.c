@@ -14,7 +14,7 @@ static size_t canvas_bytes(const struct raster_surface *s)
 
 int canvas_init(struct raster_surface *s, int32_t width, int32_t height)
 {
-	*s = (struct raster_surface){NULL, width, height, width, {0, 0, width, height}};
+	*s = (struct raster_surface){NULL, width, height, width, {0, 0, width, height}, NULL};
 	s->pixels = aligned_alloc(64, canvas_bytes(s));
 	if (!s->pixels)
 		return -ENOMEM;

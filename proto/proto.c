@@ -32,6 +32,13 @@ _Static_assert(sizeof(struct proto_texture_rect) == 24, "texture_rect layout");
 _Static_assert(sizeof(struct proto_texture_memfd) == 32, "texture_memfd layout");
 _Static_assert(sizeof(struct proto_set_texture) == 16, "set_texture layout");
 _Static_assert(sizeof(struct proto_image) == 8, "image layout");
+_Static_assert(sizeof(struct proto_set_stencil) == 16, "set_stencil layout");
+_Static_assert(sizeof(struct proto_set_mask) == 12, "set_mask layout");
+_Static_assert(sizeof(struct proto_accum) == 8, "accum layout");
+_Static_assert(sizeof(struct proto_pose) == 32, "pose layout");
+_Static_assert(sizeof(struct proto_motion) == 96, "motion layout");
+_Static_assert(sizeof(struct proto_flood) == 24, "flood layout");
+_Static_assert(sizeof(struct proto_stats_data) == 80, "stats_data layout");
 
 /* What the decoder of one request opcode needs to know. */
 struct request_rule {
@@ -80,6 +87,15 @@ static const struct request_rule request_rules[PROTO_REQUEST_END] = {
 	[PROTO_IMAGE] = {sizeof(struct proto_image) + 4 * sizeof(struct proto_point),
 			 sizeof(struct proto_image) + 4 * sizeof(struct proto_point64), false, F64},
 	[PROTO_SET_BLEND] = {sizeof(struct proto_set_blend), 0, false, 0},
+	[PROTO_SET_STENCIL] = {sizeof(struct proto_set_stencil), 0, false, 0},
+	[PROTO_CLEAR_STENCIL] = {sizeof(struct proto_clear_stencil), 0, false, 0},
+	[PROTO_SET_MASK] = {sizeof(struct proto_set_mask), 0, false, 0},
+	[PROTO_CLEAR_MASK] = {sizeof(struct proto_clear_mask), 0, false, 0},
+	[PROTO_SET_COLOR_WRITE] = {sizeof(struct proto_set_color_write), 0, false, 0},
+	[PROTO_ACCUM] = {sizeof(struct proto_accum), 0, false, 0},
+	[PROTO_MOTION] = {sizeof(struct proto_motion), sizeof(struct proto_motion), true, F64},
+	[PROTO_FLOOD] = {sizeof(struct proto_flood), 0, false, 0},
+	[PROTO_STATS] = {sizeof(struct proto_stats), 0, false, 0},
 };
 
 int proto_check_header(const struct proto_header *h)
@@ -269,6 +285,59 @@ static enum proto_error check_texture_fixed(const struct proto_request *r, const
 	}
 }
 
+static bool bool_field(uint32_t v)
+{
+	return v <= 1;
+}
+
+/* Values of the stencil, mask, colour-write, accumulation and flood requests. */
+static enum proto_error check_buffers_fixed(const struct proto_request *r, const char **why)
+{
+	const struct proto_set_stencil *st = &r->u.set_stencil;
+	const struct proto_set_mask *mk = &r->u.set_mask;
+	const struct proto_flood *fl = &r->u.flood;
+
+	switch (r->opcode) {
+	case PROTO_SET_STENCIL:
+		if (!bool_field(st->enable) || st->reserved || st->reserved2)
+			return fail(why, PROTO_ERR_BAD_VALUE, "stencil enable must be 0 or 1, reserved 0");
+		if (st->func >= PROTO_DEPTH_FUNC_COUNT)
+			return fail(why, PROTO_ERR_BAD_VALUE, "unknown stencil function");
+		if (st->op_fail >= PROTO_STENCIL_OP_COUNT || st->op_pass >= PROTO_STENCIL_OP_COUNT)
+			return fail(why, PROTO_ERR_BAD_VALUE, "unknown stencil operation");
+		return PROTO_ERR_NONE;
+	case PROTO_CLEAR_STENCIL:
+	case PROTO_CLEAR_MASK:
+		if (r->u.clear_stencil.value > 255)
+			return fail(why, PROTO_ERR_BAD_VALUE, "clear value must be 0 .. 255");
+		return PROTO_ERR_NONE;
+	case PROTO_SET_MASK:
+		if (!bool_field(mk->use) || !bool_field(mk->write))
+			return fail(why, PROTO_ERR_BAD_VALUE, "mask use and write must be 0 or 1");
+		if (mk->op >= PROTO_MASK_OP_COUNT)
+			return fail(why, PROTO_ERR_BAD_VALUE, "unknown mask operation");
+		return PROTO_ERR_NONE;
+	case PROTO_SET_COLOR_WRITE:
+		if (!bool_field(r->u.set_color_write.enable))
+			return fail(why, PROTO_ERR_BAD_VALUE, "colour write must be 0 or 1");
+		return PROTO_ERR_NONE;
+	case PROTO_ACCUM:
+		if (r->u.accum.op >= PROTO_ACCUM_OP_COUNT)
+			return fail(why, PROTO_ERR_BAD_VALUE, "unknown accumulation operation");
+		if (!isfinite(r->u.accum.value))
+			return fail(why, PROTO_ERR_BAD_VALUE, "accumulation value not finite");
+		return PROTO_ERR_NONE;
+	default:
+		if (fl->mode >= PROTO_FLOOD_MODE_COUNT)
+			return fail(why, PROTO_ERR_BAD_VALUE, "unknown flood fill mode");
+		if (fl->connectivity != 4 && fl->connectivity != 8)
+			return fail(why, PROTO_ERR_BAD_VALUE, "flood connectivity must be 4 or 8");
+		if (fl->tolerance > 255)
+			return fail(why, PROTO_ERR_BAD_VALUE, "flood tolerance must be 0 .. 255");
+		return PROTO_ERR_NONE;
+	}
+}
+
 /* Values of the fixed-size requests, once their size is known to be right. */
 static enum proto_error check_fixed(const struct proto_request *r, const char **why)
 {
@@ -316,6 +385,14 @@ static enum proto_error check_fixed(const struct proto_request *r, const char **
 	case PROTO_SET_TEXTURE:
 	case PROTO_SET_BLEND:
 		return check_texture_fixed(r, why);
+	case PROTO_SET_STENCIL:
+	case PROTO_CLEAR_STENCIL:
+	case PROTO_SET_MASK:
+	case PROTO_CLEAR_MASK:
+	case PROTO_SET_COLOR_WRITE:
+	case PROTO_ACCUM:
+	case PROTO_FLOOD:
+		return check_buffers_fixed(r, why);
 	default:
 		return PROTO_ERR_NONE;
 	}
@@ -372,31 +449,71 @@ static const struct runs_text polygons_text = {
 	"polygon point not finite",
 };
 
-/* n u32 point counts, then the points of all of them: POLYGON and POLYGONS. */
+/*
+ * nc u32 point counts at byte head of the payload, then the points of all
+ * of them: POLYGON, POLYGONS, TESSELLATE (head 4) and MOTION.
+ */
 static enum proto_error decode_runs(const uint8_t *m, size_t len, struct proto_request *r,
+				    size_t head, uint32_t nc, struct proto_runs *out,
 				    const struct runs_text *text, const char **why)
 {
-	const uint32_t *counts = (const uint32_t *)(m + HDR + 4);
+	const uint32_t *counts = (const uint32_t *)(m + HDR + head);
 	uint64_t sum = 0;
-	uint32_t nc;
 
-	memcpy(&nc, m + HDR, sizeof(nc));
 	if (nc > PROTO_MAX_CONTOURS)
 		return fail(why, PROTO_ERR_LIMIT, text->too_many_runs);
-	if ((uint64_t)HDR + 4 + (uint64_t)nc * 4 > len)
+	if ((uint64_t)HDR + head + (uint64_t)nc * 4 > len)
 		return fail(why, PROTO_ERR_BAD_SIZE, text->too_small);
 	for (uint32_t i = 0; i < nc; i++)
 		sum += counts[i];
 	if (sum > PROTO_MAX_POINTS)
 		return fail(why, PROTO_ERR_LIMIT, text->too_many_points);
-	if ((uint64_t)HDR + 4 + (uint64_t)nc * 4 + sum * point_size(r) != len)
+	if ((uint64_t)HDR + head + (uint64_t)nc * 4 + sum * point_size(r) != len)
 		return fail(why, PROTO_ERR_BAD_SIZE, text->mismatch);
-	r->u.polygon.ncontours = nc;
-	r->u.polygon.npoints = (uint32_t)sum;
-	r->u.polygon.counts = counts;
-	r->u.polygon.pts = (const struct proto_points *)(counts + nc);
-	if (!finite_points(r, r->u.polygon.pts, sum))
+	out->ncontours = nc;
+	out->npoints = (uint32_t)sum;
+	out->counts = counts;
+	out->pts = (const struct proto_points *)(counts + nc);
+	if (!finite_points(r, out->pts, sum))
 		return fail(why, PROTO_ERR_BAD_VALUE, text->not_finite);
+	return PROTO_ERR_NONE;
+}
+
+/* POLYGON's layout: its contour count, then decode_runs. */
+static enum proto_error decode_polygon(const uint8_t *m, size_t len, struct proto_request *r,
+				       const struct runs_text *text, const char **why)
+{
+	uint32_t nc;
+
+	memcpy(&nc, m + HDR, sizeof(nc));
+	return decode_runs(m, len, r, 4, nc, &r->u.polygon, text, why);
+}
+
+static bool finite_pose(const struct proto_pose *p)
+{
+	return isfinite(p->tx) && isfinite(p->ty) && isfinite(p->angle) && isfinite(p->scale) &&
+	       p->scale > 0;
+}
+
+/* MOTION: the motion, then a polygon as POLYGON's. */
+static enum proto_error decode_motion(const uint8_t *m, size_t len, struct proto_request *r,
+				      const char **why)
+{
+	struct proto_motion *mo = &r->u.motion.m;
+	enum proto_error e;
+
+	memcpy(mo, m + HDR, sizeof(*mo));
+	e = decode_runs(m, len, r, sizeof(*mo), mo->ncontours, &r->u.motion.poly,
+			&polygon_text, why);
+	if (e != PROTO_ERR_NONE)
+		return e;
+	if (mo->samples < 1 || mo->samples > PROTO_MAX_TIME_SAMPLES)
+		return fail(why, PROTO_ERR_BAD_VALUE, "motion samples must be 1 .. 256");
+	if (mo->time >= PROTO_TIME_COUNT)
+		return fail(why, PROTO_ERR_BAD_VALUE, "unknown time sample placement");
+	if (!isfinite(mo->pivot_x) || !isfinite(mo->pivot_y) || !finite_pose(&mo->from) ||
+	    !finite_pose(&mo->to))
+		return fail(why, PROTO_ERR_BAD_VALUE, "motion pose not finite or scale not > 0");
 	return PROTO_ERR_NONE;
 }
 
@@ -617,9 +734,11 @@ enum proto_error proto_decode_request(const void *msg, size_t len,
 	if (h.opcode == PROTO_POLYLINE)
 		return decode_polyline(m, len, req, why);
 	if (h.opcode == PROTO_POLYGON || h.opcode == PROTO_TESSELLATE)
-		return decode_runs(m, len, req, &polygon_text, why);
+		return decode_polygon(m, len, req, &polygon_text, why);
 	if (h.opcode == PROTO_POLYGONS)
-		return decode_runs(m, len, req, &polygons_text, why);
+		return decode_polygon(m, len, req, &polygons_text, why);
+	if (h.opcode == PROTO_MOTION)
+		return decode_motion(m, len, req, why);
 	if (h.opcode == PROTO_SEGMENTS)
 		return decode_segments(m, len, req, why);
 	if (h.opcode == PROTO_MESH)
@@ -753,6 +872,8 @@ int proto_decode_event(const void *msg, size_t len, struct proto_event *ev)
 		return decode_snapshot_event(m, len, ev);
 	case PROTO_TRIANGLES:
 		return decode_triangles_event(m, len, ev);
+	case PROTO_STATS_DATA:
+		return decode_fixed_event(m, len, &ev->u.stats, sizeof(ev->u.stats));
 	default:
 		return -EPROTO;
 	}
@@ -790,6 +911,15 @@ static const char *const request_names[PROTO_REQUEST_END] = {
 	[PROTO_SET_TEXTURE] = "set_texture",
 	[PROTO_IMAGE] = "image",
 	[PROTO_SET_BLEND] = "set_blend",
+	[PROTO_SET_STENCIL] = "set_stencil",
+	[PROTO_CLEAR_STENCIL] = "clear_stencil",
+	[PROTO_SET_MASK] = "set_mask",
+	[PROTO_CLEAR_MASK] = "clear_mask",
+	[PROTO_SET_COLOR_WRITE] = "set_color_write",
+	[PROTO_ACCUM] = "accum",
+	[PROTO_MOTION] = "motion",
+	[PROTO_FLOOD] = "flood",
+	[PROTO_STATS] = "stats",
 };
 
 static const char *const event_names[PROTO_EVENT_END - PROTO_WELCOME] = {
@@ -799,6 +929,7 @@ static const char *const event_names[PROTO_EVENT_END - PROTO_WELCOME] = {
 	[PROTO_SYNC_DONE - PROTO_WELCOME] = "sync_done",
 	[PROTO_SNAPSHOT_DATA - PROTO_WELCOME] = "snapshot_data",
 	[PROTO_TRIANGLES - PROTO_WELCOME] = "triangles",
+	[PROTO_STATS_DATA - PROTO_WELCOME] = "stats_data",
 };
 
 const char *proto_opcode_name(uint16_t opcode)

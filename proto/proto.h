@@ -84,6 +84,15 @@ enum proto_opcode {
 	PROTO_SET_TEXTURE,
 	PROTO_IMAGE,
 	PROTO_SET_BLEND,
+	PROTO_SET_STENCIL,
+	PROTO_CLEAR_STENCIL,
+	PROTO_SET_MASK,
+	PROTO_CLEAR_MASK,
+	PROTO_SET_COLOR_WRITE,
+	PROTO_ACCUM,
+	PROTO_MOTION,
+	PROTO_FLOOD,
+	PROTO_STATS,
 	PROTO_REQUEST_END,
 
 	/* events */
@@ -93,6 +102,7 @@ enum proto_opcode {
 	PROTO_SYNC_DONE,
 	PROTO_SNAPSHOT_DATA,
 	PROTO_TRIANGLES,
+	PROTO_STATS_DATA,
 	PROTO_EVENT_END,
 };
 
@@ -326,7 +336,10 @@ struct proto_clear_depth {
 
 /* Free the layer's extra buffers named by the bits (allocated again at their next use). */
 #define PROTO_BUFFER_DEPTH (1u << 0)
-#define PROTO_BUFFER_ALL PROTO_BUFFER_DEPTH
+#define PROTO_BUFFER_STENCIL (1u << 1)
+#define PROTO_BUFFER_MASK (1u << 2)
+#define PROTO_BUFFER_ACCUM (1u << 3)
+#define PROTO_BUFFER_ALL 0xfu
 struct proto_free_buffers {
 	uint32_t buffers;
 };
@@ -419,6 +432,137 @@ struct proto_set_blend {
 	uint32_t op;
 };
 
+/*
+ * The per-layer buffers beside depth (raster.h, "Stencil, masks and
+ * colour writes", "Accumulation"): each is allocated at the first request
+ * that needs it, counted against the client's memory limit (a request
+ * that would pass it is refused, PROTO_ERR_LIMIT), and freed with the
+ * layer, on a resize, or by FREE_BUFFERS. Every drawing request (LINE,
+ * POLYLINE, POLYGON, RECT, SEGMENTS, POLYGONS, MESH, IMAGE, MOTION, FLOOD)
+ * is tested against and writes them as the current state says; CLEAR and
+ * the CLEAR_* requests do not test them.
+ */
+
+/* The numbers equal enum raster_stencil_op and raster_mask_op; stencil funcs are enum proto_depth_func. */
+enum proto_stencil_op {
+	PROTO_STENCIL_KEEP, PROTO_STENCIL_ZERO, PROTO_STENCIL_REPLACE, PROTO_STENCIL_INCR,
+	PROTO_STENCIL_DECR, PROTO_STENCIL_INCR_WRAP, PROTO_STENCIL_DECR_WRAP,
+	PROTO_STENCIL_INVERT, PROTO_STENCIL_OP_COUNT
+};
+enum proto_mask_op {
+	PROTO_MASK_REPLACE, PROTO_MASK_INTERSECT, PROTO_MASK_UNION, PROTO_MASK_SUBTRACT,
+	PROTO_MASK_OP_COUNT
+};
+
+/*
+ * The stencil state of later draws. enable 0: no test, no stencil buffer
+ * needed. Otherwise the layer's stencil buffer (8 bits a pixel, every
+ * value 0 when allocated) is tested with func, ref and mask, and written
+ * with op_fail / op_pass through write_mask (struct raster_stencil_test).
+ */
+struct proto_set_stencil {
+	uint32_t enable;	/* 0 or 1 */
+	uint32_t func;		/* enum proto_depth_func */
+	uint8_t ref, mask, write_mask, reserved;	/* reserved 0 */
+	uint8_t op_fail, op_pass;	/* enum proto_stencil_op */
+	uint16_t reserved2;	/* 0 */
+};
+
+/* Set the layer's stencil values inside the clip rectangle to value (0 .. 255). */
+struct proto_clear_stencil {
+	uint32_t value;
+};
+
+/*
+ * The antialiased clip mask of later draws: the layer's mask (8 bits of
+ * coverage a pixel, every value 255 when allocated) multiplies their
+ * coverage when use is 1, and takes their coverage by op when write is 1
+ * (raster.h, enum raster_mask_op). Both 0: no mask needed.
+ */
+struct proto_set_mask {
+	uint32_t use;		/* 0 or 1 */
+	uint32_t write;		/* 0 or 1 */
+	uint32_t op;		/* enum proto_mask_op */
+};
+
+/* Set the layer's mask values inside the clip rectangle to value (0 .. 255). */
+struct proto_clear_mask {
+	uint32_t value;
+};
+
+/* Whether later draws write the layer's pixels (1, the default) or only its stencil and mask (0). */
+struct proto_set_color_write {
+	uint32_t enable;	/* 0 or 1 */
+};
+
+/* The numbers equal enum raster_accum_op. */
+enum proto_accum_op {
+	PROTO_ACCUM_LOAD, PROTO_ACCUM_ACCUM, PROTO_ACCUM_MULT, PROTO_ACCUM_ADD,
+	PROTO_ACCUM_RETURN, PROTO_ACCUM_OP_COUNT
+};
+
+/*
+ * glAccum on the layer's accumulation buffer (four floats a pixel, zero
+ * when allocated) inside the clip rectangle: raster.h, raster_accum.
+ * value finite.
+ */
+struct proto_accum {
+	uint32_t op;		/* enum proto_accum_op */
+	float value;
+};
+
+/* The numbers equal enum raster_time. */
+enum proto_time { PROTO_TIME_REGULAR, PROTO_TIME_JITTER, PROTO_TIME_STOCHASTIC, PROTO_TIME_COUNT };
+#define PROTO_MAX_TIME_SAMPLES 256u
+
+/* A pose of a moving shape (struct raster_pose); scale > 0, all finite. */
+struct proto_pose {
+	double tx, ty;
+	double angle;		/* radians */
+	double scale;
+};
+
+/*
+ * A polygon moving over the shutter interval, drawn with the current
+ * colour, AA mode, fill rule and blend (raster.h,
+ * raster_fill_polygon_motion): the time average of its coverage from pose
+ * from to pose to, over samples time samples placed by time (seeded by
+ * seed). Followed by POLYGON's counts and points (float64 ones with
+ * PROTO_F64), ncontours of them, as POLYGON.
+ */
+struct proto_motion {
+	uint32_t samples;	/* 1 .. PROTO_MAX_TIME_SAMPLES */
+	uint32_t time;		/* enum proto_time */
+	uint32_t seed;
+	uint32_t ncontours;
+	double pivot_x, pivot_y;
+	struct proto_pose from, to;
+};
+
+/* The numbers equal enum raster_flood_mode. */
+enum proto_flood_mode { PROTO_FLOOD_SEED, PROTO_FLOOD_BOUNDARY, PROTO_FLOOD_MODE_COUNT };
+
+/*
+ * A flood fill with the current colour and blend from the seed pixel
+ * (layer coordinates) inside the clip rectangle (raster.h,
+ * raster_flood_fill). A seed outside the clip rectangle or the layer
+ * fills nothing and is no error; a region whose runs of pixels need more
+ * memory than the client has left is refused (PROTO_ERR_LIMIT), nothing
+ * drawn.
+ */
+struct proto_flood {
+	int32_t x, y;
+	uint32_t mode;		/* enum proto_flood_mode */
+	uint32_t connectivity;	/* 4 or 8 */
+	uint32_t boundary;	/* 0xAARRGGBB, for PROTO_FLOOD_BOUNDARY */
+	uint32_t tolerance;	/* 0 .. 255 per channel */
+};
+
+/* Ask for a STATS_DATA event about the client's layer, carrying token. */
+struct proto_stats {
+	uint32_t token;
+};
+
 /* Where the client's layer sits on the output, and its stacking. */
 struct proto_set_layer {
 	int32_t x, y;
@@ -462,6 +606,7 @@ struct proto_welcome {
 #define PROTO_CAPS_TESSELLATE	(1u << 3)	/* TESSELLATE, SET_FILL_METHOD */
 #define PROTO_CAPS_TEXTURE	(1u << 4)	/* the texture requests and IMAGE */
 #define PROTO_CAPS_BLEND	(1u << 5)	/* SET_BLEND */
+#define PROTO_CAPS_BUFFERS	(1u << 6)	/* stencil, mask, colour write, ACCUM, MOTION, FLOOD, STATS */
 
 /* Followed by len bytes of UTF-8 text (no NUL), padded to 4. */
 struct proto_error_event {
@@ -509,11 +654,34 @@ struct proto_triangles {
 };
 
 /*
+ * The answer to STATS: the bytes the client's layer holds, per kind, as
+ * counted against its memory limit (0 for a buffer not allocated).
+ */
+struct proto_stats_data {
+	uint32_t token;
+	uint32_t width, height;		/* the layer's size */
+	uint32_t textures;		/* textures the client holds */
+	uint64_t pixels;		/* both surfaces of the layer */
+	uint64_t depth, stencil, mask, accum;
+	uint64_t texture_bytes;		/* texels, mip levels and memfd mappings */
+	uint64_t total;			/* all the client's memory counted */
+	uint64_t limit;			/* the per-client memory limit */
+};
+
+/*
  * Points left in a message, float32 or float64: an incomplete type, so that
  * they are read only through proto_points_get() and never as an array of
  * one encoding.
  */
 struct proto_points;
+
+/* A decoded polygon's contours: counts, then the points of all of them. */
+struct proto_runs {
+	uint32_t ncontours;
+	uint32_t npoints;	/* sum of counts */
+	const uint32_t *counts;
+	const struct proto_points *pts; /* npoints points */
+};
 
 /*
  * A decoded request, pointing into the message buffer it came from. LINE
@@ -546,6 +714,19 @@ struct proto_request {
 		struct proto_free_texture free_texture;
 		struct proto_set_texture set_texture;
 		struct proto_set_blend set_blend;
+		struct proto_set_stencil set_stencil;
+		struct proto_clear_stencil clear_stencil;
+		struct proto_set_mask set_mask;
+		struct proto_clear_mask clear_mask;
+		struct proto_set_color_write set_color_write;
+		struct proto_accum accum;
+		struct proto_flood flood;
+		struct proto_stats stats;
+		/* MOTION: the polygon as POLYGON's, beside the motion */
+		struct {
+			struct proto_motion m;
+			struct proto_runs poly;
+		} motion;
 		/* TEXTURE_DATA (texels: h rows of w texels) and TEXTURE_DAMAGE (texels NULL) */
 		struct {
 			struct proto_texture_rect r;
@@ -571,12 +752,7 @@ struct proto_request {
 			const struct proto_points *pts; /* 2 * count: each segment's a, b */
 		} segments;
 		/* POLYGON and TESSELLATE; also POLYGONS, with ncontours the number of polygons */
-		struct {
-			uint32_t ncontours;
-			uint32_t npoints;	/* sum of counts */
-			const uint32_t *counts;
-			const struct proto_points *pts; /* npoints points */
-		} polygon;
+		struct proto_runs polygon;
 	} u;
 };
 
@@ -703,6 +879,7 @@ struct proto_event {
 			struct proto_snapshot_data d;
 			const uint32_t *pixels;	/* d.w * d.h */
 		} snapshot;
+		struct proto_stats_data stats;
 		struct {
 			struct proto_triangles t;
 			const uint8_t *coords;	/* 6 * t.count float64, 4-byte aligned: read with memcpy */

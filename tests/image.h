@@ -23,7 +23,7 @@ static inline struct img img_new(int w, int h, uint32_t bg)
 
 	for (size_t i = 0; i < (size_t)stride * (size_t)h; i++)
 		im.px[i] = bg;
-	im.s = (struct raster_surface){ im.px, w, h, stride, { 0, 0, w, h } };
+	im.s = (struct raster_surface){ im.px, w, h, stride, { 0, 0, w, h }, NULL };
 	return im;
 }
 

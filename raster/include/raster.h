@@ -35,12 +35,20 @@
  */
 #define RASTER_MAX_DIM 16384
 
-/* A premultiplied ARGB32 pixel surface. The caller owns pixels. */
+struct raster_target;
+
+/*
+ * A premultiplied ARGB32 pixel surface. The caller owns pixels. target
+ * NULL: draws write the pixels alone; otherwise they are also tested
+ * against, and write, the stencil and mask buffers target names (see
+ * "Stencil, masks and colour writes" below).
+ */
 struct raster_surface {
 	uint32_t *pixels;
 	int32_t width, height;	/* 1 .. RASTER_MAX_DIM */
 	int32_t stride;		/* in pixels (uint32_t), >= width */
 	struct raster_rect clip;	/* drawing is limited to clip ∩ surface */
+	struct raster_target *target;
 };
 
 struct raster_point {
@@ -482,6 +490,248 @@ int raster_draw_mesh(struct raster_ctx *ctx, struct raster_surface *s,
 int raster_draw_image(struct raster_ctx *ctx, struct raster_surface *s,
 		      const struct raster_sampler *sampler, const struct raster_point q[4],
 		      const struct raster_style *style);
+
+/* ---- Stencil, masks and colour writes ---- */
+
+/*
+ * A stencil buffer: one 8-bit value per pixel of the surface it is drawn
+ * with (the same width and height).
+ */
+struct raster_stencil {
+	uint8_t *v;
+	int32_t width, height;
+	int32_t stride;		/* in bytes, >= width */
+};
+
+/* Comparisons of the stencil test, in enum raster_depth_func's order. */
+enum raster_stencil_func {
+	RASTER_STENCIL_NEVER,
+	RASTER_STENCIL_LESS,
+	RASTER_STENCIL_LEQUAL,
+	RASTER_STENCIL_EQUAL,
+	RASTER_STENCIL_GREATER,
+	RASTER_STENCIL_GEQUAL,
+	RASTER_STENCIL_NOTEQUAL,
+	RASTER_STENCIL_ALWAYS,
+	RASTER_STENCIL_FUNC_COUNT
+};
+
+/* What a fragment does to the stencil value v it was tested against. */
+enum raster_stencil_op {
+	RASTER_STENCIL_KEEP,		/* v */
+	RASTER_STENCIL_ZERO,		/* 0 */
+	RASTER_STENCIL_REPLACE,		/* ref */
+	RASTER_STENCIL_INCR,		/* min(v + 1, 255) */
+	RASTER_STENCIL_DECR,		/* max(v - 1, 0) */
+	RASTER_STENCIL_INCR_WRAP,	/* (v + 1) mod 256 */
+	RASTER_STENCIL_DECR_WRAP,	/* (v - 1) mod 256 */
+	RASTER_STENCIL_INVERT,		/* ~v */
+	RASTER_STENCIL_OP_COUNT
+};
+
+/*
+ * How a draw tests and writes a stencil buffer, as OpenGL's stencil test
+ * without a depth-fail case: a fragment passes when
+ * (ref & mask) func (v & mask), e.g. LESS: (ref & mask) < (v & mask).
+ * It then applies op_pass, else op_fail, and stores
+ * (v & ~write_mask) | (op(v) & write_mask). The fragments of a draw are
+ * the pixels its coverage is not 0 at, each once: the pixel centres it
+ * contains in RASTER_AA_NONE (the stencil is aliased there, as OpenGL's
+ * is), every pixel it touches in the antialiased modes (smooth clip edges
+ * come from a mask, below). A mesh's fragments are those that pass its
+ * depth test; its depth writes do not wait for the stencil test.
+ */
+struct raster_stencil_test {
+	enum raster_stencil_func func;
+	uint8_t ref, mask;
+	enum raster_stencil_op op_fail, op_pass;
+	uint8_t write_mask;
+};
+
+/*
+ * An antialiased clip mask: one coverage value 0 .. 255 per pixel of the
+ * surface it is drawn with. Where a draw is multiplied by a mask, its
+ * coverage c at a pixel becomes c * m / 255, rounded once with the blend:
+ * the product of the two coverages, as a mask means.
+ */
+struct raster_mask {
+	uint8_t *a;
+	int32_t width, height;
+	int32_t stride;		/* in bytes, >= width */
+};
+
+/*
+ * How a draw writes its coverage c (after the clip mask and the stencil
+ * test: 0 where that fails) into a mask m, in 1/255 units, rounded once.
+ * REPLACE and INTERSECT change m over all of the surface's clip (c is 0
+ * outside the draw), UNION and SUBTRACT only where the draw touches.
+ */
+enum raster_mask_op {
+	RASTER_MASK_REPLACE,	/* m = c */
+	RASTER_MASK_INTERSECT,	/* m = m c */
+	RASTER_MASK_UNION,	/* m = c + m (1 - c) */
+	RASTER_MASK_SUBTRACT,	/* m = m (1 - c) */
+	RASTER_MASK_OP_COUNT
+};
+
+/*
+ * What every drawing call on a surface whose target is set tests and
+ * writes besides its pixels (raster_clear ignores it, as glClear ignores
+ * the stencil test). Each buffer named must have the surface's width and
+ * height. At each pixel the draw touches, in this order: its coverage is
+ * multiplied by clip_mask; the stencil test is made (a failing pixel
+ * counts as coverage 0 below); stencil is written; mask_out is written
+ * with mask_op; unless no_color, the pixel is blended with the style's
+ * operator at that coverage. clip_mask and mask_out may be the same
+ * buffer (each pixel reads its value before writing it).
+ *
+ * A draw through a target is made in two steps, so it costs more than a
+ * plain one: its coverage (and, for meshes and images, its colours) goes
+ * to scratch surfaces the size of the surface in ctx over the draw's
+ * bounding box, then is applied there. Every input is checked first and
+ * nothing is written, stencil and mask included, when a check fails or
+ * scratch cannot grow.
+ */
+struct raster_target {
+	struct raster_stencil *stencil;			/* NULL: no stencil test */
+	const struct raster_stencil_test *stencil_test;	/* with stencil */
+	const struct raster_mask *clip_mask;		/* NULL: none */
+	struct raster_mask *mask_out;			/* NULL: none */
+	enum raster_mask_op mask_op;
+	bool no_color;		/* leave the pixels as they are */
+};
+
+/* 0 when t's buffers and enums are valid for a surface of w x h, else -EINVAL. */
+int raster_target_check(const struct raster_target *t, int32_t width, int32_t height);
+
+/* Set every value of stencil inside rect (all of it when NULL) to v: 0 or -EINVAL. */
+int raster_stencil_clear(struct raster_stencil *stencil, const struct raster_rect *rect, uint8_t v);
+
+/* Set every value of mask inside rect (all of it when NULL) to a: 0 or -EINVAL. */
+int raster_mask_clear(struct raster_mask *mask, const struct raster_rect *rect, uint8_t a);
+
+/* ---- Accumulation ---- */
+
+/*
+ * An accumulation buffer: four floats per pixel (premultiplied r, g, b, a
+ * of 0 .. 1, in that order) of the surface it is used with. Float, not 16
+ * bits: weights of either sign and any size (glAccum's MULT and ADD, a
+ * running difference) neither clip nor lose their low bits; 24-bit
+ * mantissas keep 64 sums of 8-bit values exact to 2^-16.
+ */
+struct raster_accum {
+	float *rgba;
+	int32_t width, height;
+	int32_t stride;		/* in floats, >= 4 * width */
+};
+
+enum raster_accum_op {
+	RASTER_ACCUM_LOAD,	/* acc = value * surface */
+	RASTER_ACCUM_ACCUM,	/* acc += value * surface */
+	RASTER_ACCUM_MULT,	/* acc *= value */
+	RASTER_ACCUM_ADD,	/* acc += value */
+	RASTER_ACCUM_RETURN,	/* surface = value * acc, clamped to 0 .. 1, each channel <= alpha, rounded once */
+	RASTER_ACCUM_OP_COUNT
+};
+
+/*
+ * glAccum over the pixels of s inside rect (clip ∩ surface when rect is
+ * NULL; else rect ∩ clip ∩ surface), premultiplied channels read as
+ * v / 255. RETURN rounds each channel to nearest once. 0, or -EINVAL for a
+ * bad buffer (not s's size), op or a value that is not finite.
+ */
+int raster_accum(struct raster_accum *acc, struct raster_surface *s, enum raster_accum_op op,
+		 float value, const struct raster_rect *rect);
+
+/* ---- Motion blur ---- */
+
+/*
+ * Where a moving shape is at one instant: p maps to
+ * pivot + scale * R(angle) (p - pivot) + (tx, ty), R the rotation by angle
+ * radians (clockwise on a y-down screen for angle > 0).
+ */
+struct raster_pose {
+	double tx, ty;
+	double angle;
+	double scale;		/* > 0 */
+};
+
+/* Where the time samples of a motion lie in the shutter interval [0, 1). */
+enum raster_time {
+	RASTER_TIME_REGULAR,	/* (i + 1/2) / n */
+	RASTER_TIME_JITTER,	/* (i + u_i) / n, u_i uniform in [0, 1) */
+	RASTER_TIME_STOCHASTIC,	/* u_i, n uniform in [0, 1) */
+	RASTER_TIME_COUNT
+};
+
+/*
+ * A shape moving over the shutter: at time t in [0, 1) its pose is the
+ * poses' tx, ty, angle and scale interpolated linearly from from (t = 0)
+ * to to (t = 1); n time samples (1 .. RASTER_MAX_TIME_SAMPLES) placed by
+ * time, jitter and stochastic ones drawn from seed.
+ */
+#define RASTER_MAX_TIME_SAMPLES 256
+struct raster_motion {
+	struct raster_point pivot;
+	struct raster_pose from, to;
+	uint32_t samples;
+	enum raster_time time;
+	uint32_t seed;
+};
+
+/*
+ * Fill the polygon (as raster_fill_polygon takes it) moving by motion:
+ * its coverage at each time sample, in style's aa mode and rule, is
+ * summed and the mean blended once per pixel with style's colour and
+ * operator, so the pixel is the time average of the coverage (motion
+ * blur; temporal antialiasing). 0, -EINVAL (nothing drawn), -ENOMEM or
+ * -E2BIG.
+ */
+int raster_fill_polygon_motion(struct raster_ctx *ctx, struct raster_surface *s,
+			       const struct raster_point *pts, const uint32_t *counts,
+			       uint32_t ncontours, const struct raster_motion *motion,
+			       const struct raster_style *style);
+
+/* ---- Flood fill ---- */
+
+enum raster_flood_mode {
+	RASTER_FLOOD_SEED,	/* the connected pixels of the seed's colour */
+	RASTER_FLOOD_BOUNDARY,	/* the connected pixels not of the boundary colour */
+	RASTER_FLOOD_MODE_COUNT
+};
+
+/*
+ * A flood fill from pixel (x, y) of the surface's drawing box (clip ∩
+ * surface). A pixel p "matches" colour k when every channel of the two
+ * premultiplied pixels differs by at most tolerance (0 .. 255). The
+ * region is the pixels connected to the seed (4: by edges; 8: by edges
+ * and corners) through pixels of the box that match the seed's colour
+ * (SEED), or that do not match boundary (BOUNDARY, boundary
+ * 0xAARRGGBB not premultiplied), all judged on the surface as it was
+ * before the fill. A seed outside the box, or, in BOUNDARY mode, one that
+ * matches boundary, fills nothing (0 returned). Every pixel of the region
+ * is blended once with style's colour and operator at full coverage; the
+ * surface's target applies as to any draw.
+ */
+struct raster_flood {
+	int32_t x, y;
+	enum raster_flood_mode mode;
+	uint32_t connectivity;	/* 4 or 8 */
+	uint32_t boundary;
+	uint32_t tolerance;
+};
+
+/*
+ * Fill the region flood names: span by span with an explicit stack in
+ * ctx, its memory proportional to the region's runs of pixels (not its
+ * pixels), its time linear in the pixels it fills and scans. *filled
+ * (when not NULL) gets the region's pixel count. 0, -EINVAL (bad enum,
+ * connectivity or tolerance; nothing drawn), -ENOMEM or -E2BIG (the
+ * stack would pass ctx's limit; nothing drawn).
+ */
+int raster_flood_fill(struct raster_ctx *ctx, struct raster_surface *s,
+		      const struct raster_flood *flood, const struct raster_style *style,
+		      uint64_t *filled);
 
 /* ---- Tessellation ---- */
 

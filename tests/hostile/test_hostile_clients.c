@@ -388,7 +388,7 @@ static double ms_since(const struct timespec *t0)
 static double costly_raster_ms(void)
 {
 	static uint32_t px[W * H];
-	struct raster_surface s = {px, W, H, W, {0, 0, W, H}};
+	struct raster_surface s = {px, W, H, W, {0, 0, W, H}, NULL};
 	struct raster_style st = raster_style_default();
 	struct raster_ctx *ctx = raster_ctx_create();
 	struct proto_point *pts = attack_costly_points(W, H);

@@ -62,7 +62,7 @@ static struct proto_request as_request(const struct geometry *g)
 static int reference(const struct geometry *g, const struct raster_style *st,
 		     struct raster_rect clip, uint32_t *px)
 {
-	struct raster_surface s = {px, W, H, W, {0, 0, W, H}};
+	struct raster_surface s = {px, W, H, W, {0, 0, W, H}, NULL};
 	struct raster_ctx *ctx = raster_ctx_create();
 	struct raster_point *p = malloc(sizeof(*p) * g->n);
 	int err = ctx && p ? 0 : -1;
@@ -171,7 +171,7 @@ static void check_banded(const char *what, const struct geometry *g, uint32_t aa
 	struct client *c = client_open(&d);
 	struct front f = {0};
 	static struct band b;
-	struct raster_surface surf = {px, W, H, W, {0, 0, W, H}};
+	struct raster_surface surf = {px, W, H, W, {0, 0, W, H}, NULL};
 	const char *why = "";
 	int bands = 0, bad = 0;
 

@@ -194,8 +194,8 @@ static void antialiased_translucent_layer_over_opaque(void)
 		{2.5f, 60.75f}, {50.25f, 1.5f}, {97.5f, 66.25f}};
 	struct client *a = client_open(&d), *b = client_open(&d);
 	uint32_t *pa = calloc(W * H, 4), *pb = calloc(100 * 70, 4);
-	struct raster_surface sa = {pa, W, H, W, {0, 0, W, H}};
-	struct raster_surface sb = {pb, 100, 70, 100, {0, 0, 100, 70}};
+	struct raster_surface sa = {pa, W, H, W, {0, 0, W, H}, NULL};
+	struct raster_surface sb = {pb, 100, 70, 100, {0, 0, 100, 70}, NULL};
 	struct raster_ctx *ctx = raster_ctx_create();
 	struct front f = {0};
 	int worst = 0;

@@ -99,7 +99,7 @@ static uint32_t send_mesh(struct client *c, const struct tmesh *m)
 static int reference(const struct tmesh *m, const struct raster_style *st,
 		     const struct raster_depth_test *test, struct raster_depth *depth, uint32_t *px)
 {
-	struct raster_surface s = {px, W, H, W, {0, 0, W, H}};
+	struct raster_surface s = {px, W, H, W, {0, 0, W, H}, NULL};
 	struct raster_ctx *ctx = raster_ctx_create();
 	struct raster_vertex *v = calloc(m->nv, sizeof(*v));
 	int err = ctx && v ? raster_clear(&s, NULL, BACKGROUND) : -1;
@@ -279,7 +279,7 @@ static bool split_by_daemon(const struct tmesh *m, uint32_t aa)
 {
 	uint8_t msg[sizeof(struct proto_header) + sizeof(wire)] __attribute__((aligned(8)));
 	size_t n = proto_encode(msg, sizeof(msg), PROTO_MESH, 0, wire, encode_mesh(m), NULL, 0);
-	struct raster_surface s = {NULL, W, H, W, {0, 0, W, H}};
+	struct raster_surface s = {NULL, W, H, W, {0, 0, W, H}, NULL};
 	struct raster_style st = raster_style_default();
 	struct proto_request req;
 	struct band b;

@@ -157,7 +157,7 @@ static void scene_matches_the_rasterizer(void)
 {
 	struct client *c = client_open(&d);
 	uint32_t *px = calloc(W * H, 4);
-	struct raster_surface surf = {px, W, H, W, {0, 0, W, H}};
+	struct raster_surface surf = {px, W, H, W, {0, 0, W, H}, NULL};
 	struct raster_style st = raster_style_default();
 	struct raster_ctx *ctx = raster_ctx_create();
 	size_t nsteps = sizeof(scene) / sizeof(scene[0]);

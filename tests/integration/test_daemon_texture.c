@@ -895,7 +895,7 @@ static void an_image_drawn_in_bands_equals_it_drawn_at_once(void)
 	struct raster_sampler smp = {&t, RASTER_FILTER_TRILINEAR, RASTER_WRAP_CLAMP,
 				     RASTER_WRAP_CLAMP};
 	uint32_t *mips = malloc(raster_mipmap_bytes(SW, SH));
-	struct raster_surface s = {ref, BW, BH, BW, {0, 0, BW, BH}};
+	struct raster_surface s = {ref, BW, BH, BW, {0, 0, BW, BH}, NULL};
 	struct raster_style st = raster_style_default();
 	struct raster_point rq[4];
 	struct proto_request req = {.opcode = PROTO_IMAGE};
@@ -1003,7 +1003,7 @@ static void a_texture_read_in_parts_draws_all_its_texels(void)
 	struct proto_texture_memfd m = {31, BW, BH, PROTO_TEXEL_ARGB8888, BW * 4, 0, 0};
 	const float q[8] = {-3.5f, 2, 61, -1, 66.25f, 47, 1, 44};
 	struct raster_point rq[4];
-	struct raster_surface s = {ref, W, H, W, {0, 0, W, H}};
+	struct raster_surface s = {ref, W, H, W, {0, 0, W, H}, NULL};
 	struct raster_style st = raster_style_default();
 	struct raster_ctx *ctx = raster_ctx_create();
 	struct client *c = black_client();

@@ -153,7 +153,7 @@ static int plan(uint16_t opcode, const struct proto_point *p, uint32_t n, uint32
 		uint64_t *prep)
 {
 	static uint32_t counts[PROTO_MAX_CONTOURS];
-	struct raster_surface s = {NULL, clip.x1, clip.y1, clip.x1, clip};
+	struct raster_surface s = {NULL, clip.x1, clip.y1, clip.x1, clip, NULL};
 	struct proto_request req = {.opcode = opcode};
 	const char *why = "";
 
@@ -323,7 +323,7 @@ static int plan_mesh(const float *v, uint32_t nv, const uint16_t *idx, uint32_t 
 		     struct raster_rect clip, uint64_t *cost, uint64_t *prep)
 {
 	struct raster_style st = raster_style_default();
-	struct raster_surface s = {NULL, clip.x1, clip.y1, clip.x1, clip};
+	struct raster_surface s = {NULL, clip.x1, clip.y1, clip.x1, clip, NULL};
 	struct proto_request req = {.opcode = PROTO_MESH};
 	const char *why = "";
 
@@ -403,7 +403,7 @@ static uint64_t image_cost(const struct raster_texture *t, const double q[8],
 			   enum raster_filter filter, enum raster_blend blend, uint64_t *row_cost)
 {
 	uint32_t px[1];
-	struct raster_surface s = {px, 640, 480, 640, {0, 0, 640, 480}};
+	struct raster_surface s = {px, 640, 480, 640, {0, 0, 640, 480}, NULL};
 	struct raster_style st = raster_style_default();
 	struct raster_sampler smp = {t, filter, RASTER_WRAP_CLAMP, RASTER_WRAP_CLAMP};
 	struct proto_request req = {.opcode = PROTO_IMAGE};
@@ -489,7 +489,7 @@ static uint64_t quad_mesh_cost(double k, const struct raster_sampler *smp)
 	const float v[8] = {0, 0, 640, 0, 640, 480, 0, 480};
 	const uint16_t idx[6] = {0, 1, 2, 0, 2, 3};
 	uint32_t px[1];
-	struct raster_surface s = {px, 640, 480, 640, {0, 0, 640, 480}};
+	struct raster_surface s = {px, 640, 480, 640, {0, 0, 640, 480}, NULL};
 	struct raster_style st = raster_style_default();
 	static uint8_t msg[256] __attribute__((aligned(4)));
 	struct proto_mesh m = {4, 6, PROTO_VERTEX_UV, PROTO_TOPO_LIST, 2};

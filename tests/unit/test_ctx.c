@@ -21,7 +21,7 @@ static uint32_t pixels[SIDE * SIDE];
 static struct raster_surface surface(void)
 {
 	memset(pixels, 0, sizeof(pixels));
-	return (struct raster_surface){pixels, SIDE, SIDE, SIDE, raster_rect_of_size(SIDE, SIDE)};
+	return (struct raster_surface){pixels, SIDE, SIDE, SIDE, raster_rect_of_size(SIDE, SIDE), NULL};
 }
 
 /* A star of NPTS points around the surface's centre: many edges, all of them visible. */

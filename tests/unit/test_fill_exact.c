@@ -46,7 +46,7 @@ static struct oracle_error oracle_error(int w, int h, const struct raster_point 
 					enum raster_fill_rule rule, bool sampled)
 {
 	struct raster_surface s = { malloc(sizeof(uint32_t) * (size_t)w * (size_t)h), w, h, w,
-				    { 0, 0, w, h } };
+				    { 0, 0, w, h }, NULL };
 	struct raster_style st = raster_style_default();
 	struct oracle_image *cov = oracle_image_create(w, h);
 	struct oracle_pt *o = malloc(sizeof(*o) * n);

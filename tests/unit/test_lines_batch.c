@@ -56,7 +56,7 @@ static struct raster_surface surface(uint32_t *px)
 {
 	for (int i = 0; i < W * H; i++)
 		px[i] = 0xff203040u;
-	return (struct raster_surface){px, W, H, W, {5, 3, W - 7, H - 4}};
+	return (struct raster_surface){px, W, H, W, {5, 3, W - 7, H - 4}, NULL};
 }
 
 static void compare(struct raster_ctx *ctx, enum raster_aa aa, double width, const char *what)

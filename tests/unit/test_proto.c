@@ -409,8 +409,9 @@ static void test_reject_f64_where_undefined(void)
 	uint32_t zero[8] = {0};
 
 	for (uint16_t op = PROTO_HELLO; op < PROTO_REQUEST_END; op++) {
-		/* MESH, TESSELLATE (test_proto_mesh.c) and IMAGE (test_proto_texture.c) take it too */
-		bool takes = op == PROTO_MESH || op == PROTO_TESSELLATE || op == PROTO_IMAGE;
+		/* MESH, TESSELLATE (test_proto_mesh.c), IMAGE (test_proto_texture.c) and MOTION take it too */
+		bool takes = op == PROTO_MESH || op == PROTO_TESSELLATE || op == PROTO_IMAGE ||
+			     op == PROTO_MOTION;
 
 		for (size_t k = 0; k < sizeof(point_ops) / sizeof(point_ops[0]); k++)
 			takes |= point_ops[k] == op;
@@ -772,8 +773,23 @@ static size_t sample_requests(struct msg *out)
 		}
 		else if (op == PROTO_MESH)
 			out[n++] = make(op, 0, &mesh, sizeof(mesh), mesh_tail, sizeof(mesh_tail));
-		else if (op == PROTO_SET_DEPTH)
+		else if (op == PROTO_SET_DEPTH || op == PROTO_SET_MASK)
 			out[n++] = make(op, 0, p, 12, NULL, 0);
+		else if (op == PROTO_SET_STENCIL)
+			out[n++] = make(op, 0, (uint32_t[4]){ 1, 3, 0x0000ffff, 0x0302 }, 16, NULL, 0);
+		else if (op == PROTO_ACCUM)
+			out[n++] = make(op, 0, (uint32_t[2]){ 1, 0x3f800000 }, 8, NULL, 0);
+		else if (op == PROTO_FLOOD)
+			out[n++] = make(op, 0, (uint32_t[6]){ 1, 1, 0, 8, 0, 3 }, 24, NULL, 0);
+		else if (op == PROTO_MOTION) {
+			struct proto_motion mo = { 4, PROTO_TIME_JITTER, 7, 2, 1, 2,
+						   { 0, 0, 0, 1 }, { 3, 1, 0.5, 2 } };
+			uint8_t tail[8 + sizeof(pts)];
+
+			memcpy(tail, counts, 8);
+			memcpy(tail + 8, pts, sizeof(pts));
+			out[n++] = make(op, 0, &mo, sizeof(mo), tail, sizeof(tail));
+		}
 		else if (op == PROTO_TEXTURE || op == PROTO_SET_TEXTURE)
 			out[n++] = make(op, 0, p, 16, NULL, 0);
 		else if (op == PROTO_TEXTURE_DATA)

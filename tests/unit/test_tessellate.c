@@ -850,7 +850,7 @@ static struct difference fill_difference(struct raster_ctx *ctx, const struct po
 					 struct fill_case fc, int *err)
 {
 	static uint32_t a[W * H], b[W * H];
-	struct raster_surface s = { a, W, H, W, fc.clip };
+	struct raster_surface s = { a, W, H, W, fc.clip, NULL };
 	struct raster_style st = raster_style_default();
 
 	st.color = 0xffffffffu;
