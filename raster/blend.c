@@ -266,3 +266,12 @@ uint32_t blend_any(uint32_t d, uint32_t src, uint32_t cov, enum raster_blend op)
 	blend_any_span(&d, 1, src, cov, op);
 	return d;
 }
+
+uint32_t blend_src_masked(uint32_t d, uint32_t s, uint32_t cov, uint32_t m)
+{
+	uint32_t id = 65025 - cov * m, out = 0;
+
+	for (int k = 0; k < 4; k++)
+		out |= div65025((s >> 8 * k & 255) * m * 255 + (d >> 8 * k & 255) * id) << 8 * k;
+	return out;
+}

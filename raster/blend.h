@@ -133,6 +133,13 @@ static inline void blend_cover4(uint32_t *d, blend_v4 a, blend_v4 s)
 uint32_t blend_any(uint32_t d, uint32_t src, uint32_t cov, enum raster_blend op);
 void blend_any_span(uint32_t *d, int32_t n, uint32_t src, uint32_t cov, enum raster_blend op);
 
+/*
+ * SRC of a colour s that already carries its coverage cov (s = s0 cov,
+ * premultiplied), under a mask m (both 0 .. 255): s m + d (1 - cov m),
+ * each channel rounded once (blend.c).
+ */
+uint32_t blend_src_masked(uint32_t d, uint32_t s, uint32_t cov, uint32_t m);
+
 /* op of src at coverage cov onto n pixels: SRC_OVER inline, as blend_span of blend_cover. */
 static inline void blend_op_span(uint32_t *d, int32_t n, uint32_t src, uint32_t cov,
 				 enum raster_blend op)

@@ -53,6 +53,11 @@ struct raster_ctx {
 	struct raster_buf mesh_tris, mesh_order, mesh_rings, mesh_work, mesh_mask, mesh_owner;
 	/* used by raster_draw_image: a scaled rectangle's texels per column and per row */
 	struct raster_buf image;
+	/*
+	 * used by a draw through a target (target.c): two scratch surfaces of
+	 * the surface's size (coverage, colours), the depth saved under them
+	 */
+	struct raster_buf target_slot[2], target_depth;
 	struct raster_mem mem;
 };
 

@@ -78,6 +78,16 @@ static inline bool paint_inside(const struct paint *p, int32_t w)
 struct raster_rect surface_box(const struct raster_surface *s);
 
 /*
+ * raster_fill_polygon and raster_fill_rect on s's pixels alone (s->target
+ * is not looked at): every input checked, as raster.h says, then filled.
+ */
+int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s,
+		 const struct raster_point *pts, const uint32_t *counts, uint32_t ncontours,
+		 const struct raster_style *style);
+int polygon_fill_rect(struct raster_ctx *ctx, struct raster_surface *s, double x, double y,
+		      double w, double h, const struct raster_style *style);
+
+/*
  * Clamp the contours into box and convert them to rings stored in ctx, with
  * shift fraction bits (FIX_SHIFT or CELL_SHIFT). inside: every point is
  * known to lie in box already (no clamping needed). 0 or -ENOMEM.

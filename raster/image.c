@@ -30,6 +30,7 @@
 #include <string.h>
 
 #include "blend.h"
+#include "image.h"
 #include "mesh.h"
 
 static const double corner_uv[4][2] = { { 0, 0 }, { 1, 0 }, { 1, 1 }, { 0, 1 } };
@@ -115,7 +116,7 @@ static int draw_mesh(struct raster_ctx *ctx, struct raster_surface *s,
 				    idx, 6, RASTER_TRIANGLES, sampler };
 
 	st.color = 0xffffffffu;
-	return raster_draw_mesh(ctx, s, &mesh, &st, NULL, NULL);
+	return mesh_draw(ctx, s, &mesh, &st, NULL, NULL);
 }
 
 /* Whether q is an axis-aligned rectangle with q0 q1 along x (convex, as checked). */
@@ -308,7 +309,7 @@ static int draw_scaled(struct raster_ctx *ctx, struct raster_surface *s, const s
 	return 1;
 }
 
-int raster_draw_image(struct raster_ctx *ctx, struct raster_surface *s,
+int image_draw(struct raster_ctx *ctx, struct raster_surface *s,
 		      const struct raster_sampler *sampler, const struct raster_point q[4],
 		      const struct raster_style *style)
 {

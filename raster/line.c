@@ -10,6 +10,7 @@
 #include <stddef.h>
 
 #include "hairline.h"
+#include "line.h"
 #include "line_aa.h"
 #include "raster.h"
 #include "stroke.h"
@@ -41,7 +42,7 @@ static int draw(struct raster_ctx *ctx, struct raster_surface *s, struct raster_
 	return 0;
 }
 
-int raster_draw_line(struct raster_ctx *ctx, struct raster_surface *s, struct raster_point a,
+int line_draw(struct raster_ctx *ctx, struct raster_surface *s, struct raster_point a,
 		     struct raster_point b, const struct raster_style *style)
 {
 	int ret = check_call(s, style);
@@ -53,7 +54,7 @@ int raster_draw_line(struct raster_ctx *ctx, struct raster_surface *s, struct ra
 	return draw(ctx, s, a, b, style);
 }
 
-int raster_draw_lines(struct raster_ctx *ctx, struct raster_surface *s,
+int line_draw_many(struct raster_ctx *ctx, struct raster_surface *s,
 		      const struct raster_point *ends, size_t count,
 		      const struct raster_style *style)
 {

@@ -35,5 +35,5 @@ int line_draw_aa(struct raster_ctx *ctx, struct raster_surface *s, struct raster
 	uint32_t count = 4;
 
 	fill.rule = RASTER_FILL_NONZERO;
-	return raster_fill_polygon(ctx, s, q, &count, 1, &fill);
+	return polygon_fill(ctx, s, q, &count, 1, &fill);
 }

@@ -462,7 +462,7 @@ static void draw_strips(struct raster_ctx *ctx, const struct mesh *m, struct bin
 	}
 }
 
-int raster_draw_mesh(struct raster_ctx *ctx, struct raster_surface *s,
+int mesh_draw(struct raster_ctx *ctx, struct raster_surface *s,
 		     const struct raster_mesh *mesh, const struct raster_style *style,
 		     struct raster_depth *depth, const struct raster_depth_test *test)
 {

@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Internals of raster_draw_mesh. A mesh is drawn as one shape, strip of
+ * Internals of raster_draw_mesh (mesh_draw, which draw.c calls). A mesh is drawn as one shape, strip of
  * rows by strip of rows:
  *   mesh.c       checks the input, sets up the triangles that reach the
  *                clip box, cuts the box into strips, bins the triangles to
@@ -205,6 +205,14 @@ static inline bool depth_pass(enum raster_depth_func f, float z, float d)
 		return true;
 	}
 }
+
+/*
+ * raster_draw_mesh on s's pixels alone (s->target is not looked at):
+ * every input checked, as raster.h says, then drawn.
+ */
+int mesh_draw(struct raster_ctx *ctx, struct raster_surface *s, const struct raster_mesh *mesh,
+	      const struct raster_style *style, struct raster_depth *depth,
+	      const struct raster_depth_test *test);
 
 /* 0 when depth is usable (z set, sizes 1 .. RASTER_MAX_DIM, stride >= width), else -EINVAL. */
 int depth_check(const struct raster_depth *depth);

@@ -55,7 +55,7 @@ static int fill_rings(struct raster_ctx *ctx, const struct rings *r, const struc
 	}
 }
 
-int raster_fill_polygon(struct raster_ctx *ctx, struct raster_surface *s,
+int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s,
 			const struct raster_point *pts, const uint32_t *counts, uint32_t ncontours,
 			const struct raster_style *style)
 {
@@ -120,7 +120,7 @@ static void fill_pixels(struct raster_surface *s, int32_t x0, int32_t y0, int32_
 		blend_op_span(row + x0, x1 - x0, color, 255, op);
 }
 
-int raster_fill_rect(struct raster_ctx *ctx, struct raster_surface *s, double x, double y, double w,
+int polygon_fill_rect(struct raster_ctx *ctx, struct raster_surface *s, double x, double y, double w,
 		     double h, const struct raster_style *style)
 {
 	int err = check_call(ctx, s, style);
@@ -151,5 +151,5 @@ int raster_fill_rect(struct raster_ctx *ctx, struct raster_surface *s, double x,
 	struct raster_point quad[4] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
 	uint32_t four = 4;
 
-	return raster_fill_polygon(ctx, s, quad, &four, 1, style);
+	return polygon_fill(ctx, s, quad, &four, 1, style);
 }

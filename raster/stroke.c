@@ -37,6 +37,7 @@
 
 #include "arc.h"
 #include "ctx.h"
+#include "fill.h"
 #include "hairline.h"
 #include "line_cut.h"
 #include "raster.h"
@@ -602,7 +603,7 @@ static int stroke(struct raster_ctx *ctx, struct raster_surface *s, const struct
 	if (o.err || o.ncont == 0)
 		return o.err;
 	fill.rule = RASTER_FILL_NONZERO;
-	return raster_fill_polygon(ctx, s, ctx->outline.data, ctx->contours.data, o.ncont, &fill);
+	return polygon_fill(ctx, s, ctx->outline.data, ctx->contours.data, o.ncont, &fill);
 }
 
 static int check_call(struct raster_ctx *ctx, const struct raster_surface *s,
@@ -638,7 +639,7 @@ int stroke_polyline(struct raster_ctx *ctx, struct raster_surface *s,
 	return 0;
 }
 
-int raster_stroke_polyline(struct raster_ctx *ctx, struct raster_surface *s,
+int stroke_draw(struct raster_ctx *ctx, struct raster_surface *s,
 			   const struct raster_point *pts, uint32_t count, bool closed,
 			   const struct raster_style *style)
 {

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* The stroker's entry point for the line dispatch (stroke.c). */
+/* The stroker's entry points (stroke.c): for the line dispatch, and checked for draw.c. */
 #ifndef RASTER_STROKE_H
 #define RASTER_STROKE_H
 
@@ -15,5 +15,13 @@
 int stroke_polyline(struct raster_ctx *ctx, struct raster_surface *s,
 		    const struct raster_point *pts, uint32_t count, bool closed,
 		    const struct raster_style *style);
+
+/*
+ * raster_stroke_polyline on s's pixels alone (s->target is not looked
+ * at): every input checked, as raster.h says, then stroke_polyline.
+ */
+int stroke_draw(struct raster_ctx *ctx, struct raster_surface *s,
+		const struct raster_point *pts, uint32_t count, bool closed,
+		const struct raster_style *style);
 
 #endif

@@ -1,0 +1,80 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Draws through a struct raster_target (raster.h, "Stencil, masks and
+ * colour writes"), in two steps: the draw is made onto scratch surfaces
+ * of the surface's size held in ctx (its coverage as the alpha of opaque
+ * white drawn with SRC_OVER onto 0, and where the colour varies per pixel
+ * its colours s' = c s drawn the same way), then target_apply tests and
+ * writes the stencil and the masks and blends the pixels over the draw's
+ * box. draw.c makes the public draws this way; any other draw that can
+ * capture its coverage (motion blur, flood fill) can use the same two
+ * calls, with or without a target.
+ */
+#ifndef RASTER_TARGET_H
+#define RASTER_TARGET_H
+
+#include <stdbool.h>
+#include <stdint.h>
+
+#include "ctx.h"
+#include "raster.h"
+
+/*
+ * Scratch surface slot (0 or 1) of ctx, of s's width and height (stride
+ * = width), clip = box ∩ s's clip ∩ surface, every pixel in that box 0,
+ * target NULL. Valid until the next call with the same slot; s must be
+ * checked. 0, -ENOMEM or -E2BIG (nothing changed then).
+ */
+int target_scratch(struct raster_ctx *ctx, const struct raster_surface *s,
+		   struct raster_rect box, int slot, struct raster_surface *out);
+
+/*
+ * Apply a captured draw to s over box (∩ clip ∩ surface): the alpha of
+ * cov's pixels is the draw's coverage c. colors NULL: the draw's colour
+ * is the premultiplied color; else colors' pixels are its colours with
+ * the coverage applied (s' = c s, premultiplied). Pixels where c is 0 are
+ * no fragments. With s->target set (and checked), each fragment is
+ * multiplied by the clip mask, tested against and written into the
+ * stencil, written into mask_out and then blended with op unless
+ * no_color, as raster.h says; REPLACE and INTERSECT zero mask_out over
+ * the rest of clip ∩ surface. Without a target, just the blend.
+ */
+void target_apply(struct raster_surface *s, struct raster_rect box,
+		  const struct raster_surface *cov, const struct raster_surface *colors,
+		  uint32_t color, enum raster_blend op);
+
+/*
+ * The pixels of [x0, x1] x [y0, y1] grown by pad on every side, within
+ * s's clip ∩ surface; all of clip ∩ surface when a value is not finite.
+ */
+struct raster_rect target_box(const struct raster_surface *s, double x0, double y0, double x1,
+			      double y1, double pad);
+
+/*
+ * One public draw through s->target. draw makes it on a scratch surface
+ * with style st (the caller's, its colour and blend replaced) and checks
+ * all its input, as the internal draw functions do; coverage tells the
+ * coverage pass (st opaque white) from the colour pass (the caller's
+ * colours, SRC_OVER). box holds every pixel the draw can touch. colors:
+ * the colour varies per pixel, so a colour pass is made first; depth: a
+ * depth buffer the draw writes, put back as it was after the colour pass
+ * so that both passes see the same depth.
+ */
+struct target_draw {
+	int (*draw)(struct raster_ctx *ctx, struct raster_surface *s,
+		    const struct raster_style *st, const void *arg, bool coverage);
+	const void *arg;
+	const struct raster_style *style;
+	struct raster_rect box;
+	bool colors;
+	struct raster_depth *depth;
+};
+
+/*
+ * s, s->target and ctx checked, all scratch reserved, the passes made,
+ * then target_apply: 0, -EINVAL, -ENOMEM or -E2BIG, and nothing written
+ * (pixels, stencil, masks, depth) unless 0.
+ */
+int target_draw(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d);
+
+#endif
