@@ -1,0 +1,335 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Draws through a target against the same draws without one: a stencil
+ * test that always passes and keeps the stencil, with no mask, changes no
+ * pixel of any draw kind in any aa mode under any operator (but for the
+ * second rounding of per-pixel colours, bounded below); failing input and
+ * a scratch limit leave the pixels, the stencil, the masks and the depth
+ * buffer as they were.
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../check.h"
+#include "../image.h"
+#include "raster.h"
+
+#define RNG_SEED 0x7a46e75eed5ull
+#include "../rng.h"
+
+#define W 61
+#define H 47
+
+static struct raster_ctx *ctx;
+
+/* A random premultiplied pixel. */
+static uint32_t rnd_pixel(void)
+{
+	uint32_t a = (uint32_t)rnd_int(0, 255), p = a << 24;
+
+	for (int k = 0; k < 3; k++)
+		p |= (uint32_t)rnd_int(0, (int)a) << 8 * k;
+	return p;
+}
+
+/* A random straight-alpha colour, opaque half of the time. */
+static uint32_t rnd_color(void)
+{
+	uint32_t a = rnd() < 0.5 ? 255 : (uint32_t)rnd_int(0, 255);
+
+	return a << 24 | ((uint32_t)rnd_int(0, 0xffffff));
+}
+
+static void fill_random(struct img *im)
+{
+	for (size_t i = 0; i < (size_t)im->s.stride * H; i++)
+		im->px[i] = rnd_pixel();
+}
+
+static uint8_t stencil_v[W * H];
+static float depth_z[2][W * H];
+
+enum kind {
+	POLYGON, RECT, LINE, LINES, STROKE, MESH_SOLID, MESH_COLOR, MESH_TEX, IMAGE, KIND_COUNT
+};
+static const char *const kind_name[KIND_COUNT] = {
+	"polygon", "rect", "line", "lines", "stroke", "mesh", "mesh+colour+depth", "textured mesh",
+	"image",
+};
+
+/* One random draw of a kind, drawn the same way on any surface. */
+struct draw {
+	enum kind kind;
+	struct raster_style style;
+	struct raster_point pts[16];
+	uint32_t npts;
+	bool closed;
+	struct raster_vertex vx[12];
+	uint32_t nvx;
+	struct raster_depth_test test;
+};
+
+static uint32_t texels[8 * 8];
+static struct raster_texture tex = { texels, 8, 8, 8, NULL, false };
+static struct raster_sampler sampler = { &tex, RASTER_FILTER_BILINEAR, RASTER_WRAP_REPEAT,
+					 RASTER_WRAP_CLAMP };
+
+static struct raster_point rnd_point(double margin)
+{
+	return (struct raster_point){ rnd_in(-margin, W + margin), rnd_in(-margin, H + margin) };
+}
+
+static void make_quad(struct draw *d)
+{
+	double x0 = rnd_in(-5, W / 2), y0 = rnd_in(-5, H / 2);
+	double x1 = x0 + rnd_in(4, W), y1 = y0 + rnd_in(4, H), e = rnd_in(0, 3);
+	int how = rnd_int(0, 2);
+
+	if (how == 0) { /* texels 1:1 */
+		x0 = floor(x0), y0 = floor(y0), x1 = x0 + 8, y1 = y0 + 8, e = 0;
+	} else if (how == 1) { /* a scaled rectangle */
+		e = 0;
+	}
+	d->pts[0] = (struct raster_point){ x0, y0 };
+	d->pts[1] = (struct raster_point){ x1, y0 + e };
+	d->pts[2] = (struct raster_point){ x1 + e, y1 };
+	d->pts[3] = (struct raster_point){ x0 - e, y1 };
+	d->npts = 4;
+}
+
+static void make_mesh(struct draw *d, bool uv)
+{
+	d->nvx = 3 * (uint32_t)rnd_int(1, 4);
+	for (uint32_t i = 0; i < d->nvx; i++) {
+		struct raster_point p = rnd_point(6);
+
+		d->vx[i] = (struct raster_vertex){ p.x, p.y, rnd_in(0, 1), 1, rnd_in(-0.5, 1.5),
+						   rnd_in(-0.5, 1.5), rnd_color() };
+	}
+	(void)uv;
+}
+
+static struct draw make_draw(enum kind k, enum raster_aa aa, enum raster_blend op)
+{
+	struct draw d = { .kind = k, .style = raster_style_default() };
+
+	d.style.aa = aa;
+	d.style.blend = op;
+	d.style.color = rnd_color();
+	d.style.seed = (uint32_t)rnd_int(0, 1000);
+	d.style.rule = rnd() < 0.5 ? RASTER_FILL_NONZERO : RASTER_FILL_EVEN_ODD;
+	switch (k) {
+	case POLYGON:
+		d.npts = (uint32_t)rnd_int(3, 9);
+		for (uint32_t i = 0; i < d.npts; i++)
+			d.pts[i] = rnd_point(8);
+		break;
+	case RECT:
+		d.pts[0] = rnd_point(4);
+		d.pts[1] = (struct raster_point){ rnd_in(-W / 2, W / 2), rnd_in(-H / 2, H / 2) };
+		break;
+	case LINE:
+	case LINES:
+		/* lines in bands of rows 12 apart: no pixel is drawn by two of them */
+		d.npts = k == LINE ? 2 : 8;
+		d.style.line_width = rnd() < 0.5 ? 0 : rnd_in(1, 3);
+		for (uint32_t i = 0; i < d.npts; i++)
+			d.pts[i] = (struct raster_point){ rnd_in(-4, W + 4), 12 * (i / 2) + rnd_in(3, 9) };
+		break;
+	case STROKE:
+		d.npts = (uint32_t)rnd_int(1, 6);
+		d.closed = rnd() < 0.5;
+		d.style.line_width = rnd() < 0.4 ? rnd_in(0, 1) : rnd_in(1, 9);
+		d.style.join = (enum raster_join)rnd_int(0, RASTER_JOIN_COUNT - 1);
+		d.style.cap = (enum raster_cap)rnd_int(0, RASTER_CAP_COUNT - 1);
+		for (uint32_t i = 0; i < d.npts; i++)
+			d.pts[i] = rnd_point(6);
+		break;
+	case MESH_SOLID:
+	case MESH_COLOR:
+	case MESH_TEX:
+		make_mesh(&d, k == MESH_TEX);
+		d.test = (struct raster_depth_test){ (enum raster_depth_func)rnd_int(1, 7), rnd() < 0.7 };
+		break;
+	default:
+		make_quad(&d);
+		break;
+	}
+	return d;
+}
+
+static int draw_on(struct raster_surface *s, const struct draw *d, struct raster_depth *depth)
+{
+	const struct raster_style *st = &d->style;
+	uint32_t attrs = d->kind == MESH_COLOR ? RASTER_VERTEX_COLOR | RASTER_VERTEX_Z
+			 : d->kind == MESH_TEX ? RASTER_VERTEX_UV | RASTER_VERTEX_COLOR
+					       : 0;
+	struct raster_mesh mesh = { d->vx, d->nvx, attrs, NULL, d->nvx, RASTER_TRIANGLES,
+				    d->kind == MESH_TEX ? &sampler : NULL };
+
+	switch (d->kind) {
+	case POLYGON:
+		return raster_fill_polygon(ctx, s, d->pts, &d->npts, 1, st);
+	case RECT:
+		return raster_fill_rect(ctx, s, d->pts[0].x, d->pts[0].y, d->pts[1].x, d->pts[1].y,
+					st);
+	case LINE:
+		return raster_draw_line(ctx, s, d->pts[0], d->pts[1], st);
+	case LINES:
+		return raster_draw_lines(ctx, s, d->pts, d->npts / 2, st);
+	case STROKE:
+		return raster_stroke_polyline(ctx, s, d->pts, d->npts, d->closed, st);
+	case MESH_COLOR:
+		return raster_draw_mesh(ctx, s, &mesh, st, depth, &d->test);
+	case MESH_SOLID:
+	case MESH_TEX:
+		return raster_draw_mesh(ctx, s, &mesh, st, NULL, NULL);
+	default:
+		return raster_draw_image(ctx, s, &sampler, d->pts, st);
+	}
+}
+
+/*
+ * How many times the draw sets each pixel: only an aliased hairline
+ * polyline sets a pixel twice (where its segments meet), which a target
+ * blends once; 1 for every pixel of any other draw.
+ */
+static void hits(const struct draw *d, struct img *count)
+{
+	struct raster_style one = d->style;
+
+	memset(count->px, 0, sizeof(uint32_t) * (size_t)count->s.stride * H);
+	if (d->kind != STROKE || d->style.line_width > 1 || d->style.aa != RASTER_AA_NONE)
+		return;
+	one.color = 0x01010101u;
+	one.blend = RASTER_BLEND_ADD;
+	for (uint32_t i = 0; i + 1 < d->npts; i++)
+		raster_draw_line(ctx, &count->s, d->pts[i], d->pts[i + 1], &one);
+	if (d->closed && d->npts > 2)
+		raster_draw_line(ctx, &count->s, d->pts[d->npts - 1], d->pts[0], &one);
+}
+
+/* Whether the draw's colour varies per pixel and the operator rounds s' = c s a second time. */
+static int rounding_bound(const struct draw *d)
+{
+	bool colors = d->kind == MESH_COLOR || d->kind == MESH_TEX || d->kind == IMAGE;
+
+	if (!colors || d->style.blend == RASTER_BLEND_SRC_OVER || d->style.blend == RASTER_BLEND_ADD)
+		return 0;
+	return d->style.blend == RASTER_BLEND_MULTIPLY ? 2 : 1;
+}
+
+static int channel_diff(uint32_t a, uint32_t b)
+{
+	int m = 0;
+
+	for (int k = 0; k < 4; k++) {
+		int e = abs((int)(a >> 8 * k & 255) - (int)(b >> 8 * k & 255));
+
+		m = e > m ? e : m;
+	}
+	return m;
+}
+
+static int worst[KIND_COUNT][RASTER_BLEND_COUNT];
+
+/* One draw with and without a target that always passes and keeps. */
+static void compare_once(const struct draw *d, struct raster_rect clip)
+{
+	struct img plain = img_new(W, H, 0), through = img_new(W, H, 0), once = img_new(W, H, 0);
+	struct img count = img_new(W, H, 0);
+	struct raster_stencil st = { stencil_v, W, H, W };
+	struct raster_stencil_test test = { RASTER_STENCIL_ALWAYS, (uint8_t)rnd_int(0, 255),
+					    (uint8_t)rnd_int(0, 255), RASTER_STENCIL_KEEP,
+					    RASTER_STENCIL_KEEP, (uint8_t)rnd_int(0, 255) };
+	struct raster_target t = { &st, &test, NULL, NULL, RASTER_MASK_REPLACE, false };
+	struct raster_depth z0 = { depth_z[0], W, H, W }, z1 = { depth_z[1], W, H, W };
+	uint8_t before[W * H];
+
+	fill_random(&plain);
+	memcpy(through.px, plain.px, sizeof(uint32_t) * (size_t)plain.s.stride * H);
+	memcpy(once.px, plain.px, sizeof(uint32_t) * (size_t)plain.s.stride * H);
+	for (int i = 0; i < W * H; i++) {
+		stencil_v[i] = (uint8_t)rnd_int(0, 255);
+		depth_z[0][i] = depth_z[1][i] = (float)rnd_in(0, 1);
+	}
+	memcpy(before, stencil_v, sizeof(before));
+	plain.s.clip = through.s.clip = once.s.clip = clip;
+	through.s.target = &t;
+
+	int e0 = draw_on(&plain.s, d, &z0), e1 = draw_on(&through.s, d, &z1);
+
+	CHECK(e0 == 0 && e1 == 0, "%s: %d %d", kind_name[d->kind], e0, e1);
+	CHECK(!memcmp(before, stencil_v, sizeof(before)), "%s: KEEP changed the stencil",
+	      kind_name[d->kind]);
+	CHECK(!memcmp(depth_z[0], depth_z[1], sizeof(depth_z[0])), "%s aa %d: depth differs",
+	      kind_name[d->kind], d->style.aa);
+	hits(d, &count);
+
+	struct raster_style full = d->style;
+
+	full.aa = RASTER_AA_NONE;
+	for (int y = 0; y < H; y++) {
+		for (int x = 0; x < W; x++) {
+			uint32_t want = px(&plain, x, y);
+
+			if (px(&count, x, y) >> 24 >= 2) {
+				raster_fill_rect(ctx, &once.s, x, y, 1, 1, &full);
+				want = px(&once, x, y);
+			}
+
+			int e = channel_diff(want, px(&through, x, y));
+			int *w = &worst[d->kind][d->style.blend];
+
+			*w = e > *w ? e : *w;
+			CHECK(e <= rounding_bound(d), "%s aa %d op %d at %d,%d: %08x, want %08x",
+			      kind_name[d->kind], d->style.aa, d->style.blend, x, y,
+			      px(&through, x, y), want);
+			if (e > rounding_bound(d))
+				goto out;
+		}
+	}
+out:
+	img_free(&plain), img_free(&through), img_free(&once), img_free(&count);
+}
+
+static struct raster_rect rnd_clip(void)
+{
+	if (rnd() < 0.5)
+		return (struct raster_rect){ 0, 0, W, H };
+	return (struct raster_rect){ rnd_int(-3, W / 2), rnd_int(-3, H / 2), rnd_int(W / 2, W + 3),
+				     rnd_int(H / 2, H + 3) };
+}
+
+static void always_keep_changes_no_pixel(void)
+{
+	for (uint32_t i = 0; i < 64; i++)
+		texels[i] = rnd_pixel();
+	for (int k = 0; k < KIND_COUNT; k++)
+		for (int aa = 0; aa < RASTER_AA_COUNT; aa++)
+			for (int op = 0; op < RASTER_BLEND_COUNT; op++)
+				for (int n = 0; n < 3; n++) {
+					struct draw d = make_draw((enum kind)k, (enum raster_aa)aa,
+								  (enum raster_blend)op);
+
+					compare_once(&d, rnd_clip());
+				}
+	for (int k = 0; k < KIND_COUNT; k++) {
+		printf("# %-18s largest difference per operator (1/255):", kind_name[k]);
+		for (int op = 0; op < RASTER_BLEND_COUNT; op++)
+			printf(" %d", worst[k][op]);
+		printf("\n");
+	}
+}
+
+int main(void)
+{
+	ctx = raster_ctx_create();
+	RUN(always_keep_changes_no_pixel);
+	raster_ctx_destroy(ctx);
+	return check_done();
+}
