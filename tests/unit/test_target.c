@@ -326,10 +326,150 @@ static void always_keep_changes_no_pixel(void)
 	}
 }
 
+static uint8_t mask_v[W * H];
+
+/* Everything a draw through a target may write, to tell whether it did. */
+struct state {
+	struct img im;
+	uint8_t stencil[W * H], mask[W * H];
+	float z[W * H];
+};
+
+static void save(struct state *st, const struct img *im)
+{
+	memcpy(st->im.px, im->px, sizeof(uint32_t) * (size_t)im->s.stride * H);
+	memcpy(st->stencil, stencil_v, sizeof(st->stencil));
+	memcpy(st->mask, mask_v, sizeof(st->mask));
+	memcpy(st->z, depth_z[0], sizeof(st->z));
+}
+
+static bool same(const struct state *st, const struct img *im)
+{
+	return img_same(&st->im, im) && !memcmp(st->stencil, stencil_v, sizeof(st->stencil)) &&
+	       !memcmp(st->mask, mask_v, sizeof(st->mask)) &&
+	       !memcmp(st->z, depth_z[0], sizeof(st->z));
+}
+
+/* A target that writes everything: stencil INVERT on pass, the mask REPLACEd, the pixels. */
+static struct raster_stencil the_stencil = { stencil_v, W, H, W };
+static const struct raster_stencil_test invert = { RASTER_STENCIL_ALWAYS, 0, 255,
+						   RASTER_STENCIL_KEEP, RASTER_STENCIL_INVERT,
+						   255 };
+static struct raster_mask the_mask = { mask_v, W, H, W };
+
+static void randomize(struct img *im)
+{
+	fill_random(im);
+	for (int i = 0; i < W * H; i++) {
+		stencil_v[i] = (uint8_t)rnd_int(0, 255);
+		mask_v[i] = (uint8_t)rnd_int(0, 255);
+		depth_z[0][i] = (float)rnd_in(0, 1);
+	}
+}
+
+/* A NaN in the draw's first point, or its first vertex. */
+static void poison(struct draw *d)
+{
+	d->pts[0].x = NAN;
+	d->vx[0].y = NAN;
+}
+
+static void failing_input_writes_nothing(void)
+{
+	struct img im = img_new(W, H, 0);
+	struct state *st = malloc(sizeof(*st));
+	struct raster_target t = { &the_stencil, &invert, &the_mask, &the_mask, RASTER_MASK_REPLACE,
+				   false };
+	struct raster_depth z = { depth_z[0], W, H, W };
+
+	st->im = img_new(W, H, 0);
+	im.s.target = &t;
+	for (int k = 0; k < KIND_COUNT; k++) {
+		struct draw d = make_draw((enum kind)k, RASTER_AA_EXACT, RASTER_BLEND_SRC);
+		struct raster_stencil small = { stencil_v, W - 1, H, W };
+		struct raster_stencil_test bad = invert;
+
+		randomize(&im);
+		save(st, &im);
+		poison(&d);
+		CHECK(draw_on(&im.s, &d, &z) == -EINVAL && same(st, &im), "%s: NaN", kind_name[k]);
+		d = make_draw((enum kind)k, RASTER_AA_EXACT, RASTER_BLEND_SRC);
+		t.stencil = &small;
+		CHECK(draw_on(&im.s, &d, &z) == -EINVAL && same(st, &im), "%s: stencil's size",
+		      kind_name[k]);
+		t.stencil = &the_stencil;
+		bad.op_pass = RASTER_STENCIL_OP_COUNT;
+		t.stencil_test = &bad;
+		CHECK(draw_on(&im.s, &d, &z) == -EINVAL && same(st, &im), "%s: stencil op",
+		      kind_name[k]);
+		t.stencil_test = NULL;
+		CHECK(draw_on(&im.s, &d, &z) == -EINVAL && same(st, &im), "%s: no test",
+		      kind_name[k]);
+		t.stencil_test = &invert;
+		t.mask_op = RASTER_MASK_OP_COUNT;
+		CHECK(draw_on(&im.s, &d, &z) == -EINVAL && same(st, &im), "%s: mask op",
+		      kind_name[k]);
+		t.mask_op = RASTER_MASK_REPLACE;
+		d.style.blend = RASTER_BLEND_COUNT;
+		CHECK(draw_on(&im.s, &d, &z) == -EINVAL && same(st, &im), "%s: blend",
+		      kind_name[k]);
+		d.style.blend = RASTER_BLEND_SRC;
+		CHECK(draw_on(&im.s, &d, &z) == 0 && !same(st, &im), "%s: the good draw writes",
+		      kind_name[k]);
+	}
+	img_free(&st->im);
+	free(st);
+	img_free(&im);
+}
+
+/*
+ * Under every limit of scratch from 0 up, in steps of 4 KiB, a draw
+ * through a target fails with -E2BIG and writes nothing, until it fits.
+ */
+static void scratch_limit_writes_nothing(void)
+{
+	struct img im = img_new(W, H, 0);
+	struct state *st = malloc(sizeof(*st));
+	struct raster_target t = { &the_stencil, &invert, &the_mask, &the_mask, RASTER_MASK_REPLACE,
+				   false };
+	struct raster_depth z = { depth_z[0], W, H, W };
+	struct raster_ctx *main_ctx = ctx;
+
+	st->im = img_new(W, H, 0);
+	im.s.target = &t;
+	for (int k = 0; k < KIND_COUNT; k++) {
+		struct draw d = make_draw((enum kind)k, RASTER_AA_EXACT, RASTER_BLEND_SRC_OVER);
+		int err = -E2BIG;
+		size_t limit = 0;
+
+		for (; err == -E2BIG; limit += 4096) {
+			ctx = raster_ctx_create();
+			raster_ctx_set_limit(ctx, limit);
+			randomize(&im);
+			save(st, &im);
+			err = draw_on(&im.s, &d, &z);
+			CHECK(err == 0 || (err == -E2BIG && same(st, &im)), "%s: limit %zu: %d",
+			      kind_name[k], limit, err);
+			CHECK(raster_ctx_bytes(ctx) <= limit, "%s: %zu bytes past %zu", kind_name[k],
+			      raster_ctx_bytes(ctx), limit);
+			raster_ctx_trim(ctx, 0);
+			CHECK(raster_ctx_bytes(ctx) == 0, "trim keeps %zu", raster_ctx_bytes(ctx));
+			raster_ctx_destroy(ctx);
+		}
+		CHECK(limit > 4096 * 3, "%s fit in %zu bytes", kind_name[k], limit - 4096);
+	}
+	ctx = main_ctx;
+	img_free(&st->im);
+	free(st);
+	img_free(&im);
+}
+
 int main(void)
 {
 	ctx = raster_ctx_create();
 	RUN(always_keep_changes_no_pixel);
+	RUN(failing_input_writes_nothing);
+	RUN(scratch_limit_writes_nothing);
 	raster_ctx_destroy(ctx);
 	return check_done();
 }
