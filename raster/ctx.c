@@ -62,7 +62,8 @@ static const size_t buf_offsets[] = {
 	offsetof(struct raster_ctx, target_slot[1]), offsetof(struct raster_ctx, target_depth),
 };
 #define NBUFS (sizeof(buf_offsets) / sizeof(buf_offsets[0]))
-_Static_assert(NBUFS * sizeof(struct raster_buf) + sizeof(struct raster_mem) ==
+_Static_assert(NBUFS * sizeof(struct raster_buf) + sizeof(size_t[2][2]) +
+			       sizeof(struct raster_mem) ==
 		       sizeof(struct raster_ctx),
 	       "every buffer is listed");
 

@@ -58,6 +58,8 @@ struct raster_ctx {
 	 * the surface's size (coverage, colours), the depth saved under them
 	 */
 	struct raster_buf target_slot[2], target_depth;
+	/* the pixels [lo, hi) of each slot that may not be 0: target.c keeps the rest 0 */
+	size_t target_dirty[2][2];
 	struct raster_mem mem;
 };
 

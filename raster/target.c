@@ -23,16 +23,26 @@ int target_scratch(struct raster_ctx *ctx, const struct raster_surface *s,
 		   struct raster_rect box, int slot, struct raster_surface *out)
 {
 	struct raster_rect b = raster_rect_intersect(box, surface_box(s));
-	size_t n = (size_t)s->width * (size_t)s->height;
+	size_t w = (size_t)s->width, n = w * (size_t)s->height;
 	struct raster_buf *buf = &ctx->target_slot[slot];
-	int err = raster_buf_reserve(buf, n * sizeof(uint32_t));
+	size_t *dirty = ctx->target_dirty[slot], old = buf->size;
+	int err = raster_buf_reserve_zeroed(buf, n * sizeof(uint32_t));
 
 	if (err)
 		return err;
-	*out = (struct raster_surface){ buf->data, s->width, s->height, s->width, b, NULL };
-	for (int32_t y = b.y0; y < b.y1; y++)
-		memset(out->pixels + (size_t)y * (size_t)s->width + (size_t)b.x0, 0,
-		       (size_t)(b.x1 - b.x0) * sizeof(uint32_t));
+
+	uint32_t *px = buf->data;
+
+	if (buf->size != old)
+		dirty[0] = dirty[1] = 0;
+	if (dirty[1] > dirty[0])
+		memset(px + dirty[0], 0, (dirty[1] - dirty[0]) * sizeof(uint32_t));
+	dirty[0] = dirty[1] = 0;
+	if (!raster_rect_empty(b)) {
+		dirty[0] = (size_t)b.y0 * w + (size_t)b.x0;
+		dirty[1] = (size_t)(b.y1 - 1) * w + (size_t)b.x1;
+	}
+	*out = (struct raster_surface){ px, s->width, s->height, s->width, b, NULL };
 	return 0;
 }
 
@@ -47,78 +57,76 @@ struct raster_rect target_box(const struct raster_surface *s, double x0, double 
 	return raster_rect_cover(x0 - pad, y0 - pad, x1 + pad, y1 + pad, all);
 }
 
-/* Whether (ref & mask) func (v & mask), rm = ref & mask. */
-static bool stencil_passes(enum raster_stencil_func func, uint32_t rm, uint32_t vm)
+/*
+ * The stencil test as a table of the 256 values v: pass[v] when
+ * (ref & mask) func (v & mask).
+ */
+static void pass_table(bool *pass, const struct raster_stencil_test *st)
 {
-	switch (func) {
-	case RASTER_STENCIL_NEVER:
-		return false;
-	case RASTER_STENCIL_LESS:
-		return rm < vm;
-	case RASTER_STENCIL_LEQUAL:
-		return rm <= vm;
-	case RASTER_STENCIL_EQUAL:
-		return rm == vm;
-	case RASTER_STENCIL_GREATER:
-		return rm > vm;
-	case RASTER_STENCIL_GEQUAL:
-		return rm >= vm;
-	case RASTER_STENCIL_NOTEQUAL:
-		return rm != vm;
-	default:
-		return true;
+	uint32_t rm = st->ref & st->mask;
+
+	for (uint32_t v = 0; v < 256; v++) {
+		uint32_t vm = v & st->mask;
+
+		switch (st->func) {
+		case RASTER_STENCIL_NEVER: pass[v] = false; break;
+		case RASTER_STENCIL_LESS: pass[v] = rm < vm; break;
+		case RASTER_STENCIL_LEQUAL: pass[v] = rm <= vm; break;
+		case RASTER_STENCIL_EQUAL: pass[v] = rm == vm; break;
+		case RASTER_STENCIL_GREATER: pass[v] = rm > vm; break;
+		case RASTER_STENCIL_GEQUAL: pass[v] = rm >= vm; break;
+		case RASTER_STENCIL_NOTEQUAL: pass[v] = rm != vm; break;
+		default: pass[v] = true; break;
+		}
 	}
 }
 
-static uint8_t stencil_op(enum raster_stencil_op op, uint8_t v, uint8_t ref)
+/* An op as a table of the 256 values v: (v & ~write_mask) | (op(v) & write_mask). */
+static void op_table(uint8_t *out, enum raster_stencil_op op, const struct raster_stencil_test *st)
 {
-	switch (op) {
-	case RASTER_STENCIL_ZERO:
-		return 0;
-	case RASTER_STENCIL_REPLACE:
-		return ref;
-	case RASTER_STENCIL_INCR:
-		return v == 255 ? 255 : v + 1;
-	case RASTER_STENCIL_DECR:
-		return v == 0 ? 0 : v - 1;
-	case RASTER_STENCIL_INCR_WRAP:
-		return (uint8_t)(v + 1);
-	case RASTER_STENCIL_DECR_WRAP:
-		return (uint8_t)(v - 1);
-	case RASTER_STENCIL_INVERT:
-		return (uint8_t)~v;
-	default:
-		return v;
+	for (uint32_t v = 0; v < 256; v++) {
+		uint32_t r;
+
+		switch (op) {
+		case RASTER_STENCIL_ZERO: r = 0; break;
+		case RASTER_STENCIL_REPLACE: r = st->ref; break;
+		case RASTER_STENCIL_INCR: r = v == 255 ? 255 : v + 1; break;
+		case RASTER_STENCIL_DECR: r = v == 0 ? 0 : v - 1; break;
+		case RASTER_STENCIL_INCR_WRAP: r = (v + 1) & 255; break;
+		case RASTER_STENCIL_DECR_WRAP: r = (v - 1) & 255; break;
+		case RASTER_STENCIL_INVERT: r = ~v & 255; break;
+		default: r = v; break;
+		}
+		out[v] = (uint8_t)((v & ~(uint32_t)st->write_mask) | (r & st->write_mask));
 	}
 }
 
-/* What a draw applies, made once: the stencil's tables, the buffers, the colour. */
+/*
+ * What a draw applies: the target, its stencil tables, the colour, and
+ * whether cov is zeroed as it is read.
+ */
 struct apply {
 	const struct raster_target *t;
-	bool pass[256];
-	uint8_t on_pass[256], on_fail[256];
 	uint32_t color;
 	enum raster_blend op;
-	bool blend;
+	bool blend, zero;
+	bool pass[256];
+	uint8_t on_pass[256], on_fail[256];
 };
 
 static void apply_init(struct apply *a, const struct raster_target *t, uint32_t color,
-		       enum raster_blend op)
+		       enum raster_blend op, bool zero)
 {
-	*a = (struct apply){ .t = t, .color = color, .op = op, .blend = !t || !t->no_color };
+	a->t = t;
+	a->color = color;
+	a->op = op;
+	a->blend = !t || !t->no_color;
+	a->zero = zero;
 	if (!t || !t->stencil)
 		return;
-
-	const struct raster_stencil_test *st = t->stencil_test;
-	uint8_t wm = st->write_mask;
-
-	for (uint32_t v = 0; v < 256; v++) {
-		uint8_t keep = (uint8_t)(v & ~wm);
-
-		a->pass[v] = stencil_passes(st->func, st->ref & st->mask, v & st->mask);
-		a->on_pass[v] = keep | (stencil_op(st->op_pass, (uint8_t)v, st->ref) & wm);
-		a->on_fail[v] = keep | (stencil_op(st->op_fail, (uint8_t)v, st->ref) & wm);
-	}
+	pass_table(a->pass, t->stencil_test);
+	op_table(a->on_pass, t->stencil_test->op_pass, t->stencil_test);
+	op_table(a->on_fail, t->stencil_test->op_fail, t->stencil_test);
 }
 
 /* a b / 255 of two bytes, correctly rounded. */
@@ -150,7 +158,7 @@ struct row {
 	const uint8_t *clip_mask;
 };
 
-static struct row row_at(const struct apply *a, struct raster_surface *s, int32_t y,
+static struct row row_at(const struct apply *a, const struct raster_surface *s, int32_t y,
 			 const struct raster_surface *cov, const struct raster_surface *colors)
 {
 	const struct raster_target *t = a->t;
@@ -170,50 +178,6 @@ static struct row row_at(const struct apply *a, struct raster_surface *s, int32_
 	return r;
 }
 
-/* The pixel's blend at captured coverage c0, clip mask m, final coverage c. */
-static void blend_fragment(const struct apply *a, const struct row *r, int32_t x, uint32_t c0,
-			   uint32_t m, uint32_t c)
-{
-	if (!r->colors) {
-		blend_op_pixel(r->d + x, a->color, c, a->op);
-		return;
-	}
-	if (a->op == RASTER_BLEND_SRC)
-		r->d[x] = blend_src_masked(r->d[x], r->colors[x], c0, m);
-	else
-		blend_op_pixel(r->d + x, r->colors[x], m, a->op);
-}
-
-/* One fragment: the pixel x of row r, whose captured coverage c0 is not 0. */
-static void fragment(const struct apply *a, const struct row *r, int32_t x, uint32_t c0)
-{
-	uint32_t m = 255, c = c0;
-
-	if (r->clip_mask) {
-		m = r->clip_mask[x];
-		if (!m) {
-			if (r->mask_out)
-				r->mask_out[x] = mask_write(a->t->mask_op, r->mask_out[x], 0);
-			return;
-		}
-		c = mul255(c0, m);
-	}
-	if (r->stencil) {
-		uint8_t v = r->stencil[x];
-
-		if (a->pass[v]) {
-			r->stencil[x] = a->on_pass[v];
-		} else {
-			r->stencil[x] = a->on_fail[v];
-			c = m = 0;
-		}
-	}
-	if (r->mask_out)
-		r->mask_out[x] = mask_write(a->t->mask_op, r->mask_out[x], c);
-	if (a->blend && m && c)
-		blend_fragment(a, r, x, c0, m, c);
-}
-
 /* Whether mask_op sets the mask where the draw does not reach. */
 static bool mask_clears(const struct raster_target *t)
 {
@@ -221,22 +185,100 @@ static bool mask_clears(const struct raster_target *t)
 	       (t->mask_op == RASTER_MASK_REPLACE || t->mask_op == RASTER_MASK_INTERSECT);
 }
 
-static void apply_row(const struct apply *a, const struct row *r, int32_t x0, int32_t x1)
+/* The first x in [x, x1) where cov is not 0, four pixels a step; x1 if none. */
+static int32_t skip_zeros(const uint32_t *cov, int32_t x, int32_t x1)
+{
+	for (; x + 4 <= x1; x += 4) {
+		uint64_t p[2];
+
+		memcpy(p, cov + x, sizeof(p));
+		if (p[0] | p[1])
+			break;
+	}
+	while (x < x1 && !cov[x])
+		x++;
+	return x;
+}
+
+/* Pixels in a chunk: a run of fragments is handled this many at a time. */
+#define CHUNK 256
+
+/*
+ * The fragments x .. x + n of row r (cov not 0 at any): the clip mask,
+ * the stencil and mask_out; c[i] gets the coverage to blend with (0: none)
+ * and m[i] the clip mask's factor.
+ */
+static void fragments(const struct apply *a, const struct row *r, int32_t x, int32_t n,
+		      uint8_t *c, uint8_t *m)
+{
+	for (int32_t i = 0; i < n; i++) {
+		uint32_t ci = r->cov[x + i] >> 24, mi = 255;
+
+		if (r->clip_mask) {
+			mi = r->clip_mask[x + i];
+			ci = mi ? mul255(ci, mi) : 0;
+		}
+		if (r->stencil && mi) {
+			uint8_t v = r->stencil[x + i];
+
+			r->stencil[x + i] = a->pass[v] ? a->on_pass[v] : a->on_fail[v];
+			if (!a->pass[v])
+				ci = mi = 0;
+		}
+		if (r->mask_out)
+			r->mask_out[x + i] = mask_write(a->t->mask_op, r->mask_out[x + i], ci);
+		c[i] = (uint8_t)ci;
+		m[i] = (uint8_t)mi;
+	}
+}
+
+/* The blend of fragments x .. x + n at coverages c (runs of one solid coverage as spans). */
+static void blend_chunk(const struct apply *a, const struct row *r, int32_t x, int32_t n,
+			const uint8_t *c, const uint8_t *m)
+{
+	for (int32_t i = 0, e; i < n; i = e) {
+		e = i + 1;
+		if (!c[i])
+			continue;
+		if (!r->colors) {
+			while (e < n && c[e] == c[i])
+				e++;
+			blend_op_span(r->d + x + i, e - i, a->color, c[i], a->op);
+		} else if (a->op == RASTER_BLEND_SRC) {
+			r->d[x + i] = blend_src_masked(r->d[x + i], r->colors[x + i],
+						       r->cov[x + i] >> 24, m[i]);
+		} else {
+			blend_op_pixel(r->d + x + i, r->colors[x + i], m[i], a->op);
+		}
+	}
+}
+
+/* One row's fragments in [x0, x1); *hi gets the end of the last (x0 if none). */
+static int32_t apply_row(const struct apply *a, const struct row *r, int32_t x0, int32_t x1,
+			 int32_t *hi)
 {
 	bool clears = mask_clears(a->t);
+	uint8_t c[CHUNK], m[CHUNK];
+	int32_t lo = x1;
 
+	*hi = x0;
 	for (int32_t x = x0; x < x1;) {
-		int32_t e = x;
+		int32_t e = skip_zeros(r->cov, x, x1), n = 0;
 
-		while (e < x1 && !(r->cov[e] >> 24))
-			e++;
 		if (clears && e > x)
 			memset(r->mask_out + x, 0, (size_t)(e - x));
-		if (e == x1)
-			break;
-		fragment(a, r, e, r->cov[e] >> 24);
-		x = e + 1;
+		while (e + n < x1 && n < CHUNK && r->cov[e + n])
+			n++;
+		if (n) {
+			fragments(a, r, e, n, c, m);
+			if (a->blend)
+				blend_chunk(a, r, e, n, c, m);
+			lo = lo < e ? lo : e;
+			*hi = e + n;
+		}
+		x = e + n;
 	}
+	return lo;
 }
 
 /* mask_out zeroed over clip ∩ surface outside box (box inside it). */
@@ -254,22 +296,34 @@ static void clear_outside(struct raster_mask *mo, struct raster_rect all, struct
 	}
 }
 
+static void apply(const struct apply *a, struct raster_surface *s, struct raster_rect box,
+		  const struct raster_surface *cov, const struct raster_surface *colors)
+{
+	struct raster_rect all = surface_box(s);
+
+	box = raster_rect_intersect(box, all);
+	if (mask_clears(a->t) && !raster_rect_empty(all))
+		clear_outside(a->t->mask_out, all, box);
+	for (int32_t y = box.y0; y < box.y1; y++) {
+		struct row r = row_at(a, s, y, cov, colors);
+
+		int32_t hi, lo = apply_row(a, &r, box.x0, box.x1, &hi);
+
+		/* what was read is zeroed: the fragments and the gaps between them */
+		if (a->zero && lo < hi)
+			memset(cov->pixels + (size_t)y * (size_t)cov->stride + lo, 0,
+			       (size_t)(hi - lo) * sizeof(uint32_t));
+	}
+}
+
 void target_apply(struct raster_surface *s, struct raster_rect box,
 		  const struct raster_surface *cov, const struct raster_surface *colors,
 		  uint32_t color, enum raster_blend op)
 {
-	struct raster_rect all = surface_box(s);
 	struct apply a;
 
-	box = raster_rect_intersect(box, all);
-	apply_init(&a, s->target, color, op);
-	if (mask_clears(s->target) && !raster_rect_empty(all))
-		clear_outside(s->target->mask_out, all, box);
-	for (int32_t y = box.y0; y < box.y1; y++) {
-		struct row r = row_at(&a, s, y, cov, colors);
-
-		apply_row(&a, &r, box.x0, box.x1);
-	}
+	apply_init(&a, s->target, color, op, false);
+	apply(&a, s, box, cov, colors);
 }
 
 /* Depth values over box copied from src to dst (strides in floats). */
@@ -347,7 +401,12 @@ int target_draw(struct raster_ctx *ctx, struct raster_surface *s, const struct t
 	err = d->draw(ctx, &cov, &st, d->arg, true);
 	if (err)
 		return err;
-	target_apply(s, box, &cov, colors ? &col : NULL, blend_premultiply(d->style->color),
-		     d->style->blend);
+	struct apply a;
+
+	apply_init(&a, s->target, blend_premultiply(d->style->color), d->style->blend, true);
+
+	/* the coverage slot is left all 0 again: the next draw clears nothing */
+	apply(&a, s, box, &cov, colors ? &col : NULL);
+	ctx->target_dirty[0][0] = ctx->target_dirty[0][1] = 0;
 	return 0;
 }
