@@ -55,7 +55,8 @@ int bench_blend(const struct bench_opts *o);
 /* The daemon's cost model against image, textured mesh and texture work times ("cost" lines). */
 int bench_cost(const struct bench_opts *o);
 
-/* Draws through a stencil test (and a clip mask) against the same draws without ("target" lines). */
+/* Draws through a stencil test (and a clip mask) against the same draws without ("target" lines).
+ */
 int bench_target(const struct bench_opts *o);
 
 #endif

@@ -21,23 +21,18 @@ struct part {
 };
 
 static const struct part parts[] = {
-	{"accuracy", bench_accuracy},
-	{"compare", bench_compare},
-	{"scaling", bench_scaling},
-	{"tessellate", bench_tessellate},
-	{"mesh", bench_mesh},
-	{"blend", bench_blend},
-	{"texture", bench_texture},
-	{"cost", bench_cost},
-	{"target", bench_target},
+	{"accuracy", bench_accuracy},	  {"compare", bench_compare}, {"scaling", bench_scaling},
+	{"tessellate", bench_tessellate}, {"mesh", bench_mesh},	      {"blend", bench_blend},
+	{"texture", bench_texture},	  {"cost", bench_cost},	      {"target", bench_target},
 };
 
 #define NPARTS (sizeof(parts) / sizeof(parts[0]))
 
 static int usage(void)
 {
-	fprintf(stderr, "usage: rasterbench [--quick] [--reps N] [--csv FILE] "
-			"[accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|target]...\n");
+	fprintf(stderr,
+		"usage: rasterbench [--quick] [--reps N] [--csv FILE] "
+		"[accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|target]...\n");
 	return 2;
 }
 

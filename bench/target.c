@@ -59,11 +59,10 @@ static double time_frame(struct rig *r, const struct scene *sc, const struct ras
 
 static void run_one(struct rig *r, const struct scene *sc, enum raster_aa aa, bool masked)
 {
-	static const struct raster_stencil_test equal = { RASTER_STENCIL_EQUAL, 0, 255,
-							  RASTER_STENCIL_KEEP,
-							  RASTER_STENCIL_KEEP, 255 };
-	struct raster_target t = { &r->stencil, &equal, masked ? &r->mask : NULL, NULL,
-				   RASTER_MASK_REPLACE, false };
+	static const struct raster_stencil_test equal = {
+		RASTER_STENCIL_EQUAL, 0, 255, RASTER_STENCIL_KEEP, RASTER_STENCIL_KEEP, 255};
+	struct raster_target t = {&r->stencil,	       &equal, masked ? &r->mask : NULL, NULL,
+				  RASTER_MASK_REPLACE, false};
 	struct raster_style st = raster_style_default();
 	double plain[MAX_REPS], through[MAX_REPS];
 
@@ -78,9 +77,9 @@ static void run_one(struct rig *r, const struct scene *sc, enum raster_aa aa, bo
 	double p = timing_median(plain, r->reps), q = timing_median(through, r->reps);
 
 	printf("target scene=%s shapes=%u aa=%s with=%s plain_ms=%.2f target_ms=%.2f cost=%.2f "
-	       "target=<=3 pass=%s\n", scene_name(sc->id), sc->nshapes,
-	       aa == RASTER_AA_NONE ? "none" : "exact", masked ? "stencil+mask" : "stencil", p,
-	       q, q / p, q / p <= 3 ? "yes" : "no");
+	       "target=<=3 pass=%s\n",
+	       scene_name(sc->id), sc->nshapes, aa == RASTER_AA_NONE ? "none" : "exact",
+	       masked ? "stencil+mask" : "stencil", p, q, q / p, q / p <= 3 ? "yes" : "no");
 }
 
 int bench_target(const struct bench_opts *o)
@@ -88,9 +87,11 @@ int bench_target(const struct bench_opts *o)
 	size_t n = (size_t)WIDTH * HEIGHT;
 	struct rig r = {
 		.ctx = raster_ctx_create(),
-		.stencil = { calloc(n, 1), WIDTH, HEIGHT, WIDTH },
-		.mask = { malloc(n), WIDTH, HEIGHT, WIDTH },
-		.reps = o->reps > MAX_REPS ? MAX_REPS : o->reps < 1 ? 1 : o->reps,
+		.stencil = {calloc(n, 1), WIDTH, HEIGHT, WIDTH},
+		.mask = {malloc(n), WIDTH, HEIGHT, WIDTH},
+		.reps = o->reps > MAX_REPS ? MAX_REPS
+			: o->reps < 1	   ? 1
+					   : o->reps,
 	};
 	int err = canvas_init(&r.s, WIDTH, HEIGHT);
 

@@ -547,7 +547,7 @@ static int draw_one(struct raster_ctx *ctx, struct raster_surface *s, struct inp
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
 	struct input in = {data, size, false, RASTER_BLEND_COUNT, 0, false};
-	struct raster_surface s = { 0 };
+	struct raster_surface s = {0};
 	struct raster_ctx *ctx = raster_ctx_create();
 	int ret;
 

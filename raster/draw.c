@@ -25,13 +25,13 @@ struct bbox {
 
 static struct bbox bbox_empty(void)
 {
-	return (struct bbox){ INFINITY, INFINITY, -INFINITY, -INFINITY };
+	return (struct bbox){INFINITY, INFINITY, -INFINITY, -INFINITY};
 }
 
 static void bbox_add(struct bbox *b, double x, double y)
 {
 	if (!isfinite(x) || !isfinite(y)) {
-		*b = (struct bbox){ NAN, NAN, NAN, NAN };
+		*b = (struct bbox){NAN, NAN, NAN, NAN};
 		return;
 	}
 	b->x0 = fmin(b->x0, x), b->y0 = fmin(b->y0, y);
@@ -48,7 +48,7 @@ static void bbox_points(struct bbox *b, const struct raster_point *pts, size_t n
 static struct raster_rect bbox_rect(const struct raster_surface *s, struct bbox b, double pad)
 {
 	if (b.x0 > b.x1 || b.y0 > b.y1)
-		return (struct raster_rect){ 0, 0, 0, 0 };
+		return (struct raster_rect){0, 0, 0, 0};
 	return target_box(s, b.x0, b.y0, b.x1, b.y1, pad);
 }
 
@@ -63,7 +63,7 @@ static int through(struct raster_ctx *ctx, struct raster_surface *s,
 			       const struct raster_style *, const void *, bool),
 		   const void *arg, const struct raster_style *style, struct raster_rect box)
 {
-	struct target_draw d = { draw, arg, style, box, false, NULL };
+	struct target_draw d = {draw, arg, style, box, false, NULL};
 
 	return target_draw(ctx, s, &d);
 }
@@ -92,7 +92,7 @@ int raster_fill_polygon(struct raster_ctx *ctx, struct raster_surface *s,
 	if (!s->target)
 		return polygon_fill(ctx, s, pts, counts, ncontours, style);
 
-	struct polygon_args a = { pts, counts, ncontours };
+	struct polygon_args a = {pts, counts, ncontours};
 	struct bbox b = bbox_empty();
 	size_t total = 0;
 
@@ -123,7 +123,7 @@ int raster_fill_rect(struct raster_ctx *ctx, struct raster_surface *s, double x,
 	if (!s->target)
 		return polygon_fill_rect(ctx, s, x, y, w, h, style);
 
-	struct rect_args a = { x, y, w, h };
+	struct rect_args a = {x, y, w, h};
 	struct bbox b = bbox_empty();
 
 	bbox_add(&b, x, y);
@@ -153,7 +153,7 @@ int raster_draw_line(struct raster_ctx *ctx, struct raster_surface *s, struct ra
 	if (!s->target)
 		return line_draw(ctx, s, a, b, style);
 
-	struct raster_point ab[2] = { a, b };
+	struct raster_point ab[2] = {a, b};
 	struct bbox bb = bbox_empty();
 
 	bbox_points(&bb, ab, 2);
@@ -178,7 +178,7 @@ int raster_draw_lines(struct raster_ctx *ctx, struct raster_surface *s,
 	if (!s->target)
 		return line_draw_many(ctx, s, ends, count, style);
 
-	struct lines_args a = { ends, count };
+	struct lines_args a = {ends, count};
 	struct bbox b = bbox_empty();
 
 	bbox_points(&b, ends, 2 * count);
@@ -209,7 +209,7 @@ int raster_stroke_polyline(struct raster_ctx *ctx, struct raster_surface *s,
 	if (!s->target)
 		return stroke_draw(ctx, s, pts, count, closed, style);
 
-	struct stroke_args a = { pts, count, closed };
+	struct stroke_args a = {pts, count, closed};
 	struct bbox b = bbox_empty();
 
 	bbox_points(&b, pts, count);
@@ -247,15 +247,19 @@ int raster_draw_mesh(struct raster_ctx *ctx, struct raster_surface *s,
 	if (!mesh || (mesh->nvertices && !mesh->vertices))
 		return -EINVAL;
 
-	struct mesh_args a = { mesh, depth, test };
+	struct mesh_args a = {mesh, depth, test};
 	struct bbox b = bbox_empty();
 
 	for (uint32_t i = 0; i < mesh->nvertices; i++)
 		bbox_add(&b, mesh->vertices[i].x, mesh->vertices[i].y);
 
 	struct target_draw d = {
-		mesh_pass, &a, style, bbox_rect(s, b, 1),
-		(mesh->attrs & RASTER_VERTEX_COLOR) || mesh->sampler, depth,
+		mesh_pass,
+		&a,
+		style,
+		bbox_rect(s, b, 1),
+		(mesh->attrs & RASTER_VERTEX_COLOR) || mesh->sampler,
+		depth,
 	};
 
 	return target_draw(ctx, s, &d);
@@ -289,12 +293,12 @@ int raster_draw_image(struct raster_ctx *ctx, struct raster_surface *s,
 	if (!q)
 		return -EINVAL;
 
-	struct image_args a = { sampler, q };
+	struct image_args a = {sampler, q};
 	struct bbox b = bbox_empty();
 
 	bbox_points(&b, q, 4);
 
-	struct target_draw d = { image_pass, &a, style, bbox_rect(s, b, 1), true, NULL };
+	struct target_draw d = {image_pass, &a, style, bbox_rect(s, b, 1), true, NULL};
 
 	return target_draw(ctx, s, &d);
 }

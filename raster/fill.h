@@ -81,9 +81,8 @@ struct raster_rect surface_box(const struct raster_surface *s);
  * raster_fill_polygon and raster_fill_rect on s's pixels alone (s->target
  * is not looked at): every input checked, as raster.h says, then filled.
  */
-int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s,
-		 const struct raster_point *pts, const uint32_t *counts, uint32_t ncontours,
-		 const struct raster_style *style);
+int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s, const struct raster_point *pts,
+		 const uint32_t *counts, uint32_t ncontours, const struct raster_style *style);
 int polygon_fill_rect(struct raster_ctx *ctx, struct raster_surface *s, double x, double y,
 		      double w, double h, const struct raster_style *style);
 

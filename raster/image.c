@@ -310,8 +310,8 @@ static int draw_scaled(struct raster_ctx *ctx, struct raster_surface *s, const s
 }
 
 int image_draw(struct raster_ctx *ctx, struct raster_surface *s,
-		      const struct raster_sampler *sampler, const struct raster_point q[4],
-		      const struct raster_style *style)
+	       const struct raster_sampler *sampler, const struct raster_point q[4],
+	       const struct raster_style *style)
 {
 	double w[4];
 	int err = check(ctx, s, sampler, q, style, w);

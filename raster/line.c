@@ -43,7 +43,7 @@ static int draw(struct raster_ctx *ctx, struct raster_surface *s, struct raster_
 }
 
 int line_draw(struct raster_ctx *ctx, struct raster_surface *s, struct raster_point a,
-		     struct raster_point b, const struct raster_style *style)
+	      struct raster_point b, const struct raster_style *style)
 {
 	int ret = check_call(s, style);
 
@@ -55,8 +55,7 @@ int line_draw(struct raster_ctx *ctx, struct raster_surface *s, struct raster_po
 }
 
 int line_draw_many(struct raster_ctx *ctx, struct raster_surface *s,
-		      const struct raster_point *ends, size_t count,
-		      const struct raster_style *style)
+		   const struct raster_point *ends, size_t count, const struct raster_style *style)
 {
 	int ret = check_call(s, style);
 

@@ -14,7 +14,6 @@
 int line_draw(struct raster_ctx *ctx, struct raster_surface *s, struct raster_point a,
 	      struct raster_point b, const struct raster_style *style);
 int line_draw_many(struct raster_ctx *ctx, struct raster_surface *s,
-		   const struct raster_point *ends, size_t count,
-		   const struct raster_style *style);
+		   const struct raster_point *ends, size_t count, const struct raster_style *style);
 
 #endif

@@ -462,9 +462,9 @@ static void draw_strips(struct raster_ctx *ctx, const struct mesh *m, struct bin
 	}
 }
 
-int mesh_draw(struct raster_ctx *ctx, struct raster_surface *s,
-		     const struct raster_mesh *mesh, const struct raster_style *style,
-		     struct raster_depth *depth, const struct raster_depth_test *test)
+int mesh_draw(struct raster_ctx *ctx, struct raster_surface *s, const struct raster_mesh *mesh,
+	      const struct raster_style *style, struct raster_depth *depth,
+	      const struct raster_depth_test *test)
 {
 	int err = check(ctx, s, mesh, style, depth, test);
 

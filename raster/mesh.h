@@ -1,21 +1,15 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Internals of raster_draw_mesh (mesh_draw, which draw.c calls). A mesh is drawn as one shape, strip of
- * rows by strip of rows:
- *   mesh.c       checks the input, sets up the triangles that reach the
- *                clip box, cuts the box into strips, bins the triangles to
- *                the strips they touch and reserves all scratch first;
- *   mesh_tri.c   one triangle: clipped in double to the guard band around
- *                the surface, snapped to 24.8, its interpolation planes;
- *   mesh_ring.c  the outline of a strip's triangles for the coverage mask:
- *                edges that two triangles share cancel out;
- *   mesh_pass.c  the passes over a strip: owners at pixel centres (with the
- *                depth test), touching triangles at the antialiased border,
- *                then one blend per pixel;
- *   mesh_texture.c  a textured triangle's texture coordinates at a point
- *                (perspective-correct with W, with their exact derivatives)
- *                and its texels for a run of pixels;
- *   depth.c      depth buffers: their check and raster_depth_clear.
+ * Internals of raster_draw_mesh (mesh_draw, which draw.c calls). A mesh is drawn as one shape,
+ * strip of rows by strip of rows: mesh.c       checks the input, sets up the triangles that reach
+ * the clip box, cuts the box into strips, bins the triangles to the strips they touch and reserves
+ * all scratch first; mesh_tri.c   one triangle: clipped in double to the guard band around the
+ * surface, snapped to 24.8, its interpolation planes; mesh_ring.c  the outline of a strip's
+ * triangles for the coverage mask: edges that two triangles share cancel out; mesh_pass.c  the
+ * passes over a strip: owners at pixel centres (with the depth test), touching triangles at the
+ * antialiased border, then one blend per pixel; mesh_texture.c  a textured triangle's texture
+ * coordinates at a point (perspective-correct with W, with their exact derivatives) and its texels
+ * for a run of pixels; depth.c      depth buffers: their check and raster_depth_clear.
  *
  * Everything here takes input that mesh.c has checked.
  */

@@ -55,9 +55,8 @@ static int fill_rings(struct raster_ctx *ctx, const struct rings *r, const struc
 	}
 }
 
-int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s,
-			const struct raster_point *pts, const uint32_t *counts, uint32_t ncontours,
-			const struct raster_style *style)
+int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s, const struct raster_point *pts,
+		 const uint32_t *counts, uint32_t ncontours, const struct raster_style *style)
 {
 	int err = check_call(ctx, s, style);
 	size_t total = 0;
@@ -120,8 +119,8 @@ static void fill_pixels(struct raster_surface *s, int32_t x0, int32_t y0, int32_
 		blend_op_span(row + x0, x1 - x0, color, 255, op);
 }
 
-int polygon_fill_rect(struct raster_ctx *ctx, struct raster_surface *s, double x, double y, double w,
-		     double h, const struct raster_style *style)
+int polygon_fill_rect(struct raster_ctx *ctx, struct raster_surface *s, double x, double y,
+		      double w, double h, const struct raster_style *style)
 {
 	int err = check_call(ctx, s, style);
 

@@ -639,9 +639,8 @@ int stroke_polyline(struct raster_ctx *ctx, struct raster_surface *s,
 	return 0;
 }
 
-int stroke_draw(struct raster_ctx *ctx, struct raster_surface *s,
-			   const struct raster_point *pts, uint32_t count, bool closed,
-			   const struct raster_style *style)
+int stroke_draw(struct raster_ctx *ctx, struct raster_surface *s, const struct raster_point *pts,
+		uint32_t count, bool closed, const struct raster_style *style)
 {
 	int err = check_call(ctx, s, pts, count, style);
 

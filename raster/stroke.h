@@ -20,8 +20,7 @@ int stroke_polyline(struct raster_ctx *ctx, struct raster_surface *s,
  * raster_stroke_polyline on s's pixels alone (s->target is not looked
  * at): every input checked, as raster.h says, then stroke_polyline.
  */
-int stroke_draw(struct raster_ctx *ctx, struct raster_surface *s,
-		const struct raster_point *pts, uint32_t count, bool closed,
-		const struct raster_style *style);
+int stroke_draw(struct raster_ctx *ctx, struct raster_surface *s, const struct raster_point *pts,
+		uint32_t count, bool closed, const struct raster_style *style);
 
 #endif

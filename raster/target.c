@@ -19,8 +19,8 @@
 #include "fill.h"
 #include "target.h"
 
-int target_scratch(struct raster_ctx *ctx, const struct raster_surface *s,
-		   struct raster_rect box, int slot, struct raster_surface *out)
+int target_scratch(struct raster_ctx *ctx, const struct raster_surface *s, struct raster_rect box,
+		   int slot, struct raster_surface *out)
 {
 	struct raster_rect b = raster_rect_intersect(box, surface_box(s));
 	size_t w = (size_t)s->width, n = w * (size_t)s->height;
@@ -42,7 +42,7 @@ int target_scratch(struct raster_ctx *ctx, const struct raster_surface *s,
 		dirty[0] = (size_t)b.y0 * w + (size_t)b.x0;
 		dirty[1] = (size_t)(b.y1 - 1) * w + (size_t)b.x1;
 	}
-	*out = (struct raster_surface){ px, s->width, s->height, s->width, b, NULL };
+	*out = (struct raster_surface){px, s->width, s->height, s->width, b, NULL};
 	return 0;
 }
 
@@ -69,14 +69,30 @@ static void pass_table(bool *pass, const struct raster_stencil_test *st)
 		uint32_t vm = v & st->mask;
 
 		switch (st->func) {
-		case RASTER_STENCIL_NEVER: pass[v] = false; break;
-		case RASTER_STENCIL_LESS: pass[v] = rm < vm; break;
-		case RASTER_STENCIL_LEQUAL: pass[v] = rm <= vm; break;
-		case RASTER_STENCIL_EQUAL: pass[v] = rm == vm; break;
-		case RASTER_STENCIL_GREATER: pass[v] = rm > vm; break;
-		case RASTER_STENCIL_GEQUAL: pass[v] = rm >= vm; break;
-		case RASTER_STENCIL_NOTEQUAL: pass[v] = rm != vm; break;
-		default: pass[v] = true; break;
+		case RASTER_STENCIL_NEVER:
+			pass[v] = false;
+			break;
+		case RASTER_STENCIL_LESS:
+			pass[v] = rm < vm;
+			break;
+		case RASTER_STENCIL_LEQUAL:
+			pass[v] = rm <= vm;
+			break;
+		case RASTER_STENCIL_EQUAL:
+			pass[v] = rm == vm;
+			break;
+		case RASTER_STENCIL_GREATER:
+			pass[v] = rm > vm;
+			break;
+		case RASTER_STENCIL_GEQUAL:
+			pass[v] = rm >= vm;
+			break;
+		case RASTER_STENCIL_NOTEQUAL:
+			pass[v] = rm != vm;
+			break;
+		default:
+			pass[v] = true;
+			break;
 		}
 	}
 }
@@ -88,14 +104,30 @@ static void op_table(uint8_t *out, enum raster_stencil_op op, const struct raste
 		uint32_t r;
 
 		switch (op) {
-		case RASTER_STENCIL_ZERO: r = 0; break;
-		case RASTER_STENCIL_REPLACE: r = st->ref; break;
-		case RASTER_STENCIL_INCR: r = v == 255 ? 255 : v + 1; break;
-		case RASTER_STENCIL_DECR: r = v == 0 ? 0 : v - 1; break;
-		case RASTER_STENCIL_INCR_WRAP: r = (v + 1) & 255; break;
-		case RASTER_STENCIL_DECR_WRAP: r = (v - 1) & 255; break;
-		case RASTER_STENCIL_INVERT: r = ~v & 255; break;
-		default: r = v; break;
+		case RASTER_STENCIL_ZERO:
+			r = 0;
+			break;
+		case RASTER_STENCIL_REPLACE:
+			r = st->ref;
+			break;
+		case RASTER_STENCIL_INCR:
+			r = v == 255 ? 255 : v + 1;
+			break;
+		case RASTER_STENCIL_DECR:
+			r = v == 0 ? 0 : v - 1;
+			break;
+		case RASTER_STENCIL_INCR_WRAP:
+			r = (v + 1) & 255;
+			break;
+		case RASTER_STENCIL_DECR_WRAP:
+			r = (v - 1) & 255;
+			break;
+		case RASTER_STENCIL_INVERT:
+			r = ~v & 255;
+			break;
+		default:
+			r = v;
+			break;
 		}
 		out[v] = (uint8_t)((v & ~(uint32_t)st->write_mask) | (r & st->write_mask));
 	}
@@ -208,8 +240,8 @@ static int32_t skip_zeros(const uint32_t *cov, int32_t x, int32_t x1)
  * the stencil and mask_out; c[i] gets the coverage to blend with (0: none)
  * and m[i] the clip mask's factor.
  */
-static void fragments(const struct apply *a, const struct row *r, int32_t x, int32_t n,
-		      uint8_t *c, uint8_t *m)
+static void fragments(const struct apply *a, const struct row *r, int32_t x, int32_t n, uint8_t *c,
+		      uint8_t *m)
 {
 	for (int32_t i = 0; i < n; i++) {
 		uint32_t ci = r->cov[x + i] >> 24, mi = 255;
@@ -364,9 +396,9 @@ static int check(const struct raster_ctx *ctx, const struct raster_surface *s,
 		err = raster_target_check(s->target, s->width, s->height);
 	if (!err)
 		err = raster_style_check(d->style);
-	if (!err && (!ctx || (d->depth && (d->depth->width != s->width ||
-					  d->depth->height != s->height || !d->depth->z ||
-					  d->depth->stride < d->depth->width))))
+	if (!err &&
+	    (!ctx || (d->depth && (d->depth->width != s->width || d->depth->height != s->height ||
+				   !d->depth->z || d->depth->stride < d->depth->width))))
 		err = -EINVAL;
 	return err;
 }
@@ -387,8 +419,8 @@ int target_draw(struct raster_ctx *ctx, struct raster_surface *s, const struct t
 	if (!err && colors)
 		err = target_scratch(ctx, s, box, 1, &col);
 	if (!err && z)
-		err = raster_buf_reserve(&ctx->target_depth, (size_t)s->width *
-								(size_t)s->height * sizeof(float));
+		err = raster_buf_reserve(&ctx->target_depth,
+					 (size_t)s->width * (size_t)s->height * sizeof(float));
 	if (!err && colors)
 		err = color_pass(ctx, d, &col, box);
 	if (err)

@@ -25,8 +25,8 @@
  * target NULL. Valid until the next call with the same slot; s must be
  * checked. 0, -ENOMEM or -E2BIG (nothing changed then).
  */
-int target_scratch(struct raster_ctx *ctx, const struct raster_surface *s,
-		   struct raster_rect box, int slot, struct raster_surface *out);
+int target_scratch(struct raster_ctx *ctx, const struct raster_surface *s, struct raster_rect box,
+		   int slot, struct raster_surface *out);
 
 /*
  * Apply a captured draw to s over box (∩ clip ∩ surface): the alpha of
@@ -61,8 +61,8 @@ struct raster_rect target_box(const struct raster_surface *s, double x0, double 
  * so that both passes see the same depth.
  */
 struct target_draw {
-	int (*draw)(struct raster_ctx *ctx, struct raster_surface *s,
-		    const struct raster_style *st, const void *arg, bool coverage);
+	int (*draw)(struct raster_ctx *ctx, struct raster_surface *s, const struct raster_style *st,
+		    const void *arg, bool coverage);
 	const void *arg;
 	const struct raster_style *style;
 	struct raster_rect box;

@@ -26,7 +26,7 @@
 
 static struct raster_ctx *ctx;
 static uint8_t sv[W * H], mv[W * H];
-static struct raster_stencil stencil = { sv, W, H, W };
+static struct raster_stencil stencil = {sv, W, H, W};
 
 static uint32_t rnd_pixel(void)
 {
@@ -46,28 +46,44 @@ static void fill_random(struct img *im)
 static bool ref_passes(enum raster_stencil_func f, unsigned r, unsigned v)
 {
 	switch (f) {
-	case RASTER_STENCIL_NEVER: return false;
-	case RASTER_STENCIL_LESS: return r < v;
-	case RASTER_STENCIL_LEQUAL: return r <= v;
-	case RASTER_STENCIL_EQUAL: return r == v;
-	case RASTER_STENCIL_GREATER: return r > v;
-	case RASTER_STENCIL_GEQUAL: return r >= v;
-	case RASTER_STENCIL_NOTEQUAL: return r != v;
-	default: return true;
+	case RASTER_STENCIL_NEVER:
+		return false;
+	case RASTER_STENCIL_LESS:
+		return r < v;
+	case RASTER_STENCIL_LEQUAL:
+		return r <= v;
+	case RASTER_STENCIL_EQUAL:
+		return r == v;
+	case RASTER_STENCIL_GREATER:
+		return r > v;
+	case RASTER_STENCIL_GEQUAL:
+		return r >= v;
+	case RASTER_STENCIL_NOTEQUAL:
+		return r != v;
+	default:
+		return true;
 	}
 }
 
 static unsigned ref_op(enum raster_stencil_op op, unsigned v, unsigned ref)
 {
 	switch (op) {
-	case RASTER_STENCIL_KEEP: return v;
-	case RASTER_STENCIL_ZERO: return 0;
-	case RASTER_STENCIL_REPLACE: return ref;
-	case RASTER_STENCIL_INCR: return v < 255 ? v + 1 : 255;
-	case RASTER_STENCIL_DECR: return v > 0 ? v - 1 : 0;
-	case RASTER_STENCIL_INCR_WRAP: return (v + 1) & 255;
-	case RASTER_STENCIL_DECR_WRAP: return (v + 255) & 255;
-	default: return ~v & 255;
+	case RASTER_STENCIL_KEEP:
+		return v;
+	case RASTER_STENCIL_ZERO:
+		return 0;
+	case RASTER_STENCIL_REPLACE:
+		return ref;
+	case RASTER_STENCIL_INCR:
+		return v < 255 ? v + 1 : 255;
+	case RASTER_STENCIL_DECR:
+		return v > 0 ? v - 1 : 0;
+	case RASTER_STENCIL_INCR_WRAP:
+		return (v + 1) & 255;
+	case RASTER_STENCIL_DECR_WRAP:
+		return (v + 255) & 255;
+	default:
+		return ~v & 255;
 	}
 }
 
@@ -95,18 +111,19 @@ static void funcs_and_ops_match_the_reference(void)
 	for (int f = 0; f < RASTER_STENCIL_FUNC_COUNT; f++)
 		for (int op = 0; op < RASTER_STENCIL_OP_COUNT * RASTER_STENCIL_OP_COUNT; op++) {
 			struct raster_stencil_test t = {
-				(enum raster_stencil_func)f, (uint8_t)rnd_int(0, 255),
+				(enum raster_stencil_func)f,
+				(uint8_t)rnd_int(0, 255),
 				rnd() < 0.3 ? 255 : (uint8_t)rnd_int(0, 255),
 				(enum raster_stencil_op)(op % RASTER_STENCIL_OP_COUNT),
 				(enum raster_stencil_op)(op / RASTER_STENCIL_OP_COUNT),
 				rnd() < 0.3 ? 255 : (uint8_t)rnd_int(0, 255),
 			};
-			struct raster_target tg = { &stencil, &t, NULL, NULL, RASTER_MASK_REPLACE,
-						    false };
+			struct raster_target tg = {&stencil, &t, NULL, NULL, RASTER_MASK_REPLACE,
+						   false};
 			double x = rnd_in(-5, W), y = rnd_in(-5, H), w = rnd_in(-20, 40),
 			       h = rnd_in(-20, 30);
-			struct raster_rect clip = { rnd_int(-2, 20), rnd_int(-2, 15), rnd_int(25, W + 2),
-						    rnd_int(20, H + 2) };
+			struct raster_rect clip = {rnd_int(-2, 20), rnd_int(-2, 15),
+						   rnd_int(25, W + 2), rnd_int(20, H + 2)};
 
 			fill_random(&bg);
 			for (int i = 0; i < W * H; i++)
@@ -119,8 +136,10 @@ static void funcs_and_ops_match_the_reference(void)
 			st.blend = (enum raster_blend)rnd_int(0, RASTER_BLEND_COUNT - 1);
 			plain.s.clip = im.s.clip = cov.s.clip = clip;
 			raster_fill_rect(ctx, &plain.s, x, y, w, h, &st);
-			raster_fill_rect(ctx, &cov.s, x, y, w, h, &(struct raster_style){
-				.color = 0xffffffffu, .aa = RASTER_AA_NONE, .miter_limit = 4 });
+			raster_fill_rect(ctx, &cov.s, x, y, w, h,
+					 &(struct raster_style){.color = 0xffffffffu,
+								.aa = RASTER_AA_NONE,
+								.miter_limit = 4});
 			im.s.target = &tg;
 			CHECK(raster_fill_rect(ctx, &im.s, x, y, w, h, &st) == 0, "draws");
 			for (int i = 0; i < W * H && bad < 5; i++) {
@@ -129,15 +148,20 @@ static void funcs_and_ops_match_the_reference(void)
 				unsigned v = before[i], rm = t.ref & t.mask;
 				bool pass = ref_passes(t.func, rm, v & t.mask);
 				unsigned nv = ref_op(pass ? t.op_pass : t.op_fail, v, t.ref);
-				unsigned want_v = in ? (v & ~t.write_mask) | (nv & t.write_mask) : v;
-				uint32_t want = in && pass ? px(&plain, px_x, px_y) : px(&bg, px_x, px_y);
+				unsigned want_v =
+					in ? (v & ~t.write_mask) | (nv & t.write_mask) : v;
+				uint32_t want =
+					in && pass ? px(&plain, px_x, px_y) : px(&bg, px_x, px_y);
 
 				if (sv[i] != want_v || px(&im, px_x, px_y) != want) {
 					bad++;
-					CHECK(false, "func %d ops %d/%d ref %02x mask %02x wm %02x at %d,%d: "
-					      "v %02x -> %02x want %02x, pixel %08x want %08x", t.func,
-					      t.op_pass, t.op_fail, t.ref, t.mask, t.write_mask, px_x,
-					      px_y, v, sv[i], want_v, px(&im, px_x, px_y), want);
+					CHECK(false,
+					      "func %d ops %d/%d ref %02x mask %02x wm %02x at "
+					      "%d,%d: "
+					      "v %02x -> %02x want %02x, pixel %08x want %08x",
+					      t.func, t.op_pass, t.op_fail, t.ref, t.mask,
+					      t.write_mask, px_x, px_y, v, sv[i], want_v,
+					      px(&im, px_x, px_y), want);
 				}
 			}
 		}
@@ -172,12 +196,13 @@ static void picture(struct img *im)
 {
 	struct raster_style st = raster_style_default();
 	struct raster_vertex v[3] = {
-		{ 2, 3, 0, 1, 0, 0, 0xffff0000u }, { 50, 9, 0, 1, 0, 0, 0x8000ff00u },
-		{ 20, 39, 0, 1, 0, 0, 0xc00000ffu },
+		{2, 3, 0, 1, 0, 0, 0xffff0000u},
+		{50, 9, 0, 1, 0, 0, 0x8000ff00u},
+		{20, 39, 0, 1, 0, 0, 0xc00000ffu},
 	};
-	struct raster_mesh mesh = { v, 3, RASTER_VERTEX_COLOR, NULL, 3, RASTER_TRIANGLES, NULL };
-	struct raster_point poly[5] = { { 30, 1 }, { 52, 20 }, { 40, 40 }, { 8, 30 }, { 26.5, 18.2 } };
-	struct raster_point line[4] = { { 1, 38 }, { 25.3, 2.2 }, { 51, 37 }, { 3, 20.5 } };
+	struct raster_mesh mesh = {v, 3, RASTER_VERTEX_COLOR, NULL, 3, RASTER_TRIANGLES, NULL};
+	struct raster_point poly[5] = {{30, 1}, {52, 20}, {40, 40}, {8, 30}, {26.5, 18.2}};
+	struct raster_point line[4] = {{1, 38}, {25.3, 2.2}, {51, 37}, {3, 20.5}};
 	uint32_t five = 5;
 
 	CHECK(raster_draw_mesh(ctx, &im->s, &mesh, &st, NULL, NULL) == 0, "mesh");
@@ -203,17 +228,17 @@ static void star_clips_a_picture(void)
 	struct img im = img_new(W, H, 0);
 	struct raster_point star[5];
 	uint32_t five = 5;
-	const struct raster_stencil_test write = { RASTER_STENCIL_ALWAYS, 1, 255,
-						   RASTER_STENCIL_KEEP, RASTER_STENCIL_REPLACE, 255 };
-	const struct raster_stencil_test equal = { RASTER_STENCIL_EQUAL, 1, 255,
-						   RASTER_STENCIL_KEEP, RASTER_STENCIL_KEEP, 255 };
-	struct raster_target t = { &stencil, &write, NULL, NULL, RASTER_MASK_REPLACE, true };
+	const struct raster_stencil_test write = {
+		RASTER_STENCIL_ALWAYS, 1, 255, RASTER_STENCIL_KEEP, RASTER_STENCIL_REPLACE, 255};
+	const struct raster_stencil_test equal = {
+		RASTER_STENCIL_EQUAL, 1, 255, RASTER_STENCIL_KEEP, RASTER_STENCIL_KEEP, 255};
+	struct raster_target t = {&stencil, &write, NULL, NULL, RASTER_MASK_REPLACE, true};
 	struct raster_style st = raster_style_default();
 
 	for (int i = 0; i < 5; i++) {
 		double a = 4 * M_PI * i / 5 + 0.3;
 
-		star[i] = (struct raster_point){ 26 + 20 * sin(a), 21 - 19 * cos(a) };
+		star[i] = (struct raster_point){26 + 20 * sin(a), 21 - 19 * cos(a)};
 	}
 	fill_random(&bg);
 	copy_img(&alone, &bg);
@@ -239,8 +264,8 @@ static void star_clips_a_picture(void)
 			inside += in;
 			CHECK(sv[y * W + x] == in, "stencil at %d,%d", x, y);
 			if (px(&im, x, y) != want && bad++ < 5)
-				CHECK(false, "at %d,%d (%s): %08x, want %08x", x, y, in ? "in" : "out",
-				      px(&im, x, y), want);
+				CHECK(false, "at %d,%d (%s): %08x, want %08x", x, y,
+				      in ? "in" : "out", px(&im, x, y), want);
 		}
 	CHECK(inside > 300 && inside < W * H / 2, "the star covers %d pixels", inside);
 	img_free(&bg), img_free(&alone), img_free(&cov), img_free(&im);
@@ -258,7 +283,7 @@ static uint32_t hostile_polygon(int kind, struct raster_point *p)
 	for (uint32_t i = 0; i < n; i++) {
 		switch (kind) {
 		case 0:
-			p[i] = (struct raster_point){ rnd_in(-10, W + 10), rnd_in(-10, H + 10) };
+			p[i] = (struct raster_point){rnd_in(-10, W + 10), rnd_in(-10, H + 10)};
 			break;
 		case 1: /* slivers: points close to one line */
 			p[i].x = rnd_in(-10, W + 10);
@@ -269,17 +294,19 @@ static uint32_t hostile_polygon(int kind, struct raster_point *p)
 			p[i].y = rnd_int(2, H - 2) + (rnd() < 0.5 ? 0.5 : 0) + rnd_in(-1e-6, 1e-6);
 			break;
 		case 3: /* huge coordinates, mixed with near ones */
-			p[i] = rnd() < 0.5 ? (struct raster_point){ rnd_in(-1e7, 1e7), rnd_in(-1e7, 1e7) }
-					   : (struct raster_point){ rnd_in(0, W), rnd_in(0, H) };
+			p[i] = rnd() < 0.5
+				       ? (struct raster_point){rnd_in(-1e7, 1e7), rnd_in(-1e7, 1e7)}
+				       : (struct raster_point){rnd_in(0, W), rnd_in(0, H)};
 			break;
 		default: /* far beyond: 1e15 */
-			p[i] = (struct raster_point){ rnd_in(-1e15, 1e15), rnd_in(-1e15, 1e15) };
+			p[i] = (struct raster_point){rnd_in(-1e15, 1e15), rnd_in(-1e15, 1e15)};
 			if (rnd() < 0.3)
-				p[i] = (struct raster_point){ rnd_in(0, W), rnd_in(0, H) };
+				p[i] = (struct raster_point){rnd_in(0, W), rnd_in(0, H)};
 			break;
 		}
-		/* on the 1/256-px grid, as the rasterizer snaps them: a turn's sign is then exact */
-		p[i] = (struct raster_point){ round(p[i].x * 256) / 256, round(p[i].y * 256) / 256 };
+		/* on the 1/256-px grid, as the rasterizer snaps them: a turn's sign is then exact
+		 */
+		p[i] = (struct raster_point){round(p[i].x * 256) / 256, round(p[i].y * 256) / 256};
 	}
 	return n;
 }
@@ -293,9 +320,9 @@ static uint32_t hostile_polygon(int kind, struct raster_point *p)
 static void fan_triangles_count_the_winding(void)
 {
 	struct img cov = img_new(W, H, 0), im = img_new(W, H, 0);
-	struct raster_stencil_test t = { RASTER_STENCIL_ALWAYS, 0, 255, RASTER_STENCIL_KEEP,
-					 RASTER_STENCIL_KEEP, 255 };
-	struct raster_target tg = { &stencil, &t, NULL, NULL, RASTER_MASK_REPLACE, true };
+	struct raster_stencil_test t = {RASTER_STENCIL_ALWAYS, 0,  255, RASTER_STENCIL_KEEP,
+					RASTER_STENCIL_KEEP,   255};
+	struct raster_target tg = {&stencil, &t, NULL, NULL, RASTER_MASK_REPLACE, true};
 	struct raster_style st = raster_style_default();
 	int failed = 0, set = 0;
 
@@ -309,12 +336,13 @@ static void fan_triangles_count_the_winding(void)
 		coverage(&cov, p, &n, 1, RASTER_AA_NONE, RASTER_FILL_NONZERO, 0);
 		memset(sv, 0, sizeof(sv));
 		for (uint32_t i = 1; i + 1 < n; i++) {
-			struct raster_point tri[3] = { p[0], p[i], p[i + 1] };
+			struct raster_point tri[3] = {p[0], p[i], p[i + 1]};
 			double turn = (p[i].x - p[0].x) * (p[i + 1].y - p[0].y) -
 				      (p[i].y - p[0].y) * (p[i + 1].x - p[0].x);
 
 			t.op_pass = turn > 0 ? RASTER_STENCIL_INCR_WRAP : RASTER_STENCIL_DECR_WRAP;
-			CHECK(raster_fill_polygon(ctx, &im.s, tri, &three, 1, &st) == 0, "triangle");
+			CHECK(raster_fill_polygon(ctx, &im.s, tri, &three, 1, &st) == 0,
+			      "triangle");
 		}
 		for (int i = 0; i < W * H; i++) {
 			bool in = px(&cov, i % W, i / W) >> 24;
@@ -322,8 +350,8 @@ static void fan_triangles_count_the_winding(void)
 			set += in;
 			if ((sv[i] != 0) != in) {
 				failed++;
-				CHECK(false, "kind %d trial %d n %u at %d,%d: stencil %u, fill %d", kind,
-				      trial, n, i % W, i / W, sv[i], in);
+				CHECK(false, "kind %d trial %d n %u at %d,%d: stencil %u, fill %d",
+				      kind, trial, n, i % W, i / W, sv[i], in);
 				break;
 			}
 		}
@@ -342,7 +370,7 @@ static uint32_t convex(struct raster_point *p)
 	for (uint32_t i = 0; i < n; i++) {
 		double a = a0 + step * (i + rnd_in(-0.3, 0.3));
 
-		p[i] = (struct raster_point){ cx + r * cos(a), cy + r * sin(a) };
+		p[i] = (struct raster_point){cx + r * cos(a), cy + r * sin(a)};
 	}
 	return n;
 }
@@ -378,8 +406,8 @@ static uint32_t intersect(const struct raster_point *a, uint32_t na, const struc
 			if ((su >= 0) != (sv_ >= 0)) {
 				double t = su / (su - sv_);
 
-				dst[m++] = (struct raster_point){ u.x + t * (v.x - u.x),
-								  u.y + t * (v.y - u.y) };
+				dst[m++] = (struct raster_point){u.x + t * (v.x - u.x),
+								 u.y + t * (v.y - u.y)};
 			}
 		}
 		n = m;
@@ -398,9 +426,9 @@ static uint32_t intersect(const struct raster_point *a, uint32_t na, const struc
 static void mask_multiplies_coverages(void)
 {
 	struct img im = img_new(W, H, 0);
-	struct raster_mask mask = { mv, W, H, W };
-	struct raster_target write = { NULL, NULL, NULL, &mask, RASTER_MASK_REPLACE, true };
-	struct raster_target clip = { NULL, NULL, &mask, NULL, RASTER_MASK_REPLACE, false };
+	struct raster_mask mask = {mv, W, H, W};
+	struct raster_target write = {NULL, NULL, NULL, &mask, RASTER_MASK_REPLACE, true};
+	struct raster_target clip = {NULL, NULL, &mask, NULL, RASTER_MASK_REPLACE, false};
 	struct raster_style st = raster_style_default();
 	double worst = 0, prod_max = 0, prod_sum = 0, mask_err = 0;
 	long prod_n = 0;
@@ -447,9 +475,11 @@ static void mask_multiplies_coverages(void)
 	CHECK(mask_err <= 1, "the mask %g/255 from cov_A", mask_err);
 	CHECK(prod_n > 1000, "only %ld pixels where both edges cross", prod_n);
 	printf("# clip mask: mask within %.3f/255 of cov_A, pixels within %.3f/255 of fg cov_A "
-	       "cov_B over bg\n", mask_err, worst);
+	       "cov_B over bg\n",
+	       mask_err, worst);
 	printf("# cov_A cov_B against the area of A ∩ B where both edges cross (%ld pixels): "
-	       "max %.1f/255, mean %.2f/255\n", prod_n, prod_max, prod_sum / (double)prod_n);
+	       "max %.1f/255, mean %.2f/255\n",
+	       prod_n, prod_max, prod_sum / (double)prod_n);
 	img_free(&im);
 }
 
@@ -468,10 +498,10 @@ static void mask_ops_match_the_reference(void)
 {
 	static uint8_t other[W * H], before[W * H], in[W * H], sbefore[W * H];
 	struct img im = img_new(W, H, 0), cov = img_new(W, H, 0);
-	struct raster_mask mo = { mv, W, H, W }, mi = { other, W, H, W };
-	struct raster_stencil_test t = { RASTER_STENCIL_LESS, 100, 255, RASTER_STENCIL_KEEP,
-					 RASTER_STENCIL_KEEP, 255 };
-	struct raster_target tg = { &stencil, &t, &mi, &mo, RASTER_MASK_REPLACE, false };
+	struct raster_mask mo = {mv, W, H, W}, mi = {other, W, H, W};
+	struct raster_stencil_test t = {RASTER_STENCIL_LESS, 100, 255, RASTER_STENCIL_KEEP,
+					RASTER_STENCIL_KEEP, 255};
+	struct raster_target tg = {&stencil, &t, &mi, &mo, RASTER_MASK_REPLACE, false};
 	struct raster_style st = raster_style_default();
 	int bad = 0;
 
@@ -492,7 +522,7 @@ static void mask_ops_match_the_reference(void)
 		memcpy(before, mv, sizeof(mv));
 		memcpy(sbefore, sv, sizeof(sv));
 		memcpy(in, shared ? mv : other, sizeof(in));
-		im.s.clip = (struct raster_rect){ 3, 2, W - 4, H - 1 };
+		im.s.clip = (struct raster_rect){3, 2, W - 4, H - 1};
 		im.s.target = &tg;
 		st.seed = (uint32_t)trial;
 		cov.s.clip = im.s.clip;
@@ -501,21 +531,31 @@ static void mask_ops_match_the_reference(void)
 		for (int i = 0; i < W * H; i++) {
 			int x = i % W, y = i / W;
 			bool clipped = x >= 3 && x < W - 4 && y >= 2 && y < H - 1;
-			uint32_t c = clipped ? px(&cov, x, y) >> 24 : 0, m = tg.clip_mask ? in[i] : 255;
+			uint32_t c = clipped ? px(&cov, x, y) >> 24 : 0,
+				 m = tg.clip_mask ? in[i] : 255;
 			bool frag = c && m;
 			bool pass = !tg.stencil || !frag || 100 < sbefore[i];
 			uint32_t cc = frag && pass ? mul255(c, m) : 0, d = before[i], want;
 
 			switch (tg.mask_op) {
-			case RASTER_MASK_REPLACE: want = clipped ? cc : d; break;
-			case RASTER_MASK_INTERSECT: want = clipped ? mul255(d, cc) : d; break;
-			case RASTER_MASK_UNION: want = cc + mul255(d, 255 - cc); break;
-			default: want = mul255(d, 255 - cc); break;
+			case RASTER_MASK_REPLACE:
+				want = clipped ? cc : d;
+				break;
+			case RASTER_MASK_INTERSECT:
+				want = clipped ? mul255(d, cc) : d;
+				break;
+			case RASTER_MASK_UNION:
+				want = cc + mul255(d, 255 - cc);
+				break;
+			default:
+				want = mul255(d, 255 - cc);
+				break;
 			}
 			if (mv[i] != want && bad++ < 5)
-				CHECK(false, "op %d clip %s aa %d at %d,%d: %u, want %u (c %u m %u d %u)",
-				      tg.mask_op, shared ? "shared" : "other", st.aa, x, y, mv[i], want,
-				      c, m, d);
+				CHECK(false,
+				      "op %d clip %s aa %d at %d,%d: %u, want %u (c %u m %u d %u)",
+				      tg.mask_op, shared ? "shared" : "other", st.aa, x, y, mv[i],
+				      want, c, m, d);
 			CHECK(sv[i] == sbefore[i], "KEEP wrote the stencil");
 		}
 	}
@@ -524,8 +564,8 @@ static void mask_ops_match_the_reference(void)
 
 static void clears_stay_in_their_rect(void)
 {
-	struct raster_mask mask = { mv, W, H, W };
-	struct raster_rect r = { -5, 7, 20, 1000 };
+	struct raster_mask mask = {mv, W, H, W};
+	struct raster_rect r = {-5, 7, 20, 1000};
 
 	memset(sv, 9, sizeof(sv));
 	memset(mv, 9, sizeof(mv));

@@ -54,11 +54,20 @@ static uint8_t stencil_v[W * H];
 static float depth_z[2][W * H];
 
 enum kind {
-	POLYGON, RECT, LINE, LINES, STROKE, MESH_SOLID, MESH_COLOR, MESH_TEX, IMAGE, KIND_COUNT
+	POLYGON,
+	RECT,
+	LINE,
+	LINES,
+	STROKE,
+	MESH_SOLID,
+	MESH_COLOR,
+	MESH_TEX,
+	IMAGE,
+	KIND_COUNT
 };
 static const char *const kind_name[KIND_COUNT] = {
-	"polygon", "rect", "line", "lines", "stroke", "mesh", "mesh+colour+depth", "textured mesh",
-	"image",
+	"polygon",	     "rect",	      "line",  "lines", "stroke", "mesh",
+	"mesh+colour+depth", "textured mesh", "image",
 };
 
 /* One random draw of a kind, drawn the same way on any surface. */
@@ -74,13 +83,13 @@ struct draw {
 };
 
 static uint32_t texels[8 * 8];
-static struct raster_texture tex = { texels, 8, 8, 8, NULL, false };
-static struct raster_sampler sampler = { &tex, RASTER_FILTER_BILINEAR, RASTER_WRAP_REPEAT,
-					 RASTER_WRAP_CLAMP };
+static struct raster_texture tex = {texels, 8, 8, 8, NULL, false};
+static struct raster_sampler sampler = {&tex, RASTER_FILTER_BILINEAR, RASTER_WRAP_REPEAT,
+					RASTER_WRAP_CLAMP};
 
 static struct raster_point rnd_point(double margin)
 {
-	return (struct raster_point){ rnd_in(-margin, W + margin), rnd_in(-margin, H + margin) };
+	return (struct raster_point){rnd_in(-margin, W + margin), rnd_in(-margin, H + margin)};
 }
 
 static void make_quad(struct draw *d)
@@ -94,10 +103,10 @@ static void make_quad(struct draw *d)
 	} else if (how == 1) { /* a scaled rectangle */
 		e = 0;
 	}
-	d->pts[0] = (struct raster_point){ x0, y0 };
-	d->pts[1] = (struct raster_point){ x1, y0 + e };
-	d->pts[2] = (struct raster_point){ x1 + e, y1 };
-	d->pts[3] = (struct raster_point){ x0 - e, y1 };
+	d->pts[0] = (struct raster_point){x0, y0};
+	d->pts[1] = (struct raster_point){x1, y0 + e};
+	d->pts[2] = (struct raster_point){x1 + e, y1};
+	d->pts[3] = (struct raster_point){x0 - e, y1};
 	d->npts = 4;
 }
 
@@ -107,15 +116,16 @@ static void make_mesh(struct draw *d, bool uv)
 	for (uint32_t i = 0; i < d->nvx; i++) {
 		struct raster_point p = rnd_point(6);
 
-		d->vx[i] = (struct raster_vertex){ p.x, p.y, rnd_in(0, 1), 1, rnd_in(-0.5, 1.5),
-						   rnd_in(-0.5, 1.5), rnd_color() };
+		d->vx[i] = (struct raster_vertex){
+			p.x,	    p.y, rnd_in(0, 1), 1, rnd_in(-0.5, 1.5), rnd_in(-0.5, 1.5),
+			rnd_color()};
 	}
 	(void)uv;
 }
 
 static struct draw make_draw(enum kind k, enum raster_aa aa, enum raster_blend op)
 {
-	struct draw d = { .kind = k, .style = raster_style_default() };
+	struct draw d = {.kind = k, .style = raster_style_default()};
 
 	d.style.aa = aa;
 	d.style.blend = op;
@@ -130,7 +140,7 @@ static struct draw make_draw(enum kind k, enum raster_aa aa, enum raster_blend o
 		break;
 	case RECT:
 		d.pts[0] = rnd_point(4);
-		d.pts[1] = (struct raster_point){ rnd_in(-W / 2, W / 2), rnd_in(-H / 2, H / 2) };
+		d.pts[1] = (struct raster_point){rnd_in(-W / 2, W / 2), rnd_in(-H / 2, H / 2)};
 		break;
 	case LINE:
 	case LINES:
@@ -138,7 +148,8 @@ static struct draw make_draw(enum kind k, enum raster_aa aa, enum raster_blend o
 		d.npts = k == LINE ? 2 : 8;
 		d.style.line_width = rnd() < 0.5 ? 0 : rnd_in(1, 3);
 		for (uint32_t i = 0; i < d.npts; i++)
-			d.pts[i] = (struct raster_point){ rnd_in(-4, W + 4), 12 * (i / 2) + rnd_in(3, 9) };
+			d.pts[i] = (struct raster_point){rnd_in(-4, W + 4),
+							 12 * (i / 2) + rnd_in(3, 9)};
 		break;
 	case STROKE:
 		d.npts = (uint32_t)rnd_int(1, 6);
@@ -153,7 +164,8 @@ static struct draw make_draw(enum kind k, enum raster_aa aa, enum raster_blend o
 	case MESH_COLOR:
 	case MESH_TEX:
 		make_mesh(&d, k == MESH_TEX);
-		d.test = (struct raster_depth_test){ (enum raster_depth_func)rnd_int(1, 7), rnd() < 0.7 };
+		d.test = (struct raster_depth_test){(enum raster_depth_func)rnd_int(1, 7),
+						    rnd() < 0.7};
 		break;
 	default:
 		make_quad(&d);
@@ -168,8 +180,13 @@ static int draw_on(struct raster_surface *s, const struct draw *d, struct raster
 	uint32_t attrs = d->kind == MESH_COLOR ? RASTER_VERTEX_COLOR | RASTER_VERTEX_Z
 			 : d->kind == MESH_TEX ? RASTER_VERTEX_UV | RASTER_VERTEX_COLOR
 					       : 0;
-	struct raster_mesh mesh = { d->vx, d->nvx, attrs, NULL, d->nvx, RASTER_TRIANGLES,
-				    d->kind == MESH_TEX ? &sampler : NULL };
+	struct raster_mesh mesh = {d->vx,
+				   d->nvx,
+				   attrs,
+				   NULL,
+				   d->nvx,
+				   RASTER_TRIANGLES,
+				   d->kind == MESH_TEX ? &sampler : NULL};
 
 	switch (d->kind) {
 	case POLYGON:
@@ -218,7 +235,8 @@ static int rounding_bound(const struct draw *d)
 {
 	bool colors = d->kind == MESH_COLOR || d->kind == MESH_TEX || d->kind == IMAGE;
 
-	if (!colors || d->style.blend == RASTER_BLEND_SRC_OVER || d->style.blend == RASTER_BLEND_ADD)
+	if (!colors || d->style.blend == RASTER_BLEND_SRC_OVER ||
+	    d->style.blend == RASTER_BLEND_ADD)
 		return 0;
 	return d->style.blend == RASTER_BLEND_MULTIPLY ? 2 : 1;
 }
@@ -242,12 +260,12 @@ static void compare_once(const struct draw *d, struct raster_rect clip)
 {
 	struct img plain = img_new(W, H, 0), through = img_new(W, H, 0), once = img_new(W, H, 0);
 	struct img count = img_new(W, H, 0);
-	struct raster_stencil st = { stencil_v, W, H, W };
-	struct raster_stencil_test test = { RASTER_STENCIL_ALWAYS, (uint8_t)rnd_int(0, 255),
-					    (uint8_t)rnd_int(0, 255), RASTER_STENCIL_KEEP,
-					    RASTER_STENCIL_KEEP, (uint8_t)rnd_int(0, 255) };
-	struct raster_target t = { &st, &test, NULL, NULL, RASTER_MASK_REPLACE, false };
-	struct raster_depth z0 = { depth_z[0], W, H, W }, z1 = { depth_z[1], W, H, W };
+	struct raster_stencil st = {stencil_v, W, H, W};
+	struct raster_stencil_test test = {RASTER_STENCIL_ALWAYS,    (uint8_t)rnd_int(0, 255),
+					   (uint8_t)rnd_int(0, 255), RASTER_STENCIL_KEEP,
+					   RASTER_STENCIL_KEEP,	     (uint8_t)rnd_int(0, 255)};
+	struct raster_target t = {&st, &test, NULL, NULL, RASTER_MASK_REPLACE, false};
+	struct raster_depth z0 = {depth_z[0], W, H, W}, z1 = {depth_z[1], W, H, W};
 	uint8_t before[W * H];
 
 	fill_random(&plain);
@@ -300,9 +318,9 @@ out:
 static struct raster_rect rnd_clip(void)
 {
 	if (rnd() < 0.5)
-		return (struct raster_rect){ 0, 0, W, H };
-	return (struct raster_rect){ rnd_int(-3, W / 2), rnd_int(-3, H / 2), rnd_int(W / 2, W + 3),
-				     rnd_int(H / 2, H + 3) };
+		return (struct raster_rect){0, 0, W, H};
+	return (struct raster_rect){rnd_int(-3, W / 2), rnd_int(-3, H / 2), rnd_int(W / 2, W + 3),
+				    rnd_int(H / 2, H + 3)};
 }
 
 static void always_keep_changes_no_pixel(void)
@@ -351,11 +369,10 @@ static bool same(const struct state *st, const struct img *im)
 }
 
 /* A target that writes everything: stencil INVERT on pass, the mask REPLACEd, the pixels. */
-static struct raster_stencil the_stencil = { stencil_v, W, H, W };
-static const struct raster_stencil_test invert = { RASTER_STENCIL_ALWAYS, 0, 255,
-						   RASTER_STENCIL_KEEP, RASTER_STENCIL_INVERT,
-						   255 };
-static struct raster_mask the_mask = { mask_v, W, H, W };
+static struct raster_stencil the_stencil = {stencil_v, W, H, W};
+static const struct raster_stencil_test invert = {
+	RASTER_STENCIL_ALWAYS, 0, 255, RASTER_STENCIL_KEEP, RASTER_STENCIL_INVERT, 255};
+static struct raster_mask the_mask = {mask_v, W, H, W};
 
 static void randomize(struct img *im)
 {
@@ -378,15 +395,15 @@ static void failing_input_writes_nothing(void)
 {
 	struct img im = img_new(W, H, 0);
 	struct state *st = malloc(sizeof(*st));
-	struct raster_target t = { &the_stencil, &invert, &the_mask, &the_mask, RASTER_MASK_REPLACE,
-				   false };
-	struct raster_depth z = { depth_z[0], W, H, W };
+	struct raster_target t = {&the_stencil,	       &invert, &the_mask, &the_mask,
+				  RASTER_MASK_REPLACE, false};
+	struct raster_depth z = {depth_z[0], W, H, W};
 
 	st->im = img_new(W, H, 0);
 	im.s.target = &t;
 	for (int k = 0; k < KIND_COUNT; k++) {
 		struct draw d = make_draw((enum kind)k, RASTER_AA_EXACT, RASTER_BLEND_SRC);
-		struct raster_stencil small = { stencil_v, W - 1, H, W };
+		struct raster_stencil small = {stencil_v, W - 1, H, W};
 		struct raster_stencil_test bad = invert;
 
 		randomize(&im);
@@ -430,9 +447,9 @@ static void scratch_limit_writes_nothing(void)
 {
 	struct img im = img_new(W, H, 0);
 	struct state *st = malloc(sizeof(*st));
-	struct raster_target t = { &the_stencil, &invert, &the_mask, &the_mask, RASTER_MASK_REPLACE,
-				   false };
-	struct raster_depth z = { depth_z[0], W, H, W };
+	struct raster_target t = {&the_stencil,	       &invert, &the_mask, &the_mask,
+				  RASTER_MASK_REPLACE, false};
+	struct raster_depth z = {depth_z[0], W, H, W};
 	struct raster_ctx *main_ctx = ctx;
 
 	st->im = img_new(W, H, 0);
@@ -450,8 +467,8 @@ static void scratch_limit_writes_nothing(void)
 			err = draw_on(&im.s, &d, &z);
 			CHECK(err == 0 || (err == -E2BIG && same(st, &im)), "%s: limit %zu: %d",
 			      kind_name[k], limit, err);
-			CHECK(raster_ctx_bytes(ctx) <= limit, "%s: %zu bytes past %zu", kind_name[k],
-			      raster_ctx_bytes(ctx), limit);
+			CHECK(raster_ctx_bytes(ctx) <= limit, "%s: %zu bytes past %zu",
+			      kind_name[k], raster_ctx_bytes(ctx), limit);
 			raster_ctx_trim(ctx, 0);
 			CHECK(raster_ctx_bytes(ctx) == 0, "trim keeps %zu", raster_ctx_bytes(ctx));
 			raster_ctx_destroy(ctx);
@@ -464,12 +481,50 @@ static void scratch_limit_writes_nothing(void)
 	img_free(&im);
 }
 
+/*
+ * One context's scratch serves surfaces of any size in turn: polygons
+ * through an always-passing target on surfaces of changing sizes (the
+ * scratch's rows move with the width) are the plain ones, every time.
+ */
+static void scratch_follows_the_surface(void)
+{
+	static const int32_t sizes[][2] = {{W, H}, {17, 90}, {90, 17}, {1, 1},
+					   {W, H}, {200, 3}, {3, 200}, {W, H}};
+	uint8_t *sv = malloc(200 * 200);
+	struct raster_stencil_test always = {RASTER_STENCIL_ALWAYS, 0,	255, RASTER_STENCIL_KEEP,
+					     RASTER_STENCIL_KEEP,   255};
+
+	for (int round = 0; round < 40; round++) {
+		const int32_t *wh = sizes[round % 8];
+		struct img a = img_new(wh[0], wh[1], 0x80402010u),
+			   b = img_new(wh[0], wh[1], 0x80402010u);
+		struct raster_stencil st = {sv, wh[0], wh[1], wh[0]};
+		struct raster_target t = {&st, &always, NULL, NULL, RASTER_MASK_REPLACE, false};
+		struct raster_style style = raster_style_default();
+		struct raster_point p[6];
+		uint32_t n = 6;
+
+		for (int i = 0; i < 6; i++)
+			p[i] = (struct raster_point){rnd_in(-5, wh[0] + 5), rnd_in(-5, wh[1] + 5)};
+		style.aa = (enum raster_aa)(round % RASTER_AA_COUNT);
+		style.color = rnd_color();
+		b.s.target = &t;
+		CHECK(raster_fill_polygon(ctx, &a.s, p, &n, 1, &style) == 0 &&
+			      raster_fill_polygon(ctx, &b.s, p, &n, 1, &style) == 0,
+		      "draws");
+		CHECK(img_same(&a, &b), "round %d, %dx%d: not the plain draw", round, wh[0], wh[1]);
+		img_free(&a), img_free(&b);
+	}
+	free(sv);
+}
+
 int main(void)
 {
 	ctx = raster_ctx_create();
 	RUN(always_keep_changes_no_pixel);
 	RUN(failing_input_writes_nothing);
 	RUN(scratch_limit_writes_nothing);
+	RUN(scratch_follows_the_surface);
 	raster_ctx_destroy(ctx);
 	return check_done();
 }
