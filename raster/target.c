@@ -57,80 +57,85 @@ struct raster_rect target_box(const struct raster_surface *s, double x0, double 
 	return raster_rect_cover(x0 - pad, y0 - pad, x1 + pad, y1 + pad, all);
 }
 
+/* pass[v] = (rm cmp (v & mask)) for the 256 values v: one loop each, as vectors. */
+#define PASS_LOOP(cmp)                                                                             \
+	for (uint32_t v = 0; v < 256; v++)                                                         \
+	pass[v] = rm cmp(v & mask)
+
 /*
  * The stencil test as a table of the 256 values v: pass[v] when
  * (ref & mask) func (v & mask).
  */
 static void pass_table(bool *pass, const struct raster_stencil_test *st)
 {
-	uint32_t rm = st->ref & st->mask;
+	uint32_t rm = st->ref & st->mask, mask = st->mask;
 
-	for (uint32_t v = 0; v < 256; v++) {
-		uint32_t vm = v & st->mask;
-
-		switch (st->func) {
-		case RASTER_STENCIL_NEVER:
-			pass[v] = false;
-			break;
-		case RASTER_STENCIL_LESS:
-			pass[v] = rm < vm;
-			break;
-		case RASTER_STENCIL_LEQUAL:
-			pass[v] = rm <= vm;
-			break;
-		case RASTER_STENCIL_EQUAL:
-			pass[v] = rm == vm;
-			break;
-		case RASTER_STENCIL_GREATER:
-			pass[v] = rm > vm;
-			break;
-		case RASTER_STENCIL_GEQUAL:
-			pass[v] = rm >= vm;
-			break;
-		case RASTER_STENCIL_NOTEQUAL:
-			pass[v] = rm != vm;
-			break;
-		default:
-			pass[v] = true;
-			break;
-		}
+	switch (st->func) {
+	case RASTER_STENCIL_NEVER:
+		memset(pass, false, 256);
+		break;
+	case RASTER_STENCIL_LESS:
+		PASS_LOOP(<);
+		break;
+	case RASTER_STENCIL_LEQUAL:
+		PASS_LOOP(<=);
+		break;
+	case RASTER_STENCIL_EQUAL:
+		PASS_LOOP(==);
+		break;
+	case RASTER_STENCIL_GREATER:
+		PASS_LOOP(>);
+		break;
+	case RASTER_STENCIL_GEQUAL:
+		PASS_LOOP(>=);
+		break;
+	case RASTER_STENCIL_NOTEQUAL:
+		PASS_LOOP(!=);
+		break;
+	default:
+		memset(pass, true, 256);
+		break;
 	}
 }
+
+/* r[v] = expr for the 256 values v: one loop each, as vectors. */
+#define OP_LOOP(expr)                                                                              \
+	for (uint32_t v = 0; v < 256; v++)                                                         \
+	r[v] = (uint8_t)(expr)
 
 /* An op as a table of the 256 values v: (v & ~write_mask) | (op(v) & write_mask). */
 static void op_table(uint8_t *out, enum raster_stencil_op op, const struct raster_stencil_test *st)
 {
-	for (uint32_t v = 0; v < 256; v++) {
-		uint32_t r;
+	uint8_t r[256];
 
-		switch (op) {
-		case RASTER_STENCIL_ZERO:
-			r = 0;
-			break;
-		case RASTER_STENCIL_REPLACE:
-			r = st->ref;
-			break;
-		case RASTER_STENCIL_INCR:
-			r = v == 255 ? 255 : v + 1;
-			break;
-		case RASTER_STENCIL_DECR:
-			r = v == 0 ? 0 : v - 1;
-			break;
-		case RASTER_STENCIL_INCR_WRAP:
-			r = (v + 1) & 255;
-			break;
-		case RASTER_STENCIL_DECR_WRAP:
-			r = (v - 1) & 255;
-			break;
-		case RASTER_STENCIL_INVERT:
-			r = ~v & 255;
-			break;
-		default:
-			r = v;
-			break;
-		}
-		out[v] = (uint8_t)((v & ~(uint32_t)st->write_mask) | (r & st->write_mask));
+	switch (op) {
+	case RASTER_STENCIL_ZERO:
+		memset(r, 0, sizeof(r));
+		break;
+	case RASTER_STENCIL_REPLACE:
+		memset(r, st->ref, sizeof(r));
+		break;
+	case RASTER_STENCIL_INCR:
+		OP_LOOP(v + (v < 255));
+		break;
+	case RASTER_STENCIL_DECR:
+		OP_LOOP(v - (v > 0));
+		break;
+	case RASTER_STENCIL_INCR_WRAP:
+		OP_LOOP(v + 1);
+		break;
+	case RASTER_STENCIL_DECR_WRAP:
+		OP_LOOP(v - 1);
+		break;
+	case RASTER_STENCIL_INVERT:
+		OP_LOOP(~v);
+		break;
+	default:
+		OP_LOOP(v);
+		break;
 	}
+	for (uint32_t v = 0; v < 256; v++)
+		out[v] = (uint8_t)((v & ~(uint32_t)st->write_mask) | (r[v] & st->write_mask));
 }
 
 /*
@@ -142,6 +147,7 @@ struct apply {
 	uint32_t color;
 	enum raster_blend op;
 	bool blend, zero;
+	bool keep; /* both ops leave every value as it is: no stencil writes */
 	bool pass[256];
 	uint8_t on_pass[256], on_fail[256];
 };
@@ -154,11 +160,19 @@ static void apply_init(struct apply *a, const struct raster_target *t, uint32_t 
 	a->op = op;
 	a->blend = !t || !t->no_color;
 	a->zero = zero;
+	a->keep = true;
 	if (!t || !t->stencil)
 		return;
-	pass_table(a->pass, t->stencil_test);
-	op_table(a->on_pass, t->stencil_test->op_pass, t->stencil_test);
-	op_table(a->on_fail, t->stencil_test->op_fail, t->stencil_test);
+
+	const struct raster_stencil_test *st = t->stencil_test;
+
+	pass_table(a->pass, st);
+	a->keep = !st->write_mask ||
+		  (st->op_pass == RASTER_STENCIL_KEEP && st->op_fail == RASTER_STENCIL_KEEP);
+	if (a->keep)
+		return;
+	op_table(a->on_pass, st->op_pass, st);
+	op_table(a->on_fail, st->op_fail, st);
 }
 
 /* a b / 255 of two bytes, correctly rounded. */
@@ -217,14 +231,14 @@ static bool mask_clears(const struct raster_target *t)
 	       (t->mask_op == RASTER_MASK_REPLACE || t->mask_op == RASTER_MASK_INTERSECT);
 }
 
-/* The first x in [x, x1) where cov is not 0, four pixels a step; x1 if none. */
+/* The first x in [x, x1) where cov is not 0, eight pixels a step; x1 if none. */
 static int32_t skip_zeros(const uint32_t *cov, int32_t x, int32_t x1)
 {
-	for (; x + 4 <= x1; x += 4) {
-		uint64_t p[2];
+	for (; x + 8 <= x1; x += 8) {
+		uint64_t p[4];
 
 		memcpy(p, cov + x, sizeof(p));
-		if (p[0] | p[1])
+		if (p[0] | p[1] | p[2] | p[3])
 			break;
 	}
 	while (x < x1 && !cov[x])
@@ -253,7 +267,8 @@ static void fragments(const struct apply *a, const struct row *r, int32_t x, int
 		if (r->stencil && mi) {
 			uint8_t v = r->stencil[x + i];
 
-			r->stencil[x + i] = a->pass[v] ? a->on_pass[v] : a->on_fail[v];
+			if (!a->keep)
+				r->stencil[x + i] = a->pass[v] ? a->on_pass[v] : a->on_fail[v];
 			if (!a->pass[v])
 				ci = mi = 0;
 		}
