@@ -535,11 +535,14 @@ enum raster_stencil_op {
  * (ref & mask) func (v & mask), e.g. LESS: (ref & mask) < (v & mask).
  * It then applies op_pass, else op_fail, and stores
  * (v & ~write_mask) | (op(v) & write_mask). The fragments of a draw are
- * the pixels its coverage is not 0 at, each once: the pixel centres it
- * contains in RASTER_AA_NONE (the stencil is aliased there, as OpenGL's
- * is), every pixel it touches in the antialiased modes (smooth clip edges
- * come from a mask, below). A mesh's fragments are those that pass its
- * depth test; its depth writes do not wait for the stencil test.
+ * the pixels its coverage is not 0 at and the clip mask (when there is
+ * one) is not 0 at, each once: the pixel centres it contains in
+ * RASTER_AA_NONE (the stencil is aliased there, as OpenGL's is), every
+ * pixel it touches in the antialiased modes (smooth clip edges come from a
+ * mask, below). A draw's colour does not matter: a transparent one tests
+ * and writes the stencil and the masks as any other. A mesh's fragments
+ * are those that pass its depth test; its depth writes do not wait for
+ * the stencil test (a pixel that fails it still stores its z).
  */
 struct raster_stencil_test {
 	enum raster_stencil_func func;
@@ -551,8 +554,15 @@ struct raster_stencil_test {
 /*
  * An antialiased clip mask: one coverage value 0 .. 255 per pixel of the
  * surface it is drawn with. Where a draw is multiplied by a mask, its
- * coverage c at a pixel becomes c * m / 255, rounded once with the blend:
- * the product of the two coverages, as a mask means.
+ * coverage c at a pixel becomes c * m / 255, rounded to whole 1/255, then
+ * blended (which rounds once more): the product of the two coverages, as
+ * a mask means. A mask written with shape A's exact coverage and a shape
+ * B drawn through it give pixels within 1.7/255 of the colour times
+ * cov_A cov_B (measured, tests/unit/test_stencil.c). The product is not
+ * the area of A ∩ B where both edges cross a pixel: there it is off by
+ * 7.9/255 on average and up to 53/255 (two edges crossing one pixel at
+ * an angle), as every coverage-mask clip is; where one of them covers the
+ * pixel wholly it is exact.
  */
 struct raster_mask {
 	uint8_t *a;
@@ -562,9 +572,10 @@ struct raster_mask {
 
 /*
  * How a draw writes its coverage c (after the clip mask and the stencil
- * test: 0 where that fails) into a mask m, in 1/255 units, rounded once.
- * REPLACE and INTERSECT change m over all of the surface's clip (c is 0
- * outside the draw), UNION and SUBTRACT only where the draw touches.
+ * test: 0 where that fails) into a mask m, in 1/255 units, each product
+ * rounded once to nearest. REPLACE and INTERSECT change m over all of
+ * the surface's clip ∩ surface (c is 0 outside the draw), UNION and
+ * SUBTRACT only where the draw touches.
  */
 enum raster_mask_op {
 	RASTER_MASK_REPLACE,	/* m = c */
@@ -586,11 +597,26 @@ enum raster_mask_op {
  * buffer (each pixel reads its value before writing it).
  *
  * A draw through a target is made in two steps, so it costs more than a
- * plain one: its coverage (and, for meshes and images, its colours) goes
- * to scratch surfaces the size of the surface in ctx over the draw's
- * bounding box, then is applied there. Every input is checked first and
- * nothing is written, stencil and mask included, when a check fails or
+ * plain one (3 to 5 times for polygons, more for thin lines, whose box is
+ * mostly empty: bench/, "target"): its coverage (and, for meshes with
+ * colours or a texture and images, its colours) goes to scratch surfaces
+ * the size of the surface in ctx, one or two of 4 bytes a pixel (and the
+ * depth under the draw, for a mesh with colours and depth writes), over
+ * the draw's bounding box, then is applied there. It needs a ctx
+ * (-EINVAL without one). Every input is checked first and nothing is
+ * written, stencil, masks and depth included, when a check fails or
  * scratch cannot grow.
+ *
+ * A draw through a target is one shape: each pixel is blended once, with
+ * the draw's coverage there, so the pixels where an aliased polyline's
+ * segments meet, or where lines of one raster_draw_lines call overlap,
+ * are blended once (with the union of the coverages), not once per line.
+ * A target whose test always passes and keeps, without masks, otherwise
+ * gives the plain draw's pixels bit for bit, except for draws whose
+ * colour varies per pixel (meshes with colours or a texture, images)
+ * under SRC, MULTIPLY, SCREEN and DST_OUT, whose colours at partial
+ * coverage are rounded to whole 1/255 once more: within 1/255 of the plain
+ * draw (MULTIPLY 2/255).
  */
 struct raster_target {
 	struct raster_stencil *stencil;			/* NULL: no stencil test */
@@ -601,13 +627,19 @@ struct raster_target {
 	bool no_color;		/* leave the pixels as they are */
 };
 
-/* 0 when t's buffers and enums are valid for a surface of w x h, else -EINVAL. */
+/*
+ * 0 when t's buffers and enums are valid for a surface of w x h (a
+ * stencil with its stencil_test), else -EINVAL.
+ */
 int raster_target_check(const struct raster_target *t, int32_t width, int32_t height);
 
-/* Set every value of stencil inside rect (all of it when NULL) to v: 0 or -EINVAL. */
+/*
+ * Set every value of stencil inside rect ∩ the buffer (all of it when
+ * rect is NULL) to v: 0 or -EINVAL.
+ */
 int raster_stencil_clear(struct raster_stencil *stencil, const struct raster_rect *rect, uint8_t v);
 
-/* Set every value of mask inside rect (all of it when NULL) to a: 0 or -EINVAL. */
+/* Set every value of mask inside rect ∩ the buffer (all of it when NULL) to a: 0 or -EINVAL. */
 int raster_mask_clear(struct raster_mask *mask, const struct raster_rect *rect, uint8_t a);
 
 /* ---- Accumulation ---- */
