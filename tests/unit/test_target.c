@@ -490,7 +490,7 @@ static void scratch_follows_the_surface(void)
 {
 	static const int32_t sizes[][2] = {{W, H}, {17, 90}, {90, 17}, {1, 1},
 					   {W, H}, {200, 3}, {3, 200}, {W, H}};
-	uint8_t *sv = malloc(200 * 200);
+	uint8_t *sv = calloc(200 * 200, 1);
 	struct raster_stencil_test always = {RASTER_STENCIL_ALWAYS, 0,	255, RASTER_STENCIL_KEEP,
 					     RASTER_STENCIL_KEEP,   255};
 
