@@ -597,8 +597,9 @@ enum raster_mask_op {
  * buffer (each pixel reads its value before writing it).
  *
  * A draw through a target is made in two steps, so it costs more than a
- * plain one (3 to 5 times for polygons, more for thin lines, whose box is
- * mostly empty: bench/, "target"): its coverage (and, for meshes with
+ * plain one (measured at 1920x1080: 3.1 to 3.7 times antialiased, 3.7
+ * to 6.3 times aliased, 8 times for aliased lines, whose box is mostly
+ * empty; bench/, "target"): its coverage (and, for meshes with
  * colours or a texture and images, its colours) goes to scratch surfaces
  * the size of the surface in ctx, one or two of 4 bytes a pixel (and the
  * depth under the draw, for a mesh with colours and depth writes), over
