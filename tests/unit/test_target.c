@@ -1,6 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Draws through a target against the same draws without one: a stencil
+ * Draws through a target against the same draws without one, and the
+ * private interface (target.h) that other draws capture and apply with
+ * against the public draws: a stencil
  * test that always passes and keeps the stencil, with no mask, changes no
  * pixel of any draw kind in any aa mode under any operator (but for the
  * second rounding of per-pixel colours, bounded below); failing input and
@@ -16,7 +18,9 @@
 
 #include "../check.h"
 #include "../image.h"
+#include "blend.h"
 #include "raster.h"
+#include "target.h"
 
 #define RNG_SEED 0x7a46e75eed5ull
 #include "../rng.h"
@@ -518,6 +522,64 @@ static void scratch_follows_the_surface(void)
 	free(sv);
 }
 
+/*
+ * The interface other draws use: a polygon's coverage (and a mesh's
+ * colours) captured with target_scratch and applied with target_apply
+ * give the public draw's pixels and, through a target, its stencil, bit
+ * for bit, under every aa mode and operator (SRC_OVER for the mesh's
+ * colours, which every other operator rounds once more).
+ */
+static void scratch_and_apply_are_the_draw(void)
+{
+	static uint8_t sv2[W * H];
+	struct img a = img_new(W, H, 0), b = img_new(W, H, 0);
+	struct raster_stencil st = {stencil_v, W, H, W}, st2 = {sv2, W, H, W};
+	const struct raster_stencil_test lequal = {
+		RASTER_STENCIL_LEQUAL, 100, 0xf0, RASTER_STENCIL_INCR, RASTER_STENCIL_INVERT, 0x3f};
+	struct raster_target ta = {&st, &lequal, NULL, NULL, RASTER_MASK_REPLACE, false};
+	struct raster_target tb = {&st2, &lequal, NULL, NULL, RASTER_MASK_REPLACE, false};
+
+	for (int round = 0; round < 4 * RASTER_AA_COUNT * RASTER_BLEND_COUNT; round++) {
+		bool colors = round % 2, targeted = round / 2 % 2;
+		int mode = round / 4;
+		struct draw d = make_draw(colors ? MESH_COLOR : POLYGON,
+					  (enum raster_aa)(mode % RASTER_AA_COUNT),
+					  (enum raster_blend)(mode / RASTER_AA_COUNT));
+		struct raster_rect box = {rnd_int(0, 10), rnd_int(0, 10), W, H};
+		struct raster_surface cov, col;
+
+		if (colors)
+			d.style.blend = RASTER_BLEND_SRC_OVER;
+
+		struct draw white = d;
+
+		white.style.color = 0xffffffffu;
+		white.style.blend = RASTER_BLEND_SRC_OVER;
+		if (colors)
+			white.kind = MESH_SOLID; /* the outline alone */
+		fill_random(&a);
+		memcpy(b.px, a.px, sizeof(uint32_t) * (size_t)a.s.stride * H);
+		for (int i = 0; i < W * H; i++)
+			stencil_v[i] = sv2[i] = (uint8_t)rnd_int(0, 255);
+		a.s.clip = b.s.clip = box;
+		a.s.target = targeted ? &ta : NULL;
+		b.s.target = targeted ? &tb : NULL;
+		CHECK(draw_on(&a.s, &d, NULL) == 0, "the draw");
+		CHECK(target_scratch(ctx, &b.s, box, 0, &cov) == 0, "slot 0");
+		CHECK(draw_on(&cov, &white, NULL) == 0, "coverage");
+		if (colors) {
+			CHECK(target_scratch(ctx, &b.s, box, 1, &col) == 0, "slot 1");
+			CHECK(draw_on(&col, &d, NULL) == 0, "colours");
+		}
+		target_apply(&b.s, box, &cov, colors ? &col : NULL,
+			     blend_premultiply(d.style.color), d.style.blend);
+		CHECK(img_same(&a, &b), "round %d (%s, aa %d, op %d, %s): not the draw", round,
+		      kind_name[d.kind], d.style.aa, d.style.blend, targeted ? "target" : "plain");
+		CHECK(!memcmp(stencil_v, sv2, sizeof(sv2)), "round %d: stencils differ", round);
+	}
+	img_free(&a), img_free(&b);
+}
+
 int main(void)
 {
 	ctx = raster_ctx_create();
@@ -525,6 +587,7 @@ int main(void)
 	RUN(failing_input_writes_nothing);
 	RUN(scratch_limit_writes_nothing);
 	RUN(scratch_follows_the_surface);
+	RUN(scratch_and_apply_are_the_draw);
 	raster_ctx_destroy(ctx);
 	return check_done();
 }
