@@ -25,6 +25,7 @@
 
 #include "blend.h"
 #include "fill.h"
+#include "hash.h"
 
 struct pattern {
 	enum raster_aa aa;
@@ -53,29 +54,13 @@ struct sampler {
 	int32_t xmin, xmax;	/* pixels counted on this row */
 };
 
-/* A 32-bit integer hash with good avalanche (lowbias32). */
-static uint32_t mix(uint32_t x)
-{
-	x ^= x >> 16;
-	x *= 0x7feb352du;
-	x ^= x >> 15;
-	x *= 0x846ca68bu;
-	x ^= x >> 16;
-	return x;
-}
-
-static uint32_t hash(uint32_t seed, int32_t a, int32_t b, int32_t c)
-{
-	return mix(seed ^ mix((uint32_t)a ^ mix((uint32_t)b ^ mix((uint32_t)c))));
-}
-
 /* 24.8 offset within pixel row y of sub-row j. */
 static int32_t sub_row(const struct pattern *pt, int32_t y, int32_t j)
 {
 	if (pt->aa == RASTER_AA_JITTER)
-		return j * 64 + (int32_t)(hash(pt->seed, y, j, -1) & 63);
+		return j * 64 + (int32_t)(hash_of(pt->seed, y, j, -1) & 63);
 	if (pt->aa == RASTER_AA_STOCHASTIC)
-		return (int32_t)(hash(pt->seed, y, j, -1) & 255);
+		return (int32_t)(hash_of(pt->seed, y, j, -1) & 255);
 	return (j * FIX_ONE + FIX_ONE / 2) / pt->rows;
 }
 
@@ -85,9 +70,9 @@ static int32_t sub_col(const struct pattern *pt, int32_t x, int32_t y, int32_t j
 	uint32_t seed = pt->seed ^ 0x9e3779b9u;
 
 	if (pt->aa == RASTER_AA_JITTER)
-		return m * 64 + (int32_t)(hash(seed, x, y, j * 4 + m) & 63);
+		return m * 64 + (int32_t)(hash_of(seed, x, y, j * 4 + m) & 63);
 	if (pt->aa == RASTER_AA_STOCHASTIC)
-		return (int32_t)(hash(seed, x, y, j) & 255);
+		return (int32_t)(hash_of(seed, x, y, j) & 255);
 	return (m * FIX_ONE + FIX_ONE / 2) / pt->cols;
 }
 
