@@ -120,6 +120,27 @@ int oracle_centres(struct oracle_mask *m, const struct oracle_pt *pts, const uin
  */
 int oracle_line(struct oracle_mask *m, struct oracle_pt a, struct oracle_pt b);
 
+/*
+ * A moving polygon's pose at one instant, as raster.h's struct
+ * raster_pose: p maps to pivot + scale R(angle) (p - pivot) + (tx, ty),
+ * R(angle) = [cos -sin; sin cos] (clockwise on screen for angle > 0).
+ */
+struct oracle_pose {
+	double tx, ty, angle, scale;
+};
+
+/*
+ * Motion blur's reference: the time integral over the shutter [0, 1) of
+ * the exact coverage (oracle_area) of the polygon whose pose goes from
+ * from (t = 0) to to (t = 1), every parameter linear in t, taken as the
+ * mean of instants regular instants (k + 1/2) / instants. For coverage
+ * piecewise linear in t (a translation), each of a pixel's kinks costs at
+ * most |slope jump| / (8 instants^2). Overwrites img.
+ */
+int oracle_motion(struct oracle_image *img, const struct oracle_pt *pts, const uint32_t *counts,
+		  uint32_t ncontours, struct oracle_pt pivot, struct oracle_pose from,
+		  struct oracle_pose to, int instants);
+
 /* Error of a rendered surface against a coverage image, in 1/255 units. */
 struct oracle_error {
 	double rms;	  /* over all pixels and the 4 channels */
