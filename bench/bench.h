@@ -55,4 +55,7 @@ int bench_blend(const struct bench_opts *o);
 /* The daemon's cost model against image, textured mesh and texture work times ("cost" lines). */
 int bench_cost(const struct bench_opts *o);
 
+/* Motion blur's error against time by instants and placement, and the wagon wheel ("accuracy", "motion" lines). */
+int bench_motion(const struct bench_opts *o);
+
 #endif
