@@ -6,7 +6,7 @@
  * Everything is checked first, the polygon's place at every instant
  * included (a pose that carries a point past double's range is -EINVAL),
  * and every scratch buffer is reserved before the first instant is drawn.
- * Each instant's coverage is the polygon fill itself (raster_fill_polygon,
+ * Each instant's coverage is the polygon fill itself (polygon_fill,
  * opaque white onto a zeroed scratch surface of s's size, so a supersampling
  * mode's seeded samples fall where they would on s), added into a per-pixel
  * sum held in a second scratch surface. The sums become the mean coverage,
@@ -100,14 +100,15 @@ static int check_motion(const struct raster_motion *mo)
 }
 
 /*
- * Each instant's box within box into boxes[i] (empty where the polygon is
+ * Each instant's box within s's clip into boxes[i] (empty where the polygon is
  * out of it), their union into *all; -EINVAL when a moved point is not
  * finite. Every point is checked here, moved or not.
  */
 static int instant_boxes(const struct raster_point *pts, size_t n, const struct raster_motion *mo,
-			 struct raster_rect box, struct raster_rect *boxes, struct raster_rect *all)
+			 const struct raster_surface *s, struct raster_rect *boxes,
+			 struct raster_rect *all)
 {
-	*all = (struct raster_rect){box.x1, box.y1, box.x0, box.y0};
+	*all = (struct raster_rect){0, 0, 0, 0};
 	for (uint32_t i = 0; i < mo->samples; i++) {
 		struct instant in = instant_at(mo, sample_time(mo, i));
 		double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
@@ -123,8 +124,7 @@ static int instant_boxes(const struct raster_point *pts, size_t n, const struct 
 			x1 = fmax(x1, q.x);
 			y1 = fmax(y1, q.y);
 		}
-		boxes[i] = n ? raster_rect_cover(x0 - 1, y0 - 1, x1 + 1, y1 + 1, box)
-			     : (struct raster_rect){0, 0, 0, 0};
+		boxes[i] = n ? target_box(s, x0, y0, x1, y1, 1) : (struct raster_rect){0, 0, 0, 0};
 		if (!raster_rect_empty(boxes[i]))
 			*all = raster_rect_empty(*all) ? boxes[i]
 						       : raster_rect_union(*all, boxes[i]);
@@ -178,7 +178,7 @@ static int sum_instants(struct raster_ctx *ctx, const struct raster_surface *s,
 			q[j] = move(&in, mo->pivot, pts[j]);
 		err = target_scratch(ctx, s, boxes[i], 0, &cov);
 		if (!err)
-			err = raster_fill_polygon(ctx, &cov, q, counts, ncontours, &white);
+			err = polygon_fill(ctx, &cov, q, counts, ncontours, &white);
 		if (!err)
 			add_coverage(sum, &cov, boxes[i]);
 	}
@@ -197,6 +197,8 @@ int raster_fill_polygon_motion(struct raster_ctx *ctx, struct raster_surface *s,
 
 	if (!err)
 		err = ctx ? raster_surface_check(s) : -EINVAL;
+	if (!err && s->target)
+		err = raster_target_check(s->target, s->width, s->height);
 	if (!err)
 		err = check_motion(motion);
 	if (err || (ncontours && !counts))
@@ -205,15 +207,15 @@ int raster_fill_polygon_motion(struct raster_ctx *ctx, struct raster_surface *s,
 		n += counts[i];
 	if (n && !pts)
 		return -EINVAL;
-	err = instant_boxes(pts, n, motion, surface_box(s), boxes, &all);
-	if (err || raster_rect_empty(all) ||
-	    (!s->target && !blend_visible(style->color, style->blend)))
+	err = instant_boxes(pts, n, motion, s, boxes, &all);
+	/* through a target even a draw that covers nothing writes the masks */
+	if (err ||
+	    (!s->target && (raster_rect_empty(all) || !blend_visible(style->color, style->blend))))
 		return err;
-	if (n > SIZE_MAX / sizeof(struct raster_point))
-		return -ENOMEM;
 	err = raster_buf_reserve(&ctx->motion, n * sizeof(struct raster_point));
+	/* slot 0 reserved here (an empty box: nothing zeroed), zeroed instant by instant */
 	if (!err)
-		err = target_scratch(ctx, s, all, 0, &cov);
+		err = target_scratch(ctx, s, (struct raster_rect){0, 0, 0, 0}, 0, &cov);
 	if (!err)
 		err = target_scratch(ctx, s, all, 1, &sum);
 	if (!err)
