@@ -400,6 +400,69 @@ static void test_clip_holds(void)
 	oracle_image_destroy(rot.ref);
 }
 
+/* Whether some of the n bytes of v are not b. */
+static bool changed(const uint8_t *v, uint8_t b, size_t n)
+{
+	for (size_t i = 0; i < n; i++)
+		if (v[i] != b)
+			return true;
+	return false;
+}
+
+/*
+ * Through a target, one still instant is raster_fill_polygon through the
+ * same target: pixels, stencil and the mask written, with a clip mask;
+ * and a draw that covers nothing still clears mask_out under REPLACE, as
+ * any draw does.
+ */
+static void test_target_as_the_fill(void)
+{
+	for (int aa = 0; aa < RASTER_AA_COUNT; aa++) {
+		struct raster_point p[7];
+		uint32_t n = random_polygon(p);
+		uint8_t sv[2][W * H], mv[2][W * H], cm[W * H];
+		struct raster_stencil stencil[2] = {{sv[0], W, H, W}, {sv[1], W, H, W}};
+		struct raster_mask out[2] = {{mv[0], W, H, W}, {mv[1], W, H, W}};
+		struct raster_mask clip = {cm, W, H, W};
+		struct raster_stencil_test test = {
+			RASTER_STENCIL_LESS, 3,	  0xff, RASTER_STENCIL_KEEP,
+			RASTER_STENCIL_INCR, 0xff};
+		struct raster_target t[2];
+		struct raster_surface s[2] = {surface_new(W, H, 0xff204060u),
+					      surface_new(W, H, 0xff204060u)};
+		struct raster_style st = style_of(aa);
+		struct raster_motion mo = still(1, RASTER_TIME_JITTER);
+
+		for (int i = 0; i < W * H; i++) {
+			sv[0][i] = sv[1][i] = (uint8_t)(i % 7);
+			mv[0][i] = mv[1][i] = 0x55;
+			cm[i] = (uint8_t)(i * 37);
+		}
+		for (int k = 0; k < 2; k++) {
+			t[k] = (struct raster_target){&stencil[k],	 &test, &clip, &out[k],
+						      RASTER_MASK_UNION, false};
+			s[k].target = &t[k];
+		}
+		st.color = 0xa0ff2080u;
+		CHECK(raster_fill_polygon_motion(ctx, &s[0], p, &n, 1, &mo, &st) == 0, "motion");
+		CHECK(raster_fill_polygon(ctx, &s[1], p, &n, 1, &st) == 0, "fill");
+		CHECK(same_pixels(&s[0], &s[1]), "aa %d: pixels differ", aa);
+		CHECK(!memcmp(sv[0], sv[1], sizeof(sv[0])), "aa %d: stencils differ", aa);
+		CHECK(!memcmp(mv[0], mv[1], sizeof(mv[0])), "aa %d: masks differ", aa);
+		CHECK(memchr(mv[0], 0x55, sizeof(mv[0])) && changed(mv[0], 0x55, W * H),
+		      "aa %d: the mask was not written", aa);
+		/* nothing covered: REPLACE still writes 0 over the clip */
+		for (uint32_t i = 0; i < n; i++)
+			p[i].x += 1000;
+		t[0].mask_op = RASTER_MASK_REPLACE;
+		CHECK(raster_fill_polygon_motion(ctx, &s[0], p, &n, 1, &mo, &st) == 0, "away");
+		CHECK(mv[0][0] == 0 && mv[0][W * H - 1] == 0, "aa %d: mask kept away from the draw",
+		      aa);
+		free(s[0].pixels);
+		free(s[1].pixels);
+	}
+}
+
 /* Every bad input is -EINVAL with nothing drawn, a pose that overflows a point included. */
 static void test_bad_input_draws_nothing(void)
 {
@@ -581,6 +644,7 @@ int main(void)
 	RUN(test_regular_within_bound);
 	RUN(test_seeded_placements_repeat);
 	RUN(test_clip_holds);
+	RUN(test_target_as_the_fill);
 	RUN(test_bad_input_draws_nothing);
 	RUN(test_limit_draws_all_or_nothing);
 	RUN(test_wagon_wheel);
