@@ -660,15 +660,17 @@ struct raster_pose {
 enum raster_time {
 	RASTER_TIME_REGULAR,	/* (i + 1/2) / n */
 	RASTER_TIME_JITTER,	/* (i + u_i) / n, u_i uniform in [0, 1) */
-	RASTER_TIME_STOCHASTIC,	/* u_i, n uniform in [0, 1) */
+	RASTER_TIME_STOCHASTIC,	/* u_i: n times uniform in [0, 1) */
 	RASTER_TIME_COUNT
 };
 
 /*
  * A shape moving over the shutter: at time t in [0, 1) its pose is the
  * poses' tx, ty, angle and scale interpolated linearly from from (t = 0)
- * to to (t = 1); n time samples (1 .. RASTER_MAX_TIME_SAMPLES) placed by
- * time, jitter and stochastic ones drawn from seed.
+ * to to (t = 1); samples time samples (1 .. RASTER_MAX_TIME_SAMPLES)
+ * placed by time, jitter and stochastic ones drawn from seed (the same
+ * seed, the same instants). Both poses' numbers and the pivot must be
+ * finite, both scales > 0.
  */
 #define RASTER_MAX_TIME_SAMPLES 256
 struct raster_motion {
@@ -681,11 +683,17 @@ struct raster_motion {
 
 /*
  * Fill the polygon (as raster_fill_polygon takes it) moving by motion:
- * its coverage at each time sample, in style's aa mode and rule, is
- * summed and the mean blended once per pixel with style's colour and
- * operator, so the pixel is the time average of the coverage (motion
- * blur; temporal antialiasing). 0, -EINVAL (nothing drawn), -ENOMEM or
- * -E2BIG.
+ * its coverage at each time sample, in style's aa mode, rule and seed
+ * (every instant the same spatial samples), is summed and the mean,
+ * rounded once, blended once per pixel with style's colour and operator
+ * (and s's target, as one draw), so the pixel is the time average of the
+ * coverage (motion blur; temporal antialiasing). One sample of a pose
+ * that does not move is raster_fill_polygon's picture. The work is the
+ * instants' fills over their own bounding boxes and one pass over the
+ * union of those boxes (within clip ∩ surface), the sweep, not the
+ * surface. 0, -EINVAL (nothing drawn; also when a pose carries a point
+ * past double's range at some instant), -ENOMEM or -E2BIG (nothing drawn
+ * either).
  */
 int raster_fill_polygon_motion(struct raster_ctx *ctx, struct raster_surface *s,
 			       const struct raster_point *pts, const uint32_t *counts,
