@@ -34,6 +34,7 @@
 struct instant {
 	double m00, m01, m10, m11;
 	double tx, ty;
+	bool still; /* m = 0: p + t alone, whatever p - pivot would be */
 };
 
 /* The linear interpolation of a to b at t, exactly a when they are equal, never overflowing. */
@@ -69,7 +70,8 @@ static struct instant instant_at(const struct raster_motion *mo, double t)
 				s,
 				c - 1,
 				lerp(mo->from.tx, mo->to.tx, t),
-				lerp(mo->from.ty, mo->to.ty, t)};
+				lerp(mo->from.ty, mo->to.ty, t),
+				c == 1 && s == 0};
 }
 
 /* p at the instant: written as p plus a correction, so the identity leaves p exactly. */
@@ -78,6 +80,8 @@ static struct raster_point move(const struct instant *in, struct raster_point pi
 {
 	double dx = p.x - pivot.x, dy = p.y - pivot.y;
 
+	if (in->still)
+		return (struct raster_point){p.x + in->tx, p.y + in->ty};
 	return (struct raster_point){p.x + (in->m00 * dx + in->m01 * dy) + in->tx,
 				     p.y + (in->m10 * dx + in->m11 * dy) + in->ty};
 }

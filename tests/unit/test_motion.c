@@ -521,6 +521,13 @@ static void test_bad_input_draws_nothing(void)
 	far.from.tx = -1e300;
 	far.to.tx = 1e300;
 	CHECK(raster_fill_polygon_motion(ctx, &s, p, &four, 1, &far, &st) == 0, "far motion");
+	/* points at the ends of double's range, translated only: p - pivot is never needed */
+	struct raster_point huge[3] = {{-1.7e308, -1.7e308}, {1.7e308, 10}, {10, 1.7e308}};
+	uint32_t three = 3;
+
+	far = (struct raster_motion){{-1e308, 0}, {0, 0, 0, 1}, {40, 0, 0, 1}, 4, 0, 1};
+	CHECK(raster_fill_polygon_motion(ctx, &s, huge, &three, 1, &far, &st) == 0,
+	      "huge points translated");
 	free(s.pixels);
 	free(ref.pixels);
 }
