@@ -149,14 +149,21 @@ static void add_coverage(struct raster_surface *sum, const struct raster_surface
 	}
 }
 
-/* The sums of n instants over r made their mean coverage, rounded once, as opaque white's. */
+/*
+ * The sums of n instants over r made their mean coverage, rounded once, as
+ * opaque white's. (s + n/2) / n is a multiply by m = ceil(2^32 / n): with
+ * s + n/2 < 2^17 and m n - 2^32 < n, the product's error stays below
+ * 2^-15 < 1/n of the quotient, so the floor is exact.
+ */
 static void mean_coverage(struct raster_surface *sum, struct raster_rect r, uint32_t n)
 {
+	uint64_t m = ((1ull << 32) + n - 1) / n;
+
 	for (int32_t y = r.y0; y < r.y1; y++) {
 		uint32_t *d = sum->pixels + (size_t)y * (size_t)sum->stride;
 
 		for (int32_t x = r.x0; x < r.x1; x++)
-			d[x] = (d[x] + n / 2) / n * 0x01010101u;
+			d[x] = (uint32_t)((d[x] + n / 2) * m >> 32) * 0x01010101u;
 	}
 }
 
