@@ -4,9 +4,11 @@
  * (oracle_motion, itself checked against the analytic integral of a
  * translating rectangle): one instant of a still shape is the polygon fill
  * pixel for pixel in every AA mode; the error shrinks as instants are
- * added, under a derived bound for regular instants; seeded placements
- * repeat; the clip holds; bad input, overflowing poses and a small context
- * limit draw nothing. The wagon wheel: k spokes turned by just under and
+ * added, under a derived bound for regular instants; regular and jittered
+ * instants fall one in each stratum of the shutter, stochastic ones not;
+ * seeded placements repeat; the clip holds; through a target it is the
+ * fill's draw; bad input, overflowing poses and a small context limit draw
+ * nothing. The wagon wheel: k spokes turned by just under and
  * by exactly one period a frame strobe backwards and stand still at one
  * instant a frame, and blur into a ring with no spokes to follow when each
  * frame integrates its whole interval.
@@ -302,6 +304,39 @@ static void test_regular_within_bound(void)
 		CHECK(max <= bound, "N=%u: max %.3f over bound %.3f", n, max, bound);
 	}
 	oracle_image_destroy(m.ref);
+}
+
+/*
+ * Where the instants fall: a 1-px bar moved 16 px over the shutter, aliased,
+ * sets one pixel column per instant, column floor(1 + 16 t). Regular and
+ * jittered instants, one in each sixteenth of the shutter, set every column
+ * 1 .. 16 once (each 255 / 16, rounded); stochastic ones, independent, miss
+ * some and hit others twice (all sixteen distinct has probability 16! /
+ * 16^16, about 10^-6).
+ */
+static void test_instants_are_stratified(void)
+{
+	struct raster_point bar[4] = {{0.5, 2}, {1.5, 2}, {1.5, 6}, {0.5, 6}};
+	uint32_t four = 4;
+
+	for (int t = 0; t < RASTER_TIME_COUNT; t++) {
+		struct raster_surface s = surface_new(24, 8, 0);
+		struct raster_style st = style_of(RASTER_AA_NONE);
+		struct raster_motion mo = {{0, 0}, {0, 0, 0, 1}, {16, 0, 0, 1}, 16, t, 3};
+		bool even = true;
+
+		CHECK(raster_fill_polygon_motion(ctx, &s, bar, &four, 1, &mo, &st) == 0, "draw");
+		for (int x = 0; x < 24; x++) {
+			uint32_t want = x >= 1 && x <= 16 ? (255 + 8) / 16 : 0;
+
+			for (int y = 0; y < 8; y++)
+				even = even &&
+				       s.pixels[y * 24 + x] >> 24 == (y >= 2 && y < 6 ? want : 0);
+		}
+		CHECK(even == (t != RASTER_TIME_STOCHASTIC), "time %d: columns %s", t,
+		      even ? "even" : "uneven");
+		free(s.pixels);
+	}
 }
 
 /* Jittered and stochastic instants come from the seed alone: the same seed the same picture. */
@@ -649,6 +684,7 @@ int main(void)
 	RUN(test_one_still_instant_is_the_fill);
 	RUN(test_error_falls_with_instants);
 	RUN(test_regular_within_bound);
+	RUN(test_instants_are_stratified);
 	RUN(test_seeded_placements_repeat);
 	RUN(test_clip_holds);
 	RUN(test_target_as_the_fill);
