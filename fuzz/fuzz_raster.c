@@ -17,7 +17,9 @@
  * a depth buffer) or tessellate a polygon. Op bytes 230 to 239 draw such a
  * mesh textured, or an image into a quad of any four corners, with a
  * texture of up to 8 x 8 texels (sometimes a bad one) and its mip levels,
- * any filter and wraps (sometimes out of range).
+ * any filter and wraps (sometimes out of range). Op bytes 220 to 229 fill
+ * a polygon moving by a motion from the input (instants, placement, pivot
+ * and poses, sometimes bad).
  * Properties from raster.h: the result is 0, -EINVAL or -ENOMEM; a failed
  * call draws nothing; NaN/Inf or a bad enum fails with -EINVAL; nothing
  * outside clip ∩ surface changes (guard columns of the stride included),
@@ -278,6 +280,50 @@ static int draw_points(struct raster_ctx *ctx, struct raster_surface *s, struct 
 	return ret;
 }
 
+/* A pose from the input: a scale not > 0, NaN or Inf is for the call to refuse. */
+static struct raster_pose take_pose(struct input *in)
+{
+	struct raster_pose p;
+
+	p.tx = take_coord(in);
+	p.ty = take_coord(in);
+	p.angle = take_coord(in);
+	p.scale = take_coord(in);
+	in->bad |= !(p.scale > 0);
+	return p;
+}
+
+/*
+ * A polygon of taken points moving by a motion from the input: 0 .. 16
+ * instants, or one past the most (refused), any placement (one past the
+ * last refused), any pivot and poses.
+ */
+static int draw_motion(struct raster_ctx *ctx, struct raster_surface *s, struct input *in)
+{
+	struct raster_style st = take_style(in, false);
+	uint32_t v = (uint32_t)take(in, 1), n, counts[MAX_CONTOURS], k;
+	struct raster_motion mo;
+	struct raster_point *p;
+	int ret;
+
+	mo.samples = v >= 250 ? RASTER_MAX_TIME_SAMPLES + 1 : v % 17;
+	mo.time = (enum raster_time)(take(in, 1) % (RASTER_TIME_COUNT + 1));
+	mo.seed = (uint32_t)take(in, 4);
+	in->bad |= mo.samples < 1 || mo.samples > RASTER_MAX_TIME_SAMPLES ||
+		   mo.time >= RASTER_TIME_COUNT;
+	mo.pivot.x = take_coord(in);
+	mo.pivot.y = take_coord(in);
+	mo.from = take_pose(in);
+	mo.to = take_pose(in);
+	p = take_points(in, &n);
+	if (!p)
+		return -ENOMEM;
+	k = take_contours(in, n, counts);
+	ret = raster_fill_polygon_motion(ctx, s, p, counts, k, &mo, &st);
+	free(p);
+	return ret;
+}
+
 /* A double from the input: a small pixel coordinate or raw bits, NaN and Inf included. */
 static double take_raw(struct input *in)
 {
@@ -525,6 +571,8 @@ static int draw_one(struct raster_ctx *ctx, struct raster_surface *s, struct inp
 		return draw_mesh(ctx, s, in, byte);
 	if (byte >= 230)
 		return draw_textured(ctx, s, in, byte);
+	if (byte >= 220)
+		return draw_motion(ctx, s, in);
 	if (op < 2)
 		return draw_points(ctx, s, in, op);
 	if (op == 4) {
