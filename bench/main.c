@@ -3,7 +3,7 @@
  * rasterbench: the rasterizer's benchmark.
  *
  *   rasterbench [--quick] [--reps N] [--csv FILE]
- *               [accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|motion]...
+ *               [accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|target|motion]...
  *
  * Runs the named parts in order (all of them when none is named) and exits
  * non-zero when a part could not run; missed targets are reported with
@@ -21,14 +21,9 @@ struct part {
 };
 
 static const struct part parts[] = {
-	{"accuracy", bench_accuracy},
-	{"compare", bench_compare},
-	{"scaling", bench_scaling},
-	{"tessellate", bench_tessellate},
-	{"mesh", bench_mesh},
-	{"blend", bench_blend},
-	{"texture", bench_texture},
-	{"cost", bench_cost},
+	{"accuracy", bench_accuracy},	  {"compare", bench_compare}, {"scaling", bench_scaling},
+	{"tessellate", bench_tessellate}, {"mesh", bench_mesh},	      {"blend", bench_blend},
+	{"texture", bench_texture},	  {"cost", bench_cost},	      {"target", bench_target},
 	{"motion", bench_motion},
 };
 
@@ -36,8 +31,9 @@ static const struct part parts[] = {
 
 static int usage(void)
 {
-	fprintf(stderr, "usage: rasterbench [--quick] [--reps N] [--csv FILE] "
-			"[accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|motion]...\n");
+	fprintf(stderr,
+		"usage: rasterbench [--quick] [--reps N] [--csv FILE] "
+		"[accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|target|motion]...\n");
 	return 2;
 }
 
