@@ -16,7 +16,7 @@
  *
  * The work is bounded by the shape's sweep, not the surface: the box is the
  * drawable box ∩ the union of the instants' bounding boxes (grown by 1 px),
- * and each instant is drawn, zeroed and summed over its own box alone.
+ * and each instant is drawn, summed and zeroed again over its own box alone.
  */
 #include <errno.h>
 #include <math.h>
@@ -136,16 +136,18 @@ static int instant_boxes(const struct raster_point *pts, size_t n, const struct 
 	return 0;
 }
 
-/* sum += the coverage (alpha) of cov, over r. */
-static void add_coverage(struct raster_surface *sum, const struct raster_surface *cov,
+/* sum += the coverage (alpha) of cov over r, leaving cov 0 there for the next instant. */
+static void add_coverage(struct raster_surface *sum, struct raster_surface *cov,
 			 struct raster_rect r)
 {
 	for (int32_t y = r.y0; y < r.y1; y++) {
 		uint32_t *d = sum->pixels + (size_t)y * (size_t)sum->stride;
-		const uint32_t *c = cov->pixels + (size_t)y * (size_t)cov->stride;
+		uint32_t *c = cov->pixels + (size_t)y * (size_t)cov->stride;
 
-		for (int32_t x = r.x0; x < r.x1; x++)
+		for (int32_t x = r.x0; x < r.x1; x++) {
 			d[x] += c[x] >> 24;
+			c[x] = 0;
+		}
 	}
 }
 
@@ -167,15 +169,18 @@ static void mean_coverage(struct raster_surface *sum, struct raster_rect r, uint
 	}
 }
 
-/* Draw every instant of the checked polygon into sum, over the boxes. */
-static int sum_instants(struct raster_ctx *ctx, const struct raster_surface *s,
+/*
+ * Draw every instant of the checked polygon into sum, over the boxes: each
+ * onto cov (0 over all the boxes) clipped to its own box, which
+ * add_coverage leaves 0 again.
+ */
+static int sum_instants(struct raster_ctx *ctx, struct raster_surface cov,
 			const struct raster_point *pts, const uint32_t *counts, uint32_t ncontours,
 			size_t n, const struct raster_motion *mo, const struct raster_style *style,
 			const struct raster_rect *boxes, struct raster_surface *sum)
 {
 	struct raster_point *q = ctx->motion.data;
 	struct raster_style white = *style;
-	struct raster_surface cov;
 	int err = 0;
 
 	white.color = 0xffffffffu;
@@ -187,9 +192,8 @@ static int sum_instants(struct raster_ctx *ctx, const struct raster_surface *s,
 			continue;
 		for (size_t j = 0; j < n; j++)
 			q[j] = move(&in, mo->pivot, pts[j]);
-		err = target_scratch(ctx, s, boxes[i], 0, &cov);
-		if (!err)
-			err = polygon_fill(ctx, &cov, q, counts, ncontours, &white);
+		cov.clip = boxes[i];
+		err = polygon_fill(ctx, &cov, q, counts, ncontours, &white);
 		if (!err)
 			add_coverage(sum, &cov, boxes[i]);
 	}
@@ -224,13 +228,12 @@ int raster_fill_polygon_motion(struct raster_ctx *ctx, struct raster_surface *s,
 	    (!s->target && (raster_rect_empty(all) || !blend_visible(style->color, style->blend))))
 		return err;
 	err = raster_buf_reserve(&ctx->motion, n * sizeof(struct raster_point));
-	/* slot 0 reserved here (an empty box: nothing zeroed), zeroed instant by instant */
 	if (!err)
-		err = target_scratch(ctx, s, (struct raster_rect){0, 0, 0, 0}, 0, &cov);
+		err = target_scratch(ctx, s, all, 0, &cov);
 	if (!err)
 		err = target_scratch(ctx, s, all, 1, &sum);
 	if (!err)
-		err = sum_instants(ctx, s, pts, counts, ncontours, n, motion, style, boxes, &sum);
+		err = sum_instants(ctx, cov, pts, counts, ncontours, n, motion, style, boxes, &sum);
 	if (err)
 		return err;
 	mean_coverage(&sum, all, motion->samples);
