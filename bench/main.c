@@ -3,7 +3,7 @@
  * rasterbench: the rasterizer's benchmark.
  *
  *   rasterbench [--quick] [--reps N] [--csv FILE]
- *               [accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|target]...
+ *               [accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|target|motion]...
  *
  * Runs the named parts in order (all of them when none is named) and exits
  * non-zero when a part could not run; missed targets are reported with
@@ -24,6 +24,7 @@ static const struct part parts[] = {
 	{"accuracy", bench_accuracy},	  {"compare", bench_compare}, {"scaling", bench_scaling},
 	{"tessellate", bench_tessellate}, {"mesh", bench_mesh},	      {"blend", bench_blend},
 	{"texture", bench_texture},	  {"cost", bench_cost},	      {"target", bench_target},
+	{"motion", bench_motion},
 };
 
 #define NPARTS (sizeof(parts) / sizeof(parts[0]))
@@ -32,7 +33,7 @@ static int usage(void)
 {
 	fprintf(stderr,
 		"usage: rasterbench [--quick] [--reps N] [--csv FILE] "
-		"[accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|target]...\n");
+		"[accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|target|motion]...\n");
 	return 2;
 }
 
