@@ -2,11 +2,11 @@
 /*
  * librasterd internals shared by its files: the connection (conn.c), the
  * events it receives (events.c), the requests drawn (draw.c), textures and
- * images (texture.c) and the replies awaited in events (snapshot.c,
- * tessellate.c). conn.c and events.c call each other (a write that meets a
+ * images (texture.c), the layer's other buffers (buffers.c) and the replies
+ * awaited in events (snapshot.c, tessellate.c, buffers.c's stats). conn.c and events.c call each other (a write that meets a
  * full socket reads events meanwhile; waiting for an event flushes first);
- * the other files call into those two, tessellate.c into draw.c's encoder
- * of polygons and texture.c into its encoder of coordinates.
+ * the other files call into those two, tessellate.c and buffers.c into
+ * draw.c's encoder of polygons and texture.c into its encoder of coordinates.
  */
 #ifndef CLIENT_H
 #define CLIENT_H
@@ -102,12 +102,13 @@ int events_wait(struct rd_conn *c, bool (*done)(const struct rd_conn *c),
 		int timeout_ms);
 
 /*
- * Queue a POLYGON-shaped request (POLYGON, POLYGONS, TESSELLATE): n point
+ * Queue a POLYGON-shaped request (POLYGON, POLYGONS, TESSELLATE; MOTION):
+ * a fixed payload of len bytes (NULL: the u32 n, as POLYGON's), n point
  * counts, then the points, struct rd_point or (dbl) struct rd_dpoint, in
  * the encoding the values need. As rd_polygon()'s errors.
  */
-int draw_queue_runs(struct rd_conn *c, uint16_t opcode, const void *pts, const uint32_t *counts,
-		    uint32_t n, bool dbl);
+int draw_queue_runs(struct rd_conn *c, uint16_t opcode, const void *head, size_t len,
+		    const void *pts, const uint32_t *counts, uint32_t n, bool dbl);
 
 /*
  * Queue a request of a fixed payload (len bytes) followed by n coordinates,

@@ -287,10 +287,11 @@ int rd_segments_d(struct rd_conn *c, const struct rd_dpoint *ends, uint32_t coun
 	return queue_points(c, PROTO_SEGMENTS, 0, count, ends, 2 * (uint64_t)count, true);
 }
 
-int draw_queue_runs(struct rd_conn *c, uint16_t opcode, const void *pts, const uint32_t *counts,
-		    uint32_t n, bool dbl)
+int draw_queue_runs(struct rd_conn *c, uint16_t opcode, const void *head, size_t len,
+		    const void *pts, const uint32_t *counts, uint32_t n, bool dbl)
 {
-	struct coords_request q = {opcode, 0, &n, sizeof(n), counts, n, {pts, 0, dbl}};
+	struct coords_request q = {opcode, 0, head ? head : &n, head ? len : sizeof(n),
+				   counts, n, {pts, 0, dbl}};
 	uint64_t npts = 0;
 
 	if (n && !counts)
@@ -310,25 +311,25 @@ int draw_queue_runs(struct rd_conn *c, uint16_t opcode, const void *pts, const u
 int rd_polygon(struct rd_conn *c, const struct rd_point *pts, const uint32_t *counts,
 	       uint32_t ncontours)
 {
-	return draw_queue_runs(c, PROTO_POLYGON, pts, counts, ncontours, false);
+	return draw_queue_runs(c, PROTO_POLYGON, NULL, 0, pts, counts, ncontours, false);
 }
 
 int rd_polygon_d(struct rd_conn *c, const struct rd_dpoint *pts, const uint32_t *counts,
 		 uint32_t ncontours)
 {
-	return draw_queue_runs(c, PROTO_POLYGON, pts, counts, ncontours, true);
+	return draw_queue_runs(c, PROTO_POLYGON, NULL, 0, pts, counts, ncontours, true);
 }
 
 int rd_polygons(struct rd_conn *c, const struct rd_point *pts, const uint32_t *counts,
 		uint32_t npolygons)
 {
-	return draw_queue_runs(c, PROTO_POLYGONS, pts, counts, npolygons, false);
+	return draw_queue_runs(c, PROTO_POLYGONS, NULL, 0, pts, counts, npolygons, false);
 }
 
 int rd_polygons_d(struct rd_conn *c, const struct rd_dpoint *pts, const uint32_t *counts,
 		  uint32_t npolygons)
 {
-	return draw_queue_runs(c, PROTO_POLYGONS, pts, counts, npolygons, true);
+	return draw_queue_runs(c, PROTO_POLYGONS, NULL, 0, pts, counts, npolygons, true);
 }
 
 /* Whether a vertex sends a coordinate that float32 does not hold. */

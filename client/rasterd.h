@@ -4,7 +4,7 @@
  *
  * A connection batches drawing commands in a send buffer and writes them
  * when the buffer is full and on rd_present(), rd_sync(), rd_snapshot(),
- * rd_tessellate() and rd_flush(); drawing calls make no system call of their
+ * rd_tessellate(), rd_stats() and rd_flush(); drawing calls make no system call of their
  * own. Commands draw
  * into the connection's layer, which keeps its pixels between frames; a
  * frame reaches the screen only when rd_present() publishes it.
@@ -17,8 +17,8 @@
  * call return it.
  *
  * Requests are numbered 1, 2, 3 ... per connection, the handshake being
- * request 1; every drawing, state, layer, present, sync, snapshot and
- * tessellate call that returns 0 (or a frame number) is exactly one request, so a program
+ * request 1; every drawing, state, layer, present, sync, snapshot,
+ * tessellate and stats call that returns 0 (or a frame number) is exactly one request, so a program
  * can match a reported request number to its own call (rd_last_request()).
  * rd_texture() and rd_texture_update() are the exceptions: one request per
  * band of texels, rd_last_request() naming the last.
@@ -104,6 +104,7 @@ enum rd_refusal {
 
 #define RD_CAPS_TEXTURE		(1u << 4)	/* textures, rd_set_texture, rd_image */
 #define RD_CAPS_BLEND		(1u << 5)	/* rd_set_blend */
+#define RD_CAPS_BUFFERS		(1u << 6)	/* stencil, mask, colour write, accum, motion, flood, stats */
 
 /* What the vertices of a mesh carry beyond x and y (rd_mesh's attrs). */
 #define RD_VERTEX_COLOR	(1u << 0)	/* colour; without it the current colour */
@@ -180,7 +181,94 @@ enum rd_blend {
 };
 
 /* The layer's extra buffers (rd_free_buffers()). */
-#define RD_BUFFER_DEPTH	(1u << 0)
+#define RD_BUFFER_DEPTH		(1u << 0)
+#define RD_BUFFER_STENCIL	(1u << 1)
+#define RD_BUFFER_MASK		(1u << 2)
+#define RD_BUFFER_ACCUM		(1u << 3)
+#define RD_BUFFER_ALL		0xfu
+
+/* The stencil test's comparisons, numbered as enum rd_depth_func. */
+enum rd_stencil_func {
+	RD_STENCIL_NEVER, RD_STENCIL_LESS, RD_STENCIL_LEQUAL, RD_STENCIL_EQUAL,
+	RD_STENCIL_GREATER, RD_STENCIL_GEQUAL, RD_STENCIL_NOTEQUAL, RD_STENCIL_ALWAYS,
+};
+
+/* What a pixel does to the stencil value v it was tested against. */
+enum rd_stencil_op {
+	RD_STENCIL_KEEP,	/* v */
+	RD_STENCIL_ZERO,	/* 0 */
+	RD_STENCIL_REPLACE,	/* ref */
+	RD_STENCIL_INCR,	/* min(v + 1, 255) */
+	RD_STENCIL_DECR,	/* max(v - 1, 0) */
+	RD_STENCIL_INCR_WRAP,	/* (v + 1) mod 256 */
+	RD_STENCIL_DECR_WRAP,	/* (v - 1) mod 256 */
+	RD_STENCIL_INVERT,	/* ~v */
+};
+
+/* How a draw's coverage c writes the mask m (values of 0 .. 1). */
+enum rd_mask_op {
+	RD_MASK_REPLACE,	/* m = c, over the whole clip */
+	RD_MASK_INTERSECT,	/* m = m c, over the whole clip */
+	RD_MASK_UNION,		/* m = c + m (1 - c), where the draw touches */
+	RD_MASK_SUBTRACT,	/* m = m (1 - c), where the draw touches */
+};
+
+/* glAccum's operations on the accumulation buffer acc (premultiplied, floats). */
+enum rd_accum_op {
+	RD_ACCUM_LOAD,		/* acc = value * layer */
+	RD_ACCUM_ACCUM,		/* acc += value * layer */
+	RD_ACCUM_MULT,		/* acc *= value */
+	RD_ACCUM_ADD,		/* acc += value */
+	RD_ACCUM_RETURN,	/* layer = value * acc, clamped, rounded once */
+};
+
+/* Where a motion's time samples lie in the shutter interval [0, 1). */
+enum rd_time {
+	RD_TIME_REGULAR,	/* (i + 1/2) / n */
+	RD_TIME_JITTER,		/* (i + u_i) / n, u_i seeded uniform in [0, 1) */
+	RD_TIME_STOCHASTIC,	/* n seeded uniform times */
+};
+
+/*
+ * Where a moving shape is at one instant: a point p goes to
+ * pivot + scale * R(angle) (p - pivot) + (tx, ty), R the rotation by angle
+ * radians (clockwise on the y-down screen for angle > 0).
+ */
+struct rd_pose {
+	double tx, ty;
+	double angle;
+	double scale;		/* > 0 */
+};
+
+/*
+ * A motion over the shutter interval: at time t the pose's tx, ty, angle
+ * and scale are from's and to's interpolated linearly (t = 0: from, 1: to),
+ * sampled at samples (1 .. 256) times placed by time and seed.
+ */
+struct rd_motion {
+	struct rd_dpoint pivot;
+	struct rd_pose from, to;
+	uint32_t samples;
+	enum rd_time time;
+	uint32_t seed;
+};
+
+/* Which pixels a flood fill takes. */
+enum rd_flood_mode {
+	RD_FLOOD_SEED,		/* connected pixels of the seed's colour */
+	RD_FLOOD_BOUNDARY,	/* connected pixels not of the boundary colour */
+};
+
+/* The memory the connection's layer holds (rd_stats()), in bytes unless said. */
+struct rd_stats {
+	uint32_t width, height;		/* the layer's size, pixels */
+	uint32_t textures;		/* textures the connection holds */
+	uint64_t pixels;		/* both surfaces of the layer */
+	uint64_t depth, stencil, mask, accum;	/* 0 for a buffer not allocated */
+	uint64_t texture_bytes;		/* texels, mip levels and memfd mappings */
+	uint64_t total;			/* all that counts against the limit */
+	uint64_t limit;			/* rd_info() max_client_memory */
+};
 
 /* A triangle of rd_tessellate(): (b - a) x (c - a) > 0, clockwise as seen on screen (y down). */
 struct rd_triangle {
@@ -392,8 +480,10 @@ RD_EXPORT int rd_clear_depth(struct rd_conn *conn, float z);
 
 /*
  * Free the layer's extra buffers named by buffers (RD_BUFFER_* bits; the
- * daemon refuses others), e.g. the depth buffer once no mesh needs it; a
- * later use allocates it again, cleared. 0 or a fatal error.
+ * daemon refuses others), e.g. the depth buffer once no mesh needs it, or
+ * the accumulation buffer once its frame is returned; a later use
+ * allocates it again, cleared (see "Stencil, mask ..." below for their
+ * initial values). 0 or a fatal error.
  */
 RD_EXPORT int rd_free_buffers(struct rd_conn *conn, uint32_t buffers);
 
@@ -422,6 +512,112 @@ RD_EXPORT int rd_tessellate(struct rd_conn *conn, const struct rd_dpoint *pts,
 
 /* How later drawing of every kind combines with the layer (enum rd_blend); rd_clear() replaces. */
 RD_EXPORT int rd_set_blend(struct rd_conn *conn, enum rd_blend op);
+
+/*
+ * Stencil, mask, colour writes, accumulation, motion blur and flood fill
+ * (RD_CAPS_BUFFERS; a daemon without it refuses them, RD_REFUSED_OPCODE).
+ * The layer's stencil (8 bits a pixel, 0 when allocated), mask (coverage
+ * 0 .. 255 a pixel, 255 when allocated) and accumulation buffer (four
+ * floats a pixel, 0 when allocated) are allocated at their first use,
+ * count against the connection's memory limit (a request that would pass
+ * it is refused, RD_REFUSED_LIMIT), and are freed by rd_free_buffers(), a
+ * resize of the layer and with it. Every drawing call (lines, polygons,
+ * rectangles, batches, meshes, images, rd_motion(), rd_flood()) is tested
+ * against and writes them as the state says, at each pixel in this order:
+ * its coverage times the mask (when used); the stencil test (a failing
+ * pixel counts as coverage 0 from here on); the stencil written; the mask
+ * written; the pixel blended, unless colour writes are off. rd_clear() and
+ * the rd_clear_* calls test nothing. Each call queues one request and
+ * returns 0, -EINVAL as said (nothing queued) or a fatal error; what the
+ * daemon refuses comes back from rd_sync().
+ */
+
+/*
+ * The stencil state of later draws. enable false: no test, and no stencil
+ * buffer is needed. Otherwise a pixel passes when
+ * (ref & mask) func (stored & mask), e.g. RD_STENCIL_LESS:
+ * (ref & mask) < (stored & mask); then op_pass (else op_fail) makes a new
+ * value n and the buffer keeps (stored & ~write_mask) | (n & write_mask).
+ * A draw's pixels are those its coverage is not 0 at: pixel centres in
+ * RD_AA_NONE (the stencil is aliased there), every pixel touched in the
+ * antialiased modes (smooth clip edges come from the mask). A mesh's are
+ * those that pass its depth test. -EINVAL for an op past RD_STENCIL_INVERT
+ * (the wire carries them in a byte); the daemon refuses a func past
+ * RD_STENCIL_ALWAYS.
+ */
+RD_EXPORT int rd_set_stencil(struct rd_conn *conn, bool enable, enum rd_stencil_func func,
+			     uint8_t ref, uint8_t mask, enum rd_stencil_op op_fail,
+			     enum rd_stencil_op op_pass, uint8_t write_mask);
+
+/* Set the layer's stencil values inside the clip to v. */
+RD_EXPORT int rd_clear_stencil(struct rd_conn *conn, uint8_t v);
+
+/*
+ * The antialiased clip mask of later draws: use multiplies their coverage
+ * by the layer's mask; write stores their coverage (after the mask and
+ * the stencil test) into it by op (enum rd_mask_op; each pixel reads its
+ * value before writing it, so a draw may use and write the mask at once).
+ * Both false: no mask is needed. The daemon refuses an op out of range.
+ */
+RD_EXPORT int rd_set_mask(struct rd_conn *conn, bool use, bool write, enum rd_mask_op op);
+
+/* Set the layer's mask values inside the clip to v (255: no clipping, 0: everything clipped). */
+RD_EXPORT int rd_clear_mask(struct rd_conn *conn, uint8_t v);
+
+/*
+ * Whether later draws write the layer's pixels (true, the default) or only
+ * its stencil and mask (false: a shape drawn to make a clip shows nothing).
+ */
+RD_EXPORT int rd_set_color_write(struct rd_conn *conn, bool enable);
+
+/*
+ * glAccum on the layer's accumulation buffer inside the clip, with value
+ * as enum rd_accum_op says: e.g. 16 frames each added with RD_ACCUM_ACCUM
+ * 1/16, then RD_ACCUM_RETURN 1, make their average. The daemon refuses an
+ * op out of range and a value that is NaN or Inf.
+ */
+RD_EXPORT int rd_accum(struct rd_conn *conn, enum rd_accum_op op, float value);
+
+/*
+ * A polygon (as rd_polygon_d() takes it) moving by *m over the shutter
+ * interval, drawn in the current colour, aa mode, fill rule and blend:
+ * each pixel gets the mean of the polygon's coverage over m->samples time
+ * samples, blended once (motion blur). The points travel as rd_polygon_d()
+ * sends them (float32 when each is a float exactly, else float64), within
+ * the same limits; the motion as doubles. -EINVAL for a NULL m or a NULL
+ * array with a non-zero count, -E2BIG over the message limit. The daemon
+ * refuses samples outside 1 .. 256, an unknown time, a NaN or Inf in the
+ * motion and a scale <= 0.
+ */
+RD_EXPORT int rd_motion(struct rd_conn *conn, const struct rd_dpoint *pts,
+			const uint32_t *counts, uint32_t ncontours, const struct rd_motion *m);
+
+/*
+ * Flood fill from pixel (x, y) of the layer, inside the clip, with the
+ * current colour and blend at full coverage. A pixel p matches colour k
+ * when each premultiplied channel of the two differs by at most tolerance
+ * (0 .. 255). RD_FLOOD_SEED fills the pixels connected to the seed
+ * (connectivity 4: through edges; 8: and corners) that match the seed's
+ * colour; RD_FLOOD_BOUNDARY those that do not match boundary (0xAARRGGBB),
+ * all judged on the layer as it was before the fill. A seed outside the
+ * clip or the layer fills nothing and is no error. The daemon refuses an
+ * unknown mode, a connectivity other than 4 or 8, a tolerance over 255,
+ * and (RD_REFUSED_LIMIT, nothing drawn) a region whose runs of pixels need
+ * more memory than the connection has left.
+ */
+RD_EXPORT int rd_flood(struct rd_conn *conn, int32_t x, int32_t y, enum rd_flood_mode mode,
+		       uint32_t connectivity, uint32_t boundary, uint32_t tolerance);
+
+/*
+ * The memory the connection's layer and textures hold, as the daemon
+ * counts it against rd_info() max_client_memory, into *out. Blocks until
+ * the answer has arrived (a round trip, like rd_snapshot()). 0, -EINVAL
+ * for a NULL out (nothing queued), the refusal's errno as rd_sync() gives
+ * it (-EOPNOTSUPP from a daemon without RD_CAPS_BUFFERS), or a fatal error
+ * (-EPROTO for an answer that names no such request). *out is all 0 on
+ * every error.
+ */
+RD_EXPORT int rd_stats(struct rd_conn *conn, struct rd_stats *out);
 
 /*
  * Textures belong to the connection, named by ids the client picks (any

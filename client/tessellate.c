@@ -92,7 +92,7 @@ int rd_tessellate(struct rd_conn *c, const struct rd_dpoint *pts, const uint32_t
 	*count = 0;
 	if (c->fatal)
 		return c->fatal;
-	ret = draw_queue_runs(c, PROTO_TESSELLATE, pts, counts, ncontours, true);
+	ret = draw_queue_runs(c, PROTO_TESSELLATE, NULL, 0, pts, counts, ncontours, true);
 	if (ret < 0)
 		return ret;
 	t.reply = (struct conn_reply){.request = c->requests,
