@@ -41,7 +41,8 @@ static void usage(FILE *f)
 	      "\n"
 	      "Commands (several may follow each other; drawing left unpresented at\n"
 	      "the end is presented):\n"
-	      "  info                      show the display and the daemon's limits\n"
+	      "  info                      show the display, the daemon's limits and the\n"
+	      "                            memory the layer's buffers hold\n"
 	      "  clear COLOR               fill the layer (or the clip) with COLOR\n"
 	      "  line X0 Y0 X1 Y1          draw a line\n"
 	      "  poly X Y X Y ...          fill a polygon\n"
@@ -66,9 +67,30 @@ static void usage(FILE *f)
 	      "                            texture meshes whose vertices have @U,V\n"
 	      "                            (wraps clamp|repeat|mirror; bilinear clamp)\n"
 	      "  texture-free ID           free texture ID\n"
+	      "  stencil off | stencil FUNC REF [MASK] [fail=OP] [pass=OP] [wmask=N]\n"
+	      "                            the stencil test of later drawing (FUNC never|\n"
+	      "                            less|lequal|equal|greater|gequal|notequal|always;\n"
+	      "                            OP keep|zero|replace|incr|decr|incr-wrap|\n"
+	      "                            decr-wrap|invert; MASK, wmask 0xff, ops keep)\n"
+	      "  clearstencil V            set the stencil inside the clip to V (0 .. 255)\n"
+	      "  mask off|use|write OP|use write OP\n"
+	      "                            clip later drawing by the mask, and/or write\n"
+	      "                            its coverage into it (OP replace|intersect|\n"
+	      "                            union|subtract)\n"
+	      "  clearmask V               set the mask inside the clip to V (0 .. 255)\n"
+	      "  colorwrite on|off         whether later drawing writes pixels\n"
+	      "  accum load|accum|mult|add|return VALUE\n"
+	      "                            glAccum on the accumulation buffer\n"
+	      "  motion SAMPLES regular|jitter|stochastic [seed=N] [pivot=X,Y]\n"
+	      "         [from=TX,TY,DEG,SCALE] [to=TX,TY,DEG,SCALE] X Y X Y ... [| X Y ...]\n"
+	      "                            fill a polygon blurred by its motion\n"
+	      "  flood X,Y [boundary=COLOR] [4|8] [tol=N]\n"
+	      "                            flood fill from pixel X,Y with the colour\n"
+	      "  freebuffers depth|stencil|mask|accum|all ...\n"
+	      "                            free the layer's extra buffers\n"
 	      "  and every scene command: color, aa, stroke, fill-rule, clip, polyline,\n"
-	      "  polygon, segments, polygons, layer, depth, cleardepth, freebuffers,\n"
-	      "  method, sync (see SCENE.md).\n"
+	      "  polygon, segments, polygons, layer, depth, cleardepth, method, sync\n"
+	      "  (see SCENE.md).\n"
 	      "\n"
 	      "COLOR is 0xRRGGBB or 0xAARRGGBB. The socket is PATH, else\n"
 	      "$RASTERD_SOCKET, else " RD_DEFAULT_SOCKET ".\n", f);
@@ -176,9 +198,39 @@ static int exec_draw(struct ctl *ctl, const struct scene_cmd *c)
 	case SCENE_MESH:
 		return rd_mesh(conn, c->vertices, c->nvertices, c->indices, c->nindices,
 			       c->u.mesh.topology, c->u.mesh.attrs);
+	case SCENE_MOTION:
+		return rd_motion(conn, c->pts, c->counts, c->ncontours, &c->u.motion);
+	case SCENE_FLOOD:
+		return rd_flood(conn, c->u.flood.x, c->u.flood.y, c->u.flood.mode,
+				c->u.flood.connectivity, c->u.flood.boundary, c->u.flood.tolerance);
+	case SCENE_ACCUM:
+		return rd_accum(conn, c->u.accum.op, c->u.accum.value);
 	default:
 		return rd_layer(conn, c->u.layer.x, c->u.layer.y, c->u.layer.w,
 				c->u.layer.h, c->u.layer.z, c->u.layer.visible);
+	}
+}
+
+/* The stencil, mask and colour-write state and their clears; else a draw. */
+static int exec_buffers(struct ctl *ctl, const struct scene_cmd *c)
+{
+	struct rd_conn *conn = ctl->conn;
+
+	switch (c->op) {
+	case SCENE_STENCIL:
+		return rd_set_stencil(conn, c->u.stencil.enable, c->u.stencil.func, c->u.stencil.ref,
+				      c->u.stencil.mask, c->u.stencil.op_fail, c->u.stencil.op_pass,
+				      c->u.stencil.write_mask);
+	case SCENE_CLEAR_STENCIL:
+		return rd_clear_stencil(conn, c->u.clear);
+	case SCENE_MASK:
+		return rd_set_mask(conn, c->u.mask.use, c->u.mask.write, c->u.mask.op);
+	case SCENE_CLEAR_MASK:
+		return rd_clear_mask(conn, c->u.clear);
+	case SCENE_COLOR_WRITE:
+		return rd_set_color_write(conn, c->u.color_write);
+	default:
+		return exec_draw(ctl, c);
 	}
 }
 
@@ -218,7 +270,7 @@ static int exec_state(struct ctl *ctl, const struct scene_cmd *c)
 	case SCENE_PRESENT:
 		return ctl_present(ctl);
 	default:
-		return exec_draw(ctl, c);
+		return exec_buffers(ctl, c);
 	}
 }
 
@@ -395,6 +447,46 @@ static const char *format_name(uint32_t format)
 	return "unknown";
 }
 
+static void print_caps(uint32_t caps)
+{
+	static const char *const names[] = {"layers",  "snapshot", "mesh",   "tessellate",
+					    "texture", "blend",    "buffers"};
+	uint32_t known = (1u << (sizeof(names) / sizeof(names[0]))) - 1;
+
+	fputs("caps     ", stdout);
+	for (unsigned b = 0; b < sizeof(names) / sizeof(names[0]); b++)
+		if (caps & 1u << b)
+			printf(" %s", names[b]);
+	if (caps & ~known)
+		printf(" 0x%x", caps & ~known);
+	putchar('\n');
+}
+
+/* The layer's memory by kind, as the daemon counts it: 0, or a fatal error. */
+static int show_stats(struct ctl *ctl)
+{
+	struct rd_stats s;
+	int ret = rd_stats(ctl->conn, &s);
+
+	if (ret < 0 && ret != -ECONNRESET && ret != -EPROTO) {
+		fprintf(stderr, "rasterctl: info: stats refused: %s\n", strerror(-ret));
+		ctl->status = 1;
+		return 0;
+	}
+	if (ret < 0)
+		return ret;
+	printf("layer     %ux%u, %u textures\n", s.width, s.height, s.textures);
+	printf("memory    pixels %llu bytes\n", (unsigned long long)s.pixels);
+	printf("memory    depth %llu bytes\n", (unsigned long long)s.depth);
+	printf("memory    stencil %llu bytes\n", (unsigned long long)s.stencil);
+	printf("memory    mask %llu bytes\n", (unsigned long long)s.mask);
+	printf("memory    accum %llu bytes\n", (unsigned long long)s.accum);
+	printf("memory    textures %llu bytes\n", (unsigned long long)s.texture_bytes);
+	printf("memory    total %llu of %llu bytes\n", (unsigned long long)s.total,
+	       (unsigned long long)s.limit);
+	return 0;
+}
+
 static int show_info(struct ctl *ctl)
 {
 	const struct rd_info *i;
@@ -405,16 +497,11 @@ static int show_info(struct ctl *ctl)
 	i = rd_info(ctl->conn);
 	printf("display   %ux%u %s\n", i->width, i->height, format_name(i->format));
 	printf("protocol  %u\n", i->version);
-	printf("caps     %s%s%s%s%s%s\n", i->caps & RD_CAPS_LAYERS ? " layers" : "",
-	       i->caps & RD_CAPS_SNAPSHOT ? " snapshot" : "",
-	       i->caps & RD_CAPS_MESH ? " mesh" : "",
-	       i->caps & RD_CAPS_TESSELLATE ? " tessellate" : "",
-	       i->caps & RD_CAPS_TEXTURE ? " texture" : "",
-	       i->caps & RD_CAPS_BLEND ? " blend" : "");
+	print_caps(i->caps);
 	printf("limits    %u bytes per message, %u points, %u contours,\n"
 	       "          %u clients, %u bytes per client\n", i->max_message,
 	       i->max_points, i->max_contours, i->max_clients, i->max_client_memory);
-	return 0;
+	return i->caps & RD_CAPS_BUFFERS ? show_stats(ctl) : 0;
 }
 
 /* The rectangle of a snapshot; w == 0: the whole display. */

@@ -349,7 +349,9 @@ static int parse_clear_depth(const char *const *args, size_t n, struct scene_cmd
 	return 0;
 }
 
-static const char *const buffer_names[] = {"depth"};
+/* In RD_BUFFER_* bit order; "all" is every one. */
+static const char *const buffer_names[] = {"depth", "stencil", "mask", "accum", "all"};
+#define BUFFER_LIST "depth, stencil, mask, accum, all"
 
 /* One or more buffer names, each a RD_BUFFER_* bit. */
 static int parse_free_buffers(const char *const *args, size_t n, struct scene_cmd *cmd,
@@ -358,11 +360,273 @@ static int parse_free_buffers(const char *const *args, size_t n, struct scene_cm
 	unsigned b;
 
 	if (n == 0)
-		return problem(why, "expected buffer names (depth)");
+		return problem(why, "expected buffer names (" BUFFER_LIST ")");
 	for (size_t i = 0; i < n; i++) {
-		if (!parse_name(args[i], buffer_names, 1, &b))
-			return problem(why, "unknown buffer '%.40s' (depth)", args[i]);
-		cmd->u.buffers |= 1u << b;
+		if (!parse_name(args[i], buffer_names, 5, &b))
+			return problem(why, "unknown buffer '%.24s' (" BUFFER_LIST ")", args[i]);
+		cmd->u.buffers |= b == 4 ? RD_BUFFER_ALL : 1u << b;
+	}
+	return 0;
+}
+
+static bool parse_u8(const char *s, uint8_t *out)
+{
+	long long v;
+
+	if (!parse_long(s, 0, 255, &v))
+		return false;
+	*out = (uint8_t)v;
+	return true;
+}
+
+/* The value after "key=" in word, or NULL when word does not start so. */
+static const char *key_value(const char *word, const char *key)
+{
+	size_t len = strlen(key);
+
+	return !strncmp(word, key, len) && word[len] == '=' ? word + len + 1 : NULL;
+}
+
+static const char *const stencil_op_names[] = {
+	"keep", "zero", "replace", "incr", "decr", "incr-wrap", "decr-wrap", "invert",
+};
+#define STENCIL_OP_LIST "keep, zero, replace, incr, decr, incr-wrap, decr-wrap, invert"
+
+static int parse_stencil_op(const char *s, enum rd_stencil_op *op, char *why)
+{
+	unsigned k;
+
+	if (!parse_name(s, stencil_op_names, 8, &k))
+		return problem(why, "unknown stencil op '%.16s' (" STENCIL_OP_LIST ")", s);
+	*op = (enum rd_stencil_op)k;
+	return 0;
+}
+
+/* fail=OP, pass=OP, wmask=N after a stencil's FUNC REF [MASK]. */
+static int parse_stencil_option(const char *word, struct scene_cmd *cmd, char *why)
+{
+	const char *v;
+
+	if ((v = key_value(word, "fail")))
+		return parse_stencil_op(v, &cmd->u.stencil.op_fail, why);
+	if ((v = key_value(word, "pass")))
+		return parse_stencil_op(v, &cmd->u.stencil.op_pass, why);
+	if ((v = key_value(word, "wmask"))) {
+		if (!parse_u8(v, &cmd->u.stencil.write_mask))
+			return problem(why, "wmask is not 0 .. 255: '%.40s'", v);
+		return 0;
+	}
+	return problem(why, "expected fail=OP, pass=OP or wmask=N, got '%.40s'", word);
+}
+
+/* off | FUNC REF [MASK] [fail=OP] [pass=OP] [wmask=N]: mask and wmask 0xff, ops keep. */
+static int parse_stencil(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
+{
+	unsigned func;
+	size_t i = 2;
+
+	cmd->u.stencil.mask = 0xff;
+	cmd->u.stencil.write_mask = 0xff;
+	if (n && !strcmp(args[0], "off"))
+		return expect_args(n, 1, 1, why);
+	if (n == 0 || !parse_name(args[0], func_names, 8, &func))
+		return problem(why, "unknown stencil function '%.16s' (off, " FUNC_LIST ")",
+			       n ? args[0] : "");
+	cmd->u.stencil.enable = true;
+	cmd->u.stencil.func = (enum rd_stencil_func)func;
+	if (n < 2 || !parse_u8(args[1], &cmd->u.stencil.ref))
+		return problem(why, "stencil reference is not 0 .. 255: '%.40s'", n > 1 ? args[1] : "");
+	if (n > 2 && !strchr(args[2], '=')) {
+		if (!parse_u8(args[2], &cmd->u.stencil.mask))
+			return problem(why, "stencil mask is not 0 .. 255: '%.40s'", args[2]);
+		i = 3;
+	}
+	for (; i < n; i++)
+		if (parse_stencil_option(args[i], cmd, why) < 0)
+			return -EINVAL;
+	return 0;
+}
+
+/* clearstencil V, clearmask V: 0 .. 255. */
+static int parse_clear_value(const char *const *args, size_t n, struct scene_cmd *cmd,
+			     char *why)
+{
+	if (expect_args(n, 1, 1, why))
+		return -EINVAL;
+	if (!parse_u8(args[0], &cmd->u.clear))
+		return problem(why, "value is not 0 .. 255: '%.40s'", args[0]);
+	return 0;
+}
+
+static const char *const mask_op_names[] = {"replace", "intersect", "union", "subtract"};
+#define MASK_OP_LIST "replace, intersect, union, subtract"
+
+/* off | use | write OP | use write OP */
+static int parse_mask(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
+{
+	size_t i = 0;
+	unsigned op;
+
+	if (n == 1 && !strcmp(args[0], "off"))
+		return 0;
+	if (i < n && !strcmp(args[i], "use")) {
+		cmd->u.mask.use = true;
+		i++;
+	}
+	if (i == n && i)
+		return 0;
+	if (i == n || strcmp(args[i], "write"))
+		return problem(why, "expected off, use, write OP or use write OP, got '%.40s'",
+			       i < n ? args[i] : "");
+	if (++i == n || !parse_name(args[i], mask_op_names, 4, &op))
+		return problem(why, "unknown mask op '%.40s' (" MASK_OP_LIST ")",
+			       i < n ? args[i] : "");
+	if (i + 1 < n)
+		return problem(why, "unexpected '%.40s' after the mask op", args[i + 1]);
+	cmd->u.mask.write = true;
+	cmd->u.mask.op = (enum rd_mask_op)op;
+	return 0;
+}
+
+static int parse_color_write(const char *const *args, size_t n, struct scene_cmd *cmd,
+			     char *why)
+{
+	if (expect_args(n, 1, 1, why))
+		return -EINVAL;
+	if (strcmp(args[0], "on") && strcmp(args[0], "off"))
+		return problem(why, "expected on or off, got '%.40s'", args[0]);
+	cmd->u.color_write = !strcmp(args[0], "on");
+	return 0;
+}
+
+static const char *const accum_names[] = {"load", "accum", "mult", "add", "return"};
+#define ACCUM_LIST "load, accum, mult, add, return"
+
+static int parse_accum(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
+{
+	unsigned op;
+
+	if (expect_args(n, 2, 2, why))
+		return -EINVAL;
+	if (!parse_name(args[0], accum_names, 5, &op))
+		return problem(why, "unknown accum op '%.40s' (" ACCUM_LIST ")", args[0]);
+	cmd->u.accum.op = (enum rd_accum_op)op;
+	if (!parse_float(args[1], &cmd->u.accum.value))
+		return problem(why, "value is not a finite number: '%.40s'", args[1]);
+	return 0;
+}
+
+/* n comma-separated numbers, exactly: 0, or -1. */
+static int parse_tuple(const char *s, double *v, size_t n)
+{
+	char buf[160], *save, *t;
+	size_t k = 0;
+
+	if (strlen(s) >= sizeof(buf) || !*s || s[strlen(s) - 1] == ',' || strstr(s, ",,"))
+		return -1;
+	strcpy(buf, s);
+	for (t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save))
+		if (k == n || !parse_coord(t, &v[k++]))
+			return -1;
+	return k == n ? 0 : -1;
+}
+
+#define PI 3.14159265358979323846
+
+/* TX,TY,ANGLE_DEG,SCALE */
+static int parse_pose(const char *s, struct rd_pose *p, const char *key, char *why)
+{
+	double v[4];
+
+	if (parse_tuple(s, v, 4) < 0)
+		return problem(why, "%s= takes TX,TY,ANGLE_DEG,SCALE: '%.40s'", key, s);
+	if (v[3] <= 0)
+		return problem(why, "%s= scale must be > 0: '%.40s'", key, s);
+	*p = (struct rd_pose){v[0], v[1], v[2] * (PI / 180), v[3]};
+	return 0;
+}
+
+static int parse_motion_option(const char *word, struct rd_motion *m, char *why)
+{
+	double v[2];
+	const char *s;
+
+	if ((s = key_value(word, "seed"))) {
+		if (!parse_u32(s, &m->seed))
+			return problem(why, "seed is not a 32-bit unsigned number: '%.40s'", s);
+		return 0;
+	}
+	if ((s = key_value(word, "pivot"))) {
+		if (parse_tuple(s, v, 2) < 0)
+			return problem(why, "pivot= takes X,Y: '%.40s'", s);
+		m->pivot = (struct rd_dpoint){v[0], v[1]};
+		return 0;
+	}
+	if ((s = key_value(word, "from")))
+		return parse_pose(s, &m->from, "from", why);
+	if ((s = key_value(word, "to")))
+		return parse_pose(s, &m->to, "to", why);
+	return problem(why, "expected seed=, pivot=, from= or to=, got '%.40s'", word);
+}
+
+static const char *const time_names[] = {"regular", "jitter", "stochastic"};
+#define TIME_LIST "regular, jitter, stochastic"
+
+/*
+ * SAMPLES regular|jitter|stochastic [seed=N] [pivot=X,Y] [from=POSE] [to=POSE]
+ * X Y X Y ... [| X Y ...]: pivot 0,0, poses 0,0,0,1 unless given.
+ */
+static int parse_motion(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
+{
+	struct rd_motion *m = &cmd->u.motion;
+	unsigned time;
+	size_t i = 2;
+
+	*m = (struct rd_motion){.from = {0, 0, 0, 1}, .to = {0, 0, 0, 1}};
+	if (n < 2)
+		return problem(why, "expected SAMPLES " TIME_LIST " [KEY=VALUE ...] POINTS");
+	if (!parse_u32(args[0], &m->samples) || m->samples < 1 ||
+	    m->samples > PROTO_MAX_TIME_SAMPLES)
+		return problem(why, "samples must be 1 .. %u: '%.40s'", PROTO_MAX_TIME_SAMPLES,
+			       args[0]);
+	if (!parse_name(args[1], time_names, 3, &time))
+		return problem(why, "unknown time sampling '%.40s' (" TIME_LIST ")", args[1]);
+	m->time = (enum rd_time)time;
+	for (; i < n && strchr(args[i], '='); i++)
+		if (parse_motion_option(args[i], m, why) < 0)
+			return -EINVAL;
+	return parse_polygon(args + i, n - i, cmd, why);
+}
+
+/* X,Y [boundary=COLOR] [4|8] [tol=N]: seed mode, 4-connected, tolerance 0 unless given. */
+static int parse_flood(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
+{
+	const char *comma = n ? strchr(args[0], ',') : NULL;
+	char x[24];
+	const char *v;
+
+	cmd->u.flood.connectivity = 4;
+	if (!comma || comma - args[0] >= (ptrdiff_t)sizeof(x))
+		return problem(why, "expected X,Y (integers), got '%.40s'", n ? args[0] : "");
+	memcpy(x, args[0], (size_t)(comma - args[0]));
+	x[comma - args[0]] = '\0';
+	if (!parse_i32(x, &cmd->u.flood.x) || !parse_i32(comma + 1, &cmd->u.flood.y))
+		return problem(why, "expected X,Y (integers), got '%.40s'", args[0]);
+	for (size_t i = 1; i < n; i++) {
+		if (!strcmp(args[i], "4") || !strcmp(args[i], "8")) {
+			cmd->u.flood.connectivity = (uint32_t)(args[i][0] - '0');
+		} else if ((v = key_value(args[i], "boundary"))) {
+			if (!parse_color(v, &cmd->u.flood.boundary))
+				return problem(why, "boundary is not a colour (0xRRGGBB or "
+						    "0xAARRGGBB): '%.24s'", v);
+			cmd->u.flood.mode = RD_FLOOD_BOUNDARY;
+		} else if ((v = key_value(args[i], "tol"))) {
+			if (!parse_u32(v, &cmd->u.flood.tolerance) || cmd->u.flood.tolerance > 255)
+				return problem(why, "tol is not 0 .. 255: '%.40s'", v);
+		} else {
+			return problem(why, "expected boundary=COLOR, 4, 8 or tol=N, got '%.40s'",
+				       args[i]);
+		}
 	}
 	return 0;
 }
@@ -706,6 +970,14 @@ static const struct {
 	{ "texture", SCENE_TEXTURE, parse_texture },
 	{ "texture-use", SCENE_TEXTURE_USE, parse_texture_use },
 	{ "texture-free", SCENE_TEXTURE_FREE, parse_texture_free },
+	{ "stencil", SCENE_STENCIL, parse_stencil },
+	{ "clearstencil", SCENE_CLEAR_STENCIL, parse_clear_value },
+	{ "mask", SCENE_MASK, parse_mask },
+	{ "clearmask", SCENE_CLEAR_MASK, parse_clear_value },
+	{ "colorwrite", SCENE_COLOR_WRITE, parse_color_write },
+	{ "accum", SCENE_ACCUM, parse_accum },
+	{ "motion", SCENE_MOTION, parse_motion },
+	{ "flood", SCENE_FLOOD, parse_flood },
 };
 
 #define NCOMMANDS (sizeof(commands) / sizeof(commands[0]))
@@ -730,7 +1002,9 @@ bool scene_is_argument(const char *cmd, const char *word)
 	if (!strcmp(cmd, "method"))
 		return parse_name(word, method_names, 2, &k);
 	if (!strcmp(cmd, "freebuffers"))
-		return parse_name(word, buffer_names, 1, &k);
+		return parse_name(word, buffer_names, 5, &k);
+	if (!strcmp(cmd, "accum"))
+		return parse_name(word, accum_names, 5, &k);
 	return !strcmp(cmd, "image");
 }
 

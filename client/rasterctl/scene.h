@@ -43,6 +43,14 @@ enum scene_op {
 	SCENE_TEXTURE,		/* a texture made from a PNG file */
 	SCENE_TEXTURE_USE,	/* the texture of meshes with uv */
 	SCENE_TEXTURE_FREE,
+	SCENE_STENCIL,
+	SCENE_CLEAR_STENCIL,
+	SCENE_MASK,
+	SCENE_CLEAR_MASK,
+	SCENE_COLOR_WRITE,
+	SCENE_ACCUM,
+	SCENE_MOTION,		/* a polygon (pts, counts) in motion */
+	SCENE_FLOOD,
 };
 
 /*
@@ -101,11 +109,33 @@ struct scene_cmd {
 			enum rd_filter filter;		/* texture-use */
 			enum rd_wrap wrap_u, wrap_v;	/* texture-use */
 		} texture;				/* texture, texture-use, texture-free */
+		struct {
+			bool enable;
+			enum rd_stencil_func func;
+			uint8_t ref, mask, write_mask;
+			enum rd_stencil_op op_fail, op_pass;
+		} stencil;
+		uint8_t clear;				/* clearstencil, clearmask */
+		struct {
+			bool use, write;
+			enum rd_mask_op op;
+		} mask;
+		bool color_write;
+		struct {
+			enum rd_accum_op op;
+			float value;
+		} accum;
+		struct rd_motion motion;		/* angles in radians */
+		struct {
+			int32_t x, y;
+			enum rd_flood_mode mode;
+			uint32_t connectivity, boundary, tolerance;
+		} flood;
 	} u;
 	char *file;			/* image, texture: the PNG file's path */
-	struct rd_dpoint *pts; /* polyline, polygon(s), segments' ends */
+	struct rd_dpoint *pts; /* polyline, polygon(s), motion, segments' ends */
 	uint32_t npts;
-	uint32_t *counts;		/* polygon, tessellate: points per contour; polygons: per polygon */
+	uint32_t *counts;		/* polygon, tessellate, motion: points per contour; polygons: per polygon */
 	uint32_t ncontours;
 	struct rd_vertex *vertices;	/* mesh */
 	uint32_t nvertices;
@@ -114,7 +144,7 @@ struct scene_cmd {
 };
 
 /* Longest problem description written by the parser, NUL included. */
-#define SCENE_WHY_MAX 96
+#define SCENE_WHY_MAX 160
 
 /*
  * Parse one command given as words (words[0] is its name, "poly" being
@@ -136,7 +166,7 @@ bool scene_is_command(const char *word);
 /*
  * Whether word, as the first argument of the command named cmd, is one of
  * its names that also name a command ("method tessellate", "freebuffers
- * depth") or is its file ("image FILE", whatever FILE is called): where
+ * stencil", "accum accum") or is its file ("image FILE", whatever FILE is called): where
  * commands follow each other unseparated, as on rasterctl's command line,
  * it is that argument and starts no command.
  */

@@ -70,7 +70,8 @@ static void test_clear_depth_free_buffers_method(void)
 	CHECK(parse("freebuffers depth") == 1 && cmd.op == SCENE_FREE_BUFFERS &&
 		      cmd.u.buffers == RD_BUFFER_DEPTH,
 	      "freebuffers depth");
-	CHECK(refused("freebuffers stencil", "(depth)"), "unknown buffer: %s", why);
+	CHECK(refused("freebuffers colour", "(depth, stencil, mask, accum, all)"),
+	      "unknown buffer: %s", why);
 	CHECK(refused("freebuffers", "depth"), "none: %s", why);
 	CHECK(parse("method scanline") == 1 && cmd.op == SCENE_METHOD &&
 		      cmd.u.method == RD_METHOD_SCANLINE,
