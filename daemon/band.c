@@ -46,6 +46,19 @@
 #define COST_SCALED_NEAREST 4	    /* an axis-aligned image from tables of taps (2.1-2.9 ns) */
 #define COST_SCALED_BILINEAR 9	    /* the same, bilinear (5.2-7.3 ns) */
 #define COST_TRILINEAR_MAGNIFIED 21 /* an image's trilinear sample that is bilinear (17-18 ns) */
+/*
+ * A draw through a target (stencil, mask, colour writes off) captures its
+ * coverage into scratch over its box, then applies it there (raster.h):
+ * per pixel of each fill call's box, and of a mesh's or an image's, which
+ * capture their colours too. Not yet measured against the rasterizer:
+ * conservative, so that a masked draw is costed at two to three times its
+ * plain cost or more.
+ */
+#define COST_TARGET_PIXEL 4
+#define COST_TARGET_COLOR 8
+/* A polygon's point under a motion's pose, transformed for a time sample (then clipped). */
+#define COST_MOTION_POINT 20
+
 /* Textures over this many bytes miss the cache once minified on both axes. */
 #define FAR_BYTES (1u << 20)
 
@@ -83,6 +96,7 @@ struct profile {
 	uint64_t *edges; /* the same, counting a sampled fill's edges per row */
 	double edge_row; /* a sampled fill's edge in a row; 0: exact cells */
 	double pixel;	 /* a pixel of a fill's box */
+	double target;	 /* what a target adds to a pixel of a fill call's box (0: no target) */
 	uint64_t prep;
 	double points, call_points; /* the fill call's points so far, the most of any call */
 	double edge_weight;	    /* a fill's edge counts so many times (tessellated fills) */
@@ -242,8 +256,18 @@ static void add_box(struct profile *pf, double x0, double y0, double x1, double 
 
 	if (w >= 0 && rows >= 1)
 		add_rows(pf, y0, y1,
-			 (w + 2) * pf->pixel +
+			 (w + 2) * (pf->pixel + pf->target) +
 				 COST_FILL_COLUMN * ((double)pf->clip.x1 - pf->clip.x0) / rows);
+}
+
+/* What a target adds over the box [x0, x1] x [y0, y1] of a draw, per pixel per_px. */
+static void add_target_box(struct profile *pf, double x0, double y0, double x1, double y1,
+			   double per_px)
+{
+	double w = min_d(x1, pf->clip.x1) - max_d(x0, pf->clip.x0);
+
+	if (pf->target > 0 && w >= 0)
+		add_rows(pf, y0, y1, (w + 2) * per_px);
 }
 
 /* The width of the convex polygon p[0, n) at height y (-Inf outside it). */
@@ -467,6 +491,7 @@ static void segment_profile(struct profile *pf, const struct pen *pen, struct pr
 		span = min_d(span, 2 * hw / fabs(uy) + fabs(ux / uy) + 1);
 	y0 = min_d(a.y, b.y) - hw, y1 = max_d(a.y, b.y) + hw;
 	rows = min_d(y1, pf->clip.y1) - max_d(y0, pf->clip.y0) + 1;
+	add_target_box(pf, min_d(a.x, b.x) - hw, y0, max_d(a.x, b.x) + hw, y1, pf->target);
 	/* a call spanning a quarter of the rows or more is made again in every band it meets */
 	if (rows >= ((double)pf->clip.y1 - pf->clip.y0) / 4)
 		pf->prep += COST_LONG_CALL;
@@ -517,6 +542,10 @@ static void polyline_profile(struct profile *pf, const struct pen *pen,
 		dx = b.x - a.x, dy = b.y - a.y;
 		a = b;
 	}
+	if (n)
+		grow_box(box, first);
+	if (pen->hairline && n)
+		add_target_box(pf, box[0] - 1, box[1] - 1, box[2] + 1, box[3] + 1, pf->target);
 	if (pen->hairline || n == 0)
 		return;
 	if (pen->round_join && closed)
@@ -525,7 +554,6 @@ static void polyline_profile(struct profile *pf, const struct pen *pen,
 		arc_profile(pf, pen, first, -1);
 		arc_profile(pf, pen, a, -1);
 	}
-	grow_box(box, first);
 	add_box(pf, box[0] - pen->hw, box[1] - pen->hw, box[2] + pen->hw, box[3] + pen->hw);
 	call_end(pf);
 }
@@ -543,6 +571,8 @@ static void segments_profile(struct profile *pf, const struct pen *pen,
 
 		if (pen->hairline) {
 			hairline_profile(pf, pen, a, b);
+			add_target_box(pf, min_d(a.x, b.x) - 1, min_d(a.y, b.y) - 1,
+				       max_d(a.x, b.x) + 1, max_d(a.y, b.y) + 1, pf->target);
 			continue;
 		}
 		segment_profile(pf, pen, a, b, true);
@@ -655,6 +685,7 @@ static void mesh_profile(struct profile *pf, const struct proto_request *req)
 
 		if (w >= 0)
 			add_rows(pf, all[1], all[3], (w + 2) * COST_MESH_PIXEL);
+		add_target_box(pf, all[0], all[1], all[2], all[3], COST_TARGET_COLOR);
 	}
 	pf->prep += (uint64_t)n * COST_TRIANGLE + (uint64_t)req->u.mesh.m.nvertices * COST_VERTEX;
 	/* scratch: a triangle's setup as a point's, and the converted vertices (56 bytes each) */
@@ -751,6 +782,7 @@ static void image_profile(struct profile *pf, const struct proto_request *req,
 		p[i] = rpt(q[i]);
 	}
 	quad_rho(q, t, &lo, &hi);
+	add_target_box(pf, box[0], box[1], box[2], box[3], COST_TARGET_COLOR);
 	pf->prep += COST_IMAGE;
 	pf->points += 4;
 	call_end(pf);
@@ -779,11 +811,71 @@ static void image_profile(struct profile *pf, const struct proto_request *req,
 	add_convex(pf, p, 4, pixel);
 }
 
+/*
+ * A MOTION: the polygon once per time sample (taken at the regular
+ * times: the others lie in the same poses), its points transformed,
+ * clipped and converted in every band, its edges and box as a fill's; the
+ * swept box blended once. A motion whose preparation alone is over what
+ * a band may cost (256 samples of 65,536 points is 2.5e9) gets no rows:
+ * no split bounds it, and band_cut refuses it at once.
+ */
+static void motion_profile(struct profile *pf, const struct proto_request *req)
+{
+	const struct proto_motion *m = &req->u.motion.m;
+	const struct proto_runs *poly = &req->u.motion.poly;
+	bool f64 = proto_request_f64(req);
+	double all[4] = NO_BOX, w;
+
+	pf->prep += (uint64_t)m->samples * poly->npoints * (COST_FILL_POINT + COST_MOTION_POINT);
+	pf->points = poly->npoints;
+	call_end(pf);
+	if (pf->prep > BAND_TURN_MAX)
+		return;
+	for (uint32_t k = 0; k < m->samples; k++) {
+		double t = (k + 0.5) / m->samples, box[4] = NO_BOX;
+		double a = m->from.angle + t * (m->to.angle - m->from.angle);
+		double sc = m->from.scale + t * (m->to.scale - m->from.scale);
+		double tx = m->from.tx + t * (m->to.tx - m->from.tx);
+		double ty = m->from.ty + t * (m->to.ty - m->from.ty);
+		double ca = cos(a) * sc, sa = sin(a) * sc;
+
+		for (uint32_t i = 0, j = 0; i < poly->ncontours; j += poly->counts[i++]) {
+			struct raster_point first = {0, 0}, prev = {0, 0};
+
+			for (uint32_t e = 0; e < poly->counts[i]; e++) {
+				struct proto_point64 p = proto_points_get(poly->pts, f64, j + e);
+				double dx = p.x - m->pivot_x, dy = p.y - m->pivot_y;
+				struct raster_point q = {m->pivot_x + ca * dx - sa * dy + tx,
+							 m->pivot_y + sa * dx + ca * dy + ty};
+
+				if (e)
+					add_edge(pf, prev, q);
+				else
+					first = q;
+				prev = q;
+				grow_box(box, (struct proto_point64){q.x, q.y});
+			}
+			if (poly->counts[i])
+				add_edge(pf, prev, first);
+		}
+		/* the sample's coverage summed over its box, without the target */
+		w = min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0);
+		if (w >= 0)
+			add_rows(pf, box[1], box[3], (w + 2) * pf->pixel);
+		grow_box(all, (struct proto_point64){box[0], box[1]});
+		grow_box(all, (struct proto_point64){box[2], box[3]});
+	}
+	w = min_d(all[2], pf->clip.x1) - max_d(all[0], pf->clip.x0);
+	if (w >= 0)
+		add_rows(pf, all[1], all[3], (w + 2) * (pf->pixel + pf->target));
+}
+
 /* The requests whose draws band_profile knows. */
 static bool splittable(uint16_t opcode)
 {
 	return opcode == PROTO_POLYGON || opcode == PROTO_POLYGONS || opcode == PROTO_POLYLINE ||
-	       opcode == PROTO_SEGMENTS || opcode == PROTO_MESH || opcode == PROTO_IMAGE;
+	       opcode == PROTO_SEGMENTS || opcode == PROTO_MESH || opcode == PROTO_IMAGE ||
+	       opcode == PROTO_MOTION;
 }
 
 static struct raster_rect surface_clip(const struct raster_surface *s)
@@ -809,6 +901,7 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 	pf.edges = rows + h + 1;
 	pf.edge_row = st->aa == RASTER_AA_EXACT ? 0 : edge_row_cost(st->aa);
 	pf.pixel = pixel_cost(st->aa);
+	pf.target = s->target ? COST_TARGET_PIXEL : 0;
 	pf.edge_weight = st->method == RASTER_METHOD_TESSELLATE ? TESS_EDGES : 1;
 	pf.triangle = st->aa == RASTER_AA_NONE ? 0 : COST_TRIANGLE_AA;
 	pf.smp = smp;
@@ -825,6 +918,8 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 		mesh_profile(&pf, req);
 	else if (req->opcode == PROTO_IMAGE)
 		image_profile(&pf, req, st, smp);
+	else if (req->opcode == PROTO_MOTION)
+		motion_profile(&pf, req);
 	else
 		segments_profile(&pf, &pen, req);
 	for (int32_t i = 0; i < h; i++) {
@@ -909,6 +1004,10 @@ static bool surely_cheap(const struct proto_request *req, const struct raster_st
 		fills = req->opcode == PROTO_POLYGONS ? req->u.polygon.ncontours : 1;
 		if (st->method == RASTER_METHOD_TESSELLATE)
 			return false;
+	} else if (req->opcode == PROTO_MOTION) {
+		n = (double)req->u.motion.poly.npoints * req->u.motion.m.samples;
+		fills = req->u.motion.m.samples + 1.0;
+		per_point = COST_FILL_POINT + COST_MOTION_POINT;
 	} else if (req->opcode == PROTO_MESH) {
 		double px = pixel_cost(st->aa) + COST_SHADE + op_cost(st->blend);
 
@@ -934,7 +1033,8 @@ static bool surely_cheap(const struct proto_request *req, const struct raster_st
 	if (n > SURELY_CHEAP_POINTS)
 		return false;
 	return n * (edge + per_point) +
-		       fills * (w * h * pixel_cost(st->aa) + COST_FILL_COLUMN * w) <=
+		       fills * (w * h * (pixel_cost(st->aa) + (s->target ? COST_TARGET_COLOR : 0)) +
+				COST_FILL_COLUMN * w) <=
 	       BAND_BUDGET;
 }
 

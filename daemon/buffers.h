@@ -1,11 +1,13 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * A layer's extra buffers beside its pixels: the depth buffer now (the
- * stencil and accumulation buffers are to join it here). Each is the size
- * of the layer's drawing surface, allocated at its first use, and freed
- * with the layer, when the layer's size changes, or on FREE_BUFFERS; a
- * layer that never uses one holds no memory for it. Their bytes count
- * against the client's memory limit (buffers_bytes). Owned by the layer.
+ * A layer's extra buffers beside its pixels: the depth buffer (floats,
+ * FLT_MAX when allocated), the stencil buffer (8 bits, 0), the clip mask
+ * (8 bits of coverage, 255) and the accumulation buffer (four floats a
+ * pixel, 0). Each is the size of the layer's drawing surface, allocated at
+ * its first use, and freed with the layer, when the layer's size changes,
+ * or on FREE_BUFFERS; a layer that never uses one holds no memory for it.
+ * Their bytes count against the client's memory limit (buffers_bytes).
+ * Kinds are named by the protocol's PROTO_BUFFER_* bits. Owned by the layer.
  */
 #ifndef BUFFERS_H
 #define BUFFERS_H
@@ -16,21 +18,37 @@
 #include "raster.h"
 
 struct layer_buffers {
-	struct raster_depth depth; /* depth.z NULL until first used */
+	struct raster_depth depth;     /* z NULL until first used */
+	struct raster_stencil stencil; /* v NULL until first used */
+	struct raster_mask mask;       /* a NULL until first used */
+	struct raster_accum accum;     /* rgba NULL until first used */
 };
 
-/* Bytes of a depth buffer of w x h. */
-uint64_t buffers_depth_bytes(uint32_t w, uint32_t h);
+/* Bytes a buffer of kind (one PROTO_BUFFER_* bit) takes beside a w x h surface; 0 for no kind. */
+uint64_t buffers_kind_bytes(uint32_t kind, uint32_t w, uint32_t h);
 
-/* Bytes the buffers hold now. */
+/* A kind's name for messages ("depth", "stencil", "mask", "accumulation"). */
+const char *buffers_kind_name(uint32_t kind);
+
+/* The PROTO_BUFFER_* bits of the buffers allocated now. */
+uint32_t buffers_kinds(const struct layer_buffers *b);
+
+/* Bytes the buffers named by which (PROTO_BUFFER_* bits) hold now. */
+uint64_t buffers_held(const struct layer_buffers *b, uint32_t which);
+
+/* Bytes all the buffers hold now. */
 uint64_t buffers_bytes(const struct layer_buffers *b);
 
+/* Which of the buffers named by which a w x h surface lacks (absent, or of another size). */
+uint32_t buffers_missing(const struct layer_buffers *b, uint32_t which, uint32_t w, uint32_t h);
+
 /*
- * The depth buffer of a w x h surface, allocated (every value FLT_MAX) if
- * it is not yet: NULL when out of memory. The caller checks its bytes
- * against the memory limit first.
+ * Allocate those of the buffers named by which that are not yet there for
+ * a w x h surface (one of another size is made again), each filled with
+ * its first value: 0, or -ENOMEM with none of them allocated by this call.
+ * The caller checks their bytes against the memory limit first.
  */
-struct raster_depth *buffers_depth(struct layer_buffers *b, uint32_t w, uint32_t h);
+int buffers_alloc(struct layer_buffers *b, uint32_t which, uint32_t w, uint32_t h);
 
 /* Free the buffers named by PROTO_BUFFER_* bits. */
 void buffers_free(struct layer_buffers *b, uint32_t which);

@@ -115,6 +115,11 @@ void layer_note_clear(struct layer *l, struct raster_rect rect, uint32_t argb)
 		l->draw_opaque = true;
 }
 
+void layer_note_translucent(struct layer *l)
+{
+	l->draw_opaque = false;
+}
+
 /* The damage of this present in output coordinates. */
 static void output_damage(const struct layer *l, bool moved, struct damage *out)
 {

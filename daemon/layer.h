@@ -82,6 +82,9 @@ void layer_damage(struct layer *l, struct raster_rect rect);
 /* A CLEAR of rect (already clipped) to argb: keeps the opacity flag exact. */
 void layer_note_clear(struct layer *l, struct raster_rect rect, uint32_t argb);
 
+/* A draw that may have left pixels translucent (a blend that lowers alpha, ACCUM RETURN). */
+void layer_note_translucent(struct layer *l);
+
 /*
  * PRESENT: publish the drawing and the geometry. Adds what changed on the
  * output, in output coordinates (unclipped), to out. 0 or -ENOMEM (a new

@@ -1,9 +1,11 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * Requests: drawing state, drawing into the layer (each command adds its
- * clipped bounding box to the layer's damage), textured meshes and IMAGE,
- * the layer's depth buffer, layer geometry, PRESENT, SYNC, SNAPSHOT and
- * TESSELLATE; the texture requests are request_texture.c's. Validation of
+ * clipped bounding box to the layer's damage, unless colour writes are
+ * off), textured meshes and IMAGE, MOTION and FLOOD, the layer's depth
+ * buffer, layer geometry, PRESENT, SYNC, SNAPSHOT and TESSELLATE; the
+ * texture requests are request_texture.c's, the stencil, mask,
+ * accumulation and STATS ones request_buffers.c's. Validation of
  * values is proto's; what depends on the daemon's state (HELLO first,
  * memory cap, layer limits, textures that exist) is here.
  */
@@ -55,11 +57,20 @@ static struct raster_rect surface_clip(const struct raster_surface *s)
 	return raster_rect_intersect(s->clip, raster_rect_of_size(s->width, s->height));
 }
 
+/* Damage r, unless the draw at hand writes no pixels (SET_COLOR_WRITE 0). */
+static void damage_rect(struct client *c, struct raster_rect r)
+{
+	const struct raster_target *t = c->layer.draw.target;
+
+	if (!t || !t->no_color)
+		layer_damage(&c->layer, r);
+}
+
 /* Damage the bounding box [x0, x1] x [y0, y1] grown by pad, inside the clip. */
 static void damage_box(struct client *c, double x0, double y0, double x1, double y1, double pad)
 {
-	layer_damage(&c->layer, raster_rect_cover(x0 - pad, y0 - pad, x1 + pad, y1 + pad,
-						  surface_clip(&c->layer.draw)));
+	damage_rect(c, raster_rect_cover(x0 - pad, y0 - pad, x1 + pad, y1 + pad,
+					 surface_clip(&c->layer.draw)));
 }
 
 #define NO_BOX                                                                                     \
@@ -187,7 +198,8 @@ static void do_hello(const struct request_env *env, struct client *c, const stru
 		.height = d->height,
 		.format = d->format,
 		.caps = PROTO_CAPS_LAYERS | PROTO_CAPS_SNAPSHOT | PROTO_CAPS_MESH |
-			PROTO_CAPS_TESSELLATE | PROTO_CAPS_TEXTURE | PROTO_CAPS_BLEND,
+			PROTO_CAPS_TESSELLATE | PROTO_CAPS_TEXTURE | PROTO_CAPS_BLEND |
+			PROTO_CAPS_BUFFERS,
 		.max_message = PROTO_MAX_MESSAGE,
 		.max_points = PROTO_MAX_POINTS,
 		.max_contours = PROTO_MAX_CONTOURS,
@@ -389,36 +401,6 @@ static void do_rect(const struct request_env *env, struct client *c, const struc
 	damage_box(c, q->x, q->y, q->x + q->w, q->y + q->h, 1);
 }
 
-/*
- * The layer's depth buffer, allocated at its first use by the request
- * named name when the client's memory allows: NULL (answered) if not.
- */
-static struct raster_depth *depth_buffer(struct client *c, uint16_t opcode)
-{
-	struct layer *l = &c->layer;
-	uint32_t w = (uint32_t)l->draw.width, h = (uint32_t)l->draw.height;
-	struct raster_depth *d;
-
-	if (l->buffers.depth.z)
-		return &l->buffers.depth;
-	if (buffers_depth_bytes(w, h) > memory_left(c)) {
-		fail(c, opcode, PROTO_ERR_LIMIT, "depth buffer over the per-client memory limit");
-		return NULL;
-	}
-	d = buffers_depth(&l->buffers, w, h);
-	if (!d)
-		fail(c, opcode, PROTO_ERR_NO_MEMORY, "no memory for the depth buffer");
-	return d;
-}
-
-/* The layer buffers req will use exist: false when that was refused (answered). */
-static bool buffers_ready(struct client *c, const struct proto_request *req)
-{
-	if ((req->opcode == PROTO_MESH && c->depth.enabled) || req->opcode == PROTO_CLEAR_DEPTH)
-		return depth_buffer(c, req->opcode) != NULL;
-	return true;
-}
-
 _Static_assert(PROTO_VERTEX_COLOR == RASTER_VERTEX_COLOR && PROTO_VERTEX_Z == RASTER_VERTEX_Z &&
 		       PROTO_VERTEX_W == RASTER_VERTEX_W && PROTO_VERTEX_UV == RASTER_VERTEX_UV,
 	       "vertex attributes");
@@ -512,6 +494,95 @@ static void do_image(const struct request_env *env, struct client *c,
 	}
 	points_box(q, 4, box);
 	damage_box(c, box[0], box[1], box[2], box[3], 0);
+}
+
+/*
+ * MOTION's damage: at any time of the shutter each point lies within the
+ * larger scale times its distance from the pivot of the pivot moved by
+ * the pose's translation, which goes straight from one pose's to the
+ * other's.
+ */
+static void damage_motion(struct client *c, const struct raster_point *p, size_t n,
+			  const struct raster_motion *m)
+{
+	double r = 0, reach;
+
+	for (size_t i = 0; i < n; i++)
+		r = max_d(r, hypot(p[i].x - m->pivot.x, p[i].y - m->pivot.y));
+	reach = r * max_d(m->from.scale, m->to.scale) + 1;
+	if (n)
+		damage_box(c, m->pivot.x + min_d(m->from.tx, m->to.tx),
+			   m->pivot.y + min_d(m->from.ty, m->to.ty),
+			   m->pivot.x + max_d(m->from.tx, m->to.tx),
+			   m->pivot.y + max_d(m->from.ty, m->to.ty), reach);
+}
+
+_Static_assert((int)PROTO_TIME_REGULAR == (int)RASTER_TIME_REGULAR &&
+		       (int)PROTO_TIME_STOCHASTIC == (int)RASTER_TIME_STOCHASTIC &&
+		       (int)PROTO_TIME_COUNT == (int)RASTER_TIME_COUNT &&
+		       PROTO_MAX_TIME_SAMPLES == RASTER_MAX_TIME_SAMPLES,
+	       "time samples");
+
+static struct raster_pose pose_of(const struct proto_pose *p)
+{
+	return (struct raster_pose){p->tx, p->ty, p->angle, p->scale};
+}
+
+/* MOTION: the polygon's coverage averaged over the shutter, in the current style. */
+static void do_motion(const struct request_env *env, struct client *c,
+		      const struct proto_request *req)
+{
+	const struct proto_motion *pm = &req->u.motion.m;
+	const struct proto_runs *poly = &req->u.motion.poly;
+	struct raster_point *p = convert_points(env, req, poly->pts, poly->npoints);
+	struct raster_motion m = {{pm->pivot_x, pm->pivot_y},
+				  pose_of(&pm->from),
+				  pose_of(&pm->to),
+				  pm->samples,
+				  (enum raster_time)pm->time,
+				  pm->seed};
+	int err;
+
+	if (!p) {
+		fail_points(env, c, PROTO_MOTION, poly->npoints);
+		return;
+	}
+	err = raster_fill_polygon_motion(env->raster, &c->layer.draw, p, poly->counts,
+					 poly->ncontours, &m, &c->style);
+	if (err < 0) {
+		fail_raster(c, PROTO_MOTION, err);
+		return;
+	}
+	damage_motion(c, p, poly->npoints, &m);
+}
+
+_Static_assert((int)PROTO_FLOOD_SEED == (int)RASTER_FLOOD_SEED &&
+		       (int)PROTO_FLOOD_BOUNDARY == (int)RASTER_FLOOD_BOUNDARY &&
+		       (int)PROTO_FLOOD_MODE_COUNT == (int)RASTER_FLOOD_MODE_COUNT,
+	       "flood modes");
+
+/*
+ * FLOOD: the region from the seed, in the current colour and blend; its
+ * damage the clip when it filled any pixel (its runs are the
+ * rasterizer's).
+ */
+static void do_flood(const struct request_env *env, struct client *c, const struct proto_flood *f)
+{
+	struct raster_flood fl = {f->x,		  f->y,		  (enum raster_flood_mode)f->mode,
+				  f->connectivity, f->boundary, f->tolerance};
+	uint64_t filled = 0;
+	int err = raster_flood_fill(env->raster, &c->layer.draw, &fl, &c->style, &filled);
+
+	if (err == -E2BIG) {
+		fail(c, PROTO_FLOOD, PROTO_ERR_LIMIT, "flood fill over the per-client memory limit");
+		return;
+	}
+	if (err < 0) {
+		fail_raster(c, PROTO_FLOOD, err);
+		return;
+	}
+	if (filled)
+		damage_rect(c, surface_clip(&c->layer.draw));
 }
 
 static void do_clear_depth(struct client *c, float z)
@@ -738,18 +809,29 @@ static bool set_state(struct client *c, const struct proto_request *req)
 	}
 }
 
-/* Requests that write the drawing surface's pixels. */
-static bool writes_pixels(uint32_t opcode)
+/* Requests that read or write the drawing surface's pixels. */
+static bool writes_pixels(uint16_t opcode)
 {
-	return opcode == PROTO_CLEAR || opcode == PROTO_LINE || opcode == PROTO_POLYLINE ||
-	       opcode == PROTO_POLYGON || opcode == PROTO_RECT || opcode == PROTO_SEGMENTS ||
-	       opcode == PROTO_POLYGONS || opcode == PROTO_MESH || opcode == PROTO_IMAGE;
+	return opcode == PROTO_CLEAR || opcode == PROTO_ACCUM || request_draws(opcode);
 }
 
 /* Requests that use the rasterizer's scratch. */
-static bool uses_scratch(uint32_t opcode)
+static bool uses_scratch(uint16_t opcode)
 {
-	return writes_pixels(opcode) || opcode == PROTO_TESSELLATE;
+	return request_draws(opcode) || opcode == PROTO_CLEAR || opcode == PROTO_TESSELLATE;
+}
+
+/*
+ * Whether a draw in the client's style may leave translucent pixels on an
+ * opaque layer: SRC lerps towards a translucent colour or texel, DST_OUT
+ * erases; the other operators keep an opaque pixel opaque.
+ */
+static bool lowers_alpha(const struct client *c, uint16_t opcode)
+{
+	const struct raster_target *t = c->layer.draw.target;
+
+	return request_draws(opcode) && !(t && t->no_color) &&
+	       (c->style.blend == RASTER_BLEND_SRC || c->style.blend == RASTER_BLEND_DST_OUT);
 }
 
 static void draw(const struct request_env *env, struct client *c, const struct proto_request *req,
@@ -759,6 +841,9 @@ static void draw(const struct request_env *env, struct client *c, const struct p
 		layer_begin_draw(&c->layer, req->opcode == PROTO_CLEAR);
 	if (uses_scratch(req->opcode))
 		scratch_limit(env, c, req);
+	c->layer.draw.target = request_target(c, req->opcode);
+	if (lowers_alpha(c, req->opcode))
+		layer_note_translucent(&c->layer);
 	switch (req->opcode) {
 	case PROTO_SET_CLIP:
 		do_set_clip(c, req);
@@ -790,6 +875,19 @@ static void draw(const struct request_env *env, struct client *c, const struct p
 	case PROTO_IMAGE:
 		do_image(env, c, req, sampler);
 		break;
+	case PROTO_MOTION:
+		do_motion(env, c, req);
+		break;
+	case PROTO_FLOOD:
+		do_flood(env, c, &req->u.flood);
+		break;
+	case PROTO_CLEAR_STENCIL:
+	case PROTO_CLEAR_MASK:
+		request_clear_buffer(c, req);
+		break;
+	case PROTO_ACCUM:
+		request_accum(c, &req->u.accum);
+		break;
 	case PROTO_CLEAR_DEPTH:
 		do_clear_depth(c, req->u.clear_depth.z);
 		break;
@@ -812,6 +910,7 @@ static void draw(const struct request_env *env, struct client *c, const struct p
 		fail(c, req->opcode, PROTO_ERR_BAD_OPCODE, "request not handled by this daemon");
 		break;
 	}
+	c->layer.draw.target = NULL;
 }
 
 /*
@@ -886,23 +985,27 @@ static bool texture_ready(struct client *c, uint16_t opcode, uint32_t id, struct
 static bool draw_prepare(struct client *c, const struct proto_request *req, uint32_t id,
 			 struct texture *t, const struct raster_sampler *smp, bool *wait)
 {
-	bool had_depth = c->layer.buffers.depth.z != NULL;
+	struct layer_buffers *b = &c->layer.buffers;
+	uint32_t had = buffers_kinds(b);
 	bool ready = texture_ready(c, req->opcode, id, t, smp, wait);
 	const char *why = "";
 	int err = -EINVAL;
 
 	if (ready && *wait)
 		return true;
-	if (ready && buffers_ready(c, req)) {
+	if (ready && request_buffers_ready(c, req, memory_left(c))) {
+		/* the cost model prices the target's two steps */
+		c->layer.draw.target = request_target(c, req->opcode);
 		err = band_plan(&c->band, req, &c->style, t ? smp : NULL, &c->layer.draw,
 				memory_left(c), &why);
+		c->layer.draw.target = NULL;
 		if (err == -E2BIG)
 			fail(c, req->opcode, PROTO_ERR_LIMIT, why);
 		else if (err < 0)
 			fail(c, req->opcode, PROTO_ERR_NO_MEMORY, "no memory to plan the draw");
 	}
-	if (err < 0 && !had_depth)
-		buffers_free(&c->layer.buffers, PROTO_BUFFER_DEPTH);
+	if (err < 0)
+		buffers_free(b, buffers_kinds(b) & ~had);
 	if (err < 0 && c->brought)
 		texture_free_mipmaps(c->brought);
 	c->brought = NULL;
@@ -970,5 +1073,6 @@ bool request_dispatch(const struct request_env *env, struct client *c,
 		conn_send(c->conn, PROTO_SYNC_DONE, 0, &req->u.sync, sizeof(req->u.sync), NULL, 0);
 		return true;
 	}
-	return set_state(c, req) || request_texture(c, req) || draw_band(env, c, req);
+	return set_state(c, req) || request_buffers_state(c, req) || request_texture(c, req) ||
+	       draw_band(env, c, req);
 }

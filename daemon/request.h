@@ -41,6 +41,36 @@ bool request_dispatch(const struct request_env *env, struct client *c,
  */
 bool request_texture(struct client *c, const struct proto_request *req);
 
+/* Whether opcode draws (LINE ... IMAGE, MOTION, FLOOD): the requests a target applies to. */
+bool request_draws(uint16_t opcode);
+
+/* The layer's buffers req uses (PROTO_BUFFER_* bits; request_buffers.c). */
+uint32_t request_buffers_used(const struct client *c, const struct proto_request *req);
+
+/*
+ * Allocate the buffers req uses that the layer lacks, their bytes within
+ * left: false when refused (answered: LIMIT naming the buffer, or
+ * NO_MEMORY), nothing allocated then.
+ */
+bool request_buffers_ready(struct client *c, const struct proto_request *req, uint64_t left);
+
+/*
+ * The target a draw of opcode is given from the client's stencil, mask
+ * and colour-write state and the layer's buffers (which exist:
+ * request_buffers_ready): NULL when the request does not draw or none of
+ * that state is on, so that plain draws go as before.
+ */
+struct raster_target *request_target(struct client *c, uint16_t opcode);
+
+/* SET_STENCIL, SET_MASK, SET_COLOR_WRITE and STATS carried out: false for any other. */
+bool request_buffers_state(struct client *c, const struct proto_request *req);
+
+/* CLEAR_STENCIL or CLEAR_MASK over the clip (its buffer exists). */
+void request_clear_buffer(struct client *c, const struct proto_request *req);
+
+/* ACCUM over the clip (the accumulation buffer exists); RETURN damages the clip. */
+void request_accum(struct client *c, const struct proto_accum *a);
+
 /*
  * Answer request number c->requests, of opcode, by ERROR {code,
  * "name: text"}: every refusal names its request.

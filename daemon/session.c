@@ -22,6 +22,8 @@ struct client *session_create(int fd)
 	c->conn = conn;
 	c->style = raster_style_default();
 	c->depth = (struct depth_state){false, {RASTER_DEPTH_LESS, true}};
+	c->target.test = (struct raster_stencil_test){RASTER_STENCIL_ALWAYS, 0, 0xff,
+						      RASTER_STENCIL_KEEP, RASTER_STENCIL_KEEP, 0xff};
 	c->busy_slow = 1;
 	c->binding.sampler = (struct raster_sampler){NULL, RASTER_FILTER_NEAREST, RASTER_WRAP_CLAMP,
 						     RASTER_WRAP_CLAMP};

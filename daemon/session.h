@@ -48,6 +48,21 @@ struct texture_binding {
 	struct raster_sampler sampler; /* its filter and wraps; texture NULL */
 };
 
+/*
+ * What a client's draws test and write beside the pixels (SET_STENCIL,
+ * SET_MASK, SET_COLOR_WRITE): no stencil test, no mask, colour written at
+ * first. A draw gets a target (request_buffers.c) only while one of them
+ * is on.
+ */
+struct target_state {
+	bool stencil; /* the stencil test is on */
+	struct raster_stencil_test test;
+	bool mask_use, mask_write;
+	enum raster_mask_op mask_op;
+	bool no_color;		     /* SET_COLOR_WRITE 0 */
+	struct raster_target target; /* what the draw at hand is given */
+};
+
 struct client {
 	struct conn *conn;
 	uint32_t requests; /* requests framed so far */
@@ -56,6 +71,7 @@ struct client {
 	struct raster_style style;
 	struct depth_state depth;
 	struct texture_binding binding;
+	struct target_state target;
 	struct textures textures;
 	struct layer layer; /* valid once hello_done */
 	struct band band;   /* the request at the input's head, when it is drawn band by band */

@@ -224,22 +224,26 @@ static void the_depth_buffer_is_the_surfaces_size_and_farthest(void)
 {
 	struct layer l;
 	struct raster_depth *d;
+	float *z;
 	bool far = true;
 
 	init(&l, 0, 0, 7, 3);
-	d = buffers_depth(&l.buffers, 7, 3);
-	CHECK(d && d == &l.buffers.depth && d->width == 7 && d->height == 3 && d->stride >= 7,
+	d = buffers_alloc(&l.buffers, PROTO_BUFFER_DEPTH, 7, 3) == 0 ? &l.buffers.depth : NULL;
+	CHECK(d && d->z && d->width == 7 && d->height == 3 && d->stride >= 7,
 	      "depth buffer not of the surface's size");
 	for (int i = 0; d && i < 3 * d->stride; i++)
 		far = far && (i % d->stride >= 7 || d->z[i] == FLT_MAX);
 	CHECK(far, "a new depth buffer is not FLT_MAX everywhere");
-	CHECK(buffers_bytes(&l.buffers) == 4 * 21 && buffers_depth_bytes(7, 3) == 84,
+	CHECK(buffers_bytes(&l.buffers) == 4 * 21 && buffers_kind_bytes(PROTO_BUFFER_DEPTH, 7, 3) == 84,
 	      "depth buffer counted as %llu bytes", (unsigned long long)buffers_bytes(&l.buffers));
 	CHECK(layer_memory(&l, 7, 3) == layer_bytes(7, 3) + 84, "the layer does not count it");
 	CHECK(layer_memory(&l, 8, 3) == layer_bytes(8, 3),
 	      "a new size would keep the buffer in the count");
-	d->z[4] = 0.5f;
-	CHECK(buffers_depth(&l.buffers, 7, 3) == d && d->z[4] == 0.5f,
+	z = d ? d->z : NULL;
+	if (z)
+		z[4] = 0.5f;
+	CHECK(z && buffers_alloc(&l.buffers, PROTO_BUFFER_DEPTH, 7, 3) == 0 &&
+		      l.buffers.depth.z == z && z[4] == 0.5f,
 	      "a second use allocated the buffer again");
 	layer_finish(&l);
 	CHECK(!l.buffers.depth.z && buffers_bytes(&l.buffers) == 0, "finish kept the buffer");
@@ -251,13 +255,13 @@ static void buffers_go_by_name_and_with_a_new_size(void)
 	struct layer_geom same = {3, 3, 6, 4, 1, true}, bigger = {0, 0, 9, 4, 0, true};
 
 	init(&l, 0, 0, 6, 4);
-	CHECK(buffers_depth(&l.buffers, 6, 4), "allocate");
+	CHECK(buffers_alloc(&l.buffers, PROTO_BUFFER_DEPTH, 6, 4) == 0, "allocate");
 	buffers_free(&l.buffers, 0);
 	CHECK(l.buffers.depth.z && buffers_bytes(&l.buffers) == 96,
 	      "no bit freed the depth buffer");
 	buffers_free(&l.buffers, PROTO_BUFFER_DEPTH);
 	CHECK(!l.buffers.depth.z && buffers_bytes(&l.buffers) == 0, "FREE_BUFFERS kept it");
-	CHECK(buffers_depth(&l.buffers, 6, 4), "allocate again");
+	CHECK(buffers_alloc(&l.buffers, PROTO_BUFFER_DEPTH, 6, 4) == 0, "allocate again");
 	CHECK(layer_set_geometry(&l, &same) == 0 && buffers_bytes(&l.buffers) == 96,
 	      "a move without a new size freed the buffer");
 	CHECK(layer_set_geometry(&l, &bigger) == 0 && !l.buffers.depth.z,
