@@ -112,3 +112,4 @@ $(B)/tests/test_compositor: $(B)/daemon/compositor.o $(B)/daemon/layer.o $(B)/da
 # spec.o needs proto after it: the library is linked before these objects.
 $(B)/tests/test_backend: $(B)/daemon/backends/spec.o $(B)/daemon/log.o $(B)/proto/proto.o
 $(B)/tests/test_layer: $(B)/daemon/layer.o $(B)/daemon/buffers.o $(B)/daemon/damage.o
+$(B)/tests/test_buffers: $(B)/daemon/buffers.o
