@@ -183,9 +183,10 @@ void request_clear_buffer(struct client *c, const struct proto_request *req)
 {
 	struct layer_buffers *b = &c->layer.buffers;
 	struct raster_rect r = drawing_box(&c->layer.draw);
-	int err = req->opcode == PROTO_CLEAR_STENCIL
-			  ? raster_stencil_clear(&b->stencil, &r, (uint8_t)req->u.clear_stencil.value)
-			  : raster_mask_clear(&b->mask, &r, (uint8_t)req->u.clear_mask.value);
+	int err =
+		req->opcode == PROTO_CLEAR_STENCIL
+			? raster_stencil_clear(&b->stencil, &r, (uint8_t)req->u.clear_stencil.value)
+			: raster_mask_clear(&b->mask, &r, (uint8_t)req->u.clear_mask.value);
 
 	if (err < 0)
 		request_refuse(c, req->opcode, PROTO_ERR_BAD_VALUE,

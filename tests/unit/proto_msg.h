@@ -21,7 +21,7 @@ struct msg {
 };
 
 static inline struct msg build(uint16_t opcode, uint16_t flags, const void *payload, size_t len,
-			const void *tail, size_t tail_len)
+			       const void *tail, size_t tail_len)
 {
 	size_t size = (8 + len + tail_len + 3) / 4 * 4;
 	struct msg m = {calloc(1, size ? size : 1), size};
@@ -49,8 +49,8 @@ static inline enum proto_error decode(struct msg m, struct proto_request *req, c
 }
 
 /* Decode payload (+ tail) of opcode: its error code, which must carry a reason when it is one. */
-static inline enum proto_error code_of(uint16_t opcode, uint16_t flags, const void *payload, size_t len,
-				const void *tail, size_t tail_len)
+static inline enum proto_error code_of(uint16_t opcode, uint16_t flags, const void *payload,
+				       size_t len, const void *tail, size_t tail_len)
 {
 	struct proto_request req;
 	const char *why;

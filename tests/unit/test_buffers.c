@@ -49,8 +49,8 @@ static bool first_values(const struct layer_buffers *b, uint32_t kind, int32_t w
 				ok = ok && b->mask.a[y * b->mask.stride + x] == 255;
 			else
 				for (int c = 0; c < 4; c++)
-					ok = ok && b->accum.rgba[y * b->accum.stride + 4 * x + c] ==
-							   0.0f;
+					ok = ok &&
+					     b->accum.rgba[y * b->accum.stride + 4 * x + c] == 0.0f;
 		}
 	}
 	return ok;
@@ -69,7 +69,7 @@ static void each_kind_alone_with_its_first_value(void)
 			      buffers_held(&b, k) == per_pixel[i] * 35 &&
 			      buffers_bytes(&b) == per_pixel[i] * 35 &&
 			      buffers_held(&b, PROTO_BUFFER_ALL & ~k) == 0,
-	      "%s counted as %llu bytes", buffers_kind_name(k),
+		      "%s counted as %llu bytes", buffers_kind_name(k),
 		      (unsigned long long)buffers_bytes(&b));
 		CHECK(first_values(&b, k, 7, 5), "%s not at its first value everywhere",
 		      buffers_kind_name(k));

@@ -38,8 +38,15 @@ static void sizes_are_exact(uint16_t opcode, const void *payload, size_t len)
 
 static void set_stencil_fields_and_refusals(void)
 {
-	struct proto_set_stencil ok = {1, PROTO_DEPTH_EQUAL, 7, 0x0f, 0xf0, 0,
-				       PROTO_STENCIL_INVERT, PROTO_STENCIL_DECR_WRAP, 0};
+	struct proto_set_stencil ok = {1,
+				       PROTO_DEPTH_EQUAL,
+				       7,
+				       0x0f,
+				       0xf0,
+				       0,
+				       PROTO_STENCIL_INVERT,
+				       PROTO_STENCIL_DECR_WRAP,
+				       0};
 	struct proto_set_stencil b;
 	struct proto_request req;
 	const char *why;
@@ -127,7 +134,8 @@ static void set_mask_and_color_write(void)
 	CHECK(code_of(PROTO_SET_MASK, 0, &b, sizeof(b), NULL, 0) == PROTO_ERR_BAD_VALUE,
 	      "op past the count accepted");
 	b = (struct proto_set_mask){0, 0, 0};
-	CHECK(code_of(PROTO_SET_MASK, 0, &b, sizeof(b), NULL, 0) == PROTO_ERR_NONE, "all 0 refused");
+	CHECK(code_of(PROTO_SET_MASK, 0, &b, sizeof(b), NULL, 0) == PROTO_ERR_NONE,
+	      "all 0 refused");
 	sizes_are_exact(PROTO_SET_MASK, &ok, sizeof(ok));
 
 	for (cw = 0; cw < 2; cw++)
@@ -211,7 +219,8 @@ static void motion_decodes_its_poses_and_polygon(void)
 
 		CHECK(decode(motion_msg(&motion_ok, f64, 3), &req, &why) == PROTO_ERR_NONE,
 		      "valid MOTION refused: %s", why ? why : "");
-		CHECK(req.u.motion.m.samples == 16 && req.u.motion.m.time == PROTO_TIME_STOCHASTIC &&
+		CHECK(req.u.motion.m.samples == 16 &&
+			      req.u.motion.m.time == PROTO_TIME_STOCHASTIC &&
 			      req.u.motion.m.seed == 99 && req.u.motion.m.pivot_x == 20 &&
 			      req.u.motion.m.pivot_y == 30 && req.u.motion.m.from.angle == 0.5 &&
 			      req.u.motion.m.to.tx == -3 && req.u.motion.m.to.scale == 0.125,
@@ -248,9 +257,9 @@ static void motion_refusals(void)
 		/* every double of the motion, each NaN and +-Inf */
 		for (size_t k = 0; k < 10; k++) {
 			for (int j = 0; j < 3; j++) {
-				double *field[10] = {&m.pivot_x,   &m.pivot_y,	 &m.from.tx,
-						     &m.from.ty,   &m.from.angle, &m.from.scale,
-						     &m.to.tx,	   &m.to.ty,	 &m.to.angle,
+				double *field[10] = {&m.pivot_x, &m.pivot_y,	&m.from.tx,
+						     &m.from.ty, &m.from.angle, &m.from.scale,
+						     &m.to.tx,	 &m.to.ty,	&m.to.angle,
 						     &m.to.scale};
 
 				m = motion_ok;
@@ -282,7 +291,8 @@ static void motion_refusals(void)
 		      "ncontours past the counts accepted");
 		m = motion_ok, m.ncontours = PROTO_MAX_CONTOURS + 1;
 		CHECK(motion_code(&m, f64) == PROTO_ERR_LIMIT, "too many contours accepted");
-		CHECK(decode(motion_msg(&motion_ok, f64, 0x80000000u), &req, &why) == PROTO_ERR_LIMIT,
+		CHECK(decode(motion_msg(&motion_ok, f64, 0x80000000u), &req, &why) ==
+			      PROTO_ERR_LIMIT,
 		      "a count over PROTO_MAX_POINTS accepted");
 	}
 	CHECK(code_of(PROTO_MOTION, 0, &motion_ok, sizeof(motion_ok) - 4, NULL, 0) ==
@@ -348,8 +358,8 @@ static void flood_fields_and_refusals(void)
 
 static void stats_request_and_event(void)
 {
-	struct proto_stats_data d = {0xfeedu, 800, 480, 3, 3072000, 1536000, 384000,
-				     384000, 6144000, 1u << 20, 12345678, 64u << 20};
+	struct proto_stats_data d = {0xfeedu, 800,    480,     3,	 3072000,  1536000,
+				     384000,  384000, 6144000, 1u << 20, 12345678, 64u << 20};
 	uint8_t buf[256] __attribute__((aligned(8)));
 	struct proto_request req;
 	struct proto_event ev;
@@ -377,8 +387,15 @@ static void stats_request_and_event(void)
 static void encode_decode_round_trip(void)
 {
 	static uint8_t buf[512] __attribute__((aligned(8)));
-	struct proto_set_stencil st = {1, PROTO_DEPTH_GEQUAL, 200, 0xfe, 0x7f, 0,
-				       PROTO_STENCIL_INCR, PROTO_STENCIL_REPLACE, 0};
+	struct proto_set_stencil st = {1,
+				       PROTO_DEPTH_GEQUAL,
+				       200,
+				       0xfe,
+				       0x7f,
+				       0,
+				       PROTO_STENCIL_INCR,
+				       PROTO_STENCIL_REPLACE,
+				       0};
 	struct proto_set_mask mk = {0, 1, PROTO_MASK_UNION};
 	struct proto_accum ac = {PROTO_ACCUM_MULT, -0.5f};
 	struct proto_flood fl = {3, 4, PROTO_FLOOD_SEED, 4, 0, 17};
@@ -388,10 +405,13 @@ static void encode_decode_round_trip(void)
 		const void *p;
 		size_t len;
 	} fixed[] = {
-		{PROTO_SET_STENCIL, &st, sizeof(st)}, {PROTO_CLEAR_STENCIL, &v, 4},
-		{PROTO_SET_MASK, &mk, sizeof(mk)},    {PROTO_CLEAR_MASK, &v, 4},
+		{PROTO_SET_STENCIL, &st, sizeof(st)},
+		{PROTO_CLEAR_STENCIL, &v, 4},
+		{PROTO_SET_MASK, &mk, sizeof(mk)},
+		{PROTO_CLEAR_MASK, &v, 4},
 		{PROTO_SET_COLOR_WRITE, &(uint32_t){0}, 4},
-		{PROTO_ACCUM, &ac, sizeof(ac)},	      {PROTO_FLOOD, &fl, sizeof(fl)},
+		{PROTO_ACCUM, &ac, sizeof(ac)},
+		{PROTO_FLOOD, &fl, sizeof(fl)},
 		{PROTO_STATS, &v, 4},
 	};
 	struct proto_request req;
@@ -401,7 +421,8 @@ static void encode_decode_round_trip(void)
 	size_t n;
 
 	for (size_t i = 0; i < sizeof(fixed) / sizeof(fixed[0]); i++) {
-		n = proto_encode(buf, sizeof(buf), fixed[i].op, 0, fixed[i].p, fixed[i].len, NULL, 0);
+		n = proto_encode(buf, sizeof(buf), fixed[i].op, 0, fixed[i].p, fixed[i].len, NULL,
+				 0);
 		CHECK(n && proto_decode_request(buf, n, &req, &why) == PROTO_ERR_NONE &&
 			      req.opcode == fixed[i].op &&
 			      memcmp(&req.u, fixed[i].p, fixed[i].len) == 0,
