@@ -637,8 +637,10 @@ enum raster_accum_op {
 /*
  * glAccum over the pixels of s inside rect (clip ∩ surface when rect is
  * NULL; else rect ∩ clip ∩ surface), premultiplied channels read as
- * v / 255. RETURN rounds each channel to nearest once. 0, or -EINVAL for a
- * bad buffer (not s's size), op or a value that is not finite.
+ * v / 255. RETURN rounds each channel to nearest once and writes the
+ * pixels alone (s's target is ignored, as raster_clear ignores it). 0, or
+ * -EINVAL for a bad surface, a bad buffer (not s's size, stride under
+ * 4 * width), op or a value that is not finite (nothing written then).
  */
 int raster_accum(struct raster_accum *acc, struct raster_surface *s, enum raster_accum_op op,
 		 float value, const struct raster_rect *rect);
