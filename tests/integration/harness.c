@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/mman.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
@@ -290,6 +291,39 @@ int client_sync(struct client *c)
 	if (client_wait(c, PROTO_SYNC_DONE, &ev, HARNESS_TIMEOUT_MS) != 1)
 		return -1;
 	return ev.u.sync_done.token == s.token ? 0 : -1;
+}
+
+struct answer client_answer(struct client *c)
+{
+	struct proto_sync s = {0xa25e};
+	struct answer a = {0};
+	struct proto_event ev;
+
+	if (!client_send(c, PROTO_SYNC, 0, &s, sizeof(s), NULL, 0))
+		return a;
+	while (client_next_event(c, &ev, HARNESS_TIMEOUT_MS) == 1) {
+		if (ev.opcode == PROTO_SYNC_DONE && ev.u.sync_done.token == s.token) {
+			a.synced = true;
+			break;
+		}
+		if (ev.opcode == PROTO_ERROR && a.errors++ == 0) {
+			a.request = ev.u.error.e.request;
+			a.code = ev.u.error.e.code;
+			snprintf(a.text, sizeof(a.text), "%.*s", (int)ev.u.error.e.len,
+				 ev.u.error.text);
+		}
+	}
+	return a;
+}
+
+bool text_names(const char *text, const char *name)
+{
+	size_t n = strlen(name);
+
+	for (; *text; text++)
+		if (strncasecmp(text, name, n) == 0)
+			return true;
+	return n == 0;
 }
 
 static uint32_t expand(uint32_t v, uint32_t max)

@@ -79,6 +79,22 @@ uint32_t client_present_wait(struct client *c);
 /* SYNC and wait for SYNC_DONE: 0 or -1. */
 int client_sync(struct client *c);
 
+/*
+ * What the requests sent so far were answered: a SYNC is sent and the
+ * events up to its SYNC_DONE read; the ERRORs among them counted, the
+ * first one's request, code and text (NUL-ended) kept.
+ */
+struct answer {
+	int errors;
+	uint32_t request, code;
+	char text[PROTO_MAX_ERROR_TEXT + 1];
+	bool synced; /* SYNC_DONE came */
+};
+struct answer client_answer(struct client *c);
+
+/* Whether text names name (an opcode's, say), in any case. */
+bool text_names(const char *text, const char *name);
+
 /* The front page of the mem file. */
 struct front {
 	uint32_t width, height, format;

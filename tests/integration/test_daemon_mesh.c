@@ -19,7 +19,6 @@
  *    polygon holds under its fill rule lies in exactly one triangle, the
  *    others in none, and their areas add up to the polygon's.
  */
-#include <ctype.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -122,50 +121,6 @@ static int reference(const struct tmesh *m, const struct raster_style *st,
 	return err;
 }
 
-/* The events up to SYNC_DONE: how many ERRORs, the first in *err (text copied, NUL-ended). */
-struct answer {
-	int errors;
-	uint32_t request, code;
-	char text[PROTO_MAX_ERROR_TEXT + 1];
-	bool synced;
-};
-
-static struct answer sync_answer(struct client *c)
-{
-	struct answer a = {0};
-	struct proto_event ev;
-
-	client_send(c, PROTO_SYNC, 0, &(struct proto_sync){7}, sizeof(struct proto_sync), NULL, 0);
-	while (client_next_event(c, &ev, HARNESS_TIMEOUT_MS) == 1) {
-		if (ev.opcode == PROTO_SYNC_DONE) {
-			a.synced = true;
-			break;
-		}
-		if (ev.opcode == PROTO_ERROR && a.errors++ == 0) {
-			a.request = ev.u.error.e.request;
-			a.code = ev.u.error.e.code;
-			memcpy(a.text, ev.u.error.text, ev.u.error.e.len);
-			a.text[ev.u.error.e.len] = 0;
-		}
-	}
-	return a;
-}
-
-/* Whether text names the request name (in any case). */
-static bool names(const char *text, const char *name)
-{
-	char low[PROTO_MAX_ERROR_TEXT + 1], want[32];
-	size_t i;
-
-	for (i = 0; text[i]; i++)
-		low[i] = (char)tolower((unsigned char)text[i]);
-	low[i] = 0;
-	for (i = 0; name[i]; i++)
-		want[i] = (char)tolower((unsigned char)name[i]);
-	want[i] = 0;
-	return strstr(low, want) != NULL;
-}
-
 static void set_aa(struct client *c, uint32_t aa)
 {
 	client_send(c, PROTO_SET_AA, 0, &(struct proto_set_aa){aa, 3}, sizeof(struct proto_set_aa),
@@ -236,7 +191,7 @@ static int through_daemon(const struct tmesh *m, uint32_t aa, bool depth, uint32
 	set_aa(c, aa);
 	set_depth(c, depth, PROTO_DEPTH_LESS, 1);
 	send_mesh(c, m);
-	a = sync_answer(c);
+	a = client_answer(c);
 	CHECK(a.synced && a.errors == 0, "MESH answered by ERROR: %s", a.text);
 	if (client_present_wait(c))
 		bad = front_differences(ref);
@@ -419,7 +374,7 @@ static int pierce_run(void (*setup)(struct client *c), uint32_t (*want)(double x
 	set_aa(c, PROTO_AA_NONE);
 	set_depth(c, 1, PROTO_DEPTH_LESS, 1);
 	setup(c);
-	a = sync_answer(c);
+	a = client_answer(c);
 	if (a.errors == 0 && client_present_wait(c))
 		bad = pierce_check(want);
 	CHECK(a.synced && a.errors == 0, "ERROR %s", a.text);
@@ -538,7 +493,7 @@ static void depth_memory_counts_and_is_zero_unused(void)
 	/* CLEAR_DEPTH brings the depth buffer without a draw's scratch */
 	client_send(c, PROTO_CLEAR_DEPTH, 0, &(struct proto_clear_depth){1},
 		    sizeof(struct proto_clear_depth), NULL, 0);
-	a = sync_answer(c);
+	a = client_answer(c);
 	CHECK(a.errors == 0, "CLEAR_DEPTH with a depth buffer that fits refused: %s", a.text);
 	code = 0;
 	CHECK(snapshot(c, &code) == 0 && code == PROTO_ERR_LIMIT,
@@ -552,13 +507,13 @@ static void depth_memory_counts_and_is_zero_unused(void)
 	client_layer(c, 0, 0, w, h, 0, true);
 	set_depth(c, 1, PROTO_DEPTH_LESS, 1);
 	send_mesh(c, &m);
-	a = sync_answer(c);
-	CHECK(a.errors == 1 && a.code == PROTO_ERR_LIMIT && names(a.text, "mesh"),
+	a = client_answer(c);
+	CHECK(a.errors == 1 && a.code == PROTO_ERR_LIMIT && text_names(a.text, "mesh"),
 	      "MESH with depth over the limit answered %d errors, %u '%s'", a.errors, a.code,
 	      a.text);
 	set_depth(c, 0, PROTO_DEPTH_LESS, 1);
 	send_mesh(c, &m);
-	a = sync_answer(c);
+	a = client_answer(c);
 	CHECK(a.errors == 0, "the same MESH without depth refused: %s", a.text);
 	client_close(c);
 }
@@ -576,8 +531,8 @@ static void refused(const char *what, const struct tmesh *m, uint32_t code)
 	client_clear(c, BACKGROUND);
 	set_depth(c, 1, PROTO_DEPTH_LESS, 1);
 	n = send_mesh(c, m);
-	a = sync_answer(c);
-	CHECK(a.errors == 1 && a.request == n && a.code == code && names(a.text, "mesh"),
+	a = client_answer(c);
+	CHECK(a.errors == 1 && a.request == n && a.code == code && text_names(a.text, "mesh"),
 	      "%s: answered %d errors, the first {%u, %s, '%s'}", what, a.errors, a.request,
 	      proto_error_name(a.code), a.text);
 	for (int i = 0; i < W * H; i++)
@@ -615,7 +570,7 @@ static double timed(struct client *c, const struct tmesh *m, struct answer *a)
 
 	clock_gettime(CLOCK_MONOTONIC, &t0);
 	send_mesh(c, m);
-	*a = sync_answer(c);
+	*a = client_answer(c);
 	clock_gettime(CLOCK_MONOTONIC, &t1);
 	return (double)(t1.tv_sec - t0.tv_sec) * 1e3 + (double)(t1.tv_nsec - t0.tv_nsec) / 1e6;
 }
@@ -643,7 +598,7 @@ static void hostile_meshes_are_bounded(void)
 		m.idx[i] = i % 3;
 	client_layer(c, 0, 0, 800, 480, 0, true);
 	ms = timed(c, &m, &a);
-	CHECK(a.errors == 1 && a.code == PROTO_ERR_LIMIT && names(a.text, "mesh"),
+	CHECK(a.errors == 1 && a.code == PROTO_ERR_LIMIT && text_names(a.text, "mesh"),
 	      "80,000 full-layer triangles: %d errors, '%s'", a.errors, a.text);
 	CHECK(ms < 1000, "the refusal took %.0f ms", ms);
 	free(m.idx);
@@ -855,7 +810,7 @@ static void oversized_tessellations_are_refused(void)
 	clock_gettime(CLOCK_MONOTONIC, &t0);
 	tessellate(c, p, &n, 1, PROTO_FILL_NONZERO, &t);
 	clock_gettime(CLOCK_MONOTONIC, &t1);
-	CHECK(t.a.errors == 1 && t.a.code == PROTO_ERR_LIMIT && names(t.a.text, "tessellate") &&
+	CHECK(t.a.errors == 1 && t.a.code == PROTO_ERR_LIMIT && text_names(t.a.text, "tessellate") &&
 		      t.events == 0,
 	      "a random polygon of 65,536 points: %d errors, '%s', %u events", t.a.errors, t.a.text,
 	      t.events);
@@ -866,8 +821,8 @@ static void oversized_tessellations_are_refused(void)
 		p[i] = (struct proto_point){(float)(80 + 50 * cos(2 * M_PI * i / n)),
 					    (float)(60 + 50 * sin(2 * M_PI * i / n))};
 	tessellate(c, p, &n, 1, PROTO_FILL_NONZERO, &t);
-	CHECK(t.a.errors == 1 && t.a.code == PROTO_ERR_LIMIT && names(t.a.text, "tessellate") &&
-		      names(t.a.text, "event queue") && t.events == 0,
+	CHECK(t.a.errors == 1 && t.a.code == PROTO_ERR_LIMIT && text_names(t.a.text, "tessellate") &&
+		      text_names(t.a.text, "event queue") && t.events == 0,
 	      "a circle of 10,000 points: %d errors, '%s', %u events", t.a.errors, t.a.text,
 	      t.events);
 	free(t.tri);
