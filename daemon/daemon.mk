@@ -101,7 +101,7 @@ $(B)/tests/test_textures: $(B)/daemon/textures.o
 # drive, ahead of the libraries those use.
 DAEMON_SESSION_OBJ := $(addprefix $(B)/daemon/,session.o request.o snapshot.o conn.o band.o \
 		       layer.o buffers.o compositor.o convert.o damage.o log.o \
-		       textures.o request_texture.o)
+		       textures.o request_texture.o request_buffers.o)
 $(B)/tests/test_conn: $(B)/tests/unit/test_conn.o $(B)/daemon/conn.o $(B)/daemon/log.o $(PROTO_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
 $(B)/tests/test_request: $(B)/tests/unit/test_request.o $(DAEMON_SESSION_OBJ) $(PROTO_LIB) \
@@ -112,3 +112,4 @@ $(B)/tests/test_compositor: $(B)/daemon/compositor.o $(B)/daemon/layer.o $(B)/da
 # spec.o needs proto after it: the library is linked before these objects.
 $(B)/tests/test_backend: $(B)/daemon/backends/spec.o $(B)/daemon/log.o $(B)/proto/proto.o
 $(B)/tests/test_layer: $(B)/daemon/layer.o $(B)/daemon/buffers.o $(B)/daemon/damage.o
+$(B)/tests/test_buffers: $(B)/daemon/buffers.o
