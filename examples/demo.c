@@ -5,7 +5,9 @@
  * and nonzero stars, wide polylines with miter, round and bevel joins, a
  * fan of hairlines and a Gouraud-shaded cube in perspective, cut by a
  * translucent plane through the depth buffer, the cube's faces tinting a
- * brick texture, and a PNG logo with an alpha channel; the upper one is a
+ * brick texture, a depth of field panel averaged in the accumulation
+ * buffer, a motion-blurred wheel, stripes seen through a star in the
+ * antialiased mask, and a PNG logo with an alpha channel; the upper one is a
  * translucent panel with rings, placed over part of it. Once both frames are on screen it runs the
  * command given after "--" (e.g. rasterctl snapshot demo.png) while the
  * layers are still shown, and exits with that command's status.
@@ -213,6 +215,172 @@ static void cube(struct rd_conn *c, float cx, float cy, float size)
 	rd_free_buffers(c, RD_BUFFER_DEPTH);
 }
 
+/* n points on a circle around (cx, cy), from angle a0, counter-clockwise on screen. */
+static void disc(struct rd_dpoint *p, int n, double cx, double cy, double r, double a0)
+{
+	for (int i = 0; i < n; i++) {
+		double a = a0 - 2 * PI * i / n;
+
+		p[i] = (struct rd_dpoint){cx + r * cos(a), cy + r * sin(a)};
+	}
+}
+
+/* A five-pointed star around (cx, cy): ten points, the inner ones at 0.45 r. */
+static void star_points(struct rd_dpoint *p, double cx, double cy, double r)
+{
+	for (int i = 0; i < 10; i++) {
+		double a = -PI / 2 + PI * i / 5, q = i % 2 ? 0.45 * r : r;
+
+		p[i] = (struct rd_dpoint){cx + q * cos(a), cy + q * sin(a)};
+	}
+}
+
+/* The depth of field panel's views: DOF_VIEWS points of a sunflower spiral over the lens. */
+#define DOF_VIEWS 16
+
+/*
+ * One view of the depth of field scene through the lens point (lx, ly): a
+ * shape at depth z moves by the lens offset times (z - focus) / z, so the
+ * star at the focal depth stays put and the others smear when the views
+ * are averaged.
+ */
+static void dof_view(struct rd_conn *c, float x, float y, float w, float h, double lx,
+		     double ly)
+{
+	static const struct {
+		double u, v, r, z;
+		uint32_t argb;
+	} shapes[] = {
+		{0.14, 0.28, 0.09, 5.0, 0xff5ad1ff}, {0.38, 0.24, 0.09, 5.0, 0xff83d483},
+		{0.62, 0.28, 0.09, 5.0, 0xffb07cff}, {0.86, 0.24, 0.09, 5.0, 0xff5ad1ff},
+		{0.50, 0.56, 0.30, 2.0, 0xffffe066}, {0.14, 0.82, 0.26, 1.1, 0xffef476f},
+		{0.88, 0.84, 0.22, 1.1, 0xff06d6a0},
+	};
+	const double focus = 2.0;
+	struct rd_dpoint p[48];
+
+	rd_clear(c, 0xff1d2b44);
+	rd_set_color(c, 0xff2c4064);
+	rd_rect(c, x, y + h * 0.62f, w, h * 0.38f);
+	for (size_t i = 0; i < sizeof(shapes) / sizeof(shapes[0]); i++) {
+		double k = (shapes[i].z - focus) / shapes[i].z;
+		double cx = x + w * shapes[i].u + lx * k, cy = y + h * shapes[i].v + ly * k;
+		uint32_t n = shapes[i].z == focus ? 10 : 48;
+
+		if (n == 10)
+			star_points(p, cx, cy, h * shapes[i].r);
+		else
+			disc(p, 48, cx, cy, h * shapes[i].r, 0);
+		rd_set_color(c, shapes[i].argb);
+		rd_polygon_d(c, p, &n, 1);
+	}
+}
+
+/*
+ * Depth of field with the accumulation buffer: the panel's scene drawn
+ * DOF_VIEWS times through points spread over a lens of radius aperture,
+ * each view added with weight 1/DOF_VIEWS, the sum returned: the far row
+ * of dots and the near discs blurred, the star at the focal depth sharp.
+ */
+static void depth_of_field(struct rd_conn *c, float x, float y, float w, float h,
+			   double aperture)
+{
+	const double golden = PI * (3 - sqrt(5));
+
+	rd_set_fill_rule(c, RD_FILL_NONZERO);
+	rd_set_clip(c, (int32_t)x, (int32_t)y, (uint32_t)w, (uint32_t)h);
+	for (int i = 0; i < DOF_VIEWS; i++) {
+		double r = aperture * sqrt((i + 0.5) / DOF_VIEWS), a = i * golden;
+
+		dof_view(c, x, y, w, h, r * cos(a), r * sin(a));
+		rd_accum(c, i ? RD_ACCUM_ACCUM : RD_ACCUM_LOAD, 1.0f / DOF_VIEWS);
+	}
+	rd_accum(c, RD_ACCUM_RETURN, 1);
+	rd_reset_clip(c);
+	rd_free_buffers(c, RD_BUFFER_ACCUM);
+	rd_set_stroke(c, 2, RD_CAP_BUTT, RD_JOIN_MITER, 4);
+	rd_set_color(c, 0xc0ffffff);
+	rd_polyline(c, (struct rd_point[]){{x, y}, {x + w, y}, {x + w, y + h}, {x, y + h}}, 4,
+		    true);
+	rd_set_stroke(c, 1, RD_CAP_BUTT, RD_JOIN_MITER, 4);
+}
+
+#define SPOKES 10
+
+/*
+ * A wheel turning half its spokes' spacing while the shutter is open: the
+ * spokes, hub and valve by MOTION, a rotation about the hub averaged over
+ * 48 instants; the tyre, which turning leaves as it is, drawn still.
+ */
+static void wheel(struct rd_conn *c, double cx, double cy, double r)
+{
+	const struct rd_motion turn = {
+		.pivot = {cx, cy}, .from = {0, 0, 0, 1}, .to = {0, 0, 0.3, 1},
+		.samples = 48, .time = RD_TIME_REGULAR,
+	};
+	struct rd_dpoint p[128];
+	uint32_t counts[SPOKES + 2];
+	double t = r * 0.045, len = r * 0.86;
+
+	/* every contour counter-clockwise on screen, so that nonzero fills their union */
+	for (int i = 0; i < SPOKES; i++) {
+		double a = 2 * PI * i / SPOKES, ca = cos(a), sa = sin(a);
+
+		p[4 * i] = (struct rd_dpoint){cx - sa * t, cy + ca * t};
+		p[4 * i + 1] = (struct rd_dpoint){cx + ca * len - sa * t, cy + sa * len + ca * t};
+		p[4 * i + 2] = (struct rd_dpoint){cx + ca * len + sa * t, cy + sa * len - ca * t};
+		p[4 * i + 3] = (struct rd_dpoint){cx + sa * t, cy - ca * t};
+		counts[i] = 4;
+	}
+	disc(p + 4 * SPOKES, 24, cx, cy, r * 0.16, 0);
+	counts[SPOKES] = 24;
+	disc(p + 4 * SPOKES + 24, 16, cx + r * 0.7, cy, r * 0.07, 0);
+	counts[SPOKES + 1] = 16;
+	rd_set_fill_rule(c, RD_FILL_NONZERO);
+	rd_set_color(c, 0xffe8eef8);
+	rd_motion(c, p, counts, SPOKES + 2, &turn);
+	disc(p, 64, cx, cy, r, 0);
+	disc(p + 64, 64, cx, cy, r * 0.84, 0);
+	rd_set_fill_rule(c, RD_FILL_EVEN_ODD);
+	rd_set_color(c, 0xff3a3f4a);
+	rd_polygon_d(c, p, (const uint32_t[]){64, 64}, 2);
+}
+
+/*
+ * Stripes seen through a star cut in the antialiased mask: the star is
+ * drawn into the mask only (colour writes off), then the stripes use the
+ * mask, so their edges along the star are as smooth as the star's own.
+ * The clip keeps the mask's work to the star's box.
+ */
+static void masked_star(struct rd_conn *c, double cx, double cy, double r)
+{
+	static const uint32_t colours[4] = {0xffef476f, 0xffffd166, 0xff06d6a0, 0xff118ab2};
+	int32_t x0 = (int32_t)floor(cx - r), y0 = (int32_t)floor(cy - r);
+	uint32_t side = (uint32_t)ceil(2 * r) + 2, ten = 10, four = 4;
+	double bw = side / 6.0;
+	struct rd_dpoint p[10];
+
+	star_points(p, cx, cy, r);
+	rd_set_clip(c, x0, y0, side, side);
+	rd_set_mask(c, false, true, RD_MASK_REPLACE);
+	rd_set_color_write(c, false);
+	rd_set_fill_rule(c, RD_FILL_NONZERO);
+	rd_polygon_d(c, p, &ten, 1);
+	rd_set_color_write(c, true);
+	rd_set_mask(c, true, false, RD_MASK_REPLACE);
+	for (int i = 0; i < 12; i++) {
+		double u = x0 - (double)side + i * bw, yb = y0 + (double)side;
+		struct rd_dpoint band[4] = {
+			{u, yb}, {u + bw, yb}, {u + bw + side, y0}, {u + side, y0}};
+
+		rd_set_color(c, colours[i % 4]);
+		rd_polygon_d(c, band, &four, 1);
+	}
+	rd_set_mask(c, false, false, RD_MASK_REPLACE);
+	rd_reset_clip(c);
+	rd_free_buffers(c, RD_BUFFER_MASK);
+}
+
 #define LOGO_TEXTURE 2
 
 /* The PNG at path drawn at its own size at (x, y), its alpha blended: 0, or 1 with a message. */
@@ -240,14 +408,18 @@ static int draw_background(struct rd_conn *c, const char *logo_path)
 
 	rd_layer(c, 0, 0, 0, 0, 0, true);
 	sky(c, w, h);
-	rosette(c, w * 0.16f, h * 0.30f, 110 * s);
-	star(c, w * 0.42f, h * 0.28f, 95 * s, 5, 2, RD_FILL_EVEN_ODD, 0xffffe066);
-	star(c, w * 0.42f, h * 0.665f, 80 * s, 7, 3, RD_FILL_EVEN_ODD, 0xfff78c6b);
-	star(c, w * 0.16f, h * 0.77f, 80 * s, 7, 3, RD_FILL_NONZERO, 0xff83d483);
-	zigzags(c, w * 0.56f, h * 0.08f);
+	rosette(c, w * 0.14f, h * 0.27f, 100 * s);
+	star(c, w * 0.38f, h * 0.26f, 88 * s, 5, 2, RD_FILL_EVEN_ODD, 0xffffe066);
+	star(c, w * 0.235f, h * 0.70f, 60 * s, 7, 3, RD_FILL_EVEN_ODD, 0xfff78c6b);
+	star(c, w * 0.085f, h * 0.70f, 60 * s, 7, 3, RD_FILL_NONZERO, 0xff83d483);
+	zigzags(c, w * 0.5f, h * 0.08f);
 	fan(c, w - 12, h - 12, 250 * s);
 	cube(c, w * 0.9f, h * 0.235f, 46 * s);
-	return logo_path ? logo(c, logo_path, floorf(w * 0.3f), floorf(h * 0.845f)) : 0;
+	depth_of_field(c, floorf(w * 0.33f), floorf(h * 0.54f), floorf(w * 0.24f),
+		       floorf(h * 0.26f), 9 * s);
+	wheel(c, w * 0.385, h * 0.9, 42 * s);
+	masked_star(c, w * 0.51, h * 0.9, 44 * s);
+	return logo_path ? logo(c, logo_path, floorf(w * 0.04f), floorf(h * 0.84f)) : 0;
 }
 
 static void draw_panel(struct rd_conn *c)
