@@ -17,8 +17,8 @@ _Static_assert((int)RD_ACCUM_RETURN == (int)PROTO_ACCUM_RETURN, "accumulation op
 _Static_assert((int)RD_TIME_STOCHASTIC == (int)PROTO_TIME_STOCHASTIC, "time samples");
 _Static_assert((int)RD_FLOOD_BOUNDARY == (int)PROTO_FLOOD_BOUNDARY, "flood modes");
 _Static_assert(RD_BUFFER_DEPTH == PROTO_BUFFER_DEPTH && RD_BUFFER_STENCIL == PROTO_BUFFER_STENCIL &&
-		       RD_BUFFER_MASK == PROTO_BUFFER_MASK && RD_BUFFER_ACCUM == PROTO_BUFFER_ACCUM &&
-		       RD_BUFFER_ALL == PROTO_BUFFER_ALL,
+		       RD_BUFFER_MASK == PROTO_BUFFER_MASK &&
+		       RD_BUFFER_ACCUM == PROTO_BUFFER_ACCUM && RD_BUFFER_ALL == PROTO_BUFFER_ALL,
 	       "buffers");
 _Static_assert(RD_CAPS_BUFFERS == PROTO_CAPS_BUFFERS, "caps");
 _Static_assert(sizeof(struct rd_pose) == sizeof(struct proto_pose), "poses");
@@ -28,8 +28,13 @@ int rd_set_stencil(struct rd_conn *c, bool enable, enum rd_stencil_func func, ui
 		   uint8_t write_mask)
 {
 	struct proto_set_stencil m = {
-		.enable = enable, .func = (uint32_t)func, .ref = ref, .mask = mask,
-		.write_mask = write_mask, .op_fail = (uint8_t)op_fail, .op_pass = (uint8_t)op_pass,
+		.enable = enable,
+		.func = (uint32_t)func,
+		.ref = ref,
+		.mask = mask,
+		.write_mask = write_mask,
+		.op_fail = (uint8_t)op_fail,
+		.op_pass = (uint8_t)op_pass,
 	};
 
 	/* a byte on the wire: a larger op would wrap into a valid one */
@@ -86,9 +91,14 @@ int rd_motion(struct rd_conn *c, const struct rd_dpoint *pts, const uint32_t *co
 	if (!m)
 		return -EINVAL;
 	h = (struct proto_motion){
-		.samples = m->samples, .time = (uint32_t)m->time, .seed = m->seed,
-		.ncontours = ncontours, .pivot_x = m->pivot.x, .pivot_y = m->pivot.y,
-		.from = pose(&m->from), .to = pose(&m->to),
+		.samples = m->samples,
+		.time = (uint32_t)m->time,
+		.seed = m->seed,
+		.ncontours = ncontours,
+		.pivot_x = m->pivot.x,
+		.pivot_y = m->pivot.y,
+		.from = pose(&m->from),
+		.to = pose(&m->to),
 	};
 	return draw_queue_runs(c, PROTO_MOTION, &h, sizeof(h), pts, counts, ncontours, true);
 }
@@ -116,9 +126,16 @@ static int take_stats(struct conn_reply *r, const struct proto_event *ev)
 	if (d->token != r->request)
 		return -EPROTO;
 	*s->out = (struct rd_stats){
-		.width = d->width, .height = d->height, .textures = d->textures,
-		.pixels = d->pixels, .depth = d->depth, .stencil = d->stencil, .mask = d->mask,
-		.accum = d->accum, .texture_bytes = d->texture_bytes, .total = d->total,
+		.width = d->width,
+		.height = d->height,
+		.textures = d->textures,
+		.pixels = d->pixels,
+		.depth = d->depth,
+		.stencil = d->stencil,
+		.mask = d->mask,
+		.accum = d->accum,
+		.texture_bytes = d->texture_bytes,
+		.total = d->total,
 		.limit = d->limit,
 	};
 	r->result = 0;

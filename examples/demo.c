@@ -244,8 +244,7 @@ static void star_points(struct rd_dpoint *p, double cx, double cy, double r)
  * star at the focal depth stays put and the others smear when the views
  * are averaged.
  */
-static void dof_view(struct rd_conn *c, float x, float y, float w, float h, double lx,
-		     double ly)
+static void dof_view(struct rd_conn *c, float x, float y, float w, float h, double lx, double ly)
 {
 	static const struct {
 		double u, v, r, z;
@@ -282,8 +281,7 @@ static void dof_view(struct rd_conn *c, float x, float y, float w, float h, doub
  * each view added with weight 1/DOF_VIEWS, the sum returned: the far row
  * of dots and the near discs blurred, the star at the focal depth sharp.
  */
-static void depth_of_field(struct rd_conn *c, float x, float y, float w, float h,
-			   double aperture)
+static void depth_of_field(struct rd_conn *c, float x, float y, float w, float h, double aperture)
 {
 	const double golden = PI * (3 - sqrt(5));
 
@@ -315,8 +313,11 @@ static void depth_of_field(struct rd_conn *c, float x, float y, float w, float h
 static void wheel(struct rd_conn *c, double cx, double cy, double r)
 {
 	const struct rd_motion turn = {
-		.pivot = {cx, cy}, .from = {0, 0, 0, 1}, .to = {0, 0, 0.3, 1},
-		.samples = 48, .time = RD_TIME_REGULAR,
+		.pivot = {cx, cy},
+		.from = {0, 0, 0, 1},
+		.to = {0, 0, 0.3, 1},
+		.samples = 48,
+		.time = RD_TIME_REGULAR,
 	};
 	struct rd_dpoint p[128];
 	uint32_t counts[SPOKES + 2];

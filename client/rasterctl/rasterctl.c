@@ -93,7 +93,8 @@ static void usage(FILE *f)
 	      "  (see SCENE.md).\n"
 	      "\n"
 	      "COLOR is 0xRRGGBB or 0xAARRGGBB. The socket is PATH, else\n"
-	      "$RASTERD_SOCKET, else " RD_DEFAULT_SOCKET ".\n", f);
+	      "$RASTERD_SOCKET, else " RD_DEFAULT_SOCKET ".\n",
+	      f);
 }
 
 /* 0, or 1 when connecting failed (reported). */
@@ -218,9 +219,9 @@ static int exec_buffers(struct ctl *ctl, const struct scene_cmd *c)
 
 	switch (c->op) {
 	case SCENE_STENCIL:
-		return rd_set_stencil(conn, c->u.stencil.enable, c->u.stencil.func, c->u.stencil.ref,
-				      c->u.stencil.mask, c->u.stencil.op_fail, c->u.stencil.op_pass,
-				      c->u.stencil.write_mask);
+		return rd_set_stencil(conn, c->u.stencil.enable, c->u.stencil.func,
+				      c->u.stencil.ref, c->u.stencil.mask, c->u.stencil.op_fail,
+				      c->u.stencil.op_pass, c->u.stencil.write_mask);
 	case SCENE_CLEAR_STENCIL:
 		return rd_clear_stencil(conn, c->u.clear);
 	case SCENE_MASK:
@@ -450,7 +451,7 @@ static const char *format_name(uint32_t format)
 static void print_caps(uint32_t caps)
 {
 	static const char *const names[] = {"layers",  "snapshot", "mesh",   "tessellate",
-					    "texture", "blend",    "buffers"};
+					    "texture", "blend",	   "buffers"};
 	uint32_t known = (1u << (sizeof(names) / sizeof(names[0]))) - 1;
 
 	fputs("caps     ", stdout);

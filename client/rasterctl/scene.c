@@ -435,7 +435,8 @@ static int parse_stencil(const char *const *args, size_t n, struct scene_cmd *cm
 	cmd->u.stencil.enable = true;
 	cmd->u.stencil.func = (enum rd_stencil_func)func;
 	if (n < 2 || !parse_u8(args[1], &cmd->u.stencil.ref))
-		return problem(why, "stencil reference is not 0 .. 255: '%.40s'", n > 1 ? args[1] : "");
+		return problem(why, "stencil reference is not 0 .. 255: '%.40s'",
+			       n > 1 ? args[1] : "");
 	if (n > 2 && !strchr(args[2], '=')) {
 		if (!parse_u8(args[2], &cmd->u.stencil.mask))
 			return problem(why, "stencil mask is not 0 .. 255: '%.40s'", args[2]);
@@ -448,8 +449,7 @@ static int parse_stencil(const char *const *args, size_t n, struct scene_cmd *cm
 }
 
 /* clearstencil V, clearmask V: 0 .. 255. */
-static int parse_clear_value(const char *const *args, size_t n, struct scene_cmd *cmd,
-			     char *why)
+static int parse_clear_value(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
 {
 	if (expect_args(n, 1, 1, why))
 		return -EINVAL;
@@ -488,8 +488,7 @@ static int parse_mask(const char *const *args, size_t n, struct scene_cmd *cmd, 
 	return 0;
 }
 
-static int parse_color_write(const char *const *args, size_t n, struct scene_cmd *cmd,
-			     char *why)
+static int parse_color_write(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
 {
 	if (expect_args(n, 1, 1, why))
 		return -EINVAL;
@@ -617,8 +616,10 @@ static int parse_flood(const char *const *args, size_t n, struct scene_cmd *cmd,
 			cmd->u.flood.connectivity = (uint32_t)(args[i][0] - '0');
 		} else if ((v = key_value(args[i], "boundary"))) {
 			if (!parse_color(v, &cmd->u.flood.boundary))
-				return problem(why, "boundary is not a colour (0xRRGGBB or "
-						    "0xAARRGGBB): '%.24s'", v);
+				return problem(why,
+					       "boundary is not a colour (0xRRGGBB or "
+					       "0xAARRGGBB): '%.24s'",
+					       v);
 			cmd->u.flood.mode = RD_FLOOD_BOUNDARY;
 		} else if ((v = key_value(args[i], "tol"))) {
 			if (!parse_u32(v, &cmd->u.flood.tolerance) || cmd->u.flood.tolerance > 255)
@@ -942,42 +943,42 @@ static const struct {
 	enum scene_op op;
 	parse_fn parse;
 } commands[] = {
-	{ "color", SCENE_COLOR, parse_color_cmd },
-	{ "aa", SCENE_AA, parse_aa },
-	{ "stroke", SCENE_STROKE, parse_stroke },
-	{ "fill-rule", SCENE_FILL_RULE, parse_fill_rule },
-	{ "clip", SCENE_CLIP, parse_clip },
-	{ "clear", SCENE_CLEAR, parse_color_cmd },
-	{ "line", SCENE_LINE, parse_four },
-	{ "polyline", SCENE_POLYLINE, parse_polyline },
-	{ "polygon", SCENE_POLYGON, parse_polygon },
-	{ "poly", SCENE_POLYGON, parse_polygon },
-	{ "segments", SCENE_SEGMENTS, parse_segments },
-	{ "polygons", SCENE_POLYGONS, parse_polygon },
-	{ "rect", SCENE_RECT, parse_four },
-	{ "layer", SCENE_LAYER, parse_layer },
-	{ "present", SCENE_PRESENT, parse_nothing },
-	{ "sync", SCENE_SYNC, parse_nothing },
-	{ "depth", SCENE_DEPTH, parse_depth },
-	{ "cleardepth", SCENE_CLEAR_DEPTH, parse_clear_depth },
-	{ "freebuffers", SCENE_FREE_BUFFERS, parse_free_buffers },
-	{ "method", SCENE_METHOD, parse_method },
-	{ "mesh", SCENE_MESH, parse_mesh },
-	{ "triangle", SCENE_MESH, parse_triangle },
-	{ "tessellate", SCENE_TESSELLATE, parse_polygon },
-	{ "blend", SCENE_BLEND, parse_blend },
-	{ "image", SCENE_IMAGE, parse_image },
-	{ "texture", SCENE_TEXTURE, parse_texture },
-	{ "texture-use", SCENE_TEXTURE_USE, parse_texture_use },
-	{ "texture-free", SCENE_TEXTURE_FREE, parse_texture_free },
-	{ "stencil", SCENE_STENCIL, parse_stencil },
-	{ "clearstencil", SCENE_CLEAR_STENCIL, parse_clear_value },
-	{ "mask", SCENE_MASK, parse_mask },
-	{ "clearmask", SCENE_CLEAR_MASK, parse_clear_value },
-	{ "colorwrite", SCENE_COLOR_WRITE, parse_color_write },
-	{ "accum", SCENE_ACCUM, parse_accum },
-	{ "motion", SCENE_MOTION, parse_motion },
-	{ "flood", SCENE_FLOOD, parse_flood },
+	{"color", SCENE_COLOR, parse_color_cmd},
+	{"aa", SCENE_AA, parse_aa},
+	{"stroke", SCENE_STROKE, parse_stroke},
+	{"fill-rule", SCENE_FILL_RULE, parse_fill_rule},
+	{"clip", SCENE_CLIP, parse_clip},
+	{"clear", SCENE_CLEAR, parse_color_cmd},
+	{"line", SCENE_LINE, parse_four},
+	{"polyline", SCENE_POLYLINE, parse_polyline},
+	{"polygon", SCENE_POLYGON, parse_polygon},
+	{"poly", SCENE_POLYGON, parse_polygon},
+	{"segments", SCENE_SEGMENTS, parse_segments},
+	{"polygons", SCENE_POLYGONS, parse_polygon},
+	{"rect", SCENE_RECT, parse_four},
+	{"layer", SCENE_LAYER, parse_layer},
+	{"present", SCENE_PRESENT, parse_nothing},
+	{"sync", SCENE_SYNC, parse_nothing},
+	{"depth", SCENE_DEPTH, parse_depth},
+	{"cleardepth", SCENE_CLEAR_DEPTH, parse_clear_depth},
+	{"freebuffers", SCENE_FREE_BUFFERS, parse_free_buffers},
+	{"method", SCENE_METHOD, parse_method},
+	{"mesh", SCENE_MESH, parse_mesh},
+	{"triangle", SCENE_MESH, parse_triangle},
+	{"tessellate", SCENE_TESSELLATE, parse_polygon},
+	{"blend", SCENE_BLEND, parse_blend},
+	{"image", SCENE_IMAGE, parse_image},
+	{"texture", SCENE_TEXTURE, parse_texture},
+	{"texture-use", SCENE_TEXTURE_USE, parse_texture_use},
+	{"texture-free", SCENE_TEXTURE_FREE, parse_texture_free},
+	{"stencil", SCENE_STENCIL, parse_stencil},
+	{"clearstencil", SCENE_CLEAR_STENCIL, parse_clear_value},
+	{"mask", SCENE_MASK, parse_mask},
+	{"clearmask", SCENE_CLEAR_MASK, parse_clear_value},
+	{"colorwrite", SCENE_COLOR_WRITE, parse_color_write},
+	{"accum", SCENE_ACCUM, parse_accum},
+	{"motion", SCENE_MOTION, parse_motion},
+	{"flood", SCENE_FLOOD, parse_flood},
 };
 
 #define NCOMMANDS (sizeof(commands) / sizeof(commands[0]))

@@ -34,7 +34,8 @@ static struct daemon d;
 static int show(struct rd_conn *c, uint32_t *px)
 {
 	int64_t frame = rd_present(c);
-	int ret = frame < 0 ? (int)frame : rd_wait_presented(c, (uint32_t)frame, HARNESS_TIMEOUT_MS);
+	int ret =
+		frame < 0 ? (int)frame : rd_wait_presented(c, (uint32_t)frame, HARNESS_TIMEOUT_MS);
 
 	return ret ? ret : rd_snapshot(c, 0, 0, W, H, px);
 }
@@ -67,8 +68,8 @@ static void test_stats_count_each_buffer(void)
 		return;
 	CHECK(rd_info(c)->caps & RD_CAPS_BUFFERS, "caps 0x%x without buffers", rd_info(c)->caps);
 	CHECK(rd_stats(c, &s0) == 0, "stats");
-	CHECK(s0.width == W && s0.height == H && s0.stencil == 0 && s0.mask == 0 &&
-		      s0.accum == 0 && s0.limit == rd_info(c)->max_client_memory,
+	CHECK(s0.width == W && s0.height == H && s0.stencil == 0 && s0.mask == 0 && s0.accum == 0 &&
+		      s0.limit == rd_info(c)->max_client_memory,
 	      "a new layer: %ux%u, stencil %llu, mask %llu, accum %llu, limit %llu", s0.width,
 	      s0.height, (unsigned long long)s0.stencil, (unsigned long long)s0.mask,
 	      (unsigned long long)s0.accum, (unsigned long long)s0.limit);
@@ -104,12 +105,12 @@ static int inside(const struct rd_dpoint *p, int n, double x, double y, double e
 	for (int i = 0, j = n - 1; i < n; j = i++) {
 		double ex = p[i].x - p[j].x, ey = p[i].y - p[j].y;
 		double t = ((x - p[j].x) * ex + (y - p[j].y) * ey) / (ex * ex + ey * ey);
-		double qx = p[j].x + fmin(1, fmax(0, t)) * ex, qy = p[j].y + fmin(1, fmax(0, t)) * ey;
+		double qx = p[j].x + fmin(1, fmax(0, t)) * ex,
+		       qy = p[j].y + fmin(1, fmax(0, t)) * ey;
 
 		if (hypot(x - qx, y - qy) < eps)
 			return -1;
-		if ((p[i].y > y) != (p[j].y > y) &&
-		    x < p[j].x + (y - p[j].y) * ex / ey)
+		if ((p[i].y > y) != (p[j].y > y) && x < p[j].x + (y - p[j].y) * ex / ey)
 			in = !in;
 	}
 	return in;
@@ -231,7 +232,7 @@ static void test_accum_mean_inside_the_clip(void)
 			uint32_t r = v >> 16 & 0xff;
 			/* 0x7f.8 and 0xdf.8: either neighbour is within the one rounding */
 			bool ok = in ? (r == 0x7f || r == 0x80) && g == 0x20 &&
-					       (bl == 0xdf || bl == 0xe0)
+						  (bl == 0xdf || bl == 0xe0)
 				     : v == 0xffff40ffu;
 
 			if (!ok && bad++ == 0)
@@ -271,7 +272,9 @@ static int local_motion(const struct rd_dpoint *dp, const uint32_t *counts,
 		.pivot = {m->pivot.x, m->pivot.y},
 		.from = {m->from.tx, m->from.ty, m->from.angle, m->from.scale},
 		.to = {m->to.tx, m->to.ty, m->to.angle, m->to.scale},
-		.samples = m->samples, .time = (enum raster_time)m->time, .seed = m->seed,
+		.samples = m->samples,
+		.time = (enum raster_time)m->time,
+		.seed = m->seed,
 	};
 	struct raster_ctx *ctx = raster_ctx_create();
 	struct raster_point p[4 * SPOKES];
@@ -288,8 +291,11 @@ static int local_motion(const struct rd_dpoint *dp, const uint32_t *counts,
 
 static void test_motion(void)
 {
-	struct rd_motion m = {.pivot = {60.25, 45.5}, .from = {0, 0, 0, 1}, .to = {0, 0, 0, 1},
-			      .samples = 8, .time = RD_TIME_REGULAR};
+	struct rd_motion m = {.pivot = {60.25, 45.5},
+			      .from = {0, 0, 0, 1},
+			      .to = {0, 0, 0, 1},
+			      .samples = 8,
+			      .time = RD_TIME_REGULAR};
 	struct rd_conn *c = open_conn();
 	uint32_t *a = calloc(W * H, 4), *b = calloc(W * H, 4), counts[SPOKES];
 	struct rd_dpoint p[4 * SPOKES];
@@ -318,8 +324,10 @@ static void test_motion(void)
 	for (int i = 0; i < W * H; i++)
 		bad += (a[i] & 0xffffff) != (b[i] & 0xffffff);
 	worst(a, b, 0xffe8eef8, BG, &partial);
-	CHECK(bad == 0 && partial > 500, "%d pixels differ from raster_fill_polygon_motion's, %d "
-	      "blurred", bad, partial);
+	CHECK(bad == 0 && partial > 500,
+	      "%d pixels differ from raster_fill_polygon_motion's, %d "
+	      "blurred",
+	      bad, partial);
 	CHECK(rd_sync(c, NULL) == 0, "nothing refused");
 out:
 	free(a);
@@ -350,7 +358,8 @@ static void bfs_fill(uint32_t *px, int x, int y, int conn, uint32_t boundary, ui
 				int nx = cx + dx, ny = cy + dy, j = ny * W + nx;
 
 				if ((dx && dy && conn == 4) || nx < 0 || nx >= W || ny < 0 ||
-				    ny >= H || seen[j] || (boundary ? px[j] == boundary : px[j] != seed))
+				    ny >= H || seen[j] ||
+				    (boundary ? px[j] == boundary : px[j] != seed))
 					continue;
 				seen[j] = true;
 				q[tail++] = j;
@@ -460,8 +469,8 @@ static void test_refusals_name_the_request(void)
 	CHECK(rd_free_buffers(c, 0x10) == 0 && refused(c), "buffer bit 4");
 	m.samples = 256;
 	m.time = RD_TIME_STOCHASTIC;
-	CHECK(rd_motion(c, tri, &three, 1, &m) == 0 && rd_flood(c, 200, 200, RD_FLOOD_SEED, 8, 0, 0) == 0 &&
-		      rd_sync(c, NULL) == 0,
+	CHECK(rd_motion(c, tri, &three, 1, &m) == 0 &&
+		      rd_flood(c, 200, 200, RD_FLOOD_SEED, 8, 0, 0) == 0 && rd_sync(c, NULL) == 0,
 	      "256 samples and a seed off the layer are no error");
 	rd_disconnect(c);
 }

@@ -234,8 +234,8 @@ static int read_motion(int fd, uint32_t count)
  */
 static void test_motion_limit(void)
 {
-	size_t room = PROTO_MAX_MESSAGE - sizeof(struct proto_header) -
-		      sizeof(struct proto_motion) - 4;
+	size_t room =
+		PROTO_MAX_MESSAGE - sizeof(struct proto_header) - sizeof(struct proto_motion) - 4;
 	uint32_t count = (uint32_t)(room / 8) + 1;
 	struct rd_dpoint *pts = calloc(count, sizeof(*pts));
 	struct peer_fixture f;
@@ -288,7 +288,7 @@ static void test_bad_arguments_queue_nothing(void)
 	CHECK(rd_set_stencil(f.c, true, RD_STENCIL_ALWAYS, 1, 0xff, RD_STENCIL_KEEP,
 			     (enum rd_stencil_op)256, 0xff) == -EINVAL,
 	      "pass op 256");
-	CHECK(rd_set_stencil(f.c, true, RD_STENCIL_ALWAYS, 1, 0xff, (enum rd_stencil_op)-1,
+	CHECK(rd_set_stencil(f.c, true, RD_STENCIL_ALWAYS, 1, 0xff, (enum rd_stencil_op) - 1,
 			     RD_STENCIL_KEEP, 0xff) == -EINVAL,
 	      "op -1");
 	CHECK(rd_motion(f.c, pts, &three, 1, NULL) == -EINVAL, "NULL motion");
@@ -309,10 +309,18 @@ static void test_bad_arguments_queue_nothing(void)
 static struct proto_stats_data stats_for(uint32_t token)
 {
 	return (struct proto_stats_data){
-		.token = token, .width = 640, .height = 480, .textures = 3,
-		.pixels = 2ull * 640 * 480 * 4, .depth = 640 * 480 * 4, .stencil = 640 * 480,
-		.mask = 640 * 480 + 1, .accum = 16ull * 640 * 480, .texture_bytes = 1ull << 33,
-		.total = 0x123456789abcdefull, .limit = 1ull << 40,
+		.token = token,
+		.width = 640,
+		.height = 480,
+		.textures = 3,
+		.pixels = 2ull * 640 * 480 * 4,
+		.depth = 640 * 480 * 4,
+		.stencil = 640 * 480,
+		.mask = 640 * 480 + 1,
+		.accum = 16ull * 640 * 480,
+		.texture_bytes = 1ull << 33,
+		.total = 0x123456789abcdefull,
+		.limit = 1ull << 40,
 	};
 }
 
@@ -329,8 +337,9 @@ static void test_stats_answer(void)
 	CHECK(rd_stats(f.c, &s) == 0, "answered");
 	CHECK(s.width == d.width && s.height == d.height && s.textures == d.textures &&
 		      s.pixels == d.pixels && s.depth == d.depth && s.stencil == d.stencil &&
-		      s.mask == d.mask && s.accum == d.accum && s.texture_bytes == d.texture_bytes &&
-		      s.total == d.total && s.limit == d.limit,
+		      s.mask == d.mask && s.accum == d.accum &&
+		      s.texture_bytes == d.texture_bytes && s.total == d.total &&
+		      s.limit == d.limit,
 	      "every field as sent");
 	CHECK(peer_read(f.peer, buf, sizeof(buf), &f.r) == PROTO_ERR_NONE &&
 		      f.r.opcode == PROTO_STATS && f.r.u.stats.token == rd_last_request(f.c),
@@ -345,7 +354,8 @@ static void send_sync_done(int peer, uint32_t token)
 	peer_send(peer, PROTO_SYNC_DONE, 0, &s, sizeof(s), NULL, 0);
 }
 
-/* A daemon without the request refuses it: the errno at once, stats zeroed, not again by rd_sync. */
+/* A daemon without the request refuses it: the errno at once, stats zeroed, not again by rd_sync.
+ */
 static void test_stats_refused(void)
 {
 	struct proto_error_event e = {2, PROTO_ERR_BAD_OPCODE, 14};

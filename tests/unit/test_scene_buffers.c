@@ -36,7 +36,7 @@ static bool refused(const char *text, const char *word)
 	return parse(text) == -EINVAL && strstr(why, word);
 }
 
-static const char *const funcs[] = {"never",   "less",   "lequal",   "equal",
+static const char *const funcs[] = {"never",   "less",	 "lequal",   "equal",
 				    "greater", "gequal", "notequal", "always"};
 static const char *const ops[] = {"keep", "zero",      "replace",   "incr",
 				  "decr", "incr-wrap", "decr-wrap", "invert"};
@@ -46,8 +46,7 @@ static void test_stencil(void)
 	char line[96];
 	int good = 0;
 
-	CHECK(parse("stencil off") == 1 && cmd.op == SCENE_STENCIL && !cmd.u.stencil.enable,
-	      "off");
+	CHECK(parse("stencil off") == 1 && cmd.op == SCENE_STENCIL && !cmd.u.stencil.enable, "off");
 	CHECK(parse("stencil equal 1") == 1 && cmd.u.stencil.enable &&
 		      cmd.u.stencil.func == RD_STENCIL_EQUAL && cmd.u.stencil.ref == 1 &&
 		      cmd.u.stencil.mask == 0xff && cmd.u.stencil.write_mask == 0xff &&
@@ -59,7 +58,8 @@ static void test_stencil(void)
 			snprintf(line, sizeof(line), "stencil %s %d 0x%x pass=%s fail=%s wmask=%d",
 				 funcs[f], f * 32 + o, 0x80 | o, ops[o], ops[7 - o], 255 - o);
 			good += parse(line) == 1 && cmd.u.stencil.func == (enum rd_stencil_func)f &&
-				cmd.u.stencil.ref == f * 32 + o && cmd.u.stencil.mask == (0x80 | o) &&
+				cmd.u.stencil.ref == f * 32 + o &&
+				cmd.u.stencil.mask == (0x80 | o) &&
 				cmd.u.stencil.op_pass == (enum rd_stencil_op)o &&
 				cmd.u.stencil.op_fail == (enum rd_stencil_op)(7 - o) &&
 				cmd.u.stencil.write_mask == 255 - o;
@@ -165,8 +165,7 @@ static void test_free_buffers(void)
 		      cmd.u.buffers == (RD_BUFFER_MASK | RD_BUFFER_ACCUM),
 	      "mask accum");
 	CHECK(parse("freebuffers all") == 1 && cmd.u.buffers == RD_BUFFER_ALL, "all");
-	CHECK(parse("freebuffers depth stencil mask accum") == 1 &&
-		      cmd.u.buffers == RD_BUFFER_ALL,
+	CHECK(parse("freebuffers depth stencil mask accum") == 1 && cmd.u.buffers == RD_BUFFER_ALL,
 	      "the four are all");
 }
 
@@ -185,8 +184,8 @@ static void test_motion(void)
 		    "0 0 10 0 10 10 | 1 1 2 2 1 2") == 1 &&
 		      cmd.op == SCENE_MOTION,
 	      "parsed: %s", why);
-	CHECK(m->samples == 16 && m->time == RD_TIME_JITTER && m->seed == 16 &&
-		      m->pivot.x == 5.5 && m->pivot.y == -2,
+	CHECK(m->samples == 16 && m->time == RD_TIME_JITTER && m->seed == 16 && m->pivot.x == 5.5 &&
+		      m->pivot.y == -2,
 	      "samples, time, seed, pivot");
 	CHECK(pose_near(&m->from, 1, 2, -90, 0.5) && pose_near(&m->to, -3, 400, 360, 2),
 	      "poses, angles in radians: %.17g %.17g", m->from.angle, m->to.angle);
@@ -229,9 +228,8 @@ static void test_flood(void)
 	      "defaults: seed, 4, tol 0");
 	CHECK(parse("flood 0x10,2147483647 boundary=0x80ff0000 8 tol=255") == 1 &&
 		      cmd.u.flood.x == 16 && cmd.u.flood.y == 2147483647 &&
-		      cmd.u.flood.mode == RD_FLOOD_BOUNDARY &&
-		      cmd.u.flood.boundary == 0x80ff0000 && cmd.u.flood.connectivity == 8 &&
-		      cmd.u.flood.tolerance == 255,
+		      cmd.u.flood.mode == RD_FLOOD_BOUNDARY && cmd.u.flood.boundary == 0x80ff0000 &&
+		      cmd.u.flood.connectivity == 8 && cmd.u.flood.tolerance == 255,
 	      "boundary, 8, tol 255");
 	CHECK(parse("flood 1,1 boundary=0x00ff00") == 1 && cmd.u.flood.boundary == 0xff00ff00,
 	      "an opaque boundary");
