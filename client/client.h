@@ -2,11 +2,12 @@
 /*
  * librasterd internals shared by its files: the connection (conn.c), the
  * events it receives (events.c), the requests drawn (draw.c), textures and
- * images (texture.c), the layer's other buffers (buffers.c) and the replies
- * awaited in events (snapshot.c, tessellate.c, buffers.c's stats). conn.c and events.c call each
- * other (a write that meets a full socket reads events meanwhile; waiting for an event flushes
- * first); the other files call into those two, tessellate.c and buffers.c into draw.c's encoder of
- * polygons and texture.c into its encoder of coordinates.
+ * images (texture.c), the layer's other buffers (buffers.c) and the
+ * replies awaited in events (snapshot.c, tessellate.c, buffers.c's stats).
+ * conn.c and events.c call each other (a write that meets a full socket
+ * reads events meanwhile; waiting for an event flushes first); the other
+ * files call into those two, tessellate.c and buffers.c into draw.c's
+ * encoder of polygons and texture.c into its encoder of coordinates.
  */
 #ifndef CLIENT_H
 #define CLIENT_H
