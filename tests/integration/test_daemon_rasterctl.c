@@ -11,11 +11,14 @@
  * a PNG written here by libpng shows exactly its pixels, small (through
  * the socket) and large (in a memfd); a scene of textures, textured meshes
  * and blend operators shows what the same calls show; an unreadable PNG
- * exits 1 naming it, and nothing is shown.
+ * exits 1 naming it, and nothing is shown. A star made the stencil in a
+ * scene file clips what follows as the raster library's own stencil does,
+ * and `info` shows the stencil's bytes, none before its first use.
  *
  * rasterctl's layer lives as long as its connection, so each run ends with
  * `run -` on a pipe that is held open until the front page has been read.
  */
+#include <fcntl.h>
 #include <math.h>
 #include <png.h>
 #include <signal.h>
@@ -28,6 +31,7 @@
 #include "check.h"
 #include "harness.h"
 #include "oracle.h"
+#include "raster.h"
 #include "rasterd.h"
 
 #define W 160
@@ -963,13 +967,149 @@ static void unreadable_png_draws_nothing(void)
 	free(px);
 }
 
+/* A star written to the stencil alone, aliased; then an opaque rectangle and a band where it is 1.
+ */
+static const char star_scene[] =
+	"clear 0x203040\n"
+	"aa none\n"
+	"stencil always 1 pass=replace\n"
+	"colorwrite off\n"
+	"color 0xffffff\n"
+	"polygon 80 8 93.5 41.4 129.5 41.4 100.9 63.6 111.7 98.6 80 78 48.3 98.6 59.1 63.6 "
+	"30.5 41.4 66.5 41.4\n"
+	"colorwrite on\n"
+	"stencil equal 1 0xff fail=keep pass=keep wmask=0\n"
+	"aa exact\n"
+	"color 0xe0a040\n"
+	"rect 0 0 160 120\n"
+	"color 0x8040c0ff\n"
+	"polygon 0 60.5 160 20.25 160 50 0 90\n"
+	"stencil off\n"
+	"color 0xffffff\n"
+	"rect 2 2 10 10\n"
+	"present\n";
+
+/* star_scene drawn with the raster library into px (W * H, premultiplied): 0 or -1. */
+static int draw_star_locally(uint32_t *px)
+{
+	static const struct raster_point star[10] = {
+		{80, 8},  {93.5, 41.4}, {129.5, 41.4}, {100.9, 63.6}, {111.7, 98.6},
+		{80, 78}, {48.3, 98.6}, {59.1, 63.6},  {30.5, 41.4},  {66.5, 41.4}};
+	static const struct raster_point band[4] = {{0, 60.5}, {160, 20.25}, {160, 50}, {0, 90}};
+	const uint32_t ten = 10, four = 4;
+	struct raster_stencil_test write = {RASTER_STENCIL_ALWAYS,  1,	 0xff, RASTER_STENCIL_KEEP,
+					    RASTER_STENCIL_REPLACE, 0xff};
+	struct raster_stencil_test test = {RASTER_STENCIL_EQUAL, 1, 0xff, RASTER_STENCIL_KEEP,
+					   RASTER_STENCIL_KEEP,	 0};
+	struct raster_stencil st = {calloc(W * H, 1), W, H, W};
+	struct raster_target t = {&st, &write, NULL, NULL, RASTER_MASK_REPLACE, true};
+	struct raster_surface s = {px, W, H, W, {0, 0, W, H}, NULL};
+	struct raster_style style = raster_style_default();
+	struct raster_ctx *ctx = raster_ctx_create();
+	int err = ctx && st.v ? raster_clear(&s, NULL, 0xff203040) : -1;
+
+	s.target = &t;
+	style.aa = RASTER_AA_NONE;
+	style.color = 0xffffffff;
+	err = err ? err : raster_fill_polygon(ctx, &s, star, &ten, 1, &style);
+	t.stencil_test = &test;
+	t.no_color = false;
+	style.aa = RASTER_AA_EXACT;
+	style.color = 0xffe0a040;
+	err = err ? err : raster_fill_rect(ctx, &s, 0, 0, W, H, &style);
+	style.color = 0x8040c0ff;
+	err = err ? err : raster_fill_polygon(ctx, &s, band, &four, 1, &style);
+	s.target = NULL;
+	style.color = 0xffffffff;
+	err = err ? err : raster_fill_rect(ctx, &s, 2, 2, 10, 10, &style);
+	raster_ctx_destroy(ctx);
+	free(st.v);
+	return err ? -1 : 0;
+}
+
+/* A stencil star scene file shows what the raster library draws with the same stencil. */
+static void stencil_star_scene_equals_the_raster_library(void)
+{
+	const char *file = write_file("star.scene", star_scene);
+	const char *args[] = {"run", file, "run", "-", NULL};
+	uint32_t *px = calloc(W * H, 4);
+	struct front want = {.width = W, .height = H, .xrgb = px};
+	int star = 0, outside = 0;
+
+	CHECK(px && draw_star_locally(px) == 0, "drawn locally");
+	if (!px)
+		return;
+	for (int i = 0; i < W * H; i++) {
+		px[i] &= 0xffffff;
+		star += px[i] == 0xe0a040;
+		outside += px[i] == 0x203040;
+	}
+	CHECK(star > 1000 && outside > 5000,
+	      "the stencil clips: %d pixels of the star's colour, "
+	      "%d of the background",
+	      star, outside);
+	check_shows(args, &want, "stencil star scene against the raster library");
+	free(px);
+}
+
+/* Run rasterctl with args to the end, its standard output in out: the exit status. */
+static int ctl_output(const char *const *args, char *out, size_t cap)
+{
+	char path[128], err[512];
+	int fd, saved, status;
+	size_t n = 0;
+	FILE *f;
+
+	snprintf(path, sizeof(path), "%s/stdout.txt", dir);
+	fflush(stdout);
+	fd = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0600);
+	saved = dup(1);
+	if (fd < 0 || saved < 0 || dup2(fd, 1) < 0)
+		return -1;
+	close(fd);
+	status = ctl_run(args, err, sizeof(err));
+	dup2(saved, 1);
+	close(saved);
+	f = fopen(path, "r");
+	if (f) {
+		n = fread(out, 1, cap - 1, f);
+		fclose(f);
+	}
+	out[n] = '\0';
+	CHECK(!*err, "rasterctl wrote to stderr: %s", err);
+	return status;
+}
+
+/* `info`, clearstencil, `info` on one connection: the stencil's bytes 0, then 8 bits a pixel. */
+static void info_shows_the_stencil_bytes(void)
+{
+	const char *args[] = {"info", "clearstencil", "0", "info", NULL};
+	unsigned long long v[3] = {1, 1, 1};
+	char out[4096];
+	const char *p = out;
+	int n = 0;
+
+	CHECK(ctl_output(args, out, sizeof(out)) == 0, "rasterctl failed: %s", out);
+	while (n < 3 && (p = strstr(p, "memory    stencil ")) &&
+	       sscanf(p, "memory    stencil %llu bytes", &v[n]) == 1) {
+		n++;
+		p++;
+	}
+	CHECK(n == 2 && v[0] == 0 && v[1] == (unsigned long long)W * H,
+	      "%d stencil lines: %llu, %llu bytes", n, v[0], v[1]);
+	CHECK(strstr(out, " buffers\n") && strstr(out, "memory    total "), "caps and total: %s",
+	      out);
+	settled_black();
+}
+
 static void remove_dir(void)
 {
 	static const char *const files[] = {"every.scene",   "whole.png",     "part.png",
 					    "cut.scene",     "broken.scene",  "refused.scene",
 					    "far.scene",     "small.png",     "large.png",
 					    "a.png",	     "b.png",	      "texture.scene",
-					    "whole-png.png", "cut.png",	      "text.png"};
+					    "whole-png.png", "cut.png",	      "text.png",
+					    "star.scene",    "stdout.txt"};
 	char path[128];
 
 	for (size_t i = 0; i < sizeof(files) / sizeof(files[0]); i++) {
@@ -1003,6 +1143,8 @@ int main(void)
 	RUN(image_shows_the_files_pixels);
 	RUN(texture_scene_equals_the_same_calls);
 	RUN(unreadable_png_draws_nothing);
+	RUN(stencil_star_scene_equals_the_raster_library);
+	RUN(info_shows_the_stencil_bytes);
 	CHECK(daemon_stop(&d) == 0, "daemon did not exit cleanly");
 	CHECK(daemon_stop(&ref) == 0, "reference daemon did not exit cleanly");
 	remove_dir();
