@@ -59,7 +59,7 @@ $(B)/tests/integration/%: $(B)/tests/integration/%.o $(INTEG_DEPS)
 # The ones that drive the daemon through the client library link it too.
 $(B)/tests/integration/test_daemon_librasterd: $(B)/librasterd.a
 $(B)/tests/integration/test_daemon_client_api: $(B)/librasterd.a
-$(B)/tests/integration/test_daemon_buffers: $(B)/librasterd.a
+$(B)/tests/integration/test_daemon_librasterd_buffers: $(B)/librasterd.a
 # The rasterctl one runs $(B)/rasterctl and reads its PNGs with libpng.
 $(B)/tests/integration/test_daemon_rasterctl.o: CPPFLAGS += \
 	-DRASTERCTL_BIN='"$(abspath $(B)/rasterctl)"' $(PNG_CFLAGS)
