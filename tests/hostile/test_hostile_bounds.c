@@ -6,7 +6,9 @@
  * process): that client's frames must keep reaching the screen promptly
  * (p99 and max of PRESENT -> PRESENTED), the attacker must get its answer
  * (drawn, or LIMIT at once), a new client must be welcomed promptly, and
- * the daemon's memory must come back once the attacker leaves.
+ * the daemon's memory must come back once the attacker leaves. Among them
+ * the buffers' family: huge MOTIONs, a flood of a checkerboard over the
+ * memory limit, stencil and mask spam, ACCUM on a layer at the limit.
  * tests/hostile/README.md states the bounds.
  */
 #include <math.h>
@@ -319,6 +321,194 @@ static int error_before_sync(struct client *c, struct proto_event *ev)
 	return -1;
 }
 
+/*
+ * The buffers' family: MOTION, FLOOD, the stencil, the mask and
+ * accumulation at what the limits allow.
+ */
+
+/* MOTION of samples time samples of n random points (jittered), exact AA. */
+static void motion(struct client *c, uint32_t n, uint32_t samples)
+{
+	struct proto_set_aa aa = {PROTO_AA_EXACT, 0};
+	struct proto_motion m = {samples, PROTO_TIME_JITTER, 5, 1, W / 2, H / 2, {0, 0, 0, 1},
+				 {40, 25, 1.5, 1.25}};
+	size_t tail = 4 + n * sizeof(struct proto_point);
+	uint8_t *buf = malloc(tail);
+	struct proto_point *p = (struct proto_point *)(buf + 4);
+
+	memcpy(buf, &n, 4);
+	for (uint32_t i = 0; i < n; i++)
+		p[i] = (struct proto_point){rnd(W), rnd(H)};
+	client_send(c, PROTO_SET_AA, 0, &aa, sizeof(aa), NULL, 0);
+	client_send(c, PROTO_MOTION, 0, &m, sizeof(m), buf, tail);
+	free(buf);
+}
+
+static void motion_256(struct client *c, uint32_t n)
+{
+	motion(c, n, 256);
+}
+
+/* The same, through a stencil test and a mask (each draw costs its target's two steps). */
+static void motion_masked(struct client *c, uint32_t n)
+{
+	struct proto_set_stencil st = {1, PROTO_DEPTH_ALWAYS, 1, 0xff, 0xff, 0,
+				       PROTO_STENCIL_KEEP, PROTO_STENCIL_INCR, 0};
+	struct proto_set_mask mk = {1, 1, PROTO_MASK_INTERSECT};
+
+	client_send(c, PROTO_SET_STENCIL, 0, &st, sizeof(st), NULL, 0);
+	client_send(c, PROTO_SET_MASK, 0, &mk, sizeof(mk), NULL, 0);
+	motion(c, n, 64);
+}
+
+static void huge_motions_are_refused_or_split(void)
+{
+	attack("MOTION of 256 samples x 65,536 points", motion_256, 65536);
+	attack("MOTION of 256 samples x 2,000 points", motion_256, 2000);
+	attack("MOTION of 64 samples x 500 points, stencilled and masked", motion_masked, 500);
+}
+
+/*
+ * The client's layer made as large as leaves left bytes of its memory
+ * (a side of 2048), from what STATS says it holds beside the layer.
+ */
+static void layer_leaving(struct client *c, uint64_t left, uint32_t *w, uint32_t *h)
+{
+	struct proto_event ev;
+	struct proto_set_layer l = {0, 0, 2048, 16, 0, 1};
+	uint64_t base;
+
+	*w = *h = 0;
+	client_send(c, PROTO_STATS, 0, &(struct proto_stats){1}, 4, NULL, 0);
+	if (client_wait(c, PROTO_STATS_DATA, &ev, HARNESS_TIMEOUT_MS) != 1)
+		return;
+	base = ev.u.stats.total - ev.u.stats.pixels;
+	l.h = (uint32_t)((ev.u.stats.limit - base - left) / (8 * 2048));
+	*w = l.w, *h = l.h;
+	client_send(c, PROTO_SET_LAYER, 0, &l, sizeof(l), NULL, 0);
+}
+
+/*
+ * A 1-px checkerboard over all of a layer that leaves 2 MiB of the
+ * client's memory (aliased white diagonals x + y even on transparent),
+ * flooded 8-connected from a square of it: the region is every other pixel, each a run of its
+ * own, far more runs than the memory left holds.
+ */
+static void checkerboard_flood(struct client *c, uint32_t n)
+{
+	struct proto_set_aa aa = {PROTO_AA_NONE, 0};
+	struct proto_flood f = {0, 0, PROTO_FLOOD_SEED, 8, 0, 0};
+	struct proto_line *l;
+	uint32_t w, h, k = 0;
+
+	layer_leaving(c, 2u << 20, &w, &h);
+	l = malloc((w + h) / 2 * sizeof(*l) + sizeof(*l));
+	/* no CLEAR: one of a layer this size holds the loop over 100 ms (tests/hostile/README.md) */
+	client_send(c, PROTO_SET_AA, 0, &aa, sizeof(aa), NULL, 0);
+	client_color(c, 0xffffffffu);
+	for (uint32_t x = 0; x < w + h; x += 2)
+		l[k++] = (struct proto_line){{(float)x + 0.5f, 0.5f},
+					     {(float)x - (float)h + 0.5f, (float)h + 0.5f}};
+	client_send(c, PROTO_SEGMENTS, 0, &(struct proto_segments){k}, 4, l, k * sizeof(*l));
+	client_color(c, 0xff00ff00u);
+	for (uint32_t i = 0; i < n; i++)
+		client_send(c, PROTO_FLOOD, 0, &f, sizeof(f), NULL, 0);
+	free(l);
+}
+
+static void floods_over_the_memory_limit_are_refused(void)
+{
+	attack("FLOOD of a checkerboard over the memory limit", checkerboard_flood, 4);
+}
+
+/*
+ * n rounds of the stencil and mask requests on the full layer: set,
+ * clear, a stencilled, masked full-layer rectangle writing both, and
+ * FREE_BUFFERS, so that each round allocates them again.
+ */
+static void stencil_mask_spam(struct client *c, uint32_t n)
+{
+	struct proto_set_stencil st = {1, PROTO_DEPTH_LEQUAL, 3, 0xff, 0xff, 0,
+				       PROTO_STENCIL_INVERT, PROTO_STENCIL_INCR_WRAP, 0};
+	struct proto_set_mask mk = {1, 1, PROTO_MASK_UNION};
+	struct proto_rect r = {-5, -5, W + 10, H + 10};
+	struct proto_set_aa aa = {PROTO_AA_GRID4, 0};
+
+	client_send(c, PROTO_SET_AA, 0, &aa, sizeof(aa), NULL, 0);
+	client_color(c, 0x80406080u);
+	for (uint32_t i = 0; i < n; i++) {
+		client_send(c, PROTO_SET_STENCIL, 0, &st, sizeof(st), NULL, 0);
+		client_send(c, PROTO_CLEAR_STENCIL, 0, &(struct proto_clear_stencil){i & 0xff}, 4,
+			    NULL, 0);
+		client_send(c, PROTO_SET_MASK, 0, &mk, sizeof(mk), NULL, 0);
+		client_send(c, PROTO_CLEAR_MASK, 0, &(struct proto_clear_mask){i & 0x7f}, 4, NULL,
+			    0);
+		client_send(c, PROTO_RECT, 0, &r, sizeof(r), NULL, 0);
+		client_send(c, PROTO_FREE_BUFFERS, 0,
+			    &(struct proto_free_buffers){i % 2 ? PROTO_BUFFER_ALL : 0}, 4, NULL, 0);
+	}
+}
+
+static void stencil_and_mask_spam_is_spread(void)
+{
+	attack("stencil and mask requests, 1,000 rounds", stencil_mask_spam, 1000);
+}
+
+/*
+ * ACCUM on a layer that leaves 1 MiB of the client's memory: every one
+ * refused (LIMIT) at once; then the layer back to the output's size and
+ * n ACCUMs over all of it, each drawn at once and counted in the turn.
+ */
+static void accum_at_the_limit(struct client *c, uint32_t n)
+{
+	struct proto_set_layer full = {0, 0, 0, 0, 0, 1};
+	uint32_t w, h;
+
+	layer_leaving(c, 1u << 20, &w, &h);
+	for (uint32_t i = 0; i < 200; i++)
+		client_send(c, PROTO_ACCUM, 0, &(struct proto_accum){i % PROTO_ACCUM_OP_COUNT, 0.5f},
+			    8, NULL, 0);
+	client_send(c, PROTO_SET_LAYER, 0, &full, sizeof(full), NULL, 0);
+	for (uint32_t i = 0; i < n; i++)
+		client_send(c, PROTO_ACCUM, 0,
+			    &(struct proto_accum){i % PROTO_ACCUM_OP_COUNT, 1.0f / (float)(i + 1)},
+			    8, NULL, 0);
+}
+
+static void accum_at_the_memory_limit_is_refused(void)
+{
+	attack("ACCUM on a layer at the memory limit, then 2,000 on the output", accum_at_the_limit,
+	       2000);
+}
+
+/* SIGTERM during a MOTION drawn in bands: prompt. */
+static void sigterm_during_a_long_motion_ends_promptly(void)
+{
+	const char *const extra[] = {NULL};
+	struct daemon d2;
+	struct client *c;
+	double t0, ms;
+	int status;
+
+	if (daemon_start(&d2, "800x480", extra) < 0) {
+		CHECK(0, "second daemon_start");
+		return;
+	}
+	c = client_open(&d2);
+	CHECK(c != NULL, "attacker not welcomed");
+	for (int i = 0; c && i < 4; i++)
+		motion(c, 2000, 256);
+	usleep(300000);
+	t0 = attack_now_ms();
+	status = daemon_stop(&d2);
+	ms = attack_now_ms() - t0;
+	printf("# SIGTERM during long motions: exit %d in %.1f ms\n", status, ms);
+	CHECK(status == 0, "exit status %d", status);
+	CHECK(ms <= attack_scaled(SIGTERM_MS), "SIGTERM -> exit took %.1f ms > %.0f ms", ms,
+	      attack_scaled(SIGTERM_MS));
+	client_close(c);
+}
+
 static void layer_offset_int32_min_refused(void)
 {
 	struct client *c = client_open(&d);
@@ -390,6 +580,11 @@ int main(void)
 	RUN(flat_polygons_are_refused);
 	RUN(sigterm_during_a_long_draw_ends_promptly);
 	RUN(draw_past_its_cpu_time_is_stopped);
+	RUN(huge_motions_are_refused_or_split);
+	RUN(floods_over_the_memory_limit_are_refused);
+	RUN(stencil_and_mask_spam_is_spread);
+	RUN(accum_at_the_memory_limit_is_refused);
+	RUN(sigterm_during_a_long_motion_ends_promptly);
 	CHECK(daemon_stop(&d) == 0, "daemon exits cleanly");
 	return check_done();
 }
