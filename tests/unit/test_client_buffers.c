@@ -260,8 +260,13 @@ static void test_motion_limit(void)
 	      "float64 at the limit queued");
 	pid = fork();
 	if (pid == 0) {
+		int ret;
+
 		close(rd_fd(f.c));
-		_exit(read_motion(f.peer, count));
+		ret = read_motion(f.peer, count);
+
+		free(pts);
+		_exit(ret);
 	}
 	CHECK(pid > 0 && rd_flush(f.c) == 0, "written");
 	fixture_stop(&f);
