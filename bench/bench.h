@@ -57,5 +57,8 @@ int bench_cost(const struct bench_opts *o);
 
 /* Motion blur's error against time by instants and placement, and the wagon wheel ("accuracy", "motion" lines). */
 int bench_motion(const struct bench_opts *o);
+/* Draws through a stencil test (and a clip mask) against the same draws without ("target" lines).
+ */
+int bench_target(const struct bench_opts *o);
 
 #endif

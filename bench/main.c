@@ -3,7 +3,7 @@
  * rasterbench: the rasterizer's benchmark.
  *
  *   rasterbench [--quick] [--reps N] [--csv FILE]
- *               [accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|motion]...
+ *               [accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|motion|target]...
  *
  * Runs the named parts in order (all of them when none is named) and exits
  * non-zero when a part could not run; missed targets are reported with
@@ -30,6 +30,7 @@ static const struct part parts[] = {
 	{"texture", bench_texture},
 	{"cost", bench_cost},
 	{"motion", bench_motion},
+	{"target", bench_target},
 };
 
 #define NPARTS (sizeof(parts) / sizeof(parts[0]))
@@ -37,7 +38,7 @@ static const struct part parts[] = {
 static int usage(void)
 {
 	fprintf(stderr, "usage: rasterbench [--quick] [--reps N] [--csv FILE] "
-			"[accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|motion]...\n");
+			"[accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|motion|target]...\n");
 	return 2;
 }
 
