@@ -52,6 +52,12 @@ int bench_texture(const struct bench_opts *o);
 /* Each blend operator against SRC_OVER and against cairo's same operator ("blend" lines). */
 int bench_blend(const struct bench_opts *o);
 
+/* Temporal antialiasing through the accumulation buffer: error and time against frames ("accuracy" lines). */
+int bench_accum(const struct bench_opts *o);
+
+/* Flood fills against wmemset of the same pixels and a per-pixel search ("bench flood" lines). */
+int bench_flood(const struct bench_opts *o);
+
 /* The daemon's cost model against image, textured mesh and texture work times ("cost" lines). */
 int bench_cost(const struct bench_opts *o);
 

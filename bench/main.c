@@ -3,7 +3,7 @@
  * rasterbench: the rasterizer's benchmark.
  *
  *   rasterbench [--quick] [--reps N] [--csv FILE]
- *               [accuracy|compare|scaling|tessellate|mesh|blend|texture|cost]...
+ *               [accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|accum|flood]...
  *
  * Runs the named parts in order (all of them when none is named) and exits
  * non-zero when a part could not run; missed targets are reported with
@@ -29,6 +29,8 @@ static const struct part parts[] = {
 	{"blend", bench_blend},
 	{"texture", bench_texture},
 	{"cost", bench_cost},
+	{"accum", bench_accum},
+	{"flood", bench_flood},
 };
 
 #define NPARTS (sizeof(parts) / sizeof(parts[0]))
@@ -36,7 +38,7 @@ static const struct part parts[] = {
 static int usage(void)
 {
 	fprintf(stderr, "usage: rasterbench [--quick] [--reps N] [--csv FILE] "
-			"[accuracy|compare|scaling|tessellate|mesh|blend|texture|cost]...\n");
+			"[accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|accum|flood]...\n");
 	return 2;
 }
 
