@@ -3,7 +3,7 @@
  * rasterbench: the rasterizer's benchmark.
  *
  *   rasterbench [--quick] [--reps N] [--csv FILE]
- *               [accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|motion|target]...
+ *               [accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|motion|target|accum|flood]...
  *
  * Runs the named parts in order (all of them when none is named) and exits
  * non-zero when a part could not run; missed targets are reported with
@@ -31,6 +31,8 @@ static const struct part parts[] = {
 	{"cost", bench_cost},
 	{"motion", bench_motion},
 	{"target", bench_target},
+	{"accum", bench_accum},
+	{"flood", bench_flood},
 };
 
 #define NPARTS (sizeof(parts) / sizeof(parts[0]))
@@ -38,7 +40,8 @@ static const struct part parts[] = {
 static int usage(void)
 {
 	fprintf(stderr, "usage: rasterbench [--quick] [--reps N] [--csv FILE] "
-			"[accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|motion|target]...\n");
+			"[accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|motion|target|accum|"
+			"flood]...\n");
 	return 2;
 }
 
