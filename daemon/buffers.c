@@ -2,8 +2,8 @@
 /* A layer's extra buffers: allocated on first use, freed by name or all at once. */
 #include <errno.h>
 #include <float.h>
-#include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 
 #include "buffers.h"
 
@@ -102,11 +102,29 @@ uint64_t buffers_bytes(const struct layer_buffers *b)
 	return buffers_held(b, PROTO_BUFFER_ALL);
 }
 
+/*
+ * The buffers are mapped, not taken from malloc: their pages go back to
+ * the system when they are freed, whatever malloc keeps, and come zeroed,
+ * which is the stencil's and the accumulation buffer's first value.
+ */
+static void *map(size_t bytes)
+{
+	void *p = mmap(NULL, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+
+	return p == MAP_FAILED ? NULL : p;
+}
+
+static void unmap(void *p, uint32_t kind, int32_t w, int32_t h)
+{
+	if (p)
+		munmap(p, buffers_kind_bytes(kind, (uint32_t)w, (uint32_t)h));
+}
+
 /* Allocate one kind's buffer of w x h, filled with its first value: 0 or -ENOMEM. */
 static int alloc_one(struct layer_buffers *b, uint32_t kind, uint32_t w, uint32_t h)
 {
 	size_t n = (size_t)w * h;
-	void *p = malloc(n * pixel_bytes(kind));
+	void *p = map(n * pixel_bytes(kind));
 	int32_t iw = (int32_t)w, ih = (int32_t)h;
 
 	if (!p)
@@ -118,7 +136,6 @@ static int alloc_one(struct layer_buffers *b, uint32_t kind, uint32_t w, uint32_
 			b->depth.z[i] = FLT_MAX;
 		break;
 	case PROTO_BUFFER_STENCIL:
-		memset(p, 0, n);
 		b->stencil = (struct raster_stencil){p, iw, ih, iw};
 		break;
 	case PROTO_BUFFER_MASK:
@@ -126,8 +143,6 @@ static int alloc_one(struct layer_buffers *b, uint32_t kind, uint32_t w, uint32_
 		b->mask = (struct raster_mask){p, iw, ih, iw};
 		break;
 	default:
-		/* all bits zero is 0.0f */
-		memset(p, 0, n * pixel_bytes(kind));
 		b->accum = (struct raster_accum){p, iw, ih, 4 * iw};
 		break;
 	}
@@ -166,19 +181,19 @@ int buffers_alloc(struct layer_buffers *b, uint32_t which, uint32_t w, uint32_t 
 void buffers_free(struct layer_buffers *b, uint32_t which)
 {
 	if (which & PROTO_BUFFER_DEPTH) {
-		free(b->depth.z);
+		unmap(b->depth.z, PROTO_BUFFER_DEPTH, b->depth.width, b->depth.height);
 		b->depth = (struct raster_depth){0};
 	}
 	if (which & PROTO_BUFFER_STENCIL) {
-		free(b->stencil.v);
+		unmap(b->stencil.v, PROTO_BUFFER_STENCIL, b->stencil.width, b->stencil.height);
 		b->stencil = (struct raster_stencil){0};
 	}
 	if (which & PROTO_BUFFER_MASK) {
-		free(b->mask.a);
+		unmap(b->mask.a, PROTO_BUFFER_MASK, b->mask.width, b->mask.height);
 		b->mask = (struct raster_mask){0};
 	}
 	if (which & PROTO_BUFFER_ACCUM) {
-		free(b->accum.rgba);
+		unmap(b->accum.rgba, PROTO_BUFFER_ACCUM, b->accum.width, b->accum.height);
 		b->accum = (struct raster_accum){0};
 	}
 }

@@ -6,7 +6,8 @@
  * pixel, 0). Each is the size of the layer's drawing surface, allocated at
  * its first use, and freed with the layer, when the layer's size changes,
  * or on FREE_BUFFERS; a layer that never uses one holds no memory for it.
- * Their bytes count against the client's memory limit (buffers_bytes).
+ * Their bytes count against the client's memory limit (buffers_bytes);
+ * they are mapped (mmap), so that freeing one gives its pages back at once.
  * Kinds are named by the protocol's PROTO_BUFFER_* bits. Owned by the layer.
  */
 #ifndef BUFFERS_H

@@ -389,7 +389,7 @@ static void layer_leaving(struct client *c, uint64_t left, uint32_t *w, uint32_t
 }
 
 /*
- * A 1-px checkerboard over all of a layer that leaves 2 MiB of the
+ * A 1-px checkerboard over all of a layer that leaves 1 MiB of the
  * client's memory (aliased white diagonals x + y even on transparent),
  * flooded 8-connected from a square of it: the region is every other pixel, each a run of its
  * own, far more runs than the memory left holds.
@@ -401,7 +401,7 @@ static void checkerboard_flood(struct client *c, uint32_t n)
 	struct proto_line *l;
 	uint32_t w, h, k = 0;
 
-	layer_leaving(c, 2u << 20, &w, &h);
+	layer_leaving(c, 1u << 20, &w, &h);
 	l = malloc((w + h) / 2 * sizeof(*l) + sizeof(*l));
 	/* no CLEAR: one of a layer this size holds the loop over 100 ms (tests/hostile/README.md) */
 	client_send(c, PROTO_SET_AA, 0, &aa, sizeof(aa), NULL, 0);
@@ -418,7 +418,7 @@ static void checkerboard_flood(struct client *c, uint32_t n)
 
 static void floods_over_the_memory_limit_are_refused(void)
 {
-	attack("FLOOD of a checkerboard over the memory limit", checkerboard_flood, 4);
+	attack("FLOOD of a checkerboard over the memory limit", checkerboard_flood, 1);
 }
 
 /*

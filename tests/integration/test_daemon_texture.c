@@ -60,45 +60,12 @@
 
 static struct daemon d;
 
-/* What a request sequence was answered, up to the SYNC after it. */
-struct answer {
-	int errors;
-	uint32_t code;	   /* of the last ERROR */
-	uint32_t request;  /* its request number */
-	char text[256];	   /* its text */
-	bool synced;	   /* SYNC_DONE came */
-};
-
-static struct answer sync_answer(struct client *c)
-{
-	static uint32_t token = 0x7e70000;
-	struct proto_sync s = {++token};
-	struct answer a = {0};
-	struct proto_event ev;
-
-	if (!client_send(c, PROTO_SYNC, 0, &s, sizeof(s), NULL, 0))
-		return a;
-	while (client_next_event(c, &ev, HARNESS_TIMEOUT_MS) == 1) {
-		if (ev.opcode == PROTO_SYNC_DONE && ev.u.sync_done.token == s.token) {
-			a.synced = true;
-			break;
-		}
-		if (ev.opcode != PROTO_ERROR)
-			continue;
-		a.errors++;
-		a.code = ev.u.error.e.code;
-		a.request = ev.u.error.e.request;
-		snprintf(a.text, sizeof(a.text), "%.*s", (int)ev.u.error.e.len, ev.u.error.text);
-	}
-	return a;
-}
-
 /* Whether the requests since the last check were all carried out without an ERROR. */
 static bool all_ok(struct client *c, const char *what)
 {
-	struct answer a = sync_answer(c);
+	struct answer a = client_answer(c);
 
-	CHECK(a.synced && a.errors == 0, "%s: %d errors, the last %u \"%s\"", what, a.errors,
+	CHECK(a.synced && a.errors == 0, "%s: %d errors, the first %u \"%s\"", what, a.errors,
 	      a.code, a.text);
 	return a.synced && a.errors == 0;
 }
@@ -106,10 +73,10 @@ static bool all_ok(struct client *c, const char *what)
 /* Whether the requests since the last check got one ERROR, of code, whose text starts with text. */
 static void refused(struct client *c, uint32_t code, const char *text, const char *what)
 {
-	struct answer a = sync_answer(c);
+	struct answer a = client_answer(c);
 
 	CHECK(a.synced && a.errors == 1 && a.code == code && !strncmp(a.text, text, strlen(text)),
-	      "%s: %d errors, the last %u \"%s\"; wanted %u \"%s\"", what, a.errors, a.code, a.text,
+	      "%s: %d errors, the first %u \"%s\"; wanted %u \"%s\"", what, a.errors, a.code, a.text,
 	      code, text);
 }
 
