@@ -65,7 +65,7 @@ static bool all_ok(struct client *c, const char *what)
 {
 	struct answer a = client_answer(c);
 
-	CHECK(a.synced && a.errors == 0, "%s: %d errors, the last %u \"%s\"", what, a.errors,
+	CHECK(a.synced && a.errors == 0, "%s: %d errors, the first %u \"%s\"", what, a.errors,
 	      a.code, a.text);
 	return a.synced && a.errors == 0;
 }
@@ -76,7 +76,7 @@ static void refused(struct client *c, uint32_t code, const char *text, const cha
 	struct answer a = client_answer(c);
 
 	CHECK(a.synced && a.errors == 1 && a.code == code && !strncmp(a.text, text, strlen(text)),
-	      "%s: %d errors, the last %u \"%s\"; wanted %u \"%s\"", what, a.errors, a.code, a.text,
+	      "%s: %d errors, the first %u \"%s\"; wanted %u \"%s\"", what, a.errors, a.code, a.text,
 	      code, text);
 }
 
