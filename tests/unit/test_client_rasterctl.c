@@ -10,6 +10,7 @@
  */
 #include <fcntl.h>
 #include <libgen.h>
+#include <math.h>
 #include <png.h>
 #include <poll.h>
 #include <signal.h>
@@ -332,6 +333,137 @@ static void test_unknown_values_list_the_known(void)
 	CHECK(strstr(err, "'spans'") && strstr(err, "scanline, tessellate"), "stderr: %s", err);
 }
 
+/* The buffer commands on the command line: accum's and freebuffers' names that are commands too. */
+static void test_buffer_commands_become_requests(void)
+{
+	static const char *const args[] = {"stencil",
+					   "notequal",
+					   "3",
+					   "0x0f",
+					   "fail=zero",
+					   "pass=invert",
+					   "wmask=0x3c",
+					   "clearstencil",
+					   "7",
+					   "mask",
+					   "use",
+					   "write",
+					   "subtract",
+					   "clearmask",
+					   "200",
+					   "colorwrite",
+					   "off",
+					   "accum",
+					   "accum",
+					   "0.25",
+					   "motion",
+					   "8",
+					   "jitter",
+					   "seed=5",
+					   "pivot=1,2",
+					   "to=3,4,90,2",
+					   "0",
+					   "0",
+					   "10",
+					   "0",
+					   "0",
+					   "10.1",
+					   "flood",
+					   "3,-4",
+					   "boundary=0xff0000",
+					   "8",
+					   "tol=9",
+					   "freebuffers",
+					   "stencil",
+					   "freebuffers",
+					   "all"};
+	const struct proto_set_stencil *st;
+	const struct proto_motion *m;
+	struct proto_request q;
+	struct run r;
+	char err[512];
+
+	if (!start(&r, args, sizeof(args) / sizeof(args[0])))
+		return;
+	welcome(&r);
+	st = &q.u.set_stencil;
+	CHECK(expect(&r, PROTO_SET_STENCIL, &q) && st->enable == 1 &&
+		      st->func == PROTO_DEPTH_NOTEQUAL && st->ref == 3 && st->mask == 0x0f &&
+		      st->op_fail == PROTO_STENCIL_ZERO && st->op_pass == PROTO_STENCIL_INVERT &&
+		      st->write_mask == 0x3c,
+	      "stencil");
+	CHECK(expect(&r, PROTO_CLEAR_STENCIL, &q) && q.u.clear_stencil.value == 7, "clearstencil");
+	CHECK(expect(&r, PROTO_SET_MASK, &q) && q.u.set_mask.use == 1 && q.u.set_mask.write == 1 &&
+		      q.u.set_mask.op == PROTO_MASK_SUBTRACT,
+	      "mask");
+	CHECK(expect(&r, PROTO_CLEAR_MASK, &q) && q.u.clear_mask.value == 200, "clearmask");
+	CHECK(expect(&r, PROTO_SET_COLOR_WRITE, &q) && q.u.set_color_write.enable == 0,
+	      "colorwrite");
+	CHECK(expect(&r, PROTO_ACCUM, &q) && q.u.accum.op == PROTO_ACCUM_ACCUM &&
+		      q.u.accum.value == 0.25f,
+	      "accum accum");
+	m = &q.u.motion.m;
+	CHECK(expect(&r, PROTO_MOTION, &q) && m->samples == 8 && m->time == PROTO_TIME_JITTER &&
+		      m->seed == 5 && m->pivot_x == 1 && m->pivot_y == 2 && m->from.scale == 1 &&
+		      m->from.angle == 0 && m->to.tx == 3 && m->to.ty == 4 && m->to.scale == 2 &&
+		      fabs(m->to.angle - M_PI / 2) < 1e-15 && q.u.motion.poly.npoints == 3 &&
+		      proto_request_f64(&q) &&
+		      proto_points_get(q.u.motion.poly.pts, true, 2).y == 10.1,
+	      "motion, its angle in radians, 10.1 as float64");
+	CHECK(expect(&r, PROTO_FLOOD, &q) && q.u.flood.x == 3 && q.u.flood.y == -4 &&
+		      q.u.flood.mode == PROTO_FLOOD_BOUNDARY && q.u.flood.boundary == 0xffff0000 &&
+		      q.u.flood.connectivity == 8 && q.u.flood.tolerance == 9,
+	      "flood");
+	CHECK(expect(&r, PROTO_FREE_BUFFERS, &q) &&
+		      q.u.free_buffers.buffers == PROTO_BUFFER_STENCIL,
+	      "freebuffers stencil");
+	CHECK(expect(&r, PROTO_FREE_BUFFERS, &q) && q.u.free_buffers.buffers == PROTO_BUFFER_ALL,
+	      "freebuffers all");
+	CHECK(expect(&r, PROTO_PRESENT, &q) && answer_sync(&r), "present, sync");
+	CHECK(finish(&r, err, sizeof(err)) == 0, "exit 0; stderr: %s", err);
+}
+
+/* info from a daemon with buffers: the caps by name and STATS' bytes, a line a kind. */
+static void test_info_prints_stats(void)
+{
+	static const char *const args[] = {"info"};
+	struct proto_welcome w = peer_welcome();
+	struct proto_stats_data d = {.width = 320,
+				     .height = 240,
+				     .textures = 2,
+				     .pixels = 614400,
+				     .depth = 0,
+				     .stencil = 76800,
+				     .mask = 5,
+				     .accum = 1228800,
+				     .texture_bytes = 4096,
+				     .total = 1923301,
+				     .limit = 1u << 26};
+	struct proto_request q;
+	struct run r;
+	char err[512];
+
+	w.caps = PROTO_CAPS_LAYERS | PROTO_CAPS_BUFFERS | 1u << 9;
+	if (!start(&r, args, 1))
+		return;
+	if (expect(&r, PROTO_HELLO, &q))
+		peer_send(r.fd, PROTO_WELCOME, 0, &w, sizeof(w), NULL, 0);
+	CHECK(expect(&r, PROTO_STATS, &q), "stats asked");
+	d.token = q.u.stats.token;
+	peer_send(r.fd, PROTO_STATS_DATA, 0, &d, sizeof(d), NULL, 0);
+	CHECK(answer_sync(&r), "sync");
+	CHECK(finish(&r, err, sizeof(err)) == 0, "exit 0; stderr: %s", err);
+	CHECK(strstr(r.printed, "caps      layers buffers 0x200\n") &&
+		      strstr(r.printed, "layer     320x240, 2 textures\n") &&
+		      strstr(r.printed, "memory    depth 0 bytes\n") &&
+		      strstr(r.printed, "memory    stencil 76800 bytes\n") &&
+		      strstr(r.printed, "memory    mask 5 bytes\n") &&
+		      strstr(r.printed, "memory    accum 1228800 bytes\n") &&
+		      strstr(r.printed, "memory    textures 4096 bytes\n") &&
+		      strstr(r.printed, "memory    total 1923301 of 67108864 bytes\n"),
+	      "stdout: %s", r.printed);
+}
+
 /* This process's own file name for name, in /tmp (two suites may run side by side). */
 static const char *tmp_path(const char *name)
 {
@@ -629,6 +761,8 @@ int main(void)
 	RUN(test_tessellate_prints_triangles);
 	RUN(test_tessellate_refused);
 	RUN(test_unknown_values_list_the_known);
+	RUN(test_buffer_commands_become_requests);
+	RUN(test_info_prints_stats);
 	RUN(test_image_small_inline);
 	RUN(test_image_large_in_a_sealed_memfd);
 	RUN(test_unreadable_png_stops_before_drawing);
