@@ -4,7 +4,8 @@
  * each line goes through scene_parse_line() as rasterctl reads it. A parsed
  * command must be one the protocol can carry: finite coordinates, counts
  * that add up and stay within the protocol's limits, the file of an image
- * or texture named, texture ids the scene may use; a refusal must say why.
+ * or texture named, texture ids the scene may use, the stencil, mask,
+ * accum, motion and flood values in range; a refusal must say why.
  */
 #include <errno.h>
 #include <math.h>
@@ -13,6 +14,39 @@
 #include "fuzz.h"
 #include "proto.h"
 #include "rasterctl/scene.h"
+
+static bool finite_pose(const struct rd_pose *p)
+{
+	return isfinite(p->tx) && isfinite(p->ty) && isfinite(p->angle) && isfinite(p->scale) &&
+	       p->scale > 0;
+}
+
+/* The stencil, mask, accum, motion and flood values are in the protocol's ranges. */
+static void check_buffers(const struct scene_cmd *cmd)
+{
+	const struct rd_motion *m = &cmd->u.motion;
+
+	if (cmd->op == SCENE_STENCIL)
+		FUZZ_ASSERT((unsigned)cmd->u.stencil.func <= RD_STENCIL_ALWAYS &&
+			    (unsigned)cmd->u.stencil.op_fail <= RD_STENCIL_INVERT &&
+			    (unsigned)cmd->u.stencil.op_pass <= RD_STENCIL_INVERT);
+	if (cmd->op == SCENE_MASK)
+		FUZZ_ASSERT((unsigned)cmd->u.mask.op <= RD_MASK_SUBTRACT);
+	if (cmd->op == SCENE_ACCUM)
+		FUZZ_ASSERT((unsigned)cmd->u.accum.op <= RD_ACCUM_RETURN &&
+			    isfinite(cmd->u.accum.value));
+	if (cmd->op == SCENE_MOTION)
+		FUZZ_ASSERT(m->samples >= 1 && m->samples <= PROTO_MAX_TIME_SAMPLES &&
+			    (unsigned)m->time <= RD_TIME_STOCHASTIC && isfinite(m->pivot.x) &&
+			    isfinite(m->pivot.y) && finite_pose(&m->from) && finite_pose(&m->to) &&
+			    cmd->npts > 0);
+	if (cmd->op == SCENE_FLOOD)
+		FUZZ_ASSERT((unsigned)cmd->u.flood.mode <= RD_FLOOD_BOUNDARY &&
+			    (cmd->u.flood.connectivity == 4 || cmd->u.flood.connectivity == 8) &&
+			    cmd->u.flood.tolerance <= 255);
+	if (cmd->op == SCENE_FREE_BUFFERS)
+		FUZZ_ASSERT(cmd->u.buffers && !(cmd->u.buffers & ~RD_BUFFER_ALL));
+}
 
 static void check_cmd(const struct scene_cmd *cmd)
 {
@@ -46,7 +80,9 @@ static void check_cmd(const struct scene_cmd *cmd)
 		FUZZ_ASSERT(cmd->indices[i] < cmd->nvertices);
 	if (cmd->op == SCENE_MESH && cmd->u.mesh.topology == RD_TRIANGLES)
 		FUZZ_ASSERT((cmd->nindices ? cmd->nindices : cmd->nvertices) % 3 == 0);
-	if (cmd->op != SCENE_POLYGON && cmd->op != SCENE_POLYGONS && cmd->op != SCENE_TESSELLATE)
+	check_buffers(cmd);
+	if (cmd->op != SCENE_POLYGON && cmd->op != SCENE_POLYGONS && cmd->op != SCENE_TESSELLATE &&
+	    cmd->op != SCENE_MOTION)
 		return;
 	FUZZ_ASSERT(cmd->ncontours <= PROTO_MAX_CONTOURS);
 	for (uint32_t i = 0; i < cmd->ncontours; i++)
