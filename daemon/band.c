@@ -816,7 +816,7 @@ static void image_profile(struct profile *pf, const struct proto_request *req,
  * times: the others lie in the same poses), its points transformed,
  * clipped and converted in every band, its edges and box as a fill's; the
  * swept box blended once. A motion whose preparation alone is over what
- * a band may cost (256 samples of 65,536 points is 2.5e9) gets no rows:
+ * a band may cost (256 samples of 65,536 points is 2.9e9) gets no rows:
  * no split bounds it, and band_cut refuses it at once.
  */
 static void motion_profile(struct profile *pf, const struct proto_request *req)
