@@ -213,11 +213,13 @@ static const struct proto_motion motion_ok = {
 static void motion_decodes_its_poses_and_polygon(void)
 {
 	for (int f64 = 0; f64 < 2; f64++) {
+		struct msg w = motion_msg(&motion_ok, f64, 3);
 		struct proto_request req;
-		const char *why;
+		const char *why = NULL;
 		struct proto_point64 p;
 
-		CHECK(decode(motion_msg(&motion_ok, f64, 3), &req, &why) == PROTO_ERR_NONE,
+		/* the polygon points into the message: kept until read */
+		CHECK(proto_decode_request(w.b, w.len, &req, &why) == PROTO_ERR_NONE,
 		      "valid MOTION refused: %s", why ? why : "");
 		CHECK(req.u.motion.m.samples == 16 &&
 			      req.u.motion.m.time == PROTO_TIME_STOCHASTIC &&
@@ -229,6 +231,7 @@ static void motion_decodes_its_poses_and_polygon(void)
 		CHECK(req.u.motion.poly.ncontours == 1 && req.u.motion.poly.npoints == 3 &&
 			      req.u.motion.poly.counts[0] == 3 && p.x == 30 && p.y == 20.25,
 		      "MOTION's polygon not as written (f64 %d)", f64);
+		free(w.b);
 	}
 }
 
