@@ -5,7 +5,9 @@
  * layer beside what daemon/band.c estimates for it (band_profile, its
  * rows and one band's preparation), and the texture work outside the
  * bands (conversion per format, a memfd's conversion with its page
- * faults, the opacity scan, mip levels) beside BAND_COST_TEXEL_*.
+ * faults, the opacity scan, mip levels) beside BAND_COST_TEXEL_*; and
+ * polygons and motions plain and through a target (stencil and mask),
+ * beside the model's target and motion terms.
  * ms is the median CPU time of the repetitions, model_ms the estimate in
  * band.h's units (about a nanosecond here), ratio = model_ms / ms. The
  * model is to be an upper bound within about twice the truth: target
@@ -402,6 +404,162 @@ static int meshes(struct rig *r, bool quick)
 	return err;
 }
 
+/* A request of opcode with payload and tail, decoded into req from buf (kept by the caller). */
+static int request_of(uint8_t *buf, size_t cap, uint16_t opcode, uint16_t flags,
+		      const void *payload, size_t len, const void *tail, size_t tail_len,
+		      struct proto_request *req)
+{
+	const char *why;
+	size_t n = proto_encode(buf, cap, opcode, flags, payload, len, tail, tail_len);
+
+	return n && proto_decode_request(buf, n, req, &why) == PROTO_ERR_NONE ? 0 : -EINVAL;
+}
+
+/* n points of a random polygon over the layer, or a star of n points at its centre of radius r. */
+static void shape_points(struct rng *g, struct raster_point *p, uint32_t n, double r)
+{
+	for (uint32_t i = 0; i < n; i++) {
+		double a = 2 * M_PI * i / n, k = i % 2 ? r * 0.45 : r;
+
+		p[i] = r > 0 ? (struct raster_point){WIDTH / 2.0 + k * cos(a),
+						     HEIGHT / 2.0 + k * sin(a)}
+			     : (struct raster_point){rng_range(g, 0, WIDTH),
+						     rng_range(g, 0, HEIGHT)};
+	}
+}
+
+/* Median ms of fill() over the background, copied back (untimed) before each. */
+static double time_fill(struct rig *r, int (*fill)(struct rig *r, const void *arg), const void *arg)
+{
+	double v[MAX_REPS + 1];
+
+	for (unsigned i = 0; i <= r->reps; i++) {
+		double t0;
+
+		memcpy(r->s.pixels, r->bg, sizeof(uint32_t) * WIDTH * HEIGHT);
+		t0 = timing_now_ms();
+		if (fill(r, arg))
+			return -1;
+		v[i] = timing_now_ms() - t0;
+	}
+	return timing_median(v + 1, r->reps);
+}
+
+/* A polygon or a motion to draw, as the rasterizer takes it and as the daemon's request. */
+struct shape {
+	const struct raster_point *p;
+	uint32_t n;
+	const struct raster_motion *m; /* NULL: a polygon */
+	const struct raster_style *st;
+};
+
+static int fill_shape(struct rig *r, const void *arg)
+{
+	const struct shape *sh = arg;
+
+	return sh->m ? raster_fill_polygon_motion(r->ctx, &r->s, sh->p, &sh->n, 1, sh->m, sh->st)
+		     : raster_fill_polygon(r->ctx, &r->s, sh->p, &sh->n, 1, sh->st);
+}
+
+/*
+ * One shape timed and modelled, plain and through a target (a stencil
+ * test that always passes and writes, the mask multiplying and
+ * intersecting), as the daemon hands them to the rasterizer.
+ */
+static int shape_cost(struct rig *r, const char *name, const struct shape *sh, uint8_t *buf,
+		      size_t cap)
+{
+	static uint8_t st_v[WIDTH * HEIGHT], mk_a[WIDTH * HEIGHT];
+	struct raster_stencil stencil = {st_v, WIDTH, HEIGHT, WIDTH};
+	struct raster_mask mask = {mk_a, WIDTH, HEIGHT, WIDTH};
+	struct raster_stencil_test test = {RASTER_STENCIL_ALWAYS,    1,	  0xff, RASTER_STENCIL_KEEP,
+					   RASTER_STENCIL_INCR_WRAP, 0xff};
+	struct raster_target t = {&stencil, &test, &mask, &mask, RASTER_MASK_INTERSECT, false};
+	size_t tail = 4 + sh->n * sizeof(struct raster_point);
+	uint8_t *pts = malloc(tail);
+	struct proto_request req;
+	char what[160];
+	double ms, model;
+	int err;
+
+	if (!pts)
+		return -ENOMEM;
+	memcpy(pts, &sh->n, 4);
+	memcpy(pts + 4, sh->p, sh->n * sizeof(*sh->p));
+	if (sh->m) {
+		const struct raster_motion *m = sh->m;
+		struct proto_motion pm = {m->samples,
+					  m->time,
+					  m->seed,
+					  1,
+					  m->pivot.x,
+					  m->pivot.y,
+					  {m->from.tx, m->from.ty, m->from.angle, m->from.scale},
+					  {m->to.tx, m->to.ty, m->to.angle, m->to.scale}};
+
+		err = request_of(buf, cap, PROTO_MOTION, PROTO_F64, &pm, sizeof(pm), pts, tail,
+				 &req);
+	} else {
+		err = request_of(buf, cap, PROTO_POLYGON, PROTO_F64, &(uint32_t){1}, 4, pts, tail,
+				 &req);
+	}
+	free(pts);
+	memset(mk_a, 255, sizeof(mk_a));
+	for (int k = 0; k < 2 && !err; k++) {
+		r->s.target = k ? &t : NULL;
+		ms = time_fill(r, fill_shape, sh);
+		model = model_ms(r, &req, sh->st, NULL);
+		snprintf(what, sizeof(what), "%s %s aa=%s", k ? "target" : "plain", name,
+			 aa_name[sh->st->aa]);
+		if (ms < 0)
+			err = -EINVAL;
+		else
+			report(r, what, ms, model);
+		/* the mask intersected again and again tends to 0: put it back */
+		memset(mk_a, 255, sizeof(mk_a));
+	}
+	r->s.target = NULL;
+	return err;
+}
+
+/*
+ * Polygons and motions, plain and through a target: a star over most of
+ * the layer, a random polygon of 256 points, and motions of a star of 10
+ * points over 1 to 256 time samples, against band_profile.
+ */
+static int targets_and_motions(struct rig *r, bool quick)
+{
+	static const uint32_t samples[] = {1, 16, 64, 256};
+	static uint8_t buf[PROTO_MAX_MESSAGE] __attribute__((aligned(8)));
+	struct raster_point star[10], poly[256];
+	struct raster_style st = raster_style_default();
+	struct rng g = {SEED};
+	char name[64];
+	int err = 0;
+
+	st.color = 0xc080ff40u;
+	shape_points(&g, star, 10, 220);
+	shape_points(&g, poly, 256, 0);
+	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_GRID4 && !err; aa += 1 + (aa == 1)) {
+		st.aa = (enum raster_aa)aa;
+		err = shape_cost(r, "star", &(struct shape){star, 10, NULL, &st}, buf, sizeof(buf));
+		if (!err)
+			err = shape_cost(r, "random256", &(struct shape){poly, 256, NULL, &st}, buf,
+					 sizeof(buf));
+	}
+	st.aa = RASTER_AA_EXACT;
+	shape_points(&g, star, 10, 60);
+	for (size_t i = 0; i < (quick ? 2 : 4) && !err; i++) {
+		struct raster_motion m = {{WIDTH / 2.0, HEIGHT / 2.0}, {0, 0, 0, 1},
+					  {200, 60, 1.2, 1.5},	       samples[i],
+					  RASTER_TIME_JITTER,	       3};
+
+		snprintf(name, sizeof(name), "motion star samples=%u", samples[i]);
+		err = shape_cost(r, name, &(struct shape){star, 10, &m, &st}, buf, sizeof(buf));
+	}
+	return err;
+}
+
 /*
  * Median ms of converting 2048 x 2048 texels of a format's random bytes
  * into a new texture, as TEXTURE_DATA does (the texture's memory faulted
@@ -590,6 +748,8 @@ int bench_cost(const struct bench_opts *o)
 	}
 	if (!err)
 		err = meshes(&r, o->quick);
+	if (!err)
+		err = targets_and_motions(&r, o->quick);
 	if (!err) {
 		conversions(&r);
 		memfd_textures(&r);

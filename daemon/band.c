@@ -58,6 +58,14 @@
 #define COST_TARGET_COLOR 8
 /* A polygon's point under a motion's pose, transformed for a time sample (then clipped). */
 #define COST_MOTION_POINT 20
+/*
+ * A pixel of a motion's swept box, per time sample (each instant's
+ * coverage drawn onto scratch over the box and summed), and once (the
+ * mean resolved and blended): rasterbench cost measures 0.23 ns an
+ * instant and about 1 ns once on a star sweeping 91,000 pixels.
+ */
+#define COST_MOTION_PIXEL 0.5
+#define COST_MOTION_BLEND 3
 
 /* Textures over this many bytes miss the cache once minified on both axes. */
 #define FAR_BYTES (1u << 20)
@@ -814,8 +822,9 @@ static void image_profile(struct profile *pf, const struct proto_request *req,
 /*
  * A MOTION: the polygon once per time sample (taken at the regular
  * times: the others lie in the same poses), its points transformed,
- * clipped and converted in every band, its edges and box as a fill's; the
- * swept box blended once. A motion whose preparation alone is over what
+ * clipped and converted in every band, its edges and box as a fill's;
+ * the swept box's pixels summed at every sample, and once more resolved
+ * and blended. A motion whose preparation alone is over what
  * a band may cost (256 samples of 65,536 points is 2.9e9) gets no rows:
  * no split bounds it, and band_cut refuses it at once.
  */
@@ -867,7 +876,9 @@ static void motion_profile(struct profile *pf, const struct proto_request *req)
 	}
 	w = min_d(all[2], pf->clip.x1) - max_d(all[0], pf->clip.x0);
 	if (w >= 0)
-		add_rows(pf, all[1], all[3], (w + 2) * (pf->pixel + pf->target));
+		add_rows(pf, all[1], all[3],
+			 (w + 2) * (pf->pixel + pf->target + COST_MOTION_BLEND +
+				    m->samples * COST_MOTION_PIXEL));
 }
 
 /* The requests whose draws band_profile knows. */
