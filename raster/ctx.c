@@ -59,6 +59,7 @@ static const size_t buf_offsets[] = {
 	offsetof(struct raster_ctx, mesh_rings),  offsetof(struct raster_ctx, mesh_work),
 	offsetof(struct raster_ctx, mesh_mask),	  offsetof(struct raster_ctx, mesh_owner),
 	offsetof(struct raster_ctx, image),	  offsetof(struct raster_ctx, flood),
+	offsetof(struct raster_ctx, flood_hash),
 };
 #define NBUFS (sizeof(buf_offsets) / sizeof(buf_offsets[0]))
 _Static_assert(NBUFS * sizeof(struct raster_buf) + sizeof(struct raster_mem) ==

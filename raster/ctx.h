@@ -53,8 +53,8 @@ struct raster_ctx {
 	struct raster_buf mesh_tris, mesh_order, mesh_rings, mesh_work, mesh_mask, mesh_owner;
 	/* used by raster_draw_image: a scaled rectangle's texels per column and per row */
 	struct raster_buf image;
-	/* used by raster_flood_fill: the region's runs, each a node of the tree that finds them again */
-	struct raster_buf flood;
+	/* used by raster_flood_fill: the region's runs, and the tables that find them by either end */
+	struct raster_buf flood, flood_hash;
 	struct raster_mem mem;
 };
 

@@ -5,48 +5,54 @@
  * ever scanned (a fill colour that matches the seed cannot loop).
  *
  * The runs live in ctx's flood buffer in the order they are found, which
- * is also the order they are scanned in: the buffer is the work queue
- * (runs before the cursor scanned, the rest waiting) and the record of
- * what was found. Each run is also a node of a treap keyed by (y, x0), so
- * that the run holding a pixel is found again in O(log runs) without a
- * per-pixel visited bitmap: memory is one node per run. A run scans the
- * rows above and below it over its own columns (one more each side for
- * 8-connectivity); a pixel there that matches and lies in no known run
- * starts a new run, extended both ways once. Time: every pixel of the
- * region's rows is read a bounded number of times, plus a tree lookup per
- * run met.
+ * is also the order they are scanned in: the buffer is the work queue and
+ * the record of what was found. Two hash tables (ctx's flood_hash) find a
+ * run again from its first or its last pixel, so there is no per-pixel
+ * visited bitmap: memory is at most 96 bytes a run.
+ *
+ * A run scans the rows above and below it over its own columns (one more
+ * each side for 8-connectivity). Each stretch of matching pixels met there
+ * is a run already known or a new one: one that starts inside the columns
+ * is known by its first pixel, one that ends inside them by its last, and
+ * a new one is extended both ways once. The one stretch that can pass the
+ * columns on both sides (a run M under a narrower run P) is walked to its
+ * ends; M's own scan of P's row is then made at once, and it marks every
+ * run there whose columns M covers as needing no scan towards M's row. So
+ * M is walked that way once: time is linear in the pixels scanned.
  */
 #include <errno.h>
+#include <string.h>
 
 #include "blend.h"
 #include "ctx.h"
 #include "fill.h"
 
-/* Pixels [x0, x1) of row y; links are node indices + 1, 0 for none. */
+/* The scans a run no longer needs: towards the row above, below. */
+#define DONE_UP 1u
+#define DONE_DOWN 2u
+
+/* Pixels [x0, x1) of row y. */
 struct run {
 	int32_t y, x0, x1;
-	uint32_t left, right, up;
-	uint32_t prio;
+	uint32_t done;
 };
-_Static_assert(sizeof(struct run) <= 32, "raster.h promises at most 32 bytes a run");
+
+/* At least this many slots a table; a table is at most half full. */
+#define MIN_SLOTS 256u
 
 struct region {
-	struct raster_buf *buf;
-	uint32_t n, root;
+	struct raster_buf *runs, *hash;
+	uint32_t n, slots; /* runs found; slots of each table (a power of 2) */
 	const struct raster_surface *s;
 	struct raster_rect box;
+	int32_t reach; /* 1 for 8-connectivity, else 0 */
 	uint32_t key, tol;
 	bool want; /* whether a pixel of the region matches key: SEED true, BOUNDARY false */
 };
 
-static inline struct run *run_at(const struct region *g, uint32_t link)
+static inline struct run *run_at(const struct region *g, uint32_t i)
 {
-	return (struct run *)g->buf->data + (link - 1);
-}
-
-static inline int64_t key_of(int32_t y, int32_t x)
-{
-	return (int64_t)y << 32 | (uint32_t)x;
+	return (struct run *)g->runs->data + i;
 }
 
 /* Whether every channel of p is within tol of k's. */
@@ -68,153 +74,223 @@ static inline bool inside(const struct region *g, uint32_t p)
 	return near(p, g->key, g->tol) == g->want;
 }
 
+/* The first x >= from (< to) of row whose pixel is not inside, else to. */
+static int32_t run_end(const struct region *g, const uint32_t *row, int32_t from, int32_t to)
+{
+	int32_t x = from;
+
+	if (!g->tol && g->want) {
+		while (x + 4 <= to && (row[x] == g->key) & (row[x + 1] == g->key) &
+					      (row[x + 2] == g->key) & (row[x + 3] == g->key))
+			x += 4;
+	}
+	while (x < to && inside(g, row[x]))
+		x++;
+	return x;
+}
+
+/* The first x <= from (>= to) such that every pixel of row from x to from is inside. */
+static int32_t run_start(const struct region *g, const uint32_t *row, int32_t from, int32_t to)
+{
+	int32_t x = from;
+
+	while (x > to && inside(g, row[x - 1]))
+		x--;
+	return x;
+}
+
 static inline const uint32_t *row_of(const struct region *g, int32_t y)
 {
 	return g->s->pixels + (size_t)y * (size_t)g->s->stride;
 }
 
-/* The run with the greatest (y, x0) <= (y, x), or 0. */
-static uint32_t find_le(const struct region *g, int32_t y, int32_t x)
+/*
+ * Table 0 holds runs by their first pixel, table 1 by their last. A slot
+ * is 0 or the run's row and that pixel's column (14 bits each, as
+ * RASTER_MAX_DIM allows) above its index + 1, so that a probe reads the
+ * slot alone.
+ */
+static inline uint64_t *table(const struct region *g, int which)
 {
-	int64_t k = key_of(y, x);
-	uint32_t best = 0;
-
-	for (uint32_t at = g->root; at;) {
-		const struct run *r = run_at(g, at);
-
-		if (key_of(r->y, r->x0) <= k) {
-			best = at;
-			at = r->right;
-		} else {
-			at = r->left;
-		}
-	}
-	return best;
+	return (uint64_t *)g->hash->data + (size_t)which * g->slots;
 }
 
-/* Lift node at above its parent, keeping the order of keys. */
-static void rotate_up(struct region *g, uint32_t at)
+static inline uint64_t tag_of(int32_t y, int32_t x)
 {
-	struct run *x = run_at(g, at);
-	uint32_t pl = x->up;
-	struct run *p = run_at(g, pl);
-	uint32_t gl = p->up;
-
-	if (p->left == at) {
-		p->left = x->right;
-		if (x->right)
-			run_at(g, x->right)->up = pl;
-		x->right = pl;
-	} else {
-		p->right = x->left;
-		if (x->left)
-			run_at(g, x->left)->up = pl;
-		x->left = pl;
-	}
-	p->up = at;
-	x->up = gl;
-	if (!gl)
-		g->root = at;
-	else if (run_at(g, gl)->left == pl)
-		run_at(g, gl)->left = at;
-	else
-		run_at(g, gl)->right = at;
+	return (uint64_t)y << 14 | (uint64_t)x;
 }
 
-/* A fixed scramble of the node's index: the treap's priorities. */
-static uint32_t prio_of(uint32_t i)
+static inline uint32_t slot_of(const struct region *g, uint64_t tag)
 {
-	i ^= i >> 16;
-	i *= 0x7feb352du;
-	i ^= i >> 15;
-	i *= 0x846ca68bu;
-	return i ^ i >> 16;
+	return (uint32_t)((tag * 0x9e3779b97f4a7c15u) >> 32) & (g->slots - 1);
 }
 
-/* Append the run [x0, x1) of row y and insert it in the tree. */
-static int add_run(struct region *g, int32_t y, int32_t x0, int32_t x1)
+static void table_put(struct region *g, uint32_t i)
 {
-	int err = raster_buf_reserve(g->buf, ((size_t)g->n + 1) * sizeof(struct run));
+	const struct run *r = run_at(g, i);
 
-	if (err)
-		return err;
+	for (int which = 0; which < 2; which++) {
+		uint64_t *t = table(g, which), tag = tag_of(r->y, which ? r->x1 - 1 : r->x0);
+		uint32_t at = slot_of(g, tag);
 
-	uint32_t at = ++g->n;
-	struct run *r = run_at(g, at);
-	int64_t k = key_of(y, x0);
-
-	*r = (struct run){y, x0, x1, 0, 0, 0, prio_of(at)};
-	if (!g->root) {
-		g->root = at;
-		return 0;
+		while (t[at])
+			at = (at + 1) & (g->slots - 1);
+		t[at] = tag << 32 | (i + 1);
 	}
-	for (uint32_t p = g->root;;) {
-		struct run *q = run_at(g, p);
-		uint32_t *next = k < key_of(q->y, q->x0) ? &q->left : &q->right;
+}
 
-		if (!*next) {
-			*next = at;
-			r->up = p;
-			break;
-		}
-		p = *next;
-	}
-	while (r->up && run_at(g, r->up)->prio < r->prio)
-		rotate_up(g, at);
+/* The run of row y whose first (which 0) or last (1) pixel is x, as index + 1, or 0. */
+static uint32_t table_find(const struct region *g, int which, int32_t y, int32_t x)
+{
+	const uint64_t *t = table(g, which);
+	uint64_t tag = tag_of(y, x);
+
+	for (uint32_t at = slot_of(g, tag); t[at]; at = (at + 1) & (g->slots - 1))
+		if (t[at] >> 32 == tag)
+			return (uint32_t)t[at];
 	return 0;
 }
 
-/* The maximal run of row y through pixel x (which is inside), added. */
-static int grow_run(struct region *g, const uint32_t *row, int32_t y, int32_t x)
+/* Room for one more run: its node, and tables kept at most half full (rebuilt when grown). */
+static int make_room(struct region *g)
 {
-	int32_t x0 = x, x1 = x + 1;
+	int err = raster_buf_reserve(g->runs, ((size_t)g->n + 1) * sizeof(struct run));
 
-	while (x0 > g->box.x0 && inside(g, row[x0 - 1]))
-		x0--;
-	while (x1 < g->box.x1 && inside(g, row[x1]))
-		x1++;
-	return add_run(g, y, x0, x1);
+	if (err || 2 * ((size_t)g->n + 1) <= g->slots)
+		return err;
+
+	uint32_t slots = g->slots ? 2 * g->slots : MIN_SLOTS;
+
+	err = raster_buf_reserve(g->hash, 2 * (size_t)slots * sizeof(uint64_t));
+	if (err)
+		return err;
+	g->slots = slots;
+	memset(g->hash->data, 0, 2 * (size_t)slots * sizeof(uint64_t));
+	for (uint32_t i = 0; i < g->n; i++)
+		table_put(g, i);
+	return 0;
 }
 
-/* Every run of row y meeting columns [a, b) that is not known yet, added. */
-static int scan_row(struct region *g, int32_t y, int32_t a, int32_t b)
+/* Add the run [x0, x1) of row y; its index into *at. */
+static int add_run(struct region *g, int32_t y, int32_t x0, int32_t x1, uint32_t *at)
 {
+	int err = make_room(g);
+
+	if (err)
+		return err;
+	*at = g->n++;
+	*run_at(g, *at) = (struct run){y, x0, x1, 0};
+	table_put(g, *at);
+	return 0;
+}
+
+/* Whether run i's scan towards the row of from lies over from's columns alone. */
+static bool covered(const struct region *g, uint32_t i, const struct run *from)
+{
+	const struct run *r = run_at(g, i);
+
+	return rect_max(g->box.x0, r->x0 - g->reach) >= from->x0 &&
+	       rect_min(g->box.x1, r->x1 + g->reach) <= from->x1;
+}
+
+/*
+ * The run of row y holding the stretch [x, e) of inside pixels, a part of
+ * columns [a, b): found again, or added. *wide tells whether it passes
+ * both a and b.
+ */
+static int stretch_run(struct region *g, const uint32_t *row, int32_t y, int32_t x, int32_t e,
+		       int32_t a, int32_t b, uint32_t *at, bool *wide)
+{
+	bool open_left = x == a && x > g->box.x0 && inside(g, row[x - 1]);
+	bool open_right = e == b && e < g->box.x1 && inside(g, row[e]);
+	int32_t x0 = x, x1 = e;
+	uint32_t k = 0;
+
+	*wide = open_left && open_right;
+	if (!open_left)
+		k = table_find(g, 0, y, x);
+	else if (!open_right)
+		k = table_find(g, 1, y, e - 1);
+	if (k) {
+		*at = k - 1;
+		return 0;
+	}
+	x0 = open_left ? run_start(g, row, x, g->box.x0) : x;
+	x1 = open_right ? run_end(g, row, e, g->box.x1) : e;
+	if (*wide && (k = table_find(g, 0, y, x0))) {
+		*at = k - 1;
+		return 0;
+	}
+	return add_run(g, y, x0, x1, at);
+}
+
+/*
+ * Run i's scan of the row dy (-1 or 1) from it: every run there meeting
+ * its columns found or added, those whose own columns it covers marked
+ * done towards it. *wide gets the run there that passes i's columns on
+ * both sides, if any (index + 1), else 0.
+ */
+static int scan(struct region *g, uint32_t i, int32_t dy, uint32_t *wide)
+{
+	struct run from = *run_at(g, i);
+	int32_t y = from.y + dy, a = rect_max(g->box.x0, from.x0 - g->reach);
+	int32_t b = rect_min(g->box.x1, from.x1 + g->reach);
+	uint32_t mark = dy < 0 ? DONE_DOWN : DONE_UP;
 	const uint32_t *row = row_of(g, y);
 
+	*wide = 0;
+	run_at(g, i)->done |= dy < 0 ? DONE_UP : DONE_DOWN;
 	for (int32_t x = a; x < b;) {
 		if (!inside(g, row[x])) {
 			x++;
 			continue;
 		}
 
-		uint32_t k = find_le(g, y, x);
-
-		if (k && run_at(g, k)->y == y && run_at(g, k)->x1 > x) {
-			x = run_at(g, k)->x1;
-			continue;
-		}
-		int err = grow_run(g, row, y, x);
+		int32_t e = run_end(g, row, x + 1, b);
+		uint32_t at;
+		bool passes;
+		int err = stretch_run(g, row, y, x, e, a, b, &at, &passes);
 
 		if (err)
 			return err;
-		x = run_at(g, g->n)->x1;
+		if (covered(g, at, &from))
+			run_at(g, at)->done |= mark;
+		if (passes)
+			*wide = at + 1;
+		x = e;
 	}
 	return 0;
 }
 
-/* All the region's runs, from the seed's, into g's buffer. */
-static int find_region(struct region *g, int32_t sx, int32_t sy, int32_t reach)
+/* Whether run i still needs its scan of the row dy from it. */
+static bool needs(const struct region *g, uint32_t i, int32_t dy)
 {
-	int err = grow_run(g, row_of(g, sy), sy, sx);
+	const struct run *r = run_at(g, i);
+	int32_t y = r->y + dy;
 
-	for (uint32_t i = 1; !err && i <= g->n; i++) {
-		struct run r = *run_at(g, i);
-		int32_t a = rect_max(g->box.x0, r.x0 - reach), b = rect_min(g->box.x1, r.x1 + reach);
+	if (y < g->box.y0 || y >= g->box.y1)
+		return false;
+	return !(r->done & (dy < 0 ? DONE_UP : DONE_DOWN));
+}
 
-		if (r.y > g->box.y0)
-			err = scan_row(g, r.y - 1, a, b);
-		if (!err && r.y + 1 < g->box.y1)
-			err = scan_row(g, r.y + 1, a, b);
+/* All the region's runs, from the seed's, into g's buffers. */
+static int find_region(struct region *g, int32_t sx, int32_t sy)
+{
+	const uint32_t *row = row_of(g, sy);
+	uint32_t at;
+	int err = add_run(g, sy, run_start(g, row, sx, g->box.x0), run_end(g, row, sx, g->box.x1),
+			  &at);
+
+	for (uint32_t i = 0; !err && i < g->n; i++) {
+		for (int32_t dy = -1; dy <= 1 && !err; dy += 2) {
+			uint32_t wide = 0;
+
+			if (needs(g, i, dy))
+				err = scan(g, i, dy, &wide);
+			/* the wide run's scan back over i's row, so that it is walked once */
+			if (!err && wide && needs(g, wide - 1, -dy))
+				err = scan(g, wide - 1, -dy, &wide);
+		}
 	}
 	return err;
 }
@@ -245,7 +321,8 @@ int raster_flood_fill(struct raster_ctx *ctx, struct raster_surface *s,
 	if (filled)
 		*filled = 0;
 
-	struct region g = {&ctx->flood, 0, 0, s, surface_box(s), 0, flood->tolerance, true};
+	struct region g = {&ctx->flood, &ctx->flood_hash, 0, 0, s, surface_box(s),
+			   flood->connectivity == 8, 0, flood->tolerance, true};
 	int32_t x = flood->x, y = flood->y;
 
 	if (x < g.box.x0 || x >= g.box.x1 || y < g.box.y0 || y >= g.box.y1)
@@ -258,7 +335,7 @@ int raster_flood_fill(struct raster_ctx *ctx, struct raster_surface *s,
 		if (!inside(&g, row_of(&g, y)[x]))
 			return 0;
 	}
-	err = find_region(&g, x, y, flood->connectivity == 8);
+	err = find_region(&g, x, y);
 	if (err)
 		return err;
 
@@ -266,7 +343,7 @@ int raster_flood_fill(struct raster_ctx *ctx, struct raster_surface *s,
 	bool visible = blend_visible(style->color, style->blend);
 	uint64_t count = 0;
 
-	for (uint32_t i = 1; i <= g.n; i++) {
+	for (uint32_t i = 0; i < g.n; i++) {
 		const struct run *r = run_at(&g, i);
 
 		count += (uint64_t)(r->x1 - r->x0);

@@ -726,10 +726,10 @@ struct raster_flood {
 /*
  * Fill the region flood names: span by span with an explicit queue in
  * ctx, its memory proportional to the region's runs of pixels (maximal
- * horizontal runs, not its pixels: at most 2 x 32 bytes a run, the
- * buffer doubling as it grows, and never less than 4096), its time
- * linear in the pixels it fills and scans plus log2(runs) a run found. The
- * region is found whole before anything is painted. *filled
+ * horizontal runs, not its pixels: at most 96 bytes a run, buffers
+ * doubling as they grow included, plus 8 KiB), its time linear in the
+ * pixels it fills and scans. The region is found whole before anything
+ * is painted. *filled
  * (when not NULL) gets the region's pixel count. 0, -EINVAL (bad enum,
  * connectivity or tolerance; nothing drawn), -ENOMEM or -E2BIG (the
  * stack would pass ctx's limit; nothing drawn).

@@ -25,9 +25,9 @@
 #define RNG_SEED 0x5eedf100d001ull
 #include "../rng.h"
 
-/* The fill's scratch, as raster.h states it: one node of at most 32 bytes a run, doubled. */
-#define RUN_BYTES 32
-#define BUF_FLOOR 4096
+/* The fill's scratch, as raster.h states it: at most 96 bytes a run, plus 8 KiB. */
+#define RUN_BYTES 96
+#define BUF_FLOOR 8192
 
 static struct raster_ctx *ctx;
 
@@ -171,7 +171,7 @@ static uint64_t fill_and_check(struct img *m, const struct raster_flood *f,
 	CHECK(!bad, "%s: %zu pixels differ, first at (%zu, %zu): %08x, not %08x (was %08x)", what,
 	      bad, first % (size_t)m->s.stride, first / (size_t)m->s.stride, m->px[first],
 	      want[first], old[first]);
-	CHECK(raster_ctx_bytes(ctx) <= 2 * RUN_BYTES * runs + BUF_FLOOR,
+	CHECK(raster_ctx_bytes(ctx) <= RUN_BYTES * runs + BUF_FLOOR,
 	      "%s: %zu scratch bytes for %llu runs", what, raster_ctx_bytes(ctx),
 	      (unsigned long long)runs);
 	free(old);
@@ -367,7 +367,7 @@ static void test_full_hd(void)
 	f.connectivity = 8;
 	CHECK(raster_flood_fill(ctx, &m.s, &f, &st, &n) == 0 && n == 1920 * 1080, "again: %llu",
 	      (unsigned long long)n);
-	CHECK(raster_ctx_bytes(ctx) <= 2 * RUN_BYTES * 1080 + BUF_FLOOR,
+	CHECK(raster_ctx_bytes(ctx) <= RUN_BYTES * 1080 + BUF_FLOOR,
 	      "an open fill's scratch is its 1080 runs': %zu bytes", raster_ctx_bytes(ctx));
 	img_free(&m);
 }
