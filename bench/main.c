@@ -3,7 +3,7 @@
  * rasterbench: the rasterizer's benchmark.
  *
  *   rasterbench [--quick] [--reps N] [--csv FILE]
- *               [accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|accum|flood]...
+ *               [accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|target|accum|flood]...
  *
  * Runs the named parts in order (all of them when none is named) and exits
  * non-zero when a part could not run; missed targets are reported with
@@ -21,24 +21,19 @@ struct part {
 };
 
 static const struct part parts[] = {
-	{"accuracy", bench_accuracy},
-	{"compare", bench_compare},
-	{"scaling", bench_scaling},
-	{"tessellate", bench_tessellate},
-	{"mesh", bench_mesh},
-	{"blend", bench_blend},
-	{"texture", bench_texture},
-	{"cost", bench_cost},
-	{"accum", bench_accum},
-	{"flood", bench_flood},
+	{"accuracy", bench_accuracy},	  {"compare", bench_compare}, {"scaling", bench_scaling},
+	{"tessellate", bench_tessellate}, {"mesh", bench_mesh},	      {"blend", bench_blend},
+	{"texture", bench_texture},	  {"cost", bench_cost},	      {"target", bench_target},
+	{"accum", bench_accum},		  {"flood", bench_flood},
 };
 
 #define NPARTS (sizeof(parts) / sizeof(parts[0]))
 
 static int usage(void)
 {
-	fprintf(stderr, "usage: rasterbench [--quick] [--reps N] [--csv FILE] "
-			"[accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|accum|flood]...\n");
+	fprintf(stderr,
+		"usage: rasterbench [--quick] [--reps N] [--csv FILE] "
+		"[accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|target|accum|flood]...\n");
 	return 2;
 }
 

@@ -45,24 +45,26 @@ int raster_buf_reserve_zeroed(struct raster_buf *b, size_t bytes)
 
 /* Every buffer of a context, for what applies to all of them. */
 static const size_t buf_offsets[] = {
-	offsetof(struct raster_ctx, edges),	  offsetof(struct raster_ctx, cells),
-	offsetof(struct raster_ctx, scan),	  offsetof(struct raster_ctx, ring),
-	offsetof(struct raster_ctx, ring_counts), offsetof(struct raster_ctx, order),
-	offsetof(struct raster_ctx, bits),	  offsetof(struct raster_ctx, outline),
-	offsetof(struct raster_ctx, contours),	  offsetof(struct raster_ctx, path),
-	offsetof(struct raster_ctx, nodes),	  offsetof(struct raster_ctx, points),
-	offsetof(struct raster_ctx, tess_edges),  offsetof(struct raster_ctx, tess_nodes),
-	offsetof(struct raster_ctx, tess_links),  offsetof(struct raster_ctx, tess_ends),
-	offsetof(struct raster_ctx, tess_heap),	  offsetof(struct raster_ctx, tess_traps),
-	offsetof(struct raster_ctx, tess_sites),  offsetof(struct raster_ctx, tess_out),
-	offsetof(struct raster_ctx, mesh_tris),	  offsetof(struct raster_ctx, mesh_order),
-	offsetof(struct raster_ctx, mesh_rings),  offsetof(struct raster_ctx, mesh_work),
-	offsetof(struct raster_ctx, mesh_mask),	  offsetof(struct raster_ctx, mesh_owner),
-	offsetof(struct raster_ctx, image),	  offsetof(struct raster_ctx, flood),
-	offsetof(struct raster_ctx, flood_hash),
+	offsetof(struct raster_ctx, edges),	     offsetof(struct raster_ctx, cells),
+	offsetof(struct raster_ctx, scan),	     offsetof(struct raster_ctx, ring),
+	offsetof(struct raster_ctx, ring_counts),    offsetof(struct raster_ctx, order),
+	offsetof(struct raster_ctx, bits),	     offsetof(struct raster_ctx, outline),
+	offsetof(struct raster_ctx, contours),	     offsetof(struct raster_ctx, path),
+	offsetof(struct raster_ctx, nodes),	     offsetof(struct raster_ctx, points),
+	offsetof(struct raster_ctx, tess_edges),     offsetof(struct raster_ctx, tess_nodes),
+	offsetof(struct raster_ctx, tess_links),     offsetof(struct raster_ctx, tess_ends),
+	offsetof(struct raster_ctx, tess_heap),	     offsetof(struct raster_ctx, tess_traps),
+	offsetof(struct raster_ctx, tess_sites),     offsetof(struct raster_ctx, tess_out),
+	offsetof(struct raster_ctx, mesh_tris),	     offsetof(struct raster_ctx, mesh_order),
+	offsetof(struct raster_ctx, mesh_rings),     offsetof(struct raster_ctx, mesh_work),
+	offsetof(struct raster_ctx, mesh_mask),	     offsetof(struct raster_ctx, mesh_owner),
+	offsetof(struct raster_ctx, image),	     offsetof(struct raster_ctx, target_slot[0]),
+	offsetof(struct raster_ctx, target_slot[1]), offsetof(struct raster_ctx, target_depth),
+	offsetof(struct raster_ctx, flood),	     offsetof(struct raster_ctx, flood_hash),
 };
 #define NBUFS (sizeof(buf_offsets) / sizeof(buf_offsets[0]))
-_Static_assert(NBUFS * sizeof(struct raster_buf) + sizeof(struct raster_mem) ==
+_Static_assert(NBUFS * sizeof(struct raster_buf) + sizeof(size_t[2][2]) +
+			       sizeof(struct raster_mem) ==
 		       sizeof(struct raster_ctx),
 	       "every buffer is listed");
 

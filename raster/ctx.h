@@ -53,6 +53,13 @@ struct raster_ctx {
 	struct raster_buf mesh_tris, mesh_order, mesh_rings, mesh_work, mesh_mask, mesh_owner;
 	/* used by raster_draw_image: a scaled rectangle's texels per column and per row */
 	struct raster_buf image;
+	/*
+	 * used by a draw through a target (target.c): two scratch surfaces of
+	 * the surface's size (coverage, colours), the depth saved under them
+	 */
+	struct raster_buf target_slot[2], target_depth;
+	/* the pixels [lo, hi) of each slot that may not be 0: target.c keeps the rest 0 */
+	size_t target_dirty[2][2];
 	/* used by raster_flood_fill: the region's runs, and the tables that find them by either end */
 	struct raster_buf flood, flood_hash;
 	struct raster_mem mem;

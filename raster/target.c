@@ -1,0 +1,459 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * A draw through a target: its coverage and colours captured on scratch
+ * surfaces, then applied pixel by pixel with the stencil test, the clip
+ * mask and the mask written, as raster.h's "Stencil, masks and colour
+ * writes" says.
+ *
+ * The stencil test and its two ops are tables of the 256 stencil values,
+ * made once a draw, so that a fragment's test and write are two loads.
+ * The fragments of a draw are the pixels its captured coverage is not 0
+ * at and the clip mask (when there is one) is not 0 at; the clip mask
+ * multiplies the coverage first, c m / 255 rounded to whole 1/255, and
+ * the blend then rounds once more, as it does at any coverage.
+ */
+#include <errno.h>
+#include <string.h>
+
+#include "blend.h"
+#include "fill.h"
+#include "target.h"
+
+int target_scratch(struct raster_ctx *ctx, const struct raster_surface *s, struct raster_rect box,
+		   int slot, struct raster_surface *out)
+{
+	struct raster_rect b = raster_rect_intersect(box, surface_box(s));
+	size_t w = (size_t)s->width, n = w * (size_t)s->height;
+	struct raster_buf *buf = &ctx->target_slot[slot];
+	size_t *dirty = ctx->target_dirty[slot], old = buf->size;
+	int err = raster_buf_reserve_zeroed(buf, n * sizeof(uint32_t));
+
+	if (err)
+		return err;
+
+	uint32_t *px = buf->data;
+
+	if (buf->size != old)
+		dirty[0] = dirty[1] = 0;
+	if (dirty[1] > dirty[0])
+		memset(px + dirty[0], 0, (dirty[1] - dirty[0]) * sizeof(uint32_t));
+	dirty[0] = dirty[1] = 0;
+	if (!raster_rect_empty(b)) {
+		dirty[0] = (size_t)b.y0 * w + (size_t)b.x0;
+		dirty[1] = (size_t)(b.y1 - 1) * w + (size_t)b.x1;
+	}
+	*out = (struct raster_surface){px, s->width, s->height, s->width, b, NULL};
+	return 0;
+}
+
+struct raster_rect target_box(const struct raster_surface *s, double x0, double y0, double x1,
+			      double y1, double pad)
+{
+	struct raster_rect all = surface_box(s);
+
+	if (!isfinite(x0 - pad) || !isfinite(y0 - pad) || !isfinite(x1 + pad) ||
+	    !isfinite(y1 + pad))
+		return all;
+	return raster_rect_cover(x0 - pad, y0 - pad, x1 + pad, y1 + pad, all);
+}
+
+/* pass[v] = (rm cmp (v & mask)) for the 256 values v: one loop each, as vectors. */
+#define PASS_LOOP(cmp)                                                                             \
+	for (uint32_t v = 0; v < 256; v++)                                                         \
+	pass[v] = rm cmp(v & mask)
+
+/*
+ * The stencil test as a table of the 256 values v: pass[v] when
+ * (ref & mask) func (v & mask).
+ */
+static void pass_table(bool *pass, const struct raster_stencil_test *st)
+{
+	uint32_t rm = st->ref & st->mask, mask = st->mask;
+
+	switch (st->func) {
+	case RASTER_STENCIL_NEVER:
+		memset(pass, false, 256);
+		break;
+	case RASTER_STENCIL_LESS:
+		PASS_LOOP(<);
+		break;
+	case RASTER_STENCIL_LEQUAL:
+		PASS_LOOP(<=);
+		break;
+	case RASTER_STENCIL_EQUAL:
+		PASS_LOOP(==);
+		break;
+	case RASTER_STENCIL_GREATER:
+		PASS_LOOP(>);
+		break;
+	case RASTER_STENCIL_GEQUAL:
+		PASS_LOOP(>=);
+		break;
+	case RASTER_STENCIL_NOTEQUAL:
+		PASS_LOOP(!=);
+		break;
+	default:
+		memset(pass, true, 256);
+		break;
+	}
+}
+
+/* r[v] = expr for the 256 values v: one loop each, as vectors. */
+#define OP_LOOP(expr)                                                                              \
+	for (uint32_t v = 0; v < 256; v++)                                                         \
+	r[v] = (uint8_t)(expr)
+
+/* An op as a table of the 256 values v: (v & ~write_mask) | (op(v) & write_mask). */
+static void op_table(uint8_t *out, enum raster_stencil_op op, const struct raster_stencil_test *st)
+{
+	uint8_t r[256];
+
+	switch (op) {
+	case RASTER_STENCIL_ZERO:
+		memset(r, 0, sizeof(r));
+		break;
+	case RASTER_STENCIL_REPLACE:
+		memset(r, st->ref, sizeof(r));
+		break;
+	case RASTER_STENCIL_INCR:
+		OP_LOOP(v + (v < 255));
+		break;
+	case RASTER_STENCIL_DECR:
+		OP_LOOP(v - (v > 0));
+		break;
+	case RASTER_STENCIL_INCR_WRAP:
+		OP_LOOP(v + 1);
+		break;
+	case RASTER_STENCIL_DECR_WRAP:
+		OP_LOOP(v - 1);
+		break;
+	case RASTER_STENCIL_INVERT:
+		OP_LOOP(~v);
+		break;
+	default:
+		OP_LOOP(v);
+		break;
+	}
+	for (uint32_t v = 0; v < 256; v++)
+		out[v] = (uint8_t)((v & ~(uint32_t)st->write_mask) | (r[v] & st->write_mask));
+}
+
+/*
+ * What a draw applies: the target, its stencil tables, the colour, and
+ * whether cov is zeroed as it is read.
+ */
+struct apply {
+	const struct raster_target *t;
+	uint32_t color;
+	enum raster_blend op;
+	bool blend, zero;
+	bool keep; /* both ops leave every value as it is: no stencil writes */
+	bool pass[256];
+	uint8_t on_pass[256], on_fail[256];
+};
+
+static void apply_init(struct apply *a, const struct raster_target *t, uint32_t color,
+		       enum raster_blend op, bool zero)
+{
+	a->t = t;
+	a->color = color;
+	a->op = op;
+	a->blend = !t || !t->no_color;
+	a->zero = zero;
+	a->keep = true;
+	if (!t || !t->stencil)
+		return;
+
+	const struct raster_stencil_test *st = t->stencil_test;
+
+	pass_table(a->pass, st);
+	a->keep = !st->write_mask ||
+		  (st->op_pass == RASTER_STENCIL_KEEP && st->op_fail == RASTER_STENCIL_KEEP);
+	if (a->keep)
+		return;
+	op_table(a->on_pass, st->op_pass, st);
+	op_table(a->on_fail, st->op_fail, st);
+}
+
+/* a b / 255 of two bytes, correctly rounded. */
+static uint32_t mul255(uint32_t a, uint32_t b)
+{
+	return blend_mul(a, b) & 255;
+}
+
+/* mask_op of coverage c onto the mask value m. */
+static uint8_t mask_write(enum raster_mask_op op, uint32_t m, uint32_t c)
+{
+	switch (op) {
+	case RASTER_MASK_REPLACE:
+		return (uint8_t)c;
+	case RASTER_MASK_INTERSECT:
+		return (uint8_t)mul255(m, c);
+	case RASTER_MASK_UNION:
+		return (uint8_t)(c + mul255(m, 255 - c));
+	default:
+		return (uint8_t)mul255(m, 255 - c);
+	}
+}
+
+/* The rows of one pixel row y that a draw reads and writes (NULL: none). */
+struct row {
+	uint32_t *d;
+	const uint32_t *cov, *colors;
+	uint8_t *stencil, *mask_out;
+	const uint8_t *clip_mask;
+};
+
+static struct row row_at(const struct apply *a, const struct raster_surface *s, int32_t y,
+			 const struct raster_surface *cov, const struct raster_surface *colors)
+{
+	const struct raster_target *t = a->t;
+	struct row r = {
+		.d = s->pixels + (size_t)y * (size_t)s->stride,
+		.cov = cov->pixels + (size_t)y * (size_t)cov->stride,
+	};
+
+	if (colors)
+		r.colors = colors->pixels + (size_t)y * (size_t)colors->stride;
+	if (t && t->stencil)
+		r.stencil = t->stencil->v + (size_t)y * (size_t)t->stencil->stride;
+	if (t && t->mask_out)
+		r.mask_out = t->mask_out->a + (size_t)y * (size_t)t->mask_out->stride;
+	if (t && t->clip_mask)
+		r.clip_mask = t->clip_mask->a + (size_t)y * (size_t)t->clip_mask->stride;
+	return r;
+}
+
+/* Whether mask_op sets the mask where the draw does not reach. */
+static bool mask_clears(const struct raster_target *t)
+{
+	return t && t->mask_out &&
+	       (t->mask_op == RASTER_MASK_REPLACE || t->mask_op == RASTER_MASK_INTERSECT);
+}
+
+/* The first x in [x, x1) where cov is not 0, eight pixels a step; x1 if none. */
+static int32_t skip_zeros(const uint32_t *cov, int32_t x, int32_t x1)
+{
+	for (; x + 8 <= x1; x += 8) {
+		uint64_t p[4];
+
+		memcpy(p, cov + x, sizeof(p));
+		if (p[0] | p[1] | p[2] | p[3])
+			break;
+	}
+	while (x < x1 && !cov[x])
+		x++;
+	return x;
+}
+
+/* Pixels in a chunk: a run of fragments is handled this many at a time. */
+#define CHUNK 256
+
+/*
+ * The fragments x .. x + n of row r (cov not 0 at any): the clip mask,
+ * the stencil and mask_out; c[i] gets the coverage to blend with (0: none)
+ * and m[i] the clip mask's factor.
+ */
+static void fragments(const struct apply *a, const struct row *r, int32_t x, int32_t n, uint8_t *c,
+		      uint8_t *m)
+{
+	for (int32_t i = 0; i < n; i++) {
+		uint32_t ci = r->cov[x + i] >> 24, mi = 255;
+
+		if (r->clip_mask) {
+			mi = r->clip_mask[x + i];
+			ci = mi ? mul255(ci, mi) : 0;
+		}
+		if (r->stencil && mi) {
+			uint8_t v = r->stencil[x + i];
+
+			if (!a->keep)
+				r->stencil[x + i] = a->pass[v] ? a->on_pass[v] : a->on_fail[v];
+			if (!a->pass[v])
+				ci = mi = 0;
+		}
+		if (r->mask_out)
+			r->mask_out[x + i] = mask_write(a->t->mask_op, r->mask_out[x + i], ci);
+		c[i] = (uint8_t)ci;
+		m[i] = (uint8_t)mi;
+	}
+}
+
+/* The blend of fragments x .. x + n at coverages c (runs of one solid coverage as spans). */
+static void blend_chunk(const struct apply *a, const struct row *r, int32_t x, int32_t n,
+			const uint8_t *c, const uint8_t *m)
+{
+	for (int32_t i = 0, e; i < n; i = e) {
+		e = i + 1;
+		if (!c[i])
+			continue;
+		if (!r->colors) {
+			while (e < n && c[e] == c[i])
+				e++;
+			blend_op_span(r->d + x + i, e - i, a->color, c[i], a->op);
+		} else if (a->op == RASTER_BLEND_SRC) {
+			r->d[x + i] = blend_src_masked(r->d[x + i], r->colors[x + i],
+						       r->cov[x + i] >> 24, m[i]);
+		} else {
+			blend_op_pixel(r->d + x + i, r->colors[x + i], m[i], a->op);
+		}
+	}
+}
+
+/* One row's fragments in [x0, x1); *hi gets the end of the last (x0 if none). */
+static int32_t apply_row(const struct apply *a, const struct row *r, int32_t x0, int32_t x1,
+			 int32_t *hi)
+{
+	bool clears = mask_clears(a->t);
+	uint8_t c[CHUNK], m[CHUNK];
+	int32_t lo = x1;
+
+	*hi = x0;
+	for (int32_t x = x0; x < x1;) {
+		int32_t e = skip_zeros(r->cov, x, x1), n = 0;
+
+		if (clears && e > x)
+			memset(r->mask_out + x, 0, (size_t)(e - x));
+		while (e + n < x1 && n < CHUNK && r->cov[e + n])
+			n++;
+		if (n) {
+			fragments(a, r, e, n, c, m);
+			if (a->blend)
+				blend_chunk(a, r, e, n, c, m);
+			lo = lo < e ? lo : e;
+			*hi = e + n;
+		}
+		x = e + n;
+	}
+	return lo;
+}
+
+/* mask_out zeroed over clip ∩ surface outside box (box inside it). */
+static void clear_outside(struct raster_mask *mo, struct raster_rect all, struct raster_rect box)
+{
+	for (int32_t y = all.y0; y < all.y1; y++) {
+		uint8_t *row = mo->a + (size_t)y * (size_t)mo->stride;
+
+		if (raster_rect_empty(box) || y < box.y0 || y >= box.y1) {
+			memset(row + all.x0, 0, (size_t)(all.x1 - all.x0));
+			continue;
+		}
+		memset(row + all.x0, 0, (size_t)(box.x0 - all.x0));
+		memset(row + box.x1, 0, (size_t)(all.x1 - box.x1));
+	}
+}
+
+static void apply(const struct apply *a, struct raster_surface *s, struct raster_rect box,
+		  const struct raster_surface *cov, const struct raster_surface *colors)
+{
+	struct raster_rect all = surface_box(s);
+
+	box = raster_rect_intersect(box, all);
+	if (mask_clears(a->t) && !raster_rect_empty(all))
+		clear_outside(a->t->mask_out, all, box);
+	for (int32_t y = box.y0; y < box.y1; y++) {
+		struct row r = row_at(a, s, y, cov, colors);
+
+		int32_t hi, lo = apply_row(a, &r, box.x0, box.x1, &hi);
+
+		/* what was read is zeroed: the fragments and the gaps between them */
+		if (a->zero && lo < hi)
+			memset(cov->pixels + (size_t)y * (size_t)cov->stride + lo, 0,
+			       (size_t)(hi - lo) * sizeof(uint32_t));
+	}
+}
+
+void target_apply(struct raster_surface *s, struct raster_rect box,
+		  const struct raster_surface *cov, const struct raster_surface *colors,
+		  uint32_t color, enum raster_blend op)
+{
+	struct apply a;
+
+	apply_init(&a, s->target, color, op, false);
+	apply(&a, s, box, cov, colors);
+}
+
+/* Depth values over box copied from src to dst (strides in floats). */
+static void copy_depth(float *dst, size_t dst_stride, const float *src, size_t src_stride,
+		       struct raster_rect box)
+{
+	for (int32_t y = box.y0; y < box.y1; y++)
+		memcpy(dst + (size_t)y * dst_stride + (size_t)box.x0,
+		       src + (size_t)y * src_stride + (size_t)box.x0,
+		       (size_t)(box.x1 - box.x0) * sizeof(float));
+}
+
+/* The colour pass onto colors, the depth it writes put back as it was. */
+static int color_pass(struct raster_ctx *ctx, const struct target_draw *d,
+		      struct raster_surface *colors, struct raster_rect box)
+{
+	struct raster_style st = *d->style;
+	struct raster_depth *z = d->depth;
+	size_t w = (size_t)colors->width;
+
+	st.blend = RASTER_BLEND_SRC_OVER;
+	if (z)
+		copy_depth(ctx->target_depth.data, w, z->z, (size_t)z->stride, box);
+
+	int err = d->draw(ctx, colors, &st, d->arg, false);
+
+	if (z)
+		copy_depth(z->z, (size_t)z->stride, ctx->target_depth.data, w, box);
+	return err;
+}
+
+static int check(const struct raster_ctx *ctx, const struct raster_surface *s,
+		 const struct target_draw *d)
+{
+	int err = raster_surface_check(s);
+
+	if (!err)
+		err = raster_target_check(s->target, s->width, s->height);
+	if (!err)
+		err = raster_style_check(d->style);
+	if (!err &&
+	    (!ctx || (d->depth && (d->depth->width != s->width || d->depth->height != s->height ||
+				   !d->depth->z || d->depth->stride < d->depth->width))))
+		err = -EINVAL;
+	return err;
+}
+
+int target_draw(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d)
+{
+	int err = check(ctx, s, d);
+
+	if (err)
+		return err;
+
+	struct raster_rect box = raster_rect_intersect(d->box, surface_box(s));
+	bool colors = d->colors;
+	struct raster_surface cov, col;
+	struct raster_depth *z = colors ? d->depth : NULL;
+
+	err = target_scratch(ctx, s, box, 0, &cov);
+	if (!err && colors)
+		err = target_scratch(ctx, s, box, 1, &col);
+	if (!err && z)
+		err = raster_buf_reserve(&ctx->target_depth,
+					 (size_t)s->width * (size_t)s->height * sizeof(float));
+	if (!err && colors)
+		err = color_pass(ctx, d, &col, box);
+	if (err)
+		return err;
+
+	struct raster_style st = *d->style;
+
+	st.color = 0xffffffffu;
+	st.blend = RASTER_BLEND_SRC_OVER;
+	err = d->draw(ctx, &cov, &st, d->arg, true);
+	if (err)
+		return err;
+	struct apply a;
+
+	apply_init(&a, s->target, blend_premultiply(d->style->color), d->style->blend, true);
+
+	/* the coverage slot is left all 0 again: the next draw clears nothing */
+	apply(&a, s, box, &cov, colors ? &col : NULL);
+	ctx->target_dirty[0][0] = ctx->target_dirty[0][1] = 0;
+	return 0;
+}
