@@ -26,6 +26,7 @@
 #include "blend.h"
 #include "ctx.h"
 #include "fill.h"
+#include "target.h"
 
 /* The scans a run no longer needs: towards the row above, below. */
 #define DONE_UP 1u
@@ -307,7 +308,53 @@ static int flood_check(const struct raster_ctx *ctx, const struct raster_surface
 	if ((unsigned)flood->mode >= RASTER_FLOOD_MODE_COUNT ||
 	    (flood->connectivity != 4 && flood->connectivity != 8) || flood->tolerance > 255)
 		return -EINVAL;
-	return raster_surface_check(s);
+	err = raster_surface_check(s);
+	if (!err && s->target)
+		err = raster_target_check(s->target, s->width, s->height);
+	return err;
+}
+
+/* The region blended with style straight onto s, run by run. */
+static void paint(struct raster_surface *s, const struct region *g,
+		  const struct raster_style *style)
+{
+	uint32_t src = blend_premultiply(style->color);
+
+	if (!blend_visible(style->color, style->blend))
+		return;
+	for (uint32_t i = 0; i < g->n; i++) {
+		const struct run *r = run_at(g, i);
+
+		blend_op_span(s->pixels + (size_t)r->y * (size_t)s->stride + (size_t)r->x0,
+			      r->x1 - r->x0, src, 255, style->blend);
+	}
+}
+
+/* The region through s's target: its runs at full coverage on a scratch surface, then applied. */
+static int paint_target(struct raster_ctx *ctx, struct raster_surface *s, const struct region *g,
+			const struct raster_style *style)
+{
+	struct raster_rect box = {g->box.x1, g->box.y1, g->box.x0, g->box.y0};
+	struct raster_surface cov;
+
+	for (uint32_t i = 0; i < g->n; i++) {
+		const struct run *r = run_at(g, i);
+
+		box = raster_rect_union(box, (struct raster_rect){r->x0, r->y, r->x1, r->y + 1});
+	}
+
+	int err = target_scratch(ctx, s, box, 0, &cov);
+
+	if (err)
+		return err;
+	for (uint32_t i = 0; i < g->n; i++) {
+		const struct run *r = run_at(g, i);
+
+		blend_fill(cov.pixels + (size_t)r->y * (size_t)cov.stride + (size_t)r->x0,
+			   (size_t)(r->x1 - r->x0), 0xffffffffu);
+	}
+	target_apply(s, box, &cov, NULL, blend_premultiply(style->color), style->blend);
+	return 0;
 }
 
 int raster_flood_fill(struct raster_ctx *ctx, struct raster_surface *s,
@@ -339,18 +386,17 @@ int raster_flood_fill(struct raster_ctx *ctx, struct raster_surface *s,
 	if (err)
 		return err;
 
-	uint32_t src = blend_premultiply(style->color);
-	bool visible = blend_visible(style->color, style->blend);
+	if (s->target)
+		err = paint_target(ctx, s, &g, style);
+	else
+		paint(s, &g, style);
+	if (err)
+		return err;
+
 	uint64_t count = 0;
 
-	for (uint32_t i = 0; i < g.n; i++) {
-		const struct run *r = run_at(&g, i);
-
-		count += (uint64_t)(r->x1 - r->x0);
-		if (visible)
-			blend_op_span(s->pixels + (size_t)r->y * (size_t)s->stride + (size_t)r->x0,
-				      r->x1 - r->x0, src, 255, style->blend);
-	}
+	for (uint32_t i = 0; i < g.n; i++)
+		count += (uint64_t)(run_at(&g, i)->x1 - run_at(&g, i)->x0);
 	if (filled)
 		*filled = count;
 	return 0;

@@ -8,7 +8,8 @@
  * 1920x1080 fill, random clips: the same region, the same count, each of
  * its pixels blended as a 1x1 aliased raster_fill_rect blends it, every
  * other pixel untouched. Seeds outside the box, on the boundary, on the
- * fill colour itself; bad input, and -E2BIG under a small context limit,
+ * fill colour itself; through a target (stencil, clip mask, mask out) as
+ * the same pixels drawn one by one through it; bad input, and -E2BIG under a small context limit,
  * leaving the surface as it was; the scratch bytes of the worst shapes for
  * runs (a comb, an 8-connected checkerboard) bounded by the runs, and the
  * open fill's far below its pixels.
@@ -445,6 +446,72 @@ static void test_clip(void)
 	}
 }
 
+/*
+ * Through a target (a stencil test, a clip mask, a mask written with
+ * UNION): the region goes through the target like any draw, so the
+ * pixels, the stencil and the mask equal those of the region's pixels
+ * drawn one by one as 1x1 aliased rectangles through a copy of the same
+ * target (each pixel is one fragment either way). A bad target is
+ * -EINVAL with nothing written.
+ */
+static void test_target(void)
+{
+	enum { TW = 47, TH = 35 };
+	static uint8_t sv[2][TW * TH], cm[TW * TH], mo[2][TW * TH];
+
+	for (int t = 0; t < 12; t++) {
+		struct img m = img_new(TW, TH), ref = img_new(TW, TH);
+
+		for (size_t i = 0; i < img_words(&m); i++)
+			m.px[i] = rnd() < 0.3 ? 0xff000000u : 0xff808080u;
+		memcpy(ref.px, m.px, img_words(&m) * sizeof(uint32_t));
+		for (int i = 0; i < TW * TH; i++) {
+			sv[0][i] = sv[1][i] = (uint8_t)rnd_int(0, 2);
+			cm[i] = (uint8_t)(rnd() < 0.5 ? 255 : rnd_int(0, 255));
+			mo[0][i] = mo[1][i] = (uint8_t)rnd_int(0, 255);
+		}
+
+		struct raster_stencil_test test = {RASTER_STENCIL_LESS, 0, 0xff, RASTER_STENCIL_INVERT,
+						   RASTER_STENCIL_INCR, 0xff};
+		struct raster_mask clip = {cm, TW, TH, TW};
+		struct raster_stencil st[2] = {{sv[0], TW, TH, TW}, {sv[1], TW, TH, TW}};
+		struct raster_mask out[2] = {{mo[0], TW, TH, TW}, {mo[1], TW, TH, TW}};
+		struct raster_target tg[2];
+
+		for (int k = 0; k < 2; k++)
+			tg[k] = (struct raster_target){&st[k], &test, t % 2 ? &clip : NULL, &out[k],
+						       RASTER_MASK_UNION, t % 3 == 2};
+		m.s.target = &tg[0];
+		ref.s.target = &tg[1];
+
+		struct raster_flood f = seed_at(rnd_int(0, TW - 1), rnd_int(0, TH - 1), t % 2 ? 8 : 4);
+		struct raster_style sty = style_of(0xc0ff2040u, (enum raster_blend)(t % 6)), one = sty;
+		uint8_t *mask = malloc(TW * TH);
+		uint64_t runs, n = 0, count = ref_region(&m.s, &f, mask, &runs);
+
+		one.aa = RASTER_AA_NONE;
+		for (int i = 0; i < TW * TH; i++)
+			if (mask[i])
+				CHECK(raster_fill_rect(ctx, &ref.s, i % TW, i / TW, 1, 1, &one) == 0,
+				      "pixel");
+		CHECK(raster_flood_fill(ctx, &m.s, &f, &sty, &n) == 0 && n == count, "fill: %llu",
+		      (unsigned long long)n);
+		CHECK(!memcmp(m.px, ref.px, img_words(&m) * sizeof(uint32_t)), "pixels differ");
+		CHECK(!memcmp(sv[0], sv[1], sizeof(sv[0])), "stencils differ");
+		CHECK(!memcmp(mo[0], mo[1], sizeof(mo[0])), "masks differ");
+
+		/* a stencil of the wrong size: nothing written anywhere */
+		st[0].width = TW - 1;
+		memcpy(ref.px, m.px, img_words(&m) * sizeof(uint32_t));
+		CHECK(raster_flood_fill(ctx, &m.s, &f, &sty, &n) == -EINVAL, "bad target");
+		CHECK(!memcmp(m.px, ref.px, img_words(&m) * sizeof(uint32_t)), "drawn");
+		CHECK(!memcmp(mo[0], mo[1], sizeof(mo[0])), "mask written");
+		free(mask);
+		img_free(&m);
+		img_free(&ref);
+	}
+}
+
 /* Every bad input: -EINVAL and nothing drawn. */
 static void test_bad_input(void)
 {
@@ -549,6 +616,7 @@ int main(void)
 	RUN(test_full_hd);
 	RUN(test_seeds);
 	RUN(test_clip);
+	RUN(test_target);
 	RUN(test_bad_input);
 	RUN(test_memory_bound);
 	raster_ctx_destroy(ctx);
