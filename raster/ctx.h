@@ -60,10 +60,10 @@ struct raster_ctx {
 	struct raster_buf target_slot[2], target_depth;
 	/* used by raster_fill_polygon_motion: the polygon's points at one instant */
 	struct raster_buf motion;
-	/* used by raster_flood_fill: the region's runs, each a node of the tree that finds them again */
-	struct raster_buf flood;
 	/* the pixels [lo, hi) of each slot that may not be 0: target.c keeps the rest 0 */
 	size_t target_dirty[2][2];
+	/* used by raster_flood_fill: the region's runs, and the tables that find them by either end */
+	struct raster_buf flood, flood_hash;
 	struct raster_mem mem;
 };
 
