@@ -670,8 +670,10 @@ enum raster_accum_op {
 /*
  * glAccum over the pixels of s inside rect (clip ∩ surface when rect is
  * NULL; else rect ∩ clip ∩ surface), premultiplied channels read as
- * v / 255. RETURN rounds each channel to nearest once. 0, or -EINVAL for a
- * bad buffer (not s's size), op or a value that is not finite.
+ * v / 255. RETURN rounds each channel to nearest once and writes the
+ * pixels alone (s's target is ignored, as raster_clear ignores it). 0, or
+ * -EINVAL for a bad surface, a bad buffer (not s's size, stride under
+ * 4 * width), op or a value that is not finite (nothing written then).
  */
 int raster_accum(struct raster_accum *acc, struct raster_surface *s, enum raster_accum_op op,
 		 float value, const struct raster_rect *rect);
@@ -763,9 +765,12 @@ struct raster_flood {
 };
 
 /*
- * Fill the region flood names: span by span with an explicit stack in
- * ctx, its memory proportional to the region's runs of pixels (not its
- * pixels), its time linear in the pixels it fills and scans. *filled
+ * Fill the region flood names: span by span with an explicit queue in
+ * ctx, its memory proportional to the region's runs of pixels (maximal
+ * horizontal runs, not its pixels: at most 96 bytes a run, buffers
+ * doubling as they grow included, plus 8 KiB), its time linear in the
+ * pixels it fills and scans. The region is found whole before anything
+ * is painted. *filled
  * (when not NULL) gets the region's pixel count. 0, -EINVAL (bad enum,
  * connectivity or tolerance; nothing drawn), -ENOMEM or -E2BIG (the
  * stack would pass ctx's limit; nothing drawn).

@@ -1,0 +1,403 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * raster_flood_fill: the region found as maximal runs of pixels on the
+ * surface as it is, then painted run by run, so that nothing painted is
+ * ever scanned (a fill colour that matches the seed cannot loop).
+ *
+ * The runs live in ctx's flood buffer in the order they are found, which
+ * is also the order they are scanned in: the buffer is the work queue and
+ * the record of what was found. Two hash tables (ctx's flood_hash) find a
+ * run again from its first or its last pixel, so there is no per-pixel
+ * visited bitmap: memory is at most 96 bytes a run.
+ *
+ * A run scans the rows above and below it over its own columns (one more
+ * each side for 8-connectivity). Each stretch of matching pixels met there
+ * is a run already known or a new one: one that starts inside the columns
+ * is known by its first pixel, one that ends inside them by its last, and
+ * a new one is extended both ways once. The one stretch that can pass the
+ * columns on both sides (a run M under a narrower run P) is walked to its
+ * ends; M's own scan of P's row is then made at once, and it marks every
+ * run there whose columns M covers as needing no scan towards M's row. So
+ * M is walked that way once: time is linear in the pixels scanned.
+ */
+#include <errno.h>
+#include <string.h>
+
+#include "blend.h"
+#include "ctx.h"
+#include "fill.h"
+#include "target.h"
+
+/* The scans a run no longer needs: towards the row above, below. */
+#define DONE_UP 1u
+#define DONE_DOWN 2u
+
+/* Pixels [x0, x1) of row y. */
+struct run {
+	int32_t y, x0, x1;
+	uint32_t done;
+};
+
+/* At least this many slots a table; a table is at most half full. */
+#define MIN_SLOTS 256u
+
+struct region {
+	struct raster_buf *runs, *hash;
+	uint32_t n, slots; /* runs found; slots of each table (a power of 2) */
+	const struct raster_surface *s;
+	struct raster_rect box;
+	int32_t reach; /* 1 for 8-connectivity, else 0 */
+	uint32_t key, tol;
+	bool want; /* whether a pixel of the region matches key: SEED true, BOUNDARY false */
+};
+
+static inline struct run *run_at(const struct region *g, uint32_t i)
+{
+	return (struct run *)g->runs->data + i;
+}
+
+/* Whether every channel of p is within tol of k's. */
+static inline bool near(uint32_t p, uint32_t k, uint32_t tol)
+{
+	if (p == k)
+		return true;
+	for (int i = 0; i < 32; i += 8) {
+		int32_t d = (int32_t)(p >> i & 0xff) - (int32_t)(k >> i & 0xff);
+
+		if (d > (int32_t)tol || -d > (int32_t)tol)
+			return false;
+	}
+	return true;
+}
+
+static inline bool inside(const struct region *g, uint32_t p)
+{
+	return near(p, g->key, g->tol) == g->want;
+}
+
+/* The first x >= from (< to) of row whose pixel is not inside, else to. */
+static int32_t run_end(const struct region *g, const uint32_t *row, int32_t from, int32_t to)
+{
+	int32_t x = from;
+
+	if (!g->tol && g->want) {
+		while (x + 4 <= to && (row[x] == g->key) & (row[x + 1] == g->key) &
+					      (row[x + 2] == g->key) & (row[x + 3] == g->key))
+			x += 4;
+	}
+	while (x < to && inside(g, row[x]))
+		x++;
+	return x;
+}
+
+/* The first x <= from (>= to) such that every pixel of row from x to from is inside. */
+static int32_t run_start(const struct region *g, const uint32_t *row, int32_t from, int32_t to)
+{
+	int32_t x = from;
+
+	while (x > to && inside(g, row[x - 1]))
+		x--;
+	return x;
+}
+
+static inline const uint32_t *row_of(const struct region *g, int32_t y)
+{
+	return g->s->pixels + (size_t)y * (size_t)g->s->stride;
+}
+
+/*
+ * Table 0 holds runs by their first pixel, table 1 by their last. A slot
+ * is 0 or the run's row and that pixel's column (14 bits each, as
+ * RASTER_MAX_DIM allows) above its index + 1, so that a probe reads the
+ * slot alone.
+ */
+static inline uint64_t *table(const struct region *g, int which)
+{
+	return (uint64_t *)g->hash->data + (size_t)which * g->slots;
+}
+
+static inline uint64_t tag_of(int32_t y, int32_t x)
+{
+	return (uint64_t)y << 14 | (uint64_t)x;
+}
+
+static inline uint32_t slot_of(const struct region *g, uint64_t tag)
+{
+	return (uint32_t)((tag * 0x9e3779b97f4a7c15u) >> 32) & (g->slots - 1);
+}
+
+static void table_put(struct region *g, uint32_t i)
+{
+	const struct run *r = run_at(g, i);
+
+	for (int which = 0; which < 2; which++) {
+		uint64_t *t = table(g, which), tag = tag_of(r->y, which ? r->x1 - 1 : r->x0);
+		uint32_t at = slot_of(g, tag);
+
+		while (t[at])
+			at = (at + 1) & (g->slots - 1);
+		t[at] = tag << 32 | (i + 1);
+	}
+}
+
+/* The run of row y whose first (which 0) or last (1) pixel is x, as index + 1, or 0. */
+static uint32_t table_find(const struct region *g, int which, int32_t y, int32_t x)
+{
+	const uint64_t *t = table(g, which);
+	uint64_t tag = tag_of(y, x);
+
+	for (uint32_t at = slot_of(g, tag); t[at]; at = (at + 1) & (g->slots - 1))
+		if (t[at] >> 32 == tag)
+			return (uint32_t)t[at];
+	return 0;
+}
+
+/* Room for one more run: its node, and tables kept at most half full (rebuilt when grown). */
+static int make_room(struct region *g)
+{
+	int err = raster_buf_reserve(g->runs, ((size_t)g->n + 1) * sizeof(struct run));
+
+	if (err || 2 * ((size_t)g->n + 1) <= g->slots)
+		return err;
+
+	uint32_t slots = g->slots ? 2 * g->slots : MIN_SLOTS;
+
+	err = raster_buf_reserve(g->hash, 2 * (size_t)slots * sizeof(uint64_t));
+	if (err)
+		return err;
+	g->slots = slots;
+	memset(g->hash->data, 0, 2 * (size_t)slots * sizeof(uint64_t));
+	for (uint32_t i = 0; i < g->n; i++)
+		table_put(g, i);
+	return 0;
+}
+
+/* Add the run [x0, x1) of row y; its index into *at. */
+static int add_run(struct region *g, int32_t y, int32_t x0, int32_t x1, uint32_t *at)
+{
+	int err = make_room(g);
+
+	if (err)
+		return err;
+	*at = g->n++;
+	*run_at(g, *at) = (struct run){y, x0, x1, 0};
+	table_put(g, *at);
+	return 0;
+}
+
+/* Whether run i's scan towards the row of from lies over from's columns alone. */
+static bool covered(const struct region *g, uint32_t i, const struct run *from)
+{
+	const struct run *r = run_at(g, i);
+
+	return rect_max(g->box.x0, r->x0 - g->reach) >= from->x0 &&
+	       rect_min(g->box.x1, r->x1 + g->reach) <= from->x1;
+}
+
+/*
+ * The run of row y holding the stretch [x, e) of inside pixels, a part of
+ * columns [a, b): found again, or added. *wide tells whether it passes
+ * both a and b.
+ */
+static int stretch_run(struct region *g, const uint32_t *row, int32_t y, int32_t x, int32_t e,
+		       int32_t a, int32_t b, uint32_t *at, bool *wide)
+{
+	bool open_left = x == a && x > g->box.x0 && inside(g, row[x - 1]);
+	bool open_right = e == b && e < g->box.x1 && inside(g, row[e]);
+	int32_t x0 = x, x1 = e;
+	uint32_t k = 0;
+
+	*wide = open_left && open_right;
+	if (!open_left)
+		k = table_find(g, 0, y, x);
+	else if (!open_right)
+		k = table_find(g, 1, y, e - 1);
+	if (k) {
+		*at = k - 1;
+		return 0;
+	}
+	x0 = open_left ? run_start(g, row, x, g->box.x0) : x;
+	x1 = open_right ? run_end(g, row, e, g->box.x1) : e;
+	if (*wide && (k = table_find(g, 0, y, x0))) {
+		*at = k - 1;
+		return 0;
+	}
+	return add_run(g, y, x0, x1, at);
+}
+
+/*
+ * Run i's scan of the row dy (-1 or 1) from it: every run there meeting
+ * its columns found or added, those whose own columns it covers marked
+ * done towards it. *wide gets the run there that passes i's columns on
+ * both sides, if any (index + 1), else 0.
+ */
+static int scan(struct region *g, uint32_t i, int32_t dy, uint32_t *wide)
+{
+	struct run from = *run_at(g, i);
+	int32_t y = from.y + dy, a = rect_max(g->box.x0, from.x0 - g->reach);
+	int32_t b = rect_min(g->box.x1, from.x1 + g->reach);
+	uint32_t mark = dy < 0 ? DONE_DOWN : DONE_UP;
+	const uint32_t *row = row_of(g, y);
+
+	*wide = 0;
+	run_at(g, i)->done |= dy < 0 ? DONE_UP : DONE_DOWN;
+	for (int32_t x = a; x < b;) {
+		if (!inside(g, row[x])) {
+			x++;
+			continue;
+		}
+
+		int32_t e = run_end(g, row, x + 1, b);
+		uint32_t at;
+		bool passes;
+		int err = stretch_run(g, row, y, x, e, a, b, &at, &passes);
+
+		if (err)
+			return err;
+		if (covered(g, at, &from))
+			run_at(g, at)->done |= mark;
+		if (passes)
+			*wide = at + 1;
+		x = e;
+	}
+	return 0;
+}
+
+/* Whether run i still needs its scan of the row dy from it. */
+static bool needs(const struct region *g, uint32_t i, int32_t dy)
+{
+	const struct run *r = run_at(g, i);
+	int32_t y = r->y + dy;
+
+	if (y < g->box.y0 || y >= g->box.y1)
+		return false;
+	return !(r->done & (dy < 0 ? DONE_UP : DONE_DOWN));
+}
+
+/* All the region's runs, from the seed's, into g's buffers. */
+static int find_region(struct region *g, int32_t sx, int32_t sy)
+{
+	const uint32_t *row = row_of(g, sy);
+	uint32_t at;
+	int err = add_run(g, sy, run_start(g, row, sx, g->box.x0), run_end(g, row, sx, g->box.x1),
+			  &at);
+
+	for (uint32_t i = 0; !err && i < g->n; i++) {
+		for (int32_t dy = -1; dy <= 1 && !err; dy += 2) {
+			uint32_t wide = 0;
+
+			if (needs(g, i, dy))
+				err = scan(g, i, dy, &wide);
+			/* the wide run's scan back over i's row, so that it is walked once */
+			if (!err && wide && needs(g, wide - 1, -dy))
+				err = scan(g, wide - 1, -dy, &wide);
+		}
+	}
+	return err;
+}
+
+static int flood_check(const struct raster_ctx *ctx, const struct raster_surface *s,
+		       const struct raster_flood *flood, const struct raster_style *style)
+{
+	int err = raster_style_check(style);
+
+	if (err)
+		return err;
+	if (!ctx || !flood)
+		return -EINVAL;
+	if ((unsigned)flood->mode >= RASTER_FLOOD_MODE_COUNT ||
+	    (flood->connectivity != 4 && flood->connectivity != 8) || flood->tolerance > 255)
+		return -EINVAL;
+	err = raster_surface_check(s);
+	if (!err && s->target)
+		err = raster_target_check(s->target, s->width, s->height);
+	return err;
+}
+
+/* The region blended with style straight onto s, run by run. */
+static void paint(struct raster_surface *s, const struct region *g,
+		  const struct raster_style *style)
+{
+	uint32_t src = blend_premultiply(style->color);
+
+	if (!blend_visible(style->color, style->blend))
+		return;
+	for (uint32_t i = 0; i < g->n; i++) {
+		const struct run *r = run_at(g, i);
+
+		blend_op_span(s->pixels + (size_t)r->y * (size_t)s->stride + (size_t)r->x0,
+			      r->x1 - r->x0, src, 255, style->blend);
+	}
+}
+
+/* The region through s's target: its runs at full coverage on a scratch surface, then applied. */
+static int paint_target(struct raster_ctx *ctx, struct raster_surface *s, const struct region *g,
+			const struct raster_style *style)
+{
+	struct raster_rect box = {g->box.x1, g->box.y1, g->box.x0, g->box.y0};
+	struct raster_surface cov;
+
+	for (uint32_t i = 0; i < g->n; i++) {
+		const struct run *r = run_at(g, i);
+
+		box = raster_rect_union(box, (struct raster_rect){r->x0, r->y, r->x1, r->y + 1});
+	}
+
+	int err = target_scratch(ctx, s, box, 0, &cov);
+
+	if (err)
+		return err;
+	for (uint32_t i = 0; i < g->n; i++) {
+		const struct run *r = run_at(g, i);
+
+		blend_fill(cov.pixels + (size_t)r->y * (size_t)cov.stride + (size_t)r->x0,
+			   (size_t)(r->x1 - r->x0), 0xffffffffu);
+	}
+	target_apply(s, box, &cov, NULL, blend_premultiply(style->color), style->blend);
+	return 0;
+}
+
+int raster_flood_fill(struct raster_ctx *ctx, struct raster_surface *s,
+		      const struct raster_flood *flood, const struct raster_style *style,
+		      uint64_t *filled)
+{
+	int err = flood_check(ctx, s, flood, style);
+
+	if (err)
+		return err;
+	if (filled)
+		*filled = 0;
+
+	struct region g = {&ctx->flood, &ctx->flood_hash, 0, 0, s, surface_box(s),
+			   flood->connectivity == 8, 0, flood->tolerance, true};
+	int32_t x = flood->x, y = flood->y;
+
+	if (x < g.box.x0 || x >= g.box.x1 || y < g.box.y0 || y >= g.box.y1)
+		return 0;
+	if (flood->mode == RASTER_FLOOD_SEED) {
+		g.key = row_of(&g, y)[x];
+	} else {
+		g.key = blend_premultiply(flood->boundary);
+		g.want = false;
+		if (!inside(&g, row_of(&g, y)[x]))
+			return 0;
+	}
+	err = find_region(&g, x, y);
+	if (err)
+		return err;
+
+	if (s->target)
+		err = paint_target(ctx, s, &g, style);
+	else
+		paint(s, &g, style);
+	if (err)
+		return err;
+
+	uint64_t count = 0;
+
+	for (uint32_t i = 0; i < g.n; i++)
+		count += (uint64_t)(run_at(&g, i)->x1 - run_at(&g, i)->x0);
+	if (filled)
+		*filled = count;
+	return 0;
+}
