@@ -66,6 +66,13 @@
  */
 #define COST_MOTION_PIXEL 0.5
 #define COST_MOTION_BLEND 3
+/*
+ * An instant's edges count so many times a fill's: the exact fill of a
+ * polygon whose edges cross many times in its pixels costs 5-8 times the
+ * fill model (a random polygon of 500 points over 800 x 480: 32 ms an
+ * instant, the model 4.5), and a motion repeats it at every instant.
+ */
+#define MOTION_EDGE_WEIGHT 4
 
 /* Textures over this many bytes miss the cache once minified on both axes. */
 #define FAR_BYTES (1u << 20)
@@ -840,6 +847,7 @@ static void motion_profile(struct profile *pf, const struct proto_request *req)
 	call_end(pf);
 	if (pf->prep > BAND_TURN_MAX)
 		return;
+	pf->edge_weight *= MOTION_EDGE_WEIGHT;
 	for (uint32_t k = 0; k < m->samples; k++) {
 		double t = (k + 0.5) / m->samples, box[4] = NO_BOX;
 		double a = m->from.angle + t * (m->to.angle - m->from.angle);
@@ -874,6 +882,7 @@ static void motion_profile(struct profile *pf, const struct proto_request *req)
 		grow_box(all, (struct proto_point64){box[0], box[1]});
 		grow_box(all, (struct proto_point64){box[2], box[3]});
 	}
+	pf->edge_weight /= MOTION_EDGE_WEIGHT;
 	w = min_d(all[2], pf->clip.x1) - max_d(all[0], pf->clip.x0);
 	if (w >= 0)
 		add_rows(pf, all[1], all[3],
