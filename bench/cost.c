@@ -525,7 +525,8 @@ static int shape_cost(struct rig *r, const char *name, const struct shape *sh, u
 /*
  * Polygons and motions, plain and through a target: a star over most of
  * the layer, a random polygon of 256 points, and motions of a star of 10
- * points over 1 to 256 time samples, against band_profile.
+ * points over 1 to 256 time samples and the random polygon over 16,
+ * against band_profile.
  */
 static int targets_and_motions(struct rig *r, bool quick)
 {
@@ -556,6 +557,15 @@ static int targets_and_motions(struct rig *r, bool quick)
 
 		snprintf(name, sizeof(name), "motion star samples=%u", samples[i]);
 		err = shape_cost(r, name, &(struct shape){star, 10, &m, &st}, buf, sizeof(buf));
+	}
+	if (!err && !quick) {
+		/* self-crossing: the exact fill costs many times the fill model at every instant */
+		struct raster_motion m = {{WIDTH / 2.0, HEIGHT / 2.0}, {0, 0, 0, 1},
+					  {40, 25, 1.5, 1.25},	       16,
+					  RASTER_TIME_JITTER,	       3};
+
+		err = shape_cost(r, "motion random256 samples=16",
+				 &(struct shape){poly, 256, &m, &st}, buf, sizeof(buf));
 	}
 	return err;
 }
