@@ -68,6 +68,7 @@ $(B)/tests/integration/test_daemon_rasterctl: $(B)/tests/integration/test_daemon
 # The ones of long draws check their geometry with the daemon's cost model (and the texture
 # one the parts its textures' work is split into).
 $(B)/tests/integration/test_daemon_bands: $(B)/daemon/band.o
+$(B)/tests/integration/test_daemon_buffers: $(B)/daemon/band.o
 $(B)/tests/integration/test_daemon_texture: $(B)/daemon/band.o $(B)/daemon/textures.o
 $(B)/tests/integration/test_daemon_mesh: $(B)/tests/integration/test_daemon_mesh.o \
 		$(B)/daemon/band.o $(INTEG_DEPS)

@@ -5,7 +5,8 @@
  * sent through the socket and the same drawing is made in this process
  * by the rasterizer into a surface of the layer's size with the same
  * target (stencil, mask and accumulation buffers of its own): the front
- * page must show exactly those pixels. Beside that oracle, properties
+ * page must show exactly those pixels (a MOTION drawn in bands: within
+ * the rounding where a band's clip cuts an edge). Beside that oracle, properties
  * the pictures must have whatever the rasterizer does: pixels whose
  * stencil fails or whose mask is 0 keep the background, colour writes off
  * leave the frame as it was; and what STATS counts: a flat-colour 2D scene
@@ -19,6 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "band.h"
 #include "check.h"
 #include "harness.h"
 #include "raster.h"
@@ -430,6 +432,63 @@ static void motion_equals_the_rasterizers(void)
 	}
 }
 
+/*
+ * A MOTION the daemon's cost model cuts into bands (checked with band.c
+ * here) equals the rasterizer drawing it at once, but where a band's clip
+ * cuts an edge: within two 8-bit steps.
+ */
+static void a_motion_in_bands_equals_it_at_once(void)
+{
+	static uint8_t msg[PROTO_MAX_MESSAGE] __attribute__((aligned(8)));
+	static struct band b;
+	struct client *c = client_open(&d);
+	struct raster_point p[48];
+	struct proto_motion m = {64,	       PROTO_TIME_JITTER, 9, 1, 80, 60,
+				 {0, 0, 0, 1}, {25, -10, 2, 0.7}};
+	uint8_t tail[4 + sizeof(p)];
+	uint32_t n = 48;
+	struct proto_request req;
+	const char *why = "";
+	int bands = 0, worst = 0;
+	struct front f;
+	size_t len;
+
+	if (!c)
+		return;
+	srand(5);
+	for (uint32_t i = 0; i < n; i++)
+		p[i] = (struct raster_point){rand() % (W * 4) / 4.0, rand() % (H * 4) / 4.0};
+	memcpy(tail, &n, 4);
+	memcpy(tail + 4, p, sizeof(p));
+	len = proto_encode(msg, sizeof(msg), PROTO_MOTION, PROTO_F64, &m, sizeof(m), tail,
+			   sizeof(tail));
+	scene_begin();
+	CHECK(len && proto_decode_request(msg, len, &req, &why) == PROTO_ERR_NONE, "MOTION: %s",
+	      why);
+	CHECK(band_plan(&b, &req, &sc.style, NULL, &sc.s, SIZE_MAX, &why) == 0, "refused: %s", why);
+	while (band_active(&b) && ++bands)
+		band_next(&b);
+	CHECK(bands >= 2, "the daemon draws it in %d bands, expected 2 or more", bands);
+	both_clear(c, BACKGROUND);
+	both_color(c, 0xe0a0ff30u);
+	both_motion(c, p, n, &m);
+	CHECK(client_answer(c).errors == 0, "MOTION refused");
+	if (!client_present_wait(c) || front_read(&d, &f) < 0) {
+		CHECK(0, "no frame");
+		client_close(c);
+		return;
+	}
+	for (int i = 0; i < W * H; i++)
+		worst = pixel_diff(f.xrgb[i] & 0xffffff, sc.px[i] & 0xffffff) > worst
+				? pixel_diff(f.xrgb[i] & 0xffffff, sc.px[i] & 0xffffff)
+				: worst;
+	front_free(&f);
+	printf("# a motion of 64 instants in %d bands: at most %d/255 from it drawn at once\n", bands,
+	       worst);
+	CHECK(worst <= 2, "a channel differs by %d/255 from the motion drawn at once", worst);
+	client_close(c);
+}
+
 static void flood_equals_the_rasterizers(void)
 {
 	struct client *c = client_open(&d);
@@ -616,6 +675,7 @@ int main(void)
 	RUN(color_writes_off_leave_the_pixels);
 	RUN(accumulated_subframes_equal_raster_accum);
 	RUN(motion_equals_the_rasterizers);
+	RUN(a_motion_in_bands_equals_it_at_once);
 	RUN(flood_equals_the_rasterizers);
 	RUN(stats_count_each_kind_from_its_first_use);
 	RUN(buffers_over_the_limit_are_refused);
