@@ -61,7 +61,8 @@ static int render(struct raster_ctx *ctx, struct raster_surface *s, struct raste
 		struct raster_point d = net_offset(i, k);
 
 		for (size_t j = 0; j < npts; j++)
-			moved->pts[j] = (struct raster_point){sc->pts[j].x + d.x, sc->pts[j].y + d.y};
+			moved->pts[j] =
+				(struct raster_point){sc->pts[j].x + d.x, sc->pts[j].y + d.y};
 		canvas_zero(s);
 		err = draw_scene(ctx, s, moved, &st);
 		if (!err)
@@ -175,8 +176,8 @@ static int accum_rows(struct raster_ctx *ctx, const struct scene *sc, uint32_t s
 		char mode[16];
 		double ms;
 
-		err = time_render(ctx, &s, &acc, sc, &moved, k, k > 16 ? (o->reps + 1) / 2 : o->reps,
-				  &ms);
+		err = time_render(ctx, &s, &acc, sc, &moved, k,
+				  k > 16 ? (o->reps + 1) / 2 : o->reps, &ms);
 		for (uint32_t i = 0; !err && i < sampled; i++)
 			err = shape_error(ctx, sc, i, k, &e);
 		if (err)

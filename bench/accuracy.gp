@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: MIT
 # Error against run time: gnuplot -e "csv='IN.csv'; png='OUT.png'" accuracy.gp
 # Left RMS, right max error, both in 1/255 and floored at 0.01 for the log axis.
-# Circles are AA modes (labelled by mode) on the shape scenes and meshes;
+# Circles are AA modes (labelled by mode) on the shape scenes and meshes,
+# and temporal_aa's K aliased frames averaged (labelled K1 .. K64, exact);
 # squares are texture filters, ours (tex_*) and cairo's GOOD, labelled by
 # scale, their ms the time of 1920x1080 pixels' worth of the draw.
 set datafile separator ','
@@ -11,7 +12,7 @@ set logscale xy
 set grid
 set key top right
 set xlabel 'median ms per 1920x1080 frame (texture filters: per 1920x1080 pixels drawn)'
-scenes = 'triangles stars slivers polygons lines gouraud gouraud_persp'
+scenes = 'triangles stars slivers polygons lines gouraud gouraud_persp temporal_aa'
 filters = 'tex_nearest tex_bilinear tex_trilinear cairo_good'
 atleast(v) = v > 0.01 ? v : 0.01
 pick(s, col) = strcol(1) eq s ? atleast(column(col)) : NaN
