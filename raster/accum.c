@@ -37,7 +37,7 @@ typedef uint32_t accum_u4 __attribute__((vector_size(16)));
 /* Pixel v's channels r, g, b, a in 1/255 units. */
 static inline accum_v4 unpack(uint32_t v)
 {
-	accum_u4 c = ((accum_u4){ 0 } + v) >> (accum_u4){ 16, 8, 0, 24 } & 0xff;
+	accum_u4 c = ((accum_u4){0} + v) >> (accum_u4){16, 8, 0, 24} & 0xff;
 
 	return __builtin_convertvector(c, accum_v4);
 }
@@ -95,10 +95,10 @@ static inline accum_v4 vmin(accum_v4 x, accum_v4 hi)
 static void row_return(uint32_t *restrict p, const float *restrict a, int32_t n, float k)
 {
 	for (int32_t i = 0; i < n; i++) {
-		accum_v4 x = vmax(k * load4(a + 4 * i), (accum_v4){ 0 });
+		accum_v4 x = vmax(k * load4(a + 4 * i), (accum_v4){0});
 		float al = x[3] < 255 ? x[3] : 255;
 
-		x = vmin(x, (accum_v4){ al, al, al, 255 });
+		x = vmin(x, (accum_v4){al, al, al, 255});
 		accum_u4 c = __builtin_convertvector(x + 0.5f, accum_u4);
 
 		p[i] = c[0] << 16 | c[1] << 8 | c[2] | c[3] << 24;

@@ -6,19 +6,21 @@
  *
  * The runs live in ctx's flood buffer in the order they are found, which
  * is also the order they are scanned in: the buffer is the work queue and
- * the record of what was found. Two hash tables (ctx's flood_hash) find a
- * run again from its first or its last pixel, so there is no per-pixel
- * visited bitmap: memory is at most 96 bytes a run.
+ * the record of what was found. A hash table (ctx's flood_hash) finds a
+ * run again from its first pixel, so there is no per-pixel visited
+ * bitmap: memory is at most 64 bytes a run.
  *
  * A run scans the rows above and below it over its own columns (one more
  * each side for 8-connectivity). Each stretch of matching pixels met there
  * is a run already known or a new one: one that starts inside the columns
- * is known by its first pixel, one that ends inside them by its last, and
- * a new one is extended both ways once. The one stretch that can pass the
- * columns on both sides (a run M under a narrower run P) is walked to its
- * ends; M's own scan of P's row is then made at once, and it marks every
- * run there whose columns M covers as needing no scan towards M's row. So
- * M is walked that way once: time is linear in the pixels scanned.
+ * is known by its first pixel, and a new one is extended both ways once.
+ * A stretch that starts at the columns' left end is walked to its start:
+ * when it ends inside them, only two runs of the row can meet it so (the
+ * runs there are disjoint). The one stretch that can pass the columns on
+ * both sides (a run M under a narrower run P) is walked to its ends; M's
+ * own scan of P's row is then made at once, and it marks every run there
+ * whose columns M covers as needing no scan towards M's row. So M is
+ * walked that way once: time is linear in the pixels scanned.
  */
 #include <errno.h>
 #include <string.h>
@@ -38,12 +40,12 @@ struct run {
 	uint32_t done;
 };
 
-/* At least this many slots a table; a table is at most half full. */
-#define MIN_SLOTS 256u
+/* At least this many slots; the table is at most half full. */
+#define MIN_SLOTS 512u
 
 struct region {
 	struct raster_buf *runs, *hash;
-	uint32_t n, slots; /* runs found; slots of each table (a power of 2) */
+	uint32_t n, slots; /* runs found; slots of the table (a power of 2) */
 	const struct raster_surface *s;
 	struct raster_rect box;
 	int32_t reach; /* 1 for 8-connectivity, else 0 */
@@ -106,16 +108,10 @@ static inline const uint32_t *row_of(const struct region *g, int32_t y)
 }
 
 /*
- * Table 0 holds runs by their first pixel, table 1 by their last. A slot
- * is 0 or the run's row and that pixel's column (14 bits each, as
- * RASTER_MAX_DIM allows) above its index + 1, so that a probe reads the
- * slot alone.
+ * The table holds runs by their first pixel. A slot is 0 or the run's row
+ * and first column (14 bits each, as RASTER_MAX_DIM allows) above its
+ * index + 1, so that a probe reads the slot alone.
  */
-static inline uint64_t *table(const struct region *g, int which)
-{
-	return (uint64_t *)g->hash->data + (size_t)which * g->slots;
-}
-
 static inline uint64_t tag_of(int32_t y, int32_t x)
 {
 	return (uint64_t)y << 14 | (uint64_t)x;
@@ -129,21 +125,18 @@ static inline uint32_t slot_of(const struct region *g, uint64_t tag)
 static void table_put(struct region *g, uint32_t i)
 {
 	const struct run *r = run_at(g, i);
+	uint64_t *t = g->hash->data, tag = tag_of(r->y, r->x0);
+	uint32_t at = slot_of(g, tag);
 
-	for (int which = 0; which < 2; which++) {
-		uint64_t *t = table(g, which), tag = tag_of(r->y, which ? r->x1 - 1 : r->x0);
-		uint32_t at = slot_of(g, tag);
-
-		while (t[at])
-			at = (at + 1) & (g->slots - 1);
-		t[at] = tag << 32 | (i + 1);
-	}
+	while (t[at])
+		at = (at + 1) & (g->slots - 1);
+	t[at] = tag << 32 | (i + 1);
 }
 
-/* The run of row y whose first (which 0) or last (1) pixel is x, as index + 1, or 0. */
-static uint32_t table_find(const struct region *g, int which, int32_t y, int32_t x)
+/* The run of row y whose first pixel is x, as index + 1, or 0. */
+static uint32_t table_find(const struct region *g, int32_t y, int32_t x)
 {
-	const uint64_t *t = table(g, which);
+	const uint64_t *t = g->hash->data;
 	uint64_t tag = tag_of(y, x);
 
 	for (uint32_t at = slot_of(g, tag); t[at]; at = (at + 1) & (g->slots - 1))
@@ -152,7 +145,7 @@ static uint32_t table_find(const struct region *g, int which, int32_t y, int32_t
 	return 0;
 }
 
-/* Room for one more run: its node, and tables kept at most half full (rebuilt when grown). */
+/* Room for one more run: its node, and the table kept at most half full (rebuilt when grown). */
 static int make_room(struct region *g)
 {
 	int err = raster_buf_reserve(g->runs, ((size_t)g->n + 1) * sizeof(struct run));
@@ -162,11 +155,11 @@ static int make_room(struct region *g)
 
 	uint32_t slots = g->slots ? 2 * g->slots : MIN_SLOTS;
 
-	err = raster_buf_reserve(g->hash, 2 * (size_t)slots * sizeof(uint64_t));
+	err = raster_buf_reserve(g->hash, (size_t)slots * sizeof(uint64_t));
 	if (err)
 		return err;
 	g->slots = slots;
-	memset(g->hash->data, 0, 2 * (size_t)slots * sizeof(uint64_t));
+	memset(g->hash->data, 0, (size_t)slots * sizeof(uint64_t));
 	for (uint32_t i = 0; i < g->n; i++)
 		table_put(g, i);
 	return 0;
@@ -196,33 +189,25 @@ static bool covered(const struct region *g, uint32_t i, const struct run *from)
 
 /*
  * The run of row y holding the stretch [x, e) of inside pixels, a part of
- * columns [a, b): found again, or added. *wide tells whether it passes
- * both a and b.
+ * columns [a, b): found again by its first pixel, or added. A stretch
+ * that starts at a may start further left: it is walked to its start,
+ * which happens at most twice a run and side unless it also passes b
+ * (*wide, see find_region).
  */
 static int stretch_run(struct region *g, const uint32_t *row, int32_t y, int32_t x, int32_t e,
 		       int32_t a, int32_t b, uint32_t *at, bool *wide)
 {
 	bool open_left = x == a && x > g->box.x0 && inside(g, row[x - 1]);
 	bool open_right = e == b && e < g->box.x1 && inside(g, row[e]);
-	int32_t x0 = x, x1 = e;
-	uint32_t k = 0;
+	int32_t x0 = open_left ? run_start(g, row, x, g->box.x0) : x;
+	uint32_t k = table_find(g, y, x0);
 
 	*wide = open_left && open_right;
-	if (!open_left)
-		k = table_find(g, 0, y, x);
-	else if (!open_right)
-		k = table_find(g, 1, y, e - 1);
 	if (k) {
 		*at = k - 1;
 		return 0;
 	}
-	x0 = open_left ? run_start(g, row, x, g->box.x0) : x;
-	x1 = open_right ? run_end(g, row, e, g->box.x1) : e;
-	if (*wide && (k = table_find(g, 0, y, x0))) {
-		*at = k - 1;
-		return 0;
-	}
-	return add_run(g, y, x0, x1, at);
+	return add_run(g, y, x0, open_right ? run_end(g, row, e, g->box.x1) : e, at);
 }
 
 /*
@@ -368,8 +353,9 @@ int raster_flood_fill(struct raster_ctx *ctx, struct raster_surface *s,
 	if (filled)
 		*filled = 0;
 
-	struct region g = {&ctx->flood, &ctx->flood_hash, 0, 0, s, surface_box(s),
-			   flood->connectivity == 8, 0, flood->tolerance, true};
+	struct region g = {
+		&ctx->flood, &ctx->flood_hash, 0,   0, s, surface_box(s), flood->connectivity == 8,
+		0,	     flood->tolerance, true};
 	int32_t x = flood->x, y = flood->y;
 
 	if (x < g.box.x0 || x >= g.box.x1 || y < g.box.y0 || y >= g.box.y1)

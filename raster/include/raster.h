@@ -758,7 +758,7 @@ struct raster_flood {
 /*
  * Fill the region flood names: span by span with an explicit queue in
  * ctx, its memory proportional to the region's runs of pixels (maximal
- * horizontal runs, not its pixels: at most 96 bytes a run, buffers
+ * horizontal runs, not its pixels: at most 64 bytes a run, buffers
  * doubling as they grow included, plus 8 KiB), its time linear in the
  * pixels it fills and scans. The region is found whole before anything
  * is painted. *filled

@@ -76,7 +76,8 @@ static void fixture_init(struct fixture *f)
 
 static const char *const op_names[] = {"load", "accum", "mult", "add", "return"};
 
-/* The double-precision result of op at one value of the buffer (a) and its pixel's channel (v, 1/255). */
+/* The double-precision result of op at one value of the buffer (a) and its pixel's channel (v,
+ * 1/255). */
 static double ref_acc(enum raster_accum_op op, double a, double v, double value)
 {
 	switch (op) {
@@ -102,15 +103,16 @@ static double ref_return(const float *a, int c, double value)
 	return 255 * x;
 }
 
-/* One op on a random fixture, a random clip and rect (or none): everything checked against the copy. */
+/* One op on a random fixture, a random clip and rect (or none): everything checked against the
+ * copy. */
 static void op_once(enum raster_accum_op op, bool with_rect)
 {
 	static struct fixture f, old;
 	double value = rnd_int(0, 3) == 0 ? rnd_in(-2, 2) : rnd_in(0, 1.5);
 
 	fixture_init(&f);
-	f.s.clip = (struct raster_rect){rnd_int(-5, W / 2), rnd_int(-5, H / 2), rnd_int(W / 2, W + 5),
-					rnd_int(H / 2, H + 5)};
+	f.s.clip = (struct raster_rect){rnd_int(-5, W / 2), rnd_int(-5, H / 2),
+					rnd_int(W / 2, W + 5), rnd_int(H / 2, H + 5)};
 	struct raster_rect rect = {rnd_int(-8, W), rnd_int(-8, H), rnd_int(0, W + 8),
 				   rnd_int(0, H + 8)};
 	struct raster_rect box = raster_rect_intersect(f.s.clip, raster_rect_of_size(W, H));
@@ -148,8 +150,8 @@ static void op_once(enum raster_accum_op op, bool with_rect)
 				}
 				double r = ref_acc(op, old.rgba[ai + c], chan(old.px[pi], c),
 						   (float)value);
-				worst_acc = fmax(worst_acc, fabs(f.rgba[ai + c] - r) /
-								    fmax(1, fabs(r)));
+				worst_acc = fmax(worst_acc,
+						 fabs(f.rgba[ai + c] - r) / fmax(1, fabs(r)));
 			}
 		}
 	}
@@ -168,13 +170,18 @@ static void test_ops_against_reference(void)
 			op_once((enum raster_accum_op)op, i % 2);
 }
 
-/* RETURN of values far outside 0 .. 1, negative, and colour above alpha: clamped into valid pixels. */
+/* RETURN of values far outside 0 .. 1, negative, and colour above alpha: clamped into valid pixels.
+ */
 static void test_return_clamps(void)
 {
 	static struct fixture f;
 	const float cases[][4] = {
-		{2, 3, 4, 5}, {-1, -2, -3, -4}, {0.9f, 0.2f, 0.1f, 0.5f}, {0.5f, 0.5f, 0.5f, 0},
-		{1e30f, -1e30f, 0.25f, 1e30f}, {0.1f, 0.2f, 0.3f, -0.5f},
+		{2, 3, 4, 5},
+		{-1, -2, -3, -4},
+		{0.9f, 0.2f, 0.1f, 0.5f},
+		{0.5f, 0.5f, 0.5f, 0},
+		{1e30f, -1e30f, 0.25f, 1e30f},
+		{0.1f, 0.2f, 0.3f, -0.5f},
 	};
 	size_t n = sizeof(cases) / sizeof(cases[0]);
 
@@ -221,7 +228,7 @@ static void test_bad_input(void)
 	s.stride = W - 1;
 	CHECK(raster_accum(&f.acc, &s, RASTER_ACCUM_RETURN, 1, NULL) == -EINVAL, "surface");
 	CHECK(raster_accum(&f.acc, &f.s, RASTER_ACCUM_OP_COUNT, 1, NULL) == -EINVAL, "op");
-	CHECK(raster_accum(&f.acc, &f.s, (enum raster_accum_op)-1, 1, NULL) == -EINVAL, "op -1");
+	CHECK(raster_accum(&f.acc, &f.s, (enum raster_accum_op) - 1, 1, NULL) == -EINVAL, "op -1");
 	CHECK(raster_accum(&f.acc, &f.s, RASTER_ACCUM_RETURN, NAN, NULL) == -EINVAL, "NaN");
 	CHECK(raster_accum(&f.acc, &f.s, RASTER_ACCUM_ACCUM, INFINITY, NULL) == -EINVAL, "inf");
 	CHECK(raster_accum(&f.acc, &f.s, RASTER_ACCUM_LOAD, -INFINITY, NULL) == -EINVAL, "-inf");
@@ -277,7 +284,8 @@ static void test_average_precision(void)
 			double dx = rnd_in(-1.5, 1.5), dy = rnd_in(-1.5, 1.5);
 
 			for (int i = 0; i < SPTS; i++)
-				moved[i] = (struct raster_point){base[k][i].x + dx, base[k][i].y + dy};
+				moved[i] =
+					(struct raster_point){base[k][i].x + dx, base[k][i].y + dy};
 			st.color = colors[k];
 			CHECK(raster_fill_polygon(ctx, &s, moved, &count, 1, &st) == 0, "fill");
 		}
@@ -330,7 +338,7 @@ static double radical_inverse2(uint32_t i)
 
 struct taa_error {
 	double mean, max; /* over the pixels the outline touches, in 1/255 */
-	double over;	  /* the largest error less its pixel's bound (<= 0 when every pixel keeps it) */
+	double over; /* the largest error less its pixel's bound (<= 0 when every pixel keeps it) */
 };
 
 /* Whether the segment a b meets the open square of pixel (x, y) (Liang-Barsky). */

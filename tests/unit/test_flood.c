@@ -26,8 +26,8 @@
 #define RNG_SEED 0x5eedf100d001ull
 #include "../rng.h"
 
-/* The fill's scratch, as raster.h states it: at most 96 bytes a run, plus 8 KiB. */
-#define RUN_BYTES 96
+/* The fill's scratch, as raster.h states it: at most 64 bytes a run, plus 8 KiB. */
+#define RUN_BYTES 64
 #define BUF_FLOOR 8192
 
 static struct raster_ctx *ctx;
@@ -129,7 +129,8 @@ static uint64_t ref_region(const struct raster_surface *s, const struct raster_f
 	free(q);
 	for (int32_t y = 0; y < h; y++)
 		for (int32_t x = 0; x < w; x++)
-			*runs += mask[(size_t)y * w + x] && (x == 0 || !mask[(size_t)y * w + x - 1]);
+			*runs +=
+				mask[(size_t)y * w + x] && (x == 0 || !mask[(size_t)y * w + x - 1]);
 	return count;
 }
 
@@ -212,8 +213,8 @@ static void test_mazes(void)
 				m.px[(size_t)y * m.s.stride + x] =
 					rnd() < density ? 0xff000000u : 0xffffffffu;
 
-		struct raster_flood f = seed_at(rnd_int(0, m.s.width - 1), rnd_int(0, m.s.height - 1),
-						t % 2 ? 8 : 4);
+		struct raster_flood f = seed_at(rnd_int(0, m.s.width - 1),
+						rnd_int(0, m.s.height - 1), t % 2 ? 8 : 4);
 		struct raster_style st = style_of(t % 3 ? rnd_paint() : 0x80ff4020u,
 						  (enum raster_blend)(t % RASTER_BLEND_COUNT));
 
@@ -264,7 +265,8 @@ static void test_checkerboard(void)
 			for (int32_t y = 0; y < m.s.height; y++)
 				for (int32_t x = 0; x < m.s.width; x++) {
 					bool dark = (x / cell + y / cell) % 2;
-					m.px[(size_t)y * m.s.stride + x] = dark ? 0xff000000u : 0xffffffffu;
+					m.px[(size_t)y * m.s.stride + x] =
+						dark ? 0xff000000u : 0xffffffffu;
 					same += !dark;
 				}
 
@@ -273,7 +275,8 @@ static void test_checkerboard(void)
 			uint64_t n = fill_and_check(&m, &f, &st, "checkerboard");
 
 			if (conn == 4)
-				CHECK(n == (uint64_t)(cell * cell), "4-connected: %llu", (unsigned long long)n);
+				CHECK(n == (uint64_t)(cell * cell), "4-connected: %llu",
+				      (unsigned long long)n);
 			else
 				CHECK(n == same, "8-connected: %llu of %llu", (unsigned long long)n,
 				      (unsigned long long)same);
@@ -282,7 +285,7 @@ static void test_checkerboard(void)
 	}
 }
 
-/* Colour noise around a few bases, filled under tolerances from 0 to 60, seed and boundary modes. */
+/* Colour noise around a few bases under tolerances 0 .. 255, seed and boundary modes. */
 static void test_noise_tolerance(void)
 {
 	static const uint32_t tols[] = {0, 1, 4, 12, 30, 60, 255};
@@ -471,28 +474,33 @@ static void test_target(void)
 			mo[0][i] = mo[1][i] = (uint8_t)rnd_int(0, 255);
 		}
 
-		struct raster_stencil_test test = {RASTER_STENCIL_LESS, 0, 0xff, RASTER_STENCIL_INVERT,
-						   RASTER_STENCIL_INCR, 0xff};
+		struct raster_stencil_test test = {
+			RASTER_STENCIL_LESS, 0,	  0xff, RASTER_STENCIL_INVERT,
+			RASTER_STENCIL_INCR, 0xff};
 		struct raster_mask clip = {cm, TW, TH, TW};
 		struct raster_stencil st[2] = {{sv[0], TW, TH, TW}, {sv[1], TW, TH, TW}};
 		struct raster_mask out[2] = {{mo[0], TW, TH, TW}, {mo[1], TW, TH, TW}};
 		struct raster_target tg[2];
 
 		for (int k = 0; k < 2; k++)
-			tg[k] = (struct raster_target){&st[k], &test, t % 2 ? &clip : NULL, &out[k],
-						       RASTER_MASK_UNION, t % 3 == 2};
+			tg[k] = (struct raster_target){
+				&st[k],	   &test, t % 2 ? &clip : NULL, &out[k], RASTER_MASK_UNION,
+				t % 3 == 2};
 		m.s.target = &tg[0];
 		ref.s.target = &tg[1];
 
-		struct raster_flood f = seed_at(rnd_int(0, TW - 1), rnd_int(0, TH - 1), t % 2 ? 8 : 4);
-		struct raster_style sty = style_of(0xc0ff2040u, (enum raster_blend)(t % 6)), one = sty;
+		struct raster_flood f =
+			seed_at(rnd_int(0, TW - 1), rnd_int(0, TH - 1), t % 2 ? 8 : 4);
+		struct raster_style sty = style_of(0xc0ff2040u, (enum raster_blend)(t % 6)),
+				    one = sty;
 		uint8_t *mask = malloc(TW * TH);
 		uint64_t runs, n = 0, count = ref_region(&m.s, &f, mask, &runs);
 
 		one.aa = RASTER_AA_NONE;
 		for (int i = 0; i < TW * TH; i++)
 			if (mask[i])
-				CHECK(raster_fill_rect(ctx, &ref.s, i % TW, i / TW, 1, 1, &one) == 0,
+				CHECK(raster_fill_rect(ctx, &ref.s, i % TW, i / TW, 1, 1, &one) ==
+					      0,
 				      "pixel");
 		CHECK(raster_flood_fill(ctx, &m.s, &f, &sty, &n) == 0 && n == count, "fill: %llu",
 		      (unsigned long long)n);
@@ -536,7 +544,7 @@ static void test_bad_input(void)
 	CHECK(raster_flood_fill(ctx, &m.s, &f, &st, NULL) == -EINVAL, "tolerance 256");
 	f = seed_at(3, 3, 4), f.mode = RASTER_FLOOD_MODE_COUNT;
 	CHECK(raster_flood_fill(ctx, &m.s, &f, &st, NULL) == -EINVAL, "mode");
-	f.mode = (enum raster_flood_mode)-1;
+	f.mode = (enum raster_flood_mode) - 1;
 	CHECK(raster_flood_fill(ctx, &m.s, &f, &st, NULL) == -EINVAL, "mode -1");
 	for (size_t i = 0; i < img_words(&m); i++)
 		CHECK(m.px[i] == 0, "pixel %zu drawn", i);
@@ -557,7 +565,8 @@ static void checker(struct img *m)
 {
 	for (int32_t y = 0; y < m->s.height; y++)
 		for (int32_t x = 0; x < m->s.width; x++)
-			m->px[(size_t)y * m->s.stride + x] = (x + y) % 2 ? 0xff000000u : 0xffffffffu;
+			m->px[(size_t)y * m->s.stride + x] =
+				(x + y) % 2 ? 0xff000000u : 0xffffffffu;
 }
 
 /*
@@ -585,7 +594,8 @@ static void test_memory_bound(void)
 		raster_ctx_set_limit(ctx, 64 * 1024);
 		CHECK(raster_flood_fill(ctx, &m.s, &f, &st, &n) == -E2BIG, "limit: -E2BIG");
 		CHECK(!memcmp(old, m.px, img_words(&m) * sizeof(uint32_t)), "drawn under -E2BIG");
-		CHECK(raster_ctx_bytes(ctx) <= 64 * 1024, "past the limit: %zu", raster_ctx_bytes(ctx));
+		CHECK(raster_ctx_bytes(ctx) <= 64 * 1024, "past the limit: %zu",
+		      raster_ctx_bytes(ctx));
 		raster_ctx_set_limit(ctx, SIZE_MAX);
 		CHECK(fill_and_check(&m, &f, &st, k ? "checkerboard" : "comb") > 400 * 300 / 3,
 		      "the region");
