@@ -11,11 +11,15 @@
  *                about half the frame, short runs turning everywhere
  *  checkerboard  1-px cells, 8-connected: half the frame, every pixel a
  *                run of its own, the worst case for runs
+ *  bars          full rows every fourth row joined by 1-px teeth at every
+ *                other column, 4-connected: each tooth on a bar wider than
+ *                itself, which a fill that walks runs to find them again
+ *                would walk once per tooth (quadratic)
  *
  * ms_per_mpx is the fill's median per million pixels filled; ratio_memset =
  * ms / memset_ms, target <= 3 on the open fill and the maze (the
- * checkerboard's runs of one pixel cannot be stored at memset's speed and
- * are reported without one); ratio_bfs = bfs_ms / ms.
+ * checkerboard's and the bars' runs of one pixel cannot be stored at
+ * memset's speed and are reported without one); ratio_bfs = bfs_ms / ms.
  */
 #include <errno.h>
 #include <stdio.h>
@@ -35,8 +39,8 @@
 #define FLOOR 0xffc0c0c0u
 #define PAINT 0xff2060a0u
 
-enum scene_kind { OPEN, MAZE, CHECKER, NKINDS };
-static const char *const kind_names[] = {"open", "maze", "checkerboard"};
+enum scene_kind { OPEN, MAZE, CHECKER, BARS, NKINDS };
+static const char *const kind_names[] = {"open", "maze", "checkerboard", "bars"};
 
 /* A perfect maze by depth-first search: cells at odd pixels, carved walls between them. */
 static int make_maze(uint32_t *px)
@@ -85,7 +89,10 @@ static int make_scene(enum scene_kind kind, uint32_t *px)
 		return make_maze(px);
 	for (int32_t y = 0; y < HEIGHT; y++)
 		for (int32_t x = 0; x < WIDTH; x++)
-			px[(size_t)y * WIDTH + x] = kind == OPEN || (x + y) % 2 == 0 ? FLOOR : WALL;
+			px[(size_t)y * WIDTH + x] = kind == OPEN   ? FLOOR
+						    : kind == BARS ? (y % 4 && x % 2 ? WALL : FLOOR)
+						    : (x + y) % 2 == 0 ? FLOOR
+								       : WALL;
 	return 0;
 }
 
@@ -131,7 +138,8 @@ struct flood_work {
 static int flood_scene(struct flood_work *w, enum scene_kind kind, const struct bench_opts *o)
 {
 	struct raster_style st = raster_style_default();
-	struct raster_flood f = {1, 1, RASTER_FLOOD_SEED, kind == CHECKER ? 8 : 4, 0, 0};
+	int32_t seed = kind == BARS ? 0 : 1; /* a corridor's, a floor's pixel */
+	struct raster_flood f = {seed, seed, RASTER_FLOOD_SEED, kind == CHECKER ? 8 : 4, 0, 0};
 	double tf[MAX_REPS], tm[MAX_REPS], tb[MAX_REPS];
 	unsigned reps = o->reps > MAX_REPS ? MAX_REPS : o->reps;
 	size_t bytes = sizeof(uint32_t) * WIDTH * HEIGHT;
@@ -153,7 +161,7 @@ static int flood_scene(struct flood_work *w, enum scene_kind kind, const struct 
 
 		memcpy(w->s.pixels, w->scene, bytes);
 		t0 = timing_now_ms();
-		bfs_filled = bfs_fill(w->s.pixels, w->seen, w->queue, 1, 1, kind == CHECKER);
+		bfs_filled = bfs_fill(w->s.pixels, w->seen, w->queue, seed, seed, kind == CHECKER);
 		tb[i] = timing_now_ms() - t0;
 	}
 	if (err)
@@ -169,7 +177,7 @@ static int flood_scene(struct flood_work *w, enum scene_kind kind, const struct 
 	       "ratio_memset=%.2f bfs_ms=%.3f ratio_bfs=%.2f scratch_bytes=%zu reps=%u",
 	       kind_names[kind], (unsigned long long)filled, ms, ms * 1e6 / (double)filled, mem_ms,
 	       ratio, bfs_ms, bfs_ms / ms, raster_ctx_bytes(w->ctx), reps);
-	if (kind != CHECKER)
+	if (kind == OPEN || kind == MAZE)
 		printf(" target=ratio_memset<=3 pass=%s", ratio <= 3 ? "yes" : "no");
 	printf("\n");
 	return 0;

@@ -560,6 +560,19 @@ static void comb(struct img *m)
 				y == 0 || x % 2 == 0 ? 0xffffffffu : 0xff000000u;
 }
 
+/*
+ * Bars every fourth row joined by teeth one pixel wide: every tooth sits
+ * on a bar wider than itself on both sides, the case a fill that walks a
+ * run to find it again would walk once per tooth.
+ */
+static void bars(struct img *m)
+{
+	for (int32_t y = 0; y < m->s.height; y++)
+		for (int32_t x = 0; x < m->s.width; x++)
+			m->px[(size_t)y * m->s.stride + x] =
+				y % 4 == 0 || x % 2 == 0 ? 0xffffffffu : 0xff000000u;
+}
+
 /* An 8-connected checkerboard: every region pixel a run of its own. */
 static void checker(struct img *m)
 {
@@ -577,9 +590,10 @@ static void checker(struct img *m)
  */
 static void test_memory_bound(void)
 {
-	void (*const make[])(struct img *) = {comb, checker};
+	void (*const make[])(struct img *) = {comb, checker, bars};
+	const char *const names[] = {"comb", "checkerboard", "bars"};
 
-	for (size_t k = 0; k < 2; k++) {
+	for (size_t k = 0; k < 3; k++) {
 		struct img m = img_new(400, 300);
 		struct raster_flood f = seed_at(0, 0, 8);
 		struct raster_style st = style_of(0xff00ff00u, RASTER_BLEND_SRC_OVER);
@@ -597,7 +611,7 @@ static void test_memory_bound(void)
 		CHECK(raster_ctx_bytes(ctx) <= 64 * 1024, "past the limit: %zu",
 		      raster_ctx_bytes(ctx));
 		raster_ctx_set_limit(ctx, SIZE_MAX);
-		CHECK(fill_and_check(&m, &f, &st, k ? "checkerboard" : "comb") > 400 * 300 / 3,
+		CHECK(fill_and_check(&m, &f, &st, names[k]) > 400 * 300 / 3,
 		      "the region");
 
 		raster_ctx_trim(ctx, 0);
