@@ -744,9 +744,11 @@ enum raster_flood_mode {
  * (SEED), or that do not match boundary (BOUNDARY, boundary
  * 0xAARRGGBB not premultiplied), all judged on the surface as it was
  * before the fill. A seed outside the box, or, in BOUNDARY mode, one that
- * matches boundary, fills nothing (0 returned). Every pixel of the region
- * is blended once with style's colour and operator at full coverage; the
- * surface's target applies as to any draw.
+ * matches boundary, fills nothing (0 returned) and writes nothing, the
+ * target's stencil and masks included. Every pixel of the region is
+ * blended once with style's colour and operator at full coverage; the
+ * surface's target applies as to any draw (the region's pixels are its
+ * fragments, at coverage 255 before the clip mask).
  */
 struct raster_flood {
 	int32_t x, y;
