@@ -12,29 +12,7 @@
 #include <string.h>
 
 #include "../check.h"
-#include "rasterctl/scene.h"
-
-static char why[SCENE_WHY_MAX];
-static struct scene_cmd cmd;
-
-/* Parse a copy of text as one line; a command parsed is freed by the next call. */
-static int parse(const char *text)
-{
-	char *line = strdup(text);
-	int ret;
-
-	scene_cmd_finish(&cmd);
-	why[0] = '\0';
-	ret = scene_parse_line(line, &cmd, why);
-	free(line);
-	return ret;
-}
-
-/* Refused with a reason that mentions word. */
-static bool refused(const char *text, const char *word)
-{
-	return parse(text) == -EINVAL && strstr(why, word);
-}
+#include "scene_line.h"
 
 static const char *const funcs[] = {"never",   "less",	 "lequal",   "equal",
 				    "greater", "gequal", "notequal", "always"};
@@ -69,28 +47,28 @@ static void test_stencil(void)
 	CHECK(parse("stencil always 255 wmask=0") == 1 && cmd.u.stencil.ref == 255 &&
 		      cmd.u.stencil.mask == 0xff && cmd.u.stencil.write_mask == 0,
 	      "an option straight after REF");
-	CHECK(refused("stencil always 256", "0 .. 255"), "ref 256: %s", why);
-	CHECK(refused("stencil always -1", "0 .. 255"), "ref -1: %s", why);
-	CHECK(refused("stencil always 1 0x100", "0 .. 255"), "mask 256: %s", why);
-	CHECK(refused("stencil always 1 wmask=256", "0 .. 255"), "wmask 256: %s", why);
-	CHECK(refused("stencil always", "0 .. 255"), "no ref: %s", why);
-	CHECK(refused("stencil", "off, never, less, lequal, equal, greater, gequal, notequal, "
+	CHECK(refused_because("stencil always 256", "0 .. 255"), "ref 256: %s", why);
+	CHECK(refused_because("stencil always -1", "0 .. 255"), "ref -1: %s", why);
+	CHECK(refused_because("stencil always 1 0x100", "0 .. 255"), "mask 256: %s", why);
+	CHECK(refused_because("stencil always 1 wmask=256", "0 .. 255"), "wmask 256: %s", why);
+	CHECK(refused_because("stencil always", "0 .. 255"), "no ref: %s", why);
+	CHECK(refused_because("stencil", "off, never, less, lequal, equal, greater, gequal, notequal, "
 				 "always"),
 	      "nothing: %s", why);
-	CHECK(refused("stencil sometimes 1", "off, never, less, lequal, equal, greater, gequal, "
+	CHECK(refused_because("stencil sometimes 1", "off, never, less, lequal, equal, greater, gequal, "
 					     "notequal, always"),
 	      "unknown function: %s", why);
-	CHECK(refused("stencil always 1 pass=keeps",
+	CHECK(refused_because("stencil always 1 pass=keeps",
 		      "keep, zero, replace, incr, decr, incr-wrap, decr-wrap, invert"),
 	      "unknown op: %s", why);
-	CHECK(refused("stencil always 1 pass=", "keep, zero"), "empty op: %s", why);
-	CHECK(refused("stencil always 1 0xff 7", "fail=OP, pass=OP or wmask=N"), "extra: %s", why);
-	CHECK(refused("stencil always 1 zap=keep", "fail=OP, pass=OP or wmask=N"), "key: %s", why);
-	CHECK(refused("stencil off 1", "arguments"), "off with more: %s", why);
+	CHECK(refused_because("stencil always 1 pass=", "keep, zero"), "empty op: %s", why);
+	CHECK(refused_because("stencil always 1 0xff 7", "fail=OP, pass=OP or wmask=N"), "extra: %s", why);
+	CHECK(refused_because("stencil always 1 zap=keep", "fail=OP, pass=OP or wmask=N"), "key: %s", why);
+	CHECK(refused_because("stencil off 1", "arguments"), "off with more: %s", why);
 	CHECK(parse("clearstencil 0x7f") == 1 && cmd.op == SCENE_CLEAR_STENCIL &&
 		      cmd.u.clear == 0x7f,
 	      "clearstencil");
-	CHECK(refused("clearstencil 256", "0 .. 255") && refused("clearstencil", "arguments"),
+	CHECK(refused_because("clearstencil 256", "0 .. 255") && refused_because("clearstencil", "arguments"),
 	      "clearstencil 256, none: %s", why);
 }
 
@@ -113,18 +91,18 @@ static void test_mask_and_color_write(void)
 			cmd.u.mask.op == (enum rd_mask_op)o;
 	}
 	CHECK(good == 8, "%d of 8 mask states", good);
-	CHECK(refused("mask write", "replace, intersect, union, subtract"), "no op: %s", why);
-	CHECK(refused("mask write xor", "replace, intersect, union, subtract"), "xor: %s", why);
-	CHECK(refused("mask", "off, use, write OP"), "nothing: %s", why);
-	CHECK(refused("mask on", "off, use, write OP"), "on: %s", why);
-	CHECK(refused("mask write union use", "after the mask op"), "trailing: %s", why);
+	CHECK(refused_because("mask write", "replace, intersect, union, subtract"), "no op: %s", why);
+	CHECK(refused_because("mask write xor", "replace, intersect, union, subtract"), "xor: %s", why);
+	CHECK(refused_because("mask", "off, use, write OP"), "nothing: %s", why);
+	CHECK(refused_because("mask on", "off, use, write OP"), "on: %s", why);
+	CHECK(refused_because("mask write union use", "after the mask op"), "trailing: %s", why);
 	CHECK(parse("clearmask 0") == 1 && cmd.op == SCENE_CLEAR_MASK && cmd.u.clear == 0,
 	      "clearmask");
-	CHECK(refused("clearmask 1000", "0 .. 255"), "clearmask 1000: %s", why);
+	CHECK(refused_because("clearmask 1000", "0 .. 255"), "clearmask 1000: %s", why);
 	CHECK(parse("colorwrite off") == 1 && cmd.op == SCENE_COLOR_WRITE && !cmd.u.color_write &&
 		      parse("colorwrite on") == 1 && cmd.u.color_write,
 	      "colorwrite");
-	CHECK(refused("colorwrite yes", "on or off"), "yes: %s", why);
+	CHECK(refused_because("colorwrite yes", "on or off"), "yes: %s", why);
 }
 
 static void test_accum(void)
@@ -140,10 +118,10 @@ static void test_accum(void)
 			cmd.u.accum.value == (float)(-0.0625 * o);
 	}
 	CHECK(good == 5, "%d of 5 ops", good);
-	CHECK(refused("accum sum 1", "load, accum, mult, add, return"), "unknown: %s", why);
-	CHECK(refused("accum accum nan", "finite") && refused("accum accum 1e39", "finite"),
+	CHECK(refused_because("accum sum 1", "load, accum, mult, add, return"), "unknown: %s", why);
+	CHECK(refused_because("accum accum nan", "finite") && refused_because("accum accum 1e39", "finite"),
 	      "NaN, past float: %s", why);
-	CHECK(refused("accum return", "arguments"), "no value: %s", why);
+	CHECK(refused_because("accum return", "arguments"), "no value: %s", why);
 	CHECK(scene_is_argument("accum", "accum") && scene_is_argument("accum", "return") &&
 		      !scene_is_argument("accum", "clear"),
 	      "accum's op names are its argument on the command line");
@@ -199,25 +177,25 @@ static void test_motion(void)
 	CHECK(parse("motion 256 stochastic to=10,0,0,1 0 0 1 0 0 1") == 1 && m->samples == 256 &&
 		      m->time == RD_TIME_STOCHASTIC && pose_near(&m->to, 10, 0, 0, 1),
 	      "256 samples, stochastic");
-	CHECK(refused("motion 0 regular 0 0 1 0 0 1", "1 .. 256"), "0 samples: %s", why);
-	CHECK(refused("motion 257 regular 0 0 1 0 0 1", "1 .. 256"), "257 samples: %s", why);
-	CHECK(refused("motion 4 smooth 0 0 1 0 0 1", "regular, jitter, stochastic"),
+	CHECK(refused_because("motion 0 regular 0 0 1 0 0 1", "1 .. 256"), "0 samples: %s", why);
+	CHECK(refused_because("motion 257 regular 0 0 1 0 0 1", "1 .. 256"), "257 samples: %s", why);
+	CHECK(refused_because("motion 4 smooth 0 0 1 0 0 1", "regular, jitter, stochastic"),
 	      "unknown time: %s", why);
-	CHECK(refused("motion 4 regular from=0,0,0 0 0 1 0 0 1", "TX,TY,ANGLE_DEG,SCALE"),
+	CHECK(refused_because("motion 4 regular from=0,0,0 0 0 1 0 0 1", "TX,TY,ANGLE_DEG,SCALE"),
 	      "three fields: %s", why);
-	CHECK(refused("motion 4 regular to=0,0,0,1,1 0 0 1 0 0 1", "TX,TY,ANGLE_DEG,SCALE"),
+	CHECK(refused_because("motion 4 regular to=0,0,0,1,1 0 0 1 0 0 1", "TX,TY,ANGLE_DEG,SCALE"),
 	      "five fields: %s", why);
-	CHECK(refused("motion 4 regular to=0,0,0,0 0 0 1 0 0 1", "> 0"), "scale 0: %s", why);
-	CHECK(refused("motion 4 regular to=0,0,0,-1 0 0 1 0 0 1", "> 0"), "scale < 0: %s", why);
-	CHECK(refused("motion 4 regular to=0,nan,0,1 0 0 1 0 0 1", "TX,TY"), "NaN: %s", why);
-	CHECK(refused("motion 4 regular pivot=1 0 0 1 0 0 1", "X,Y"), "pivot: %s", why);
-	CHECK(refused("motion 4 regular pivot=1,,2 0 0 1 0 0 1", "X,Y"), "empty field: %s", why);
-	CHECK(refused("motion 4 regular speed=2 0 0 1 0 0 1", "seed=, pivot=, from= or to="),
+	CHECK(refused_because("motion 4 regular to=0,0,0,0 0 0 1 0 0 1", "> 0"), "scale 0: %s", why);
+	CHECK(refused_because("motion 4 regular to=0,0,0,-1 0 0 1 0 0 1", "> 0"), "scale < 0: %s", why);
+	CHECK(refused_because("motion 4 regular to=0,nan,0,1 0 0 1 0 0 1", "TX,TY"), "NaN: %s", why);
+	CHECK(refused_because("motion 4 regular pivot=1 0 0 1 0 0 1", "X,Y"), "pivot: %s", why);
+	CHECK(refused_because("motion 4 regular pivot=1,,2 0 0 1 0 0 1", "X,Y"), "empty field: %s", why);
+	CHECK(refused_because("motion 4 regular speed=2 0 0 1 0 0 1", "seed=, pivot=, from= or to="),
 	      "unknown key: %s", why);
-	CHECK(refused("motion 4 regular seed=-1 0 0 1 0 0 1", "32-bit"), "seed: %s", why);
-	CHECK(refused("motion 4 regular", "even, non-zero"), "no points: %s", why);
-	CHECK(refused("motion 4 regular 0 0 1", "even, non-zero"), "odd: %s", why);
-	CHECK(refused("motion 4", "SAMPLES"), "nothing: %s", why);
+	CHECK(refused_because("motion 4 regular seed=-1 0 0 1 0 0 1", "32-bit"), "seed: %s", why);
+	CHECK(refused_because("motion 4 regular", "even, non-zero"), "no points: %s", why);
+	CHECK(refused_because("motion 4 regular 0 0 1", "even, non-zero"), "odd: %s", why);
+	CHECK(refused_because("motion 4", "SAMPLES"), "nothing: %s", why);
 }
 
 static void test_flood(void)
@@ -233,11 +211,11 @@ static void test_flood(void)
 	      "boundary, 8, tol 255");
 	CHECK(parse("flood 1,1 boundary=0x00ff00") == 1 && cmd.u.flood.boundary == 0xff00ff00,
 	      "an opaque boundary");
-	CHECK(refused("flood 1,1 tol=256", "0 .. 255"), "tol 256: %s", why);
-	CHECK(refused("flood 1,1 6", "boundary=COLOR, 4, 8 or tol=N"), "6: %s", why);
-	CHECK(refused("flood 1,1 boundary=red", "0xRRGGBB"), "colour: %s", why);
-	CHECK(refused("flood 1.5,1", "integers") && refused("flood 1", "integers") &&
-		      refused("flood 2147483648,0", "integers") && refused("flood", "X,Y"),
+	CHECK(refused_because("flood 1,1 tol=256", "0 .. 255"), "tol 256: %s", why);
+	CHECK(refused_because("flood 1,1 6", "boundary=COLOR, 4, 8 or tol=N"), "6: %s", why);
+	CHECK(refused_because("flood 1,1 boundary=red", "0xRRGGBB"), "colour: %s", why);
+	CHECK(refused_because("flood 1.5,1", "integers") && refused_because("flood 1", "integers") &&
+		      refused_because("flood 2147483648,0", "integers") && refused_because("flood", "X,Y"),
 	      "positions: %s", why);
 }
 

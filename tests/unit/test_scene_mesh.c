@@ -10,29 +10,7 @@
 #include <string.h>
 
 #include "../check.h"
-#include "rasterctl/scene.h"
-
-static char why[SCENE_WHY_MAX];
-static struct scene_cmd cmd;
-
-/* Parse a copy of text as one line; a command parsed is freed by the next call. */
-static int parse(const char *text)
-{
-	char *line = strdup(text);
-	int ret;
-
-	scene_cmd_finish(&cmd);
-	why[0] = '\0';
-	ret = scene_parse_line(line, &cmd, why);
-	free(line);
-	return ret;
-}
-
-/* Refused with a reason that mentions word. */
-static bool refused(const char *text, const char *word)
-{
-	return parse(text) == -EINVAL && strstr(why, word);
-}
+#include "scene_line.h"
 
 static void test_depth(void)
 {
@@ -53,32 +31,32 @@ static void test_depth(void)
 			      cmd.u.depth.write,
 		      "%s", line);
 	}
-	CHECK(refused("depth on lesser", "never, less, lequal"), "unknown function: %s", why);
-	CHECK(refused("depth on less sometimes", "write or nowrite"), "third word: %s", why);
-	CHECK(refused("depth maybe", "on or off"), "%s", why);
-	CHECK(refused("depth", "arguments"), "no argument: %s", why);
-	CHECK(refused("depth on less write more", "arguments"), "four: %s", why);
+	CHECK(refused_because("depth on lesser", "never, less, lequal"), "unknown function: %s", why);
+	CHECK(refused_because("depth on less sometimes", "write or nowrite"), "third word: %s", why);
+	CHECK(refused_because("depth maybe", "on or off"), "%s", why);
+	CHECK(refused_because("depth", "arguments"), "no argument: %s", why);
+	CHECK(refused_because("depth on less write more", "arguments"), "four: %s", why);
 }
 
 static void test_clear_depth_free_buffers_method(void)
 {
 	CHECK(parse("cleardepth -0.25") == 1 && cmd.op == SCENE_CLEAR_DEPTH && cmd.u.z == -0.25f,
 	      "cleardepth");
-	CHECK(refused("cleardepth nan", "finite"), "NaN: %s", why);
-	CHECK(refused("cleardepth 1e39", "finite"), "beyond float: %s", why);
-	CHECK(refused("cleardepth", "arguments"), "none: %s", why);
+	CHECK(refused_because("cleardepth nan", "finite"), "NaN: %s", why);
+	CHECK(refused_because("cleardepth 1e39", "finite"), "beyond float: %s", why);
+	CHECK(refused_because("cleardepth", "arguments"), "none: %s", why);
 	CHECK(parse("freebuffers depth") == 1 && cmd.op == SCENE_FREE_BUFFERS &&
 		      cmd.u.buffers == RD_BUFFER_DEPTH,
 	      "freebuffers depth");
-	CHECK(refused("freebuffers colour", "(depth, stencil, mask, accum, all)"),
+	CHECK(refused_because("freebuffers colour", "(depth, stencil, mask, accum, all)"),
 	      "unknown buffer: %s", why);
-	CHECK(refused("freebuffers", "depth"), "none: %s", why);
+	CHECK(refused_because("freebuffers", "depth"), "none: %s", why);
 	CHECK(parse("method scanline") == 1 && cmd.op == SCENE_METHOD &&
 		      cmd.u.method == RD_METHOD_SCANLINE,
 	      "scanline");
 	CHECK(parse("method tessellate") == 1 && cmd.u.method == RD_METHOD_TESSELLATE,
 	      "tessellate");
-	CHECK(refused("method spans", "scanline, tessellate"), "unknown method: %s", why);
+	CHECK(refused_because("method spans", "scanline, tessellate"), "unknown method: %s", why);
 }
 
 static void test_mesh_vertices(void)
@@ -103,8 +81,8 @@ static void test_mesh_vertices(void)
 		      cmd.u.mesh.attrs == (RD_VERTEX_Z | RD_VERTEX_COLOR) &&
 		      cmd.vertices[2].z == 3 && cmd.vertices[2].color == 0xffff0000,
 	      "z and colour: %s", why);
-	CHECK(refused("mesh list 0,0 1,0,5 0,1", "other fields"), "mixed fields: %s", why);
-	CHECK(refused("mesh list 0,0,0xff0000 1,0 0,1", "other fields"), "mixed colour: %s", why);
+	CHECK(refused_because("mesh list 0,0 1,0,5 0,1", "other fields"), "mixed fields: %s", why);
+	CHECK(refused_because("mesh list 0,0,0xff0000 1,0 0,1", "other fields"), "mixed colour: %s", why);
 	static const char *const bad[] = {
 		"1", "1,2,3,4,5", "1,,2", ",1,2", "1,2,", "1,2,0x12", "1,2,0xff0000,3", "a,b",
 		"1,2,nan", "1,inf",
@@ -113,13 +91,13 @@ static void test_mesh_vertices(void)
 		char line[64];
 
 		snprintf(line, sizeof(line), "mesh strip 0,0 1,1 %s", bad[i]);
-		CHECK(refused(line, "not a vertex"), "'%s': %s", bad[i], why);
+		CHECK(refused_because(line, "not a vertex"), "'%s': %s", bad[i], why);
 	}
-	CHECK(refused("mesh list 0,0 1,0 0,1 1,1", "3 vertices per triangle"), "4: %s", why);
+	CHECK(refused_because("mesh list 0,0 1,0 0,1 1,1", "3 vertices per triangle"), "4: %s", why);
 	CHECK(parse("mesh strip 0,0 1,0 0,1 1,1") == 1, "a strip of 4");
-	CHECK(refused("mesh hexagon 0,0 1,0 0,1", "list, strip, fan"), "topology: %s", why);
-	CHECK(refused("mesh", "list, strip, fan"), "nothing: %s", why);
-	CHECK(refused("mesh list", "vertices"), "no vertices: %s", why);
+	CHECK(refused_because("mesh hexagon 0,0 1,0 0,1", "list, strip, fan"), "topology: %s", why);
+	CHECK(refused_because("mesh", "list, strip, fan"), "nothing: %s", why);
+	CHECK(refused_because("mesh list", "vertices"), "no vertices: %s", why);
 }
 
 static void test_mesh_indices(void)
@@ -130,11 +108,11 @@ static void test_mesh_indices(void)
 	CHECK(parse("mesh strip 0,0 1,0 0,1|0 1 2 0x0") == 1 && cmd.nindices == 4 &&
 		      cmd.indices[3] == 0,
 	      "'|' without blanks, hex index: %s", why);
-	CHECK(refused("mesh list 0,0 1,0 0,1 | 0 1 3", "index 3"), "out of range: %s", why);
-	CHECK(refused("mesh list 0,0 1,0 0,1 | 0 1 2 0", "3 indices per triangle"), "%s", why);
-	CHECK(refused("mesh list 0,0 1,0 0,1 | 0 1 -2", "not an index"), "negative: %s", why);
-	CHECK(refused("mesh list 0,0 1,0 0,1 |", "indices"), "none after '|': %s", why);
-	CHECK(refused("mesh list 0,0 1,0 0,1 | 0 1 | 2", "not an index"), "two bars: %s", why);
+	CHECK(refused_because("mesh list 0,0 1,0 0,1 | 0 1 3", "index 3"), "out of range: %s", why);
+	CHECK(refused_because("mesh list 0,0 1,0 0,1 | 0 1 2 0", "3 indices per triangle"), "%s", why);
+	CHECK(refused_because("mesh list 0,0 1,0 0,1 | 0 1 -2", "not an index"), "negative: %s", why);
+	CHECK(refused_because("mesh list 0,0 1,0 0,1 |", "indices"), "none after '|': %s", why);
+	CHECK(refused_because("mesh list 0,0 1,0 0,1 | 0 1 | 2", "not an index"), "two bars: %s", why);
 }
 
 static void test_triangle(void)
@@ -145,9 +123,9 @@ static void test_triangle(void)
 		      cmd.vertices[0].color == 0xffff0000 && cmd.vertices[1].color == 0x8000ff00 &&
 		      cmd.vertices[2].y == 10.25 && cmd.vertices[1].w == 1,
 	      "a Gouraud triangle: %s", why);
-	CHECK(refused("triangle 0 0 0xff0000 10 0 0x00ff00 0 10", "arguments"), "8: %s", why);
-	CHECK(refused("triangle 0 0 red 10 0 0x00ff00 0 10 0xff", "colour"), "%s", why);
-	CHECK(refused("triangle 0 x 0xff0000 10 0 0x00ff00 0 10 0x0000ff", "corner 0"), "%s",
+	CHECK(refused_because("triangle 0 0 0xff0000 10 0 0x00ff00 0 10", "arguments"), "8: %s", why);
+	CHECK(refused_because("triangle 0 0 red 10 0 0x00ff00 0 10 0xff", "colour"), "%s", why);
+	CHECK(refused_because("triangle 0 x 0xff0000 10 0 0x00ff00 0 10 0x0000ff", "corner 0"), "%s",
 	      why);
 }
 
@@ -157,7 +135,7 @@ static void test_tessellate(void)
 		      cmd.op == SCENE_TESSELLATE && cmd.ncontours == 2 && cmd.counts[0] == 4 &&
 		      cmd.counts[1] == 3 && cmd.npts == 7 && cmd.pts[6].y == 4,
 	      "two contours: %s", why);
-	CHECK(refused("tessellate 0 0 10", "even"), "odd numbers: %s", why);
+	CHECK(refused_because("tessellate 0 0 10", "even"), "odd numbers: %s", why);
 	CHECK(scene_is_command("tessellate") && scene_is_command("mesh") &&
 		      scene_is_command("triangle") && scene_is_command("depth") &&
 		      scene_is_command("cleardepth") && scene_is_command("freebuffers") &&

@@ -11,28 +11,12 @@
 #include <string.h>
 
 #include "../check.h"
-#include "rasterctl/scene.h"
-
-static char why[SCENE_WHY_MAX];
-static struct scene_cmd cmd;
-
-/* Parse a copy of text as one line; a command parsed is freed by the next call. */
-static int parse(const char *text)
-{
-	char *line = strdup(text);
-	int ret;
-
-	scene_cmd_finish(&cmd);
-	why[0] = '\0';
-	ret = scene_parse_line(line, &cmd, why);
-	free(line);
-	return ret;
-}
+#include "scene_line.h"
 
 /* Refused with a reason that mentions word, and nothing left owned. */
 static bool refused(const char *text, const char *word)
 {
-	return parse(text) == -EINVAL && strstr(why, word) && !cmd.file && !cmd.vertices;
+	return refused_because(text, word) && !cmd.file && !cmd.vertices;
 }
 
 static void test_blend(void)
