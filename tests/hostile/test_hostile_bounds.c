@@ -268,11 +268,10 @@ static struct proto_point random_point(uint32_t i)
 }
 
 /*
- * SIGTERM while the longest draws the daemon accepts are in progress (a
- * queue of 65,536-point random polygons, drawn band by band): it exits
- * within a band or so.
+ * SIGTERM while what load sends is being drawn, band by band, on a daemon
+ * of its own: it exits within a band or so.
  */
-static void sigterm_during_a_long_draw_ends_promptly(void)
+static void sigterm_during(const char *what, void (*load)(struct client *c))
 {
 	const char *const extra[] = {NULL};
 	struct daemon d2;
@@ -287,16 +286,27 @@ static void sigterm_during_a_long_draw_ends_promptly(void)
 	c = client_open(&d2);
 	CHECK(c != NULL, "attacker not welcomed");
 	if (c)
-		send_polygon(c, 65536, random_point, 8);
+		load(c);
 	usleep(300000);
 	t0 = attack_now_ms();
 	status = daemon_stop(&d2);
 	ms = attack_now_ms() - t0;
-	printf("# SIGTERM during long draws: exit %d in %.1f ms\n", status, ms);
+	printf("# SIGTERM during %s: exit %d in %.1f ms\n", what, status, ms);
 	CHECK(status == 0, "exit status %d", status);
 	CHECK(ms <= attack_scaled(SIGTERM_MS), "SIGTERM -> exit took %.1f ms > %.0f ms", ms,
 	      attack_scaled(SIGTERM_MS));
 	client_close(c);
+}
+
+/* The longest draws the daemon accepts: a queue of 65,536-point random polygons. */
+static void long_polygons(struct client *c)
+{
+	send_polygon(c, 65536, random_point, 8);
+}
+
+static void sigterm_during_a_long_draw_ends_promptly(void)
+{
+	sigterm_during("long draws", long_polygons);
 }
 
 /*
@@ -481,32 +491,16 @@ static void accum_at_the_memory_limit_is_refused(void)
 	       2000);
 }
 
-/* SIGTERM during a MOTION drawn in bands: prompt. */
+/* Four MOTIONs of 256 instants of a 2,000-point polygon, drawn in bands. */
+static void long_motions(struct client *c)
+{
+	for (int i = 0; i < 4; i++)
+		motion(c, 2000, 256);
+}
+
 static void sigterm_during_a_long_motion_ends_promptly(void)
 {
-	const char *const extra[] = {NULL};
-	struct daemon d2;
-	struct client *c;
-	double t0, ms;
-	int status;
-
-	if (daemon_start(&d2, "800x480", extra) < 0) {
-		CHECK(0, "second daemon_start");
-		return;
-	}
-	c = client_open(&d2);
-	CHECK(c != NULL, "attacker not welcomed");
-	for (int i = 0; c && i < 4; i++)
-		motion(c, 2000, 256);
-	usleep(300000);
-	t0 = attack_now_ms();
-	status = daemon_stop(&d2);
-	ms = attack_now_ms() - t0;
-	printf("# SIGTERM during long motions: exit %d in %.1f ms\n", status, ms);
-	CHECK(status == 0, "exit status %d", status);
-	CHECK(ms <= attack_scaled(SIGTERM_MS), "SIGTERM -> exit took %.1f ms > %.0f ms", ms,
-	      attack_scaled(SIGTERM_MS));
-	client_close(c);
+	sigterm_during("long motions", long_motions);
 }
 
 static void layer_offset_int32_min_refused(void)
