@@ -74,6 +74,8 @@ static inline bool near(uint32_t p, uint32_t k, uint32_t tol)
 
 static inline bool inside(const struct region *g, uint32_t p)
 {
+	if (!g->tol)
+		return (p == g->key) == g->want;
 	return near(p, g->key, g->tol) == g->want;
 }
 
@@ -342,6 +344,161 @@ static int paint_target(struct raster_ctx *ctx, struct raster_surface *s, const 
 	return 0;
 }
 
+/*
+ * The painting fill. When every pixel of the region becomes one colour
+ * that is not inside (solid_result), a painted pixel never matches again,
+ * so the classic scanline fill that paints as it goes finds the region
+ * exactly with no record of what it found: a run met on a row is extended
+ * to its ends and painted, the stretch of the next row onwards over its
+ * columns (one more each side for 8-connectivity) is pushed on a stack of
+ * spans (ctx's flood buffer), and so are the parts of the stretch back
+ * towards the row it came from that pass the run that pushed it (the rest
+ * lies over that run, painted). A span's columns less the reach are a
+ * part of the run that pushed it (all of it but at the box's sides).
+ *
+ * Every run it paints is a maximal run of the region: its ends are
+ * pixels not inside, and a painted neighbour would have been extended
+ * over it. So it paints each of the region's R runs once, pushes at most
+ * 3 R spans, and its stack never holds more. A row of the box holds at
+ * most ceil(width / 2) runs, which bounds R before anything is painted:
+ * the fill is taken only when the stack grown to that bound (doubling,
+ * from 4 KiB) fits ctx's limit (stack_fits), so -E2BIG cannot happen once
+ * painting has begun; otherwise the region is found whole first. Memory
+ * is at most 24 bytes a run (48 with the doubling).
+ */
+
+/* Pixels [x0, x1) of row y to scan, inside the box, pushed by a run of row y - dy. */
+struct span {
+	uint16_t y, x0, x1;
+	int16_t dy;
+};
+
+_Static_assert(RASTER_MAX_DIM <= UINT16_MAX, "a span's columns fit 16 bits");
+
+/* Spans pushed per run, at most. */
+#define SPANS_PER_RUN 3
+
+struct painter {
+	struct region g;
+	uint32_t *pixels;
+	size_t stride;
+	uint32_t color;
+	struct raster_buf *stack;
+	size_t n, cap; /* spans on the stack; room for */
+	uint64_t count;
+};
+
+/*
+ * Whether drawing argb with op at full coverage sets every pixel to *px
+ * whatever it was: SRC (s exactly, blend.c rounds s 255 / 255 to s),
+ * SRC_OVER of an opaque colour (s + d 0), DST_OUT of an opaque one (d 0).
+ */
+static bool solid_result(uint32_t argb, enum raster_blend op, uint32_t *px)
+{
+	bool opaque = argb >> 24 == 255;
+
+	*px = op == RASTER_BLEND_DST_OUT ? 0 : blend_premultiply(argb);
+	return op == RASTER_BLEND_SRC ||
+	       (opaque && (op == RASTER_BLEND_SRC_OVER || op == RASTER_BLEND_DST_OUT));
+}
+
+/* Whether the stack, grown to the box's bound of 3 ceil(w / 2) h spans, fits ctx's limit. */
+static bool stack_fits(const struct raster_ctx *ctx, const struct raster_rect *box)
+{
+	uint64_t w = (uint64_t)(box->x1 - box->x0), h = (uint64_t)(box->y1 - box->y0);
+	uint64_t bytes = SPANS_PER_RUN * h * ((w + 1) / 2) * sizeof(struct span);
+	uint64_t worst = bytes > 2048 ? 2 * bytes : 4096;
+	uint64_t held = ctx->mem.used - ctx->flood.size;
+
+	return held <= ctx->mem.limit && worst <= ctx->mem.limit - held;
+}
+
+/* The stretch [a, b) of row y on the stack, pushed from row y - dy (nothing outside the box). */
+static int push(struct painter *p, int32_t y, int32_t dy, int32_t a, int32_t b)
+{
+	if (y < p->g.box.y0 || y >= p->g.box.y1 || a >= b)
+		return 0;
+	if (p->n == p->cap) {
+		int err = raster_buf_reserve(p->stack, (p->n + 1) * sizeof(struct span));
+
+		if (err)
+			return err;
+		p->cap = p->stack->size / sizeof(struct span);
+	}
+	((struct span *)p->stack->data)[p->n++] =
+		(struct span){(uint16_t)y, (uint16_t)a, (uint16_t)b, (int16_t)dy};
+	return 0;
+}
+
+/*
+ * Paint the run [x0, x1) of row y and push its stretch of row y + dy, and
+ * of row y - dy the parts outside [p0, p1), a part of the run there.
+ */
+static int paint_run(struct painter *p, int32_t y, int32_t dy, int32_t x0, int32_t x1,
+		     int32_t p0, int32_t p1)
+{
+	int32_t a = rect_max(p->g.box.x0, x0 - p->g.reach);
+	int32_t b = rect_min(p->g.box.x1, x1 + p->g.reach);
+	int err;
+
+	blend_fill(p->pixels + (size_t)y * p->stride + (size_t)x0, (size_t)(x1 - x0), p->color);
+	p->count += (uint64_t)(x1 - x0);
+	err = push(p, y + dy, dy, a, b);
+	if (!err)
+		err = push(p, y - dy, -dy, a, rect_min(p0, b));
+	if (!err)
+		err = push(p, y - dy, -dy, rect_max(p1, a), b);
+	return err;
+}
+
+/* The first x of [x, b) of row that is inside, else b. */
+static int32_t skip(const struct region *g, const uint32_t *row, int32_t x, int32_t b)
+{
+	if (!g->tol) {
+		while (x < b && row[x] != g->key)
+			x++;
+		return x;
+	}
+	while (x < b && !inside(g, row[x]))
+		x++;
+	return x;
+}
+
+/* Every run meeting the span sp painted; the first may start left of it. */
+static int scan_span(struct painter *p, struct span sp)
+{
+	const uint32_t *row = row_of(&p->g, sp.y);
+	int32_t p0 = sp.x0 + p->g.reach, p1 = rect_max(p0, sp.x1 - p->g.reach);
+
+	for (int32_t x = skip(&p->g, row, sp.x0, sp.x1); x < sp.x1;
+	     x = skip(&p->g, row, x, sp.x1)) {
+		int32_t x0 = x == sp.x0 ? run_start(&p->g, row, x, p->g.box.x0) : x;
+		int32_t x1 = run_end(&p->g, row, x + 1, p->g.box.x1);
+		int err = paint_run(p, sp.y, sp.dy, x0, x1, p0, p1);
+
+		if (err)
+			return err;
+		x = x1;
+	}
+	return 0;
+}
+
+/* The region from seed (x, y) painted with color as it is found; the count into *count. */
+static int fill_painting(struct raster_ctx *ctx, struct raster_surface *s, const struct region *g,
+			 int32_t x, int32_t y, uint32_t color, uint64_t *count)
+{
+	struct painter p = {*g, s->pixels, (size_t)s->stride, color, &ctx->flood, 0,
+			    ctx->flood.size / sizeof(struct span), 0};
+	const uint32_t *row = row_of(g, y);
+	int32_t x0 = run_start(g, row, x, g->box.x0), x1 = run_end(g, row, x, g->box.x1);
+	int err = paint_run(&p, y, 1, x0, x1, x0, x0);
+
+	while (!err && p.n)
+		err = scan_span(&p, ((struct span *)p.stack->data)[--p.n]);
+	*count = p.count;
+	return err;
+}
+
 int raster_flood_fill(struct raster_ctx *ctx, struct raster_surface *s,
 		      const struct raster_flood *flood, const struct raster_style *style,
 		      uint64_t *filled)
@@ -367,6 +524,19 @@ int raster_flood_fill(struct raster_ctx *ctx, struct raster_surface *s,
 		g.want = false;
 		if (!inside(&g, row_of(&g, y)[x]))
 			return 0;
+	}
+
+	uint32_t color;
+
+	if (flood->mode == RASTER_FLOOD_SEED && !s->target &&
+	    solid_result(style->color, style->blend, &color) && !inside(&g, color) &&
+	    stack_fits(ctx, &g.box)) {
+		uint64_t count = 0;
+
+		err = fill_painting(ctx, s, &g, x, y, color, &count);
+		if (!err && filled)
+			*filled = count;
+		return err;
 	}
 	err = find_region(&g, x, y);
 	if (err)
