@@ -627,6 +627,164 @@ static void test_memory_bound(void)
 	}
 }
 
+/*
+ * The styles whose fill is one colour at every region pixel, whatever was
+ * there (SRC of any colour, SRC_OVER and DST_OUT of opaque ones): the fill
+ * paints as it goes. Each of the others has the region found first.
+ */
+static const struct {
+	uint32_t color;
+	enum raster_blend op;
+} solid_styles[] = {
+	{0xff2060a0u, RASTER_BLEND_SRC_OVER}, {0x00000000u, RASTER_BLEND_SRC},
+	{0x80ff4020u, RASTER_BLEND_SRC},      {0xff00ff00u, RASTER_BLEND_SRC},
+	{0xff102030u, RASTER_BLEND_DST_OUT},
+};
+#define NSOLID (sizeof(solid_styles) / sizeof(solid_styles[0]))
+
+/* A maze of 1-px walls at density d. */
+static void maze(struct img *m, double d)
+{
+	for (int32_t y = 0; y < m->s.height; y++)
+		for (int32_t x = 0; x < m->s.width; x++)
+			m->px[(size_t)y * m->s.stride + x] = rnd() < d ? 0xff000000u : 0xffffffffu;
+}
+
+/* Colour noise within 20 of a grey: a tolerance decides what joins. */
+static void noise(struct img *m, double d)
+{
+	for (size_t i = 0; i < img_words(m); i++) {
+		int v = 128 + rnd_int(-20, 20);
+
+		m->px[i] = rnd() < d ? 0xff000000u : 0xff000000u | (uint32_t)v * 0x010101u;
+	}
+}
+
+/*
+ * The same fill painted as it goes and found first (the second through a
+ * target that changes nothing, which takes the fill that finds the region
+ * before it paints): the same count, the same pixels. Scenes of every
+ * kind, every connectivity, tolerances, random clips; each also against
+ * the reference.
+ */
+static void test_paths_agree(void)
+{
+	void (*const make[])(struct img *) = {comb, checker, bars};
+
+	for (int t = 0; t < 60; t++) {
+		struct img m = img_new(rnd_int(1, 90), rnd_int(1, 70)), slow;
+		struct raster_target none = {NULL, NULL, NULL, NULL, RASTER_MASK_REPLACE, false};
+		struct raster_flood f = seed_at(rnd_int(0, m.s.width - 1),
+						rnd_int(0, m.s.height - 1), t % 2 ? 8 : 4);
+		struct raster_style st = style_of(solid_styles[t % NSOLID].color,
+						  solid_styles[t % NSOLID].op);
+		uint64_t n_fast = 0, n_slow = 1;
+
+		if (t % 4 == 0)
+			maze(&m, rnd_in(0.2, 0.6));
+		else if (t % 4 == 1)
+			noise(&m, 0.2), f.tolerance = (uint32_t)rnd_int(0, 40);
+		else
+			make[t % 3](&m);
+		if (t % 5 == 4)
+			m.s.clip = (struct raster_rect){rnd_int(-3, m.s.width / 2),
+							rnd_int(-3, m.s.height / 2),
+							rnd_int(m.s.width / 2, m.s.width + 3),
+							rnd_int(m.s.height / 2, m.s.height + 3)};
+		slow = m;
+		slow.px = malloc(img_words(&m) * sizeof(uint32_t));
+		slow.s.pixels = slow.px;
+		memcpy(slow.px, m.px, img_words(&m) * sizeof(uint32_t));
+		slow.s.target = &none;
+		CHECK(raster_flood_fill(ctx, &slow.s, &f, &st, &n_slow) == 0, "found first");
+		n_fast = fill_and_check(&m, &f, &st, "painted as it goes");
+		CHECK(n_fast == n_slow, "counts %llu, %llu", (unsigned long long)n_fast,
+		      (unsigned long long)n_slow);
+		CHECK(!memcmp(m.px, slow.px, img_words(&m) * sizeof(uint32_t)),
+		      "the two fills differ (scene %d)", t);
+		img_free(&m);
+		img_free(&slow);
+	}
+}
+
+/* A spiral corridor and a 1920x1080 maze, both ways, every solid style. */
+static void test_paths_agree_large(void)
+{
+	struct img m = img_new(1920, 1080), slow = img_new(1920, 1080);
+	struct raster_target none = {NULL, NULL, NULL, NULL, RASTER_MASK_REPLACE, false};
+
+	slow.s.target = &none;
+	for (size_t k = 0; k < NSOLID; k++) {
+		struct raster_flood f = seed_at(961, 541, k % 2 ? 8 : 4);
+		struct raster_style st = style_of(solid_styles[k].color, solid_styles[k].op);
+		uint64_t n_fast = 0, n_slow = 1;
+
+		maze(&m, 0.35);
+		memcpy(slow.px, m.px, img_words(&m) * sizeof(uint32_t));
+		CHECK(raster_flood_fill(ctx, &slow.s, &f, &st, &n_slow) == 0, "found first");
+		CHECK(raster_flood_fill(ctx, &m.s, &f, &st, &n_fast) == 0, "painted");
+		CHECK(n_fast == n_slow && n_fast > 1000, "counts %llu, %llu",
+		      (unsigned long long)n_fast, (unsigned long long)n_slow);
+		CHECK(!memcmp(m.px, slow.px, img_words(&m) * sizeof(uint32_t)),
+		      "1920x1080 maze: the two fills differ");
+	}
+	img_free(&m);
+	img_free(&slow);
+}
+
+/*
+ * Every limit from 4 KiB to 4 MiB, on the shapes with the most runs and
+ * a maze: a fill returns 0 with the reference's pixels, or -E2BIG with
+ * the surface untouched, and the scratch never passes the limit; the
+ * largest limits fill.
+ */
+static void test_limits(void)
+{
+	void (*const make[])(struct img *) = {comb, checker, bars};
+
+	for (int k = 0; k < 4; k++) {
+		struct img m = img_new(200, 150);
+		struct raster_flood f = seed_at(0, 0, k == 1 ? 8 : 4);
+		struct raster_style st = style_of(0xff00ff00u, RASTER_BLEND_SRC_OVER);
+		uint32_t *old = malloc(img_words(&m) * sizeof(uint32_t));
+		int filled = 0, refused = 0;
+
+		if (k < 3)
+			make[k](&m);
+		else
+			maze(&m, 0.3), m.px[0] = 0xffffffffu;
+		memcpy(old, m.px, img_words(&m) * sizeof(uint32_t));
+		for (size_t limit = 4096; limit <= 4u << 20; limit += limit / 4) {
+			uint64_t n = 0;
+			int err;
+
+			raster_ctx_trim(ctx, 0);
+			raster_ctx_set_limit(ctx, limit);
+			err = raster_flood_fill(ctx, &m.s, &f, &st, &n);
+			CHECK(raster_ctx_bytes(ctx) <= limit, "limit %zu: %zu bytes", limit,
+			      raster_ctx_bytes(ctx));
+			raster_ctx_set_limit(ctx, SIZE_MAX);
+			if (err == -E2BIG) {
+				refused++;
+				CHECK(!memcmp(old, m.px, img_words(&m) * sizeof(uint32_t)),
+				      "limit %zu: drawn under -E2BIG", limit);
+				continue;
+			}
+			CHECK(err == 0, "limit %zu: %d", limit, err);
+			filled++;
+			memcpy(m.px, old, img_words(&m) * sizeof(uint32_t));
+			raster_ctx_set_limit(ctx, limit);
+			fill_and_check(&m, &f, &st, "under a limit");
+			raster_ctx_set_limit(ctx, SIZE_MAX);
+			memcpy(m.px, old, img_words(&m) * sizeof(uint32_t));
+		}
+		CHECK(refused > 0 && filled > 0, "shape %d: %d refused, %d filled", k, refused,
+		      filled);
+		free(old);
+		img_free(&m);
+	}
+}
+
 int main(void)
 {
 	ctx = raster_ctx_create();
@@ -643,6 +801,9 @@ int main(void)
 	RUN(test_target);
 	RUN(test_bad_input);
 	RUN(test_memory_bound);
+	RUN(test_paths_agree);
+	RUN(test_paths_agree_large);
+	RUN(test_limits);
 	raster_ctx_destroy(ctx);
 	return check_done();
 }
