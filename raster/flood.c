@@ -413,28 +413,34 @@ static bool stack_fits(const struct raster_ctx *ctx, const struct raster_rect *b
 	return held <= ctx->mem.limit && worst <= ctx->mem.limit - held;
 }
 
+/* Room for one more span on the full stack. */
+static int grow(struct painter *p)
+{
+	int err = raster_buf_reserve(p->stack, (p->n + 1) * sizeof(struct span));
+
+	p->cap = p->stack->size / sizeof(struct span);
+	return err;
+}
+
 /* The stretch [a, b) of row y on the stack, pushed from row y - dy (nothing outside the box). */
-static int push(struct painter *p, int32_t y, int32_t dy, int32_t a, int32_t b)
+static inline int push(struct painter *p, int32_t y, int32_t dy, int32_t a, int32_t b)
 {
 	if (y < p->g.box.y0 || y >= p->g.box.y1 || a >= b)
 		return 0;
-	if (p->n == p->cap) {
-		int err = raster_buf_reserve(p->stack, (p->n + 1) * sizeof(struct span));
 
-		if (err)
-			return err;
-		p->cap = p->stack->size / sizeof(struct span);
-	}
-	((struct span *)p->stack->data)[p->n++] =
-		(struct span){(uint16_t)y, (uint16_t)a, (uint16_t)b, (int16_t)dy};
-	return 0;
+	int err = p->n == p->cap ? grow(p) : 0;
+
+	if (!err)
+		((struct span *)p->stack->data)[p->n++] =
+			(struct span){(uint16_t)y, (uint16_t)a, (uint16_t)b, (int16_t)dy};
+	return err;
 }
 
 /*
  * Paint the run [x0, x1) of row y and push its stretch of row y + dy, and
  * of row y - dy the parts outside [p0, p1), a part of the run there.
  */
-static int paint_run(struct painter *p, int32_t y, int32_t dy, int32_t x0, int32_t x1,
+static inline int paint_run(struct painter *p, int32_t y, int32_t dy, int32_t x0, int32_t x1,
 		     int32_t p0, int32_t p1)
 {
 	int32_t a = rect_max(p->g.box.x0, x0 - p->g.reach);
@@ -452,7 +458,7 @@ static int paint_run(struct painter *p, int32_t y, int32_t dy, int32_t x0, int32
 }
 
 /* The first x of [x, b) of row that is inside, else b. */
-static int32_t skip(const struct region *g, const uint32_t *row, int32_t x, int32_t b)
+static inline int32_t skip(const struct region *g, const uint32_t *row, int32_t x, int32_t b)
 {
 	if (!g->tol) {
 		while (x < b && row[x] != g->key)

@@ -719,11 +719,14 @@ static void test_paths_agree_large(void)
 		struct raster_style st = style_of(solid_styles[k].color, solid_styles[k].op);
 		uint64_t n_fast = 0, n_slow = 1;
 
-		maze(&m, 0.35);
+		maze(&m, 0.3); /* well above percolation: the seed's open block joins most of it */
+		for (int32_t y = 539; y < 544; y++)
+			for (int32_t x = 959; x < 964; x++)
+				m.px[(size_t)y * m.s.stride + x] = 0xffffffffu;
 		memcpy(slow.px, m.px, img_words(&m) * sizeof(uint32_t));
 		CHECK(raster_flood_fill(ctx, &slow.s, &f, &st, &n_slow) == 0, "found first");
 		CHECK(raster_flood_fill(ctx, &m.s, &f, &st, &n_fast) == 0, "painted");
-		CHECK(n_fast == n_slow && n_fast > 1000, "counts %llu, %llu",
+		CHECK(n_fast == n_slow && n_fast > 1000000, "counts %llu, %llu",
 		      (unsigned long long)n_fast, (unsigned long long)n_slow);
 		CHECK(!memcmp(m.px, slow.px, img_words(&m) * sizeof(uint32_t)),
 		      "1920x1080 maze: the two fills differ");
