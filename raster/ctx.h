@@ -60,7 +60,7 @@ struct raster_ctx {
 	struct raster_buf target_slot[2], target_depth;
 	/* the pixels [lo, hi) of each slot that may not be 0: target.c keeps the rest 0 */
 	size_t target_dirty[2][2];
-	/* used by raster_flood_fill: the region's runs, and the tables that find them by either end */
+	/* used by raster_flood_fill: the region's runs (or the painting fill's spans), the table that finds runs */
 	struct raster_buf flood, flood_hash;
 	struct raster_mem mem;
 };

@@ -1,8 +1,11 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * raster_flood_fill: the region found as maximal runs of pixels on the
+ * raster_flood_fill, two ways. When the region becomes one colour that
+ * cannot match (SEED mode, no target, see solid_result), it is painted as
+ * it is found by a scanline fill with a stack of spans (fill_painting,
+ * below). Otherwise it is found first as maximal runs of pixels on the
  * surface as it is, then painted run by run, so that nothing painted is
- * ever scanned (a fill colour that matches the seed cannot loop).
+ * ever scanned (a fill colour that matches the seed cannot loop):
  *
  * The runs live in ctx's flood buffer in the order they are found, which
  * is also the order they are scanned in: the buffer is the work queue and

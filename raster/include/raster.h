@@ -759,15 +759,20 @@ struct raster_flood {
 };
 
 /*
- * Fill the region flood names: span by span with an explicit queue in
- * ctx, its memory proportional to the region's runs of pixels (maximal
- * horizontal runs, not its pixels: at most 64 bytes a run, buffers
- * doubling as they grow included, plus 8 KiB), its time linear in the
- * pixels it fills and scans. The region is found whole before anything
- * is painted. *filled
- * (when not NULL) gets the region's pixel count. 0, -EINVAL (bad enum,
- * connectivity or tolerance; nothing drawn), -ENOMEM or -E2BIG (the
- * stack would pass ctx's limit; nothing drawn).
+ * Fill the region flood names: span by span with an explicit stack or
+ * queue in ctx, its memory proportional to the region's runs of pixels
+ * (maximal horizontal runs, not its pixels: at most 64 bytes a run,
+ * buffers doubling as they grow included, plus 8 KiB), its time linear
+ * in the pixels it fills and scans. When every region pixel becomes one
+ * colour that does not match the seed's (SEED mode, no target, style SRC,
+ * or SRC_OVER or DST_OUT of an opaque colour) and the stack's bound for
+ * the box (24 bytes a pixel pair, doubled) fits ctx's limit, the region
+ * is painted as it is found; otherwise it is found whole before anything
+ * is painted. *filled (when not NULL) gets the region's pixel count. 0,
+ * -EINVAL (bad enum, connectivity or tolerance; nothing drawn), -E2BIG
+ * (the stack would pass ctx's limit; nothing drawn) or -ENOMEM (scratch
+ * could not grow; when painting as it is found, part of the region may be
+ * painted).
  */
 int raster_flood_fill(struct raster_ctx *ctx, struct raster_surface *s,
 		      const struct raster_flood *flood, const struct raster_style *style,
