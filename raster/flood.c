@@ -452,12 +452,10 @@ static inline int paint_run(struct painter *p, int32_t y, int32_t dy, int32_t x0
 
 	blend_fill(p->pixels + (size_t)y * p->stride + (size_t)x0, (size_t)(x1 - x0), p->color);
 	p->count += (uint64_t)(x1 - x0);
-	err = push(p, y + dy, dy, a, b);
-	if (!err)
-		err = push(p, y - dy, -dy, a, rect_min(p0, b));
+	err = push(p, y - dy, -dy, a, rect_min(p0, b));
 	if (!err)
 		err = push(p, y - dy, -dy, rect_max(p1, a), b);
-	return err;
+	return err ? err : push(p, y + dy, dy, a, b);
 }
 
 /* The first x of [x, b) of row that is inside, else b. */
