@@ -444,7 +444,7 @@ static inline int push(struct painter *p, int32_t y, int32_t dy, int32_t a, int3
  * of row y - dy the parts outside [p0, p1), a part of the run there.
  */
 static inline int paint_run(struct painter *p, int32_t y, int32_t dy, int32_t x0, int32_t x1,
-		     int32_t p0, int32_t p1)
+			    int32_t p0, int32_t p1)
 {
 	int32_t a = rect_max(p->g.box.x0, x0 - p->g.reach);
 	int32_t b = rect_min(p->g.box.x1, x1 + p->g.reach);
@@ -494,8 +494,12 @@ static int scan_span(struct painter *p, struct span sp)
 static int fill_painting(struct raster_ctx *ctx, struct raster_surface *s, const struct region *g,
 			 int32_t x, int32_t y, uint32_t color, uint64_t *count)
 {
-	struct painter p = {*g, s->pixels, (size_t)s->stride, color, &ctx->flood, 0,
-			    ctx->flood.size / sizeof(struct span), 0};
+	struct painter p = {.g = *g,
+			    .pixels = s->pixels,
+			    .stride = (size_t)s->stride,
+			    .color = color,
+			    .stack = &ctx->flood,
+			    .cap = ctx->flood.size / sizeof(struct span)};
 	const uint32_t *row = row_of(g, y);
 	int32_t x0 = run_start(g, row, x, g->box.x0), x1 = run_end(g, row, x, g->box.x1);
 	int err = paint_run(&p, y, 1, x0, x1, x0, x0);

@@ -676,8 +676,8 @@ static void test_paths_agree(void)
 		struct raster_target none = {NULL, NULL, NULL, NULL, RASTER_MASK_REPLACE, false};
 		struct raster_flood f = seed_at(rnd_int(0, m.s.width - 1),
 						rnd_int(0, m.s.height - 1), t % 2 ? 8 : 4);
-		struct raster_style st = style_of(solid_styles[t % NSOLID].color,
-						  solid_styles[t % NSOLID].op);
+		struct raster_style st =
+			style_of(solid_styles[t % NSOLID].color, solid_styles[t % NSOLID].op);
 		uint64_t n_fast = 0, n_slow = 1;
 
 		if (t % 4 == 0)
