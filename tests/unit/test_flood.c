@@ -12,7 +12,10 @@
  * the same pixels drawn one by one through it; bad input, and -E2BIG under a small context limit,
  * leaving the surface as it was; the scratch bytes of the worst shapes for
  * runs (a comb, an 8-connected checkerboard) bounded by the runs, and the
- * open fill's far below its pixels.
+ * open fill's far below its pixels. The fill that paints as it goes (one
+ * colour at every region pixel) against the one that finds the region
+ * first (forced through a target that changes nothing), pixel for pixel;
+ * every limit from 4 KiB to 4 MiB filling right or refusing untouched.
  */
 #include <errno.h>
 #include <math.h>
