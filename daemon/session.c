@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* A client's batches: taking its messages in turn, holding, dispatch, snapshot bands. */
 #include <stdlib.h>
+#include <string.h>
 #include <sys/epoll.h>
 
 #include "clock.h"
@@ -108,6 +109,25 @@ static bool texture_step(struct client *c)
 	return false;
 }
 
+/*
+ * Whether the next request is a TEXTURE_DAMAGE of the texture whose
+ * texels are being read: it only widens what is left to read, so it is
+ * taken at once rather than after the reading (a run of damages then
+ * costs one reading of their union, not one each).
+ */
+static bool damages_busy(const struct client *c)
+{
+	struct proto_header h;
+	uint32_t id;
+
+	if (!c->busy || c->busy_levels || c->again || !conn_next(c->conn, &h) ||
+	    h.opcode != PROTO_TEXTURE_DAMAGE || held(c, &h) ||
+	    h.size != sizeof(h) + sizeof(struct proto_texture_rect))
+		return false;
+	memcpy(&id, c->conn->in + c->conn->in_pos + sizeof(h), sizeof(id));
+	return id == c->busy->id;
+}
+
 bool session_process(struct client *c, const struct request_env *env)
 {
 	bool more = true;
@@ -116,7 +136,7 @@ bool session_process(struct client *c, const struct request_env *env)
 	for (int i = 0; i < SESSION_BATCH && more && !c->conn->dead && c->turn_work < BAND_BUDGET;
 	     i++) {
 		snapshot_send(&c->snapshot, c->conn);
-		if (!c->busy || !texture_step(c))
+		if (damages_busy(c) || !c->busy || !texture_step(c))
 			more = process_one(c, env);
 	}
 	snapshot_send(&c->snapshot, c->conn);

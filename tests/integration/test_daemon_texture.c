@@ -1026,6 +1026,51 @@ static void a_texture_read_in_parts_draws_all_its_texels(void)
 	client_close(c);
 }
 
+/*
+ * Damages that arrive while a big texture's texels are still being read
+ * are taken at once, widening what is left to read: the client rewrites
+ * the whole memfd right after TEXTURE_MEMFD and names it in many
+ * TEXTURE_DAMAGEs; every corner then shows the new texels.
+ */
+static void damages_during_a_reading_are_all_honoured(void)
+{
+	enum { BW = 2049, BH = 1537, DAMAGES = 64 };
+	size_t bytes = (size_t)BW * BH * 4;
+	struct proto_texture_memfd m = {31, BW, BH, PROTO_TEXEL_ARGB8888, BW * 4, 0, 0};
+	struct proto_texture_rect all = {31, 0, 0, 0, BW, BH};
+	struct client *c = black_client();
+	uint32_t *map = MAP_FAILED;
+	uint32_t *now = malloc(bytes);
+	int fd = -1;
+
+	if (now) {
+		random_texels(now, (size_t)BW * BH, 21);
+		fd = memfd("rasterd-test-redrawn", bytes, now, bytes, 0, F_SEAL_SHRINK);
+	}
+	if (fd >= 0)
+		map = mmap(NULL, bytes, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
+	if (!c || map == MAP_FAILED) {
+		CHECK(0, "setup");
+	} else {
+		texture_memfd(c, &m, fd);
+		random_texels(now, (size_t)BW * BH, 22);
+		memcpy(map, now, bytes);
+		for (int i = 0; i < DAMAGES; i++)
+			client_send(c, PROTO_TEXTURE_DAMAGE, 0, &all, sizeof(all), NULL, 0);
+		CHECK(corner_diffs(c, now, BW, BH, 0, 0) == 0 &&
+			      corner_diffs(c, now, BW, BH, BW - TW, BH - TH) == 0 &&
+			      corner_diffs(c, now, BW, BH, BW - TW, 0) == 0 &&
+			      corner_diffs(c, now, BW, BH, 0, BH - TH) == 0,
+		      "a corner does not show the texels the damages named");
+	}
+	if (map != MAP_FAILED)
+		munmap(map, bytes);
+	if (fd >= 0)
+		close(fd);
+	free(now);
+	client_close(c);
+}
+
 int main(void)
 {
 	if (daemon_start(&d, "64x48", NULL) < 0) {
@@ -1046,6 +1091,7 @@ int main(void)
 	RUN(blend_operators_follow_their_formulas);
 	RUN(an_image_drawn_in_bands_equals_it_drawn_at_once);
 	RUN(a_texture_read_in_parts_draws_all_its_texels);
+	RUN(damages_during_a_reading_are_all_honoured);
 	CHECK(daemon_stop(&d) == 0, "daemon did not exit cleanly");
 	return check_done();
 }
