@@ -18,9 +18,10 @@
  *
  * Summed cover and area are exact while the winding number takes at most
  * two adjacent values in a pixel. Each cell remembers the first edge that
- * reached it; when an edge that is neither that one nor its neighbour in
- * the contour arrives too, the cell is computed exactly from the row's
- * pieces instead (fill_overlap.c). Horizontal edges reach cells for this
+ * reached it and a second one, its neighbour in the contour; when any
+ * other edge arrives too (one not neighbouring the first, or a third, even
+ * if it neighbours the second), the cell is computed exactly from the
+ * row's pieces instead (fill_overlap.c). Horizontal edges reach cells for this
  * purpose only. A single simple ring (every triangle, every stroked
  * segment, a star outline) has winding numbers 0 and 1 only, so none of
  * this is needed; when it is also narrow, with few pixels for its edges'
@@ -74,6 +75,7 @@
 struct cell {
 	uint32_t cover, area;
 	uint32_t tag;		/* id of the first edge here, | TAG_COMPLEX */
+	uint32_t second;	/* id of the second edge here, a neighbour of the first */
 };
 
 /*
@@ -119,6 +121,20 @@ static bool neighbours(const struct cedge *e, uint32_t a, uint32_t b)
 	return lo->wrap == hi;
 }
 
+/*
+ * Edge id reaches a cell that edge first reached before it. Only one edge,
+ * or two that are neighbours, leave at most two adjacent winding numbers
+ * in the pixel: a third edge, even one neighbouring the second, can make
+ * three (the chain A - B - C with A and C side by side, B beyond them).
+ */
+static void note_other(const struct row *g, struct cell *ce, uint32_t first, uint32_t id)
+{
+	if (!ce->second && neighbours(g->e, first, id))
+		ce->second = id;
+	else
+		ce->tag |= TAG_COMPLEX;
+}
+
 static inline void cell_add(struct row *g, int32_t c, int32_t cover, int32_t area,
 			    const struct cedge *e)
 {
@@ -137,8 +153,8 @@ static inline void cell_add(struct row *g, int32_t c, int32_t cover, int32_t are
 		return;
 	if (!first)
 		ce->tag = e->id;
-	else if (first != e->id && !neighbours(g->e, first, e->id))
-		ce->tag |= TAG_COMPLEX;
+	else if (first != e->id && e->id != ce->second)
+		note_other(g, ce, first, e->id);
 }
 
 /*
@@ -261,13 +277,14 @@ static void edge_row(struct row *g, struct cedge *e, int32_t top)
 	e->q += e->lift + carry;
 }
 
-/* Tags the touched cells c0 .. c1 complex unless edge a or b reached them first. */
+/* Tags the touched cells c0 .. c1 complex unless edges a and b alone reached them. */
 static void tag_wedge(struct row *g, int32_t c0, int32_t c1, uint32_t a, uint32_t b)
 {
 	for (int32_t c = c0; c <= c1; c++) {
-		uint32_t first = g->cells[c].tag & ~TAG_COMPLEX;
+		uint32_t first = g->cells[c].tag & ~TAG_COMPLEX, second = g->cells[c].second;
+		bool ours = (first == a || first == b) && (!second || second == a || second == b);
 
-		if ((g->bits[c >> 6] >> (c & 63) & 1) && first != a && first != b)
+		if ((g->bits[c >> 6] >> (c & 63) & 1) && !ours)
 			g->cells[c].tag |= TAG_COMPLEX;
 	}
 }
@@ -342,7 +359,7 @@ static void sweep_row(struct row *g, const struct paint *p, int32_t y)
 
 			if (c > next)
 				sweep_span(p, dst + next, c - next, acc);
-			g->cells[c] = (struct cell){ 0, 0, 0 };
+			g->cells[c] = (struct cell){ 0, 0, 0, 0 };
 			acc += ce.cover;
 			cov = coverage((acc << (CELL_SHIFT + 1)) - ce.area, p->evenodd);
 			if (ce.tag & TAG_COMPLEX) {
