@@ -6,7 +6,8 @@
  * of the fixed-point range or far outside it, neither overflow nor wrap.
  * Simple rings skip the checks for edges meeting in a cell: they stay
  * exact, and rings that are simple but for one touch, fold or second turn
- * are still computed exactly (against the sampling oracle).
+ * are still computed exactly (against the sampling oracle), and so are
+ * self-crossing rings, clipped or not, clipped equal to unclipped inside.
  */
 #include <float.h>
 #include <math.h>
@@ -24,6 +25,8 @@
 #define FINE_MAX 1.0
 /* Against the sampling oracle, whose own error is up to 1/256 per edge in a pixel. */
 #define SAMPLED_MAX 2.0
+/* The same for the few edges of a small self-crossing ring in one pixel (0.71 seen). */
+#define CROSSING_MAX 1.5
 
 static struct raster_ctx *ctx;
 
@@ -183,6 +186,102 @@ static void test_nearly_simple_rings_exact(void)
 	}
 }
 
+/* Alpha of pixels w x h of p filled white on black with clip r under rule; the caller frees. */
+static uint8_t *fill_alpha(int w, int h, const struct raster_point *p, uint32_t n,
+			   enum raster_fill_rule rule, struct raster_rect r)
+{
+	struct raster_surface s = { malloc(sizeof(uint32_t) * (size_t)w * (size_t)h), w, h, w,
+				    r, NULL };
+	struct raster_style st = raster_style_default();
+	uint8_t *a = malloc((size_t)w * (size_t)h);
+
+	for (size_t i = 0; i < (size_t)w * (size_t)h; i++)
+		s.pixels[i] = BLACK;
+	st.rule = rule;
+	CHECK(raster_fill_polygon(ctx, &s, p, &n, 1, &st) == 0, "fill");
+	for (size_t i = 0; i < (size_t)w * (size_t)h; i++)
+		a[i] = (uint8_t)s.pixels[i];
+	free(s.pixels);
+	return a;
+}
+
+/*
+ * Worst difference (1/255) of p filled with clip r from p filled without
+ * it, and of both from the sampling oracle, over the pixels of r inside
+ * the surface and at least 1 px from r's border.
+ */
+static void clip_errors(int w, int h, const struct raster_point *p, uint32_t n,
+			enum raster_fill_rule rule, struct raster_rect r, double *clip, double *vs)
+{
+	uint8_t *full = fill_alpha(w, h, p, n, rule, (struct raster_rect){ 0, 0, w, h });
+	uint8_t *cut = fill_alpha(w, h, p, n, rule, r);
+	struct oracle_image *cov = oracle_image_create(w, h);
+	struct oracle_pt *o = malloc(sizeof(*o) * n);
+
+	for (uint32_t i = 0; i < n; i++)
+		o[i] = (struct oracle_pt){ p[i].x, p[i].y };
+	CHECK(oracle_sample(cov, o, &n, 1, rule == RASTER_FILL_EVEN_ODD ? ORACLE_EVEN_ODD :
+				ORACLE_NONZERO, ORACLE_SAMPLES) == 0, "oracle");
+	*clip = *vs = 0;
+	for (int y = r.y0 + 1 > 0 ? r.y0 + 1 : 0; y < r.y1 - 1 && y < h; y++) {
+		for (int x = r.x0 + 1 > 0 ? r.x0 + 1 : 0; x < r.x1 - 1 && x < w; x++) {
+			size_t i = (size_t)y * (size_t)w + (size_t)x;
+			double want = cov->cov[i] * 255;
+
+			*clip = fmax(*clip, abs(full[i] - cut[i]));
+			*vs = fmax(*vs, fmax(fabs(full[i] - want), fabs(cut[i] - want)));
+		}
+	}
+	oracle_image_destroy(cov);
+	free(o);
+	free(cut);
+	free(full);
+}
+
+/*
+ * A clip cuts a ring into another ring, starting elsewhere, with clamped
+ * points and new edges on the clip's border, yet leaves the winding number
+ * inside as it was: pixels at least 1 px inside the clip stay as drawn
+ * unclipped, and as the oracle says. Self-intersecting rings of 4 to 8
+ * points in a 20 px square cross each other in many pixels, where three
+ * edges of a contour (A - B - C, A and C neighbours of B only) meet; and
+ * the ring of a report where such a pixel, 4 px inside the clip, went
+ * from 0x6d to 0x0b.
+ */
+static void test_clipped_self_crossing_rings(void)
+{
+	const struct raster_point report[6] = {
+		{ 26.76, 2.9978125 }, { 42.56, 58.055625 }, { 32.84, 40.14171875 },
+		{ 38.46, 50.6578125 }, { 24.55, 0.425625 }, { 42.36, 41.3934375 },
+	};
+	double worst_clip = 0, worst_vs = 0, dc, dv;
+
+	for (int rule = 0; rule < RASTER_FILL_COUNT; rule++) {
+		clip_errors(64, 64, report, 6, rule, (struct raster_rect){ 3, 2, 60, 63 }, &dc, &dv);
+		CHECK(dc <= 1 && dv <= CROSSING_MAX, "report rule %d: clip %.0f, oracle %.3f/255",
+		      rule, dc, dv);
+	}
+	for (int k = 0; k < 400; k++) {
+		struct raster_point p[8];
+		uint32_t n = 4 + (uint32_t)(k % 5);
+		int32_t x0 = (int32_t)rnd_in(-3, 12), y0 = (int32_t)rnd_in(-3, 12);
+		struct raster_rect r = { x0, y0, x0 + (int32_t)rnd_in(3, 20),
+					 y0 + (int32_t)rnd_in(3, 20) };
+		enum raster_fill_rule rule = k & 1 ? RASTER_FILL_EVEN_ODD : RASTER_FILL_NONZERO;
+
+		for (uint32_t i = 0; i < n; i++)
+			p[i] = (struct raster_point){ rnd_in(2, 22), rnd_in(2, 22) };
+		clip_errors(24, 24, p, n, rule, r, &dc, &dv);
+		CHECK(dc <= 1, "case %d rule %d clip %d,%d,%d,%d: clipped off by %.0f/255", k, rule,
+		      r.x0, r.y0, r.x1, r.y1, dc);
+		CHECK(dv <= CROSSING_MAX, "case %d rule %d: %.3f/255 from the oracle", k, rule, dv);
+		worst_clip = fmax(worst_clip, dc);
+		worst_vs = fmax(worst_vs, dv);
+	}
+	printf("#   clipped vs unclipped: max %.0f/255; vs sampling oracle: max %.3f/255\n",
+	       worst_clip, worst_vs);
+}
+
 int main(void)
 {
 	ctx = raster_ctx_create();
@@ -190,6 +289,7 @@ int main(void)
 	RUN(test_largest_side_no_overflow);
 	RUN(test_simple_rings_within_rounding);
 	RUN(test_nearly_simple_rings_exact);
+	RUN(test_clipped_self_crossing_rings);
 	raster_ctx_destroy(ctx);
 	return check_done();
 }
