@@ -27,8 +27,8 @@
 #define COST_VERTEX 20	      /* a mesh vertex, converted in each band */
 #define COST_TRIANGLE 60      /* a mesh triangle, set up and binned in each band */
 #define COST_SHADE 0.1	      /* a pixel of a triangle's box: its owner, attributes and depth */
-#define COST_TRIANGLE_AA 3000 /* an antialiased triangle's share of its strip's outline */
-#define COST_MESH_PIXEL 1     /* a pixel of the mesh's box: its mask resolved and blended */
+#define COST_TRIANGLE_AA 1000 /* an antialiased triangle's share of its strip's outline */
+#define COST_MESH_PIXEL 0.5   /* a pixel of the mesh's box: its mask resolved and blended */
 #define COST_TESS_POINT 50    /* a tessellated point, per log2 of the points */
 #define COST_TESS_PAIR 400    /* a pair of a tessellation's edges that share rows (may cross) */
 #define TESS_EDGES 3	      /* a tessellating fill's edges in a row, per edge of the polygon */
@@ -42,10 +42,10 @@
  */
 #define COST_IMAGE 500		    /* an image, its quad mapped and set up, in each band */
 #define COST_COPY_PIXEL 0.2	    /* 1:1, opaque, SRC_OVER or SRC: a row copied (0.11-0.13 ns) */
-#define COST_TEXEL_BLEND 2.7	    /* 1:1 otherwise: a texel blended (SRC_OVER 2.2 ns) */
+#define COST_TEXEL_BLEND 0.7	    /* 1:1 otherwise: a texel blended (SRC_OVER 0.4 ns) */
 #define COST_SCALED_NEAREST 4	    /* an axis-aligned image from tables of taps (2.1-2.9 ns) */
 #define COST_SCALED_BILINEAR 9	    /* the same, bilinear (5.2-7.3 ns) */
-#define COST_TRILINEAR_MAGNIFIED 21 /* an image's trilinear sample that is bilinear (17-18 ns) */
+#define COST_TRILINEAR_MAGNIFIED 5 /* an image's trilinear sample that is bilinear (5 ns in all) */
 /*
  * A draw through a target (stencil, mask, colour writes off) captures its
  * coverage into scratch over its box, then applies it there (raster.h):
@@ -73,6 +73,19 @@
  * instant, the model 4.5), and a motion repeats it at every instant.
  */
 #define MOTION_EDGE_WEIGHT 4
+/*
+ * The exact fill of one polygon resolves each pixel where edges that are
+ * not neighbours meet (raster/fill_overlap.c) over every edge piece of its
+ * row, at most OVERLAP_PIECES of them (past that the pixel keeps its summed
+ * coverage). With e edges in a row, each meets the others in about
+ * (e - 2) * OVERLAP_SPAN / e of its pixels there (at most the box's width
+ * w in all), so a row costs COST_OVERLAP * e * min(w, (e - 2) * OVERLAP_SPAN):
+ * a random polygon of 256 points over 800 x 480 (85 edges a row) takes
+ * 11 ms where the rest of the fill model says 2; a convex one nothing more.
+ */
+#define COST_OVERLAP 1.25
+#define OVERLAP_SPAN 3
+#define OVERLAP_PIECES 256
 
 /* Textures over this many bytes miss the cache once minified on both axes. */
 #define FAR_BYTES (1u << 20)
@@ -88,9 +101,9 @@ struct sample_cost {
 };
 
 static const struct sample_cost sample_costs[RASTER_FILTER_COUNT] = {
-	[RASTER_FILTER_NEAREST] = {7, 17, 17, 3.5, 28, 6},
-	[RASTER_FILTER_BILINEAR] = {13, 26, 36, 14, 95, 8},
-	[RASTER_FILTER_TRILINEAR] = {46, 48, 72, 0, 0, 18},
+	[RASTER_FILTER_NEAREST] = {7, 17, 14, 6, 28, 6},
+	[RASTER_FILTER_BILINEAR] = {9, 12, 17, 12, 110, 12},
+	[RASTER_FILTER_TRILINEAR] = {46, 36, 60, 0, 0, 18},
 };
 
 /* Points of a round join or cap that do not grow with its turn: where it is clamped to the view. */
@@ -116,6 +129,8 @@ struct profile {
 	double points, call_points; /* the fill call's points so far, the most of any call */
 	double edge_weight;	    /* a fill's edge counts so many times (tessellated fills) */
 	double triangle;	    /* a mesh triangle's outline work over its rows (antialiased) */
+	bool overlap;		    /* an exact fill of one polygon: its edges counted per row */
+	double overlap_w;	    /* the width of its box in the clip */
 	const struct raster_sampler *smp; /* the texture sampled, or NULL */
 	/* what the blend operator adds to a pixel blended on its own */
 	double op;
@@ -148,7 +163,7 @@ static void add_rows(struct profile *pf, double y0, double y1, double cost)
 static double edge_row_cost(enum raster_aa aa)
 {
 	static const double cost[RASTER_AA_COUNT] = {
-		[RASTER_AA_NONE] = 30,	       [RASTER_AA_GRID2] = 250,	   [RASTER_AA_GRID4] = 450,
+		[RASTER_AA_NONE] = 30,	       [RASTER_AA_GRID2] = 250,	   [RASTER_AA_GRID4] = 250,
 		[RASTER_AA_GRID8] = 550,       [RASTER_AA_GRID16] = 1600,  [RASTER_AA_JITTER] = 750,
 		[RASTER_AA_STOCHASTIC] = 1100, [RASTER_AA_ADAPTIVE] = 550,
 	};
@@ -172,9 +187,9 @@ static double pixel_cost(enum raster_aa aa)
 static double op_cost(enum raster_blend op)
 {
 	static const double cost[RASTER_BLEND_COUNT] = {
-		[RASTER_BLEND_SRC] = 12,      [RASTER_BLEND_ADD] = 14,
-		[RASTER_BLEND_MULTIPLY] = 19, [RASTER_BLEND_SCREEN] = 20,
-		[RASTER_BLEND_DST_OUT] = 14,
+		[RASTER_BLEND_SRC] = 14,      [RASTER_BLEND_ADD] = 16,
+		[RASTER_BLEND_MULTIPLY] = 21, [RASTER_BLEND_SCREEN] = 22,
+		[RASTER_BLEND_DST_OUT] = 16,
 	};
 
 	return (unsigned)op < RASTER_BLEND_COUNT ? cost[op] : 20;
@@ -188,9 +203,9 @@ static double op_cost(enum raster_blend op)
 static double image_aa_cost(enum raster_aa aa)
 {
 	static const double cost[RASTER_AA_COUNT] = {
-		[RASTER_AA_NONE] = 5.5,	 [RASTER_AA_EXACT] = 5.5,     [RASTER_AA_GRID2] = 7,
-		[RASTER_AA_GRID4] = 8.5, [RASTER_AA_GRID8] = 12,      [RASTER_AA_GRID16] = 18,
-		[RASTER_AA_JITTER] = 10, [RASTER_AA_STOCHASTIC] = 18, [RASTER_AA_ADAPTIVE] = 14,
+		[RASTER_AA_NONE] = 3,	 [RASTER_AA_EXACT] = 3,	      [RASTER_AA_GRID2] = 4.5,
+		[RASTER_AA_GRID4] = 6,	 [RASTER_AA_GRID8] = 9.5,     [RASTER_AA_GRID16] = 15.5,
+		[RASTER_AA_JITTER] = 7.5, [RASTER_AA_STOCHASTIC] = 15.5, [RASTER_AA_ADAPTIVE] = 11.5,
 	};
 
 	return (unsigned)aa < RASTER_AA_COUNT ? cost[aa] : 18;
@@ -255,6 +270,8 @@ static void add_edge(struct profile *pf, struct raster_point a, struct raster_po
 		add_count(pf, ylo, yhi, (uint64_t)pf->edge_weight);
 		return;
 	}
+	if (pf->overlap)
+		add_count(pf, ylo, yhi, 1);
 	xa = dy == 0 ? a.x : a.x + (b.x - a.x) * ((ylo - a.y) / dy);
 	xb = dy == 0 ? b.x : a.x + (b.x - a.x) * ((yhi - a.y) / dy);
 	xa = max_d(min_d(xa, pf->clip.x1), pf->clip.x0);
@@ -379,6 +396,7 @@ static void fill_profile(struct profile *pf, const struct proto_request *req)
 	bool each = req->opcode == PROTO_POLYGONS, f64 = proto_request_f64(req);
 	double all[4] = NO_BOX;
 
+	pf->overlap = !each && pf->edge_row == 0 && pf->edge_weight == 1;
 	for (size_t i = 0, k = 0; i < req->u.polygon.ncontours; k += counts[i++]) {
 		double box[4] = NO_BOX;
 
@@ -398,6 +416,7 @@ static void fill_profile(struct profile *pf, const struct proto_request *req)
 	}
 	if (!each)
 		add_box(pf, all[0], all[1], all[2], all[3]);
+	pf->overlap_w = max_d(min_d(all[2], pf->clip.x1) - max_d(all[0], pf->clip.x0), 1);
 	pf->prep += (uint64_t)req->u.polygon.npoints * COST_FILL_POINT;
 	call_end(pf);
 }
@@ -898,6 +917,14 @@ static bool splittable(uint16_t opcode)
 	       opcode == PROTO_MOTION;
 }
 
+/* What an exact fill's row of e edges adds for the pixels where they meet (COST_OVERLAP). */
+static uint64_t overlap_cost(uint64_t e, double w)
+{
+	double n = min_d((double)e, OVERLAP_PIECES);
+
+	return n > 2 ? (uint64_t)(COST_OVERLAP * n * min_d(w, (n - 2) * OVERLAP_SPAN)) : 0;
+}
+
 static struct raster_rect surface_clip(const struct raster_surface *s)
 {
 	return raster_rect_intersect(s->clip, raster_rect_of_size(s->width, s->height));
@@ -946,6 +973,8 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 		rows[i] = sum += rows[i];
 		count += pf.edges[i];
 		most = count > most ? count : most;
+		if (pf.overlap)
+			rows[i] += overlap_cost(count, pf.overlap_w);
 	}
 	/* a sampled fill sorts a band's first row's edges from scratch */
 	if (st->aa != RASTER_AA_EXACT && st->aa != RASTER_AA_NONE)

@@ -34,34 +34,34 @@
  *  - a fill drawn by its tessellation (SET_FILL_METHOD) counts each edge
  *    three times (trapezoid sides and their diagonals);
  *  - an image (IMAGE) costs what the rasterizer's path for it does
- *    (measured with `rasterbench cost` on 800 x 480, the estimate 1.2-2.3
+ *    (measured with `rasterbench cost` on 800 x 480, the estimate 1.0-2.9
  *    times the time there): texels 1:1 on whole pixels, each pixel of its
  *    box (clipped) a row copied (0.2, opaque under SRC_OVER or SRC) or a
- *    texel blended (2.7, and the operator's cost); an axis-aligned
+ *    texel blended (0.7, and the operator's cost); an axis-aligned
  *    rectangle sampled nearest or bilinear (trilinear when magnified)
  *    aliased or on whole pixels, each pixel of its box from tables of taps
  *    (4 and 9, and the operator); any other quad, drawn as a textured mesh
  *    of two triangles, its four edges as a fill's and each pixel it covers
  *    in each row (its width between its corners is linear in y: each slab
  *    between two corners' heights is costed in four parts of rows at
- *    their wider ends, clipped) at the AA mode's cost (5.5 aliased or
- *    exact, 7, 8.5, 12, 18 for grid 2, 4, 8, 16, 10 jitter, 18
- *    stochastic, 14 adaptive: more samples of the mask resolved), plus the
- *    filter's sample (7 nearest, 13 bilinear, 46 trilinear, 21 when it is
+ *    their wider ends, clipped) at the AA mode's cost (3 aliased or
+ *    exact, 4.5, 6, 9.5, 15.5 for grid 2, 4, 8, 16, 7.5 jitter, 15.5
+ *    stochastic, 11.5 adaptive: more samples of the mask resolved), plus the
+ *    filter's sample (7 nearest, 9 bilinear, 46 trilinear, 5 when it is
  *    magnified and so bilinear), perspective where the quad is no
- *    parallelogram (6, 8, 18), far taps and the operator;
+ *    parallelogram (6, 12, 18), far taps and the operator;
  *  - a blend operator other than SRC_OVER adds to each pixel an image or
- *    a mesh blends on its own 12 (SRC), 14 (ADD, DST_OUT), 19 (MULTIPLY),
- *    20 (SCREEN);
+ *    a mesh blends on its own 14 (SRC), 16 (ADD, DST_OUT), 21 (MULTIPLY),
+ *    22 (SCREEN);
  *  - a textured mesh's triangle adds, to each pixel it covers (as an
- *    image's quad), its sample: 17 nearest, 26 bilinear, 48 trilinear
- *    with its u v within 0 .. 1, 17, 36, 72 past them (the wrap's path),
- *    perspective (W) 6, 8, 18 more;
+ *    image's quad), its sample: 17 nearest, 12 bilinear, 36 trilinear
+ *    with its u v within 0 .. 1, 14, 17, 60 past them (the wrap's path),
+ *    perspective (W) 6, 12, 18 more;
  *  - far taps: a nearest or bilinear sample of a texture over 1 MiB
  *    minified so that a pixel steps over rho texels along both of its
  *    axes (rho the fewer: a quad's side over the texture's, a triangle's
- *    u v derivatives), each tap a cache line of its own, adds 3.5 or 14
- *    per log2(rho / 2), at most 28 or 95 (39 and 112 ns a pixel measured
+ *    u v derivatives), each tap a cache line of its own, adds 6 or 12
+ *    per log2(rho / 2), at most 28 or 110 (39 and 112 ns a pixel measured
  *    at rho 5,000); trilinear samples the level that fits and adds none.
  * Beside the rows, the preparation of one band: the whole geometry is
  * clipped again, and a stroke's outline built again, for every band; a

@@ -9,7 +9,8 @@
  * Meshes cost their triangles' rows (only those), a full-layer mesh of a
  * message's worth of triangles is refused and huge coordinates cost no
  * more than the layer; a fill by tessellation costs more than the
- * scanline one, a random polygon of 65,536 points by tessellation is
+ * scanline one (aliased), an exact fill crossing itself more than its
+ * points in the order of their angle, a random polygon of 65,536 points by tessellation is
  * never drawn in one turn, and a batch of 8 such polygons, each at its
  * tessellation's bound, is refused. An image costs its box's rows only,
  * a 1:1 opaque one less than a translucent one and that less than one
@@ -21,6 +22,7 @@
  * untextured, its triangles' texels far apart more than near.
  */
 #include <errno.h>
+#include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -383,6 +385,8 @@ static void tessellating_fills_cost_more(void)
 	struct raster_rect full = {0, 0, 800, 480};
 	uint64_t scan, tess, prep;
 
+	/* aliased: the exact scanline also pays the pixels where crossing edges meet */
+	st.aa = RASTER_AA_NONE;
 	random_points(500, 0, 0, 800, 480);
 	plan(PROTO_POLYGON, pts, 500, 1, &st, full, &scan, &prep);
 	st.method = RASTER_METHOD_TESSELLATE;
@@ -396,6 +400,43 @@ static void tessellating_fills_cost_more(void)
 	/* each polygon of a batch is tessellated on its own, each up to its scratch bound */
 	CHECK(plan(PROTO_POLYGONS, pts, PROTO_MAX_POINTS, 8, &st, full, &tess, &prep) == -E2BIG,
 	      "8 random polygons of 8,192 points tessellated in one band");
+}
+
+static int by_angle(const void *x, const void *y)
+{
+	const struct proto_point *p = x, *q = y;
+	double u = atan2(p->y - 240.0, p->x - 400.0), v = atan2(q->y - 240.0, q->x - 400.0);
+
+	return (u > v) - (u < v);
+}
+
+/*
+ * An exact fill of a polygon crossing itself costs the pixels where its
+ * edges meet: the same random points in the order of their angle about
+ * the centre (no crossings) cost a fraction of it; a convex polygon of as
+ * many points (two edges a row) about its aliased fill.
+ */
+static void crossing_edges_cost_their_meetings(void)
+{
+	struct raster_style st = raster_style_default();
+	struct raster_rect full = {0, 0, 800, 480};
+	uint64_t crossing, simple, convex, aliased, prep;
+
+	st.aa = RASTER_AA_EXACT;
+	random_points(256, 0, 0, 800, 480);
+	plan(PROTO_POLYGON, pts, 256, 1, &st, full, &crossing, &prep);
+	qsort(pts, 256, sizeof(pts[0]), by_angle);
+	plan(PROTO_POLYGON, pts, 256, 1, &st, full, &simple, &prep);
+	for (int i = 0; i < 256; i++)
+		pts[i] = (struct proto_point){400 + 390 * (float)cos(i * M_PI / 128),
+					      240 + 230 * (float)sin(i * M_PI / 128)};
+	plan(PROTO_POLYGON, pts, 256, 1, &st, full, &convex, &prep);
+	st.aa = RASTER_AA_NONE;
+	plan(PROTO_POLYGON, pts, 256, 1, &st, full, &aliased, &prep);
+	CHECK(crossing > 4 * simple, "a self-crossing polygon's rows cost %llu, its simple one's %llu",
+	      (unsigned long long)crossing, (unsigned long long)simple);
+	CHECK(convex < 2 * aliased, "a convex polygon's exact rows cost %llu, aliased %llu",
+	      (unsigned long long)convex, (unsigned long long)aliased);
 }
 
 /* The whole profile's cost of an IMAGE of t into q with filter and blend on a 640 x 480 layer. */
@@ -553,6 +594,7 @@ int main(void)
 	RUN(meshes_cost_their_triangles_rows);
 	RUN(meshes_of_full_layer_triangles_are_refused);
 	RUN(tessellating_fills_cost_more);
+	RUN(crossing_edges_cost_their_meetings);
 	RUN(images_cost_their_pixels_by_filter);
 	RUN(textured_meshes_cost_their_samples);
 	return check_done();
