@@ -27,7 +27,7 @@
 #define COST_VERTEX 20	      /* a mesh vertex, converted in each band */
 #define COST_TRIANGLE 60      /* a mesh triangle, set up and binned in each band */
 #define COST_SHADE 0.1	      /* a pixel of a triangle's box: its owner, attributes and depth */
-#define COST_TRIANGLE_AA 1000 /* an antialiased triangle's share of its strip's outline */
+#define COST_TRIANGLE_AA 600  /* an antialiased triangle's share of its strip's outline */
 #define COST_MESH_PIXEL 0.5   /* a pixel of the mesh's box: its mask resolved and blended */
 #define COST_TESS_POINT 50    /* a tessellated point, per log2 of the points */
 #define COST_TESS_PAIR 400    /* a pair of a tessellation's edges that share rows (may cross) */
@@ -101,9 +101,9 @@ struct sample_cost {
 };
 
 static const struct sample_cost sample_costs[RASTER_FILTER_COUNT] = {
-	[RASTER_FILTER_NEAREST] = {7, 17, 14, 6, 28, 6},
-	[RASTER_FILTER_BILINEAR] = {9, 12, 17, 12, 110, 12},
-	[RASTER_FILTER_TRILINEAR] = {46, 36, 60, 0, 0, 18},
+	[RASTER_FILTER_NEAREST] = {7, 17, 14, 7.5, 28, 6},
+	[RASTER_FILTER_BILINEAR] = {9, 12, 17, 14, 120, 12},
+	[RASTER_FILTER_TRILINEAR] = {46, 36, 60, 0, 0, 24},
 };
 
 /* Points of a round join or cap that do not grow with its turn: where it is clamped to the view. */

@@ -33,6 +33,9 @@
  *    mask resolved and blended);
  *  - a fill drawn by its tessellation (SET_FILL_METHOD) counts each edge
  *    three times (trapezoid sides and their diagonals);
+ *  - an exact fill of one polygon adds, in each row of e edges, the
+ *    pixels where edges that are not neighbours meet, each resolved over
+ *    the row's pieces: COST_OVERLAP · e · min(width, 3 (e - 2)) (band.c);
  *  - an image (IMAGE) costs what the rasterizer's path for it does
  *    (measured with `rasterbench cost` on 800 x 480, the estimate 1.0-2.9
  *    times the time there): texels 1:1 on whole pixels, each pixel of its
@@ -49,19 +52,19 @@
  *    stochastic, 11.5 adaptive: more samples of the mask resolved), plus the
  *    filter's sample (7 nearest, 9 bilinear, 46 trilinear, 5 when it is
  *    magnified and so bilinear), perspective where the quad is no
- *    parallelogram (6, 12, 18), far taps and the operator;
+ *    parallelogram (6, 12, 24), far taps and the operator;
  *  - a blend operator other than SRC_OVER adds to each pixel an image or
  *    a mesh blends on its own 14 (SRC), 16 (ADD, DST_OUT), 21 (MULTIPLY),
  *    22 (SCREEN);
  *  - a textured mesh's triangle adds, to each pixel it covers (as an
  *    image's quad), its sample: 17 nearest, 12 bilinear, 36 trilinear
  *    with its u v within 0 .. 1, 14, 17, 60 past them (the wrap's path),
- *    perspective (W) 6, 12, 18 more;
+ *    perspective (W) 6, 12, 24 more;
  *  - far taps: a nearest or bilinear sample of a texture over 1 MiB
  *    minified so that a pixel steps over rho texels along both of its
  *    axes (rho the fewer: a quad's side over the texture's, a triangle's
- *    u v derivatives), each tap a cache line of its own, adds 6 or 12
- *    per log2(rho / 2), at most 28 or 110 (39 and 112 ns a pixel measured
+ *    u v derivatives), each tap a cache line of its own, adds 7.5 or 14
+ *    per log2(rho / 2), at most 28 or 120 (39 and 112 ns a pixel measured
  *    at rho 5,000); trilinear samples the level that fits and adds none.
  * Beside the rows, the preparation of one band: the whole geometry is
  * clipped again, and a stroke's outline built again, for every band; a
