@@ -98,12 +98,13 @@ struct sample_cost {
 	double far_slope; /* minified on both axes, per log2 of the texels a pixel steps over 2 */
 	double far_most;  /* at most so much for that */
 	double persp;	  /* perspective (W): the division and its derivatives */
+	double far_near;  /* an image's sample of a texture over FAR_BYTES, minified at all */
 };
 
 static const struct sample_cost sample_costs[RASTER_FILTER_COUNT] = {
-	[RASTER_FILTER_NEAREST] = {7, 17, 14, 7.5, 28, 6},
-	[RASTER_FILTER_BILINEAR] = {9, 12, 17, 14, 120, 12},
-	[RASTER_FILTER_TRILINEAR] = {46, 36, 60, 0, 0, 24},
+	[RASTER_FILTER_NEAREST] = {7, 17, 14, 7.5, 28, 6, 4},
+	[RASTER_FILTER_BILINEAR] = {9, 12, 17, 14, 120, 12, 2},
+	[RASTER_FILTER_TRILINEAR] = {46, 36, 60, 0, 0, 24, 0},
 };
 
 /* Points of a round join or cap that do not grow with its turn: where it is clamped to the view. */
@@ -217,6 +218,12 @@ static const struct sample_cost *filter_cost(const struct raster_sampler *smp)
 									 : RASTER_FILTER_TRILINEAR];
 }
 
+/* Whether t is over FAR_BYTES: its taps miss the cache once minified. */
+static bool far_texture(const struct raster_texture *t)
+{
+	return 4 * (uint64_t)t->stride * (uint64_t)t->height > FAR_BYTES;
+}
+
 /*
  * What a sample of smp adds once minified so that a pixel steps rho
  * texels on both of the texture's axes (no texel of a cache line is used
@@ -226,9 +233,8 @@ static const struct sample_cost *filter_cost(const struct raster_sampler *smp)
 static double far_cost(const struct raster_sampler *smp, double rho)
 {
 	const struct sample_cost *c = filter_cost(smp);
-	const struct raster_texture *t = smp->texture;
 
-	if (4 * (uint64_t)t->stride * (uint64_t)t->height <= FAR_BYTES || rho <= 2)
+	if (!far_texture(smp->texture) || rho <= 2)
 		return 0;
 	return rho > 2 ? min_d(c->far_slope * log2(rho / 2), c->far_most) : c->far_most;
 }
@@ -838,6 +844,7 @@ static void image_profile(struct profile *pf, const struct proto_request *req,
 	for (int i = 0; i < 4; i++)
 		add_edge(pf, p[i], p[(i + 1) % 4]);
 	pixel = image_aa_cost(st->aa) + pf->op + far_cost(smp, lo) +
+		(far_texture(t) && lo > 1 ? c->far_near : 0) +
 		(smp->filter == RASTER_FILTER_TRILINEAR && hi <= 1 ? COST_TRILINEAR_MAGNIFIED
 								   : c->image);
 	if (!parallelogram(q))

@@ -37,7 +37,7 @@
  *    pixels where edges that are not neighbours meet, each resolved over
  *    the row's pieces: COST_OVERLAP · e · min(width, 3 (e - 2)) (band.c);
  *  - an image (IMAGE) costs what the rasterizer's path for it does
- *    (measured with `rasterbench cost` on 800 x 480, the estimate 1.0-2.9
+ *    (measured with `rasterbench cost` on 800 x 480, the estimate 1.2-3.5
  *    times the time there): texels 1:1 on whole pixels, each pixel of its
  *    box (clipped) a row copied (0.2, opaque under SRC_OVER or SRC) or a
  *    texel blended (0.7, and the operator's cost); an axis-aligned
@@ -52,7 +52,8 @@
  *    stochastic, 11.5 adaptive: more samples of the mask resolved), plus the
  *    filter's sample (7 nearest, 9 bilinear, 46 trilinear, 5 when it is
  *    magnified and so bilinear), perspective where the quad is no
- *    parallelogram (6, 12, 24), far taps and the operator;
+ *    parallelogram (6, 12, 24), far taps (and 4 nearest, 2 bilinear for
+ *    any minified texture over 1 MiB) and the operator;
  *  - a blend operator other than SRC_OVER adds to each pixel an image or
  *    a mesh blends on its own 14 (SRC), 16 (ADD, DST_OUT), 21 (MULTIPLY),
  *    22 (SCREEN);
