@@ -142,11 +142,6 @@ static int take_stats(struct conn_reply *r, const struct proto_event *ev)
 	return 0;
 }
 
-static bool stats_over(const struct rd_conn *c)
-{
-	return c->reply->result != 1;
-}
-
 int rd_stats(struct rd_conn *c, struct rd_stats *out)
 {
 	struct stats_reply s = {.out = out};
@@ -161,15 +156,8 @@ int rd_stats(struct rd_conn *c, struct rd_stats *out)
 	ret = conn_queue(c, PROTO_STATS, 0, &m, sizeof(m), NULL, 0);
 	if (ret < 0)
 		return ret;
-	s.reply = (struct conn_reply){.request = c->requests,
-				      .opcode = PROTO_STATS_DATA,
-				      .result = 1,
-				      .take = take_stats};
-	c->reply = &s.reply;
-	ret = events_wait(c, stats_over, -1);
-	c->reply = NULL;
-	if (ret == 0)
-		ret = s.reply.result;
+	s.reply = (struct conn_reply){.opcode = PROTO_STATS_DATA, .take = take_stats};
+	ret = events_await(c, &s.reply);
 	if (ret < 0)
 		*out = (struct rd_stats){0};
 	return ret;

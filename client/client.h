@@ -103,6 +103,13 @@ int events_wait(struct rd_conn *c, bool (*done)(const struct rd_conn *c),
 		int timeout_ms);
 
 /*
+ * Wait for the answer r describes (its opcode, take and error set) to the
+ * request queued last: r registered as c->reply, events handled until it
+ * is complete, then unregistered. r->result, or the fatal error.
+ */
+int events_await(struct rd_conn *c, struct conn_reply *r);
+
+/*
  * Queue a POLYGON-shaped request (POLYGON, POLYGONS, TESSELLATE; MOTION):
  * a fixed payload of len bytes (NULL: the u32 n, as POLYGON's), n point
  * counts, then the points, struct rd_point or (dbl) struct rd_dpoint, in

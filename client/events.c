@@ -261,6 +261,23 @@ int events_wait(struct rd_conn *c, bool (*done)(const struct rd_conn *c),
 	return 0;
 }
 
+static bool reply_over(const struct rd_conn *c)
+{
+	return c->reply->result != 1;
+}
+
+int events_await(struct rd_conn *c, struct conn_reply *r)
+{
+	int ret;
+
+	r->request = c->requests;
+	r->result = 1;
+	c->reply = r;
+	ret = events_wait(c, reply_over, -1);
+	c->reply = NULL;
+	return ret < 0 ? ret : r->result;
+}
+
 int rd_dispatch(struct rd_conn *c)
 {
 	if (c->fatal)

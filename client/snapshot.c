@@ -46,11 +46,6 @@ static int take_band(struct conn_reply *r, const struct proto_event *ev)
 	return r->result < 0 ? r->result : 0;
 }
 
-static bool snapshot_over(const struct rd_conn *c)
-{
-	return c->reply->result != 1;
-}
-
 int rd_snapshot(struct rd_conn *c, int32_t x, int32_t y, uint32_t w, uint32_t h,
 		uint32_t *pixels)
 {
@@ -71,12 +66,6 @@ int rd_snapshot(struct rd_conn *c, int32_t x, int32_t y, uint32_t w, uint32_t h,
 	ret = conn_queue(c, PROTO_SNAPSHOT, 0, &m, sizeof(m), NULL, 0);
 	if (ret < 0)
 		return ret;
-	t.reply = (struct conn_reply){.request = c->requests,
-				      .opcode = PROTO_SNAPSHOT_DATA,
-				      .result = 1,
-				      .take = take_band};
-	c->reply = &t.reply;
-	ret = events_wait(c, snapshot_over, -1);
-	c->reply = NULL;
-	return ret < 0 ? ret : t.reply.result;
+	t.reply = (struct conn_reply){.opcode = PROTO_SNAPSHOT_DATA, .take = take_band};
+	return events_await(c, &t.reply);
 }

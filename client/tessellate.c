@@ -72,11 +72,6 @@ static int take_triangles(struct conn_reply *r, const struct proto_event *ev)
 	return 0;
 }
 
-static bool tessellation_over(const struct rd_conn *c)
-{
-	return c->reply->result != 1;
-}
-
 int rd_tessellate(struct rd_conn *c, const struct rd_dpoint *pts, const uint32_t *counts,
 		  uint32_t ncontours, struct rd_triangle **tris, uint32_t *count,
 		  struct rd_error *err)
@@ -95,16 +90,9 @@ int rd_tessellate(struct rd_conn *c, const struct rd_dpoint *pts, const uint32_t
 	ret = draw_queue_runs(c, PROTO_TESSELLATE, NULL, 0, pts, counts, ncontours, true);
 	if (ret < 0)
 		return ret;
-	t.reply = (struct conn_reply){.request = c->requests,
-				      .opcode = PROTO_TRIANGLES,
-				      .result = 1,
-				      .error = err,
-				      .take = take_triangles};
-	c->reply = &t.reply;
-	ret = events_wait(c, tessellation_over, -1);
-	c->reply = NULL;
-	if (ret == 0)
-		ret = t.reply.result;
+	t.reply = (struct conn_reply){
+		.opcode = PROTO_TRIANGLES, .error = err, .take = take_triangles};
+	ret = events_await(c, &t.reply);
 	if (ret < 0) {
 		free(t.tris);
 		return ret;
