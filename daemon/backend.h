@@ -57,6 +57,18 @@ struct backend_impl {
 		       const struct damage *damage);
 	/* The fd was readable: 0 or -errno. */
 	int (*dispatch)(struct backend *b);
+	/*
+	 * Display power (DPMS on DRM, FBIOBLANK on fbdev, the device's display
+	 * enable on USB): blank true turns the display off, false on again.
+	 * Presents go on while blanked and are shown once it is on. NULL when
+	 * the backend cannot blank. 0 or -errno, logged.
+	 */
+	int (*blank)(struct backend *b, bool blank);
+	/*
+	 * The display's own backlight, 0 .. 100 (a USB display's brightness
+	 * property); NULL when it has none. 0 or -errno, logged.
+	 */
+	int (*set_brightness)(struct backend *b, unsigned percent);
 };
 
 /* One scanout buffer as a present writes it (never reads it). */

@@ -96,6 +96,9 @@ static const struct request_rule request_rules[PROTO_REQUEST_END] = {
 	[PROTO_MOTION] = {sizeof(struct proto_motion), sizeof(struct proto_motion), true, F64},
 	[PROTO_FLOOD] = {sizeof(struct proto_flood), 0, false, 0},
 	[PROTO_STATS] = {sizeof(struct proto_stats), 0, false, 0},
+	[PROTO_SUBSCRIBE] = {sizeof(struct proto_subscribe), 0, false, 0},
+	[PROTO_BLANK] = {sizeof(struct proto_blank), 0, false, 0},
+	[PROTO_SET_BRIGHTNESS] = {sizeof(struct proto_set_brightness), 0, false, 0},
 };
 
 int proto_check_header(const struct proto_header *h)
@@ -338,6 +341,25 @@ static enum proto_error check_buffers_fixed(const struct proto_request *r, const
 	}
 }
 
+/* Values of the display power and event requests. */
+static enum proto_error check_panel_fixed(const struct proto_request *r, const char **why)
+{
+	switch (r->opcode) {
+	case PROTO_SUBSCRIBE:
+		if (r->u.subscribe.events & ~PROTO_SUBSCRIBE_ALL)
+			return fail(why, PROTO_ERR_BAD_VALUE, "unknown event bits");
+		return PROTO_ERR_NONE;
+	case PROTO_BLANK:
+		if (!bool_field(r->u.blank.blank))
+			return fail(why, PROTO_ERR_BAD_VALUE, "blank must be 0 or 1");
+		return PROTO_ERR_NONE;
+	default:
+		if (r->u.set_brightness.percent > 100)
+			return fail(why, PROTO_ERR_BAD_VALUE, "brightness must be 0 .. 100");
+		return PROTO_ERR_NONE;
+	}
+}
+
 /* Values of the fixed-size requests, once their size is known to be right. */
 static enum proto_error check_fixed(const struct proto_request *r, const char **why)
 {
@@ -393,6 +415,10 @@ static enum proto_error check_fixed(const struct proto_request *r, const char **
 	case PROTO_ACCUM:
 	case PROTO_FLOOD:
 		return check_buffers_fixed(r, why);
+	case PROTO_SUBSCRIBE:
+	case PROTO_BLANK:
+	case PROTO_SET_BRIGHTNESS:
+		return check_panel_fixed(r, why);
 	default:
 		return PROTO_ERR_NONE;
 	}
@@ -844,6 +870,30 @@ static int decode_fixed_event(const uint8_t *m, size_t len, void *dst, size_t n)
 	return 0;
 }
 
+/* An INPUT whose pressed is 0 or 1 and whose name ends in NUL. */
+static int decode_input_event(const uint8_t *m, size_t len, struct proto_event *ev)
+{
+	const struct proto_input *in = &ev->u.input;
+
+	if (decode_fixed_event(m, len, &ev->u.input, sizeof(ev->u.input)))
+		return -EPROTO;
+	if (!bool_field(in->pressed) || in->name[PROTO_INPUT_NAME - 1])
+		return -EPROTO;
+	return 0;
+}
+
+static int decode_power_event(const uint8_t *m, size_t len, struct proto_event *ev)
+{
+	const struct proto_power *p = &ev->u.power;
+
+	if (decode_fixed_event(m, len, &ev->u.power, sizeof(ev->u.power)))
+		return -EPROTO;
+	if (!bool_field(p->blanked) || p->reason >= PROTO_POWER_REASON_COUNT || p->reserved ||
+	    (p->brightness > 100 && p->brightness != PROTO_BRIGHTNESS_NONE))
+		return -EPROTO;
+	return 0;
+}
+
 int proto_decode_event(const void *msg, size_t len, struct proto_event *ev)
 {
 	const uint8_t *m = msg;
@@ -874,6 +924,10 @@ int proto_decode_event(const void *msg, size_t len, struct proto_event *ev)
 		return decode_triangles_event(m, len, ev);
 	case PROTO_STATS_DATA:
 		return decode_fixed_event(m, len, &ev->u.stats, sizeof(ev->u.stats));
+	case PROTO_INPUT:
+		return decode_input_event(m, len, ev);
+	case PROTO_POWER:
+		return decode_power_event(m, len, ev);
 	default:
 		return -EPROTO;
 	}
@@ -920,6 +974,9 @@ static const char *const request_names[PROTO_REQUEST_END] = {
 	[PROTO_MOTION] = "motion",
 	[PROTO_FLOOD] = "flood",
 	[PROTO_STATS] = "stats",
+	[PROTO_SUBSCRIBE] = "subscribe",
+	[PROTO_BLANK] = "blank",
+	[PROTO_SET_BRIGHTNESS] = "set_brightness",
 };
 
 static const char *const event_names[PROTO_EVENT_END - PROTO_WELCOME] = {
@@ -930,6 +987,8 @@ static const char *const event_names[PROTO_EVENT_END - PROTO_WELCOME] = {
 	[PROTO_SNAPSHOT_DATA - PROTO_WELCOME] = "snapshot_data",
 	[PROTO_TRIANGLES - PROTO_WELCOME] = "triangles",
 	[PROTO_STATS_DATA - PROTO_WELCOME] = "stats_data",
+	[PROTO_INPUT - PROTO_WELCOME] = "input",
+	[PROTO_POWER - PROTO_WELCOME] = "power",
 };
 
 const char *proto_opcode_name(uint16_t opcode)

@@ -93,6 +93,9 @@ enum proto_opcode {
 	PROTO_MOTION,
 	PROTO_FLOOD,
 	PROTO_STATS,
+	PROTO_SUBSCRIBE,
+	PROTO_BLANK,
+	PROTO_SET_BRIGHTNESS,
 	PROTO_REQUEST_END,
 
 	/* events */
@@ -103,6 +106,8 @@ enum proto_opcode {
 	PROTO_SNAPSHOT_DATA,
 	PROTO_TRIANGLES,
 	PROTO_STATS_DATA,
+	PROTO_INPUT,
+	PROTO_POWER,
 	PROTO_EVENT_END,
 };
 
@@ -563,6 +568,40 @@ struct proto_stats {
 	uint32_t token;
 };
 
+/*
+ * The events the connection wants besides the answers to its own requests
+ * (PROTO_SUBSCRIBE_* bits; replaces the previous set, none at first):
+ * INPUT for the panel's buttons, POWER when the display is blanked or
+ * shown again or its brightness changes, whoever caused it.
+ */
+#define PROTO_SUBSCRIBE_INPUT	(1u << 0)
+#define PROTO_SUBSCRIBE_POWER	(1u << 1)
+#define PROTO_SUBSCRIBE_ALL	0x3u
+struct proto_subscribe {
+	uint32_t events;
+};
+
+/*
+ * Display power for every client: blank 1 turns the display off (DPMS off
+ * on DRM, FBIOBLANK on fbdev, the backlight line and the sysfs backlight
+ * off), 0 turns it on again; the backlight comes back once the next frame
+ * is on screen. Frames go on being composed while blanked. A display with
+ * nothing that can blank it refuses (PROTO_ERR_STATE).
+ */
+struct proto_blank {
+	uint32_t blank;		/* 0 or 1 */
+};
+
+/*
+ * The backlight's brightness, 0 .. 100 (percent of the sysfs backlight's
+ * max_brightness, or the display's own backlight property); refused
+ * (PROTO_ERR_STATE) when the display has no dimmable backlight. 0 is the
+ * dimmest the backlight goes, not off: BLANK turns it off.
+ */
+struct proto_set_brightness {
+	uint32_t percent;
+};
+
 /* Where the client's layer sits on the output, and its stacking. */
 struct proto_set_layer {
 	int32_t x, y;
@@ -607,6 +646,7 @@ struct proto_welcome {
 #define PROTO_CAPS_TEXTURE	(1u << 4)	/* the texture requests and IMAGE */
 #define PROTO_CAPS_BLEND	(1u << 5)	/* SET_BLEND */
 #define PROTO_CAPS_BUFFERS	(1u << 6)	/* stencil, mask, colour write, ACCUM, MOTION, FLOOD, STATS */
+#define PROTO_CAPS_PANEL	(1u << 7)	/* SUBSCRIBE, BLANK, SET_BRIGHTNESS, INPUT, POWER */
 
 /* Followed by len bytes of UTF-8 text (no NUL), padded to 4. */
 struct proto_error_event {
@@ -669,6 +709,36 @@ struct proto_stats_data {
 };
 
 /*
+ * A panel button's debounced change, to the connections subscribed to
+ * PROTO_SUBSCRIBE_INPUT. button numbers the daemon's buttons from 0 in
+ * the order it was given them; name is theirs, NUL-padded.
+ */
+#define PROTO_INPUT_NAME	16u	/* bytes of name, the last always NUL */
+struct proto_input {
+	uint32_t button;
+	uint32_t pressed;	/* 1 pressed, 0 released */
+	uint64_t time_ns;	/* CLOCK_MONOTONIC of the edge that began the new state */
+	char name[PROTO_INPUT_NAME];
+};
+
+/* Why the display's power or brightness changed. */
+enum proto_power_reason {
+	PROTO_POWER_REQUEST,	/* a client's BLANK or SET_BRIGHTNESS */
+	PROTO_POWER_IDLE,	/* the idle timeout blanked it */
+	PROTO_POWER_WAKE,	/* a frame or a button press after the idle timeout */
+	PROTO_POWER_REASON_COUNT
+};
+
+/* The display's state after a change, to the connections subscribed to PROTO_SUBSCRIBE_POWER. */
+#define PROTO_BRIGHTNESS_NONE	0xffffffffu	/* no dimmable backlight */
+struct proto_power {
+	uint32_t blanked;	/* 0 or 1 */
+	uint32_t brightness;	/* 0 .. 100, or PROTO_BRIGHTNESS_NONE */
+	uint32_t reason;	/* enum proto_power_reason */
+	uint32_t reserved;
+};
+
+/*
  * Points left in a message, float32 or float64: an incomplete type, so that
  * they are read only through proto_points_get() and never as an array of
  * one encoding.
@@ -722,6 +792,9 @@ struct proto_request {
 		struct proto_accum accum;
 		struct proto_flood flood;
 		struct proto_stats stats;
+		struct proto_subscribe subscribe;
+		struct proto_blank blank;
+		struct proto_set_brightness set_brightness;
 		/* MOTION: the polygon as POLYGON's, beside the motion */
 		struct {
 			struct proto_motion m;
@@ -880,6 +953,8 @@ struct proto_event {
 			const uint32_t *pixels;	/* d.w * d.h */
 		} snapshot;
 		struct proto_stats_data stats;
+		struct proto_input input;
+		struct proto_power power;
 		struct {
 			struct proto_triangles t;
 			const uint8_t *coords;	/* 6 * t.count float64, 4-byte aligned: read with memcpy */

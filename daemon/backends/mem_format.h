@@ -42,7 +42,7 @@ struct mem_header {
 	uint32_t stride; /* bytes per row, a multiple of 4 */
 	uint32_t format; /* enum proto_format */
 	uint32_t front;	 /* index of the page on screen */
-	uint32_t reserved;
+	uint32_t blanked; /* 1 while the display is blanked (BLANK), else 0 */
 	uint64_t frame; /* frames shown so far */
 };
 _Static_assert(sizeof(struct mem_header) == 48, "mem header layout");
