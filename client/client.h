@@ -2,7 +2,8 @@
 /*
  * librasterd internals shared by its files: the connection (conn.c), the
  * events it receives (events.c), the requests drawn (draw.c), textures and
- * images (texture.c), the layer's other buffers (buffers.c) and the
+ * images (texture.c), the layer's other buffers (buffers.c), display power
+ * and the queues of INPUT and POWER events (panel.c) and the
  * replies awaited in events (snapshot.c, tessellate.c, buffers.c's stats).
  * conn.c and events.c call each other (a write that meets a full socket
  * reads events meanwhile; waiting for an event flushes first); the other
@@ -20,6 +21,23 @@
 
 /* Queued requests are written once they would pass this many bytes. */
 #define CONN_BATCH_BYTES (64u * 1024)
+
+/*
+ * The INPUT and POWER events of the kinds subscribed to, each kind in a
+ * ring of RD_EVENT_QUEUE allocated at its first subscription (panel.c).
+ */
+struct panel_ring {
+	uint32_t head, len;	/* oldest slot, events held */
+	uint64_t dropped;	/* the oldest dropped for a newer one */
+};
+
+struct panel_events {
+	uint32_t subscribed;	/* RD_EVENT_* of the last SUBSCRIBE queued */
+	uint32_t asked;		/* every kind ever subscribed to */
+	struct rd_input *inputs;
+	struct rd_power *powers;
+	struct panel_ring input_ring, power_ring;
+};
 
 /*
  * A request answered by a run of events (SNAPSHOT, by its SNAPSHOT_DATA
@@ -51,6 +69,7 @@ struct rd_conn {
 	bool refused;		/* error holds the first refusal since the last sync */
 	struct rd_error error;
 	struct conn_reply *reply; /* awaited, or NULL */
+	struct panel_events panel;
 
 	uint8_t *out;		/* requests not yet written */
 	size_t out_len, out_cap;
@@ -125,6 +144,16 @@ int draw_queue_runs(struct rd_conn *c, uint16_t opcode, const void *head, size_t
  */
 int draw_queue_coords(struct rd_conn *c, uint16_t opcode, const void *payload, size_t len,
 		      const void *v, size_t n, bool dbl);
+
+/*
+ * Queue an INPUT or POWER event (panel.c): 0, or -EPROTO for a kind never
+ * subscribed to (one no longer subscribed to is discarded).
+ */
+int panel_take_input(struct rd_conn *c, const struct proto_input *in);
+int panel_take_power(struct rd_conn *c, const struct proto_power *p);
+
+/* Free the event queues. */
+void panel_finish(struct rd_conn *c);
 
 /* The errno for a refusal code carried by ERROR. */
 int events_refusal_errno(uint32_t code);

@@ -11,7 +11,8 @@ INCLUDEDIR ?= $(PREFIX)/include
 CLIENT_VERSION := $(VERSION)
 CLIENT_SONAME  := librasterd.so.1
 CLIENT_LIB_SRC := client/conn.c client/draw.c client/events.c client/snapshot.c \
-		  client/tessellate.c client/texture.c client/buffers.c $(PROTO_SRC)
+		  client/tessellate.c client/texture.c client/buffers.c client/panel.c \
+		  $(PROTO_SRC)
 CLIENT_PIC_OBJ := $(CLIENT_LIB_SRC:%.c=$(B)/pic/%.o)
 CLIENT_SO      := $(B)/librasterd.so
 CLIENT_A       := $(B)/librasterd.a

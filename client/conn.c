@@ -285,6 +285,7 @@ void rd_disconnect(struct rd_conn *c)
 	free(c->out);
 	free(c->in);
 	free(c->scratch);
+	panel_finish(c);
 	free(c);
 }
 

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: MIT
 /*
- * Events from the daemon: reading and framing them, acting on each, and the
- * calls that wait for one (rd_sync, rd_wait_presented) or poll for them
- * (rd_dispatch).
+ * Events from the daemon: reading and framing them, acting on each (INPUT
+ * and POWER go to panel.c's queues), and the calls that wait for one
+ * (rd_sync, rd_wait_presented) or poll for them (rd_dispatch).
  */
 #include <errno.h>
 #include <poll.h>
@@ -140,6 +140,10 @@ static int take_event(struct rd_conn *c, const void *msg, size_t len)
 		return take_presented(c, &ev.u.presented);
 	case PROTO_SYNC_DONE:
 		return take_sync_done(c, &ev.u.sync_done);
+	case PROTO_INPUT:
+		return panel_take_input(c, &ev.u.input);
+	case PROTO_POWER:
+		return panel_take_power(c, &ev.u.power);
 	default:
 		return take_reply(c, &ev);
 	}

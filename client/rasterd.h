@@ -18,7 +18,8 @@
  *
  * Requests are numbered 1, 2, 3 ... per connection, the handshake being
  * request 1; every drawing, state, layer, present, sync, snapshot,
- * tessellate and stats call that returns 0 (or a frame number) is exactly one request, so a program
+ * tessellate, stats, subscribe, blank and brightness call that returns 0
+ * (or a frame number) is exactly one request, so a program
  * can match a reported request number to its own call (rd_last_request()).
  * rd_texture() and rd_texture_update() are the exceptions: one request per
  * band of texels, rd_last_request() naming the last.
@@ -105,6 +106,7 @@ enum rd_refusal {
 #define RD_CAPS_TEXTURE		(1u << 4)	/* textures, rd_set_texture, rd_image */
 #define RD_CAPS_BLEND		(1u << 5)	/* rd_set_blend */
 #define RD_CAPS_BUFFERS		(1u << 6)	/* stencil, mask, colour write, accum, motion, flood, stats */
+#define RD_CAPS_PANEL		(1u << 7)	/* rd_subscribe, rd_blank, rd_set_brightness, their events */
 
 /* What the vertices of a mesh carry beyond x and y (rd_mesh's attrs). */
 #define RD_VERTEX_COLOR	(1u << 0)	/* colour; without it the current colour */
@@ -335,6 +337,8 @@ RD_EXPORT int rd_fd(const struct rd_conn *conn);
 /*
  * Read and handle the events that have arrived, without blocking. Returns
  * the number of events handled (0 when none were waiting) or a fatal error.
+ * The INPUT and POWER events subscribed to (rd_subscribe()) are queued,
+ * to be taken with rd_next_input() and rd_next_power().
  */
 RD_EXPORT int rd_dispatch(struct rd_conn *conn);
 
@@ -771,6 +775,100 @@ RD_EXPORT int rd_sync(struct rd_conn *conn, struct rd_error *err);
  */
 RD_EXPORT int rd_snapshot(struct rd_conn *conn, int32_t x, int32_t y,
 			  uint32_t w, uint32_t h, uint32_t *pixels);
+
+/*
+ * Panels: display power, brightness and buttons (RD_CAPS_PANEL; a daemon
+ * without it refuses the requests, RD_REFUSED_OPCODE, -EOPNOTSUPP from
+ * rd_sync()). Each request call queues one request and returns 0, -EINVAL
+ * as said (nothing queued), -ENOMEM or a fatal error; what the daemon
+ * refuses comes back from rd_sync().
+ */
+
+/* Bits of rd_subscribe()'s events. */
+#define RD_EVENT_INPUT	(1u << 0)	/* a panel button pressed or released */
+#define RD_EVENT_POWER	(1u << 1)	/* blanked, shown again, brightness changed */
+#define RD_EVENT_ALL	0x3u
+
+/*
+ * Events of each kind the connection keeps until they are taken. When one
+ * more arrives the oldest of its kind is dropped (a button's newest state
+ * and the display's newest power state are what matter) and counted
+ * (rd_events_dropped()); so a program that never takes them holds at most
+ * this many of each, however many the daemon sends.
+ */
+#define RD_EVENT_QUEUE	256
+
+/* Bytes of rd_input.name, its NUL included. */
+#define RD_INPUT_NAME	16
+
+/* A panel button's debounced change. */
+struct rd_input {
+	uint32_t button;		/* the daemon's buttons numbered from 0, in its option order */
+	bool pressed;			/* true pressed, false released */
+	uint64_t time_ns;		/* CLOCK_MONOTONIC of the edge that began the new state */
+	char name[RD_INPUT_NAME];	/* the button's name (--gpio-button NAME=...), NUL-terminated */
+};
+
+/* Why the display's power or brightness changed. */
+enum rd_power_reason {
+	RD_POWER_REQUEST,	/* a client's rd_blank() or rd_set_brightness() */
+	RD_POWER_IDLE,		/* the daemon's idle timeout blanked it */
+	RD_POWER_WAKE,		/* a frame or a button press after the idle timeout */
+};
+
+/* rd_power.brightness of a display without a dimmable backlight. */
+#define RD_BRIGHTNESS_NONE (-1)
+
+/* The display's state after a change, whoever made it. */
+struct rd_power {
+	bool blanked;
+	int32_t brightness;		/* 0 .. 100 percent, or RD_BRIGHTNESS_NONE */
+	enum rd_power_reason reason;
+};
+
+/*
+ * The events the connection wants besides the answers to its requests:
+ * RD_EVENT_* bits, replacing the previous set (none at first; 0: none
+ * again). Events of a kind no longer subscribed to that arrive afterwards
+ * (the daemon may have sent them before it handled this request) are
+ * discarded; those already queued stay. -EINVAL for bits past
+ * RD_EVENT_ALL. The first subscription to a kind allocates its queue
+ * (-ENOMEM, nothing queued, when it cannot).
+ */
+RD_EXPORT int rd_subscribe(struct rd_conn *conn, uint32_t events);
+
+/*
+ * Turn the display off (blank true: DPMS off on DRM, FBIOBLANK on fbdev,
+ * the backlight off) or on again (false; the backlight comes back once the
+ * next frame is on the screen), for every client. Frames go on being
+ * composed while it is blanked. A display that nothing can blank refuses
+ * it (RD_REFUSED_STATE: -EBADFD from rd_sync()).
+ */
+RD_EXPORT int rd_blank(struct rd_conn *conn, bool blank);
+
+/*
+ * The backlight's brightness, percent 0 .. 100 of its range (0 is its
+ * dimmest, not off: rd_blank() turns it off). -EINVAL over 100, nothing
+ * queued. A display without a dimmable backlight refuses it
+ * (RD_REFUSED_STATE: -EBADFD from rd_sync()).
+ */
+RD_EXPORT int rd_set_brightness(struct rd_conn *conn, uint32_t percent);
+
+/*
+ * Take the oldest queued INPUT (POWER) event into *out: 1 when one was
+ * taken, 0 when none waits (*out untouched), -EINVAL for a NULL out. They
+ * make no system call: events are read by rd_dispatch() (poll rd_fd()) and
+ * by every call that writes or waits. Events queued before a fatal error
+ * can still be taken.
+ */
+RD_EXPORT int rd_next_input(struct rd_conn *conn, struct rd_input *out);
+RD_EXPORT int rd_next_power(struct rd_conn *conn, struct rd_power *out);
+
+/*
+ * Events of the kinds in events (RD_EVENT_* bits) dropped so far because
+ * their queue held RD_EVENT_QUEUE already (the oldest goes).
+ */
+RD_EXPORT uint64_t rd_events_dropped(const struct rd_conn *conn, uint32_t events);
 
 #ifdef __cplusplus
 }
