@@ -5,7 +5,8 @@
 # socket activation and notify protocols). Integration tests in
 # tests/integration/ start the real daemon and join `make check`.
 
-DAEMON_SRC := $(wildcard daemon/*.c) daemon/backends/mem.c daemon/backends/spec.c
+DAEMON_SRC := $(filter-out daemon/gpio.c,$(wildcard daemon/*.c)) daemon/backends/mem.c \
+	      daemon/backends/spec.c
 DAEMON_CPPFLAGS :=
 DAEMON_LIBS :=
 
@@ -21,6 +22,14 @@ DAEMON_SRC += daemon/backends/fbdev.c daemon/backends/fbdev_format.c
 DAEMON_CPPFLAGS += -DHAVE_FBDEV
 else
 $(info rasterd: no linux/fb.h (install linux-libc-dev); building without the fbdev backend)
+endif
+# GPIO lines (daemon/gpio.c, the one file calling libgpiod) when pkg-config finds it.
+ifeq ($(call have,libgpiod),1)
+DAEMON_SRC += daemon/gpio.c
+DAEMON_CPPFLAGS += -DHAVE_GPIOD $(shell $(PKG_CONFIG) --cflags libgpiod)
+DAEMON_LIBS += $(shell $(PKG_CONFIG) --libs libgpiod)
+else
+$(info rasterd: libgpiod not found (install libgpiod-dev); building without the --gpio-* options)
 endif
 ifeq ($(call have,libsystemd),1)
 DAEMON_CPPFLAGS += -DHAVE_LIBSYSTEMD $(shell $(PKG_CONFIG) --cflags libsystemd)
@@ -103,7 +112,8 @@ $(B)/tests/test_textures: $(B)/daemon/textures.o
 # drive, ahead of the libraries those use.
 DAEMON_SESSION_OBJ := $(addprefix $(B)/daemon/,session.o request.o snapshot.o conn.o band.o \
 		       layer.o buffers.o compositor.o convert.o damage.o log.o \
-		       textures.o request_texture.o request_buffers.o)
+		       textures.o request_texture.o request_buffers.o request_panel.o panel.o \
+		       sysfs_backlight.o)
 $(B)/tests/test_conn: $(B)/tests/unit/test_conn.o $(B)/daemon/conn.o $(B)/daemon/log.o $(PROTO_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
 $(B)/tests/test_request: $(B)/tests/unit/test_request.o $(DAEMON_SESSION_OBJ) $(PROTO_LIB) \
@@ -115,3 +125,7 @@ $(B)/tests/test_compositor: $(B)/daemon/compositor.o $(B)/daemon/layer.o $(B)/da
 $(B)/tests/test_backend: $(B)/daemon/backends/spec.o $(B)/daemon/log.o $(B)/proto/proto.o
 $(B)/tests/test_layer: $(B)/daemon/layer.o $(B)/daemon/buffers.o $(B)/daemon/damage.o
 $(B)/tests/test_buffers: $(B)/daemon/buffers.o
+# The panel's: its words, its sysfs backlight, its logic over a fake GPIO table and backend.
+$(B)/tests/test_gpio_spec: $(B)/daemon/gpio_spec.o
+$(B)/tests/test_sysfs_backlight: $(B)/daemon/sysfs_backlight.o $(B)/daemon/log.o
+$(B)/tests/test_panel: $(B)/daemon/panel.o $(B)/daemon/sysfs_backlight.o $(B)/daemon/log.o

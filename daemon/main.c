@@ -11,11 +11,21 @@
 
 #include "access.h"
 #include "backend.h"
+#include "gpio.h"
+#include "gpio_spec.h"
 #include "listener.h"
 #include "log.h"
 #include "proto.h"
+#include "panel.h"
 #include "server.h"
 #include "systemd.h"
+
+/* The GPIO lines' library, when this build has it (daemon.mk: HAVE_GPIOD). */
+#ifdef HAVE_GPIOD
+static const struct gpio_ops *const gpio_ops = &gpio_libgpiod;
+#else
+static const struct gpio_ops *const gpio_ops = NULL;
+#endif
 
 #define DEFAULT_SOCKET "/run/rasterd/rasterd.sock"
 #define DEFAULT_SOCKET_MODE 0660
@@ -42,6 +52,7 @@ struct options {
 	struct access_list access; /* --allow-uid, --allow-gid */
 	const char *user;	   /* --user: drop to it once the display is open */
 	char *backend_spec;	   /* backend with mem_file appended, owned */
+	struct panel_config panel; /* --gpio-*, --debounce-ms, --backlight, --idle-timeout */
 };
 
 static void usage(FILE *f)
@@ -69,11 +80,30 @@ static void usage(FILE *f)
 		"      --allow-gid GROUP    let members of GROUP connect (repeatable;\n"
 		"                           default: the socket's group)\n"
 		"      --user USER          run as USER once the display and socket are open\n"
+		"      --gpio-backlight CHIP:LINE[:active-low]\n"
+		"                           a backlight line: on once the first frame is on\n"
+		"                           screen, off when blanked and at exit\n"
+		"      --gpio-reset CHIP:LINE[:active-low][:MS]\n"
+		"                           a panel reset line, asserted MS ms (default %u,\n"
+		"                           1..%u), then %u ms to settle, before the display opens\n"
+		"      --gpio-button NAME=CHIP:LINE[:active-low]\n"
+		"                           a button, INPUT events to subscribers (at most %u;\n"
+		"                           NAME 1..15 of A-Z a-z 0-9 _ -)\n"
+		"                           CHIP: gpiochip0, /dev/gpiochip0 or a label;\n"
+		"                           LINE: a number or a line name\n"
+		"      --debounce-ms MS     a button's state must hold MS ms, 0..%u (default %u)\n"
+		"      --backlight NAME|PATH\n"
+		"                           a sysfs backlight: /sys/class/backlight/NAME or a\n"
+		"                           directory with brightness, max_brightness, bl_power\n"
+		"      --idle-timeout S     blank after S s without a frame or a press, 0..%u\n"
+		"                           (default 0: never)\n"
 		"  -l, --log-level LEVEL    error, warn, info (default) or debug\n"
 		"  -h, --help               show this help\n"
 		"  -V, --version            show the version\n",
 		MAX_MAX_CLIENTS, DEFAULT_MAX_CLIENTS, MIN_HELLO_TIMEOUT_MS, MAX_HELLO_TIMEOUT_MS,
-		DEFAULT_HELLO_TIMEOUT_MS, MIN_MAX_DRAW_MS, MAX_MAX_DRAW_MS, DEFAULT_MAX_DRAW_MS);
+		DEFAULT_HELLO_TIMEOUT_MS, MIN_MAX_DRAW_MS, MAX_MAX_DRAW_MS, DEFAULT_MAX_DRAW_MS,
+		GPIO_RESET_DEFAULT_MS, GPIO_RESET_MAX_MS, PANEL_RESET_SETTLE_MS, PANEL_MAX_BUTTONS,
+		PANEL_DEBOUNCE_MAX_MS, PANEL_DEBOUNCE_DEFAULT_MS, PANEL_IDLE_MAX_S);
 }
 
 static int bad(const char *what, const char *arg)
@@ -137,6 +167,59 @@ static int allow(int ret, const char *what, const char *arg)
 	return ret < 0 ? -EINVAL : 0;
 }
 
+/* A GPIO option's words: the library must be there, the words right, a line given once. */
+static int gpio_check(const char *opt, const char *arg, int ret, const char *why, bool twice)
+{
+	if (!gpio_ops) {
+		fprintf(stderr, "rasterd: %s: this rasterd was built without libgpiod (install "
+				"libgpiod-dev and build it again)\n", opt);
+		return -EINVAL;
+	}
+	if (ret < 0) {
+		fprintf(stderr, "rasterd: %s '%s': %s (try --help)\n", opt, arg, why);
+		return -EINVAL;
+	}
+	if (twice) {
+		fprintf(stderr, "rasterd: %s given twice ('%s')\n", opt, arg);
+		return -EINVAL;
+	}
+	return 0;
+}
+
+static int parse_gpio_line(const char *opt, const char *arg, struct gpio_spec *s, uint32_t *ms,
+			   bool *given)
+{
+	const char *why = "";
+	int ret = gpio_spec_parse(arg, s, ms, &why);
+
+	ret = gpio_check(opt, arg, ret, why, *given);
+	*given = true;
+	return ret;
+}
+
+static int parse_button(struct panel_config *p, const char *arg)
+{
+	struct gpio_button_spec b;
+	const char *why = "";
+	int ret = gpio_spec_parse_button(arg, &b, &why);
+
+	ret = gpio_check("--gpio-button", arg, ret, why, false);
+	if (ret < 0)
+		return ret;
+	if (p->nbuttons == PANEL_MAX_BUTTONS) {
+		fprintf(stderr, "rasterd: --gpio-button: at most %d buttons\n", PANEL_MAX_BUTTONS);
+		return -EINVAL;
+	}
+	for (unsigned i = 0; i < p->nbuttons; i++) {
+		if (strcmp(p->buttons[i].name, b.name) == 0) {
+			fprintf(stderr, "rasterd: --gpio-button: two buttons named '%s'\n", b.name);
+			return -EINVAL;
+		}
+	}
+	p->buttons[p->nbuttons++] = b;
+	return 0;
+}
+
 enum {
 	OPT_SOCKET_MODE = 256,
 	OPT_SOCKET_GROUP,
@@ -147,6 +230,12 @@ enum {
 	OPT_ALLOW_UID,
 	OPT_ALLOW_GID,
 	OPT_USER,
+	OPT_GPIO_BACKLIGHT,
+	OPT_GPIO_RESET,
+	OPT_GPIO_BUTTON,
+	OPT_DEBOUNCE,
+	OPT_BACKLIGHT,
+	OPT_IDLE_TIMEOUT,
 };
 
 static const struct option long_options[] = {
@@ -162,11 +251,43 @@ static const struct option long_options[] = {
 	{"allow-uid", required_argument, NULL, OPT_ALLOW_UID},
 	{"allow-gid", required_argument, NULL, OPT_ALLOW_GID},
 	{"user", required_argument, NULL, OPT_USER},
+	{"gpio-backlight", required_argument, NULL, OPT_GPIO_BACKLIGHT},
+	{"gpio-reset", required_argument, NULL, OPT_GPIO_RESET},
+	{"gpio-button", required_argument, NULL, OPT_GPIO_BUTTON},
+	{"debounce-ms", required_argument, NULL, OPT_DEBOUNCE},
+	{"backlight", required_argument, NULL, OPT_BACKLIGHT},
+	{"idle-timeout", required_argument, NULL, OPT_IDLE_TIMEOUT},
 	{"log-level", required_argument, NULL, 'l'},
 	{"help", no_argument, NULL, 'h'},
 	{"version", no_argument, NULL, 'V'},
 	{NULL, 0, NULL, 0},
 };
+
+/* The panel's options: 0 or -EINVAL. */
+static int parse_panel_option(struct panel_config *p, int opt, const char *arg)
+{
+	switch (opt) {
+	case OPT_GPIO_BACKLIGHT:
+		return parse_gpio_line("--gpio-backlight", arg, &p->backlight, NULL,
+				       &p->has_backlight);
+	case OPT_GPIO_RESET:
+		return parse_gpio_line("--gpio-reset", arg, &p->reset, &p->reset_ms, &p->has_reset);
+	case OPT_GPIO_BUTTON:
+		return parse_button(p, arg);
+	case OPT_DEBOUNCE:
+		return parse_number("--debounce-ms", arg, 0, PANEL_DEBOUNCE_MAX_MS, &p->debounce_ms);
+	case OPT_BACKLIGHT:
+		if (!*arg)
+			return bad("--backlight wants a name or a directory, not", arg);
+		p->sysfs = arg;
+		return 0;
+	case OPT_IDLE_TIMEOUT:
+		return parse_number("--idle-timeout", arg, 0, PANEL_IDLE_MAX_S, &p->idle_timeout_s);
+	default:
+		fprintf(stderr, "rasterd: try --help\n");
+		return -EINVAL;
+	}
+}
 
 /* One option: 0, 1 to exit successfully (help, version), or -EINVAL. */
 static int parse_option(struct options *o, int opt, const char *arg)
@@ -212,8 +333,7 @@ static int parse_option(struct options *o, int opt, const char *arg)
 		printf("rasterd %s (protocol %d)\n", RASTERD_VERSION, PROTO_VERSION);
 		return 1;
 	default:
-		fprintf(stderr, "rasterd: try --help\n");
-		return -EINVAL;
+		return parse_panel_option(&o->panel, opt, arg);
 	}
 }
 
@@ -250,6 +370,7 @@ static int parse_options(struct options *o, int argc, char **argv)
 		.max_clients = DEFAULT_MAX_CLIENTS,
 		.hello_timeout_ms = DEFAULT_HELLO_TIMEOUT_MS,
 		.max_draw_ms = DEFAULT_MAX_DRAW_MS,
+		.panel.debounce_ms = PANEL_DEBOUNCE_DEFAULT_MS,
 	};
 	while ((opt = getopt_long(argc, argv, "b:m:s:l:hV", long_options, NULL)) != -1) {
 		ret = parse_option(o, opt, optarg);
@@ -292,6 +413,8 @@ static int run(struct options *o)
 		.hello_timeout_ms = o->hello_timeout_ms,
 		.max_draw_ms = o->max_draw_ms,
 		.access = &o->access,
+		.panel = &o->panel,
+		.gpio = gpio_ops,
 	};
 	bool created;
 	sigset_t stop;

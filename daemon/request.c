@@ -5,7 +5,8 @@
  * off), textured meshes and IMAGE, MOTION and FLOOD, the layer's depth
  * buffer, layer geometry, PRESENT, SYNC, SNAPSHOT and TESSELLATE; the
  * texture requests are request_texture.c's, the stencil, mask,
- * accumulation and STATS ones request_buffers.c's. Validation of
+ * accumulation and STATS ones request_buffers.c's, the panel's
+ * (SUBSCRIBE, BLANK, SET_BRIGHTNESS) request_panel.c's. Validation of
  * values is proto's; what depends on the daemon's state (HELLO first,
  * memory cap, layer limits, textures that exist) is here.
  */
@@ -199,7 +200,7 @@ static void do_hello(const struct request_env *env, struct client *c, const stru
 		.format = d->format,
 		.caps = PROTO_CAPS_LAYERS | PROTO_CAPS_SNAPSHOT | PROTO_CAPS_MESH |
 			PROTO_CAPS_TESSELLATE | PROTO_CAPS_TEXTURE | PROTO_CAPS_BLEND |
-			PROTO_CAPS_BUFFERS,
+			PROTO_CAPS_BUFFERS | PROTO_CAPS_PANEL,
 		.max_message = PROTO_MAX_MESSAGE,
 		.max_points = PROTO_MAX_POINTS,
 		.max_contours = PROTO_MAX_CONTOURS,
@@ -1074,5 +1075,5 @@ bool request_dispatch(const struct request_env *env, struct client *c,
 		return true;
 	}
 	return set_state(c, req) || request_buffers_state(c, req) || request_texture(c, req) ||
-	       draw_band(env, c, req);
+	       request_panel(env, c, req) || draw_band(env, c, req);
 }

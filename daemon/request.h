@@ -13,6 +13,7 @@
 #include <stdint.h>
 
 #include "backend.h"
+#include "panel.h"
 #include "session.h"
 #include "compositor.h"
 #include "proto.h"
@@ -25,6 +26,7 @@ struct request_env {
 	uint32_t *next_seq; /* stacking order of the next new layer */
 	uint32_t max_clients;
 	uint64_t max_draw_ns; /* CPU time a request's bands may take in all, then LIMIT */
+	struct panel *panel;  /* blank and brightness; NULL: the display has neither */
 };
 
 /*
@@ -40,6 +42,25 @@ bool request_dispatch(const struct request_env *env, struct client *c,
  * TEXTURE_DAMAGE, FREE_TEXTURE; request_texture.c): false for any other.
  */
 bool request_texture(struct client *c, const struct proto_request *req);
+
+/*
+ * SUBSCRIBE, BLANK and SET_BRIGHTNESS carried out (request_panel.c):
+ * false for any other request.
+ */
+bool request_panel(const struct request_env *env, struct client *c,
+		   const struct proto_request *req);
+
+/*
+ * An INPUT or POWER event for the client, queued when it subscribed to
+ * its kind; request_panel_flush() moves what waits into the client's
+ * event queue while that holds less than PANEL_EVENTS_ROOM bytes, so
+ * that a client that does not read them loses the oldest, never its
+ * connection, and holds no more than SESSION_PANEL_EVENTS of them.
+ */
+#define PANEL_EVENTS_ROOM (16u << 10)
+void request_panel_input(struct client *c, const struct proto_input *in);
+void request_panel_power(struct client *c, const struct proto_power *p);
+void request_panel_flush(struct client *c);
 
 /* Whether opcode draws (LINE ... IMAGE, MOTION, FLOOD): the requests a target applies to. */
 bool request_draws(uint16_t opcode);

@@ -8,6 +8,7 @@
 #include <sys/epoll.h>
 #include <sys/signalfd.h>
 #include <sys/socket.h>
+#include <sys/timerfd.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -47,6 +48,61 @@ static void on_presented(void *data, uint64_t output_frame, uint64_t time_ns)
 
 	s->flip_pending = false;
 	server_send_presented(s->clients, s->nclients, output_frame, time_ns);
+	if (s->panel)
+		panel_presented(s->panel, clock_now_ns());
+}
+
+static void on_input(void *data, const struct proto_input *in)
+{
+	struct server *s = data;
+
+	for (uint32_t i = 0; i < s->nclients; i++)
+		request_panel_input(s->clients[i], in);
+}
+
+static void on_power(void *data, const struct proto_power *p)
+{
+	struct server *s = data;
+
+	for (uint32_t i = 0; i < s->nclients; i++)
+		request_panel_power(s->clients[i], p);
+}
+
+static void on_redraw(void *data)
+{
+	struct server *s = data;
+
+	s->redraw = true;
+}
+
+static void sleep_ns(uint64_t ns)
+{
+	struct timespec ts = {(time_t)(ns / 1000000000u), (long)(ns % 1000000000u)};
+
+	while (nanosleep(&ts, &ts) < 0 && errno == EINTR)
+		;
+}
+
+/* The panel's lines and backlight, and its timer and buttons in the epoll set. */
+static int open_panel(struct server *s, const struct server_config *cfg)
+{
+	static const struct panel_config none = {0};
+	struct panel_env env = {cfg->gpio, sleep_ns, {on_input, on_power, on_redraw, s}};
+	int ret;
+
+	s->panel = panel_create(cfg->panel ? cfg->panel : &none, &env);
+	if (!s->panel)
+		return -ENODEV;
+	s->env.panel = s->panel;
+	s->timer_fd = timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC);
+	if (s->timer_fd < 0)
+		return -errno;
+	ret = watch(s, s->timer_fd, EPOLLIN, &s->timer_fd);
+	for (unsigned i = 0; ret == 0 && i < panel_nbuttons(s->panel); i++) {
+		s->button_fd[i] = panel_button_fd(s->panel, i);
+		ret = watch(s, s->button_fd[i], EPOLLIN, &s->button_fd[i]);
+	}
+	return ret;
 }
 
 void server_signal_mask(sigset_t *mask)
@@ -84,7 +140,7 @@ static int open_backend(struct server *s, const char *spec)
 		log_error("unknown or not built backend '%s'", spec);
 		return -ENODEV;
 	}
-	s->backend = s->impl->create(args ? args + 1 : NULL, &l);
+	s->backend = panel_open_display(s->panel, s->impl, args ? args + 1 : NULL, &l);
 	if (!s->backend)
 		return -ENODEV;
 	s->impl->describe(s->backend, &s->desc);
@@ -99,7 +155,8 @@ int server_init(struct server *s, const struct server_config *cfg)
 	int ret;
 
 	memset(s, 0, sizeof(*s));
-	s->signal_fd = s->backend_fd = -1;
+	s->signal_fd = s->backend_fd = s->timer_fd = -1;
+	s->timer_at = UINT64_MAX;
 	s->listen_fd = cfg->listen_fd;
 	s->max_clients = cfg->max_clients;
 	s->max_per_uid = cfg->max_clients_per_uid;
@@ -111,12 +168,15 @@ int server_init(struct server *s, const struct server_config *cfg)
 	s->raster = raster_ctx_create();
 	s->env = (struct request_env){s->raster,      &s->comp,
 				      &s->desc,	      &s->next_seq,
-				      s->max_clients, (uint64_t)cfg->max_draw_ms * 1000000u};
+				      s->max_clients, (uint64_t)cfg->max_draw_ms * 1000000u,
+				      NULL};
 	if (s->epoll_fd < 0 || !s->clients || !s->layers || !s->raster)
 		return -ENOMEM;
 	ret = open_signals(s);
 	if (ret == 0)
 		ret = watch(s, s->listen_fd, EPOLLIN, &s->listen_fd);
+	if (ret == 0)
+		ret = open_panel(s, cfg);
 	if (ret == 0)
 		ret = open_backend(s, cfg->backend);
 	if (ret == 0)
@@ -132,8 +192,12 @@ void server_finish(struct server *s)
 		session_destroy(s->clients[i]);
 	free(s->clients);
 	free(s->layers);
+	/* the backlight goes off before the display */
+	panel_destroy(s->panel);
 	if (s->impl)
 		s->impl->destroy(s->backend);
+	if (s->timer_fd >= 0)
+		close(s->timer_fd);
 	compositor_finish(&s->comp);
 	raster_ctx_destroy(s->raster);
 	if (s->signal_fd >= 0)
@@ -208,6 +272,43 @@ static void conn_event(struct conn *c, uint32_t events)
 		c->dead = true;
 }
 
+static bool is_button(const struct server *s, const void *ptr)
+{
+	for (unsigned i = 0; i < PANEL_MAX_BUTTONS; i++) {
+		if (ptr == &s->button_fd[i])
+			return true;
+	}
+	return false;
+}
+
+static void panel_timer(struct server *s)
+{
+	uint64_t expirations;
+
+	if (read(s->timer_fd, &expirations, sizeof(expirations)) < 0 && errno != EAGAIN)
+		log_warn("panel timer: %s", strerror(errno));
+	s->timer_at = UINT64_MAX;
+	panel_tick(s->panel, clock_now_ns());
+}
+
+/* Arm the timer for the panel's next deadline (debounce, idle timeout), when it moved. */
+static void arm_panel_timer(struct server *s)
+{
+	uint64_t at = panel_deadline(s->panel);
+	struct itimerspec t = {0};
+
+	if (at == s->timer_at)
+		return;
+	if (at != UINT64_MAX) {
+		at = at ? at : 1; /* 0 would disarm it */
+		t.it_value = (struct timespec){(time_t)(at / 1000000000u),
+					       (long)(at % 1000000000u)};
+	}
+	if (timerfd_settime(s->timer_fd, TFD_TIMER_ABSTIME, &t, NULL) < 0)
+		log_warn("panel timer: %s", strerror(errno));
+	s->timer_at = at;
+}
+
 static void handle_event(struct server *s, const struct epoll_event *ev)
 {
 	struct client *c = ev->data.ptr;
@@ -219,6 +320,11 @@ static void handle_event(struct server *s, const struct epoll_event *ev)
 	} else if (ev->data.ptr == &s->backend_fd) {
 		if (s->impl->dispatch(s->backend) < 0)
 			log_warn("backend event handling failed");
+	} else if (ev->data.ptr == &s->timer_fd) {
+		panel_timer(s);
+	} else if (is_button(s, ev->data.ptr)) {
+		panel_button_ready(s->panel, (unsigned)((int *)ev->data.ptr - s->button_fd),
+				   clock_now_ns());
 	} else {
 		conn_event(c->conn, ev->events);
 	}
@@ -301,6 +407,13 @@ static bool present_frame(struct server *s)
 	const struct damage *d = &s->comp.damage;
 	int ret;
 
+	if (s->redraw && !s->flip_pending) {
+		struct damage all = {0};
+
+		damage_add(&all, raster_rect_of_size((int32_t)s->desc.width, (int32_t)s->desc.height));
+		compositor_damage(&s->comp, &all);
+		s->redraw = false;
+	}
 	if (s->flip_pending || !server_compose(&s->comp, s->clients, s->nclients, s->layers))
 		return false;
 	s->flip_pending = true;
@@ -378,6 +491,7 @@ static void flush_all(struct server *s)
 	for (uint32_t i = 0; i < s->nclients; i++) {
 		struct client *c = s->clients[i];
 
+		request_panel_flush(c);
 		conn_flush(c->conn);
 		if (session_done(c))
 			c->conn->dead = true;
@@ -412,6 +526,9 @@ int server_run(struct server *s)
 		/* After PRESENTED went out, before a layer is destroyed or published again. */
 		compositor_catch_up(&s->comp);
 		reap(s);
+		/* a redraw asked for by an unblank during this turn's presents */
+		busy |= s->redraw;
+		arm_panel_timer(s);
 	}
 	return 0;
 }

@@ -1,7 +1,9 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * The daemon's state and its event loop: one thread, one epoll set over the
- * listening socket, a signalfd, the backend's fd and the connections.
+ * listening socket, a signalfd, the backend's fd, the panel's button
+ * lines and its timer (panel.h: debounce and idle timeout), and the
+ * connections.
  *
  * Each loop turn: wait (not at all while a connection has buffered work,
  * else until the earliest handshake deadline or for ever), read and write
@@ -21,6 +23,8 @@
 #include "access.h"
 #include "backend.h"
 #include "compositor.h"
+#include "gpio.h"
+#include "panel.h"
 #include "raster.h"
 #include "request.h"
 
@@ -34,6 +38,8 @@ struct server_config {
 	uint32_t hello_timeout_ms;	  /* from accept to HELLO carried out */
 	uint32_t max_draw_ms;		  /* CPU time one request's bands may take */
 	const struct access_list *access; /* who may connect, outlives the server */
+	const struct panel_config *panel; /* reset, backlight, buttons, idle timeout */
+	const struct gpio_ops *gpio;	  /* NULL when built without GPIO support */
 };
 
 struct server {
@@ -50,6 +56,11 @@ struct server {
 	const struct access_list *access;
 	uint32_t next_seq;	/* stacking order of new layers */
 	struct request_env env; /* what requests reach of the above */
+	struct panel *panel;
+	int timer_fd;			      /* the panel's next deadline */
+	uint64_t timer_at;		      /* what timer_fd is armed for, UINT64_MAX: not */
+	int button_fd[PANEL_MAX_BUTTONS];     /* watched; the data of their epoll events */
+	bool redraw;	/* the panel wants a whole frame presented */
 	bool flip_pending;	/* presented but not yet on screen */
 	bool running;
 };

@@ -63,6 +63,26 @@ struct target_state {
 	struct raster_target target; /* what the draw at hand is given */
 };
 
+/*
+ * The INPUT and POWER events a client asked for (SUBSCRIBE) and those
+ * waiting to go into its event queue (request_panel.c): at most
+ * SESSION_PANEL_EVENTS wait, the oldest dropped when another comes.
+ */
+#define SESSION_PANEL_EVENTS 32
+struct panel_event {
+	uint16_t opcode; /* PROTO_INPUT or PROTO_POWER */
+	union {
+		struct proto_input input;
+		struct proto_power power;
+	} u;
+};
+struct panel_events {
+	uint32_t subscribed; /* PROTO_SUBSCRIBE_* */
+	struct panel_event queue[SESSION_PANEL_EVENTS];
+	unsigned head, count;
+	uint64_t dropped;
+};
+
 struct client {
 	struct conn *conn;
 	uint32_t requests; /* requests framed so far */
@@ -85,6 +105,7 @@ struct client {
 	bool busy_levels;     /* its mip levels are built too (a trilinear draw waits for them) */
 	double busy_slow;     /* its parts took so many times what the model said (1 at first) */
 	struct texture *brought; /* whose levels the draw at the input's head allocated */
+	struct panel_events panel;
 };
 
 /* Take over a connected socket fd: NULL (fd closed) on failure. */

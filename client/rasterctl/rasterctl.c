@@ -450,8 +450,8 @@ static const char *format_name(uint32_t format)
 
 static void print_caps(uint32_t caps)
 {
-	static const char *const names[] = {"layers",  "snapshot", "mesh",   "tessellate",
-					    "texture", "blend",	   "buffers"};
+	static const char *const names[] = {"layers",  "snapshot", "mesh",    "tessellate",
+					    "texture", "blend",	   "buffers", "panel"};
 	uint32_t known = (1u << (sizeof(names) / sizeof(names[0]))) - 1;
 
 	fputs("caps     ", stdout);

@@ -2,6 +2,7 @@
 /*
  * The mem backend: a double-buffered framebuffer in a shared-memory file
  * (layout and reader protocol in mem_format.h). Headless use and tests.
+ * Blanking sets the header's blanked flag; presents go on.
  *
  * Arguments (spec.h): [WxH][:FORMAT][,file=PATH][,dither]; the default is an
  * 800x480 XRGB8888 panel (a common embedded size) in /run/rasterd/rasterd.mem.
@@ -214,6 +215,13 @@ static int mem_dispatch(struct backend *b)
 	return n < 0 && errno != EAGAIN ? -errno : 0;
 }
 
+/* Blanked is the header's flag: readers see it, frames go on being written. */
+static int mem_blank(struct backend *b, bool blank)
+{
+	__atomic_store_n(&b->hdr->blanked, blank ? 1u : 0u, __ATOMIC_RELEASE);
+	return 0;
+}
+
 const struct backend_impl backend_mem = {
 	.name = "mem",
 	.usage = "mem[:WxH][:FORMAT][,file=PATH][,dither]  shared-memory framebuffer, default "
@@ -225,4 +233,5 @@ const struct backend_impl backend_mem = {
 	.fd = mem_fd,
 	.present = mem_present,
 	.dispatch = mem_dispatch,
+	.blank = mem_blank,
 };
