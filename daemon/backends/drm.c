@@ -14,6 +14,14 @@
  * Without DRM master (another process holds it) present returns -EBUSY;
  * once master is ours again the CRTC is set anew and both buffers are
  * redrawn whole. The CRTC found at start is restored on exit.
+ *
+ * Blanking sets the connector's DPMS property (the legacy modesetting this
+ * backend does; atomic drivers turn the CRTC's ACTIVE off for it). While
+ * blanked no flip is queued (an inactive CRTC refuses flip events): a
+ * present converts into the hidden buffer, which becomes the front one
+ * at once, and is reported on screen then. Unblanking sets DPMS on and
+ * shows the front buffer with a mode set; so does the exit, before the
+ * CRTC is restored.
  */
 #include <errno.h>
 #include <fcntl.h>
@@ -59,6 +67,7 @@ struct backend {
 	bool flip_pending;
 	uint64_t flip_bytes; /* written into the buffer of the pending flip */
 	bool crtc_set;	     /* our buffer is on the CRTC since we last got master */
+	bool blanked;	     /* DPMS off: presents are not flipped */
 	uint64_t frame;
 	struct damage_ages ages;
 };
@@ -353,11 +362,49 @@ static void restore_crtc(struct backend *b)
 		log_warn("drm backend: could not restore the previous CRTC: %s", strerror(errno));
 }
 
+/* The connector's DPMS property, 0 when it has none. */
+static uint32_t dpms_property(const struct backend *b)
+{
+	drmModeObjectProperties *props =
+		drmModeObjectGetProperties(b->fd, b->conn_id, DRM_MODE_OBJECT_CONNECTOR);
+	uint32_t id = 0;
+
+	for (uint32_t i = 0; props && !id && i < props->count_props; i++) {
+		drmModePropertyRes *prop = drmModeGetProperty(b->fd, props->props[i]);
+
+		if (prop && strcmp(prop->name, "DPMS") == 0)
+			id = prop->prop_id;
+		drmModeFreeProperty(prop);
+	}
+	drmModeFreeObjectProperties(props);
+	return id;
+}
+
+static int set_dpms(struct backend *b, bool on)
+{
+	uint32_t prop = dpms_property(b);
+
+	if (!prop) {
+		log_warn("drm backend: %s has no DPMS property", b->conn_name);
+		return -ENOTSUP;
+	}
+	if (drmModeConnectorSetProperty(b->fd, b->conn_id, prop,
+					on ? DRM_MODE_DPMS_ON : DRM_MODE_DPMS_OFF)) {
+		int err = errno;
+
+		log_warn("drm backend: DPMS %s: %s", on ? "on" : "off", strerror(err));
+		return -err;
+	}
+	return 0;
+}
+
 static void drm_destroy(struct backend *b)
 {
 	if (!b)
 		return;
 	if (b->fd >= 0) {
+		if (b->blanked)
+			set_dpms(b, true);
 		restore_crtc(b);
 		buf_destroy(b->fd, &b->buf[0]);
 		buf_destroy(b->fd, &b->buf[1]);
@@ -452,6 +499,26 @@ static int ensure_master(struct backend *b)
 	return 0;
 }
 
+static void flip_done(struct backend *b, uint64_t time_ns)
+{
+	b->flip_pending = false;
+	b->front = 1 - b->front;
+	arm_timer(b, 0);
+	b->frame++;
+	log_debug("drm backend: frame %llu on screen (buffer %u, %llu bytes written)",
+		  (unsigned long long)b->frame, b->front, (unsigned long long)b->flip_bytes);
+	b->listener.presented(b->listener.data, b->frame, time_ns);
+}
+
+/* Blanked: the frame goes into the hidden buffer, which is the front one from now. */
+static int present_dark(struct backend *b, const uint32_t *frame, int32_t stride,
+			const struct damage *damage, const struct backend_target *buf)
+{
+	b->flip_bytes = backend_upload(&b->ages, 1 - b->front, damage, frame, stride, buf);
+	flip_done(b, clock_now_ns());
+	return 0;
+}
+
 static int drm_present(struct backend *b, const uint32_t *frame, int32_t stride,
 		       const struct damage *damage)
 {
@@ -459,7 +526,11 @@ static int drm_present(struct backend *b, const uint32_t *frame, int32_t stride,
 	struct backend_target buf = {b->buf[back].map, b->buf[back].pitch, b->desc.format,
 				     b->want.dither};
 
-	if (b->flip_pending || ensure_master(b) < 0)
+	if (b->flip_pending)
+		return -EBUSY;
+	if (b->blanked)
+		return present_dark(b, frame, stride, damage, &buf);
+	if (ensure_master(b) < 0)
 		return -EBUSY;
 	b->flip_bytes = backend_upload(&b->ages, back, damage, frame, stride, &buf);
 	if (drmModePageFlip(b->fd, b->crtc_id, b->buf[back].fb_id, DRM_MODE_PAGE_FLIP_EVENT, b)) {
@@ -473,17 +544,6 @@ static int drm_present(struct backend *b, const uint32_t *frame, int32_t stride,
 	b->flip_pending = true;
 	arm_timer(b, DRM_FLIP_TIMEOUT_MS);
 	return 0;
-}
-
-static void flip_done(struct backend *b, uint64_t time_ns)
-{
-	b->flip_pending = false;
-	b->front = 1 - b->front;
-	arm_timer(b, 0);
-	b->frame++;
-	log_debug("drm backend: frame %llu on screen (buffer %u, %llu bytes written)",
-		  (unsigned long long)b->frame, b->front, (unsigned long long)b->flip_bytes);
-	b->listener.presented(b->listener.data, b->frame, time_ns);
 }
 
 static void on_flip(int fd, unsigned seq, unsigned sec, unsigned usec, void *data)
@@ -532,6 +592,25 @@ static int drm_dispatch(struct backend *b)
 	return 0;
 }
 
+/*
+ * DPMS off, or on again with the latest frame shown. Unblanked, presents
+ * flip again whatever DPMS said (without master the next present waits
+ * for it, and sets the CRTC then).
+ */
+static int drm_blank(struct backend *b, bool blank)
+{
+	int ret = set_dpms(b, !blank);
+
+	if (blank && ret == 0)
+		b->blanked = true;
+	if (blank)
+		return ret;
+	b->blanked = false;
+	if (ret == 0 && !b->flip_pending && drmIsMaster(b->fd) && set_crtc(b, b->front) < 0)
+		log_warn("drm backend: showing the frame after DPMS on: %s", strerror(errno));
+	return ret;
+}
+
 const struct backend_impl backend_drm = {
 	.name = "drm",
 	.usage = "drm[:DEVICE][:CONNECTOR][:WxH[@HZ]][,rgb565|,xrgb8888][,nodither]  KMS "
@@ -543,4 +622,5 @@ const struct backend_impl backend_drm = {
 	.fd = drm_fd,
 	.present = drm_present,
 	.dispatch = drm_dispatch,
+	.blank = drm_blank,
 };

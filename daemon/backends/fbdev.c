@@ -9,9 +9,11 @@
  * and panning to the second one reads back, frames are drawn into the
  * hidden page and shown by panning; otherwise the one page receives the
  * damage after a vertical-sync wait, when the driver has a working one.
- * Framebuffer memory is only written. The console is switched to graphics
- * mode while the backend runs; the console mode and the screen mode found
- * at start are restored on exit.
+ * Framebuffer memory is only written. Blanking is FBIOBLANK
+ * (FB_BLANK_POWERDOWN, FB_BLANK_UNBLANK; undone on exit); frames go on
+ * being written meanwhile, without the vertical-sync wait. The console
+ * is switched to graphics mode while the backend runs; the console mode
+ * and the screen mode found at start are restored on exit.
  */
 #include <errno.h>
 #include <fcntl.h>
@@ -48,6 +50,7 @@ struct backend {
 	size_t map_size;
 	unsigned npages, front;
 	bool vsync;
+	bool blanked; /* FBIOBLANK powered the display down */
 	uint64_t frame;
 	struct damage_ages ages;
 };
@@ -222,6 +225,8 @@ static void fbdev_destroy(struct backend *b)
 		return;
 	if (b->map)
 		munmap(b->map, b->map_size);
+	if (b->fd >= 0 && b->blanked && ioctl(b->fd, FBIOBLANK, FB_BLANK_UNBLANK) < 0)
+		log_warn("fbdev backend: display not unblanked: %s", strerror(errno));
 	if (b->fd >= 0 && b->var_changed) {
 		b->saved_var.activate = FB_ACTIVATE_NOW;
 		if (ioctl(b->fd, FBIOPUT_VSCREENINFO, &b->saved_var) < 0)
@@ -298,7 +303,8 @@ static int fbdev_present(struct backend *b, const uint32_t *frame, int32_t strid
 	uint64_t bytes;
 	int ret = 0;
 
-	if (b->npages == 1)
+	/* a blanked display has no vertical blank to wait for */
+	if (b->npages == 1 && !b->blanked)
 		wait_vsync(b);
 	bytes = backend_upload(&b->ages, back, damage, frame, stride, &page);
 	/* Drivers with deferred I/O show mmap writes on fsync, not at once. */
@@ -324,6 +330,20 @@ static int fbdev_dispatch(struct backend *b)
 	return 0;
 }
 
+/* FBIOBLANK: powered down, or on again; frames go on being written. */
+static int fbdev_blank(struct backend *b, bool blank)
+{
+	if (ioctl(b->fd, FBIOBLANK, blank ? FB_BLANK_POWERDOWN : FB_BLANK_UNBLANK) < 0) {
+		int err = errno;
+
+		log_warn("fbdev backend: FBIOBLANK %s: %s", blank ? "powerdown" : "unblank",
+			 strerror(err));
+		return -err;
+	}
+	b->blanked = blank;
+	return 0;
+}
+
 const struct backend_impl backend_fbdev = {
 	.name = "fbdev",
 	.usage = "fbdev[:/dev/fbN][,nopan][,nodither]  Linux framebuffer (default /dev/fb0; "
@@ -334,4 +354,5 @@ const struct backend_impl backend_fbdev = {
 	.fd = fbdev_fd,
 	.present = fbdev_present,
 	.dispatch = fbdev_dispatch,
+	.blank = fbdev_blank,
 };
