@@ -332,9 +332,15 @@ void panel_tick(struct panel *p, uint64_t now)
 	for (unsigned i = 0; i < p->nbuttons; i++) {
 		struct button *b = &p->buttons[i];
 
+		int v;
+
 		if (!b->bouncing || b->last_ns + p->debounce_ns > now)
 			continue;
 		b->bouncing = false;
+		/* the line's value now, should the kernel have dropped edges (its queue holds 16) */
+		v = p->gpio->get(b->line);
+		if (v >= 0)
+			b->level = v;
 		if (b->level != b->stable) {
 			b->stable = b->level;
 			report(p, i);

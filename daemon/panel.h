@@ -21,7 +21,8 @@
  *   backend's set_brightness hook; -ENOTSUP with neither.
  * - Buttons: debounced in software. An edge starts (or continues) a
  *   burst; once no edge has come for debounce ms the burst is over, and
- *   if the line's value then differs from the state last reported, the
+ *   if the line's value then (read from the line, in case the kernel's
+ *   queue of 16 edges overflowed) differs from the state last reported, the
  *   new state is reported with the time of the burst's first edge. A
  *   burst shorter than the debounce that ends where it began reports
  *   nothing; so does a press released within it.

@@ -466,6 +466,27 @@ static void a_held_press_reports_once_with_its_first_edge(void)
 	panel_destroy(p);
 }
 
+/* The kernel's edge queue overflowed and the last edge was lost: the line's value decides. */
+static void a_lost_last_edge_is_read_from_the_line(void)
+{
+	struct panel *p;
+
+	reset_fakes();
+	p = button_panel(1, 20, 0);
+	CHECK(p, "create");
+	if (!p)
+		return;
+	push_edge(0, true, 1 * S);
+	push_edge(0, false, 1 * S + 2 * MS);
+	deliver(p, 0);
+	lines[1].value = true; /* pressed, with no edge to say so */
+	panel_tick(p, 2 * S);
+	CHECK(ninputs == 1 && inputs[0].pressed == 1 && inputs[0].time_ns == 1 * S,
+	      "%d events, first {%u, %llu}", ninputs, ninputs ? inputs[0].pressed : 9,
+	      ninputs ? (unsigned long long)inputs[0].time_ns : 0ull);
+	panel_destroy(p);
+}
+
 /*
  * The reference: split the whole edge sequence into bursts (edges less
  * than debounce apart), and report each burst whose last value differs
@@ -661,6 +682,7 @@ int main(void)
 	RUN(backlight_follows_frames_blanks_and_the_end);
 	RUN(short_bursts_report_nothing);
 	RUN(a_held_press_reports_once_with_its_first_edge);
+	RUN(a_lost_last_edge_is_read_from_the_line);
 	RUN(random_bursts_match_the_reference);
 	RUN(idle_timeout_blanks_and_wakes);
 	RUN(blank_and_brightness_need_something_to_do_them);
