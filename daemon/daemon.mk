@@ -119,6 +119,9 @@ $(B)/tests/test_conn: $(B)/tests/unit/test_conn.o $(B)/daemon/conn.o $(B)/daemon
 $(B)/tests/test_request: $(B)/tests/unit/test_request.o $(DAEMON_SESSION_OBJ) $(PROTO_LIB) \
 		$(RASTER_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
+$(B)/tests/test_request_panel: $(B)/tests/unit/test_request_panel.o $(DAEMON_SESSION_OBJ) \
+		$(PROTO_LIB) $(RASTER_LIB)
+	$(CC) $(LDFLAGS) -o $@ $^ -lm
 $(B)/tests/test_compositor: $(B)/daemon/compositor.o $(B)/daemon/layer.o $(B)/daemon/buffers.o \
 	$(B)/daemon/damage.o $(B)/daemon/convert.o
 # spec.o needs proto after it: the library is linked before these objects.
