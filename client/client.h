@@ -34,6 +34,7 @@ struct panel_ring {
 struct panel_events {
 	uint32_t subscribed;	/* RD_EVENT_* of the last SUBSCRIBE queued */
 	uint32_t asked;		/* every kind ever subscribed to */
+	uint64_t received;	/* INPUT and POWER events read, queued or not */
 	struct rd_input *inputs;
 	struct rd_power *powers;
 	struct panel_ring input_ring, power_ring;

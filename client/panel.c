@@ -90,11 +90,15 @@ static uint32_t ring_pop(struct panel_ring *r)
 	return slot;
 }
 
-/* 1 to queue an event of kind, 0 to discard it, -EPROTO when it was never asked for. */
-static int wanted(const struct panel_events *p, uint32_t kind)
+/*
+ * An event of kind was read: 1 to queue it, 0 to discard it, -EPROTO when
+ * it was never asked for.
+ */
+static int wanted(struct panel_events *p, uint32_t kind)
 {
 	if (!(p->asked & kind))
 		return -EPROTO;
+	p->received++;
 	return (p->subscribed & kind) ? 1 : 0;
 }
 
@@ -106,6 +110,7 @@ int panel_take_input(struct rd_conn *c, const struct proto_input *in)
 	if (ret <= 0)
 		return ret;
 	e = &c->panel.inputs[ring_push(&c->panel.input_ring)];
+	e->seq = c->panel.received;
 	e->button = in->button;
 	e->pressed = in->pressed;
 	e->time_ns = in->time_ns;
@@ -121,6 +126,7 @@ int panel_take_power(struct rd_conn *c, const struct proto_power *p)
 	if (ret <= 0)
 		return ret;
 	e = &c->panel.powers[ring_push(&c->panel.power_ring)];
+	e->seq = c->panel.received;
 	e->blanked = p->blanked;
 	e->brightness = p->brightness == PROTO_BRIGHTNESS_NONE ? RD_BRIGHTNESS_NONE
 							       : (int32_t)p->brightness;

@@ -801,8 +801,14 @@ RD_EXPORT int rd_snapshot(struct rd_conn *conn, int32_t x, int32_t y,
 /* Bytes of rd_input.name, its NUL included. */
 #define RD_INPUT_NAME	16
 
-/* A panel button's debounced change. */
+/*
+ * A panel button's debounced change. seq (in struct rd_power too) numbers
+ * the INPUT and POWER events of the connection from 1 in the order they
+ * arrived, so that a program taking both kinds can put them back in that
+ * order.
+ */
 struct rd_input {
+	uint64_t seq;
 	uint32_t button;		/* the daemon's buttons numbered from 0, in its option order */
 	bool pressed;			/* true pressed, false released */
 	uint64_t time_ns;		/* CLOCK_MONOTONIC of the edge that began the new state */
@@ -821,6 +827,7 @@ enum rd_power_reason {
 
 /* The display's state after a change, whoever made it. */
 struct rd_power {
+	uint64_t seq;
 	bool blanked;
 	int32_t brightness;		/* 0 .. 100 percent, or RD_BRIGHTNESS_NONE */
 	enum rd_power_reason reason;

@@ -163,12 +163,15 @@ static void test_events_queued_in_order(void)
 				   (i / 2) % PROTO_POWER_REASON_COUNT);
 	}
 	CHECK(rd_dispatch(f.c) == 30, "30 events handled");
+	/* input i is event i + (i + 1) / 2 + 1 (a power after every even input) */
 	for (uint32_t i = 0; i < 20; i++)
-		good_in += rd_next_input(f.c, &in) == 1 && in.button == i % 4 &&
+		good_in += rd_next_input(f.c, &in) == 1 && in.seq == i + (i + 1) / 2 + 1 &&
+			   in.button == i % 4 &&
 			   in.pressed == (bool)(i & 1) && in.time_ns == 1000000000ull * i + 7 &&
 			   !strcmp(in.name, names[i % 4]);
 	for (uint32_t i = 0; i < 20; i += 2)
-		good_pw += rd_next_power(f.c, &pw) == 1 && pw.blanked == (i % 4 == 0) &&
+		good_pw += rd_next_power(f.c, &pw) == 1 && pw.seq == i + i / 2 + 2 &&
+			   pw.blanked == (i % 4 == 0) &&
 			   pw.brightness == (i == 10 ? RD_BRIGHTNESS_NONE : (int32_t)i * 5) &&
 			   pw.reason == (enum rd_power_reason)((i / 2) % 3);
 	CHECK(good_in == 20 && good_pw == 10, "%d of 20 inputs, %d of 10 powers as sent", good_in,
@@ -349,9 +352,11 @@ static void test_flood_is_bounded(void)
 	printf("# %u inputs and %u powers (%u bytes): heap %zu -> %zu bytes, input buffer %zu\n",
 	       FLOOD, FLOOD, FLOOD * 64, heap, (size_t)mallinfo2().uordblks, f.c->in_cap);
 	for (uint32_t i = FLOOD - RD_EVENT_QUEUE; i < FLOOD; i++) {
-		good_in += rd_next_input(f.c, &in) == 1 && in.button == i &&
-			   in.pressed == (bool)(i & 1) && in.time_ns == (uint64_t)i * 3;
-		good_pw += rd_next_power(f.c, &pw) == 1 && pw.blanked == (bool)(i & 1) &&
+		good_in += rd_next_input(f.c, &in) == 1 && in.seq == 2ull * i + 1 &&
+			   in.button == i && in.pressed == (bool)(i & 1) &&
+			   in.time_ns == (uint64_t)i * 3;
+		good_pw += rd_next_power(f.c, &pw) == 1 && pw.seq == 2ull * i + 2 &&
+			   pw.blanked == (bool)(i & 1) &&
 			   pw.brightness == (int32_t)(i % 101) &&
 			   pw.reason == (enum rd_power_reason)(i % 3);
 	}
