@@ -2,7 +2,8 @@
 /*
  * rasterctl: draw on a rasterd display from the command line or from a
  * scene file, draw PNG files and texture meshes with them, show the
- * display's properties, save a snapshot as PNG.
+ * display's properties, save a snapshot as PNG, blank the display and set
+ * its brightness, print the panel's events.
  */
 #include <errno.h>
 #include <stdio.h>
@@ -14,6 +15,7 @@
 #include "rasterd.h"
 #include "scene.h"
 #include "upload.h"
+#include "watch.h"
 
 /* How long a snapshot waits for the frames presented before it. */
 #define PRESENT_WAIT_MS 2000
@@ -88,6 +90,11 @@ static void usage(FILE *f)
 	      "                            flood fill from pixel X,Y with the colour\n"
 	      "  freebuffers depth|stencil|mask|accum|all ...\n"
 	      "                            free the layer's extra buffers\n"
+	      "  blank, unblank            turn the display off, on again\n"
+	      "  brightness PERCENT        the backlight's brightness, 0 .. 100\n"
+	      "  events [COUNT]            print the panel's button and power events, a\n"
+	      "                            line each, until COUNT of them (default: until\n"
+	      "                            SIGINT or SIGTERM)\n"
 	      "  and every scene command: color, aa, stroke, fill-rule, clip, polyline,\n"
 	      "  polygon, segments, polygons, layer, depth, cleardepth, method, sync\n"
 	      "  (see SCENE.md).\n"
@@ -270,6 +277,10 @@ static int exec_state(struct ctl *ctl, const struct scene_cmd *c)
 		return rd_free_texture(conn, c->u.texture.id);
 	case SCENE_PRESENT:
 		return ctl_present(ctl);
+	case SCENE_BLANK:
+		return rd_blank(conn, c->u.blank);
+	case SCENE_BRIGHTNESS:
+		return rd_set_brightness(conn, c->u.percent);
 	default:
 		return exec_buffers(ctl, c);
 	}
@@ -581,7 +592,38 @@ static int run_snapshot(struct ctl *ctl, char **argv, int n)
 static bool is_command(const char *w)
 {
 	return scene_is_command(w) || !strcmp(w, "info") || !strcmp(w, "run") ||
-	       !strcmp(w, "snapshot");
+	       !strcmp(w, "snapshot") || !strcmp(w, "events");
+}
+
+/* A positive decimal integer, all of s. */
+static bool parse_count(const char *s, uint64_t *out)
+{
+	unsigned long long v;
+	char *end;
+
+	if (*s < '1' || *s > '9')
+		return false;
+	errno = 0;
+	v = strtoull(s, &end, 10);
+	*out = v;
+	return !*end && !errno;
+}
+
+/* events [COUNT]: what is drawn is presented first, so that its frame is not held back. */
+static int run_events(struct ctl *ctl, char **argv, int n)
+{
+	uint64_t count = 0;
+	int ret;
+
+	if (n > 2 || (n == 2 && !parse_count(argv[1], &count))) {
+		fprintf(stderr, "rasterctl: events takes [COUNT], a positive integer: '%s'\n",
+			n > 2 ? argv[2] : n > 1 ? argv[1] : "");
+		return 1;
+	}
+	ret = ctl_connect(ctl);
+	if (ret == 0 && ctl->drawn)
+		ret = ctl_present(ctl);
+	return ret ? ret : watch_events(ctl->conn, count);
 }
 
 static int run_run(struct ctl *ctl, char **argv, int n)
@@ -610,6 +652,8 @@ static int run_command(struct ctl *ctl, char **argv, int n, unsigned pos)
 		return run_run(ctl, argv, n);
 	if (!strcmp(argv[0], "snapshot"))
 		return run_snapshot(ctl, argv, n);
+	if (!strcmp(argv[0], "events"))
+		return run_events(ctl, argv, n);
 	ret = scene_parse_words((const char *const *)argv, (size_t)n, &cmd, why);
 	if (ret == -EINVAL) {
 		fprintf(stderr, "rasterctl: %s: %s\n", argv[0], why);

@@ -11,7 +11,8 @@ ZLIB_LIBS  := $(shell $(PKG_CONFIG) --libs zlib 2>/dev/null || echo -lz)
 # The part of rasterctl that tests and the fuzzer link: the scene parser.
 RASTERCTL_LIB := $(B)/librasterctl.a
 RASTERCTL_OBJ := $(B)/client/rasterctl/rasterctl.o $(B)/client/rasterctl/pngout.o \
-		 $(B)/client/rasterctl/pngin.o $(B)/client/rasterctl/upload.o
+		 $(B)/client/rasterctl/pngin.o $(B)/client/rasterctl/upload.o \
+		 $(B)/client/rasterctl/watch.o
 
 $(RASTERCTL_LIB): $(B)/client/rasterctl/scene.o
 	$(AR) rcs $@ $^

@@ -938,6 +938,25 @@ static int parse_nothing(const char *const *args, size_t n, struct scene_cmd *cm
 	return expect_args(n, 0, 0, why);
 }
 
+static int parse_blank(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
+{
+	cmd->u.blank = true;
+	return parse_nothing(args, n, cmd, why);
+}
+
+static int parse_brightness(const char *const *args, size_t n, struct scene_cmd *cmd,
+			    char *why)
+{
+	long long v;
+
+	if (expect_args(n, 1, 1, why))
+		return -EINVAL;
+	if (!parse_long(args[0], 0, 100, &v))
+		return problem(why, "brightness is not a percent 0 .. 100: '%.40s'", args[0]);
+	cmd->u.percent = (uint32_t)v;
+	return 0;
+}
+
 static const struct {
 	const char *name;
 	enum scene_op op;
@@ -979,6 +998,9 @@ static const struct {
 	{"accum", SCENE_ACCUM, parse_accum},
 	{"motion", SCENE_MOTION, parse_motion},
 	{"flood", SCENE_FLOOD, parse_flood},
+	{"blank", SCENE_BLANK, parse_blank},
+	{"unblank", SCENE_BLANK, parse_nothing},
+	{"brightness", SCENE_BRIGHTNESS, parse_brightness},
 };
 
 #define NCOMMANDS (sizeof(commands) / sizeof(commands[0]))

@@ -51,6 +51,8 @@ enum scene_op {
 	SCENE_ACCUM,
 	SCENE_MOTION,		/* a polygon (pts, counts) in motion */
 	SCENE_FLOOD,
+	SCENE_BLANK,		/* blank and unblank */
+	SCENE_BRIGHTNESS,
 };
 
 /*
@@ -131,6 +133,8 @@ struct scene_cmd {
 			enum rd_flood_mode mode;
 			uint32_t connectivity, boundary, tolerance;
 		} flood;
+		bool blank;				/* blank: true, unblank: false */
+		uint32_t percent;			/* brightness, 0 .. 100 */
 	} u;
 	char *file;			/* image, texture: the PNG file's path */
 	struct rd_dpoint *pts; /* polyline, polygon(s), motion, segments' ends */
