@@ -69,6 +69,10 @@ $(B)/tests/integration/%: $(B)/tests/integration/%.o $(INTEG_DEPS)
 $(B)/tests/integration/test_daemon_librasterd: $(B)/librasterd.a
 $(B)/tests/integration/test_daemon_client_api: $(B)/librasterd.a
 $(B)/tests/integration/test_daemon_librasterd_buffers: $(B)/librasterd.a
+# The panel one also runs $(B)/rasterctl.
+$(B)/tests/integration/test_daemon_librasterd_panel.o: CPPFLAGS += \
+	-DRASTERCTL_BIN='"$(abspath $(B)/rasterctl)"'
+$(B)/tests/integration/test_daemon_librasterd_panel: $(B)/librasterd.a | $(B)/rasterctl
 # The rasterctl one runs $(B)/rasterctl and reads its PNGs with libpng.
 $(B)/tests/integration/test_daemon_rasterctl.o: CPPFLAGS += \
 	-DRASTERCTL_BIN='"$(abspath $(B)/rasterctl)"' $(PNG_CFLAGS)
