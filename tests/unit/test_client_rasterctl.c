@@ -749,6 +749,88 @@ static void test_refused_texture_names_the_image(void)
 	free(px);
 }
 
+static void test_panel_commands_become_requests(void)
+{
+	static const char *const args[] = {"blank", "unblank", "brightness", "0x40", "brightness",
+					   "0"};
+	struct proto_request q;
+	struct run r;
+	char err[512];
+
+	if (!start(&r, args, 6))
+		return;
+	welcome(&r);
+	CHECK(expect(&r, PROTO_BLANK, &q) && q.u.blank.blank == 1, "blank");
+	CHECK(expect(&r, PROTO_BLANK, &q) && q.u.blank.blank == 0, "unblank");
+	CHECK(expect(&r, PROTO_SET_BRIGHTNESS, &q) && q.u.set_brightness.percent == 64, "0x40");
+	CHECK(expect(&r, PROTO_SET_BRIGHTNESS, &q) && q.u.set_brightness.percent == 0, "0");
+	CHECK(answer_sync(&r), "a final sync, no present");
+	CHECK(finish(&r, err, sizeof(err)) == 0, "exit 0; stderr: %s", err);
+}
+
+/*
+ * events 5: the subscription to both kinds, confirmed by a sync, then the
+ * events of one write, inputs and powers interleaved, printed in the order
+ * they came; a sixth is not printed.
+ */
+static void test_events_prints_lines_in_order(void)
+{
+	static const char *const args[] = {"events", "5"};
+	const struct proto_input in[3] = {
+		{0, 1, 12345678, "ok"}, {0, 0, 22345678, "ok"}, {7, 1, 1, "back_2-x"}};
+	const struct proto_power pw[3] = {{1, 40, PROTO_POWER_IDLE, 0},
+					  {0, PROTO_BRIGHTNESS_NONE, PROTO_POWER_WAKE, 0},
+					  {0, 100, PROTO_POWER_REQUEST, 0}};
+	uint8_t buf[6 * 40];
+	size_t len = 0;
+	struct proto_request q;
+	struct run r;
+	char err[512];
+
+	if (!start(&r, args, 2))
+		return;
+	welcome(&r);
+	CHECK(expect(&r, PROTO_SUBSCRIBE, &q) && q.u.subscribe.events == PROTO_SUBSCRIBE_ALL,
+	      "subscribe to both");
+	CHECK(answer_sync(&r), "the subscription's sync");
+	len += proto_encode(buf + len, sizeof(buf) - len, PROTO_INPUT, 0, &in[0], 32, NULL, 0);
+	len += proto_encode(buf + len, sizeof(buf) - len, PROTO_POWER, 0, &pw[0], 16, NULL, 0);
+	len += proto_encode(buf + len, sizeof(buf) - len, PROTO_INPUT, 0, &in[1], 32, NULL, 0);
+	len += proto_encode(buf + len, sizeof(buf) - len, PROTO_POWER, 0, &pw[1], 16, NULL, 0);
+	len += proto_encode(buf + len, sizeof(buf) - len, PROTO_INPUT, 0, &in[2], 32, NULL, 0);
+	len += proto_encode(buf + len, sizeof(buf) - len, PROTO_POWER, 0, &pw[2], 16, NULL, 0);
+	CHECK(write(r.fd, buf, len) == (ssize_t)len, "events written");
+	CHECK(answer_sync(&r), "the final sync");
+	CHECK(finish(&r, err, sizeof(err)) == 0, "exit 0; stderr: %s", err);
+	CHECK(!strcmp(r.printed, "input 0 ok pressed 12345678\n"
+				 "power blanked=1 brightness=40 reason=idle\n"
+				 "input 0 ok released 22345678\n"
+				 "power blanked=0 brightness=none reason=wake\n"
+				 "input 7 back_2-x pressed 1\n"),
+	      "printed:\n%s", r.printed);
+}
+
+/* A daemon without the panel refuses the subscription: reported, exit 1. */
+static void test_events_refused(void)
+{
+	static const char *const args[] = {"events"};
+	struct proto_error_event e = {2, PROTO_ERR_BAD_OPCODE, 12};
+	struct proto_request q;
+	struct run r;
+	char err[512];
+
+	if (!start(&r, args, 1))
+		return;
+	welcome(&r);
+	CHECK(expect(&r, PROTO_SUBSCRIBE, &q), "subscribe");
+	peer_send(r.fd, PROTO_ERROR, 0, &e, sizeof(e), "not handled", 12);
+	CHECK(answer_sync(&r), "the subscription's sync");
+	CHECK(answer_sync(&r), "the final sync");
+	CHECK(finish(&r, err, sizeof(err)) == 1, "exit status; stderr: %s", err);
+	CHECK(strstr(err, "events: refused") && strstr(err, "not handled") && !r.printed[0],
+	      "stderr: %s, stdout: %s", err, r.printed);
+}
+
 int main(void)
 {
 	signal(SIGPIPE, SIG_IGN);
@@ -768,5 +850,8 @@ int main(void)
 	RUN(test_unreadable_png_stops_before_drawing);
 	RUN(test_texture_commands_and_blend);
 	RUN(test_refused_texture_names_the_image);
+	RUN(test_panel_commands_become_requests);
+	RUN(test_events_prints_lines_in_order);
+	RUN(test_events_refused);
 	return check_done();
 }
