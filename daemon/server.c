@@ -526,8 +526,8 @@ int server_run(struct server *s)
 		/* After PRESENTED went out, before a layer is destroyed or published again. */
 		compositor_catch_up(&s->comp);
 		reap(s);
-		/* a redraw asked for by an unblank during this turn's presents */
-		busy |= s->redraw;
+		/* a redraw asked for by an unblank (a pending flip's end wakes the loop anyway) */
+		busy |= s->redraw && !s->flip_pending;
 		arm_panel_timer(s);
 	}
 	return 0;

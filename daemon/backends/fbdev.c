@@ -11,7 +11,9 @@
  * damage after a vertical-sync wait, when the driver has a working one.
  * Framebuffer memory is only written. Blanking is FBIOBLANK
  * (FB_BLANK_POWERDOWN, FB_BLANK_UNBLANK; undone on exit); frames go on
- * being written meanwhile, without the vertical-sync wait. The console
+ * being written meanwhile, without the vertical-sync wait or a pan (DRM's
+ * fbdev emulation would turn the display on to pan), the page last
+ * written shown at the unblank. The console
  * is switched to graphics mode while the backend runs; the console mode
  * and the screen mode found at start are restored on exit.
  */
@@ -309,7 +311,8 @@ static int fbdev_present(struct backend *b, const uint32_t *frame, int32_t strid
 	bytes = backend_upload(&b->ages, back, damage, frame, stride, &page);
 	/* Drivers with deferred I/O show mmap writes on fsync, not at once. */
 	fsync(b->fd);
-	if (b->npages == 2)
+	/* DRM's fbdev emulation turns a blanked display on again to pan: pan at the unblank */
+	if (b->npages == 2 && !b->blanked)
 		ret = pan_to(b, back);
 	if (ret < 0) {
 		log_warn("fbdev backend: pan: %s", strerror(-ret));
@@ -341,6 +344,10 @@ static int fbdev_blank(struct backend *b, bool blank)
 		return -err;
 	}
 	b->blanked = blank;
+	/* show the page the frames presented while blanked went to */
+	if (!blank && b->npages == 2 && b->var.yoffset != b->front * b->var.yres &&
+	    pan_to(b, b->front) < 0)
+		log_warn("fbdev backend: pan after unblanking: %s", strerror(errno));
 	return 0;
 }
 
