@@ -87,7 +87,40 @@ def fill_rect(img, rect, rgb):
     return (w, h, bytes(px))
 
 
-def check_present(rep, g, spec, tol):
+# vm/present.c's rectangle presented while the display is blanked.
+PRESENT_DARK_RECT = ((300, 200, 380, 260), (255, 255, 0))
+
+
+def dark_fraction(dump):
+    """The share of a dump's pixels that are black."""
+    w, h, px = dump
+    return sum(1 for i in range(0, len(px), 3) if px[i:i + 3] == b'\0\0\0') / (w * h)
+
+
+def check_blank(rep, g, spec, frame, tol, blanks):
+    """Blanked, the display is dark, also after a present; unblanked it shows that present.
+    A driver that cannot blank (cirrus: its CRTC has no disable) goes on showing the frame
+    it had, or with one page the one presented while blanked."""
+    expected = fill_rect(frame, *PRESENT_DARK_RECT)
+    for name, shows in (('blanked', [frame]), ('blanked-frame', [frame, expected])):
+        dump = g.dumps.get(name)
+        if blanks:
+            dark = dump and dark_fraction(dump)
+            rep.check(dark is not None and dark >= 0.9,
+                      f'{g.name}: {spec}: {name}: the display is dark (black share {dark})')
+        else:
+            errs = [max_error(dump, img) if dump else None for img in shows]
+            rep.check(any(e is not None and e <= tol for e in errs),
+                      f'{g.name}: {spec}: {name}: the driver cannot blank, a frame presented '
+                      f'stays (max errors {errs}, allowed {tol})')
+    dump = g.dumps.get('unblanked')
+    err = max_error(dump, expected) if dump else None
+    rep.check(err is not None and err <= tol,
+              f'{g.name}: {spec}: unblanked, the frame presented while blanked is on screen '
+              f'(max error {err}, allowed {tol})')
+
+
+def check_present(rep, g, spec, tol, blanks):
     """The full frame and each incremental present landed, within tol."""
     dump = g.dumps.get('created')
     if not dump:
@@ -102,18 +135,19 @@ def check_present(rep, g, spec, tol):
         err = max_error(g.dumps[name], img) if name in g.dumps else None
         rep.check(err is not None and err <= tol,
                   f'{g.name}: {spec}: {name} on screen (max error {err}, allowed {tol})')
+    check_blank(rep, g, spec, expected, tol, blanks)
     before, after = g.dumps.get(spec + '-before'), g.dumps.get(spec + '-after')
     rep.check(before is not None and before == after,
               f'{g.name}: {spec}: the console is back on screen after exit')
 
 
-def scenario_present(rep, args, name, display, mod, specs, tol, append=''):
+def scenario_present(rep, args, name, display, mod, specs, tol, append='', blanks=True):
     """Backends driven directly: both buffers receive what they missed."""
     for spec in specs:
         tag = re.sub('[^a-z0-9]+', '-', spec).strip('-')
         g = run_guest(rep, args, f'{name}-{tag}', display, mod, 'present',
                       f'vm.args={spec} {append}')
-        check_present(rep, g, spec, tol)
+        check_present(rep, g, spec, tol, blanks)
 
 
 # Checkpoints of vm/session.c that must show exactly an earlier one.
@@ -193,10 +227,12 @@ def main():
         # RGB565, dithered: within one 5-bit step (255 / 31) of the 8-bit frame.
         # drm:,xrgb8888 overrides cirrus's preferred 16-bit depth.
         'present-cirrus': lambda r, a: scenario_present(r, a, 'cirrus', CIRRUS, 'cirrus',
-                                                        ['drm', 'fbdev', 'drm:,xrgb8888'], 9),
+                                                        ['drm', 'fbdev', 'drm:,xrgb8888'], 9,
+                                                        blanks=False),
         # cirrus's fbdev emulation in 24 bpp: RGB888, three bytes a pixel.
         'present-cirrus-rgb888': lambda r, a: scenario_present(
-            r, a, 'cirrus-rgb888', CIRRUS, 'cirrus', ['fbdev'], 0, 'video=VGA-1:640x480-24'),
+            r, a, 'cirrus-rgb888', CIRRUS, 'cirrus', ['fbdev'], 0, 'video=VGA-1:640x480-24',
+            blanks=False),
         'master': scenario_master,
         'daemon-virtio': lambda r, a: scenario_daemon(r, a, 'daemon-virtio', VIRTIO,
                                                       'virtio_gpu', ['drm', 'fbdev'],

@@ -2,7 +2,9 @@
 /*
  * Drives one output backend directly, without the daemon, in the guest:
  * a full frame of a known pattern, then small damaged rectangles on top,
- * asking the host (the link on fd 3) for a screendump after each present.
+ * asking the host (the link on fd 3) for a screendump after each present;
+ * then, through the backend's blank hook, the display blanked, one more
+ * rectangle presented while it is, and the display shown again.
  * The host recomputes the same frames to check both scanout buffers.
  * usage: present SPEC     (SPEC as for rasterd --backend)
  *
@@ -33,6 +35,9 @@ static const struct {
 	{{200, 100, 260, 141}, 0x00ff00},
 	{{33, 21, 97, 80}, 0x2040c0},
 };
+/* Presented while the display is blanked. */
+static const struct raster_rect dark_rect = {300, 200, 380, 260};
+#define DARK_RGB 0xffff00
 
 static void on_presented(void *data, uint64_t frame, uint64_t time_ns)
 {
@@ -90,6 +95,27 @@ static int present_wait(const struct backend_impl *impl, struct backend *b, stru
 	return ret;
 }
 
+/* Blank, present a rectangle while blanked, unblank: a dump after each. */
+static int run_blanked(const struct backend_impl *impl, struct backend *b, struct state *s,
+		       uint32_t *px, uint32_t w)
+{
+	int ret = impl->blank(b, true);
+
+	if (ret == 0)
+		host("dump", "blanked");
+	if (ret == 0) {
+		fill_rect(px, w, dark_rect, DARK_RGB);
+		ret = present_wait(impl, b, s, px, w, &dark_rect);
+	}
+	if (ret == 0)
+		host("dump", "blanked-frame");
+	if (ret == 0)
+		ret = impl->blank(b, false);
+	if (ret == 0)
+		host("dump", "unblanked");
+	return ret;
+}
+
 static int run(const struct backend_impl *impl, struct backend *b, struct state *s)
 {
 	struct backend_desc d;
@@ -116,6 +142,8 @@ static int run(const struct backend_impl *impl, struct backend *b, struct state 
 		if (ret == 0)
 			host("dump", name);
 	}
+	if (ret == 0 && impl->blank)
+		ret = run_blanked(impl, b, s, px, d.width);
 	free(px);
 	return ret;
 }
@@ -140,5 +168,5 @@ int main(int argc, char **argv)
 	impl->destroy(b);
 	printf("present: %s, %llu frames on screen, numbered %s\n", ret ? strerror(-ret) : "done",
 	       (unsigned long long)s.frames, s.in_order ? "in order" : "out of order");
-	return ret == 0 && s.in_order && s.frames == 4 ? 0 : 1;
+	return ret == 0 && s.in_order && s.frames == (impl->blank ? 5u : 4u) ? 0 : 1;
 }
