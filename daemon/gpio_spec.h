@@ -17,8 +17,8 @@
 #include <stdbool.h>
 #include <stdint.h>
 
-#define GPIO_SPEC_TEXT 64	 /* bytes of a chip's or a line's text, NUL included */
-#define GPIO_BUTTON_NAME 16	 /* bytes of a button's name, NUL included */
+#define GPIO_SPEC_TEXT 64   /* bytes of a chip's or a line's text, NUL included */
+#define GPIO_BUTTON_NAME 16 /* bytes of a button's name, NUL included */
 #define GPIO_RESET_DEFAULT_MS 10u
 #define GPIO_RESET_MAX_MS 1000u
 

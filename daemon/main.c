@@ -85,7 +85,8 @@ static void usage(FILE *f)
 		"                           screen, off when blanked and at exit\n"
 		"      --gpio-reset CHIP:LINE[:active-low][:MS]\n"
 		"                           a panel reset line, asserted MS ms (default %u,\n"
-		"                           1..%u), then %u ms to settle, before the display opens\n"
+		"                           1..%u), released, %u ms to settle, then the\n"
+		"                           display opens\n"
 		"      --gpio-button NAME=CHIP:LINE[:active-low]\n"
 		"                           a button, INPUT events to subscribers (at most %u;\n"
 		"                           NAME 1..15 of A-Z a-z 0-9 _ -)\n"
@@ -171,8 +172,10 @@ static int allow(int ret, const char *what, const char *arg)
 static int gpio_check(const char *opt, const char *arg, int ret, const char *why, bool twice)
 {
 	if (!gpio_ops) {
-		fprintf(stderr, "rasterd: %s: this rasterd was built without libgpiod (install "
-				"libgpiod-dev and build it again)\n", opt);
+		fprintf(stderr,
+			"rasterd: %s: this rasterd was built without libgpiod (install "
+			"libgpiod-dev and build it again)\n",
+			opt);
 		return -EINVAL;
 	}
 	if (ret < 0) {
@@ -275,7 +278,8 @@ static int parse_panel_option(struct panel_config *p, int opt, const char *arg)
 	case OPT_GPIO_BUTTON:
 		return parse_button(p, arg);
 	case OPT_DEBOUNCE:
-		return parse_number("--debounce-ms", arg, 0, PANEL_DEBOUNCE_MAX_MS, &p->debounce_ms);
+		return parse_number("--debounce-ms", arg, 0, PANEL_DEBOUNCE_MAX_MS,
+				    &p->debounce_ms);
 	case OPT_BACKLIGHT:
 		if (!*arg)
 			return bad("--backlight wants a name or a directory, not", arg);

@@ -39,8 +39,8 @@ struct panel {
 	unsigned percent; /* what the backend's set_brightness hook was last given */
 	const struct backend_impl *impl;
 	struct backend *backend;
-	bool lit;	       /* the backlight is on */
-	bool light_wanted;     /* to be lit with the next frame on screen */
+	bool lit;	   /* the backlight is on */
+	bool light_wanted; /* to be lit with the next frame on screen */
 	bool blanked, idle_blanked;
 	bool shown;		/* a frame has been on screen: the idle timeout runs from then */
 	uint64_t last_activity; /* a frame on screen or a press, for the idle timeout */
@@ -337,7 +337,8 @@ void panel_tick(struct panel *p, uint64_t now)
 		if (!b->bouncing || b->last_ns + p->debounce_ns > now)
 			continue;
 		b->bouncing = false;
-		/* the line's value now, should the kernel have dropped edges (its queue holds 16) */
+		/* the line's value now, should the kernel have dropped edges (its queue holds 16)
+		 */
 		v = p->gpio->get(b->line);
 		if (v >= 0)
 			b->level = v;

@@ -41,8 +41,7 @@ static void do_set_brightness(const struct request_env *env, struct client *c, u
 			       "writing the backlight failed");
 }
 
-bool request_panel(const struct request_env *env, struct client *c,
-		   const struct proto_request *req)
+bool request_panel(const struct request_env *env, struct client *c, const struct proto_request *req)
 {
 	switch (req->opcode) {
 	case PROTO_SUBSCRIBE:

@@ -166,10 +166,10 @@ int server_init(struct server *s, const struct server_config *cfg)
 	s->clients = calloc(cfg->max_clients, sizeof(*s->clients));
 	s->layers = calloc(cfg->max_clients, sizeof(*s->layers));
 	s->raster = raster_ctx_create();
-	s->env = (struct request_env){s->raster,      &s->comp,
-				      &s->desc,	      &s->next_seq,
-				      s->max_clients, (uint64_t)cfg->max_draw_ms * 1000000u,
-				      NULL};
+	s->env = (struct request_env){
+		s->raster,    &s->comp,	      &s->desc,
+		&s->next_seq, s->max_clients, (uint64_t)cfg->max_draw_ms * 1000000u,
+		NULL};
 	if (s->epoll_fd < 0 || !s->clients || !s->layers || !s->raster)
 		return -ENOMEM;
 	ret = open_signals(s);
@@ -301,8 +301,8 @@ static void arm_panel_timer(struct server *s)
 		return;
 	if (at != UINT64_MAX) {
 		at = at ? at : 1; /* 0 would disarm it */
-		t.it_value = (struct timespec){(time_t)(at / 1000000000u),
-					       (long)(at % 1000000000u)};
+		t.it_value =
+			(struct timespec){(time_t)(at / 1000000000u), (long)(at % 1000000000u)};
 	}
 	if (timerfd_settime(s->timer_fd, TFD_TIMER_ABSTIME, &t, NULL) < 0)
 		log_warn("panel timer: %s", strerror(errno));
@@ -410,7 +410,8 @@ static bool present_frame(struct server *s)
 	if (s->redraw && !s->flip_pending) {
 		struct damage all = {0};
 
-		damage_add(&all, raster_rect_of_size((int32_t)s->desc.width, (int32_t)s->desc.height));
+		damage_add(&all,
+			   raster_rect_of_size((int32_t)s->desc.width, (int32_t)s->desc.height));
 		compositor_damage(&s->comp, &all);
 		s->redraw = false;
 	}

@@ -57,11 +57,11 @@ struct server {
 	uint32_t next_seq;	/* stacking order of new layers */
 	struct request_env env; /* what requests reach of the above */
 	struct panel *panel;
-	int timer_fd;			      /* the panel's next deadline */
-	uint64_t timer_at;		      /* what timer_fd is armed for, UINT64_MAX: not */
-	int button_fd[PANEL_MAX_BUTTONS];     /* watched; the data of their epoll events */
-	bool redraw;	/* the panel wants a whole frame presented */
-	bool flip_pending;	/* presented but not yet on screen */
+	int timer_fd;			  /* the panel's next deadline */
+	uint64_t timer_at;		  /* what timer_fd is armed for, UINT64_MAX: not */
+	int button_fd[PANEL_MAX_BUTTONS]; /* watched; the data of their epoll events */
+	bool redraw;			  /* the panel wants a whole frame presented */
+	bool flip_pending;		  /* presented but not yet on screen */
 	bool running;
 };
 

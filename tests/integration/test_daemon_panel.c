@@ -209,8 +209,8 @@ static void backlight_without_bl_power_is_dimmed_to_zero(void)
 		      get(&s, "brightness"));
 		send_u32(c, PROTO_BLANK, 0);
 		CHECK(client_answer(c).errors == 0, "UNBLANK");
-		CHECK(await_value(&s, "brightness", expected_value(60)), "brightness %ld after UNBLANK",
-		      get(&s, "brightness"));
+		CHECK(await_value(&s, "brightness", expected_value(60)),
+		      "brightness %ld after UNBLANK", get(&s, "brightness"));
 	}
 	client_close(c);
 	CHECK(daemon_stop(&d) == 0, "exit");
@@ -252,7 +252,8 @@ static void power_events_reach_subscribers_only(void)
 	CHECK(client_answer(sub).errors == 0 && client_answer(input_only).errors == 0, "SUBSCRIBE");
 	send_u32(actor, PROTO_SET_BRIGHTNESS, 40);
 	CHECK(client_answer(actor).errors == 0, "SET_BRIGHTNESS");
-	CHECK(client_wait(sub, PROTO_POWER, &ev, HARNESS_TIMEOUT_MS) == 1, "no POWER to the subscriber");
+	CHECK(client_wait(sub, PROTO_POWER, &ev, HARNESS_TIMEOUT_MS) == 1,
+	      "no POWER to the subscriber");
 	CHECK(ev.u.power.blanked == 0 && ev.u.power.brightness == 40 &&
 		      ev.u.power.reason == PROTO_POWER_REQUEST,
 	      "POWER {%u, %u, %u}", ev.u.power.blanked, ev.u.power.brightness, ev.u.power.reason);
@@ -392,7 +393,8 @@ static void idle_timeout_blanks_and_a_frame_wakes(void)
 
 	CHECK(sysfs_make(&s, true) == 0, "temp dir");
 	CHECK(daemon_start(&d, "32x32",
-			   (const char *[]){"--backlight", s.path, "--idle-timeout", "1", NULL}) == 0,
+			   (const char *[]){"--backlight", s.path, "--idle-timeout", "1", NULL}) ==
+		      0,
 	      "daemon");
 	c = client_open(&d);
 	CHECK(c, "connect");
@@ -514,8 +516,8 @@ static void bad_option_values_are_refused(void)
 	struct daemon d = scratch_paths();
 
 	for (size_t i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
-		int status = run(&d, (const char *[]){cases[i][0], cases[i][1], NULL}, out,
-				 sizeof(out));
+		int status =
+			run(&d, (const char *[]){cases[i][0], cases[i][1], NULL}, out, sizeof(out));
 
 		CHECK(status == 2, "%s '%s': status %d", cases[i][0], cases[i][1], status);
 		CHECK(strstr(out, cases[i][2]), "%s '%s': message does not name it: %s",
@@ -540,13 +542,15 @@ static void too_many_and_twice_given_lines_are_refused(void)
 	status = run(&d, nine, out, sizeof(out));
 	CHECK(status == 2 && (strstr(out, "at most 8") || strstr(out, "libgpiod")),
 	      "nine buttons: status %d: %s", status, out);
-	status = run(&d, (const char *[]){"--gpio-button", "ok=gpiochip0:1", "--gpio-button",
-					  "ok=gpiochip0:2", NULL},
+	status = run(&d,
+		     (const char *[]){"--gpio-button", "ok=gpiochip0:1", "--gpio-button",
+				      "ok=gpiochip0:2", NULL},
 		     out, sizeof(out));
 	CHECK(status == 2 && (strstr(out, "'ok'") || strstr(out, "libgpiod")),
 	      "two buttons named ok: status %d: %s", status, out);
-	status = run(&d, (const char *[]){"--gpio-backlight", "gpiochip0:1", "--gpio-backlight",
-					  "gpiochip0:2", NULL},
+	status = run(&d,
+		     (const char *[]){"--gpio-backlight", "gpiochip0:1", "--gpio-backlight",
+				      "gpiochip0:2", NULL},
 		     out, sizeof(out));
 	CHECK(status == 2 && (strstr(out, "twice") || strstr(out, "libgpiod")),
 	      "two backlight lines: status %d: %s", status, out);

@@ -86,16 +86,24 @@ static void limits_hold_one_past_them(void)
 static void bad_words_are_refused_with_a_reason(void)
 {
 	static const char *const lines[] = {
-		"",		   "gpiochip0",		  "gpiochip0:",	      ":4",
-		"gpiochip0:4:",	   "gpiochip0::4",	  "gpiochip0:4:active-high",
-		"gpiochip0:4:active-low:active-low",	  "gpiochip0:65536",
-		"gpiochip0:000001", "gpiochip0:99999999999", "gpiochip0:4:10",
+		"",
+		"gpiochip0",
+		"gpiochip0:",
+		":4",
+		"gpiochip0:4:",
+		"gpiochip0::4",
+		"gpiochip0:4:active-high",
+		"gpiochip0:4:active-low:active-low",
+		"gpiochip0:65536",
+		"gpiochip0:000001",
+		"gpiochip0:99999999999",
+		"gpiochip0:4:10",
 		"gpiochip0:4:active-low:",
 	};
 	static const char *const resets[] = {
-		"gpiochip0:4:0",    "gpiochip0:4:1001",	     "gpiochip0:4:10000",
+		"gpiochip0:4:0",    "gpiochip0:4:1001",		 "gpiochip0:4:10000",
 		"gpiochip0:4:-1",   "gpiochip0:4:10:active-low", "gpiochip0:4:10:20",
-		"gpiochip0:4:10ms", "gpiochip0:4:active-low:0",  "gpiochip0:4:4294967306",
+		"gpiochip0:4:10ms", "gpiochip0:4:active-low:0",	 "gpiochip0:4:4294967306",
 	};
 	struct gpio_spec s;
 	uint32_t ms;
@@ -118,9 +126,15 @@ static void bad_words_are_refused_with_a_reason(void)
 static void buttons_are_named(void)
 {
 	static const char *const bad[] = {
-		"gpiochip0:4",	       "=gpiochip0:4",	     "a b=gpiochip0:4",
-		"ok=gpiochip0",	       "ok=",		     "abcdefghijklmnop=gpiochip0:4",
-		"é=gpiochip0:4",       "ok=gpiochip0:4:25",  "ok:=gpiochip0:4",
+		"gpiochip0:4",
+		"=gpiochip0:4",
+		"a b=gpiochip0:4",
+		"ok=gpiochip0",
+		"ok=",
+		"abcdefghijklmnop=gpiochip0:4",
+		"é=gpiochip0:4",
+		"ok=gpiochip0:4:25",
+		"ok:=gpiochip0:4",
 		"ok=gpiochip0:4:active-low:active-low",
 	};
 	struct gpio_button_spec b;

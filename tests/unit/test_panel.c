@@ -129,8 +129,8 @@ static void fake_close(struct gpio_line *l)
 	note("close %s", l->name);
 }
 
-static const struct gpio_ops fake_gpio = {fake_open_output, fake_set,	     fake_open_input,
-					  fake_get,	    fake_fd,	     fake_read_event,
+static const struct gpio_ops fake_gpio = {fake_open_output, fake_set, fake_open_input,
+					  fake_get,	    fake_fd,  fake_read_event,
 					  fake_close};
 
 static int open_lines(void)
@@ -313,8 +313,8 @@ static void backlight_follows_frames_blanks_and_the_end(void)
 	CHECK(panel_blank(p, true, 2 * S) == 0, "blank");
 	off_at = find("set bl 0");
 	blank_at = find("blank 1");
-	CHECK(off_at >= 0 && blank_at > off_at, "backlight off at %d, backend blanked at %d", off_at,
-	      blank_at);
+	CHECK(off_at >= 0 && blank_at > off_at, "backlight off at %d, backend blanked at %d",
+	      off_at, blank_at);
 	CHECK(npowers == 1 && powers[0].blanked == 1 && powers[0].reason == PROTO_POWER_REQUEST,
 	      "POWER after BLANK: %d", npowers);
 	panel_presented(p, 3 * S);
@@ -546,15 +546,16 @@ static void random_bursts_match_the_reference(void)
 		n = reference(&lines[1], debounce, want);
 		CHECK(ninputs == n, "round %d: %d events, the reference %d", round, ninputs, n);
 		for (int k = 0; k < n && k < ninputs; k++) {
-			if ((inputs[k].pressed != want[k].pressed || inputs[k].time_ns != want[k].t) &&
+			if ((inputs[k].pressed != want[k].pressed ||
+			     inputs[k].time_ns != want[k].t) &&
 			    worst++ < 3)
 				CHECK(0, "round %d event %d: {%u, %llu}, want {%d, %llu}", round, k,
 				      inputs[k].pressed, (unsigned long long)inputs[k].time_ns,
 				      want[k].pressed, (unsigned long long)want[k].t);
 		}
 		for (int k = 1; k < ninputs; k++)
-			CHECK(inputs[k].pressed != inputs[k - 1].pressed, "round %d: twice the same",
-			      round);
+			CHECK(inputs[k].pressed != inputs[k - 1].pressed,
+			      "round %d: twice the same", round);
 		panel_destroy(p);
 	}
 	CHECK(worst == 0, "%d mismatches", worst);
@@ -573,7 +574,8 @@ static void idle_timeout_blanks_and_wakes(void)
 	bl = line_named("bl");
 	CHECK(panel_deadline(p) == UINT64_MAX, "the idle timeout runs before the first frame");
 	panel_presented(p, 10 * S);
-	CHECK(panel_deadline(p) == 15 * S, "idle deadline %llu", (unsigned long long)panel_deadline(p));
+	CHECK(panel_deadline(p) == 15 * S, "idle deadline %llu",
+	      (unsigned long long)panel_deadline(p));
 	panel_presented(p, 12 * S);
 	CHECK(panel_deadline(p) == 17 * S, "a frame did not restart the timeout");
 	panel_tick(p, 17 * S - 1);

@@ -84,7 +84,8 @@ static void reads_and_writes_as_sysfs_does(void)
 	CHECK(sysfs_backlight_get(&bl, &v) == 0 && v == 1000, "brightness %u", v);
 	/* a shorter number replaces the longer one whole */
 	CHECK(sysfs_backlight_set(&bl, 5) == 0, "set 5");
-	CHECK(strcmp(text("brightness", buf, sizeof(buf)), "5\n") == 0, "brightness file '%s'", buf);
+	CHECK(strcmp(text("brightness", buf, sizeof(buf)), "5\n") == 0, "brightness file '%s'",
+	      buf);
 	CHECK(sysfs_backlight_get(&bl, &v) == 0 && v == 5, "read back %u", v);
 	/* over max is written as max */
 	CHECK(sysfs_backlight_set(&bl, 5000) == 0, "set 5000");
@@ -114,8 +115,8 @@ static void broken_devices_are_refused(void)
 	static const struct {
 		const char *max, *brightness;
 	} cases[] = {
-		{NULL, "10\n"},	     {"255\n", NULL},	 {"0\n", "0\n"},   {"abc\n", "1\n"},
-		{"\n", "1\n"},	     {"-5\n", "1\n"},	 {"12x\n", "1\n"}, {"4294967296\n", "1\n"},
+		{NULL, "10\n"}, {"255\n", NULL}, {"0\n", "0\n"},   {"abc\n", "1\n"},
+		{"\n", "1\n"},	{"-5\n", "1\n"}, {"12x\n", "1\n"}, {"4294967296\n", "1\n"},
 	};
 	struct sysfs_backlight bl;
 
@@ -143,8 +144,8 @@ static void broken_devices_are_refused(void)
 
 static void percent_scale_matches_the_reference(void)
 {
-	static const uint32_t maxes[] = {1, 2, 3, 7, 10, 99, 100, 101, 255, 1023, 4095, 65535,
-					 120000, 4294967295u};
+	static const uint32_t maxes[] = {1,   2,   3,	 7,    10,    99,     100,
+					 101, 255, 1023, 4095, 65535, 120000, 4294967295u};
 	int bad = 0;
 
 	for (size_t m = 0; m < sizeof(maxes) / sizeof(maxes[0]); m++) {
