@@ -487,6 +487,32 @@ static void a_lost_last_edge_is_read_from_the_line(void)
 	panel_destroy(p);
 }
 
+/* An edge stamped on another clock (CLOCK_REALTIME before Linux 5.7) gets the time it was read. */
+static void an_edge_off_the_clock_gets_its_read_time(void)
+{
+	struct panel *p;
+
+	reset_fakes();
+	p = button_panel(1, 20, 0);
+	CHECK(p, "create");
+	if (!p)
+		return;
+	push_edge(0, true, 1700000000ull * S);
+	panel_button_ready(p, 0, 50 * S);
+	CHECK(panel_deadline(p) == 50 * S + 20 * MS, "deadline %llu",
+	      (unsigned long long)panel_deadline(p));
+	panel_tick(p, 50 * S + 20 * MS);
+	CHECK(ninputs == 1 && inputs[0].time_ns == 50 * S, "%d events, time %llu", ninputs,
+	      ninputs ? (unsigned long long)inputs[0].time_ns : 0ull);
+	/* one 9 s old is kept */
+	push_edge(0, false, 51 * S);
+	panel_button_ready(p, 0, 60 * S);
+	panel_tick(p, 61 * S);
+	CHECK(ninputs == 2 && inputs[1].time_ns == 51 * S, "time %llu",
+	      ninputs > 1 ? (unsigned long long)inputs[1].time_ns : 0ull);
+	panel_destroy(p);
+}
+
 /*
  * The reference: split the whole edge sequence into bursts (edges less
  * than debounce apart), and report each burst whose last value differs
@@ -685,6 +711,7 @@ int main(void)
 	RUN(short_bursts_report_nothing);
 	RUN(a_held_press_reports_once_with_its_first_edge);
 	RUN(a_lost_last_edge_is_read_from_the_line);
+	RUN(an_edge_off_the_clock_gets_its_read_time);
 	RUN(random_bursts_match_the_reference);
 	RUN(idle_timeout_blanks_and_wakes);
 	RUN(blank_and_brightness_need_something_to_do_them);
