@@ -599,6 +599,7 @@ static int drm_dispatch(struct backend *b)
  */
 static int drm_blank(struct backend *b, bool blank)
 {
+	bool was = b->blanked;
 	int ret = set_dpms(b, !blank);
 
 	if (blank && ret == 0)
@@ -606,7 +607,7 @@ static int drm_blank(struct backend *b, bool blank)
 	if (blank)
 		return ret;
 	b->blanked = false;
-	if (ret == 0 && !b->flip_pending && drmIsMaster(b->fd) && set_crtc(b, b->front) < 0)
+	if (ret == 0 && was && !b->flip_pending && drmIsMaster(b->fd) && set_crtc(b, b->front) < 0)
 		log_warn("drm backend: showing the frame after DPMS on: %s", strerror(errno));
 	return ret;
 }
