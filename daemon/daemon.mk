@@ -23,6 +23,10 @@ DAEMON_CPPFLAGS += -DHAVE_FBDEV
 else
 $(info rasterd: no linux/fb.h (install linux-libc-dev); building without the fbdev backend)
 endif
+ifeq ($(call have,libsystemd),1)
+DAEMON_CPPFLAGS += -DHAVE_LIBSYSTEMD $(shell $(PKG_CONFIG) --cflags libsystemd)
+DAEMON_LIBS += $(shell $(PKG_CONFIG) --libs libsystemd)
+endif
 # GPIO lines (daemon/gpio.c, the one file calling libgpiod) when pkg-config finds it.
 ifeq ($(call have,libgpiod),1)
 DAEMON_SRC += daemon/gpio.c
@@ -30,10 +34,6 @@ DAEMON_CPPFLAGS += -DHAVE_GPIOD $(shell $(PKG_CONFIG) --cflags libgpiod)
 DAEMON_LIBS += $(shell $(PKG_CONFIG) --libs libgpiod)
 else
 $(info rasterd: libgpiod not found (install libgpiod-dev); building without the --gpio-* options)
-endif
-ifeq ($(call have,libsystemd),1)
-DAEMON_CPPFLAGS += -DHAVE_LIBSYSTEMD $(shell $(PKG_CONFIG) --cflags libsystemd)
-DAEMON_LIBS += $(shell $(PKG_CONFIG) --libs libsystemd)
 endif
 
 DAEMON_OBJ := $(DAEMON_SRC:%.c=$(B)/%.o)
@@ -107,6 +107,10 @@ $(B)/tests/test_damage: $(B)/daemon/damage.o
 $(B)/tests/test_band: $(B)/daemon/band.o
 $(B)/tests/test_convert: $(B)/daemon/convert.o
 $(B)/tests/test_textures: $(B)/daemon/textures.o
+# The panel's: its words, its sysfs backlight, its logic over a fake GPIO table and backend.
+$(B)/tests/test_gpio_spec: $(B)/daemon/gpio_spec.o
+$(B)/tests/test_sysfs_backlight: $(B)/daemon/sysfs_backlight.o $(B)/daemon/log.o
+$(B)/tests/test_panel: $(B)/daemon/panel.o $(B)/daemon/sysfs_backlight.o $(B)/daemon/log.o
 
 # The transport's and the requests' unit tests link the daemon objects they
 # drive, ahead of the libraries those use.
@@ -128,7 +132,3 @@ $(B)/tests/test_compositor: $(B)/daemon/compositor.o $(B)/daemon/layer.o $(B)/da
 $(B)/tests/test_backend: $(B)/daemon/backends/spec.o $(B)/daemon/log.o $(B)/proto/proto.o
 $(B)/tests/test_layer: $(B)/daemon/layer.o $(B)/daemon/buffers.o $(B)/daemon/damage.o
 $(B)/tests/test_buffers: $(B)/daemon/buffers.o
-# The panel's: its words, its sysfs backlight, its logic over a fake GPIO table and backend.
-$(B)/tests/test_gpio_spec: $(B)/daemon/gpio_spec.o
-$(B)/tests/test_sysfs_backlight: $(B)/daemon/sysfs_backlight.o $(B)/daemon/log.o
-$(B)/tests/test_panel: $(B)/daemon/panel.o $(B)/daemon/sysfs_backlight.o $(B)/daemon/log.o
