@@ -25,8 +25,7 @@
 
 #define FLOOD 100000u
 
-static void send_input(int peer, uint32_t button, uint32_t pressed, uint64_t t,
-		       const char *name)
+static void send_input(int peer, uint32_t button, uint32_t pressed, uint64_t t, const char *name)
 {
 	struct proto_input in = {button, pressed, t, {0}};
 
@@ -98,7 +97,8 @@ static void test_request_bytes(void)
 	CHECK(rd_blank(f.c, false) == 0 && next_bytes_are(&f, PROTO_BLANK, 0), "unblank");
 	good = 0;
 	for (uint32_t p = 0; p <= 100; p++)
-		good += rd_set_brightness(f.c, p) == 0 && next_bytes_are(&f, PROTO_SET_BRIGHTNESS, p);
+		good += rd_set_brightness(f.c, p) == 0 &&
+			next_bytes_are(&f, PROTO_SET_BRIGHTNESS, p);
 	CHECK(good == 101, "%d of 0 .. 100 written as laid out", good);
 	fixture_stop(&f);
 }
@@ -166,9 +166,8 @@ static void test_events_queued_in_order(void)
 	/* input i is event i + (i + 1) / 2 + 1 (a power after every even input) */
 	for (uint32_t i = 0; i < 20; i++)
 		good_in += rd_next_input(f.c, &in) == 1 && in.seq == i + (i + 1) / 2 + 1 &&
-			   in.button == i % 4 &&
-			   in.pressed == (bool)(i & 1) && in.time_ns == 1000000000ull * i + 7 &&
-			   !strcmp(in.name, names[i % 4]);
+			   in.button == i % 4 && in.pressed == (bool)(i & 1) &&
+			   in.time_ns == 1000000000ull * i + 7 && !strcmp(in.name, names[i % 4]);
 	for (uint32_t i = 0; i < 20; i += 2)
 		good_pw += rd_next_power(f.c, &pw) == 1 && pw.seq == i + i / 2 + 2 &&
 			   pw.blanked == (i % 4 == 0) &&
@@ -356,8 +355,7 @@ static void test_flood_is_bounded(void)
 			   in.button == i && in.pressed == (bool)(i & 1) &&
 			   in.time_ns == (uint64_t)i * 3;
 		good_pw += rd_next_power(f.c, &pw) == 1 && pw.seq == 2ull * i + 2 &&
-			   pw.blanked == (bool)(i & 1) &&
-			   pw.brightness == (int32_t)(i % 101) &&
+			   pw.blanked == (bool)(i & 1) && pw.brightness == (int32_t)(i % 101) &&
 			   pw.reason == (enum rd_power_reason)(i % 3);
 	}
 	CHECK(good_in == RD_EVENT_QUEUE && good_pw == RD_EVENT_QUEUE,

@@ -106,8 +106,8 @@ static void blank_values(void)
 
 static void brightness_values(void)
 {
-	static const uint32_t bad[] = {101, 102, 255, 256, 1000, 0x80000000u, 0xfffffffeu,
-				       PROTO_BRIGHTNESS_NONE};
+	static const uint32_t bad[] = {101,  102,	  255,	       256,
+				       1000, 0x80000000u, 0xfffffffeu, PROTO_BRIGHTNESS_NONE};
 	struct proto_request req;
 	int good = 0;
 
@@ -165,10 +165,8 @@ static void event_sizes(uint16_t op, const uint8_t *valid, size_t len)
 	int good = 0;
 
 	memcpy(longer, valid, len);
-	CHECK(event_of(op, 0, valid, len - 4, &ev) < 0, "%s a word short",
-	      proto_opcode_name(op));
-	CHECK(event_of(op, 0, longer, len + 4, &ev) < 0, "%s a word long",
-	      proto_opcode_name(op));
+	CHECK(event_of(op, 0, valid, len - 4, &ev) < 0, "%s a word short", proto_opcode_name(op));
+	CHECK(event_of(op, 0, longer, len + 4, &ev) < 0, "%s a word long", proto_opcode_name(op));
 	CHECK(event_of(op, 0, valid, 0, &ev) < 0, "%s empty", proto_opcode_name(op));
 	CHECK(event_truncated(op, valid, len) < 0, "%s truncated", proto_opcode_name(op));
 	for (int b = 0; b < 16; b++)
@@ -230,8 +228,8 @@ static void input_event_refusals(void)
 }
 
 /* A POWER event's payload: blanked @0, brightness @4, reason @8, reserved @12. */
-static void power_payload(uint8_t p[16], uint32_t blanked, uint32_t brightness,
-			  uint32_t reason, uint32_t reserved)
+static void power_payload(uint8_t p[16], uint32_t blanked, uint32_t brightness, uint32_t reason,
+			  uint32_t reserved)
 {
 	put32(p, 0, blanked);
 	put32(p, 4, brightness);
@@ -258,8 +256,7 @@ static void power_event_fields(void)
 			}
 		}
 	}
-	CHECK(good == n && n == 2 * 102 * 3, "%d of %d POWER events decoded as written", good,
-	      n);
+	CHECK(good == n && n == 2 * 102 * 3, "%d of %d POWER events decoded as written", good, n);
 	power_payload(p, 1, 40, PROTO_POWER_IDLE, 0);
 	event_sizes(PROTO_POWER, p, 16);
 }
@@ -278,8 +275,7 @@ static void power_event_refusals(void)
 	}
 	for (size_t i = 0; i < sizeof(bad_bool) / sizeof(bad_bool[0]); i++) {
 		power_payload(p, bad_bool[i], 50, PROTO_POWER_REQUEST, 0);
-		CHECK(event_of(PROTO_POWER, 0, p, 16, &ev) < 0, "blanked %u accepted",
-		      bad_bool[i]);
+		CHECK(event_of(PROTO_POWER, 0, p, 16, &ev) < 0, "blanked %u accepted", bad_bool[i]);
 	}
 	for (uint32_t r = PROTO_POWER_REASON_COUNT; r < PROTO_POWER_REASON_COUNT + 3; r++) {
 		power_payload(p, 0, 50, r, 0);

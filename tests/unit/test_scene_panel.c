@@ -24,8 +24,8 @@ static void test_blank_unblank(void)
 
 static void test_brightness(void)
 {
-	static const char *const bad[] = {"101", "-1", "1.5", "1e2", "0x65", "4294967296",
-					  "40%", "x", "100 1"};
+	static const char *const bad[] = {"101",	"-1",  "1.5", "1e2",  "0x65",
+					  "4294967296", "40%", "x",   "100 1"};
 	char line[64];
 	int good = 0;
 
