@@ -5,7 +5,8 @@
 # socket activation and notify protocols). Integration tests in
 # tests/integration/ start the real daemon and join `make check`.
 
-DAEMON_SRC := $(wildcard daemon/*.c) daemon/backends/mem.c daemon/backends/spec.c
+DAEMON_SRC := $(filter-out daemon/gpio.c,$(wildcard daemon/*.c)) daemon/backends/mem.c \
+	      daemon/backends/spec.c
 DAEMON_CPPFLAGS :=
 DAEMON_LIBS :=
 
@@ -25,6 +26,14 @@ endif
 ifeq ($(call have,libsystemd),1)
 DAEMON_CPPFLAGS += -DHAVE_LIBSYSTEMD $(shell $(PKG_CONFIG) --cflags libsystemd)
 DAEMON_LIBS += $(shell $(PKG_CONFIG) --libs libsystemd)
+endif
+# GPIO lines (daemon/gpio.c, the one file calling libgpiod) when pkg-config finds it.
+ifeq ($(call have,libgpiod),1)
+DAEMON_SRC += daemon/gpio.c
+DAEMON_CPPFLAGS += -DHAVE_GPIOD $(shell $(PKG_CONFIG) --cflags libgpiod)
+DAEMON_LIBS += $(shell $(PKG_CONFIG) --libs libgpiod)
+else
+$(info rasterd: libgpiod not found (install libgpiod-dev); building without the --gpio-* options)
 endif
 
 DAEMON_OBJ := $(DAEMON_SRC:%.c=$(B)/%.o)
@@ -60,6 +69,10 @@ $(B)/tests/integration/%: $(B)/tests/integration/%.o $(INTEG_DEPS)
 $(B)/tests/integration/test_daemon_librasterd: $(B)/librasterd.a
 $(B)/tests/integration/test_daemon_client_api: $(B)/librasterd.a
 $(B)/tests/integration/test_daemon_librasterd_buffers: $(B)/librasterd.a
+# The panel one also runs $(B)/rasterctl.
+$(B)/tests/integration/test_daemon_librasterd_panel.o: CPPFLAGS += \
+	-DRASTERCTL_BIN='"$(abspath $(B)/rasterctl)"'
+$(B)/tests/integration/test_daemon_librasterd_panel: $(B)/librasterd.a | $(B)/rasterctl
 # The rasterctl one runs $(B)/rasterctl and reads its PNGs with libpng.
 $(B)/tests/integration/test_daemon_rasterctl.o: CPPFLAGS += \
 	-DRASTERCTL_BIN='"$(abspath $(B)/rasterctl)"' $(PNG_CFLAGS)
@@ -98,16 +111,24 @@ $(B)/tests/test_damage: $(B)/daemon/damage.o
 $(B)/tests/test_band: $(B)/daemon/band.o
 $(B)/tests/test_convert: $(B)/daemon/convert.o
 $(B)/tests/test_textures: $(B)/daemon/textures.o
+# The panel's: its words, its sysfs backlight, its logic over a fake GPIO table and backend.
+$(B)/tests/test_gpio_spec: $(B)/daemon/gpio_spec.o
+$(B)/tests/test_sysfs_backlight: $(B)/daemon/sysfs_backlight.o $(B)/daemon/log.o
+$(B)/tests/test_panel: $(B)/daemon/panel.o $(B)/daemon/sysfs_backlight.o $(B)/daemon/log.o
 
 # The transport's and the requests' unit tests link the daemon objects they
 # drive, ahead of the libraries those use.
 DAEMON_SESSION_OBJ := $(addprefix $(B)/daemon/,session.o request.o snapshot.o conn.o band.o \
 		       layer.o buffers.o compositor.o convert.o damage.o log.o \
-		       textures.o request_texture.o request_buffers.o)
+		       textures.o request_texture.o request_buffers.o request_panel.o panel.o \
+		       sysfs_backlight.o)
 $(B)/tests/test_conn: $(B)/tests/unit/test_conn.o $(B)/daemon/conn.o $(B)/daemon/log.o $(PROTO_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
 $(B)/tests/test_request: $(B)/tests/unit/test_request.o $(DAEMON_SESSION_OBJ) $(PROTO_LIB) \
 		$(RASTER_LIB)
+	$(CC) $(LDFLAGS) -o $@ $^ -lm
+$(B)/tests/test_request_panel: $(B)/tests/unit/test_request_panel.o $(DAEMON_SESSION_OBJ) \
+		$(PROTO_LIB) $(RASTER_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
 $(B)/tests/test_compositor: $(B)/daemon/compositor.o $(B)/daemon/layer.o $(B)/daemon/buffers.o \
 	$(B)/daemon/damage.o $(B)/daemon/convert.o
