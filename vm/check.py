@@ -12,6 +12,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import gpiocheck  # noqa: E402
 import memhost  # noqa: E402
 import qemu  # noqa: E402
 
@@ -207,6 +208,7 @@ def main():
                                                       'mem:640x480:rgb565,dither',
                                                       'one page, damage copy',
                                                       'video=VGA-1:640x480'),
+        'gpio': lambda r, a: gpiocheck.scenario(r, a, run_guest, VIRTIO),
     }
     # Only when asked for by name.
     opt_in = {'valgrind': scenario_valgrind}

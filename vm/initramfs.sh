@@ -2,8 +2,8 @@
 # SPDX-License-Identifier: MIT
 # Build the guest's gzip cpio: busybox, the display drivers with their
 # dependencies, the given programs with every library ldd names, vm/init and
-# the guest scripts under /vm.
-# usage: vm/initramfs.sh OUT.cpio.gz KVER PROGRAM|SCRIPT.sh...
+# the guest scripts under /vm, out-of-tree modules (*.ko) under extra/.
+# usage: vm/initramfs.sh OUT.cpio.gz KVER PROGRAM|SCRIPT.sh|MODULE.ko...
 set -eu
 out=$1
 kver=$2
@@ -17,8 +17,15 @@ cp /bin/busybox "$root/bin/busybox"
 install -m 755 "$src/init" "$root/init"
 cp "$src"/guest/* "$root/vm/"
 
+# What the out-of-tree modules depend on, by module name.
+ko_depends() {
+	for p in "$@"; do
+		case $p in *.ko) modinfo -F depends "$p" | tr , '\n' ;; esac
+	done
+}
+
 # Driver modules and their dependency chains, at their usual paths.
-for m in virtio_gpu cirrus bochs; do
+for m in virtio_gpu cirrus bochs $(ko_depends "$@"); do
 	modprobe -S "$kver" --show-depends "$m" | awk '$1 == "insmod" {print $2}'
 done | sort -u | while read -r ko; do
 	mkdir -p "$root$(dirname "$ko")"
@@ -28,12 +35,18 @@ done | sort -u | while read -r ko; do
 done
 cp "/lib/modules/$kver/modules.order" "/lib/modules/$kver/modules.builtin" \
    "/lib/modules/$kver/modules.builtin.modinfo" "$root/lib/modules/$kver/"
+for p in "$@"; do
+	case $p in *.ko) mkdir -p "$root/lib/modules/$kver/extra" && cp "$p" "$root/lib/modules/$kver/extra/" ;; esac
+done
 depmod -b "$root" "$kver"
 
 # Programs keep their names under /bin, libraries their paths; scripts
 # (*.sh) join the guest scripts in /vm.
 for p in "$@"; do
-	case $p in *.sh) cp "$p" "$root/vm/"; continue ;; esac
+	case $p in
+	*.sh) cp "$p" "$root/vm/"; continue ;;
+	*.ko) continue ;;
+	esac
 	cp "$p" "$root/bin/"
 	ldd "$p" 2>/dev/null | grep -o '/[^ ]*' | while read -r lib; do
 		mkdir -p "$root$(dirname "$lib")"

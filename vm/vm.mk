@@ -8,6 +8,19 @@ VM_OBJ    := $(addprefix $(B)/daemon/,backend.o backends/mem.o backends/drm.o \
 VM_TOOLS  := $(VM_DIR)/probe $(VM_DIR)/present $(VM_DIR)/session $(VM_DIR)/holdmaster \
 		$(VM_DIR)/vmbench
 
+# gpio-sim's lines from the guest: the watcher and the pull driver (static,
+# like probe), the libgpiod probe.
+VM_TOOLS  += $(VM_DIR)/gpiowatch $(VM_DIR)/gpiodrive $(VM_DIR)/gpioprobe
+
+$(VM_DIR)/gpiowatch $(VM_DIR)/gpiodrive: $(VM_DIR)/%: vm/%.c
+	@mkdir -p $(dir $@)
+	$(CC) $(WARN) -D_GNU_SOURCE -Idaemon -O2 -static -o $@ $<
+
+$(VM_DIR)/gpioprobe: $(B)/vm/gpioprobe.o
+	$(CC) $(LDFLAGS) -o $@ $^ $(shell $(PKG_CONFIG) --libs libgpiod)
+
+$(B)/vm/gpioprobe.o: CPPFLAGS += $(shell $(PKG_CONFIG) --cflags libgpiod)
+
 $(B)/tests/test_fbdev_format: $(B)/daemon/backends/fbdev_format.o $(B)/daemon/convert.o
 
 # Static (so never sanitized), independent of everything else of the project.
@@ -37,8 +50,9 @@ CI_SUITES += check-vm
 # The kernel's release is written beside the initramfs built for it.
 vm-initrd: $(VM_TOOLS) $(B)/rasterd $(B)/rasterctl
 	@kver=$$(vm/kernel.sh $(VM_DIR)) && echo $$kver > $(VM_DIR)/kver && \
+	gpiosim=$$(vm/gpio-sim.sh $(VM_DIR) $$kver) && \
 	vm/initramfs.sh $(VM_DIR)/initrd.cpio.gz $$kver $(VM_TOOLS) $(B)/rasterd $(B)/rasterctl \
-		bench/vm/bench.sh
+		bench/vm/bench.sh $$gpiosim
 
 check-vm: vm-initrd
 	python3 vm/check.py $(B) $(VM_DIR)/vmlinux-$$(cat $(VM_DIR)/kver) $(VM_DIR)/initrd.cpio.gz
