@@ -126,17 +126,23 @@ def check_panel(rep, tr, tag, base, active_low):
     if not mk.get('start') or not mk.get('exited'):
         rep.check(False, f'gpio: {tag}: the guest ran the whole sequence', repr(mk))
         return
-    rep.check([v for _, v in reset[:2]] == [on, 1 - on],
-              f'gpio: {tag}: reset driven to {on} (asserted) then {1 - on} (released)', repr(reset))
+    # The line may be requested at its released level first; then one
+    # assertion, one release, and no other.
+    first = next((i for i, (_, v) in enumerate(reset) if v == on), None)
+    pulse = reset[first:first + 2] if first is not None else []
+    rep.check(len(pulse) == 2 and pulse[1][1] == 1 - on and
+              all(v != on for _, v in reset[:first] + reset[first + 1:]),
+              f'gpio: {tag}: reset driven to {on} (asserted) once, then to {1 - on} (released)',
+              repr(reset))
     mem = watched(watch, 'mem')
     frames = [(t, p, int(v)) for t, p, v in watched(watch, 'frame')]
-    if len(reset) >= 2 and mem:
-        pulse = (reset[1][0] - reset[0][0]) / 1e6
-        gap = (mem[0][0] - reset[1][0]) / 1e6
-        rep.check(mem[0][1] > reset[1][0],
+    if len(pulse) == 2 and mem:
+        width = (pulse[1][0] - pulse[0][0]) / 1e6
+        gap = (mem[0][0] - pulse[1][0]) / 1e6
+        rep.check(mem[0][1] > pulse[1][0],
                   f'gpio: {tag}: reset released before the backend opened its display '
-                  f'(pulse {pulse:.1f} ms, display {gap:.1f} ms after release)',
-                  f'mem file seen at {mem[0]}, release at {reset[1][0]}')
+                  f'(pulse {width:.1f} ms, display {gap:.1f} ms after release)',
+                  f'mem file seen at {mem[0]}, release at {pulse[1][0]}')
     else:
         rep.check(False, f'gpio: {tag}: reset released before the backend opened its display',
                   f'reset {reset}, mem {mem}')

@@ -152,25 +152,29 @@ wait $daemon
 result "buttons: daemon exited with status 0 on SIGTERM" [ $? -eq 0 ]
 cat /tmp/rasterd-buttons.log
 
-# refused WORD ARGS...: rasterd with ARGS exits non-zero and names WORD.
+# refused "WORD..." ARGS...: rasterd with ARGS exits non-zero, its message
+# naming every WORD.
 refused() {
-	local word=$1 rc
+	local words=$1 rc w
 	shift
 	rasterd --backend mem:64x48 --mem-file /tmp/refused.mem --socket /tmp/refused.sock \
 		"$@" 2> /tmp/refused.log
 	rc=$?
 	cat /tmp/refused.log
-	[ $rc -ne 0 ] && grep -q "$word" /tmp/refused.log
+	[ $rc -ne 0 ] || return 1
+	for w in $words; do
+		grep -q -- "$w" /tmp/refused.log || return 1
+	done
 }
 mkfifo /tmp/hold
 gpioprobe hold "$sim_chip" held < /tmp/hold > /tmp/hold.out &
 exec 8> /tmp/hold
 while ! grep -q held /tmp/hold.out; do sleep 0.01; done
-result "errors: a line held by another consumer is refused by name" \
-	refused "$sim_chip:held" --gpio-backlight "$sim_chip:held"
+result "errors: a line held by another consumer is refused, naming the line and its holder" \
+	refused "$sim_chip held gpioprobe" --gpio-backlight "$sim_chip:held"
 exec 8>&-
 result "errors: a missing chip is refused by name" refused gpiochip9 --gpio-reset gpiochip9:0
 result "errors: a missing line name is refused by name" \
-	refused nosuchline --gpio-button "ok=$sim_chip:nosuchline"
+	refused "$sim_chip nosuchline" --gpio-button "ok=$sim_chip:nosuchline"
 result "errors: a line number past the chip's end is refused by name" \
-	refused "$sim_chip:8" --gpio-backlight "$sim_chip:8"
+	refused "$sim_chip 8" --gpio-backlight "$sim_chip:8"
