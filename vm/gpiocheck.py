@@ -61,16 +61,17 @@ def sample_gap_ms(lines):
     return None
 
 
-def agree(sets, changes):
-    """Every change the watcher saw has a kernel set of that value in its
-    sample interval (allowing the trace's microsecond rounding); at least
-    one change, so that agreeing is not vacuous."""
+def disagreement(sets, changes):
+    """None when every change the watcher saw has a kernel set of that value
+    in its sample interval (allowing the trace's microsecond rounding) and
+    there is at least one (so that agreeing is not vacuous); else what
+    does not agree."""
     if len(changes) < 2:
-        return False
+        return f'no change seen: {changes}'
     for t, prev, v in changes[1:]:
         if not any(prev - 1000 <= ts <= t + 1000 and str(val) == v for ts, val in sets):
-            return False
-    return True
+            return f'change {(t, prev, v)} has no set in {sets}'
+    return None
 
 
 def check_harness(rep, tr):
@@ -94,7 +95,8 @@ def check_harness(rep, tr):
               all(t0 - 1000 <= ts <= t1 + 1000 for (t0, t1, _), (ts, _) in zip(out, sets)),
               'gpio: the kernel\'s gpio_value trace has each set, inside the time of its call',
               f'sets {out}, trace {sets}')
-    rep.check(agree(sets, seen), 'gpio: the watcher and the kernel trace agree')
+    why = disagreement(sets, seen)
+    rep.check(why is None, 'gpio: the watcher and the kernel trace agree', why)
     read = tr.get('edges-read')[1:]
     drive = tr.get('edges-drive')
     kinds = [w[1] for w in read]
@@ -149,8 +151,10 @@ def check_panel(rep, tr, tag, base, active_low):
     ons = [(t, v) for t, v in light if v == on]
     offs = [(t, v) for t, v in light if v != on]
     shown = first_after(frames, 0, lambda e: e[2] >= 1)
+    after = (ons[0][0] - shown[1]) / 1e6 if ons and shown else float('nan')
     rep.check(bool(ons) and shown is not None and shown[1] < ons[0][0],
-              f'gpio: {tag}: backlight on ({on}) only once the first frame is shown',
+              f'gpio: {tag}: backlight on ({on}) only once the first frame is shown '
+              f'(on {after:.1f} ms after the last sample before it)',
               f'first frame seen {shown}, backlight sets {light}')
     blank, unblank = mk.get('blank', 0), mk.get('unblank', 0)
     off1 = first_after(offs, blank)
@@ -170,9 +174,9 @@ def check_panel(rep, tr, tag, base, active_low):
     rep.check(bool(light) and light[-1][1] != on and term <= light[-1][0] <= exited,
               f'gpio: {tag}: backlight off ({1 - on}) at SIGTERM, before the daemon exits',
               repr(light))
-    rep.check(agree(reset, watched(watch, 'reset')) and
-              agree(light, watched(watch, 'backlight')),
-              f'gpio: {tag}: the watcher\'s levels agree with the kernel trace')
+    why = (disagreement(reset, watched(watch, 'reset')) or
+           disagreement(light, watched(watch, 'backlight')))
+    rep.check(why is None, f'gpio: {tag}: the watcher\'s levels agree with the kernel trace', why)
 
 
 def check_buttons(rep, tr):
