@@ -51,7 +51,9 @@ def watched(lines, name):
 
 
 def marks(lines):
-    return {' '.join(w[3:]): int(w[0]) for w in lines if len(w) >= 4 and w[2] == 'mark'}
+    """TEXT -> (t, prev): the script wrote the mark between the two samples."""
+    return {' '.join(w[3:]): (int(w[0]), int(w[1])) for w in lines
+            if len(w) >= 4 and w[2] == 'mark'}
 
 
 def sample_gap_ms(lines):
@@ -62,14 +64,15 @@ def sample_gap_ms(lines):
 
 
 def disagreement(sets, changes):
-    """None when every change the watcher saw has a kernel set of that value
-    in its sample interval (allowing the trace's microsecond rounding) and
-    there is at least one (so that agreeing is not vacuous); else what
-    does not agree."""
+    """None when each change the watcher saw has a kernel set of its value
+    after the previous change began and before the sample that saw it
+    (the kernel traces a set just before it stores it), and there is at
+    least one change (so that agreeing is not vacuous); else what does not
+    agree."""
     if len(changes) < 2:
         return f'no change seen: {changes}'
-    for t, prev, v in changes[1:]:
-        if not any(prev - 1000 <= ts <= t + 1000 and str(val) == v for ts, val in sets):
+    for (_, since, _), (t, prev, v) in zip(changes, changes[1:]):
+        if not any(since - 1000 <= ts <= t + 1000 and str(val) == v for ts, val in sets):
             return f'change {(t, prev, v)} has no set in {sets}'
     return None
 
@@ -106,6 +109,12 @@ def check_harness(rep, tr):
     rep.check(len(read) == len(drive) and
               all(int(d[0]) <= int(r[0]) <= int(d[1]) for d, r in zip(drive, read)),
               'gpio: each edge\'s kernel timestamp lies inside the write that drove it',
+              f'driven {drive}, read {read}')
+    read = tr.get('burst-read')[1:]
+    drive = tr.get('burst-drive')
+    rep.check([w[1] for w in read] == ['rising', 'falling'] * 3 and len(drive) == 6 and
+              all(int(d[0]) <= int(r[0]) <= int(d[1]) for d, r in zip(drive, read)),
+              'gpio: each edge of a 2 ms burst reaches a reader, in order, on time',
               f'driven {drive}, read {read}')
     print(f'# gpio: watcher longest gap between samples {sample_gap_ms(tr.get("harness-watch"))} ms')
     return base
@@ -156,24 +165,27 @@ def check_panel(rep, tr, tag, base, active_low):
               f'gpio: {tag}: backlight on ({on}) only once the first frame is shown '
               f'(on {after:.1f} ms after the last sample before it)',
               f'first frame seen {shown}, backlight sets {light}')
-    blank, unblank = mk.get('blank', 0), mk.get('unblank', 0)
-    off1 = first_after(offs, blank)
-    rep.check(off1 is not None and off1[0] <= unblank and
-              not any(blank <= t <= unblank for t, _ in ons),
+    # A mark was written between its two samples: what follows it came
+    # after the earlier one, what precedes it before the later one.
+    blank, unblank = mk.get('blank', (0, 0)), mk.get('unblank', (0, 0))
+    off1 = first_after(offs, blank[1])
+    rep.check(off1 is not None and off1[0] <= unblank[0] and
+              not any(blank[0] < t < unblank[1] for t, _ in ons),
               f'gpio: {tag}: backlight off ({1 - on}) at BLANK and until UNBLANK', repr(light))
-    rep.check(any(blank <= t <= unblank and v == '1' for t, _, v in watched(watch, 'blanked')),
+    rep.check(any(blank[1] <= t <= unblank[0] and v == '1'
+                  for t, _, v in watched(watch, 'blanked')),
               f'gpio: {tag}: the mem backend shows blanked between BLANK and UNBLANK')
-    before = [f for f in frames if f[0] <= unblank]
+    before = [f for f in frames if f[0] <= unblank[1]]
     count = before[-1][2] if before else 0
-    on2 = first_after(ons, unblank)
-    nxt = first_after(frames, unblank, lambda e: e[2] > count)
+    on2 = first_after(ons, unblank[1])
+    nxt = first_after(frames, unblank[1], lambda e: e[2] > count)
     rep.check(on2 is not None and nxt is not None and nxt[1] < on2[0],
               f'gpio: {tag}: backlight on again after UNBLANK, once the next frame is shown',
               f'next frame seen {nxt}, backlight sets {light}')
     term, exited = mk['term'], mk['exited']
-    rep.check(bool(light) and light[-1][1] != on and term <= light[-1][0] <= exited,
+    rep.check(bool(light) and light[-1][1] != on and term[1] <= light[-1][0] <= exited[0],
               f'gpio: {tag}: backlight off ({1 - on}) at SIGTERM, before the daemon exits',
-              repr(light))
+              f'sets {light}, SIGTERM {term}, exit {exited}')
     why = (disagreement(reset, watched(watch, 'reset')) or
            disagreement(light, watched(watch, 'backlight')))
     rep.check(why is None, f'gpio: {tag}: the watcher\'s levels agree with the kernel trace', why)
@@ -205,7 +217,8 @@ def check_buttons(rep, tr):
         t = int(w[4])
         rep.check(first[0] <= t <= settled[1] + late,
                   f'gpio: buttons: {w[2]} {w[3]} reported at a time between its first edge '
-                  f'and the settling edge + debounce (+{(t - settled[0]) / 1e6:.1f} ms)',
+                  f'and the settling edge + debounce ({(t - first[0]) / 1e6:.2f} ms after '
+                  f'the first edge was driven, {(settled[0] - first[0]) / 1e6:.1f} ms of bounce)',
                   f'time {t}, driven {first} .. {settled}')
 
 

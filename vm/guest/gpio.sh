@@ -61,6 +61,16 @@ wait $probe
 result "libgpiod: four edges read from pulls driven through sysfs" [ $? -eq 0 ]
 send edges-read /tmp/edges-read
 send edges-drive /tmp/edges-drive
+# The buttons' burst below, on a line of its own: each of its edges reaches
+# a reader, so that no event for it is the debounce's doing.
+gpioprobe edges "$sim_chip" probe-in 6 > /tmp/burst-read &
+probe=$!
+while ! grep -q ready /tmp/burst-read; do sleep 0.01; done
+gpiodrive "$sim_dir/sim_gpio6/pull" up 2 down 2 up 2 down 2 up 2 down > /tmp/burst-drive
+wait $probe
+result "libgpiod: the six edges of a 2 ms burst all read" [ $? -eq 0 ]
+send burst-read /tmp/burst-read
+send burst-drive /tmp/burst-drive
 
 # listening PID: wait for rasterd's socket while the daemon runs.
 listening() {
@@ -97,11 +107,11 @@ panel() {
 	result "$tag: a frame presented" frame
 	sleep 0.2
 	mark blank
-	result "$tag: rasterctl blank" rasterctl blank
+	result "$tag: BLANK carried out" panelclient blank
 	mark blanked
 	sleep 0.2
 	mark unblank
-	result "$tag: rasterctl unblank" rasterctl unblank
+	result "$tag: UNBLANK carried out" panelclient unblank
 	mark unblanked
 	sleep 0.3
 	mark present2
@@ -129,9 +139,14 @@ rasterd --backend mem:64x48 --mem-file /tmp/gpio.mem --log-level debug --debounc
 	2> /tmp/rasterd-buttons.log &
 daemon=$!
 result "buttons: daemon listening" listening $daemon
-rasterctl events > /tmp/events 2> /tmp/events.err &
+panelclient events > /tmp/events 2> /tmp/events.err &
 events=$!
-sleep 1
+i=0
+while ! grep -q subscribed /tmp/events && [ $i -lt 200 ]; do
+	sleep 0.05
+	i=$((i + 1))
+done
+result "buttons: a client subscribed to INPUT" grep -q subscribed /tmp/events
 gpiodrive "$sim_dir/sim_gpio2/pull" up 2 down 2 up 2 down 2 up 2 down > /tmp/drive-burst
 sleep 0.2
 gpiodrive "$sim_dir/sim_gpio2/pull" up 150 down > /tmp/drive-clean
