@@ -3,9 +3,7 @@
  * The guest's line watcher. About every millisecond it samples gpio-sim's
  * sim_gpioN/value files, the mem backend's header (whether the file is
  * there, frames shown, blanked) and a FIFO of marks from the test script,
- * and prints one line per change, stamped with the CLOCK_MONOTONIC time of
- * its sample in ns and that of the sample before (the change happened
- * in between; both are the same at the first sample):
+ * and prints one line per change:
  *
  *	T PREV NAME 0|1        a line's level
  *	T PREV mem 1           the mem backend's file appeared
@@ -13,9 +11,12 @@
  *	T PREV blanked 0|1     its blanked flag
  *	T PREV mark TEXT       a line written to the FIFO
  *
- * Every line's level is printed at the first sample. On SIGTERM or SIGINT
- * it prints "T samples N maxgap NS" (the longest time between two
- * samples) and exits.
+ * The change happened between PREV, when the sample before this one
+ * began, and T, when this one ended (CLOCK_MONOTONIC ns; a sample's reads
+ * may be preempted, so neither end alone bounds them). At the first sample
+ * every line's level is printed, PREV being when that sample began. On
+ * SIGTERM or SIGINT it prints "T T samples N maxgap NS" (the longest time
+ * between the starts of two samples) and exits.
  * usage: gpiowatch [-m MEMFILE] [-c FIFO] NAME=VALUEFILE...
  */
 #include <errno.h>
@@ -39,21 +40,27 @@
 struct line {
 	const char *name;
 	int fd;
-	int level; /* -1 before the first sample */
+	int level; /* as last printed; -1 before the first sample */
+	int read;  /* as this sample read it */
 };
 
 struct mem {
 	const char *path;
 	const struct mem_header *h; /* NULL until the file holds a header */
-	bool seen;
-	int64_t frame;
-	int blanked;
+	bool seen, seen_read;
+	int64_t frame, frame_read;
+	int blanked, blanked_read;
 };
 
 struct marks {
 	int fd;
 	char buf[256];
 	size_t len;
+};
+
+/* This sample's end and the previous one's start. */
+struct when {
+	int64_t t, prev;
 };
 
 static volatile sig_atomic_t stop;
@@ -72,29 +79,23 @@ static int64_t now_ns(void)
 	return (int64_t)ts.tv_sec * 1000000000 + ts.tv_nsec;
 }
 
-/* One sample's time and the one before it. */
-struct when {
-	int64_t t, prev;
-};
+static void report(struct when w, const char *name, int64_t value)
+{
+	printf("%" PRId64 " %" PRId64 " %s %" PRId64 "\n", w.t, w.prev, name, value);
+}
 
-#define WHEN_FMT "%" PRId64 " %" PRId64
-#define WHEN_ARGS(w) (w).t, (w).prev
-
-static bool sample_line(struct line *l, struct when w)
+static bool read_line(struct line *l)
 {
 	char c;
 
 	if (pread(l->fd, &c, 1, 0) != 1 || (c != '0' && c != '1'))
 		return false;
-	if (c - '0' != l->level) {
-		l->level = c - '0';
-		printf(WHEN_FMT " %s %d\n", WHEN_ARGS(w), l->name, l->level);
-	}
+	l->read = c - '0';
 	return true;
 }
 
 /* Map the header once the file is there and holds one. */
-static void mem_open(struct mem *m, struct when w)
+static void mem_open(struct mem *m)
 {
 	struct stat st;
 	void *p;
@@ -102,10 +103,7 @@ static void mem_open(struct mem *m, struct when w)
 
 	if (fd < 0)
 		return;
-	if (!m->seen) {
-		m->seen = true;
-		printf(WHEN_FMT " mem 1\n", WHEN_ARGS(w));
-	}
+	m->seen_read = true;
 	if (fstat(fd, &st) == 0 && st.st_size >= (off_t)sizeof(struct mem_header)) {
 		p = mmap(NULL, sizeof(struct mem_header), PROT_READ, MAP_SHARED, fd, 0);
 		if (p != MAP_FAILED)
@@ -114,44 +112,55 @@ static void mem_open(struct mem *m, struct when w)
 	close(fd);
 }
 
-static void sample_mem(struct mem *m, struct when w)
+static void read_mem(struct mem *m)
 {
-	int64_t frame;
-	int blanked;
-
 	if (!m->path)
 		return;
 	if (!m->h)
-		mem_open(m, w);
+		mem_open(m);
 	if (!m->h)
 		return;
-	frame = (int64_t)__atomic_load_n(&m->h->frame, __ATOMIC_ACQUIRE);
-	blanked = (int)__atomic_load_n(&m->h->blanked, __ATOMIC_ACQUIRE);
-	if (frame != m->frame) {
-		m->frame = frame;
-		printf(WHEN_FMT " frame %" PRId64 "\n", WHEN_ARGS(w), frame);
+	m->frame_read = (int64_t)__atomic_load_n(&m->h->frame, __ATOMIC_ACQUIRE);
+	m->blanked_read = (int)__atomic_load_n(&m->h->blanked, __ATOMIC_ACQUIRE);
+}
+
+static void report_mem(struct mem *m, struct when w)
+{
+	if (m->seen_read && !m->seen) {
+		m->seen = true;
+		report(w, "mem", 1);
 	}
-	if (blanked != m->blanked) {
-		m->blanked = blanked;
-		printf(WHEN_FMT " blanked %d\n", WHEN_ARGS(w), blanked);
+	if (!m->h)
+		return;
+	if (m->frame_read != m->frame) {
+		m->frame = m->frame_read;
+		report(w, "frame", m->frame);
+	}
+	if (m->blanked_read != m->blanked) {
+		m->blanked = m->blanked_read;
+		report(w, "blanked", m->blanked);
 	}
 }
 
-static void sample_marks(struct marks *k, struct when w)
+static void read_marks(struct marks *k)
 {
 	ssize_t n;
-	char *nl;
 
 	if (k->fd < 0)
 		return;
 	n = read(k->fd, k->buf + k->len, sizeof(k->buf) - 1 - k->len);
-	if (n <= 0)
-		return;
-	k->len += (size_t)n;
+	if (n > 0)
+		k->len += (size_t)n;
+}
+
+static void report_marks(struct marks *k, struct when w)
+{
+	char *nl;
+
 	k->buf[k->len] = '\0';
 	while ((nl = strchr(k->buf, '\n'))) {
 		*nl = '\0';
-		printf(WHEN_FMT " mark %s\n", WHEN_ARGS(w), k->buf);
+		printf("%" PRId64 " %" PRId64 " mark %s\n", w.t, w.prev, k->buf);
 		k->len -= (size_t)(nl + 1 - k->buf);
 		memmove(k->buf, nl + 1, k->len + 1);
 	}
@@ -210,20 +219,29 @@ int main(int argc, char **argv)
 	clock_gettime(CLOCK_MONOTONIC, &next);
 	while (!stop) {
 		int64_t t = now_ns();
-		struct when w = { .t = t, .prev = last ? last : t };
+		struct when w = { .prev = last ? last : t };
 
 		if (last && t - last > maxgap)
 			maxgap = t - last;
 		last = t;
 		samples++;
-		sample_mem(&mem, w);
+		read_mem(&mem);
 		for (size_t i = 0; i < nlines; i++) {
-			if (!sample_line(&lines[i], w)) {
+			if (!read_line(&lines[i])) {
 				fprintf(stderr, "gpiowatch: cannot read %s\n", lines[i].name);
 				return 1;
 			}
 		}
-		sample_marks(&marks, w);
+		read_marks(&marks);
+		w.t = now_ns();
+		report_mem(&mem, w);
+		for (size_t i = 0; i < nlines; i++) {
+			if (lines[i].read != lines[i].level) {
+				lines[i].level = lines[i].read;
+				report(w, lines[i].name, lines[i].level);
+			}
+		}
+		report_marks(&marks, w);
 		fflush(stdout);
 		next.tv_nsec += PERIOD_NS;
 		if (next.tv_nsec >= 1000000000) {
