@@ -32,17 +32,29 @@ class Traces:
         return self.data.get(name, [])
 
 
-def kernel_sets(lines, gpio):
-    """(time ns, value) of every 'set' of global GPIO gpio in trace lines."""
+def trace_events(lines, event):
+    """(time ns, the words after 'EVENT:') of each EVENT in trace lines."""
     out = []
     for w in lines:
-        if 'gpio_value:' not in w:
+        if event + ':' not in w:
             continue
-        i = w.index('gpio_value:')
+        i = w.index(event + ':')
         sec, _, usec = w[i - 1].rstrip(':').partition('.')
-        if int(w[i + 1]) == gpio and w[i + 2] == 'set':
-            out.append((int(sec) * 1_000_000_000 + int(usec.ljust(9, '0')[:9]), int(w[i + 3])))
+        out.append((int(sec) * 1_000_000_000 + int(usec.ljust(9, '0')[:9]), w[i + 1:]))
     return out
+
+
+def kernel_sets(lines, gpio):
+    """(time ns, value) of every 'set' of global GPIO gpio in trace lines."""
+    return [(t, int(w[2])) for t, w in trace_events(lines, 'gpio_value')
+            if len(w) >= 3 and int(w[0]) == gpio and w[1] == 'set']
+
+
+def kernel_flips(lines):
+    """The page flips the kernel completed, as (time, time, count so far)
+    like the watcher's frames (exact times: both bounds the same)."""
+    flips = trace_events(lines, 'drm_vblank_event_delivered')
+    return [(t, t, i + 1) for i, (t, _) in enumerate(flips)]
 
 
 def watched(lines, name):
@@ -124,10 +136,12 @@ def first_after(seq, t, pred=lambda e: True):
     return next((e for e in seq if e[0] >= t and pred(e)), None)
 
 
-def check_panel(rep, tr, tag, base, active_low):
+def check_panel(rep, tr, tag, base, active_low, drm=False):
     """Reset pulsed and released before the mem file exists; backlight on
     only once a frame is shown, off at BLANK, on after UNBLANK once the
-    next frame is shown, off at SIGTERM; levels inverted when active-low."""
+    next frame is shown, off at SIGTERM; levels inverted when active-low.
+    On drm, a frame is shown when the kernel delivers its page flip event
+    (and the mem file's checks do not apply)."""
     on = 0 if active_low else 1
     watch = tr.get(f'{tag}-watch')
     trace = tr.get(f'{tag}-trace')
@@ -137,6 +151,9 @@ def check_panel(rep, tr, tag, base, active_low):
     if not mk.get('start') or not mk.get('exited'):
         rep.check(False, f'gpio: {tag}: the guest ran the whole sequence', repr(mk))
         return
+    steps = sorted(mk.items(), key=lambda kv: kv[1][0])
+    print(f'# gpio: {tag}: ' + ', '.join(f'{k} {(t - mk["start"][0]) / 1e9:.2f} s'
+                                          for k, (t, _) in steps))
     # The line may be requested at its released level first; then one
     # assertion, one release, and no other.
     first = next((i for i, (_, v) in enumerate(reset) if v == on), None)
@@ -147,7 +164,9 @@ def check_panel(rep, tr, tag, base, active_low):
               repr(reset))
     mem = watched(watch, 'mem')
     frames = [(t, p, int(v)) for t, p, v in watched(watch, 'frame')]
-    if len(pulse) == 2 and mem:
+    if drm:
+        frames = kernel_flips(trace)
+    elif len(pulse) == 2 and mem:
         width = (pulse[1][0] - pulse[0][0]) / 1e6
         gap = (mem[0][0] - pulse[1][0]) / 1e6
         rep.check(mem[0][1] > pulse[1][0],
@@ -172,9 +191,10 @@ def check_panel(rep, tr, tag, base, active_low):
     rep.check(off1 is not None and off1[0] <= unblank[0] and
               not any(blank[0] < t < unblank[1] for t, _ in ons),
               f'gpio: {tag}: backlight off ({1 - on}) at BLANK and until UNBLANK', repr(light))
-    rep.check(any(blank[1] <= t <= unblank[0] and v == '1'
-                  for t, _, v in watched(watch, 'blanked')),
-              f'gpio: {tag}: the mem backend shows blanked between BLANK and UNBLANK')
+    if not drm:
+        rep.check(any(blank[1] <= t <= unblank[0] and v == '1'
+                      for t, _, v in watched(watch, 'blanked')),
+                  f'gpio: {tag}: the mem backend shows blanked between BLANK and UNBLANK')
     before = [f for f in frames if f[0] <= unblank[1]]
     count = before[-1][2] if before else 0
     on2 = first_after(ons, unblank[1])
@@ -232,4 +252,5 @@ def scenario(rep, args, run_guest, display):
         return
     check_panel(rep, tr, 'panel', base, False)
     check_panel(rep, tr, 'panel-low', base, True)
+    check_panel(rep, tr, 'panel-drm', base, False, drm=True)
     check_buttons(rep, tr)

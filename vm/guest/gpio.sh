@@ -86,9 +86,9 @@ frame() {
 	printf 'clear 0xff336699\ncolor 0xffffcc00\nrect 4 4 20 10\npresent\nsync\n' | rasterctl run -
 }
 
-# panel TAG FLAG: rasterd with reset and backlight (FLAG "" or ":active-low";
-# the lines' pulls at their inactive level): first frame, BLANK, UNBLANK, a
-# frame, SIGTERM, each step marked for the host.
+# panel TAG FLAG SPEC: rasterd --backend SPEC with reset and backlight
+# (FLAG "" or ":active-low"; the lines' pulls at their inactive level):
+# first frame, BLANK, UNBLANK, a frame, SIGTERM, each step marked.
 panel() {
 	local tag=$1 flag=$2 pull=pull-down daemon rc
 	[ -n "$flag" ] && pull=pull-up
@@ -97,7 +97,7 @@ panel() {
 	rm -f "$RASTERD_SOCKET"
 	watch "$tag" reset=0 backlight=1
 	mark start
-	rasterd --backend mem:64x48 --mem-file /tmp/gpio.mem --log-level debug \
+	rasterd --backend "$3" --log-level debug \
 		--gpio-reset "$sim_chip:lcd-reset$flag" \
 		--gpio-backlight "$sim_chip:lcd-backlight$flag" 2> /tmp/rasterd-$tag.log &
 	daemon=$!
@@ -127,14 +127,17 @@ panel() {
 	cat /tmp/rasterd-$tag.log
 	unwatch "$tag"
 }
-panel panel ""
-panel panel-low ":active-low"
+panel panel "" mem:64x48,file=/tmp/gpio.mem
+panel panel-low ":active-low" mem:64x48,file=/tmp/gpio.mem
+# On virtio-gpu, the screen's side is the kernel's own record of the page
+# flips it completed (drm_vblank_event_delivered).
+panel panel-drm "" drm
 
 # Buttons: ok active-high (pressed when pulled up), back active-low.
 echo pull-down > "$sim_dir/sim_gpio2/pull"
 echo pull-up > "$sim_dir/sim_gpio3/pull"
 rm -f "$RASTERD_SOCKET"
-rasterd --backend mem:64x48 --mem-file /tmp/gpio.mem --log-level debug --debounce-ms 30 \
+rasterd --backend mem:64x48,file=/tmp/gpio.mem --log-level debug --debounce-ms 30 \
 	--gpio-button "ok=$sim_chip:btn-ok" --gpio-button "back=$sim_chip:3:active-low" \
 	2> /tmp/rasterd-buttons.log &
 daemon=$!

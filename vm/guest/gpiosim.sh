@@ -27,13 +27,15 @@ gpiosim_make() {
 	[ -c "/dev/$sim_chip" ] && [ -n "$sim_base" ]
 }
 
-# trace_start: the kernel records every GPIO output value set from now on,
-# stamped with CLOCK_MONOTONIC ("mono"), like the watcher's samples.
+# trace_start: the kernel records every GPIO output value set and every
+# DRM page flip event it delivers from now on, stamped with CLOCK_MONOTONIC
+# ("mono"), like the watcher's samples.
 trace_start() {
 	local t=/sys/kernel/tracing
 	[ -d $t/events ] || mount -t tracefs none $t
 	echo mono > $t/trace_clock
 	echo 1 > $t/events/gpio/gpio_value/enable
+	echo 1 > $t/events/drm/drm_vblank_event_delivered/enable
 	echo > $t/trace
 }
 
@@ -45,8 +47,8 @@ send() {
 	done < "$2"
 }
 
-# trace_send NAME: the recorded gpio_value events to the host.
+# trace_send NAME: the recorded events to the host.
 trace_send() {
-	grep 'gpio_value:' /sys/kernel/tracing/trace > /tmp/trace-$1
+	grep -E 'gpio_value:|drm_vblank_event_delivered:' /sys/kernel/tracing/trace > /tmp/trace-$1
 	send "$1-trace" /tmp/trace-$1
 }
