@@ -10,7 +10,7 @@ guest's programs took around what they did (marks, writes, sets)."""
 LINES = ['lcd-reset', 'lcd-backlight', 'btn-ok', 'btn-back', 'held', 'probe-out',
          'probe-in', 'spare']
 RESET, BACKLIGHT, PROBE_OUT = 0, 1, 5
-DEBOUNCE_MS = 30
+DEBOUNCE_MS = 60
 # How late a button's reported time may come after the edge that settled
 # it, beyond the debounce: the daemon's wake-up under TCG.
 EVENT_SLACK_NS = 50_000_000

@@ -137,7 +137,7 @@ panel panel-drm "" drm
 echo pull-down > "$sim_dir/sim_gpio2/pull"
 echo pull-up > "$sim_dir/sim_gpio3/pull"
 rm -f "$RASTERD_SOCKET"
-rasterd --backend mem:64x48,file=/tmp/gpio.mem --log-level debug --debounce-ms 30 \
+rasterd --backend mem:64x48,file=/tmp/gpio.mem --log-level debug --debounce-ms 60 \
 	--gpio-button "ok=$sim_chip:btn-ok" --gpio-button "back=$sim_chip:3:active-low" \
 	2> /tmp/rasterd-buttons.log &
 daemon=$!
@@ -152,11 +152,11 @@ done
 result "buttons: a client subscribed to INPUT" grep -q subscribed /tmp/events
 gpiodrive "$sim_dir/sim_gpio2/pull" up 2 down 2 up 2 down 2 up 2 down > /tmp/drive-burst
 sleep 0.2
-gpiodrive "$sim_dir/sim_gpio2/pull" up 150 down > /tmp/drive-clean
+gpiodrive "$sim_dir/sim_gpio2/pull" up 200 down > /tmp/drive-clean
 sleep 0.2
-gpiodrive "$sim_dir/sim_gpio2/pull" up 3 down 3 up 150 down 3 up 3 down > /tmp/drive-bouncy
+gpiodrive "$sim_dir/sim_gpio2/pull" up 3 down 3 up 200 down 3 up 3 down > /tmp/drive-bouncy
 sleep 0.2
-gpiodrive "$sim_dir/sim_gpio3/pull" down 120 up > /tmp/drive-back
+gpiodrive "$sim_dir/sim_gpio3/pull" down 200 up > /tmp/drive-back
 sleep 0.3
 kill -INT $events
 wait $events
