@@ -16,6 +16,8 @@ $(VM_DIR)/gpiowatch $(VM_DIR)/gpiodrive: $(VM_DIR)/%: vm/%.c
 	@mkdir -p $(dir $@)
 	$(CC) $(WARN) -D_GNU_SOURCE -Idaemon -O2 -static -o $@ $<
 
+$(VM_DIR)/gpiowatch: daemon/backends/mem_format.h
+
 $(VM_DIR)/gpioprobe: $(B)/vm/gpioprobe.o
 	$(CC) $(LDFLAGS) -o $@ $^ $(shell $(PKG_CONFIG) --libs libgpiod)
 
