@@ -129,8 +129,8 @@ static void fake_close(struct gpio_line *l)
 	note("close %s", l->name);
 }
 
-static const struct gpio_ops fake_gpio = {fake_open_output, fake_set,	     fake_open_input,
-					  fake_get,	    fake_fd,	     fake_read_event,
+static const struct gpio_ops fake_gpio = {fake_open_output, fake_set, fake_open_input,
+					  fake_get,	    fake_fd,  fake_read_event,
 					  fake_close};
 
 static int open_lines(void)
@@ -313,8 +313,8 @@ static void backlight_follows_frames_blanks_and_the_end(void)
 	CHECK(panel_blank(p, true, 2 * S) == 0, "blank");
 	off_at = find("set bl 0");
 	blank_at = find("blank 1");
-	CHECK(off_at >= 0 && blank_at > off_at, "backlight off at %d, backend blanked at %d", off_at,
-	      blank_at);
+	CHECK(off_at >= 0 && blank_at > off_at, "backlight off at %d, backend blanked at %d",
+	      off_at, blank_at);
 	CHECK(npowers == 1 && powers[0].blanked == 1 && powers[0].reason == PROTO_POWER_REQUEST,
 	      "POWER after BLANK: %d", npowers);
 	panel_presented(p, 3 * S);
@@ -466,6 +466,53 @@ static void a_held_press_reports_once_with_its_first_edge(void)
 	panel_destroy(p);
 }
 
+/* The kernel's edge queue overflowed and the last edge was lost: the line's value decides. */
+static void a_lost_last_edge_is_read_from_the_line(void)
+{
+	struct panel *p;
+
+	reset_fakes();
+	p = button_panel(1, 20, 0);
+	CHECK(p, "create");
+	if (!p)
+		return;
+	push_edge(0, true, 1 * S);
+	push_edge(0, false, 1 * S + 2 * MS);
+	deliver(p, 0);
+	lines[1].value = true; /* pressed, with no edge to say so */
+	panel_tick(p, 2 * S);
+	CHECK(ninputs == 1 && inputs[0].pressed == 1 && inputs[0].time_ns == 1 * S,
+	      "%d events, first {%u, %llu}", ninputs, ninputs ? inputs[0].pressed : 9,
+	      ninputs ? (unsigned long long)inputs[0].time_ns : 0ull);
+	panel_destroy(p);
+}
+
+/* An edge stamped on another clock (CLOCK_REALTIME before Linux 5.7) gets the time it was read. */
+static void an_edge_off_the_clock_gets_its_read_time(void)
+{
+	struct panel *p;
+
+	reset_fakes();
+	p = button_panel(1, 20, 0);
+	CHECK(p, "create");
+	if (!p)
+		return;
+	push_edge(0, true, 1700000000ull * S);
+	panel_button_ready(p, 0, 50 * S);
+	CHECK(panel_deadline(p) == 50 * S + 20 * MS, "deadline %llu",
+	      (unsigned long long)panel_deadline(p));
+	panel_tick(p, 50 * S + 20 * MS);
+	CHECK(ninputs == 1 && inputs[0].time_ns == 50 * S, "%d events, time %llu", ninputs,
+	      ninputs ? (unsigned long long)inputs[0].time_ns : 0ull);
+	/* one 9 s old is kept */
+	push_edge(0, false, 51 * S);
+	panel_button_ready(p, 0, 60 * S);
+	panel_tick(p, 61 * S);
+	CHECK(ninputs == 2 && inputs[1].time_ns == 51 * S, "time %llu",
+	      ninputs > 1 ? (unsigned long long)inputs[1].time_ns : 0ull);
+	panel_destroy(p);
+}
+
 /*
  * The reference: split the whole edge sequence into bursts (edges less
  * than debounce apart), and report each burst whose last value differs
@@ -525,15 +572,16 @@ static void random_bursts_match_the_reference(void)
 		n = reference(&lines[1], debounce, want);
 		CHECK(ninputs == n, "round %d: %d events, the reference %d", round, ninputs, n);
 		for (int k = 0; k < n && k < ninputs; k++) {
-			if ((inputs[k].pressed != want[k].pressed || inputs[k].time_ns != want[k].t) &&
+			if ((inputs[k].pressed != want[k].pressed ||
+			     inputs[k].time_ns != want[k].t) &&
 			    worst++ < 3)
 				CHECK(0, "round %d event %d: {%u, %llu}, want {%d, %llu}", round, k,
 				      inputs[k].pressed, (unsigned long long)inputs[k].time_ns,
 				      want[k].pressed, (unsigned long long)want[k].t);
 		}
 		for (int k = 1; k < ninputs; k++)
-			CHECK(inputs[k].pressed != inputs[k - 1].pressed, "round %d: twice the same",
-			      round);
+			CHECK(inputs[k].pressed != inputs[k - 1].pressed,
+			      "round %d: twice the same", round);
 		panel_destroy(p);
 	}
 	CHECK(worst == 0, "%d mismatches", worst);
@@ -552,7 +600,8 @@ static void idle_timeout_blanks_and_wakes(void)
 	bl = line_named("bl");
 	CHECK(panel_deadline(p) == UINT64_MAX, "the idle timeout runs before the first frame");
 	panel_presented(p, 10 * S);
-	CHECK(panel_deadline(p) == 15 * S, "idle deadline %llu", (unsigned long long)panel_deadline(p));
+	CHECK(panel_deadline(p) == 15 * S, "idle deadline %llu",
+	      (unsigned long long)panel_deadline(p));
 	panel_presented(p, 12 * S);
 	CHECK(panel_deadline(p) == 17 * S, "a frame did not restart the timeout");
 	panel_tick(p, 17 * S - 1);
@@ -661,6 +710,8 @@ int main(void)
 	RUN(backlight_follows_frames_blanks_and_the_end);
 	RUN(short_bursts_report_nothing);
 	RUN(a_held_press_reports_once_with_its_first_edge);
+	RUN(a_lost_last_edge_is_read_from_the_line);
+	RUN(an_edge_off_the_clock_gets_its_read_time);
 	RUN(random_bursts_match_the_reference);
 	RUN(idle_timeout_blanks_and_wakes);
 	RUN(blank_and_brightness_need_something_to_do_them);
