@@ -9,8 +9,8 @@ VM_TOOLS  := $(VM_DIR)/probe $(VM_DIR)/present $(VM_DIR)/session $(VM_DIR)/holdm
 		$(VM_DIR)/vmbench
 
 # gpio-sim's lines from the guest: the watcher and the pull driver (static,
-# like probe), the libgpiod probe; the panel client.
-VM_TOOLS  += $(VM_DIR)/gpiowatch $(VM_DIR)/gpiodrive $(VM_DIR)/gpioprobe $(VM_DIR)/panelclient
+# like probe), the libgpiod probe.
+VM_TOOLS  += $(VM_DIR)/gpiowatch $(VM_DIR)/gpiodrive $(VM_DIR)/gpioprobe
 
 $(VM_DIR)/gpiowatch $(VM_DIR)/gpiodrive: $(VM_DIR)/%: vm/%.c
 	@mkdir -p $(dir $@)
@@ -22,9 +22,6 @@ $(VM_DIR)/gpioprobe: $(B)/vm/gpioprobe.o
 	$(CC) $(LDFLAGS) -o $@ $^ $(shell $(PKG_CONFIG) --libs libgpiod)
 
 $(B)/vm/gpioprobe.o: CPPFLAGS += $(shell $(PKG_CONFIG) --cflags libgpiod)
-
-$(VM_DIR)/panelclient: $(B)/vm/panelclient.o $(CLIENT_A)
-	$(CC) $(LDFLAGS) -o $@ $^
 
 $(B)/tests/test_fbdev_format: $(B)/daemon/backends/fbdev_format.o $(B)/daemon/convert.o
 

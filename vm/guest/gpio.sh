@@ -107,11 +107,11 @@ panel() {
 	result "$tag: a frame presented" frame
 	sleep 0.2
 	mark blank
-	result "$tag: BLANK carried out" panelclient blank
+	result "$tag: rasterctl blank" rasterctl blank
 	mark blanked
 	sleep 0.2
 	mark unblank
-	result "$tag: UNBLANK carried out" panelclient unblank
+	result "$tag: rasterctl unblank" rasterctl unblank
 	mark unblanked
 	sleep 0.3
 	mark present2
@@ -142,14 +142,17 @@ rasterd --backend mem:64x48,file=/tmp/gpio.mem --log-level debug --debounce-ms 6
 	2> /tmp/rasterd-buttons.log &
 daemon=$!
 result "buttons: daemon listening" listening $daemon
-panelclient events > /tmp/events 2> /tmp/events.err &
+rasterctl events > /tmp/events 2> /tmp/events.err &
 events=$!
+# Subscribed once a BLANK asked after it started comes back as POWER.
 i=0
-while ! grep -q subscribed /tmp/events && [ $i -lt 200 ]; do
-	sleep 0.05
+while ! grep -q 'power blanked=1' /tmp/events && [ $i -lt 50 ]; do
+	rasterctl blank unblank
+	sleep 0.1
 	i=$((i + 1))
 done
-result "buttons: a client subscribed to INPUT" grep -q subscribed /tmp/events
+result "buttons: rasterctl events subscribed (a BLANK came back as POWER)" \
+	grep -q 'power blanked=1' /tmp/events
 gpiodrive "$sim_dir/sim_gpio2/pull" up 2 down 2 up 2 down 2 up 2 down > /tmp/drive-burst
 sleep 0.2
 gpiodrive "$sim_dir/sim_gpio2/pull" up 200 down > /tmp/drive-clean
