@@ -2,7 +2,7 @@
 # gpio-sim (built out of tree): a chip made through configfs, proved with
 # libgpiod, the watcher and the kernel's trace; then rasterd's reset and
 # backlight lines, its buttons and its start-up errors on it. What the
-# host checks is sent to it as traces (see check.py's scenario_gpio).
+# host checks is sent to it as traces (vm/gpiocheck.py checks them).
 . /vm/gpiosim.sh
 export RASTERD_SOCKET=/run/rasterd/rasterd.sock
 result "gpio-sim: the module loads" modprobe gpio-sim
@@ -36,6 +36,13 @@ mark() {
 	echo "$*" >&7
 }
 
+# says FILE WORD PID: wait until FILE has WORD while PID runs.
+says() {
+	while ! grep -q "$2" "$1" && kill -0 "$3" 2>/dev/null; do
+		sleep 0.01
+	done
+}
+
 # unwatch TAG: stop the watcher, send its record and the kernel's.
 unwatch() {
 	sleep 0.05
@@ -55,7 +62,7 @@ unwatch harness
 send harness-out /tmp/harness-out
 gpioprobe edges "$sim_chip" probe-in 4 > /tmp/edges-read &
 probe=$!
-while ! grep -q ready /tmp/edges-read; do sleep 0.01; done
+says /tmp/edges-read ready $probe
 gpiodrive "$sim_dir/sim_gpio6/pull" up 30 down 30 up 30 down > /tmp/edges-drive
 wait $probe
 result "libgpiod: four edges read from pulls driven through sysfs" [ $? -eq 0 ]
@@ -65,7 +72,7 @@ send edges-drive /tmp/edges-drive
 # a reader, so that no event for it is the debounce's doing.
 gpioprobe edges "$sim_chip" probe-in 6 > /tmp/burst-read &
 probe=$!
-while ! grep -q ready /tmp/burst-read; do sleep 0.01; done
+says /tmp/burst-read ready $probe
 gpiodrive "$sim_dir/sim_gpio6/pull" up 2 down 2 up 2 down 2 up 2 down > /tmp/burst-drive
 wait $probe
 result "libgpiod: the six edges of a 2 ms burst all read" [ $? -eq 0 ]
@@ -189,8 +196,9 @@ refused() {
 }
 mkfifo /tmp/hold
 gpioprobe hold "$sim_chip" held < /tmp/hold > /tmp/hold.out &
+holder=$!
 exec 8> /tmp/hold
-while ! grep -q held /tmp/hold.out; do sleep 0.01; done
+says /tmp/hold.out held $holder
 result "errors: a line held by another consumer is refused, naming the line and its holder" \
 	refused "$sim_chip held gpioprobe" --gpio-backlight "$sim_chip:held"
 exec 8>&-
