@@ -43,7 +43,10 @@ if grep -q irq_to_desc "$dir.tmp/irq_sim.c"; then
 	exit 1
 fi
 printf 'obj-m := gpio-sim.o\ngpio-sim-y := gpio-sim-main.o irq_sim.o\n' > "$dir.tmp/Kbuild"
-make -s -j2 -C "/lib/modules/$kver/build" M="$(cd "$dir.tmp" && pwd)" modules >&2
+# Not the variables of the make that runs this (CC=clang, sanitizer
+# LDFLAGS): the module is built as the kernel was.
+env -u MAKEFLAGS -u MAKELEVEL -u MFLAGS \
+	make -s -j2 -C "/lib/modules/$kver/build" M="$(cd "$dir.tmp" && pwd)" modules >&2
 rm -rf "$dir"
 mv "$dir.tmp" "$dir"
 echo "vm: gpio-sim built in $(($(date +%s) - start)) s" >&2
