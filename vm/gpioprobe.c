@@ -79,7 +79,7 @@ static int out(struct gpiod_line *line, int argc, char **argv)
 
 static int edges(struct gpiod_line *line, int count)
 {
-	const struct timespec timeout = { .tv_sec = 5 };
+	const struct timespec timeout = {.tv_sec = 5};
 	struct gpiod_line_event ev;
 
 	if (gpiod_line_request_both_edges_events(line, CONSUMER) < 0)

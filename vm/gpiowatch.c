@@ -194,8 +194,8 @@ static int open_line(struct line *l, char *arg)
 int main(int argc, char **argv)
 {
 	struct line lines[MAX_LINES];
-	struct mem mem = { .frame = -1, .blanked = -1 };
-	struct marks marks = { .fd = -1 };
+	struct mem mem = {.frame = -1, .blanked = -1};
+	struct marks marks = {.fd = -1};
 	size_t nlines = 0, samples = 0;
 	int64_t last = 0, maxgap = 0;
 	struct timespec next;
@@ -219,7 +219,7 @@ int main(int argc, char **argv)
 	clock_gettime(CLOCK_MONOTONIC, &next);
 	while (!stop) {
 		int64_t t = now_ns();
-		struct when w = { .prev = last ? last : t };
+		struct when w = {.prev = last ? last : t};
 
 		if (last && t - last > maxgap)
 			maxgap = t - last;
