@@ -128,7 +128,8 @@ def check_harness(rep, tr):
               all(int(d[0]) <= int(r[0]) <= int(d[1]) for d, r in zip(drive, read)),
               'gpio: each edge of a 2 ms burst reaches a reader, in order, on time',
               f'driven {drive}, read {read}')
-    print(f'# gpio: watcher longest gap between samples {sample_gap_ms(tr.get("harness-watch"))} ms')
+    gap = sample_gap_ms(tr.get('harness-watch'))
+    print(f'# gpio: watcher longest gap between samples {gap} ms')
     return base
 
 
@@ -216,13 +217,15 @@ def check_buttons(rep, tr):
     reported at a time consistent with the edge that settled it."""
     events = [w for w in tr.get('events') if w and w[0] == 'input']
     got = [(w[2], w[3]) for w in events if len(w) >= 5]
-    want = [('ok', 'pressed'), ('ok', 'released')] * 2 + [('back', 'pressed'), ('back', 'released')]
+    want = ([('ok', 'pressed'), ('ok', 'released')] * 2 +
+            [('back', 'pressed'), ('back', 'released')])
     rep.check(got == want, 'gpio: buttons: one pressed and one released INPUT event per press, '
               'none for a burst shorter than the debounce', repr(tr.get('events')))
     burst = tr.get('drive-burst')
     span = (int(burst[-1][1]) - int(burst[0][0])) / 1e6 if burst else None
     rep.check(span is not None and span < DEBOUNCE_MS,
-              f'gpio: buttons: the burst lasted {span} ms, less than the {DEBOUNCE_MS} ms debounce')
+              f'gpio: buttons: the burst lasted {span} ms, '
+              f'less than the {DEBOUNCE_MS} ms debounce')
     if got != want:
         return
     # Each event: the writes from the first edge of its change to the one

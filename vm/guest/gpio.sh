@@ -208,6 +208,8 @@ result "errors: a missing line name is refused by name" \
 result "errors: a line number past the chip's end is refused by name" \
 	refused "$sim_chip 8" --gpio-backlight "$sim_chip:8"
 result "errors: one line given to two buttons is refused by name (the kernel's busy)" \
-	refused "$sim_chip btn-ok rasterd" --gpio-button "a=$sim_chip:2" --gpio-button "b=$sim_chip:btn-ok"
+	refused "$sim_chip btn-ok rasterd" \
+	--gpio-button "a=$sim_chip:2" --gpio-button "b=$sim_chip:btn-ok"
 result "errors: the backlight on the reset's line is refused by name" \
-	refused "$sim_chip lcd-reset rasterd" --gpio-reset "$sim_chip:0" --gpio-backlight "$sim_chip:lcd-reset"
+	refused "$sim_chip lcd-reset rasterd" \
+	--gpio-reset "$sim_chip:0" --gpio-backlight "$sim_chip:lcd-reset"
