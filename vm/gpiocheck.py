@@ -245,6 +245,46 @@ def check_buttons(rep, tr):
                   f'time {t}, driven {first} .. {settled}')
 
 
+def check_idle(rep, tr, base):
+    """--idle-timeout 1: a second after the last frame shown the backlight
+    goes off and POWER says idle; a press wakes it (POWER wake, the press
+    reported) and the backlight comes back once a frame is shown."""
+    watch = tr.get('idle-watch')
+    light = kernel_sets(tr.get('idle-trace'), base + BACKLIGHT)
+    frames = [(t, p, int(v)) for t, p, v in watched(watch, 'frame')]
+    press = marks(watch).get('press')
+    drive = tr.get('idle-drive')
+    if not press or not drive or not light:
+        rep.check(False, 'gpio: idle: the guest ran the whole sequence', repr((press, light)))
+        return
+    pressed = int(drive[0][0])
+    off = [t for t, v in light if v == 0 and t < pressed]
+    shown = [f for f in frames if off and f[0] < off[-1]]
+    if off and shown:
+        late = (off[-1] - shown[-1][0]) / 1e6
+        rep.check(shown[-1][1] + 1_000_000_000 < off[-1] < shown[-1][0] + 1_200_000_000,
+                  f'gpio: idle: backlight off a second after the last frame shown '
+                  f'({late:.0f} ms)', f'last frame {shown[-1]}, backlight sets {light}')
+    else:
+        rep.check(False, 'gpio: idle: backlight off a second after the last frame shown',
+                  f'frames {frames}, backlight sets {light}')
+    on = next((t for t, v in light if v == 1 and t > pressed), None)
+    nxt = next((f for f in frames if f[0] > pressed), None)
+    rep.check(on is not None and nxt is not None and nxt[1] < on,
+              'gpio: idle: after a press the backlight is on again once a frame is shown',
+              f'frames {frames}, backlight sets {light}, press driven at {pressed}')
+    events = [' '.join(w) for w in tr.get('idle-events')]
+    tail = [e for e in events if 'reason=request' not in e]
+    # The wake and the press it reports come in either order.
+    kinds = [' '.join(e.split()[:4]) for e in tail]
+    rep.check(len(kinds) == 4 and kinds[0] == 'power blanked=1 brightness=none reason=idle' and
+              sorted(kinds[1:3]) == ['input 0 ok pressed',
+                                     'power blanked=0 brightness=none reason=wake'] and
+              kinds[3] == 'input 0 ok released',
+              'gpio: idle: POWER idle, then POWER wake with the press, then the release',
+              repr(events))
+
+
 def scenario(rep, args, run_guest, display):
     tr = Traces()
     run_guest(rep, args, 'gpio', display, 'virtio_gpu', 'gpio', handler=tr.handler,
@@ -257,3 +297,4 @@ def scenario(rep, args, run_guest, display):
     check_panel(rep, tr, 'panel-low', base, True)
     check_panel(rep, tr, 'panel-drm', base, False, drm=True)
     check_buttons(rep, tr)
+    check_idle(rep, tr, base)

@@ -180,6 +180,39 @@ wait $daemon
 result "buttons: daemon exited with status 0 on SIGTERM" [ $? -eq 0 ]
 cat /tmp/rasterd-buttons.log
 
+# Idle timeout: no frame for a second blanks (backlight off, POWER idle);
+# a press wakes the display (POWER wake, backlight on with the next frame).
+echo pull-down > "$sim_dir/sim_gpio1/pull"
+rm -f "$RASTERD_SOCKET"
+watch idle backlight=1
+rasterd --backend mem:64x48,file=/tmp/gpio.mem --log-level debug --idle-timeout 1 \
+	--gpio-backlight "$sim_chip:lcd-backlight" --gpio-button "ok=$sim_chip:btn-ok" \
+	2> /tmp/rasterd-idle.log &
+daemon=$!
+result "idle: daemon listening" listening $daemon
+rasterctl events > /tmp/idle-events &
+events=$!
+i=0
+while ! grep -q 'power blanked=1' /tmp/idle-events && [ $i -lt 50 ]; do
+	rasterctl blank unblank
+	sleep 0.1
+	i=$((i + 1))
+done
+result "idle: a frame presented" frame
+sleep 1.6
+mark press
+gpiodrive "$sim_dir/sim_gpio2/pull" up 100 down > /tmp/idle-drive
+sleep 0.4
+kill -INT $events
+wait $events
+kill -TERM $daemon
+wait $daemon
+result "idle: daemon exited with status 0 on SIGTERM" [ $? -eq 0 ]
+cat /tmp/rasterd-idle.log
+unwatch idle
+send idle-events /tmp/idle-events
+send idle-drive /tmp/idle-drive
+
 # refused "WORD..." ARGS...: rasterd with ARGS exits non-zero, its message
 # naming every WORD.
 refused() {
