@@ -22,6 +22,18 @@ DAEMON_CPPFLAGS += -DHAVE_FBDEV
 else
 $(info rasterd: no linux/fb.h (install linux-libc-dev); building without the fbdev backend)
 endif
+# gud (USB displays) when pkg-config finds libusb-1.0 and liblz4; its flush plan
+# (gud_flush.c) is pure and serves the bench and the tests too.
+ifeq ($(call have,libusb-1.0)$(call have,liblz4),11)
+HAVE_GUD := 1
+GUD_CFLAGS := $(shell $(PKG_CONFIG) --cflags libusb-1.0 liblz4)
+GUD_LIBS := $(shell $(PKG_CONFIG) --libs libusb-1.0 liblz4)
+DAEMON_SRC += daemon/backends/gud_flush.c
+DAEMON_CPPFLAGS += -DHAVE_GUD $(GUD_CFLAGS)
+DAEMON_LIBS += $(GUD_LIBS)
+else
+$(info rasterd: libusb-1.0 or liblz4 not found (install libusb-1.0-0-dev liblz4-dev); building without the gud backend)
+endif
 ifeq ($(call have,libsystemd),1)
 DAEMON_CPPFLAGS += -DHAVE_LIBSYSTEMD $(shell $(PKG_CONFIG) --cflags libsystemd)
 DAEMON_LIBS += $(shell $(PKG_CONFIG) --libs libsystemd)
@@ -115,3 +127,9 @@ $(B)/tests/test_compositor: $(B)/daemon/compositor.o $(B)/daemon/layer.o $(B)/da
 $(B)/tests/test_backend: $(B)/daemon/backends/spec.o $(B)/daemon/log.o $(B)/proto/proto.o
 $(B)/tests/test_layer: $(B)/daemon/layer.o $(B)/daemon/buffers.o $(B)/daemon/damage.o
 $(B)/tests/test_buffers: $(B)/daemon/buffers.o
+ifeq ($(HAVE_GUD),1)
+$(B)/tests/test_gud_flush: $(B)/daemon/backends/gud_flush.o $(B)/daemon/convert.o \
+	$(B)/daemon/damage.o $(B)/proto/proto.o
+$(B)/tests/test_gud_flush: TEST_LDLIBS += $(GUD_LIBS)
+$(B)/tests/unit/test_gud_flush.o: CPPFLAGS += $(GUD_CFLAGS) -Idaemon/backends
+endif
