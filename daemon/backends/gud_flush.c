@@ -10,63 +10,14 @@
 #include "proto.h"
 #include "raster.h"
 
-static const struct {
-	uint8_t format;
-	unsigned bits;
-	uint32_t proto;	/* the convert.c format with the same bytes, or 0 */
-	const char *name;
-} formats[] = {
-	{GUD_FORMAT_R1, 1, 0, "r1"},
-	{GUD_FORMAT_R8, 8, 0, "r8"},
-	{GUD_FORMAT_XRGB1111, 4, 0, "xrgb1111"},
-	{GUD_FORMAT_RGB332, 8, 0, "rgb332"},
-	{GUD_FORMAT_RGB565, 16, PROTO_FORMAT_RGB565, "rgb565"},
-	{GUD_FORMAT_RGB888, 24, PROTO_FORMAT_RGB888, "rgb888"},
-	{GUD_FORMAT_XRGB8888, 32, PROTO_FORMAT_XRGB8888, "xrgb8888"},
-	{GUD_FORMAT_ARGB8888, 32, PROTO_FORMAT_ARGB8888, "argb8888"},
-};
-#define NFORMATS (sizeof(formats) / sizeof(formats[0]))
-
-static int format_index(uint8_t format)
+/* The formats convert.c writes with the same bytes. */
+static uint32_t proto_of(uint8_t format)
 {
-	for (size_t i = 0; i < NFORMATS; i++) {
-		if (formats[i].format == format)
-			return (int)i;
-	}
-	return -1;
-}
-
-unsigned gud_format_bits(uint8_t format)
-{
-	int i = format_index(format);
-
-	return i < 0 ? 0 : formats[i].bits;
-}
-
-size_t gud_format_pitch(uint8_t format, uint32_t width)
-{
-	return ((size_t)width * gud_format_bits(format) + 7) / 8;
-}
-
-unsigned gud_format_block(uint8_t format)
-{
-	unsigned bits = gud_format_bits(format);
-
-	return bits && bits < 8 ? 8 / bits : 1;
-}
-
-const char *gud_format_name(uint8_t format)
-{
-	int i = format_index(format);
-
-	return i < 0 ? NULL : formats[i].name;
-}
-
-uint8_t gud_format_parse(const char *name)
-{
-	for (size_t i = 0; i < NFORMATS; i++) {
-		if (strcmp(formats[i].name, name) == 0)
-			return formats[i].format;
+	switch (format) {
+	case GUD_FORMAT_RGB565: return PROTO_FORMAT_RGB565;
+	case GUD_FORMAT_RGB888: return PROTO_FORMAT_RGB888;
+	case GUD_FORMAT_XRGB8888: return PROTO_FORMAT_XRGB8888;
+	case GUD_FORMAT_ARGB8888: return PROTO_FORMAT_ARGB8888;
 	}
 	return 0;
 }
@@ -112,23 +63,23 @@ static void row_packed(uint8_t format, unsigned bits, uint8_t *dst, const uint32
 void gud_convert_rect(uint8_t format, uint8_t *dst, const uint32_t *frame, int32_t stride,
 		      struct raster_rect r)
 {
-	int i = format_index(format);
+	unsigned bits = gud_format_bits(format);
 	uint32_t w = (uint32_t)(r.x1 - r.x0);
 	size_t pitch = gud_format_pitch(format, w);
 	const uint32_t *src = frame + (size_t)r.y0 * (size_t)stride + r.x0;
 
-	if (i < 0 || raster_rect_empty(r))
+	if (!bits || raster_rect_empty(r))
 		return;
-	if (formats[i].proto) {
+	if (proto_of(format)) {
 		/* convert.c writes at the rectangle's coordinates: give it the rectangle at 0, 0. */
 		struct raster_rect at0 = {0, 0, (int32_t)w, r.y1 - r.y0};
 
-		convert_rect(formats[i].proto, dst, pitch, src, stride, at0, false);
+		convert_rect(proto_of(format), dst, pitch, src, stride, at0, false);
 		return;
 	}
 	for (int32_t y = r.y0; y < r.y1; y++, src += stride, dst += pitch) {
-		if (formats[i].bits < 8) {
-			row_packed(format, formats[i].bits, dst, src, w);
+		if (bits < 8) {
+			row_packed(format, bits, dst, src, w);
 			continue;
 		}
 		for (uint32_t x = 0; x < w; x++)

@@ -79,16 +79,7 @@ struct gud_flush_plan {
 	uint64_t bulk_bytes;		/* bytes over bulk (after LZ4) */
 };
 
-/* Bits a pixel of format; 0 when it is no GUD format. */
-unsigned gud_format_bits(uint8_t format);
-/* Bytes of a row of width pixels, tightly packed. */
-size_t gud_format_pitch(uint8_t format, uint32_t width);
-/* Pixels a byte for the sub-byte formats (8, 2), else 1: a rectangle's x is a multiple of it. */
-unsigned gud_format_block(uint8_t format);
-/* "r1", "xrgb8888" ...: the name of format, or NULL. */
-const char *gud_format_name(uint8_t format);
-/* The format of a name, or 0. */
-uint8_t gud_format_parse(const char *name);
+/* The formats' bits, pitches, blocks and names are gud_wire.h's. */
 
 /*
  * Convert rectangle r of frame (XRGB8888, stride in pixels, its X byte

@@ -16,7 +16,9 @@
 #ifndef GUD_WIRE_H
 #define GUD_WIRE_H
 
+#include <stddef.h>
 #include <stdint.h>
+#include <string.h>
 
 /* Where to find a GUD device. */
 #define GUD_VID_LINUX_GADGET	0x1d50u
@@ -83,14 +85,72 @@ _Static_assert(sizeof(struct gud_display_descriptor) == 30, "GUD descriptor layo
 /* Pixel formats (GET_FORMATS, gud_state.format); byte orders as DRM's little-endian fourccs. */
 enum gud_format {
 	GUD_FORMAT_R1 = 0x01,		/* 1 bit a pixel, MSB first, rows padded to a byte */
-	GUD_FORMAT_R8 = 0x08,
-	GUD_FORMAT_XRGB1111 = 0x20,
-	GUD_FORMAT_RGB332 = 0x30,
+	GUD_FORMAT_R8 = 0x08,		/* grey */
+	GUD_FORMAT_XRGB1111 = 0x20,	/* 4 bits (X R G B), two a byte, the leftmost in the high nibble */
+	GUD_FORMAT_RGB332 = 0x30,	/* R in bits 7-5, G 4-2, B 1-0 */
 	GUD_FORMAT_RGB565 = 0x40,
 	GUD_FORMAT_RGB888 = 0x50,
 	GUD_FORMAT_XRGB8888 = 0x80,
 	GUD_FORMAT_ARGB8888 = 0x81,
 };
+
+/* Bits a pixel of format; 0 when it is no GUD format. */
+static inline unsigned gud_format_bits(uint8_t format)
+{
+	switch (format) {
+	case GUD_FORMAT_R1: return 1;
+	case GUD_FORMAT_XRGB1111: return 4;
+	case GUD_FORMAT_R8: case GUD_FORMAT_RGB332: return 8;
+	case GUD_FORMAT_RGB565: return 16;
+	case GUD_FORMAT_RGB888: return 24;
+	case GUD_FORMAT_XRGB8888: case GUD_FORMAT_ARGB8888: return 32;
+	}
+	return 0;
+}
+
+/* Bytes of a row of width pixels, tightly packed (the sub-byte formats padded to a byte). */
+static inline size_t gud_format_pitch(uint8_t format, uint32_t width)
+{
+	return ((size_t)width * gud_format_bits(format) + 7) / 8;
+}
+
+/* Pixels a byte for the sub-byte formats (8, 2), else 1: where their rows start. */
+static inline unsigned gud_format_block(uint8_t format)
+{
+	unsigned bits = gud_format_bits(format);
+
+	return bits && bits < 8 ? 8 / bits : 1;
+}
+
+#define GUD_FORMAT_NAMES "r1, r8, xrgb1111, rgb332, rgb565, rgb888, xrgb8888, argb8888"
+
+/* "r1", "xrgb8888" ...: the name of format, or NULL. */
+static inline const char *gud_format_name(uint8_t format)
+{
+	switch (format) {
+	case GUD_FORMAT_R1: return "r1";
+	case GUD_FORMAT_R8: return "r8";
+	case GUD_FORMAT_XRGB1111: return "xrgb1111";
+	case GUD_FORMAT_RGB332: return "rgb332";
+	case GUD_FORMAT_RGB565: return "rgb565";
+	case GUD_FORMAT_RGB888: return "rgb888";
+	case GUD_FORMAT_XRGB8888: return "xrgb8888";
+	case GUD_FORMAT_ARGB8888: return "argb8888";
+	}
+	return NULL;
+}
+
+/* The format of a name, or 0. */
+static inline uint8_t gud_format_parse(const char *name)
+{
+	for (unsigned f = 1; f < 256; f++) {
+		const char *n = gud_format_name((uint8_t)f);
+
+		if (n && strcmp(n, name) == 0)
+			return (uint8_t)f;
+	}
+	return 0;
+}
 
 /* Properties: of the display (GET_PROPERTIES) or a connector; also sent in SET_STATE_CHECK. */
 #define GUD_PROPERTY_BACKLIGHT_BRIGHTNESS	12u	/* 0 .. 100 */

@@ -8,6 +8,7 @@
 #include "log.h"
 #include "proto.h"
 #include "raster.h"
+#include "gud_wire.h"
 #include "spec.h"
 
 /*
@@ -187,4 +188,100 @@ void spec_finish_fbdev(struct fbdev_spec *s)
 {
 	free(s->device);
 	s->device = NULL;
+}
+
+/* A hex id of 1 to 4 digits, not 0. */
+static bool parse_id(const char *s, uint16_t *out)
+{
+	size_t n = strspn(s, "0123456789abcdefABCDEF");
+	unsigned long v;
+
+	if (n < 1 || n > 4 || s[n])
+		return false;
+	v = strtoul(s, NULL, 16);
+	*out = (uint16_t)v;
+	return v != 0;
+}
+
+/* BUS.ADDR in decimal: 1..255 and 1..127. */
+static bool parse_bus_addr(const char *s, struct gud_spec *g)
+{
+	unsigned bus, addr;
+	char end;
+
+	if (strspn(s, "0123456789.") != strlen(s) ||
+	    sscanf(s, "%u.%u%c", &bus, &addr, &end) != 2 || bus < 1 || bus > 255 || addr < 1 ||
+	    addr > 127)
+		return false;
+	g->bus = (uint8_t)bus;
+	g->addr = (uint8_t)addr;
+	return true;
+}
+
+struct gud_words {
+	struct gud_spec *spec;
+	unsigned positional;	/* how many positional words so far */
+};
+
+static int gud_positional(struct gud_words *w, const char *word)
+{
+	struct gud_spec *g = w->spec;
+	unsigned n = w->positional++;
+
+	if (n == 0 && strchr(word, '.'))
+		return parse_bus_addr(word, g) ? 0 : -EINVAL;
+	if (n == 0)
+		return parse_id(word, &g->vid) ? 0 : -EINVAL;
+	if (n == 1 && g->vid)
+		return parse_id(word, &g->pid) ? 0 : -EINVAL;
+	return -EINVAL;
+}
+
+static int gud_option(struct gud_spec *g, const char *word)
+{
+	unsigned w, h;
+	char end;
+
+	if (strcmp(word, "nolz4") == 0) {
+		g->lz4 = false;
+		return 0;
+	}
+	if (strncmp(word, "format=", 7) == 0) {
+		g->format = gud_format_parse(word + 7);
+		return g->format ? 0 : -EINVAL;
+	}
+	if (sscanf(word, "%ux%u%c", &w, &h, &end) == 2 && w >= 1 && h >= 1 &&
+	    w <= RASTER_MAX_DIM && h <= RASTER_MAX_DIM && strspn(word, "0123456789x") == strlen(word)) {
+		g->width = w;
+		g->height = h;
+		return 0;
+	}
+	return -EINVAL;
+}
+
+static int gud_word(void *data, const char *word, bool option)
+{
+	struct gud_words *w = data;
+	int ret = option ? gud_option(w->spec, word) : gud_positional(w, word);
+
+	if (ret)
+		log_error("gud backend: bad argument '%s' (expected VID:PID in hex or BUS.ADDR, "
+			  "then nolz4, format=NAME with NAME one of " GUD_FORMAT_NAMES
+			  ", or WxH with sides 1 to %d)",
+			  word, RASTER_MAX_DIM);
+	return ret;
+}
+
+int spec_parse_gud(const char *args, struct gud_spec *out)
+{
+	struct gud_words w = {out, 0};
+	int ret;
+
+	*out = (struct gud_spec){.lz4 = true};
+	ret = walk_words(args, gud_word, &w);
+	if (ret == 0 && out->vid && !out->pid) {
+		log_error("gud backend: VID %04x without a PID (expected VID:PID)", out->vid);
+		ret = -EINVAL;
+	}
+	return ret;
 }

@@ -42,11 +42,26 @@ struct fbdev_spec {
 	bool dither, nopan;
 };
 
+/*
+ * gud: [VID:PID|BUS.ADDR][,nolz4][,format=NAME][,WxH]. VID and PID in hex
+ * (1 to 4 digits), BUS and ADDR in decimal (1 to 255, 1 to 127); none of
+ * them: the first GUD interface of 1d50:614d or 16d0:10a9. Sides 1 to
+ * RASTER_MAX_DIM.
+ */
+struct gud_spec {
+	uint16_t vid, pid;	/* 0: the known GUD ids */
+	uint8_t bus, addr;	/* 0: any */
+	bool lz4;		/* false with nolz4 */
+	uint8_t format;		/* enum gud_format, 0 to choose */
+	uint32_t width, height;	/* 0: the preferred mode */
+};
+
 int spec_parse_mem(const char *args, struct mem_spec *out);
 void spec_finish_mem(struct mem_spec *s);
 int spec_parse_drm(const char *args, struct drm_spec *out);
 void spec_finish_drm(struct drm_spec *s);
 int spec_parse_fbdev(const char *args, struct fbdev_spec *out);
 void spec_finish_fbdev(struct fbdev_spec *s);
+int spec_parse_gud(const char *args, struct gud_spec *out);
 
 #endif

@@ -3,7 +3,8 @@
  * The backends' argument grammars (backends/spec.h), without devices: the
  * defaults, every word of mem[:WxH][:FORMAT][,file=PATH][,dither],
  * drm[:DEVICE][:CONNECTOR][:WxH[@HZ]][,rgb565|,xrgb8888][,nodither] and
- * fbdev[:/dev/fbN][,nopan][,nodither] in any order, and bad words refused
+ * fbdev[:/dev/fbN][,nopan][,nodither] in any order,
+ * gud[:VID:PID|:BUS.ADDR][,nolz4][,format=NAME][,WxH], and bad words refused
  * with -EINVAL and a logged line that names them.
  */
 #include <errno.h>
@@ -12,6 +13,7 @@
 #include <unistd.h>
 
 #include "../check.h"
+#include "backends/gud_wire.h"
 #include "backends/spec.h"
 #include "proto.h"
 
@@ -196,6 +198,43 @@ static void fbdev_refuses_bad_words_naming_them(void)
 	}
 }
 
+static void gud_takes_ids_or_a_bus_address_and_options(void)
+{
+	struct gud_spec g;
+
+	CHECK(spec_parse_gud(NULL, &g) == 0 && !g.vid && !g.pid && !g.bus && !g.addr && g.lz4 &&
+		      !g.format && !g.width && !g.height,
+	      "defaults");
+	CHECK(spec_parse_gud("1d50:614D,nolz4,format=rgb565,320x240", &g) == 0 && g.vid == 0x1d50 &&
+		      g.pid == 0x614d && !g.lz4 && g.format == GUD_FORMAT_RGB565 &&
+		      g.width == 320 && g.height == 240,
+	      "VID:PID and every option");
+	CHECK(spec_parse_gud("3.12,format=r1", &g) == 0 && g.bus == 3 && g.addr == 12 && !g.vid &&
+		      g.format == GUD_FORMAT_R1 && g.lz4,
+	      "BUS.ADDR");
+	CHECK(spec_parse_gud(",16384x1", &g) == 0 && g.width == 16384 && g.height == 1, "a mode only");
+}
+
+static void gud_refuses_bad_words_naming_them(void)
+{
+	const char *bad[] = {"1d50",	    "1d50:614d:1", "0:614d",	  "12345:1",  "1d50:xyz",
+			     "0.1",	    "1.128",	   "256.1",	  "1.2.3",    "1d50:614d,lz4",
+			     ",format=rgba", ",0x10",	   ",16385x10",	  ",10x10x",  "1.2:1d50"};
+	const char *word[] = {"1d50", "'1'", "'0'", "'12345'", "'xyz'", "'0.1'", "'1.128'",
+			      "'256.1'", "'1.2.3'", "'lz4'", "'format=rgba'", "'0x10'",
+			      "'16385x10'", "'10x10x'", "'1d50'"};
+
+	for (size_t i = 0; i < sizeof(bad) / sizeof(bad[0]); i++) {
+		struct gud_spec g;
+		struct logged log;
+
+		CAPTURE(log, spec_parse_gud(bad[i], &g));
+		CHECK(log.ret == -EINVAL, "'%s' gives %d", bad[i], log.ret);
+		CHECK(strstr(log.text, "gud backend: ") && strstr(log.text, word[i]),
+		      "'%s' logs '%s'", bad[i], log.text);
+	}
+}
+
 int main(void)
 {
 	RUN(mem_defaults_are_an_800x480_xrgb8888_panel);
@@ -206,5 +245,7 @@ int main(void)
 	RUN(drm_refuses_unknown_options_naming_them);
 	RUN(fbdev_defaults_to_fb0_dithered_with_panning);
 	RUN(fbdev_refuses_bad_words_naming_them);
+	RUN(gud_takes_ids_or_a_bus_address_and_options);
+	RUN(gud_refuses_bad_words_naming_them);
 	return check_done();
 }
