@@ -15,6 +15,9 @@ const struct backend_impl *const backend_table[] = {
 #ifdef HAVE_FBDEV
 	&backend_fbdev,
 #endif
+#ifdef HAVE_GUD
+	&backend_gud,
+#endif
 	NULL,
 };
 

@@ -28,7 +28,7 @@ ifeq ($(call have,libusb-1.0)$(call have,liblz4),11)
 HAVE_GUD := 1
 GUD_CFLAGS := $(shell $(PKG_CONFIG) --cflags libusb-1.0 liblz4)
 GUD_LIBS := $(shell $(PKG_CONFIG) --libs libusb-1.0 liblz4)
-DAEMON_SRC += daemon/backends/gud_flush.c
+DAEMON_SRC += daemon/backends/gud.c daemon/backends/gud_device.c daemon/backends/gud_flush.c
 DAEMON_CPPFLAGS += -DHAVE_GUD $(GUD_CFLAGS)
 DAEMON_LIBS += $(GUD_LIBS)
 else

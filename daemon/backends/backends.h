@@ -8,5 +8,6 @@
 extern const struct backend_impl backend_mem;
 extern const struct backend_impl backend_drm;
 extern const struct backend_impl backend_fbdev;
+extern const struct backend_impl backend_gud;
 
 #endif
