@@ -39,3 +39,34 @@ $(B)/tests/test_access: $(B)/daemon/access.o $(B)/daemon/log.o
 
 check: $(UNIT_BIN)
 	@TEST_JOBS=$(TEST_JOBS) TEST_TIMEOUT=$(TEST_TIMEOUT) tests/run $(CHECK_PROGS) -- $(CHECK_SERIAL)
+
+# The gud backend against a fake display that libusb sees through umockdev
+# (tests/umockdev/): each test_*.c is linked with the fake and the daemon's
+# gud objects, and run under umockdev's preload library by a wrapper script
+# of the same name, so that only these programs carry it. ASan must not
+# insist on coming first in the library list there (the preload library
+# does); valgrind runs them through the same script (check-valgrind).
+ifeq ($(HAVE_GUD)$(call have,umockdev-1.0),11)
+UMOCKDEV_TESTS  := $(wildcard tests/umockdev/test_*.c)
+UMOCKDEV_HELPER := $(filter-out $(UMOCKDEV_TESTS),$(wildcard tests/umockdev/*.c))
+UMOCKDEV_BIN    := $(UMOCKDEV_TESTS:tests/umockdev/%.c=$(B)/tests/umockdev/%.bin)
+UMOCKDEV_RUN    := $(UMOCKDEV_TESTS:tests/umockdev/%.c=$(B)/tests/umockdev/%)
+UMOCKDEV_CFLAGS := $(shell $(PKG_CONFIG) --cflags umockdev-1.0) $(GUD_CFLAGS)
+UMOCKDEV_LIBS   := $(shell $(PKG_CONFIG) --libs umockdev-1.0) $(GUD_LIBS)
+UMOCKDEV_DAEMON := $(addprefix $(B)/daemon/,backends/gud.o backends/gud_device.o \
+		   backends/gud_flush.o backends/spec.o convert.o damage.o log.o)
+CHECK_PROGS     += $(UMOCKDEV_RUN)
+
+$(B)/tests/umockdev/%.o: CPPFLAGS += $(UMOCKDEV_CFLAGS)
+$(B)/tests/umockdev/%.bin: $(B)/tests/umockdev/%.o $(UMOCKDEV_HELPER:%.c=$(B)/%.o) \
+		$(UMOCKDEV_DAEMON) $(PROTO_LIB) $(RASTER_LIB)
+	$(CC) $(LDFLAGS) -o $@ $^ $(UMOCKDEV_LIBS) -lm
+$(B)/tests/umockdev/%: $(B)/tests/umockdev/%.bin
+	printf '#!/bin/sh\nexec env ASAN_OPTIONS=$${ASAN_OPTIONS:+$$ASAN_OPTIONS:}verify_asan_link_order=0 \\\n\tLD_PRELOAD=libumockdev-preload.so.0$${LD_PRELOAD:+:$$LD_PRELOAD} $${UMOCKDEV_WRAPPER:-} %s "$$@"\n' \
+		'$(abspath $<)' >$@
+	chmod +x $@
+
+check: $(UMOCKDEV_RUN)
+else
+$(info rasterd: umockdev-1.0 not found (install umockdev libumockdev-dev); the gud backend's umockdev tests are skipped)
+endif

@@ -323,7 +323,7 @@ static int try_device(struct gud_device *d, libusb_device *dev, const struct gud
 	ret = claim(d, dev);
 	if (ret == 0)
 		ret = probe(d, w);
-	if (ret) {
+	if (ret && d->handle) {
 		libusb_release_interface(d->handle, d->iface);
 		libusb_close(d->handle);
 		d->handle = NULL;
