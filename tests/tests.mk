@@ -70,3 +70,17 @@ check: $(UMOCKDEV_RUN)
 else
 $(info rasterd: umockdev-1.0 not found (install umockdev libumockdev-dev); the gud backend's umockdev tests are skipped)
 endif
+
+# make check-valgrind runs them under memcheck too, through their scripts,
+# with definedness checks off: the bytes the fake hands back through
+# umockdev's preload library (every IN transfer's data) reach libusb in a
+# way memcheck does not see as written, so each would be reported as
+# uninitialised; invalid accesses and leaks are still errors.
+ifeq ($(HAVE_GUD)$(call have,umockdev-1.0),11)
+.PHONY: check-valgrind-umockdev
+check-valgrind-umockdev: $(UMOCKDEV_RUN)
+	@UMOCKDEV_WRAPPER="$(VALGRIND) --undef-value-errors=no \
+		--suppressions=$(abspath tests/umockdev/valgrind.supp)" TEST_JOBS=$(TEST_JOBS) \
+		TEST_TIMEOUT=600 tests/run $(UMOCKDEV_RUN)
+check-valgrind: check-valgrind-umockdev
+endif
