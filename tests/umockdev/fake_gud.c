@@ -567,6 +567,15 @@ void fake_gud_unplug(struct fake_gud *f)
 {
 	g_mutex_lock(&f->lock);
 	f->present = false;
+	/* As usbfs does: what was in flight ends with -ESHUTDOWN, still to be reaped. */
+	for (GList *l = f->held; l; l = l->next) {
+		struct urb *u = l->data;
+
+		u->status = -ESHUTDOWN;
+		g_queue_push_tail(&f->done, u);
+	}
+	g_list_free(f->held);
+	f->held = NULL;
 	g_mutex_unlock(&f->lock);
 	umockdev_testbed_remove_device(f->tb, "/sys/devices/usb1/1-1");
 }

@@ -382,6 +382,38 @@ static void unplugged_it_serves_on_and_replugged_it_redraws(void)
 	rig_close(&r);
 }
 
+/* The sysfs device removed while a bulk OUT waits: the flush ends, presents go on. */
+static void removed_during_a_transfer_it_serves_on(void)
+{
+	struct fake_gud_model m = model();
+	struct fake_gud_stats st;
+	struct rig r;
+
+	if (!rig_open(&r, &m, NULL))
+		return;
+	draw_scene(r.ctx, &r.s, 5);
+	fake_gud_arm(r.fake, FAKE_HOLD_BULK, 1);
+	CHECK(present_all(&r) == 0, "present");
+	idle(&r, 50);
+	fake_gud_unplug(r.fake);
+	uint64_t t0 = clock_now_ns();
+
+	CHECK(pump(&r, 1, (int)GUD_BULK_TIMEOUT_MS + 3000), "the interrupted frame is reported");
+	printf("# reported %.0f ms after the removal\n", (double)(clock_now_ns() - t0) / 1e6);
+	draw_scene(r.ctx, &r.s, 6);
+	CHECK(present_all(&r) == 0 && r.seen.presented == 2, "a frame while gone, reported at once");
+	fake_gud_replug(r.fake, next_addr++);
+	uint64_t end = clock_now_ns() + 3000000000u;
+
+	do {
+		idle(&r, 50);
+		fake_gud_stats(r.fake, &st);
+	} while (clock_now_ns() < end && (!st.committed || differences(&r, GUD_FORMAT_RGB888)));
+	CHECK(differences(&r, GUD_FORMAT_RGB888) == 0, "after replug: %ld bytes differ",
+	      differences(&r, GUD_FORMAT_RGB888));
+	rig_close(&r);
+}
+
 static void blank_and_brightness_reach_the_device(void)
 {
 	struct fake_gud_model m = model();
@@ -449,6 +481,7 @@ int main(void)
 	RUN(stalls_and_short_writes_are_sent_again);
 	RUN(a_timed_out_transfer_is_sent_once_more);
 	RUN(unplugged_it_serves_on_and_replugged_it_redraws);
+	RUN(removed_during_a_transfer_it_serves_on);
 	RUN(blank_and_brightness_reach_the_device);
 	RUN(a_mode_and_devices_it_cannot_use_are_refused);
 	return check_done();
