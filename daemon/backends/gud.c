@@ -285,7 +285,10 @@ static void step_completed(struct backend *b)
 
 	switch (b->step) {
 	case STEP_SET_BUFFER:
-		go(b, status_on_set ? STEP_STATUS : STEP_BULK);
+		if (b->ctrl->actual_length != (int)sizeof(band->req))
+			flush_failed(b, "short SET_BUFFER", LIBUSB_ERROR_IO);
+		else
+			go(b, status_on_set ? STEP_STATUS : STEP_BULK);
 		return;
 	case STEP_STATUS:
 		if (b->ctrl->actual_length == 1 && status == GUD_STATUS_OK) {

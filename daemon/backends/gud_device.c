@@ -8,6 +8,9 @@
 #include "log.h"
 #include "raster.h"
 
+/* Warnings and errors of a rescan, where failing is expected, go to the debug level. */
+#define say(d, level, ...) log_msg((d)->quiet ? LOG_LEVEL_DEBUG : (level), __VA_ARGS__)
+
 int gud_errno(int e)
 {
 	switch (e) {
@@ -66,7 +69,7 @@ static int stalled(struct gud_device *d, uint8_t req)
 {
 	int s = gud_device_status(d);
 
-	log_warn("gud backend: request 0x%02x stalled (device status %d)", req, s);
+	say(d, LOG_LEVEL_WARN, "gud backend: request 0x%02x stalled (device status %d)", req, s);
 	return s == -ENODEV ? -ENODEV : -EPIPE;
 }
 
@@ -88,7 +91,7 @@ static int set(struct gud_device *d, uint8_t req, const void *data, uint16_t len
 	if (ret == LIBUSB_ERROR_PIPE)
 		return stalled(d, req);
 	if (ret < 0) {
-		log_warn("gud backend: request 0x%02x: %s", req, libusb_error_name(ret));
+		say(d, LOG_LEVEL_WARN, "gud backend: request 0x%02x: %s", req, libusb_error_name(ret));
 		return gud_errno(ret);
 	}
 	if (!(d->desc.flags & GUD_DISPLAY_FLAG_STATUS_ON_SET))
@@ -96,7 +99,7 @@ static int set(struct gud_device *d, uint8_t req, const void *data, uint16_t len
 	s = gud_device_status(d);
 	if (s == GUD_STATUS_OK)
 		return 0;
-	log_warn("gud backend: request 0x%02x: device status %d", req, s);
+	say(d, LOG_LEVEL_WARN, "gud backend: request 0x%02x: device status %d", req, s);
 	return s < 0 ? s : s == GUD_STATUS_INVALID_PARAMETER ? -EINVAL : -EIO;
 }
 
@@ -198,7 +201,7 @@ static int probe_formats(struct gud_device *d, uint8_t want)
 	d->format = pick_format(f, n, want);
 	if (d->format)
 		return 0;
-	log_error("gud backend: the device offers %s", want ? "not that format" : "no format we know");
+	say(d, LOG_LEVEL_ERROR, "gud backend: the device offers %s", want ? "not that format" : "no format we know");
 	return -ENOTSUP;
 }
 
@@ -271,9 +274,10 @@ static int probe_connectors(struct gud_device *d, const struct gud_spec *w)
 	for (int i = 0; ret == -ENOENT && i < n / (int)sizeof(c[0]); i++)
 		ret = connector_mode(d, (uint8_t)i, w);
 	if (ret == -ENOENT && w->width)
-		log_error("gud backend: no connected connector offers %ux%u", w->width, w->height);
+		say(d, LOG_LEVEL_ERROR, "gud backend: no connected connector offers %ux%u", w->width,
+		    w->height);
 	else if (ret == -ENOENT)
-		log_error("gud backend: no connected connector with a mode");
+		say(d, LOG_LEVEL_ERROR, "gud backend: no connected connector with a mode");
 	return ret;
 }
 
@@ -300,8 +304,8 @@ static int claim(struct gud_device *d, libusb_device *dev)
 	libusb_set_auto_detach_kernel_driver(d->handle, 1);
 	ret = libusb_claim_interface(d->handle, d->iface);
 	if (ret) {
-		log_warn("gud backend: %u.%u: cannot claim interface %u: %s", d->bus, d->addr, d->iface,
-			 libusb_error_name(ret));
+		say(d, LOG_LEVEL_WARN, "gud backend: %u.%u: cannot claim interface %u: %s", d->bus,
+		    d->addr, d->iface, libusb_error_name(ret));
 		libusb_close(d->handle);
 		d->handle = NULL;
 		return gud_errno(ret);
@@ -339,19 +343,20 @@ int gud_device_open(struct gud_device *d, libusb_context *ctx, const struct gud_
 	int ret = -ENODEV;
 
 	d->handle = NULL;
+	d->quiet = quiet;
 	for (ssize_t i = 0; n > 0 && i < n && ret; i++) {
 		if (!wanted(list[i], want, only_vid, only_pid))
 			continue;
 		ret = try_device(d, list[i], want);
 		if (ret)
-			log_msg(quiet ? LOG_LEVEL_DEBUG : LOG_LEVEL_WARN,
-				"gud backend: %u.%u is no usable GUD display: %s", d->bus, d->addr,
-				strerror(-ret));
+			say(d, LOG_LEVEL_WARN, "gud backend: %u.%u is no usable GUD display: %s",
+			    d->bus, d->addr, strerror(-ret));
 	}
 	if (n > 0)
 		libusb_free_device_list(list, 1);
 	if (ret == -ENODEV)
-		log_msg(quiet ? LOG_LEVEL_DEBUG : LOG_LEVEL_ERROR, "gud backend: no GUD display found");
+		say(d, LOG_LEVEL_ERROR, "gud backend: no GUD display found");
+	d->quiet = false;
 	return ret;
 }
 

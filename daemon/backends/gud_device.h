@@ -35,6 +35,7 @@ struct gud_device {
 	uint8_t format;			/* chosen, enum gud_format */
 	bool has_backlight;
 	unsigned brightness;		/* 0 .. 100, when has_backlight */
+	bool quiet;			/* a rescan: its failures are logged at debug level */
 };
 
 /*

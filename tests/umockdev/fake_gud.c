@@ -79,14 +79,16 @@ static bool answer_in(struct fake_gud *f, uint8_t req, uint16_t value, struct ur
 	};
 	struct gud_property bl = {GUD_PROPERTY_BACKLIGHT_BRIGHTNESS, f->st.brightness};
 	struct gud_connector c = {GUD_CONNECTOR_PANEL, 0};
-	uint8_t connected = GUD_CONNECTOR_STATUS_CONNECTED;
+	uint8_t connected = GUD_CONNECTOR_STATUS_CONNECTED, busy = GUD_STATUS_BUSY;
 	const void *src = NULL;
 	size_t len = 0;
 
 	switch (req) {
 	case GUD_REQ_GET_STATUS:
 		f->st.status_requests++;
-		src = &f->status, len = 1;
+		src = f->faults[FAKE_STATUS_BUSY] ? &busy : &f->status, len = 1;
+		if (f->faults[FAKE_STATUS_BUSY])
+			f->faults[FAKE_STATUS_BUSY]--;
 		break;
 	case GUD_REQ_GET_DESCRIPTOR:
 		src = &d, len = sizeof(d);

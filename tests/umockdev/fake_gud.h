@@ -43,6 +43,7 @@ enum fake_fault {
 	FAKE_SHORT_WRITE,	/* a bulk OUT takes half its bytes */
 	FAKE_HOLD_BULK,		/* a bulk OUT never completes (until discarded) */
 	FAKE_VANISH_BULK,	/* the device is unplugged during a bulk OUT */
+	FAKE_STATUS_BUSY,	/* GET_STATUS says BUSY (before the real answer) */
 	FAKE_FAULTS
 };
 

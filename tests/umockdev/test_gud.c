@@ -8,10 +8,13 @@
  * references in tests/unit/test_gud_flush.c) after whole and partial
  * presents, in every GUD format, LZ4 on and off; an error status, a stall
  * and a short write are sent again once, a second error is reported and
- * followed by a whole frame; a timed-out transfer is sent once more; a
- * display unplugged in the middle of a flush leaves presents reported at
- * once, and plugged in again gets the whole latest frame; blank and
- * brightness reach the device; a bound kernel driver is detached.
+ * followed by a whole frame; BUSY is asked again; FULL_UPDATE gets whole
+ * frames; a timed-out transfer is sent once more; a display unplugged in
+ * the middle of a flush (a transfer failing, or the device removed while
+ * one waits) leaves presents reported at once, and plugged in again at
+ * another address gets the whole latest frame; blank and brightness reach
+ * the device; a bound kernel driver is detached; modes and ids the device
+ * lacks are refused.
  *
  * Runs under umockdev's preload library (LD_PRELOAD, see tests/tests.mk).
  */
@@ -293,6 +296,39 @@ static void status_errors_are_retried_once_then_reported(void)
 	rig_close(&r);
 }
 
+static void busy_is_asked_again_and_full_update_sends_whole_frames(void)
+{
+	struct fake_gud_model m = model();
+	struct fake_gud_stats st;
+	struct damage d;
+	struct rig r;
+
+	m.flags = GUD_DISPLAY_FLAG_STATUS_ON_SET | GUD_DISPLAY_FLAG_FULL_UPDATE;
+	if (!rig_open(&r, &m, ",nolz4"))
+		return;
+	draw_scene(r.ctx, &r.s, 0);
+	CHECK(present_all(&r) == 0 && pump(&r, 1, 2000), "first frame");
+	fake_gud_stats(r.fake, &st);
+	unsigned asked = st.status_requests, sets = st.set_buffers;
+	uint64_t bytes = st.bulk_bytes;
+
+	draw_scene(r.ctx, &r.s, 1);
+	fake_gud_arm(r.fake, FAKE_STATUS_BUSY, 3);
+	damage_clear(&d);
+	damage_add(&d, (struct raster_rect){10, 10, 20, 20});
+	CHECK(present(&r, &d) == 0 && pump(&r, 2, 2000), "second frame");
+	fake_gud_stats(r.fake, &st);
+	/* The whole frame (4 bands of 16384 bytes), one GET_STATUS a band, 3 more for BUSY. */
+	CHECK(st.bulk_bytes - bytes == W * H * 3 && st.set_buffers - sets == 4 &&
+		      st.status_requests - asked == 4 + 3,
+	      "%llu bytes, %u SET_BUFFERs, %u GET_STATUS", (unsigned long long)(st.bulk_bytes - bytes),
+	      st.set_buffers - sets, st.status_requests - asked);
+	/* Sent whole, from the backend's copy: outside the damage, what was there. */
+	CHECK(differences(&r, GUD_FORMAT_RGB888) == 0, "%ld bytes differ",
+	      differences(&r, GUD_FORMAT_RGB888));
+	rig_close(&r);
+}
+
 static void stalls_and_short_writes_are_sent_again(void)
 {
 	for (int fault = FAKE_STALL_BULK; fault <= FAKE_SHORT_WRITE; fault++) {
@@ -478,6 +514,7 @@ int main(void)
 	RUN(every_format_shows_whole_and_partial_frames);
 	RUN(lz4_when_offered_and_wanted);
 	RUN(status_errors_are_retried_once_then_reported);
+	RUN(busy_is_asked_again_and_full_update_sends_whole_frames);
 	RUN(stalls_and_short_writes_are_sent_again);
 	RUN(a_timed_out_transfer_is_sent_once_more);
 	RUN(unplugged_it_serves_on_and_replugged_it_redraws);
