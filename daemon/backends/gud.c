@@ -58,23 +58,23 @@ struct backend {
 	int epfd, timerfd;
 	bool hotplug_on;
 	libusb_hotplug_callback_handle hotplug;
-	bool left, arrived;	/* hotplug said so, seen after the event handling */
-	uint32_t *staging;	/* the whole frame, XRGB8888, desc.width a row */
+	bool left, arrived; /* hotplug said so, seen after the event handling */
+	uint32_t *staging;  /* the whole frame, XRGB8888, desc.width a row */
 	struct gud_flush_params params;
 	struct gud_flush_plan plan;
 	/* The flush in flight. */
 	struct libusb_transfer *ctrl, *bulk;
 	uint8_t ctrl_buf[LIBUSB_CONTROL_SETUP_SIZE + sizeof(struct gud_set_buffer)];
-	struct libusb_transfer *done;	/* completed, not yet looked at */
+	struct libusb_transfer *done; /* completed, not yet looked at */
 	enum step step;
 	size_t band;
 	unsigned attempt, polls;
-	bool resent;		/* the current transfer timed out once */
-	bool report;		/* a present's flush (not a replug's) */
-	bool resend_all;	/* the device missed frames: send the whole next one */
+	bool resent;	 /* the current transfer timed out once */
+	bool report;	 /* a present's flush (not a replug's) */
+	bool resend_all; /* the device missed frames: send the whole next one */
 	bool blanked;
 	int pending_blank;	/* -1, or a blank request waiting for the flush */
-	int pending_brightness;	/* -1, or a brightness waiting for the flush */
+	int pending_brightness; /* -1, or a brightness waiting for the flush */
 	uint64_t frame;
 };
 
@@ -141,11 +141,12 @@ static void watch_hotplug(struct backend *b)
 {
 	if (!libusb_has_capability(LIBUSB_CAP_HAS_HOTPLUG))
 		return;
-	b->hotplug_on = libusb_hotplug_register_callback(
-				b->ctx,
-				LIBUSB_HOTPLUG_EVENT_DEVICE_ARRIVED | LIBUSB_HOTPLUG_EVENT_DEVICE_LEFT,
-				0, b->dev.vid, b->dev.pid, LIBUSB_HOTPLUG_MATCH_ANY, on_hotplug, b,
-				&b->hotplug) == 0;
+	b->hotplug_on = libusb_hotplug_register_callback(b->ctx,
+							 LIBUSB_HOTPLUG_EVENT_DEVICE_ARRIVED |
+								 LIBUSB_HOTPLUG_EVENT_DEVICE_LEFT,
+							 0, b->dev.vid, b->dev.pid,
+							 LIBUSB_HOTPLUG_MATCH_ANY, on_hotplug, b,
+							 &b->hotplug) == 0;
 }
 
 static void on_transfer(struct libusb_transfer *t)
@@ -177,8 +178,9 @@ static int submit(struct backend *b)
 
 	if (b->step != STEP_BULK)
 		return submit_control(b);
-	libusb_fill_bulk_transfer(b->bulk, b->dev.handle, b->dev.ep_out, b->plan.data + band->offset,
-				  (int)band->size, on_transfer, b, GUD_BULK_TIMEOUT_MS);
+	libusb_fill_bulk_transfer(b->bulk, b->dev.handle, b->dev.ep_out,
+				  b->plan.data + band->offset, (int)band->size, on_transfer, b,
+				  GUD_BULK_TIMEOUT_MS);
 	return libusb_submit_transfer(b->bulk);
 }
 
@@ -230,8 +232,8 @@ static void flush_failed(struct backend *b, const char *what, int err)
 		return;
 	}
 	if (b->attempt == 0 && err != LIBUSB_ERROR_TIMEOUT) {
-		log_warn("gud backend: flush failed (%s at band %zu of %zu); sending it again", what,
-			 b->band + 1, b->plan.nbands);
+		log_warn("gud backend: flush failed (%s at band %zu of %zu); sending it again",
+			 what, b->band + 1, b->plan.nbands);
 		b->attempt = 1;
 		start_flush(b);
 		return;
@@ -269,8 +271,8 @@ static void stall(struct backend *b, enum step step)
 {
 	int s = gud_device_status(&b->dev);
 
-	log_warn("gud backend: %s stalled (device status %d)", step == STEP_BULK ? "bulk OUT" :
-		 "SET_BUFFER", s);
+	log_warn("gud backend: %s stalled (device status %d)",
+		 step == STEP_BULK ? "bulk OUT" : "SET_BUFFER", s);
 	if (step == STEP_BULK)
 		libusb_clear_halt(b->dev.handle, b->dev.ep_out);
 	flush_failed(b, "stall", s == -ENODEV ? LIBUSB_ERROR_NO_DEVICE : LIBUSB_ERROR_PIPE);
@@ -304,8 +306,8 @@ static void step_completed(struct backend *b)
 		return;
 	case STEP_BULK:
 		if ((size_t)b->bulk->actual_length != band->size) {
-			log_warn("gud backend: short write, %d of %zu bytes", b->bulk->actual_length,
-				 band->size);
+			log_warn("gud backend: short write, %d of %zu bytes",
+				 b->bulk->actual_length, band->size);
 			flush_failed(b, "short write", LIBUSB_ERROR_IO);
 		} else if (++b->band < b->plan.nbands) {
 			go(b, STEP_SET_BUFFER);
@@ -344,7 +346,8 @@ static void transfer_finished(struct backend *b, struct libusb_transfer *t)
 		break;
 	default:
 		/* Cancelled (the device left) or an I/O error. */
-		flush_failed(b, "transfer error", b->left ? LIBUSB_ERROR_NO_DEVICE : LIBUSB_ERROR_IO);
+		flush_failed(b, "transfer error",
+			     b->left ? LIBUSB_ERROR_NO_DEVICE : LIBUSB_ERROR_IO);
 		break;
 	}
 }
@@ -382,7 +385,8 @@ static int send(struct backend *b, const struct damage *damage, bool report)
 		full_damage(b, &all);
 		damage = &all;
 	}
-	ret = gud_flush_plan_build(&b->plan, &b->params, b->staging, (int32_t)b->desc.width, damage);
+	ret = gud_flush_plan_build(&b->plan, &b->params, b->staging, (int32_t)b->desc.width,
+				   damage);
 	if (ret) {
 		log_error("gud backend: flush plan: %s", strerror(-ret));
 		return ret;
@@ -397,8 +401,10 @@ static int send(struct backend *b, const struct damage *damage, bool report)
 /* The timer or hotplug: is the display back, with the same mode and format? */
 static void reopen(struct backend *b)
 {
-	struct gud_spec same = {.lz4 = b->want.lz4, .format = b->dev.format,
-				.width = b->desc.width, .height = b->desc.height};
+	struct gud_spec same = {.lz4 = b->want.lz4,
+				.format = b->dev.format,
+				.width = b->desc.width,
+				.height = b->desc.height};
 	struct gud_device fresh = b->dev;
 	struct damage all;
 
@@ -420,9 +426,12 @@ static void reopen(struct backend *b)
 static uint32_t proto_format_of(uint8_t format)
 {
 	switch (format) {
-	case GUD_FORMAT_RGB565: return PROTO_FORMAT_RGB565;
-	case GUD_FORMAT_RGB888: return PROTO_FORMAT_RGB888;
-	case GUD_FORMAT_ARGB8888: return PROTO_FORMAT_ARGB8888;
+	case GUD_FORMAT_RGB565:
+		return PROTO_FORMAT_RGB565;
+	case GUD_FORMAT_RGB888:
+		return PROTO_FORMAT_RGB888;
+	case GUD_FORMAT_ARGB8888:
+		return PROTO_FORMAT_ARGB8888;
 	}
 	/* XRGB8888, and the formats the protocol has no name for: the frame's own. */
 	return PROTO_FORMAT_XRGB8888;
@@ -520,9 +529,9 @@ static struct backend *gud_create(const char *args, const struct backend_listene
 	/* What the display shows is unknown until a whole frame is sent. */
 	b->resend_all = true;
 	watch_hotplug(b);
-	log_info("gud backend: %04x:%04x at %u.%u, %ux%u %s%s%s", b->dev.vid, b->dev.pid, b->dev.bus,
-		 b->dev.addr, b->desc.width, b->desc.height, gud_format_name(b->dev.format),
-		 b->params.lz4 ? ", LZ4" : "",
+	log_info("gud backend: %04x:%04x at %u.%u, %ux%u %s%s%s", b->dev.vid, b->dev.pid,
+		 b->dev.bus, b->dev.addr, b->desc.width, b->desc.height,
+		 gud_format_name(b->dev.format), b->params.lz4 ? ", LZ4" : "",
 		 b->dev.desc.flags & GUD_DISPLAY_FLAG_STATUS_ON_SET ? ", status on set" : "");
 	return b;
 fail:
@@ -543,7 +552,8 @@ static int gud_fd(const struct backend *b)
 static void stage(struct backend *b, const uint32_t *frame, int32_t stride,
 		  const struct damage *damage)
 {
-	struct raster_rect all = raster_rect_of_size((int32_t)b->desc.width, (int32_t)b->desc.height);
+	struct raster_rect all =
+		raster_rect_of_size((int32_t)b->desc.width, (int32_t)b->desc.height);
 
 	for (size_t k = 0; k < damage->n; k++) {
 		struct raster_rect r = raster_rect_intersect(damage->r[k], all);

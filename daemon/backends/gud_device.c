@@ -14,16 +14,26 @@
 int gud_errno(int e)
 {
 	switch (e) {
-	case LIBUSB_ERROR_NO_DEVICE: return -ENODEV;
-	case LIBUSB_ERROR_TIMEOUT: return -ETIMEDOUT;
-	case LIBUSB_ERROR_PIPE: return -EPIPE;
-	case LIBUSB_ERROR_NO_MEM: return -ENOMEM;
-	case LIBUSB_ERROR_ACCESS: return -EACCES;
-	case LIBUSB_ERROR_BUSY: return -EBUSY;
-	case LIBUSB_ERROR_NOT_FOUND: return -ENOENT;
-	case LIBUSB_ERROR_INVALID_PARAM: return -EINVAL;
-	case LIBUSB_ERROR_NOT_SUPPORTED: return -ENOTSUP;
-	case LIBUSB_ERROR_OVERFLOW: return -EOVERFLOW;
+	case LIBUSB_ERROR_NO_DEVICE:
+		return -ENODEV;
+	case LIBUSB_ERROR_TIMEOUT:
+		return -ETIMEDOUT;
+	case LIBUSB_ERROR_PIPE:
+		return -EPIPE;
+	case LIBUSB_ERROR_NO_MEM:
+		return -ENOMEM;
+	case LIBUSB_ERROR_ACCESS:
+		return -EACCES;
+	case LIBUSB_ERROR_BUSY:
+		return -EBUSY;
+	case LIBUSB_ERROR_NOT_FOUND:
+		return -ENOENT;
+	case LIBUSB_ERROR_INVALID_PARAM:
+		return -EINVAL;
+	case LIBUSB_ERROR_NOT_SUPPORTED:
+		return -ENOTSUP;
+	case LIBUSB_ERROR_OVERFLOW:
+		return -EOVERFLOW;
 	}
 	return -EIO;
 }
@@ -91,7 +101,8 @@ static int set(struct gud_device *d, uint8_t req, const void *data, uint16_t len
 	if (ret == LIBUSB_ERROR_PIPE)
 		return stalled(d, req);
 	if (ret < 0) {
-		say(d, LOG_LEVEL_WARN, "gud backend: request 0x%02x: %s", req, libusb_error_name(ret));
+		say(d, LOG_LEVEL_WARN, "gud backend: request 0x%02x: %s", req,
+		    libusb_error_name(ret));
 		return gud_errno(ret);
 	}
 	if (!(d->desc.flags & GUD_DISPLAY_FLAG_STATUS_ON_SET))
@@ -114,13 +125,15 @@ static bool find_interface(libusb_device *dev, struct gud_device *d)
 	struct libusb_config_descriptor *c;
 	bool found = false;
 
-	if (libusb_get_active_config_descriptor(dev, &c) && libusb_get_config_descriptor(dev, 0, &c))
+	if (libusb_get_active_config_descriptor(dev, &c) &&
+	    libusb_get_config_descriptor(dev, 0, &c))
 		return false;
 	for (uint8_t i = 0; !found && i < c->bNumInterfaces; i++) {
 		const struct libusb_interface_descriptor *alt = c->interface[i].altsetting;
 
-		if (c->interface[i].num_altsetting < 1 || alt->bInterfaceClass != GUD_INTERFACE_CLASS ||
-		    alt->bInterfaceSubClass || alt->bInterfaceProtocol)
+		if (c->interface[i].num_altsetting < 1 ||
+		    alt->bInterfaceClass != GUD_INTERFACE_CLASS || alt->bInterfaceSubClass ||
+		    alt->bInterfaceProtocol)
 			continue;
 		for (uint8_t e = 0; !found && e < alt->bNumEndpoints; e++) {
 			const struct libusb_endpoint_descriptor *ep = &alt->endpoint[e];
@@ -154,7 +167,8 @@ static bool wanted(libusb_device *dev, const struct gud_spec *w, uint16_t only_v
 	if (only_vid)
 		return dd.idVendor == only_vid && dd.idProduct == only_pid;
 	if (w->bus)
-		return libusb_get_bus_number(dev) == w->bus && libusb_get_device_address(dev) == w->addr;
+		return libusb_get_bus_number(dev) == w->bus &&
+		       libusb_get_device_address(dev) == w->addr;
 	if (w->vid)
 		return dd.idVendor == w->vid && dd.idProduct == w->pid;
 	return known_id(dd.idVendor, dd.idProduct);
@@ -201,7 +215,8 @@ static int probe_formats(struct gud_device *d, uint8_t want)
 	d->format = pick_format(f, n, want);
 	if (d->format)
 		return 0;
-	say(d, LOG_LEVEL_ERROR, "gud backend: the device offers %s", want ? "not that format" : "no format we know");
+	say(d, LOG_LEVEL_ERROR, "gud backend: the device offers %s",
+	    want ? "not that format" : "no format we know");
 	return -ENOTSUP;
 }
 
@@ -274,8 +289,8 @@ static int probe_connectors(struct gud_device *d, const struct gud_spec *w)
 	for (int i = 0; ret == -ENOENT && i < n / (int)sizeof(c[0]); i++)
 		ret = connector_mode(d, (uint8_t)i, w);
 	if (ret == -ENOENT && w->width)
-		say(d, LOG_LEVEL_ERROR, "gud backend: no connected connector offers %ux%u", w->width,
-		    w->height);
+		say(d, LOG_LEVEL_ERROR, "gud backend: no connected connector offers %ux%u",
+		    w->width, w->height);
 	else if (ret == -ENOENT)
 		say(d, LOG_LEVEL_ERROR, "gud backend: no connected connector with a mode");
 	return ret;
@@ -300,7 +315,8 @@ static int claim(struct gud_device *d, libusb_device *dev)
 
 	if (ret)
 		return gud_errno(ret);
-	/* A kernel driver bound to the interface (the Linux gud driver) is detached, and back on close. */
+	/* A kernel driver bound to the interface (the Linux gud driver) is detached, and back on
+	 * close. */
 	libusb_set_auto_detach_kernel_driver(d->handle, 1);
 	ret = libusb_claim_interface(d->handle, d->iface);
 	if (ret) {

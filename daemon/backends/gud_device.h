@@ -26,16 +26,16 @@
 #define GUD_BUSY_POLLS 100
 
 struct gud_device {
-	libusb_device_handle *handle;	/* NULL while there is none */
+	libusb_device_handle *handle; /* NULL while there is none */
 	uint16_t vid, pid;
 	uint8_t bus, addr, iface, ep_out;
 	struct gud_display_descriptor desc;
 	uint8_t connector;
 	struct gud_display_mode mode;
-	uint8_t format;			/* chosen, enum gud_format */
+	uint8_t format; /* chosen, enum gud_format */
 	bool has_backlight;
-	unsigned brightness;		/* 0 .. 100, when has_backlight */
-	bool quiet;			/* a rescan: its failures are logged at debug level */
+	unsigned brightness; /* 0 .. 100, when has_backlight */
+	bool quiet;	     /* a rescan: its failures are logged at debug level */
 };
 
 /*
@@ -50,7 +50,8 @@ int gud_device_open(struct gud_device *d, libusb_context *ctx, const struct gud_
 /* Disable (when still there), release and close; NULL handle safe. */
 void gud_device_close(struct gud_device *d, bool disable);
 
-/* STATE_CHECK (with the backlight when it has one), CONTROLLER_ENABLE, COMMIT, DISPLAY_ENABLE(on). */
+/* STATE_CHECK (with the backlight when it has one), CONTROLLER_ENABLE, COMMIT, DISPLAY_ENABLE(on).
+ */
 int gud_device_enable(struct gud_device *d, bool display_on);
 int gud_device_display(struct gud_device *d, bool on);
 int gud_device_set_brightness(struct gud_device *d, unsigned percent);

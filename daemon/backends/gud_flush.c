@@ -14,10 +14,14 @@
 static uint32_t proto_of(uint8_t format)
 {
 	switch (format) {
-	case GUD_FORMAT_RGB565: return PROTO_FORMAT_RGB565;
-	case GUD_FORMAT_RGB888: return PROTO_FORMAT_RGB888;
-	case GUD_FORMAT_XRGB8888: return PROTO_FORMAT_XRGB8888;
-	case GUD_FORMAT_ARGB8888: return PROTO_FORMAT_ARGB8888;
+	case GUD_FORMAT_RGB565:
+		return PROTO_FORMAT_RGB565;
+	case GUD_FORMAT_RGB888:
+		return PROTO_FORMAT_RGB888;
+	case GUD_FORMAT_XRGB8888:
+		return PROTO_FORMAT_XRGB8888;
+	case GUD_FORMAT_ARGB8888:
+		return PROTO_FORMAT_ARGB8888;
 	}
 	return 0;
 }
@@ -43,8 +47,7 @@ static uint8_t pixel_byte(uint8_t format, uint32_t p)
 }
 
 /* One row of a sub-byte format: bits per pixel, the leftmost in the high bits. */
-static void row_packed(uint8_t format, unsigned bits, uint8_t *dst, const uint32_t *src,
-		       uint32_t n)
+static void row_packed(uint8_t format, unsigned bits, uint8_t *dst, const uint32_t *src, uint32_t n)
 {
 	unsigned per_byte = 8 / bits;
 
@@ -71,7 +74,8 @@ void gud_convert_rect(uint8_t format, uint8_t *dst, const uint32_t *frame, int32
 	if (!bits || raster_rect_empty(r))
 		return;
 	if (proto_of(format)) {
-		/* convert.c writes at the rectangle's coordinates: give it the rectangle at 0, 0. */
+		/* convert.c writes at the rectangle's coordinates: give it the rectangle at 0, 0.
+		 */
 		struct raster_rect at0 = {0, 0, (int32_t)w, r.y1 - r.y0};
 
 		convert_rect(proto_of(format), dst, pitch, src, stride, at0, false);
@@ -91,7 +95,8 @@ static uint64_t rect_bytes(uint8_t format, struct raster_rect r)
 {
 	if (raster_rect_empty(r))
 		return 0;
-	return (uint64_t)gud_format_pitch(format, (uint32_t)(r.x1 - r.x0)) * (uint64_t)(r.y1 - r.y0);
+	return (uint64_t)gud_format_pitch(format, (uint32_t)(r.x1 - r.x0)) *
+	       (uint64_t)(r.y1 - r.y0);
 }
 
 static uint64_t rect_cost(uint8_t format, struct raster_rect r)
@@ -131,9 +136,10 @@ static size_t merge_near(uint8_t format, struct raster_rect *r, size_t n)
 
 		for (size_t a = 0; a < n; a++) {
 			for (size_t b = a + 1; b < n; b++) {
-				int64_t saving = (int64_t)(rect_cost(format, r[a]) +
-							   rect_cost(format, r[b])) -
-						 (int64_t)rect_cost(format, raster_rect_union(r[a], r[b]));
+				int64_t saving =
+					(int64_t)(rect_cost(format, r[a]) +
+						  rect_cost(format, r[b])) -
+					(int64_t)rect_cost(format, raster_rect_union(r[a], r[b]));
 
 				if (saving > best) {
 					best = saving;
@@ -248,8 +254,8 @@ static void fill_band(struct gud_flush_plan *plan, const struct gud_flush_params
 }
 
 static void add_bands(struct gud_flush_plan *plan, const struct gud_flush_params *p,
-		      const uint32_t *frame, int32_t stride, struct raster_rect r, uint32_t max_buffer,
-		      size_t *offset)
+		      const uint32_t *frame, int32_t stride, struct raster_rect r,
+		      uint32_t max_buffer, size_t *offset)
 {
 	uint32_t sw = strip_width(p->format, (uint32_t)(r.x1 - r.x0), max_buffer);
 	int32_t rows = (int32_t)(max_buffer / gud_format_pitch(p->format, sw));

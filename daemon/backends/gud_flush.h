@@ -48,35 +48,35 @@
 #define GUD_FLUSH_MAX_BUFFER (64u << 20)
 
 enum gud_flush_mode {
-	GUD_FLUSH_RECTS,	/* the cost model's rectangles */
-	GUD_FLUSH_BOUNDING,	/* one bounding rectangle, as the Linux host driver sends */
+	GUD_FLUSH_RECTS,    /* the cost model's rectangles */
+	GUD_FLUSH_BOUNDING, /* one bounding rectangle, as the Linux host driver sends */
 };
 
 struct gud_flush_params {
-	uint8_t format;			/* enum gud_format */
-	uint32_t width, height;		/* the mode: damage lies inside it */
-	uint32_t max_buffer_size;	/* the device's, 0: no limit */
-	bool lz4;			/* the device takes LZ4 and it is wanted */
+	uint8_t format;		  /* enum gud_format */
+	uint32_t width, height;	  /* the mode: damage lies inside it */
+	uint32_t max_buffer_size; /* the device's, 0: no limit */
+	bool lz4;		  /* the device takes LZ4 and it is wanted */
 	enum gud_flush_mode mode;
 };
 
 struct gud_flush_band {
-	struct gud_set_buffer req;	/* what SET_BUFFER sends */
-	size_t offset;			/* of its bulk bytes in the plan's data */
-	size_t size;			/* bulk bytes: compressed_length or length */
+	struct gud_set_buffer req; /* what SET_BUFFER sends */
+	size_t offset;		   /* of its bulk bytes in the plan's data */
+	size_t size;		   /* bulk bytes: compressed_length or length */
 };
 
 /* A plan's memory is kept from one build to the next; finish frees it. */
 struct gud_flush_plan {
 	struct gud_flush_band *band;
 	size_t nbands, band_cap;
-	uint8_t *data;			/* the bands' bulk bytes, one after another */
+	uint8_t *data; /* the bands' bulk bytes, one after another */
 	size_t data_cap;
-	uint8_t *scratch;		/* one band uncompressed, for LZ4 */
+	uint8_t *scratch; /* one band uncompressed, for LZ4 */
 	size_t scratch_cap;
-	size_t nrects;			/* rectangles chosen, before banding */
-	uint64_t pixel_bytes;		/* uncompressed bytes of all bands */
-	uint64_t bulk_bytes;		/* bytes over bulk (after LZ4) */
+	size_t nrects;	      /* rectangles chosen, before banding */
+	uint64_t pixel_bytes; /* uncompressed bytes of all bands */
+	uint64_t bulk_bytes;  /* bytes over bulk (after LZ4) */
 };
 
 /* The formats' bits, pitches, blocks and names are gud_wire.h's. */

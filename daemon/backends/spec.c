@@ -209,9 +209,8 @@ static bool parse_bus_addr(const char *s, struct gud_spec *g)
 	unsigned bus, addr;
 	char end;
 
-	if (strspn(s, "0123456789.") != strlen(s) ||
-	    sscanf(s, "%u.%u%c", &bus, &addr, &end) != 2 || bus < 1 || bus > 255 || addr < 1 ||
-	    addr > 127)
+	if (strspn(s, "0123456789.") != strlen(s) || sscanf(s, "%u.%u%c", &bus, &addr, &end) != 2 ||
+	    bus < 1 || bus > 255 || addr < 1 || addr > 127)
 		return false;
 	g->bus = (uint8_t)bus;
 	g->addr = (uint8_t)addr;
@@ -220,7 +219,7 @@ static bool parse_bus_addr(const char *s, struct gud_spec *g)
 
 struct gud_words {
 	struct gud_spec *spec;
-	unsigned positional;	/* how many positional words so far */
+	unsigned positional; /* how many positional words so far */
 };
 
 static int gud_positional(struct gud_words *w, const char *word)
@@ -250,8 +249,8 @@ static int gud_option(struct gud_spec *g, const char *word)
 		g->format = gud_format_parse(word + 7);
 		return g->format ? 0 : -EINVAL;
 	}
-	if (sscanf(word, "%ux%u%c", &w, &h, &end) == 2 && w >= 1 && h >= 1 &&
-	    w <= RASTER_MAX_DIM && h <= RASTER_MAX_DIM && strspn(word, "0123456789x") == strlen(word)) {
+	if (sscanf(word, "%ux%u%c", &w, &h, &end) == 2 && w >= 1 && h >= 1 && w <= RASTER_MAX_DIM &&
+	    h <= RASTER_MAX_DIM && strspn(word, "0123456789x") == strlen(word)) {
 		g->width = w;
 		g->height = h;
 		return 0;

@@ -53,7 +53,7 @@ struct gud_spec {
 	uint8_t bus, addr;	/* 0: any */
 	bool lz4;		/* false with nolz4 */
 	uint8_t format;		/* enum gud_format, 0 to choose */
-	uint32_t width, height;	/* 0: the preferred mode */
+	uint32_t width, height; /* 0: the preferred mode */
 };
 
 int spec_parse_mem(const char *args, struct mem_spec *out);

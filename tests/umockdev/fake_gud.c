@@ -10,14 +10,14 @@
 
 #include "fake_gud.h"
 
-#define EP_OUT 0x03	/* not 1: the host must read it from the descriptors */
+#define EP_OUT 0x03 /* not 1: the host must read it from the descriptors */
 #define SETUP 8
 
 /* A submitted URB until it is reaped: umockdev's copies of it and its buffer. */
 struct urb {
 	UMockdevIoctlData *urb, *buf;
 	int status, actual;
-	uint8_t in[GUD_MODES_MAX * sizeof(struct gud_display_mode)];	/* IN data */
+	uint8_t in[GUD_MODES_MAX * sizeof(struct gud_display_mode)]; /* IN data */
 	size_t in_len;
 };
 
@@ -29,9 +29,9 @@ struct fake_gud {
 	char devnode[64];
 	bool present;
 	unsigned faults[FAKE_FAULTS];
-	GQueue done;		/* struct urb, ready to be reaped */
-	GList *held;		/* struct urb, never completed until discarded */
-	uint8_t status;		/* of the last SET */
+	GQueue done;	/* struct urb, ready to be reaped */
+	GList *held;	/* struct urb, never completed until discarded */
+	uint8_t status; /* of the last SET */
 	/* The state a STATE_CHECK proposed, and the one committed. */
 	struct gud_state proposed, state;
 	unsigned proposed_brightness;
@@ -74,8 +74,15 @@ static bool offers_mode(const struct fake_gud *f, const struct gud_display_mode 
 static bool answer_in(struct fake_gud *f, uint8_t req, uint16_t value, struct urb *u)
 {
 	struct gud_display_descriptor d = {
-		GUD_DISPLAY_MAGIC, GUD_DISPLAY_VERSION, f->m.flags, f->m.compression,
-		f->m.max_buffer_size, 1, 4096, 1, 4096,
+		GUD_DISPLAY_MAGIC,
+		GUD_DISPLAY_VERSION,
+		f->m.flags,
+		f->m.compression,
+		f->m.max_buffer_size,
+		1,
+		4096,
+		1,
+		4096,
 	};
 	struct gud_property bl = {GUD_PROPERTY_BACKLIGHT_BRIGHTNESS, f->st.brightness};
 	struct gud_connector c = {GUD_CONNECTOR_PANEL, 0};
@@ -166,9 +173,9 @@ static uint8_t check_buffer(struct fake_gud *f, const struct gud_set_buffer *r)
 	    (uint64_t)r->y + r->height > f->state.mode.vdisplay ||
 	    r->x % gud_format_block(f->state.format) || r->length != pitch * r->height ||
 	    (f->m.max_buffer_size && r->length > f->m.max_buffer_size) ||
-	    (r->compression && (r->compression != GUD_COMPRESSION_LZ4 ||
-				!(f->m.compression & GUD_COMPRESSION_LZ4) ||
-				r->compressed_length > r->length)))
+	    (r->compression &&
+	     (r->compression != GUD_COMPRESSION_LZ4 || !(f->m.compression & GUD_COMPRESSION_LZ4) ||
+	      r->compressed_length > r->length)))
 		return GUD_STATUS_INVALID_PARAMETER;
 	return GUD_STATUS_OK;
 }
@@ -402,7 +409,7 @@ static void reap(struct fake_gud *f, UMockdevIoctlClient *client, UMockdevIoctlD
 
 static void discard(struct fake_gud *f, UMockdevIoctlClient *client, UMockdevIoctlData *arg)
 {
-	gulong addr = (gulong)*(void **)arg->data;
+	gulong addr = (gulong) * (void **)arg->data;
 
 	for (GList *l = f->held; l; l = l->next) {
 		struct urb *u = l->data;
@@ -424,8 +431,8 @@ static void driver(struct fake_gud *f, UMockdevIoctlClient *client, unsigned lon
 		   UMockdevIoctlData *arg)
 {
 	if (request == USBDEVFS_GETDRIVER) {
-		UMockdevIoctlData *d = umockdev_ioctl_data_resolve(arg, 0,
-								     sizeof(struct usbdevfs_getdriver), NULL);
+		UMockdevIoctlData *d = umockdev_ioctl_data_resolve(
+			arg, 0, sizeof(struct usbdevfs_getdriver), NULL);
 
 		if (f->m.kernel_driver && !f->st.detached)
 			strcpy(((struct usbdevfs_getdriver *)d->data)->driver, "gud");
@@ -458,9 +465,9 @@ static gboolean on_ioctl(UMockdevIoctlBase *handler, UMockdevIoctlClient *client
 	} else if (request == USBDEVFS_GET_CAPABILITIES) {
 		UMockdevIoctlData *d = umockdev_ioctl_data_resolve(arg, 0, sizeof(uint32_t), NULL);
 
-		*(uint32_t *)d->data = USBDEVFS_CAP_BULK_CONTINUATION |
-				       USBDEVFS_CAP_NO_PACKET_SIZE_LIM |
-				       USBDEVFS_CAP_REAP_AFTER_DISCONNECT | USBDEVFS_CAP_ZERO_PACKET;
+		*(uint32_t *)d->data =
+			USBDEVFS_CAP_BULK_CONTINUATION | USBDEVFS_CAP_NO_PACKET_SIZE_LIM |
+			USBDEVFS_CAP_REAP_AFTER_DISCONNECT | USBDEVFS_CAP_ZERO_PACKET;
 		complete_errno(client, 0);
 		g_object_unref(d);
 	} else if (request == USBDEVFS_GETDRIVER || request == USBDEVFS_DISCONNECT_CLAIM ||
@@ -490,11 +497,49 @@ static void hex(char *out, const uint8_t *b, size_t n)
 static bool add_device(struct fake_gud *f, unsigned addr)
 {
 	const uint8_t desc[] = {
-		18, 1, 0x00, 0x02, 0, 0, 0, 64, (uint8_t)f->m.vid, (uint8_t)(f->m.vid >> 8),
-		(uint8_t)f->m.pid, (uint8_t)(f->m.pid >> 8), 0x00, 0x01, 0, 0, 0, 1,
-		9, 2, 25, 0, 1, 1, 0, 0x80, 50,
-		9, 4, 0, 0, 1, GUD_INTERFACE_CLASS, 0, 0, 0,
-		7, 5, EP_OUT, 2, 0x00, 0x02, 0,
+		18,
+		1,
+		0x00,
+		0x02,
+		0,
+		0,
+		0,
+		64,
+		(uint8_t)f->m.vid,
+		(uint8_t)(f->m.vid >> 8),
+		(uint8_t)f->m.pid,
+		(uint8_t)(f->m.pid >> 8),
+		0x00,
+		0x01,
+		0,
+		0,
+		0,
+		1,
+		9,
+		2,
+		25,
+		0,
+		1,
+		1,
+		0,
+		0x80,
+		50,
+		9,
+		4,
+		0,
+		0,
+		1,
+		GUD_INTERFACE_CLASS,
+		0,
+		0,
+		0,
+		7,
+		5,
+		EP_OUT,
+		2,
+		0x00,
+		0x02,
+		0,
 	};
 	char hexdesc[2 * sizeof(desc) + 1], text[1024];
 

@@ -30,20 +30,20 @@ struct fake_gud_model {
 	size_t nformats;
 	struct gud_display_mode modes[4];
 	size_t nmodes;
-	uint32_t flags;			/* GUD_DISPLAY_FLAG_* */
-	uint8_t compression;		/* GUD_COMPRESSION_LZ4 or 0 */
+	uint32_t flags;	     /* GUD_DISPLAY_FLAG_* */
+	uint8_t compression; /* GUD_COMPRESSION_LZ4 or 0 */
 	uint32_t max_buffer_size;
-	bool backlight;			/* offers GUD_PROPERTY_BACKLIGHT_BRIGHTNESS */
-	bool kernel_driver;		/* a kernel driver is bound to the interface */
+	bool backlight;	    /* offers GUD_PROPERTY_BACKLIGHT_BRIGHTNESS */
+	bool kernel_driver; /* a kernel driver is bound to the interface */
 };
 
 enum fake_fault {
-	FAKE_STATUS_ERROR,	/* the GET_STATUS after a SET_BUFFER says ERROR */
-	FAKE_STALL_BULK,	/* a bulk OUT ends in a stall, nothing taken */
-	FAKE_SHORT_WRITE,	/* a bulk OUT takes half its bytes */
-	FAKE_HOLD_BULK,		/* a bulk OUT never completes (until discarded) */
-	FAKE_VANISH_BULK,	/* the device is unplugged during a bulk OUT */
-	FAKE_STATUS_BUSY,	/* GET_STATUS says BUSY (before the real answer) */
+	FAKE_STATUS_ERROR, /* the GET_STATUS after a SET_BUFFER says ERROR */
+	FAKE_STALL_BULK,   /* a bulk OUT ends in a stall, nothing taken */
+	FAKE_SHORT_WRITE,  /* a bulk OUT takes half its bytes */
+	FAKE_HOLD_BULK,	   /* a bulk OUT never completes (until discarded) */
+	FAKE_VANISH_BULK,  /* the device is unplugged during a bulk OUT */
+	FAKE_STATUS_BUSY,  /* GET_STATUS says BUSY (before the real answer) */
 	FAKE_FAULTS
 };
 

@@ -60,12 +60,14 @@ static struct fake_gud_model model(void)
 	struct fake_gud_model m = {
 		.vid = GUD_VID_LINUX_GADGET,
 		.pid = GUD_PID_LINUX_GADGET,
-		.formats = {GUD_FORMAT_XRGB8888, GUD_FORMAT_RGB565, GUD_FORMAT_RGB888, GUD_FORMAT_R8,
-			    GUD_FORMAT_R1, GUD_FORMAT_RGB332, GUD_FORMAT_XRGB1111,
+		.formats = {GUD_FORMAT_XRGB8888, GUD_FORMAT_RGB565, GUD_FORMAT_RGB888,
+			    GUD_FORMAT_R8, GUD_FORMAT_R1, GUD_FORMAT_RGB332, GUD_FORMAT_XRGB1111,
 			    GUD_FORMAT_ARGB8888},
 		.nformats = 8,
 		.modes = {{.clock = 1000, .hdisplay = 320, .vdisplay = 240},
-			  {.clock = 1000, .hdisplay = W, .vdisplay = H,
+			  {.clock = 1000,
+			   .hdisplay = W,
+			   .vdisplay = H,
 			   .flags = GUD_MODE_FLAG_PREFERRED}},
 		.nmodes = 2,
 		.compression = GUD_COMPRESSION_LZ4,
@@ -75,7 +77,8 @@ static struct fake_gud_model model(void)
 	return m;
 }
 
-/* A scene by the rasterizer: a background, a star, a stroke, a translucent square; step moves it. */
+/* A scene by the rasterizer: a background, a star, a stroke, a translucent square; step moves it.
+ */
 static void draw_scene(struct raster_ctx *ctx, struct raster_surface *s, int step)
 {
 	struct raster_style st = raster_style_default();
@@ -104,7 +107,7 @@ struct rig {
 	struct seen seen;
 	struct raster_ctx *ctx;
 	uint32_t pixels[W * H];
-	uint32_t shown[W * H];	/* what the display must show: the damage of every present */
+	uint32_t shown[W * H]; /* what the display must show: the damage of every present */
 	struct raster_surface s;
 };
 
@@ -173,7 +176,8 @@ static int present_all(struct rig *r)
 	return present(r, &d);
 }
 
-/* Bytes of the fake's framebuffer that differ from what it must show, in format (-1: wrong size). */
+/* Bytes of the fake's framebuffer that differ from what it must show, in format (-1: wrong size).
+ */
 static long differences(struct rig *r, uint8_t format)
 {
 	size_t size, want = gud_format_pitch(format, W) * H;
@@ -192,7 +196,7 @@ static long differences(struct rig *r, uint8_t format)
 
 static void every_format_shows_whole_and_partial_frames(void)
 {
-	static const char *names[] = {"xrgb8888", "argb8888", "rgb888", "rgb565",
+	static const char *names[] = {"xrgb8888", "argb8888", "rgb888",	  "rgb565",
 				      "rgb332",	  "r8",	      "xrgb1111", "r1"};
 
 	for (size_t i = 0; i < sizeof(names) / sizeof(names[0]); i++) {
@@ -321,8 +325,9 @@ static void busy_is_asked_again_and_full_update_sends_whole_frames(void)
 	/* The whole frame (4 bands of 16384 bytes), one GET_STATUS a band, 3 more for BUSY. */
 	CHECK(st.bulk_bytes - bytes == W * H * 3 && st.set_buffers - sets == 4 &&
 		      st.status_requests - asked == 4 + 3,
-	      "%llu bytes, %u SET_BUFFERs, %u GET_STATUS", (unsigned long long)(st.bulk_bytes - bytes),
-	      st.set_buffers - sets, st.status_requests - asked);
+	      "%llu bytes, %u SET_BUFFERs, %u GET_STATUS",
+	      (unsigned long long)(st.bulk_bytes - bytes), st.set_buffers - sets,
+	      st.status_requests - asked);
 	/* Sent whole, from the backend's copy: outside the damage, what was there. */
 	CHECK(differences(&r, GUD_FORMAT_RGB888) == 0, "%ld bytes differ",
 	      differences(&r, GUD_FORMAT_RGB888));
@@ -437,7 +442,8 @@ static void removed_during_a_transfer_it_serves_on(void)
 	CHECK(pump(&r, 1, (int)GUD_BULK_TIMEOUT_MS + 3000), "the interrupted frame is reported");
 	printf("# reported %.0f ms after the removal\n", (double)(clock_now_ns() - t0) / 1e6);
 	draw_scene(r.ctx, &r.s, 6);
-	CHECK(present_all(&r) == 0 && r.seen.presented == 2, "a frame while gone, reported at once");
+	CHECK(present_all(&r) == 0 && r.seen.presented == 2,
+	      "a frame while gone, reported at once");
 	fake_gud_replug(r.fake, next_addr++);
 	uint64_t end = clock_now_ns() + 3000000000u;
 

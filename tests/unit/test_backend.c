@@ -212,17 +212,18 @@ static void gud_takes_ids_or_a_bus_address_and_options(void)
 	CHECK(spec_parse_gud("3.12,format=r1", &g) == 0 && g.bus == 3 && g.addr == 12 && !g.vid &&
 		      g.format == GUD_FORMAT_R1 && g.lz4,
 	      "BUS.ADDR");
-	CHECK(spec_parse_gud(",16384x1", &g) == 0 && g.width == 16384 && g.height == 1, "a mode only");
+	CHECK(spec_parse_gud(",16384x1", &g) == 0 && g.width == 16384 && g.height == 1,
+	      "a mode only");
 }
 
 static void gud_refuses_bad_words_naming_them(void)
 {
-	const char *bad[] = {"1d50",	    "1d50:614d:1", "0:614d",	  "12345:1",  "1d50:xyz",
-			     "0.1",	    "1.128",	   "256.1",	  "1.2.3",    "1d50:614d,lz4",
-			     ",format=rgba", ",0x10",	   ",16385x10",	  ",10x10x",  "1.2:1d50"};
-	const char *word[] = {"1d50", "'1'", "'0'", "'12345'", "'xyz'", "'0.1'", "'1.128'",
-			      "'256.1'", "'1.2.3'", "'lz4'", "'format=rgba'", "'0x10'",
-			      "'16385x10'", "'10x10x'", "'1d50'"};
+	const char *bad[] = {"1d50",	     "1d50:614d:1", "0:614d",	 "12345:1", "1d50:xyz",
+			     "0.1",	     "1.128",	    "256.1",	 "1.2.3",   "1d50:614d,lz4",
+			     ",format=rgba", ",0x10",	    ",16385x10", ",10x10x", "1.2:1d50"};
+	const char *word[] = {"1d50",	       "'1'",	  "'0'",	"'12345'",  "'xyz'",
+			      "'0.1'",	       "'1.128'", "'256.1'",	"'1.2.3'",  "'lz4'",
+			      "'format=rgba'", "'0x10'",  "'16385x10'", "'10x10x'", "'1d50'"};
 
 	for (size_t i = 0; i < sizeof(bad) / sizeof(bad[0]); i++) {
 		struct gud_spec g;

@@ -118,8 +118,8 @@ static void every_pixel_converts_like_its_reference(void)
 			uint32_t got = unpack(format, dst, x);
 
 			if (!close_enough(format, want, got) && bad++ < 3)
-				CHECK(0, "%s pixel %06x: got %x, want %llx", gud_format_name(format),
-				      src[x], got, (long long)want);
+				CHECK(0, "%s pixel %06x: got %x, want %llx",
+				      gud_format_name(format), src[x], got, (long long)want);
 		}
 		CHECK(bad == 0, "%s: %d pixels off", gud_format_name(format), bad);
 	}
@@ -132,13 +132,14 @@ static void fill_frame(uint32_t *frame, int w, int h)
 		for (int x = 0; x < w; x++) {
 			uint32_t v = (uint32_t)(rnd() * 4294967296.0);
 
-			frame[y * w + x] = (x / 16 + y / 16) % 3 == 0 ? v : 0x00204080u * ((x / 32) & 3);
+			frame[y * w + x] =
+				(x / 16 + y / 16) % 3 == 0 ? v : 0x00204080u * ((x / 32) & 3);
 		}
 	}
 }
 
 struct image {
-	uint32_t *v;	 /* device values, one a pixel */
+	uint32_t *v; /* device values, one a pixel */
 	uint8_t *painted;
 	int w, h;
 };
@@ -157,8 +158,8 @@ static bool paint(const struct gud_flush_plan *plan, const struct gud_flush_para
 		size_t pitch = gud_format_pitch(p->format, q->width);
 		const uint8_t *bytes = plan->data + b->offset;
 
-		ok = q->length == pitch * q->height && q->length <= limit && q->width && q->height &&
-		     q->x + q->width <= p->width && q->y + q->height <= p->height &&
+		ok = q->length == pitch * q->height && q->length <= limit && q->width &&
+		     q->height && q->x + q->width <= p->width && q->y + q->height <= p->height &&
 		     q->x % gud_format_block(p->format) == 0;
 		CHECK(ok, "band %zu: %ux%u at %u,%u, %u bytes (limit %u)", i, q->width, q->height,
 		      q->x, q->y, q->length, limit);
@@ -314,11 +315,11 @@ static void bands_fit_the_buffer_even_below_one_row(void)
 	damage_add(&d, (struct raster_rect){0, 0, W, H});
 	CHECK(gud_flush_plan_build(&plan, &p, frame, W, &d) == 0, "build");
 	for (size_t i = 0; i < plan.nbands; i++)
-		fits = fits && plan.band[i].req.length <= 150 && plan.band[i].req.width == 37 -
-			(plan.band[i].req.x == 74 ? 11 : 0);
+		fits = fits && plan.band[i].req.length <= 150 &&
+		       plan.band[i].req.width == 37 - (plan.band[i].req.x == 74 ? 11 : 0);
 	/* 37 pixels (148 bytes) a strip, 3 strips, one row each. */
-	CHECK(fits && plan.nbands == 30 && plan.pixel_bytes == W * H * 4,
-	      "%zu bands, %llu bytes", plan.nbands, (unsigned long long)plan.pixel_bytes);
+	CHECK(fits && plan.nbands == 30 && plan.pixel_bytes == W * H * 4, "%zu bands, %llu bytes",
+	      plan.nbands, (unsigned long long)plan.pixel_bytes);
 	gud_flush_plan_finish(&plan);
 }
 
@@ -382,7 +383,8 @@ static void format_names_round_trip(void)
 		CHECK(gud_format_parse(gud_format_name(all_formats[f])) == all_formats[f], "%s",
 		      gud_format_name(all_formats[f]));
 	CHECK(gud_format_parse("rgba") == 0 && gud_format_name(0x42) == NULL, "unknown names");
-	CHECK(gud_format_pitch(GUD_FORMAT_R1, 9) == 2 && gud_format_pitch(GUD_FORMAT_XRGB1111, 3) == 2 &&
+	CHECK(gud_format_pitch(GUD_FORMAT_R1, 9) == 2 &&
+		      gud_format_pitch(GUD_FORMAT_XRGB1111, 3) == 2 &&
 		      gud_format_pitch(GUD_FORMAT_RGB888, 3) == 9,
 	      "pitches");
 }
