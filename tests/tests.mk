@@ -60,7 +60,11 @@ CHECK_PROGS     += $(UMOCKDEV_RUN)
 $(B)/tests/umockdev/%.o: CPPFLAGS += $(UMOCKDEV_CFLAGS)
 $(B)/tests/umockdev/%.bin: $(B)/tests/umockdev/%.o $(UMOCKDEV_HELPER:%.c=$(B)/%.o) \
 		$(UMOCKDEV_DAEMON) $(PROTO_LIB) $(RASTER_LIB)
-	$(CC) $(LDFLAGS) -o $@ $^ $(UMOCKDEV_LIBS) -lm
+	$(CC) $(LDFLAGS) -o $@ $(filter %.o,$^) $(filter %.a,$^) $(UMOCKDEV_LIBS) -lm
+# The one that starts the real daemon on the gud backend uses the integration harness.
+$(B)/tests/umockdev/test_daemon_gud.o: CPPFLAGS += -Itests/integration \
+	-DRASTERD_BIN='"$(abspath $(B)/rasterd)"'
+$(B)/tests/umockdev/test_daemon_gud.bin: $(INTEG_DEPS) | $(B)/rasterd
 $(B)/tests/umockdev/%: $(B)/tests/umockdev/%.bin
 	printf '#!/bin/sh\nexec env ASAN_OPTIONS=$${ASAN_OPTIONS:+$$ASAN_OPTIONS:}verify_asan_link_order=0 \\\n\tLD_PRELOAD=libumockdev-preload.so.0$${LD_PRELOAD:+:$$LD_PRELOAD} $${UMOCKDEV_WRAPPER:-} %s "$$@"\n' \
 		'$(abspath $<)' >$@

@@ -46,6 +46,8 @@
 #include "spec.h"
 
 #define GUD_RESCAN_MS 500
+#define GUD_SPIN_MS 2
+#define GUD_MAX_UNWATCHED 4
 
 enum step { STEP_IDLE, STEP_SET_BUFFER, STEP_STATUS, STEP_BULK };
 
@@ -56,6 +58,9 @@ struct backend {
 	libusb_context *ctx;
 	struct gud_device dev;
 	int epfd, timerfd;
+	/* libusb's fds epoll refuses (regular files: always ready to poll()), polled by the timer. */
+	int unwatched[GUD_MAX_UNWATCHED];
+	unsigned nunwatched;
 	bool hotplug_on;
 	libusb_hotplug_callback_handle hotplug;
 	bool left, arrived; /* hotplug said so, seen after the event handling */
@@ -86,6 +91,20 @@ static void arm_timer(struct backend *b, int ms)
 	timerfd_settime(b->timerfd, 0, &it, NULL);
 }
 
+/*
+ * The timer: every 500 ms while the display is gone (a rescan); every 2 ms
+ * while a flush is in flight on an fd epoll cannot watch; else off.
+ */
+static void update_timer(struct backend *b)
+{
+	if (!b->dev.handle)
+		arm_timer(b, GUD_RESCAN_MS);
+	else if (b->nunwatched && b->step != STEP_IDLE)
+		arm_timer(b, GUD_SPIN_MS);
+	else
+		arm_timer(b, 0);
+}
+
 static uint32_t epoll_events(short events)
 {
 	return (events & POLLIN ? EPOLLIN : 0) | (events & POLLOUT ? EPOLLOUT : 0);
@@ -96,8 +115,16 @@ static void fd_added(int fd, short events, void *data)
 	struct backend *b = data;
 	struct epoll_event ev = {.events = epoll_events(events), .data.fd = fd};
 
-	if (epoll_ctl(b->epfd, EPOLL_CTL_ADD, fd, &ev) && errno == EEXIST)
-		epoll_ctl(b->epfd, EPOLL_CTL_MOD, fd, &ev);
+	int ret = epoll_ctl(b->epfd, EPOLL_CTL_ADD, fd, &ev);
+
+	if (ret && errno == EEXIST)
+		ret = epoll_ctl(b->epfd, EPOLL_CTL_MOD, fd, &ev);
+	if (ret && errno == EPERM && b->nunwatched < GUD_MAX_UNWATCHED) {
+		log_debug("gud backend: fd %d cannot be watched; polled while flushing", fd);
+		b->unwatched[b->nunwatched++] = fd;
+	} else if (ret) {
+		log_warn("gud backend: cannot watch libusb's fd %d: %s", fd, strerror(errno));
+	}
 }
 
 static void fd_removed(int fd, void *data)
@@ -105,6 +132,10 @@ static void fd_removed(int fd, void *data)
 	struct backend *b = data;
 
 	epoll_ctl(b->epfd, EPOLL_CTL_DEL, fd, NULL);
+	for (unsigned i = 0; i < b->nunwatched; i++) {
+		if (b->unwatched[i] == fd)
+			b->unwatched[i--] = b->unwatched[--b->nunwatched];
+	}
 }
 
 static int watch_fds(struct backend *b)
@@ -193,7 +224,7 @@ static void device_gone(struct backend *b)
 	gud_device_close(&b->dev, false);
 	b->left = false;
 	b->resend_all = true;
-	arm_timer(b, GUD_RESCAN_MS);
+	update_timer(b);
 }
 
 /* Power requests that waited for the flush. */
@@ -416,7 +447,6 @@ static void reopen(struct backend *b)
 		return;
 	}
 	b->dev = fresh;
-	arm_timer(b, 0);
 	log_info("gud backend: the display is back at %u.%u; sending the whole frame", b->dev.bus,
 		 b->dev.addr);
 	full_damage(b, &all);
@@ -568,6 +598,8 @@ static void stage(struct backend *b, const uint32_t *frame, int32_t stride,
 static int gud_present(struct backend *b, const uint32_t *frame, int32_t stride,
 		       const struct damage *damage)
 {
+	int ret;
+
 	if (b->step != STEP_IDLE)
 		return -EBUSY;
 	stage(b, frame, stride, damage);
@@ -576,7 +608,9 @@ static int gud_present(struct backend *b, const uint32_t *frame, int32_t stride,
 		b->listener.presented(b->listener.data, b->frame, clock_now_ns());
 		return 0;
 	}
-	return send(b, damage, true);
+	ret = send(b, damage, true);
+	update_timer(b);
+	return ret;
 }
 
 static int gud_dispatch(struct backend *b)
@@ -600,6 +634,7 @@ static int gud_dispatch(struct backend *b)
 	b->arrived = false;
 	if (rescan && !b->dev.handle)
 		reopen(b);
+	update_timer(b);
 	return ret ? gud_errno(ret) : 0;
 }
 

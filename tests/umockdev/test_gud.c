@@ -143,8 +143,9 @@ static bool pump(struct rig *r, unsigned n, int ms)
 	while (r->seen.presented < n && clock_now_ns() < end) {
 		struct pollfd p = {gud->fd(r->b), POLLIN, 0};
 
-		poll(&p, 1, 2);
-		gud->dispatch(r->b);
+		/* As the daemon does: dispatch only when the backend's fd says so. */
+		if (poll(&p, 1, 5) > 0)
+			gud->dispatch(r->b);
 	}
 	return r->seen.presented >= n;
 }
