@@ -20,6 +20,10 @@
  * frame. Power and brightness requests that arrive during a flush wait for
  * its end.
  *
+ * An fd of libusb's that epoll refuses (a regular file, always ready to
+ * poll(); umockdev's usbfs node is one) is polled every 2 ms by the timer
+ * while a flush is in flight.
+ *
  * Unplugged (a transfer or request ends with no device, or libusb's hotplug
  * says it left), the backend keeps serving: presents update the staging
  * frame and are reported at once. A timer looks for the device every 500 ms
