@@ -62,7 +62,8 @@ struct backend {
 	libusb_context *ctx;
 	struct gud_device dev;
 	int epfd, timerfd;
-	/* libusb's fds epoll refuses (regular files: always ready to poll()), polled by the timer. */
+	/* libusb's fds epoll refuses (regular files: always ready to poll()), polled by the timer.
+	 */
 	int unwatched[GUD_MAX_UNWATCHED];
 	unsigned nunwatched;
 	bool hotplug_on;

@@ -36,7 +36,9 @@ static int start_gud(struct daemon *d)
 		return -1;
 	if (d->pid == 0) {
 		execl(RASTERD_BIN, RASTERD_BIN, "--backend", "gud:,format=xrgb8888", "--socket",
-		      d->socket, "--log-level", getenv("TEST_DAEMON_LOG") ? getenv("TEST_DAEMON_LOG") : "error", (char *)NULL);
+		      d->socket, "--log-level",
+		      getenv("TEST_DAEMON_LOG") ? getenv("TEST_DAEMON_LOG") : "error",
+		      (char *)NULL);
 		_exit(127);
 	}
 	for (int i = 0; i < 2000; i++) {
@@ -103,7 +105,9 @@ static void the_daemon_draws_on_the_usb_display_as_on_memory(void)
 		.pid = GUD_PID_LINUX_GADGET,
 		.formats = {GUD_FORMAT_XRGB8888, GUD_FORMAT_RGB565},
 		.nformats = 2,
-		.modes = {{.clock = 1000, .hdisplay = W, .vdisplay = H,
+		.modes = {{.clock = 1000,
+			   .hdisplay = W,
+			   .vdisplay = H,
 			   .flags = GUD_MODE_FLAG_PREFERRED}},
 		.nmodes = 1,
 		.compression = GUD_COMPRESSION_LZ4,
@@ -128,8 +132,7 @@ static void the_daemon_draws_on_the_usb_display_as_on_memory(void)
 	CHECK(draw(c, 0), "first frame");
 	CHECK(differences(f, &mem) == 0, "first frame: %ld pixels differ", differences(f, &mem));
 	CHECK(draw(c, 1), "second frame");
-	CHECK(differences(f, &mem) == 0, "partial frame: %ld pixels differ",
-	      differences(f, &mem));
+	CHECK(differences(f, &mem) == 0, "partial frame: %ld pixels differ", differences(f, &mem));
 	fake_gud_stats(f, &st);
 	CHECK(st.lz4_bands > 0 && st.status_requests > 0, "%u LZ4 bands, %u GET_STATUS",
 	      st.lz4_bands, st.status_requests);
