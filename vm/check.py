@@ -8,6 +8,7 @@ usage: vm/check.py BUILD_DIR KERNEL INITRD [SCENARIO]"""
 
 import os
 import re
+import struct
 import sys
 import time
 
@@ -176,6 +177,103 @@ def scenario_valgrind(rep, args):
               timeout=1500)
 
 
+# The GUD emulator (vm/gudemu.c) writes its framebuffer file to the guest's
+# /dev/vda, this image on the host: a header, then the pixels.
+GUD_IMAGE_BYTES = 8 << 20
+GUD_HEADER = struct.Struct('<8I8Q')
+GUD_FIELDS = ('magic header_size width height format stride enabled connects buffers '
+              'lz4_buffers pixels wire_bytes rejected bad_data commits generation').split()
+GUD_POISON = 0x5a
+GUD_XRGB8888, GUD_RGB565, GUD_R8 = 0x80, 0x40, 0x08
+GUD_PROBE_MODEL = '--lz4+--status-on-set+--max-buffer+262144+--formats+xrgb8888,rgb565,r8'
+
+
+def gud_rgb(fmt, row):
+    """One row of the emulator's pixels as 8-bit RGB, as memhost shows the mem backend's."""
+    if fmt == GUD_XRGB8888:
+        return memhost._rgb_xrgb8888(row)
+    if fmt == GUD_RGB565:
+        return memhost._rgb_rgb565(row)
+    return bytes(v for v in row for _ in range(3))
+
+
+def read_gud(path):
+    """(header fields, (width, height, RGB bytes)) of the emulator's image."""
+    with open(path, 'rb') as f:
+        data = f.read(GUD_HEADER.size)
+        hdr = dict(zip(GUD_FIELDS, GUD_HEADER.unpack(data)))
+        if hdr['magic'] != 0x46445547:
+            raise ValueError(path + ': no GUD emulator header')
+        f.seek(hdr['header_size'])
+        w, h, stride = hdr['width'], hdr['height'], hdr['stride']
+        px = f.read(stride * h)
+    rgb = b''.join(gud_rgb(hdr['format'], px[y * stride:(y + 1) * stride]) for y in range(h))
+    return hdr, (w, h, rgb)
+
+
+def gud_disk(args, name):
+    """A fresh image for the guest's /dev/vda, and the QEMU options for it."""
+    os.makedirs(args.out, exist_ok=True)
+    path = os.path.join(args.out, name + '.gudfb')
+    with open(path, 'wb') as f:
+        f.truncate(GUD_IMAGE_BYTES)
+    return path, ['-drive', f'file={path},format=raw,if=virtio']
+
+
+def gud_handler(path, stats):
+    """Answers 'gudfb NAME' (and the session's 'dump NAME') from the image,
+    once the emulator has stopped writing it for 100 ms."""
+    def handle(g, words):
+        if words[0] not in ('gudfb', 'dump'):
+            return None
+        last, deadline = None, time.monotonic() + 3
+        while True:
+            got = read_gud(path)
+            if (last and got[0]['generation'] == last[0]['generation']) or \
+                    time.monotonic() > deadline:
+                break
+            last = got
+            time.sleep(0.1)
+        stats[words[1]], g.dumps[words[1]] = got
+        return 'ok'
+    return handle
+
+
+def gud_probe_frame():
+    """vm/gudprobe.c's frame: the probe pattern, then its LZ4 rectangle."""
+    w, h, px = probe_pattern(640, 480)
+    px = bytearray(px)
+    for y in range(60, 160):
+        for x in range(100, 300):
+            i = 3 * (y * w + x)
+            px[i:i + 3] = bytes((255 - ((7 * x) & 255), (2 * y) & 255, 0x40))
+    return (w, h, bytes(px))
+
+
+def scenario_gud_probe(rep, args):
+    """The GUD emulator against a libusb host written by hand (vm/gudprobe.c)."""
+    path, drive = gud_disk(args, 'gud-probe')
+    stats = {}
+    g = run_guest(rep, args, 'gud-probe', VIRTIO + drive, 'virtio_gpu', 'gudprobe',
+                  f'vm.args={GUD_PROBE_MODEL}', gud_handler(path, stats))
+    expected = gud_probe_frame()
+    got, st = g.dumps.get('gud-probe'), stats.get('gud-probe', {})
+    err = max_error(got, expected) if got else None
+    rep.check(err == 0, 'gud-probe: the framebuffer shows the frame and the LZ4 rectangle',
+              f'max error {err}')
+    bands = -(-480 // (262144 // 2560))
+    want = {'buffers': bands + 1, 'lz4_buffers': 1, 'pixels': 640 * 480 + 200 * 100,
+            'rejected': 5, 'bad_data': 0, 'commits': 1, 'connects': 1, 'enabled': 1,
+            'format': GUD_XRGB8888}
+    rep.check(all(st.get(k) == v for k, v in want.items()),
+              f'gud-probe: the emulator counted {bands} bands, 1 LZ4 buffer and 5 refusals',
+              f'{st} wanted {want}')
+    off = g.dumps.get('gud-unplugged')
+    rep.check(off is not None and set(off[2]) == {GUD_POISON}
+              and stats['gud-unplugged']['enabled'] == 0,
+              'gud-probe: unplugged, the emulator forgets the picture')
+
+
 class Args:
     def __init__(self, argv):
         self.build, self.kernel, self.initrd = argv[1:4]
@@ -198,6 +296,7 @@ def main():
         'present-cirrus-rgb888': lambda r, a: scenario_present(
             r, a, 'cirrus-rgb888', CIRRUS, 'cirrus', ['fbdev'], 0, 'video=VGA-1:640x480-24'),
         'master': scenario_master,
+        'gud-probe': scenario_gud_probe,
         'daemon-virtio': lambda r, a: scenario_daemon(r, a, 'daemon-virtio', VIRTIO,
                                                       'virtio_gpu', ['drm', 'fbdev'],
                                                       'mem:640x480:xrgb8888',

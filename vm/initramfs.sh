@@ -17,8 +17,10 @@ cp /bin/busybox "$root/bin/busybox"
 install -m 755 "$src/init" "$root/init"
 cp "$src"/guest/* "$root/vm/"
 
-# Driver modules and their dependency chains, at their usual paths.
-for m in virtio_gpu cirrus bochs; do
+# Driver modules and their dependency chains, at their usual paths: the
+# displays; the USB gadget stack (a GUD display served through FunctionFS
+# over dummy_hcd) and the disk its framebuffer file is on.
+for m in virtio_gpu cirrus bochs dummy_hcd libcomposite usb_f_fs virtio_blk; do
 	modprobe -S "$kver" --show-depends "$m" | awk '$1 == "insmod" {print $2}'
 done | sort -u | while read -r ko; do
 	mkdir -p "$root$(dirname "$ko")"

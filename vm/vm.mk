@@ -6,7 +6,7 @@ VM_DIR    := $(B)/vm
 VM_OBJ    := $(addprefix $(B)/daemon/,backend.o backends/mem.o backends/drm.o \
 		backends/fbdev.o backends/fbdev_format.o backends/spec.o convert.o damage.o log.o)
 VM_TOOLS  := $(VM_DIR)/probe $(VM_DIR)/present $(VM_DIR)/session $(VM_DIR)/holdmaster \
-		$(VM_DIR)/vmbench
+		$(VM_DIR)/vmbench $(VM_DIR)/gudemu $(VM_DIR)/gudprobe
 
 $(B)/tests/test_fbdev_format: $(B)/daemon/backends/fbdev_format.o $(B)/daemon/convert.o
 
@@ -30,6 +30,17 @@ $(B)/vm/holdmaster.o: CPPFLAGS += $(DAEMON_CPPFLAGS)
 
 $(VM_DIR)/vmbench: $(B)/bench/vm/vmbench.o $(CLIENT_A)
 	$(CC) $(LDFLAGS) -o $@ $^
+
+# The GUD display emulator (FunctionFS, in the guest) and a hand-written
+# libusb host that proves it; linked dynamically, as libusb needs libudev.
+VM_USB_CFLAGS = $(shell $(PKG_CONFIG) --cflags libusb-1.0 liblz4)
+$(B)/vm/gudemu.o $(B)/vm/gudprobe.o: CPPFLAGS += $(VM_USB_CFLAGS)
+
+$(VM_DIR)/gudemu: $(B)/vm/gudemu.o
+	$(CC) $(LDFLAGS) -o $@ $^ -llz4 -lpthread
+
+$(VM_DIR)/gudprobe: $(B)/vm/gudprobe.o
+	$(CC) $(LDFLAGS) -o $@ $^ $(shell $(PKG_CONFIG) --libs libusb-1.0 liblz4)
 
 .PHONY: check-vm check-vm-valgrind bench-vm vm-initrd
 CI_SUITES += check-vm
