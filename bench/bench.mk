@@ -4,7 +4,7 @@
 # installs it (as root) or says how. `make bench` runs every part and writes
 # $(B)/bench/bench.txt, accuracy.csv and accuracy.png (with gnuplot);
 # `make bench-quick` runs a reduced set in under 30 s.
-BENCH_SRC := $(wildcard bench/*.c)
+BENCH_SRC := $(filter-out bench/gud.c,$(wildcard bench/*.c))
 BENCH_OBJ := $(BENCH_SRC:%.c=$(B)/%.o)
 BENCH_BIN := $(B)/bench/rasterbench
 BENCH_OUT := $(B)/bench
@@ -57,3 +57,19 @@ bench-e2e:
 	@$(MAKE) --no-print-directory $(E2E_BIN) $(B)/rasterd
 	@mkdir -p $(BENCH_OUT)
 	@$(call bench_tee,bench/e2e/run $(B),$(BENCH_OUT)/e2e.txt)
+
+# The GUD flush plans (bench/gud.c): rasterd's against the Linux host
+# driver's bounding rectangle on the same frames; `make bench-gud` writes
+# gud.txt. Needs the gud backend's libraries (libusb-1.0, liblz4).
+GUD_BENCH := $(B)/bench/gudbench
+
+$(GUD_BENCH): $(B)/bench/gud.o $(B)/bench/timing.o $(B)/daemon/backends/gud_flush.o \
+		$(B)/daemon/convert.o $(B)/daemon/damage.o $(PROTO_LIB) $(RASTER_LIB)
+	@mkdir -p $(dir $@)
+	$(CC) $(LDFLAGS) -o $@ $^ -llz4 -lm
+
+.PHONY: bench-gud
+bench-gud: $(GUD_BENCH)
+	@mkdir -p $(BENCH_OUT)
+	@$(call bench_tee,$(GUD_BENCH),$(BENCH_OUT)/gud.txt)
+	@$(call bench_tally,$(BENCH_OUT)/gud.txt)
