@@ -10,7 +10,8 @@
  * apart. Three sequences of FRAMES frames, each frame's damage what changed:
  *   1%    the needle and the counter's changing digits
  *   10%   those and the graph, which scrolls
- *   full  the whole panel sliding sideways: every pixel changes
+ *   full  the whole panel sliding sideways over a gradient whose colours
+ *         turn: every pixel changes
  * in XRGB8888 and RGB565, with LZ4 and without.
  *
  * Bytes over USB: each band's bulk bytes plus its SET_BUFFER control
@@ -72,6 +73,7 @@ struct state {
 	unsigned counter;
 	int graph_scroll;
 	int slide;
+	int wallpaper; /* < 0: the flat background, else the gradient's phase */
 };
 
 static struct state state_at(enum seq q, int t)
@@ -84,6 +86,7 @@ static struct state state_at(enum seq q, int t)
 		.counter = 4711u + (unsigned)t,
 		.graph_scroll = q == SEQ_1 ? 0 : 3 * t,
 		.slide = q == SEQ_FULL ? (7 * t) % W : 0,
+		.wallpaper = q == SEQ_FULL ? t : -1,
 	};
 }
 
@@ -172,9 +175,12 @@ static unsigned digit_of(unsigned counter, int i)
 
 static void draw_graph(struct panel *p, int ox, int scroll)
 {
-	struct raster_rect g = GRAPH;
+	struct raster_rect g = GRAPH, clip = p->s.clip;
 	struct raster_point line[122];
 	int n = 0;
+
+	/* The trace's ends stay inside its box, as a client would clip them. */
+	p->s.clip = raster_rect_intersect(clip, (struct raster_rect){g.x0 + ox, g.y0, g.x1 + ox, g.y1});
 
 	rect(p, g.x0 + ox, g.y0, g.x1 - g.x0, g.y1 - g.y0, 0xff18242e);
 	for (int x = 20 - scroll % 20; x < g.x1 - g.x0; x += 20)
@@ -187,6 +193,27 @@ static void draw_graph(struct panel *p, int ox, int scroll)
 								      6 * sin(0.23 * u)};
 	}
 	stroke(p, line, (uint32_t)n, 2, false, 0xfff0c040);
+	p->s.clip = clip;
+}
+
+/* A gradient over the whole panel, its corners' colours turning with phase. */
+static void draw_wallpaper(struct panel *p, int phase)
+{
+	struct raster_vertex v[4] = {{0}};
+	const double xy[4][2] = {{0, 0}, {W, 0}, {0, H}, {W, H}};
+
+	for (int i = 0; i < 4; i++) {
+		unsigned k = (unsigned)(phase + 40 * i) % 160;
+		unsigned c = k < 80 ? k : 160 - k;
+
+		v[i] = (struct raster_vertex){.x = xy[i][0], .y = xy[i][1], .w = 1,
+					      .color = 0xff000000u | (16 + c) << 16 | (24 + c / 2) << 8 |
+						       (48 + (80 - c) / 2)};
+	}
+	struct raster_mesh m = {.vertices = v, .nvertices = 4, .attrs = RASTER_VERTEX_COLOR,
+				.nindices = 4, .topology = RASTER_TRIANGLE_STRIP};
+
+	raster_draw_mesh(p->ctx, &p->s, &m, &p->st, NULL, NULL);
 }
 
 /* Everything of state s inside clip. */
@@ -194,6 +221,8 @@ static void draw(struct panel *p, const struct state *s, struct raster_rect clip
 {
 	p->s.clip = clip;
 	raster_clear(&p->s, &clip, BG);
+	if (s->wallpaper >= 0)
+		draw_wallpaper(p, s->wallpaper);
 	for (int copy = -1; copy <= 0; copy++) {
 		int ox = s->slide + copy * W;
 

@@ -20,8 +20,8 @@
  *
  *	offset 0: struct fb_header (below), GUDEMU_HEADER_SIZE bytes reserved
  *	offset GUDEMU_HEADER_SIZE: height rows of stride bytes, the pixels in
- *	    the committed format's byte order (R1 widened to one byte a pixel,
- *	    0 or 255)
+ *	    the committed format's byte order, the sub-byte formats widened to
+ *	    one byte a pixel (R1: 0 or 255; XRGB1111: the nibble)
  *
  * It is rewritten after every decoded buffer and synced. Until a state is
  * committed, and whenever the device is unplugged (the function disabled),
@@ -106,36 +106,12 @@ struct emu {
 	struct pending pending;
 };
 
-static const struct {
-	const char *name;
-	uint8_t format;
-} format_names[] = {
-	{"r1", GUD_FORMAT_R1},		   {"r8", GUD_FORMAT_R8},
-	{"xrgb1111", GUD_FORMAT_XRGB1111}, {"rgb332", GUD_FORMAT_RGB332},
-	{"rgb565", GUD_FORMAT_RGB565},	   {"rgb888", GUD_FORMAT_RGB888},
-	{"xrgb8888", GUD_FORMAT_XRGB8888}, {"argb8888", GUD_FORMAT_ARGB8888},
-};
-
-/* Bytes a pixel takes in the file (R1: one). */
+/* Bytes a pixel takes in the file (the sub-byte formats: one). */
 static uint32_t file_bpp(uint8_t format)
 {
-	switch (format) {
-	case GUD_FORMAT_RGB565:
-		return 2;
-	case GUD_FORMAT_RGB888:
-		return 3;
-	case GUD_FORMAT_XRGB8888:
-	case GUD_FORMAT_ARGB8888:
-		return 4;
-	default:
-		return 1;
-	}
-}
+	unsigned bits = gud_format_bits(format);
 
-/* Bytes one row of width pixels takes on the wire. */
-static uint64_t wire_pitch(uint8_t format, uint32_t width)
-{
-	return format == GUD_FORMAT_R1 ? ((uint64_t)width + 7) / 8 : (uint64_t)width * file_bpp(format);
+	return bits < 8 ? 1 : bits / 8;
 }
 
 /* ---- the framebuffer file ---- */
@@ -186,18 +162,21 @@ static void put_rows(struct emu *e, const struct gud_set_buffer *b, const uint8_
 {
 	uint8_t fmt = (uint8_t)e->hdr.format;
 	uint32_t bpp = file_bpp(fmt);
-	uint64_t pitch = wire_pitch(fmt, b->width);
+	size_t pitch = gud_format_pitch(fmt, b->width);
 
 	for (uint32_t y = 0; y < b->height; y++) {
 		const uint8_t *row = src + y * pitch;
 		uint8_t *dst = e->pixels + (size_t)(b->y + y) * e->hdr.stride + (size_t)b->x * bpp;
 
-		if (fmt != GUD_FORMAT_R1) {
-			memcpy(dst, row, (size_t)pitch);
-			continue;
+		if (fmt == GUD_FORMAT_R1) {
+			for (uint32_t x = 0; x < b->width; x++)
+				dst[x] = row[x / 8] & (0x80u >> (x % 8)) ? 255 : 0;
+		} else if (fmt == GUD_FORMAT_XRGB1111) {
+			for (uint32_t x = 0; x < b->width; x++)
+				dst[x] = x % 2 ? row[x / 2] & 15 : row[x / 2] >> 4;
+		} else {
+			memcpy(dst, row, pitch);
 		}
-		for (uint32_t x = 0; x < b->width; x++)
-			dst[x] = row[x / 8] & (0x80u >> (x % 8)) ? 255 : 0;
 	}
 }
 
@@ -321,7 +300,7 @@ static uint8_t check_state(struct emu *e, const uint8_t *data, size_t len)
 static uint8_t check_buffer(const struct emu *e, const struct gud_set_buffer *b)
 {
 	const struct fb_header *h = &e->hdr;
-	uint64_t len = wire_pitch((uint8_t)h->format, b->width) * b->height;
+	uint64_t len = (uint64_t)gud_format_pitch((uint8_t)h->format, b->width) * b->height;
 	uint64_t sent = b->compression ? b->compressed_length : b->length;
 
 	if (!h->format)
@@ -649,15 +628,11 @@ static int set_formats(struct model *m, char *list)
 {
 	m->nformats = 0;
 	for (char *name = strtok(list, ","); name; name = strtok(NULL, ",")) {
-		size_t i = 0;
+		uint8_t f = gud_format_parse(name);
 
-		while (i < sizeof(format_names) / sizeof(format_names[0]) &&
-		       strcmp(format_names[i].name, name))
-			i++;
-		if (i == sizeof(format_names) / sizeof(format_names[0]) ||
-		    m->nformats == GUD_FORMATS_MAX)
+		if (!f || m->nformats == GUD_FORMATS_MAX)
 			return -EINVAL;
-		m->formats[m->nformats++] = format_names[i].format;
+		m->formats[m->nformats++] = f;
 	}
 	return m->nformats ? 0 : -EINVAL;
 }
