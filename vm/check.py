@@ -222,7 +222,7 @@ def gud_disk(args, name):
 
 def gud_handler(path, stats):
     """Answers 'gudfb NAME' (and the session's 'dump NAME') from the image,
-    once the emulator has stopped writing it for 100 ms."""
+    once the emulator has stopped writing it for 150 ms."""
     def handle(g, words):
         if words[0] not in ('gudfb', 'dump'):
             return None
@@ -233,7 +233,7 @@ def gud_handler(path, stats):
                     time.monotonic() > deadline:
                 break
             last = got
-            time.sleep(0.1)
+            time.sleep(0.15)
         stats[words[1]], g.dumps[words[1]] = got
         return 'ok'
     return handle
@@ -274,6 +274,68 @@ def scenario_gud_probe(rep, args):
               'gud-probe: unplugged, the emulator forgets the picture')
 
 
+# vm/guest/gud.sh's runs: name, the mem spec rendering the same, the format
+# the display must be driven in, whether LZ4 must be used (None: either).
+GUD_RUNS = [('lz4', 'mem:640x480:xrgb8888', GUD_XRGB8888, True),
+            ('nolz4', 'mem:640x480:xrgb8888', GUD_XRGB8888, False),
+            ('rgb565', 'mem:640x480:rgb565', GUD_RGB565, None)]
+
+
+def check_gud_run(rep, g, stats, run, expected):
+    """One run of the session on the emulated display."""
+    name, _, fmt, lz4 = run
+    got = {label: g.dumps.get(f'{name}-{label}') for label in expected}
+    for label, img in expected.items():
+        err = max_error(got[label], img) if got[label] else None
+        rep.check(err == 0, f'gud: {name}: {label} shows the mem backend\'s frame',
+                  f'max error {err}')
+    for label, (earlier, what) in SAME.items():
+        rep.check(got[label] is not None and got[label] == got[earlier], f'gud: {name}: {what}')
+    last = stats.get(f'{name}-after-kill', {})
+    rep.check(last.get('format') == fmt, f'gud: {name}: driven in format {fmt:#x}',
+              str(last.get('format')))
+    rep.check(last.get('buffers', 0) > 0 and last.get('rejected') == 0 and
+              last.get('bad_data') == 0,
+              f'gud: {name}: {last.get("buffers")} buffers taken, none refused or corrupt',
+              str(last))
+    if lz4 is not None:
+        rep.check((last.get('lz4_buffers', 0) > 0) == lz4,
+                  f'gud: {name}: LZ4 {"used" if lz4 else "never used"} '
+                  f'({last.get("lz4_buffers")} of {last.get("buffers")} buffers)')
+
+
+def check_gud_replug(rep, g, stats):
+    """Unplugged under a connected client, then back: the last frame whole."""
+    before = solid_scene(640, 480)
+    after = fill_rect(before, (300, 200, 500, 400), (0x20, 0xc0, 0x40))
+    for label, img in (('plugged', before), ('replugged', after)):
+        got = g.dumps.get(f'lz4-{label}')
+        err = max_error(got, img) if got else None
+        rep.check(err == 0, f'gud: {label}: the client\'s frame on the display',
+                  f'max error {err}')
+    off = g.dumps.get('lz4-unplugged')
+    rep.check(off is not None and set(off[2]) == {GUD_POISON},
+              'gud: unplugged: the display lost its picture (so the replug redraws it whole)')
+    st = stats.get('lz4-replugged', {})
+    rep.check(st.get('connects') == 2 and st.get('commits') == 2,
+              'gud: replugged: the daemon probed and set the mode again', str(st))
+
+
+def scenario_gud(rep, args):
+    """rasterd's gud backend on the emulated USB display."""
+    path, drive = gud_disk(args, 'gud')
+    stats = {}
+    g = run_guest(rep, args, 'gud', VIRTIO + drive, 'virtio_gpu', 'gud',
+                  handler=gud_handler(path, stats), timeout=240)
+    session = os.path.join(args.build, 'vm', 'session')
+    expected = {}
+    for run in GUD_RUNS:
+        if run[1] not in expected:
+            expected[run[1]] = memhost.run(args.build, session, run[1])[0]
+        check_gud_run(rep, g, stats, run, expected[run[1]])
+    check_gud_replug(rep, g, stats)
+
+
 class Args:
     def __init__(self, argv):
         self.build, self.kernel, self.initrd = argv[1:4]
@@ -297,6 +359,7 @@ def main():
             r, a, 'cirrus-rgb888', CIRRUS, 'cirrus', ['fbdev'], 0, 'video=VGA-1:640x480-24'),
         'master': scenario_master,
         'gud-probe': scenario_gud_probe,
+        'gud-daemon': scenario_gud,
         'daemon-virtio': lambda r, a: scenario_daemon(r, a, 'daemon-virtio', VIRTIO,
                                                       'virtio_gpu', ['drm', 'fbdev'],
                                                       'mem:640x480:xrgb8888',

@@ -12,7 +12,9 @@
  * FFS_DIR is a mounted functionfs instance; the descriptors are written to
  * its ep0 at start, then "ready" is printed: bind the gadget to its UDC
  * only after that. "enabled" and "disabled" follow as the host plugs it in
- * and out, each printed once the file shows it. Modes default to 640x480 (the first is preferred),
+ * and out, "display on" and "display off" as it enables the display, and
+ * "buffer X,Y WxH N bytes [lz4]" for each buffer decoded, each printed once
+ * the file shows it. Modes default to 640x480 (the first is preferred),
  * formats to xrgb8888 (names: r1 r8 xrgb1111 rgb332 rgb565 rgb888 xrgb8888
  * argb8888).
  *
@@ -114,6 +116,13 @@ static uint32_t file_bpp(uint8_t format)
 	return bits < 8 ? 1 : bits / 8;
 }
 
+/* Events on stdout, one a line, for the scripts that wait for them. */
+static void say(const char *what)
+{
+	printf("%s\n", what);
+	fflush(stdout);
+}
+
 /* ---- the framebuffer file ---- */
 
 static int write_file(struct emu *e, uint32_t row0, uint32_t rows)
@@ -201,6 +210,9 @@ static int decode(struct emu *e, const struct gud_set_buffer *b, const uint8_t *
 	e->hdr.lz4_buffers += b->compression != 0;
 	e->hdr.pixels += (uint64_t)b->width * b->height;
 	e->hdr.wire_bytes += got;
+	printf("buffer %u,%u %ux%u %zu bytes%s\n", b->x, b->y, b->width, b->height, got,
+	       b->compression ? " lz4" : "");
+	fflush(stdout);
 	return write_file(e, b->y, b->height);
 }
 
@@ -352,6 +364,7 @@ static uint8_t handle_set(struct emu *e, uint8_t req, const uint8_t *data, size_
 			return GUD_STATUS_INVALID_PARAMETER;
 		e->hdr.enabled = data[0];
 		write_file(e, 0, 0);
+		say(data[0] ? "display on" : "display off");
 		return GUD_STATUS_OK;
 	}
 	return GUD_STATUS_REQUEST_NOT_SUPPORTED;
@@ -509,13 +522,6 @@ static void disable(struct emu *e)
 	e->hdr.enabled = 0;
 	poison(e);
 	write_file(e, 0, e->hdr.height);
-}
-
-/* Events on stdout, one a line, for the scripts that wait for them. */
-static void say(const char *what)
-{
-	printf("%s\n", what);
-	fflush(stdout);
 }
 
 static int serve(struct emu *e)
