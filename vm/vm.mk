@@ -4,7 +4,8 @@
 # the host-side unit test of the fbdev format logic, which joins make check.
 VM_DIR    := $(B)/vm
 VM_OBJ    := $(addprefix $(B)/daemon/,backend.o backends/mem.o backends/drm.o \
-		backends/fbdev.o backends/fbdev_format.o backends/spec.o convert.o damage.o log.o)
+		backends/fbdev.o backends/fbdev_format.o backends/spec.o convert.o damage.o log.o \
+		$(if $(HAVE_GUD),backends/gud.o backends/gud_device.o backends/gud_flush.o))
 VM_TOOLS  := $(VM_DIR)/probe $(VM_DIR)/present $(VM_DIR)/session $(VM_DIR)/holdmaster \
 		$(VM_DIR)/vmbench $(VM_DIR)/gudemu $(VM_DIR)/gudprobe
 

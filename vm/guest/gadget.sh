@@ -29,7 +29,7 @@ gudemu_start() {
 	gudemu "$@" $FFS /dev/vda > /tmp/gudemu.out 2> /tmp/gudemu.log &
 	gudemu=$!
 	local i=0
-	while ! grep -q ready /tmp/gudemu.out && [ $i -lt 100 ]; do
+	while ! grep -q ready /tmp/gudemu.out && [ $i -lt 400 ]; do
 		sleep 0.05
 		i=$((i + 1))
 	done

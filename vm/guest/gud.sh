@@ -64,6 +64,14 @@ run() {
 		i=$((i + 1))
 	done
 	result "$name: daemon listening" [ -S "$RASTERD_SOCKET" ]
+	# The session's first picture is the daemon's first frame, sent once it
+	# has enabled the display.
+	i=0
+	while ! grep -q 'display on' /tmp/gudemu.out && [ $i -lt 200 ]; do
+		sleep 0.05
+		i=$((i + 1))
+	done
+	settled /tmp/gudemu.out '^buffer' >/dev/null
 	DUMP_PREFIX=$name- session
 	result "$name: client session ran to its end" [ $? -eq 0 ]
 	[ "$name" = lz4 ] && DUMP_PREFIX=$name- replug
