@@ -103,6 +103,7 @@ struct emu {
 	uint8_t *pixels;	/* height * stride */
 	uint8_t status;		/* of the last SET */
 	bool plugged;		/* the function is enabled */
+	unsigned plugs;		/* times it was disabled: a transfer from before is void */
 	bool checked;		/* a STATE_CHECK passed since the last commit */
 	struct gud_state state; /* the one checked */
 	struct pending pending;
@@ -245,7 +246,11 @@ static void *bulk_loop(void *arg)
 		pthread_mutex_lock(&e->lock);
 		while (!e->pending.set)
 			pthread_cond_wait(&e->wake, &e->lock);
+		/* Taken: the next SET_BUFFER may come as soon as this transfer ends. */
 		struct gud_set_buffer b = e->pending.buf;
+		unsigned plug = e->plugs;
+
+		e->pending.set = false;
 		pthread_mutex_unlock(&e->lock);
 
 		size_t len = b.compression ? b.compressed_length : b.length;
@@ -262,10 +267,8 @@ static void *bulk_loop(void *arg)
 		ssize_t got = cap ? read_bulk(e->bulk, data, len) : -ENOMEM;
 
 		pthread_mutex_lock(&e->lock);
-		/* Unplugged or replaced meanwhile: this transfer is gone. */
-		if (e->pending.set && !memcmp(&e->pending.buf, &b, sizeof(b))) {
-			e->pending.set = false;
-			/* A transfer cut by an unplug is no bad data. */
+		/* Unplugged meanwhile: the transfer is gone, and it is no bad data. */
+		if (plug == e->plugs) {
 			if (got >= 0 && decode(e, &b, data, (size_t)got, scratch) < 0) {
 				e->hdr.bad_data++;
 				write_file(e, 0, 0);
@@ -517,6 +520,7 @@ static void handle_setup(struct emu *e, const struct usb_ctrlrequest *c)
 static void disable(struct emu *e)
 {
 	e->plugged = false;
+	e->plugs++;
 	e->pending.set = false;
 	e->checked = false;
 	e->hdr.enabled = 0;

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: MIT
 """The VM bench: boot the guest on virtio-gpu (XRGB8888) and cirrus
-(RGB565), run bench/vm/bench.sh, and write a table of presents per second,
+(RGB565), run bench/vm/bench.sh (and vm/guest/gudbench.sh on the emulated
+USB display), and write a table of presents per second,
 PRESENT to PRESENTED latency (full frame against 1% damage), bytes written
 to scanout per frame, and latency over one frame's memcpy in that guest.
 Numbers are from QEMU/TCG: compare ratios, not absolute times.
@@ -18,6 +19,16 @@ DISPLAYS = [
      'virtio_gpu', 'drm+fbdev', ''),
     ('cirrus', ['-vga', 'cirrus'], 'cirrus', 'drm::640x480+fbdev', 'video=VGA-1:640x480'),
 ]
+
+
+def gud_display(outdir):
+    """The emulated USB display (vm/guest/gudbench.sh): its framebuffer disk."""
+    os.makedirs(outdir, exist_ok=True)
+    disk = os.path.join(outdir, 'gud.img')
+    with open(disk, 'wb') as f:
+        f.truncate(8 << 20)
+    return ('gud', DISPLAYS[0][1] + ['-drive', f'file={disk},format=raw,if=virtio'],
+            'virtio_gpu', '', '')
 
 
 def parse(words):
@@ -37,9 +48,11 @@ def main():
             return 'ok'
         return None
 
-    for name, display, mod, specs, append in DISPLAYS:
-        g = qemu.Guest(kernel, initrd, os.path.join(build, 'bench', 'vm'), name, display,
-                       mod, 'bench', f'vm.args={specs} {append}')
+    outdir = os.path.join(build, 'bench', 'vm')
+    for name, display, mod, specs, append in DISPLAYS + [gud_display(outdir)]:
+        test = 'gudbench' if name == 'gud' else 'bench'
+        g = qemu.Guest(kernel, initrd, outdir, name, display, mod, test,
+                       f'vm.args={specs} {append}')
         g.boot()
         if not g.serve(timeout=300, handler=handler):
             failures.append(f'{name}: the guest did not finish (see {g.log})')
