@@ -21,7 +21,9 @@
  * OUT; the host waits for each to complete, at least the next microframe),
  * plus the plan's CPU time measured here (converting, compressing), the
  * device's decompression not counted. Figures are medians over frames;
- * CPU times medians over BENCH_REPS runs of each frame.
+ * CPU times medians over BENCH_REPS runs of each frame. breakeven_transfer_us
+ * is the time a transfer would have to cost for both plans to be as fast:
+ * rasterd's sends more bands, the bounding rectangle more bytes.
  *
  * One "bench gud" line per sequence, format and compression, with
  * target=rasterd_bytes<=kernel_bytes (over the whole sequence) pass=yes|no.
@@ -373,6 +375,27 @@ static int run_seq(struct panel *p, enum seq q, uint8_t format, bool lz4, struct
 	return ret ? ret : damage_was_whole(p, &prev);
 }
 
+/*
+ * The time a transfer would have to cost for both plans to take as long
+ * over the sequence: rasterd's is the faster below it. NaN when both send
+ * as many bands.
+ */
+static double breakeven_us(const struct result *r)
+{
+	double bytes[2] = {0, 0}, bands[2] = {0, 0}, cpu_s[2] = {0, 0};
+
+	for (int k = 0; k < 2; k++)
+		for (int t = 0; t < FRAMES; t++) {
+			bytes[k] += r->f[k][t].bytes;
+			bands[k] += r->f[k][t].rects;
+			cpu_s[k] += r->f[k][t].cpu_ms / 1000;
+		}
+	if (bands[0] == bands[1])
+		return NAN;
+	return 1e6 * ((bytes[1] - bytes[0]) / BULK_BYTES_PER_S + cpu_s[1] - cpu_s[0]) /
+	       (2 * (bands[0] - bands[1]));
+}
+
 static void report(enum seq q, uint8_t format, bool lz4, struct result *r)
 {
 	static const char *const plan[2] = {"rasterd", "kernel"};
@@ -385,9 +408,10 @@ static void report(enum seq q, uint8_t format, bool lz4, struct result *r)
 		       median_of(r->f[k], FRAMES, FIELD(rects)), plan[k],
 		       median_of(r->f[k], FRAMES, FIELD(cpu_ms)), plan[k],
 		       FRAMES / r->total_s[k]);
-	printf(" bytes_ratio=%.3f fps_ratio=%.2f worse_frames=%d target=rasterd_bytes<=kernel_bytes "
-	       "pass=%s\n",
-	       r->total_bytes[0] / r->total_bytes[1], r->total_s[1] / r->total_s[0], r->worse,
+	printf(" bytes_ratio=%.3f fps_ratio=%.2f breakeven_transfer_us=%.0f worse_frames=%d "
+	       "target=rasterd_bytes<=kernel_bytes pass=%s\n",
+	       r->total_bytes[0] / r->total_bytes[1], r->total_s[1] / r->total_s[0],
+	       breakeven_us(r), r->worse,
 	       r->total_bytes[0] <= r->total_bytes[1] ? "yes" : "no");
 	fflush(stdout);
 }
