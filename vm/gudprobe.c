@@ -223,15 +223,17 @@ static void flushes(struct dev *d)
 		check(px && flush(d, b, (uint8_t *)px, true) == 0, "a rectangle flushed LZ4 compressed");
 		free(px);
 	}
+	/* What a device that wrongly took these would be sent. */
+	static uint8_t junk[800];
 	struct gud_set_buffer out = {d->width - 10, 0, 20, 10, 800, 0, 0};
 	struct gud_set_buffer wrong = {0, 0, 10, 10, 399, 0, 0};
 	struct gud_set_buffer huge = {0, 0, UINT32_MAX, 2, 8, 0, 0};
 
-	check(flush(d, out, NULL, false) == GUD_STATUS_INVALID_PARAMETER,
+	check(flush(d, out, junk, false) == GUD_STATUS_INVALID_PARAMETER,
 	      "a rectangle beyond the mode: INVALID_PARAMETER");
-	check(flush(d, wrong, NULL, false) == GUD_STATUS_INVALID_PARAMETER,
+	check(flush(d, wrong, junk, false) == GUD_STATUS_INVALID_PARAMETER,
 	      "a length not matching the rectangle: INVALID_PARAMETER");
-	check(flush(d, huge, NULL, false) == GUD_STATUS_INVALID_PARAMETER,
+	check(flush(d, huge, junk, false) == GUD_STATUS_INVALID_PARAMETER,
 	      "a width that overflows: INVALID_PARAMETER");
 }
 
