@@ -67,7 +67,11 @@ struct panel {
 #define DIGITS_Y 16
 #define DIGIT_W 16
 #define DIGIT_H 26
-#define GRAPH (struct raster_rect){228, 240, 470, 296}
+#define GRAPH                                                                                      \
+	(struct raster_rect)                                                                       \
+	{                                                                                          \
+		228, 240, 470, 296                                                                 \
+	}
 
 /* The state shown at frame t of a sequence. */
 struct state {
@@ -159,7 +163,7 @@ static struct raster_rect digit_cell(int i, int ox)
 static void draw_digit(struct panel *p, struct raster_rect c, unsigned d)
 {
 	static const double seg[7][4] = {
-		{2, 0, 12, 3},	{13, 2, 3, 10}, {13, 14, 3, 10}, {2, 23, 12, 3},
+		{2, 0, 12, 3},	{13, 2, 3, 10}, {13, 14, 3, 10},  {2, 23, 12, 3},
 		{0, 14, 3, 10}, {0, 2, 3, 10},	{2, 11.5, 12, 3},
 	};
 
@@ -182,7 +186,8 @@ static void draw_graph(struct panel *p, int ox, int scroll)
 	int n = 0;
 
 	/* The trace's ends stay inside its box, as a client would clip them. */
-	p->s.clip = raster_rect_intersect(clip, (struct raster_rect){g.x0 + ox, g.y0, g.x1 + ox, g.y1});
+	p->s.clip =
+		raster_rect_intersect(clip, (struct raster_rect){g.x0 + ox, g.y0, g.x1 + ox, g.y1});
 
 	rect(p, g.x0 + ox, g.y0, g.x1 - g.x0, g.y1 - g.y0, 0xff18242e);
 	for (int x = 20 - scroll % 20; x < g.x1 - g.x0; x += 20)
@@ -191,8 +196,8 @@ static void draw_graph(struct panel *p, int ox, int scroll)
 		double u = x + scroll;
 
 		line[n++] = (struct raster_point){g.x0 + ox + x, (g.y0 + g.y1) / 2.0 +
-								      16 * sin(0.045 * u) +
-								      6 * sin(0.23 * u)};
+									 16 * sin(0.045 * u) +
+									 6 * sin(0.23 * u)};
 	}
 	stroke(p, line, (uint32_t)n, 2, false, 0xfff0c040);
 	p->s.clip = clip;
@@ -208,12 +213,17 @@ static void draw_wallpaper(struct panel *p, int phase)
 		unsigned k = (unsigned)(phase + 40 * i) % 160;
 		unsigned c = k < 80 ? k : 160 - k;
 
-		v[i] = (struct raster_vertex){.x = xy[i][0], .y = xy[i][1], .w = 1,
-					      .color = 0xff000000u | (16 + c) << 16 | (24 + c / 2) << 8 |
-						       (48 + (80 - c) / 2)};
+		v[i] = (struct raster_vertex){.x = xy[i][0],
+					      .y = xy[i][1],
+					      .w = 1,
+					      .color = 0xff000000u | (16 + c) << 16 |
+						       (24 + c / 2) << 8 | (48 + (80 - c) / 2)};
 	}
-	struct raster_mesh m = {.vertices = v, .nvertices = 4, .attrs = RASTER_VERTEX_COLOR,
-				.nindices = 4, .topology = RASTER_TRIANGLE_STRIP};
+	struct raster_mesh m = {.vertices = v,
+				.nvertices = 4,
+				.attrs = RASTER_VERTEX_COLOR,
+				.nindices = 4,
+				.topology = RASTER_TRIANGLE_STRIP};
 
 	raster_draw_mesh(p->ctx, &p->s, &m, &p->st, NULL, NULL);
 }
@@ -406,13 +416,11 @@ static void report(enum seq q, uint8_t format, bool lz4, struct result *r)
 		printf(" %s_bytes=%.0f %s_bands=%.1f %s_cpu_ms=%.3f %s_fps=%.0f", plan[k],
 		       median_of(r->f[k], FRAMES, FIELD(bytes)), plan[k],
 		       median_of(r->f[k], FRAMES, FIELD(rects)), plan[k],
-		       median_of(r->f[k], FRAMES, FIELD(cpu_ms)), plan[k],
-		       FRAMES / r->total_s[k]);
+		       median_of(r->f[k], FRAMES, FIELD(cpu_ms)), plan[k], FRAMES / r->total_s[k]);
 	printf(" bytes_ratio=%.3f fps_ratio=%.2f breakeven_transfer_us=%.0f worse_frames=%d "
 	       "target=rasterd_bytes<=kernel_bytes pass=%s\n",
 	       r->total_bytes[0] / r->total_bytes[1], r->total_s[1] / r->total_s[0],
-	       breakeven_us(r), r->worse,
-	       r->total_bytes[0] <= r->total_bytes[1] ? "yes" : "no");
+	       breakeven_us(r), r->worse, r->total_bytes[0] <= r->total_bytes[1] ? "yes" : "no");
 	fflush(stdout);
 }
 
@@ -423,8 +431,11 @@ int main(void)
 	struct panel p = {.ctx = raster_ctx_create(), .st = raster_style_default()};
 	int ret = 0;
 
-	p.s = (struct raster_surface){.pixels = calloc((size_t)W * H, 4), .width = W, .height = H,
-				      .stride = W, .clip = raster_rect_of_size(W, H)};
+	p.s = (struct raster_surface){.pixels = calloc((size_t)W * H, 4),
+				      .width = W,
+				      .height = H,
+				      .stride = W,
+				      .clip = raster_rect_of_size(W, H)};
 	if (!p.ctx || !p.s.pixels) {
 		fprintf(stderr, "gudbench: out of memory\n");
 		return 1;

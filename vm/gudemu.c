@@ -499,7 +499,8 @@ static void handle_setup(struct emu *e, const struct usb_ctrlrequest *c)
 		return;
 	}
 	if (want == -2 || (want >= 0 && wlength != want) || wlength > sizeof(data)) {
-		e->status = want == -2 ? GUD_STATUS_REQUEST_NOT_SUPPORTED : GUD_STATUS_PROTOCOL_ERROR;
+		e->status =
+			want == -2 ? GUD_STATUS_REQUEST_NOT_SUPPORTED : GUD_STATUS_PROTOCOL_ERROR;
 		e->hdr.rejected++;
 		stall(e, false);
 		return;
@@ -567,6 +568,21 @@ static int serve(struct emu *e)
 
 /* ---- start-up ---- */
 
+/* One interface (vendor class) with one bulk OUT endpoint, at each speed. */
+#define FUNCTION_DESCS(maxpacket)                                                                  \
+	{                                                                                          \
+		.intf = {.bLength = USB_DT_INTERFACE_SIZE,                                         \
+			 .bDescriptorType = USB_DT_INTERFACE,                                      \
+			 .bNumEndpoints = 1,                                                       \
+			 .bInterfaceClass = USB_CLASS_VENDOR_SPEC,                                 \
+			 .iInterface = 1},                                                         \
+		.out = {.bLength = USB_DT_ENDPOINT_SIZE,                                           \
+			.bDescriptorType = USB_DT_ENDPOINT,                                        \
+			.bEndpointAddress = 1 | USB_DIR_OUT,                                       \
+			.bmAttributes = USB_ENDPOINT_XFER_BULK,                                    \
+			.wMaxPacketSize = maxpacket},                                              \
+	}
+
 static const struct {
 	struct usb_functionfs_descs_head_v2 head;
 	uint32_t fs_count, hs_count;
@@ -575,27 +591,18 @@ static const struct {
 		struct usb_endpoint_descriptor_no_audio out;
 	} __attribute__((packed)) fs, hs;
 } __attribute__((packed)) descriptors = {
-	.head = {
-		.magic = FUNCTIONFS_DESCRIPTORS_MAGIC_V2,
-		.length = sizeof(descriptors),
-		.flags = FUNCTIONFS_HAS_FS_DESC | FUNCTIONFS_HAS_HS_DESC,
-	},
+	.head =
+		{
+			.magic = FUNCTIONFS_DESCRIPTORS_MAGIC_V2,
+			.length = sizeof(descriptors),
+			.flags = FUNCTIONFS_HAS_FS_DESC | FUNCTIONFS_HAS_HS_DESC,
+		},
 	.fs_count = 2,
 	.hs_count = 2,
-#define FUNCTION_DESCS(maxpacket)                                                        \
-	{                                                                                \
-		.intf = {.bLength = USB_DT_INTERFACE_SIZE, .bDescriptorType = USB_DT_INTERFACE, \
-			 .bNumEndpoints = 1, .bInterfaceClass = USB_CLASS_VENDOR_SPEC,    \
-			 .iInterface = 1},                                              \
-		.out = {.bLength = USB_DT_ENDPOINT_SIZE, .bDescriptorType = USB_DT_ENDPOINT, \
-			.bEndpointAddress = 1 | USB_DIR_OUT,                            \
-			.bmAttributes = USB_ENDPOINT_XFER_BULK,                         \
-			.wMaxPacketSize = maxpacket},                          \
-	}
 	.fs = FUNCTION_DESCS(64),
 	.hs = FUNCTION_DESCS(512),
-#undef FUNCTION_DESCS
 };
+#undef FUNCTION_DESCS
 
 #define INTERFACE_NAME "GUD display"
 static const struct {
@@ -605,12 +612,13 @@ static const struct {
 		char str[sizeof(INTERFACE_NAME)];
 	} __attribute__((packed)) lang;
 } __attribute__((packed)) strings = {
-	.head = {
-		.magic = FUNCTIONFS_STRINGS_MAGIC,
-		.length = sizeof(strings),
-		.str_count = 1,
-		.lang_count = 1,
-	},
+	.head =
+		{
+			.magic = FUNCTIONFS_STRINGS_MAGIC,
+			.length = sizeof(strings),
+			.str_count = 1,
+			.lang_count = 1,
+		},
 	.lang = {0x0409, INTERFACE_NAME},
 };
 
@@ -624,10 +632,14 @@ static int add_mode(struct model *m, const char *arg)
 		return -EINVAL;
 	m->modes[m->nmodes] = (struct gud_display_mode){
 		.clock = (w + 48) * (h + 9) * 60 / 1000,
-		.hdisplay = (uint16_t)w, .hsync_start = (uint16_t)(w + 16),
-		.hsync_end = (uint16_t)(w + 32), .htotal = (uint16_t)(w + 48),
-		.vdisplay = (uint16_t)h, .vsync_start = (uint16_t)(h + 3),
-		.vsync_end = (uint16_t)(h + 6), .vtotal = (uint16_t)(h + 9),
+		.hdisplay = (uint16_t)w,
+		.hsync_start = (uint16_t)(w + 16),
+		.hsync_end = (uint16_t)(w + 32),
+		.htotal = (uint16_t)(w + 48),
+		.vdisplay = (uint16_t)h,
+		.vsync_start = (uint16_t)(h + 3),
+		.vsync_end = (uint16_t)(h + 6),
+		.vtotal = (uint16_t)(h + 9),
 		.flags = m->nmodes == 0 ? GUD_MODE_FLAG_PREFERRED : 0u,
 	};
 	m->nmodes++;

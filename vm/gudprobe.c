@@ -216,11 +216,12 @@ static void flushes(struct dev *d)
 	free(px);
 	check(ok, "the whole frame flushed uncompressed");
 	if (d->desc.compression & GUD_COMPRESSION_LZ4) {
-		struct gud_set_buffer b = {PROBE_X, PROBE_Y, PROBE_W, PROBE_H, PROBE_W * PROBE_H * 4,
-					   0, 0};
+		struct gud_set_buffer b = {
+			PROBE_X, PROBE_Y, PROBE_W, PROBE_H, PROBE_W * PROBE_H * 4, 0, 0};
 
 		px = fill(PROBE_X, PROBE_Y, PROBE_W, PROBE_H, true);
-		check(px && flush(d, b, (uint8_t *)px, true) == 0, "a rectangle flushed LZ4 compressed");
+		check(px && flush(d, b, (uint8_t *)px, true) == 0,
+		      "a rectangle flushed LZ4 compressed");
 		free(px);
 	}
 	/* What a device that wrongly took these would be sent. */
