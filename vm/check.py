@@ -274,16 +274,29 @@ def scenario_gud_probe(rep, args):
               'gud-probe: unplugged, the emulator forgets the picture')
 
 
-# vm/guest/gud.sh's runs: name, the mem spec rendering the same, the format
-# the display must be driven in, whether LZ4 must be used (None: either).
-GUD_RUNS = [('lz4', 'mem:640x480:xrgb8888', GUD_XRGB8888, True),
-            ('nolz4', 'mem:640x480:xrgb8888', GUD_XRGB8888, False),
-            ('rgb565', 'mem:640x480:rgb565', GUD_RGB565, None)]
+def luma(img):
+    """R8 as the gud backend documents it (BT.601 in 1/256), shown grey."""
+    w, h, px = img
+    out = bytearray(len(px))
+    for i in range(0, len(px), 3):
+        out[i:i + 3] = bytes(((77 * px[i] + 150 * px[i + 1] + 29 * px[i + 2] + 128) >> 8,)) * 3
+    return (w, h, bytes(out))
+
+
+# vm/guest/gud.sh's runs: name, the mem spec rendering the same, how that
+# rendering is shown in the display's format, the format the display must
+# be driven in, whether LZ4 must be used (None: either).
+GUD_RUNS = [('lz4', 'mem:640x480:xrgb8888', None, GUD_XRGB8888, True),
+            ('nolz4', 'mem:640x480:xrgb8888', None, GUD_XRGB8888, False),
+            ('rgb565', 'mem:640x480:rgb565', None, GUD_RGB565, None),
+            ('r8', 'mem:640x480:xrgb8888', luma, GUD_R8, None)]
 
 
 def check_gud_run(rep, g, stats, run, expected):
     """One run of the session on the emulated display."""
-    name, _, fmt, lz4 = run
+    name, _, shown, fmt, lz4 = run
+    if shown:
+        expected = {label: shown(img) for label, img in expected.items()}
     got = {label: g.dumps.get(f'{name}-{label}') for label in expected}
     for label, img in expected.items():
         err = max_error(got[label], img) if got[label] else None

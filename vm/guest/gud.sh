@@ -1,10 +1,10 @@
 # SPDX-License-Identifier: MIT
 # rasterd --backend gud on the emulated display (vm/gudemu.c over
-# dummy_hcd): vm/session.c's client session on three device models and
-# specs (LZ4 taken, LZ4 refused by the spec, a display that offers only
-# RGB565), every checkpoint read back by the host from the emulator's
-# framebuffer image; then, on the first, an unplug and a replug under a
-# client that stays connected throughout.
+# dummy_hcd): vm/session.c's client session on device models and specs
+# (LZ4 taken, LZ4 refused by the spec, a display that offers only RGB565,
+# R8 asked for by the spec), every checkpoint read back by the host from
+# the emulator's framebuffer image; then, on the first, an unplug and a
+# replug under a client that stays connected throughout.
 . /vm/gadget.sh
 export RASTERD_SOCKET=/run/rasterd/rasterd.sock
 MODEL="--lz4 --status-on-set --max-buffer 262144 --formats xrgb8888,rgb565,r8 --mode 640x480
@@ -87,3 +87,4 @@ run() {
 run lz4 gud $MODEL
 run nolz4 gud:,nolz4 $MODEL
 run rgb565 gud --lz4 --formats rgb565 --mode 640x480
+run r8 gud:,format=r8 $MODEL
