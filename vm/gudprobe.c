@@ -5,12 +5,13 @@
  * mode, flushes the whole frame uncompressed (in bands when the device's
  * buffer is smaller) and one rectangle LZ4 compressed, then sends requests
  * the device must refuse. One "ok - WHAT" / "not ok - WHAT" line per check;
- * the exit status is 1 when one failed.
+ * the exit status is 1 when one failed. "gudprobe find" only opens the
+ * display (with a libusb context of its own) and closes it again.
  *
  * The frame: pixel (x, y) = RGB((7x) & 255, (5y) & 255, (3(x+y)) & 255),
  * then PROBE_RECT filled with RGB(255 - ((7x) & 255), (2y) & 255, 0x40),
  * both in screen coordinates.
- * usage: gudprobe
+ * usage: gudprobe [find]
  */
 #include <errno.h>
 #include <libusb.h>
@@ -238,15 +239,21 @@ static void flushes(struct dev *d)
 	      "a width that overflows: INVALID_PARAMETER");
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
 	struct dev d = {0};
+	bool find = argc == 2 && !strcmp(argv[1], "find");
 
-	if (libusb_init(NULL)) {
-		check(false, "libusb_init");
-		return 1;
+	if ((argc != 1 && !find) || libusb_init(NULL)) {
+		fprintf(stderr, "usage: gudprobe [find]\n");
+		return 2;
 	}
-	if (check(open_dev(&d) == 0, "device 1d50:614d found, vendor interface claimed")) {
+	if (find) {
+		/* A new context finds the display: no interface claimed, nothing sent. */
+		d.h = libusb_open_device_with_vid_pid(NULL, GUD_VID_LINUX_GADGET,
+						      GUD_PID_LINUX_GADGET);
+		check(d.h != NULL, "a new libusb context finds 1d50:614d");
+	} else if (check(open_dev(&d) == 0, "device 1d50:614d found, vendor interface claimed")) {
 		probe(&d);
 		enable(&d);
 		flushes(&d);

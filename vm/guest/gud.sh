@@ -43,6 +43,8 @@ replug() {
 	done
 	result "replug: the daemon enabled the display again" \
 		[ "$(grep -c 'display on' /tmp/gudemu.out)" != "$ons" ]
+	# Whoever did not, the display is there for a host that looks afresh.
+	result "replug: a new libusb context finds the display" gudprobe find
 	drawn replugged
 	exec 6>&-
 	wait $client
