@@ -373,21 +373,24 @@ static uint8_t handle_set(struct emu *e, uint8_t req, const uint8_t *data, size_
 	return GUD_STATUS_REQUEST_NOT_SUPPORTED;
 }
 
-/* The wLength a SET request must have; -1 for one of any length up to max. */
+#define LEN_ANY (-1)	 /* any wLength the buffer holds */
+#define LEN_UNKNOWN (-2) /* no such SET request */
+
+/* The wLength a SET request must have. */
 static int set_length(uint8_t req)
 {
 	switch (req) {
 	case GUD_REQ_SET_BUFFER:
 		return (int)sizeof(struct gud_set_buffer);
 	case GUD_REQ_SET_STATE_CHECK:
-		return -1;
+		return LEN_ANY;
 	case GUD_REQ_SET_STATE_COMMIT:
 		return 0;
 	case GUD_REQ_SET_CONTROLLER_ENABLE:
 	case GUD_REQ_SET_DISPLAY_ENABLE:
 		return 1;
 	}
-	return -2;
+	return LEN_UNKNOWN;
 }
 
 static void stall(struct emu *e, bool in)
@@ -486,7 +489,7 @@ bad:
 static void handle_setup(struct emu *e, const struct usb_ctrlrequest *c)
 {
 	uint16_t wlength = c->wLength;
-	uint8_t data[26 + GUD_PROPERTIES_MAX * sizeof(struct gud_property)];
+	uint8_t data[sizeof(struct gud_state) + GUD_PROPERTIES_MAX * sizeof(struct gud_property)];
 	int want = set_length(c->bRequest);
 	ssize_t n = 0;
 
@@ -498,9 +501,9 @@ static void handle_setup(struct emu *e, const struct usb_ctrlrequest *c)
 		handle_get(e, c);
 		return;
 	}
-	if (want == -2 || (want >= 0 && wlength != want) || wlength > sizeof(data)) {
-		e->status =
-			want == -2 ? GUD_STATUS_REQUEST_NOT_SUPPORTED : GUD_STATUS_PROTOCOL_ERROR;
+	if (want == LEN_UNKNOWN || (want >= 0 && wlength != want) || wlength > sizeof(data)) {
+		e->status = want == LEN_UNKNOWN ? GUD_STATUS_REQUEST_NOT_SUPPORTED
+						: GUD_STATUS_PROTOCOL_ERROR;
 		e->hdr.rejected++;
 		stall(e, false);
 		return;
