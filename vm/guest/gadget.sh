@@ -23,10 +23,11 @@ gadget_create() {
 }
 
 # gudemu_start ARGS...: the emulator on the gadget's FunctionFS, writing
-# /dev/vda (the host's framebuffer image); returns once its descriptors
-# are written. Its pid is in $gudemu.
+# $GUDFB (default /dev/vda, the host's framebuffer image), run under
+# $GUDEMU_WRAP when set; returns once its descriptors are written. Its pid
+# is in $gudemu.
 gudemu_start() {
-	gudemu "$@" $FFS /dev/vda > /tmp/gudemu.out 2> /tmp/gudemu.log &
+	$GUDEMU_WRAP gudemu "$@" $FFS "${GUDFB:-/dev/vda}" > /tmp/gudemu.out 2> /tmp/gudemu.log &
 	gudemu=$!
 	local i=0
 	while ! grep -q ready /tmp/gudemu.out && [ $i -lt 400 ]; do

@@ -18,3 +18,27 @@ for spec in $(echo "$args" | tr + ' '); do
 	result "valgrind: rasterd $spec, no errors, no leaks" [ $? -eq 0 ]
 	cat /tmp/vg-$spec.log
 done
+
+# The USB display: the emulator, the hand-written host and rasterd's gud
+# backend with the session, each under memcheck. The emulator is stopped by
+# a signal with its bulk thread running: its verdict is memcheck's summary,
+# definite leaks counted (the thread's stack is only possibly lost).
+. /vm/gadget.sh
+gadget_create
+GUDEMU_WRAP="/usr/bin/valgrind --leak-check=full --errors-for-leak-kinds=definite" \
+	GUDFB=/tmp/gudfb gudemu_start --lz4 --status-on-set --max-buffer 262144
+gadget_plug
+result "valgrind: gudprobe, no errors, no leaks" $vg gudprobe
+rm -f "$RASTERD_SOCKET"
+$vg rasterd --backend gud 2> /tmp/vg-gud.log &
+daemon=$!
+while ! grep -q "gud backend:" /tmp/vg-gud.log; do sleep 0.2; done
+DUMP_PREFIX=gud- session
+result "valgrind: the session on rasterd gud ran to its end" [ $? -eq 0 ]
+kill -TERM $daemon
+wait $daemon
+result "valgrind: rasterd gud, no errors, no leaks" [ $? -eq 0 ]
+cat /tmp/vg-gud.log
+gadget_unplug
+gudemu_stop
+result "valgrind: gudemu, no errors, no definite leaks" grep -q "ERROR SUMMARY: 0 errors" /tmp/gudemu.log
