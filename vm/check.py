@@ -8,6 +8,7 @@ usage: vm/check.py BUILD_DIR KERNEL INITRD [SCENARIO]"""
 
 import os
 import re
+import struct
 import sys
 import time
 
@@ -211,6 +212,178 @@ def scenario_valgrind(rep, args):
               timeout=1500)
 
 
+# The GUD emulator (vm/gudemu.c) writes its framebuffer file to the guest's
+# /dev/vda, this image on the host: a header, then the pixels.
+GUD_IMAGE_BYTES = 8 << 20
+GUD_HEADER = struct.Struct('<8I8Q')
+GUD_FIELDS = ('magic header_size width height format stride enabled connects buffers '
+              'lz4_buffers pixels wire_bytes rejected bad_data commits generation').split()
+GUD_POISON = 0x5a
+GUD_XRGB8888, GUD_RGB565, GUD_R8 = 0x80, 0x40, 0x08
+GUD_PROBE_MODEL = '--lz4+--status-on-set+--max-buffer+262144+--formats+xrgb8888,rgb565,r8'
+
+
+def gud_rgb(fmt, row):
+    """One row of the emulator's pixels as 8-bit RGB, as memhost shows the mem backend's."""
+    if fmt == GUD_XRGB8888:
+        return memhost._rgb_xrgb8888(row)
+    if fmt == GUD_RGB565:
+        return memhost._rgb_rgb565(row)
+    return bytes(v for v in row for _ in range(3))
+
+
+def read_gud(path):
+    """(header fields, (width, height, RGB bytes)) of the emulator's image."""
+    with open(path, 'rb') as f:
+        data = f.read(GUD_HEADER.size)
+        hdr = dict(zip(GUD_FIELDS, GUD_HEADER.unpack(data)))
+        if hdr['magic'] != 0x46445547:
+            raise ValueError(path + ': no GUD emulator header')
+        f.seek(hdr['header_size'])
+        w, h, stride = hdr['width'], hdr['height'], hdr['stride']
+        px = f.read(stride * h)
+    rgb = b''.join(gud_rgb(hdr['format'], px[y * stride:(y + 1) * stride]) for y in range(h))
+    return hdr, (w, h, rgb)
+
+
+def gud_disk(args, name):
+    """A fresh image for the guest's /dev/vda, and the QEMU options for it."""
+    os.makedirs(args.out, exist_ok=True)
+    path = os.path.join(args.out, name + '.gudfb')
+    with open(path, 'wb') as f:
+        f.truncate(GUD_IMAGE_BYTES)
+    return path, ['-drive', f'file={path},format=raw,if=virtio']
+
+
+def gud_handler(path, stats):
+    """Answers 'gudfb NAME' (and the session's 'dump NAME') from the image,
+    once the emulator has stopped writing it for 150 ms."""
+    def handle(g, words):
+        if words[0] not in ('gudfb', 'dump'):
+            return None
+        last, deadline = None, time.monotonic() + 3
+        while True:
+            got = read_gud(path)
+            if (last and got[0]['generation'] == last[0]['generation']) or \
+                    time.monotonic() > deadline:
+                break
+            last = got
+            time.sleep(0.15)
+        stats[words[1]], g.dumps[words[1]] = got
+        return 'ok'
+    return handle
+
+
+def gud_probe_frame():
+    """vm/gudprobe.c's frame: the probe pattern, then its LZ4 rectangle."""
+    w, h, px = probe_pattern(640, 480)
+    px = bytearray(px)
+    for y in range(60, 160):
+        for x in range(100, 300):
+            i = 3 * (y * w + x)
+            px[i:i + 3] = bytes((255 - ((7 * x) & 255), (2 * y) & 255, 0x40))
+    return (w, h, bytes(px))
+
+
+def scenario_gud_probe(rep, args):
+    """The GUD emulator against a libusb host written by hand (vm/gudprobe.c)."""
+    path, drive = gud_disk(args, 'gud-probe')
+    stats = {}
+    g = run_guest(rep, args, 'gud-probe', VIRTIO + drive, 'virtio_gpu', 'gudprobe',
+                  f'vm.args={GUD_PROBE_MODEL}', gud_handler(path, stats))
+    expected = gud_probe_frame()
+    got, st = g.dumps.get('gud-probe'), stats.get('gud-probe', {})
+    err = max_error(got, expected) if got else None
+    rep.check(err == 0, 'gud-probe: the framebuffer shows the frame and the LZ4 rectangle',
+              f'max error {err}')
+    bands = -(-480 // (262144 // 2560))
+    want = {'buffers': bands + 1, 'lz4_buffers': 1, 'pixels': 640 * 480 + 200 * 100,
+            'rejected': 5, 'bad_data': 0, 'commits': 1, 'connects': 1, 'enabled': 1,
+            'format': GUD_XRGB8888}
+    rep.check(all(st.get(k) == v for k, v in want.items()),
+              f'gud-probe: the emulator counted {bands} bands, 1 LZ4 buffer and 5 refusals',
+              f'{st} wanted {want}')
+    off = g.dumps.get('gud-unplugged')
+    rep.check(off is not None and set(off[2]) == {GUD_POISON}
+              and stats['gud-unplugged']['enabled'] == 0,
+              'gud-probe: unplugged, the emulator forgets the picture')
+
+
+def luma(img):
+    """R8 as the gud backend documents it (BT.601 in 1/256), shown grey."""
+    w, h, px = img
+    out = bytearray(len(px))
+    for i in range(0, len(px), 3):
+        out[i:i + 3] = bytes(((77 * px[i] + 150 * px[i + 1] + 29 * px[i + 2] + 128) >> 8,)) * 3
+    return (w, h, bytes(out))
+
+
+# vm/guest/gud.sh's runs: name, the mem spec rendering the same, how that
+# rendering is shown in the display's format, the format the display must
+# be driven in, whether LZ4 must be used (None: either).
+GUD_RUNS = [('lz4', 'mem:640x480:xrgb8888', None, GUD_XRGB8888, True),
+            ('nolz4', 'mem:640x480:xrgb8888', None, GUD_XRGB8888, False),
+            ('rgb565', 'mem:640x480:rgb565', None, GUD_RGB565, None),
+            ('r8', 'mem:640x480:xrgb8888', luma, GUD_R8, None)]
+
+
+def check_gud_run(rep, g, stats, run, expected):
+    """One run of the session on the emulated display."""
+    name, _, shown, fmt, lz4 = run
+    if shown:
+        expected = {label: shown(img) for label, img in expected.items()}
+    got = {label: g.dumps.get(f'{name}-{label}') for label in expected}
+    for label, img in expected.items():
+        err = max_error(got[label], img) if got[label] else None
+        rep.check(err == 0, f'gud: {name}: {label} shows the mem backend\'s frame',
+                  f'max error {err}')
+    for label, (earlier, what) in SAME.items():
+        rep.check(got[label] is not None and got[label] == got[earlier], f'gud: {name}: {what}')
+    last = stats.get(f'{name}-after-kill', {})
+    rep.check(last.get('format') == fmt, f'gud: {name}: driven in format {fmt:#x}',
+              str(last.get('format')))
+    rep.check(last.get('buffers', 0) > 0 and last.get('rejected') == 0 and
+              last.get('bad_data') == 0,
+              f'gud: {name}: {last.get("buffers")} buffers taken, none refused or corrupt',
+              str(last))
+    if lz4 is not None:
+        rep.check((last.get('lz4_buffers', 0) > 0) == lz4,
+                  f'gud: {name}: LZ4 {"used" if lz4 else "never used"} '
+                  f'({last.get("lz4_buffers")} of {last.get("buffers")} buffers)')
+
+
+def check_gud_replug(rep, g, stats):
+    """Unplugged under a connected client, then back: the last frame whole."""
+    before = solid_scene(640, 480)
+    after = fill_rect(before, (300, 200, 500, 400), (0x20, 0xc0, 0x40))
+    for label, img in (('plugged', before), ('replugged', after)):
+        got = g.dumps.get(f'lz4-{label}')
+        err = max_error(got, img) if got else None
+        rep.check(err == 0, f'gud: {label}: the client\'s frame on the display',
+                  f'max error {err}')
+    off = g.dumps.get('lz4-unplugged')
+    rep.check(off is not None and set(off[2]) == {GUD_POISON},
+              'gud: unplugged: the display lost its picture (so the replug redraws it whole)')
+    st = stats.get('lz4-replugged', {})
+    rep.check(st.get('connects') == 2 and st.get('commits') == 2,
+              'gud: replugged: the daemon probed and set the mode again', str(st))
+
+
+def scenario_gud(rep, args):
+    """rasterd's gud backend on the emulated USB display."""
+    path, drive = gud_disk(args, 'gud')
+    stats = {}
+    g = run_guest(rep, args, 'gud', VIRTIO + drive, 'virtio_gpu', 'gud',
+                  handler=gud_handler(path, stats), timeout=240)
+    session = os.path.join(args.build, 'vm', 'session')
+    expected = {}
+    for run in GUD_RUNS:
+        if run[1] not in expected:
+            expected[run[1]] = memhost.run(args.build, session, run[1])[0]
+        check_gud_run(rep, g, stats, run, expected[run[1]])
+    check_gud_replug(rep, g, stats)
+
+
 class Args:
     def __init__(self, argv):
         self.build, self.kernel, self.initrd = argv[1:4]
@@ -235,6 +408,8 @@ def main():
             r, a, 'cirrus-rgb888', CIRRUS, 'cirrus', ['fbdev'], 0, 'video=VGA-1:640x480-24',
             blanks=False),
         'master': scenario_master,
+        'gud-probe': scenario_gud_probe,
+        'gud-daemon': scenario_gud,
         'daemon-virtio': lambda r, a: scenario_daemon(r, a, 'daemon-virtio', VIRTIO,
                                                       'virtio_gpu', ['drm', 'fbdev'],
                                                       'mem:640x480:xrgb8888',

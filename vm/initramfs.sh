@@ -24,8 +24,11 @@ ko_depends() {
 	done
 }
 
-# Driver modules and their dependency chains, at their usual paths.
-for m in virtio_gpu cirrus bochs $(ko_depends "$@"); do
+# Driver modules and their dependency chains, at their usual paths: the
+# displays; the USB gadget stack (a GUD display served through FunctionFS
+# over dummy_hcd) and the disk its framebuffer file is on; what the
+# out-of-tree modules need.
+for m in virtio_gpu cirrus bochs dummy_hcd libcomposite usb_f_fs virtio_blk $(ko_depends "$@"); do
 	modprobe -S "$kver" --show-depends "$m" | awk '$1 == "insmod" {print $2}'
 done | sort -u | while read -r ko; do
 	mkdir -p "$root$(dirname "$ko")"

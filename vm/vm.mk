@@ -4,9 +4,10 @@
 # the host-side unit test of the fbdev format logic, which joins make check.
 VM_DIR    := $(B)/vm
 VM_OBJ    := $(addprefix $(B)/daemon/,backend.o backends/mem.o backends/drm.o \
-		backends/fbdev.o backends/fbdev_format.o backends/spec.o convert.o damage.o log.o)
+		backends/fbdev.o backends/fbdev_format.o backends/spec.o convert.o damage.o log.o \
+		$(if $(HAVE_GUD),backends/gud.o backends/gud_device.o backends/gud_flush.o))
 VM_TOOLS  := $(VM_DIR)/probe $(VM_DIR)/present $(VM_DIR)/session $(VM_DIR)/holdmaster \
-		$(VM_DIR)/vmbench
+		$(VM_DIR)/vmbench $(VM_DIR)/gudemu $(VM_DIR)/gudprobe
 
 # gpio-sim's lines from the guest: the watcher and the pull driver (static,
 # like probe), the libgpiod probe.
@@ -45,6 +46,17 @@ $(B)/vm/holdmaster.o: CPPFLAGS += $(DAEMON_CPPFLAGS)
 
 $(VM_DIR)/vmbench: $(B)/bench/vm/vmbench.o $(CLIENT_A)
 	$(CC) $(LDFLAGS) -o $@ $^
+
+# The GUD display emulator (FunctionFS, in the guest) and a hand-written
+# libusb host that proves it; linked dynamically, as libusb needs libudev.
+VM_USB_CFLAGS = $(shell $(PKG_CONFIG) --cflags libusb-1.0 liblz4)
+$(B)/vm/gudemu.o $(B)/vm/gudprobe.o: CPPFLAGS += $(VM_USB_CFLAGS)
+
+$(VM_DIR)/gudemu: $(B)/vm/gudemu.o
+	$(CC) $(LDFLAGS) -o $@ $^ -llz4 -lpthread
+
+$(VM_DIR)/gudprobe: $(B)/vm/gudprobe.o
+	$(CC) $(LDFLAGS) -o $@ $^ $(shell $(PKG_CONFIG) --libs libusb-1.0 liblz4)
 
 .PHONY: check-vm check-vm-valgrind bench-vm vm-initrd
 CI_SUITES += check-vm
