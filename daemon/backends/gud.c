@@ -28,8 +28,10 @@
  * says it left), the backend keeps serving: presents update the staging
  * frame and are reported at once. A timer looks for the device every 500 ms
  * (hotplug events, where libusb has them, only hasten that: a guest without
- * udevd has none); back with the same mode, it is probed and enabled again
- * and sent the whole staging frame.
+ * udevd has none, and there a libusb context never lists a device that
+ * arrived after it was made, so a rescan that finds nothing makes a new
+ * context and looks again); back with the same mode, it is probed and
+ * enabled again and sent the whole staging frame.
  */
 #include <errno.h>
 #include <poll.h>
@@ -143,13 +145,11 @@ static void fd_removed(int fd, void *data)
 	}
 }
 
-static int watch_fds(struct backend *b)
+/* Watch the libusb context's fds in the epoll set, and hear of those it adds later. */
+static int watch_libusb(struct backend *b)
 {
-	struct epoll_event ev = {.events = EPOLLIN, .data.fd = b->timerfd};
 	const struct libusb_pollfd **fds;
 
-	if (epoll_ctl(b->epfd, EPOLL_CTL_ADD, b->timerfd, &ev))
-		return -errno;
 	libusb_set_pollfd_notifiers(b->ctx, fd_added, fd_removed, b);
 	fds = libusb_get_pollfds(b->ctx);
 	if (!fds)
@@ -158,6 +158,28 @@ static int watch_fds(struct backend *b)
 		fd_added(fds[i]->fd, fds[i]->events, b);
 	libusb_free_pollfds(fds);
 	return 0;
+}
+
+/* Take the libusb context's fds out of the epoll set. */
+static void unwatch_libusb(struct backend *b)
+{
+	const struct libusb_pollfd **fds;
+
+	libusb_set_pollfd_notifiers(b->ctx, NULL, NULL, NULL);
+	fds = libusb_get_pollfds(b->ctx);
+	for (size_t i = 0; fds && fds[i]; i++)
+		epoll_ctl(b->epfd, EPOLL_CTL_DEL, fds[i]->fd, NULL);
+	libusb_free_pollfds(fds);
+	b->nunwatched = 0;
+}
+
+static int watch_fds(struct backend *b)
+{
+	struct epoll_event ev = {.events = EPOLLIN, .data.fd = b->timerfd};
+
+	if (epoll_ctl(b->epfd, EPOLL_CTL_ADD, b->timerfd, &ev))
+		return -errno;
+	return watch_libusb(b);
 }
 
 static int on_hotplug(libusb_context *ctx, libusb_device *dev, libusb_hotplug_event ev, void *data)
@@ -434,6 +456,29 @@ static int send(struct backend *b, const struct damage *damage, bool report)
 	return 0;
 }
 
+/*
+ * A fresh libusb context in place of the old one, with nothing in flight
+ * and no device open: where no udevd sends events (a guest, a container),
+ * a context's device list never gains a device that arrived after it was
+ * made, while a new context reads the list anew. 0 or -errno.
+ */
+static int renew_context(struct backend *b)
+{
+	libusb_context *fresh;
+	int ret = libusb_init(&fresh);
+
+	if (ret)
+		return gud_errno(ret);
+	if (b->hotplug_on)
+		libusb_hotplug_deregister_callback(b->ctx, b->hotplug);
+	b->hotplug_on = false;
+	unwatch_libusb(b);
+	libusb_exit(b->ctx);
+	b->ctx = fresh;
+	watch_hotplug(b);
+	return watch_libusb(b);
+}
+
 /* The timer or hotplug: is the display back, with the same mode and format? */
 static void reopen(struct backend *b)
 {
@@ -444,7 +489,9 @@ static void reopen(struct backend *b)
 	struct gud_device fresh = b->dev;
 	struct damage all;
 
-	if (gud_device_open(&fresh, b->ctx, &same, b->dev.vid, b->dev.pid, true))
+	if (gud_device_open(&fresh, b->ctx, &same, b->dev.vid, b->dev.pid, true) &&
+	    (b->step != STEP_IDLE || renew_context(b) ||
+	     gud_device_open(&fresh, b->ctx, &same, b->dev.vid, b->dev.pid, true)))
 		return;
 	fresh.brightness = b->dev.brightness;
 	if (gud_device_enable(&fresh, !b->blanked)) {
