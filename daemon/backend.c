@@ -23,7 +23,7 @@ const struct backend_impl *const backend_table[] = {
 
 const struct backend_impl *backend_find(const char *spec)
 {
-	size_t len = strcspn(spec, ":");
+	size_t len = strcspn(spec, ":,");
 
 	for (size_t i = 0; backend_table[i]; i++) {
 		if (strlen(backend_table[i]->name) == len &&
@@ -31,6 +31,15 @@ const struct backend_impl *backend_find(const char *spec)
 			return backend_table[i];
 	}
 	return NULL;
+}
+
+const char *backend_args(const char *spec)
+{
+	const char *end = spec + strcspn(spec, ":,");
+
+	if (*end == ':')
+		return end + 1;
+	return *end ? end : NULL;
 }
 
 uint64_t backend_upload(struct damage_ages *ages, unsigned i, const struct damage *damage,

@@ -38,7 +38,7 @@ struct backend_impl {
 	const char *name;
 	const char *usage;	/* e.g. "mem[:WxH[:FORMAT]][,file=PATH]" for --help */
 	/*
-	 * args: the text after "name:" (NULL when none). Logs the reason and
+	 * args: backend_args() of the spec (NULL when none). Logs the reason and
 	 * returns NULL on failure.
 	 */
 	struct backend *(*create)(const char *args, const struct backend_listener *l);
@@ -88,8 +88,15 @@ struct backend_target {
 uint64_t backend_upload(struct damage_ages *ages, unsigned i, const struct damage *damage,
 			const uint32_t *frame, int32_t stride, const struct backend_target *t);
 
-/* Find a backend by the name before ':' in spec; NULL when unknown or not built. */
+/*
+ * A backend spec is "name", "name:args" or "name,options" (the same as
+ * "name:,options"). Find a backend by the name in spec; NULL when unknown
+ * or not built.
+ */
 const struct backend_impl *backend_find(const char *spec);
+
+/* The args of spec for the backend's create: after ':', from ',' on, or NULL when none. */
+const char *backend_args(const char *spec);
 
 /* The built-in backends, NULL-terminated, for --help. */
 extern const struct backend_impl *const backend_table[];

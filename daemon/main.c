@@ -350,7 +350,7 @@ static int finish_options(struct options *o)
 		return bad("unknown or not built backend", o->backend);
 	if (!o->mem_file)
 		return (o->backend_spec = strdup(o->backend)) ? 0 : -ENOMEM;
-	if (strncmp(o->backend, "mem", 3) != 0 || (o->backend[3] && o->backend[3] != ':'))
+	if (strncmp(o->backend, "mem", 3) != 0 || (o->backend[3] && o->backend[3] != ':' && o->backend[3] != ','))
 		return bad("--mem-file needs the mem backend, not", o->backend);
 	len = strlen(o->backend) + strlen(o->mem_file) + 8;
 	o->backend_spec = malloc(len);

@@ -133,14 +133,12 @@ static int open_signals(struct server *s)
 static int open_backend(struct server *s, const char *spec)
 {
 	struct backend_listener l = {on_presented, s};
-	const char *args = strchr(spec, ':');
-
 	s->impl = backend_find(spec);
 	if (!s->impl) {
 		log_error("unknown or not built backend '%s'", spec);
 		return -ENODEV;
 	}
-	s->backend = panel_open_display(s->panel, s->impl, args ? args + 1 : NULL, &l);
+	s->backend = panel_open_display(s->panel, s->impl, backend_args(spec), &l);
 	if (!s->backend)
 		return -ENODEV;
 	s->impl->describe(s->backend, &s->desc);

@@ -158,8 +158,7 @@ int main(int argc, char **argv)
 		fprintf(stderr, "usage: present SPEC (a drm or fbdev backend)\n");
 		return 2;
 	}
-	const char *colon = strchr(argv[1], ':');
-	struct backend *b = impl->create(colon ? colon + 1 : NULL, &l);
+	struct backend *b = impl->create(backend_args(argv[1]), &l);
 
 	if (!b)
 		return 1;

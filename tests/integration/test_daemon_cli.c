@@ -106,6 +106,16 @@ static void failing_backend_and_busy_socket(void)
 	      "bad mem size status");
 	CHECK(access(sock2, F_OK) != 0, "socket left behind by a failed start");
 	CHECK(strstr(out, "0x0"), "bad mem size not named: %s", out);
+	/* Options after a ',' reach the backend as they do after ':,'. */
+	for (int i = 0; i < 2; i++) {
+		const char *spec = i ? "mem:,bogus" : "mem,bogus";
+
+		CHECK(run((const char *[]){"--backend", spec, "--mem-file", mem, "--socket", sock2,
+					   NULL},
+			  NULL, out, sizeof(out)) == 1,
+		      "%s status", spec);
+		CHECK(strstr(out, "'bogus'"), "%s: the word is not named: %s", spec, out);
+	}
 	CHECK(run((const char *[]){"--backend", "mem:32x32", "--mem-file", mem, "--socket", sock,
 				   NULL},
 		  NULL, out, sizeof(out)) == 1,

@@ -87,6 +87,6 @@ run() {
 }
 
 run lz4 gud $MODEL
-run nolz4 gud:,nolz4 $MODEL
+run nolz4 gud,nolz4 $MODEL
 run rgb565 gud --lz4 --formats rgb565 --mode 640x480
 run r8 gud:,format=r8 $MODEL
