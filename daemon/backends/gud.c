@@ -464,17 +464,26 @@ static int send(struct backend *b, const struct damage *damage, bool report)
  */
 static int renew_context(struct backend *b)
 {
-	libusb_context *fresh;
-	int ret = libusb_init(&fresh);
+	struct libusb_transfer *ctrl = libusb_alloc_transfer(0), *bulk = libusb_alloc_transfer(0);
+	libusb_context *fresh = NULL;
+	int ret = ctrl && bulk ? libusb_init(&fresh) : LIBUSB_ERROR_NO_MEM;
 
-	if (ret)
+	if (ret) {
+		libusb_free_transfer(ctrl);
+		libusb_free_transfer(bulk);
 		return gud_errno(ret);
+	}
 	if (b->hotplug_on)
 		libusb_hotplug_deregister_callback(b->ctx, b->hotplug);
 	b->hotplug_on = false;
 	unwatch_libusb(b);
+	/* A transfer once submitted holds its device, which dies with the context. */
+	libusb_free_transfer(b->ctrl);
+	libusb_free_transfer(b->bulk);
 	libusb_exit(b->ctx);
 	b->ctx = fresh;
+	b->ctrl = ctrl;
+	b->bulk = bulk;
 	watch_hotplug(b);
 	return watch_libusb(b);
 }

@@ -79,7 +79,9 @@ run() {
 	[ "$name" = lz4 ] && DUMP_PREFIX=$name- replug
 	kill -TERM $daemon
 	wait $daemon
-	result "$name: daemon exited with status 0 on SIGTERM" [ $? -eq 0 ]
+	local status=$?
+	echo "rasterd ($name) exit status $status"
+	result "$name: daemon exited with status 0 on SIGTERM" [ $status -eq 0 ]
 	result "$name: no error in the daemon log" sh -c "! grep -q ': error:' /tmp/rasterd-$name.log"
 	cat /tmp/rasterd-$name.log
 	gadget_unplug

@@ -35,6 +35,20 @@ daemon=$!
 while ! grep -q "gud backend:" /tmp/vg-gud.log; do sleep 0.2; done
 DUMP_PREFIX=gud- session
 result "valgrind: the session on rasterd gud ran to its end" [ $? -eq 0 ]
+# Unplugged and back: the daemon finds the display again and draws on it.
+ons=$(grep -c 'display on' /tmp/gudemu.out)
+gadget_unplug
+rasterctl clear 0xff102030 present sync
+sleep 1.5
+gadget_plug
+i=0
+while [ "$(grep -c 'display on' /tmp/gudemu.out)" = "$ons" ] && [ $i -lt 400 ]; do
+	sleep 0.05
+	i=$((i + 1))
+done
+result "valgrind: rasterd gud found the display again" \
+	[ "$(grep -c 'display on' /tmp/gudemu.out)" != "$ons" ]
+result "valgrind: rasterd gud draws after the replug" timeout 60 rasterctl clear 0xff405060 present sync
 kill -TERM $daemon
 wait $daemon
 result "valgrind: rasterd gud, no errors, no leaks" [ $? -eq 0 ]
