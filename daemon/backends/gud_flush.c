@@ -287,39 +287,86 @@ static bool params_valid(const struct gud_flush_params *p, const struct damage *
 	return true;
 }
 
-int gud_flush_plan_build(struct gud_flush_plan *plan, const struct gud_flush_params *p,
-			 const uint32_t *frame, int32_t stride, const struct damage *damage)
+/* The plan of rectangles r[0, n): 0 or -ENOMEM (the plan is then empty). */
+static int build(struct gud_flush_plan *plan, const struct gud_flush_params *p,
+		 const uint32_t *frame, int32_t stride, const struct raster_rect *r, size_t n,
+		 uint32_t max_buffer)
 {
-	uint32_t max_buffer = p->max_buffer_size && p->max_buffer_size < GUD_FLUSH_MAX_BUFFER
-				      ? p->max_buffer_size
-				      : GUD_FLUSH_MAX_BUFFER;
-	struct raster_rect r[DAMAGE_MAX_RECTS];
 	size_t nbands = 0, offset = 0, biggest = 0;
 	uint64_t bytes = 0;
 
 	plan->nbands = plan->nrects = 0;
 	plan->pixel_bytes = plan->bulk_bytes = 0;
-	if (!params_valid(p, damage, max_buffer))
-		return -EINVAL;
-	plan->nrects = gud_flush_rects(p, damage, r);
-	for (size_t i = 0; i < plan->nrects; i++) {
+	for (size_t i = 0; i < n; i++) {
 		nbands += count_bands(p->format, r[i], max_buffer);
 		bytes += rect_bytes(p->format, r[i]);
 	}
 	biggest = bytes < max_buffer ? (size_t)bytes : max_buffer;
 	if (grow((void **)&plan->band, &plan->band_cap, nbands, sizeof(*plan->band)) ||
 	    grow((void **)&plan->data, &plan->data_cap, (size_t)bytes, 1) ||
-	    (p->lz4 && grow((void **)&plan->scratch, &plan->scratch_cap, biggest, 1))) {
-		plan->nrects = 0;
+	    (p->lz4 && grow((void **)&plan->scratch, &plan->scratch_cap, biggest, 1)))
 		return -ENOMEM;
-	}
-	for (size_t i = 0; i < plan->nrects; i++)
+	plan->nrects = n;
+	for (size_t i = 0; i < n; i++)
 		add_bands(plan, p, frame, stride, r[i], max_buffer, &offset);
+	return 0;
+}
+
+/* What a built plan costs in the model: its bulk bytes and GUD_FLUSH_RECT_COST a band. */
+static uint64_t plan_cost(const struct gud_flush_plan *plan)
+{
+	return plan->bulk_bytes + (uint64_t)plan->nbands * GUD_FLUSH_RECT_COST;
+}
+
+/* Exchange what plan and its spare hold. */
+static void swap_spare(struct gud_flush_plan *plan)
+{
+	struct gud_flush_plan *spare = plan->spare, t = *plan;
+
+	*plan = *spare;
+	*spare = t;
+	plan->spare = spare;
+	spare->spare = NULL;
+}
+
+int gud_flush_plan_build(struct gud_flush_plan *plan, const struct gud_flush_params *p,
+			 const uint32_t *frame, int32_t stride, const struct damage *damage)
+{
+	uint32_t max_buffer = p->max_buffer_size && p->max_buffer_size < GUD_FLUSH_MAX_BUFFER
+				      ? p->max_buffer_size
+				      : GUD_FLUSH_MAX_BUFFER;
+	struct gud_flush_params bounding = *p;
+	struct raster_rect r[DAMAGE_MAX_RECTS], bound;
+	size_t n;
+	int ret;
+
+	plan->nbands = plan->nrects = 0;
+	plan->pixel_bytes = plan->bulk_bytes = 0;
+	if (!params_valid(p, damage, max_buffer))
+		return -EINVAL;
+	n = gud_flush_rects(p, damage, r);
+	ret = build(plan, p, frame, stride, r, n, max_buffer);
+	if (ret || !p->lz4 || p->mode != GUD_FLUSH_RECTS || n < 2)
+		return ret;
+	/* Compressed, the bounding rectangle may cost less than the rectangles: build both. */
+	bounding.mode = GUD_FLUSH_BOUNDING;
+	bound = r[0];
+	for (size_t i = 1; i < n; i++)
+		bound = raster_rect_union(bound, r[i]);
+	if (!plan->spare && !(plan->spare = calloc(1, sizeof(*plan->spare))))
+		return 0;
+	if (build(plan->spare, &bounding, frame, stride, &bound, 1, max_buffer) == 0 &&
+	    plan_cost(plan->spare) < plan_cost(plan))
+		swap_spare(plan);
 	return 0;
 }
 
 void gud_flush_plan_finish(struct gud_flush_plan *plan)
 {
+	if (plan->spare) {
+		gud_flush_plan_finish(plan->spare);
+		free(plan->spare);
+	}
 	free(plan->band);
 	free(plan->data);
 	free(plan->scratch);

@@ -19,7 +19,11 @@
  * than the one bounding rectangle of all the damage (what the Linux host
  * driver always sends), that rectangle is sent instead. So a plan never
  * costs more than the bounding rectangle's pixels plus one
- * GUD_FLUSH_RECT_COST.
+ * GUD_FLUSH_RECT_COST. With LZ4 the merges are judged on uncompressed
+ * bytes, which a flat background compresses to almost nothing; so when
+ * the rectangles are more than one, the bounding rectangle's plan is built
+ * too and the one costing less in compressed bytes plus GUD_FLUSH_RECT_COST
+ * a band is kept (the bands' LZ4 work done twice).
  *
  * Formats (enum gud_format, byte orders as DRM's little-endian fourccs):
  * XRGB8888, ARGB8888 (alpha 0xff), RGB565 (channels rounded to nearest, not
@@ -77,6 +81,7 @@ struct gud_flush_plan {
 	size_t nrects;	      /* rectangles chosen, before banding */
 	uint64_t pixel_bytes; /* uncompressed bytes of all bands */
 	uint64_t bulk_bytes;  /* bytes over bulk (after LZ4) */
+	struct gud_flush_plan *spare; /* with LZ4, the other plan built to compare */
 };
 
 /* The formats' bits, pitches, blocks and names are gud_wire.h's. */

@@ -200,7 +200,10 @@ static void every_format_shows_whole_and_partial_frames(void)
 	static const char *names[] = {"xrgb8888", "argb8888", "rgb888",	  "rgb565",
 				      "rgb332",	  "r8",	      "xrgb1111", "r1"};
 
-	for (size_t i = 0; i < sizeof(names) / sizeof(names[0]); i++) {
+	/* k 0 with LZ4, 1 without: compressed, the bounding rectangle may cost less than two. */
+	for (size_t k = 0; k < 2 * sizeof(names) / sizeof(names[0]); k++) {
+		size_t i = k / 2;
+		bool lz4 = k % 2 == 0;
 		struct fake_gud_model m = model();
 		struct fake_gud_stats st;
 		struct damage d;
@@ -208,7 +211,7 @@ static void every_format_shows_whole_and_partial_frames(void)
 		char args[64];
 		uint8_t format = gud_format_parse(names[i]);
 
-		snprintf(args, sizeof(args), ",format=%s", names[i]);
+		snprintf(args, sizeof(args), ",format=%s%s", names[i], lz4 ? "" : ",nolz4");
 		if (!rig_open(&r, &m, args))
 			return;
 		draw_scene(r.ctx, &r.s, 0);
@@ -225,8 +228,8 @@ static void every_format_shows_whole_and_partial_frames(void)
 
 		CHECK(present(&r, &d) == 0 && pump(&r, 2, 2000), "%s: second frame", names[i]);
 		fake_gud_stats(r.fake, &st);
-		CHECK(st.set_buffers - before == 2, "%s: %u rectangles for two far ones", names[i],
-		      st.set_buffers - before);
+		CHECK(lz4 || st.set_buffers - before == 2, "%s: %u rectangles for two far ones",
+		      names[i], st.set_buffers - before);
 		/*
 		 * Only the damage changed: elsewhere the fake still shows frame 0,
 		 * also where a sub-byte format's rectangle starts left of it (the

@@ -261,6 +261,12 @@ static void random_damage_decodes_to_the_frame(void)
 		      "round %d: %zu rectangles of %llu bytes cost more than the bounding %llu",
 		      round, plan.nrects, (unsigned long long)plan.pixel_bytes,
 		      (unsigned long long)bound.pixel_bytes);
+		/* Compressed, the plan kept costs no more than the bounding one would. */
+		CHECK(!p.lz4 || plan.bulk_bytes + plan.nbands * GUD_FLUSH_RECT_COST <=
+					bound.bulk_bytes + bound.nbands * GUD_FLUSH_RECT_COST,
+		      "round %d: LZ4, %llu bytes in %zu bands cost more than the bounding %llu in %zu",
+		      round, (unsigned long long)plan.bulk_bytes, plan.nbands,
+		      (unsigned long long)bound.bulk_bytes, bound.nbands);
 		separate += plan.nrects > 1;
 		compressed += plan.bulk_bytes < plan.pixel_bytes;
 	}
@@ -348,6 +354,35 @@ static void lz4_only_when_smaller(void)
 	gud_flush_plan_finish(&plan);
 }
 
+/*
+ * With LZ4, two far corners of a flat frame go as the one bounding
+ * rectangle, which compresses to less than a second transfer costs; with
+ * noise between them, as two rectangles.
+ */
+static void lz4_weighs_the_bounding_rectangle_compressed(void)
+{
+	enum { W = 320, H = 240 };
+	static uint32_t frame[W * H];
+	struct gud_flush_params p = {GUD_FORMAT_RGB565, W, H, 0, true, GUD_FLUSH_RECTS};
+	struct gud_flush_plan plan = {0};
+	struct damage d;
+
+	for (int i = 0; i < W * H; i++)
+		frame[i] = 0x203040;
+	damage_clear(&d);
+	damage_add(&d, (struct raster_rect){0, 0, 16, 16});
+	damage_add(&d, (struct raster_rect){W - 16, H - 16, W, H});
+	CHECK(gud_flush_plan_build(&plan, &p, frame, W, &d) == 0 && plan.nrects == 1 &&
+		      plan.band[0].req.width == W && plan.bulk_bytes < 2 * GUD_FLUSH_RECT_COST,
+	      "flat: %zu rectangles, %llu bytes", plan.nrects, (unsigned long long)plan.bulk_bytes);
+	for (int i = 0; i < W * H; i++)
+		frame[i] = (uint32_t)(rnd() * 16777216.0);
+	CHECK(gud_flush_plan_build(&plan, &p, frame, W, &d) == 0 && plan.nrects == 2 &&
+		      plan.bulk_bytes <= 2 * 16 * 16 * 2,
+	      "noise: %zu rectangles, %llu bytes", plan.nrects, (unsigned long long)plan.bulk_bytes);
+	gud_flush_plan_finish(&plan);
+}
+
 static void bad_parameters_are_refused(void)
 {
 	static uint32_t frame[16 * 16];
@@ -396,6 +431,7 @@ int main(void)
 	RUN(far_damage_goes_apart_and_near_damage_merges);
 	RUN(bands_fit_the_buffer_even_below_one_row);
 	RUN(lz4_only_when_smaller);
+	RUN(lz4_weighs_the_bounding_rectangle_compressed);
 	RUN(bad_parameters_are_refused);
 	RUN(format_names_round_trip);
 	return check_done();
