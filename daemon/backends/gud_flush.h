@@ -10,10 +10,10 @@
  *
  * The cost model, in bytes. A rectangle costs its pixel bytes plus
  * GUD_FLUSH_RECT_COST: the SET_BUFFER control transfer carries 8 + 25 bytes
- * (and, with STATUS_ON_SET, a GET_STATUS of 8 + 1) but occupies the bus for
- * three transactions and costs the host a completion round trip, about as
- * long as 1 KiB of high-speed bulk data (some 20 us) and about one
- * full-speed frame. Rectangles are merged, the pair whose bounding box
+ * (and, with STATUS_ON_SET, a GET_STATUS of 8 + 1), but the band's transfers
+ * go one after the other, each waiting for the last one's completion to
+ * come back through the host controller to user space, some 100 us each:
+ * about 200 us a band, what 8 KiB of high-speed bulk data (40 MB/s) take. Rectangles are merged, the pair whose bounding box
  * saves the most first, while a merge costs no more than sending both;
  * rectangles the merged one covers are dropped. When the result costs more
  * than the one bounding rectangle of all the damage (what the Linux host
@@ -47,7 +47,7 @@
 #include "damage.h"
 #include "gud_wire.h"
 
-#define GUD_FLUSH_RECT_COST 1024u
+#define GUD_FLUSH_RECT_COST 8192u
 /* A device's max_buffer_size of 0 (no limit), and any larger one, counts as this (64 MiB). */
 #define GUD_FLUSH_MAX_BUFFER (64u << 20)
 

@@ -228,8 +228,19 @@ static void every_format_shows_whole_and_partial_frames(void)
 
 		CHECK(present(&r, &d) == 0 && pump(&r, 2, 2000), "%s: second frame", names[i]);
 		fake_gud_stats(r.fake, &st);
-		CHECK(lz4 || st.set_buffers - before == 2, "%s: %u rectangles for two far ones",
-		      names[i], st.set_buffers - before);
+		/*
+		 * Uncompressed, apart unless their bounding box costs less
+		 * (gud_flush.h's model: pixel bytes, GUD_FLUSH_RECT_COST a band,
+		 * bands of whole rows within the buffer; x down to the block).
+		 */
+		uint32_t b = gud_format_block(format), x0 = 3 - 3 % b, x1 = 121 - 121 % b;
+		size_t pa = gud_format_pitch(format, 37 - x0), pb = gud_format_pitch(format, 157 - x1),
+		       pw = gud_format_pitch(format, 157 - x0), rows = m.max_buffer_size / pw;
+		uint64_t apart = 2 * GUD_FLUSH_RECT_COST + pa * 24 + pb * 27,
+			 whole = (112 + rows - 1) / rows * GUD_FLUSH_RECT_COST + pw * 112;
+
+		CHECK(lz4 || st.set_buffers - before == (apart <= whole ? 2u : 1u),
+		      "%s: %u rectangles for two far ones", names[i], st.set_buffers - before);
 		/*
 		 * Only the damage changed: elsewhere the fake still shows frame 0,
 		 * also where a sub-byte format's rectangle starts left of it (the
