@@ -368,7 +368,7 @@ int gud_device_open(struct gud_device *d, libusb_context *ctx, const struct gud_
 			say(d, LOG_LEVEL_WARN, "gud backend: %u.%u is no usable GUD display: %s",
 			    d->bus, d->addr, strerror(-ret));
 	}
-	if (n > 0)
+	if (n >= 0) /* an empty list is allocated too */
 		libusb_free_device_list(list, 1);
 	if (ret == -ENODEV)
 		say(d, LOG_LEVEL_ERROR, "gud backend: no GUD display found");
