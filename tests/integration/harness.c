@@ -425,3 +425,45 @@ int pixel_diff(uint32_t a, uint32_t b)
 	}
 	return m;
 }
+
+long daemon_blanked(const struct daemon *d)
+{
+	struct mem_header h;
+	int fd = open(d->mem, O_RDONLY | O_CLOEXEC);
+	ssize_t n = fd >= 0 ? pread(fd, &h, sizeof(h), 0) : -1;
+
+	if (fd >= 0)
+		close(fd);
+	return n == (ssize_t)sizeof(h) ? (long)h.blanked : -1;
+}
+
+int rasterd_run(const char *const *args, const char *env, char *out, size_t cap)
+{
+	const char *argv[32] = {RASTERD_BIN};
+	int pipefd[2], status = -1;
+	size_t len = 0;
+	ssize_t n;
+	pid_t pid;
+
+	for (int i = 0; args[i] && i < 30; i++)
+		argv[i + 1] = args[i];
+	if (pipe(pipefd) < 0)
+		return -1;
+	pid = fork();
+	if (pid == 0) {
+		dup2(pipefd[1], 1);
+		dup2(pipefd[1], 2);
+		close(pipefd[0]);
+		if (env)
+			putenv((char *)env);
+		execv(RASTERD_BIN, (char *const *)argv);
+		_exit(127);
+	}
+	close(pipefd[1]);
+	while (len + 1 < cap && (n = read(pipefd[0], out + len, cap - 1 - len)) > 0)
+		len += (size_t)n;
+	out[len] = '\0';
+	close(pipefd[0]);
+	waitpid(pid, &status, 0);
+	return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}

@@ -110,6 +110,17 @@ struct front {
 int front_read(const struct daemon *d, struct front *f);
 void front_free(struct front *f);
 
+/* The mem header's blanked flag (BLANK), -1 when it cannot be read. */
+long daemon_blanked(const struct daemon *d);
+
+/*
+ * Run RASTERD_BIN (never under $RASTERD_WRAPPER) with args (NULL-terminated,
+ * at most 30) and env (putenv text, may be NULL) until it exits: its exit
+ * status (-1 when killed by a signal), what it wrote to stdout and stderr
+ * in out (NUL-terminated, cut at cap).
+ */
+int rasterd_run(const char *const *args, const char *env, char *out, size_t cap);
+
 /* Largest per-channel difference of two 0x00RRGGBB pixels. */
 int pixel_diff(uint32_t a, uint32_t b);
 

@@ -20,46 +20,16 @@
 #include "check.h"
 #include "harness.h"
 
-/* Run rasterd with argv[1..] (and env, may be NULL): exit status, output in out. */
-static int run(const char *const *args, const char *env, char *out, size_t cap)
-{
-	const char *argv[16] = {RASTERD_BIN};
-	int pipefd[2], status = -1;
-	size_t len = 0;
-	ssize_t n;
-	pid_t pid;
-
-	for (int i = 0; args[i] && i < 14; i++)
-		argv[i + 1] = args[i];
-	if (pipe(pipefd) < 0)
-		return -1;
-	pid = fork();
-	if (pid == 0) {
-		dup2(pipefd[1], 1);
-		dup2(pipefd[1], 2);
-		close(pipefd[0]);
-		if (env)
-			putenv((char *)env);
-		execv(RASTERD_BIN, (char *const *)argv);
-		_exit(127);
-	}
-	close(pipefd[1]);
-	while (len + 1 < cap && (n = read(pipefd[0], out + len, cap - 1 - len)) > 0)
-		len += (size_t)n;
-	out[len] = '\0';
-	close(pipefd[0]);
-	waitpid(pid, &status, 0);
-	return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 static char out[8192];
 
 static void help_and_version(void)
 {
-	CHECK(run((const char *[]){"--help", NULL}, NULL, out, sizeof(out)) == 0, "--help status");
+	CHECK(rasterd_run((const char *[]){"--help", NULL}, NULL, out, sizeof(out)) == 0,
+	      "--help status");
 	CHECK(strstr(out, "--backend") && strstr(out, "mem[") && strstr(out, "--socket"),
 	      "--help does not list the options: %s", out);
-	CHECK(run((const char *[]){"--version", NULL}, NULL, out, sizeof(out)) == 0, "--version");
+	CHECK(rasterd_run((const char *[]){"--version", NULL}, NULL, out, sizeof(out)) == 0,
+	      "--version");
 	CHECK(strncmp(out, "rasterd ", 8) == 0, "--version says: %s", out);
 }
 
@@ -84,7 +54,7 @@ static void bad_options_exit_2_with_a_reason(void)
 
 		if (!cases[i][2])
 			args[2] = NULL;
-		status = run(args, NULL, out, sizeof(out));
+		status = rasterd_run(args, NULL, out, sizeof(out));
 		CHECK(status == 2, "%s %s: status %d", cases[i][0], cases[i][1] ? cases[i][1] : "",
 		      status);
 		CHECK(strstr(out, "rasterd: "), "%s: no message: %s", cases[i][0], out);
@@ -100,9 +70,9 @@ static void failing_backend_and_busy_socket(void)
 	snprintf(sock, sizeof(sock), "%s", d.socket);
 	snprintf(mem, sizeof(mem), "%s.2", d.mem);
 	snprintf(sock2, sizeof(sock2), "%s.2", d.socket);
-	CHECK(run((const char *[]){"--backend", "mem:0x0", "--mem-file", mem, "--socket", sock2,
-				   NULL},
-		  NULL, out, sizeof(out)) == 1,
+	CHECK(rasterd_run((const char *[]){"--backend", "mem:0x0", "--mem-file", mem, "--socket",
+					   sock2, NULL},
+			  NULL, out, sizeof(out)) == 1,
 	      "bad mem size status");
 	CHECK(access(sock2, F_OK) != 0, "socket left behind by a failed start");
 	CHECK(strstr(out, "0x0"), "bad mem size not named: %s", out);
@@ -110,15 +80,15 @@ static void failing_backend_and_busy_socket(void)
 	for (int i = 0; i < 2; i++) {
 		const char *spec = i ? "mem:,bogus" : "mem,bogus";
 
-		CHECK(run((const char *[]){"--backend", spec, "--mem-file", mem, "--socket", sock2,
-					   NULL},
-			  NULL, out, sizeof(out)) == 1,
+		CHECK(rasterd_run((const char *[]){"--backend", spec, "--mem-file", mem, "--socket",
+						   sock2, NULL},
+				  NULL, out, sizeof(out)) == 1,
 		      "%s status", spec);
 		CHECK(strstr(out, "'bogus'"), "%s: the word is not named: %s", spec, out);
 	}
-	CHECK(run((const char *[]){"--backend", "mem:32x32", "--mem-file", mem, "--socket", sock,
-				   NULL},
-		  NULL, out, sizeof(out)) == 1,
+	CHECK(rasterd_run((const char *[]){"--backend", "mem:32x32", "--mem-file", mem, "--socket",
+					   sock, NULL},
+			  NULL, out, sizeof(out)) == 1,
 	      "busy socket status");
 	CHECK(strstr(out, "another daemon"), "busy socket not explained: %s", out);
 	CHECK(access(sock, F_OK) == 0, "the running daemon's socket was removed");
@@ -135,14 +105,16 @@ static void wrong_kind_of_device(void)
 	};
 	char help[8192], sock[64] = "/tmp/rasterd-test-wrong-XXXXXX";
 
-	CHECK(run((const char *[]){"--help", NULL}, NULL, help, sizeof(help)) == 0, "--help");
+	CHECK(rasterd_run((const char *[]){"--help", NULL}, NULL, help, sizeof(help)) == 0,
+	      "--help");
 	CHECK(mkdtemp(sock) != NULL, "temporary directory");
 	strcat(sock, "/s");
 	for (size_t i = 0; i < sizeof(cases) / sizeof(cases[0]); i++) {
 		if (!strstr(help, cases[i][0])) /* backend not built */
 			continue;
-		CHECK(run((const char *[]){"--backend", cases[i][1], "--socket", sock, NULL}, NULL,
-			  out, sizeof(out)) == 1,
+		CHECK(rasterd_run(
+			      (const char *[]){"--backend", cases[i][1], "--socket", sock, NULL},
+			      NULL, out, sizeof(out)) == 1,
 		      "%s: exit status", cases[i][1]);
 		CHECK(strstr(out, cases[i][2]) != NULL, "%s: not said: %s", cases[i][1], out);
 		CHECK(access(sock, F_OK) != 0, "%s: socket left behind", cases[i][1]);

@@ -29,7 +29,6 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "backends/mem_format.h"
 #include "check.h"
 #include "harness.h"
 #include "rasterd.h"
@@ -85,18 +84,6 @@ static long value_of(unsigned percent)
 	long v = ((long)percent * MAX_BRIGHTNESS + 50) / 100;
 
 	return v < 1 ? 1 : v;
-}
-
-/* The mem header's blanked flag, -1 when unreadable. */
-static long mem_blanked(const struct daemon *d)
-{
-	struct mem_header h;
-	int fd = open(d->mem, O_RDONLY | O_CLOEXEC);
-	ssize_t n = fd >= 0 ? pread(fd, &h, sizeof(h), 0) : -1;
-
-	if (fd >= 0)
-		close(fd);
-	return n == (ssize_t)sizeof(h) ? (long)h.blanked : -1;
 }
 
 static int start(struct daemon *d, bool with_backlight, const char *idle)
@@ -189,14 +176,14 @@ static void power_events_follow_blank_and_brightness(void)
 		      get("brightness"), pw.blanked, pw.brightness, pw.reason);
 	}
 	CHECK(good == 7, "%d of 7 brightnesses", good);
-	CHECK(rd_blank(a, true) == 0 && rd_sync(a, NULL) == 0 && mem_blanked(&d) == 1,
-	      "blank: header blanked %ld", mem_blanked(&d));
+	CHECK(rd_blank(a, true) == 0 && rd_sync(a, NULL) == 0 && daemon_blanked(&d) == 1,
+	      "blank: header blanked %ld", daemon_blanked(&d));
 	CHECK(next_power(a, &pw, HARNESS_TIMEOUT_MS) == 1 &&
 		      power_is(&pw, true, 7, RD_POWER_REQUEST),
 	      "after blank {%d, %d, %d}", pw.blanked, pw.brightness, pw.reason);
 	/* another connection unblanks: the subscriber hears it too */
-	CHECK(rd_blank(none, false) == 0 && rd_sync(none, NULL) == 0 && mem_blanked(&d) == 0,
-	      "unblank: header blanked %ld", mem_blanked(&d));
+	CHECK(rd_blank(none, false) == 0 && rd_sync(none, NULL) == 0 && daemon_blanked(&d) == 0,
+	      "unblank: header blanked %ld", daemon_blanked(&d));
 	CHECK(next_power(a, &pw, HARNESS_TIMEOUT_MS) == 1 &&
 		      power_is(&pw, false, 7, RD_POWER_REQUEST),
 	      "after unblank {%d, %d, %d}", pw.blanked, pw.brightness, pw.reason);
@@ -237,12 +224,12 @@ static void brightness_without_backlight_is_refused(void)
 		      e.message);
 		CHECK(next_power(c, &pw, 200) == 0, "a refused brightness sent an event");
 		/* the mem backend blanks with no backlight at all */
-		CHECK(rd_blank(c, true) == 0 && rd_sync(c, NULL) == 0 && mem_blanked(&d) == 1,
-		      "blank without a backlight: header %ld", mem_blanked(&d));
+		CHECK(rd_blank(c, true) == 0 && rd_sync(c, NULL) == 0 && daemon_blanked(&d) == 1,
+		      "blank without a backlight: header %ld", daemon_blanked(&d));
 		CHECK(next_power(c, &pw, HARNESS_TIMEOUT_MS) == 1 &&
 			      power_is(&pw, true, RD_BRIGHTNESS_NONE, RD_POWER_REQUEST),
 		      "event {%d, %d, %d}", pw.blanked, pw.brightness, pw.reason);
-		CHECK(rd_blank(c, false) == 0 && rd_sync(c, NULL) == 0 && mem_blanked(&d) == 0,
+		CHECK(rd_blank(c, false) == 0 && rd_sync(c, NULL) == 0 && daemon_blanked(&d) == 0,
 		      "unblank");
 	}
 	rd_disconnect(c);
@@ -268,18 +255,18 @@ static void idle_blank_and_wake_reasons(void)
 		      "subscribe");
 		t0 = now_ms();
 		CHECK(next_power(watcher, &pw, HARNESS_TIMEOUT_MS) == 1 && pw.blanked &&
-			      pw.reason == RD_POWER_IDLE && mem_blanked(&d) == 1,
+			      pw.reason == RD_POWER_IDLE && daemon_blanked(&d) == 1,
 		      "idle: {%d, %d, %d}, header %ld", pw.blanked, pw.brightness, pw.reason,
-		      mem_blanked(&d));
+		      daemon_blanked(&d));
 		printf("# idle blank after %lld ms (timeout 2 s)\n", (long long)(now_ms() - t0));
 		rd_clear(c, 0xff00ff00);
 		frame = rd_present(c);
 		CHECK(frame > 0 && rd_wait_presented(c, (uint32_t)frame, HARNESS_TIMEOUT_MS) == 0,
 		      "present");
 		CHECK(next_power(watcher, &pw, HARNESS_TIMEOUT_MS) == 1 && !pw.blanked &&
-			      pw.reason == RD_POWER_WAKE && mem_blanked(&d) == 0,
+			      pw.reason == RD_POWER_WAKE && daemon_blanked(&d) == 0,
 		      "wake: {%d, %d, %d}, header %ld", pw.blanked, pw.brightness, pw.reason,
-		      mem_blanked(&d));
+		      daemon_blanked(&d));
 	}
 	rd_disconnect(c);
 	rd_disconnect(watcher);
@@ -485,24 +472,24 @@ static void rasterctl_blank_unblank_brightness(void)
 		      get("brightness") == value_of(30),
 	      "brightness 30: file %ld, stderr '%s'", get("brightness"), err);
 	CHECK(ctl_run(&d, (const char *[]){"blank", NULL}, NULL, err, sizeof(err)) == 0 &&
-		      mem_blanked(&d) == 1,
-	      "blank: header %ld, stderr '%s'", mem_blanked(&d), err);
+		      daemon_blanked(&d) == 1,
+	      "blank: header %ld, stderr '%s'", daemon_blanked(&d), err);
 	CHECK(ctl_run(&d, (const char *[]){"unblank", NULL}, NULL, err, sizeof(err)) == 0 &&
-		      mem_blanked(&d) == 0,
-	      "unblank: header %ld, stderr '%s'", mem_blanked(&d), err);
+		      daemon_blanked(&d) == 0,
+	      "unblank: header %ld, stderr '%s'", daemon_blanked(&d), err);
 	CHECK(ctl_run(&d, (const char *[]){"brightness", "101", NULL}, NULL, err, sizeof(err)) ==
 			      1 &&
 		      strstr(err, "0 .. 100") && get("brightness") == value_of(30),
 	      "brightness 101: file %ld, stderr '%s'", get("brightness"), err);
 	CHECK(ctl_run(&d, (const char *[]){"run", "-", NULL}, "brightness 60\nblank\n", err,
 		      sizeof(err)) == 0 &&
-		      get("brightness") == 0 && mem_blanked(&d) == 1,
+		      get("brightness") == 0 && daemon_blanked(&d) == 1,
 	      "scene: file %ld (blanked, no bl_power: 0), header %ld, stderr '%s'",
-	      get("brightness"), mem_blanked(&d), err);
+	      get("brightness"), daemon_blanked(&d), err);
 	CHECK(ctl_run(&d, (const char *[]){"run", "-", NULL}, "unblank\nclear 0xff0000\n", err,
 		      sizeof(err)) == 0 &&
-		      mem_blanked(&d) == 0,
-	      "scene unblank: header %ld, stderr '%s'", mem_blanked(&d), err);
+		      daemon_blanked(&d) == 0,
+	      "scene unblank: header %ld, stderr '%s'", daemon_blanked(&d), err);
 	CHECK(daemon_stop(&d) == 0, "daemon did not exit cleanly");
 	if (start(&d, false, NULL) < 0) {
 		CHECK(0, "daemon_start");

@@ -21,7 +21,6 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "backends/mem_format.h"
 #include "check.h"
 #include "harness.h"
 
@@ -85,18 +84,6 @@ static void sysfs_remove(struct sysfs_dir *s)
 	rmdir(s->path);
 }
 
-/* The mem header's blanked flag, -1 when unreadable. */
-static long mem_blanked(const struct daemon *d)
-{
-	struct mem_header h;
-	int fd = open(d->mem, O_RDONLY | O_CLOEXEC);
-	ssize_t n = fd >= 0 ? pread(fd, &h, sizeof(h), 0) : -1;
-
-	if (fd >= 0)
-		close(fd);
-	return n == (ssize_t)sizeof(h) ? (long)h.blanked : -1;
-}
-
 /* Poll the file until it holds want (the daemon writes it after some event): true when it did. */
 static bool await_value(const struct sysfs_dir *s, const char *name, long want)
 {
@@ -157,11 +144,11 @@ static void brightness_blank_and_exit_reach_sysfs_and_mem(void)
 		      "SET_BRIGHTNESS %u wrote %ld, want %ld", percents[i], get(&s, "brightness"),
 		      expected_value(percents[i]));
 	}
-	CHECK(mem_blanked(&d) == 0, "blanked at start: %ld", mem_blanked(&d));
+	CHECK(daemon_blanked(&d) == 0, "blanked at start: %ld", daemon_blanked(&d));
 	send_u32(c, PROTO_BLANK, 1);
 	a = client_answer(c);
 	CHECK(a.synced && a.errors == 0, "BLANK: %s", a.text);
-	CHECK(mem_blanked(&d) == 1, "mem header blanked %ld after BLANK", mem_blanked(&d));
+	CHECK(daemon_blanked(&d) == 1, "mem header blanked %ld after BLANK", daemon_blanked(&d));
 	CHECK(get(&s, "bl_power") == 4, "bl_power %ld after BLANK", get(&s, "bl_power"));
 	/* frames go on while blanked, the backlight stays off */
 	client_clear(c, 0xff102030);
@@ -171,7 +158,7 @@ static void brightness_blank_and_exit_reach_sysfs_and_mem(void)
 	send_u32(c, PROTO_BLANK, 0);
 	a = client_answer(c);
 	CHECK(a.synced && a.errors == 0, "UNBLANK: %s", a.text);
-	CHECK(mem_blanked(&d) == 0, "mem header blanked %ld after UNBLANK", mem_blanked(&d));
+	CHECK(daemon_blanked(&d) == 0, "mem header blanked %ld after UNBLANK", daemon_blanked(&d));
 	/* no client presents: the daemon presents a frame itself so that the light comes back */
 	CHECK(await_value(&s, "bl_power", 0), "bl_power %ld after UNBLANK", get(&s, "bl_power"));
 	CHECK(get(&s, "brightness") == expected_value(7), "brightness %ld after UNBLANK",
@@ -372,12 +359,12 @@ static void set_brightness_without_backlight_is_state(void)
 		send_u32(c, PROTO_BLANK, 1);
 		a = client_answer(c);
 		CHECK(a.errors == 0, "BLANK on mem: %s", a.text);
-		CHECK(mem_blanked(&d) == 1, "blanked %ld", mem_blanked(&d));
+		CHECK(daemon_blanked(&d) == 1, "blanked %ld", daemon_blanked(&d));
 		/* a bad value is refused by proto, BAD_VALUE, and changes nothing */
 		send_u32(c, PROTO_BLANK, 2);
 		a = client_answer(c);
 		CHECK(a.errors == 1 && a.code == PROTO_ERR_BAD_VALUE, "BLANK 2: code %u", a.code);
-		CHECK(mem_blanked(&d) == 1, "blanked %ld after a bad BLANK", mem_blanked(&d));
+		CHECK(daemon_blanked(&d) == 1, "blanked %ld after a bad BLANK", daemon_blanked(&d));
 	}
 	client_close(c);
 	CHECK(daemon_stop(&d) == 0, "exit");
@@ -411,14 +398,14 @@ static void idle_timeout_blanks_and_a_frame_wakes(void)
 	/* under valgrind the start is slower, not the timer */
 	CHECK(took > 0.9 && took < 2.0, "blanked %.3f s after the last frame, want about 1", took);
 	printf("# idle blank %.3f s after the last frame (--idle-timeout 1)\n", took);
-	CHECK(mem_blanked(&d) == 1 && get(&s, "bl_power") == 4, "blanked %ld, bl_power %ld",
-	      mem_blanked(&d), get(&s, "bl_power"));
+	CHECK(daemon_blanked(&d) == 1 && get(&s, "bl_power") == 4, "blanked %ld, bl_power %ld",
+	      daemon_blanked(&d), get(&s, "bl_power"));
 	client_clear(c, 0xff404040);
 	CHECK(client_present_wait(c) > 0, "present to wake");
 	CHECK(client_wait(c, PROTO_POWER, &ev, HARNESS_TIMEOUT_MS) == 1, "no POWER on waking");
 	CHECK(ev.u.power.blanked == 0 && ev.u.power.reason == PROTO_POWER_WAKE,
 	      "POWER {blanked %u, reason %u}", ev.u.power.blanked, ev.u.power.reason);
-	CHECK(mem_blanked(&d) == 0, "blanked %ld after the frame", mem_blanked(&d));
+	CHECK(daemon_blanked(&d) == 0, "blanked %ld after the frame", daemon_blanked(&d));
 	CHECK(await_value(&s, "bl_power", 0), "bl_power %ld after waking", get(&s, "bl_power"));
 out:
 	client_close(c);
@@ -429,31 +416,12 @@ out:
 /* Run rasterd with args (and a socket and mem file of d): exit status, output in out. */
 static int run(const struct daemon *d, const char *const *args, char *out, size_t cap)
 {
-	const char *argv[32] = {RASTERD_BIN, "--socket", d->socket, "--mem-file", d->mem};
-	int pipefd[2], status = -1, n = 5;
-	size_t len = 0;
-	ssize_t r;
-	pid_t pid;
+	const char *argv[31] = {"--socket", d->socket, "--mem-file", d->mem};
+	int n = 4;
 
-	for (int i = 0; args[i] && n < 31; i++)
+	for (int i = 0; args[i] && n < 30; i++)
 		argv[n++] = args[i];
-	if (pipe(pipefd) < 0)
-		return -1;
-	pid = fork();
-	if (pid == 0) {
-		dup2(pipefd[1], 1);
-		dup2(pipefd[1], 2);
-		close(pipefd[0]);
-		execv(RASTERD_BIN, (char *const *)argv);
-		_exit(127);
-	}
-	close(pipefd[1]);
-	while (len + 1 < cap && (r = read(pipefd[0], out + len, cap - 1 - len)) > 0)
-		len += (size_t)r;
-	out[len] = '\0';
-	close(pipefd[0]);
-	waitpid(pid, &status, 0);
-	return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+	return rasterd_run(argv, NULL, out, cap);
 }
 
 static char out[8192];
