@@ -25,16 +25,27 @@ gadget_create() {
 # gudemu_start ARGS...: the emulator on the gadget's FunctionFS, writing
 # $GUDFB (default /dev/vda, the host's framebuffer image), run under
 # $GUDEMU_WRAP when set; returns once its descriptors are written. Its pid
-# is in $gudemu.
+# is in $gudemu. Right after the last emulator closed it, the function may
+# still be closing (FunctionFS resets it from a work item): an emulator
+# that gives up or hangs then is stopped and started again, up to 5 times.
 gudemu_start() {
-	$GUDEMU_WRAP gudemu "$@" $FFS "${GUDFB:-/dev/vda}" > /tmp/gudemu.out 2> /tmp/gudemu.log &
-	gudemu=$!
-	local i=0
-	while ! grep -q ready /tmp/gudemu.out && [ $i -lt 400 ]; do
-		sleep 0.05
-		i=$((i + 1))
+	local i try
+	for try in 1 2 3 4 5; do
+		$GUDEMU_WRAP gudemu "$@" $FFS "${GUDFB:-/dev/vda}" > /tmp/gudemu.out 2> /tmp/gudemu.log &
+		gudemu=$!
+		i=0
+		while ! grep -q ready /tmp/gudemu.out && kill -0 $gudemu 2>/dev/null &&
+			[ $i -lt 200 ]; do
+			sleep 0.05
+			i=$((i + 1))
+		done
+		grep -q ready /tmp/gudemu.out && return 0
+		echo "gudemu start $try failed: $(cat /tmp/gudemu.log)"
+		kill $gudemu 2>/dev/null
+		wait $gudemu 2>/dev/null
+		sleep 0.5
 	done
-	grep -q ready /tmp/gudemu.out
+	return 1
 }
 
 # gudemu_stop: the emulator gone (unplug first), the function free again.
