@@ -107,6 +107,7 @@ enum rd_refusal {
 #define RD_CAPS_BLEND		(1u << 5)	/* rd_set_blend */
 #define RD_CAPS_BUFFERS		(1u << 6)	/* stencil, mask, colour write, accum, motion, flood, stats */
 #define RD_CAPS_PANEL		(1u << 7)	/* rd_subscribe, rd_blank, rd_set_brightness, their events */
+#define RD_CAPS_TEXT		(1u << 8)	/* fonts, rd_text, rd_text_measure */
 
 /* What the vertices of a mesh carry beyond x and y (rd_mesh's attrs). */
 #define RD_VERTEX_COLOR	(1u << 0)	/* colour; without it the current colour */
@@ -876,6 +877,142 @@ RD_EXPORT int rd_next_power(struct rd_conn *conn, struct rd_power *out);
  * their queue held RD_EVENT_QUEUE already (the oldest goes).
  */
 RD_EXPORT uint64_t rd_events_dropped(const struct rd_conn *conn, uint32_t events);
+
+/*
+ * Text (RD_CAPS_TEXT; a daemon without it refuses the requests,
+ * RD_REFUSED_OPCODE, -EOPNOTSUPP from rd_sync()). Fonts belong to the
+ * connection, named by ids the client picks (any but 0, at most 64 open),
+ * and count against its memory limit; opening one with an id in use
+ * replaces that font. The daemon opens and reads them with FreeType,
+ * shapes text with HarfBuzz and fills the glyphs with its exact
+ * antialiasing. Each call queues its requests and returns 0, -EINVAL as
+ * said (nothing queued), -ENOMEM or a fatal error; what the daemon refuses
+ * (a file it cannot read, no font in it, invalid UTF-8) comes back from
+ * rd_sync().
+ */
+
+/* Bytes of a path or pattern, of one font, and of the UTF-8 of one line. */
+#define RD_MAX_FONT_NAME	1024
+#define RD_MAX_FONT_BYTES	(64u << 20)
+#define RD_MAX_TEXT		(64u << 10)
+/* The largest em size, in px, after the text's matrix. */
+#define RD_MAX_TEXT_SIZE	4096.0
+
+/*
+ * Open font id from a file the daemon reads (an absolute path), face index
+ * of a collection (0 for a plain font file). -EINVAL: id 0, a path that is
+ * not absolute, empty or longer than RD_MAX_FONT_NAME.
+ */
+RD_EXPORT int rd_font_open(struct rd_conn *conn, uint32_t id, const char *path, uint32_t index);
+
+/*
+ * Open font id as the daemon's fontconfig matches pattern ("DejaVu
+ * Sans:bold", "monospace", "Noto Sans Arabic"). -EINVAL: id 0, an empty
+ * pattern or one longer than RD_MAX_FONT_NAME.
+ */
+RD_EXPORT int rd_font_match(struct rd_conn *conn, uint32_t id, const char *pattern);
+
+/*
+ * Open font id from len bytes of font data in the client's memory, for a
+ * daemon that cannot read the client's files: they are copied into a
+ * memfd sealed against shrinking, growing and writing, passed with the
+ * request (rd_font_memfd), and closed on the client's side. -EINVAL: id 0,
+ * NULL bytes, len 0 or over RD_MAX_FONT_BYTES; -errno when the memfd
+ * cannot be made.
+ */
+RD_EXPORT int rd_font_data(struct rd_conn *conn, uint32_t id, const void *bytes, size_t len,
+			   uint32_t index);
+
+/*
+ * Open font id from bytes [offset, offset + length) of fd, a memfd that
+ * carries F_SEAL_SHRINK and F_SEAL_WRITE (the daemon refuses any other);
+ * fd is duplicated for the request, the caller keeps its own. -EINVAL: id
+ * 0, fd < 0, length 0 or over RD_MAX_FONT_BYTES.
+ */
+RD_EXPORT int rd_font_memfd(struct rd_conn *conn, uint32_t id, int fd, uint64_t offset,
+			    uint64_t length, uint32_t index);
+
+/* Close font id (0, -EINVAL for id 0, or a fatal error). */
+RD_EXPORT int rd_font_close(struct rd_conn *conn, uint32_t id);
+
+enum rd_text_align {
+	RD_ALIGN_START,		/* the origin at the line's start: left of LTR text, right of RTL */
+	RD_ALIGN_CENTER,
+	RD_ALIGN_END,
+	RD_ALIGN_LEFT,
+	RD_ALIGN_RIGHT,
+};
+
+enum rd_text_baseline {
+	RD_BASELINE_ALPHABETIC,	/* the origin on the baseline */
+	RD_BASELINE_TOP,	/* at the font's ascent */
+	RD_BASELINE_MIDDLE,	/* halfway between ascent and descent */
+	RD_BASELINE_BOTTOM,	/* at the font's descent */
+};
+
+enum rd_text_direction { RD_DIR_AUTO, RD_DIR_LTR, RD_DIR_RTL };
+enum rd_text_hinting { RD_HINT_NONE, RD_HINT_LIGHT };
+
+/*
+ * How a line of text is set. rd_text_style_default(): font 0 (set it),
+ * no fallback, size 16, upright (m = {1, 0, 0, 1}), start, alphabetic,
+ * auto direction, unhinted, no language. m maps the laid-out line about
+ * its origin (m = {cos a, -sin a, sin a, cos a} turns it by a clockwise
+ * on the y-down screen); size times m's larger scale must stay within
+ * RD_MAX_TEXT_SIZE. language is a BCP 47 tag of at most 7 bytes ("ar",
+ * "hi") or NULL.
+ */
+struct rd_text_style {
+	uint32_t font;
+	uint32_t fallback;	/* 0: none; glyphs font lacks come from it */
+	double size;		/* em size in px, > 0 */
+	double m[4];		/* xx xy yx yy */
+	enum rd_text_align align;
+	enum rd_text_baseline baseline;
+	enum rd_text_direction direction;
+	enum rd_text_hinting hinting;
+	const char *language;
+};
+
+RD_EXPORT struct rd_text_style rd_text_style_default(uint32_t font);
+
+/*
+ * Draw len bytes of UTF-8 at origin (x, y) of the layer as style sets it,
+ * with the current colour, blend, clip, stencil, mask and colour write
+ * (exact antialiasing whatever rd_set_aa() says). The daemon shapes it
+ * (kerning, ligatures, combining marks, right-to-left runs), and refuses
+ * invalid UTF-8 (RD_REFUSED_VALUE, the error naming the byte offset), a
+ * font id not open (RD_REFUSED_STATE). -EINVAL: a NULL style or utf8 with
+ * len > 0, len over RD_MAX_TEXT, font 0, a size not > 0, a number not
+ * finite, an enum out of range, a language of more than 7 bytes.
+ */
+RD_EXPORT int rd_text(struct rd_conn *conn, double x, double y, const char *utf8, size_t len,
+		      const struct rd_text_style *style);
+
+/*
+ * What rd_text() with the same arguments would draw, in layer pixels
+ * after the matrix: the pen's advance from the line's start to its end,
+ * the box of its ink (ink_x0 > ink_x1 when there is none), the font's
+ * ascent, descent and line gap at size (before the matrix; the next
+ * line's baseline is ascent + descent + line_gap below), the glyph count.
+ */
+struct rd_text_extents {
+	double advance_x, advance_y;
+	double ink_x0, ink_y0, ink_x1, ink_y1;
+	double ascent, descent, line_gap;
+	uint32_t glyphs;
+};
+
+/*
+ * Measure text as rd_text() would draw it, into *out, drawing nothing.
+ * Blocks until the answer has arrived (a round trip, like rd_stats()), so
+ * a client can lay out before drawing. 0, -EINVAL as rd_text() (and a
+ * NULL out), the refusal's errno as rd_sync() gives it, or a fatal error;
+ * *out is all 0 on every error.
+ */
+RD_EXPORT int rd_text_measure(struct rd_conn *conn, double x, double y, const char *utf8,
+			      size_t len, const struct rd_text_style *style,
+			      struct rd_text_extents *out);
 
 #ifdef __cplusplus
 }

@@ -96,6 +96,11 @@ enum proto_opcode {
 	PROTO_SUBSCRIBE,
 	PROTO_BLANK,
 	PROTO_SET_BRIGHTNESS,
+	PROTO_FONT_OPEN,
+	PROTO_FONT_MEMFD,
+	PROTO_FONT_CLOSE,
+	PROTO_TEXT,
+	PROTO_TEXT_MEASURE,
 	PROTO_REQUEST_END,
 
 	/* events */
@@ -108,6 +113,7 @@ enum proto_opcode {
 	PROTO_STATS_DATA,
 	PROTO_INPUT,
 	PROTO_POWER,
+	PROTO_TEXT_EXTENTS,
 	PROTO_EVENT_END,
 };
 
@@ -602,6 +608,101 @@ struct proto_set_brightness {
 	uint32_t percent;
 };
 
+/*
+ * Fonts: per connection, named by the client's ids (any u32 but 0), at
+ * most PROTO_MAX_FONTS, their bytes counted against the client's memory
+ * limit. Another FONT_OPEN or FONT_MEMFD with an id in use replaces that
+ * font. A font that cannot be opened is refused with an ERROR naming why
+ * (no such file, not a font, no outlines, no match); opening one answers
+ * nothing (a SYNC after it tells that it is done).
+ *
+ * FONT_OPEN: struct proto_font_open, then len bytes (1 .. PROTO_MAX_FONT_NAME,
+ * no NUL) of an absolute path of a regular file the daemon may read
+ * (PROTO_FONT_FILE), or of a fontconfig pattern ("DejaVu Sans:bold",
+ * "monospace"; PROTO_FONT_PATTERN) the daemon's fontconfig matches. index
+ * is the face in a collection (0 for a plain font file; with a pattern,
+ * added to the face fontconfig names).
+ *
+ * FONT_MEMFD: a font whose bytes [offset, offset + length) are in a memfd
+ * the client passes with this message (one descriptor, SCM_RIGHTS, as
+ * TEXTURE_MEMFD), for a daemon that cannot read the client's files. The
+ * memfd must carry F_SEAL_SHRINK and F_SEAL_WRITE: the daemon maps it
+ * read-only and reads it for as long as the font is open, and a font's
+ * tables are checked once and then trusted.
+ */
+#define PROTO_MAX_FONTS		64u
+#define PROTO_MAX_FONT_NAME	1024u		/* bytes of a path or pattern */
+#define PROTO_MAX_FONT_BYTES	(64u << 20)	/* bytes of one font */
+enum proto_font_kind { PROTO_FONT_FILE, PROTO_FONT_PATTERN, PROTO_FONT_KIND_COUNT };
+struct proto_font_open {
+	uint32_t id;
+	uint32_t kind;		/* enum proto_font_kind */
+	uint32_t index;
+	uint32_t len;		/* bytes of the path or pattern that follow */
+};
+
+struct proto_font_memfd {
+	uint32_t id;
+	uint32_t index;
+	uint64_t offset;	/* bytes */
+	uint64_t length;	/* bytes, 1 .. PROTO_MAX_FONT_BYTES */
+};
+
+struct proto_font_close {
+	uint32_t id;
+};
+
+/*
+ * TEXT draws a line of UTF-8 text with a font, TEXT_MEASURE answers what
+ * it would cover with a TEXT_EXTENTS event carrying token, drawing
+ * nothing: struct proto_text, then len bytes (0 .. PROTO_MAX_TEXT) of
+ * UTF-8, padded to 4. Invalid UTF-8 is refused (PROTO_ERR_BAD_VALUE,
+ * naming the byte offset). The text is shaped (HarfBuzz: kerning,
+ * ligatures, marks, right-to-left runs), laid out on a baseline from the
+ * origin (x, y) as align and baseline say, then mapped by m about the
+ * origin; glyphs the font lacks come from fallback (0: none). size is the
+ * em size in pixels, > 0 and at most PROTO_MAX_TEXT_SIZE once m scales
+ * it (its larger singular value). TEXT takes the current colour, blend,
+ * clip, stencil, mask and colour write; glyphs are filled with exact
+ * antialiasing whatever SET_AA says, nonzero. language is a BCP 47 tag
+ * ("ar", "hi") NUL-padded, or all zero.
+ */
+#define PROTO_MAX_TEXT		(64u << 10)	/* bytes of UTF-8 */
+#define PROTO_MAX_TEXT_SIZE	4096.0		/* px per em */
+enum proto_text_align {
+	PROTO_ALIGN_START,	/* the origin at the line's start: left of LTR, right of RTL */
+	PROTO_ALIGN_CENTER,
+	PROTO_ALIGN_END,
+	PROTO_ALIGN_LEFT,
+	PROTO_ALIGN_RIGHT,
+	PROTO_ALIGN_COUNT
+};
+enum proto_text_baseline {
+	PROTO_BASELINE_ALPHABETIC,
+	PROTO_BASELINE_TOP,	/* the origin at the font's ascent */
+	PROTO_BASELINE_MIDDLE,	/* halfway between ascent and descent */
+	PROTO_BASELINE_BOTTOM,	/* at the font's descent */
+	PROTO_BASELINE_COUNT
+};
+enum proto_text_direction { PROTO_DIR_AUTO, PROTO_DIR_LTR, PROTO_DIR_RTL, PROTO_DIR_COUNT };
+enum proto_text_hinting { PROTO_HINT_NONE, PROTO_HINT_LIGHT, PROTO_HINT_COUNT };
+#define PROTO_TEXT_LANGUAGE	8u
+struct proto_text {
+	uint32_t font;
+	uint32_t fallback;	/* 0: none */
+	double size;
+	double x, y;
+	double m[4];		/* xx xy yx yy; {1, 0, 0, 1} upright */
+	uint32_t align;		/* enum proto_text_align */
+	uint32_t baseline;	/* enum proto_text_baseline */
+	uint32_t direction;	/* enum proto_text_direction */
+	uint32_t hinting;	/* enum proto_text_hinting */
+	char language[PROTO_TEXT_LANGUAGE];
+	uint32_t token;		/* TEXT_MEASURE: carried by TEXT_EXTENTS; TEXT: 0 */
+	uint32_t len;		/* bytes of UTF-8 that follow */
+};
+_Static_assert(sizeof(struct proto_text) == 96, "text layout");
+
 /* Where the client's layer sits on the output, and its stacking. */
 struct proto_set_layer {
 	int32_t x, y;
@@ -647,6 +748,7 @@ struct proto_welcome {
 #define PROTO_CAPS_BLEND	(1u << 5)	/* SET_BLEND */
 #define PROTO_CAPS_BUFFERS	(1u << 6)	/* stencil, mask, colour write, ACCUM, MOTION, FLOOD, STATS */
 #define PROTO_CAPS_PANEL	(1u << 7)	/* SUBSCRIBE, BLANK, SET_BRIGHTNESS, INPUT, POWER */
+#define PROTO_CAPS_TEXT		(1u << 8)	/* the font and text requests, TEXT_EXTENTS */
 
 /* Followed by len bytes of UTF-8 text (no NUL), padded to 4. */
 struct proto_error_event {
@@ -739,6 +841,23 @@ struct proto_power {
 };
 
 /*
+ * The answer to TEXT_MEASURE: what TEXT with the same payload and text
+ * would draw, in layer pixels after the matrix. advance is the pen's
+ * travel from the line's start to its end; the ink box bounds every
+ * glyph's outline (ink_x0 > ink_x1 when no glyph has ink: spaces, an
+ * empty text); ascent, descent and line_gap are the font's at size before
+ * the matrix (positive), for the next line's baseline.
+ */
+struct proto_text_extents {
+	uint32_t token;
+	uint32_t glyphs;
+	double advance_x, advance_y;
+	double ink_x0, ink_y0, ink_x1, ink_y1;
+	double ascent, descent, line_gap;
+};
+_Static_assert(sizeof(struct proto_text_extents) == 80, "text extents layout");
+
+/*
  * Points left in a message, float32 or float64: an incomplete type, so that
  * they are read only through proto_points_get() and never as an array of
  * one encoding.
@@ -795,6 +914,18 @@ struct proto_request {
 		struct proto_subscribe subscribe;
 		struct proto_blank blank;
 		struct proto_set_brightness set_brightness;
+		struct proto_font_memfd font_memfd;
+		struct proto_font_close font_close;
+		/* FONT_OPEN: the path or pattern, f.len bytes, not NUL-terminated */
+		struct {
+			struct proto_font_open f;
+			const char *name;
+		} font_open;
+		/* TEXT and TEXT_MEASURE: the UTF-8, t.len bytes, not NUL-terminated */
+		struct {
+			struct proto_text t;
+			const char *utf8;
+		} text;
 		/* MOTION: the polygon as POLYGON's, beside the motion */
 		struct {
 			struct proto_motion m;
@@ -955,6 +1086,7 @@ struct proto_event {
 		struct proto_stats_data stats;
 		struct proto_input input;
 		struct proto_power power;
+		struct proto_text_extents text_extents;
 		struct {
 			struct proto_triangles t;
 			const uint8_t *coords;	/* 6 * t.count float64, 4-byte aligned: read with memcpy */

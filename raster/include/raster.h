@@ -786,6 +786,113 @@ int raster_flood_fill(struct raster_ctx *ctx, struct raster_surface *s,
 		      const struct raster_flood *flood, const struct raster_style *style,
 		      uint64_t *filled);
 
+/* ---- Paths: lines and Bézier curves ---- */
+
+/*
+ * An affine map: a point (x, y) goes to (xx x + xy y + x0, yx x + yy y + y0).
+ * Every number must be finite; a map whose linear part is singular
+ * (xx yy - xy yx == 0) flattens the path to no area and draws nothing.
+ */
+struct raster_affine {
+	double xx, xy, yx, yy;
+	double x0, y0;
+};
+
+/* The identity map. */
+struct raster_affine raster_affine_identity(void);
+
+/*
+ * What each op of a path takes from its points, in order: MOVE one (the
+ * start of a new contour, which closes the one before it), LINE one (the
+ * end), QUAD two (the control point, the end), CUBIC three (two control
+ * points, the end). Every contour is closed by a straight edge back to its
+ * MOVE; a path that does not begin with MOVE is -EINVAL. These are
+ * FreeType's and TrueType's outlines (conic = quadratic) and PostScript's.
+ */
+enum raster_path_op {
+	RASTER_PATH_MOVE,
+	RASTER_PATH_LINE,
+	RASTER_PATH_QUAD,
+	RASTER_PATH_CUBIC,
+	RASTER_PATH_OP_COUNT
+};
+
+struct raster_path {
+	const uint8_t *ops;		/* enum raster_path_op */
+	uint32_t nops;
+	const struct raster_point *pts;	/* as many as the ops take, no more */
+	uint32_t npts;
+};
+
+/*
+ * The most a flattened curve may stray from the curve: 1/1024 px, after
+ * the map (so in pixels of the surface). The coverage of a pixel changes
+ * by at most the distance an edge moves times the length of the edge
+ * inside the pixel (at most sqrt 2), 0.35/255 here; the exact fill's
+ * 1/1024-px cells add at most 0.18/255 and its rounding to 8 bits 1/2,
+ * so a path's pixels lie within 1.03/255 of its exact area coverage.
+ */
+#define RASTER_PATH_TOLERANCE (1.0 / 1024)
+
+/*
+ * Flatten path, mapped by m (NULL: the identity), into closed polylines:
+ * every curve cut into the fewest equal parameter steps that keep it
+ * within tolerance (> 0; RASTER_PATH_TOLERANCE for raster_fill_path) of
+ * the polyline, a bound proved from its control points (for a quadratic,
+ * |p0 - 2 p1 + p2| / 8 after n steps divided by n^2; for a cubic, 3/4 of
+ * the larger of its two second differences over n^2). *pts, *counts and
+ * *ncontours describe the contours as raster_fill_polygon takes them,
+ * held in ctx's room (raster_ctx_points) until its next use. A curve
+ * whose parts would pass RASTER_PATH_MAX_POINTS in all is -E2BIG. 0,
+ * -EINVAL (an op out of range, too few or too many points, a point or m
+ * not finite, tolerance not > 0), -ENOMEM or -E2BIG.
+ */
+#define RASTER_PATH_MAX_POINTS (1u << 22)
+int raster_path_flatten(struct raster_ctx *ctx, const struct raster_path *path,
+			const struct raster_affine *m, double tolerance,
+			const struct raster_point **pts, const uint32_t **counts,
+			uint32_t *ncontours);
+
+/*
+ * Fill path mapped by m (NULL: the identity) as raster_fill_polygon fills
+ * its flattening within RASTER_PATH_TOLERANCE: style's aa mode, rule,
+ * colour, blend and s's target. The flattening lives in ctx's own scratch,
+ * not in its room: points the caller holds there stay valid. 0, -EINVAL
+ * (nothing drawn), -ENOMEM or -E2BIG (nothing drawn either).
+ */
+int raster_fill_path(struct raster_ctx *ctx, struct raster_surface *s,
+		     const struct raster_path *path, const struct raster_affine *m,
+		     const struct raster_style *style);
+
+/*
+ * The exact area coverage of path mapped by m under rule, as
+ * raster_fill_path with RASTER_AA_EXACT computes it, written into mask:
+ * mask->a[y * stride + x] becomes the coverage (0 .. 255, rounded to
+ * nearest) of the pixel [x, x + 1) x [y, y + 1) of the path's coordinates
+ * after m, for every pixel of the mask; what the path does not cover is 0.
+ * A glyph's coverage is made here once and drawn many times with
+ * raster_draw_coverage. 0, -EINVAL (a bad mask, rule, path or m; the mask
+ * unchanged), -ENOMEM or -E2BIG (unchanged too).
+ */
+int raster_path_coverage(struct raster_ctx *ctx, struct raster_mask *mask,
+			 const struct raster_path *path, const struct raster_affine *m,
+			 enum raster_fill_rule rule);
+
+/*
+ * Draw style's colour at the coverage cov gives, with cov's pixel (0, 0)
+ * on the surface's pixel (x, y) (any integers: the part of cov that falls
+ * outside clip ∩ surface is not drawn), blended with style->blend, through
+ * s's target as any draw. style's aa mode and rule do not matter. A pixel
+ * drawn at coverage c is the pixel raster_fill_polygon gives a shape of
+ * exact coverage c there, bit for bit, without a target and with one. The
+ * work is cov's pixels within the drawing box: zero bytes of coverage are
+ * skipped a word at a time. 0, -EINVAL (nothing drawn), -ENOMEM or
+ * -E2BIG (a target's scratch; nothing drawn).
+ */
+int raster_draw_coverage(struct raster_ctx *ctx, struct raster_surface *s,
+			 const struct raster_mask *cov, int32_t x, int32_t y,
+			 const struct raster_style *style);
+
 /* ---- Tessellation ---- */
 
 struct raster_triangle {
