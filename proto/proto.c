@@ -39,6 +39,9 @@ _Static_assert(sizeof(struct proto_pose) == 32, "pose layout");
 _Static_assert(sizeof(struct proto_motion) == 96, "motion layout");
 _Static_assert(sizeof(struct proto_flood) == 24, "flood layout");
 _Static_assert(sizeof(struct proto_stats_data) == 80, "stats_data layout");
+_Static_assert(sizeof(struct proto_font_open) == 16, "font_open layout");
+_Static_assert(sizeof(struct proto_font_memfd) == 24, "font_memfd layout");
+_Static_assert(sizeof(struct proto_font_close) == 4, "font_close layout");
 
 /* What the decoder of one request opcode needs to know. */
 struct request_rule {
@@ -99,6 +102,11 @@ static const struct request_rule request_rules[PROTO_REQUEST_END] = {
 	[PROTO_SUBSCRIBE] = {sizeof(struct proto_subscribe), 0, false, 0},
 	[PROTO_BLANK] = {sizeof(struct proto_blank), 0, false, 0},
 	[PROTO_SET_BRIGHTNESS] = {sizeof(struct proto_set_brightness), 0, false, 0},
+	[PROTO_FONT_OPEN] = {sizeof(struct proto_font_open), 0, true, 0},
+	[PROTO_FONT_MEMFD] = {sizeof(struct proto_font_memfd), 0, false, 0},
+	[PROTO_FONT_CLOSE] = {sizeof(struct proto_font_close), 0, false, 0},
+	[PROTO_TEXT] = {sizeof(struct proto_text), 0, true, 0},
+	[PROTO_TEXT_MEASURE] = {sizeof(struct proto_text), 0, true, 0},
 };
 
 int proto_check_header(const struct proto_header *h)
@@ -360,6 +368,26 @@ static enum proto_error check_panel_fixed(const struct proto_request *r, const c
 	}
 }
 
+/* Values of FONT_MEMFD and FONT_CLOSE. */
+static enum proto_error check_font_fixed(const struct proto_request *r, const char **why)
+{
+	const struct proto_font_memfd *f = &r->u.font_memfd;
+
+	if (r->opcode == PROTO_FONT_CLOSE)
+		return r->u.font_close.id ? PROTO_ERR_NONE
+					  : fail(why, PROTO_ERR_BAD_VALUE, "font id 0 names no font");
+	if (!f->id)
+		return fail(why, PROTO_ERR_BAD_VALUE, "font id 0 names no font");
+	if (!f->length)
+		return fail(why, PROTO_ERR_BAD_VALUE, "font memfd length 0");
+	if (f->length > PROTO_MAX_FONT_BYTES)
+		return fail(why, PROTO_ERR_LIMIT, "font memfd length over 64 MiB");
+	/* offset < 2^62 and length <= 2^26: the end fits an off_t */
+	if (f->offset >> 62)
+		return fail(why, PROTO_ERR_BAD_VALUE, "font memfd offset too large");
+	return PROTO_ERR_NONE;
+}
+
 /* Values of the fixed-size requests, once their size is known to be right. */
 static enum proto_error check_fixed(const struct proto_request *r, const char **why)
 {
@@ -419,6 +447,9 @@ static enum proto_error check_fixed(const struct proto_request *r, const char **
 	case PROTO_BLANK:
 	case PROTO_SET_BRIGHTNESS:
 		return check_panel_fixed(r, why);
+	case PROTO_FONT_MEMFD:
+	case PROTO_FONT_CLOSE:
+		return check_font_fixed(r, why);
 	default:
 		return PROTO_ERR_NONE;
 	}
@@ -733,6 +764,139 @@ static enum proto_error decode_pairs(const uint8_t *m, struct proto_request *r, 
 	return check_fixed(r, why);
 }
 
+/* FONT_OPEN: the font's id and kind, then its path or pattern. */
+static enum proto_error decode_font_open(const uint8_t *m, size_t len, struct proto_request *r,
+					 const char **why)
+{
+	struct proto_font_open *f = &r->u.font_open.f;
+	const char *name = (const char *)(m + HDR + sizeof(*f));
+
+	memcpy(f, m + HDR, sizeof(*f));
+	if (f->len > PROTO_MAX_FONT_NAME)
+		return fail(why, PROTO_ERR_LIMIT, "font path or pattern over 1024 bytes");
+	if (proto_message_size(sizeof(*f), f->len) != len)
+		return fail(why, PROTO_ERR_BAD_SIZE, "size does not match the font name's length");
+	if (!f->id)
+		return fail(why, PROTO_ERR_BAD_VALUE, "font id 0 names no font");
+	if (f->kind >= PROTO_FONT_KIND_COUNT)
+		return fail(why, PROTO_ERR_BAD_VALUE, "unknown font kind");
+	if (!f->len)
+		return fail(why, PROTO_ERR_BAD_VALUE, "font path or pattern empty");
+	if (memchr(name, '\0', f->len))
+		return fail(why, PROTO_ERR_BAD_VALUE, "font path or pattern holds a NUL");
+	if (f->kind == PROTO_FONT_FILE && name[0] != '/')
+		return fail(why, PROTO_ERR_BAD_VALUE, "font path not absolute");
+	r->u.font_open.name = name;
+	return PROTO_ERR_NONE;
+}
+
+static double absd(double v)
+{
+	return v < 0 ? -v : v;
+}
+
+/*
+ * Whether size times the larger singular value of m (xx xy yx yy, finite)
+ * is within (0, PROTO_MAX_TEXT_SIZE]: PROTO_ERR_NONE, PROTO_ERR_LIMIT over
+ * it, PROTO_ERR_BAD_VALUE when it is 0. Without a square root (proto
+ * needs no libm): with k the largest |m[i]|, m/k has singular values in
+ * [0, 2], and s = size k times that larger one is at most L = max / (size k)
+ * when L^2 - (m/k)^T (m/k) is positive semi-definite.
+ */
+static enum proto_error check_text_scale(double size, const double m[4])
+{
+	double k = 0, n[4], a, b, d, l;
+
+	for (int i = 0; i < 4; i++)
+		k = absd(m[i]) > k ? absd(m[i]) : k;
+	if (k == 0 || size * k == 0)
+		return PROTO_ERR_BAD_VALUE;
+	if (!(size * k <= PROTO_MAX_TEXT_SIZE))
+		return PROTO_ERR_LIMIT;
+	for (int i = 0; i < 4; i++)
+		n[i] = m[i] / k;
+	a = n[0] * n[0] + n[2] * n[2];
+	b = n[0] * n[1] + n[2] * n[3];
+	d = n[1] * n[1] + n[3] * n[3];
+	l = PROTO_MAX_TEXT_SIZE / (size * k);
+	l *= l;
+	if (l < a || l < d || (l - a) * (l - d) < b * b)
+		return PROTO_ERR_LIMIT;
+	return PROTO_ERR_NONE;
+}
+
+/* A BCP 47 tag of letters, digits and '-', NUL-padded: at most 7 bytes, or all zero. */
+static bool language_ok(const char lang[PROTO_TEXT_LANGUAGE])
+{
+	size_t n = strnlen(lang, PROTO_TEXT_LANGUAGE);
+
+	if (n == PROTO_TEXT_LANGUAGE)
+		return false;
+	for (size_t i = 0; i < n; i++) {
+		unsigned char c = (unsigned char)lang[i];
+
+		if (!(c == '-' || (c >= '0' && c <= '9') || ((c | 0x20) >= 'a' && (c | 0x20) <= 'z')))
+			return false;
+	}
+	for (size_t i = n; i < PROTO_TEXT_LANGUAGE; i++)
+		if (lang[i])
+			return false;
+	return true;
+}
+
+/* TEXT and TEXT_MEASURE's fields, the UTF-8 aside (the daemon's shaper reads it). */
+static enum proto_error check_text(const struct proto_request *r, const char **why)
+{
+	const struct proto_text *t = &r->u.text.t;
+	bool finite = isfinite(t->x) && isfinite(t->y);
+
+	for (int i = 0; i < 4; i++)
+		finite = finite && isfinite(t->m[i]);
+	if (!t->font)
+		return fail(why, PROTO_ERR_BAD_VALUE, "font id 0 names no font");
+	if (!isfinite(t->size) || t->size <= 0)
+		return fail(why, PROTO_ERR_BAD_VALUE, "text size must be finite and > 0");
+	if (!finite)
+		return fail(why, PROTO_ERR_BAD_VALUE, "text origin or matrix not finite");
+	switch (check_text_scale(t->size, t->m)) {
+	case PROTO_ERR_LIMIT:
+		return fail(why, PROTO_ERR_LIMIT, "text size over 4096 px after the matrix");
+	case PROTO_ERR_BAD_VALUE:
+		return fail(why, PROTO_ERR_BAD_VALUE, "text matrix scales the size to 0");
+	default:
+		break;
+	}
+	if (t->align >= PROTO_ALIGN_COUNT)
+		return fail(why, PROTO_ERR_BAD_VALUE, "unknown text alignment");
+	if (t->baseline >= PROTO_BASELINE_COUNT)
+		return fail(why, PROTO_ERR_BAD_VALUE, "unknown text baseline");
+	if (t->direction >= PROTO_DIR_COUNT)
+		return fail(why, PROTO_ERR_BAD_VALUE, "unknown text direction");
+	if (t->hinting >= PROTO_HINT_COUNT)
+		return fail(why, PROTO_ERR_BAD_VALUE, "unknown text hinting");
+	if (!language_ok(t->language))
+		return fail(why, PROTO_ERR_BAD_VALUE,
+			    "text language not a NUL-padded tag of letters, digits and '-'");
+	if (r->opcode == PROTO_TEXT && t->token)
+		return fail(why, PROTO_ERR_BAD_VALUE, "text token must be 0 (TEXT_MEASURE's)");
+	return PROTO_ERR_NONE;
+}
+
+/* TEXT and TEXT_MEASURE: struct proto_text, then len bytes of UTF-8. */
+static enum proto_error decode_text(const uint8_t *m, size_t len, struct proto_request *r,
+				    const char **why)
+{
+	struct proto_text *t = &r->u.text.t;
+
+	memcpy(t, m + HDR, sizeof(*t));
+	if (t->len > PROTO_MAX_TEXT)
+		return fail(why, PROTO_ERR_LIMIT, "text over 65536 bytes");
+	if (proto_message_size(sizeof(*t), t->len) != len)
+		return fail(why, PROTO_ERR_BAD_SIZE, "size does not match the text's length");
+	r->u.text.utf8 = (const char *)(m + HDR + sizeof(*t));
+	return check_text(r, why);
+}
+
 enum proto_error proto_decode_request(const void *msg, size_t len,
 				      struct proto_request *req, const char **why)
 {
@@ -775,6 +939,10 @@ enum proto_error proto_decode_request(const void *msg, size_t len,
 		return decode_texture_data(m, len, req, why);
 	if (h.opcode == PROTO_IMAGE)
 		return decode_image(m, req, why);
+	if (h.opcode == PROTO_FONT_OPEN)
+		return decode_font_open(m, len, req, why);
+	if (h.opcode == PROTO_TEXT || h.opcode == PROTO_TEXT_MEASURE)
+		return decode_text(m, len, req, why);
 	memcpy(&req->u, m + HDR, rule->payload);
 	return check_fixed(req, why);
 }
@@ -894,6 +1062,24 @@ static int decode_power_event(const uint8_t *m, size_t len, struct proto_event *
 	return 0;
 }
 
+/* TEXT_EXTENTS: every number finite, the font's metrics not negative. */
+static int decode_text_extents(const uint8_t *m, size_t len, struct proto_event *ev)
+{
+	const struct proto_text_extents *t = &ev->u.text_extents;
+
+	if (decode_fixed_event(m, len, &ev->u.text_extents, sizeof(*t)))
+		return -EPROTO;
+	const double v[] = {t->advance_x, t->advance_y, t->ink_x0,   t->ink_y0,  t->ink_x1,
+			    t->ink_y1,	   t->ascent,	  t->descent, t->line_gap};
+
+	for (size_t i = 0; i < sizeof(v) / sizeof(v[0]); i++)
+		if (!isfinite(v[i]))
+			return -EPROTO;
+	if (t->ascent < 0 || t->descent < 0 || t->line_gap < 0)
+		return -EPROTO;
+	return 0;
+}
+
 int proto_decode_event(const void *msg, size_t len, struct proto_event *ev)
 {
 	const uint8_t *m = msg;
@@ -928,6 +1114,8 @@ int proto_decode_event(const void *msg, size_t len, struct proto_event *ev)
 		return decode_input_event(m, len, ev);
 	case PROTO_POWER:
 		return decode_power_event(m, len, ev);
+	case PROTO_TEXT_EXTENTS:
+		return decode_text_extents(m, len, ev);
 	default:
 		return -EPROTO;
 	}
@@ -977,6 +1165,11 @@ static const char *const request_names[PROTO_REQUEST_END] = {
 	[PROTO_SUBSCRIBE] = "subscribe",
 	[PROTO_BLANK] = "blank",
 	[PROTO_SET_BRIGHTNESS] = "set_brightness",
+	[PROTO_FONT_OPEN] = "font_open",
+	[PROTO_FONT_MEMFD] = "font_memfd",
+	[PROTO_FONT_CLOSE] = "font_close",
+	[PROTO_TEXT] = "text",
+	[PROTO_TEXT_MEASURE] = "text_measure",
 };
 
 static const char *const event_names[PROTO_EVENT_END - PROTO_WELCOME] = {
@@ -989,6 +1182,7 @@ static const char *const event_names[PROTO_EVENT_END - PROTO_WELCOME] = {
 	[PROTO_STATS_DATA - PROTO_WELCOME] = "stats_data",
 	[PROTO_INPUT - PROTO_WELCOME] = "input",
 	[PROTO_POWER - PROTO_WELCOME] = "power",
+	[PROTO_TEXT_EXTENTS - PROTO_WELCOME] = "text_extents",
 };
 
 const char *proto_opcode_name(uint16_t opcode)

@@ -814,6 +814,15 @@ static size_t sample_requests(struct msg *out)
 			out[n++] = make(op, 0, p, 24, NULL, 0);
 		else if (op == PROTO_PRESENT)
 			out[n++] = make(op, 0, NULL, 0, NULL, 0);
+		else if (op == PROTO_FONT_OPEN)
+			out[n++] = make(op, 0, (uint32_t[4]){ 1, PROTO_FONT_FILE, 0, 6 }, 16, "/a.ttf", 6);
+		else if (op == PROTO_FONT_MEMFD)
+			out[n++] = make(op, 0, (uint32_t[6]){ 1, 0, 0, 0, 100, 0 }, 24, NULL, 0);
+		else if (op == PROTO_TEXT || op == PROTO_TEXT_MEASURE) {
+			struct proto_text t = { .font = 1, .size = 12, .m = { 1, 0, 0, 1 }, .len = 5 };
+
+			out[n++] = make(op, 0, &t, sizeof(t), "hello", 5);
+		}
 		else
 			out[n++] = make(op, 0, p, 4, NULL, 0);
 	}
