@@ -47,7 +47,7 @@ $(B)/client/%.o $(B)/pic/client/%.o: CPPFLAGS += -Iclient
 $(B)/tests/%.o $(B)/fuzz/%.o $(B)/bench/%.o $(B)/vm/%.o $(B)/examples/%.o: CPPFLAGS += -Idaemon -Iclient
 
 include raster/raster.mk
-include $(wildcard proto/proto.mk daemon/daemon.mk client/client.mk tests/tests.mk bench/bench.mk systemd/systemd.mk vm/vm.mk \
+include $(wildcard text/text.mk proto/proto.mk daemon/daemon.mk client/client.mk tests/tests.mk bench/bench.mk systemd/systemd.mk vm/vm.mk \
 	fuzz/fuzz.mk tests/hostile/hostile.mk)
 
 # The whole suite built with ASan and UBSan in its own tree.

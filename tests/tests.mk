@@ -17,6 +17,8 @@ ORACLE_OBJ := $(ORACLE_SRC:%.c=$(B)/%.o)
 UNIT_SRC   := $(wildcard tests/unit/test_*.c)
 # The gud flush plan's test needs the gud backend's libraries (daemon/daemon.mk).
 UNIT_SRC   := $(if $(HAVE_GUD),$(UNIT_SRC),$(filter-out tests/unit/test_gud_flush.c,$(UNIT_SRC)))
+# Tests of optional parts not built here (text/text.mk without its libraries).
+UNIT_SRC   := $(filter-out $(UNIT_SKIP),$(UNIT_SRC))
 UNIT_BIN   := $(UNIT_SRC:tests/unit/%.c=$(B)/tests/%)
 TEST_LIBS  ?=
 CHECK_PROGS += $(UNIT_BIN)

@@ -14,8 +14,9 @@
  * about that origin (a rotated label), then drawn.
  *
  * Errors are negative errnos with a static text in *why (for a client's
- * ERROR): -EINVAL a bad value, -EILSEQ invalid UTF-8 (with the byte offset
- * in the text), -E2BIG over a TEXT_MAX_*, -ENOMEM, -ENOENT no font matches.
+ * ERROR; NULL when there is nothing to add): -EINVAL a bad value, -EILSEQ
+ * invalid UTF-8 (text_utf8_invalid names the byte offset), -E2BIG over a
+ * TEXT_MAX_*, -ENOMEM, -ENOENT no font matches.
  */
 #ifndef TEXT_H
 #define TEXT_H
@@ -172,6 +173,14 @@ struct text_extents {
 int text_layout_make(struct text_engine *e, const struct text_params *p, const char *utf8,
 		     size_t len, struct text_layout **out, const char **why);
 void text_layout_destroy(struct text_layout *l); /* NULL-safe */
+
+/*
+ * The byte offset of the first invalid sequence in utf8[0 .. len) (a stray
+ * or missing continuation byte, an overlong form, a surrogate, past
+ * U+10FFFF, cut short at the end), len when it is all valid: the offset a
+ * -EILSEQ of text_layout_make is about (its *why is static).
+ */
+size_t text_utf8_invalid(const char *utf8, size_t len);
 
 void text_layout_extents(const struct text_layout *l, struct text_extents *ext);
 uint32_t text_layout_glyphs(const struct text_layout *l);

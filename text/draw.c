@@ -1,0 +1,232 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Drawing a layout: each glyph's origin rounded to a quarter pixel, its
+ * mask found in the cache (or made there) and blitted by
+ * raster_draw_coverage; a glyph too large for the cache filled straight
+ * onto the surface by raster_fill_path at the same position. What it
+ * costs, in the daemon's units (about a ns on the machine the constants
+ * were measured on, an upper estimate), is text_draw_cost's.
+ */
+#include <errno.h>
+#include <math.h>
+
+#include "engine.h"
+#include "rect.h"
+
+/* Cost units, measured (text/README.md, "Cost"). */
+#define COST_SKIP 4		/* a glyph outside the box or without ink */
+#define COST_HIT 40		/* a cached glyph's lookup and blit set-up */
+#define COST_BLIT_PIXEL 1	/* each pixel of a cached mask within the box */
+#define COST_MAKE 600		/* a mask made or a glyph filled: set-up */
+#define COST_EDGE 60		/* each px of outline length filled */
+#define COST_FILL_PIXEL 3	/* each pixel of the box filled (mask or surface) */
+#define COST_HINT 6000		/* a hinted outline loaded at size */
+
+/* Where glyph g lands and what drawing it takes. */
+struct plan {
+	const struct layout_glyph *g;
+	struct text_font *font;
+	double ox, oy;			/* the quarter-rounded origin */
+	int32_t ix, iy;			/* its whole pixel */
+	struct raster_rect mask;	/* the ink's pixels, relative to (ix, iy) */
+	bool visible;			/* the mask meets the drawing box */
+	bool cacheable;
+	struct glyph_key key;
+	uint64_t hash;
+	uint64_t cost;
+};
+
+static uint64_t rect_pixels(struct raster_rect r)
+{
+	return (uint64_t)raster_rect_area(r);
+}
+
+static void plan_glyph(const struct text_engine *e, const struct text_layout *l, uint32_t i,
+		       struct raster_rect box, struct plan *p)
+{
+	const struct layout_glyph *g = &l->glyphs[i];
+	double qx = floor(g->x * 4 + 0.5), qy = floor(g->y * 4 + 0.5);
+	double fx, fy, x0, y0, x1, y1;
+	uint64_t pixels, seen;
+	struct raster_rect on;
+
+	p->g = g;
+	p->visible = false;
+	p->cost = COST_SKIP;
+	if (g->x0 > g->x1)
+		return;
+	p->ox = qx / 4;
+	p->oy = qy / 4;
+	fx = p->ox - floor(p->ox);
+	fy = p->oy - floor(p->oy);
+	x0 = floor(p->ox + g->x0);
+	y0 = floor(p->oy + g->y0);
+	x1 = ceil(p->ox + g->x1);
+	y1 = ceil(p->oy + g->y1);
+	if (x1 <= box.x0 || y1 <= box.y0 || x0 >= box.x1 || y0 >= box.y1)
+		return;
+	/* it meets the box, which is within int32: so are its origin and its box */
+	p->visible = true;
+	p->ix = (int32_t)floor(p->ox);
+	p->iy = (int32_t)floor(p->oy);
+	p->mask = (struct raster_rect){(int32_t)(x0 - p->ix), (int32_t)(y0 - p->iy),
+				       (int32_t)(x1 - p->ix), (int32_t)(y1 - p->iy)};
+	p->font = (struct text_font *)(g->fallback ? l->fallback : l->font);
+	pixels = rect_pixels(p->mask);
+	on = raster_rect_intersect(box, (struct raster_rect){p->ix + p->mask.x0, p->iy + p->mask.y0,
+							     p->ix + p->mask.x1, p->iy + p->mask.y1});
+	seen = rect_pixels(on);
+	p->cacheable = pixels <= TEXT_CACHE_MAX_GLYPH_PIXELS &&
+		       cache_entry_bytes(p->mask.x1 - p->mask.x0, p->mask.y1 - p->mask.y0) <=
+			       e->cache.max;
+	if (p->cacheable) {
+		p->key = (struct glyph_key){p->font->serial, g->id, l->size,
+					    {l->m[0], l->m[1], l->m[2], l->m[3]},
+					    (uint8_t)l->hinting, (uint8_t)(fx * 4), (uint8_t)(fy * 4)};
+		p->hash = cache_hash(&p->key);
+		if (cache_peek(&e->cache, &p->key, p->hash)) {
+			p->cost = COST_HIT + seen * COST_BLIT_PIXEL;
+			return;
+		}
+	}
+	p->cost = COST_MAKE + (uint64_t)g->edges * COST_EDGE +
+		  (p->cacheable ? pixels : seen) * COST_FILL_PIXEL + seen * COST_BLIT_PIXEL +
+		  (l->hinting == TEXT_HINT_LIGHT ? COST_HINT : 0);
+}
+
+static struct raster_rect drawing_box(const struct raster_surface *s)
+{
+	return raster_rect_intersect(s->clip, raster_rect_of_size(s->width, s->height));
+}
+
+uint64_t text_draw_cost(struct text_engine *e, const struct text_layout *l, uint32_t from,
+			uint32_t to, struct raster_rect box)
+{
+	uint64_t cost = 0;
+	struct plan p;
+
+	if (!e || !l || l->e != e)
+		return 0;
+	to = to < l->count ? to : l->count;
+	for (uint32_t i = from; i < to; i++) {
+		plan_glyph(e, l, i, box, &p);
+		cost += p.cost;
+	}
+	return cost;
+}
+
+/* The glyph's outline and the map of its units for p, whose origin lands at (x, y). */
+static int glyph_outline(struct text_font *f, const struct text_layout *l, uint32_t id, double x,
+			 double y, struct outline *hinted, const struct outline **o,
+			 struct raster_affine *a)
+{
+	int err = 0;
+
+	if (l->hinting == TEXT_HINT_LIGHT) {
+		err = font_outline_hinted(f, id, l->size, hinted);
+		*o = hinted;
+		*a = outline_map(1.0, l->m, x, y);
+	} else {
+		*o = font_outline(f, id, &err);
+		*a = outline_map(l->size / f->upem, l->m, x, y);
+	}
+	return err;
+}
+
+/* The mask of p made into a new cache entry; NULL when the cache cannot hold it. */
+static struct glyph_entry *make_mask(struct text_engine *e, struct raster_ctx *ctx,
+				     const struct text_layout *l, const struct plan *p, int *err)
+{
+	int32_t w = p->mask.x1 - p->mask.x0, h = p->mask.y1 - p->mask.y0;
+	struct glyph_entry *g = cache_insert(&e->cache, &p->key, p->hash, p->mask.x0, p->mask.y0, w, h);
+	const struct outline *o;
+	struct raster_affine a;
+	struct outline hinted;
+	struct raster_mask mask;
+
+	*err = 0;
+	if (!g)
+		return NULL;
+	*err = glyph_outline(p->font, l, p->g->id, p->ox - p->ix - p->mask.x0,
+			     p->oy - p->iy - p->mask.y0, &hinted, &o, &a);
+	mask = (struct raster_mask){g->a, w, h, w};
+	if (!*err)
+		*err = raster_path_coverage(ctx, &mask, &o->path, &a, RASTER_FILL_NONZERO);
+	if (*err) {
+		cache_remove(&e->cache, g);
+		return NULL;
+	}
+	return g;
+}
+
+static int fill_direct(struct raster_ctx *ctx, struct raster_surface *s, const struct text_layout *l,
+		       const struct plan *p, const struct raster_style *style)
+{
+	struct raster_style exact = *style;
+	const struct outline *o;
+	struct raster_affine a;
+	struct outline hinted;
+	int err = glyph_outline(p->font, l, p->g->id, p->ox, p->oy, &hinted, &o, &a);
+
+	if (err)
+		return err;
+	exact.aa = RASTER_AA_EXACT;
+	exact.rule = RASTER_FILL_NONZERO;
+	exact.method = RASTER_METHOD_SCANLINE;
+	return raster_fill_path(ctx, s, &o->path, &a, &exact);
+}
+
+static int draw_glyph(struct text_engine *e, struct raster_ctx *ctx, struct raster_surface *s,
+		      const struct text_layout *l, const struct plan *p,
+		      const struct raster_style *style)
+{
+	struct glyph_entry *g = NULL;
+	struct raster_mask mask;
+	int err = 0;
+
+	if (!p->visible)
+		return 0;
+	if (p->cacheable) {
+		g = cache_find(&e->cache, &p->key, p->hash);
+		if (!g) {
+			e->cache.misses++;
+			g = make_mask(e, ctx, l, p, &err);
+			if (err)
+				return err;
+		}
+	}
+	if (!g)
+		return fill_direct(ctx, s, l, p, style);
+	mask = (struct raster_mask){g->a, g->w, g->h, g->w};
+	return raster_draw_coverage(ctx, s, &mask, p->ix + g->x0, p->iy + g->y0, style);
+}
+
+int text_draw(struct text_engine *e, struct raster_ctx *ctx, struct raster_surface *s,
+	      const struct text_layout *l, const struct raster_style *style, uint32_t *next,
+	      uint64_t budget)
+{
+	struct raster_rect box;
+	uint64_t spent = 0;
+	uint32_t first;
+	struct plan p;
+
+	if (!e || !ctx || !s || !l || !style || !next || l->e != e || *next > l->count ||
+	    raster_surface_check(s) || raster_style_check(style) ||
+	    (s->target && raster_target_check(s->target, s->width, s->height)))
+		return -EINVAL;
+	box = drawing_box(s);
+	first = *next;
+	for (uint32_t i = first; i < l->count; i++) {
+		int err;
+
+		plan_glyph(e, l, i, box, &p);
+		if (i > first && p.cost > budget - spent)
+			break;
+		spent += p.cost < budget - spent ? p.cost : budget - spent;
+		err = draw_glyph(e, ctx, s, l, &p, style);
+		if (err)
+			return err;
+		*next = i + 1;
+	}
+	return 0;
+}

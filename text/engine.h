@@ -1,0 +1,168 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The text engine's internals, shared by text/'s own files: the engine,
+ * fonts and their outlines, the glyph cache, layouts.
+ */
+#ifndef TEXT_ENGINE_H
+#define TEXT_ENGINE_H
+
+#include <ft2build.h>
+#include FT_FREETYPE_H
+#include <fontconfig/fontconfig.h>
+#include <hb.h>
+#include <stdbool.h>
+
+#include "text.h"
+
+/*
+ * A glyph's outline as a raster path: in font units, y up (unhinted), or in
+ * pixels at its size, y up (hinted). ops and pts follow the struct in one
+ * allocation.
+ */
+struct outline {
+	struct raster_path path;
+	struct raster_point lo, hi;	/* the points' box (every curve lies in it) */
+};
+
+/* The glyph cache's key: a glyph of a font at a size, matrix, hinting and quarter position. */
+struct glyph_key {
+	uint32_t font;		/* the font's serial */
+	uint32_t glyph;
+	double size;
+	double m[4];
+	uint8_t hinting;
+	uint8_t qx, qy;		/* the origin's fraction in quarter pixels, 0 .. 3 */
+};
+
+/* A cached coverage mask: its pixel (0, 0) lands on the origin's whole pixel plus (x0, y0). */
+struct glyph_entry {
+	struct glyph_entry *next;	/* in its bucket */
+	struct glyph_entry *newer, *older;
+	struct glyph_key key;
+	uint64_t hash;
+	int32_t x0, y0, w, h;
+	uint8_t a[];
+};
+
+/* Masks by key in chained buckets, most recently used first on a list, at most max bytes. */
+struct glyph_cache {
+	struct glyph_entry **buckets;
+	uint32_t nbuckets;	/* a power of two, or 0 */
+	uint32_t count;
+	size_t bytes, max;
+	struct glyph_entry *newest, *oldest;
+	uint64_t hits, misses;
+};
+
+struct text_engine {
+	FT_Library ft;
+	FT_Memory memory;
+	size_t ft_bytes;	/* what FreeType holds now, through memory */
+	FcConfig *fc;		/* NULL until the first pattern */
+	struct glyph_cache cache;
+	uint32_t serial;	/* the last font's */
+	/* text_glyph_path's points and a hinted outline's, grown as needed */
+	struct raster_point *pts;
+	uint8_t *ops;
+	uint32_t pts_cap, ops_cap;
+};
+
+struct text_font {
+	struct text_engine *e;
+	uint32_t serial;
+	FT_Face face;
+	hb_font_t *hb;
+	void (*release)(void *arg);
+	void *arg;
+	double upem;
+	double ascender, descender, height;	/* font units, descender negative */
+	uint32_t glyph_count;
+	struct outline **outlines;	/* unhinted, by glyph, loaded at first use */
+	uint64_t bytes;			/* besides the font's bytes */
+};
+
+/* One glyph of a layout: where it goes and the box of its ink there. */
+struct layout_glyph {
+	uint32_t id, cluster;
+	bool fallback;
+	double x, y;		/* its origin, after the matrix */
+	double adv_x, adv_y;	/* before the matrix */
+	/* the ink's box relative to the quarter-rounded origin, empty when x0 > x1 */
+	float x0, y0, x1, y1;
+	uint32_t edges;		/* what filling it costs beyond its pixels: its outline's length in px, at least its segments */
+};
+
+struct text_layout {
+	struct text_engine *e;
+	const struct text_font *font, *fallback;
+	double size, m[4];
+	enum text_hinting hinting;
+	struct text_extents ext;
+	uint32_t count;
+	struct layout_glyph *glyphs;
+};
+
+/* engine.c: FreeType's allocations counted into e->ft_bytes. */
+
+/* font.c */
+/* The unhinted outline of glyph id (< glyph_count), loaded at first use; NULL and -errno in *err. */
+const struct outline *font_outline(struct text_font *f, uint32_t id, int *err);
+/*
+ * The outline of id hinted at size (light autohinting), in pixels, y up,
+ * in e's scratch until the next use of it. 0, -EINVAL, -ENOMEM.
+ */
+int font_outline_hinted(struct text_font *f, uint32_t id, double size, struct outline *out);
+
+/* outline.c */
+/* The affine map from an outline's units to the surface: scale s, y flipped, matrix m, origin (x, y). */
+struct raster_affine outline_map(double s, const double m[4], double x, double y);
+/* The exact box of o's curves mapped by a: false when o has no ink. */
+bool outline_box(const struct outline *o, const struct raster_affine *a, double box[4]);
+/* The length of o mapped by a, in px, along its control polygon: an upper bound of the cells it crosses. */
+double outline_length(const struct outline *o, const struct raster_affine *a);
+/* Grow e's scratch to hold nops ops and npts points: 0 or -ENOMEM. */
+int engine_scratch(struct text_engine *e, uint32_t nops, uint32_t npts);
+
+/* cache.c */
+void cache_init(struct glyph_cache *c, size_t max);
+void cache_fini(struct glyph_cache *c);
+void cache_clear(struct glyph_cache *c);
+uint64_t cache_hash(const struct glyph_key *k);
+/* The entry of k (made most recent), or NULL. */
+struct glyph_entry *cache_find(struct glyph_cache *c, const struct glyph_key *k, uint64_t hash);
+/* Whether the entry of k is held, without touching the order or the counters. */
+const struct glyph_entry *cache_peek(const struct glyph_cache *c, const struct glyph_key *k,
+				     uint64_t hash);
+/* Bytes an entry of w x h pixels counts. */
+size_t cache_entry_bytes(int32_t w, int32_t h);
+/*
+ * A new entry of w x h for k, its pixels for the caller to write, inserted
+ * as most recent after the least recent ones are let go to make room;
+ * NULL when it cannot be held (too large for the bound, or no memory).
+ */
+struct glyph_entry *cache_insert(struct glyph_cache *c, const struct glyph_key *k, uint64_t hash,
+				 int32_t x0, int32_t y0, int32_t w, int32_t h);
+/* Let entry g go. */
+void cache_remove(struct glyph_cache *c, struct glyph_entry *g);
+/* Let go every entry of font serial. */
+void cache_drop_font(struct glyph_cache *c, uint32_t font);
+
+/* layout.c */
+/* 0 when size and m are finite and size > 0 is at most TEXT_MAX_SIZE after m, else -EINVAL and *why. */
+int layout_check_size(double size, const double m[4], const char **why);
+
+/* shape.c */
+/*
+ * Shape utf8 by p into glyphs in visual order (ids, clusters, fallback,
+ * advances and offsets in font units of their face, y up). *glyphs is
+ * malloc'd, *count its length. 0, -EILSEQ, -ENOMEM.
+ */
+struct shaped_glyph {
+	uint32_t id, cluster;
+	bool fallback;
+	int32_t adv_x, adv_y, off_x, off_y;
+};
+int shape_text(const struct text_params *p, const char *utf8, size_t len,
+	       struct shaped_glyph **glyphs, uint32_t *count, bool *rtl, const char **why);
+
+#endif

@@ -1,0 +1,191 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Outlines mapped onto the surface: the map from font units (or hinted
+ * pixels), their exact box under it, their length (what filling costs) and
+ * text_glyph_path.
+ */
+#include <errno.h>
+#include <math.h>
+
+#include "engine.h"
+
+struct raster_affine outline_map(double s, const double m[4], double x, double y)
+{
+	return (struct raster_affine){m[0] * s, -m[1] * s, m[2] * s, -m[3] * s, x, y};
+}
+
+static struct raster_point map(const struct raster_affine *a, struct raster_point p)
+{
+	return (struct raster_point){a->xx * p.x + a->xy * p.y + a->x0,
+				     a->yx * p.x + a->yy * p.y + a->y0};
+}
+
+static void grow(double box[4], double x, double y)
+{
+	box[0] = fmin(box[0], x);
+	box[1] = fmin(box[1], y);
+	box[2] = fmax(box[2], x);
+	box[3] = fmax(box[3], y);
+}
+
+/* The quadratic a b c (one axis) at its extremum, if it has one inside (0, 1), into [lo, hi]. */
+static void quad_extremum(double a, double b, double c, double *lo, double *hi)
+{
+	double den = a - 2 * b + c, t, u, v;
+
+	if (den == 0)
+		return;
+	t = (a - b) / den;
+	if (!(t > 0 && t < 1))
+		return;
+	u = 1 - t;
+	v = u * u * a + 2 * t * u * b + t * t * c;
+	*lo = fmin(*lo, v);
+	*hi = fmax(*hi, v);
+}
+
+static double cubic_at(double p0, double p1, double p2, double p3, double t)
+{
+	double u = 1 - t;
+
+	return u * u * u * p0 + 3 * t * u * u * p1 + 3 * t * t * u * p2 + t * t * t * p3;
+}
+
+/* The cubic p0 .. p3 (one axis) at the zeros of its derivative inside (0, 1), into [lo, hi]. */
+static void cubic_extrema(double p0, double p1, double p2, double p3, double *lo, double *hi)
+{
+	double d0 = p1 - p0, d1 = p2 - p1, d2 = p3 - p2;
+	double a = d0 - 2 * d1 + d2, b = d1 - d0, c = d0, t[2];
+	int n = 0;
+
+	if (fabs(a) < 1e-12 * (fabs(d0) + fabs(d1) + fabs(d2))) {
+		if (b != 0)
+			t[n++] = -c / (2 * b);
+	} else {
+		double disc = b * b - a * c;
+
+		if (disc >= 0) {
+			double r = sqrt(disc);
+
+			t[n++] = (-b + r) / a;
+			t[n++] = (-b - r) / a;
+		}
+	}
+	for (int i = 0; i < n; i++) {
+		if (t[i] > 0 && t[i] < 1) {
+			double v = cubic_at(p0, p1, p2, p3, t[i]);
+
+			*lo = fmin(*lo, v);
+			*hi = fmax(*hi, v);
+		}
+	}
+}
+
+static bool inside(const double box[4], struct raster_point p)
+{
+	return p.x >= box[0] && p.x <= box[2] && p.y >= box[1] && p.y <= box[3];
+}
+
+bool outline_box(const struct outline *o, const struct raster_affine *a, double box[4])
+{
+	const struct raster_path *p = &o->path;
+	struct raster_point cur = {0, 0}, q[3];
+	uint32_t k = 0;
+
+	box[0] = box[1] = INFINITY;
+	box[2] = box[3] = -INFINITY;
+	for (uint32_t i = 0; i < p->nops; i++) {
+		switch (p->ops[i]) {
+		case RASTER_PATH_MOVE:
+		case RASTER_PATH_LINE:
+			cur = map(a, p->pts[k++]);
+			grow(box, cur.x, cur.y);
+			break;
+		case RASTER_PATH_QUAD:
+			q[0] = map(a, p->pts[k]);
+			q[1] = map(a, p->pts[k + 1]);
+			k += 2;
+			grow(box, q[1].x, q[1].y);
+			if (!inside(box, q[0])) {
+				quad_extremum(cur.x, q[0].x, q[1].x, &box[0], &box[2]);
+				quad_extremum(cur.y, q[0].y, q[1].y, &box[1], &box[3]);
+			}
+			cur = q[1];
+			break;
+		default:
+			q[0] = map(a, p->pts[k]);
+			q[1] = map(a, p->pts[k + 1]);
+			q[2] = map(a, p->pts[k + 2]);
+			k += 3;
+			grow(box, q[2].x, q[2].y);
+			if (!inside(box, q[0]) || !inside(box, q[1])) {
+				cubic_extrema(cur.x, q[0].x, q[1].x, q[2].x, &box[0], &box[2]);
+				cubic_extrema(cur.y, q[0].y, q[1].y, q[2].y, &box[1], &box[3]);
+			}
+			cur = q[2];
+			break;
+		}
+	}
+	return box[0] < box[2] && box[1] < box[3];
+}
+
+double outline_length(const struct outline *o, const struct raster_affine *a)
+{
+	const struct raster_path *p = &o->path;
+	struct raster_point prev = {0, 0}, start = {0, 0};
+	double len = 0;
+
+	for (uint32_t k = 0, i = 0; i < p->nops; i++) {
+		uint32_t n = p->ops[i] == RASTER_PATH_QUAD ? 2 : p->ops[i] == RASTER_PATH_CUBIC ? 3 : 1;
+
+		if (p->ops[i] == RASTER_PATH_MOVE) {
+			len += hypot(prev.x - start.x, prev.y - start.y);
+			start = prev = map(a, p->pts[k++]);
+			continue;
+		}
+		for (uint32_t j = 0; j < n; j++) {
+			struct raster_point q = map(a, p->pts[k++]);
+
+			len += hypot(q.x - prev.x, q.y - prev.y);
+			prev = q;
+		}
+	}
+	return len + hypot(prev.x - start.x, prev.y - start.y) + p->nops;
+}
+
+int text_glyph_path(struct text_engine *e, const struct text_font *f, uint32_t id, double size,
+		    const double m[4], enum text_hinting hinting, double x, double y,
+		    struct raster_path *path)
+{
+	struct text_font *font = (struct text_font *)f;
+	struct raster_affine a;
+	struct outline hinted;
+	const struct outline *o;
+	const char *why;
+	int err;
+
+	if (!e || !f || f->e != e || !m || !path || id >= f->glyph_count ||
+	    (unsigned)hinting >= TEXT_HINT_COUNT || !isfinite(x) || !isfinite(y) ||
+	    layout_check_size(size, m, &why))
+		return -EINVAL;
+	if (hinting == TEXT_HINT_LIGHT) {
+		err = font_outline_hinted(font, id, size, &hinted);
+		if (err)
+			return err;
+		o = &hinted;
+		a = outline_map(1.0, m, x, y);
+	} else {
+		o = font_outline(font, id, &err);
+		if (!o)
+			return err;
+		a = outline_map(size / f->upem, m, x, y);
+	}
+	err = engine_scratch(e, 0, o->path.npts);
+	if (err)
+		return err;
+	/* a hinted outline is in the scratch already: mapped in place */
+	for (uint32_t i = 0; i < o->path.npts; i++)
+		e->pts[i] = map(&a, o->path.pts[i]);
+	*path = (struct raster_path){o->path.ops, o->path.nops, e->pts, o->path.npts};
+	return 0;
+}
