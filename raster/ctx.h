@@ -64,6 +64,8 @@ struct raster_ctx {
 	size_t target_dirty[2][2];
 	/* used by raster_flood_fill: the region's runs (or the painting fill's spans), the table that finds runs */
 	struct raster_buf flood, flood_hash;
+	/* used by raster_fill_path and raster_path_coverage: the flattened path's points, then its counts */
+	struct raster_buf flat;
 	struct raster_mem mem;
 };
 

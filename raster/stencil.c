@@ -6,7 +6,7 @@
 #include <errno.h>
 #include <string.h>
 
-#include "raster.h"
+#include "target.h"
 
 /* 0 when a byte buffer of w x h (stride >= w) is set, else -EINVAL. */
 static int bytes_check(const uint8_t *v, int32_t w, int32_t h, int32_t stride)
@@ -21,7 +21,7 @@ static int stencil_check(const struct raster_stencil *st)
 	return st ? bytes_check(st->v, st->width, st->height, st->stride) : -EINVAL;
 }
 
-static int mask_check(const struct raster_mask *m)
+int mask_check(const struct raster_mask *m)
 {
 	return m ? bytes_check(m->a, m->width, m->height, m->stride) : -EINVAL;
 }

@@ -28,6 +28,9 @@
 int target_scratch(struct raster_ctx *ctx, const struct raster_surface *s, struct raster_rect box,
 		   int slot, struct raster_surface *out);
 
+/* 0 when m is set, 1 .. RASTER_MAX_DIM a side, stride >= width, else -EINVAL (stencil.c). */
+int mask_check(const struct raster_mask *m);
+
 /*
  * Apply a captured draw to s over box (∩ clip ∩ surface): the alpha of
  * cov's pixels is the draw's coverage c. colors NULL: the draw's colour

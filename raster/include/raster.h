@@ -838,9 +838,10 @@ struct raster_path {
  * Flatten path, mapped by m (NULL: the identity), into closed polylines:
  * every curve cut into the fewest equal parameter steps that keep it
  * within tolerance (> 0; RASTER_PATH_TOLERANCE for raster_fill_path) of
- * the polyline, a bound proved from its control points (for a quadratic,
- * |p0 - 2 p1 + p2| / 8 after n steps divided by n^2; for a cubic, 3/4 of
- * the larger of its two second differences over n^2). *pts, *counts and
+ * the polyline, a bound proved from its control points (a chord h long
+ * in t strays by at most h^2 / 8 times the largest |B''|: for a
+ * quadratic |p0 - 2 p1 + p2| / 4 over n^2; for a cubic 3/4 of the larger
+ * of its two second differences over n^2). *pts, *counts and
  * *ncontours describe the contours as raster_fill_polygon takes them,
  * held in ctx's room (raster_ctx_points) until its next use. A curve
  * whose parts would pass RASTER_PATH_MAX_POINTS in all is -E2BIG. 0,
