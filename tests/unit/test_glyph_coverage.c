@@ -1,0 +1,453 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Each glyph's coverage against an exact reference of its outline: the
+ * test reads the glyph from FreeType itself (FT_LOAD_NO_SCALE, its own
+ * decomposition), maps it in double, flattens its curves to 1/1000 px and
+ * fills that with the oracle's exact area (tests/oracle/). The engine's
+ * path of the glyph (text_glyph_path), filled by raster_path_coverage, and
+ * the pixels text_draw puts on a surface must lie within 1.5/255 of it,
+ * for Latin, Arabic and Devanagari glyphs at sizes 4 to 2000 px upright,
+ * rotated and sheared.
+ *
+ * Beside it, a report (not asserted): the difference to FreeType's own
+ * smooth rasterizer on the same outline (its points in 26.6, so rounded to
+ * 1/64 px, filled by FT_Outline_Get_Bitmap): its largest and mean
+ * difference, and how many of the pixels differing by more than 2/255 lie
+ * next to a curve rather than a straight edge.
+ */
+#include <ft2build.h>
+#include FT_FREETYPE_H
+#include FT_OUTLINE_H
+#include FT_BITMAP_H
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../check.h"
+#include "../oracle/oracle.h"
+#include "text_fixture.h"
+
+#define PI 3.14159265358979323846
+#define MAX_ERR 1.5
+#define TOL (1.0 / 1000)
+
+static struct text_engine *engine;
+static struct raster_ctx *ctx;
+static FT_Library ft;
+
+/* The reference outline: flattened contours, each point tagged whether a curve made it. */
+struct ref {
+	struct oracle_pt *pts;
+	uint8_t *curve;
+	uint32_t *counts;
+	uint32_t npts, ncontours, cap_pts, cap_contours;
+	double m[6];	/* font units to pixels: x' = m0 x + m1 y + m4, y' = m2 x + m3 y + m5 */
+};
+
+static void ref_point(struct ref *r, double x, double y, int curve)
+{
+	if (r->npts == r->cap_pts) {
+		r->cap_pts = r->cap_pts ? 2 * r->cap_pts : 1024;
+		r->pts = realloc(r->pts, r->cap_pts * sizeof(*r->pts));
+		r->curve = realloc(r->curve, r->cap_pts);
+	}
+	r->pts[r->npts] = (struct oracle_pt){x, y};
+	r->curve[r->npts++] = (uint8_t)curve;
+	r->counts[r->ncontours - 1]++;
+}
+
+static struct oracle_pt ref_map(const struct ref *r, const FT_Vector *v)
+{
+	return (struct oracle_pt){r->m[0] * v->x + r->m[1] * v->y + r->m[4],
+				  r->m[2] * v->x + r->m[3] * v->y + r->m[5]};
+}
+
+static struct oracle_pt last;
+
+static int r_move(const FT_Vector *to, void *u)
+{
+	struct ref *r = u;
+
+	if (r->ncontours == r->cap_contours) {
+		r->cap_contours = r->cap_contours ? 2 * r->cap_contours : 64;
+		r->counts = realloc(r->counts, r->cap_contours * sizeof(*r->counts));
+	}
+	r->counts[r->ncontours++] = 0;
+	last = ref_map(r, to);
+	ref_point(r, last.x, last.y, 0);
+	return 0;
+}
+
+static int r_line(const FT_Vector *to, void *u)
+{
+	struct ref *r = u;
+
+	last = ref_map(r, to);
+	ref_point(r, last.x, last.y, 0);
+	return 0;
+}
+
+/* Steps that keep a curve whose largest second difference is d within TOL: d / (8 n^2) for a quadratic. */
+static int steps(double d, double k)
+{
+	int n = (int)ceil(sqrt(k * d / TOL));
+
+	return n < 1 ? 1 : n;
+}
+
+static int r_conic(const FT_Vector *c, const FT_Vector *to, void *u)
+{
+	struct ref *r = u;
+	struct oracle_pt p0 = last, p1 = ref_map(r, c), p2 = ref_map(r, to);
+	int n = steps(hypot(p0.x - 2 * p1.x + p2.x, p0.y - 2 * p1.y + p2.y), 1.0 / 8);
+
+	for (int i = 1; i <= n; i++) {
+		double t = (double)i / n, s = 1 - t;
+
+		ref_point(r, s * s * p0.x + 2 * s * t * p1.x + t * t * p2.x,
+			  s * s * p0.y + 2 * s * t * p1.y + t * t * p2.y, 1);
+	}
+	last = p2;
+	return 0;
+}
+
+static int r_cubic(const FT_Vector *c1, const FT_Vector *c2, const FT_Vector *to, void *u)
+{
+	struct ref *r = u;
+	struct oracle_pt p0 = last, p1 = ref_map(r, c1), p2 = ref_map(r, c2), p3 = ref_map(r, to);
+	double d = fmax(hypot(p0.x - 2 * p1.x + p2.x, p0.y - 2 * p1.y + p2.y),
+			hypot(p1.x - 2 * p2.x + p3.x, p1.y - 2 * p2.y + p3.y));
+	int n = steps(d, 3.0 / 4);
+
+	for (int i = 1; i <= n; i++) {
+		double t = (double)i / n, s = 1 - t;
+
+		ref_point(r, s * s * s * p0.x + 3 * s * s * t * p1.x + 3 * s * t * t * p2.x + t * t * t * p3.x,
+			  s * s * s * p0.y + 3 * s * s * t * p1.y + 3 * s * t * t * p2.y + t * t * t * p3.y, 1);
+	}
+	last = p3;
+	return 0;
+}
+
+static const FT_Outline_Funcs ref_funcs = {
+	.move_to = r_move, .line_to = r_line, .conic_to = r_conic, .cubic_to = r_cubic,
+};
+
+/* The glyph's reference, mapped by m (xx xy yx yy) at size with its origin at (ox, oy). */
+static void ref_make(struct ref *r, FT_Face face, uint32_t id, double size, const double m[4],
+		     double ox, double oy)
+{
+	double s = size / face->units_per_EM;
+
+	r->npts = r->ncontours = 0;
+	r->m[0] = m[0] * s;
+	r->m[1] = -m[1] * s;
+	r->m[2] = m[2] * s;
+	r->m[3] = -m[3] * s;
+	r->m[4] = ox;
+	r->m[5] = oy;
+	if (FT_Load_Glyph(face, id, FT_LOAD_NO_SCALE | FT_LOAD_NO_BITMAP) == 0)
+		FT_Outline_Decompose(&face->glyph->outline, &ref_funcs, r);
+}
+
+static void ref_box(const struct ref *r, double b[4])
+{
+	b[0] = b[1] = INFINITY;
+	b[2] = b[3] = -INFINITY;
+	for (uint32_t i = 0; i < r->npts; i++) {
+		b[0] = fmin(b[0], r->pts[i].x);
+		b[1] = fmin(b[1], r->pts[i].y);
+		b[2] = fmax(b[2], r->pts[i].x);
+		b[3] = fmax(b[3], r->pts[i].y);
+	}
+}
+
+/* FreeType's smooth rendering of the glyph's outline mapped as r maps it, into a w x h bitmap. */
+static uint8_t *ft_render(FT_Face face, uint32_t id, const struct ref *r, int w, int h)
+{
+	FT_Outline *o;
+	FT_Bitmap bm;
+	uint8_t *buf = calloc((size_t)w * h, 1);
+
+	if (FT_Load_Glyph(face, id, FT_LOAD_NO_SCALE | FT_LOAD_NO_BITMAP))
+		return buf;
+	o = &face->glyph->outline;
+	for (int i = 0; i < o->n_points; i++) {
+		FT_Vector v = o->points[i];
+		struct oracle_pt p = ref_map(r, &v);
+
+		/* y up from the bitmap's bottom, in 26.6 */
+		o->points[i].x = (FT_Pos)lround(p.x * 64);
+		o->points[i].y = (FT_Pos)lround((h - p.y) * 64);
+	}
+	FT_Bitmap_Init(&bm);
+	bm.width = (unsigned)w;
+	bm.rows = (unsigned)h;
+	bm.pitch = w;
+	bm.pixel_mode = FT_PIXEL_MODE_GRAY;
+	bm.num_grays = 256;
+	bm.buffer = buf;
+	FT_Outline_Get_Bitmap(ft, o, &bm);
+	return buf;
+}
+
+/* Whether the glyph's contours overlap (winding past 1 somewhere): the area oracle is not exact there. */
+static bool overlapping(FT_Face face, uint32_t id, struct ref *r)
+{
+	const double m[4] = {1, 0, 0, 1};
+	struct oracle_image *a, *s;
+	double b[4], worst = 0;
+	int w, h;
+
+	ref_make(r, face, id, 48, m, 0, 0);
+	ref_box(r, b);
+	if (!r->npts)
+		return false;
+	ref_make(r, face, id, 48, m, 2 - floor(b[0]), 2 - floor(b[1]));
+	w = (int)(b[2] - b[0]) + 5;
+	h = (int)(b[3] - b[1]) + 5;
+	a = oracle_image_create(w, h);
+	s = oracle_image_create(w, h);
+	oracle_area(a, r->pts, r->counts, r->ncontours);
+	oracle_sample(s, r->pts, r->counts, r->ncontours, ORACLE_NONZERO, 16);
+	for (int i = 0; i < w * h; i++)
+		worst = fmax(worst, fabs(a->cov[i] - s->cov[i]));
+	oracle_image_destroy(a);
+	oracle_image_destroy(s);
+	return worst > 0.25;
+}
+
+struct stats {
+	double max_ref, max_ft, sum_ft, ft_vs_ref;
+	double max_ft_band[3];	/* by size: up to 64 px, up to 200, larger */
+	uint64_t pixels, big, big_curve;
+	int glyphs, skipped;
+};
+
+/* The nearest reference point to the centre of pixel (x, y) was made by a curve. */
+static bool near_curve(const struct ref *r, int x, int y)
+{
+	double best = INFINITY;
+	bool curve = false;
+
+	for (uint32_t i = 0; i < r->npts; i++) {
+		double d = hypot(r->pts[i].x - x - 0.5, r->pts[i].y - y - 0.5);
+
+		if (d < best) {
+			best = d;
+			curve = r->curve[i];
+		}
+	}
+	return curve;
+}
+
+static void one(FT_Face face, struct text_font *f, uint32_t id, double size, const double m[4],
+		struct ref *r, struct stats *st, const char *name)
+{
+	struct raster_path path;
+	struct oracle_image *img;
+	struct raster_mask mask;
+	double b[4], ox, oy, worst = 0;
+	uint8_t *ftb;
+	int w, h, wx = 0, wy = 0, err;
+
+	ref_make(r, face, id, size, m, 0, 0);
+	if (!r->npts)
+		return;
+	ref_box(r, b);
+	ox = 1.37 - floor(b[0]);
+	oy = 1.81 - floor(b[1]);
+	w = (int)ceil(b[2] - b[0]) + 4;
+	h = (int)ceil(b[3] - b[1]) + 4;
+	ref_make(r, face, id, size, m, ox, oy);
+	img = oracle_image_create(w, h);
+	mask = (struct raster_mask){malloc((size_t)w * h), w, h, w};
+	CHECK(img && mask.a, "memory for %d x %d", w, h);
+	if (!img || !mask.a)
+		goto out;
+	oracle_area(img, r->pts, r->counts, r->ncontours);
+	err = text_glyph_path(engine, f, id, size, m, TEXT_HINT_NONE, ox, oy, &path);
+	CHECK(err == 0, "%s glyph %u path %d", name, id, err);
+	if (!err)
+		err = raster_path_coverage(ctx, &mask, &path, NULL, RASTER_FILL_NONZERO);
+	CHECK(err == 0, "%s glyph %u coverage %d", name, id, err);
+	if (err)
+		goto out;
+	ftb = ft_render(face, id, r, w, h);
+	for (int y = 0; y < h; y++)
+		for (int x = 0; x < w; x++) {
+			double ref = img->cov[y * w + x] * 255, us = mask.a[y * w + x];
+			double dft = fabs(us - ftb[y * w + x]);
+
+			if (fabs(us - ref) > worst) {
+				worst = fabs(us - ref);
+				wx = x;
+				wy = y;
+			}
+			st->ft_vs_ref = fmax(st->ft_vs_ref, fabs(ftb[y * w + x] - ref));
+			if (us == 0 && ftb[y * w + x] == 0)
+				continue;
+			st->pixels++;
+			st->sum_ft += dft;
+			st->max_ft = fmax(st->max_ft, dft);
+			st->max_ft_band[size <= 64 ? 0 : size <= 200 ? 1 : 2] =
+				fmax(st->max_ft_band[size <= 64 ? 0 : size <= 200 ? 1 : 2], dft);
+			if (dft > 2) {
+				st->big++;
+				st->big_curve += near_curve(r, x, y);
+			}
+		}
+	free(ftb);
+	CHECK(worst <= MAX_ERR, "%s glyph %u size %g m %g %g %g %g: %.2f/255 at %d,%d", name, id,
+	      size, m[0], m[1], m[2], m[3], worst, wx, wy);
+	st->max_ref = fmax(st->max_ref, worst);
+	st->glyphs++;
+out:
+	oracle_image_destroy(img);
+	free(mask.a);
+}
+
+/* Code points of each font's test glyphs. */
+static const uint32_t latin[] = {
+	'a', 'b', 'c', 'e', 'g', 'k', 'm', 'o', 's', 'w', 'x', 'y', 'A', 'B', 'G', 'M', 'O', 'Q', 'R',
+	'S', 'W', '0', '2', '3', '5', '8', '&', '@', '%', '?', 0xe9, 0xe5, 0xdf, 0x3a9, 0x436, 0x623,
+	0x639, 0x643, 0x647, 0x6cc, 0x626,
+};
+static const uint32_t deva[] = {0x915, 0x916, 0x91c, 0x91e, 0x926, 0x937, 0x939, 0x950, 0x96f};
+
+static void run_font(const char *pattern, const uint32_t *cps, size_t n, struct stats *st)
+{
+	static const double sizes[] = {4, 5.5, 7, 9.25, 12, 16, 23, 37, 64, 100, 180};
+	static const double big[] = {400, 1000, 2000};
+	const double c = cos(30 * PI / 180), s = sin(30 * PI / 180);
+	const double ms[3][4] = {{1, 0, 0, 1}, {c, -s, s, c}, {1.25, 0.4, -0.1, 0.8}};
+	struct ref r = {0};
+	char *path = NULL;
+	struct text_font *f = fixture_font(engine, pattern, &path);
+	FT_Face face = NULL;
+
+	CHECK(f && path && FT_New_Face(ft, path, 0, &face) == 0, "font %s", pattern);
+	if (!face)
+		goto out;
+	for (size_t i = 0; i < n; i++) {
+		uint32_t id = FT_Get_Char_Index(face, cps[i]);
+
+		if (!id)
+			continue;
+		if (overlapping(face, id, &r)) {
+			st->skipped++;
+			continue;
+		}
+		for (size_t k = 0; k < sizeof(sizes) / sizeof(sizes[0]); k++)
+			for (int j = 0; j < 3; j++)
+				one(face, f, id, sizes[k] / (j == 2 ? 1.3 : 1), ms[j], &r, st, pattern);
+		if (i % 8 == 0)
+			for (size_t k = 0; k < sizeof(big) / sizeof(big[0]); k++)
+				one(face, f, id, big[k], ms[k % 2], &r, st, pattern);
+	}
+out:
+	if (face)
+		FT_Done_Face(face);
+	text_font_destroy(f);
+	free(path);
+	free(r.pts);
+	free(r.curve);
+	free(r.counts);
+}
+
+static void test_coverage_against_exact_area(void)
+{
+	struct stats st = {0};
+
+	run_font("DejaVu Sans", latin, sizeof(latin) / sizeof(latin[0]), &st);
+	run_font("Lohit Devanagari", deva, sizeof(deva) / sizeof(deva[0]), &st);
+	CHECK(st.glyphs > 1000, "%d glyph images compared", st.glyphs);
+	printf("# %d glyph images (%d glyphs with overlapping contours left out): "
+	       "max %.2f/255 from the exact area of the outline\n",
+	       st.glyphs, st.skipped, st.max_ref);
+	printf("# FT_Render_Glyph's smooth rasterizer on the same outline (26.6): max %.1f/255, "
+	       "mean %.3f/255 over %llu inked pixels; max %.1f/255 from the exact area; of the %llu "
+	       "pixels differing by more than 2/255, %.0f%% lie next to a curve\n",
+	       st.max_ft, st.pixels ? st.sum_ft / (double)st.pixels : 0,
+	       (unsigned long long)st.pixels, st.ft_vs_ref, (unsigned long long)st.big,
+	       st.big ? 100.0 * (double)st.big_curve / (double)st.big : 0);
+	printf("# FT_Render_Glyph's largest difference by size: %.0f/255 up to 64 px, %.0f/255 up to "
+	       "200 px, %.0f/255 at 400 to 2000 px\n",
+	       st.max_ft_band[0], st.max_ft_band[1], st.max_ft_band[2]);
+}
+
+/* text_draw's pixels of a rotated word: each glyph at its quarter-rounded origin, against the oracle. */
+static void test_drawn_word(void)
+{
+	const double c = cos(-20 * PI / 180), s = sin(-20 * PI / 180);
+	struct raster_style style = raster_style_default();
+	char *path = NULL;
+	struct text_font *f = fixture_font(engine, "DejaVu Sans", &path);
+	struct text_layout *l = NULL;
+	struct text_params p;
+	struct oracle_image *img = oracle_image_create(200, 120), *one_img = oracle_image_create(200, 120);
+	uint32_t *pixels = calloc(200 * 120, 4);
+	struct raster_surface surf = {pixels, 200, 120, 200, {0, 0, 200, 120}, NULL};
+	struct ref r = {0};
+	struct oracle_error e;
+	FT_Face face = NULL;
+	uint32_t next = 0;
+	const char *why;
+
+	CHECK(f && img && one_img && pixels && FT_New_Face(ft, path, 0, &face) == 0, "set up");
+	if (!face)
+		goto out;
+	p = text_params_default(f);
+	p.size = 31;
+	p.x = 20.3;
+	p.y = 90.6;
+	p.m[0] = c;
+	p.m[1] = -s;
+	p.m[2] = s;
+	p.m[3] = c;
+	CHECK(text_layout_make(engine, &p, "Hello", 5, &l, &why) == 0, "layout");
+	if (!l)
+		goto out;
+	CHECK(text_draw(engine, ctx, &surf, l, &style, &next, UINT64_MAX) == 0 && next == 5, "drawn");
+	/* the glyphs do not overlap: their coverages add */
+	for (uint32_t i = 0; i < text_layout_glyphs(l); i++) {
+		struct text_glyph tg = text_layout_glyph(l, i);
+
+		ref_make(&r, face, tg.id, p.size, p.m, floor(tg.x * 4 + 0.5) / 4,
+			 floor(tg.y * 4 + 0.5) / 4);
+		oracle_area(one_img, r.pts, r.counts, r.ncontours);
+		for (int k = 0; k < 200 * 120; k++)
+			img->cov[k] += one_img->cov[k];
+	}
+	oracle_compare(pixels, 200, img, 0xffffffffu, 0, &e);
+	CHECK(e.max <= MAX_ERR, "text_draw %.2f/255 from the exact area at %d,%d", e.max, e.max_x,
+	      e.max_y);
+	CHECK(oracle_image_sum(img) > 500, "ink drawn: %g px", oracle_image_sum(img));
+out:
+	if (face)
+		FT_Done_Face(face);
+	text_layout_destroy(l);
+	text_font_destroy(f);
+	free(path);
+	free(pixels);
+	oracle_image_destroy(img);
+	oracle_image_destroy(one_img);
+	free(r.pts);
+	free(r.curve);
+	free(r.counts);
+}
+
+int main(void)
+{
+	engine = text_engine_create(TEXT_CACHE_DEFAULT);
+	ctx = raster_ctx_create();
+	CHECK(engine && ctx && FT_Init_FreeType(&ft) == 0, "engine");
+	if (!engine || !ctx)
+		return check_done();
+	RUN(test_coverage_against_exact_area);
+	RUN(test_drawn_word);
+	FT_Done_FreeType(ft);
+	raster_ctx_destroy(ctx);
+	text_engine_destroy(engine);
+	return check_done();
+}

@@ -1,0 +1,291 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The glyph cache: its bytes never pass its bound whatever sizes,
+ * matrices and quarter positions an attacker draws (and the heap grows by
+ * no more than it counts); the least recently used mask goes first; hits
+ * and misses are the distinct keys a layout's glyphs make; masks over
+ * TEXT_CACHE_MAX_GLYPH_PIXELS or over the bound are drawn but not held; a
+ * font's masks go with it; text_draw_cost sees the cache.
+ */
+#include <malloc.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../check.h"
+#define RNG_SEED 0x2545f4914f6cdd1dull
+#include "../rng.h"
+#include "text_fixture.h"
+
+#define W 512
+#define H 512
+
+static struct raster_ctx *ctx;
+static uint32_t pixels[W * H];
+static struct raster_surface surf = {pixels, W, H, W, {0, 0, W, H}, NULL};
+
+/* Draw text by p onto the surface; the layout's glyph count, or -1. */
+static int draw(struct text_engine *e, const struct text_params *p, const char *text)
+{
+	struct raster_style style = raster_style_default();
+	struct text_layout *l;
+	const char *why;
+	uint32_t next = 0;
+	int n, err = text_layout_make(e, p, text, strlen(text), &l, &why);
+
+	if (err)
+		return -1;
+	err = text_draw(e, ctx, &surf, l, &style, &next, UINT64_MAX);
+	n = err || next != text_layout_glyphs(l) ? -1 : (int)next;
+	text_layout_destroy(l);
+	return n;
+}
+
+/* The heap's bytes in use but the context's scratch (which filling large glyphs grows). */
+static size_t heap_bytes(void)
+{
+	return mallinfo2().uordblks - raster_ctx_bytes(ctx);
+}
+
+static void test_bound_under_attack(void)
+{
+	const size_t bound = 256u << 10;
+	struct text_engine *e = text_engine_create(bound);
+	struct text_font *f = e ? fixture_font(e, "DejaVu Sans", NULL) : NULL;
+	const char *words[] = {"Sphinx of black quartz", "judge my vow", "0123456789", "@&%$#!?",
+			       "WAVE wave", "\u00e9t\u00e9 \u00e0 Z\u00fcrich"};
+	size_t worst = 0, heap0, heap_worst = 0;
+	struct text_params p;
+
+	CHECK(e && f, "engine and font");
+	if (!f)
+		goto out;
+	p = text_params_default(f);
+	/* outlines are loaded once per glyph: load them first, so that the heap's growth is the cache's */
+	for (int i = 0; i < 6; i++)
+		draw(e, &p, words[i]);
+	text_cache_clear(e);
+	heap0 = heap_bytes();
+	for (int i = 0; i < 3000; i++) {
+		double a = rnd_in(-3.2, 3.2), sc = rnd_in(0.5, 1.5);
+
+		p.size = rnd_in(4, 60);
+		p.x = rnd_in(-50, W);
+		p.y = rnd_in(0, H + 50);
+		p.m[0] = sc * cos(a);
+		p.m[1] = -sin(a);
+		p.m[2] = sc * sin(a);
+		p.m[3] = cos(a);
+		CHECK(draw(e, &p, words[i % 6]) > 0, "drawn");
+		worst = text_cache_bytes(e) > worst ? text_cache_bytes(e) : worst;
+		if (heap_bytes() > heap0 && heap_bytes() - heap0 > heap_worst)
+			heap_worst = heap_bytes() - heap0;
+	}
+	CHECK(worst <= bound, "cache held %zu bytes, bound %zu", worst, bound);
+	CHECK(worst > bound * 9 / 10, "the cache was filled: %zu of %zu", worst, bound);
+	CHECK(heap_worst <= bound + bound / 4 + (64u << 10),
+	      "the heap grew by %zu for a cache of %zu", heap_worst, bound);
+	CHECK(text_cache_misses(e) > 10000, "%llu masks made", (unsigned long long)text_cache_misses(e));
+	printf("# 3000 attacker layouts: cache at most %zu of %zu bytes, heap +%zu, %u masks held, "
+	       "%llu hits, %llu misses\n",
+	       worst, bound, heap_worst, text_cache_glyphs(e), (unsigned long long)text_cache_hits(e),
+	       (unsigned long long)text_cache_misses(e));
+	text_font_destroy(f);
+	CHECK(text_cache_glyphs(e) == 0, "a font's masks go with it: %u left", text_cache_glyphs(e));
+out:
+	text_engine_destroy(e);
+}
+
+/* Four keys of one mask size: sizes a millionth apart. */
+static int draw_key(struct text_engine *e, struct text_font *f, int k)
+{
+	struct text_params p = text_params_default(f);
+
+	p.size = 40 + k * 1e-6;
+	p.x = 100;
+	p.y = 100;
+	return draw(e, &p, "o");
+}
+
+static void test_lru_order(void)
+{
+	struct text_engine *big = text_engine_create(1u << 20), *e = NULL;
+	struct text_font *f = big ? fixture_font(big, "DejaVu Sans", NULL) : NULL, *g = NULL;
+	size_t three, four;
+	uint64_t hits, misses;
+
+	CHECK(f, "font");
+	if (!f)
+		goto out;
+	for (int k = 0; k < 3; k++)
+		draw_key(big, f, k);
+	three = text_cache_bytes(big);
+	draw_key(big, f, 3);
+	four = text_cache_bytes(big);
+	CHECK(text_cache_glyphs(big) == 4 && four > three, "four masks, %zu then %zu bytes", three, four);
+	/* room for three masks and not four */
+	e = text_engine_create(four - 1);
+	g = e ? fixture_font(e, "DejaVu Sans", NULL) : NULL;
+	CHECK(g, "font");
+	if (!g)
+		goto out;
+	for (int k = 0; k < 3; k++)
+		draw_key(e, g, k);
+	CHECK(text_cache_glyphs(e) == 3 && text_cache_misses(e) == 3, "three held");
+	draw_key(e, g, 0);	/* 0 is now the most recent: 1 the least */
+	CHECK(text_cache_hits(e) == 1, "a hit");
+	draw_key(e, g, 3);	/* lets 1 go */
+	CHECK(text_cache_glyphs(e) == 3, "%u held", text_cache_glyphs(e));
+	hits = text_cache_hits(e);
+	misses = text_cache_misses(e);
+	draw_key(e, g, 0);
+	draw_key(e, g, 2);
+	draw_key(e, g, 3);
+	CHECK(text_cache_hits(e) == hits + 3 && text_cache_misses(e) == misses,
+	      "0, 2 and 3 held: %llu hits", (unsigned long long)(text_cache_hits(e) - hits));
+	draw_key(e, g, 1);
+	CHECK(text_cache_misses(e) == misses + 1, "1 was let go");
+	CHECK(text_cache_bytes(e) < four, "%zu bytes", text_cache_bytes(e));
+out:
+	text_font_destroy(f);
+	text_font_destroy(g);
+	text_engine_destroy(big);
+	text_engine_destroy(e);
+}
+
+/* A layout's misses are its distinct (glyph, quarter position) keys; drawn again, all hits. */
+static void test_hits_and_misses(void)
+{
+	struct text_engine *e = text_engine_create(TEXT_CACHE_DEFAULT);
+	struct text_font *f = e ? fixture_font(e, "DejaVu Sans", NULL) : NULL;
+	struct text_params p;
+	struct text_layout *l = NULL;
+	const char *text = "minimum illumination: millimetre", *why;
+	uint32_t keys[64], nkeys = 0, inked = 0;
+
+	CHECK(f, "font");
+	if (!f)
+		goto out;
+	p = text_params_default(f);
+	p.size = 13.3;
+	p.x = 5.1;
+	p.y = 40.7;
+	CHECK(text_layout_make(e, &p, text, strlen(text), &l, &why) == 0, "layout");
+	for (uint32_t i = 0; l && i < text_layout_glyphs(l); i++) {
+		struct text_glyph g = text_layout_glyph(l, i);
+		long qx = lround(floor(g.x * 4 + 0.5)), qy = lround(floor(g.y * 4 + 0.5));
+		uint32_t key = g.id << 4 | (uint32_t)(qx & 3) << 2 | (uint32_t)(qy & 3);
+		bool seen = false;
+
+		if (text[g.cluster] == ' ')
+			continue;	/* no ink */
+		inked++;
+		for (uint32_t k = 0; k < nkeys; k++)
+			seen |= keys[k] == key;
+		if (!seen)
+			keys[nkeys++] = key;
+	}
+	CHECK(draw(e, &p, text) > 0, "drawn");
+	CHECK(text_cache_misses(e) == nkeys && text_cache_hits(e) == inked - nkeys,
+	      "%llu misses, %llu hits; %u keys of %u glyphs", (unsigned long long)text_cache_misses(e),
+	      (unsigned long long)text_cache_hits(e), nkeys, inked);
+	CHECK(text_cache_glyphs(e) == nkeys, "%u held", text_cache_glyphs(e));
+	CHECK(nkeys < inked, "the text repeats keys");
+	draw(e, &p, text);
+	CHECK(text_cache_misses(e) == nkeys && text_cache_hits(e) == 2 * inked - nkeys, "all hits");
+	text_cache_clear(e);
+	CHECK(text_cache_glyphs(e) == 0, "cleared");
+out:
+	text_layout_destroy(l);
+	text_font_destroy(f);
+	text_engine_destroy(e);
+}
+
+static uint64_t ink(void)
+{
+	uint64_t sum = 0;
+
+	for (int i = 0; i < W * H; i++)
+		sum += pixels[i] >> 24;
+	return sum;
+}
+
+/* Glyphs too large for the cache, by pixels or by its bound, are drawn and not held. */
+static void test_too_large(void)
+{
+	struct text_engine *e = text_engine_create(8u << 10);
+	struct text_font *f = e ? fixture_font(e, "DejaVu Sans", NULL) : NULL;
+	struct text_params p;
+
+	CHECK(f, "font");
+	if (!f)
+		goto out;
+	p = text_params_default(f);
+	p.x = 10;
+	p.y = 400;
+	p.size = 380;	/* a W of more than 256 x 256 px */
+	memset(pixels, 0, sizeof(pixels));
+	CHECK(draw(e, &p, "W") == 1 && ink() > 255u * 20000, "a large W drawn: %llu",
+	      (unsigned long long)ink());
+	CHECK(text_cache_glyphs(e) == 0 && text_cache_misses(e) == 0, "not cached");
+	p.size = 150;	/* under the pixel limit, over the 8 KiB bound */
+	memset(pixels, 0, sizeof(pixels));
+	CHECK(draw(e, &p, "W") == 1 && ink() > 255u * 3000, "drawn");
+	CHECK(text_cache_glyphs(e) == 0 && text_cache_bytes(e) <= (8u << 10), "not held: %zu bytes",
+	      text_cache_bytes(e));
+out:
+	text_font_destroy(f);
+	text_engine_destroy(e);
+}
+
+/* The cost sees the cache and the box: cached glyphs cost less, glyphs outside the box almost nothing. */
+static void test_cost(void)
+{
+	struct text_engine *e = text_engine_create(TEXT_CACHE_DEFAULT);
+	struct text_font *f = e ? fixture_font(e, "DejaVu Sans", NULL) : NULL;
+	struct raster_style style = raster_style_default();
+	struct text_layout *l = NULL;
+	struct text_params p;
+	const char *why;
+	uint64_t cold, warm, away;
+	uint32_t next = 0, n;
+
+	CHECK(f, "font");
+	if (!f)
+		goto out;
+	p = text_params_default(f);
+	p.size = 24;
+	p.y = 100;
+	CHECK(text_layout_make(e, &p, "Cost of glyphs", 14, &l, &why) == 0, "layout");
+	if (!l)
+		goto out;
+	n = text_layout_glyphs(l);
+	cold = text_draw_cost(e, l, 0, n, surf.clip);
+	CHECK(text_draw(e, ctx, &surf, l, &style, &next, UINT64_MAX) == 0 && next == n, "drawn");
+	warm = text_draw_cost(e, l, 0, n, surf.clip);
+	away = text_draw_cost(e, l, 0, n, (struct raster_rect){0, 200, W, H});
+	CHECK(warm * 3 < cold, "cached %llu, uncached %llu", (unsigned long long)warm,
+	      (unsigned long long)cold);
+	CHECK(away <= 8u * n, "outside the box: %llu", (unsigned long long)away);
+	/* a budget of one glyph's cost draws glyphs one or a few at a time */
+	text_cache_clear(e);
+	next = 0;
+	CHECK(text_draw(e, ctx, &surf, l, &style, &next, 1) == 0 && next == 1, "one glyph: %u", next);
+out:
+	text_layout_destroy(l);
+	text_font_destroy(f);
+	text_engine_destroy(e);
+}
+
+int main(void)
+{
+	ctx = raster_ctx_create();
+	CHECK(ctx, "ctx");
+	RUN(test_bound_under_attack);
+	RUN(test_lru_order);
+	RUN(test_hits_and_misses);
+	RUN(test_too_large);
+	RUN(test_cost);
+	raster_ctx_destroy(ctx);
+	return check_done();
+}
