@@ -15,7 +15,7 @@ CAIRO_LIBS = $(shell $(PKG_CONFIG) --libs cairo 2>/dev/null)
 $(BENCH_OBJ): CPPFLAGS += -I. $(CAIRO_CFLAGS)
 
 # The cost part times the daemon's cost model (band.c) and texture work (textures.c).
-$(BENCH_BIN): $(BENCH_OBJ) $(ORACLE_OBJ) $(B)/daemon/band.o $(B)/daemon/textures.o $(PROTO_LIB) \
+$(BENCH_BIN): $(BENCH_OBJ) $(ORACLE_OBJ) $(B)/daemon/band.o $(B)/daemon/textures.o $(B)/daemon/memfd.o $(PROTO_LIB) \
 		$(RASTER_LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(LDFLAGS) -o $@ $^ $(CAIRO_LIBS) -lm

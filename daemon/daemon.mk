@@ -5,8 +5,9 @@
 # socket activation and notify protocols). Integration tests in
 # tests/integration/ start the real daemon and join `make check`.
 
-DAEMON_SRC := $(filter-out daemon/gpio.c,$(wildcard daemon/*.c)) daemon/backends/mem.c \
-	      daemon/backends/spec.c
+DAEMON_TEXT_SRC := daemon/fonts.c daemon/request_text.c
+DAEMON_SRC := $(filter-out daemon/gpio.c $(DAEMON_TEXT_SRC) daemon/request_text_off.c,\
+		$(wildcard daemon/*.c)) daemon/backends/mem.c daemon/backends/spec.c
 DAEMON_CPPFLAGS :=
 DAEMON_LIBS :=
 
@@ -39,6 +40,19 @@ ifeq ($(call have,libsystemd),1)
 DAEMON_CPPFLAGS += -DHAVE_LIBSYSTEMD $(shell $(PKG_CONFIG) --cflags libsystemd)
 DAEMON_LIBS += $(shell $(PKG_CONFIG) --libs libsystemd)
 endif
+# Fonts and text (text/text.mk's engine) when it is built; else the text
+# requests are refused as not handled.
+ifeq ($(HAVE_TEXT),1)
+DAEMON_SRC += $(DAEMON_TEXT_SRC)
+DAEMON_TEXT_OBJ := $(DAEMON_TEXT_SRC:%.c=$(B)/%.o)
+DAEMON_TEXT_LIBS := $(TEXT_LIB) $(RASTER_LIB) $(TEXT_LIBS)
+DAEMON_LIBS += $(DAEMON_TEXT_LIBS)
+$(DAEMON_TEXT_OBJ): CPPFLAGS += $(TEXT_CFLAGS)
+else
+DAEMON_SRC += daemon/request_text_off.c
+DAEMON_TEXT_OBJ := $(B)/daemon/request_text_off.o
+DAEMON_TEXT_LIBS :=
+endif
 # GPIO lines (daemon/gpio.c, the one file calling libgpiod) when pkg-config finds it.
 ifeq ($(call have,libgpiod),1)
 DAEMON_SRC += daemon/gpio.c
@@ -52,9 +66,9 @@ DAEMON_OBJ := $(DAEMON_SRC:%.c=$(B)/%.o)
 $(DAEMON_OBJ): CPPFLAGS += $(DAEMON_CPPFLAGS)
 $(B)/daemon/main.o: CPPFLAGS += -DRASTERD_VERSION='"$(VERSION)"'
 
-$(B)/rasterd: $(DAEMON_OBJ) $(PROTO_LIB) $(RASTER_LIB)
+$(B)/rasterd: $(DAEMON_OBJ) $(PROTO_LIB) $(RASTER_LIB) $(filter %.a,$(DAEMON_TEXT_LIBS))
 	@mkdir -p $(dir $@)
-	$(CC) $(LDFLAGS) -o $@ $^ $(DAEMON_LIBS) -lm
+	$(CC) $(LDFLAGS) -o $@ $(DAEMON_OBJ) $(PROTO_LIB) $(RASTER_LIB) $(DAEMON_LIBS) -lm
 
 all: $(B)/rasterd
 
@@ -95,7 +109,7 @@ $(B)/tests/integration/test_daemon_rasterctl: $(B)/tests/integration/test_daemon
 # one the parts its textures' work is split into).
 $(B)/tests/integration/test_daemon_bands: $(B)/daemon/band.o
 $(B)/tests/integration/test_daemon_buffers: $(B)/daemon/band.o
-$(B)/tests/integration/test_daemon_texture: $(B)/daemon/band.o $(B)/daemon/textures.o
+$(B)/tests/integration/test_daemon_texture: $(B)/daemon/band.o $(B)/daemon/textures.o $(B)/daemon/memfd.o
 $(B)/tests/integration/test_daemon_mesh: $(B)/tests/integration/test_daemon_mesh.o \
 		$(B)/daemon/band.o $(INTEG_DEPS)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
@@ -122,7 +136,7 @@ all: $(B)/examples/demo
 $(B)/tests/test_damage: $(B)/daemon/damage.o
 $(B)/tests/test_band: $(B)/daemon/band.o
 $(B)/tests/test_convert: $(B)/daemon/convert.o
-$(B)/tests/test_textures: $(B)/daemon/textures.o
+$(B)/tests/test_textures: $(B)/daemon/textures.o $(B)/daemon/memfd.o
 # The panel's: its words, its sysfs backlight, its logic over a fake GPIO table and backend.
 $(B)/tests/test_gpio_spec: $(B)/daemon/gpio_spec.o
 $(B)/tests/test_sysfs_backlight: $(B)/daemon/sysfs_backlight.o $(B)/daemon/log.o
@@ -132,16 +146,16 @@ $(B)/tests/test_panel: $(B)/daemon/panel.o $(B)/daemon/sysfs_backlight.o $(B)/da
 # drive, ahead of the libraries those use.
 DAEMON_SESSION_OBJ := $(addprefix $(B)/daemon/,session.o request.o snapshot.o conn.o band.o \
 		       layer.o buffers.o compositor.o convert.o damage.o log.o \
-		       textures.o request_texture.o request_buffers.o request_panel.o panel.o \
-		       sysfs_backlight.o)
+		       memfd.o textures.o request_texture.o request_buffers.o request_panel.o panel.o \
+		       sysfs_backlight.o) $(DAEMON_TEXT_OBJ)
 $(B)/tests/test_conn: $(B)/tests/unit/test_conn.o $(B)/daemon/conn.o $(B)/daemon/log.o $(PROTO_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
 $(B)/tests/test_request: $(B)/tests/unit/test_request.o $(DAEMON_SESSION_OBJ) $(PROTO_LIB) \
-		$(RASTER_LIB)
-	$(CC) $(LDFLAGS) -o $@ $^ -lm
+		$(RASTER_LIB) $(filter %.a,$(DAEMON_TEXT_LIBS))
+	$(CC) $(LDFLAGS) -o $@ $(filter %.o,$^) $(PROTO_LIB) $(RASTER_LIB) $(DAEMON_TEXT_LIBS) -lm
 $(B)/tests/test_request_panel: $(B)/tests/unit/test_request_panel.o $(DAEMON_SESSION_OBJ) \
-		$(PROTO_LIB) $(RASTER_LIB)
-	$(CC) $(LDFLAGS) -o $@ $^ -lm
+		$(PROTO_LIB) $(RASTER_LIB) $(filter %.a,$(DAEMON_TEXT_LIBS))
+	$(CC) $(LDFLAGS) -o $@ $(filter %.o,$^) $(PROTO_LIB) $(RASTER_LIB) $(DAEMON_TEXT_LIBS) -lm
 $(B)/tests/test_compositor: $(B)/daemon/compositor.o $(B)/daemon/layer.o $(B)/daemon/buffers.o \
 	$(B)/daemon/damage.o $(B)/daemon/convert.o
 # spec.o needs proto after it: the library is linked before these objects.
@@ -154,3 +168,5 @@ $(B)/tests/test_gud_flush: $(B)/daemon/backends/gud_flush.o $(B)/daemon/convert.
 $(B)/tests/test_gud_flush: TEST_LDLIBS += $(GUD_LIBS)
 $(B)/tests/unit/test_gud_flush.o: CPPFLAGS += $(GUD_CFLAGS) -Idaemon/backends
 endif
+# The fuzzed transport links the daemon's objects, the text engine's among them.
+$(B)/fuzz/replay-conn $(B)/fuzz/fuzz-conn: $(filter %.a,$(DAEMON_TEXT_LIBS))

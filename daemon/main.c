@@ -19,6 +19,7 @@
 #include "panel.h"
 #include "server.h"
 #include "systemd.h"
+#include "text.h"
 
 /* The GPIO lines' library, when this build has it (daemon.mk: HAVE_GPIOD). */
 #ifdef HAVE_GPIOD
@@ -38,6 +39,9 @@ static const struct gpio_ops *const gpio_ops = NULL;
 #define DEFAULT_MAX_DRAW_MS 12000u
 #define MIN_MAX_DRAW_MS 100u
 #define MAX_MAX_DRAW_MS 600000u
+/* The glyph cache's bound, in bytes. */
+#define MIN_GLYPH_CACHE (64u << 10)
+#define MAX_GLYPH_CACHE (1u << 30)
 
 struct options {
 	const char *backend;
@@ -49,6 +53,7 @@ struct options {
 	uint32_t max_clients_per_uid; /* 0: as max_clients */
 	uint32_t hello_timeout_ms;
 	uint32_t max_draw_ms;
+	uint32_t glyph_cache; /* bytes */
 	struct access_list access; /* --allow-uid, --allow-gid */
 	const char *user;	   /* --user: drop to it once the display is open */
 	char *backend_spec;	   /* backend with mem_file appended, owned */
@@ -76,6 +81,8 @@ static void usage(FILE *f)
 		"                           within MS ms, %u..%u (default %u)\n"
 		"      --max-draw-ms MS     stop a request drawn in bands once they have taken\n"
 		"                           MS ms of CPU in all, %u..%u (default %u)\n"
+		"      --glyph-cache BYTES  the bound of the glyph cache (text), %u..%u\n"
+		"                           (default %u)\n"
 		"      --allow-uid USER     also let USER connect (repeatable; root always may)\n"
 		"      --allow-gid GROUP    let members of GROUP connect (repeatable;\n"
 		"                           default: the socket's group)\n"
@@ -103,6 +110,7 @@ static void usage(FILE *f)
 		"  -V, --version            show the version\n",
 		MAX_MAX_CLIENTS, DEFAULT_MAX_CLIENTS, MIN_HELLO_TIMEOUT_MS, MAX_HELLO_TIMEOUT_MS,
 		DEFAULT_HELLO_TIMEOUT_MS, MIN_MAX_DRAW_MS, MAX_MAX_DRAW_MS, DEFAULT_MAX_DRAW_MS,
+		MIN_GLYPH_CACHE, MAX_GLYPH_CACHE, TEXT_CACHE_DEFAULT,
 		GPIO_RESET_DEFAULT_MS, GPIO_RESET_MAX_MS, PANEL_RESET_SETTLE_MS, PANEL_MAX_BUTTONS,
 		PANEL_DEBOUNCE_MAX_MS, PANEL_DEBOUNCE_DEFAULT_MS, PANEL_IDLE_MAX_S);
 }
@@ -239,6 +247,7 @@ enum {
 	OPT_DEBOUNCE,
 	OPT_BACKLIGHT,
 	OPT_IDLE_TIMEOUT,
+	OPT_GLYPH_CACHE,
 };
 
 static const struct option long_options[] = {
@@ -251,6 +260,7 @@ static const struct option long_options[] = {
 	{"max-clients-per-uid", required_argument, NULL, OPT_MAX_CLIENTS_PER_UID},
 	{"hello-timeout", required_argument, NULL, OPT_HELLO_TIMEOUT},
 	{"max-draw-ms", required_argument, NULL, OPT_MAX_DRAW},
+	{"glyph-cache", required_argument, NULL, OPT_GLYPH_CACHE},
 	{"allow-uid", required_argument, NULL, OPT_ALLOW_UID},
 	{"allow-gid", required_argument, NULL, OPT_ALLOW_GID},
 	{"user", required_argument, NULL, OPT_USER},
@@ -321,6 +331,9 @@ static int parse_option(struct options *o, int opt, const char *arg)
 	case OPT_MAX_DRAW:
 		return parse_number("--max-draw-ms", arg, MIN_MAX_DRAW_MS, MAX_MAX_DRAW_MS,
 				    &o->max_draw_ms);
+	case OPT_GLYPH_CACHE:
+		return parse_number("--glyph-cache", arg, MIN_GLYPH_CACHE, MAX_GLYPH_CACHE,
+				    &o->glyph_cache);
 	case OPT_ALLOW_UID:
 		return allow(access_allow_uid(&o->access, arg), "--allow-uid", arg);
 	case OPT_ALLOW_GID:
@@ -374,6 +387,7 @@ static int parse_options(struct options *o, int argc, char **argv)
 		.max_clients = DEFAULT_MAX_CLIENTS,
 		.hello_timeout_ms = DEFAULT_HELLO_TIMEOUT_MS,
 		.max_draw_ms = DEFAULT_MAX_DRAW_MS,
+		.glyph_cache = TEXT_CACHE_DEFAULT,
 		.panel.debounce_ms = PANEL_DEBOUNCE_DEFAULT_MS,
 	};
 	while ((opt = getopt_long(argc, argv, "b:m:s:l:hV", long_options, NULL)) != -1) {
@@ -416,6 +430,7 @@ static int run(struct options *o)
 		.max_clients_per_uid = o->max_clients_per_uid,
 		.hello_timeout_ms = o->hello_timeout_ms,
 		.max_draw_ms = o->max_draw_ms,
+		.glyph_cache = o->glyph_cache,
 		.access = &o->access,
 		.panel = &o->panel,
 		.gpio = gpio_ops,

@@ -4,7 +4,8 @@
  * clipped bounding box to the layer's damage, unless colour writes are
  * off), textured meshes and IMAGE, MOTION and FLOOD, the layer's depth
  * buffer, layer geometry, PRESENT, SYNC, SNAPSHOT and TESSELLATE; the
- * texture requests are request_texture.c's, the stencil, mask,
+ * texture requests are request_texture.c's, the font and text ones
+ * request_text.c's, the stencil, mask,
  * accumulation and STATS ones request_buffers.c's, the panel's
  * (SUBSCRIBE, BLANK, SET_BRIGHTNESS) request_panel.c's. Validation of
  * values is proto's; what depends on the daemon's state (HELLO first,
@@ -67,8 +68,7 @@ static void damage_rect(struct client *c, struct raster_rect r)
 		layer_damage(&c->layer, r);
 }
 
-/* Damage the bounding box [x0, x1] x [y0, y1] grown by pad, inside the clip. */
-static void damage_box(struct client *c, double x0, double y0, double x1, double y1, double pad)
+void request_damage_box(struct client *c, double x0, double y0, double x1, double y1, double pad)
 {
 	damage_rect(c, raster_rect_cover(x0 - pad, y0 - pad, x1 + pad, y1 + pad,
 					 surface_clip(&c->layer.draw)));
@@ -103,7 +103,7 @@ static void damage_points(struct client *c, const struct raster_point *p, size_t
 	double box[4];
 
 	if (points_box(p, n, box))
-		damage_box(c, box[0], box[1], box[2], box[3], pad);
+		request_damage_box(c, box[0], box[1], box[2], box[3], pad);
 }
 
 /* Scratch the rasterizer holds beyond this after a request is given back to the system. */
@@ -115,7 +115,7 @@ static void damage_points(struct client *c, const struct raster_point *p, size_t
  * Bytes the client may still have the rasterizer's scratch hold: the
  * per-client memory limit less what it holds (conn.h).
  */
-static size_t memory_left(const struct client *c)
+size_t request_memory_left(const struct client *c)
 {
 	uint64_t used = session_memory(c);
 
@@ -138,7 +138,7 @@ static bool tessellates(const struct client *c, const struct proto_request *req)
 static void scratch_limit(const struct request_env *env, const struct client *c,
 			  const struct proto_request *req)
 {
-	size_t left = memory_left(c);
+	size_t left = request_memory_left(c);
 
 	if (tessellates(c, req) && left > BAND_TESS_SCRATCH)
 		left = BAND_TESS_SCRATCH;
@@ -163,7 +163,7 @@ static void scratch_release(const struct request_env *env)
 static void fail_convert(const struct request_env *env, struct client *c, uint16_t opcode,
 			 size_t bytes)
 {
-	bool over = raster_ctx_bytes(env->raster) + bytes > memory_left(c);
+	bool over = raster_ctx_bytes(env->raster) + bytes > request_memory_left(c);
 
 	fail_raster(c, opcode, over ? -E2BIG : -ENOMEM);
 }
@@ -200,7 +200,7 @@ static void do_hello(const struct request_env *env, struct client *c, const stru
 		.format = d->format,
 		.caps = PROTO_CAPS_LAYERS | PROTO_CAPS_SNAPSHOT | PROTO_CAPS_MESH |
 			PROTO_CAPS_TESSELLATE | PROTO_CAPS_TEXTURE | PROTO_CAPS_BLEND |
-			PROTO_CAPS_BUFFERS | PROTO_CAPS_PANEL,
+			PROTO_CAPS_BUFFERS | PROTO_CAPS_PANEL | (env->text ? PROTO_CAPS_TEXT : 0),
 		.max_message = PROTO_MAX_MESSAGE,
 		.max_points = PROTO_MAX_POINTS,
 		.max_contours = PROTO_MAX_CONTOURS,
@@ -262,7 +262,7 @@ static void do_line(const struct request_env *env, struct client *c, const struc
 		fail_raster(c, PROTO_LINE, err);
 		return;
 	}
-	damage_box(c, min_d(a.x, b.x), min_d(a.y, b.y), max_d(a.x, b.x), max_d(a.y, b.y),
+	request_damage_box(c, min_d(a.x, b.x), min_d(a.y, b.y), max_d(a.x, b.x), max_d(a.y, b.y),
 		   raster_style_reach(&c->style));
 }
 
@@ -323,7 +323,7 @@ static const struct batch_damage batch_damage_none = {INFINITY, INFINITY, -INFIN
 static void batch_damage_flush(struct client *c, struct batch_damage *d)
 {
 	if (d->x0 <= d->x1)
-		damage_box(c, d->x0, d->y0, d->x1, d->y1, 0);
+		request_damage_box(c, d->x0, d->y0, d->x1, d->y1, 0);
 	*d = batch_damage_none;
 }
 
@@ -399,7 +399,7 @@ static void do_rect(const struct request_env *env, struct client *c, const struc
 		fail_raster(c, PROTO_RECT, err);
 		return;
 	}
-	damage_box(c, q->x, q->y, q->x + q->w, q->y + q->h, 1);
+	request_damage_box(c, q->x, q->y, q->x + q->w, q->y + q->h, 1);
 }
 
 _Static_assert(PROTO_VERTEX_COLOR == RASTER_VERTEX_COLOR && PROTO_VERTEX_Z == RASTER_VERTEX_Z &&
@@ -470,7 +470,7 @@ static void do_mesh(const struct request_env *env, struct client *c,
 	for (uint32_t i = 0; i < m.nvertices; i++)
 		box_grow(box, m.vertices[i].x, m.vertices[i].y);
 	if (m.nvertices)
-		damage_box(c, box[0], box[1], box[2], box[3], 1);
+		request_damage_box(c, box[0], box[1], box[2], box[3], 1);
 }
 
 /* IMAGE: the texture into the quad; its damage the quad's box. */
@@ -494,7 +494,7 @@ static void do_image(const struct request_env *env, struct client *c,
 		return;
 	}
 	points_box(q, 4, box);
-	damage_box(c, box[0], box[1], box[2], box[3], 0);
+	request_damage_box(c, box[0], box[1], box[2], box[3], 0);
 }
 
 /*
@@ -512,7 +512,7 @@ static void damage_motion(struct client *c, const struct raster_point *p, size_t
 		r = max_d(r, hypot(p[i].x - m->pivot.x, p[i].y - m->pivot.y));
 	reach = r * max_d(m->from.scale, m->to.scale) + 1;
 	if (n)
-		damage_box(c, m->pivot.x + min_d(m->from.tx, m->to.tx),
+		request_damage_box(c, m->pivot.x + min_d(m->from.tx, m->to.tx),
 			   m->pivot.y + min_d(m->from.ty, m->to.ty),
 			   m->pivot.x + max_d(m->from.tx, m->to.tx),
 			   m->pivot.y + max_d(m->from.ty, m->to.ty), reach);
@@ -835,8 +835,8 @@ static bool lowers_alpha(const struct client *c, uint16_t opcode)
 	       (c->style.blend == RASTER_BLEND_SRC || c->style.blend == RASTER_BLEND_DST_OUT);
 }
 
-static void draw(const struct request_env *env, struct client *c, const struct proto_request *req,
-		 const struct raster_sampler *sampler)
+void request_draw_begin(const struct request_env *env, struct client *c,
+			const struct proto_request *req)
 {
 	if (writes_pixels(req->opcode))
 		layer_begin_draw(&c->layer, req->opcode == PROTO_CLEAR);
@@ -845,6 +845,19 @@ static void draw(const struct request_env *env, struct client *c, const struct p
 	c->layer.draw.target = request_target(c, req->opcode);
 	if (lowers_alpha(c, req->opcode))
 		layer_note_translucent(&c->layer);
+}
+
+void request_draw_end(const struct request_env *env, struct client *c, bool done)
+{
+	c->layer.draw.target = NULL;
+	if (done)
+		scratch_release(env);
+}
+
+static void draw(const struct request_env *env, struct client *c, const struct proto_request *req,
+		 const struct raster_sampler *sampler)
+{
+	request_draw_begin(env, c, req);
 	switch (req->opcode) {
 	case PROTO_SET_CLIP:
 		do_set_clip(c, req);
@@ -959,7 +972,7 @@ static bool texture_ready(struct client *c, uint16_t opcode, uint32_t id, struct
 	if (!t || smp->filter != RASTER_FILTER_TRILINEAR)
 		return true;
 	need = texture_mipmap_need(t);
-	if (need > memory_left(c)) {
+	if (need > request_memory_left(c)) {
 		fail(c, opcode, PROTO_ERR_LIMIT, "mip levels over the per-client memory limit");
 		return false;
 	}
@@ -994,11 +1007,11 @@ static bool draw_prepare(struct client *c, const struct proto_request *req, uint
 
 	if (ready && *wait)
 		return true;
-	if (ready && request_buffers_ready(c, req, memory_left(c))) {
+	if (ready && request_buffers_ready(c, req, request_memory_left(c))) {
 		/* the cost model prices the target's two steps */
 		c->layer.draw.target = request_target(c, req->opcode);
 		err = band_plan(&c->band, req, &c->style, t ? smp : NULL, &c->layer.draw,
-				memory_left(c), &why);
+				request_memory_left(c), &why);
 		c->layer.draw.target = NULL;
 		if (err == -E2BIG)
 			fail(c, req->opcode, PROTO_ERR_LIMIT, why);
@@ -1074,6 +1087,8 @@ bool request_dispatch(const struct request_env *env, struct client *c,
 		conn_send(c->conn, PROTO_SYNC_DONE, 0, &req->u.sync, sizeof(req->u.sync), NULL, 0);
 		return true;
 	}
+	if (req->opcode == PROTO_TEXT)
+		return request_text_draw(env, c, req);
 	return set_state(c, req) || request_buffers_state(c, req) || request_texture(c, req) ||
-	       request_panel(env, c, req) || draw_band(env, c, req);
+	       request_panel(env, c, req) || request_text(env, c, req) || draw_band(env, c, req);
 }

@@ -27,6 +27,7 @@ struct request_env {
 	uint32_t max_clients;
 	uint64_t max_draw_ns; /* CPU time a request's bands may take in all, then LIMIT */
 	struct panel *panel;  /* blank and brightness; NULL: the display has neither */
+	struct text_engine *text; /* fonts, shaping, glyph cache; NULL: built without text */
 };
 
 /*
@@ -62,7 +63,55 @@ void request_panel_input(struct client *c, const struct proto_input *in);
 void request_panel_power(struct client *c, const struct proto_power *p);
 void request_panel_flush(struct client *c);
 
-/* Whether opcode draws (LINE ... IMAGE, MOTION, FLOOD): the requests a target applies to. */
+/*
+ * Text (request_text.c; request_text_off.c when built without it). The
+ * engine is made once, its glyph cache bounded by cache_bytes: 0, or a
+ * negative errno.
+ */
+int request_text_start(struct request_env *env, size_t cache_bytes);
+void request_text_stop(struct request_env *env);
+
+/*
+ * FONT_OPEN, FONT_MEMFD, FONT_CLOSE and TEXT_MEASURE carried out: false
+ * for any other request (TEXT is drawn by request_text_draw).
+ */
+bool request_text(const struct request_env *env, struct client *c,
+		  const struct proto_request *req);
+
+/*
+ * TEXT: laid out, costed and drawn a slice of glyphs within the loop
+ * turn's budget: true when it is done (or refused), false when more
+ * glyphs are left for a later turn (its layout kept in c->text).
+ */
+bool request_text_draw(const struct request_env *env, struct client *c,
+		       const struct proto_request *req);
+
+/* Bytes of the client's fonts and of a text being drawn. */
+uint64_t request_text_bytes(const struct client *c);
+
+/* A text being drawn and every font destroyed (the client is gone). */
+void request_text_finish(struct client *c);
+
+/*
+ * Around a draw's pixels (request.c): the layer's drawing surface made
+ * current, the scratch limited to what the client has left, the target
+ * of its stencil, mask and colour-write state set; after it, the target
+ * unset and, when done, scratch over what is kept given back.
+ */
+void request_draw_begin(const struct request_env *env, struct client *c,
+			const struct proto_request *req);
+void request_draw_end(const struct request_env *env, struct client *c, bool done);
+
+/* Bytes the client may still use (CONN_MAX_MEMORY less session_memory). */
+size_t request_memory_left(const struct client *c);
+
+/*
+ * Damage the box [x0, x1] x [y0, y1] grown by pad, inside the clip, unless
+ * the draw at hand writes no pixels (SET_COLOR_WRITE 0).
+ */
+void request_damage_box(struct client *c, double x0, double y0, double x1, double y1, double pad);
+
+/* Whether opcode draws (LINE ... IMAGE, MOTION, FLOOD, TEXT): the requests a target applies to. */
 bool request_draws(uint16_t opcode);
 
 /* The layer's buffers req uses (PROTO_BUFFER_* bits; request_buffers.c). */

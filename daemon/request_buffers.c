@@ -42,6 +42,7 @@ bool request_draws(uint16_t opcode)
 	case PROTO_IMAGE:
 	case PROTO_MOTION:
 	case PROTO_FLOOD:
+	case PROTO_TEXT:
 		return true;
 	default:
 		return false;

@@ -167,10 +167,12 @@ int server_init(struct server *s, const struct server_config *cfg)
 	s->env = (struct request_env){
 		s->raster,    &s->comp,	      &s->desc,
 		&s->next_seq, s->max_clients, (uint64_t)cfg->max_draw_ms * 1000000u,
-		NULL};
+		NULL,	      NULL};
 	if (s->epoll_fd < 0 || !s->clients || !s->layers || !s->raster)
 		return -ENOMEM;
-	ret = open_signals(s);
+	ret = request_text_start(&s->env, cfg->glyph_cache);
+	if (ret == 0)
+		ret = open_signals(s);
 	if (ret == 0)
 		ret = watch(s, s->listen_fd, EPOLLIN, &s->listen_fd);
 	if (ret == 0)
@@ -197,6 +199,7 @@ void server_finish(struct server *s)
 	if (s->timer_fd >= 0)
 		close(s->timer_fd);
 	compositor_finish(&s->comp);
+	request_text_stop(&s->env);
 	raster_ctx_destroy(s->raster);
 	if (s->signal_fd >= 0)
 		close(s->signal_fd);

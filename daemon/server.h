@@ -37,6 +37,7 @@ struct server_config {
 	uint32_t max_clients_per_uid;	  /* clients of one uid at once */
 	uint32_t hello_timeout_ms;	  /* from accept to HELLO carried out */
 	uint32_t max_draw_ms;		  /* CPU time one request's bands may take */
+	uint32_t glyph_cache;		  /* bytes of the text engine's glyph cache */
 	const struct access_list *access; /* who may connect, outlives the server */
 	const struct panel_config *panel; /* reset, backlight, buttons, idle timeout */
 	const struct gpio_ops *gpio;	  /* NULL when built without GPIO support */

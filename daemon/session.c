@@ -38,6 +38,7 @@ void session_destroy(struct client *c)
 	if (c->hello_done)
 		layer_finish(&c->layer);
 	snapshot_finish(&c->snapshot);
+	request_text_finish(c);
 	textures_finish(&c->textures);
 	conn_destroy(c->conn);
 	free(c);
@@ -68,7 +69,7 @@ static bool process_one(struct client *c, const struct request_env *env)
 
 	if (!conn_next(conn, &h) || held(c, &h))
 		return false;
-	if (band_active(&c->band) && !band_turn(&c->band))
+	if ((band_active(&c->band) || c->text.layout) && !band_turn(&c->band))
 		return false;
 	if (!c->again)
 		c->requests++;
@@ -141,7 +142,7 @@ bool session_process(struct client *c, const struct request_env *env)
 	}
 	snapshot_send(&c->snapshot, c->conn);
 	conn_compact(c->conn);
-	return (more || band_active(&c->band) || c->busy) && !c->conn->dead;
+	return (more || band_active(&c->band) || c->text.layout || c->busy) && !c->conn->dead;
 }
 
 bool session_done(const struct client *c)
@@ -153,7 +154,7 @@ bool session_done(const struct client *c)
 
 uint64_t session_memory(const struct client *c)
 {
-	uint64_t held = textures_bytes(&c->textures);
+	uint64_t held = textures_bytes(&c->textures) + request_text_bytes(c);
 
 	if (c->hello_done)
 		held += layer_memory(&c->layer, (uint32_t)c->layer.draw.width,

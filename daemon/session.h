@@ -25,6 +25,7 @@
 
 #include "band.h"
 #include "conn.h"
+#include "fonts.h"
 #include "frame.h"
 #include "layer.h"
 #include "raster.h"
@@ -83,6 +84,18 @@ struct panel_events {
 	uint64_t dropped;
 };
 
+/*
+ * A TEXT drawn over several loop turns (request_text.c): its layout, kept
+ * (and its bytes counted) until its last glyph is drawn; NULL when none.
+ */
+struct text_layout;
+struct text_job {
+	struct text_layout *layout;
+	uint32_t next;	   /* the first glyph not drawn */
+	uint64_t bytes;	   /* the layout's */
+	uint64_t spent_ns; /* CPU time of its slices so far */
+};
+
 struct client {
 	struct conn *conn;
 	uint32_t requests; /* requests framed so far */
@@ -93,6 +106,8 @@ struct client {
 	struct texture_binding binding;
 	struct target_state target;
 	struct textures textures;
+	struct fonts fonts;
+	struct text_job text;
 	struct layer layer; /* valid once hello_done */
 	struct band band;   /* the request at the input's head, when it is drawn band by band */
 	struct frames frames;
@@ -115,7 +130,8 @@ void session_destroy(struct client *c); /* NULL-safe */
 /*
  * Carry out the texture work in progress and up to SESSION_BATCH buffered
  * requests (fewer once that work and their draws pass BAND_BUDGET), or
- * one band of a long draw, in env; true when more could run now.
+ * one band of a long draw or slice of a long text, in env; true when more
+ * could run now.
  */
 bool session_process(struct client *c, const struct request_env *env);
 
@@ -128,7 +144,8 @@ bool session_done(const struct client *c);
 
 /*
  * Bytes the client holds (conn_memory() of its layer with its buffers, a
- * snapshot being sent and its textures), to compare with CONN_MAX_MEMORY.
+ * snapshot being sent, its textures, its fonts and a text being drawn), to
+ * compare with CONN_MAX_MEMORY.
  */
 uint64_t session_memory(const struct client *c);
 

@@ -2,16 +2,14 @@
 /* A client's textures: texel conversion, inline and memfd textures, mip levels, the table. */
 #include <errno.h>
 #include <fcntl.h>
-#include <linux/magic.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/mman.h>
-#include <sys/stat.h>
-#include <sys/vfs.h>
 #include <unistd.h>
 
 #include "band.h"
+#include "memfd.h"
 #include "textures.h"
 
 /* round(x / 255) for x in 0 .. 255 * 255, exactly. */
@@ -168,26 +166,14 @@ static bool in_place(const struct proto_texture_memfd *m)
 int texture_memfd_check(int fd, const struct proto_texture_memfd *m, bool *sealed,
 			const char **why)
 {
-	int seals = fcntl(fd, F_GET_SEALS);
-	struct statfs fs;
-	struct stat st;
+	int seals, err = memfd_check(fd, memfd_end(m), &seals, why);
 
-	if (seals < 0 || fstat(fd, &st) < 0 || !S_ISREG(st.st_mode) || fstatfs(fd, &fs) < 0 ||
-	    fs.f_type != TMPFS_MAGIC) {
-		*why = "the descriptor is not a memfd";
-		return -EINVAL;
-	}
-	if (!(seals & F_SEAL_SHRINK)) {
-		*why = "the memfd is not sealed against shrinking (F_SEAL_SHRINK)";
-		return -EINVAL;
-	}
-	/* read after the seal: the size can only grow from here */
-	if (fstat(fd, &st) < 0 || (uint64_t)st.st_size < memfd_end(m)) {
+	if (err == -ERANGE) {
 		*why = "the memfd is smaller than its rows";
-		return -EINVAL;
+		err = -EINVAL;
 	}
-	*sealed = seals & F_SEAL_WRITE;
-	return 0;
+	*sealed = !err && (seals & F_SEAL_WRITE);
+	return err;
 }
 
 uint64_t texture_memfd_bytes(const struct proto_texture_memfd *m)

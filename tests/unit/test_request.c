@@ -47,7 +47,7 @@ static int rig_open(void)
 	memset(&rig, 0, sizeof(rig));
 	rig.desc = (struct backend_desc){W, H, PROTO_FORMAT_XRGB8888};
 	rig.env = (struct request_env){raster_ctx_create(), &rig.comp, &rig.desc,
-				       &rig.next_seq,	    3,	       UINT64_MAX, NULL};
+				       &rig.next_seq,	    3,	       UINT64_MAX, NULL, NULL};
 	if (!rig.env.raster || compositor_init(&rig.comp, W, H) < 0)
 		return -1;
 	compositor_damage_done(&rig.comp); /* the first, black frame is not these tests' */
