@@ -78,6 +78,9 @@ install: $(B)/rasterd
 # Integration tests: each tests/integration/test_*.c is a program linked with
 # the other files there (the harness), the oracle, proto and the rasterizer.
 INTEG_TESTS  := $(wildcard tests/integration/test_*.c)
+# The text ones need the text engine (text/text.mk).
+INTEG_TEXT   := $(wildcard tests/integration/test_*_text.c)
+INTEG_TESTS  := $(if $(HAVE_TEXT),$(INTEG_TESTS),$(filter-out $(INTEG_TEXT),$(INTEG_TESTS)))
 INTEG_HELPER := $(filter-out $(INTEG_TESTS),$(wildcard tests/integration/*.c))
 INTEG_BIN    := $(INTEG_TESTS:tests/integration/%.c=$(B)/tests/integration/%)
 INTEG_DEPS   := $(INTEG_HELPER:%.c=$(B)/%.o) \
@@ -113,6 +116,13 @@ $(B)/tests/integration/test_daemon_texture: $(B)/daemon/band.o $(B)/daemon/textu
 $(B)/tests/integration/test_daemon_mesh: $(B)/tests/integration/test_daemon_mesh.o \
 		$(B)/daemon/band.o $(INTEG_DEPS)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
+
+# The text one draws with the engine in its own process too, to compare.
+ifeq ($(HAVE_TEXT),1)
+$(B)/tests/integration/test_daemon_text: $(B)/tests/integration/test_daemon_text.o $(INTEG_DEPS) \
+		$(TEXT_LIB)
+	$(CC) $(LDFLAGS) -o $@ $(filter %.o,$^) $(TEXT_LIB) $(PROTO_LIB) $(RASTER_LIB) $(TEXT_LIBS) -lm
+endif
 
 check: $(INTEG_BIN) $(B)/rasterd
 

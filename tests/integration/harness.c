@@ -189,6 +189,35 @@ uint32_t client_send(struct client *c, uint16_t opcode, uint16_t flags, const vo
 	return ++c->requests;
 }
 
+uint32_t client_send_fds(struct client *c, uint16_t opcode, const void *payload, size_t len,
+			 const int *fds, int nfds)
+{
+	union {
+		struct cmsghdr h;
+		char buf[CMSG_SPACE(16 * sizeof(int))];
+	} ctl;
+	static uint8_t msg[4096];
+	size_t n = proto_encode(msg, sizeof(msg), opcode, 0, payload, len, NULL, 0);
+	struct iovec iov = {msg, n};
+	struct msghdr m = {.msg_iov = &iov, .msg_iovlen = 1};
+
+	memset(&ctl, 0, sizeof(ctl));
+	if (nfds) {
+		struct cmsghdr *h;
+
+		m.msg_control = ctl.buf;
+		m.msg_controllen = CMSG_SPACE((size_t)nfds * sizeof(int));
+		h = CMSG_FIRSTHDR(&m);
+		h->cmsg_level = SOL_SOCKET;
+		h->cmsg_type = SCM_RIGHTS;
+		h->cmsg_len = CMSG_LEN((size_t)nfds * sizeof(int));
+		memcpy(CMSG_DATA(h), fds, (size_t)nfds * sizeof(int));
+	}
+	if (!n || sendmsg(c->fd, &m, MSG_NOSIGNAL) != (ssize_t)n)
+		return 0;
+	return ++c->requests;
+}
+
 /* Move one whole message from buf to msg: true when there was one. */
 static bool take_message(struct client *c, struct proto_event *ev, int *ret)
 {

@@ -59,6 +59,12 @@ void client_close(struct client *c);
 /* Send one request; returns its request number, 0 on failure. */
 uint32_t client_send(struct client *c, uint16_t opcode, uint16_t flags, const void *payload,
 		     size_t len, const void *tail, size_t tail_len);
+/*
+ * Send one request (payload only, at most 4 KiB) with nfds descriptors
+ * (SCM_RIGHTS, at most 16): its request number, 0 on failure.
+ */
+uint32_t client_send_fds(struct client *c, uint16_t opcode, const void *payload, size_t len,
+			 const int *fds, int nfds);
 /* Send raw bytes as they are; 0 or -1. */
 int client_send_raw(struct client *c, const void *bytes, size_t len);
 

@@ -127,39 +127,9 @@ static void image_1to1(struct client *c, uint32_t id)
 	image(c, id, PROTO_FILTER_NEAREST, q);
 }
 
-/* Send a message with descriptors (SCM_RIGHTS): its request number, 0 on failure. */
-static uint32_t send_fds(struct client *c, uint16_t opcode, const void *payload, size_t len,
-			 const int *fds, int nfds)
-{
-	union {
-		struct cmsghdr h;
-		char buf[CMSG_SPACE(16 * sizeof(int))];
-	} ctl;
-	static uint8_t msg[4096];
-	size_t n = proto_encode(msg, sizeof(msg), opcode, 0, payload, len, NULL, 0);
-	struct iovec iov = {msg, n};
-	struct msghdr m = {.msg_iov = &iov, .msg_iovlen = 1};
-
-	memset(&ctl, 0, sizeof(ctl));
-	if (nfds) {
-		struct cmsghdr *h;
-
-		m.msg_control = ctl.buf;
-		m.msg_controllen = CMSG_SPACE((size_t)nfds * sizeof(int));
-		h = CMSG_FIRSTHDR(&m);
-		h->cmsg_level = SOL_SOCKET;
-		h->cmsg_type = SCM_RIGHTS;
-		h->cmsg_len = CMSG_LEN((size_t)nfds * sizeof(int));
-		memcpy(CMSG_DATA(h), fds, (size_t)nfds * sizeof(int));
-	}
-	if (!n || sendmsg(c->fd, &m, MSG_NOSIGNAL) != (ssize_t)n)
-		return 0;
-	return ++c->requests;
-}
-
 static uint32_t texture_memfd(struct client *c, const struct proto_texture_memfd *m, int fd)
 {
-	return send_fds(c, PROTO_TEXTURE_MEMFD, m, sizeof(*m), &fd, fd >= 0 ? 1 : 0);
+	return client_send_fds(c, PROTO_TEXTURE_MEMFD, m, sizeof(*m), &fd, fd >= 0 ? 1 : 0);
 }
 
 /* A memfd named name of size bytes holding data at offset, then sealed with seals. */
@@ -562,18 +532,18 @@ static void passed_descriptors_never_leak(void)
 		fds[i] = p[i % 2];
 	/* with messages that take none, up to the bound and past it, and too many at once */
 	for (int i = 0; i < 200; i++)
-		send_fds(c, PROTO_SYNC, &s, sizeof(s), fds, 1 + i % 16);
+		client_send_fds(c, PROTO_SYNC, &s, sizeof(s), fds, 1 + i % 16);
 	all_ok(c, "200 messages with descriptors they do not take");
 	during = count_fds(d.pid);
 	CHECK(during == before, "%d descriptors open after 200 messages with 1,700 of them, %d before",
 	      during, before);
 	/* a descriptor that came with a SYNC is not the next TEXTURE_MEMFD's */
-	send_fds(c, PROTO_SYNC, &s, sizeof(s), fds, 1);
+	client_send_fds(c, PROTO_SYNC, &s, sizeof(s), fds, 1);
 	memfd_refused(c, -1, PROTO_ERR_BAD_VALUE, "texture_memfd: no descriptor came with it",
 		      "the SYNC's descriptor taken");
 	/* and the connection goes with some still queued */
 	for (int i = 0; i < 3; i++)
-		send_fds(c, PROTO_SYNC, &s, sizeof(s), fds, 4);
+		client_send_fds(c, PROTO_SYNC, &s, sizeof(s), fds, 4);
 	client_close(c);
 	close(p[0]);
 	close(p[1]);
