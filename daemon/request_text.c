@@ -218,31 +218,40 @@ static bool no_engine(const struct request_env *env, struct client *c, uint16_t 
 	return true;
 }
 
-bool request_text(const struct request_env *env, struct client *c,
-		  const struct proto_request *req)
+/* One of the requests that draw nothing; its time counts against the turn (session.c). */
+static void carry_out(const struct request_env *env, struct client *c,
+		      const struct proto_request *req)
 {
-	if ((req->opcode == PROTO_FONT_OPEN || req->opcode == PROTO_FONT_MEMFD ||
-	     req->opcode == PROTO_FONT_CLOSE || req->opcode == PROTO_TEXT_MEASURE) &&
-	    no_engine(env, c, req->opcode))
-		return true;
+	uint64_t t0 = clock_now_ns();
+
 	switch (req->opcode) {
 	case PROTO_FONT_OPEN:
 		do_font_open(env, c, req);
-		return true;
+		break;
 	case PROTO_FONT_MEMFD:
 		do_font_memfd(env, c, &req->u.font_memfd);
-		return true;
+		break;
 	case PROTO_FONT_CLOSE:
 		if (!fonts_close(&c->fonts, req->u.font_close.id))
 			refuse_font(c, PROTO_FONT_CLOSE, PROTO_ERR_STATE, "font",
 				    req->u.font_close.id, "does not exist");
-		return true;
-	case PROTO_TEXT_MEASURE:
-		do_text_measure(env, c, req);
-		return true;
+		break;
 	default:
-		return false;
+		do_text_measure(env, c, req);
+		break;
 	}
+	c->turn_work += clock_now_ns() - t0;
+}
+
+bool request_text(const struct request_env *env, struct client *c,
+		  const struct proto_request *req)
+{
+	if (req->opcode != PROTO_FONT_OPEN && req->opcode != PROTO_FONT_MEMFD &&
+	    req->opcode != PROTO_FONT_CLOSE && req->opcode != PROTO_TEXT_MEASURE)
+		return false;
+	if (!no_engine(env, c, req->opcode))
+		carry_out(env, c, req);
+	return true;
 }
 
 static void job_end(struct client *c)
@@ -323,8 +332,16 @@ bool request_text_draw(const struct request_env *env, struct client *c,
 	bool done;
 	int err;
 
-	if (no_engine(env, c, req->opcode) || (!c->text.layout && !text_prepare(env, c, req)))
+	if (no_engine(env, c, req->opcode))
 		return true;
+	if (!c->text.layout) {
+		t0 = clock_now_ns();
+		done = !text_prepare(env, c, req);
+		c->turn_work += clock_now_ns() - t0;
+		left = c->turn_work < BAND_BUDGET ? BAND_BUDGET - c->turn_work : 1;
+		if (done)
+			return true;
+	}
 	request_draw_begin(env, c, req);
 	if (c->text.next == 0)
 		text_damage(c);

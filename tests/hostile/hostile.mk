@@ -10,6 +10,8 @@
 #   make check-valgrind   the integration and hostile tests with the daemon
 #                         under valgrind memcheck: any error or leak fails
 HOSTILE_TESTS  := $(wildcard tests/hostile/test_*.c)
+# The text one needs the daemon built with text (text/text.mk).
+HOSTILE_TESTS  := $(if $(HAVE_TEXT),$(HOSTILE_TESTS),$(filter-out tests/hostile/test_hostile_text.c,$(HOSTILE_TESTS)))
 HOSTILE_BIN    := $(HOSTILE_TESTS:tests/hostile/%.c=$(B)/tests/hostile/%)
 HOSTILE_DEPS   := $(B)/tests/hostile/probe.o $(B)/tests/hostile/attack.o $(INTEG_DEPS)
 # The generator of adversarial requests (tests/hostile/gen.c) serves its own test only.
@@ -23,6 +25,13 @@ $(B)/tests/hostile/%.o: CPPFLAGS += -Itests -Itests/integration \
 $(B)/tests/hostile/%: $(B)/tests/hostile/%.o $(HOSTILE_DEPS)
 	@mkdir -p $(dir $@)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
+
+# The text one times the engine's layouts in its own process too.
+ifeq ($(HAVE_TEXT),1)
+$(B)/tests/hostile/test_hostile_text: $(B)/tests/hostile/test_hostile_text.o $(HOSTILE_DEPS) \
+		$(TEXT_LIB)
+	$(CC) $(LDFLAGS) -o $@ $(filter %.o,$^) $(TEXT_LIB) $(PROTO_LIB) $(RASTER_LIB) $(TEXT_LIBS) -lm
+endif
 
 check: $(HOSTILE_BIN) $(SOAK_BIN) $(B)/rasterd
 

@@ -20,76 +20,14 @@
 #include "check.h"
 #include "attack.h"
 #include "probe.h"
+#include "attack_check.h"
 
 #define W 800
 #define H 480
-/* The bounds on the well-behaved client's frames, in ms, without ASan or valgrind. */
-#define FRAME_P99_MS 100.0
-#define FRAME_MAX_MS 250.0
-#define WELCOME_MS 100.0
 #define SIGTERM_MS 100.0
-/* Memory the daemon may keep after an attacker leaves, over its idle RSS. */
-#define RSS_SLACK_KB (8 << 10)
-/* How long an attacker may wait for its answer. */
-#define ANSWER_MS 60000
 
 static struct daemon d;
 static long idle_rss_kb;
-
-/* Stop the watch and check its figures against the bounds. */
-static void watch_check(struct watch *w, const char *what)
-{
-	struct watch_result r;
-	int ret = watch_finish(w, &r);
-
-	CHECK(ret == 0, "%s: the other client's frames stopped (%u frames, %u failed)", what,
-	      r.frames, r.failed);
-	printf("# %s: other client %u frames, p99 %.1f ms, max %.1f ms\n", what, r.frames, r.p99_ms,
-	       r.max_ms);
-	CHECK(r.p99_ms <= attack_scaled(FRAME_P99_MS), "%s: other client's p99 %.1f ms > %.0f ms",
-	      what, r.p99_ms, attack_scaled(FRAME_P99_MS));
-	CHECK(r.max_ms <= attack_scaled(FRAME_MAX_MS), "%s: other client's max %.1f ms > %.0f ms",
-	      what, r.max_ms, attack_scaled(FRAME_MAX_MS));
-}
-
-/* A new client's HELLO -> WELCOME now. */
-static void welcome_prompt(const char *what)
-{
-	double ms = attack_welcome_ms(&d);
-
-	CHECK(ms >= 0, "%s: a new client was not welcomed", what);
-	CHECK(ms <= attack_scaled(WELCOME_MS), "%s: HELLO -> WELCOME took %.1f ms > %.0f ms", what,
-	      ms, attack_scaled(WELCOME_MS));
-}
-
-/*
- * SYNC after the attack: SYNC_DONE within ANSWER_MS, each ERROR before it
- * being a LIMIT (the request refused at once) and nothing else.
- */
-static void answered(struct client *c, const char *what)
-{
-	struct attack_answer a;
-	int ret = attack_answered(c, ANSWER_MS, &a);
-
-	if (a.errors)
-		printf("# %s: ERROR %s: %s\n", what, proto_error_name(a.first_code), a.first_text);
-	CHECK(!a.other_code, "%s: refused with %s, not LIMIT", what,
-	      proto_error_name(a.other_code));
-	CHECK(ret == 0, "%s: no SYNC_DONE within %d ms", what, ANSWER_MS);
-	printf("# %s: answered in %.0f ms\n", what, a.ms);
-}
-
-/* The daemon's RSS once the attacker has left, against its idle RSS. */
-static void memory_returned(const char *what)
-{
-	long kb = attack_rss_after_kb(&d);
-
-	if (kb < 0)
-		return;
-	printf("# %s: RSS %ld kB after, idle %ld kB\n", what, kb, idle_rss_kb);
-	CHECK(kb <= idle_rss_kb + RSS_SLACK_KB, "%s: RSS %ld kB, idle %ld kB", what, kb,
-	      idle_rss_kb);
-}
 
 static uint32_t rng_state = 12345;
 
@@ -119,11 +57,11 @@ static void attack(const char *what, void (*send_attack)(struct client *c, uint3
 		return;
 	send_attack(c, n);
 	usleep(50000);
-	welcome_prompt(what);
+	welcome_prompt(&d, what, 0);
 	answered(c, what);
-	watch_check(&w, what);
+	watch_check(&w, what, 0);
 	client_close(c);
-	memory_returned(what);
+	memory_returned(&d, idle_rss_kb, what);
 }
 
 static void wide_segments(struct client *c, uint32_t n)
