@@ -3,12 +3,17 @@
  * rasterctl: draw on a rasterd display from the command line or from a
  * scene file, draw PNG files and texture meshes with them, show the
  * display's properties, save a snapshot as PNG, blank the display and set
- * its brightness, print the panel's events.
+ * its brightness, print the panel's events, open fonts, draw and measure
+ * text.
  */
 #include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "pngin.h"
 #include "pngout.h"
@@ -33,6 +38,7 @@ struct ctl {
 	struct origin *origins;
 	size_t norigins, cap;
 	bool drawn;		/* drawing not yet presented */
+	uint32_t font;		/* the font text uses without font=, 0 before the first */
 	int64_t frame;		/* last frame presented, 0 if none */
 	int status;		/* exit status */
 };
@@ -94,7 +100,26 @@ static void usage(FILE *f)
 	      "  brightness PERCENT        the backlight's brightness, 0 .. 100\n"
 	      "  events [COUNT]            print the panel's button and power events, a\n"
 	      "                            line each, until COUNT of them (default: until\n"
-	      "                            SIGINT or SIGTERM)\n"
+	      "                            SIGINT or SIGTERM)\n",
+	      f);
+	fputs("  font ID PATH|--match PATTERN|--data FILE [--index N]\n"
+	      "                            open font ID (1 .. 4294967294): a file the daemon\n"
+	      "                            reads, what its fontconfig matches (\"DejaVu\n"
+	      "                            Sans:bold\"), or a file rasterctl sends; N the\n"
+	      "                            face of a collection. Later text uses it\n"
+	      "  font-close ID             close font ID\n"
+	      "  text X Y STRING [size=PX] [align=start|center|end|left|right]\n"
+	      "       [baseline=alphabetic|top|middle|bottom] [direction=auto|ltr|rtl]\n"
+	      "       [rotate=DEGREES] [font=ID] [fallback=ID] [hinting=none|light]\n"
+	      "       [language=TAG]\n"
+	      "                            draw a line of UTF-8 text in the colour, its\n"
+	      "                            origin at X Y (size 16, start, alphabetic, auto,\n"
+	      "                            upright, unhinted; rotate clockwise; the font\n"
+	      "                            last opened, else the daemon's sans-serif)\n"
+	      "  measure X Y STRING [OPTIONS as text]\n"
+	      "                            print what text would cover, drawing nothing:\n"
+	      "                            advance AX AY ink X0 Y0 X1 Y1 ascent A descent D\n"
+	      "                            gap G glyphs N\n"
 	      "  and every scene command: color, aa, stroke, fill-rule, clip, polyline,\n"
 	      "  polygon, segments, polygons, layer, depth, cleardepth, method, sync\n"
 	      "  (see SCENE.md).\n"
@@ -281,6 +306,8 @@ static int exec_state(struct ctl *ctl, const struct scene_cmd *c)
 		return rd_blank(conn, c->u.blank);
 	case SCENE_BRIGHTNESS:
 		return rd_set_brightness(conn, c->u.percent);
+	case SCENE_FONT_CLOSE:
+		return rd_font_close(conn, c->u.font.id);
 	default:
 		return exec_buffers(ctl, c);
 	}
@@ -370,6 +397,151 @@ static int exec_texture(struct ctl *ctl, const struct scene_cmd *c,
 	return ret < 0 ? ret : rd_free_texture(ctl->conn, id);
 }
 
+/* Where a complaint about a command comes from: FILE:LINE, else rasterctl. */
+static void complain_at(const char *file, unsigned line)
+{
+	if (file)
+		fprintf(stderr, "%s:%u: ", file, line);
+	else
+		fputs("rasterctl: ", stderr);
+}
+
+/*
+ * The bytes of a font file for --data, in *bytes (malloc'd) and *len: 0,
+ * or 1 when it cannot be read or is no regular file of 1 ..
+ * RD_MAX_FONT_BYTES bytes (reported).
+ */
+static int read_font(const char *path, const char *file, unsigned line, void **bytes,
+		     size_t *len)
+{
+	int fd = open(path, O_RDONLY | O_CLOEXEC);
+	struct stat st;
+	const char *why = NULL;
+	ssize_t n = 0;
+	size_t done = 0;
+
+	*bytes = NULL;
+	if (fd < 0 || fstat(fd, &st) < 0)
+		why = strerror(errno);
+	else if (!S_ISREG(st.st_mode))
+		why = "not a regular file";
+	else if (st.st_size == 0 || (uint64_t)st.st_size > RD_MAX_FONT_BYTES)
+		why = "a font file is 1 byte .. 64 MiB";
+	else if (!(*bytes = malloc((size_t)st.st_size)))
+		why = strerror(ENOMEM);
+	while (!why && done < (size_t)st.st_size &&
+	       (n = read(fd, (uint8_t *)*bytes + done, (size_t)st.st_size - done)) > 0)
+		done += (size_t)n;
+	if (!why && done < (size_t)st.st_size)
+		why = n < 0 ? strerror(errno) : "the file shrank while read";
+	if (fd >= 0)
+		close(fd);
+	*len = done;
+	if (!why)
+		return 0;
+	complain_at(file, line);
+	fprintf(stderr, "%s: %s\n", path, why);
+	free(*bytes);
+	*bytes = NULL;
+	return 1;
+}
+
+/*
+ * font: a path made absolute (the daemon's working directory is not
+ * ours), a pattern, or a file's bytes. 0, 1 (reported) or a fatal error.
+ */
+static int exec_font(struct ctl *ctl, const struct scene_cmd *c, const char *file,
+		     unsigned line)
+{
+	char abs[PATH_MAX];
+	const char *path = c->text;
+	void *bytes;
+	size_t len;
+	int ret;
+
+	if (c->u.font.kind == SCENE_FONT_MATCH) {
+		ret = rd_font_match(ctl->conn, c->u.font.id, c->text);
+	} else if (c->u.font.kind == SCENE_FONT_DATA) {
+		if (read_font(c->text, file, line, &bytes, &len))
+			return 1;
+		ret = rd_font_data(ctl->conn, c->u.font.id, bytes, len, c->u.font.index);
+		free(bytes);
+	} else {
+		if (path[0] != '/' && !(path = realpath(c->text, abs))) {
+			complain_at(file, line);
+			fprintf(stderr, "%s: %s\n", c->text, strerror(errno));
+			return 1;
+		}
+		ret = rd_font_open(ctl->conn, c->u.font.id, path, c->u.font.index);
+	}
+	if (ret == -EINVAL) {
+		complain_at(file, line);
+		fprintf(stderr, "%s: a font's path is at most %u bytes\n", path, RD_MAX_FONT_NAME);
+		return 1;
+	}
+	if (ret == 0)
+		ctl->font = c->u.font.id;
+	return ret;
+}
+
+/* The extents as `measure` prints them, a line. */
+static void print_extents(const struct rd_text_extents *e)
+{
+	fputs("advance ", stdout);
+	print_double(e->advance_x, ' ');
+	print_double(e->advance_y, ' ');
+	fputs("ink ", stdout);
+	print_double(e->ink_x0, ' ');
+	print_double(e->ink_y0, ' ');
+	print_double(e->ink_x1, ' ');
+	print_double(e->ink_y1, ' ');
+	fputs("ascent ", stdout);
+	print_double(e->ascent, ' ');
+	fputs("descent ", stdout);
+	print_double(e->descent, ' ');
+	fputs("gap ", stdout);
+	print_double(e->line_gap, ' ');
+	printf("glyphs %u\n", e->glyphs);
+	fflush(stdout);
+}
+
+/*
+ * text and measure, in the font last opened unless font= says; before any
+ * font, the daemon's match for SCENE_DEFAULT_PATTERN, opened once. A
+ * refused measure is reported at once, as tessellate is.
+ */
+static int exec_text(struct ctl *ctl, const struct scene_cmd *c, const char *file,
+		     unsigned line)
+{
+	struct rd_text_style s = c->u.text.style;
+	struct rd_text_extents e;
+	int ret = 0;
+
+	s.language = c->u.text.language[0] ? c->u.text.language : NULL;
+	if (!s.font && !ctl->font) {
+		ret = rd_font_match(ctl->conn, SCENE_DEFAULT_FONT, SCENE_DEFAULT_PATTERN);
+		ctl->font = SCENE_DEFAULT_FONT;
+	}
+	if (!s.font)
+		s.font = ctl->font;
+	if (ret < 0)
+		return ret;
+	if (c->op == SCENE_TEXT) {
+		ctl->drawn = true;
+		return rd_text(ctl->conn, c->u.text.x, c->u.text.y, c->text, c->text_len, &s);
+	}
+	ret = rd_text_measure(ctl->conn, c->u.text.x, c->u.text.y, c->text, c->text_len, &s, &e);
+	if (ret < 0 && ret != -ECONNRESET && ret != -EPROTO) {
+		complain_at(file, line);
+		fprintf(stderr, "measure refused: %s\n", strerror(-ret));
+		ctl->status = 1;
+		return 0;
+	}
+	if (ret == 0)
+		print_extents(&e);
+	return ret;
+}
+
 /*
  * Carry out one command: 0, 1 (reported: the run stops) or a fatal error.
  * A PNG it names is read before anything is sent.
@@ -392,6 +564,10 @@ static int exec_cmd(struct ctl *ctl, const struct scene_cmd *c, const char *file
 		ret = ctl_sync(ctl);
 	else if (c->op == SCENE_TESSELLATE)
 		ret = ctl_tessellate(ctl, c, file, line);
+	else if (c->op == SCENE_FONT)
+		ret = exec_font(ctl, c, file, line);
+	else if (c->op == SCENE_TEXT || c->op == SCENE_MEASURE)
+		ret = exec_text(ctl, c, file, line);
 	else if (c->file)
 		ret = exec_texture(ctl, c, &img);
 	else
@@ -462,7 +638,7 @@ static const char *format_name(uint32_t format)
 static void print_caps(uint32_t caps)
 {
 	static const char *const names[] = {"layers",  "snapshot", "mesh",    "tessellate",
-					    "texture", "blend",	   "buffers", "panel"};
+					    "texture", "blend",	   "buffers", "panel", "text"};
 	uint32_t known = (1u << (sizeof(names) / sizeof(names[0]))) - 1;
 
 	fputs("caps     ", stdout);
@@ -706,7 +882,8 @@ int main(int argc, char **argv)
 	}
 	for (; ret == 0 && i < argc; i = j) {
 		for (j = i + 1; j < argc && (!is_command(argv[j]) ||
-					    (j == i + 1 && scene_is_argument(argv[i], argv[j])));
+					    scene_is_argument((const char *const *)argv + i,
+							      (size_t)(j - i)));
 		     j++)
 			;
 		ret = run_command(&ctl, argv + i, j - i, (unsigned)i);

@@ -29,7 +29,7 @@ $(B)/tests/test_png: $(B)/client/rasterctl/pngin.o
 $(B)/tests/test_png: TEST_LDLIBS = $(PNG_LIBS) $(ZLIB_LIBS)
 
 $(B)/rasterctl: $(RASTERCTL_OBJ) $(RASTERCTL_LIB) $(CLIENT_A)
-	$(CC) $(LDFLAGS) -o $@ $^ $(PNG_LIBS)
+	$(CC) $(LDFLAGS) -o $@ $^ $(PNG_LIBS) -lm
 
 all: $(B)/rasterctl
 

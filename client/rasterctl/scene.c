@@ -632,6 +632,188 @@ static int parse_flood(const char *const *args, size_t n, struct scene_cmd *cmd,
 	return 0;
 }
 
+/* A font id of the scene: 1 .. SCENE_DEFAULT_FONT - 1. */
+static int parse_font_id(const char *s, uint32_t *id, char *why)
+{
+	if (!parse_u32(s, id) || *id == 0 || *id == SCENE_DEFAULT_FONT)
+		return problem(why, "font id must be 1 .. 4294967294: '%.24s'", s);
+	return 0;
+}
+
+/* A string owned by cmd: a line of text, or a font's path, pattern or file. */
+static int take_text(const char *s, struct scene_cmd *cmd)
+{
+	cmd->text = strdup(s);
+	cmd->text_len = strlen(s);
+	return cmd->text ? 0 : -ENOMEM;
+}
+
+static const char *const font_kind_what[] = {"path", "pattern", "file"};
+
+/* ID PATH [--index N] | ID --match PATTERN | ID --data FILE [--index N] */
+static int parse_font(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
+{
+	enum scene_font_kind kind = SCENE_FONT_PATH;
+	size_t i = 1;
+
+	if (n < 2)
+		return problem(why, "expected ID PATH, ID --match PATTERN or ID --data FILE");
+	if (parse_font_id(args[0], &cmd->u.font.id, why))
+		return -EINVAL;
+	if (!strcmp(args[1], "--match") || !strcmp(args[1], "--data")) {
+		kind = args[1][2] == 'm' ? SCENE_FONT_MATCH : SCENE_FONT_DATA;
+		if (n < 3)
+			return problem(why, "%s needs a %s", args[1], font_kind_what[kind]);
+		i = 2;
+	} else if (args[1][0] == '-') {
+		return problem(why, "unknown option '%.24s' (--match, --data)", args[1]);
+	}
+	cmd->u.font.kind = kind;
+	if (!*args[i])
+		return problem(why, "the font's %s is empty", font_kind_what[kind]);
+	if (kind != SCENE_FONT_DATA && strlen(args[i]) > RD_MAX_FONT_NAME)
+		return problem(why, "a font's %s is at most %u bytes", font_kind_what[kind],
+			       RD_MAX_FONT_NAME);
+	if (i + 1 < n && !strcmp(args[i + 1], "--index")) {
+		if (kind == SCENE_FONT_MATCH)
+			return problem(why, "--index goes with a path or --data, not --match");
+		if (i + 2 >= n || !parse_u32(args[i + 2], &cmd->u.font.index))
+			return problem(why, "--index needs a face number (0 .. 4294967295)");
+		i += 2;
+	}
+	if (i + 1 < n)
+		return problem(why, "unexpected '%.40s' after the font's %s", args[i + 1],
+			       font_kind_what[kind]);
+	return take_text(args[kind == SCENE_FONT_PATH ? 1 : 2], cmd);
+}
+
+static int parse_font_close(const char *const *args, size_t n, struct scene_cmd *cmd,
+			    char *why)
+{
+	if (expect_args(n, 1, 1, why))
+		return -EINVAL;
+	return parse_font_id(args[0], &cmd->u.font.id, why);
+}
+
+static const char *const align_names[] = {"start", "center", "end", "left", "right"};
+#define ALIGN_LIST "start, center, end, left, right"
+static const char *const baseline_names[] = {"alphabetic", "top", "middle", "bottom"};
+#define BASELINE_LIST "alphabetic, top, middle, bottom"
+static const char *const direction_names[] = {"auto", "ltr", "rtl"};
+#define DIRECTION_LIST "auto, ltr, rtl"
+static const char *const hinting_names[] = {"none", "light"};
+#define HINTING_LIST "none, light"
+#define TEXT_OPTIONS "size=, align=, baseline=, direction=, rotate=, font=, fallback=, " \
+		     "hinting= or language="
+
+/* The matrix that turns text by deg degrees clockwise on screen: exact at quarter turns. */
+static void rotation(double deg, double m[4])
+{
+	static const double quarter[4][2] = {{0, 1}, {1, 0}, {0, -1}, {-1, 0}};
+	double r = fmod(deg, 360), sn, cs;
+
+	if (r < 0)
+		r += 360;
+	if (fmod(r, 90) == 0) {
+		sn = quarter[(int)(r / 90)][0];
+		cs = quarter[(int)(r / 90)][1];
+	} else {
+		sn = sin(r * (PI / 180));
+		cs = cos(r * (PI / 180));
+	}
+	m[0] = cs;
+	m[1] = -sn;
+	m[2] = sn;
+	m[3] = cs;
+}
+
+/* A BCP 47 tag as the wire holds it: 1 .. 7 letters, digits and '-'. */
+static int parse_language(const char *v, char out[8], char *why)
+{
+	size_t len = strlen(v);
+
+	for (size_t i = 0; i < len && len < 8; i++)
+		if (!isalnum((unsigned char)v[i]) && v[i] != '-')
+			len = 8;
+	if (len == 0 || len >= 8)
+		return problem(why, "language is a tag of 1 .. 7 letters, digits and '-' "
+			       "(ar, hi, zh-Hant): '%.24s'", v);
+	memcpy(out, v, len + 1);
+	return 0;
+}
+
+/* One name of names (count n, listed in list) as the enum *out. */
+static int parse_text_name(const char *key, const char *v, const char *const *names, unsigned n,
+			   const char *list, unsigned *out, char *why)
+{
+	if (!parse_name(v, names, n, out))
+		return problem(why, "unknown %s '%.24s' (%s)", key, v, list);
+	return 0;
+}
+
+static int parse_text_option(const char *word, struct scene_cmd *cmd, char *why)
+{
+	struct rd_text_style *s = &cmd->u.text.style;
+	const char *v;
+	unsigned k = 0;
+	double deg;
+	int ret = 0;
+
+	if ((v = key_value(word, "size"))) {
+		if (!parse_coord(v, &s->size) || !(s->size > 0) || s->size > RD_MAX_TEXT_SIZE)
+			return problem(why, "size must be > 0 and at most 4096 px: '%.40s'", v);
+	} else if ((v = key_value(word, "rotate"))) {
+		if (!parse_coord(v, &deg))
+			return problem(why, "rotate takes degrees, a finite number: '%.40s'", v);
+		rotation(deg, s->m);
+	} else if ((v = key_value(word, "font"))) {
+		ret = parse_font_id(v, &s->font, why);
+	} else if ((v = key_value(word, "fallback"))) {
+		ret = parse_font_id(v, &s->fallback, why);
+	} else if ((v = key_value(word, "language"))) {
+		ret = parse_language(v, cmd->u.text.language, why);
+	} else if ((v = key_value(word, "align"))) {
+		ret = parse_text_name("align", v, align_names, 5, ALIGN_LIST, &k, why);
+		s->align = (enum rd_text_align)k;
+	} else if ((v = key_value(word, "baseline"))) {
+		ret = parse_text_name("baseline", v, baseline_names, 4, BASELINE_LIST, &k, why);
+		s->baseline = (enum rd_text_baseline)k;
+	} else if ((v = key_value(word, "direction"))) {
+		ret = parse_text_name("direction", v, direction_names, 3, DIRECTION_LIST, &k, why);
+		s->direction = (enum rd_text_direction)k;
+	} else if ((v = key_value(word, "hinting"))) {
+		ret = parse_text_name("hinting", v, hinting_names, 2, HINTING_LIST, &k, why);
+		s->hinting = (enum rd_text_hinting)k;
+	} else {
+		return problem(why, "expected " TEXT_OPTIONS ", got '%.40s'", word);
+	}
+	return ret;
+}
+
+/*
+ * X Y STRING [KEY=VALUE ...], text and measure: the format's defaults are
+ * rd_text_style_default()'s (size 16, upright, start, alphabetic, auto,
+ * unhinted), the font the one last opened (0 here).
+ */
+static int parse_text(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
+{
+	double v[2];
+
+	if (n < 3)
+		return problem(why, "expected X Y STRING [" TEXT_OPTIONS "]");
+	if (parse_coords(args, 2, v, why))
+		return -EINVAL;
+	cmd->u.text.x = v[0];
+	cmd->u.text.y = v[1];
+	cmd->u.text.style = (struct rd_text_style){.size = 16, .m = {1, 0, 0, 1}};
+	if (strlen(args[2]) > RD_MAX_TEXT)
+		return problem(why, "text is longer than %u bytes", RD_MAX_TEXT);
+	for (size_t i = 3; i < n; i++)
+		if (parse_text_option(args[i], cmd, why) < 0)
+			return -EINVAL;
+	return take_text(args[2], cmd);
+}
+
 static const char *const method_names[] = {"scanline", "tessellate"};
 
 static int parse_method(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
@@ -1001,6 +1183,10 @@ static const struct {
 	{"blank", SCENE_BLANK, parse_blank},
 	{"unblank", SCENE_BLANK, parse_nothing},
 	{"brightness", SCENE_BRIGHTNESS, parse_brightness},
+	{"font", SCENE_FONT, parse_font},
+	{"font-close", SCENE_FONT_CLOSE, parse_font_close},
+	{"text", SCENE_TEXT, parse_text},
+	{"measure", SCENE_MEASURE, parse_text},
 };
 
 #define NCOMMANDS (sizeof(commands) / sizeof(commands[0]))
@@ -1018,10 +1204,18 @@ bool scene_is_command(const char *word)
 	return find_command(word) >= 0;
 }
 
-bool scene_is_argument(const char *cmd, const char *word)
+bool scene_is_argument(const char *const *words, size_t pos)
 {
+	const char *cmd = words[0], *word = words[pos];
 	unsigned k;
 
+	if (!strcmp(cmd, "text") || !strcmp(cmd, "measure"))
+		return pos == 3;
+	if (!strcmp(cmd, "font"))
+		return pos == 2 || (pos == 3 && (!strcmp(words[2], "--match") ||
+						 !strcmp(words[2], "--data")));
+	if (pos != 1)
+		return false;
 	if (!strcmp(cmd, "method"))
 		return parse_name(word, method_names, 2, &k);
 	if (!strcmp(cmd, "freebuffers"))
@@ -1038,7 +1232,10 @@ void scene_cmd_finish(struct scene_cmd *cmd)
 	free(cmd->vertices);
 	free(cmd->indices);
 	free(cmd->file);
+	free(cmd->text);
 	cmd->file = NULL;
+	cmd->text = NULL;
+	cmd->text_len = 0;
 	cmd->pts = NULL;
 	cmd->counts = NULL;
 	cmd->vertices = NULL;
@@ -1085,38 +1282,68 @@ static int push_word(struct words *w, const char *word)
 	return 0;
 }
 
-/* Split line into words in place; '|' is a word of its own. */
-static int split_words(char *line, struct words *w)
+/*
+ * A quoted word from s (after its opening quote) unescaped in place: where
+ * the rest of the line starts, or NULL when the quote is not closed or
+ * something other than a blank, '|' or '#' follows it.
+ */
+static char *unquote(char *s)
+{
+	char *d = s;
+
+	while (*s && *s != '"') {
+		if (*s == '\\' && (s[1] == '"' || s[1] == '\\'))
+			s++;
+		*d++ = *s++;
+	}
+	if (*s != '"' || (s[1] && !isspace((unsigned char)s[1]) && s[1] != '|' && s[1] != '#'))
+		return NULL;
+	*d = '\0';
+	return s + 1;
+}
+
+/*
+ * Split line into words in place, up to a '#' outside quotes; '|' is a
+ * word of its own. 0, -EINVAL (why says it) or -ENOMEM.
+ */
+static int split_words(char *line, struct words *w, char *why)
 {
 	static const char *const bar = "|";
 	char *s = line;
 
-	while (*s) {
+	while (*s && *s != '#') {
 		if (isspace((unsigned char)*s)) {
 			*s++ = '\0';
 			continue;
 		}
-		if (push_word(w, *s == '|' ? bar : s) < 0)
+		if (push_word(w, *s == '|' ? bar : *s == '"' ? s + 1 : s) < 0)
 			return -ENOMEM;
 		if (*s == '|') {
 			*s++ = '\0';
 			continue;
 		}
-		while (*s && !isspace((unsigned char)*s) && *s != '|')
+		if (*s == '"') {
+			s = unquote(s + 1);
+			if (!s)
+				return problem(why, "a quote is not closed, or a word runs on "
+					       "after it");
+			continue;
+		}
+		while (*s && !isspace((unsigned char)*s) && *s != '|' && *s != '#' && *s != '"')
 			s++;
+		if (*s == '"')
+			return problem(why, "a quote inside a word: quote the whole word");
 	}
+	*s = '\0';
 	return 0;
 }
 
 int scene_parse_line(char *line, struct scene_cmd *cmd, char why[SCENE_WHY_MAX])
 {
 	struct words w = { 0 };
-	char *hash = strchr(line, '#');
 	int ret;
 
-	if (hash)
-		*hash = '\0';
-	ret = split_words(line, &w);
+	ret = split_words(line, &w, why);
 	if (ret == 0 && w.n)
 		ret = scene_parse_words(w.v, w.n, cmd, why);
 	free(w.v);

@@ -53,7 +53,22 @@ enum scene_op {
 	SCENE_FLOOD,
 	SCENE_BLANK,		/* blank and unblank */
 	SCENE_BRIGHTNESS,
+	SCENE_FONT,		/* a font opened by path, pattern or the bytes of a file (text) */
+	SCENE_FONT_CLOSE,
+	SCENE_TEXT,		/* a line of text (text, text_len) */
+	SCENE_MEASURE,		/* its extents printed, nothing drawn */
 };
+
+/* Where a font comes from: the daemon's file, its fontconfig, or a file rasterctl reads. */
+enum scene_font_kind { SCENE_FONT_PATH, SCENE_FONT_MATCH, SCENE_FONT_DATA };
+
+/*
+ * The font id text uses before any `font` command (and without font=):
+ * rasterctl opens SCENE_DEFAULT_PATTERN as it; the ids of `font` are
+ * 1 .. SCENE_DEFAULT_FONT - 1.
+ */
+#define SCENE_DEFAULT_FONT 0xffffffffu
+#define SCENE_DEFAULT_PATTERN "sans-serif"
 
 /*
  * The texture id `image` draws a file through (made, drawn, freed); the
@@ -135,8 +150,23 @@ struct scene_cmd {
 		} flood;
 		bool blank;				/* blank: true, unblank: false */
 		uint32_t percent;			/* brightness, 0 .. 100 */
+		struct {
+			uint32_t id, index;		/* font-close: id only */
+			enum scene_font_kind kind;	/* text: the path, pattern or file */
+		} font;
+		/*
+		 * text, measure: style.font 0 for the font last opened;
+		 * style.language is NULL, language holds the tag ("" none).
+		 */
+		struct {
+			double x, y;
+			struct rd_text_style style;
+			char language[8];
+		} text;
 	} u;
 	char *file;			/* image, texture: the PNG file's path */
+	char *text;			/* text, measure: UTF-8; font: path, pattern or file */
+	size_t text_len;		/* bytes of text, NUL not counted */
 	struct rd_dpoint *pts; /* polyline, polygon(s), motion, segments' ends */
 	uint32_t npts;
 	uint32_t *counts;		/* polygon, tessellate, motion: points per contour; polygons: per polygon */
@@ -159,8 +189,11 @@ int scene_parse_words(const char *const *words, size_t n, struct scene_cmd *cmd,
 		      char why[SCENE_WHY_MAX]);
 
 /*
- * Parse one line of a scene file; line is modified. Returns 1 for a command,
- * 0 for a blank or comment line, or a negative errno as scene_parse_words().
+ * Parse one line of a scene file; line is modified. Words are separated by
+ * blanks; a word may be quoted ("DejaVu Sans:bold", "Hello, world"), \"
+ * and \\ standing for " and \ inside it; '#' outside quotes starts a
+ * comment. Returns 1 for a command, 0 for a blank or comment line, or a
+ * negative errno as scene_parse_words() (-EINVAL for a quote left open).
  */
 int scene_parse_line(char *line, struct scene_cmd *cmd, char why[SCENE_WHY_MAX]);
 
@@ -168,13 +201,15 @@ int scene_parse_line(char *line, struct scene_cmd *cmd, char why[SCENE_WHY_MAX])
 bool scene_is_command(const char *word);
 
 /*
- * Whether word, as the first argument of the command named cmd, is one of
- * its names that also name a command ("method tessellate", "freebuffers
- * stencil", "accum accum") or is its file ("image FILE", whatever FILE is called): where
- * commands follow each other unseparated, as on rasterctl's command line,
- * it is that argument and starts no command.
+ * Whether words[pos] (pos >= 1), following words[0 .. pos - 1] of the
+ * command named words[0], is its argument whatever it says: one of its
+ * names that also name a command as its first ("method tessellate",
+ * "freebuffers stencil", "accum accum"), a file ("image FILE", "font ID
+ * FILE", "font ID --match PATTERN"), or text ("text X Y STRING"). Where
+ * commands follow each other unseparated, as on rasterctl's command
+ * line, such a word starts no command.
  */
-bool scene_is_argument(const char *cmd, const char *word);
+bool scene_is_argument(const char *const *words, size_t pos);
 
 /* Free what a successful parse allocated. */
 void scene_cmd_finish(struct scene_cmd *cmd);

@@ -122,12 +122,13 @@ static void test_accum(void)
 	CHECK(refused_because("accum accum nan", "finite") && refused_because("accum accum 1e39", "finite"),
 	      "NaN, past float: %s", why);
 	CHECK(refused_because("accum return", "arguments"), "no value: %s", why);
-	CHECK(scene_is_argument("accum", "accum") && scene_is_argument("accum", "return") &&
-		      !scene_is_argument("accum", "clear"),
+	CHECK(scene_is_argument((const char *const[]){"accum", "accum"}, 1) &&
+		      scene_is_argument((const char *const[]){"accum", "return"}, 1) &&
+		      !scene_is_argument((const char *const[]){"accum", "clear"}, 1),
 	      "accum's op names are its argument on the command line");
-	CHECK(scene_is_argument("freebuffers", "stencil") &&
-		      scene_is_argument("freebuffers", "mask") &&
-		      !scene_is_argument("freebuffers", "flood"),
+	CHECK(scene_is_argument((const char *const[]){"freebuffers", "stencil"}, 1) &&
+		      scene_is_argument((const char *const[]){"freebuffers", "mask"}, 1) &&
+		      !scene_is_argument((const char *const[]){"freebuffers", "flood"}, 1),
 	      "so are freebuffers' buffers");
 	CHECK(scene_is_command("stencil") && scene_is_command("clearstencil") &&
 		      scene_is_command("mask") && scene_is_command("clearmask") &&

@@ -141,10 +141,12 @@ static void test_tessellate(void)
 		      scene_is_command("cleardepth") && scene_is_command("freebuffers") &&
 		      scene_is_command("method"),
 	      "the new commands are commands");
-	CHECK(scene_is_argument("method", "tessellate") && scene_is_argument("freebuffers", "depth"),
+	CHECK(scene_is_argument((const char *const[]){"method", "tessellate"}, 1) &&
+		      scene_is_argument((const char *const[]){"freebuffers", "depth"}, 1),
 	      "the names that are commands too are arguments after method and freebuffers");
-	CHECK(!scene_is_argument("method", "depth") && !scene_is_argument("color", "depth") &&
-		      !scene_is_argument("freebuffers", "tessellate"),
+	CHECK(!scene_is_argument((const char *const[]){"method", "depth"}, 1) &&
+		      !scene_is_argument((const char *const[]){"color", "depth"}, 1) &&
+		      !scene_is_argument((const char *const[]){"freebuffers", "tessellate"}, 1),
 	      "but no other command's");
 }
 

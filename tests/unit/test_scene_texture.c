@@ -72,9 +72,11 @@ static void test_image(void)
 	CHECK(refused("image a.png 1 2 3 nan", "finite"), "NaN: %s", why);
 	CHECK(refused("image a.png 1 2 1e999 4", "finite"), "past double: %s", why);
 	CHECK(refused("image a.png x 2", "finite"), "a word: %s", why);
-	CHECK(scene_is_argument("image", "clear") && scene_is_argument("image", "present"),
+	CHECK(scene_is_argument((const char *const[]){"image", "clear"}, 1) &&
+		      scene_is_argument((const char *const[]){"image", "present"}, 1),
 	      "image's first word is its file, whatever it is called");
-	CHECK(!scene_is_argument("texture", "clear"), "texture's first word is its id");
+	CHECK(!scene_is_argument((const char *const[]){"texture", "clear"}, 1),
+	      "texture's first word is its id");
 }
 
 static void test_texture_commands(void)
