@@ -42,3 +42,8 @@ install: install-rasterctl
 install-rasterctl: $(B)/rasterctl
 	install -d $(DESTDIR)$(BINDIR)
 	install -m 0755 $(B)/rasterctl $(DESTDIR)$(BINDIR)/rasterctl
+
+# The text integration test drives the daemon through the library and runs rasterctl.
+$(B)/tests/integration/test_daemon_librasterd_text.o: CPPFLAGS += \
+	-DRASTERCTL_BIN='"$(abspath $(B)/rasterctl)"'
+$(B)/tests/integration/test_daemon_librasterd_text: $(B)/librasterd.a | $(B)/rasterctl
