@@ -4,8 +4,8 @@
  *
  * A connection batches drawing commands in a send buffer and writes them
  * when the buffer is full and on rd_present(), rd_sync(), rd_snapshot(),
- * rd_tessellate(), rd_stats() and rd_flush(); drawing calls make no system call of their
- * own. Commands draw
+ * rd_tessellate(), rd_stats(), rd_text_measure(), the calls that pass a
+ * memfd and rd_flush(); drawing calls make no system call of their own. Commands draw
  * into the connection's layer, which keeps its pixels between frames; a
  * frame reaches the screen only when rd_present() publishes it.
  *
@@ -18,7 +18,7 @@
  *
  * Requests are numbered 1, 2, 3 ... per connection, the handshake being
  * request 1; every drawing, state, layer, present, sync, snapshot,
- * tessellate, stats, subscribe, blank and brightness call that returns 0
+ * tessellate, stats, subscribe, blank, brightness, font and text call that returns 0
  * (or a frame number) is exactly one request, so a program
  * can match a reported request number to its own call (rd_last_request()).
  * rd_texture() and rd_texture_update() are the exceptions: one request per
@@ -916,18 +916,21 @@ RD_EXPORT int rd_font_match(struct rd_conn *conn, uint32_t id, const char *patte
  * Open font id from len bytes of font data in the client's memory, for a
  * daemon that cannot read the client's files: they are copied into a
  * memfd sealed against shrinking, growing and writing, passed with the
- * request (rd_font_memfd), and closed on the client's side. -EINVAL: id 0,
- * NULL bytes, len 0 or over RD_MAX_FONT_BYTES; -errno when the memfd
- * cannot be made.
+ * request (rd_font_memfd), and closed on the client's side, so that the
+ * daemon maps them and nothing else can change them. -EINVAL: id 0, NULL
+ * bytes, len 0 or over RD_MAX_FONT_BYTES (nothing is copied then); -errno
+ * when the memfd cannot be made or written (-ENOMEM, -EMFILE, ...).
  */
 RD_EXPORT int rd_font_data(struct rd_conn *conn, uint32_t id, const void *bytes, size_t len,
 			   uint32_t index);
 
 /*
  * Open font id from bytes [offset, offset + length) of fd, a memfd that
- * carries F_SEAL_SHRINK and F_SEAL_WRITE (the daemon refuses any other);
- * fd is duplicated for the request, the caller keeps its own. -EINVAL: id
- * 0, fd < 0, length 0 or over RD_MAX_FONT_BYTES.
+ * carries F_SEAL_SHRINK and F_SEAL_WRITE (the daemon refuses any other,
+ * and a range past its end); the descriptor is passed with the request as
+ * rd_texture_memfd() passes its own (what was queued is flushed first),
+ * the caller keeps its own and may close it after this call. -EINVAL: id
+ * 0, fd < 0, length 0 or over RD_MAX_FONT_BYTES; -EBADF: fd not open.
  */
 RD_EXPORT int rd_font_memfd(struct rd_conn *conn, uint32_t id, int fd, uint64_t offset,
 			    uint64_t length, uint32_t index);
@@ -958,9 +961,12 @@ enum rd_text_hinting { RD_HINT_NONE, RD_HINT_LIGHT };
  * no fallback, size 16, upright (m = {1, 0, 0, 1}), start, alphabetic,
  * auto direction, unhinted, no language. m maps the laid-out line about
  * its origin (m = {cos a, -sin a, sin a, cos a} turns it by a clockwise
- * on the y-down screen); size times m's larger scale must stay within
- * RD_MAX_TEXT_SIZE. language is a BCP 47 tag of at most 7 bytes ("ar",
- * "hi") or NULL.
+ * on the y-down screen); size times m's larger singular value must stay
+ * within RD_MAX_TEXT_SIZE (the daemon refuses more, RD_REFUSED_LIMIT:
+ * -E2BIG from rd_sync(), and a matrix that scales the size to 0,
+ * RD_REFUSED_VALUE). language is a BCP 47 tag of at most 7 letters,
+ * digits and '-' ("ar", "hi", "zh-Hant"; it guides the shaping of scripts
+ * whose glyphs differ by language) or NULL for none.
  */
 struct rd_text_style {
 	uint32_t font;
@@ -982,9 +988,11 @@ RD_EXPORT struct rd_text_style rd_text_style_default(uint32_t font);
  * (exact antialiasing whatever rd_set_aa() says). The daemon shapes it
  * (kerning, ligatures, combining marks, right-to-left runs), and refuses
  * invalid UTF-8 (RD_REFUSED_VALUE, the error naming the byte offset), a
- * font id not open (RD_REFUSED_STATE). -EINVAL: a NULL style or utf8 with
- * len > 0, len over RD_MAX_TEXT, font 0, a size not > 0, a number not
- * finite, an enum out of range, a language of more than 7 bytes.
+ * font id not open (RD_REFUSED_STATE). -EINVAL (nothing queued): a NULL
+ * style, a NULL utf8 with len > 0, len over RD_MAX_TEXT, font 0, a size
+ * not > 0, x, y, size or an m[i] not finite, an enum out of range, a
+ * language of more than 7 bytes. The bytes go as they are; what else the
+ * daemon refuses is said at struct rd_text_style.
  */
 RD_EXPORT int rd_text(struct rd_conn *conn, double x, double y, const char *utf8, size_t len,
 		      const struct rd_text_style *style);

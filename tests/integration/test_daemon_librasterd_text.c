@@ -9,8 +9,8 @@
  * uploaded as bytes (rd_font_data), a font opened by path and the
  * daemon's fontconfig match for the same file draw the same pixels, pixel
  * for pixel; refusals (a font id never opened, invalid UTF-8 naming its
- * offset, a size past 4096 px, a file that is no font, a memfd without
- * seals) come back from rd_sync with their errno and request number and
+ * offset, a size past 4096 px after the matrix, a matrix of zeros, a
+ * language that is no tag, a file that is no font, a memfd without seals) come back from rd_sync with their errno and request number and
  * draw nothing, and a refused measure returns at once. rasterctl's
  * `measure` prints the library's numbers exactly, and its refusals name
  * their argument. The fonts are found with fc-match.
@@ -276,11 +276,19 @@ static void test_refusals(void)
 	refused_as(c, -EINVAL, rd_last_request(c), "2", "a sequence cut at byte 2");
 	s.size = 1e6;
 	rd_text(c, 10, 40, "big", 3, &s);
-	refused_as(c, -EINVAL, rd_last_request(c), NULL, "size 1e6");
+	refused_as(c, -E2BIG, rd_last_request(c), NULL, "size 1e6");
 	s.size = 4000;
 	s.m[0] = s.m[3] = 2;
 	rd_text(c, 10, 40, "big", 3, &s);
-	refused_as(c, -EINVAL, rd_last_request(c), NULL, "4000 px scaled twice by the matrix");
+	refused_as(c, -E2BIG, rd_last_request(c), NULL, "4000 px scaled twice by the matrix");
+	s.size = 10;
+	s.m[0] = s.m[3] = 0;
+	rd_text(c, 10, 40, "flat", 4, &s);
+	refused_as(c, -EINVAL, rd_last_request(c), NULL, "a matrix of zeros");
+	s = rd_text_style_default(1);
+	s.language = "a_b";
+	rd_text(c, 10, 40, "lang", 4, &s);
+	refused_as(c, -EINVAL, rd_last_request(c), "language", "a language tag with '_'");
 	s = rd_text_style_default(1);
 	rd_font_open(c, 5, "/nonexistent/font.ttf", 0);
 	CHECK(rd_sync(c, &er) < 0 && er.request == rd_last_request(c) - 1, "no such file: '%s'",
