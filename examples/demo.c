@@ -7,7 +7,10 @@
  * translucent plane through the depth buffer, the cube's faces tinting a
  * brick texture, a depth of field panel averaged in the accumulation
  * buffer, a motion-blurred wheel, stripes seen through a star in the
- * antialiased mask, and a PNG logo with an alpha channel; the upper one is a
+ * antialiased mask, and a PNG logo with an alpha channel, and below them a
+ * strip of text: a title, a paragraph laid out with rd_text_measure, a
+ * right-to-left Arabic line, a Devanagari line from a fallback font and a
+ * rotated label; the upper one is a
  * translucent panel with rings, placed over part of it. Once both frames are on screen it runs the
  * command given after "--" (e.g. rasterctl snapshot demo.png) while the
  * layers are still shown, and exits with that command's status.
@@ -401,14 +404,126 @@ static int logo(struct rd_conn *c, const char *path, float x, float y)
 	return 0;
 }
 
+/* The fonts of the text strip: found by fontconfig in the daemon. */
+#define FONT_SANS 1
+#define FONT_BOLD 2
+#define FONT_DEVANAGARI 3
+
+/* Whether utf8 set at (x, y) in s reaches past right: 0 or 1, or a negative errno. */
+static int passes(struct rd_conn *c, double x, double y, const char *utf8,
+		  const struct rd_text_style *s, double right)
+{
+	struct rd_text_extents e;
+	int ret = rd_text_measure(c, x, y, utf8, strlen(utf8), s, &e);
+
+	return ret < 0 ? ret : e.ink_x1 > right;
+}
+
+/*
+ * Words laid out in lines from (x, y) to right, each line as long as fits
+ * (measured before it is drawn), drawn as one run so that kerning holds
+ * across its words; lines a line height apart (ascent + descent + gap).
+ * 0 or a negative errno.
+ */
+static int paragraph(struct rd_conn *c, double x, double y, double right, const char *words,
+		     const struct rd_text_style *s)
+{
+	char line[512], next[512];
+	struct rd_text_extents e;
+	size_t len = 0;
+	int ret = rd_text_measure(c, x, y, "Hg", 2, s, &e);
+	double step = e.ascent + e.descent + e.line_gap;
+
+	for (const char *w = words; ret >= 0 && *w;) {
+		size_t n = strcspn(w, " ");
+
+		snprintf(next, sizeof(next), "%.*s%s%.*s", (int)len, line, len ? " " : "", (int)n, w);
+		ret = len ? passes(c, x, y, next, s, right) : 0;
+		if (ret == 1) {
+			rd_text(c, x, y, line, len, s);
+			y += step;
+			snprintf(next, sizeof(next), "%.*s", (int)n, w);
+		}
+		if (ret >= 0)
+			len = (size_t)snprintf(line, sizeof(line), "%s", next);
+		w += n + (w[n] == ' ');
+	}
+	return ret < 0 ? ret : rd_text(c, x, y, line, len, s);
+}
+
+/*
+ * The text strip at y0 of h pixels: a title in bold, a paragraph, an
+ * Arabic line set right to left from the right edge, a Devanagari line
+ * whose glyphs come from the fallback font, a label turned 20 degrees.
+ */
+static int text_strip(struct rd_conn *c, float w, float y0, float h)
+{
+	static const char about[] =
+		"Glyph outlines from FreeType, shaped by HarfBuzz with kerning (AVAWAY, To, "
+		"Ty), ligatures (office, fluffy) and combining marks (e\xcc\x81 n\xcc\x83 "
+		"u\xcc\x88\xcc\x81), flattened within 1/255 of a pixel and filled with the "
+		"exact-area antialiasing of every polygon, cached as coverage masks. The "
+		"client laid out this paragraph with rd_text_measure before drawing it.";
+	static const char arabic[] = "\xd9\x86\xd8\xb5 \xd8\xb9\xd8\xb1\xd8\xa8\xd9\x8a "
+				     "\xd9\x85\xd8\xaa\xd8\xb5\xd9\x84 \xd9\x85\xd9\x86 "
+				     "\xd8\xa7\xd9\x84\xd9\x8a\xd9\x85\xd9\x8a\xd9\x86 "
+				     "\xd8\xa5\xd9\x84\xd9\x89 \xd8\xa7\xd9\x84\xd9\x8a"
+				     "\xd8\xb3\xd8\xa7\xd8\xb1";
+	static const char hindi[] = "fallback: \xe0\xa4\xb9\xe0\xa4\xbf\xe0\xa4\xa8\xe0\xa5"
+				    "\x8d\xe0\xa4\xa6\xe0\xa5\x80 \xe0\xa4\xaa\xe0\xa4\xbe"
+				    "\xe0\xa4\xa0";
+	struct rd_text_style s = rd_text_style_default(FONT_BOLD);
+	const double a = -20 * PI / 180;
+
+	rd_set_color(c, 0xe0101828);
+	rd_rect(c, 0, y0, w, h);
+	rd_set_color(c, 0x80ffffff);
+	rd_rect(c, 0, y0, w, 1);
+	rd_font_match(c, FONT_SANS, "DejaVu Sans");
+	rd_font_match(c, FONT_BOLD, "DejaVu Sans:bold");
+	rd_font_match(c, FONT_DEVANAGARI, "Lohit Devanagari");
+	s.size = 28;
+	rd_set_color(c, 0xffffd166);
+	rd_text(c, 24, y0 + 40, "Text in rasterd", 15, &s);
+	s = rd_text_style_default(FONT_SANS);
+	s.size = 13.5;
+	rd_set_color(c, 0xffe8eef8);
+	if (paragraph(c, 24, y0 + 66, w * 0.6, about, &s) < 0)
+		return -1;
+	s.size = 21;
+	s.align = RD_ALIGN_RIGHT;
+	rd_set_color(c, 0xff83d483);
+	rd_text(c, w - 20, y0 + 40, arabic, strlen(arabic), &s);
+	s = rd_text_style_default(FONT_SANS);
+	s.fallback = FONT_DEVANAGARI;
+	s.size = 18;
+	s.align = RD_ALIGN_RIGHT;
+	rd_set_color(c, 0xffffa0c8);
+	rd_text(c, w - 20, y0 + 80, hindi, strlen(hindi), &s);
+	s = rd_text_style_default(FONT_BOLD);
+	s.size = 20;
+	s.m[0] = s.m[3] = cos(a);
+	s.m[1] = -sin(a);
+	s.m[2] = sin(a);
+	rd_set_color(c, 0xff5ad1ff);
+	rd_text(c, w * 0.66, y0 + h - 18, "a label turned 20\xc2\xb0", 18, &s);
+	return 0;
+}
+
+/* The scene's height above the text strip: 480 on the demo's 800 px wide display. */
+static float scene_height(const struct rd_info *i)
+{
+	return floorf(i->width * 0.6f) < i->height ? floorf(i->width * 0.6f) : (float)i->height;
+}
+
 static int draw_background(struct rd_conn *c, const char *logo_path)
 {
 	const struct rd_info *i = rd_info(c);
-	float w = (float)i->width, h = (float)i->height;
+	float w = (float)i->width, h = scene_height(i);
 	float s = h / 480;
 
 	rd_layer(c, 0, 0, 0, 0, 0, true);
-	sky(c, w, h);
+	sky(c, w, (float)i->height);
 	rosette(c, w * 0.14f, h * 0.27f, 100 * s);
 	star(c, w * 0.38f, h * 0.26f, 88 * s, 5, 2, RD_FILL_EVEN_ODD, 0xffffe066);
 	star(c, w * 0.235f, h * 0.70f, 60 * s, 7, 3, RD_FILL_EVEN_ODD, 0xfff78c6b);
@@ -420,14 +535,22 @@ static int draw_background(struct rd_conn *c, const char *logo_path)
 		       floorf(h * 0.26f), 9 * s);
 	wheel(c, w * 0.385, h * 0.9, 42 * s);
 	masked_star(c, w * 0.51, h * 0.9, 44 * s);
-	return logo_path ? logo(c, logo_path, floorf(w * 0.04f), floorf(h * 0.84f)) : 0;
+	if (logo_path && logo(c, logo_path, floorf(w * 0.04f), floorf(h * 0.84f)))
+		return 1;
+	if ((i->caps & RD_CAPS_TEXT) && h + 100 <= i->height &&
+	    text_strip(c, w, h, i->height - h) < 0) {
+		fprintf(stderr, "demo: the text could not be measured\n");
+		return 1;
+	}
+	return 0;
 }
 
 static void draw_panel(struct rd_conn *c)
 {
 	const struct rd_info *i = rd_info(c);
-	uint32_t w = i->width * 3 / 10, h = i->height * 4 / 10;
-	int32_t x = (int32_t)(i->width * 62 / 100), y = (int32_t)(i->height * 52 / 100);
+	uint32_t sh = (uint32_t)scene_height(i);
+	uint32_t w = i->width * 3 / 10, h = sh * 4 / 10;
+	int32_t x = (int32_t)(i->width * 62 / 100), y = (int32_t)(sh * 52 / 100);
 
 	rd_layer(c, x, y, w, h, 1, true);
 	rd_clear(c, 0x00000000);

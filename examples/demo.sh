@@ -7,7 +7,7 @@ set -eu
 b=${1:-build}
 dir=$(mktemp -d "${TMPDIR:-/tmp}/rasterd-demo.XXXXXX")
 trap 'kill "$pid" 2>/dev/null || true; rm -rf "$dir"' EXIT INT TERM
-"$b/rasterd" --backend mem:800x480 --mem-file "$dir/fb" --socket "$dir/sock" \
+"$b/rasterd" --backend mem:800x640 --mem-file "$dir/fb" --socket "$dir/sock" \
 	--log-level warn &
 pid=$!
 i=0
