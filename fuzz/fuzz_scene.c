@@ -5,8 +5,11 @@
  * command must be one the protocol can carry: finite coordinates, counts
  * that add up and stay within the protocol's limits, the file of an image
  * or texture named, texture ids the scene may use, the stencil, mask,
- * accum, motion and flood values in range; a refusal must say why.
+ * accum, motion and flood values in range, a font's name and a text's
+ * style as librasterd sends them (a rotation, a size within 4096 px, a
+ * language tag); a refusal must say why.
  */
+#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <string.h>
@@ -48,6 +51,38 @@ static void check_buffers(const struct scene_cmd *cmd)
 		FUZZ_ASSERT(cmd->u.buffers && !(cmd->u.buffers & ~RD_BUFFER_ALL));
 }
 
+/* Fonts and text as rd_font_* and rd_text take them. */
+static void check_text(const struct scene_cmd *cmd)
+{
+	const struct rd_text_style *s = &cmd->u.text.style;
+	const double *m = s->m;
+	size_t lang = strnlen(cmd->u.text.language, sizeof(cmd->u.text.language));
+
+	if (cmd->op == SCENE_FONT || cmd->op == SCENE_TEXT || cmd->op == SCENE_MEASURE)
+		FUZZ_ASSERT(cmd->text && strlen(cmd->text) == cmd->text_len);
+	else
+		FUZZ_ASSERT(!cmd->text && !cmd->text_len);
+	if (cmd->op == SCENE_FONT || cmd->op == SCENE_FONT_CLOSE)
+		FUZZ_ASSERT(cmd->u.font.id && cmd->u.font.id != SCENE_DEFAULT_FONT);
+	if (cmd->op == SCENE_FONT)
+		FUZZ_ASSERT(cmd->text_len && (cmd->u.font.kind == SCENE_FONT_DATA ||
+					      cmd->text_len <= RD_MAX_FONT_NAME));
+	if (cmd->op != SCENE_TEXT && cmd->op != SCENE_MEASURE)
+		return;
+	FUZZ_ASSERT(cmd->text_len <= RD_MAX_TEXT && isfinite(cmd->u.text.x) &&
+		    isfinite(cmd->u.text.y) && s->size > 0 && s->size <= RD_MAX_TEXT_SIZE);
+	/* a rotation: unit columns, orthogonal, so the size stays what it says */
+	FUZZ_ASSERT(fabs(m[0] * m[0] + m[2] * m[2] - 1) < 1e-12 && m[0] == m[3] && m[1] == -m[2]);
+	FUZZ_ASSERT(s->font != SCENE_DEFAULT_FONT && s->fallback != SCENE_DEFAULT_FONT &&
+		    (unsigned)s->align <= RD_ALIGN_RIGHT &&
+		    (unsigned)s->baseline <= RD_BASELINE_BOTTOM &&
+		    (unsigned)s->direction <= RD_DIR_RTL && (unsigned)s->hinting <= RD_HINT_LIGHT &&
+		    !s->language && lang < sizeof(cmd->u.text.language));
+	for (size_t i = 0; i < lang; i++)
+		FUZZ_ASSERT(isalnum((unsigned char)cmd->u.text.language[i]) ||
+			    cmd->u.text.language[i] == '-');
+}
+
 static void check_cmd(const struct scene_cmd *cmd)
 {
 	uint64_t sum = 0;
@@ -81,6 +116,7 @@ static void check_cmd(const struct scene_cmd *cmd)
 	if (cmd->op == SCENE_MESH && cmd->u.mesh.topology == RD_TRIANGLES)
 		FUZZ_ASSERT((cmd->nindices ? cmd->nindices : cmd->nvertices) % 3 == 0);
 	check_buffers(cmd);
+	check_text(cmd);
 	if (cmd->op != SCENE_POLYGON && cmd->op != SCENE_POLYGONS && cmd->op != SCENE_TESSELLATE &&
 	    cmd->op != SCENE_MOTION)
 		return;
