@@ -1014,13 +1014,18 @@ struct rd_text_extents {
 /*
  * Measure text as rd_text() would draw it, into *out, drawing nothing.
  * Blocks until the answer has arrived (a round trip, like rd_stats()), so
- * a client can lay out before drawing. 0, -EINVAL as rd_text() (and a
- * NULL out), the refusal's errno as rd_sync() gives it, or a fatal error;
- * *out is all 0 on every error.
+ * a client can lay out before drawing. 0; -EINVAL as rd_text() (and a
+ * NULL out), nothing queued; the refusal's errno as rd_sync() gives it
+ * (-EINVAL for invalid UTF-8, -EBADFD for a font not open, -E2BIG past
+ * RD_MAX_TEXT_SIZE, -EOPNOTSUPP from a daemon without RD_CAPS_TEXT), with
+ * the request number, code and the daemon's words (the offset of bad
+ * UTF-8) in *err when err is not NULL, and not again by rd_sync(); or a
+ * fatal error (-EPROTO for an answer that names another request). *out is
+ * all 0 on every error, and err->request 0 on every error but a refusal.
  */
 RD_EXPORT int rd_text_measure(struct rd_conn *conn, double x, double y, const char *utf8,
 			      size_t len, const struct rd_text_style *style,
-			      struct rd_text_extents *out);
+			      struct rd_text_extents *out, struct rd_error *err);
 
 #ifdef __cplusplus
 }

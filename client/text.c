@@ -215,12 +215,15 @@ static int take_extents(struct conn_reply *r, const struct proto_event *ev)
 }
 
 int rd_text_measure(struct rd_conn *c, double x, double y, const char *utf8, size_t len,
-		    const struct rd_text_style *style, struct rd_text_extents *out)
+		    const struct rd_text_style *style, struct rd_text_extents *out,
+		    struct rd_error *err)
 {
 	struct extents_reply w = {.out = out};
 	struct proto_text m;
 	int ret;
 
+	if (err)
+		*err = (struct rd_error){0};
 	if (!out)
 		return -EINVAL;
 	*out = (struct rd_text_extents){0};
@@ -232,7 +235,8 @@ int rd_text_measure(struct rd_conn *c, double x, double y, const char *utf8, siz
 	ret = conn_queue(c, PROTO_TEXT_MEASURE, 0, &m, sizeof(m), utf8, len);
 	if (ret < 0)
 		return ret;
-	w.reply = (struct conn_reply){.opcode = PROTO_TEXT_EXTENTS, .take = take_extents};
+	w.reply = (struct conn_reply){
+		.opcode = PROTO_TEXT_EXTENTS, .take = take_extents, .error = err};
 	ret = events_await(c, &w.reply);
 	if (ret < 0)
 		*out = (struct rd_text_extents){0};

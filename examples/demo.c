@@ -414,7 +414,7 @@ static int passes(struct rd_conn *c, double x, double y, const char *utf8,
 		  const struct rd_text_style *s, double right)
 {
 	struct rd_text_extents e;
-	int ret = rd_text_measure(c, x, y, utf8, strlen(utf8), s, &e);
+	int ret = rd_text_measure(c, x, y, utf8, strlen(utf8), s, &e, NULL);
 
 	return ret < 0 ? ret : e.ink_x1 > right;
 }
@@ -431,7 +431,7 @@ static int paragraph(struct rd_conn *c, double x, double y, double right, const 
 	char line[512], next[512];
 	struct rd_text_extents e;
 	size_t len = 0;
-	int ret = rd_text_measure(c, x, y, "Hg", 2, s, &e);
+	int ret = rd_text_measure(c, x, y, "Hg", 2, s, &e, NULL);
 	double step = e.ascent + e.descent + e.line_gap;
 
 	for (const char *w = words; ret >= 0 && *w;) {

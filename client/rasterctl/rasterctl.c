@@ -515,6 +515,7 @@ static int exec_text(struct ctl *ctl, const struct scene_cmd *c, const char *fil
 {
 	struct rd_text_style s = c->u.text.style;
 	struct rd_text_extents e;
+	struct rd_error err;
 	int ret = 0;
 
 	s.language = c->u.text.language[0] ? c->u.text.language : NULL;
@@ -530,10 +531,14 @@ static int exec_text(struct ctl *ctl, const struct scene_cmd *c, const char *fil
 		ctl->drawn = true;
 		return rd_text(ctl->conn, c->u.text.x, c->u.text.y, c->text, c->text_len, &s);
 	}
-	ret = rd_text_measure(ctl->conn, c->u.text.x, c->u.text.y, c->text, c->text_len, &s, &e);
-	if (ret < 0 && ret != -ECONNRESET && ret != -EPROTO) {
-		complain_at(file, line);
-		fprintf(stderr, "measure refused: %s\n", strerror(-ret));
+	ret = rd_text_measure(ctl->conn, c->u.text.x, c->u.text.y, c->text, c->text_len, &s, &e,
+			      &err);
+	if (ret < 0 && err.request) {
+		if (file)
+			fprintf(stderr, "%s:%u: ", file, line);
+		else
+			fprintf(stderr, "rasterctl: argument %u: ", line);
+		fprintf(stderr, "measure refused (%s): %s\n", strerror(-ret), err.message);
 		ctl->status = 1;
 		return 0;
 	}

@@ -106,7 +106,7 @@ static void ink_holds_the_pixels(struct rd_conn *c, double x, double y, const ch
 
 	rd_clear(c, BG);
 	rd_set_color(c, 0xffffffff);
-	CHECK(rd_text_measure(c, x, y, text, strlen(text), s, &e) == 0, "%s: measured", what);
+	CHECK(rd_text_measure(c, x, y, text, strlen(text), s, &e, NULL) == 0, "%s: measured", what);
 	CHECK(e.glyphs == strlen(text) && e.ink_x0 < e.ink_x1 && e.ink_y0 < e.ink_y1,
 	      "%s: %u glyphs, ink %g %g %g %g", what, e.glyphs, e.ink_x0, e.ink_y0, e.ink_x1,
 	      e.ink_y1);
@@ -166,7 +166,7 @@ static void test_advance_is_where_the_next_starts(void)
 	CHECK(rd_font_open(c, 1, font_path, 0) == 0, "font");
 	rd_clear(c, BG);
 	rd_set_color(c, 0xffffffff);
-	CHECK(rd_text_measure(c, 10, 60, "H", 1, &s, &a) == 0 && a.advance_x > 20 &&
+	CHECK(rd_text_measure(c, 10, 60, "H", 1, &s, &a, NULL) == 0 && a.advance_x > 20 &&
 		      a.advance_y == 0,
 	      "H's advance %g, %g", a.advance_x, a.advance_y);
 	rd_text(c, 10, 60, "HH", 2, &s);
@@ -299,8 +299,10 @@ static void test_refusals(void)
 	rd_font_data(c, 6, notfont, sizeof(notfont), 0);
 	CHECK(rd_sync(c, &er) < 0 && er.request == rd_last_request(c) - 1,
 	      "sealed bytes that are no font: '%s'", er.message);
-	CHECK(rd_text_measure(c, 0, 0, "\xe2\x82", 2, &s, &e) == -EINVAL && e.glyphs == 0,
-	      "a refused measure returns at once");
+	CHECK(rd_text_measure(c, 0, 0, "\xe2\x82", 2, &s, &e, &er) == -EINVAL && e.glyphs == 0 &&
+		      er.request == rd_last_request(c) && er.code == RD_REFUSED_VALUE &&
+		      strstr(er.message, "0"),
+	      "a refused measure returns at once, naming its offset: '%s'", er.message);
 	CHECK(rd_sync(c, NULL) == 0, "and not again by rd_sync");
 	CHECK(show(c, after) == 0 && !memcmp(before, after, sizeof(before)),
 	      "nothing drawn by what was refused");
@@ -372,7 +374,7 @@ static void test_rasterctl(void)
 	s.m[1] = -1;
 	s.m[2] = 1;
 	CHECK(rd_font_open(c, 1, font_path, 0) == 0 &&
-		      rd_text_measure(c, 100, 20, "clear text", 10, &s, &e) == 0,
+		      rd_text_measure(c, 100, 20, "clear text", 10, &s, &e, NULL) == 0,
 	      "the library's measure");
 	status = run_rasterctl(
 		(const char *const[]){"font", "7", font_path, "measure", "100", "20", "clear text",

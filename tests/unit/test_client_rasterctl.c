@@ -749,6 +749,117 @@ static void test_refused_texture_names_the_image(void)
 	free(px);
 }
 
+/*
+ * font --data, text with its options, font-close and text in the font
+ * last opened: a sealed memfd of the file's bytes, TEXT with the values
+ * (a quarter turn exact), the string that names a command drawn as text.
+ */
+static void test_text_commands_become_requests(void)
+{
+	static uint32_t buf[1024];
+	static const char bytes[] = "not really a font, but bytes to pass";
+	const char *ttf = tmp_path("font.ttf");
+	const char *const args[] = {"font", "1", "--data", ttf, "text", "5", "6.5", "clear",
+				    "size=20", "rotate=90", "font=1", "language=ar", "font-close",
+				    "1", "text", "0", "0", "x"};
+	const struct proto_text *t;
+	struct peer_fds fds = {0};
+	struct proto_request q;
+	struct run r;
+	char err[512], got[64] = {0};
+	int seals = -1, fd = open(ttf, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
+
+	CHECK(fd >= 0 && write(fd, bytes, sizeof(bytes)) == (ssize_t)sizeof(bytes), "write %s",
+	      ttf);
+	if (fd >= 0)
+		close(fd);
+	CHECK(start(&r, args, sizeof(args) / sizeof(args[0])), "connects");
+	welcome(&r);
+	CHECK(peer_read_fds(r.fd, buf, sizeof(buf), &q, &fds) == PROTO_ERR_NONE &&
+		      q.opcode == PROTO_FONT_MEMFD && q.u.font_memfd.id == 1 &&
+		      q.u.font_memfd.offset == 0 && q.u.font_memfd.length == sizeof(bytes),
+	      "FONT_MEMFD of the file's length");
+	CHECK(fds.n == 1, "%d descriptors", fds.n);
+	if (fds.n == 1) {
+		seals = fcntl(fds.v[0], F_GET_SEALS);
+		CHECK(pread(fds.v[0], got, sizeof(got), 0) == (ssize_t)sizeof(bytes) &&
+			      !memcmp(got, bytes, sizeof(bytes)),
+		      "the memfd holds the file");
+	}
+	CHECK(seals >= 0 && (seals & (F_SEAL_SHRINK | F_SEAL_GROW | F_SEAL_WRITE)) ==
+				    (F_SEAL_SHRINK | F_SEAL_GROW | F_SEAL_WRITE),
+	      "seals %#x", seals);
+	t = &q.u.text.t;
+	CHECK(expect(&r, PROTO_TEXT, &q) && t->font == 1 && t->fallback == 0 && t->size == 20 &&
+		      t->x == 5 && t->y == 6.5 && t->m[0] == 0 && t->m[1] == -1 && t->m[2] == 1 &&
+		      t->m[3] == 0 && !strcmp(t->language, "ar") && t->len == 5 &&
+		      !memcmp(q.u.text.utf8, "clear", 5),
+	      "TEXT of \"clear\", a quarter turn exact, language ar");
+	CHECK(expect(&r, PROTO_FONT_CLOSE, &q) && q.u.font_close.id == 1, "FONT_CLOSE");
+	CHECK(expect(&r, PROTO_TEXT, &q) && t->font == 1 && t->size == 16 && t->m[0] == 1 &&
+		      t->align == PROTO_ALIGN_START && t->len == 1,
+	      "TEXT in the font last opened, the defaults");
+	CHECK(expect(&r, PROTO_PRESENT, &q) && answer_sync(&r), "present, sync");
+	CHECK(finish(&r, err, sizeof(err)) == 0, "exit 0; stderr: %s", err);
+	for (int i = 0; i < fds.n && i < PEER_MAX_FDS; i++)
+		close(fds.v[i]);
+	unlink(ttf);
+}
+
+/* Before any font, the daemon's sans-serif as font 4294967295; measure prints its answer. */
+static void test_measure_prints_the_extents(void)
+{
+	static const char *const args[] = {"measure", "1", "2", "Hi", "align=end"};
+	struct proto_text_extents e = {0, 2, 10.5, -0.25, 1, -12, 9.25, 3, 14, 4.125, 0.1};
+	struct proto_request q;
+	struct run r;
+	char err[512];
+
+	if (!start(&r, args, sizeof(args) / sizeof(args[0])))
+		return;
+	welcome(&r);
+	CHECK(expect(&r, PROTO_FONT_OPEN, &q) && q.u.font_open.f.id == 0xffffffffu &&
+		      q.u.font_open.f.kind == PROTO_FONT_PATTERN && q.u.font_open.f.len == 10 &&
+		      !memcmp(q.u.font_open.name, "sans-serif", 10),
+	      "FONT_OPEN of sans-serif");
+	CHECK(expect(&r, PROTO_TEXT_MEASURE, &q) && q.u.text.t.font == 0xffffffffu &&
+		      q.u.text.t.token == 3 && q.u.text.t.align == PROTO_ALIGN_END,
+	      "TEXT_MEASURE, its token its number");
+	e.token = q.u.text.t.token;
+	peer_send(r.fd, PROTO_TEXT_EXTENTS, 0, &e, sizeof(e), NULL, 0);
+	CHECK(answer_sync(&r), "sync, with no present: nothing drawn");
+	CHECK(finish(&r, err, sizeof(err)) == 0, "exit 0; stderr: %s", err);
+	CHECK(!strcmp(r.printed, "advance 10.5 -0.25 ink 1 -12 9.25 3 ascent 14 descent 4.125 "
+				 "gap 0.1 glyphs 2\n"),
+	      "stdout: %s", r.printed);
+}
+
+/* A refused measure is reported at once, naming its argument; rasterctl carries on. */
+static void test_measure_refused(void)
+{
+	static const char *const args[] = {"font", "2", "/no/such.ttf", "measure", "1", "2",
+					   "x", "font=2", "rect", "0", "0", "1", "1"};
+	struct proto_error_event e = {3, PROTO_ERR_STATE, 13};
+	struct proto_request q;
+	struct run r;
+	char err[512];
+
+	if (!start(&r, args, sizeof(args) / sizeof(args[0])))
+		return;
+	welcome(&r);
+	CHECK(expect(&r, PROTO_FONT_OPEN, &q) && q.u.font_open.f.kind == PROTO_FONT_FILE &&
+		      !memcmp(q.u.font_open.name, "/no/such.ttf", 12),
+	      "FONT_OPEN of the path");
+	CHECK(expect(&r, PROTO_TEXT_MEASURE, &q) && q.u.text.t.font == 2, "TEXT_MEASURE");
+	peer_send(r.fd, PROTO_ERROR, 0, &e, sizeof(e), "font not open", 13);
+	CHECK(expect(&r, PROTO_RECT, &q), "the run carries on");
+	CHECK(expect(&r, PROTO_PRESENT, &q) && answer_sync(&r), "present, sync");
+	CHECK(finish(&r, err, sizeof(err)) == 1, "exit 1");
+	CHECK(strstr(err, "argument 6: measure refused") && strstr(err, "font not open") &&
+		      !r.printed[0],
+	      "stderr: %s, stdout: %s", err, r.printed);
+}
+
 static void test_panel_commands_become_requests(void)
 {
 	static const char *const args[] = {"blank", "unblank", "brightness", "0x40", "brightness",
@@ -850,6 +961,9 @@ int main(void)
 	RUN(test_unreadable_png_stops_before_drawing);
 	RUN(test_texture_commands_and_blend);
 	RUN(test_refused_texture_names_the_image);
+	RUN(test_text_commands_become_requests);
+	RUN(test_measure_prints_the_extents);
+	RUN(test_measure_refused);
 	RUN(test_panel_commands_become_requests);
 	RUN(test_events_prints_lines_in_order);
 	RUN(test_events_refused);

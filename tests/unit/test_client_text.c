@@ -327,7 +327,8 @@ static void refusals(struct rd_conn *c, bool measure)
 	const double bad[] = {NAN, INFINITY, -INFINITY};
 	const char *what = measure ? "measure" : "text";
 #define TRY(x, y, utf8, len, style) \
-	(measure ? rd_text_measure(c, x, y, utf8, len, style, &e) : rd_text(c, x, y, utf8, len, style))
+	(measure ? rd_text_measure(c, x, y, utf8, len, style, &e, NULL) \
+		 : rd_text(c, x, y, utf8, len, style))
 
 	CHECK(TRY(0, 0, "a", 1, NULL) == -EINVAL, "%s: NULL style", what);
 	CHECK(TRY(0, 0, NULL, 1, &good) == -EINVAL, "%s: NULL text of 1 byte", what);
@@ -377,6 +378,7 @@ static void test_what_the_wire_cannot_carry_is_einval(void)
 	const uint8_t byte = 0;
 	struct rd_text_style good = rd_text_style_default(1);
 	struct rd_text_extents e;
+	struct rd_error why;
 	struct peer_fixture f;
 	uint32_t before;
 	int fd = memfd_create("font", MFD_CLOEXEC);
@@ -412,8 +414,10 @@ static void test_what_the_wire_cannot_carry_is_einval(void)
 	refusals(f.c, false);
 	refusals(f.c, true);
 	memset(&e, 0xa5, sizeof(e));
-	CHECK(rd_text_measure(f.c, 0, 0, "a", 1, &good, NULL) == -EINVAL, "measure NULL out");
-	CHECK(rd_text_measure(f.c, NAN, 0, "a", 1, &good, &e) == -EINVAL && e.glyphs == 0 &&
+	CHECK(rd_text_measure(f.c, 0, 0, "a", 1, &good, NULL, NULL) == -EINVAL, "measure NULL out");
+	memset(&why, 0xa5, sizeof(why));
+	CHECK(rd_text_measure(f.c, NAN, 0, "a", 1, &good, &e, &why) == -EINVAL && e.glyphs == 0 &&
+		      why.request == 0 && why.code == 0 && why.message[0] == '\0' &&
 		      e.advance_x == 0 && e.ink_x1 == 0 && e.line_gap == 0,
 	      "measure refused: out all 0");
 	CHECK(rd_last_request(f.c) == before, "no request numbers used: %u",
@@ -474,7 +478,7 @@ static void test_measure_waits_for_its_answer(void)
 	peer_send(f.peer, PROTO_ERROR, 0, &err, sizeof(err), "font not open", 13);
 	peer_send(f.peer, PROTO_PRESENTED, 0, &p, sizeof(p), NULL, 0);
 	peer_send(f.peer, PROTO_TEXT_EXTENTS, 0, &d, sizeof(d), NULL, 0);
-	CHECK(rd_text_measure(f.c, -4, 8.5, "\xd8\xb3", 2, &s, &e) == 0, "answered");
+	CHECK(rd_text_measure(f.c, -4, 8.5, "\xd8\xb3", 2, &s, &e, NULL) == 0, "answered");
 	CHECK(e.advance_x == d.advance_x && e.advance_y == d.advance_y && e.ink_x0 == d.ink_x0 &&
 		      e.ink_y0 == d.ink_y0 && e.ink_x1 == d.ink_x1 && e.ink_y1 == d.ink_y1 &&
 		      e.ascent == d.ascent && e.descent == d.descent && e.line_gap == d.line_gap &&
@@ -498,20 +502,24 @@ static void test_measure_refused(void)
 	struct rd_text_style s = rd_text_style_default(9);
 	struct proto_error_event err = {2, PROTO_ERR_BAD_VALUE, 27};
 	struct rd_text_extents e;
+	struct rd_error why;
 	struct peer_fixture f;
 
 	if (!fixture_start(&f))
 		return;
 	memset(&e, 0xa5, sizeof(e));
 	peer_send(f.peer, PROTO_ERROR, 0, &err, sizeof(err), "invalid UTF-8 at byte 1 xxx", 27);
-	CHECK(rd_text_measure(f.c, 0, 0, "a\xff", 2, &s, &e) == -EINVAL, "refusal returned");
+	CHECK(rd_text_measure(f.c, 0, 0, "a\xff", 2, &s, &e, &why) == -EINVAL, "refusal returned");
+	CHECK(why.request == 2 && why.code == RD_REFUSED_VALUE &&
+		      !strcmp(why.message, "invalid UTF-8 at byte 1 xxx"),
+	      "described: request %u, code %u, '%s'", why.request, why.code, why.message);
 	CHECK(e.glyphs == 0 && e.advance_x == 0 && e.ink_y1 == 0 && e.ascent == 0,
 	      "extents zeroed");
 	send_sync_done(f.peer, 3);
 	CHECK(rd_sync(f.c, NULL) == 0, "and not again by rd_sync");
 	err = (struct proto_error_event){4, PROTO_ERR_BAD_OPCODE, 6};
 	peer_send(f.peer, PROTO_ERROR, 0, &err, sizeof(err), "opcode", 6);
-	CHECK(rd_text_measure(f.c, 0, 0, "a", 1, &s, &e) == -EOPNOTSUPP,
+	CHECK(rd_text_measure(f.c, 0, 0, "a", 1, &s, &e, NULL) == -EOPNOTSUPP,
 	      "a daemon without text: -EOPNOTSUPP");
 	fixture_stop(&f);
 }
@@ -522,15 +530,18 @@ static void test_measure_broken_answers_are_fatal(void)
 	struct rd_text_style s = rd_text_style_default(1);
 	struct proto_text_extents d = extents_for(7);
 	struct rd_text_extents e;
+	struct rd_error why;
 	struct peer_fixture f;
 
 	if (!fixture_start(&f))
 		return;
 	peer_send(f.peer, PROTO_TEXT_EXTENTS, 0, &d, sizeof(d), NULL, 0);
-	CHECK(rd_text_measure(f.c, 0, 0, "a", 1, &s, &e) == -EPROTO && e.glyphs == 0,
+	memset(&why, 0xa5, sizeof(why));
+	CHECK(rd_text_measure(f.c, 0, 0, "a", 1, &s, &e, &why) == -EPROTO && e.glyphs == 0 &&
+		      why.request == 0,
 	      "another token");
 	CHECK(rd_text(f.c, 0, 0, "a", 1, &s) == -EPROTO && rd_font_close(f.c, 1) == -EPROTO &&
-		      rd_text_measure(f.c, 0, 0, "a", 1, &s, &e) == -EPROTO,
+		      rd_text_measure(f.c, 0, 0, "a", 1, &s, &e, NULL) == -EPROTO,
 	      "sticky");
 	fixture_stop(&f);
 	if (!fixture_start(&f))
