@@ -3,8 +3,9 @@
  * librasterd internals shared by its files: the connection (conn.c), the
  * events it receives (events.c), the requests drawn (draw.c), textures and
  * images (texture.c), the layer's other buffers (buffers.c), display power
- * and the queues of INPUT and POWER events (panel.c) and the
- * replies awaited in events (snapshot.c, tessellate.c, buffers.c's stats).
+ * and the queues of INPUT and POWER events (panel.c), fonts and text
+ * (text.c) and the replies awaited in events (snapshot.c, tessellate.c,
+ * buffers.c's stats, text.c's measure).
  * conn.c and events.c call each other (a write that meets a full socket
  * reads events meanwhile; waiting for an event flushes first); the other
  * files call into those two, tessellate.c and buffers.c into draw.c's

@@ -79,13 +79,13 @@ static int sealed_copy(const void *bytes, size_t len)
 		if (n == 0)
 			errno = EIO;
 		if (n <= 0)
-			goto fail;
+			goto close_fd;
 		done += (size_t)n;
 	}
 	if (fcntl(fd, F_ADD_SEALS, F_SEAL_SHRINK | F_SEAL_GROW | F_SEAL_WRITE) < 0)
-		goto fail;
+		goto close_fd;
 	return fd;
-fail:
+close_fd:
 	err = -errno;
 	close(fd);
 	return err;
