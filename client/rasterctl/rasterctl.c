@@ -583,7 +583,7 @@ static int exec_cmd(struct ctl *ctl, const struct scene_cmd *c, const char *file
 		ctl->status = 1;
 		return 0;
 	}
-	if (ret < 0)
+	if (ret)
 		return ret;
 	return remember(ctl, first, file, line);
 }
