@@ -454,7 +454,8 @@ static int paragraph(struct rd_conn *c, double x, double y, double right, const 
 /*
  * The text strip at y0 of h pixels: a title in bold, a paragraph, an
  * Arabic line set right to left from the right edge, a Devanagari line
- * whose glyphs come from the fallback font, a label turned 20 degrees.
+ * whose glyphs come from the fallback font, a label turned 15 degrees
+ * clockwise.
  */
 static int text_strip(struct rd_conn *c, float w, float y0, float h)
 {
@@ -472,8 +473,9 @@ static int text_strip(struct rd_conn *c, float w, float y0, float h)
 	static const char hindi[] = "fallback: \xe0\xa4\xb9\xe0\xa4\xbf\xe0\xa4\xa8\xe0\xa5"
 				    "\x8d\xe0\xa4\xa6\xe0\xa5\x80 \xe0\xa4\xaa\xe0\xa4\xbe"
 				    "\xe0\xa4\xa0";
+	static const char title[] = "Text in rasterd", label[] = "a label turned 15\xc2\xb0";
 	struct rd_text_style s = rd_text_style_default(FONT_BOLD);
-	const double a = -20 * PI / 180;
+	const double a = 15 * PI / 180;
 
 	rd_set_color(c, 0xe0101828);
 	rd_rect(c, 0, y0, w, h);
@@ -484,7 +486,7 @@ static int text_strip(struct rd_conn *c, float w, float y0, float h)
 	rd_font_match(c, FONT_DEVANAGARI, "Lohit Devanagari");
 	s.size = 28;
 	rd_set_color(c, 0xffffd166);
-	rd_text(c, 24, y0 + 40, "Text in rasterd", 15, &s);
+	rd_text(c, 24, y0 + 40, title, strlen(title), &s);
 	s = rd_text_style_default(FONT_SANS);
 	s.size = 13.5;
 	rd_set_color(c, 0xffe8eef8);
@@ -506,7 +508,7 @@ static int text_strip(struct rd_conn *c, float w, float y0, float h)
 	s.m[1] = -sin(a);
 	s.m[2] = sin(a);
 	rd_set_color(c, 0xff5ad1ff);
-	rd_text(c, w * 0.66, y0 + h - 18, "a label turned 20\xc2\xb0", 18, &s);
+	rd_text(c, w * 0.64, y0 + 100, label, strlen(label), &s);
 	return 0;
 }
 
