@@ -1097,7 +1097,7 @@ static void info_shows_the_stencil_bytes(void)
 	}
 	CHECK(n == 2 && v[0] == 0 && v[1] == (unsigned long long)W * H,
 	      "%d stencil lines: %llu, %llu bytes", n, v[0], v[1]);
-	CHECK(strstr(out, " buffers panel\n") && strstr(out, "memory    total "), "caps and total: %s",
+	CHECK(strstr(out, " buffers panel") && strstr(out, "memory    total "), "caps and total: %s",
 	      out);
 	settled_black();
 }
