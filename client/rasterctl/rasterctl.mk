@@ -29,7 +29,7 @@ $(B)/tests/test_png: $(B)/client/rasterctl/pngin.o
 $(B)/tests/test_png: TEST_LDLIBS = $(PNG_LIBS) $(ZLIB_LIBS)
 
 $(B)/rasterctl: $(RASTERCTL_OBJ) $(RASTERCTL_LIB) $(CLIENT_A)
-	$(CC) $(LDFLAGS) -o $@ $^ $(PNG_LIBS)
+	$(CC) $(LDFLAGS) -o $@ $^ $(PNG_LIBS) -lm
 
 all: $(B)/rasterctl
 
@@ -42,3 +42,8 @@ install: install-rasterctl
 install-rasterctl: $(B)/rasterctl
 	install -d $(DESTDIR)$(BINDIR)
 	install -m 0755 $(B)/rasterctl $(DESTDIR)$(BINDIR)/rasterctl
+
+# The text integration test drives the daemon through the library and runs rasterctl.
+$(B)/tests/integration/test_daemon_librasterd_text.o: CPPFLAGS += \
+	-DRASTERCTL_BIN='"$(abspath $(B)/rasterctl)"'
+$(B)/tests/integration/test_daemon_librasterd_text: $(B)/librasterd.a | $(B)/rasterctl
