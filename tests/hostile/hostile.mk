@@ -2,7 +2,8 @@
 # Hostile clients, access control and faults against the real daemon
 # (tests/hostile/test_*.c, with the integration harness, the probe in
 # tests/hostile/probe.c and the measuring of an attack in
-# tests/hostile/attack.c); they join make check. The soak test is
+# tests/hostile/attack.c, its checks against the bounds in
+# tests/hostile/attack_check.h); they join make check. The soak test is
 # tests/hostile/soak.c: 32 clients x 10,000 frames in make check, x 100,000
 # in make soak. The hostile tests time the probe's frames, so make check
 # runs them one at a time after the rest (CHECK_SERIAL, tests/tests.mk); the
