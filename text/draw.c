@@ -18,7 +18,8 @@
 #define COST_HIT 40		/* a cached glyph's lookup and blit set-up */
 #define COST_BLIT_PIXEL 1	/* each pixel of a cached mask within the box */
 #define COST_MAKE 600		/* a mask made or a glyph filled: set-up */
-#define COST_EDGE 60		/* each px of outline length filled */
+#define COST_SEGMENT 60		/* each segment of its flattened outline */
+#define COST_CELL 60		/* each px of its outline's length */
 #define COST_FILL_PIXEL 3	/* each pixel of the box filled (mask or surface) */
 #define COST_HINT 6000		/* a hinted outline loaded at size */
 
@@ -89,7 +90,7 @@ static void plan_glyph(const struct text_engine *e, const struct text_layout *l,
 			return;
 		}
 	}
-	p->cost = COST_MAKE + (uint64_t)g->edges * COST_EDGE +
+	p->cost = COST_MAKE + (uint64_t)g->segments * COST_SEGMENT + (uint64_t)g->length * COST_CELL +
 		  (p->cacheable ? pixels : seen) * COST_FILL_PIXEL + seen * COST_BLIT_PIXEL +
 		  (l->hinting == TEXT_HINT_LIGHT ? COST_HINT : 0);
 }

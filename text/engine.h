@@ -89,7 +89,7 @@ struct layout_glyph {
 	double adv_x, adv_y;	/* before the matrix */
 	/* the ink's box relative to the quarter-rounded origin, empty when x0 > x1 */
 	float x0, y0, x1, y1;
-	uint32_t edges;		/* what filling it costs beyond its pixels: its outline's length in px, at least its segments */
+	uint32_t segments, length;	/* of its outline flattened, rounded up (outline_work) */
 };
 
 struct text_layout {
@@ -118,8 +118,13 @@ int font_outline_hinted(struct text_font *f, uint32_t id, double size, struct ou
 struct raster_affine outline_map(double s, const double m[4], double x, double y);
 /* The exact box of o's curves mapped by a: false when o has no ink. */
 bool outline_box(const struct outline *o, const struct raster_affine *a, double box[4]);
-/* The length of o mapped by a, in px, along its control polygon: an upper bound of the cells it crosses. */
-double outline_length(const struct outline *o, const struct raster_affine *a);
+/*
+ * What filling o mapped by a takes: the segments raster_path_flatten cuts
+ * it into, and its length in px along its control polygon (at least the
+ * cells its edges cross).
+ */
+void outline_work(const struct outline *o, const struct raster_affine *a, double *segments,
+		  double *length);
 /* Grow e's scratch to hold nops ops and npts points: 0 or -ENOMEM. */
 int engine_scratch(struct text_engine *e, uint32_t nops, uint32_t npts);
 

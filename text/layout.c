@@ -106,7 +106,7 @@ static int place_ink(struct text_layout *l, struct layout_glyph *g)
 	struct raster_affine a;
 	struct outline hinted;
 	const struct outline *o;
-	double box[4], len;
+	double box[4], segs, len;
 	int err = 0;
 
 	if (l->hinting == TEXT_HINT_LIGHT) {
@@ -121,7 +121,7 @@ static int place_ink(struct text_layout *l, struct layout_glyph *g)
 		return err;
 	g->x0 = g->y0 = 1;
 	g->x1 = g->y1 = 0;
-	g->edges = 0;
+	g->segments = g->length = 0;
 	if (!outline_box(o, &a, box))
 		return 0;
 	/* float, rounded outwards */
@@ -129,8 +129,9 @@ static int place_ink(struct text_layout *l, struct layout_glyph *g)
 	g->y0 = nextafterf((float)box[1], -INFINITY);
 	g->x1 = nextafterf((float)box[2], INFINITY);
 	g->y1 = nextafterf((float)box[3], INFINITY);
-	len = outline_length(o, &a);
-	g->edges = len < 1e9 ? (uint32_t)len + 1 : 1000000000u;
+	outline_work(o, &a, &segs, &len);
+	g->segments = segs < 1e9 ? (uint32_t)segs + 1 : 1000000000u;
+	g->length = len < 1e9 ? (uint32_t)len + 1 : 1000000000u;
 	return 0;
 }
 

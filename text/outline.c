@@ -129,28 +129,48 @@ bool outline_box(const struct outline *o, const struct raster_affine *a, double 
 	return box[0] < box[2] && box[1] < box[3];
 }
 
-double outline_length(const struct outline *o, const struct raster_affine *a)
+/* The parts raster_path_flatten cuts a curve into: its bound's second difference d over n^2 within tolerance. */
+static double parts(double d)
+{
+	double n = ceil(sqrt(d / RASTER_PATH_TOLERANCE));
+
+	return n < 1 ? 1 : n;
+}
+
+void outline_work(const struct outline *o, const struct raster_affine *a, double *segments,
+		  double *length)
 {
 	const struct raster_path *p = &o->path;
-	struct raster_point prev = {0, 0}, start = {0, 0};
-	double len = 0;
+	struct raster_point prev = {0, 0}, start = {0, 0}, q[3];
+	double segs = 0, len = 0;
 
 	for (uint32_t k = 0, i = 0; i < p->nops; i++) {
 		uint32_t n = p->ops[i] == RASTER_PATH_QUAD ? 2 : p->ops[i] == RASTER_PATH_CUBIC ? 3 : 1;
 
+		for (uint32_t j = 0; j < n; j++)
+			q[j] = map(a, p->pts[k++]);
 		if (p->ops[i] == RASTER_PATH_MOVE) {
 			len += hypot(prev.x - start.x, prev.y - start.y);
-			start = prev = map(a, p->pts[k++]);
+			start = prev = q[0];
+			segs++;
 			continue;
 		}
+		if (p->ops[i] == RASTER_PATH_QUAD)
+			segs += parts(hypot(prev.x - 2 * q[0].x + q[1].x, prev.y - 2 * q[0].y + q[1].y) / 8);
+		else if (p->ops[i] == RASTER_PATH_CUBIC)
+			segs += parts(0.75 * fmax(hypot(prev.x - 2 * q[0].x + q[1].x,
+						     prev.y - 2 * q[0].y + q[1].y),
+					       hypot(q[0].x - 2 * q[1].x + q[2].x,
+						     q[0].y - 2 * q[1].y + q[2].y)));
+		else
+			segs++;
 		for (uint32_t j = 0; j < n; j++) {
-			struct raster_point q = map(a, p->pts[k++]);
-
-			len += hypot(q.x - prev.x, q.y - prev.y);
-			prev = q;
+			len += hypot(q[j].x - prev.x, q[j].y - prev.y);
+			prev = q[j];
 		}
 	}
-	return len + hypot(prev.x - start.x, prev.y - start.y) + p->nops;
+	*segments = segs;
+	*length = len + hypot(prev.x - start.x, prev.y - start.y);
 }
 
 int text_glyph_path(struct text_engine *e, const struct text_font *f, uint32_t id, double size,
