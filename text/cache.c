@@ -108,18 +108,13 @@ static void push_newest(struct glyph_cache *c, struct glyph_entry *g)
 	c->newest = g;
 }
 
-struct glyph_entry *cache_find(struct glyph_cache *c, const struct glyph_key *k, uint64_t hash)
+void cache_touch(struct glyph_cache *c, struct glyph_entry *g)
 {
-	struct glyph_entry *g = (struct glyph_entry *)cache_peek(c, k, hash);
-
-	if (!g)
-		return NULL;
 	c->hits++;
 	if (c->newest != g) {
 		unlink_lru(c, g);
 		push_newest(c, g);
 	}
-	return g;
 }
 
 size_t cache_entry_bytes(int32_t w, int32_t h)

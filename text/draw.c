@@ -26,66 +26,50 @@
 /* Where glyph g lands and what drawing it takes. */
 struct plan {
 	const struct layout_glyph *g;
-	struct text_font *font;
-	double ox, oy;			/* the quarter-rounded origin */
-	int32_t ix, iy;			/* its whole pixel */
-	struct raster_rect mask;	/* the ink's pixels, relative to (ix, iy) */
+	int32_t ix, iy;			/* the origin's whole pixel */
 	bool visible;			/* the mask meets the drawing box */
 	bool cacheable;
-	struct glyph_key key;
-	uint64_t hash;
+	struct glyph_entry *entry;	/* the cache's mask, if it holds it */
 	uint64_t cost;
 };
 
-static uint64_t rect_pixels(struct raster_rect r)
+/* v / 4 rounded down, for any int64. */
+static int64_t quarters_floor(int64_t v)
 {
-	return (uint64_t)raster_rect_area(r);
+	return (v - (v & 3)) / 4;
 }
 
-static void plan_glyph(const struct text_engine *e, const struct text_layout *l, uint32_t i,
+static void plan_glyph(struct text_engine *e, const struct text_layout *l, uint32_t i,
 		       struct raster_rect box, struct plan *p)
 {
 	const struct layout_glyph *g = &l->glyphs[i];
-	double qx = floor(g->x * 4 + 0.5), qy = floor(g->y * 4 + 0.5);
-	double fx, fy, x0, y0, x1, y1;
-	uint64_t pixels, seen;
+	int64_t ix = quarters_floor(g->qx), iy = quarters_floor(g->qy);
 	struct raster_rect on;
+	struct glyph_key key;
+	uint64_t pixels, seen;
 
 	p->g = g;
 	p->visible = false;
+	p->entry = NULL;
 	p->cost = COST_SKIP;
-	if (g->x0 > g->x1)
-		return;
-	p->ox = qx / 4;
-	p->oy = qy / 4;
-	fx = p->ox - floor(p->ox);
-	fy = p->oy - floor(p->oy);
-	x0 = floor(p->ox + g->x0);
-	y0 = floor(p->oy + g->y0);
-	x1 = ceil(p->ox + g->x1);
-	y1 = ceil(p->oy + g->y1);
-	if (x1 <= box.x0 || y1 <= box.y0 || x0 >= box.x1 || y0 >= box.y1)
+	if (raster_rect_empty(g->mask) || ix + g->mask.x1 <= box.x0 || iy + g->mask.y1 <= box.y0 ||
+	    ix + g->mask.x0 >= box.x1 || iy + g->mask.y0 >= box.y1)
 		return;
 	/* it meets the box, which is within int32: so are its origin and its box */
 	p->visible = true;
-	p->ix = (int32_t)floor(p->ox);
-	p->iy = (int32_t)floor(p->oy);
-	p->mask = (struct raster_rect){(int32_t)(x0 - p->ix), (int32_t)(y0 - p->iy),
-				       (int32_t)(x1 - p->ix), (int32_t)(y1 - p->iy)};
-	p->font = (struct text_font *)(g->fallback ? l->fallback : l->font);
-	pixels = rect_pixels(p->mask);
-	on = raster_rect_intersect(box, (struct raster_rect){p->ix + p->mask.x0, p->iy + p->mask.y0,
-							     p->ix + p->mask.x1, p->iy + p->mask.y1});
-	seen = rect_pixels(on);
+	p->ix = (int32_t)ix;
+	p->iy = (int32_t)iy;
+	pixels = (uint64_t)raster_rect_area(g->mask);
+	on = raster_rect_intersect(box, (struct raster_rect){p->ix + g->mask.x0, p->iy + g->mask.y0,
+							     p->ix + g->mask.x1, p->iy + g->mask.y1});
+	seen = (uint64_t)raster_rect_area(on);
 	p->cacheable = pixels <= TEXT_CACHE_MAX_GLYPH_PIXELS &&
-		       cache_entry_bytes(p->mask.x1 - p->mask.x0, p->mask.y1 - p->mask.y0) <=
+		       cache_entry_bytes(g->mask.x1 - g->mask.x0, g->mask.y1 - g->mask.y0) <=
 			       e->cache.max;
 	if (p->cacheable) {
-		p->key = (struct glyph_key){p->font->serial, g->id, l->size,
-					    {l->m[0], l->m[1], l->m[2], l->m[3]},
-					    (uint8_t)l->hinting, (uint8_t)(fx * 4), (uint8_t)(fy * 4)};
-		p->hash = cache_hash(&p->key);
-		if (cache_peek(&e->cache, &p->key, p->hash)) {
+		layout_key(l, g, &key);
+		p->entry = (struct glyph_entry *)cache_peek(&e->cache, &key, g->hash);
+		if (p->entry) {
 			p->cost = COST_HIT + seen * COST_BLIT_PIXEL;
 			return;
 		}
@@ -138,18 +122,23 @@ static int glyph_outline(struct text_font *f, const struct text_layout *l, uint3
 static struct glyph_entry *make_mask(struct text_engine *e, struct raster_ctx *ctx,
 				     const struct text_layout *l, const struct plan *p, int *err)
 {
-	int32_t w = p->mask.x1 - p->mask.x0, h = p->mask.y1 - p->mask.y0;
-	struct glyph_entry *g = cache_insert(&e->cache, &p->key, p->hash, p->mask.x0, p->mask.y0, w, h);
+	const struct layout_glyph *lg = p->g;
+	int32_t w = lg->mask.x1 - lg->mask.x0, h = lg->mask.y1 - lg->mask.y0;
+	struct text_font *f = (struct text_font *)(lg->fallback ? l->fallback : l->font);
 	const struct outline *o;
 	struct raster_affine a;
 	struct outline hinted;
 	struct raster_mask mask;
+	struct glyph_key key;
+	struct glyph_entry *g;
 
 	*err = 0;
+	layout_key(l, lg, &key);
+	g = cache_insert(&e->cache, &key, lg->hash, lg->mask.x0, lg->mask.y0, w, h);
 	if (!g)
 		return NULL;
-	*err = glyph_outline(p->font, l, p->g->id, p->ox - p->ix - p->mask.x0,
-			     p->oy - p->iy - p->mask.y0, &hinted, &o, &a);
+	*err = glyph_outline(f, l, lg->id, (double)(lg->qx & 3) / 4 - lg->mask.x0,
+			     (double)(lg->qy & 3) / 4 - lg->mask.y0, &hinted, &o, &a);
 	mask = (struct raster_mask){g->a, w, h, w};
 	if (!*err)
 		*err = raster_path_coverage(ctx, &mask, &o->path, &a, RASTER_FILL_NONZERO);
@@ -163,11 +152,14 @@ static struct glyph_entry *make_mask(struct text_engine *e, struct raster_ctx *c
 static int fill_direct(struct raster_ctx *ctx, struct raster_surface *s, const struct text_layout *l,
 		       const struct plan *p, const struct raster_style *style)
 {
+	const struct layout_glyph *lg = p->g;
+	struct text_font *f = (struct text_font *)(lg->fallback ? l->fallback : l->font);
 	struct raster_style exact = *style;
 	const struct outline *o;
 	struct raster_affine a;
 	struct outline hinted;
-	int err = glyph_outline(p->font, l, p->g->id, p->ox, p->oy, &hinted, &o, &a);
+	int err = glyph_outline(f, l, lg->id, p->ix + (double)(lg->qx & 3) / 4,
+				p->iy + (double)(lg->qy & 3) / 4, &hinted, &o, &a);
 
 	if (err)
 		return err;
@@ -181,20 +173,19 @@ static int draw_glyph(struct text_engine *e, struct raster_ctx *ctx, struct rast
 		      const struct text_layout *l, const struct plan *p,
 		      const struct raster_style *style)
 {
-	struct glyph_entry *g = NULL;
+	struct glyph_entry *g = p->entry;
 	struct raster_mask mask;
 	int err = 0;
 
 	if (!p->visible)
 		return 0;
-	if (p->cacheable) {
-		g = cache_find(&e->cache, &p->key, p->hash);
-		if (!g) {
-			e->cache.misses++;
-			g = make_mask(e, ctx, l, p, &err);
-			if (err)
-				return err;
-		}
+	if (g) {
+		cache_touch(&e->cache, g);
+	} else if (p->cacheable) {
+		e->cache.misses++;
+		g = make_mask(e, ctx, l, p, &err);
+		if (err)
+			return err;
 	}
 	if (!g)
 		return fill_direct(ctx, s, l, p, style);

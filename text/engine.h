@@ -81,15 +81,17 @@ struct text_font {
 	uint64_t bytes;			/* besides the font's bytes */
 };
 
-/* One glyph of a layout: where it goes and the box of its ink there. */
+/* One glyph of a layout: where it goes, where text_draw puts it and what that takes. */
 struct layout_glyph {
 	uint32_t id, cluster;
 	bool fallback;
 	double x, y;		/* its origin, after the matrix */
 	double adv_x, adv_y;	/* before the matrix */
-	/* the ink's box relative to the quarter-rounded origin, empty when x0 > x1 */
-	float x0, y0, x1, y1;
+	int64_t qx, qy;		/* the origin rounded to quarter pixels, in quarters */
+	/* the ink's whole pixels relative to the origin's, (qx >> 2, qy >> 2); empty: no ink */
+	struct raster_rect mask;
 	uint32_t segments, length;	/* of its outline flattened, rounded up (outline_work) */
+	uint64_t hash;			/* of its cache key (layout_key) */
 };
 
 struct text_layout {
@@ -133,9 +135,9 @@ void cache_init(struct glyph_cache *c, size_t max);
 void cache_fini(struct glyph_cache *c);
 void cache_clear(struct glyph_cache *c);
 uint64_t cache_hash(const struct glyph_key *k);
-/* The entry of k (made most recent), or NULL. */
-struct glyph_entry *cache_find(struct glyph_cache *c, const struct glyph_key *k, uint64_t hash);
-/* Whether the entry of k is held, without touching the order or the counters. */
+/* g found and used: counted as a hit and made the most recent. */
+void cache_touch(struct glyph_cache *c, struct glyph_entry *g);
+/* The entry of k, or NULL, without touching the order or the counters. */
 const struct glyph_entry *cache_peek(const struct glyph_cache *c, const struct glyph_key *k,
 				     uint64_t hash);
 /* Bytes an entry of w x h pixels counts. */
@@ -153,6 +155,8 @@ void cache_remove(struct glyph_cache *c, struct glyph_entry *g);
 void cache_drop_font(struct glyph_cache *c, uint32_t font);
 
 /* layout.c */
+/* The cache key of l's glyph g. */
+void layout_key(const struct text_layout *l, const struct layout_glyph *g, struct glyph_key *k);
 /* 0 when size and m are finite and size > 0 is at most TEXT_MAX_SIZE after m, else -EINVAL and *why. */
 int layout_check_size(double size, const double m[4], const char **why);
 

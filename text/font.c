@@ -234,10 +234,12 @@ const struct outline *font_outline(struct text_font *f, uint32_t id, int *err)
 		return NULL;
 	}
 	*c = o;
-	memcpy(c + 1, o.path.pts, (size_t)o.path.npts * sizeof(struct raster_point));
 	c->path.pts = (const struct raster_point *)(c + 1);
-	memcpy((struct raster_point *)(c + 1) + o.path.npts, o.path.ops, o.path.nops);
 	c->path.ops = (const uint8_t *)((struct raster_point *)(c + 1) + o.path.npts);
+	if (o.path.nops) {
+		memcpy(c + 1, o.path.pts, (size_t)o.path.npts * sizeof(struct raster_point));
+		memcpy((struct raster_point *)(c + 1) + o.path.npts, o.path.ops, o.path.nops);
+	}
 	f->outlines[id] = c;
 	f->bytes += bytes;
 	return c;

@@ -1,9 +1,9 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * Layouts: the shaped glyphs placed on the baseline from the origin by the
- * alignment and baseline, mapped by the matrix, each with the exact box of
- * its ink at its quarter-rounded origin (what draws and costs use), and
- * the line's extents.
+ * alignment and baseline, mapped by the matrix, each with what text_draw
+ * and its cost need (its quarter-rounded origin, the box of its ink there,
+ * its cache key's hash), and the line's extents.
  */
 #include <errno.h>
 #include <math.h>
@@ -93,58 +93,60 @@ static double baseline_y(enum text_baseline b, double ascent, double descent)
 	}
 }
 
-/* A quarter-rounded coordinate, as text_draw places a glyph. */
-static double quarter(double v)
+void layout_key(const struct text_layout *l, const struct layout_glyph *g, struct glyph_key *k)
 {
-	return floor(v * 4 + 0.5) / 4;
+	*k = (struct glyph_key){(g->fallback ? l->fallback : l->font)->serial, g->id, l->size,
+				{l->m[0], l->m[1], l->m[2], l->m[3]}, (uint8_t)l->hinting,
+				(uint8_t)(g->qx & 3), (uint8_t)(g->qy & 3)};
 }
 
-/* The glyph's ink box relative to its origin and its outline's length (g's face, l's size and matrix). */
-static int place_ink(struct text_layout *l, struct layout_glyph *g)
+/*
+ * Where text_draw puts glyph g (its origin rounded to a quarter pixel),
+ * the box of its ink there, exact (grown into ext's ink box) and in whole
+ * pixels, what filling it takes and its cache key's hash.
+ */
+static int place_ink(struct text_layout *l, struct layout_glyph *g, struct text_extents *ext)
 {
 	struct text_font *f = (struct text_font *)(g->fallback ? l->fallback : l->font);
+	double box[4], segs, len, ox, oy, ix, iy;
 	struct raster_affine a;
 	struct outline hinted;
 	const struct outline *o;
-	double box[4], segs, len;
+	struct glyph_key key;
 	int err = 0;
 
+	g->qx = (int64_t)floor(g->x * 4 + 0.5);
+	g->qy = (int64_t)floor(g->y * 4 + 0.5);
+	ox = (double)g->qx / 4;
+	oy = (double)g->qy / 4;
+	ix = floor(ox);
+	iy = floor(oy);
+	layout_key(l, g, &key);
+	g->hash = cache_hash(&key);
 	if (l->hinting == TEXT_HINT_LIGHT) {
 		err = font_outline_hinted(f, g->id, l->size, &hinted);
 		o = &hinted;
-		a = outline_map(1.0, l->m, 0, 0);
+		a = outline_map(1.0, l->m, ox - ix, oy - iy);
 	} else {
 		o = font_outline(f, g->id, &err);
-		a = outline_map(l->size / f->upem, l->m, 0, 0);
+		a = outline_map(l->size / f->upem, l->m, ox - ix, oy - iy);
 	}
 	if (err)
 		return err;
-	g->x0 = g->y0 = 1;
-	g->x1 = g->y1 = 0;
+	g->mask = (struct raster_rect){0, 0, 0, 0};
 	g->segments = g->length = 0;
 	if (!outline_box(o, &a, box))
 		return 0;
-	/* float, rounded outwards */
-	g->x0 = nextafterf((float)box[0], -INFINITY);
-	g->y0 = nextafterf((float)box[1], -INFINITY);
-	g->x1 = nextafterf((float)box[2], INFINITY);
-	g->y1 = nextafterf((float)box[3], INFINITY);
+	g->mask = (struct raster_rect){(int32_t)floor(box[0]), (int32_t)floor(box[1]),
+				       (int32_t)ceil(box[2]), (int32_t)ceil(box[3])};
+	ext->ink_x0 = fmin(ext->ink_x0, ix + box[0]);
+	ext->ink_y0 = fmin(ext->ink_y0, iy + box[1]);
+	ext->ink_x1 = fmax(ext->ink_x1, ix + box[2]);
+	ext->ink_y1 = fmax(ext->ink_y1, iy + box[3]);
 	outline_work(o, &a, &segs, &len);
 	g->segments = segs < 1e9 ? (uint32_t)segs + 1 : 1000000000u;
 	g->length = len < 1e9 ? (uint32_t)len + 1 : 1000000000u;
 	return 0;
-}
-
-static void ink_union(struct text_extents *ext, const struct layout_glyph *g)
-{
-	double ox = quarter(g->x), oy = quarter(g->y);
-
-	if (g->x0 > g->x1)
-		return;
-	ext->ink_x0 = fmin(ext->ink_x0, ox + g->x0);
-	ext->ink_y0 = fmin(ext->ink_y0, oy + g->y0);
-	ext->ink_x1 = fmax(ext->ink_x1, ox + g->x1);
-	ext->ink_y1 = fmax(ext->ink_y1, oy + g->y1);
 }
 
 static int place(struct text_layout *l, const struct text_params *p, const struct shaped_glyph *sg,
@@ -178,10 +180,9 @@ static int place(struct text_layout *l, const struct text_params *p, const struc
 					   .adv_x = sg[i].adv_x * gs, .adv_y = sg[i].adv_y * gs};
 		pen_x += g->adv_x;
 		pen_y -= g->adv_y;
-		err = place_ink(l, g);
+		err = place_ink(l, g, ext);
 		if (err)
 			return err;
-		ink_union(ext, g);
 	}
 	if (!(ext->ink_x0 <= ext->ink_x1)) {
 		ext->ink_x0 = ext->ink_y0 = 0;

@@ -41,7 +41,10 @@ static int draw(struct text_engine *e, const struct text_params *p, const char *
 	return n;
 }
 
-/* The heap's bytes in use but the context's scratch (which filling large glyphs grows). */
+/*
+ * The heap's bytes in use but the context's scratch (which filling large
+ * glyphs grows); 0 under a sanitizer's allocator, which mallinfo2 does not see.
+ */
 static size_t heap_bytes(void)
 {
 	return mallinfo2().uordblks - raster_ctx_bytes(ctx);
