@@ -13,13 +13,16 @@
 #include "engine.h"
 #include "rect.h"
 
-/* Cost units, measured (text/README.md, "Cost"). */
+/*
+ * Cost units, measured (text/README.md, "Cost"): a glyph's time alone over
+ * its estimate stays below 1 for the glyphs, sizes and angles measured.
+ */
 #define COST_SKIP 4		/* a glyph outside the box or without ink */
 #define COST_HIT 40		/* a cached glyph's lookup and blit set-up */
 #define COST_BLIT_PIXEL 1	/* each pixel of a cached mask within the box */
-#define COST_MAKE 600		/* a mask made or a glyph filled: set-up */
-#define COST_SEGMENT 60		/* each segment of its flattened outline */
-#define COST_CELL 60		/* each px of its outline's length */
+#define COST_MAKE 2000		/* a mask made or a glyph filled: set-up */
+#define COST_SEGMENT 1000	/* each segment of its flattened outline */
+#define COST_CELL 400		/* each px of its outline's length */
 #define COST_FILL_PIXEL 3	/* each pixel of the box filled (mask or surface) */
 #define COST_HINT 6000		/* a hinted outline loaded at size */
 

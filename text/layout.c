@@ -100,20 +100,84 @@ void layout_key(const struct text_layout *l, const struct layout_glyph *g, struc
 				(uint8_t)(g->qx & 3), (uint8_t)(g->qy & 3)};
 }
 
+/* A glyph's ink at origin (0, 0): its exact box and what filling it takes. */
+struct ink {
+	uint32_t key;		/* id << 1 | fallback, plus 1; 0: an empty slot */
+	bool inked;
+	double box[4];
+	uint32_t segments, length;
+};
+
+/* The glyphs' inks met so far, by glyph: a layout repeats few glyphs many times. */
+struct ink_memo {
+	struct ink *slots;
+	uint32_t mask, used;	/* slots - 1 (a power of two less one), slots in use */
+};
+
+#define MEMO_MAX_SLOTS 4096u
+
+static int measure_ink(const struct text_layout *l, const struct layout_glyph *g, struct ink *ink)
+{
+	struct text_font *f = (struct text_font *)(g->fallback ? l->fallback : l->font);
+	struct raster_affine a;
+	struct outline hinted;
+	const struct outline *o;
+	double segs, len;
+	int err = 0;
+
+	if (l->hinting == TEXT_HINT_LIGHT) {
+		err = font_outline_hinted(f, g->id, l->size, &hinted);
+		o = &hinted;
+		a = outline_map(1.0, l->m, 0, 0);
+	} else {
+		o = font_outline(f, g->id, &err);
+		a = outline_map(l->size / f->upem, l->m, 0, 0);
+	}
+	if (err)
+		return err;
+	ink->inked = outline_box(o, &a, ink->box);
+	ink->segments = ink->length = 0;
+	if (ink->inked) {
+		outline_work(o, &a, &segs, &len);
+		ink->segments = segs < 1e9 ? (uint32_t)segs + 1 : 1000000000u;
+		ink->length = len < 1e9 ? (uint32_t)len + 1 : 1000000000u;
+	}
+	return 0;
+}
+
+/* g's ink, from the memo or measured (and kept while the memo has room). */
+static int find_ink(const struct text_layout *l, const struct layout_glyph *g, struct ink_memo *m,
+		    struct ink *out)
+{
+	uint32_t key = (g->id << 1 | g->fallback) + 1, i = (key * 0x9e3779b1u) & m->mask;
+	int err;
+
+	for (; m->slots[i].key; i = (i + 1) & m->mask)
+		if (m->slots[i].key == key) {
+			*out = m->slots[i];
+			return 0;
+		}
+	err = measure_ink(l, g, out);
+	if (!err && m->used < m->mask / 2) {
+		out->key = key;
+		m->slots[i] = *out;
+		m->used++;
+	}
+	return err;
+}
+
 /*
  * Where text_draw puts glyph g (its origin rounded to a quarter pixel),
  * the box of its ink there, exact (grown into ext's ink box) and in whole
  * pixels, what filling it takes and its cache key's hash.
  */
-static int place_ink(struct text_layout *l, struct layout_glyph *g, struct text_extents *ext)
+static int place_ink(struct text_layout *l, struct layout_glyph *g, struct ink_memo *memo,
+		     struct text_extents *ext)
 {
-	struct text_font *f = (struct text_font *)(g->fallback ? l->fallback : l->font);
-	double box[4], segs, len, ox, oy, ix, iy;
-	struct raster_affine a;
-	struct outline hinted;
-	const struct outline *o;
+	double ox, oy, ix, iy, box[4];
 	struct glyph_key key;
-	int err = 0;
+	struct ink ink;
+	int err;
 
 	g->qx = (int64_t)floor(g->x * 4 + 0.5);
 	g->qy = (int64_t)floor(g->y * 4 + 0.5);
@@ -123,29 +187,24 @@ static int place_ink(struct text_layout *l, struct layout_glyph *g, struct text_
 	iy = floor(oy);
 	layout_key(l, g, &key);
 	g->hash = cache_hash(&key);
-	if (l->hinting == TEXT_HINT_LIGHT) {
-		err = font_outline_hinted(f, g->id, l->size, &hinted);
-		o = &hinted;
-		a = outline_map(1.0, l->m, ox - ix, oy - iy);
-	} else {
-		o = font_outline(f, g->id, &err);
-		a = outline_map(l->size / f->upem, l->m, ox - ix, oy - iy);
-	}
+	err = find_ink(l, g, memo, &ink);
 	if (err)
 		return err;
 	g->mask = (struct raster_rect){0, 0, 0, 0};
-	g->segments = g->length = 0;
-	if (!outline_box(o, &a, box))
+	g->segments = ink.segments;
+	g->length = ink.length;
+	if (!ink.inked)
 		return 0;
+	box[0] = ink.box[0] + (ox - ix);
+	box[1] = ink.box[1] + (oy - iy);
+	box[2] = ink.box[2] + (ox - ix);
+	box[3] = ink.box[3] + (oy - iy);
 	g->mask = (struct raster_rect){(int32_t)floor(box[0]), (int32_t)floor(box[1]),
 				       (int32_t)ceil(box[2]), (int32_t)ceil(box[3])};
 	ext->ink_x0 = fmin(ext->ink_x0, ix + box[0]);
 	ext->ink_y0 = fmin(ext->ink_y0, iy + box[1]);
 	ext->ink_x1 = fmax(ext->ink_x1, ix + box[2]);
 	ext->ink_y1 = fmax(ext->ink_y1, iy + box[3]);
-	outline_work(o, &a, &segs, &len);
-	g->segments = segs < 1e9 ? (uint32_t)segs + 1 : 1000000000u;
-	g->length = len < 1e9 ? (uint32_t)len + 1 : 1000000000u;
 	return 0;
 }
 
@@ -155,7 +214,14 @@ static int place(struct text_layout *l, const struct text_params *p, const struc
 	const struct text_font *f = p->font;
 	double s = p->size / f->upem, w = 0, pen_x, pen_y, ascent, descent;
 	struct text_extents *ext = &l->ext;
+	struct ink_memo memo = {NULL, MEMO_MAX_SLOTS - 1, 0};
+	int err = 0;
 
+	while (memo.mask > 15 && memo.mask / 2 >= 2 * l->count)
+		memo.mask /= 2;
+	memo.slots = calloc(memo.mask + 1, sizeof(*memo.slots));
+	if (!memo.slots)
+		return -ENOMEM;
 	for (uint32_t i = 0; i < l->count; i++)
 		w += sg[i].adv_x * (p->size / (sg[i].fallback ? p->fallback : f)->upem);
 	ascent = f->ascender * s;
@@ -171,7 +237,6 @@ static int place(struct text_layout *l, const struct text_params *p, const struc
 		struct layout_glyph *g = &l->glyphs[i];
 		double gs = p->size / (sg[i].fallback ? p->fallback : f)->upem;
 		double ux = pen_x + sg[i].off_x * gs, uy = pen_y - sg[i].off_y * gs;
-		int err;
 
 		*g = (struct layout_glyph){.id = sg[i].id, .cluster = sg[i].cluster,
 					   .fallback = sg[i].fallback,
@@ -180,15 +245,16 @@ static int place(struct text_layout *l, const struct text_params *p, const struc
 					   .adv_x = sg[i].adv_x * gs, .adv_y = sg[i].adv_y * gs};
 		pen_x += g->adv_x;
 		pen_y -= g->adv_y;
-		err = place_ink(l, g, ext);
+		err = place_ink(l, g, &memo, ext);
 		if (err)
-			return err;
+			break;
 	}
+	free(memo.slots);
 	if (!(ext->ink_x0 <= ext->ink_x1)) {
 		ext->ink_x0 = ext->ink_y0 = 0;
 		ext->ink_x1 = ext->ink_y1 = -1;
 	}
-	return 0;
+	return err;
 }
 
 int text_layout_make(struct text_engine *e, const struct text_params *p, const char *utf8,

@@ -305,6 +305,7 @@ static void test_extents_hold_pixels(void)
 		p.m[2] = sin(a);
 		p.m[3] = cos(a);
 		p.fallback = deva;
+		p.hinting = k == 2 || k == 3 ? TEXT_HINT_LIGHT : TEXT_HINT_NONE;
 		l = make(&p, k % 2 ? "Quick \u0928\u092e\u0938\u094d\u0924\u0947 jigs" : "gypsy QUARTZ {[@]}");
 		if (!l)
 			continue;
@@ -328,6 +329,41 @@ static void test_extents_hold_pixels(void)
 		      e.ink_x1, e.ink_y1, x0, y0, x1 + 1, y1 + 1);
 		text_layout_destroy(l);
 	}
+}
+
+/* The topmost row of ink of an E at 13 px: its largest coverage. */
+static uint32_t top_row_peak(enum text_hinting hinting)
+{
+	struct text_params p = text_params_default(sans);
+	struct text_layout *l;
+	uint32_t peak = 0;
+	int top = -1;
+
+	p.size = 13;
+	p.x = 50;
+	p.y = 50;
+	p.hinting = hinting;
+	l = make(&p, "EEE");
+	memset(pixels, 0, sizeof(pixels));
+	if (!l || draw_all(engine, l))
+		return 0;
+	for (int y = 0; y < H && top < 0; y++)
+		for (int x = 0; x < W; x++)
+			if (pixels[y * W + x])
+				top = y;
+	for (int x = 0; top >= 0 && x < W; x++)
+		peak = (pixels[top * W + x] >> 24) > peak ? pixels[top * W + x] >> 24 : peak;
+	text_layout_destroy(l);
+	return peak;
+}
+
+/* Light hinting snaps horizontal edges to whole pixels: the E's top bar fills its row. */
+static void test_light_hinting(void)
+{
+	uint32_t hinted = top_row_peak(TEXT_HINT_LIGHT), plain = top_row_peak(TEXT_HINT_NONE);
+
+	CHECK(hinted == 255, "hinted top row peaks at %u", hinted);
+	CHECK(plain > 0 && plain < 250, "unhinted top row peaks at %u", plain);
 }
 
 /* Without a cache every glyph is filled straight onto the surface: the same pixels as masks give. */
@@ -532,6 +568,7 @@ int main(void)
 	RUN(test_rtl_order);
 	RUN(test_fallback);
 	RUN(test_extents_hold_pixels);
+	RUN(test_light_hinting);
 	RUN(test_direct_equals_cached);
 	RUN(test_invalid_utf8);
 	RUN(test_bad_values);
