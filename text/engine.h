@@ -61,7 +61,9 @@ struct text_engine {
 	FcConfig *fc;		/* NULL until the first pattern */
 	struct glyph_cache cache;
 	uint32_t serial;	/* the last font's */
-	/* text_glyph_path's points and a hinted outline's, grown as needed */
+	/* an outline a font does not keep, until the next one */
+	struct outline outline;
+	/* text_glyph_path's points and a hinted (or not kept) outline's, grown as needed */
 	struct raster_point *pts;
 	uint8_t *ops;
 	uint32_t pts_cap, ops_cap;
@@ -78,6 +80,7 @@ struct text_font {
 	double ascender, descender, height;	/* font units, descender negative */
 	uint32_t glyph_count;
 	struct outline **outlines;	/* unhinted, by glyph, loaded at first use */
+	size_t kept, keep;		/* bytes of outlines kept, and the most it keeps */
 	uint64_t bytes;			/* besides the font's bytes */
 };
 
@@ -107,7 +110,11 @@ struct text_layout {
 /* engine.c: FreeType's allocations counted into e->ft_bytes. */
 
 /* font.c */
-/* The unhinted outline of glyph id (< glyph_count), loaded at first use; NULL and -errno in *err. */
+/*
+ * The unhinted outline of glyph id (< glyph_count), loaded at first use
+ * and kept while the font's bound allows, else in e's scratch until its
+ * next use; NULL and -errno in *err.
+ */
 const struct outline *font_outline(struct text_font *f, uint32_t id, int *err);
 /*
  * The outline of id hinted at size (light autohinting), in pixels, y up,

@@ -2,7 +2,8 @@
 /*
  * Fonts: a FreeType face and a HarfBuzz font over the caller's bytes, and
  * the face's unhinted outlines in font units, each loaded once (what every
- * size and matrix of it is filled from) and counted in the font's bytes.
+ * size and matrix of it is filled from) and counted in the font's bytes,
+ * up to a bound (past it, loaded at each use).
  */
 #include <errno.h>
 #include <math.h>
@@ -11,6 +12,13 @@
 
 #include "engine.h"
 #include FT_OUTLINE_H
+
+/*
+ * The unhinted outlines a font keeps: twice its bytes, at least this. A
+ * font whose composite glyphs all name one huge glyph would otherwise
+ * make its bytes' worth of outlines many times over.
+ */
+#define KEEP_MIN_BYTES ((size_t)4 << 20)
 
 /* What HarfBuzz holds for a face beyond its bytes (its lazily made accelerators), estimated. */
 #define HB_FONT_BYTES (64u << 10)
@@ -69,6 +77,7 @@ struct text_font *text_font_open(struct text_engine *e, const uint8_t *bytes, si
 	f->height = f->face->height;
 	f->bytes = sizeof(*f) + (e->ft_bytes - before) + HB_FONT_BYTES +
 		   (uint64_t)f->glyph_count * sizeof(*f->outlines);
+	f->keep = KEEP_MIN_BYTES > 2 * len ? KEEP_MIN_BYTES : 2 * len;
 	f->serial = ++e->serial;
 	f->release = release;
 	f->arg = arg;
@@ -228,6 +237,11 @@ const struct outline *font_outline(struct text_font *f, uint32_t id, int *err)
 	else if ((*err = decompose_slot(f, 1.0, &o)))
 		return NULL;
 	bytes = sizeof(*c) + (size_t)o.path.npts * sizeof(struct raster_point) + o.path.nops;
+	if (bytes > f->keep - f->kept) {
+		/* past what the font may keep: used from the scratch, loaded again next time */
+		f->e->outline = o;
+		return &f->e->outline;
+	}
 	c = malloc(bytes);
 	if (!c) {
 		*err = -ENOMEM;
@@ -241,6 +255,7 @@ const struct outline *font_outline(struct text_font *f, uint32_t id, int *err)
 		memcpy((struct raster_point *)(c + 1) + o.path.npts, o.path.ops, o.path.nops);
 	}
 	f->outlines[id] = c;
+	f->kept += bytes;
 	f->bytes += bytes;
 	return c;
 }

@@ -280,6 +280,37 @@ out:
 	text_engine_destroy(e);
 }
 
+/* A font keeps at most max(4 MiB, twice its bytes) of outlines; past that they are loaded at each use. */
+static void test_outlines_bounded(void)
+{
+	struct text_engine *e = text_engine_create(0);
+	struct text_font *f = e ? fixture_font(e, "DejaVu Sans", NULL) : NULL;
+	const double m[4] = {1, 0, 0, 1};
+	uint64_t before, pts_first = 0, pts_again = 0;
+	struct raster_path path;
+	uint32_t n;
+
+	CHECK(f, "font");
+	if (!f)
+		goto out;
+	before = text_font_bytes(f);
+	n = text_font_glyph_count(f);
+	for (int pass = 0; pass < 2; pass++)
+		for (uint32_t id = 0; id < n; id++) {
+			CHECK(text_glyph_path(e, f, id, 100, m, TEXT_HINT_NONE, 0, 0, &path) == 0, "glyph %u", id);
+			*(pass ? &pts_again : &pts_first) += path.npts;
+		}
+	CHECK(pts_first == pts_again && pts_first > 100000u, "the same outlines both times: %llu points",
+	      (unsigned long long)pts_first);
+	CHECK(text_font_bytes(f) - before <= (4u << 20) + 4096, "%u glyphs' outlines kept in %llu bytes", n,
+	      (unsigned long long)(text_font_bytes(f) - before));
+	printf("# %u glyphs, %llu points: %llu bytes of outlines kept\n", n,
+	       (unsigned long long)pts_first, (unsigned long long)(text_font_bytes(f) - before));
+out:
+	text_font_destroy(f);
+	text_engine_destroy(e);
+}
+
 int main(void)
 {
 	ctx = raster_ctx_create();
@@ -289,6 +320,7 @@ int main(void)
 	RUN(test_hits_and_misses);
 	RUN(test_too_large);
 	RUN(test_cost);
+	RUN(test_outlines_bounded);
 	raster_ctx_destroy(ctx);
 	return check_done();
 }

@@ -151,11 +151,14 @@ struct text_params {
 struct text_params text_params_default(const struct text_font *font);
 
 /*
- * What a layout measures, in surface pixels after the matrix: the pen's
- * advance from the line's start to its end (along the baseline, mapped),
- * the box of the ink (the union of the glyphs' exact outline boxes:
- * empty, x0 > x1, when no glyph has ink), the font's ascent and descent
- * at size (before the matrix, positive up and down) and the glyph count.
+ * What a layout measures, in surface pixels after the matrix: the line's
+ * advance (its width along the baseline, left to right before the matrix,
+ * mapped: (m[0] w, m[2] w), for right-to-left lines too), the box of the
+ * ink (the union of the glyphs' exact outline boxes where text_draw puts
+ * them, origins rounded to 1/4 px: every pixel it sets meets the box;
+ * empty, x0 > x1, when no glyph has ink), the font's ascent, descent and
+ * line gap at size (before the matrix, positive up and down) and the
+ * glyph count.
  */
 struct text_extents {
 	double advance_x, advance_y;
@@ -217,8 +220,9 @@ uint64_t text_draw_cost(struct text_engine *e, const struct text_layout *l, uint
  * (text_layout_glyphs when done). Each glyph's origin is rounded to 1/4
  * px, its mask cached by (font, glyph, size, matrix, hinting, quarter
  * position); a glyph the cache does not hold is filled straight onto s at
- * the same position, with the same pixels. 0, -EINVAL, -ENOMEM, -E2BIG
- * (ctx's limit): on an error, the glyphs before *next are drawn.
+ * the same position, with the same pixels. Masks are made in ctx's
+ * scratch. 0, -EINVAL (nothing drawn), -ENOMEM, -E2BIG (ctx's limit): on
+ * an error, the glyphs before *next are drawn.
  */
 int text_draw(struct text_engine *e, struct raster_ctx *ctx, struct raster_surface *s,
 	      const struct text_layout *l, const struct raster_style *style, uint32_t *next,
