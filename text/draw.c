@@ -67,7 +67,7 @@ static void plan_glyph(struct text_engine *e, const struct text_layout *l, uint3
 							     p->ix + g->mask.x1, p->iy + g->mask.y1});
 	seen = (uint64_t)raster_rect_area(on);
 	p->cacheable = pixels <= TEXT_CACHE_MAX_GLYPH_PIXELS &&
-		       cache_entry_bytes(g->mask.x1 - g->mask.x0, g->mask.y1 - g->mask.y0) <=
+		       cache_entry_bytes((g->mask.x1 - g->mask.x0 + 3) & ~3, g->mask.y1 - g->mask.y0) <=
 			       e->cache.max;
 	if (p->cacheable) {
 		layout_key(l, g, &key);
@@ -126,7 +126,8 @@ static struct glyph_entry *make_mask(struct text_engine *e, struct raster_ctx *c
 				     const struct text_layout *l, const struct plan *p, int *err)
 {
 	const struct layout_glyph *lg = p->g;
-	int32_t w = lg->mask.x1 - lg->mask.x0, h = lg->mask.y1 - lg->mask.y0;
+	/* rows of whole words of four: the blit's four-pixel steps need no scalar tail */
+	int32_t w = (lg->mask.x1 - lg->mask.x0 + 3) & ~3, h = lg->mask.y1 - lg->mask.y0;
 	struct text_font *f = (struct text_font *)(lg->fallback ? l->fallback : l->font);
 	const struct outline *o;
 	struct raster_affine a;
