@@ -17,6 +17,7 @@
  * Cost units, measured (text/README.md, "Cost"): a glyph's time alone over
  * its estimate stays below 1 for the glyphs, sizes and angles measured.
  */
+#define COST_CALL 2000		/* a call's checks and set-up */
 #define COST_SKIP 4		/* a glyph outside the box or without ink */
 #define COST_HIT 40		/* a cached glyph's lookup and blit set-up */
 #define COST_BLIT_PIXEL 1	/* each pixel of a cached mask within the box */
@@ -96,6 +97,8 @@ uint64_t text_draw_cost(struct text_engine *e, const struct text_layout *l, uint
 	if (!e || !l || l->e != e)
 		return 0;
 	to = to < l->count ? to : l->count;
+	if (from < to)
+		cost = COST_CALL;
 	for (uint32_t i = from; i < to; i++) {
 		plan_glyph(e, l, i, box, &p);
 		cost += p.cost;

@@ -183,6 +183,21 @@ static void test_devanagari(void)
 	CHECK(n > 8, "%d glyphs", n);
 }
 
+/* fontconfig's patterns: a style picks its face, the names come from the font itself. */
+static void test_font_match(void)
+{
+	struct text_font *bold = fixture_font(engine, "DejaVu Sans:bold", NULL);
+	struct text_font *mono = fixture_font(engine, "DejaVu Sans Mono", NULL);
+
+	CHECK(bold && strcmp(text_font_family(bold), "DejaVu Sans") == 0 &&
+	      strcmp(text_font_style(bold), "Bold") == 0, "bold: %s %s",
+	      bold ? text_font_family(bold) : "-", bold ? text_font_style(bold) : "-");
+	CHECK(mono && strcmp(text_font_family(mono), "DejaVu Sans Mono") == 0, "mono");
+	CHECK(bold && text_font_glyph_count(bold) > 1000 && text_font_bytes(bold) > 0, "glyphs, bytes");
+	text_font_destroy(bold);
+	text_font_destroy(mono);
+}
+
 int main(void)
 {
 	engine = text_engine_create(TEXT_CACHE_DEFAULT);
@@ -192,6 +207,7 @@ int main(void)
 	RUN(test_latin_kerning_ligature);
 	RUN(test_arabic);
 	RUN(test_devanagari);
+	RUN(test_font_match);
 	text_engine_destroy(engine);
 	return check_done();
 }
