@@ -22,8 +22,10 @@
 #define COST_HIT 40		/* a cached glyph's lookup and blit set-up */
 #define COST_BLIT_PIXEL 1	/* each pixel of a cached mask within the box */
 #define COST_MAKE 2000		/* a mask made or a glyph filled: set-up */
-#define COST_SEGMENT 1000	/* each segment of its flattened outline */
-#define COST_CELL 400		/* each px of its outline's length */
+#define COST_SEGMENT 1000	/* each segment of its flattened outline, into a mask */
+#define COST_CELL 400		/* each px of its outline's length, into a mask */
+#define COST_FILL_SEGMENT 250	/* the same for a large glyph filled onto the surface */
+#define COST_FILL_CELL 100
 #define COST_FILL_PIXEL 3	/* each pixel of the box filled (mask or surface) */
 #define COST_HINT 6000		/* a hinted outline loaded at size */
 
@@ -78,9 +80,13 @@ static void plan_glyph(struct text_engine *e, const struct text_layout *l, uint3
 			return;
 		}
 	}
-	p->cost = COST_MAKE + (uint64_t)g->segments * COST_SEGMENT + (uint64_t)g->length * COST_CELL +
-		  (p->cacheable ? pixels : seen) * COST_FILL_PIXEL + seen * COST_BLIT_PIXEL +
-		  (l->hinting == TEXT_HINT_LIGHT ? COST_HINT : 0);
+	p->cost = COST_MAKE + (l->hinting == TEXT_HINT_LIGHT ? COST_HINT : 0);
+	if (p->cacheable)
+		p->cost += (uint64_t)g->segments * COST_SEGMENT + (uint64_t)g->length * COST_CELL +
+			   pixels * COST_FILL_PIXEL + seen * COST_BLIT_PIXEL;
+	else
+		p->cost += (uint64_t)g->segments * COST_FILL_SEGMENT +
+			   (uint64_t)g->length * COST_FILL_CELL + seen * COST_FILL_PIXEL;
 }
 
 static struct raster_rect drawing_box(const struct raster_surface *s)
