@@ -86,7 +86,12 @@ struct text_font *text_font_open(struct text_engine *e, const uint8_t *bytes, si
 /* Destroy a font, its cached glyphs first; NULL-safe. Layouts made with it must be gone. */
 void text_font_destroy(struct text_font *f);
 
-/* Bytes the font holds beyond its font bytes (FreeType's face, HarfBuzz's font, tables). */
+/*
+ * Bytes the font holds beyond its font bytes (FreeType's face, HarfBuzz's
+ * font, tables, the unhinted outlines it keeps): it grows as glyphs are
+ * first laid out or drawn, by at most max(4 MiB, twice the font's bytes)
+ * past what it was when opened.
+ */
 uint64_t text_font_bytes(const struct text_font *f);
 
 /* The family and style names ("DejaVu Sans", "Bold"), never NULL. */
