@@ -61,7 +61,9 @@ struct text_engine {
 	FcConfig *fc;		/* NULL until the first pattern */
 	struct glyph_cache cache;
 	uint32_t serial;	/* the last font's */
-	/* text_glyph_path's points and a hinted outline's, grown as needed */
+	/* an outline a font does not keep, until the next one */
+	struct outline outline;
+	/* text_glyph_path's points and a hinted (or not kept) outline's, grown as needed */
 	struct raster_point *pts;
 	uint8_t *ops;
 	uint32_t pts_cap, ops_cap;
@@ -78,18 +80,21 @@ struct text_font {
 	double ascender, descender, height;	/* font units, descender negative */
 	uint32_t glyph_count;
 	struct outline **outlines;	/* unhinted, by glyph, loaded at first use */
+	size_t kept, keep;		/* bytes of outlines kept, and the most it keeps */
 	uint64_t bytes;			/* besides the font's bytes */
 };
 
-/* One glyph of a layout: where it goes and the box of its ink there. */
+/* One glyph of a layout: where it goes, where text_draw puts it and what that takes. */
 struct layout_glyph {
 	uint32_t id, cluster;
 	bool fallback;
 	double x, y;		/* its origin, after the matrix */
 	double adv_x, adv_y;	/* before the matrix */
-	/* the ink's box relative to the quarter-rounded origin, empty when x0 > x1 */
-	float x0, y0, x1, y1;
-	uint32_t edges;		/* what filling it costs beyond its pixels: its outline's length in px, at least its segments */
+	int64_t qx, qy;		/* the origin rounded to quarter pixels, in quarters */
+	/* the ink's whole pixels relative to the origin's, (qx >> 2, qy >> 2); empty: no ink */
+	struct raster_rect mask;
+	uint32_t segments, length;	/* of its outline flattened, rounded up (outline_work) */
+	uint64_t hash;			/* of its cache key (layout_key) */
 };
 
 struct text_layout {
@@ -105,7 +110,11 @@ struct text_layout {
 /* engine.c: FreeType's allocations counted into e->ft_bytes. */
 
 /* font.c */
-/* The unhinted outline of glyph id (< glyph_count), loaded at first use; NULL and -errno in *err. */
+/*
+ * The unhinted outline of glyph id (< glyph_count), loaded at first use
+ * and kept while the font's bound allows, else in e's scratch until its
+ * next use; NULL and -errno in *err.
+ */
 const struct outline *font_outline(struct text_font *f, uint32_t id, int *err);
 /*
  * The outline of id hinted at size (light autohinting), in pixels, y up,
@@ -118,8 +127,13 @@ int font_outline_hinted(struct text_font *f, uint32_t id, double size, struct ou
 struct raster_affine outline_map(double s, const double m[4], double x, double y);
 /* The exact box of o's curves mapped by a: false when o has no ink. */
 bool outline_box(const struct outline *o, const struct raster_affine *a, double box[4]);
-/* The length of o mapped by a, in px, along its control polygon: an upper bound of the cells it crosses. */
-double outline_length(const struct outline *o, const struct raster_affine *a);
+/*
+ * What filling o mapped by a takes: the segments raster_path_flatten cuts
+ * it into, and its length in px along its control polygon (at least the
+ * cells its edges cross).
+ */
+void outline_work(const struct outline *o, const struct raster_affine *a, double *segments,
+		  double *length);
 /* Grow e's scratch to hold nops ops and npts points: 0 or -ENOMEM. */
 int engine_scratch(struct text_engine *e, uint32_t nops, uint32_t npts);
 
@@ -128,9 +142,9 @@ void cache_init(struct glyph_cache *c, size_t max);
 void cache_fini(struct glyph_cache *c);
 void cache_clear(struct glyph_cache *c);
 uint64_t cache_hash(const struct glyph_key *k);
-/* The entry of k (made most recent), or NULL. */
-struct glyph_entry *cache_find(struct glyph_cache *c, const struct glyph_key *k, uint64_t hash);
-/* Whether the entry of k is held, without touching the order or the counters. */
+/* g found and used: counted as a hit and made the most recent. */
+void cache_touch(struct glyph_cache *c, struct glyph_entry *g);
+/* The entry of k, or NULL, without touching the order or the counters. */
 const struct glyph_entry *cache_peek(const struct glyph_cache *c, const struct glyph_key *k,
 				     uint64_t hash);
 /* Bytes an entry of w x h pixels counts. */
@@ -148,6 +162,8 @@ void cache_remove(struct glyph_cache *c, struct glyph_entry *g);
 void cache_drop_font(struct glyph_cache *c, uint32_t font);
 
 /* layout.c */
+/* The cache key of l's glyph g. */
+void layout_key(const struct text_layout *l, const struct layout_glyph *g, struct glyph_key *k);
 /* 0 when size and m are finite and size > 0 is at most TEXT_MAX_SIZE after m, else -EINVAL and *why. */
 int layout_check_size(double size, const double m[4], const char **why);
 
