@@ -860,6 +860,33 @@ static void test_measure_refused(void)
 	      "stderr: %s, stdout: %s", err, r.printed);
 }
 
+/*
+ * A relative font path is made absolute (the daemon's working directory
+ * is not rasterctl's); one that names nothing stops the run before any
+ * request of it, with status 1 and the path named.
+ */
+static void test_font_paths_made_absolute(void)
+{
+	static const char *const args[] = {"font", "3", ".", "font", "4", "no-such-font.ttf",
+					   "rect", "0", "0", "1", "1"};
+	char cwd[512], err[512];
+	struct proto_request q;
+	struct run r;
+
+	CHECK(getcwd(cwd, sizeof(cwd)), "cwd");
+	if (!start(&r, args, sizeof(args) / sizeof(args[0])))
+		return;
+	welcome(&r);
+	CHECK(expect(&r, PROTO_FONT_OPEN, &q) && q.u.font_open.f.id == 3 &&
+		      q.u.font_open.f.kind == PROTO_FONT_FILE &&
+		      q.u.font_open.f.len == strlen(cwd) &&
+		      !memcmp(q.u.font_open.name, cwd, strlen(cwd)),
+	      "'.' sent as %s", cwd);
+	CHECK(answer_sync(&r), "then only the sync: no FONT_OPEN of 4, no RECT, no PRESENT");
+	CHECK(finish(&r, err, sizeof(err)) == 1, "exit 1");
+	CHECK(strstr(err, "no-such-font.ttf: No such file"), "stderr: %s", err);
+}
+
 static void test_panel_commands_become_requests(void)
 {
 	static const char *const args[] = {"blank", "unblank", "brightness", "0x40", "brightness",
@@ -964,6 +991,7 @@ int main(void)
 	RUN(test_text_commands_become_requests);
 	RUN(test_measure_prints_the_extents);
 	RUN(test_measure_refused);
+	RUN(test_font_paths_made_absolute);
 	RUN(test_panel_commands_become_requests);
 	RUN(test_events_prints_lines_in_order);
 	RUN(test_events_refused);
