@@ -113,6 +113,8 @@ static void ink_holds_the_pixels(struct rd_conn *c, double x, double y, const ch
 	CHECK(rd_text(c, x, y, text, strlen(text), s) == 0 && show(c, px) == 0, "%s: drawn",
 	      what);
 	CHECK(changed_box(px, &bx0, &by0, &bx1, &by1), "%s: nothing drawn", what);
+	printf("# %s: ink box %.3f %.3f .. %.3f %.3f, changed pixels %d,%d .. %d,%d\n", what,
+	       e.ink_x0, e.ink_y0, e.ink_x1, e.ink_y1, bx0, by0, bx1 + 1, by1 + 1);
 	CHECK(bx0 + 1 > e.ink_x0 && by0 + 1 > e.ink_y0 && bx1 < e.ink_x1 && by1 < e.ink_y1,
 	      "%s: pixels %d,%d .. %d,%d outside the ink box %g %g %g %g", what, bx0, by0, bx1,
 	      by1, e.ink_x0, e.ink_y0, e.ink_x1, e.ink_y1);
