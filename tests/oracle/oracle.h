@@ -141,6 +141,35 @@ int oracle_motion(struct oracle_image *img, const struct oracle_pt *pts, const u
 		  uint32_t ncontours, struct oracle_pt pivot, struct oracle_pose from,
 		  struct oracle_pose to, int instants);
 
+/* What each op of a path takes: MOVE and LINE one point, QUAD two, CUBIC three (raster.h's order). */
+enum oracle_op {
+	ORACLE_MOVE,
+	ORACLE_LINE,
+	ORACLE_QUAD,
+	ORACLE_CUBIC,
+};
+
+/* Closed polygons as the oracles take them (pts, counts, ncontours), owned by the caller. */
+struct oracle_poly {
+	struct oracle_pt *pts;
+	uint32_t *counts;
+	uint32_t ncontours;
+	size_t npts;
+};
+
+/*
+ * A path of nops ops (enum oracle_op, the first a MOVE; each MOVE starts a
+ * contour, closed back to it) taking exactly npts points, flattened into
+ * poly: every curve halved by de Casteljau until its control points lie
+ * within tol of their chord, so that every point of the curve lies within
+ * tol of the polyline (the curve is in its control points' convex hull).
+ * Nothing of the rasterizer's equal steps. Free with oracle_poly_free.
+ * 0, -EINVAL (nothing allocated) or -ENOMEM.
+ */
+int oracle_flatten(const uint8_t *ops, uint32_t nops, const struct oracle_pt *pts, uint32_t npts,
+		   double tol, struct oracle_poly *poly);
+void oracle_poly_free(struct oracle_poly *poly);
+
 /* Error of a rendered surface against a coverage image, in 1/255 units. */
 struct oracle_error {
 	double rms;	  /* over all pixels and the 4 channels */
