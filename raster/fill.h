@@ -47,7 +47,10 @@ struct rings {
  * Where and how the fill loops write. color is premultiplied, op the
  * operator it is blended with (blend.h). row0 is the row that s->pixels
  * starts at: 0 for a surface, the first row of a strip for a scratch
- * buffer holding only some rows (the mesh's coverage mask).
+ * buffer holding only some rows (the mesh's coverage mask). a8 set (the
+ * exact fill only): each pixel's coverage is stored there, byte x of row
+ * y at a8 + y * a8_stride + x, in place of blending onto s (whose pixels
+ * are not used, its width and height still bound the rows).
  */
 struct paint {
 	struct raster_surface *s;
@@ -55,6 +58,8 @@ struct paint {
 	enum raster_blend op;
 	bool evenodd;
 	int32_t row0;
+	uint8_t *a8;
+	int32_t a8_stride;
 };
 
 static inline uint32_t *paint_row(const struct paint *p, int32_t y)

@@ -121,16 +121,36 @@ static bool neighbours(const struct cedge *e, uint32_t a, uint32_t b)
 	return lo->wrap == hi;
 }
 
+/* Whether edge id is not horizontal and runs in y as dir does. */
+static bool runs(const struct cedge *e, uint32_t id, int32_t dir)
+{
+	return e[id - 1].dir == dir && e[id - 1].y0 != e[id - 1].y1;
+}
+
 /*
  * Edge id reaches a cell that edge first reached before it. Only one edge,
  * or two that are neighbours, leave at most two adjacent winding numbers
  * in the pixel: a third edge, even one neighbouring the second, can make
  * three (the chain A - B - C with A and C side by side, B beyond them).
+ * Unless the chain of neighbours (first to second, the cell's chain so
+ * far) and the new edge, a neighbour of one of its ends, all run one way
+ * in y: consecutive edges going one way are a graph x(y) within the row,
+ * which meets each line of the row once, so the pixel holds the winding
+ * number left of it and that plus dir only. Curves flattened into many
+ * short edges put long such chains in one pixel.
  */
 static void note_other(const struct row *g, struct cell *ce, uint32_t first, uint32_t id)
 {
+	int32_t dir = g->e[id - 1].dir;
+	bool chain = ce->second && runs(g->e, id, dir) && runs(g->e, first, dir) &&
+		     runs(g->e, ce->second, dir);
+
 	if (!ce->second && neighbours(g->e, first, id))
 		ce->second = id;
+	else if (chain && neighbours(g->e, ce->second, id))
+		ce->second = id;
+	else if (chain && neighbours(g->e, first, id))
+		ce->tag = id | (ce->tag & TAG_COMPLEX);
 	else
 		ce->tag |= TAG_COMPLEX;
 }
@@ -337,28 +357,47 @@ static inline uint32_t coverage(uint32_t v, bool evenodd)
 	return (a * 255 + FULL / 2) >> (2 * CELL_SHIFT + 1);
 }
 
-/* The n pixels at d between touched cells, all with the running sum acc. */
-static inline void sweep_span(const struct paint *p, uint32_t *d, int32_t n, uint32_t acc)
+/*
+ * The n pixels from x between touched cells, all with the running sum
+ * acc, of the row at d (pixels) or m (a8).
+ */
+static inline void sweep_span(const struct paint *p, uint32_t *d, uint8_t *m, int32_t x, int32_t n,
+			      uint32_t acc)
 {
 	uint32_t cov = coverage(acc << (CELL_SHIFT + 1), p->evenodd);
 
-	if (cov)
-		blend_op_span(d, n, p->color, cov, p->op);
+	if (cov && m)
+		memset(m + x, (int)cov, (size_t)n);
+	else if (cov)
+		blend_op_span(d + x, n, p->color, cov, p->op);
+}
+
+/* The row of pixels (NULL for a8) and of a8 coverage (NULL for pixels) that row y of g writes. */
+static void paint_rows(const struct paint *p, const struct row *g, int32_t y, uint32_t **d,
+		       uint8_t **m)
+{
+	*d = NULL;
+	*m = NULL;
+	if (p->a8)
+		*m = p->a8 + (size_t)y * (size_t)p->a8_stride + g->x0;
+	else
+		*d = paint_row(p, y) + g->x0;
 }
 
 static void sweep_row(struct row *g, const struct paint *p, int32_t y)
 {
-	uint32_t *dst = paint_row(p, y) + g->x0;
-	uint32_t acc = 0, cov;
+	uint32_t *dst, acc = 0, cov;
+	uint8_t *a8;
 	int32_t next = 0;
 
+	paint_rows(p, g, y, &dst, &a8);
 	for (int32_t w = 0; w < g->words; w++) {
 		for (uint64_t m = g->bits[w]; m; m &= m - 1) {
 			int32_t c = w * 64 + __builtin_ctzll(m);
 			struct cell ce = g->cells[c];
 
 			if (c > next)
-				sweep_span(p, dst + next, c - next, acc);
+				sweep_span(p, dst, a8, next, c - next, acc);
 			g->cells[c] = (struct cell){ 0, 0, 0, 0 };
 			acc += ce.cover;
 			cov = coverage((acc << (CELL_SHIFT + 1)) - ce.area, p->evenodd);
@@ -367,7 +406,9 @@ static void sweep_row(struct row *g, const struct paint *p, int32_t y)
 
 				cov = exact < 0 ? cov : (uint32_t)exact;
 			}
-			if (cov && c < g->xend)
+			if (cov && c < g->xend && a8)
+				a8[c] = (uint8_t)cov;
+			else if (cov && c < g->xend)
 				blend_op_pixel(dst + c, p->color, cov, p->op);
 			next = c + 1;
 		}
@@ -420,20 +461,30 @@ static inline blend_v4 dense_step4(struct row *g, int32_t c, dense_v4 *v)
  */
 static void sweep_dense(struct row *g, const struct paint *p, int32_t y)
 {
-	uint32_t *dst = paint_row(p, y) + g->x0;
+	uint32_t *dst;
+	uint8_t *m;
 	int32_t c = g->lo, hi = g->hi, end = hi < g->xend ? hi + 1 : g->xend;
 	blend_v4 s = (blend_v4){ 0 } + p->color;
 	dense_v4 v4 = { 0 };
 	uint32_t v;
-	/* four cells at a time under SRC_OVER, one by one under the other operators */
-	int32_t quads = p->op == RASTER_BLEND_SRC_OVER ? g->xend : c;
+	/* four cells at a time under SRC_OVER (or into a8), one by one under the other operators */
+	int32_t quads = p->op == RASTER_BLEND_SRC_OVER || p->a8 ? g->xend : c;
 
-	for (; c < end && c + 4 <= quads; c += 4)
+	paint_rows(p, g, y, &dst, &m);
+	for (; m && c < end && c + 4 <= quads; c += 4) {
+		blend_v4 a = dense_step4(g, c, &v4);
+
+		for (int k = 0; k < 4; k++)
+			m[c + k] = (uint8_t)a[k];
+	}
+	for (; !m && c < end && c + 4 <= quads; c += 4)
 		blend_cover4(dst + c, dense_step4(g, c, &v4), s);
 	for (v = (uint32_t)v4[0]; c < end; c++) {
 		uint32_t a = dense_step(g, c, &v);
 
-		if (a)
+		if (a && m)
+			m[c] = (uint8_t)a;
+		else if (a)
 			blend_op_pixel(dst + c, p->color, a, p->op);
 	}
 	for (; c <= hi + 1; c++)	/* right of the clip: only zeroed */
@@ -513,7 +564,7 @@ static void part_edges(const struct parts *pt, struct cedge *e, int32_t left, do
  */
 static void prefetch_row(const struct row *g, const struct paint *p, int32_t y)
 {
-	if (y >= p->s->height || g->pitch > 512)
+	if (y >= p->s->height || g->pitch > 512 || p->a8)
 		return;
 
 	const uint32_t *px = paint_row(p, y) + g->x0;

@@ -293,31 +293,27 @@ int raster_path_coverage(struct raster_ctx *ctx, struct raster_mask *mask,
 
 	int32_t w = mask->width, h = mask->height;
 	struct raster_rect box = raster_rect_of_size(w, h);
-	struct raster_surface area = {NULL, w, h, w, box, NULL}, cov;
+	struct raster_surface area = {NULL, w, h, w, box, NULL};
 	bool inside = f.x0 >= 0 && f.y0 >= 0 && f.x1 <= w && f.y1 <= h;
 	struct rings r;
 
-	err = target_scratch(ctx, &area, box, 0, &cov);
-	if (!err)
-		err = clip_rings_fixed(ctx, f.pts, f.counts, f.ncontours, box, inside, CELL_SHIFT, &r);
-	if (!err && r.ncontours) {
-		struct paint p = {
-			.s = &cov,
-			.color = 0xffffffffu,
-			.op = RASTER_BLEND_SRC_OVER,
-			.evenodd = rule == RASTER_FILL_EVEN_ODD,
-		};
-
-		err = fill_exact(ctx, &r, &p);
-	}
+	err = clip_rings_fixed(ctx, f.pts, f.counts, f.ncontours, box, inside, CELL_SHIFT, &r);
+	if (!err && r.ncontours)
+		err = fill_exact_reserve(ctx, r.npts, (r.max.x >> CELL_SHIFT) - (r.min.x >> CELL_SHIFT) + 1,
+					 ((r.max.y + CELL_ONE - 1) >> CELL_SHIFT) - (r.min.y >> CELL_SHIFT));
 	if (err)
 		return err;
-	for (int32_t y = 0; y < h; y++) {
-		const uint32_t *src = cov.pixels + (size_t)y * (size_t)w;
-		uint8_t *dst = mask->a + (size_t)y * (size_t)mask->stride;
+	for (int32_t y = 0; y < h; y++)
+		memset(mask->a + (size_t)y * (size_t)mask->stride, 0, (size_t)w);
+	if (!r.ncontours)
+		return 0;
 
-		for (int32_t x = 0; x < w; x++)
-			dst[x] = (uint8_t)(src[x] >> 24);
-	}
-	return 0;
+	struct paint p = {
+		.s = &area,
+		.evenodd = rule == RASTER_FILL_EVEN_ODD,
+		.a8 = mask->a,
+		.a8_stride = mask->stride,
+	};
+
+	return fill_exact(ctx, &r, &p);
 }

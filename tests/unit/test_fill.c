@@ -376,8 +376,8 @@ static void test_convex_walk_equals_edge_table(void)
 		struct raster_point p[16];
 		uint32_t n = 3 + (uint32_t)(k % 13);
 		struct img a = img_new(48, 48, 0), b = img_new(48, 48, 0);
-		struct paint pa = { &a.s, WHITE, RASTER_BLEND_SRC_OVER, k & 1, 0 };
-		struct paint pb = { &b.s, WHITE, RASTER_BLEND_SRC_OVER, k & 1, 0 };
+		struct paint pa = { .s = &a.s, .color = WHITE, .op = RASTER_BLEND_SRC_OVER, .evenodd = k & 1 };
+		struct paint pb = { .s = &b.s, .color = WHITE, .op = RASTER_BLEND_SRC_OVER, .evenodd = k & 1 };
 
 		random_convex(p, n, rnd_in(-10, 58), rnd_in(-10, 58), rnd_in(0.2, 40));
 		if (k % 4 == 0)
@@ -401,7 +401,7 @@ static void test_convex_walk_equals_edge_table(void)
 	/* a non-monotone ring is refused and draws nothing */
 	struct raster_point w[6] = { { 2, 2 }, { 30, 2 }, { 30, 30 }, { 16, 8 }, { 2, 30 }, { 2, 2.5 } };
 	struct img c = img_new(32, 32, 0), z = img_new(32, 32, 0);
-	struct paint pc = { &c.s, WHITE, RASTER_BLEND_SRC_OVER, false, 0 };
+	struct paint pc = { .s = &c.s, .color = WHITE, .op = RASTER_BLEND_SRC_OVER };
 	struct rings r = rings_of(&c, w, 6);
 
 	CHECK(!fill_convex(&r, &pc), "a W shape took the convex walk");
