@@ -6,6 +6,9 @@
  * blend_cover4 for SRC_OVER), so the two agree bit for bit. Through a
  * target the mask is captured as any draw is (target.c).
  */
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 #include <errno.h>
 #include <string.h>
 
@@ -25,29 +28,60 @@ static struct raster_rect coverage_box(const struct raster_surface *s,
 							       y1 < all.y1 ? (int32_t)y1 : all.y1});
 }
 
-/* One row of SRC_OVER: zero words skipped, four pixels a step. */
+#ifdef __SSE2__
+/* The four coverage bytes at c as blend_cover4 takes them: byte i in both halves of lane i. */
+static inline blend_v4 lanes4(const uint8_t *c)
+{
+	int32_t w;
+	__m128i z = _mm_setzero_si128(), v;
+
+	memcpy(&w, c, sizeof(w));
+	v = _mm_unpacklo_epi8(_mm_cvtsi32_si128(w), z);
+	v = _mm_unpacklo_epi16(v, v);
+	return (blend_v4)v;
+}
+#else
+/* The four coverage bytes at c as blend_cover4 takes them: byte i in both halves of lane i. */
+static inline blend_v4 lanes4(const uint8_t *c)
+{
+	blend_v4 a = {c[0], c[1], c[2], c[3]};
+
+	return a | a << 16;
+}
+#endif
+
+/*
+ * One row of SRC_OVER: eight zero bytes skipped a step, four pixels a
+ * step, four full ones of an opaque colour stored.
+ */
 static void row_over(uint32_t *d, const uint8_t *c, int32_t n, uint32_t color)
 {
 	blend_v4 s = (blend_v4){0} + color;
+	bool opaque = color >> 24 == 255;
 	int32_t i = 0;
 
-	while (i + 4 <= n) {
+	for (; i + 8 <= n; i += 8) {
 		uint64_t w8;
-		uint32_t w4;
 
-		if (i + 8 <= n) {
-			memcpy(&w8, c + i, sizeof(w8));
-			if (!w8) {
-				i += 8;
-				continue;
-			}
-		}
-		memcpy(&w4, c + i, sizeof(w4));
-		if (w4) {
-			blend_v4 a = {c[i], c[i + 1], c[i + 2], c[i + 3]};
+		memcpy(&w8, c + i, sizeof(w8));
+		if (!w8)
+			continue;
+		for (int h = 0; h < 8; h += 4) {
+			uint32_t w;
 
-			blend_cover4(d + i, a | a << 16, s);
+			memcpy(&w, c + i + h, sizeof(w));
+			if (w == 0xffffffffu && opaque)
+				memcpy(d + i + h, &s, sizeof(s));
+			else if (w)
+				blend_cover4(d + i + h, lanes4(c + i + h), s);
 		}
+	}
+	if (i + 4 <= n) {
+		uint32_t w;
+
+		memcpy(&w, c + i, sizeof(w));
+		if (w)
+			blend_cover4(d + i, lanes4(c + i), s);
 		i += 4;
 	}
 	for (; i < n; i++)
