@@ -476,7 +476,10 @@ static void test_coverage_clipped_is_cut_unclipped(void)
 		int ox = rnd_int(-10, 60), oy = rnd_int(-10, 60);
 		struct raster_affine at = {1, 0, 0, 1, -ox, -oy};
 
-		gen_blob(&g, (struct raster_point){rnd_in(20, 60), rnd_in(20, 60)}, rnd_in(5, 30), k & 1);
+		double cx = rnd_in(20, 60), cy = rnd_in(20, 60), r = rnd_in(5, 19);
+
+		/* the whole mask holds the whole blob */
+		gen_blob(&g, (struct raster_point){cx, cy}, r, k & 1);
 
 		struct raster_path path = gen_raster(&g);
 
