@@ -41,7 +41,10 @@ static int draw(struct text_engine *e, const struct text_params *p, const char *
 	return n;
 }
 
-/* The heap's bytes in use but the context's scratch (which filling large glyphs grows). */
+/*
+ * The heap's bytes in use but the context's scratch (which filling large
+ * glyphs grows); 0 under a sanitizer's allocator, which mallinfo2 does not see.
+ */
 static size_t heap_bytes(void)
 {
 	return mallinfo2().uordblks - raster_ctx_bytes(ctx);
@@ -263,16 +266,49 @@ static void test_cost(void)
 	cold = text_draw_cost(e, l, 0, n, surf.clip);
 	CHECK(text_draw(e, ctx, &surf, l, &style, &next, UINT64_MAX) == 0 && next == n, "drawn");
 	warm = text_draw_cost(e, l, 0, n, surf.clip);
-	away = text_draw_cost(e, l, 0, n, (struct raster_rect){0, 200, W, H});
+	/* what each glyph outside the box adds to the call's own cost */
+	away = text_draw_cost(e, l, 0, n, (struct raster_rect){0, 200, W, H}) -
+	       text_draw_cost(e, l, 0, 1, (struct raster_rect){0, 200, W, H});
 	CHECK(warm * 3 < cold, "cached %llu, uncached %llu", (unsigned long long)warm,
 	      (unsigned long long)cold);
-	CHECK(away <= 8u * n, "outside the box: %llu", (unsigned long long)away);
+	CHECK(away <= 8u * (n - 1), "outside the box: %llu", (unsigned long long)away);
 	/* a budget of one glyph's cost draws glyphs one or a few at a time */
 	text_cache_clear(e);
 	next = 0;
 	CHECK(text_draw(e, ctx, &surf, l, &style, &next, 1) == 0 && next == 1, "one glyph: %u", next);
 out:
 	text_layout_destroy(l);
+	text_font_destroy(f);
+	text_engine_destroy(e);
+}
+
+/* A font keeps at most max(4 MiB, twice its bytes) of outlines; past that they are loaded at each use. */
+static void test_outlines_bounded(void)
+{
+	struct text_engine *e = text_engine_create(0);
+	struct text_font *f = e ? fixture_font(e, "DejaVu Sans", NULL) : NULL;
+	const double m[4] = {1, 0, 0, 1};
+	uint64_t before, pts_first = 0, pts_again = 0;
+	struct raster_path path;
+	uint32_t n;
+
+	CHECK(f, "font");
+	if (!f)
+		goto out;
+	before = text_font_bytes(f);
+	n = text_font_glyph_count(f);
+	for (int pass = 0; pass < 2; pass++)
+		for (uint32_t id = 0; id < n; id++) {
+			CHECK(text_glyph_path(e, f, id, 100, m, TEXT_HINT_NONE, 0, 0, &path) == 0, "glyph %u", id);
+			*(pass ? &pts_again : &pts_first) += path.npts;
+		}
+	CHECK(pts_first == pts_again && pts_first > 100000u, "the same outlines both times: %llu points",
+	      (unsigned long long)pts_first);
+	CHECK(text_font_bytes(f) - before <= (4u << 20) + 4096, "%u glyphs' outlines kept in %llu bytes", n,
+	      (unsigned long long)(text_font_bytes(f) - before));
+	printf("# %u glyphs, %llu points: %llu bytes of outlines kept\n", n,
+	       (unsigned long long)pts_first, (unsigned long long)(text_font_bytes(f) - before));
+out:
 	text_font_destroy(f);
 	text_engine_destroy(e);
 }
@@ -286,6 +322,7 @@ int main(void)
 	RUN(test_hits_and_misses);
 	RUN(test_too_large);
 	RUN(test_cost);
+	RUN(test_outlines_bounded);
 	raster_ctx_destroy(ctx);
 	return check_done();
 }
