@@ -32,7 +32,7 @@ static int open_bytes(struct text_engine *e, const uint8_t *bytes, size_t len, u
 
 	out->font = text_font_open(e, bytes, len, index, release, arg, &err, &why);
 	if (out->font) {
-		out->bytes = len + text_font_bytes(out->font);
+		out->data = len;
 		return 0;
 	}
 	if (release)
@@ -145,8 +145,13 @@ int fonts_open_memfd(struct text_engine *e, int fd, const struct proto_font_memf
 	err = open_bytes(e, (const uint8_t *)map->addr + (m->offset - start), (size_t)m->length,
 			 m->index, unmap, map, out, code, text, size);
 	if (!err)
-		out->bytes = out->bytes - m->length + map->len;
+		out->data = map->len;
 	return err;
+}
+
+uint64_t fonts_opened_bytes(struct font_opened f)
+{
+	return f.data + text_font_bytes(f.font);
 }
 
 static struct font_slot *slot(const struct fonts *fs, uint32_t id)
@@ -168,7 +173,7 @@ uint64_t fonts_bytes_of(const struct fonts *fs, uint32_t id)
 {
 	struct font_slot *s = id ? slot(fs, id) : NULL;
 
-	return s ? s->bytes : 0;
+	return s ? s->data + text_font_bytes(s->font) : 0;
 }
 
 int fonts_put(struct fonts *fs, uint32_t id, struct font_opened f)
@@ -185,7 +190,7 @@ int fonts_put(struct fonts *fs, uint32_t id, struct font_opened f)
 		}
 		fs->count++;
 	}
-	*s = (struct font_slot){id, f.font, f.bytes};
+	*s = (struct font_slot){id, f.font, f.data};
 	return 0;
 }
 
@@ -206,7 +211,8 @@ uint64_t fonts_bytes(const struct fonts *fs)
 	uint64_t n = 0;
 
 	for (uint32_t i = 0; i < PROTO_MAX_FONTS; i++)
-		n += fs->v[i].bytes;
+		if (fs->v[i].id)
+			n += fs->v[i].data + text_font_bytes(fs->v[i].font);
 	return n;
 }
 

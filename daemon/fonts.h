@@ -4,7 +4,9 @@
  * client's ids, at most PROTO_MAX_FONTS, a new one of an id in use
  * replacing the old. Their bytes count against the client's memory limit
  * (session_memory): a file's bytes read into memory, a memfd's mapping,
- * and what the engine holds for each (its face, shaper and tables).
+ * and what the engine holds for each now (its face, shaper and tables, and
+ * the outlines it keeps, which grow as glyphs are first used, by a bounded
+ * amount: text_font_bytes).
  *
  * A file is opened without following the client anywhere it should not
  * block the daemon: O_NONBLOCK, so that a FIFO or a device answers at
@@ -31,7 +33,7 @@ struct text_font;
 struct font_slot {
 	uint32_t id;		/* 0: free */
 	struct text_font *font;
-	uint64_t bytes;		/* its font bytes and the engine's */
+	uint64_t data;		/* its font bytes: read into memory, or mapped */
 };
 
 struct fonts {
@@ -39,11 +41,14 @@ struct fonts {
 	uint32_t count;
 };
 
-/* A font and the bytes it holds, open, not yet in a table (fonts_open_*). */
+/* A font and its font bytes, open, not yet in a table (fonts_open_*). */
 struct font_opened {
 	struct text_font *font;
-	uint64_t bytes;
+	uint64_t data;
 };
+
+/* The bytes an opened font holds now: its font bytes and the engine's. */
+uint64_t fonts_opened_bytes(struct font_opened f);
 
 /*
  * Open the face index of the font file at path (absolute) within left
@@ -66,7 +71,7 @@ int fonts_open_memfd(struct text_engine *e, int fd, const struct proto_font_memf
 /* The font named id, or NULL. */
 struct text_font *fonts_find(const struct fonts *fs, uint32_t id);
 
-/* The bytes font id holds, 0 when there is none. */
+/* The bytes font id holds now, 0 when there is none. */
 uint64_t fonts_bytes_of(const struct fonts *fs, uint32_t id);
 
 /*
@@ -78,7 +83,7 @@ int fonts_put(struct fonts *fs, uint32_t id, struct font_opened f);
 /* Destroy font id: false when there is none. */
 bool fonts_close(struct fonts *fs, uint32_t id);
 
-/* Bytes of all the fonts. */
+/* Bytes of all the fonts now. */
 uint64_t fonts_bytes(const struct fonts *fs);
 
 /* Destroy them all (the client is gone; no layout of theirs is left). */

@@ -67,7 +67,7 @@ static bool font_room(struct client *c, uint16_t opcode, uint32_t id, uint64_t *
 static void font_keep(struct client *c, uint16_t opcode, uint32_t id, struct font_opened f,
 		      uint64_t left)
 {
-	if (f.bytes > left) {
+	if (fonts_opened_bytes(f) > left) {
 		text_font_destroy(f.font);
 		request_refuse(c, opcode, PROTO_ERR_LIMIT, "font over the per-client memory limit");
 		return;
@@ -171,6 +171,12 @@ static struct text_layout *lay_out(const struct request_env *env, struct client 
 
 	if (!p.font) {
 		refuse_font(c, req->opcode, PROTO_ERR_STATE, "font", t->font, "does not exist");
+		return NULL;
+	}
+	/* the outlines fonts keep grow as glyphs are first used: past the limit, no more */
+	if (!request_memory_left(c)) {
+		request_refuse(c, req->opcode, PROTO_ERR_LIMIT,
+			       "fonts grown over the per-client memory limit (close one)");
 		return NULL;
 	}
 	if (t->fallback && !p.fallback) {
