@@ -24,8 +24,9 @@
 #define ANSWER_MS 60000
 
 /*
- * Stop the watch and check its figures against the bounds, its slowest
- * frame allowed extra_ms more (one call the daemon cannot split).
+ * Stop the watch and check its figures against the bounds, allowed
+ * extra_ms more (one call the daemon cannot split: when frames are few, as
+ * under ASan or valgrind, the p99 is one of the frames that waited for it).
  */
 static inline void watch_check(struct watch *w, const char *what, double extra_ms)
 {
@@ -36,8 +37,9 @@ static inline void watch_check(struct watch *w, const char *what, double extra_m
 	      r.frames, r.failed);
 	printf("# %s: other client %u frames, p99 %.1f ms, max %.1f ms\n", what, r.frames, r.p99_ms,
 	       r.max_ms);
-	CHECK(r.p99_ms <= attack_scaled(FRAME_P99_MS), "%s: other client's p99 %.1f ms > %.0f ms",
-	      what, r.p99_ms, attack_scaled(FRAME_P99_MS));
+	CHECK(r.p99_ms <= attack_scaled(FRAME_P99_MS + extra_ms),
+	      "%s: other client's p99 %.1f ms > %.0f ms", what, r.p99_ms,
+	      attack_scaled(FRAME_P99_MS + extra_ms));
 	CHECK(r.max_ms <= attack_scaled(FRAME_MAX_MS + extra_ms),
 	      "%s: other client's max %.1f ms > %.0f ms", what, r.max_ms,
 	      attack_scaled(FRAME_MAX_MS + extra_ms));
