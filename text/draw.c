@@ -17,16 +17,16 @@
  * Cost units, measured (text/README.md, "Cost"): a glyph's time alone over
  * its estimate stays below 1 for the glyphs, sizes and angles measured.
  */
-#define COST_CALL 2000		/* a call's checks and set-up */
+#define COST_CALL 1000		/* a call's checks and set-up */
 #define COST_SKIP 4		/* a glyph outside the box or without ink */
-#define COST_HIT 40		/* a cached glyph's lookup and blit set-up */
+#define COST_HIT 60		/* a cached glyph's lookup and blit set-up */
 #define COST_BLIT_PIXEL 1	/* each pixel of a cached mask within the box */
-#define COST_MAKE 2000		/* a mask made or a glyph filled: set-up */
-#define COST_SEGMENT 1000	/* each segment of its flattened outline, into a mask */
-#define COST_CELL 400		/* each px of its outline's length, into a mask */
-#define COST_FILL_SEGMENT 250	/* the same for a large glyph filled onto the surface */
-#define COST_FILL_CELL 100
-#define COST_FILL_PIXEL 3	/* each pixel of the box filled (mask or surface) */
+#define COST_MAKE 1000		/* a mask made or a glyph filled: set-up */
+#define COST_SEGMENT 450	/* each segment of its flattened outline, into a mask */
+#define COST_CELL 130		/* each px of its outline's length, into a mask */
+#define COST_FILL_SEGMENT 130	/* the same for a large glyph filled onto the surface */
+#define COST_FILL_CELL 45
+#define COST_FILL_PIXEL 2	/* each pixel of the box filled (mask or surface) */
 #define COST_HINT 6000		/* a hinted outline loaded at size */
 
 /* Where glyph g lands and what drawing it takes. */
