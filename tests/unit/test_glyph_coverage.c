@@ -2,8 +2,9 @@
 /*
  * Each glyph's coverage against an exact reference of its outline: the
  * test reads the glyph from FreeType itself (FT_LOAD_NO_SCALE, its own
- * decomposition), maps it in double, flattens its curves to 1/1000 px and
- * fills that with the oracle's exact area (tests/oracle/). The engine's
+ * decomposition), maps it in double, and the oracle flattens its curves to
+ * 1/1000 px (by halving, not the rasterizer's equal steps) and fills that
+ * with its exact area (tests/oracle/). The engine's
  * path of the glyph (text_glyph_path), filled by raster_path_coverage, and
  * the pixels text_draw puts on a surface must lie within 1.5/255 of it,
  * for Latin, Arabic and Devanagari glyphs at sizes 4 to 2000 px upright,
@@ -35,25 +36,27 @@ static struct text_engine *engine;
 static struct raster_ctx *ctx;
 static FT_Library ft;
 
-/* The reference outline: flattened contours, each point tagged whether a curve made it. */
+/*
+ * The reference outline: the glyph's path mapped (ops and points as the
+ * oracle takes them), flattened by the oracle (poly), and points along
+ * each segment tagged whether a curve made them (where differences lie).
+ */
 struct ref {
-	struct oracle_pt *pts;
+	uint8_t *ops;
+	struct oracle_pt *pts, *samples;
 	uint8_t *curve;
-	uint32_t *counts;
-	uint32_t npts, ncontours, cap_pts, cap_contours;
+	uint32_t nops, npts, nsamples, cap_ops, cap_pts, cap_samples, cap_curve;
+	struct oracle_poly poly;
 	double m[6];	/* font units to pixels: x' = m0 x + m1 y + m4, y' = m2 x + m3 y + m5 */
+	struct oracle_pt last;
 };
 
-static void ref_point(struct ref *r, double x, double y, int curve)
+static void *grow_array(void *p, uint32_t *cap, uint32_t n, size_t size)
 {
-	if (r->npts == r->cap_pts) {
-		r->cap_pts = r->cap_pts ? 2 * r->cap_pts : 1024;
-		r->pts = realloc(r->pts, r->cap_pts * sizeof(*r->pts));
-		r->curve = realloc(r->curve, r->cap_pts);
-	}
-	r->pts[r->npts] = (struct oracle_pt){x, y};
-	r->curve[r->npts++] = (uint8_t)curve;
-	r->counts[r->ncontours - 1]++;
+	if (n < *cap)
+		return p;
+	*cap = *cap ? 2 * *cap : 1024;
+	return realloc(p, *cap * size);
 }
 
 static struct oracle_pt ref_map(const struct ref *r, const FT_Vector *v)
@@ -62,70 +65,75 @@ static struct oracle_pt ref_map(const struct ref *r, const FT_Vector *v)
 				  r->m[2] * v->x + r->m[3] * v->y + r->m[5]};
 }
 
-static struct oracle_pt last;
+static void ref_sample(struct ref *r, struct oracle_pt p, int curve)
+{
+	r->samples = grow_array(r->samples, &r->cap_samples, r->nsamples, sizeof(*r->samples));
+	r->curve = grow_array(r->curve, &r->cap_curve, r->nsamples, 1);
+	r->samples[r->nsamples] = p;
+	r->curve[r->nsamples++] = (uint8_t)curve;
+}
+
+/* An op and its points (n of them); samples along it every half pixel or so. */
+static void ref_op(struct ref *r, uint8_t op, const FT_Vector *const *v, int n)
+{
+	struct oracle_pt q[3], a = r->last;
+	double len = 0;
+	int steps;
+
+	for (int i = 0; i < n; i++) {
+		q[i] = ref_map(r, v[i]);
+		len += hypot(q[i].x - (i ? q[i - 1].x : a.x), q[i].y - (i ? q[i - 1].y : a.y));
+		r->pts = grow_array(r->pts, &r->cap_pts, r->npts, sizeof(*r->pts));
+		r->pts[r->npts++] = q[i];
+	}
+	r->ops = grow_array(r->ops, &r->cap_ops, r->nops, 1);
+	r->ops[r->nops++] = op;
+	r->last = q[n - 1];
+	if (op == ORACLE_MOVE)
+		return;
+	steps = (int)(2 * len) + 1;
+	for (int k = 1; k <= steps; k++) {
+		double t = (double)k / steps, u = 1 - t;
+		struct oracle_pt p;
+
+		if (n == 1)
+			p = (struct oracle_pt){u * a.x + t * q[0].x, u * a.y + t * q[0].y};
+		else if (n == 2)
+			p = (struct oracle_pt){u * u * a.x + 2 * u * t * q[0].x + t * t * q[1].x,
+					       u * u * a.y + 2 * u * t * q[0].y + t * t * q[1].y};
+		else
+			p = (struct oracle_pt){
+				u * u * u * a.x + 3 * u * u * t * q[0].x + 3 * u * t * t * q[1].x + t * t * t * q[2].x,
+				u * u * u * a.y + 3 * u * u * t * q[0].y + 3 * u * t * t * q[1].y + t * t * t * q[2].y};
+		ref_sample(r, p, n > 1);
+	}
+}
 
 static int r_move(const FT_Vector *to, void *u)
 {
-	struct ref *r = u;
-
-	if (r->ncontours == r->cap_contours) {
-		r->cap_contours = r->cap_contours ? 2 * r->cap_contours : 64;
-		r->counts = realloc(r->counts, r->cap_contours * sizeof(*r->counts));
-	}
-	r->counts[r->ncontours++] = 0;
-	last = ref_map(r, to);
-	ref_point(r, last.x, last.y, 0);
+	ref_op(u, ORACLE_MOVE, &to, 1);
 	return 0;
 }
 
 static int r_line(const FT_Vector *to, void *u)
 {
-	struct ref *r = u;
-
-	last = ref_map(r, to);
-	ref_point(r, last.x, last.y, 0);
+	ref_op(u, ORACLE_LINE, &to, 1);
 	return 0;
-}
-
-/* Steps that keep a curve whose largest second difference is d within TOL: d / (8 n^2) for a quadratic. */
-static int steps(double d, double k)
-{
-	int n = (int)ceil(sqrt(k * d / TOL));
-
-	return n < 1 ? 1 : n;
 }
 
 static int r_conic(const FT_Vector *c, const FT_Vector *to, void *u)
 {
-	struct ref *r = u;
-	struct oracle_pt p0 = last, p1 = ref_map(r, c), p2 = ref_map(r, to);
-	int n = steps(hypot(p0.x - 2 * p1.x + p2.x, p0.y - 2 * p1.y + p2.y), 1.0 / 8);
+	const FT_Vector *v[2] = {c, to};
 
-	for (int i = 1; i <= n; i++) {
-		double t = (double)i / n, s = 1 - t;
-
-		ref_point(r, s * s * p0.x + 2 * s * t * p1.x + t * t * p2.x,
-			  s * s * p0.y + 2 * s * t * p1.y + t * t * p2.y, 1);
-	}
-	last = p2;
+	ref_op(u, ORACLE_QUAD, v, 2);
 	return 0;
 }
 
 static int r_cubic(const FT_Vector *c1, const FT_Vector *c2, const FT_Vector *to, void *u)
 {
-	struct ref *r = u;
-	struct oracle_pt p0 = last, p1 = ref_map(r, c1), p2 = ref_map(r, c2), p3 = ref_map(r, to);
-	double d = fmax(hypot(p0.x - 2 * p1.x + p2.x, p0.y - 2 * p1.y + p2.y),
-			hypot(p1.x - 2 * p2.x + p3.x, p1.y - 2 * p2.y + p3.y));
-	int n = steps(d, 3.0 / 4);
+	const FT_Vector *v[3] = {c1, c2, to};
 
-	for (int i = 1; i <= n; i++) {
-		double t = (double)i / n, s = 1 - t;
-
-		ref_point(r, s * s * s * p0.x + 3 * s * s * t * p1.x + 3 * s * t * t * p2.x + t * t * t * p3.x,
-			  s * s * s * p0.y + 3 * s * s * t * p1.y + 3 * s * t * t * p2.y + t * t * t * p3.y, 1);
-	}
-	last = p3;
+	ref_op(u, ORACLE_CUBIC, v, 3);
 	return 0;
 }
 
@@ -139,7 +147,9 @@ static void ref_make(struct ref *r, FT_Face face, uint32_t id, double size, cons
 {
 	double s = size / face->units_per_EM;
 
-	r->npts = r->ncontours = 0;
+	r->nops = r->npts = r->nsamples = 0;
+	oracle_poly_free(&r->poly);
+	r->poly = (struct oracle_poly){0};
 	r->m[0] = m[0] * s;
 	r->m[1] = -m[1] * s;
 	r->m[2] = m[2] * s;
@@ -148,17 +158,28 @@ static void ref_make(struct ref *r, FT_Face face, uint32_t id, double size, cons
 	r->m[5] = oy;
 	if (FT_Load_Glyph(face, id, FT_LOAD_NO_SCALE | FT_LOAD_NO_BITMAP) == 0)
 		FT_Outline_Decompose(&face->glyph->outline, &ref_funcs, r);
+	if (r->nops)
+		CHECK(oracle_flatten(r->ops, r->nops, r->pts, r->npts, TOL, &r->poly) == 0, "flattened");
+}
+
+static void ref_free(struct ref *r)
+{
+	oracle_poly_free(&r->poly);
+	free(r->ops);
+	free(r->pts);
+	free(r->samples);
+	free(r->curve);
 }
 
 static void ref_box(const struct ref *r, double b[4])
 {
 	b[0] = b[1] = INFINITY;
 	b[2] = b[3] = -INFINITY;
-	for (uint32_t i = 0; i < r->npts; i++) {
-		b[0] = fmin(b[0], r->pts[i].x);
-		b[1] = fmin(b[1], r->pts[i].y);
-		b[2] = fmax(b[2], r->pts[i].x);
-		b[3] = fmax(b[3], r->pts[i].y);
+	for (size_t i = 0; i < r->poly.npts; i++) {
+		b[0] = fmin(b[0], r->poly.pts[i].x);
+		b[1] = fmin(b[1], r->poly.pts[i].y);
+		b[2] = fmax(b[2], r->poly.pts[i].x);
+		b[3] = fmax(b[3], r->poly.pts[i].y);
 	}
 }
 
@@ -208,8 +229,8 @@ static bool overlapping(FT_Face face, uint32_t id, struct ref *r)
 	h = (int)(b[3] - b[1]) + 5;
 	a = oracle_image_create(w, h);
 	s = oracle_image_create(w, h);
-	oracle_area(a, r->pts, r->counts, r->ncontours);
-	oracle_sample(s, r->pts, r->counts, r->ncontours, ORACLE_NONZERO, 16);
+	oracle_area(a, r->poly.pts, r->poly.counts, r->poly.ncontours);
+	oracle_sample(s, r->poly.pts, r->poly.counts, r->poly.ncontours, ORACLE_NONZERO, 16);
 	for (int i = 0; i < w * h; i++)
 		worst = fmax(worst, fabs(a->cov[i] - s->cov[i]));
 	oracle_image_destroy(a);
@@ -230,8 +251,8 @@ static bool near_curve(const struct ref *r, int x, int y)
 	double best = INFINITY;
 	bool curve = false;
 
-	for (uint32_t i = 0; i < r->npts; i++) {
-		double d = hypot(r->pts[i].x - x - 0.5, r->pts[i].y - y - 0.5);
+	for (uint32_t i = 0; i < r->nsamples; i++) {
+		double d = hypot(r->samples[i].x - x - 0.5, r->samples[i].y - y - 0.5);
 
 		if (d < best) {
 			best = d;
@@ -265,7 +286,7 @@ static void one(FT_Face face, struct text_font *f, uint32_t id, double size, con
 	CHECK(img && mask.a, "memory for %d x %d", w, h);
 	if (!img || !mask.a)
 		goto out;
-	oracle_area(img, r->pts, r->counts, r->ncontours);
+	oracle_area(img, r->poly.pts, r->poly.counts, r->poly.ncontours);
 	err = text_glyph_path(engine, f, id, size, m, TEXT_HINT_NONE, ox, oy, &path);
 	CHECK(err == 0, "%s glyph %u path %d", name, id, err);
 	if (!err)
@@ -350,9 +371,7 @@ out:
 		FT_Done_Face(face);
 	text_font_destroy(f);
 	free(path);
-	free(r.pts);
-	free(r.curve);
-	free(r.counts);
+	ref_free(&r);
 }
 
 static void test_coverage_against_exact_area(void)
@@ -415,7 +434,7 @@ static void test_drawn_word(void)
 
 		ref_make(&r, face, tg.id, p.size, p.m, floor(tg.x * 4 + 0.5) / 4,
 			 floor(tg.y * 4 + 0.5) / 4);
-		oracle_area(one_img, r.pts, r.counts, r.ncontours);
+		oracle_area(one_img, r.poly.pts, r.poly.counts, r.poly.ncontours);
 		for (int k = 0; k < 200 * 120; k++)
 			img->cov[k] += one_img->cov[k];
 	}
@@ -432,9 +451,7 @@ out:
 	free(pixels);
 	oracle_image_destroy(img);
 	oracle_image_destroy(one_img);
-	free(r.pts);
-	free(r.curve);
-	free(r.counts);
+	ref_free(&r);
 }
 
 int main(void)
