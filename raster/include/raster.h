@@ -829,8 +829,11 @@ struct raster_path {
  * the map (so in pixels of the surface). The coverage of a pixel changes
  * by at most the distance an edge moves times the length of the edge
  * inside the pixel (at most sqrt 2), 0.35/255 here; the exact fill's
- * 1/1024-px cells add at most 0.18/255 and its rounding to 8 bits 1/2,
- * so a path's pixels lie within 1.03/255 of its exact area coverage.
+ * 1/1024-px cells add at most 0.25/255 (vertices snapped to them) and
+ * 0.13/255 (crossings of row boundaries rounded to them), its rounding
+ * to 8 bits 1/2, so a path's pixels lie within 1.23/255 of its exact
+ * area coverage (measured on curves and blobs of 4 to 2000 px under
+ * rotations: at most 0.87/255, tests/unit/test_path.c).
  */
 #define RASTER_PATH_TOLERANCE (1.0 / 1024)
 
