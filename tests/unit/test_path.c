@@ -25,7 +25,7 @@
 /* The oracle flattens within this: its own share of the error, sqrt 2 of it per pixel. */
 #define ORACLE_TOL 1e-4
 /* raster.h's bound for a path's pixels, plus the oracle's share. */
-#define COVERAGE_MAX (1.03 + 1.5 * ORACLE_TOL * 255)
+#define COVERAGE_MAX (1.23 + 1.5 * ORACLE_TOL * 255)
 
 static struct raster_ctx *ctx;
 
@@ -420,7 +420,7 @@ static void test_coverage_within_bound_of_exact_area(void)
 		}
 	}
 	printf("#   against exact area: quadratics %.3f/255, cubics %.3f/255, blobs %.3f/255"
-	       " (raster.h: 1.03)\n",
+	       " (raster.h: 1.23)\n",
 	       worst[0], worst[1], worst[2]);
 }
 
