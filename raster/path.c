@@ -115,13 +115,14 @@ struct walk {
 	double x0, y0, x1, y1;
 };
 
+/* Writes p (finite) and grows the box by it; counts only without w->pts. */
 static void put(struct walk *w, struct raster_point p)
 {
 	if (w->pts) {
 		w->pts[w->npts] = p;
 		w->counts[w->ncontours - 1]++;
-		w->x0 = fmin(w->x0, p.x), w->y0 = fmin(w->y0, p.y);
-		w->x1 = fmax(w->x1, p.x), w->y1 = fmax(w->y1, p.y);
+		w->x0 = p.x < w->x0 ? p.x : w->x0, w->y0 = p.y < w->y0 ? p.y : w->y0;
+		w->x1 = p.x > w->x1 ? p.x : w->x1, w->y1 = p.y > w->y1 ? p.y : w->y1;
 	}
 	w->npts++;
 }
