@@ -16,13 +16,31 @@
  * x order by scanning the bits, so nothing is sorted, untouched columns cost
  * one bitmap word per 64 cells, and cells are zeroed as they are read.
  *
- * Summed cover and area are exact while the winding number takes at most
- * two adjacent values in a pixel. Each cell remembers the first edge that
- * reached it and a second one, its neighbour in the contour; when any
- * other edge arrives too (one not neighbouring the first, or a third, even
- * if it neighbours the second), the cell is computed exactly from the
- * row's pieces instead (fill_overlap.c). Horizontal edges reach cells for this
- * purpose only. A single simple ring (every triangle, every stroked
+ * Summed cover and area give the integral of the winding number over the
+ * pixel, which is its coverage while the winding number takes at most two
+ * adjacent values there. Between two points of a pixel the winding number
+ * changes by the signed count of the edges that the segment joining them
+ * crosses, and only edges reaching the pixel's cell can cross it. Each
+ * cell remembers the edges that reached it as a run of consecutive edges
+ * of one contour, lo .. hi (its wrap-around included), and the sign of the
+ * run's turns. An edge joins the run at either end when it turns the same
+ * way as the others (or goes straight on) and the run's total turning
+ * stays below 180 degrees; any other edge makes the cell complex, and it
+ * is computed exactly from the row's pieces instead (fill_overlap.c).
+ * Horizontal edges reach cells too, for this purpose only. A run is a
+ * convex arc: its directions lie within an angle below 180 degrees, so its
+ * distance to any line is monotone or has one extremum and it crosses the
+ * line at most twice, the second time the other way. A segment inside the
+ * pixel thus crosses the run with a net count of -1, 0 or +1, so the
+ * winding number takes at most two adjacent values there, whatever edges
+ * left of the pixel add. The total turning is kept below 180 degrees step
+ * by step: each turn is below 180 degrees (a fold back is refused), so the
+ * turning after one more is below 360, and below 180 exactly while the
+ * cross product of the run's first and last directions has the turns'
+ * sign. The directions are the edges' own, exact on the snapped vertices;
+ * the rounding of crossings moves the edges inside a cell as it does in
+ * any simple cell. Along a flattened curve most cells are reached by a
+ * few consecutive edges of one contour, and stay simple. A single simple ring (every triangle, every stroked
  * segment, a star outline) has winding numbers 0 and 1 only, so none of
  * this is needed; when it is also narrow, with few pixels for its edges'
  * cells, its cells are kept instead as a dense row of differences whose
@@ -59,7 +77,11 @@
 /* How many rows ahead of the sweep pixels are prefetched. */
 #define PREFETCH_ROWS 4
 
+/* A cell's lo holds TAG_COMPLEX, its hi the run's turn: TURN_LEFT or TURN_RIGHT once it turned. */
 #define TAG_COMPLEX 0x80000000u
+#define TURN_LEFT 0x80000000u
+#define TURN_RIGHT 0x40000000u
+#define RUN_ID (TURN_RIGHT - 1)	/* edge ids stay below both */
 
 /*
  * Simple rings at most this many pixels wide, with at most this many
@@ -74,8 +96,8 @@
 
 struct cell {
 	uint32_t cover, area;
-	uint32_t tag;		/* id of the first edge here, | TAG_COMPLEX */
-	uint32_t second;	/* id of the second edge here, a neighbour of the first */
+	uint32_t lo;		/* id of the run's first edge in its contour, | TAG_COMPLEX; 0: none */
+	uint32_t hi;		/* id of its last edge, | the turn */
 };
 
 /*
@@ -110,36 +132,66 @@ struct row {
 	int32_t lo, hi;		/* the cells of the row's pieces */
 };
 
-/* Whether edges with ids a != b meet at a vertex of their contour. */
-static bool neighbours(const struct cedge *e, uint32_t a, uint32_t b)
+/* The id of the edge after edge id in its contour, and of the one before it. */
+static uint32_t next_id(const struct cedge *e, uint32_t id)
 {
-	const struct cedge *lo = &e[(a < b ? a : b) - 1];
-	uint32_t hi = a < b ? b : a;
+	uint32_t wrap = e[id - 1].wrap;
 
-	if (hi == lo->id + 1)	/* unless lo ends its contour and hi starts the next */
-		return !(lo->wrap && lo->wrap < lo->id);
-	return lo->wrap == hi;
+	return wrap && wrap < id ? wrap : id + 1;
+}
+
+static uint32_t prev_id(const struct cedge *e, uint32_t id)
+{
+	uint32_t wrap = e[id - 1].wrap;
+
+	return wrap > id ? wrap : id - 1;
+}
+
+/* Cross and dot products of the directions a -> b of edges a and b in their contour. */
+static void turn_of(const struct cedge *a, const struct cedge *b, int64_t *cross, int64_t *dot)
+{
+	int64_t ax = a->dir * (int64_t)(a->x1 - a->x0), ay = a->dir * (int64_t)(a->y1 - a->y0);
+	int64_t bx = b->dir * (int64_t)(b->x1 - b->x0), by = b->dir * (int64_t)(b->y1 - b->y0);
+
+	*cross = ax * by - ay * bx;
+	*dot = ax * bx + ay * by;
 }
 
 /*
- * Edge id reaches a cell that edge first reached before it. Only one edge,
- * or two that are neighbours, leave at most two adjacent winding numbers
- * in the pixel: a third edge, even one neighbouring the second, can make
- * three (the chain A - B - C with A and C side by side, B beyond them).
+ * Edge e reaches a cell whose run is lo .. hi: whether it joins the run at
+ * an end, where its turn has the run's sign, or is none and goes straight
+ * on, and the turning from lo to hi stays below 180 degrees (the file's
+ * comment).
  */
-static void note_other(const struct row *g, struct cell *ce, uint32_t first, uint32_t id)
+static bool run_join(const struct cedge *ed, struct cell *ce, const struct cedge *e)
 {
-	if (!ce->second && neighbours(g->e, first, id))
-		ce->second = id;
+	uint32_t lo = ce->lo, hi = ce->hi & RUN_ID, turn = ce->hi & ~RUN_ID, side;
+	int64_t cross, dot;
+
+	if (e->id == next_id(ed, hi))
+		turn_of(&ed[hi - 1], e, &cross, &dot), hi = e->id;
+	else if (e->id == prev_id(ed, lo))
+		turn_of(e, &ed[lo - 1], &cross, &dot), lo = e->id;
 	else
-		ce->tag |= TAG_COMPLEX;
+		return false;
+	side = cross > 0 ? TURN_LEFT : TURN_RIGHT;
+	if (cross ? turn && turn != side : dot <= 0)
+		return false;
+	turn = cross ? side : turn;
+	if (turn) {	/* the whole run's turning: its sine has the turns' sign */
+		turn_of(&ed[lo - 1], &ed[hi - 1], &cross, &dot);
+		if (!cross || (cross > 0 ? TURN_LEFT : TURN_RIGHT) != turn)
+			return false;
+	}
+	ce->lo = lo;
+	ce->hi = hi | turn;
+	return true;
 }
 
 static inline void cell_add(struct row *g, int32_t c, int32_t cover, int32_t area,
 			    const struct cedge *e)
 {
 	struct cell *ce = &g->cells[c];
-	uint32_t first = ce->tag & ~TAG_COMPLEX;
 
 	if (g->diff) {
 		g->diff[c] += ((uint32_t)cover << (CELL_SHIFT + 1)) - (uint32_t)area;
@@ -151,10 +203,10 @@ static inline void cell_add(struct row *g, int32_t c, int32_t cover, int32_t are
 	g->bits[c >> 6] |= 1ull << (c & 63);
 	if (g->simple)
 		return;
-	if (!first)
-		ce->tag = e->id;
-	else if (first != e->id && e->id != ce->second)
-		note_other(g, ce, first, e->id);
+	if (!ce->lo)
+		ce->lo = ce->hi = e->id;
+	else if (!(ce->lo & TAG_COMPLEX) && !run_join(g->e, ce, e))
+		ce->lo |= TAG_COMPLEX;
 }
 
 /*
@@ -281,11 +333,11 @@ static void edge_row(struct row *g, struct cedge *e, int32_t top)
 static void tag_wedge(struct row *g, int32_t c0, int32_t c1, uint32_t a, uint32_t b)
 {
 	for (int32_t c = c0; c <= c1; c++) {
-		uint32_t first = g->cells[c].tag & ~TAG_COMPLEX, second = g->cells[c].second;
-		bool ours = (first == a || first == b) && (!second || second == a || second == b);
+		uint32_t lo = g->cells[c].lo, hi = g->cells[c].hi & RUN_ID;
+		bool ours = (lo == a || lo == b) && (hi == a || hi == b);
 
 		if ((g->bits[c >> 6] >> (c & 63) & 1) && !ours)
-			g->cells[c].tag |= TAG_COMPLEX;
+			g->cells[c].lo |= TAG_COMPLEX;
 	}
 }
 
@@ -303,7 +355,7 @@ static void tag_vertices(struct row *g, const struct cedge *e, const uint32_t *a
 
 	for (uint32_t i = 0; i < n; i++) {
 		const struct cedge *a = &e[act[i]];
-		const struct cedge *b = &e[a->wrap && a->wrap < a->id ? a->wrap - 1 : a->id];
+		const struct cedge *b = &e[next_id(e, a->id) - 1];
 
 		if (a->y0 == a->y1 || b->y0 == b->y1 || b->piece_row != top)
 			continue;
@@ -362,7 +414,7 @@ static void sweep_row(struct row *g, const struct paint *p, int32_t y)
 			g->cells[c] = (struct cell){ 0, 0, 0, 0 };
 			acc += ce.cover;
 			cov = coverage((acc << (CELL_SHIFT + 1)) - ce.area, p->evenodd);
-			if (ce.tag & TAG_COMPLEX) {
+			if (ce.lo & TAG_COMPLEX) {
 				int exact = overlap_coverage(g->pieces, g->npieces, c, p->evenodd);
 
 				cov = exact < 0 ? cov : (uint32_t)exact;
@@ -673,6 +725,8 @@ int fill_exact_reserve(struct raster_ctx *ctx, uint32_t npts, int32_t pitch, int
 	size_t order = 2 * (size_t)npts + (size_t)nrows + 1;
 	size_t words = ((size_t)pitch + 63) / 64;
 
+	if (npts > RUN_ID)	/* edge ids must leave a cell's flag bits free */
+		return raster_mem_error(&ctx->mem);
 	if (raster_buf_reserve_zeroed(&ctx->cells, (size_t)pitch * sizeof(struct cell)) ||
 	    raster_buf_reserve_zeroed(&ctx->bits, words * sizeof(uint64_t)) ||
 	    raster_buf_reserve(&ctx->edges,
