@@ -25,9 +25,13 @@
  * of one contour, lo .. hi (its wrap-around included), and the sign of the
  * run's turns. An edge joins the run at either end when it turns the same
  * way as the others (or goes straight on) and the run's total turning
- * stays below 180 degrees; any other edge makes the cell complex, and it
- * is computed exactly from the row's pieces instead (fill_overlap.c).
- * Horizontal edges reach cells too, for this purpose only. A run is a
+ * stays below 180 degrees; it may join a few edges past an end, those
+ * between being checked the same way (the active edges come in order of
+ * their tops, not of the contour, and the edges between them arrive later,
+ * or never: the argument below holds for any of a run's edges). Any other
+ * edge makes the cell complex, and it is computed exactly from the row's
+ * pieces instead (fill_overlap.c). Horizontal edges reach cells too, for
+ * this purpose only. A run is a
  * convex arc: its directions lie within an angle below 180 degrees, so its
  * distance to any line is monotone or has one extremum and it crosses the
  * line at most twice, the second time the other way. A segment inside the
@@ -40,9 +44,11 @@
  * sign. The directions are the edges' own, exact on the snapped vertices;
  * the rounding of crossings moves the edges inside a cell as it does in
  * any simple cell. Along a flattened curve most cells are reached by a
- * few consecutive edges of one contour, and stay simple. A single simple ring (every triangle, every stroked
- * segment, a star outline) has winding numbers 0 and 1 only, so none of
- * this is needed; when it is also narrow, with few pixels for its edges'
+ * few consecutive edges of one contour, and stay simple; the tagging of
+ * vertices inside a row (tag_vertices) is kept on top, a caution.
+ *
+ * A single simple ring (every triangle, every stroked segment, a star
+ * outline) has winding numbers 0 and 1 only, so none of this is needed; when it is also narrow, with few pixels for its edges'
  * cells, its cells are kept instead as a dense row of differences whose
  * running sum is the coverage value of each pixel, and the row between
  * its leftmost and rightmost cell is swept and blended four pixels at a
@@ -82,6 +88,8 @@
 #define TURN_LEFT 0x80000000u
 #define TURN_RIGHT 0x40000000u
 #define RUN_ID (TURN_RIGHT - 1)	/* edge ids stay below both */
+/* The most edges a run may skip to join an edge, to be filled in by their own arrival. */
+#define RUN_GAP 4
 
 /*
  * Simple rings at most this many pixels wide, with at most this many
@@ -109,6 +117,7 @@ struct cedge {
 	int32_t x0, y0, x1, y1, dir;
 	uint32_t id;		/* index + 1 */
 	uint32_t wrap;		/* for a contour's first or last edge the other one's id */
+	uint32_t ring;		/* id of its contour's first edge */
 	int32_t x;		/* x where the current row's piece starts */
 	int32_t piece_row;	/* row of the piece last stored for it, and its index */
 	uint32_t piece;
@@ -158,30 +167,64 @@ static void turn_of(const struct cedge *a, const struct cedge *b, int64_t *cross
 }
 
 /*
- * Edge e reaches a cell whose run is lo .. hi: whether it joins the run at
- * an end, where its turn has the run's sign, or is none and goes straight
- * on, and the turning from lo to hi stays below 180 degrees (the file's
- * comment).
+ * Adds the turn from edge a to the next one b to a run's turn (0 while it
+ * went straight on), from its first edge's direction to its new last one's
+ * being first -> last: whether the run stays convex and below 180 degrees
+ * (the file's comment).
+ */
+static bool run_step(const struct cedge *a, const struct cedge *b, const struct cedge *first,
+		     const struct cedge *last, uint32_t *turn)
+{
+	int64_t cross, dot;
+
+	turn_of(a, b, &cross, &dot);
+	if (!cross) {
+		if (dot <= 0)	/* a fold back */
+			return false;
+	} else if (*turn && *turn != (cross > 0 ? TURN_LEFT : TURN_RIGHT)) {
+		return false;
+	} else {
+		*turn = cross > 0 ? TURN_LEFT : TURN_RIGHT;
+	}
+	if (!*turn)
+		return true;
+	turn_of(first, last, &cross, &dot);	/* its sine has the turns' sign */
+	return cross && (cross > 0 ? TURN_LEFT : TURN_RIGHT) == *turn;
+}
+
+/*
+ * Edge e reaches a cell whose run is lo .. hi: whether e lies in the run or
+ * joins it at an end, over at most RUN_GAP edges of the contour that have
+ * not reached the cell (yet: the active edges come in order of their tops,
+ * not of the contour), every step turning as run_step allows.
  */
 static bool run_join(const struct cedge *ed, struct cell *ce, const struct cedge *e)
 {
-	uint32_t lo = ce->lo, hi = ce->hi & RUN_ID, turn = ce->hi & ~RUN_ID, side;
-	int64_t cross, dot;
+	uint32_t lo = ce->lo, hi = ce->hi & RUN_ID, turn = ce->hi & ~RUN_ID;
+	uint32_t first = ed[lo - 1].ring, len = ed[first - 1].wrap - first + 1;
+	uint32_t span = hi >= lo ? hi - lo : hi + len - lo, at;
 
-	if (e->id == next_id(ed, hi))
-		turn_of(&ed[hi - 1], e, &cross, &dot), hi = e->id;
-	else if (e->id == prev_id(ed, lo))
-		turn_of(e, &ed[lo - 1], &cross, &dot), lo = e->id;
-	else
+	if (e->ring != first)
 		return false;
-	side = cross > 0 ? TURN_LEFT : TURN_RIGHT;
-	if (cross ? turn && turn != side : dot <= 0)
-		return false;
-	turn = cross ? side : turn;
-	if (turn) {	/* the whole run's turning: its sine has the turns' sign */
-		turn_of(&ed[lo - 1], &ed[hi - 1], &cross, &dot);
-		if (!cross || (cross > 0 ? TURN_LEFT : TURN_RIGHT) != turn)
+	at = e->id >= lo ? e->id - lo : e->id + len - lo;
+	if (at <= span)
+		return true;
+	if (at - span <= len - at) {	/* nearer past hi */
+		if (at - span > RUN_GAP + 1)
 			return false;
+		for (uint32_t k = hi; k != e->id; k = next_id(ed, k))
+			if (!run_step(&ed[k - 1], &ed[next_id(ed, k) - 1], &ed[lo - 1],
+				      &ed[next_id(ed, k) - 1], &turn))
+				return false;
+		hi = e->id;
+	} else {
+		if (len - at > RUN_GAP + 1)
+			return false;
+		for (uint32_t k = lo; k != e->id; k = prev_id(ed, k))
+			if (!run_step(&ed[prev_id(ed, k) - 1], &ed[k - 1], &ed[prev_id(ed, k) - 1],
+				      &ed[hi - 1], &turn))
+				return false;
+		lo = e->id;
 	}
 	ce->lo = lo;
 	ce->hi = hi | turn;
@@ -518,7 +561,8 @@ static uint32_t build_edges(const struct rings *rg, struct cedge *e, int32_t x0,
 
 			e[n] = (struct cedge){ .row = row, .x0 = (a.x - ox) << fine, .y0 = a.y << fine,
 					       .x1 = (b.x - ox) << fine, .y1 = b.y << fine, .dir = dir,
-					       .id = n + 1, .piece_row = -1, .dy = (b.y - a.y) << fine };
+					       .id = n + 1, .ring = first, .piece_row = -1,
+					       .dy = (b.y - a.y) << fine };
 			edge_start(&e[n], e[n].y0, (int64_t)abs(b.x - a.x) << fine);
 			n++;
 		}
