@@ -20,41 +20,47 @@
  * pixel, which is its coverage while the winding number takes at most two
  * adjacent values there. Between two points of a pixel the winding number
  * changes by the signed count of the edges that the segment joining them
- * crosses, and only edges reaching the pixel's cell can cross it. Each
- * cell remembers the edges that reached it as a run of consecutive edges
- * of one contour, lo .. hi (its wrap-around included), and the sign of the
- * run's turns. An edge joins the run at either end when it turns the same
- * way as the others (or goes straight on) and the run's total turning
- * stays below 180 degrees; it may join a few edges past an end, those
- * between being checked the same way (the active edges come in order of
- * their tops, not of the contour, and the edges between them arrive later,
- * or never: the argument below holds for any of a run's edges). Any other
- * edge makes the cell complex, and it is computed exactly from the row's
- * pieces instead (fill_overlap.c). Horizontal edges reach cells too, for
- * this purpose only. A run is a
- * convex arc: its directions lie within an angle below 180 degrees, so its
- * distance to any line is monotone or has one extremum and it crosses the
- * line at most twice, the second time the other way. A segment inside the
- * pixel thus crosses the run with a net count of -1, 0 or +1, so the
- * winding number takes at most two adjacent values there, whatever edges
- * left of the pixel add. The total turning is kept below 180 degrees step
- * by step: each turn is below 180 degrees (a fold back is refused), so the
+ * crosses, and only edges reaching the pixel's cell can cross it: if every
+ * segment inside the pixel crosses them with a net count of -1, 0 or +1,
+ * the pixel holds two adjacent values at most, whatever lies left of it.
+ * Two kinds of runs of consecutive edges of one contour do so:
+ *   an arc: convex, its directions within an angle below 180 degrees; its
+ *     distance to any line is monotone or has one extremum, so it crosses
+ *     the line at most twice, the second time the other way;
+ *   a graph x(y): every edge running one way in y, none horizontal; along
+ *     a line that is not horizontal its crossings come in the order of
+ *     their y, where its offset from the line changes sign, so they
+ *     alternate in orientation, and a horizontal line it crosses once.
+ * Each cell remembers the edges that reached it as such a run lo .. hi of
+ * one contour (its wrap-around included), which of the two it still is,
+ * and the sign of its turns. An edge joins the run at either end when the
+ * run stays one or the other; it may join a few edges past an end, those
+ * between checked the same way (the active edges come in order of their
+ * tops, not of the contour; the edges between arrive later or never, and
+ * the arguments hold for any of a run's edges). Any other edge makes the
+ * cell complex, and it is computed exactly from the row's pieces instead
+ * (fill_overlap.c). Horizontal edges reach cells too, for this purpose
+ * only. An arc's total turning is kept below 180 degrees step by step:
+ * each turn is below 180 degrees (a fold back ends the arc), so the
  * turning after one more is below 360, and below 180 exactly while the
  * cross product of the run's first and last directions has the turns'
  * sign. The directions are the edges' own, exact on the snapped vertices;
  * the rounding of crossings moves the edges inside a cell as it does in
  * any simple cell. Along a flattened curve most cells are reached by a
- * few consecutive edges of one contour, and stay simple; the tagging of
- * vertices inside a row (tag_vertices) is kept on top, a caution.
+ * few consecutive edges of one contour, an arc or a graph or both (a
+ * graph through an inflection, an arc round a top or bottom), and stay
+ * simple. The tagging of vertices inside a row (tag_vertices) is kept on
+ * top, a caution.
  *
  * A single simple ring (every triangle, every stroked segment, a star
- * outline) has winding numbers 0 and 1 only, so none of this is needed; when it is also narrow, with few pixels for its edges'
- * cells, its cells are kept instead as a dense row of differences whose
- * running sum is the coverage value of each pixel, and the row between
- * its leftmost and rightmost cell is swept and blended four pixels at a
- * time, without bitmap, tags or per-cell branches, the four coverages
- * going from registers to the blend (a store of each and a load of the
- * four would stall on store forwarding).
+ * outline) has winding numbers 0 and 1 only, so none of this is needed;
+ * when it is also narrow, with few pixels for its edges' cells, its cells
+ * are kept instead as a dense row of differences whose running sum is the
+ * coverage value of each pixel, and the row between its leftmost and
+ * rightmost cell is swept and blended four pixels at a time, without
+ * bitmap, tags or per-cell branches, the four coverages going from
+ * registers to the blend (a store of each and a load of the four would
+ * stall on store forwarding).
  *
  * The edges come from rings, or from parts of ring edges that bound
  * winding numbers 0 and 1 only (fill_exact_parts): simple, whatever their
@@ -83,11 +89,17 @@
 /* How many rows ahead of the sweep pixels are prefetched. */
 #define PREFETCH_ROWS 4
 
-/* A cell's lo holds TAG_COMPLEX, its hi the run's turn: TURN_LEFT or TURN_RIGHT once it turned. */
+/*
+ * A cell's lo holds TAG_COMPLEX and what its run is not (RUN_NOT_ARC,
+ * RUN_NOT_GRAPH); its hi the run's turn, TURN_LEFT or TURN_RIGHT once it
+ * turned. Edge ids stay below all of them.
+ */
 #define TAG_COMPLEX 0x80000000u
+#define RUN_NOT_ARC 0x40000000u
+#define RUN_NOT_GRAPH 0x20000000u
 #define TURN_LEFT 0x80000000u
 #define TURN_RIGHT 0x40000000u
-#define RUN_ID (TURN_RIGHT - 1)	/* edge ids stay below both */
+#define RUN_ID (RUN_NOT_GRAPH - 1)
 /* The most edges a run may skip to join an edge, to be filled in by their own arrival. */
 #define RUN_GAP 4
 
@@ -167,40 +179,42 @@ static void turn_of(const struct cedge *a, const struct cedge *b, int64_t *cross
 }
 
 /*
- * Adds the turn from edge a to the next one b to a run's turn (0 while it
- * went straight on), from its first edge's direction to its new last one's
- * being first -> last: whether the run stays convex and below 180 degrees
- * (the file's comment).
+ * Adds the step from edge a to the next one b to a run of flags (its
+ * RUN_NOT_ARC and RUN_NOT_GRAPH) and turn (0 while it went straight on),
+ * the run then going from edge first to edge last: whether it is still a
+ * convex arc below 180 degrees or a graph x(y) (the file's comment).
  */
 static bool run_step(const struct cedge *a, const struct cedge *b, const struct cedge *first,
-		     const struct cedge *last, uint32_t *turn)
+		     const struct cedge *last, uint32_t *flags, uint32_t *turn)
 {
 	int64_t cross, dot;
 
+	if (a->dir != b->dir || a->y0 == a->y1 || b->y0 == b->y1)
+		*flags |= RUN_NOT_GRAPH;
+	if (*flags & RUN_NOT_ARC)
+		return !(*flags & RUN_NOT_GRAPH);
 	turn_of(a, b, &cross, &dot);
-	if (!cross) {
-		if (dot <= 0)	/* a fold back */
-			return false;
-	} else if (*turn && *turn != (cross > 0 ? TURN_LEFT : TURN_RIGHT)) {
-		return false;
-	} else {
+	if (cross ? *turn && *turn != (cross > 0 ? TURN_LEFT : TURN_RIGHT) : dot <= 0) {
+		*flags |= RUN_NOT_ARC;	/* turning back, or folding back */
+	} else if (cross) {
 		*turn = cross > 0 ? TURN_LEFT : TURN_RIGHT;
+		turn_of(first, last, &cross, &dot);	/* its sine has the turns' sign */
+		if (!cross || (cross > 0 ? TURN_LEFT : TURN_RIGHT) != *turn)
+			*flags |= RUN_NOT_ARC;
 	}
-	if (!*turn)
-		return true;
-	turn_of(first, last, &cross, &dot);	/* its sine has the turns' sign */
-	return cross && (cross > 0 ? TURN_LEFT : TURN_RIGHT) == *turn;
+	return !(*flags & RUN_NOT_ARC) || !(*flags & RUN_NOT_GRAPH);
 }
 
 /*
  * Edge e reaches a cell whose run is lo .. hi: whether e lies in the run or
  * joins it at an end, over at most RUN_GAP edges of the contour that have
  * not reached the cell (yet: the active edges come in order of their tops,
- * not of the contour), every step turning as run_step allows.
+ * not of the contour), every step as run_step allows.
  */
 static bool run_join(const struct cedge *ed, struct cell *ce, const struct cedge *e)
 {
-	uint32_t lo = ce->lo, hi = ce->hi & RUN_ID, turn = ce->hi & ~RUN_ID;
+	uint32_t lo = ce->lo & RUN_ID, flags = ce->lo & ~RUN_ID;
+	uint32_t hi = ce->hi & RUN_ID, turn = ce->hi & ~RUN_ID;
 	uint32_t first = ed[lo - 1].ring, len = ed[first - 1].wrap - first + 1;
 	uint32_t span = hi >= lo ? hi - lo : hi + len - lo, at;
 
@@ -214,7 +228,7 @@ static bool run_join(const struct cedge *ed, struct cell *ce, const struct cedge
 			return false;
 		for (uint32_t k = hi; k != e->id; k = next_id(ed, k))
 			if (!run_step(&ed[k - 1], &ed[next_id(ed, k) - 1], &ed[lo - 1],
-				      &ed[next_id(ed, k) - 1], &turn))
+				      &ed[next_id(ed, k) - 1], &flags, &turn))
 				return false;
 		hi = e->id;
 	} else {
@@ -222,11 +236,11 @@ static bool run_join(const struct cedge *ed, struct cell *ce, const struct cedge
 			return false;
 		for (uint32_t k = lo; k != e->id; k = prev_id(ed, k))
 			if (!run_step(&ed[prev_id(ed, k) - 1], &ed[k - 1], &ed[prev_id(ed, k) - 1],
-				      &ed[hi - 1], &turn))
+				      &ed[hi - 1], &flags, &turn))
 				return false;
 		lo = e->id;
 	}
-	ce->lo = lo;
+	ce->lo = lo | flags;
 	ce->hi = hi | turn;
 	return true;
 }
@@ -376,7 +390,7 @@ static void edge_row(struct row *g, struct cedge *e, int32_t top)
 static void tag_wedge(struct row *g, int32_t c0, int32_t c1, uint32_t a, uint32_t b)
 {
 	for (int32_t c = c0; c <= c1; c++) {
-		uint32_t lo = g->cells[c].lo, hi = g->cells[c].hi & RUN_ID;
+		uint32_t lo = g->cells[c].lo & (TAG_COMPLEX | RUN_ID), hi = g->cells[c].hi & RUN_ID;
 		bool ours = (lo == a || lo == b) && (hi == a || hi == b);
 
 		if ((g->bits[c >> 6] >> (c & 63) & 1) && !ours)
@@ -432,28 +446,47 @@ static inline uint32_t coverage(uint32_t v, bool evenodd)
 	return (a * 255 + FULL / 2) >> (2 * CELL_SHIFT + 1);
 }
 
-/* The n pixels at d between touched cells, all with the running sum acc. */
-static inline void sweep_span(const struct paint *p, uint32_t *d, int32_t n, uint32_t acc)
+/*
+ * The n pixels from x between touched cells, all with the running sum
+ * acc, of the row at d (pixels) or m (a8).
+ */
+static inline void sweep_span(const struct paint *p, uint32_t *d, uint8_t *m, int32_t x, int32_t n,
+			      uint32_t acc)
 {
 	uint32_t cov = coverage(acc << (CELL_SHIFT + 1), p->evenodd);
 
-	if (cov)
-		blend_op_span(d, n, p->color, cov, p->op);
+	if (cov && m)
+		memset(m + x, (int)cov, (size_t)n);
+	else if (cov)
+		blend_op_span(d + x, n, p->color, cov, p->op);
+}
+
+/* The row of pixels (NULL for a8) and of a8 coverage (NULL for pixels) that row y of g writes. */
+static void paint_rows(const struct paint *p, const struct row *g, int32_t y, uint32_t **d,
+		       uint8_t **m)
+{
+	*d = NULL;
+	*m = NULL;
+	if (p->a8)
+		*m = p->a8 + (size_t)y * (size_t)p->a8_stride + g->x0;
+	else
+		*d = paint_row(p, y) + g->x0;
 }
 
 static void sweep_row(struct row *g, const struct paint *p, int32_t y)
 {
-	uint32_t *dst = paint_row(p, y) + g->x0;
-	uint32_t acc = 0, cov;
+	uint32_t *dst, acc = 0, cov;
+	uint8_t *a8;
 	int32_t next = 0;
 
+	paint_rows(p, g, y, &dst, &a8);
 	for (int32_t w = 0; w < g->words; w++) {
 		for (uint64_t m = g->bits[w]; m; m &= m - 1) {
 			int32_t c = w * 64 + __builtin_ctzll(m);
 			struct cell ce = g->cells[c];
 
 			if (c > next)
-				sweep_span(p, dst + next, c - next, acc);
+				sweep_span(p, dst, a8, next, c - next, acc);
 			g->cells[c] = (struct cell){ 0, 0, 0, 0 };
 			acc += ce.cover;
 			cov = coverage((acc << (CELL_SHIFT + 1)) - ce.area, p->evenodd);
@@ -462,7 +495,9 @@ static void sweep_row(struct row *g, const struct paint *p, int32_t y)
 
 				cov = exact < 0 ? cov : (uint32_t)exact;
 			}
-			if (cov && c < g->xend)
+			if (cov && c < g->xend && a8)
+				a8[c] = (uint8_t)cov;
+			else if (cov && c < g->xend)
 				blend_op_pixel(dst + c, p->color, cov, p->op);
 			next = c + 1;
 		}
@@ -515,20 +550,30 @@ static inline blend_v4 dense_step4(struct row *g, int32_t c, dense_v4 *v)
  */
 static void sweep_dense(struct row *g, const struct paint *p, int32_t y)
 {
-	uint32_t *dst = paint_row(p, y) + g->x0;
+	uint32_t *dst;
+	uint8_t *m;
 	int32_t c = g->lo, hi = g->hi, end = hi < g->xend ? hi + 1 : g->xend;
 	blend_v4 s = (blend_v4){ 0 } + p->color;
 	dense_v4 v4 = { 0 };
 	uint32_t v;
-	/* four cells at a time under SRC_OVER, one by one under the other operators */
-	int32_t quads = p->op == RASTER_BLEND_SRC_OVER ? g->xend : c;
+	/* four cells at a time under SRC_OVER (or into a8), one by one under the other operators */
+	int32_t quads = p->op == RASTER_BLEND_SRC_OVER || p->a8 ? g->xend : c;
 
-	for (; c < end && c + 4 <= quads; c += 4)
+	paint_rows(p, g, y, &dst, &m);
+	for (; m && c < end && c + 4 <= quads; c += 4) {
+		blend_v4 a = dense_step4(g, c, &v4);
+
+		for (int k = 0; k < 4; k++)
+			m[c + k] = (uint8_t)a[k];
+	}
+	for (; !m && c < end && c + 4 <= quads; c += 4)
 		blend_cover4(dst + c, dense_step4(g, c, &v4), s);
 	for (v = (uint32_t)v4[0]; c < end; c++) {
 		uint32_t a = dense_step(g, c, &v);
 
-		if (a)
+		if (a && m)
+			m[c] = (uint8_t)a;
+		else if (a)
 			blend_op_pixel(dst + c, p->color, a, p->op);
 	}
 	for (; c <= hi + 1; c++)	/* right of the clip: only zeroed */
@@ -609,7 +654,7 @@ static void part_edges(const struct parts *pt, struct cedge *e, int32_t left, do
  */
 static void prefetch_row(const struct row *g, const struct paint *p, int32_t y)
 {
-	if (y >= p->s->height || g->pitch > 512)
+	if (y >= p->s->height || g->pitch > 512 || p->a8)
 		return;
 
 	const uint32_t *px = paint_row(p, y) + g->x0;
