@@ -49,8 +49,9 @@
  * any simple cell. Along a flattened curve most cells are reached by a
  * few consecutive edges of one contour, an arc or a graph or both (a
  * graph through an inflection, an arc round a top or bottom), and stay
- * simple. The tagging of vertices inside a row (tag_vertices) is kept on
- * top, a caution.
+ * simple. A vertex inside the row (the winding number left of the pixel
+ * changing within it) needs nothing more: an edge that does not reach the
+ * cell crosses no segment inside the pixel.
  *
  * A single simple ring (every triangle, every stroked segment, a star
  * outline) has winding numbers 0 and 1 only, so none of this is needed;
@@ -131,8 +132,6 @@ struct cedge {
 	uint32_t wrap;		/* for a contour's first or last edge the other one's id */
 	uint32_t ring;		/* id of its contour's first edge */
 	int32_t x;		/* x where the current row's piece starts */
-	int32_t piece_row;	/* row of the piece last stored for it, and its index */
-	uint32_t piece;
 	int32_t dy;		/* the whole edge's height: y1 - y0 unless a part */
 	int64_t q, rem, lift, mod;	/* |x - x0| at the next row boundary, and its step */
 };
@@ -146,7 +145,6 @@ struct row {
 	int32_t xend;		/* cells from here on lie right of the clip */
 	struct row_piece *pieces;
 	uint32_t npieces;
-	uint32_t vertices;	/* pieces ending inside the row */
 	const struct cedge *e;	/* all edges, by id - 1 */
 	bool simple;		/* one simple ring: no cell needs tagging */
 	uint32_t *diff;		/* for a narrow simple ring, pitch + DENSE_PAD differences */
@@ -372,64 +370,14 @@ static void edge_row(struct row *g, struct cedge *e, int32_t top)
 	int32_t xb = ye == e->y1 ? e->x1 : e->x0 + (int32_t)(e->x1 > e->x0 ? e->q : -e->q);
 
 	add_piece(g, e, e->x, xb, ye - ys);
-	if (!g->simple) {	/* the pieces serve the overlap checks only */
-		e->piece_row = top;
-		e->piece = g->npieces;
-		g->vertices += ys > top || ye < top + CELL_ONE;
+	if (!g->simple)	/* the pieces serve the exact overlap only */
 		g->pieces[g->npieces++] = (struct row_piece){ e->x, ys - top, xb, ye - top, e->dir };
-	}
 	e->x = xb;
 
 	int64_t rem = e->rem + e->mod, carry = rem >= dy;	/* free of branches */
 
 	e->rem = rem - (dy & -carry);
 	e->q += e->lift + carry;
-}
-
-/* Tags the touched cells c0 .. c1 complex unless edges a and b alone reached them. */
-static void tag_wedge(struct row *g, int32_t c0, int32_t c1, uint32_t a, uint32_t b)
-{
-	for (int32_t c = c0; c <= c1; c++) {
-		uint32_t lo = g->cells[c].lo & (TAG_COMPLEX | RUN_ID), hi = g->cells[c].hi & RUN_ID;
-		bool ours = (lo == a || lo == b) && (hi == a || hi == b);
-
-		if ((g->bits[c >> 6] >> (c & 63) & 1) && !ours)
-			g->cells[c].lo |= TAG_COMPLEX;
-	}
-}
-
-/*
- * Below a top vertex (or above a bottom one) inside the row, the winding
- * number left of the pixels between its two edges changes within the row,
- * so another edge there can make three values meet in one pixel: such
- * cells are computed exactly too. Each vertex is found from its first edge
- * and the next one in the contour, so this is linear in the row's edges.
- */
-static void tag_vertices(struct row *g, const struct cedge *e, const uint32_t *act,
-			 uint32_t n, int32_t top)
-{
-	const struct row_piece *pc = g->pieces;
-
-	for (uint32_t i = 0; i < n; i++) {
-		const struct cedge *a = &e[act[i]];
-		const struct cedge *b = &e[next_id(e, a->id) - 1];
-
-		if (a->y0 == a->y1 || b->y0 == b->y1 || b->piece_row != top)
-			continue;
-
-		const struct row_piece *p = &pc[a->piece], *q = &pc[b->piece];
-		bool vtop = p->y0 > 0 && q->y0 == p->y0 && q->x0 == p->x0;
-		bool vbot = p->y1 < CELL_ONE && q->y1 == p->y1 && q->x1 == p->x1;
-
-		if (!vtop && !vbot)
-			continue;
-
-		int32_t lo = p->x0 < p->x1 ? p->x0 : p->x1, hi = p->x0 < p->x1 ? p->x1 : p->x0;
-
-		lo = q->x0 < lo ? q->x0 : q->x1 < lo ? q->x1 : lo;
-		hi = q->x0 > hi ? q->x0 : q->x1 > hi ? q->x1 : hi;
-		tag_wedge(g, lo >> CELL_SHIFT, hi >> CELL_SHIFT, a->id, b->id);
-	}
 }
 
 /* Coverage 0 .. 255 of a cell value in units of 1/FULL px. */
@@ -606,7 +554,7 @@ static uint32_t build_edges(const struct rings *rg, struct cedge *e, int32_t x0,
 
 			e[n] = (struct cedge){ .row = row, .x0 = (a.x - ox) << fine, .y0 = a.y << fine,
 					       .x1 = (b.x - ox) << fine, .y1 = b.y << fine, .dir = dir,
-					       .id = n + 1, .ring = first, .piece_row = -1,
+					       .id = n + 1, .ring = first,
 					       .dy = (b.y - a.y) << fine };
 			edge_start(&e[n], e[n].y0, (int64_t)abs(b.x - a.x) << fine);
 			n++;
@@ -638,7 +586,7 @@ static void part_edges(const struct parts *pt, struct cedge *e, int32_t left, do
 		int32_t x1 = tx + sx * (int32_t)edge_run(adx, dy, y1 - top);
 
 		e[i] = (struct cedge){ .row = y0 >> CELL_SHIFT, .x0 = x0, .y0 = y0, .x1 = x1,
-				       .y1 = y1, .dir = a->dir, .id = i + 1, .piece_row = -1,
+				       .y1 = y1, .dir = a->dir, .id = i + 1,
 				       .dy = dy };
 		edge_start(&e[i], top, adx);
 		area2 += (double)a->dir * ((double)x0 + x1) * (y1 - y0);
@@ -670,11 +618,9 @@ static uint32_t rows_pass(struct row *g, const struct paint *p, struct cedge *e,
 	int32_t top = y << CELL_SHIFT;
 	uint32_t keep = 0;
 
-	g->npieces = g->vertices = 0;
+	g->npieces = 0;
 	for (uint32_t i = 0; i < n; i++)
 		edge_row(g, &e[act[i]], top);
-	if (g->vertices && !g->simple)
-		tag_vertices(g, e, act, n, top);
 	prefetch_row(g, p, y + PREFETCH_ROWS);
 	if (g->diff)
 		sweep_dense(g, p, y);
