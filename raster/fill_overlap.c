@@ -1,10 +1,13 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Exact coverage of one pixel where edges that are not neighbours meet:
- * contours overlapping, a polygon crossing itself. Summed cover and area
- * give the integral of the winding number over the pixel, which is the
- * covered area only while the winding number takes at most two adjacent
- * values there (two overlapping squares would give 0.9 instead of 0.7).
+ * Exact coverage of one pixel where edges meet that may make three
+ * winding numbers there (any but one run of consecutive edges that
+ * fill_exact.c can vouch for): contours overlapping, a polygon crossing
+ * itself, a contour looping or folding inside the pixel. Summed cover and
+ * area give the integral of the winding number over the pixel, which is
+ * the covered area only while the winding number takes at most two
+ * adjacent values there (two overlapping squares would give 0.9 instead
+ * of 0.7).
  *
  * Here the row's edge pieces are clamped into the pixel as in clip.c:
  * parts left of it become vertical at its left side, parts right of it are
