@@ -16,21 +16,52 @@
  * x order by scanning the bits, so nothing is sorted, untouched columns cost
  * one bitmap word per 64 cells, and cells are zeroed as they are read.
  *
- * Summed cover and area are exact while the winding number takes at most
- * two adjacent values in a pixel. Each cell remembers the first edge that
- * reached it and a second one, its neighbour in the contour; when any
- * other edge arrives too (one not neighbouring the first, or a third, even
- * if it neighbours the second), the cell is computed exactly from the
- * row's pieces instead (fill_overlap.c). Horizontal edges reach cells for this
- * purpose only. A single simple ring (every triangle, every stroked
- * segment, a star outline) has winding numbers 0 and 1 only, so none of
- * this is needed; when it is also narrow, with few pixels for its edges'
- * cells, its cells are kept instead as a dense row of differences whose
- * running sum is the coverage value of each pixel, and the row between
- * its leftmost and rightmost cell is swept and blended four pixels at a
- * time, without bitmap, tags or per-cell branches, the four coverages
- * going from registers to the blend (a store of each and a load of the
- * four would stall on store forwarding).
+ * Summed cover and area give the integral of the winding number over the
+ * pixel, which is its coverage while the winding number takes at most two
+ * adjacent values there. Between two points of a pixel the winding number
+ * changes by the signed count of the edges that the segment joining them
+ * crosses, and only edges reaching the pixel's cell can cross it: if every
+ * segment inside the pixel crosses them with a net count of -1, 0 or +1,
+ * the pixel holds two adjacent values at most, whatever lies left of it.
+ * Two kinds of runs of consecutive edges of one contour do so:
+ *   an arc: convex, its directions within an angle below 180 degrees; its
+ *     distance to any line is monotone or has one extremum, so it crosses
+ *     the line at most twice, the second time the other way;
+ *   a graph x(y): every edge running one way in y, none horizontal; along
+ *     a line that is not horizontal its crossings come in the order of
+ *     their y, where its offset from the line changes sign, so they
+ *     alternate in orientation, and a horizontal line it crosses once.
+ * Each cell remembers the edges that reached it as such a run lo .. hi of
+ * one contour (its wrap-around included), which of the two it still is,
+ * and the sign of its turns. An edge joins the run at either end when the
+ * run stays one or the other; it may join a few edges past an end, those
+ * between checked the same way (the active edges come in order of their
+ * tops, not of the contour; the edges between arrive later or never, and
+ * the arguments hold for any of a run's edges). Any other edge makes the
+ * cell complex, and it is computed exactly from the row's pieces instead
+ * (fill_overlap.c). Horizontal edges reach cells too, for this purpose
+ * only. An arc's total turning is kept below 180 degrees step by step:
+ * each turn is below 180 degrees (a fold back ends the arc), so the
+ * turning after one more is below 360, and below 180 exactly while the
+ * cross product of the run's first and last directions has the turns'
+ * sign. The directions are the edges' own, exact on the snapped vertices;
+ * the rounding of crossings moves the edges inside a cell as it does in
+ * any simple cell. Along a flattened curve most cells are reached by a
+ * few consecutive edges of one contour, an arc or a graph or both (a
+ * graph through an inflection, an arc round a top or bottom), and stay
+ * simple. A vertex inside the row (the winding number left of the pixel
+ * changing within it) needs nothing more: an edge that does not reach the
+ * cell crosses no segment inside the pixel.
+ *
+ * A single simple ring (every triangle, every stroked segment, a star
+ * outline) has winding numbers 0 and 1 only, so none of this is needed;
+ * when it is also narrow, with few pixels for its edges' cells, its cells
+ * are kept instead as a dense row of differences whose running sum is the
+ * coverage value of each pixel, and the row between its leftmost and
+ * rightmost cell is swept and blended four pixels at a time, without
+ * bitmap, tags or per-cell branches, the four coverages going from
+ * registers to the blend (a store of each and a load of the four would
+ * stall on store forwarding).
  *
  * The edges come from rings, or from parts of ring edges that bound
  * winding numbers 0 and 1 only (fill_exact_parts): simple, whatever their
@@ -59,7 +90,19 @@
 /* How many rows ahead of the sweep pixels are prefetched. */
 #define PREFETCH_ROWS 4
 
+/*
+ * A cell's lo holds TAG_COMPLEX and what its run is not (RUN_NOT_ARC,
+ * RUN_NOT_GRAPH); its hi the run's turn, TURN_LEFT or TURN_RIGHT once it
+ * turned. Edge ids stay below all of them.
+ */
 #define TAG_COMPLEX 0x80000000u
+#define RUN_NOT_ARC 0x40000000u
+#define RUN_NOT_GRAPH 0x20000000u
+#define TURN_LEFT 0x80000000u
+#define TURN_RIGHT 0x40000000u
+#define RUN_ID (RUN_NOT_GRAPH - 1)
+/* The most edges a run may skip to join an edge, to be filled in by their own arrival. */
+#define RUN_GAP 4
 
 /*
  * Simple rings at most this many pixels wide, with at most this many
@@ -74,8 +117,8 @@
 
 struct cell {
 	uint32_t cover, area;
-	uint32_t tag;		/* id of the first edge here, | TAG_COMPLEX */
-	uint32_t second;	/* id of the second edge here, a neighbour of the first */
+	uint32_t lo;		/* id of the run's first edge in its contour, | TAG_COMPLEX; 0: none */
+	uint32_t hi;		/* id of its last edge, | the turn */
 };
 
 /*
@@ -87,9 +130,8 @@ struct cedge {
 	int32_t x0, y0, x1, y1, dir;
 	uint32_t id;		/* index + 1 */
 	uint32_t wrap;		/* for a contour's first or last edge the other one's id */
+	uint32_t ring;		/* id of its contour's first edge */
 	int32_t x;		/* x where the current row's piece starts */
-	int32_t piece_row;	/* row of the piece last stored for it, and its index */
-	uint32_t piece;
 	int32_t dy;		/* the whole edge's height: y1 - y0 unless a part */
 	int64_t q, rem, lift, mod;	/* |x - x0| at the next row boundary, and its step */
 };
@@ -103,63 +145,108 @@ struct row {
 	int32_t xend;		/* cells from here on lie right of the clip */
 	struct row_piece *pieces;
 	uint32_t npieces;
-	uint32_t vertices;	/* pieces ending inside the row */
 	const struct cedge *e;	/* all edges, by id - 1 */
 	bool simple;		/* one simple ring: no cell needs tagging */
 	uint32_t *diff;		/* for a narrow simple ring, pitch + DENSE_PAD differences */
 	int32_t lo, hi;		/* the cells of the row's pieces */
 };
 
-/* Whether edges with ids a != b meet at a vertex of their contour. */
-static bool neighbours(const struct cedge *e, uint32_t a, uint32_t b)
+/* The id of the edge after edge id in its contour, and of the one before it. */
+static uint32_t next_id(const struct cedge *e, uint32_t id)
 {
-	const struct cedge *lo = &e[(a < b ? a : b) - 1];
-	uint32_t hi = a < b ? b : a;
+	uint32_t wrap = e[id - 1].wrap;
 
-	if (hi == lo->id + 1)	/* unless lo ends its contour and hi starts the next */
-		return !(lo->wrap && lo->wrap < lo->id);
-	return lo->wrap == hi;
+	return wrap && wrap < id ? wrap : id + 1;
 }
 
-/* Whether edge id is not horizontal and runs in y as dir does. */
-static bool runs(const struct cedge *e, uint32_t id, int32_t dir)
+static uint32_t prev_id(const struct cedge *e, uint32_t id)
 {
-	return e[id - 1].dir == dir && e[id - 1].y0 != e[id - 1].y1;
+	uint32_t wrap = e[id - 1].wrap;
+
+	return wrap > id ? wrap : id - 1;
+}
+
+/* Cross and dot products of the directions a -> b of edges a and b in their contour. */
+static void turn_of(const struct cedge *a, const struct cedge *b, int64_t *cross, int64_t *dot)
+{
+	int64_t ax = a->dir * (int64_t)(a->x1 - a->x0), ay = a->dir * (int64_t)(a->y1 - a->y0);
+	int64_t bx = b->dir * (int64_t)(b->x1 - b->x0), by = b->dir * (int64_t)(b->y1 - b->y0);
+
+	*cross = ax * by - ay * bx;
+	*dot = ax * bx + ay * by;
 }
 
 /*
- * Edge id reaches a cell that edge first reached before it. Only one edge,
- * or two that are neighbours, leave at most two adjacent winding numbers
- * in the pixel: a third edge, even one neighbouring the second, can make
- * three (the chain A - B - C with A and C side by side, B beyond them).
- * Unless the chain of neighbours (first to second, the cell's chain so
- * far) and the new edge, a neighbour of one of its ends, all run one way
- * in y: consecutive edges going one way are a graph x(y) within the row,
- * which meets each line of the row once, so the pixel holds the winding
- * number left of it and that plus dir only. Curves flattened into many
- * short edges put long such chains in one pixel.
+ * Adds the step from edge a to the next one b to a run of flags (its
+ * RUN_NOT_ARC and RUN_NOT_GRAPH) and turn (0 while it went straight on),
+ * the run then going from edge first to edge last: whether it is still a
+ * convex arc below 180 degrees or a graph x(y) (the file's comment).
  */
-static void note_other(const struct row *g, struct cell *ce, uint32_t first, uint32_t id)
+static bool run_step(const struct cedge *a, const struct cedge *b, const struct cedge *first,
+		     const struct cedge *last, uint32_t *flags, uint32_t *turn)
 {
-	int32_t dir = g->e[id - 1].dir;
-	bool chain = ce->second && runs(g->e, id, dir) && runs(g->e, first, dir) &&
-		     runs(g->e, ce->second, dir);
+	int64_t cross, dot;
 
-	if (!ce->second && neighbours(g->e, first, id))
-		ce->second = id;
-	else if (chain && neighbours(g->e, ce->second, id))
-		ce->second = id;
-	else if (chain && neighbours(g->e, first, id))
-		ce->tag = id | (ce->tag & TAG_COMPLEX);
-	else
-		ce->tag |= TAG_COMPLEX;
+	if (a->dir != b->dir || a->y0 == a->y1 || b->y0 == b->y1)
+		*flags |= RUN_NOT_GRAPH;
+	if (*flags & RUN_NOT_ARC)
+		return !(*flags & RUN_NOT_GRAPH);
+	turn_of(a, b, &cross, &dot);
+	if (cross ? *turn && *turn != (cross > 0 ? TURN_LEFT : TURN_RIGHT) : dot <= 0) {
+		*flags |= RUN_NOT_ARC;	/* turning back, or folding back */
+	} else if (cross) {
+		*turn = cross > 0 ? TURN_LEFT : TURN_RIGHT;
+		turn_of(first, last, &cross, &dot);	/* its sine has the turns' sign */
+		if (!cross || (cross > 0 ? TURN_LEFT : TURN_RIGHT) != *turn)
+			*flags |= RUN_NOT_ARC;
+	}
+	return !(*flags & RUN_NOT_ARC) || !(*flags & RUN_NOT_GRAPH);
+}
+
+/*
+ * Edge e reaches a cell whose run is lo .. hi: whether e lies in the run or
+ * joins it at an end, over at most RUN_GAP edges of the contour that have
+ * not reached the cell (yet: the active edges come in order of their tops,
+ * not of the contour), every step as run_step allows.
+ */
+static bool run_join(const struct cedge *ed, struct cell *ce, const struct cedge *e)
+{
+	uint32_t lo = ce->lo & RUN_ID, flags = ce->lo & ~RUN_ID;
+	uint32_t hi = ce->hi & RUN_ID, turn = ce->hi & ~RUN_ID;
+	uint32_t first = ed[lo - 1].ring, len = ed[first - 1].wrap - first + 1;
+	uint32_t span = hi >= lo ? hi - lo : hi + len - lo, at;
+
+	if (e->ring != first)
+		return false;
+	at = e->id >= lo ? e->id - lo : e->id + len - lo;
+	if (at <= span)
+		return true;
+	if (at - span <= len - at) {	/* nearer past hi */
+		if (at - span > RUN_GAP + 1)
+			return false;
+		for (uint32_t k = hi; k != e->id; k = next_id(ed, k))
+			if (!run_step(&ed[k - 1], &ed[next_id(ed, k) - 1], &ed[lo - 1],
+				      &ed[next_id(ed, k) - 1], &flags, &turn))
+				return false;
+		hi = e->id;
+	} else {
+		if (len - at > RUN_GAP + 1)
+			return false;
+		for (uint32_t k = lo; k != e->id; k = prev_id(ed, k))
+			if (!run_step(&ed[prev_id(ed, k) - 1], &ed[k - 1], &ed[prev_id(ed, k) - 1],
+				      &ed[hi - 1], &flags, &turn))
+				return false;
+		lo = e->id;
+	}
+	ce->lo = lo | flags;
+	ce->hi = hi | turn;
+	return true;
 }
 
 static inline void cell_add(struct row *g, int32_t c, int32_t cover, int32_t area,
 			    const struct cedge *e)
 {
 	struct cell *ce = &g->cells[c];
-	uint32_t first = ce->tag & ~TAG_COMPLEX;
 
 	if (g->diff) {
 		g->diff[c] += ((uint32_t)cover << (CELL_SHIFT + 1)) - (uint32_t)area;
@@ -171,10 +258,10 @@ static inline void cell_add(struct row *g, int32_t c, int32_t cover, int32_t are
 	g->bits[c >> 6] |= 1ull << (c & 63);
 	if (g->simple)
 		return;
-	if (!first)
-		ce->tag = e->id;
-	else if (first != e->id && e->id != ce->second)
-		note_other(g, ce, first, e->id);
+	if (!ce->lo)
+		ce->lo = ce->hi = e->id;
+	else if (!(ce->lo & TAG_COMPLEX) && !run_join(g->e, ce, e))
+		ce->lo |= TAG_COMPLEX;
 }
 
 /*
@@ -283,64 +370,14 @@ static void edge_row(struct row *g, struct cedge *e, int32_t top)
 	int32_t xb = ye == e->y1 ? e->x1 : e->x0 + (int32_t)(e->x1 > e->x0 ? e->q : -e->q);
 
 	add_piece(g, e, e->x, xb, ye - ys);
-	if (!g->simple) {	/* the pieces serve the overlap checks only */
-		e->piece_row = top;
-		e->piece = g->npieces;
-		g->vertices += ys > top || ye < top + CELL_ONE;
+	if (!g->simple)	/* the pieces serve the exact overlap only */
 		g->pieces[g->npieces++] = (struct row_piece){ e->x, ys - top, xb, ye - top, e->dir };
-	}
 	e->x = xb;
 
 	int64_t rem = e->rem + e->mod, carry = rem >= dy;	/* free of branches */
 
 	e->rem = rem - (dy & -carry);
 	e->q += e->lift + carry;
-}
-
-/* Tags the touched cells c0 .. c1 complex unless edges a and b alone reached them. */
-static void tag_wedge(struct row *g, int32_t c0, int32_t c1, uint32_t a, uint32_t b)
-{
-	for (int32_t c = c0; c <= c1; c++) {
-		uint32_t first = g->cells[c].tag & ~TAG_COMPLEX, second = g->cells[c].second;
-		bool ours = (first == a || first == b) && (!second || second == a || second == b);
-
-		if ((g->bits[c >> 6] >> (c & 63) & 1) && !ours)
-			g->cells[c].tag |= TAG_COMPLEX;
-	}
-}
-
-/*
- * Below a top vertex (or above a bottom one) inside the row, the winding
- * number left of the pixels between its two edges changes within the row,
- * so another edge there can make three values meet in one pixel: such
- * cells are computed exactly too. Each vertex is found from its first edge
- * and the next one in the contour, so this is linear in the row's edges.
- */
-static void tag_vertices(struct row *g, const struct cedge *e, const uint32_t *act,
-			 uint32_t n, int32_t top)
-{
-	const struct row_piece *pc = g->pieces;
-
-	for (uint32_t i = 0; i < n; i++) {
-		const struct cedge *a = &e[act[i]];
-		const struct cedge *b = &e[a->wrap && a->wrap < a->id ? a->wrap - 1 : a->id];
-
-		if (a->y0 == a->y1 || b->y0 == b->y1 || b->piece_row != top)
-			continue;
-
-		const struct row_piece *p = &pc[a->piece], *q = &pc[b->piece];
-		bool vtop = p->y0 > 0 && q->y0 == p->y0 && q->x0 == p->x0;
-		bool vbot = p->y1 < CELL_ONE && q->y1 == p->y1 && q->x1 == p->x1;
-
-		if (!vtop && !vbot)
-			continue;
-
-		int32_t lo = p->x0 < p->x1 ? p->x0 : p->x1, hi = p->x0 < p->x1 ? p->x1 : p->x0;
-
-		lo = q->x0 < lo ? q->x0 : q->x1 < lo ? q->x1 : lo;
-		hi = q->x0 > hi ? q->x0 : q->x1 > hi ? q->x1 : hi;
-		tag_wedge(g, lo >> CELL_SHIFT, hi >> CELL_SHIFT, a->id, b->id);
-	}
 }
 
 /* Coverage 0 .. 255 of a cell value in units of 1/FULL px. */
@@ -401,7 +438,7 @@ static void sweep_row(struct row *g, const struct paint *p, int32_t y)
 			g->cells[c] = (struct cell){ 0, 0, 0, 0 };
 			acc += ce.cover;
 			cov = coverage((acc << (CELL_SHIFT + 1)) - ce.area, p->evenodd);
-			if (ce.tag & TAG_COMPLEX) {
+			if (ce.lo & TAG_COMPLEX) {
 				int exact = overlap_coverage(g->pieces, g->npieces, c, p->evenodd);
 
 				cov = exact < 0 ? cov : (uint32_t)exact;
@@ -517,7 +554,8 @@ static uint32_t build_edges(const struct rings *rg, struct cedge *e, int32_t x0,
 
 			e[n] = (struct cedge){ .row = row, .x0 = (a.x - ox) << fine, .y0 = a.y << fine,
 					       .x1 = (b.x - ox) << fine, .y1 = b.y << fine, .dir = dir,
-					       .id = n + 1, .piece_row = -1, .dy = (b.y - a.y) << fine };
+					       .id = n + 1, .ring = first,
+					       .dy = (b.y - a.y) << fine };
 			edge_start(&e[n], e[n].y0, (int64_t)abs(b.x - a.x) << fine);
 			n++;
 		}
@@ -548,7 +586,7 @@ static void part_edges(const struct parts *pt, struct cedge *e, int32_t left, do
 		int32_t x1 = tx + sx * (int32_t)edge_run(adx, dy, y1 - top);
 
 		e[i] = (struct cedge){ .row = y0 >> CELL_SHIFT, .x0 = x0, .y0 = y0, .x1 = x1,
-				       .y1 = y1, .dir = a->dir, .id = i + 1, .piece_row = -1,
+				       .y1 = y1, .dir = a->dir, .id = i + 1,
 				       .dy = dy };
 		edge_start(&e[i], top, adx);
 		area2 += (double)a->dir * ((double)x0 + x1) * (y1 - y0);
@@ -580,11 +618,9 @@ static uint32_t rows_pass(struct row *g, const struct paint *p, struct cedge *e,
 	int32_t top = y << CELL_SHIFT;
 	uint32_t keep = 0;
 
-	g->npieces = g->vertices = 0;
+	g->npieces = 0;
 	for (uint32_t i = 0; i < n; i++)
 		edge_row(g, &e[act[i]], top);
-	if (g->vertices && !g->simple)
-		tag_vertices(g, e, act, n, top);
 	prefetch_row(g, p, y + PREFETCH_ROWS);
 	if (g->diff)
 		sweep_dense(g, p, y);
@@ -724,6 +760,8 @@ int fill_exact_reserve(struct raster_ctx *ctx, uint32_t npts, int32_t pitch, int
 	size_t order = 2 * (size_t)npts + (size_t)nrows + 1;
 	size_t words = ((size_t)pitch + 63) / 64;
 
+	if (npts > RUN_ID)	/* edge ids must leave a cell's flag bits free */
+		return raster_mem_error(&ctx->mem);
 	if (raster_buf_reserve_zeroed(&ctx->cells, (size_t)pitch * sizeof(struct cell)) ||
 	    raster_buf_reserve_zeroed(&ctx->bits, words * sizeof(uint64_t)) ||
 	    raster_buf_reserve(&ctx->edges,
