@@ -220,6 +220,13 @@ static void attack(const char *what, double (*send_attack)(struct client *c))
 
 static void big_texts_keep_others_prompt(void)
 {
+	const char *w = getenv("RASTERD_WRAPPER");
+
+	/* under valgrind five 64 KiB layouts take seconds, timed here without it */
+	if (w && *w) {
+		printf("# skipped under a wrapper: its layouts are far slower than this process's\n");
+		return;
+	}
 	attack("64 KiB at 4000 px turned, 4 times", big_rotated);
 	attack("64 KiB at 4000 px squeezed on the screen", big_squeezed);
 }
