@@ -207,6 +207,12 @@ static void do_text_measure(const struct request_env *env, struct client *c,
 
 	if (!l)
 		return;
+	if (text_layout_bytes(l) > request_memory_left(c)) {
+		text_layout_destroy(l);
+		request_refuse(c, PROTO_TEXT_MEASURE, PROTO_ERR_LIMIT,
+			       "text layout over the per-client memory limit");
+		return;
+	}
 	text_layout_extents(l, &e);
 	text_layout_destroy(l);
 	x = (struct proto_text_extents){req->u.text.t.token, e.glyphs, e.advance_x, e.advance_y,
