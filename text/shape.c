@@ -77,17 +77,43 @@ static bool neutral(hb_script_t s)
 	return s == HB_SCRIPT_COMMON || s == HB_SCRIPT_INHERITED || s == HB_SCRIPT_UNKNOWN;
 }
 
-/* Runs of one script; *nruns of them in runs (room for one a character). */
+/* Whether cp is a combining mark (general category Mn, Mc or Me). */
+static bool mark(hb_unicode_funcs_t *uf, uint32_t cp)
+{
+	hb_unicode_general_category_t gc = hb_unicode_general_category(uf, cp);
+
+	return gc == HB_UNICODE_GENERAL_CATEGORY_NON_SPACING_MARK ||
+	       gc == HB_UNICODE_GENERAL_CATEGORY_SPACING_MARK ||
+	       gc == HB_UNICODE_GENERAL_CATEGORY_ENCLOSING_MARK;
+}
+
+/*
+ * Runs of one script; *nruns of them in runs (room for one a character).
+ * HarfBuzz places each mark by looking back over the marks before it to
+ * their base, so n marks on one base cost n^2: after MAX_MARKS marks in a
+ * row a new run begins (at most 30 marks follow a base in Unicode's
+ * stream-safe text, UAX #15), and the marks past it are shaped as marks
+ * without a base (the font's dotted circle, where it has one).
+ */
+#define MAX_MARKS 30
 static void itemize(const uint8_t *s, size_t len, struct run *runs, uint32_t *nruns)
 {
 	hb_unicode_funcs_t *uf = hb_unicode_funcs_get_default();
-	uint32_t n = 0, cp;
+	uint32_t n = 0, cp, marks = 0;
 
 	for (size_t i = 0, k; i < len; i += k) {
 		hb_script_t sc;
 
 		k = decode(s, len, i, &cp);
 		sc = hb_unicode_script(uf, cp);
+		marks = mark(uf, cp) ? marks + 1 : 0;
+		if (marks > MAX_MARKS) {
+			runs[n] = runs[n - 1];
+			runs[n].start = (uint32_t)i;
+			runs[n++].end = (uint32_t)(i + k);
+			marks = 1;
+			continue;
+		}
 		if (n && (neutral(sc) || sc == runs[n - 1].script)) {
 			runs[n - 1].end = (uint32_t)(i + k);
 			continue;

@@ -491,6 +491,52 @@ static void test_bad_values(void)
 }
 
 /* 64 KiB of text, one byte more, 10,000 marks on one base: bounded time and memory. */
+/*
+ * A base's first 30 marks are shaped together, as a stream-safe text's
+ * (UAX #15) are: a longer run of marks starts again after every 30, so
+ * its glyphs before the cut are those of the base with 30 marks alone,
+ * and 30,000 marks (60 KB) cost 1,000 short runs, not 30,000^2 look-backs.
+ */
+static void test_long_mark_runs(void)
+{
+	struct text_params p = text_params_default(sans);
+	struct text_layout *a = NULL, *b = NULL;
+	char *s = malloc(1 + 2 * 30000);
+	const char *why;
+	double t;
+
+	if (!s)
+		return;
+	s[0] = 'a';
+	for (int i = 0; i < 30000; i++) {
+		s[1 + 2 * i] = (char)0xcc;
+		s[2 + 2 * i] = (char)0x81;
+	}
+	CHECK(text_layout_make(engine, &p, s, 1 + 2 * 30, &a, &why) == 0, "30 marks");
+	CHECK(text_layout_make(engine, &p, s, 1 + 2 * 40, &b, &why) == 0, "40 marks");
+	if (a && b) {
+		/* HarfBuzz composes a + U+0301 into one glyph where the font has it */
+		CHECK(text_layout_glyphs(a) >= 30 && text_layout_glyphs(b) == text_layout_glyphs(a) + 10,
+		      "%u, %u glyphs",
+		      text_layout_glyphs(a), text_layout_glyphs(b));
+		for (uint32_t i = 0; i < text_layout_glyphs(a); i++) {
+			struct text_glyph ga = text_layout_glyph(a, i), gb = text_layout_glyph(b, i);
+
+			CHECK(ga.id == gb.id && ga.x == gb.x && ga.y == gb.y,
+			      "glyph %u: %u at %g,%g against %u at %g,%g", i, ga.id, ga.x, ga.y, gb.id,
+			      gb.x, gb.y);
+		}
+	}
+	text_layout_destroy(a);
+	text_layout_destroy(b);
+	b = NULL;
+	t = seconds();
+	CHECK(text_layout_make(engine, &p, s, 1 + 2 * 30000, &b, &why) == 0, "30,000 marks");
+	printf("# 30,000 marks on one base laid out in %.3f s\n", seconds() - t);
+	text_layout_destroy(b);
+	free(s);
+}
+
 static void test_hostile_lengths(void)
 {
 	struct text_params p = text_params_default(sans);
@@ -573,6 +619,7 @@ int main(void)
 	RUN(test_invalid_utf8);
 	RUN(test_bad_values);
 	RUN(test_hostile_lengths);
+	RUN(test_long_mark_runs);
 	text_font_destroy(sans);
 	text_font_destroy(deva);
 	raster_ctx_destroy(ctx);
