@@ -174,9 +174,11 @@ struct text_extents {
 
 /*
  * Shape and place utf8[0 .. len) by p: at most TEXT_MAX_BYTES, no NUL
- * needed. Work and memory are linear in len (HarfBuzz's own bounds on
- * runaway input included: 10,000 combining marks on one base shape in
- * bounded time). 0 and *out, or -EINVAL, -EILSEQ, -E2BIG, -ENOMEM.
+ * needed. Work and memory are linear in len: HarfBuzz places a mark by
+ * looking back to its base, so a run of more than 30 combining marks is
+ * shaped again from every 30th (as UAX #15's stream-safe text limits
+ * them), the later ones as marks without a base; 30,000 marks on one base
+ * lay out in about 20 ms. 0 and *out, or -EINVAL, -EILSEQ, -E2BIG, -ENOMEM.
  */
 int text_layout_make(struct text_engine *e, const struct text_params *p, const char *utf8,
 		     size_t len, struct text_layout **out, const char **why);
