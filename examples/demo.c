@@ -462,7 +462,7 @@ static int text_strip(struct rd_conn *c, float w, float y0, float h)
 	static const char about[] =
 		"Glyph outlines from FreeType, shaped by HarfBuzz with kerning (AVAWAY, To, "
 		"Ty), ligatures (office, fluffy) and combining marks (e\xcc\x81 n\xcc\x83 "
-		"u\xcc\x88\xcc\x81), flattened within 1/255 of a pixel and filled with the "
+		"u\xcc\x88\xcc\x81), flattened within 1/1024 of a pixel and filled with the "
 		"exact-area antialiasing of every polygon, cached as coverage masks. The "
 		"client laid out this paragraph with rd_text_measure before drawing it.";
 	static const char arabic[] = "\xd9\x86\xd8\xb5 \xd8\xb9\xd8\xb1\xd8\xa8\xd9\x8a "
