@@ -67,4 +67,7 @@ int bench_motion(const struct bench_opts *o);
  */
 int bench_target(const struct bench_opts *o);
 
+/* Text: rasterd's engine against cairo-ft, cached and uncached glyphs ("bench text-*", "text" lines). */
+int bench_text(const struct bench_opts *o);
+
 #endif

@@ -5,20 +5,30 @@
 # $(B)/bench/bench.txt, accuracy.csv and accuracy.png (with gnuplot);
 # `make bench-quick` runs a reduced set in under 30 s.
 BENCH_SRC := $(filter-out bench/gud.c,$(wildcard bench/*.c))
-BENCH_OBJ := $(BENCH_SRC:%.c=$(B)/%.o)
 BENCH_BIN := $(B)/bench/rasterbench
 BENCH_OUT := $(B)/bench
+# The text part (bench/text.c) needs the text engine (text/text.mk) and
+# cairo-ft, which comes with cairo; without the engine it is left out.
+ifeq ($(HAVE_TEXT),1)
+BENCH_CAIRO := cairo cairo-ft
+$(B)/bench/main.o: CPPFLAGS += -DHAVE_TEXT
+$(B)/bench/text.o: CPPFLAGS += $(TEXT_CFLAGS)
+else
+BENCH_CAIRO := cairo
+BENCH_SRC := $(filter-out bench/text.c,$(BENCH_SRC))
+endif
+BENCH_OBJ := $(BENCH_SRC:%.c=$(B)/%.o)
 # Deferred: evaluated after deps-bench may have installed cairo.
-CAIRO_CFLAGS = $(shell $(PKG_CONFIG) --cflags cairo 2>/dev/null)
-CAIRO_LIBS = $(shell $(PKG_CONFIG) --libs cairo 2>/dev/null)
+CAIRO_CFLAGS = $(shell $(PKG_CONFIG) --cflags $(BENCH_CAIRO) 2>/dev/null)
+CAIRO_LIBS = $(shell $(PKG_CONFIG) --libs $(BENCH_CAIRO) 2>/dev/null)
 
 $(BENCH_OBJ): CPPFLAGS += -I. $(CAIRO_CFLAGS)
 
 # The cost part times the daemon's cost model (band.c) and texture work (textures.c).
 $(BENCH_BIN): $(BENCH_OBJ) $(ORACLE_OBJ) $(B)/daemon/band.o $(B)/daemon/textures.o $(PROTO_LIB) \
-		$(RASTER_LIB)
+		$(TEXT_LIB) $(RASTER_LIB)
 	@mkdir -p $(dir $@)
-	$(CC) $(LDFLAGS) -o $@ $^ $(CAIRO_LIBS) -lm
+	$(CC) $(LDFLAGS) -o $@ $^ $(CAIRO_LIBS) $(TEXT_LIBS) -lm
 
 .PHONY: bench bench-quick bench-cairo
 bench-cairo:

@@ -3,7 +3,7 @@
  * rasterbench: the rasterizer's benchmark.
  *
  *   rasterbench [--quick] [--reps N] [--csv FILE]
- *               [accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|motion|target|accum|flood]...
+ *               [accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|motion|target|accum|flood|text]...
  *
  * Runs the named parts in order (all of them when none is named) and exits
  * non-zero when a part could not run; missed targets are reported with
@@ -33,6 +33,9 @@ static const struct part parts[] = {
 	{"target", bench_target},
 	{"accum", bench_accum},
 	{"flood", bench_flood},
+#ifdef HAVE_TEXT
+	{"text", bench_text},
+#endif
 };
 
 #define NPARTS (sizeof(parts) / sizeof(parts[0]))
@@ -41,7 +44,7 @@ static int usage(void)
 {
 	fprintf(stderr, "usage: rasterbench [--quick] [--reps N] [--csv FILE] "
 			"[accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|motion|target|accum|"
-			"flood]...\n");
+			"flood|text]...\n");
 	return 2;
 }
 
