@@ -17,12 +17,15 @@
  * Cost units, measured (text/README.md, "Cost"): a glyph's time alone over
  * its estimate stays below 1 for the glyphs, sizes and angles measured.
  */
+#define COST_CALL 2000		/* a call's checks and set-up */
 #define COST_SKIP 4		/* a glyph outside the box or without ink */
 #define COST_HIT 40		/* a cached glyph's lookup and blit set-up */
 #define COST_BLIT_PIXEL 1	/* each pixel of a cached mask within the box */
 #define COST_MAKE 2000		/* a mask made or a glyph filled: set-up */
-#define COST_SEGMENT 1000	/* each segment of its flattened outline */
-#define COST_CELL 400		/* each px of its outline's length */
+#define COST_SEGMENT 1000	/* each segment of its flattened outline, into a mask */
+#define COST_CELL 400		/* each px of its outline's length, into a mask */
+#define COST_FILL_SEGMENT 250	/* the same for a large glyph filled onto the surface */
+#define COST_FILL_CELL 100
 #define COST_FILL_PIXEL 3	/* each pixel of the box filled (mask or surface) */
 #define COST_HINT 6000		/* a hinted outline loaded at size */
 
@@ -67,7 +70,7 @@ static void plan_glyph(struct text_engine *e, const struct text_layout *l, uint3
 							     p->ix + g->mask.x1, p->iy + g->mask.y1});
 	seen = (uint64_t)raster_rect_area(on);
 	p->cacheable = pixels <= TEXT_CACHE_MAX_GLYPH_PIXELS &&
-		       cache_entry_bytes(g->mask.x1 - g->mask.x0, g->mask.y1 - g->mask.y0) <=
+		       cache_entry_bytes((g->mask.x1 - g->mask.x0 + 3) & ~3, g->mask.y1 - g->mask.y0) <=
 			       e->cache.max;
 	if (p->cacheable) {
 		layout_key(l, g, &key);
@@ -77,9 +80,13 @@ static void plan_glyph(struct text_engine *e, const struct text_layout *l, uint3
 			return;
 		}
 	}
-	p->cost = COST_MAKE + (uint64_t)g->segments * COST_SEGMENT + (uint64_t)g->length * COST_CELL +
-		  (p->cacheable ? pixels : seen) * COST_FILL_PIXEL + seen * COST_BLIT_PIXEL +
-		  (l->hinting == TEXT_HINT_LIGHT ? COST_HINT : 0);
+	p->cost = COST_MAKE + (l->hinting == TEXT_HINT_LIGHT ? COST_HINT : 0);
+	if (p->cacheable)
+		p->cost += (uint64_t)g->segments * COST_SEGMENT + (uint64_t)g->length * COST_CELL +
+			   pixels * COST_FILL_PIXEL + seen * COST_BLIT_PIXEL;
+	else
+		p->cost += (uint64_t)g->segments * COST_FILL_SEGMENT +
+			   (uint64_t)g->length * COST_FILL_CELL + seen * COST_FILL_PIXEL;
 }
 
 static struct raster_rect drawing_box(const struct raster_surface *s)
@@ -96,6 +103,8 @@ uint64_t text_draw_cost(struct text_engine *e, const struct text_layout *l, uint
 	if (!e || !l || l->e != e)
 		return 0;
 	to = to < l->count ? to : l->count;
+	if (from < to)
+		cost = COST_CALL;
 	for (uint32_t i = from; i < to; i++) {
 		plan_glyph(e, l, i, box, &p);
 		cost += p.cost;
@@ -126,7 +135,8 @@ static struct glyph_entry *make_mask(struct text_engine *e, struct raster_ctx *c
 				     const struct text_layout *l, const struct plan *p, int *err)
 {
 	const struct layout_glyph *lg = p->g;
-	int32_t w = lg->mask.x1 - lg->mask.x0, h = lg->mask.y1 - lg->mask.y0;
+	/* rows of whole words of four: the blit's four-pixel steps need no scalar tail */
+	int32_t w = (lg->mask.x1 - lg->mask.x0 + 3) & ~3, h = lg->mask.y1 - lg->mask.y0;
 	struct text_font *f = (struct text_font *)(lg->fallback ? l->fallback : l->font);
 	const struct outline *o;
 	struct raster_affine a;
