@@ -7,7 +7,9 @@
  * hint style none, hint metrics off), antialias gray, and drawing the same
  * glyph ids at the same origins: those of rasterd's layouts
  * (text_layout_glyph). Each repetition draws rasterd's picture, then
- * cairo's; the medians are compared, ratio = cairo_ms / ms, the glyphs per
+ * cairo's, each onto its surface cleared just before (untimed), so that
+ * both start from the same state of the CPU's caches; the medians are
+ * compared, ratio = cairo_ms / ms, the glyphs per
  * second of both. The timed part of each side is the draw alone (the
  * glyphs are laid out before, the way cairo_show_glyphs is handed them);
  * rasterd's layout time is reported beside it.
@@ -499,10 +501,10 @@ static int bench_page(struct rig *r)
 	/* rep 0 warms both caches, untimed. */
 	for (unsigned rep = 0; rep <= r->reps && !err; rep++) {
 		canvas_zero(&r->ours);
-		canvas_zero(&r->theirs);
 		t0 = timing_now_ms();
 		err = draw_ours(r, &sc, 0, sc.nlayouts);
 		ours[rep ? rep - 1 : 0] = timing_now_ms() - t0;
+		canvas_zero(&r->theirs);
 		t0 = timing_now_ms();
 		draw_theirs(r, &sc, 0, sc.nlayouts, &sf, true);
 		theirs[rep ? rep - 1 : 0] = timing_now_ms() - t0;
@@ -559,12 +561,12 @@ static int bench_big(struct rig *r)
 		text_cache_clear(r->engine);
 		err = big_fonts(r, &ff, sf);
 		canvas_zero(&r->ours);
-		canvas_zero(&r->theirs);
 		m0 = text_cache_misses(r->engine);
 		t0 = timing_now_ms();
 		err = err ? err : draw_ours(r, &sc, 0, sc.nlayouts);
 		ours[rep] = timing_now_ms() - t0;
 		misses += text_cache_misses(r->engine) - m0;
+		canvas_zero(&r->theirs);
 		t0 = timing_now_ms();
 		if (!err)
 			draw_theirs(r, &sc, 0, sc.nlayouts, sf, false);
