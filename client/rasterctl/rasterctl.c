@@ -183,6 +183,21 @@ static void report_refusal(struct ctl *ctl, const struct rd_error *e, int err)
 	ctl->status = 1;
 }
 
+/*
+ * A round trip's own refusal (tessellate, measure): reported at the scene
+ * line (or argument) that asked for it, naming what, and carried on.
+ */
+static void report_answer_refusal(struct ctl *ctl, const char *file, unsigned line,
+				  const char *what, int err, const struct rd_error *e)
+{
+	if (file)
+		fprintf(stderr, "%s:%u: ", file, line);
+	else
+		fprintf(stderr, "rasterctl: argument %u: ", line);
+	fprintf(stderr, "%s refused (%s): %s\n", what, strerror(-err), e->message);
+	ctl->status = 1;
+}
+
 /* Round trip; report a refusal and carry on, return only fatal errors. */
 static int ctl_sync(struct ctl *ctl)
 {
@@ -339,12 +354,7 @@ static int ctl_tessellate(struct ctl *ctl, const struct scene_cmd *c, const char
 	int ret = rd_tessellate(ctl->conn, c->pts, c->counts, c->ncontours, &t, &n, &e);
 
 	if (ret < 0 && e.request) {
-		if (file)
-			fprintf(stderr, "%s:%u: ", file, line);
-		else
-			fprintf(stderr, "rasterctl: argument %u: ", line);
-		fprintf(stderr, "tessellate refused (%s): %s\n", strerror(-ret), e.message);
-		ctl->status = 1;
+		report_answer_refusal(ctl, file, line, "tessellate", ret, &e);
 		return 0;
 	}
 	for (uint32_t i = 0; ret == 0 && i < n; i++) {
@@ -534,12 +544,7 @@ static int exec_text(struct ctl *ctl, const struct scene_cmd *c, const char *fil
 	ret = rd_text_measure(ctl->conn, c->u.text.x, c->u.text.y, c->text, c->text_len, &s, &e,
 			      &err);
 	if (ret < 0 && err.request) {
-		if (file)
-			fprintf(stderr, "%s:%u: ", file, line);
-		else
-			fprintf(stderr, "rasterctl: argument %u: ", line);
-		fprintf(stderr, "measure refused (%s): %s\n", strerror(-ret), err.message);
-		ctl->status = 1;
+		report_answer_refusal(ctl, file, line, "measure", ret, &err);
 		return 0;
 	}
 	if (ret == 0)

@@ -6,7 +6,8 @@
  * 4000 px, turned and squeezed so that every glyph lands on the screen;
  * 10,000 combining marks on one base at 1000 px, each filled straight
  * onto the layer (too large for the glyph cache); 2,000 fonts opened and
- * closed; fonts past the memory limit, from files and from a 64 MiB memfd.
+ * closed; fonts past the memory limit, from files and from a 64 MiB memfd;
+ * texts of a megabyte, the largest message.
  * The other client's frames must stay within the suite's bounds
  * (attack_check.h), the attacker must get its answer (drawn, or LIMIT at
  * once), the daemon's memory must come back once the attacker leaves
@@ -259,6 +260,45 @@ static void fonts_over_the_memory_limit_are_refused(void)
 	memory_returned(&d, idle_rss_kb, "fonts past the memory limit, again");
 }
 
+/*
+ * A megabyte of text: TEXTs and TEXT_MEASUREs as large as a message may
+ * be (1 MiB, 16 times PROTO_MAX_TEXT), eight of each: each refused LIMIT
+ * by its length before anything is shaped.
+ */
+#define MEGABYTE_TEXTS 8
+static double megabyte(struct client *c)
+{
+	size_t len = PROTO_MAX_MESSAGE - sizeof(struct proto_header) - sizeof(struct proto_text);
+	const double m[4] = {1, 0, 0, 1};
+	char *u = c ? ascii(len) : NULL;
+
+	for (int i = 0; u && i < MEGABYTE_TEXTS; i++) {
+		struct proto_text t = {.font = 1, .size = 12, .x = 10, .y = 100, .m = {1, 0, 0, 1},
+				       .token = 1, .len = (uint32_t)len};
+
+		send_text(c, 12, 10, 100, m, u, len);
+		client_send(c, PROTO_TEXT_MEASURE, 0, &t, sizeof(t), u, len);
+	}
+	free(u);
+	return 0;
+}
+
+static void megabyte_texts_are_refused_at_once(void)
+{
+	struct client *c = client_open(&d);
+	struct attack_answer a;
+
+	attack("1 MiB texts and measures, 8 of each", megabyte);
+	if (!c)
+		return;
+	megabyte(c);
+	CHECK(attack_answered(c, ANSWER_MS, &a) == 0 && a.errors == 2 * MEGABYTE_TEXTS &&
+		      a.first_code == PROTO_ERR_LIMIT,
+	      "1 MiB texts: %u errors, the first %s \"%s\"", a.errors,
+	      proto_error_name(a.first_code), a.first_text);
+	client_close(c);
+}
+
 static void sigterm_during_a_long_text_ends_promptly(void)
 {
 	const char *const args[] = {NULL};
@@ -347,6 +387,7 @@ int main(void)
 	RUN(ten_thousand_marks_keep_others_prompt);
 	RUN(many_fonts_opened_and_closed);
 	RUN(fonts_over_the_memory_limit_are_refused);
+	RUN(megabyte_texts_are_refused_at_once);
 	RUN(sigterm_during_a_long_text_ends_promptly);
 	CHECK(daemon_stop(&d) == 0, "daemon exits cleanly");
 	text_font_destroy(sans);
