@@ -34,11 +34,14 @@ $(B)/fuzz/replay-%.o: fuzz/replay.c
 
 # Per target: the replay program, and the libFuzzer one (only meaningful in
 # a tree built with FUZZ_FLAGS, see the fuzz target).
+# The archives among FUZZ_LIBS (the text engine's, with the daemon's
+# libraries) are built first, whoever links them.
 define FUZZ_RULES
-$(B)/fuzz/replay-$(1): $(B)/fuzz/fuzz_$(1).o $(B)/fuzz/replay-$(1).o $(FUZZ_DEPS_$(1))
+$(B)/fuzz/replay-$(1): $(B)/fuzz/fuzz_$(1).o $(B)/fuzz/replay-$(1).o $(FUZZ_DEPS_$(1)) \
+		| $(filter %.a,$(FUZZ_LIBS))
 	$$(CC) $$(LDFLAGS) -o $$@ $$^ $$(FUZZ_LIBS) $$(FUZZ_LIBS_$(1))
 
-$(B)/fuzz/fuzz-$(1): $(B)/fuzz/fuzz_$(1).o $(FUZZ_DEPS_$(1))
+$(B)/fuzz/fuzz-$(1): $(B)/fuzz/fuzz_$(1).o $(FUZZ_DEPS_$(1)) | $(filter %.a,$(FUZZ_LIBS))
 	$$(CC) $$(LDFLAGS) -fsanitize=fuzzer -o $$@ $$^ $$(FUZZ_LIBS) $$(FUZZ_LIBS_$(1))
 endef
 $(foreach t,$(FUZZ_TARGETS),$(eval $(call FUZZ_RULES,$(t))))
