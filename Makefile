@@ -48,7 +48,7 @@ $(B)/tests/%.o $(B)/fuzz/%.o $(B)/bench/%.o $(B)/vm/%.o $(B)/examples/%.o: CPPFL
 
 include raster/raster.mk
 include $(wildcard text/text.mk proto/proto.mk daemon/daemon.mk client/client.mk tests/tests.mk bench/bench.mk systemd/systemd.mk vm/vm.mk \
-	fuzz/fuzz.mk tests/hostile/hostile.mk)
+	fuzz/fuzz.mk tests/hostile/hostile.mk man/man.mk python/python.mk tests/package/package.mk)
 
 # The whole suite built with ASan and UBSan in its own tree.
 check-sanitize:
