@@ -31,6 +31,7 @@
 #define RASTERD_H
 
 #include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 
 #ifdef __cplusplus

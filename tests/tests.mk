@@ -21,7 +21,7 @@ UNIT_SRC   := $(if $(HAVE_GUD),$(UNIT_SRC),$(filter-out tests/unit/test_gud_flus
 UNIT_SRC   := $(filter-out $(UNIT_SKIP),$(UNIT_SRC))
 UNIT_BIN   := $(UNIT_SRC:tests/unit/%.c=$(B)/tests/%)
 TEST_LIBS  ?=
-CHECK_PROGS += $(UNIT_BIN)
+CHECK_PROGS += $(UNIT_BIN) tests/check-rasterd-h
 CHECK_SERIAL ?=
 TEST_JOBS    ?= 2
 TEST_TIMEOUT ?= 300
