@@ -73,7 +73,7 @@ $(B)/rasterd: $(DAEMON_OBJ) $(PROTO_LIB) $(RASTER_LIB) $(filter %.a,$(DAEMON_TEX
 all: $(B)/rasterd
 
 install: $(B)/rasterd
-	install -D -m 0755 $(B)/rasterd $(DESTDIR)$(PREFIX)/bin/rasterd
+	install -D -m 0755 $(B)/rasterd $(DESTDIR)$(BINDIR)/rasterd
 
 # Integration tests: each tests/integration/test_*.c is a program linked with
 # the other files there (the harness), the oracle, proto and the rasterizer.
