@@ -12,7 +12,7 @@ CLIENT_VERSION := $(VERSION)
 CLIENT_SONAME  := librasterd.so.1
 CLIENT_LIB_SRC := client/conn.c client/draw.c client/events.c client/snapshot.c \
 		  client/tessellate.c client/texture.c client/buffers.c client/panel.c \
-		  client/text.c \
+		  client/text.c client/server_info.c \
 		  $(PROTO_SRC)
 CLIENT_PIC_OBJ := $(CLIENT_LIB_SRC:%.c=$(B)/pic/%.o)
 CLIENT_SO      := $(B)/librasterd.so

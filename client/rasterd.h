@@ -108,6 +108,7 @@ enum rd_refusal {
 #define RD_CAPS_BUFFERS		(1u << 6)	/* stencil, mask, colour write, accum, motion, flood, stats */
 #define RD_CAPS_PANEL		(1u << 7)	/* rd_subscribe, rd_blank, rd_set_brightness, their events */
 #define RD_CAPS_TEXT		(1u << 8)	/* fonts, rd_text, rd_text_measure */
+#define RD_CAPS_SERVER_INFO	(1u << 9)	/* rd_server_info */
 
 /* What the vertices of a mesh carry beyond x and y (rd_mesh's attrs). */
 #define RD_VERTEX_COLOR	(1u << 0)	/* colour; without it the current colour */
@@ -271,6 +272,16 @@ struct rd_stats {
 	uint64_t texture_bytes;		/* texels, mip levels and memfd mappings */
 	uint64_t total;			/* all that counts against the limit */
 	uint64_t limit;			/* rd_info() max_client_memory */
+};
+
+/* Bytes of each text of struct rd_server_info, NUL not counted. */
+#define RD_MAX_INFO_TEXT 256
+
+/* What the daemon says of itself (rd_server_info()): NUL-terminated texts. */
+struct rd_server_info {
+	char version[RD_MAX_INFO_TEXT + 1];	/* the daemon's version, "0.1.0" */
+	char backend[RD_MAX_INFO_TEXT + 1];	/* the backend it drives, its --backend spec */
+	char backends[RD_MAX_INFO_TEXT + 1];	/* the backends built in, one blank apart */
 };
 
 /* A triangle of rd_tessellate(): (b - a) x (c - a) > 0, clockwise as seen on screen (y down). */
@@ -623,6 +634,19 @@ RD_EXPORT int rd_flood(struct rd_conn *conn, int32_t x, int32_t y, enum rd_flood
  * every error.
  */
 RD_EXPORT int rd_stats(struct rd_conn *conn, struct rd_stats *out);
+
+/*
+ * What the daemon says of itself, into *out: its version, the backend it
+ * drives as its --backend spec said it ("mem:640x480", "drm:/dev/dri/card1";
+ * cut to RD_MAX_INFO_TEXT bytes) and the names of the backends built into
+ * it ("mem drm fbdev gud"). Blocks until the answer has arrived (a round
+ * trip, like rd_stats()). 0; -EINVAL for a NULL out, -EOPNOTSUPP from a
+ * daemon without RD_CAPS_SERVER_INFO (asked nothing: an older daemon),
+ * nothing queued; the refusal's errno as rd_sync() gives it; or a fatal
+ * error (-EPROTO for an answer that names no such request or holds a NUL).
+ * *out is all empty on every error.
+ */
+RD_EXPORT int rd_server_info(struct rd_conn *conn, struct rd_server_info *out);
 
 /*
  * Textures belong to the connection, named by ids the client picks (any

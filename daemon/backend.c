@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /* The table of output backends built into this daemon, and what they share. */
+#include <stdio.h>
 #include <string.h>
 
 #include "backend.h"
@@ -31,6 +32,19 @@ const struct backend_impl *backend_find(const char *spec)
 			return backend_table[i];
 	}
 	return NULL;
+}
+
+size_t backend_names(char *out, size_t cap)
+{
+	size_t len = 0;
+
+	for (size_t i = 0; backend_table[i]; i++) {
+		int n = snprintf(out + (len < cap ? len : cap), len < cap ? cap - len : 0, "%s%s",
+				 i ? " " : "", backend_table[i]->name);
+
+		len += n > 0 ? (size_t)n : 0;
+	}
+	return len;
 }
 
 const char *backend_args(const char *spec)

@@ -101,4 +101,11 @@ const char *backend_args(const char *spec);
 /* The built-in backends, NULL-terminated, for --help. */
 extern const struct backend_impl *const backend_table[];
 
+/*
+ * The names of the backends built in, separated by one blank ("mem drm
+ * fbdev gud"), into out (cap bytes, NUL-terminated, cut if need be): the
+ * length they need, NUL not counted.
+ */
+size_t backend_names(char *out, size_t cap);
+
 #endif

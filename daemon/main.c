@@ -425,6 +425,7 @@ static int run(struct options *o)
 	struct server srv;
 	struct server_config cfg = {
 		.backend = o->backend_spec,
+		.version = RASTERD_VERSION,
 		.listen_fd = -1,
 		.max_clients = o->max_clients,
 		.max_clients_per_uid = o->max_clients_per_uid,

@@ -200,7 +200,8 @@ static void do_hello(const struct request_env *env, struct client *c, const stru
 		.format = d->format,
 		.caps = PROTO_CAPS_LAYERS | PROTO_CAPS_SNAPSHOT | PROTO_CAPS_MESH |
 			PROTO_CAPS_TESSELLATE | PROTO_CAPS_TEXTURE | PROTO_CAPS_BLEND |
-			PROTO_CAPS_BUFFERS | PROTO_CAPS_PANEL | (env->text ? PROTO_CAPS_TEXT : 0),
+			PROTO_CAPS_BUFFERS | PROTO_CAPS_PANEL | (env->text ? PROTO_CAPS_TEXT : 0) |
+			PROTO_CAPS_SERVER_INFO,
 		.max_message = PROTO_MAX_MESSAGE,
 		.max_points = PROTO_MAX_POINTS,
 		.max_contours = PROTO_MAX_CONTOURS,
@@ -1072,6 +1073,29 @@ static bool draw_band(const struct request_env *env, struct client *c,
 	return true;
 }
 
+/* text (NULL: "") cut to PROTO_MAX_INFO_TEXT bytes at dst: its length there. */
+static uint32_t info_text(char *dst, const char *text)
+{
+	size_t len = text ? strlen(text) : 0;
+
+	len = len < PROTO_MAX_INFO_TEXT ? len : PROTO_MAX_INFO_TEXT;
+	memcpy(dst, text ? text : "", len);
+	return (uint32_t)len;
+}
+
+/* SERVER_INFO: the daemon's version, its backend's spec and the backends built in. */
+static void send_server_info(const struct request_env *env, struct client *c, uint32_t token)
+{
+	char texts[3 * PROTO_MAX_INFO_TEXT];
+	struct proto_server_info_data d = {.token = token};
+
+	d.version_len = info_text(texts, env->version);
+	d.backend_len = info_text(texts + d.version_len, env->backend);
+	d.backends_len = info_text(texts + d.version_len + d.backend_len, env->backends);
+	conn_send(c->conn, PROTO_SERVER_INFO_DATA, 0, &d, sizeof(d), texts,
+		  (size_t)d.version_len + d.backend_len + d.backends_len);
+}
+
 bool request_dispatch(const struct request_env *env, struct client *c,
 		      const struct proto_request *req)
 {
@@ -1085,6 +1109,10 @@ bool request_dispatch(const struct request_env *env, struct client *c,
 	}
 	if (req->opcode == PROTO_SYNC) {
 		conn_send(c->conn, PROTO_SYNC_DONE, 0, &req->u.sync, sizeof(req->u.sync), NULL, 0);
+		return true;
+	}
+	if (req->opcode == PROTO_SERVER_INFO) {
+		send_server_info(env, c, req->u.server_info.token);
 		return true;
 	}
 	if (req->opcode == PROTO_TEXT)

@@ -28,6 +28,9 @@ struct request_env {
 	uint64_t max_draw_ns; /* CPU time a request's bands may take in all, then LIMIT */
 	struct panel *panel;  /* blank and brightness; NULL: the display has neither */
 	struct text_engine *text; /* fonts, shaping, glyph cache; NULL: built without text */
+	const char *version;	/* the daemon's, for SERVER_INFO; NULL: "" */
+	const char *backend;	/* the backend's spec, for SERVER_INFO; NULL: "" */
+	const char *backends;	/* the backends built in, one blank apart; NULL: "" */
 };
 
 /*

@@ -167,7 +167,9 @@ int server_init(struct server *s, const struct server_config *cfg)
 	s->env = (struct request_env){
 		s->raster,    &s->comp,	      &s->desc,
 		&s->next_seq, s->max_clients, (uint64_t)cfg->max_draw_ms * 1000000u,
-		NULL,	      NULL};
+		NULL,	      NULL,
+		cfg->version, cfg->backend, s->backends};
+	backend_names(s->backends, sizeof(s->backends));
 	if (s->epoll_fd < 0 || !s->clients || !s->layers || !s->raster)
 		return -ENOMEM;
 	ret = request_text_start(&s->env, cfg->glyph_cache);

@@ -31,7 +31,8 @@
 struct client;
 
 struct server_config {
-	const char *backend; /* "name[:args]" */
+	const char *backend; /* "name[:args]", outlives the server */
+	const char *version; /* the daemon's version, SERVER_INFO's, outlives the server */
 	int listen_fd;	     /* a listening socket, owned by the server */
 	uint32_t max_clients;
 	uint32_t max_clients_per_uid;	  /* clients of one uid at once */
@@ -57,6 +58,7 @@ struct server {
 	const struct access_list *access;
 	uint32_t next_seq;	/* stacking order of new layers */
 	struct request_env env; /* what requests reach of the above */
+	char backends[PROTO_MAX_INFO_TEXT + 1]; /* backend_names(), for SERVER_INFO */
 	struct panel *panel;
 	int timer_fd;			  /* the panel's next deadline */
 	uint64_t timer_at;		  /* what timer_fd is armed for, UINT64_MAX: not */

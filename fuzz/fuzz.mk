@@ -18,7 +18,7 @@ FUZZ_FLAGS   := -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address
 FUZZ_DEPS_proto  := $(PROTO_LIB)
 FUZZ_DEPS_conn   := $(filter-out $(B)/daemon/main.o,$(DAEMON_OBJ)) $(PROTO_LIB) $(RASTER_LIB)
 FUZZ_DEPS_raster := $(RASTER_LIB)
-FUZZ_DEPS_scene  := $(B)/client/rasterctl/scene.o $(PROTO_LIB)
+FUZZ_DEPS_scene  := $(B)/client/rasterctl/scene.o $(B)/client/rasterctl/words.o $(B)/client/rasterctl/color.o $(PROTO_LIB)
 FUZZ_DEPS_png    := $(B)/client/rasterctl/pngin.o
 FUZZ_LIBS        := $(DAEMON_LIBS) -lm
 FUZZ_LIBS_png    := $(PNG_LIBS) $(ZLIB_LIBS)

@@ -44,7 +44,8 @@ static int output_init(struct output *o)
 	memset(o, 0, sizeof(*o));
 	o->desc = (struct backend_desc){FUZZ_WIDTH, FUZZ_HEIGHT, PROTO_FORMAT_XRGB8888};
 	o->env = (struct request_env){raster_ctx_create(), &o->comp, &o->desc,
-				      &o->next_seq,	   1,	     UINT64_MAX, NULL, NULL};
+				      &o->next_seq,	   1,	     UINT64_MAX, NULL, NULL,
+				      NULL,		   NULL,     NULL};
 	if (!o->env.raster || compositor_init(&o->comp, FUZZ_WIDTH, FUZZ_HEIGHT) < 0) {
 		raster_ctx_destroy(o->env.raster);
 		return -ENOMEM;

@@ -107,6 +107,7 @@ static const struct request_rule request_rules[PROTO_REQUEST_END] = {
 	[PROTO_FONT_CLOSE] = {sizeof(struct proto_font_close), 0, false, 0},
 	[PROTO_TEXT] = {sizeof(struct proto_text), 0, true, 0},
 	[PROTO_TEXT_MEASURE] = {sizeof(struct proto_text), 0, true, 0},
+	[PROTO_SERVER_INFO] = {sizeof(struct proto_server_info), 0, false, 0},
 };
 
 int proto_check_header(const struct proto_header *h)
@@ -1016,6 +1017,27 @@ static int decode_triangles_event(const uint8_t *m, size_t len, struct proto_eve
 	return 0;
 }
 
+/* SERVER_INFO_DATA: three texts of at most PROTO_MAX_INFO_TEXT bytes filling the message. */
+static int decode_server_info_event(const uint8_t *m, size_t len, struct proto_event *ev)
+{
+	struct proto_server_info_data *d = &ev->u.server_info.d;
+	const char *t = (const char *)(m + HDR + sizeof(*d));
+
+	if (len < HDR + sizeof(*d))
+		return -EPROTO;
+	memcpy(d, m + HDR, sizeof(*d));
+	if (d->version_len > PROTO_MAX_INFO_TEXT || d->backend_len > PROTO_MAX_INFO_TEXT ||
+	    d->backends_len > PROTO_MAX_INFO_TEXT)
+		return -EPROTO;
+	if (proto_message_size(sizeof(*d), (size_t)d->version_len + d->backend_len +
+					    d->backends_len) != len)
+		return -EPROTO;
+	ev->u.server_info.version = t;
+	ev->u.server_info.backend = t + d->version_len;
+	ev->u.server_info.backends = t + d->version_len + d->backend_len;
+	return 0;
+}
+
 /* The flags an event opcode defines. */
 static uint16_t event_flags(uint16_t opcode)
 {
@@ -1116,6 +1138,8 @@ int proto_decode_event(const void *msg, size_t len, struct proto_event *ev)
 		return decode_power_event(m, len, ev);
 	case PROTO_TEXT_EXTENTS:
 		return decode_text_extents(m, len, ev);
+	case PROTO_SERVER_INFO_DATA:
+		return decode_server_info_event(m, len, ev);
 	default:
 		return -EPROTO;
 	}
@@ -1170,6 +1194,7 @@ static const char *const request_names[PROTO_REQUEST_END] = {
 	[PROTO_FONT_CLOSE] = "font_close",
 	[PROTO_TEXT] = "text",
 	[PROTO_TEXT_MEASURE] = "text_measure",
+	[PROTO_SERVER_INFO] = "server_info",
 };
 
 static const char *const event_names[PROTO_EVENT_END - PROTO_WELCOME] = {
@@ -1183,6 +1208,7 @@ static const char *const event_names[PROTO_EVENT_END - PROTO_WELCOME] = {
 	[PROTO_INPUT - PROTO_WELCOME] = "input",
 	[PROTO_POWER - PROTO_WELCOME] = "power",
 	[PROTO_TEXT_EXTENTS - PROTO_WELCOME] = "text_extents",
+	[PROTO_SERVER_INFO_DATA - PROTO_WELCOME] = "server_info_data",
 };
 
 const char *proto_opcode_name(uint16_t opcode)

@@ -101,6 +101,7 @@ enum proto_opcode {
 	PROTO_FONT_CLOSE,
 	PROTO_TEXT,
 	PROTO_TEXT_MEASURE,
+	PROTO_SERVER_INFO,
 	PROTO_REQUEST_END,
 
 	/* events */
@@ -114,6 +115,7 @@ enum proto_opcode {
 	PROTO_INPUT,
 	PROTO_POWER,
 	PROTO_TEXT_EXTENTS,
+	PROTO_SERVER_INFO_DATA,
 	PROTO_EVENT_END,
 };
 
@@ -575,6 +577,15 @@ struct proto_stats {
 };
 
 /*
+ * Ask for a SERVER_INFO_DATA event about the daemon itself, carrying
+ * token (a daemon whose WELCOME has PROTO_CAPS_SERVER_INFO; an older one
+ * answers PROTO_ERR_BAD_OPCODE).
+ */
+struct proto_server_info {
+	uint32_t token;
+};
+
+/*
  * The events the connection wants besides the answers to its own requests
  * (PROTO_SUBSCRIBE_* bits; replaces the previous set, none at first):
  * INPUT for the panel's buttons, POWER when the display is blanked or
@@ -749,6 +760,7 @@ struct proto_welcome {
 #define PROTO_CAPS_BUFFERS	(1u << 6)	/* stencil, mask, colour write, ACCUM, MOTION, FLOOD, STATS */
 #define PROTO_CAPS_PANEL	(1u << 7)	/* SUBSCRIBE, BLANK, SET_BRIGHTNESS, INPUT, POWER */
 #define PROTO_CAPS_TEXT		(1u << 8)	/* the font and text requests, TEXT_EXTENTS */
+#define PROTO_CAPS_SERVER_INFO	(1u << 9)	/* SERVER_INFO, SERVER_INFO_DATA */
 
 /* Followed by len bytes of UTF-8 text (no NUL), padded to 4. */
 struct proto_error_event {
@@ -858,6 +870,24 @@ struct proto_text_extents {
 _Static_assert(sizeof(struct proto_text_extents) == 80, "text extents layout");
 
 /*
+ * The answer to SERVER_INFO, followed by three texts one after the other
+ * (UTF-8, no NUL, each at most PROTO_MAX_INFO_TEXT bytes), then padding
+ * to 4: version_len bytes of the daemon's version ("0.1.0"), backend_len
+ * of the backend it drives as its --backend spec said it
+ * ("mem:640x480:rgb565", "drm:/dev/dri/card0"), backends_len of the names
+ * of the backends built into it, separated by one blank ("mem drm fbdev
+ * gud"). The daemon cuts a longer text to PROTO_MAX_INFO_TEXT bytes.
+ */
+#define PROTO_MAX_INFO_TEXT	256u
+struct proto_server_info_data {
+	uint32_t token;
+	uint32_t version_len;
+	uint32_t backend_len;
+	uint32_t backends_len;
+};
+_Static_assert(sizeof(struct proto_server_info_data) == 16, "server info layout");
+
+/*
  * Points left in a message, float32 or float64: an incomplete type, so that
  * they are read only through proto_points_get() and never as an array of
  * one encoding.
@@ -911,6 +941,7 @@ struct proto_request {
 		struct proto_accum accum;
 		struct proto_flood flood;
 		struct proto_stats stats;
+		struct proto_server_info server_info;
 		struct proto_subscribe subscribe;
 		struct proto_blank blank;
 		struct proto_set_brightness set_brightness;
@@ -1087,6 +1118,11 @@ struct proto_event {
 		struct proto_input input;
 		struct proto_power power;
 		struct proto_text_extents text_extents;
+		/* the three texts of SERVER_INFO_DATA, not NUL-terminated */
+		struct {
+			struct proto_server_info_data d;
+			const char *version, *backend, *backends;
+		} server_info;
 		struct {
 			struct proto_triangles t;
 			const uint8_t *coords;	/* 6 * t.count float64, 4-byte aligned: read with memcpy */

@@ -15,12 +15,14 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "color.h"
 #include "pngin.h"
 #include "pngout.h"
 #include "rasterd.h"
 #include "scene.h"
 #include "upload.h"
 #include "watch.h"
+#include "words.h"
 
 /* How long a snapshot waits for the frames presented before it. */
 #define PRESENT_WAIT_MS 2000
@@ -46,6 +48,7 @@ struct ctl {
 static void usage(FILE *f)
 {
 	fputs("usage: rasterctl [--socket PATH] COMMAND [ARGS] [COMMAND [ARGS]] ...\n"
+	      "       rasterctl --help | --version | --list-words [KIND]\n"
 	      "\n"
 	      "Commands (several may follow each other; drawing left unpresented at\n"
 	      "the end is presented):\n"
@@ -124,8 +127,12 @@ static void usage(FILE *f)
 	      "  polygon, segments, polygons, layer, depth, cleardepth, method, sync\n"
 	      "  (see SCENE.md).\n"
 	      "\n"
-	      "COLOR is 0xRRGGBB or 0xAARRGGBB. The socket is PATH, else\n"
-	      "$RASTERD_SOCKET, else " RD_DEFAULT_SOCKET ".\n",
+	      "COLOR is #rgb, #rgba, #rrggbb, #rrggbbaa (alpha last), 0xRRGGBB,\n"
+	      "0xAARRGGBB (alpha first) or a CSS colour name (steelblue, transparent;\n"
+	      "gray, green, maroon, purple as CSS has them, not X11). The socket is\n"
+	      "PATH, else $RASTERD_SOCKET, else " RD_DEFAULT_SOCKET ".\n"
+	      "--list-words prints the words of KIND a line each (commands, colors,\n"
+	      "aa, blend, ...; without KIND, the kinds), for the shell's completion.\n",
 	      f);
 }
 
@@ -647,8 +654,9 @@ static const char *format_name(uint32_t format)
 
 static void print_caps(uint32_t caps)
 {
-	static const char *const names[] = {"layers",  "snapshot", "mesh",    "tessellate",
-					    "texture", "blend",	   "buffers", "panel", "text"};
+	static const char *const names[] = {"layers",  "snapshot", "mesh",  "tessellate",
+					    "texture", "blend",	   "buffers", "panel",
+					    "text",    "server-info"};
 	uint32_t known = (1u << (sizeof(names) / sizeof(names[0]))) - 1;
 
 	fputs("caps     ", stdout);
@@ -685,6 +693,32 @@ static int show_stats(struct ctl *ctl)
 	return 0;
 }
 
+/*
+ * The daemon's version and backends, from a daemon with server-info (else
+ * a line that says it cannot tell): 0, or a fatal error.
+ */
+static int show_server(struct ctl *ctl)
+{
+	struct rd_server_info s;
+	int ret = rd_server_info(ctl->conn, &s);
+
+	if (ret == -EOPNOTSUPP) {
+		puts("daemon    version unknown (an older daemon, without server-info)");
+		return 0;
+	}
+	if (ret < 0 && ret != -ECONNRESET && ret != -EPROTO) {
+		fprintf(stderr, "rasterctl: info: server info refused: %s\n", strerror(-ret));
+		ctl->status = 1;
+		return 0;
+	}
+	if (ret < 0)
+		return ret;
+	printf("daemon    rasterd %s\n", s.version);
+	printf("backend   %s\n", s.backend);
+	printf("backends  %s\n", s.backends);
+	return 0;
+}
+
 static int show_info(struct ctl *ctl)
 {
 	const struct rd_info *i;
@@ -699,7 +733,10 @@ static int show_info(struct ctl *ctl)
 	printf("limits    %u bytes per message, %u points, %u contours,\n"
 	       "          %u clients, %u bytes per client\n", i->max_message,
 	       i->max_points, i->max_contours, i->max_clients, i->max_client_memory);
-	return i->caps & RD_CAPS_BUFFERS ? show_stats(ctl) : 0;
+	ret = show_server(ctl);
+	if (ret == 0 && i->caps & RD_CAPS_BUFFERS)
+		ret = show_stats(ctl);
+	return ret;
 }
 
 /* The rectangle of a snapshot; w == 0: the whole display. */
@@ -775,10 +812,94 @@ static int run_snapshot(struct ctl *ctl, char **argv, int n)
 							 cmd.u.clip.w, cmd.u.clip.h });
 }
 
+/* The commands of the command line that are no scene commands. */
+static const char *const own_commands[] = {"info", "run", "snapshot", "events"};
+#define NOWN (sizeof(own_commands) / sizeof(own_commands[0]))
+
 static bool is_command(const char *w)
 {
-	return scene_is_command(w) || !strcmp(w, "info") || !strcmp(w, "run") ||
-	       !strcmp(w, "snapshot") || !strcmp(w, "events");
+	for (size_t i = 0; i < NOWN; i++)
+		if (!strcmp(w, own_commands[i]))
+			return true;
+	return scene_is_command(w);
+}
+
+/*
+ * --list-words [KIND]: the words of a kind, a line each, from the tables
+ * the parsers match against (commands, colors, a scene word list); the
+ * kinds without KIND. The exit status.
+ */
+static int list_words(const char *kind)
+{
+	const struct words *l = kind ? words_by_kind(kind) : NULL;
+	const char *name;
+	uint32_t argb;
+
+	if (!kind) {
+		puts("commands\ncolors");
+		for (unsigned k = 0; k < WORDS_COUNT; k++)
+			puts(words_get((enum words_kind)k)->kind);
+	} else if (!strcmp(kind, "commands")) {
+		for (size_t i = 0; i < NOWN; i++)
+			puts(own_commands[i]);
+		for (size_t i = 0; (name = scene_command_name(i)); i++)
+			puts(name);
+	} else if (!strcmp(kind, "colors")) {
+		for (size_t i = 0; (name = color_name(i, &argb)); i++)
+			puts(name);
+	} else if (l) {
+		for (unsigned i = 0; i < l->n; i++)
+			puts(l->names[i]);
+	} else {
+		fprintf(stderr, "rasterctl: --list-words: unknown kind '%s' (valid: commands colors",
+			kind);
+		for (unsigned k = 0; k < WORDS_COUNT; k++)
+			fprintf(stderr, " %s", words_get((enum words_kind)k)->kind);
+		fputs(")\n", stderr);
+		return 2;
+	}
+	return 0;
+}
+
+/*
+ * The options before the first command: where the commands start, or -1
+ * when the run ends here with the exit status in *status.
+ */
+static int parse_options(struct ctl *ctl, int argc, char **argv, int *status)
+{
+	int i = 1;
+
+	*status = 0;
+	for (; i < argc && argv[i][0] == '-'; i++) {
+		const char *a = argv[i];
+
+		if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+			usage(stdout);
+			return -1;
+		}
+		if (!strcmp(a, "--version") || !strcmp(a, "-V")) {
+			puts("rasterctl " RASTERCTL_VERSION);
+			return -1;
+		}
+		if (!strcmp(a, "--list-words")) {
+			*status = list_words(i + 1 < argc ? argv[i + 1] : NULL);
+			return -1;
+		}
+		if (!strcmp(a, "--socket") && i + 1 < argc) {
+			ctl->socket = argv[++i];
+		} else if (!strncmp(a, "--socket=", 9)) {
+			ctl->socket = a + 9;
+		} else if (!strcmp(a, "--")) {
+			return i + 1;
+		} else {
+			fprintf(stderr, "rasterctl: %s '%s'\n",
+				strcmp(a, "--socket") ? "unknown option" : "a path must follow", a);
+			usage(stderr);
+			*status = 2;
+			return -1;
+		}
+	}
+	return i;
 }
 
 /* A positive decimal integer, all of s. */
@@ -874,16 +995,10 @@ static int finish(struct ctl *ctl, int ret)
 int main(int argc, char **argv)
 {
 	struct ctl ctl = { 0 };
-	int i = 1, j, ret = 0;
+	int ret, i = parse_options(&ctl, argc, argv, &ret), j;
 
-	if (argc > 1 && (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h"))) {
-		usage(stdout);
-		return 0;
-	}
-	if (argc > 2 && !strcmp(argv[1], "--socket")) {
-		ctl.socket = argv[2];
-		i = 3;
-	}
+	if (i < 0)
+		return ret;
 	if (i >= argc || !is_command(argv[i])) {
 		if (i < argc)
 			fprintf(stderr, "rasterctl: unknown command '%s'\n", argv[i]);

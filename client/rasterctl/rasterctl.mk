@@ -14,10 +14,13 @@ RASTERCTL_OBJ := $(B)/client/rasterctl/rasterctl.o $(B)/client/rasterctl/pngout.
 		 $(B)/client/rasterctl/pngin.o $(B)/client/rasterctl/upload.o \
 		 $(B)/client/rasterctl/watch.o
 
-$(RASTERCTL_LIB): $(B)/client/rasterctl/scene.o
+$(RASTERCTL_LIB): $(B)/client/rasterctl/scene.o $(B)/client/rasterctl/words.o \
+		   $(B)/client/rasterctl/color.o
 	$(AR) rcs $@ $^
 
 $(B)/client/rasterctl/pngout.o $(B)/client/rasterctl/pngin.o: CPPFLAGS += $(PNG_CFLAGS)
+$(B)/client/rasterctl/rasterctl.o: CPPFLAGS += -DRASTERCTL_VERSION='"$(VERSION)"'
+
 
 # The rasterctl test writes PNGs for it to draw with libpng.
 $(B)/tests/unit/test_client_rasterctl.o: CPPFLAGS += $(PNG_CFLAGS)

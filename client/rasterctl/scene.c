@@ -11,8 +11,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "color.h"
 #include "proto.h"
 #include "scene.h"
+#include "words.h"
 
 typedef int (*parse_fn)(const char *const *args, size_t n, struct scene_cmd *cmd,
 			char *why);
@@ -65,34 +67,15 @@ static bool parse_u32(const char *s, uint32_t *out)
 	return true;
 }
 
-/* 0xRRGGBB (opaque) or 0xAARRGGBB. */
-static bool parse_color(const char *s, uint32_t *out)
+/* Word s of list k as its index: true, or false when it is none of them. */
+static bool parse_name(const char *s, enum words_kind k, unsigned *out)
 {
-	size_t len = strlen(s);
+	int i = words_find(k, s);
 
-	if (len != 8 && len != 10)
+	if (i < 0)
 		return false;
-	if (s[0] != '0' || (s[1] != 'x' && s[1] != 'X'))
-		return false;
-	for (size_t i = 2; i < len; i++)
-		if (!isxdigit((unsigned char)s[i]))
-			return false;
-	*out = (uint32_t)strtoul(s + 2, NULL, 16);
-	if (len == 8)
-		*out |= 0xff000000u;
+	*out = (unsigned)i;
 	return true;
-}
-
-static bool parse_name(const char *s, const char *const *names, unsigned n,
-		       unsigned *out)
-{
-	for (unsigned i = 0; i < n; i++) {
-		if (!strcmp(s, names[i])) {
-			*out = i;
-			return true;
-		}
-	}
-	return false;
 }
 
 __attribute__((format(printf, 2, 3)))
@@ -104,6 +87,22 @@ static int problem(char *why, const char *fmt, ...)
 	vsnprintf(why, SCENE_WHY_MAX, fmt, ap);
 	va_end(ap);
 	return -EINVAL;
+}
+
+/* s is no word of list k (nor of also, more valid words): the problem, naming them all. */
+static int unknown(char *why, enum words_kind k, const char *s, const char *also)
+{
+	return words_unknown(why, SCENE_WHY_MAX, k, s, also);
+}
+
+/* A COLOR word (color.h) as 0xAARRGGBB: 0, or the problem, naming the word (what: its role). */
+static int parse_color(const char *s, uint32_t *out, const char *what, char *why)
+{
+	const char *wrong;
+
+	if (color_parse(s, out, &wrong) == 0)
+		return 0;
+	return problem(why, "%s '%.40s': %s (accepted: " COLOR_ACCEPTED ")", what, s, wrong);
 }
 
 static int expect_args(size_t n, size_t lo, size_t hi, char *why)
@@ -128,15 +127,8 @@ static int parse_color_cmd(const char *const *args, size_t n, struct scene_cmd *
 {
 	if (expect_args(n, 1, 1, why))
 		return -EINVAL;
-	if (!parse_color(args[0], &cmd->u.argb))
-		return problem(why, "not a colour (0xRRGGBB or 0xAARRGGBB): '%.40s'", args[0]);
-	return 0;
+	return parse_color(args[0], &cmd->u.argb, "colour", why);
 }
-
-static const char *const aa_names[] = {
-	"none", "exact", "grid2", "grid4", "grid8", "grid16", "jitter",
-	"stochastic", "adaptive",
-};
 
 static int parse_aa(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
 {
@@ -144,17 +136,14 @@ static int parse_aa(const char *const *args, size_t n, struct scene_cmd *cmd, ch
 
 	if (expect_args(n, 1, 2, why))
 		return -EINVAL;
-	if (!parse_name(args[0], aa_names, sizeof(aa_names) / sizeof(aa_names[0]), &mode))
-		return problem(why, "unknown antialiasing mode '%.40s'", args[0]);
+	if (!parse_name(args[0], WORDS_AA, &mode))
+		return unknown(why, WORDS_AA, args[0], NULL);
 	cmd->u.aa.mode = (enum rd_aa)mode;
 	cmd->u.aa.seed = 0;
 	if (n == 2 && !parse_u32(args[1], &cmd->u.aa.seed))
 		return problem(why, "seed is not a 32-bit unsigned number: '%.40s'", args[1]);
 	return 0;
 }
-
-static const char *const cap_names[] = { "butt", "round", "square" };
-static const char *const join_names[] = { "miter", "round", "bevel" };
 
 static int parse_stroke(const char *const *args, size_t n, struct scene_cmd *cmd,
 			char *why)
@@ -165,10 +154,10 @@ static int parse_stroke(const char *const *args, size_t n, struct scene_cmd *cmd
 		return -EINVAL;
 	if (!parse_float(args[0], &cmd->u.stroke.width))
 		return problem(why, "width is not a finite number: '%.40s'", args[0]);
-	if (n > 1 && !parse_name(args[1], cap_names, 3, &cap))
-		return problem(why, "unknown cap '%.40s' (butt, round, square)", args[1]);
-	if (n > 2 && !parse_name(args[2], join_names, 3, &join))
-		return problem(why, "unknown join '%.40s' (miter, round, bevel)", args[2]);
+	if (n > 1 && !parse_name(args[1], WORDS_CAP, &cap))
+		return unknown(why, WORDS_CAP, args[1], NULL);
+	if (n > 2 && !parse_name(args[2], WORDS_JOIN, &join))
+		return unknown(why, WORDS_JOIN, args[2], NULL);
 	cmd->u.stroke.cap = (enum rd_cap)cap;
 	cmd->u.stroke.join = (enum rd_join)join;
 	cmd->u.stroke.miter_limit = 4;
@@ -177,8 +166,6 @@ static int parse_stroke(const char *const *args, size_t n, struct scene_cmd *cmd
 	return 0;
 }
 
-static const char *const rule_names[] = { "nonzero", "even-odd" };
-
 static int parse_fill_rule(const char *const *args, size_t n, struct scene_cmd *cmd,
 			   char *why)
 {
@@ -186,8 +173,8 @@ static int parse_fill_rule(const char *const *args, size_t n, struct scene_cmd *
 
 	if (expect_args(n, 1, 1, why))
 		return -EINVAL;
-	if (!parse_name(args[0], rule_names, 2, &rule))
-		return problem(why, "unknown fill rule '%.40s' (nonzero, even-odd)", args[0]);
+	if (!parse_name(args[0], WORDS_FILL_RULE, &rule))
+		return unknown(why, WORDS_FILL_RULE, args[0], NULL);
 	cmd->u.rule = (enum rd_fill_rule)rule;
 	return 0;
 }
@@ -293,6 +280,8 @@ static int parse_segments(const char *const *args, size_t n, struct scene_cmd *c
 
 static int parse_layer(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
 {
+	unsigned k = 0;
+
 	if (expect_args(n, 5, 6, why))
 		return -EINVAL;
 	if (!parse_i32(args[0], &cmd->u.layer.x) || !parse_i32(args[1], &cmd->u.layer.y))
@@ -301,41 +290,37 @@ static int parse_layer(const char *const *args, size_t n, struct scene_cmd *cmd,
 		return problem(why, "layer size is not two 32-bit unsigned integers");
 	if (!parse_i32(args[4], &cmd->u.layer.z))
 		return problem(why, "layer z is not a 32-bit integer: '%.40s'", args[4]);
-	cmd->u.layer.visible = n < 6 || !strcmp(args[5], "visible");
-	if (n == 6 && !cmd->u.layer.visible && strcmp(args[5], "hidden"))
-		return problem(why, "expected visible or hidden, got '%.40s'", args[5]);
+	cmd->u.layer.visible = true;
+	if (n == 6 && !parse_name(args[5], WORDS_VISIBILITY, &k))
+		return unknown(why, WORDS_VISIBILITY, args[5], NULL);
+	cmd->u.layer.visible = n < 6 || k == 0;
 	return 0;
 }
-
-static const char *const func_names[] = {
-	"never", "less", "lequal", "equal", "greater", "gequal", "notequal", "always",
-};
-#define FUNC_LIST "never, less, lequal, equal, greater, gequal, notequal, always"
 
 /* on|off [FUNC] [write|nowrite]: on alone is less, write. */
 static int parse_depth(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
 {
 	size_t i = 1;
-	unsigned func = RD_DEPTH_LESS;
+	unsigned func = RD_DEPTH_LESS, on, write = 0;
 	bool named = false;
 
 	if (expect_args(n, 1, 3, why))
 		return -EINVAL;
-	if (strcmp(args[0], "on") && strcmp(args[0], "off"))
-		return problem(why, "expected on or off, got '%.40s'", args[0]);
-	cmd->u.depth.enable = !strcmp(args[0], "on");
-	cmd->u.depth.write = true;
-	if (i < n && parse_name(args[i], func_names, 8, &func)) {
+	if (!parse_name(args[0], WORDS_ON_OFF, &on))
+		return unknown(why, WORDS_ON_OFF, args[0], NULL);
+	cmd->u.depth.enable = on == 0;
+	if (i < n && parse_name(args[i], WORDS_FUNC, &func)) {
 		named = true;
 		i++;
 	}
 	cmd->u.depth.func = (enum rd_depth_func)func;
-	if (i < n && (!strcmp(args[i], "write") || !strcmp(args[i], "nowrite")))
-		cmd->u.depth.write = !strcmp(args[i++], "write");
+	if (i < n && parse_name(args[i], WORDS_DEPTH_WRITE, &write))
+		i++;
+	cmd->u.depth.write = write == 0;
 	if (i < n && (named || i > 1))
-		return problem(why, "expected write or nowrite, got '%.40s'", args[i]);
+		return unknown(why, WORDS_DEPTH_WRITE, args[i], NULL);
 	if (i < n)
-		return problem(why, "unknown depth function '%.16s' (" FUNC_LIST ")", args[i]);
+		return unknown(why, WORDS_FUNC, args[i], "write nowrite");
 	return 0;
 }
 
@@ -349,10 +334,6 @@ static int parse_clear_depth(const char *const *args, size_t n, struct scene_cmd
 	return 0;
 }
 
-/* In RD_BUFFER_* bit order; "all" is every one. */
-static const char *const buffer_names[] = {"depth", "stencil", "mask", "accum", "all"};
-#define BUFFER_LIST "depth, stencil, mask, accum, all"
-
 /* One or more buffer names, each a RD_BUFFER_* bit. */
 static int parse_free_buffers(const char *const *args, size_t n, struct scene_cmd *cmd,
 			      char *why)
@@ -360,10 +341,11 @@ static int parse_free_buffers(const char *const *args, size_t n, struct scene_cm
 	unsigned b;
 
 	if (n == 0)
-		return problem(why, "expected buffer names (" BUFFER_LIST ")");
+		return unknown(why, WORDS_BUFFER, "", NULL);
+	/* in RD_BUFFER_* bit order; "all" is every one */
 	for (size_t i = 0; i < n; i++) {
-		if (!parse_name(args[i], buffer_names, 5, &b))
-			return problem(why, "unknown buffer '%.24s' (" BUFFER_LIST ")", args[i]);
+		if (!parse_name(args[i], WORDS_BUFFER, &b))
+			return unknown(why, WORDS_BUFFER, args[i], NULL);
 		cmd->u.buffers |= b == 4 ? RD_BUFFER_ALL : 1u << b;
 	}
 	return 0;
@@ -387,17 +369,12 @@ static const char *key_value(const char *word, const char *key)
 	return !strncmp(word, key, len) && word[len] == '=' ? word + len + 1 : NULL;
 }
 
-static const char *const stencil_op_names[] = {
-	"keep", "zero", "replace", "incr", "decr", "incr-wrap", "decr-wrap", "invert",
-};
-#define STENCIL_OP_LIST "keep, zero, replace, incr, decr, incr-wrap, decr-wrap, invert"
-
 static int parse_stencil_op(const char *s, enum rd_stencil_op *op, char *why)
 {
 	unsigned k;
 
-	if (!parse_name(s, stencil_op_names, 8, &k))
-		return problem(why, "unknown stencil op '%.16s' (" STENCIL_OP_LIST ")", s);
+	if (!parse_name(s, WORDS_STENCIL_OP, &k))
+		return unknown(why, WORDS_STENCIL_OP, s, NULL);
 	*op = (enum rd_stencil_op)k;
 	return 0;
 }
@@ -429,9 +406,8 @@ static int parse_stencil(const char *const *args, size_t n, struct scene_cmd *cm
 	cmd->u.stencil.write_mask = 0xff;
 	if (n && !strcmp(args[0], "off"))
 		return expect_args(n, 1, 1, why);
-	if (n == 0 || !parse_name(args[0], func_names, 8, &func))
-		return problem(why, "unknown stencil function '%.16s' (off, " FUNC_LIST ")",
-			       n ? args[0] : "");
+	if (n == 0 || !parse_name(args[0], WORDS_FUNC, &func))
+		return unknown(why, WORDS_FUNC, n ? args[0] : "", "off");
 	cmd->u.stencil.enable = true;
 	cmd->u.stencil.func = (enum rd_stencil_func)func;
 	if (n < 2 || !parse_u8(args[1], &cmd->u.stencil.ref))
@@ -458,9 +434,6 @@ static int parse_clear_value(const char *const *args, size_t n, struct scene_cmd
 	return 0;
 }
 
-static const char *const mask_op_names[] = {"replace", "intersect", "union", "subtract"};
-#define MASK_OP_LIST "replace, intersect, union, subtract"
-
 /* off | use | write OP | use write OP */
 static int parse_mask(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
 {
@@ -478,9 +451,8 @@ static int parse_mask(const char *const *args, size_t n, struct scene_cmd *cmd, 
 	if (i == n || strcmp(args[i], "write"))
 		return problem(why, "expected off, use, write OP or use write OP, got '%.40s'",
 			       i < n ? args[i] : "");
-	if (++i == n || !parse_name(args[i], mask_op_names, 4, &op))
-		return problem(why, "unknown mask op '%.40s' (" MASK_OP_LIST ")",
-			       i < n ? args[i] : "");
+	if (++i == n || !parse_name(args[i], WORDS_MASK_OP, &op))
+		return unknown(why, WORDS_MASK_OP, i < n ? args[i] : "", NULL);
 	if (i + 1 < n)
 		return problem(why, "unexpected '%.40s' after the mask op", args[i + 1]);
 	cmd->u.mask.write = true;
@@ -490,16 +462,15 @@ static int parse_mask(const char *const *args, size_t n, struct scene_cmd *cmd, 
 
 static int parse_color_write(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
 {
+	unsigned on;
+
 	if (expect_args(n, 1, 1, why))
 		return -EINVAL;
-	if (strcmp(args[0], "on") && strcmp(args[0], "off"))
-		return problem(why, "expected on or off, got '%.40s'", args[0]);
-	cmd->u.color_write = !strcmp(args[0], "on");
+	if (!parse_name(args[0], WORDS_ON_OFF, &on))
+		return unknown(why, WORDS_ON_OFF, args[0], NULL);
+	cmd->u.color_write = on == 0;
 	return 0;
 }
-
-static const char *const accum_names[] = {"load", "accum", "mult", "add", "return"};
-#define ACCUM_LIST "load, accum, mult, add, return"
 
 static int parse_accum(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
 {
@@ -507,8 +478,8 @@ static int parse_accum(const char *const *args, size_t n, struct scene_cmd *cmd,
 
 	if (expect_args(n, 2, 2, why))
 		return -EINVAL;
-	if (!parse_name(args[0], accum_names, 5, &op))
-		return problem(why, "unknown accum op '%.40s' (" ACCUM_LIST ")", args[0]);
+	if (!parse_name(args[0], WORDS_ACCUM, &op))
+		return unknown(why, WORDS_ACCUM, args[0], NULL);
 	cmd->u.accum.op = (enum rd_accum_op)op;
 	if (!parse_float(args[1], &cmd->u.accum.value))
 		return problem(why, "value is not a finite number: '%.40s'", args[1]);
@@ -568,9 +539,6 @@ static int parse_motion_option(const char *word, struct rd_motion *m, char *why)
 	return problem(why, "expected seed=, pivot=, from= or to=, got '%.40s'", word);
 }
 
-static const char *const time_names[] = {"regular", "jitter", "stochastic"};
-#define TIME_LIST "regular, jitter, stochastic"
-
 /*
  * SAMPLES regular|jitter|stochastic [seed=N] [pivot=X,Y] [from=POSE] [to=POSE]
  * X Y X Y ... [| X Y ...]: pivot 0,0, poses 0,0,0,1 unless given.
@@ -583,13 +551,13 @@ static int parse_motion(const char *const *args, size_t n, struct scene_cmd *cmd
 
 	*m = (struct rd_motion){.from = {0, 0, 0, 1}, .to = {0, 0, 0, 1}};
 	if (n < 2)
-		return problem(why, "expected SAMPLES " TIME_LIST " [KEY=VALUE ...] POINTS");
+		return problem(why, "expected SAMPLES regular|jitter|stochastic [KEY=VALUE ...] POINTS");
 	if (!parse_u32(args[0], &m->samples) || m->samples < 1 ||
 	    m->samples > PROTO_MAX_TIME_SAMPLES)
 		return problem(why, "samples must be 1 .. %u: '%.40s'", PROTO_MAX_TIME_SAMPLES,
 			       args[0]);
-	if (!parse_name(args[1], time_names, 3, &time))
-		return problem(why, "unknown time sampling '%.40s' (" TIME_LIST ")", args[1]);
+	if (!parse_name(args[1], WORDS_TIME, &time))
+		return unknown(why, WORDS_TIME, args[1], NULL);
 	m->time = (enum rd_time)time;
 	for (; i < n && strchr(args[i], '='); i++)
 		if (parse_motion_option(args[i], m, why) < 0)
@@ -615,11 +583,8 @@ static int parse_flood(const char *const *args, size_t n, struct scene_cmd *cmd,
 		if (!strcmp(args[i], "4") || !strcmp(args[i], "8")) {
 			cmd->u.flood.connectivity = (uint32_t)(args[i][0] - '0');
 		} else if ((v = key_value(args[i], "boundary"))) {
-			if (!parse_color(v, &cmd->u.flood.boundary))
-				return problem(why,
-					       "boundary is not a colour (0xRRGGBB or "
-					       "0xAARRGGBB): '%.24s'",
-					       v);
+			if (parse_color(v, &cmd->u.flood.boundary, "boundary", why))
+				return -EINVAL;
 			cmd->u.flood.mode = RD_FLOOD_BOUNDARY;
 		} else if ((v = key_value(args[i], "tol"))) {
 			if (!parse_u32(v, &cmd->u.flood.tolerance) || cmd->u.flood.tolerance > 255)
@@ -695,14 +660,6 @@ static int parse_font_close(const char *const *args, size_t n, struct scene_cmd 
 	return parse_font_id(args[0], &cmd->u.font.id, why);
 }
 
-static const char *const align_names[] = {"start", "center", "end", "left", "right"};
-#define ALIGN_LIST "start, center, end, left, right"
-static const char *const baseline_names[] = {"alphabetic", "top", "middle", "bottom"};
-#define BASELINE_LIST "alphabetic, top, middle, bottom"
-static const char *const direction_names[] = {"auto", "ltr", "rtl"};
-#define DIRECTION_LIST "auto, ltr, rtl"
-static const char *const hinting_names[] = {"none", "light"};
-#define HINTING_LIST "none, light"
 #define TEXT_OPTIONS "size=, align=, baseline=, direction=, rotate=, font=, fallback=, " \
 		     "hinting= or language="
 
@@ -742,12 +699,11 @@ static int parse_language(const char *v, char out[8], char *why)
 	return 0;
 }
 
-/* One name of names (count n, listed in list) as the enum *out. */
-static int parse_text_name(const char *key, const char *v, const char *const *names, unsigned n,
-			   const char *list, unsigned *out, char *why)
+/* One word of list k as the enum *out. */
+static int parse_text_name(enum words_kind k, const char *v, unsigned *out, char *why)
 {
-	if (!parse_name(v, names, n, out))
-		return problem(why, "unknown %s '%.24s' (%s)", key, v, list);
+	if (!parse_name(v, k, out))
+		return unknown(why, k, v, NULL);
 	return 0;
 }
 
@@ -773,16 +729,16 @@ static int parse_text_option(const char *word, struct scene_cmd *cmd, char *why)
 	} else if ((v = key_value(word, "language"))) {
 		ret = parse_language(v, cmd->u.text.language, why);
 	} else if ((v = key_value(word, "align"))) {
-		ret = parse_text_name("align", v, align_names, 5, ALIGN_LIST, &k, why);
+		ret = parse_text_name(WORDS_ALIGN, v, &k, why);
 		s->align = (enum rd_text_align)k;
 	} else if ((v = key_value(word, "baseline"))) {
-		ret = parse_text_name("baseline", v, baseline_names, 4, BASELINE_LIST, &k, why);
+		ret = parse_text_name(WORDS_BASELINE, v, &k, why);
 		s->baseline = (enum rd_text_baseline)k;
 	} else if ((v = key_value(word, "direction"))) {
-		ret = parse_text_name("direction", v, direction_names, 3, DIRECTION_LIST, &k, why);
+		ret = parse_text_name(WORDS_DIRECTION, v, &k, why);
 		s->direction = (enum rd_text_direction)k;
 	} else if ((v = key_value(word, "hinting"))) {
-		ret = parse_text_name("hinting", v, hinting_names, 2, HINTING_LIST, &k, why);
+		ret = parse_text_name(WORDS_HINTING, v, &k, why);
 		s->hinting = (enum rd_text_hinting)k;
 	} else {
 		return problem(why, "expected " TEXT_OPTIONS ", got '%.40s'", word);
@@ -814,16 +770,14 @@ static int parse_text(const char *const *args, size_t n, struct scene_cmd *cmd, 
 	return take_text(args[2], cmd);
 }
 
-static const char *const method_names[] = {"scanline", "tessellate"};
-
 static int parse_method(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
 {
 	unsigned m;
 
 	if (expect_args(n, 1, 1, why))
 		return -EINVAL;
-	if (!parse_name(args[0], method_names, 2, &m))
-		return problem(why, "unknown fill method '%.40s' (scanline, tessellate)", args[0]);
+	if (!parse_name(args[0], WORDS_METHOD, &m))
+		return unknown(why, WORDS_METHOD, args[0], NULL);
 	cmd->u.method = (enum rd_fill_method)m;
 	return 0;
 }
@@ -871,9 +825,12 @@ static int parse_vertex(const char *word, struct rd_vertex *v)
 	if (!parse_coord(f[0], &v->x) || !parse_coord(f[1], &v->y))
 		return -1;
 	for (size_t i = 2; i < n; i++) {
-		bool colour = f[i][0] == '0' && (f[i][1] == 'x' || f[i][1] == 'X');
+		/* a number starts with a digit, a sign or '.'; 0x is hex, a colour */
+		bool colour = f[i][0] == '#' || isalpha((unsigned char)f[i][0]) ||
+			      (f[i][0] == '0' && (f[i][1] == 'x' || f[i][1] == 'X'));
+		const char *wrong;
 
-		if (colour && i == n - 1 && parse_color(f[i], &v->color))
+		if (colour && i == n - 1 && color_parse(f[i], &v->color, &wrong) == 0)
 			attrs |= RD_VERTEX_COLOR;
 		else if (!colour && i == 2 && parse_coord(f[i], &v->z))
 			attrs |= RD_VERTEX_Z;
@@ -897,7 +854,8 @@ static int parse_vertices(const char *const *args, size_t n, struct scene_cmd *c
 	for (size_t i = 0; i < n; i++) {
 		attrs = parse_vertex(args[i], &cmd->vertices[i]);
 		if (attrs < 0)
-			return problem(why, "not a vertex X,Y[,Z][,COLOR][@U,V]: '%.40s'", args[i]);
+			return problem(why, "not a vertex X,Y[,Z][,COLOR][@U,V] (COLOR " COLOR_ACCEPTED
+				       "): '%.40s'", args[i]);
 		if (i && (uint32_t)attrs != cmd->u.mesh.attrs)
 			return problem(why, "vertex '%.40s' has other fields than the first", args[i]);
 		cmd->u.mesh.attrs = (uint32_t)attrs;
@@ -926,8 +884,6 @@ static int parse_indices(const char *const *args, size_t n, struct scene_cmd *cm
 	return 0;
 }
 
-static const char *const topology_names[] = {"list", "strip", "fan"};
-
 /* list|strip|fan VERTEX ... [| INDEX ...] */
 static int parse_mesh(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
 {
@@ -935,8 +891,8 @@ static int parse_mesh(const char *const *args, size_t n, struct scene_cmd *cmd, 
 	unsigned topo;
 	int ret;
 
-	if (n == 0 || !parse_name(args[0], topology_names, 3, &topo))
-		return problem(why, "unknown topology '%.40s' (list, strip, fan)", n ? args[0] : "");
+	if (n == 0 || !parse_name(args[0], WORDS_TOPOLOGY, &topo))
+		return unknown(why, WORDS_TOPOLOGY, n ? args[0] : "", NULL);
 	cmd->u.mesh.topology = (enum rd_topology)topo;
 	while (bar < n && strcmp(args[bar], "|"))
 		bar++;
@@ -963,9 +919,8 @@ static int parse_triangle(const char *const *args, size_t n, struct scene_cmd *c
 		v->w = 1;
 		if (!parse_coord(args[3 * i], &v->x) || !parse_coord(args[3 * i + 1], &v->y))
 			return problem(why, "corner %zu is not two finite numbers", i);
-		if (!parse_color(args[3 * i + 2], &v->color))
-			return problem(why, "not a colour (0xRRGGBB or 0xAARRGGBB): '%.40s'",
-				       args[3 * i + 2]);
+		if (parse_color(args[3 * i + 2], &v->color, "corner colour", why))
+			return -EINVAL;
 	}
 	cmd->nvertices = 3;
 	cmd->u.mesh.topology = RD_TRIANGLES;
@@ -973,33 +928,24 @@ static int parse_triangle(const char *const *args, size_t n, struct scene_cmd *c
 	return 0;
 }
 
-static const char *const blend_names[] = {"src-over", "src",	"add",
-					   "multiply", "screen", "dst-out"};
-#define BLEND_LIST "src-over, src, add, multiply, screen, dst-out"
-
 static int parse_blend(const char *const *args, size_t n, struct scene_cmd *cmd, char *why)
 {
 	unsigned op;
 
 	if (expect_args(n, 1, 1, why))
 		return -EINVAL;
-	if (!parse_name(args[0], blend_names, 6, &op))
-		return problem(why, "unknown blend operator '%.16s' (" BLEND_LIST ")", args[0]);
+	if (!parse_name(args[0], WORDS_BLEND, &op))
+		return unknown(why, WORDS_BLEND, args[0], NULL);
 	cmd->u.blend = (enum rd_blend)op;
 	return 0;
 }
-
-static const char *const filter_names[] = {"nearest", "bilinear", "trilinear"};
-#define FILTER_LIST "nearest, bilinear, trilinear"
-static const char *const wrap_names[] = {"clamp", "repeat", "mirror"};
-#define WRAP_LIST "clamp, repeat, mirror"
 
 static int parse_filter(const char *s, enum rd_filter *out, char *why)
 {
 	unsigned f;
 
-	if (!parse_name(s, filter_names, 3, &f))
-		return problem(why, "unknown filter '%.40s' (" FILTER_LIST ")", s);
+	if (!parse_name(s, WORDS_FILTER, &f))
+		return unknown(why, WORDS_FILTER, s, NULL);
 	*out = (enum rd_filter)f;
 	return 0;
 }
@@ -1031,7 +977,7 @@ static int strip_filter(const char *const *args, size_t n, size_t min, enum rd_f
 {
 	*f = RD_FILTER_BILINEAR;
 	if (n > min && !strcmp(args[n - 1], "--filter"))
-		return problem(why, "--filter needs a filter (" FILTER_LIST ")");
+		return unknown(why, WORDS_FILTER, "", NULL);
 	if (n <= min || is_number(args[n - 1]))
 		return (int)n;
 	if (parse_filter(args[n - 1], f, why) < 0)
@@ -1094,11 +1040,11 @@ static int parse_texture_use(const char *const *args, size_t n, struct scene_cmd
 	cmd->u.texture.filter = RD_FILTER_BILINEAR;
 	if (n > 1 && parse_filter(args[1], &cmd->u.texture.filter, why))
 		return -EINVAL;
-	if (n > 2 && !parse_name(args[2], wrap_names, 3, &wu))
-		return problem(why, "unknown wrap '%.40s' (" WRAP_LIST ")", args[2]);
+	if (n > 2 && !parse_name(args[2], WORDS_WRAP, &wu))
+		return unknown(why, WORDS_WRAP, args[2], NULL);
 	wv = wu;
-	if (n > 3 && !parse_name(args[3], wrap_names, 3, &wv))
-		return problem(why, "unknown wrap '%.40s' (" WRAP_LIST ")", args[3]);
+	if (n > 3 && !parse_name(args[3], WORDS_WRAP, &wv))
+		return unknown(why, WORDS_WRAP, args[3], NULL);
 	cmd->u.texture.wrap_u = (enum rd_wrap)wu;
 	cmd->u.texture.wrap_v = (enum rd_wrap)wv;
 	return 0;
@@ -1204,6 +1150,11 @@ bool scene_is_command(const char *word)
 	return find_command(word) >= 0;
 }
 
+const char *scene_command_name(size_t i)
+{
+	return i < NCOMMANDS ? commands[i].name : NULL;
+}
+
 bool scene_is_argument(const char *const *words, size_t pos)
 {
 	const char *cmd = words[0], *word = words[pos];
@@ -1217,11 +1168,11 @@ bool scene_is_argument(const char *const *words, size_t pos)
 	if (pos != 1)
 		return false;
 	if (!strcmp(cmd, "method"))
-		return parse_name(word, method_names, 2, &k);
+		return parse_name(word, WORDS_METHOD, &k);
 	if (!strcmp(cmd, "freebuffers"))
-		return parse_name(word, buffer_names, 5, &k);
+		return parse_name(word, WORDS_BUFFER, &k);
 	if (!strcmp(cmd, "accum"))
-		return parse_name(word, accum_names, 5, &k);
+		return parse_name(word, WORDS_ACCUM, &k);
 	return !strcmp(cmd, "image");
 }
 
@@ -1262,12 +1213,12 @@ int scene_parse_words(const char *const *words, size_t n, struct scene_cmd *cmd,
 	return ret;
 }
 
-struct words {
+struct word_vec {
 	const char **v;
 	size_t n, cap;
 };
 
-static int push_word(struct words *w, const char *word)
+static int push_word(struct word_vec *w, const char *word)
 {
 	const char **v;
 
@@ -1303,15 +1254,37 @@ static char *unquote(char *s)
 }
 
 /*
- * Split line into words in place, up to a '#' outside quotes; '|' is a
- * word of its own. 0, -EINVAL (why says it) or -ENOMEM.
+ * Whether the '#' at s starts a hex colour word (#rgb, #rgba, #rrggbb,
+ * #rrggbbaa, then a blank, '|' or the end) rather than a comment.
  */
-static int split_words(char *line, struct words *w, char *why)
+static bool colour_word(const char *s)
+{
+	size_t n = 1;
+
+	while (isxdigit((unsigned char)s[n]))
+		n++;
+	return (n == 4 || n == 5 || n == 7 || n == 9) &&
+	       (!s[n] || isspace((unsigned char)s[n]) || s[n] == '|');
+}
+
+/* Whether the '#' at s, inside a word that starts at word, continues it: after ',' or '='. */
+static bool hash_in_word(const char *word, const char *s)
+{
+	return s > word && (s[-1] == ',' || s[-1] == '=');
+}
+
+/*
+ * Split line into words in place, up to a '#' outside quotes that starts
+ * a comment (not a colour word after the first, nor a colour after ','
+ * or '=' inside a word); '|' is a word of its own. 0, -EINVAL (why says
+ * it) or -ENOMEM.
+ */
+static int split_words(char *line, struct word_vec *w, char *why)
 {
 	static const char *const bar = "|";
-	char *s = line;
+	char *s = line, *word;
 
-	while (*s && *s != '#') {
+	while (*s && (*s != '#' || (w->n && colour_word(s)))) {
 		if (isspace((unsigned char)*s)) {
 			*s++ = '\0';
 			continue;
@@ -1329,8 +1302,10 @@ static int split_words(char *line, struct words *w, char *why)
 					       "after it");
 			continue;
 		}
-		while (*s && !isspace((unsigned char)*s) && *s != '|' && *s != '#' && *s != '"')
-			s++;
+		for (word = s++; *s && !isspace((unsigned char)*s) && *s != '|' && *s != '"' &&
+				 (*s != '#' || hash_in_word(word, s));
+		     s++)
+			;
 		if (*s == '"')
 			return problem(why, "a quote inside a word: quote the whole word");
 	}
@@ -1340,7 +1315,7 @@ static int split_words(char *line, struct words *w, char *why)
 
 int scene_parse_line(char *line, struct scene_cmd *cmd, char why[SCENE_WHY_MAX])
 {
-	struct words w = { 0 };
+	struct word_vec w = { 0 };
 	int ret;
 
 	ret = split_words(line, &w, why);

@@ -178,7 +178,7 @@ struct scene_cmd {
 };
 
 /* Longest problem description written by the parser, NUL included. */
-#define SCENE_WHY_MAX 160
+#define SCENE_WHY_MAX 320
 
 /*
  * Parse one command given as words (words[0] is its name, "poly" being
@@ -199,6 +199,9 @@ int scene_parse_line(char *line, struct scene_cmd *cmd, char why[SCENE_WHY_MAX])
 
 /* Whether word names a scene command. */
 bool scene_is_command(const char *word);
+
+/* The name of scene command i, in the parser's table; NULL past the last. */
+const char *scene_command_name(size_t i);
 
 /*
  * Whether words[pos] (pos >= 1), following words[0 .. pos - 1] of the

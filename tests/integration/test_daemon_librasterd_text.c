@@ -396,7 +396,7 @@ static void test_rasterctl(void)
 	      "invalid UTF-8 refused, naming the command: %d, '%s'", status, err);
 	status = run_rasterctl((const char *const[]){"text", "1", "2", "x", "align=up", NULL}, out,
 			       err, sizeof(out));
-	CHECK(status == 1 && strstr(err, "start, center, end, left, right") && !*out,
+	CHECK(status == 1 && strstr(err, "start center end left right") && !*out,
 	      "an unknown align names the known ones: %d, '%s'", status, err);
 	status = run_rasterctl((const char *const[]){"font", "1", "--data", "/nonexistent.ttf",
 						     NULL},

@@ -330,7 +330,7 @@ static void test_unknown_values_list_the_known(void)
 
 	CHECK(!start(&r, args, 2), "never connects");
 	CHECK(finish(&r, err, sizeof(err)) == 1, "exit 1");
-	CHECK(strstr(err, "'spans'") && strstr(err, "scanline, tessellate"), "stderr: %s", err);
+	CHECK(strstr(err, "'spans'") && strstr(err, "scanline tessellate"), "stderr: %s", err);
 }
 
 /* The buffer commands on the command line: accum's and freebuffers' names that are commands too. */
@@ -423,7 +423,11 @@ static void test_buffer_commands_become_requests(void)
 	CHECK(finish(&r, err, sizeof(err)) == 0, "exit 0; stderr: %s", err);
 }
 
-/* info from a daemon with buffers: the caps by name and STATS' bytes, a line a kind. */
+/*
+ * info from a daemon with buffers but without server-info (an older one):
+ * the caps by name (an unknown bit in hex), no SERVER_INFO asked, a line
+ * that says the version is unknown, and STATS' bytes, a line a kind.
+ */
 static void test_info_prints_stats(void)
 {
 	static const char *const args[] = {"info"};
@@ -443,17 +447,18 @@ static void test_info_prints_stats(void)
 	struct run r;
 	char err[512];
 
-	w.caps = PROTO_CAPS_LAYERS | PROTO_CAPS_BUFFERS | 1u << 9;
+	w.caps = PROTO_CAPS_LAYERS | PROTO_CAPS_BUFFERS | 1u << 12;
 	if (!start(&r, args, 1))
 		return;
 	if (expect(&r, PROTO_HELLO, &q))
 		peer_send(r.fd, PROTO_WELCOME, 0, &w, sizeof(w), NULL, 0);
-	CHECK(expect(&r, PROTO_STATS, &q), "stats asked");
+	CHECK(expect(&r, PROTO_STATS, &q), "stats asked (and no SERVER_INFO)");
 	d.token = q.u.stats.token;
 	peer_send(r.fd, PROTO_STATS_DATA, 0, &d, sizeof(d), NULL, 0);
 	CHECK(answer_sync(&r), "sync");
 	CHECK(finish(&r, err, sizeof(err)) == 0, "exit 0; stderr: %s", err);
-	CHECK(strstr(r.printed, "caps      layers buffers 0x200\n") &&
+	CHECK(strstr(r.printed, "caps      layers buffers 0x1000\n") &&
+		      strstr(r.printed, "daemon    version unknown") &&
 		      strstr(r.printed, "layer     320x240, 2 textures\n") &&
 		      strstr(r.printed, "memory    depth 0 bytes\n") &&
 		      strstr(r.printed, "memory    stencil 76800 bytes\n") &&
@@ -462,6 +467,81 @@ static void test_info_prints_stats(void)
 		      strstr(r.printed, "memory    textures 4096 bytes\n") &&
 		      strstr(r.printed, "memory    total 1923301 of 67108864 bytes\n"),
 	      "stdout: %s", r.printed);
+}
+
+/* Answer a SERVER_INFO under token with texts: version, backend, backends of these lengths. */
+static void send_server_info(struct run *r, uint32_t token, const char *texts, uint32_t version,
+			     uint32_t backend, uint32_t backends)
+{
+	struct proto_server_info_data d = {token, version, backend, backends};
+
+	peer_send(r->fd, PROTO_SERVER_INFO_DATA, 0, &d, sizeof(d), texts,
+		  (size_t)version + backend + backends);
+}
+
+/*
+ * info from a daemon with server-info: SERVER_INFO asked with its request
+ * number as token, and the daemon's words printed as they came.
+ */
+static void test_info_prints_server_info(void)
+{
+	static const char *const args[] = {"info"};
+	struct proto_welcome w = peer_welcome();
+	struct proto_request q;
+	struct run r;
+	char err[512];
+
+	w.caps = PROTO_CAPS_LAYERS | PROTO_CAPS_SERVER_INFO;
+	if (!start(&r, args, 1))
+		return;
+	if (expect(&r, PROTO_HELLO, &q))
+		peer_send(r.fd, PROTO_WELCOME, 0, &w, sizeof(w), NULL, 0);
+	CHECK(expect(&r, PROTO_SERVER_INFO, &q) && q.u.server_info.token == 2,
+	      "SERVER_INFO asked as request 2");
+	send_server_info(&r, q.u.server_info.token, "7.6.5~rc1fbdev:/dev/fb1mem fbdev", 9, 14, 9);
+	CHECK(answer_sync(&r), "sync");
+	CHECK(finish(&r, err, sizeof(err)) == 0, "exit 0; stderr: %s", err);
+	CHECK(strstr(r.printed, "caps      layers server-info\n") &&
+		      strstr(r.printed, "daemon    rasterd 7.6.5~rc1\n") &&
+		      strstr(r.printed, "backend   fbdev:/dev/fb1\n") &&
+		      strstr(r.printed, "backends  mem fbdev\n") && !strstr(r.printed, "memory"),
+	      "stdout: %s", r.printed);
+}
+
+/*
+ * A daemon that answers SERVER_INFO with another token, or a NUL inside
+ * a text, breaks the connection (exit 1, nothing of it printed); one
+ * that refuses it is reported and info carries on.
+ */
+static void test_info_server_info_hostile(void)
+{
+	static const char *const args[] = {"info"};
+	struct proto_welcome w = peer_welcome();
+	struct proto_error_event e = {2, PROTO_ERR_STATE, 4};
+	struct proto_request q;
+	struct run r;
+	char err[512];
+
+	w.caps = PROTO_CAPS_LAYERS | PROTO_CAPS_SERVER_INFO;
+	for (int k = 0; k < 3; k++) {
+		if (!start(&r, args, 1))
+			return;
+		if (expect(&r, PROTO_HELLO, &q))
+			peer_send(r.fd, PROTO_WELCOME, 0, &w, sizeof(w), NULL, 0);
+		CHECK(expect(&r, PROTO_SERVER_INFO, &q), "SERVER_INFO asked");
+		if (k == 0)
+			send_server_info(&r, q.u.server_info.token + 1, "1memmem", 1, 3, 3);
+		else if (k == 1)
+			send_server_info(&r, q.u.server_info.token, "1m\0mmem", 1, 3, 3);
+		else
+			peer_send(r.fd, PROTO_ERROR, 0, &e, sizeof(e), "nope", 4);
+		if (k == 2)
+			CHECK(answer_sync(&r), "sync after a refusal");
+		CHECK(finish(&r, err, sizeof(err)) == 1, "case %d: exit 1; stderr: %s", k, err);
+		CHECK(!strstr(r.printed, "daemon    rasterd"), "case %d printed: %s", k,
+		      r.printed);
+		CHECK(k < 2 || strstr(err, "server info refused"), "refusal: %s", err);
+	}
 }
 
 /* This process's own file name for name, in /tmp (two suites may run side by side). */
@@ -983,6 +1063,8 @@ int main(void)
 	RUN(test_unknown_values_list_the_known);
 	RUN(test_buffer_commands_become_requests);
 	RUN(test_info_prints_stats);
+	RUN(test_info_prints_server_info);
+	RUN(test_info_server_info_hostile);
 	RUN(test_image_small_inline);
 	RUN(test_image_large_in_a_sealed_memfd);
 	RUN(test_unreadable_png_stops_before_drawing);

@@ -27,6 +27,11 @@
 #define W 32
 #define H 24
 
+/* What the rig's daemon says of itself in SERVER_INFO_DATA. */
+#define RIG_VERSION "9.8.7-rig"
+#define RIG_BACKEND "mem:32x24:xrgb8888"
+#define RIG_BACKENDS "mem fake"
+
 struct rig {
 	struct backend_desc desc;
 	struct compositor comp;
@@ -47,7 +52,8 @@ static int rig_open(void)
 	memset(&rig, 0, sizeof(rig));
 	rig.desc = (struct backend_desc){W, H, PROTO_FORMAT_XRGB8888};
 	rig.env = (struct request_env){raster_ctx_create(), &rig.comp, &rig.desc,
-				       &rig.next_seq,	    3,	       UINT64_MAX, NULL, NULL};
+				       &rig.next_seq,	    3,	       UINT64_MAX, NULL, NULL,
+				       RIG_VERSION,	    RIG_BACKEND, RIG_BACKENDS};
 	if (!rig.env.raster || compositor_init(&rig.comp, W, H) < 0)
 		return -1;
 	compositor_damage_done(&rig.comp); /* the first, black frame is not these tests' */
@@ -253,6 +259,55 @@ static void welcome_offers_meshes_tessellation_textures_and_blending(void)
 	rig_close();
 }
 
+/* len bytes at text are s, all of it. */
+static bool text_is(const char *text, uint32_t len, const char *s)
+{
+	return len == strlen(s) && !memcmp(text, s, len);
+}
+
+/*
+ * SERVER_INFO is offered in WELCOME and answered with the environment's
+ * version, backend spec and backend names under the request's token; a
+ * spec longer than PROTO_MAX_INFO_TEXT is cut to it, and a missing text
+ * is empty.
+ */
+static void server_info_names_the_daemon(void)
+{
+	static char spec[3 * PROTO_MAX_INFO_TEXT];
+	struct proto_hello h = {PROTO_VERSION};
+	struct proto_server_info q = {77};
+	struct proto_event ev;
+
+	CHECK(rig_open() == 0, "setup");
+	request(PROTO_HELLO, 0, &h, sizeof(h));
+	ev = next_event();
+	CHECK(ev.opcode == PROTO_WELCOME && (ev.u.welcome.caps & PROTO_CAPS_SERVER_INFO),
+	      "WELCOME does not offer SERVER_INFO: caps %#x", ev.u.welcome.caps);
+	CHECK(request(PROTO_SERVER_INFO, 0, &q, sizeof(q)), "SERVER_INFO not done at once");
+	ev = next_event();
+	CHECK(ev.opcode == PROTO_SERVER_INFO_DATA && ev.u.server_info.d.token == 77,
+	      "no SERVER_INFO_DATA 77: %s", proto_opcode_name(ev.opcode));
+	CHECK(text_is(ev.u.server_info.version, ev.u.server_info.d.version_len, RIG_VERSION) &&
+		      text_is(ev.u.server_info.backend, ev.u.server_info.d.backend_len,
+			      RIG_BACKEND) &&
+		      text_is(ev.u.server_info.backends, ev.u.server_info.d.backends_len,
+			      RIG_BACKENDS),
+	      "SERVER_INFO_DATA texts are not the environment's");
+
+	memset(spec, 'x', sizeof(spec) - 1);
+	rig.env.backend = spec;
+	rig.env.version = NULL;
+	request(PROTO_SERVER_INFO, 0, &q, sizeof(q));
+	ev = next_event();
+	CHECK(ev.opcode == PROTO_SERVER_INFO_DATA &&
+		      ev.u.server_info.d.backend_len == PROTO_MAX_INFO_TEXT &&
+		      !memcmp(ev.u.server_info.backend, spec, PROTO_MAX_INFO_TEXT) &&
+		      ev.u.server_info.d.version_len == 0,
+	      "a long spec is not cut to %u bytes, or a missing version not empty",
+	      PROTO_MAX_INFO_TEXT);
+	rig_close();
+}
+
 static void depth_and_fill_method_are_drawing_state(void)
 {
 	struct proto_set_depth depth = {1, PROTO_DEPTH_GREATER, 0};
@@ -407,6 +462,7 @@ int main(void)
 	RUN(snapshot_copies_the_composed_frame);
 	RUN(welcome_offers_meshes_tessellation_textures_and_blending);
 	RUN(depth_and_fill_method_are_drawing_state);
+	RUN(server_info_names_the_daemon);
 	RUN(meshes_hold_a_depth_buffer_only_with_depth);
 	RUN(a_refused_mesh_leaves_no_depth_buffer);
 	RUN(clear_depth_sets_the_clip_and_free_buffers_drops_it);

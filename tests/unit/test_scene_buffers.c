@@ -52,16 +52,16 @@ static void test_stencil(void)
 	CHECK(refused_because("stencil always 1 0x100", "0 .. 255"), "mask 256: %s", why);
 	CHECK(refused_because("stencil always 1 wmask=256", "0 .. 255"), "wmask 256: %s", why);
 	CHECK(refused_because("stencil always", "0 .. 255"), "no ref: %s", why);
-	CHECK(refused_because("stencil", "off, never, less, lequal, equal, greater, gequal, notequal, "
+	CHECK(refused_because("stencil", "off never less lequal equal greater gequal notequal "
 				 "always"),
 	      "nothing: %s", why);
-	CHECK(refused_because("stencil sometimes 1", "off, never, less, lequal, equal, greater, gequal, "
-					     "notequal, always"),
+	CHECK(refused_because("stencil sometimes 1", "off never less lequal equal greater gequal "
+					     "notequal always"),
 	      "unknown function: %s", why);
 	CHECK(refused_because("stencil always 1 pass=keeps",
-		      "keep, zero, replace, incr, decr, incr-wrap, decr-wrap, invert"),
+		      "keep zero replace incr decr incr-wrap decr-wrap invert"),
 	      "unknown op: %s", why);
-	CHECK(refused_because("stencil always 1 pass=", "keep, zero"), "empty op: %s", why);
+	CHECK(refused_because("stencil always 1 pass=", "keep zero"), "empty op: %s", why);
 	CHECK(refused_because("stencil always 1 0xff 7", "fail=OP, pass=OP or wmask=N"), "extra: %s", why);
 	CHECK(refused_because("stencil always 1 zap=keep", "fail=OP, pass=OP or wmask=N"), "key: %s", why);
 	CHECK(refused_because("stencil off 1", "arguments"), "off with more: %s", why);
@@ -91,8 +91,8 @@ static void test_mask_and_color_write(void)
 			cmd.u.mask.op == (enum rd_mask_op)o;
 	}
 	CHECK(good == 8, "%d of 8 mask states", good);
-	CHECK(refused_because("mask write", "replace, intersect, union, subtract"), "no op: %s", why);
-	CHECK(refused_because("mask write xor", "replace, intersect, union, subtract"), "xor: %s", why);
+	CHECK(refused_because("mask write", "replace intersect union subtract"), "no op: %s", why);
+	CHECK(refused_because("mask write xor", "replace intersect union subtract"), "xor: %s", why);
 	CHECK(refused_because("mask", "off, use, write OP"), "nothing: %s", why);
 	CHECK(refused_because("mask on", "off, use, write OP"), "on: %s", why);
 	CHECK(refused_because("mask write union use", "after the mask op"), "trailing: %s", why);
@@ -102,7 +102,7 @@ static void test_mask_and_color_write(void)
 	CHECK(parse("colorwrite off") == 1 && cmd.op == SCENE_COLOR_WRITE && !cmd.u.color_write &&
 		      parse("colorwrite on") == 1 && cmd.u.color_write,
 	      "colorwrite");
-	CHECK(refused_because("colorwrite yes", "on or off"), "yes: %s", why);
+	CHECK(refused_because("colorwrite yes", "(valid: on off)"), "yes: %s", why);
 }
 
 static void test_accum(void)
@@ -118,7 +118,7 @@ static void test_accum(void)
 			cmd.u.accum.value == (float)(-0.0625 * o);
 	}
 	CHECK(good == 5, "%d of 5 ops", good);
-	CHECK(refused_because("accum sum 1", "load, accum, mult, add, return"), "unknown: %s", why);
+	CHECK(refused_because("accum sum 1", "load accum mult add return"), "unknown: %s", why);
 	CHECK(refused_because("accum accum nan", "finite") && refused_because("accum accum 1e39", "finite"),
 	      "NaN, past float: %s", why);
 	CHECK(refused_because("accum return", "arguments"), "no value: %s", why);
@@ -180,7 +180,7 @@ static void test_motion(void)
 	      "256 samples, stochastic");
 	CHECK(refused_because("motion 0 regular 0 0 1 0 0 1", "1 .. 256"), "0 samples: %s", why);
 	CHECK(refused_because("motion 257 regular 0 0 1 0 0 1", "1 .. 256"), "257 samples: %s", why);
-	CHECK(refused_because("motion 4 smooth 0 0 1 0 0 1", "regular, jitter, stochastic"),
+	CHECK(refused_because("motion 4 smooth 0 0 1 0 0 1", "regular jitter stochastic"),
 	      "unknown time: %s", why);
 	CHECK(refused_because("motion 4 regular from=0,0,0 0 0 1 0 0 1", "TX,TY,ANGLE_DEG,SCALE"),
 	      "three fields: %s", why);
@@ -214,7 +214,7 @@ static void test_flood(void)
 	      "an opaque boundary");
 	CHECK(refused_because("flood 1,1 tol=256", "0 .. 255"), "tol 256: %s", why);
 	CHECK(refused_because("flood 1,1 6", "boundary=COLOR, 4, 8 or tol=N"), "6: %s", why);
-	CHECK(refused_because("flood 1,1 boundary=red", "0xRRGGBB"), "colour: %s", why);
+	CHECK(refused_because("flood 1,1 boundary=reed", "'reed': no such colour name"), "colour: %s", why);
 	CHECK(refused_because("flood 1.5,1", "integers") && refused_because("flood 1", "integers") &&
 		      refused_because("flood 2147483648,0", "integers") && refused_because("flood", "X,Y"),
 	      "positions: %s", why);

@@ -31,9 +31,9 @@ static void test_depth(void)
 			      cmd.u.depth.write,
 		      "%s", line);
 	}
-	CHECK(refused_because("depth on lesser", "never, less, lequal"), "unknown function: %s", why);
-	CHECK(refused_because("depth on less sometimes", "write or nowrite"), "third word: %s", why);
-	CHECK(refused_because("depth maybe", "on or off"), "%s", why);
+	CHECK(refused_because("depth on lesser", "never less lequal"), "unknown function: %s", why);
+	CHECK(refused_because("depth on less sometimes", "(valid: write nowrite)"), "third word: %s", why);
+	CHECK(refused_because("depth maybe", "(valid: on off)"), "%s", why);
 	CHECK(refused_because("depth", "arguments"), "no argument: %s", why);
 	CHECK(refused_because("depth on less write more", "arguments"), "four: %s", why);
 }
@@ -48,7 +48,7 @@ static void test_clear_depth_free_buffers_method(void)
 	CHECK(parse("freebuffers depth") == 1 && cmd.op == SCENE_FREE_BUFFERS &&
 		      cmd.u.buffers == RD_BUFFER_DEPTH,
 	      "freebuffers depth");
-	CHECK(refused_because("freebuffers colour", "(depth, stencil, mask, accum, all)"),
+	CHECK(refused_because("freebuffers colour", "(valid: depth stencil mask accum all)"),
 	      "unknown buffer: %s", why);
 	CHECK(refused_because("freebuffers", "depth"), "none: %s", why);
 	CHECK(parse("method scanline") == 1 && cmd.op == SCENE_METHOD &&
@@ -56,7 +56,7 @@ static void test_clear_depth_free_buffers_method(void)
 	      "scanline");
 	CHECK(parse("method tessellate") == 1 && cmd.u.method == RD_METHOD_TESSELLATE,
 	      "tessellate");
-	CHECK(refused_because("method spans", "scanline, tessellate"), "unknown method: %s", why);
+	CHECK(refused_because("method spans", "scanline tessellate"), "unknown method: %s", why);
 }
 
 static void test_mesh_vertices(void)
@@ -95,8 +95,8 @@ static void test_mesh_vertices(void)
 	}
 	CHECK(refused_because("mesh list 0,0 1,0 0,1 1,1", "3 vertices per triangle"), "4: %s", why);
 	CHECK(parse("mesh strip 0,0 1,0 0,1 1,1") == 1, "a strip of 4");
-	CHECK(refused_because("mesh hexagon 0,0 1,0 0,1", "list, strip, fan"), "topology: %s", why);
-	CHECK(refused_because("mesh", "list, strip, fan"), "nothing: %s", why);
+	CHECK(refused_because("mesh hexagon 0,0 1,0 0,1", "list strip fan"), "topology: %s", why);
+	CHECK(refused_because("mesh", "list strip fan"), "nothing: %s", why);
 	CHECK(refused_because("mesh list", "vertices"), "no vertices: %s", why);
 }
 

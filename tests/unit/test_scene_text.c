@@ -198,12 +198,12 @@ static void test_text_refusals(void)
 	CHECK(refused("text 0 0 x size=4096.001", "at most 4096"), "size past 4096: %s", why);
 	CHECK(refused("text 0 0 x size=1e6", "at most 4096"), "size 1e6: %s", why);
 	CHECK(refused("text 0 0 x size=", "> 0"), "size empty: %s", why);
-	CHECK(refused("text 0 0 x align=middle", "start, center, end, left, right"),
+	CHECK(refused("text 0 0 x align=middle", "start center end left right"),
 	      "align, the names known: %s", why);
-	CHECK(refused("text 0 0 x baseline=center", "alphabetic, top, middle, bottom"),
+	CHECK(refused("text 0 0 x baseline=center", "alphabetic top middle bottom"),
 	      "baseline: %s", why);
-	CHECK(refused("text 0 0 x direction=up", "auto, ltr, rtl"), "direction: %s", why);
-	CHECK(refused("text 0 0 x hinting=full", "none, light"), "hinting: %s", why);
+	CHECK(refused("text 0 0 x direction=up", "auto ltr rtl"), "direction: %s", why);
+	CHECK(refused("text 0 0 x hinting=full", "none light"), "hinting: %s", why);
 	CHECK(refused("text 0 0 x rotate=nan", "degrees"), "rotate NaN: %s", why);
 	CHECK(refused("text 0 0 x rotate=1e999", "degrees"), "rotate past double: %s", why);
 	CHECK(refused("text 0 0 x rotate=90deg", "degrees"), "rotate with a unit: %s", why);

@@ -30,7 +30,7 @@ static void test_blend(void)
 		CHECK(parse(line) == 1 && cmd.op == SCENE_BLEND && cmd.u.blend == (enum rd_blend)i,
 		      "%s", line);
 	}
-	CHECK(refused("blend over", "src-over, src, add, multiply, screen, dst-out"),
+	CHECK(refused("blend over", "src-over src add multiply screen dst-out"),
 	      "unknown, the list whole: %s", why);
 	CHECK(refused("blend", "arguments"), "none: %s", why);
 	CHECK(refused("blend add add", "arguments"), "two: %s", why);
@@ -58,8 +58,8 @@ static void test_image(void)
 	      "a file named by a number: %s", why);
 	CHECK(refused("image a.png 0 0 0 1", "> 0"), "0 wide, which the daemon refuses: %s", why);
 	CHECK(refused("image a.png 0 0 1 0", "> 0"), "0 high: %s", why);
-	CHECK(refused("image a.png 1 2 linear", "nearest, bilinear, trilinear"), "%s", why);
-	CHECK(refused("image a.png 1 2 --filter", "--filter needs"), "%s", why);
+	CHECK(refused("image a.png 1 2 linear", "nearest bilinear trilinear"), "%s", why);
+	CHECK(refused("image a.png 1 2 --filter", "unknown filter '' (valid: nearest bilinear trilinear)"), "%s", why);
 	CHECK(refused("image a.png 1 2 --filter nearest bilinear", "'--filter'"), "two filters: %s",
 	      why);
 	CHECK(refused("image a.png 1", "expected FILE X Y"), "one number: %s", why);
@@ -106,9 +106,9 @@ static void test_texture_commands(void)
 	      "two wraps: %s", why);
 	CHECK(parse("texture-use none") == 1 && cmd.u.texture.id == 0, "none: %s", why);
 	CHECK(parse("texture-use 0") == 1 && cmd.u.texture.id == 0, "0: %s", why);
-	CHECK(refused("texture-use 3 cubic", "nearest, bilinear, trilinear"), "%s", why);
-	CHECK(refused("texture-use 3 nearest wrap", "clamp, repeat, mirror"), "%s", why);
-	CHECK(refused("texture-use 3 nearest clamp tile", "clamp, repeat, mirror"), "%s", why);
+	CHECK(refused("texture-use 3 cubic", "nearest bilinear trilinear"), "%s", why);
+	CHECK(refused("texture-use 3 nearest wrap", "clamp repeat mirror"), "%s", why);
+	CHECK(refused("texture-use 3 nearest clamp tile", "clamp repeat mirror"), "%s", why);
 	CHECK(refused("texture-use 3 nearest clamp clamp clamp", "arguments"), "%s", why);
 	CHECK(refused("texture-use 0xffffffff", "or none"), "image's id: %s", why);
 	CHECK(parse("texture-free 9") == 1 && cmd.op == SCENE_TEXTURE_FREE && cmd.u.texture.id == 9,
