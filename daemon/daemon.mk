@@ -108,6 +108,10 @@ $(B)/tests/integration/test_daemon_rasterctl.o: CPPFLAGS += \
 $(B)/tests/integration/test_daemon_rasterctl: $(B)/tests/integration/test_daemon_rasterctl.o \
 		$(INTEG_DEPS) $(B)/librasterd.a | $(B)/rasterctl
 	$(CC) $(LDFLAGS) -o $@ $^ $(PNG_LIBS) -lm
+# The server-info one compares the daemon's answer with the build's VERSION and runs rasterctl.
+$(B)/tests/integration/test_daemon_server_info.o: CPPFLAGS += -DMAKE_VERSION='"$(VERSION)"' \
+	-DRASTERCTL_BIN='"$(abspath $(B)/rasterctl)"'
+$(B)/tests/integration/test_daemon_server_info: $(B)/librasterd.a | $(B)/rasterctl
 # The ones of long draws check their geometry with the daemon's cost model (and the texture
 # one the parts its textures' work is split into).
 $(B)/tests/integration/test_daemon_bands: $(B)/daemon/band.o

@@ -125,6 +125,23 @@ _rasterctl()
 			break
 		fi
 	done
+	# a command's name that is an argument whatever it says, as rasterctl
+	# reads it: the first of method, freebuffers, accum and image, text's
+	# STRING, font's PATH (or PATTERN, FILE)
+	if ((at >= 2)); then
+		case ${COMP_WORDS[at - 1]} in
+		method | freebuffers | accum | image) ((at -= 1)) ;;
+		--match | --data) [[ ${COMP_WORDS[at - 3]:-} == font ]] && ((at -= 3)) ;;
+		*)
+			if [[ ${COMP_WORDS[at - 2]} == font ]]; then
+				((at -= 2))
+			elif ((at >= 4)) && [[ ${COMP_WORDS[at - 3]} == text || ${COMP_WORDS[at - 3]} == measure ]]; then
+				((at -= 3))
+			fi
+			;;
+		esac
+		cmd=${COMP_WORDS[at]}
+	fi
 	if [[ -z $cmd && $cur == -* ]]; then
 		_rasterctl_add "$cur" < <(printf '%s\n' --socket --help --version --list-words)
 		return 0

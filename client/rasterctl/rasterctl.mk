@@ -36,15 +36,32 @@ $(B)/rasterctl: $(RASTERCTL_OBJ) $(RASTERCTL_LIB) $(CLIENT_A)
 
 all: $(B)/rasterctl
 
+# The completion's test drives client/rasterctl/rasterctl.bash through bash
+# against the rasterctl built, through a wrapper that names both.
+COMPLETION_TEST := $(B)/tests/test_rasterctl_completion
+$(COMPLETION_TEST): tests/unit/test_rasterctl_completion.sh client/rasterctl/rasterctl.bash \
+		| $(B)/rasterctl
+	@mkdir -p $(dir $@)
+	printf '#!/bin/sh\nexec bash %s %s %s\n' '$(abspath $<)' '$(abspath $(B)/rasterctl)' \
+		'$(abspath client/rasterctl/rasterctl.bash)' >$@
+	chmod +x $@
+CHECK_PROGS += $(COMPLETION_TEST)
+check: $(COMPLETION_TEST)
+
 # The scene tests link the parser; the rasterctl test runs the tool.
 TEST_LIBS += $(RASTERCTL_LIB)
 $(B)/tests/test_client_rasterctl: | $(B)/rasterctl
 
+# The bash completion (client/rasterctl/rasterctl.bash), loaded on demand by
+# bash-completion from its completions directory under the command's name.
+BASHCOMPDIR ?= $(PREFIX)/share/bash-completion/completions
+
 install: install-rasterctl
 .PHONY: install-rasterctl
 install-rasterctl: $(B)/rasterctl
-	install -d $(DESTDIR)$(BINDIR)
+	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(BASHCOMPDIR)
 	install -m 0755 $(B)/rasterctl $(DESTDIR)$(BINDIR)/rasterctl
+	install -m 0644 client/rasterctl/rasterctl.bash $(DESTDIR)$(BASHCOMPDIR)/rasterctl
 
 # The text integration test drives the daemon through the library and runs rasterctl.
 $(B)/tests/integration/test_daemon_librasterd_text.o: CPPFLAGS += \

@@ -1254,8 +1254,9 @@ static char *unquote(char *s)
 }
 
 /*
- * Whether the '#' at s starts a hex colour word (#rgb, #rgba, #rrggbb,
- * #rrggbbaa, then a blank, '|' or the end) rather than a comment.
+ * Whether the '#' at s starts a hex colour word (hex digits, then a blank,
+ * '|' or the end: #rgb, #rrggbb, ..., or one of a wrong length, which the
+ * colour's parser refuses) rather than a comment.
  */
 static bool colour_word(const char *s)
 {
@@ -1263,8 +1264,7 @@ static bool colour_word(const char *s)
 
 	while (isxdigit((unsigned char)s[n]))
 		n++;
-	return (n == 4 || n == 5 || n == 7 || n == 9) &&
-	       (!s[n] || isspace((unsigned char)s[n]) || s[n] == '|');
+	return n > 1 && (!s[n] || isspace((unsigned char)s[n]) || s[n] == '|');
 }
 
 /* Whether the '#' at s, inside a word that starts at word, continues it: after ',' or '='. */
