@@ -1283,18 +1283,19 @@ static int split_words(char *line, struct word_vec *w, char *why)
 {
 	static const char *const bar = "|";
 	char *s = line, *word;
+	bool gap = true; /* s follows a blank or '|': a word may start here */
 
-	while (*s && (*s != '#' || (w->n && colour_word(s)))) {
-		if (isspace((unsigned char)*s)) {
+	while (*s && (*s != '#' || (w->n && gap && colour_word(s)))) {
+		if (isspace((unsigned char)*s) || *s == '|') {
+			if (*s == '|' && push_word(w, bar) < 0)
+				return -ENOMEM;
 			*s++ = '\0';
+			gap = true;
 			continue;
 		}
-		if (push_word(w, *s == '|' ? bar : *s == '"' ? s + 1 : s) < 0)
+		gap = false;
+		if (push_word(w, *s == '"' ? s + 1 : s) < 0)
 			return -ENOMEM;
-		if (*s == '|') {
-			*s++ = '\0';
-			continue;
-		}
 		if (*s == '"') {
 			s = unquote(s + 1);
 			if (!s)

@@ -146,7 +146,12 @@ static void colours_everywhere(void)
 	CHECK(parse("#f00") == 0 && parse("  #ff0000 color red") == 0,
 	      "a colour word first on the line is a comment");
 	CHECK(parse("color \"#00ff00\"") == 1 && cmd.u.argb == 0xff00ff00u, "quoted");
-	CHECK(parse("rect 1 2 3 4#comment") == 1, "a '#' inside a word still starts a comment");
+	CHECK(parse("rect 1 2 3 4#comment") == 1 && parse("rect 1 2 3 4#abc") == 1 &&
+		      cmd.u.v[3] == 4,
+	      "a '#' inside a word still starts a comment, a colour word's too: %s", why);
+	CHECK(parse("color \"red\"#f00") == 1 && cmd.u.argb == 0xffff0000u,
+	      "a '#' right after a quote starts a comment: %s", why);
+	CHECK(parse("color blue|#f00") == -EINVAL, "'|' then a colour word: two words");
 	CHECK(parse("triangle 0 0 red 9 0 #0f0 0 9 0xff0000ff") == 1 &&
 		      cmd.vertices[0].color == 0xffff0000u && cmd.vertices[1].color == 0xff00ff00u &&
 		      cmd.vertices[2].color == 0xff0000ffu,
