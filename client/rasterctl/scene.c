@@ -185,6 +185,8 @@ static int parse_clip(const char *const *args, size_t n, struct scene_cmd *cmd, 
 		cmd->op = SCENE_CLIP_RESET;
 		return 0;
 	}
+	if (n == 1)
+		return problem(why, "expected X Y W H or reset, got '%.40s'", args[0]);
 	if (expect_args(n, 4, 4, why))
 		return -EINVAL;
 	if (!parse_i32(args[0], &cmd->u.clip.x) || !parse_i32(args[1], &cmd->u.clip.y))

@@ -245,7 +245,7 @@ static void hostile_words_are_refused(void)
 		"#12 ", " #123", "#-12", "#+123", "##123", "0x", "0x1", "0x12345", "0x1234567",
 		"0x123456789", "0x+12345", "0x-12345", "0x 12345", "0x12345g", "0xff00ff ",
 		"00xff00ff", "x00ff00", "0xff00ff00ff", "red ", " red", "red1", "redd", "re",
-		"rebeccapurplex", "lightgoldenrodyellowx", "steel blue", "r\xc3\xa9" "d", "red\n",
+		"rebeccapurplex", "lightgoldenrodyellowx", "steel blue", "r\u00e9d", "red\n",
 		"rgb(1,2,3)", "-", "#\xff\xff\xff",
 	};
 	static char huge[100001];

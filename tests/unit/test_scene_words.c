@@ -175,6 +175,7 @@ static void colours_everywhere(void)
 	      "%s", why);
 	CHECK(refused_because("flood 1,1 boundary=", "''"), "%s", why);
 	CHECK(refused_because("color", "expected 1"), "%s", why);
+	CHECK(refused_because("clip rest", "reset, got 'rest'"), "%s", why);
 }
 
 int main(void)
