@@ -179,9 +179,12 @@ static bool all_hex(const char *s, size_t len)
 	return true;
 }
 
+/* The value of a hex digit (all_hex() said it is one). */
 static unsigned hex_digit(char c)
 {
-	return isdigit((unsigned char)c) ? (unsigned)(c - '0') : (unsigned)(tolower(c) - 'a' + 10);
+	int d = tolower((unsigned char)c);
+
+	return (unsigned)(isdigit(d) ? d - '0' : d - 'a' + 10);
 }
 
 /* #rgb, #rgba, #rrggbb, #rrggbbaa (after the '#', len digits) as 0xAARRGGBB. */

@@ -28,6 +28,7 @@ _rasterctl_files()
 	local cur=$1 glob=${2:-} f
 	compopt -o filenames 2>/dev/null
 	while IFS= read -r f; do
+		# shellcheck disable=SC2053 # $glob is a pattern, matched as one
 		if [[ -d $f || -z $glob || $f == $glob ]]; then
 			COMPREPLY+=("$f")
 		fi

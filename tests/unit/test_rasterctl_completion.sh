@@ -13,6 +13,7 @@
 # Usage: test_rasterctl_completion.sh RASTERCTL COMPLETION_FILE
 set -u
 rasterctl=$1
+# shellcheck source=/dev/null
 source "$2"
 fails=0
 
