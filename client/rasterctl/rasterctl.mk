@@ -23,7 +23,7 @@ $(B)/client/rasterctl/rasterctl.o: CPPFLAGS += -DRASTERCTL_VERSION='"$(VERSION)"
 
 
 # The rasterctl test writes PNGs for it to draw with libpng.
-$(B)/tests/unit/test_client_rasterctl.o: CPPFLAGS += $(PNG_CFLAGS)
+$(B)/tests/unit/test_client_rasterctl.o: CPPFLAGS += $(PNG_CFLAGS) -DMAKE_VERSION='"$(VERSION)"' 
 $(B)/tests/test_client_rasterctl: TEST_LDLIBS = $(PNG_LIBS)
 
 # The PNG reader's test writes its PNGs with libpng and links the reader.

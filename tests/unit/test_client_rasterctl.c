@@ -22,6 +22,9 @@
 
 #include "../check.h"
 #include "client_peer.h"
+#include "rasterctl/color.h"
+#include "rasterctl/scene.h"
+#include "rasterctl/words.h"
 
 struct run {
 	char sock[108];
@@ -331,6 +334,101 @@ static void test_unknown_values_list_the_known(void)
 	CHECK(!start(&r, args, 2), "never connects");
 	CHECK(finish(&r, err, sizeof(err)) == 1, "exit 1");
 	CHECK(strstr(err, "'spans'") && strstr(err, "scanline tessellate"), "stderr: %s", err);
+}
+
+/* Run rasterctl with options only (it never connects): its exit status, stderr in err. */
+static int run_options(struct run *r, const char *const *args, size_t n, char *err, size_t cap)
+{
+	CHECK(!start(r, args, n), "%s connected", args[0]);
+	return finish(r, err, cap);
+}
+
+/*
+ * --version and -V print the build's VERSION, --help and -h the usage, to
+ * stdout with status 0; an unknown option, or --socket without a path, is
+ * status 2 with the usage on stderr and nothing on stdout.
+ */
+static void test_options(void)
+{
+	static const char *const version[] = {"--version", "-V"}, *const help[] = {"--help", "-h"};
+	struct run r;
+	char err[8192];
+
+	for (int i = 0; i < 2; i++) {
+		CHECK(run_options(&r, &version[i], 1, err, sizeof(err)) == 0 && !*err &&
+			      !strcmp(r.printed, "rasterctl " MAKE_VERSION "\n"),
+		      "%s: '%s', stderr '%s'", version[i], r.printed, err);
+		CHECK(run_options(&r, &help[i], 1, err, sizeof(err)) == 0 && !*err &&
+			      !strncmp(r.printed, "usage: rasterctl", 16),
+		      "%s: '%.40s', stderr '%s'", help[i], r.printed, err);
+	}
+	CHECK(run_options(&r, (const char *[]){"--colour", "red"}, 2, err, sizeof(err)) == 2 &&
+		      strstr(err, "unknown option '--colour'") && strstr(err, "usage: rasterctl") &&
+		      !*r.printed,
+	      "--colour: stderr '%.80s', stdout '%s'", err, r.printed);
+	CHECK(run_options(&r, (const char *[]){"-x"}, 1, err, sizeof(err)) == 2 &&
+		      strstr(err, "unknown option '-x'"),
+	      "-x: %.80s", err);
+	CHECK(run_options(&r, (const char *[]){"--socket"}, 1, err, sizeof(err)) == 2 &&
+		      strstr(err, "a path must follow '--socket'"),
+	      "--socket alone: %.80s", err);
+}
+
+/* Whether text is exactly the n lines of names, each ended by '\n'. */
+static bool lines_are(const char *text, const char *const *names, size_t n)
+{
+	for (size_t i = 0; i < n; i++) {
+		size_t len = strlen(names[i]);
+
+		if (strncmp(text, names[i], len) || text[len] != '\n')
+			return false;
+		text += len + 1;
+	}
+	return !*text;
+}
+
+/*
+ * --list-words KIND prints the parser's own table of KIND, a line a word:
+ * every word list, the colour names, the commands (rasterctl's own, then
+ * the scene's); without KIND the kinds; an unknown KIND is status 2,
+ * listing them.
+ */
+static void test_list_words(void)
+{
+	const char *names[200], *kinds[WORDS_COUNT + 2] = {"commands", "colors"};
+	struct run r;
+	char err[4096];
+	uint32_t argb;
+	size_t n;
+
+	for (unsigned k = 0; k < WORDS_COUNT; k++) {
+		const struct words *l = words_get((enum words_kind)k);
+
+		kinds[k + 2] = l->kind;
+		CHECK(run_options(&r, (const char *[]){"--list-words", l->kind}, 2, err,
+				  sizeof(err)) == 0 &&
+			      lines_are(r.printed, l->names, l->n),
+		      "--list-words %s: %s", l->kind, r.printed);
+	}
+	for (n = 0; n < 200 && (names[n] = color_name(n, &argb)); n++)
+		;
+	CHECK(run_options(&r, (const char *[]){"--list-words", "colors"}, 2, err, sizeof(err)) == 0,
+	      "--list-words colors");
+	CHECK(!strncmp(r.printed, "aliceblue\nantiquewhite\n", 23) && n == 149, "colours: %.60s",
+	      r.printed);
+	names[0] = "info", names[1] = "run", names[2] = "snapshot", names[3] = "events";
+	for (n = 4; n < 200 && (names[n] = scene_command_name(n - 4)); n++)
+		;
+	CHECK(run_options(&r, (const char *[]){"--list-words", "commands"}, 2, err,
+			  sizeof(err)) == 0 &&
+		      lines_are(r.printed, names, n),
+	      "--list-words commands: %s", r.printed);
+	CHECK(run_options(&r, (const char *[]){"--list-words"}, 1, err, sizeof(err)) == 0 &&
+		      lines_are(r.printed, kinds, WORDS_COUNT + 2),
+	      "--list-words: %s", r.printed);
+	CHECK(run_options(&r, (const char *[]){"--list-words", "colours"}, 2, err, sizeof(err)) == 2 &&
+		      strstr(err, "unknown kind 'colours'") && strstr(err, " hinting)"),
+	      "--list-words colours: %s", err);
 }
 
 /* The buffer commands on the command line: accum's and freebuffers' names that are commands too. */
@@ -1061,6 +1159,8 @@ int main(void)
 	RUN(test_tessellate_prints_triangles);
 	RUN(test_tessellate_refused);
 	RUN(test_unknown_values_list_the_known);
+	RUN(test_options);
+	RUN(test_list_words);
 	RUN(test_buffer_commands_become_requests);
 	RUN(test_info_prints_stats);
 	RUN(test_info_prints_server_info);
