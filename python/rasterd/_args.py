@@ -80,7 +80,7 @@ def bits(cls, value, what):
     if isinstance(value, numbers.Integral):
         known = 0
         for m in cls:
-            known |= m
+            known |= int(m)
         v = integer(value, what)
         if v & ~known:
             raise ValueError(f"{what} has bits past {int(known):#x}: {v:#x}")
