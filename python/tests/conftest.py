@@ -8,11 +8,12 @@ import sys
 
 import pytest
 
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-os.environ.setdefault("RASTERD_LIBRARY", __import__("support").LIBRARY)
+import support
 
-import rasterd  # noqa: E402
-import support  # noqa: E402
+sys.path.insert(0, support.PYTHON_DIR)
+import rasterd  # noqa: E402  (the tree's package; it loads the library at the first connection)
+
+os.environ.setdefault("RASTERD_LIBRARY", support.LIBRARY)
 
 
 @pytest.fixture
@@ -59,6 +60,16 @@ def pytest_runtest_logreport(report):
             _tap(f"not ok - {name}")
     elif report.when == "teardown" and report.failed:
         _tap(f"not ok - {name} (teardown)")
+
+
+def pytest_collectreport(report):
+    # A module skipped whole (numpy missing) or one that does not import.
+    if os.environ.get("RASTERD_TAP") and not report.passed:
+        if report.skipped:
+            reason = report.longrepr[2] if isinstance(report.longrepr, tuple) else ""
+            _tap(f"ok - {report.nodeid} # SKIP {reason}")
+        else:
+            _tap(f"not ok - {report.nodeid} (collecting)")
 
 
 _terminal = None
