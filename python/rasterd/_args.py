@@ -7,10 +7,12 @@ argument; nothing reaches librasterd until every argument has passed.
 import ctypes
 import math
 import numbers
+import os
 
 from . import _structs as s
 
 U8_MAX = 0xFF
+FLOAT32_MAX = 3.4028234663852886e38
 U32_MAX = 0xFFFFFFFF
 I32_MIN, I32_MAX = -(1 << 31), (1 << 31) - 1
 
@@ -92,6 +94,27 @@ def bits(cls, value, what):
     for item in value:
         out |= choice(cls, item, what)
     return int(out)
+
+
+def float32(value, what, lo=-FLOAT32_MAX):
+    """A finite number float32 holds (rounded), at least lo."""
+    v = real(value, what)
+    if not lo <= v <= FLOAT32_MAX:
+        raise ValueError(f"{what} must be in {lo:g} .. {FLOAT32_MAX:g}, not {v}")
+    return v
+
+
+def path(value, what):
+    """A file path as bytes without NUL, from str, bytes or a PathLike."""
+    if isinstance(value, os.PathLike):
+        value = os.fspath(value)
+    if isinstance(value, str):
+        value = os.fsencode(value)
+    if not isinstance(value, bytes):
+        raise TypeError(f"{what} must be a str, bytes or path, not {type(value).__name__}")
+    if b"\0" in value:
+        raise ValueError(f"{what} must not hold a NUL byte")
+    return value
 
 
 def _numpy():
