@@ -28,10 +28,12 @@ endif
 # line per test (python/tests/conftest.py), byte code kept out of the tree.
 $(PYTHON_CHECK): python/python.mk $(B)/$(CLIENT_SONAME) $(B)/rasterd $(B)/rasterctl
 	@mkdir -p $(dir $@)
-	printf '#!/bin/sh\nexec env RASTERD_TAP=1 RASTERD_BUILD=%s RASTERD_LIBRARY=%s CC=%s \\\n\tPYTHONPYCACHEPREFIX=%s PYTHONPATH=%s \\\n\t%s -m pytest -p no:cacheprovider -q -rfEs %s "$$@"\n' \
+	printf '#!/bin/sh\n%s -c "import pytest" 2>/dev/null || {\n\techo "not ok - python tests: %s has no pytest (python3-pytest; or set PYTHON=)"; exit 1; }\n' \
+		'$(PYTHON)' '$(PYTHON)' >$@
+	printf 'exec env RASTERD_TAP=1 RASTERD_BUILD=%s RASTERD_LIBRARY=%s CC=%s \\\n\tPYTHONPYCACHEPREFIX=%s PYTHONPATH=%s \\\n\t%s -m pytest -p no:cacheprovider -q -rfEs %s "$$@"\n' \
 		'$(abspath $(B))' '$(abspath $(B)/$(CLIENT_SONAME))' '$(CC)' \
 		'$(abspath $(B)/python/pycache)' '$(abspath python)' '$(PYTHON)' \
-		'$(abspath python/tests)' >$@
+		'$(abspath python/tests)' >>$@
 	chmod +x $@
 
 install: install-python
