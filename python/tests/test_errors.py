@@ -3,13 +3,17 @@
 at once, wrong arguments refused in Python before anything is queued,
 lost connections, closed connections."""
 import errno
+import gc
 import os
 import socket
+import sys
 
 import pytest
 
 import rasterd
 from support import show
+
+RED, BLACK = (0xFFFF0000).to_bytes(4, sys.byteorder), (0xFF000000).to_bytes(4, sys.byteorder)
 
 
 def test_sync_names_the_refused_request(conn):
@@ -162,7 +166,7 @@ def test_connect_over_a_descriptor(daemon):
     with rasterd.Connection.from_fd(s.detach()) as c:
         c.clear(0xFF0000FF)
         show(c)
-        assert c.snapshot(0, 0, 1, 1) == (0xFF0000FF).to_bytes(4, "little")
+        assert c.snapshot(0, 0, 1, 1) == (0xFF0000FF).to_bytes(4, sys.byteorder)
 
 
 def test_a_lost_connection_is_fatal(daemon):
@@ -194,3 +198,19 @@ def test_wait_timeout_is_a_timeout_error():
     assert issubclass(rasterd.WaitTimeout, TimeoutError)
     e = rasterd.WaitTimeout(errno.ETIMEDOUT, "wait_presented")
     assert "wait_presented" in str(e) and os.strerror(errno.ETIMEDOUT) in str(e)
+
+
+def test_a_dropped_connection_disconnects(daemon):
+    """A Connection nobody holds any more is disconnected: the daemon drops its layer."""
+    c = rasterd.Connection(daemon.socket)
+    c.clear(0xFFFF0000)
+    show(c)
+    with rasterd.Connection(daemon.socket) as watcher:
+        assert watcher.snapshot(0, 0, 1, 1) == RED
+        del c
+        gc.collect()
+        for _ in range(500):
+            watcher.sync()
+            if watcher.snapshot(0, 0, 1, 1) != RED:
+                break
+        assert watcher.snapshot(0, 0, 1, 1) == BLACK
