@@ -2,7 +2,9 @@
 """Drawing through the binding, read back by snapshot and compared with
 an independent computation or with another way to the same pixels."""
 import array
+import fcntl
 import math
+import os
 import random
 
 import pytest
@@ -363,3 +365,29 @@ def test_present_numbers_frames_and_waits(conn):
     assert frames == [1, 2, 3, 4]
     shown, when = conn.presented()
     assert shown == 4 and when > 0
+
+
+def test_memfd_texture_follows_its_damage(conn):
+    tw, th = 5, 4
+    fd = os.memfd_create("texels", os.MFD_ALLOW_SEALING)
+    try:
+        os.write(fd, array.array("I", [0xFF112233] * (tw * th)).tobytes())
+        fcntl.fcntl(fd, fcntl.F_ADD_SEALS, fcntl.F_SEAL_SHRINK)
+        conn.texture_memfd(8, fd, tw, th)
+        conn.clear(BLACK)
+        conn.image(8, 0, 0)
+        show(conn)
+        assert pixels(conn.snapshot(0, 0, tw, th)) == [0xFF112233] * (tw * th)
+        os.pwrite(fd, array.array("I", [0xFF445566]).tobytes(), (2 * tw + 3) * 4)
+        conn.texture_damage(8, 3, 2, 1, 1)
+        conn.image(8, 0, 0)
+        show(conn)
+        want = [0xFF112233] * (tw * th)
+        want[2 * tw + 3] = 0xFF445566
+        assert pixels(conn.snapshot(0, 0, tw, th)) == want
+    finally:
+        os.close(fd)
+    conn.free_texture(8)
+    conn.image(8, 0, 0, 1, 1)
+    with pytest.raises(rasterd.StateRefused):
+        conn.sync()
