@@ -23,5 +23,13 @@ from .errors import (ConnectError, ConnectionLost, DaemonOutOfMemory, FatalError
 from .records import (Info, InputEvent, Pose, PowerEvent, Stats, TextExtents, TextStyle,
                       Vertex)
 
-__all__ = [name for name in dir() if not name.startswith("_")
-           and name not in ("connection", "constants", "errors", "records")]
+__all__ = [
+    "AA", "AccumOp", "Align", "Baseline", "Blend", "Buffer", "Cap", "Caps", "ConnectError",
+    "Connection", "ConnectionLost", "DaemonOutOfMemory", "Direction", "Event", "FatalError",
+    "FillMethod", "FillRule", "Filter", "FloodMode", "Format", "Func", "Hinting", "Info",
+    "InputEvent", "InvalidValue", "Join", "LibraryError", "MalformedRequest", "MaskOp",
+    "OverLimit", "Pose", "PowerEvent", "PowerReason", "ProtocolError", "RasterdError", "Refusal",
+    "RefusedError", "StateRefused", "Stats", "StencilOp", "TexelFormat", "TextExtents",
+    "TextStyle", "Time", "Topology", "UnknownRequest", "VersionRefused", "Vertex", "VertexAttr",
+    "WaitTimeout", "Wrap",
+]
