@@ -20,8 +20,8 @@ from .constants import (AA, AccumOp, Align, Baseline, Blend, Buffer, Cap, Caps, 
 from .errors import (ConnectError, ConnectionLost, DaemonOutOfMemory, FatalError, InvalidValue,
                      LibraryError, MalformedRequest, OverLimit, ProtocolError, RasterdError,
                      RefusedError, StateRefused, UnknownRequest, VersionRefused, WaitTimeout)
-from .records import (Info, InputEvent, Pose, PowerEvent, Stats, TextExtents, TextStyle,
-                      Vertex)
+from .records import (Info, InputEvent, Pose, PowerEvent, ServerInfo, Stats, TextExtents,
+                      TextStyle, Vertex)
 
 __all__ = [
     "AA", "AccumOp", "Align", "Baseline", "Blend", "Buffer", "Cap", "Caps", "ConnectError",
@@ -29,7 +29,7 @@ __all__ = [
     "FillMethod", "FillRule", "Filter", "FloodMode", "Format", "Func", "Hinting", "Info",
     "InputEvent", "InvalidValue", "Join", "LibraryError", "MalformedRequest", "MaskOp",
     "OverLimit", "Pose", "PowerEvent", "PowerReason", "ProtocolError", "RasterdError", "Refusal",
-    "RefusedError", "StateRefused", "Stats", "StencilOp", "TexelFormat", "TextExtents",
+    "RefusedError", "ServerInfo", "StateRefused", "Stats", "StencilOp", "TexelFormat", "TextExtents",
     "TextStyle", "Time", "Topology", "UnknownRequest", "VersionRefused", "Vertex", "VertexAttr",
     "WaitTimeout", "Wrap",
 ]

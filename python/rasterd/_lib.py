@@ -58,6 +58,7 @@ PROTOTYPES = {
     "rd_motion": (_int, [_conn, _P(s.DPoint), _P(_u32), _u32, _P(s.Motion)]),
     "rd_flood": (_int, [_conn, _i32, _i32, _e, _u32, _u32, _u32]),
     "rd_stats": (_int, [_conn, _P(s.Stats)]),
+    "rd_server_info": (_int, [_conn, _P(s.ServerInfo)]),
     "rd_texture": (_int, [_conn, _u32, _u32, _u32, _e, _c.c_void_p, _u32]),
     "rd_texture_update": (_int, [_conn, _u32, _u32, _u32, _u32, _u32, _e, _c.c_void_p, _u32]),
     "rd_texture_memfd": (_int, [_conn, _u32, _u32, _u32, _e, _int, _u64, _u32]),

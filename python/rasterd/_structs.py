@@ -10,6 +10,7 @@ import ctypes
 c_enum = ctypes.c_int
 
 RD_MAX_ERROR_TEXT = 200
+RD_MAX_INFO_TEXT = 256
 RD_INPUT_NAME = 16
 
 
@@ -52,6 +53,12 @@ class Stats(ctypes.Structure):
                 ("stencil", ctypes.c_uint64), ("mask", ctypes.c_uint64),
                 ("accum", ctypes.c_uint64), ("texture_bytes", ctypes.c_uint64),
                 ("total", ctypes.c_uint64), ("limit", ctypes.c_uint64)]
+
+
+class ServerInfo(ctypes.Structure):
+    """struct rd_server_info"""
+    _fields_ = [(name, ctypes.c_char * (RD_MAX_INFO_TEXT + 1))
+                for name in ("version", "backend", "backends")]
 
 
 class Triangle(ctypes.Structure):
@@ -104,7 +111,7 @@ class TextExtents(ctypes.Structure):
 # C name of each mirror, for the layout test: struct rd_NAME.
 C_NAMES = {
     Point: "rd_point", DPoint: "rd_dpoint", Vertex: "rd_vertex", Pose: "rd_pose",
-    Motion: "rd_motion", Stats: "rd_stats", Triangle: "rd_triangle", Info: "rd_info",
+    Motion: "rd_motion", Stats: "rd_stats", ServerInfo: "rd_server_info", Triangle: "rd_triangle", Info: "rd_info",
     Error: "rd_error", Input: "rd_input", Power: "rd_power",
     TextStyle: "rd_text_style", TextExtents: "rd_text_extents",
 }

@@ -66,6 +66,7 @@ class Caps(enum.IntFlag):
     BUFFERS = 1 << 6
     PANEL = 1 << 7
     TEXT = 1 << 8
+    SERVER_INFO = 1 << 9
 
 
 class VertexAttr(enum.IntFlag):
@@ -216,6 +217,7 @@ class Hinting(enum.IntEnum):
 
 # Limits of rasterd.h.
 MAX_ERROR_TEXT = 200
+MAX_INFO_TEXT = 256
 DEFAULT_SOCKET = "/run/rasterd/rasterd.sock"
 CONNECT_TIMEOUT_MS = 5000
 EVENT_QUEUE = 256

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 """Drawing state and drawing calls of a Connection (rd_set_*, rd_clear ... rd_flood,
-rd_tessellate, rd_stats)."""
+rd_tessellate, rd_stats, rd_server_info)."""
 import ctypes
 
 from . import _args as a
@@ -8,7 +8,7 @@ from . import _structs as s
 from ._lib import free
 from .constants import (AA, AccumOp, Blend, Buffer, Cap, FillMethod, FillRule, FloodMode, Func,
                         Join, MaskOp, StencilOp, Time, Topology, VertexAttr)
-from .records import Pose, Stats, Vertex
+from .records import Pose, ServerInfo, Stats, Vertex
 
 
 class Drawing:
@@ -249,4 +249,12 @@ class Drawing:
         out = s.Stats()
         self._round_trip("stats", self._lib.rd_stats, ctypes.byref(out), errno_refusal=True)
         return Stats(*(getattr(out, f) for f, _ in s.Stats._fields_))
+
+    def server_info(self):
+        """The daemon's version, the backend it drives and the backends built in (a round trip)."""
+        out = s.ServerInfo()
+        self._round_trip("server_info", self._lib.rd_server_info, ctypes.byref(out),
+                         errno_refusal=True)
+        text = [getattr(out, f).decode("utf-8", "replace") for f, _ in s.ServerInfo._fields_]
+        return ServerInfo(text[0], text[1], tuple(text[2].split()))
 

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 """The plain records the calls take and give: what the daemon reports
-(Info, Stats, TextExtents, InputEvent, PowerEvent) and what a drawing call
+(Info, Stats, ServerInfo, TextExtents, InputEvent, PowerEvent) and what a drawing call
 is given beyond numbers (Vertex, Pose, TextStyle)."""
 from typing import NamedTuple, Optional, Tuple
 
@@ -34,6 +34,13 @@ class Stats(NamedTuple):
     texture_bytes: int
     total: int
     limit: int
+
+
+class ServerInfo(NamedTuple):
+    """What the daemon says of itself (struct rd_server_info)."""
+    version: str
+    backend: str           # the backend it drives, as its --backend spec said it
+    backends: Tuple[str, ...]  # the backends built into it
 
 
 class TextExtents(NamedTuple):

@@ -40,7 +40,7 @@ FLAGS = [(constants.Caps, "RD_CAPS_"), (constants.VertexAttr, "RD_VERTEX_"),
 VALUES = {"MAX_ERROR_TEXT": "RD_MAX_ERROR_TEXT", "CONNECT_TIMEOUT_MS": "RD_CONNECT_TIMEOUT_MS",
           "EVENT_QUEUE": "RD_EVENT_QUEUE", "BRIGHTNESS_NONE": "RD_BRIGHTNESS_NONE",
           "MAX_FONT_NAME": "RD_MAX_FONT_NAME", "MAX_FONT_BYTES": "RD_MAX_FONT_BYTES",
-          "MAX_TEXT": "RD_MAX_TEXT"}
+          "MAX_TEXT": "RD_MAX_TEXT", "MAX_INFO_TEXT": "RD_MAX_INFO_TEXT"}
 # Exported calls deliberately left out: the float32 twins of the _d calls,
 # which the binding uses for every coordinate (Python's floats are doubles).
 UNBOUND = {"rd_line", "rd_polyline", "rd_polygon", "rd_segments", "rd_polygons", "rd_rect"}
