@@ -13,21 +13,45 @@
 #include <stdint.h>
 #include <string.h>
 #include <wchar.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "raster.h"
 
 /* glibc's wmemset stores 32-bit words faster than a plain loop compiles to. */
 _Static_assert(sizeof(wchar_t) == sizeof(uint32_t), "wchar_t must be 32 bits");
 
-/* n copies of v. */
+/*
+ * Four pixels as one vector (GCC and clang extensions, SSE2 or NEON code),
+ * and the same pixels as the eight 16-bit lanes that blend_mul's halves are.
+ */
+typedef uint32_t blend_v4 __attribute__((vector_size(16)));
+typedef uint16_t blend_v8 __attribute__((vector_size(16)));
+
+/* Runs at least this long are stored by wmemset. */
+#define BLEND_FILL_LONG 24
+
+/*
+ * n copies of v: four a store, the last four overlapping the ones before
+ * when n is not a multiple of four; long runs by wmemset.
+ */
 static inline void blend_fill(uint32_t *d, size_t n, uint32_t v)
 {
-	if (n >= 16) {
+	blend_v4 q = (blend_v4){ 0 } + v;
+
+	if (n >= BLEND_FILL_LONG) {
 		wmemset((wchar_t *)d, (wchar_t)v, n);
 		return;
 	}
-	for (size_t i = 0; i < n; i++)
-		d[i] = v;
+	if (n < 4) {
+		for (size_t i = 0; i < n; i++)
+			d[i] = v;
+		return;
+	}
+	for (size_t i = 0; i + 4 < n; i += 4)
+		memcpy(d + i, &q, sizeof(q));
+	memcpy(d + n - 4, &q, sizeof(q));
 }
 
 /* Each byte of x times a / 255, correctly rounded for every input. */
@@ -55,46 +79,67 @@ static inline void blend_pixel(uint32_t *d, uint32_t src)
 	*d = ia ? src + blend_mul(*d, ia) : src;
 }
 
-/*
- * Four pixels as one vector (GCC and clang extensions, SSE2 or NEON code),
- * and the same pixels as the eight 16-bit lanes that blend_mul's halves are.
- */
-typedef uint32_t blend_v4 __attribute__((vector_size(16)));
-typedef uint16_t blend_v8 __attribute__((vector_size(16)));
+/* The high halves of the eight 16-bit products a b (one SSE2 instruction). */
+#ifdef __SSE2__
+static inline blend_v8 blend_mulhi8(blend_v8 a, blend_v8 b)
+{
+	return (blend_v8)_mm_mulhi_epu16((__m128i)a, (__m128i)b);
+}
+#else
+static inline blend_v8 blend_mulhi8(blend_v8 a, blend_v8 b)
+{
+	typedef uint32_t wide __attribute__((vector_size(32)));
+	wide p = __builtin_convertvector(a, wide) * __builtin_convertvector(b, wide);
+
+	return __builtin_convertvector(p >> 16, blend_v8);
+}
+#endif
 
 /*
  * blend_mul of four pixels by the factors a, one per 16-bit lane (each
- * pixel's factor in both its lanes): the products fit 16 bits.
+ * pixel's factor in both its lanes): the products fit 16 bits, and
+ * blend_mul's (t + (t >> 8)) >> 8 of t = x a + 128 is (t 257) >> 16 for
+ * every t below 2^16 (test_blend tries them all).
  */
 static inline blend_v4 blend_mul4(blend_v4 x, blend_v8 a)
 {
+	const blend_v8 k = (blend_v8){ 0 } + 257;
 	blend_v8 rb = ((blend_v8)x & 0xff) * a + 0x80;
 	blend_v8 ag = ((blend_v8)x >> 8) * a + 0x80;
 
-	rb = (rb + (rb >> 8)) >> 8;
-	ag = (ag + (ag >> 8)) & 0xff00;
-	return (blend_v4)(rb | ag);
+	return (blend_v4)(blend_mulhi8(rb, k) | blend_mulhi8(ag, k) << 8);
 }
 
-/* SRC_OVER of src onto n pixels; an opaque src is a plain store. */
+/*
+ * SRC_OVER of src onto n pixels; an opaque src is a plain store. Four
+ * pixels a step; the last four are blended before the others are written
+ * and stored after them, so where they overlap the steps before, both
+ * wrote the same values.
+ */
 static inline void blend_span(uint32_t *d, int32_t n, uint32_t src)
 {
 	uint32_t ia = 255 - (src >> 24);
+	blend_v8 a = (blend_v8){ 0 } + (uint16_t)ia;
+	blend_v4 v, last;
 	int32_t i = 0;
 
 	if (!ia) {
 		blend_fill(d, (size_t)(n > 0 ? n : 0), src);
 		return;
 	}
-	for (; i + 4 <= n; i += 4) {
-		blend_v4 v;
-
+	if (n < 4) {
+		for (; i < n; i++)
+			d[i] = src + blend_mul(d[i], ia);
+		return;
+	}
+	memcpy(&last, d + n - 4, sizeof(last));
+	last = blend_mul4(last, a) + src;
+	for (; i + 4 < n; i += 4) {
 		memcpy(&v, d + i, sizeof(v));
-		v = blend_mul4(v, (blend_v8){ 0 } + (uint16_t)ia) + src;
+		v = blend_mul4(v, a) + src;
 		memcpy(d + i, &v, sizeof(v));
 	}
-	for (; i < n; i++)
-		d[i] = src + blend_mul(d[i], ia);
+	memcpy(d + n - 4, &last, sizeof(last));
 }
 
 /* src scaled by coverage cov (0 .. 255). */

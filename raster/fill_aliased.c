@@ -1,11 +1,15 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * Aliased fill of any rings: an edge table sorted by first sample row and an
- * active edge list kept sorted by crossing. Each row's crossings are swept
+ * Aliased fill of any rings: an edge table sorted by first sample row and
+ * the active edges, kept sorted by crossing. Each row's crossings are swept
  * left to right accumulating the winding number, and runs that pass the
  * fill rule become spans [left crossing, right crossing): with the crossing
  * rounded up to the next pixel centre that is the top-left rule, so
  * polygons sharing an edge set each pixel along it exactly once.
+ *
+ * The active edges are the edges themselves (copied in as they start), so
+ * one pass over them per row sweeps the row, steps each edge to the next
+ * row and puts it back in order for that row.
  */
 #include <errno.h>
 #include <stdlib.h>
@@ -13,22 +17,22 @@
 #include "blend.h"
 #include "fill.h"
 
-/* An active edge: its crossing kept beside its index, for a compact sort. */
+/* An edge starting on the current row: its crossing beside its index, for a compact sort. */
 struct slot {
 	int32_t x;
 	uint32_t i;
 };
 
-/* Insertion sort by crossing: the order changes little from row to row. */
-static void sort_active(struct slot *act, uint32_t n)
+/* Insertion sort by crossing, stable. */
+static void sort_slots(struct slot *s, uint32_t n)
 {
 	for (uint32_t i = 1; i < n; i++) {
-		struct slot k = act[i];
+		struct slot k = s[i];
 		uint32_t j = i;
 
-		for (; j > 0 && act[j - 1].x > k.x; j--)
-			act[j] = act[j - 1];
-		act[j] = k;
+		for (; j > 0 && s[j - 1].x > k.x; j--)
+			s[j] = s[j - 1];
+		s[j] = k;
 	}
 }
 
@@ -41,58 +45,68 @@ static int slot_cmp(const void *a, const void *b)
 
 /*
  * Merges the k edges starting on this row, staged in add[], into the sorted
- * act[0, na). Sorting the newcomers first keeps a row with many of them
- * O(k log k + na) rather than O(k na) by insertion. Backwards, so a write
- * (at i + j - 1 >= i) never lands on an active edge not yet read.
+ * act[0, na), after any active edge of the same crossing. Sorting the
+ * newcomers first keeps a row with many of them O(k log k + na) rather
+ * than O(k na) by insertion. Backwards, so a write (at i + j - 1 >= i)
+ * never lands on an active edge not yet read.
  */
-static uint32_t merge_starting(struct slot *act, uint32_t na, struct slot *add, uint32_t k)
+static uint32_t merge_starting(struct scan_edge *act, uint32_t na, const struct scan_edge *e,
+			       struct slot *add, uint32_t k)
 {
 	uint32_t i = na, j = k, out = na + k;
 
 	if (k > 16)
 		qsort(add, k, sizeof(*add), slot_cmp);
 	else
-		sort_active(add, k);
+		sort_slots(add, k);
 	while (j > 0) {
 		if (i > 0 && act[i - 1].x > add[j - 1].x)
 			act[--out] = act[--i];
 		else
-			act[--out] = add[--j];
+			act[--out] = e[add[--j].i];
 	}
 	return na + k;
 }
 
-/* Blends the runs of row y whose winding number passes the rule. */
-static void sweep_row(const struct paint *p, const struct scan_edge *e,
-		      const struct slot *act, uint32_t n, int32_t y)
+/* Puts a after the sorted act[0, n) and moves it left past those of a larger crossing. */
+static void keep_sorted(struct scan_edge *act, uint32_t n, const struct scan_edge *a)
 {
-	uint32_t *row = paint_row(p, y);
-	int32_t w = 0, x = 0;
+	uint32_t j = n;
 
-	for (uint32_t i = 0; i < n; i++) {
-		bool was = paint_inside(p, w);
-
-		w += e[act[i].i].dir;
-		if (was == paint_inside(p, w))
-			continue;
-		if (was && act[i].x > x)
-			blend_op_span(row + x, act[i].x - x, p->color, 255, p->op);
-		x = act[i].x;
-	}
+	for (; j > 0 && act[j - 1].x > a->x; j--)
+		act[j] = act[j - 1];
+	act[j] = *a;
 }
 
-/* Steps the active edges to row y + 1, dropping those that end. */
-static uint32_t step_active(struct scan_edge *e, struct slot *act, uint32_t n, int32_t y)
+/*
+ * Row y: blends the runs whose winding number passes the rule, and steps
+ * each edge on to row y + 1 once it has been swept, dropping those that
+ * end and sorting the rest for that row by insertion (stable, as the
+ * crossings change order little from row to row, and not at all where no
+ * edges cross). Edge i is read before anything is written at keep <= i.
+ * Returns how many edges stay.
+ */
+static uint32_t sweep_row(const struct paint *p, struct scan_edge *act, uint32_t n, int32_t y)
 {
+	uint32_t *row = paint_row(p, y);
+	int32_t rule = p->evenodd ? 1 : -1;	/* inside: w & rule != 0 */
+	int32_t w = 0, x = 0;
 	uint32_t keep = 0;
 
 	for (uint32_t i = 0; i < n; i++) {
-		struct scan_edge *a = &e[act[i].i];
+		struct scan_edge a = act[i];
+		bool was = w & rule;
 
-		if (a->row_end <= y + 1)
+		w += a.dir;
+		if (was != (bool)(w & rule)) {
+			if (was && a.x > x)
+				blend_op_span(row + x, a.x - x, p->color, 255, p->op);
+			x = a.x;
+		}
+		if (a.row_end <= y + 1)
 			continue;
-		scan_edge_step(a);
-		act[keep++] = (struct slot){ a->x, act[i].i };
+		scan_edge_step(&a);
+		keep_sorted(act, keep++, &a);
 	}
 	return keep;
 }
@@ -115,7 +129,7 @@ static uint32_t build_edges(const struct rings *r, struct scan_edge *e)
 
 int fill_aliased(struct raster_ctx *ctx, const struct rings *r, const struct paint *p)
 {
-	if (raster_buf_reserve(&ctx->edges, (size_t)r->npts * sizeof(struct scan_edge)))
+	if (raster_buf_reserve(&ctx->edges, 2 * (size_t)r->npts * sizeof(struct scan_edge)))
 		return raster_mem_error(&ctx->mem);
 
 	struct scan_edge *e = ctx->edges.data;
@@ -128,24 +142,23 @@ int fill_aliased(struct raster_ctx *ctx, const struct rings *r, const struct pai
 	}
 	if (!n)
 		return 0;
-	if (raster_buf_reserve(&ctx->order, (5 * (size_t)n + (size_t)(row1 - row0) + 1) *
+	if (raster_buf_reserve(&ctx->order, (3 * (size_t)n + (size_t)(row1 - row0) + 1) *
 				sizeof(uint32_t)))
 		return raster_mem_error(&ctx->mem);
 
+	struct scan_edge *act = e + n;
 	uint32_t *order = ctx->order.data, *starts = order + n;
-	struct slot *act = (struct slot *)(starts + (row1 - row0) + 1), *add = act + n;
+	struct slot *add = (struct slot *)(starts + (row1 - row0) + 1);
 	uint32_t na = 0;
 
 	scan_order(order, starts, e, sizeof(*e), n, row0, row1 - row0);
 	for (int32_t y = row0; y < row1; y++) {
 		uint32_t k0 = starts[y - row0], k = starts[y - row0 + 1] - k0;
 
-		sort_active(act, na);
 		for (uint32_t m = 0; m < k; m++)
 			add[m] = (struct slot){ e[order[k0 + m]].x, order[k0 + m] };
-		na = merge_starting(act, na, add, k);
-		sweep_row(p, e, act, na, y);
-		na = step_active(e, act, na, y);
+		na = merge_starting(act, na, e, add, k);
+		na = sweep_row(p, act, na, y);
 	}
 	return 0;
 }
