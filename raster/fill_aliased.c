@@ -68,14 +68,15 @@ static uint32_t merge_starting(struct scan_edge *act, uint32_t na, const struct 
 	return na + k;
 }
 
-/* Puts a after the sorted act[0, n) and moves it left past those of a larger crossing. */
-static void keep_sorted(struct scan_edge *act, uint32_t n, const struct scan_edge *a)
+/* Moves act[n] left past the edges of act[0, n) of a larger crossing. */
+static void sift_left(struct scan_edge *act, uint32_t n)
 {
+	struct scan_edge a = act[n];
 	uint32_t j = n;
 
-	for (; j > 0 && act[j - 1].x > a->x; j--)
+	for (; j > 0 && act[j - 1].x > a.x; j--)
 		act[j] = act[j - 1];
-	act[j] = *a;
+	act[j] = a;
 }
 
 /*
@@ -83,8 +84,9 @@ static void keep_sorted(struct scan_edge *act, uint32_t n, const struct scan_edg
  * each edge on to row y + 1 once it has been swept, dropping those that
  * end and sorting the rest for that row by insertion (stable, as the
  * crossings change order little from row to row, and not at all where no
- * edges cross). Edge i is read before anything is written at keep <= i.
- * Returns how many edges stay.
+ * edges cross). An edge is moved to keep <= i before it is stepped, so
+ * that the usual edge, still in order, is stepped in place and never
+ * copied. Returns how many edges stay.
  */
 static uint32_t sweep_row(const struct paint *p, struct scan_edge *act, uint32_t n, int32_t y)
 {
@@ -94,19 +96,23 @@ static uint32_t sweep_row(const struct paint *p, struct scan_edge *act, uint32_t
 	uint32_t keep = 0;
 
 	for (uint32_t i = 0; i < n; i++) {
-		struct scan_edge a = act[i];
+		const struct scan_edge *a = &act[i];
 		bool was = w & rule;
 
-		w += a.dir;
+		w += a->dir;
 		if (was != (bool)(w & rule)) {
-			if (was && a.x > x)
-				blend_op_span(row + x, a.x - x, p->color, 255, p->op);
-			x = a.x;
+			if (was && a->x > x)
+				blend_op_span(row + x, a->x - x, p->color, 255, p->op);
+			x = a->x;
 		}
-		if (a.row_end <= y + 1)
+		if (a->row_end <= y + 1)
 			continue;
-		scan_edge_step(&a);
-		keep_sorted(act, keep++, &a);
+		if (keep != i)
+			act[keep] = *a;
+		scan_edge_step(&act[keep]);
+		if (keep && act[keep - 1].x > act[keep].x)
+			sift_left(act, keep);
+		keep++;
 	}
 	return keep;
 }
