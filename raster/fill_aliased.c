@@ -92,11 +92,10 @@ static uint32_t sweep_row(const struct paint *p, struct scan_edge *act, uint32_t
 {
 	uint32_t *row = paint_row(p, y);
 	int32_t rule = p->evenodd ? 1 : -1;	/* inside: w & rule != 0 */
-	int32_t w = 0, x = 0;
-	uint32_t keep = 0;
+	int32_t w = 0, x = 0, last = INT32_MIN;	/* last: the crossing of out[-1] */
+	struct scan_edge *out = act;
 
-	for (uint32_t i = 0; i < n; i++) {
-		const struct scan_edge *a = &act[i];
+	for (struct scan_edge *a = act; a < act + n; a++) {
 		bool was = w & rule;
 
 		w += a->dir;
@@ -107,14 +106,16 @@ static uint32_t sweep_row(const struct paint *p, struct scan_edge *act, uint32_t
 		}
 		if (a->row_end <= y + 1)
 			continue;
-		if (keep != i)
-			act[keep] = *a;
-		scan_edge_step(&act[keep]);
-		if (keep && act[keep - 1].x > act[keep].x)
-			sift_left(act, keep);
-		keep++;
+		if (out != a)
+			*out = *a;
+		scan_edge_step(out);
+		if (out->x < last)
+			sift_left(act, (uint32_t)(out - act));
+		else
+			last = out->x;
+		out++;
 	}
-	return keep;
+	return (uint32_t)(out - act);
 }
 
 /* Builds the edges of all rings; returns how many cover a sample row. */
