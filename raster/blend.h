@@ -111,22 +111,18 @@ static inline blend_v4 blend_mul4(blend_v4 x, blend_v8 a)
 }
 
 /*
- * SRC_OVER of src onto n pixels; an opaque src is a plain store. Four
- * pixels a step; the last four are blended before the others are written
- * and stored after them, so where they overlap the steps before, both
- * wrote the same values.
+ * SRC_OVER of a translucent src (alpha below 255) onto n pixels, four a
+ * step; the last four are blended before the others are written and
+ * stored after them, so where they overlap the steps before, both wrote
+ * the same values.
  */
-static inline void blend_span(uint32_t *d, int32_t n, uint32_t src)
+static inline void blend_span4(uint32_t *d, int32_t n, uint32_t src)
 {
 	uint32_t ia = 255 - (src >> 24);
 	blend_v8 a = (blend_v8){ 0 } + (uint16_t)ia;
 	blend_v4 v, last;
 	int32_t i = 0;
 
-	if (!ia) {
-		blend_fill(d, (size_t)(n > 0 ? n : 0), src);
-		return;
-	}
 	if (n < 4) {
 		for (; i < n; i++)
 			d[i] = src + blend_mul(d[i], ia);
@@ -140,6 +136,26 @@ static inline void blend_span(uint32_t *d, int32_t n, uint32_t src)
 		memcpy(d + i, &v, sizeof(v));
 	}
 	memcpy(d + n - 4, &last, sizeof(last));
+}
+
+/* Runs at least this long are blended by blend_span_long. */
+#define BLEND_SPAN_LONG 32
+
+/*
+ * blend_span4 of n >= BLEND_SPAN_LONG pixels, bit for bit, eight pixels a
+ * step where the CPU has AVX2 (blend_span.c).
+ */
+void blend_span_long(uint32_t *d, int32_t n, uint32_t src);
+
+/* SRC_OVER of src onto n pixels; an opaque src is a plain store. */
+static inline void blend_span(uint32_t *d, int32_t n, uint32_t src)
+{
+	if (src >> 24 == 255)
+		blend_fill(d, (size_t)(n > 0 ? n : 0), src);
+	else if (n >= BLEND_SPAN_LONG)
+		blend_span_long(d, n, src);
+	else
+		blend_span4(d, n, src);
 }
 
 /* src scaled by coverage cov (0 .. 255). */

@@ -286,6 +286,61 @@ static void test_src_over_helpers_equal_blend_pixel(void)
 	CHECK(bad == 0, "%d SRC_OVER helpers or spans differ from blend_pixel", bad);
 }
 
+/* blend_mul4 is blend_mul in every lane, for every channel value and factor. */
+static void test_mul4_equals_mul_exhaustively(void)
+{
+	int bad = 0;
+
+	for (uint32_t a = 0; a < 256; a++) {
+		for (uint32_t x = 0; x < 256; x += 4) {
+			/* four pixels, each channel a different value x .. x + 3 */
+			uint32_t in[4], out[4];
+			blend_v4 v;
+
+			for (uint32_t k = 0; k < 4; k++)
+				in[k] = (x + k) * 0x01010101u ^ (k << 8 | k << 24);
+			memcpy(&v, in, sizeof(v));
+			v = blend_mul4(v, (blend_v8){ 0 } + (uint16_t)a);
+			memcpy(out, &v, sizeof(v));
+			for (uint32_t k = 0; k < 4; k++)
+				bad += out[k] != blend_mul(in[k], a);
+		}
+	}
+	CHECK(bad == 0, "%d pixels of blend_mul4 differ from blend_mul", bad);
+}
+
+/*
+ * Runs of every length to 300 at every alignment: blend_fill is n stores
+ * of the colour and touches nothing else; blend_span of a translucent
+ * colour (four pixels a step, the last four overlapping; eight a step
+ * past BLEND_SPAN_LONG where the CPU has AVX2) is blend_pixel of each.
+ */
+static void test_long_runs_equal_their_pixels(void)
+{
+	enum { MAX = 300, PAD = 8 };
+	static uint32_t d[MAX + 2 * PAD], e[MAX + 2 * PAD];
+	int bad = 0;
+
+	for (int32_t n = 0; n <= MAX; n++) {
+		for (int32_t at = 0; at < 4; at++) {
+			uint32_t s = rnd_premul() & 0xfeffffffu, v = rnd32();
+
+			s = s >> 24 ? s : s | 0x01000000u; /* translucent, not transparent */
+			for (int k = 0; k < MAX + 2 * PAD; k++)
+				d[k] = e[k] = rnd_premul();
+			blend_span(d + PAD + at, n, s);
+			for (int k = 0; k < n; k++)
+				blend_pixel(&e[PAD + at + k], s);
+			bad += memcmp(d, e, sizeof(d)) != 0;
+			blend_fill(d + PAD + at, (size_t)n, v);
+			for (int k = 0; k < n; k++)
+				e[PAD + at + k] = v;
+			bad += memcmp(d, e, sizeof(d)) != 0;
+		}
+	}
+	CHECK(bad == 0, "%d runs differ from their pixels one by one", bad);
+}
+
 /* ---- drawing ---- */
 
 /* A W x H image of random premultiplied pixels, the stride's columns too. */
@@ -1125,6 +1180,8 @@ int main(void)
 	RUN(test_operators_match_double_reference);
 	RUN(test_non_premultiplied_destination_stays_in_bytes);
 	RUN(test_src_over_helpers_equal_blend_pixel);
+	RUN(test_mul4_equals_mul_exhaustively);
+	RUN(test_long_runs_equal_their_pixels);
 	RUN(test_solid_pixels_over_varied_destination);
 	RUN(test_edge_pixels_take_their_coverage);
 	RUN(test_polygons_every_mode_take_the_operator);

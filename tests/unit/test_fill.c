@@ -16,6 +16,7 @@
 #include "../check.h"
 #include "../image.h"
 #include "../oracle/oracle.h"
+#include "blend.h"
 #include "fill.h"
 #include "raster.h"
 
@@ -356,6 +357,88 @@ static void test_aliased_matches_centre_oracle(void)
 		img_free(&im);
 	}
 	CHECK(bad == 0, "%d of %d pixels differ from the centre oracle", bad, checked);
+}
+
+/* Vertex i of the kth attacking polygon on a w x h surface (see below). */
+static struct raster_point attack_point(int k, uint32_t i, int w, int h)
+{
+	double x = rnd_in(-40, w + 40), y = rnd_in(-40, h + 40);
+
+	switch (k % 4) {
+	case 1: /* near-horizontal edges: ys within a few 1/256 px of a row's centre */
+		y = floor(y) + 0.5 + rnd_in(-0.02, 0.02);
+		break;
+	case 2: /* slivers: every other vertex far away, huge coordinates */
+		if (i % 2)
+			x = rnd_in(-1e9, 1e9), y = rnd_in(-1e9, 1e9);
+		break;
+	case 3: /* on the 1/2 px grid: centres exactly on edges, vertical and shared ys */
+		x = floor(x * 2) / 2, y = floor(y * 2) / 2;
+		break;
+	}
+	return (struct raster_point){ x, y };
+}
+
+/*
+ * Large random polygons (self-intersecting, so edges cross and swap
+ * places between rows; long, short and empty spans; near-horizontal,
+ * huge and grid-aligned edges; both rules) against the centre oracle, and
+ * the same fill in translucent colours (the SRC_OVER span paths, short
+ * and long) equal to blend_pixel of the colour exactly on the pixels the
+ * opaque fill set, over a varied background, and nowhere else.
+ */
+static void test_aliased_large_polygons_and_spans(void)
+{
+	const int w = 256, h = 160;
+	const uint32_t colors[] = { 0x80e05020u, 0x01ffffffu, 0xfe102030u };
+	int bad = 0, off = 0, checked = 0;
+
+	for (int k = 0; k < 24; k++) {
+		struct raster_point p[120];
+		uint32_t n = 3 + (uint32_t)(k * 37 % 118);
+		enum raster_fill_rule rule = k & 1 ? RASTER_FILL_EVEN_ODD : RASTER_FILL_NONZERO;
+		struct img im = img_new(w, h, 0);
+		struct oracle_mask *m = oracle_mask_create(w, h);
+		struct oracle_pt *o;
+
+		for (uint32_t i = 0; i < n; i++)
+			p[i] = attack_point(k, i, w, h);
+		o = to_oracle(p, n);
+		CHECK(fill(&im, p, &n, 1, RASTER_AA_NONE, rule, WHITE) == 0, "fill");
+		CHECK(oracle_centres(m, o, &n, 1, rule == RASTER_FILL_EVEN_ODD ? ORACLE_EVEN_ODD
+										: ORACLE_NONZERO) == 0,
+		      "oracle");
+		bad += centre_mismatches(&im, m);
+		checked += w * h;
+		for (size_t c = 0; c < sizeof(colors) / sizeof(colors[0]); c++) {
+			struct img t = img_new(w, h, 0), bg = img_new(w, h, 0);
+			uint32_t s = blend_premultiply(colors[c]);
+
+			for (int y = 0; y < h; y++)
+				for (int x = 0; x < w; x++) {
+					uint32_t a = (uint32_t)(rnd() * 256);
+
+					t.px[y * t.s.stride + x] = bg.px[y * bg.s.stride + x] =
+						blend_mul((uint32_t)(rnd() * 4294967296.0) | 0xff000000u, a);
+				}
+			CHECK(fill(&t, p, &n, 1, RASTER_AA_NONE, rule, colors[c]) == 0, "fill");
+			for (int y = 0; y < h; y++)
+				for (int x = 0; x < w; x++) {
+					uint32_t want = px(&bg, x, y);
+
+					if (px(&im, x, y))
+						blend_pixel(&want, s);
+					off += px(&t, x, y) != want;
+				}
+			img_free(&t);
+			img_free(&bg);
+		}
+		free(o);
+		oracle_mask_destroy(m);
+		img_free(&im);
+	}
+	CHECK(bad == 0, "%d of %d pixels differ from the centre oracle", bad, checked);
+	CHECK(off == 0, "%d translucent pixels differ from blend_pixel on the opaque fill", off);
 }
 
 /* Rings through the internal clip step, as the dispatcher sees them. */
@@ -1031,6 +1114,7 @@ int main(void)
 	RUN(test_exact_winding_2_even_odd_hole);
 	RUN(test_exact_overlapping_contours);
 	RUN(test_aliased_matches_centre_oracle);
+	RUN(test_aliased_large_polygons_and_spans);
 	RUN(test_convex_walk_equals_edge_table);
 	RUN(test_mesh_sets_every_pixel_once);
 	RUN(test_fan_equals_polygon);
