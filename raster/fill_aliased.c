@@ -88,17 +88,18 @@ static void sift_left(struct scan_edge *act, uint32_t n)
  * that the usual edge, still in order, is stepped in place and never
  * copied. Returns how many edges stay.
  */
-static uint32_t sweep_row(const struct paint *p, struct scan_edge *act, uint32_t n, int32_t y)
+static inline __attribute__((always_inline)) uint32_t
+sweep_row(const struct paint *p, struct scan_edge *act, uint32_t n, int32_t y, bool evenodd)
 {
 	uint32_t *row = paint_row(p, y);
-	int32_t rule = p->evenodd ? 1 : -1;	/* inside: w & rule != 0 */
+	int32_t rule = evenodd ? 1 : -1;	/* inside: w & rule != 0 */
 	int32_t w = 0, x = 0, last = INT32_MIN;	/* last: the crossing of out[-1] */
 	struct scan_edge *out = act;
 
 	for (struct scan_edge *a = act; a < act + n; a++) {
 		bool was = w & rule;
 
-		w += a->dir;
+		w = evenodd ? w ^ 1 : w + a->dir;
 		if (was != (bool)(w & rule)) {
 			if (was && a->x > x)
 				blend_op_span(row + x, a->x - x, p->color, 255, p->op);
@@ -165,7 +166,10 @@ int fill_aliased(struct raster_ctx *ctx, const struct rings *r, const struct pai
 		for (uint32_t m = 0; m < k; m++)
 			add[m] = (struct slot){ e[order[k0 + m]].x, order[k0 + m] };
 		na = merge_starting(act, na, e, add, k);
-		na = sweep_row(p, act, na, y);
+		if (p->evenodd)
+			na = sweep_row(p, act, na, y, true);
+		else
+			na = sweep_row(p, act, na, y, false);
 	}
 	return 0;
 }
