@@ -33,25 +33,38 @@ typedef uint16_t blend_v8 __attribute__((vector_size(16)));
 #define BLEND_FILL_LONG 24
 
 /*
- * n copies of v: four a store, the last four overlapping the ones before
- * when n is not a multiple of four; long runs by wmemset.
+ * n copies of v: short runs by a few stores that may overlap (two of 2,
+ * of 4 or of 8 pixels, so that the run's length decides one branch and no
+ * loop), long runs by wmemset.
  */
 static inline void blend_fill(uint32_t *d, size_t n, uint32_t v)
 {
 	blend_v4 q = (blend_v4){ 0 } + v;
+	uint64_t v2 = (uint64_t)v << 32 | v;
 
 	if (n >= BLEND_FILL_LONG) {
 		wmemset((wchar_t *)d, (wchar_t)v, n);
-		return;
+	} else if (n >= 16) {
+		memcpy(d, &q, sizeof(q));
+		memcpy(d + 4, &q, sizeof(q));
+		memcpy(d + 8, &q, sizeof(q));
+		memcpy(d + 12, &q, sizeof(q));
+		memcpy(d + n - 8, &q, sizeof(q));
+		memcpy(d + n - 4, &q, sizeof(q));
+	} else if (n >= 8) {
+		memcpy(d, &q, sizeof(q));
+		memcpy(d + 4, &q, sizeof(q));
+		memcpy(d + n - 8, &q, sizeof(q));
+		memcpy(d + n - 4, &q, sizeof(q));
+	} else if (n >= 4) {
+		memcpy(d, &q, sizeof(q));
+		memcpy(d + n - 4, &q, sizeof(q));
+	} else if (n >= 2) {
+		memcpy(d, &v2, sizeof(v2));
+		memcpy(d + n - 2, &v2, sizeof(v2));
+	} else if (n) {
+		*d = v;
 	}
-	if (n < 4) {
-		for (size_t i = 0; i < n; i++)
-			d[i] = v;
-		return;
-	}
-	for (size_t i = 0; i + 4 < n; i += 4)
-		memcpy(d + i, &q, sizeof(q));
-	memcpy(d + n - 4, &q, sizeof(q));
 }
 
 /* Each byte of x times a / 255, correctly rounded for every input. */
