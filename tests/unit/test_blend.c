@@ -313,12 +313,13 @@ static void test_mul4_equals_mul_exhaustively(void)
  * Runs of every length to 300 at every alignment: blend_fill is n stores
  * of the colour and touches nothing else; blend_span of a translucent
  * colour (four pixels a step, the last four overlapping; eight a step
- * past BLEND_SPAN_LONG where the CPU has AVX2) is blend_pixel of each.
+ * past BLEND_SPAN_LONG where the CPU has AVX2) is blend_pixel of each, and
+ * so is blend_span4 at every length, the long runs' path without AVX2.
  */
 static void test_long_runs_equal_their_pixels(void)
 {
 	enum { MAX = 300, PAD = 8 };
-	static uint32_t d[MAX + 2 * PAD], e[MAX + 2 * PAD];
+	static uint32_t d[MAX + 2 * PAD], e[MAX + 2 * PAD], f[MAX + 2 * PAD];
 	int bad = 0;
 
 	for (int32_t n = 0; n <= MAX; n++) {
@@ -328,10 +329,13 @@ static void test_long_runs_equal_their_pixels(void)
 			s = s >> 24 ? s : s | 0x01000000u; /* translucent, not transparent */
 			for (int k = 0; k < MAX + 2 * PAD; k++)
 				d[k] = e[k] = rnd_premul();
+			memcpy(f, d, sizeof(f));
 			blend_span(d + PAD + at, n, s);
+			blend_span4(f + PAD + at, n, s); /* the path without AVX2 */
 			for (int k = 0; k < n; k++)
 				blend_pixel(&e[PAD + at + k], s);
 			bad += memcmp(d, e, sizeof(d)) != 0;
+			bad += memcmp(f, e, sizeof(f)) != 0;
 			blend_fill(d + PAD + at, (size_t)n, v);
 			for (int k = 0; k < n; k++)
 				e[PAD + at + k] = v;
