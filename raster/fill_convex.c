@@ -33,13 +33,17 @@ static bool chain_next(struct chain *c)
 	return false;
 }
 
-/* True when the ring changes vertical direction exactly twice; *top gets its top vertex. */
+/*
+ * True when the ring changes vertical direction exactly twice; *top gets
+ * its top vertex. Stops at the third change along the ring (a ring that
+ * is not monotone, such as a star, is told apart early).
+ */
 static bool ring_monotone(const struct fix_point *v, uint32_t n, uint32_t *top)
 {
 	int changes = 0, first = 0, last = 0;
 
 	*top = 0;
-	for (uint32_t i = 0; i < n; i++) {
+	for (uint32_t i = 0; i < n && changes <= 2; i++) {
 		int32_t dy = v[i + 1 < n ? i + 1 : 0].y - v[i].y;
 
 		if (v[i].y < v[*top].y)
