@@ -115,7 +115,13 @@ walk64_op(const struct frame *f, const struct run *run, int64_t r, int64_t du, i
 	}
 }
 
-static void walk64(const struct frame *f, const struct run *run, int64_t r, int64_t du, int64_t dv)
+/*
+ * Aligned to 64 bytes so that the loop's place in the CPU's fetch windows
+ * does not move with the code linked before it: at 16 mod 64 the aliased
+ * lines of the compare part ran 25-35 % slower on the same instructions.
+ */
+static __attribute__((aligned(64))) void walk64(const struct frame *f, const struct run *run,
+						int64_t r, int64_t du, int64_t dv)
 {
 	if (f->op == RASTER_BLEND_SRC_OVER)
 		walk64_op(f, run, r, du, dv, RASTER_BLEND_SRC_OVER);
