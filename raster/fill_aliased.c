@@ -84,9 +84,11 @@ static void sift_left(struct scan_edge *act, uint32_t n)
  * each edge on to row y + 1 once it has been swept, dropping those that
  * end and sorting the rest for that row by insertion (stable, as the
  * crossings change order little from row to row, and not at all where no
- * edges cross). An edge is moved to keep <= i before it is stepped, so
+ * edges cross). An edge is moved to out <= a before it is stepped, so
  * that the usual edge, still in order, is stepped in place and never
- * copied. Returns how many edges stay.
+ * copied. evenodd is a constant at each call, so each rule has its own
+ * loop (under even-odd w is the parity alone). Returns how many edges
+ * stay.
  */
 static inline __attribute__((always_inline)) uint32_t
 sweep_row(const struct paint *p, struct scan_edge *act, uint32_t n, int32_t y, bool evenodd)
