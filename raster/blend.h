@@ -13,21 +13,58 @@
 #include <stdint.h>
 #include <string.h>
 #include <wchar.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "raster.h"
 
 /* glibc's wmemset stores 32-bit words faster than a plain loop compiles to. */
 _Static_assert(sizeof(wchar_t) == sizeof(uint32_t), "wchar_t must be 32 bits");
 
-/* n copies of v. */
+/*
+ * Four pixels as one vector (GCC and clang extensions, SSE2 or NEON code),
+ * and the same pixels as the eight 16-bit lanes that blend_mul's halves are.
+ */
+typedef uint32_t blend_v4 __attribute__((vector_size(16)));
+typedef uint16_t blend_v8 __attribute__((vector_size(16)));
+
+/* Runs at least this long are stored by wmemset. */
+#define BLEND_FILL_LONG 24
+
+/*
+ * n copies of v: short runs by a few stores that may overlap (two of 2,
+ * of 4 or of 8 pixels, so that the run's length decides one branch and no
+ * loop), long runs by wmemset.
+ */
 static inline void blend_fill(uint32_t *d, size_t n, uint32_t v)
 {
-	if (n >= 16) {
+	blend_v4 q = (blend_v4){ 0 } + v;
+	uint64_t v2 = (uint64_t)v << 32 | v;
+
+	if (n >= BLEND_FILL_LONG) {
 		wmemset((wchar_t *)d, (wchar_t)v, n);
-		return;
+	} else if (n >= 16) {
+		memcpy(d, &q, sizeof(q));
+		memcpy(d + 4, &q, sizeof(q));
+		memcpy(d + 8, &q, sizeof(q));
+		memcpy(d + 12, &q, sizeof(q));
+		memcpy(d + n - 8, &q, sizeof(q));
+		memcpy(d + n - 4, &q, sizeof(q));
+	} else if (n >= 8) {
+		memcpy(d, &q, sizeof(q));
+		memcpy(d + 4, &q, sizeof(q));
+		memcpy(d + n - 8, &q, sizeof(q));
+		memcpy(d + n - 4, &q, sizeof(q));
+	} else if (n >= 4) {
+		memcpy(d, &q, sizeof(q));
+		memcpy(d + n - 4, &q, sizeof(q));
+	} else if (n >= 2) {
+		memcpy(d, &v2, sizeof(v2));
+		memcpy(d + n - 2, &v2, sizeof(v2));
+	} else if (n) {
+		*d = v;
 	}
-	for (size_t i = 0; i < n; i++)
-		d[i] = v;
 }
 
 /* Each byte of x times a / 255, correctly rounded for every input. */
@@ -55,46 +92,83 @@ static inline void blend_pixel(uint32_t *d, uint32_t src)
 	*d = ia ? src + blend_mul(*d, ia) : src;
 }
 
-/*
- * Four pixels as one vector (GCC and clang extensions, SSE2 or NEON code),
- * and the same pixels as the eight 16-bit lanes that blend_mul's halves are.
- */
-typedef uint32_t blend_v4 __attribute__((vector_size(16)));
-typedef uint16_t blend_v8 __attribute__((vector_size(16)));
+/* The high halves of the eight 16-bit products a b (one SSE2 instruction). */
+#ifdef __SSE2__
+static inline blend_v8 blend_mulhi8(blend_v8 a, blend_v8 b)
+{
+	return (blend_v8)_mm_mulhi_epu16((__m128i)a, (__m128i)b);
+}
+#else
+static inline blend_v8 blend_mulhi8(blend_v8 a, blend_v8 b)
+{
+	typedef uint32_t wide __attribute__((vector_size(32)));
+	wide p = __builtin_convertvector(a, wide) * __builtin_convertvector(b, wide);
+
+	return __builtin_convertvector(p >> 16, blend_v8);
+}
+#endif
 
 /*
  * blend_mul of four pixels by the factors a, one per 16-bit lane (each
- * pixel's factor in both its lanes): the products fit 16 bits.
+ * pixel's factor in both its lanes): the products fit 16 bits, and
+ * blend_mul's (t + (t >> 8)) >> 8 of t = x a + 128 is (t 257) >> 16 for
+ * every t below 2^16 (test_blend tries them all).
  */
 static inline blend_v4 blend_mul4(blend_v4 x, blend_v8 a)
 {
+	const blend_v8 k = (blend_v8){ 0 } + 257;
 	blend_v8 rb = ((blend_v8)x & 0xff) * a + 0x80;
 	blend_v8 ag = ((blend_v8)x >> 8) * a + 0x80;
 
-	rb = (rb + (rb >> 8)) >> 8;
-	ag = (ag + (ag >> 8)) & 0xff00;
-	return (blend_v4)(rb | ag);
+	return (blend_v4)(blend_mulhi8(rb, k) | blend_mulhi8(ag, k) << 8);
 }
+
+/*
+ * SRC_OVER of a translucent src (alpha below 255) onto n pixels, four a
+ * step; the last four are blended before the others are written and
+ * stored after them, so where they overlap the steps before, both wrote
+ * the same values.
+ */
+static inline void blend_span4(uint32_t *d, int32_t n, uint32_t src)
+{
+	uint32_t ia = 255 - (src >> 24);
+	blend_v8 a = (blend_v8){ 0 } + (uint16_t)ia;
+	blend_v4 v, last;
+	int32_t i = 0;
+
+	if (n < 4) {
+		for (; i < n; i++)
+			d[i] = src + blend_mul(d[i], ia);
+		return;
+	}
+	memcpy(&last, d + n - 4, sizeof(last));
+	last = blend_mul4(last, a) + src;
+	for (; i + 4 < n; i += 4) {
+		memcpy(&v, d + i, sizeof(v));
+		v = blend_mul4(v, a) + src;
+		memcpy(d + i, &v, sizeof(v));
+	}
+	memcpy(d + n - 4, &last, sizeof(last));
+}
+
+/* Runs at least this long are blended by blend_span_long. */
+#define BLEND_SPAN_LONG 32
+
+/*
+ * blend_span4 of n >= BLEND_SPAN_LONG pixels, bit for bit, eight pixels a
+ * step where the CPU has AVX2 (blend_span.c).
+ */
+void blend_span_long(uint32_t *d, int32_t n, uint32_t src);
 
 /* SRC_OVER of src onto n pixels; an opaque src is a plain store. */
 static inline void blend_span(uint32_t *d, int32_t n, uint32_t src)
 {
-	uint32_t ia = 255 - (src >> 24);
-	int32_t i = 0;
-
-	if (!ia) {
+	if (src >> 24 == 255)
 		blend_fill(d, (size_t)(n > 0 ? n : 0), src);
-		return;
-	}
-	for (; i + 4 <= n; i += 4) {
-		blend_v4 v;
-
-		memcpy(&v, d + i, sizeof(v));
-		v = blend_mul4(v, (blend_v8){ 0 } + (uint16_t)ia) + src;
-		memcpy(d + i, &v, sizeof(v));
-	}
-	for (; i < n; i++)
-		d[i] = src + blend_mul(d[i], ia);
+	else if (n >= BLEND_SPAN_LONG)
+		blend_span_long(d, n, src);
+	else
+		blend_span4(d, n, src);
 }
 
 /* src scaled by coverage cov (0 .. 255). */
