@@ -145,35 +145,29 @@ static inline blend_v4 div255_4(blend_v8 rb, blend_v8 ag)
 	return (blend_v4)(rb | ag);
 }
 
-/* A pixel's two lane factors: channel lo in its low 16-bit lane, hi in its high one. */
-static inline blend_v8 lanes(uint32_t lo, uint32_t hi)
+/*
+ * The operators at full coverage on four pixels d with their four colours
+ * s (premultiplied; one colour four times for a run of it). The channels
+ * of each pixel in its 16-bit lanes: B, R of rb and G, A of ag.
+ */
+
+/* ADD: bytes added, saturated. */
+static inline blend_v4 solid_add(blend_v4 d, blend_v4 s)
 {
-	return (blend_v8)((blend_v4){0} + (lo | hi << 16));
+	return (blend_v4)add_saturated((blend_v16)d, (blend_v16)s);
 }
 
-/* The channels B, R (rb) or G, A (ag) of s, each in its lane. */
-static inline blend_v8 lanes_rb(uint32_t s)
+/* 255 - the alpha of each pixel of v, in both of its lanes. */
+static inline blend_v8 inverse_alpha(blend_v4 v)
 {
-	return lanes(s & 255, s >> 16 & 255);
+	v >>= 24;
+	return 255 - (blend_v8)(v | v << 16);
 }
 
-static inline blend_v8 lanes_ag(uint32_t s)
+/* MULTIPLY: (s (d + 255 - a_d) + d (255 - a_s)) / 255. */
+static inline blend_v4 solid_multiply(blend_v4 d, blend_v4 s)
 {
-	return lanes(s >> 8 & 255, s >> 24);
-}
-
-/* ADD at full coverage: bytes added, saturated. */
-static inline blend_v4 solid_add(blend_v4 d, const struct term *t)
-{
-	return (blend_v4)add_saturated((blend_v16)d, (blend_v16)((blend_v4){0} + t->src));
-}
-
-/* MULTIPLY at full coverage: (s (d + 255 - a_d) + d (255 - a_s)) / 255. */
-static inline blend_v4 solid_multiply(blend_v4 d, const struct term *t)
-{
-	blend_v4 a4 = d >> 24;
-	blend_v8 da = (blend_v8)(a4 | a4 << 16);
-	blend_v8 ia = (blend_v8){0} + (uint16_t)(255 - (t->src >> 24));
+	blend_v8 da = 255 - inverse_alpha(d), ia = inverse_alpha(s);
 	blend_v8 rb = (blend_v8)d & 0xff, ag = (blend_v8)d >> 8, m;
 
 	/* channels past their alpha count as the alpha, as op_multiply has them (signed: bytes) */
@@ -181,26 +175,33 @@ static inline blend_v4 solid_multiply(blend_v4 d, const struct term *t)
 	rb = (rb & ~m) | (da & m);
 	m = (blend_v8)((blend_s8)ag > (blend_s8)da);
 	ag = (ag & ~m) | (da & m);
-	return div255_4(lanes_rb(t->src) * (rb + 255 - da) + rb * ia,
-			lanes_ag(t->src) * (ag + 255 - da) + ag * ia);
+	return div255_4(((blend_v8)s & 0xff) * (rb + 255 - da) + rb * ia,
+			((blend_v8)s >> 8) * (ag + 255 - da) + ag * ia);
 }
 
-/* SCREEN at full coverage: s + d (255 - s) / 255, channel by channel. */
-static inline blend_v4 solid_screen(blend_v4 d, const struct term *t)
+/* SCREEN: s + d (255 - s) / 255, channel by channel. */
+static inline blend_v4 solid_screen(blend_v4 d, blend_v4 s)
 {
 	blend_v8 rb = (blend_v8)d & 0xff, ag = (blend_v8)d >> 8;
 
-	return div255_4(rb * (255 - lanes_rb(t->src)), ag * (255 - lanes_ag(t->src))) + t->src;
+	return div255_4(rb * (255 - ((blend_v8)s & 0xff)), ag * (255 - ((blend_v8)s >> 8))) + s;
 }
 
-/* DST_OUT at full coverage: d (255 - a_s) / 255. */
-static inline blend_v4 solid_dst_out(blend_v4 d, const struct term *t)
+/* DST_OUT: d (255 - a_s) / 255. */
+static inline blend_v4 solid_dst_out(blend_v4 d, blend_v4 s)
 {
-	return blend_mul4(d, (blend_v8){0} + (uint16_t)(255 - (t->src >> 24)));
+	return blend_mul4(d, inverse_alpha(s));
+}
+
+/* SRC: the colours. */
+static inline blend_v4 solid_src(blend_v4 d, blend_v4 s)
+{
+	(void)d;
+	return s;
 }
 
 typedef uint32_t op_fn(uint32_t d, const struct term *t);
-typedef blend_v4 op4_fn(blend_v4 d, const struct term *t);
+typedef blend_v4 op4_fn(blend_v4 d, blend_v4 s);
 
 /*
  * One operator over a run, four pixels at a time by f4 when given (full
@@ -209,13 +210,14 @@ typedef blend_v4 op4_fn(blend_v4 d, const struct term *t);
 static inline __attribute__((always_inline)) void run4(uint32_t *d, int32_t n, const struct term *t,
 						       op4_fn *f4, op_fn *f)
 {
+	blend_v4 s = (blend_v4){0} + t->src;
 	int32_t i = 0;
 
 	for (; f4 && i + 4 <= n; i += 4) {
 		blend_v4 v;
 
 		memcpy(&v, d + i, sizeof(v));
-		v = f4(v, t);
+		v = f4(v, s);
 		memcpy(d + i, &v, sizeof(v));
 	}
 	for (; i < n; i++)
@@ -257,6 +259,73 @@ void blend_any_span(uint32_t *d, int32_t n, uint32_t src, uint32_t cov, enum ras
 		break;
 	default:
 		run4(d, n, &t, NULL, op_src_over);
+		break;
+	}
+}
+
+/*
+ * Colours src[i] at coverages mask[i] >> 24 (255 without a mask) onto d[i]
+ * by one operator: four pixels at a time by f4 where all four are at full
+ * coverage, the others one by one by f (both inlined, known).
+ */
+static inline __attribute__((always_inline)) void pixels4(uint32_t *d, const uint32_t *src,
+							   const uint32_t *mask, int32_t n,
+							   op4_fn *f4, op_fn *f)
+{
+	for (int32_t i = 0; i < n;) {
+		const uint64_t full = 0xff000000ff000000u;
+		uint64_t h[2] = {full, full};
+
+		if (mask && i + 4 <= n)
+			memcpy(h, mask + i, sizeof(h));
+		if (i + 4 <= n && (h[0] & h[1] & full) == full) {
+			blend_v4 v, s;
+
+			memcpy(&v, d + i, sizeof(v));
+			memcpy(&s, src + i, sizeof(s));
+			v = f4(v, s);
+			memcpy(d + i, &v, sizeof(v));
+			i += 4;
+			continue;
+		}
+		for (int32_t e = i + 4 <= n ? i + 4 : n; i < e; i++) {
+			uint32_t cov = mask ? mask[i] >> 24 : 255;
+
+			if (cov) {
+				struct term t = term_make(src[i], cov);
+
+				d[i] = f(d[i], &t);
+			}
+		}
+	}
+}
+
+void blend_any_pixels(uint32_t *d, const uint32_t *src, const uint32_t *mask, int32_t n,
+		      enum raster_blend op)
+{
+	switch (op) {
+	case RASTER_BLEND_SRC:
+		pixels4(d, src, mask, n, solid_src, op_src);
+		break;
+	case RASTER_BLEND_ADD:
+		pixels4(d, src, mask, n, solid_add, op_add);
+		break;
+	case RASTER_BLEND_MULTIPLY:
+		pixels4(d, src, mask, n, solid_multiply, op_multiply);
+		break;
+	case RASTER_BLEND_SCREEN:
+		pixels4(d, src, mask, n, solid_screen, op_screen);
+		break;
+	case RASTER_BLEND_DST_OUT:
+		pixels4(d, src, mask, n, solid_dst_out, op_dst_out);
+		break;
+	default:
+		for (int32_t i = 0; i < n; i++) {
+			uint32_t cov = mask ? mask[i] >> 24 : 255;
+
+			if (cov)
+				blend_pixel(d + i, blend_cover(src[i], cov));
+		}
 		break;
 	}
 }

@@ -234,37 +234,49 @@ static inline void blend_op_pixel(uint32_t *d, uint32_t src, uint32_t cov, enum 
 }
 
 /*
+ * op of n colours src[i] (premultiplied) onto d[i], at coverage mask[i] >>
+ * 24 (255 when mask is NULL): blend_any of each, the same pixels, runs of
+ * four at full coverage four at a time (blend.c). Colours with a channel
+ * past their alpha give other (defined) pixels there.
+ */
+void blend_any_pixels(uint32_t *d, const uint32_t *src, const uint32_t *mask, int32_t n,
+		      enum raster_blend op);
+
+/*
  * op of n colours src[i] onto d[i], at coverage mask[i] >> 24 (255 when
- * mask is NULL): blend_op_pixel of each, SRC_OVER four at a time.
+ * mask is NULL): blend_op_pixel of each, SRC_OVER four at a time inline,
+ * the other operators by blend_any_pixels.
  */
 static inline void blend_op_pixels(uint32_t *d, const uint32_t *src, const uint32_t *mask,
 				   int32_t n, enum raster_blend op)
 {
 	int32_t i = 0;
 
-	if (op == RASTER_BLEND_SRC_OVER) {
-		for (; i + 4 <= n; i += 4) {
-			const uint64_t full = 0xff000000ff000000u;
-			blend_v4 s, m;
-			uint64_t h[2];
+	if (op != RASTER_BLEND_SRC_OVER) {
+		blend_any_pixels(d, src, mask, n, op);
+		return;
+	}
+	for (; i + 4 <= n; i += 4) {
+		const uint64_t full = 0xff000000ff000000u;
+		blend_v4 s, m;
+		uint64_t h[2];
 
-			memcpy(&s, src + i, sizeof(s));
-			if (mask)
-				memcpy(h, mask + i, sizeof(h));
-			if (!mask || (h[0] & h[1] & full) == full) {
-				blend_over4(d + i, s);
-				continue;
-			}
-			memcpy(&m, mask + i, sizeof(m));
-			m >>= 24;
-			blend_cover4(d + i, m | m << 16, s);
+		memcpy(&s, src + i, sizeof(s));
+		if (mask)
+			memcpy(h, mask + i, sizeof(h));
+		if (!mask || (h[0] & h[1] & full) == full) {
+			blend_over4(d + i, s);
+			continue;
 		}
+		memcpy(&m, mask + i, sizeof(m));
+		m >>= 24;
+		blend_cover4(d + i, m | m << 16, s);
 	}
 	for (; i < n; i++) {
 		uint32_t cov = mask ? mask[i] >> 24 : 255;
 
 		if (cov)
-			blend_op_pixel(d + i, src[i], cov, op);
+			blend_pixel(d + i, blend_cover(src[i], cov));
 	}
 }
 

@@ -33,6 +33,9 @@
 #include "image.h"
 #include "mesh.h"
 
+/* Texels of an axis-aligned row gathered before they are blended together. */
+#define IMAGE_CHUNK 64
+
 static const double corner_uv[4][2] = { { 0, 0 }, { 1, 0 }, { 1, 1 }, { 0, 1 } };
 
 /*
@@ -175,7 +178,9 @@ static void blend_row(uint32_t *d, const uint32_t *t, int32_t n, enum raster_ble
 			while (e < n && !t[e])
 				e++;
 		} else {
-			blend_op_pixel(d + i, t[i], 255, op);
+			while (e < n && !(copy && t[e] >> 24 == 255) && !(skip && !t[e]))
+				e++;
+			blend_op_pixels(d + i, t + i, NULL, e - i, op);
 		}
 		i = e;
 	}
@@ -298,12 +303,15 @@ static int draw_scaled(struct raster_ctx *ctx, struct raster_surface *s, const s
 		struct tex_tap ty = row[y - box.y0];
 		const uint32_t *src = l->px + (size_t)ty.i0 * (size_t)l->stride;
 
-		if (nearest) {
-			for (int32_t i = 0; i < nc; i++)
-				blend_op_pixel(dst + i, src[col[i].i0], 255, op);
-		} else {
-			for (int32_t i = 0; i < nc; i++)
-				blend_op_pixel(dst + i, tex_pack(tex_bilerp(l, col[i], ty)), 255, op);
+		/* the row's texels a chunk at a time, blended together */
+		for (int32_t i = 0; i < nc; i += IMAGE_CHUNK) {
+			uint32_t texel[IMAGE_CHUNK];
+			int32_t k = nc - i < IMAGE_CHUNK ? nc - i : IMAGE_CHUNK;
+
+			for (int32_t j = 0; j < k; j++)
+				texel[j] = nearest ? src[col[i + j].i0]
+						   : tex_pack(tex_bilerp(l, col[i + j], ty));
+			blend_op_pixels(dst + i, texel, NULL, k, op);
 		}
 	}
 	return 1;

@@ -286,6 +286,47 @@ static void test_src_over_helpers_equal_blend_pixel(void)
 	CHECK(bad == 0, "%d SRC_OVER helpers or spans differ from blend_pixel", bad);
 }
 
+/*
+ * blend_op_pixels (colours a pixel each, as textures give them) is
+ * blend_any of each pixel, for every operator: runs of every length from
+ * every offset, without a mask and with masks whose coverages are full in
+ * runs of four (the vector path), partial, zero or mixed.
+ */
+static void test_pixels_are_blend_any_of_each(void)
+{
+	enum { N = 41 };
+	int bad = 0, checked = 0;
+
+	for (int rep = 0; rep < 4000; rep++) {
+		uint32_t d[N], e[N], f[N], src[N], mask[N];
+		enum raster_blend op = ops[rep % NOPS];
+		int kind = rep / NOPS % 4, n = (int)(rnd32() % N), at = (int)(rnd32() % 4);
+
+		for (int k = 0; k < N; k++) {
+			uint32_t c = kind == 1 ? 255 : kind == 2 ? rnd32() % 256 : rnd32() % 3 ? 255 : rnd32() % 256;
+
+			d[k] = rnd_premul();
+			src[k] = rnd_premul();
+			mask[k] = c << 24 | (rnd32() & 0xffffff);
+		}
+		if (at + n > N)
+			n = N - at;
+		memcpy(e, d, sizeof(d));
+		memcpy(f, d, sizeof(d));
+		for (int k = at; k < at + n; k++) {
+			uint32_t cov = kind ? mask[k] >> 24 : 255;
+
+			if (cov)
+				e[k] = blend_any(e[k], src[k], cov, op);
+		}
+		blend_op_pixels(f + at, src + at, kind ? mask + at : NULL, n, op);
+		bad += memcmp(e, f, sizeof(e)) != 0;
+		checked++;
+	}
+	CHECK(bad == 0, "%d of %d runs of blend_op_pixels differ from blend_any of each pixel", bad,
+	      checked);
+}
+
 /* blend_mul4 is blend_mul in every lane, for every channel value and factor. */
 static void test_mul4_equals_mul_exhaustively(void)
 {
@@ -1185,6 +1226,7 @@ int main(void)
 	RUN(test_non_premultiplied_destination_stays_in_bytes);
 	RUN(test_src_over_helpers_equal_blend_pixel);
 	RUN(test_mul4_equals_mul_exhaustively);
+	RUN(test_pixels_are_blend_any_of_each);
 	RUN(test_long_runs_equal_their_pixels);
 	RUN(test_solid_pixels_over_varied_destination);
 	RUN(test_edge_pixels_take_their_coverage);
