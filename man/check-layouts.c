@@ -47,11 +47,12 @@ static const struct message messages[] = {
 	MSG(SET_BRIGHTNESS, proto_set_brightness), MSG(FONT_OPEN, proto_font_open),
 	MSG(FONT_MEMFD, proto_font_memfd), MSG(FONT_CLOSE, proto_font_close),
 	MSG(TEXT, proto_text), MSG(TEXT_MEASURE, proto_text),
+	MSG(SERVER_INFO, proto_server_info),
 	MSG(WELCOME, proto_welcome), MSG(ERROR, proto_error_event),
 	MSG(PRESENTED, proto_presented), MSG(SYNC_DONE, proto_sync_done),
 	MSG(SNAPSHOT_DATA, proto_snapshot_data), MSG(TRIANGLES, proto_triangles),
 	MSG(STATS_DATA, proto_stats_data), MSG(INPUT, proto_input), MSG(POWER, proto_power),
-	MSG(TEXT_EXTENTS, proto_text_extents),
+	MSG(TEXT_EXTENTS, proto_text_extents), MSG(SERVER_INFO_DATA, proto_server_info_data),
 };
 
 struct field {
@@ -129,7 +130,9 @@ static const struct field fields[] = {
 	F(proto_text_extents, ink_x0), F(proto_text_extents, ink_y0),
 	F(proto_text_extents, ink_x1), F(proto_text_extents, ink_y1),
 	F(proto_text_extents, ascent), F(proto_text_extents, descent),
-	F(proto_text_extents, line_gap),
+	F(proto_text_extents, line_gap), F(proto_server_info, token),
+	F(proto_server_info_data, token), F(proto_server_info_data, version_len),
+	F(proto_server_info_data, backend_len), F(proto_server_info_data, backends_len),
 };
 
 #define COUNT(a) (sizeof(a) / sizeof((a)[0]))
