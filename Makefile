@@ -17,9 +17,11 @@ VERSION  := 0.1.0
 # Anything but clean first makes sure the build's Debian packages are there
 # (installing them as root, else naming them), so that a fresh machine needs
 # only make. Targets that need more (bench, fuzz) ask for their group; the
-# VM targets' group is installed here, since libdrm decides what is built.
+# test suites' group and the VM targets' are installed here, since what the
+# tests use (pytest, mandoc, umockdev) and libdrm decide what is built and run.
 ifneq ($(filter-out clean deps-%,$(or $(MAKECMDGOALS),all)),)
-ifneq ($(shell .ci/deps build $(if $(filter check-vm% bench-vm vm-initrd,$(MAKECMDGOALS)),vm) >&2; \
+ifneq ($(shell .ci/deps build $(if $(filter check%,$(MAKECMDGOALS)),check) \
+	$(if $(filter check-vm% bench-vm vm-initrd,$(MAKECMDGOALS)),vm) >&2; \
 	echo $$?),0)
 $(error missing build packages, see above)
 endif
