@@ -61,4 +61,6 @@ check-sanitize:
 clean:
 	rm -rf build build-san
 
--include $(shell find $(B) -name '*.d' 2>/dev/null)
+# The compilers' dependency files (not the package build's tree, whose
+# sysusers.d is a directory).
+-include $(shell find $(B) -path $(B)/package -prune -o -type f -name '*.d' -print 2>/dev/null)
