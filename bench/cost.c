@@ -265,7 +265,7 @@ static int image(struct rig *r, enum tex_kind tk, enum quad_kind qk, enum raster
  * persp; the request as the wire has it, decoded into req over msg.
  */
 static int textured_mesh(struct rig *r, enum tex_kind tk, enum raster_filter f, enum raster_aa aa,
-			 double repeat, bool persp)
+			 double repeat, bool persp, enum raster_blend op)
 {
 	enum { NV = (MESH_CELLS + 1) * (MESH_CELLS + 1), NI = 6 * MESH_CELLS * MESH_CELLS };
 	static struct raster_vertex v[NV];
@@ -324,12 +324,14 @@ static int textured_mesh(struct rig *r, enum tex_kind tk, enum raster_filter f, 
 				 &req, &why) != PROTO_ERR_NONE)
 		return -EINVAL;
 	st.aa = aa;
+	st.blend = op;
 	err = time_draw(r, &d, &ms);
 	if (err)
 		return err;
-	snprintf(what, sizeof(what), "draw=mesh triangles=%d texture=%s filter=%s aa=%s uv=0..%g%s",
-		 NI / 3, tk < TEX_KINDS ? tex_name[tk] : "none", sp ? filter_name[f] : "none",
-		 aa_name[aa], repeat, persp ? " w=1..4" : "");
+	snprintf(what, sizeof(what),
+		 "draw=mesh triangles=%d texture=%s filter=%s aa=%s uv=0..%g%s%s%s", NI / 3,
+		 tk < TEX_KINDS ? tex_name[tk] : "none", sp ? filter_name[f] : "none", aa_name[aa],
+		 repeat, persp ? " w=1..4" : "", op ? " op=" : "", op ? op_name[op] : "");
 	report(r, what, ms, model_ms(r, &req, &st, sp));
 	return 0;
 }
@@ -364,6 +366,10 @@ static int images(struct rig *r, bool quick)
 	for (int op = 0; op < RASTER_BLEND_COUNT && !err; op++)
 		err = image(r, TEX_SMALL, QUAD_ROTATED, RASTER_FILTER_BILINEAR, RASTER_AA_EXACT,
 			    (enum raster_blend)op);
+	/* a sliver's pixels are mostly of partial coverage: blended one by one */
+	for (int op = 0; op < RASTER_BLEND_COUNT && !err; op++)
+		err = image(r, TEX_SMALL, QUAD_SLIVER, RASTER_FILTER_BILINEAR, RASTER_AA_EXACT,
+			    (enum raster_blend)op);
 	for (int qk = QUAD_DIAMOND; qk <= QUAD_SLIVER && !err; qk++)
 		for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_GRID16 && !err; aa += 5)
 			err = image(r, TEX_SMALL, (enum quad_kind)qk, RASTER_FILTER_BILINEAR,
@@ -385,21 +391,32 @@ static int meshes(struct rig *r, bool quick)
 	int err = 0;
 
 	for (size_t a = 0; a < (quick ? 2 : sizeof(modes) / sizeof(*modes)) && !err; a++)
-		err = textured_mesh(r, TEX_KINDS, RASTER_FILTER_NEAREST, modes[a], 1, false);
+		err = textured_mesh(r, TEX_KINDS, RASTER_FILTER_NEAREST, modes[a], 1, false,
+				    RASTER_BLEND_SRC_OVER);
 	for (int tk = TEX_SMALL; tk <= TEX_BIG && !err; tk += TEX_BIG - TEX_SMALL)
 		for (int f = 0; f < RASTER_FILTER_COUNT && !err; f++)
 			for (size_t a = 0; a < (quick ? 2 : sizeof(modes) / sizeof(*modes)) && !err;
 			     a++)
 				err = textured_mesh(r, (enum tex_kind)tk, (enum raster_filter)f,
-						    modes[a], tk == TEX_SMALL ? 8 : 1, false);
+						    modes[a], tk == TEX_SMALL ? 8 : 1, false,
+						    RASTER_BLEND_SRC_OVER);
+	/* operators: untextured pixels blended one by one, textured ones in runs */
+	for (int op = 1; op < RASTER_BLEND_COUNT && !err; op++) {
+		err = textured_mesh(r, TEX_KINDS, RASTER_FILTER_NEAREST, RASTER_AA_EXACT, 1, false,
+				    (enum raster_blend)op);
+		if (!err)
+			err = textured_mesh(r, TEX_SMALL, RASTER_FILTER_BILINEAR, RASTER_AA_EXACT, 8,
+					    false, (enum raster_blend)op);
+	}
 	for (int f = 0; f < RASTER_FILTER_COUNT && !err; f++) {
-		err = textured_mesh(r, TEX_WIDE, (enum raster_filter)f, RASTER_AA_EXACT, 1, false);
+		err = textured_mesh(r, TEX_WIDE, (enum raster_filter)f, RASTER_AA_EXACT, 1, false,
+				    RASTER_BLEND_SRC_OVER);
 		if (!err)
 			err = textured_mesh(r, TEX_BIG, (enum raster_filter)f, RASTER_AA_EXACT, 1,
-					    true);
+					    true, RASTER_BLEND_SRC_OVER);
 		for (double rep = 2; rep <= 1024 && !err; rep *= 2)
 			err = textured_mesh(r, TEX_BIG, (enum raster_filter)f, RASTER_AA_EXACT, rep,
-					    false);
+					    false, RASTER_BLEND_SRC_OVER);
 	}
 	return err;
 }

@@ -2,6 +2,7 @@
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "band.h"
 #include "minmax.h"
@@ -27,11 +28,22 @@
 #define COST_VERTEX 20	      /* a mesh vertex, converted in each band */
 #define COST_TRIANGLE 60      /* a mesh triangle, set up and binned in each band */
 #define COST_SHADE 0.1	      /* a pixel of a triangle's box: its owner, attributes and depth */
+#define COST_MESH_ROW 10      /* a row of a triangle, walked */
+#define COST_MESH_SETUP 600   /* a triangle set up for its strip, at its first row */
+#define COST_MESH_SHADE 1     /* a pixel a triangle covers, shaded */
 #define COST_TRIANGLE_AA 600  /* an antialiased triangle's share of its strip's outline */
 #define COST_MESH_PIXEL 0.5   /* a pixel of the mesh's box: its mask resolved and blended */
 #define COST_TESS_POINT 50    /* a tessellated point, per log2 of the points */
 #define COST_TESS_PAIR 400    /* a pair of a tessellation's edges that share rows (may cross) */
 #define TESS_EDGES 3	      /* a tessellating fill's edges in a row, per edge of the polygon */
+/*
+ * A triangle set up again in every band it is active in (its planes, its
+ * outline's share, its walk started again): the most triangles active in
+ * a row cost so much each in every band's preparation (a fan of 13,000 to
+ * 52,425 slivers from a corner: 1.8-2.2 us a triangle in a band of one
+ * row, about all of its time drawn whole).
+ */
+#define COST_MESH_BAND 2000
 /* The most a tessellation does within BAND_TESS_SCRATCH (measured: 25-80 ms) */
 #define TESS_WORK_MAX (8 * (uint64_t)BAND_BUDGET)
 
@@ -43,9 +55,23 @@
 #define COST_IMAGE 500		    /* an image, its quad mapped and set up, in each band */
 #define COST_COPY_PIXEL 0.2	    /* 1:1, opaque, SRC_OVER or SRC: a row copied (0.11-0.13 ns) */
 #define COST_TEXEL_BLEND 0.7	    /* 1:1 otherwise: a texel blended (SRC_OVER 0.4 ns) */
-#define COST_SCALED_NEAREST 4	    /* an axis-aligned image from tables of taps (2.1-2.9 ns) */
-#define COST_SCALED_BILINEAR 9	    /* the same, bilinear (5.2-7.3 ns) */
+#define COST_SCALED_NEAREST 1.6	    /* an axis-aligned image from tables of taps (0.8 ns) */
+#define COST_SCALED_BILINEAR 5.5    /* the same, bilinear (2.9 ns) */
+/*
+ * and in a texture over FAR_BYTES, so much times the share of a cache line
+ * (16 texels) a tap steps over, the most of its two axes: 1.1-1.6 ns a
+ * line missed (a 4096 x 2048 texture at 5 texels a pixel, 16384 x 512 at 20)
+ */
+#define COST_SCALED_FAR 3
 #define COST_TRILINEAR_MAGNIFIED 5 /* an image's trilinear sample that is bilinear (5 ns in all) */
+/*
+ * A pixel an exact image's or mesh's outline crosses (per edge and row,
+ * its columns there and two): the exact mask's cells, the pixel's nearest
+ * triangle found where none holds its centre, sampled and blended alone
+ * (a 4 px wide sliver across 800 x 480: 50-57 ns a pixel measured; the
+ * supersampling modes' edges cost more than this already).
+ */
+#define COST_OUTLINE_PIXEL 90
 /*
  * A draw through a target (stencil, mask, colour writes off) captures its
  * coverage into scratch over its box, then applies it there (raster.h):
@@ -64,15 +90,8 @@
  * mean resolved and blended): rasterbench cost measures 0.23 ns an
  * instant and about 1 ns once on a star sweeping 91,000 pixels.
  */
-#define COST_MOTION_PIXEL 0.5
+#define COST_MOTION_PIXEL 0.35
 #define COST_MOTION_BLEND 3
-/*
- * An instant's edges count so many times a fill's: the exact fill of a
- * polygon whose edges cross many times in its pixels costs 5-8 times the
- * fill model (a random polygon of 500 points over 800 x 480: 32 ms an
- * instant, the model 4.5), and a motion repeats it at every instant.
- */
-#define MOTION_EDGE_WEIGHT 4
 /*
  * The exact fill of one polygon resolves each pixel where edges that are
  * not neighbours meet (raster/fill_overlap.c) over every edge piece of its
@@ -102,9 +121,9 @@ struct sample_cost {
 };
 
 static const struct sample_cost sample_costs[RASTER_FILTER_COUNT] = {
-	[RASTER_FILTER_NEAREST] = {7, 17, 14, 7.5, 28, 6, 4},
-	[RASTER_FILTER_BILINEAR] = {9, 12, 17, 14, 120, 12, 2},
-	[RASTER_FILTER_TRILINEAR] = {46, 36, 60, 0, 0, 24, 0},
+	[RASTER_FILTER_NEAREST] = {4, 12, 14, 7.5, 28, 6, 4},
+	[RASTER_FILTER_BILINEAR] = {5, 12, 17, 14, 120, 12, 2},
+	[RASTER_FILTER_TRILINEAR] = {40, 36, 60, 0, 0, 28, 0},
 };
 
 /* Points of a round join or cap that do not grow with its turn: where it is clamped to the view. */
@@ -133,8 +152,9 @@ struct profile {
 	bool overlap;		    /* an exact fill of one polygon: its edges counted per row */
 	double overlap_w;	    /* the width of its box in the clip */
 	const struct raster_sampler *smp; /* the texture sampled, or NULL */
-	/* what the blend operator adds to a pixel blended on its own */
-	double op;
+	/* what the blend operator adds to a pixel blended on its own, and in a run */
+	double op, op_run;
+	double edge_px; /* what each pixel an edge crosses adds (partial coverage blended alone) */
 };
 
 /* A fill call's geometry is complete: its points are what its scratch grows with. */
@@ -193,7 +213,23 @@ static double op_cost(enum raster_blend op)
 		[RASTER_BLEND_DST_OUT] = 16,
 	};
 
-	return (unsigned)op < RASTER_BLEND_COUNT ? cost[op] : 20;
+	return (unsigned)op < RASTER_BLEND_COUNT ? cost[op] : 22;
+}
+
+/*
+ * What it adds to a pixel of a run of colours (textures, images) at full
+ * coverage, blended four at a time (blend_op_pixels); a pixel of partial
+ * coverage there is blended on its own (op_cost).
+ */
+static double op_run_cost(enum raster_blend op)
+{
+	static const double cost[RASTER_BLEND_COUNT] = {
+		[RASTER_BLEND_SRC] = 0.6,      [RASTER_BLEND_ADD] = 0.4,
+		[RASTER_BLEND_MULTIPLY] = 1.3, [RASTER_BLEND_SCREEN] = 0.6,
+		[RASTER_BLEND_DST_OUT] = 0.6,
+	};
+
+	return (unsigned)op < RASTER_BLEND_COUNT ? cost[op] : 1.3;
 }
 
 /*
@@ -271,6 +307,13 @@ static void add_edge(struct profile *pf, struct raster_point a, struct raster_po
 	if (!(ylo <= yhi) || yhi == pf->clip.y0)
 		return;
 	rows = max_d(ceil(yhi) - floor(ylo), 1);
+	xa = dy == 0 ? a.x : a.x + (b.x - a.x) * ((ylo - a.y) / dy);
+	xb = dy == 0 ? b.x : a.x + (b.x - a.x) * ((yhi - a.y) / dy);
+	xa = max_d(min_d(xa, pf->clip.x1), pf->clip.x0);
+	xb = max_d(min_d(xb, pf->clip.x1), pf->clip.x0);
+	cols = xa > xb ? xa - xb : xb - xa;
+	if (pf->edge_px > 0)
+		add_rows(pf, ylo, yhi, (cols / rows + 2) * pf->edge_px);
 	if (pf->edge_row > 0) {
 		add_rows(pf, ylo, yhi, pf->edge_row * pf->edge_weight);
 		add_count(pf, ylo, yhi, (uint64_t)pf->edge_weight);
@@ -278,11 +321,6 @@ static void add_edge(struct profile *pf, struct raster_point a, struct raster_po
 	}
 	if (pf->overlap)
 		add_count(pf, ylo, yhi, 1);
-	xa = dy == 0 ? a.x : a.x + (b.x - a.x) * ((ylo - a.y) / dy);
-	xb = dy == 0 ? b.x : a.x + (b.x - a.x) * ((yhi - a.y) / dy);
-	xa = max_d(min_d(xa, pf->clip.x1), pf->clip.x0);
-	xb = max_d(min_d(xb, pf->clip.x1), pf->clip.x0);
-	cols = xa > xb ? xa - xb : xb - xa;
 	add_rows(pf, ylo, yhi, (COST_EDGE_ROW + cols / rows * COST_CELL) * pf->edge_weight);
 }
 
@@ -686,17 +724,134 @@ static double triangle_sample(const struct profile *pf, const struct proto_verte
 	       far_cost(pf->smp, triangle_rho(t, pf->smp->texture)) + (persp ? c->persp : 0);
 }
 
+/* An edge of a mesh's triangles, its ends in order, and its edges a -> b less those b -> a. */
+struct mesh_edge {
+	uint64_t a[2], b[2]; /* the ends' coordinates' bits */
+	struct raster_point pa, pb;
+	int32_t count;
+};
+
+static uint64_t edge_hash(const uint64_t a[2], const uint64_t b[2])
+{
+	uint64_t h = a[0] * 0x9e3779b97f4a7c15u ^ a[1];
+
+	h = (h ^ h >> 29) * 0xbf58476d1ce4e5b9u ^ b[0];
+	h = (h ^ h >> 31) * 0x94d049bb133111ebu ^ b[1];
+	return h ^ h >> 32;
+}
+
+static void point_bits(struct raster_point p, uint64_t v[2])
+{
+	memcpy(&v[0], &p.x, sizeof(v[0]));
+	memcpy(&v[1], &p.y, sizeof(v[1]));
+}
+
+/* Whether the point of bits a comes before b (x, then y, as integers: any order will do). */
+static bool bits_before(const uint64_t a[2], const uint64_t b[2])
+{
+	return a[0] < b[0] || (a[0] == b[0] && a[1] < b[1]);
+}
+
+/* Counts the edge p -> q of a counter-clockwise triangle in the table (slots of m + 1 ids). */
+static void edge_count(struct mesh_edge *e, uint32_t *n, uint32_t *slot, uint32_t mask,
+		       struct raster_point p, struct raster_point q)
+{
+	uint64_t a[2], b[2];
+	int32_t dir = 1;
+	uint32_t i;
+
+	point_bits(p, a);
+	point_bits(q, b);
+	if (bits_before(b, a)) {
+		uint64_t t[2] = {a[0], a[1]};
+		struct raster_point r = p;
+
+		a[0] = b[0], a[1] = b[1], b[0] = t[0], b[1] = t[1];
+		p = q, q = r;
+		dir = -1;
+	}
+	for (i = (uint32_t)edge_hash(a, b) & mask; slot[i]; i = (i + 1) & mask) {
+		struct mesh_edge *x = &e[slot[i] - 1];
+
+		if (!memcmp(x->a, a, sizeof(a)) && !memcmp(x->b, b, sizeof(b))) {
+			x->count += dir;
+			return;
+		}
+	}
+	e[*n] = (struct mesh_edge){{a[0], a[1]}, {b[0], b[1]}, p, q, dir};
+	slot[i] = ++*n;
+}
+
 /*
- * A mesh: each triangle's edges in the rows they cross, and the pixels of
- * its box in each of its rows (coverage, attributes, depth test); textured,
- * the pixels it covers sampled; the mesh's box resolved and blended once;
- * the vertices converted and the triangles binned again in every band.
+ * The outline an antialiased mesh's coverage mask is filled from
+ * (raster/mesh_ring.c): its triangles' edges turned counter-clockwise,
+ * less those that cancel (a -> b against b -> a between the same points),
+ * each added as a fill's edge. Without the memory for the table every
+ * edge is (a bound).
  */
-static void mesh_profile(struct profile *pf, const struct proto_request *req)
+static void mesh_outline(struct profile *pf, const struct proto_request *req, uint32_t n)
+{
+	uint32_t size = 16, used = 0;
+	struct mesh_edge *e;
+	uint32_t *slot;
+
+	while (size < 6 * (uint64_t)n && size < (1u << 31))
+		size *= 2;
+	e = malloc(3 * (size_t)n * sizeof(*e) + 1);
+	slot = calloc(size, sizeof(*slot));
+	for (uint32_t i = 0; i < n; i++) {
+		struct proto_vertex64 t[3];
+		struct raster_point q[3];
+		double area;
+
+		mesh_triangle(req, i, t);
+		for (int j = 0; j < 3; j++)
+			q[j] = (struct raster_point){t[j].x, t[j].y};
+		area = (q[1].x - q[0].x) * (q[2].y - q[0].y) - (q[2].x - q[0].x) * (q[1].y - q[0].y);
+		if (area < 0) {
+			struct raster_point r = q[1];
+
+			q[1] = q[2], q[2] = r;
+		}
+		for (int j = 0; j < 3; j++) {
+			if (e && slot && area != 0)
+				edge_count(e, &used, slot, size - 1, q[j], q[(j + 1) % 3]);
+			else
+				add_edge(pf, q[j], q[(j + 1) % 3]);
+		}
+	}
+	for (uint32_t i = 0; i < used; i++)
+		for (int32_t k = e[i].count < 0 ? -e[i].count : e[i].count; k > 0; k--)
+			add_edge(pf, e[i].pa, e[i].pb);
+	free(slot);
+	free(e);
+}
+
+/*
+ * A mesh: each triangle's rows walked, and the pixels of its box in each
+ * of them (owner, attributes, depth test); each pixel it covers shaded
+ * (textured: sampled) and, antialiased, its coverage resolved under the AA
+ * mode as an image's; the mesh's box blended once; antialiased, the
+ * outline of its triangles filled as a fill's edges; the vertices
+ * converted and the triangles binned again in every band. Untextured
+ * pixels, and all of them where adaptive colour samples are refined, are
+ * blended one by one; textured ones in runs, but for the pixels along
+ * the outline (partial coverage).
+ */
+static void mesh_profile(struct profile *pf, const struct proto_request *req,
+			 const struct raster_style *st)
 {
 	uint32_t n = mesh_triangles(req);
 	bool persp = req->u.mesh.m.attrs & PROTO_VERTEX_W;
-	double all[4] = NO_BOX, shade = pf->pixel + COST_SHADE + pf->op;
+	bool alone = !pf->smp || (st->aa == RASTER_AA_ADAPTIVE &&
+				  (req->u.mesh.m.attrs & PROTO_VERTEX_COLOR));
+	bool aa = st->aa != RASTER_AA_NONE;
+	double all[4] = NO_BOX;
+	double mask = image_aa_cost(st->aa) - image_aa_cost(RASTER_AA_NONE);
+	double covered = COST_MESH_SHADE + mask + (alone ? pf->op : pf->op_run);
+	int32_t h = pf->clip.y1 - pf->clip.y0;
+	int32_t *active = calloc((size_t)h + 1, sizeof(*active));
+	uint64_t most = active ? 0 : n;
 
 	for (uint32_t i = 0; i < n; i++) {
 		struct proto_vertex64 t[3];
@@ -708,15 +863,23 @@ static void mesh_profile(struct profile *pf, const struct proto_request *req)
 			q[j] = (struct raster_point){t[j].x, t[j].y};
 			grow_box(box, (struct proto_point64){t[j].x, t[j].y});
 		}
-		for (int j = 0; j < 3; j++)
-			add_edge(pf, q[j], q[(j + 1) % 3]);
 		w = min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0);
-		if (w >= 0)
+		if (w >= 0) {
+			double lo = max_d(floor(box[1]), pf->clip.y0);
+			double hi = min_d(floor(box[3]), pf->clip.y1 - 1.0);
+
 			add_rows(pf, box[1], box[3],
-				 (w + 2) * shade +
+				 (w + 2) * COST_SHADE + COST_MESH_ROW +
 					 pf->triangle / max_d(ceil(box[3]) - floor(box[1]), 1));
-		if (pf->smp && w >= 0)
-			add_convex(pf, q, 3, triangle_sample(pf, t, persp));
+			add_convex(pf, q, 3, covered + (pf->smp ? triangle_sample(pf, t, persp) : 0));
+			if (lo <= hi) {
+				add_rows(pf, lo, lo, COST_MESH_SETUP);
+				if (active) {
+					active[(int32_t)lo - pf->clip.y0]++;
+					active[(int32_t)hi - pf->clip.y0 + 1]--;
+				}
+			}
+		}
 		grow_box(all, (struct proto_point64){box[0], box[1]});
 		grow_box(all, (struct proto_point64){box[2], box[3]});
 	}
@@ -726,6 +889,18 @@ static void mesh_profile(struct profile *pf, const struct proto_request *req)
 		if (w >= 0)
 			add_rows(pf, all[1], all[3], (w + 2) * COST_MESH_PIXEL);
 		add_target_box(pf, all[0], all[1], all[2], all[3], COST_TARGET_COLOR);
+	}
+	for (int32_t i = 0, k = 0; active && i < h; i++) {
+		k += active[i];
+		most = (uint64_t)k > most ? (uint64_t)k : most;
+	}
+	free(active);
+	pf->prep += most * COST_MESH_BAND;
+	if (aa) {
+		pf->edge_px = (st->aa == RASTER_AA_EXACT ? COST_OUTLINE_PIXEL : 0) +
+			      (alone ? 0 : pf->op);
+		mesh_outline(pf, req, n);
+		pf->edge_px = 0;
 	}
 	pf->prep += (uint64_t)n * COST_TRIANGLE + (uint64_t)req->u.mesh.m.nvertices * COST_VERTEX;
 	/* scratch: a triangle's setup as a point's, and the converted vertices (56 bytes each) */
@@ -831,19 +1006,24 @@ static void image_profile(struct profile *pf, const struct proto_request *req,
 			pixel = t->opaque && (st->blend == RASTER_BLEND_SRC_OVER ||
 					      st->blend == RASTER_BLEND_SRC)
 					? COST_COPY_PIXEL
-					: COST_TEXEL_BLEND + pf->op;
+					: COST_TEXEL_BLEND + pf->op_run;
 		else
 			pixel = (smp->filter == RASTER_FILTER_NEAREST ? COST_SCALED_NEAREST
 								      : COST_SCALED_BILINEAR) +
-				pf->op;
+				(far_texture(t) && hi > 1 ? COST_SCALED_FAR * min_d(hi / 16, 1) : 0) +
+				pf->op_run;
 		w = min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0);
 		if (w >= 0)
 			add_rows(pf, box[1], box[3], (w + 2) * pixel);
 		return;
 	}
+	pf->edge_px = st->aa == RASTER_AA_NONE	? 0
+		      : st->aa == RASTER_AA_EXACT ? COST_OUTLINE_PIXEL + pf->op
+						  : pf->op;
 	for (int i = 0; i < 4; i++)
 		add_edge(pf, p[i], p[(i + 1) % 4]);
-	pixel = image_aa_cost(st->aa) + pf->op + far_cost(smp, lo) +
+	pf->edge_px = 0;
+	pixel = image_aa_cost(st->aa) + pf->op_run + far_cost(smp, lo) +
 		(far_texture(t) && lo > 1 ? c->far_near : 0) +
 		(smp->filter == RASTER_FILTER_TRILINEAR && hi <= 1 ? COST_TRILINEAR_MAGNIFIED
 								   : c->image);
@@ -852,14 +1032,45 @@ static void image_profile(struct profile *pf, const struct proto_request *req,
 	add_convex(pf, p, 4, pixel);
 }
 
+/* What an exact fill's row of e edges adds for the pixels where they meet (COST_OVERLAP). */
+static uint64_t overlap_cost(uint64_t e, double w)
+{
+	double n = min_d((double)e, OVERLAP_PIECES);
+
+	return n > 2 ? (uint64_t)(COST_OVERLAP * n * min_d(w, (n - 2) * OVERLAP_SPAN)) : 0;
+}
+
+/*
+ * The pixels where an exact fill's edges meet (overlap_cost), from the
+ * edges counted per row since the last call, in a box of width w: added
+ * to the rows, the counts cleared.
+ */
+static void add_overlap(struct profile *pf, double w)
+{
+	int32_t h = pf->clip.y1 - pf->clip.y0;
+	uint64_t count = 0;
+
+	for (int32_t i = 0; i < h; i++) {
+		uint64_t c;
+
+		count += pf->edges[i];
+		pf->edges[i] = 0;
+		c = overlap_cost(count, w);
+		pf->d[i] += c;
+		pf->d[i + 1] -= c;
+	}
+	pf->edges[h] = 0;
+}
+
 /*
  * A MOTION: the polygon once per time sample (taken at the regular
  * times: the others lie in the same poses), its points transformed,
- * clipped and converted in every band, its edges and box as a fill's;
- * the swept box's pixels summed at every sample, and once more resolved
- * and blended. A motion whose preparation alone is over what
- * a band may cost (256 samples of 65,536 points is 2.9e9) gets no rows:
- * no split bounds it, and band_cut refuses it at once.
+ * clipped and converted in every band, its edges and box as a fill's
+ * (exact: the pixels where its edges meet, instant by instant); the
+ * swept box's pixels summed at every sample, and once more resolved and
+ * blended. A motion whose preparation alone is over what a band may cost
+ * (256 samples of 65,536 points is 2.9e9) gets no rows: no split bounds
+ * it, and band_cut refuses it at once.
  */
 static void motion_profile(struct profile *pf, const struct proto_request *req)
 {
@@ -873,7 +1084,7 @@ static void motion_profile(struct profile *pf, const struct proto_request *req)
 	call_end(pf);
 	if (pf->prep > BAND_TURN_MAX)
 		return;
-	pf->edge_weight *= MOTION_EDGE_WEIGHT;
+	pf->overlap = pf->edge_row == 0 && pf->edge_weight == 1;
 	for (uint32_t k = 0; k < m->samples; k++) {
 		double t = (k + 0.5) / m->samples, box[4] = NO_BOX;
 		double a = m->from.angle + t * (m->to.angle - m->from.angle);
@@ -905,10 +1116,12 @@ static void motion_profile(struct profile *pf, const struct proto_request *req)
 		w = min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0);
 		if (w >= 0)
 			add_rows(pf, box[1], box[3], (w + 2) * pf->pixel);
+		if (pf->overlap)
+			add_overlap(pf, max_d(w, 1));
 		grow_box(all, (struct proto_point64){box[0], box[1]});
 		grow_box(all, (struct proto_point64){box[2], box[3]});
 	}
-	pf->edge_weight /= MOTION_EDGE_WEIGHT;
+	pf->overlap = false;
 	w = min_d(all[2], pf->clip.x1) - max_d(all[0], pf->clip.x0);
 	if (w >= 0)
 		add_rows(pf, all[1], all[3],
@@ -922,14 +1135,6 @@ static bool splittable(uint16_t opcode)
 	return opcode == PROTO_POLYGON || opcode == PROTO_POLYGONS || opcode == PROTO_POLYLINE ||
 	       opcode == PROTO_SEGMENTS || opcode == PROTO_MESH || opcode == PROTO_IMAGE ||
 	       opcode == PROTO_MOTION;
-}
-
-/* What an exact fill's row of e edges adds for the pixels where they meet (COST_OVERLAP). */
-static uint64_t overlap_cost(uint64_t e, double w)
-{
-	double n = min_d((double)e, OVERLAP_PIECES);
-
-	return n > 2 ? (uint64_t)(COST_OVERLAP * n * min_d(w, (n - 2) * OVERLAP_SPAN)) : 0;
 }
 
 static struct raster_rect surface_clip(const struct raster_surface *s)
@@ -960,6 +1165,7 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 	pf.triangle = st->aa == RASTER_AA_NONE ? 0 : COST_TRIANGLE_AA;
 	pf.smp = smp;
 	pf.op = op_cost(st->blend);
+	pf.op_run = op_run_cost(st->blend);
 	for (int32_t i = 0; i <= 2 * h + 1; i++)
 		rows[i] = 0;
 	if (pf.clip.x0 >= pf.clip.x1)
@@ -969,7 +1175,7 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 	else if (req->opcode == PROTO_POLYLINE)
 		polyline_profile(&pf, &pen, req);
 	else if (req->opcode == PROTO_MESH)
-		mesh_profile(&pf, req);
+		mesh_profile(&pf, req, st);
 	else if (req->opcode == PROTO_IMAGE)
 		image_profile(&pf, req, st, smp);
 	else if (req->opcode == PROTO_MOTION)

@@ -27,40 +27,57 @@
  *    (blending costs too: a translucent full-surface stroke repeated
  *    32,768 times is 1.2e10 blends);
  *  - an aliased hairline adds its pixels;
- *  - a mesh's triangle adds its three edges as a fill's, and the pixels
- *    of its bounding box (clipped) in each of its rows, for coverage,
- *    shading and the depth test; the mesh's box adds its pixels once (the
- *    mask resolved and blended);
+ *  - a mesh's triangle adds each of its rows walked (10), its set-up at
+ *    its first row (600), the pixels of
+ *    its bounding box (clipped) in each of its rows, for its owner and the
+ *    depth test, and each pixel it covers shaded (1), antialiased its
+ *    coverage resolved as an image's (the AA mode's cost less aliased's,
+ *    below) and its share of its strip's outline; the mesh's box adds its
+ *    pixels once (the mask cleared and blended); antialiased, the outline
+ *    the mask is filled from adds its edges as a fill's: the triangles'
+ *    edges less those that cancel (a -> b and b -> a between the same
+ *    points, found by hashing, as raster/mesh_ring.c drops them), so that
+ *    a grid of shared edges costs its rim;
  *  - a fill drawn by its tessellation (SET_FILL_METHOD) counts each edge
  *    three times (trapezoid sides and their diagonals);
- *  - an exact fill of one polygon adds, in each row of e edges, the
- *    pixels where edges that are not neighbours meet, each resolved over
- *    the row's pieces: COST_OVERLAP · e · min(width, 3 (e - 2)) (band.c);
+ *  - an exact fill of one polygon (and each instant of a MOTION, as a
+ *    fill of its own) adds, in each row of e edges, the pixels where
+ *    edges that are not neighbours meet, each resolved over the row's
+ *    pieces: COST_OVERLAP · e · min(width, 3 (e - 2)) (band.c);
  *  - an image (IMAGE) costs what the rasterizer's path for it does
- *    (measured with `rasterbench cost` on 800 x 480, the estimate 1.2-3.5
+ *    (measured with `rasterbench cost` on 800 x 480, the estimate 1.2-2.5
  *    times the time there): texels 1:1 on whole pixels, each pixel of its
  *    box (clipped) a row copied (0.2, opaque under SRC_OVER or SRC) or a
- *    texel blended (0.7, and the operator's cost); an axis-aligned
+ *    texel blended (0.7, and the operator's in a run); an axis-aligned
  *    rectangle sampled nearest or bilinear (trilinear when magnified)
  *    aliased or on whole pixels, each pixel of its box from tables of taps
- *    (4 and 9, and the operator); any other quad, drawn as a textured mesh
+ *    (1.6 and 5.5, 3 more times the share of a cache line a tap steps over
+ *    in a texture over 1 MiB, and the operator's in a run); any other
+ *    quad, drawn as a textured mesh
  *    of two triangles, its four edges as a fill's and each pixel it covers
  *    in each row (its width between its corners is linear in y: each slab
  *    between two corners' heights is costed in four parts of rows at
  *    their wider ends, clipped) at the AA mode's cost (3 aliased or
  *    exact, 4.5, 6, 9.5, 15.5 for grid 2, 4, 8, 16, 7.5 jitter, 15.5
  *    stochastic, 11.5 adaptive: more samples of the mask resolved), plus the
- *    filter's sample (7 nearest, 9 bilinear, 46 trilinear, 5 when it is
+ *    filter's sample (4 nearest, 5 bilinear, 40 trilinear, 5 when it is
  *    magnified and so bilinear), perspective where the quad is no
- *    parallelogram (6, 12, 24), far taps (and 4 nearest, 2 bilinear for
+ *    parallelogram (6, 12, 28), far taps (and 4 nearest, 2 bilinear for
  *    any minified texture over 1 MiB) and the operator;
- *  - a blend operator other than SRC_OVER adds to each pixel an image or
- *    a mesh blends on its own 14 (SRC), 16 (ADD, DST_OUT), 21 (MULTIPLY),
- *    22 (SCREEN);
+ *  - a blend operator other than SRC_OVER adds to each pixel a mesh or
+ *    an image blends on its own 14 (SRC), 16 (ADD, DST_OUT), 21
+ *    (MULTIPLY), 22 (SCREEN): an untextured mesh's pixels, those of a
+ *    mesh refining adaptive colour samples, and (antialiased) a textured
+ *    one's or an image's along its outline, whose coverage is partial;
+ *    the others (full coverage, a run of texels) are blended four at a
+ *    time, 0.6 (SRC, SCREEN, DST_OUT), 0.4 (ADD), 1.3 (MULTIPLY);
  *  - a textured mesh's triangle adds, to each pixel it covers (as an
- *    image's quad), its sample: 17 nearest, 12 bilinear, 36 trilinear
+ *    image's quad), its sample: 12 nearest, 12 bilinear, 36 trilinear
  *    with its u v within 0 .. 1, 14, 17, 60 past them (the wrap's path),
- *    perspective (W) 6, 12, 24 more;
+ *    perspective (W) 6, 12, 28 more;
+ *  - an exact image's or mesh's outline adds 90 to each pixel it crosses
+ *    (the mask's cells, the pixel's nearest triangle found where none
+ *    holds its centre, its sample and blend alone);
  *  - far taps: a nearest or bilinear sample of a texture over 1 MiB
  *    minified so that a pixel steps over rho texels along both of its
  *    axes (rho the fewer: a quad's side over the texture's, a triangle's
@@ -71,7 +88,9 @@
  * clipped again, and a stroke's outline built again, for every band; a
  * round join or cap costs the points the stroker makes of it (its sides
  * per circle from the stroker's tolerance, raster/stroke.c); a mesh's
- * vertices are converted and its triangles set up and binned again; an
+ * vertices are converted and its triangles set up and binned again, and
+ * each triangle active in the band's rows set up for them again (2 us:
+ * the most triangles active in a row count so in every band); an
  * image's quad mapped and set up again (COST_IMAGE); a
  * tessellation is made again, n log n in its n points plus the pairs of
  * its edges whose rows overlap (a bound on the crossings it must find),

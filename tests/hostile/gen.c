@@ -608,9 +608,55 @@ static uint32_t mesh_vertices(struct build *b, uint32_t n, const char **kind)
 }
 
 /*
+ * The vertices as a grid of cols x rows cells over the layer or a part
+ * of it and the indices its cells, two triangles each: every inner edge is
+ * shared and drops out of the outline an antialiased mesh's coverage is
+ * filled from (band.c costs only what is left), cells down to a thousandth
+ * of a pixel along either axis. Within m's vertices and indices.
+ */
+static void grid_mesh(struct build *b, struct gen_mesh *m, const char **kind)
+{
+	uint32_t cells = m->h.nindices / 6, cols, rows;
+	double aspect = log_between(b, 1e-3, 1e3), x0, y0, x1, y1;
+
+	cols = (uint32_t)fmax(1, fmin(sqrt(cells * aspect), 65535));
+	rows = cells / cols ? cells / cols : 1;
+	while ((uint64_t)(cols + 1) * (rows + 1) > m->h.nvertices ||
+	       6ull * cols * rows > m->h.nindices) {
+		if (cols >= rows)
+			cols = cols > 1 ? cols / 2 : 1;
+		else
+			rows = rows > 1 ? rows / 2 : 1;
+		if (cols == 1 && rows == 1)
+			break;
+	}
+	x0 = between(b, 0, b->w / 2), y0 = between(b, 0, b->h / 2);
+	x1 = x0 + log_between(b, 1e-3, b->w - x0), y1 = y0 + log_between(b, 1e-3, b->h - y0);
+	if (chance(b, 0.4))
+		x0 = y0 = 0, x1 = b->w, y1 = b->h;
+	for (uint32_t j = 0; j <= rows; j++)
+		for (uint32_t i = 0; i <= cols; i++)
+			b->pts[j * (cols + 1) + i] = (struct proto_point64){
+				x0 + (x1 - x0) * i / cols, y0 + (y1 - y0) * j / rows};
+	m->h.topology = PROTO_TOPO_LIST;
+	m->h.nindices = 6 * cols * rows;
+	for (uint32_t j = 0, n = 0; j < rows; j++) {
+		for (uint32_t i = 0; i < cols; i++, n += 6) {
+			uint32_t a = j * (cols + 1) + i, c = a + cols + 1;
+			uint32_t e[6] = {a, a + 1, c + 1, a, c + 1, c};
+
+			memcpy(m->idx + n, e, sizeof(e));
+		}
+	}
+	*kind = "grid";
+	say(b, ", %u x %u cells over %g x %g px", cols, rows, x1 - x0, y1 - y0);
+}
+
+/*
  * MESH of any topology, attributes and index size, as many triangles as a
  * message holds (u16 indices over a few full-surface vertices: 80,000 of
- * them), with any depth state.
+ * them), or a grid whose triangles share their edges, with any depth
+ * state.
  */
 static void mesh(struct build *b)
 {
@@ -643,7 +689,10 @@ static void mesh(struct build *b)
 	}
 	for (uint32_t i = 0; i < n; i++)
 		m.z[i] = between(b, -1, 2), m.w[i] = log_between(b, 1e-3, 1e3);
-	if (m.h.index_size) {
+	if (m.h.index_size && n >= 4 && count >= 6 && chance(b, 0.3)) {
+		m.h.nindices = count;
+		grid_mesh(b, &m, &kind);
+	} else if (m.h.index_size) {
 		m.h.nindices = count; /* n <= PROTO_MAX_POINTS: every index fits u16 */
 		for (uint32_t i = 0; i < count; i++)
 			m.idx[i] = below(b, n);

@@ -440,8 +440,9 @@ static void crossing_edges_cost_their_meetings(void)
 }
 
 /* The whole profile's cost of an IMAGE of t into q with filter and blend on a 640 x 480 layer. */
-static uint64_t image_cost(const struct raster_texture *t, const double q[8],
-			   enum raster_filter filter, enum raster_blend blend, uint64_t *row_cost)
+static uint64_t image_cost_aa(const struct raster_texture *t, const double q[8],
+			      enum raster_filter filter, enum raster_blend blend, enum raster_aa aa,
+			      uint64_t *row_cost)
 {
 	uint32_t px[1];
 	struct raster_surface s = {px, 640, 480, 640, {0, 0, 640, 480}, NULL};
@@ -451,6 +452,7 @@ static uint64_t image_cost(const struct raster_texture *t, const double q[8],
 	uint64_t prep;
 	double points;
 
+	st.aa = aa;
 	st.blend = blend;
 	req.u.image.i = (struct proto_image){1, (uint32_t)filter};
 	for (int i = 0; i < 4; i++)
@@ -459,6 +461,12 @@ static uint64_t image_cost(const struct raster_texture *t, const double q[8],
 	if (row_cost)
 		*row_cost = rows[*row_cost];
 	return sum(rows, 480) + prep;
+}
+
+static uint64_t image_cost(const struct raster_texture *t, const double q[8],
+			   enum raster_filter filter, enum raster_blend blend, uint64_t *row_cost)
+{
+	return image_cost_aa(t, q, filter, blend, raster_style_default().aa, row_cost);
 }
 
 static void images_cost_their_pixels_by_filter(void)
@@ -510,13 +518,18 @@ static void images_cost_their_pixels_by_filter(void)
 	image_cost(&clear, diamond, RASTER_FILTER_BILINEAR, RASTER_BLEND_SRC_OVER, &mid);
 	CHECK(top * 4 < mid, "the diamond's row at its top %llu, at its middle %llu",
 	      (unsigned long long)top, (unsigned long long)mid);
-	CHECK(image_cost(&clear, diamond, RASTER_FILTER_BILINEAR, RASTER_BLEND_SRC_OVER, NULL) * 3 <
-		      image_cost(
+	/*
+	 * under grid4, whose edges cost by their rows alike (the exact outline's by
+	 * their pixels); its slabs' parts at their wider ends add a quarter
+	 */
+	CHECK(image_cost_aa(&clear, diamond, RASTER_FILTER_BILINEAR, RASTER_BLEND_SRC_OVER,
+			    RASTER_AA_GRID4, NULL) * 4 <
+		      image_cost_aa(
 			      &clear,
 			      (const double[8]){158.6, 100, 441.4, 100, 441.4, 382.8, 158.6, 382.8},
-			      RASTER_FILTER_BILINEAR, RASTER_BLEND_SRC_OVER, NULL) *
-			      2,
-	      "the diamond (half its box) costs over two thirds of its box");
+			      RASTER_FILTER_BILINEAR, RASTER_BLEND_SRC_OVER, RASTER_AA_GRID4, NULL) *
+			      3,
+	      "the diamond (half its box) costs over three quarters of its box");
 	image_cost(&clear, layer, RASTER_FILTER_TRILINEAR, RASTER_BLEND_SRC_OVER, &r0);
 	image_cost(&clear, huge, RASTER_FILTER_TRILINEAR, RASTER_BLEND_SRC_OVER, &r1);
 	CHECK(r1 <= r0 + 100, "a row of a 10^15 quad %llu, of the layer's %llu",
