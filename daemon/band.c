@@ -896,7 +896,8 @@ static void mesh_profile(struct profile *pf, const struct proto_request *req,
 	}
 	free(active);
 	pf->prep += most * COST_MESH_BAND;
-	if (aa) {
+	/* a mesh whose bands' set-up alone is over BAND_TURN_MAX is refused: no outline needed */
+	if (aa && pf->prep <= BAND_TURN_MAX) {
 		pf->edge_px = (st->aa == RASTER_AA_EXACT ? COST_OUTLINE_PIXEL : 0) +
 			      (alone ? 0 : pf->op);
 		mesh_outline(pf, req, n);

@@ -141,7 +141,8 @@
 
 /*
  * Texture work outside the bands, in the same units (rasterbench cost),
- * each 1.2-1.7 times what it stands for here: a client's texel converted
+ * each 1.4-1.9 times what it stands for here on a quiet machine (1.1-1.3
+ * under the load of other work on both cores): a client's texel converted
  * (TEXTURE_DATA, a memfd texture's copy when it is made and at each
  * TEXTURE_DAMAGE) into memory the texture has just allocated, its pages
  * faulted in by the writing, by format (2.9, 2.7, 2.2-2.4 and 1.1 ns
@@ -159,14 +160,14 @@
  * client's batch of requests ends for the loop turn once such work and
  * the time of its draws pass BAND_BUDGET (session.c).
  */
-#define BAND_COST_TEXEL_ARGB8888 3.6
-#define BAND_COST_TEXEL_PREMUL 3.4
-#define BAND_COST_TEXEL_RGB565 2.8
-#define BAND_COST_TEXEL_A8 1.6
+#define BAND_COST_TEXEL_ARGB8888 4.3
+#define BAND_COST_TEXEL_PREMUL 4.1
+#define BAND_COST_TEXEL_RGB565 3.4
+#define BAND_COST_TEXEL_A8 1.9
 #define BAND_COST_TEXEL_SCAN 0.5
 #define BAND_COST_PAGE 15000
-#define BAND_COST_MIP_EVEN 3
-#define BAND_COST_MIP_ODD 70
+#define BAND_COST_MIP_EVEN 3.6
+#define BAND_COST_MIP_ODD 85
 
 struct band {
 	struct raster_rect clip; /* the request's clip */
