@@ -54,14 +54,17 @@
  * cell crosses no segment inside the pixel.
  *
  * A single simple ring (every triangle, every stroked segment, a star
- * outline) has winding numbers 0 and 1 only, so none of this is needed;
- * when it is also narrow, with few pixels for its edges' cells, its cells
- * are kept instead as a dense row of differences whose running sum is the
- * coverage value of each pixel, and the row between its leftmost and
- * rightmost cell is swept and blended four pixels at a time, without
- * bitmap, tags or per-cell branches, the four coverages going from
- * registers to the blend (a store of each and a load of the four would
- * stall on store forwarding).
+ * outline) has winding numbers 0 and 1 only, so none of this is needed:
+ * its cells are kept instead in a band of rows, dense arrays of cover and
+ * of area with one bit per quad (four cells) touched. Each edge walks all
+ * its rows in the band at once (the same walk, in the same order, as row
+ * by row), then each row's touched quads are swept in x order: the
+ * running sums of a quad's covers by two shifted adds, its four
+ * coverages from registers to a four-pixel blend, and the pixels between
+ * touched quads, of one coverage, as a span. The band is swept long after
+ * its cells were stored, so a quad's load does not wait on the stores of
+ * its four cells (a load of what was just stored in pieces stalls on
+ * store forwarding).
  *
  * The edges come from rings, or from parts of ring edges that bound
  * winding numbers 0 and 1 only (fill_exact_parts): simple, whatever their
@@ -104,16 +107,8 @@
 /* The most edges a run may skip to join an edge, to be filled in by their own arrival. */
 #define RUN_GAP 4
 
-/*
- * Simple rings at most this many pixels wide, with at most this many
- * pixels per cell their edges cross, take the dense row: its cost per
- * pixel is several times a span's, its cost per cell a fraction of the
- * sparse sweep's.
- */
-#define DENSE_PITCH 256
-#define DENSE_AREA 5
-/* The dense row reads differences up to three cells past its last one, plus one. */
-#define DENSE_PAD 4
+/* About the most cells a band holds: its covers and areas stay in the nearest caches. */
+#define BAND_CELLS 8192
 
 struct cell {
 	uint32_t cover, area;
@@ -147,8 +142,15 @@ struct row {
 	uint32_t npieces;
 	const struct cedge *e;	/* all edges, by id - 1 */
 	bool simple;		/* one simple ring: no cell needs tagging */
-	uint32_t *diff;		/* for a narrow simple ring, pitch + DENSE_PAD differences */
-	int32_t lo, hi;		/* the cells of the row's pieces */
+	uint32_t *cover, *area;	/* simple: the band's row the pieces go to, in place of cells */
+	uint64_t *quads;	/* simple: its bits of quads touched */
+};
+
+/* The band of a simple ring: rows x stride covers, as many areas, rows x words bits. */
+struct band {
+	uint32_t *cover, *area;
+	uint64_t *bits;
+	int32_t stride, words, rows;
 };
 
 /* The id of the edge after edge id in its contour, and of the one before it. */
@@ -243,21 +245,39 @@ static bool run_join(const struct cedge *ed, struct cell *ce, const struct cedge
 	return true;
 }
 
-static inline void cell_add(struct row *g, int32_t c, int32_t cover, int32_t area,
-			    const struct cedge *e)
+/* Marks quads c0 / 4 .. c1 / 4 of a band's row touched (c0 <= c1). */
+static inline void mark_quads(uint64_t *quads, int32_t c0, int32_t c1)
+{
+	int32_t q0 = c0 >> 2, q1 = c1 >> 2;
+
+	if (q0 >> 6 == q1 >> 6) {
+		quads[q0 >> 6] |= (~0ull >> (63 - (q1 - q0))) << (q0 & 63);
+		return;
+	}
+	for (int32_t q = q0; q <= q1; q++)
+		quads[q >> 6] |= 1ull << (q & 63);
+}
+
+/*
+ * The walk of an edge through its cells is inlined where it is used, for a
+ * simple ring (into a band's row, simple a constant true) or for any other
+ * (into the tagged cells), so that each copy is free of the other's tests.
+ */
+#define WALK static inline __attribute__((always_inline))
+
+WALK void cell_add(struct row *g, int32_t c, int32_t cover, int32_t area, const struct cedge *e,
+		   bool simple)
 {
 	struct cell *ce = &g->cells[c];
 
-	if (g->diff) {
-		g->diff[c] += ((uint32_t)cover << (CELL_SHIFT + 1)) - (uint32_t)area;
-		g->diff[c + 1] += (uint32_t)area;
+	if (simple) {
+		g->cover[c] += (uint32_t)cover;
+		g->area[c] += (uint32_t)area;
 		return;
 	}
 	ce->cover += (uint32_t)cover;
 	ce->area += (uint32_t)area;
 	g->bits[c >> 6] |= 1ull << (c & 63);
-	if (g->simple)
-		return;
 	if (!ce->lo)
 		ce->lo = ce->hi = e->id;
 	else if (!(ce->lo & TAG_COMPLEX) && !run_join(g->e, ce, e))
@@ -268,8 +288,8 @@ static inline void cell_add(struct row *g, int32_t c, int32_t cover, int32_t are
  * The whole cells c0 .. c1 - 1 that a piece h high and dx wide crosses,
  * whose height up to c0 is y (and rem / dx); returns the height up to c1.
  */
-static int32_t add_middle(struct row *g, const struct cedge *e, int32_t c0, int32_t c1,
-			  int32_t y, int32_t rem, int32_t h, int32_t dx)
+WALK int32_t add_middle(struct row *g, const struct cedge *e, int32_t c0, int32_t c1, int32_t y,
+			int32_t rem, int32_t h, int32_t dx, bool simple)
 {
 	int32_t lift = (h << CELL_SHIFT) / dx, mod = (h << CELL_SHIFT) % dx;
 	int32_t dir = e->dir, prev = y;
@@ -281,7 +301,7 @@ static int32_t add_middle(struct row *g, const struct cedge *e, int32_t c0, int3
 		carry = rem >= dx;	/* unpredictable: kept free of branches */
 		rem -= dx & -carry;
 		y += lift + carry;
-		cell_add(g, c, dir * (y - prev), dir * (y - prev) * CELL_ONE, e);
+		cell_add(g, c, dir * (y - prev), dir * (y - prev) * CELL_ONE, e, simple);
 		prev = y;
 	}
 	return y;
@@ -292,17 +312,17 @@ static int32_t add_middle(struct row *g, const struct cedge *e, int32_t c0, int3
  * split at cell boundaries. A piece spans height in proportion to its
  * width, rounded to nearest at each boundary, and always h in total.
  */
-static void add_piece(struct row *g, const struct cedge *e, int32_t xa, int32_t xb,
-		      int32_t h)
+WALK void add_piece(struct row *g, const struct cedge *e, int32_t xa, int32_t xb, int32_t h,
+		    bool simple)
 {
 	int32_t xl = xa < xb ? xa : xb, xr = xa < xb ? xb : xa;
 	int32_t c0 = xl >> CELL_SHIFT, c1 = (xr - 1) >> CELL_SHIFT;
 	int32_t dir = e->dir, dh = dir * h;
 
-	g->lo = c0 < g->lo ? c0 : g->lo;
-	g->hi = c1 > g->hi ? c1 : c0 > g->hi ? c0 : g->hi;	/* c1 < c0 on a cell side */
-	if (c1 <= c0) {
-		cell_add(g, c0, dh, dh * (xl + xr - 2 * (c0 << CELL_SHIFT)), e);
+	if (simple)
+		mark_quads(g->quads, c0, c1 > c0 ? c1 : c0);
+	if (c1 <= c0) {	/* c1 < c0 on a cell side */
+		cell_add(g, c0, dh, dh * (xl + xr - 2 * (c0 << CELL_SHIFT)), e, simple);
 		return;
 	}
 
@@ -310,10 +330,10 @@ static void add_piece(struct row *g, const struct cedge *e, int32_t xa, int32_t 
 	int32_t num = h * (((c0 + 1) << CELL_SHIFT) - xl) + dx / 2;
 	int32_t y = num / dx;
 
-	cell_add(g, c0, dir * y, dir * y * ((xl & (CELL_ONE - 1)) + CELL_ONE), e);
+	cell_add(g, c0, dir * y, dir * y * ((xl & (CELL_ONE - 1)) + CELL_ONE), e, simple);
 	if (c1 > c0 + 1)	/* the second division only for a piece crossing 3+ cells */
-		y = add_middle(g, e, c0 + 1, c1, y, num % dx, h, dx);
-	cell_add(g, c1, dir * (h - y), dir * (h - y) * (xr - (c1 << CELL_SHIFT)), e);
+		y = add_middle(g, e, c0 + 1, c1, y, num % dx, h, dx, simple);
+	cell_add(g, c1, dir * (h - y), dir * (h - y) * (xr - (c1 << CELL_SHIFT)), e, simple);
 }
 
 /* |x - x at the top| of an edge adx wide and dy > 0 high, at height h below its top, rounded. */
@@ -352,14 +372,14 @@ static void edge_flat(struct row *g, const struct cedge *e)
 	if (!(e->y0 & (CELL_ONE - 1)))
 		return;
 	for (int32_t c = xl >> CELL_SHIFT; c <= (xr - 1) >> CELL_SHIFT; c++)
-		cell_add(g, c, 0, 0, e);
+		cell_add(g, c, 0, 0, e, false);
 }
 
 /* Adds e's piece inside the row starting at top and steps e to the next row. */
-static void edge_row(struct row *g, struct cedge *e, int32_t top)
+WALK void edge_row(struct row *g, struct cedge *e, int32_t top, bool simple)
 {
 	if (e->y0 == e->y1) {
-		if (!g->simple)
+		if (!simple)
 			edge_flat(g, e);
 		return;
 	}
@@ -369,8 +389,8 @@ static void edge_row(struct row *g, struct cedge *e, int32_t top)
 	int32_t dy = e->dy;
 	int32_t xb = ye == e->y1 ? e->x1 : e->x0 + (int32_t)(e->x1 > e->x0 ? e->q : -e->q);
 
-	add_piece(g, e, e->x, xb, ye - ys);
-	if (!g->simple)	/* the pieces serve the exact overlap only */
+	add_piece(g, e, e->x, xb, ye - ys, simple);
+	if (!simple)	/* the pieces serve the exact overlap only */
 		g->pieces[g->npieces++] = (struct row_piece){ e->x, ys - top, xb, ye - top, e->dir };
 	e->x = xb;
 
@@ -453,81 +473,82 @@ static void sweep_row(struct row *g, const struct paint *p, int32_t y)
 	}
 }
 
-/* Coverage 0 .. 255 of dense cell c, the running sum v stepped past it; zeroes c. */
-static inline uint32_t dense_step(struct row *g, int32_t c, uint32_t *v)
-{
-	uint32_t a;
-
-	*v += g->diff[c];
-	g->diff[c] = 0;
-	a = (int32_t)*v < 0 ? -*v : *v;
-	a = a < FULL ? a : FULL;	/* winding 0 or 1: both rules agree */
-	return (a * 255 + FULL / 2) >> (2 * CELL_SHIFT + 1);
-}
-
-typedef int32_t dense_v4 __attribute__((vector_size(16)));
+typedef int32_t quad_v4 __attribute__((vector_size(16)));
 
 /*
- * dense_step of cells c .. c + 3 at once, as blend_cover4 takes them: the
- * running sums by two shifted adds, v the sum before them in every lane.
+ * Coverage 0 .. 255 of cells c .. c + 3 of a band's row, acc the sum of
+ * the covers left of them in every lane, stepped past them; zeroes the
+ * cells. Winding numbers 0 and 1 only: both rules agree.
  */
-static inline blend_v4 dense_step4(struct row *g, int32_t c, dense_v4 *v)
+static inline blend_v4 quad_coverage(uint32_t *cover, uint32_t *area, int32_t c, blend_v4 *acc)
 {
-	const dense_v4 zero = { 0 };
-	dense_v4 x, m;
+	const blend_v4 zero = { 0 };
+	blend_v4 x, a;
+	quad_v4 v, m;
 
-	memcpy(&x, g->diff + c, sizeof(x));
-	memcpy(g->diff + c, &zero, sizeof(zero));
+	memcpy(&x, cover + c, sizeof(x));
+	memcpy(&a, area + c, sizeof(a));
+	memcpy(cover + c, &zero, sizeof(zero));
+	memcpy(area + c, &zero, sizeof(zero));
 	x += __builtin_shufflevector(x, zero, 4, 0, 1, 2);
 	x += __builtin_shufflevector(x, zero, 4, 4, 0, 1);
-	x += *v;
-	*v = __builtin_shufflevector(x, x, 3, 3, 3, 3);
-	m = x >> 31;
-	x = (x ^ m) - m;
-	m = x > (int32_t)FULL;	/* winding 0 or 1: both rules agree */
-	x = (x & ~m) | ((int32_t)FULL & m);
-	x = ((x << 8) - x + (int32_t)(FULL / 2)) >> (2 * CELL_SHIFT + 1);
-	return (blend_v4)(x | x << 16);
+	x += *acc;
+	*acc = __builtin_shufflevector(x, x, 3, 3, 3, 3);
+	v = (quad_v4)((x << (CELL_SHIFT + 1)) - a);
+	m = v >> 31;
+	v = (v ^ m) - m;
+	m = v > (int32_t)FULL;
+	v = (v & ~m) | ((int32_t)FULL & m);
+	return (blend_v4)(((v << 8) - v + (int32_t)(FULL / 2)) >> (2 * CELL_SHIFT + 1));
+}
+
+/* Coverages a of cells c .. c + 3 one by one, those from xend on (right of the clip) left out. */
+static void quad_pixels(const struct paint *p, uint32_t *d, uint8_t *m, int32_t c, blend_v4 a,
+			int32_t xend)
+{
+	for (int k = 0; k < 4 && c + k < xend; k++) {
+		if (a[k] && m)
+			m[c + k] = (uint8_t)a[k];
+		else if (a[k])
+			blend_op_pixel(d + c + k, p->color, a[k], p->op);
+	}
 }
 
 /*
- * The row of a narrow simple ring: running sums of the differences, zeroed
- * as read. Cells from xend on lie right of the clip, maybe past the
- * surface, and are never blended; a group of four may run past the last
- * cell while it stays left of xend, zero coverage leaving a pixel as it was.
+ * Row y of a simple ring from its band row: touched quads four pixels at a
+ * time (one by one under operators but SRC_OVER, and where the clip cuts
+ * them), the pixels between them as spans of one coverage; quads and bits
+ * zeroed as read.
  */
-static void sweep_dense(struct row *g, const struct paint *p, int32_t y)
+static void sweep_quads(const struct row *g, const struct paint *p, int32_t y, uint32_t *cover,
+			uint32_t *area, uint64_t *bits, int32_t words)
 {
+	blend_v4 s = (blend_v4){ 0 } + p->color, acc = { 0 };
+	int32_t next = 0, xend = g->xend;
 	uint32_t *dst;
-	uint8_t *m;
-	int32_t c = g->lo, hi = g->hi, end = hi < g->xend ? hi + 1 : g->xend;
-	blend_v4 s = (blend_v4){ 0 } + p->color;
-	dense_v4 v4 = { 0 };
-	uint32_t v;
-	/* four cells at a time under SRC_OVER (or into a8), one by one under the other operators */
-	int32_t quads = p->op == RASTER_BLEND_SRC_OVER || p->a8 ? g->xend : c;
+	uint8_t *a8;
 
-	paint_rows(p, g, y, &dst, &m);
-	for (; m && c < end && c + 4 <= quads; c += 4) {
-		blend_v4 a = dense_step4(g, c, &v4);
+	paint_rows(p, g, y, &dst, &a8);
 
-		for (int k = 0; k < 4; k++)
-			m[c + k] = (uint8_t)a[k];
+	bool four = !a8 && p->op == RASTER_BLEND_SRC_OVER;
+
+	for (int32_t w = 0; w < words; w++) {
+		for (uint64_t m = bits[w]; m; m &= m - 1) {
+			int32_t c = (w * 64 + __builtin_ctzll(m)) * 4;
+			int32_t stop = c < xend ? c : xend;
+			blend_v4 a;
+
+			if (stop > next && acc[0])
+				sweep_span(p, dst, a8, next, stop - next, acc[0]);
+			a = quad_coverage(cover, area, c, &acc);
+			if (four && c + 4 <= xend)
+				blend_cover4(dst + c, a | a << 16, s);
+			else
+				quad_pixels(p, dst, a8, c, a, xend);
+			next = c + 4;
+		}
+		bits[w] = 0;
 	}
-	for (; !m && c < end && c + 4 <= quads; c += 4)
-		blend_cover4(dst + c, dense_step4(g, c, &v4), s);
-	for (v = (uint32_t)v4[0]; c < end; c++) {
-		uint32_t a = dense_step(g, c, &v);
-
-		if (a && m)
-			m[c] = (uint8_t)a;
-		else if (a)
-			blend_op_pixel(dst + c, p->color, a, p->op);
-	}
-	for (; c <= hi + 1; c++)	/* right of the clip: only zeroed */
-		g->diff[c] = 0;
-	g->lo = INT32_MAX;
-	g->hi = INT32_MIN;
 }
 
 /* Builds the rings' edges relative to the grid, horizontal ones too; returns how many. */
@@ -567,14 +588,11 @@ static uint32_t build_edges(const struct rings *rg, struct cedge *e, int32_t x0,
 
 /*
  * Builds the parts' edges relative to the grid, each between its ends'
- * xs as the walk of its whole edge rounds them; and the area the parts
- * bound and their length, as ring_measure measures a ring.
+ * xs as the walk of its whole edge rounds them.
  */
-static void part_edges(const struct parts *pt, struct cedge *e, int32_t left, double *area,
-		       double *length)
+static void part_edges(const struct parts *pt, struct cedge *e, int32_t left)
 {
 	int32_t fine = CELL_SHIFT - pt->shift, ox = left << pt->shift;
-	double area2 = 0, len = 0;
 
 	for (uint32_t i = 0; i < pt->n; i++) {
 		const struct edge_part *a = &pt->e[i];
@@ -589,11 +607,7 @@ static void part_edges(const struct parts *pt, struct cedge *e, int32_t left, do
 				       .y1 = y1, .dir = a->dir, .id = i + 1,
 				       .dy = dy };
 		edge_start(&e[i], top, adx);
-		area2 += (double)a->dir * ((double)x0 + x1) * (y1 - y0);
-		len += fabs((double)x1 - x0) + (y1 - y0);
 	}
-	*area = ldexp(fabs(area2) / 2, -2 * CELL_SHIFT);
-	*length = ldexp(len, -CELL_SHIFT);
 }
 
 /*
@@ -620,12 +634,9 @@ static uint32_t rows_pass(struct row *g, const struct paint *p, struct cedge *e,
 
 	g->npieces = 0;
 	for (uint32_t i = 0; i < n; i++)
-		edge_row(g, &e[act[i]], top);
+		edge_row(g, &e[act[i]], top, false);
 	prefetch_row(g, p, y + PREFETCH_ROWS);
-	if (g->diff)
-		sweep_dense(g, p, y);
-	else
-		sweep_row(g, p, y);
+	sweep_row(g, p, y);
 	for (uint32_t i = 0; i < n; i++)
 		if (e[act[i]].y1 > top + CELL_ONE)
 			act[keep++] = act[i];
@@ -735,39 +746,51 @@ static bool ring_simple(const struct rings *rg, double length)
 	return true;
 }
 
-/*
- * The area of one ring, in px^2, and the length |dx| + |dy| of its edges
- * in px, about the number of cells they cross.
- */
-static void ring_measure(const struct rings *rg, double *area, double *length)
+/* The length |dx| + |dy| of a ring's edges in px, about the number of cells they cross. */
+static double ring_length(const struct rings *rg)
 {
 	const struct fix_point *v = rg->pts;
 	uint32_t n = rg->npts;
-	double area2 = 0, len = 0;
+	double len = 0;
 
 	for (uint32_t i = 0; i < n; i++) {
 		struct fix_point a = v[i], b = v[i + 1 < n ? i + 1 : 0];
 
-		area2 += (double)a.x * b.y - (double)a.y * b.x;
 		len += fabs((double)b.x - a.x) + fabs((double)b.y - a.y);
 	}
-	*area = ldexp(fabs(area2) / 2, -2 * rg->shift);
-	*length = ldexp(len, -rg->shift);
+	return ldexp(len, -rg->shift);
+}
+
+/* A band's cells a row: the grid's, in whole quads. */
+static int32_t band_stride(int32_t pitch)
+{
+	return (pitch + 3) & ~3;
+}
+
+/* A band's rows for a grid pitch cells wide: BAND_CELLS cells, at least one row. */
+static int32_t band_rows(int32_t pitch)
+{
+	int32_t stride = band_stride(pitch);
+
+	return stride < BAND_CELLS ? BAND_CELLS / stride : 1;
 }
 
 int fill_exact_reserve(struct raster_ctx *ctx, uint32_t npts, int32_t pitch, int32_t nrows)
 {
 	size_t order = 2 * (size_t)npts + (size_t)nrows + 1;
-	size_t words = ((size_t)pitch + 63) / 64;
+	size_t words = ((size_t)pitch + 63) / 64, cells = (size_t)pitch * sizeof(struct cell);
+	size_t rows = (size_t)band_rows(pitch), stride = (size_t)band_stride(pitch);
+	size_t band_words = rows * ((stride + 255) / 256);
+	size_t band_cells = 2 * rows * stride * sizeof(uint32_t);
 
 	if (npts > RUN_ID)	/* edge ids must leave a cell's flag bits free */
 		return raster_mem_error(&ctx->mem);
-	if (raster_buf_reserve_zeroed(&ctx->cells, (size_t)pitch * sizeof(struct cell)) ||
-	    raster_buf_reserve_zeroed(&ctx->bits, words * sizeof(uint64_t)) ||
+	if (raster_buf_reserve_zeroed(&ctx->cells, cells > band_cells ? cells : band_cells) ||
+	    raster_buf_reserve_zeroed(&ctx->bits, (words > band_words ? words : band_words) *
+				      sizeof(uint64_t)) ||
 	    raster_buf_reserve(&ctx->edges,
 			       npts * (sizeof(struct cedge) + sizeof(struct row_piece))) ||
-	    raster_buf_reserve(&ctx->order, (order + (size_t)pitch + DENSE_PAD) *
-			       sizeof(uint32_t)))
+	    raster_buf_reserve(&ctx->order, order * sizeof(uint32_t)))
 		return raster_mem_error(&ctx->mem);
 	return 0;
 }
@@ -776,7 +799,7 @@ int fill_exact_reserve(struct raster_ctx *ctx, uint32_t npts, int32_t pitch, int
 static struct row grid_of(struct raster_rect box, struct fix_point min, struct fix_point max,
 			  int32_t shift)
 {
-	struct row g = { .x0 = min.x >> shift, .lo = INT32_MAX, .hi = INT32_MIN };
+	struct row g = { .x0 = min.x >> shift };
 
 	g.xend = box.x1 - g.x0;
 	g.pitch = (max.x >> shift) - g.x0 + 1;
@@ -785,11 +808,77 @@ static struct row grid_of(struct raster_rect box, struct fix_point min, struct f
 }
 
 /*
+ * Adds the pieces of e in rows y0 .. y1 - 1 of band b, which starts at row
+ * y0. The walk works on copies, which the cells' stores cannot alias.
+ */
+static void edge_band(const struct row *g, struct cedge *e, const struct band *b, int32_t y0,
+		      int32_t y1)
+{
+	int32_t y = e->row > y0 ? e->row : y0, last = (e->y1 - 1) >> CELL_SHIFT;
+	size_t r = (size_t)(y - y0);
+	struct row at = *g;
+	struct cedge w = *e;
+
+	if (w.y0 == w.y1)
+		return;
+	at.cover = b->cover + r * (size_t)b->stride;
+	at.area = b->area + r * (size_t)b->stride;
+	at.quads = b->bits + r * (size_t)b->words;
+	for (y1 = last < y1 ? last + 1 : y1; y < y1; y++) {
+		edge_row(&at, &w, y << CELL_SHIFT, true);
+		at.cover += b->stride;
+		at.area += b->stride;
+		at.quads += b->words;
+	}
+	*e = w;
+}
+
+/*
  * Sweeps rows row0 .. row1 - 1 of the n edges in ctx->edges, which
- * reserve has made room for; dense: through the dense row.
+ * reserve has made room for, and in order of their first rows in order;
+ * act holds the active ones.
+ */
+static void sweep_band(struct raster_ctx *ctx, struct row *g, uint32_t n, int32_t row0,
+		       int32_t row1, const struct paint *p)
+{
+	struct cedge *e = ctx->edges.data;
+	uint32_t *order = ctx->order.data, *act = order + n, *starts = act + n;
+	struct band b = { .stride = band_stride(g->pitch), .rows = band_rows(g->pitch) };
+	uint32_t na = 0;
+
+	b.words = (b.stride + 255) / 256;
+	b.cover = ctx->cells.data;
+	b.area = b.cover + (size_t)b.rows * (size_t)b.stride;
+	b.bits = ctx->bits.data;
+	for (int32_t y0 = row0; y0 < row1; y0 += b.rows) {
+		int32_t y1 = row1 - y0 < b.rows ? row1 : y0 + b.rows;
+		uint32_t keep = 0;
+
+		for (uint32_t k = starts[y0 - row0]; k < starts[y1 - row0]; k++)
+			act[na++] = order[k];
+		for (int32_t y = y0 + PREFETCH_ROWS; y < y1 + PREFETCH_ROWS; y++)
+			prefetch_row(g, p, y);
+		for (uint32_t i = 0; i < na; i++)
+			edge_band(g, &e[act[i]], &b, y0, y1);
+		for (int32_t y = y0; y < y1; y++) {
+			size_t r = (size_t)(y - y0);
+
+			sweep_quads(g, p, y, b.cover + r * (size_t)b.stride,
+				    b.area + r * (size_t)b.stride, b.bits + r * (size_t)b.words, b.words);
+		}
+		for (uint32_t i = 0; i < na; i++)
+			if (e[act[i]].y1 > y1 << CELL_SHIFT)
+				act[keep++] = act[i];
+		na = keep;
+	}
+}
+
+/*
+ * Sweeps rows row0 .. row1 - 1 of the n edges in ctx->edges, which
+ * reserve has made room for: simple ones by bands, the others row by row.
  */
 static void sweep_edges(struct raster_ctx *ctx, struct row *g, uint32_t n, int32_t row0,
-			int32_t row1, bool dense, const struct paint *p)
+			int32_t row1, const struct paint *p)
 {
 	struct cedge *e = ctx->edges.data;
 	uint32_t *order = ctx->order.data, *act = order + n, *starts = act + n;
@@ -799,13 +888,13 @@ static void sweep_edges(struct raster_ctx *ctx, struct row *g, uint32_t n, int32
 	g->bits = ctx->bits.data;
 	g->pieces = (struct row_piece *)(e + n);
 	g->e = e;
-	if (dense) {
-		g->diff = starts + (row1 - row0) + 1;
-		memset(g->diff, 0, (size_t)(g->pitch + DENSE_PAD) * sizeof(uint32_t));
-	}
 	scan_order(order, starts, e, sizeof(*e), n, row0, row1 - row0);
 	for (int32_t y = row0; y < row0 + PREFETCH_ROWS; y++)
 		prefetch_row(g, p, y);
+	if (g->simple) {
+		sweep_band(ctx, g, n, row0, row1, p);
+		return;
+	}
 	for (int32_t y = row0; y < row1; y++) {
 		for (uint32_t k = starts[y - row0]; k < starts[y - row0 + 1]; k++)
 			act[na++] = order[k];
@@ -823,16 +912,11 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 
 	if (err)
 		return err;
-	double area = 0, length = 0;
-
-	if (rg->ncontours == 1)
-		ring_measure(rg, &area, &length);
-	g.simple = rings_convex(rg) || (rg->ncontours == 1 && ring_simple(rg, length));
+	g.simple = rings_convex(rg) || (rg->ncontours == 1 && ring_simple(rg, ring_length(rg)));
 
 	uint32_t n = build_edges(rg, ctx->edges.data, g.x0, row1);
 
-	sweep_edges(ctx, &g, n, row0, row1,
-		    g.simple && g.pitch <= DENSE_PITCH && area <= DENSE_AREA * length, p);
+	sweep_edges(ctx, &g, n, row0, row1, p);
 	return 0;
 }
 
@@ -843,13 +927,11 @@ int fill_exact_parts(struct raster_ctx *ctx, const struct parts *pt, const struc
 	int32_t row1 = (pt->max.y + (1 << pt->shift) - 1) >> pt->shift;
 	struct row g = grid_of(pt->box, pt->min, pt->max, pt->shift);
 	int err = fill_exact_reserve(ctx, pt->n, g.pitch, row1 - row0);
-	double area, length;
 
 	if (err)
 		return err;
-	part_edges(pt, ctx->edges.data, g.x0, &area, &length);
+	part_edges(pt, ctx->edges.data, g.x0);
 	g.simple = true;
-	sweep_edges(ctx, &g, pt->n, row0, row1, g.pitch <= DENSE_PITCH && area <= DENSE_AREA * length,
-		    p);
+	sweep_edges(ctx, &g, pt->n, row0, row1, p);
 	return 0;
 }
