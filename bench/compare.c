@@ -105,7 +105,9 @@ static void print_scene(const struct rig *r, const struct scene *sc, const struc
 			const struct medians *m)
 {
 	double ratio = m->theirs / m->ours;
-	double target = st->aa == RASTER_AA_NONE ? 2.5 : 3.0;
+	bool opaque = st->color >> 24 == 0xff;
+	/* issue 15: exact AA 7x cairo translucent, 5.5x opaque */
+	double target = st->aa == RASTER_AA_NONE ? 2.5 : opaque ? 5.5 : 7.0;
 
 	printf("bench scene=%s mode=%s alpha=%.2f shapes=%u ms=%.3f cairo_ms=%.3f ratio=%.2f "
 	       "mean_diff=%.3f target=ratio>=%.1f pass=%s\n",
