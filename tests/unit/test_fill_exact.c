@@ -5,7 +5,8 @@
  * oracle, and surfaces of the largest side, with vertices at the far end
  * of the fixed-point range or far outside it, neither overflow nor wrap.
  * Simple rings skip the checks for edges meeting in a cell: they stay
- * exact, and rings that are simple but for one touch, fold or second turn
+ * exact, small ones and ones wider than a word of quads and taller than a
+ * band of rows, and rings that are simple but for one touch, fold or second turn
  * are still computed exactly (against the sampling oracle), and so are
  * self-crossing rings, clipped or not, clipped equal to unclipped inside.
  */
@@ -159,6 +160,33 @@ static void test_simple_rings_within_rounding(void)
 }
 
 /*
+ * Random star-shaped polygons wider than a 64-bit word of quads (256 px)
+ * and taller than a band of rows, many crossing the sides of a surface
+ * whose width is no multiple of four (the clip cuts a quad): edges carried
+ * from band to band and quads in several words of a row stay exact.
+ */
+static void test_large_simple_rings_within_rounding(void)
+{
+	for (int k = 0; k < 16; k++) {
+		struct raster_point p[100];
+		uint32_t n = 5 + (uint32_t)(k * 6);
+		double cx = rnd_in(100, 601), cy = rnd_in(50, 251), rmax = rnd_in(150, 420);
+
+		for (uint32_t i = 0; i < n; i++) {
+			double a = (i + rnd_in(0.05, 0.95)) * 2 * PI / n, r = rnd_in(5, rmax);
+
+			p[i] = (struct raster_point){ cx + r * cos(a), cy + r * sin(a) };
+		}
+		for (int rule = 0; rule < RASTER_FILL_COUNT; rule++) {
+			struct oracle_error e = exact_error(701, 301, p, n, rule);
+
+			CHECK(e.max <= FINE_MAX, "case %d rule %d: max %.3f at %d,%d", k, rule, e.max,
+			      e.max_x, e.max_y);
+		}
+	}
+}
+
+/*
  * One ring through a vertex twice (two triangles meeting at a point), one
  * with a zero-width spike folding back on itself, one going round a square
  * twice (winding 2, a hole under even-odd): none is simple, so cells where
@@ -288,6 +316,7 @@ int main(void)
 	RUN(test_slivers_within_rounding);
 	RUN(test_largest_side_no_overflow);
 	RUN(test_simple_rings_within_rounding);
+	RUN(test_large_simple_rings_within_rounding);
 	RUN(test_nearly_simple_rings_exact);
 	RUN(test_clipped_self_crossing_rings);
 	raster_ctx_destroy(ctx);
