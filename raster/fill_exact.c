@@ -250,8 +250,8 @@ static inline void mark_quads(uint64_t *quads, int32_t c0, int32_t c1)
 {
 	int32_t q0 = c0 >> 2, q1 = c1 >> 2;
 
-	if (q0 >> 6 == q1 >> 6) {
-		quads[q0 >> 6] |= (~0ull >> (63 - (q1 - q0))) << (q0 & 63);
+	if (q0 >> 6 == q1 >> 6) {	/* bits q0 .. q1 of the word: 2 << 63 wraps to 0 */
+		quads[q0 >> 6] |= (2ull << (q1 & 63)) - (1ull << (q0 & 63));
 		return;
 	}
 	for (int32_t q = q0; q <= q1; q++)
@@ -834,9 +834,8 @@ static void edge_band(const struct row *g, struct cedge *e, const struct band *b
 }
 
 /*
- * Sweeps rows row0 .. row1 - 1 of the n edges in ctx->edges, which
- * reserve has made room for, and in order of their first rows in order;
- * act holds the active ones.
+ * Sweeps rows row0 .. row1 - 1 of a simple ring's n edges in ctx->edges,
+ * by bands: order holds them by first row (scan_order), act the active ones.
  */
 static void sweep_band(struct raster_ctx *ctx, struct row *g, uint32_t n, int32_t row0,
 		       int32_t row1, const struct paint *p)
