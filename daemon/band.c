@@ -475,6 +475,41 @@ static void hairline_profile(struct profile *pf, const struct pen *pen, struct p
 }
 
 /*
+ * What hairline_profile adds for a -> b in all, bounded without the clip's
+ * rows: its rows not clipped (at most its height and two), each at the
+ * pixels it would cost there.
+ */
+static double hairline_bound(const struct pen *pen, struct proto_point64 a,
+			     struct proto_point64 b, double clip_w)
+{
+	double dx = fabs(b.x - a.x), dy = fabs(b.y - a.y);
+	double per_row = min_d(dy >= 1 ? dx / dy : dx, clip_w) + 1;
+	double far = in_guard(pen, a) && in_guard(pen, b) ? 0 : COST_FAR_CUT;
+
+	return per_row * (dy + 2) * COST_HAIR_PIXEL + COST_HAIR_LINE + far;
+}
+
+/*
+ * Whether the aliased hairlines of SEGMENTS or POLYLINE (no target) cost
+ * at most BAND_BUDGET by hairline_bound: one pass over the points, no
+ * rows, so that a batch of many short lines is drawn at once.
+ */
+static bool hairlines_cheap(const struct proto_request *req, const struct pen *pen,
+			    struct raster_rect clip)
+{
+	bool f64 = proto_request_f64(req), seg = req->opcode == PROTO_SEGMENTS;
+	const struct proto_points *p = seg ? req->u.segments.pts : req->u.polyline.pts;
+	uint32_t n = seg ? 2 * req->u.segments.count : req->u.polyline.count;
+	bool closed = !seg && (req->flags & PROTO_POLYLINE_CLOSED) && n > 2;
+	double w = (double)clip.x1 - clip.x0, sum = 0;
+
+	for (uint32_t i = 1; i < n + closed && sum <= BAND_BUDGET; i += seg ? 2 : 1)
+		sum += hairline_bound(pen, proto_points_get(p, f64, i - 1),
+				      proto_points_get(p, f64, i == n ? 0 : i), w);
+	return sum <= BAND_BUDGET;
+}
+
+/*
  * A round join or cap at p turning by the angle whose cosine is dot (a cap:
  * -1): its points in the preparation, two edges over its disc's rows.
  */
@@ -1053,7 +1088,7 @@ static bool surely_cheap(const struct proto_request *req, const struct raster_st
 	double w = (double)clip.x1 - clip.x0 + 2, h = (double)clip.y1 - clip.y0 + 1;
 	double edge = max_d(edge_row_cost(st->aa), COST_EDGE_ROW) * h + COST_CELL * w;
 	double n, fills = 1, per_point = COST_FILL_POINT;
-	struct pen pen = pen_make(st, s);
+	struct pen pen;
 
 	if (req->opcode == PROTO_POLYGON || req->opcode == PROTO_POLYGONS) {
 		n = req->u.polygon.npoints;
@@ -1078,6 +1113,9 @@ static bool surely_cheap(const struct proto_request *req, const struct raster_st
 		edge = 4 * edge + w * h * (px + c->far_most);
 		per_point = COST_IMAGE;
 	} else {
+		pen = pen_make(st, s);
+		if (pen.hairline && !s->target)
+			return hairlines_cheap(req, &pen, clip);
 		n = req->opcode == PROTO_POLYLINE ? req->u.polyline.count
 						  : 2.0 * req->u.segments.count;
 		fills = req->opcode == PROTO_POLYLINE ? 1 : n;

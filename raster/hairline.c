@@ -83,19 +83,32 @@ static int64_t floordiv(int64_t a, int64_t b)
 	return a / b - (a % b < 0);
 }
 
+/* floor(a / 256): GCC's >> of a negative integer is arithmetic. */
+static int64_t floor256(int64_t a)
+{
+	return a >> 8;
+}
+
+/* How the walk writes a pixel: the colour stored, blended over, or by the operator. */
+enum put { PUT_STORE, PUT_OVER, PUT_OP };
+
 /*
- * The walk over the run, with r the entry remainder in [0, du), blending
- * with op (inlined, so that walk64 has a loop of its own for SRC_OVER).
+ * The walk over the run, with r the entry remainder in [0, du), writing
+ * each pixel as put says (inlined, so that walk64 has a loop of its own
+ * for each): an opaque colour under SRC_OVER is stored, which is what
+ * blending it at full coverage gives; a translucent one is blended over
+ * with its inverse alpha taken once.
  * du, |dv| and r are below 2^62, so r + |dv| cannot overflow.
  */
 static inline __attribute__((always_inline)) void
-walk64_op(const struct frame *f, const struct run *run, int64_t r, int64_t du, int64_t dv,
-	  enum raster_blend op)
+walk64_put(const struct frame *f, const struct run *run, int64_t r, int64_t du, int64_t dv,
+	   enum put put)
 {
 	int64_t a = dv < 0 ? -dv : dv, e = du - a;
 	ptrdiff_t step = dv < 0 ? -f->step_v : f->step_v;
 	ptrdiff_t at = run->first * f->step_u + run->row * f->step_v, step_u = f->step_u;
 	uint32_t *pix = f->pix, color = f->color; /* locals: the stores cannot change them */
+	uint32_t ia = 255 - (color >> 24);
 
 	if (dv < 0)
 		r = du - 1 - r;
@@ -104,7 +117,12 @@ walk64_op(const struct frame *f, const struct run *run, int64_t r, int64_t du, i
 	 * they are mostly predicted, and r then waits on no compare.
 	 */
 	for (int64_t i = run->first; i <= run->last; i++) {
-		blend_op_pixel(&pix[at], color, 255, op);
+		if (put == PUT_STORE)
+			pix[at] = color;
+		else if (put == PUT_OVER)
+			pix[at] = color + blend_mul(pix[at], ia);
+		else
+			blend_op_pixel(&pix[at], color, 255, f->op);
 		at += step_u;
 		if (r >= e) {
 			r -= e;
@@ -123,10 +141,12 @@ walk64_op(const struct frame *f, const struct run *run, int64_t r, int64_t du, i
 static __attribute__((aligned(64))) void walk64(const struct frame *f, const struct run *run,
 						int64_t r, int64_t du, int64_t dv)
 {
-	if (f->op == RASTER_BLEND_SRC_OVER)
-		walk64_op(f, run, r, du, dv, RASTER_BLEND_SRC_OVER);
+	if (f->op != RASTER_BLEND_SRC_OVER)
+		walk64_put(f, run, r, du, dv, PUT_OP);
+	else if (f->color >> 24 == 255)
+		walk64_put(f, run, r, du, dv, PUT_STORE);
 	else
-		walk64_op(f, run, r, du, dv, f->op);
+		walk64_put(f, run, r, du, dv, PUT_OVER);
 }
 
 /* The same walk for du >= 2^62. */
@@ -163,7 +183,7 @@ static int64_t first_col64(const struct seg64 *l, int64_t k)
 	int64_t p = (256 * k - l->v0) * l->du;
 	int64_t t = l->dv > 0 ? -floordiv(-p, l->dv) : floordiv(-p, -l->dv) + 1;
 
-	return -floordiv(128 - l->u0 - t, 256);
+	return -floor256(128 - l->u0 - t);
 }
 
 /* Narrow [first, last] to the columns whose rows lie in [0, h). */
@@ -180,8 +200,8 @@ static void clip_rows64(const struct seg64 *l, int64_t h, struct run *run)
 static void draw64(const struct frame *f, const struct seg64 *l)
 {
 	struct run run = {
-		.first = max64(0, -floordiv(128 - l->u0, 256)),
-		.last = min64(f->w - 1, floordiv(l->u1 - 128, 256)),
+		.first = max64(0, -floor256(128 - l->u0)),
+		.last = min64(f->w - 1, floor256(l->u1 - 128)),
 	};
 
 	clip_rows64(l, f->h, &run);
@@ -221,11 +241,11 @@ static bool outside64(const struct frame *f, const struct seg64 *l)
 static void draw_inside64(const struct frame *f, const struct seg64 *l)
 {
 	struct run run = {
-		.first = -floordiv(128 - l->u0, 256),
-		.last = floordiv(l->u1 - 128, 256),
-		.row = l->v0 / 256,
+		.first = -floor256(128 - l->u0),
+		.last = floor256(l->u1 - 128),
+		.row = floor256(l->v0), /* v0 >= 0 */
 	};
-	int64_t d = 256 * l->du, m = l->v0 % 256 * l->du + (256 * run.first + 128 - l->u0) * l->dv;
+	int64_t d = 256 * l->du, m = (l->v0 & 255) * l->du + (256 * run.first + 128 - l->u0) * l->dv;
 
 	if (run.first > run.last)
 		return;
@@ -236,7 +256,7 @@ static void draw_inside64(const struct frame *f, const struct seg64 *l)
 		m -= d;
 		run.row++;
 	}
-	walk64(f, &run, m / 256, l->du, l->dv);
+	walk64(f, &run, floor256(m), l->du, l->dv); /* m >= 0 */
 }
 
 static struct bigint affine_wide(int64_t k, int64_t c, const struct bigint *x)
@@ -346,14 +366,18 @@ static bool target_make(struct raster_surface *s, uint32_t argb, enum raster_ble
 	return true;
 }
 
-/* floor(256 x + 1/2) for |x| < 2^20, floor done on integers (no libm call, no SSE4.1). */
+/*
+ * floor(256 x + 1/2) for |x| < 2^20, on integers (no libm call, no
+ * SSE4.1): v - trunc(v) is exact (Sterbenz), in (-1, 1), and says whether
+ * rounding moves up, down or not at all.
+ */
 static int64_t snap64(double x)
 {
 	double v = 256.0 * x;
 	int64_t f = (int64_t)v; /* towards zero */
+	double frac = v - (double)f;
 
-	f -= (double)f > v;
-	return f + (v - (double)f >= 0.5);
+	return f + (frac >= 0.5) - (frac < -0.5);
 }
 
 static void aliased64(const struct target *t, struct raster_point a, struct raster_point b)
