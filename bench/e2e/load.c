@@ -7,10 +7,14 @@
  *	Draw TEST's objects (see objects.h) for about SECONDS (default 2),
  *	best of 3 runs after calibration, each run ended by a round trip so
  *	all of it was drawn; print objects per second beside x11perf's rate.
- *   rasterload [--socket PATH] latency full|small [FRAMES]
- *	Per frame damage the whole display (a clear) or 1% of it (a
- *	rectangle), wait until drawn, then time rd_present() until the
- *	PRESENTED event arrives; print the median beside a memcpy of a frame.
+ *   rasterload [--socket PATH] latency [FRAMES]
+ *	FRAMES (default 200) times: damage the whole display (a clear), wait
+ *	until drawn, time a SYNC round trip, then time rd_present() until
+ *	the PRESENTED event arrives; the same with 1% of it damaged (a
+ *	rectangle), in blocks of frames of each in turn. Print the medians
+ *	beside a memcpy of a frame, and how
+ *	much cheaper the 1% present's work is: its round trip less the
+ *	SYNC's, the floor any answered request pays, against the full one's.
  *
  * Times are wall-clock (CLOCK_MONOTONIC): the work happens in the daemon.
  */
@@ -25,6 +29,8 @@
 
 #define RUNS 3
 #define MAX_FRAMES 1000
+#define BLOCK 10 /* frames of one damage in a row (cmd_latency) */
+#define WARM 2	 /* of which not counted */
 #define BLACK 0xff000000u
 #define WHITE 0xffffffffu
 
@@ -102,7 +108,12 @@ static int cmd_throughput(struct rd_conn *c, int argc, char **argv)
 	if (!o)
 		return -EINVAL;
 	err = throughput(c, o, seconds, &rate);
-	if (!err)
+	if (!err && o->target > 0)
+		printf("e2e test=%s x11perf_per_s=%.0f rasterd_per_s=%.0f ratio=%.2f target=%g "
+		       "pass=%s\n",
+		       o->name, x11, rate, x11 > 0 ? rate / x11 : 0, o->target,
+		       x11 > 0 && rate >= o->target * x11 ? "yes" : "no");
+	else if (!err)
 		printf("e2e test=%s x11perf_per_s=%.0f rasterd_per_s=%.0f ratio=%.2f\n", o->name,
 		       x11, rate, x11 > 0 ? rate / x11 : 0);
 	objects_destroy(o);
@@ -133,8 +144,26 @@ static double memcpy_ms(size_t bytes)
 	return median(t, 21);
 }
 
-/* Damage (the whole display or 1% of it), sync, then time present -> presented. */
-static int present_once(struct rd_conn *c, bool full, int i, double *ms, double *screen_ms)
+/* Milliseconds of a SYNC round trip: what every request answered costs beside its work. */
+static int sync_ms(struct rd_conn *c, double *ms)
+{
+	double t0 = now_s();
+	int err = rd_sync(c, NULL);
+
+	*ms = (now_s() - t0) * 1e3;
+	return err;
+}
+
+/* One frame's times: present -> presented, a SYNC's round trip just before, to the screen. */
+struct present_times {
+	double ms, rtt_ms, screen_ms;
+};
+
+/*
+ * Damage (the whole display or 1% of it), sync, time a SYNC round trip,
+ * then time present -> presented.
+ */
+static int present_once(struct rd_conn *c, bool full, int i, struct present_times *t)
 {
 	const struct rd_info *info = rd_info(c);
 	uint64_t on_screen;
@@ -148,36 +177,85 @@ static int present_once(struct rd_conn *c, bool full, int i, double *ms, double 
 			   : rd_rect(c, 0, 0, info->width / 10.0f, info->height / 10.0f);
 	if (!err)
 		err = rd_sync(c, NULL);
+	if (!err)
+		err = sync_ms(c, &t->rtt_ms);
 	t0 = now_s();
 	frame = err ? err : rd_present(c);
 	if (frame < 0)
 		return (int)frame;
 	err = rd_wait_presented(c, (uint32_t)frame, 2000);
-	*ms = (now_s() - t0) * 1e3;
+	t->ms = (now_s() - t0) * 1e3;
 	rd_presented(c, &on_screen);
-	*screen_ms = on_screen * 1e-6 - t0 * 1e3;
+	t->screen_ms = on_screen * 1e-6 - t0 * 1e3;
 	return err;
 }
 
+/* Medians of a damage's frames: the round trip, the SYNC's, their difference, to the screen. */
+struct present_medians {
+	double ms, rtt_ms, work_ms, screen_ms;
+};
+
+static struct present_medians present_medians(const struct present_times *t, int n)
+{
+	double v[4][MAX_FRAMES];
+
+	for (int i = 0; i < n; i++) {
+		v[0][i] = t[i].ms;
+		v[1][i] = t[i].rtt_ms;
+		v[2][i] = t[i].ms - t[i].rtt_ms;
+		v[3][i] = t[i].screen_ms;
+	}
+	return (struct present_medians){median(v[0], n), median(v[1], n), median(v[2], n),
+					median(v[3], n)};
+}
+
+static void print_latency(const char *damage, const struct rd_info *info, int frames,
+			  const struct present_medians *m, double copy)
+{
+	printf("e2e test=latency damage=%s size=%ux%u frames=%d ms=%.3f rtt_ms=%.3f work_ms=%.3f "
+	       "screen_ms=%.3f memcpy_ms=%.3f ratio=%.2f\n",
+	       damage, info->width, info->height, frames, m->ms, m->rtt_ms, m->work_ms,
+	       m->screen_ms, copy, m->ms / copy);
+}
+
+/*
+ * Frames of full and of 1% damage in blocks of BLOCK, in turn, so that both
+ * see the same load; the first WARM of a block are not counted, since a
+ * frame repairs what the frames before it damaged too (the first 1% frame
+ * after full ones is a full one). Then how much cheaper the daemon's work
+ * for a 1% present is: the present round trip less a SYNC's, taken just
+ * before it in the same frame.
+ */
 static int cmd_latency(struct rd_conn *c, int argc, char **argv)
 {
-	bool full = argc >= 1 && !strcmp(argv[0], "full");
-	int frames = argc >= 2 ? atoi(argv[1]) : 200;
+	int frames = argc >= 1 ? atoi(argv[0]) : 200;
 	const struct rd_info *info = rd_info(c);
-	double ms[MAX_FRAMES], screen[MAX_FRAMES], copy;
+	static struct present_times full[MAX_FRAMES], small[MAX_FRAMES];
+	struct present_medians mf, ms;
+	double copy, cheaper;
 	int err = 0;
 
-	if (argc < 1 || (!full && strcmp(argv[0], "small")) || frames < 1 || frames > MAX_FRAMES)
+	if (frames < 1 || frames > MAX_FRAMES)
 		return -EINVAL;
-	for (int i = 0; i < frames && !err; i++)
-		err = present_once(c, full, i, &ms[i], &screen[i]);
+	for (int i = 0; i < frames && !err; i += BLOCK - WARM) {
+		for (int k = 0; k < 2 * BLOCK && !err; k++) {
+			struct present_times *t = k < BLOCK ? full : small, dummy;
+			int j = i + k % BLOCK - WARM;
+
+			err = present_once(c, k < BLOCK, k, j >= i && j < frames ? &t[j] : &dummy);
+		}
+	}
 	if (err)
 		return err;
 	copy = memcpy_ms((size_t)info->width * info->height * 4);
-	printf("e2e test=latency damage=%s size=%ux%u frames=%d ms=%.3f screen_ms=%.3f "
-	       "memcpy_ms=%.3f ratio=%.2f\n",
-	       full ? "full" : "1%", info->width, info->height, frames, median(ms, frames),
-	       median(screen, frames), copy, median(ms, frames) / copy);
+	mf = present_medians(full, frames);
+	ms = present_medians(small, frames);
+	print_latency("full", info, frames, &mf, copy);
+	print_latency("1%", info, frames, &ms, copy);
+	cheaper = ms.work_ms > 0 ? mf.work_ms / ms.work_ms : 0;
+	printf("e2e test=present_damage full_work_ms=%.4f small_work_ms=%.4f "
+	       "round_trip_ratio=%.2f cheaper=%.1f target=20 pass=%s\n",
+	       mf.work_ms, ms.work_ms, mf.ms / ms.ms, cheaper, cheaper >= 20 ? "yes" : "no");
 	return 0;
 }
 
@@ -194,7 +272,7 @@ int main(int argc, char **argv)
 	}
 	if (argc < 2) {
 		fprintf(stderr, "usage: rasterload [--socket PATH] throughput TEST X11PERF_RATE "
-				"[SECONDS] | latency full|small [FRAMES]\n");
+				"[SECONDS] | latency [FRAMES]\n");
 		return 2;
 	}
 	err = rd_connect(socket, &c);

@@ -16,14 +16,15 @@ static const struct test {
 	enum kind kind;
 	int size;
 	uint32_t count, batch;
+	double target; /* objects.h */
 } tests[] = {
-	{"seg10", SEG, 10, 1000, 1000},
-	{"seg100", SEG, 100, 1000, 1000},
-	{"seg500", SEG, 500, 1000, 1000},
-	{"triangle10", TRIANGLE, 10, 1000, 1},
-	{"triangle100", TRIANGLE, 100, 100, 1},
-	{"aatrap10", AATRAP, 10, 1000, 1000},
-	{"aatrap100", AATRAP, 100, 1000, 1000},
+	{"seg10", SEG, 10, 1000, 1000, 1},
+	{"seg100", SEG, 100, 1000, 1000, 1},
+	{"seg500", SEG, 500, 1000, 1000, 1},
+	{"triangle10", TRIANGLE, 10, 1000, 1, 2},
+	{"triangle100", TRIANGLE, 100, 100, 1, 0},
+	{"aatrap10", AATRAP, 10, 1000, 1000, 2.5},
+	{"aatrap100", AATRAP, 100, 1000, 1000, 2.5},
 };
 
 /* Cells of side cell px, column after column, wrapping inside AREA. */
@@ -101,7 +102,7 @@ struct objects *objects_create(const char *name)
 	if (!t || !(o = calloc(1, sizeof(*o))))
 		return NULL;
 	*o = (struct objects){t->name, t->kind == SEG, t->kind == AATRAP, t->count, t->batch,
-			      npoints[t->kind], NULL, NULL};
+			      npoints[t->kind], NULL, NULL, t->target};
 	o->pts = malloc(o->count * o->npoints * sizeof(*o->pts));
 	o->counts = malloc(o->batch * sizeof(*o->counts));
 	if (!o->pts || !o->counts) {

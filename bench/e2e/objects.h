@@ -14,6 +14,9 @@
  * (rd_segments, rd_polygons; x11perf's PolySegment and Render trapezoid
  * requests carry its POLY = 1000 objects), triangles one request each
  * (rd_polygon; x11perf's XFillPolygon).
+ *
+ * Targets (rasterd's rate over x11perf's): every segN 1, triangle10 2,
+ * aatrapN 2.5; triangle100 none.
  */
 #ifndef E2E_OBJECTS_H
 #define E2E_OBJECTS_H
@@ -32,6 +35,7 @@ struct objects {
 	uint32_t npoints;     /* points per object */
 	struct rd_point *pts; /* count * npoints */
 	uint32_t *counts;     /* batch copies of npoints, for rd_polygons */
+	double target;	      /* the least rate over x11perf's to pass; 0: none */
 };
 
 /* The objects of x11perf test name (without the dash); NULL if unknown or out of memory. */
