@@ -477,7 +477,7 @@ static void hairline_profile(struct profile *pf, const struct pen *pen, struct p
 /*
  * What hairline_profile adds for a -> b in all, bounded without the clip's
  * rows: its rows not clipped (at most its height and two), each at the
- * pixels it would cost there.
+ * pixels it would cost there, rounded up as add_rows does.
  */
 static double hairline_bound(const struct pen *pen, struct proto_point64 a,
 			     struct proto_point64 b, double clip_w)
@@ -486,7 +486,7 @@ static double hairline_bound(const struct pen *pen, struct proto_point64 a,
 	double per_row = min_d(dy >= 1 ? dx / dy : dx, clip_w) + 1;
 	double far = in_guard(pen, a) && in_guard(pen, b) ? 0 : COST_FAR_CUT;
 
-	return per_row * (dy + 2) * COST_HAIR_PIXEL + COST_HAIR_LINE + far;
+	return (per_row * COST_HAIR_PIXEL + 1) * (dy + 2) + COST_HAIR_LINE + far;
 }
 
 /*
@@ -1079,7 +1079,9 @@ int band_cut(struct band *b, struct raster_rect clip, const uint64_t *rows, uint
  * Whether a bound of the cost, found without a profile, is within the
  * budget: every edge over every row of the clip, every pixel of the clip
  * per fill call, every round join or cap a whole circle. Small requests
- * are drawn at once without profiling.
+ * are drawn at once without profiling; so is a batch of aliased hairlines
+ * of any size whose lines' bounds (hairline_bound, never below what the
+ * profile would give them) sum to at most the budget.
  */
 static bool surely_cheap(const struct proto_request *req, const struct raster_style *st,
 			 const struct raster_sampler *smp, const struct raster_surface *s,

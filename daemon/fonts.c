@@ -210,9 +210,13 @@ uint64_t fonts_bytes(const struct fonts *fs)
 {
 	uint64_t n = 0;
 
-	for (uint32_t i = 0; i < PROTO_MAX_FONTS; i++)
-		if (fs->v[i].id)
+	/* asked before every draw: the slots are looked at only while open fonts remain */
+	for (uint32_t i = 0, seen = 0; seen < fs->count && i < PROTO_MAX_FONTS; i++) {
+		if (fs->v[i].id) {
 			n += fs->v[i].data + text_font_bytes(fs->v[i].font);
+			seen++;
+		}
+	}
 	return n;
 }
 

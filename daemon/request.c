@@ -1005,14 +1005,19 @@ static bool draw_prepare(struct client *c, const struct proto_request *req, uint
 	bool ready = texture_ready(c, req->opcode, id, t, smp, wait);
 	const char *why = "";
 	int err = -EINVAL;
+	size_t left;
 
 	if (ready && *wait)
 		return true;
-	if (ready && request_buffers_ready(c, req, request_memory_left(c))) {
+	left = ready ? request_memory_left(c) : 0;
+	if (ready && request_buffers_ready(c, req, left)) {
+		/* what the buffers made now hold is the client's too */
+		if (buffers_kinds(b) != had)
+			left = request_memory_left(c);
 		/* the cost model prices the target's two steps */
 		c->layer.draw.target = request_target(c, req->opcode);
-		err = band_plan(&c->band, req, &c->style, t ? smp : NULL, &c->layer.draw,
-				request_memory_left(c), &why);
+		err = band_plan(&c->band, req, &c->style, t ? smp : NULL, &c->layer.draw, left,
+				&why);
 		c->layer.draw.target = NULL;
 		if (err == -E2BIG)
 			fail(c, req->opcode, PROTO_ERR_LIMIT, why);

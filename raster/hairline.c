@@ -245,7 +245,8 @@ static void draw_inside64(const struct frame *f, const struct seg64 *l)
 		.last = floor256(l->u1 - 128),
 		.row = floor256(l->v0), /* v0 >= 0 */
 	};
-	int64_t d = 256 * l->du, m = (l->v0 & 255) * l->du + (256 * run.first + 128 - l->u0) * l->dv;
+	int64_t d = 256 * l->du;
+	int64_t m = (l->v0 & 255) * l->du + (256 * run.first + 128 - l->u0) * l->dv;
 
 	if (run.first > run.last)
 		return;

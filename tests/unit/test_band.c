@@ -3,7 +3,8 @@
  * The cost model and the split of long draws (daemon/band.h): the bands
  * cover the clip's rows once each, in order, and none costs more than the
  * budget unless it is a single row; what no split bounds is refused; the
- * profile counts only rows inside the clip, hairlines by their pixels,
+ * profile counts only rows inside the clip, hairlines by their pixels (a
+ * batch drawn at once by its bound is never one the profile would split),
  * round caps by the points the stroker makes of them; the flat polygon
  * that lies in one row is refused, and heavy legitimate draws are not.
  * Meshes cost their triangles' rows (only those), a full-layer mesh of a
@@ -233,6 +234,50 @@ static void hairlines_cost_their_pixels(void)
 		pts[i + 1] = (struct proto_point){1e30f, pts[i].y + 0.5f};
 	plan(PROTO_SEGMENTS, pts, 2000, 1, &st, clip, &far, &prep);
 	CHECK(far <= 1000 * 4 * 1924, "lines to 1e30 cost %llu", (unsigned long long)far);
+}
+
+/*
+ * A batch of aliased hairlines is drawn at once, its rows not profiled,
+ * when a bound of its cost is within the budget: whatever the lines, a
+ * batch the profile puts over the budget is split all the same (SEGMENTS
+ * and POLYLINE, lengths from a pixel to the layer's, ends far outside).
+ */
+static void hairline_bound_covers_the_profile(void)
+{
+	struct raster_style st = raster_style_default();
+	struct raster_rect clip = {0, 0, 1920, 1080};
+	int over = 0, under = 0;
+	uint64_t cost, prep;
+
+	st.aa = RASTER_AA_NONE;
+	srand(11);
+	for (int k = 0; k < 120; k++) {
+		uint16_t opcode = k % 2 ? PROTO_POLYLINE : PROTO_SEGMENTS;
+		uint32_t n = 2 * (1 + (uint32_t)rand() % (PROTO_MAX_SEGMENTS / 4));
+		float len = (float)(1 << (k / 2 % 12)) * (float)rand() / (float)RAND_MAX;
+
+		for (uint32_t i = 0; i < n; i++) {
+			float x = 1920.0f * (float)rand() / (float)RAND_MAX;
+			float y = 1080.0f * (float)rand() / (float)RAND_MAX;
+
+			pts[i] = (struct proto_point){x, y};
+			if (i % 2)
+				pts[i] = (struct proto_point){
+					pts[i - 1].x + len * (float)rand() / (float)RAND_MAX,
+					pts[i - 1].y + len * (float)rand() / (float)RAND_MAX};
+			if (k % 7 == 0 && i == n - 1)
+				pts[i].x = 1e30f;
+		}
+		plan(opcode, pts, n, 1, &st, clip, &cost, &prep);
+		if (cost + prep > BAND_BUDGET) {
+			over++;
+			CHECK(band_active(&b), "batch %d (%u points) of %llu drawn at once", k, n,
+			      (unsigned long long)(cost + prep));
+		} else {
+			under++;
+		}
+	}
+	CHECK(over > 10 && under > 10, "batches over the budget %d, under it %d", over, under);
 }
 
 static void round_caps_cost_their_points(void)
@@ -587,6 +632,7 @@ int main(void)
 	RUN(what_no_split_bounds_is_refused);
 	RUN(cost_counts_rows_inside_the_clip);
 	RUN(hairlines_cost_their_pixels);
+	RUN(hairline_bound_covers_the_profile);
 	RUN(round_caps_cost_their_points);
 	RUN(flat_polygon_is_refused);
 	RUN(heavy_legitimate_draws_are_planned);

@@ -3,7 +3,8 @@
  * The aliased hairline against its definition in raster.h: a direct
  * per-column evaluation for moderate endpoints, an exact integer check of
  * every visible column for huge ones, and the properties A->B == B->A and
- * clipped == unclipped.
+ * clipped == unclipped; translucent lines on the same pixels, each blended
+ * as SRC_OVER in double.
  */
 #include <errno.h>
 #include <float.h>
@@ -655,6 +656,64 @@ static void test_blend(void)
 	      "blend gave %08x", p);
 }
 
+/* SRC_OVER of premultiplied src onto dst, channel by channel in double. */
+static uint32_t over_ref(uint32_t src, uint32_t dst)
+{
+	double ia = 1 - (src >> 24) / 255.0;
+	uint32_t out = 0;
+
+	for (int sh = 0; sh < 32; sh += 8)
+		out |= (uint32_t)lround((src >> sh & 255) + (dst >> sh & 255) * ia) << sh;
+	return out;
+}
+
+/*
+ * Lines of translucent colours (and opaque ones, which are stored) over a
+ * varied background: each writes exactly the pixels the same line in
+ * opaque white does (the definition, test_matches_definition), each of
+ * them the double-precision SRC_OVER of the premultiplied colour within
+ * one step, and leaves every other pixel as it was.
+ */
+static void test_translucent_walk(void)
+{
+	static struct canvas mask, c;
+	struct raster_style st = raster_style_default();
+	int bad = 0, drawn = 0;
+
+	st.aa = RASTER_AA_NONE;
+	for (int k = 0; k < 400; k++) {
+		double x0 = rnd_coord(-8, BIG + 8), y0 = rnd_coord(-8, BIG + 8);
+		double x1 = rnd_coord(-8, BIG + 8), y1 = rnd_coord(-8, BIG + 8);
+		uint32_t a = k % 4 == 0 ? 255 : (uint32_t)(rnd() % 255);
+		uint32_t rgb = (uint32_t)rnd() & 0xffffffu, src;
+
+		canvas_full(&mask);
+		canvas_full(&c);
+		draw(&mask, x0, y0, x1, y1);
+		for (int i = 0; i < BIG * BIG; i++)
+			c.px[i] = 0xff000000u | (uint32_t)(i * 2654435761u >> 8);
+		st.color = a << 24 | rgb;
+		raster_draw_line(ctx, &c.s, (struct raster_point){x0, y0},
+				 (struct raster_point){x1, y1}, &st);
+		src = a << 24;
+		for (int sh = 0; sh < 24; sh += 8)
+			src |= (uint32_t)lround((rgb >> sh & 255) * a / 255.0) << sh;
+		for (int i = 0; i < BIG * BIG; i++) {
+			uint32_t bg = 0xff000000u | (uint32_t)(i * 2654435761u >> 8);
+			uint32_t want = mask.px[i] ? over_ref(src, bg) : bg;
+
+			drawn += mask.px[i] != 0;
+			for (int sh = 0; sh < 32; sh += 8) {
+				int d = (int)(c.px[i] >> sh & 255) - (int)(want >> sh & 255);
+
+				bad += abs(d) > 1;
+			}
+		}
+	}
+	CHECK(drawn > 4000, "only %d pixels drawn", drawn);
+	CHECK(bad == 0, "%d channels off the SRC_OVER reference", bad);
+}
+
 int main(void)
 {
 	ctx = raster_ctx_create();
@@ -669,6 +728,7 @@ int main(void)
 	RUN(test_vs_oracle);
 	RUN(test_nonfinite);
 	RUN(test_blend);
+	RUN(test_translucent_walk);
 	raster_ctx_destroy(ctx);
 	return check_done();
 }
