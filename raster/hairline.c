@@ -113,8 +113,11 @@ walk64_put(const struct frame *f, const struct run *run, int64_t r, int64_t du, 
 	if (dv < 0)
 		r = du - 1 - r;
 	/*
-	 * A branch, not a select: the steps along v recur with the slope, so
-	 * they are mostly predicted, and r then waits on no compare.
+	 * Blending, a branch, not a select: the steps along v recur with the
+	 * slope, so they are mostly predicted, and r then waits on no compare.
+	 * Storing, a select: the loop is then short enough that a mispredicted
+	 * step costs more than the compare r waits on (x11perf's segments of
+	 * 10, 100 and 500 px in all directions: 15-25 % less time a line).
 	 */
 	for (int64_t i = run->first; i <= run->last; i++) {
 		if (put == PUT_STORE)
@@ -124,7 +127,12 @@ walk64_put(const struct frame *f, const struct run *run, int64_t r, int64_t du, 
 		else
 			blend_op_pixel(&pix[at], color, 255, f->op);
 		at += step_u;
-		if (r >= e) {
+		if (put == PUT_STORE) {
+			bool up = r >= e;
+
+			r += up ? -e : a;
+			at += up ? step : 0;
+		} else if (r >= e) {
 			r -= e;
 			at += step;
 		} else {
@@ -134,19 +142,38 @@ walk64_put(const struct frame *f, const struct run *run, int64_t r, int64_t du, 
 }
 
 /*
- * Aligned to 64 bytes so that the loop's place in the CPU's fetch windows
- * does not move with the code linked before it: at 16 mod 64 the aliased
- * lines of the compare part ran 25-35 % slower on the same instructions.
+ * One function a way of writing, each aligned to 64 bytes so that its
+ * loop's place in the CPU's fetch windows does not move with the code
+ * linked before it: at 16 mod 64 the aliased lines of the compare part ran
+ * 25-35 % slower on the same instructions.
  */
-static __attribute__((aligned(64))) void walk64(const struct frame *f, const struct run *run,
-						int64_t r, int64_t du, int64_t dv)
+static __attribute__((aligned(64), noinline)) void
+walk64_store(const struct frame *f, const struct run *run, int64_t r, int64_t du, int64_t dv)
+{
+	walk64_put(f, run, r, du, dv, PUT_STORE);
+}
+
+static __attribute__((aligned(64), noinline)) void
+walk64_over(const struct frame *f, const struct run *run, int64_t r, int64_t du, int64_t dv)
+{
+	walk64_put(f, run, r, du, dv, PUT_OVER);
+}
+
+static __attribute__((aligned(64), noinline)) void
+walk64_op(const struct frame *f, const struct run *run, int64_t r, int64_t du, int64_t dv)
+{
+	walk64_put(f, run, r, du, dv, PUT_OP);
+}
+
+static void walk64(const struct frame *f, const struct run *run, int64_t r, int64_t du,
+		   int64_t dv)
 {
 	if (f->op != RASTER_BLEND_SRC_OVER)
-		walk64_put(f, run, r, du, dv, PUT_OP);
+		walk64_op(f, run, r, du, dv);
 	else if (f->color >> 24 == 255)
-		walk64_put(f, run, r, du, dv, PUT_STORE);
+		walk64_store(f, run, r, du, dv);
 	else
-		walk64_put(f, run, r, du, dv, PUT_OVER);
+		walk64_over(f, run, r, du, dv);
 }
 
 /* The same walk for du >= 2^62. */

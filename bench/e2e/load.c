@@ -190,23 +190,21 @@ static int present_once(struct rd_conn *c, bool full, int i, struct present_time
 	return err;
 }
 
-/* Medians of a damage's frames: the round trip, the SYNC's, their difference, to the screen. */
+/* Medians of a damage's frames: the round trip, the SYNC's, to the screen; work_ms is set later. */
 struct present_medians {
 	double ms, rtt_ms, work_ms, screen_ms;
 };
 
 static struct present_medians present_medians(const struct present_times *t, int n)
 {
-	double v[4][MAX_FRAMES];
+	double v[3][MAX_FRAMES];
 
 	for (int i = 0; i < n; i++) {
 		v[0][i] = t[i].ms;
 		v[1][i] = t[i].rtt_ms;
-		v[2][i] = t[i].ms - t[i].rtt_ms;
-		v[3][i] = t[i].screen_ms;
+		v[2][i] = t[i].screen_ms;
 	}
-	return (struct present_medians){median(v[0], n), median(v[1], n), median(v[2], n),
-					median(v[3], n)};
+	return (struct present_medians){median(v[0], n), median(v[1], n), 0, median(v[2], n)};
 }
 
 static void print_latency(const char *damage, const struct rd_info *info, int frames,
@@ -223,8 +221,8 @@ static void print_latency(const char *damage, const struct rd_info *info, int fr
  * see the same load; the first WARM of a block are not counted, since a
  * frame repairs what the frames before it damaged too (the first 1% frame
  * after full ones is a full one). Then how much cheaper the daemon's work
- * for a 1% present is: the present round trip less a SYNC's, taken just
- * before it in the same frame.
+ * for a 1% present is: the present round trip less a SYNC's (the lesser
+ * median of the SYNCs taken just before each present).
  */
 static int cmd_latency(struct rd_conn *c, int argc, char **argv)
 {
@@ -232,7 +230,7 @@ static int cmd_latency(struct rd_conn *c, int argc, char **argv)
 	const struct rd_info *info = rd_info(c);
 	static struct present_times full[MAX_FRAMES], small[MAX_FRAMES];
 	struct present_medians mf, ms;
-	double copy, cheaper;
+	double copy, cheaper, floor_ms;
 	int err = 0;
 
 	if (frames < 1 || frames > MAX_FRAMES)
@@ -250,6 +248,14 @@ static int cmd_latency(struct rd_conn *c, int argc, char **argv)
 	copy = memcpy_ms((size_t)info->width * info->height * 4);
 	mf = present_medians(full, frames);
 	ms = present_medians(small, frames);
+	/*
+	 * The floor is the lesser of the two SYNC medians: under load a SYNC
+	 * after a full frame can wait for the daemon's leftover work of that
+	 * frame, which is no part of the socket's round trip.
+	 */
+	floor_ms = mf.rtt_ms < ms.rtt_ms ? mf.rtt_ms : ms.rtt_ms;
+	mf.work_ms = mf.ms - floor_ms;
+	ms.work_ms = ms.ms - floor_ms;
 	print_latency("full", info, frames, &mf, copy);
 	print_latency("1%", info, frames, &ms, copy);
 	cheaper = ms.work_ms > 0 ? mf.work_ms / ms.work_ms : 0;
