@@ -1011,8 +1011,8 @@ static bool draw_prepare(struct client *c, const struct proto_request *req, uint
 		return true;
 	left = ready ? request_memory_left(c) : 0;
 	if (ready && request_buffers_ready(c, req, left)) {
-		/* what the buffers made now hold is the client's too */
-		if (buffers_kinds(b) != had)
+		/* buffers it uses may have been made (or made again at a new size) just now */
+		if (request_buffers_used(c, req))
 			left = request_memory_left(c);
 		/* the cost model prices the target's two steps */
 		c->layer.draw.target = request_target(c, req->opcode);
