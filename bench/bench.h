@@ -67,6 +67,9 @@ int bench_motion(const struct bench_opts *o);
  */
 int bench_target(const struct bench_opts *o);
 
+/* The compare scenes and a full frame's composition by one and two worker threads ("threads" lines). */
+int bench_threads(const struct bench_opts *o);
+
 /* Text: rasterd's engine against cairo-ft, cached and uncached glyphs ("bench text-*", "text" lines). */
 int bench_text(const struct bench_opts *o);
 

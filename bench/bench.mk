@@ -26,6 +26,7 @@ $(BENCH_OBJ): CPPFLAGS += -I. $(CAIRO_CFLAGS)
 
 # The cost part times the daemon's cost model (band.c) and texture work (textures.c).
 $(BENCH_BIN): $(BENCH_OBJ) $(ORACLE_OBJ) $(B)/daemon/band.o $(B)/daemon/textures.o $(B)/daemon/memfd.o \
+		$(B)/daemon/workers.o \
 		$(PROTO_LIB) $(TEXT_LIB) $(RASTER_LIB)
 	@mkdir -p $(dir $@)
 	$(CC) $(LDFLAGS) -o $@ $^ $(CAIRO_LIBS) $(TEXT_LIBS) -lm

@@ -3,7 +3,7 @@
  * rasterbench: the rasterizer's benchmark.
  *
  *   rasterbench [--quick] [--reps N] [--csv FILE]
- *               [accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|motion|target|accum|flood|text]...
+ *               [accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|motion|target|accum|flood|threads|text]...
  *
  * Runs the named parts in order (all of them when none is named) and exits
  * non-zero when a part could not run; missed targets are reported with
@@ -33,6 +33,7 @@ static const struct part parts[] = {
 	{"target", bench_target},
 	{"accum", bench_accum},
 	{"flood", bench_flood},
+	{"threads", bench_threads},
 #ifdef HAVE_TEXT
 	{"text", bench_text},
 #endif
@@ -44,7 +45,7 @@ static int usage(void)
 {
 	fprintf(stderr, "usage: rasterbench [--quick] [--reps N] [--csv FILE] "
 			"[accuracy|compare|scaling|tessellate|mesh|blend|texture|cost|motion|target|accum|"
-			"flood|text]...\n");
+			"flood|threads|text]...\n");
 	return 2;
 }
 

@@ -999,6 +999,44 @@ static uint64_t band_target(uint64_t prep)
 	return t + prep > BAND_TURN_MAX ? BAND_TURN_MAX - prep : t;
 }
 
+/*
+ * Where rows [a, e) of costs rows[] are cut in two stripes of about equal
+ * cost (band.h), in rows from the clip's top: 0 when they are not worth
+ * cutting beside their preparation prep.
+ */
+static uint16_t stripe_cut(const uint64_t *rows, int32_t a, int32_t e, uint64_t prep)
+{
+	uint64_t sum = 0, acc = 0;
+	int32_t i = a;
+
+	for (int32_t j = a; j < e; j++)
+		sum += rows[j];
+	if (e - a < 2 || sum < BAND_STRIPE_MIN || sum < BAND_STRIPE_PREP * prep)
+		return 0;
+	while (i < e - 1 && 2 * (acc + rows[i]) <= sum)
+		acc += rows[i++];
+	return (uint16_t)(i > a ? i : a + 1);
+}
+
+/* Each planned band's stripes (count 0: the draw's, also in b->stripe). */
+static void cut_stripes(struct band *b, const uint64_t *rows, uint64_t prep)
+{
+	int32_t h = b->clip.y1 - b->clip.y0;
+
+	b->cuts[0] = b->count ? 0 : stripe_cut(rows, 0, h, prep);
+	for (uint32_t i = 0; i < b->count; i++)
+		b->cuts[i] = stripe_cut(rows, i ? b->ends[i - 1] : 0, b->ends[i], prep);
+	b->stripe = b->count || !b->cuts[0] ? 0 : b->clip.y0 + b->cuts[0];
+}
+
+/* No stripes for the draw planned. */
+static void no_stripes(struct band *b)
+{
+	for (uint32_t i = 0; i < (b->count ? b->count : 1); i++)
+		b->cuts[i] = 0;
+	b->stripe = 0;
+}
+
 int band_cut(struct band *b, struct raster_rect clip, const uint64_t *rows, uint64_t prep,
 	     const char **why)
 {
@@ -1009,12 +1047,15 @@ int band_cut(struct band *b, struct raster_rect clip, const uint64_t *rows, uint
 	b->count = b->next = 0;
 	b->parts = 1;
 	b->row = clip.y0;
+	no_stripes(b);
 	for (int32_t i = 0; i < h; i++) {
 		total += rows[i];
 		most = rows[i] > most ? rows[i] : most;
 	}
-	if (total <= BAND_BUDGET)
+	if (total <= BAND_BUDGET) {
+		cut_stripes(b, rows, prep);
 		return 0;
+	}
 	if (prep + most > BAND_TURN_MAX) {
 		*why = WHY_ROW;
 		return -E2BIG;
@@ -1037,7 +1078,46 @@ int band_cut(struct band *b, struct raster_rect clip, const uint64_t *rows, uint
 		*why = WHY_REQUEST;
 		return -E2BIG;
 	}
+	cut_stripes(b, rows, prep);
 	return 0;
+}
+
+/*
+ * Whether a draw the model skips as surely cheap may still be worth
+ * stripes: its points' box covers BAND_STRIPE_AREA pixels of the clip
+ * (segments and polylines grown by the stroke's reach). Few draws pass
+ * (small objects in a batch do not), and those are profiled.
+ */
+static bool stripe_worth(const struct proto_request *req, const struct raster_style *st,
+			 struct raster_rect clip)
+{
+	double box[4] = NO_BOX, pad = 1, w, h;
+	const struct proto_points *p = NULL;
+	size_t n = 0;
+
+	if (req->opcode == PROTO_POLYGON || req->opcode == PROTO_POLYGONS)
+		p = req->u.polygon.pts, n = req->u.polygon.npoints;
+	else if (req->opcode == PROTO_POLYLINE)
+		p = req->u.polyline.pts, n = req->u.polyline.count;
+	else if (req->opcode == PROTO_SEGMENTS)
+		p = req->u.segments.pts, n = 2 * (size_t)req->u.segments.count;
+	if (req->opcode == PROTO_POLYLINE || req->opcode == PROTO_SEGMENTS)
+		pad += raster_style_reach(st);
+	for (size_t i = 0; i < n; i++)
+		grow_box(box, proto_points_get(p, proto_request_f64(req), i));
+	if (req->opcode == PROTO_MESH) {
+		for (uint32_t i = 0; i < req->u.mesh.m.nvertices; i++) {
+			struct proto_vertex64 v = proto_vertex_get(req, i);
+
+			grow_box(box, (struct proto_point64){v.x, v.y});
+		}
+	} else if (req->opcode == PROTO_IMAGE) {
+		for (int i = 0; i < 4; i++)
+			grow_box(box, req->u.image.q[i]);
+	}
+	w = min_d(box[2] + pad, clip.x1) - max_d(box[0] - pad, clip.x0);
+	h = min_d(box[3] + pad, clip.y1) - max_d(box[1] - pad, clip.y0);
+	return w > 0 && h > 0 && w * h >= BAND_STRIPE_AREA;
 }
 
 /*
@@ -1194,12 +1274,13 @@ int band_plan(struct band *b, const struct proto_request *req, const struct rast
 {
 	struct raster_rect clip = surface_clip(s);
 	size_t bytes = 2 * ((size_t)(clip.y1 - clip.y0) + 1) * sizeof(uint64_t);
-	bool fill = req->opcode == PROTO_POLYGON || req->opcode == PROTO_POLYGONS;
+	bool fill = req->opcode == PROTO_POLYGON || req->opcode == PROTO_POLYGONS, cheap;
 	uint64_t *rows, prep, tess = 0;
 	double points;
 	int err;
 
 	b->count = b->next = 0;
+	b->stripe = 0;
 	if (fill && st->method == RASTER_METHOD_TESSELLATE && !raster_rect_empty(clip)) {
 		err = tessellate_cost(req, room, &tess);
 		if (err == -E2BIG)
@@ -1208,7 +1289,10 @@ int band_plan(struct band *b, const struct proto_request *req, const struct rast
 			return err;
 	}
 	if (!splittable(req->opcode) || (req->opcode == PROTO_IMAGE && !smp) ||
-	    raster_rect_empty(clip) || surely_cheap(req, st, smp, s, clip))
+	    raster_rect_empty(clip))
+		return 0;
+	cheap = surely_cheap(req, st, smp, s, clip);
+	if (cheap && (s->target || !stripe_worth(req, st, clip) || bytes > room))
 		return 0;
 	if (bytes > room) {
 		*why = "draw over the per-client memory limit";
@@ -1216,14 +1300,21 @@ int band_plan(struct band *b, const struct proto_request *req, const struct rast
 	}
 	rows = malloc(bytes);
 	if (!rows)
-		return -ENOMEM;
+		return cheap ? 0 : -ENOMEM;
 	band_profile(req, st, smp, s, rows, &prep, &points);
 	err = band_cut(b, clip, rows, prep + tess, why);
 	free(rows);
-	if (!err && points * BAND_BYTES_PER_POINT > (double)(room - bytes)) {
+	if (cheap) {
+		/* drawn at once, as without the profile: only its stripes come of it */
+		b->count = b->next = 0;
+		err = 0;
+	} else if (!err && points * BAND_BYTES_PER_POINT > (double)(room - bytes)) {
 		*why = "draw over the per-client memory limit";
 		err = -E2BIG;
 	}
+	if (err || s->target || (fill && st->method == RASTER_METHOD_TESSELLATE) ||
+	    BAND_STRIPES * points * BAND_BYTES_PER_POINT > (double)(room - bytes))
+		no_stripes(b);
 	return err;
 }
 
@@ -1237,6 +1328,11 @@ struct raster_rect band_next(struct band *b)
 	r.y0 = b->row > start ? b->row : start;
 	r.y1 = r.y0 + step < end ? r.y0 + step : end;
 	b->row = r.y1;
+	b->stripe = 0;
+	if (b->cuts[b->next] && b->parts == 1)
+		b->stripe = b->clip.y0 + b->cuts[b->next];
+	else if (b->cuts[b->next] && r.y1 - r.y0 >= 2)
+		b->stripe = r.y0 + (r.y1 - r.y0) / 2;
 	if (r.y1 == end)
 		b->next++;
 	return r;

@@ -149,14 +149,38 @@
 #define BAND_COST_MIP_EVEN 3
 #define BAND_COST_MIP_ODD 70
 
+/*
+ * Stripes. A band, or a draw done at once, whose rows cost at least
+ * BAND_STRIPE_MIN and BAND_STRIPE_PREP times its preparation is cut in
+ * BAND_STRIPES stripes of rows where the rows' cost is halved, each drawn
+ * with a raster_ctx of its own by whichever thread is free (stripes.h).
+ * Where the cut lies depends on the request and the band only, never on
+ * the threads, so that every --threads draws the same pixels (--threads 1
+ * draws the stripes one after the other). A stripe prepares the geometry
+ * again, so a cut asks for rows well over that; a draw done at once that
+ * the model skips as surely cheap is profiled for a cut only when its
+ * geometry's box covers BAND_STRIPE_AREA pixels of the clip. No cut for a
+ * draw through a target (its scratch surfaces are the layer's size), a
+ * tessellating fill (its tessellation would be made in each stripe), or
+ * one whose scratch, at BAND_BYTES_PER_POINT a point, would not fit in
+ * the memory left BAND_STRIPES times.
+ */
+#define BAND_STRIPES 2u
+#define BAND_STRIPE_MIN 500000u
+#define BAND_STRIPE_PREP 8u
+#define BAND_STRIPE_AREA (1u << 19)
+
 struct band {
 	struct raster_rect clip; /* the request's clip */
+	int32_t stripe;		 /* the row where the rows being drawn are cut (band_next); 0: not */
 	uint32_t count, next;	 /* bands planned, the next one; count 0: no draw in progress */
 	bool waited;		 /* the loop turn since the last band was the others' */
 	uint64_t spent_ns;	 /* CPU time of the bands drawn so far */
 	uint32_t parts;		 /* each planned band is drawn in so many parts (band_took) */
 	int32_t row;		 /* where the next part of the current planned band starts */
 	uint16_t ends[BAND_MAX_BANDS]; /* each band's end, in rows from clip.y0 */
+	uint16_t cuts[BAND_MAX_BANDS]; /* each band's stripes' cut (with count 0, the draw's), in
+					  rows from clip.y0; 0: not cut */
 };
 
 /*
@@ -182,7 +206,8 @@ int band_cut(struct band *b, struct raster_rect clip, const uint64_t *rows, uint
 	     const char **why);
 
 /*
- * Plan the draw of req with st into s: 0 (split when band_active),
+ * Plan the draw of req with st into s: 0 (split when band_active; a draw
+ * done at once has its stripes' cut in b->stripe),
  * -E2BIG (*why names the limit) or -ENOMEM. The row costs take 16 bytes
  * per row of the clip (256 KiB at most), freed before it returns; more
  * than room is -E2BIG, and so is a draw whose fill calls would need more
@@ -213,6 +238,7 @@ static inline bool band_turn(struct band *b)
 /*
  * The clip of the next band, now counted as drawn; the last one ends the
  * split. A planned band is handed out in b->parts parts of equal rows.
+ * b->stripe is set to its cut, a part's being its middle row.
  */
 struct raster_rect band_next(struct band *b);
 

@@ -24,6 +24,7 @@ int compositor_init(struct compositor *c, uint32_t width, uint32_t height)
 	c->frame = c->shadow;
 	c->frame_stride = (int32_t)width;
 	c->direct = NULL;
+	c->workers = NULL;
 	damage_clear(&c->lag);
 	damage_clear(&c->damage);
 	damage_add(&c->damage, frame_rect(c));
@@ -145,6 +146,42 @@ static void compose_rect(struct compositor *c, const struct layer **l, size_t n,
 	}
 }
 
+/* Work on rectangle r of the frame, from layers l[0, n). */
+typedef void rect_fn(struct compositor *c, const struct layer **l, size_t n, struct raster_rect r);
+
+/* A rectangle's rows in parts, one a thread (compositor.h). */
+struct split {
+	struct compositor *c;
+	const struct layer **l;
+	size_t n;
+	struct raster_rect r;
+	unsigned parts;
+	rect_fn *fn;
+};
+
+static void split_part(void *arg, unsigned i)
+{
+	const struct split *sp = arg;
+	struct raster_rect p = sp->r;
+	int64_t h = sp->r.y1 - sp->r.y0;
+
+	p.y0 = sp->r.y0 + (int32_t)(h * i / sp->parts);
+	p.y1 = sp->r.y0 + (int32_t)(h * (i + 1) / sp->parts);
+	sp->fn(sp->c, sp->l, sp->n, p);
+}
+
+static void in_parts(struct compositor *c, const struct layer **l, size_t n, struct raster_rect r,
+		     rect_fn *fn)
+{
+	struct split sp = {c, l, n, r, workers_threads(c->workers), fn};
+	uint64_t area = (uint64_t)(r.x1 - r.x0) * (uint64_t)(r.y1 - r.y0);
+
+	if (sp.parts < 2 || area < COMPOSITOR_SPLIT_PIXELS || r.y1 - r.y0 < (int32_t)sp.parts)
+		fn(c, l, n, r);
+	else
+		workers_run(c->workers, split_part, &sp, sp.parts);
+}
+
 /* The layer whose published surface is the whole frame, or NULL. */
 static const struct layer *direct_layer(const struct compositor *c, const struct layer **l,
 					size_t n)
@@ -179,26 +216,31 @@ void compositor_compose(struct compositor *c, const struct layer **layers, size_
 	}
 	damage_add_all(&c->lag, &c->damage);
 	for (size_t i = 0; i < c->lag.n; i++)
-		compose_rect(c, layers, n, c->lag.r[i]);
+		in_parts(c, layers, n, c->lag.r[i], compose_rect);
 	damage_clear(&c->lag);
 	c->frame = c->shadow;
 	c->frame_stride = (int32_t)c->width;
 	c->direct = NULL;
 }
 
+/* The shadow's rows of r from the frame presented directly. */
+static void catch_up_rect(struct compositor *c, const struct layer **l, size_t n,
+			  struct raster_rect r)
+{
+	(void)l, (void)n;
+	for (int32_t y = r.y0; y < r.y1; y++) {
+		convert_row_xrgb(c->shadow + (size_t)y * c->width + r.x0,
+				 c->frame + (size_t)y * (size_t)c->frame_stride + r.x0,
+				 (size_t)(r.x1 - r.x0));
+	}
+}
+
 void compositor_catch_up(struct compositor *c)
 {
 	if (!c->direct)
 		return;
-	for (size_t i = 0; i < c->lag.n; i++) {
-		struct raster_rect r = c->lag.r[i];
-
-		for (int32_t y = r.y0; y < r.y1; y++) {
-			convert_row_xrgb(c->shadow + (size_t)y * c->width + r.x0,
-					 c->frame + (size_t)y * (size_t)c->frame_stride + r.x0,
-					 (size_t)(r.x1 - r.x0));
-		}
-	}
+	for (size_t i = 0; i < c->lag.n; i++)
+		in_parts(c, NULL, 0, c->lag.r[i], catch_up_rect);
 	damage_clear(&c->lag);
 	c->frame = c->shadow;
 	c->frame_stride = (int32_t)c->width;

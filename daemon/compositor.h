@@ -9,6 +9,11 @@
  * above it, that layer's published surface is the frame: the backend reads
  * it directly (its X byte is the layer's alpha, which conversion ignores)
  * and the shadow catches up afterwards, off the present path.
+ *
+ * With worker threads (workers.h), a damaged rectangle of at least
+ * COMPOSITOR_SPLIT_PIXELS (a full frame, not a small update) is composed,
+ * and caught up, in parts of rows, one a thread: each pixel is composed
+ * as it would be in one piece, so the frame is the same.
  */
 #ifndef COMPOSITOR_H
 #define COMPOSITOR_H
@@ -18,6 +23,9 @@
 
 #include "damage.h"
 #include "layer.h"
+#include "workers.h"
+
+#define COMPOSITOR_SPLIT_PIXELS (1u << 17)
 
 struct compositor {
 	uint32_t *shadow; /* opaque 0x00RRGGBB, stride == width */
@@ -27,6 +35,7 @@ struct compositor {
 	int32_t frame_stride;  /* in pixels */
 	const struct layer *direct; /* the layer frame points into, or NULL */
 	struct damage lag;	    /* where the shadow lags the frame */
+	struct workers *workers;    /* NULL after init (one thread); its owner's */
 };
 
 /* A black frame, all damaged: 0 or -ENOMEM. */

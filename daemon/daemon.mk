@@ -83,7 +83,7 @@ INTEG_TEXT   := $(wildcard tests/integration/test_*_text.c)
 INTEG_TESTS  := $(if $(HAVE_TEXT),$(INTEG_TESTS),$(filter-out $(INTEG_TEXT),$(INTEG_TESTS)))
 INTEG_HELPER := $(filter-out $(INTEG_TESTS),$(wildcard tests/integration/*.c))
 INTEG_BIN    := $(INTEG_TESTS:tests/integration/%.c=$(B)/tests/integration/%)
-INTEG_DEPS   := $(INTEG_HELPER:%.c=$(B)/%.o) \
+INTEG_DEPS   := $(INTEG_HELPER:%.c=$(B)/%.o) $(B)/daemon/band.o \
 		$(patsubst %.c,$(B)/%.o,$(wildcard tests/oracle/*.c)) \
 		$(PROTO_LIB) $(RASTER_LIB)
 CHECK_PROGS  += $(INTEG_BIN)
@@ -149,6 +149,7 @@ all: $(B)/examples/demo
 # Unit tests of daemon modules link the module under test.
 $(B)/tests/test_damage: $(B)/daemon/damage.o
 $(B)/tests/test_band: $(B)/daemon/band.o
+$(B)/tests/test_workers: $(B)/daemon/workers.o
 $(B)/tests/test_convert: $(B)/daemon/convert.o
 $(B)/tests/test_textures: $(B)/daemon/textures.o $(B)/daemon/memfd.o
 # The panel's: its words, its sysfs backlight, its logic over a fake GPIO table and backend.
@@ -161,6 +162,7 @@ $(B)/tests/test_panel: $(B)/daemon/panel.o $(B)/daemon/sysfs_backlight.o $(B)/da
 DAEMON_SESSION_OBJ := $(addprefix $(B)/daemon/,session.o request.o snapshot.o conn.o band.o \
 		       layer.o buffers.o compositor.o convert.o damage.o log.o \
 		       memfd.o textures.o request_texture.o request_buffers.o request_panel.o panel.o \
+		       stripes.o workers.o \
 		       sysfs_backlight.o) $(DAEMON_TEXT_OBJ)
 $(B)/tests/test_conn: $(B)/tests/unit/test_conn.o $(B)/daemon/conn.o $(B)/daemon/log.o $(PROTO_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
@@ -171,7 +173,7 @@ $(B)/tests/test_request_panel: $(B)/tests/unit/test_request_panel.o $(DAEMON_SES
 		$(PROTO_LIB) $(RASTER_LIB) $(filter %.a,$(DAEMON_TEXT_LIBS))
 	$(CC) $(LDFLAGS) -o $@ $(filter %.o,$^) $(PROTO_LIB) $(RASTER_LIB) $(DAEMON_TEXT_LIBS) -lm
 $(B)/tests/test_compositor: $(B)/daemon/compositor.o $(B)/daemon/layer.o $(B)/daemon/buffers.o \
-	$(B)/daemon/damage.o $(B)/daemon/convert.o
+	$(B)/daemon/damage.o $(B)/daemon/convert.o $(B)/daemon/workers.o
 # spec.o needs proto after it: the library is linked before these objects.
 $(B)/tests/test_backend: $(B)/daemon/backends/spec.o $(B)/daemon/log.o $(B)/proto/proto.o
 $(B)/tests/test_layer: $(B)/daemon/layer.o $(B)/daemon/buffers.o $(B)/daemon/damage.o

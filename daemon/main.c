@@ -19,6 +19,7 @@
 #include "panel.h"
 #include "server.h"
 #include "systemd.h"
+#include "workers.h"
 #include "text.h"
 
 /* The GPIO lines' library, when this build has it (daemon.mk: HAVE_GPIOD). */
@@ -39,6 +40,8 @@ static const struct gpio_ops *const gpio_ops = NULL;
 #define DEFAULT_MAX_DRAW_MS 12000u
 #define MIN_MAX_DRAW_MS 100u
 #define MAX_MAX_DRAW_MS 600000u
+/* Threads drawing stripes and composing: by default the online CPUs, at most this many. */
+#define DEFAULT_THREADS_CAP 4u
 /* The glyph cache's bound, in bytes. */
 #define MIN_GLYPH_CACHE (64u << 10)
 #define MAX_GLYPH_CACHE (1u << 30)
@@ -54,6 +57,7 @@ struct options {
 	uint32_t hello_timeout_ms;
 	uint32_t max_draw_ms;
 	uint32_t glyph_cache; /* bytes */
+	uint32_t threads;
 	struct access_list access; /* --allow-uid, --allow-gid */
 	const char *user;	   /* --user: drop to it once the display is open */
 	char *backend_spec;	   /* backend with mem_file appended, owned */
@@ -83,6 +87,9 @@ static void usage(FILE *f)
 		"                           MS ms of CPU in all, %u..%u (default %u)\n"
 		"      --glyph-cache BYTES  the bound of the glyph cache (text), %u..%u\n"
 		"                           (default %u)\n"
+		"      --threads N          threads drawing large requests in stripes and\n"
+		"                           composing full frames, 1..%u (default: the\n"
+		"                           online CPUs, at most %u; 1: no worker thread)\n"
 		"      --allow-uid USER     also let USER connect (repeatable; root always may)\n"
 		"      --allow-gid GROUP    let members of GROUP connect (repeatable;\n"
 		"                           default: the socket's group)\n"
@@ -110,7 +117,7 @@ static void usage(FILE *f)
 		"  -V, --version            show the version\n",
 		MAX_MAX_CLIENTS, DEFAULT_MAX_CLIENTS, MIN_HELLO_TIMEOUT_MS, MAX_HELLO_TIMEOUT_MS,
 		DEFAULT_HELLO_TIMEOUT_MS, MIN_MAX_DRAW_MS, MAX_MAX_DRAW_MS, DEFAULT_MAX_DRAW_MS,
-		MIN_GLYPH_CACHE, MAX_GLYPH_CACHE, TEXT_CACHE_DEFAULT,
+		MIN_GLYPH_CACHE, MAX_GLYPH_CACHE, TEXT_CACHE_DEFAULT, WORKERS_MAX, DEFAULT_THREADS_CAP,
 		GPIO_RESET_DEFAULT_MS, GPIO_RESET_MAX_MS, PANEL_RESET_SETTLE_MS, PANEL_MAX_BUTTONS,
 		PANEL_DEBOUNCE_MAX_MS, PANEL_DEBOUNCE_DEFAULT_MS, PANEL_IDLE_MAX_S);
 }
@@ -248,6 +255,7 @@ enum {
 	OPT_BACKLIGHT,
 	OPT_IDLE_TIMEOUT,
 	OPT_GLYPH_CACHE,
+	OPT_THREADS,
 };
 
 static const struct option long_options[] = {
@@ -261,6 +269,7 @@ static const struct option long_options[] = {
 	{"hello-timeout", required_argument, NULL, OPT_HELLO_TIMEOUT},
 	{"max-draw-ms", required_argument, NULL, OPT_MAX_DRAW},
 	{"glyph-cache", required_argument, NULL, OPT_GLYPH_CACHE},
+	{"threads", required_argument, NULL, OPT_THREADS},
 	{"allow-uid", required_argument, NULL, OPT_ALLOW_UID},
 	{"allow-gid", required_argument, NULL, OPT_ALLOW_GID},
 	{"user", required_argument, NULL, OPT_USER},
@@ -334,6 +343,8 @@ static int parse_option(struct options *o, int opt, const char *arg)
 	case OPT_GLYPH_CACHE:
 		return parse_number("--glyph-cache", arg, MIN_GLYPH_CACHE, MAX_GLYPH_CACHE,
 				    &o->glyph_cache);
+	case OPT_THREADS:
+		return parse_number("--threads", arg, 1, WORKERS_MAX, &o->threads);
 	case OPT_ALLOW_UID:
 		return allow(access_allow_uid(&o->access, arg), "--allow-uid", arg);
 	case OPT_ALLOW_GID:
@@ -388,6 +399,7 @@ static int parse_options(struct options *o, int argc, char **argv)
 		.hello_timeout_ms = DEFAULT_HELLO_TIMEOUT_MS,
 		.max_draw_ms = DEFAULT_MAX_DRAW_MS,
 		.glyph_cache = TEXT_CACHE_DEFAULT,
+		.threads = workers_default(DEFAULT_THREADS_CAP),
 		.panel.debounce_ms = PANEL_DEBOUNCE_DEFAULT_MS,
 	};
 	while ((opt = getopt_long(argc, argv, "b:m:s:l:hV", long_options, NULL)) != -1) {
@@ -432,6 +444,7 @@ static int run(struct options *o)
 		.hello_timeout_ms = o->hello_timeout_ms,
 		.max_draw_ms = o->max_draw_ms,
 		.glyph_cache = o->glyph_cache,
+		.threads = o->threads,
 		.access = &o->access,
 		.panel = &o->panel,
 		.gpio = gpio_ops,

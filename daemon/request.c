@@ -24,6 +24,7 @@
 #include "request.h"
 #include "session.h"
 #include "snapshot.h"
+#include "stripes.h"
 
 /* A refusal of the request at hand, naming it: "mesh: text". */
 static void fail(struct client *c, uint16_t opcode, uint32_t code, const char *text)
@@ -147,13 +148,85 @@ static void scratch_limit(const struct request_env *env, const struct client *c,
 	raster_ctx_set_limit(env->raster, left);
 }
 
-/* After a draw: scratch over SCRATCH_KEEP goes back to the system. */
+/* After a draw: scratch over SCRATCH_KEEP (all stripes' contexts together) goes back to the system. */
 static void scratch_release(const struct request_env *env)
 {
-	if (raster_ctx_bytes(env->raster) <= SCRATCH_KEEP)
+	size_t others = env->stripes ? stripes_bytes(env->stripes) : 0;
+
+	if (raster_ctx_bytes(env->raster) + others <= SCRATCH_KEEP)
 		return;
 	raster_ctx_trim(env->raster, SCRATCH_TRIM_TO);
+	if (env->stripes)
+		stripes_trim(env->stripes, SCRATCH_TRIM_TO);
 	malloc_trim(0);
+}
+
+/*
+ * A draw's rasterizer call, made for each stripe of the rows being drawn
+ * (band.h, stripes.h) or once: what the call takes beside the context and
+ * the surface.
+ */
+struct draw_call {
+	const struct proto_request *req;
+	const struct raster_point *p; /* its points, converted */
+	const struct raster_style *style;
+	const struct raster_sampler *sampler;	    /* IMAGE */
+	const struct raster_mesh *mesh;		    /* MESH */
+	struct raster_depth *depth;		    /* MESH, NULL: no depth test */
+	const struct raster_depth_test *test;	    /* MESH */
+	const struct raster_motion *motion;	    /* MOTION */
+	uint32_t drawn[BAND_STRIPES]; /* POLYGONS: polygons each stripe drew before failing */
+};
+
+/* POLYGONS' polygons one by one, into the stripe i's rows. */
+static int fill_each(struct draw_call *d, unsigned i, struct raster_ctx *ctx,
+		     struct raster_surface *s)
+{
+	const uint32_t *counts = d->req->u.polygon.counts;
+	const struct raster_point *p = d->p;
+
+	for (d->drawn[i] = 0; d->drawn[i] < d->req->u.polygon.ncontours; p += counts[d->drawn[i]++]) {
+		int err = raster_fill_polygon(ctx, s, p, &counts[d->drawn[i]], 1, d->style);
+
+		if (err < 0)
+			return err;
+	}
+	return 0;
+}
+
+static int call_stripe(void *arg, unsigned i, struct raster_ctx *ctx, struct raster_surface *s)
+{
+	struct draw_call *d = arg;
+	const struct proto_request *req = d->req;
+
+	switch (req->opcode) {
+	case PROTO_POLYLINE:
+		return raster_stroke_polyline(ctx, s, d->p, req->u.polyline.count,
+					      req->flags & PROTO_POLYLINE_CLOSED, d->style);
+	case PROTO_POLYGON:
+		return raster_fill_polygon(ctx, s, d->p, req->u.polygon.counts,
+					   req->u.polygon.ncontours, d->style);
+	case PROTO_POLYGONS:
+		return fill_each(d, i, ctx, s);
+	case PROTO_SEGMENTS:
+		return raster_draw_lines(ctx, s, d->p, req->u.segments.count, d->style);
+	case PROTO_MESH:
+		return raster_draw_mesh(ctx, s, d->mesh, d->style, d->depth, d->test);
+	case PROTO_IMAGE:
+		return raster_draw_image(ctx, s, d->sampler, d->p, d->style);
+	default:
+		return raster_fill_polygon_motion(ctx, s, d->p, req->u.motion.poly.counts,
+						  req->u.motion.poly.ncontours, d->motion, d->style);
+	}
+}
+
+/* The call into the layer: in the stripes of the rows at hand when they are cut. */
+static int draw_call(const struct request_env *env, struct client *c, struct draw_call *d)
+{
+	if (!env->stripes)
+		return call_stripe(d, 0, env->raster, &c->layer.draw);
+	return stripes_draw(env->stripes, &c->layer.draw, c->band.stripe, request_memory_left(c),
+			    call_stripe, d);
 }
 
 /*
@@ -278,8 +351,7 @@ static void do_polyline(const struct request_env *env, struct client *c,
 		fail_points(env, c, PROTO_POLYLINE, n);
 		return;
 	}
-	err = raster_stroke_polyline(env->raster, &c->layer.draw, p, n,
-				     req->flags & PROTO_POLYLINE_CLOSED, &c->style);
+	err = draw_call(env, c, &(struct draw_call){.req = req, .p = p, .style = &c->style});
 	if (err < 0) {
 		fail_raster(c, PROTO_POLYLINE, err);
 		return;
@@ -298,8 +370,7 @@ static void do_polygon(const struct request_env *env, struct client *c,
 		fail_points(env, c, PROTO_POLYGON, n);
 		return;
 	}
-	err = raster_fill_polygon(env->raster, &c->layer.draw, p, req->u.polygon.counts,
-				  req->u.polygon.ncontours, &c->style);
+	err = draw_call(env, c, &(struct draw_call){.req = req, .p = p, .style = &c->style});
 	if (err < 0) {
 		fail_raster(c, PROTO_POLYGON, err);
 		return;
@@ -355,7 +426,7 @@ static void do_segments(const struct request_env *env, struct client *c,
 		fail_points(env, c, PROTO_SEGMENTS, 2 * (size_t)n);
 		return;
 	}
-	err = raster_draw_lines(env->raster, &c->layer.draw, p, n, &c->style);
+	err = draw_call(env, c, &(struct draw_call){.req = req, .p = p, .style = &c->style});
 	if (err < 0)
 		/* what was drawn before the failure is damaged below */
 		fail_raster(c, PROTO_SEGMENTS, err);
@@ -371,21 +442,23 @@ static void do_polygons(const struct request_env *env, struct client *c,
 	const uint32_t *counts = req->u.polygon.counts;
 	struct raster_point *p =
 		convert_points(env, req, req->u.polygon.pts, req->u.polygon.npoints);
+	struct draw_call call = {.req = req, .p = p, .style = &c->style};
 	struct batch_damage d = batch_damage_none;
+	uint32_t drawn = 0;
 	double box[4];
+	int err;
 
 	if (!p) {
 		fail_points(env, c, PROTO_POLYGONS, req->u.polygon.npoints);
 		return;
 	}
-	for (uint32_t i = 0; i < req->u.polygon.ncontours; p += counts[i++]) {
-		int err = raster_fill_polygon(env->raster, &c->layer.draw, p, &counts[i], 1,
-					      &c->style);
-
-		if (err < 0) {
-			fail_raster(c, PROTO_POLYGONS, err);
-			break;
-		}
+	err = draw_call(env, c, &call);
+	if (err < 0)
+		fail_raster(c, PROTO_POLYGONS, err);
+	/* the polygons some stripe drew before a failure are damaged */
+	for (unsigned i = 0; i < BAND_STRIPES; i++)
+		drawn = call.drawn[i] > drawn ? call.drawn[i] : drawn;
+	for (uint32_t i = 0; i < drawn; p += counts[i++]) {
 		if (points_box(p, counts[i], box))
 			batch_damage_add(c, &d, box[0] - 1, box[1] - 1, box[2] + 1, box[3] + 1);
 	}
@@ -462,8 +535,12 @@ static void do_mesh(const struct request_env *env, struct client *c,
 			     mesh_bytes(req->u.mesh.m.nvertices, req->u.mesh.m.nindices));
 		return;
 	}
-	err = raster_draw_mesh(env->raster, &c->layer.draw, &m, &c->style,
-			       ds->enabled ? &c->layer.buffers.depth : NULL, &ds->test);
+	err = draw_call(env, c,
+			&(struct draw_call){.req = req,
+					    .style = &c->style,
+					    .mesh = &m,
+					    .depth = ds->enabled ? &c->layer.buffers.depth : NULL,
+					    .test = &ds->test});
 	if (err < 0) {
 		fail_raster(c, PROTO_MESH, err);
 		return;
@@ -484,7 +561,8 @@ static void do_image(const struct request_env *env, struct client *c,
 
 	for (int i = 0; i < 4; i++)
 		q[i] = (struct raster_point){req->u.image.q[i].x, req->u.image.q[i].y};
-	err = raster_draw_image(env->raster, &c->layer.draw, sampler, q, &c->style);
+	err = draw_call(env, c,
+			&(struct draw_call){.req = req, .p = q, .style = &c->style, .sampler = sampler});
 	if (err == -EINVAL) {
 		/* proto checked every number: what is left to refuse is the quad's shape */
 		fail(c, PROTO_IMAGE, PROTO_ERR_BAD_VALUE, "quad not convex");
@@ -549,8 +627,8 @@ static void do_motion(const struct request_env *env, struct client *c,
 		fail_points(env, c, PROTO_MOTION, poly->npoints);
 		return;
 	}
-	err = raster_fill_polygon_motion(env->raster, &c->layer.draw, p, poly->counts,
-					 poly->ncontours, &m, &c->style);
+	err = draw_call(env, c,
+			&(struct draw_call){.req = req, .p = p, .style = &c->style, .motion = &m});
 	if (err < 0) {
 		fail_raster(c, PROTO_MOTION, err);
 		return;
@@ -1059,7 +1137,8 @@ static bool draw_band(const struct request_env *env, struct client *c,
 	s->clip = band_next(&c->band);
 	t0 = clock_cpu_ns();
 	draw(env, c, req, sampler);
-	took = clock_cpu_ns() - t0;
+	/* every thread's CPU time: the same whatever the threads, as the bands must be */
+	took = clock_cpu_ns() - t0 + (env->stripes ? stripes_take_others_ns(env->stripes) : 0);
 	c->band.spent_ns += took;
 	band_took(&c->band, took);
 	s->clip = clip;

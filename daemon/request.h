@@ -19,6 +19,8 @@
 #include "proto.h"
 #include "raster.h"
 
+struct stripes;
+
 struct request_env {
 	struct raster_ctx *raster;
 	struct compositor *comp;
@@ -31,6 +33,7 @@ struct request_env {
 	const char *version;	/* the daemon's, for SERVER_INFO; NULL: "" */
 	const char *backend;	/* the backend's spec, for SERVER_INFO; NULL: "" */
 	const char *backends;	/* the backends built in, one blank apart; NULL: "" */
+	struct stripes *stripes; /* draws cut in stripes (its ctx[0] is raster); NULL: never */
 };
 
 /*

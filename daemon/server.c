@@ -168,10 +168,14 @@ int server_init(struct server *s, const struct server_config *cfg)
 		s->raster,    &s->comp,	      &s->desc,
 		&s->next_seq, s->max_clients, (uint64_t)cfg->max_draw_ms * 1000000u,
 		NULL,	      NULL,
-		cfg->version, cfg->backend, s->backends};
+		cfg->version, cfg->backend, s->backends, &s->stripes};
 	backend_names(s->backends, sizeof(s->backends));
-	if (s->epoll_fd < 0 || !s->clients || !s->layers || !s->raster)
+	if (cfg->threads > 1)
+		s->workers = workers_create(cfg->threads);
+	if (s->epoll_fd < 0 || !s->clients || !s->layers || !s->raster ||
+	    (cfg->threads > 1 && !s->workers) || stripes_init(&s->stripes, s->workers, s->raster) < 0)
 		return -ENOMEM;
+	s->env.stripes = &s->stripes;
 	ret = request_text_start(&s->env, cfg->glyph_cache);
 	if (ret == 0)
 		ret = open_signals(s);
@@ -183,6 +187,7 @@ int server_init(struct server *s, const struct server_config *cfg)
 		ret = open_backend(s, cfg->backend);
 	if (ret == 0)
 		ret = compositor_init(&s->comp, s->desc.width, s->desc.height);
+	s->comp.workers = s->workers;
 	if (ret < 0 && ret != -ENODEV) /* the backend has said why it failed */
 		log_error("cannot start: %s", strerror(-ret));
 	return ret;
@@ -202,6 +207,8 @@ void server_finish(struct server *s)
 		close(s->timer_fd);
 	compositor_finish(&s->comp);
 	request_text_stop(&s->env);
+	workers_destroy(s->workers);
+	stripes_finish(&s->stripes);
 	raster_ctx_destroy(s->raster);
 	if (s->signal_fd >= 0)
 		close(s->signal_fd);

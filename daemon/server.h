@@ -27,6 +27,8 @@
 #include "panel.h"
 #include "raster.h"
 #include "request.h"
+#include "stripes.h"
+#include "workers.h"
 
 struct client;
 
@@ -39,6 +41,7 @@ struct server_config {
 	uint32_t hello_timeout_ms;	  /* from accept to HELLO carried out */
 	uint32_t max_draw_ms;		  /* CPU time one request's bands may take */
 	uint32_t glyph_cache;		  /* bytes of the text engine's glyph cache */
+	uint32_t threads;		  /* drawing stripes and composing (workers.h), 1.. */
 	const struct access_list *access; /* who may connect, outlives the server */
 	const struct panel_config *panel; /* reset, backlight, buttons, idle timeout */
 	const struct gpio_ops *gpio;	  /* NULL when built without GPIO support */
@@ -51,6 +54,8 @@ struct server {
 	struct backend_desc desc;
 	struct compositor comp;
 	struct raster_ctx *raster;
+	struct workers *workers;  /* NULL with one thread */
+	struct stripes stripes;	  /* draws cut in stripes, raster their first context */
 	struct client **clients;
 	const struct layer **layers; /* scratch for the compositor */
 	uint32_t nclients, max_clients, max_per_uid;

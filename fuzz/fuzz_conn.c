@@ -37,6 +37,7 @@ struct output {
 	uint32_t next_seq;
 	uint64_t frame; /* output frames shown */
 	struct request_env env;
+	struct stripes stripes; /* one thread: the cut draws' path, stripe after stripe */
 };
 
 static int output_init(struct output *o)
@@ -45,8 +46,10 @@ static int output_init(struct output *o)
 	o->desc = (struct backend_desc){FUZZ_WIDTH, FUZZ_HEIGHT, PROTO_FORMAT_XRGB8888};
 	o->env = (struct request_env){raster_ctx_create(), &o->comp, &o->desc,
 				      &o->next_seq,	   1,	     UINT64_MAX, NULL, NULL,
-				      NULL,		   NULL,     NULL};
-	if (!o->env.raster || compositor_init(&o->comp, FUZZ_WIDTH, FUZZ_HEIGHT) < 0) {
+				      NULL,		   NULL,     NULL, &o->stripes};
+	if (!o->env.raster || stripes_init(&o->stripes, NULL, o->env.raster) < 0 ||
+	    compositor_init(&o->comp, FUZZ_WIDTH, FUZZ_HEIGHT) < 0) {
+		stripes_finish(&o->stripes);
 		raster_ctx_destroy(o->env.raster);
 		return -ENOMEM;
 	}
@@ -56,6 +59,7 @@ static int output_init(struct output *o)
 static void output_finish(struct output *o)
 {
 	compositor_finish(&o->comp);
+	stripes_finish(&o->stripes);
 	raster_ctx_destroy(o->env.raster);
 }
 

@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "backends/mem_format.h"
+#include "band.h"
 #include "harness.h"
 
 static int connect_to(const char *path)
@@ -495,4 +496,26 @@ int rasterd_run(const char *const *args, const char *env, char *out, size_t cap)
 	close(pipefd[0]);
 	waitpid(pid, &status, 0);
 	return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+int harness_stripes(uint16_t opcode, uint16_t flags, const void *payload, size_t len,
+		    const void *tail, size_t tail_len, const struct raster_style *st,
+		    const struct raster_surface *s, struct raster_rect out[2])
+{
+	static uint8_t msg[PROTO_MAX_MESSAGE] __attribute__((aligned(8)));
+	static struct band b;
+	struct raster_rect clip = raster_rect_intersect(s->clip, raster_rect_of_size(s->width,
+									       s->height));
+	struct proto_request req;
+	const char *why = "";
+	size_t n = proto_encode(msg, sizeof(msg), opcode, flags, payload, len, tail, tail_len);
+
+	if (!n || proto_decode_request(msg, n, &req, &why) != PROTO_ERR_NONE ||
+	    band_plan(&b, &req, st, NULL, s, SIZE_MAX, &why) < 0 || band_active(&b))
+		return 0;
+	out[0] = out[1] = clip;
+	if (b.stripe <= clip.y0 || b.stripe >= clip.y1)
+		return 1;
+	out[0].y1 = out[1].y0 = b.stripe;
+	return 2;
 }

@@ -13,6 +13,7 @@
 #include <sys/types.h>
 
 #include "proto.h"
+#include "raster.h"
 
 /* How long the tests wait for an answer: generous, the daemon may run under valgrind. */
 #define HARNESS_TIMEOUT_MS 20000
@@ -129,5 +130,17 @@ int rasterd_run(const char *const *args, const char *env, char *out, size_t cap)
 
 /* Largest per-channel difference of two 0x00RRGGBB pixels. */
 int pixel_diff(uint32_t a, uint32_t b);
+
+/*
+ * The stripes the daemon draws a request in when it draws it at once
+ * (band.h: a costly draw is cut at a row that depends on the request
+ * alone): the message of opcode, flags, payload and tail drawn with st
+ * into s, by the daemon's cost model. Their clips in out; 1 or 2 of them,
+ * 0 when the request does not decode or is drawn in bands. So a test
+ * draws its reference in the same stripes, one rasterizer call each.
+ */
+int harness_stripes(uint16_t opcode, uint16_t flags, const void *payload, size_t len,
+		    const void *tail, size_t tail_len, const struct raster_style *st,
+		    const struct raster_surface *s, struct raster_rect out[2]);
 
 #endif

@@ -173,11 +173,23 @@ static void both_motion(struct client *c, const struct raster_point *p, uint32_t
 				   (enum raster_time)m->time,
 				   m->seed};
 
+	struct raster_rect clip = sc.s.clip, stripe[2];
+	int k;
+
 	memcpy(tail, &n, 4);
 	memcpy(tail + 4, p, n * sizeof(*p));
 	client_send(c, PROTO_MOTION, PROTO_F64, m, sizeof(*m), tail, 4 + n * sizeof(*p));
-	CHECK(raster_fill_polygon_motion(sc.ctx, &sc.s, p, &n, 1, &rm, &sc.style) == 0,
-	      "local motion");
+	/* in the daemon's stripes when it cuts the draw; at once when it draws it in bands */
+	k = harness_stripes(PROTO_MOTION, PROTO_F64, m, sizeof(*m), tail, 4 + n * sizeof(*p),
+			    &sc.style, &sc.s, stripe);
+	if (k == 0)
+		stripe[k++] = clip;
+	for (int i = 0; i < k; i++) {
+		sc.s.clip = stripe[i];
+		CHECK(raster_fill_polygon_motion(sc.ctx, &sc.s, p, &n, 1, &rm, &sc.style) == 0,
+		      "local motion");
+	}
+	sc.s.clip = clip;
 }
 
 /* Both sides: a flood fill; the pixels it filled here. */

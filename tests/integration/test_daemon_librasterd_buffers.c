@@ -276,17 +276,34 @@ static int local_motion(const struct rd_dpoint *dp, const uint32_t *counts,
 		.time = (enum raster_time)m->time,
 		.seed = m->seed,
 	};
+	struct proto_motion pm = {m->samples,
+				  m->time,
+				  m->seed,
+				  SPOKES,
+				  m->pivot.x,
+				  m->pivot.y,
+				  {m->from.tx, m->from.ty, m->from.angle, m->from.scale},
+				  {m->to.tx, m->to.ty, m->to.angle, m->to.scale}};
+	uint8_t tail[SPOKES * 4 + sizeof(struct raster_point[4 * SPOKES])];
 	struct raster_ctx *ctx = raster_ctx_create();
 	struct raster_point p[4 * SPOKES];
-	int err = ctx ? raster_clear(&s, NULL, BG) : -1;
+	struct raster_rect stripe[2];
+	int err = ctx ? raster_clear(&s, NULL, BG) : -1, k;
 
 	for (int i = 0; i < 4 * SPOKES; i++)
 		p[i] = (struct raster_point){dp[i].x, dp[i].y};
 	st.color = argb;
-	if (err == 0)
+	/* in the stripes the daemon cuts it in */
+	memcpy(tail, counts, SPOKES * 4);
+	memcpy(tail + SPOKES * 4, p, sizeof(p));
+	k = harness_stripes(PROTO_MOTION, PROTO_F64, &pm, sizeof(pm), tail, sizeof(tail), &st, &s,
+			    stripe);
+	for (int i = 0; i < k && err == 0; i++) {
+		s.clip = stripe[i];
 		err = raster_fill_polygon_motion(ctx, &s, p, counts, SPOKES, &rm, &st);
+	}
 	raster_ctx_destroy(ctx);
-	return err;
+	return err || k == 0 ? -1 : 0;
 }
 
 static void test_motion(void)

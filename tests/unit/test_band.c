@@ -124,6 +124,69 @@ static void short_draws_are_not_split(void)
 	      "a one-row clip of the most a turn may cost split or refused");
 }
 
+/* The cost of rows [a, e) of rows[]. */
+static uint64_t rows_cost(int32_t a, int32_t e)
+{
+	uint64_t sum = 0;
+
+	for (int32_t i = a; i < e; i++)
+		sum += rows[i];
+	return sum;
+}
+
+/*
+ * A band (or a draw done at once) worth stripes is cut strictly inside
+ * its rows where neither stripe costs over half plus its heaviest row;
+ * one not worth them (cheap, or its preparation too dear) is not cut.
+ */
+static void stripes_halve_the_cost(void)
+{
+	struct raster_rect clip = {0, 0, 1920, 1080};
+	const char *why = "";
+	unsigned seed = 7;
+
+	for (int round = 0; round < 200; round++) {
+		int32_t h = 2 + rand_r(&seed) % 1079;
+		uint64_t scale = round % 2 ? BAND_BUDGET / 40 : BAND_BUDGET / 4000, most = 0;
+		uint64_t prep = round % 5 == 0 ? BAND_BUDGET / 4 : 0;
+		int bad = 0;
+
+		clip.y1 = h;
+		for (int32_t i = 0; i < h; i++) {
+			rows[i] = (uint64_t)(rand_r(&seed) % 1000) * scale / 1000;
+			most = rows[i] > most ? rows[i] : most;
+		}
+		if (band_cut(&b, clip, rows, prep, &why) < 0) {
+			CHECK(0, "refused: %s", why);
+			continue;
+		}
+		for (uint32_t k = 0; k < (b.count ? b.count : 1); k++) {
+			int32_t a = k ? b.ends[k - 1] : 0, e = b.count ? b.ends[k] : h;
+			uint64_t sum = rows_cost(a, e), cut = b.cuts[k];
+			bool worth = e - a >= 2 && sum >= BAND_STRIPE_MIN &&
+				     sum >= BAND_STRIPE_PREP * (prep);
+
+			if (worth != (cut != 0) ||
+			    (cut && (cut <= (uint64_t)a || cut >= (uint64_t)e ||
+				     2 * rows_cost(a, (int32_t)cut) > sum + 2 * most ||
+				     2 * rows_cost((int32_t)cut, e) > sum + 2 * most)))
+				bad++;
+		}
+		CHECK(!bad, "rows %d, prep %llu: %d bands cut wrong", h, (unsigned long long)prep,
+		      bad);
+		CHECK(b.count || b.stripe == (b.cuts[0] ? clip.y0 + b.cuts[0] : 0),
+		      "a draw at once's cut not in stripe");
+		while (band_active(&b)) {
+			uint32_t k = b.next;
+			struct raster_rect r = band_next(&b);
+
+			CHECK(b.stripe == (b.cuts[k] ? clip.y0 + b.cuts[k] : 0) &&
+				      (!b.stripe || (b.stripe > r.y0 && b.stripe < r.y1)),
+			      "band %u: stripe %d outside rows %d..%d", k, b.stripe, r.y0, r.y1);
+		}
+	}
+}
+
 static void what_no_split_bounds_is_refused(void)
 {
 	struct raster_rect clip = {0, 0, 800, 480};
@@ -584,6 +647,7 @@ int main(void)
 	RUN(bands_cover_the_rows_once_within_the_budget);
 	RUN(slow_bands_are_split_after_them);
 	RUN(short_draws_are_not_split);
+	RUN(stripes_halve_the_cost);
 	RUN(what_no_split_bounds_is_refused);
 	RUN(cost_counts_rows_inside_the_clip);
 	RUN(hairlines_cost_their_pixels);

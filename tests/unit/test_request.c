@@ -53,7 +53,7 @@ static int rig_open(void)
 	rig.desc = (struct backend_desc){W, H, PROTO_FORMAT_XRGB8888};
 	rig.env = (struct request_env){raster_ctx_create(), &rig.comp, &rig.desc,
 				       &rig.next_seq,	    3,	       UINT64_MAX, NULL, NULL,
-				       RIG_VERSION,	    RIG_BACKEND, RIG_BACKENDS};
+				       RIG_VERSION,	    RIG_BACKEND, RIG_BACKENDS, NULL};
 	if (!rig.env.raster || compositor_init(&rig.comp, W, H) < 0)
 		return -1;
 	compositor_damage_done(&rig.comp); /* the first, black frame is not these tests' */

@@ -1,0 +1,63 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * A draw in stripes of rows (band.h's BAND_STRIPES): each stripe is drawn
+ * into its own rows of the layer, with a raster_ctx of its own (stripe i
+ * always with context i, whichever thread draws it), by the worker pool.
+ * Context 0 is the server's, the one requests convert their geometry
+ * into (raster_ctx_points, raster_ctx_room), which the others only read.
+ *
+ * The scratch of every context counts against the client whose request
+ * it draws: before a cut draw, the room the client has left beyond what
+ * the contexts already hold is shared out equally, so that all of them
+ * together stay within it (request.c's scratch_limit gives context 0 all
+ * of it for a draw not cut). Owned by the server.
+ */
+#ifndef STRIPES_H
+#define STRIPES_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "band.h"
+#include "raster.h"
+#include "workers.h"
+
+struct stripes {
+	struct workers *pool;		  /* NULL: one thread */
+	struct raster_ctx *ctx[BAND_STRIPES]; /* ctx[0] is the server's, not owned */
+	uint64_t others_ns;		  /* CPU time of stripes drawn on other threads */
+};
+
+/*
+ * The rasterizer's call of a draw: into s (its clip the stripe's), with
+ * ctx, as stripe i (0 when the draw is not cut); 0 or a negative errno.
+ */
+typedef int stripe_draw_fn(void *arg, unsigned i, struct raster_ctx *ctx,
+			   struct raster_surface *s);
+
+/* ctx0 the server's, and the contexts of the other stripes: 0 or -ENOMEM. */
+int stripes_init(struct stripes *st, struct workers *pool, struct raster_ctx *ctx0);
+void stripes_finish(struct stripes *st);
+
+/*
+ * Draw into s with draw(arg, ...): when cut lies strictly inside s's clip
+ * rows, in BAND_STRIPES stripes of rows (the first ending at cut) in
+ * parallel, scratch within left bytes in all; else as one call with
+ * ctx[0] and s, untouched. The first stripe's error that is not 0, else 0.
+ */
+int stripes_draw(struct stripes *st, struct raster_surface *s, int32_t cut, size_t left,
+		 stripe_draw_fn *draw, void *arg);
+
+/*
+ * Limits and trimming of the other stripes' contexts, as request.c does
+ * for ctx[0]: each trimmed to keep bytes per buffer (0: every buffer).
+ */
+void stripes_trim(struct stripes *st, size_t keep);
+
+/* The scratch the other stripes' contexts hold. */
+size_t stripes_bytes(const struct stripes *st);
+
+/* The CPU time the other threads spent on stripes since the last call. */
+uint64_t stripes_take_others_ns(struct stripes *st);
+
+#endif
