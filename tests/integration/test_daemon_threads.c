@@ -5,11 +5,15 @@
  * front pages must be byte for byte equal. The scenes are ones the
  * daemon cuts into stripes (checked against its cost model, so that the
  * test cannot pass by cutting nothing): large translucent polygons drawn
- * at once, a batch of trapezoids over the layer, a random polygon of many
- * points drawn in bands, a wide stroke; and a translucent layer over them
- * all, so that the full frame is composed in parts. The daemon with one
- * thread draws the stripes one after the other; its pixels equal the
- * rasterizer's drawn here in the same stripes.
+ * at once, a batch of trapezoids over the layer, a wide stroke; and a
+ * translucent layer over them all, so that the full frame is composed in
+ * parts. The daemon with one thread draws the stripes one after the
+ * other; its pixels equal the rasterizer's drawn here in the same
+ * stripes. A random polygon of many points is drawn in bands, each cut
+ * in stripes: a band that takes over BAND_SPLIT_OVER of CPU has the
+ * later ones drawn in parts (band_took), which depends on the machine's
+ * speed (a sanitizer's, a load's) whatever the threads, so there the two
+ * daemons agree within the bands' rounding (two 8-bit steps each).
  */
 #include <math.h>
 #include <stdbool.h>
@@ -67,6 +71,19 @@ static bool polygon_is_cut(const struct proto_point *p, uint32_t n, uint32_t *px
 	return k == 2;
 }
 
+/* A random polygon of 20,000 points over the layer, drawn in bands. */
+static void banded(struct client *c, unsigned seed)
+{
+	static struct proto_point p[20000];
+
+	for (uint32_t i = 0; i < 20000; i++)
+		p[i] = (struct proto_point){(float)(rand_r(&seed) % (W * 4)) / 4,
+					    (float)(rand_r(&seed) % (H * 4)) / 4};
+	client_clear(c, BACKGROUND);
+	client_color(c, 0x60f0f040u);
+	send_polygon(c, p, 20000);
+}
+
 /* Scenes into the daemon's layer, the same for the same seed. */
 static void scenes(struct client *c, unsigned seed)
 {
@@ -93,12 +110,6 @@ static void scenes(struct client *c, unsigned seed)
 	}
 	client_color(c, 0xa020c0f0u);
 	client_send(c, PROTO_POLYGONS, 0, head, sizeof(head), p, 2000 * sizeof(*p));
-	/* a random polygon of many points: bands, each cut in stripes */
-	for (uint32_t i = 0; i < 20000; i++)
-		p[i] = (struct proto_point){(float)(rand_r(&seed) % (W * 4)) / 4,
-					    (float)(rand_r(&seed) % (H * 4)) / 4};
-	client_color(c, 0x60f0f040u);
-	send_polygon(c, p, 20000);
 	/* a wide stroke of long segments */
 	spanning(p, 64, &seed);
 	client_color(c, 0xc0ff40a0u);
@@ -109,8 +120,8 @@ static void scenes(struct client *c, unsigned seed)
 		    sizeof(struct proto_polyline), p, 64 * sizeof(*p));
 }
 
-/* Both daemons drew the same: the number of pixels that differ, -1 if unread. */
-static int fronts_differ(void)
+/* Both daemons drew the same: the pixels that differ by over most, -1 if unread. */
+static int fronts_differ_by(int most)
 {
 	struct front a, b;
 	int bad = 0;
@@ -122,7 +133,7 @@ static int fronts_differ(void)
 		return -1;
 	}
 	for (int i = 0; i < W * H; i++)
-		bad += a.xrgb[i] != b.xrgb[i];
+		bad += most ? pixel_diff(a.xrgb[i], b.xrgb[i]) > most : a.xrgb[i] != b.xrgb[i];
 	front_free(&a);
 	front_free(&b);
 	return bad;
@@ -144,7 +155,7 @@ static void one_and_two_threads_draw_the_same(void)
 	a2 = client_answer(c2);
 	CHECK(a1.errors == 0 && a2.errors == 0, "refused: %s %s", a1.text, a2.text);
 	CHECK(client_present_wait(c1) && client_present_wait(c2), "not presented");
-	bad = fronts_differ();
+	bad = fronts_differ_by(0);
 	CHECK(bad == 0, "%d pixels differ between 1 and 2 threads", bad);
 out:
 	client_close(c1);
@@ -173,11 +184,31 @@ static void a_composed_frame_is_the_same(void)
 	for (int i = 0; i < 4; i++)
 		CHECK(client_answer(all[i]).errors == 0 && client_present_wait(all[i]),
 		      "client %d: refused or not presented", i);
-	bad = fronts_differ();
+	bad = fronts_differ_by(0);
 	CHECK(bad == 0, "%d pixels of the composed frame differ between 1 and 2 threads", bad);
 out:
 	for (int i = 0; i < 4; i++)
 		client_close(all[i]);
+}
+
+static void bands_agree_within_their_rounding(void)
+{
+	struct client *c1 = client_open(&one), *c2 = client_open(&two);
+	int bad;
+
+	if (!c1 || !c2) {
+		CHECK(0, "no connection");
+		goto out;
+	}
+	banded(c1, 9);
+	banded(c2, 9);
+	CHECK(client_answer(c1).errors == 0 && client_answer(c2).errors == 0, "refused");
+	CHECK(client_present_wait(c1) && client_present_wait(c2), "not presented");
+	bad = fronts_differ_by(4);
+	CHECK(bad == 0, "%d pixels differ by over 4/255 between 1 and 2 threads", bad);
+out:
+	client_close(c1);
+	client_close(c2);
 }
 
 /* With one thread the daemon's stripes are the rasterizer's in the same stripes. */
@@ -221,6 +252,7 @@ int main(void)
 	}
 	RUN(one_and_two_threads_draw_the_same);
 	RUN(a_composed_frame_is_the_same);
+	RUN(bands_agree_within_their_rounding);
 	RUN(stripes_are_the_rasterizers);
 	CHECK(daemon_stop(&one) == 0 && daemon_stop(&two) == 0, "daemons did not exit cleanly");
 	return check_done();
