@@ -35,16 +35,6 @@ struct medians {
 	double ours, theirs;
 };
 
-static const struct workload {
-	enum scene_id id;
-	uint32_t count;
-} workloads[] = {
-	{SCENE_LINES, 10000},
-	{SCENE_TRIANGLES, 10000},
-	{SCENE_STARS, 1000},
-	{SCENE_POLYGONS, 100},
-};
-
 static double time_ours(struct rig *r, const struct scene *sc, const struct raster_style *st)
 {
 	double t0;
@@ -116,7 +106,8 @@ static void print_scene(const struct rig *r, const struct scene *sc, const struc
 	       mean_diff(&r->ours, &r->theirs), target, ratio >= target ? "yes" : "no");
 }
 
-static int compare_scene(struct rig *r, const struct workload *w, const struct raster_style *st)
+static int compare_scene(struct rig *r, const struct scene_workload *w,
+			 const struct raster_style *st)
 {
 	uint32_t count = r->quick ? w->count / 5 : w->count;
 	struct scene *sc = scene_create(w->id, count, WIDTH, HEIGHT, SEED);
@@ -174,8 +165,8 @@ static int compare_colour(struct rig *r, uint32_t argb)
 	st.color = argb;
 	for (size_t m = 0; m < sizeof(modes) / sizeof(modes[0]); m++) {
 		st.aa = modes[m];
-		for (size_t w = 0; w < sizeof(workloads) / sizeof(workloads[0]); w++) {
-			int e = compare_scene(r, &workloads[w], &st);
+		for (size_t w = 0; w < SCENE_COMPARE_COUNT; w++) {
+			int e = compare_scene(r, &scene_compare[w], &st);
 
 			err = e ? e : err;
 		}

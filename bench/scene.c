@@ -92,6 +92,13 @@ static const struct scene_kind kinds[SCENE_COUNT] = {
 	[SCENE_LINES] = {"lines", 2, RASTER_FILL_NONZERO, gen_line},
 };
 
+const struct scene_workload scene_compare[SCENE_COMPARE_COUNT] = {
+	{SCENE_LINES, 10000},
+	{SCENE_TRIANGLES, 10000},
+	{SCENE_STARS, 1000},
+	{SCENE_POLYGONS, 100},
+};
+
 const char *scene_name(enum scene_id id)
 {
 	return kinds[id].name;

@@ -30,6 +30,15 @@ enum scene_id {
 	SCENE_COUNT
 };
 
+/* The compare scenes: each kind and its shape count, in the bench's order. */
+struct scene_workload {
+	enum scene_id id;
+	uint32_t count;
+};
+
+#define SCENE_COMPARE_COUNT 4
+extern const struct scene_workload scene_compare[SCENE_COMPARE_COUNT];
+
 struct scene {
 	enum scene_id id;
 	enum raster_fill_rule rule;

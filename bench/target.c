@@ -25,16 +25,6 @@
 #define SEED 2
 #define ARGB 0x80e05020u
 
-static const struct workload {
-	enum scene_id id;
-	uint32_t count;
-} workloads[] = {
-	{SCENE_LINES, 10000},
-	{SCENE_TRIANGLES, 10000},
-	{SCENE_STARS, 1000},
-	{SCENE_POLYGONS, 100},
-};
-
 struct rig {
 	struct raster_surface s;
 	struct raster_ctx *ctx;
@@ -100,9 +90,9 @@ int bench_target(const struct bench_opts *o)
 	if (!err)
 		memset(r.mask.a, 255, n);
 	printf("# target: on %dx%d, ms = median CPU ms of %u\n", WIDTH, HEIGHT, r.reps);
-	for (size_t i = 0; i < sizeof(workloads) / sizeof(workloads[0]) && !err; i++) {
-		uint32_t count = o->quick ? workloads[i].count / 5 : workloads[i].count;
-		struct scene *sc = scene_create(workloads[i].id, count, WIDTH, HEIGHT, SEED);
+	for (size_t i = 0; i < SCENE_COMPARE_COUNT && !err; i++) {
+		uint32_t count = o->quick ? scene_compare[i].count / 5 : scene_compare[i].count;
+		struct scene *sc = scene_create(scene_compare[i].id, count, WIDTH, HEIGHT, SEED);
 
 		if (!sc) {
 			err = -ENOMEM;

@@ -32,16 +32,6 @@
 #define MAX_REPS 64
 #define SEED 2
 
-static const struct workload {
-	enum scene_id id;
-	uint32_t count;
-} workloads[] = {
-	{SCENE_LINES, 10000},
-	{SCENE_TRIANGLES, 10000},
-	{SCENE_STARS, 1000},
-	{SCENE_POLYGONS, 100},
-};
-
 struct stripes_job {
 	struct raster_ctx *ctx[2];
 	struct raster_surface s;
@@ -108,7 +98,7 @@ static void whole(void *arg, unsigned i)
 }
 
 static int scene_line(struct workers *pool, struct stripes_job *j, struct raster_surface *two,
-		      const struct workload *w, unsigned reps, bool quick)
+		      const struct scene_workload *w, unsigned reps, bool quick)
 {
 	struct scene *sc = scene_create(w->id, quick ? w->count / 5 : w->count, WIDTH, HEIGHT, SEED);
 	double ms1, ms1s, ms2, speedup;
@@ -172,8 +162,8 @@ int bench_threads(const struct bench_opts *o)
 	st.color = 0x80336699u;
 	for (size_t m = 0; m < 2 && !err; m++) {
 		st.aa = modes[m];
-		for (size_t w = 0; w < sizeof(workloads) / sizeof(workloads[0]) && !err; w++)
-			err = scene_line(pool, &j, &two, &workloads[w], reps, o->quick);
+		for (size_t w = 0; w < SCENE_COMPARE_COUNT && !err; w++)
+			err = scene_line(pool, &j, &two, &scene_compare[w], reps, o->quick);
 	}
 	if (!err)
 		compose_line(pool, &j, reps);
