@@ -1173,16 +1173,11 @@ static bool splittable(uint16_t opcode)
 	       opcode == PROTO_MOTION;
 }
 
-static struct raster_rect surface_clip(const struct raster_surface *s)
-{
-	return raster_rect_intersect(s->clip, raster_rect_of_size(s->width, s->height));
-}
-
 bool band_profile(const struct proto_request *req, const struct raster_style *st,
 		  const struct raster_sampler *smp, const struct raster_surface *s, uint64_t *rows,
 		  uint64_t *prep, double *points)
 {
-	struct profile pf = {.clip = surface_clip(s), .d = rows};
+	struct profile pf = {.clip = raster_surface_box(s), .d = rows};
 	struct pen pen = pen_make(st, s);
 	int32_t h = pf.clip.y1 - pf.clip.y0;
 	uint64_t sum = 0, count = 0, most = 0;
@@ -1519,7 +1514,7 @@ int band_plan(struct band *b, const struct proto_request *req, const struct rast
 	      const struct raster_sampler *smp, const struct raster_surface *s, size_t room,
 	      const char **why)
 {
-	struct raster_rect clip = surface_clip(s);
+	struct raster_rect clip = raster_surface_box(s);
 	size_t bytes = 2 * ((size_t)(clip.y1 - clip.y0) + 1) * sizeof(uint64_t);
 	bool fill = req->opcode == PROTO_POLYGON || req->opcode == PROTO_POLYGONS, cheap;
 	uint64_t *rows, prep, tess = 0;

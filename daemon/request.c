@@ -54,12 +54,6 @@ static void fail_raster(struct client *c, uint16_t opcode, int err)
 		fail(c, opcode, PROTO_ERR_BAD_VALUE, "the rasterizer rejected the geometry");
 }
 
-/* What the rasterizer draws into on s: its clip inside the surface. */
-static struct raster_rect surface_clip(const struct raster_surface *s)
-{
-	return raster_rect_intersect(s->clip, raster_rect_of_size(s->width, s->height));
-}
-
 /* Damage r, unless the draw at hand writes no pixels (SET_COLOR_WRITE 0). */
 static void damage_rect(struct client *c, struct raster_rect r)
 {
@@ -72,7 +66,7 @@ static void damage_rect(struct client *c, struct raster_rect r)
 void request_damage_box(struct client *c, double x0, double y0, double x1, double y1, double pad)
 {
 	damage_rect(c, raster_rect_cover(x0 - pad, y0 - pad, x1 + pad, y1 + pad,
-					 surface_clip(&c->layer.draw)));
+					 raster_surface_box(&c->layer.draw)));
 }
 
 #define NO_BOX                                                                                     \
@@ -316,7 +310,7 @@ static void do_set_clip(struct client *c, const struct proto_request *req)
 static void do_clear(struct client *c, uint32_t argb)
 {
 	struct raster_surface *s = &c->layer.draw;
-	struct raster_rect r = surface_clip(s);
+	struct raster_rect r = raster_surface_box(s);
 	int err = raster_clear(s, NULL, argb);
 
 	if (err < 0) {
@@ -662,12 +656,12 @@ static void do_flood(const struct request_env *env, struct client *c, const stru
 		return;
 	}
 	if (filled)
-		damage_rect(c, surface_clip(&c->layer.draw));
+		damage_rect(c, raster_surface_box(&c->layer.draw));
 }
 
 static void do_clear_depth(struct client *c, float z)
 {
-	struct raster_rect r = surface_clip(&c->layer.draw);
+	struct raster_rect r = raster_surface_box(&c->layer.draw);
 	int err = raster_depth_clear(&c->layer.buffers.depth, &r, z);
 
 	if (err < 0)

@@ -174,16 +174,10 @@ bool request_buffers_state(struct client *c, const struct proto_request *req)
 	}
 }
 
-/* The clip of the drawing surface inside it: what CLEAR_* and ACCUM cover. */
-static struct raster_rect drawing_box(const struct raster_surface *s)
-{
-	return raster_rect_intersect(s->clip, raster_rect_of_size(s->width, s->height));
-}
-
 void request_clear_buffer(struct client *c, const struct proto_request *req)
 {
 	struct layer_buffers *b = &c->layer.buffers;
-	struct raster_rect r = drawing_box(&c->layer.draw);
+	struct raster_rect r = raster_surface_box(&c->layer.draw);
 	int err =
 		req->opcode == PROTO_CLEAR_STENCIL
 			? raster_stencil_clear(&b->stencil, &r, (uint8_t)req->u.clear_stencil.value)
@@ -197,7 +191,7 @@ void request_clear_buffer(struct client *c, const struct proto_request *req)
 void request_accum(struct client *c, const struct proto_accum *a)
 {
 	struct layer *l = &c->layer;
-	struct raster_rect r = drawing_box(&l->draw);
+	struct raster_rect r = raster_surface_box(&l->draw);
 	int err = raster_accum(&l->buffers.accum, &l->draw, (enum raster_accum_op)a->op, a->value,
 			       &r);
 

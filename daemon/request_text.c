@@ -272,12 +272,6 @@ static void job_end(struct client *c)
 	c->text = (struct text_job){NULL, 0, 0, 0};
 }
 
-/* What the rasterizer draws into on s: its clip inside the surface. */
-static struct raster_rect surface_clip(const struct raster_surface *s)
-{
-	return raster_rect_intersect(s->clip, raster_rect_of_size(s->width, s->height));
-}
-
 /*
  * Before TEXT's first slice: its layout made and kept, within the
  * client's memory, its cost within BAND_REQUEST_MAX, the buffers its
@@ -298,7 +292,7 @@ static bool text_prepare(const struct request_env *env, struct client *c,
 			       "text layout over the per-client memory limit");
 		return false;
 	}
-	cost = text_draw_cost(env->text, l, 0, text_layout_glyphs(l), surface_clip(&c->layer.draw));
+	cost = text_draw_cost(env->text, l, 0, text_layout_glyphs(l), raster_surface_box(&c->layer.draw));
 	if (cost > BAND_REQUEST_MAX) {
 		text_layout_destroy(l);
 		snprintf(text, sizeof(text), "text would cost %.3g, over %.3g (about 10 s) to draw",

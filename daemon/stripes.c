@@ -79,8 +79,7 @@ static void share_room(struct stripes *st, size_t left)
 int stripes_draw(struct stripes *st, struct raster_surface *s, int32_t cut, size_t left,
 		 stripe_draw_fn *draw, void *arg)
 {
-	struct raster_rect clip = raster_rect_intersect(s->clip, raster_rect_of_size(s->width,
-									       s->height));
+	struct raster_rect clip = raster_surface_box(s);
 	struct stripe_run run = {st, draw, arg, pthread_self(), {*s, *s}, {0}, {0}};
 
 	if (cut <= clip.y0 || cut >= clip.y1 || s->target)

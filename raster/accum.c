@@ -113,7 +113,7 @@ int raster_accum(struct raster_accum *acc, struct raster_surface *s, enum raster
 	if (err)
 		return err;
 
-	struct raster_rect r = surface_box(s);
+	struct raster_rect r = raster_surface_box(s);
 
 	if (rect)
 		r = raster_rect_intersect(r, *rect);

@@ -20,7 +20,7 @@
 static struct raster_rect coverage_box(const struct raster_surface *s,
 				       const struct raster_mask *cov, int32_t ox, int32_t oy)
 {
-	struct raster_rect all = surface_box(s);
+	struct raster_rect all = raster_surface_box(s);
 	int64_t x1 = (int64_t)ox + cov->width, y1 = (int64_t)oy + cov->height;
 
 	return raster_rect_intersect(all, (struct raster_rect){ox, oy,

@@ -79,9 +79,6 @@ static inline bool paint_inside(const struct paint *p, int32_t w)
 	return p->evenodd ? (w & 1) : w != 0;
 }
 
-/* clip ∩ surface; the caller has checked the surface. */
-struct raster_rect surface_box(const struct raster_surface *s);
-
 /*
  * raster_fill_polygon and raster_fill_rect on s's pixels alone (s->target
  * is not looked at): every input checked, as raster.h says, then filled.

@@ -522,7 +522,7 @@ int raster_flood_fill(struct raster_ctx *ctx, struct raster_surface *s,
 		*filled = 0;
 
 	struct region g = {
-		&ctx->flood, &ctx->flood_hash, 0,   0, s, surface_box(s), flood->connectivity == 8,
+		&ctx->flood, &ctx->flood_hash, 0,   0, s, raster_surface_box(s), flood->connectivity == 8,
 		0,	     flood->tolerance, true};
 	int32_t x = flood->x, y = flood->y;
 

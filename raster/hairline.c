@@ -381,7 +381,7 @@ struct target {
 static bool target_make(struct raster_surface *s, uint32_t argb, enum raster_blend op,
 			struct target *t)
 {
-	struct raster_rect c = surface_box(s);
+	struct raster_rect c = raster_surface_box(s);
 	uint32_t *pix = s->pixels + (ptrdiff_t)c.y0 * s->stride + c.x0;
 	uint32_t color = blend_premultiply(argb);
 

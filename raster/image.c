@@ -200,7 +200,7 @@ static bool draw_one_to_one(struct raster_surface *s, const struct raster_textur
 		return false;
 
 	struct raster_rect box =
-		raster_rect_cover(x, y, x + t->width, y + t->height, surface_box(s));
+		raster_rect_cover(x, y, x + t->width, y + t->height, raster_surface_box(s));
 	int64_t x0 = (int64_t)x, y0 = (int64_t)y;
 	bool copy = t->opaque && (op == RASTER_BLEND_SRC_OVER || op == RASTER_BLEND_SRC);
 	int32_t n = box.x1 - box.x0;
@@ -275,7 +275,7 @@ static int draw_scaled(struct raster_ctx *ctx, struct raster_surface *s, const s
 
 	struct raster_rect centres = { first_centre(lx, s->width), first_centre(ly, s->height),
 				       first_centre(hx, s->width), first_centre(hy, s->height) };
-	struct raster_rect box = raster_rect_intersect(surface_box(s), centres);
+	struct raster_rect box = raster_rect_intersect(raster_surface_box(s), centres);
 
 	if (raster_rect_empty(box))
 		return 1;
@@ -327,7 +327,7 @@ int image_draw(struct raster_ctx *ctx, struct raster_surface *s,
 
 	if (err)
 		return err < 0 ? err : 0; /* 1: a quad with no area draws nothing */
-	if (raster_rect_empty(surface_box(s)))
+	if (raster_rect_empty(raster_surface_box(s)))
 		return 0;
 	if (draw_one_to_one(s, sampler->texture, q, style->blend))
 		return 0;

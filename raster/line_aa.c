@@ -17,7 +17,7 @@
 int line_draw_aa(struct raster_ctx *ctx, struct raster_surface *s, struct raster_point a,
 		 struct raster_point b, const struct raster_style *style)
 {
-	struct raster_rect c = surface_box(s);
+	struct raster_rect c = raster_surface_box(s);
 	struct raster_style fill = *style;
 	struct raster_point d;
 

@@ -473,7 +473,7 @@ int mesh_draw(struct raster_ctx *ctx, struct raster_surface *s, const struct ras
 
 	struct tex tex;
 	struct mesh m = {
-		.vx = mesh->vertices, .attrs = mesh->attrs, .box = surface_box(s),
+		.vx = mesh->vertices, .attrs = mesh->attrs, .box = raster_surface_box(s),
 		.width = s->width, .height = s->height, .aa = style->aa, .color = style->color,
 		.depth = depth, .blend = style->blend, .tex = mesh->sampler ? &tex : NULL,
 	};

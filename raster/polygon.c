@@ -71,7 +71,7 @@ int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s, const struct 
 	if (total && !pts)
 		return -EINVAL;
 
-	struct raster_rect box = surface_box(s);
+	struct raster_rect box = raster_surface_box(s);
 
 	err = check_points(pts, total, box, &inside);
 	if (err || box.x0 >= box.x1 || box.y0 >= box.y1 ||
@@ -129,7 +129,7 @@ int polygon_fill_rect(struct raster_ctx *ctx, struct raster_surface *s, double x
 	if (!isfinite(x) || !isfinite(y) || !isfinite(w) || !isfinite(h))
 		return -EINVAL;
 
-	struct raster_rect box = surface_box(s);
+	struct raster_rect box = raster_surface_box(s);
 	double x0 = fmax(fmin(x, x + w), box.x0), x1 = fmin(fmax(x, x + w), box.x1);
 	double y0 = fmax(fmin(y, y + h), box.y0), y1 = fmin(fmax(y, y + h), box.y1);
 	uint32_t color = blend_premultiply(style->color);

@@ -15,11 +15,6 @@ int raster_surface_check(const struct raster_surface *s)
 	return 0;
 }
 
-struct raster_rect surface_box(const struct raster_surface *s)
-{
-	return raster_rect_intersect(s->clip, (struct raster_rect){ 0, 0, s->width, s->height });
-}
-
 int raster_clear(struct raster_surface *s, const struct raster_rect *rect, uint32_t argb)
 {
 	int err = raster_surface_check(s);
@@ -27,7 +22,7 @@ int raster_clear(struct raster_surface *s, const struct raster_rect *rect, uint3
 	if (err)
 		return err;
 
-	struct raster_rect r = surface_box(s);
+	struct raster_rect r = raster_surface_box(s);
 
 	if (rect)
 		r = raster_rect_intersect(r, *rect);

@@ -22,7 +22,7 @@
 int target_scratch(struct raster_ctx *ctx, const struct raster_surface *s, struct raster_rect box,
 		   int slot, struct raster_surface *out)
 {
-	struct raster_rect b = raster_rect_intersect(box, surface_box(s));
+	struct raster_rect b = raster_rect_intersect(box, raster_surface_box(s));
 	size_t w = (size_t)s->width, n = w * (size_t)s->height;
 	struct raster_buf *buf = &ctx->target_slot[slot];
 	size_t *dirty = ctx->target_dirty[slot], old = buf->size;
@@ -49,7 +49,7 @@ int target_scratch(struct raster_ctx *ctx, const struct raster_surface *s, struc
 struct raster_rect target_box(const struct raster_surface *s, double x0, double y0, double x1,
 			      double y1, double pad)
 {
-	struct raster_rect all = surface_box(s);
+	struct raster_rect all = raster_surface_box(s);
 
 	if (!isfinite(x0 - pad) || !isfinite(y0 - pad) || !isfinite(x1 + pad) ||
 	    !isfinite(y1 + pad))
@@ -346,7 +346,7 @@ static void clear_outside(struct raster_mask *mo, struct raster_rect all, struct
 static void apply(const struct apply *a, struct raster_surface *s, struct raster_rect box,
 		  const struct raster_surface *cov, const struct raster_surface *colors)
 {
-	struct raster_rect all = surface_box(s);
+	struct raster_rect all = raster_surface_box(s);
 
 	box = raster_rect_intersect(box, all);
 	if (mask_clears(a->t) && !raster_rect_empty(all))
@@ -425,7 +425,7 @@ int target_draw(struct raster_ctx *ctx, struct raster_surface *s, const struct t
 	if (err)
 		return err;
 
-	struct raster_rect box = raster_rect_intersect(d->box, surface_box(s));
+	struct raster_rect box = raster_rect_intersect(d->box, raster_surface_box(s));
 	bool colors = d->colors;
 	struct raster_surface cov, col;
 	struct raster_depth *z = colors ? d->depth : NULL;

@@ -89,11 +89,6 @@ static void plan_glyph(struct text_engine *e, const struct text_layout *l, uint3
 			   (uint64_t)g->length * COST_FILL_CELL + seen * COST_FILL_PIXEL;
 }
 
-static struct raster_rect drawing_box(const struct raster_surface *s)
-{
-	return raster_rect_intersect(s->clip, raster_rect_of_size(s->width, s->height));
-}
-
 uint64_t text_draw_cost(struct text_engine *e, const struct text_layout *l, uint32_t from,
 			uint32_t to, struct raster_rect box)
 {
@@ -219,7 +214,7 @@ int text_draw(struct text_engine *e, struct raster_ctx *ctx, struct raster_surfa
 	    raster_surface_check(s) || raster_style_check(style) ||
 	    (s->target && raster_target_check(s->target, s->width, s->height)))
 		return -EINVAL;
-	box = drawing_box(s);
+	box = raster_surface_box(s);
 	first = *next;
 	for (uint32_t i = first; i < l->count; i++) {
 		int err;

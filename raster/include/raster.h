@@ -196,6 +196,12 @@ void raster_ctx_trim(struct raster_ctx *ctx, size_t keep);
 /* Check a surface description: 0 or -EINVAL. */
 int raster_surface_check(const struct raster_surface *s);
 
+/* The pixels a draw into s may touch: its clip within the surface. */
+static inline struct raster_rect raster_surface_box(const struct raster_surface *s)
+{
+	return raster_rect_intersect(s->clip, raster_rect_of_size(s->width, s->height));
+}
+
 /* SRC: set every pixel of clip ∩ rect (all of clip when rect is NULL) to argb. */
 int raster_clear(struct raster_surface *s, const struct raster_rect *rect, uint32_t argb);
 

@@ -504,8 +504,7 @@ int harness_stripes(uint16_t opcode, uint16_t flags, const void *payload, size_t
 {
 	static uint8_t msg[PROTO_MAX_MESSAGE] __attribute__((aligned(8)));
 	static struct band b;
-	struct raster_rect clip = raster_rect_intersect(s->clip, raster_rect_of_size(s->width,
-									       s->height));
+	struct raster_rect clip = raster_surface_box(s);
 	struct proto_request req;
 	const char *why = "";
 	size_t n = proto_encode(msg, sizeof(msg), opcode, flags, payload, len, tail, tail_len);

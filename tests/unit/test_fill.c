@@ -446,7 +446,7 @@ static struct rings rings_of(struct img *im, const struct raster_point *p, uint3
 {
 	struct rings r;
 
-	CHECK(clip_rings(ctx, p, &n, 1, surface_box(&im->s), false, &r) == 0, "clip");
+	CHECK(clip_rings(ctx, p, &n, 1, raster_surface_box(&im->s), false, &r) == 0, "clip");
 	return r;
 }
 
