@@ -462,20 +462,31 @@ static double time_fill(struct rig *r, int (*fill)(struct rig *r, const void *ar
 	return timing_median(v + 1, r->reps);
 }
 
-/* A polygon or a motion to draw, as the rasterizer takes it and as the daemon's request. */
+/*
+ * A polygon or a motion to draw, as the rasterizer takes it and as the
+ * daemon's request; or polys polygons of n points each, one after the
+ * other in p, as the daemon draws POLYGONS (a fill call each).
+ */
 struct shape {
 	const struct raster_point *p;
 	uint32_t n;
 	const struct raster_motion *m; /* NULL: a polygon */
 	const struct raster_style *st;
+	uint32_t polys; /* over 1: POLYGONS */
+	bool bound;	/* an attack on the model: only ratio >= 1 is the target */
 };
 
 static int fill_shape(struct rig *r, const void *arg)
 {
 	const struct shape *sh = arg;
+	int err = 0;
 
-	return sh->m ? raster_fill_polygon_motion(r->ctx, &r->s, sh->p, &sh->n, 1, sh->m, sh->st)
-		     : raster_fill_polygon(r->ctx, &r->s, sh->p, &sh->n, 1, sh->st);
+	if (sh->m)
+		return raster_fill_polygon_motion(r->ctx, &r->s, sh->p, &sh->n, 1, sh->m, sh->st);
+	for (uint32_t i = 0; i < (sh->polys > 1 ? sh->polys : 1) && err >= 0; i++)
+		err = raster_fill_polygon(r->ctx, &r->s, sh->p + (size_t)i * sh->n, &sh->n, 1,
+					  sh->st);
+	return err < 0 ? err : 0;
 }
 
 /*
@@ -492,7 +503,8 @@ static int shape_cost(struct rig *r, const char *name, const struct shape *sh, u
 	struct raster_stencil_test test = {RASTER_STENCIL_ALWAYS,    1,	  0xff, RASTER_STENCIL_KEEP,
 					   RASTER_STENCIL_INCR_WRAP, 0xff};
 	struct raster_target t = {&stencil, &test, &mask, &mask, RASTER_MASK_INTERSECT, false};
-	size_t tail = 4 + sh->n * sizeof(struct raster_point);
+	uint32_t polys = sh->polys > 1 ? sh->polys : 1;
+	size_t npts = (size_t)polys * sh->n, tail = 4 * polys + npts * sizeof(struct raster_point);
 	uint8_t *pts = malloc(tail);
 	struct proto_request req;
 	char what[160];
@@ -501,8 +513,9 @@ static int shape_cost(struct rig *r, const char *name, const struct shape *sh, u
 
 	if (!pts)
 		return -ENOMEM;
-	memcpy(pts, &sh->n, 4);
-	memcpy(pts + 4, sh->p, sh->n * sizeof(*sh->p));
+	for (uint32_t i = 0; i < polys; i++)
+		memcpy(pts + 4 * i, &sh->n, 4);
+	memcpy(pts + 4 * polys, sh->p, npts * sizeof(*sh->p));
 	if (sh->m) {
 		const struct raster_motion *m = sh->m;
 		struct proto_motion pm = {m->samples,
@@ -517,8 +530,8 @@ static int shape_cost(struct rig *r, const char *name, const struct shape *sh, u
 		err = request_of(buf, cap, PROTO_MOTION, PROTO_F64, &pm, sizeof(pm), pts, tail,
 				 &req);
 	} else {
-		err = request_of(buf, cap, PROTO_POLYGON, PROTO_F64, &(uint32_t){1}, 4, pts, tail,
-				 &req);
+		err = request_of(buf, cap, polys > 1 ? PROTO_POLYGONS : PROTO_POLYGON, PROTO_F64,
+				 &polys, 4, pts, tail, &req);
 	}
 	free(pts);
 	memset(mk_a, 255, sizeof(mk_a));
@@ -530,6 +543,8 @@ static int shape_cost(struct rig *r, const char *name, const struct shape *sh, u
 			 aa_name[sh->st->aa]);
 		if (ms < 0)
 			err = -EINVAL;
+		else if (sh->bound)
+			report_bound(r, what, ms, model);
 		else
 			report(r, what, ms, model);
 		/* the mask intersected again and again tends to 0: put it back */
@@ -537,6 +552,113 @@ static int shape_cost(struct rig *r, const char *name, const struct shape *sh, u
 	}
 	r->s.target = NULL;
 	return err;
+}
+
+/* Teeth of the comb: 4 points each. */
+#define COMB_TEETH 1024
+
+/*
+ * A comb of COMB_TEETH teeth across the layer, each from the top row to
+ * the bottom one, half the pitch (0.78 px) wide: every row holds all its
+ * edges and every pixel two of them, which do not cross (the exact fill's
+ * pixels where edges meet, the aliased fill's edges in a row).
+ */
+static void comb_points(struct raster_point *p)
+{
+	double pitch = (double)WIDTH / COMB_TEETH;
+
+	for (int i = 0; i < COMB_TEETH; i++) {
+		double x = i * pitch;
+
+		p[4 * i] = (struct raster_point){x, HEIGHT - 0.5};
+		p[4 * i + 1] = (struct raster_point){x, 0.5};
+		p[4 * i + 2] = (struct raster_point){x + pitch / 2, 0.5};
+		p[4 * i + 3] = (struct raster_point){x + pitch / 2, HEIGHT - 0.5};
+	}
+}
+
+/* Small polygons in one request, as POLYGONS draws them: a fill call each. */
+#define TRAPEZOIDS 1000
+
+/*
+ * TRAPEZOIDS trapezoids of side size px, each skewed by its own amount,
+ * in cells of twice that over the layer's top left 600 x 480 (wrapping),
+ * as x11perf's aatrap tests draw them: the fill calls' own work.
+ */
+static int trapezoids(struct rig *r, int size, enum raster_aa aa, uint8_t *buf, size_t cap)
+{
+	static struct raster_point p[4 * TRAPEZOIDS];
+	struct raster_style st = raster_style_default();
+	int cell = 2 * size, per_col = 480 / cell, cols = 600 / cell;
+	char name[64];
+
+	st.color = 0xc080ff40u;
+	st.aa = aa;
+	for (int i = 0; i < TRAPEZOIDS; i++) {
+		double s = size, skew = size - i % (size + 1);
+		double x = (double)(i / per_col % cols * cell) + s;
+		double y = (double)(i % per_col * cell);
+
+		p[4 * i] = (struct raster_point){x - skew, y};
+		p[4 * i + 1] = (struct raster_point){x - skew + s, y};
+		p[4 * i + 2] = (struct raster_point){x + skew, y + s};
+		p[4 * i + 3] = (struct raster_point){x + skew - s, y + s};
+	}
+	snprintf(name, sizeof(name), "polygons=%d trapezoid=%d", TRAPEZOIDS, size);
+	return shape_cost(r, name, &(struct shape){p, 4, NULL, &st, TRAPEZOIDS, false}, buf, cap);
+}
+
+struct lines {
+	const struct raster_point *ends;
+	size_t count;
+	const struct raster_style *st;
+};
+
+static int draw_lines(struct rig *r, const void *arg)
+{
+	const struct lines *l = arg;
+
+	return raster_draw_lines(r->ctx, &r->s, l->ends, l->count, l->st) < 0 ? -1 : 0;
+}
+
+/*
+ * TRAPEZOIDS short wide segments in one SEGMENTS request (a fill call
+ * each, as x11perf's seg tests but 2 px wide, round capped, antialiased).
+ */
+static int short_segments(struct rig *r, int size, enum raster_aa aa, uint8_t *buf, size_t cap)
+{
+	static struct raster_point p[2 * TRAPEZOIDS];
+	struct raster_style st = raster_style_default();
+	struct lines l = {p, TRAPEZOIDS, &st};
+	int cell = size + 4, per_col = 480 / cell, cols = 600 / cell;
+	struct proto_request req;
+	char what[96];
+	double ms;
+	int err;
+
+	st.color = 0xc080ff40u;
+	st.aa = aa;
+	st.line_width = 2;
+	st.cap = RASTER_CAP_ROUND;
+	for (int i = 0; i < TRAPEZOIDS; i++) {
+		double a = 2 * M_PI * i / TRAPEZOIDS, h = size / 2.0;
+		double x = (double)(i / per_col % cols * cell) + h + 2;
+		double y = (double)(i % per_col * cell) + h + 2;
+
+		p[2 * i] = (struct raster_point){x - h * cos(a), y - h * sin(a)};
+		p[2 * i + 1] = (struct raster_point){x + h * cos(a), y + h * sin(a)};
+	}
+	err = request_of(buf, cap, PROTO_SEGMENTS, PROTO_F64, &(uint32_t){TRAPEZOIDS}, 4, p,
+			 sizeof(p), &req);
+	if (err)
+		return err;
+	ms = time_fill(r, draw_lines, &l);
+	if (ms < 0)
+		return -EINVAL;
+	snprintf(what, sizeof(what), "plain segments=%d length=%d width=2 aa=%s", TRAPEZOIDS, size,
+		 aa_name[aa]);
+	report(r, what, ms, model_ms(r, &req, &st, NULL));
+	return 0;
 }
 
 /*
@@ -549,6 +671,7 @@ static int targets_and_motions(struct rig *r, bool quick)
 {
 	static const uint32_t samples[] = {1, 16, 64, 256};
 	static uint8_t buf[PROTO_MAX_MESSAGE] __attribute__((aligned(8)));
+	static struct raster_point comb[4 * COMB_TEETH];
 	struct raster_point star[10], poly[256];
 	struct raster_style st = raster_style_default();
 	struct rng g = {SEED};
@@ -558,13 +681,25 @@ static int targets_and_motions(struct rig *r, bool quick)
 	st.color = 0xc080ff40u;
 	shape_points(&g, star, 10, 220);
 	shape_points(&g, poly, 256, 0);
+	comb_points(comb);
 	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_GRID4 && !err; aa += 1 + (aa == 1)) {
 		st.aa = (enum raster_aa)aa;
-		err = shape_cost(r, "star", &(struct shape){star, 10, NULL, &st}, buf, sizeof(buf));
+		err = shape_cost(r, "star", &(struct shape){star, 10, NULL, &st, 1, false}, buf,
+				 sizeof(buf));
 		if (!err)
-			err = shape_cost(r, "random256", &(struct shape){poly, 256, NULL, &st}, buf,
+			err = shape_cost(r, "random256",
+					 &(struct shape){poly, 256, NULL, &st, 1, false}, buf,
 					 sizeof(buf));
+		if (!err && !quick)
+			err = shape_cost(r, "comb4096",
+					 &(struct shape){comb, 4 * COMB_TEETH, NULL, &st, 1, true},
+					 buf, sizeof(buf));
 	}
+	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++)
+		for (int size = 10; size <= 100 && !err; size *= 10)
+			err = trapezoids(r, size, (enum raster_aa)aa, buf, sizeof(buf));
+	for (int size = 10; size <= 100 && !err; size *= 10)
+		err = short_segments(r, size, RASTER_AA_EXACT, buf, sizeof(buf));
 	st.aa = RASTER_AA_EXACT;
 	shape_points(&g, star, 10, 60);
 	for (size_t i = 0; i < (quick ? 2 : 4) && !err; i++) {
@@ -573,7 +708,8 @@ static int targets_and_motions(struct rig *r, bool quick)
 					  RASTER_TIME_JITTER,	       3};
 
 		snprintf(name, sizeof(name), "motion star samples=%u", samples[i]);
-		err = shape_cost(r, name, &(struct shape){star, 10, &m, &st}, buf, sizeof(buf));
+		err = shape_cost(r, name, &(struct shape){star, 10, &m, &st, 1, false}, buf,
+				 sizeof(buf));
 	}
 	if (!err && !quick) {
 		/* self-crossing: the exact fill costs many times the fill model at every instant */
@@ -582,7 +718,7 @@ static int targets_and_motions(struct rig *r, bool quick)
 					  RASTER_TIME_JITTER,	       3};
 
 		err = shape_cost(r, "motion random256 samples=16",
-				 &(struct shape){poly, 256, &m, &st}, buf, sizeof(buf));
+				 &(struct shape){poly, 256, &m, &st, 1, false}, buf, sizeof(buf));
 	}
 	return err;
 }

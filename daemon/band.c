@@ -14,7 +14,8 @@
 #define COST_EDGE_ROW 40     /* an exact fill's edge in a row, */
 #define COST_CELL 3	     /* and each further cell it visits there */
 #define COST_PIXEL 0.25	     /* a pixel of a fill's box, blended */
-#define COST_FILL_COLUMN 8   /* a fill call, per column of the clip */
+#define COST_FILL_CALL 300   /* a fill call, set up (a 10 px trapezoid in all: 0.15-0.45 us) */
+#define COST_FILL_COLUMN 8   /* a fill call through a target, per column of the clip */
 #define COST_FILL_POINT 150  /* a fill's point, clipped and converted */
 #define COST_SORT 0.45	     /* a sampled fill's first sort of a band, per (edges in a row)^2 */
 #define COST_STROKE_POINT 60 /* a stroke's point, joined and offset */
@@ -90,7 +91,7 @@
  * mean resolved and blended): rasterbench cost measures 0.23 ns an
  * instant and about 1 ns once on a star sweeping 91,000 pixels.
  */
-#define COST_MOTION_PIXEL 0.35
+#define COST_MOTION_PIXEL 0.25
 #define COST_MOTION_BLEND 3
 /*
  * The exact fill of one polygon resolves each pixel where edges that are
@@ -121,8 +122,8 @@ struct sample_cost {
 };
 
 static const struct sample_cost sample_costs[RASTER_FILTER_COUNT] = {
-	[RASTER_FILTER_NEAREST] = {4, 12, 14, 7.5, 28, 6, 4},
-	[RASTER_FILTER_BILINEAR] = {5, 12, 17, 14, 120, 12, 2},
+	[RASTER_FILTER_NEAREST] = {4, 12, 14, 5.5, 28, 4, 4},
+	[RASTER_FILTER_BILINEAR] = {5, 12, 17, 10, 120, 12, 2},
 	[RASTER_FILTER_TRILINEAR] = {40, 36, 60, 0, 0, 28, 0},
 };
 
@@ -324,6 +325,16 @@ static void add_edge(struct profile *pf, struct raster_point a, struct raster_po
 	add_rows(pf, ylo, yhi, (COST_EDGE_ROW + cols / rows * COST_CELL) * pf->edge_weight);
 }
 
+/*
+ * What a fill call costs beside its edges and pixels: its set-up; through
+ * a target, its capture's scratch over the clip's width.
+ */
+static double call_cost(const struct profile *pf)
+{
+	return pf->target > 0 ? COST_FILL_COLUMN * ((double)pf->clip.x1 - pf->clip.x0)
+			      : COST_FILL_CALL;
+}
+
 /* The pixels of a fill's box [x0, x1] x [y0, y1] in each of its rows. */
 static void add_box(struct profile *pf, double x0, double y0, double x1, double y1)
 {
@@ -331,9 +342,7 @@ static void add_box(struct profile *pf, double x0, double y0, double x1, double 
 	double rows = min_d(y1, pf->clip.y1) - max_d(y0, pf->clip.y0) + 1;
 
 	if (w >= 0 && rows >= 1)
-		add_rows(pf, y0, y1,
-			 (w + 2) * (pf->pixel + pf->target) +
-				 COST_FILL_COLUMN * ((double)pf->clip.x1 - pf->clip.x0) / rows);
+		add_rows(pf, y0, y1, (w + 2) * (pf->pixel + pf->target) + call_cost(pf) / rows);
 }
 
 /* What a target adds over the box [x0, x1] x [y0, y1] of a draw, per pixel per_px. */
@@ -609,9 +618,7 @@ static void segment_profile(struct profile *pf, const struct pen *pen, struct pr
 	if (rows >= ((double)pf->clip.y1 - pf->clip.y0) / 4)
 		pf->prep += COST_LONG_CALL;
 	if (rows >= 1)
-		add_rows(pf, y0, y1,
-			 (span + 2) * pf->pixel +
-				 COST_FILL_COLUMN * ((double)pf->clip.x1 - pf->clip.x0) / rows);
+		add_rows(pf, y0, y1, (span + 2) * pf->pixel + call_cost(pf) / rows);
 }
 
 /* The cosine of the turn at b from a -> b to b -> c (1 when a side is empty). */
@@ -1412,7 +1419,7 @@ static bool surely_cheap(const struct proto_request *req, const struct raster_st
 		return false;
 	return n * (edge + per_point) +
 		       fills * (w * h * (pixel_cost(st->aa) + (s->target ? COST_TARGET_COLOR : 0)) +
-				COST_FILL_COLUMN * w) <=
+				(s->target ? COST_FILL_COLUMN * w : COST_FILL_CALL)) <=
 	       BAND_BUDGET;
 }
 

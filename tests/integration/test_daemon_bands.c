@@ -260,7 +260,7 @@ static void wide_segments_clipped(void)
 	check_banded("segments, width 2.5, square caps, clipped", &g, PROTO_AA_EXACT,
 		     PROTO_FILL_NONZERO,
 		     &(struct proto_set_stroke){2.5f, PROTO_CAP_SQUARE, PROTO_JOIN_MITER, 4},
-		     &(struct proto_set_clip){0, 31, W, 60});
+		     &(struct proto_set_clip){0, 21, W, 80});
 }
 
 int main(void)

@@ -5,6 +5,7 @@
  * budget unless it is a single row; what no split bounds is refused; the
  * profile counts only rows inside the clip, hairlines by their pixels (a
  * batch drawn at once by its bound is never one the profile would split),
+ * small requests drawn at once by a bound never under the profile,
  * round caps by the points the stroker makes of them; the flat polygon
  * that lies in one row is refused, and heavy legitimate draws are not.
  * Meshes cost their triangles' rows (only those), a full-layer mesh of a
@@ -341,6 +342,56 @@ static void hairline_bound_covers_the_profile(void)
 		}
 	}
 	CHECK(over > 10 && under > 10, "batches over the budget %d, under it %d", over, under);
+}
+
+/*
+ * Small requests (up to 64 points) are drawn at once by a bound found
+ * without a profile; the bound must never be under the profile: a random
+ * polygon, batch of polygons, stroke or segments of a few points, any AA
+ * mode and width, over clips of a few pixels to the largest layer, that
+ * the profile puts over the budget is split all the same.
+ */
+static void cheap_bound_covers_the_profile(void)
+{
+	static const uint16_t ops[] = {PROTO_POLYGON, PROTO_POLYGONS, PROTO_POLYLINE,
+				       PROTO_SEGMENTS};
+	int over = 0, under = 0;
+	uint64_t cost, prep;
+
+	srand(13);
+	for (int k = 0; k < 4000; k++) {
+		struct raster_style st = raster_style_default();
+		uint16_t opcode = ops[k % 4];
+		int32_t w = 1 + rand() % RASTER_MAX_DIM, h = 1 + rand() % RASTER_MAX_DIM;
+		struct raster_rect clip = {0, 0, w, h};
+		uint32_t ncontours = opcode == PROTO_POLYGONS ? 1 + (uint32_t)rand() % 16 : 1;
+		uint32_t n = ncontours * (2 + (uint32_t)rand() % (64 / ncontours - 1));
+		float size = (float)w * (float)rand() / (float)RAND_MAX;
+
+		if (k % 3 == 0)
+			w = h = 1 + rand() % 64, clip = (struct raster_rect){0, 0, w, h};
+		st.aa = (enum raster_aa)(rand() % RASTER_AA_COUNT);
+		st.line_width = powf(10, 3 * (float)rand() / (float)RAND_MAX - 1);
+		st.cap = (enum raster_cap)(rand() % 3);
+		st.join = (enum raster_join)(rand() % 3);
+		for (uint32_t i = 0; i < n; i++)
+			pts[i] = (struct proto_point){
+				(float)w * (float)rand() / (float)RAND_MAX +
+					size * (float)rand() / (float)RAND_MAX,
+				(float)h * (float)rand() / (float)RAND_MAX +
+					size * (float)rand() / (float)RAND_MAX};
+		plan(opcode, pts, n - n % (opcode == PROTO_SEGMENTS ? 2 : 1), ncontours, &st, clip,
+		     &cost, &prep);
+		if (cost + prep > BAND_BUDGET) {
+			over++;
+			CHECK(band_active(&b),
+			      "request %d (opcode %u, %u points, %d x %d) of %llu drawn at once", k,
+			      opcode, n, w, h, (unsigned long long)(cost + prep));
+		} else {
+			under++;
+		}
+	}
+	CHECK(over > 100 && under > 100, "requests over the budget %d, under it %d", over, under);
 }
 
 static void round_caps_cost_their_points(void)
@@ -710,6 +761,7 @@ int main(void)
 	RUN(cost_counts_rows_inside_the_clip);
 	RUN(hairlines_cost_their_pixels);
 	RUN(hairline_bound_covers_the_profile);
+	RUN(cheap_bound_covers_the_profile);
 	RUN(round_caps_cost_their_points);
 	RUN(flat_polygon_is_refused);
 	RUN(heavy_legitimate_draws_are_planned);
