@@ -150,6 +150,7 @@ all: $(B)/examples/demo
 $(B)/tests/test_damage: $(B)/daemon/damage.o
 $(B)/tests/test_band: $(B)/daemon/band.o
 $(B)/tests/test_workers: $(B)/daemon/workers.o
+$(B)/tests/test_stripes: $(B)/daemon/stripes.o $(B)/daemon/workers.o
 $(B)/tests/test_convert: $(B)/daemon/convert.o
 $(B)/tests/test_textures: $(B)/daemon/textures.o $(B)/daemon/memfd.o
 # The panel's: its words, its sysfs backlight, its logic over a fake GPIO table and backend.

@@ -217,10 +217,12 @@ static int call_stripe(void *arg, unsigned i, struct raster_ctx *ctx, struct ras
 /* The call into the layer: in the stripes of the rows at hand when they are cut. */
 static int draw_call(const struct request_env *env, struct client *c, struct draw_call *d)
 {
+	bool whole = d->req->opcode != PROTO_POLYGONS && d->req->opcode != PROTO_SEGMENTS;
+
 	if (!env->stripes)
 		return call_stripe(d, 0, env->raster, &c->layer.draw);
 	return stripes_draw(env->stripes, &c->layer.draw, c->band.stripe, request_memory_left(c),
-			    call_stripe, d);
+			    whole, call_stripe, d);
 }
 
 /*

@@ -76,9 +76,33 @@ static void share_room(struct stripes *st, size_t left)
 		raster_ctx_set_limit(st->ctx[i], raster_ctx_bytes(st->ctx[i]) + room);
 }
 
-int stripes_draw(struct stripes *st, struct raster_surface *s, int32_t cut, size_t left,
+/*
+ * Stripe i, refused its share of the room, drawn again alone on this
+ * thread with all of left that the other contexts do not hold, the other
+ * stripes' contexts emptied first (ctx[0] keeps the request's geometry).
+ */
+static void redraw(struct stripe_run *run, unsigned i, size_t left)
+{
+	struct stripes *st = run->st;
+	size_t others = 0;
+
+	for (unsigned k = 1; k < BAND_STRIPES; k++) {
+		if (k != i)
+			raster_ctx_trim(st->ctx[k], 0);
+	}
+	for (unsigned k = 0; k < BAND_STRIPES; k++) {
+		if (k != i)
+			others += raster_ctx_bytes(st->ctx[k]);
+	}
+	raster_ctx_set_limit(st->ctx[i], others < left ? left - others : 0);
+	run->err[i] = run->draw(run->arg, i, st->ctx[i], &run->s[i]);
+}
+
+int stripes_draw(struct stripes *st, struct raster_surface *s, int32_t cut, size_t left, bool whole,
 		 stripe_draw_fn *draw, void *arg)
 {
+	bool drawn = false;
+
 	struct raster_rect clip = raster_surface_box(s);
 	struct stripe_run run = {st, draw, arg, pthread_self(), {*s, *s}, {0}, {0}};
 
@@ -90,9 +114,16 @@ int stripes_draw(struct stripes *st, struct raster_surface *s, int32_t cut, size
 	run.s[1].clip.y0 = cut;
 	share_room(st, left);
 	workers_run(st->pool, stripe_job, &run, BAND_STRIPES);
-	raster_ctx_set_limit(st->ctx[0], left);
-	for (unsigned i = 0; i < BAND_STRIPES; i++)
+	for (unsigned i = 0; i < BAND_STRIPES; i++) {
 		st->others_ns += run.others_ns[i];
+		drawn = drawn || !run.err[i];
+	}
+	/* a stripe drawn beside one out of room: that one drawn again with all of it */
+	for (unsigned i = 0; whole && drawn && i < BAND_STRIPES; i++) {
+		if (run.err[i] == -E2BIG)
+			redraw(&run, i, left);
+	}
+	raster_ctx_set_limit(st->ctx[0], left);
 	for (unsigned i = 0; i < BAND_STRIPES; i++) {
 		if (run.err[i])
 			return run.err[i];

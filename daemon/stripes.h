@@ -15,6 +15,7 @@
 #ifndef STRIPES_H
 #define STRIPES_H
 
+#include <stdbool.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -44,8 +45,14 @@ void stripes_finish(struct stripes *st);
  * rows, in BAND_STRIPES stripes of rows (the first ending at cut) in
  * parallel, scratch within left bytes in all; else as one call with
  * ctx[0] and s, untouched. The first stripe's error that is not 0, else 0.
+ * whole: draw draws nothing when it fails (not so POLYGONS and SEGMENTS,
+ * which keep what they drew before); then a stripe refused its share of
+ * the room (-E2BIG) while another was drawn is drawn again, alone, with
+ * all of left that the other contexts do not hold, so that a draw the
+ * room holds whole is never left with some of its stripes only. Only a
+ * stripe that needs more than all of left fails then beside a drawn one.
  */
-int stripes_draw(struct stripes *st, struct raster_surface *s, int32_t cut, size_t left,
+int stripes_draw(struct stripes *st, struct raster_surface *s, int32_t cut, size_t left, bool whole,
 		 stripe_draw_fn *draw, void *arg);
 
 /*
