@@ -122,8 +122,8 @@ struct sample_cost {
 };
 
 static const struct sample_cost sample_costs[RASTER_FILTER_COUNT] = {
-	[RASTER_FILTER_NEAREST] = {4, 12, 14, 5.5, 28, 4, 4},
-	[RASTER_FILTER_BILINEAR] = {5, 12, 17, 10, 120, 12, 2},
+	[RASTER_FILTER_NEAREST] = {4, 12, 14, 7.5, 28, 6, 4},
+	[RASTER_FILTER_BILINEAR] = {5, 12, 17, 14, 120, 12, 2},
 	[RASTER_FILTER_TRILINEAR] = {40, 36, 60, 0, 0, 28, 0},
 };
 

@@ -63,7 +63,7 @@
  *    stochastic, 11.5 adaptive: more samples of the mask resolved), plus the
  *    filter's sample (4 nearest, 5 bilinear, 40 trilinear, 5 when it is
  *    magnified and so bilinear), perspective where the quad is no
- *    parallelogram (4, 12, 28), far taps (and 4 nearest, 2 bilinear for
+ *    parallelogram (6, 12, 28), far taps (and 4 nearest, 2 bilinear for
  *    any minified texture over 1 MiB) and the operator;
  *  - a blend operator other than SRC_OVER adds to each pixel a mesh or
  *    an image blends on its own 14 (SRC), 16 (ADD, DST_OUT), 21
@@ -75,17 +75,16 @@
  *  - a textured mesh's triangle adds, to each pixel it covers (as an
  *    image's quad), its sample: 12 nearest, 12 bilinear, 36 trilinear
  *    with its u v within 0 .. 1, 14, 17, 60 past them (the wrap's path),
- *    perspective (W) 4, 12, 28 more;
+ *    perspective (W) 6, 12, 28 more;
  *  - an exact image's or mesh's outline adds 90 to each pixel it crosses
  *    (the mask's cells, the pixel's nearest triangle found where none
  *    holds its centre, its sample and blend alone);
  *  - far taps: a nearest or bilinear sample of a texture over 1 MiB
  *    minified so that a pixel steps over rho texels along both of its
  *    axes (rho the fewer: a quad's side over the texture's, a triangle's
- *    u v derivatives), each tap a cache line of its own, adds 5.5 or 10
+ *    u v derivatives), each tap a cache line of its own, adds 7.5 or 14
  *    per log2(rho / 2), at most 28 or 120 (39 and 112 ns a pixel measured
- *    at rho 5,000; bilinear 5-20 ns at rho 4-34, 45-100 at 68-4,000);
- *    trilinear samples the level that fits and adds none.
+ *    at rho 5,000); trilinear samples the level that fits and adds none.
  * Beside the rows, the preparation of one band: the whole geometry is
  * clipped again, and a stroke's outline built again, for every band; a
  * round join or cap costs the points the stroker makes of it (its sides
