@@ -309,11 +309,23 @@ static void do_set_clip(struct client *c, const struct proto_request *req)
 	s->clip = raster_rect_cover(k->x, k->y, (double)k->x + k->w, (double)k->y + k->h, all);
 }
 
-static void do_clear(struct client *c, uint32_t argb)
+static int clear_stripe(void *arg, unsigned i, struct raster_ctx *ctx, struct raster_surface *s)
+{
+	(void)i;
+	(void)ctx;
+	return raster_clear(s, NULL, *(const uint32_t *)arg);
+}
+
+/* CLEAR: a clip of BAND_STRIPE_AREA pixels or more in two stripes of rows, on the worker pool. */
+static void do_clear(const struct request_env *env, struct client *c, uint32_t argb)
 {
 	struct raster_surface *s = &c->layer.draw;
 	struct raster_rect r = raster_surface_box(s);
-	int err = raster_clear(s, NULL, argb);
+	bool cut = env->stripes &&
+		   (uint64_t)(r.x1 - r.x0) * (uint64_t)(r.y1 - r.y0) >= BAND_STRIPE_AREA;
+	int err = cut ? stripes_draw(env->stripes, s, r.y0 + (r.y1 - r.y0) / 2,
+				     request_memory_left(c), true, clear_stripe, &argb)
+		      : raster_clear(s, NULL, argb);
 
 	if (err < 0) {
 		fail_raster(c, PROTO_CLEAR, err);
@@ -938,7 +950,7 @@ static void draw(const struct request_env *env, struct client *c, const struct p
 		do_set_clip(c, req);
 		break;
 	case PROTO_CLEAR:
-		do_clear(c, req->u.clear.argb);
+		do_clear(env, c, req->u.clear.argb);
 		break;
 	case PROTO_LINE:
 		do_line(env, c, &req->u.line);
@@ -1136,6 +1148,9 @@ static bool draw_band(const struct request_env *env, struct client *c,
 	}
 	clip = s->clip;
 	s->clip = band_next(&c->band);
+	/* the other threads' time since (draws at once, CLEAR) is not this band's */
+	if (env->stripes)
+		stripes_take_others_ns(env->stripes);
 	t0 = clock_cpu_ns();
 	draw(env, c, req, sampler);
 	/* every thread's CPU time: the same whatever the threads, as the bands must be */

@@ -7,19 +7,21 @@
  * test cannot pass by cutting nothing): large translucent polygons drawn
  * at once, a batch of trapezoids over the layer, a wide stroke; and a
  * translucent layer over them all, so that the full frame is composed in
- * parts. The daemon with one thread draws the stripes one after the
- * other; its pixels equal the rasterizer's drawn here in the same
- * stripes. A random polygon of many points is drawn in bands, each cut
- * in stripes: a band that takes over BAND_SPLIT_OVER of CPU has the
- * later ones drawn in parts (band_took), which depends on the machine's
- * speed (a sanitizer's, a load's) whatever the threads, so there the two
- * daemons agree within the bands' rounding (two 8-bit steps each).
+ * parts; a CLEAR of the layer, cut in stripes too, sets every row. The
+ * daemon with one thread draws the stripes one after the other; its
+ * pixels equal the rasterizer's drawn here in the same stripes. A random
+ * polygon of many points is drawn in bands, each cut in stripes: a band
+ * that takes over BAND_SPLIT_OVER of CPU has the later ones drawn in
+ * parts (band_took), which depends on the machine's speed (a sanitizer's,
+ * a load's) whatever the threads, so there the two daemons agree within
+ * the bands' rounding (two 8-bit steps each).
  */
 #include <math.h>
 #include <stdbool.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "band.h"
 #include "check.h"
 #include "harness.h"
 
@@ -191,6 +193,41 @@ out:
 		client_close(all[i]);
 }
 
+/*
+ * A CLEAR of the whole layer (over BAND_STRIPE_AREA pixels: cleared in
+ * two stripes of rows) after a scene sets every pixel, on one thread and
+ * on two: the front holds its colour everywhere.
+ */
+static void a_large_clear_sets_every_row(void)
+{
+	struct daemon *d[2] = {&one, &two};
+
+	CHECK((uint64_t)W * H >= BAND_STRIPE_AREA, "the layer is not cleared in stripes");
+	for (int k = 0; k < 2; k++) {
+		struct client *c = client_open(d[k]);
+		struct front f;
+		int bad = 0;
+
+		if (!c) {
+			CHECK(0, "no connection");
+			continue;
+		}
+		scenes(c, 5);
+		client_clear(c, 0xff336699u);
+		CHECK(client_answer(c).errors == 0 && client_present_wait(c),
+		      "%d threads: refused or not presented", k + 1);
+		if (front_read(d[k], &f) == 0) {
+			for (uint32_t i = 0; i < f.width * f.height; i++)
+				bad += f.xrgb[i] != 0x336699u;
+			front_free(&f);
+		} else {
+			bad = -1;
+		}
+		CHECK(bad == 0, "%d threads: %d pixels not cleared", k + 1, bad);
+		client_close(c);
+	}
+}
+
 static void bands_agree_within_their_rounding(void)
 {
 	struct client *c1 = client_open(&one), *c2 = client_open(&two);
@@ -252,6 +289,7 @@ int main(void)
 	}
 	RUN(one_and_two_threads_draw_the_same);
 	RUN(a_composed_frame_is_the_same);
+	RUN(a_large_clear_sets_every_row);
 	RUN(bands_agree_within_their_rounding);
 	RUN(stripes_are_the_rasterizers);
 	CHECK(daemon_stop(&one) == 0 && daemon_stop(&two) == 0, "daemons did not exit cleanly");
