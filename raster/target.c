@@ -11,6 +11,11 @@
  * at and the clip mask (when there is one) is not 0 at; the clip mask
  * multiplies the coverage first, c m / 255 rounded to whole 1/255, and
  * the blend then rounds once more, as it does at any coverage.
+ *
+ * A row is taken as runs of pixels that share their coverage, stencil
+ * value and clip mask value, found sixteen pixels a step: each run is one
+ * test, one stencil write and one span of the blend, so a draw's solid
+ * interior costs about what the plain draw's span does.
  */
 #include <errno.h>
 #include <string.h>
@@ -231,73 +236,106 @@ static bool mask_clears(const struct raster_target *t)
 	       (t->mask_op == RASTER_MASK_REPLACE || t->mask_op == RASTER_MASK_INTERSECT);
 }
 
-/* The first x in [x, x1) where cov is not 0, eight pixels a step; x1 if none. */
+/* Pixels a block step of the scans below looks at. */
+#define BLOCK 16
+
+/* Whether the BLOCK pixels at p are all v (v 0: all 0), four at a time. */
+static bool block_is(const uint32_t *p, uint32_t v)
+{
+	blend_v4 acc = {0}, q;
+
+	for (int i = 0; i < BLOCK; i += 4) {
+		memcpy(&q, p + i, sizeof(q));
+		acc |= q ^ v;
+	}
+
+	uint64_t h[2];
+
+	memcpy(h, &acc, sizeof(h));
+	return !(h[0] | h[1]);
+}
+
+/* Whether the BLOCK bytes at p are all v. */
+static bool bytes_are(const uint8_t *p, uint8_t v)
+{
+	uint64_t h[2], b = 0x0101010101010101u * v;
+
+	memcpy(h, p, sizeof(h));
+	return !((h[0] ^ b) | (h[1] ^ b));
+}
+
+/* The first x in [x, x1) where cov is not 0, a block a step; x1 if none. */
 static int32_t skip_zeros(const uint32_t *cov, int32_t x, int32_t x1)
 {
-	for (; x + 8 <= x1; x += 8) {
-		uint64_t p[4];
-
-		memcpy(p, cov + x, sizeof(p));
-		if (p[0] | p[1] | p[2] | p[3])
-			break;
-	}
+	while (x + BLOCK <= x1 && block_is(cov + x, 0))
+		x += BLOCK;
 	while (x < x1 && !cov[x])
 		x++;
 	return x;
 }
 
-/* Pixels in a chunk: a run of fragments is handled this many at a time. */
-#define CHUNK 256
-
-/*
- * The fragments x .. x + n of row r (cov not 0 at any): the clip mask,
- * the stencil and mask_out; c[i] gets the coverage to blend with (0: none)
- * and m[i] the clip mask's factor.
- */
-static void fragments(const struct apply *a, const struct row *r, int32_t x, int32_t n, uint8_t *c,
-		      uint8_t *m)
+/* Whether pixel x of r has the coverage, stencil and clip mask values of pixel x0. */
+static bool same_as(const struct row *r, int32_t x, int32_t x0)
 {
-	for (int32_t i = 0; i < n; i++) {
-		uint32_t ci = r->cov[x + i] >> 24, mi = 255;
-
-		if (r->clip_mask) {
-			mi = r->clip_mask[x + i];
-			ci = mi ? mul255(ci, mi) : 0;
-		}
-		if (r->stencil && mi) {
-			uint8_t v = r->stencil[x + i];
-
-			if (!a->keep)
-				r->stencil[x + i] = a->pass[v] ? a->on_pass[v] : a->on_fail[v];
-			if (!a->pass[v])
-				ci = mi = 0;
-		}
-		if (r->mask_out)
-			r->mask_out[x + i] = mask_write(a->t->mask_op, r->mask_out[x + i], ci);
-		c[i] = (uint8_t)ci;
-		m[i] = (uint8_t)mi;
-	}
+	return r->cov[x] == r->cov[x0] && (!r->stencil || r->stencil[x] == r->stencil[x0]) &&
+	       (!r->clip_mask || r->clip_mask[x] == r->clip_mask[x0]);
 }
 
-/* The blend of fragments x .. x + n at coverages c (runs of one solid coverage as spans). */
-static void blend_chunk(const struct apply *a, const struct row *r, int32_t x, int32_t n,
-			const uint8_t *c, const uint8_t *m)
+/*
+ * The length of the run from x (x < x1) of pixels with pixel x's coverage,
+ * stencil and clip mask values: one fragment, as far as the stencil and
+ * the blend of a single colour can tell.
+ */
+static int32_t uniform_run(const struct row *r, int32_t x, int32_t x1)
 {
-	for (int32_t i = 0, e; i < n; i = e) {
-		e = i + 1;
-		if (!c[i])
-			continue;
-		if (!r->colors) {
-			while (e < n && c[e] == c[i])
-				e++;
-			blend_op_span(r->d + x + i, e - i, a->color, c[i], a->op);
-		} else if (a->op == RASTER_BLEND_SRC) {
-			r->d[x + i] = blend_src_masked(r->d[x + i], r->colors[x + i],
-						       r->cov[x + i] >> 24, m[i]);
-		} else {
-			blend_op_pixel(r->d + x + i, r->colors[x + i], m[i], a->op);
-		}
+	int32_t e = x + 1;
+
+	while (e + BLOCK <= x1 && block_is(r->cov + e, r->cov[x]) &&
+	       (!r->stencil || bytes_are(r->stencil + e, r->stencil[x])) &&
+	       (!r->clip_mask || bytes_are(r->clip_mask + e, r->clip_mask[x])))
+		e += BLOCK;
+	while (e < x1 && same_as(r, e, x))
+		e++;
+	return e - x;
+}
+
+/*
+ * A run x .. x + n of pixels with one coverage (not 0), stencil value and
+ * clip mask value: the clip mask and the stencil test made once, the
+ * stencil and mask_out written, and the blend.
+ */
+static void apply_run(const struct apply *a, const struct row *r, int32_t x, int32_t n)
+{
+	uint32_t c = r->cov[x] >> 24, m = 255;
+
+	if (r->clip_mask) {
+		m = r->clip_mask[x];
+		c = m ? mul255(c, m) : 0;
 	}
+	if (r->stencil && m) {
+		uint8_t v = r->stencil[x];
+
+		if (!a->keep)
+			memset(r->stencil + x, a->pass[v] ? a->on_pass[v] : a->on_fail[v],
+			       (size_t)n);
+		if (!a->pass[v])
+			c = m = 0;
+	}
+	if (r->mask_out && a->t->mask_op == RASTER_MASK_REPLACE)
+		memset(r->mask_out + x, (int)c, (size_t)n);
+	else if (r->mask_out)
+		for (int32_t i = x; i < x + n; i++)
+			r->mask_out[i] = mask_write(a->t->mask_op, r->mask_out[i], c);
+	if (!a->blend || !c)
+		return;
+	if (!r->colors)
+		blend_op_span(r->d + x, n, a->color, c, a->op);
+	else if (a->op == RASTER_BLEND_SRC)
+		for (int32_t i = x; i < x + n; i++)
+			r->d[i] = blend_src_masked(r->d[i], r->colors[i], r->cov[i] >> 24, m);
+	else
+		for (int32_t i = x; i < x + n; i++)
+			blend_op_pixel(r->d + i, r->colors[i], m, a->op);
 }
 
 /* One row's fragments in [x0, x1); *hi gets the end of the last (x0 if none). */
@@ -305,25 +343,25 @@ static int32_t apply_row(const struct apply *a, const struct row *r, int32_t x0,
 			 int32_t *hi)
 {
 	bool clears = mask_clears(a->t);
-	uint8_t c[CHUNK], m[CHUNK];
 	int32_t lo = x1;
 
 	*hi = x0;
 	for (int32_t x = x0; x < x1;) {
-		int32_t e = skip_zeros(r->cov, x, x1), n = 0;
+		int32_t e = skip_zeros(r->cov, x, x1);
 
 		if (clears && e > x)
 			memset(r->mask_out + x, 0, (size_t)(e - x));
-		while (e + n < x1 && n < CHUNK && r->cov[e + n])
-			n++;
-		if (n) {
-			fragments(a, r, e, n, c, m);
-			if (a->blend)
-				blend_chunk(a, r, e, n, c, m);
-			lo = lo < e ? lo : e;
-			*hi = e + n;
+		if (e == x1)
+			break;
+		lo = lo < e ? lo : e;
+		x = e;
+		while (x < x1 && r->cov[x]) {
+			int32_t n = uniform_run(r, x, x1);
+
+			apply_run(a, r, x, n);
+			x += n;
 		}
-		x = e + n;
+		*hi = x;
 	}
 	return lo;
 }

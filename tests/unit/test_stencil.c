@@ -4,7 +4,9 @@
  * against a scalar reference; clipping to a star drawn into the stencil;
  * the winding number counted in the stencil by a polygon's fan triangles,
  * against the nonzero fill; an antialiased mask against the exact
- * coverages of the double-precision oracle.
+ * coverages of the double-precision oracle; random polygons through
+ * every func and op on stencils and clip masks of runs of one value
+ * against a per-pixel reference.
  */
 #include <errno.h>
 #include <math.h>
@@ -488,6 +490,21 @@ static uint32_t mul255(uint32_t a, uint32_t b)
 	return (a * b + 127) / 255;
 }
 
+/* mask_out's value d after mask_op of coverage cc at a pixel in the clip or not. */
+static uint32_t ref_mask(enum raster_mask_op op, bool clipped, uint32_t d, uint32_t cc)
+{
+	switch (op) {
+	case RASTER_MASK_REPLACE:
+		return clipped ? cc : d;
+	case RASTER_MASK_INTERSECT:
+		return clipped ? mul255(d, cc) : d;
+	case RASTER_MASK_UNION:
+		return cc + mul255(d, 255 - cc);
+	default:
+		return mul255(d, 255 - cc);
+	}
+}
+
 /*
  * Every mask op, a clip mask (the same buffer as mask_out, or another)
  * and a stencil test, on random values, against the scalar formulas of
@@ -535,22 +552,9 @@ static void mask_ops_match_the_reference(void)
 				 m = tg.clip_mask ? in[i] : 255;
 			bool frag = c && m;
 			bool pass = !tg.stencil || !frag || 100 < sbefore[i];
-			uint32_t cc = frag && pass ? mul255(c, m) : 0, d = before[i], want;
+			uint32_t cc = frag && pass ? mul255(c, m) : 0, d = before[i];
+			uint32_t want = ref_mask(tg.mask_op, clipped, d, cc);
 
-			switch (tg.mask_op) {
-			case RASTER_MASK_REPLACE:
-				want = clipped ? cc : d;
-				break;
-			case RASTER_MASK_INTERSECT:
-				want = clipped ? mul255(d, cc) : d;
-				break;
-			case RASTER_MASK_UNION:
-				want = cc + mul255(d, 255 - cc);
-				break;
-			default:
-				want = mul255(d, 255 - cc);
-				break;
-			}
 			if (mv[i] != want && bad++ < 5)
 				CHECK(false,
 				      "op %d clip %s aa %d at %d,%d: %u, want %u (c %u m %u d %u)",
@@ -560,6 +564,110 @@ static void mask_ops_match_the_reference(void)
 		}
 	}
 	img_free(&im), img_free(&cov);
+}
+
+/* A few rects of one value each over v (so that long runs share a value), then noise in one. */
+static void blocks(uint8_t *v, uint8_t near, bool binary)
+{
+	memset(v, binary ? 255 : near, W * H);
+	for (int k = 0; k < 6; k++) {
+		int x0 = rnd_int(0, W - 1), y0 = rnd_int(0, H - 1);
+		int x1 = rnd_int(x0 + 1, W), y1 = rnd_int(y0 + 1, H);
+		uint8_t b = binary ? (uint8_t)(rnd() < 0.5 ? 0 : 255) : rnd_near(near);
+		bool noise = k == 5 && !binary;
+
+		for (int y = y0; y < y1; y++)
+			for (int x = x0; x < x1; x++)
+				v[y * W + x] = noise ? rnd_near(near) : b;
+	}
+}
+
+/*
+ * Random polygons (both aa modes, both rules, every operator) through
+ * every func, op_pass and op_fail on a stencil of rects of one value
+ * (long runs that share a value, as the apply step takes them) and a
+ * clip mask of rects of 0 and 255, against a reference made
+ * independently: the plain draw where the pixel's coverage (captured
+ * alone) is not 0, its clip mask is 255 and the test passes, the
+ * background elsewhere; the stencil and mask_out by the formulas.
+ */
+static void random_scenes_match_a_per_pixel_reference(void)
+{
+	static uint8_t before[W * H], clipv[W * H], mbefore[W * H];
+	struct img bg = img_new(W, H, 0), plain = img_new(W, H, 0), cov = img_new(W, H, 0);
+	struct img im = img_new(W, H, 0);
+	struct raster_mask cm = {clipv, W, H, W}, mo = {mv, W, H, W};
+	int bad = 0;
+
+	for (int k = 0; k < RASTER_STENCIL_FUNC_COUNT * RASTER_STENCIL_OP_COUNT *
+				RASTER_STENCIL_OP_COUNT &&
+			bad < 5;
+	     k++) {
+		struct raster_stencil_test t = {
+			(enum raster_stencil_func)(k % RASTER_STENCIL_FUNC_COUNT),
+			(uint8_t)rnd_int(0, 255),
+			rnd() < 0.5 ? 255 : (uint8_t)rnd_int(0, 255),
+			(enum raster_stencil_op)(k / RASTER_STENCIL_FUNC_COUNT % RASTER_STENCIL_OP_COUNT),
+			(enum raster_stencil_op)(k / RASTER_STENCIL_FUNC_COUNT / RASTER_STENCIL_OP_COUNT),
+			rnd() < 0.5 ? 255 : (uint8_t)rnd_int(0, 255),
+		};
+		struct raster_target tg = {&stencil, &t, rnd() < 0.5 ? &cm : NULL,
+					   rnd() < 0.5 ? &mo : NULL,
+					   (enum raster_mask_op)rnd_int(0, RASTER_MASK_OP_COUNT - 1),
+					   false};
+		struct raster_style st = raster_style_default();
+		struct raster_point p[8];
+		uint32_t n = convex(p);
+
+		st.aa = (enum raster_aa)rnd_int(0, RASTER_AA_COUNT - 1);
+		st.rule = rnd() < 0.5 ? RASTER_FILL_NONZERO : RASTER_FILL_EVEN_ODD;
+		st.blend = (enum raster_blend)rnd_int(0, RASTER_BLEND_COUNT - 1);
+		st.color = rnd() < 0.5 ? 0xff000000u | (uint32_t)rnd_int(0, 0xffffff)
+				       : (uint32_t)rnd_int(0, 0x7fffffff);
+		st.seed = (uint32_t)k;
+		fill_random(&bg);
+		blocks(sv, t.ref, false);
+		blocks(clipv, 0, true);
+		for (int i = 0; i < W * H; i++)
+			mv[i] = (uint8_t)rnd_int(0, 255);
+		memcpy(before, sv, sizeof(sv));
+		memcpy(mbefore, mv, sizeof(mv));
+		copy_img(&plain, &bg);
+		copy_img(&im, &bg);
+		plain.s.clip = im.s.clip = cov.s.clip =
+			(struct raster_rect){rnd_int(-2, 10), rnd_int(-2, 8), rnd_int(40, W + 2),
+					     rnd_int(30, H + 2)};
+		coverage(&cov, p, &n, 1, st.aa, st.rule, st.seed);
+		plain.s.target = NULL;
+		CHECK(raster_fill_polygon(ctx, &plain.s, p, &n, 1, &st) == 0, "plain draw");
+		im.s.target = &tg;
+		CHECK(raster_fill_polygon(ctx, &im.s, p, &n, 1, &st) == 0, "draw through");
+		for (int i = 0; i < W * H && bad < 5; i++) {
+			int x = i % W, y = i / W;
+			struct raster_rect c = im.s.clip;
+			bool clipped = x >= c.x0 && x < c.x1 && y >= c.y0 && y < c.y1;
+			uint32_t cv = px(&cov, x, y) >> 24, m = tg.clip_mask ? clipv[i] : 255;
+			bool frag = cv && m;
+			unsigned v = before[i];
+			bool pass = ref_passes(t.func, t.ref & t.mask, v & t.mask);
+			unsigned nv = ref_op(pass ? t.op_pass : t.op_fail, v, t.ref);
+			unsigned want_v = frag ? (v & ~t.write_mask) | (nv & t.write_mask) : v;
+			uint32_t want = frag && pass ? px(&plain, x, y) : px(&bg, x, y);
+			uint32_t want_m = tg.mask_out ? ref_mask(tg.mask_op, clipped, mbefore[i],
+								 frag && pass ? cv : 0)
+						      : mbefore[i];
+
+			if (sv[i] != want_v || px(&im, x, y) != want || mv[i] != want_m) {
+				bad++;
+				CHECK(false,
+				      "func %d ops %d/%d aa %d op %d at %d,%d: stencil %02x->%02x "
+				      "want %02x, pixel %08x want %08x, mask %u want %u",
+				      t.func, t.op_pass, t.op_fail, st.aa, st.blend, x, y, v, sv[i],
+				      want_v, px(&im, x, y), want, mv[i], want_m);
+			}
+		}
+	}
+	img_free(&bg), img_free(&plain), img_free(&cov), img_free(&im);
 }
 
 static void clears_stay_in_their_rect(void)
@@ -590,6 +698,7 @@ int main(void)
 	RUN(fan_triangles_count_the_winding);
 	RUN(mask_multiplies_coverages);
 	RUN(mask_ops_match_the_reference);
+	RUN(random_scenes_match_a_per_pixel_reference);
 	RUN(clears_stay_in_their_rect);
 	raster_ctx_destroy(ctx);
 	return check_done();
