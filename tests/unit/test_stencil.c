@@ -623,7 +623,7 @@ static void random_scenes_match_a_per_pixel_reference(void)
 		st.rule = rnd() < 0.5 ? RASTER_FILL_NONZERO : RASTER_FILL_EVEN_ODD;
 		st.blend = (enum raster_blend)rnd_int(0, RASTER_BLEND_COUNT - 1);
 		st.color = rnd() < 0.5 ? 0xff000000u | (uint32_t)rnd_int(0, 0xffffff)
-				       : (uint32_t)rnd_int(0, 0x7fffffff);
+				       : (uint32_t)rnd_int(0, 0x7f) << 24 | (uint32_t)rnd_int(0, 0xffffff);
 		st.seed = (uint32_t)k;
 		fill_random(&bg);
 		blocks(sv, t.ref, false);
