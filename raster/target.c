@@ -203,8 +203,9 @@ static uint8_t mask_write(enum raster_mask_op op, uint32_t m, uint32_t c)
 
 /* The rows of one pixel row y that a draw reads and writes (NULL: none). */
 struct row {
-	uint32_t *d;
-	const uint32_t *cov, *colors;
+	int32_t len; /* how far cov may be read */
+	uint32_t *d, *cov;
+	const uint32_t *colors;
 	uint8_t *stencil, *mask_out;
 	const uint8_t *clip_mask;
 };
@@ -214,6 +215,7 @@ static struct row row_at(const struct apply *a, const struct raster_surface *s, 
 {
 	const struct raster_target *t = a->t;
 	struct row r = {
+		.len = cov->stride,
 		.d = s->pixels + (size_t)y * (size_t)s->stride,
 		.cov = cov->pixels + (size_t)y * (size_t)cov->stride,
 	};
@@ -242,14 +244,12 @@ static bool mask_clears(const struct raster_target *t)
 /* Whether the BLOCK pixels at p are all v (v 0: all 0), four at a time. */
 static bool block_is(const uint32_t *p, uint32_t v)
 {
-	blend_v4 acc = {0}, q;
-
-	for (int i = 0; i < BLOCK; i += 4) {
-		memcpy(&q, p + i, sizeof(q));
-		acc |= q ^ v;
-	}
-
+	blend_v4 q[4];
 	uint64_t h[2];
+
+	memcpy(q, p, sizeof(q));
+
+	blend_v4 acc = ((q[0] ^ v) | (q[1] ^ v)) | ((q[2] ^ v) | (q[3] ^ v));
 
 	memcpy(h, &acc, sizeof(h));
 	return !(h[0] | h[1]);
@@ -264,14 +264,47 @@ static bool bytes_are(const uint8_t *p, uint8_t v)
 	return !((h[0] ^ b) | (h[1] ^ b));
 }
 
-/* The first x in [x, x1) where cov is not 0, a block a step; x1 if none. */
-static int32_t skip_zeros(const uint32_t *cov, int32_t x, int32_t x1)
+/* Bit i set where pixel i of the BLOCK at p is not 0 (SSE2: four compares and a move). */
+#ifdef __SSE2__
+static uint32_t nonzero_bits(const uint32_t *p)
 {
-	while (x + BLOCK <= x1 && block_is(cov + x, 0))
-		x += BLOCK;
+	__m128i q[4], z = _mm_setzero_si128();
+
+	memcpy(q, p, sizeof(q));
+
+	__m128i lo = _mm_packs_epi32(_mm_cmpeq_epi32(q[0], z), _mm_cmpeq_epi32(q[1], z));
+	__m128i hi = _mm_packs_epi32(_mm_cmpeq_epi32(q[2], z), _mm_cmpeq_epi32(q[3], z));
+
+	return ~(uint32_t)_mm_movemask_epi8(_mm_packs_epi16(lo, hi)) & 0xffffu;
+}
+#else
+static uint32_t nonzero_bits(const uint32_t *p)
+{
+	uint32_t bits = 0;
+
+	for (int i = 0; i < BLOCK; i++)
+		bits |= (uint32_t)(p[i] != 0) << i;
+	return bits;
+}
+#endif
+
+/*
+ * The first x in [x, x1) where cov is not 0, a block a step; x1 if none.
+ * The row may be read up to lim >= x1 (its last block may pass x1).
+ */
+static int32_t skip_zeros(const uint32_t *cov, int32_t x, int32_t x1, int32_t lim)
+{
+	for (; x < x1 && x + BLOCK <= lim; x += BLOCK) {
+		uint32_t bits = nonzero_bits(cov + x);
+
+		if (x1 - x < BLOCK)
+			bits &= (1u << (x1 - x)) - 1;
+		if (bits)
+			return x + __builtin_ctz(bits);
+	}
 	while (x < x1 && !cov[x])
 		x++;
-	return x;
+	return x < x1 ? x : x1;
 }
 
 /* Whether pixel x of r has the coverage, stencil and clip mask values of pixel x0. */
@@ -338,32 +371,25 @@ static void apply_run(const struct apply *a, const struct row *r, int32_t x, int
 			blend_op_pixel(r->d + i, r->colors[i], m, a->op);
 }
 
-/* One row's fragments in [x0, x1); *hi gets the end of the last (x0 if none). */
-static int32_t apply_row(const struct apply *a, const struct row *r, int32_t x0, int32_t x1,
-			 int32_t *hi)
+/* One row's fragments in [x0, x1), their coverage zeroed after if a->zero. */
+static void apply_row(const struct apply *a, const struct row *r, int32_t x0, int32_t x1)
 {
 	bool clears = mask_clears(a->t);
-	int32_t lo = x1;
 
-	*hi = x0;
 	for (int32_t x = x0; x < x1;) {
-		int32_t e = skip_zeros(r->cov, x, x1);
+		int32_t e = skip_zeros(r->cov, x, x1, r->len);
 
 		if (clears && e > x)
 			memset(r->mask_out + x, 0, (size_t)(e - x));
-		if (e == x1)
-			break;
-		lo = lo < e ? lo : e;
-		x = e;
-		while (x < x1 && r->cov[x]) {
+		for (x = e; x < x1 && r->cov[x];) {
 			int32_t n = uniform_run(r, x, x1);
 
 			apply_run(a, r, x, n);
+			if (a->zero)
+				blend_fill(r->cov + x, (size_t)n, 0);
 			x += n;
 		}
-		*hi = x;
 	}
-	return lo;
 }
 
 /* mask_out zeroed over clip ∩ surface outside box (box inside it). */
@@ -392,12 +418,7 @@ static void apply(const struct apply *a, struct raster_surface *s, struct raster
 	for (int32_t y = box.y0; y < box.y1; y++) {
 		struct row r = row_at(a, s, y, cov, colors);
 
-		int32_t hi, lo = apply_row(a, &r, box.x0, box.x1, &hi);
-
-		/* what was read is zeroed: the fragments and the gaps between them */
-		if (a->zero && lo < hi)
-			memset(cov->pixels + (size_t)y * (size_t)cov->stride + lo, 0,
-			       (size_t)(hi - lo) * sizeof(uint32_t));
+		apply_row(a, &r, box.x0, box.x1);
 	}
 }
 
