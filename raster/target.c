@@ -264,47 +264,58 @@ static bool bytes_are(const uint8_t *p, uint8_t v)
 	return !((h[0] ^ b) | (h[1] ^ b));
 }
 
-/* Bit i set where pixel i of the BLOCK at p is not 0 (SSE2: four compares and a move). */
+/* Pixels the search for the next fragment looks at a step. */
+#define SKIP 32
+
+/* Bit i set where pixel i of the SKIP at p is not 0 (SSE2: compares, packs and two moves). */
 #ifdef __SSE2__
 static uint32_t nonzero_bits(const uint32_t *p)
 {
-	__m128i q[4], z = _mm_setzero_si128();
+	__m128i q[8], b[2], z = _mm_setzero_si128();
 
 	memcpy(q, p, sizeof(q));
+	for (int i = 0; i < 2; i++) {
+		__m128i lo = _mm_packs_epi32(_mm_cmpeq_epi32(q[4 * i], z),
+					     _mm_cmpeq_epi32(q[4 * i + 1], z));
+		__m128i hi = _mm_packs_epi32(_mm_cmpeq_epi32(q[4 * i + 2], z),
+					     _mm_cmpeq_epi32(q[4 * i + 3], z));
 
-	__m128i lo = _mm_packs_epi32(_mm_cmpeq_epi32(q[0], z), _mm_cmpeq_epi32(q[1], z));
-	__m128i hi = _mm_packs_epi32(_mm_cmpeq_epi32(q[2], z), _mm_cmpeq_epi32(q[3], z));
-
-	return ~(uint32_t)_mm_movemask_epi8(_mm_packs_epi16(lo, hi)) & 0xffffu;
+		b[i] = _mm_packs_epi16(lo, hi);
+	}
+	return ~((uint32_t)_mm_movemask_epi8(b[0]) | (uint32_t)_mm_movemask_epi8(b[1]) << 16);
 }
 #else
 static uint32_t nonzero_bits(const uint32_t *p)
 {
 	uint32_t bits = 0;
 
-	for (int i = 0; i < BLOCK; i++)
+	for (int i = 0; i < SKIP; i++)
 		bits |= (uint32_t)(p[i] != 0) << i;
 	return bits;
 }
 #endif
 
 /*
- * The first x in [x, x1) where cov is not 0, a block a step; x1 if none.
- * The row may be read up to lim >= x1 (its last block may pass x1).
+ * The first x in [x, x1) where cov is not 0, SKIP pixels a step; x1 if
+ * none. The row may be read up to lim >= x1, so that its last step may
+ * pass x1 (the bits past it dropped).
  */
 static int32_t skip_zeros(const uint32_t *cov, int32_t x, int32_t x1, int32_t lim)
 {
-	for (; x < x1 && x + BLOCK <= lim; x += BLOCK) {
-		uint32_t bits = nonzero_bits(cov + x);
+	uint32_t bits;
 
-		if (x1 - x < BLOCK)
-			bits &= (1u << (x1 - x)) - 1;
+	for (; x + SKIP <= x1; x += SKIP) {
+		bits = nonzero_bits(cov + x);
 		if (bits)
 			return x + __builtin_ctz(bits);
 	}
+	if (x < x1 && x + SKIP <= lim) {
+		bits = nonzero_bits(cov + x) & ((1u << (x1 - x)) - 1);
+		return bits ? x + __builtin_ctz(bits) : x1;
+	}
 	while (x < x1 && !cov[x])
 		x++;
-	return x < x1 ? x : x1;
+	return x;
 }
 
 /* Whether pixel x of r has the coverage, stencil and clip mask values of pixel x0. */
@@ -323,6 +334,11 @@ static int32_t uniform_run(const struct row *r, int32_t x, int32_t x1)
 {
 	int32_t e = x + 1;
 
+	/* most runs of a thin or antialiased edge are short: a few pixels before any block */
+	while (e < x1 && e - x < 4 && same_as(r, e, x))
+		e++;
+	if (e - x < 4)
+		return e - x;
 	while (e + BLOCK <= x1 && block_is(r->cov + e, r->cov[x]) &&
 	       (!r->stencil || bytes_are(r->stencil + e, r->stencil[x])) &&
 	       (!r->clip_mask || bytes_are(r->clip_mask + e, r->clip_mask[x])))
