@@ -210,6 +210,7 @@ struct row {
 	const uint8_t *clip_mask;
 };
 
+/* The rows of pixel row y. */
 static struct row row_at(const struct apply *a, const struct raster_surface *s, int32_t y,
 			 const struct raster_surface *cov, const struct raster_surface *colors)
 {
@@ -229,6 +230,12 @@ static struct row row_at(const struct apply *a, const struct raster_surface *s, 
 	if (t && t->clip_mask)
 		r.clip_mask = t->clip_mask->a + (size_t)y * (size_t)t->clip_mask->stride;
 	return r;
+}
+
+/* Whether a draw reads and writes nothing but the stencil beside its coverage and pixels. */
+static bool stencil_only(const struct row *r)
+{
+	return !r->colors && !r->mask_out && !r->clip_mask;
 }
 
 /* Whether mask_op sets the mask where the draw does not reach. */
@@ -318,11 +325,17 @@ static int32_t skip_zeros(const uint32_t *cov, int32_t x, int32_t x1, int32_t li
 	return x;
 }
 
+/*
+ * The helpers below take only = stencil_only(r) as a constant where they
+ * are inlined, so that the usual draw's loops carry no test of the masks.
+ */
+#define INLINE static inline __attribute__((always_inline))
+
 /* Whether pixel x of r has the coverage, stencil and clip mask values of pixel x0. */
-static bool same_as(const struct row *r, int32_t x, int32_t x0)
+INLINE bool same_as(const struct row *r, int32_t x, int32_t x0, bool only)
 {
 	return r->cov[x] == r->cov[x0] && (!r->stencil || r->stencil[x] == r->stencil[x0]) &&
-	       (!r->clip_mask || r->clip_mask[x] == r->clip_mask[x0]);
+	       (only || !r->clip_mask || r->clip_mask[x] == r->clip_mask[x0]);
 }
 
 /*
@@ -330,20 +343,20 @@ static bool same_as(const struct row *r, int32_t x, int32_t x0)
  * stencil and clip mask values: one fragment, as far as the stencil and
  * the blend of a single colour can tell.
  */
-static int32_t uniform_run(const struct row *r, int32_t x, int32_t x1)
+INLINE int32_t uniform_run(const struct row *r, int32_t x, int32_t x1, bool only)
 {
 	int32_t e = x + 1;
 
 	/* most runs of a thin or antialiased edge are short: a few pixels before any block */
-	while (e < x1 && e - x < 4 && same_as(r, e, x))
+	while (e < x1 && e - x < 4 && same_as(r, e, x, only))
 		e++;
 	if (e - x < 4)
 		return e - x;
 	while (e + BLOCK <= x1 && block_is(r->cov + e, r->cov[x]) &&
 	       (!r->stencil || bytes_are(r->stencil + e, r->stencil[x])) &&
-	       (!r->clip_mask || bytes_are(r->clip_mask + e, r->clip_mask[x])))
+	       (only || !r->clip_mask || bytes_are(r->clip_mask + e, r->clip_mask[x])))
 		e += BLOCK;
-	while (e < x1 && same_as(r, e, x))
+	while (e < x1 && same_as(r, e, x, only))
 		e++;
 	return e - x;
 }
@@ -353,11 +366,11 @@ static int32_t uniform_run(const struct row *r, int32_t x, int32_t x1)
  * clip mask value: the clip mask and the stencil test made once, the
  * stencil and mask_out written, and the blend.
  */
-static void apply_run(const struct apply *a, const struct row *r, int32_t x, int32_t n)
+INLINE void apply_run(const struct apply *a, const struct row *r, int32_t x, int32_t n, bool only)
 {
 	uint32_t c = r->cov[x] >> 24, m = 255;
 
-	if (r->clip_mask) {
+	if (!only && r->clip_mask) {
 		m = r->clip_mask[x];
 		c = m ? mul255(c, m) : 0;
 	}
@@ -370,14 +383,14 @@ static void apply_run(const struct apply *a, const struct row *r, int32_t x, int
 		if (!a->pass[v])
 			c = m = 0;
 	}
-	if (r->mask_out && a->t->mask_op == RASTER_MASK_REPLACE)
+	if (!only && r->mask_out && a->t->mask_op == RASTER_MASK_REPLACE)
 		memset(r->mask_out + x, (int)c, (size_t)n);
-	else if (r->mask_out)
+	else if (!only && r->mask_out)
 		for (int32_t i = x; i < x + n; i++)
 			r->mask_out[i] = mask_write(a->t->mask_op, r->mask_out[i], c);
 	if (!a->blend || !c)
 		return;
-	if (!r->colors)
+	if (only || !r->colors)
 		blend_op_span(r->d + x, n, a->color, c, a->op);
 	else if (a->op == RASTER_BLEND_SRC)
 		for (int32_t i = x; i < x + n; i++)
@@ -388,9 +401,10 @@ static void apply_run(const struct apply *a, const struct row *r, int32_t x, int
 }
 
 /* One row's fragments in [x0, x1), their coverage zeroed after if a->zero. */
-static void apply_row(const struct apply *a, const struct row *r, int32_t x0, int32_t x1)
+INLINE void apply_row(const struct apply *a, const struct row *r, int32_t x0, int32_t x1,
+		      bool only)
 {
-	bool clears = mask_clears(a->t);
+	bool clears = !only && mask_clears(a->t);
 
 	for (int32_t x = x0; x < x1;) {
 		int32_t e = skip_zeros(r->cov, x, x1, r->len);
@@ -398,13 +412,35 @@ static void apply_row(const struct apply *a, const struct row *r, int32_t x0, in
 		if (clears && e > x)
 			memset(r->mask_out + x, 0, (size_t)(e - x));
 		for (x = e; x < x1 && r->cov[x];) {
-			int32_t n = uniform_run(r, x, x1);
+			int32_t n = uniform_run(r, x, x1, only);
 
-			apply_run(a, r, x, n);
+			apply_run(a, r, x, n, only);
 			if (a->zero)
 				blend_fill(r->cov + x, (size_t)n, 0);
 			x += n;
 		}
+	}
+}
+
+/* The rows of box from r (its first row's) on, a surface stride apart. */
+INLINE void apply_rows(const struct apply *a, struct row r, struct raster_rect box,
+		       const struct raster_surface *s, const struct raster_surface *colors,
+		       bool only)
+{
+	const struct raster_target *t = a->t;
+
+	for (int32_t y = box.y0; y < box.y1; y++) {
+		apply_row(a, &r, box.x0, box.x1, only);
+		r.d += s->stride;
+		r.cov += r.len;
+		if (r.stencil)
+			r.stencil += t->stencil->stride;
+		if (!only && r.colors)
+			r.colors += colors->stride;
+		if (!only && r.mask_out)
+			r.mask_out += t->mask_out->stride;
+		if (!only && r.clip_mask)
+			r.clip_mask += t->clip_mask->stride;
 	}
 }
 
@@ -431,11 +467,15 @@ static void apply(const struct apply *a, struct raster_surface *s, struct raster
 	box = raster_rect_intersect(box, all);
 	if (mask_clears(a->t) && !raster_rect_empty(all))
 		clear_outside(a->t->mask_out, all, box);
-	for (int32_t y = box.y0; y < box.y1; y++) {
-		struct row r = row_at(a, s, y, cov, colors);
+	if (raster_rect_empty(box))
+		return;
 
-		apply_row(a, &r, box.x0, box.x1);
-	}
+	struct row r = row_at(a, s, box.y0, cov, colors);
+
+	if (stencil_only(&r))
+		apply_rows(a, r, box, s, colors, true);
+	else
+		apply_rows(a, r, box, s, colors, false);
 }
 
 void target_apply(struct raster_surface *s, struct raster_rect box,
