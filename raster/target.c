@@ -401,8 +401,7 @@ INLINE void apply_run(const struct apply *a, const struct row *r, int32_t x, int
 }
 
 /* One row's fragments in [x0, x1), their coverage zeroed after if a->zero. */
-INLINE void apply_row(const struct apply *a, const struct row *r, int32_t x0, int32_t x1,
-		      bool only)
+INLINE void apply_row(const struct apply *a, const struct row *r, int32_t x0, int32_t x1, bool only)
 {
 	bool clears = !only && mask_clears(a->t);
 

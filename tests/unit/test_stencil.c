@@ -599,22 +599,27 @@ static void random_scenes_match_a_per_pixel_reference(void)
 	struct raster_mask cm = {clipv, W, H, W}, mo = {mv, W, H, W};
 	int bad = 0;
 
-	for (int k = 0; k < RASTER_STENCIL_FUNC_COUNT * RASTER_STENCIL_OP_COUNT *
-				RASTER_STENCIL_OP_COUNT &&
-			bad < 5;
+	for (int k = 0;
+	     k < RASTER_STENCIL_FUNC_COUNT * RASTER_STENCIL_OP_COUNT * RASTER_STENCIL_OP_COUNT &&
+	     bad < 5;
 	     k++) {
 		struct raster_stencil_test t = {
 			(enum raster_stencil_func)(k % RASTER_STENCIL_FUNC_COUNT),
 			(uint8_t)rnd_int(0, 255),
 			rnd() < 0.5 ? 255 : (uint8_t)rnd_int(0, 255),
-			(enum raster_stencil_op)(k / RASTER_STENCIL_FUNC_COUNT % RASTER_STENCIL_OP_COUNT),
-			(enum raster_stencil_op)(k / RASTER_STENCIL_FUNC_COUNT / RASTER_STENCIL_OP_COUNT),
+			(enum raster_stencil_op)(k / RASTER_STENCIL_FUNC_COUNT %
+						 RASTER_STENCIL_OP_COUNT),
+			(enum raster_stencil_op)(k / RASTER_STENCIL_FUNC_COUNT /
+						 RASTER_STENCIL_OP_COUNT),
 			rnd() < 0.5 ? 255 : (uint8_t)rnd_int(0, 255),
 		};
-		struct raster_target tg = {&stencil, &t, rnd() < 0.5 ? &cm : NULL,
-					   rnd() < 0.5 ? &mo : NULL,
-					   (enum raster_mask_op)rnd_int(0, RASTER_MASK_OP_COUNT - 1),
-					   false};
+		struct raster_target tg = {
+			&stencil,
+			&t,
+			rnd() < 0.5 ? &cm : NULL,
+			rnd() < 0.5 ? &mo : NULL,
+			(enum raster_mask_op)rnd_int(0, RASTER_MASK_OP_COUNT - 1),
+			false};
 		struct raster_style st = raster_style_default();
 		struct raster_point p[8];
 		uint32_t n = convex(p);
@@ -623,7 +628,8 @@ static void random_scenes_match_a_per_pixel_reference(void)
 		st.rule = rnd() < 0.5 ? RASTER_FILL_NONZERO : RASTER_FILL_EVEN_ODD;
 		st.blend = (enum raster_blend)rnd_int(0, RASTER_BLEND_COUNT - 1);
 		st.color = rnd() < 0.5 ? 0xff000000u | (uint32_t)rnd_int(0, 0xffffff)
-				       : (uint32_t)rnd_int(0, 0x7f) << 24 | (uint32_t)rnd_int(0, 0xffffff);
+				       : (uint32_t)rnd_int(0, 0x7f) << 24 |
+						 (uint32_t)rnd_int(0, 0xffffff);
 		st.seed = (uint32_t)k;
 		fill_random(&bg);
 		blocks(sv, t.ref, false);
@@ -634,9 +640,8 @@ static void random_scenes_match_a_per_pixel_reference(void)
 		memcpy(mbefore, mv, sizeof(mv));
 		copy_img(&plain, &bg);
 		copy_img(&im, &bg);
-		plain.s.clip = im.s.clip = cov.s.clip =
-			(struct raster_rect){rnd_int(-2, 10), rnd_int(-2, 8), rnd_int(40, W + 2),
-					     rnd_int(30, H + 2)};
+		plain.s.clip = im.s.clip = cov.s.clip = (struct raster_rect){
+			rnd_int(-2, 10), rnd_int(-2, 8), rnd_int(40, W + 2), rnd_int(30, H + 2)};
 		coverage(&cov, p, &n, 1, st.aa, st.rule, st.seed);
 		plain.s.target = NULL;
 		CHECK(raster_fill_polygon(ctx, &plain.s, p, &n, 1, &st) == 0, "plain draw");
