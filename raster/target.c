@@ -13,9 +13,10 @@
  * the blend then rounds once more, as it does at any coverage.
  *
  * A row is taken as runs of pixels that share their coverage, stencil
- * value and clip mask value, found sixteen pixels a step: each run is one
- * test, one stencil write and one span of the blend, so a draw's solid
- * interior costs about what the plain draw's span does.
+ * value and clip mask value, the zeros between them skipped 32 pixels a
+ * step and the runs measured 16 a step: each run is one test, one
+ * stencil write and one span of the blend, so a draw's solid interior
+ * costs about what the plain draw's span does.
  */
 #include <errno.h>
 #include <string.h>
@@ -428,8 +429,11 @@ INLINE void apply_rows(const struct apply *a, struct row r, struct raster_rect b
 {
 	const struct raster_target *t = a->t;
 
-	for (int32_t y = box.y0; y < box.y1; y++) {
+	for (int32_t y = box.y0;;) {
 		apply_row(a, &r, box.x0, box.x1, only);
+		/* no pointer is moved past the last row */
+		if (++y == box.y1)
+			break;
 		r.d += s->stride;
 		r.cov += r.len;
 		if (r.stencil)
