@@ -11,6 +11,12 @@
  * at and the clip mask (when there is one) is not 0 at; the clip mask
  * multiplies the coverage first, c m / 255 rounded to whole 1/255, and
  * the blend then rounds once more, as it does at any coverage.
+ *
+ * A row is taken as runs of pixels that share their coverage, stencil
+ * value and clip mask value, the zeros between them skipped 32 pixels a
+ * step and the runs measured 16 a step: each run is one test, one
+ * stencil write and one span of the blend, so a draw's solid interior
+ * costs about what the plain draw's span does.
  */
 #include <errno.h>
 #include <string.h>
@@ -198,17 +204,20 @@ static uint8_t mask_write(enum raster_mask_op op, uint32_t m, uint32_t c)
 
 /* The rows of one pixel row y that a draw reads and writes (NULL: none). */
 struct row {
-	uint32_t *d;
-	const uint32_t *cov, *colors;
+	int32_t len; /* how far cov may be read */
+	uint32_t *d, *cov;
+	const uint32_t *colors;
 	uint8_t *stencil, *mask_out;
 	const uint8_t *clip_mask;
 };
 
+/* The rows of pixel row y. */
 static struct row row_at(const struct apply *a, const struct raster_surface *s, int32_t y,
 			 const struct raster_surface *cov, const struct raster_surface *colors)
 {
 	const struct raster_target *t = a->t;
 	struct row r = {
+		.len = cov->stride,
 		.d = s->pixels + (size_t)y * (size_t)s->stride,
 		.cov = cov->pixels + (size_t)y * (size_t)cov->stride,
 	};
@@ -224,6 +233,12 @@ static struct row row_at(const struct apply *a, const struct raster_surface *s, 
 	return r;
 }
 
+/* Whether a draw reads and writes nothing but the stencil beside its coverage and pixels. */
+static bool stencil_only(const struct row *r)
+{
+	return !r->colors && !r->mask_out && !r->clip_mask;
+}
+
 /* Whether mask_op sets the mask where the draw does not reach. */
 static bool mask_clears(const struct raster_target *t)
 {
@@ -231,101 +246,205 @@ static bool mask_clears(const struct raster_target *t)
 	       (t->mask_op == RASTER_MASK_REPLACE || t->mask_op == RASTER_MASK_INTERSECT);
 }
 
-/* The first x in [x, x1) where cov is not 0, eight pixels a step; x1 if none. */
-static int32_t skip_zeros(const uint32_t *cov, int32_t x, int32_t x1)
-{
-	for (; x + 8 <= x1; x += 8) {
-		uint64_t p[4];
+/* Pixels a block step of the scans below looks at. */
+#define BLOCK 16
 
-		memcpy(p, cov + x, sizeof(p));
-		if (p[0] | p[1] | p[2] | p[3])
-			break;
+/* Whether the BLOCK pixels at p are all v (v 0: all 0), four at a time. */
+static bool block_is(const uint32_t *p, uint32_t v)
+{
+	blend_v4 q[4];
+	uint64_t h[2];
+
+	memcpy(q, p, sizeof(q));
+
+	blend_v4 acc = ((q[0] ^ v) | (q[1] ^ v)) | ((q[2] ^ v) | (q[3] ^ v));
+
+	memcpy(h, &acc, sizeof(h));
+	return !(h[0] | h[1]);
+}
+
+/* Whether the BLOCK bytes at p are all v. */
+static bool bytes_are(const uint8_t *p, uint8_t v)
+{
+	uint64_t h[2], b = 0x0101010101010101u * v;
+
+	memcpy(h, p, sizeof(h));
+	return !((h[0] ^ b) | (h[1] ^ b));
+}
+
+/* Pixels the search for the next fragment looks at a step. */
+#define SKIP 32
+
+/* Bit i set where pixel i of the SKIP at p is not 0 (SSE2: compares, packs and two moves). */
+#ifdef __SSE2__
+static uint32_t nonzero_bits(const uint32_t *p)
+{
+	__m128i q[8], b[2], z = _mm_setzero_si128();
+
+	memcpy(q, p, sizeof(q));
+	for (int i = 0; i < 2; i++) {
+		__m128i lo = _mm_packs_epi32(_mm_cmpeq_epi32(q[4 * i], z),
+					     _mm_cmpeq_epi32(q[4 * i + 1], z));
+		__m128i hi = _mm_packs_epi32(_mm_cmpeq_epi32(q[4 * i + 2], z),
+					     _mm_cmpeq_epi32(q[4 * i + 3], z));
+
+		b[i] = _mm_packs_epi16(lo, hi);
+	}
+	return ~((uint32_t)_mm_movemask_epi8(b[0]) | (uint32_t)_mm_movemask_epi8(b[1]) << 16);
+}
+#else
+static uint32_t nonzero_bits(const uint32_t *p)
+{
+	uint32_t bits = 0;
+
+	for (int i = 0; i < SKIP; i++)
+		bits |= (uint32_t)(p[i] != 0) << i;
+	return bits;
+}
+#endif
+
+/*
+ * The first x in [x, x1) where cov is not 0, SKIP pixels a step; x1 if
+ * none. The row may be read up to lim >= x1, so that its last step may
+ * pass x1 (the bits past it dropped).
+ */
+static int32_t skip_zeros(const uint32_t *cov, int32_t x, int32_t x1, int32_t lim)
+{
+	uint32_t bits;
+
+	for (; x + SKIP <= x1; x += SKIP) {
+		bits = nonzero_bits(cov + x);
+		if (bits)
+			return x + __builtin_ctz(bits);
+	}
+	if (x < x1 && x + SKIP <= lim) {
+		bits = nonzero_bits(cov + x) & ((1u << (x1 - x)) - 1);
+		return bits ? x + __builtin_ctz(bits) : x1;
 	}
 	while (x < x1 && !cov[x])
 		x++;
 	return x;
 }
 
-/* Pixels in a chunk: a run of fragments is handled this many at a time. */
-#define CHUNK 256
+/*
+ * The helpers below take only = stencil_only(r) as a constant where they
+ * are inlined, so that the usual draw's loops carry no test of the masks.
+ */
+#define INLINE static inline __attribute__((always_inline))
+
+/* Whether pixel x of r has the coverage, stencil and clip mask values of pixel x0. */
+INLINE bool same_as(const struct row *r, int32_t x, int32_t x0, bool only)
+{
+	return r->cov[x] == r->cov[x0] && (!r->stencil || r->stencil[x] == r->stencil[x0]) &&
+	       (only || !r->clip_mask || r->clip_mask[x] == r->clip_mask[x0]);
+}
 
 /*
- * The fragments x .. x + n of row r (cov not 0 at any): the clip mask,
- * the stencil and mask_out; c[i] gets the coverage to blend with (0: none)
- * and m[i] the clip mask's factor.
+ * The length of the run from x (x < x1) of pixels with pixel x's coverage,
+ * stencil and clip mask values: one fragment, as far as the stencil and
+ * the blend of a single colour can tell.
  */
-static void fragments(const struct apply *a, const struct row *r, int32_t x, int32_t n, uint8_t *c,
-		      uint8_t *m)
+INLINE int32_t uniform_run(const struct row *r, int32_t x, int32_t x1, bool only)
 {
-	for (int32_t i = 0; i < n; i++) {
-		uint32_t ci = r->cov[x + i] >> 24, mi = 255;
+	int32_t e = x + 1;
 
-		if (r->clip_mask) {
-			mi = r->clip_mask[x + i];
-			ci = mi ? mul255(ci, mi) : 0;
-		}
-		if (r->stencil && mi) {
-			uint8_t v = r->stencil[x + i];
-
-			if (!a->keep)
-				r->stencil[x + i] = a->pass[v] ? a->on_pass[v] : a->on_fail[v];
-			if (!a->pass[v])
-				ci = mi = 0;
-		}
-		if (r->mask_out)
-			r->mask_out[x + i] = mask_write(a->t->mask_op, r->mask_out[x + i], ci);
-		c[i] = (uint8_t)ci;
-		m[i] = (uint8_t)mi;
-	}
+	/* most runs of a thin or antialiased edge are short: a few pixels before any block */
+	while (e < x1 && e - x < 4 && same_as(r, e, x, only))
+		e++;
+	if (e - x < 4)
+		return e - x;
+	while (e + BLOCK <= x1 && block_is(r->cov + e, r->cov[x]) &&
+	       (!r->stencil || bytes_are(r->stencil + e, r->stencil[x])) &&
+	       (only || !r->clip_mask || bytes_are(r->clip_mask + e, r->clip_mask[x])))
+		e += BLOCK;
+	while (e < x1 && same_as(r, e, x, only))
+		e++;
+	return e - x;
 }
 
-/* The blend of fragments x .. x + n at coverages c (runs of one solid coverage as spans). */
-static void blend_chunk(const struct apply *a, const struct row *r, int32_t x, int32_t n,
-			const uint8_t *c, const uint8_t *m)
+/*
+ * A run x .. x + n of pixels with one coverage (not 0), stencil value and
+ * clip mask value: the clip mask and the stencil test made once, the
+ * stencil and mask_out written, and the blend.
+ */
+INLINE void apply_run(const struct apply *a, const struct row *r, int32_t x, int32_t n, bool only)
 {
-	for (int32_t i = 0, e; i < n; i = e) {
-		e = i + 1;
-		if (!c[i])
-			continue;
-		if (!r->colors) {
-			while (e < n && c[e] == c[i])
-				e++;
-			blend_op_span(r->d + x + i, e - i, a->color, c[i], a->op);
-		} else if (a->op == RASTER_BLEND_SRC) {
-			r->d[x + i] = blend_src_masked(r->d[x + i], r->colors[x + i],
-						       r->cov[x + i] >> 24, m[i]);
-		} else {
-			blend_op_pixel(r->d + x + i, r->colors[x + i], m[i], a->op);
-		}
+	uint32_t c = r->cov[x] >> 24, m = 255;
+
+	if (!only && r->clip_mask) {
+		m = r->clip_mask[x];
+		c = m ? mul255(c, m) : 0;
 	}
+	if (r->stencil && m) {
+		uint8_t v = r->stencil[x];
+
+		if (!a->keep)
+			memset(r->stencil + x, a->pass[v] ? a->on_pass[v] : a->on_fail[v],
+			       (size_t)n);
+		if (!a->pass[v])
+			c = m = 0;
+	}
+	if (!only && r->mask_out && a->t->mask_op == RASTER_MASK_REPLACE)
+		memset(r->mask_out + x, (int)c, (size_t)n);
+	else if (!only && r->mask_out)
+		for (int32_t i = x; i < x + n; i++)
+			r->mask_out[i] = mask_write(a->t->mask_op, r->mask_out[i], c);
+	if (!a->blend || !c)
+		return;
+	if (only || !r->colors)
+		blend_op_span(r->d + x, n, a->color, c, a->op);
+	else if (a->op == RASTER_BLEND_SRC)
+		for (int32_t i = x; i < x + n; i++)
+			r->d[i] = blend_src_masked(r->d[i], r->colors[i], r->cov[i] >> 24, m);
+	else
+		for (int32_t i = x; i < x + n; i++)
+			blend_op_pixel(r->d + i, r->colors[i], m, a->op);
 }
 
-/* One row's fragments in [x0, x1); *hi gets the end of the last (x0 if none). */
-static int32_t apply_row(const struct apply *a, const struct row *r, int32_t x0, int32_t x1,
-			 int32_t *hi)
+/* One row's fragments in [x0, x1), their coverage zeroed after if a->zero. */
+INLINE void apply_row(const struct apply *a, const struct row *r, int32_t x0, int32_t x1, bool only)
 {
-	bool clears = mask_clears(a->t);
-	uint8_t c[CHUNK], m[CHUNK];
-	int32_t lo = x1;
+	bool clears = !only && mask_clears(a->t);
 
-	*hi = x0;
 	for (int32_t x = x0; x < x1;) {
-		int32_t e = skip_zeros(r->cov, x, x1), n = 0;
+		int32_t e = skip_zeros(r->cov, x, x1, r->len);
 
 		if (clears && e > x)
 			memset(r->mask_out + x, 0, (size_t)(e - x));
-		while (e + n < x1 && n < CHUNK && r->cov[e + n])
-			n++;
-		if (n) {
-			fragments(a, r, e, n, c, m);
-			if (a->blend)
-				blend_chunk(a, r, e, n, c, m);
-			lo = lo < e ? lo : e;
-			*hi = e + n;
+		for (x = e; x < x1 && r->cov[x];) {
+			int32_t n = uniform_run(r, x, x1, only);
+
+			apply_run(a, r, x, n, only);
+			if (a->zero)
+				blend_fill(r->cov + x, (size_t)n, 0);
+			x += n;
 		}
-		x = e + n;
 	}
-	return lo;
+}
+
+/* The rows of box from r (its first row's) on, a surface stride apart. */
+INLINE void apply_rows(const struct apply *a, struct row r, struct raster_rect box,
+		       const struct raster_surface *s, const struct raster_surface *colors,
+		       bool only)
+{
+	const struct raster_target *t = a->t;
+
+	for (int32_t y = box.y0;;) {
+		apply_row(a, &r, box.x0, box.x1, only);
+		/* no pointer is moved past the last row */
+		if (++y == box.y1)
+			break;
+		r.d += s->stride;
+		r.cov += r.len;
+		if (r.stencil)
+			r.stencil += t->stencil->stride;
+		if (!only && r.colors)
+			r.colors += colors->stride;
+		if (!only && r.mask_out)
+			r.mask_out += t->mask_out->stride;
+		if (!only && r.clip_mask)
+			r.clip_mask += t->clip_mask->stride;
+	}
 }
 
 /* mask_out zeroed over clip ∩ surface outside box (box inside it). */
@@ -351,16 +470,15 @@ static void apply(const struct apply *a, struct raster_surface *s, struct raster
 	box = raster_rect_intersect(box, all);
 	if (mask_clears(a->t) && !raster_rect_empty(all))
 		clear_outside(a->t->mask_out, all, box);
-	for (int32_t y = box.y0; y < box.y1; y++) {
-		struct row r = row_at(a, s, y, cov, colors);
+	if (raster_rect_empty(box))
+		return;
 
-		int32_t hi, lo = apply_row(a, &r, box.x0, box.x1, &hi);
+	struct row r = row_at(a, s, box.y0, cov, colors);
 
-		/* what was read is zeroed: the fragments and the gaps between them */
-		if (a->zero && lo < hi)
-			memset(cov->pixels + (size_t)y * (size_t)cov->stride + lo, 0,
-			       (size_t)(hi - lo) * sizeof(uint32_t));
-	}
+	if (stencil_only(&r))
+		apply_rows(a, r, box, s, colors, true);
+	else
+		apply_rows(a, r, box, s, colors, false);
 }
 
 void target_apply(struct raster_surface *s, struct raster_rect box,
