@@ -123,6 +123,29 @@ static inline blend_v4 blend_mul4(blend_v4 x, blend_v8 a)
 	return (blend_v4)(blend_mulhi8(rb, k) | blend_mulhi8(ag, k) << 8);
 }
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+
+/* Eight pixels as one AVX2 vector, and as its sixteen 16-bit lanes. */
+typedef uint32_t blend_w8 __attribute__((vector_size(32)));
+typedef uint16_t blend_w16 __attribute__((vector_size(32)));
+
+/*
+ * blend_mul4 of eight pixels, for functions built for AVX2 (behind a
+ * check that the CPU has it): the same arithmetic, bit for bit.
+ */
+__attribute__((target("avx2"))) static inline blend_w8 blend_mul8(blend_w8 x, blend_w16 a)
+{
+	const __m256i k = (__m256i)((blend_w16){ 0 } + 257);
+	__m256i rb = (__m256i)(((blend_w16)x & 0xff) * a + 0x80);
+	__m256i ag = (__m256i)(((blend_w16)x >> 8) * a + 0x80);
+
+	rb = _mm256_mulhi_epu16(rb, k);
+	ag = _mm256_slli_epi16(_mm256_mulhi_epu16(ag, k), 8);
+	return (blend_w8)_mm256_or_si256(rb, ag);
+}
+#endif
+
 /*
  * SRC_OVER of a translucent src (alpha below 255) onto n pixels, four a
  * step; the last four are blended before the others are written and

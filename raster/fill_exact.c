@@ -58,10 +58,11 @@
  * its cells are kept instead in a band of rows, dense arrays of cover and
  * of area with one bit per quad (four cells) touched. Each edge walks all
  * its rows in the band at once (the same walk, in the same order, as row
- * by row), then each row's touched quads are swept in x order: the
- * running sums of a quad's covers by two shifted adds, its four
- * coverages from registers to a four-pixel blend, and the pixels between
- * touched quads, of one coverage, as a span. The band is swept long after
+ * by row), then each row's touched quads are swept in x order
+ * (fill_band.c): the running sums of a quad's covers by shifted adds, its
+ * four coverages from registers to a four-pixel blend (eight, a pair of
+ * quads, in AVX2), and the pixels between touched quads, of one
+ * coverage, as a span. The band is swept long after
  * its cells were stored, so a quad's load does not wait on the stores of
  * its four cells (a load of what was just stored in pieces stalls on
  * store forwarding).
@@ -81,14 +82,7 @@
 
 #include "blend.h"
 #include "fill.h"
-
-/*
- * Cells work in 1/1024 px, the units the vertices are snapped to by
- * polygon.c (rings in 24.8 are refined to them), so that the rounding of
- * row crossings and of heights split between cells adds little to the
- * snapping's.
- */
-#define FULL (2u << (2 * CELL_SHIFT))	/* a cell value of one whole pixel */
+#include "fill_band.h"
 
 /* How many rows ahead of the sweep pixels are prefetched. */
 #define PREFETCH_ROWS 4
@@ -144,13 +138,6 @@ struct row {
 	bool simple;		/* one simple ring: no cell needs tagging */
 	uint32_t *cover, *area;	/* simple: the band's row the pieces go to, in place of cells */
 	uint64_t *quads;	/* simple: its bits of quads touched */
-};
-
-/* The band of a simple ring: rows x stride covers, as many areas, rows x words bits. */
-struct band {
-	uint32_t *cover, *area;
-	uint64_t *bits;
-	int32_t stride, words, rows;
 };
 
 /* The id of the edge after edge id in its contour, and of the one before it. */
@@ -400,35 +387,6 @@ WALK void edge_row(struct row *g, struct cedge *e, int32_t top, bool simple)
 	e->q += e->lift + carry;
 }
 
-/* Coverage 0 .. 255 of a cell value in units of 1/FULL px. */
-static inline uint32_t coverage(uint32_t v, bool evenodd)
-{
-	uint32_t a = (int32_t)v < 0 ? -v : v;
-
-	if (evenodd) {
-		a &= 2 * FULL - 1;
-		a = a > FULL ? 2 * FULL - a : a;
-	} else if (a > FULL) {
-		a = FULL;
-	}
-	return (a * 255 + FULL / 2) >> (2 * CELL_SHIFT + 1);
-}
-
-/*
- * The n pixels from x between touched cells, all with the running sum
- * acc, of the row at d (pixels) or m (a8).
- */
-static inline void sweep_span(const struct paint *p, uint32_t *d, uint8_t *m, int32_t x, int32_t n,
-			      uint32_t acc)
-{
-	uint32_t cov = coverage(acc << (CELL_SHIFT + 1), p->evenodd);
-
-	if (cov && m)
-		memset(m + x, (int)cov, (size_t)n);
-	else if (cov)
-		blend_op_span(d + x, n, p->color, cov, p->op);
-}
-
 /* The row of pixels (NULL for a8) and of a8 coverage (NULL for pixels) that row y of g writes. */
 static void paint_rows(const struct paint *p, const struct row *g, int32_t y, uint32_t **d,
 		       uint8_t **m)
@@ -454,10 +412,10 @@ static void sweep_row(struct row *g, const struct paint *p, int32_t y)
 			struct cell ce = g->cells[c];
 
 			if (c > next)
-				sweep_span(p, dst, a8, next, c - next, acc);
+				cell_span(p, dst, a8, next, c - next, acc);
 			g->cells[c] = (struct cell){ 0, 0, 0, 0 };
 			acc += ce.cover;
-			cov = coverage((acc << (CELL_SHIFT + 1)) - ce.area, p->evenodd);
+			cov = cell_coverage((acc << (CELL_SHIFT + 1)) - ce.area, p->evenodd);
 			if (ce.lo & TAG_COMPLEX) {
 				int exact = overlap_coverage(g->pieces, g->npieces, c, p->evenodd);
 
@@ -470,84 +428,6 @@ static void sweep_row(struct row *g, const struct paint *p, int32_t y)
 			next = c + 1;
 		}
 		g->bits[w] = 0;
-	}
-}
-
-typedef int32_t quad_v4 __attribute__((vector_size(16)));
-
-/*
- * Coverage 0 .. 255 of cells c .. c + 3 of a band's row, acc the sum of
- * the covers left of them in every lane, stepped past them; zeroes the
- * cells. Winding numbers 0 and 1 only: both rules agree.
- */
-static inline blend_v4 quad_coverage(uint32_t *cover, uint32_t *area, int32_t c, blend_v4 *acc)
-{
-	const blend_v4 zero = { 0 };
-	blend_v4 x, a;
-	quad_v4 v, m;
-
-	memcpy(&x, cover + c, sizeof(x));
-	memcpy(&a, area + c, sizeof(a));
-	memcpy(cover + c, &zero, sizeof(zero));
-	memcpy(area + c, &zero, sizeof(zero));
-	x += __builtin_shufflevector(x, zero, 4, 0, 1, 2);
-	x += __builtin_shufflevector(x, zero, 4, 4, 0, 1);
-	x += *acc;
-	*acc = __builtin_shufflevector(x, x, 3, 3, 3, 3);
-	v = (quad_v4)((x << (CELL_SHIFT + 1)) - a);
-	m = v >> 31;
-	v = (v ^ m) - m;
-	m = v > (int32_t)FULL;
-	v = (v & ~m) | ((int32_t)FULL & m);
-	return (blend_v4)(((v << 8) - v + (int32_t)(FULL / 2)) >> (2 * CELL_SHIFT + 1));
-}
-
-/* Coverages a of cells c .. c + 3 one by one, those from xend on (right of the clip) left out. */
-static void quad_pixels(const struct paint *p, uint32_t *d, uint8_t *m, int32_t c, blend_v4 a,
-			int32_t xend)
-{
-	for (int k = 0; k < 4 && c + k < xend; k++) {
-		if (a[k] && m)
-			m[c + k] = (uint8_t)a[k];
-		else if (a[k])
-			blend_op_pixel(d + c + k, p->color, a[k], p->op);
-	}
-}
-
-/*
- * Row y of a simple ring from its band row: touched quads four pixels at a
- * time (one by one under operators but SRC_OVER, and where the clip cuts
- * them), the pixels between them as spans of one coverage; quads and bits
- * zeroed as read.
- */
-static void sweep_quads(const struct row *g, const struct paint *p, int32_t y, uint32_t *cover,
-			uint32_t *area, uint64_t *bits, int32_t words)
-{
-	blend_v4 s = (blend_v4){ 0 } + p->color, acc = { 0 };
-	int32_t next = 0, xend = g->xend;
-	uint32_t *dst;
-	uint8_t *a8;
-
-	paint_rows(p, g, y, &dst, &a8);
-
-	bool four = !a8 && p->op == RASTER_BLEND_SRC_OVER;
-
-	for (int32_t w = 0; w < words; w++) {
-		for (uint64_t m = bits[w]; m; m &= m - 1) {
-			int32_t c = (w * 64 + __builtin_ctzll(m)) * 4;
-			int32_t stop = c < xend ? c : xend;
-			blend_v4 a;
-
-			if (stop > next && acc[0])
-				sweep_span(p, dst, a8, next, stop - next, acc[0]);
-			a = quad_coverage(cover, area, c, &acc);
-			if (four && c + 4 <= xend)
-				blend_cover4(dst + c, a | a << 16, s);
-			else
-				quad_pixels(p, dst, a8, c, a, xend);
-			next = c + 4;
-		}
-		bits[w] = 0;
 	}
 }
 
@@ -761,10 +641,10 @@ static double ring_length(const struct rings *rg)
 	return ldexp(len, -rg->shift);
 }
 
-/* A band's cells a row: the grid's, in whole quads. */
+/* A band's cells a row: the grid's, in whole pairs of quads (band_sweep's eight cells). */
 static int32_t band_stride(int32_t pitch)
 {
-	return (pitch + 3) & ~3;
+	return (pitch + 7) & ~7;
 }
 
 /* A band's rows for a grid pitch cells wide: BAND_CELLS cells, at least one row. */
@@ -811,8 +691,8 @@ static struct row grid_of(struct raster_rect box, struct fix_point min, struct f
  * Adds the pieces of e in rows y0 .. y1 - 1 of band b, which starts at row
  * y0. The walk works on copies, which the cells' stores cannot alias.
  */
-static void edge_band(const struct row *g, struct cedge *e, const struct band *b, int32_t y0,
-		      int32_t y1)
+static void edge_band(const struct row *g, struct cedge *e, const struct band_rows *b,
+		      int32_t y0, int32_t y1)
 {
 	int32_t y = e->row > y0 ? e->row : y0, last = (e->y1 - 1) >> CELL_SHIFT;
 	size_t r = (size_t)(y - y0);
@@ -842,15 +722,14 @@ static void sweep_band(struct raster_ctx *ctx, struct row *g, uint32_t n, int32_
 {
 	struct cedge *e = ctx->edges.data;
 	uint32_t *order = ctx->order.data, *act = order + n, *starts = act + n;
-	struct band b = { .stride = band_stride(g->pitch), .rows = band_rows(g->pitch) };
+	int32_t stride = band_stride(g->pitch), rows = band_rows(g->pitch);
+	struct band_rows b = { .cover = ctx->cells.data, .bits = ctx->bits.data, .stride = stride,
+			       .words = (stride + 255) / 256, .xend = g->xend, .x0 = g->x0 };
 	uint32_t na = 0;
 
-	b.words = (b.stride + 255) / 256;
-	b.cover = ctx->cells.data;
-	b.area = b.cover + (size_t)b.rows * (size_t)b.stride;
-	b.bits = ctx->bits.data;
-	for (int32_t y0 = row0; y0 < row1; y0 += b.rows) {
-		int32_t y1 = row1 - y0 < b.rows ? row1 : y0 + b.rows;
+	b.area = b.cover + (size_t)rows * (size_t)stride;
+	for (int32_t y0 = row0; y0 < row1; y0 += rows) {
+		int32_t y1 = row1 - y0 < rows ? row1 : y0 + rows;
 		uint32_t keep = 0;
 
 		for (uint32_t k = starts[y0 - row0]; k < starts[y1 - row0]; k++)
@@ -859,12 +738,8 @@ static void sweep_band(struct raster_ctx *ctx, struct row *g, uint32_t n, int32_
 			prefetch_row(g, p, y);
 		for (uint32_t i = 0; i < na; i++)
 			edge_band(g, &e[act[i]], &b, y0, y1);
-		for (int32_t y = y0; y < y1; y++) {
-			size_t r = (size_t)(y - y0);
-
-			sweep_quads(g, p, y, b.cover + r * (size_t)b.stride,
-				    b.area + r * (size_t)b.stride, b.bits + r * (size_t)b.words, b.words);
-		}
+		b.y0 = y0;
+		band_sweep(&b, p, y1 - y0);
 		for (uint32_t i = 0; i < na; i++)
 			if (e[act[i]].y1 > y1 << CELL_SHIFT)
 				act[keep++] = act[i];

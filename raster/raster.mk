@@ -16,7 +16,7 @@ all: $(RASTER_LIB)
 
 # Files outside raster/ that test its internals: only these see the private
 # headers, through RASTER_PRIVATE.
-RASTER_PRIVATE_USERS := tests/unit/test_fill.c tests/unit/test_bigint.c tests/unit/test_line_cut.c \
+RASTER_PRIVATE_USERS := tests/unit/test_fill.c tests/unit/test_fill_band.c tests/unit/test_bigint.c tests/unit/test_line_cut.c \
 	tests/unit/test_blend.c tests/unit/test_sampler.c tests/unit/test_target.c
 $(RASTER_PRIVATE_USERS:%.c=$(B)/%.o): CPPFLAGS += $(RASTER_PRIVATE)
 

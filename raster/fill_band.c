@@ -1,0 +1,202 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The sweep of a simple ring's band row (fill_exact.c), left to right over
+ * its touched quads of four cells: the running sums of their covers by
+ * shifted adds, their coverages in vector lanes, blended four pixels at a
+ * time, and the pixels between touched quads, of one coverage, as spans.
+ * Where the CPU has AVX2 (asked once a row), a SRC_OVER row onto pixels is
+ * swept eight cells a step instead: each aligned pair of quads with one of
+ * them touched at once. The untouched quad of a pair then gets the
+ * coverage of the span it lies in, by the same arithmetic, so both sweeps
+ * give the same pixels.
+ */
+#include "fill_band.h"
+
+typedef int32_t quad_v4 __attribute__((vector_size(16)));
+
+/*
+ * Coverage 0 .. 255 of cells c .. c + 3 of a band's row, acc the sum of
+ * the covers left of them in every lane, stepped past them; zeroes the
+ * cells. Winding numbers 0 and 1 only: both rules agree.
+ */
+static inline blend_v4 quad_coverage(uint32_t *cover, uint32_t *area, int32_t c, blend_v4 *acc)
+{
+	const blend_v4 zero = { 0 };
+	blend_v4 x, a;
+	quad_v4 v, m;
+
+	memcpy(&x, cover + c, sizeof(x));
+	memcpy(&a, area + c, sizeof(a));
+	memcpy(cover + c, &zero, sizeof(zero));
+	memcpy(area + c, &zero, sizeof(zero));
+	x += __builtin_shufflevector(x, zero, 4, 0, 1, 2);
+	x += __builtin_shufflevector(x, zero, 4, 4, 0, 1);
+	x += *acc;
+	*acc = __builtin_shufflevector(x, x, 3, 3, 3, 3);
+	v = (quad_v4)((x << (CELL_SHIFT + 1)) - a);
+	m = v >> 31;
+	v = (v ^ m) - m;
+	m = v > (int32_t)FULL;
+	v = (v & ~m) | ((int32_t)FULL & m);
+	return (blend_v4)(((v << 8) - v + (int32_t)(FULL / 2)) >> (2 * CELL_SHIFT + 1));
+}
+
+/* Coverages a of cells c .. c + 3 one by one, those from xend on (right of the clip) left out. */
+static void quad_pixels(const struct paint *p, uint32_t *d, uint8_t *m, int32_t c, blend_v4 a,
+			int32_t xend)
+{
+	for (int k = 0; k < 4 && c + k < xend; k++) {
+		if (a[k] && m)
+			m[c + k] = (uint8_t)a[k];
+		else if (a[k])
+			blend_op_pixel(d + c + k, p->color, a[k], p->op);
+	}
+}
+
+/* Row r of band b: its cells, bits, and pixels (NULL for a8) or a8 coverage (NULL for pixels). */
+struct brow {
+	uint32_t *cover, *area;
+	uint64_t *bits;
+	uint32_t *dst;
+	uint8_t *a8;
+};
+
+static inline struct brow brow_of(const struct band_rows *b, const struct paint *p, int32_t r)
+{
+	size_t c = (size_t)r * (size_t)b->stride;
+	int32_t y = b->y0 + r;
+	struct brow w = { b->cover + c, b->area + c, b->bits + (size_t)r * (size_t)b->words,
+			  NULL, NULL };
+
+	if (p->a8)
+		w.a8 = p->a8 + (size_t)y * (size_t)p->a8_stride + b->x0;
+	else
+		w.dst = paint_row(p, y) + b->x0;
+	return w;
+}
+
+static void row4(const struct brow *r, const struct paint *p, int32_t words, int32_t xend)
+{
+	blend_v4 s = (blend_v4){ 0 } + p->color, acc = { 0 };
+	int32_t next = 0;
+	bool four = !r->a8 && p->op == RASTER_BLEND_SRC_OVER;
+
+	for (int32_t w = 0; w < words; w++) {
+		for (uint64_t m = r->bits[w]; m; m &= m - 1) {
+			int32_t c = (w * 64 + __builtin_ctzll(m)) * 4;
+			int32_t stop = c < xend ? c : xend;
+			blend_v4 a;
+
+			if (stop > next && acc[0])
+				cell_span(p, r->dst, r->a8, next, stop - next, acc[0]);
+			a = quad_coverage(r->cover, r->area, c, &acc);
+			if (four && c + 4 <= xend)
+				blend_cover4(r->dst + c, a | a << 16, s);
+			else
+				quad_pixels(p, r->dst, r->a8, c, a, xend);
+			next = c + 4;
+		}
+		r->bits[w] = 0;
+	}
+}
+
+void band_sweep4(const struct band_rows *b, const struct paint *p, int32_t n)
+{
+	for (int32_t r = 0; r < n; r++) {
+		struct brow w = brow_of(b, p, r);
+
+		row4(&w, p, b->words, b->xend);
+	}
+}
+
+#if defined(__x86_64__) || defined(__i386__)
+/* quad_coverage of the eight cells c .. c + 7, acc in every lane. */
+__attribute__((target("avx2"))) static inline __m256i oct_coverage(uint32_t *cover,
+								    uint32_t *area, int32_t c,
+								    __m256i *acc)
+{
+	const __m256i zero = _mm256_setzero_si256();
+	__m256i x = _mm256_loadu_si256((const __m256i *)(cover + c));
+	__m256i a = _mm256_loadu_si256((const __m256i *)(area + c)), v;
+
+	_mm256_storeu_si256((__m256i *)(cover + c), zero);
+	_mm256_storeu_si256((__m256i *)(area + c), zero);
+	x = _mm256_add_epi32(x, _mm256_slli_si256(x, 4));
+	x = _mm256_add_epi32(x, _mm256_slli_si256(x, 8));
+	/* the low half's sum into every lane of the high half */
+	x = _mm256_add_epi32(x, _mm256_permute2x128_si256(_mm256_shuffle_epi32(x, 0xff), x, 0x08));
+	x = _mm256_add_epi32(x, *acc);
+	*acc = _mm256_permutevar8x32_epi32(x, _mm256_set1_epi32(7));
+	v = _mm256_sub_epi32(_mm256_slli_epi32(x, CELL_SHIFT + 1), a);
+	v = _mm256_min_epi32(_mm256_abs_epi32(v), _mm256_set1_epi32((int32_t)FULL));
+	v = _mm256_add_epi32(_mm256_sub_epi32(_mm256_slli_epi32(v, 8), v),
+			     _mm256_set1_epi32((int32_t)(FULL / 2)));
+	return _mm256_srai_epi32(v, 2 * CELL_SHIFT + 1);
+}
+
+/* blend_cover4 of eight pixels: s at coverage a (lane i: pixel i's) over d. */
+__attribute__((target("avx2"))) static inline void oct_blend(uint32_t *d, __m256i a, blend_w8 s)
+{
+	blend_w8 c = blend_mul8(s, (blend_w16)_mm256_or_si256(a, _mm256_slli_epi32(a, 16)));
+	blend_w8 ia = 255 - (c >> 24), v;
+
+	memcpy(&v, d, sizeof(v));
+	v = c + blend_mul8(v, (blend_w16)(ia | ia << 16));
+	memcpy(d, &v, sizeof(v));
+}
+
+/* row4 of a SRC_OVER row onto pixels, eight cells a step. */
+__attribute__((target("avx2"))) static void row8(const struct brow *r, const struct paint *p,
+						 int32_t words, int32_t xend)
+{
+	blend_w8 s = (blend_w8){ 0 } + p->color;
+	__m256i acc = _mm256_setzero_si256();
+	int32_t next = 0;
+
+	for (int32_t w = 0; w < words; w++) {
+		for (uint64_t m = r->bits[w]; m;) {
+			int32_t b = __builtin_ctzll(m) & ~1, c = (w * 64 + b) * 4;
+			int32_t stop = c < xend ? c : xend;
+			uint32_t run = (uint32_t)_mm256_cvtsi256_si32(acc);
+			__m256i a;
+
+			m &= ~(3ull << b);
+			if (stop > next && run)
+				cell_span(p, r->dst, NULL, next, stop - next, run);
+			a = oct_coverage(r->cover, r->area, c, &acc);
+			if (c + 8 <= xend) {
+				oct_blend(r->dst + c, a, s);
+			} else {
+				quad_pixels(p, r->dst, NULL, c, (blend_v4)_mm256_castsi256_si128(a), xend);
+				quad_pixels(p, r->dst, NULL, c + 4,
+					    (blend_v4)_mm256_extracti128_si256(a, 1), xend);
+			}
+			next = c + 8;
+		}
+		r->bits[w] = 0;
+	}
+}
+
+__attribute__((target("avx2"))) static void band_sweep8(const struct band_rows *b,
+							 const struct paint *p, int32_t n)
+{
+	for (int32_t r = 0; r < n; r++) {
+		struct brow w = brow_of(b, p, r);
+
+		row8(&w, p, b->words, b->xend);
+	}
+}
+
+void band_sweep(const struct band_rows *b, const struct paint *p, int32_t n)
+{
+	if (!p->a8 && p->op == RASTER_BLEND_SRC_OVER && __builtin_cpu_supports("avx2"))
+		band_sweep8(b, p, n);
+	else
+		band_sweep4(b, p, n);
+}
+#else
+void band_sweep(const struct band_rows *b, const struct paint *p, int32_t n)
+{
+	band_sweep4(b, p, n);
+}
+#endif

@@ -1,0 +1,84 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * The cells of exact area coverage as fill_exact.c sweeps them: a cell
+ * value's coverage, the runs of one coverage between touched cells, and
+ * the sweep of a simple ring's band row (fill_band.c).
+ */
+#ifndef RASTER_FILL_BAND_H
+#define RASTER_FILL_BAND_H
+
+#include <stdbool.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "blend.h"
+#include "fill.h"
+
+/*
+ * Cells work in 1/1024 px, the units the vertices are snapped to by
+ * polygon.c (rings in 24.8 are refined to them), so that the rounding of
+ * row crossings and of heights split between cells adds little to the
+ * snapping's.
+ */
+
+#define FULL (2u << (2 * CELL_SHIFT))	/* a cell value of one whole pixel */
+
+/* Coverage 0 .. 255 of a cell value in units of 1/FULL px. */
+static inline uint32_t cell_coverage(uint32_t v, bool evenodd)
+{
+	uint32_t a = (int32_t)v < 0 ? -v : v;
+
+	if (evenodd) {
+		a &= 2 * FULL - 1;
+		a = a > FULL ? 2 * FULL - a : a;
+	} else if (a > FULL) {
+		a = FULL;
+	}
+	return (a * 255 + FULL / 2) >> (2 * CELL_SHIFT + 1);
+}
+
+/*
+ * The n pixels from x between touched cells, all with the running sum
+ * acc, of the row at d (pixels) or m (a8).
+ */
+static inline void cell_span(const struct paint *p, uint32_t *d, uint8_t *m, int32_t x, int32_t n,
+			     uint32_t acc)
+{
+	uint32_t cov = cell_coverage(acc << (CELL_SHIFT + 1), p->evenodd);
+
+	if (cov && m)
+		memset(m + x, (int)cov, (size_t)n);
+	else if (cov)
+		blend_op_span(d + x, n, p->color, cov, p->op);
+}
+
+/*
+ * The rows of a simple ring's band: covers and areas of their cells,
+ * stride cells a row (a multiple of 8), one bit a quad of four cells
+ * touched, words words a row; cells from xend on lie right of the clip.
+ * Row r is the grid's row y0 + r, whose cell 0 is pixel x0; the pixels go
+ * to the paint's surface, or its a8 mask.
+ */
+struct band_rows {
+	uint32_t *cover, *area;
+	uint64_t *bits;
+	int32_t stride, words, xend;
+	int32_t x0, y0;
+};
+
+/*
+ * Sweeps rows 0 .. n - 1 of a band, each on its own: touched quads four
+ * pixels at a time (one by one under operators but SRC_OVER, and where
+ * the clip cuts them), the pixels between them as spans of one coverage;
+ * cells and bits zeroed as read.
+ */
+void band_sweep4(const struct band_rows *b, const struct paint *p, int32_t n);
+
+/*
+ * band_sweep4, pixel for pixel, eight cells a step (the aligned pairs of
+ * quads with one touched) where the CPU has AVX2 and the rows are
+ * SRC_OVER onto pixels.
+ */
+void band_sweep(const struct band_rows *b, const struct paint *p, int32_t n);
+
+#endif
