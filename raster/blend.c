@@ -48,7 +48,7 @@ struct term {
 	uint32_t ia;	   /* 65025 - s[3]: 1 - a_s' */
 };
 
-static struct term term_make(uint32_t src, uint32_t cov)
+static inline struct term term_make(uint32_t src, uint32_t cov)
 {
 	struct term t = {.src = src, .cov = cov, .covered = blend_cover(src, cov)};
 
@@ -326,6 +326,67 @@ void blend_any_pixels(uint32_t *d, const uint32_t *src, const uint32_t *mask, in
 			if (cov)
 				blend_pixel(d + i, blend_cover(src[i], cov));
 		}
+		break;
+	}
+}
+
+/* SRC at the coverages a (each pixel's in both its lanes): op_src of each pixel. */
+static inline blend_v4 quad_src(blend_v4 d, blend_v4 s, blend_v8 a)
+{
+	blend_v8 ia = 255 - a;
+
+	return div255_4(((blend_v8)s & 0xff) * a + ((blend_v8)d & 0xff) * ia,
+			((blend_v8)s >> 8) * a + ((blend_v8)d >> 8) * ia);
+}
+
+/* ADD at the coverages a: s' rounded as blend_cover (blend_mul4 is blend_mul), saturated. */
+static inline blend_v4 quad_add(blend_v4 d, blend_v4 s, blend_v8 a)
+{
+	return solid_add(d, blend_mul4(s, a));
+}
+
+/* The operator f on the n pixels of d whose coverage is not 0, one by one (inlined, known). */
+static inline __attribute__((always_inline)) void quad_each(uint32_t *d, blend_v4 cov, int32_t n,
+							     uint32_t src, op_fn *f)
+{
+	for (int32_t k = 0; k < n; k++) {
+		if (cov[k]) {
+			struct term t = term_make(src, cov[k]);
+
+			d[k] = f(d[k], &t);
+		}
+	}
+}
+
+void blend_any_quad(uint32_t *d, blend_v4 cov, int32_t n, uint32_t src, enum raster_blend op)
+{
+	blend_v4 v, s = (blend_v4){0} + src;
+
+	if (n == 4 && (op == RASTER_BLEND_SRC || op == RASTER_BLEND_ADD)) {
+		memcpy(&v, d, sizeof(v));
+		v = op == RASTER_BLEND_SRC ? quad_src(v, s, (blend_v8)(cov | cov << 16))
+					   : quad_add(v, s, (blend_v8)(cov | cov << 16));
+		memcpy(d, &v, sizeof(v));
+		return;
+	}
+	switch (op) {
+	case RASTER_BLEND_SRC:
+		quad_each(d, cov, n, src, op_src);
+		break;
+	case RASTER_BLEND_ADD:
+		quad_each(d, cov, n, src, op_add);
+		break;
+	case RASTER_BLEND_MULTIPLY:
+		quad_each(d, cov, n, src, op_multiply);
+		break;
+	case RASTER_BLEND_SCREEN:
+		quad_each(d, cov, n, src, op_screen);
+		break;
+	case RASTER_BLEND_DST_OUT:
+		quad_each(d, cov, n, src, op_dst_out);
+		break;
+	default:
+		quad_each(d, cov, n, src, op_src_over);
 		break;
 	}
 }

@@ -231,6 +231,13 @@ uint32_t blend_any(uint32_t d, uint32_t src, uint32_t cov, enum raster_blend op)
 void blend_any_span(uint32_t *d, int32_t n, uint32_t src, uint32_t cov, enum raster_blend op);
 
 /*
+ * op of src at coverage cov[k] (0 .. 255) onto d[k] for the n <= 4 pixels
+ * at d: blend_any of each pixel whose coverage is not 0, the same pixels;
+ * SRC and ADD four at a time, the others one by one without a call each.
+ */
+void blend_any_quad(uint32_t *d, blend_v4 cov, int32_t n, uint32_t src, enum raster_blend op);
+
+/*
  * SRC of a colour s that already carries its coverage cov (s = s0 cov,
  * premultiplied), under a mask m (both 0 .. 255): s m + d (1 - cov m),
  * each channel rounded once (blend.c).

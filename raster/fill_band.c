@@ -3,7 +3,8 @@
  * The sweep of a simple ring's band row (fill_exact.c), left to right over
  * its touched quads of four cells: the running sums of their covers by
  * shifted adds, their coverages in vector lanes, blended four pixels at a
- * time, and the pixels between touched quads, of one coverage, as spans.
+ * time (under the other operators by blend_any_quad, one call a quad),
+ * and the pixels between touched quads, of one coverage, as spans.
  * Where the CPU has AVX2 (asked once a row), a SRC_OVER row onto pixels is
  * swept eight cells a step instead: each aligned pair of quads with one of
  * them touched at once. The untouched quad of a pair then gets the
@@ -45,6 +46,10 @@ static inline blend_v4 quad_coverage(uint32_t *cover, uint32_t *area, int32_t c,
 static void quad_pixels(const struct paint *p, uint32_t *d, uint8_t *m, int32_t c, blend_v4 a,
 			int32_t xend)
 {
+	if (!m && p->op != RASTER_BLEND_SRC_OVER) {
+		blend_any_quad(d + c, a, xend - c < 4 ? xend - c : 4, p->color, p->op);
+		return;
+	}
 	for (int k = 0; k < 4 && c + k < xend; k++) {
 		if (a[k] && m)
 			m[c + k] = (uint8_t)a[k];

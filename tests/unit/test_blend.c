@@ -327,6 +327,37 @@ static void test_pixels_are_blend_any_of_each(void)
 	      checked);
 }
 
+/*
+ * blend_any_quad (the edge pixels of a band row, four coverages at once)
+ * is blend_any of each pixel whose coverage is not 0, for every operator:
+ * coverages 0, 255, near either end and random, random premultiplied
+ * colours and pixels, none to four pixels.
+ */
+static void test_quads_are_blend_any_of_each(void)
+{
+	static const uint32_t edge[] = { 0, 1, 2, 127, 128, 253, 254, 255 };
+	int bad = 0, checked = 0;
+
+	for (int rep = 0; rep < 200000; rep++) {
+		enum raster_blend op = ops[rep % NOPS];
+		uint32_t d[4], e[4], src = rnd_premul();
+		int32_t n = rep / NOPS % 5 ? 4 : (int32_t)(rnd32() % 4);
+		blend_v4 cov;
+
+		for (int k = 0; k < 4; k++) {
+			cov[k] = rnd32() % 2 ? edge[rnd32() % 8] : rnd32() % 256;
+			e[k] = d[k] = rnd_premul();
+		}
+		for (int k = 0; k < n; k++)
+			if (cov[k])
+				e[k] = blend_any(e[k], src, cov[k], op);
+		blend_any_quad(d, cov, n, src, op);
+		bad += memcmp(d, e, sizeof(d)) != 0;
+		checked++;
+	}
+	CHECK(bad == 0, "%d of %d quads differ from blend_any of each pixel", bad, checked);
+}
+
 /* blend_mul4 is blend_mul in every lane, for every channel value and factor. */
 static void test_mul4_equals_mul_exhaustively(void)
 {
@@ -1227,6 +1258,7 @@ int main(void)
 	RUN(test_src_over_helpers_equal_blend_pixel);
 	RUN(test_mul4_equals_mul_exhaustively);
 	RUN(test_pixels_are_blend_any_of_each);
+	RUN(test_quads_are_blend_any_of_each);
 	RUN(test_long_runs_equal_their_pixels);
 	RUN(test_solid_pixels_over_varied_destination);
 	RUN(test_edge_pixels_take_their_coverage);
