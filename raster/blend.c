@@ -330,8 +330,76 @@ void blend_any_pixels(uint32_t *d, const uint32_t *src, const uint32_t *mask, in
 	}
 }
 
+#ifdef __SSE2__
+/*
+ * div65025 in every lane, n < 2^26: (n + 32512) M / 2^42 with M =
+ * ceil(2^42 / 65025), whose excess M 65025 - 2^42 < 65025 keeps the
+ * quotient exact for n + 32512 < 2^42 / 65025 (the products by pmuludq,
+ * two lanes at a time).
+ */
+static inline __attribute__((always_inline)) blend_v4 div65025_4(blend_v4 n)
+{
+	const __m128i m = _mm_set1_epi32(67636241);
+	__m128i t = (__m128i)(n + 32512);
+	__m128i even = _mm_srli_epi64(_mm_mul_epu32(t, m), 42);
+	__m128i odd = _mm_srli_epi64(_mm_mul_epu32(_mm_srli_epi64(t, 32), m), 42);
+
+	return (blend_v4)_mm_or_si128(even, _mm_slli_epi64(odd, 32));
+}
+#else
+static inline __attribute__((always_inline)) blend_v4 div65025_4(blend_v4 n)
+{
+	return (n + 32512) / 65025;
+}
+#endif
+
+/* Channel k of four pixels, one a lane. */
+static inline __attribute__((always_inline)) blend_v4 channel(blend_v4 v, int k)
+{
+	return v >> (8 * k) & 255;
+}
+
+/*
+ * The operators in 1/65025 of op_multiply, op_screen and op_dst_out on
+ * four pixels d at coverages c (one a lane), channel by channel in 32-bit
+ * lanes, each rounded once by div65025_4: the same results.
+ */
+static inline __attribute__((always_inline)) blend_v4 quad_multiply(blend_v4 d, uint32_t src, blend_v4 c)
+{
+	blend_v4 da = d >> 24, ia = 65025 - (src >> 24) * c, out = { 0 };
+
+	for (int k = 0; k < 4; k++) {
+		blend_v4 dc = channel(d, k), m = dc < da;
+
+		dc = (dc & m) | (da & ~m);
+		out |= div65025_4((src >> 8 * k & 255) * c * (dc + 255 - da) + dc * ia) << 8 * k;
+	}
+	return out;
+}
+
+static inline __attribute__((always_inline)) blend_v4 quad_screen(blend_v4 d, uint32_t src, blend_v4 c)
+{
+	blend_v4 out = { 0 };
+
+	for (int k = 0; k < 4; k++) {
+		blend_v4 sk = (src >> 8 * k & 255) * c;
+
+		out |= div65025_4(255 * sk + channel(d, k) * (65025 - sk)) << 8 * k;
+	}
+	return out;
+}
+
+static inline __attribute__((always_inline)) blend_v4 quad_dst_out(blend_v4 d, uint32_t src, blend_v4 c)
+{
+	blend_v4 ia = 65025 - (src >> 24) * c, out = { 0 };
+
+	for (int k = 0; k < 4; k++)
+		out |= div65025_4(channel(d, k) * ia) << 8 * k;
+	return out;
+}
+
 /* SRC at the coverages a (each pixel's in both its lanes): op_src of each pixel. */
-static inline blend_v4 quad_src(blend_v4 d, blend_v4 s, blend_v8 a)
+static inline __attribute__((always_inline)) blend_v4 quad_src(blend_v4 d, blend_v4 s, blend_v8 a)
 {
 	blend_v8 ia = 255 - a;
 
@@ -340,7 +408,7 @@ static inline blend_v4 quad_src(blend_v4 d, blend_v4 s, blend_v8 a)
 }
 
 /* ADD at the coverages a: s' rounded as blend_cover (blend_mul4 is blend_mul), saturated. */
-static inline blend_v4 quad_add(blend_v4 d, blend_v4 s, blend_v8 a)
+static inline __attribute__((always_inline)) blend_v4 quad_add(blend_v4 d, blend_v4 s, blend_v8 a)
 {
 	return solid_add(d, blend_mul4(s, a));
 }
@@ -358,14 +426,60 @@ static inline __attribute__((always_inline)) void quad_each(uint32_t *d, blend_v
 	}
 }
 
+/* op of src at coverages cov onto the four pixels d, those at coverage 0 left as they are. */
+static inline __attribute__((always_inline)) blend_v4 quad_op(blend_v4 d, uint32_t src, blend_v4 cov, enum raster_blend op)
+{
+	blend_v4 s = (blend_v4){0} + src, v, keep = cov == 0;
+	blend_v8 a = (blend_v8)(cov | cov << 16);
+
+	switch (op) {
+	case RASTER_BLEND_SRC:
+		v = quad_src(d, s, a);
+		break;
+	case RASTER_BLEND_ADD:
+		v = quad_add(d, s, a);
+		break;
+	case RASTER_BLEND_MULTIPLY:
+		v = quad_multiply(d, src, cov);
+		break;
+	case RASTER_BLEND_SCREEN:
+		v = quad_screen(d, src, cov);
+		break;
+	default:
+		v = quad_dst_out(d, src, cov);
+		break;
+	}
+	return (d & keep) | (v & ~keep);
+}
+
+#if defined(__x86_64__) || defined(__i386__)
+/* quad_op built for AVX2, whose 32-bit products are one instruction each. */
+__attribute__((target("avx2"))) static blend_v4 quad_op_avx2(blend_v4 d, uint32_t src, blend_v4 cov,
+							   enum raster_blend op)
+{
+	return quad_op(d, src, cov, op);
+}
+
+/* quad_op, in AVX2 where the CPU has it: the same results. */
+static blend_v4 quad_op_best(blend_v4 d, uint32_t src, blend_v4 cov, enum raster_blend op)
+{
+	return __builtin_cpu_supports("avx2") ? quad_op_avx2(d, src, cov, op)
+					      : quad_op(d, src, cov, op);
+}
+#else
+static blend_v4 quad_op_best(blend_v4 d, uint32_t src, blend_v4 cov, enum raster_blend op)
+{
+	return quad_op(d, src, cov, op);
+}
+#endif
+
 void blend_any_quad(uint32_t *d, blend_v4 cov, int32_t n, uint32_t src, enum raster_blend op)
 {
-	blend_v4 v, s = (blend_v4){0} + src;
+	blend_v4 v;
 
-	if (n == 4 && (op == RASTER_BLEND_SRC || op == RASTER_BLEND_ADD)) {
+	if (n == 4 && op != RASTER_BLEND_SRC_OVER && op < RASTER_BLEND_COUNT) {
 		memcpy(&v, d, sizeof(v));
-		v = op == RASTER_BLEND_SRC ? quad_src(v, s, (blend_v8)(cov | cov << 16))
-					   : quad_add(v, s, (blend_v8)(cov | cov << 16));
+		v = quad_op_best(v, src, cov, op);
 		memcpy(d, &v, sizeof(v));
 		return;
 	}

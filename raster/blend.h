@@ -232,8 +232,8 @@ void blend_any_span(uint32_t *d, int32_t n, uint32_t src, uint32_t cov, enum ras
 
 /*
  * op of src at coverage cov[k] (0 .. 255) onto d[k] for the n <= 4 pixels
- * at d: blend_any of each pixel whose coverage is not 0, the same pixels;
- * SRC and ADD four at a time, the others one by one without a call each.
+ * at d: blend_any of each pixel whose coverage is not 0, the same pixels,
+ * four at a time in vector lanes (blend.c).
  */
 void blend_any_quad(uint32_t *d, blend_v4 cov, int32_t n, uint32_t src, enum raster_blend op);
 
