@@ -452,34 +452,19 @@ static inline __attribute__((always_inline)) blend_v4 quad_op(blend_v4 d, uint32
 	return (d & keep) | (v & ~keep);
 }
 
-#if defined(__x86_64__) || defined(__i386__)
-/* quad_op built for AVX2, whose 32-bit products are one instruction each. */
-__attribute__((target("avx2"))) static blend_v4 quad_op_avx2(blend_v4 d, uint32_t src, blend_v4 cov,
-							   enum raster_blend op)
+/* Whether op takes quad_op's path: the operators but SRC_OVER, on four pixels. */
+static bool quad_vector(int32_t n, enum raster_blend op)
 {
-	return quad_op(d, src, cov, op);
+	return n == 4 && op != RASTER_BLEND_SRC_OVER && op < RASTER_BLEND_COUNT;
 }
 
-/* quad_op, in AVX2 where the CPU has it: the same results. */
-static blend_v4 quad_op_best(blend_v4 d, uint32_t src, blend_v4 cov, enum raster_blend op)
-{
-	return __builtin_cpu_supports("avx2") ? quad_op_avx2(d, src, cov, op)
-					      : quad_op(d, src, cov, op);
-}
-#else
-static blend_v4 quad_op_best(blend_v4 d, uint32_t src, blend_v4 cov, enum raster_blend op)
-{
-	return quad_op(d, src, cov, op);
-}
-#endif
-
-void blend_any_quad(uint32_t *d, blend_v4 cov, int32_t n, uint32_t src, enum raster_blend op)
+void blend_any_quad4(uint32_t *d, blend_v4 cov, int32_t n, uint32_t src, enum raster_blend op)
 {
 	blend_v4 v;
 
-	if (n == 4 && op != RASTER_BLEND_SRC_OVER && op < RASTER_BLEND_COUNT) {
+	if (quad_vector(n, op)) {
 		memcpy(&v, d, sizeof(v));
-		v = quad_op_best(v, src, cov, op);
+		v = quad_op(v, src, cov, op);
 		memcpy(d, &v, sizeof(v));
 		return;
 	}
@@ -504,6 +489,32 @@ void blend_any_quad(uint32_t *d, blend_v4 cov, int32_t n, uint32_t src, enum ras
 		break;
 	}
 }
+
+#if defined(__x86_64__) || defined(__i386__)
+/* blend_any_quad4's quad_op built for AVX2, whose 32-bit products are one instruction each. */
+__attribute__((target("avx2"))) static void quad_avx2(uint32_t *d, blend_v4 cov, uint32_t src,
+						      enum raster_blend op)
+{
+	blend_v4 v;
+
+	memcpy(&v, d, sizeof(v));
+	v = quad_op(v, src, cov, op);
+	memcpy(d, &v, sizeof(v));
+}
+
+void blend_any_quad(uint32_t *d, blend_v4 cov, int32_t n, uint32_t src, enum raster_blend op)
+{
+	if (quad_vector(n, op) && __builtin_cpu_supports("avx2"))
+		quad_avx2(d, cov, src, op);
+	else
+		blend_any_quad4(d, cov, n, src, op);
+}
+#else
+void blend_any_quad(uint32_t *d, blend_v4 cov, int32_t n, uint32_t src, enum raster_blend op)
+{
+	blend_any_quad4(d, cov, n, src, op);
+}
+#endif
 
 uint32_t blend_any(uint32_t d, uint32_t src, uint32_t cov, enum raster_blend op)
 {

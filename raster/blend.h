@@ -233,9 +233,12 @@ void blend_any_span(uint32_t *d, int32_t n, uint32_t src, uint32_t cov, enum ras
 /*
  * op of src at coverage cov[k] (0 .. 255) onto d[k] for the n <= 4 pixels
  * at d: blend_any of each pixel whose coverage is not 0, the same pixels,
- * four at a time in vector lanes (blend.c).
+ * four at a time in vector lanes (blend.c), in AVX2 where the CPU has it.
  */
 void blend_any_quad(uint32_t *d, blend_v4 cov, int32_t n, uint32_t src, enum raster_blend op);
+
+/* blend_any_quad in SSE2 (or plain C) alone, as where the CPU lacks AVX2: the same pixels. */
+void blend_any_quad4(uint32_t *d, blend_v4 cov, int32_t n, uint32_t src, enum raster_blend op);
 
 /*
  * SRC of a colour s that already carries its coverage cov (s = s0 cov,

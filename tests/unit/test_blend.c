@@ -328,8 +328,9 @@ static void test_pixels_are_blend_any_of_each(void)
 }
 
 /*
- * blend_any_quad (the edge pixels of a band row, four coverages at once)
- * is blend_any of each pixel whose coverage is not 0, for every operator:
+ * blend_any_quad (the edge pixels of a band row, four coverages at once;
+ * AVX2 where the CPU has it) and blend_any_quad4 (SSE2) are blend_any of
+ * each pixel whose coverage is not 0, for every operator:
  * coverages 0, 255, near either end and random, random premultiplied
  * colours and pixels, none to four pixels.
  */
@@ -340,19 +341,20 @@ static void test_quads_are_blend_any_of_each(void)
 
 	for (int rep = 0; rep < 200000; rep++) {
 		enum raster_blend op = ops[rep % NOPS];
-		uint32_t d[4], e[4], src = rnd_premul();
+		uint32_t d[4], e[4], f[4], src = rnd_premul();
 		int32_t n = rep / NOPS % 5 ? 4 : (int32_t)(rnd32() % 4);
 		blend_v4 cov;
 
 		for (int k = 0; k < 4; k++) {
 			cov[k] = rnd32() % 2 ? edge[rnd32() % 8] : rnd32() % 256;
-			e[k] = d[k] = rnd_premul();
+			f[k] = e[k] = d[k] = rnd_premul();
 		}
 		for (int k = 0; k < n; k++)
 			if (cov[k])
 				e[k] = blend_any(e[k], src, cov[k], op);
 		blend_any_quad(d, cov, n, src, op);
-		bad += memcmp(d, e, sizeof(d)) != 0;
+		blend_any_quad4(f, cov, n, src, op);
+		bad += memcmp(d, e, sizeof(d)) != 0 || memcmp(f, e, sizeof(f)) != 0;
 		checked++;
 	}
 	CHECK(bad == 0, "%d of %d quads differ from blend_any of each pixel", bad, checked);
