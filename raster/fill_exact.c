@@ -362,6 +362,15 @@ static void edge_flat(struct row *g, const struct cedge *e)
 		cell_add(g, c, 0, 0, e, false);
 }
 
+/* Steps the walk of e, dy high, to the next row boundary. */
+WALK void edge_step(struct cedge *e, int32_t dy)
+{
+	int64_t rem = e->rem + e->mod, carry = rem >= dy;	/* free of branches */
+
+	e->rem = rem - (dy & -carry);
+	e->q += e->lift + carry;
+}
+
 /* Adds e's piece inside the row starting at top and steps e to the next row. */
 WALK void edge_row(struct row *g, struct cedge *e, int32_t top, bool simple)
 {
@@ -380,11 +389,22 @@ WALK void edge_row(struct row *g, struct cedge *e, int32_t top, bool simple)
 	if (!simple)	/* the pieces serve the exact overlap only */
 		g->pieces[g->npieces++] = (struct row_piece){ e->x, ys - top, xb, ye - top, e->dir };
 	e->x = xb;
+	edge_step(e, dy);
+}
 
-	int64_t rem = e->rem + e->mod, carry = rem >= dy;	/* free of branches */
+/*
+ * edge_row of a simple ring's edge e (not horizontal) in a row it crosses
+ * from top to bottom, bottom not its end: the piece is a whole row high
+ * and ends where the walk has got to, so that the cells' arithmetic is
+ * that of a constant height.
+ */
+WALK void edge_row_whole(struct row *g, struct cedge *e, int32_t sx)
+{
+	int32_t xb = e->x0 + sx * (int32_t)e->q;
 
-	e->rem = rem - (dy & -carry);
-	e->q += e->lift + carry;
+	add_piece(g, e, e->x, xb, CELL_ONE, true);
+	e->x = xb;
+	edge_step(e, e->dy);
 }
 
 /* The row of pixels (NULL for a8) and of a8 coverage (NULL for pixels) that row y of g writes. */
@@ -687,9 +707,17 @@ static struct row grid_of(struct raster_rect box, struct fix_point min, struct f
 	return g;
 }
 
+/* Moves the walk's row at to the next row of band b. */
+static inline void band_next(struct row *at, const struct band_rows *b)
+{
+	at->cover += b->stride;
+	at->area += b->stride;
+	at->quads += b->words;
+}
+
 /*
  * Adds the pieces of e in rows y0 .. y1 - 1 of band b, which starts at row
- * y0. The walk works on copies, which the cells' stores cannot alias.
+ * y0: the first and last by edge_row, those between a whole row high. The walk works on copies, which the cells' stores cannot alias.
  */
 static void edge_band(const struct row *g, struct cedge *e, const struct band_rows *b,
 		      int32_t y0, int32_t y1)
@@ -704,12 +732,21 @@ static void edge_band(const struct row *g, struct cedge *e, const struct band_ro
 	at.cover = b->cover + r * (size_t)b->stride;
 	at.area = b->area + r * (size_t)b->stride;
 	at.quads = b->bits + r * (size_t)b->words;
-	for (y1 = last < y1 ? last + 1 : y1; y < y1; y++) {
+	y1 = last < y1 ? last + 1 : y1;
+	for (; y < y1; y++) {
+		bool whole = y << CELL_SHIFT >= w.y0 && (y + 1) << CELL_SHIFT < w.y1;
+
+		if (whole)	/* from here on every row but the edge's last */
+			break;
 		edge_row(&at, &w, y << CELL_SHIFT, true);
-		at.cover += b->stride;
-		at.area += b->stride;
-		at.quads += b->words;
+		band_next(&at, b);
 	}
+	for (int32_t sx = w.x1 > w.x0 ? 1 : -1; y < y1 && y < last; y++) {
+		edge_row_whole(&at, &w, sx);
+		band_next(&at, b);
+	}
+	if (y < y1)
+		edge_row(&at, &w, y << CELL_SHIFT, true);
 	*e = w;
 }
 
