@@ -234,6 +234,65 @@ static inline __attribute__((always_inline)) void run(uint32_t *d, int32_t n, co
 		run4(d, n, t, NULL, f);
 }
 
+#if defined(__x86_64__) || defined(__i386__)
+typedef int16_t blend_ws16 __attribute__((vector_size(32)));
+
+/* div255_4 of eight pixels. */
+__attribute__((target("avx2"))) static inline blend_w8 div255_8(blend_w16 rb, blend_w16 ag)
+{
+	rb += 0x80;
+	ag += 0x80;
+	rb = (rb + (rb >> 8)) >> 8;
+	ag = (ag + (ag >> 8)) & 0xff00;
+	return (blend_w8)(rb | ag);
+}
+
+/* solid_multiply of eight pixels: the same arithmetic in sixteen 16-bit lanes. */
+__attribute__((target("avx2"))) static inline blend_w8 solid_multiply8(blend_w8 d, blend_w8 s)
+{
+	blend_w8 a = d >> 24, b = s >> 24;
+	blend_w16 da = (blend_w16)(a | a << 16), ia = 255 - (blend_w16)(b | b << 16);
+	blend_w16 rb = (blend_w16)d & 0xff, ag = (blend_w16)d >> 8, m;
+
+	m = (blend_w16)((blend_ws16)rb > (blend_ws16)da);
+	rb = (rb & ~m) | (da & m);
+	m = (blend_w16)((blend_ws16)ag > (blend_ws16)da);
+	ag = (ag & ~m) | (da & m);
+	return div255_8(((blend_w16)s & 0xff) * (rb + 255 - da) + rb * ia,
+			((blend_w16)s >> 8) * (ag + 255 - da) + ag * ia);
+}
+
+/* MULTIPLY's run at full coverage eight pixels a step, the rest as run4 has them. */
+__attribute__((target("avx2"))) static void multiply_run8(uint32_t *d, int32_t n,
+							   const struct term *t)
+{
+	blend_w8 s = (blend_w8){0} + t->src, v;
+	int32_t i = 0;
+
+	for (; i + 8 <= n; i += 8) {
+		memcpy(&v, d + i, sizeof(v));
+		v = solid_multiply8(v, s);
+		memcpy(d + i, &v, sizeof(v));
+	}
+	run4(d + i, n - i, t, solid_multiply, op_multiply);
+}
+
+/* Whether MULTIPLY's run went eight pixels a step: full coverage, AVX2. */
+static bool multiply_wide(uint32_t *d, int32_t n, const struct term *t)
+{
+	if (t->cov != 255 || n < 8 || !__builtin_cpu_supports("avx2"))
+		return false;
+	multiply_run8(d, n, t);
+	return true;
+}
+#else
+static bool multiply_wide(uint32_t *d, int32_t n, const struct term *t)
+{
+	(void)d, (void)n, (void)t;
+	return false;
+}
+#endif
+
 void blend_any_span(uint32_t *d, int32_t n, uint32_t src, uint32_t cov, enum raster_blend op)
 {
 	struct term t = term_make(src, cov);
@@ -249,7 +308,8 @@ void blend_any_span(uint32_t *d, int32_t n, uint32_t src, uint32_t cov, enum ras
 		run(d, n, &t, solid_add, op_add);
 		break;
 	case RASTER_BLEND_MULTIPLY:
-		run(d, n, &t, solid_multiply, op_multiply);
+		if (!multiply_wide(d, n, &t))
+			run(d, n, &t, solid_multiply, op_multiply);
 		break;
 	case RASTER_BLEND_SCREEN:
 		run(d, n, &t, solid_screen, op_screen);

@@ -360,6 +360,34 @@ static void test_quads_are_blend_any_of_each(void)
 	CHECK(bad == 0, "%d of %d quads differ from blend_any of each pixel", bad, checked);
 }
 
+/*
+ * blend_any_span (runs of one colour at one coverage; MULTIPLY's at full
+ * coverage eight pixels a step where the CPU has AVX2) is blend_any of
+ * each pixel, for every operator, runs of every length up to 70 from every
+ * offset, at full and at random coverage, untouched around the run.
+ */
+static void test_spans_are_blend_any_of_each(void)
+{
+	enum { MAX = 70, PAD = 8 };
+	uint32_t d[MAX + 2 * PAD], e[MAX + 2 * PAD];
+	int bad = 0, checked = 0;
+
+	for (int rep = 0; rep < 20000; rep++) {
+		enum raster_blend op = ops[rep % NOPS];
+		int32_t n = (int32_t)(rnd32() % (MAX + 1)), at = (int32_t)(rnd32() % PAD);
+		uint32_t src = rnd_premul(), cov = rnd32() % 4 ? 255 : rnd32() % 256;
+
+		for (int k = 0; k < MAX + 2 * PAD; k++)
+			e[k] = d[k] = rnd_premul();
+		for (int k = 0; k < n; k++)
+			e[at + k] = blend_any(e[at + k], src, cov, op);
+		blend_any_span(d + at, n, src, cov, op);
+		bad += memcmp(d, e, sizeof(d)) != 0;
+		checked++;
+	}
+	CHECK(bad == 0, "%d of %d spans differ from blend_any of each pixel", bad, checked);
+}
+
 /* blend_mul4 is blend_mul in every lane, for every channel value and factor. */
 static void test_mul4_equals_mul_exhaustively(void)
 {
@@ -1261,6 +1289,7 @@ int main(void)
 	RUN(test_mul4_equals_mul_exhaustively);
 	RUN(test_pixels_are_blend_any_of_each);
 	RUN(test_quads_are_blend_any_of_each);
+	RUN(test_spans_are_blend_any_of_each);
 	RUN(test_long_runs_equal_their_pixels);
 	RUN(test_solid_pixels_over_varied_destination);
 	RUN(test_edge_pixels_take_their_coverage);
