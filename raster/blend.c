@@ -262,33 +262,42 @@ __attribute__((target("avx2"))) static inline blend_w8 solid_multiply8(blend_w8 
 			((blend_w16)s >> 8) * (ag + 255 - da) + ag * ia);
 }
 
-/* MULTIPLY's run at full coverage eight pixels a step, the rest as run4 has them. */
-__attribute__((target("avx2"))) static void multiply_run8(uint32_t *d, int32_t n,
-							   const struct term *t)
+/* solid_add of eight pixels. */
+__attribute__((target("avx2"))) static inline blend_w8 solid_add8(blend_w8 d, blend_w8 s)
+{
+	return (blend_w8)_mm256_adds_epu8((__m256i)d, (__m256i)s);
+}
+
+/* MULTIPLY's or ADD's run at full coverage eight pixels a step, the rest as run4 has them. */
+__attribute__((target("avx2"))) static void solid_run8(uint32_t *d, int32_t n,
+							const struct term *t, bool add)
 {
 	blend_w8 s = (blend_w8){0} + t->src, v;
 	int32_t i = 0;
 
 	for (; i + 8 <= n; i += 8) {
 		memcpy(&v, d + i, sizeof(v));
-		v = solid_multiply8(v, s);
+		v = add ? solid_add8(v, s) : solid_multiply8(v, s);
 		memcpy(d + i, &v, sizeof(v));
 	}
-	run4(d + i, n - i, t, solid_multiply, op_multiply);
+	if (add)
+		run4(d + i, n - i, t, solid_add, op_add);
+	else
+		run4(d + i, n - i, t, solid_multiply, op_multiply);
 }
 
-/* Whether MULTIPLY's run went eight pixels a step: full coverage, AVX2. */
-static bool multiply_wide(uint32_t *d, int32_t n, const struct term *t)
+/* Whether a MULTIPLY or ADD run went eight pixels a step: full coverage, AVX2. */
+static bool solid_wide(uint32_t *d, int32_t n, const struct term *t, bool add)
 {
 	if (t->cov != 255 || n < 8 || !__builtin_cpu_supports("avx2"))
 		return false;
-	multiply_run8(d, n, t);
+	solid_run8(d, n, t, add);
 	return true;
 }
 #else
-static bool multiply_wide(uint32_t *d, int32_t n, const struct term *t)
+static bool solid_wide(uint32_t *d, int32_t n, const struct term *t, bool add)
 {
-	(void)d, (void)n, (void)t;
+	(void)d, (void)n, (void)t, (void)add;
 	return false;
 }
 #endif
@@ -305,10 +314,11 @@ void blend_any_span(uint32_t *d, int32_t n, uint32_t src, uint32_t cov, enum ras
 			run4(d, n, &t, NULL, op_src);
 		break;
 	case RASTER_BLEND_ADD:
-		run(d, n, &t, solid_add, op_add);
+		if (!solid_wide(d, n, &t, true))
+			run(d, n, &t, solid_add, op_add);
 		break;
 	case RASTER_BLEND_MULTIPLY:
-		if (!multiply_wide(d, n, &t))
+		if (!solid_wide(d, n, &t, false))
 			run(d, n, &t, solid_multiply, op_multiply);
 		break;
 	case RASTER_BLEND_SCREEN:
