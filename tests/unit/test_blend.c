@@ -363,9 +363,9 @@ static void test_quads_are_blend_any_of_each(void)
 /*
  * blend_any_span (runs of one colour at one coverage; MULTIPLY's and
  * ADD's at full coverage eight pixels a step where the CPU has AVX2) is
- * blend_any of
- * each pixel, for every operator, runs of every length up to 70 from every
- * offset, at full and at random coverage, untouched around the run.
+ * blend_any of each pixel, for every operator, runs of every length up to
+ * 70 from every offset, at full and at random coverage, untouched around
+ * the run.
  */
 static void test_spans_are_blend_any_of_each(void)
 {
