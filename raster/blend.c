@@ -48,7 +48,7 @@ struct term {
 	uint32_t ia;	   /* 65025 - s[3]: 1 - a_s' */
 };
 
-static struct term term_make(uint32_t src, uint32_t cov)
+static inline struct term term_make(uint32_t src, uint32_t cov)
 {
 	struct term t = {.src = src, .cov = cov, .covered = blend_cover(src, cov)};
 
@@ -234,6 +234,74 @@ static inline __attribute__((always_inline)) void run(uint32_t *d, int32_t n, co
 		run4(d, n, t, NULL, f);
 }
 
+#if defined(__x86_64__) || defined(__i386__)
+typedef int16_t blend_ws16 __attribute__((vector_size(32)));
+
+/* div255_4 of eight pixels. */
+__attribute__((target("avx2"))) static inline blend_w8 div255_8(blend_w16 rb, blend_w16 ag)
+{
+	rb += 0x80;
+	ag += 0x80;
+	rb = (rb + (rb >> 8)) >> 8;
+	ag = (ag + (ag >> 8)) & 0xff00;
+	return (blend_w8)(rb | ag);
+}
+
+/* solid_multiply of eight pixels: the same arithmetic in sixteen 16-bit lanes. */
+__attribute__((target("avx2"))) static inline blend_w8 solid_multiply8(blend_w8 d, blend_w8 s)
+{
+	blend_w8 a = d >> 24, b = s >> 24;
+	blend_w16 da = (blend_w16)(a | a << 16), ia = 255 - (blend_w16)(b | b << 16);
+	blend_w16 rb = (blend_w16)d & 0xff, ag = (blend_w16)d >> 8, m;
+
+	m = (blend_w16)((blend_ws16)rb > (blend_ws16)da);
+	rb = (rb & ~m) | (da & m);
+	m = (blend_w16)((blend_ws16)ag > (blend_ws16)da);
+	ag = (ag & ~m) | (da & m);
+	return div255_8(((blend_w16)s & 0xff) * (rb + 255 - da) + rb * ia,
+			((blend_w16)s >> 8) * (ag + 255 - da) + ag * ia);
+}
+
+/* solid_add of eight pixels. */
+__attribute__((target("avx2"))) static inline blend_w8 solid_add8(blend_w8 d, blend_w8 s)
+{
+	return (blend_w8)_mm256_adds_epu8((__m256i)d, (__m256i)s);
+}
+
+/* MULTIPLY's or ADD's run at full coverage eight pixels a step, the rest as run4 has them. */
+__attribute__((target("avx2"))) static void solid_run8(uint32_t *d, int32_t n,
+							const struct term *t, bool add)
+{
+	blend_w8 s = (blend_w8){0} + t->src, v;
+	int32_t i = 0;
+
+	for (; i + 8 <= n; i += 8) {
+		memcpy(&v, d + i, sizeof(v));
+		v = add ? solid_add8(v, s) : solid_multiply8(v, s);
+		memcpy(d + i, &v, sizeof(v));
+	}
+	if (add)
+		run4(d + i, n - i, t, solid_add, op_add);
+	else
+		run4(d + i, n - i, t, solid_multiply, op_multiply);
+}
+
+/* Whether a MULTIPLY or ADD run went eight pixels a step: full coverage, AVX2. */
+static bool solid_wide(uint32_t *d, int32_t n, const struct term *t, bool add)
+{
+	if (t->cov != 255 || n < 8 || !__builtin_cpu_supports("avx2"))
+		return false;
+	solid_run8(d, n, t, add);
+	return true;
+}
+#else
+static bool solid_wide(uint32_t *d, int32_t n, const struct term *t, bool add)
+{
+	(void)d, (void)n, (void)t, (void)add;
+	return false;
+}
+#endif
+
 void blend_any_span(uint32_t *d, int32_t n, uint32_t src, uint32_t cov, enum raster_blend op)
 {
 	struct term t = term_make(src, cov);
@@ -246,10 +314,12 @@ void blend_any_span(uint32_t *d, int32_t n, uint32_t src, uint32_t cov, enum ras
 			run4(d, n, &t, NULL, op_src);
 		break;
 	case RASTER_BLEND_ADD:
-		run(d, n, &t, solid_add, op_add);
+		if (!solid_wide(d, n, &t, true))
+			run(d, n, &t, solid_add, op_add);
 		break;
 	case RASTER_BLEND_MULTIPLY:
-		run(d, n, &t, solid_multiply, op_multiply);
+		if (!solid_wide(d, n, &t, false))
+			run(d, n, &t, solid_multiply, op_multiply);
 		break;
 	case RASTER_BLEND_SCREEN:
 		run(d, n, &t, solid_screen, op_screen);
@@ -329,6 +399,192 @@ void blend_any_pixels(uint32_t *d, const uint32_t *src, const uint32_t *mask, in
 		break;
 	}
 }
+
+#ifdef __SSE2__
+/*
+ * div65025 in every lane, n < 2^26: (n + 32512) M / 2^42 with M =
+ * ceil(2^42 / 65025), whose excess M 65025 - 2^42 < 65025 keeps the
+ * quotient exact for n + 32512 < 2^42 / 65025 (the products by pmuludq,
+ * two lanes at a time).
+ */
+static inline __attribute__((always_inline)) blend_v4 div65025_4(blend_v4 n)
+{
+	const __m128i m = _mm_set1_epi32(67636241);
+	__m128i t = (__m128i)(n + 32512);
+	__m128i even = _mm_srli_epi64(_mm_mul_epu32(t, m), 42);
+	__m128i odd = _mm_srli_epi64(_mm_mul_epu32(_mm_srli_epi64(t, 32), m), 42);
+
+	return (blend_v4)_mm_or_si128(even, _mm_slli_epi64(odd, 32));
+}
+#else
+static inline __attribute__((always_inline)) blend_v4 div65025_4(blend_v4 n)
+{
+	return (n + 32512) / 65025;
+}
+#endif
+
+/* Channel k of four pixels, one a lane. */
+static inline __attribute__((always_inline)) blend_v4 channel(blend_v4 v, int k)
+{
+	return v >> (8 * k) & 255;
+}
+
+/*
+ * The operators in 1/65025 of op_multiply, op_screen and op_dst_out on
+ * four pixels d at coverages c (one a lane), channel by channel in 32-bit
+ * lanes, each rounded once by div65025_4: the same results.
+ */
+static inline __attribute__((always_inline)) blend_v4 quad_multiply(blend_v4 d, uint32_t src, blend_v4 c)
+{
+	blend_v4 da = d >> 24, ia = 65025 - (src >> 24) * c, out = { 0 };
+
+	for (int k = 0; k < 4; k++) {
+		blend_v4 dc = channel(d, k), m = dc < da;
+
+		dc = (dc & m) | (da & ~m);
+		out |= div65025_4((src >> 8 * k & 255) * c * (dc + 255 - da) + dc * ia) << 8 * k;
+	}
+	return out;
+}
+
+static inline __attribute__((always_inline)) blend_v4 quad_screen(blend_v4 d, uint32_t src, blend_v4 c)
+{
+	blend_v4 out = { 0 };
+
+	for (int k = 0; k < 4; k++) {
+		blend_v4 sk = (src >> 8 * k & 255) * c;
+
+		out |= div65025_4(255 * sk + channel(d, k) * (65025 - sk)) << 8 * k;
+	}
+	return out;
+}
+
+static inline __attribute__((always_inline)) blend_v4 quad_dst_out(blend_v4 d, uint32_t src, blend_v4 c)
+{
+	blend_v4 ia = 65025 - (src >> 24) * c, out = { 0 };
+
+	for (int k = 0; k < 4; k++)
+		out |= div65025_4(channel(d, k) * ia) << 8 * k;
+	return out;
+}
+
+/* SRC at the coverages a (each pixel's in both its lanes): op_src of each pixel. */
+static inline __attribute__((always_inline)) blend_v4 quad_src(blend_v4 d, blend_v4 s, blend_v8 a)
+{
+	blend_v8 ia = 255 - a;
+
+	return div255_4(((blend_v8)s & 0xff) * a + ((blend_v8)d & 0xff) * ia,
+			((blend_v8)s >> 8) * a + ((blend_v8)d >> 8) * ia);
+}
+
+/* ADD at the coverages a: s' rounded as blend_cover (blend_mul4 is blend_mul), saturated. */
+static inline __attribute__((always_inline)) blend_v4 quad_add(blend_v4 d, blend_v4 s, blend_v8 a)
+{
+	return solid_add(d, blend_mul4(s, a));
+}
+
+/* The operator f on the n pixels of d whose coverage is not 0, one by one (inlined, known). */
+static inline __attribute__((always_inline)) void quad_each(uint32_t *d, blend_v4 cov, int32_t n,
+							     uint32_t src, op_fn *f)
+{
+	for (int32_t k = 0; k < n; k++) {
+		if (cov[k]) {
+			struct term t = term_make(src, cov[k]);
+
+			d[k] = f(d[k], &t);
+		}
+	}
+}
+
+/* op of src at coverages cov onto the four pixels d, those at coverage 0 left as they are. */
+static inline __attribute__((always_inline)) blend_v4 quad_op(blend_v4 d, uint32_t src, blend_v4 cov, enum raster_blend op)
+{
+	blend_v4 s = (blend_v4){0} + src, v, keep = cov == 0;
+	blend_v8 a = (blend_v8)(cov | cov << 16);
+
+	switch (op) {
+	case RASTER_BLEND_SRC:
+		v = quad_src(d, s, a);
+		break;
+	case RASTER_BLEND_ADD:
+		v = quad_add(d, s, a);
+		break;
+	case RASTER_BLEND_MULTIPLY:
+		v = quad_multiply(d, src, cov);
+		break;
+	case RASTER_BLEND_SCREEN:
+		v = quad_screen(d, src, cov);
+		break;
+	default:
+		v = quad_dst_out(d, src, cov);
+		break;
+	}
+	return (d & keep) | (v & ~keep);
+}
+
+/* Whether op takes quad_op's path: the operators but SRC_OVER, on four pixels. */
+static bool quad_vector(int32_t n, enum raster_blend op)
+{
+	return n == 4 && op != RASTER_BLEND_SRC_OVER && op < RASTER_BLEND_COUNT;
+}
+
+void blend_any_quad4(uint32_t *d, blend_v4 cov, int32_t n, uint32_t src, enum raster_blend op)
+{
+	blend_v4 v;
+
+	if (quad_vector(n, op)) {
+		memcpy(&v, d, sizeof(v));
+		v = quad_op(v, src, cov, op);
+		memcpy(d, &v, sizeof(v));
+		return;
+	}
+	switch (op) {
+	case RASTER_BLEND_SRC:
+		quad_each(d, cov, n, src, op_src);
+		break;
+	case RASTER_BLEND_ADD:
+		quad_each(d, cov, n, src, op_add);
+		break;
+	case RASTER_BLEND_MULTIPLY:
+		quad_each(d, cov, n, src, op_multiply);
+		break;
+	case RASTER_BLEND_SCREEN:
+		quad_each(d, cov, n, src, op_screen);
+		break;
+	case RASTER_BLEND_DST_OUT:
+		quad_each(d, cov, n, src, op_dst_out);
+		break;
+	default:
+		quad_each(d, cov, n, src, op_src_over);
+		break;
+	}
+}
+
+#if defined(__x86_64__) || defined(__i386__)
+/* blend_any_quad4's quad_op built for AVX2, whose 32-bit products are one instruction each. */
+__attribute__((target("avx2"))) static void quad_avx2(uint32_t *d, blend_v4 cov, uint32_t src,
+						      enum raster_blend op)
+{
+	blend_v4 v;
+
+	memcpy(&v, d, sizeof(v));
+	v = quad_op(v, src, cov, op);
+	memcpy(d, &v, sizeof(v));
+}
+
+void blend_any_quad(uint32_t *d, blend_v4 cov, int32_t n, uint32_t src, enum raster_blend op)
+{
+	if (quad_vector(n, op) && __builtin_cpu_supports("avx2"))
+		quad_avx2(d, cov, src, op);
+	else
+		blend_any_quad4(d, cov, n, src, op);
+}
+#else
+void blend_any_quad(uint32_t *d, blend_v4 cov, int32_t n, uint32_t src, enum raster_blend op)
+{
+	blend_any_quad4(d, cov, n, src, op);
+}
+#endif
 
 uint32_t blend_any(uint32_t d, uint32_t src, uint32_t cov, enum raster_blend op)
 {

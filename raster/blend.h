@@ -123,6 +123,29 @@ static inline blend_v4 blend_mul4(blend_v4 x, blend_v8 a)
 	return (blend_v4)(blend_mulhi8(rb, k) | blend_mulhi8(ag, k) << 8);
 }
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+
+/* Eight pixels as one AVX2 vector, and as its sixteen 16-bit lanes. */
+typedef uint32_t blend_w8 __attribute__((vector_size(32)));
+typedef uint16_t blend_w16 __attribute__((vector_size(32)));
+
+/*
+ * blend_mul4 of eight pixels, for functions built for AVX2 (behind a
+ * check that the CPU has it): the same arithmetic, bit for bit.
+ */
+__attribute__((target("avx2"))) static inline blend_w8 blend_mul8(blend_w8 x, blend_w16 a)
+{
+	const __m256i k = (__m256i)((blend_w16){ 0 } + 257);
+	__m256i rb = (__m256i)(((blend_w16)x & 0xff) * a + 0x80);
+	__m256i ag = (__m256i)(((blend_w16)x >> 8) * a + 0x80);
+
+	rb = _mm256_mulhi_epu16(rb, k);
+	ag = _mm256_slli_epi16(_mm256_mulhi_epu16(ag, k), 8);
+	return (blend_w8)_mm256_or_si256(rb, ag);
+}
+#endif
+
 /*
  * SRC_OVER of a translucent src (alpha below 255) onto n pixels, four a
  * step; the last four are blended before the others are written and
@@ -206,6 +229,16 @@ static inline void blend_cover4(uint32_t *d, blend_v4 a, blend_v4 s)
  */
 uint32_t blend_any(uint32_t d, uint32_t src, uint32_t cov, enum raster_blend op);
 void blend_any_span(uint32_t *d, int32_t n, uint32_t src, uint32_t cov, enum raster_blend op);
+
+/*
+ * op of src at coverage cov[k] (0 .. 255) onto d[k] for the n <= 4 pixels
+ * at d: blend_any of each pixel whose coverage is not 0, the same pixels,
+ * four at a time in vector lanes (blend.c), in AVX2 where the CPU has it.
+ */
+void blend_any_quad(uint32_t *d, blend_v4 cov, int32_t n, uint32_t src, enum raster_blend op);
+
+/* blend_any_quad in SSE2 (or plain C) alone, as where the CPU lacks AVX2: the same pixels. */
+void blend_any_quad4(uint32_t *d, blend_v4 cov, int32_t n, uint32_t src, enum raster_blend op);
 
 /*
  * SRC of a colour s that already carries its coverage cov (s = s0 cov,
