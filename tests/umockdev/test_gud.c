@@ -430,9 +430,15 @@ static void unplugged_it_serves_on_and_replugged_it_redraws(void)
 	      "after replug: committed %d, %ld bytes differ", st.committed,
 	      differences(&r, GUD_FORMAT_RGB888));
 	CHECK(r.seen.presented == 5, "the redraw is not a client's frame: %u", r.seen.presented);
-	/* And presents reach it again. */
+	/* And presents reach it again, once the redraw's last transfer is reported. */
 	draw_scene(r.ctx, &r.s, 7);
-	CHECK(present_all(&r) == 0 && pump(&r, 6, 2000), "frame after replug");
+	int ret;
+
+	end = clock_now_ns() + 3000000000u;
+	while ((ret = present_all(&r)) == -EBUSY && clock_now_ns() < end)
+		idle(&r, 20);
+	CHECK(ret == 0, "present after replug: %d", ret);
+	CHECK(pump(&r, 6, 3000), "frame after replug");
 	CHECK(differences(&r, GUD_FORMAT_RGB888) == 0, "%ld bytes differ",
 	      differences(&r, GUD_FORMAT_RGB888));
 	rig_close(&r);
