@@ -15,6 +15,8 @@
 _Static_assert((int)RD_AA_ADAPTIVE == (int)PROTO_AA_ADAPTIVE, "aa modes");
 _Static_assert((int)RD_FILL_EVEN_ODD == (int)PROTO_FILL_EVEN_ODD, "fill rules");
 _Static_assert((int)RD_CAP_SQUARE == (int)PROTO_CAP_SQUARE, "caps");
+_Static_assert(RD_CAPS_I16 == PROTO_CAPS_I16, "caps");
+_Static_assert(sizeof(struct rd_point16) == sizeof(struct proto_point16), "point16");
 _Static_assert((int)RD_JOIN_BEVEL == (int)PROTO_JOIN_BEVEL, "joins");
 _Static_assert(sizeof(struct rd_dpoint) == sizeof(struct proto_point64), "double points");
 _Static_assert((int)RD_TRIANGLE_FAN == (int)PROTO_TOPO_FAN, "topologies");
@@ -285,6 +287,74 @@ int rd_segments(struct rd_conn *c, const struct rd_point *ends, uint32_t count)
 int rd_segments_d(struct rd_conn *c, const struct rd_dpoint *ends, uint32_t count)
 {
 	return queue_points(c, PROTO_SEGMENTS, 0, count, ends, 2 * (uint64_t)count, true);
+}
+
+/*
+ * A request of int16 points (PROTO_I16): the count (head, 4 bytes), nruns
+ * point counts when runs is not NULL, then npts points, sent as they are.
+ */
+static int queue16(struct rd_conn *c, uint16_t opcode, uint16_t flags, uint32_t count,
+		   const uint32_t *runs, const struct rd_point16 *pts, uint64_t npts)
+{
+	size_t rlen = runs ? (size_t)count * sizeof(*runs) : 0, vlen;
+	uint8_t *tail;
+
+	if (!(c->info.caps & RD_CAPS_I16))
+		return -EOPNOTSUPP;
+	if (npts && !pts)
+		return -EINVAL;
+	if (npts > PROTO_MAX_MESSAGE / sizeof(*pts) || rlen > PROTO_MAX_MESSAGE)
+		return -E2BIG;
+	vlen = (size_t)npts * sizeof(*pts);
+	if (sizeof(count) + rlen + vlen > PROTO_MAX_MESSAGE)
+		return -E2BIG;
+	if (!rlen)
+		return conn_queue(c, opcode, flags | PROTO_I16, &count, sizeof(count), pts, vlen);
+	tail = conn_scratch(c, rlen + vlen);
+	if (!tail)
+		return -ENOMEM;
+	memcpy(tail, runs, rlen);
+	if (vlen)
+		memcpy(tail + rlen, pts, vlen);
+	return conn_queue(c, opcode, flags | PROTO_I16, &count, sizeof(count), tail, rlen + vlen);
+}
+
+/* POLYGON(S) of int16 points: counts[i] points each, n of them. */
+static int queue_runs16(struct rd_conn *c, uint16_t opcode, const struct rd_point16 *pts,
+			const uint32_t *counts, uint32_t n)
+{
+	uint64_t npts = 0;
+
+	if (n && !counts)
+		return -EINVAL;
+	if (n > PROTO_MAX_MESSAGE / 4)
+		return -E2BIG;
+	for (uint32_t i = 0; i < n; i++)
+		npts += counts[i];
+	return queue16(c, opcode, 0, n, counts, pts, npts);
+}
+
+int rd_polyline16(struct rd_conn *c, const struct rd_point16 *pts, uint32_t count, bool closed)
+{
+	return queue16(c, PROTO_POLYLINE, closed ? PROTO_POLYLINE_CLOSED : 0, count, NULL, pts,
+		       count);
+}
+
+int rd_segments16(struct rd_conn *c, const struct rd_point16 *ends, uint32_t count)
+{
+	return queue16(c, PROTO_SEGMENTS, 0, count, NULL, ends, 2 * (uint64_t)count);
+}
+
+int rd_polygon16(struct rd_conn *c, const struct rd_point16 *pts, const uint32_t *counts,
+		 uint32_t ncontours)
+{
+	return queue_runs16(c, PROTO_POLYGON, pts, counts, ncontours);
+}
+
+int rd_polygons16(struct rd_conn *c, const struct rd_point16 *pts, const uint32_t *counts,
+		  uint32_t npolygons)
+{
+	return queue_runs16(c, PROTO_POLYGONS, pts, counts, npolygons);
 }
 
 int draw_queue_runs(struct rd_conn *c, uint16_t opcode, const void *head, size_t len,

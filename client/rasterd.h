@@ -60,6 +60,15 @@ struct rd_dpoint {
 	double x, y;
 };
 
+/*
+ * A point of whole pixels for the int16 drawing calls (rd_segments16() ...,
+ * RD_CAPS_I16): 4 bytes on the wire, drawn exactly as the same values sent
+ * as floats.
+ */
+struct rd_point16 {
+	int16_t x, y;
+};
+
 /* Pixel formats of the display. */
 enum rd_format {
 	RD_FORMAT_XRGB8888 = 1,
@@ -110,6 +119,7 @@ enum rd_refusal {
 #define RD_CAPS_PANEL		(1u << 7)	/* rd_subscribe, rd_blank, rd_set_brightness, their events */
 #define RD_CAPS_TEXT		(1u << 8)	/* fonts, rd_text, rd_text_measure */
 #define RD_CAPS_SERVER_INFO	(1u << 9)	/* rd_server_info */
+#define RD_CAPS_I16		(1u << 10)	/* rd_polyline16, rd_polygon16, rd_segments16, rd_polygons16 */
 
 /* What the vertices of a mesh carry beyond x and y (rd_mesh's attrs). */
 #define RD_VERTEX_COLOR	(1u << 0)	/* colour; without it the current colour */
@@ -405,6 +415,12 @@ RD_EXPORT int rd_reset_clip(struct rd_conn *conn);
  * at half the points (65535 in a polyline, fewer with polygon counts). The
  * float calls send float32 always. NaN and Inf go as float32 and are the
  * daemon's to refuse (RD_REFUSED_VALUE).
+ *
+ * The polyline and polygon calls also have an int16 twin, named with 16
+ * and taking struct rd_point16: whole pixels at 4 bytes a point, which the
+ * daemon draws without conversion and exactly as the float call would draw
+ * the same values (x11perf's points). They need RD_CAPS_I16: -EOPNOTSUPP
+ * from a daemon without it, nothing queued.
  */
 
 /* Replace every pixel inside the clip by argb (no blending). */
@@ -419,6 +435,8 @@ RD_EXPORT int rd_polyline(struct rd_conn *conn, const struct rd_point *pts,
 			  uint32_t count, bool closed);
 RD_EXPORT int rd_polyline_d(struct rd_conn *conn, const struct rd_dpoint *pts, uint32_t count,
 			    bool closed);
+RD_EXPORT int rd_polyline16(struct rd_conn *conn, const struct rd_point16 *pts, uint32_t count,
+			    bool closed);
 
 /*
  * A filled polygon of ncontours contours: counts[i] points each, taken one
@@ -428,6 +446,8 @@ RD_EXPORT int rd_polyline_d(struct rd_conn *conn, const struct rd_dpoint *pts, u
 RD_EXPORT int rd_polygon(struct rd_conn *conn, const struct rd_point *pts,
 			 const uint32_t *counts, uint32_t ncontours);
 RD_EXPORT int rd_polygon_d(struct rd_conn *conn, const struct rd_dpoint *pts,
+			   const uint32_t *counts, uint32_t ncontours);
+RD_EXPORT int rd_polygon16(struct rd_conn *conn, const struct rd_point16 *pts,
 			   const uint32_t *counts, uint32_t ncontours);
 
 /*
@@ -441,6 +461,7 @@ RD_EXPORT int rd_polygon_d(struct rd_conn *conn, const struct rd_dpoint *pts,
 RD_EXPORT int rd_segments(struct rd_conn *conn, const struct rd_point *ends,
 			  uint32_t count);
 RD_EXPORT int rd_segments_d(struct rd_conn *conn, const struct rd_dpoint *ends, uint32_t count);
+RD_EXPORT int rd_segments16(struct rd_conn *conn, const struct rd_point16 *ends, uint32_t count);
 
 /*
  * npolygons polygons of one contour each, counts[i] points each, taken one
@@ -450,6 +471,8 @@ RD_EXPORT int rd_segments_d(struct rd_conn *conn, const struct rd_dpoint *ends, 
 RD_EXPORT int rd_polygons(struct rd_conn *conn, const struct rd_point *pts,
 			  const uint32_t *counts, uint32_t npolygons);
 RD_EXPORT int rd_polygons_d(struct rd_conn *conn, const struct rd_dpoint *pts,
+			    const uint32_t *counts, uint32_t npolygons);
+RD_EXPORT int rd_polygons16(struct rd_conn *conn, const struct rd_point16 *pts,
 			    const uint32_t *counts, uint32_t npolygons);
 
 /*

@@ -437,7 +437,8 @@ static void fill_profile(struct profile *pf, const struct proto_request *req)
 {
 	const struct proto_points *p = req->u.polygon.pts;
 	const uint32_t *counts = req->u.polygon.counts;
-	bool each = req->opcode == PROTO_POLYGONS, f64 = proto_request_f64(req);
+	bool each = req->opcode == PROTO_POLYGONS;
+	enum proto_coords enc = proto_request_coords(req);
 	double all[4] = NO_BOX;
 
 	pf->overlap = !each && pf->edge_row == 0 && pf->edge_weight == 1;
@@ -445,10 +446,10 @@ static void fill_profile(struct profile *pf, const struct proto_request *req)
 		double box[4] = NO_BOX;
 
 		for (uint32_t j = 0; j < counts[i]; j++) {
-			struct proto_point64 a = proto_points_get(p, f64, k + j);
+			struct proto_point64 a = proto_points_get(p, enc, k + j);
 
 			add_edge(pf, rpt(a),
-				 rpt(proto_points_get(p, f64,
+				 rpt(proto_points_get(p, enc,
 						      k + (j + 1 == counts[i] ? 0 : j + 1))));
 			grow_box(each ? box : all, a);
 		}
@@ -535,15 +536,16 @@ static double hairline_bound(const struct pen *pen, struct proto_point64 a,
 static bool hairlines_cheap(const struct proto_request *req, const struct pen *pen,
 			    struct raster_rect clip)
 {
-	bool f64 = proto_request_f64(req), seg = req->opcode == PROTO_SEGMENTS;
+	enum proto_coords enc = proto_request_coords(req);
+	bool seg = req->opcode == PROTO_SEGMENTS;
 	const struct proto_points *p = seg ? req->u.segments.pts : req->u.polyline.pts;
 	uint32_t n = seg ? 2 * req->u.segments.count : req->u.polyline.count;
 	bool closed = !seg && (req->flags & PROTO_POLYLINE_CLOSED) && n > 2;
 	double w = (double)clip.x1 - clip.x0, sum = 0;
 
 	for (uint32_t i = 1; i < n + closed && sum <= BAND_BUDGET; i += seg ? 2 : 1)
-		sum += hairline_bound(pen, proto_points_get(p, f64, i - 1),
-				      proto_points_get(p, f64, i == n ? 0 : i), w);
+		sum += hairline_bound(pen, proto_points_get(p, enc, i - 1),
+				      proto_points_get(p, enc, i == n ? 0 : i), w);
 	return sum <= BAND_BUDGET;
 }
 
@@ -628,16 +630,16 @@ static void polyline_profile(struct profile *pf, const struct pen *pen,
 			     const struct proto_request *req)
 {
 	const struct proto_points *pts = req->u.polyline.pts;
-	bool f64 = proto_request_f64(req);
+	enum proto_coords enc = proto_request_coords(req);
 	uint32_t n = req->u.polyline.count;
 	bool closed = (req->flags & PROTO_POLYLINE_CLOSED) && n > 2;
 	double box[4] = NO_BOX, dx = 0, dy = 0, fx = 0, fy = 0;
-	struct proto_point64 first = n ? proto_points_get(pts, f64, 0) : (struct proto_point64){0};
+	struct proto_point64 first = n ? proto_points_get(pts, enc, 0) : (struct proto_point64){0};
 	struct proto_point64 a = first;
 
 	/* as the stroker does, repeated points count once: a join is between distinct neighbours */
 	for (uint32_t i = 1; i < n + closed; i++) {
-		struct proto_point64 b = proto_points_get(pts, f64, i == n ? 0 : i);
+		struct proto_point64 b = proto_points_get(pts, enc, i == n ? 0 : i);
 
 		if (b.x == a.x && b.y == a.y)
 			continue;
@@ -676,11 +678,11 @@ static void segments_profile(struct profile *pf, const struct pen *pen,
 			     const struct proto_request *req)
 {
 	const struct proto_points *l = req->u.segments.pts;
-	bool f64 = proto_request_f64(req);
+	enum proto_coords enc = proto_request_coords(req);
 
 	for (uint32_t i = 0; i < req->u.segments.count; i++) {
-		struct proto_point64 a = proto_points_get(l, f64, 2 * (size_t)i);
-		struct proto_point64 b = proto_points_get(l, f64, 2 * (size_t)i + 1);
+		struct proto_point64 a = proto_points_get(l, enc, 2 * (size_t)i);
+		struct proto_point64 b = proto_points_get(l, enc, 2 * (size_t)i + 1);
 
 		if (pen->hairline) {
 			hairline_profile(pf, pen, a, b);
@@ -1341,7 +1343,7 @@ static bool stripe_worth(const struct proto_request *req, const struct raster_st
 	if (req->opcode == PROTO_POLYLINE || req->opcode == PROTO_SEGMENTS)
 		pad += raster_style_reach(st);
 	for (size_t i = 0; i < n; i++)
-		grow_box(box, proto_points_get(p, proto_request_f64(req), i));
+		grow_box(box, proto_points_get(p, proto_request_coords(req), i));
 	if (req->opcode == PROTO_MESH) {
 		for (uint32_t i = 0; i < req->u.mesh.m.nvertices; i++) {
 			struct proto_vertex64 v = proto_vertex_get(req, i);
@@ -1451,7 +1453,7 @@ static int edge_pairs(const struct proto_request *req, uint32_t c0, uint32_t c1,
 {
 	const struct proto_points *p = req->u.polygon.pts;
 	const uint32_t *counts = req->u.polygon.counts;
-	bool f64 = proto_request_f64(req);
+	enum proto_coords enc = proto_request_coords(req);
 	double *lo = malloc(2 * (n ? n : 1) * sizeof(double)), *hi = lo + n, sum = 0;
 	size_t e = 0;
 
@@ -1459,8 +1461,8 @@ static int edge_pairs(const struct proto_request *req, uint32_t c0, uint32_t c1,
 		return -ENOMEM;
 	for (uint32_t i = c0; i < c1; k += counts[i++]) {
 		for (uint32_t j = 0; j < counts[i]; j++, e++) {
-			double a = proto_points_get(p, f64, k + j).y;
-			double b = proto_points_get(p, f64, k + (j + 1 == counts[i] ? 0 : j + 1)).y;
+			double a = proto_points_get(p, enc, k + j).y;
+			double b = proto_points_get(p, enc, k + (j + 1 == counts[i] ? 0 : j + 1)).y;
 
 			lo[e] = min_d(a, b), hi[e] = max_d(a, b);
 		}

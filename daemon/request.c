@@ -163,6 +163,7 @@ static void scratch_release(const struct request_env *env)
 struct draw_call {
 	const struct proto_request *req;
 	const struct raster_point *p; /* its points, converted */
+	const struct raster_point16 *p16; /* SEGMENTS' int16 ends, in place of p */
 	const struct raster_style *style;
 	const struct raster_sampler *sampler;	    /* IMAGE */
 	const struct raster_mesh *mesh;		    /* MESH */
@@ -203,6 +204,8 @@ static int call_stripe(void *arg, unsigned i, struct raster_ctx *ctx, struct ras
 	case PROTO_POLYGONS:
 		return fill_each(d, i, ctx, s);
 	case PROTO_SEGMENTS:
+		if (d->p16)
+			return raster_draw_lines16(ctx, s, d->p16, req->u.segments.count, d->style);
 		return raster_draw_lines(ctx, s, d->p, req->u.segments.count, d->style);
 	case PROTO_MESH:
 		return raster_draw_mesh(ctx, s, d->mesh, d->style, d->depth, d->test);
@@ -246,10 +249,10 @@ static struct raster_point *convert_points(const struct request_env *env,
 					   const struct proto_points *p, size_t n)
 {
 	struct raster_point *out = raster_ctx_points(env->raster, n);
-	bool f64 = proto_request_f64(req);
+	enum proto_coords enc = proto_request_coords(req);
 
 	for (size_t i = 0; out && i < n; i++) {
-		struct proto_point64 q = proto_points_get(p, f64, i);
+		struct proto_point64 q = proto_points_get(p, enc, i);
 
 		out[i] = (struct raster_point){q.x, q.y};
 	}
@@ -268,7 +271,7 @@ static void do_hello(const struct request_env *env, struct client *c, const stru
 		.caps = PROTO_CAPS_LAYERS | PROTO_CAPS_SNAPSHOT | PROTO_CAPS_MESH |
 			PROTO_CAPS_TESSELLATE | PROTO_CAPS_TEXTURE | PROTO_CAPS_BLEND |
 			PROTO_CAPS_BUFFERS | PROTO_CAPS_PANEL | (env->text ? PROTO_CAPS_TEXT : 0) |
-			PROTO_CAPS_SERVER_INFO,
+			PROTO_CAPS_SERVER_INFO | PROTO_CAPS_I16,
 		.max_message = PROTO_MAX_MESSAGE,
 		.max_points = PROTO_MAX_POINTS,
 		.max_contours = PROTO_MAX_CONTOURS,
@@ -407,15 +410,48 @@ static void batch_damage_add(struct client *c, struct batch_damage *d, double x0
 	*d = (struct batch_damage){ux0, uy0, ux1, uy1, d->area + area};
 }
 
+/*
+ * SEGMENTS of int16 ends, drawn from the message (raster_draw_lines16: no
+ * conversion), damaged in integers: the box of whole pixels widened by the
+ * pen's reach, as the float path's.
+ */
+static void do_segments16(const struct request_env *env, struct client *c,
+			  const struct proto_request *req)
+{
+	uint32_t n = req->u.segments.count;
+	const struct raster_point16 *p = (const struct raster_point16 *)req->u.segments.pts;
+	double pad = raster_style_reach(&c->style);
+	struct batch_damage d = batch_damage_none;
+	int err = draw_call(env, c,
+			    &(struct draw_call){.req = req, .p16 = p, .style = &c->style});
+
+	if (err < 0)
+		/* what was drawn before the failure is damaged below */
+		fail_raster(c, PROTO_SEGMENTS, err);
+	for (uint32_t i = 0; i < n; i++, p += 2) {
+		bool sx = p[0].x < p[1].x, sy = p[0].y < p[1].y;
+		int x0 = sx ? p[0].x : p[1].x, x1 = sx ? p[1].x : p[0].x;
+		int y0 = sy ? p[0].y : p[1].y, y1 = sy ? p[1].y : p[0].y;
+
+		batch_damage_add(c, &d, x0 - pad, y0 - pad, x1 + pad, y1 + pad);
+	}
+	batch_damage_flush(c, &d);
+}
+
 static void do_segments(const struct request_env *env, struct client *c,
 			const struct proto_request *req)
 {
 	uint32_t n = req->u.segments.count;
-	struct raster_point *p = convert_points(env, req, req->u.segments.pts, 2 * (size_t)n);
+	struct raster_point *p;
 	double pad = raster_style_reach(&c->style);
 	struct batch_damage d = batch_damage_none;
 	int err;
 
+	if (proto_request_coords(req) == PROTO_COORDS_I16) {
+		do_segments16(env, c, req);
+		return;
+	}
+	p = convert_points(env, req, req->u.segments.pts, 2 * (size_t)n);
 	if (!p) {
 		fail_points(env, c, PROTO_SEGMENTS, 2 * (size_t)n);
 		return;

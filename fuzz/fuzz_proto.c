@@ -24,17 +24,29 @@ static bool finite_point(struct proto_point64 p)
 	return isfinite(p.x) && isfinite(p.y);
 }
 
-/* n points of r, in its encoding, inside the message and finite. */
+/*
+ * n points of r, in its encoding, inside the message and finite; int16
+ * ones only on the requests that take them, within int16's range.
+ */
 static void check_points(const struct proto_request *r, const struct proto_points *p, uint32_t n,
 			 const uint8_t *msg, size_t len)
 {
-	bool f64 = proto_request_f64(r);
-	size_t size = f64 ? sizeof(struct proto_point64) : sizeof(struct proto_point);
+	enum proto_coords enc = proto_request_coords(r);
+	size_t size = enc == PROTO_COORDS_F64	? sizeof(struct proto_point64)
+		      : enc == PROTO_COORDS_I16 ? sizeof(struct proto_point16)
+						: sizeof(struct proto_point);
 
 	FUZZ_ASSERT(n <= PROTO_MAX_POINTS);
 	FUZZ_ASSERT(inside(p, (size_t)n * size, msg, len));
-	for (uint32_t i = 0; i < n; i++)
-		FUZZ_ASSERT(finite_point(proto_points_get(p, f64, i)));
+	FUZZ_ASSERT(enc != PROTO_COORDS_I16 ||
+		    (r->opcode != PROTO_TESSELLATE && !(r->flags & PROTO_F64)));
+	for (uint32_t i = 0; i < n; i++) {
+		struct proto_point64 q = proto_points_get(p, enc, i);
+
+		FUZZ_ASSERT(finite_point(q));
+		FUZZ_ASSERT(enc != PROTO_COORDS_I16 ||
+			    (fabs(q.x) <= 32768 && fabs(q.y) <= 32768 && q.x == (int16_t)q.x));
+	}
 }
 
 static void check_polygon(const struct proto_request *r, const uint8_t *msg, size_t len)

@@ -52,6 +52,7 @@ struct request_rule {
 };
 
 #define F64 PROTO_F64
+#define I16 PROTO_I16
 
 static const struct request_rule request_rules[PROTO_REQUEST_END] = {
 	[PROTO_HELLO] = {sizeof(struct proto_hello), 0, false, 0},
@@ -63,17 +64,18 @@ static const struct request_rule request_rules[PROTO_REQUEST_END] = {
 	[PROTO_CLEAR] = {sizeof(struct proto_clear), 0, false, 0},
 	[PROTO_LINE] = {sizeof(struct proto_line), sizeof(struct proto_line64), false, F64},
 	[PROTO_POLYLINE] = {sizeof(struct proto_polyline), sizeof(struct proto_polyline), true,
-			    PROTO_POLYLINE_CLOSED | F64},
-	[PROTO_POLYGON] = {sizeof(struct proto_polygon), sizeof(struct proto_polygon), true, F64},
+			    PROTO_POLYLINE_CLOSED | F64 | I16},
+	[PROTO_POLYGON] = {sizeof(struct proto_polygon), sizeof(struct proto_polygon), true,
+			   F64 | I16},
 	[PROTO_RECT] = {sizeof(struct proto_rect), sizeof(struct proto_rect64), false, F64},
 	[PROTO_SET_LAYER] = {sizeof(struct proto_set_layer), 0, false, 0},
 	[PROTO_PRESENT] = {0, 0, false, 0},
 	[PROTO_SYNC] = {sizeof(struct proto_sync), 0, false, 0},
 	[PROTO_SNAPSHOT] = {sizeof(struct proto_snapshot), 0, false, 0},
 	[PROTO_SEGMENTS] = {sizeof(struct proto_segments), sizeof(struct proto_segments), true,
-			    F64},
+			    F64 | I16},
 	[PROTO_POLYGONS] = {sizeof(struct proto_polygons), sizeof(struct proto_polygons), true,
-			    F64},
+			    F64 | I16},
 	[PROTO_MESH] = {sizeof(struct proto_mesh), sizeof(struct proto_mesh), true, F64},
 	[PROTO_SET_DEPTH] = {sizeof(struct proto_set_depth), 0, false, 0},
 	[PROTO_CLEAR_DEPTH] = {sizeof(struct proto_clear_depth), 0, false, 0},
@@ -129,13 +131,18 @@ static bool finite_point(struct proto_point64 p)
 	return isfinite(p.x) && isfinite(p.y);
 }
 
-/* n points in the request's encoding (float32 widens to double exactly, NaN and Inf too). */
+/*
+ * n points in the request's encoding (float32 widens to double exactly, NaN
+ * and Inf too); int16 ones are all finite.
+ */
 static bool finite_points(const struct proto_request *r, const struct proto_points *p, size_t n)
 {
-	bool f64 = proto_request_f64(r);
+	enum proto_coords enc = proto_request_coords(r);
 
+	if (enc == PROTO_COORDS_I16)
+		return true;
 	for (size_t i = 0; i < n; i++)
-		if (!finite_point(proto_points_get(p, f64, i)))
+		if (!finite_point(proto_points_get(p, enc, i)))
 			return false;
 	return true;
 }
@@ -143,7 +150,13 @@ static bool finite_points(const struct proto_request *r, const struct proto_poin
 /* Bytes of one point in the request's encoding. */
 static uint64_t point_size(const struct proto_request *r)
 {
-	return proto_request_f64(r) ? sizeof(struct proto_point64) : sizeof(struct proto_point);
+	static const uint8_t size[] = {
+		[PROTO_COORDS_F32] = sizeof(struct proto_point),
+		[PROTO_COORDS_F64] = sizeof(struct proto_point64),
+		[PROTO_COORDS_I16] = sizeof(struct proto_point16),
+	};
+
+	return size[proto_request_coords(r)];
 }
 
 /* A rectangle size that keeps x + w within 64-bit signed arithmetic's ease. */
@@ -916,6 +929,8 @@ enum proto_error proto_decode_request(const void *msg, size_t len,
 	rule = &request_rules[h.opcode];
 	if (h.flags & ~rule->flags)
 		return fail(why, PROTO_ERR_BAD_VALUE, "undefined flag bits");
+	if ((h.flags & (F64 | I16)) == (F64 | I16))
+		return fail(why, PROTO_ERR_BAD_VALUE, "points both float64 and int16");
 	payload = h.flags & PROTO_F64 ? rule->payload64 : rule->payload;
 	if (rule->variable ? len < HDR + payload : len != HDR + payload)
 		return fail(why, PROTO_ERR_BAD_SIZE, "size does not match the opcode");

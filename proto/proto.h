@@ -198,10 +198,26 @@ enum proto_texel_format {
  */
 #define PROTO_F64 (1u << 15)
 
+/*
+ * Header flag of POLYLINE, POLYGON, SEGMENTS and POLYGONS (a daemon whose
+ * WELCOME has PROTO_CAPS_I16): every point is struct proto_point16, two
+ * signed 16-bit integers, whole pixels drawn exactly as the same values
+ * sent as floats would be (x11perf's points, no conversion, nothing to
+ * check: every value is finite). Counts stay u32; 4 bytes a point keep the
+ * message 4-byte aligned. With PROTO_F64 too: PROTO_ERR_BAD_VALUE.
+ */
+#define PROTO_I16 (1u << 14)
+
 struct proto_point {
 	float x, y;
 };
 _Static_assert(sizeof(struct proto_point) == 8, "point layout");
+
+/* A point with PROTO_I16. */
+struct proto_point16 {
+	int16_t x, y;
+};
+_Static_assert(sizeof(struct proto_point16) == 4, "point16 layout");
 
 /* A point with PROTO_F64; also how a decoded request hands out every point. */
 struct proto_point64 {
@@ -761,6 +777,7 @@ struct proto_welcome {
 #define PROTO_CAPS_PANEL	(1u << 7)	/* SUBSCRIBE, BLANK, SET_BRIGHTNESS, INPUT, POWER */
 #define PROTO_CAPS_TEXT		(1u << 8)	/* the font and text requests, TEXT_EXTENTS */
 #define PROTO_CAPS_SERVER_INFO	(1u << 9)	/* SERVER_INFO, SERVER_INFO_DATA */
+#define PROTO_CAPS_I16		(1u << 10)	/* PROTO_I16 points */
 
 /* Followed by len bytes of UTF-8 text (no NUL), padded to 4. */
 struct proto_error_event {
@@ -888,7 +905,7 @@ struct proto_server_info_data {
 _Static_assert(sizeof(struct proto_server_info_data) == 16, "server info layout");
 
 /*
- * Points left in a message, float32 or float64: an incomplete type, so that
+ * Points left in a message, float32, float64 or int16: an incomplete type, so that
  * they are read only through proto_points_get() and never as an array of
  * one encoding.
  */
@@ -998,20 +1015,37 @@ static inline bool proto_request_f64(const struct proto_request *req)
 }
 
 /*
- * Point i of pts, struct proto_point64 when f64 (proto_request_f64()) and
- * struct proto_point when not, as doubles. Read bytewise: pts needs no
- * alignment beyond the message's 4 bytes.
+ * How a decoded request's points are encoded. proto_points_get() takes it
+ * or, for requests that cannot carry PROTO_I16, proto_request_f64()'s bool.
  */
-static inline struct proto_point64 proto_points_get(const struct proto_points *pts, bool f64,
-						    size_t i)
+enum proto_coords { PROTO_COORDS_F32, PROTO_COORDS_F64, PROTO_COORDS_I16 };
+
+static inline enum proto_coords proto_request_coords(const struct proto_request *req)
+{
+	return req->flags & PROTO_I16 ? PROTO_COORDS_I16
+	       : req->flags & PROTO_F64 ? PROTO_COORDS_F64
+					: PROTO_COORDS_F32;
+}
+
+/*
+ * Point i of pts in encoding enc (proto_request_coords()), as doubles.
+ * Read bytewise: pts needs no alignment beyond the message's 4 bytes.
+ */
+static inline struct proto_point64 proto_points_get(const struct proto_points *pts,
+						    enum proto_coords enc, size_t i)
 {
 	const uint8_t *b = (const uint8_t *)pts;
 	struct proto_point64 d;
 	struct proto_point f;
+	struct proto_point16 k;
 
-	if (f64) {
+	if (enc == PROTO_COORDS_F64) {
 		memcpy(&d, b + i * sizeof(d), sizeof(d));
 		return d;
+	}
+	if (enc == PROTO_COORDS_I16) {
+		memcpy(&k, b + i * sizeof(k), sizeof(k));
+		return (struct proto_point64){k.x, k.y};
 	}
 	memcpy(&f, b + i * sizeof(f), sizeof(f));
 	return (struct proto_point64){f.x, f.y};

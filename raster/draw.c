@@ -185,6 +185,23 @@ int raster_draw_lines(struct raster_ctx *ctx, struct raster_surface *s,
 	return through(ctx, s, lines_pass, &a, style, bbox_rect(s, b, line_pad(style)));
 }
 
+int raster_draw_lines16(struct raster_ctx *ctx, struct raster_surface *s,
+			const struct raster_point16 *ends, size_t count,
+			const struct raster_style *style)
+{
+	const struct raster_point *p;
+	int err;
+
+	if (!s)
+		return -EINVAL;
+	if (!s->target)
+		return line_draw_many16(ctx, s, ends, count, style);
+	if (count && !ends)
+		return -EINVAL;
+	p = line_widen16(ctx, ends, count, &err);
+	return p ? raster_draw_lines(ctx, s, p, count, style) : err;
+}
+
 struct stroke_args {
 	const struct raster_point *pts;
 	uint32_t count;

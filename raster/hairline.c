@@ -408,11 +408,13 @@ static int64_t snap64(double x)
 	return f + (frac >= 0.5) - (frac < -0.5);
 }
 
-static void aliased64(const struct target *t, struct raster_point a, struct raster_point b)
+/*
+ * The line between snapped ends (1/256 px, relative to the clip's corner),
+ * each within 2^28 of it: inlined into the float and the integer entries.
+ */
+static inline __attribute__((always_inline)) void
+aliased_snapped(const struct target *t, int64_t x0, int64_t y0, int64_t x1, int64_t y1)
 {
-	int64_t ox = 256 * (int64_t)t->c.x0, oy = 256 * (int64_t)t->c.y0;
-	int64_t x0 = snap64(a.x) - ox, y0 = snap64(a.y) - oy;
-	int64_t x1 = snap64(b.x) - ox, y1 = snap64(b.y) - oy;
 	bool xmajor = abs64(x1 - x0) >= abs64(y1 - y0);
 	const struct frame *f = &t->frame[xmajor];
 	struct seg64 l;
@@ -431,6 +433,13 @@ static void aliased64(const struct target *t, struct raster_point a, struct rast
 		draw_inside64(f, &l);
 	else if (!outside64(f, &l))
 		draw64(f, &l);
+}
+
+static void aliased64(const struct target *t, struct raster_point a, struct raster_point b)
+{
+	int64_t ox = 256 * (int64_t)t->c.x0, oy = 256 * (int64_t)t->c.y0;
+
+	aliased_snapped(t, snap64(a.x) - ox, snap64(a.y) - oy, snap64(b.x) - ox, snap64(b.y) - oy);
 }
 
 static struct bigint snap_wide(double x, int32_t origin)
@@ -495,4 +504,20 @@ void hairline_draw_lines(struct raster_surface *s, const struct raster_point *en
 		return;
 	for (size_t i = 0; i < count; i++)
 		aliased(&t, ends[2 * i], ends[2 * i + 1]);
+}
+
+void hairline_draw_lines16(struct raster_surface *s, const struct raster_point16 *ends,
+			   size_t count, uint32_t argb, enum raster_blend op)
+{
+	struct target t;
+
+	if (!target_make(s, argb, op, &t))
+		return;
+	/* whole pixels snap to 256 times themselves: no rounding, no range to test */
+	for (size_t i = 0; i < count; i++) {
+		struct raster_point16 a = ends[2 * i], b = ends[2 * i + 1];
+
+		aliased_snapped(&t, 256 * ((int64_t)a.x - t.c.x0), 256 * ((int64_t)a.y - t.c.y0),
+				256 * ((int64_t)b.x - t.c.x0), 256 * ((int64_t)b.y - t.c.y0));
+	}
 }

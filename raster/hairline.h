@@ -20,4 +20,8 @@ void hairline_draw(struct raster_surface *s, struct raster_point a, struct raste
 void hairline_draw_lines(struct raster_surface *s, const struct raster_point *ends, size_t count,
 			 uint32_t argb, enum raster_blend op);
 
+/* The same of integer ends: exactly the lines of those values as doubles. */
+void hairline_draw_lines16(struct raster_surface *s, const struct raster_point16 *ends,
+			   size_t count, uint32_t argb, enum raster_blend op);
+
 #endif

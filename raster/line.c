@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * raster_draw_line and raster_draw_lines: every input checked once, then
+ * raster_draw_line, raster_draw_lines and raster_draw_lines16: every input checked once, then
  * each line handed to the path its width and style->aa ask for: the aliased
  * hairline (hairline.c), the antialiased one (line_aa.c) or the stroker
  * (stroke.c).
@@ -8,7 +8,9 @@
 #include <errno.h>
 #include <math.h>
 #include <stddef.h>
+#include <stdint.h>
 
+#include "ctx.h"
 #include "hairline.h"
 #include "line.h"
 #include "line_aa.h"
@@ -71,4 +73,43 @@ int line_draw_many(struct raster_ctx *ctx, struct raster_surface *s,
 	}
 	hairline_draw_lines(s, ends, count, style->color, style->blend);
 	return 0;
+}
+
+struct raster_point *line_widen16(struct raster_ctx *ctx, const struct raster_point16 *ends,
+				  size_t count, int *err)
+{
+	struct raster_point *p;
+
+	*err = -EINVAL;
+	if (!ctx)
+		return NULL;
+	*err = -E2BIG;
+	if (count > SIZE_MAX / (2 * sizeof(*p)))
+		return NULL;
+	*err = raster_buf_reserve(&ctx->ends16, 2 * count * sizeof(*p) + 1);
+	if (*err)
+		return NULL;
+	p = ctx->ends16.data;
+	for (size_t i = 0; i < 2 * count; i++)
+		p[i] = (struct raster_point){ends[i].x, ends[i].y};
+	return p;
+}
+
+int line_draw_many16(struct raster_ctx *ctx, struct raster_surface *s,
+		     const struct raster_point16 *ends, size_t count,
+		     const struct raster_style *style)
+{
+	int ret = check_call(s, style);
+	const struct raster_point *p;
+
+	if (ret)
+		return ret;
+	if (count && !ends)
+		return -EINVAL;
+	if (style->line_width <= 1 && style->aa == RASTER_AA_NONE) {
+		hairline_draw_lines16(s, ends, count, style->color, style->blend);
+		return 0;
+	}
+	p = line_widen16(ctx, ends, count, &ret);
+	return p ? line_draw_many(ctx, s, p, count, style) : ret;
 }

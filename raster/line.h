@@ -16,4 +16,16 @@ int line_draw(struct raster_ctx *ctx, struct raster_surface *s, struct raster_po
 int line_draw_many(struct raster_ctx *ctx, struct raster_surface *s,
 		   const struct raster_point *ends, size_t count, const struct raster_style *style);
 
+/* raster_draw_lines16 on s's pixels alone, checked as raster.h says. */
+int line_draw_many16(struct raster_ctx *ctx, struct raster_surface *s,
+		     const struct raster_point16 *ends, size_t count,
+		     const struct raster_style *style);
+
+/*
+ * 2 count ends as doubles in ctx's scratch, or NULL with *err -EINVAL (no
+ * ctx), -ENOMEM or -E2BIG.
+ */
+struct raster_point *line_widen16(struct raster_ctx *ctx, const struct raster_point16 *ends,
+				  size_t count, int *err);
+
 #endif

@@ -3,8 +3,9 @@
  * rasterload: the rasterd side of the end-to-end bench, a client that loads
  * a running daemon through librasterd.
  *
- *   rasterload [--socket PATH] throughput TEST X11PERF_RATE [SECONDS]
+ *   rasterload [--socket PATH] throughput TEST X11PERF_RATE [SECONDS] [float]
  *	Draw TEST's objects (see objects.h) for about SECONDS (default 2),
+ *	as int16 points (as floats with "float" or a daemon without RD_CAPS_I16),
  *	best of 3 runs after calibration, each run ended by a round trip so
  *	all of it was drawn; print objects per second beside x11perf's rate.
  *   rasterload [--socket PATH] latency [FRAMES]
@@ -107,15 +108,16 @@ static int cmd_throughput(struct rd_conn *c, int argc, char **argv)
 
 	if (!o)
 		return -EINVAL;
+	o->int16 = (argc < 4 || strcmp(argv[3], "float")) && (rd_info(c)->caps & RD_CAPS_I16);
 	err = throughput(c, o, seconds, &rate);
 	if (!err && o->target > 0)
-		printf("e2e test=%s x11perf_per_s=%.0f rasterd_per_s=%.0f ratio=%.2f target=%g "
-		       "pass=%s\n",
-		       o->name, x11, rate, x11 > 0 ? rate / x11 : 0, o->target,
+		printf("e2e test=%s points=%s x11perf_per_s=%.0f rasterd_per_s=%.0f ratio=%.2f "
+		       "target=%g pass=%s\n",
+		       o->name, o->int16 ? "int16" : "float", x11, rate, x11 > 0 ? rate / x11 : 0, o->target,
 		       x11 > 0 && rate >= o->target * x11 ? "yes" : "no");
 	else if (!err)
-		printf("e2e test=%s x11perf_per_s=%.0f rasterd_per_s=%.0f ratio=%.2f\n", o->name,
-		       x11, rate, x11 > 0 ? rate / x11 : 0);
+		printf("e2e test=%s points=%s x11perf_per_s=%.0f rasterd_per_s=%.0f ratio=%.2f\n",
+		       o->name, o->int16 ? "int16" : "float", x11, rate, x11 > 0 ? rate / x11 : 0);
 	objects_destroy(o);
 	return err;
 }
@@ -278,7 +280,7 @@ int main(int argc, char **argv)
 	}
 	if (argc < 2) {
 		fprintf(stderr, "usage: rasterload [--socket PATH] throughput TEST X11PERF_RATE "
-				"[SECONDS] | latency [FRAMES]\n");
+				"[SECONDS] [float] | latency [FRAMES]\n");
 		return 2;
 	}
 	err = rd_connect(socket, &c);

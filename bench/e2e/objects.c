@@ -76,10 +76,12 @@ static void gen_trap(const struct test *t, uint32_t i, struct rd_point *p)
 	p[3] = (struct rd_point){x + skew - s, y + s};
 }
 
+/* Every object, its points rounded to whole pixels as x11perf's (XPoint, XSegment) are. */
 static void generate(const struct test *t, struct objects *o)
 {
 	for (uint32_t i = 0; i < o->count; i++) {
 		struct rd_point *p = o->pts + i * o->npoints;
+		struct rd_point16 *q = o->pts16 + i * o->npoints;
 
 		if (t->kind == SEG)
 			gen_seg(t, i, p);
@@ -87,6 +89,10 @@ static void generate(const struct test *t, struct objects *o)
 			gen_triangle(t, i, p);
 		else
 			gen_trap(t, i, p);
+		for (uint32_t j = 0; j < o->npoints; j++) {
+			q[j] = (struct rd_point16){(int16_t)lrintf(p[j].x), (int16_t)lrintf(p[j].y)};
+			p[j] = (struct rd_point){q[j].x, q[j].y};
+		}
 	}
 }
 
@@ -102,10 +108,11 @@ struct objects *objects_create(const char *name)
 	if (!t || !(o = calloc(1, sizeof(*o))))
 		return NULL;
 	*o = (struct objects){t->name, t->kind == SEG, t->kind == AATRAP, t->count, t->batch,
-			      npoints[t->kind], NULL, NULL, t->target};
+			      npoints[t->kind], NULL, NULL, NULL, t->target, true};
 	o->pts = malloc(o->count * o->npoints * sizeof(*o->pts));
+	o->pts16 = malloc(o->count * o->npoints * sizeof(*o->pts16));
 	o->counts = malloc(o->batch * sizeof(*o->counts));
-	if (!o->pts || !o->counts) {
+	if (!o->pts || !o->pts16 || !o->counts) {
 		objects_destroy(o);
 		return NULL;
 	}
@@ -120,6 +127,7 @@ void objects_destroy(struct objects *o)
 	if (!o)
 		return;
 	free(o->pts);
+	free(o->pts16);
 	free(o->counts);
 	free(o);
 }
@@ -130,9 +138,16 @@ int objects_draw(struct rd_conn *conn, const struct objects *o, uint32_t argb)
 
 	for (uint32_t i = 0; i < o->count && !err; i += o->batch) {
 		const struct rd_point *p = o->pts + i * o->npoints;
+		const struct rd_point16 *q = o->pts16 + i * o->npoints;
 		uint32_t n = o->count - i < o->batch ? o->count - i : o->batch;
 
-		if (o->lines)
+		if (o->int16 && o->lines)
+			err = rd_segments16(conn, q, n);
+		else if (o->int16 && o->batch > 1)
+			err = rd_polygons16(conn, q, o->counts, n);
+		else if (o->int16)
+			err = rd_polygon16(conn, q, &o->npoints, 1);
+		else if (o->lines)
 			err = rd_segments(conn, p, n);
 		else if (o->batch > 1)
 			err = rd_polygons(conn, p, o->counts, n);

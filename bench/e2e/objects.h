@@ -10,10 +10,12 @@
  *  aatrapN    antialiased trapezoids N px high and N px wide with a
  *             varying skew (x11perf -aatrapN: Render trapezoids)
  *
- * sent as x11perf sends them: segments and trapezoids 1000 to a request
- * (rd_segments, rd_polygons; x11perf's PolySegment and Render trapezoid
- * requests carry its POLY = 1000 objects), triangles one request each
- * (rd_polygon; x11perf's XFillPolygon).
+ * sent as x11perf sends them: whole pixels as int16 (rd_segments16,
+ * rd_polygons16, rd_polygon16; x11perf's XSegment and XPoint are shorts;
+ * as floats of the same values with int16 false), segments and trapezoids
+ * 1000 to a request (x11perf's PolySegment and Render trapezoid requests
+ * carry its POLY = 1000 objects), triangles one request each (x11perf's
+ * XFillPolygon).
  *
  * Targets (rasterd's rate over x11perf's): every segN 1, triangle10 2,
  * aatrapN 2.5; triangle100 none.
@@ -33,9 +35,11 @@ struct objects {
 	uint32_t count;	      /* objects per repetition */
 	uint32_t batch;	      /* objects per request */
 	uint32_t npoints;     /* points per object */
-	struct rd_point *pts; /* count * npoints */
+	struct rd_point *pts; /* count * npoints, whole pixels */
+	struct rd_point16 *pts16; /* the same points */
 	uint32_t *counts;     /* batch copies of npoints, for rd_polygons */
 	double target;	      /* the least rate over x11perf's to pass; 0: none */
+	bool int16;	      /* sent as int16 points (the default), else as floats */
 };
 
 /* The objects of x11perf test name (without the dash); NULL if unknown or out of memory. */

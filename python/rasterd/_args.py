@@ -150,6 +150,18 @@ def points(pts, what="points"):
     return arr
 
 
+def narrow16(pts):
+    """The struct rd_dpoint array pts as struct rd_point16, or None unless every
+    value is a whole number within int16's range (then drawn as the same)."""
+    out = (s.Point16 * len(pts))()
+    for i, p in enumerate(pts):
+        x, y = p.x, p.y
+        if not (-32768 <= x <= 32767 and -32768 <= y <= 32767 and x == int(x) and y == int(y)):
+            return None
+        out[i].x, out[i].y = int(x), int(y)
+    return out
+
+
 def contours(cs, what="contours"):
     """All the points of a list of contours, and the count of each: (points, counts, n)."""
     if isinstance(cs, (str, bytes)) or not hasattr(cs, "__len__"):

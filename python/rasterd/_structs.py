@@ -24,6 +24,11 @@ class DPoint(ctypes.Structure):
     _fields_ = [("x", ctypes.c_double), ("y", ctypes.c_double)]
 
 
+class Point16(ctypes.Structure):
+    """struct rd_point16"""
+    _fields_ = [("x", ctypes.c_int16), ("y", ctypes.c_int16)]
+
+
 class Vertex(ctypes.Structure):
     """struct rd_vertex"""
     _fields_ = [("x", ctypes.c_double), ("y", ctypes.c_double),
@@ -110,7 +115,7 @@ class TextExtents(ctypes.Structure):
 
 # C name of each mirror, for the layout test: struct rd_NAME.
 C_NAMES = {
-    Point: "rd_point", DPoint: "rd_dpoint", Vertex: "rd_vertex", Pose: "rd_pose",
+    Point: "rd_point", DPoint: "rd_dpoint", Point16: "rd_point16", Vertex: "rd_vertex", Pose: "rd_pose",
     Motion: "rd_motion", Stats: "rd_stats", ServerInfo: "rd_server_info", Triangle: "rd_triangle", Info: "rd_info",
     Error: "rd_error", Input: "rd_input", Power: "rd_power",
     TextStyle: "rd_text_style", TextExtents: "rd_text_extents",

@@ -67,6 +67,7 @@ class Caps(enum.IntFlag):
     PANEL = 1 << 7
     TEXT = 1 << 8
     SERVER_INFO = 1 << 9
+    I16 = 1 << 10
 
 
 class VertexAttr(enum.IntFlag):

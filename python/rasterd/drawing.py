@@ -6,8 +6,8 @@ import ctypes
 from . import _args as a
 from . import _structs as s
 from ._lib import free
-from .constants import (AA, AccumOp, Blend, Buffer, Cap, FillMethod, FillRule, FloodMode, Func,
-                        Join, MaskOp, StencilOp, Time, Topology, VertexAttr)
+from .constants import (AA, AccumOp, Blend, Buffer, Cap, Caps, FillMethod, FillRule, FloodMode,
+                        Func, Join, MaskOp, StencilOp, Time, Topology, VertexAttr)
 from .records import Pose, ServerInfo, Stats, Vertex
 
 
@@ -103,20 +103,29 @@ class Drawing:
             raise ValueError(f"w and h must be >= 0, not {w}, {h}")
         self._call("rect", self._lib.rd_rect_d, a.real(x, "x"), a.real(y, "y"), w, h)
 
+    def _points_call(self, name, pts, *rest):
+        """rd_NAME16 when the daemon takes int16 points and every value is one, else rd_NAME_d:
+        the same pixels, in a quarter of the bytes."""
+        narrow = a.narrow16(pts) if Caps.I16 in self.info.caps else None
+        if narrow is not None:
+            self._call(name, getattr(self._lib, f"rd_{name}16"), narrow, *rest)
+        else:
+            self._call(name, getattr(self._lib, f"rd_{name}_d"), pts, *rest)
+
     def polyline(self, points, closed=False):
         """Connected lines through (x, y) points (a sequence or an (N, 2) array)."""
         pts = a.points(points)
-        self._call("polyline", self._lib.rd_polyline_d, pts, len(pts), a.flag(closed, "closed"))
+        self._points_call("polyline", pts, len(pts), a.flag(closed, "closed"))
 
     def polygon(self, *contours):
         """A filled polygon of one or more contours (each a sequence of (x, y) or an (N, 2) array)."""
         pts, counts, n = a.contours(contours)
-        self._call("polygon", self._lib.rd_polygon_d, pts, counts, n)
+        self._points_call("polygon", pts, counts, n)
 
     def segments(self, segments):
         """Separate lines, one request: a sequence of ((x0, y0), (x1, y1))."""
         ends = a.points([p for seg in self._pairs(segments) for p in seg], "segments")
-        self._call("segments", self._lib.rd_segments_d, ends, len(ends) // 2)
+        self._points_call("segments", ends, len(ends) // 2)
 
     @staticmethod
     def _pairs(segments):
@@ -131,7 +140,7 @@ class Drawing:
     def polygons(self, polygons):
         """Separate one-contour polygons, one request, each filled on its own."""
         pts, counts, n = a.contours(polygons, "polygons")
-        self._call("polygons", self._lib.rd_polygons_d, pts, counts, n)
+        self._points_call("polygons", pts, counts, n)
 
     def mesh(self, vertices, indices=None, topology=Topology.TRIANGLES):
         """A triangle mesh drawn as one shape. vertices: Vertex records or (x, y) pairs;

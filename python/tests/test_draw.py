@@ -160,6 +160,48 @@ def test_line_polyline_and_segments_agree(conn):
     assert joined != lines          # the miter join fills the corner the butt ends leave
 
 
+def test_whole_pixels_go_as_int16_and_draw_the_same(conn):
+    """Whole-pixel points within int16 go as int16 (Caps.I16): segments and
+    polygons so sent draw what lines and polygons one by one draw; a point
+    off the pixel grid or out of range keeps the whole call in doubles."""
+    from rasterd import _args, _structs
+    assert rasterd.Caps.I16 in conn.info.caps
+    rng = random.Random(16)
+    segs = [((rng.randint(-20, W + 20), rng.randint(-20, H + 20)),
+             (rng.randint(-20, W + 20), rng.randint(-20, H + 20))) for _ in range(60)]
+    segs.append(((-32768, 5), (32767, 30)))
+    ends = _args.points([p for seg in segs for p in seg])
+    narrow = _args.narrow16(ends)
+    assert narrow is not None and [(p.x, p.y) for p in narrow] == [p for seg in segs for p in seg]
+    assert isinstance(narrow[0], _structs.Point16)
+    for bad in ([(0.5, 1)], [(32768, 0)], [(0, -32769)]):
+        assert _args.narrow16(_args.points(bad)) is None
+    conn.set_aa("none")
+    conn.set_stroke(0, "butt", "miter")
+    conn.set_color(0xFFE0A030)
+    conn.clear(BLACK)
+    for (x0, y0), (x1, y1) in segs:
+        conn.line(x0, y0, x1, y1)
+    show(conn)
+    one = pixels(conn.snapshot())
+    conn.clear(BLACK)
+    conn.segments(segs)
+    show(conn)
+    assert pixels(conn.snapshot()) == one
+    assert sum(p != BLACK for p in one) > 200
+    tris = [[(rng.randint(-5, W + 5), rng.randint(-5, H + 5)) for _ in range(3)] for _ in range(20)]
+    conn.clear(BLACK)
+    for t in tris:
+        conn.polygon(t)
+    show(conn)
+    one = pixels(conn.snapshot())
+    conn.clear(BLACK)
+    conn.polygons(tris)
+    show(conn)
+    assert pixels(conn.snapshot()) == one
+    assert sum(p != BLACK for p in one) > 200
+
+
 def test_tessellation_covers_the_polygon(conn):
     """The triangles' areas sum to the shoelace area and each is clockwise on screen."""
     random.seed(16)

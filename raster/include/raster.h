@@ -55,6 +55,11 @@ struct raster_point {
 	double x, y;
 };
 
+/* A point of whole pixels, for raster_draw_lines16. */
+struct raster_point16 {
+	int16_t x, y;
+};
+
 enum raster_aa {
 	RASTER_AA_NONE,		/* pixel-centre sampling, top-left rule */
 	RASTER_AA_EXACT,	/* exact area coverage (the default) */
@@ -249,6 +254,17 @@ int raster_draw_line(struct raster_ctx *ctx, struct raster_surface *s,
 int raster_draw_lines(struct raster_ctx *ctx, struct raster_surface *s,
 		      const struct raster_point *ends, size_t count,
 		      const struct raster_style *style);
+
+/*
+ * raster_draw_lines of integer ends: exactly the pixels of the same values
+ * as doubles, every value valid. An aliased hairline without a target
+ * (x11perf's segments) takes no conversion and no check of a point; any
+ * other style widens the points into ctx's scratch first (-ENOMEM, -E2BIG,
+ * nothing drawn; -EINVAL when ctx is NULL then).
+ */
+int raster_draw_lines16(struct raster_ctx *ctx, struct raster_surface *s,
+			const struct raster_point16 *ends, size_t count,
+			const struct raster_style *style);
 
 /*
  * Stroke a polyline of count points; closed joins the last point to the first.

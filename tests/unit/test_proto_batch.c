@@ -203,8 +203,8 @@ static void test_polygons_wrong_counts(void)
 	CHECK(round_trip(PROTO_POLYGONS, 0, 0, NULL, 0, 4, &r, &copy) == PROTO_ERR_BAD_SIZE,
 	      "no count");
 	free(copy);
-	CHECK(decode_only(PROTO_POLYGONS, 0x4000, 0, NULL, 0) == PROTO_ERR_BAD_VALUE,
-	      "flag 0x4000");
+	CHECK(decode_only(PROTO_POLYGONS, 0x2000, 0, NULL, 0) == PROTO_ERR_BAD_VALUE,
+	      "flag 0x2000");
 }
 
 static void test_polygons_not_finite(void)

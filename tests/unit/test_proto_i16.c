@@ -1,0 +1,183 @@
+// SPDX-License-Identifier: MIT
+/*
+ * proto: int16 points (PROTO_I16) on POLYLINE, POLYGON, SEGMENTS and
+ * POLYGONS. Each decodes to the points written, read back through
+ * proto_points_get() as the doubles they are (the extremes -32768 and
+ * 32767 too), pointing into the message; every truncation of the message
+ * and every size off by a point is refused with BAD_SIZE, counts over the
+ * limits with LIMIT, float64 and int16 together and int16 on any other
+ * request with BAD_VALUE, each refusal saying why. Messages are decoded
+ * from exact-size heap copies so that sanitizers catch any read past
+ * their end.
+ */
+#include <stdlib.h>
+#include <string.h>
+
+#include "../check.h"
+#include "proto.h"
+
+static uint32_t msg[PROTO_MAX_MESSAGE / 4];
+
+/* Decode a heap copy of the first len bytes of msg; PROTO_ERR_COUNT if a refusal says nothing. */
+static enum proto_error decode_len(size_t len, struct proto_request *r, void **copy)
+{
+	const char *why = NULL;
+	enum proto_error e;
+
+	*copy = malloc(len ? len : 1);
+	memcpy(*copy, msg, len);
+	e = proto_decode_request(*copy, len, r, &why);
+	return e != PROTO_ERR_NONE && (!why || !*why) ? PROTO_ERR_COUNT : e;
+}
+
+/* op with a u32 count, then tail; the encoded length. */
+static size_t encode(uint16_t op, uint16_t flags, uint32_t count, const void *tail, size_t len)
+{
+	return proto_encode(msg, sizeof(msg), op, flags, &count, 4, tail, len);
+}
+
+static enum proto_error decode_only(uint16_t op, uint16_t flags, uint32_t count,
+				    const void *tail, size_t len)
+{
+	struct proto_request r;
+	void *copy;
+	enum proto_error e = decode_len(encode(op, flags, count, tail, len), &r, &copy);
+
+	free(copy);
+	return e;
+}
+
+static const struct proto_point16 pts[6] = {
+	{0, 0}, {-32768, 32767}, {32767, -32768}, {-1, 1}, {1919, 1079}, {-32767, 12}};
+
+static bool points_read_back(const struct proto_request *r, const struct proto_points *p,
+			     size_t n)
+{
+	enum proto_coords enc = proto_request_coords(r);
+
+	for (size_t i = 0; i < n; i++) {
+		struct proto_point64 q = proto_points_get(p, enc, i);
+
+		if (q.x != pts[i].x || q.y != pts[i].y)
+			return false;
+	}
+	return enc == PROTO_COORDS_I16;
+}
+
+static void test_round_trips(void)
+{
+	uint8_t tail[8 + sizeof(pts)];
+	struct proto_request r;
+	void *copy;
+
+	CHECK(decode_len(encode(PROTO_SEGMENTS, PROTO_I16, 3, pts, sizeof(pts)), &r, &copy) ==
+			      PROTO_ERR_NONE &&
+		      r.u.segments.count == 3 && points_read_back(&r, r.u.segments.pts, 6) &&
+		      (const uint8_t *)r.u.segments.pts == (const uint8_t *)copy + 12,
+	      "segments");
+	free(copy);
+	CHECK(decode_len(encode(PROTO_POLYLINE, PROTO_I16 | PROTO_POLYLINE_CLOSED, 6, pts,
+				sizeof(pts)),
+			 &r, &copy) == PROTO_ERR_NONE &&
+		      r.u.polyline.count == 6 && points_read_back(&r, r.u.polyline.pts, 6) &&
+		      (r.flags & PROTO_POLYLINE_CLOSED),
+	      "polyline");
+	free(copy);
+	memcpy(tail, (const uint32_t[2]){4, 2}, 8);
+	memcpy(tail + 8, pts, sizeof(pts));
+	for (int k = 0; k < 2; k++) {
+		uint16_t op = k ? PROTO_POLYGONS : PROTO_POLYGON;
+
+		CHECK(decode_len(encode(op, PROTO_I16, 2, tail, sizeof(tail)), &r, &copy) ==
+				      PROTO_ERR_NONE &&
+			      r.u.polygon.ncontours == 2 && r.u.polygon.npoints == 6 &&
+			      points_read_back(&r, r.u.polygon.pts, 6),
+		      "%s", proto_opcode_name(op));
+		free(copy);
+	}
+	CHECK(decode_only(PROTO_SEGMENTS, PROTO_I16, 0, NULL, 0) == PROTO_ERR_NONE, "no segments");
+}
+
+/* Every shorter message, and one point over or short, is BAD_SIZE. */
+static void test_sizes(void)
+{
+	uint8_t tail[8 + sizeof(pts) + 4];
+	struct proto_request r;
+	void *copy;
+	size_t len = encode(PROTO_SEGMENTS, PROTO_I16, 3, pts, sizeof(pts));
+
+	for (size_t l = 0; l < len; l++) {
+		enum proto_error e = decode_len(l, &r, &copy);
+
+		free(copy);
+		CHECK(e == PROTO_ERR_BAD_SIZE, "segments cut to %zu bytes: %d", l, e);
+	}
+	CHECK(decode_only(PROTO_SEGMENTS, PROTO_I16, 3, pts, sizeof(pts) - 4) == PROTO_ERR_BAD_SIZE,
+	      "an end short");
+	CHECK(decode_only(PROTO_SEGMENTS, PROTO_I16, 2, pts, sizeof(pts) - 4) == PROTO_ERR_BAD_SIZE,
+	      "an end over");
+	CHECK(decode_only(PROTO_POLYLINE, PROTO_I16, 5, pts, sizeof(pts)) == PROTO_ERR_BAD_SIZE,
+	      "a point over");
+	CHECK(decode_only(PROTO_SEGMENTS, PROTO_I16, 3, pts, 2 * sizeof(pts)) == PROTO_ERR_BAD_SIZE,
+	      "float32's size");
+	CHECK(decode_only(PROTO_SEGMENTS, 0, 3, pts, sizeof(pts)) == PROTO_ERR_BAD_SIZE,
+	      "int16's size as float32");
+	memcpy(tail, (const uint32_t[2]){4, 3}, 8);
+	memcpy(tail + 8, pts, sizeof(pts));
+	CHECK(decode_only(PROTO_POLYGONS, PROTO_I16, 2, tail, 8 + sizeof(pts)) == PROTO_ERR_BAD_SIZE,
+	      "7 points announced, 6 sent");
+	CHECK(decode_only(PROTO_POLYGON, PROTO_I16, 2, tail, sizeof(tail)) == PROTO_ERR_NONE,
+	      "7 points announced, 7 sent");
+	CHECK(decode_only(PROTO_POLYGONS, PROTO_I16, 3, tail, 8) == PROTO_ERR_BAD_SIZE,
+	      "counts cut");
+}
+
+static void test_limits(void)
+{
+	static struct proto_point16 many[PROTO_MAX_POINTS + 2];
+	uint32_t counts[2] = {PROTO_MAX_POINTS, 1};
+
+	CHECK(decode_only(PROTO_SEGMENTS, PROTO_I16, PROTO_MAX_SEGMENTS, many,
+			  PROTO_MAX_POINTS * sizeof(*many)) == PROTO_ERR_NONE,
+	      "the most segments");
+	CHECK(decode_only(PROTO_SEGMENTS, PROTO_I16, PROTO_MAX_SEGMENTS + 1, many,
+			  (PROTO_MAX_POINTS + 2) * sizeof(*many)) == PROTO_ERR_LIMIT,
+	      "one segment more (the message would fit)");
+	CHECK(decode_only(PROTO_POLYLINE, PROTO_I16, PROTO_MAX_POINTS + 1, many,
+			  (PROTO_MAX_POINTS + 1) * sizeof(*many)) == PROTO_ERR_LIMIT,
+	      "a point more than a polyline takes");
+	CHECK(decode_only(PROTO_SEGMENTS, PROTO_I16, UINT32_MAX, NULL, 0) == PROTO_ERR_LIMIT,
+	      "2^32 - 1 segments");
+	CHECK(decode_only(PROTO_POLYGONS, PROTO_I16, 2, counts, sizeof(counts)) == PROTO_ERR_LIMIT,
+	      "points over the limit in all");
+	counts[0] = counts[1] = 0x80000000u;
+	CHECK(decode_only(PROTO_POLYGONS, PROTO_I16, 2, counts, sizeof(counts)) == PROTO_ERR_LIMIT,
+	      "a sum that wraps in 32 bits");
+	CHECK(decode_only(PROTO_POLYGON, PROTO_I16, PROTO_MAX_CONTOURS + 1, NULL, 0) ==
+		      PROTO_ERR_LIMIT,
+	      "too many contours");
+}
+
+static void test_flags(void)
+{
+	static const uint16_t others[] = {PROTO_LINE, PROTO_RECT, PROTO_TESSELLATE, PROTO_MESH,
+					  PROTO_IMAGE, PROTO_MOTION, PROTO_SET_COLOR};
+
+	CHECK(decode_only(PROTO_SEGMENTS, PROTO_I16 | PROTO_F64, 3, pts, sizeof(pts)) ==
+		      PROTO_ERR_BAD_VALUE,
+	      "int16 and float64: int16's size");
+	CHECK(decode_only(PROTO_SEGMENTS, PROTO_I16 | PROTO_F64, 3, NULL, 0) == PROTO_ERR_BAD_VALUE,
+	      "int16 and float64, no points");
+	for (size_t i = 0; i < sizeof(others) / sizeof(others[0]); i++)
+		CHECK(decode_only(others[i], PROTO_I16, 0, pts, sizeof(pts)) == PROTO_ERR_BAD_VALUE,
+		      "int16 on %s", proto_opcode_name(others[i]));
+}
+
+int main(void)
+{
+	RUN(test_round_trips);
+	RUN(test_sizes);
+	RUN(test_limits);
+	RUN(test_flags);
+	return check_done();
+}
