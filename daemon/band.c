@@ -515,23 +515,40 @@ static void hairline_profile(struct profile *pf, const struct pen *pen, struct p
 
 /*
  * What hairline_profile adds for a -> b in all, bounded without the clip's
- * rows: its rows not clipped (at most its height and two), each at the
- * pixels it would cost there, rounded up as add_rows does.
+ * rows and without a division: its rows not clipped (at most its height
+ * and two), each at the pixels it would cost there, rounded up as add_rows
+ * does. A row's pixels are min(dx / dy, clip_w) + 1 for dy >= 1, and
+ * min(dx / dy, clip_w) (dy + 2) <= min(3 dx, clip_w (dy + 2)).
  */
-static double hairline_bound(const struct pen *pen, struct proto_point64 a,
-			     struct proto_point64 b, double clip_w)
+static inline __attribute__((always_inline)) double
+hairline_bound(const struct pen *pen, struct proto_point64 a, struct proto_point64 b,
+	       double clip_w)
 {
-	double dx = fabs(b.x - a.x), dy = fabs(b.y - a.y);
-	double per_row = min_d(dy >= 1 ? dx / dy : dx, clip_w) + 1;
+	double dx = fabs(b.x - a.x), dy = fabs(b.y - a.y), rows = dy + 2;
+	double pixels = dy >= 1 ? min_d(3 * dx, clip_w * rows) : min_d(dx, clip_w) * rows;
 	double far = in_guard(pen, a) && in_guard(pen, b) ? 0 : COST_FAR_CUT;
 
-	return (per_row * COST_HAIR_PIXEL + 1) * (dy + 2) + COST_HAIR_LINE + far;
+	return (pixels + rows) * COST_HAIR_PIXEL + rows + COST_HAIR_LINE + far;
+}
+
+/* hairlines_cheap's sum for points of encoding enc (a constant where inlined). */
+static inline __attribute__((always_inline)) double
+hairlines_sum(const struct proto_points *p, enum proto_coords enc, uint32_t n, bool seg,
+	      bool closed, const struct pen *pen, double w)
+{
+	double sum = 0;
+
+	for (uint32_t i = 1; i < n + closed && sum <= BAND_BUDGET; i += seg ? 2 : 1)
+		sum += hairline_bound(pen, proto_points_get(p, enc, i - 1),
+				      proto_points_get(p, enc, i == n ? 0 : i), w);
+	return sum;
 }
 
 /*
  * Whether the aliased hairlines of SEGMENTS or POLYLINE (no target) cost
  * at most BAND_BUDGET by hairline_bound: one pass over the points, no
- * rows, so that a batch of many short lines is drawn at once.
+ * rows, so that a batch of many short lines is drawn at once; a loop for
+ * each encoding.
  */
 static bool hairlines_cheap(const struct proto_request *req, const struct pen *pen,
 			    struct raster_rect clip)
@@ -541,11 +558,14 @@ static bool hairlines_cheap(const struct proto_request *req, const struct pen *p
 	const struct proto_points *p = seg ? req->u.segments.pts : req->u.polyline.pts;
 	uint32_t n = seg ? 2 * req->u.segments.count : req->u.polyline.count;
 	bool closed = !seg && (req->flags & PROTO_POLYLINE_CLOSED) && n > 2;
-	double w = (double)clip.x1 - clip.x0, sum = 0;
+	double w = (double)clip.x1 - clip.x0, sum;
 
-	for (uint32_t i = 1; i < n + closed && sum <= BAND_BUDGET; i += seg ? 2 : 1)
-		sum += hairline_bound(pen, proto_points_get(p, enc, i - 1),
-				      proto_points_get(p, enc, i == n ? 0 : i), w);
+	if (enc == PROTO_COORDS_I16)
+		sum = hairlines_sum(p, PROTO_COORDS_I16, n, seg, closed, pen, w);
+	else if (enc == PROTO_COORDS_F64)
+		sum = hairlines_sum(p, PROTO_COORDS_F64, n, seg, closed, pen, w);
+	else
+		sum = hairlines_sum(p, PROTO_COORDS_F32, n, seg, closed, pen, w);
 	return sum <= BAND_BUDGET;
 }
 

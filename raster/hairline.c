@@ -506,6 +506,44 @@ void hairline_draw_lines(struct raster_surface *s, const struct raster_point *en
 		aliased(&t, ends[2 * i], ends[2 * i + 1]);
 }
 
+/*
+ * A line of whole-pixel ends (relative to the clip's corner, |x| < 2^17):
+ * aliased_snapped's line, its common case entered without the general
+ * entry's arithmetic. With U0, V0 whole, draw_inside64's first column is
+ * U0, its last U1 - 1, its row V0, and M = 128 DV in 256ths: q is V0, or
+ * V0 - 1 with M + 256 DU when DV < 0.
+ */
+static inline __attribute__((always_inline)) void
+aliased_whole(const struct target *t, int64_t x0, int64_t y0, int64_t x1, int64_t y1)
+{
+	int64_t dx = x1 - x0, dy = y1 - y0;
+	bool xmajor = abs64(dx) >= abs64(dy);
+	const struct frame *f = &t->frame[xmajor];
+	int64_t u0 = xmajor ? x0 : y0, v0 = xmajor ? y0 : x0, du = xmajor ? dx : dy;
+	int64_t dv = xmajor ? dy : dx;
+
+	if (du == 0)
+		return; /* dx == dy == 0: nothing */
+	if (du < 0) {
+		u0 += du;
+		v0 += dv;
+		du = -du;
+		dv = -dv;
+	}
+	int64_t u1 = u0 + du, v1 = v0 + dv;
+
+	if (u0 >= 0 && u1 < f->w && v0 >= 0 && v0 < f->h && v1 >= 0 && v1 < f->h) {
+		struct run run = {u0, u1 - 1, v0 - (dv < 0)};
+
+		walk64(f, &run, 128 * dv + (dv < 0 ? 256 * du : 0), 256 * du, 256 * dv);
+		return;
+	}
+	struct seg64 l = {256 * u0, 256 * v0, 256 * u1, 256 * dv, 256 * du};
+
+	if (!outside64(f, &l))
+		draw64(f, &l);
+}
+
 void hairline_draw_lines16(struct raster_surface *s, const struct raster_point16 *ends,
 			   size_t count, uint32_t argb, enum raster_blend op)
 {
@@ -517,7 +555,7 @@ void hairline_draw_lines16(struct raster_surface *s, const struct raster_point16
 	for (size_t i = 0; i < count; i++) {
 		struct raster_point16 a = ends[2 * i], b = ends[2 * i + 1];
 
-		aliased_snapped(&t, 256 * ((int64_t)a.x - t.c.x0), 256 * ((int64_t)a.y - t.c.y0),
-				256 * ((int64_t)b.x - t.c.x0), 256 * ((int64_t)b.y - t.c.y0));
+		aliased_whole(&t, (int64_t)a.x - t.c.x0, (int64_t)a.y - t.c.y0,
+			      (int64_t)b.x - t.c.x0, (int64_t)b.y - t.c.y0);
 	}
 }
