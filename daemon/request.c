@@ -411,9 +411,42 @@ static void batch_damage_add(struct client *c, struct batch_damage *d, double x0
 }
 
 /*
+ * The ends' box of n int16 segments as one damage, when it wastes no more
+ * than batch_damage_add lets a union waste over the segments' own boxes
+ * (each grown by pad): one pass in integers, no union kept per segment.
+ * false when it would waste more.
+ */
+static bool segments16_damage_whole(struct client *c, const struct raster_point16 *p, uint32_t n,
+				    double pad)
+{
+	int32_t x0 = INT32_MAX, y0 = INT32_MAX, x1 = INT32_MIN, y1 = INT32_MIN;
+	int64_t spans = 0, sides = 0; /* sums of dx dy and of dx + dy */
+
+	for (uint32_t i = 0; i < n; i++, p += 2) {
+		int32_t ax = p[0].x, bx = p[1].x, ay = p[0].y, by = p[1].y;
+		int32_t lx = ax < bx ? ax : bx, hx = ax < bx ? bx : ax;
+		int32_t ly = ay < by ? ay : by, hy = ay < by ? by : ay;
+
+		x0 = lx < x0 ? lx : x0;
+		x1 = hx > x1 ? hx : x1;
+		y0 = ly < y0 ? ly : y0;
+		y1 = hy > y1 ? hy : y1;
+		spans += (int64_t)(hx - lx) * (hy - ly);
+		sides += (hx - lx) + (hy - ly);
+	}
+	double area = (double)spans + 2 * pad * (double)sides + 4 * pad * pad * n;
+	double all = ((double)x1 - x0 + 2 * pad) * ((double)y1 - y0 + 2 * pad);
+
+	if (n == 0 || all > 2 * area + BATCH_DAMAGE_SLACK)
+		return n == 0;
+	request_damage_box(c, x0, y0, x1, y1, pad);
+	return true;
+}
+
+/*
  * SEGMENTS of int16 ends, drawn from the message (raster_draw_lines16: no
- * conversion), damaged in integers: the box of whole pixels widened by the
- * pen's reach, as the float path's.
+ * conversion); damaged as one box when that wastes little, else by
+ * batch_damage_add as the float path's.
  */
 static void do_segments16(const struct request_env *env, struct client *c,
 			  const struct proto_request *req)
@@ -428,6 +461,8 @@ static void do_segments16(const struct request_env *env, struct client *c,
 	if (err < 0)
 		/* what was drawn before the failure is damaged below */
 		fail_raster(c, PROTO_SEGMENTS, err);
+	if (segments16_damage_whole(c, p, n, pad))
+		return;
 	for (uint32_t i = 0; i < n; i++, p += 2) {
 		bool sx = p[0].x < p[1].x, sy = p[0].y < p[1].y;
 		int x0 = sx ? p[0].x : p[1].x, x1 = sx ? p[1].x : p[0].x;
