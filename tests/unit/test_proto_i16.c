@@ -101,6 +101,7 @@ static void test_round_trips(void)
 /* Every shorter message, and one point over or short, is BAD_SIZE. */
 static void test_sizes(void)
 {
+	static const struct proto_point floats[6];
 	uint8_t tail[8 + sizeof(pts) + 4];
 	struct proto_request r;
 	void *copy;
@@ -118,7 +119,7 @@ static void test_sizes(void)
 	      "an end over");
 	CHECK(decode_only(PROTO_POLYLINE, PROTO_I16, 5, pts, sizeof(pts)) == PROTO_ERR_BAD_SIZE,
 	      "a point over");
-	CHECK(decode_only(PROTO_SEGMENTS, PROTO_I16, 3, pts, 2 * sizeof(pts)) == PROTO_ERR_BAD_SIZE,
+	CHECK(decode_only(PROTO_SEGMENTS, PROTO_I16, 3, floats, sizeof(floats)) == PROTO_ERR_BAD_SIZE,
 	      "float32's size");
 	CHECK(decode_only(PROTO_SEGMENTS, 0, 3, pts, sizeof(pts)) == PROTO_ERR_BAD_SIZE,
 	      "int16's size as float32");
