@@ -53,6 +53,7 @@ struct build {
 	struct gen_request *r;
 	double w, h; /* the layer */
 	bool f64;
+	bool i16; /* POLYLINE, SEGMENTS, POLYGON(S) as int16 points, rounded and clamped */
 	int err;
 	struct proto_point64 *pts; /* PROTO_MAX_POINTS */
 	uint32_t *counts;	   /* PROTO_MAX_CONTOURS */
@@ -160,10 +161,19 @@ static uint32_t max_points(const struct build *b, uint16_t opcode, uint32_t nc)
 	return room < PROTO_MAX_POINTS ? (uint32_t)room : PROTO_MAX_POINTS;
 }
 
+/* v rounded to the nearest int16, the range's ends beyond it. */
+static int16_t to_i16(double v)
+{
+	return v >= 32767 ? 32767 : v <= -32768 ? -32768 : (int16_t)lround(v);
+}
+
 /* POLYLINE, SEGMENTS, POLYGON or POLYGONS of the build's counts and points. */
 static void put_geometry(struct build *b, uint16_t opcode, uint16_t flags)
 {
-	size_t size = b->f64 ? sizeof(struct proto_point64) : sizeof(struct proto_point);
+	bool i16 = b->i16 && opcode != PROTO_TESSELLATE; /* which does not take them */
+	size_t size = b->f64 ? sizeof(struct proto_point64)
+		      : i16  ? sizeof(struct proto_point16)
+			     : sizeof(struct proto_point);
 	size_t head = 4 * (size_t)b->ncounts, len = head + size * b->npts;
 	uint8_t *tail = malloc(len ? len : 1);
 	uint32_t count = b->ncounts;
@@ -177,15 +187,19 @@ static void put_geometry(struct build *b, uint16_t opcode, uint16_t flags)
 	memcpy(tail, b->counts, head);
 	for (uint32_t i = 0; i < b->npts; i++) {
 		struct proto_point f = {(float)b->pts[i].x, (float)b->pts[i].y};
+		struct proto_point16 k = {to_i16(b->pts[i].x), to_i16(b->pts[i].y)};
 
 		if (b->f64)
 			memcpy(tail + head + i * size, &b->pts[i], size);
+		else if (i16)
+			memcpy(tail + head + i * size, &k, size);
 		else
 			memcpy(tail + head + i * size, &f, size);
 	}
-	put(b, opcode, flags | (b->f64 ? PROTO_F64 : 0), &count, sizeof(count), tail, len);
+	put(b, opcode, flags | (b->f64 ? PROTO_F64 : i16 ? PROTO_I16 : 0), &count, sizeof(count),
+	    tail, len);
 	free(tail);
-	say(b, ", %u points%s", b->npts, b->f64 ? " (f64)" : "");
+	say(b, ", %u points%s", b->npts, b->f64 ? " (f64)" : i16 ? " (i16)" : "");
 }
 
 /* Sometimes a layer up to 16,384 wide, within the memory cap. */
@@ -236,6 +250,8 @@ static void put_state(struct build *b)
 	put(b, PROTO_SET_FILL_RULE, 0, &rule, sizeof(rule), NULL, 0);
 	put(b, PROTO_SET_COLOR, 0, &color, sizeof(color), NULL, 0);
 	b->f64 = chance(b, 0.3);
+	/* from a value drawn already, so that the stream of every other choice stays as it was */
+	b->i16 = !b->f64 && (aa.seed & 3) == 0;
 	say(b, ", aa %s, %s, alpha %u", aa_names[aa.mode], rule.rule ? "even-odd" : "nonzero",
 	    alpha);
 }
