@@ -314,6 +314,58 @@ static void test_double_calls_refuse_what_float64_makes_too_big(void)
 	fixture_stop(&f);
 }
 
+/* The int16 calls: the points as they are, flagged PROTO_I16, only to a daemon with the cap. */
+static void test_int16_calls(void)
+{
+	static const struct rd_point16 p[4] = {{-32768, 32767}, {0, -1}, {1919, 1079}, {7, 7}};
+	static const uint32_t counts[2] = {3, 1};
+	struct proto_welcome w = peer_welcome();
+	struct rd_point16 *big = calloc(PROTO_MAX_POINTS + 2, sizeof(*big));
+	uint32_t count = 1, before;
+	struct peer_fixture f;
+
+	if (!big || !fixture_start(&f)) {
+		free(big);
+		return;
+	}
+	before = rd_last_request(f.c);
+	CHECK(rd_segments16(f.c, p, 2) == -EOPNOTSUPP && rd_polygon16(f.c, p, counts, 2) ==
+		      -EOPNOTSUPP && rd_last_request(f.c) == before,
+	      "a daemon without RD_CAPS_I16 is sent nothing");
+	fixture_stop(&f);
+	w.caps |= PROTO_CAPS_I16;
+	if (!fixture_start_with(&f, &w)) {
+		free(big);
+		return;
+	}
+	CHECK(rd_segments16(f.c, p, 2) == 0 && next(&f, PROTO_SEGMENTS) &&
+		      f.r.flags == PROTO_I16 && f.r.u.segments.count == 2 &&
+		      !memcmp(f.r.u.segments.pts, p, sizeof(p)),
+	      "segments");
+	CHECK(rd_polyline16(f.c, p, 4, true) == 0 && next(&f, PROTO_POLYLINE) &&
+		      f.r.flags == (PROTO_I16 | PROTO_POLYLINE_CLOSED) && f.r.u.polyline.count == 4 &&
+		      !memcmp(f.r.u.polyline.pts, p, sizeof(p)),
+	      "polyline");
+	CHECK(rd_polygon16(f.c, p, counts, 2) == 0 && next(&f, PROTO_POLYGON) &&
+		      f.r.flags == PROTO_I16 && f.r.u.polygon.ncontours == 2 &&
+		      f.r.u.polygon.npoints == 4 && !memcmp(f.r.u.polygon.pts, p, sizeof(p)),
+	      "polygon");
+	CHECK(rd_polygons16(f.c, p, counts, 2) == 0 && next(&f, PROTO_POLYGONS) &&
+		      f.r.u.polygon.ncontours == 2 && !memcmp(f.r.u.polygon.counts, counts, 8) &&
+		      !memcmp(f.r.u.polygon.pts, p, sizeof(p)),
+	      "polygons");
+	before = rd_last_request(f.c);
+	CHECK(rd_segments16(f.c, NULL, 1) == -EINVAL, "NULL ends");
+	CHECK(rd_polygon16(f.c, p, NULL, 2) == -EINVAL, "NULL counts");
+	CHECK(rd_polygons16(f.c, NULL, counts, 2) == -EINVAL, "NULL points");
+	CHECK(rd_segments16(f.c, big, UINT32_MAX) == -E2BIG, "2^32 - 1 segments");
+	CHECK(rd_last_request(f.c) == before, "a refused call queued something");
+	CHECK(rd_polygons16(f.c, big, &count, PROTO_MAX_MESSAGE / 4 + 1) == -E2BIG,
+	      "more counts than a message holds");
+	free(big);
+	fixture_stop(&f);
+}
+
 int main(void)
 {
 	RUN(test_state_calls);
@@ -325,5 +377,6 @@ int main(void)
 	RUN(test_double_calls_send_float32_when_it_holds_the_values);
 	RUN(test_double_calls_send_float64_when_float32_loses_a_value);
 	RUN(test_double_calls_refuse_what_float64_makes_too_big);
+	RUN(test_int16_calls);
 	return check_done();
 }
