@@ -446,7 +446,8 @@ static void fill_profile(struct profile *pf, const struct proto_request *req)
 {
 	const struct proto_points *p = req->u.polygon.pts;
 	const uint32_t *counts = req->u.polygon.counts;
-	bool each = req->opcode == PROTO_POLYGONS, f64 = proto_request_f64(req);
+	bool each = req->opcode == PROTO_POLYGONS;
+	enum proto_coords enc = proto_request_coords(req);
 	double all[4] = NO_BOX;
 
 	pf->overlap = !each && pf->edge_row == 0 && pf->edge_weight == 1;
@@ -454,10 +455,10 @@ static void fill_profile(struct profile *pf, const struct proto_request *req)
 		double box[4] = NO_BOX;
 
 		for (uint32_t j = 0; j < counts[i]; j++) {
-			struct proto_point64 a = proto_points_get(p, f64, k + j);
+			struct proto_point64 a = proto_points_get(p, enc, k + j);
 
 			add_edge(pf, rpt(a),
-				 rpt(proto_points_get(p, f64,
+				 rpt(proto_points_get(p, enc,
 						      k + (j + 1 == counts[i] ? 0 : j + 1))));
 			grow_box(each ? box : all, a);
 		}
@@ -523,36 +524,57 @@ static void hairline_profile(struct profile *pf, const struct pen *pen, struct p
 
 /*
  * What hairline_profile adds for a -> b in all, bounded without the clip's
- * rows: its rows not clipped (at most its height and two), each at the
- * pixels it would cost there, rounded up as add_rows does.
+ * rows and without a division: its rows not clipped (at most its height
+ * and two), each at the pixels it would cost there, rounded up as add_rows
+ * does. A row's pixels are min(dx / dy, clip_w) + 1 for dy >= 1, and
+ * min(dx / dy, clip_w) (dy + 2) <= min(3 dx, clip_w (dy + 2)).
  */
-static double hairline_bound(const struct pen *pen, struct proto_point64 a,
-			     struct proto_point64 b, double clip_w)
+static inline __attribute__((always_inline)) double
+hairline_bound(const struct pen *pen, struct proto_point64 a, struct proto_point64 b,
+	       double clip_w)
 {
-	double dx = fabs(b.x - a.x), dy = fabs(b.y - a.y);
-	double per_row = min_d(dy >= 1 ? dx / dy : dx, clip_w) + 1;
+	double dx = fabs(b.x - a.x), dy = fabs(b.y - a.y), rows = dy + 2;
+	double pixels = dy >= 1 ? min_d(3 * dx, clip_w * rows) : min_d(dx, clip_w) * rows;
 	double far = in_guard(pen, a) && in_guard(pen, b) ? 0 : COST_FAR_CUT;
 
-	return (per_row * COST_HAIR_PIXEL + 1) * (dy + 2) + COST_HAIR_LINE + far;
+	return (pixels + rows) * COST_HAIR_PIXEL + rows + COST_HAIR_LINE + far;
+}
+
+/* hairlines_cheap's sum for points of encoding enc (a constant where inlined). */
+static inline __attribute__((always_inline)) double
+hairlines_sum(const struct proto_points *p, enum proto_coords enc, uint32_t n, bool seg,
+	      bool closed, const struct pen *pen, double w)
+{
+	double sum = 0;
+
+	for (uint32_t i = 1; i < n + closed && sum <= BAND_BUDGET; i += seg ? 2 : 1)
+		sum += hairline_bound(pen, proto_points_get(p, enc, i - 1),
+				      proto_points_get(p, enc, i == n ? 0 : i), w);
+	return sum;
 }
 
 /*
  * Whether the aliased hairlines of SEGMENTS or POLYLINE (no target) cost
  * at most BAND_BUDGET by hairline_bound: one pass over the points, no
- * rows, so that a batch of many short lines is drawn at once.
+ * rows, so that a batch of many short lines is drawn at once; a loop for
+ * each encoding.
  */
 static bool hairlines_cheap(const struct proto_request *req, const struct pen *pen,
 			    struct raster_rect clip)
 {
-	bool f64 = proto_request_f64(req), seg = req->opcode == PROTO_SEGMENTS;
+	enum proto_coords enc = proto_request_coords(req);
+	bool seg = req->opcode == PROTO_SEGMENTS;
 	const struct proto_points *p = seg ? req->u.segments.pts : req->u.polyline.pts;
 	uint32_t n = seg ? 2 * req->u.segments.count : req->u.polyline.count;
 	bool closed = !seg && (req->flags & PROTO_POLYLINE_CLOSED) && n > 2;
-	double w = (double)clip.x1 - clip.x0, sum = 0;
+	double w = (double)clip.x1 - clip.x0, sum;
 
-	for (uint32_t i = 1; i < n + closed && sum <= BAND_BUDGET; i += seg ? 2 : 1)
-		sum += hairline_bound(pen, proto_points_get(p, f64, i - 1),
-				      proto_points_get(p, f64, i == n ? 0 : i), w);
+	if (enc == PROTO_COORDS_I16)
+		sum = hairlines_sum(p, PROTO_COORDS_I16, n, seg, closed, pen, w);
+	else if (enc == PROTO_COORDS_F64)
+		sum = hairlines_sum(p, PROTO_COORDS_F64, n, seg, closed, pen, w);
+	else
+		sum = hairlines_sum(p, PROTO_COORDS_F32, n, seg, closed, pen, w);
 	return sum <= BAND_BUDGET;
 }
 
@@ -635,16 +657,16 @@ static void polyline_profile(struct profile *pf, const struct pen *pen,
 			     const struct proto_request *req)
 {
 	const struct proto_points *pts = req->u.polyline.pts;
-	bool f64 = proto_request_f64(req);
+	enum proto_coords enc = proto_request_coords(req);
 	uint32_t n = req->u.polyline.count;
 	bool closed = (req->flags & PROTO_POLYLINE_CLOSED) && n > 2;
 	double box[4] = NO_BOX, dx = 0, dy = 0, fx = 0, fy = 0;
-	struct proto_point64 first = n ? proto_points_get(pts, f64, 0) : (struct proto_point64){0};
+	struct proto_point64 first = n ? proto_points_get(pts, enc, 0) : (struct proto_point64){0};
 	struct proto_point64 a = first;
 
 	/* as the stroker does, repeated points count once: a join is between distinct neighbours */
 	for (uint32_t i = 1; i < n + closed; i++) {
-		struct proto_point64 b = proto_points_get(pts, f64, i == n ? 0 : i);
+		struct proto_point64 b = proto_points_get(pts, enc, i == n ? 0 : i);
 
 		if (b.x == a.x && b.y == a.y)
 			continue;
@@ -683,11 +705,11 @@ static void segments_profile(struct profile *pf, const struct pen *pen,
 			     const struct proto_request *req)
 {
 	const struct proto_points *l = req->u.segments.pts;
-	bool f64 = proto_request_f64(req);
+	enum proto_coords enc = proto_request_coords(req);
 
 	for (uint32_t i = 0; i < req->u.segments.count; i++) {
-		struct proto_point64 a = proto_points_get(l, f64, 2 * (size_t)i);
-		struct proto_point64 b = proto_points_get(l, f64, 2 * (size_t)i + 1);
+		struct proto_point64 a = proto_points_get(l, enc, 2 * (size_t)i);
+		struct proto_point64 b = proto_points_get(l, enc, 2 * (size_t)i + 1);
 
 		if (pen->hairline) {
 			hairline_profile(pf, pen, a, b);
@@ -1348,7 +1370,7 @@ static bool stripe_worth(const struct proto_request *req, const struct raster_st
 	if (req->opcode == PROTO_POLYLINE || req->opcode == PROTO_SEGMENTS)
 		pad += raster_style_reach(st);
 	for (size_t i = 0; i < n; i++)
-		grow_box(box, proto_points_get(p, proto_request_f64(req), i));
+		grow_box(box, proto_points_get(p, proto_request_coords(req), i));
 	if (req->opcode == PROTO_MESH) {
 		for (uint32_t i = 0; i < req->u.mesh.m.nvertices; i++) {
 			struct proto_vertex64 v = proto_vertex_get(req, i);
@@ -1458,7 +1480,7 @@ static int edge_pairs(const struct proto_request *req, uint32_t c0, uint32_t c1,
 {
 	const struct proto_points *p = req->u.polygon.pts;
 	const uint32_t *counts = req->u.polygon.counts;
-	bool f64 = proto_request_f64(req);
+	enum proto_coords enc = proto_request_coords(req);
 	double *lo = malloc(2 * (n ? n : 1) * sizeof(double)), *hi = lo + n, sum = 0;
 	size_t e = 0;
 
@@ -1466,8 +1488,8 @@ static int edge_pairs(const struct proto_request *req, uint32_t c0, uint32_t c1,
 		return -ENOMEM;
 	for (uint32_t i = c0; i < c1; k += counts[i++]) {
 		for (uint32_t j = 0; j < counts[i]; j++, e++) {
-			double a = proto_points_get(p, f64, k + j).y;
-			double b = proto_points_get(p, f64, k + (j + 1 == counts[i] ? 0 : j + 1)).y;
+			double a = proto_points_get(p, enc, k + j).y;
+			double b = proto_points_get(p, enc, k + (j + 1 == counts[i] ? 0 : j + 1)).y;
 
 			lo[e] = min_d(a, b), hi[e] = max_d(a, b);
 		}

@@ -163,6 +163,7 @@ static void scratch_release(const struct request_env *env)
 struct draw_call {
 	const struct proto_request *req;
 	const struct raster_point *p; /* its points, converted */
+	const struct raster_point16 *p16; /* SEGMENTS' int16 ends, in place of p */
 	const struct raster_style *style;
 	const struct raster_sampler *sampler;	    /* IMAGE */
 	const struct raster_mesh *mesh;		    /* MESH */
@@ -203,6 +204,8 @@ static int call_stripe(void *arg, unsigned i, struct raster_ctx *ctx, struct ras
 	case PROTO_POLYGONS:
 		return fill_each(d, i, ctx, s);
 	case PROTO_SEGMENTS:
+		if (d->p16)
+			return raster_draw_lines16(ctx, s, d->p16, req->u.segments.count, d->style);
 		return raster_draw_lines(ctx, s, d->p, req->u.segments.count, d->style);
 	case PROTO_MESH:
 		return raster_draw_mesh(ctx, s, d->mesh, d->style, d->depth, d->test);
@@ -248,10 +251,10 @@ static struct raster_point *convert_points(const struct request_env *env,
 					   const struct proto_points *p, size_t n)
 {
 	struct raster_point *out = raster_ctx_points(env->raster, n);
-	bool f64 = proto_request_f64(req);
+	enum proto_coords enc = proto_request_coords(req);
 
 	for (size_t i = 0; out && i < n; i++) {
-		struct proto_point64 q = proto_points_get(p, f64, i);
+		struct proto_point64 q = proto_points_get(p, enc, i);
 
 		out[i] = (struct raster_point){q.x, q.y};
 	}
@@ -270,7 +273,7 @@ static void do_hello(const struct request_env *env, struct client *c, const stru
 		.caps = PROTO_CAPS_LAYERS | PROTO_CAPS_SNAPSHOT | PROTO_CAPS_MESH |
 			PROTO_CAPS_TESSELLATE | PROTO_CAPS_TEXTURE | PROTO_CAPS_BLEND |
 			PROTO_CAPS_BUFFERS | PROTO_CAPS_PANEL | (env->text ? PROTO_CAPS_TEXT : 0) |
-			PROTO_CAPS_SERVER_INFO,
+			PROTO_CAPS_SERVER_INFO | PROTO_CAPS_I16,
 		.max_message = PROTO_MAX_MESSAGE,
 		.max_points = PROTO_MAX_POINTS,
 		.max_contours = PROTO_MAX_CONTOURS,
@@ -421,15 +424,83 @@ static void batch_damage_add(struct client *c, struct batch_damage *d, double x0
 	*d = (struct batch_damage){ux0, uy0, ux1, uy1, d->area + area};
 }
 
+/*
+ * The ends' box of n int16 segments as one damage, when it wastes no more
+ * than batch_damage_add lets a union waste over the segments' own boxes
+ * (each grown by pad): one pass in integers, no union kept per segment.
+ * false when it would waste more.
+ */
+static bool segments16_damage_whole(struct client *c, const struct raster_point16 *p, uint32_t n,
+				    double pad)
+{
+	int32_t x0 = INT32_MAX, y0 = INT32_MAX, x1 = INT32_MIN, y1 = INT32_MIN;
+	int64_t spans = 0, sides = 0; /* sums of dx dy and of dx + dy */
+
+	for (uint32_t i = 0; i < n; i++, p += 2) {
+		int32_t ax = p[0].x, bx = p[1].x, ay = p[0].y, by = p[1].y;
+		int32_t lx = ax < bx ? ax : bx, hx = ax < bx ? bx : ax;
+		int32_t ly = ay < by ? ay : by, hy = ay < by ? by : ay;
+
+		x0 = lx < x0 ? lx : x0;
+		x1 = hx > x1 ? hx : x1;
+		y0 = ly < y0 ? ly : y0;
+		y1 = hy > y1 ? hy : y1;
+		spans += (int64_t)(hx - lx) * (hy - ly);
+		sides += (hx - lx) + (hy - ly);
+	}
+	double area = (double)spans + 2 * pad * (double)sides + 4 * pad * pad * n;
+	double all = ((double)x1 - x0 + 2 * pad) * ((double)y1 - y0 + 2 * pad);
+
+	if (n == 0 || all > 2 * area + BATCH_DAMAGE_SLACK)
+		return n == 0;
+	request_damage_box(c, x0, y0, x1, y1, pad);
+	return true;
+}
+
+/*
+ * SEGMENTS of int16 ends, drawn from the message (raster_draw_lines16: no
+ * conversion); damaged as one box when that wastes little, else by
+ * batch_damage_add as the float path's.
+ */
+static void do_segments16(const struct request_env *env, struct client *c,
+			  const struct proto_request *req)
+{
+	uint32_t n = req->u.segments.count;
+	const struct raster_point16 *p = (const struct raster_point16 *)req->u.segments.pts;
+	double pad = raster_style_reach(&c->style);
+	struct batch_damage d = batch_damage_none;
+	int err = draw_call(env, c,
+			    &(struct draw_call){.req = req, .p16 = p, .style = &c->style});
+
+	if (err < 0)
+		/* what was drawn before the failure is damaged below */
+		fail_raster(c, PROTO_SEGMENTS, err);
+	if (segments16_damage_whole(c, p, n, pad))
+		return;
+	for (uint32_t i = 0; i < n; i++, p += 2) {
+		bool sx = p[0].x < p[1].x, sy = p[0].y < p[1].y;
+		int x0 = sx ? p[0].x : p[1].x, x1 = sx ? p[1].x : p[0].x;
+		int y0 = sy ? p[0].y : p[1].y, y1 = sy ? p[1].y : p[0].y;
+
+		batch_damage_add(c, &d, x0 - pad, y0 - pad, x1 + pad, y1 + pad);
+	}
+	batch_damage_flush(c, &d);
+}
+
 static void do_segments(const struct request_env *env, struct client *c,
 			const struct proto_request *req)
 {
 	uint32_t n = req->u.segments.count;
-	struct raster_point *p = convert_points(env, req, req->u.segments.pts, 2 * (size_t)n);
+	struct raster_point *p;
 	double pad = raster_style_reach(&c->style);
 	struct batch_damage d = batch_damage_none;
 	int err;
 
+	if (proto_request_coords(req) == PROTO_COORDS_I16) {
+		do_segments16(env, c, req);
+		return;
+	}
+	p = convert_points(env, req, req->u.segments.pts, 2 * (size_t)n);
 	if (!p) {
 		fail_points(env, c, PROTO_SEGMENTS, 2 * (size_t)n);
 		return;
