@@ -620,16 +620,43 @@ static bool segments_meet(struct fix_point a, struct fix_point b, struct fix_poi
 #define SIMPLE_COST 16
 
 /*
- * Whether the ring, of edges length px long, is a simple polygon: no two
- * edges meet except neighbours at their common vertex, and those do not
- * fold back onto each other. Then the winding number is 0 or +-1
- * everywhere. Exact on the fixed-point ring, O(n^2); false, untested, for
- * rings with too many points for their length.
+ * The points of a ring that are not inside a run along a horizontal side
+ * of the box, copied to kept; their number. Clamping puts whatever of the
+ * ring lies above or below the box on those sides, as runs of horizontal
+ * edges, often folding back: a run bounds nothing inside the box and
+ * moving it along the side to the straight edge from its first point to
+ * its last never crosses the open box, so the winding numbers inside are
+ * those of the ring without the points between.
  */
-static bool ring_simple(const struct rings *rg, double length)
+static uint32_t ring_kept(const struct rings *rg, struct fix_point *kept)
 {
 	const struct fix_point *v = rg->pts;
-	uint32_t n = rg->npts;
+	int32_t top = rg->box.y0 * (1 << rg->shift), bottom = rg->box.y1 * (1 << rg->shift);
+	uint32_t n = rg->npts, m = 0;
+
+	for (uint32_t i = 0; i < n; i++) {
+		int32_t y = v[i].y;
+
+		if ((y != top && y != bottom) || v[i ? i - 1 : n - 1].y != y ||
+		    v[i + 1 < n ? i + 1 : 0].y != y)
+			kept[m++] = v[i];
+	}
+	return m;
+}
+
+/*
+ * Whether the ring, of edges length px long, is a simple polygon once its
+ * runs along the box's horizontal sides are straightened (ring_kept, into
+ * room for its points at kept): no two edges meet except neighbours at
+ * their common vertex, and those do not fold back onto each other. Then
+ * the winding number is 0 or +-1 everywhere inside the box. Exact on the
+ * fixed-point ring, O(n^2); false, untested, for rings with too many
+ * points for their length.
+ */
+static bool ring_simple(const struct rings *rg, double length, struct fix_point *kept)
+{
+	const struct fix_point *v = kept;
+	uint32_t n = ring_kept(rg, kept);
 
 	if (n > SIMPLE_MAX_POINTS || (double)n * n > SIMPLE_COST * length)
 		return false;
@@ -823,7 +850,9 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 
 	if (err)
 		return err;
-	g.simple = rings_convex(rg) || (rg->ncontours == 1 && ring_simple(rg, ring_length(rg)));
+	/* order, room for 2 npts + 1 words, is free until the sweep */
+	g.simple = rings_convex(rg) ||
+		   (rg->ncontours == 1 && ring_simple(rg, ring_length(rg), ctx->order.data));
 
 	uint32_t n = build_edges(rg, ctx->edges.data, g.x0, row1);
 

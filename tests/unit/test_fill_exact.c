@@ -8,7 +8,8 @@
  * exact, small ones and ones wider than a word of quads and taller than a
  * band of rows, and rings that are simple but for one touch, fold or second turn
  * are still computed exactly (against the sampling oracle), and so are
- * self-crossing rings, clipped or not, clipped equal to unclipped inside.
+ * self-crossing rings, clipped or not, clipped equal to unclipped inside,
+ * and rings drawn as two stripes of rows, each with its own clip.
  */
 #include <float.h>
 #include <math.h>
@@ -44,10 +45,12 @@ static double rnd_in(double lo, double hi)
 
 /*
  * Max error (1/255) of the exact fill of p, white on black, against the
- * area oracle, or the sampling oracle when sampled.
+ * area oracle, or the sampling oracle when sampled. 0 < cut < h: filled as
+ * two stripes, rows above cut with a clip of their own, then those below,
+ * as the daemon's threads draw.
  */
 static struct oracle_error oracle_error(int w, int h, const struct raster_point *p, uint32_t n,
-					enum raster_fill_rule rule, bool sampled)
+					enum raster_fill_rule rule, bool sampled, int cut)
 {
 	struct raster_surface s = { malloc(sizeof(uint32_t) * (size_t)w * (size_t)h), w, h, w,
 				    { 0, 0, w, h }, NULL };
@@ -61,6 +64,11 @@ static struct oracle_error oracle_error(int w, int h, const struct raster_point 
 	for (uint32_t i = 0; i < n; i++)
 		o[i] = (struct oracle_pt){ p[i].x, p[i].y };
 	st.rule = rule;
+	if (cut > 0 && cut < h) {
+		s.clip = (struct raster_rect){ 0, 0, w, cut };
+		CHECK(raster_fill_polygon(ctx, &s, p, &n, 1, &st) == 0, "fill above");
+		s.clip = (struct raster_rect){ 0, cut, w, h };
+	}
 	CHECK(raster_fill_polygon(ctx, &s, p, &n, 1, &st) == 0, "fill");
 	CHECK((sampled ? oracle_sample(cov, o, &n, 1, rule == RASTER_FILL_EVEN_ODD ?
 						  ORACLE_EVEN_ODD : ORACLE_NONZERO, ORACLE_SAMPLES)
@@ -75,7 +83,7 @@ static struct oracle_error oracle_error(int w, int h, const struct raster_point 
 static struct oracle_error exact_error(int w, int h, const struct raster_point *p, uint32_t n,
 				       enum raster_fill_rule rule)
 {
-	return oracle_error(w, h, p, n, rule, false);
+	return oracle_error(w, h, p, n, rule, false, 0);
 }
 
 /*
@@ -206,10 +214,82 @@ static void test_nearly_simple_rings_exact(void)
 
 	for (int k = 0; k < 3; k++) {
 		for (int rule = 0; rule < RASTER_FILL_COUNT; rule++) {
-			struct oracle_error e = oracle_error(32, 32, rings[k].p, rings[k].n, rule, true);
+			struct oracle_error e = oracle_error(32, 32, rings[k].p, rings[k].n, rule, true, 0);
 
 			CHECK(e.max <= SAMPLED_MAX, "%s rule %d: max %.3f at %d,%d", rings[k].name,
 			      rule, e.max, e.max_x, e.max_y);
+		}
+	}
+}
+
+/*
+ * Rings cut into two stripes of rows: clamping lays what lies beyond a
+ * stripe along its top or bottom side, runs of horizontal edges folding
+ * back and forth, which are straightened before a ring is tested for
+ * being simple. Star-shaped rings round a centre near the cut, crossing it
+ * twice or more; combs whose teeth cross the cut, each tooth a run
+ * on the side; an arch whose legs cross it at every cut, one run each,
+ * the stripe below holding two pieces; and a ring going round twice
+ * (winding 2): every stripe stays within the rounding of the area oracle
+ * for simple rings and of the sampling oracle for the others.
+ */
+static void test_striped_rings_within_rounding(void)
+{
+	const struct raster_point arch[8] = { { 4.3, 24.6 }, { 4.6, 4.2 }, { 28.2, 4.4 },
+					      { 27.7, 27.3 }, { 20.4, 27.1 }, { 20.7, 10.5 },
+					      { 10.2, 10.8 }, { 12.6, 28.9 } };
+	const struct raster_point twice[8] = { { 5.3, 6.1 }, { 26.7, 5.2 }, { 25.9, 27.4 },
+					       { 6.2, 26.6 }, { 5.3, 6.1 }, { 26.7, 5.2 },
+					       { 25.9, 27.4 }, { 6.2, 26.6 } };
+
+	for (int k = 0; k < 60; k++) {
+		struct raster_point p[100];
+		uint32_t n = 5 + (uint32_t)(k * 3 % 96);
+		int cut = (int)rnd_in(20, 180);
+		double cx = rnd_in(60, 240), cy = cut + rnd_in(-10, 10), rmax = rnd_in(40, 140);
+
+		for (uint32_t i = 0; i < n; i++) {
+			double a = (i + rnd_in(0.05, 0.95)) * 2 * PI / n, r = rnd_in(3, rmax);
+
+			p[i] = (struct raster_point){ cx + r * cos(a), cy + r * sin(a) };
+		}
+		for (int rule = 0; rule < RASTER_FILL_COUNT; rule++) {
+			struct oracle_error e = oracle_error(301, 201, p, n, rule, false, cut);
+
+			CHECK(e.max <= FINE_MAX, "star %d rule %d cut %d: max %.3f at %d,%d", k,
+			      rule, cut, e.max, e.max_x, e.max_y);
+		}
+	}
+	for (int k = 0; k < 20; k++) {
+		struct raster_point p[3 * 21 + 2];
+		uint32_t teeth = 2 + (uint32_t)k, n = 0;
+		int cut = (int)rnd_in(30, 60);
+
+		for (uint32_t t = 0; t < teeth; t++) {
+			double x = 10 + 280.0 * t / teeth, wd = 280.0 / teeth;
+
+			p[n++] = (struct raster_point){ x + rnd_in(0, 0.3) * wd, rnd_in(cut - 20, cut - 1) };
+			p[n++] = (struct raster_point){ x + rnd_in(0.3, 0.6) * wd, rnd_in(cut + 1, 90) };
+			p[n++] = (struct raster_point){ x + rnd_in(0.6, 0.95) * wd, rnd_in(cut - 20, cut - 1) };
+		}
+		p[n++] = (struct raster_point){ 290, 5 };
+		p[n++] = (struct raster_point){ 10, 5 };
+		for (int rule = 0; rule < RASTER_FILL_COUNT; rule++) {
+			struct oracle_error e = oracle_error(301, 101, p, n, rule, false, cut);
+
+			CHECK(e.max <= FINE_MAX, "comb %d rule %d cut %d: max %.3f at %d,%d", k,
+			      rule, cut, e.max, e.max_x, e.max_y);
+		}
+	}
+	for (int cut = 1; cut < 32; cut++) {
+		for (int rule = 0; rule < RASTER_FILL_COUNT; rule++) {
+			struct oracle_error e = oracle_error(32, 32, arch, 8, rule, false, cut);
+			struct oracle_error t = oracle_error(32, 32, twice, 8, rule, true, cut);
+
+			CHECK(e.max <= FINE_MAX, "arch rule %d cut %d: max %.3f at %d,%d", rule, cut,
+			      e.max, e.max_x, e.max_y);
+			CHECK(t.max <= SAMPLED_MAX, "twice rule %d cut %d: max %.3f at %d,%d", rule,
+			      cut, t.max, t.max_x, t.max_y);
 		}
 	}
 }
@@ -319,6 +399,7 @@ int main(void)
 	RUN(test_large_simple_rings_within_rounding);
 	RUN(test_nearly_simple_rings_exact);
 	RUN(test_clipped_self_crossing_rings);
+	RUN(test_striped_rings_within_rounding);
 	raster_ctx_destroy(ctx);
 	return check_done();
 }
