@@ -22,12 +22,16 @@ static int check_call(const struct raster_ctx *ctx, const struct raster_surface 
 	return raster_surface_check(s);
 }
 
-/* -EINVAL unless every point is finite; *inside tells whether all lie in box. */
+/*
+ * -EINVAL unless every point is finite; *inside tells whether all lie in
+ * box, *beyond whether all lie on or beyond one side of it, so that the
+ * contours, clamped into box, lie on its border and cover nothing.
+ */
 static int check_points(const struct raster_point *pts, size_t n, struct raster_rect box,
-			bool *inside)
+			bool *inside, bool *beyond)
 {
 	double x0 = box.x0, y0 = box.y0, x1 = box.x1, y1 = box.y1;
-	bool in = true;
+	bool in = true, left = true, right = true, above = true, below = true;
 
 	for (size_t i = 0; i < n; i++) {
 		double x = pts[i].x, y = pts[i].y;
@@ -35,8 +39,13 @@ static int check_points(const struct raster_point *pts, size_t n, struct raster_
 		if (!isfinite(x) || !isfinite(y))
 			return -EINVAL;
 		in = in && x >= x0 && x <= x1 && y >= y0 && y <= y1;
+		left = left && x <= x0;
+		right = right && x >= x1;
+		above = above && y <= y0;
+		below = below && y >= y1;
 	}
 	*inside = in;
+	*beyond = left || right || above || below;
 	return 0;
 }
 
@@ -60,7 +69,7 @@ int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s, const struct 
 {
 	int err = check_call(ctx, s, style);
 	size_t total = 0;
-	bool inside;
+	bool inside, beyond;
 
 	if (err)
 		return err;
@@ -73,8 +82,8 @@ int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s, const struct 
 
 	struct raster_rect box = raster_surface_box(s);
 
-	err = check_points(pts, total, box, &inside);
-	if (err || box.x0 >= box.x1 || box.y0 >= box.y1 ||
+	err = check_points(pts, total, box, &inside, &beyond);
+	if (err || beyond || box.x0 >= box.x1 || box.y0 >= box.y1 ||
 	    !blend_visible(style->color, style->blend))
 		return err;
 
