@@ -30,22 +30,20 @@ static int check_call(const struct raster_ctx *ctx, const struct raster_surface 
 static int check_points(const struct raster_point *pts, size_t n, struct raster_rect box,
 			bool *inside, bool *beyond)
 {
-	double x0 = box.x0, y0 = box.y0, x1 = box.x1, y1 = box.y1;
-	bool in = true, left = true, right = true, above = true, below = true;
+	double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
 
 	for (size_t i = 0; i < n; i++) {
 		double x = pts[i].x, y = pts[i].y;
 
 		if (!isfinite(x) || !isfinite(y))
 			return -EINVAL;
-		in = in && x >= x0 && x <= x1 && y >= y0 && y <= y1;
-		left = left && x <= x0;
-		right = right && x >= x1;
-		above = above && y <= y0;
-		below = below && y >= y1;
+		x0 = x < x0 ? x : x0;
+		x1 = x > x1 ? x : x1;
+		y0 = y < y0 ? y : y0;
+		y1 = y > y1 ? y : y1;
 	}
-	*inside = in;
-	*beyond = left || right || above || below;
+	*inside = x0 >= box.x0 && x1 <= box.x1 && y0 >= box.y0 && y1 <= box.y1;
+	*beyond = x1 <= box.x0 || x0 >= box.x1 || y1 <= box.y0 || y0 >= box.y1;
 	return 0;
 }
 

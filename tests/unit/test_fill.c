@@ -924,11 +924,28 @@ static void check_clip(const struct raster_point *p, uint32_t n, int rule, struc
 	img_free(&cl);
 }
 
-/* A clip leaves outside pixels untouched and draws the same inside. */
+/*
+ * A clip leaves outside pixels untouched and draws the same inside. Shapes
+ * with every point on or beyond one side of the clip draw nothing without
+ * being clipped: ones touching a side from outside, and, against that
+ * shortcut, a triangle round the whole clip whose points lie beyond three
+ * different sides, which covers most of it.
+ */
 static void test_clipped_equals_unclipped(void)
 {
 	struct raster_rect clips[] = { { 5, 7, 21, 19 }, { -100, -50, 1000, 1000 }, { 0, 0, 1, 1 },
 				       { 30, 0, 32, 32 } };
+	const struct raster_point edge[][3] = {
+		{ { 5, 2 }, { 5, 30 }, { 1.5, 12 } },		/* on x0, left of it */
+		{ { 2, 19 }, { 30, 19 }, { 14.3, 31.7 } },	/* on y1, below it */
+		{ { 21, 7 }, { 28, 19 }, { 21, 19 } },		/* on x1, right of it */
+		{ { -4, 7 }, { 40, 7 }, { 14, -9 } },		/* on y0, above it */
+		{ { -2.5, 4 }, { 30.5, 3.5 }, { 14, 31 } },	/* round the clip */
+	};
+
+	for (int k = 0; k < 5; k++)
+		for (int aa = 0; aa < RASTER_AA_COUNT; aa++)
+			check_clip(edge[k], 3, k & 1, clips[0], aa, 100 + k);
 
 	for (int k = 0; k < 40; k++) {
 		struct raster_point p[9];
