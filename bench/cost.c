@@ -673,6 +673,8 @@ static int targets_and_motions(struct rig *r, bool quick)
 	static uint8_t buf[PROTO_MAX_MESSAGE] __attribute__((aligned(8)));
 	static struct raster_point comb[4 * COMB_TEETH];
 	struct raster_point star[10], poly[256];
+	const struct raster_point rect[4] = {
+		{20.5, 20.5}, {WIDTH - 20.5, 20.5}, {WIDTH - 20.5, HEIGHT - 20.5}, {20.5, HEIGHT - 20.5}};
 	struct raster_style st = raster_style_default();
 	struct rng g = {SEED};
 	char name[64];
@@ -695,6 +697,36 @@ static int targets_and_motions(struct rig *r, bool quick)
 					 &(struct shape){comb, 4 * COMB_TEETH, NULL, &st, 1, true},
 					 buf, sizeof(buf));
 	}
+	/*
+	 * A rectangle over most of the layer (every pixel of its box covered),
+	 * and each other operator on it and on the star, exact; MULTIPLY, the
+	 * costliest, aliased too and on the random polygon.
+	 */
+	for (int op = 0; op < RASTER_BLEND_COUNT && !err; op++)
+		for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++) {
+			bool all = op == RASTER_BLEND_MULTIPLY;
+
+			if (aa == RASTER_AA_NONE && !all && op)
+				continue;
+			st.aa = (enum raster_aa)aa;
+			st.blend = (enum raster_blend)op;
+			snprintf(name, sizeof(name), "star op=%s", op_name[op]);
+			if (op)
+				err = shape_cost(r, name,
+						 &(struct shape){star, 10, NULL, &st, 1, false},
+						 buf, sizeof(buf));
+			snprintf(name, sizeof(name), "rectangle op=%s", op_name[op]);
+			if (!err)
+				err = shape_cost(r, name,
+						 &(struct shape){rect, 4, NULL, &st, 1, false}, buf,
+						 sizeof(buf));
+			snprintf(name, sizeof(name), "random256 op=%s", op_name[op]);
+			if (!err && all)
+				err = shape_cost(r, name,
+						 &(struct shape){poly, 256, NULL, &st, 1, false},
+						 buf, sizeof(buf));
+		}
+	st.blend = RASTER_BLEND_SRC_OVER;
 	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++)
 		for (int size = 10; size <= 100 && !err; size *= 10)
 			err = trapezoids(r, size, (enum raster_aa)aa, buf, sizeof(buf));
