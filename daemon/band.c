@@ -77,11 +77,12 @@
  * A draw through a target (stencil, mask, colour writes off) captures its
  * coverage into scratch over its box, then applies it there (raster.h):
  * per pixel of each fill call's box, and of a mesh's or an image's, which
- * capture their colours too. Not yet measured against the rasterizer:
- * conservative, so that a masked draw is costed at two to three times its
- * plain cost or more.
+ * capture their colours too. A fill's pixel covered costs 7.6-8.4 ns
+ * (`rasterbench cost`: the star, and a rectangle that covers its whole
+ * box), each blended alone (op_cost more under an operator); charged per
+ * pixel of the box. The larger of the two bounds surely_cheap's pixels.
  */
-#define COST_TARGET_PIXEL 4
+#define COST_TARGET_PIXEL 11
 #define COST_TARGET_COLOR 8
 /* A polygon's point under a motion's pose, transformed for a time sample (then clipped). */
 #define COST_MOTION_POINT 20
@@ -215,6 +216,23 @@ static double op_cost(enum raster_blend op)
 	};
 
 	return (unsigned)op < RASTER_BLEND_COUNT ? cost[op] : 22;
+}
+
+/*
+ * What it adds to a pixel of a fill's box (exact or aliased: its runs
+ * eight at a time, its edge pixels four at a time), over SRC_OVER:
+ * measured on a rectangle over most of the layer, MULTIPLY 0.27 ns,
+ * SCREEN 0.21, DST_OUT 0.11 more a pixel, SRC and ADD none.
+ */
+static double op_fill_cost(enum raster_blend op)
+{
+	static const double cost[RASTER_BLEND_COUNT] = {
+		[RASTER_BLEND_MULTIPLY] = 0.3,
+		[RASTER_BLEND_SCREEN] = 0.25,
+		[RASTER_BLEND_DST_OUT] = 0.15,
+	};
+
+	return (unsigned)op < RASTER_BLEND_COUNT ? cost[op] : 0.3;
 }
 
 /*
@@ -1197,8 +1215,9 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 		return true;
 	pf.edges = rows + h + 1;
 	pf.edge_row = st->aa == RASTER_AA_EXACT ? 0 : edge_row_cost(st->aa);
-	pf.pixel = pixel_cost(st->aa);
-	pf.target = s->target ? COST_TARGET_PIXEL : 0;
+	pf.pixel = pixel_cost(st->aa) + op_fill_cost(st->blend);
+	/* through a target, the pixels covered are blended one by one */
+	pf.target = s->target ? COST_TARGET_PIXEL + op_cost(st->blend) : 0;
 	pf.edge_weight = st->method == RASTER_METHOD_TESSELLATE ? TESS_EDGES : 1;
 	pf.triangle = st->aa == RASTER_AA_NONE ? 0 : COST_TRIANGLE_AA;
 	pf.smp = smp;
@@ -1418,7 +1437,8 @@ static bool surely_cheap(const struct proto_request *req, const struct raster_st
 	if (n > SURELY_CHEAP_POINTS)
 		return false;
 	return n * (edge + per_point) +
-		       fills * (w * h * (pixel_cost(st->aa) + (s->target ? COST_TARGET_COLOR : 0)) +
+		       fills * (w * h * (pixel_cost(st->aa) + op_fill_cost(st->blend) +
+					 (s->target ? COST_TARGET_PIXEL + op_cost(st->blend) : 0)) +
 				(s->target ? COST_FILL_COLUMN * w : COST_FILL_CALL)) <=
 	       BAND_BUDGET;
 }
