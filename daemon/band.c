@@ -77,12 +77,13 @@
  * A draw through a target (stencil, mask, colour writes off) captures its
  * coverage into scratch over its box, then applies it there (raster.h):
  * per pixel of each fill call's box, and of a mesh's or an image's, which
- * capture their colours too. A fill's pixel covered costs 7.6-8.4 ns
- * (`rasterbench cost`: the star, and a rectangle that covers its whole
- * box), each blended alone (op_cost more under an operator); charged per
- * pixel of the box. The larger of the two bounds surely_cheap's pixels.
+ * capture their colours too. A fill's pixel covered costs 7.6-8.4 ns on
+ * a quiet machine, 16 at a load of 3-4 (`rasterbench cost`: the star, and
+ * a rectangle that covers its whole box), each blended alone (op_cost
+ * more under an operator); charged per pixel of the box. The larger of
+ * the two bounds surely_cheap's pixels.
  */
-#define COST_TARGET_PIXEL 11
+#define COST_TARGET_PIXEL 16
 #define COST_TARGET_COLOR 8
 /* A polygon's point under a motion's pose, transformed for a time sample (then clipped). */
 #define COST_MOTION_POINT 20
