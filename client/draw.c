@@ -319,19 +319,27 @@ static int queue16(struct rd_conn *c, uint16_t opcode, uint16_t flags, uint32_t 
 	return conn_queue(c, opcode, flags | PROTO_I16, &count, sizeof(count), tail, rlen + vlen);
 }
 
-/* POLYGON(S) of int16 points: counts[i] points each, n of them. */
-static int queue_runs16(struct rd_conn *c, uint16_t opcode, const struct rd_point16 *pts,
-			const uint32_t *counts, uint32_t n)
+/* The points of n runs of counts[i] points each, in *npts; -EINVAL, -E2BIG. */
+static int sum_counts(const uint32_t *counts, uint32_t n, uint64_t *npts)
 {
-	uint64_t npts = 0;
-
+	*npts = 0;
 	if (n && !counts)
 		return -EINVAL;
 	if (n > PROTO_MAX_MESSAGE / 4)
 		return -E2BIG;
 	for (uint32_t i = 0; i < n; i++)
-		npts += counts[i];
-	return queue16(c, opcode, 0, n, counts, pts, npts);
+		*npts += counts[i];
+	return 0;
+}
+
+/* POLYGON(S) of int16 points: counts[i] points each, n of them. */
+static int queue_runs16(struct rd_conn *c, uint16_t opcode, const struct rd_point16 *pts,
+			const uint32_t *counts, uint32_t n)
+{
+	uint64_t npts;
+	int ret = sum_counts(counts, n, &npts);
+
+	return ret ? ret : queue16(c, opcode, 0, n, counts, pts, npts);
 }
 
 int rd_polyline16(struct rd_conn *c, const struct rd_point16 *pts, uint32_t count, bool closed)
@@ -362,14 +370,11 @@ int draw_queue_runs(struct rd_conn *c, uint16_t opcode, const void *head, size_t
 {
 	struct coords_request q = {opcode, 0, head ? head : &n, head ? len : sizeof(n),
 				   counts, n, {pts, 0, dbl}};
-	uint64_t npts = 0;
+	uint64_t npts;
+	int ret = sum_counts(counts, n, &npts);
 
-	if (n && !counts)
-		return -EINVAL;
-	if (n > PROTO_MAX_MESSAGE / 4)
-		return -E2BIG;
-	for (uint32_t i = 0; i < n; i++)
-		npts += counts[i];
+	if (ret)
+		return ret;
 	if (npts && !pts)
 		return -EINVAL;
 	if (npts > PROTO_MAX_MESSAGE / sizeof(struct proto_point))

@@ -443,6 +443,17 @@ void front_free(struct front *f)
 	f->xrgb = NULL;
 }
 
+bool front_all(const struct daemon *d, uint32_t xrgb, size_t n)
+{
+	struct front f = {0};
+	bool all = front_read(d, &f) == 0 && (size_t)f.width * f.height >= n;
+
+	for (size_t i = 0; all && i < n; i++)
+		all = f.xrgb[i] == xrgb;
+	front_free(&f);
+	return all;
+}
+
 int pixel_diff(uint32_t a, uint32_t b)
 {
 	int m = 0;

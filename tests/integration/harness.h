@@ -117,6 +117,9 @@ struct front {
 int front_read(const struct daemon *d, struct front *f);
 void front_free(struct front *f);
 
+/* Whether the front page's first n pixels are all xrgb (0x00RRGGBB). */
+bool front_all(const struct daemon *d, uint32_t xrgb, size_t n);
+
 /* The mem header's blanked flag (BLANK), -1 when it cannot be read. */
 long daemon_blanked(const struct daemon *d);
 

@@ -208,17 +208,13 @@ static void int16_draws_as_floats(void)
 static void refused_clean(struct client *c, uint32_t n, uint32_t code, const char *what)
 {
 	struct proto_event ev;
-	struct front f = {0};
-	bool clean = true;
 
 	CHECK(client_wait(c, PROTO_ERROR, &ev, HARNESS_TIMEOUT_MS) == 1 &&
 		      ev.u.error.e.request == n && ev.u.error.e.code == code,
 	      "%s: no error %u for request %u", what, code, n);
-	CHECK(client_present_wait(c) && front_read(&d, &f) == 0, "%s: front page", what);
-	for (int i = 0; f.xrgb && i < W * (H - 1); i++) /* the layer's rows */
-		clean &= f.xrgb[i] == (BACKGROUND & 0xffffff);
-	CHECK(f.xrgb && clean, "%s: something was drawn", what);
-	front_free(&f);
+	CHECK(client_present_wait(c) && /* the layer's rows: */
+		      front_all(&d, BACKGROUND & 0xffffff, (size_t)W * (H - 1)),
+	      "%s: something was drawn", what);
 }
 
 static void hostile_int16_draws_nothing(void)

@@ -36,17 +36,6 @@ static bool front_becomes(uint32_t xrgb)
 	return false;
 }
 
-static bool front_all(uint32_t xrgb)
-{
-	struct front f;
-	bool all = front_read(&d, &f) == 0;
-
-	for (int p = 0; all && p < W * H; p++)
-		all = f.xrgb[p] == xrgb;
-	front_free(&f);
-	return all;
-}
-
 /* The child: show red, draw green without presenting, send half a polygon, then wait to die. */
 static void doomed_client(int ready_fd)
 {
@@ -85,13 +74,14 @@ static void client_killed_mid_frame_leaves_display_consistent(void)
 	if (pid == 0)
 		doomed_client(pipefd[1]);
 	CHECK(read(pipefd[0], &byte, 1) == 1, "child did not get ready");
-	CHECK(front_all(0xff0000), "the killed client's presented red frame is not shown");
+	CHECK(front_all(&d, 0xff0000, (size_t)W * H),
+	      "the killed client's presented red frame is not shown");
 	kill(pid, SIGKILL);
 	waitpid(pid, NULL, 0);
 	CHECK(front_becomes(0x0000ff), "display did not return to the other client's blue");
 	client_clear(other, 0xff00ffff);
 	CHECK(client_present_wait(other) > 0, "other client stuck after the kill");
-	CHECK(front_all(0x00ffff), "other client's new frame not shown");
+	CHECK(front_all(&d, 0x00ffff, (size_t)W * H), "other client's new frame not shown");
 	close(pipefd[0]);
 	close(pipefd[1]);
 	client_close(other);
