@@ -297,7 +297,18 @@ static void motion_256(struct client *c, uint32_t n)
 	motion(c, n, 256);
 }
 
-/* The same, through a stencil test and a mask (each draw costs its target's two steps). */
+/*
+ * The same, through a stencil test and a mask (each draw costs its
+ * target's two steps): 64 samples take seconds natively, and under
+ * valgrind over what an answer may wait, so it gets 8 there.
+ */
+static uint32_t masked_samples(void)
+{
+	const char *w = getenv("RASTERD_WRAPPER");
+
+	return w && *w ? 8 : 64;
+}
+
 static void motion_masked(struct client *c, uint32_t n)
 {
 	struct proto_set_stencil st = {1, PROTO_DEPTH_ALWAYS, 1, 0xff, 0xff, 0,
@@ -306,14 +317,18 @@ static void motion_masked(struct client *c, uint32_t n)
 
 	client_send(c, PROTO_SET_STENCIL, 0, &st, sizeof(st), NULL, 0);
 	client_send(c, PROTO_SET_MASK, 0, &mk, sizeof(mk), NULL, 0);
-	motion(c, n, 64);
+	motion(c, n, masked_samples());
 }
 
 static void huge_motions_are_refused_or_split(void)
 {
+	char what[64];
+
 	attack("MOTION of 256 samples x 65,536 points", motion_256, 65536);
 	attack("MOTION of 256 samples x 2,000 points", motion_256, 2000);
-	attack("MOTION of 64 samples x 500 points, stencilled and masked", motion_masked, 500);
+	snprintf(what, sizeof(what), "MOTION of %u samples x 500 points, stencilled and masked",
+		 masked_samples());
+	attack(what, motion_masked, 500);
 }
 
 /*
@@ -429,11 +444,14 @@ static void accum_at_the_memory_limit_is_refused(void)
 	       2000);
 }
 
-/* Four MOTIONs of 256 instants of a 2,000-point polygon, drawn in bands. */
+/*
+ * Four MOTIONs of 64 instants of a 500-point polygon, drawn in bands (256
+ * instants of 2,000 points are refused at once, see above).
+ */
 static void long_motions(struct client *c)
 {
 	for (int i = 0; i < 4; i++)
-		motion(c, 2000, 256);
+		motion(c, 500, 64);
 }
 
 static void sigterm_during_a_long_motion_ends_promptly(void)
