@@ -130,14 +130,17 @@ static bool axis_rect(const struct raster_point q[4])
 
 /*
  * SRC_OVER of n texels onto a row, one to one, eight at a time in two
- * vectors, blend_pixel's arithmetic per lane (an opaque texel leaves
+ * vectors (sixteen in two AVX2 ones where the CPU has them, over_row8),
+ * blend_pixel's arithmetic per lane (an opaque texel leaves
  * itself, a transparent one the pixel, exactly). Without a test per group:
  * an image's translucent texels rarely come in runs of eight opaque or
  * transparent ones, and the branch cost more than it saved.
  */
+static int32_t over_row8(uint32_t *d, const uint32_t *t, int32_t n);
+
 static void over_row(uint32_t *d, const uint32_t *t, int32_t n)
 {
-	int32_t i = 0;
+	int32_t i = over_row8(d, t, n);
 
 	for (; i + 8 <= n; i += 8) {
 		blend_v4 s0, s1, v0, v1, i0, i1;
@@ -156,6 +159,42 @@ static void over_row(uint32_t *d, const uint32_t *t, int32_t n)
 	for (; i < n; i++)
 		blend_pixel(d + i, t[i]);
 }
+
+#if defined(__x86_64__) || defined(__i386__)
+/* over_row's steps sixteen texels at a time in AVX2 vectors: how many it took. */
+__attribute__((target("avx2"))) static int32_t over_row_avx2(uint32_t *d, const uint32_t *t,
+							      int32_t n)
+{
+	int32_t i = 0;
+
+	for (; i + 16 <= n; i += 16) {
+		blend_w8 s0, s1, v0, v1, i0, i1;
+
+		memcpy(&s0, t + i, sizeof(s0));
+		memcpy(&s1, t + i + 8, sizeof(s1));
+		memcpy(&v0, d + i, sizeof(v0));
+		memcpy(&v1, d + i + 8, sizeof(v1));
+		i0 = 255 - (s0 >> 24);
+		i1 = 255 - (s1 >> 24);
+		v0 = s0 + blend_mul8(v0, (blend_w16)(i0 | i0 << 16));
+		v1 = s1 + blend_mul8(v1, (blend_w16)(i1 | i1 << 16));
+		memcpy(d + i, &v0, sizeof(v0));
+		memcpy(d + i + 8, &v1, sizeof(v1));
+	}
+	return i;
+}
+
+static int32_t over_row8(uint32_t *d, const uint32_t *t, int32_t n)
+{
+	return __builtin_cpu_supports("avx2") ? over_row_avx2(d, t, n) : 0;
+}
+#else
+static int32_t over_row8(uint32_t *d, const uint32_t *t, int32_t n)
+{
+	(void)d, (void)t, (void)n;
+	return 0;
+}
+#endif
 
 /*
  * n texels onto a row, one to one: opaque runs copied where the operator
