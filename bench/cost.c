@@ -474,6 +474,7 @@ struct shape {
 	const struct raster_style *st;
 	uint32_t polys; /* over 1: POLYGONS */
 	bool bound;	/* an attack on the model: only ratio >= 1 is the target */
+	bool alternate; /* through the target, its stencil's values alternating pixel by pixel */
 };
 
 static int fill_shape(struct rig *r, const void *arg)
@@ -497,7 +498,7 @@ static int fill_shape(struct rig *r, const void *arg)
 static int shape_cost(struct rig *r, const char *name, const struct shape *sh, uint8_t *buf,
 		      size_t cap)
 {
-	static uint8_t st_v[WIDTH * HEIGHT], mk_a[WIDTH * HEIGHT];
+	static uint8_t st_v[WIDTH * HEIGHT], mk_a[WIDTH * HEIGHT], kept[WIDTH * HEIGHT];
 	struct raster_stencil stencil = {st_v, WIDTH, HEIGHT, WIDTH};
 	struct raster_mask mask = {mk_a, WIDTH, HEIGHT, WIDTH};
 	struct raster_stencil_test test = {RASTER_STENCIL_ALWAYS,    1,	  0xff, RASTER_STENCIL_KEEP,
@@ -535,7 +536,12 @@ static int shape_cost(struct rig *r, const char *name, const struct shape *sh, u
 	}
 	free(pts);
 	memset(mk_a, 255, sizeof(mk_a));
-	for (int k = 0; k < 2 && !err; k++) {
+	/* runs of one pixel: each covered pixel tested, written and blended alone */
+	memcpy(kept, st_v, sizeof(st_v));
+	for (size_t i = 0; sh->alternate && i < sizeof(st_v); i++)
+		st_v[i] = (uint8_t)((i + i / WIDTH) % 2 * 7);
+	/* the stencil's values change nothing without the target: no plain line for them */
+	for (int k = sh->alternate; k < 2 && !err; k++) {
 		r->s.target = k ? &t : NULL;
 		ms = time_fill(r, fill_shape, sh);
 		model = model_ms(r, &req, sh->st, NULL);
@@ -551,6 +557,7 @@ static int shape_cost(struct rig *r, const char *name, const struct shape *sh, u
 		memset(mk_a, 255, sizeof(mk_a));
 	}
 	r->s.target = NULL;
+	memcpy(st_v, kept, sizeof(st_v));
 	return err;
 }
 
@@ -605,7 +612,7 @@ static int trapezoids(struct rig *r, int size, enum raster_aa aa, uint8_t *buf, 
 		p[4 * i + 3] = (struct raster_point){x + skew - s, y + s};
 	}
 	snprintf(name, sizeof(name), "polygons=%d trapezoid=%d", TRAPEZOIDS, size);
-	return shape_cost(r, name, &(struct shape){p, 4, NULL, &st, TRAPEZOIDS, false}, buf, cap);
+	return shape_cost(r, name, &(struct shape){p, 4, NULL, &st, TRAPEZOIDS, false, false}, buf, cap);
 }
 
 struct lines {
@@ -686,15 +693,15 @@ static int targets_and_motions(struct rig *r, bool quick)
 	comb_points(comb);
 	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_GRID4 && !err; aa += 1 + (aa == 1)) {
 		st.aa = (enum raster_aa)aa;
-		err = shape_cost(r, "star", &(struct shape){star, 10, NULL, &st, 1, false}, buf,
+		err = shape_cost(r, "star", &(struct shape){star, 10, NULL, &st, 1, false, false}, buf,
 				 sizeof(buf));
 		if (!err)
 			err = shape_cost(r, "random256",
-					 &(struct shape){poly, 256, NULL, &st, 1, false}, buf,
+					 &(struct shape){poly, 256, NULL, &st, 1, false, false}, buf,
 					 sizeof(buf));
 		if (!err && !quick)
 			err = shape_cost(r, "comb4096",
-					 &(struct shape){comb, 4 * COMB_TEETH, NULL, &st, 1, true},
+					 &(struct shape){comb, 4 * COMB_TEETH, NULL, &st, 1, true, false},
 					 buf, sizeof(buf));
 	}
 	/*
@@ -713,20 +720,35 @@ static int targets_and_motions(struct rig *r, bool quick)
 			snprintf(name, sizeof(name), "star op=%s", op_name[op]);
 			if (op)
 				err = shape_cost(r, name,
-						 &(struct shape){star, 10, NULL, &st, 1, false},
+						 &(struct shape){star, 10, NULL, &st, 1, false, false},
 						 buf, sizeof(buf));
 			snprintf(name, sizeof(name), "rectangle op=%s", op_name[op]);
 			if (!err)
 				err = shape_cost(r, name,
-						 &(struct shape){rect, 4, NULL, &st, 1, false}, buf,
+						 &(struct shape){rect, 4, NULL, &st, 1, false, false}, buf,
 						 sizeof(buf));
 			snprintf(name, sizeof(name), "random256 op=%s", op_name[op]);
 			if (!err && all)
 				err = shape_cost(r, name,
-						 &(struct shape){poly, 256, NULL, &st, 1, false},
+						 &(struct shape){poly, 256, NULL, &st, 1, false, false},
 						 buf, sizeof(buf));
 		}
 	st.blend = RASTER_BLEND_SRC_OVER;
+	/*
+	 * The attacks on the target's terms: every covered pixel a run of its
+	 * own (a stencil of alternating values), and a sliver across the
+	 * layer, whose box is scanned for its few pixels.
+	 */
+	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++) {
+		const struct raster_point sliver[4] = {{0, 0}, {2, 0}, {WIDTH, HEIGHT}, {WIDTH - 2, HEIGHT}};
+
+		st.aa = (enum raster_aa)aa;
+		err = shape_cost(r, "rectangle stencil=alternating",
+				 &(struct shape){rect, 4, NULL, &st, 1, false, true}, buf, sizeof(buf));
+		if (!err)
+			err = shape_cost(r, "sliver", &(struct shape){sliver, 4, NULL, &st, 1, true, false},
+					 buf, sizeof(buf));
+	}
 	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++)
 		for (int size = 10; size <= 100 && !err; size *= 10)
 			err = trapezoids(r, size, (enum raster_aa)aa, buf, sizeof(buf));
@@ -740,7 +762,7 @@ static int targets_and_motions(struct rig *r, bool quick)
 					  RASTER_TIME_JITTER,	       3};
 
 		snprintf(name, sizeof(name), "motion star samples=%u", samples[i]);
-		err = shape_cost(r, name, &(struct shape){star, 10, &m, &st, 1, false}, buf,
+		err = shape_cost(r, name, &(struct shape){star, 10, &m, &st, 1, false, false}, buf,
 				 sizeof(buf));
 	}
 	if (!err && !quick) {
@@ -750,7 +772,7 @@ static int targets_and_motions(struct rig *r, bool quick)
 					  RASTER_TIME_JITTER,	       3};
 
 		err = shape_cost(r, "motion random256 samples=16",
-				 &(struct shape){poly, 256, &m, &st, 1, false}, buf, sizeof(buf));
+				 &(struct shape){poly, 256, &m, &st, 1, false, false}, buf, sizeof(buf));
 	}
 	return err;
 }

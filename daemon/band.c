@@ -83,8 +83,20 @@
  * more under an operator); charged per pixel of the box. The larger of
  * the two bounds surely_cheap's pixels.
  */
-#define COST_TARGET_PIXEL 16
+#define COST_TARGET_PIXEL BAND_TARGET_PIXEL
 #define COST_TARGET_COLOR 8
+/*
+ * A fill's pixels are charged so only where they may be covered: in each
+ * row at most the pixels the triangles from its points' mean to each of
+ * its edges reach there (every pixel of non-zero winding lies in one of
+ * them), when they are fewer than its box's; the rest of its box is
+ * scanned for fragments 32 pixels a step, 0.12-0.15 ns a pixel measured
+ * (a sliver across 800 x 480). A covered pixel costs its 16 whatever the
+ * stencil holds: a stencil of alternating values (a client's to write)
+ * cuts every row into runs of one pixel, 7.8-8.1 ns each on a quiet
+ * machine against 0.9-1.0 on a stencil of one value.
+ */
+#define COST_TARGET_SCAN 0.5
 /* A polygon's point under a motion's pose, transformed for a time sample (then clipped). */
 #define COST_MOTION_POINT 20
 /*
@@ -354,14 +366,24 @@ static double call_cost(const struct profile *pf)
 			      : COST_FILL_CALL;
 }
 
-/* The pixels of a fill's box [x0, x1] x [y0, y1] in each of its rows. */
-static void add_box(struct profile *pf, double x0, double y0, double x1, double y1)
+/*
+ * The pixels of a fill's box [x0, x1] x [y0, y1] in each of its rows,
+ * target_px more each through a target.
+ */
+static void add_box_px(struct profile *pf, double x0, double y0, double x1, double y1,
+		       double target_px)
 {
 	double w = min_d(x1, pf->clip.x1) - max_d(x0, pf->clip.x0);
 	double rows = min_d(y1, pf->clip.y1) - max_d(y0, pf->clip.y0) + 1;
 
 	if (w >= 0 && rows >= 1)
-		add_rows(pf, y0, y1, (w + 2) * (pf->pixel + pf->target) + call_cost(pf) / rows);
+		add_rows(pf, y0, y1, (w + 2) * (pf->pixel + target_px) + call_cost(pf) / rows);
+}
+
+/* The same, every pixel of the box charged as covered through a target. */
+static void add_box(struct profile *pf, double x0, double y0, double x1, double y1)
+{
+	add_box_px(pf, x0, y0, x1, y1, pf->target);
 }
 
 /* What a target adds over the box [x0, x1] x [y0, y1] of a draw, per pixel per_px. */
@@ -405,9 +427,12 @@ static double width_at(const struct raster_point *p, int n, double y)
  * clip, at per_px each. Between consecutive corners' heights its width is
  * linear, so each such slab is cut into up to CONVEX_PARTS parts of whole
  * rows, each costed at its wider end (at most the clip's width and the
- * polygon's box in it), two pixels more for the antialiased edges.
+ * polygon's box in it), two pixels more for the antialiased edges, and
+ * slant more for the columns its sides move by within a row (the pixels
+ * it reaches, not only its area, there).
  */
-static void add_convex(struct profile *pf, const struct raster_point *p, int n, double per_px)
+static void add_convex_slant(struct profile *pf, const struct raster_point *p, int n,
+			     double per_px, double slant)
 {
 	double ys[4], x0 = INFINITY, x1 = -INFINITY, most;
 
@@ -436,9 +461,15 @@ static void add_convex(struct profile *pf, const struct raster_point *p, int n, 
 				max_d(width_at(p, n, max_d(ya, rs)), width_at(p, n, min_d(yb, re)));
 
 			if (re > rs)
-				add_rows(pf, rs, re - 1, (min_d(w, most) + 2) * per_px);
+				add_rows(pf, rs, re - 1, (min_d(w + slant, most) + 2) * per_px);
 		}
 	}
+}
+
+/* The same without slant: the pixels it covers in each row (images, meshes). */
+static void add_convex(struct profile *pf, const struct raster_point *p, int n, double per_px)
+{
+	add_convex_slant(pf, p, n, per_px, 0);
 }
 
 /* The box of points so far, box[4]: grown by p. */
@@ -458,6 +489,82 @@ static void grow_box(double box[4], struct proto_point64 p)
 static struct raster_point rpt(struct proto_point64 p)
 {
 	return (struct raster_point){p.x, p.y};
+}
+
+/* What slant add_convex_slant takes for the triangle t: its sloped sides' columns a row. */
+static double triangle_slant(const struct raster_point t[3])
+{
+	double slant = 0;
+
+	for (int i = 0; i < 3; i++) {
+		double dx = t[(i + 1) % 3].x - t[i].x, dy = t[(i + 1) % 3].y - t[i].y;
+
+		if (dy != 0)
+			slant += min_d(fabs(dx / dy), 0x1p40);
+	}
+	return slant;
+}
+
+/*
+ * A fill call's box, its contours [c0, c1) of req (their points from k
+ * on) in the box box[4]. Through a target, where it is less, the pixels
+ * its edges' triangles from its points' mean reach in each row are
+ * charged as covered (COST_TARGET_PIXEL's comment) and the rest of the
+ * box as scanned; both bound the pixels of non-zero winding in every row.
+ */
+static void add_call_box(struct profile *pf, const struct proto_request *req, uint32_t c0,
+			 uint32_t c1, size_t k, const double box[4])
+{
+	const struct proto_points *p = req->u.polygon.pts;
+	const uint32_t *counts = req->u.polygon.counts;
+	enum proto_coords enc = proto_request_coords(req);
+	double w = min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0);
+	double rows = min_d(box[3], pf->clip.y1) - max_d(box[1], pf->clip.y0) + 1;
+	double cx = 0, cy = 0, n = 0, fan = 0;
+	struct raster_point t[3];
+
+	for (uint32_t i = c0, j = 0; pf->target > 0 && i < c1; j += counts[i++])
+		for (uint32_t e = 0; e < counts[i]; e++, n++) {
+			struct proto_point64 a = proto_points_get(p, enc, k + j + e);
+
+			cx += a.x, cy += a.y;
+		}
+	if (!(n > 0 && w >= 0 && rows >= 1)) {
+		add_box(pf, box[0], box[1], box[2], box[3]);
+		return;
+	}
+	t[0] = (struct raster_point){cx / n, cy / n};
+	/* twice over the edges: what the triangles would cost, then (when less) the cost */
+	for (int pass = 0; pass < 2; pass++) {
+		for (uint32_t i = c0, j = 0; i < c1; j += counts[i++])
+			for (uint32_t e = 0; e < counts[i]; e++) {
+				double tb[4] = NO_BOX, tw, tr, slant;
+
+				t[1] = rpt(proto_points_get(p, enc, k + j + e));
+				t[2] = rpt(proto_points_get(p, enc,
+							    k + j + (e + 1 == counts[i] ? 0 : e + 1)));
+				slant = triangle_slant(t);
+				if (pass) {
+					add_convex_slant(pf, t, 3, pf->target, slant);
+					continue;
+				}
+				for (int v = 0; v < 3; v++)
+					grow_box(tb, (struct proto_point64){t[v].x, t[v].y});
+				tw = min_d(tb[2], pf->clip.x1) - max_d(tb[0], pf->clip.x0);
+				tr = min_d(tb[3], pf->clip.y1) - max_d(tb[1], pf->clip.y0) + 1;
+				if (tw >= 0 && tr >= 1)
+					fan += min_d(fabs((t[1].x - t[0].x) * (t[2].y - t[0].y) -
+							  (t[2].x - t[0].x) * (t[1].y - t[0].y)) /
+								     2 +
+							     (slant + 2) * tr,
+						     (tw + 2) * tr);
+			}
+		if (!pass && !(fan < (w + 2) * rows)) {
+			add_box(pf, box[0], box[1], box[2], box[3]);
+			return;
+		}
+	}
+	add_box_px(pf, box[0], box[1], box[2], box[3], COST_TARGET_SCAN);
 }
 
 /* The closed contours of a fill: one edge from each point to the next; one box per call. */
@@ -485,10 +592,10 @@ static void fill_profile(struct profile *pf, const struct proto_request *req)
 		if (each)
 			call_end(pf);
 		if (each && counts[i] >= 3)
-			add_box(pf, box[0], box[1], box[2], box[3]);
+			add_call_box(pf, req, i, i + 1, k, box);
 	}
 	if (!each)
-		add_box(pf, all[0], all[1], all[2], all[3]);
+		add_call_box(pf, req, 0, req->u.polygon.ncontours, 0, all);
 	pf->overlap_w = max_d(min_d(all[2], pf->clip.x1) - max_d(all[0], pf->clip.x0), 1);
 	pf->prep += (uint64_t)req->u.polygon.npoints * COST_FILL_POINT;
 	call_end(pf);

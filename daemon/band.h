@@ -27,6 +27,11 @@
  *    (blending costs too: a translucent full-surface stroke repeated
  *    32,768 times is 1.2e10 blends), and its set-up over its rows (300;
  *    through a target, its capture's 8 per column of the clip);
+ *  - through a target, a fill call's box is scanned for fragments (0.5 a
+ *    pixel) and each pixel it may cover costs BAND_TARGET_PIXEL: in each
+ *    row the pixels the triangles from its points' mean to its edges
+ *    reach there (their width and their sides' slant, which every pixel
+ *    of non-zero winding lies in), when these are fewer than its box's;
  *  - an aliased hairline adds its pixels;
  *  - a mesh's triangle adds each of its rows walked (10), its set-up at
  *    its first row (600), the pixels of
@@ -127,6 +132,13 @@
 #define BAND_BUDGET 10000000u
 /* The rasterizer scratch a tessellation may use: it bounds its work (see above). */
 #define BAND_TESS_SCRATCH (8u << 20)
+/*
+ * What a pixel a fill covers costs through a target (a stencil, a clip
+ * mask, colour writes off), whatever the target holds: band.c charges it
+ * to each pixel a fill call may cover in each row (test_band holds it to
+ * the pixels the rasterizer covers).
+ */
+#define BAND_TARGET_PIXEL 16
 /* Rasterizer scratch per point of a fill call, for refusing draws over the memory limit at once. */
 #define BAND_BYTES_PER_POINT 256
 /* The most one band may cost, a single row's included: about 100 ms. */

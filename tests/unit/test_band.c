@@ -5,7 +5,10 @@
  * budget unless it is a single row; what no split bounds is refused; the
  * profile counts only rows inside the clip, hairlines by their pixels (a
  * batch drawn at once by its bound is never one the profile would split),
- * small requests drawn at once by a bound never under the profile,
+ * small requests drawn at once by a bound never under the profile, a
+ * fill through a target charged in every row at least its target pixel
+ * for each pixel the rasterizer covers there (shapes of little area over
+ * many rows, slivers, combs, spikes to 10^7),
  * round caps by the points the stroker makes of them; the flat polygon
  * that lies in one row is refused, and heavy legitimate draws are not.
  * Meshes cost their triangles' rows (only those), a full-layer mesh of a
@@ -598,6 +601,166 @@ static void crossing_edges_cost_their_meetings(void)
 	      (unsigned long long)convex, (unsigned long long)aliased);
 }
 
+#define TW 400
+#define TH 300
+
+/*
+ * Each row's cost of n points p as ncontours contours (POLYGON, or
+ * POLYGONS when each) through a target less without one, in out[TH].
+ */
+static void target_rows(const struct proto_point *p, uint32_t n, uint32_t ncontours, bool each,
+			const struct raster_style *st, uint64_t *out)
+{
+	static uint32_t counts[PROTO_MAX_CONTOURS];
+	static uint64_t plain[TH];
+	struct raster_target t = {0};
+	struct raster_surface s = {NULL, TW, TH, TW, {0, 0, TW, TH}, NULL};
+	struct proto_request req = {.opcode = each ? PROTO_POLYGONS : PROTO_POLYGON};
+	uint64_t prep;
+	double points;
+
+	for (uint32_t i = 0; i < ncontours; i++)
+		counts[i] = n / ncontours;
+	req.u.polygon.ncontours = ncontours, req.u.polygon.npoints = n;
+	req.u.polygon.counts = counts, req.u.polygon.pts = (const struct proto_points *)p;
+	band_profile(&req, st, NULL, &s, rows, &prep, &points);
+	memcpy(plain, rows, sizeof(plain));
+	s.target = &t;
+	band_profile(&req, st, NULL, &s, rows, &prep, &points);
+	for (int32_t y = 0; y < TH; y++)
+		out[y] = rows[y] - plain[y];
+}
+
+/* n points p filled as ncontours contours (each: one fill call apiece) onto a cleared s. */
+static void fill_points(struct raster_ctx *ctx, struct raster_surface *s,
+			const struct proto_point *p, uint32_t n, uint32_t ncontours, bool each,
+			const struct raster_style *st)
+{
+	static struct raster_point q[PROTO_MAX_POINTS];
+	static uint32_t counts[PROTO_MAX_CONTOURS];
+
+	memset(s->pixels, 0, sizeof(uint32_t) * TW * TH);
+	for (uint32_t i = 0; i < n; i++)
+		q[i] = (struct raster_point){p[i].x, p[i].y};
+	for (uint32_t i = 0; i < ncontours; i++)
+		counts[i] = n / ncontours;
+	if (!each) {
+		CHECK(raster_fill_polygon(ctx, s, q, counts, ncontours, st) >= 0, "fill failed");
+		return;
+	}
+	for (uint32_t i = 0; i < ncontours; i++)
+		CHECK(raster_fill_polygon(ctx, s, q + i * (n / ncontours), counts + i, 1, st) >= 0,
+		      "fill %u failed", i);
+}
+
+/*
+ * The shapes that try to beat the covered pixels' bound through a target
+ * (few pixels of area over many rows, or many pixels in few rows): kind 0
+ * random points, 1 a zigzag of thin teeth down the layer, 2 a comb of
+ * teeth 0.3 px wide, 3 slivers 0.3 px across whose sides move 5 to 300 px
+ * a row, 4 a spiral whose points' mean lies outside it, 5 a spike to 10^7, 6 a star, 7 tiny polygons.
+ */
+static uint32_t attack_points(int kind, uint32_t n, float s)
+{
+	for (uint32_t i = 0; i < n; i++) {
+		float r = (float)rand() / (float)RAND_MAX, a = (float)(2 * M_PI * i / n);
+
+		switch (kind) {
+		case 0:
+			pts[i] = (struct proto_point){TW * r, TH * (float)rand() / (float)RAND_MAX};
+			break;
+		case 1:
+			pts[i] = (struct proto_point){i % 2 ? TW * 0.9f : TW * 0.1f,
+						      (float)i * TH / n + (i % 2 ? 0.4f * s : 0)};
+			break;
+		case 2:
+			pts[i] = (struct proto_point){(float)(i / 2) * TW / n + (i % 4 == 1 || i % 4 == 2 ? 0.3f : 0),
+						      i % 4 == 0 || i % 4 == 3 ? 1.5f : TH - 2.25f};
+			break;
+		case 3:
+			/* 0.3 px across, its sides 5 to 300 px a row */
+			pts[i] = (struct proto_point){
+				(i % 4 >= 2 ? TW - 20.0f : 20.0f) + (i % 4 == 1 || i % 4 == 2 ? 0.3f : 0),
+				TH / 3.0f + (i % 4 >= 2 ? 1.0f + s : 0) + (float)(i / 4)};
+			break;
+		case 4:
+			pts[i] = (struct proto_point){
+				TW / 2.0f + (float)i / n * TH / 2.2f * cosf(3 * a),
+				TH / 2.0f + (float)i / n * TH / 2.2f * sinf(3 * a)};
+			break;
+		case 5:
+			pts[i] = i == 0 ? (struct proto_point){1e7f * (r - 0.5f), 1e7f}
+				       : (struct proto_point){TW / 2.0f + s * cosf(a), TH / 2.0f + s * sinf(a)};
+			break;
+		case 6:
+			pts[i] = (struct proto_point){TW / 2.0f + (i % 2 ? 0.3f : 1) * TH / 2.1f * cosf(a),
+						      TH / 2.0f + (i % 2 ? 0.3f : 1) * TH / 2.1f * sinf(a)};
+			break;
+		default:
+			pts[i] = (struct proto_point){TW * r + s * 0.01f * cosf(a),
+						      (float)(i / 4 * 7 % TH) + s * 0.01f * sinf(a)};
+			break;
+		}
+	}
+	return n;
+}
+
+/*
+ * Through a target every pixel a fill covers costs BAND_TARGET_PIXEL
+ * (its stencil may cut its row into runs of one pixel): in every row the
+ * target's part of the profile is at least that for each pixel the
+ * rasterizer covers there (counted on a surface drawn in process), for
+ * the attack shapes above, one polygon or a batch, under aliased, exact
+ * and sampled AA and both fill rules.
+ */
+static void target_bound_covers_the_fragments(void)
+{
+	static uint32_t px[TW * TH];
+	static uint64_t diff[TH];
+	static const enum raster_aa modes[] = {RASTER_AA_NONE, RASTER_AA_EXACT, RASTER_AA_GRID4,
+					       RASTER_AA_STOCHASTIC};
+	struct raster_ctx *ctx = raster_ctx_create();
+	struct raster_surface s = {px, TW, TH, TW, {0, 0, TW, TH}, NULL};
+	uint64_t covered = 0, charged = 0;
+
+	CHECK(ctx != NULL, "no context");
+	srand(17);
+	for (int k = 0; ctx && k < 480; k++) {
+		struct raster_style st = raster_style_default();
+		int kind = k % 8;
+		uint32_t ncontours = kind == 7 ? 64 : k / 8 % 3 == 2 ? 4 : 1;
+		uint32_t n = ncontours * (kind == 2 ? 64 : 3 + (uint32_t)rand() % 60);
+		bool each = k / 8 % 2 == 1;
+		float size = 0.5f + 60.0f * (float)rand() / (float)RAND_MAX;
+
+		n -= n % ncontours;
+		if (kind == 2 || kind == 3)
+			n -= n % 4;
+		st.aa = modes[k / 16 % 4];
+		st.rule = k / 64 % 2 ? RASTER_FILL_EVEN_ODD : RASTER_FILL_NONZERO;
+		attack_points(kind, n, size);
+		target_rows(pts, n, ncontours, each, &st, diff);
+		fill_points(ctx, &s, pts, n, ncontours, each, &st);
+		for (int32_t y = 0; y < TH; y++) {
+			uint64_t c = 0;
+
+			for (int32_t x = 0; x < TW; x++)
+				c += px[y * TW + x] != 0;
+			covered += c;
+			charged += diff[y];
+			CHECK(diff[y] >= c * BAND_TARGET_PIXEL,
+			      "shape %d (kind %d, %u points, %u contours, aa %d) row %d: %llu charged, "
+			      "%llu covered",
+			      k, kind, n, ncontours, (int)st.aa, y, (unsigned long long)diff[y],
+			      (unsigned long long)c);
+		}
+	}
+	CHECK(charged < 8 * BAND_TARGET_PIXEL * covered,
+	      "the target's rows charged %llu for %llu pixels covered", (unsigned long long)charged,
+	      (unsigned long long)covered);
+	raster_ctx_destroy(ctx);
+}
+
 /* The whole profile's cost of an IMAGE of t into q with filter and blend on a 640 x 480 layer. */
 static uint64_t image_cost_aa(const struct raster_texture *t, const double q[8],
 			      enum raster_filter filter, enum raster_blend blend, enum raster_aa aa,
@@ -762,6 +925,7 @@ int main(void)
 	RUN(hairlines_cost_their_pixels);
 	RUN(hairline_bound_covers_the_profile);
 	RUN(cheap_bound_covers_the_profile);
+	RUN(target_bound_covers_the_fragments);
 	RUN(round_caps_cost_their_points);
 	RUN(flat_polygon_is_refused);
 	RUN(heavy_legitimate_draws_are_planned);
