@@ -615,6 +615,32 @@ static int trapezoids(struct rig *r, int size, enum raster_aa aa, uint8_t *buf, 
 	return shape_cost(r, name, &(struct shape){p, 4, NULL, &st, TRAPEZOIDS, false, false}, buf, cap);
 }
 
+/*
+ * polys polygons (1: a POLYGON, else one POLYGONS request) of n points
+ * each, zigzagging 3 px wide down 400 rows in an order that makes their
+ * edges cross (each point 13 / n of the height below the last, wrapping):
+ * few points a call and many rows, or many edges meeting in every pixel
+ * of a narrow box (attacks on the small calls' and the exact overlap's
+ * terms: ratio >= 1 alone).
+ */
+static int zigzags(struct rig *r, uint32_t n, uint32_t polys, enum raster_aa aa, uint8_t *buf,
+		   size_t cap)
+{
+	static struct raster_point p[PROTO_MAX_POINTS];
+	struct raster_style st = raster_style_default();
+	char name[64];
+
+	st.color = 0xc080ff40u;
+	st.aa = aa;
+	for (uint32_t c = 0; c < polys; c++)
+		for (uint32_t i = 0; i < n; i++)
+			p[c * n + i] = (struct raster_point){
+				(double)(c * 7 % 780) + 5 + (i % 2 ? 3 : 0) + 2.0 * i / n,
+				40 + (double)(i * 13 % n) * 400 / n};
+	snprintf(name, sizeof(name), "polygons=%u zigzag=%u", polys, n);
+	return shape_cost(r, name, &(struct shape){p, n, NULL, &st, polys, true, false}, buf, cap);
+}
+
 struct lines {
 	const struct raster_point *ends;
 	size_t count;
@@ -752,6 +778,14 @@ static int targets_and_motions(struct rig *r, bool quick)
 	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++)
 		for (int size = 10; size <= 100 && !err; size *= 10)
 			err = trapezoids(r, size, (enum raster_aa)aa, buf, sizeof(buf));
+	/* batches within a message in float64; and one polygon */
+	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++) {
+		for (uint32_t n = 3; n <= 48 && !err; n *= 4)
+			err = zigzags(r, n, 32768 / n > 4096 ? 4096 : 32768 / n, (enum raster_aa)aa,
+				      buf, sizeof(buf));
+		if (!err)
+			err = zigzags(r, 384, 1, (enum raster_aa)aa, buf, sizeof(buf));
+	}
 	for (int size = 10; size <= 100 && !err; size *= 10)
 		err = short_segments(r, size, RASTER_AA_EXACT, buf, sizeof(buf));
 	st.aa = RASTER_AA_EXACT;
