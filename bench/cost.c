@@ -537,7 +537,8 @@ static int shape_cost(struct rig *r, const char *name, const struct shape *sh, u
 	free(pts);
 	memset(mk_a, 255, sizeof(mk_a));
 	/* runs of one pixel: each covered pixel tested, written and blended alone */
-	memcpy(kept, st_v, sizeof(st_v));
+	if (sh->alternate)
+		memcpy(kept, st_v, sizeof(st_v));
 	for (size_t i = 0; sh->alternate && i < sizeof(st_v); i++)
 		st_v[i] = (uint8_t)((i + i / WIDTH) % 2 * 7);
 	/* the stencil's values change nothing without the target: no plain line for them */
@@ -557,7 +558,9 @@ static int shape_cost(struct rig *r, const char *name, const struct shape *sh, u
 		memset(mk_a, 255, sizeof(mk_a));
 	}
 	r->s.target = NULL;
-	memcpy(st_v, kept, sizeof(st_v));
+	/* the others' stencil as it was: each draw leaves its increments for the next */
+	if (sh->alternate)
+		memcpy(st_v, kept, sizeof(st_v));
 	return err;
 }
 
