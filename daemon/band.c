@@ -427,12 +427,14 @@ static double width_at(const struct raster_point *p, int n, double y)
  * clip, at per_px each. Between consecutive corners' heights its width is
  * linear, so each such slab is cut into up to CONVEX_PARTS parts of whole
  * rows, each costed at its wider end (at most the clip's width and the
- * polygon's box in it), two pixels more for the antialiased edges, and
- * slant more for the columns its sides move by within a row (the pixels
- * it reaches, not only its area, there).
+ * polygon's box in it), two pixels more for the antialiased edges; with
+ * reach, the pixels it reaches there rather than its area: so many more as
+ * the slab's slower side moves by within a row (where both sides lean the
+ * same way its reach in a row is the width at one end and that; leaning
+ * apart, the wider end's width).
  */
-static void add_convex_slant(struct profile *pf, const struct raster_point *p, int n,
-			     double per_px, double slant)
+static void add_convex_reach(struct profile *pf, const struct raster_point *p, int n,
+			     double per_px, bool reach)
 {
 	double ys[4], x0 = INFINITY, x1 = -INFINITY, most;
 
@@ -451,9 +453,17 @@ static void add_convex_slant(struct profile *pf, const struct raster_point *p, i
 		return;
 	for (int i = 0; i + 1 < n; i++) {
 		double ya = max_d(ys[i], pf->clip.y0), yb = min_d(ys[i + 1], pf->clip.y1);
-		double r0 = floor(ya), rows = ceil(yb) - r0;
+		double r0 = floor(ya), rows = ceil(yb) - r0, slant = INFINITY;
 		int parts = rows < CONVEX_PARTS ? 1 : CONVEX_PARTS;
 
+		/* the sides spanning the slab (two, the polygon being convex) */
+		for (int e = 0; reach && e < n; e++) {
+			struct raster_point a = p[e], b = p[(e + 1) % n];
+
+			if (min_d(a.y, b.y) <= ys[i] && max_d(a.y, b.y) >= ys[i + 1] && a.y != b.y)
+				slant = min_d(slant, fabs((b.x - a.x) / (b.y - a.y)));
+		}
+		slant = reach ? min_d(slant, 0x1p40) : 0;
 		for (int k = 0; ya < yb && k < parts; k++) {
 			double rs = r0 + floor(rows * k / parts),
 			       re = r0 + floor(rows * (k + 1) / parts);
@@ -466,10 +476,10 @@ static void add_convex_slant(struct profile *pf, const struct raster_point *p, i
 	}
 }
 
-/* The same without slant: the pixels it covers in each row (images, meshes). */
+/* The pixels it covers in each row (images, meshes). */
 static void add_convex(struct profile *pf, const struct raster_point *p, int n, double per_px)
 {
-	add_convex_slant(pf, p, n, per_px, 0);
+	add_convex_reach(pf, p, n, per_px, false);
 }
 
 /* The box of points so far, box[4]: grown by p. */
@@ -491,7 +501,7 @@ static struct raster_point rpt(struct proto_point64 p)
 	return (struct raster_point){p.x, p.y};
 }
 
-/* What slant add_convex_slant takes for the triangle t: its sloped sides' columns a row. */
+/* At least what add_convex_reach adds to a row of the triangle t for its slant. */
 static double triangle_slant(const struct raster_point t[3])
 {
 	double slant = 0;
@@ -500,7 +510,7 @@ static double triangle_slant(const struct raster_point t[3])
 		double dx = t[(i + 1) % 3].x - t[i].x, dy = t[(i + 1) % 3].y - t[i].y;
 
 		if (dy != 0)
-			slant += min_d(fabs(dx / dy), 0x1p40);
+			slant = max_d(slant, min_d(fabs(dx / dy), 0x1p40));
 	}
 	return slant;
 }
@@ -543,11 +553,11 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
 				t[1] = rpt(proto_points_get(p, enc, k + j + e));
 				t[2] = rpt(proto_points_get(p, enc,
 							    k + j + (e + 1 == counts[i] ? 0 : e + 1)));
-				slant = triangle_slant(t);
 				if (pass) {
-					add_convex_slant(pf, t, 3, pf->target, slant);
+					add_convex_reach(pf, t, 3, pf->target, true);
 					continue;
 				}
+				slant = triangle_slant(t);
 				for (int v = 0; v < 3; v++)
 					grow_box(tb, (struct proto_point64){t[v].x, t[v].y});
 				tw = min_d(tb[2], pf->clip.x1) - max_d(tb[0], pf->clip.x0);

@@ -30,8 +30,9 @@
  *  - through a target, a fill call's box is scanned for fragments (0.5 a
  *    pixel) and each pixel it may cover costs BAND_TARGET_PIXEL: in each
  *    row the pixels the triangles from its points' mean to its edges
- *    reach there (their width and their sides' slant, which every pixel
- *    of non-zero winding lies in), when these are fewer than its box's;
+ *    reach there (their width, and where both sides lean the same way
+ *    the slower one's slant: every pixel of non-zero winding lies in one
+ *    of them), when these are fewer than its box's;
  *  - an aliased hairline adds its pixels;
  *  - a mesh's triangle adds each of its rows walked (10), its set-up at
  *    its first row (600), the pixels of
