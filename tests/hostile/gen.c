@@ -233,6 +233,49 @@ static void put_clip(struct build *b)
 	say(b, ", clip %ux%u at %d,%d", k.w, k.h, k.x, k.y);
 }
 
+/* Teeth of put_target's comb, at most. */
+#define GEN_COMB_TEETH 1024
+
+/*
+ * A target whose stencil cuts every row into runs of one pixel: the
+ * stencil tested always and incremented where drawn, first through a comb
+ * of teeth half their pitch wide over the whole layer (aliased, the AA
+ * mode aa set again after it); sometimes the clip mask too, intersected.
+ * Each pixel the draw then covers is tested, written and blended on its
+ * own (the target's costliest case).
+ */
+static void put_target(struct build *b, const struct proto_set_aa *aa, bool mask)
+{
+	struct proto_set_aa none = {PROTO_AA_NONE, aa->seed};
+	struct proto_set_stencil st = {1, PROTO_DEPTH_ALWAYS, 1, 0xff, 0xff, 0,
+				       PROTO_STENCIL_KEEP, PROTO_STENCIL_INCR, 0};
+	struct proto_set_mask mk = {1, 1, PROTO_MASK_INTERSECT};
+	uint32_t teeth = b->w / 2 < GEN_COMB_TEETH ? (b->w + 1) / 2 : GEN_COMB_TEETH;
+	float pitch = (float)b->w / (float)teeth;
+	size_t head = 4 * (size_t)teeth, len = head + 4 * teeth * sizeof(struct proto_point);
+	uint8_t *tail = malloc(len);
+
+	if (!tail) {
+		b->err = -ENOMEM;
+		return;
+	}
+	for (uint32_t i = 0; i < teeth; i++) {
+		float x = (float)i * pitch, y = (float)b->h;
+		struct proto_point q[4] = {{x, 0}, {x + pitch / 2, 0}, {x + pitch / 2, y}, {x, y}};
+
+		memcpy(tail + 4 * (size_t)i, &(uint32_t){4}, 4);
+		memcpy(tail + head + i * sizeof(q), q, sizeof(q));
+	}
+	put(b, PROTO_SET_STENCIL, 0, &st, sizeof(st), NULL, 0);
+	if (mask)
+		put(b, PROTO_SET_MASK, 0, &mk, sizeof(mk), NULL, 0);
+	put(b, PROTO_SET_AA, 0, &none, sizeof(none), NULL, 0);
+	put(b, PROTO_POLYGON, 0, &teeth, sizeof(teeth), tail, len);
+	put(b, PROTO_SET_AA, 0, aa, sizeof(*aa), NULL, 0);
+	free(tail);
+	say(b, ", through a stencil of %u-tooth comb%s", teeth, mask ? " and a mask" : "");
+}
+
 /* The state every draw sets: layer and clip sometimes, AA, fill rule, colour, encoding. */
 static void put_state(struct build *b)
 {
@@ -254,6 +297,9 @@ static void put_state(struct build *b)
 	b->i16 = !b->f64 && (aa.seed & 3) == 0;
 	say(b, ", aa %s, %s, alpha %u", aa_names[aa.mode], rule.rule ? "even-odd" : "nonzero",
 	    alpha);
+	/* an eighth of the draws through a target, likewise */
+	if ((aa.seed >> 2 & 7) == 0)
+		put_target(b, &aa, aa.seed >> 5 & 1);
 }
 
 /* A stroke of width 1e-3 ... 1e7 (log-uniform; 1e7 itself a tenth of the time), any cap and join.
