@@ -80,8 +80,9 @@
  * capture their colours too. A fill's pixel covered costs 7.6-8.4 ns on
  * a quiet machine, 16 at a load of 3-4 (`rasterbench cost`: the star, and
  * a rectangle that covers its whole box), each blended alone (op_cost
- * more under an operator); charged per pixel of the box. The larger of
- * the two bounds surely_cheap's pixels.
+ * more under an operator); charged per pixel of a mesh's or an image's
+ * box, and of a fill call's box or of the pixels it may cover (below).
+ * The larger of the two bounds surely_cheap's pixels.
  */
 #define COST_TARGET_PIXEL BAND_TARGET_PIXEL
 #define COST_TARGET_COLOR 8
@@ -519,8 +520,8 @@ static double triangle_slant(const struct raster_point t[3])
  * A fill call's box, its contours [c0, c1) of req (their points from k
  * on) in the box box[4]. Through a target, where it is less, the pixels
  * its edges' triangles from its points' mean reach in each row are
- * charged as covered (COST_TARGET_PIXEL's comment) and the rest of the
- * box as scanned; both bound the pixels of non-zero winding in every row.
+ * charged as covered and the rest of the box as scanned (COST_TARGET_SCAN's
+ * comment); both bound the pixels of non-zero winding in every row.
  */
 static void add_call_box(struct profile *pf, const struct proto_request *req, uint32_t c0,
 			 uint32_t c1, size_t k, const double box[4])
