@@ -407,6 +407,57 @@ WALK void edge_row_whole(struct row *g, struct cedge *e, int32_t sx)
 	edge_step(e, e->dy);
 }
 
+/*
+ * edge_row_whole of the n rows from at of a steep edge, one whose walk
+ * steps x by at most a cell a row (lift < CELL_ONE), so that each piece
+ * lies in one cell or two: add_piece's arithmetic on the same pieces,
+ * with its state in 32 bits (every value below 2^25) and without the
+ * cases of pieces three cells wide.
+ */
+static void walk_steep(struct row *at, struct cedge *e, const struct band_rows *b, int32_t sx,
+		       int32_t n)
+{
+	const ptrdiff_t area = at->area - at->cover, stride = b->stride, words = b->words;
+	uint32_t *cover = at->cover, *end = cover + n * stride;
+	uint64_t *quads = at->quads;
+	int32_t rem = (int32_t)(e->rem - e->dy), mod = (int32_t)e->mod, dy = e->dy;
+	int32_t step = sx * (int32_t)e->lift, x = e->x, xb = e->x0 + sx * (int32_t)e->q;
+	const int32_t dir = e->dir;
+
+	for (; cover != end; cover += stride, quads += words) {
+		int32_t xl = x < xb ? x : xb, xr = x < xb ? xb : x;
+		int32_t c0 = xl >> CELL_SHIFT, f0 = xl & (CELL_ONE - 1), r = xr - xl + f0;
+		uint32_t *c = cover + c0;
+
+		quads[c0 >> 8] |= 1ull << ((c0 >> 2) & 63);
+		if (r <= CELL_ONE) {
+			c[0] += (uint32_t)(dir * CELL_ONE);
+			c[area] += (uint32_t)(dir * CELL_ONE * (f0 + r));
+		} else {
+			int32_t dx = xr - xl, c1 = c0 + 1;
+			int32_t h0 = dir * ((((CELL_ONE - f0) << CELL_SHIFT) + dx / 2) / dx);
+			int32_t h1 = dir * CELL_ONE - h0;
+
+			c[0] += (uint32_t)h0;
+			c[area] += (uint32_t)(h0 * (f0 + CELL_ONE));
+			c[1] += (uint32_t)h1;
+			c[1 + area] += (uint32_t)(h1 * (r - CELL_ONE));
+			quads[c1 >> 8] |= 1ull << ((c1 >> 2) & 63);
+		}
+		int32_t carry = (rem += mod) >= 0;	/* free of branches */
+
+		x = xb;
+		rem -= dy & -carry;
+		xb += step + (sx & -carry);
+	}
+	e->q = sx * (xb - e->x0);
+	e->rem = rem + dy;
+	e->x = x;
+	at->cover = cover;
+	at->area = cover + area;
+	at->quads = quads;
+}
+
 /* The row of pixels (NULL for a8) and of a8 coverage (NULL for pixels) that row y of g writes. */
 static void paint_rows(const struct paint *p, const struct row *g, int32_t y, uint32_t **d,
 		       uint8_t **m)
@@ -768,7 +819,13 @@ static void edge_band(const struct row *g, struct cedge *e, const struct band_ro
 		edge_row(&at, &w, y << CELL_SHIFT, true);
 		band_next(&at, b);
 	}
-	for (int32_t sx = w.x1 > w.x0 ? 1 : -1; y < y1 && y < last; y++) {
+	int32_t sx = w.x1 > w.x0 ? 1 : -1, end = y1 < last ? y1 : last;
+
+	if (w.lift < CELL_ONE && end > y) {
+		walk_steep(&at, &w, b, sx, end - y);
+		y = end;
+	}
+	for (; y < end; y++) {
 		edge_row_whole(&at, &w, sx);
 		band_next(&at, b);
 	}
