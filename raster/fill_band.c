@@ -11,6 +11,8 @@
  * coverage of the span it lies in, by the same arithmetic, so both sweeps
  * give the same pixels.
  */
+#include <stddef.h>
+
 #include "fill_band.h"
 
 typedef int32_t quad_v4 __attribute__((vector_size(16)));
@@ -150,16 +152,20 @@ __attribute__((target("avx2"))) static inline void oct_blend(uint32_t *d, __m256
 	memcpy(d, &v, sizeof(v));
 }
 
-/* row4 of a SRC_OVER row onto pixels, eight cells a step. */
-__attribute__((target("avx2"))) static void row8(const struct brow *r, const struct paint *p,
-						 int32_t words, int32_t xend)
+/*
+ * row4 of a SRC_OVER row onto pixels, eight cells a step: the row's
+ * cells at cover and area, its bits, its pixels at dst, s the colour.
+ */
+__attribute__((target("avx2"))) static inline void row8(uint32_t *cover, uint32_t *area,
+							 uint64_t *bits, uint32_t *dst,
+							 const struct paint *p, blend_w8 s,
+							 int32_t words, int32_t xend)
 {
-	blend_w8 s = (blend_w8){ 0 } + p->color;
 	__m256i acc = _mm256_setzero_si256();
 	int32_t next = 0;
 
 	for (int32_t w = 0; w < words; w++) {
-		for (uint64_t m = r->bits[w]; m;) {
+		for (uint64_t m = bits[w]; m;) {
 			int32_t b = __builtin_ctzll(m) & ~1, c = (w * 64 + b) * 4;
 			int32_t stop = c < xend ? c : xend;
 			uint32_t run = (uint32_t)_mm256_cvtsi256_si32(acc);
@@ -167,28 +173,36 @@ __attribute__((target("avx2"))) static void row8(const struct brow *r, const str
 
 			m &= ~(3ull << b);
 			if (stop > next && run)
-				cell_span(p, r->dst, NULL, next, stop - next, run);
-			a = oct_coverage(r->cover, r->area, c, &acc);
+				cell_span(p, dst, NULL, next, stop - next, run);
+			a = oct_coverage(cover, area, c, &acc);
 			if (c + 8 <= xend) {
-				oct_blend(r->dst + c, a, s);
+				oct_blend(dst + c, a, s);
 			} else {
-				quad_pixels(p, r->dst, NULL, c, (blend_v4)_mm256_castsi256_si128(a), xend);
-				quad_pixels(p, r->dst, NULL, c + 4,
+				quad_pixels(p, dst, NULL, c, (blend_v4)_mm256_castsi256_si128(a), xend);
+				quad_pixels(p, dst, NULL, c + 4,
 					    (blend_v4)_mm256_extracti128_si256(a, 1), xend);
 			}
 			next = c + 8;
 		}
-		r->bits[w] = 0;
+		bits[w] = 0;
 	}
 }
 
+/* band_sweep4's rows by row8, stepping from row to row. */
 __attribute__((target("avx2"))) static void band_sweep8(const struct band_rows *b,
 							 const struct paint *p, int32_t n)
 {
-	for (int32_t r = 0; r < n; r++) {
-		struct brow w = brow_of(b, p, r);
+	const blend_w8 s = (blend_w8){ 0 } + p->color;
+	const ptrdiff_t stride = b->stride, words = b->words, pitch = p->s->stride;
+	uint32_t *cover = b->cover, *area = b->area, *dst = paint_row(p, b->y0) + b->x0;
+	uint64_t *bits = b->bits;
 
-		row8(&w, p, b->words, b->xend);
+	for (int32_t r = 0; r < n; r++) {
+		row8(cover, area, bits, dst, p, s, (int32_t)words, b->xend);
+		cover += stride;
+		area += stride;
+		bits += words;
+		dst += pitch;
 	}
 }
 

@@ -76,6 +76,7 @@
  * to a winding number of 1023 inside one pixel.
  */
 #include <errno.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
