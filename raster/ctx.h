@@ -60,8 +60,11 @@ struct raster_ctx {
 	struct raster_buf target_slot[2], target_depth;
 	/* used by raster_fill_polygon_motion: the polygon's points at one instant */
 	struct raster_buf motion;
-	/* the pixels [lo, hi) of each slot that may not be 0: target.c keeps the rest 0 */
-	size_t target_dirty[2][2];
+	/*
+	 * the pixels [lo, hi) of each slot that may not be 0, within the
+	 * pixels known to be 0 but for those: target.c
+	 */
+	size_t target_dirty[2][2], target_zero[2][2];
 	/* used by raster_flood_fill: the region's runs (or the painting fill's spans), the table that finds runs */
 	struct raster_buf flood, flood_hash;
 	/* used by raster_fill_path and raster_path_coverage: the flattened path's points, then its counts */

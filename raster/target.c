@@ -25,14 +25,41 @@
 #include "fill.h"
 #include "target.h"
 
+/*
+ * A slot's pixels are 0 outside [dirty[0], dirty[1]) within [zero[0],
+ * zero[1]), which holds the dirty range; outside that range they are
+ * unknown (a buffer just grown is all unknown). Zeroing the range a draw
+ * needs, and only what it adds, keeps the cost with the box: a fresh
+ * buffer of the surface's size is never cleared whole (through bands cut
+ * from a tall surface, each band's draw would clear it all again after
+ * the scratch was given back).
+ */
+static void scratch_zero(uint32_t *px, size_t *zero, size_t lo, size_t hi)
+{
+	if (zero[1] <= zero[0]) {
+		memset(px + lo, 0, (hi - lo) * sizeof(uint32_t));
+		zero[0] = lo;
+		zero[1] = hi;
+		return;
+	}
+	if (lo < zero[0]) {
+		memset(px + lo, 0, (zero[0] - lo) * sizeof(uint32_t));
+		zero[0] = lo;
+	}
+	if (hi > zero[1]) {
+		memset(px + zero[1], 0, (hi - zero[1]) * sizeof(uint32_t));
+		zero[1] = hi;
+	}
+}
+
 int target_scratch(struct raster_ctx *ctx, const struct raster_surface *s, struct raster_rect box,
 		   int slot, struct raster_surface *out)
 {
 	struct raster_rect b = raster_rect_intersect(box, raster_surface_box(s));
 	size_t w = (size_t)s->width, n = w * (size_t)s->height;
 	struct raster_buf *buf = &ctx->target_slot[slot];
-	size_t *dirty = ctx->target_dirty[slot], old = buf->size;
-	int err = raster_buf_reserve_zeroed(buf, n * sizeof(uint32_t));
+	size_t *dirty = ctx->target_dirty[slot], *zero = ctx->target_zero[slot], old = buf->size;
+	int err = raster_buf_reserve(buf, n * sizeof(uint32_t));
 
 	if (err)
 		return err;
@@ -40,13 +67,14 @@ int target_scratch(struct raster_ctx *ctx, const struct raster_surface *s, struc
 	uint32_t *px = buf->data;
 
 	if (buf->size != old)
-		dirty[0] = dirty[1] = 0;
+		dirty[0] = dirty[1] = zero[0] = zero[1] = 0;
 	if (dirty[1] > dirty[0])
 		memset(px + dirty[0], 0, (dirty[1] - dirty[0]) * sizeof(uint32_t));
 	dirty[0] = dirty[1] = 0;
 	if (!raster_rect_empty(b)) {
 		dirty[0] = (size_t)b.y0 * w + (size_t)b.x0;
 		dirty[1] = (size_t)(b.y1 - 1) * w + (size_t)b.x1;
+		scratch_zero(px, zero, dirty[0], dirty[1]);
 	}
 	*out = (struct raster_surface){px, s->width, s->height, s->width, b, NULL};
 	return 0;

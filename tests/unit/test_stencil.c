@@ -6,7 +6,8 @@
  * against the nonzero fill; an antialiased mask against the exact
  * coverages of the double-precision oracle; random polygons through
  * every func and op on stencils and clip masks of runs of one value
- * against a per-pixel reference.
+ * against a per-pixel reference; the target's scratch cleared over each
+ * draw's box whatever it held.
  */
 #include <errno.h>
 #include <math.h>
@@ -675,6 +676,66 @@ static void random_scenes_match_a_per_pixel_reference(void)
 	img_free(&bg), img_free(&plain), img_free(&cov), img_free(&im);
 }
 
+/*
+ * Scratch a draw through a target finds (left by the draws before it, or
+ * handed back by the heap full of other bytes) is cleared over the draw's
+ * box: small polygons and their motions at random places, every fifth
+ * after the scratch was given back and a block of its size was filled
+ * with ones and freed (the next malloc of that size takes those bytes),
+ * drawn through a stencil that passes everywhere, are the plain draw's
+ * pixels.
+ */
+static void scratch_is_cleared_over_each_box(void)
+{
+	struct raster_stencil_test t = {RASTER_STENCIL_ALWAYS, 0, 255, RASTER_STENCIL_KEEP,
+					RASTER_STENCIL_KEEP, 255};
+	struct raster_target tg = {&stencil, &t, NULL, NULL, RASTER_MASK_REPLACE, false};
+	struct img bg = img_new(W, H, 0), plain = img_new(W, H, 0), im = img_new(W, H, 0);
+	int bad = 0;
+
+	for (int k = 0; k < 400 && bad < 5; k++) {
+		struct raster_style st = raster_style_default();
+		double cx = rnd_in(-4, W + 4), cy = rnd_in(-4, H + 4), r = rnd_in(1, 9);
+		struct raster_pose still = {0, 0, 0, 1}, moved = {rnd_in(-6, 6), rnd_in(-6, 6),
+								   rnd_in(-1, 1), 1};
+		struct raster_motion mo = {{cx, cy}, still, moved, 4, RASTER_TIME_REGULAR, 1};
+		struct raster_point p[4];
+		uint32_t n = 4;
+		bool motion = k & 1;
+		int e0, e1;
+
+		if (k % 5 == 0) {
+			void *junk = malloc(16384);
+
+			raster_ctx_trim(ctx, 0);
+			if (junk)
+				memset(junk, 0xff, 16384);
+			free(junk);
+		}
+		for (uint32_t i = 0; i < n; i++)
+			p[i] = (struct raster_point){cx + r * cos(i * M_PI / 2 + r),
+						     cy + r * sin(i * M_PI / 2 + r)};
+		st.aa = (enum raster_aa)rnd_int(0, RASTER_AA_COUNT - 1);
+		st.color = 0x80000000u | (uint32_t)rnd_int(0, 0xffffff);
+		fill_random(&bg);
+		copy_img(&plain, &bg);
+		copy_img(&im, &bg);
+		plain.s.target = NULL;
+		im.s.target = &tg;
+		e0 = motion ? raster_fill_polygon_motion(ctx, &plain.s, p, &n, 1, &mo, &st)
+			    : raster_fill_polygon(ctx, &plain.s, p, &n, 1, &st);
+		e1 = motion ? raster_fill_polygon_motion(ctx, &im.s, p, &n, 1, &mo, &st)
+			    : raster_fill_polygon(ctx, &im.s, p, &n, 1, &st);
+		CHECK(e0 == 0 && e1 == 0, "draws: %d %d", e0, e1);
+		for (int i = 0; i < W * H && bad < 5; i++)
+			if (im.px[i] != plain.px[i] && bad++ < 5)
+				CHECK(false, "%s %d aa %d at %d,%d: %08x through, %08x plain",
+				      motion ? "motion" : "polygon", k, st.aa, i % W, i / W, im.px[i],
+				      plain.px[i]);
+	}
+	img_free(&bg), img_free(&plain), img_free(&im);
+}
+
 static void clears_stay_in_their_rect(void)
 {
 	struct raster_mask mask = {mv, W, H, W};
@@ -704,6 +765,7 @@ int main(void)
 	RUN(mask_multiplies_coverages);
 	RUN(mask_ops_match_the_reference);
 	RUN(random_scenes_match_a_per_pixel_reference);
+	RUN(scratch_is_cleared_over_each_box);
 	RUN(clears_stay_in_their_rect);
 	raster_ctx_destroy(ctx);
 	return check_done();
