@@ -573,10 +573,59 @@ hairlines_sum(const struct proto_points *p, enum proto_coords enc, uint32_t n, b
 }
 
 /*
+ * hairline_bound of whole-pixel ends in integers, less its far term: every
+ * term is an integer far below 2^53 (the clip's width is whole), so the
+ * double sum is the same value.
+ */
+static inline __attribute__((always_inline)) uint64_t
+hairline_bound16(struct proto_point16 a, struct proto_point16 b, int64_t clip_w)
+{
+	int32_t dx = b.x - a.x, dy = b.y - a.y;
+
+	dx = dx < 0 ? -dx : dx;
+	dy = dy < 0 ? -dy : dy;
+
+	int64_t rows = dy + 2, cw = clip_w * rows, dx3 = 3 * (int64_t)dx;
+	int64_t pixels = dy >= 1 ? (dx3 < cw ? dx3 : cw) : (dx < clip_w ? dx : clip_w) * rows;
+
+	return (uint64_t)((pixels + rows) * COST_HAIR_PIXEL + rows + COST_HAIR_LINE);
+}
+
+/*
+ * hairlines_sum of int16 points q (lines from each to the next, or pairs
+ * of them when seg): by hairline_bound16 when the points' box lies in the
+ * guard, else with the far term of each line too.
+ */
+static uint64_t hairlines16_sum(const struct proto_point16 *q, uint32_t n, bool seg, bool closed,
+				const struct pen *pen, int64_t w)
+{
+	int32_t box[4];
+	uint64_t sum = 0;
+
+	proto_points16_box(q, n, box);
+	if (box[0] >= pen->guard[0] && box[1] >= pen->guard[1] && box[2] <= pen->guard[2] &&
+	    box[3] <= pen->guard[3]) {
+		for (uint32_t i = 1; seg && i < n && sum <= BAND_BUDGET; i += 2)
+			sum += hairline_bound16(q[i - 1], q[i], w);
+		for (uint32_t i = 1; !seg && i < n + closed && sum <= BAND_BUDGET; i++)
+			sum += hairline_bound16(q[i - 1], q[i == n ? 0 : i], w);
+		return sum;
+	}
+	for (uint32_t i = 1; i < n + closed && sum <= BAND_BUDGET; i += seg ? 2 : 1) {
+		struct proto_point16 a = q[i - 1], b = q[i == n ? 0 : i];
+		struct proto_point64 a64 = {a.x, a.y}, b64 = {b.x, b.y};
+
+		sum += hairline_bound16(a, b, w) +
+		       (in_guard(pen, a64) && in_guard(pen, b64) ? 0 : COST_FAR_CUT);
+	}
+	return sum;
+}
+
+/*
  * Whether the aliased hairlines of SEGMENTS or POLYLINE (no target) cost
  * at most BAND_BUDGET by hairline_bound: one pass over the points, no
  * rows, so that a batch of many short lines is drawn at once; a loop for
- * each encoding.
+ * each encoding, in integers for int16.
  */
 static bool hairlines_cheap(const struct proto_request *req, const struct pen *pen,
 			    struct raster_rect clip)
@@ -589,7 +638,8 @@ static bool hairlines_cheap(const struct proto_request *req, const struct pen *p
 	double w = (double)clip.x1 - clip.x0, sum;
 
 	if (enc == PROTO_COORDS_I16)
-		sum = hairlines_sum(p, PROTO_COORDS_I16, n, seg, closed, pen, w);
+		sum = (double)hairlines16_sum((const struct proto_point16 *)p, n, seg, closed, pen,
+					      (int64_t)clip.x1 - clip.x0);
 	else if (enc == PROTO_COORDS_F64)
 		sum = hairlines_sum(p, PROTO_COORDS_F64, n, seg, closed, pen, w);
 	else
@@ -1368,6 +1418,32 @@ int band_cut(struct band *b, struct raster_rect clip, const uint64_t *rows, uint
 	return 0;
 }
 
+/* The box of int16 points, in integers, grown into box. */
+static void points_box16(const struct proto_point16 *q, size_t n, double box[4])
+{
+	int32_t b[4];
+
+	proto_points16_box(q, n, b);
+	if (!n)
+		return;
+	grow_box(box, (struct proto_point64){b[0], b[1]});
+	grow_box(box, (struct proto_point64){b[2], b[3]});
+}
+
+/* The box of n points of encoding enc grown into box: a loop for each encoding. */
+static void points_box(const struct proto_points *p, enum proto_coords enc, size_t n,
+		       double box[4])
+{
+	if (enc == PROTO_COORDS_I16) {
+		points_box16((const struct proto_point16 *)p, n, box);
+		return;
+	}
+	for (size_t i = 0; enc == PROTO_COORDS_F64 && i < n; i++)
+		grow_box(box, proto_points_get(p, PROTO_COORDS_F64, i));
+	for (size_t i = 0; enc == PROTO_COORDS_F32 && i < n; i++)
+		grow_box(box, proto_points_get(p, PROTO_COORDS_F32, i));
+}
+
 /*
  * Whether a draw the model skips as surely cheap may still be worth
  * stripes: its points' box covers BAND_STRIPE_AREA pixels of the clip
@@ -1389,8 +1465,7 @@ static bool stripe_worth(const struct proto_request *req, const struct raster_st
 		p = req->u.segments.pts, n = 2 * (size_t)req->u.segments.count;
 	if (req->opcode == PROTO_POLYLINE || req->opcode == PROTO_SEGMENTS)
 		pad += raster_style_reach(st);
-	for (size_t i = 0; i < n; i++)
-		grow_box(box, proto_points_get(p, proto_request_coords(req), i));
+	points_box(p, proto_request_coords(req), n, box);
 	if (req->opcode == PROTO_MESH) {
 		for (uint32_t i = 0; i < req->u.mesh.m.nvertices; i++) {
 			struct proto_vertex64 v = proto_vertex_get(req, i);

@@ -149,6 +149,7 @@ all: $(B)/examples/demo
 # Unit tests of daemon modules link the module under test.
 $(B)/tests/test_damage: $(B)/daemon/damage.o
 $(B)/tests/test_band: $(B)/daemon/band.o
+$(B)/tests/test_band16: $(B)/daemon/band.o
 $(B)/tests/test_workers: $(B)/daemon/workers.o
 $(B)/tests/test_stripes: $(B)/daemon/stripes.o $(B)/daemon/workers.o
 $(B)/tests/test_convert: $(B)/daemon/convert.o

@@ -1302,3 +1302,42 @@ unsigned proto_texel_bpp(uint32_t format)
 		return 0;
 	}
 }
+
+/*
+ * Four points at a time as eight lanes (x, y, x, y, ...) of GCC's generic
+ * vectors, which every target compiles (SSE2 compares and masks on
+ * x86-64), then the lanes folded and the last points one by one.
+ */
+typedef int16_t lanes16 __attribute__((vector_size(16)));
+
+void proto_points16_box(const struct proto_point16 *q, size_t n, int32_t box[4])
+{
+	lanes16 lo = {INT16_MAX, INT16_MAX, INT16_MAX, INT16_MAX, INT16_MAX, INT16_MAX, INT16_MAX,
+		      INT16_MAX};
+	lanes16 hi = -lo - 1;
+	size_t i = 0;
+
+	box[0] = box[1] = INT32_MAX;
+	box[2] = box[3] = INT32_MIN;
+	for (; i + 4 <= n; i += 4) {
+		lanes16 v;
+
+		memcpy(&v, q + i, sizeof(v));
+		lanes16 below = v < lo, above = v > hi;
+
+		lo = (v & below) | (lo & ~below);
+		hi = (v & above) | (hi & ~above);
+	}
+	for (int k = 0; i >= 4 && k < 8; k += 2) {
+		box[0] = lo[k] < box[0] ? lo[k] : box[0];
+		box[1] = lo[k + 1] < box[1] ? lo[k + 1] : box[1];
+		box[2] = hi[k] > box[2] ? hi[k] : box[2];
+		box[3] = hi[k + 1] > box[3] ? hi[k + 1] : box[3];
+	}
+	for (; i < n; i++) {
+		box[0] = q[i].x < box[0] ? q[i].x : box[0];
+		box[1] = q[i].y < box[1] ? q[i].y : box[1];
+		box[2] = q[i].x > box[2] ? q[i].x : box[2];
+		box[3] = q[i].y > box[3] ? q[i].y : box[3];
+	}
+}

@@ -907,7 +907,9 @@ _Static_assert(sizeof(struct proto_server_info_data) == 16, "server info layout"
 /*
  * Points left in a message, float32, float64 or int16: an incomplete type, so that
  * they are read only through proto_points_get() and never as an array of
- * one encoding.
+ * one encoding; int16 points, 2-byte aligned in the 4-byte aligned message,
+ * are also read as an array of struct proto_point16 once the request's
+ * proto_request_coords() is PROTO_COORDS_I16 (proto_points16_box()).
  */
 struct proto_points;
 
@@ -1050,6 +1052,13 @@ static inline struct proto_point64 proto_points_get(const struct proto_points *p
 	memcpy(&f, b + i * sizeof(f), sizeof(f));
 	return (struct proto_point64){f.x, f.y};
 }
+
+/*
+ * The box of n int16 points q: box[0], box[1] their least x and y,
+ * box[2], box[3] their greatest; INT32_MAX, INT32_MAX, INT32_MIN,
+ * INT32_MIN when n is 0. q needs 2-byte alignment.
+ */
+void proto_points16_box(const struct proto_point16 *q, size_t n, int32_t box[4]);
 
 /* A MESH vertex as doubles: the attributes it does not carry are z 0, w 1, u v 0, colour 0. */
 struct proto_vertex64 {

@@ -8,7 +8,7 @@
  * limits with LIMIT, float64 and int16 together and int16 on any other
  * request with BAD_VALUE, each refusal saying why. Messages are decoded
  * from exact-size heap copies so that sanitizers catch any read past
- * their end.
+ * their end. proto_points16_box is the box found point by point.
  */
 #include <stdlib.h>
 #include <string.h>
@@ -174,11 +174,63 @@ static void test_flags(void)
 		      "int16 on %s", proto_opcode_name(others[i]));
 }
 
+/* The box of q[0..n) one point at a time: the reference. */
+static void box_of(const struct proto_point16 *q, size_t n, int32_t box[4])
+{
+	box[0] = box[1] = INT32_MAX;
+	box[2] = box[3] = INT32_MIN;
+	for (size_t i = 0; i < n; i++) {
+		box[0] = q[i].x < box[0] ? q[i].x : box[0];
+		box[1] = q[i].y < box[1] ? q[i].y : box[1];
+		box[2] = q[i].x > box[2] ? q[i].x : box[2];
+		box[3] = q[i].y > box[3] ? q[i].y : box[3];
+	}
+}
+
+/*
+ * proto_points16_box (lanes of four points, then the rest) against the
+ * box found point by point: every count 0 to 40 (each remainder of four,
+ * no whole group, one), at every start in a buffer (4-byte points at any
+ * 4-byte offset, as in a message), random values with the extremes
+ * -32768 and 32767 and their neighbours placed at random, and the least
+ * or greatest point in each lane and in the tail.
+ */
+static void test_box(void)
+{
+	static const int16_t edges[] = {-32768, -32767, -1, 0, 1, 32766, 32767};
+	struct proto_point16 *buf = malloc(48 * sizeof(*buf));
+	int bad = 0, runs = 0;
+
+	srand(16);
+	for (int it = 0; it < 20000; it++) {
+		size_t n = (size_t)(it % 41), at = (size_t)(rand() % 8);
+		int32_t want[4], got[4];
+
+		for (size_t i = 0; i < 48; i++) {
+			int k = rand() % 4;
+
+			buf[i].x = k ? (int16_t)(rand() % 65536 - 32768) : edges[rand() % 7];
+			buf[i].y = k == 1 ? edges[rand() % 7] : (int16_t)(rand() % 200 - 100);
+		}
+		box_of(buf + at, n, want);
+		proto_points16_box(buf + at, n, got);
+		runs++;
+		if (memcmp(want, got, sizeof(want))) {
+			bad++;
+			CHECK(false, "n %zu at %zu: %d %d %d %d, want %d %d %d %d", n, at, got[0],
+			      got[1], got[2], got[3], want[0], want[1], want[2], want[3]);
+		}
+	}
+	CHECK(!bad, "%d of %d boxes differ", bad, runs);
+	free(buf);
+}
+
 int main(void)
 {
 	RUN(test_round_trips);
 	RUN(test_sizes);
 	RUN(test_limits);
 	RUN(test_flags);
+	RUN(test_box);
 	return check_done();
 }
