@@ -427,33 +427,33 @@ static void batch_damage_add(struct client *c, struct batch_damage *d, double x0
 /*
  * The ends' box of n int16 segments as one damage, when it wastes no more
  * than batch_damage_add lets a union waste over the segments' own boxes
- * (each grown by pad): one pass in integers, no union kept per segment.
- * false when it would waste more.
+ * (each grown by pad): the box in lanes (proto_points16_box), the boxes'
+ * areas from each segment's extents, no end ordered, no union kept per
+ * segment. false when it would waste more.
  */
 static bool segments16_damage_whole(struct client *c, const struct raster_point16 *p, uint32_t n,
 				    double pad)
 {
-	int32_t x0 = INT32_MAX, y0 = INT32_MAX, x1 = INT32_MIN, y1 = INT32_MIN;
 	int64_t spans = 0, sides = 0; /* sums of dx dy and of dx + dy */
+	int32_t box[4];
 
-	for (uint32_t i = 0; i < n; i++, p += 2) {
-		int32_t ax = p[0].x, bx = p[1].x, ay = p[0].y, by = p[1].y;
-		int32_t lx = ax < bx ? ax : bx, hx = ax < bx ? bx : ax;
-		int32_t ly = ay < by ? ay : by, hy = ay < by ? by : ay;
+	_Static_assert(sizeof(struct raster_point16) == sizeof(struct proto_point16), "int16 point");
+	for (size_t i = 0; i < 2 * (size_t)n; i += 2) {
+		int32_t dx = p[i + 1].x - p[i].x, dy = p[i + 1].y - p[i].y;
 
-		x0 = lx < x0 ? lx : x0;
-		x1 = hx > x1 ? hx : x1;
-		y0 = ly < y0 ? ly : y0;
-		y1 = hy > y1 ? hy : y1;
-		spans += (int64_t)(hx - lx) * (hy - ly);
-		sides += (hx - lx) + (hy - ly);
+		dx = dx < 0 ? -dx : dx;
+		dy = dy < 0 ? -dy : dy;
+		spans += (int64_t)dx * dy;
+		sides += dx + dy;
 	}
+	proto_points16_box((const struct proto_point16 *)p, 2 * (size_t)n, box);
+
 	double area = (double)spans + 2 * pad * (double)sides + 4 * pad * pad * n;
-	double all = ((double)x1 - x0 + 2 * pad) * ((double)y1 - y0 + 2 * pad);
+	double all = ((double)box[2] - box[0] + 2 * pad) * ((double)box[3] - box[1] + 2 * pad);
 
 	if (n == 0 || all > 2 * area + BATCH_DAMAGE_SLACK)
 		return n == 0;
-	request_damage_box(c, x0, y0, x1, y1, pad);
+	request_damage_box(c, box[0], box[1], box[2], box[3], pad);
 	return true;
 }
 
