@@ -1208,10 +1208,16 @@ static bool draw_band(const struct request_env *env, struct client *c,
 		if (wait)
 			return false;
 		if (!band_active(&c->band)) {
-			/* its time counts against the turn: the batch ends past the budget */
-			t0 = clock_now_ns();
+			/*
+			 * Its time counts against the turn: the batch ends past the
+			 * budget. One clock read a draw: it starts where the turn's
+			 * last draw ended, what came between (decoding, state) being
+			 * this client's work too.
+			 */
+			t0 = c->turn_mark ? c->turn_mark : clock_now_ns();
 			draw(env, c, req, sampler);
-			c->turn_work += clock_now_ns() - t0;
+			c->turn_mark = clock_now_ns();
+			c->turn_work += c->turn_mark - t0;
 			scratch_release(env);
 			return true;
 		}
@@ -1227,6 +1233,7 @@ static bool draw_band(const struct request_env *env, struct client *c,
 	/* every thread's CPU time: the same whatever the threads, as the bands must be */
 	took = clock_cpu_ns() - t0 + (env->stripes ? stripes_take_others_ns(env->stripes) : 0);
 	c->band.spent_ns += took;
+	c->turn_mark = 0; /* a band is no draw at once's time */
 	band_took(&c->band, took);
 	s->clip = clip;
 	/* what the cost model missed is stopped here: the rows drawn stay, the rest is not */

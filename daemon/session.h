@@ -114,6 +114,8 @@ struct client {
 	struct snapshot snapshot;
 	uint64_t turn_work;   /* texture work and draws this loop turn (band.h): the batch ends past
 				 BAND_BUDGET */
+	uint64_t turn_mark;   /* clock at the end of this turn's last draw at once, the start of
+				 the next one's; 0: none since the turn or its texture work began */
 	bool again;	      /* the request at the input's head was begun and is not done */
 	struct texture *busy; /* a texture whose work (textures.h) is in progress: the later
 				 requests wait for it */

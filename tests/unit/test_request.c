@@ -10,7 +10,8 @@
  * are drawing state; a MESH without depth holds no depth buffer and one
  * with depth allocates it (counted in the layer's memory); CLEAR_DEPTH
  * sets the clip's values, FREE_BUFFERS drops the buffer; TESSELLATE is
- * answered by TRIANGLES covering the polygon's area.
+ * answered by TRIANGLES covering the polygon's area. Draws at once are
+ * charged to the turn from the end of the one before.
  */
 #include <float.h>
 #include <math.h>
@@ -18,6 +19,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include "clock.h"
 #include "daemon_peer.h"
 #include "log.h"
 #include "request.h"
@@ -196,6 +198,43 @@ static void a_draw_damages_its_box(void)
 	/* a hairline with the default miter limit 4 reaches 1/2 * 4 + 1 px past its points */
 	CHECK(d->n == 1 && is_rect(d->r[0], 0, 17, 11, 23), "LINE damaged %d,%d-%d,%d", d->r[0].x0,
 	      d->r[0].y0, d->r[0].x1, d->r[0].y1);
+	rig_close();
+}
+
+/*
+ * The draws at once of a turn are charged one clock read each: each from
+ * where the last ended. What is charged lies within the turn (never more
+ * than the wall time around the draws, never before the first began), the
+ * last draw's end is kept for the next, and a turn, or work charged on
+ * its own, begins again with none.
+ */
+static void draws_at_once_are_charged_their_turn(void)
+{
+	struct proto_rect rect = {1, 1, 30, 20};
+	uint64_t t0, t1, work;
+
+	CHECK(rig_open() == 0, "setup");
+	hello();
+	rig.c->turn_work = 0;
+	rig.c->turn_mark = 0;
+	t0 = clock_now_ns();
+	request(PROTO_RECT, 0, &rect, sizeof(rect));
+	work = rig.c->turn_work;
+	CHECK(rig.c->turn_mark >= t0 && rig.c->turn_mark - work >= t0,
+	      "the first draw charged from before it began");
+	for (int i = 0; i < 200; i++)
+		request(PROTO_RECT, 0, &rect, sizeof(rect));
+	t1 = clock_now_ns();
+	CHECK(rig.c->turn_mark <= t1 && rig.c->turn_mark - rig.c->turn_work >= t0,
+	      "charged %llu ns of a turn of %llu ns", (unsigned long long)rig.c->turn_work,
+	      (unsigned long long)(t1 - t0));
+	CHECK(rig.c->turn_work > work, "the later draws charged nothing");
+	rig.c->turn_mark = 0; /* as texture work charged on its own leaves it */
+	work = rig.c->turn_work;
+	t0 = clock_now_ns();
+	request(PROTO_RECT, 0, &rect, sizeof(rect));
+	CHECK(rig.c->turn_work - work <= clock_now_ns() - t0,
+	      "a draw after other work charged from before it");
 	rig_close();
 }
 
@@ -457,6 +496,7 @@ int main(void)
 	RUN(hello_comes_first_and_once);
 	RUN(state_requests_set_the_style);
 	RUN(a_draw_damages_its_box);
+	RUN(draws_at_once_are_charged_their_turn);
 	RUN(present_publishes_a_frame);
 	RUN(sync_is_answered);
 	RUN(snapshot_copies_the_composed_frame);
