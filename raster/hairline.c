@@ -532,7 +532,9 @@ aliased_whole(const struct target *t, int64_t x0, int64_t y0, int64_t x1, int64_
 	}
 	int64_t u1 = u0 + du, v1 = v0 + dv;
 
-	if (u0 >= 0 && u1 < f->w && v0 >= 0 && v0 < f->h && v1 >= 0 && v1 < f->h) {
+	/* u0, u1 in [0, w) and v0, v1 in [0, h): a negative one is huge unsigned */
+	if ((uint64_t)u0 < (uint64_t)f->w && (uint64_t)u1 < (uint64_t)f->w &&
+	    (uint64_t)v0 < (uint64_t)f->h && (uint64_t)v1 < (uint64_t)f->h) {
 		struct run run = {u0, u1 - 1, v0 - (dv < 0)};
 
 		walk64(f, &run, 128 * dv + (dv < 0 ? 256 * du : 0), 256 * du, 256 * dv);
