@@ -14,8 +14,12 @@
  * dropped. The pixel is cut into horizontal strips at every endpoint and
  * every crossing of two pieces; inside a strip no pieces cross, so sorting
  * them once by x and sweeping the winding number gives the covered area as
- * a sum of exact trapezoids.
+ * a sum of exact trapezoids. Each strip's sort starts from the order of
+ * the strip before, and each piece's slope is divided once: k pieces
+ * crossing each other make about k^2 / 2 strips of k steps each.
  */
+#include <stdlib.h>
+
 #include "fill.h"
 
 /*
@@ -29,10 +33,11 @@
 #define MAX_LEFT 48
 #define MAX_EVENTS (2 + 2 * (MAX_SEGS + MAX_LEFT) + MAX_SEGS * (MAX_SEGS - 1) / 2)
 
-/* A piece inside the pixel, u and v in cell units from its corner, v0 < v1. */
+/* A piece inside the pixel, u and v in cell units from its corner, v0 < v1; du = du/dv. */
 struct seg {
 	double u0, v0, u1, v1;
 	int dir;
+	double du;
 };
 
 struct pixel {
@@ -49,6 +54,7 @@ static bool add(struct seg *to, uint32_t *n, uint32_t max, struct seg s)
 		return true;
 	if (*n >= max)
 		return false;
+	s.du = (s.u1 - s.u0) / (s.v1 - s.v0);
 	to[(*n)++] = s;
 	return true;
 }
@@ -73,14 +79,14 @@ static bool add_piece(struct pixel *px, const struct row_piece *p, double left)
 		double ua = xa + (xb - xa) * t[i], ub = xa + (xb - xa) * t[i + 1];
 		double va = p->y0 + (p->y1 - p->y0) * t[i], vb = p->y0 + (p->y1 - p->y0) * t[i + 1];
 		double um = (ua + ub) / 2;
-		struct seg s = { ua, va, ub, vb, p->dir };
+		struct seg s = { ua, va, ub, vb, p->dir, 0 };
 
 		if (um >= CELL_ONE)
 			continue;
 		if (um <= 0 && va <= 0 && vb >= CELL_ONE)
 			px->base += p->dir;
 		else if (um <= 0 && !add(px->left, &px->nleft, MAX_LEFT,
-					 (struct seg){ 0, va, 0, vb, p->dir }))
+					 (struct seg){ 0, va, 0, vb, p->dir, 0 }))
 			return false;
 		if (um > 0 && !add(px->seg, &px->nseg, MAX_SEGS, s))
 			return false;
@@ -90,11 +96,23 @@ static bool add_piece(struct pixel *px, const struct row_piece *p, double left)
 
 static double u_at(const struct seg *s, double v)
 {
-	return s->u0 + (s->u1 - s->u0) * (v - s->v0) / (s->v1 - s->v0);
+	return s->u0 + s->du * (v - s->v0);
 }
 
+static int cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+
+	return (x > y) - (x < y);
+}
+
+/* Insertion for the few events of most pixels, qsort for the crossings of many pieces. */
 static void sort(double *v, uint32_t n)
 {
+	if (n > 32) {
+		qsort(v, n, sizeof(*v), cmp_double);
+		return;
+	}
 	for (uint32_t i = 1; i < n; i++) {
 		double x = v[i];
 		uint32_t j = i;
@@ -131,35 +149,54 @@ static uint32_t events(const struct pixel *px, double *ev)
 	return n;
 }
 
-/* Covered area of the strip [v0, v1]. */
-static double strip_area(const struct pixel *px, double v0, double v1)
+/*
+ * The inside pieces a strip crosses, in their order across it: kept from
+ * strip to strip, since between two strips only the pieces that end,
+ * begin or cross at the event between them move, so each strip's sort
+ * starts from the order before and is nearly done.
+ */
+struct order {
+	uint8_t at[MAX_SEGS];
+	uint32_t n, members; /* members: a bit per piece in at */
+};
+
+/* Covered area of the strip [v0, v1], o left its order. */
+static double strip_area(const struct pixel *px, double v0, double v1, struct order *o)
 {
-	double vm = (v0 + v1) / 2, um[MAX_SEGS], ua[MAX_SEGS], ub[MAX_SEGS];
-	int dir[MAX_SEGS], w = px->base;
-	uint32_t n = 0;
+	double vm = (v0 + v1) / 2, um[MAX_SEGS];
+	int w = px->base;
+	uint32_t n = 0, now = 0;
 	double area = 0, prev = 0;
 
 	for (uint32_t i = 0; i < px->nleft; i++)
 		w += px->left[i].v0 <= vm && vm < px->left[i].v1 ? px->left[i].dir : 0;
-	for (uint32_t i = 0; i < px->nseg; i++) {
-		const struct seg *s = &px->seg[i];
+	for (uint32_t i = 0; i < px->nseg; i++)
+		now |= (uint32_t)(px->seg[i].v0 <= vm && vm < px->seg[i].v1) << i;
+	for (uint32_t i = 0; i < o->n; i++)
+		if (now >> o->at[i] & 1)
+			o->at[n++] = o->at[i];
+	for (uint32_t i = 0; i < px->nseg; i++)
+		if ((now & ~o->members) >> i & 1)
+			o->at[n++] = (uint8_t)i;
+	o->n = n;
+	o->members = now;
+	for (uint32_t i = 0; i < n; i++) {
+		double u = u_at(&px->seg[o->at[i]], vm);
+		uint8_t k = o->at[i];
+		uint32_t j = i;
 
-		if (s->v0 > vm || vm >= s->v1)
-			continue;
-
-		uint32_t j = n++;
-
-		for (; j > 0 && um[j - 1] > u_at(s, vm); j--)
-			um[j] = um[j - 1], ua[j] = ua[j - 1], ub[j] = ub[j - 1], dir[j] = dir[j - 1];
-		um[j] = u_at(s, vm), ua[j] = u_at(s, v0), ub[j] = u_at(s, v1), dir[j] = s->dir;
+		for (; j > 0 && um[j - 1] > u; j--)
+			um[j] = um[j - 1], o->at[j] = o->at[j - 1];
+		um[j] = u, o->at[j] = k;
 	}
 	for (uint32_t i = 0; i <= n; i++) {
-		double next = i < n ? ua[i] + ub[i] : 2.0 * CELL_ONE;
+		const struct seg *sg = i < n ? &px->seg[o->at[i]] : NULL;
+		double next = sg ? u_at(sg, v0) + u_at(sg, v1) : 2.0 * CELL_ONE;
 		bool in = px->evenodd ? (w & 1) : w != 0;
 
 		area += in ? (next - prev) / 2 * (v1 - v0) : 0;
 		prev = next;
-		w += i < n ? dir[i] : 0;
+		w += sg ? sg->dir : 0;
 	}
 	return area;
 }
@@ -189,9 +226,10 @@ int overlap_coverage(const struct row_piece *pc, uint32_t n, int32_t x, bool eve
 	}
 
 	uint32_t ne = events(&px, ev);
+	struct order o = { .n = 0, .members = 0 };
 
 	for (uint32_t i = 0; i + 1 < ne; i++)
 		if (ev[i + 1] > ev[i])
-			area += strip_area(&px, ev[i], ev[i + 1]);
+			area += strip_area(&px, ev[i], ev[i + 1], &o);
 	return (int)(area * 255 / (CELL_ONE * CELL_ONE) + 0.5);
 }
