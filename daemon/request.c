@@ -142,12 +142,15 @@ static void scratch_limit(const struct request_env *env, const struct client *c,
 	raster_ctx_set_limit(env->raster, left);
 }
 
-/* After a draw: scratch over SCRATCH_KEEP (all stripes' contexts together) goes back to the system. */
-static void scratch_release(const struct request_env *env)
+/* The scratch of every context a draw may use (all stripes' together). */
+static size_t scratch_bytes(const struct request_env *env)
 {
-	size_t others = env->stripes ? stripes_bytes(env->stripes) : 0;
+	return raster_ctx_bytes(env->raster) + (env->stripes ? stripes_bytes(env->stripes) : 0);
+}
 
-	if (raster_ctx_bytes(env->raster) + others <= SCRATCH_KEEP)
+void request_scratch_release(const struct request_env *env)
+{
+	if (scratch_bytes(env) <= SCRATCH_KEEP)
 		return;
 	raster_ctx_trim(env->raster, SCRATCH_TRIM_TO);
 	if (env->stripes)
@@ -1009,7 +1012,7 @@ void request_draw_end(const struct request_env *env, struct client *c, bool done
 {
 	c->layer.draw.target = NULL;
 	if (done)
-		scratch_release(env);
+		request_scratch_release(env);
 }
 
 static void draw(const struct request_env *env, struct client *c, const struct proto_request *req,
@@ -1214,11 +1217,19 @@ static bool draw_band(const struct request_env *env, struct client *c,
 			 * last draw ended, what came between (decoding, state) being
 			 * this client's work too.
 			 */
+			size_t held = scratch_bytes(env);
+
 			t0 = c->turn_mark ? c->turn_mark : clock_now_ns();
 			draw(env, c, req, sampler);
 			c->turn_mark = clock_now_ns();
 			c->turn_work += c->turn_mark - t0;
-			scratch_release(env);
+			/*
+			 * What it did not grow is another's: a band of a long
+			 * draw between its turns, which gives it back at its end
+			 * (given back here, every band would take it afresh).
+			 */
+			if (scratch_bytes(env) > held)
+				request_scratch_release(env);
 			return true;
 		}
 		c->band.spent_ns = 0;
@@ -1242,7 +1253,7 @@ static bool draw_band(const struct request_env *env, struct client *c,
 		     "draw stopped part way: over its CPU time (--max-draw-ms)");
 	if (band_active(&c->band))
 		return false;
-	scratch_release(env);
+	request_scratch_release(env);
 	return true;
 }
 

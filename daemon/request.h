@@ -37,6 +37,13 @@ struct request_env {
 };
 
 /*
+ * The rasterizer's scratch over what is kept between draws (all stripes'
+ * contexts together) given back to the system: after a draw that grew
+ * it, at the end of a long draw's bands, and when clients have gone.
+ */
+void request_scratch_release(const struct request_env *env);
+
+/*
  * Carry out request number c->requests; failures are answered by ERROR.
  * False when only a band of a long draw was done (band.h): the same
  * request is to be dispatched again, in a later loop turn.

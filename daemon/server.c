@@ -468,8 +468,11 @@ static void reap(struct server *s)
 		gone_clients++;
 	}
 	s->nclients = kept;
-	if (gone_clients)
+	/* a band cut short by its client's going leaves its scratch */
+	if (gone_clients) {
+		request_scratch_release(&s->env);
 		malloc_trim(0);
+	}
 }
 
 static void update_interest(struct server *s, struct client *c)

@@ -21,8 +21,10 @@
  */
 #include <errno.h>
 #include <fcntl.h>
+#include <math.h>
 #include <signal.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -245,14 +247,11 @@ static void run_finish(struct run *run, long idle_kb)
 }
 
 /*
- * Requests of the seed for the seconds given (or the one request asked
- * for), each by an attacker of its own, the watch beside them all.
+ * Requests first .. first + count - 1 of seed, for secs at most, each by
+ * an attacker of its own, the watch beside them all.
  */
-static void generated_requests_are_bounded(void)
+static void run_seed(uint64_t seed, uint64_t first, uint64_t count, double secs)
 {
-	uint64_t seed = (uint64_t)env_double("RASTERD_GEN_SEED", GEN_DEFAULT_SEED);
-	double secs = env_double("RASTERD_GEN_SECONDS", GEN_DEFAULT_SECONDS);
-	const char *only = getenv("RASTERD_GEN_REQUEST");
 	static struct run run;
 	double end = attack_now_ms() + secs * 1e3;
 	long idle_kb;
@@ -260,20 +259,51 @@ static void generated_requests_are_bounded(void)
 	memset(&run, 0, sizeof(run));
 	run.seed = seed;
 	run.verbose = env_double("RASTERD_GEN_VERBOSE", 0) != 0;
-	printf("# seed %llu, %s (replay: RASTERD_GEN_SEED=%llu RASTERD_GEN_REQUEST=I)\n",
-	       (unsigned long long)seed, only && *only ? "one request" : "for a time",
-	       (unsigned long long)seed);
 	if (watch_start(&run.w, &d) < 0) {
 		CHECK(0, "the watch did not start");
 		return;
 	}
 	idle_kb = proc_rss_kb(d.pid); /* with the watch's layer */
-	if (only && *only)
-		attack_one(&run, strtoull(only, NULL, 10));
-	for (uint64_t i = 0; !(only && *only) && !run.stopped && attack_now_ms() < end; i++)
+	for (uint64_t i = first; i - first < count && !run.stopped && attack_now_ms() < end; i++)
 		attack_one(&run, i);
 	gen_request_finish(&run.r);
 	run_finish(&run, idle_kb);
+}
+
+/* Requests of the seed for the seconds given, or the one request asked for. */
+static void generated_requests_are_bounded(void)
+{
+	uint64_t seed = (uint64_t)env_double("RASTERD_GEN_SEED", GEN_DEFAULT_SEED);
+	double secs = env_double("RASTERD_GEN_SECONDS", GEN_DEFAULT_SECONDS);
+	const char *only = getenv("RASTERD_GEN_REQUEST");
+
+	printf("# seed %llu, %s (replay: RASTERD_GEN_SEED=%llu RASTERD_GEN_REQUEST=I)\n",
+	       (unsigned long long)seed, only && *only ? "one request" : "for a time",
+	       (unsigned long long)seed);
+	if (only && *only)
+		run_seed(seed, strtoull(only, NULL, 10), 1, INFINITY);
+	else
+		run_seed(seed, 0, UINT64_MAX, secs);
+}
+
+/*
+ * The requests of other seeds that broke a bound once (tests/hostile/
+ * README.md, "Holes it has found"), each replayed alone.
+ */
+static void holes_found_stay_closed(void)
+{
+	static const struct {
+		uint64_t seed, index;
+	} holes[] = {
+		{2, 79}, /* a tall exact polygon: its scratch given back between its bands */
+		{5, 73}, /* images through a stencil on a 216 x 16,384 layer: its scratch cleared whole */
+	};
+
+	for (size_t i = 0; i < sizeof(holes) / sizeof(holes[0]); i++) {
+		printf("# seed %llu request %llu\n", (unsigned long long)holes[i].seed,
+		       (unsigned long long)holes[i].index);
+		run_seed(holes[i].seed, holes[i].index, 1, INFINITY);
+	}
 }
 
 /* fuzz_conn inputs: HELLO, then request i of seed for its small output. */
@@ -324,6 +354,8 @@ int main(int argc, char **argv)
 		return 1;
 	}
 	RUN(generated_requests_are_bounded);
+	if (!getenv("RASTERD_GEN_REQUEST"))
+		RUN(holes_found_stay_closed);
 	CHECK(daemon_stop(&d) == 0, "daemon exits cleanly");
 	return check_done();
 }
