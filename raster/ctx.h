@@ -58,6 +58,8 @@ struct raster_ctx {
 	 * the surface's size (coverage, colours), the depth saved under them
 	 */
 	struct raster_buf target_slot[2], target_depth;
+	/* used by a draw through a target: the spans of its box's rows it can write */
+	struct raster_buf target_rows;
 	/* used by raster_fill_polygon_motion: the polygon's points at one instant */
 	struct raster_buf motion;
 	/* the pixels [lo, hi) of each slot that may not be 0: target.c keeps the rest 0 */

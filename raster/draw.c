@@ -6,7 +6,8 @@
  * which makes the same internal draw onto scratch surfaces over the
  * draw's bounding box, here: its points' box grown by what the draw can
  * reach past them (one pixel of antialiasing; a stroke's reach), within
- * clip ∩ surface.
+ * clip ∩ surface; a polygon, line, stroke or image also gives the points
+ * its pixels lie near, so that only each row's span of them is applied.
  */
 #include <errno.h>
 #include <math.h>
@@ -58,14 +59,16 @@ static double line_pad(const struct raster_style *style)
 	return style ? raster_style_reach(style) : NAN;
 }
 
+/* Through the target over box, the apply step visiting only the rows' spans o gives. */
 static int through(struct raster_ctx *ctx, struct raster_surface *s,
 		   int (*draw)(struct raster_ctx *, struct raster_surface *,
 			       const struct raster_style *, const void *, bool),
-		   const void *arg, const struct raster_style *style, struct raster_rect box)
+		   const void *arg, const struct raster_style *style, struct raster_rect box,
+		   const struct target_outline *o)
 {
 	struct target_draw d = {draw, arg, style, box, false, NULL};
 
-	return target_draw(ctx, s, &d);
+	return target_draw_near(ctx, s, &d, o);
 }
 
 struct polygon_args {
@@ -99,7 +102,10 @@ int raster_fill_polygon(struct raster_ctx *ctx, struct raster_surface *s,
 	for (uint32_t i = 0; i < ncontours && counts; i++)
 		total += counts[i];
 	bbox_points(&b, pts, total);
-	return through(ctx, s, polygon_pass, &a, style, bbox_rect(s, b, 1));
+
+	struct target_outline o = {pts, counts, ncontours, 1};
+
+	return through(ctx, s, polygon_pass, &a, style, bbox_rect(s, b, 1), &o);
 }
 
 struct rect_args {
@@ -128,7 +134,7 @@ int raster_fill_rect(struct raster_ctx *ctx, struct raster_surface *s, double x,
 
 	bbox_add(&b, x, y);
 	bbox_add(&b, x + w, y + h);
-	return through(ctx, s, rect_pass, &a, style, bbox_rect(s, b, 1));
+	return through(ctx, s, rect_pass, &a, style, bbox_rect(s, b, 1), NULL);
 }
 
 struct lines_args {
@@ -157,7 +163,10 @@ int raster_draw_line(struct raster_ctx *ctx, struct raster_surface *s, struct ra
 	struct bbox bb = bbox_empty();
 
 	bbox_points(&bb, ab, 2);
-	return through(ctx, s, line_pass, ab, style, bbox_rect(s, bb, line_pad(style)));
+
+	struct target_outline o = {ab, NULL, 1, line_pad(style)};
+
+	return through(ctx, s, line_pass, ab, style, bbox_rect(s, bb, o.pad), &o);
 }
 
 static int lines_pass(struct raster_ctx *ctx, struct raster_surface *s,
@@ -182,7 +191,11 @@ int raster_draw_lines(struct raster_ctx *ctx, struct raster_surface *s,
 	struct bbox b = bbox_empty();
 
 	bbox_points(&b, ends, 2 * count);
-	return through(ctx, s, lines_pass, &a, style, bbox_rect(s, b, line_pad(style)));
+
+	struct target_outline o = {ends, NULL, (uint32_t)count, line_pad(style)};
+
+	return through(ctx, s, lines_pass, &a, style, bbox_rect(s, b, o.pad),
+		       count <= UINT32_MAX ? &o : NULL);
 }
 
 int raster_draw_lines16(struct raster_ctx *ctx, struct raster_surface *s,
@@ -230,7 +243,11 @@ int raster_stroke_polyline(struct raster_ctx *ctx, struct raster_surface *s,
 	struct bbox b = bbox_empty();
 
 	bbox_points(&b, pts, count);
-	return through(ctx, s, stroke_pass, &a, style, bbox_rect(s, b, line_pad(style)));
+
+	/* the polyline as one ring: its closing segment, if open, only adds pixels */
+	struct target_outline o = {pts, &count, 1, line_pad(style)};
+
+	return through(ctx, s, stroke_pass, &a, style, bbox_rect(s, b, o.pad), &o);
 }
 
 struct mesh_args {
@@ -316,6 +333,8 @@ int raster_draw_image(struct raster_ctx *ctx, struct raster_surface *s,
 	bbox_points(&b, q, 4);
 
 	struct target_draw d = {image_pass, &a, style, bbox_rect(s, b, 1), true, NULL};
+	uint32_t four = 4;
+	struct target_outline o = {q, &four, 1, 1};
 
-	return target_draw(ctx, s, &d);
+	return target_draw_near(ctx, s, &d, &o);
 }

@@ -16,7 +16,10 @@
  * value and clip mask value, the zeros between them skipped 32 pixels a
  * step and the runs measured 16 a step: each run is one test, one
  * stencil write and one span of the blend, so a draw's solid interior
- * costs about what the plain draw's span does.
+ * costs about what the plain draw's span does. Where the draw gives the
+ * segments its pixels lie near (target_spans.c), each row is searched over
+ * its span alone, and a short span pixel by pixel: a line's row is a few
+ * pixels of a box that may be a hundred wide.
  */
 #include <errno.h>
 #include <string.h>
@@ -391,8 +394,12 @@ INLINE void apply_run(const struct apply *a, const struct row *r, int32_t x, int
 			r->mask_out[i] = mask_write(a->t->mask_op, r->mask_out[i], c);
 	if (!a->blend || !c)
 		return;
-	if (only || !r->colors)
-		blend_op_span(r->d + x, n, a->color, c, a->op);
+	if ((only || !r->colors) && a->op == RASTER_BLEND_SRC_OVER && n == 1)
+		blend_pixel(r->d + x, blend_cover(a->color, c));
+	else if ((only || !r->colors) && a->op == RASTER_BLEND_SRC_OVER)
+		blend_span(r->d + x, n, blend_cover(a->color, c));
+	else if (only || !r->colors)
+		blend_any_span(r->d + x, n, a->color, c, a->op);
 	else if (a->op == RASTER_BLEND_SRC)
 		for (int32_t i = x; i < x + n; i++)
 			r->d[i] = blend_src_masked(r->d[i], r->colors[i], r->cov[i] >> 24, m);
@@ -401,11 +408,32 @@ INLINE void apply_run(const struct apply *a, const struct row *r, int32_t x, int
 			blend_op_pixel(r->d + i, r->colors[i], m, a->op);
 }
 
-/* One row's fragments in [x0, x1), their coverage zeroed after if a->zero. */
-INLINE void apply_row(const struct apply *a, const struct row *r, int32_t x0, int32_t x1, bool only)
+/* Spans at most this long are taken pixel by pixel. */
+#define SHORT 12
+
+/*
+ * One row's fragments in [x0, x1), their coverage zeroed after if a->zero;
+ * thin: the span of a line's row, a few pixels of which it sets one or two.
+ */
+INLINE void apply_row(const struct apply *a, const struct row *r, int32_t x0, int32_t x1,
+		      bool thin, bool only)
 {
 	bool clears = !only && mask_clears(a->t);
 
+	/* a pixel its own run: faster than the search for runs over so few */
+	if (thin && x1 - x0 <= SHORT) {
+		for (int32_t x = x0; x < x1; x++) {
+			if (!r->cov[x]) {
+				if (clears)
+					r->mask_out[x] = 0;
+				continue;
+			}
+			apply_run(a, r, x, 1, only);
+			if (a->zero)
+				r->cov[x] = 0;
+		}
+		return;
+	}
 	for (int32_t x = x0; x < x1;) {
 		int32_t e = skip_zeros(r->cov, x, x1, r->len);
 
@@ -422,15 +450,35 @@ INLINE void apply_row(const struct apply *a, const struct row *r, int32_t x0, in
 	}
 }
 
-/* The rows of box from r (its first row's) on, a surface stride apart. */
+/* mask_out zeroed over row's pixels of [x0, x1) outside the span sp (within them). */
+static void clear_beside(uint8_t *row, int32_t x0, int32_t x1, struct target_span sp)
+{
+	if (sp.x0 >= sp.x1) {
+		memset(row + x0, 0, (size_t)(x1 - x0));
+		return;
+	}
+	memset(row + x0, 0, (size_t)(sp.x0 - x0));
+	memset(row + sp.x1, 0, (size_t)(x1 - sp.x1));
+}
+
+/*
+ * The rows of box from r (its first row's) on, a surface stride apart;
+ * of each only its span when spans is not NULL (spans[0] box's first row).
+ */
 INLINE void apply_rows(const struct apply *a, struct row r, struct raster_rect box,
 		       const struct raster_surface *s, const struct raster_surface *colors,
-		       bool only)
+		       const struct target_span *spans, bool only)
 {
 	const struct raster_target *t = a->t;
+	bool clears = !only && spans && mask_clears(t);
 
 	for (int32_t y = box.y0;;) {
-		apply_row(a, &r, box.x0, box.x1, only);
+		struct target_span sp = spans ? spans[y - box.y0] : (struct target_span){box.x0, box.x1};
+
+		if (sp.x0 < sp.x1)
+			apply_row(a, &r, sp.x0, sp.x1, spans, only);
+		if (clears)
+			clear_beside(r.mask_out, box.x0, box.x1, sp);
 		/* no pointer is moved past the last row */
 		if (++y == box.y1)
 			break;
@@ -462,8 +510,10 @@ static void clear_outside(struct raster_mask *mo, struct raster_rect all, struct
 	}
 }
 
+/* spans: of box's rows, box within clip ∩ surface; NULL: every pixel of box. */
 static void apply(const struct apply *a, struct raster_surface *s, struct raster_rect box,
-		  const struct raster_surface *cov, const struct raster_surface *colors)
+		  const struct raster_surface *cov, const struct raster_surface *colors,
+		  const struct target_span *spans)
 {
 	struct raster_rect all = raster_surface_box(s);
 
@@ -476,9 +526,9 @@ static void apply(const struct apply *a, struct raster_surface *s, struct raster
 	struct row r = row_at(a, s, box.y0, cov, colors);
 
 	if (stencil_only(&r))
-		apply_rows(a, r, box, s, colors, true);
+		apply_rows(a, r, box, s, colors, spans, true);
 	else
-		apply_rows(a, r, box, s, colors, false);
+		apply_rows(a, r, box, s, colors, spans, false);
 }
 
 void target_apply(struct raster_surface *s, struct raster_rect box,
@@ -488,7 +538,7 @@ void target_apply(struct raster_surface *s, struct raster_rect box,
 	struct apply a;
 
 	apply_init(&a, s->target, color, op, false);
-	apply(&a, s, box, cov, colors);
+	apply(&a, s, box, cov, colors, NULL);
 }
 
 /* Depth values over box copied from src to dst (strides in floats). */
@@ -538,6 +588,12 @@ static int check(const struct raster_ctx *ctx, const struct raster_surface *s,
 
 int target_draw(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d)
 {
+	return target_draw_near(ctx, s, d, NULL);
+}
+
+int target_draw_near(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d,
+		     const struct target_outline *o)
+{
 	int err = check(ctx, s, d);
 
 	if (err)
@@ -554,6 +610,9 @@ int target_draw(struct raster_ctx *ctx, struct raster_surface *s, const struct t
 	if (!err && z)
 		err = raster_buf_reserve(&ctx->target_depth,
 					 (size_t)s->width * (size_t)s->height * sizeof(float));
+	if (!err && o && !raster_rect_empty(box))
+		err = raster_buf_reserve(&ctx->target_rows,
+					 (size_t)(box.y1 - box.y0) * sizeof(struct target_span));
 	if (!err && colors)
 		err = color_pass(ctx, d, &col, box);
 	if (err)
@@ -568,10 +627,16 @@ int target_draw(struct raster_ctx *ctx, struct raster_surface *s, const struct t
 		return err;
 	struct apply a;
 
+	struct target_span *spans = ctx->target_rows.data;
+
+	/* the draw has taken o's points as they are: they can be read */
+	if (!o || raster_rect_empty(box) ||
+	    target_segments(o) > (size_t)(box.x1 - box.x0) / SKIP || !target_spans(spans, box, o))
+		spans = NULL;
 	apply_init(&a, s->target, blend_premultiply(d->style->color), d->style->blend, true);
 
 	/* the coverage slot is left all 0 again: the next draw clears nothing */
-	apply(&a, s, box, &cov, colors ? &col : NULL);
+	apply(&a, s, box, &cov, colors ? &col : NULL, spans);
 	ctx->target_dirty[0][0] = ctx->target_dirty[0][1] = 0;
 	return 0;
 }

@@ -80,4 +80,47 @@ struct target_draw {
  */
 int target_draw(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d);
 
+/*
+ * What a draw's pixels lie near: closed rings (ring i counts[i] points,
+ * the last joined to the first) or, counts NULL, n segments of two ends
+ * each; every pixel the draw can write lies within pad, in x and in y, of
+ * a point of one of their segments, or between two such pixels of its
+ * row. A fill's rings with pad 1 are one (a point inside has its rings to
+ * its left and its right on its row), and so are a line's or a stroke's
+ * points with its style's reach (raster_style_reach).
+ */
+struct target_outline {
+	const struct raster_point *pts;
+	const uint32_t *counts;
+	uint32_t n;
+	double pad;
+};
+
+/* The pixels [x0, x1) of a row that a draw can write; none when x0 >= x1. */
+struct target_span {
+	int32_t x0, x1;
+};
+
+/* How many segments o has (a ring of n points has n). */
+size_t target_segments(const struct target_outline *o);
+
+/*
+ * spans[y - box.y0] for each row y of box (not empty): the pixels of row
+ * y within box that o says the draw can write (target_spans.c); false,
+ * spans not set, when a point or pad is not finite or beyond 2^24 pixels.
+ * The points are read as o says: the caller's draw has taken them so.
+ */
+bool target_spans(struct target_span *spans, struct raster_rect box,
+		  const struct target_outline *o);
+
+/*
+ * target_draw whose apply step visits only the spans of o's rows: every
+ * pixel of the box when o is NULL, target_spans says false, or o has more
+ * than one segment for each 32 pixels of the box's width (its spans would
+ * cost more than the search for fragments they save). The same pixels,
+ * stencil and masks either way.
+ */
+int target_draw_near(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d,
+		     const struct target_outline *o);
+
 #endif

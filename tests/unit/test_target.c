@@ -580,6 +580,217 @@ static void scratch_and_apply_are_the_draw(void)
 	img_free(&a), img_free(&b);
 }
 
+/* A surface wide enough that a draw of up to 12 segments has its rows' spans taken. */
+#define SW 384
+#define SH 40
+
+/*
+ * Draws that try to put a pixel outside their rows' spans: a level and an
+ * upright line, a thin diagonal from corner to corner, ends far beyond
+ * the clip (and beyond 2^24, where the spans give way to the box), a
+ * point with round caps, slivers that reach one row or one column of
+ * their box, a triangle of far vertices, a sharp miter, square caps on a
+ * wide diagonal, a batch of lines, a thin image quad and a polygon with
+ * points far outside.
+ */
+#define EDGE_CASES 14
+
+static struct draw edge_draw(int i, enum raster_aa aa)
+{
+	struct draw d = {.style = raster_style_default()};
+	struct raster_point *p = d.pts;
+
+	d.style.aa = aa;
+	d.style.color = rnd_color();
+	d.style.seed = (uint32_t)rnd_int(0, 1000);
+	d.kind = LINE;
+	d.npts = 2;
+	d.style.line_width = rnd() < 0.5 ? 0 : rnd_in(1, 4);
+	switch (i) {
+	case 0:
+		p[0] = (struct raster_point){-5, 10.3}, p[1] = (struct raster_point){SW + 5, 11.1};
+		break;
+	case 1:
+		p[0] = (struct raster_point){200.5, -10}, p[1] = (struct raster_point){200.5, SH + 9};
+		break;
+	case 2:
+		p[0] = (struct raster_point){0.1, 0.1}, p[1] = (struct raster_point){SW - 0.1, SH - 0.1};
+		break;
+	case 3:
+		p[0] = (struct raster_point){-1e5, -1e4 + 7}, p[1] = (struct raster_point){1e5, 1e4 + 9};
+		break;
+	case 4:
+		p[0] = (struct raster_point){-1e9, 20.2}, p[1] = (struct raster_point){1e9, 21.7};
+		break;
+	case 5:
+		d.kind = STROKE;
+		d.npts = 1;
+		d.style.line_width = 3;
+		d.style.cap = RASTER_CAP_ROUND;
+		p[0] = (struct raster_point){100.5, 20.5};
+		break;
+	case 6: /* within one row */
+		d.kind = POLYGON;
+		d.npts = 3;
+		p[0] = (struct raster_point){10, 5.999}, p[1] = (struct raster_point){370, 6.001};
+		p[2] = (struct raster_point){190, 6.0005};
+		break;
+	case 7: /* within one column */
+		d.kind = POLYGON;
+		d.npts = 3;
+		p[0] = (struct raster_point){200.001, -3}, p[1] = (struct raster_point){200.002, SH + 3};
+		p[2] = (struct raster_point){200.9995, 20};
+		break;
+	case 8:
+		d.kind = POLYGON;
+		d.npts = 3;
+		p[0] = (struct raster_point){-1e5, 20}, p[1] = (struct raster_point){1e5, 19};
+		p[2] = (struct raster_point){200, 1e5};
+		break;
+	case 9:
+		d.kind = STROKE;
+		d.npts = 3;
+		d.style.line_width = 3;
+		d.style.join = RASTER_JOIN_MITER;
+		d.style.miter_limit = 200;
+		p[0] = (struct raster_point){10, 10}, p[1] = (struct raster_point){300, 20};
+		p[2] = (struct raster_point){10, 30};
+		break;
+	case 10:
+		d.kind = STROKE;
+		d.npts = 2;
+		d.style.line_width = 9;
+		d.style.cap = RASTER_CAP_SQUARE;
+		p[0] = (struct raster_point){30, 2}, p[1] = (struct raster_point){340, 37};
+		break;
+	case 11:
+		/* hairlines in bands of rows 5 apart: no pixel is drawn by two of them */
+		d.kind = LINES;
+		d.npts = 16;
+		d.style.line_width = 0;
+		for (int k = 0; k < 16; k++)
+			p[k] = (struct raster_point){rnd_in(-20, SW + 20), 5 * (k / 2) + rnd_in(1.5, 3.5)};
+		break;
+	case 12:
+		d.kind = IMAGE;
+		d.npts = 4;
+		p[0] = (struct raster_point){5, 3}, p[1] = (struct raster_point){7, 2};
+		p[2] = (struct raster_point){380, 37}, p[3] = (struct raster_point){378, 38};
+		break;
+	default:
+		d.kind = POLYGON;
+		d.npts = 8;
+		for (int k = 0; k < 8; k++)
+			p[k] = rnd() < 0.3 ? (struct raster_point){rnd_in(-1e6, 1e6), rnd_in(-1e6, 1e6)}
+					   : (struct raster_point){rnd_in(0, SW), rnd_in(0, SH)};
+		break;
+	}
+	return d;
+}
+
+/* The outline a draw of d is taken near, as draw.c gives it (target.h). */
+static struct target_outline outline_of(const struct draw *d)
+{
+	double reach = raster_style_reach(&d->style);
+
+	switch (d->kind) {
+	case LINE:
+		return (struct target_outline){d->pts, NULL, 1, reach};
+	case LINES:
+		return (struct target_outline){d->pts, NULL, d->npts / 2, reach};
+	case STROKE:
+		return (struct target_outline){d->pts, &d->npts, 1, reach};
+	default: /* a polygon, an image's quad */
+		return (struct target_outline){d->pts, &d->npts, 1, 1};
+	}
+}
+
+/*
+ * Every pixel a draw writes lies in its row's span (target_spans over the
+ * whole surface), and the draw through a target that always passes and
+ * keeps, writing mask_out by REPLACE, is the plain draw: the same pixels
+ * (but for an image, whose pixels through a target are its quad's
+ * fill's), the coverage in mask_out over the clip, 0 elsewhere in the
+ * clip, and the coverage slot left all 0 (a written pixel the apply step
+ * skipped would stay there).
+ */
+static void spans_hold_every_pixel_drawn(void)
+{
+	static uint8_t sv[SW * SH], mo[SW * SH], mbefore[SW * SH];
+	static struct target_span spans[SH];
+	struct img plain = img_new(SW, SH, 0), through = img_new(SW, SH, 0);
+	struct img cov = img_new(SW, SH, 0);
+	struct raster_stencil st = {sv, SW, SH, SW};
+	struct raster_mask mask = {mo, SW, SH, SW};
+	struct raster_stencil_test test = {RASTER_STENCIL_ALWAYS, 0, 255, RASTER_STENCIL_KEEP,
+					   RASTER_STENCIL_KEEP, 255};
+	struct raster_target t = {&st, &test, NULL, &mask, RASTER_MASK_REPLACE, false};
+	int bad = 0;
+
+	for (int round = 0; round < 3 * EDGE_CASES * RASTER_AA_COUNT && bad < 5; round++) {
+		struct draw d = edge_draw(round % EDGE_CASES, (enum raster_aa)(round / EDGE_CASES %
+									       RASTER_AA_COUNT));
+		struct raster_rect clip = round / EDGE_CASES / RASTER_AA_COUNT == 0
+						  ? (struct raster_rect){0, 0, SW, SH}
+						  : (struct raster_rect){rnd_int(-3, 40), rnd_int(-3, 8),
+									 rnd_int(SW - 40, SW + 3),
+									 rnd_int(SH - 8, SH + 3)};
+		struct draw white = d;
+		struct target_outline o = outline_of(&d);
+		struct raster_rect all = raster_rect_intersect(clip, raster_rect_of_size(SW, SH));
+
+		if (d.kind != IMAGE && rnd() < 0.5)
+			d.style.blend = (enum raster_blend)rnd_int(0, RASTER_BLEND_COUNT - 1);
+		white.style.color = 0xffffffffu;
+		white.style.blend = RASTER_BLEND_SRC_OVER;
+		if (d.kind == IMAGE)
+			white.kind = POLYGON; /* its quad's coverage */
+		for (int i = 0; i < SW * SH; i++)
+			plain.px[i / SW * plain.s.stride + i % SW] = rnd_pixel();
+		memcpy(through.px, plain.px, sizeof(uint32_t) * (size_t)plain.s.stride * SH);
+		memset(cov.px, 0, sizeof(uint32_t) * (size_t)cov.s.stride * SH);
+		for (int i = 0; i < SW * SH; i++)
+			mo[i] = mbefore[i] = (uint8_t)rnd_int(0, 255);
+		plain.s.clip = through.s.clip = cov.s.clip = clip;
+		through.s.target = &t;
+		CHECK(draw_on(&cov.s, &white, NULL) == 0 && draw_on(&plain.s, &d, NULL) == 0 &&
+			      draw_on(&through.s, &d, NULL) == 0,
+		      "case %d: a draw failed", round % EDGE_CASES);
+
+		bool measured = target_spans(spans, raster_rect_of_size(SW, SH), &o);
+
+		CHECK(measured || round % EDGE_CASES == 4, "case %d: no spans", round % EDGE_CASES);
+		for (int y = 0; y < SH; y++) {
+			for (int x = 0; x < SW; x++) {
+				uint32_t c = px(&cov, x, y) >> 24;
+				bool in = x >= all.x0 && x < all.x1 && y >= all.y0 && y < all.y1;
+				uint8_t want_m = in ? (uint8_t)c : mbefore[y * SW + x];
+				/* an image's own draw may set a pixel its quad's fill does not */
+				bool ok = (d.kind == IMAGE || px(&through, x, y) == px(&plain, x, y)) &&
+					  mo[y * SW + x] == want_m;
+
+				if (c && measured)
+					ok = ok && x >= spans[y].x0 && x < spans[y].x1;
+				if (!ok && bad++ < 5)
+					CHECK(false,
+					      "case %d aa %d op %d at %d,%d: c %u span [%d, %d) "
+					      "pixel %08x want %08x mask %u want %u",
+					      round % EDGE_CASES, d.style.aa, d.style.blend, x, y, c,
+					      spans[y].x0, spans[y].x1, px(&through, x, y),
+					      px(&plain, x, y), mo[y * SW + x], want_m);
+			}
+		}
+
+		const uint32_t *slot = ctx->target_slot[0].data;
+
+		for (size_t i = 0; i < (size_t)SW * SH; i++)
+			if (slot[i] && bad++ < 5)
+				CHECK(false, "case %d aa %d: coverage %08x left at %zu",
+				      round % EDGE_CASES, d.style.aa, slot[i], i);
+	}
+	img_free(&plain), img_free(&through), img_free(&cov);
+}
+
 int main(void)
 {
 	ctx = raster_ctx_create();
@@ -588,6 +799,7 @@ int main(void)
 	RUN(scratch_limit_writes_nothing);
 	RUN(scratch_follows_the_surface);
 	RUN(scratch_and_apply_are_the_draw);
+	RUN(spans_hold_every_pixel_drawn);
 	raster_ctx_destroy(ctx);
 	return check_done();
 }
