@@ -14,8 +14,9 @@
  *
  * A row is taken as runs of pixels that share their coverage, stencil
  * value and clip mask value, the zeros between them skipped 32 pixels a
- * step and the runs measured 16 a step: each run is one test, one
- * stencil write and one span of the blend, so a draw's solid interior
+ * step and the runs measured 16 a step (the end in its block by the bits
+ * of the pixels that differ): each run is one test, one stencil write and
+ * one span of the blend, so a draw's solid interior
  * costs about what the plain draw's span does. Where the draw gives the
  * segments its pixels lie near (target_spans.c), each row is searched over
  * its span alone, and a short span pixel by pixel: a line's row is a few
@@ -252,28 +253,49 @@ static bool mask_clears(const struct raster_target *t)
 /* Pixels a block step of the scans below looks at. */
 #define BLOCK 16
 
-/* Whether the BLOCK pixels at p are all v (v 0: all 0), four at a time. */
-static bool block_is(const uint32_t *p, uint32_t v)
+/*
+ * Bit i set where pixel i of the BLOCK at p is not v (pixels_differ), or
+ * where byte i of the BLOCK at b is not bv (bytes_differ).
+ */
+#ifdef __SSE2__
+static uint32_t pixels_differ(const uint32_t *p, uint32_t v)
 {
-	blend_v4 q[4];
-	uint64_t h[2];
+	__m128i q[4], w = _mm_set1_epi32((int)v);
 
 	memcpy(q, p, sizeof(q));
 
-	blend_v4 acc = ((q[0] ^ v) | (q[1] ^ v)) | ((q[2] ^ v) | (q[3] ^ v));
+	__m128i lo = _mm_packs_epi32(_mm_cmpeq_epi32(q[0], w), _mm_cmpeq_epi32(q[1], w));
+	__m128i hi = _mm_packs_epi32(_mm_cmpeq_epi32(q[2], w), _mm_cmpeq_epi32(q[3], w));
 
-	memcpy(h, &acc, sizeof(h));
-	return !(h[0] | h[1]);
+	return ~(uint32_t)_mm_movemask_epi8(_mm_packs_epi16(lo, hi)) & 0xffff;
 }
 
-/* Whether the BLOCK bytes at p are all v. */
-static bool bytes_are(const uint8_t *p, uint8_t v)
+static uint32_t bytes_differ(const uint8_t *b, uint8_t bv)
 {
-	uint64_t h[2], b = 0x0101010101010101u * v;
+	__m128i q;
 
-	memcpy(h, p, sizeof(h));
-	return !((h[0] ^ b) | (h[1] ^ b));
+	memcpy(&q, b, sizeof(q));
+	return ~(uint32_t)_mm_movemask_epi8(_mm_cmpeq_epi8(q, _mm_set1_epi8((char)bv))) & 0xffff;
 }
+#else
+static uint32_t pixels_differ(const uint32_t *p, uint32_t v)
+{
+	uint32_t bits = 0;
+
+	for (int i = 0; i < BLOCK; i++)
+		bits |= (uint32_t)(p[i] != v) << i;
+	return bits;
+}
+
+static uint32_t bytes_differ(const uint8_t *b, uint8_t bv)
+{
+	uint32_t bits = 0;
+
+	for (int i = 0; i < BLOCK; i++)
+		bits |= (uint32_t)(b[i] != bv) << i;
+	return bits;
+}
+#endif
 
 /* Pixels the search for the next fragment looks at a step. */
 #define SKIP 32
@@ -356,10 +378,17 @@ INLINE int32_t uniform_run(const struct row *r, int32_t x, int32_t x1, bool only
 		e++;
 	if (e - x < 4)
 		return e - x;
-	while (e + BLOCK <= x1 && block_is(r->cov + e, r->cov[x]) &&
-	       (!r->stencil || bytes_are(r->stencil + e, r->stencil[x])) &&
-	       (only || !r->clip_mask || bytes_are(r->clip_mask + e, r->clip_mask[x])))
-		e += BLOCK;
+	/* a block at a time, the run's end found in its block by the bits that differ */
+	for (; e + BLOCK <= x1; e += BLOCK) {
+		uint32_t bits = pixels_differ(r->cov + e, r->cov[x]);
+
+		if (r->stencil)
+			bits |= bytes_differ(r->stencil + e, r->stencil[x]);
+		if (!only && r->clip_mask)
+			bits |= bytes_differ(r->clip_mask + e, r->clip_mask[x]);
+		if (bits)
+			return e + __builtin_ctz(bits) - x;
+	}
 	while (e < x1 && same_as(r, e, x, only))
 		e++;
 	return e - x;
@@ -415,8 +444,8 @@ INLINE void apply_run(const struct apply *a, const struct row *r, int32_t x, int
  * One row's fragments in [x0, x1), their coverage zeroed after if a->zero;
  * thin: the span of a line's row, a few pixels of which it sets one or two.
  */
-INLINE void apply_row(const struct apply *a, const struct row *r, int32_t x0, int32_t x1,
-		      bool thin, bool only)
+INLINE void apply_row(const struct apply *a, const struct row *r, int32_t x0, int32_t x1, bool thin,
+		      bool only)
 {
 	bool clears = !only && mask_clears(a->t);
 
@@ -473,7 +502,8 @@ INLINE void apply_rows(const struct apply *a, struct row r, struct raster_rect b
 	bool clears = !only && spans && mask_clears(t);
 
 	for (int32_t y = box.y0;;) {
-		struct target_span sp = spans ? spans[y - box.y0] : (struct target_span){box.x0, box.x1};
+		struct target_span sp =
+			spans ? spans[y - box.y0] : (struct target_span){box.x0, box.x1};
 
 		if (sp.x0 < sp.x1)
 			apply_row(a, &r, sp.x0, sp.x1, spans, only);
@@ -630,8 +660,8 @@ int target_draw_near(struct raster_ctx *ctx, struct raster_surface *s, const str
 	struct target_span *spans = ctx->target_rows.data;
 
 	/* the draw has taken o's points as they are: they can be read */
-	if (!o || raster_rect_empty(box) ||
-	    target_segments(o) > (size_t)(box.x1 - box.x0) / SKIP || !target_spans(spans, box, o))
+	if (!o || raster_rect_empty(box) || target_segments(o) > (size_t)(box.x1 - box.x0) / SKIP ||
+	    !target_spans(spans, box, o))
 		spans = NULL;
 	apply_init(&a, s->target, blend_premultiply(d->style->color), d->style->blend, true);
 

@@ -82,8 +82,7 @@ size_t target_segments(const struct target_outline *o)
 	return n;
 }
 
-bool target_spans(struct target_span *spans, struct raster_rect box,
-		  const struct target_outline *o)
+bool target_spans(struct target_span *spans, struct raster_rect box, const struct target_outline *o)
 {
 	size_t n = target_segments(o);
 	if (!o->pts || !(o->pad >= 0 && o->pad <= FAR) || !near(o->pts, o->counts ? n : 2 * n))

@@ -611,13 +611,16 @@ static struct draw edge_draw(int i, enum raster_aa aa)
 		p[0] = (struct raster_point){-5, 10.3}, p[1] = (struct raster_point){SW + 5, 11.1};
 		break;
 	case 1:
-		p[0] = (struct raster_point){200.5, -10}, p[1] = (struct raster_point){200.5, SH + 9};
+		p[0] = (struct raster_point){200.5, -10},
+		p[1] = (struct raster_point){200.5, SH + 9};
 		break;
 	case 2:
-		p[0] = (struct raster_point){0.1, 0.1}, p[1] = (struct raster_point){SW - 0.1, SH - 0.1};
+		p[0] = (struct raster_point){0.1, 0.1},
+		p[1] = (struct raster_point){SW - 0.1, SH - 0.1};
 		break;
 	case 3:
-		p[0] = (struct raster_point){-1e5, -1e4 + 7}, p[1] = (struct raster_point){1e5, 1e4 + 9};
+		p[0] = (struct raster_point){-1e5, -1e4 + 7},
+		p[1] = (struct raster_point){1e5, 1e4 + 9};
 		break;
 	case 4:
 		p[0] = (struct raster_point){-1e9, 20.2}, p[1] = (struct raster_point){1e9, 21.7};
@@ -638,7 +641,8 @@ static struct draw edge_draw(int i, enum raster_aa aa)
 	case 7: /* within one column */
 		d.kind = POLYGON;
 		d.npts = 3;
-		p[0] = (struct raster_point){200.001, -3}, p[1] = (struct raster_point){200.002, SH + 3};
+		p[0] = (struct raster_point){200.001, -3},
+		p[1] = (struct raster_point){200.002, SH + 3};
 		p[2] = (struct raster_point){200.9995, 20};
 		break;
 	case 8:
@@ -669,7 +673,8 @@ static struct draw edge_draw(int i, enum raster_aa aa)
 		d.npts = 16;
 		d.style.line_width = 0;
 		for (int k = 0; k < 16; k++)
-			p[k] = (struct raster_point){rnd_in(-20, SW + 20), 5 * (k / 2) + rnd_in(1.5, 3.5)};
+			p[k] = (struct raster_point){rnd_in(-20, SW + 20),
+						     5 * (k / 2) + rnd_in(1.5, 3.5)};
 		break;
 	case 12:
 		d.kind = IMAGE;
@@ -681,8 +686,9 @@ static struct draw edge_draw(int i, enum raster_aa aa)
 		d.kind = POLYGON;
 		d.npts = 8;
 		for (int k = 0; k < 8; k++)
-			p[k] = rnd() < 0.3 ? (struct raster_point){rnd_in(-1e6, 1e6), rnd_in(-1e6, 1e6)}
-					   : (struct raster_point){rnd_in(0, SW), rnd_in(0, SH)};
+			p[k] = rnd() < 0.3
+				       ? (struct raster_point){rnd_in(-1e6, 1e6), rnd_in(-1e6, 1e6)}
+				       : (struct raster_point){rnd_in(0, SW), rnd_in(0, SH)};
 		break;
 	}
 	return d;
@@ -722,19 +728,20 @@ static void spans_hold_every_pixel_drawn(void)
 	struct img cov = img_new(SW, SH, 0);
 	struct raster_stencil st = {sv, SW, SH, SW};
 	struct raster_mask mask = {mo, SW, SH, SW};
-	struct raster_stencil_test test = {RASTER_STENCIL_ALWAYS, 0, 255, RASTER_STENCIL_KEEP,
-					   RASTER_STENCIL_KEEP, 255};
+	struct raster_stencil_test test = {RASTER_STENCIL_ALWAYS, 0,  255, RASTER_STENCIL_KEEP,
+					   RASTER_STENCIL_KEEP,	  255};
 	struct raster_target t = {&st, &test, NULL, &mask, RASTER_MASK_REPLACE, false};
 	int bad = 0;
 
 	for (int round = 0; round < 3 * EDGE_CASES * RASTER_AA_COUNT && bad < 5; round++) {
-		struct draw d = edge_draw(round % EDGE_CASES, (enum raster_aa)(round / EDGE_CASES %
-									       RASTER_AA_COUNT));
-		struct raster_rect clip = round / EDGE_CASES / RASTER_AA_COUNT == 0
-						  ? (struct raster_rect){0, 0, SW, SH}
-						  : (struct raster_rect){rnd_int(-3, 40), rnd_int(-3, 8),
-									 rnd_int(SW - 40, SW + 3),
-									 rnd_int(SH - 8, SH + 3)};
+		struct draw d = edge_draw(round % EDGE_CASES,
+					  (enum raster_aa)(round / EDGE_CASES % RASTER_AA_COUNT));
+		struct raster_rect clip =
+			round / EDGE_CASES / RASTER_AA_COUNT == 0
+				? (struct raster_rect){0, 0, SW, SH}
+				: (struct raster_rect){rnd_int(-3, 40), rnd_int(-3, 8),
+						       rnd_int(SW - 40, SW + 3),
+						       rnd_int(SH - 8, SH + 3)};
 		struct draw white = d;
 		struct target_outline o = outline_of(&d);
 		struct raster_rect all = raster_rect_intersect(clip, raster_rect_of_size(SW, SH));
@@ -766,7 +773,8 @@ static void spans_hold_every_pixel_drawn(void)
 				bool in = x >= all.x0 && x < all.x1 && y >= all.y0 && y < all.y1;
 				uint8_t want_m = in ? (uint8_t)c : mbefore[y * SW + x];
 				/* an image's own draw may set a pixel its quad's fill does not */
-				bool ok = (d.kind == IMAGE || px(&through, x, y) == px(&plain, x, y)) &&
+				bool ok = (d.kind == IMAGE ||
+					   px(&through, x, y) == px(&plain, x, y)) &&
 					  mo[y * SW + x] == want_m;
 
 				if (c && measured)
@@ -775,8 +783,8 @@ static void spans_hold_every_pixel_drawn(void)
 					CHECK(false,
 					      "case %d aa %d op %d at %d,%d: c %u span [%d, %d) "
 					      "pixel %08x want %08x mask %u want %u",
-					      round % EDGE_CASES, d.style.aa, d.style.blend, x, y, c,
-					      spans[y].x0, spans[y].x1, px(&through, x, y),
+					      round % EDGE_CASES, d.style.aa, d.style.blend, x, y,
+					      c, spans[y].x0, spans[y].x1, px(&through, x, y),
 					      px(&plain, x, y), mo[y * SW + x], want_m);
 			}
 		}
