@@ -630,6 +630,9 @@ int target_draw_near(struct raster_ctx *ctx, struct raster_surface *s, const str
 		return err;
 
 	struct raster_rect box = raster_rect_intersect(d->box, raster_surface_box(s));
+	/* o's counts were read for the box already: they can be read */
+	bool by_spans = o && !raster_rect_empty(box) &&
+			target_segments(o) <= (size_t)(box.x1 - box.x0) / SKIP;
 	bool colors = d->colors;
 	struct raster_surface cov, col;
 	struct raster_depth *z = colors ? d->depth : NULL;
@@ -640,7 +643,7 @@ int target_draw_near(struct raster_ctx *ctx, struct raster_surface *s, const str
 	if (!err && z)
 		err = raster_buf_reserve(&ctx->target_depth,
 					 (size_t)s->width * (size_t)s->height * sizeof(float));
-	if (!err && o && !raster_rect_empty(box))
+	if (!err && by_spans)
 		err = raster_buf_reserve(&ctx->target_rows,
 					 (size_t)(box.y1 - box.y0) * sizeof(struct target_span));
 	if (!err && colors)
@@ -660,8 +663,7 @@ int target_draw_near(struct raster_ctx *ctx, struct raster_surface *s, const str
 	struct target_span *spans = ctx->target_rows.data;
 
 	/* the draw has taken o's points as they are: they can be read */
-	if (!o || raster_rect_empty(box) || target_segments(o) > (size_t)(box.x1 - box.x0) / SKIP ||
-	    !target_spans(spans, box, o))
+	if (!by_spans || !target_spans(spans, box, o))
 		spans = NULL;
 	apply_init(&a, s->target, blend_premultiply(d->style->color), d->style->blend, true);
 
