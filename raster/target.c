@@ -14,9 +14,13 @@
  *
  * A row is taken as runs of pixels that share their coverage, stencil
  * value and clip mask value, the zeros between them skipped 32 pixels a
- * step and the runs measured 16 a step: each run is one test, one
- * stencil write and one span of the blend, so a draw's solid interior
- * costs about what the plain draw's span does.
+ * step and the runs measured 16 a step (the end in its block by the bits
+ * of the pixels that differ): each run is one test, one stencil write and
+ * one span of the blend, so a draw's solid interior
+ * costs about what the plain draw's span does. Where the draw gives the
+ * segments its pixels lie near (target_spans.c), each row is searched over
+ * its span alone, and a short span pixel by pixel: a line's row is a few
+ * pixels of a box that may be a hundred wide.
  */
 #include <errno.h>
 #include <string.h>
@@ -277,28 +281,49 @@ static bool mask_clears(const struct raster_target *t)
 /* Pixels a block step of the scans below looks at. */
 #define BLOCK 16
 
-/* Whether the BLOCK pixels at p are all v (v 0: all 0), four at a time. */
-static bool block_is(const uint32_t *p, uint32_t v)
+/*
+ * Bit i set where pixel i of the BLOCK at p is not v (pixels_differ), or
+ * where byte i of the BLOCK at b is not bv (bytes_differ).
+ */
+#ifdef __SSE2__
+static uint32_t pixels_differ(const uint32_t *p, uint32_t v)
 {
-	blend_v4 q[4];
-	uint64_t h[2];
+	__m128i q[4], w = _mm_set1_epi32((int)v);
 
 	memcpy(q, p, sizeof(q));
 
-	blend_v4 acc = ((q[0] ^ v) | (q[1] ^ v)) | ((q[2] ^ v) | (q[3] ^ v));
+	__m128i lo = _mm_packs_epi32(_mm_cmpeq_epi32(q[0], w), _mm_cmpeq_epi32(q[1], w));
+	__m128i hi = _mm_packs_epi32(_mm_cmpeq_epi32(q[2], w), _mm_cmpeq_epi32(q[3], w));
 
-	memcpy(h, &acc, sizeof(h));
-	return !(h[0] | h[1]);
+	return ~(uint32_t)_mm_movemask_epi8(_mm_packs_epi16(lo, hi)) & 0xffff;
 }
 
-/* Whether the BLOCK bytes at p are all v. */
-static bool bytes_are(const uint8_t *p, uint8_t v)
+static uint32_t bytes_differ(const uint8_t *b, uint8_t bv)
 {
-	uint64_t h[2], b = 0x0101010101010101u * v;
+	__m128i q;
 
-	memcpy(h, p, sizeof(h));
-	return !((h[0] ^ b) | (h[1] ^ b));
+	memcpy(&q, b, sizeof(q));
+	return ~(uint32_t)_mm_movemask_epi8(_mm_cmpeq_epi8(q, _mm_set1_epi8((char)bv))) & 0xffff;
 }
+#else
+static uint32_t pixels_differ(const uint32_t *p, uint32_t v)
+{
+	uint32_t bits = 0;
+
+	for (int i = 0; i < BLOCK; i++)
+		bits |= (uint32_t)(p[i] != v) << i;
+	return bits;
+}
+
+static uint32_t bytes_differ(const uint8_t *b, uint8_t bv)
+{
+	uint32_t bits = 0;
+
+	for (int i = 0; i < BLOCK; i++)
+		bits |= (uint32_t)(b[i] != bv) << i;
+	return bits;
+}
+#endif
 
 /* Pixels the search for the next fragment looks at a step. */
 #define SKIP 32
@@ -381,10 +406,17 @@ INLINE int32_t uniform_run(const struct row *r, int32_t x, int32_t x1, bool only
 		e++;
 	if (e - x < 4)
 		return e - x;
-	while (e + BLOCK <= x1 && block_is(r->cov + e, r->cov[x]) &&
-	       (!r->stencil || bytes_are(r->stencil + e, r->stencil[x])) &&
-	       (only || !r->clip_mask || bytes_are(r->clip_mask + e, r->clip_mask[x])))
-		e += BLOCK;
+	/* a block at a time, the run's end found in its block by the bits that differ */
+	for (; e + BLOCK <= x1; e += BLOCK) {
+		uint32_t bits = pixels_differ(r->cov + e, r->cov[x]);
+
+		if (r->stencil)
+			bits |= bytes_differ(r->stencil + e, r->stencil[x]);
+		if (!only && r->clip_mask)
+			bits |= bytes_differ(r->clip_mask + e, r->clip_mask[x]);
+		if (bits)
+			return e + __builtin_ctz(bits) - x;
+	}
 	while (e < x1 && same_as(r, e, x, only))
 		e++;
 	return e - x;
@@ -419,8 +451,12 @@ INLINE void apply_run(const struct apply *a, const struct row *r, int32_t x, int
 			r->mask_out[i] = mask_write(a->t->mask_op, r->mask_out[i], c);
 	if (!a->blend || !c)
 		return;
-	if (only || !r->colors)
-		blend_op_span(r->d + x, n, a->color, c, a->op);
+	if ((only || !r->colors) && a->op == RASTER_BLEND_SRC_OVER && n == 1)
+		blend_pixel(r->d + x, blend_cover(a->color, c));
+	else if ((only || !r->colors) && a->op == RASTER_BLEND_SRC_OVER)
+		blend_span(r->d + x, n, blend_cover(a->color, c));
+	else if (only || !r->colors)
+		blend_any_span(r->d + x, n, a->color, c, a->op);
 	else if (a->op == RASTER_BLEND_SRC)
 		for (int32_t i = x; i < x + n; i++)
 			r->d[i] = blend_src_masked(r->d[i], r->colors[i], r->cov[i] >> 24, m);
@@ -429,11 +465,32 @@ INLINE void apply_run(const struct apply *a, const struct row *r, int32_t x, int
 			blend_op_pixel(r->d + i, r->colors[i], m, a->op);
 }
 
-/* One row's fragments in [x0, x1), their coverage zeroed after if a->zero. */
-INLINE void apply_row(const struct apply *a, const struct row *r, int32_t x0, int32_t x1, bool only)
+/* Spans at most this long are taken pixel by pixel. */
+#define SHORT 12
+
+/*
+ * One row's fragments in [x0, x1), their coverage zeroed after if a->zero;
+ * thin: the span of a line's row, a few pixels of which it sets one or two.
+ */
+INLINE void apply_row(const struct apply *a, const struct row *r, int32_t x0, int32_t x1, bool thin,
+		      bool only)
 {
 	bool clears = !only && mask_clears(a->t);
 
+	/* a pixel its own run: faster than the search for runs over so few */
+	if (thin && x1 - x0 <= SHORT) {
+		for (int32_t x = x0; x < x1; x++) {
+			if (!r->cov[x]) {
+				if (clears)
+					r->mask_out[x] = 0;
+				continue;
+			}
+			apply_run(a, r, x, 1, only);
+			if (a->zero)
+				r->cov[x] = 0;
+		}
+		return;
+	}
 	for (int32_t x = x0; x < x1;) {
 		int32_t e = skip_zeros(r->cov, x, x1, r->len);
 
@@ -450,15 +507,36 @@ INLINE void apply_row(const struct apply *a, const struct row *r, int32_t x0, in
 	}
 }
 
-/* The rows of box from r (its first row's) on, a surface stride apart. */
+/* mask_out zeroed over row's pixels of [x0, x1) outside the span sp (within them). */
+static void clear_beside(uint8_t *row, int32_t x0, int32_t x1, struct target_span sp)
+{
+	if (sp.x0 >= sp.x1) {
+		memset(row + x0, 0, (size_t)(x1 - x0));
+		return;
+	}
+	memset(row + x0, 0, (size_t)(sp.x0 - x0));
+	memset(row + sp.x1, 0, (size_t)(x1 - sp.x1));
+}
+
+/*
+ * The rows of box from r (its first row's) on, a surface stride apart;
+ * of each only its span when spans is not NULL (spans[0] box's first row).
+ */
 INLINE void apply_rows(const struct apply *a, struct row r, struct raster_rect box,
 		       const struct raster_surface *s, const struct raster_surface *colors,
-		       bool only)
+		       const struct target_span *spans, bool only)
 {
 	const struct raster_target *t = a->t;
+	bool clears = !only && spans && mask_clears(t);
 
 	for (int32_t y = box.y0;;) {
-		apply_row(a, &r, box.x0, box.x1, only);
+		struct target_span sp =
+			spans ? spans[y - box.y0] : (struct target_span){box.x0, box.x1};
+
+		if (sp.x0 < sp.x1)
+			apply_row(a, &r, sp.x0, sp.x1, spans, only);
+		if (clears)
+			clear_beside(r.mask_out, box.x0, box.x1, sp);
 		/* no pointer is moved past the last row */
 		if (++y == box.y1)
 			break;
@@ -490,8 +568,10 @@ static void clear_outside(struct raster_mask *mo, struct raster_rect all, struct
 	}
 }
 
+/* spans: of box's rows, box within clip ∩ surface; NULL: every pixel of box. */
 static void apply(const struct apply *a, struct raster_surface *s, struct raster_rect box,
-		  const struct raster_surface *cov, const struct raster_surface *colors)
+		  const struct raster_surface *cov, const struct raster_surface *colors,
+		  const struct target_span *spans)
 {
 	struct raster_rect all = raster_surface_box(s);
 
@@ -504,9 +584,9 @@ static void apply(const struct apply *a, struct raster_surface *s, struct raster
 	struct row r = row_at(a, s, box.y0, cov, colors);
 
 	if (stencil_only(&r))
-		apply_rows(a, r, box, s, colors, true);
+		apply_rows(a, r, box, s, colors, spans, true);
 	else
-		apply_rows(a, r, box, s, colors, false);
+		apply_rows(a, r, box, s, colors, spans, false);
 }
 
 void target_apply(struct raster_surface *s, struct raster_rect box,
@@ -516,7 +596,7 @@ void target_apply(struct raster_surface *s, struct raster_rect box,
 	struct apply a;
 
 	apply_init(&a, s->target, color, op, false);
-	apply(&a, s, box, cov, colors);
+	apply(&a, s, box, cov, colors, NULL);
 }
 
 /* Depth values over box copied from src to dst (strides in floats). */
@@ -566,12 +646,21 @@ static int check(const struct raster_ctx *ctx, const struct raster_surface *s,
 
 int target_draw(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d)
 {
+	return target_draw_near(ctx, s, d, NULL);
+}
+
+int target_draw_near(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d,
+		     const struct target_outline *o)
+{
 	int err = check(ctx, s, d);
 
 	if (err)
 		return err;
 
 	struct raster_rect box = raster_rect_intersect(d->box, raster_surface_box(s));
+	/* o's counts were read for the box already: they can be read */
+	bool by_spans = o && !raster_rect_empty(box) &&
+			target_segments(o) <= (size_t)(box.x1 - box.x0) / SKIP;
 	bool colors = d->colors;
 	struct raster_surface cov, col;
 	struct raster_depth *z = colors ? d->depth : NULL;
@@ -582,6 +671,9 @@ int target_draw(struct raster_ctx *ctx, struct raster_surface *s, const struct t
 	if (!err && z)
 		err = raster_buf_reserve(&ctx->target_depth,
 					 (size_t)s->width * (size_t)s->height * sizeof(float));
+	if (!err && by_spans)
+		err = raster_buf_reserve(&ctx->target_rows,
+					 (size_t)(box.y1 - box.y0) * sizeof(struct target_span));
 	if (!err && colors)
 		err = color_pass(ctx, d, &col, box);
 	if (err)
@@ -596,10 +688,15 @@ int target_draw(struct raster_ctx *ctx, struct raster_surface *s, const struct t
 		return err;
 	struct apply a;
 
+	struct target_span *spans = ctx->target_rows.data;
+
+	/* the draw has taken o's points as they are: they can be read */
+	if (!by_spans || !target_spans(spans, box, o))
+		spans = NULL;
 	apply_init(&a, s->target, blend_premultiply(d->style->color), d->style->blend, true);
 
 	/* the coverage slot is left all 0 again: the next draw clears nothing */
-	apply(&a, s, box, &cov, colors ? &col : NULL);
+	apply(&a, s, box, &cov, colors ? &col : NULL, spans);
 	ctx->target_dirty[0][0] = ctx->target_dirty[0][1] = 0;
 	return 0;
 }
