@@ -304,16 +304,28 @@ struct image_args {
 	const struct raster_point *q;
 };
 
-/* The coverage pass fills the quad with the image's aa mode. */
+/* One opaque white texel, whose image is the coverage of any image on the same quad. */
+static const uint32_t white_texel = 0xffffffffu;
+
+/*
+ * The coverage pass draws the quad as the image itself does (its mesh's
+ * rule, its axis-aligned paths), in the same aa mode, with the white
+ * texel: an image's own pixels are not always its quad's fill's (a thin
+ * quad's, aliased or on a grid of samples).
+ */
 static int image_pass(struct raster_ctx *ctx, struct raster_surface *s,
 		      const struct raster_style *st, const void *arg, bool coverage)
 {
 	const struct image_args *a = arg;
-	uint32_t four = 4;
+	struct raster_texture white = {&white_texel, 1, 1, 1, NULL, true};
+	struct raster_sampler sm;
 
-	if (coverage)
-		return polygon_fill(ctx, s, a->q, &four, 1, st);
-	return image_draw(ctx, s, a->sampler, a->q, st);
+	if (!coverage || !a->sampler)
+		return image_draw(ctx, s, a->sampler, a->q, st);
+	/* its filter and wraps pick no path; nearest samples the texel cheapest */
+	sm = (struct raster_sampler){&white, RASTER_FILTER_NEAREST, RASTER_WRAP_CLAMP,
+				     RASTER_WRAP_CLAMP};
+	return image_draw(ctx, s, &sm, a->q, st);
 }
 
 int raster_draw_image(struct raster_ctx *ctx, struct raster_surface *s,

@@ -84,12 +84,17 @@ struct draw {
 	struct raster_vertex vx[12];
 	uint32_t nvx;
 	struct raster_depth_test test;
+	bool white_texel; /* an image drawn with one opaque white texel: its coverage */
 };
 
 static uint32_t texels[8 * 8];
 static struct raster_texture tex = {texels, 8, 8, 8, NULL, false};
 static struct raster_sampler sampler = {&tex, RASTER_FILTER_BILINEAR, RASTER_WRAP_REPEAT,
 					RASTER_WRAP_CLAMP};
+static const uint32_t white_px = 0xffffffffu;
+static struct raster_texture white_tex = {&white_px, 1, 1, 1, NULL, true};
+static struct raster_sampler white_sampler = {&white_tex, RASTER_FILTER_BILINEAR,
+					      RASTER_WRAP_REPEAT, RASTER_WRAP_CLAMP};
 
 static struct raster_point rnd_point(double margin)
 {
@@ -210,7 +215,8 @@ static int draw_on(struct raster_surface *s, const struct draw *d, struct raster
 	case MESH_TEX:
 		return raster_draw_mesh(ctx, s, &mesh, st, NULL, NULL);
 	default:
-		return raster_draw_image(ctx, s, &sampler, d->pts, st);
+		return raster_draw_image(ctx, s, d->white_texel ? &white_sampler : &sampler, d->pts,
+					 st);
 	}
 }
 
@@ -715,10 +721,10 @@ static struct target_outline outline_of(const struct draw *d)
  * Every pixel a draw writes lies in its row's span (target_spans over the
  * whole surface), and the draw through a target that always passes and
  * keeps, writing mask_out by REPLACE, is the plain draw: the same pixels
- * (but for an image, whose pixels through a target are its quad's
- * fill's), the coverage in mask_out over the clip, 0 elsewhere in the
- * clip, and the coverage slot left all 0 (a written pixel the apply step
- * skipped would stay there).
+ * (an image's too, whose coverage is its own draw's with a white texel),
+ * the coverage in mask_out over the clip, 0 elsewhere in the clip, and
+ * the coverage slot left 0 over the pixels it keeps 0 (a written pixel
+ * the apply step skipped would stay there).
  */
 static void spans_hold_every_pixel_drawn(void)
 {
@@ -751,7 +757,7 @@ static void spans_hold_every_pixel_drawn(void)
 		white.style.color = 0xffffffffu;
 		white.style.blend = RASTER_BLEND_SRC_OVER;
 		if (d.kind == IMAGE)
-			white.kind = POLYGON; /* its quad's coverage */
+			white.white_texel = true; /* its own coverage */
 		for (int i = 0; i < SW * SH; i++)
 			plain.px[i / SW * plain.s.stride + i % SW] = rnd_pixel();
 		memcpy(through.px, plain.px, sizeof(uint32_t) * (size_t)plain.s.stride * SH);
@@ -772,9 +778,7 @@ static void spans_hold_every_pixel_drawn(void)
 				uint32_t c = px(&cov, x, y) >> 24;
 				bool in = x >= all.x0 && x < all.x1 && y >= all.y0 && y < all.y1;
 				uint8_t want_m = in ? (uint8_t)c : mbefore[y * SW + x];
-				/* an image's own draw may set a pixel its quad's fill does not */
-				bool ok = (d.kind == IMAGE ||
-					   px(&through, x, y) == px(&plain, x, y)) &&
+				bool ok = px(&through, x, y) == px(&plain, x, y) &&
 					  mo[y * SW + x] == want_m;
 
 				if (c && measured)
@@ -789,9 +793,10 @@ static void spans_hold_every_pixel_drawn(void)
 			}
 		}
 
+		/* the slot's pixels known to be 0 (target_scratch), which hold the draw's box */
 		const uint32_t *slot = ctx->target_slot[0].data;
 
-		for (size_t i = 0; i < (size_t)SW * SH; i++)
+		for (size_t i = ctx->target_zero[0][0]; i < ctx->target_zero[0][1]; i++)
 			if (slot[i] && bad++ < 5)
 				CHECK(false, "case %d aa %d: coverage %08x left at %zu",
 				      round % EDGE_CASES, d.style.aa, slot[i], i);
