@@ -121,6 +121,16 @@
 #define COST_OVERLAP 1.25
 #define OVERLAP_SPAN 3
 #define OVERLAP_PIECES 256
+/*
+ * A pixel holding k of those pieces is cut into about k^2 / 2 strips of
+ * k steps each (past OVERLAP_SEGS pieces it keeps its summed coverage):
+ * with e pieces in a row, at most e * min(e, OVERLAP_SEGS)^2 steps in
+ * all, COST_OVERLAP_STEP each. An exact zigzag of 384 points 3 px wide
+ * down 400 rows (26 pieces in each row's few pixels) takes 2.0 ms, where
+ * the overlap term above gives 0.55: 0.24 a step, 0.36 charged.
+ */
+#define COST_OVERLAP_STEP 0.36
+#define OVERLAP_SEGS 24
 
 /* Textures over this many bytes miss the cache once minified on both axes. */
 #define FAR_BYTES (1u << 20)
@@ -1287,9 +1297,11 @@ static void image_profile(struct profile *pf, const struct proto_request *req,
 /* What an exact fill's row of e edges adds for the pixels where they meet (COST_OVERLAP). */
 static uint64_t overlap_cost(uint64_t e, double w)
 {
-	double n = min_d((double)e, OVERLAP_PIECES);
+	double n = min_d((double)e, OVERLAP_PIECES), k = min_d(n, OVERLAP_SEGS);
 
-	return n > 2 ? (uint64_t)(COST_OVERLAP * n * min_d(w, (n - 2) * OVERLAP_SPAN)) : 0;
+	return n > 2 ? (uint64_t)(COST_OVERLAP * n * min_d(w, (n - 2) * OVERLAP_SPAN) +
+				  COST_OVERLAP_STEP * n * k * k)
+		     : 0;
 }
 
 /*
