@@ -1664,7 +1664,15 @@ static bool surely_cheap(const struct proto_request *req, const struct raster_st
 	}
 	if (n > SURELY_CHEAP_POINTS)
 		return false;
-	return n * (edge + per_point) +
+
+	/* an exact fill's overlap pixels' strip steps, as if every row held all its pieces */
+	double k = min_d(n, OVERLAP_SEGS);
+	double steps = st->aa == RASTER_AA_EXACT && req->opcode != PROTO_MESH &&
+				       req->opcode != PROTO_IMAGE
+			       ? h * COST_OVERLAP_STEP * n * k * k
+			       : 0;
+
+	return n * (edge + per_point) + steps +
 		       fills * (w * h * (pixel_cost(st->aa) + op_fill_cost(st->blend) +
 					 (s->target ? COST_TARGET_PIXEL + op_cost(st->blend) : 0)) +
 				(s->target ? COST_FILL_COLUMN * w : COST_FILL_CALL)) <=
