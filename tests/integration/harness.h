@@ -120,6 +120,24 @@ void front_free(struct front *f);
 /* Whether the front page's first n pixels are all xrgb (0x00RRGGBB). */
 bool front_all(const struct daemon *d, uint32_t xrgb, size_t n);
 
+/*
+ * For test programs (after check.h): CHECK that the next ERROR of c, within
+ * HARNESS_TIMEOUT_MS, refuses request n with code err, and that after a PRESENT
+ * the front page's first npix pixels are still all xrgb, so nothing was
+ * drawn; what names the case in the failures. A macro, so that the CHECKs
+ * count for, and report the line of, the test that calls it.
+ */
+#define CHECK_REFUSED_CLEAN(c, d, n, err, xrgb, npix, what)                                        \
+	do {                                                                                       \
+		struct proto_event refused_ev_;                                                    \
+		CHECK(client_wait((c), PROTO_ERROR, &refused_ev_, HARNESS_TIMEOUT_MS) == 1 &&      \
+			      refused_ev_.u.error.e.request == (n) &&                              \
+			      refused_ev_.u.error.e.code == (err),                                 \
+		      "%s: no error %u for request %u", (what), (err), (n));                       \
+		CHECK(client_present_wait(c) && front_all((d), (xrgb), (npix)),                    \
+		      "%s: something was drawn", (what));                                          \
+	} while (0)
+
 /* The mem header's blanked flag (BLANK), -1 when it cannot be read. */
 long daemon_blanked(const struct daemon *d);
 

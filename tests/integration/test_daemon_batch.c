@@ -20,6 +20,8 @@
 #define NSEG 300
 #define NPOLY 120
 #define BACKGROUND 0xff102030u
+/* The front page's pixels under the layer (all rows but the last). */
+#define LAYER_PIXELS ((size_t)W * (H - 1))
 
 static struct daemon d;
 static struct proto_line segs[NSEG];
@@ -200,19 +202,6 @@ static void polygons_exact_equal_polygon(void)
 	compare(true, PROTO_AA_EXACT, 0, "exact polygons");
 }
 
-/* The refusal of a batch: the given error for request number n, nothing drawn. */
-static void refused_whole(struct client *c, uint32_t n, uint32_t code, const char *what)
-{
-	struct proto_event ev;
-
-	CHECK(client_wait(c, PROTO_ERROR, &ev, HARNESS_TIMEOUT_MS) == 1 &&
-		      ev.u.error.e.request == n && ev.u.error.e.code == code,
-	      "%s: no error %u for request %u", what, code, n);
-	CHECK(client_present_wait(c) && /* the layer's rows: */
-		      front_all(&d, BACKGROUND & 0xffffff, (size_t)W * (H - 1)),
-	      "%s: something was drawn", what);
-}
-
 static void bad_batches_draw_nothing(void)
 {
 	struct client *c = client_open(&d);
@@ -227,20 +216,25 @@ static void bad_batches_draw_nothing(void)
 	memcpy(bad, segs, sizeof(bad));
 	bad[NSEG - 1].b.y = NAN;
 	req = client_send(c, PROTO_SEGMENTS, 0, &n, 4, bad, sizeof(bad));
-	refused_whole(c, req, PROTO_ERR_BAD_VALUE, "NaN in the last segment");
+	CHECK_REFUSED_CLEAN(c, &d, req, PROTO_ERR_BAD_VALUE, BACKGROUND & 0xffffff, LAYER_PIXELS,
+			    "NaN in the last segment");
 	req = client_send(c, PROTO_SEGMENTS, 0, &n, 4, segs, sizeof(segs) - 16);
-	refused_whole(c, req, PROTO_ERR_BAD_SIZE, "one segment short");
+	CHECK_REFUSED_CLEAN(c, &d, req, PROTO_ERR_BAD_SIZE, BACKGROUND & 0xffffff, LAYER_PIXELS,
+			    "one segment short");
 	n = PROTO_MAX_SEGMENTS + 1;
 	req = client_send(c, PROTO_SEGMENTS, 0, &n, 4, segs, sizeof(segs));
-	refused_whole(c, req, PROTO_ERR_LIMIT, "too many segments");
+	CHECK_REFUSED_CLEAN(c, &d, req, PROTO_ERR_LIMIT, BACKGROUND & 0xffffff, LAYER_PIXELS,
+			    "too many segments");
 	memcpy(tail, counts, sizeof(counts));
 	memcpy(tail + sizeof(counts), pts, npts * sizeof(*pts));
 	memcpy(tail + sizeof(counts) + 4, &(float){INFINITY}, 4);
 	req = client_send(c, PROTO_POLYGONS, 0, &np, 4, tail, sizeof(counts) + npts * sizeof(*pts));
-	refused_whole(c, req, PROTO_ERR_BAD_VALUE, "Inf in the first polygon");
+	CHECK_REFUSED_CLEAN(c, &d, req, PROTO_ERR_BAD_VALUE, BACKGROUND & 0xffffff, LAYER_PIXELS,
+			    "Inf in the first polygon");
 	np = PROTO_MAX_CONTOURS + 1;
 	req = client_send(c, PROTO_POLYGONS, 0, &np, 4, NULL, 0);
-	refused_whole(c, req, PROTO_ERR_LIMIT, "too many polygons");
+	CHECK_REFUSED_CLEAN(c, &d, req, PROTO_ERR_LIMIT, BACKGROUND & 0xffffff, LAYER_PIXELS,
+			    "too many polygons");
 	CHECK(client_sync(c) == 0, "connection unusable after the refusals");
 	client_close(c);
 }

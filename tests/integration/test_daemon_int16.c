@@ -25,6 +25,8 @@
 #define NPOLY 100
 #define MAXPTS (NPOLY * 6)
 #define BACKGROUND 0xff102030u
+/* The front page's pixels under the layer (all rows but the last). */
+#define LAYER_PIXELS ((size_t)W * (H - 1))
 
 static struct daemon d;
 
@@ -204,19 +206,6 @@ static void int16_draws_as_floats(void)
 	client_close(c);
 }
 
-/* The refusal of request n with code, and a front page still all background. */
-static void refused_clean(struct client *c, uint32_t n, uint32_t code, const char *what)
-{
-	struct proto_event ev;
-
-	CHECK(client_wait(c, PROTO_ERROR, &ev, HARNESS_TIMEOUT_MS) == 1 &&
-		      ev.u.error.e.request == n && ev.u.error.e.code == code,
-	      "%s: no error %u for request %u", what, code, n);
-	CHECK(client_present_wait(c) && /* the layer's rows: */
-		      front_all(&d, BACKGROUND & 0xffffff, (size_t)W * (H - 1)),
-	      "%s: something was drawn", what);
-}
-
 static void hostile_int16_draws_nothing(void)
 {
 	static struct geometry g;
@@ -230,37 +219,47 @@ static void hostile_int16_draws_nothing(void)
 		return;
 	make(&g, 7);
 	req = client_send(c, PROTO_SEGMENTS, PROTO_I16, &n, 4, g.seg16, sizeof(g.seg16) - 4);
-	refused_clean(c, req, PROTO_ERR_BAD_SIZE, "one end short");
+	CHECK_REFUSED_CLEAN(c, &d, req, PROTO_ERR_BAD_SIZE, BACKGROUND & 0xffffff, LAYER_PIXELS,
+			    "one end short");
 	req = client_send(c, PROTO_SEGMENTS, PROTO_I16, &n, 4, g.seg16, sizeof(g.seg16) + 4);
-	refused_clean(c, req, PROTO_ERR_BAD_SIZE, "one end over");
+	CHECK_REFUSED_CLEAN(c, &d, req, PROTO_ERR_BAD_SIZE, BACKGROUND & 0xffffff, LAYER_PIXELS,
+			    "one end over");
 	/* the same count's float32 points with the int16 flag */
 	req = client_send(c, PROTO_SEGMENTS, PROTO_I16, &n, 4, g.seg, sizeof(g.seg));
-	refused_clean(c, req, PROTO_ERR_BAD_SIZE, "float32 points flagged int16");
+	CHECK_REFUSED_CLEAN(c, &d, req, PROTO_ERR_BAD_SIZE, BACKGROUND & 0xffffff, LAYER_PIXELS,
+			    "float32 points flagged int16");
 	n = PROTO_MAX_SEGMENTS + 1;
 	req = client_send(c, PROTO_SEGMENTS, PROTO_I16, &n, 4, g.seg16, sizeof(g.seg16));
-	refused_clean(c, req, PROTO_ERR_LIMIT, "too many segments");
+	CHECK_REFUSED_CLEAN(c, &d, req, PROTO_ERR_LIMIT, BACKGROUND & 0xffffff, LAYER_PIXELS,
+			    "too many segments");
 	n = UINT32_MAX;
 	req = client_send(c, PROTO_POLYLINE, PROTO_I16, &n, 4, g.seg16, sizeof(g.seg16));
-	refused_clean(c, req, PROTO_ERR_LIMIT, "a polyline of 2^32 - 1 points");
+	CHECK_REFUSED_CLEAN(c, &d, req, PROTO_ERR_LIMIT, BACKGROUND & 0xffffff, LAYER_PIXELS,
+			    "a polyline of 2^32 - 1 points");
 	n = NSEG;
 	req = client_send(c, PROTO_SEGMENTS, PROTO_I16 | PROTO_F64, &n, 4, g.seg16,
 			  sizeof(g.seg16));
-	refused_clean(c, req, PROTO_ERR_BAD_VALUE, "float64 and int16 together");
+	CHECK_REFUSED_CLEAN(c, &d, req, PROTO_ERR_BAD_VALUE, BACKGROUND & 0xffffff, LAYER_PIXELS,
+			    "float64 and int16 together");
 	req = client_send(c, PROTO_LINE, PROTO_I16, g.seg, 16, NULL, 0);
-	refused_clean(c, req, PROTO_ERR_BAD_VALUE, "int16 on LINE");
+	CHECK_REFUSED_CLEAN(c, &d, req, PROTO_ERR_BAD_VALUE, BACKGROUND & 0xffffff, LAYER_PIXELS,
+			    "int16 on LINE");
 	n = 2;
 	memcpy(tail, (const uint32_t[2]){3, 0x80000000u}, 8);
 	req = client_send(c, PROTO_POLYGONS, PROTO_I16, &n, 4, tail, 8 + 12);
-	refused_clean(c, req, PROTO_ERR_LIMIT, "point counts over the limit");
+	CHECK_REFUSED_CLEAN(c, &d, req, PROTO_ERR_LIMIT, BACKGROUND & 0xffffff, LAYER_PIXELS,
+			    "point counts over the limit");
 	n = 1;
 	memcpy(tail, (const uint32_t[1]){4}, 4);
 	memcpy(tail + 4, g.pts16, 12);
 	req = client_send(c, PROTO_POLYGON, PROTO_I16, &n, 4, tail, 4 + 12);
-	refused_clean(c, req, PROTO_ERR_BAD_SIZE, "4 points announced, 3 sent");
+	CHECK_REFUSED_CLEAN(c, &d, req, PROTO_ERR_BAD_SIZE, BACKGROUND & 0xffffff, LAYER_PIXELS,
+			    "4 points announced, 3 sent");
 	n = 1;
 	memcpy(tail, (const uint32_t[1]){3}, 4);
 	req = client_send(c, PROTO_TESSELLATE, PROTO_I16, &n, 4, tail, 4 + 12);
-	refused_clean(c, req, PROTO_ERR_BAD_VALUE, "int16 on TESSELLATE");
+	CHECK_REFUSED_CLEAN(c, &d, req, PROTO_ERR_BAD_VALUE, BACKGROUND & 0xffffff, LAYER_PIXELS,
+			    "int16 on TESSELLATE");
 	CHECK(client_sync(c) == 0, "connection unusable after the refusals");
 	client_close(c);
 }

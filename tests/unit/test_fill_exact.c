@@ -143,6 +143,21 @@ static void test_largest_side_no_overflow(void)
 }
 
 /*
+ * A star-shaped ring of n vertices round (cx, cy): vertex i at a random
+ * angle inside the i-th of n equal sectors of the circle, so the ring is
+ * simple, and at a random distance from rmin to rmax.
+ */
+static void star_ring(struct raster_point *p, uint32_t n, double cx, double cy, double rmin,
+		      double rmax)
+{
+	for (uint32_t i = 0; i < n; i++) {
+		double a = (i + rnd_in(0.05, 0.95)) * 2 * PI / n, r = rnd_in(rmin, rmax);
+
+		p[i] = (struct raster_point){ cx + r * cos(a), cy + r * sin(a) };
+	}
+}
+
+/*
  * Random star-shaped polygons: simple, concave, 4 to 60 vertices, some
  * crossing the sides of a surface whose width is no multiple of four.
  */
@@ -153,11 +168,7 @@ static void test_simple_rings_within_rounding(void)
 		uint32_t n = 4 + (uint32_t)(k % 57);
 		double cx = rnd_in(10, 51), cy = rnd_in(10, 54), rmax = rnd_in(6, 29);
 
-		for (uint32_t i = 0; i < n; i++) {
-			double a = (i + rnd_in(0.05, 0.95)) * 2 * PI / n, r = rnd_in(1, rmax);
-
-			p[i] = (struct raster_point){ cx + r * cos(a), cy + r * sin(a) };
-		}
+		star_ring(p, n, cx, cy, 1, rmax);
 		for (int rule = 0; rule < RASTER_FILL_COUNT; rule++) {
 			struct oracle_error e = exact_error(61, 64, p, n, rule);
 
@@ -180,11 +191,7 @@ static void test_large_simple_rings_within_rounding(void)
 		uint32_t n = 5 + (uint32_t)(k * 6);
 		double cx = rnd_in(100, 601), cy = rnd_in(50, 251), rmax = rnd_in(150, 420);
 
-		for (uint32_t i = 0; i < n; i++) {
-			double a = (i + rnd_in(0.05, 0.95)) * 2 * PI / n, r = rnd_in(5, rmax);
-
-			p[i] = (struct raster_point){ cx + r * cos(a), cy + r * sin(a) };
-		}
+		star_ring(p, n, cx, cy, 5, rmax);
 		for (int rule = 0; rule < RASTER_FILL_COUNT; rule++) {
 			struct oracle_error e = exact_error(701, 301, p, n, rule);
 
@@ -248,11 +255,7 @@ static void test_striped_rings_within_rounding(void)
 		int cut = (int)rnd_in(20, 180);
 		double cx = rnd_in(60, 240), cy = cut + rnd_in(-10, 10), rmax = rnd_in(40, 140);
 
-		for (uint32_t i = 0; i < n; i++) {
-			double a = (i + rnd_in(0.05, 0.95)) * 2 * PI / n, r = rnd_in(3, rmax);
-
-			p[i] = (struct raster_point){ cx + r * cos(a), cy + r * sin(a) };
-		}
+		star_ring(p, n, cx, cy, 3, rmax);
 		for (int rule = 0; rule < RASTER_FILL_COUNT; rule++) {
 			struct oracle_error e = oracle_error(301, 201, p, n, rule, false, cut);
 
