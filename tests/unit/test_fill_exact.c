@@ -157,25 +157,43 @@ static void star_ring(struct raster_point *p, uint32_t n, double cx, double cy, 
 	}
 }
 
+/* Where a test's random star-shaped rings lie: the surface, and the ranges drawn from. */
+struct star_spec {
+	int w, h;
+	double cx[2], cy[2];  /* the centre */
+	double rmin, rmax[2]; /* the nearest distance, and the range of the farthest */
+};
+
+/*
+ * Case k of s: a star-shaped ring of n vertices (at most 100) round a
+ * random centre, filled under each rule within the rounding of the area
+ * oracle.
+ */
+static void star_within_rounding(const struct star_spec *s, int k, uint32_t n)
+{
+	struct raster_point p[100];
+	double cx = rnd_in(s->cx[0], s->cx[1]), cy = rnd_in(s->cy[0], s->cy[1]);
+	double rmax = rnd_in(s->rmax[0], s->rmax[1]);
+
+	star_ring(p, n, cx, cy, s->rmin, rmax);
+	for (int rule = 0; rule < RASTER_FILL_COUNT; rule++) {
+		struct oracle_error e = exact_error(s->w, s->h, p, n, rule);
+
+		CHECK(e.max <= FINE_MAX, "case %d rule %d: max %.3f at %d,%d", k, rule, e.max,
+		      e.max_x, e.max_y);
+	}
+}
+
 /*
  * Random star-shaped polygons: simple, concave, 4 to 60 vertices, some
  * crossing the sides of a surface whose width is no multiple of four.
  */
 static void test_simple_rings_within_rounding(void)
 {
-	for (int k = 0; k < 120; k++) {
-		struct raster_point p[60];
-		uint32_t n = 4 + (uint32_t)(k % 57);
-		double cx = rnd_in(10, 51), cy = rnd_in(10, 54), rmax = rnd_in(6, 29);
+	const struct star_spec s = { 61, 64, { 10, 51 }, { 10, 54 }, 1, { 6, 29 } };
 
-		star_ring(p, n, cx, cy, 1, rmax);
-		for (int rule = 0; rule < RASTER_FILL_COUNT; rule++) {
-			struct oracle_error e = exact_error(61, 64, p, n, rule);
-
-			CHECK(e.max <= FINE_MAX, "case %d rule %d: max %.3f at %d,%d", k, rule, e.max,
-			      e.max_x, e.max_y);
-		}
-	}
+	for (int k = 0; k < 120; k++)
+		star_within_rounding(&s, k, 4 + (uint32_t)(k % 57));
 }
 
 /*
@@ -186,19 +204,10 @@ static void test_simple_rings_within_rounding(void)
  */
 static void test_large_simple_rings_within_rounding(void)
 {
-	for (int k = 0; k < 16; k++) {
-		struct raster_point p[100];
-		uint32_t n = 5 + (uint32_t)(k * 6);
-		double cx = rnd_in(100, 601), cy = rnd_in(50, 251), rmax = rnd_in(150, 420);
+	const struct star_spec s = { 701, 301, { 100, 601 }, { 50, 251 }, 5, { 150, 420 } };
 
-		star_ring(p, n, cx, cy, 5, rmax);
-		for (int rule = 0; rule < RASTER_FILL_COUNT; rule++) {
-			struct oracle_error e = exact_error(701, 301, p, n, rule);
-
-			CHECK(e.max <= FINE_MAX, "case %d rule %d: max %.3f at %d,%d", k, rule, e.max,
-			      e.max_x, e.max_y);
-		}
-	}
+	for (int k = 0; k < 16; k++)
+		star_within_rounding(&s, k, 5 + (uint32_t)(k * 6));
 }
 
 /*
