@@ -143,28 +143,57 @@ static void test_largest_side_no_overflow(void)
 }
 
 /*
+ * A star-shaped ring of n vertices round (cx, cy): vertex i at a random
+ * angle inside the i-th of n equal sectors of the circle, so the ring is
+ * simple, and at a random distance from rmin to rmax.
+ */
+static void star_ring(struct raster_point *p, uint32_t n, double cx, double cy, double rmin,
+		      double rmax)
+{
+	for (uint32_t i = 0; i < n; i++) {
+		double a = (i + rnd_in(0.05, 0.95)) * 2 * PI / n, r = rnd_in(rmin, rmax);
+
+		p[i] = (struct raster_point){ cx + r * cos(a), cy + r * sin(a) };
+	}
+}
+
+/* Where a test's random star-shaped rings lie: the surface, and the ranges drawn from. */
+struct star_spec {
+	int w, h;
+	double cx[2], cy[2];  /* the centre */
+	double rmin, rmax[2]; /* the nearest distance, and the range of the farthest */
+};
+
+/*
+ * Case k of s: a star-shaped ring of n vertices (at most 100) round a
+ * random centre, filled under each rule within the rounding of the area
+ * oracle.
+ */
+static void star_within_rounding(const struct star_spec *s, int k, uint32_t n)
+{
+	struct raster_point p[100];
+	double cx = rnd_in(s->cx[0], s->cx[1]), cy = rnd_in(s->cy[0], s->cy[1]);
+	double rmax = rnd_in(s->rmax[0], s->rmax[1]);
+
+	star_ring(p, n, cx, cy, s->rmin, rmax);
+	for (int rule = 0; rule < RASTER_FILL_COUNT; rule++) {
+		struct oracle_error e = exact_error(s->w, s->h, p, n, rule);
+
+		CHECK(e.max <= FINE_MAX, "case %d rule %d: max %.3f at %d,%d", k, rule, e.max,
+		      e.max_x, e.max_y);
+	}
+}
+
+/*
  * Random star-shaped polygons: simple, concave, 4 to 60 vertices, some
  * crossing the sides of a surface whose width is no multiple of four.
  */
 static void test_simple_rings_within_rounding(void)
 {
-	for (int k = 0; k < 120; k++) {
-		struct raster_point p[60];
-		uint32_t n = 4 + (uint32_t)(k % 57);
-		double cx = rnd_in(10, 51), cy = rnd_in(10, 54), rmax = rnd_in(6, 29);
+	const struct star_spec s = { 61, 64, { 10, 51 }, { 10, 54 }, 1, { 6, 29 } };
 
-		for (uint32_t i = 0; i < n; i++) {
-			double a = (i + rnd_in(0.05, 0.95)) * 2 * PI / n, r = rnd_in(1, rmax);
-
-			p[i] = (struct raster_point){ cx + r * cos(a), cy + r * sin(a) };
-		}
-		for (int rule = 0; rule < RASTER_FILL_COUNT; rule++) {
-			struct oracle_error e = exact_error(61, 64, p, n, rule);
-
-			CHECK(e.max <= FINE_MAX, "case %d rule %d: max %.3f at %d,%d", k, rule, e.max,
-			      e.max_x, e.max_y);
-		}
-	}
+	for (int k = 0; k < 120; k++)
+		star_within_rounding(&s, k, 4 + (uint32_t)(k % 57));
 }
 
 /*
@@ -175,23 +204,10 @@ static void test_simple_rings_within_rounding(void)
  */
 static void test_large_simple_rings_within_rounding(void)
 {
-	for (int k = 0; k < 16; k++) {
-		struct raster_point p[100];
-		uint32_t n = 5 + (uint32_t)(k * 6);
-		double cx = rnd_in(100, 601), cy = rnd_in(50, 251), rmax = rnd_in(150, 420);
+	const struct star_spec s = { 701, 301, { 100, 601 }, { 50, 251 }, 5, { 150, 420 } };
 
-		for (uint32_t i = 0; i < n; i++) {
-			double a = (i + rnd_in(0.05, 0.95)) * 2 * PI / n, r = rnd_in(5, rmax);
-
-			p[i] = (struct raster_point){ cx + r * cos(a), cy + r * sin(a) };
-		}
-		for (int rule = 0; rule < RASTER_FILL_COUNT; rule++) {
-			struct oracle_error e = exact_error(701, 301, p, n, rule);
-
-			CHECK(e.max <= FINE_MAX, "case %d rule %d: max %.3f at %d,%d", k, rule, e.max,
-			      e.max_x, e.max_y);
-		}
-	}
+	for (int k = 0; k < 16; k++)
+		star_within_rounding(&s, k, 5 + (uint32_t)(k * 6));
 }
 
 /*
@@ -248,11 +264,7 @@ static void test_striped_rings_within_rounding(void)
 		int cut = (int)rnd_in(20, 180);
 		double cx = rnd_in(60, 240), cy = cut + rnd_in(-10, 10), rmax = rnd_in(40, 140);
 
-		for (uint32_t i = 0; i < n; i++) {
-			double a = (i + rnd_in(0.05, 0.95)) * 2 * PI / n, r = rnd_in(3, rmax);
-
-			p[i] = (struct raster_point){ cx + r * cos(a), cy + r * sin(a) };
-		}
+		star_ring(p, n, cx, cy, 3, rmax);
 		for (int rule = 0; rule < RASTER_FILL_COUNT; rule++) {
 			struct oracle_error e = oracle_error(301, 201, p, n, rule, false, cut);
 
