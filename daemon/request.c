@@ -131,10 +131,8 @@ static bool tessellates(const struct client *c, const struct proto_request *req)
  * whatever earlier draws left, which bounds its work (band.h).
  */
 static void scratch_limit(const struct request_env *env, const struct client *c,
-			  const struct proto_request *req)
+			  const struct proto_request *req, size_t left)
 {
-	size_t left = request_memory_left(c);
-
 	if (tessellates(c, req) && left > BAND_TESS_SCRATCH)
 		left = BAND_TESS_SCRATCH;
 	if (raster_ctx_bytes(env->raster) > left || tessellates(c, req))
@@ -227,8 +225,8 @@ static int draw_call(const struct request_env *env, struct client *c, struct dra
 
 	if (!env->stripes)
 		return call_stripe(d, 0, env->raster, &c->layer.draw);
-	return stripes_draw(env->stripes, &c->layer.draw, c->band.stripe, request_memory_left(c),
-			    whole, call_stripe, d);
+	return stripes_draw(env->stripes, &c->layer.draw, c->band.stripe, c->draw_left, whole,
+			    call_stripe, d);
 }
 
 /*
@@ -329,8 +327,8 @@ static void do_clear(const struct request_env *env, struct client *c, uint32_t a
 	struct raster_rect r = raster_surface_box(s);
 	bool cut = env->stripes &&
 		   (uint64_t)(r.x1 - r.x0) * (uint64_t)(r.y1 - r.y0) >= BAND_STRIPE_AREA;
-	int err = cut ? stripes_draw(env->stripes, s, r.y0 + (r.y1 - r.y0) / 2,
-				     request_memory_left(c), true, clear_stripe, &argb)
+	int err = cut ? stripes_draw(env->stripes, s, r.y0 + (r.y1 - r.y0) / 2, c->draw_left,
+				     true, clear_stripe, &argb)
 		      : raster_clear(s, NULL, argb);
 
 	if (err < 0) {
@@ -997,12 +995,13 @@ static bool lowers_alpha(const struct client *c, uint16_t opcode)
 }
 
 void request_draw_begin(const struct request_env *env, struct client *c,
-			const struct proto_request *req)
+			const struct proto_request *req, size_t left)
 {
+	c->draw_left = left;
 	if (writes_pixels(req->opcode))
 		layer_begin_draw(&c->layer, req->opcode == PROTO_CLEAR);
 	if (uses_scratch(req->opcode))
-		scratch_limit(env, c, req);
+		scratch_limit(env, c, req, left);
 	c->layer.draw.target = request_target(c, req->opcode);
 	if (lowers_alpha(c, req->opcode))
 		layer_note_translucent(&c->layer);
@@ -1018,7 +1017,7 @@ void request_draw_end(const struct request_env *env, struct client *c, bool done
 static void draw(const struct request_env *env, struct client *c, const struct proto_request *req,
 		 const struct raster_sampler *sampler)
 {
-	request_draw_begin(env, c, req);
+	request_draw_begin(env, c, req, c->draw_left);
 	switch (req->opcode) {
 	case PROTO_SET_CLIP:
 		do_set_clip(c, req);
@@ -1179,6 +1178,7 @@ static bool draw_prepare(struct client *c, const struct proto_request *req, uint
 		err = band_plan(&c->band, req, &c->style, t ? smp : NULL, &c->layer.draw, left,
 				&why);
 		c->layer.draw.target = NULL;
+		c->draw_left = left;
 		if (err == -E2BIG)
 			fail(c, req->opcode, PROTO_ERR_LIMIT, why);
 		else if (err < 0)

@@ -107,12 +107,13 @@ void request_text_finish(struct client *c);
 
 /*
  * Around a draw's pixels (request.c): the layer's drawing surface made
- * current, the scratch limited to what the client has left, the target
+ * current, the scratch limited to left, what the client has left
+ * (request_memory_left, kept for the draw's bands in draw_left), the target
  * of its stencil, mask and colour-write state set; after it, the target
  * unset and, when done, scratch over what is kept given back.
  */
 void request_draw_begin(const struct request_env *env, struct client *c,
-			const struct proto_request *req);
+			const struct proto_request *req, size_t left);
 void request_draw_end(const struct request_env *env, struct client *c, bool done);
 
 /* Bytes the client may still use (CONN_MAX_MEMORY less session_memory). */

@@ -348,7 +348,7 @@ bool request_text_draw(const struct request_env *env, struct client *c,
 		if (done)
 			return true;
 	}
-	request_draw_begin(env, c, req);
+	request_draw_begin(env, c, req, request_memory_left(c));
 	if (c->text.next == 0)
 		text_damage(c);
 	t0 = clock_cpu_ns();

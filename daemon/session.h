@@ -116,6 +116,8 @@ struct client {
 				 BAND_BUDGET */
 	uint64_t turn_mark;   /* clock at the end of this turn's last draw at once, the start of
 				 the next one's; 0: none since the turn or its texture work began */
+	size_t draw_left;     /* request_memory_left when its draw began: what it holds does not
+				 change while the draw is drawn, band after band */
 	bool again;	      /* the request at the input's head was begun and is not done */
 	struct texture *busy; /* a texture whose work (textures.h) is in progress: the later
 				 requests wait for it */
