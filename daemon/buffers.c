@@ -154,8 +154,10 @@ uint32_t buffers_missing(const struct layer_buffers *b, uint32_t which, uint32_t
 	uint32_t bits = 0, bw, bh;
 
 	for (uint32_t k = 1; k <= PROTO_BUFFER_ALL; k <<= 1) {
+		if (!(which & k))
+			continue;
 		size_of(b, k, &bw, &bh);
-		if ((which & k) && !(memory_of(b, k) && bw == w && bh == h))
+		if (!(memory_of(b, k) && bw == w && bh == h))
 			bits |= k;
 	}
 	return bits;

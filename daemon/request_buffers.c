@@ -82,6 +82,8 @@ bool request_buffers_ready(struct client *c, const struct proto_request *req, ui
 	uint64_t bytes = 0;
 	char text[80];
 
+	if (!need)
+		return true;
 	for (uint32_t k = 1; k <= PROTO_BUFFER_ALL; k <<= 1) {
 		if (!(need & k))
 			continue;
