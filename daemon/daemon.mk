@@ -168,6 +168,10 @@ DAEMON_SESSION_OBJ := $(addprefix $(B)/daemon/,session.o request.o snapshot.o co
 		       sysfs_backlight.o) $(DAEMON_TEXT_OBJ)
 $(B)/tests/test_conn: $(B)/tests/unit/test_conn.o $(B)/daemon/conn.o $(B)/daemon/log.o $(PROTO_LIB)
 	$(CC) $(LDFLAGS) -o $@ $^ -lm
+# With the text engine the requests' test draws a TEXT too.
+ifeq ($(HAVE_TEXT),1)
+$(B)/tests/unit/test_request.o: CPPFLAGS += -DHAVE_TEXT
+endif
 $(B)/tests/test_request: $(B)/tests/unit/test_request.o $(DAEMON_SESSION_OBJ) $(PROTO_LIB) \
 		$(RASTER_LIB) $(filter %.a,$(DAEMON_TEXT_LIBS))
 	$(CC) $(LDFLAGS) -o $@ $(filter %.o,$^) $(PROTO_LIB) $(RASTER_LIB) $(DAEMON_TEXT_LIBS) -lm

@@ -140,15 +140,14 @@ static void scratch_limit(const struct request_env *env, const struct client *c,
 	raster_ctx_set_limit(env->raster, left);
 }
 
-/* The scratch of every context a draw may use (all stripes' together). */
-static size_t scratch_bytes(const struct request_env *env)
+size_t request_scratch_bytes(const struct request_env *env)
 {
 	return raster_ctx_bytes(env->raster) + (env->stripes ? stripes_bytes(env->stripes) : 0);
 }
 
 void request_scratch_release(const struct request_env *env)
 {
-	if (scratch_bytes(env) <= SCRATCH_KEEP)
+	if (request_scratch_bytes(env) <= SCRATCH_KEEP)
 		return;
 	raster_ctx_trim(env->raster, SCRATCH_TRIM_TO);
 	if (env->stripes)
@@ -1007,10 +1006,12 @@ void request_draw_begin(const struct request_env *env, struct client *c,
 		layer_note_translucent(&c->layer);
 }
 
-void request_draw_end(const struct request_env *env, struct client *c, bool done)
+void request_draw_end(const struct request_env *env, struct client *c, bool done, size_t held)
 {
+	size_t now = request_scratch_bytes(env);
+
 	c->layer.draw.target = NULL;
-	if (done)
+	if (done && now > held && now - held > SCRATCH_KEEP)
 		request_scratch_release(env);
 }
 
@@ -1217,19 +1218,13 @@ static bool draw_band(const struct request_env *env, struct client *c,
 			 * last draw ended, what came between (decoding, state) being
 			 * this client's work too.
 			 */
-			size_t held = scratch_bytes(env);
+			size_t held = request_scratch_bytes(env);
 
 			t0 = c->turn_mark ? c->turn_mark : clock_now_ns();
 			draw(env, c, req, sampler);
 			c->turn_mark = clock_now_ns();
 			c->turn_work += c->turn_mark - t0;
-			/*
-			 * What it did not grow is another's: a band of a long
-			 * draw between its turns, which gives it back at its end
-			 * (given back here, every band would take it afresh).
-			 */
-			if (scratch_bytes(env) > held)
-				request_scratch_release(env);
+			request_draw_end(env, c, true, held);
 			return true;
 		}
 		c->band.spent_ns = 0;

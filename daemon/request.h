@@ -43,6 +43,9 @@ struct request_env {
  */
 void request_scratch_release(const struct request_env *env);
 
+/* The scratch of every context a draw may use (all stripes' together). */
+size_t request_scratch_bytes(const struct request_env *env);
+
 /*
  * Carry out request number c->requests; failures are answered by ERROR.
  * False when only a band of a long draw was done (band.h): the same
@@ -110,11 +113,16 @@ void request_text_finish(struct client *c);
  * current, the scratch limited to left, what the client has left
  * (request_memory_left, kept for the draw's bands in draw_left), the target
  * of its stencil, mask and colour-write state set; after it, the target
- * unset and, when done, scratch over what is kept given back.
+ * unset and, when done, scratch over what is kept given back if the draw
+ * grew it by more than that from held (request_scratch_bytes when it
+ * began). What a draw done at once did not grow
+ * is another's: a band of a long draw between its turns, which gives it
+ * back at its end (given back at every small draw between, each band
+ * would take it afresh). A long draw passes held 0.
  */
 void request_draw_begin(const struct request_env *env, struct client *c,
 			const struct proto_request *req, size_t left);
-void request_draw_end(const struct request_env *env, struct client *c, bool done);
+void request_draw_end(const struct request_env *env, struct client *c, bool done, size_t held);
 
 /* Bytes the client may still use (CONN_MAX_MEMORY less session_memory). */
 size_t request_memory_left(const struct client *c);

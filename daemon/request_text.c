@@ -335,6 +335,7 @@ bool request_text_draw(const struct request_env *env, struct client *c,
 {
 	uint64_t left = c->turn_work < BAND_BUDGET ? BAND_BUDGET - c->turn_work : 1;
 	uint64_t t0, took;
+	size_t held;
 	bool done;
 	int err;
 
@@ -348,6 +349,8 @@ bool request_text_draw(const struct request_env *env, struct client *c,
 		if (done)
 			return true;
 	}
+	/* a text begun and drawn whole in this turn is a draw done at once */
+	held = c->text.next == 0 ? request_scratch_bytes(env) : 0;
 	request_draw_begin(env, c, req, request_memory_left(c));
 	if (c->text.next == 0)
 		text_damage(c);
@@ -364,7 +367,7 @@ bool request_text_draw(const struct request_env *env, struct client *c,
 		request_refuse(c, PROTO_TEXT, PROTO_ERR_LIMIT,
 			       "draw stopped part way: over its CPU time (--max-draw-ms)");
 	done = done || c->text.spent_ns > env->max_draw_ns;
-	request_draw_end(env, c, done);
+	request_draw_end(env, c, done, held);
 	if (done)
 		job_end(c);
 	return done;

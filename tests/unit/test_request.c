@@ -11,7 +11,8 @@
  * with depth allocates it (counted in the layer's memory); CLEAR_DEPTH
  * sets the clip's values, FREE_BUFFERS drops the buffer; TESSELLATE is
  * answered by TRIANGLES covering the polygon's area. Draws at once are
- * charged to the turn from the end of the one before.
+ * charged to the turn from the end of the one before, and give back the
+ * rasterizer's scratch only when they grew it (texts too).
  */
 #include <float.h>
 #include <math.h>
@@ -24,6 +25,9 @@
 #include "log.h"
 #include "request.h"
 #include "session.h"
+#ifdef HAVE_TEXT
+#include "text.h"
+#endif
 #include "../check.h"
 
 #define W 32
@@ -33,6 +37,10 @@
 #define RIG_VERSION "9.8.7-rig"
 #define RIG_BACKEND "mem:32x24:xrgb8888"
 #define RIG_BACKENDS "mem fake"
+
+/* Points of the star whose exact fill takes more scratch than request.c keeps (4 MiB). */
+#define STAR_POINTS 60000u
+#define SCRATCH_KEPT (4u << 20)
 
 struct rig {
 	struct backend_desc desc;
@@ -72,21 +80,38 @@ static void rig_close(void)
 	close(rig.peer);
 	compositor_finish(&rig.comp);
 	raster_ctx_destroy(rig.env.raster);
+#ifdef HAVE_TEXT
+	text_engine_destroy(rig.env.text);
+#endif
 }
 
-/* Carry out one request as the client's batch would: its dispatch result. */
-static bool request(uint16_t opcode, uint16_t flags, const void *payload, size_t len)
+/*
+ * Carry out one request as the client's batch would: its dispatch result
+ * (false: a band of it drawn, the rest to come), or with whole all of it,
+ * dispatched again until done as the loop's later turns do.
+ */
+static bool request_bands(uint16_t opcode, uint16_t flags, const void *payload, size_t len,
+			  bool whole)
 {
 	size_t n = proto_encode(rig.msg, sizeof(rig.msg), opcode, flags, payload, len, NULL, 0);
 	struct proto_request req;
 	const char *why;
+	bool done;
 
 	if (!n || proto_decode_request(rig.msg, n, &req, &why) != PROTO_ERR_NONE) {
-		CHECK(0, "request %s not encoded", proto_opcode_name(opcode));
+		CHECK(0, "request %s not encoded: %s", proto_opcode_name(opcode), why);
 		return false;
 	}
 	rig.c->requests++;
-	return request_dispatch(&rig.env, rig.c, &req);
+	do
+		done = request_dispatch(&rig.env, rig.c, &req);
+	while (whole && !done);
+	return done;
+}
+
+static bool request(uint16_t opcode, uint16_t flags, const void *payload, size_t len)
+{
+	return request_bands(opcode, flags, payload, len, false);
 }
 
 /* The next event the client was sent, or opcode 0. */
@@ -490,6 +515,114 @@ static void tessellate_answers_triangles_of_the_polygon(void)
 	rig_close();
 }
 
+/* A simple star of STAR_POINTS points about (cx, cy), radii alternating r0 and r1. */
+static void star(struct raster_point *p, double cx, double cy, double r0, double r1)
+{
+	for (uint32_t i = 0; i < STAR_POINTS; i++) {
+		double a = 2 * M_PI * i / STAR_POINTS, r = i % 2 ? r0 : r1;
+
+		p[i] = (struct raster_point){cx + r * cos(a), cy + r * sin(a)};
+	}
+}
+
+/*
+ * The context's scratch grown past what is kept, as another client's long
+ * draw leaves it between its bands: the star filled exactly on a surface
+ * of the test's own. Its bytes.
+ */
+static size_t grow_scratch(void)
+{
+	static uint32_t px[64 * 64];
+	static struct raster_point p[STAR_POINTS];
+	struct raster_surface s = {px, 64, 64, 64, {0, 0, 64, 64}, NULL};
+	struct raster_style st = raster_style_default();
+	uint32_t n = STAR_POINTS;
+
+	st.aa = RASTER_AA_EXACT;
+	star(p, 32, 32, 20, 30);
+	CHECK(raster_fill_polygon(rig.env.raster, &s, p, &n, 1, &st) == 0, "the star not filled");
+	return raster_ctx_bytes(rig.env.raster);
+}
+
+/*
+ * A draw done at once gives back scratch over what is kept only when it
+ * grew it: the rest is another's, a long draw's between its bands, which
+ * would take it afresh at every band.
+ */
+static void draws_at_once_give_back_only_the_scratch_they_grew(void)
+{
+	static struct {
+		uint32_t ncontours, count;
+		float p[2 * STAR_POINTS];
+	} poly = {1, STAR_POINTS, {0}};
+	static struct raster_point q[STAR_POINTS];
+	struct proto_set_aa aa = {PROTO_AA_EXACT, 0};
+	struct proto_rect rect = {4, 5, 6, 3};
+	size_t big;
+
+	CHECK(rig_open() == 0, "setup");
+	hello();
+	big = grow_scratch();
+	CHECK(big > SCRATCH_KEPT, "the star took %zu bytes of scratch", big);
+	request(PROTO_RECT, 0, &rect, sizeof(rect));
+	CHECK(raster_ctx_bytes(rig.env.raster) >= big,
+	      "a RECT gave back scratch it did not grow: %zu of %zu bytes left",
+	      raster_ctx_bytes(rig.env.raster), big);
+	raster_ctx_trim(rig.env.raster, 0);
+	star(q, 16, 12, 6, 10);
+	for (uint32_t i = 0; i < STAR_POINTS; i++) {
+		poly.p[2 * i] = (float)q[i].x;
+		poly.p[2 * i + 1] = (float)q[i].y;
+	}
+	request(PROTO_SET_AA, 0, &aa, sizeof(aa));
+	request_bands(PROTO_POLYGON, 0, &poly, sizeof(poly), true);
+	CHECK(next_event().opcode == 0, "the POLYGON was refused");
+	CHECK(rig.c->layer.draw.pixels[12 * W + 16] != 0, "the POLYGON drew nothing");
+	CHECK(raster_ctx_bytes(rig.env.raster) <= SCRATCH_KEPT,
+	      "a POLYGON that grew the scratch kept %zu bytes", raster_ctx_bytes(rig.env.raster));
+	rig_close();
+}
+
+#ifdef HAVE_TEXT
+/* A TEXT drawn at once keeps another's scratch as other draws do. */
+static void a_text_at_once_gives_back_only_the_scratch_it_grew(void)
+{
+	static const char pattern[] = "DejaVu Sans";
+	struct {
+		struct proto_font_open o;
+		char name[sizeof(pattern) - 1];
+	} font = {{1, PROTO_FONT_PATTERN, 0, sizeof(pattern) - 1}, {0}};
+	struct proto_text t = {.font = 1, .size = 14, .x = 2, .y = 16, .m = {1, 0, 0, 1}, .len = 2};
+	uint8_t text[sizeof(t) + 4] = {0}; /* the UTF-8 padded to 4 */
+	uint32_t ink = 0;
+	size_t big;
+
+	memcpy(font.name, pattern, sizeof(font.name));
+	memcpy(text, &t, sizeof(t));
+	memcpy(text + sizeof(t), "Hi", 2);
+	CHECK(rig_open() == 0, "setup");
+	rig.env.text = text_engine_create(TEXT_CACHE_DEFAULT);
+	CHECK(rig.env.text != NULL, "no text engine");
+	hello();
+	request(PROTO_FONT_OPEN, 0, &font, sizeof(font));
+	CHECK(next_event().opcode == 0, "FONT_OPEN of \"%s\" refused", pattern);
+	/* once first, so that its glyphs are cached and the second is drawn in one slice */
+	request_bands(PROTO_TEXT, 0, text, sizeof(text), true);
+	CHECK(next_event().opcode == 0, "the first TEXT was refused");
+	big = grow_scratch();
+	rig.c->turn_work = 0; /* a loop turn's start: the budget whole */
+	CHECK(request(PROTO_TEXT, 0, text, sizeof(text)), "a short TEXT not drawn at once");
+	CHECK(next_event().opcode == 0, "the TEXT was refused");
+	for (int32_t i = 0; i < W * H; i++)
+		ink |= rig.c->layer.draw.pixels[i];
+	CHECK(ink != 0, "the TEXT drew nothing");
+	CHECK(raster_ctx_bytes(rig.env.raster) >= big,
+	      "a TEXT gave back scratch it did not grow: %zu of %zu bytes left",
+	      raster_ctx_bytes(rig.env.raster), big);
+	rig_close();
+}
+#endif
+
 int main(void)
 {
 	log_set_level(LOG_LEVEL_ERROR);
@@ -507,5 +640,9 @@ int main(void)
 	RUN(a_refused_mesh_leaves_no_depth_buffer);
 	RUN(clear_depth_sets_the_clip_and_free_buffers_drops_it);
 	RUN(tessellate_answers_triangles_of_the_polygon);
+	RUN(draws_at_once_give_back_only_the_scratch_they_grew);
+#ifdef HAVE_TEXT
+	RUN(a_text_at_once_gives_back_only_the_scratch_it_grew);
+#endif
 	return check_done();
 }
