@@ -144,6 +144,20 @@ __attribute__((target("avx2"))) static inline blend_w8 blend_mul8(blend_w8 x, bl
 	ag = _mm256_slli_epi16(_mm256_mulhi_epu16(ag, k), 8);
 	return (blend_w8)_mm256_or_si256(rb, ag);
 }
+
+/*
+ * blend_cover4 of eight pixels, for functions built for AVX2: the colours
+ * s scaled by the coverages a (pixel i's in both 16-bit halves of lane i)
+ * over the eight pixels at d, bit for bit.
+ */
+__attribute__((target("avx2"))) static inline void blend_cover8(uint32_t *d, blend_w16 a, blend_w8 s)
+{
+	blend_w8 c = blend_mul8(s, a), ia = 255 - (c >> 24), v;
+
+	memcpy(&v, d, sizeof(v));
+	v = c + blend_mul8(v, (blend_w16)(ia | ia << 16));
+	memcpy(d, &v, sizeof(v));
+}
 #endif
 
 /*

@@ -51,6 +51,27 @@ static inline blend_v4 lanes4(const uint8_t *c)
 #endif
 
 /*
+ * SRC_OVER of the last n < 8 pixels of a row: four a step, then one by
+ * one (inlined into over_rows_avx2 too, so that no call leaves it).
+ */
+static inline __attribute__((always_inline)) void over_tail(uint32_t *d, const uint8_t *c, int32_t n, uint32_t color)
+{
+	int32_t i = 0;
+
+	if (n >= 4) {
+		uint32_t w;
+
+		memcpy(&w, c, sizeof(w));
+		if (w)
+			blend_cover4(d, lanes4(c), (blend_v4){0} + color);
+		i = 4;
+	}
+	for (; i < n; i++)
+		if (c[i])
+			blend_pixel(d + i, blend_cover(color, c[i]));
+}
+
+/*
  * One row of SRC_OVER: eight zero bytes skipped a step, four pixels a
  * step, four full ones of an opaque colour stored.
  */
@@ -76,18 +97,115 @@ static void row_over(uint32_t *d, const uint8_t *c, int32_t n, uint32_t color)
 				blend_cover4(d + i + h, lanes4(c + i + h), s);
 		}
 	}
-	if (i + 4 <= n) {
-		uint32_t w;
-
-		memcpy(&w, c + i, sizeof(w));
-		if (w)
-			blend_cover4(d + i, lanes4(c + i), s);
-		i += 4;
-	}
-	for (; i < n; i++)
-		if (c[i])
-			blend_pixel(d + i, blend_cover(color, c[i]));
+	over_tail(d + i, c + i, n - i, color);
 }
+
+#if defined(__x86_64__) || defined(__i386__)
+/* The eight coverage bytes of w as blend_cover8 takes them: byte i in both halves of lane i. */
+__attribute__((target("avx2"))) static inline blend_w16 lanes8(uint64_t w)
+{
+	const __m256i pick = _mm256_setr_epi8(0, -1, 0, -1, 1, -1, 1, -1, 2, -1, 2, -1, 3, -1, 3,
+					      -1, 4, -1, 4, -1, 5, -1, 5, -1, 6, -1, 6, -1, 7, -1,
+					      7, -1);
+
+	return (blend_w16)_mm256_shuffle_epi8(_mm256_set1_epi64x((int64_t)w), pick);
+}
+
+/* Pixels [0, n8) of each row eight a step, zero words skipped, full ones of an opaque s stored. */
+__attribute__((target("avx2"))) static inline void over_eights(uint32_t *d, size_t dp,
+							       const uint8_t *c, size_t cp,
+							       int32_t n8, int32_t h, blend_w8 s)
+{
+	bool opaque = s[0] >> 24 == 255;
+
+	for (int32_t y = 0; y < h; y++, d += dp, c += cp)
+		for (int32_t i = 0; i < n8; i += 8) {
+			uint64_t w;
+
+			memcpy(&w, c + i, sizeof(w));
+			if (w == UINT64_MAX && opaque)
+				memcpy(d + i, &s, sizeof(s));
+			else if (w)
+				blend_cover8(d + i, lanes8(w), s);
+		}
+}
+
+/*
+ * Four pixels at the same place of each row, two rows a step as one
+ * eight-pixel vector (a row alone left for the last).
+ */
+__attribute__((target("avx2"))) static inline void over_fours(uint32_t *d, size_t dp,
+							      const uint8_t *c, size_t cp,
+							      int32_t h, blend_w8 s)
+{
+	int32_t y = 0;
+
+	for (; y + 2 <= h; y += 2, d += 2 * dp, c += 2 * cp) {
+		uint32_t lo, hi;
+		__m128i v0, v1;
+		blend_w8 v;
+
+		memcpy(&lo, c, sizeof(lo));
+		memcpy(&hi, c + cp, sizeof(hi));
+		if (!(lo | hi))
+			continue;
+		memcpy(&v0, d, sizeof(v0));
+		memcpy(&v1, d + dp, sizeof(v1));
+		v = (blend_w8)_mm256_inserti128_si256(_mm256_castsi128_si256(v0), v1, 1);
+		blend_cover8((uint32_t *)&v, lanes8((uint64_t)hi << 32 | lo), s);
+		v0 = _mm256_castsi256_si128((__m256i)v);
+		v1 = _mm256_extracti128_si256((__m256i)v, 1);
+		memcpy(d, &v0, sizeof(v0));
+		memcpy(d + dp, &v1, sizeof(v1));
+	}
+	if (y < h)
+		over_tail(d, c, 4, (uint32_t)s[0]);
+}
+
+/*
+ * row_over of h rows of n pixels, pixels at d and coverage at c, dp and
+ * cp apart (pixels, bytes): eight a step, then the rows' last four by
+ * pairs of rows, the rest one by one.
+ */
+__attribute__((target("avx2"))) static void over_rows_avx2(uint32_t *d, size_t dp,
+							    const uint8_t *c, size_t cp,
+							    int32_t n, int32_t h, uint32_t color)
+{
+	const blend_w8 s = (blend_w8){0} + color;
+	int32_t n8 = n & ~7, n4 = n & ~3;
+
+	over_eights(d, dp, c, cp, n8, h, s);
+	if (n4 > n8)
+		over_fours(d + n8, dp, c + n8, cp, h, s);
+	if (n > n4)
+		for (int32_t y = 0; y < h; y++)
+			over_tail(d + (size_t)y * dp + n4, c + (size_t)y * cp + n4, n - n4, color);
+	/*
+	 * The upper halves of the vector registers cleared on every way out:
+	 * GCC 12 left them set on a way past a call to the tail (before it
+	 * was inlined), and the SSE code that ran next (cairo's, in bench
+	 * text) took 1.8 times as long.
+	 */
+	_mm256_zeroupper();
+}
+
+/* Whether the rows went by over_rows_avx2: the CPU has AVX2. */
+static bool over_rows8(uint32_t *d, size_t dp, const uint8_t *c, size_t cp, int32_t n,
+		       int32_t h, uint32_t color)
+{
+	if (!__builtin_cpu_supports("avx2"))
+		return false;
+	over_rows_avx2(d, dp, c, cp, n, h, color);
+	return true;
+}
+#else
+static bool over_rows8(uint32_t *d, size_t dp, const uint8_t *c, size_t cp, int32_t n,
+		       int32_t h, uint32_t color)
+{
+	(void)d, (void)dp, (void)c, (void)cp, (void)n, (void)h, (void)color;
+	return false;
+}
+#endif
 
 /* One row of any other operator, runs of one coverage as spans. */
 static void row_op(uint32_t *d, const uint8_t *c, int32_t n, uint32_t color, enum raster_blend op)
@@ -107,16 +225,22 @@ static void coverage_blend(struct raster_surface *s, const struct raster_mask *c
 			   int32_t oy, uint32_t color, enum raster_blend op)
 {
 	struct raster_rect b = coverage_box(s, cov, ox, oy);
+	size_t dp = (size_t)s->stride, cp = (size_t)cov->stride;
+	int32_t n = b.x1 - b.x0, h = b.y1 - b.y0;
 
-	for (int32_t y = b.y0; y < b.y1; y++) {
-		uint32_t *d = s->pixels + (size_t)y * (size_t)s->stride + b.x0;
-		const uint8_t *c = cov->a + (size_t)(y - oy) * (size_t)cov->stride +
-				   (size_t)((int64_t)b.x0 - ox);
+	if (raster_rect_empty(b))
+		return;
 
+	uint32_t *d = s->pixels + (size_t)b.y0 * dp + b.x0;
+	const uint8_t *c = cov->a + (size_t)((int64_t)b.y0 - oy) * cp + (size_t)((int64_t)b.x0 - ox);
+
+	if (op == RASTER_BLEND_SRC_OVER && over_rows8(d, dp, c, cp, n, h, color))
+		return;
+	for (int32_t y = 0; y < h; y++, d += dp, c += cp) {
 		if (op == RASTER_BLEND_SRC_OVER)
-			row_over(d, c, b.x1 - b.x0, color);
+			row_over(d, c, n, color);
 		else
-			row_op(d, c, b.x1 - b.x0, color, op);
+			row_op(d, c, n, color, op);
 	}
 }
 
