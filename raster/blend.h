@@ -152,10 +152,15 @@ __attribute__((target("avx2"))) static inline blend_w8 blend_mul8(blend_w8 x, bl
  */
 __attribute__((target("avx2"))) static inline void blend_cover8(uint32_t *d, blend_w16 a, blend_w8 s)
 {
-	blend_w8 c = blend_mul8(s, a), ia = 255 - (c >> 24), v;
+	/* each pixel's alpha byte into both 16-bit halves of its lane */
+	const __m256i alpha = _mm256_setr_epi8(3, -1, 3, -1, 7, -1, 7, -1, 11, -1, 11, -1, 15, -1,
+					       15, -1, 3, -1, 3, -1, 7, -1, 7, -1, 11, -1, 11, -1,
+					       15, -1, 15, -1);
+	blend_w8 c = blend_mul8(s, a), v;
+	blend_w16 ia = 255 - (blend_w16)_mm256_shuffle_epi8((__m256i)c, alpha);
 
 	memcpy(&v, d, sizeof(v));
-	v = c + blend_mul8(v, (blend_w16)(ia | ia << 16));
+	v = c + blend_mul8(v, ia);
 	memcpy(d, &v, sizeof(v));
 }
 #endif
