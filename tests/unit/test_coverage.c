@@ -209,6 +209,122 @@ static void test_each_pixel_is_the_fill_at_its_coverage(void)
 	CHECK(!bad, "%d cases differ", bad);
 }
 
+/* n / q rounded to nearest, q odd (no ties). */
+static uint32_t div_round(uint64_t n, uint64_t q)
+{
+	return (uint32_t)((2 * n + q) / (2 * q));
+}
+
+/*
+ * Channel k of raster.h's operator op, straight from its formula: the
+ * colour s (premultiplied) at coverage c onto d, each channel formed
+ * exactly and rounded once, SRC_OVER's s' rounded to 1/255 first.
+ */
+static uint32_t ref_channel(uint32_t d, uint32_t s, uint32_t c, enum raster_blend op, int k)
+{
+	uint32_t dk = d >> 8 * k & 255, da = d >> 24, sk = s >> 8 * k & 255, sa = s >> 24;
+	uint32_t sc = div_round((uint64_t)sk * c, 255), sac = div_round((uint64_t)sa * c, 255), v;
+
+	switch (op) {
+	case RASTER_BLEND_SRC_OVER:
+		return sc + div_round((uint64_t)dk * (255 - sac), 255);
+	case RASTER_BLEND_SRC:
+		return div_round((uint64_t)sk * c + (uint64_t)dk * (255 - c), 255);
+	case RASTER_BLEND_ADD:
+		v = sc + dk;
+		return v < 255 ? v : 255;
+	case RASTER_BLEND_MULTIPLY:
+		return div_round((uint64_t)sk * c * (dk + 255 - da) + (uint64_t)dk * (65025 - sa * c),
+				 65025);
+	case RASTER_BLEND_SCREEN:
+		return div_round(255ull * sk * c + (uint64_t)dk * (65025 - sk * c), 65025);
+	default:
+		return div_round((uint64_t)dk * (65025 - sa * c), 65025);
+	}
+}
+
+static uint32_t ref_pixel(uint32_t d, uint32_t s, uint32_t c, enum raster_blend op)
+{
+	uint32_t out = 0;
+
+	for (int k = 0; k < 4; k++)
+		out |= ref_channel(d, s, c, op, k) << 8 * k;
+	return out;
+}
+
+/* argb (straight alpha) premultiplied, each channel rounded to nearest. */
+static uint32_t ref_premultiply(uint32_t argb)
+{
+	uint32_t a = argb >> 24, out = a << 24;
+
+	for (int k = 0; k < 3; k++)
+		out |= div_round((uint64_t)(argb >> 8 * k & 255) * a, 255) << 8 * k;
+	return out;
+}
+
+/*
+ * The blit against the formulas of raster.h pixel by pixel (ref_pixel of
+ * each covered pixel inside clip ∩ surface, every other pixel as it was):
+ * random masks of every width 1 .. 40 (every length of the eight-, four-
+ * and one-pixel steps, rows paired or alone), strides past the width,
+ * every operator, colours opaque, translucent and transparent, placed
+ * across each edge of a random clip and of the surface.
+ */
+static void test_blit_is_the_formula_of_each_pixel(void)
+{
+	enum { W = 53, H = 23, MAXW = 40, MAXH = 9, MAXS = 47 };
+	static uint32_t px[W * H], want[W * H];
+	static uint8_t m[MAXS * MAXH];
+	int bad = 0, drawn = 0;
+
+	for (int k = 0; k < 4000; k++) {
+		int mw = k % MAXW + 1, mh = rnd_int(1, MAXH), stride = mw + rnd_int(0, MAXS - mw);
+		int32_t x = rnd_int(-mw, W), y = rnd_int(-mh, H);
+		struct raster_mask mask = {m, mw, mh, stride};
+		struct raster_style style = raster_style_default();
+		struct raster_rect clip = {rnd_int(-2, W / 3), rnd_int(-2, H / 3),
+					   rnd_int(2 * W / 3, W + 2), rnd_int(2 * H / 3, H + 2)};
+		uint32_t src;
+
+		if (k % 3 == 0)
+			clip = (struct raster_rect){0, 0, W, H};
+
+		struct raster_surface s = {px, W, H, W, clip, NULL};
+		int32_t cx0 = clip.x0 > 0 ? clip.x0 : 0, cy0 = clip.y0 > 0 ? clip.y0 : 0;
+		int32_t cx1 = clip.x1 < W ? clip.x1 : W, cy1 = clip.y1 < H ? clip.y1 : H;
+		style.blend = k % 2 ? RASTER_BLEND_SRC_OVER
+				    : (enum raster_blend)rnd_int(0, RASTER_BLEND_COUNT - 1);
+		style.color = colour();
+		src = ref_premultiply(style.color);
+		random_mask(m, sizeof(m));
+		fill_random(px, W * H);
+		memcpy(want, px, sizeof(px));
+		for (int j = 0; j < mh; j++)
+			for (int i = 0; i < mw; i++) {
+				int32_t u = x + i, v = y + j;
+				uint8_t c = m[j * stride + i];
+
+				if (u >= cx0 && u < cx1 && v >= cy0 && v < cy1 && c &&
+				    ((style.color >> 24) || style.blend == RASTER_BLEND_SRC)) {
+					want[v * W + u] = ref_pixel(want[v * W + u], src, c, style.blend);
+					drawn++;
+				}
+			}
+		CHECK(raster_draw_coverage(ctx, &s, &mask, x, y, &style) == 0, "draw");
+
+		int wrong = 0;
+
+		for (int i = 0; i < W * H; i++)
+			wrong += px[i] != want[i];
+		if (wrong && bad++ < 5)
+			printf("#   case %d: %dx%d (stride %d) at %d,%d clip %d,%d-%d,%d, blend %d, "
+			       "colour %08x: %d pixels differ\n", k, mw, mh, stride, x, y, clip.x0,
+			       clip.y0, clip.x1, clip.y1, style.blend, style.color, wrong);
+	}
+	printf("#   %d pixels blended\n", drawn);
+	CHECK(!bad, "%d cases differ", bad);
+}
+
 /*
  * Placed partly outside the clip and the surface, or far away at
  * INT32_MIN and INT32_MAX, the mask draws inside clip ∩ surface what an
@@ -398,6 +514,7 @@ int main(void)
 	RUN(test_equals_polygon_fill_of_the_same_shape);
 	RUN(test_each_pixel_is_the_fill_at_its_coverage);
 	RUN(test_clipped_is_cut_unclipped);
+	RUN(test_blit_is_the_formula_of_each_pixel);
 	RUN(test_src_over_against_the_formula);
 	RUN(test_refusals_draw_nothing);
 	raster_ctx_destroy(ctx);
