@@ -111,23 +111,37 @@ __attribute__((target("avx2"))) static inline blend_w16 lanes8(uint64_t w)
 	return (blend_w16)_mm256_shuffle_epi8(_mm256_set1_epi64x((int64_t)w), pick);
 }
 
-/* Pixels [0, n8) of each row eight a step, zero words skipped, full ones of an opaque s stored. */
+/* Eight pixels: a zero word skipped, a full one of an opaque s stored. */
+__attribute__((target("avx2"))) static inline void over8(uint32_t *d, const uint8_t *c,
+							 blend_w8 s, bool opaque)
+{
+	uint64_t w;
+
+	memcpy(&w, c, sizeof(w));
+	if (w == UINT64_MAX && opaque)
+		memcpy(d, &s, sizeof(s));
+	else if (w)
+		blend_cover8(d, lanes8(w), s);
+}
+
+/*
+ * Pixels [0, n8) of each row by over8; rows of eight (most glyphs of
+ * small text) by a loop of their own, free of the columns' steps.
+ */
 __attribute__((target("avx2"))) static inline void over_eights(uint32_t *d, size_t dp,
 							       const uint8_t *c, size_t cp,
 							       int32_t n8, int32_t h, blend_w8 s)
 {
 	bool opaque = s[0] >> 24 == 255;
 
+	if (n8 == 8) {
+		for (int32_t y = 0; y < h; y++, d += dp, c += cp)
+			over8(d, c, s, opaque);
+		return;
+	}
 	for (int32_t y = 0; y < h; y++, d += dp, c += cp)
-		for (int32_t i = 0; i < n8; i += 8) {
-			uint64_t w;
-
-			memcpy(&w, c + i, sizeof(w));
-			if (w == UINT64_MAX && opaque)
-				memcpy(d + i, &s, sizeof(s));
-			else if (w)
-				blend_cover8(d + i, lanes8(w), s);
-		}
+		for (int32_t i = 0; i < n8; i += 8)
+			over8(d + i, c + i, s, opaque);
 }
 
 /*
