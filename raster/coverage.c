@@ -17,8 +17,8 @@
 #include "target.h"
 
 /* Where cov lands on s: [x0, x1) x [y0, y1) within clip ∩ surface, cov's pixel (0, 0) at (ox, oy). */
-static struct raster_rect coverage_box(const struct raster_surface *s,
-				       const struct raster_mask *cov, int32_t ox, int32_t oy)
+static inline struct raster_rect coverage_box(const struct raster_surface *s,
+					      const struct raster_mask *cov, int32_t ox, int32_t oy)
 {
 	struct raster_rect all = raster_surface_box(s);
 	int64_t x1 = (int64_t)ox + cov->width, y1 = (int64_t)oy + cov->height;
@@ -27,6 +27,14 @@ static struct raster_rect coverage_box(const struct raster_surface *s,
 							       x1 < all.x1 ? (int32_t)x1 : all.x1,
 							       y1 < all.y1 ? (int32_t)y1 : all.y1});
 }
+
+/* What a blit covers: n pixels of each of h rows, at d and c, dp and cp apart (pixels, bytes). */
+struct rows {
+	uint32_t *d;
+	const uint8_t *c;
+	size_t dp, cp;
+	int32_t n, h;
+};
 
 #ifdef __SSE2__
 /* The four coverage bytes at c as blend_cover4 takes them: byte i in both halves of lane i. */
@@ -54,7 +62,8 @@ static inline blend_v4 lanes4(const uint8_t *c)
  * SRC_OVER of the last n < 8 pixels of a row: four a step, then one by
  * one (inlined into over_rows_avx2 too, so that no call leaves it).
  */
-static inline __attribute__((always_inline)) void over_tail(uint32_t *d, const uint8_t *c, int32_t n, uint32_t color)
+static inline __attribute__((always_inline)) void over_tail(uint32_t *d, const uint8_t *c,
+							    int32_t n, uint32_t color)
 {
 	int32_t i = 0;
 
@@ -177,23 +186,21 @@ __attribute__((target("avx2"))) static inline void over_fours(uint32_t *d, size_
 }
 
 /*
- * row_over of h rows of n pixels, pixels at d and coverage at c, dp and
- * cp apart (pixels, bytes): eight a step, then the rows' last four by
- * pairs of rows, the rest one by one.
+ * row_over of r's rows: eight a step, then the rows' last four by pairs
+ * of rows, the rest one by one.
  */
-__attribute__((target("avx2"))) static void over_rows_avx2(uint32_t *d, size_t dp,
-							    const uint8_t *c, size_t cp,
-							    int32_t n, int32_t h, uint32_t color)
+__attribute__((target("avx2"))) static void over_rows_avx2(const struct rows *r, uint32_t color)
 {
 	const blend_w8 s = (blend_w8){0} + color;
-	int32_t n8 = n & ~7, n4 = n & ~3;
+	int32_t n8 = r->n & ~7, n4 = r->n & ~3;
 
-	over_eights(d, dp, c, cp, n8, h, s);
+	over_eights(r->d, r->dp, r->c, r->cp, n8, r->h, s);
 	if (n4 > n8)
-		over_fours(d + n8, dp, c + n8, cp, h, s);
-	if (n > n4)
-		for (int32_t y = 0; y < h; y++)
-			over_tail(d + (size_t)y * dp + n4, c + (size_t)y * cp + n4, n - n4, color);
+		over_fours(r->d + n8, r->dp, r->c + n8, r->cp, r->h, s);
+	if (r->n > n4)
+		for (int32_t y = 0; y < r->h; y++)
+			over_tail(r->d + (size_t)y * r->dp + n4, r->c + (size_t)y * r->cp + n4,
+				  r->n - n4, color);
 	/*
 	 * The upper halves of the vector registers cleared on every way out:
 	 * GCC 12 left them set on a way past a call to the tail (before it
@@ -203,20 +210,18 @@ __attribute__((target("avx2"))) static void over_rows_avx2(uint32_t *d, size_t d
 	_mm256_zeroupper();
 }
 
-/* Whether the rows went by over_rows_avx2: the CPU has AVX2. */
-static bool over_rows8(uint32_t *d, size_t dp, const uint8_t *c, size_t cp, int32_t n,
-		       int32_t h, uint32_t color)
+/* Whether r's rows went by over_rows_avx2: the CPU has AVX2. */
+static bool over_rows8(const struct rows *r, uint32_t color)
 {
 	if (!__builtin_cpu_supports("avx2"))
 		return false;
-	over_rows_avx2(d, dp, c, cp, n, h, color);
+	over_rows_avx2(r, color);
 	return true;
 }
 #else
-static bool over_rows8(uint32_t *d, size_t dp, const uint8_t *c, size_t cp, int32_t n,
-		       int32_t h, uint32_t color)
+static bool over_rows8(const struct rows *r, uint32_t color)
 {
-	(void)d, (void)dp, (void)c, (void)cp, (void)n, (void)h, (void)color;
+	(void)r, (void)color;
 	return false;
 }
 #endif
@@ -234,28 +239,38 @@ static void row_op(uint32_t *d, const uint8_t *c, int32_t n, uint32_t color, enu
 	}
 }
 
+/*
+ * r's rows row by row, any operator (out of line: coverage_blend's AVX2
+ * way then sets up no frame for it).
+ */
+static __attribute__((noinline)) void rows_each(const struct rows *r, uint32_t color,
+						enum raster_blend op)
+{
+	uint32_t *d = r->d;
+	const uint8_t *c = r->c;
+
+	for (int32_t y = 0; y < r->h; y++, d += r->dp, c += r->cp) {
+		if (op == RASTER_BLEND_SRC_OVER)
+			row_over(d, c, r->n, color);
+		else
+			row_op(d, c, r->n, color, op);
+	}
+}
+
 /* cov drawn onto s's pixels alone (target not looked at), everything checked. */
 static void coverage_blend(struct raster_surface *s, const struct raster_mask *cov, int32_t ox,
 			   int32_t oy, uint32_t color, enum raster_blend op)
 {
 	struct raster_rect b = coverage_box(s, cov, ox, oy);
-	size_t dp = (size_t)s->stride, cp = (size_t)cov->stride;
-	int32_t n = b.x1 - b.x0, h = b.y1 - b.y0;
+	struct rows r = {NULL, NULL, (size_t)s->stride, (size_t)cov->stride, b.x1 - b.x0,
+			 b.y1 - b.y0};
 
 	if (raster_rect_empty(b))
 		return;
-
-	uint32_t *d = s->pixels + (size_t)b.y0 * dp + b.x0;
-	const uint8_t *c = cov->a + (size_t)((int64_t)b.y0 - oy) * cp + (size_t)((int64_t)b.x0 - ox);
-
-	if (op == RASTER_BLEND_SRC_OVER && over_rows8(d, dp, c, cp, n, h, color))
-		return;
-	for (int32_t y = 0; y < h; y++, d += dp, c += cp) {
-		if (op == RASTER_BLEND_SRC_OVER)
-			row_over(d, c, n, color);
-		else
-			row_op(d, c, n, color, op);
-	}
+	r.d = s->pixels + (size_t)b.y0 * r.dp + b.x0;
+	r.c = cov->a + (size_t)((int64_t)b.y0 - oy) * r.cp + (size_t)((int64_t)b.x0 - ox);
+	if (op != RASTER_BLEND_SRC_OVER || !over_rows8(&r, color))
+		rows_each(&r, color, op);
 }
 
 struct coverage_args {
