@@ -487,6 +487,49 @@ static void print_bench(const char *name, const struct scene_text *sc, double ms
 	       sc->nglyphs / cairo_ms * 1e3, ratio, target, ratio >= target ? "yes" : "no");
 }
 
+/* The page's other operators, each against cairo's of the same formula. */
+static const struct {
+	enum raster_blend op;
+	cairo_operator_t theirs;
+	const char *name;
+} page_ops[] = {
+	{RASTER_BLEND_SRC, CAIRO_OPERATOR_SOURCE, "src"},
+	{RASTER_BLEND_ADD, CAIRO_OPERATOR_ADD, "add"},
+	{RASTER_BLEND_MULTIPLY, CAIRO_OPERATOR_MULTIPLY, "multiply"},
+	{RASTER_BLEND_SCREEN, CAIRO_OPERATOR_SCREEN, "screen"},
+	{RASTER_BLEND_DST_OUT, CAIRO_OPERATOR_DEST_OUT, "dst_out"},
+};
+
+/* The cached page drawn under each of page_ops, both sides onto a cleared surface a repetition. */
+static int bench_page_ops(struct rig *r, const struct scene_text *sc, cairo_scaled_font_t *sf)
+{
+	double ours[MAX_REPS], theirs[MAX_REPS], t0;
+	int err = 0;
+
+	for (size_t k = 0; k < sizeof(page_ops) / sizeof(page_ops[0]) && !err; k++) {
+		r->style.blend = page_ops[k].op;
+		cairo_set_operator(r->cr, page_ops[k].theirs);
+		for (unsigned rep = 0; rep < r->reps && !err; rep++) {
+			canvas_zero(&r->ours);
+			t0 = timing_now_ms();
+			err = draw_ours(r, sc, 0, sc->nlayouts);
+			ours[rep] = timing_now_ms() - t0;
+			canvas_zero(&r->theirs);
+			t0 = timing_now_ms();
+			draw_theirs(r, sc, 0, sc->nlayouts, &sf, true);
+			theirs[rep] = timing_now_ms() - t0;
+		}
+		double ms = timing_median(ours, r->reps), cairo_ms = timing_median(theirs, r->reps);
+
+		if (!err)
+			printf("text op scene=cached op=%s glyphs=%u ms=%.3f cairo_ms=%.3f ratio=%.2f\n",
+			       page_ops[k].name, sc->nglyphs, ms, cairo_ms, cairo_ms / ms);
+	}
+	r->style.blend = RASTER_BLEND_SRC_OVER;
+	cairo_set_operator(r->cr, CAIRO_OPERATOR_OVER);
+	return err;
+}
+
 static int bench_page(struct rig *r)
 {
 	struct scene_text sc = {0};
@@ -516,6 +559,7 @@ static int bench_page(struct rig *r)
 		print_bench("text-cached", &sc, timing_median(ours, r->reps),
 			    timing_median(theirs, r->reps), PAGE_SIZE, 2, extra);
 		print_picture(r, "cached", sc.nglyphs);
+		err = bench_page_ops(r, &sc, sf);
 	}
 	cairo_scaled_font_destroy(sf);
 	scene_free(&sc);

@@ -226,13 +226,26 @@ static bool over_rows8(const struct rows *r, uint32_t color)
 }
 #endif
 
-/* One row of any other operator, runs of one coverage as spans. */
+/*
+ * One row of any other operator: runs of one coverage as spans, four
+ * pixels that start no run of four by blend_any_quad at once.
+ */
 static void row_op(uint32_t *d, const uint8_t *c, int32_t n, uint32_t color, enum raster_blend op)
 {
 	for (int32_t i = 0, e; i < n; i = e) {
+		uint32_t w = 0;
+
 		e = i + 1;
 		if (!c[i])
 			continue;
+		if (i + 4 <= n)
+			memcpy(&w, c + i, sizeof(w));
+		if (i + 4 <= n && w != c[i] * 0x01010101u) {
+			blend_any_quad(d + i, (blend_v4){c[i], c[i + 1], c[i + 2], c[i + 3]}, 4, color,
+				       op);
+			e = i + 4;
+			continue;
+		}
 		while (e < n && c[e] == c[i])
 			e++;
 		blend_op_span(d + i, e - i, color, c[i], op);
