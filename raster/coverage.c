@@ -275,13 +275,14 @@ static void coverage_blend(struct raster_surface *s, const struct raster_mask *c
 			   int32_t oy, uint32_t color, enum raster_blend op)
 {
 	struct raster_rect b = coverage_box(s, cov, ox, oy);
-	struct rows r = {NULL, NULL, (size_t)s->stride, (size_t)cov->stride, b.x1 - b.x0,
-			 b.y1 - b.y0};
+	struct rows r = {NULL, NULL, (size_t)s->stride, (size_t)cov->stride, 0, 0};
 
 	if (raster_rect_empty(b))
 		return;
 	r.d = s->pixels + (size_t)b.y0 * r.dp + b.x0;
 	r.c = cov->a + (size_t)((int64_t)b.y0 - oy) * r.cp + (size_t)((int64_t)b.x0 - ox);
+	r.n = b.x1 - b.x0;
+	r.h = b.y1 - b.y0;
 	if (op != RASTER_BLEND_SRC_OVER || !over_rows8(&r, color))
 		rows_each(&r, color, op);
 }
