@@ -150,7 +150,8 @@ __attribute__((target("avx2"))) static inline blend_w8 blend_mul8(blend_w8 x, bl
  * s scaled by the coverages a (pixel i's in both 16-bit halves of lane i)
  * over the eight pixels at d, bit for bit.
  */
-__attribute__((target("avx2"))) static inline void blend_cover8(uint32_t *d, blend_w16 a, blend_w8 s)
+__attribute__((target("avx2"))) static inline void blend_cover8(uint32_t *d, blend_w16 a,
+								blend_w8 s)
 {
 	/* each pixel's alpha byte into both 16-bit halves of its lane */
 	const __m256i alpha = _mm256_setr_epi8(3, -1, 3, -1, 7, -1, 7, -1, 11, -1, 11, -1, 15, -1,

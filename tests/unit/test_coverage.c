@@ -5,10 +5,13 @@
  * without a target (stencil, clip mask, mask writes, no colour): against
  * raster_fill_polygon of the path whose coverage the mask is, and pixel by
  * pixel against a rectangle c/255 px wide for random masks at every
- * alignment (zero words, full words, runs). Placed anywhere, it draws what
- * an unclipped draw draws inside clip ∩ surface and nothing else; SRC_OVER
- * stays within raster.h's 1.5/255 of the formula in double; hostile input
- * is refused before anything is written.
+ * alignment (zero words, full words, runs), and against raster.h's
+ * formulas in integers, rounded as blend.c says, for every width, stride,
+ * operator and cut by the clip (every step of the vector blits and their
+ * tails). Placed anywhere, it draws what an unclipped draw draws inside
+ * clip ∩ surface and nothing else; SRC_OVER stays within raster.h's
+ * 1.5/255 of the formula in double; hostile input is refused before
+ * anything is written.
  */
 #include <errno.h>
 #include <math.h>
