@@ -148,21 +148,19 @@ __attribute__((target("avx2"))) static inline blend_w8 blend_mul8(blend_w8 x, bl
 /*
  * blend_cover4 of eight pixels, for functions built for AVX2: the colours
  * s scaled by the coverages a (pixel i's in both 16-bit halves of lane i)
- * over the eight pixels at d, bit for bit.
+ * over the eight pixels d, bit for bit; the pixels blended.
  */
-__attribute__((target("avx2"))) static inline void blend_cover8(uint32_t *d, blend_w16 a,
-								blend_w8 s)
+__attribute__((target("avx2"))) static inline blend_w8 blend_cover8(blend_w8 d, blend_w16 a,
+								    blend_w8 s)
 {
 	/* each pixel's alpha byte into both 16-bit halves of its lane */
 	const __m256i alpha = _mm256_setr_epi8(3, -1, 3, -1, 7, -1, 7, -1, 11, -1, 11, -1, 15, -1,
 					       15, -1, 3, -1, 3, -1, 7, -1, 7, -1, 11, -1, 11, -1,
 					       15, -1, 15, -1);
-	blend_w8 c = blend_mul8(s, a), v;
+	blend_w8 c = blend_mul8(s, a);
 	blend_w16 ia = 255 - (blend_w16)_mm256_shuffle_epi8((__m256i)c, alpha);
 
-	memcpy(&v, d, sizeof(v));
-	v = c + blend_mul8(v, ia);
-	memcpy(d, &v, sizeof(v));
+	return c + blend_mul8(d, ia);
 }
 #endif
 

@@ -125,12 +125,16 @@ __attribute__((target("avx2"))) static inline void over8(uint32_t *d, const uint
 							 blend_w8 s, bool opaque)
 {
 	uint64_t w;
+	blend_w8 v;
 
 	memcpy(&w, c, sizeof(w));
-	if (w == UINT64_MAX && opaque)
+	if (w == UINT64_MAX && opaque) {
 		memcpy(d, &s, sizeof(s));
-	else if (w)
-		blend_cover8(d, lanes8(w), s);
+	} else if (w) {
+		memcpy(&v, d, sizeof(v));
+		v = blend_cover8(v, lanes8(w), s);
+		memcpy(d, &v, sizeof(v));
+	}
 }
 
 /*
@@ -175,7 +179,7 @@ __attribute__((target("avx2"))) static inline void over_fours(uint32_t *d, size_
 		memcpy(&v0, d, sizeof(v0));
 		memcpy(&v1, d + dp, sizeof(v1));
 		v = (blend_w8)_mm256_inserti128_si256(_mm256_castsi128_si256(v0), v1, 1);
-		blend_cover8((uint32_t *)&v, lanes8((uint64_t)hi << 32 | lo), s);
+		v = blend_cover8(v, lanes8((uint64_t)hi << 32 | lo), s);
 		v0 = _mm256_castsi256_si128((__m256i)v);
 		v1 = _mm256_extracti128_si256((__m256i)v, 1);
 		memcpy(d, &v0, sizeof(v0));
