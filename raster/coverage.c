@@ -3,8 +3,12 @@
  * raster_draw_coverage: a solid colour blended at the coverage an A8 mask
  * gives, the glyph blit of cached text. Each pixel is blended as the
  * polygon fill blends a pixel of that exact coverage (blend_op_pixel,
- * blend_cover4 for SRC_OVER), so the two agree bit for bit. Through a
- * target the mask is captured as any draw is (target.c).
+ * blend_cover4 for SRC_OVER), so the two agree bit for bit. SRC_OVER goes
+ * eight pixels a step in AVX2 where the CPU has it (asked once a blit),
+ * the rows' last four two rows at a time, else four a step; the other
+ * operators take runs of one coverage as spans and the rest four pixels
+ * at once (blend_any_quad). Through a target the mask is captured as any
+ * draw is (target.c).
  */
 #ifdef __SSE2__
 #include <emmintrin.h>
@@ -60,7 +64,7 @@ static inline blend_v4 lanes4(const uint8_t *c)
 
 /*
  * SRC_OVER of the last n < 8 pixels of a row: four a step, then one by
- * one (inlined into over_rows_avx2 too, so that no call leaves it).
+ * one (inlined into over_rows_avx2 too: its AVX2 code calls no SSE code).
  */
 static inline __attribute__((always_inline)) void over_tail(uint32_t *d, const uint8_t *c,
 							    int32_t n, uint32_t color)
