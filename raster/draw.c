@@ -8,11 +8,16 @@
  * reach past them (one pixel of antialiasing; a stroke's reach), within
  * clip ∩ surface; a polygon, line, stroke or image also gives the points
  * its pixels lie near, so that only each row's span of them is applied.
+ * An aliased polygon or single hairline, which sets each of its pixels
+ * once, skips the scratch: its pixels go through the target as it draws
+ * them (target_frags), unless mask_out is to be zeroed where it does not
+ * reach.
  */
 #include <errno.h>
 #include <math.h>
 
 #include "fill.h"
+#include "hairline.h"
 #include "image.h"
 #include "line.h"
 #include "mesh.h"
@@ -98,6 +103,13 @@ int raster_fill_polygon(struct raster_ctx *ctx, struct raster_surface *s,
 	struct polygon_args a = {pts, counts, ncontours};
 	struct bbox b = bbox_empty();
 	size_t total = 0;
+	struct target_frags f;
+	int err = style && style->aa == RASTER_AA_NONE && style->method != RASTER_METHOD_TESSELLATE
+			  ? target_frags_init(&f, ctx, s, style)
+			  : 1;
+
+	if (err <= 0)
+		return err ? err : polygon_fill_frags(ctx, s, pts, counts, ncontours, style, &f);
 
 	for (uint32_t i = 0; i < ncontours && counts; i++)
 		total += counts[i];
@@ -161,6 +173,19 @@ int raster_draw_line(struct raster_ctx *ctx, struct raster_surface *s, struct ra
 
 	struct raster_point ab[2] = {a, b};
 	struct bbox bb = bbox_empty();
+	struct target_frags f;
+	int err = style && style->aa == RASTER_AA_NONE && style->line_width <= 1
+			  ? target_frags_init(&f, ctx, s, style)
+			  : 1;
+
+	if (err < 0)
+		return err;
+	if (!err && !(isfinite(a.x) && isfinite(a.y) && isfinite(b.x) && isfinite(b.y)))
+		return -EINVAL;
+	if (!err) {
+		hairline_draw_frags(s, a, b, &f);
+		return 0;
+	}
 
 	bbox_points(&bb, ab, 2);
 

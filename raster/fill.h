@@ -50,8 +50,12 @@ struct rings {
  * buffer holding only some rows (the mesh's coverage mask). a8 set (the
  * exact fill only): each pixel's coverage is stored there, byte x of row
  * y at a8 + y * a8_stride + x, in place of blending onto s (whose pixels
- * are not used, its width and height still bound the rows).
+ * are not used, its width and height still bound the rows). frags set
+ * (the aliased fills only): each run of pixels goes to target_frags_run
+ * (target.h) in place of the blend, row0 0.
  */
+struct target_frags;
+
 struct paint {
 	struct raster_surface *s;
 	uint32_t color;
@@ -60,6 +64,7 @@ struct paint {
 	int32_t row0;
 	uint8_t *a8;
 	int32_t a8_stride;
+	const struct target_frags *frags;
 };
 
 static inline uint32_t *paint_row(const struct paint *p, int32_t y)
@@ -85,6 +90,16 @@ static inline bool paint_inside(const struct paint *p, int32_t w)
  */
 int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s, const struct raster_point *pts,
 		 const uint32_t *counts, uint32_t ncontours, const struct raster_style *style);
+
+/*
+ * polygon_fill aliased (style->aa RASTER_AA_NONE, not tessellated) of s's
+ * pixels through s->target by f's fragments (target_frags_init), drawn
+ * whatever the colour: its stencil and masks are written even where it
+ * blends nothing. f NULL: polygon_fill.
+ */
+int polygon_fill_frags(struct raster_ctx *ctx, struct raster_surface *s,
+		       const struct raster_point *pts, const uint32_t *counts, uint32_t ncontours,
+		       const struct raster_style *style, const struct target_frags *f);
 int polygon_fill_rect(struct raster_ctx *ctx, struct raster_surface *s, double x, double y,
 		      double w, double h, const struct raster_style *style);
 

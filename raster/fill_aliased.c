@@ -16,6 +16,7 @@
 
 #include "blend.h"
 #include "fill.h"
+#include "target.h"
 
 /* An edge starting on the current row: its crossing beside its index, for a compact sort. */
 struct slot {
@@ -103,7 +104,9 @@ sweep_row(const struct paint *p, struct scan_edge *act, uint32_t n, int32_t y, b
 
 		w = evenodd ? w ^ 1 : w + a->dir;
 		if (was != (bool)(w & rule)) {
-			if (was && a->x > x)
+			if (was && a->x > x && p->frags)
+				target_frags_run(p->frags, y, x, a->x);
+			else if (was && a->x > x)
 				blend_op_span(row + x, a->x - x, p->color, 255, p->op);
 			x = a->x;
 		}

@@ -10,6 +10,7 @@
  */
 #include "blend.h"
 #include "fill.h"
+#include "target.h"
 
 /* One chain: from the top vertex, walking the ring forwards or backwards. */
 struct chain {
@@ -81,7 +82,10 @@ bool fill_convex(const struct rings *r, const struct paint *p)
 		int32_t x0 = a.e.x < b.e.x ? a.e.x : b.e.x;
 		int32_t x1 = a.e.x < b.e.x ? b.e.x : a.e.x;
 
-		blend_op_span(paint_row(p, y) + x0, x1 - x0, p->color, 255, p->op);
+		if (p->frags)
+			target_frags_run(p->frags, y, x0, x1);
+		else
+			blend_op_span(paint_row(p, y) + x0, x1 - x0, p->color, 255, p->op);
 		scan_edge_step(&a.e);
 		scan_edge_step(&b.e);
 	}

@@ -30,6 +30,10 @@
  * all visible and its entry takes no division (draw_inside64); nor does one
  * wholly beyond one side of the clip (outside64), as when a long request is
  * drawn in bands of rows.
+ *
+ * Through a target (hairline_draw_frags) the walk writes no pixel: it
+ * hands its pixels' places, a few dozen at a time, to target_frags_pixels,
+ * which tests and blends each as the target says.
  */
 #include <math.h>
 #include <stddef.h>
@@ -38,14 +42,21 @@
 #include "blend.h"
 #include "fill.h"
 #include "hairline.h"
+#include "target.h"
 
-/* Where the walk writes: u and v are the line's major and minor axes. */
+/*
+ * Where the walk writes: u and v are the line's major and minor axes.
+ * frags set: no pixel is written, the index counts 1 a column and 2^32 a
+ * row from the clip's corner x0, y0 and goes to frags.
+ */
 struct frame {
 	uint32_t *pix;		  /* the clip's top-left pixel */
 	ptrdiff_t step_u, step_v; /* index steps along u and v */
 	int64_t w, h;		  /* clip extent along u and v */
 	uint32_t color;		  /* premultiplied */
 	enum raster_blend op;
+	const struct target_frags *frags;
+	int32_t x0, y0;
 };
 
 /* Visible columns first .. last; row of the first one. */
@@ -89,8 +100,14 @@ static int64_t floor256(int64_t a)
 	return a >> 8;
 }
 
-/* How the walk writes a pixel: the colour stored, blended over, or by the operator. */
-enum put { PUT_STORE, PUT_OVER, PUT_OP };
+/*
+ * How the walk writes a pixel: the colour stored, blended over, by the
+ * operator, or its index handed to the target's fragments.
+ */
+enum put { PUT_STORE, PUT_OVER, PUT_OP, PUT_FRAG };
+
+/* Pixels handed to target_frags_pixels at a time. */
+#define FRAG_BATCH 64
 
 /*
  * The walk over the run, with r the entry remainder in [0, du), writing
@@ -109,6 +126,8 @@ walk64_put(const struct frame *f, const struct run *run, int64_t r, int64_t du, 
 	ptrdiff_t at = run->first * f->step_u + run->row * f->step_v, step_u = f->step_u;
 	uint32_t *pix = f->pix, color = f->color; /* locals: the stores cannot change them */
 	uint32_t ia = 255 - (color >> 24);
+	uint64_t batch[FRAG_BATCH];
+	size_t k = 0;
 
 	if (dv < 0)
 		r = du - 1 - r;
@@ -124,8 +143,14 @@ walk64_put(const struct frame *f, const struct run *run, int64_t r, int64_t du, 
 			pix[at] = color;
 		else if (put == PUT_OVER)
 			pix[at] = color + blend_mul(pix[at], ia);
-		else
+		else if (put == PUT_OP)
 			blend_op_pixel(&pix[at], color, 255, f->op);
+		else
+			batch[k++] = (uint64_t)at;
+		if (put == PUT_FRAG && k == FRAG_BATCH) {
+			target_frags_pixels(f->frags, f->x0, f->y0, batch, k);
+			k = 0;
+		}
 		at += step_u;
 		if (put == PUT_STORE) {
 			bool up = r >= e;
@@ -139,6 +164,8 @@ walk64_put(const struct frame *f, const struct run *run, int64_t r, int64_t du, 
 			r += a;
 		}
 	}
+	if (put == PUT_FRAG && k)
+		target_frags_pixels(f->frags, f->x0, f->y0, batch, k);
 }
 
 /*
@@ -165,10 +192,18 @@ walk64_op(const struct frame *f, const struct run *run, int64_t r, int64_t du, i
 	walk64_put(f, run, r, du, dv, PUT_OP);
 }
 
+static __attribute__((aligned(64), noinline)) void
+walk64_frag(const struct frame *f, const struct run *run, int64_t r, int64_t du, int64_t dv)
+{
+	walk64_put(f, run, r, du, dv, PUT_FRAG);
+}
+
 static void walk64(const struct frame *f, const struct run *run, int64_t r, int64_t du,
 		   int64_t dv)
 {
-	if (f->op != RASTER_BLEND_SRC_OVER)
+	if (f->frags)
+		walk64_frag(f, run, r, du, dv);
+	else if (f->op != RASTER_BLEND_SRC_OVER)
 		walk64_op(f, run, r, du, dv);
 	else if (f->color >> 24 == 255)
 		walk64_store(f, run, r, du, dv);
@@ -193,7 +228,12 @@ static void walk_wide(const struct frame *f, const struct run *run, struct bigin
 		r = bigint_sub(&r, &one);
 	}
 	for (int64_t i = run->first; i <= run->last; i++) {
-		blend_op_pixel(&f->pix[at], f->color, 255, f->op);
+		uint64_t one = (uint64_t)at;
+
+		if (f->frags)
+			target_frags_pixels(f->frags, f->x0, f->y0, &one, 1);
+		else
+			blend_op_pixel(&f->pix[at], f->color, 255, f->op);
 		at += f->step_u;
 		if (bigint_cmp(&r, &e) >= 0) {
 			bigint_sub_in(&r, &e);
@@ -389,9 +429,24 @@ static bool target_make(struct raster_surface *s, uint32_t argb, enum raster_ble
 		return false;
 	t->s = s;
 	t->c = c;
-	t->frame[0] = (struct frame){pix, s->stride, 1, c.y1 - c.y0, c.x1 - c.x0, color, op};
-	t->frame[1] = (struct frame){pix, 1, s->stride, c.x1 - c.x0, c.y1 - c.y0, color, op};
+	t->frame[0] =
+		(struct frame){pix, s->stride, 1, c.y1 - c.y0, c.x1 - c.x0, color, op, NULL, 0, 0};
+	t->frame[1] =
+		(struct frame){pix, 1, s->stride, c.x1 - c.x0, c.y1 - c.y0, color, op, NULL, 0, 0};
 	return true;
+}
+
+/* The frames of target_make handing their pixels to f: a column 1, a row 2^32. */
+static void target_frags(struct target *t, const struct target_frags *f)
+{
+	for (int i = 0; i < 2; i++) {
+		t->frame[i].pix = NULL;
+		t->frame[i].frags = f;
+		t->frame[i].x0 = t->c.x0;
+		t->frame[i].y0 = t->c.y0;
+	}
+	t->frame[0].step_u = t->frame[1].step_v = (ptrdiff_t)1 << 32;
+	t->frame[0].step_v = t->frame[1].step_u = 1;
 }
 
 /*
@@ -495,6 +550,17 @@ void hairline_draw(struct raster_surface *s, struct raster_point a, struct raste
 		aliased(&t, a, b);
 }
 
+void hairline_draw_frags(struct raster_surface *s, struct raster_point a, struct raster_point b,
+			 const struct target_frags *f)
+{
+	struct target t;
+
+	if (!target_make(s, f->ops.color, f->ops.op, &t))
+		return;
+	target_frags(&t, f);
+	aliased(&t, a, b);
+}
+
 void hairline_draw_lines(struct raster_surface *s, const struct raster_point *ends, size_t count,
 			 uint32_t argb, enum raster_blend op)
 {
@@ -513,8 +579,8 @@ void hairline_draw_lines(struct raster_surface *s, const struct raster_point *en
  * U0, its last U1 - 1, its row V0, and M = 128 DV in 256ths: q is V0, or
  * V0 - 1 with M + 256 DU when DV < 0.
  */
-static inline __attribute__((always_inline)) void
-aliased_whole(const struct target *t, int64_t x0, int64_t y0, int64_t x1, int64_t y1)
+static inline __attribute__((always_inline)) void aliased_whole(const struct target *t, int64_t x0,
+								int64_t y0, int64_t x1, int64_t y1)
 {
 	int64_t dx = x1 - x0, dy = y1 - y0;
 	bool xmajor = abs64(dx) >= abs64(dy);

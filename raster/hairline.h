@@ -16,6 +16,15 @@
 void hairline_draw(struct raster_surface *s, struct raster_point a, struct raster_point b,
 		   uint32_t argb, enum raster_blend op);
 
+struct target_frags;
+
+/*
+ * The line a -> b inside the clip, its pixels handed to f (target.h) in
+ * place of the blend: s is f's surface.
+ */
+void hairline_draw_frags(struct raster_surface *s, struct raster_point a, struct raster_point b,
+			 const struct target_frags *f);
+
 /* count lines ends[2i] -> ends[2i + 1], in order; cheaper per line than one call each. */
 void hairline_draw_lines(struct raster_surface *s, const struct raster_point *ends, size_t count,
 			 uint32_t argb, enum raster_blend op);

@@ -62,8 +62,10 @@ static int fill_rings(struct raster_ctx *ctx, const struct rings *r, const struc
 	}
 }
 
-int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s, const struct raster_point *pts,
-		 const uint32_t *counts, uint32_t ncontours, const struct raster_style *style)
+/* f NULL: polygon_fill. */
+int polygon_fill_frags(struct raster_ctx *ctx, struct raster_surface *s,
+		       const struct raster_point *pts, const uint32_t *counts, uint32_t ncontours,
+		       const struct raster_style *style, const struct target_frags *f)
 {
 	int err = check_call(ctx, s, style);
 	size_t total = 0;
@@ -82,7 +84,7 @@ int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s, const struct 
 
 	err = check_points(pts, total, box, &inside, &beyond);
 	if (err || beyond || box.x0 >= box.x1 || box.y0 >= box.y1 ||
-	    !blend_visible(style->color, style->blend))
+	    (!f && !blend_visible(style->color, style->blend)))
 		return err;
 
 	struct rings r;
@@ -91,6 +93,7 @@ int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s, const struct 
 		.color = blend_premultiply(style->color),
 		.op = style->blend,
 		.evenodd = style->rule == RASTER_FILL_EVEN_ODD,
+		.frags = f,
 	};
 
 	/* the exact fill's cells are finer than 24.8: its vertices are snapped to them */
@@ -101,6 +104,12 @@ int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s, const struct 
 	if (style->method == RASTER_METHOD_TESSELLATE)
 		return fill_tessellated(ctx, &r, &p, style->aa, style->seed);
 	return fill_rings(ctx, &r, &p, style);
+}
+
+int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s, const struct raster_point *pts,
+		 const uint32_t *counts, uint32_t ncontours, const struct raster_style *style)
+{
+	return polygon_fill_frags(ctx, s, pts, counts, ncontours, style, NULL);
 }
 
 /* Pixels whose centre is at or right of the 24.8 edge x: the top-left rule. */

@@ -21,6 +21,13 @@
  * segments its pixels lie near (target_spans.c), each row is searched over
  * its span alone, and a short span pixel by pixel: a line's row is a few
  * pixels of a box that may be a hundred wide.
+ *
+ * An aliased draw that sets each pixel once (a polygon, one hairline)
+ * needs no scratch at all: target_frags applies the runs and pixels it
+ * would set as it makes them, each a fragment of coverage 255, with the
+ * same run and apply steps. Only where mask_out is zeroed beyond the
+ * fragments (REPLACE, INTERSECT) does such a draw still take the scratch,
+ * whose apply step visits the rest of the box.
  */
 #include <errno.h>
 #include <string.h>
@@ -176,21 +183,7 @@ static void op_table(uint8_t *out, enum raster_stencil_op op, const struct raste
 		out[v] = (uint8_t)((v & ~(uint32_t)st->write_mask) | (r[v] & st->write_mask));
 }
 
-/*
- * What a draw applies: the target, its stencil tables, the colour, and
- * whether cov is zeroed as it is read.
- */
-struct apply {
-	const struct raster_target *t;
-	uint32_t color;
-	enum raster_blend op;
-	bool blend, zero;
-	bool keep; /* both ops leave every value as it is: no stencil writes */
-	bool pass[256];
-	uint8_t on_pass[256], on_fail[256];
-};
-
-static void apply_init(struct apply *a, const struct raster_target *t, uint32_t color,
+static void apply_init(struct target_ops *a, const struct raster_target *t, uint32_t color,
 		       enum raster_blend op, bool zero)
 {
 	a->t = t;
@@ -243,17 +236,17 @@ struct row {
 	const uint8_t *clip_mask;
 };
 
-/* The rows of pixel row y. */
-static struct row row_at(const struct apply *a, const struct raster_surface *s, int32_t y,
+/* The rows of pixel row y (cov NULL: a draw's fragments, made without scratch). */
+static struct row row_at(const struct target_ops *a, const struct raster_surface *s, int32_t y,
 			 const struct raster_surface *cov, const struct raster_surface *colors)
 {
 	const struct raster_target *t = a->t;
-	struct row r = {
-		.len = cov->stride,
-		.d = s->pixels + (size_t)y * (size_t)s->stride,
-		.cov = cov->pixels + (size_t)y * (size_t)cov->stride,
-	};
+	struct row r = {.d = s->pixels + (size_t)y * (size_t)s->stride};
 
+	if (cov) {
+		r.len = cov->stride;
+		r.cov = cov->pixels + (size_t)y * (size_t)cov->stride;
+	}
 	if (colors)
 		r.colors = colors->pixels + (size_t)y * (size_t)colors->stride;
 	if (t && t->stencil)
@@ -381,14 +374,17 @@ static int32_t skip_zeros(const uint32_t *cov, int32_t x, int32_t x1, int32_t li
 
 /*
  * The helpers below take only = stencil_only(r) as a constant where they
- * are inlined, so that the usual draw's loops carry no test of the masks.
+ * are inlined, so that the usual draw's loops carry no test of the masks,
+ * and so is cov: whether the row has coverage (not the fragments of
+ * target_frags, all of coverage 255).
  */
 #define INLINE static inline __attribute__((always_inline))
 
 /* Whether pixel x of r has the coverage, stencil and clip mask values of pixel x0. */
-INLINE bool same_as(const struct row *r, int32_t x, int32_t x0, bool only)
+INLINE bool same_as(const struct row *r, int32_t x, int32_t x0, bool only, bool cov)
 {
-	return r->cov[x] == r->cov[x0] && (!r->stencil || r->stencil[x] == r->stencil[x0]) &&
+	return (!cov || r->cov[x] == r->cov[x0]) &&
+	       (!r->stencil || r->stencil[x] == r->stencil[x0]) &&
 	       (only || !r->clip_mask || r->clip_mask[x] == r->clip_mask[x0]);
 }
 
@@ -397,18 +393,18 @@ INLINE bool same_as(const struct row *r, int32_t x, int32_t x0, bool only)
  * stencil and clip mask values: one fragment, as far as the stencil and
  * the blend of a single colour can tell.
  */
-INLINE int32_t uniform_run(const struct row *r, int32_t x, int32_t x1, bool only)
+INLINE int32_t uniform_run(const struct row *r, int32_t x, int32_t x1, bool only, bool cov)
 {
 	int32_t e = x + 1;
 
 	/* most runs of a thin or antialiased edge are short: a few pixels before any block */
-	while (e < x1 && e - x < 4 && same_as(r, e, x, only))
+	while (e < x1 && e - x < 4 && same_as(r, e, x, only, cov))
 		e++;
 	if (e - x < 4)
 		return e - x;
 	/* a block at a time, the run's end found in its block by the bits that differ */
 	for (; e + BLOCK <= x1; e += BLOCK) {
-		uint32_t bits = pixels_differ(r->cov + e, r->cov[x]);
+		uint32_t bits = cov ? pixels_differ(r->cov + e, r->cov[x]) : 0;
 
 		if (r->stencil)
 			bits |= bytes_differ(r->stencil + e, r->stencil[x]);
@@ -417,19 +413,20 @@ INLINE int32_t uniform_run(const struct row *r, int32_t x, int32_t x1, bool only
 		if (bits)
 			return e + __builtin_ctz(bits) - x;
 	}
-	while (e < x1 && same_as(r, e, x, only))
+	while (e < x1 && same_as(r, e, x, only, cov))
 		e++;
 	return e - x;
 }
 
 /*
- * A run x .. x + n of pixels with one coverage (not 0), stencil value and
- * clip mask value: the clip mask and the stencil test made once, the
+ * A run x .. x + n of pixels with one coverage c (not 0), stencil value
+ * and clip mask value: the clip mask and the stencil test made once, the
  * stencil and mask_out written, and the blend.
  */
-INLINE void apply_run(const struct apply *a, const struct row *r, int32_t x, int32_t n, bool only)
+INLINE void apply_run(const struct target_ops *a, const struct row *r, int32_t x, int32_t n,
+		      uint32_t c, bool only)
 {
-	uint32_t c = r->cov[x] >> 24, m = 255;
+	uint32_t m = 255;
 
 	if (!only && r->clip_mask) {
 		m = r->clip_mask[x];
@@ -472,8 +469,8 @@ INLINE void apply_run(const struct apply *a, const struct row *r, int32_t x, int
  * One row's fragments in [x0, x1), their coverage zeroed after if a->zero;
  * thin: the span of a line's row, a few pixels of which it sets one or two.
  */
-INLINE void apply_row(const struct apply *a, const struct row *r, int32_t x0, int32_t x1, bool thin,
-		      bool only)
+INLINE void apply_row(const struct target_ops *a, const struct row *r, int32_t x0, int32_t x1,
+		      bool thin, bool only)
 {
 	bool clears = !only && mask_clears(a->t);
 
@@ -485,7 +482,7 @@ INLINE void apply_row(const struct apply *a, const struct row *r, int32_t x0, in
 					r->mask_out[x] = 0;
 				continue;
 			}
-			apply_run(a, r, x, 1, only);
+			apply_run(a, r, x, 1, r->cov[x] >> 24, only);
 			if (a->zero)
 				r->cov[x] = 0;
 		}
@@ -497,9 +494,9 @@ INLINE void apply_row(const struct apply *a, const struct row *r, int32_t x0, in
 		if (clears && e > x)
 			memset(r->mask_out + x, 0, (size_t)(e - x));
 		for (x = e; x < x1 && r->cov[x];) {
-			int32_t n = uniform_run(r, x, x1, only);
+			int32_t n = uniform_run(r, x, x1, only, true);
 
-			apply_run(a, r, x, n, only);
+			apply_run(a, r, x, n, r->cov[x] >> 24, only);
 			if (a->zero)
 				blend_fill(r->cov + x, (size_t)n, 0);
 			x += n;
@@ -522,7 +519,7 @@ static void clear_beside(uint8_t *row, int32_t x0, int32_t x1, struct target_spa
  * The rows of box from r (its first row's) on, a surface stride apart;
  * of each only its span when spans is not NULL (spans[0] box's first row).
  */
-INLINE void apply_rows(const struct apply *a, struct row r, struct raster_rect box,
+INLINE void apply_rows(const struct target_ops *a, struct row r, struct raster_rect box,
 		       const struct raster_surface *s, const struct raster_surface *colors,
 		       const struct target_span *spans, bool only)
 {
@@ -569,7 +566,7 @@ static void clear_outside(struct raster_mask *mo, struct raster_rect all, struct
 }
 
 /* spans: of box's rows, box within clip ∩ surface; NULL: every pixel of box. */
-static void apply(const struct apply *a, struct raster_surface *s, struct raster_rect box,
+static void apply(const struct target_ops *a, struct raster_surface *s, struct raster_rect box,
 		  const struct raster_surface *cov, const struct raster_surface *colors,
 		  const struct target_span *spans)
 {
@@ -593,7 +590,7 @@ void target_apply(struct raster_surface *s, struct raster_rect box,
 		  const struct raster_surface *cov, const struct raster_surface *colors,
 		  uint32_t color, enum raster_blend op)
 {
-	struct apply a;
+	struct target_ops a;
 
 	apply_init(&a, s->target, color, op, false);
 	apply(&a, s, box, cov, colors, NULL);
@@ -629,17 +626,16 @@ static int color_pass(struct raster_ctx *ctx, const struct target_draw *d,
 }
 
 static int check(const struct raster_ctx *ctx, const struct raster_surface *s,
-		 const struct target_draw *d)
+		 const struct raster_style *style, const struct raster_depth *z)
 {
 	int err = raster_surface_check(s);
 
 	if (!err)
 		err = raster_target_check(s->target, s->width, s->height);
 	if (!err)
-		err = raster_style_check(d->style);
-	if (!err &&
-	    (!ctx || (d->depth && (d->depth->width != s->width || d->depth->height != s->height ||
-				   !d->depth->z || d->depth->stride < d->depth->width))))
+		err = raster_style_check(style);
+	if (!err && (!ctx || (z && (z->width != s->width || z->height != s->height || !z->z ||
+				    z->stride < z->width))))
 		err = -EINVAL;
 	return err;
 }
@@ -652,7 +648,7 @@ int target_draw(struct raster_ctx *ctx, struct raster_surface *s, const struct t
 int target_draw_near(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d,
 		     const struct target_outline *o)
 {
-	int err = check(ctx, s, d);
+	int err = check(ctx, s, d->style, d->depth);
 
 	if (err)
 		return err;
@@ -686,7 +682,7 @@ int target_draw_near(struct raster_ctx *ctx, struct raster_surface *s, const str
 	err = d->draw(ctx, &cov, &st, d->arg, true);
 	if (err)
 		return err;
-	struct apply a;
+	struct target_ops a;
 
 	struct target_span *spans = ctx->target_rows.data;
 
@@ -699,4 +695,70 @@ int target_draw_near(struct raster_ctx *ctx, struct raster_surface *s, const str
 	apply(&a, s, box, &cov, colors ? &col : NULL, spans);
 	ctx->target_dirty[0][0] = ctx->target_dirty[0][1] = 0;
 	return 0;
+}
+
+int target_frags_init(struct target_frags *f, const struct raster_ctx *ctx,
+		      struct raster_surface *s, const struct raster_style *st)
+{
+	int err = check(ctx, s, st, NULL);
+
+	if (err)
+		return err;
+	if (mask_clears(s->target))
+		return 1;
+	f->s = s;
+	f->only = !s->target->clip_mask && !s->target->mask_out;
+	apply_init(&f->ops, s->target, blend_premultiply(st->color), st->blend, false);
+	return 0;
+}
+
+/*
+ * The fragments [x0, x1) of r's row, as runs of one stencil and clip mask
+ * value (the whole span one run when neither is read).
+ */
+INLINE void frags_row(const struct target_ops *a, const struct row *r, int32_t x0, int32_t x1,
+		      bool only)
+{
+	if (!r->stencil && (only || !r->clip_mask)) {
+		if (x0 < x1)
+			apply_run(a, r, x0, x1 - x0, 255, only);
+		return;
+	}
+	for (int32_t x = x0; x < x1;) {
+		int32_t n = uniform_run(r, x, x1, only, false);
+
+		apply_run(a, r, x, n, 255, only);
+		x += n;
+	}
+}
+
+void target_frags_run(const struct target_frags *f, int32_t y, int32_t x0, int32_t x1)
+{
+	struct row r = row_at(&f->ops, f->s, y, NULL, NULL);
+
+	if (f->only)
+		frags_row(&f->ops, &r, x0, x1, true);
+	else
+		frags_row(&f->ops, &r, x0, x1, false);
+}
+
+/* target_frags_pixels with only = f->only as a constant. */
+INLINE void frags_pixels(const struct target_frags *f, int32_t x0, int32_t y0, const uint64_t *at,
+			 size_t n, bool only)
+{
+	for (size_t i = 0; i < n; i++) {
+		int32_t x = x0 + (int32_t)(at[i] & 0xffffffffu), y = y0 + (int32_t)(at[i] >> 32);
+		struct row r = row_at(&f->ops, f->s, y, NULL, NULL);
+
+		apply_run(&f->ops, &r, x, 1, 255, only);
+	}
+}
+
+void target_frags_pixels(const struct target_frags *f, int32_t x0, int32_t y0, const uint64_t *at,
+			 size_t n)
+{
+	if (f->only)
+		frags_pixels(f, x0, y0, at, n, true);
+	else
+		frags_pixels(f, x0, y0, at, n, false);
 }

@@ -8,7 +8,8 @@
  * writes the stencil and the masks and blends the pixels over the draw's
  * box. draw.c makes the public draws this way; any other draw that can
  * capture its coverage (motion blur, flood fill) can use the same two
- * calls, with or without a target.
+ * calls, with or without a target. An aliased polygon or hairline hands
+ * its pixels to target_frags as it makes them, in one step.
  */
 #ifndef RASTER_TARGET_H
 #define RASTER_TARGET_H
@@ -122,5 +123,54 @@ bool target_spans(struct target_span *spans, struct raster_rect box,
  */
 int target_draw_near(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d,
 		     const struct target_outline *o);
+
+/*
+ * What a draw applies (target.c): the target, its stencil test and ops as
+ * tables of the 256 stencil values (keep: both ops leave every value as it
+ * is, no stencil writes), the colour, and whether the coverage is zeroed
+ * as it is read.
+ */
+struct target_ops {
+	const struct raster_target *t;
+	uint32_t color;
+	enum raster_blend op;
+	bool blend, zero, keep;
+	bool pass[256];
+	uint8_t on_pass[256], on_fail[256];
+};
+
+/*
+ * An aliased draw that sets each pixel it draws once, through s->target
+ * without scratch: each pixel it would set is a fragment of coverage 255,
+ * applied as the draw makes it, which is what target_draw gives for the
+ * same draw (its coverage pass and apply step made at once). only: no clip
+ * mask and no mask_out, so that the apply reads and writes nothing but
+ * the stencil and the pixels.
+ */
+struct target_frags {
+	struct raster_surface *s;
+	struct target_ops ops;
+	bool only;
+};
+
+/*
+ * f set for a draw in style st on s through s->target: 0; 1 when the
+ * draw must go through target_draw instead (mask_op sets mask_out where
+ * the draw does not reach); else target_draw's checks' -EINVAL, and f
+ * not set. Nothing is written.
+ */
+int target_frags_init(struct target_frags *f, const struct raster_ctx *ctx,
+		      struct raster_surface *s, const struct raster_style *st);
+
+/* The fragments [x0, x1) of row y, within s's clip ∩ surface (none when x0 >= x1). */
+void target_frags_run(const struct target_frags *f, int32_t y, int32_t x0, int32_t x1);
+
+/*
+ * n fragments, the i-th at x0 + (at[i] mod 2^32), y0 + (at[i] >> 32),
+ * within s's clip ∩ surface: a hairline's pixels, its walk's offsets
+ * counting 1 a column and 2^32 a row.
+ */
+void target_frags_pixels(const struct target_frags *f, int32_t x0, int32_t y0, const uint64_t *at,
+			 size_t n);
 
 #endif

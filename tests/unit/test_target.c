@@ -804,6 +804,156 @@ static void spans_hold_every_pixel_drawn(void)
 	img_free(&plain), img_free(&through), img_free(&cov);
 }
 
+/* The stride of the stencil and the masks of frags_are_the_scratch_draw: not the image's. */
+#define FS (W + 5)
+
+/*
+ * A random aliased draw of those an aliased target draw takes without
+ * scratch (a polygon, one hairline) and a batch of hairlines, which takes
+ * the scratch: lines of every slope (level, upright, 1:1, steep, shallow)
+ * and far ends (past 2^20, where the walk enters by bigints), polygons
+ * within one pixel, far beyond the surface on all sides, triangles (the
+ * convex fill), stars and random rings, even-odd and nonzero.
+ */
+static struct draw frag_draw(int i)
+{
+	struct draw d =
+		make_draw(i % 3 == 0   ? LINE
+			  : i % 3 == 1 ? POLYGON
+				       : LINES,
+			  RASTER_AA_NONE, (enum raster_blend)rnd_int(0, RASTER_BLEND_COUNT - 1));
+	struct raster_point c = rnd_point(4), *p = d.pts;
+	double far = rnd() < 0.2 ? 1e9 : 1e5;
+	int sub = i / 3 % 5;
+
+	d.style.line_width = rnd() < 0.7 ? 0 : rnd_in(0, 1);
+	d.style.color = rnd() < 0.1 ? 0 : rnd_color();
+	if (d.kind == LINE && sub < 3) {
+		static const double dir[][2] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}, {1, 7}, {7, -1}};
+		int k = rnd_int(0, 5);
+		double r = sub == 0 ? rnd_in(0, 3) : sub == 1 ? rnd_in(5, 80) : far;
+
+		p[0] = (struct raster_point){c.x - r * dir[k][0], c.y - r * dir[k][1]};
+		p[1] = (struct raster_point){c.x + r * dir[k][0], c.y + r * dir[k][1]};
+	}
+	if (d.kind == POLYGON && sub == 0) { /* within a pixel */
+		for (uint32_t k = 0; k < d.npts; k++)
+			p[k] = (struct raster_point){c.x + rnd_in(0, 1), c.y + rnd_in(0, 1)};
+	} else if (d.kind == POLYGON && sub == 1) { /* far beyond the surface */
+		for (uint32_t k = 0; k < d.npts; k++)
+			p[k] = (struct raster_point){rnd_in(-far, far), rnd_in(-far, far)};
+	} else if (d.kind == POLYGON && sub == 2) { /* a star, its points past the edges */
+		d.npts = 10;
+		for (uint32_t k = 0; k < d.npts; k++) {
+			double r = k % 2 ? rnd_in(3, 20) : rnd_in(20, 60), a = k * 0.6283185307;
+
+			p[k] = (struct raster_point){c.x + r * cos(a), c.y + r * sin(a)};
+		}
+	} else if (d.kind == POLYGON && sub == 3) { /* a triangle */
+		d.npts = 3;
+		for (uint32_t k = 0; k < d.npts; k++)
+			p[k] = (struct raster_point){c.x + rnd_in(-25, 25), c.y + rnd_in(-25, 25)};
+	}
+	return d;
+}
+
+/* The draw of arg on a scratch surface, as target_draw makes it: the plain draw in st. */
+static int plain_pass(struct raster_ctx *c, struct raster_surface *s, const struct raster_style *st,
+		      const void *arg, bool coverage)
+{
+	struct draw d = *(const struct draw *)arg;
+
+	(void)c, (void)coverage;
+	d.style = *st;
+	return draw_on(s, &d, NULL);
+}
+
+/* The stencil or a mask: runs of one value, or values at random, or all one. */
+static void frag_bytes(uint8_t *v, bool zeros)
+{
+	int how = rnd_int(0, 2);
+	uint8_t run = 0;
+
+	for (int i = 0; i < FS * H; i++) {
+		if (how == 0 || rnd() < 0.1)
+			run = (uint8_t)(zeros && rnd() < 0.3 ? 0 : rnd_int(0, 255));
+		v[i] = how == 2 ? 255 : run;
+	}
+}
+
+/*
+ * An aliased polygon or hairline through a target is, bit for bit, the
+ * same draw made by target_draw through the scratch (the plain draw's
+ * coverage, then every pixel of the surface applied): the pixels, the
+ * stencil and mask_out, under random stencil tests and ops (INCR_WRAP on
+ * pass and INVERT on fail every other round, so that a pixel visited
+ * twice or not at all shows), clip masks, mask ops and clips; mask_out's
+ * REPLACE and INTERSECT go through the scratch, the others not.
+ */
+static void frags_are_the_scratch_draw(void)
+{
+	static uint8_t sv[2][FS * H], mv[2][FS * H], cm[FS * H];
+	struct img a = img_new(W, H, 0), b = img_new(W, H, 0);
+	int bad = 0;
+
+	for (int round = 0; round < 3000 && bad < 5; round++) {
+		struct draw d = frag_draw(round);
+		struct raster_stencil_test test = {
+			(enum raster_stencil_func)rnd_int(0, RASTER_STENCIL_FUNC_COUNT - 1),
+			(uint8_t)rnd_int(0, 255),
+			rnd() < 0.5 ? 255 : (uint8_t)rnd_int(0, 255),
+			(enum raster_stencil_op)rnd_int(0, RASTER_STENCIL_OP_COUNT - 1),
+			(enum raster_stencil_op)rnd_int(0, RASTER_STENCIL_OP_COUNT - 1),
+			rnd() < 0.5 ? 255 : (uint8_t)rnd_int(0, 255)};
+		struct raster_stencil st[2] = {{sv[0], W, H, FS}, {sv[1], W, H, FS}};
+		struct raster_mask mo[2] = {{mv[0], W, H, FS}, {mv[1], W, H, FS}};
+		struct raster_mask clip = {cm, W, H, FS};
+		bool stencil = rnd() < 0.8, masked = rnd() < 0.4, out = rnd() < 0.4;
+		enum raster_mask_op mop = (enum raster_mask_op)rnd_int(0, RASTER_MASK_OP_COUNT - 1);
+		struct raster_target t[2];
+
+		if (round % 2)
+			test.op_fail = RASTER_STENCIL_INVERT,
+			test.op_pass = RASTER_STENCIL_INCR_WRAP;
+		for (int k = 0; k < 2; k++)
+			t[k] = (struct raster_target){
+				stencil ? &st[k] : NULL, &test, masked ? &clip : NULL,
+				out ? &mo[k] : NULL,	 mop,	rnd() < 0.1};
+		t[1].no_color = t[0].no_color;
+		frag_bytes(sv[0], false);
+		frag_bytes(mv[0], false);
+		frag_bytes(cm, true);
+		memcpy(sv[1], sv[0], sizeof(sv[0]));
+		memcpy(mv[1], mv[0], sizeof(mv[0]));
+		fill_random(&a);
+		memcpy(b.px, a.px, sizeof(uint32_t) * (size_t)a.s.stride * H);
+		a.s.clip = b.s.clip = rnd_clip();
+		a.s.target = &t[0];
+		b.s.target = &t[1];
+
+		struct target_draw td = {plain_pass, &d,  &d.style, raster_surface_box(&b.s),
+					 false,	     NULL};
+		int e0 = draw_on(&a.s, &d, NULL), e1 = target_draw(ctx, &b.s, &td);
+		bool ok = e0 == 0 && e1 == 0 && img_same(&a, &b) &&
+			  !memcmp(sv[0], sv[1], sizeof(sv[0])) &&
+			  !memcmp(mv[0], mv[1], sizeof(mv[0]));
+
+		if (!ok && bad++ < 5)
+			CHECK(false,
+			      "round %d: %s (%g,%g)-(%g,%g) rule %d op %d, func %d ops %d %d, "
+			      "stencil %d clip mask %d mask_out %d op %d: %d %d, pixels %s, "
+			      "stencil %s, "
+			      "mask %s",
+			      round, kind_name[d.kind], d.pts[0].x, d.pts[0].y, d.pts[1].x,
+			      d.pts[1].y, d.style.rule, d.style.blend, test.func, test.op_pass,
+			      test.op_fail, stencil, masked, out, mop, e0, e1,
+			      img_same(&a, &b) ? "same" : "differ",
+			      memcmp(sv[0], sv[1], sizeof(sv[0])) ? "differs" : "same",
+			      memcmp(mv[0], mv[1], sizeof(mv[0])) ? "differs" : "same");
+	}
+	img_free(&a), img_free(&b);
+}
+
 int main(void)
 {
 	ctx = raster_ctx_create();
@@ -813,6 +963,7 @@ int main(void)
 	RUN(scratch_follows_the_surface);
 	RUN(scratch_and_apply_are_the_draw);
 	RUN(spans_hold_every_pixel_drawn);
+	RUN(frags_are_the_scratch_draw);
 	raster_ctx_destroy(ctx);
 	return check_done();
 }
