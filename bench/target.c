@@ -7,7 +7,8 @@
  * repetition draws the plain frame, then the target's. The quick run
  * draws a fifth of each scene's shapes. cost = target_ms / plain_ms, the
  * price of the scratch passes (clear, capture, apply over each draw's
- * box); target cost <= 3.
+ * box), or for an aliased polygon or line, which takes no scratch, of its
+ * fragments' tests; target cost <= 3.
  */
 #include <errno.h>
 #include <stdio.h>

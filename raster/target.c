@@ -229,7 +229,8 @@ static uint8_t mask_write(enum raster_mask_op op, uint32_t m, uint32_t c)
 
 /* The rows of one pixel row y that a draw reads and writes (NULL: none). */
 struct row {
-	int32_t len; /* how far cov may be read */
+	int32_t len;   /* how far cov may be read */
+	int32_t width; /* how far cov, the stencil and the clip mask may be read: s's width */
 	uint32_t *d, *cov;
 	const uint32_t *colors;
 	uint8_t *stencil, *mask_out;
@@ -237,11 +238,11 @@ struct row {
 };
 
 /* The rows of pixel row y (cov NULL: a draw's fragments, made without scratch). */
-static struct row row_at(const struct target_ops *a, const struct raster_surface *s, int32_t y,
+static inline __attribute__((always_inline)) struct row row_at(const struct target_ops *a, const struct raster_surface *s, int32_t y,
 			 const struct raster_surface *cov, const struct raster_surface *colors)
 {
 	const struct raster_target *t = a->t;
-	struct row r = {.d = s->pixels + (size_t)y * (size_t)s->stride};
+	struct row r = {.d = s->pixels + (size_t)y * (size_t)s->stride, .width = s->width};
 
 	if (cov) {
 		r.len = cov->stride;
@@ -388,6 +389,18 @@ INLINE bool same_as(const struct row *r, int32_t x, int32_t x0, bool only, bool 
 	       (only || !r->clip_mask || r->clip_mask[x] == r->clip_mask[x0]);
 }
 
+/* Bit i set where pixel e + i of the BLOCK at e differs from pixel x (same_as). */
+INLINE uint32_t block_differs(const struct row *r, int32_t e, int32_t x, bool only, bool cov)
+{
+	uint32_t bits = cov ? pixels_differ(r->cov + e, r->cov[x]) : 0;
+
+	if (r->stencil)
+		bits |= bytes_differ(r->stencil + e, r->stencil[x]);
+	if (!only && r->clip_mask)
+		bits |= bytes_differ(r->clip_mask + e, r->clip_mask[x]);
+	return bits;
+}
+
 /*
  * The length of the run from x (x < x1) of pixels with pixel x's coverage,
  * stencil and clip mask values: one fragment, as far as the stencil and
@@ -404,15 +417,14 @@ INLINE int32_t uniform_run(const struct row *r, int32_t x, int32_t x1, bool only
 		return e - x;
 	/* a block at a time, the run's end found in its block by the bits that differ */
 	for (; e + BLOCK <= x1; e += BLOCK) {
-		uint32_t bits = cov ? pixels_differ(r->cov + e, r->cov[x]) : 0;
+		uint32_t bits = block_differs(r, e, x, only, cov);
 
-		if (r->stencil)
-			bits |= bytes_differ(r->stencil + e, r->stencil[x]);
-		if (!only && r->clip_mask)
-			bits |= bytes_differ(r->clip_mask + e, r->clip_mask[x]);
 		if (bits)
 			return e + __builtin_ctz(bits) - x;
 	}
+	/* the last block may pass x1 within the row: the pixels past x1 differ */
+	if (e < x1 && e + BLOCK <= r->width)
+		return e + __builtin_ctz(block_differs(r, e, x, only, cov) | ~0u << (x1 - e)) - x;
 	while (e < x1 && same_as(r, e, x, only, cov))
 		e++;
 	return e - x;
@@ -508,7 +520,7 @@ INLINE void apply_row(const struct target_ops *a, const struct row *r, int32_t x
  * Rows ahead of the one applied whose first pixels, stencil and clip mask
  * bytes are fetched: a small draw's rows lie a surface stride apart, and
  * the first read of each would wait on memory (through a clip mask, the
- * compare part's exact lines, triangles and stars 10-15 % faster).
+ * compare part's exact lines, triangles and stars 6-15 % faster).
  */
 #define AHEAD 2
 
@@ -762,15 +774,31 @@ void target_frags_run(const struct target_frags *f, int32_t y, int32_t x0, int32
 		frags_row(&f->ops, &r, x0, x1, false);
 }
 
-/* target_frags_pixels with only = f->only as a constant. */
+/*
+ * target_frags_pixels with only = f->only as a constant, each pixel's
+ * rows found from row y0's by its strides.
+ */
 INLINE void frags_pixels(const struct target_frags *f, int32_t x0, int32_t y0, const uint64_t *at,
 			 size_t n, bool only)
 {
-	for (size_t i = 0; i < n; i++) {
-		int32_t x = x0 + (int32_t)(at[i] & 0xffffffffu), y = y0 + (int32_t)(at[i] >> 32);
-		struct row r = row_at(&f->ops, f->s, y, NULL, NULL);
+	const struct raster_target *t = f->ops.t;
+	struct row r0 = row_at(&f->ops, f->s, y0, NULL, NULL);
+	size_t ds = (size_t)f->s->stride, ss = r0.stencil ? (size_t)t->stencil->stride : 0;
+	size_t ms = r0.mask_out ? (size_t)t->mask_out->stride : 0;
+	size_t cs = r0.clip_mask ? (size_t)t->clip_mask->stride : 0;
 
-		apply_run(&f->ops, &r, x, 1, 255, only);
+	for (size_t i = 0; i < n; i++) {
+		size_t y = (size_t)(at[i] >> 32);
+		struct row r = r0;
+
+		r.d += y * ds;
+		if (r.stencil)
+			r.stencil += y * ss;
+		if (!only && r.mask_out)
+			r.mask_out += y * ms;
+		if (!only && r.clip_mask)
+			r.clip_mask += y * cs;
+		apply_run(&f->ops, &r, x0 + (int32_t)(at[i] & 0xffffffffu), 1, 255, only);
 	}
 }
 
