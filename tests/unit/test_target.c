@@ -811,9 +811,10 @@ static void spans_hold_every_pixel_drawn(void)
  * A random aliased draw of those an aliased target draw takes without
  * scratch (a polygon, one hairline) and a batch of hairlines, which takes
  * the scratch: lines of every slope (level, upright, 1:1, steep, shallow)
- * and far ends (past 2^20, where the walk enters by bigints), polygons
- * within one pixel, far beyond the surface on all sides, triangles (the
- * convex fill), stars and random rings, even-odd and nonzero.
+ * and far ends (past 2^20, where the walk enters by bigints, and past
+ * 2^54, where it steps by them), polygons within one pixel, far beyond the
+ * surface on all sides, triangles (the convex fill), stars and random
+ * rings, even-odd and nonzero.
  */
 static struct draw frag_draw(int i)
 {
@@ -823,7 +824,7 @@ static struct draw frag_draw(int i)
 				       : LINES,
 			  RASTER_AA_NONE, (enum raster_blend)rnd_int(0, RASTER_BLEND_COUNT - 1));
 	struct raster_point c = rnd_point(4), *p = d.pts;
-	double far = rnd() < 0.2 ? 1e9 : 1e5;
+	double far = rnd() < 0.2 ? 1e9 : rnd() < 0.2 ? 1e18 : 1e5;
 	int sub = i / 3 % 5;
 
 	d.style.line_width = rnd() < 0.7 ? 0 : rnd_in(0, 1);
