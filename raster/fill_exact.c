@@ -53,8 +53,12 @@
  * changing within it) needs nothing more: an edge that does not reach the
  * cell crosses no segment inside the pixel.
  *
- * A single simple ring (every triangle, every stroked segment, a star
- * outline) has winding numbers 0 and 1 only, so none of this is needed:
+ * A convex ring (every triangle, every stroked segment) is not swept
+ * into cells at all: fill_exact_convex.c gives each pixel its area in
+ * closed form.
+ *
+ * A single simple ring (a star outline, a convex ring clamping has made
+ * concave) has winding numbers 0 and 1 only, so none of this is needed:
  * its cells are kept instead in a band of rows, dense arrays of cover and
  * of area with one bit per quad (four cells) touched. Each edge walks all
  * its rows in the band at once (the same walk, in the same order, as row
@@ -84,6 +88,7 @@
 #include "blend.h"
 #include "fill.h"
 #include "fill_band.h"
+#include "fill_exact_convex.h"
 
 /* How many rows ahead of the sweep pixels are prefetched. */
 #define PREFETCH_ROWS 4
@@ -761,14 +766,15 @@ int fill_exact_reserve(struct raster_ctx *ctx, uint32_t npts, int32_t pitch, int
 	size_t rows = (size_t)band_rows(pitch), stride = (size_t)band_stride(pitch);
 	size_t band_words = rows * ((stride + 255) / 256);
 	size_t band_cells = 2 * rows * stride * sizeof(uint32_t);
+	size_t edges = npts * (sizeof(struct cedge) + sizeof(struct row_piece));
+	size_t convex = fill_exact_convex_bytes(npts);
 
 	if (npts > RUN_ID)	/* edge ids must leave a cell's flag bits free */
 		return raster_mem_error(&ctx->mem);
 	if (raster_buf_reserve_zeroed(&ctx->cells, cells > band_cells ? cells : band_cells) ||
 	    raster_buf_reserve_zeroed(&ctx->bits, (words > band_words ? words : band_words) *
 				      sizeof(uint64_t)) ||
-	    raster_buf_reserve(&ctx->edges,
-			       npts * (sizeof(struct cedge) + sizeof(struct row_piece))) ||
+	    raster_buf_reserve(&ctx->edges, edges > convex ? edges : convex) ||
 	    raster_buf_reserve(&ctx->order, order * sizeof(uint32_t)))
 		return raster_mem_error(&ctx->mem);
 	return 0;
@@ -908,9 +914,10 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 
 	if (err)
 		return err;
+	if (rings_convex(rg) && fill_exact_convex(ctx, rg, p))
+		return 0;
 	/* order, room for 2 npts + 1 words, is free until the sweep */
-	g.simple = rings_convex(rg) ||
-		   (rg->ncontours == 1 && ring_simple(rg, ring_length(rg), ctx->order.data));
+	g.simple = rg->ncontours == 1 && ring_simple(rg, ring_length(rg), ctx->order.data);
 
 	uint32_t n = build_edges(rg, ctx->edges.data, g.x0, row1);
 

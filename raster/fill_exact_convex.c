@@ -1,0 +1,756 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Exact area coverage of one convex ring, pixel by pixel in closed form.
+ *
+ * The ring's vertices cut its rows into pieces, horizontal bands inside
+ * which one edge of the left chain and one of the right bound it; each
+ * piece of a row is a trapezoid whose two edges span its height. For a
+ * rectangle R of that piece's height and a pixel's width, R's part inside
+ * the trapezoid is R less its parts beyond each edge, and those do not
+ * meet (the edges do not cross inside the band), so
+ *   area(R inside) = A_L(R) + A_R(R) - area(R),
+ * where A_i(R) is the area of R on the inner side of edge i's line. That
+ * holds for every rectangle of the row, not only those the edges meet:
+ * where an edge's line misses R, A_i is area(R) or 0, and the formula
+ * gives 0 outside and area(R) inside. A pixel's coverage is the sum over
+ * the row's pieces (one, but in rows holding a vertex).
+ *
+ * A_i is the distribution function of the offset of a uniform point of R
+ * from the line: with n the line's unit normal, R w = 1 wide and h high,
+ * a = max(|nx|, |ny| h), b = min(..), the offset n . (p - centre) is a
+ * X + b Y for X, Y uniform on [-1/2, 1/2], whose density is a trapezoid
+ * from -k to k, k = (a + b) / 2, flat between -m and m, m = (a - b) / 2.
+ * At t, the signed distance of R's centre inside the line,
+ *   A_i / h - 1/2 = [ (c1 + k)^2 - (k - c3)^2 ] / (2 a b) + c2 / a,
+ * c1, c2, c3 being t clamped to [-k, -m], [-m, m] and [m, k]: odd in t,
+ * 0 at t = 0, 1/2 from t = k on. Where b is below a 2^-12 (0 for an
+ * axis-aligned edge) the ramp is taken for linear, k = m = a / 2, off by
+ * at most b / 8a (h 2^-15). Along a row t is linear in x, so a run of
+ * pixels costs a few vector operations each: in rows of one piece a
+ * whole row high, SRC_OVER onto pixels, eight a step in float where the
+ * CPU has AVX2 (t from its double value at the step's first pixel, within
+ * 2^-20 px where it matters, |t| < 9); elsewhere four a step in double
+ * (AVX2) or one by one (plain C), the same arithmetic, bit for bit, with
+ * no fused multiply-adds in either.
+ *
+ * Each pixel's coverage comes from the ring, its row's pieces and its
+ * column alone, so bands of rows drawn apart give the same pixels. A
+ * piece's pixels left of every left edge's columns and right of every
+ * right edge's are outside; those right of every left edge's and left of
+ * every right edge's are inside every piece and go as one span.
+ */
+#include <math.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "blend.h"
+#include "fill.h"
+#include "fill_exact_convex.h"
+
+/* How many rows ahead of the drawing pixels are prefetched: small shapes wait on their loads. */
+#define PREFETCH_ROWS 8
+
+/* The closed form's constants for an edge and a piece's height h (the file's comment). */
+struct ramp {
+	double k, m, qs, ls;	/* qs = h / (2 a b), ls = h / a */
+};
+
+/* An edge of a chain, top to bottom. */
+struct cvx_edge {
+	double nx, ny, c;	/* inner unit normal and offset: nx x + ny y + c > 0 inside (px) */
+	double xt, yt, dxdy;	/* its top end and its slope dx / dy (px) */
+	double k0;		/* in a whole row y, the signed distance of pixel x's centre is nx x + k0 + ny y */
+	struct ramp whole;	/* for a piece a whole row high */
+	int32_t ytop, ybot;	/* fixed point */
+};
+
+/* An edge in a piece: the signed distance from pixel x's centre is nx x + t0. */
+struct term {
+	double nx, t0;
+	struct ramp r;
+};
+
+/* A piece of a row: its two edges, and the columns each meets there (first, last). */
+struct piece {
+	struct term l, r;
+	int32_t l0, l1, r0, r1;
+};
+
+size_t fill_exact_convex_bytes(uint32_t npts)
+{
+	return (size_t)npts * sizeof(struct cvx_edge) + ((size_t)npts + 2) * sizeof(struct piece);
+}
+
+static inline double min2(double a, double b)
+{
+	return a < b ? a : b;
+}
+
+static inline double max2(double a, double b)
+{
+	return a > b ? a : b;
+}
+
+/* The shortest b, relative to a, kept: below it the ramp is taken for linear. */
+#define RAMP_MIN_B 0x1p-12
+
+static struct ramp ramp_of(double anx, double anyh, double h)
+{
+	double a = max2(anx, anyh), b = min2(anx, anyh);
+
+	if (b < a * RAMP_MIN_B)
+		return (struct ramp){ a / 2, a / 2, 0, h / a };
+	return (struct ramp){ (a + b) / 2, (a - b) / 2, h / (2 * a * b), h / a };
+}
+
+/* A_i / h - 1/2, times h, of the term e at pixel x: the file's formula. */
+static inline double term_at(const struct term *e, double x)
+{
+	double t = e->nx * x + e->t0;
+	double u1 = min2(max2(t, -e->r.k), -e->r.m) + e->r.k;
+	double u3 = e->r.k - min2(max2(t, e->r.m), e->r.k);
+	double c2 = min2(max2(t, -e->r.m), e->r.m);
+
+	return e->r.qs * (u1 * u1 - u3 * u3) + e->r.ls * c2;
+}
+
+/* Coverage 0 .. 255 of an area in px, rounded to nearest. */
+static inline uint32_t area_coverage(double a)
+{
+	return (uint32_t)min2(max2(a * 255 + 0.5, 0), 255);
+}
+
+/* The turn of the ring: +1 or -1, the sign of its first turn that is not straight on. */
+static int ring_turn(const struct fix_point *v, uint32_t n)
+{
+	for (uint32_t i = 0; i < n; i++) {
+		struct fix_point a = v[i], b = v[(i + 1) % n], c = v[(i + 2) % n];
+		int64_t cross = (int64_t)(b.x - a.x) * (c.y - b.y) - (int64_t)(b.y - a.y) * (c.x - b.x);
+
+		if (cross)
+			return cross > 0 ? 1 : -1;
+	}
+	return 0;
+}
+
+/*
+ * The edge a -> b (a.y != b.y) with the inner normal of a ring of turn s,
+ * from its ends top first: the same bits whichever way the ring runs.
+ */
+static struct cvx_edge edge_of(struct fix_point a, struct fix_point b, int s, double unit)
+{
+	double dx = (double)b.x - a.x, dy = (double)b.y - a.y, len = sqrt(dx * dx + dy * dy);
+	double nx = -s * dy / len, ny = s * dx / len;
+	struct fix_point t = a.y < b.y ? a : b, u = a.y < b.y ? b : a;
+	struct cvx_edge e = {
+		.nx = nx, .ny = ny, .c = -(nx * t.x + ny * t.y) * unit,
+		.xt = t.x * unit, .yt = t.y * unit, .dxdy = (double)(u.x - t.x) / (u.y - t.y),
+		.ytop = t.y, .ybot = u.y,
+	};
+
+	e.k0 = nx * 0.5 + ny * 0.5 + e.c;
+	e.whole = ramp_of(fabs(nx), fabs(ny), 1);
+	return e;
+}
+
+static void reverse(struct cvx_edge *e, uint32_t i, uint32_t j)
+{
+	for (; i + 1 < j; i++, j--) {
+		struct cvx_edge t = e[i];
+
+		e[i] = e[j - 1];
+		e[j - 1] = t;
+	}
+}
+
+/*
+ * Orders a chain of n edges, a rotation of the ring's order (forward or
+ * backward), top to bottom; whether they then join from min.y to max.y.
+ */
+static bool chain_order(struct cvx_edge *e, uint32_t n, bool backward, int32_t top, int32_t bottom)
+{
+	uint32_t first = 0;
+
+	if (!n)
+		return false;
+	if (backward)
+		reverse(e, 0, n);
+	for (uint32_t i = 1; i < n; i++)
+		first = e[i].ytop < e[first].ytop ? i : first;
+	reverse(e, 0, first);
+	reverse(e, first, n);
+	reverse(e, 0, n);
+	for (uint32_t i = 0; i + 1 < n; i++)
+		if (e[i].ybot != e[i + 1].ytop)
+			return false;
+	return e[0].ytop == top && e[n - 1].ybot == bottom;
+}
+
+/*
+ * The ring's edges that are not horizontal as its left chain (inner
+ * normal to the right: at *l, *nl of them) and its right chain (at *r,
+ * *nr), each top to bottom, into room for npts edges at e. In the ring's
+ * order a chain runs up or down as the ring turns.
+ */
+static bool chains_of(const struct rings *rg, struct cvx_edge *e, struct cvx_edge **l,
+		      uint32_t *nl, struct cvx_edge **r, uint32_t *nr)
+{
+	const struct fix_point *v = rg->pts;
+	uint32_t n = rg->npts, left = 0;
+	int s = ring_turn(v, n);
+	double unit = 1.0 / (1 << rg->shift);
+
+	if (!s)
+		return false;
+	for (uint32_t i = 0; i < n; i++)
+		left += s * (v[i + 1 < n ? i + 1 : 0].y - v[i].y) < 0;
+	*l = e;
+	*r = e + left;
+	*nl = *nr = 0;
+	for (uint32_t i = 0; i < n; i++) {
+		struct fix_point a = v[i], b = v[i + 1 < n ? i + 1 : 0];
+		int64_t up = (int64_t)s * (b.y - a.y);
+
+		if (up < 0)
+			(*l)[(*nl)++] = edge_of(a, b, s, unit);
+		else if (up > 0)
+			(*r)[(*nr)++] = edge_of(a, b, s, unit);
+	}
+	return chain_order(*l, *nl, s > 0, rg->min.y, rg->max.y) &&
+	       chain_order(*r, *nr, s < 0, rg->min.y, rg->max.y);
+}
+
+/* x of e's line at y (px). */
+static inline double edge_x(const struct cvx_edge *e, double y)
+{
+	return e->xt + (y - e->yt) * e->dxdy;
+}
+
+/*
+ * e in the piece ya .. yb (fixed point) of row y, of centre ym (px), h
+ * high; the columns it meets there at *c0, *c1.
+ */
+static struct term term_of(const struct cvx_edge *e, int32_t ya, int32_t yb, int32_t y, double ym,
+			   double h, double unit, bool whole, int32_t *c0, int32_t *c1)
+{
+	double xa = edge_x(e, ya * unit), xb = edge_x(e, yb * unit);
+	struct term t = { e->nx, e->k0 + e->ny * y, e->whole };
+
+	if (!whole) {
+		t.t0 = e->nx * 0.5 + e->ny * ym + e->c;
+		t.r = ramp_of(fabs(e->nx), fabs(e->ny) * h, h);
+	}
+	/* x >= 0 up to rounding: truncation is the floor */
+	*c0 = (int32_t)min2(xa, xb);
+	*c1 = (int32_t)max2(xa, xb);
+	return t;
+}
+
+/*
+ * Where a row's pixels go: pixels (a8 NULL) or a8 coverage, both indexed
+ * by absolute x; avx2: whether the CPU has it.
+ */
+struct out {
+	uint32_t *d;
+	uint8_t *a8;
+	const struct paint *p;
+	bool avx2;
+};
+
+static inline void out_pixel(const struct out *o, int32_t x, uint32_t cov)
+{
+	if (cov && o->a8)
+		o->a8[x] = (uint8_t)cov;
+	else if (cov)
+		blend_op_pixel(o->d + x, o->p->color, cov, o->p->op);
+}
+
+/* Pixels x0 .. x1 (inclusive) of the row's np pieces at pc, one at a time. */
+static void zone1(const struct piece *pc, uint32_t np, int32_t x0, int32_t x1, const struct out *o)
+{
+	for (int32_t x = x0; x <= x1; x++) {
+		double a = 0;
+
+		for (uint32_t k = 0; k < np; k++)
+			a += term_at(&pc[k].l, x) + term_at(&pc[k].r, x);
+		out_pixel(o, x, area_coverage(a));
+	}
+}
+
+#if defined(__x86_64__) || defined(__i386__)
+/* A term's constants in every lane. */
+struct vterm {
+	__m256d nx, k, m, nk, nm, qs, ls;
+};
+
+__attribute__((target("avx2"))) static inline struct vterm vterm_of(double nx,
+								    const struct ramp *r)
+{
+	return (struct vterm){ _mm256_set1_pd(nx), _mm256_set1_pd(r->k), _mm256_set1_pd(r->m),
+			       _mm256_set1_pd(-r->k), _mm256_set1_pd(-r->m), _mm256_set1_pd(r->qs),
+			       _mm256_set1_pd(r->ls) };
+}
+
+/* term_at of four pixels xv, t0 in every lane: the same operations in the same order. */
+__attribute__((target("avx2"))) static inline __m256d vterm_at(const struct vterm *v, __m256d t0,
+								__m256d xv)
+{
+	__m256d t = _mm256_add_pd(_mm256_mul_pd(v->nx, xv), t0);
+	__m256d u1 = _mm256_add_pd(_mm256_min_pd(_mm256_max_pd(t, v->nk), v->nm), v->k);
+	__m256d u3 = _mm256_sub_pd(v->k, _mm256_min_pd(_mm256_max_pd(t, v->m), v->k));
+	__m256d c2 = _mm256_min_pd(_mm256_max_pd(t, v->nm), v->m);
+	__m256d q = _mm256_sub_pd(_mm256_mul_pd(u1, u1), _mm256_mul_pd(u3, u3));
+
+	return _mm256_add_pd(_mm256_mul_pd(v->qs, q), _mm256_mul_pd(v->ls, c2));
+}
+
+__attribute__((target("avx2"))) static inline __m256d term4(const struct term *e, __m256d xv)
+{
+	struct vterm v = vterm_of(e->nx, &e->r);
+
+	return vterm_at(&v, _mm256_set1_pd(e->t0), xv);
+}
+
+/* area_coverage of four areas, in the low 32 bits of each. */
+__attribute__((target("avx2"))) static inline blend_v4 coverage4(__m256d a)
+{
+	const __m256d zero = _mm256_setzero_pd();
+
+	a = _mm256_add_pd(_mm256_mul_pd(a, _mm256_set1_pd(255)), _mm256_set1_pd(0.5));
+	a = _mm256_min_pd(_mm256_max_pd(a, zero), _mm256_set1_pd(255));
+	return (blend_v4)_mm256_cvttpd_epi32(a);
+}
+
+/* zone1, four pixels a step: their coverages blended four at a time under SRC_OVER. */
+__attribute__((target("avx2"))) static void zone4(const struct piece *pc, uint32_t np,
+						   int32_t x0, int32_t x1, const struct out *o)
+{
+	const __m256d lanes = _mm256_set_pd(3, 2, 1, 0), zero = _mm256_setzero_pd();
+	const blend_v4 s = (blend_v4){ 0 } + o->p->color;
+	bool four = !o->a8 && o->p->op == RASTER_BLEND_SRC_OVER;
+
+	for (int32_t x = x0; x <= x1; x += 4) {
+		__m256d xv = _mm256_add_pd(_mm256_set1_pd((double)x), lanes), a = zero;
+		int32_t n = x1 - x + 1 < 4 ? x1 - x + 1 : 4;
+		blend_v4 cov;
+
+		for (uint32_t k = 0; k < np; k++)
+			a = _mm256_add_pd(a, _mm256_add_pd(term4(&pc[k].l, xv), term4(&pc[k].r, xv)));
+		cov = coverage4(a);
+		if (four && n == 4) {
+			blend_cover4(o->d + x, cov | cov << 16, s);
+		} else if (!o->a8 && o->p->op != RASTER_BLEND_SRC_OVER) {
+			blend_any_quad(o->d + x, cov, n, o->p->color, o->p->op);
+		} else {
+			for (int32_t i = 0; i < n; i++)
+				out_pixel(o, x + i, cov[i]);
+		}
+	}
+}
+
+/* A term's constants in every lane, in float. */
+struct fterm {
+	__m256 nx, k, m, nk, nm, qs, ls;
+};
+
+__attribute__((target("avx2"))) static inline struct fterm fterm_of(double nx,
+								    const struct ramp *r)
+{
+	return (struct fterm){ _mm256_set1_ps((float)nx), _mm256_set1_ps((float)r->k),
+			       _mm256_set1_ps((float)r->m), _mm256_set1_ps((float)-r->k),
+			       _mm256_set1_ps((float)-r->m), _mm256_set1_ps((float)r->qs),
+			       _mm256_set1_ps((float)r->ls) };
+}
+
+/* term_at of eight pixels, whose t are t0 + nx lane (lane 0 .. 7), in float. */
+__attribute__((target("avx2"), always_inline)) static inline __m256 fterm_at(const struct fterm *v, double t0)
+{
+	const __m256 lanes = _mm256_set_ps(7, 6, 5, 4, 3, 2, 1, 0);
+	__m256 t = _mm256_add_ps(_mm256_set1_ps((float)t0), _mm256_mul_ps(v->nx, lanes));
+	__m256 u1 = _mm256_add_ps(_mm256_min_ps(_mm256_max_ps(t, v->nk), v->nm), v->k);
+	__m256 u3 = _mm256_sub_ps(v->k, _mm256_min_ps(_mm256_max_ps(t, v->m), v->k));
+	__m256 c2 = _mm256_min_ps(_mm256_max_ps(t, v->nm), v->m);
+	__m256 q = _mm256_sub_ps(_mm256_mul_ps(u1, u1), _mm256_mul_ps(u3, u3));
+
+	return _mm256_add_ps(_mm256_mul_ps(v->qs, q), _mm256_mul_ps(v->ls, c2));
+}
+
+/* A whole-row edge of a row: its float constants, nx and t0 in double. */
+struct fedge {
+	struct fterm v;
+	double nx, t0;
+};
+
+/*
+ * SRC_OVER of the colour s onto pixels x .. x + 7 at the coverages of
+ * their areas a, the first n (1 .. 8) of them inside the clip.
+ */
+__attribute__((target("avx2"), always_inline)) static inline void blend8(uint32_t *d, int32_t x,
+									  int32_t n, __m256 a,
+									  blend_w8 s)
+{
+	__m256i cov;
+
+	a = _mm256_add_ps(_mm256_mul_ps(a, _mm256_set1_ps(255)), _mm256_set1_ps(0.5f));
+	a = _mm256_min_ps(_mm256_max_ps(a, _mm256_setzero_ps()), _mm256_set1_ps(255));
+	cov = _mm256_cvttps_epi32(a);
+	if (n == 8) {
+		blend_w8 c = blend_mul8(s, (blend_w16)_mm256_or_si256(cov, _mm256_slli_epi32(cov, 16)));
+		blend_w8 ia = 255 - (c >> 24), v;
+
+		memcpy(&v, d + x, sizeof(v));
+		v = c + blend_mul8(v, (blend_w16)(ia | ia << 16));
+		memcpy(d + x, &v, sizeof(v));
+		return;
+	}
+
+	uint32_t c[8];
+
+	memcpy(c, &cov, sizeof(c));
+	for (int32_t i = 0; i < n; i++)
+		if (c[i])
+			blend_pixel(d + x + i, blend_cover(s[0], c[i]));
+}
+
+/* blend8 of a row whose only piece is a whole row high between l and r. */
+__attribute__((target("avx2"), always_inline)) static inline void plain8(uint32_t *d, int32_t x,
+									  int32_t n,
+									  const struct fedge *l,
+									  const struct fedge *r,
+									  blend_w8 s)
+{
+	blend8(d, x, n, _mm256_add_ps(fterm_at(&l->v, l->t0 + l->nx * x),
+				      fterm_at(&r->v, r->t0 + r->nx * x)), s);
+}
+
+/* blend8 of a row of np pieces at pc. */
+__attribute__((target("avx2"))) static void pieces8(uint32_t *d, int32_t x, int32_t n,
+						    const struct piece *pc, uint32_t np, blend_w8 s)
+{
+	__m256 a = _mm256_setzero_ps();
+
+	for (uint32_t k = 0; k < np; k++) {
+		struct fterm l = fterm_of(pc[k].l.nx, &pc[k].l.r), r = fterm_of(pc[k].r.nx, &pc[k].r.r);
+
+		a = _mm256_add_ps(a, _mm256_add_ps(fterm_at(&l, pc[k].l.t0 + pc[k].l.nx * x),
+						   fterm_at(&r, pc[k].r.t0 + pc[k].r.nx * x)));
+	}
+	blend8(d, x, n, a, s);
+}
+
+/*
+ * row_draw of a row of np pieces at pc onto pixels d under SRC_OVER,
+ * eight pixels a step as plain_rows8 goes.
+ */
+__attribute__((target("avx2"))) static void row_draw8(const struct piece *pc, uint32_t np, double h,
+						      uint32_t *d, struct raster_rect b,
+						      const struct paint *p)
+{
+	const blend_w8 s = (blend_w8){ 0 } + p->color;
+	int32_t x = pc[0].l0, ml = pc[0].l1, mr = pc[0].r0, hi = pc[0].r1;
+	const int32_t xend = b.x1;
+
+	for (uint32_t k = 1; k < np; k++) {
+		x = pc[k].l0 < x ? pc[k].l0 : x;
+		ml = pc[k].l1 > ml ? pc[k].l1 : ml;
+		mr = pc[k].r0 < mr ? pc[k].r0 : mr;
+		hi = pc[k].r1 > hi ? pc[k].r1 : hi;
+	}
+	x = x > b.x0 ? x : b.x0;
+	hi = hi < xend ? hi : xend - 1;
+	if (mr > ml + 1) {
+		for (; x <= ml && x <= hi; x += 8)
+			pieces8(d, x, xend - x < 8 ? xend - x : 8, pc, np, s);
+		if (x < mr && x < xend)
+			blend_op_span(d + x, (mr < xend ? mr : xend) - x, p->color, area_coverage(h),
+				      RASTER_BLEND_SRC_OVER);
+		x = x > mr ? x : mr;
+	}
+	for (; x <= hi; x += 8)
+		pieces8(d, x, xend - x < 8 ? xend - x : 8, pc, np, s);
+}
+
+/*
+ * Rows y0 .. y1 - 1, each of one piece a whole row high between edges l
+ * and r, SRC_OVER onto pixels: eight pixels a step from the first one an
+ * edge meets, but the span between them, every lane's coverage that of
+ * its pixel (the closed form holds across the row), those right of the
+ * clip left out. Prefetches the pixels PREFETCH_ROWS rows ahead, up to
+ * row end.
+ */
+__attribute__((target("avx2"))) static void plain_rows8(const struct cvx_edge *l,
+							const struct cvx_edge *r, int32_t y0,
+							int32_t y1, int32_t end, const struct rings *rg,
+							const struct paint *p)
+{
+	struct fedge fl = { fterm_of(l->nx, &l->whole), l->nx, 0 };
+	struct fedge fr = { fterm_of(r->nx, &r->whole), r->nx, 0 };
+	const blend_w8 s = (blend_w8){ 0 } + p->color;
+	const int32_t xbeg = rg->box.x0, xend = rg->box.x1;
+	double unit = 1.0 / (1 << rg->shift), left = rg->min.x * unit, right = rg->max.x * unit;
+	double xl = edge_x(l, y0), xr = edge_x(r, y0);
+	const ptrdiff_t stride = p->s->stride;
+	uint32_t *d = paint_row(p, y0);
+
+	for (int32_t y = y0; y < y1; y++, d += stride) {
+		double xl1 = edge_x(l, y + 1), xr1 = edge_x(r, y + 1);
+		int32_t x = (int32_t)min2(xl, xl1), ml = (int32_t)max2(xl, xl1);
+		int32_t mr = (int32_t)min2(xr, xr1), hi = (int32_t)max2(xr, xr1);
+
+		if (y + PREFETCH_ROWS < end) {
+			const uint32_t *ahead = d + PREFETCH_ROWS * stride;
+			double a = min2(xl, xl1) + PREFETCH_ROWS * l->dxdy;
+			double b = max2(xr, xr1) + PREFETCH_ROWS * r->dxdy;
+
+			a = min2(max2(a, left), right);
+			b = min2(max2(b, left), right);
+			__builtin_prefetch(ahead + (int32_t)a, 1);
+			__builtin_prefetch(ahead + (int32_t)b, 1);
+		}
+		fl.t0 = l->k0 + l->ny * y;
+		fr.t0 = r->k0 + r->ny * y;
+		x = x > xbeg ? x : xbeg;
+		hi = hi < xend ? hi : xend - 1;
+		if (mr > ml + 1) {
+			for (; x <= ml && x <= hi; x += 8)
+				plain8(d, x, xend - x < 8 ? xend - x : 8, &fl, &fr, s);
+			if (x < mr && x < xend)
+				blend_span(d + x, (mr < xend ? mr : xend) - x, p->color);
+			x = x > mr ? x : mr;
+		}
+		for (; x <= hi; x += 8)
+			plain8(d, x, xend - x < 8 ? xend - x : 8, &fl, &fr, s);
+		xl = xl1;
+		xr = xr1;
+	}
+}
+
+static void zone(const struct piece *pc, uint32_t np, int32_t x0, int32_t x1, const struct out *o)
+{
+	if (o->avx2)
+		zone4(pc, np, x0, x1, o);
+	else
+		zone1(pc, np, x0, x1, o);
+}
+
+static bool cpu_avx2(void)
+{
+	return __builtin_cpu_supports("avx2");
+}
+
+/* row_draw8 where it serves (AVX2, SRC_OVER onto pixels); false, nothing drawn, elsewhere. */
+static bool row_fast(const struct piece *pc, uint32_t np, double h, struct raster_rect b,
+		     const struct out *o)
+{
+	if (!o->avx2 || o->a8 || o->p->op != RASTER_BLEND_SRC_OVER)
+		return false;
+	row_draw8(pc, np, h, o->d, b, o->p);
+	return true;
+}
+
+/* plain_rows8 where it serves (AVX2, SRC_OVER onto pixels); false, nothing drawn, elsewhere. */
+static bool plain_rows(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, int32_t y1,
+		       int32_t end, const struct rings *rg, const struct out *o)
+{
+	if (!o->avx2 || o->a8 || o->p->a8 || o->p->op != RASTER_BLEND_SRC_OVER)
+		return false;
+	plain_rows8(l, r, y0, y1, end, rg, o->p);
+	return true;
+}
+#else
+static void zone(const struct piece *pc, uint32_t np, int32_t x0, int32_t x1, const struct out *o)
+{
+	zone1(pc, np, x0, x1, o);
+}
+
+static bool cpu_avx2(void)
+{
+	return false;
+}
+
+static bool plain_rows(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, int32_t y1,
+		       int32_t end, const struct rings *rg, const struct out *o)
+{
+	(void)l, (void)r, (void)y0, (void)y1, (void)end, (void)rg, (void)o;
+	return false;
+}
+
+static bool row_fast(const struct piece *pc, uint32_t np, double h, struct raster_rect b,
+		     const struct out *o)
+{
+	(void)pc, (void)np, (void)h, (void)b, (void)o;
+	return false;
+}
+#endif
+
+/*
+ * Row y of its np pieces at pc, h high in all, of the clip box's columns
+ * b.x0 .. b.x1 - 1 alone: the pixels the edges meet by the closed form,
+ * those between them, inside every piece, as one span.
+ */
+static void row_draw(const struct piece *pc, uint32_t np, double h, int32_t y,
+		     struct raster_rect b, struct out o)
+{
+	const struct paint *p = o.p;
+	int32_t xend = b.x1;
+	int32_t lo = pc[0].l0, xl = pc[0].l1, xr = pc[0].r0, hi = pc[0].r1;
+
+	for (uint32_t k = 1; k < np; k++) {
+		lo = pc[k].l0 < lo ? pc[k].l0 : lo;
+		xl = pc[k].l1 > xl ? pc[k].l1 : xl;
+		xr = pc[k].r0 < xr ? pc[k].r0 : xr;
+		hi = pc[k].r1 > hi ? pc[k].r1 : hi;
+	}
+	hi = hi < xend ? hi : xend - 1;
+	lo = lo > b.x0 ? lo : b.x0;
+	if (p->a8)
+		o.a8 = p->a8 + (size_t)y * (size_t)p->a8_stride;
+	else
+		o.d = paint_row(p, y);
+	if (row_fast(pc, np, h, b, &o))
+		return;
+	if (xr <= xl + 1 || xl >= hi) {
+		zone(pc, np, lo, hi, &o);
+		return;
+	}
+	zone(pc, np, lo, xl, &o);
+
+	uint32_t cov = area_coverage(h);
+	int32_t end = xr < xend ? xr : xend;
+
+	if (cov && o.a8)
+		memset(o.a8 + xl + 1, (int)cov, (size_t)(end - xl - 1));
+	else if (cov)
+		blend_op_span(o.d + xl + 1, end - xl - 1, p->color, cov, p->op);
+	zone(pc, np, xr, hi, &o);
+}
+
+/* x of e's line at y (px), kept within the ring's columns lo .. hi. */
+static double line_x(const struct cvx_edge *e, double y, double lo, double hi)
+{
+	double x = e->xt + (y - e->yt) * e->dxdy;
+
+	return x < lo ? lo : x > hi ? hi : x;
+}
+
+/*
+ * Starts loading the pixels of row y that the edges l and r (those of
+ * a row above) would bound if their lines went on down to it.
+ */
+static void prefetch_row(const struct rings *rg, const struct paint *p, const struct cvx_edge *l,
+			 const struct cvx_edge *r, int32_t y, double unit)
+{
+	double lo = rg->min.x * unit, hi = rg->max.x * unit;
+	double x0 = min2(line_x(l, y, lo, hi), line_x(l, y + 1, lo, hi));
+	double x1 = max2(line_x(r, y, lo, hi), line_x(r, y + 1, lo, hi));
+
+	if (y * (1 << rg->shift) >= rg->max.y || p->a8)
+		return;
+
+	const uint32_t *px = paint_row(p, y);
+
+	for (int32_t x = (int32_t)x0; x <= (int32_t)x1; x += 16)
+		__builtin_prefetch(px + x, 1);
+	__builtin_prefetch(px + (int32_t)x1, 1);
+}
+
+/*
+ * The pieces of row y into pc, the chains' edges l and r from *li and *ri
+ * on (moved on past those that end above it); how many, and their
+ * height in all at *h.
+ */
+static uint32_t row_pieces(const struct cvx_edge *l, const struct cvx_edge *r, uint32_t *li,
+			   uint32_t *ri, int32_t y, const struct rings *rg, struct piece *pc,
+			   double *h)
+{
+	int32_t one = 1 << rg->shift, top = y * one, bot = top + one;
+	int32_t ya = top > rg->min.y ? top : rg->min.y;
+	double unit = 1.0 / (1 << rg->shift);
+	uint32_t np = 0;
+
+	*h = 0;
+	for (; ya < bot && ya < rg->max.y; np++) {
+		const struct cvx_edge *el, *er;
+
+		while (l[*li].ybot <= ya)
+			++*li;
+		while (r[*ri].ybot <= ya)
+			++*ri;
+		el = &l[*li];
+		er = &r[*ri];
+
+		int32_t yb = bot < el->ybot ? bot : el->ybot;
+
+		yb = yb < er->ybot ? yb : er->ybot;
+
+		bool whole = ya == top && yb == bot;
+		double ym = (double)ya * unit / 2 + (double)yb * unit / 2, hp = (yb - ya) * unit;
+
+		pc[np].l = term_of(el, ya, yb, y, ym, hp, unit, whole, &pc[np].l0, &pc[np].l1);
+		pc[np].r = term_of(er, ya, yb, y, ym, hp, unit, whole, &pc[np].r0, &pc[np].r1);
+		*h += hp;
+		ya = yb;
+	}
+	return np;
+}
+
+/*
+ * Starts loading the pixels of the ring's first PREFETCH_ROWS rows, over
+ * its columns when they are few, before the edges are set up.
+ */
+static void prefetch_top(const struct rings *rg, const struct paint *p)
+{
+	int32_t x0 = rg->min.x >> rg->shift, x1 = rg->max.x >> rg->shift;
+	int32_t y0 = rg->min.y >> rg->shift, y1 = (rg->max.y - 1) >> rg->shift;
+
+	if (p->a8 || x1 - x0 > 512)
+		return;
+	for (int32_t y = y0; y <= y1 && y < y0 + PREFETCH_ROWS; y++) {
+		const uint32_t *px = paint_row(p, y);
+
+		for (int32_t x = x0; x < x1; x += 16)
+			__builtin_prefetch(px + x, 1);
+		__builtin_prefetch(px + x1, 1);
+	}
+}
+
+bool fill_exact_convex(struct raster_ctx *ctx, const struct rings *rg, const struct paint *p)
+{
+	struct cvx_edge *l, *r;
+	uint32_t nl, nr, li = 0, ri = 0;
+	int32_t one = 1 << rg->shift, row0 = rg->min.y >> rg->shift;
+	int32_t row1 = (rg->max.y + one - 1) >> rg->shift;
+	double unit = 1.0 / (1 << rg->shift);
+	struct out o = { NULL, NULL, p, false };
+
+	o.avx2 = cpu_avx2();
+	prefetch_top(rg, p);
+	if (!chains_of(rg, ctx->edges.data, &l, &nl, &r, &nr))
+		return false;
+
+	struct piece *pc = (struct piece *)(l + nl + nr);
+
+	for (int32_t y = row0; y < row1;) {
+		int32_t top = y * one, end;
+		uint32_t np;
+		double h;
+
+		while (l[li].ybot <= top)
+			li++;
+		while (r[ri].ybot <= top)
+			ri++;
+		end = (l[li].ybot < r[ri].ybot ? l[li].ybot : r[ri].ybot) >> rg->shift;
+		if (top >= l[li].ytop && top >= r[ri].ytop && end > y &&
+		    plain_rows(&l[li], &r[ri], y, end, row1, rg, &o)) {
+			y = end;
+			continue;
+		}
+		np = row_pieces(l, r, &li, &ri, y, rg, pc, &h);
+		prefetch_row(rg, p, &l[li], &r[ri], y + PREFETCH_ROWS, unit);
+		if (np)
+			row_draw(pc, np, h, y, rg->box, o);
+		y++;
+	}
+	return true;
+}
