@@ -26,12 +26,11 @@
  * 0 at t = 0, 1/2 from t = k on. Where b is below a 2^-12 (0 for an
  * axis-aligned edge) the ramp is taken for linear, k = m = a / 2, off by
  * at most b / 8a (h 2^-15). Along a row t is linear in x, so a run of
- * pixels costs a few vector operations each: in rows of one piece a
- * whole row high, SRC_OVER onto pixels, eight a step in float where the
- * CPU has AVX2 (t from its double value at the step's first pixel, within
- * 2^-20 px where it matters, |t| < 9); elsewhere four a step in double
- * (AVX2) or one by one (plain C), the same arithmetic, bit for bit, with
- * no fused multiply-adds in either.
+ * pixels costs a few vector operations each: SRC_OVER onto pixels eight
+ * a step in float where the CPU has AVX2 and FMA (t from its double value
+ * at the step's first pixel, within 2^-20 px where it matters, |t| < 9);
+ * elsewhere four a step in double (AVX2) or one by one (plain C), the
+ * same arithmetic, bit for bit, with no fused multiply-adds in either.
  *
  * Each pixel's coverage comes from the ring, its row's pieces and its
  * column alone, so bands of rows drawn apart give the same pixels. A
@@ -47,6 +46,12 @@
 #include "blend.h"
 #include "fill.h"
 #include "fill_exact_convex.h"
+
+/*
+ * Rows that the closed form covers in at most this many pixels, eight a
+ * step, have no span in between: the steps cost less than the span.
+ */
+#define SPAN_MIN 16
 
 /* How many rows ahead of the drawing pixels are prefetched: small shapes wait on their loads. */
 #define PREFETCH_ROWS 8
@@ -349,31 +354,40 @@ __attribute__((target("avx2"))) static void zone4(const struct piece *pc, uint32
 	}
 }
 
-/* A term's constants in every lane, in float. */
+/*
+ * A term's constants in every lane, in float, for the formula's odd form:
+ * at s = |t|, A_i / h - 1/2 = ls min(s, m) + qs (b^2 - (k - c3)^2), of
+ * t's sign. nxl: nx times the lane.
+ */
 struct fterm {
-	__m256 nx, k, m, nk, nm, qs, ls;
+	__m256 nxl, k, m, qs, ls, b2;
 };
 
-__attribute__((target("avx2"))) static inline struct fterm fterm_of(double nx,
-								    const struct ramp *r)
+#define FLOAT_TARGET __attribute__((target("avx2,fma")))
+
+FLOAT_TARGET static inline struct fterm fterm_of(double nx, const struct ramp *r)
 {
-	return (struct fterm){ _mm256_set1_ps((float)nx), _mm256_set1_ps((float)r->k),
-			       _mm256_set1_ps((float)r->m), _mm256_set1_ps((float)-r->k),
-			       _mm256_set1_ps((float)-r->m), _mm256_set1_ps((float)r->qs),
-			       _mm256_set1_ps((float)r->ls) };
+	const __m256 lanes = _mm256_set_ps(7, 6, 5, 4, 3, 2, 1, 0);
+	double b = r->k - r->m;
+
+	return (struct fterm){ _mm256_mul_ps(_mm256_set1_ps((float)nx), lanes),
+			       _mm256_set1_ps((float)r->k), _mm256_set1_ps((float)r->m),
+			       _mm256_set1_ps((float)r->qs), _mm256_set1_ps((float)r->ls),
+			       _mm256_set1_ps((float)(b * b)) };
 }
 
 /* term_at of eight pixels, whose t are t0 + nx lane (lane 0 .. 7), in float. */
-__attribute__((target("avx2"), always_inline)) static inline __m256 fterm_at(const struct fterm *v, double t0)
+FLOAT_TARGET __attribute__((always_inline)) static inline __m256 fterm_at(const struct fterm *v,
+									double t0)
 {
-	const __m256 lanes = _mm256_set_ps(7, 6, 5, 4, 3, 2, 1, 0);
-	__m256 t = _mm256_add_ps(_mm256_set1_ps((float)t0), _mm256_mul_ps(v->nx, lanes));
-	__m256 u1 = _mm256_add_ps(_mm256_min_ps(_mm256_max_ps(t, v->nk), v->nm), v->k);
-	__m256 u3 = _mm256_sub_ps(v->k, _mm256_min_ps(_mm256_max_ps(t, v->m), v->k));
-	__m256 c2 = _mm256_min_ps(_mm256_max_ps(t, v->nm), v->m);
-	__m256 q = _mm256_sub_ps(_mm256_mul_ps(u1, u1), _mm256_mul_ps(u3, u3));
+	const __m256 sign = _mm256_set1_ps(-0.0f);
+	__m256 t = _mm256_add_ps(_mm256_set1_ps((float)t0), v->nxl);
+	__m256 a = _mm256_andnot_ps(sign, t);
+	__m256 w = _mm256_sub_ps(v->k, _mm256_min_ps(_mm256_max_ps(a, v->m), v->k));
+	__m256 g = _mm256_fmadd_ps(v->qs, _mm256_fnmadd_ps(w, w, v->b2),
+				   _mm256_mul_ps(v->ls, _mm256_min_ps(a, v->m)));
 
-	return _mm256_add_ps(_mm256_mul_ps(v->qs, q), _mm256_mul_ps(v->ls, c2));
+	return _mm256_xor_ps(g, _mm256_and_ps(t, sign));
 }
 
 /* A whole-row edge of a row: its float constants, nx and t0 in double. */
@@ -386,7 +400,7 @@ struct fedge {
  * SRC_OVER of the colour s onto pixels x .. x + 7 at the coverages of
  * their areas a, the first n (1 .. 8) of them inside the clip.
  */
-__attribute__((target("avx2"), always_inline)) static inline void blend8(uint32_t *d, int32_t x,
+FLOAT_TARGET __attribute__((always_inline)) static inline void blend8(uint32_t *d, int32_t x,
 									  int32_t n, __m256 a,
 									  blend_w8 s)
 {
@@ -414,7 +428,7 @@ __attribute__((target("avx2"), always_inline)) static inline void blend8(uint32_
 }
 
 /* blend8 of a row whose only piece is a whole row high between l and r. */
-__attribute__((target("avx2"), always_inline)) static inline void plain8(uint32_t *d, int32_t x,
+FLOAT_TARGET __attribute__((always_inline)) static inline void plain8(uint32_t *d, int32_t x,
 									  int32_t n,
 									  const struct fedge *l,
 									  const struct fedge *r,
@@ -425,7 +439,7 @@ __attribute__((target("avx2"), always_inline)) static inline void plain8(uint32_
 }
 
 /* blend8 of a row of np pieces at pc. */
-__attribute__((target("avx2"))) static void pieces8(uint32_t *d, int32_t x, int32_t n,
+FLOAT_TARGET static void pieces8(uint32_t *d, int32_t x, int32_t n,
 						    const struct piece *pc, uint32_t np, blend_w8 s)
 {
 	__m256 a = _mm256_setzero_ps();
@@ -443,7 +457,7 @@ __attribute__((target("avx2"))) static void pieces8(uint32_t *d, int32_t x, int3
  * row_draw of a row of np pieces at pc onto pixels d under SRC_OVER,
  * eight pixels a step as plain_rows8 goes.
  */
-__attribute__((target("avx2"))) static void row_draw8(const struct piece *pc, uint32_t np, double h,
+FLOAT_TARGET static void row_draw8(const struct piece *pc, uint32_t np, double h,
 						      uint32_t *d, struct raster_rect b,
 						      const struct paint *p)
 {
@@ -459,7 +473,7 @@ __attribute__((target("avx2"))) static void row_draw8(const struct piece *pc, ui
 	}
 	x = x > b.x0 ? x : b.x0;
 	hi = hi < xend ? hi : xend - 1;
-	if (mr > ml + 1) {
+	if (mr > ml + 1 && hi - x >= SPAN_MIN) {
 		for (; x <= ml && x <= hi; x += 8)
 			pieces8(d, x, xend - x < 8 ? xend - x : 8, pc, np, s);
 		if (x < mr && x < xend)
@@ -479,7 +493,7 @@ __attribute__((target("avx2"))) static void row_draw8(const struct piece *pc, ui
  * clip left out. Prefetches the pixels PREFETCH_ROWS rows ahead, up to
  * row end.
  */
-__attribute__((target("avx2"))) static void plain_rows8(const struct cvx_edge *l,
+FLOAT_TARGET static void plain_rows8(const struct cvx_edge *l,
 							const struct cvx_edge *r, int32_t y0,
 							int32_t y1, int32_t end, const struct rings *rg,
 							const struct paint *p)
@@ -512,7 +526,7 @@ __attribute__((target("avx2"))) static void plain_rows8(const struct cvx_edge *l
 		fr.t0 = r->k0 + r->ny * y;
 		x = x > xbeg ? x : xbeg;
 		hi = hi < xend ? hi : xend - 1;
-		if (mr > ml + 1) {
+		if (mr > ml + 1 && hi - x >= SPAN_MIN) {
 			for (; x <= ml && x <= hi; x += 8)
 				plain8(d, x, xend - x < 8 ? xend - x : 8, &fl, &fr, s);
 			if (x < mr && x < xend)
@@ -534,9 +548,10 @@ static void zone(const struct piece *pc, uint32_t np, int32_t x0, int32_t x1, co
 		zone1(pc, np, x0, x1, o);
 }
 
+/* Whether the CPU has AVX2 and FMA, which the vector paths are built for. */
 static bool cpu_avx2(void)
 {
-	return __builtin_cpu_supports("avx2");
+	return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
 }
 
 /* row_draw8 where it serves (AVX2, SRC_OVER onto pixels); false, nothing drawn, elsewhere. */
