@@ -910,12 +910,17 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 	int32_t row0 = rg->min.y >> rg->shift;
 	int32_t row1 = (rg->max.y + (1 << rg->shift) - 1) >> rg->shift;
 	struct row g = grid_of(rg->box, rg->min, rg->max, rg->shift);
-	int err = fill_exact_reserve(ctx, rg->npts, g.pitch, row1 - row0);
+	bool convex = rings_convex(rg);
+	int err;
 
+	/* a convex ring needs no cells */
+	if (convex && raster_buf_reserve(&ctx->edges, fill_exact_convex_bytes(rg->npts)))
+		return raster_mem_error(&ctx->mem);
+	if (convex && fill_exact_convex(ctx, rg, p))
+		return 0;
+	err = fill_exact_reserve(ctx, rg->npts, g.pitch, row1 - row0);
 	if (err)
 		return err;
-	if (rings_convex(rg) && fill_exact_convex(ctx, rg, p))
-		return 0;
 	/* order, room for 2 npts + 1 words, is free until the sweep */
 	g.simple = rg->ncontours == 1 && ring_simple(rg, ring_length(rg), ctx->order.data);
 

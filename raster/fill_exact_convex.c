@@ -53,8 +53,6 @@
  */
 #define SPAN_MIN 16
 
-/* How many rows ahead of the drawing pixels are prefetched: small shapes wait on their loads. */
-#define PREFETCH_ROWS 8
 
 /* The closed form's constants for an edge and a piece's height h (the file's comment). */
 struct ramp {
@@ -360,7 +358,7 @@ __attribute__((target("avx2"))) static void zone4(const struct piece *pc, uint32
  * t's sign. nxl: nx times the lane.
  */
 struct fterm {
-	__m256 nxl, k, m, qs, ls, b2;
+	__m256 nxl, nxq, k, m, qs, ls, b2;	/* nxq: nx times the lane's place in its half */
 };
 
 #define FLOAT_TARGET __attribute__((target("avx2,fma")))
@@ -368,20 +366,21 @@ struct fterm {
 FLOAT_TARGET static inline struct fterm fterm_of(double nx, const struct ramp *r)
 {
 	const __m256 lanes = _mm256_set_ps(7, 6, 5, 4, 3, 2, 1, 0);
+	const __m256 quads = _mm256_set_ps(3, 2, 1, 0, 3, 2, 1, 0);
 	double b = r->k - r->m;
 
 	return (struct fterm){ _mm256_mul_ps(_mm256_set1_ps((float)nx), lanes),
+			       _mm256_mul_ps(_mm256_set1_ps((float)nx), quads),
 			       _mm256_set1_ps((float)r->k), _mm256_set1_ps((float)r->m),
 			       _mm256_set1_ps((float)r->qs), _mm256_set1_ps((float)r->ls),
 			       _mm256_set1_ps((float)(b * b)) };
 }
 
-/* term_at of eight pixels, whose t are t0 + nx lane (lane 0 .. 7), in float. */
-FLOAT_TARGET __attribute__((always_inline)) static inline __m256 fterm_at(const struct fterm *v,
-									double t0)
+/* term_at of eight pixels whose t are t, in float. */
+FLOAT_TARGET __attribute__((always_inline)) static inline __m256 fterm_t(const struct fterm *v,
+								       __m256 t)
 {
 	const __m256 sign = _mm256_set1_ps(-0.0f);
-	__m256 t = _mm256_add_ps(_mm256_set1_ps((float)t0), v->nxl);
 	__m256 a = _mm256_andnot_ps(sign, t);
 	__m256 w = _mm256_sub_ps(v->k, _mm256_min_ps(_mm256_max_ps(a, v->m), v->k));
 	__m256 g = _mm256_fmadd_ps(v->qs, _mm256_fnmadd_ps(w, w, v->b2),
@@ -390,41 +389,81 @@ FLOAT_TARGET __attribute__((always_inline)) static inline __m256 fterm_at(const 
 	return _mm256_xor_ps(g, _mm256_and_ps(t, sign));
 }
 
+/* fterm_t of the eight pixels whose t are t0 + nx lane (lane 0 .. 7). */
+FLOAT_TARGET __attribute__((always_inline)) static inline __m256 fterm_at(const struct fterm *v,
+									double t0)
+{
+	return fterm_t(v, _mm256_add_ps(_mm256_set1_ps((float)t0), v->nxl));
+}
+
+/* fterm_t of four pixels whose t are t0 + nx lane, then four whose t are t1 + nx (lane - 4). */
+FLOAT_TARGET __attribute__((always_inline)) static inline __m256 fterm_at2(const struct fterm *v,
+									 double t0, double t1)
+{
+	return fterm_t(v, _mm256_add_ps(_mm256_set_m128(_mm_set1_ps((float)t1),
+							_mm_set1_ps((float)t0)), v->nxq));
+}
+
 /* A whole-row edge of a row: its float constants, nx and t0 in double. */
 struct fedge {
 	struct fterm v;
 	double nx, t0;
 };
 
+/* SRC_OVER of the colour s onto the eight pixels v at the coverages of their areas a. */
+FLOAT_TARGET __attribute__((always_inline)) static inline __m256i over8(__m256 a, blend_w8 s,
+								      __m256i v)
+{
+	__m256i cov;
+	blend_w8 c, ia;
+
+	a = _mm256_add_ps(_mm256_mul_ps(a, _mm256_set1_ps(255)), _mm256_set1_ps(0.5f));
+	a = _mm256_min_ps(_mm256_max_ps(a, _mm256_setzero_ps()), _mm256_set1_ps(255));
+	cov = _mm256_cvttps_epi32(a);
+	c = blend_mul8(s, (blend_w16)_mm256_or_si256(cov, _mm256_slli_epi32(cov, 16)));
+	ia = 255 - (c >> 24);
+	return (__m256i)(c + blend_mul8((blend_w8)v, (blend_w16)(ia | ia << 16)));
+}
+
 /*
  * SRC_OVER of the colour s onto pixels x .. x + 7 at the coverages of
  * their areas a, the first n (1 .. 8) of them inside the clip.
  */
 FLOAT_TARGET __attribute__((always_inline)) static inline void blend8(uint32_t *d, int32_t x,
-									  int32_t n, __m256 a,
-									  blend_w8 s)
+								     int32_t n, __m256 a,
+								     blend_w8 s)
 {
+	if (n == 8) {
+		__m256i v = _mm256_loadu_si256((const __m256i *)(d + x));
+
+		_mm256_storeu_si256((__m256i *)(d + x), over8(a, s, v));
+		return;
+	}
+
 	__m256i cov;
+	uint32_t c[8];
 
 	a = _mm256_add_ps(_mm256_mul_ps(a, _mm256_set1_ps(255)), _mm256_set1_ps(0.5f));
 	a = _mm256_min_ps(_mm256_max_ps(a, _mm256_setzero_ps()), _mm256_set1_ps(255));
 	cov = _mm256_cvttps_epi32(a);
-	if (n == 8) {
-		blend_w8 c = blend_mul8(s, (blend_w16)_mm256_or_si256(cov, _mm256_slli_epi32(cov, 16)));
-		blend_w8 ia = 255 - (c >> 24), v;
-
-		memcpy(&v, d + x, sizeof(v));
-		v = c + blend_mul8(v, (blend_w16)(ia | ia << 16));
-		memcpy(d + x, &v, sizeof(v));
-		return;
-	}
-
-	uint32_t c[8];
-
 	memcpy(c, &cov, sizeof(c));
 	for (int32_t i = 0; i < n; i++)
 		if (c[i])
 			blend_pixel(d + x + i, blend_cover(s[0], c[i]));
+}
+
+/* over8 of pixels x .. x + 3 of row d (lanes 0 .. 3) and x1 .. x1 + 3 of row d1 (lanes 4 .. 7). */
+FLOAT_TARGET __attribute__((always_inline)) static inline void blend4x2(uint32_t *d, int32_t x,
+								       uint32_t *d1, int32_t x1,
+								       __m256 a, blend_w8 s)
+{
+	__m256i v = _mm256_inserti128_si256(
+		_mm256_castsi128_si256(_mm_loadu_si128((const __m128i *)(d + x))),
+		_mm_loadu_si128((const __m128i *)(d1 + x1)), 1);
+
+	v = over8(a, s, v);
+	_mm_storeu_si128((__m128i *)(d + x), _mm256_castsi256_si128(v));
+	_mm_storeu_si128((__m128i *)(d1 + x1), _mm256_extracti128_si256(v, 1));
 }
 
 /* blend8 of a row whose only piece is a whole row high between l and r. */
@@ -438,34 +477,39 @@ FLOAT_TARGET __attribute__((always_inline)) static inline void plain8(uint32_t *
 				      fterm_at(&r->v, r->t0 + r->nx * x)), s);
 }
 
-/* blend8 of a row of np pieces at pc. */
-FLOAT_TARGET static void pieces8(uint32_t *d, int32_t x, int32_t n,
-						    const struct piece *pc, uint32_t np, blend_w8 s)
+/* The most pieces a row drawn eight pixels a step may have; rows of more go four a step. */
+#define ROW8_PIECES 4
+
+/* blend8 of a row of np pieces, whose edges are l[k] and r[k]. */
+FLOAT_TARGET __attribute__((always_inline)) static inline void pieces8(uint32_t *d, int32_t x,
+									int32_t n,
+									const struct fedge *l,
+									const struct fedge *r,
+									uint32_t np, blend_w8 s)
 {
 	__m256 a = _mm256_setzero_ps();
 
-	for (uint32_t k = 0; k < np; k++) {
-		struct fterm l = fterm_of(pc[k].l.nx, &pc[k].l.r), r = fterm_of(pc[k].r.nx, &pc[k].r.r);
-
-		a = _mm256_add_ps(a, _mm256_add_ps(fterm_at(&l, pc[k].l.t0 + pc[k].l.nx * x),
-						   fterm_at(&r, pc[k].r.t0 + pc[k].r.nx * x)));
-	}
+	for (uint32_t k = 0; k < np; k++)
+		a = _mm256_add_ps(a, _mm256_add_ps(fterm_at(&l[k].v, l[k].t0 + l[k].nx * x),
+						   fterm_at(&r[k].v, r[k].t0 + r[k].nx * x)));
 	blend8(d, x, n, a, s);
 }
 
 /*
- * row_draw of a row of np pieces at pc onto pixels d under SRC_OVER,
- * eight pixels a step as plain_rows8 goes.
+ * row_draw of a row of np (at most ROW8_PIECES) pieces at pc onto pixels
+ * d under SRC_OVER, eight pixels a step as plain_rows8 goes.
  */
-FLOAT_TARGET static void row_draw8(const struct piece *pc, uint32_t np, double h,
-						      uint32_t *d, struct raster_rect b,
-						      const struct paint *p)
+FLOAT_TARGET static void row_draw8(const struct piece *pc, uint32_t np, double h, uint32_t *d,
+				   struct raster_rect b, const struct paint *p)
 {
 	const blend_w8 s = (blend_w8){ 0 } + p->color;
 	int32_t x = pc[0].l0, ml = pc[0].l1, mr = pc[0].r0, hi = pc[0].r1;
 	const int32_t xend = b.x1;
+	struct fedge l[ROW8_PIECES], r[ROW8_PIECES];
 
-	for (uint32_t k = 1; k < np; k++) {
+	for (uint32_t k = 0; k < np; k++) {
+		l[k] = (struct fedge){ fterm_of(pc[k].l.nx, &pc[k].l.r), pc[k].l.nx, pc[k].l.t0 };
+		r[k] = (struct fedge){ fterm_of(pc[k].r.nx, &pc[k].r.r), pc[k].r.nx, pc[k].r.t0 };
 		x = pc[k].l0 < x ? pc[k].l0 : x;
 		ml = pc[k].l1 > ml ? pc[k].l1 : ml;
 		mr = pc[k].r0 < mr ? pc[k].r0 : mr;
@@ -475,14 +519,14 @@ FLOAT_TARGET static void row_draw8(const struct piece *pc, uint32_t np, double h
 	hi = hi < xend ? hi : xend - 1;
 	if (mr > ml + 1 && hi - x >= SPAN_MIN) {
 		for (; x <= ml && x <= hi; x += 8)
-			pieces8(d, x, xend - x < 8 ? xend - x : 8, pc, np, s);
+			pieces8(d, x, xend - x < 8 ? xend - x : 8, l, r, np, s);
 		if (x < mr && x < xend)
 			blend_op_span(d + x, (mr < xend ? mr : xend) - x, p->color, area_coverage(h),
 				      RASTER_BLEND_SRC_OVER);
 		x = x > mr ? x : mr;
 	}
 	for (; x <= hi; x += 8)
-		pieces8(d, x, xend - x < 8 ? xend - x : 8, pc, np, s);
+		pieces8(d, x, xend - x < 8 ? xend - x : 8, l, r, np, s);
 }
 
 /*
@@ -490,19 +534,17 @@ FLOAT_TARGET static void row_draw8(const struct piece *pc, uint32_t np, double h
  * and r, SRC_OVER onto pixels: eight pixels a step from the first one an
  * edge meets, but the span between them, every lane's coverage that of
  * its pixel (the closed form holds across the row), those right of the
- * clip left out. Prefetches the pixels PREFETCH_ROWS rows ahead, up to
- * row end.
+ * clip left out.
  */
 FLOAT_TARGET static void plain_rows8(const struct cvx_edge *l,
 							const struct cvx_edge *r, int32_t y0,
-							int32_t y1, int32_t end, const struct rings *rg,
+							int32_t y1, const struct rings *rg,
 							const struct paint *p)
 {
 	struct fedge fl = { fterm_of(l->nx, &l->whole), l->nx, 0 };
 	struct fedge fr = { fterm_of(r->nx, &r->whole), r->nx, 0 };
 	const blend_w8 s = (blend_w8){ 0 } + p->color;
 	const int32_t xbeg = rg->box.x0, xend = rg->box.x1;
-	double unit = 1.0 / (1 << rg->shift), left = rg->min.x * unit, right = rg->max.x * unit;
 	double xl = edge_x(l, y0), xr = edge_x(r, y0);
 	const ptrdiff_t stride = p->s->stride;
 	uint32_t *d = paint_row(p, y0);
@@ -512,20 +554,30 @@ FLOAT_TARGET static void plain_rows8(const struct cvx_edge *l,
 		int32_t x = (int32_t)min2(xl, xl1), ml = (int32_t)max2(xl, xl1);
 		int32_t mr = (int32_t)min2(xr, xr1), hi = (int32_t)max2(xr, xr1);
 
-		if (y + PREFETCH_ROWS < end) {
-			const uint32_t *ahead = d + PREFETCH_ROWS * stride;
-			double a = min2(xl, xl1) + PREFETCH_ROWS * l->dxdy;
-			double b = max2(xr, xr1) + PREFETCH_ROWS * r->dxdy;
-
-			a = min2(max2(a, left), right);
-			b = min2(max2(b, left), right);
-			__builtin_prefetch(ahead + (int32_t)a, 1);
-			__builtin_prefetch(ahead + (int32_t)b, 1);
-		}
 		fl.t0 = l->k0 + l->ny * y;
 		fr.t0 = r->k0 + r->ny * y;
 		x = x > xbeg ? x : xbeg;
 		hi = hi < xend ? hi : xend - 1;
+		if (hi - x < 4 && x + 4 <= xend && y + 1 < y1) {
+			/* this row and the next in four pixels each: one step for both */
+			double xl2 = edge_x(l, y + 2), xr2 = edge_x(r, y + 2);
+			int32_t x1 = (int32_t)min2(xl1, xl2), hi1 = (int32_t)max2(xr1, xr2);
+
+			x1 = x1 > xbeg ? x1 : xbeg;
+			if (hi1 - x1 < 4 && x1 + 4 <= xend) {
+				double tl1 = l->k0 + l->ny * (y + 1), tr1 = r->k0 + r->ny * (y + 1);
+				__m256 a = _mm256_add_ps(
+					fterm_at2(&fl.v, fl.t0 + fl.nx * x, tl1 + fl.nx * x1),
+					fterm_at2(&fr.v, fr.t0 + fr.nx * x, tr1 + fr.nx * x1));
+
+				blend4x2(d, x, d + stride, x1, a, s);
+				y++;
+				d += stride;
+				xl = xl2;
+				xr = xr2;
+				continue;
+			}
+		}
 		if (mr > ml + 1 && hi - x >= SPAN_MIN) {
 			for (; x <= ml && x <= hi; x += 8)
 				plain8(d, x, xend - x < 8 ? xend - x : 8, &fl, &fr, s);
@@ -554,11 +606,11 @@ static bool cpu_avx2(void)
 	return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
 }
 
-/* row_draw8 where it serves (AVX2, SRC_OVER onto pixels); false, nothing drawn, elsewhere. */
+/* row_draw8 where it serves (AVX2, SRC_OVER onto pixels, few pieces); false, nothing drawn, elsewhere. */
 static bool row_fast(const struct piece *pc, uint32_t np, double h, struct raster_rect b,
 		     const struct out *o)
 {
-	if (!o->avx2 || o->a8 || o->p->op != RASTER_BLEND_SRC_OVER)
+	if (!o->avx2 || o->a8 || o->p->op != RASTER_BLEND_SRC_OVER || np > ROW8_PIECES)
 		return false;
 	row_draw8(pc, np, h, o->d, b, o->p);
 	return true;
@@ -566,11 +618,11 @@ static bool row_fast(const struct piece *pc, uint32_t np, double h, struct raste
 
 /* plain_rows8 where it serves (AVX2, SRC_OVER onto pixels); false, nothing drawn, elsewhere. */
 static bool plain_rows(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, int32_t y1,
-		       int32_t end, const struct rings *rg, const struct out *o)
+		       const struct rings *rg, const struct out *o)
 {
 	if (!o->avx2 || o->a8 || o->p->a8 || o->p->op != RASTER_BLEND_SRC_OVER)
 		return false;
-	plain_rows8(l, r, y0, y1, end, rg, o->p);
+	plain_rows8(l, r, y0, y1, rg, o->p);
 	return true;
 }
 #else
@@ -585,9 +637,9 @@ static bool cpu_avx2(void)
 }
 
 static bool plain_rows(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, int32_t y1,
-		       int32_t end, const struct rings *rg, const struct out *o)
+		       const struct rings *rg, const struct out *o)
 {
-	(void)l, (void)r, (void)y0, (void)y1, (void)end, (void)rg, (void)o;
+	(void)l, (void)r, (void)y0, (void)y1, (void)rg, (void)o;
 	return false;
 }
 
@@ -641,35 +693,6 @@ static void row_draw(const struct piece *pc, uint32_t np, double h, int32_t y,
 	zone(pc, np, xr, hi, &o);
 }
 
-/* x of e's line at y (px), kept within the ring's columns lo .. hi. */
-static double line_x(const struct cvx_edge *e, double y, double lo, double hi)
-{
-	double x = e->xt + (y - e->yt) * e->dxdy;
-
-	return x < lo ? lo : x > hi ? hi : x;
-}
-
-/*
- * Starts loading the pixels of row y that the edges l and r (those of
- * a row above) would bound if their lines went on down to it.
- */
-static void prefetch_row(const struct rings *rg, const struct paint *p, const struct cvx_edge *l,
-			 const struct cvx_edge *r, int32_t y, double unit)
-{
-	double lo = rg->min.x * unit, hi = rg->max.x * unit;
-	double x0 = min2(line_x(l, y, lo, hi), line_x(l, y + 1, lo, hi));
-	double x1 = max2(line_x(r, y, lo, hi), line_x(r, y + 1, lo, hi));
-
-	if (y * (1 << rg->shift) >= rg->max.y || p->a8)
-		return;
-
-	const uint32_t *px = paint_row(p, y);
-
-	for (int32_t x = (int32_t)x0; x <= (int32_t)x1; x += 16)
-		__builtin_prefetch(px + x, 1);
-	__builtin_prefetch(px + (int32_t)x1, 1);
-}
-
 /*
  * The pieces of row y into pc, the chains' edges l and r from *li and *ri
  * on (moved on past those that end above it); how many, and their
@@ -710,37 +733,15 @@ static uint32_t row_pieces(const struct cvx_edge *l, const struct cvx_edge *r, u
 	return np;
 }
 
-/*
- * Starts loading the pixels of the ring's first PREFETCH_ROWS rows, over
- * its columns when they are few, before the edges are set up.
- */
-static void prefetch_top(const struct rings *rg, const struct paint *p)
-{
-	int32_t x0 = rg->min.x >> rg->shift, x1 = rg->max.x >> rg->shift;
-	int32_t y0 = rg->min.y >> rg->shift, y1 = (rg->max.y - 1) >> rg->shift;
-
-	if (p->a8 || x1 - x0 > 512)
-		return;
-	for (int32_t y = y0; y <= y1 && y < y0 + PREFETCH_ROWS; y++) {
-		const uint32_t *px = paint_row(p, y);
-
-		for (int32_t x = x0; x < x1; x += 16)
-			__builtin_prefetch(px + x, 1);
-		__builtin_prefetch(px + x1, 1);
-	}
-}
-
 bool fill_exact_convex(struct raster_ctx *ctx, const struct rings *rg, const struct paint *p)
 {
 	struct cvx_edge *l, *r;
 	uint32_t nl, nr, li = 0, ri = 0;
 	int32_t one = 1 << rg->shift, row0 = rg->min.y >> rg->shift;
 	int32_t row1 = (rg->max.y + one - 1) >> rg->shift;
-	double unit = 1.0 / (1 << rg->shift);
 	struct out o = { NULL, NULL, p, false };
 
 	o.avx2 = cpu_avx2();
-	prefetch_top(rg, p);
 	if (!chains_of(rg, ctx->edges.data, &l, &nl, &r, &nr))
 		return false;
 
@@ -757,12 +758,11 @@ bool fill_exact_convex(struct raster_ctx *ctx, const struct rings *rg, const str
 			ri++;
 		end = (l[li].ybot < r[ri].ybot ? l[li].ybot : r[ri].ybot) >> rg->shift;
 		if (top >= l[li].ytop && top >= r[ri].ytop && end > y &&
-		    plain_rows(&l[li], &r[ri], y, end, row1, rg, &o)) {
+		    plain_rows(&l[li], &r[ri], y, end, rg, &o)) {
 			y = end;
 			continue;
 		}
 		np = row_pieces(l, r, &li, &ri, y, rg, pc, &h);
-		prefetch_row(rg, p, &l[li], &r[ri], y + PREFETCH_ROWS, unit);
 		if (np)
 			row_draw(pc, np, h, y, rg->box, o);
 		y++;
