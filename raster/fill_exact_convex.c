@@ -578,7 +578,17 @@ FLOAT_TARGET static void plain_rows8(const struct cvx_edge *l,
 				continue;
 			}
 		}
-		if (mr > ml + 1 && hi - x >= SPAN_MIN) {
+		int32_t xr0 = mr > x + 4 ? mr : x + 4;
+
+		if (hi - x >= 8 && ml - x < 4 && hi - xr0 < 4 && xr0 + 4 <= xend) {
+			/* both edges' pixels in four each: one step for both, the span between */
+			blend4x2(d, x, d, xr0, _mm256_add_ps(
+					 fterm_at2(&fl.v, fl.t0 + fl.nx * x, fl.t0 + fl.nx * xr0),
+					 fterm_at2(&fr.v, fr.t0 + fr.nx * x, fr.t0 + fr.nx * xr0)), s);
+			if (xr0 > x + 4)
+				blend_span(d + x + 4, xr0 - x - 4, p->color);
+			x = hi + 1;
+		} else if (mr > ml + 1 && hi - x >= SPAN_MIN) {
 			for (; x <= ml && x <= hi; x += 8)
 				plain8(d, x, xend - x < 8 ? xend - x : 8, &fl, &fr, s);
 			if (x < mr && x < xend)
