@@ -32,11 +32,15 @@
  * elsewhere four a step in double (AVX2) or one by one (plain C), the
  * same arithmetic, bit for bit, with no fused multiply-adds in either.
  *
- * Each pixel's coverage comes from the ring, its row's pieces and its
- * column alone, so bands of rows drawn apart give the same pixels. A
- * piece's pixels left of every left edge's columns and right of every
- * right edge's are outside; those right of every left edge's and left of
- * every right edge's are inside every piece and go as one span.
+ * Each pixel's coverage comes from the ring, its row and its column alone
+ * (in float, from where its step starts, within the 2^-20 px): rows drawn
+ * in any order, or apart, give the same pixels of one ring. A clip makes
+ * another ring, whose points on the clip's sides are snapped to the
+ * fixed point; inside, its pixels are those of the whole ring within
+ * that snapping. A row's pixels left of every left edge's columns and
+ * right of every right edge's are outside; those right of every left
+ * edge's and left of every right edge's are inside every piece and go as
+ * one span.
  */
 #include <math.h>
 #include <stddef.h>
@@ -52,7 +56,6 @@
  * step, have no span in between: the steps cost less than the span.
  */
 #define SPAN_MIN 16
-
 
 /* The closed form's constants for an edge and a piece's height h (the file's comment). */
 struct ramp {
