@@ -288,6 +288,45 @@ static void test_clipped_and_striped_equal_whole(void)
 	printf("#   stripes vs whole: max %d/255\n", worst);
 }
 
+/*
+ * Steep thin quads and slivers along the surface's right side down to its
+ * last row, which each row draws in steps of several pixels: within the
+ * rounding of the area oracle, and (under ASan, with the surface's
+ * pixels allocated to its last one) no step reaches past the clip.
+ */
+static void test_right_side_stays_inside(void)
+{
+	const int w = 37, h = 23;
+	double worst = 0;
+
+	for (int k = 0; k < 400; k++) {
+		/* from an end at the bottom right corner, or above it, up and to the left */
+		double len = rnd_in(3, 40), a = PI / 2 - rnd_in(0, 0.9), wd = rnd_in(0.05, 1.2) / 2;
+		double dx = cos(a), dy = sin(a);
+		double x = rnd_in(w - 4, w + 1) - len * dx, y = rnd_in(h - 6, h + 1) - len * dy;
+		struct raster_point p[4] = {
+			{ x - wd * dy, y + wd * dx }, { x + len * dx - wd * dy, y + len * dy + wd * dx },
+			{ x + len * dx + wd * dy, y + len * dy - wd * dx }, { x + wd * dy, y - wd * dx },
+		};
+		uint32_t n = 4;
+		struct raster_surface s = fill_white(w, h, p, n, RASTER_METHOD_SCANLINE,
+						     (struct raster_rect){ 0, 0, w, h });
+		struct oracle_image *cov = oracle_image_create(w, h);
+		struct oracle_pt o[4];
+		struct oracle_error e = { 0 };
+
+		for (uint32_t i = 0; i < n; i++)
+			o[i] = (struct oracle_pt){ p[i].x, p[i].y };
+		CHECK(oracle_area(cov, o, &n, 1) == 0, "oracle");
+		CHECK(oracle_compare(s.pixels, s.stride, cov, WHITE, BLACK, &e) == 0, "compare");
+		CHECK(e.max <= FINE_MAX, "case %d: max %.3f/255 at %d,%d", k, e.max, e.max_x, e.max_y);
+		worst = fmax(worst, e.max);
+		oracle_image_destroy(cov);
+		free(s.pixels);
+	}
+	printf("#   along the right side vs area oracle: max %.3f/255\n", worst);
+}
+
 /* m's coverages moved by delta (-1 or +1), kept within 0 .. 255, into out. */
 static void mask_moved(const struct raster_mask *m, int delta, struct raster_mask *out)
 {
@@ -373,6 +412,7 @@ int main(void)
 	RUN(test_convex_within_rounding);
 	RUN(test_orientation_and_start_do_not_matter);
 	RUN(test_clipped_and_striped_equal_whole);
+	RUN(test_right_side_stays_inside);
 	RUN(test_operators_and_a8_agree);
 	raster_ctx_destroy(ctx);
 	return check_done();
