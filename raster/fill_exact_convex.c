@@ -537,7 +537,8 @@ FLOAT_TARGET static void row_draw8(const struct piece *pc, uint32_t np, double h
  * and r, SRC_OVER onto pixels: eight pixels a step from the first one an
  * edge meets, but the span between them, every lane's coverage that of
  * its pixel (the closed form holds across the row), those right of the
- * clip left out.
+ * clip left out; a row and the next whose edges meet four pixels each,
+ * or a row whose edges meet four pixels apiece, in one step.
  */
 FLOAT_TARGET static void plain_rows8(const struct cvx_edge *l,
 							const struct cvx_edge *r, int32_t y0,
