@@ -105,9 +105,12 @@ static struct ramp ramp_of(double anx, double anyh, double h)
 {
 	double a = max2(anx, anyh), b = min2(anx, anyh);
 
+	double qs;
+
 	if (b < a * RAMP_MIN_B)
 		return (struct ramp){ a / 2, a / 2, 0, h / a };
-	return (struct ramp){ (a + b) / 2, (a - b) / 2, h / (2 * a * b), h / a };
+	qs = h / (2 * a * b);
+	return (struct ramp){ (a + b) / 2, (a - b) / 2, qs, 2 * b * qs };
 }
 
 /* A_i / h - 1/2, times h, of the term e at pixel x: the file's formula. */
@@ -146,8 +149,8 @@ static int ring_turn(const struct fix_point *v, uint32_t n)
  */
 static struct cvx_edge edge_of(struct fix_point a, struct fix_point b, int s, double unit)
 {
-	double dx = (double)b.x - a.x, dy = (double)b.y - a.y, len = sqrt(dx * dx + dy * dy);
-	double nx = -s * dy / len, ny = s * dx / len;
+	double dx = (double)b.x - a.x, dy = (double)b.y - a.y, inv = s / sqrt(dx * dx + dy * dy);
+	double nx = -dy * inv, ny = dx * inv;
 	struct fix_point t = a.y < b.y ? a : b, u = a.y < b.y ? b : a;
 	struct cvx_edge e = {
 		.nx = nx, .ny = ny, .c = -(nx * t.x + ny * t.y) * unit,
