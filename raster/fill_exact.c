@@ -53,12 +53,13 @@
  * changing within it) needs nothing more: an edge that does not reach the
  * cell crosses no segment inside the pixel.
  *
- * A convex ring (every triangle, every stroked segment) is not swept
- * into cells at all: fill_exact_convex.c gives each pixel its area in
- * closed form.
+ * A convex ring (every triangle, every stroked segment, also once the
+ * folds that clamping into a band of rows lays along the band's sides
+ * are straightened) is not swept into cells at all: fill_exact_convex.c
+ * gives each pixel its area in closed form.
  *
- * A single simple ring (a star outline, a convex ring clamping has made
- * concave) has winding numbers 0 and 1 only, so none of this is needed:
+ * A single simple ring (a star outline) has winding numbers 0 and 1
+ * only, so none of this is needed:
  * its cells are kept instead in a band of rows, dense arrays of cover and
  * of area with one bit per quad (four cells) touched. Each edge walks all
  * its rows in the band at once (the same walk, in the same order, as row
@@ -702,6 +703,31 @@ static uint32_t ring_kept(const struct rings *rg, struct fix_point *kept)
 }
 
 /*
+ * Whether the ring of rg, straightened along the box's horizontal sides
+ * (ring_kept, into kept, *count points), is convex, and then rings of it
+ * at out: clamping a convex polygon into a band of rows lays what lies
+ * beyond the band along its sides, folding back where the ring starts
+ * there, and inside the box the straightened ring has its pixels.
+ */
+static bool kept_convex(const struct rings *rg, struct fix_point *kept, uint32_t *count,
+			struct rings *out)
+{
+	*count = ring_kept(rg, kept);
+	*out = *rg;
+	out->pts = kept;
+	out->counts = count;
+	out->npts = *count;
+	out->min = out->max = kept[0];
+	for (uint32_t i = 1; i < *count; i++) {
+		out->min.x = kept[i].x < out->min.x ? kept[i].x : out->min.x;
+		out->min.y = kept[i].y < out->min.y ? kept[i].y : out->min.y;
+		out->max.x = kept[i].x > out->max.x ? kept[i].x : out->max.x;
+		out->max.y = kept[i].y > out->max.y ? kept[i].y : out->max.y;
+	}
+	return *count >= 3 && rings_convex(out);
+}
+
+/*
  * Whether the ring, of edges length px long, is a simple polygon once its
  * runs along the box's horizontal sides are straightened (ring_kept, into
  * room for its points at kept): no two edges meet except neighbours at
@@ -911,12 +937,21 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 	int32_t row1 = (rg->max.y + (1 << rg->shift) - 1) >> rg->shift;
 	struct row g = grid_of(rg->box, rg->min, rg->max, rg->shift);
 	bool convex = rings_convex(rg);
+	const struct rings *cv = rg;
+	struct rings kept;
+	uint32_t nkept;
 	int err;
 
+	if (!convex && rg->ncontours == 1) {
+		if (raster_buf_reserve(&ctx->order, rg->npts * sizeof(struct fix_point)))
+			return raster_mem_error(&ctx->mem);
+		convex = kept_convex(rg, ctx->order.data, &nkept, &kept);
+		cv = &kept;
+	}
 	/* a convex ring needs no cells */
-	if (convex && raster_buf_reserve(&ctx->edges, fill_exact_convex_bytes(rg->npts)))
+	if (convex && raster_buf_reserve(&ctx->edges, fill_exact_convex_bytes(cv->npts)))
 		return raster_mem_error(&ctx->mem);
-	if (convex && fill_exact_convex(ctx, rg, p))
+	if (convex && fill_exact_convex(ctx, cv, p))
 		return 0;
 	err = fill_exact_reserve(ctx, rg->npts, g.pitch, row1 - row0);
 	if (err)

@@ -243,7 +243,9 @@ static void test_orientation_and_start_do_not_matter(void)
 /*
  * A random clip, and the rows drawn as two stripes each with its own
  * clip: inside the clip the pixels drawn whole, within 1/255 (the clip's
- * points are snapped to 1/1024 px), outside it none touched.
+ * points are snapped to 1/1024 px), outside it none touched; the stripes
+ * (whose rings clamping folds along the cut, straightened for the convex
+ * fill) within the rounding of the area oracle.
  */
 static void test_clipped_and_striped_equal_whole(void)
 {
@@ -264,8 +266,13 @@ static void test_clipped_and_striped_equal_whole(void)
 		struct raster_surface stripes = fill_white(w, h, p, n, RASTER_METHOD_SCANLINE,
 							   (struct raster_rect){ 0, 0, w, cut_row });
 		struct raster_style st = raster_style_default();
+		struct oracle_image *cov = oracle_image_create(w, h);
+		struct oracle_pt o[MAX_POINTS];
+		struct oracle_error e = { 0 };
 		int d;
 
+		for (uint32_t i = 0; i < n; i++)
+			o[i] = (struct oracle_pt){ p[i].x, p[i].y };
 		d = max_diff(&whole, &cut, c);
 		CHECK(d <= 1, "case %d (kind %d): clipped off by %d", k, k % 8, d);
 		/* outside the clip the surface is as it was */
@@ -279,7 +286,13 @@ static void test_clipped_and_striped_equal_whole(void)
 		CHECK(raster_fill_polygon(ctx, &stripes, p, &n, 1, &st) == 0, "fill below");
 		d = max_diff(&whole, &stripes, all);
 		CHECK(d <= 1, "case %d (kind %d) cut at %d: stripes off by %d", k, k % 8, cut_row, d);
+		CHECK(oracle_area(cov, o, &n, 1) == 0, "oracle");
+		CHECK(oracle_compare(stripes.pixels, stripes.stride, cov, WHITE, BLACK, &e) == 0,
+		      "compare");
+		CHECK(e.max <= FINE_MAX, "case %d (kind %d) cut at %d: stripes %.3f/255 from the oracle",
+		      k, k % 8, cut_row, e.max);
 		worst = d > worst ? d : worst;
+		oracle_image_destroy(cov);
 		free(whole.pixels);
 		free(cut.pixels);
 		free(none.pixels);
