@@ -942,7 +942,10 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 	uint32_t nkept;
 	int err;
 
-	if (!convex && rg->ncontours == 1) {
+	bool on_side = rg->min.y == rg->box.y0 * (1 << rg->shift) ||
+		       rg->max.y == rg->box.y1 * (1 << rg->shift);
+
+	if (!convex && rg->ncontours == 1 && on_side) {
 		if (raster_buf_reserve(&ctx->order, rg->npts * sizeof(struct fix_point)))
 			return raster_mem_error(&ctx->mem);
 		convex = kept_convex(rg, ctx->order.data, &nkept, &kept);
