@@ -53,8 +53,13 @@
  * changing within it) needs nothing more: an edge that does not reach the
  * cell crosses no segment inside the pixel.
  *
- * A single simple ring (every triangle, every stroked segment, a star
- * outline) has winding numbers 0 and 1 only, so none of this is needed:
+ * A convex ring (every triangle, every stroked segment, also once the
+ * folds that clamping into a band of rows lays along the band's sides
+ * are straightened) is not swept into cells at all: fill_exact_convex.c
+ * gives each pixel its area in closed form.
+ *
+ * A single simple ring (a star outline) has winding numbers 0 and 1
+ * only, so none of this is needed:
  * its cells are kept instead in a band of rows, dense arrays of cover and
  * of area with one bit per quad (four cells) touched. Each edge walks all
  * its rows in the band at once (the same walk, in the same order, as row
@@ -84,6 +89,7 @@
 #include "blend.h"
 #include "fill.h"
 #include "fill_band.h"
+#include "fill_exact_convex.h"
 
 /* How many rows ahead of the sweep pixels are prefetched. */
 #define PREFETCH_ROWS 4
@@ -697,6 +703,31 @@ static uint32_t ring_kept(const struct rings *rg, struct fix_point *kept)
 }
 
 /*
+ * Whether the ring of rg, straightened along the box's horizontal sides
+ * (ring_kept, into kept, *count points), is convex, and then rings of it
+ * at out: clamping a convex polygon into a band of rows lays what lies
+ * beyond the band along its sides, folding back where the ring starts
+ * there, and inside the box the straightened ring has its pixels.
+ */
+static bool kept_convex(const struct rings *rg, struct fix_point *kept, uint32_t *count,
+			struct rings *out)
+{
+	*count = ring_kept(rg, kept);
+	*out = *rg;
+	out->pts = kept;
+	out->counts = count;
+	out->npts = *count;
+	out->min = out->max = kept[0];
+	for (uint32_t i = 1; i < *count; i++) {
+		out->min.x = kept[i].x < out->min.x ? kept[i].x : out->min.x;
+		out->min.y = kept[i].y < out->min.y ? kept[i].y : out->min.y;
+		out->max.x = kept[i].x > out->max.x ? kept[i].x : out->max.x;
+		out->max.y = kept[i].y > out->max.y ? kept[i].y : out->max.y;
+	}
+	return *count >= 3 && rings_convex(out);
+}
+
+/*
  * Whether the ring, of edges length px long, is a simple polygon once its
  * runs along the box's horizontal sides are straightened (ring_kept, into
  * room for its points at kept): no two edges meet except neighbours at
@@ -761,14 +792,15 @@ int fill_exact_reserve(struct raster_ctx *ctx, uint32_t npts, int32_t pitch, int
 	size_t rows = (size_t)band_rows(pitch), stride = (size_t)band_stride(pitch);
 	size_t band_words = rows * ((stride + 255) / 256);
 	size_t band_cells = 2 * rows * stride * sizeof(uint32_t);
+	size_t edges = npts * (sizeof(struct cedge) + sizeof(struct row_piece));
+	size_t convex = fill_exact_convex_bytes(npts);
 
 	if (npts > RUN_ID)	/* edge ids must leave a cell's flag bits free */
 		return raster_mem_error(&ctx->mem);
 	if (raster_buf_reserve_zeroed(&ctx->cells, cells > band_cells ? cells : band_cells) ||
 	    raster_buf_reserve_zeroed(&ctx->bits, (words > band_words ? words : band_words) *
 				      sizeof(uint64_t)) ||
-	    raster_buf_reserve(&ctx->edges,
-			       npts * (sizeof(struct cedge) + sizeof(struct row_piece))) ||
+	    raster_buf_reserve(&ctx->edges, edges > convex ? edges : convex) ||
 	    raster_buf_reserve(&ctx->order, order * sizeof(uint32_t)))
 		return raster_mem_error(&ctx->mem);
 	return 0;
@@ -904,13 +936,31 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 	int32_t row0 = rg->min.y >> rg->shift;
 	int32_t row1 = (rg->max.y + (1 << rg->shift) - 1) >> rg->shift;
 	struct row g = grid_of(rg->box, rg->min, rg->max, rg->shift);
-	int err = fill_exact_reserve(ctx, rg->npts, g.pitch, row1 - row0);
+	bool convex = rings_convex(rg);
+	const struct rings *cv = rg;
+	struct rings kept;
+	uint32_t nkept;
+	int err;
 
+	bool on_side = rg->min.y == rg->box.y0 * (1 << rg->shift) ||
+		       rg->max.y == rg->box.y1 * (1 << rg->shift);
+
+	if (!convex && rg->ncontours == 1 && on_side) {
+		if (raster_buf_reserve(&ctx->order, rg->npts * sizeof(struct fix_point)))
+			return raster_mem_error(&ctx->mem);
+		convex = kept_convex(rg, ctx->order.data, &nkept, &kept);
+		cv = &kept;
+	}
+	/* a convex ring needs no cells */
+	if (convex && raster_buf_reserve(&ctx->edges, fill_exact_convex_bytes(cv->npts)))
+		return raster_mem_error(&ctx->mem);
+	if (convex && fill_exact_convex(ctx, cv, p))
+		return 0;
+	err = fill_exact_reserve(ctx, rg->npts, g.pitch, row1 - row0);
 	if (err)
 		return err;
 	/* order, room for 2 npts + 1 words, is free until the sweep */
-	g.simple = rings_convex(rg) ||
-		   (rg->ncontours == 1 && ring_simple(rg, ring_length(rg), ctx->order.data));
+	g.simple = rg->ncontours == 1 && ring_simple(rg, ring_length(rg), ctx->order.data);
 
 	uint32_t n = build_edges(rg, ctx->edges.data, g.x0, row1);
 
