@@ -110,6 +110,8 @@
 
 /* About the most cells a band holds: its covers and areas stay in the nearest caches. */
 #define BAND_CELLS 8192
+#define BAND_WIDE_ROWS 16
+#define BAND_WIDE_CELLS 32768
 
 struct cell {
 	uint32_t cover, area;
@@ -777,12 +779,20 @@ static int32_t band_stride(int32_t pitch)
 	return (pitch + 7) & ~7;
 }
 
-/* A band's rows for a grid pitch cells wide: BAND_CELLS cells, at least one row. */
+/*
+ * A band's rows for a grid pitch cells wide: BAND_CELLS cells, but for
+ * wide grids BAND_WIDE_ROWS rows of up to BAND_WIDE_CELLS cells in all
+ * (each band costs every active edge a start, which a few rows do not
+ * repay); at least one row.
+ */
 static int32_t band_rows(int32_t pitch)
 {
-	int32_t stride = band_stride(pitch);
+	int32_t stride = band_stride(pitch), rows = BAND_CELLS / stride;
+	int32_t wide = BAND_WIDE_CELLS / stride < BAND_WIDE_ROWS ? BAND_WIDE_CELLS / stride
+								  : BAND_WIDE_ROWS;
 
-	return stride < BAND_CELLS ? BAND_CELLS / stride : 1;
+	rows = rows > wide ? rows : wide;
+	return rows > 1 ? rows : 1;
 }
 
 int fill_exact_reserve(struct raster_ctx *ctx, uint32_t npts, int32_t pitch, int32_t nrows)
