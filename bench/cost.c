@@ -107,7 +107,7 @@ static int rig_init(struct rig *r, const struct bench_opts *o)
 		return -ENOMEM;
 	r->bg = random_texels(&g, (size_t)WIDTH * HEIGHT, false);
 	r->ctx = raster_ctx_create();
-	r->rows = malloc(2 * (HEIGHT + 1) * sizeof(*r->rows));
+	r->rows = malloc(BAND_PROFILE_WORDS * (HEIGHT + 1) * sizeof(*r->rows));
 	if (!r->bg || !r->ctx || !r->rows)
 		return -ENOMEM;
 	for (int k = 0; k < TEX_KINDS; k++) {

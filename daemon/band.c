@@ -131,6 +131,57 @@
  */
 #define COST_OVERLAP_STEP 0.36
 #define OVERLAP_SEGS 24
+/*
+ * A piece's parts left of a pixel it crosses (or that end left of it in
+ * the row) are resolved there too, up to OVERLAP_LEFT of them: a pixel of
+ * m parts has about 2 m events and a strip of m steps for each, and a
+ * piece across a column is two parts of its pixel (one left, one inside).
+ * So each column a piece crosses in a row adds COST_OVERLAP_WIDE times
+ * 2 m, m at most min(e, OVERLAP_LEFT) + min(e, OVERLAP_SEGS) for e pieces
+ * in the row, and OVERLAP_COLUMN more for the pixel's own set-up and scan.
+ * Edges nearly level make such pieces: polygons of 4 to 24 points
+ * zigzagging 790 px across within one row took 58-193 ns a piece's column
+ * (3.4 ms each of 24 points, 2.5 us a pixel of some 30 parts), where the
+ * terms above gave 0.01-0.07 of it.
+ */
+#define COST_OVERLAP_WIDE 3
+#define OVERLAP_LEFT 48
+#define OVERLAP_COLUMN 16
+/*
+ * That bound takes every column as holding all of its row's pieces.
+ * Where a fill call is one contour of at most PAIR_POINTS edges (and the
+ * request's calls so far have had at most PAIR_WORK pairs of edges in
+ * all, a few ms), each pair of its edges is charged instead in the rows
+ * where their pieces may share a pixel (their x within their widths and
+ * a pixel of each other, or either reaching outside the clip, whose side
+ * the pieces then lie on), COST_PAIR for each column both cross there
+ * (the narrower one's): a pixel of k pieces crossing it has k (k - 1) / 2
+ * pairs and about 8 k^2 steps (k parts inside, as many left of it); a
+ * pixel a piece does not cross is COST_OVERLAP_STEP's. Measured on the
+ * zigzags across one row: 30-41 ns a pair and pixel.
+ */
+#define COST_PAIR 50
+#define PAIR_POINTS 256
+#define PAIR_WORK (1u << 21)
+/*
+ * The pieces of an exact fill's row are counted in pf->edges above this
+ * bit, those of them that end inside the row (left parts of every pixel
+ * right of them) below it; their columns in pf->cols, in PIECE_COLS of a
+ * column.
+ */
+#define PIECE_SHIFT 32
+#define PIECE_COLS 4.0
+/*
+ * A polygon of POLYGONS has its own pieces per row (each is filled
+ * alone), counted over its rows while the request's polygons so far
+ * have had at most OVERLAP_SCAN rows in all (the profile's steps: a few
+ * ms); past that each polygon's edges are charged in each row what one
+ * of its n pieces could cost there. A convex polygon inside the clip
+ * (turning one way by more than the fixed point's rounding, once round)
+ * is one simple ring to the exact fill: nothing meets.
+ */
+#define OVERLAP_SCAN (1u << 22)
+#define CONVEX_TURN 0x1p-6
 
 /* Textures over this many bytes miss the cache once minified on both axes. */
 #define FAR_BYTES (1u << 20)
@@ -168,6 +219,7 @@ struct profile {
 	struct raster_rect clip;
 	uint64_t *d;	 /* clip height + 1 entries */
 	uint64_t *edges; /* the same, counting a sampled fill's edges per row */
+	uint64_t *cols;	 /* the same, an exact fill's pieces' columns (PIECE_COLS) */
 	double edge_row; /* a sampled fill's edge in a row; 0: exact cells */
 	double pixel;	 /* a pixel of a fill's box */
 	double target;	 /* what a target adds to a pixel of a fill call's box (0: no target) */
@@ -177,6 +229,10 @@ struct profile {
 	double triangle;	    /* a mesh triangle's outline work over its rows (antialiased) */
 	bool overlap;		    /* an exact fill of one polygon: its edges counted per row */
 	double overlap_w;	    /* the width of its box in the clip */
+	double overlap_n;	    /* a polygon of POLYGONS not counted: its edges, each charged alone */
+	double scanned;		    /* the rows of POLYGONS' polygons counted so far */
+	double paired;		    /* the pairs of edges charged so far (PAIR_WORK) */
+	bool pairs;		    /* the current fill call's pairs are charged: no COST_OVERLAP_WIDE */
 	const struct raster_sampler *smp; /* the texture sampled, or NULL */
 	/* what the blend operator adds to a pixel blended on its own, and in a run */
 	double op, op_run;
@@ -337,6 +393,72 @@ static void add_count(struct profile *pf, double y0, double y1, uint64_t n)
 	pf->edges[(int32_t)hi - pf->clip.y0 + 1] -= n;
 }
 
+/* What pieces across cols columns in all add where e pieces share their row (COST_OVERLAP_WIDE). */
+static double overlap_wide(double e, double cols)
+{
+	return COST_OVERLAP_WIDE * (2 * (min_d(e, OVERLAP_LEFT) + min_d(e, OVERLAP_SEGS)) + OVERLAP_COLUMN) *
+	       cols;
+}
+
+/*
+ * What an exact fill's row of e pieces across cols columns in all adds
+ * for the pixels where they meet (COST_OVERLAP, COST_OVERLAP_STEP,
+ * COST_OVERLAP_WIDE), ends of them ending inside the row, in a box of
+ * width w. Past OVERLAP_PIECES no pixel is resolved beyond its pieces'
+ * scan.
+ */
+static double overlap_cost(double e, double ends, double w, double cols)
+{
+	double n = min_d(e, OVERLAP_PIECES), k = min_d(n, OVERLAP_SEGS);
+	double m = k + min_d(ends, OVERLAP_LEFT);
+
+	if (!(n > 2))
+		return 0;
+	return COST_OVERLAP * n * min_d(w, (n - 2) * OVERLAP_SPAN) + COST_OVERLAP_STEP * n * m * m +
+	       (e <= OVERLAP_PIECES ? overlap_wide(n, cols) : 0);
+}
+
+/* The same of a row's counts in pf->edges and pf->cols. */
+static uint64_t overlap_row(uint64_t count, uint64_t cols, double w)
+{
+	return (uint64_t)overlap_cost((double)(count >> PIECE_SHIFT),
+				      (double)(count & (((uint64_t)1 << PIECE_SHIFT) - 1)), w,
+				      (double)cols / PIECE_COLS);
+}
+
+/*
+ * What one piece across cols columns may add where at most n pieces
+ * share its row: a row's overlap_cost grows faster than its pieces, so
+ * the share of one of min(n, OVERLAP_PIECES) bounds its share of fewer.
+ */
+static double overlap_piece(double n, double w, double cols)
+{
+	double m = min_d(n, OVERLAP_PIECES);
+
+	return n > 2 ? overlap_cost(m, n, w, 0) / m + overlap_wide(n, cols) : 0;
+}
+
+/*
+ * An exact fill's edge (not level) over the rows [y0, y1] of the clip, a
+ * piece of cols columns in each: counted, with its ends inside a row.
+ */
+static void add_pieces(struct profile *pf, double y0, double y1, uint64_t cols)
+{
+	double lo = max_d(floor(y0), pf->clip.y0), hi = min_d(floor(y1), pf->clip.y1 - 1.0);
+	int32_t a = (int32_t)lo - pf->clip.y0, b = (int32_t)hi - pf->clip.y0;
+
+	if (!(lo <= hi))
+		return;
+	add_count(pf, y0, y1, (uint64_t)1 << PIECE_SHIFT);
+	pf->cols[a] += cols;
+	pf->cols[b + 1] -= cols;
+	/* an end inside its row: a piece less than the row high (one, both ends in one row) */
+	if (y0 != lo || (a == b && y1 != floor(y1)))
+		pf->edges[a]++, pf->edges[a + 1]--;
+	if (a != b && y1 != floor(y1))
+		pf->edges[b]++, pf->edges[b + 1]--;
+}
+
 /*
  * An edge a -> b of a fill: in each row it crosses inside the clip, its
  * cells there (its columns inside the clip over those rows, plus one), or
@@ -345,7 +467,7 @@ static void add_count(struct profile *pf, double y0, double y1, uint64_t n)
 static void add_edge(struct profile *pf, struct raster_point a, struct raster_point b)
 {
 	double ylo = max_d(min_d(a.y, b.y), pf->clip.y0), yhi = min_d(max_d(a.y, b.y), pf->clip.y1);
-	double dy = b.y - a.y, rows, cols, xa, xb;
+	double dy = b.y - a.y, rows, cols, xa, xb, wide;
 
 	if (!(ylo <= yhi) || yhi == pf->clip.y0)
 		return;
@@ -362,8 +484,14 @@ static void add_edge(struct profile *pf, struct raster_point a, struct raster_po
 		add_count(pf, ylo, yhi, (uint64_t)pf->edge_weight);
 		return;
 	}
-	if (pf->overlap)
-		add_count(pf, ylo, yhi, 1);
+	/* a level edge makes no piece, but its cells are checked against the others' */
+	wide = dy == 0 || pf->pairs ? 0 : cols / rows;
+	if (pf->overlap && dy != 0)
+		add_pieces(pf, ylo, yhi, (uint64_t)(wide * PIECE_COLS));
+	else if (pf->overlap)
+		add_count(pf, ylo, yhi, (uint64_t)1 << PIECE_SHIFT);
+	else if (pf->overlap_n > 0)
+		add_rows(pf, ylo, yhi, overlap_piece(pf->overlap_n, pf->overlap_w, wide));
 	add_rows(pf, ylo, yhi, (COST_EDGE_ROW + cols / rows * COST_CELL) * pf->edge_weight);
 }
 
@@ -588,6 +716,150 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
 	add_box_px(pf, box[0], box[1], box[2], box[3], COST_TARGET_SCAN);
 }
 
+/*
+ * The pixels where an exact fill's edges meet (overlap_row), from the
+ * pieces counted in the rows [y0, y1] of the clip (clamped) since they
+ * were last cleared, in a box of width w: added to those rows, their
+ * counts cleared.
+ */
+static void add_overlap(struct profile *pf, double w, double y0, double y1)
+{
+	double lo = max_d(floor(y0), pf->clip.y0), hi = min_d(floor(y1), pf->clip.y1 - 1.0);
+	uint64_t count = 0, cols = 0;
+
+	if (!(lo <= hi))
+		return;
+	for (int32_t i = (int32_t)lo - pf->clip.y0; i <= (int32_t)hi - pf->clip.y0; i++) {
+		uint64_t c;
+
+		count += pf->edges[i];
+		cols += pf->cols[i];
+		pf->edges[i] = pf->cols[i] = 0;
+		c = overlap_row(count, cols, w);
+		pf->d[i] += c;
+		pf->d[i + 1] -= c;
+	}
+	pf->edges[(int32_t)hi - pf->clip.y0 + 1] = pf->cols[(int32_t)hi - pf->clip.y0 + 1] = 0;
+}
+
+/* An edge of a fill call as pair_profile sees it: its rows, x at its top, slope, half width in a row. */
+struct pair_edge {
+	double y0, y1, x0, slope, half;
+	bool out; /* reaching outside the clip's columns */
+};
+
+static struct pair_edge pair_edge(struct raster_point a, struct raster_point b,
+				  struct raster_rect clip)
+{
+	struct raster_point t = a.y < b.y ? a : b, u = a.y < b.y ? b : a;
+	double dy = u.y - t.y, slope = dy > 0 ? (u.x - t.x) / dy : 0;
+
+	return (struct pair_edge){
+		t.y, u.y, t.x, slope,
+		dy > 0 ? min_d(fabs(slope), RASTER_MAX_DIM) / 2 : min_d(fabs(u.x - t.x), RASTER_MAX_DIM) / 2,
+		min_d(a.x, b.x) < clip.x0 || max_d(a.x, b.x) > clip.x1};
+}
+
+/* The pair of edges e and f: COST_PAIR for each pixel they may share in each row where they may. */
+static void add_pair(struct profile *pf, const struct pair_edge *e, const struct pair_edge *f)
+{
+	double ya = max_d(e->y0, f->y0), yb = min_d(e->y1, f->y1);
+	double d = e->half + f->half + 1, shared = 2 * min_d(e->half, f->half);
+	double gap = e->x0 + e->slope * (ya - e->y0) - f->x0 - f->slope * (ya - f->y0);
+	double ds = e->slope - f->slope, lo = ya, hi = yb;
+
+	if (!(ya <= yb) || !(shared > 0))
+		return;
+	if (!e->out && !f->out && fabs(ds) * (yb - ya) > 0x1p-20) {
+		/* gap + ds (y - ya) within d of 0 */
+		double t0 = (-d - gap) / ds, t1 = (d - gap) / ds;
+
+		lo = max_d(ya, ya + min_d(t0, t1) - 1);
+		hi = min_d(yb, ya + max_d(t0, t1) + 1);
+	} else if (!e->out && !f->out && fabs(gap) > d + fabs(ds) * (yb - ya)) {
+		return;
+	}
+	add_rows(pf, lo, hi, COST_PAIR * min_d(shared, pf->overlap_w + 2));
+}
+
+/*
+ * The pairs of the n edges of the points of p from k on (one contour),
+ * each charged where they may meet (COST_PAIR); whether they were
+ * (PAIR_POINTS, PAIR_WORK).
+ */
+static bool pair_profile(struct profile *pf, const struct proto_points *p, enum proto_coords enc,
+			 size_t k, uint32_t n)
+{
+	struct pair_edge e[PAIR_POINTS];
+	double pairs = (double)n * (n - 1) / 2;
+
+	if (n > PAIR_POINTS || pf->paired + pairs > PAIR_WORK)
+		return false;
+	pf->paired += pairs;
+	for (uint32_t i = 0; i < n; i++)
+		e[i] = pair_edge(rpt(proto_points_get(p, enc, k + i)),
+				 rpt(proto_points_get(p, enc, k + (i + 1) % n)), pf->clip);
+	for (uint32_t i = 0; i < n; i++)
+		for (uint32_t j = i + 1; j < n; j++)
+			add_pair(pf, &e[i], &e[j]);
+	return true;
+}
+
+/*
+ * Whether the n points of p from k on are a convex polygon surely inside
+ * box[4] (the clip), as the exact fill will find it: every turn the same
+ * way by more than CONVEX_TURN of its edges' lengths, and each axis
+ * changing direction at most twice around it (no pentagram).
+ */
+static bool polygon_convex(const struct proto_points *p, enum proto_coords enc, size_t k,
+			   uint32_t n, const double box[4], struct raster_rect clip)
+{
+	int turn = 0, xs = 0, ys = 0, fx = 0, lx = 0, fy = 0, ly = 0;
+
+	if (n < 3 || !(box[0] >= clip.x0 + 1 && box[2] <= clip.x1 - 1 && box[1] >= clip.y0 + 1 &&
+		       box[3] <= clip.y1 - 1))
+		return false;
+	for (uint32_t i = 0; i < n; i++) {
+		struct proto_point64 a = proto_points_get(p, enc, k + i);
+		struct proto_point64 b = proto_points_get(p, enc, k + (i + 1) % n);
+		struct proto_point64 c = proto_points_get(p, enc, k + (i + 2) % n);
+		double ux = b.x - a.x, uy = b.y - a.y, wx = c.x - b.x, wy = c.y - b.y;
+		double cross = ux * wy - uy * wx;
+		int sx = (ux > 0) - (ux < 0), sy = (uy > 0) - (uy < 0);
+
+		if (!(fabs(cross) > CONVEX_TURN * (fabs(ux) + fabs(uy) + fabs(wx) + fabs(wy))) ||
+		    (turn && (cross > 0 ? 1 : -1) != turn))
+			return false;
+		turn = cross > 0 ? 1 : -1;
+		xs += sx && lx && sx != lx;
+		ys += sy && ly && sy != ly;
+		fx = fx ? fx : sx, fy = fy ? fy : sy;
+		lx = sx ? sx : lx, ly = sy ? sy : ly;
+	}
+	return xs + (fx != lx) <= 2 && ys + (fy != ly) <= 2;
+}
+
+/*
+ * How the edges of a polygon of POLYGONS in the box box[4], n of them,
+ * are charged for the pixels where they meet (OVERLAP_SCAN): none when
+ * nothing of it meets in the clip; counted over its rows; or each edge
+ * alone.
+ */
+static void polygon_overlap(struct profile *pf, const double box[4], uint32_t n, bool convex)
+{
+	double w = min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0);
+	double rows = min_d(box[3], pf->clip.y1) - max_d(box[1], pf->clip.y0) + 1;
+
+	if (!(w >= 0 && rows >= 1) || n < 3 || convex)
+		return;
+	pf->overlap_w = max_d(w, 1);
+	pf->scanned += rows;
+	if (pf->scanned <= OVERLAP_SCAN)
+		pf->overlap = true;
+	else
+		pf->overlap_n = n;
+}
+
 /* The closed contours of a fill: one edge from each point to the next; one box per call. */
 static void fill_profile(struct profile *pf, const struct proto_request *req)
 {
@@ -596,19 +868,35 @@ static void fill_profile(struct profile *pf, const struct proto_request *req)
 	bool each = req->opcode == PROTO_POLYGONS;
 	enum proto_coords enc = proto_request_coords(req);
 	double all[4] = NO_BOX;
+	bool exact = pf->edge_row == 0 && pf->edge_weight == 1;
 
-	pf->overlap = !each && pf->edge_row == 0 && pf->edge_weight == 1;
+	pf->overlap = !each && exact;
 	for (size_t i = 0, k = 0; i < req->u.polygon.ncontours; k += counts[i++]) {
 		double box[4] = NO_BOX;
 
-		for (uint32_t j = 0; j < counts[i]; j++) {
-			struct proto_point64 a = proto_points_get(p, enc, k + j);
-
-			add_edge(pf, rpt(a),
+		for (uint32_t j = 0; j < counts[i]; j++)
+			grow_box(each ? box : all, proto_points_get(p, enc, k + j));
+		if (each && exact)
+			polygon_overlap(pf, box, counts[i],
+					polygon_convex(p, enc, k, counts[i], box, pf->clip));
+		else if (exact && req->u.polygon.ncontours == 1)
+			pf->overlap = !polygon_convex(p, enc, 0, counts[0], all, pf->clip);
+		if (!each)
+			pf->overlap_w =
+				max_d(min_d(all[2], pf->clip.x1) - max_d(all[0], pf->clip.x0), 1);
+		/* one contour whose edges may meet: its pairs in place of its wide pieces */
+		pf->pairs = (pf->overlap || pf->overlap_n > 0) &&
+			    (each || req->u.polygon.ncontours == 1) &&
+			    pair_profile(pf, p, enc, k, counts[i]);
+		for (uint32_t j = 0; j < counts[i]; j++)
+			add_edge(pf, rpt(proto_points_get(p, enc, k + j)),
 				 rpt(proto_points_get(p, enc,
 						      k + (j + 1 == counts[i] ? 0 : j + 1))));
-			grow_box(each ? box : all, a);
-		}
+		if (pf->overlap && each)
+			add_overlap(pf, pf->overlap_w, box[1], box[3]);
+		pf->overlap = pf->overlap && !each;
+		pf->overlap_n = 0;
+		pf->pairs = false;
 		pf->points += counts[i];
 		if (each)
 			call_end(pf);
@@ -1294,38 +1582,6 @@ static void image_profile(struct profile *pf, const struct proto_request *req,
 	add_convex(pf, p, 4, pixel);
 }
 
-/* What an exact fill's row of e edges adds for the pixels where they meet (COST_OVERLAP). */
-static uint64_t overlap_cost(uint64_t e, double w)
-{
-	double n = min_d((double)e, OVERLAP_PIECES), k = min_d(n, OVERLAP_SEGS);
-
-	return n > 2 ? (uint64_t)(COST_OVERLAP * n * min_d(w, (n - 2) * OVERLAP_SPAN) +
-				  COST_OVERLAP_STEP * n * k * k)
-		     : 0;
-}
-
-/*
- * The pixels where an exact fill's edges meet (overlap_cost), from the
- * edges counted per row since the last call, in a box of width w: added
- * to the rows, the counts cleared.
- */
-static void add_overlap(struct profile *pf, double w)
-{
-	int32_t h = pf->clip.y1 - pf->clip.y0;
-	uint64_t count = 0;
-
-	for (int32_t i = 0; i < h; i++) {
-		uint64_t c;
-
-		count += pf->edges[i];
-		pf->edges[i] = 0;
-		c = overlap_cost(count, w);
-		pf->d[i] += c;
-		pf->d[i + 1] -= c;
-	}
-	pf->edges[h] = 0;
-}
-
 /*
  * A MOTION: the polygon once per time sample (taken at the regular
  * times: the others lie in the same poses), its points transformed,
@@ -1381,7 +1637,7 @@ static void motion_profile(struct profile *pf, const struct proto_request *req)
 		if (w >= 0)
 			add_rows(pf, box[1], box[3], (w + 2) * pf->pixel);
 		if (pf->overlap)
-			add_overlap(pf, max_d(w, 1));
+			add_overlap(pf, max_d(w, 1), box[1], box[3]);
 		grow_box(all, (struct proto_point64){box[0], box[1]});
 		grow_box(all, (struct proto_point64){box[2], box[3]});
 	}
@@ -1408,7 +1664,7 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 	struct profile pf = {.clip = raster_surface_box(s), .d = rows};
 	struct pen pen = pen_make(st, s);
 	int32_t h = pf.clip.y1 - pf.clip.y0;
-	uint64_t sum = 0, count = 0, most = 0;
+	uint64_t sum = 0, count = 0, cols = 0, most = 0;
 
 	if (!splittable(req->opcode) || (req->opcode == PROTO_IMAGE && !smp))
 		return false;
@@ -1417,6 +1673,7 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 	if (h <= 0)
 		return true;
 	pf.edges = rows + h + 1;
+	pf.cols = rows + 2 * (h + 1);
 	pf.edge_row = st->aa == RASTER_AA_EXACT ? 0 : edge_row_cost(st->aa);
 	pf.pixel = pixel_cost(st->aa) + op_fill_cost(st->blend);
 	/* through a target, the pixels covered are blended one by one */
@@ -1426,7 +1683,7 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 	pf.smp = smp;
 	pf.op = op_cost(st->blend);
 	pf.op_run = op_run_cost(st->blend);
-	for (int32_t i = 0; i <= 2 * h + 1; i++)
+	for (int32_t i = 0; i < BAND_PROFILE_WORDS * (h + 1); i++)
 		rows[i] = 0;
 	if (pf.clip.x0 >= pf.clip.x1)
 		return true;
@@ -1445,9 +1702,10 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 	for (int32_t i = 0; i < h; i++) {
 		rows[i] = sum += rows[i];
 		count += pf.edges[i];
+		cols += pf.cols[i];
 		most = count > most ? count : most;
 		if (pf.overlap)
-			rows[i] += overlap_cost(count, pf.overlap_w);
+			rows[i] += overlap_row(count, cols, pf.overlap_w);
 	}
 	/* a sampled fill sorts a band's first row's edges from scratch */
 	if (st->aa != RASTER_AA_EXACT && st->aa != RASTER_AA_NONE)
@@ -1612,6 +1870,53 @@ static bool stripe_worth(const struct proto_request *req, const struct raster_st
 }
 
 /*
+ * At least what band_profile charges an exact fill's n edges in a box of
+ * w columns (two more) and h rows for where they meet: every row holding
+ * all of them, each across the box (overlap_cost), or each pair of them
+ * (add_pair).
+ */
+static double cheap_overlap(double n, double w, double h)
+{
+	double k = min_d(n, OVERLAP_SEGS), m = k + min_d(n, OVERLAP_LEFT);
+
+	return h * n *
+	       (COST_OVERLAP * w + COST_OVERLAP_STEP * m * m +
+		w * max_d(COST_PAIR * n / 2, overlap_wide(n, 1)));
+}
+
+/*
+ * The same of a POLYGON or POLYGONS in clip: each fill call in its box
+ * (clamped), none for a convex polygon inside the clip (polygon_convex).
+ */
+static double cheap_fill_overlap(const struct proto_request *req, struct raster_rect clip)
+{
+	const struct proto_points *p = req->u.polygon.pts;
+	const uint32_t *counts = req->u.polygon.counts;
+	enum proto_coords enc = proto_request_coords(req);
+	bool each = req->opcode == PROTO_POLYGONS;
+	uint32_t nc = req->u.polygon.ncontours;
+	double sum = 0, box[4] = NO_BOX, n = 0;
+
+	for (size_t i = 0, k = 0; i < nc; k += counts[i++]) {
+		double w, h;
+
+		for (uint32_t j = 0; j < counts[i]; j++)
+			grow_box(box, proto_points_get(p, enc, k + j));
+		n += counts[i];
+		if (!each && i + 1 < nc)
+			continue;
+		w = min_d(box[2], clip.x1) - max_d(box[0], clip.x0);
+		h = min_d(box[3], clip.y1) - max_d(box[1], clip.y0) + 1;
+		if (w >= 0 && h >= 1 &&
+		    !((each || nc == 1) && polygon_convex(p, enc, k, counts[i], box, clip)))
+			sum += cheap_overlap(n, w + 2, h);
+		n = 0;
+		box[0] = box[1] = INFINITY, box[2] = box[3] = -INFINITY;
+	}
+	return sum;
+}
+
+/*
  * Whether a bound of the cost, found without a profile, is within the
  * budget: every edge over every row of the clip, every pixel of the clip
  * per fill call, every round join or cap a whole circle. Small requests
@@ -1665,12 +1970,13 @@ static bool surely_cheap(const struct proto_request *req, const struct raster_st
 	if (n > SURELY_CHEAP_POINTS)
 		return false;
 
-	/* an exact fill's overlap pixels' strip steps, as if every row held all its pieces */
-	double k = min_d(n, OVERLAP_SEGS);
-	double steps = st->aa == RASTER_AA_EXACT && req->opcode != PROTO_MESH &&
-				       req->opcode != PROTO_IMAGE
-			       ? h * COST_OVERLAP_STEP * n * k * k
-			       : 0;
+	/* an exact fill's pixels where its edges meet, as if every row held all its pieces */
+	double steps = 0;
+
+	if (st->aa == RASTER_AA_EXACT && req->opcode == PROTO_MOTION)
+		steps = cheap_overlap(n, w, h);
+	else if (st->aa == RASTER_AA_EXACT && req->opcode != PROTO_MESH && req->opcode != PROTO_IMAGE)
+		steps = cheap_fill_overlap(req, clip);
 
 	return n * (edge + per_point) + steps +
 		       fills * (w * h * (pixel_cost(st->aa) + op_fill_cost(st->blend) +
@@ -1778,7 +2084,7 @@ int band_plan(struct band *b, const struct proto_request *req, const struct rast
 	      const char **why)
 {
 	struct raster_rect clip = raster_surface_box(s);
-	size_t bytes = 2 * ((size_t)(clip.y1 - clip.y0) + 1) * sizeof(uint64_t);
+	size_t bytes = BAND_PROFILE_WORDS * ((size_t)(clip.y1 - clip.y0) + 1) * sizeof(uint64_t);
 	bool fill = req->opcode == PROTO_POLYGON || req->opcode == PROTO_POLYGONS, cheap;
 	uint64_t *rows, prep, tess = 0;
 	double points;

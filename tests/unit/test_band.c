@@ -35,7 +35,7 @@
 #include "band.h"
 #include "../check.h"
 
-static uint64_t rows[2 * (RASTER_MAX_DIM + 1)];
+static uint64_t rows[BAND_PROFILE_WORDS * (RASTER_MAX_DIM + 1)];
 static struct band b;
 
 static uint64_t sum(const uint64_t *r, int32_t n)
