@@ -1975,8 +1975,11 @@ static bool surely_cheap(const struct proto_request *req, const struct raster_st
 
 	if (st->aa == RASTER_AA_EXACT && req->opcode == PROTO_MOTION)
 		steps = cheap_overlap(n, w, h);
-	else if (st->aa == RASTER_AA_EXACT && req->opcode != PROTO_MESH && req->opcode != PROTO_IMAGE)
+	else if (st->aa == RASTER_AA_EXACT &&
+		 (req->opcode == PROTO_POLYGON || req->opcode == PROTO_POLYGONS))
 		steps = cheap_fill_overlap(req, clip);
+	else if (st->aa == RASTER_AA_EXACT && req->opcode != PROTO_MESH && req->opcode != PROTO_IMAGE)
+		steps = h * COST_OVERLAP_STEP * n * min_d(n, OVERLAP_SEGS) * min_d(n, OVERLAP_SEGS);
 
 	return n * (edge + per_point) + steps +
 		       fills * (w * h * (pixel_cost(st->aa) + op_fill_cost(st->blend) +

@@ -761,6 +761,157 @@ static void target_bound_covers_the_fragments(void)
 	raster_ctx_destroy(ctx);
 }
 
+/*
+ * The steps the exact fill takes where pieces of one polygon's row y
+ * meet (raster/fill_overlap.c), from the polygon's n points p alone: in
+ * each pixel its fill wrote (px, row y of TW) holding k >= 2 pieces
+ * inside it (at most 24) and l parts left of it (those not a whole row
+ * high; at most 48), 2 + 2 (k + l) events and the crossings of its
+ * inside parts, each strip between two events k + l steps.
+ */
+static double strip_steps(const struct proto_point *p, uint32_t n, int32_t y, const uint32_t *px)
+{
+	double xa[64], xb[64], ya[64], yb[64];
+	uint32_t m = 0;
+	double steps = 0;
+
+	for (uint32_t i = 0; i < n && m < 64; i++) {
+		struct proto_point a = p[i], e = p[(i + 1) % n];
+		double y0 = fmax(fmin(a.y, e.y), y), y1 = fmin(fmax(a.y, e.y), y + 1.0);
+
+		if (a.y == e.y || !(y0 < y1))
+			continue;
+		xa[m] = a.x + (e.x - a.x) * ((y0 - a.y) / (e.y - a.y));
+		xb[m] = a.x + (e.x - a.x) * ((y1 - a.y) / (e.y - a.y));
+		ya[m] = y0, yb[m++] = y1;
+	}
+	for (int32_t c = 0; c < TW; c++) {
+		double u0[64], v0[64], u1[64], v1[64];
+		uint32_t k = 0, l = 0, ev = 2;
+
+		for (uint32_t i = 0; px[c] && i < m; i++) {
+			double lo = fmin(xa[i], xb[i]), hi = fmax(xa[i], xb[i]), t0, t1;
+
+			if (lo >= c + 1)
+				continue;
+			if (hi <= c) {
+				l += !(ya[i] == y && yb[i] == y + 1.0), ev += 2 * !(ya[i] == y && yb[i] == y + 1.0);
+				continue;
+			}
+			l += lo < c, ev += 2 * (lo < c);
+			/* the part inside [c, c + 1] */
+			t0 = xa[i] == xb[i] ? 0 : fmax(0, fmin(1, ((xa[i] < xb[i] ? c : c + 1.0) - xa[i]) / (xb[i] - xa[i])));
+			t1 = xa[i] == xb[i] ? 1 : fmax(0, fmin(1, ((xa[i] < xb[i] ? c + 1.0 : c) - xa[i]) / (xb[i] - xa[i])));
+			u0[k] = xa[i] + (xb[i] - xa[i]) * t0, v0[k] = ya[i] + (yb[i] - ya[i]) * t0;
+			u1[k] = xa[i] + (xb[i] - xa[i]) * t1, v1[k++] = ya[i] + (yb[i] - ya[i]) * t1;
+			ev += 2;
+		}
+		if (k < 2 || k > 24 || l > 48)
+			continue;
+		for (uint32_t i = 0; i < k; i++)
+			for (uint32_t j = 0; j < i; j++) {
+				double d1 = (u1[i] - u0[i]) * (v0[j] - v0[i]) - (v1[i] - v0[i]) * (u0[j] - u0[i]);
+				double d2 = (u1[i] - u0[i]) * (v1[j] - v0[i]) - (v1[i] - v0[i]) * (u1[j] - u0[i]);
+				double d3 = (u1[j] - u0[j]) * (v0[i] - v0[j]) - (v1[j] - v0[j]) * (u0[i] - u0[j]);
+				double d4 = (u1[j] - u0[j]) * (v1[i] - v0[j]) - (v1[j] - v0[j]) * (u1[i] - u0[j]);
+
+				ev += d1 * d2 < 0 && d3 * d4 < 0;
+			}
+		steps += (ev - 1.0) * (k + l);
+	}
+	return steps;
+}
+
+/*
+ * Polygons of POLYGONS that try to beat the exact overlap's terms, npoly
+ * of them, their counts in counts: kind 0 zigzags 3 px wide down the
+ * layer, their points in an order that makes their edges cross; 1 the
+ * same within a row or four; 2 zigzags across the layer within one row;
+ * 3 the same over ten rows, each edge nearly level; 4 tiny random
+ * polygons piled in one place; 5 spirals; 6 one random polygon of 48
+ * points among tiny ones; 7 stars of differing points in the same rows.
+ */
+static uint32_t overlap_attack(int kind, uint32_t *counts, uint32_t npoly)
+{
+	uint32_t t = 0;
+
+	for (uint32_t c = 0; c < npoly; c++) {
+		uint32_t n = kind == 6 && c == 0 ? 48 : kind == 7 ? 5 + c % 20 : 4 + (uint32_t)rand() % 21;
+		float w = kind == 1 ? 1.0f + (float)(rand() % 3) : kind >= 2 && kind <= 3 ? TW - 10.0f : 3;
+		float h = kind == 0 ? TH - 20.0f : kind == 1 ? (float)(1 + rand() % 4) : kind == 3 ? 10.0f : 0.7f;
+
+		counts[c] = n;
+		for (uint32_t i = 0; i < n; i++, t++) {
+			float r = (float)rand() / (float)RAND_MAX, a = (float)(2 * M_PI * i / n);
+
+			if (kind <= 3)
+				pts[t] = (struct proto_point){5 + (i % 2 ? w : 0) + 0.01f * (float)i,
+							      10.3f + (float)(i * 13 % n) * h / (float)n};
+			else if (kind == 4 || (kind == 6 && c > 0))
+				pts[t] = (struct proto_point){100 + 6 * r, 50 + 6 * (float)rand() / (float)RAND_MAX};
+			else if (kind == 6)
+				pts[t] = (struct proto_point){TW * r, TH * (float)rand() / (float)RAND_MAX};
+			else if (kind == 5)
+				pts[t] = (struct proto_point){TW / 2.0f + (float)i / n * 120 * cosf(3 * a),
+							      TH / 2.0f + (float)i / n * 120 * sinf(3 * a)};
+			else
+				pts[t] = (struct proto_point){TW / 2.0f + (i % 2 ? 20.0f : 190.0f) * cosf(2 * a),
+							      150 + (i % 2 ? 1.0f : 3.0f) * sinf(2 * a)};
+		}
+	}
+	return t;
+}
+
+/*
+ * An exact fill's row costs at least 1 (ns) for each strip step its
+ * overlap pixels take (strip_steps, on the pixels the rasterizer wrote;
+ * measured at 1.1-2.6 ns a step): POLYGONS of the attack shapes above,
+ * each polygon drawn on its own as the daemon draws them.
+ */
+static void overlap_bound_covers_the_strips(void)
+{
+	static uint32_t px[TW * TH], counts[PROTO_MAX_CONTOURS];
+	static struct raster_point q[PROTO_MAX_POINTS];
+	struct raster_ctx *ctx = raster_ctx_create();
+	struct raster_surface s = {px, TW, TH, TW, {0, 0, TW, TH}, NULL};
+	struct raster_style st = raster_style_default();
+	double charged = 0, stepped = 0;
+
+	CHECK(ctx != NULL, "no context");
+	st.aa = RASTER_AA_EXACT;
+	srand(19);
+	for (int r = 0; ctx && r < 64; r++) {
+		int kind = r % 8;
+		uint32_t npoly = 8 + (uint32_t)rand() % 24, n = overlap_attack(kind, counts, npoly);
+		struct proto_request req = {.opcode = PROTO_POLYGONS};
+		uint64_t prep;
+		double points;
+
+		req.u.polygon.ncontours = npoly, req.u.polygon.npoints = n;
+		req.u.polygon.counts = counts, req.u.polygon.pts = (const struct proto_points *)pts;
+		band_profile(&req, &st, NULL, &s, rows, &prep, &points);
+		memset(px, 0, sizeof(px));
+		for (uint32_t i = 0; i < n; i++)
+			q[i] = (struct raster_point){pts[i].x, pts[i].y};
+		for (uint32_t c = 0, k = 0; c < npoly; k += counts[c++])
+			CHECK(raster_fill_polygon(ctx, &s, q + k, counts + c, 1, &st) >= 0, "fill failed");
+		for (int32_t y = 0; y < TH; y++) {
+			double steps = 0;
+
+			for (uint32_t c = 0, k = 0; c < npoly; k += counts[c++])
+				steps += strip_steps(pts + k, counts[c], y, px + y * TW);
+			charged += (double)rows[y];
+			stepped += steps;
+			CHECK((double)rows[y] >= steps,
+			      "request %d (kind %d, %u polygons) row %d: %llu charged, %.0f steps", r,
+			      kind, npoly, y, (unsigned long long)rows[y], steps);
+		}
+	}
+	CHECK(stepped > 1e7, "the attacks took only %.0f steps", stepped);
+	raster_ctx_destroy(ctx);
+	(void)charged;
+}
+
 /* The whole profile's cost of an IMAGE of t into q with filter and blend on a 640 x 480 layer. */
 static uint64_t image_cost_aa(const struct raster_texture *t, const double q[8],
 			      enum raster_filter filter, enum raster_blend blend, enum raster_aa aa,
@@ -926,6 +1077,7 @@ int main(void)
 	RUN(hairline_bound_covers_the_profile);
 	RUN(cheap_bound_covers_the_profile);
 	RUN(target_bound_covers_the_fragments);
+	RUN(overlap_bound_covers_the_strips);
 	RUN(round_caps_cost_their_points);
 	RUN(flat_polygon_is_refused);
 	RUN(heavy_legitimate_draws_are_planned);
