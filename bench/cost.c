@@ -644,6 +644,29 @@ static int zigzags(struct rig *r, uint32_t n, uint32_t polys, enum raster_aa aa,
 	return shape_cost(r, name, &(struct shape){p, n, NULL, &st, polys, true, false}, buf, cap);
 }
 
+/*
+ * polys polygons of n points each in one POLYGONS request, zigzagging
+ * 790 px across the layer within one row in the same crossing order, each
+ * edge nearly level: every pixel of the row holds a piece of each edge,
+ * a part inside it and one left of it (an attack on the exact overlap's
+ * terms for pieces across many columns: ratio >= 1 alone).
+ */
+static int flat_zigzags(struct rig *r, uint32_t n, uint32_t polys, uint8_t *buf, size_t cap)
+{
+	static struct raster_point p[PROTO_MAX_POINTS];
+	struct raster_style st = raster_style_default();
+	char name[64];
+
+	st.color = 0xc080ff40u;
+	st.aa = RASTER_AA_EXACT;
+	for (uint32_t c = 0; c < polys; c++)
+		for (uint32_t i = 0; i < n; i++)
+			p[c * n + i] = (struct raster_point){5 + (i % 2 ? 790 : 0) + 0.01 * i,
+							     40.3 + (double)(i * 13 % n) / n};
+	snprintf(name, sizeof(name), "polygons=%u flat_zigzag=%u", polys, n);
+	return shape_cost(r, name, &(struct shape){p, n, NULL, &st, polys, true, false}, buf, cap);
+}
+
 struct lines {
 	const struct raster_point *ends;
 	size_t count;
@@ -789,6 +812,11 @@ static int targets_and_motions(struct rig *r, bool quick)
 		if (!err)
 			err = zigzags(r, 384, 1, (enum raster_aa)aa, buf, sizeof(buf));
 	}
+	/* 24-point zigzags down the layer, and across it within one row */
+	if (!err)
+		err = zigzags(r, 24, 1365, RASTER_AA_EXACT, buf, sizeof(buf));
+	for (uint32_t n = 4; n <= 24 && !err; n *= 6)
+		err = flat_zigzags(r, n, n == 4 ? 256 : 32, buf, sizeof(buf));
 	for (int size = 10; size <= 100 && !err; size *= 10)
 		err = short_segments(r, size, RASTER_AA_EXACT, buf, sizeof(buf));
 	st.aa = RASTER_AA_EXACT;

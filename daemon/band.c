@@ -151,7 +151,7 @@
  * That bound takes every column as holding all of its row's pieces.
  * Where a fill call is one contour of at most PAIR_POINTS edges (and the
  * request's calls so far have had at most PAIR_WORK pairs of edges in
- * all, a few ms), each pair of its edges is charged instead in the rows
+ * all, 10-30 ms of profile), each pair of its edges is charged instead in the rows
  * where their pieces may share a pixel (their x within their widths and
  * a pixel of each other, or either reaching outside the clip, whose side
  * the pieces then lie on), COST_PAIR for each column both cross there
@@ -162,7 +162,7 @@
  */
 #define COST_PAIR 50
 #define PAIR_POINTS 256
-#define PAIR_WORK (1u << 21)
+#define PAIR_WORK (1u << 19)
 /*
  * The pieces of an exact fill's row are counted in pf->edges above this
  * bit, those of them that end inside the row (left parts of every pixel
@@ -174,9 +174,9 @@
 /*
  * A polygon of POLYGONS has its own pieces per row (each is filled
  * alone), counted over its rows while the request's polygons so far
- * have had at most OVERLAP_SCAN rows in all (the profile's steps: a few
- * ms); past that each polygon's edges are charged in each row what one
- * of its n pieces could cost there. A convex polygon inside the clip
+ * have had at most OVERLAP_SCAN rows in all (the profile's steps); past
+ * that each polygon's edges are charged in each row what one of its n
+ * pieces could cost there. A convex polygon inside the clip
  * (turning one way by more than the fixed point's rounding, once round)
  * is one simple ring to the exact fill: nothing meets.
  */
@@ -396,8 +396,9 @@ static void add_count(struct profile *pf, double y0, double y1, uint64_t n)
 /* What pieces across cols columns in all add where e pieces share their row (COST_OVERLAP_WIDE). */
 static double overlap_wide(double e, double cols)
 {
-	return COST_OVERLAP_WIDE * (2 * (min_d(e, OVERLAP_LEFT) + min_d(e, OVERLAP_SEGS)) + OVERLAP_COLUMN) *
-	       cols;
+	double parts = min_d(e, OVERLAP_LEFT) + min_d(e, OVERLAP_SEGS);
+
+	return COST_OVERLAP_WIDE * (2 * parts + OVERLAP_COLUMN) * cols;
 }
 
 /*
@@ -725,24 +726,26 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
 static void add_overlap(struct profile *pf, double w, double y0, double y1)
 {
 	double lo = max_d(floor(y0), pf->clip.y0), hi = min_d(floor(y1), pf->clip.y1 - 1.0);
-	uint64_t count = 0, cols = 0;
+	uint64_t count = 0, cols = 0, c = 0;
 
 	if (!(lo <= hi))
 		return;
+	/* the cost changes only where the counts do: a run of equal rows is one range */
 	for (int32_t i = (int32_t)lo - pf->clip.y0; i <= (int32_t)hi - pf->clip.y0; i++) {
-		uint64_t c;
-
+		if (!pf->edges[i] && !pf->cols[i])
+			continue;
 		count += pf->edges[i];
 		cols += pf->cols[i];
 		pf->edges[i] = pf->cols[i] = 0;
+		pf->d[i] -= c;
 		c = overlap_row(count, cols, w);
 		pf->d[i] += c;
-		pf->d[i + 1] -= c;
 	}
+	pf->d[(int32_t)hi - pf->clip.y0 + 1] -= c;
 	pf->edges[(int32_t)hi - pf->clip.y0 + 1] = pf->cols[(int32_t)hi - pf->clip.y0 + 1] = 0;
 }
 
-/* An edge of a fill call as pair_profile sees it: its rows, x at its top, slope, half width in a row. */
+/* An edge as pair_profile sees it: its rows, x at its top, slope, half its width in a row. */
 struct pair_edge {
 	double y0, y1, x0, slope, half;
 	bool out; /* reaching outside the clip's columns */

@@ -47,10 +47,16 @@
  *    a grid of shared edges costs its rim;
  *  - a fill drawn by its tessellation (SET_FILL_METHOD) counts each edge
  *    three times (trapezoid sides and their diagonals);
- *  - an exact fill of one polygon (and each instant of a MOTION, as a
- *    fill of its own) adds, in each row of e edges, the pixels where
- *    edges that are not neighbours meet, each resolved over the row's
- *    pieces: COST_OVERLAP · e · min(width, 3 (e - 2)) (band.c);
+ *  - an exact fill (each polygon of POLYGONS, each instant of a MOTION,
+ *    as a fill of its own; nothing for a convex polygon inside the clip)
+ *    adds, in each row of e pieces, the pixels where edges that are not
+ *    neighbours meet, each resolved over the row's pieces, COST_OVERLAP ·
+ *    e · min(width, 3 (e - 2)), their strips' steps as if all of them
+ *    met in its pixels (those ending in the row resolved as parts left of
+ *    the pixels right of them), and for pieces across many columns, the
+ *    pixels each pair of its edges may share (one contour of at most 256
+ *    edges) or else each piece's columns at the most parts a pixel has
+ *    (band.c);
  *  - an image (IMAGE) costs what the rasterizer's path for it does
  *    (measured with `rasterbench cost` on 800 x 480, the estimate 1.2-2.5
  *    times the time there): texels 1:1 on whole pixels, each pixel of its

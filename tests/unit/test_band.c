@@ -795,13 +795,16 @@ static double strip_steps(const struct proto_point *p, uint32_t n, int32_t y, co
 			if (lo >= c + 1)
 				continue;
 			if (hi <= c) {
-				l += !(ya[i] == y && yb[i] == y + 1.0), ev += 2 * !(ya[i] == y && yb[i] == y + 1.0);
+				bool whole = ya[i] == y && yb[i] == y + 1.0;
+
+				l += !whole, ev += 2 * !whole;
 				continue;
 			}
 			l += lo < c, ev += 2 * (lo < c);
 			/* the part inside [c, c + 1] */
-			t0 = xa[i] == xb[i] ? 0 : fmax(0, fmin(1, ((xa[i] < xb[i] ? c : c + 1.0) - xa[i]) / (xb[i] - xa[i])));
-			t1 = xa[i] == xb[i] ? 1 : fmax(0, fmin(1, ((xa[i] < xb[i] ? c + 1.0 : c) - xa[i]) / (xb[i] - xa[i])));
+			t0 = xa[i] == xb[i] ? 0 : ((xa[i] < xb[i] ? c : c + 1.0) - xa[i]) / (xb[i] - xa[i]);
+			t1 = xa[i] == xb[i] ? 1 : ((xa[i] < xb[i] ? c + 1.0 : c) - xa[i]) / (xb[i] - xa[i]);
+			t0 = fmax(0, fmin(1, t0)), t1 = fmax(0, fmin(1, t1));
 			u0[k] = xa[i] + (xb[i] - xa[i]) * t0, v0[k] = ya[i] + (yb[i] - ya[i]) * t0;
 			u1[k] = xa[i] + (xb[i] - xa[i]) * t1, v1[k++] = ya[i] + (yb[i] - ya[i]) * t1;
 			ev += 2;
@@ -908,8 +911,8 @@ static void overlap_bound_covers_the_strips(void)
 		}
 	}
 	CHECK(stepped > 1e7, "the attacks took only %.0f steps", stepped);
+	CHECK(charged < 40 * stepped, "the rows charged %.0f for %.0f steps", charged, stepped);
 	raster_ctx_destroy(ctx);
-	(void)charged;
 }
 
 /* The whole profile's cost of an IMAGE of t into q with filter and blend on a 640 x 480 layer. */
