@@ -22,6 +22,9 @@
 #include "../oracle/oracle.h"
 #include "raster.h"
 
+#define RNG_SEED 0x2545f4914f6cdd1dull
+#include "../rng.h"
+
 #define PI 3.14159265358979323846
 #define WHITE 0xffffffffu
 #define BLACK 0xff000000u
@@ -32,16 +35,6 @@
 
 static struct raster_ctx *ctx;
 
-/* xorshift64*, so failures reproduce. */
-static uint64_t rng = 0x2545f4914f6cdd1dull;
-
-static double rnd_in(double lo, double hi)
-{
-	rng ^= rng >> 12;
-	rng ^= rng << 25;
-	rng ^= rng >> 27;
-	return lo + (hi - lo) * (double)((rng * 2685821657736338717ull) >> 11) * 0x1p-53;
-}
 
 /* A convex ring of n points round (cx, cy): angles sorted round an ellipse rx x ry turned by a. */
 static void convex_ring(struct raster_point *p, uint32_t n, double cx, double cy, double rx,
