@@ -26,11 +26,14 @@
  * 0 at t = 0, 1/2 from t = k on. Where b is below a 2^-12 (0 for an
  * axis-aligned edge) the ramp is taken for linear, k = m = a / 2, off by
  * at most b / 8a (h 2^-15). Along a row t is linear in x, so a run of
- * pixels costs a few vector operations each: SRC_OVER onto pixels eight
- * a step in float where the CPU has AVX2 and FMA (t from its double value
- * at the step's first pixel, within 2^-20 px where it matters, |t| < 9);
- * elsewhere four a step in double (AVX2) or one by one (plain C), the
- * same arithmetic, bit for bit, with no fused multiply-adds in either.
+ * pixels costs a few vector operations each: eight a step in float
+ * where the CPU has AVX2 and FMA (t from its double value at the step's
+ * first pixel, within 2^-20 px where it matters, |t| < 9), whatever the
+ * pixels go to (SRC_OVER blended eight at a time, the other operators
+ * four, A8 coverage), so that all of them take the same coverages; rows
+ * of more pieces than those steps take, and CPUs without, four a step in
+ * double (AVX2) or one by one (plain C), the same arithmetic, bit for
+ * bit, with no fused multiply-adds in either.
  *
  * Each pixel's coverage comes from the ring, its row and its column alone
  * (in float, from where its step starts, within the 2^-20 px): rows drawn
@@ -82,6 +85,22 @@ struct piece {
 	struct term l, r;
 	int32_t l0, l1, r0, r1;
 };
+
+/*
+ * The columns of a row's np pieces: from the first a left edge meets (lo)
+ * and the last (xl) to the first a right edge meets (xr) and the last (hi).
+ */
+static void piece_columns(const struct piece *pc, uint32_t np, int32_t *lo, int32_t *xl,
+			  int32_t *xr, int32_t *hi)
+{
+	*lo = pc[0].l0, *xl = pc[0].l1, *xr = pc[0].r0, *hi = pc[0].r1;
+	for (uint32_t k = 1; k < np; k++) {
+		*lo = pc[k].l0 < *lo ? pc[k].l0 : *lo;
+		*xl = pc[k].l1 > *xl ? pc[k].l1 : *xl;
+		*xr = pc[k].r0 < *xr ? pc[k].r0 : *xr;
+		*hi = pc[k].r1 > *hi ? pc[k].r1 : *hi;
+	}
+}
 
 size_t fill_exact_convex_bytes(uint32_t npts)
 {
@@ -416,132 +435,187 @@ struct fedge {
 	double nx, t0;
 };
 
+/* area_coverage of eight areas a, in float. */
+FLOAT_TARGET __attribute__((always_inline)) static inline __m256i coverage8(__m256 a)
+{
+	a = _mm256_add_ps(_mm256_mul_ps(a, _mm256_set1_ps(255)), _mm256_set1_ps(0.5f));
+	a = _mm256_min_ps(_mm256_max_ps(a, _mm256_setzero_ps()), _mm256_set1_ps(255));
+	return _mm256_cvttps_epi32(a);
+}
+
 /* SRC_OVER of the colour s onto the eight pixels v at the coverages of their areas a. */
 FLOAT_TARGET __attribute__((always_inline)) static inline __m256i over8(__m256 a, blend_w8 s,
 								      __m256i v)
 {
-	__m256i cov;
+	__m256i cov = coverage8(a);
 	blend_w8 c, ia;
 
-	a = _mm256_add_ps(_mm256_mul_ps(a, _mm256_set1_ps(255)), _mm256_set1_ps(0.5f));
-	a = _mm256_min_ps(_mm256_max_ps(a, _mm256_setzero_ps()), _mm256_set1_ps(255));
-	cov = _mm256_cvttps_epi32(a);
 	c = blend_mul8(s, (blend_w16)_mm256_or_si256(cov, _mm256_slli_epi32(cov, 16)));
 	ia = 255 - (c >> 24);
 	return (__m256i)(c + blend_mul8((blend_w8)v, (blend_w16)(ia | ia << 16)));
 }
 
 /*
- * SRC_OVER of the colour s onto pixels x .. x + 7 at the coverages of
- * their areas a, the first n (1 .. 8) of them inside the clip.
+ * Where the float steps' pixels go, row by row: the row of pixels d
+ * (a8 NULL), blended under op (SRC_OVER eight at a time, the colour s in
+ * every lane), or the row of a8 coverages; both indexed by absolute x.
+ * Every sink takes the same coverages, so that a fill onto pixels under
+ * any operator and its coverage to a target's scratch agree bit for bit.
  */
-FLOAT_TARGET __attribute__((always_inline)) static inline void blend8(uint32_t *d, int32_t x,
-								     int32_t n, __m256 a,
-								     blend_w8 s)
-{
-	if (n == 8) {
-		__m256i v = _mm256_loadu_si256((const __m256i *)(d + x));
+struct fsink {
+	uint32_t *d;
+	uint8_t *a8;
+	blend_w8 s;
+	uint32_t color;
+	enum raster_blend op;
+};
 
-		_mm256_storeu_si256((__m256i *)(d + x), over8(a, s, v));
+/* n (1 .. 4) coverages c of pixels x .. x + n - 1 to a sink that is not SRC_OVER onto pixels. */
+static inline void emit4(const struct fsink *k, int32_t x, int32_t n, const uint32_t *c)
+{
+	if (k->a8) {
+		for (int32_t i = 0; i < n; i++)
+			if (c[i])
+				k->a8[x + i] = (uint8_t)c[i];
 		return;
 	}
+	blend_any_quad(k->d + x, (blend_v4){ c[0], c[1], c[2], c[3] }, n, k->color, k->op);
+}
 
-	__m256i cov;
+/* Pixels x .. x + 7 at the coverages of their areas a, the first n (1 .. 8) of them inside the clip. */
+FLOAT_TARGET __attribute__((always_inline)) static inline void emit8(const struct fsink *k,
+								    int32_t x, int32_t n, __m256 a)
+{
 	uint32_t c[8];
 
-	a = _mm256_add_ps(_mm256_mul_ps(a, _mm256_set1_ps(255)), _mm256_set1_ps(0.5f));
-	a = _mm256_min_ps(_mm256_max_ps(a, _mm256_setzero_ps()), _mm256_set1_ps(255));
-	cov = _mm256_cvttps_epi32(a);
-	memcpy(c, &cov, sizeof(c));
-	for (int32_t i = 0; i < n; i++)
-		if (c[i])
-			blend_pixel(d + x + i, blend_cover(s[0], c[i]));
+	if (!k->a8 && k->op == RASTER_BLEND_SRC_OVER && n == 8) {
+		__m256i v = _mm256_loadu_si256((const __m256i *)(k->d + x));
+
+		_mm256_storeu_si256((__m256i *)(k->d + x), over8(a, k->s, v));
+		return;
+	}
+	_mm256_storeu_si256((__m256i *)c, coverage8(a));
+	if (!k->a8 && k->op == RASTER_BLEND_SRC_OVER) {
+		for (int32_t i = 0; i < n; i++)
+			if (c[i])
+				blend_pixel(k->d + x + i, blend_cover(k->s[0], c[i]));
+		return;
+	}
+	emit4(k, x, n < 4 ? n : 4, c);
+	if (n > 4)
+		emit4(k, x + 4, n - 4, c + 4);
 }
 
-/* over8 of pixels x .. x + 3 of row d (lanes 0 .. 3) and x1 .. x1 + 3 of row d1 (lanes 4 .. 7). */
-FLOAT_TARGET __attribute__((always_inline)) static inline void blend4x2(uint32_t *d, int32_t x,
-								       uint32_t *d1, int32_t x1,
-								       __m256 a, blend_w8 s)
+/* Pixels x .. x + 3 of row k (lanes 0 .. 3) and x1 .. x1 + 3 of row k1 (lanes 4 .. 7). */
+FLOAT_TARGET __attribute__((always_inline)) static inline void emit4x2(const struct fsink *k,
+								      int32_t x,
+								      const struct fsink *k1,
+								      int32_t x1, __m256 a)
 {
-	__m256i v = _mm256_inserti128_si256(
-		_mm256_castsi128_si256(_mm_loadu_si128((const __m128i *)(d + x))),
-		_mm_loadu_si128((const __m128i *)(d1 + x1)), 1);
+	uint32_t c[8];
 
-	v = over8(a, s, v);
-	_mm_storeu_si128((__m128i *)(d + x), _mm256_castsi256_si128(v));
-	_mm_storeu_si128((__m128i *)(d1 + x1), _mm256_extracti128_si256(v, 1));
+	if (!k->a8 && k->op == RASTER_BLEND_SRC_OVER) {
+		__m256i v = _mm256_inserti128_si256(
+			_mm256_castsi128_si256(_mm_loadu_si128((const __m128i *)(k->d + x))),
+			_mm_loadu_si128((const __m128i *)(k1->d + x1)), 1);
+
+		v = over8(a, k->s, v);
+		_mm_storeu_si128((__m128i *)(k->d + x), _mm256_castsi256_si128(v));
+		_mm_storeu_si128((__m128i *)(k1->d + x1), _mm256_extracti128_si256(v, 1));
+		return;
+	}
+	_mm256_storeu_si256((__m256i *)c, coverage8(a));
+	emit4(k, x, 4, c);
+	emit4(k1, x1, 4, c + 4);
 }
 
-/* blend8 of a row whose only piece is a whole row high between l and r. */
-FLOAT_TARGET __attribute__((always_inline)) static inline void plain8(uint32_t *d, int32_t x,
-									  int32_t n,
-									  const struct fedge *l,
-									  const struct fedge *r,
-									  blend_w8 s)
+/* The n pixels from x at coverage cov. */
+static inline void emit_span(const struct fsink *k, int32_t x, int32_t n, uint32_t cov)
 {
-	blend8(d, x, n, _mm256_add_ps(fterm_at(&l->v, l->t0 + l->nx * x),
-				      fterm_at(&r->v, r->t0 + r->nx * x)), s);
+	if (cov && k->a8)
+		memset(k->a8 + x, (int)cov, (size_t)n);
+	else if (cov)
+		blend_op_span(k->d + x, n, k->color, cov, k->op);
+}
+
+/* The sink of row y of the paint. */
+FLOAT_TARGET __attribute__((always_inline)) static inline struct fsink fsink_of(const struct paint *p,
+									       int32_t y, blend_w8 s)
+{
+	struct fsink k = { NULL, NULL, s, p->color, p->op };
+
+	if (p->a8)
+		k.a8 = p->a8 + (size_t)y * (size_t)p->a8_stride;
+	else
+		k.d = paint_row(p, y);
+	return k;
+}
+
+/* emit8 of a row whose only piece is a whole row high between l and r. */
+FLOAT_TARGET __attribute__((always_inline)) static inline void plain8(const struct fsink *k,
+								     int32_t x, int32_t n,
+								     const struct fedge *l,
+								     const struct fedge *r)
+{
+	emit8(k, x, n, _mm256_add_ps(fterm_at(&l->v, l->t0 + l->nx * x),
+				     fterm_at(&r->v, r->t0 + r->nx * x)));
 }
 
 /* The most pieces a row drawn eight pixels a step may have; rows of more go four a step. */
 #define ROW8_PIECES 4
 
-/* blend8 of a row of np pieces, whose edges are l[k] and r[k]. */
-FLOAT_TARGET __attribute__((always_inline)) static inline void pieces8(uint32_t *d, int32_t x,
-									int32_t n,
-									const struct fedge *l,
-									const struct fedge *r,
-									uint32_t np, blend_w8 s)
+/* emit8 of a row of np pieces, whose edges are l[k] and r[k]. */
+FLOAT_TARGET __attribute__((always_inline)) static inline void pieces8(const struct fsink *o,
+								      int32_t x, int32_t n,
+								      const struct fedge *l,
+								      const struct fedge *r,
+								      uint32_t np)
 {
 	__m256 a = _mm256_setzero_ps();
 
 	for (uint32_t k = 0; k < np; k++)
 		a = _mm256_add_ps(a, _mm256_add_ps(fterm_at(&l[k].v, l[k].t0 + l[k].nx * x),
 						   fterm_at(&r[k].v, r[k].t0 + r[k].nx * x)));
-	blend8(d, x, n, a, s);
+	emit8(o, x, n, a);
 }
 
 /*
- * row_draw of a row of np (at most ROW8_PIECES) pieces at pc onto pixels
- * d under SRC_OVER, eight pixels a step as plain_rows8 goes.
+ * row_draw of row y's np (at most ROW8_PIECES) pieces at pc, eight pixels
+ * a step as plain_rows8 goes.
  */
-FLOAT_TARGET static void row_draw8(const struct piece *pc, uint32_t np, double h, uint32_t *d,
+FLOAT_TARGET static void row_draw8(const struct piece *pc, uint32_t np, double h, int32_t y,
 				   struct raster_rect b, const struct paint *p)
 {
-	const blend_w8 s = (blend_w8){ 0 } + p->color;
-	int32_t x = pc[0].l0, ml = pc[0].l1, mr = pc[0].r0, hi = pc[0].r1;
+	const struct fsink k = fsink_of(p, y, (blend_w8){ 0 } + p->color);
 	const int32_t xend = b.x1;
 	struct fedge l[ROW8_PIECES], r[ROW8_PIECES];
+	int32_t x, ml, mr, hi;
 
-	for (uint32_t k = 0; k < np; k++) {
-		l[k] = (struct fedge){ fterm_of(pc[k].l.nx, &pc[k].l.r), pc[k].l.nx, pc[k].l.t0 };
-		r[k] = (struct fedge){ fterm_of(pc[k].r.nx, &pc[k].r.r), pc[k].r.nx, pc[k].r.t0 };
-		x = pc[k].l0 < x ? pc[k].l0 : x;
-		ml = pc[k].l1 > ml ? pc[k].l1 : ml;
-		mr = pc[k].r0 < mr ? pc[k].r0 : mr;
-		hi = pc[k].r1 > hi ? pc[k].r1 : hi;
+	piece_columns(pc, np, &x, &ml, &mr, &hi);
+	for (uint32_t i = 0; i < np; i++) {
+		l[i] = (struct fedge){ fterm_of(pc[i].l.nx, &pc[i].l.r), pc[i].l.nx, pc[i].l.t0 };
+		r[i] = (struct fedge){ fterm_of(pc[i].r.nx, &pc[i].r.r), pc[i].r.nx, pc[i].r.t0 };
 	}
 	x = x > b.x0 ? x : b.x0;
 	hi = hi < xend ? hi : xend - 1;
 	if (mr > ml + 1 && hi - x >= SPAN_MIN) {
 		for (; x <= ml && x <= hi; x += 8)
-			pieces8(d, x, xend - x < 8 ? xend - x : 8, l, r, np, s);
+			pieces8(&k, x, xend - x < 8 ? xend - x : 8, l, r, np);
 		if (x < mr && x < xend)
-			blend_op_span(d + x, (mr < xend ? mr : xend) - x, p->color, area_coverage(h),
-				      RASTER_BLEND_SRC_OVER);
+			emit_span(&k, x, (mr < xend ? mr : xend) - x, area_coverage(h));
 		x = x > mr ? x : mr;
 	}
 	for (; x <= hi; x += 8)
-		pieces8(d, x, xend - x < 8 ? xend - x : 8, l, r, np, s);
+		pieces8(&k, x, xend - x < 8 ? xend - x : 8, l, r, np);
 }
 
 /*
  * Rows y0 .. y1 - 1, each of one piece a whole row high between edges l
- * and r, SRC_OVER onto pixels: eight pixels a step from the first one an
- * edge meets, but the span between them, every lane's coverage that of
- * its pixel (the closed form holds across the row), those right of the
- * clip left out; a row and the next whose edges meet four pixels each,
- * or a row whose edges meet four pixels apiece, in one step.
+ * and r: eight pixels a step from the first one an edge meets, but the
+ * span between them, every lane's coverage that of its pixel (the closed
+ * form holds across the row), those right of the clip left out; a row
+ * and the next whose edges meet four pixels each, or a row whose edges
+ * meet four pixels apiece, in one step.
  */
 FLOAT_TARGET static void plain_rows8(const struct cvx_edge *l,
 							const struct cvx_edge *r, int32_t y0,
@@ -553,10 +627,9 @@ FLOAT_TARGET static void plain_rows8(const struct cvx_edge *l,
 	const blend_w8 s = (blend_w8){ 0 } + p->color;
 	const int32_t xbeg = rg->box.x0, xend = rg->box.x1;
 	double xl = edge_x(l, y0), xr = edge_x(r, y0);
-	const ptrdiff_t stride = p->s->stride;
-	uint32_t *d = paint_row(p, y0);
 
-	for (int32_t y = y0; y < y1; y++, d += stride) {
+	for (int32_t y = y0; y < y1; y++) {
+		const struct fsink k = fsink_of(p, y, s);
 		double xl1 = edge_x(l, y + 1), xr1 = edge_x(r, y + 1);
 		int32_t x = (int32_t)min2(xl, xl1), ml = (int32_t)max2(xl, xl1);
 		int32_t mr = (int32_t)min2(xr, xr1), hi = (int32_t)max2(xr, xr1);
@@ -572,14 +645,14 @@ FLOAT_TARGET static void plain_rows8(const struct cvx_edge *l,
 
 			x1 = x1 > xbeg ? x1 : xbeg;
 			if (hi1 - x1 < 4 && x1 + 4 <= xend) {
+				const struct fsink k1 = fsink_of(p, y + 1, s);
 				double tl1 = l->k0 + l->ny * (y + 1), tr1 = r->k0 + r->ny * (y + 1);
 				__m256 a = _mm256_add_ps(
 					fterm_at2(&fl.v, fl.t0 + fl.nx * x, tl1 + fl.nx * x1),
 					fterm_at2(&fr.v, fr.t0 + fr.nx * x, tr1 + fr.nx * x1));
 
-				blend4x2(d, x, d + stride, x1, a, s);
+				emit4x2(&k, x, &k1, x1, a);
 				y++;
-				d += stride;
 				xl = xl2;
 				xr = xr2;
 				continue;
@@ -589,21 +662,21 @@ FLOAT_TARGET static void plain_rows8(const struct cvx_edge *l,
 
 		if (hi - x >= 8 && ml - x < 4 && hi - xr0 < 4 && xr0 + 4 <= xend) {
 			/* both edges' pixels in four each: one step for both, the span between */
-			blend4x2(d, x, d, xr0, _mm256_add_ps(
+			emit4x2(&k, x, &k, xr0, _mm256_add_ps(
 					 fterm_at2(&fl.v, fl.t0 + fl.nx * x, fl.t0 + fl.nx * xr0),
-					 fterm_at2(&fr.v, fr.t0 + fr.nx * x, fr.t0 + fr.nx * xr0)), s);
+					 fterm_at2(&fr.v, fr.t0 + fr.nx * x, fr.t0 + fr.nx * xr0)));
 			if (xr0 > x + 4)
-				blend_span(d + x + 4, xr0 - x - 4, p->color);
+				emit_span(&k, x + 4, xr0 - x - 4, 255);
 			x = hi + 1;
 		} else if (mr > ml + 1 && hi - x >= SPAN_MIN) {
 			for (; x <= ml && x <= hi; x += 8)
-				plain8(d, x, xend - x < 8 ? xend - x : 8, &fl, &fr, s);
+				plain8(&k, x, xend - x < 8 ? xend - x : 8, &fl, &fr);
 			if (x < mr && x < xend)
-				blend_span(d + x, (mr < xend ? mr : xend) - x, p->color);
+				emit_span(&k, x, (mr < xend ? mr : xend) - x, 255);
 			x = x > mr ? x : mr;
 		}
 		for (; x <= hi; x += 8)
-			plain8(d, x, xend - x < 8 ? xend - x : 8, &fl, &fr, s);
+			plain8(&k, x, xend - x < 8 ? xend - x : 8, &fl, &fr);
 		xl = xl1;
 		xr = xr1;
 	}
@@ -623,21 +696,21 @@ static bool cpu_avx2(void)
 	return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
 }
 
-/* row_draw8 where it serves (AVX2, SRC_OVER onto pixels, few pieces); false, nothing drawn, elsewhere. */
-static bool row_fast(const struct piece *pc, uint32_t np, double h, struct raster_rect b,
-		     const struct out *o)
+/* row_draw8 where it serves (AVX2 and FMA, few pieces); false, nothing drawn, elsewhere. */
+static bool row_fast(const struct piece *pc, uint32_t np, double h, int32_t y,
+		     struct raster_rect b, const struct out *o)
 {
-	if (!o->avx2 || o->a8 || o->p->op != RASTER_BLEND_SRC_OVER || np > ROW8_PIECES)
+	if (!o->avx2 || np > ROW8_PIECES)
 		return false;
-	row_draw8(pc, np, h, o->d, b, o->p);
+	row_draw8(pc, np, h, y, b, o->p);
 	return true;
 }
 
-/* plain_rows8 where it serves (AVX2, SRC_OVER onto pixels); false, nothing drawn, elsewhere. */
+/* plain_rows8 where it serves (AVX2 and FMA); false, nothing drawn, elsewhere. */
 static bool plain_rows(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, int32_t y1,
 		       const struct rings *rg, const struct out *o)
 {
-	if (!o->avx2 || o->a8 || o->p->a8 || o->p->op != RASTER_BLEND_SRC_OVER)
+	if (!o->avx2)
 		return false;
 	plain_rows8(l, r, y0, y1, rg, o->p);
 	return true;
@@ -660,10 +733,10 @@ static bool plain_rows(const struct cvx_edge *l, const struct cvx_edge *r, int32
 	return false;
 }
 
-static bool row_fast(const struct piece *pc, uint32_t np, double h, struct raster_rect b,
-		     const struct out *o)
+static bool row_fast(const struct piece *pc, uint32_t np, double h, int32_t y,
+		     struct raster_rect b, const struct out *o)
 {
-	(void)pc, (void)np, (void)h, (void)b, (void)o;
+	(void)pc, (void)np, (void)h, (void)y, (void)b, (void)o;
 	return false;
 }
 #endif
@@ -677,22 +750,16 @@ static void row_draw(const struct piece *pc, uint32_t np, double h, int32_t y,
 		     struct raster_rect b, struct out o)
 {
 	const struct paint *p = o.p;
-	int32_t xend = b.x1;
-	int32_t lo = pc[0].l0, xl = pc[0].l1, xr = pc[0].r0, hi = pc[0].r1;
+	int32_t xend = b.x1, lo, xl, xr, hi;
 
-	for (uint32_t k = 1; k < np; k++) {
-		lo = pc[k].l0 < lo ? pc[k].l0 : lo;
-		xl = pc[k].l1 > xl ? pc[k].l1 : xl;
-		xr = pc[k].r0 < xr ? pc[k].r0 : xr;
-		hi = pc[k].r1 > hi ? pc[k].r1 : hi;
-	}
+	piece_columns(pc, np, &lo, &xl, &xr, &hi);
 	hi = hi < xend ? hi : xend - 1;
 	lo = lo > b.x0 ? lo : b.x0;
 	if (p->a8)
 		o.a8 = p->a8 + (size_t)y * (size_t)p->a8_stride;
 	else
 		o.d = paint_row(p, y);
-	if (row_fast(pc, np, h, b, &o))
+	if (row_fast(pc, np, h, y, b, &o))
 		return;
 	if (xr <= xl + 1 || xl >= hi) {
 		zone(pc, np, lo, hi, &o);

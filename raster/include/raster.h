@@ -639,11 +639,7 @@ enum raster_mask_op {
  * colour varies per pixel (meshes with colours or a texture, images)
  * under SRC, MULTIPLY, SCREEN and DST_OUT, whose colours at partial
  * coverage are rounded to whole 1/255 once more: within 1/255 of the plain
- * draw (MULTIPLY 2/255); and for exact fills of one convex ring, whose
- * coverage goes onto pixels under SRC_OVER in float where the CPU has
- * AVX2 and FMA but to a target's scratch in double: a pixel whose area
- * lies within about 2^-20 of a rounding boundary of 1/255 may differ by
- * 1/255 (none did in 403,200 pixels of random rings).
+ * draw (MULTIPLY 2/255).
  */
 struct raster_target {
 	struct raster_stencil *stencil;			/* NULL: no stencil test */

@@ -333,23 +333,12 @@ static void test_right_side_stays_inside(void)
 	printf("#   along the right side vs area oracle: max %.3f/255\n", worst);
 }
 
-/* m's coverages moved by delta (-1 or +1), kept within 0 .. 255, into out. */
-static void mask_moved(const struct raster_mask *m, int delta, struct raster_mask *out)
-{
-	for (int32_t i = 0; i < m->width * m->height; i++) {
-		int v = m->a[i] + delta;
-
-		out->a[i] = (uint8_t)(v < 0 ? 0 : v > 255 ? 255 : v);
-	}
-}
-
 /*
  * Every operator, translucent and opaque, over a random background: each
  * pixel of the fill is the pixel raster_draw_coverage gives at the fill's
- * A8 coverage (raster_path_coverage), as raster.h promises, but where the
- * two round an area lying within 2^-20 of a half apart (the pixels
- * SRC_OVER fills eight at a time in float, the rest in double): there the
- * coverage one off. Those are counted, and must be rare.
+ * A8 coverage (raster_path_coverage), bit for bit, as raster.h promises:
+ * the fill onto pixels under SRC_OVER, under the other operators and to
+ * A8 takes the same coverages.
  */
 static void test_operators_and_a8_agree(void)
 {
@@ -366,14 +355,11 @@ static void test_operators_and_a8_agree(void)
 
 		uint8_t ops[MAX_POINTS];
 		struct raster_path path = { ops, n, p, n };
-		struct raster_mask m = { malloc((size_t)w * h), w, h, w }, mv = m;
+		struct raster_mask m = { malloc((size_t)w * h), w, h, w };
 		struct raster_affine id = raster_affine_identity();
 		struct raster_style st = raster_style_default();
-		struct raster_surface a = surface_new(w, h, 0), b[3];
+		struct raster_surface a = surface_new(w, h, 0), b = surface_new(w, h, 0);
 
-		mv.a = malloc((size_t)w * h);
-		for (int j = 0; j < 3; j++)
-			b[j] = surface_new(w, h, 0);
 		for (uint32_t i = 0; i < n; i++)
 			ops[i] = i ? RASTER_PATH_LINE : RASTER_PATH_MOVE;
 		for (size_t i = 0; i < (size_t)w * h; i++) {
@@ -382,34 +368,28 @@ static void test_operators_and_a8_agree(void)
 
 			for (int c = 0; c < 24; c += 8)
 				px |= (((v >> c) & 0xff) * al / 255) << c;
-			a.pixels[i] = b[0].pixels[i] = b[1].pixels[i] = b[2].pixels[i] = px;
+			a.pixels[i] = b.pixels[i] = px;
 		}
 		st.blend = (enum raster_blend)(k % RASTER_BLEND_COUNT);
 		st.color = colours[(k / RASTER_BLEND_COUNT) & 1];
 		CHECK(raster_fill_polygon(ctx, &a, p, &n, 1, &st) == 0, "fill");
 		CHECK(raster_path_coverage(ctx, &m, &path, &id, RASTER_FILL_NONZERO) == 0, "a8");
-		CHECK(raster_draw_coverage(ctx, &b[0], &m, 0, 0, &st) == 0, "draw a8");
-		for (int j = 1; j < 3; j++) {
-			mask_moved(&m, j == 1 ? -1 : 1, &mv);
-			CHECK(raster_draw_coverage(ctx, &b[j], &mv, 0, 0, &st) == 0, "draw a8 moved");
-		}
+		CHECK(raster_draw_coverage(ctx, &b, &m, 0, 0, &st) == 0, "draw a8");
 		for (size_t i = 0; i < (size_t)w * h; i++) {
-			bool same = a.pixels[i] == b[0].pixels[i];
+			bool same = a.pixels[i] == b.pixels[i];
 
 			off += !same;
-			CHECK(same || a.pixels[i] == b[1].pixels[i] || a.pixels[i] == b[2].pixels[i],
-			      "case %d (kind %d) op %d: pixel %zu, %08x, not from its a8 coverage %u",
-			      k, k % 8, st.blend, i, a.pixels[i], m.a[i]);
+			CHECK(same || off > 5,
+			      "case %d (kind %d) op %d: pixel %zu, %08x, not %08x of its a8 %u", k,
+			      k % 8, st.blend, i, a.pixels[i], b.pixels[i], m.a[i]);
 		}
 		pixels += w * h;
 		free(a.pixels);
-		for (int j = 0; j < 3; j++)
-			free(b[j].pixels);
+		free(b.pixels);
 		free(m.a);
-		free(mv.a);
 	}
-	CHECK(off * 10000 <= pixels, "%ld of %ld pixels a coverage off their a8's", off, pixels);
-	printf("#   fill vs its a8 coverage: %ld of %ld pixels one off\n", off, pixels);
+	CHECK(off == 0, "%ld of %ld pixels not those of their a8 coverage", off, pixels);
+	printf("#   fill vs its a8 coverage: %ld of %ld pixels apart\n", off, pixels);
 }
 
 int main(void)
