@@ -818,13 +818,15 @@ static bool polygon_convex(const struct proto_points *p, enum proto_coords enc, 
 			   uint32_t n, const double box[4], struct raster_rect clip)
 {
 	int turn = 0, xs = 0, ys = 0, fx = 0, lx = 0, fy = 0, ly = 0;
+	struct proto_point64 a, b;
 
 	if (n < 3 || !(box[0] >= clip.x0 + 1 && box[2] <= clip.x1 - 1 && box[1] >= clip.y0 + 1 &&
 		       box[3] <= clip.y1 - 1))
 		return false;
+	a = proto_points_get(p, enc, k);
+	b = proto_points_get(p, enc, k + 1);
+	/* each point read once: a, b and c the turn's three, moved on a point a step */
 	for (uint32_t i = 0; i < n; i++) {
-		struct proto_point64 a = proto_points_get(p, enc, k + i);
-		struct proto_point64 b = proto_points_get(p, enc, k + (i + 1) % n);
 		struct proto_point64 c = proto_points_get(p, enc, k + (i + 2) % n);
 		double ux = b.x - a.x, uy = b.y - a.y, wx = c.x - b.x, wy = c.y - b.y;
 		double cross = ux * wy - uy * wx;
@@ -838,6 +840,8 @@ static bool polygon_convex(const struct proto_points *p, enum proto_coords enc, 
 		ys += sy && ly && sy != ly;
 		fx = fx ? fx : sx, fy = fy ? fy : sy;
 		lx = sx ? sx : lx, ly = sy ? sy : ly;
+		a = b;
+		b = c;
 	}
 	return xs + (fx != lx) <= 2 && ys + (fy != ly) <= 2;
 }
