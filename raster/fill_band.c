@@ -141,14 +141,13 @@ __attribute__((target("avx2"))) static inline __m256i oct_coverage(uint32_t *cov
 	return _mm256_srai_epi32(v, 2 * CELL_SHIFT + 1);
 }
 
-/* blend_cover4 of eight pixels: s at coverage a (lane i: pixel i's) over d. */
+/* blend_cover8 of the eight pixels at d: s at coverage a (lane i: pixel i's). */
 __attribute__((target("avx2"))) static inline void oct_blend(uint32_t *d, __m256i a, blend_w8 s)
 {
-	blend_w8 c = blend_mul8(s, (blend_w16)_mm256_or_si256(a, _mm256_slli_epi32(a, 16)));
-	blend_w8 ia = 255 - (c >> 24), v;
+	blend_w8 v;
 
 	memcpy(&v, d, sizeof(v));
-	v = c + blend_mul8(v, (blend_w16)(ia | ia << 16));
+	v = blend_cover8(v, (blend_w16)_mm256_or_si256(a, _mm256_slli_epi32(a, 16)), s);
 	memcpy(d, &v, sizeof(v));
 }
 

@@ -448,11 +448,9 @@ FLOAT_TARGET __attribute__((always_inline)) static inline __m256i over8(__m256 a
 								      __m256i v)
 {
 	__m256i cov = coverage8(a);
-	blend_w8 c, ia;
 
-	c = blend_mul8(s, (blend_w16)_mm256_or_si256(cov, _mm256_slli_epi32(cov, 16)));
-	ia = 255 - (c >> 24);
-	return (__m256i)(c + blend_mul8((blend_w8)v, (blend_w16)(ia | ia << 16)));
+	return (__m256i)blend_cover8((blend_w8)v,
+				     (blend_w16)_mm256_or_si256(cov, _mm256_slli_epi32(cov, 16)), s);
 }
 
 /*
