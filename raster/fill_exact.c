@@ -654,16 +654,30 @@ static int64_t orient(struct fix_point a, struct fix_point b, struct fix_point c
 	return (int64_t)(b.x - a.x) * (c.y - a.y) - (int64_t)(b.y - a.y) * (c.x - a.x);
 }
 
-/* Whether segments a b and c d share a point; also true for some that only come close. */
+/* The box of a segment: its ends' least and greatest coordinates. */
+struct seg_box {
+	int32_t x0, y0, x1, y1;
+};
+
+static struct seg_box box_of(struct fix_point a, struct fix_point b)
+{
+	return (struct seg_box){ a.x < b.x ? a.x : b.x, a.y < b.y ? a.y : b.y,
+				 a.x < b.x ? b.x : a.x, a.y < b.y ? b.y : a.y };
+}
+
+/* Whether boxes p and q share a point: free of branches, tried for every pair of edges. */
+static bool boxes_meet(const struct seg_box *p, const struct seg_box *q)
+{
+	return (p->x0 <= q->x1) & (q->x0 <= p->x1) & (p->y0 <= q->y1) & (q->y0 <= p->y1);
+}
+
+/*
+ * Whether segments a b and c d, whose boxes meet, share a point; also true
+ * for some that only come close.
+ */
 static bool segments_meet(struct fix_point a, struct fix_point b, struct fix_point c,
 			  struct fix_point d)
 {
-	if ((a.x < c.x && a.x < d.x && b.x < c.x && b.x < d.x) ||
-	    (a.x > c.x && a.x > d.x && b.x > c.x && b.x > d.x) ||
-	    (a.y < c.y && a.y < d.y && b.y < c.y && b.y < d.y) ||
-	    (a.y > c.y && a.y > d.y && b.y > c.y && b.y > d.y))
-		return false;
-
 	int s1 = sign(orient(c, d, a)), s2 = sign(orient(c, d, b));
 	int s3 = sign(orient(a, b, c)), s4 = sign(orient(a, b, d));
 
@@ -742,17 +756,22 @@ static bool ring_simple(const struct rings *rg, double length, struct fix_point 
 {
 	const struct fix_point *v = kept;
 	uint32_t n = ring_kept(rg, kept);
+	struct seg_box box[SIMPLE_MAX_POINTS];	/* edge i's, from v[i] to the next point */
 
 	if (n > SIMPLE_MAX_POINTS || (double)n * n > SIMPLE_COST * length)
 		return false;
+	for (uint32_t i = 0; i < n; i++)
+		box[i] = box_of(v[i], v[i + 1 < n ? i + 1 : 0]);
 	for (uint32_t i = 0; i < n; i++) {
 		struct fix_point a = v[i], b = v[(i + 1) % n], c = v[(i + 2) % n];
 
 		if (!orient(a, b, c) && (int64_t)(b.x - a.x) * (c.x - b.x) +
 					   (int64_t)(b.y - a.y) * (c.y - b.y) < 0)
 			return false;
-		for (uint32_t j = i + 2; j < n; j++)
-			if ((j + 1) % n != i && segments_meet(a, b, v[j], v[(j + 1) % n]))
+		/* the edges that are not i's neighbours: j > i + 1, and j = n - 1 only past i = 0 */
+		for (uint32_t j = i + 2; j < n - !i; j++)
+			if (boxes_meet(&box[i], &box[j]) &&
+			    segments_meet(a, b, v[j], v[j + 1 < n ? j + 1 : 0]))
 				return false;
 	}
 	return true;
