@@ -152,16 +152,51 @@ __attribute__((target("avx2"))) static inline void oct_blend(uint32_t *d, __m256
 }
 
 /*
- * row4 of a SRC_OVER row onto pixels, eight cells a step: the row's
- * cells at cover and area, its bits, its pixels at dst, s the colour.
+ * cell_span of the pixels x .. end - 1 of a SRC_OVER row onto pixels at
+ * d, with the running sum run, the same pixels: eight a step, the few
+ * past the last eight (where the clip cuts the span) one by one, inline
+ * and free of calls, so that row8's loop keeps its constants in vector
+ * registers (a call clobbers them). Where the paint's colour is opaque
+ * (opaque, a constant), a span of it goes to blend_fill instead, whose
+ * wmemset stores long runs faster than this loop would.
  */
-__attribute__((target("avx2"))) static inline void row8(uint32_t *cover, uint32_t *area,
-							 uint64_t *bits, uint32_t *dst,
-							 const struct paint *p, blend_w8 s,
-							 int32_t words, int32_t xend)
+__attribute__((target("avx2"), always_inline)) static inline void
+oct_span(const struct paint *p, uint32_t *d, int32_t x, int32_t end, uint32_t run, bool opaque)
 {
-	__m256i acc = _mm256_setzero_si256();
-	int32_t next = 0;
+	uint32_t c = blend_cover(p->color, cell_coverage(run << (CELL_SHIFT + 1), p->evenodd));
+	const blend_w16 ia = (blend_w16){ 0 } + (uint16_t)(255 - (c >> 24));
+	const blend_w8 v8 = (blend_w8){ 0 } + c;
+
+	if (!c)
+		return;
+	if (opaque && c >> 24 == 255) {
+		blend_fill(d + x, (size_t)(end - x), c);
+		return;
+	}
+	for (; x + 8 <= end; x += 8) {
+		blend_w8 v;
+
+		memcpy(&v, d + x, sizeof(v));
+		v = blend_mul8(v, ia) + v8;
+		memcpy(d + x, &v, sizeof(v));
+	}
+	for (; x < end; x++)
+		blend_pixel(d + x, c);
+}
+
+/*
+ * row4 of a SRC_OVER row onto pixels, eight cells a step: the row's
+ * cells at cover and area, its bits, its pixels at dst, s the colour,
+ * opaque whether it is (a constant). The pair the clip cuts is blended
+ * after the loop, its pixels left of the clip one by one, so that the
+ * loop makes no calls but blend_fill's.
+ */
+__attribute__((target("avx2"), always_inline)) static inline void
+row8(uint32_t *cover, uint32_t *area, uint64_t *bits, uint32_t *dst, const struct paint *p,
+     blend_w8 s, int32_t words, int32_t xend, bool opaque)
+{
+	__m256i acc = _mm256_setzero_si256(), cut_a = acc;
+	int32_t next = 0, cut = -1;
 
 	for (int32_t w = 0; w < words; w++) {
 		for (uint64_t m = bits[w]; m;) {
@@ -172,24 +207,25 @@ __attribute__((target("avx2"))) static inline void row8(uint32_t *cover, uint32_
 
 			m &= ~(3ull << b);
 			if (stop > next && run)
-				cell_span(p, dst, NULL, next, stop - next, run);
+				oct_span(p, dst, next, stop, run, opaque);
 			a = oct_coverage(cover, area, c, &acc);
-			if (c + 8 <= xend) {
+			if (c + 8 <= xend)
 				oct_blend(dst + c, a, s);
-			} else {
-				quad_pixels(p, dst, NULL, c, (blend_v4)_mm256_castsi256_si128(a), xend);
-				quad_pixels(p, dst, NULL, c + 4,
-					    (blend_v4)_mm256_extracti128_si256(a, 1), xend);
-			}
+			else if (c < xend)
+				cut = c, cut_a = a;
 			next = c + 8;
 		}
 		bits[w] = 0;
 	}
+	if (cut >= 0) {
+		quad_pixels(p, dst, NULL, cut, (blend_v4)_mm256_castsi256_si128(cut_a), xend);
+		quad_pixels(p, dst, NULL, cut + 4, (blend_v4)_mm256_extracti128_si256(cut_a, 1), xend);
+	}
 }
 
 /* band_sweep4's rows by row8, stepping from row to row. */
-__attribute__((target("avx2"))) static void band_sweep8(const struct band_rows *b,
-							 const struct paint *p, int32_t n)
+__attribute__((target("avx2"), always_inline)) static inline void
+rows8(const struct band_rows *b, const struct paint *p, int32_t n, bool opaque)
 {
 	const blend_w8 s = (blend_w8){ 0 } + p->color;
 	const ptrdiff_t stride = b->stride, words = b->words, pitch = p->s->stride;
@@ -197,12 +233,22 @@ __attribute__((target("avx2"))) static void band_sweep8(const struct band_rows *
 	uint64_t *bits = b->bits;
 
 	for (int32_t r = 0; r < n; r++) {
-		row8(cover, area, bits, dst, p, s, (int32_t)words, b->xend);
+		row8(cover, area, bits, dst, p, s, (int32_t)words, b->xend, opaque);
 		cover += stride;
 		area += stride;
 		bits += words;
 		dst += pitch;
 	}
+}
+
+/* rows8 of an opaque colour apart from the others: only they take blend_fill's call. */
+__attribute__((target("avx2"))) static void band_sweep8(const struct band_rows *b,
+							 const struct paint *p, int32_t n)
+{
+	if (p->color >> 24 == 255)
+		rows8(b, p, n, true);
+	else
+		rows8(b, p, n, false);
 }
 
 void band_sweep(const struct band_rows *b, const struct paint *p, int32_t n)

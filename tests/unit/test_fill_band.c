@@ -43,7 +43,10 @@ static uint32_t near_step(void)
  * Random rows: each touched quad's cells with covers whose running sum
  * stays within one winding (-CELL_ONE .. CELL_ONE, as a simple ring's
  * does) and ends at 0, and any area a cell may hold, half of them near
- * a step of the coverage; some quads touched with no cover.
+ * a step of the coverage; some quads touched with no cover. In half the
+ * rows the sum takes whole windings only, as between a ring's edges, so
+ * that spans are wholly inside or outside; some rows are sparse, their
+ * spans hundreds of pixels long.
  */
 static void random_band(struct rig *r)
 {
@@ -59,14 +62,16 @@ static void random_band(struct rig *r)
 				   .x0 = rnd_int(0, MARGIN), .y0 = 0 };
 	for (int32_t y = 0; y < r->rows; y++) {
 		int32_t run = 0, quads = stride / 4;
-		double density = rnd_in(0.02, 0.9);
+		double density = rnd() < 0.2 ? rnd_in(0.002, 0.02) : rnd_in(0.02, 0.9);
+		bool whole = rnd() < 0.5;
 
 		for (int32_t q = 0; q < quads; q++) {
 			if (rnd() >= density)
 				continue;
 			r->bits[y * r->b.words + q / 64] |= 1ull << (q % 64);
 			for (int32_t k = 0; k < 4 && rnd() < 0.7; k++) {
-				int32_t c = y * stride + 4 * q + k, to = rnd_int(-CELL_ONE, CELL_ONE);
+				int32_t c = y * stride + 4 * q + k;
+				int32_t to = whole ? CELL_ONE * rnd_int(-1, 1) : rnd_int(-CELL_ONE, CELL_ONE);
 
 				r->cover[c] = (uint32_t)(to - run);
 				r->area[c] = rnd() < 0.5 ? (uint32_t)rnd_int(-2 * (int)FULL, 2 * (int)FULL)
