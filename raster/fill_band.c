@@ -152,20 +152,45 @@ __attribute__((target("avx2"))) static inline void oct_blend(uint32_t *d, __m256
 }
 
 /*
- * cell_span of the pixels x .. end - 1 of a SRC_OVER row onto pixels at
- * d, with the running sum run, the same pixels: eight a step, the few
- * past the last eight (where the clip cuts the span) one by one, inline
- * and free of calls, so that row8's loop keeps its constants in vector
- * registers (a call clobbers them). Where the paint's colour is opaque
- * (opaque, a constant), a span of it goes to blend_fill instead, whose
- * wmemset stores long runs faster than this loop would.
+ * A span's colour for its running sum run: the paint's at the coverage
+ * of run (0 for 0), and the factor and colour of its eight-pixel blend.
+ * Kept from span to span: the sum takes few values, the rows' windings.
  */
-__attribute__((target("avx2"), always_inline)) static inline void
-oct_span(const struct paint *p, uint32_t *d, int32_t x, int32_t end, uint32_t run, bool opaque)
+struct oct_colour {
+	uint32_t run, c;
+	blend_w16 ia;
+	blend_w8 v8;
+};
+
+__attribute__((target("avx2"))) static inline struct oct_colour
+oct_colour_of(const struct paint *p, uint32_t run)
 {
 	uint32_t c = blend_cover(p->color, cell_coverage(run << (CELL_SHIFT + 1), p->evenodd));
-	const blend_w16 ia = (blend_w16){ 0 } + (uint16_t)(255 - (c >> 24));
-	const blend_w8 v8 = (blend_w8){ 0 } + c;
+
+	return (struct oct_colour){ run, c, (blend_w16){ 0 } + (uint16_t)(255 - (c >> 24)),
+				    (blend_w8){ 0 } + c };
+}
+
+/*
+ * cell_span of the pixels x .. end - 1 of a SRC_OVER row onto pixels at
+ * d, with the running sum run (k its colour once it is k's sum), the
+ * same pixels: eight a step, the few past the last eight (where the clip
+ * cuts the span) one by one, inline and free of calls, so that row8's
+ * loop keeps its constants in vector registers (a call clobbers them).
+ * Where the paint's colour is opaque (opaque, a constant), a span of it
+ * goes to blend_fill instead, whose wmemset stores long runs faster than
+ * this loop would.
+ */
+__attribute__((target("avx2"), always_inline)) static inline void
+oct_span(const struct paint *p, uint32_t *d, int32_t x, int32_t end, uint32_t run, bool opaque,
+	 struct oct_colour *k)
+{
+	if (run != k->run)
+		*k = oct_colour_of(p, run);
+
+	const uint32_t c = k->c;
+	const blend_w16 ia = k->ia;
+	const blend_w8 v8 = k->v8;
 
 	if (!c)
 		return;
@@ -187,13 +212,13 @@ oct_span(const struct paint *p, uint32_t *d, int32_t x, int32_t end, uint32_t ru
 /*
  * row4 of a SRC_OVER row onto pixels, eight cells a step: the row's
  * cells at cover and area, its bits, its pixels at dst, s the colour,
- * opaque whether it is (a constant). The pair the clip cuts is blended
+ * opaque whether it is (a constant), k the colour of the last span's sum. The pair the clip cuts is blended
  * after the loop, its pixels left of the clip one by one, so that the
  * loop makes no calls but blend_fill's.
  */
 __attribute__((target("avx2"), always_inline)) static inline void
 row8(uint32_t *cover, uint32_t *area, uint64_t *bits, uint32_t *dst, const struct paint *p,
-     blend_w8 s, int32_t words, int32_t xend, bool opaque)
+     blend_w8 s, int32_t words, int32_t xend, bool opaque, struct oct_colour *k)
 {
 	__m256i acc = _mm256_setzero_si256(), cut_a = acc;
 	int32_t next = 0, cut = -1;
@@ -207,7 +232,7 @@ row8(uint32_t *cover, uint32_t *area, uint64_t *bits, uint32_t *dst, const struc
 
 			m &= ~(3ull << b);
 			if (stop > next && run)
-				oct_span(p, dst, next, stop, run, opaque);
+				oct_span(p, dst, next, stop, run, opaque, k);
 			a = oct_coverage(cover, area, c, &acc);
 			if (c + 8 <= xend)
 				oct_blend(dst + c, a, s);
@@ -231,9 +256,10 @@ rows8(const struct band_rows *b, const struct paint *p, int32_t n, bool opaque)
 	const ptrdiff_t stride = b->stride, words = b->words, pitch = p->s->stride;
 	uint32_t *cover = b->cover, *area = b->area, *dst = paint_row(p, b->y0) + b->x0;
 	uint64_t *bits = b->bits;
+	struct oct_colour k = oct_colour_of(p, 0);
 
 	for (int32_t r = 0; r < n; r++) {
-		row8(cover, area, bits, dst, p, s, (int32_t)words, b->xend, opaque);
+		row8(cover, area, bits, dst, p, s, (int32_t)words, b->xend, opaque, &k);
 		cover += stride;
 		area += stride;
 		bits += words;
