@@ -7,6 +7,9 @@
 #include <errno.h>
 #include <math.h>
 #include <string.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "proto.h"
 
@@ -1305,10 +1308,39 @@ unsigned proto_texel_bpp(uint32_t format)
 
 /*
  * Four points at a time as eight lanes (x, y, x, y, ...) of GCC's generic
- * vectors, which every target compiles (SSE2 compares and masks on
- * x86-64), then the lanes folded and the last points one by one.
+ * vectors, which every target compiles, then the lanes folded and the last
+ * points one by one. Lane minima and maxima are SSE2's pminsw and pmaxsw
+ * where there is SSE2: one step of the loop's dependency chain in place of
+ * a compare, a mask and a merge (a batch of 1000 int16 segments is boxed
+ * three times: 15 % of the daemon's time on x11perf's seg10, perf).
  */
 typedef int16_t lanes16 __attribute__((vector_size(16)));
+
+#ifdef __SSE2__
+static lanes16 lanes_min(lanes16 a, lanes16 b)
+{
+	return (lanes16)_mm_min_epi16((__m128i)a, (__m128i)b);
+}
+
+static lanes16 lanes_max(lanes16 a, lanes16 b)
+{
+	return (lanes16)_mm_max_epi16((__m128i)a, (__m128i)b);
+}
+#else
+static lanes16 lanes_min(lanes16 a, lanes16 b)
+{
+	lanes16 below = a < b;
+
+	return (a & below) | (b & ~below);
+}
+
+static lanes16 lanes_max(lanes16 a, lanes16 b)
+{
+	lanes16 above = a > b;
+
+	return (a & above) | (b & ~above);
+}
+#endif
 
 void proto_points16_box(const struct proto_point16 *q, size_t n, int32_t box[4])
 {
@@ -1323,10 +1355,8 @@ void proto_points16_box(const struct proto_point16 *q, size_t n, int32_t box[4])
 		lanes16 v;
 
 		memcpy(&v, q + i, sizeof(v));
-		lanes16 below = v < lo, above = v > hi;
-
-		lo = (v & below) | (lo & ~below);
-		hi = (v & above) | (hi & ~above);
+		lo = lanes_min(v, lo);
+		hi = lanes_max(v, hi);
 	}
 	for (int k = 0; i >= 4 && k < 8; k += 2) {
 		box[0] = lo[k] < box[0] ? lo[k] : box[0];
