@@ -60,6 +60,54 @@ static bool ring_monotone(const struct fix_point *v, uint32_t n, uint32_t *top)
 	return changes + (first != last) == 2;
 }
 
+/* An edge's walk from one row to the next, in locals (scan_edge_step's arithmetic). */
+struct walk {
+	int32_t x;
+	int64_t err, step, step_err, den;
+};
+
+static struct walk walk_of(const struct scan_edge *e)
+{
+	return (struct walk){e->x, e->err, e->step, e->step_err, e->den};
+}
+
+static void walk_step(struct walk *w)
+{
+	int64_t err = w->err - w->step_err;
+	int64_t carry = err < 0; /* unpredictable: kept free of branches */
+
+	w->x += (int32_t)(w->step + carry);
+	w->err = err + (w->den & -carry);
+}
+
+/*
+ * Rows y .. end - 1 between the edges a and b, which both cross them: the
+ * edges' state in locals, so that no row waits on a store of the last, and
+ * the row's pixels by a step of the stride. a and b are left at row end.
+ */
+static void fill_rows(const struct paint *p, struct scan_edge *a, struct scan_edge *b, int32_t y,
+		      int32_t end)
+{
+	struct walk wa = walk_of(a), wb = walk_of(b);
+	uint32_t *row = p->frags ? NULL : paint_row(p, y);
+
+	for (; y < end; y++) {
+		int32_t x0 = wa.x < wb.x ? wa.x : wb.x;
+		int32_t x1 = wa.x < wb.x ? wb.x : wa.x;
+
+		if (p->frags) {
+			target_frags_run(p->frags, y, x0, x1);
+		} else {
+			blend_op_span(row + x0, x1 - x0, p->color, 255, p->op);
+			row += p->s->stride;
+		}
+		walk_step(&wa);
+		walk_step(&wb);
+	}
+	a->x = wa.x, a->err = wa.err;
+	b->x = wb.x, b->err = wb.err;
+}
+
 bool fill_convex(const struct rings *r, const struct paint *p)
 {
 	uint32_t top;
@@ -74,19 +122,12 @@ bool fill_convex(const struct rings *r, const struct paint *p)
 		return true;
 	if (a.e.row != b.e.row)
 		return false;
-	for (int32_t y = a.e.row;; y++) {
-		if ((a.e.row_end <= y && !chain_next(&a)) ||
-		    (b.e.row_end <= y && !chain_next(&b)))
+	for (int32_t y = a.e.row;;) {
+		int32_t end = a.e.row_end < b.e.row_end ? a.e.row_end : b.e.row_end;
+
+		fill_rows(p, &a.e, &b.e, y, end);
+		y = end;
+		if ((a.e.row_end <= y && !chain_next(&a)) || (b.e.row_end <= y && !chain_next(&b)))
 			return true;
-
-		int32_t x0 = a.e.x < b.e.x ? a.e.x : b.e.x;
-		int32_t x1 = a.e.x < b.e.x ? b.e.x : a.e.x;
-
-		if (p->frags)
-			target_frags_run(p->frags, y, x0, x1);
-		else
-			blend_op_span(paint_row(p, y) + x0, x1 - x0, p->color, 255, p->op);
-		scan_edge_step(&a.e);
-		scan_edge_step(&b.e);
 	}
 }
