@@ -8,6 +8,8 @@
  * +-1, inside under both fill rules. The crossings come from the same
  * scan_edge as in the edge-table path, so both paths set the same pixels.
  */
+#include <stddef.h>
+
 #include "blend.h"
 #include "fill.h"
 #include "target.h"
@@ -82,24 +84,28 @@ static void walk_step(struct walk *w)
 
 /*
  * Rows y .. end - 1 between the edges a and b, which both cross them: the
- * edges' state in locals, so that no row waits on a store of the last, and
- * the row's pixels by a step of the stride. a and b are left at row end.
+ * edges' state and the paint's in locals, so that no row waits on a store
+ * of the last nor reloads what a pixel store might have changed, and the
+ * row's pixels by a step of the stride. a and b are left at row end.
  */
 static void fill_rows(const struct paint *p, struct scan_edge *a, struct scan_edge *b, int32_t y,
 		      int32_t end)
 {
 	struct walk wa = walk_of(a), wb = walk_of(b);
-	uint32_t *row = p->frags ? NULL : paint_row(p, y);
+	const struct target_frags *frags = p->frags;
+	uint32_t *row = frags ? NULL : paint_row(p, y), color = p->color;
+	ptrdiff_t stride = p->s->stride;
+	enum raster_blend op = p->op;
 
 	for (; y < end; y++) {
 		int32_t x0 = wa.x < wb.x ? wa.x : wb.x;
 		int32_t x1 = wa.x < wb.x ? wb.x : wa.x;
 
-		if (p->frags) {
-			target_frags_run(p->frags, y, x0, x1);
+		if (frags) {
+			target_frags_run(frags, y, x0, x1);
 		} else {
-			blend_op_span(row + x0, x1 - x0, p->color, 255, p->op);
-			row += p->s->stride;
+			blend_op_span(row + x0, x1 - x0, color, 255, op);
+			row += stride;
 		}
 		walk_step(&wa);
 		walk_step(&wb);
