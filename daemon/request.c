@@ -101,6 +101,22 @@ static void damage_points(struct client *c, const struct raster_point *p, size_t
 		request_damage_box(c, box[0], box[1], box[2], box[3], pad);
 }
 
+/*
+ * damage_points of n > 0 int16 points read in place, pad whole: their box
+ * is whole pixels, so that growing it and limiting it to the surface box
+ * need no rounding (the same rectangle, or an empty one where that is).
+ */
+static void damage_points16(struct client *c, const struct proto_points *pts, size_t n,
+			    int32_t pad)
+{
+	int32_t b[4];
+
+	proto_points16_box((const struct proto_point16 *)pts, n, b);
+	damage_rect(c, raster_rect_intersect(
+			       (struct raster_rect){b[0] - pad, b[1] - pad, b[2] + pad, b[3] + pad},
+			       raster_surface_box(&c->layer.draw)));
+}
+
 /* Scratch the rasterizer holds beyond this after a request is given back to the system. */
 #define SCRATCH_KEEP (4u << 20)
 /* What trimming keeps: buffers up to this size each. */
@@ -386,7 +402,10 @@ static void do_polygon(const struct request_env *env, struct client *c,
 		fail_raster(c, PROTO_POLYGON, err);
 		return;
 	}
-	damage_points(c, p, n, 1);
+	if (proto_request_coords(req) == PROTO_COORDS_I16 && n)
+		damage_points16(c, req->u.polygon.pts, n, 1);
+	else
+		damage_points(c, p, n, 1);
 }
 
 /*

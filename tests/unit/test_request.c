@@ -25,6 +25,8 @@
 #include "log.h"
 #include "request.h"
 #include "session.h"
+#define RNG_SEED 0x1616a5a5c3c3e7e7ull
+#include "../rng.h"
 #ifdef HAVE_TEXT
 #include "text.h"
 #endif
@@ -223,6 +225,55 @@ static void a_draw_damages_its_box(void)
 	/* a hairline with the default miter limit 4 reaches 1/2 * 4 + 1 px past its points */
 	CHECK(d->n == 1 && is_rect(d->r[0], 0, 17, 11, 23), "LINE damaged %d,%d-%d,%d", d->r[0].x0,
 	      d->r[0].y0, d->r[0].x1, d->r[0].y1);
+	rig_close();
+}
+
+/*
+ * A POLYGON of int16 points damages the rectangle of the same polygon sent
+ * as float32: random polygons of 3 to 6 points inside the layer, across
+ * its edges and wholly past them (no damage then), one point, and the
+ * extremes -32768 and 32767.
+ */
+static void an_int16_polygon_damages_as_floats(void)
+{
+	int bad = 0, damaged = 0;
+
+	CHECK(rig_open() == 0, "setup");
+	hello();
+	for (int k = 0; k < 400; k++) {
+		struct {
+			uint32_t ncontours, count;
+			float p[12];
+		} f = {1, (uint32_t)rnd_int(1, 6), {0}};
+		struct {
+			uint32_t ncontours, count;
+			struct proto_point16 p[6];
+		} q = {1, f.count, {{0}}};
+		struct damage want;
+		const struct damage *d = &rig.c->layer.pending;
+		int lo = k % 4 == 3 ? W + 2 : -20, hi = k % 4 == 3 ? 3 * W : W + 20;
+
+		for (uint32_t i = 0; i < f.count; i++) {
+			int x = rnd_int(lo, hi), y = rnd_int(lo, hi);
+
+			if (k % 8 == 5 && i == 0)
+				x = rnd_int(0, 1) ? INT16_MIN : INT16_MAX;
+			q.p[i] = (struct proto_point16){(int16_t)x, (int16_t)y};
+			f.p[2 * i] = (float)x;
+			f.p[2 * i + 1] = (float)y;
+		}
+		damage_clear(&rig.c->layer.pending);
+		request(PROTO_POLYGON, 0, &f, sizeof(f.ncontours) + sizeof(f.count) + 8 * f.count);
+		want = *d;
+		damage_clear(&rig.c->layer.pending);
+		request(PROTO_POLYGON, PROTO_I16, &q, sizeof(q.ncontours) + sizeof(q.count) + 4 * q.count);
+		damaged += want.n > 0;
+		bad += d->n != want.n || (d->n && !is_rect(d->r[0], want.r[0].x0, want.r[0].y0,
+							    want.r[0].x1, want.r[0].y1));
+	}
+	CHECK(next_event().opcode == 0, "a POLYGON was refused");
+	CHECK(!bad, "%d of 400 int16 POLYGONs damaged other than as floats", bad);
+	CHECK(damaged > 200 && damaged < 400, "%d of 400 POLYGONs damaged", damaged);
 	rig_close();
 }
 
@@ -629,6 +680,7 @@ int main(void)
 	RUN(hello_comes_first_and_once);
 	RUN(state_requests_set_the_style);
 	RUN(a_draw_damages_its_box);
+	RUN(an_int16_polygon_damages_as_floats);
 	RUN(draws_at_once_are_charged_their_turn);
 	RUN(present_publishes_a_frame);
 	RUN(sync_is_answered);
