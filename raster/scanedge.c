@@ -23,12 +23,19 @@ static int64_t floor_div(int64_t n, int64_t d)
 	return q * d > n ? q - 1 : q;
 }
 
+/* ceil(n / FIX_ONE): GCC's >> of a negative integer is arithmetic, a floor. */
+static int32_t ceil_fix(int64_t n)
+{
+	return (int32_t)((n + FIX_ONE - 1) >> FIX_SHIFT);
+}
+
 /*
  * On sample row r (y = 256 r + 128 in 24.8) the crossing is at x = N / dy
  * with N = x0 dy + dx (y - y0). Pixel i is at or right of it when
  * 256 i + 128 >= N / dy, so the first such pixel is ceil(M / D) with
  * M = N - 128 dy and D = 256 dy; err = x D - M keeps the remainder for the
- * step of 256 dx in M per row. All terms stay below 2^46.
+ * step of 256 dx in M per row, floor(256 dx / D) = floor(dx / dy) whole
+ * pixels and the rest. All terms stay below 2^46.
  */
 bool scan_edge_init(struct scan_edge *e, struct fix_point a, struct fix_point b)
 {
@@ -39,8 +46,8 @@ bool scan_edge_init(struct scan_edge *e, struct fix_point a, struct fix_point b)
 		a = b, b = t;
 		e->dir = -1;
 	}
-	e->row = (int32_t)ceil_div(a.y - FIX_ONE / 2, FIX_ONE);
-	e->row_end = (int32_t)ceil_div(b.y - FIX_ONE / 2, FIX_ONE);
+	e->row = ceil_fix(a.y - FIX_ONE / 2);
+	e->row_end = ceil_fix(b.y - FIX_ONE / 2);
 	if (e->row >= e->row_end)
 		return false;
 
@@ -51,8 +58,8 @@ bool scan_edge_init(struct scan_edge *e, struct fix_point a, struct fix_point b)
 	e->den = FIX_ONE * dy;
 	e->x = (int32_t)ceil_div(m, e->den);
 	e->err = e->x * e->den - m;
-	e->step = floor_div(FIX_ONE * dx, e->den);
-	e->step_err = FIX_ONE * dx - e->step * e->den;
+	e->step = floor_div(dx, dy);
+	e->step_err = FIX_ONE * (dx - e->step * dy);
 	return true;
 }
 

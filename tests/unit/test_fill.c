@@ -359,6 +359,40 @@ static void test_aliased_matches_centre_oracle(void)
 	CHECK(bad == 0, "%d of %d pixels differ from the centre oracle", bad, checked);
 }
 
+/*
+ * Rectangles as polygons, their sides on the 1/2 px grid (half of them
+ * through pixel centres), in both orientations, against the top-left rule
+ * written out: pixel (x, y) is set when x0 <= x + 1/2 < x1 and y0 <= y +
+ * 1/2 < y1. The centre oracle leaves centres on edges ambiguous; this is
+ * where the edge walk's first and last rows show.
+ */
+static void test_aliased_rectangles_take_the_top_left_rule(void)
+{
+	int bad = 0;
+
+	for (int k = 0; k < 400; k++) {
+		double x0 = floor(rnd_in(-3, 30) * 2) / 2, x1 = x0 + floor(rnd_in(0.5, 12) * 2) / 2;
+		double y0 = floor(rnd_in(-3, 30) * 2) / 2, y1 = y0 + floor(rnd_in(0.5, 12) * 2) / 2;
+		struct raster_point p[4] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+		uint32_t n = 4;
+		struct img im = img_new(32, 32, 0);
+
+		if (k % 2) { /* the other way round */
+			p[1] = (struct raster_point){x0, y1};
+			p[3] = (struct raster_point){x1, y0};
+		}
+		CHECK(fill(&im, p, &n, 1, RASTER_AA_NONE, RASTER_FILL_NONZERO, WHITE) == 0, "fill");
+		for (int y = 0; y < 32; y++)
+			for (int x = 0; x < 32; x++) {
+				bool in = x0 <= x + 0.5 && x + 0.5 < x1 && y0 <= y + 0.5 && y + 0.5 < y1;
+
+				bad += (px(&im, x, y) != 0) != in;
+			}
+		img_free(&im);
+	}
+	CHECK(bad == 0, "%d pixels of 400 rectangles differ from the top-left rule", bad);
+}
+
 /* Vertex i of the kth attacking polygon on a w x h surface (see below). */
 static struct raster_point attack_point(int k, uint32_t i, int w, int h)
 {
@@ -1131,6 +1165,7 @@ int main(void)
 	RUN(test_exact_winding_2_even_odd_hole);
 	RUN(test_exact_overlapping_contours);
 	RUN(test_aliased_matches_centre_oracle);
+	RUN(test_aliased_rectangles_take_the_top_left_rule);
 	RUN(test_aliased_large_polygons_and_spans);
 	RUN(test_convex_walk_equals_edge_table);
 	RUN(test_mesh_sets_every_pixel_once);
