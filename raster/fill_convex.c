@@ -62,26 +62,6 @@ static bool ring_monotone(const struct fix_point *v, uint32_t n, uint32_t *top)
 	return changes + (first != last) == 2;
 }
 
-/* An edge's walk from one row to the next, in locals (scan_edge_step's arithmetic). */
-struct walk {
-	int32_t x;
-	int64_t err, step, step_err, den;
-};
-
-static struct walk walk_of(const struct scan_edge *e)
-{
-	return (struct walk){e->x, e->err, e->step, e->step_err, e->den};
-}
-
-static void walk_step(struct walk *w)
-{
-	int64_t err = w->err - w->step_err;
-	int64_t carry = err < 0; /* unpredictable: kept free of branches */
-
-	w->x += (int32_t)(w->step + carry);
-	w->err = err + (w->den & -carry);
-}
-
 /*
  * Rows y .. end - 1 between the edges a and b, which both cross them: the
  * edges' state and the paint's in locals, so that no row waits on a store
@@ -91,15 +71,15 @@ static void walk_step(struct walk *w)
 static void fill_rows(const struct paint *p, struct scan_edge *a, struct scan_edge *b, int32_t y,
 		      int32_t end)
 {
-	struct walk wa = walk_of(a), wb = walk_of(b);
+	struct scan_edge ea = *a, eb = *b;
 	const struct target_frags *frags = p->frags;
 	uint32_t *row = frags ? NULL : paint_row(p, y), color = p->color;
 	ptrdiff_t stride = p->s->stride;
 	enum raster_blend op = p->op;
 
 	for (; y < end; y++) {
-		int32_t x0 = wa.x < wb.x ? wa.x : wb.x;
-		int32_t x1 = wa.x < wb.x ? wb.x : wa.x;
+		int32_t x0 = ea.x < eb.x ? ea.x : eb.x;
+		int32_t x1 = ea.x < eb.x ? eb.x : ea.x;
 
 		if (frags) {
 			target_frags_run(frags, y, x0, x1);
@@ -107,11 +87,11 @@ static void fill_rows(const struct paint *p, struct scan_edge *a, struct scan_ed
 			blend_op_span(row + x0, x1 - x0, color, 255, op);
 			row += stride;
 		}
-		walk_step(&wa);
-		walk_step(&wb);
+		scan_edge_step(&ea);
+		scan_edge_step(&eb);
 	}
-	a->x = wa.x, a->err = wa.err;
-	b->x = wb.x, b->err = wb.err;
+	a->x = ea.x, a->err = ea.err; /* what a step changes */
+	b->x = eb.x, b->err = eb.err;
 }
 
 bool fill_convex(const struct rings *r, const struct paint *p)
