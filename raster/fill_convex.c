@@ -8,6 +8,8 @@
  * +-1, inside under both fill rules. The crossings come from the same
  * scan_edge as in the edge-table path, so both paths set the same pixels.
  */
+#include <stddef.h>
+
 #include "blend.h"
 #include "fill.h"
 #include "target.h"
@@ -60,6 +62,38 @@ static bool ring_monotone(const struct fix_point *v, uint32_t n, uint32_t *top)
 	return changes + (first != last) == 2;
 }
 
+/*
+ * Rows y .. end - 1 between the edges a and b, which both cross them: the
+ * edges' state and the paint's in locals, so that no row waits on a store
+ * of the last nor reloads what a pixel store might have changed, and the
+ * row's pixels by a step of the stride. a and b are left at row end.
+ */
+static void fill_rows(const struct paint *p, struct scan_edge *a, struct scan_edge *b, int32_t y,
+		      int32_t end)
+{
+	struct scan_edge ea = *a, eb = *b;
+	const struct target_frags *frags = p->frags;
+	uint32_t *row = frags ? NULL : paint_row(p, y), color = p->color;
+	ptrdiff_t stride = p->s->stride;
+	enum raster_blend op = p->op;
+
+	for (; y < end; y++) {
+		int32_t x0 = ea.x < eb.x ? ea.x : eb.x;
+		int32_t x1 = ea.x < eb.x ? eb.x : ea.x;
+
+		if (frags) {
+			target_frags_run(frags, y, x0, x1);
+		} else {
+			blend_op_span(row + x0, x1 - x0, color, 255, op);
+			row += stride;
+		}
+		scan_edge_step(&ea);
+		scan_edge_step(&eb);
+	}
+	a->x = ea.x, a->err = ea.err; /* what a step changes */
+	b->x = eb.x, b->err = eb.err;
+}
+
 bool fill_convex(const struct rings *r, const struct paint *p)
 {
 	uint32_t top;
@@ -74,19 +108,12 @@ bool fill_convex(const struct rings *r, const struct paint *p)
 		return true;
 	if (a.e.row != b.e.row)
 		return false;
-	for (int32_t y = a.e.row;; y++) {
-		if ((a.e.row_end <= y && !chain_next(&a)) ||
-		    (b.e.row_end <= y && !chain_next(&b)))
+	for (int32_t y = a.e.row;;) {
+		int32_t end = a.e.row_end < b.e.row_end ? a.e.row_end : b.e.row_end;
+
+		fill_rows(p, &a.e, &b.e, y, end);
+		y = end;
+		if ((a.e.row_end <= y && !chain_next(&a)) || (b.e.row_end <= y && !chain_next(&b)))
 			return true;
-
-		int32_t x0 = a.e.x < b.e.x ? a.e.x : b.e.x;
-		int32_t x1 = a.e.x < b.e.x ? b.e.x : a.e.x;
-
-		if (p->frags)
-			target_frags_run(p->frags, y, x0, x1);
-		else
-			blend_op_span(paint_row(p, y) + x0, x1 - x0, p->color, 255, p->op);
-		scan_edge_step(&a.e);
-		scan_edge_step(&b.e);
 	}
 }
