@@ -11,7 +11,9 @@
  * An aliased polygon or single hairline, which sets each of its pixels
  * once, skips the scratch: its pixels go through the target as it draws
  * them (target_frags), unless mask_out is to be zeroed where it does not
- * reach.
+ * reach; an exact fill of one contour, rectangle or 1 px line, which
+ * makes one fill, lets an exact convex fill do the same with its coverage
+ * (target_draw_one).
  */
 #include <errno.h>
 #include <math.h>
@@ -64,15 +66,20 @@ static double line_pad(const struct raster_style *style)
 	return style ? raster_style_reach(style) : NAN;
 }
 
-/* Through the target over box, the apply step visiting only the rows' spans o gives. */
+/*
+ * Through the target over box, the apply step visiting only the rows'
+ * spans o gives; one: the draw makes at most one fill.
+ */
 static int through(struct raster_ctx *ctx, struct raster_surface *s,
 		   int (*draw)(struct raster_ctx *, struct raster_surface *,
 			       const struct raster_style *, const void *, bool),
 		   const void *arg, const struct raster_style *style, struct raster_rect box,
-		   const struct target_outline *o)
+		   const struct target_outline *o, bool one)
 {
 	struct target_draw d = {draw, arg, style, box, false, NULL};
 
+	if (one && style && style->aa == RASTER_AA_EXACT)
+		return target_draw_one(ctx, s, &d, o);
 	return target_draw_near(ctx, s, &d, o);
 }
 
@@ -117,7 +124,7 @@ int raster_fill_polygon(struct raster_ctx *ctx, struct raster_surface *s,
 
 	struct target_outline o = {pts, counts, ncontours, 1};
 
-	return through(ctx, s, polygon_pass, &a, style, bbox_rect(s, b, 1), &o);
+	return through(ctx, s, polygon_pass, &a, style, bbox_rect(s, b, 1), &o, ncontours == 1);
 }
 
 struct rect_args {
@@ -146,7 +153,7 @@ int raster_fill_rect(struct raster_ctx *ctx, struct raster_surface *s, double x,
 
 	bbox_add(&b, x, y);
 	bbox_add(&b, x + w, y + h);
-	return through(ctx, s, rect_pass, &a, style, bbox_rect(s, b, 1), NULL);
+	return through(ctx, s, rect_pass, &a, style, bbox_rect(s, b, 1), NULL, true);
 }
 
 struct lines_args {
@@ -191,7 +198,8 @@ int raster_draw_line(struct raster_ctx *ctx, struct raster_surface *s, struct ra
 
 	struct target_outline o = {ab, NULL, 1, line_pad(style)};
 
-	return through(ctx, s, line_pass, ab, style, bbox_rect(s, bb, o.pad), &o);
+	return through(ctx, s, line_pass, ab, style, bbox_rect(s, bb, o.pad), &o,
+		       style && style->line_width <= 1);
 }
 
 static int lines_pass(struct raster_ctx *ctx, struct raster_surface *s,
@@ -220,7 +228,7 @@ int raster_draw_lines(struct raster_ctx *ctx, struct raster_surface *s,
 	struct target_outline o = {ends, NULL, (uint32_t)count, line_pad(style)};
 
 	return through(ctx, s, lines_pass, &a, style, bbox_rect(s, b, o.pad),
-		       count <= UINT32_MAX ? &o : NULL);
+		       count <= UINT32_MAX ? &o : NULL, false);
 }
 
 int raster_draw_lines16(struct raster_ctx *ctx, struct raster_surface *s,
@@ -272,7 +280,7 @@ int raster_stroke_polyline(struct raster_ctx *ctx, struct raster_surface *s,
 	/* the polyline as one ring: its closing segment, if open, only adds pixels */
 	struct target_outline o = {pts, &count, 1, line_pad(style)};
 
-	return through(ctx, s, stroke_pass, &a, style, bbox_rect(s, b, o.pad), &o);
+	return through(ctx, s, stroke_pass, &a, style, bbox_rect(s, b, o.pad), &o, false);
 }
 
 struct mesh_args {

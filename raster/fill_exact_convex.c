@@ -53,6 +53,7 @@
 #include "blend.h"
 #include "fill.h"
 #include "fill_exact_convex.h"
+#include "target.h"
 
 /*
  * Rows that the closed form covers in at most this many pixels, eight a
@@ -276,13 +277,16 @@ static struct term term_of(const struct cvx_edge *e, int32_t ya, int32_t yb, int
 }
 
 /*
- * Where a row's pixels go: pixels (a8 NULL) or a8 coverage, both indexed
- * by absolute x; avx2: whether the CPU has it.
+ * Where a row's pixels go: pixels (a8 and f NULL), a8 coverage, both
+ * indexed by absolute x, or f's fragments of row y; avx2: whether the CPU
+ * has it.
  */
 struct out {
 	uint32_t *d;
 	uint8_t *a8;
 	const struct paint *p;
+	const struct target_frags *f;
+	int32_t y;
 	bool avx2;
 };
 
@@ -290,6 +294,8 @@ static inline void out_pixel(const struct out *o, int32_t x, uint32_t cov)
 {
 	if (cov && o->a8)
 		o->a8[x] = (uint8_t)cov;
+	else if (cov && o->f)
+		target_frags_cover(o->f, o->y, x, 1, &cov);
 	else if (cov)
 		blend_op_pixel(o->d + x, o->p->color, cov, o->p->op);
 }
@@ -356,7 +362,7 @@ __attribute__((target("avx2"))) static void zone4(const struct piece *pc, uint32
 {
 	const __m256d lanes = _mm256_set_pd(3, 2, 1, 0), zero = _mm256_setzero_pd();
 	const blend_v4 s = (blend_v4){ 0 } + o->p->color;
-	bool four = !o->a8 && o->p->op == RASTER_BLEND_SRC_OVER;
+	bool four = o->d && o->p->op == RASTER_BLEND_SRC_OVER;
 
 	for (int32_t x = x0; x <= x1; x += 4) {
 		__m256d xv = _mm256_add_pd(_mm256_set1_pd((double)x), lanes), a = zero;
@@ -368,7 +374,7 @@ __attribute__((target("avx2"))) static void zone4(const struct piece *pc, uint32
 		cov = coverage4(a);
 		if (four && n == 4) {
 			blend_cover4(o->d + x, cov | cov << 16, s);
-		} else if (!o->a8 && o->p->op != RASTER_BLEND_SRC_OVER) {
+		} else if (o->d && o->p->op != RASTER_BLEND_SRC_OVER) {
 			blend_any_quad(o->d + x, cov, n, o->p->color, o->p->op);
 		} else {
 			for (int32_t i = 0; i < n; i++)
@@ -455,14 +461,18 @@ FLOAT_TARGET __attribute__((always_inline)) static inline __m256i over8(__m256 a
 
 /*
  * Where the float steps' pixels go, row by row: the row of pixels d
- * (a8 NULL), blended under op (SRC_OVER eight at a time, the colour s in
- * every lane), or the row of a8 coverages; both indexed by absolute x.
- * Every sink takes the same coverages, so that a fill onto pixels under
- * any operator and its coverage to a target's scratch agree bit for bit.
+ * (NULL for the others), blended under op (SRC_OVER eight at a time, the
+ * colour s in every lane), the row of a8 coverages, both indexed by
+ * absolute x, or the fragments f of row y. Every sink takes the same
+ * coverages, so that a fill onto pixels under any operator, its coverage
+ * to a target's scratch and its fragments through the target agree bit
+ * for bit.
  */
 struct fsink {
 	uint32_t *d;
 	uint8_t *a8;
+	const struct target_frags *f;
+	int32_t y;
 	blend_w8 s;
 	uint32_t color;
 	enum raster_blend op;
@@ -477,6 +487,10 @@ static inline void emit4(const struct fsink *k, int32_t x, int32_t n, const uint
 				k->a8[x + i] = (uint8_t)c[i];
 		return;
 	}
+	if (k->f) {
+		target_frags_cover(k->f, k->y, x, n, c);
+		return;
+	}
 	blend_any_quad(k->d + x, (blend_v4){ c[0], c[1], c[2], c[3] }, n, k->color, k->op);
 }
 
@@ -486,17 +500,21 @@ FLOAT_TARGET __attribute__((always_inline)) static inline void emit8(const struc
 {
 	uint32_t c[8];
 
-	if (!k->a8 && k->op == RASTER_BLEND_SRC_OVER && n == 8) {
+	if (k->d && k->op == RASTER_BLEND_SRC_OVER && n == 8) {
 		__m256i v = _mm256_loadu_si256((const __m256i *)(k->d + x));
 
 		_mm256_storeu_si256((__m256i *)(k->d + x), over8(a, k->s, v));
 		return;
 	}
 	_mm256_storeu_si256((__m256i *)c, coverage8(a));
-	if (!k->a8 && k->op == RASTER_BLEND_SRC_OVER) {
+	if (k->d && k->op == RASTER_BLEND_SRC_OVER) {
 		for (int32_t i = 0; i < n; i++)
 			if (c[i])
 				blend_pixel(k->d + x + i, blend_cover(k->s[0], c[i]));
+		return;
+	}
+	if (k->f) {
+		target_frags_cover(k->f, k->y, x, n, c);
 		return;
 	}
 	emit4(k, x, n < 4 ? n : 4, c);
@@ -512,7 +530,7 @@ FLOAT_TARGET __attribute__((always_inline)) static inline void emit4x2(const str
 {
 	uint32_t c[8];
 
-	if (!k->a8 && k->op == RASTER_BLEND_SRC_OVER) {
+	if (k->d && k->op == RASTER_BLEND_SRC_OVER) {
 		__m256i v = _mm256_inserti128_si256(
 			_mm256_castsi128_si256(_mm_loadu_si128((const __m128i *)(k->d + x))),
 			_mm_loadu_si128((const __m128i *)(k1->d + x1)), 1);
@@ -532,19 +550,22 @@ static inline void emit_span(const struct fsink *k, int32_t x, int32_t n, uint32
 {
 	if (cov && k->a8)
 		memset(k->a8 + x, (int)cov, (size_t)n);
+	else if (cov && k->f)
+		target_frags_span(k->f, k->y, x, x + n, cov);
 	else if (cov)
 		blend_op_span(k->d + x, n, k->color, cov, k->op);
 }
 
-/* The sink of row y of the paint. */
-FLOAT_TARGET __attribute__((always_inline)) static inline struct fsink fsink_of(const struct paint *p,
+/* The sink of row y of o. */
+FLOAT_TARGET __attribute__((always_inline)) static inline struct fsink fsink_of(const struct out *o,
 									       int32_t y, blend_w8 s)
 {
-	struct fsink k = { NULL, NULL, s, p->color, p->op };
+	const struct paint *p = o->p;
+	struct fsink k = { NULL, NULL, o->f, y, s, p->color, p->op };
 
 	if (p->a8)
 		k.a8 = p->a8 + (size_t)y * (size_t)p->a8_stride;
-	else
+	else if (!o->f)
 		k.d = paint_row(p, y);
 	return k;
 }
@@ -582,9 +603,9 @@ FLOAT_TARGET __attribute__((always_inline)) static inline void pieces8(const str
  * a step as plain_rows8 goes.
  */
 FLOAT_TARGET static void row_draw8(const struct piece *pc, uint32_t np, double h, int32_t y,
-				   struct raster_rect b, const struct paint *p)
+				   struct raster_rect b, const struct out *o)
 {
-	const struct fsink k = fsink_of(p, y, (blend_w8){ 0 } + p->color);
+	const struct fsink k = fsink_of(o, y, (blend_w8){ 0 } + o->p->color);
 	const int32_t xend = b.x1;
 	struct fedge l[ROW8_PIECES], r[ROW8_PIECES];
 	int32_t x, ml, mr, hi;
@@ -618,8 +639,9 @@ FLOAT_TARGET static void row_draw8(const struct piece *pc, uint32_t np, double h
 FLOAT_TARGET static void plain_rows8(const struct cvx_edge *l,
 							const struct cvx_edge *r, int32_t y0,
 							int32_t y1, const struct rings *rg,
-							const struct paint *p)
+							const struct out *o)
 {
+	const struct paint *p = o->p;
 	struct fedge fl = { fterm_of(l->nx, &l->whole), l->nx, 0 };
 	struct fedge fr = { fterm_of(r->nx, &r->whole), r->nx, 0 };
 	const blend_w8 s = (blend_w8){ 0 } + p->color;
@@ -627,7 +649,7 @@ FLOAT_TARGET static void plain_rows8(const struct cvx_edge *l,
 	double xl = edge_x(l, y0), xr = edge_x(r, y0);
 
 	for (int32_t y = y0; y < y1; y++) {
-		const struct fsink k = fsink_of(p, y, s);
+		const struct fsink k = fsink_of(o, y, s);
 		double xl1 = edge_x(l, y + 1), xr1 = edge_x(r, y + 1);
 		int32_t x = (int32_t)min2(xl, xl1), ml = (int32_t)max2(xl, xl1);
 		int32_t mr = (int32_t)min2(xr, xr1), hi = (int32_t)max2(xr, xr1);
@@ -643,7 +665,7 @@ FLOAT_TARGET static void plain_rows8(const struct cvx_edge *l,
 
 			x1 = x1 > xbeg ? x1 : xbeg;
 			if (hi1 - x1 < 4 && x1 + 4 <= xend) {
-				const struct fsink k1 = fsink_of(p, y + 1, s);
+				const struct fsink k1 = fsink_of(o, y + 1, s);
 				double tl1 = l->k0 + l->ny * (y + 1), tr1 = r->k0 + r->ny * (y + 1);
 				__m256 a = _mm256_add_ps(
 					fterm_at2(&fl.v, fl.t0 + fl.nx * x, tl1 + fl.nx * x1),
@@ -700,7 +722,7 @@ static bool row_fast(const struct piece *pc, uint32_t np, double h, int32_t y,
 {
 	if (!o->avx2 || np > ROW8_PIECES)
 		return false;
-	row_draw8(pc, np, h, y, b, o->p);
+	row_draw8(pc, np, h, y, b, o);
 	return true;
 }
 
@@ -710,7 +732,7 @@ static bool plain_rows(const struct cvx_edge *l, const struct cvx_edge *r, int32
 {
 	if (!o->avx2)
 		return false;
-	plain_rows8(l, r, y0, y1, rg, o->p);
+	plain_rows8(l, r, y0, y1, rg, o);
 	return true;
 }
 #else
@@ -753,9 +775,10 @@ static void row_draw(const struct piece *pc, uint32_t np, double h, int32_t y,
 	piece_columns(pc, np, &lo, &xl, &xr, &hi);
 	hi = hi < xend ? hi : xend - 1;
 	lo = lo > b.x0 ? lo : b.x0;
+	o.y = y;
 	if (p->a8)
 		o.a8 = p->a8 + (size_t)y * (size_t)p->a8_stride;
-	else
+	else if (!o.f)
 		o.d = paint_row(p, y);
 	if (row_fast(pc, np, h, y, b, &o))
 		return;
@@ -770,6 +793,8 @@ static void row_draw(const struct piece *pc, uint32_t np, double h, int32_t y,
 
 	if (cov && o.a8)
 		memset(o.a8 + xl + 1, (int)cov, (size_t)(end - xl - 1));
+	else if (cov && o.f)
+		target_frags_span(o.f, y, xl + 1, end, cov);
 	else if (cov)
 		blend_op_span(o.d + xl + 1, end - xl - 1, p->color, cov, p->op);
 	zone(pc, np, xr, hi, &o);
@@ -821,11 +846,12 @@ bool fill_exact_convex(struct raster_ctx *ctx, const struct rings *rg, const str
 	uint32_t nl, nr, li = 0, ri = 0;
 	int32_t one = 1 << rg->shift, row0 = rg->min.y >> rg->shift;
 	int32_t row1 = (rg->max.y + one - 1) >> rg->shift;
-	struct out o = { NULL, NULL, p, false };
+	struct out o = { NULL, NULL, p, ctx->exact_frags, 0, cpu_avx2() };
 
-	o.avx2 = cpu_avx2();
 	if (!chains_of(rg, ctx->edges.data, &l, &nl, &r, &nr))
 		return false;
+	/* the fragments taken, to say so */
+	ctx->exact_frags = NULL;
 
 	struct piece *pc = (struct piece *)(l + nl + nr);
 

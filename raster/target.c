@@ -25,7 +25,8 @@
  * An aliased draw that sets each pixel once (a polygon, one hairline)
  * needs no scratch at all: target_frags applies the runs and pixels it
  * would set as it makes them, each a fragment of coverage 255, with the
- * same run and apply steps. Only where mask_out is zeroed beyond the
+ * same run and apply steps; so does an exact convex fill (a triangle, an
+ * antialiased line) its runs and pixels at their coverage. Only where mask_out is zeroed beyond the
  * fragments (REPLACE, INTERSECT) does such a draw still take the scratch,
  * whose apply step visits the rest of the box.
  */
@@ -672,13 +673,9 @@ static int check(const struct raster_ctx *ctx, const struct raster_surface *s,
 	return err;
 }
 
-int target_draw(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d)
-{
-	return target_draw_near(ctx, s, d, NULL);
-}
-
-int target_draw_near(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d,
-		     const struct target_outline *o)
+/* target_draw_near; one: target_draw_one. */
+static int draw_near(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d,
+		     const struct target_outline *o, bool one)
 {
 	int err = check(ctx, s, d->style, d->depth);
 
@@ -708,12 +705,29 @@ int target_draw_near(struct raster_ctx *ctx, struct raster_surface *s, const str
 		return err;
 
 	struct raster_style st = *d->style;
+	struct target_frags f = {s, {0}, !s->target->clip_mask && !s->target->mask_out};
 
 	st.color = 0xffffffffu;
 	st.blend = RASTER_BLEND_SRC_OVER;
+	bool offered = one && !colors && !mask_clears(s->target);
+
+	if (offered) {
+		apply_init(&f.ops, s->target, blend_premultiply(d->style->color), d->style->blend,
+			   false);
+		ctx->exact_frags = &f;
+	}
 	err = d->draw(ctx, &cov, &st, d->arg, true);
+
+	/* an exact convex fill took the fragments: the scratch is as it was, all 0 */
+	bool taken = offered && !ctx->exact_frags;
+
+	ctx->exact_frags = NULL;
 	if (err)
 		return err;
+	if (taken) {
+		ctx->target_dirty[0][0] = ctx->target_dirty[0][1] = 0;
+		return 0;
+	}
 	struct target_ops a;
 
 	struct target_span *spans = ctx->target_rows.data;
@@ -727,6 +741,23 @@ int target_draw_near(struct raster_ctx *ctx, struct raster_surface *s, const str
 	apply(&a, s, box, &cov, colors ? &col : NULL, spans);
 	ctx->target_dirty[0][0] = ctx->target_dirty[0][1] = 0;
 	return 0;
+}
+
+int target_draw(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d)
+{
+	return draw_near(ctx, s, d, NULL, false);
+}
+
+int target_draw_near(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d,
+		     const struct target_outline *o)
+{
+	return draw_near(ctx, s, d, o, false);
+}
+
+int target_draw_one(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d,
+		    const struct target_outline *o)
+{
+	return draw_near(ctx, s, d, o, true);
 }
 
 int target_frags_init(struct target_frags *f, const struct raster_ctx *ctx,
@@ -745,33 +776,72 @@ int target_frags_init(struct target_frags *f, const struct raster_ctx *ctx,
 }
 
 /*
- * The fragments [x0, x1) of r's row, as runs of one stencil and clip mask
- * value (the whole span one run when neither is read).
+ * The fragments [x0, x1) of r's row at coverage c, as runs of one stencil
+ * and clip mask value (the whole span one run when neither is read).
  */
 INLINE void frags_row(const struct target_ops *a, const struct row *r, int32_t x0, int32_t x1,
-		      bool only)
+		      uint32_t c, bool only)
 {
 	if (!r->stencil && (only || !r->clip_mask)) {
 		if (x0 < x1)
-			apply_run(a, r, x0, x1 - x0, 255, only);
+			apply_run(a, r, x0, x1 - x0, c, only);
 		return;
 	}
 	for (int32_t x = x0; x < x1;) {
 		int32_t n = uniform_run(r, x, x1, only, false);
 
-		apply_run(a, r, x, n, 255, only);
+		apply_run(a, r, x, n, c, only);
 		x += n;
 	}
 }
 
-void target_frags_run(const struct target_frags *f, int32_t y, int32_t x0, int32_t x1)
+void target_frags_span(const struct target_frags *f, int32_t y, int32_t x0, int32_t x1,
+		       uint32_t c)
 {
 	struct row r = row_at(&f->ops, f->s, y, NULL, NULL);
 
 	if (f->only)
-		frags_row(&f->ops, &r, x0, x1, true);
+		frags_row(&f->ops, &r, x0, x1, c, true);
 	else
-		frags_row(&f->ops, &r, x0, x1, false);
+		frags_row(&f->ops, &r, x0, x1, c, false);
+}
+
+void target_frags_run(const struct target_frags *f, int32_t y, int32_t x0, int32_t x1)
+{
+	target_frags_span(f, y, x0, x1, 255);
+}
+
+/*
+ * target_frags_cover of r's row: each run of one coverage, stencil and
+ * clip mask value applied once (an exact edge's pixels mostly differ).
+ */
+INLINE void frags_cover(const struct target_ops *a, const struct row *r, int32_t x, int32_t n,
+			const uint32_t *c, bool only)
+{
+	for (int32_t i = 0; i < n;) {
+		int32_t j = i + 1;
+
+		if (!c[i]) {
+			i++;
+			continue;
+		}
+		while (j < n && c[j] == c[i] && (!r->stencil || r->stencil[x + j] == r->stencil[x + i]) &&
+		       (only || !r->clip_mask || r->clip_mask[x + j] == r->clip_mask[x + i]))
+			j++;
+		apply_run(a, r, x + i, j - i, c[i], only);
+		i = j;
+	}
+}
+
+void target_frags_cover(const struct target_frags *f, int32_t y, int32_t x, int32_t n,
+			const uint32_t *c)
+{
+	struct row r = row_at(&f->ops, f->s, y, NULL, NULL);
+
+	if (f->only)
+		frags_cover(&f->ops, &r, x, n, c, true);
+	else
+		frags_cover(&f->ops, &r, x, n, c, false);
 }
 
 /*

@@ -9,7 +9,8 @@
  * box. draw.c makes the public draws this way; any other draw that can
  * capture its coverage (motion blur, flood fill) can use the same two
  * calls, with or without a target. An aliased polygon or hairline hands
- * its pixels to target_frags as it makes them, in one step.
+ * its pixels to target_frags as it makes them, in one step, and so does
+ * an exact convex fill its coverage (target_draw_one).
  */
 #ifndef RASTER_TARGET_H
 #define RASTER_TARGET_H
@@ -125,6 +126,16 @@ int target_draw_near(struct raster_ctx *ctx, struct raster_surface *s, const str
 		     const struct target_outline *o);
 
 /*
+ * target_draw_near of a draw whose coverage pass makes at most one fill
+ * (without colors): an exact convex fill (fill_exact_convex.c) hands its
+ * coverage straight to the apply step as fragments (ctx->exact_frags) in
+ * place of the scratch, but where mask_out is zeroed beyond the draw. The
+ * same pixels, stencil and masks either way.
+ */
+int target_draw_one(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d,
+		    const struct target_outline *o);
+
+/*
  * What a draw applies (target.c): the target, its stencil test and ops as
  * tables of the 256 stencil values (keep: both ops leave every value as it
  * is, no stencil writes), the colour, and whether the coverage is zeroed
@@ -164,6 +175,17 @@ int target_frags_init(struct target_frags *f, const struct raster_ctx *ctx,
 
 /* The fragments [x0, x1) of row y, within s's clip ∩ surface (none when x0 >= x1). */
 void target_frags_run(const struct target_frags *f, int32_t y, int32_t x0, int32_t x1);
+
+/*
+ * The fragments [x0, x1) of row y at one coverage c (1 .. 255), and the
+ * n fragments from x of row y at the coverages c[i] (0: no fragment):
+ * within s's clip ∩ surface. What target_draw's apply step makes of the
+ * same coverages on its scratch.
+ */
+void target_frags_span(const struct target_frags *f, int32_t y, int32_t x0, int32_t x1,
+		       uint32_t c);
+void target_frags_cover(const struct target_frags *f, int32_t y, int32_t x, int32_t n,
+			const uint32_t *c);
 
 /*
  * n fragments, the i-th at x0 + (at[i] mod 2^32), y0 + (at[i] >> 32),

@@ -808,21 +808,22 @@ static void spans_hold_every_pixel_drawn(void)
 #define FS (W + 5)
 
 /*
- * A random aliased draw of those an aliased target draw takes without
- * scratch (a polygon, one hairline) and a batch of hairlines, which takes
- * the scratch: lines of every slope (level, upright, 1:1, steep, shallow)
- * and far ends (past 2^20, where the walk enters by bigints, and past
- * 2^54, where it steps by them), polygons within one pixel, far beyond the
- * surface on all sides, triangles (the convex fill), stars and random
- * rings, even-odd and nonzero.
+ * A random draw in aa of those a target draw takes without scratch (a
+ * polygon, one line: aliased, or exact where the ring is convex) and a
+ * batch of lines, which takes the scratch: lines of every slope (level,
+ * upright, 1:1, steep, shallow) and far ends (past 2^20, where the walk
+ * enters by bigints, and past 2^54, where it steps by them), polygons
+ * within one pixel, far beyond the surface on all sides, triangles (the
+ * convex fills), stars and random rings (the exact one's cell sweep),
+ * even-odd and nonzero.
  */
-static struct draw frag_draw(int i)
+static struct draw frag_draw(int i, enum raster_aa aa)
 {
 	struct draw d =
 		make_draw(i % 3 == 0   ? LINE
 			  : i % 3 == 1 ? POLYGON
 				       : LINES,
-			  RASTER_AA_NONE, (enum raster_blend)rnd_int(0, RASTER_BLEND_COUNT - 1));
+			  aa, (enum raster_blend)rnd_int(0, RASTER_BLEND_COUNT - 1));
 	struct raster_point c = rnd_point(4), *p = d.pts;
 	double far = rnd() < 0.2 ? 1e9 : rnd() < 0.2 ? 1e18 : 1e5;
 	int sub = i / 3 % 5;
@@ -883,22 +884,22 @@ static void frag_bytes(uint8_t *v, bool zeros)
 }
 
 /*
- * An aliased polygon or hairline through a target is, bit for bit, the
- * same draw made by target_draw through the scratch (the plain draw's
- * coverage, then every pixel of the surface applied): the pixels, the
- * stencil and mask_out, under random stencil tests and ops (INCR_WRAP on
- * pass and INVERT on fail every other round, so that a pixel visited
- * twice or not at all shows), clip masks, mask ops and clips; mask_out's
- * REPLACE and INTERSECT go through the scratch, the others not.
+ * A polygon or line in aa through a target is, bit for bit, the same draw
+ * made by target_draw through the scratch (the plain draw's coverage,
+ * then every pixel of the surface applied): the pixels, the stencil and
+ * mask_out, under random stencil tests and ops (INCR_WRAP on pass and
+ * INVERT on fail every other round, so that a pixel visited twice or not
+ * at all shows), clip masks, mask ops and clips; mask_out's REPLACE and
+ * INTERSECT go through the scratch, the others not.
  */
-static void frags_are_the_scratch_draw(void)
+static void frags_match_the_scratch(enum raster_aa aa)
 {
 	static uint8_t sv[2][FS * H], mv[2][FS * H], cm[FS * H];
 	struct img a = img_new(W, H, 0), b = img_new(W, H, 0);
 	int bad = 0;
 
 	for (int round = 0; round < 3000 && bad < 5; round++) {
-		struct draw d = frag_draw(round);
+		struct draw d = frag_draw(round, aa);
 		struct raster_stencil_test test = {
 			(enum raster_stencil_func)rnd_int(0, RASTER_STENCIL_FUNC_COUNT - 1),
 			(uint8_t)rnd_int(0, 255),
@@ -941,11 +942,11 @@ static void frags_are_the_scratch_draw(void)
 
 		if (!ok && bad++ < 5)
 			CHECK(false,
-			      "round %d: %s (%g,%g)-(%g,%g) rule %d op %d, func %d ops %d %d, "
+			      "aa %d round %d: %s (%g,%g)-(%g,%g) rule %d op %d, func %d ops %d %d, "
 			      "stencil %d clip mask %d mask_out %d op %d: %d %d, pixels %s, "
 			      "stencil %s, "
 			      "mask %s",
-			      round, kind_name[d.kind], d.pts[0].x, d.pts[0].y, d.pts[1].x,
+			      aa, round, kind_name[d.kind], d.pts[0].x, d.pts[0].y, d.pts[1].x,
 			      d.pts[1].y, d.style.rule, d.style.blend, test.func, test.op_pass,
 			      test.op_fail, stencil, masked, out, mop, e0, e1,
 			      img_same(&a, &b) ? "same" : "differ",
@@ -953,6 +954,18 @@ static void frags_are_the_scratch_draw(void)
 			      memcmp(mv[0], mv[1], sizeof(mv[0])) ? "differs" : "same");
 	}
 	img_free(&a), img_free(&b);
+}
+
+/* An aliased polygon or hairline: its pixels go to target_frags as it sets them. */
+static void frags_are_the_scratch_draw(void)
+{
+	frags_match_the_scratch(RASTER_AA_NONE);
+}
+
+/* An exact convex polygon or 1 px line: its coverage goes to target_frags as it makes it. */
+static void exact_frags_are_the_scratch_draw(void)
+{
+	frags_match_the_scratch(RASTER_AA_EXACT);
 }
 
 int main(void)
@@ -965,6 +978,7 @@ int main(void)
 	RUN(scratch_and_apply_are_the_draw);
 	RUN(spans_hold_every_pixel_drawn);
 	RUN(frags_are_the_scratch_draw);
+	RUN(exact_frags_are_the_scratch_draw);
 	raster_ctx_destroy(ctx);
 	return check_done();
 }
