@@ -811,26 +811,67 @@ void target_frags_run(const struct target_frags *f, int32_t y, int32_t x0, int32
 	target_frags_span(f, y, x0, x1, 255);
 }
 
+/* The most coverages target_frags_cover takes at once: an exact fill's step. */
+#define COVER_MAX 8
+
 /*
- * target_frags_cover of r's row: each run of one coverage, stencil and
- * clip mask value applied once (an exact edge's pixels mostly differ).
+ * The blend of colour a->color at the n (<= COVER_MAX) coverages e onto
+ * the pixels d, four a step: blend_cover4 or blend_any_quad give each
+ * pixel what apply_run's blend of it alone gives (blend.h), and a pixel
+ * at coverage 0 is left as it is.
+ */
+static void blend_cover_n(const struct target_ops *a, uint32_t *d, int32_t n, const uint32_t *e)
+{
+	const blend_v4 s = (blend_v4){0} + a->color;
+
+	for (int32_t k = 0; k < n; k += 4) {
+		int32_t m = n - k < 4 ? n - k : 4;
+		blend_v4 cv = {e[k], m > 1 ? e[k + 1] : 0, m > 2 ? e[k + 2] : 0,
+			       m > 3 ? e[k + 3] : 0};
+
+		if (a->op != RASTER_BLEND_SRC_OVER)
+			blend_any_quad(d + k, cv, m, a->color, a->op);
+		else if (m == 4)
+			blend_cover4(d + k, cv | cv << 16, s);
+		else
+			for (int32_t i = k; i < k + m; i++)
+				if (e[i])
+					blend_pixel(d + i, blend_cover(a->color, e[i]));
+	}
+}
+
+/*
+ * target_frags_cover of r's row: apply_run of each pixel alone, in steps
+ * over the n pixels (an exact edge's coverages mostly differ from pixel
+ * to pixel): the clip mask, the stencil test and writes, mask_out, then
+ * one blend of all of them.
  */
 INLINE void frags_cover(const struct target_ops *a, const struct row *r, int32_t x, int32_t n,
 			const uint32_t *c, bool only)
 {
-	for (int32_t i = 0; i < n;) {
-		int32_t j = i + 1;
+	uint32_t e[COVER_MAX];
 
-		if (!c[i]) {
-			i++;
-			continue;
+	for (int32_t i = 0; i < n; i++) {
+		uint32_t m = 255, ci = c[i];
+
+		if (!only && r->clip_mask) {
+			m = r->clip_mask[x + i];
+			ci = m ? mul255(ci, m) : 0;
 		}
-		while (j < n && c[j] == c[i] && (!r->stencil || r->stencil[x + j] == r->stencil[x + i]) &&
-		       (only || !r->clip_mask || r->clip_mask[x + j] == r->clip_mask[x + i]))
-			j++;
-		apply_run(a, r, x + i, j - i, c[i], only);
-		i = j;
+		if (r->stencil && m && c[i]) {
+			uint8_t v = r->stencil[x + i];
+
+			if (!a->keep)
+				r->stencil[x + i] = a->pass[v] ? a->on_pass[v] : a->on_fail[v];
+			if (!a->pass[v])
+				ci = 0;
+		}
+		if (!only && r->mask_out && c[i])
+			r->mask_out[x + i] = mask_write(a->t->mask_op, r->mask_out[x + i], ci);
+		e[i] = ci;
 	}
+	if (a->blend)
+		blend_cover_n(a, r->d + x, n, e);
 }
 
 void target_frags_cover(const struct target_frags *f, int32_t y, int32_t x, int32_t n,
