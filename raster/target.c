@@ -518,20 +518,28 @@ INLINE void apply_row(const struct target_ops *a, const struct row *r, int32_t x
 }
 
 /*
- * Rows ahead of the one applied whose first pixels, stencil and clip mask
- * bytes are fetched: a small draw's rows lie a surface stride apart, and
- * the first read of each would wait on memory (through a clip mask, the
- * compare part's exact lines, triangles and stars 6-15 % faster).
+ * Rows ahead of the one applied whose pixels, stencil and clip mask bytes
+ * are fetched, over their span (at most FETCH_MAX pixels of it): a small
+ * draw's rows lie a surface stride apart, and the first read of each of
+ * their cache lines would wait on memory (an antialiased edge's pixel
+ * lies anywhere in its row's span).
  */
 #define AHEAD 2
+#define FETCH_MAX 256
 
 INLINE void fetch_ahead(const struct row *r, const struct raster_surface *s,
-			const struct raster_target *t, int32_t x, bool only)
+			const struct raster_target *t, struct target_span sp, bool only)
 {
-	__builtin_prefetch(r->d + AHEAD * s->stride + x, 1);
-	if (r->stencil)
+	int32_t x1 = sp.x1 - sp.x0 > FETCH_MAX ? sp.x0 + FETCH_MAX : sp.x1;
+	const uint32_t *d = r->d + AHEAD * s->stride;
+
+	for (int32_t x = sp.x0; x < x1; x += 16)
+		__builtin_prefetch(d + x, 1);
+	if (sp.x0 < x1)
+		__builtin_prefetch(d + x1 - 1, 1);
+	for (int32_t x = sp.x0; x < x1 && r->stencil; x += 64)
 		__builtin_prefetch(r->stencil + AHEAD * t->stencil->stride + x, 1);
-	if (!only && r->clip_mask)
+	for (int32_t x = sp.x0; x < x1 && !only && r->clip_mask; x += 64)
 		__builtin_prefetch(r->clip_mask + AHEAD * t->clip_mask->stride + x);
 }
 
@@ -562,7 +570,10 @@ INLINE void apply_rows(const struct target_ops *a, struct row r, struct raster_r
 			spans ? spans[y - box.y0] : (struct target_span){box.x0, box.x1};
 
 		if (y + AHEAD < box.y1)
-			fetch_ahead(&r, s, t, spans ? spans[y + AHEAD - box.y0].x0 : box.x0, only);
+			fetch_ahead(&r, s, t,
+				    spans ? spans[y + AHEAD - box.y0]
+					  : (struct target_span){box.x0, box.x1},
+				    only);
 		if (sp.x0 < sp.x1)
 			apply_row(a, &r, sp.x0, sp.x1, spans, only);
 		if (clears)
