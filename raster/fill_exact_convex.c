@@ -207,9 +207,12 @@ static bool chain_order(struct cvx_edge *e, uint32_t n, bool backward, int32_t t
 		reverse(e, 0, n);
 	for (uint32_t i = 1; i < n; i++)
 		first = e[i].ytop < e[first].ytop ? i : first;
-	reverse(e, 0, first);
-	reverse(e, first, n);
-	reverse(e, 0, n);
+	/* rotated left by first, unless it is first already */
+	if (first) {
+		reverse(e, 0, first);
+		reverse(e, first, n);
+		reverse(e, 0, n);
+	}
 	for (uint32_t i = 0; i + 1 < n; i++)
 		if (e[i].ybot != e[i + 1].ytop)
 			return false;
@@ -556,16 +559,20 @@ static inline void emit_span(const struct fsink *k, int32_t x, int32_t n, uint32
 		blend_op_span(k->d + x, n, k->color, cov, k->op);
 }
 
-/* The sink of row y of o. */
+/*
+ * The sink of row y of o; frags: whether o->f is set, a constant where
+ * this is inlined, so that a sink of pixels carries no test of it.
+ */
 FLOAT_TARGET __attribute__((always_inline)) static inline struct fsink fsink_of(const struct out *o,
-									       int32_t y, blend_w8 s)
+									       int32_t y, blend_w8 s,
+									       bool frags)
 {
 	const struct paint *p = o->p;
-	struct fsink k = { NULL, NULL, o->f, y, s, p->color, p->op };
+	struct fsink k = { NULL, NULL, frags ? o->f : NULL, y, s, p->color, p->op };
 
 	if (p->a8)
 		k.a8 = p->a8 + (size_t)y * (size_t)p->a8_stride;
-	else if (!o->f)
+	else if (!frags)
 		k.d = paint_row(p, y);
 	return k;
 }
@@ -600,12 +607,13 @@ FLOAT_TARGET __attribute__((always_inline)) static inline void pieces8(const str
 
 /*
  * row_draw of row y's np (at most ROW8_PIECES) pieces at pc, eight pixels
- * a step as plain_rows8 goes.
+ * a step as plain_rows8 goes; frags: fsink_of's.
  */
-FLOAT_TARGET static void row_draw8(const struct piece *pc, uint32_t np, double h, int32_t y,
-				   struct raster_rect b, const struct out *o)
+FLOAT_TARGET __attribute__((always_inline)) static inline void
+row_draw8_as(const struct piece *pc, uint32_t np, double h, int32_t y, struct raster_rect b,
+	     const struct out *o, bool frags)
 {
-	const struct fsink k = fsink_of(o, y, (blend_w8){ 0 } + o->p->color);
+	const struct fsink k = fsink_of(o, y, (blend_w8){ 0 } + o->p->color, frags);
 	const int32_t xend = b.x1;
 	struct fedge l[ROW8_PIECES], r[ROW8_PIECES];
 	int32_t x, ml, mr, hi;
@@ -628,6 +636,15 @@ FLOAT_TARGET static void row_draw8(const struct piece *pc, uint32_t np, double h
 		pieces8(&k, x, xend - x < 8 ? xend - x : 8, l, r, np);
 }
 
+FLOAT_TARGET static void row_draw8(const struct piece *pc, uint32_t np, double h, int32_t y,
+				   struct raster_rect b, const struct out *o)
+{
+	if (o->f)
+		row_draw8_as(pc, np, h, y, b, o, true);
+	else
+		row_draw8_as(pc, np, h, y, b, o, false);
+}
+
 /*
  * Rows y0 .. y1 - 1, each of one piece a whole row high between edges l
  * and r: eight pixels a step from the first one an edge meets, but the
@@ -636,10 +653,9 @@ FLOAT_TARGET static void row_draw8(const struct piece *pc, uint32_t np, double h
  * and the next whose edges meet four pixels each, or a row whose edges
  * meet four pixels apiece, in one step.
  */
-FLOAT_TARGET static void plain_rows8(const struct cvx_edge *l,
-							const struct cvx_edge *r, int32_t y0,
-							int32_t y1, const struct rings *rg,
-							const struct out *o)
+FLOAT_TARGET __attribute__((always_inline)) static inline void
+plain_rows8_as(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, int32_t y1,
+	       const struct rings *rg, const struct out *o, bool frags)
 {
 	const struct paint *p = o->p;
 	struct fedge fl = { fterm_of(l->nx, &l->whole), l->nx, 0 };
@@ -649,7 +665,7 @@ FLOAT_TARGET static void plain_rows8(const struct cvx_edge *l,
 	double xl = edge_x(l, y0), xr = edge_x(r, y0);
 
 	for (int32_t y = y0; y < y1; y++) {
-		const struct fsink k = fsink_of(o, y, s);
+		const struct fsink k = fsink_of(o, y, s, frags);
 		double xl1 = edge_x(l, y + 1), xr1 = edge_x(r, y + 1);
 		int32_t x = (int32_t)min2(xl, xl1), ml = (int32_t)max2(xl, xl1);
 		int32_t mr = (int32_t)min2(xr, xr1), hi = (int32_t)max2(xr, xr1);
@@ -665,7 +681,7 @@ FLOAT_TARGET static void plain_rows8(const struct cvx_edge *l,
 
 			x1 = x1 > xbeg ? x1 : xbeg;
 			if (hi1 - x1 < 4 && x1 + 4 <= xend) {
-				const struct fsink k1 = fsink_of(o, y + 1, s);
+				const struct fsink k1 = fsink_of(o, y + 1, s, frags);
 				double tl1 = l->k0 + l->ny * (y + 1), tr1 = r->k0 + r->ny * (y + 1);
 				__m256 a = _mm256_add_ps(
 					fterm_at2(&fl.v, fl.t0 + fl.nx * x, tl1 + fl.nx * x1),
@@ -700,6 +716,16 @@ FLOAT_TARGET static void plain_rows8(const struct cvx_edge *l,
 		xl = xl1;
 		xr = xr1;
 	}
+}
+
+/* plain_rows8_as, frags as a constant (fsink_of). */
+FLOAT_TARGET static void plain_rows8(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0,
+				     int32_t y1, const struct rings *rg, const struct out *o)
+{
+	if (o->f)
+		plain_rows8_as(l, r, y0, y1, rg, o, true);
+	else
+		plain_rows8_as(l, r, y0, y1, rg, o, false);
 }
 
 static void zone(const struct piece *pc, uint32_t np, int32_t x0, int32_t x1, const struct out *o)
