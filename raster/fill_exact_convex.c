@@ -577,6 +577,17 @@ FLOAT_TARGET __attribute__((always_inline)) static inline struct fsink fsink_of(
 	return k;
 }
 
+/* k moved on by rows rows, stride apart (a8's or the pixels'). */
+static inline struct fsink fsink_down(struct fsink k, int32_t rows, size_t stride)
+{
+	k.y += rows;
+	if (k.a8)
+		k.a8 += (size_t)rows * stride;
+	if (k.d)
+		k.d += (size_t)rows * stride;
+	return k;
+}
+
 /* emit8 of a row whose only piece is a whole row high between l and r. */
 FLOAT_TARGET __attribute__((always_inline)) static inline void plain8(const struct fsink *k,
 								     int32_t x, int32_t n,
@@ -662,10 +673,19 @@ plain_rows8_as(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, i
 	struct fedge fr = { fterm_of(r->nx, &r->whole), r->nx, 0 };
 	const blend_w8 s = (blend_w8){ 0 } + p->color;
 	const int32_t xbeg = rg->box.x0, xend = rg->box.x1;
-	double xl = edge_x(l, y0), xr = edge_x(r, y0);
+	/*
+	 * the edges and the first row's sink held here, where the pixels'
+	 * stores (of types that may alias anything) do not reach them
+	 */
+	const struct fsink k0 = fsink_of(o, y0, s, frags);
+	const size_t stride = p->a8 ? (size_t)p->a8_stride : (size_t)p->s->stride;
+	const struct cvx_edge el = *l, er = *r;
+	double xl = edge_x(&el, y0), xr = edge_x(&er, y0);
 
+	l = &el;
+	r = &er;
 	for (int32_t y = y0; y < y1; y++) {
-		const struct fsink k = fsink_of(o, y, s, frags);
+		const struct fsink k = fsink_down(k0, y - y0, stride);
 		double xl1 = edge_x(l, y + 1), xr1 = edge_x(r, y + 1);
 		int32_t x = (int32_t)min2(xl, xl1), ml = (int32_t)max2(xl, xl1);
 		int32_t mr = (int32_t)min2(xr, xr1), hi = (int32_t)max2(xr, xr1);
@@ -681,7 +701,7 @@ plain_rows8_as(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, i
 
 			x1 = x1 > xbeg ? x1 : xbeg;
 			if (hi1 - x1 < 4 && x1 + 4 <= xend) {
-				const struct fsink k1 = fsink_of(o, y + 1, s, frags);
+				const struct fsink k1 = fsink_down(k, 1, stride);
 				double tl1 = l->k0 + l->ny * (y + 1), tr1 = r->k0 + r->ny * (y + 1);
 				__m256 a = _mm256_add_ps(
 					fterm_at2(&fl.v, fl.t0 + fl.nx * x, tl1 + fl.nx * x1),
