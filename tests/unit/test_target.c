@@ -814,8 +814,9 @@ static void spans_hold_every_pixel_drawn(void)
  * upright, 1:1, steep, shallow) and far ends (past 2^20, where the walk
  * enters by bigints, and past 2^54, where it steps by them), polygons
  * within one pixel, far beyond the surface on all sides, triangles (the
- * convex fills), stars and random rings (the exact one's cell sweep),
- * even-odd and nonzero.
+ * convex fills), small regular 16-gons (rows of five pieces and more, the
+ * exact convex fill's four-pixel steps), stars and random rings (the
+ * exact one's cell sweep), even-odd and nonzero.
  */
 static struct draw frag_draw(int i, enum raster_aa aa)
 {
@@ -855,6 +856,14 @@ static struct draw frag_draw(int i, enum raster_aa aa)
 		d.npts = 3;
 		for (uint32_t k = 0; k < d.npts; k++)
 			p[k] = (struct raster_point){c.x + rnd_in(-25, 25), c.y + rnd_in(-25, 25)};
+	} else if (d.kind == POLYGON && sub == 4 && rnd() < 0.5) {
+		/* a small regular polygon: rows of more pieces than eight-pixel steps take */
+		double r = rnd_in(0.5, 6), a0 = rnd_in(0, 1);
+
+		d.npts = 16;
+		for (uint32_t k = 0; k < d.npts; k++)
+			p[k] = (struct raster_point){c.x + r * cos(a0 + k * 0.3926990817),
+						     c.y + r * sin(a0 + k * 0.3926990817)};
 	}
 	return d;
 }
