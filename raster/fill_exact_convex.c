@@ -549,8 +549,8 @@ FLOAT_TARGET __attribute__((always_inline)) static inline void emit4x2(const str
 }
 
 /* The n pixels from x at coverage cov. */
-__attribute__((always_inline)) static inline void emit_span(const struct fsink *k, int32_t x, int32_t n,
-							     uint32_t cov)
+__attribute__((always_inline)) static inline void emit_span(const struct fsink *k, int32_t x,
+							     int32_t n, uint32_t cov)
 {
 	if (cov && k->a8)
 		memset(k->a8 + x, (int)cov, (size_t)n);

@@ -26,9 +26,10 @@
  * needs no scratch at all: target_frags applies the runs and pixels it
  * would set as it makes them, each a fragment of coverage 255, with the
  * same run and apply steps; so does an exact convex fill (a triangle, an
- * antialiased line) its runs and pixels at their coverage. Only where mask_out is zeroed beyond the
- * fragments (REPLACE, INTERSECT) does such a draw still take the scratch,
- * whose apply step visits the rest of the box.
+ * antialiased line) its runs and pixels at their coverage. Only where
+ * mask_out is zeroed beyond the fragments (REPLACE, INTERSECT) does such
+ * a draw still take the scratch, whose apply step visits the rest of the
+ * box.
  */
 #include <errno.h>
 #include <string.h>
@@ -239,8 +240,9 @@ struct row {
 };
 
 /* The rows of pixel row y (cov NULL: a draw's fragments, made without scratch). */
-static inline __attribute__((always_inline)) struct row row_at(const struct target_ops *a, const struct raster_surface *s, int32_t y,
-			 const struct raster_surface *cov, const struct raster_surface *colors)
+static inline __attribute__((always_inline)) struct row
+row_at(const struct target_ops *a, const struct raster_surface *s, int32_t y,
+       const struct raster_surface *cov, const struct raster_surface *colors)
 {
 	const struct raster_target *t = a->t;
 	struct row r = {.d = s->pixels + (size_t)y * (size_t)s->stride, .width = s->width};
@@ -716,17 +718,17 @@ static int draw_near(struct raster_ctx *ctx, struct raster_surface *s, const str
 		return err;
 
 	struct raster_style st = *d->style;
-	struct target_frags f = {s, {0}, !s->target->clip_mask && !s->target->mask_out};
+	/* its ops serve the fragments, which read no coverage, and the apply step alike */
+	struct target_frags f;
+	bool offered = one && !colors && !mask_clears(s->target);
 
 	st.color = 0xffffffffu;
 	st.blend = RASTER_BLEND_SRC_OVER;
-	bool offered = one && !colors && !mask_clears(s->target);
-
-	if (offered) {
-		apply_init(&f.ops, s->target, blend_premultiply(d->style->color), d->style->blend,
-			   false);
+	f.s = s;
+	f.only = !s->target->clip_mask && !s->target->mask_out;
+	apply_init(&f.ops, s->target, blend_premultiply(d->style->color), d->style->blend, true);
+	if (offered)
 		ctx->exact_frags = &f;
-	}
 	err = d->draw(ctx, &cov, &st, d->arg, true);
 
 	/* an exact convex fill took the fragments: the scratch is as it was, all 0 */
@@ -739,17 +741,14 @@ static int draw_near(struct raster_ctx *ctx, struct raster_surface *s, const str
 		ctx->target_dirty[0][0] = ctx->target_dirty[0][1] = 0;
 		return 0;
 	}
-	struct target_ops a;
-
 	struct target_span *spans = ctx->target_rows.data;
 
 	/* the draw has taken o's points as they are: they can be read */
 	if (!by_spans || !target_spans(spans, box, o))
 		spans = NULL;
-	apply_init(&a, s->target, blend_premultiply(d->style->color), d->style->blend, true);
 
 	/* the coverage slot is left all 0 again: the next draw clears nothing */
-	apply(&a, s, box, &cov, colors ? &col : NULL, spans);
+	apply(&f.ops, s, box, &cov, colors ? &col : NULL, spans);
 	ctx->target_dirty[0][0] = ctx->target_dirty[0][1] = 0;
 	return 0;
 }
@@ -806,8 +805,7 @@ INLINE void frags_row(const struct target_ops *a, const struct row *r, int32_t x
 	}
 }
 
-void target_frags_span(const struct target_frags *f, int32_t y, int32_t x0, int32_t x1,
-		       uint32_t c)
+void target_frags_span(const struct target_frags *f, int32_t y, int32_t x0, int32_t x1, uint32_t c)
 {
 	struct row r = row_at(&f->ops, f->s, y, NULL, NULL);
 

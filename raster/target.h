@@ -182,8 +182,7 @@ void target_frags_run(const struct target_frags *f, int32_t y, int32_t x0, int32
  * within s's clip ∩ surface. What target_draw's apply step makes of the
  * same coverages on its scratch.
  */
-void target_frags_span(const struct target_frags *f, int32_t y, int32_t x0, int32_t x1,
-		       uint32_t c);
+void target_frags_span(const struct target_frags *f, int32_t y, int32_t x0, int32_t x1, uint32_t c);
 void target_frags_cover(const struct target_frags *f, int32_t y, int32_t x, int32_t n,
 			const uint32_t *c);
 

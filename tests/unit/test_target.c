@@ -820,11 +820,10 @@ static void spans_hold_every_pixel_drawn(void)
  */
 static struct draw frag_draw(int i, enum raster_aa aa)
 {
-	struct draw d =
-		make_draw(i % 3 == 0   ? LINE
-			  : i % 3 == 1 ? POLYGON
-				       : LINES,
-			  aa, (enum raster_blend)rnd_int(0, RASTER_BLEND_COUNT - 1));
+	struct draw d = make_draw(i % 3 == 0   ? LINE
+				  : i % 3 == 1 ? POLYGON
+					       : LINES,
+				  aa, (enum raster_blend)rnd_int(0, RASTER_BLEND_COUNT - 1));
 	struct raster_point c = rnd_point(4), *p = d.pts;
 	double far = rnd() < 0.2 ? 1e9 : rnd() < 0.2 ? 1e18 : 1e5;
 	int sub = i / 3 % 5;
@@ -951,7 +950,8 @@ static void frags_match_the_scratch(enum raster_aa aa)
 
 		if (!ok && bad++ < 5)
 			CHECK(false,
-			      "aa %d round %d: %s (%g,%g)-(%g,%g) rule %d op %d, func %d ops %d %d, "
+			      "aa %d round %d: %s (%g,%g)-(%g,%g) rule %d op %d, func %d ops %d "
+			      "%d, "
 			      "stencil %d clip mask %d mask_out %d op %d: %d %d, pixels %s, "
 			      "stencil %s, "
 			      "mask %s",
