@@ -25,9 +25,11 @@
  * An aliased draw that sets each pixel once (a polygon, one hairline)
  * needs no scratch at all: target_frags applies the runs and pixels it
  * would set as it makes them, each a fragment of coverage 255, with the
- * same run and apply steps. Only where mask_out is zeroed beyond the
- * fragments (REPLACE, INTERSECT) does such a draw still take the scratch,
- * whose apply step visits the rest of the box.
+ * same run and apply steps; so does an exact convex fill (a triangle, an
+ * antialiased line) its runs and pixels at their coverage. Only where
+ * mask_out is zeroed beyond the fragments (REPLACE, INTERSECT) does such
+ * a draw still take the scratch, whose apply step visits the rest of the
+ * box.
  */
 #include <errno.h>
 #include <string.h>
@@ -238,8 +240,9 @@ struct row {
 };
 
 /* The rows of pixel row y (cov NULL: a draw's fragments, made without scratch). */
-static inline __attribute__((always_inline)) struct row row_at(const struct target_ops *a, const struct raster_surface *s, int32_t y,
-			 const struct raster_surface *cov, const struct raster_surface *colors)
+static inline __attribute__((always_inline)) struct row
+row_at(const struct target_ops *a, const struct raster_surface *s, int32_t y,
+       const struct raster_surface *cov, const struct raster_surface *colors)
 {
 	const struct raster_target *t = a->t;
 	struct row r = {.d = s->pixels + (size_t)y * (size_t)s->stride, .width = s->width};
@@ -517,20 +520,28 @@ INLINE void apply_row(const struct target_ops *a, const struct row *r, int32_t x
 }
 
 /*
- * Rows ahead of the one applied whose first pixels, stencil and clip mask
- * bytes are fetched: a small draw's rows lie a surface stride apart, and
- * the first read of each would wait on memory (through a clip mask, the
- * compare part's exact lines, triangles and stars 6-15 % faster).
+ * Rows ahead of the one applied whose pixels, stencil and clip mask bytes
+ * are fetched, over their span (at most FETCH_MAX pixels of it): a small
+ * draw's rows lie a surface stride apart, and the first read of each of
+ * their cache lines would wait on memory (an antialiased edge's pixel
+ * lies anywhere in its row's span).
  */
 #define AHEAD 2
+#define FETCH_MAX 256
 
 INLINE void fetch_ahead(const struct row *r, const struct raster_surface *s,
-			const struct raster_target *t, int32_t x, bool only)
+			const struct raster_target *t, struct target_span sp, bool only)
 {
-	__builtin_prefetch(r->d + AHEAD * s->stride + x, 1);
-	if (r->stencil)
+	int32_t x1 = sp.x1 - sp.x0 > FETCH_MAX ? sp.x0 + FETCH_MAX : sp.x1;
+	const uint32_t *d = r->d + AHEAD * s->stride;
+
+	for (int32_t x = sp.x0; x < x1; x += 16)
+		__builtin_prefetch(d + x, 1);
+	if (sp.x0 < x1)
+		__builtin_prefetch(d + x1 - 1, 1);
+	for (int32_t x = sp.x0; x < x1 && r->stencil; x += 64)
 		__builtin_prefetch(r->stencil + AHEAD * t->stencil->stride + x, 1);
-	if (!only && r->clip_mask)
+	for (int32_t x = sp.x0; x < x1 && !only && r->clip_mask; x += 64)
 		__builtin_prefetch(r->clip_mask + AHEAD * t->clip_mask->stride + x);
 }
 
@@ -561,7 +572,10 @@ INLINE void apply_rows(const struct target_ops *a, struct row r, struct raster_r
 			spans ? spans[y - box.y0] : (struct target_span){box.x0, box.x1};
 
 		if (y + AHEAD < box.y1)
-			fetch_ahead(&r, s, t, spans ? spans[y + AHEAD - box.y0].x0 : box.x0, only);
+			fetch_ahead(&r, s, t,
+				    spans ? spans[y + AHEAD - box.y0]
+					  : (struct target_span){box.x0, box.x1},
+				    only);
 		if (sp.x0 < sp.x1)
 			apply_row(a, &r, sp.x0, sp.x1, spans, only);
 		if (clears)
@@ -672,13 +686,9 @@ static int check(const struct raster_ctx *ctx, const struct raster_surface *s,
 	return err;
 }
 
-int target_draw(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d)
-{
-	return target_draw_near(ctx, s, d, NULL);
-}
-
-int target_draw_near(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d,
-		     const struct target_outline *o)
+/* target_draw_near; one: target_draw_one. */
+static int draw_near(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d,
+		     const struct target_outline *o, bool one)
 {
 	int err = check(ctx, s, d->style, d->depth);
 
@@ -708,25 +718,56 @@ int target_draw_near(struct raster_ctx *ctx, struct raster_surface *s, const str
 		return err;
 
 	struct raster_style st = *d->style;
+	/* its ops serve the fragments, which read no coverage, and the apply step alike */
+	struct target_frags f;
+	bool offered = one && !colors && !mask_clears(s->target);
 
 	st.color = 0xffffffffu;
 	st.blend = RASTER_BLEND_SRC_OVER;
+	f.s = s;
+	f.only = !s->target->clip_mask && !s->target->mask_out;
+	apply_init(&f.ops, s->target, blend_premultiply(d->style->color), d->style->blend, true);
+	if (offered)
+		ctx->exact_frags = &f;
 	err = d->draw(ctx, &cov, &st, d->arg, true);
+
+	/* an exact convex fill took the fragments: the scratch is as it was, all 0 */
+	bool taken = offered && !ctx->exact_frags;
+
+	ctx->exact_frags = NULL;
 	if (err)
 		return err;
-	struct target_ops a;
-
+	if (taken) {
+		ctx->target_dirty[0][0] = ctx->target_dirty[0][1] = 0;
+		return 0;
+	}
 	struct target_span *spans = ctx->target_rows.data;
 
 	/* the draw has taken o's points as they are: they can be read */
 	if (!by_spans || !target_spans(spans, box, o))
 		spans = NULL;
-	apply_init(&a, s->target, blend_premultiply(d->style->color), d->style->blend, true);
 
 	/* the coverage slot is left all 0 again: the next draw clears nothing */
-	apply(&a, s, box, &cov, colors ? &col : NULL, spans);
+	apply(&f.ops, s, box, &cov, colors ? &col : NULL, spans);
 	ctx->target_dirty[0][0] = ctx->target_dirty[0][1] = 0;
 	return 0;
+}
+
+int target_draw(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d)
+{
+	return draw_near(ctx, s, d, NULL, false);
+}
+
+int target_draw_near(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d,
+		     const struct target_outline *o)
+{
+	return draw_near(ctx, s, d, o, false);
+}
+
+int target_draw_one(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d,
+		    const struct target_outline *o)
+{
+	return draw_near(ctx, s, d, o, true);
 }
 
 int target_frags_init(struct target_frags *f, const struct raster_ctx *ctx,
@@ -745,33 +786,112 @@ int target_frags_init(struct target_frags *f, const struct raster_ctx *ctx,
 }
 
 /*
- * The fragments [x0, x1) of r's row, as runs of one stencil and clip mask
- * value (the whole span one run when neither is read).
+ * The fragments [x0, x1) of r's row at coverage c, as runs of one stencil
+ * and clip mask value (the whole span one run when neither is read).
  */
 INLINE void frags_row(const struct target_ops *a, const struct row *r, int32_t x0, int32_t x1,
-		      bool only)
+		      uint32_t c, bool only)
 {
 	if (!r->stencil && (only || !r->clip_mask)) {
 		if (x0 < x1)
-			apply_run(a, r, x0, x1 - x0, 255, only);
+			apply_run(a, r, x0, x1 - x0, c, only);
 		return;
 	}
 	for (int32_t x = x0; x < x1;) {
 		int32_t n = uniform_run(r, x, x1, only, false);
 
-		apply_run(a, r, x, n, 255, only);
+		apply_run(a, r, x, n, c, only);
 		x += n;
 	}
 }
 
-void target_frags_run(const struct target_frags *f, int32_t y, int32_t x0, int32_t x1)
+void target_frags_span(const struct target_frags *f, int32_t y, int32_t x0, int32_t x1, uint32_t c)
 {
 	struct row r = row_at(&f->ops, f->s, y, NULL, NULL);
 
 	if (f->only)
-		frags_row(&f->ops, &r, x0, x1, true);
+		frags_row(&f->ops, &r, x0, x1, c, true);
 	else
-		frags_row(&f->ops, &r, x0, x1, false);
+		frags_row(&f->ops, &r, x0, x1, c, false);
+}
+
+void target_frags_run(const struct target_frags *f, int32_t y, int32_t x0, int32_t x1)
+{
+	target_frags_span(f, y, x0, x1, 255);
+}
+
+/* The most coverages target_frags_cover takes at once: an exact fill's step. */
+#define COVER_MAX 8
+
+/*
+ * The blend of colour a->color at the n (<= COVER_MAX) coverages e onto
+ * the pixels d, four a step: blend_cover4 or blend_any_quad give each
+ * pixel what apply_run's blend of it alone gives (blend.h), and a pixel
+ * at coverage 0 is left as it is.
+ */
+static void blend_cover_n(const struct target_ops *a, uint32_t *d, int32_t n, const uint32_t *e)
+{
+	const blend_v4 s = (blend_v4){0} + a->color;
+
+	for (int32_t k = 0; k < n; k += 4) {
+		int32_t m = n - k < 4 ? n - k : 4;
+		blend_v4 cv = {e[k], m > 1 ? e[k + 1] : 0, m > 2 ? e[k + 2] : 0,
+			       m > 3 ? e[k + 3] : 0};
+
+		if (a->op != RASTER_BLEND_SRC_OVER)
+			blend_any_quad(d + k, cv, m, a->color, a->op);
+		else if (m == 4)
+			blend_cover4(d + k, cv | cv << 16, s);
+		else
+			for (int32_t i = k; i < k + m; i++)
+				if (e[i])
+					blend_pixel(d + i, blend_cover(a->color, e[i]));
+	}
+}
+
+/*
+ * target_frags_cover of r's row: apply_run of each pixel alone, in steps
+ * over the n pixels (an exact edge's coverages mostly differ from pixel
+ * to pixel): the clip mask, the stencil test and writes, mask_out, then
+ * one blend of all of them.
+ */
+INLINE void frags_cover(const struct target_ops *a, const struct row *r, int32_t x, int32_t n,
+			const uint32_t *c, bool only)
+{
+	uint32_t e[COVER_MAX];
+
+	for (int32_t i = 0; i < n; i++) {
+		uint32_t m = 255, ci = c[i];
+
+		if (!only && r->clip_mask) {
+			m = r->clip_mask[x + i];
+			ci = m ? mul255(ci, m) : 0;
+		}
+		if (r->stencil && m && c[i]) {
+			uint8_t v = r->stencil[x + i];
+
+			if (!a->keep)
+				r->stencil[x + i] = a->pass[v] ? a->on_pass[v] : a->on_fail[v];
+			if (!a->pass[v])
+				ci = 0;
+		}
+		if (!only && r->mask_out && c[i])
+			r->mask_out[x + i] = mask_write(a->t->mask_op, r->mask_out[x + i], ci);
+		e[i] = ci;
+	}
+	if (a->blend)
+		blend_cover_n(a, r->d + x, n, e);
+}
+
+void target_frags_cover(const struct target_frags *f, int32_t y, int32_t x, int32_t n,
+			const uint32_t *c)
+{
+	struct row r = row_at(&f->ops, f->s, y, NULL, NULL);
+
+	if (f->only)
+		frags_cover(&f->ops, &r, x, n, c, true);
+	else
+		frags_cover(&f->ops, &r, x, n, c, false);
 }
 
 /*
