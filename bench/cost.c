@@ -619,6 +619,33 @@ static int trapezoids(struct rig *r, int size, enum raster_aa aa, uint8_t *buf, 
 }
 
 /*
+ * COLUMNS convex quads of width w down the layer's rows, each its own
+ * fill call at fractional columns: each row is a cache line of its own
+ * and the span walk's steps and the span's set-up are all there is (an
+ * attack on the convex fill calls' terms: ratio >= 1 alone).
+ */
+#define COLUMNS 200
+static int columns(struct rig *r, double w, enum raster_aa aa, uint8_t *buf, size_t cap)
+{
+	static struct raster_point p[4 * COLUMNS];
+	struct raster_style st = raster_style_default();
+	char name[64];
+
+	st.color = 0xc080ff40u;
+	st.aa = aa;
+	for (int i = 0; i < COLUMNS; i++) {
+		double x = 1.3 + fmod(3.7 * i, WIDTH - w - 3);
+
+		p[4 * i] = (struct raster_point){x, 1.5};
+		p[4 * i + 1] = (struct raster_point){x + w, 1.5};
+		p[4 * i + 2] = (struct raster_point){x + w, HEIGHT - 1.5};
+		p[4 * i + 3] = (struct raster_point){x, HEIGHT - 1.5};
+	}
+	snprintf(name, sizeof(name), "polygons=%d column=%g", COLUMNS, w);
+	return shape_cost(r, name, &(struct shape){p, 4, NULL, &st, COLUMNS, true, false}, buf, cap);
+}
+
+/*
  * polys polygons (1: a POLYGON, else one POLYGONS request) of n points
  * each, zigzagging 3 px wide down 400 rows in an order that makes their
  * edges cross (each point 13 / n of the height below the last, wrapping):
@@ -804,6 +831,9 @@ static int targets_and_motions(struct rig *r, bool quick)
 	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++)
 		for (int size = 10; size <= 100 && !err; size *= 10)
 			err = trapezoids(r, size, (enum raster_aa)aa, buf, sizeof(buf));
+	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++)
+		for (int w = 1; w <= 100 && !err; w *= w < 3 ? 3 : 10)
+			err = columns(r, w, (enum raster_aa)aa, buf, sizeof(buf));
 	/* batches within a message in float64; and one polygon */
 	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++) {
 		for (uint32_t n = 3; n <= 48 && !err; n *= 4)

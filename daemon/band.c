@@ -182,6 +182,30 @@
  */
 #define OVERLAP_SCAN (1u << 22)
 #define CONVEX_TURN 0x1p-6
+/*
+ * A fill call of one convex polygon inside the clip (polygon_convex; no
+ * target, no tessellation) takes the rasterizer's convex paths: aliased,
+ * the span walk of its two chains (raster/fill_convex.c: no edge table,
+ * no sort), exact, the closed form of raster/fill_exact_convex.c (no
+ * cells swept, a level edge nothing). Its points are converted without
+ * clipping (in a band that cuts it, clipped by rows: 2-3 ns a point
+ * more), its set-up is a few checks, and each edge in a row is stepped
+ * (aliased) or its pixels there resolved (exact, COST_CELL a column as
+ * before). Measured (1,000 small trapezoids, 200 quads of 1-400 columns
+ * down 470 rows, slivers across the layer, polygons of 3-65,536 points):
+ * a call of four points 85-100 ns aliased and 160-200 exact, 12-16 ns a
+ * point beyond (32 exact, a 65,536-point circle); a row of two edges
+ * 5-7 ns aliased in a trapezoid, up to 16-21 where each row's pixels
+ * are a cache line missed (a sliver 2 px across the layer, the attack
+ * these bound), 22-33 exact (a column's pixels 0.14 more: the pixel
+ * term).
+ */
+#define COST_CONVEX_CALL 30
+#define COST_CONVEX_POINT 15
+#define COST_CONVEX_EDGE_ROW 13
+#define COST_CONVEX_CALL_EXACT 80
+#define COST_CONVEX_POINT_EXACT 40
+#define COST_CONVEX_EDGE_ROW_EXACT 20
 
 /* Textures over this many bytes miss the cache once minified on both axes. */
 #define FAR_BYTES (1u << 20)
@@ -233,6 +257,8 @@ struct profile {
 	double scanned;		    /* the rows of POLYGONS' polygons counted so far */
 	double paired;		    /* the pairs of edges charged so far (PAIR_WORK) */
 	bool pairs;		    /* the current fill call's pairs are charged: no COST_OVERLAP_WIDE */
+	bool convex;		    /* the current fill call is one convex polygon (COST_CONVEX_*) */
+	bool convex_path;	    /* convex fill calls take their own paths: aliased or exact, plain */
 	const struct raster_sampler *smp; /* the texture sampled, or NULL */
 	/* what the blend operator adds to a pixel blended on its own, and in a run */
 	double op, op_run;
@@ -480,6 +506,13 @@ static void add_edge(struct profile *pf, struct raster_point a, struct raster_po
 	cols = xa > xb ? xa - xb : xb - xa;
 	if (pf->edge_px > 0)
 		add_rows(pf, ylo, yhi, (cols / rows + 2) * pf->edge_px);
+	/* a convex polygon's edge: the rows whose samples or cells it crosses; a level one none */
+	if (pf->convex && dy != 0)
+		add_rows(pf, ylo, ceil(yhi) - 1,
+			 pf->edge_row > 0 ? COST_CONVEX_EDGE_ROW
+					  : COST_CONVEX_EDGE_ROW_EXACT + cols / rows * COST_CELL);
+	if (pf->convex)
+		return;
 	if (pf->edge_row > 0) {
 		add_rows(pf, ylo, yhi, pf->edge_row * pf->edge_weight);
 		add_count(pf, ylo, yhi, (uint64_t)pf->edge_weight);
@@ -502,8 +535,11 @@ static void add_edge(struct profile *pf, struct raster_point a, struct raster_po
  */
 static double call_cost(const struct profile *pf)
 {
-	return pf->target > 0 ? COST_FILL_COLUMN * ((double)pf->clip.x1 - pf->clip.x0)
-			      : COST_FILL_CALL;
+	if (pf->target > 0)
+		return COST_FILL_COLUMN * ((double)pf->clip.x1 - pf->clip.x0);
+	if (pf->convex)
+		return pf->edge_row > 0 ? COST_CONVEX_CALL : COST_CONVEX_CALL_EXACT;
+	return COST_FILL_CALL;
 }
 
 /*
@@ -671,8 +707,16 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
 	double w = min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0);
 	double rows = min_d(box[3], pf->clip.y1) - max_d(box[1], pf->clip.y0) + 1;
 	double cx = 0, cy = 0, n = 0, fan = 0;
-	struct raster_point t[3];
+	struct raster_point t[4];
 
+	/* a convex (aliased: monotone) ring of up to four points: the pixels it covers in each row */
+	if (pf->convex && counts[c0] <= 4 && w >= 0 && rows >= 1) {
+		for (uint32_t e = 0; e < counts[c0]; e++)
+			t[e] = rpt(proto_points_get(p, enc, k + e));
+		add_convex(pf, t, (int)counts[c0], pf->pixel);
+		add_rows(pf, box[1], box[3], call_cost(pf) / rows);
+		return;
+	}
 	for (uint32_t i = c0, j = 0; pf->target > 0 && i < c1; j += counts[i++])
 		for (uint32_t e = 0; e < counts[i]; e++, n++) {
 			struct proto_point64 a = proto_points_get(p, enc, k + j + e);
@@ -847,6 +891,35 @@ static bool polygon_convex(const struct proto_points *p, enum proto_coords enc, 
 }
 
 /*
+ * Whether the n points of p from k on are one ring inside box[4] (the
+ * clip, borders included: not clipped) whose y changes direction exactly
+ * twice, as the aliased span walk takes it (raster/fill_convex.c): the
+ * rounding to fixed point keeps the order of the y, so the ring it
+ * converts is so too (or level, drawing nothing).
+ */
+static bool polygon_monotone(const struct proto_points *p, enum proto_coords enc, size_t k,
+			     uint32_t n, const double box[4], struct raster_rect clip)
+{
+	int changes = 0, first = 0, last = 0;
+	double y0;
+
+	if (n < 3 || !(box[0] >= clip.x0 && box[2] <= clip.x1 && box[1] >= clip.y0 &&
+		       box[3] <= clip.y1))
+		return false;
+	y0 = proto_points_get(p, enc, k).y;
+	for (uint32_t i = 0; i < n && changes <= 2; i++) {
+		double y1 = proto_points_get(p, enc, k + (i + 1 == n ? 0 : i + 1)).y;
+		int sy = (y1 > y0) - (y1 < y0);
+
+		changes += sy && first && sy != last;
+		first = first ? first : sy;
+		last = sy ? sy : last;
+		y0 = y1;
+	}
+	return changes + (first != last) == 2;
+}
+
+/*
  * How the edges of a polygon of POLYGONS in the box box[4], n of them,
  * are charged for the pixels where they meet (OVERLAP_SCAN): none when
  * nothing of it meets in the clip; counted over its rows; or each edge
@@ -867,6 +940,14 @@ static void polygon_overlap(struct profile *pf, const double box[4], uint32_t n,
 		pf->overlap_n = n;
 }
 
+/* What a point of the current fill call costs to prepare (COST_FILL_POINT, COST_CONVEX_*). */
+static uint64_t point_cost(const struct profile *pf)
+{
+	if (!pf->convex)
+		return COST_FILL_POINT;
+	return pf->edge_row > 0 ? COST_CONVEX_POINT : COST_CONVEX_POINT_EXACT;
+}
+
 /* The closed contours of a fill: one edge from each point to the next; one box per call. */
 static void fill_profile(struct profile *pf, const struct proto_request *req)
 {
@@ -874,20 +955,27 @@ static void fill_profile(struct profile *pf, const struct proto_request *req)
 	const uint32_t *counts = req->u.polygon.counts;
 	bool each = req->opcode == PROTO_POLYGONS;
 	enum proto_coords enc = proto_request_coords(req);
+	uint32_t nc = req->u.polygon.ncontours;
 	double all[4] = NO_BOX;
 	bool exact = pf->edge_row == 0 && pf->edge_weight == 1;
 
 	pf->overlap = !each && exact;
-	for (size_t i = 0, k = 0; i < req->u.polygon.ncontours; k += counts[i++]) {
+	for (size_t i = 0, k = 0; i < nc; k += counts[i++]) {
 		double box[4] = NO_BOX;
+		bool convex;
 
 		for (uint32_t j = 0; j < counts[i]; j++)
 			grow_box(each ? box : all, proto_points_get(p, enc, k + j));
+		convex = (each || nc == 1) && exact &&
+			 polygon_convex(p, enc, k, counts[i], each ? box : all, pf->clip);
+		pf->convex = pf->convex_path &&
+			     (exact ? convex
+				    : (each || nc == 1) && polygon_monotone(p, enc, k, counts[i],
+									    each ? box : all, pf->clip));
 		if (each && exact)
-			polygon_overlap(pf, box, counts[i],
-					polygon_convex(p, enc, k, counts[i], box, pf->clip));
-		else if (exact && req->u.polygon.ncontours == 1)
-			pf->overlap = !polygon_convex(p, enc, 0, counts[0], all, pf->clip);
+			polygon_overlap(pf, box, counts[i], convex);
+		else if (exact && nc == 1)
+			pf->overlap = !convex;
 		if (!each)
 			pf->overlap_w =
 				max_d(min_d(all[2], pf->clip.x1) - max_d(all[0], pf->clip.x0), 1);
@@ -905,15 +993,17 @@ static void fill_profile(struct profile *pf, const struct proto_request *req)
 		pf->overlap_n = 0;
 		pf->pairs = false;
 		pf->points += counts[i];
+		pf->prep += (uint64_t)counts[i] * point_cost(pf);
 		if (each)
 			call_end(pf);
 		if (each && counts[i] >= 3)
 			add_call_box(pf, req, i, i + 1, k, box);
+		pf->convex = pf->convex && !each;
 	}
 	if (!each)
-		add_call_box(pf, req, 0, req->u.polygon.ncontours, 0, all);
+		add_call_box(pf, req, 0, nc, 0, all);
+	pf->convex = false;
 	pf->overlap_w = max_d(min_d(all[2], pf->clip.x1) - max_d(all[0], pf->clip.x0), 1);
-	pf->prep += (uint64_t)req->u.polygon.npoints * COST_FILL_POINT;
 	call_end(pf);
 }
 
@@ -1686,6 +1776,8 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 	/* through a target, the pixels covered are blended one by one */
 	pf.target = s->target ? COST_TARGET_PIXEL + op_cost(st->blend) : 0;
 	pf.edge_weight = st->method == RASTER_METHOD_TESSELLATE ? TESS_EDGES : 1;
+	pf.convex_path = (st->aa == RASTER_AA_NONE || st->aa == RASTER_AA_EXACT) && !s->target &&
+			 st->method != RASTER_METHOD_TESSELLATE;
 	pf.triangle = st->aa == RASTER_AA_NONE ? 0 : COST_TRIANGLE_AA;
 	pf.smp = smp;
 	pf.op = op_cost(st->blend);

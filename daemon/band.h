@@ -45,6 +45,14 @@
  *    edges less those that cancel (a -> b and b -> a between the same
  *    points, found by hashing, as raster/mesh_ring.c drops them), so that
  *    a grid of shared edges costs its rim;
+ *  - a fill call of one ring inside the clip that the rasterizer fills
+ *    by its convex paths (plain, aliased or exact; aliased any ring whose
+ *    y turns twice, raster/fill_convex.c's span walk, exact a convex one)
+ *    costs what those do: its set-up (30, exact 80) and points (15, 40,
+ *    in the preparation) for 300 and 150, each edge in each row whose
+ *    samples or cells it crosses 13 (exact 20 and its cells) for 30 or
+ *    40, a level edge nothing, and up to four points the pixels it covers
+ *    in each row (as an image's quad) for its box's;
  *  - a fill drawn by its tessellation (SET_FILL_METHOD) counts each edge
  *    three times (trapezoid sides and their diagonals);
  *  - an exact fill (each polygon of POLYGONS, each instant of a MOTION,

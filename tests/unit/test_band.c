@@ -8,7 +8,9 @@
  * small requests drawn at once by a bound never under the profile, a
  * fill through a target charged in every row at least its target pixel
  * for each pixel the rasterizer covers there (shapes of little area over
- * many rows, slivers, combs, spikes to 10^7),
+ * many rows, slivers, combs, spikes to 10^7), a convex or monotone
+ * ring's fill call in every row it draws at least its walk and pixels
+ * (and a ring the clip cuts at the general rates),
  * round caps by the points the stroker makes of them; the flat polygon
  * that lies in one row is refused, and heavy legitimate draws are not.
  * Meshes cost their triangles' rows (only those), a full-layer mesh of a
@@ -762,6 +764,109 @@ static void target_bound_covers_the_fragments(void)
 }
 
 /*
+ * Convex and y-monotone rings, the shapes whose fill calls take the
+ * rasterizer's convex paths (band.c's COST_CONVEX_*), made to draw many
+ * rows or pixels for little charge: kind 0 random triangles, 1 slivers
+ * 0.3 px across whose sides move up to 300 px a row, 2 columns 1-3 px
+ * wide down the layer, 3 rings of 5-16 points whose two chains zigzag
+ * (monotone, not convex), 4 columns 3 px wide on the layer's left border
+ * (not clipped),
+ * 5 tiny quads; n points a ring, the rings' points into pts: their count.
+ */
+static uint32_t convex_attack(int kind, uint32_t rings, uint32_t n)
+{
+	for (uint32_t c = 0; c < rings; c++) {
+		float r = (float)rand() / (float)RAND_MAX, cx = 20 + (TW - 40) * r;
+		float cy = 20 + (TH - 40) * (float)rand() / (float)RAND_MAX, s = 300 * r;
+
+		for (uint32_t i = 0; i < n; i++) {
+			struct proto_point *q = &pts[c * n + i];
+			float t = (float)(i + 1) / (float)(n / 2 + 1);
+
+			if (kind == 0)
+				*q = (struct proto_point){TW * (float)rand() / (float)RAND_MAX,
+							  TH * (float)rand() / (float)RAND_MAX};
+			else if (kind == 1)
+				*q = (struct proto_point){(i >= 2 ? TW - 10.0f : 10.0f) +
+								  (i == 1 || i == 2 ? 0.3f : 0),
+							  cy / 4 + (i >= 2 ? 1 + TW / (1 + s) : 0)};
+			else if (kind == 2)
+				*q = (struct proto_point){cx + (i == 1 || i == 2 ? 1 + 2 * r : 0),
+							  i >= 2 ? TH - 0.5f : 0.5f};
+			else if (kind == 3 && i < n / 2)
+				*q = (struct proto_point){cx + (i % 2 ? 15.0f : 0), cy - 15 + 30 * t};
+			else if (kind == 3)
+				*q = (struct proto_point){cx - 20 - (i % 2 ? 15.0f : 0),
+							  cy + 15 - 30 * (float)(i - n / 2) / (float)(n - n / 2)};
+			else if (kind == 4)
+				*q = (struct proto_point){i == 1 || i == 2 ? 3 : 0, i >= 2 ? TH : 0};
+			else
+				*q = (struct proto_point){cx + (i == 1 || i == 2 ? 0.1f : 0),
+							  cy + (i >= 2 ? 0.1f : 0)};
+		}
+	}
+	return rings * n;
+}
+
+/*
+ * A convex or monotone ring's fill call walks its rows (aliased: two
+ * edges stepped and a span, 9-21 ns a row of a narrow one measured;
+ * exact, the closed form's, more) and blends each pixel it draws
+ * (0.15-0.25 ns): in every row the profile is at least 16 and 0.25 a
+ * pixel drawn there (counted on a surface drawn in process), for the
+ * attack shapes above, one polygon or a batch, aliased and exact; and
+ * an aliased column pushed 1/64 px past the layer's border (clipped, at
+ * the general rates) costs half as much again as on it at least.
+ */
+static void convex_fills_cost_the_rows_they_draw(void)
+{
+	static uint32_t px[TW * TH];
+	static uint64_t plain[TH];
+	struct raster_ctx *ctx = raster_ctx_create();
+	struct raster_surface s = {px, TW, TH, TW, {0, 0, TW, TH}, NULL};
+	uint64_t on = 0, past = 0;
+
+	CHECK(ctx != NULL, "no context");
+	srand(23);
+	for (int k = 0; ctx && k < 360; k++) {
+		struct raster_style st = raster_style_default();
+		int kind = k % 6;
+		uint32_t n = kind == 0 ? 3 : kind == 3 ? 5 + (uint32_t)rand() % 12 : 4;
+		uint32_t rings = k / 6 % 2 ? 1 + (uint32_t)rand() % 8 : 1;
+		struct proto_request req = {.opcode = rings > 1 ? PROTO_POLYGONS : PROTO_POLYGON};
+		uint32_t counts[8] = {n, n, n, n, n, n, n, n}, total = convex_attack(kind, rings, n);
+		uint64_t prep;
+		double points;
+
+		st.aa = k / 12 % 2 ? RASTER_AA_EXACT : RASTER_AA_NONE;
+		req.u.polygon.ncontours = rings, req.u.polygon.npoints = total;
+		req.u.polygon.counts = counts, req.u.polygon.pts = (const struct proto_points *)pts;
+		band_profile(&req, &st, NULL, &s, rows, &prep, &points);
+		fill_points(ctx, &s, pts, total, rings, true, &st);
+		for (int32_t y = 0; y < TH; y++) {
+			uint64_t c = 0;
+
+			for (int32_t x = 0; x < TW; x++)
+				c += px[y * TW + x] != 0;
+			CHECK(!c || (double)rows[y] >= 16 + 0.25 * (double)c,
+			      "shape %d (kind %d, %u rings of %u points, aa %d) row %d: %llu charged, "
+			      "%llu pixels drawn",
+			      k, kind, rings, n, (int)st.aa, y, (unsigned long long)rows[y],
+			      (unsigned long long)c);
+		}
+		if (kind != 4 || rings > 1 || st.aa != RASTER_AA_NONE)
+			continue;
+		memcpy(plain, rows, sizeof(plain));
+		pts[0].x = -1.0f / 64;
+		band_profile(&req, &st, NULL, &s, rows, &prep, &points);
+		on += sum(plain, TH), past += sum(rows, TH);
+	}
+	CHECK(2 * past > 3 * on, "rings past the border cost %llu, on it %llu", (unsigned long long)past,
+	      (unsigned long long)on);
+	raster_ctx_destroy(ctx);
+}
+
+/*
  * The steps the exact fill takes where pieces of one polygon's row y
  * meet (raster/fill_overlap.c), from the polygon's n points p alone: in
  * each pixel its fill wrote (px, row y of TW) holding k >= 2 pieces
@@ -1080,6 +1185,7 @@ int main(void)
 	RUN(hairline_bound_covers_the_profile);
 	RUN(cheap_bound_covers_the_profile);
 	RUN(target_bound_covers_the_fragments);
+	RUN(convex_fills_cost_the_rows_they_draw);
 	RUN(overlap_bound_covers_the_strips);
 	RUN(round_caps_cost_their_points);
 	RUN(flat_polygon_is_refused);
