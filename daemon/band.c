@@ -692,6 +692,30 @@ static double triangle_slant(const struct raster_point t[3])
 }
 
 /*
+ * The most pixels a convex (aliased: monotone) ring of the n points of p
+ * from k on, in the box box[4] of width w, covers in a row: where every
+ * point lies on the box's top or bottom (a trapezoid of level sides, a
+ * triangle with one) its width is linear between them, at most the wider
+ * of the two; else w.
+ */
+static double ring_width(const struct proto_points *p, enum proto_coords enc, size_t k, uint32_t n,
+			 const double box[4], double w)
+{
+	double top[2] = {INFINITY, -INFINITY}, bottom[2] = {INFINITY, -INFINITY};
+
+	for (uint32_t e = 0; e < n; e++) {
+		struct proto_point64 a = proto_points_get(p, enc, k + e);
+		double *span = a.y == box[1] ? top : a.y == box[3] ? bottom : NULL;
+
+		if (!span)
+			return w;
+		span[0] = min_d(span[0], a.x);
+		span[1] = max_d(span[1], a.x);
+	}
+	return min_d(w, max_d(top[1] - top[0], bottom[1] - bottom[0]));
+}
+
+/*
  * A fill call's box, its contours [c0, c1) of req (their points from k
  * on) in the box box[4]. Through a target, where it is less, the pixels
  * its edges' triangles from its points' mean reach in each row are
@@ -707,14 +731,12 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
 	double w = min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0);
 	double rows = min_d(box[3], pf->clip.y1) - max_d(box[1], pf->clip.y0) + 1;
 	double cx = 0, cy = 0, n = 0, fan = 0;
-	struct raster_point t[4];
+	struct raster_point t[3];
 
-	/* a convex (aliased: monotone) ring of up to four points: the pixels it covers in each row */
-	if (pf->convex && counts[c0] <= 4 && w >= 0 && rows >= 1) {
-		for (uint32_t e = 0; e < counts[c0]; e++)
-			t[e] = rpt(proto_points_get(p, enc, k + e));
-		add_convex(pf, t, (int)counts[c0], pf->pixel);
-		add_rows(pf, box[1], box[3], call_cost(pf) / rows);
+	if (pf->convex && w >= 0 && rows >= 1) {
+		add_rows(pf, box[1], box[3],
+			 (ring_width(p, enc, k, counts[c0], box, w) + 2) * pf->pixel +
+				 call_cost(pf) / rows);
 		return;
 	}
 	for (uint32_t i = c0, j = 0; pf->target > 0 && i < c1; j += counts[i++])

@@ -51,8 +51,10 @@
  *    costs what those do: its set-up (30, exact 80) and points (15, 40,
  *    in the preparation) for 300 and 150, each edge in each row whose
  *    samples or cells it crosses 13 (exact 20 and its cells) for 30 or
- *    40, a level edge nothing, and up to four points the pixels it covers
- *    in each row (as an image's quad) for its box's;
+ *    40, a level edge nothing, and in each row the wider of its top and
+ *    bottom spans where all its points lie on its box's top or bottom (a
+ *    trapezoid of level sides: its width is linear between them) for its
+ *    box's width;
  *  - a fill drawn by its tessellation (SET_FILL_METHOD) counts each edge
  *    three times (trapezoid sides and their diagonals);
  *  - an exact fill (each polygon of POLYGONS, each instant of a MOTION,
