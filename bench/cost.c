@@ -646,6 +646,31 @@ static int columns(struct rig *r, double w, enum raster_aa aa, uint8_t *buf, siz
 }
 
 /*
+ * COLUMNS slivers 0.3 px across lying along 700 px of one row, each its
+ * own fill call: an exact convex edge's piece across many columns,
+ * resolved with the other side's in each of them (an attack on the
+ * convex fill calls' column term: ratio >= 1 alone).
+ */
+static int flat_slivers(struct rig *r, enum raster_aa aa, uint8_t *buf, size_t cap)
+{
+	static struct raster_point p[4 * COLUMNS];
+	struct raster_style st = raster_style_default();
+
+	st.color = 0xc080ff40u;
+	st.aa = aa;
+	for (int i = 0; i < COLUMNS; i++) {
+		double y = 2.25 + (double)(i % (HEIGHT - 4));
+
+		p[4 * i] = (struct raster_point){10, y};
+		p[4 * i + 1] = (struct raster_point){10.3, y};
+		p[4 * i + 2] = (struct raster_point){710.3, y + 0.5};
+		p[4 * i + 3] = (struct raster_point){710, y + 0.5};
+	}
+	return shape_cost(r, "polygons=200 flat_sliver=700",
+			  &(struct shape){p, 4, NULL, &st, COLUMNS, true, false}, buf, cap);
+}
+
+/*
  * polys polygons (1: a POLYGON, else one POLYGONS request) of n points
  * each, zigzagging 3 px wide down 400 rows in an order that makes their
  * edges cross (each point 13 / n of the height below the last, wrapping):
@@ -834,6 +859,8 @@ static int targets_and_motions(struct rig *r, bool quick)
 	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++)
 		for (int w = 1; w <= 100 && !err; w *= w < 3 ? 3 : 10)
 			err = columns(r, w, (enum raster_aa)aa, buf, sizeof(buf));
+	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++)
+		err = flat_slivers(r, (enum raster_aa)aa, buf, sizeof(buf));
 	/* batches within a message in float64; and one polygon */
 	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++) {
 		for (uint32_t n = 3; n <= 48 && !err; n *= 4)

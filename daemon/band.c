@@ -190,17 +190,18 @@
  * cells swept, a level edge nothing). Its points are converted without
  * clipping (in a band that cuts it, clipped by rows: 2-3 ns a point
  * more), its set-up is a few checks, and each edge in a row is stepped
- * (aliased) or its pixels there resolved (exact, COST_CELL a column as
- * before). Measured (1,000 small trapezoids, 200 quads of 1-400 columns
+ * (aliased) or its pixels there resolved (exact, COST_CELL a column:
+ * 0.5-0.7 ns measured on slivers 0.05-1 px across lying along 700 px of
+ * a row). Measured (1,000 small trapezoids, 200 quads of 1-400 columns
  * down 470 rows, slivers across the layer, polygons of 3-65,536 points):
- * a call of four points 85-100 ns aliased and 160-200 exact, 12-16 ns a
- * point beyond (32 exact, a 65,536-point circle); a row of two edges
- * 5-7 ns aliased in a trapezoid, up to 16-21 where each row's pixels
- * are a cache line missed (a sliver 2 px across the layer, the attack
- * these bound), 22-33 exact (a column's pixels 0.14 more: the pixel
- * term).
+ * a call of four points 85-100 ns aliased (100 a flat sliver's, its
+ * edges 700 px across) and 160-200 exact, 12-16 ns a point beyond (32
+ * exact, a 65,536-point circle); a row of two edges 5-7 ns aliased in a
+ * trapezoid, up to 16-21 where each row's pixels are a cache line missed
+ * (a sliver 2 px across the layer, the attack these bound), 22-33 exact
+ * (a column's pixels 0.14 more: the pixel term).
  */
-#define COST_CONVEX_CALL 30
+#define COST_CONVEX_CALL 50
 #define COST_CONVEX_POINT 15
 #define COST_CONVEX_EDGE_ROW 13
 #define COST_CONVEX_CALL_EXACT 80

@@ -48,7 +48,7 @@
  *  - a fill call of one ring inside the clip that the rasterizer fills
  *    by its convex paths (plain, aliased or exact; aliased any ring whose
  *    y turns twice, raster/fill_convex.c's span walk, exact a convex one)
- *    costs what those do: its set-up (30, exact 80) and points (15, 40,
+ *    costs what those do: its set-up (50, exact 80) and points (15, 40,
  *    in the preparation) for 300 and 150, each edge in each row whose
  *    samples or cells it crosses 13 (exact 20 and its cells) for 30 or
  *    40, a level edge nothing, and in each row the wider of its top and
