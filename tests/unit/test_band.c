@@ -771,7 +771,9 @@ static void target_bound_covers_the_fragments(void)
  * wide down the layer, 3 rings of 5-16 points whose two chains zigzag
  * (monotone, not convex), 4 columns 3 px wide on the layer's left border
  * (not clipped),
- * 5 tiny quads; n points a ring, the rings' points into pts: their count.
+ * 5 tiny quads, 6 trapezoids of level sides 1 px across at the top,
+ * the layer's width at the bottom; n points a ring, the rings' points
+ * into pts: their count.
  */
 static uint32_t convex_attack(int kind, uint32_t rings, uint32_t n)
 {
@@ -800,9 +802,12 @@ static uint32_t convex_attack(int kind, uint32_t rings, uint32_t n)
 							  cy + 15 - 30 * (float)(i - n / 2) / (float)(n - n / 2)};
 			else if (kind == 4)
 				*q = (struct proto_point){i == 1 || i == 2 ? 3 : 0, i >= 2 ? TH : 0};
-			else
+			else if (kind == 5)
 				*q = (struct proto_point){cx + (i == 1 || i == 2 ? 0.1f : 0),
 							  cy + (i >= 2 ? 0.1f : 0)};
+			else
+				*q = (struct proto_point){i == 0 ? cx : i == 1 ? cx + 1 : i == 2 ? TW - 2 : 1,
+							  i >= 2 ? cy : 1.5f};
 		}
 	}
 	return rings * n;
@@ -828,17 +833,17 @@ static void convex_fills_cost_the_rows_they_draw(void)
 
 	CHECK(ctx != NULL, "no context");
 	srand(23);
-	for (int k = 0; ctx && k < 360; k++) {
+	for (int k = 0; ctx && k < 420; k++) {
 		struct raster_style st = raster_style_default();
-		int kind = k % 6;
+		int kind = k % 7;
 		uint32_t n = kind == 0 ? 3 : kind == 3 ? 5 + (uint32_t)rand() % 12 : 4;
-		uint32_t rings = k / 6 % 2 ? 1 + (uint32_t)rand() % 8 : 1;
+		uint32_t rings = k / 7 % 2 ? 1 + (uint32_t)rand() % 8 : 1;
 		struct proto_request req = {.opcode = rings > 1 ? PROTO_POLYGONS : PROTO_POLYGON};
 		uint32_t counts[8] = {n, n, n, n, n, n, n, n}, total = convex_attack(kind, rings, n);
 		uint64_t prep;
 		double points;
 
-		st.aa = k / 12 % 2 ? RASTER_AA_EXACT : RASTER_AA_NONE;
+		st.aa = k / 14 % 2 ? RASTER_AA_EXACT : RASTER_AA_NONE;
 		req.u.polygon.ncontours = rings, req.u.polygon.npoints = total;
 		req.u.polygon.counts = counts, req.u.polygon.pts = (const struct proto_points *)pts;
 		band_profile(&req, &st, NULL, &s, rows, &prep, &points);
