@@ -222,16 +222,16 @@ static bool chain_order(struct cvx_edge *e, uint32_t n, bool backward, int32_t t
 /*
  * The ring's edges that are not horizontal as its left chain (inner
  * normal to the right: at *l, *nl of them) and its right chain (at *r,
- * *nr), each top to bottom, into room for npts edges at e. In the ring's
- * order a chain runs up or down as the ring turns.
+ * *nr), each top to bottom, into room for npts edges at e; unit: a pixel
+ * in fixed point. In the ring's order a chain runs up or down as the ring
+ * turns.
  */
-static bool chains_of(const struct rings *rg, struct cvx_edge *e, struct cvx_edge **l,
+static bool chains_of(const struct rings *rg, double unit, struct cvx_edge *e, struct cvx_edge **l,
 		      uint32_t *nl, struct cvx_edge **r, uint32_t *nr)
 {
 	const struct fix_point *v = rg->pts;
 	uint32_t n = rg->npts, left = 0;
 	int s = ring_turn(v, n);
-	double unit = 1.0 / (1 << rg->shift);
 
 	if (!s)
 		return false;
@@ -849,16 +849,15 @@ static void row_draw(const struct piece *pc, uint32_t np, double h, int32_t y,
 
 /*
  * The pieces of row y into pc, the chains' edges l and r from *li and *ri
- * on (moved on past those that end above it); how many, and their
- * height in all at *h.
+ * on (moved on past those that end above it), unit as chains_of's; how
+ * many, and their height in all at *h.
  */
 static uint32_t row_pieces(const struct cvx_edge *l, const struct cvx_edge *r, uint32_t *li,
-			   uint32_t *ri, int32_t y, const struct rings *rg, struct piece *pc,
-			   double *h)
+			   uint32_t *ri, int32_t y, const struct rings *rg, double unit,
+			   struct piece *pc, double *h)
 {
 	int32_t one = 1 << rg->shift, top = y * one, bot = top + one;
 	int32_t ya = top > rg->min.y ? top : rg->min.y;
-	double unit = 1.0 / (1 << rg->shift);
 	uint32_t np = 0;
 
 	*h = 0;
@@ -894,8 +893,10 @@ bool fill_exact_convex(struct raster_ctx *ctx, const struct rings *rg, const str
 	int32_t one = 1 << rg->shift, row0 = rg->min.y >> rg->shift;
 	int32_t row1 = (rg->max.y + one - 1) >> rg->shift;
 	struct out o = { NULL, NULL, p, ctx->exact_frags, 0, cpu_avx2() };
+	/* once a ring, not a division a row */
+	const double unit = 1.0 / one;
 
-	if (!chains_of(rg, ctx->edges.data, &l, &nl, &r, &nr))
+	if (!chains_of(rg, unit, ctx->edges.data, &l, &nl, &r, &nr))
 		return false;
 	/* the fragments taken, to say so */
 	ctx->exact_frags = NULL;
@@ -917,7 +918,7 @@ bool fill_exact_convex(struct raster_ctx *ctx, const struct rings *rg, const str
 			y = end;
 			continue;
 		}
-		np = row_pieces(l, r, &li, &ri, y, rg, pc, &h);
+		np = row_pieces(l, r, &li, &ri, y, rg, unit, pc, &h);
 		if (np)
 			row_draw(pc, np, h, y, rg->box, o);
 		y++;
