@@ -293,6 +293,39 @@ struct out {
 	bool avx2;
 };
 
+/*
+ * How many rows ahead of the one drawn its pixels are asked for: a ring's
+ * rows are a stride apart, which the CPU's own prefetch does not follow,
+ * and a canvas may be larger than its caches.
+ */
+#define PREFETCH_ROWS 3
+
+/*
+ * The cache lines of row y's pixels d at edges l and r (their lines,
+ * columns xbeg .. xend - 1). Inlined always: GCC (12, -O2) drops a call
+ * to it that it does not inline, as a call without effects.
+ */
+__attribute__((always_inline)) static inline void prefetch_row(const uint32_t *d,
+							      const struct cvx_edge *l,
+							      const struct cvx_edge *r, int32_t y,
+							      int32_t xbeg, int32_t xend)
+{
+	double xl = max2(edge_x(l, y), xbeg), xr = min2(edge_x(r, y + 1), xend - 1);
+
+	__builtin_prefetch(d + (int32_t)min2(xl, xend - 1));
+	__builtin_prefetch(d + (int32_t)max2(xr, xbeg));
+}
+
+/* prefetch_row of rows y0 .. y1 - 1 where o's rows are pixels (a8 and fragments are near at hand). */
+__attribute__((always_inline)) static inline void prefetch_rows(const struct out *o,
+							       const struct cvx_edge *l,
+							       const struct cvx_edge *r, int32_t y0,
+							       int32_t y1, struct raster_rect b)
+{
+	for (int32_t y = y0; !o->p->a8 && !o->f && y < y1; y++)
+		prefetch_row(paint_row(o->p, y), l, r, y, b.x0, b.x1);
+}
+
 static inline void out_pixel(const struct out *o, int32_t x, uint32_t cov)
 {
 	if (cov && o->a8)
@@ -682,6 +715,7 @@ plain_rows8_as(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, i
 	const size_t stride = p->a8 ? (size_t)p->a8_stride : (size_t)p->s->stride;
 	const struct cvx_edge el = *l, er = *r;
 	double xl = edge_x(&el, y0), xr = edge_x(&er, y0);
+	const int32_t yend = (rg->max.y + (1 << rg->shift) - 1) >> rg->shift;
 
 	l = &el;
 	r = &er;
@@ -690,6 +724,11 @@ plain_rows8_as(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, i
 		double xl1 = edge_x(l, y + 1), xr1 = edge_x(r, y + 1);
 		int32_t x = (int32_t)min2(xl, xl1), ml = (int32_t)max2(xl, xl1);
 		int32_t mr = (int32_t)min2(xr, xr1), hi = (int32_t)max2(xr, xr1);
+
+		/* past this run's rows too, on these edges' lines: near the next edges' */
+		if (k.d && y + PREFETCH_ROWS < yend)
+			prefetch_row(k.d + PREFETCH_ROWS * stride, l, r, y + PREFETCH_ROWS, xbeg,
+				     xend);
 
 		fl.t0 = l->k0 + l->ny * y;
 		fr.t0 = r->k0 + r->ny * y;
@@ -903,6 +942,10 @@ bool fill_exact_convex(struct raster_ctx *ctx, const struct rings *rg, const str
 
 	struct piece *pc = (struct piece *)(l + nl + nr);
 
+	/* the first rows', which no row before them asks for */
+	prefetch_rows(&o, l, r, row0, row0 + PREFETCH_ROWS < row1 ? row0 + PREFETCH_ROWS : row1,
+		      rg->box);
+
 	for (int32_t y = row0; y < row1;) {
 		int32_t top = y * one, end;
 		uint32_t np;
@@ -918,6 +961,9 @@ bool fill_exact_convex(struct raster_ctx *ctx, const struct rings *rg, const str
 			y = end;
 			continue;
 		}
+		if (y + PREFETCH_ROWS < row1)
+			prefetch_rows(&o, &l[li], &r[ri], y + PREFETCH_ROWS, y + PREFETCH_ROWS + 1,
+				      rg->box);
 		np = row_pieces(l, r, &li, &ri, y, rg, unit, pc, &h);
 		if (np)
 			row_draw(pc, np, h, y, rg->box, o);
