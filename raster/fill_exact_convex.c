@@ -301,22 +301,31 @@ struct out {
 #define PREFETCH_ROWS 3
 
 /*
- * The cache lines of row y's pixels d at edges l and r (their lines,
- * columns xbeg .. xend - 1). Inlined always: GCC (12, -O2) drops a call
- * to it that it does not inline, as a call without effects.
+ * The cache lines of a row's pixels d at columns xl and xr (px), taken
+ * into xbeg .. xend - 1. Inlined always: GCC (12, -O2) drops a call to
+ * it that it does not inline, as a call without effects.
  */
+__attribute__((always_inline)) static inline void prefetch_cols(const uint32_t *d, double xl,
+							       double xr, int32_t xbeg,
+							       int32_t xend)
+{
+	__builtin_prefetch(d + (int32_t)min2(max2(xl, xbeg), xend - 1));
+	__builtin_prefetch(d + (int32_t)max2(min2(xr, xend - 1), xbeg));
+}
+
+/* prefetch_cols of row y's pixels d at edges l and r (their lines). */
 __attribute__((always_inline)) static inline void prefetch_row(const uint32_t *d,
 							      const struct cvx_edge *l,
 							      const struct cvx_edge *r, int32_t y,
 							      int32_t xbeg, int32_t xend)
 {
-	double xl = max2(edge_x(l, y), xbeg), xr = min2(edge_x(r, y + 1), xend - 1);
-
-	__builtin_prefetch(d + (int32_t)min2(xl, xend - 1));
-	__builtin_prefetch(d + (int32_t)max2(xr, xbeg));
+	prefetch_cols(d, edge_x(l, y), edge_x(r, y + 1), xbeg, xend);
 }
 
-/* prefetch_row of rows y0 .. y1 - 1 where o's rows are pixels (a8 and fragments are near at hand). */
+/*
+ * prefetch_row of rows y0 .. y1 - 1 where o's rows are pixels (a8 and
+ * fragments are near at hand).
+ */
 __attribute__((always_inline)) static inline void prefetch_rows(const struct out *o,
 							       const struct cvx_edge *l,
 							       const struct cvx_edge *r, int32_t y0,
@@ -935,16 +944,19 @@ bool fill_exact_convex(struct raster_ctx *ctx, const struct rings *rg, const str
 	/* once a ring, not a division a row */
 	const double unit = 1.0 / one;
 
+	/*
+	 * the first rows', which no row before them asks for, at the ring's
+	 * sides: before its edges are set up, which takes time to hide them in
+	 */
+	for (int32_t y = row0; !p->a8 && !o.f && y < row0 + PREFETCH_ROWS && y < row1; y++)
+		prefetch_cols(paint_row(p, y), rg->min.x * unit, rg->max.x * unit, rg->box.x0,
+			      rg->box.x1);
 	if (!chains_of(rg, unit, ctx->edges.data, &l, &nl, &r, &nr))
 		return false;
 	/* the fragments taken, to say so */
 	ctx->exact_frags = NULL;
 
 	struct piece *pc = (struct piece *)(l + nl + nr);
-
-	/* the first rows', which no row before them asks for */
-	prefetch_rows(&o, l, r, row0, row0 + PREFETCH_ROWS < row1 ? row0 + PREFETCH_ROWS : row1,
-		      rg->box);
 
 	for (int32_t y = row0; y < row1;) {
 		int32_t top = y * one, end;
