@@ -222,16 +222,16 @@ static bool chain_order(struct cvx_edge *e, uint32_t n, bool backward, int32_t t
 /*
  * The ring's edges that are not horizontal as its left chain (inner
  * normal to the right: at *l, *nl of them) and its right chain (at *r,
- * *nr), each top to bottom, into room for npts edges at e. In the ring's
- * order a chain runs up or down as the ring turns.
+ * *nr), each top to bottom, into room for npts edges at e; unit: a pixel
+ * in fixed point. In the ring's order a chain runs up or down as the ring
+ * turns.
  */
-static bool chains_of(const struct rings *rg, struct cvx_edge *e, struct cvx_edge **l,
+static bool chains_of(const struct rings *rg, double unit, struct cvx_edge *e, struct cvx_edge **l,
 		      uint32_t *nl, struct cvx_edge **r, uint32_t *nr)
 {
 	const struct fix_point *v = rg->pts;
 	uint32_t n = rg->npts, left = 0;
 	int s = ring_turn(v, n);
-	double unit = 1.0 / (1 << rg->shift);
 
 	if (!s)
 		return false;
@@ -292,6 +292,48 @@ struct out {
 	int32_t y;
 	bool avx2;
 };
+
+/*
+ * How many rows ahead of the one drawn its pixels are asked for: a ring's
+ * rows are a stride apart, which the CPU's own prefetch does not follow,
+ * and a canvas may be larger than its caches.
+ */
+#define PREFETCH_ROWS 3
+
+/*
+ * The cache lines of a row's pixels d at columns xl and xr (px), taken
+ * into xbeg .. xend - 1. Inlined always: GCC (12, -O2) drops a call to
+ * it that it does not inline, as a call without effects.
+ */
+__attribute__((always_inline)) static inline void prefetch_cols(const uint32_t *d, double xl,
+							       double xr, int32_t xbeg,
+							       int32_t xend)
+{
+	__builtin_prefetch(d + (int32_t)min2(max2(xl, xbeg), xend - 1));
+	__builtin_prefetch(d + (int32_t)max2(min2(xr, xend - 1), xbeg));
+}
+
+/* prefetch_cols of row y's pixels d at edges l and r (their lines). */
+__attribute__((always_inline)) static inline void prefetch_row(const uint32_t *d,
+							      const struct cvx_edge *l,
+							      const struct cvx_edge *r, int32_t y,
+							      int32_t xbeg, int32_t xend)
+{
+	prefetch_cols(d, edge_x(l, y), edge_x(r, y + 1), xbeg, xend);
+}
+
+/*
+ * prefetch_row of rows y0 .. y1 - 1 where o's rows are pixels (a8 and
+ * fragments are near at hand).
+ */
+__attribute__((always_inline)) static inline void prefetch_rows(const struct out *o,
+							       const struct cvx_edge *l,
+							       const struct cvx_edge *r, int32_t y0,
+							       int32_t y1, struct raster_rect b)
+{
+	for (int32_t y = y0; !o->p->a8 && !o->f && y < y1; y++)
+		prefetch_row(paint_row(o->p, y), l, r, y, b.x0, b.x1);
+}
 
 static inline void out_pixel(const struct out *o, int32_t x, uint32_t cov)
 {
@@ -682,6 +724,7 @@ plain_rows8_as(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, i
 	const size_t stride = p->a8 ? (size_t)p->a8_stride : (size_t)p->s->stride;
 	const struct cvx_edge el = *l, er = *r;
 	double xl = edge_x(&el, y0), xr = edge_x(&er, y0);
+	const int32_t yend = (rg->max.y + (1 << rg->shift) - 1) >> rg->shift;
 
 	l = &el;
 	r = &er;
@@ -690,6 +733,11 @@ plain_rows8_as(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, i
 		double xl1 = edge_x(l, y + 1), xr1 = edge_x(r, y + 1);
 		int32_t x = (int32_t)min2(xl, xl1), ml = (int32_t)max2(xl, xl1);
 		int32_t mr = (int32_t)min2(xr, xr1), hi = (int32_t)max2(xr, xr1);
+
+		/* past this run's rows too, on these edges' lines: near the next edges' */
+		if (k.d && y + PREFETCH_ROWS < yend)
+			prefetch_row(k.d + PREFETCH_ROWS * stride, l, r, y + PREFETCH_ROWS, xbeg,
+				     xend);
 
 		fl.t0 = l->k0 + l->ny * y;
 		fr.t0 = r->k0 + r->ny * y;
@@ -849,16 +897,15 @@ static void row_draw(const struct piece *pc, uint32_t np, double h, int32_t y,
 
 /*
  * The pieces of row y into pc, the chains' edges l and r from *li and *ri
- * on (moved on past those that end above it); how many, and their
- * height in all at *h.
+ * on (moved on past those that end above it), unit as chains_of's; how
+ * many, and their height in all at *h.
  */
 static uint32_t row_pieces(const struct cvx_edge *l, const struct cvx_edge *r, uint32_t *li,
-			   uint32_t *ri, int32_t y, const struct rings *rg, struct piece *pc,
-			   double *h)
+			   uint32_t *ri, int32_t y, const struct rings *rg, double unit,
+			   struct piece *pc, double *h)
 {
 	int32_t one = 1 << rg->shift, top = y * one, bot = top + one;
 	int32_t ya = top > rg->min.y ? top : rg->min.y;
-	double unit = 1.0 / (1 << rg->shift);
 	uint32_t np = 0;
 
 	*h = 0;
@@ -894,8 +941,17 @@ bool fill_exact_convex(struct raster_ctx *ctx, const struct rings *rg, const str
 	int32_t one = 1 << rg->shift, row0 = rg->min.y >> rg->shift;
 	int32_t row1 = (rg->max.y + one - 1) >> rg->shift;
 	struct out o = { NULL, NULL, p, ctx->exact_frags, 0, cpu_avx2() };
+	/* once a ring, not a division a row */
+	const double unit = 1.0 / one;
 
-	if (!chains_of(rg, ctx->edges.data, &l, &nl, &r, &nr))
+	/*
+	 * the first rows', which no row before them asks for, at the ring's
+	 * sides: before its edges are set up, which takes time to hide them in
+	 */
+	for (int32_t y = row0; !p->a8 && !o.f && y < row0 + PREFETCH_ROWS && y < row1; y++)
+		prefetch_cols(paint_row(p, y), rg->min.x * unit, rg->max.x * unit, rg->box.x0,
+			      rg->box.x1);
+	if (!chains_of(rg, unit, ctx->edges.data, &l, &nl, &r, &nr))
 		return false;
 	/* the fragments taken, to say so */
 	ctx->exact_frags = NULL;
@@ -917,7 +973,10 @@ bool fill_exact_convex(struct raster_ctx *ctx, const struct rings *rg, const str
 			y = end;
 			continue;
 		}
-		np = row_pieces(l, r, &li, &ri, y, rg, pc, &h);
+		if (y + PREFETCH_ROWS < row1)
+			prefetch_rows(&o, &l[li], &r[ri], y + PREFETCH_ROWS, y + PREFETCH_ROWS + 1,
+				      rg->box);
+		np = row_pieces(l, r, &li, &ri, y, rg, unit, pc, &h);
 		if (np)
 			row_draw(pc, np, h, y, rg->box, o);
 		y++;
