@@ -16,6 +16,9 @@
 #include <math.h>
 #include <stdbool.h>
 #include <stdint.h>
+#if defined(__SSE2__) && defined(__x86_64__)
+#include <emmintrin.h>
+#endif
 
 #include "ctx.h"
 #include "raster.h"
@@ -72,11 +75,23 @@ static inline uint32_t *paint_row(const struct paint *p, int32_t y)
 	return p->s->pixels + (size_t)(y - p->row0) * (size_t)p->s->stride;
 }
 
-/* Pixels to fixed point with shift fraction bits, rounded to nearest; v within the clip box. */
+/*
+ * Pixels to fixed point with shift fraction bits, rounded to nearest, ties
+ * to even; v within the clip box. lrint's result in the default rounding
+ * mode, which on x86-64 is cvtsd2si's (glibc's lrint is that instruction):
+ * taken inline there, since without -fno-math-errno the compiler calls lrint.
+ */
+#if defined(__SSE2__) && defined(__x86_64__)
+static inline int32_t fix_round(double v, int32_t shift)
+{
+	return (int32_t)_mm_cvtsd_si64(_mm_set_sd(v * (double)(1 << shift)));
+}
+#else
 static inline int32_t fix_round(double v, int32_t shift)
 {
 	return (int32_t)lrint(v * (double)(1 << shift));
 }
+#endif
 
 /* Whether winding number w is inside under the paint's rule. */
 static inline bool paint_inside(const struct paint *p, int32_t w)

@@ -1155,6 +1155,36 @@ static void test_surface_extremes(void)
 	img_free(&one);
 }
 
+/*
+ * fix_round rounds as lrint does in the default rounding mode: to nearest,
+ * ties to even, at 24.8 and 22.10, over the clip box's range (the inline
+ * conversion on x86-64 must not differ from the libm call anywhere).
+ */
+static void test_fix_round_is_lrint(void)
+{
+	const int32_t shifts[] = { FIX_SHIFT, 10 };
+	int bad = 0;
+
+	for (int s = 0; s < 2; s++) {
+		double one = (double)(1 << shifts[s]);
+
+		for (int32_t k = -4096; k <= 4096; k++) {
+			double tie = (k + 0.5) / one, near = nextafter(tie, k < 0 ? -1e9 : 1e9);
+
+			bad += fix_round(tie, shifts[s]) != (int32_t)lrint(tie * one);
+			bad += fix_round(near, shifts[s]) != (int32_t)lrint(near * one);
+		}
+		for (int i = 0; i < 100000; i++) {
+			double v = rnd_in(-RASTER_MAX_DIM, RASTER_MAX_DIM);
+
+			bad += fix_round(v, shifts[s]) != (int32_t)lrint(v * one);
+		}
+		bad += fix_round(RASTER_MAX_DIM, shifts[s]) != (int32_t)lrint(RASTER_MAX_DIM * one);
+		bad += fix_round(-0.0, shifts[s]) != 0;
+	}
+	CHECK(bad == 0, "%d values rounded otherwise than lrint", bad);
+}
+
 int main(void)
 {
 	ctx = raster_ctx_create();
@@ -1183,6 +1213,7 @@ int main(void)
 	RUN(test_translucent_blend);
 	RUN(test_clear);
 	RUN(test_surface_extremes);
+	RUN(test_fix_round_is_lrint);
 	raster_ctx_destroy(ctx);
 	return check_done();
 }
