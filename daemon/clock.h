@@ -18,6 +18,20 @@ static inline uint64_t clock_now_ns(void)
 	return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
 }
 
+/*
+ * CLOCK_MONOTONIC as of the kernel's last tick (1-10 ms: a tick is
+ * 1 / CONFIG_HZ, 4 ms on Debian's kernels): never ahead of clock_now_ns(),
+ * less than a tick behind, and read without the clock source, which under
+ * kvm-clock costs about 48 ns a read against 4.
+ */
+static inline uint64_t clock_coarse_ns(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC_COARSE, &ts);
+	return (uint64_t)ts.tv_sec * 1000000000u + (uint64_t)ts.tv_nsec;
+}
+
 /* CPU time of the calling thread in nanoseconds: what a draw has cost, whatever the load. */
 static inline uint64_t clock_cpu_ns(void)
 {

@@ -1233,16 +1233,19 @@ static bool draw_band(const struct request_env *env, struct client *c,
 		if (!band_active(&c->band)) {
 			/*
 			 * Its time counts against the turn: the batch ends past the
-			 * budget. One clock read a draw: it starts where the turn's
-			 * last draw ended, what came between (decoding, state) being
-			 * this client's work too.
+			 * budget. The turn's work is at least the wall time since its
+			 * first draw began, with the work charged before (what came
+			 * between, decoding, state and the work charged on its own, is
+			 * this client's too, and counted once): by the coarse clock, a
+			 * tick at most short, one cheap read a draw.
 			 */
 			size_t held = request_scratch_bytes(env);
 
-			t0 = c->turn_mark ? c->turn_mark : clock_now_ns();
+			if (!c->turn_start)
+				c->turn_start = clock_coarse_ns() - c->turn_work;
 			draw(env, c, req, sampler);
-			c->turn_mark = clock_now_ns();
-			c->turn_work += c->turn_mark - t0;
+			took = clock_coarse_ns() - c->turn_start;
+			c->turn_work = took > c->turn_work ? took : c->turn_work;
 			request_draw_end(env, c, true, held);
 			return true;
 		}
@@ -1258,7 +1261,7 @@ static bool draw_band(const struct request_env *env, struct client *c,
 	/* every thread's CPU time: the same whatever the threads, as the bands must be */
 	took = clock_cpu_ns() - t0 + (env->stripes ? stripes_take_others_ns(env->stripes) : 0);
 	c->band.spent_ns += took;
-	c->turn_mark = 0; /* a band is no draw at once's time */
+	c->turn_start = 0; /* a band is no draw at once's time */
 	band_took(&c->band, took);
 	s->clip = clip;
 	/* what the cost model missed is stopped here: the rows drawn stay, the rest is not */

@@ -101,7 +101,6 @@ static bool texture_step(struct client *c)
 	cost = texture_work(c->busy, c->busy_levels, (uint64_t)((double)left / c->busy_slow));
 	took = clock_now_ns() - t0;
 	c->turn_work += took > cost ? took : cost;
-	c->turn_mark = 0; /* the next draw's time does not count this work again */
 	if (cost && took > cost * c->busy_slow)
 		c->busy_slow = took < cost * BUSY_SLOW_MAX ? (double)took / cost : BUSY_SLOW_MAX;
 	if (texture_busy(c->busy, c->busy_levels))
@@ -135,7 +134,7 @@ bool session_process(struct client *c, const struct request_env *env)
 	bool more = true;
 
 	c->turn_work = 0;
-	c->turn_mark = 0;
+	c->turn_start = 0;
 	for (int i = 0; i < SESSION_BATCH && more && !c->conn->dead && c->turn_work < BAND_BUDGET;
 	     i++) {
 		snapshot_send(&c->snapshot, c->conn);

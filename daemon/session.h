@@ -114,8 +114,8 @@ struct client {
 	struct snapshot snapshot;
 	uint64_t turn_work;   /* texture work and draws this loop turn (band.h): the batch ends past
 				 BAND_BUDGET */
-	uint64_t turn_mark;   /* clock at the end of this turn's last draw at once, the start of
-				 the next one's; 0: none since the turn or its texture work began */
+	uint64_t turn_start;  /* clock_coarse_ns() at this turn's first draw at once less the work
+				 charged before it; 0: none since the turn or its last band began */
 	size_t draw_left;     /* request_memory_left when its draw began: what it holds does not
 				 change while the draw is drawn, band after band */
 	bool again;	      /* the request at the input's head was begun and is not done */

@@ -278,39 +278,53 @@ static void an_int16_polygon_damages_as_floats(void)
 }
 
 /*
- * The draws at once of a turn are charged one clock read each: each from
- * where the last ended. What is charged lies within the turn (never more
- * than the wall time around the draws, never before the first began), the
- * last draw's end is kept for the next, and a turn, or work charged on
- * its own, begins again with none.
+ * The draws at once of a turn are charged by the coarse clock, one read
+ * each: a turn's work is the wall time since its first draw began (a tick
+ * short at most, never more than the wall time around the draws), on top
+ * of the work charged before it; work charged on its own between draws
+ * is not charged again by the next draw.
  */
 static void draws_at_once_are_charged_their_turn(void)
 {
 	struct proto_rect rect = {1, 1, 30, 20};
-	uint64_t t0, t1, work;
+	struct timespec res;
+	uint64_t a, b, c, t1, tick, before;
 
+	clock_getres(CLOCK_MONOTONIC_COARSE, &res);
+	tick = (uint64_t)res.tv_sec * 1000000000u + (uint64_t)res.tv_nsec;
+	before = 3 * tick;
 	CHECK(rig_open() == 0, "setup");
 	hello();
-	rig.c->turn_work = 0;
-	rig.c->turn_mark = 0;
-	t0 = clock_now_ns();
+	rig.c->turn_work = before;
+	rig.c->turn_start = 0;
+	a = clock_now_ns();
 	request(PROTO_RECT, 0, &rect, sizeof(rect));
-	work = rig.c->turn_work;
-	CHECK(rig.c->turn_mark >= t0 && rig.c->turn_mark - work >= t0,
-	      "the first draw charged from before it began");
-	for (int i = 0; i < 200; i++)
+	b = clock_now_ns();
+	do {
+		c = clock_now_ns();
 		request(PROTO_RECT, 0, &rect, sizeof(rect));
+	} while (c - b < 3 * tick);
 	t1 = clock_now_ns();
-	CHECK(rig.c->turn_mark <= t1 && rig.c->turn_mark - rig.c->turn_work >= t0,
-	      "charged %llu ns of a turn of %llu ns", (unsigned long long)rig.c->turn_work,
-	      (unsigned long long)(t1 - t0));
-	CHECK(rig.c->turn_work > work, "the later draws charged nothing");
-	rig.c->turn_mark = 0; /* as texture work charged on its own leaves it */
-	work = rig.c->turn_work;
-	t0 = clock_now_ns();
+	CHECK(rig.c->turn_work + tick > before + (c - b),
+	      "charged %llu ns of draws over %llu ns after %llu ns before",
+	      (unsigned long long)rig.c->turn_work, (unsigned long long)(c - b),
+	      (unsigned long long)before);
+	CHECK(rig.c->turn_work <= before + (t1 - a) + tick,
+	      "charged %llu ns of a turn of %llu ns after %llu ns before",
+	      (unsigned long long)rig.c->turn_work, (unsigned long long)(t1 - a),
+	      (unsigned long long)before);
+	rig.c->turn_work += before; /* as texture work charged on its own does */
+	a = rig.c->turn_work;
+	b = clock_now_ns();
 	request(PROTO_RECT, 0, &rect, sizeof(rect));
-	CHECK(rig.c->turn_work - work <= clock_now_ns() - t0,
-	      "a draw after other work charged from before it");
+	CHECK(rig.c->turn_work - a <= clock_now_ns() - b + tick,
+	      "a draw after other work charged it again");
+	rig.c->turn_start = 0; /* as a band leaves it */
+	a = rig.c->turn_work;
+	b = clock_now_ns();
+	request(PROTO_RECT, 0, &rect, sizeof(rect));
+	CHECK(rig.c->turn_work - a <= clock_now_ns() - b + tick,
+	      "a draw after a band charged from before it");
 	rig_close();
 }
 
