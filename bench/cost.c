@@ -723,17 +723,18 @@ static int flat_zigzags(struct rig *r, uint32_t n, uint32_t polys, uint8_t *buf,
  * polys polygons of n points each in one POLYGONS request (1: a POLYGON),
  * each a fan 3 rows high whose edges all pass near one point midway, so
  * that the aliased fill's active edges reverse their order between its
- * rows: about n^2 / 2 moves of its insertion sort in one row (an attack on
- * the aliased edge table's term: ratio >= 1 alone).
+ * rows: about n^2 / 2 moves of an insertion sort in one row (an attack on
+ * the edge table's term, aliased or sampled by aa: ratio >= 1 alone).
  */
-static int fans(struct rig *r, uint32_t n, uint32_t polys, uint8_t *buf, size_t cap)
+static int fans(struct rig *r, uint32_t n, uint32_t polys, enum raster_aa aa, uint8_t *buf,
+		size_t cap)
 {
 	static struct raster_point p[PROTO_MAX_POINTS];
 	struct raster_style st = raster_style_default();
 	char name[64];
 
 	st.color = 0xc080ff40u;
-	st.aa = RASTER_AA_NONE;
+	st.aa = aa;
 	for (uint32_t c = 0; c < polys; c++)
 		for (uint32_t i = 0; i < n; i++) {
 			double a = 5 + 390.0 * (i / 2) / (n / 2), y = 20 + c * 440.0 / polys;
@@ -896,10 +897,12 @@ static int targets_and_motions(struct rig *r, bool quick)
 			err = zigzags(r, 384, 1, (enum raster_aa)aa, buf, sizeof(buf));
 	}
 	/* fans reversing the aliased fill's active edges: one, and many down the layer */
-	for (uint32_t n = 256; n <= 4096 && !err; n *= 4)
-		err = fans(r, n, 1, buf, sizeof(buf));
+	for (uint32_t n = 256; n <= 16384 && !err; n *= 4)
+		err = fans(r, n, 1, RASTER_AA_NONE, buf, sizeof(buf));
 	if (!err)
-		err = fans(r, 256, 100, buf, sizeof(buf));
+		err = fans(r, 256, 100, RASTER_AA_NONE, buf, sizeof(buf));
+	if (!err)
+		err = fans(r, 4096, 1, RASTER_AA_GRID4, buf, sizeof(buf));
 	/* 24-point zigzags down the layer, and across it within one row */
 	if (!err)
 		err = zigzags(r, 24, 1365, RASTER_AA_EXACT, buf, sizeof(buf));

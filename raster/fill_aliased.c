@@ -18,6 +18,13 @@
 #include "fill.h"
 #include "target.h"
 
+/*
+ * The most moves a row's insertion sort may make, SORT_MOVES an edge and
+ * SORT_MOVES_ROW more, before the row is sorted in O(n) instead.
+ */
+#define SORT_MOVES 4
+#define SORT_MOVES_ROW 64
+
 /* An edge starting on the current row: its crossing beside its index, for a compact sort. */
 struct slot {
 	int32_t x;
@@ -69,8 +76,8 @@ static uint32_t merge_starting(struct scan_edge *act, uint32_t na, const struct 
 	return na + k;
 }
 
-/* Moves act[n] left past the edges of act[0, n) of a larger crossing. */
-static void sift_left(struct scan_edge *act, uint32_t n)
+/* Moves act[n] left past the edges of act[0, n) of a larger crossing; returns how many. */
+static uint32_t sift_left(struct scan_edge *act, uint32_t n)
 {
 	struct scan_edge a = act[n];
 	uint32_t j = n;
@@ -78,6 +85,65 @@ static void sift_left(struct scan_edge *act, uint32_t n)
 	for (; j > 0 && act[j - 1].x > a.x; j--)
 		act[j] = act[j - 1];
 	act[j] = a;
+	return n - j;
+}
+
+/*
+ * Sorts act[0, n) by crossing, stable, in O(n): the order sift_left would
+ * have made. The crossings' bytes by counting, least significant first
+ * (a pass whose byte all share is skipped), in slots s and s + n, then
+ * each edge moved once along the cycles of the permutation.
+ */
+static void sort_by_crossing(struct scan_edge *act, uint32_t n, struct slot *s)
+{
+	uint32_t count[4][256] = { { 0 } };
+	struct slot *from = s, *to = s + n;
+
+	for (uint32_t i = 0; i < n; i++) {
+		uint32_t key = (uint32_t)act[i].x ^ 0x80000000u;
+
+		s[i] = (struct slot){ (int32_t)key, i };
+		for (int b = 0; b < 4; b++)
+			count[b][(key >> (8 * b)) & 0xff]++;
+	}
+	for (int b = 0; b < 4; b++) {
+		uint32_t at = 0;
+
+		if (count[b][((uint32_t)from[0].x >> (8 * b)) & 0xff] == n)
+			continue;
+		for (int d = 0; d < 256; d++) {
+			uint32_t c = count[b][d];
+
+			count[b][d] = at;
+			at += c;
+		}
+		for (uint32_t i = 0; i < n; i++)
+			to[count[b][((uint32_t)from[i].x >> (8 * b)) & 0xff]++] = from[i];
+		struct slot *t = from;
+
+		from = to;
+		to = t;
+	}
+	/* from[k].i is the edge that goes to k; the top bit marks a slot done */
+	for (uint32_t k = 0; k < n; k++) {
+		if (from[k].i & 0x80000000u || from[k].i == k)
+			continue;
+
+		struct scan_edge first = act[k];
+		uint32_t j = k;
+
+		for (;;) {
+			uint32_t src = from[j].i;
+
+			from[j].i |= 0x80000000u;
+			if (src == k) {
+				act[j] = first;
+				break;
+			}
+			act[j] = act[src];
+			j = src;
+		}
+	}
 }
 
 /*
@@ -87,17 +153,23 @@ static void sift_left(struct scan_edge *act, uint32_t n)
  * crossings change order little from row to row, and not at all where no
  * edges cross). An edge is moved to out <= a before it is stepped, so
  * that the usual edge, still in order, is stepped in place and never
- * copied. evenodd is a constant at each call, so each rule has its own
- * loop (under even-odd w is the parity alone). Returns how many edges
- * stay.
+ * copied. Straight edges swap once a pair, but all in one row if they
+ * cross there (a fan of n edges through one point: n^2 / 2 moves): past
+ * SORT_MOVES moves an edge the rest are left where they are and the row's
+ * edges are sorted in O(n) by sort_by_crossing (slots, room for 2 n),
+ * to the same order. evenodd is a constant at each call, so each rule has
+ * its own loop (under even-odd w is the parity alone). Returns how many
+ * edges stay.
  */
 static inline __attribute__((always_inline)) uint32_t
-sweep_row(const struct paint *p, struct scan_edge *act, uint32_t n, int32_t y, bool evenodd)
+sweep_row(const struct paint *p, struct scan_edge *act, uint32_t n, int32_t y, struct slot *slots,
+	  bool evenodd)
 {
 	uint32_t *row = paint_row(p, y);
 	int32_t rule = evenodd ? 1 : -1;	/* inside: w & rule != 0 */
 	int32_t w = 0, x = 0, last = INT32_MIN;	/* last: the crossing of out[-1] */
 	struct scan_edge *out = act;
+	uint64_t moves = 0, most = SORT_MOVES * (uint64_t)n + SORT_MOVES_ROW;
 
 	for (struct scan_edge *a = act; a < act + n; a++) {
 		bool was = w & rule;
@@ -115,12 +187,14 @@ sweep_row(const struct paint *p, struct scan_edge *act, uint32_t n, int32_t y, b
 		if (out != a)
 			*out = *a;
 		scan_edge_step(out);
-		if (out->x < last)
-			sift_left(act, (uint32_t)(out - act));
-		else
+		if (out->x >= last)
 			last = out->x;
+		else if (moves <= most)
+			moves += sift_left(act, (uint32_t)(out - act));
 		out++;
 	}
+	if (moves > most)
+		sort_by_crossing(act, (uint32_t)(out - act), slots);
 	return (uint32_t)(out - act);
 }
 
@@ -155,7 +229,7 @@ int fill_aliased(struct raster_ctx *ctx, const struct rings *r, const struct pai
 	}
 	if (!n)
 		return 0;
-	if (raster_buf_reserve(&ctx->order, (3 * (size_t)n + (size_t)(row1 - row0) + 1) *
+	if (raster_buf_reserve(&ctx->order, (5 * (size_t)n + (size_t)(row1 - row0) + 1) *
 				sizeof(uint32_t)))
 		return raster_mem_error(&ctx->mem);
 
@@ -172,9 +246,9 @@ int fill_aliased(struct raster_ctx *ctx, const struct rings *r, const struct pai
 			add[m] = (struct slot){ e[order[k0 + m]].x, order[k0 + m] };
 		na = merge_starting(act, na, e, add, k);
 		if (p->evenodd)
-			na = sweep_row(p, act, na, y, true);
+			na = sweep_row(p, act, na, y, add, true);
 		else
-			na = sweep_row(p, act, na, y, false);
+			na = sweep_row(p, act, na, y, add, false);
 	}
 	return 0;
 }

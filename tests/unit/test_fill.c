@@ -475,6 +475,51 @@ static void test_aliased_large_polygons_and_spans(void)
 	CHECK(off == 0, "%d translucent pixels differ from blend_pixel on the opaque fill", off);
 }
 
+/*
+ * Fans: n points alternating between the left of one row and the right of
+ * another a few rows lower, so that every edge passes near one point and
+ * the active edges reverse their order there (about n^2 / 2 moves of an
+ * insertion sort in one row, past which the row is sorted at once):
+ * against the centre oracle, both rules, some points on the 1/2 px grid
+ * (equal crossings).
+ */
+static void test_aliased_fans_reverse_their_edges(void)
+{
+	const int w = 256, h = 48;
+	static struct raster_point p[2048];
+	int bad = 0, checked = 0;
+
+	for (int k = 0; k < 12; k++) {
+		uint32_t n = 96u << (k % 5);
+		enum raster_fill_rule rule = k & 1 ? RASTER_FILL_EVEN_ODD : RASTER_FILL_NONZERO;
+		double y0 = rnd_in(2, 20), rows = 1 + k % 4 + rnd();
+		struct img im = img_new(w, h, 0);
+		struct oracle_mask *m = oracle_mask_create(w, h);
+		struct oracle_pt *o;
+
+		n = n > 2048 ? 2048 : n;
+		for (uint32_t i = 0; i < n; i++) {
+			double a = 2 + (w - 4) * (double)(i / 2) / (n / 2) + rnd_in(0, 0.3);
+
+			if (k % 3 == 0)
+				a = floor(a * 2) / 2;
+			p[i] = i % 2 ? (struct raster_point){ w - a, y0 + rows }
+				     : (struct raster_point){ a, y0 };
+		}
+		o = to_oracle(p, n);
+		CHECK(fill(&im, p, &n, 1, RASTER_AA_NONE, rule, WHITE) == 0, "fill");
+		CHECK(oracle_centres(m, o, &n, 1, rule == RASTER_FILL_EVEN_ODD ? ORACLE_EVEN_ODD
+										: ORACLE_NONZERO) == 0,
+		      "oracle");
+		bad += centre_mismatches(&im, m);
+		checked += w * h;
+		free(o);
+		oracle_mask_destroy(m);
+		img_free(&im);
+	}
+	CHECK(bad == 0, "%d of %d pixels differ from the centre oracle", bad, checked);
+}
+
 /* Rings through the internal clip step, as the dispatcher sees them. */
 static struct rings rings_of(struct img *im, const struct raster_point *p, uint32_t n)
 {
@@ -1214,6 +1259,7 @@ int main(void)
 	RUN(test_clear);
 	RUN(test_surface_extremes);
 	RUN(test_fix_round_is_lrint);
+	RUN(test_aliased_fans_reverse_their_edges);
 	raster_ctx_destroy(ctx);
 	return check_done();
 }
