@@ -670,6 +670,19 @@ static int flat_slivers(struct rig *r, enum raster_aa aa, uint8_t *buf, size_t c
 			  &(struct shape){p, 4, NULL, &st, COLUMNS, true, false}, buf, cap);
 }
 
+/* One POLYGONS request (1: a POLYGON) of polys polygons of n points p, named kind=n, by aa. */
+static int polygons_cost(struct rig *r, const struct raster_point *p, uint32_t n, uint32_t polys,
+			 enum raster_aa aa, const char *kind, uint8_t *buf, size_t cap)
+{
+	struct raster_style st = raster_style_default();
+	char name[64];
+
+	st.color = 0xc080ff40u;
+	st.aa = aa;
+	snprintf(name, sizeof(name), "polygons=%u %s=%u", polys, kind, n);
+	return shape_cost(r, name, &(struct shape){p, n, NULL, &st, polys, true, false}, buf, cap);
+}
+
 /*
  * polys polygons (1: a POLYGON, else one POLYGONS request) of n points
  * each, zigzagging 3 px wide down 400 rows in an order that makes their
@@ -682,18 +695,13 @@ static int zigzags(struct rig *r, uint32_t n, uint32_t polys, enum raster_aa aa,
 		   size_t cap)
 {
 	static struct raster_point p[PROTO_MAX_POINTS];
-	struct raster_style st = raster_style_default();
-	char name[64];
 
-	st.color = 0xc080ff40u;
-	st.aa = aa;
 	for (uint32_t c = 0; c < polys; c++)
 		for (uint32_t i = 0; i < n; i++)
 			p[c * n + i] = (struct raster_point){
 				(double)(c * 7 % 780) + 5 + (i % 2 ? 3 : 0) + 2.0 * i / n,
 				40 + (double)(i * 13 % n) * 400 / n};
-	snprintf(name, sizeof(name), "polygons=%u zigzag=%u", polys, n);
-	return shape_cost(r, name, &(struct shape){p, n, NULL, &st, polys, true, false}, buf, cap);
+	return polygons_cost(r, p, n, polys, aa, "zigzag", buf, cap);
 }
 
 /*
@@ -706,17 +714,12 @@ static int zigzags(struct rig *r, uint32_t n, uint32_t polys, enum raster_aa aa,
 static int flat_zigzags(struct rig *r, uint32_t n, uint32_t polys, uint8_t *buf, size_t cap)
 {
 	static struct raster_point p[PROTO_MAX_POINTS];
-	struct raster_style st = raster_style_default();
-	char name[64];
 
-	st.color = 0xc080ff40u;
-	st.aa = RASTER_AA_EXACT;
 	for (uint32_t c = 0; c < polys; c++)
 		for (uint32_t i = 0; i < n; i++)
 			p[c * n + i] = (struct raster_point){5 + (i % 2 ? 790 : 0) + 0.01 * i,
 							     40.3 + (double)(i * 13 % n) / n};
-	snprintf(name, sizeof(name), "polygons=%u flat_zigzag=%u", polys, n);
-	return shape_cost(r, name, &(struct shape){p, n, NULL, &st, polys, true, false}, buf, cap);
+	return polygons_cost(r, p, n, polys, RASTER_AA_EXACT, "flat_zigzag", buf, cap);
 }
 
 /*
@@ -730,11 +733,7 @@ static int fans(struct rig *r, uint32_t n, uint32_t polys, enum raster_aa aa, ui
 		size_t cap)
 {
 	static struct raster_point p[PROTO_MAX_POINTS];
-	struct raster_style st = raster_style_default();
-	char name[64];
 
-	st.color = 0xc080ff40u;
-	st.aa = aa;
 	for (uint32_t c = 0; c < polys; c++)
 		for (uint32_t i = 0; i < n; i++) {
 			double a = 5 + 390.0 * (i / 2) / (n / 2), y = 20 + c * 440.0 / polys;
@@ -742,8 +741,7 @@ static int fans(struct rig *r, uint32_t n, uint32_t polys, enum raster_aa aa, ui
 			p[c * n + i] = i % 2 ? (struct raster_point){WIDTH - a, y + 3}
 					     : (struct raster_point){a, y};
 		}
-	snprintf(name, sizeof(name), "polygons=%u fan=%u", polys, n);
-	return shape_cost(r, name, &(struct shape){p, n, NULL, &st, polys, true, false}, buf, cap);
+	return polygons_cost(r, p, n, polys, aa, "fan", buf, cap);
 }
 
 struct lines {

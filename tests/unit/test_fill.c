@@ -326,6 +326,24 @@ static int centre_mismatches(const struct img *im, const struct oracle_mask *m)
 	return bad;
 }
 
+/* Fills im by p aliased in white: its pixels that differ from the centre oracle's classes. */
+static int aliased_mismatches(struct img *im, const struct raster_point *p, uint32_t n,
+			      enum raster_fill_rule rule)
+{
+	struct oracle_mask *m = oracle_mask_create(im->s.width, im->s.height);
+	struct oracle_pt *o = to_oracle(p, n);
+	int bad;
+
+	CHECK(fill(im, p, &n, 1, RASTER_AA_NONE, rule, WHITE) == 0, "fill");
+	CHECK(oracle_centres(m, o, &n, 1, rule == RASTER_FILL_EVEN_ODD ? ORACLE_EVEN_ODD
+									: ORACLE_NONZERO) == 0,
+	      "oracle");
+	bad = centre_mismatches(im, m);
+	free(o);
+	oracle_mask_destroy(m);
+	return bad;
+}
+
 /* Random polygons, both rules: pixel centres against the oracle's classes. */
 static void test_aliased_matches_centre_oracle(void)
 {
@@ -343,17 +361,9 @@ static void test_aliased_matches_centre_oracle(void)
 				p[i] = (struct raster_point){ floor(p[i].x * 2) / 2, floor(p[i].y * 2) / 2 };
 
 		struct img im = img_new(32, 32, 0);
-		struct oracle_mask *m = oracle_mask_create(32, 32);
-		struct oracle_pt *o = to_oracle(p, n);
 
-		CHECK(fill(&im, p, &n, 1, RASTER_AA_NONE, rule, WHITE) == 0, "fill");
-		CHECK(oracle_centres(m, o, &n, 1, rule == RASTER_FILL_EVEN_ODD ? ORACLE_EVEN_ODD
-										: ORACLE_NONZERO) == 0,
-		      "oracle");
-		bad += centre_mismatches(&im, m);
+		bad += aliased_mismatches(&im, p, n, rule);
 		checked += 32 * 32;
-		free(o);
-		oracle_mask_destroy(m);
 		img_free(&im);
 	}
 	CHECK(bad == 0, "%d of %d pixels differ from the centre oracle", bad, checked);
@@ -432,17 +442,10 @@ static void test_aliased_large_polygons_and_spans(void)
 		uint32_t n = 3 + (uint32_t)(k * 37 % 118);
 		enum raster_fill_rule rule = k & 1 ? RASTER_FILL_EVEN_ODD : RASTER_FILL_NONZERO;
 		struct img im = img_new(w, h, 0);
-		struct oracle_mask *m = oracle_mask_create(w, h);
-		struct oracle_pt *o;
 
 		for (uint32_t i = 0; i < n; i++)
 			p[i] = attack_point(k, i, w, h);
-		o = to_oracle(p, n);
-		CHECK(fill(&im, p, &n, 1, RASTER_AA_NONE, rule, WHITE) == 0, "fill");
-		CHECK(oracle_centres(m, o, &n, 1, rule == RASTER_FILL_EVEN_ODD ? ORACLE_EVEN_ODD
-										: ORACLE_NONZERO) == 0,
-		      "oracle");
-		bad += centre_mismatches(&im, m);
+		bad += aliased_mismatches(&im, p, n, rule);
 		checked += w * h;
 		for (size_t c = 0; c < sizeof(colors) / sizeof(colors[0]); c++) {
 			struct img t = img_new(w, h, 0), bg = img_new(w, h, 0);
@@ -467,8 +470,6 @@ static void test_aliased_large_polygons_and_spans(void)
 			img_free(&t);
 			img_free(&bg);
 		}
-		free(o);
-		oracle_mask_destroy(m);
 		img_free(&im);
 	}
 	CHECK(bad == 0, "%d of %d pixels differ from the centre oracle", bad, checked);
@@ -494,8 +495,6 @@ static void test_aliased_fans_reverse_their_edges(void)
 		enum raster_fill_rule rule = k & 1 ? RASTER_FILL_EVEN_ODD : RASTER_FILL_NONZERO;
 		double y0 = rnd_in(2, 20), rows = 1 + k % 4 + rnd();
 		struct img im = img_new(w, h, 0);
-		struct oracle_mask *m = oracle_mask_create(w, h);
-		struct oracle_pt *o;
 
 		n = n > 2048 ? 2048 : n;
 		for (uint32_t i = 0; i < n; i++) {
@@ -506,15 +505,8 @@ static void test_aliased_fans_reverse_their_edges(void)
 			p[i] = i % 2 ? (struct raster_point){ w - a, y0 + rows }
 				     : (struct raster_point){ a, y0 };
 		}
-		o = to_oracle(p, n);
-		CHECK(fill(&im, p, &n, 1, RASTER_AA_NONE, rule, WHITE) == 0, "fill");
-		CHECK(oracle_centres(m, o, &n, 1, rule == RASTER_FILL_EVEN_ODD ? ORACLE_EVEN_ODD
-										: ORACLE_NONZERO) == 0,
-		      "oracle");
-		bad += centre_mismatches(&im, m);
+		bad += aliased_mismatches(&im, p, n, rule);
 		checked += w * h;
-		free(o);
-		oracle_mask_destroy(m);
 		img_free(&im);
 	}
 	CHECK(bad == 0, "%d of %d pixels differ from the centre oracle", bad, checked);
