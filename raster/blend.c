@@ -579,6 +579,80 @@ void blend_any_quad(uint32_t *d, blend_v4 cov, int32_t n, uint32_t src, enum ras
 	else
 		blend_any_quad4(d, cov, n, src, op);
 }
+
+/* div65025_4 of eight lanes. */
+__attribute__((target("avx2"))) static inline blend_w8 div65025_8(blend_w8 n)
+{
+	const __m256i m = _mm256_set1_epi32(67636241);
+	__m256i t = (__m256i)(n + 32512);
+	__m256i even = _mm256_srli_epi64(_mm256_mul_epu32(t, m), 42);
+	__m256i odd = _mm256_srli_epi64(_mm256_mul_epu32(_mm256_srli_epi64(t, 32), m), 42);
+
+	return (blend_w8)_mm256_or_si256(even, _mm256_slli_epi64(odd, 32));
+}
+
+/* quad_multiply of eight pixels d at coverages c (one a lane): the same arithmetic. */
+__attribute__((target("avx2"))) static inline blend_w8 oct_multiply(blend_w8 d, uint32_t src,
+								    blend_w8 c)
+{
+	blend_w8 da = d >> 24, ia = 65025 - (src >> 24) * c, out = { 0 };
+
+	for (int k = 0; k < 4; k++) {
+		blend_w8 dc = (blend_w8)_mm256_min_epu32((__m256i)(d >> (8 * k) & 255), (__m256i)da);
+
+		out |= div65025_8((src >> 8 * k & 255) * c * (dc + 255 - da) + dc * ia) << 8 * k;
+	}
+	return out;
+}
+
+/* quad_screen of eight pixels. */
+__attribute__((target("avx2"))) static inline blend_w8 oct_screen(blend_w8 d, uint32_t src,
+								  blend_w8 c)
+{
+	blend_w8 out = { 0 };
+
+	for (int k = 0; k < 4; k++) {
+		blend_w8 sk = (src >> 8 * k & 255) * c;
+
+		out |= div65025_8(255 * sk + (d >> (8 * k) & 255) * (65025 - sk)) << 8 * k;
+	}
+	return out;
+}
+
+/* quad_dst_out of eight pixels. */
+__attribute__((target("avx2"))) static inline blend_w8 oct_dst_out(blend_w8 d, uint32_t src,
+								   blend_w8 c)
+{
+	blend_w8 ia = 65025 - (src >> 24) * c, out = { 0 };
+
+	for (int k = 0; k < 4; k++)
+		out |= div65025_8((d >> (8 * k) & 255) * ia) << 8 * k;
+	return out;
+}
+
+__attribute__((target("avx2"))) void blend_any_oct(uint32_t *d, blend_v4 lo, blend_v4 hi,
+						   uint32_t src, enum raster_blend op)
+{
+	blend_w8 c = (blend_w8)_mm256_set_m128i((__m128i)hi, (__m128i)lo), keep = c == 0, v;
+
+	memcpy(&v, d, sizeof(v));
+	switch (op) {
+	case RASTER_BLEND_MULTIPLY:
+		v = (v & keep) | (oct_multiply(v, src, c) & ~keep);
+		break;
+	case RASTER_BLEND_SCREEN:
+		v = (v & keep) | (oct_screen(v, src, c) & ~keep);
+		break;
+	case RASTER_BLEND_DST_OUT:
+		v = (v & keep) | (oct_dst_out(v, src, c) & ~keep);
+		break;
+	default:
+		blend_any_quad(d, lo, 4, src, op);
+		blend_any_quad(d + 4, hi, 4, src, op);
+		return;
+	}
+	memcpy(d, &v, sizeof(v));
+}
 #else
 void blend_any_quad(uint32_t *d, blend_v4 cov, int32_t n, uint32_t src, enum raster_blend op)
 {

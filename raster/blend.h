@@ -162,6 +162,21 @@ __attribute__((target("avx2"))) static inline blend_w8 blend_cover8(blend_w8 d, 
 
 	return c + blend_mul8(d, ia);
 }
+
+/*
+ * blend_any_quad of the eight pixels at d, lo the first four's coverages
+ * and hi the last four's, for functions built for AVX2 (behind a check
+ * that the CPU has it): the same pixels, eight in one step in 32-bit
+ * lanes where blend_oct_op(op), else a quad at a time (blend.c).
+ */
+void blend_any_oct(uint32_t *d, blend_v4 lo, blend_v4 hi, uint32_t src, enum raster_blend op);
+
+/* Whether blend_any_oct takes op's eight pixels in one step: the operators rounded from 1/65025. */
+static inline bool blend_oct_op(enum raster_blend op)
+{
+	return op == RASTER_BLEND_MULTIPLY || op == RASTER_BLEND_SCREEN ||
+	       op == RASTER_BLEND_DST_OUT;
+}
 #endif
 
 /*

@@ -5,11 +5,12 @@
  * shifted adds, their coverages in vector lanes, blended four pixels at a
  * time (under the other operators by blend_any_quad, one call a quad),
  * and the pixels between touched quads, of one coverage, as spans.
- * Where the CPU has AVX2 (asked once a row), a SRC_OVER row onto pixels is
- * swept eight cells a step instead: each aligned pair of quads with one of
- * them touched at once. The untouched quad of a pair then gets the
- * coverage of the span it lies in, by the same arithmetic, so both sweeps
- * give the same pixels.
+ * Where the CPU has AVX2 (asked once a band), a row onto pixels is swept
+ * eight cells a step instead, under SRC_OVER and the operators that
+ * blend_any_oct takes eight pixels at once (MULTIPLY, SCREEN, DST_OUT):
+ * each aligned pair of quads with one of them touched at once. The
+ * untouched quad of a pair then gets the coverage of the span it lies in,
+ * by the same arithmetic, so all sweeps give the same pixels.
  */
 #include <stddef.h>
 
@@ -277,10 +278,63 @@ __attribute__((target("avx2"))) static void band_sweep8(const struct band_rows *
 		rows8(b, p, n, false);
 }
 
+/*
+ * row4 of a row onto pixels under an operator but SRC_OVER, eight cells a
+ * step: each aligned pair of quads with one touched blended at once by
+ * blend_any_oct, one call a pair (where the clip cuts the pair, its pixels
+ * left of the clip by quad_pixels), the spans between as row4 has them.
+ */
+__attribute__((target("avx2"))) static void row_any8(const struct brow *r, const struct paint *p,
+						      int32_t words, int32_t xend)
+{
+	__m256i acc = _mm256_setzero_si256();
+	int32_t next = 0;
+
+	for (int32_t w = 0; w < words; w++) {
+		for (uint64_t m = r->bits[w]; m;) {
+			int32_t b = __builtin_ctzll(m) & ~1, c = (w * 64 + b) * 4;
+			int32_t stop = c < xend ? c : xend;
+			uint32_t run = (uint32_t)_mm256_cvtsi256_si32(acc);
+			__m256i a;
+			blend_v4 lo, hi;
+
+			m &= ~(3ull << b);
+			if (stop > next && run)
+				cell_span(p, r->dst, NULL, next, stop - next, run);
+			a = oct_coverage(r->cover, r->area, c, &acc);
+			lo = (blend_v4)_mm256_castsi256_si128(a);
+			hi = (blend_v4)_mm256_extracti128_si256(a, 1);
+			if (c + 8 <= xend) {
+				blend_any_oct(r->dst + c, lo, hi, p->color, p->op);
+			} else if (c < xend) {
+				quad_pixels(p, r->dst, NULL, c, lo, xend);
+				quad_pixels(p, r->dst, NULL, c + 4, hi, xend);
+			}
+			next = c + 8;
+		}
+		r->bits[w] = 0;
+	}
+}
+
+/* band_sweep4's rows onto pixels under an operator but SRC_OVER by row_any8. */
+__attribute__((target("avx2"))) static void band_sweep_any8(const struct band_rows *b,
+							     const struct paint *p, int32_t n)
+{
+	for (int32_t r = 0; r < n; r++) {
+		struct brow w = brow_of(b, p, r);
+
+		row_any8(&w, p, b->words, b->xend);
+	}
+}
+
 void band_sweep(const struct band_rows *b, const struct paint *p, int32_t n)
 {
-	if (!p->a8 && p->op == RASTER_BLEND_SRC_OVER && __builtin_cpu_supports("avx2"))
+	bool wide = !p->a8 && __builtin_cpu_supports("avx2");
+
+	if (wide && p->op == RASTER_BLEND_SRC_OVER)
 		band_sweep8(b, p, n);
+	else if (wide && blend_oct_op(p->op))
+		band_sweep_any8(b, p, n);
 	else
 		band_sweep4(b, p, n);
 }

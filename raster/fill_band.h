@@ -76,8 +76,8 @@ void band_sweep4(const struct band_rows *b, const struct paint *p, int32_t n);
 
 /*
  * band_sweep4, pixel for pixel, eight cells a step (the aligned pairs of
- * quads with one touched) where the CPU has AVX2 and the rows are
- * SRC_OVER onto pixels.
+ * quads with one touched) where the CPU has AVX2 and the rows are onto
+ * pixels, under SRC_OVER or an operator of blend_oct_op.
  */
 void band_sweep(const struct band_rows *b, const struct paint *p, int32_t n);
 

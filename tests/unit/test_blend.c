@@ -360,6 +360,54 @@ static void test_quads_are_blend_any_of_each(void)
 	CHECK(bad == 0, "%d of %d quads differ from blend_any of each pixel", bad, checked);
 }
 
+#if defined(__x86_64__) || defined(__i386__)
+/*
+ * blend_any_oct (a band row's pairs of quads at eight coverages, in AVX2;
+ * MULTIPLY, SCREEN and DST_OUT eight in one step) is blend_any of each
+ * pixel whose coverage is not 0, for every operator: coverages 0, 255,
+ * near either end and random, in both halves, random premultiplied
+ * colours and pixels (and channels past their alpha, which MULTIPLY
+ * counts as the alpha), untouched around the eight.
+ */
+static void test_octs_are_blend_any_of_each(void)
+{
+	static const uint32_t edge[] = { 0, 1, 2, 127, 128, 253, 254, 255 };
+	int bad = 0, checked = 0;
+
+	if (!__builtin_cpu_supports("avx2")) {
+		printf("# no AVX2 here: blend_any_oct is not called\n");
+		return;
+	}
+	for (int rep = 0; rep < 100000; rep++) {
+		enum raster_blend op = ops[rep % NOPS];
+		uint32_t d[10], e[10], src = rnd_premul();
+		blend_v4 lo, hi;
+
+		for (int k = 0; k < 10; k++)
+			e[k] = d[k] = rep % 7 ? rnd_premul() : rnd32();
+		for (int k = 0; k < 4; k++) {
+			lo[k] = rnd32() % 2 ? edge[rnd32() % 8] : rnd32() % 256;
+			hi[k] = rnd32() % 2 ? edge[rnd32() % 8] : rnd32() % 256;
+		}
+		for (int k = 0; k < 8; k++) {
+			uint32_t cov = k < 4 ? lo[k] : hi[k - 4];
+
+			if (cov)
+				e[1 + k] = blend_any(e[1 + k], src, cov, op);
+		}
+		blend_any_oct(d + 1, lo, hi, src, op);
+		bad += memcmp(d, e, sizeof(d)) != 0;
+		checked++;
+	}
+	CHECK(bad == 0, "%d of %d octs differ from blend_any of each pixel", bad, checked);
+}
+#else
+static void test_octs_are_blend_any_of_each(void)
+{
+	printf("# not x86: no blend_any_oct\n");
+}
+#endif
+
 /*
  * blend_any_span (runs of one colour at one coverage; MULTIPLY's and
  * ADD's at full coverage eight pixels a step where the CPU has AVX2) is
@@ -1290,6 +1338,7 @@ int main(void)
 	RUN(test_mul4_equals_mul_exhaustively);
 	RUN(test_pixels_are_blend_any_of_each);
 	RUN(test_quads_are_blend_any_of_each);
+	RUN(test_octs_are_blend_any_of_each);
 	RUN(test_spans_are_blend_any_of_each);
 	RUN(test_long_runs_equal_their_pixels);
 	RUN(test_solid_pixels_over_varied_destination);

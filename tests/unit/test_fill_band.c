@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * The sweep of a simple ring's band rows (raster/fill_band.c) on random
- * rows: band_sweep (eight cells a step in AVX2 where the CPU has it) gives
+ * rows: band_sweep (eight cells a step in AVX2 where the CPU has it, under
+ * SRC_OVER and under MULTIPLY, SCREEN and DST_OUT) gives
  * band_sweep4's pixels byte for byte, and both give those of a plain
  * reference that takes the cells one at a time, with every operator, onto
  * pixels and into an a8 mask, clipped anywhere in the row, across bitmap
