@@ -63,34 +63,48 @@ static bool ring_monotone(const struct fix_point *v, uint32_t n, uint32_t *top)
 }
 
 /*
- * Rows y .. end - 1 between the edges a and b, which both cross them: the
- * edges' state and the paint's in locals, so that no row waits on a store
- * of the last nor reloads what a pixel store might have changed, and the
- * row's pixels by a step of the stride. a and b are left at row end.
+ * Rows y .. end - 1 between the edges a and b, which both cross them,
+ * blended onto the paint's pixels: the edges' state and the paint's in
+ * locals, so that no row waits on a store of the last nor reloads what a
+ * pixel store might have changed, and the row's pixels by a step of the
+ * stride. a and b are left at row end.
  */
 static void fill_rows(const struct paint *p, struct scan_edge *a, struct scan_edge *b, int32_t y,
 		      int32_t end)
 {
 	struct scan_edge ea = *a, eb = *b;
-	const struct target_frags *frags = p->frags;
-	uint32_t *row = frags ? NULL : paint_row(p, y), color = p->color;
+	uint32_t *row = paint_row(p, y), color = p->color;
 	ptrdiff_t stride = p->s->stride;
 	enum raster_blend op = p->op;
+
+	for (; y < end; y++, row += stride) {
+		int32_t x0 = ea.x < eb.x ? ea.x : eb.x;
+		int32_t x1 = ea.x < eb.x ? eb.x : ea.x;
+
+		blend_op_span(row + x0, x1 - x0, color, 255, op);
+		scan_edge_step(&ea);
+		scan_edge_step(&eb);
+	}
+	a->x = ea.x, a->err = ea.err; /* what a step changes */
+	b->x = eb.x, b->err = eb.err;
+}
+
+/* The rows of fill_rows handed to the paint's target fragments, run by run. */
+static void frag_rows(const struct paint *p, struct scan_edge *a, struct scan_edge *b, int32_t y,
+		      int32_t end)
+{
+	struct scan_edge ea = *a, eb = *b;
+	const struct target_frags *frags = p->frags;
 
 	for (; y < end; y++) {
 		int32_t x0 = ea.x < eb.x ? ea.x : eb.x;
 		int32_t x1 = ea.x < eb.x ? eb.x : ea.x;
 
-		if (frags) {
-			target_frags_run(frags, y, x0, x1);
-		} else {
-			blend_op_span(row + x0, x1 - x0, color, 255, op);
-			row += stride;
-		}
+		target_frags_run(frags, y, x0, x1);
 		scan_edge_step(&ea);
 		scan_edge_step(&eb);
 	}
-	a->x = ea.x, a->err = ea.err; /* what a step changes */
+	a->x = ea.x, a->err = ea.err;
 	b->x = eb.x, b->err = eb.err;
 }
 
@@ -111,7 +125,10 @@ bool fill_convex(const struct rings *r, const struct paint *p)
 	for (int32_t y = a.e.row;;) {
 		int32_t end = a.e.row_end < b.e.row_end ? a.e.row_end : b.e.row_end;
 
-		fill_rows(p, &a.e, &b.e, y, end);
+		if (p->frags)
+			frag_rows(p, &a.e, &b.e, y, end);
+		else
+			fill_rows(p, &a.e, &b.e, y, end);
 		y = end;
 		if ((a.e.row_end <= y && !chain_next(&a)) || (b.e.row_end <= y && !chain_next(&b)))
 			return true;
