@@ -137,7 +137,12 @@ walk64_put(const struct frame *f, const struct run *run, int64_t r, int64_t du, 
 	 * Storing, a select: the loop is then short enough that a mispredicted
 	 * step costs more than the compare r waits on (x11perf's segments of
 	 * 10, 100 and 500 px in all directions: 15-25 % less time a line).
+	 * (GCC 12 makes a branch of the store's select too.) Unrolled by 4:
+	 * a column is a handful of instructions, and the loop's own compare
+	 * and jump were a fifth of them (seg10: 174 -> 158 instructions a
+	 * segment, 4 % less time; 500 px segments 10 % less).
 	 */
+#pragma GCC unroll 4
 	for (int64_t i = run->first; i <= run->last; i++) {
 		if (put == PUT_STORE)
 			pix[at] = color;
