@@ -261,7 +261,10 @@ static void fail_points(const struct request_env *env, struct client *c, uint16_
 	fail_convert(env, c, opcode, n * sizeof(struct raster_point));
 }
 
-/* n points of the request as doubles in the rasterizer's point buffer, or NULL. */
+/*
+ * n points of the request as doubles in the rasterizer's point buffer, or
+ * NULL: a loop for each encoding, so that no point chooses its reading.
+ */
 static struct raster_point *convert_points(const struct request_env *env,
 					   const struct proto_request *req,
 					   const struct proto_points *p, size_t n)
@@ -269,10 +272,26 @@ static struct raster_point *convert_points(const struct request_env *env,
 	struct raster_point *out = raster_ctx_points(env->raster, n);
 	enum proto_coords enc = proto_request_coords(req);
 
-	for (size_t i = 0; out && i < n; i++) {
-		struct proto_point64 q = proto_points_get(p, enc, i);
+	if (!out)
+		return NULL;
+	if (enc == PROTO_COORDS_I16) {
+		for (size_t i = 0; i < n; i++) {
+			struct proto_point64 q = proto_points_get(p, PROTO_COORDS_I16, i);
 
-		out[i] = (struct raster_point){q.x, q.y};
+			out[i] = (struct raster_point){q.x, q.y};
+		}
+	} else if (enc == PROTO_COORDS_F32) {
+		for (size_t i = 0; i < n; i++) {
+			struct proto_point64 q = proto_points_get(p, PROTO_COORDS_F32, i);
+
+			out[i] = (struct raster_point){q.x, q.y};
+		}
+	} else {
+		for (size_t i = 0; i < n; i++) {
+			struct proto_point64 q = proto_points_get(p, PROTO_COORDS_F64, i);
+
+			out[i] = (struct raster_point){q.x, q.y};
+		}
 	}
 	return out;
 }
@@ -446,28 +465,20 @@ static void batch_damage_add(struct client *c, struct batch_damage *d, double x0
 /*
  * The ends' box of n int16 segments as one damage, when it wastes no more
  * than batch_damage_add lets a union waste over the segments' own boxes
- * (each grown by pad): the box in lanes (proto_points16_box), the boxes'
- * areas from each segment's extents, no end ordered, no union kept per
- * segment. false when it would waste more.
+ * (each grown by pad): the box and the boxes' areas from one pass over
+ * the segments' extents (proto_segments16_extent), no end ordered, no
+ * union kept per segment. false when it would waste more.
  */
 static bool segments16_damage_whole(struct client *c, const struct raster_point16 *p, uint32_t n,
 				    double pad)
 {
-	int64_t spans = 0, sides = 0; /* sums of dx dy and of dx + dy */
-	int32_t box[4];
+	struct proto_segments16_extent e;
 
 	_Static_assert(sizeof(struct raster_point16) == sizeof(struct proto_point16), "int16 point");
-	for (size_t i = 0; i < 2 * (size_t)n; i += 2) {
-		int32_t dx = p[i + 1].x - p[i].x, dy = p[i + 1].y - p[i].y;
+	proto_segments16_extent((const struct proto_point16 *)p, n, &e);
 
-		dx = dx < 0 ? -dx : dx;
-		dy = dy < 0 ? -dy : dy;
-		spans += (int64_t)dx * dy;
-		sides += dx + dy;
-	}
-	proto_points16_box((const struct proto_point16 *)p, 2 * (size_t)n, box);
-
-	double area = (double)spans + 2 * pad * (double)sides + 4 * pad * pad * n;
+	const int32_t *box = e.box;
+	double area = (double)e.spans + 2 * pad * (double)e.sides + 4 * pad * pad * n;
 	double all = ((double)box[2] - box[0] + 2 * pad) * ((double)box[3] - box[1] + 2 * pad);
 
 	if (n == 0 || all > 2 * area + BATCH_DAMAGE_SLACK)

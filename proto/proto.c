@@ -1347,10 +1347,10 @@ void proto_points16_box(const struct proto_point16 *q, size_t n, int32_t box[4])
 	lanes16 lo = {INT16_MAX, INT16_MAX, INT16_MAX, INT16_MAX, INT16_MAX, INT16_MAX, INT16_MAX,
 		      INT16_MAX};
 	lanes16 hi = -lo - 1;
+	/* the box in locals: a store to box[] would wait on nothing, but cost one a point */
+	int32_t x0 = INT32_MAX, y0 = INT32_MAX, x1 = INT32_MIN, y1 = INT32_MIN;
 	size_t i = 0;
 
-	box[0] = box[1] = INT32_MAX;
-	box[2] = box[3] = INT32_MIN;
 	for (; i + 4 <= n; i += 4) {
 		lanes16 v;
 
@@ -1359,15 +1359,96 @@ void proto_points16_box(const struct proto_point16 *q, size_t n, int32_t box[4])
 		hi = lanes_max(v, hi);
 	}
 	for (int k = 0; i >= 4 && k < 8; k += 2) {
-		box[0] = lo[k] < box[0] ? lo[k] : box[0];
-		box[1] = lo[k + 1] < box[1] ? lo[k + 1] : box[1];
-		box[2] = hi[k] > box[2] ? hi[k] : box[2];
-		box[3] = hi[k + 1] > box[3] ? hi[k + 1] : box[3];
+		x0 = lo[k] < x0 ? lo[k] : x0;
+		y0 = lo[k + 1] < y0 ? lo[k + 1] : y0;
+		x1 = hi[k] > x1 ? hi[k] : x1;
+		y1 = hi[k + 1] > y1 ? hi[k + 1] : y1;
 	}
 	for (; i < n; i++) {
-		box[0] = q[i].x < box[0] ? q[i].x : box[0];
-		box[1] = q[i].y < box[1] ? q[i].y : box[1];
-		box[2] = q[i].x > box[2] ? q[i].x : box[2];
-		box[3] = q[i].y > box[3] ? q[i].y : box[3];
+		x0 = q[i].x < x0 ? q[i].x : x0;
+		y0 = q[i].y < y0 ? q[i].y : y0;
+		x1 = q[i].x > x1 ? q[i].x : x1;
+		y1 = q[i].y > y1 ? q[i].y : y1;
 	}
+	box[0] = x0;
+	box[1] = y0;
+	box[2] = x1;
+	box[3] = y1;
+}
+
+/* The sums of proto_segments16_extent of segments from, from + 1 .. n - 1, one at a time. */
+static void segment_sums(const struct proto_point16 *q, size_t from, size_t n, int64_t *spans,
+			 int64_t *sides)
+{
+	for (size_t i = from; i < n; i++) {
+		int32_t dx = q[2 * i + 1].x - q[2 * i].x, dy = q[2 * i + 1].y - q[2 * i].y;
+
+		dx = dx < 0 ? -dx : dx;
+		dy = dy < 0 ? -dy : dy;
+		*spans += (int64_t)dx * dy;
+		*sides += dx + dy;
+	}
+}
+
+#ifdef __SSE2__
+/*
+ * The sums of segments 0 .. 4 k - 1, four at a time: each end's |dx|,
+ * |dy| as max - min in 16-bit lanes, then pairs of them multiplied and
+ * added (pmaddwd) to 2 |dx| |dy| and to |dx| + |dy| in 32-bit lanes,
+ * widened into 64-bit sums. Exact when every |dx| and |dy| is below 2^15
+ * (2 |dx| |dy| < 2^31); the caller tells by the box.
+ */
+static void lane_sums(const struct proto_point16 *q, size_t k, int64_t *spans, int64_t *sides)
+{
+	const __m128i ones = _mm_set1_epi16(1), zero = _mm_setzero_si128();
+	__m128i sp = zero, sd = zero;
+
+	for (size_t i = 0; i < k; i++) {
+		__m128i v[2], d[2];
+
+		memcpy(v, q + 8 * i, sizeof(v));
+		for (int j = 0; j < 2; j++) {
+			__m128i w = _mm_shuffle_epi32(v[j], _MM_SHUFFLE(2, 3, 0, 1));
+
+			d[j] = _mm_sub_epi16(_mm_max_epi16(v[j], w), _mm_min_epi16(v[j], w));
+			d[j] = _mm_shuffle_epi32(d[j], _MM_SHUFFLE(2, 0, 2, 0));
+		}
+		/* |dx| |dy| of four segments, and each pair swapped */
+		__m128i a = _mm_unpacklo_epi64(d[0], d[1]);
+		__m128i b = _mm_shufflehi_epi16(_mm_shufflelo_epi16(a, 0xb1), 0xb1);
+		__m128i two_spans = _mm_madd_epi16(a, b), side = _mm_madd_epi16(a, ones);
+
+		sp = _mm_add_epi64(sp, _mm_add_epi64(_mm_unpacklo_epi32(two_spans, zero),
+						     _mm_unpackhi_epi32(two_spans, zero)));
+		sd = _mm_add_epi64(sd, _mm_add_epi64(_mm_unpacklo_epi32(side, zero),
+						     _mm_unpackhi_epi32(side, zero)));
+	}
+
+	int64_t l[4];
+
+	memcpy(l, &sp, sizeof(sp));
+	memcpy(l + 2, &sd, sizeof(sd));
+	*spans += (l[0] + l[1]) / 2;
+	*sides += l[2] + l[3];
+}
+#else
+static void lane_sums(const struct proto_point16 *q, size_t k, int64_t *spans, int64_t *sides)
+{
+	segment_sums(q, 0, 4 * k, spans, sides);
+}
+#endif
+
+void proto_segments16_extent(const struct proto_point16 *q, size_t n,
+			     struct proto_segments16_extent *e)
+{
+	size_t lanes = n / 4 * 4;
+
+	proto_points16_box(q, 2 * n, e->box);
+	e->spans = e->sides = 0;
+	/* every |dx|, |dy| below 2^15 when the box's sides are */
+	if (n && (int64_t)e->box[2] - e->box[0] < 32768 && (int64_t)e->box[3] - e->box[1] < 32768)
+		lane_sums(q, n / 4, &e->spans, &e->sides);
+	else
+		lanes = 0;
+	segment_sums(q, lanes, n, &e->spans, &e->sides);
 }

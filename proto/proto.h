@@ -1060,6 +1060,20 @@ static inline struct proto_point64 proto_points_get(const struct proto_points *p
  */
 void proto_points16_box(const struct proto_point16 *q, size_t n, int32_t box[4]);
 
+/*
+ * What the boxes of n int16 segments q[2i] -> q[2i + 1] add up to, in one
+ * pass (in lanes where the CPU has them): box, their ends' box as
+ * proto_points16_box gives it; spans, the sum of |dx| |dy|; sides, the sum
+ * of |dx| + |dy|. q needs 2-byte alignment.
+ */
+struct proto_segments16_extent {
+	int32_t box[4];
+	int64_t spans, sides;
+};
+
+void proto_segments16_extent(const struct proto_point16 *q, size_t n,
+			     struct proto_segments16_extent *e);
+
 /* A MESH vertex as doubles: the attributes it does not carry are z 0, w 1, u v 0, colour 0. */
 struct proto_vertex64 {
 	double x, y, z, w, u, v;

@@ -8,7 +8,8 @@
  * limits with LIMIT, float64 and int16 together and int16 on any other
  * request with BAD_VALUE, each refusal saying why. Messages are decoded
  * from exact-size heap copies so that sanitizers catch any read past
- * their end. proto_points16_box is the box found point by point.
+ * their end. proto_points16_box is the box found point by point, and
+ * proto_segments16_extent the box and the sums found segment by segment.
  */
 #include <stdlib.h>
 #include <string.h>
@@ -225,6 +226,68 @@ static void test_box(void)
 	free(buf);
 }
 
+/* proto_segments16_extent's sums found segment by segment, in int64. */
+static void sums_of(const struct proto_point16 *q, size_t n, int64_t *spans, int64_t *sides)
+{
+	*spans = *sides = 0;
+	for (size_t i = 0; i < n; i++) {
+		int64_t dx = llabs((long long)q[2 * i + 1].x - q[2 * i].x);
+		int64_t dy = llabs((long long)q[2 * i + 1].y - q[2 * i].y);
+
+		*spans += dx * dy;
+		*sides += dx + dy;
+	}
+}
+
+/*
+ * proto_segments16_extent (lanes of four segments, then the rest; one at
+ * a time when a box side reaches 2^15) against the box of the ends and the
+ * sums found segment by segment: every count 0 to 40 at every start in a
+ * buffer, ends spread over a screen (the lanes), over the whole int16
+ * range with the extremes placed at random (sides past 2^15), and ends
+ * just under 2^15 apart on both axes, the lanes' greatest products.
+ */
+static void test_segments_extent(void)
+{
+	static const int16_t edges[] = {-32768, -32767, -1, 0, 1, 32766, 32767};
+	struct proto_point16 *buf = malloc(96 * sizeof(*buf));
+	int bad = 0, runs = 0;
+
+	srand(17);
+	for (int it = 0; it < 30000; it++) {
+		size_t n = (size_t)(it % 41), at = (size_t)(rand() % 8);
+		int kind = it / 41 % 3;
+		struct proto_segments16_extent got;
+		int32_t box[4];
+		int64_t spans, sides;
+
+		for (size_t i = 0; i < 96; i++) {
+			if (kind == 0)
+				buf[i] = (struct proto_point16){(int16_t)(rand() % 2400 - 200),
+								(int16_t)(rand() % 1400 - 200)};
+			else if (kind == 1)
+				buf[i] = (struct proto_point16){
+					rand() % 4 ? (int16_t)(rand() % 65536 - 32768) : edges[rand() % 7],
+					rand() % 4 ? (int16_t)(rand() % 65536 - 32768) : edges[rand() % 7]};
+			else
+				buf[i] = (struct proto_point16){(int16_t)(i % 2 ? 16383 : -16384),
+								(int16_t)(rand() % 2 ? 16383 : -16384)};
+		}
+		box_of(buf + at, 2 * n, box);
+		sums_of(buf + at, n, &spans, &sides);
+		proto_segments16_extent(buf + at, n, &got);
+		runs++;
+		if (memcmp(box, got.box, sizeof(box)) || spans != got.spans || sides != got.sides) {
+			bad++;
+			CHECK(false, "kind %d n %zu at %zu: spans %lld sides %lld, want %lld %lld", kind,
+			      n, at, (long long)got.spans, (long long)got.sides, (long long)spans,
+			      (long long)sides);
+		}
+	}
+	CHECK(!bad, "%d of %d extents differ", bad, runs);
+	free(buf);
+}
+
 int main(void)
 {
 	RUN(test_round_trips);
@@ -232,5 +295,6 @@ int main(void)
 	RUN(test_limits);
 	RUN(test_flags);
 	RUN(test_box);
+	RUN(test_segments_extent);
 	return check_done();
 }
