@@ -545,6 +545,27 @@ static void do_segments(const struct request_env *env, struct client *c,
 	batch_damage_flush(c, &d);
 }
 
+/*
+ * The damage of POLYGONS' first drawn polygons of int16 points, each
+ * boxed in integers from the message (the boxes of the points converted,
+ * the same numbers), joined as batch_damage_add joins them.
+ */
+static void polygons16_damage(struct client *c, const struct proto_request *req, uint32_t drawn)
+{
+	const struct proto_point16 *q = (const struct proto_point16 *)req->u.polygon.pts;
+	const uint32_t *counts = req->u.polygon.counts;
+	struct batch_damage d = batch_damage_none;
+	int32_t b[4];
+
+	for (uint32_t i = 0; i < drawn; q += counts[i++]) {
+		if (!counts[i])
+			continue;
+		proto_points16_box(q, counts[i], b);
+		batch_damage_add(c, &d, b[0] - 1, b[1] - 1, b[2] + 1, b[3] + 1);
+	}
+	batch_damage_flush(c, &d);
+}
+
 static void do_polygons(const struct request_env *env, struct client *c,
 			const struct proto_request *req)
 {
@@ -567,6 +588,10 @@ static void do_polygons(const struct request_env *env, struct client *c,
 	/* the polygons some stripe drew before a failure are damaged */
 	for (unsigned i = 0; i < BAND_STRIPES; i++)
 		drawn = call.drawn[i] > drawn ? call.drawn[i] : drawn;
+	if (proto_request_coords(req) == PROTO_COORDS_I16) {
+		polygons16_damage(c, req, drawn);
+		return;
+	}
 	for (uint32_t i = 0; i < drawn; p += counts[i++]) {
 		if (points_box(p, counts[i], box))
 			batch_damage_add(c, &d, box[0] - 1, box[1] - 1, box[2] + 1, box[3] + 1);

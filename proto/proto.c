@@ -1326,7 +1326,29 @@ static lanes16 lanes_max(lanes16 a, lanes16 b)
 {
 	return (lanes16)_mm_max_epi16((__m128i)a, (__m128i)b);
 }
+/* a with lanes 0 and 1 the least (min) or the greatest x and y of the four points in its lanes. */
+static lanes16 lanes_fold(lanes16 a, bool min)
+{
+	__m128i v = (__m128i)a;
+
+	for (int i = 0; i < 2; i++) {
+		__m128i w = i ? _mm_shuffle_epi32(v, _MM_SHUFFLE(2, 3, 0, 1))
+			      : _mm_shuffle_epi32(v, _MM_SHUFFLE(1, 0, 3, 2));
+
+		v = min ? _mm_min_epi16(v, w) : _mm_max_epi16(v, w);
+	}
+	return (lanes16)v;
+}
 #else
+static lanes16 lanes_fold(lanes16 a, bool min)
+{
+	for (int k = 2; k < 8; k += 2) {
+		a[0] = min ? (a[k] < a[0] ? a[k] : a[0]) : (a[k] > a[0] ? a[k] : a[0]);
+		a[1] = min ? (a[k + 1] < a[1] ? a[k + 1] : a[1]) : (a[k + 1] > a[1] ? a[k + 1] : a[1]);
+	}
+	return a;
+}
+
 static lanes16 lanes_min(lanes16 a, lanes16 b)
 {
 	lanes16 below = a < b;
@@ -1358,11 +1380,10 @@ void proto_points16_box(const struct proto_point16 *q, size_t n, int32_t box[4])
 		lo = lanes_min(v, lo);
 		hi = lanes_max(v, hi);
 	}
-	for (int k = 0; i >= 4 && k < 8; k += 2) {
-		x0 = lo[k] < x0 ? lo[k] : x0;
-		y0 = lo[k + 1] < y0 ? lo[k + 1] : y0;
-		x1 = hi[k] > x1 ? hi[k] : x1;
-		y1 = hi[k + 1] > y1 ? hi[k + 1] : y1;
+	if (i) {
+		lo = lanes_fold(lo, true);
+		hi = lanes_fold(hi, false);
+		x0 = lo[0], y0 = lo[1], x1 = hi[0], y1 = hi[1];
 	}
 	for (; i < n; i++) {
 		x0 = q[i].x < x0 ? q[i].x : x0;
