@@ -1023,16 +1023,16 @@ static bool set_state(struct client *c, const struct proto_request *req)
 	}
 }
 
-/* Requests that read or write the drawing surface's pixels. */
-static bool writes_pixels(uint16_t opcode)
+/* Requests that read or write the drawing surface's pixels; draws: request_draws(opcode). */
+static bool writes_pixels(uint16_t opcode, bool draws)
 {
-	return opcode == PROTO_CLEAR || opcode == PROTO_ACCUM || request_draws(opcode);
+	return opcode == PROTO_CLEAR || opcode == PROTO_ACCUM || draws;
 }
 
 /* Requests that use the rasterizer's scratch. */
-static bool uses_scratch(uint16_t opcode)
+static bool uses_scratch(uint16_t opcode, bool draws)
 {
-	return request_draws(opcode) || opcode == PROTO_CLEAR || opcode == PROTO_TESSELLATE;
+	return draws || opcode == PROTO_CLEAR || opcode == PROTO_TESSELLATE;
 }
 
 /*
@@ -1040,24 +1040,26 @@ static bool uses_scratch(uint16_t opcode)
  * opaque layer: SRC lerps towards a translucent colour or texel, DST_OUT
  * erases; the other operators keep an opaque pixel opaque.
  */
-static bool lowers_alpha(const struct client *c, uint16_t opcode)
+static bool lowers_alpha(const struct client *c, bool draws)
 {
 	const struct raster_target *t = c->layer.draw.target;
 
-	return request_draws(opcode) && !(t && t->no_color) &&
+	return draws && !(t && t->no_color) &&
 	       (c->style.blend == RASTER_BLEND_SRC || c->style.blend == RASTER_BLEND_DST_OUT);
 }
 
 void request_draw_begin(const struct request_env *env, struct client *c,
 			const struct proto_request *req, size_t left)
 {
+	bool draws = request_draws(req->opcode);
+
 	c->draw_left = left;
-	if (writes_pixels(req->opcode))
+	if (writes_pixels(req->opcode, draws))
 		layer_begin_draw(&c->layer, req->opcode == PROTO_CLEAR);
-	if (uses_scratch(req->opcode))
+	if (uses_scratch(req->opcode, draws))
 		scratch_limit(env, c, req, left);
 	c->layer.draw.target = request_target(c, req->opcode);
-	if (lowers_alpha(c, req->opcode))
+	if (lowers_alpha(c, draws))
 		layer_note_translucent(&c->layer);
 }
 
@@ -1354,6 +1356,9 @@ bool request_dispatch(const struct request_env *env, struct client *c,
 	}
 	if (req->opcode == PROTO_TEXT)
 		return request_text_draw(env, c, req);
+	/* no handler of state, buffers, textures, the panel or fonts takes a draw */
+	if (request_draws(req->opcode))
+		return draw_band(env, c, req);
 	return set_state(c, req) || request_buffers_state(c, req) || request_texture(c, req) ||
 	       request_panel(env, c, req) || request_text(env, c, req) || draw_band(env, c, req);
 }
