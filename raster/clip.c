@@ -100,33 +100,44 @@ struct emitter {
 };
 
 /*
- * Whether a, b, c lie on one side of the box's border: then the edges
- * a -> b -> c add up to a -> c (horizontal ones add nothing, vertical ones
- * on one line the signed rows between their ends), so b can go. What lies
- * outside the box collapses to a few points on its border, and a fill of
- * one band of a long outline holds little more than what crosses the band.
+ * Whether a, b, c lie on one side of the box's border (corners lo, hi):
+ * then the edges a -> b -> c add up to a -> c (horizontal ones add nothing,
+ * vertical ones on one line the signed rows between their ends), so b can
+ * go. What lies outside the box collapses to a few points on its border,
+ * and a fill of one band of a long outline holds little more than what
+ * crosses the band.
  */
-static bool on_one_side(const struct emitter *em, struct fix_point a, struct fix_point b,
-			struct fix_point c)
+static bool on_one_side(struct fix_point lo, struct fix_point hi, struct fix_point a,
+			struct fix_point b, struct fix_point c)
 {
 	if (a.y == b.y && b.y == c.y)
-		return b.y == em->lo.y || b.y == em->hi.y;
-	return a.x == b.x && b.x == c.x && (b.x == em->lo.x || b.x == em->hi.x);
+		return b.y == lo.y || b.y == hi.y;
+	return a.x == b.x && b.x == c.x && (b.x == lo.x || b.x == hi.x);
+}
+
+/*
+ * p appended to the ring begun at start and ending before end, dropped
+ * when it repeats the last point, or replacing the last one that
+ * on_one_side lets go: the ring's new end. On pointers and values, so
+ * that the loop over a contour inside the box keeps them in registers.
+ */
+static inline __attribute__((always_inline)) struct fix_point *
+emit_to(const struct fix_point *start, struct fix_point *end, struct fix_point lo,
+	struct fix_point hi, struct fix_point p)
+{
+	if (end > start && end[-1].x == p.x && end[-1].y == p.y)
+		return end;
+	if (end - start >= 2 && on_one_side(lo, hi, end[-2], end[-1], p)) {
+		end[-1] = p;
+		return end[-2].x == p.x && end[-2].y == p.y ? end - 1 : end;
+	}
+	*end = p;
+	return end + 1;
 }
 
 static void emit_fix(struct emitter *em, int32_t x, int32_t y)
 {
-	struct fix_point p = { x, y };
-
-	if (em->pts > em->start && em->pts[-1].x == x && em->pts[-1].y == y)
-		return;
-	if (em->pts - em->start >= 2 && on_one_side(em, em->pts[-2], em->pts[-1], p)) {
-		em->pts[-1] = p;
-		if (em->pts[-2].x == x && em->pts[-2].y == y)
-			em->pts--;
-		return;
-	}
-	*em->pts++ = p;
+	em->pts = emit_to(em->start, em->pts, em->lo, em->hi, (struct fix_point){ x, y });
 }
 
 static void emit(struct emitter *em, double x, double y)
@@ -212,8 +223,15 @@ static void clip_contour(struct emitter *em, const struct raster_point *c, uint3
 			 bool inside)
 {
 	if (inside) {
+		const struct fix_point *start = em->start;
+		struct fix_point *end = em->pts, lo = em->lo, hi = em->hi;
+		int32_t shift = em->shift;
+
 		for (uint32_t i = 0; i < n; i++)
-			emit_fix(em, fix_round(c[i].x, em->shift), fix_round(c[i].y, em->shift));
+			end = emit_to(start, end, lo, hi,
+				      (struct fix_point){ fix_round(c[i].x, shift),
+							  fix_round(c[i].y, shift) });
+		em->pts = end;
 		return;
 	}
 	emit(em, c[n - 1].x, c[n - 1].y);
