@@ -67,10 +67,13 @@ static bool ring_monotone(const struct fix_point *v, uint32_t n, uint32_t *top)
  * blended onto the paint's pixels: the edges' state and the paint's in
  * locals, so that no row waits on a store of the last nor reloads what a
  * pixel store might have changed, and the row's pixels by a step of the
- * stride. a and b are left at row end.
+ * stride. store: the colour is opaque under SRC_OVER, so each run is
+ * stored (blend_fill) with no test of the operator or the alpha a row
+ * (inlined, a loop of its own). a and b are left at row end.
  */
-static void fill_rows(const struct paint *p, struct scan_edge *a, struct scan_edge *b, int32_t y,
-		      int32_t end)
+static inline __attribute__((always_inline)) void
+rows_put(const struct paint *p, struct scan_edge *a, struct scan_edge *b, int32_t y, int32_t end,
+	 bool store)
 {
 	struct scan_edge ea = *a, eb = *b;
 	uint32_t *row = paint_row(p, y), color = p->color;
@@ -81,12 +84,24 @@ static void fill_rows(const struct paint *p, struct scan_edge *a, struct scan_ed
 		int32_t x0 = ea.x < eb.x ? ea.x : eb.x;
 		int32_t x1 = ea.x < eb.x ? eb.x : ea.x;
 
-		blend_op_span(row + x0, x1 - x0, color, 255, op);
+		if (store)
+			blend_fill(row + x0, (size_t)(x1 - x0), color);
+		else
+			blend_op_span(row + x0, x1 - x0, color, 255, op);
 		scan_edge_step(&ea);
 		scan_edge_step(&eb);
 	}
 	a->x = ea.x, a->err = ea.err; /* what a step changes */
 	b->x = eb.x, b->err = eb.err;
+}
+
+static void fill_rows(const struct paint *p, struct scan_edge *a, struct scan_edge *b, int32_t y,
+		      int32_t end)
+{
+	if (p->op == RASTER_BLEND_SRC_OVER && p->color >> 24 == 255)
+		rows_put(p, a, b, y, end, true);
+	else
+		rows_put(p, a, b, y, end, false);
 }
 
 /* The rows of fill_rows handed to the paint's target fragments, run by run. */
