@@ -261,7 +261,10 @@ static void fail_points(const struct request_env *env, struct client *c, uint16_
 	fail_convert(env, c, opcode, n * sizeof(struct raster_point));
 }
 
-/* n points of the request as doubles in the rasterizer's point buffer, or NULL. */
+/*
+ * n points of the request as doubles in the rasterizer's point buffer, or
+ * NULL: a loop for each encoding, so that no point chooses its reading.
+ */
 static struct raster_point *convert_points(const struct request_env *env,
 					   const struct proto_request *req,
 					   const struct proto_points *p, size_t n)
@@ -269,10 +272,26 @@ static struct raster_point *convert_points(const struct request_env *env,
 	struct raster_point *out = raster_ctx_points(env->raster, n);
 	enum proto_coords enc = proto_request_coords(req);
 
-	for (size_t i = 0; out && i < n; i++) {
-		struct proto_point64 q = proto_points_get(p, enc, i);
+	if (!out)
+		return NULL;
+	if (enc == PROTO_COORDS_I16) {
+		for (size_t i = 0; i < n; i++) {
+			struct proto_point64 q = proto_points_get(p, PROTO_COORDS_I16, i);
 
-		out[i] = (struct raster_point){q.x, q.y};
+			out[i] = (struct raster_point){q.x, q.y};
+		}
+	} else if (enc == PROTO_COORDS_F32) {
+		for (size_t i = 0; i < n; i++) {
+			struct proto_point64 q = proto_points_get(p, PROTO_COORDS_F32, i);
+
+			out[i] = (struct raster_point){q.x, q.y};
+		}
+	} else {
+		for (size_t i = 0; i < n; i++) {
+			struct proto_point64 q = proto_points_get(p, PROTO_COORDS_F64, i);
+
+			out[i] = (struct raster_point){q.x, q.y};
+		}
 	}
 	return out;
 }
@@ -446,28 +465,20 @@ static void batch_damage_add(struct client *c, struct batch_damage *d, double x0
 /*
  * The ends' box of n int16 segments as one damage, when it wastes no more
  * than batch_damage_add lets a union waste over the segments' own boxes
- * (each grown by pad): the box in lanes (proto_points16_box), the boxes'
- * areas from each segment's extents, no end ordered, no union kept per
- * segment. false when it would waste more.
+ * (each grown by pad): the box and the boxes' areas from one pass over
+ * the segments' extents (proto_segments16_extent), no end ordered, no
+ * union kept per segment. false when it would waste more.
  */
 static bool segments16_damage_whole(struct client *c, const struct raster_point16 *p, uint32_t n,
 				    double pad)
 {
-	int64_t spans = 0, sides = 0; /* sums of dx dy and of dx + dy */
-	int32_t box[4];
+	struct proto_segments16_extent e;
 
 	_Static_assert(sizeof(struct raster_point16) == sizeof(struct proto_point16), "int16 point");
-	for (size_t i = 0; i < 2 * (size_t)n; i += 2) {
-		int32_t dx = p[i + 1].x - p[i].x, dy = p[i + 1].y - p[i].y;
+	proto_segments16_extent((const struct proto_point16 *)p, n, &e);
 
-		dx = dx < 0 ? -dx : dx;
-		dy = dy < 0 ? -dy : dy;
-		spans += (int64_t)dx * dy;
-		sides += dx + dy;
-	}
-	proto_points16_box((const struct proto_point16 *)p, 2 * (size_t)n, box);
-
-	double area = (double)spans + 2 * pad * (double)sides + 4 * pad * pad * n;
+	const int32_t *box = e.box;
+	double area = (double)e.spans + 2 * pad * (double)e.sides + 4 * pad * pad * n;
 	double all = ((double)box[2] - box[0] + 2 * pad) * ((double)box[3] - box[1] + 2 * pad);
 
 	if (n == 0 || all > 2 * area + BATCH_DAMAGE_SLACK)
@@ -534,6 +545,27 @@ static void do_segments(const struct request_env *env, struct client *c,
 	batch_damage_flush(c, &d);
 }
 
+/*
+ * The damage of POLYGONS' first drawn polygons of int16 points, each
+ * boxed in integers from the message (the boxes of the points converted,
+ * the same numbers), joined as batch_damage_add joins them.
+ */
+static void polygons16_damage(struct client *c, const struct proto_request *req, uint32_t drawn)
+{
+	const struct proto_point16 *q = (const struct proto_point16 *)req->u.polygon.pts;
+	const uint32_t *counts = req->u.polygon.counts;
+	struct batch_damage d = batch_damage_none;
+	int32_t b[4];
+
+	for (uint32_t i = 0; i < drawn; q += counts[i++]) {
+		if (!counts[i])
+			continue;
+		proto_points16_box(q, counts[i], b);
+		batch_damage_add(c, &d, b[0] - 1, b[1] - 1, b[2] + 1, b[3] + 1);
+	}
+	batch_damage_flush(c, &d);
+}
+
 static void do_polygons(const struct request_env *env, struct client *c,
 			const struct proto_request *req)
 {
@@ -556,6 +588,10 @@ static void do_polygons(const struct request_env *env, struct client *c,
 	/* the polygons some stripe drew before a failure are damaged */
 	for (unsigned i = 0; i < BAND_STRIPES; i++)
 		drawn = call.drawn[i] > drawn ? call.drawn[i] : drawn;
+	if (proto_request_coords(req) == PROTO_COORDS_I16) {
+		polygons16_damage(c, req, drawn);
+		return;
+	}
 	for (uint32_t i = 0; i < drawn; p += counts[i++]) {
 		if (points_box(p, counts[i], box))
 			batch_damage_add(c, &d, box[0] - 1, box[1] - 1, box[2] + 1, box[3] + 1);
@@ -987,16 +1023,16 @@ static bool set_state(struct client *c, const struct proto_request *req)
 	}
 }
 
-/* Requests that read or write the drawing surface's pixels. */
-static bool writes_pixels(uint16_t opcode)
+/* Requests that read or write the drawing surface's pixels; draws: request_draws(opcode). */
+static bool writes_pixels(uint16_t opcode, bool draws)
 {
-	return opcode == PROTO_CLEAR || opcode == PROTO_ACCUM || request_draws(opcode);
+	return opcode == PROTO_CLEAR || opcode == PROTO_ACCUM || draws;
 }
 
 /* Requests that use the rasterizer's scratch. */
-static bool uses_scratch(uint16_t opcode)
+static bool uses_scratch(uint16_t opcode, bool draws)
 {
-	return request_draws(opcode) || opcode == PROTO_CLEAR || opcode == PROTO_TESSELLATE;
+	return draws || opcode == PROTO_CLEAR || opcode == PROTO_TESSELLATE;
 }
 
 /*
@@ -1004,24 +1040,26 @@ static bool uses_scratch(uint16_t opcode)
  * opaque layer: SRC lerps towards a translucent colour or texel, DST_OUT
  * erases; the other operators keep an opaque pixel opaque.
  */
-static bool lowers_alpha(const struct client *c, uint16_t opcode)
+static bool lowers_alpha(const struct client *c, bool draws)
 {
 	const struct raster_target *t = c->layer.draw.target;
 
-	return request_draws(opcode) && !(t && t->no_color) &&
+	return draws && !(t && t->no_color) &&
 	       (c->style.blend == RASTER_BLEND_SRC || c->style.blend == RASTER_BLEND_DST_OUT);
 }
 
 void request_draw_begin(const struct request_env *env, struct client *c,
 			const struct proto_request *req, size_t left)
 {
+	bool draws = request_draws(req->opcode);
+
 	c->draw_left = left;
-	if (writes_pixels(req->opcode))
+	if (writes_pixels(req->opcode, draws))
 		layer_begin_draw(&c->layer, req->opcode == PROTO_CLEAR);
-	if (uses_scratch(req->opcode))
+	if (uses_scratch(req->opcode, draws))
 		scratch_limit(env, c, req, left);
 	c->layer.draw.target = request_target(c, req->opcode);
-	if (lowers_alpha(c, req->opcode))
+	if (lowers_alpha(c, draws))
 		layer_note_translucent(&c->layer);
 }
 
@@ -1318,6 +1356,9 @@ bool request_dispatch(const struct request_env *env, struct client *c,
 	}
 	if (req->opcode == PROTO_TEXT)
 		return request_text_draw(env, c, req);
+	/* no handler of state, buffers, textures, the panel or fonts takes a draw */
+	if (request_draws(req->opcode))
+		return draw_band(env, c, req);
 	return set_state(c, req) || request_buffers_state(c, req) || request_texture(c, req) ||
 	       request_panel(env, c, req) || request_text(env, c, req) || draw_band(env, c, req);
 }
