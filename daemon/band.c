@@ -6,6 +6,7 @@
 
 #include "band.h"
 #include "minmax.h"
+#include "turns.h"
 
 /*
  * What the rasterizer's steps cost, in band.h's units (measured on
@@ -13,7 +14,7 @@
  */
 #define COST_EDGE_ROW 40     /* an exact fill's edge in a row, */
 #define COST_CELL 3	     /* and each further cell it visits there */
-#define COST_PIXEL 0.25	     /* a pixel of a fill's box, blended */
+#define COST_PIXEL 0.2	     /* a pixel of a fill's box, blended */
 #define COST_FILL_CALL 300   /* a fill call, set up (a 10 px trapezoid in all: 0.15-0.45 us) */
 #define COST_FILL_COLUMN 8   /* a fill call through a target, per column of the clip */
 #define COST_FILL_POINT 150  /* a fill's point, clipped and converted */
@@ -55,7 +56,7 @@
  */
 #define COST_IMAGE 500		    /* an image, its quad mapped and set up, in each band */
 #define COST_COPY_PIXEL 0.2	    /* 1:1, opaque, SRC_OVER or SRC: a row copied (0.11-0.13 ns) */
-#define COST_TEXEL_BLEND 0.7	    /* 1:1 otherwise: a texel blended (SRC_OVER 0.4 ns) */
+#define COST_TEXEL_BLEND 0.35	    /* 1:1 otherwise: a texel blended (SRC_OVER 0.4 ns) */
 #define COST_SCALED_NEAREST 1.6	    /* an axis-aligned image from tables of taps (0.8 ns) */
 #define COST_SCALED_BILINEAR 5.5    /* the same, bilinear (2.9 ns) */
 /*
@@ -65,6 +66,21 @@
  */
 #define COST_SCALED_FAR 3
 #define COST_TRILINEAR_MAGNIFIED 5 /* an image's trilinear sample that is bilinear (5 ns in all) */
+/*
+ * An aliased image's quad edge in a row (its mesh's spans set up): the
+ * fill's 14 is not enough for a sliver 4 px wide across 800 x 480
+ * (0.040 ms measured, 0.037 by the model at 14, 0.052 at 30).
+ */
+#define COST_IMAGE_EDGE_ROW 30
+/*
+ * Texels a pixel steps over along one axis of a texture over FAR_BYTES
+ * past which each of its taps is a cache line of its own (16 texels):
+ * the image's far_near sample term then applies however little the other
+ * axis is minified (16384 x 512 rotated over 800 x 480, 17.5 texels a
+ * pixel along u and 0.55 along v, nearest: 7.1-7.5 ns a pixel measured,
+ * 7 by the model without it).
+ */
+#define FAR_LINE 16
 /*
  * A pixel an exact image's or mesh's outline crosses (per edge and row,
  * its columns there and two): the exact mask's cells, the pixel's nearest
@@ -206,7 +222,7 @@
 #define COST_CONVEX_EDGE_ROW 13
 #define COST_CONVEX_CALL_EXACT 80
 #define COST_CONVEX_POINT_EXACT 40
-#define COST_CONVEX_EDGE_ROW_EXACT 20
+#define COST_CONVEX_EDGE_ROW_EXACT 17
 
 /* Textures over this many bytes miss the cache once minified on both axes. */
 #define FAR_BYTES (1u << 20)
@@ -223,7 +239,7 @@ struct sample_cost {
 };
 
 static const struct sample_cost sample_costs[RASTER_FILTER_COUNT] = {
-	[RASTER_FILTER_NEAREST] = {4, 12, 14, 7.5, 28, 6, 4},
+	[RASTER_FILTER_NEAREST] = {4, 12, 14, 9, 34, 3, 4},
 	[RASTER_FILTER_BILINEAR] = {5, 12, 17, 14, 120, 12, 2},
 	[RASTER_FILTER_TRILINEAR] = {40, 36, 60, 0, 0, 28, 0},
 };
@@ -293,7 +309,7 @@ static void add_rows(struct profile *pf, double y0, double y1, double cost)
 static double edge_row_cost(enum raster_aa aa)
 {
 	static const double cost[RASTER_AA_COUNT] = {
-		[RASTER_AA_NONE] = 30,	       [RASTER_AA_GRID2] = 250,	   [RASTER_AA_GRID4] = 250,
+		[RASTER_AA_NONE] = 14,	       [RASTER_AA_GRID2] = 250,	   [RASTER_AA_GRID4] = 250,
 		[RASTER_AA_GRID8] = 550,       [RASTER_AA_GRID16] = 1600,  [RASTER_AA_JITTER] = 750,
 		[RASTER_AA_STOCHASTIC] = 1100, [RASTER_AA_ADAPTIVE] = 550,
 	};
@@ -852,26 +868,43 @@ static void add_pair(struct profile *pf, const struct pair_edge *e, const struct
 	add_rows(pf, lo, hi, COST_PAIR * min_d(shared, pf->overlap_w + 2));
 }
 
-/*
- * The pairs of the n edges of the points of p from k on (one contour),
- * each charged where they may meet (COST_PAIR); whether they were
- * (PAIR_POINTS, PAIR_WORK).
- */
-static bool pair_profile(struct profile *pf, const struct proto_points *p, enum proto_coords enc,
-			 size_t k, uint32_t n)
+/* Whether n more edges' pairs may be charged (PAIR_POINTS, PAIR_WORK): counted if so. */
+static bool pairs_fit(struct profile *pf, uint32_t n)
 {
-	struct pair_edge e[PAIR_POINTS];
 	double pairs = (double)n * (n - 1) / 2;
 
 	if (n > PAIR_POINTS || pf->paired + pairs > PAIR_WORK)
 		return false;
 	pf->paired += pairs;
+	return true;
+}
+
+/* The pairs of the n (<= PAIR_POINTS) edges of the ring q, each charged where they may meet. */
+static void pair_ring(struct profile *pf, const struct raster_point *q, uint32_t n)
+{
+	struct pair_edge e[PAIR_POINTS];
+
 	for (uint32_t i = 0; i < n; i++)
-		e[i] = pair_edge(rpt(proto_points_get(p, enc, k + i)),
-				 rpt(proto_points_get(p, enc, k + (i + 1) % n)), pf->clip);
+		e[i] = pair_edge(q[i], q[(i + 1) % n], pf->clip);
 	for (uint32_t i = 0; i < n; i++)
 		for (uint32_t j = i + 1; j < n; j++)
 			add_pair(pf, &e[i], &e[j]);
+}
+
+/*
+ * The pairs of the n edges of the points of p from k on (one contour),
+ * each charged where they may meet (COST_PAIR); whether they were.
+ */
+static bool pair_profile(struct profile *pf, const struct proto_points *p, enum proto_coords enc,
+			 size_t k, uint32_t n)
+{
+	struct raster_point q[PAIR_POINTS];
+
+	if (!pairs_fit(pf, n))
+		return false;
+	for (uint32_t i = 0; i < n; i++)
+		q[i] = rpt(proto_points_get(p, enc, k + i));
+	pair_ring(pf, q, n);
 	return true;
 }
 
@@ -884,8 +917,9 @@ static bool pair_profile(struct profile *pf, const struct proto_points *p, enum 
 static bool polygon_convex(const struct proto_points *p, enum proto_coords enc, size_t k,
 			   uint32_t n, const double box[4], struct raster_rect clip)
 {
-	int turn = 0, xs = 0, ys = 0, fx = 0, lx = 0, fy = 0, ly = 0;
+	struct raster_turns xs = {0}, ys = {0};
 	struct proto_point64 a, b;
+	int turn = 0;
 
 	if (n < 3 || !(box[0] >= clip.x0 + 1 && box[2] <= clip.x1 - 1 && box[1] >= clip.y0 + 1 &&
 		       box[3] <= clip.y1 - 1))
@@ -897,20 +931,17 @@ static bool polygon_convex(const struct proto_points *p, enum proto_coords enc, 
 		struct proto_point64 c = proto_points_get(p, enc, k + (i + 2) % n);
 		double ux = b.x - a.x, uy = b.y - a.y, wx = c.x - b.x, wy = c.y - b.y;
 		double cross = ux * wy - uy * wx;
-		int sx = (ux > 0) - (ux < 0), sy = (uy > 0) - (uy < 0);
 
 		if (!(fabs(cross) > CONVEX_TURN * (fabs(ux) + fabs(uy) + fabs(wx) + fabs(wy))) ||
 		    (turn && (cross > 0 ? 1 : -1) != turn))
 			return false;
 		turn = cross > 0 ? 1 : -1;
-		xs += sx && lx && sx != lx;
-		ys += sy && ly && sy != ly;
-		fx = fx ? fx : sx, fy = fy ? fy : sy;
-		lx = sx ? sx : lx, ly = sy ? sy : ly;
+		raster_turns_step(&xs, (ux > 0) - (ux < 0));
+		raster_turns_step(&ys, (uy > 0) - (uy < 0));
 		a = b;
 		b = c;
 	}
-	return xs + (fx != lx) <= 2 && ys + (fy != ly) <= 2;
+	return raster_turns_closed(&xs) <= 2 && raster_turns_closed(&ys) <= 2;
 }
 
 /*
@@ -923,23 +954,21 @@ static bool polygon_convex(const struct proto_points *p, enum proto_coords enc, 
 static bool polygon_monotone(const struct proto_points *p, enum proto_coords enc, size_t k,
 			     uint32_t n, const double box[4], struct raster_rect clip)
 {
-	int changes = 0, first = 0, last = 0;
+	struct raster_turns ys = {0};
 	double y0;
 
 	if (n < 3 || !(box[0] >= clip.x0 && box[2] <= clip.x1 && box[1] >= clip.y0 &&
 		       box[3] <= clip.y1))
 		return false;
 	y0 = proto_points_get(p, enc, k).y;
-	for (uint32_t i = 0; i < n && changes <= 2; i++) {
+	/* a third change tells a ring that is not monotone (a star) apart early */
+	for (uint32_t i = 0; i < n && ys.changes <= 2; i++) {
 		double y1 = proto_points_get(p, enc, k + (i + 1 == n ? 0 : i + 1)).y;
-		int sy = (y1 > y0) - (y1 < y0);
 
-		changes += sy && first && sy != last;
-		first = first ? first : sy;
-		last = sy ? sy : last;
+		raster_turns_step(&ys, (y1 > y0) - (y1 < y0));
 		y0 = y1;
 	}
-	return changes + (first != last) == 2;
+	return raster_turns_closed(&ys) == 2;
 }
 
 /*
@@ -1659,7 +1688,7 @@ static void image_profile(struct profile *pf, const struct proto_request *req,
 	const struct proto_point64 *q = req->u.image.q;
 	const struct raster_texture *t = smp->texture;
 	const struct sample_cost *c = filter_cost(smp);
-	double box[4] = NO_BOX, w, lo, hi, pixel;
+	double box[4] = NO_BOX, w, lo, hi, pixel, edge_row;
 	struct raster_point p[4];
 
 	for (int i = 0; i < 4; i++) {
@@ -1690,11 +1719,14 @@ static void image_profile(struct profile *pf, const struct proto_request *req,
 	pf->edge_px = st->aa == RASTER_AA_NONE	? 0
 		      : st->aa == RASTER_AA_EXACT ? COST_OUTLINE_PIXEL + pf->op
 						  : pf->op;
+	edge_row = pf->edge_row;
+	pf->edge_row = edge_row > 0 ? max_d(edge_row, COST_IMAGE_EDGE_ROW) : 0;
 	for (int i = 0; i < 4; i++)
 		add_edge(pf, p[i], p[(i + 1) % 4]);
+	pf->edge_row = edge_row;
 	pf->edge_px = 0;
 	pixel = image_aa_cost(st->aa) + pf->op_run + far_cost(smp, lo) +
-		(far_texture(t) && lo > 1 ? c->far_near : 0) +
+		(far_texture(t) && (lo > 1 || hi >= FAR_LINE) ? c->far_near : 0) +
 		(smp->filter == RASTER_FILTER_TRILINEAR && hi <= 1 ? COST_TRILINEAR_MAGNIFIED
 								   : c->image);
 	if (!parallelogram(q))
@@ -1732,7 +1764,10 @@ static void motion_profile(struct profile *pf, const struct proto_request *req)
 		double tx = m->from.tx + t * (m->to.tx - m->from.tx);
 		double ty = m->from.ty + t * (m->to.ty - m->from.ty);
 		double ca = cos(a) * sc, sa = sin(a) * sc;
+		struct raster_point ring[PAIR_POINTS];
 
+		/* one contour: the instant's pairs of edges in place of its wide pieces, as a fill's */
+		pf->pairs = pf->overlap && poly->ncontours == 1 && pairs_fit(pf, poly->npoints);
 		for (uint32_t i = 0, j = 0; i < poly->ncontours; j += poly->counts[i++]) {
 			struct raster_point first = {0, 0}, prev = {0, 0};
 
@@ -1742,6 +1777,8 @@ static void motion_profile(struct profile *pf, const struct proto_request *req)
 				struct raster_point q = {m->pivot_x + ca * dx - sa * dy + tx,
 							 m->pivot_y + sa * dx + ca * dy + ty};
 
+				if (pf->pairs)
+					ring[e] = q;
 				if (e)
 					add_edge(pf, prev, q);
 				else
@@ -1752,6 +1789,9 @@ static void motion_profile(struct profile *pf, const struct proto_request *req)
 			if (poly->counts[i])
 				add_edge(pf, prev, first);
 		}
+		if (pf->pairs)
+			pair_ring(pf, ring, poly->npoints);
+		pf->pairs = false;
 		/* the sample's coverage summed over its box, without the target */
 		w = min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0);
 		if (w >= 0)

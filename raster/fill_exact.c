@@ -90,6 +90,7 @@
 #include "fill.h"
 #include "fill_band.h"
 #include "fill_exact_convex.h"
+#include "turns.h"
 
 /* How many rows ahead of the sweep pixels are prefetched. */
 #define PREFETCH_ROWS 4
@@ -608,18 +609,6 @@ static int sign(int64_t v)
 	return (v > 0) - (v < 0);
 }
 
-/* Notes the sign s of a step in one axis, counting changes; zeros are ignored. */
-static void count_turn(int s, int *first, int *last, uint32_t *changes)
-{
-	if (!s)
-		return;
-	if (!*first)
-		*first = s;
-	else if (s != *last)
-		(*changes)++;
-	*last = s;
-}
-
 /*
  * Whether the rings are one convex polygon: every turn the same way (or
  * straight on) and each axis changing direction at most twice around it,
@@ -628,8 +617,9 @@ static void count_turn(int s, int *first, int *last, uint32_t *changes)
 static bool rings_convex(const struct rings *rg)
 {
 	const struct fix_point *v = rg->pts;
-	uint32_t n = rg->npts, xs = 0, ys = 0;
-	int turn = 0, fx = 0, lx = 0, fy = 0, ly = 0;
+	uint32_t n = rg->npts;
+	struct raster_turns xs = {0}, ys = {0};
+	int turn = 0;
 
 	if (rg->ncontours != 1)
 		return false;
@@ -642,10 +632,10 @@ static bool rings_convex(const struct rings *rg)
 		if (s ? turn && s != turn : ux * wx + uy * wy <= 0)
 			return false;
 		turn = s ? s : turn;
-		count_turn(sign(ux), &fx, &lx, &xs);
-		count_turn(sign(uy), &fy, &ly, &ys);
+		raster_turns_step(&xs, sign(ux));
+		raster_turns_step(&ys, sign(uy));
 	}
-	return xs + (fx != lx) <= 2 && ys + (fy != ly) <= 2;
+	return raster_turns_closed(&xs) <= 2 && raster_turns_closed(&ys) <= 2;
 }
 
 /* Twice the signed area of the triangle a b c: its sign is the turn a -> b -> c. */
