@@ -622,13 +622,17 @@ static int trapezoids(struct rig *r, int size, enum raster_aa aa, uint8_t *buf, 
  * COLUMNS convex quads of width w down the layer's rows, each its own
  * fill call at fractional columns: each row is a cache line of its own
  * and the span walk's steps and the span's set-up are all there is (an
- * attack on the convex fill calls' terms: ratio >= 1 alone).
+ * attack on the convex fill calls' terms: ratio >= 1 alone). Clipped,
+ * the columns reach 1/64 px past the layer's top and bottom, so that the
+ * general paths fill them (an attack on their edges' terms).
  */
 #define COLUMNS 200
-static int columns(struct rig *r, double w, enum raster_aa aa, uint8_t *buf, size_t cap)
+static int columns(struct rig *r, double w, bool clipped, enum raster_aa aa, uint8_t *buf,
+		   size_t cap)
 {
 	static struct raster_point p[4 * COLUMNS];
 	struct raster_style st = raster_style_default();
+	double y0 = clipped ? -1.0 / 64 : 1.5, y1 = clipped ? HEIGHT + 1.0 / 64 : HEIGHT - 1.5;
 	char name[64];
 
 	st.color = 0xc080ff40u;
@@ -636,12 +640,13 @@ static int columns(struct rig *r, double w, enum raster_aa aa, uint8_t *buf, siz
 	for (int i = 0; i < COLUMNS; i++) {
 		double x = 1.3 + fmod(3.7 * i, WIDTH - w - 3);
 
-		p[4 * i] = (struct raster_point){x, 1.5};
-		p[4 * i + 1] = (struct raster_point){x + w, 1.5};
-		p[4 * i + 2] = (struct raster_point){x + w, HEIGHT - 1.5};
-		p[4 * i + 3] = (struct raster_point){x, HEIGHT - 1.5};
+		p[4 * i] = (struct raster_point){x, y0};
+		p[4 * i + 1] = (struct raster_point){x + w, y0};
+		p[4 * i + 2] = (struct raster_point){x + w, y1};
+		p[4 * i + 3] = (struct raster_point){x, y1};
 	}
-	snprintf(name, sizeof(name), "polygons=%d column=%g", COLUMNS, w);
+	snprintf(name, sizeof(name), "polygons=%d column=%g%s", COLUMNS, w,
+		 clipped ? " clipped" : "");
 	return shape_cost(r, name, &(struct shape){p, 4, NULL, &st, COLUMNS, true, false}, buf, cap);
 }
 
@@ -866,10 +871,15 @@ static int targets_and_motions(struct rig *r, bool quick)
 	/*
 	 * The attacks on the target's terms: every covered pixel a run of its
 	 * own (a stencil of alternating values), and a sliver across the
-	 * layer, whose box is scanned for its few pixels.
+	 * layer, whose box is scanned for its few pixels; the same sliver
+	 * 1/64 px past the layer's left border, clipped and so filled by the
+	 * general paths (an attack on their edges' terms: ratio >= 1 alone).
 	 */
 	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++) {
 		const struct raster_point sliver[4] = {{0, 0}, {2, 0}, {WIDTH, HEIGHT}, {WIDTH - 2, HEIGHT}};
+		const double past = -1.0 / 64;
+		const struct raster_point clipped[4] = {
+			{past, 0}, {2 + past, 0}, {WIDTH + past, HEIGHT}, {WIDTH - 2 + past, HEIGHT}};
 
 		st.aa = (enum raster_aa)aa;
 		err = shape_cost(r, "rectangle stencil=alternating",
@@ -877,13 +887,20 @@ static int targets_and_motions(struct rig *r, bool quick)
 		if (!err)
 			err = shape_cost(r, "sliver", &(struct shape){sliver, 4, NULL, &st, 1, true, false},
 					 buf, sizeof(buf));
+		if (!err)
+			err = shape_cost(r, "sliver=clipped",
+					 &(struct shape){clipped, 4, NULL, &st, 1, true, false}, buf,
+					 sizeof(buf));
 	}
 	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++)
 		for (int size = 10; size <= 100 && !err; size *= 10)
 			err = trapezoids(r, size, (enum raster_aa)aa, buf, sizeof(buf));
 	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++)
 		for (int w = 1; w <= 100 && !err; w *= w < 3 ? 3 : 10)
-			err = columns(r, w, (enum raster_aa)aa, buf, sizeof(buf));
+			err = columns(r, w, false, (enum raster_aa)aa, buf, sizeof(buf));
+	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++)
+		for (int w = 1; w <= 3 && !err; w += 2)
+			err = columns(r, w, true, (enum raster_aa)aa, buf, sizeof(buf));
 	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++)
 		err = flat_slivers(r, (enum raster_aa)aa, buf, sizeof(buf));
 	/* batches within a message in float64; and one polygon */

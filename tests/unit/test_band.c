@@ -817,19 +817,18 @@ static uint32_t convex_attack(int kind, uint32_t rings, uint32_t n)
  * A convex or monotone ring's fill call walks its rows (aliased: two
  * edges stepped and a span, 9-21 ns a row of a narrow one measured;
  * exact, the closed form's, more) and blends each pixel it draws
- * (0.15-0.25 ns): in every row the profile is at least 16 and 0.25 a
- * pixel drawn there (counted on a surface drawn in process), for the
+ * (0.11 ns aliased, 0.14 exact on a rectangle over most of 800 x 480):
+ * in every row the profile is at least 16 and 0.2 a pixel drawn there (counted on a surface drawn in process), for the
  * attack shapes above, one polygon or a batch, aliased and exact; and
- * an aliased column pushed 1/64 px past the layer's border (clipped, at
- * the general rates) costs half as much again as on it at least.
+ * so does a column on the layer's left border pushed 1/64 px past it
+ * (clipped, so filled by the general paths at their rates: `rasterbench
+ * cost`'s clipped columns take what those on the convex paths do).
  */
 static void convex_fills_cost_the_rows_they_draw(void)
 {
 	static uint32_t px[TW * TH];
-	static uint64_t plain[TH];
 	struct raster_ctx *ctx = raster_ctx_create();
 	struct raster_surface s = {px, TW, TH, TW, {0, 0, TW, TH}, NULL};
-	uint64_t on = 0, past = 0;
 
 	CHECK(ctx != NULL, "no context");
 	srand(23);
@@ -846,28 +845,25 @@ static void convex_fills_cost_the_rows_they_draw(void)
 		st.aa = k / 14 % 2 ? RASTER_AA_EXACT : RASTER_AA_NONE;
 		req.u.polygon.ncontours = rings, req.u.polygon.npoints = total;
 		req.u.polygon.counts = counts, req.u.polygon.pts = (const struct proto_points *)pts;
-		band_profile(&req, &st, NULL, &s, rows, &prep, &points);
-		fill_points(ctx, &s, pts, total, rings, true, &st);
-		for (int32_t y = 0; y < TH; y++) {
-			uint64_t c = 0;
+		/* a column on the border, then pushed past it */
+		for (int past = 0; past < 1 + (kind == 4 && rings == 1); past++) {
+			if (past)
+				pts[0].x = -1.0f / 64;
+			band_profile(&req, &st, NULL, &s, rows, &prep, &points);
+			fill_points(ctx, &s, pts, total, rings, true, &st);
+			for (int32_t y = 0; y < TH; y++) {
+				uint64_t c = 0;
 
-			for (int32_t x = 0; x < TW; x++)
-				c += px[y * TW + x] != 0;
-			CHECK(!c || (double)rows[y] >= 16 + 0.25 * (double)c,
-			      "shape %d (kind %d, %u rings of %u points, aa %d) row %d: %llu charged, "
-			      "%llu pixels drawn",
-			      k, kind, rings, n, (int)st.aa, y, (unsigned long long)rows[y],
-			      (unsigned long long)c);
+				for (int32_t x = 0; x < TW; x++)
+					c += px[y * TW + x] != 0;
+				CHECK(!c || (double)rows[y] >= 16 + 0.2 * (double)c,
+				      "shape %d (kind %d, %u rings of %u points, aa %d%s) row %d: %llu "
+				      "charged, %llu pixels drawn",
+				      k, kind, rings, n, (int)st.aa, past ? ", past the border" : "", y,
+				      (unsigned long long)rows[y], (unsigned long long)c);
+			}
 		}
-		if (kind != 4 || rings > 1 || st.aa != RASTER_AA_NONE)
-			continue;
-		memcpy(plain, rows, sizeof(plain));
-		pts[0].x = -1.0f / 64;
-		band_profile(&req, &st, NULL, &s, rows, &prep, &points);
-		on += sum(plain, TH), past += sum(rows, TH);
 	}
-	CHECK(2 * past > 3 * on, "rings past the border cost %llu, on it %llu", (unsigned long long)past,
-	      (unsigned long long)on);
 	raster_ctx_destroy(ctx);
 }
 
