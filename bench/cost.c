@@ -884,6 +884,15 @@ static int targets_and_motions(struct rig *r, bool quick)
 		st.aa = (enum raster_aa)aa;
 		err = shape_cost(r, "rectangle stencil=alternating",
 				 &(struct shape){rect, 4, NULL, &st, 1, false, true}, buf, sizeof(buf));
+		/* and under each other operator, each pixel of a run of its own blended alone */
+		for (int op = RASTER_BLEND_SRC; op < RASTER_BLEND_COUNT && !err; op++) {
+			st.blend = (enum raster_blend)op;
+			snprintf(name, sizeof(name), "rectangle stencil=alternating op=%s",
+				 op_name[op]);
+			err = shape_cost(r, name, &(struct shape){rect, 4, NULL, &st, 1, false, true},
+					 buf, sizeof(buf));
+		}
+		st.blend = RASTER_BLEND_SRC_OVER;
 		if (!err)
 			err = shape_cost(r, "sliver", &(struct shape){sliver, 4, NULL, &st, 1, true, false},
 					 buf, sizeof(buf));

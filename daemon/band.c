@@ -12,8 +12,16 @@
  * What the rasterizer's steps cost, in band.h's units (measured on
  * 65,536-point requests and full-surface strokes, see band.h).
  */
-#define COST_EDGE_ROW 40     /* an exact fill's edge in a row, */
+#define COST_EDGE_ROW 40     /* an exact fill's edge in a row (a stroke's outline, a mesh's), */
 #define COST_CELL 3	     /* and each further cell it visits there */
+/*
+ * An exact polygon's edge in a row (POLYGON, POLYGONS, each instant of a
+ * MOTION), the pixels where edges meet apart: a star of 10 points over
+ * 800 x 480, 1,300 edge rows, takes 0.009 ms more exact than aliased
+ * (7 ns an edge row); strokes keep COST_EDGE_ROW (1,000 short exact
+ * segments: 1.3 times the model's time at 40).
+ */
+#define COST_POLYGON_EDGE_ROW 30
 #define COST_PIXEL 0.2	     /* a pixel of a fill's box, blended */
 #define COST_FILL_CALL 300   /* a fill call, set up (a 10 px trapezoid in all: 0.15-0.45 us) */
 #define COST_FILL_COLUMN 8   /* a fill call through a target, per column of the clip */
@@ -85,22 +93,29 @@
  * A pixel an exact image's or mesh's outline crosses (per edge and row,
  * its columns there and two): the exact mask's cells, the pixel's nearest
  * triangle found where none holds its centre, sampled and blended alone
- * (a 4 px wide sliver across 800 x 480: 50-57 ns a pixel measured; the
- * supersampling modes' edges cost more than this already).
+ * (a 4 px wide sliver across 800 x 480: 50-57 ns a pixel measured, SRC
+ * and ADD blending it alone no dearer than SRC_OVER, where op_cost adds
+ * 14 and 16: 2.5 times the time at 90; the supersampling modes' edges
+ * cost more than this already).
  */
-#define COST_OUTLINE_PIXEL 90
+#define COST_OUTLINE_PIXEL 80
 /*
  * A draw through a target (stencil, mask, colour writes off) captures its
  * coverage into scratch over its box, then applies it there (raster.h):
  * per pixel of each fill call's box, and of a mesh's or an image's, which
- * capture their colours too. A fill's pixel covered costs 7.6-8.4 ns on
- * a quiet machine, 16 at a load of 3-4 (`rasterbench cost`: the star, and
- * a rectangle that covers its whole box), each blended alone (op_cost
- * more under an operator); charged per pixel of a mesh's or an image's
- * box, and of a fill call's box or of the pixels it may cover (below).
- * The larger of the two bounds surely_cheap's pixels.
+ * capture their colours too. A fill's pixel covered costs BAND_TARGET_PIXEL
+ * (op_cost more under an operator: on a stencil of alternating values,
+ * MULTIPLY and SCREEN 15.5-16 ns a pixel more than SRC_OVER measured, 21
+ * and 22 charged): `rasterbench cost`'s
+ * rectangle over most of the layer through a target takes 3.6 ns a pixel
+ * on a stencil of one value and 7.0-7.4 on one of alternating values (a
+ * run of one pixel each: the most a pixel costs, whatever the load of the
+ * machine, 2.36-2.48 ms at loads of 1 to 4), where 16 was charged when
+ * the apply step took 16 ns a pixel loaded; charged per pixel of a mesh's
+ * or an image's box (COST_TARGET_COLOR), and of a fill call's box or of
+ * the pixels it may cover (below). The larger of the two bounds
+ * surely_cheap's pixels.
  */
-#define COST_TARGET_PIXEL BAND_TARGET_PIXEL
 #define COST_TARGET_COLOR 8
 /*
  * A fill's pixels are charged so only where they may be covered: in each
@@ -108,10 +123,9 @@
  * its edges reach there (every pixel of non-zero winding lies in one of
  * them), when they are fewer than its box's; the rest of its box is
  * scanned for fragments 32 pixels a step, 0.12-0.15 ns a pixel measured
- * (a sliver across 800 x 480). A covered pixel costs its 16 whatever the
- * stencil holds: a stencil of alternating values (a client's to write)
- * cuts every row into runs of one pixel, 7.8-8.1 ns each on a quiet
- * machine against 0.9-1.0 on a stencil of one value.
+ * (a sliver across 800 x 480). A covered pixel costs its BAND_TARGET_PIXEL
+ * whatever the stencil holds: a stencil of alternating values (a client's
+ * to write) cuts every row into runs of one pixel.
  */
 #define COST_TARGET_SCAN 0.5
 /* A polygon's point under a motion's pose, transformed for a time sample (then clipped). */
@@ -238,8 +252,14 @@ struct sample_cost {
 	double far_near;  /* an image's sample of a texture over FAR_BYTES, minified at all */
 };
 
+/*
+ * Nearest: perspective 3 (a trapezoid of a 64 x 64 texture over 800 x 480
+ * takes 2.2-2.3 ms exact, 1.5 of it without: 2.5 ns a pixel), far_near
+ * 6.5 (a square rotated over the layer from 4096 x 2048 took 1.9-4.2 ms,
+ * its model 4.7 with 4: the taps' misses wait on the other cores' load).
+ */
 static const struct sample_cost sample_costs[RASTER_FILTER_COUNT] = {
-	[RASTER_FILTER_NEAREST] = {4, 12, 14, 9, 34, 3, 4},
+	[RASTER_FILTER_NEAREST] = {4, 12, 14, 7.5, 28, 3, 6.5},
 	[RASTER_FILTER_BILINEAR] = {5, 12, 17, 14, 120, 12, 2},
 	[RASTER_FILTER_TRILINEAR] = {40, 36, 60, 0, 0, 28, 0},
 };
@@ -262,6 +282,7 @@ struct profile {
 	uint64_t *edges; /* the same, counting a sampled fill's edges per row */
 	uint64_t *cols;	 /* the same, an exact fill's pieces' columns (PIECE_COLS) */
 	double edge_row; /* a sampled fill's edge in a row; 0: exact cells */
+	double edge_exact; /* an exact fill's edge in a row (COST_EDGE_ROW, COST_POLYGON_EDGE_ROW) */
 	double pixel;	 /* a pixel of a fill's box */
 	double target;	 /* what a target adds to a pixel of a fill call's box (0: no target) */
 	uint64_t prep;
@@ -276,6 +297,7 @@ struct profile {
 	bool pairs;		    /* the current fill call's pairs are charged: no COST_OVERLAP_WIDE */
 	bool convex;		    /* the current fill call is one convex polygon (COST_CONVEX_*) */
 	bool convex_path;	    /* convex fill calls take their own paths: aliased or exact, plain */
+	bool sparse;		    /* a fill's pixels cost only where it covers (aliased or exact, plain) */
 	const struct raster_sampler *smp; /* the texture sampled, or NULL */
 	/* what the blend operator adds to a pixel blended on its own, and in a run */
 	double op, op_run;
@@ -345,11 +367,13 @@ static double op_cost(enum raster_blend op)
  * What it adds to a pixel of a fill's box (exact or aliased: its runs
  * eight at a time, its edge pixels four at a time), over SRC_OVER:
  * measured on a rectangle over most of the layer, MULTIPLY 0.27 ns,
- * SCREEN 0.21, DST_OUT 0.11 more a pixel, SRC and ADD none.
+ * SCREEN 0.21, DST_OUT 0.11 more a pixel, ADD none, SRC 0.05 less (its
+ * runs stored, not blended: 0.09 ns a pixel exact, 0.14 under SRC_OVER).
  */
 static double op_fill_cost(enum raster_blend op)
 {
 	static const double cost[RASTER_BLEND_COUNT] = {
+		[RASTER_BLEND_SRC] = -0.06,
 		[RASTER_BLEND_MULTIPLY] = 0.3,
 		[RASTER_BLEND_SCREEN] = 0.25,
 		[RASTER_BLEND_DST_OUT] = 0.15,
@@ -543,7 +567,7 @@ static void add_edge(struct profile *pf, struct raster_point a, struct raster_po
 		add_count(pf, ylo, yhi, (uint64_t)1 << PIECE_SHIFT);
 	else if (pf->overlap_n > 0)
 		add_rows(pf, ylo, yhi, overlap_piece(pf->overlap_n, pf->overlap_w, wide));
-	add_rows(pf, ylo, yhi, (COST_EDGE_ROW + cols / rows * COST_CELL) * pf->edge_weight);
+	add_rows(pf, ylo, yhi, (pf->edge_exact + cols / rows * COST_CELL) * pf->edge_weight);
 }
 
 /*
@@ -560,23 +584,23 @@ static double call_cost(const struct profile *pf)
 }
 
 /*
- * The pixels of a fill's box [x0, x1] x [y0, y1] in each of its rows,
- * target_px more each through a target.
+ * The pixels of a fill's box [x0, x1] x [y0, y1] in each of its rows at
+ * per_px each, and the call's set-up.
  */
 static void add_box_px(struct profile *pf, double x0, double y0, double x1, double y1,
-		       double target_px)
+		       double per_px)
 {
 	double w = min_d(x1, pf->clip.x1) - max_d(x0, pf->clip.x0);
 	double rows = min_d(y1, pf->clip.y1) - max_d(y0, pf->clip.y0) + 1;
 
 	if (w >= 0 && rows >= 1)
-		add_rows(pf, y0, y1, (w + 2) * (pf->pixel + target_px) + call_cost(pf) / rows);
+		add_rows(pf, y0, y1, (w + 2) * per_px + call_cost(pf) / rows);
 }
 
-/* The same, every pixel of the box charged as covered through a target. */
+/* The same, every pixel of the box blended, and through a target charged as covered. */
 static void add_box(struct profile *pf, double x0, double y0, double x1, double y1)
 {
-	add_box_px(pf, x0, y0, x1, y1, pf->target);
+	add_box_px(pf, x0, y0, x1, y1, pf->pixel + pf->target);
 }
 
 /* What a target adds over the box [x0, x1] x [y0, y1] of a draw, per pixel per_px. */
@@ -734,10 +758,15 @@ static double ring_width(const struct proto_points *p, enum proto_coords enc, si
 
 /*
  * A fill call's box, its contours [c0, c1) of req (their points from k
- * on) in the box box[4]. Through a target, where it is less, the pixels
- * its edges' triangles from its points' mean reach in each row are
- * charged as covered and the rest of the box as scanned (COST_TARGET_SCAN's
- * comment); both bound the pixels of non-zero winding in every row.
+ * on) in the box box[4]. Where it is less, the pixels its edges'
+ * triangles from its points' mean reach in each row (they bound the
+ * pixels of non-zero winding in every row) are charged as covered:
+ * through a target at its pixel, the box blended into scratch and scanned
+ * (COST_TARGET_SCAN's comment); plain, aliased or exact, blended, the
+ * rest of the box nothing, the spans and cells of those fills lying where
+ * they cover (a star of 10 points over 800 x 480 covers 35 % of its box:
+ * 0.017 ms aliased, 0.027 exact, where its box's pixels alone were charged
+ * 0.046).
  */
 static void add_call_box(struct profile *pf, const struct proto_request *req, uint32_t c0,
 			 uint32_t c1, size_t k, const double box[4])
@@ -756,7 +785,7 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
 				 call_cost(pf) / rows);
 		return;
 	}
-	for (uint32_t i = c0, j = 0; pf->target > 0 && i < c1; j += counts[i++])
+	for (uint32_t i = c0, j = 0; (pf->target > 0 || pf->sparse) && i < c1; j += counts[i++])
 		for (uint32_t e = 0; e < counts[i]; e++, n++) {
 			struct proto_point64 a = proto_points_get(p, enc, k + j + e);
 
@@ -777,7 +806,8 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
 				t[2] = rpt(proto_points_get(p, enc,
 							    k + j + (e + 1 == counts[i] ? 0 : e + 1)));
 				if (pass) {
-					add_convex_reach(pf, t, 3, pf->target, true);
+					add_convex_reach(pf, t, 3,
+							 pf->target > 0 ? pf->target : pf->pixel, true);
 					continue;
 				}
 				slant = triangle_slant(t);
@@ -797,7 +827,8 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
 			return;
 		}
 	}
-	add_box_px(pf, box[0], box[1], box[2], box[3], COST_TARGET_SCAN);
+	add_box_px(pf, box[0], box[1], box[2], box[3],
+		   pf->target > 0 ? pf->pixel + COST_TARGET_SCAN : 0);
 }
 
 /*
@@ -1835,12 +1866,17 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 	pf.edges = rows + h + 1;
 	pf.cols = rows + 2 * (h + 1);
 	pf.edge_row = st->aa == RASTER_AA_EXACT ? 0 : edge_row_cost(st->aa);
+	pf.edge_exact = req->opcode == PROTO_POLYGON || req->opcode == PROTO_POLYGONS ||
+				req->opcode == PROTO_MOTION
+			? COST_POLYGON_EDGE_ROW
+			: COST_EDGE_ROW;
 	pf.pixel = pixel_cost(st->aa) + op_fill_cost(st->blend);
 	/* through a target, the pixels covered are blended one by one */
-	pf.target = s->target ? COST_TARGET_PIXEL + op_cost(st->blend) : 0;
+	pf.target = s->target ? BAND_TARGET_PIXEL + op_cost(st->blend) : 0;
 	pf.edge_weight = st->method == RASTER_METHOD_TESSELLATE ? TESS_EDGES : 1;
 	pf.convex_path = (st->aa == RASTER_AA_NONE || st->aa == RASTER_AA_EXACT) && !s->target &&
 			 st->method != RASTER_METHOD_TESSELLATE;
+	pf.sparse = pf.convex_path;
 	pf.triangle = st->aa == RASTER_AA_NONE ? 0 : COST_TRIANGLE_AA;
 	pf.smp = smp;
 	pf.op = op_cost(st->blend);
@@ -2145,7 +2181,7 @@ static bool surely_cheap(const struct proto_request *req, const struct raster_st
 
 	return n * (edge + per_point) + steps +
 		       fills * (w * h * (pixel_cost(st->aa) + op_fill_cost(st->blend) +
-					 (s->target ? COST_TARGET_PIXEL + op_cost(st->blend) : 0)) +
+					 (s->target ? BAND_TARGET_PIXEL + op_cost(st->blend) : 0)) +
 				(s->target ? COST_FILL_COLUMN * w : COST_FILL_CALL)) <=
 	       BAND_BUDGET;
 }

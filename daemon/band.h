@@ -85,8 +85,9 @@
  *    stochastic, 11.5 adaptive: more samples of the mask resolved), plus the
  *    filter's sample (4 nearest, 5 bilinear, 40 trilinear, 5 when it is
  *    magnified and so bilinear), perspective where the quad is no
- *    parallelogram (6, 12, 28), far taps (and 4 nearest, 2 bilinear for
- *    any minified texture over 1 MiB) and the operator;
+ *    parallelogram (3, 12, 28), far taps (and 6.5 nearest, 2 bilinear
+ *    for any texture over 1 MiB minified, or stepped over a cache line a
+ *    pixel along one axis) and the operator;
  *  - a blend operator other than SRC_OVER adds to each pixel a mesh or
  *    an image blends on its own 14 (SRC), 16 (ADD, DST_OUT), 21
  *    (MULTIPLY), 22 (SCREEN): an untextured mesh's pixels, those of a
@@ -97,8 +98,8 @@
  *  - a textured mesh's triangle adds, to each pixel it covers (as an
  *    image's quad), its sample: 12 nearest, 12 bilinear, 36 trilinear
  *    with its u v within 0 .. 1, 14, 17, 60 past them (the wrap's path),
- *    perspective (W) 6, 12, 28 more;
- *  - an exact image's or mesh's outline adds 90 to each pixel it crosses
+ *    perspective (W) 3, 12, 28 more;
+ *  - an exact image's or mesh's outline adds 80 to each pixel it crosses
  *    (the mask's cells, the pixel's nearest triangle found where none
  *    holds its centre, its sample and blend alone);
  *  - far taps: a nearest or bilinear sample of a texture over 1 MiB
@@ -151,11 +152,13 @@
 #define BAND_TESS_SCRATCH (8u << 20)
 /*
  * What a pixel a fill covers costs through a target (a stencil, a clip
- * mask, colour writes off), whatever the target holds: band.c charges it
- * to each pixel a fill call may cover in each row (test_band holds it to
- * the pixels the rasterizer covers).
+ * mask, colour writes off), whatever the target holds (a stencil of
+ * alternating values, every pixel a run of its own: 7.0-7.4 ns measured
+ * over most of 800 x 480): band.c charges it to each pixel a fill call
+ * may cover in each row (test_band holds it to the pixels the rasterizer
+ * covers).
  */
-#define BAND_TARGET_PIXEL 16
+#define BAND_TARGET_PIXEL 11
 /* Rasterizer scratch per point of a fill call, for refusing draws over the memory limit at once. */
 #define BAND_BYTES_PER_POINT 256
 /* The most one band may cost, a single row's included: about 100 ms. */
