@@ -8,7 +8,9 @@
  * small requests drawn at once by a bound never under the profile, a
  * fill through a target charged in every row at least its target pixel
  * for each pixel the rasterizer covers there (shapes of little area over
- * many rows, slivers, combs, spikes to 10^7), a convex or monotone
+ * many rows, slivers, combs, spikes to 10^7), a plain aliased or exact
+ * fill charged a pixel in every row for each pixel it covers there (the
+ * same shapes), a convex or monotone
  * ring's fill call in every row it draws at least its walk and pixels
  * (and a ring the clip cuts at the general rates),
  * round caps by the points the stroker makes of them; the flat polygon
@@ -764,6 +766,69 @@ static void target_bound_covers_the_fragments(void)
 }
 
 /*
+ * A plain fill's pixel, aliased or exact, is charged only where its
+ * edges' triangles from its points' mean reach in its row (band.c's
+ * add_call_box): MULTIPLY adds 0.3 to each pixel charged (op_fill_cost),
+ * so the profile under MULTIPLY less under SRC_OVER, over 0.3, counts
+ * the pixels charged in each row, each range of them rounded up once (at
+ * most a pixel for each of the call's points). In every row that count
+ * is at least the pixels the rasterizer covers there (counted on a
+ * surface drawn in process), for the attack shapes above, one polygon or
+ * a batch, both fill rules.
+ */
+static void plain_fills_cost_the_pixels_they_cover(void)
+{
+	static uint32_t px[TW * TH];
+	static uint64_t over[TH];
+	struct raster_ctx *ctx = raster_ctx_create();
+	struct raster_surface s = {px, TW, TH, TW, {0, 0, TW, TH}, NULL};
+
+	CHECK(ctx != NULL, "no context");
+	srand(29);
+	for (int k = 0; ctx && k < 320; k++) {
+		struct raster_style st = raster_style_default();
+		int kind = k % 8;
+		uint32_t ncontours = kind == 7 ? 64 : k / 8 % 3 == 2 ? 4 : 1;
+		uint32_t n = ncontours * (kind == 2 ? 64 : 3 + (uint32_t)rand() % 60);
+		bool each = k / 8 % 2 == 1;
+		float size = 0.5f + 60.0f * (float)rand() / (float)RAND_MAX;
+		static uint32_t counts[PROTO_MAX_CONTOURS];
+		struct proto_request req = {.opcode = each ? PROTO_POLYGONS : PROTO_POLYGON};
+		uint64_t prep;
+		double points;
+
+		n -= n % ncontours;
+		if (kind == 2 || kind == 3)
+			n -= n % 4;
+		st.aa = k / 16 % 2 ? RASTER_AA_EXACT : RASTER_AA_NONE;
+		st.rule = k / 32 % 2 ? RASTER_FILL_EVEN_ODD : RASTER_FILL_NONZERO;
+		attack_points(kind, n, size);
+		for (uint32_t i = 0; i < ncontours; i++)
+			counts[i] = n / ncontours;
+		req.u.polygon.ncontours = ncontours, req.u.polygon.npoints = n;
+		req.u.polygon.counts = counts, req.u.polygon.pts = (const struct proto_points *)pts;
+		band_profile(&req, &st, NULL, &s, rows, &prep, &points);
+		memcpy(over, rows, sizeof(over));
+		st.blend = RASTER_BLEND_MULTIPLY;
+		band_profile(&req, &st, NULL, &s, rows, &prep, &points);
+		st.blend = RASTER_BLEND_SRC_OVER;
+		fill_points(ctx, &s, pts, n, ncontours, each, &st);
+		for (int32_t y = 0; y < TH; y++) {
+			uint64_t c = 0;
+
+			for (int32_t x = 0; x < TW; x++)
+				c += px[y * TW + x] != 0;
+			CHECK((double)(rows[y] - over[y]) / 0.3 + n >= (double)c,
+			      "shape %d (kind %d, %u points, %u contours, aa %d) row %d: %.0f pixels "
+			      "charged, %llu covered",
+			      k, kind, n, ncontours, (int)st.aa, y, (double)(rows[y] - over[y]) / 0.3,
+			      (unsigned long long)c);
+		}
+	}
+	raster_ctx_destroy(ctx);
+}
+
+/*
  * Convex and y-monotone rings, the shapes whose fill calls take the
  * rasterizer's convex paths (band.c's COST_CONVEX_*), made to draw many
  * rows or pixels for little charge: kind 0 random triangles, 1 slivers
@@ -1186,6 +1251,7 @@ int main(void)
 	RUN(hairline_bound_covers_the_profile);
 	RUN(cheap_bound_covers_the_profile);
 	RUN(target_bound_covers_the_fragments);
+	RUN(plain_fills_cost_the_pixels_they_cover);
 	RUN(convex_fills_cost_the_rows_they_draw);
 	RUN(overlap_bound_covers_the_strips);
 	RUN(round_caps_cost_their_points);
