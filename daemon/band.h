@@ -26,7 +26,10 @@
  *  - every fill call adds the pixels of its bounding box in each row
  *    (blending costs too: a translucent full-surface stroke repeated
  *    32,768 times is 1.2e10 blends), and its set-up over its rows (300;
- *    through a target, its capture's 8 per column of the clip);
+ *    through a target, its capture's 8 per column of the clip); a plain
+ *    aliased or exact polygon's, where they are fewer, only the pixels
+ *    the triangles from its points' mean to its edges reach in each row
+ *    (as through a target, below: its spans lie where it covers);
  *  - through a target, a fill call's box is scanned for fragments (0.5 a
  *    pixel) and each pixel it may cover costs BAND_TARGET_PIXEL: in each
  *    row the pixels the triangles from its points' mean to its edges
@@ -50,8 +53,8 @@
  *    y turns twice, raster/fill_convex.c's span walk, exact a convex one)
  *    costs what those do: its set-up (50, exact 80) and points (15, 40,
  *    in the preparation) for 300 and 150, each edge in each row whose
- *    samples or cells it crosses 13 (exact 20 and its cells) for 30 or
- *    40, a level edge nothing, and in each row the wider of its top and
+ *    samples or cells it crosses 16 (exact 17 and its cells) for 14 or
+ *    30, a level edge nothing, and in each row the wider of its top and
  *    bottom spans where all its points lie on its box's top or bottom (a
  *    trapezoid of level sides: its width is linear between them) for its
  *    box's width;
@@ -65,13 +68,13 @@
  *    met in its pixels (those ending in the row resolved as parts left of
  *    the pixels right of them), and for pieces across many columns, the
  *    pixels each pair of its edges may share (one contour of at most 256
- *    edges) or else each piece's columns at the most parts a pixel has
- *    (band.c);
+ *    edges, a MOTION's in each instant too) or else each piece's columns
+ *    at the most parts a pixel has (band.c);
  *  - an image (IMAGE) costs what the rasterizer's path for it does
  *    (measured with `rasterbench cost` on 800 x 480, the estimate 1.2-2.5
  *    times the time there): texels 1:1 on whole pixels, each pixel of its
  *    box (clipped) a row copied (0.2, opaque under SRC_OVER or SRC) or a
- *    texel blended (0.7, and the operator's in a run); an axis-aligned
+ *    texel blended (0.35, and the operator's in a run); an axis-aligned
  *    rectangle sampled nearest or bilinear (trilinear when magnified)
  *    aliased or on whole pixels, each pixel of its box from tables of taps
  *    (1.6 and 5.5, 3 more times the share of a cache line a tap steps over
@@ -96,7 +99,7 @@
  *    the others (full coverage, a run of texels) are blended four at a
  *    time, 0.6 (SRC, SCREEN, DST_OUT), 0.4 (ADD), 1.3 (MULTIPLY);
  *  - a textured mesh's triangle adds, to each pixel it covers (as an
- *    image's quad), its sample: 12 nearest, 12 bilinear, 36 trilinear
+ *    image's quad), its sample: 11 nearest, 12 bilinear, 36 trilinear
  *    with its u v within 0 .. 1, 14, 17, 60 past them (the wrap's path),
  *    perspective (W) 3, 12, 28 more;
  *  - an exact image's or mesh's outline adds 80 to each pixel it crosses
@@ -106,7 +109,7 @@
  *    minified so that a pixel steps over rho texels along both of its
  *    axes (rho the fewer: a quad's side over the texture's, a triangle's
  *    u v derivatives), each tap a cache line of its own, adds 7.5 or 14
- *    per log2(rho / 2), at most 28 or 120 (39 and 112 ns a pixel measured
+ *    per log2(rho / 2), at most 22 or 120 (39 and 112 ns a pixel measured
  *    at rho 5,000); trilinear samples the level that fits and adds none.
  * Beside the rows, the preparation of one band: the whole geometry is
  * clipped again, and a stroke's outline built again, for every band; a
