@@ -22,7 +22,18 @@
  * segments: 1.3 times the model's time at 40).
  */
 #define COST_POLYGON_EDGE_ROW 30
-#define COST_PIXEL 0.2	     /* a pixel of a fill's box, blended */
+/*
+ * An aliased polygon's edge in a row, and a pixel an aliased or exact
+ * polygon blends (strokes, tessellated fills and the supersampling modes
+ * keep edge_row_cost and pixel_cost): a random polygon of 256 points over
+ * 800 x 480, 41,000 edge rows, takes 0.32-0.35 ms (8 ns an edge row, its
+ * pixels with it), fans of 256-16,384 points reversing their edges' order
+ * 0.02-1.6 ms (1.3-2.2 times under by 14); a rectangle over most of the
+ * layer 0.11 ns a pixel aliased, 0.14 exact.
+ */
+#define COST_POLYGON_EDGE_ROW_ALIASED 14
+#define COST_POLYGON_PIXEL 0.2
+#define COST_PIXEL 0.25	     /* a pixel of a fill's box, blended */
 #define COST_FILL_CALL 300   /* a fill call, set up (a 10 px trapezoid in all: 0.15-0.45 us) */
 #define COST_FILL_COLUMN 8   /* a fill call through a target, per column of the clip */
 #define COST_FILL_POINT 150  /* a fill's point, clipped and converted */
@@ -74,12 +85,6 @@
  */
 #define COST_SCALED_FAR 3
 #define COST_TRILINEAR_MAGNIFIED 5 /* an image's trilinear sample that is bilinear (5 ns in all) */
-/*
- * An aliased image's quad edge in a row (its mesh's spans set up): the
- * fill's 14 is not enough for a sliver 4 px wide across 800 x 480
- * (0.040 ms measured, 0.037 by the model at 14, 0.052 at 30).
- */
-#define COST_IMAGE_EDGE_ROW 30
 /*
  * Texels a pixel steps over along one axis of a texture over FAR_BYTES
  * past which each of its taps is a cache line of its own (16 texels):
@@ -337,7 +342,7 @@ static void add_rows(struct profile *pf, double y0, double y1, double cost)
 static double edge_row_cost(enum raster_aa aa)
 {
 	static const double cost[RASTER_AA_COUNT] = {
-		[RASTER_AA_NONE] = 14,	       [RASTER_AA_GRID2] = 250,	   [RASTER_AA_GRID4] = 250,
+		[RASTER_AA_NONE] = 30,	       [RASTER_AA_GRID2] = 250,	   [RASTER_AA_GRID4] = 250,
 		[RASTER_AA_GRID8] = 550,       [RASTER_AA_GRID16] = 1600,  [RASTER_AA_JITTER] = 750,
 		[RASTER_AA_STOCHASTIC] = 1100, [RASTER_AA_ADAPTIVE] = 550,
 	};
@@ -1725,7 +1730,7 @@ static void image_profile(struct profile *pf, const struct proto_request *req,
 	const struct proto_point64 *q = req->u.image.q;
 	const struct raster_texture *t = smp->texture;
 	const struct sample_cost *c = filter_cost(smp);
-	double box[4] = NO_BOX, w, lo, hi, pixel, edge_row;
+	double box[4] = NO_BOX, w, lo, hi, pixel;
 	struct raster_point p[4];
 
 	for (int i = 0; i < 4; i++) {
@@ -1756,11 +1761,8 @@ static void image_profile(struct profile *pf, const struct proto_request *req,
 	pf->edge_px = st->aa == RASTER_AA_NONE	? 0
 		      : st->aa == RASTER_AA_EXACT ? COST_OUTLINE_PIXEL + pf->op
 						  : pf->op;
-	edge_row = pf->edge_row;
-	pf->edge_row = edge_row > 0 ? max_d(edge_row, COST_IMAGE_EDGE_ROW) : 0;
 	for (int i = 0; i < 4; i++)
 		add_edge(pf, p[i], p[(i + 1) % 4]);
-	pf->edge_row = edge_row;
 	pf->edge_px = 0;
 	pixel = image_aa_cost(st->aa) + pf->op_run + far_cost(smp, lo) +
 		(far_texture(t) && (lo > 1 || hi >= FAR_LINE) ? c->far_near : 0) +
@@ -1861,6 +1863,8 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 	struct profile pf = {.clip = raster_surface_box(s), .d = rows};
 	struct pen pen = pen_make(st, s);
 	int32_t h = pf.clip.y1 - pf.clip.y0;
+	bool polygon = req->opcode == PROTO_POLYGON || req->opcode == PROTO_POLYGONS ||
+		       req->opcode == PROTO_MOTION;
 	uint64_t sum = 0, count = 0, cols = 0, most = 0;
 
 	if (!splittable(req->opcode) || (req->opcode == PROTO_IMAGE && !smp))
@@ -1871,12 +1875,15 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 		return true;
 	pf.edges = rows + h + 1;
 	pf.cols = rows + 2 * (h + 1);
-	pf.edge_row = st->aa == RASTER_AA_EXACT ? 0 : edge_row_cost(st->aa);
-	pf.edge_exact = req->opcode == PROTO_POLYGON || req->opcode == PROTO_POLYGONS ||
-				req->opcode == PROTO_MOTION
-			? COST_POLYGON_EDGE_ROW
-			: COST_EDGE_ROW;
-	pf.pixel = pixel_cost(st->aa) + op_fill_cost(st->blend);
+	pf.edge_row = st->aa == RASTER_AA_EXACT ? 0
+		      : polygon && st->aa == RASTER_AA_NONE && st->method != RASTER_METHOD_TESSELLATE
+			  ? COST_POLYGON_EDGE_ROW_ALIASED
+			  : edge_row_cost(st->aa);
+	pf.edge_exact = polygon ? COST_POLYGON_EDGE_ROW : COST_EDGE_ROW;
+	pf.pixel = (polygon && (st->aa == RASTER_AA_NONE || st->aa == RASTER_AA_EXACT)
+			    ? COST_POLYGON_PIXEL
+			    : pixel_cost(st->aa)) +
+		   op_fill_cost(st->blend);
 	/* through a target, the pixels covered are blended one by one */
 	pf.target = s->target ? BAND_TARGET_PIXEL + op_cost(st->blend) : 0;
 	pf.edge_weight = st->method == RASTER_METHOD_TESSELLATE ? TESS_EDGES : 1;
