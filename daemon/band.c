@@ -262,16 +262,20 @@ struct sample_cost {
  * takes 2.2-2.3 ms exact, 1.5 of it without: 2.5 ns a pixel), far_near
  * 6.5 (a square rotated over the layer from 4096 x 2048 took 1.9-4.2 ms,
  * its model 4.7 with 4: the taps' misses wait on the other cores' load);
- * a mesh's sample 11, its far taps at most 22 (`rasterbench cost`'s grid
- * mesh over 800 x 480 from 4096 x 2048 repeated 1 to 1,024 times, exact:
- * 12, 21, 23, 30-34 ns a pixel in all at rho 5, 20, 80, 160 and more).
- * Bilinear keeps 14 per log2(rho / 2): the same mesh took 16, 37, 64,
+ * a mesh's far taps stay at most 28 (`rasterbench cost`'s grid mesh over
+ * 800 x 480 from 4096 x 2048 repeated 1 to 1,024 times, exact: 12, 21,
+ * 23, 30-34 ns a pixel in all at rho 5, 20, 80, 160 and more on a quiet
+ * machine, 48 at rho 5,000 under the others' load: 1.17 times under at
+ * most 22).
+ * Bilinear: far_near 5 (the rotated square from 4096 x 2048 took 2.3 ms
+ * on a quiet machine, 5.0 at a load of 10, its model 4.6 with 2); it
+ * keeps 14 per log2(rho / 2): the same mesh took 16, 37, 64,
  * 94-120, 128-160 ns a pixel at rho 5, 40, 80, 160, 640 and more, so that
  * at 12 the model came to 1.1 of the time at rho 160 under load.
  */
 static const struct sample_cost sample_costs[RASTER_FILTER_COUNT] = {
-	[RASTER_FILTER_NEAREST] = {4, 11, 14, 7.5, 22, 3, 6.5},
-	[RASTER_FILTER_BILINEAR] = {5, 12, 17, 14, 120, 12, 2},
+	[RASTER_FILTER_NEAREST] = {4, 12, 14, 7.5, 28, 3, 6.5},
+	[RASTER_FILTER_BILINEAR] = {5, 12, 17, 14, 120, 12, 5},
 	[RASTER_FILTER_TRILINEAR] = {40, 36, 60, 0, 0, 28, 0},
 };
 

@@ -88,7 +88,7 @@
  *    stochastic, 11.5 adaptive: more samples of the mask resolved), plus the
  *    filter's sample (4 nearest, 5 bilinear, 40 trilinear, 5 when it is
  *    magnified and so bilinear), perspective where the quad is no
- *    parallelogram (3, 12, 28), far taps (and 6.5 nearest, 2 bilinear
+ *    parallelogram (3, 12, 28), far taps (and 6.5 nearest, 5 bilinear
  *    for any texture over 1 MiB minified, or stepped over a cache line a
  *    pixel along one axis) and the operator;
  *  - a blend operator other than SRC_OVER adds to each pixel a mesh or
@@ -99,7 +99,7 @@
  *    the others (full coverage, a run of texels) are blended four at a
  *    time, 0.6 (SRC, SCREEN, DST_OUT), 0.4 (ADD), 1.3 (MULTIPLY);
  *  - a textured mesh's triangle adds, to each pixel it covers (as an
- *    image's quad), its sample: 11 nearest, 12 bilinear, 36 trilinear
+ *    image's quad), its sample: 12 nearest, 12 bilinear, 36 trilinear
  *    with its u v within 0 .. 1, 14, 17, 60 past them (the wrap's path),
  *    perspective (W) 3, 12, 28 more;
  *  - an exact image's or mesh's outline adds 80 to each pixel it crosses
@@ -109,7 +109,7 @@
  *    minified so that a pixel steps over rho texels along both of its
  *    axes (rho the fewer: a quad's side over the texture's, a triangle's
  *    u v derivatives), each tap a cache line of its own, adds 7.5 or 14
- *    per log2(rho / 2), at most 22 or 120 (39 and 112 ns a pixel measured
+ *    per log2(rho / 2), at most 28 or 120 (39 and 112 ns a pixel measured
  *    at rho 5,000); trilinear samples the level that fits and adds none.
  * Beside the rows, the preparation of one band: the whole geometry is
  * clipped again, and a stroke's outline built again, for every band; a
