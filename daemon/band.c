@@ -6,13 +6,33 @@
 
 #include "band.h"
 #include "minmax.h"
+#include "turns.h"
 
 /*
  * What the rasterizer's steps cost, in band.h's units (measured on
  * 65,536-point requests and full-surface strokes, see band.h).
  */
-#define COST_EDGE_ROW 40     /* an exact fill's edge in a row, */
+#define COST_EDGE_ROW 40     /* an exact fill's edge in a row (a stroke's outline, a mesh's), */
 #define COST_CELL 3	     /* and each further cell it visits there */
+/*
+ * An exact polygon's edge in a row (POLYGON, POLYGONS, each instant of a
+ * MOTION), the pixels where edges meet apart: a star of 10 points over
+ * 800 x 480, 1,300 edge rows, takes 0.009 ms more exact than aliased
+ * (7 ns an edge row); strokes keep COST_EDGE_ROW (1,000 short exact
+ * segments: 1.3 times the model's time at 40).
+ */
+#define COST_POLYGON_EDGE_ROW 30
+/*
+ * An aliased polygon's edge in a row, and a pixel an aliased or exact
+ * polygon blends (strokes, tessellated fills and the supersampling modes
+ * keep edge_row_cost and pixel_cost): a random polygon of 256 points over
+ * 800 x 480, 41,000 edge rows, takes 0.32-0.35 ms (8 ns an edge row, its
+ * pixels with it), fans of 256-16,384 points reversing their edges' order
+ * 0.02-1.6 ms (1.3-2.2 times under by 14); a rectangle over most of the
+ * layer 0.11 ns a pixel aliased, 0.14 exact.
+ */
+#define COST_POLYGON_EDGE_ROW_ALIASED 14
+#define COST_POLYGON_PIXEL 0.2
 #define COST_PIXEL 0.25	     /* a pixel of a fill's box, blended */
 #define COST_FILL_CALL 300   /* a fill call, set up (a 10 px trapezoid in all: 0.15-0.45 us) */
 #define COST_FILL_COLUMN 8   /* a fill call through a target, per column of the clip */
@@ -55,7 +75,7 @@
  */
 #define COST_IMAGE 500		    /* an image, its quad mapped and set up, in each band */
 #define COST_COPY_PIXEL 0.2	    /* 1:1, opaque, SRC_OVER or SRC: a row copied (0.11-0.13 ns) */
-#define COST_TEXEL_BLEND 0.7	    /* 1:1 otherwise: a texel blended (SRC_OVER 0.4 ns) */
+#define COST_TEXEL_BLEND 0.35	    /* 1:1 otherwise: a texel blended (SRC_OVER 0.4 ns) */
 #define COST_SCALED_NEAREST 1.6	    /* an axis-aligned image from tables of taps (0.8 ns) */
 #define COST_SCALED_BILINEAR 5.5    /* the same, bilinear (2.9 ns) */
 /*
@@ -66,25 +86,41 @@
 #define COST_SCALED_FAR 3
 #define COST_TRILINEAR_MAGNIFIED 5 /* an image's trilinear sample that is bilinear (5 ns in all) */
 /*
+ * Texels a pixel steps over along one axis of a texture over FAR_BYTES
+ * past which each of its taps is a cache line of its own (16 texels):
+ * the image's far_near sample term then applies however little the other
+ * axis is minified (16384 x 512 rotated over 800 x 480, 17.5 texels a
+ * pixel along u and 0.55 along v, nearest: 7.1-7.5 ns a pixel measured,
+ * 7 by the model without it).
+ */
+#define FAR_LINE 16
+/*
  * A pixel an exact image's or mesh's outline crosses (per edge and row,
  * its columns there and two): the exact mask's cells, the pixel's nearest
  * triangle found where none holds its centre, sampled and blended alone
- * (a 4 px wide sliver across 800 x 480: 50-57 ns a pixel measured; the
- * supersampling modes' edges cost more than this already).
+ * (a 4 px wide sliver across 800 x 480: 50-57 ns a pixel measured, SRC
+ * and ADD blending it alone no dearer than SRC_OVER, where op_cost adds
+ * 14 and 16: 2.5 times the time at 90; the supersampling modes' edges
+ * cost more than this already).
  */
-#define COST_OUTLINE_PIXEL 90
+#define COST_OUTLINE_PIXEL 80
 /*
  * A draw through a target (stencil, mask, colour writes off) captures its
  * coverage into scratch over its box, then applies it there (raster.h):
  * per pixel of each fill call's box, and of a mesh's or an image's, which
- * capture their colours too. A fill's pixel covered costs 7.6-8.4 ns on
- * a quiet machine, 16 at a load of 3-4 (`rasterbench cost`: the star, and
- * a rectangle that covers its whole box), each blended alone (op_cost
- * more under an operator); charged per pixel of a mesh's or an image's
- * box, and of a fill call's box or of the pixels it may cover (below).
- * The larger of the two bounds surely_cheap's pixels.
+ * capture their colours too. A fill's pixel covered costs BAND_TARGET_PIXEL
+ * (op_cost more under an operator: on a stencil of alternating values,
+ * MULTIPLY and SCREEN 15.5-16 ns a pixel more than SRC_OVER measured, 21
+ * and 22 charged): `rasterbench cost`'s
+ * rectangle over most of the layer through a target takes 3.6 ns a pixel
+ * on a stencil of one value and 7.0-7.4 on one of alternating values (a
+ * run of one pixel each: the most a pixel costs, whatever the load of the
+ * machine, 2.36-2.48 ms at loads of 1 to 4), where 16 was charged when
+ * the apply step took 16 ns a pixel loaded; charged per pixel of a mesh's
+ * or an image's box (COST_TARGET_COLOR), and of a fill call's box or of
+ * the pixels it may cover (below). The larger of the two bounds
+ * surely_cheap's pixels.
  */
-#define COST_TARGET_PIXEL BAND_TARGET_PIXEL
 #define COST_TARGET_COLOR 8
 /*
  * A fill's pixels are charged so only where they may be covered: in each
@@ -92,10 +128,9 @@
  * its edges reach there (every pixel of non-zero winding lies in one of
  * them), when they are fewer than its box's; the rest of its box is
  * scanned for fragments 32 pixels a step, 0.12-0.15 ns a pixel measured
- * (a sliver across 800 x 480). A covered pixel costs its 16 whatever the
- * stencil holds: a stencil of alternating values (a client's to write)
- * cuts every row into runs of one pixel, 7.8-8.1 ns each on a quiet
- * machine against 0.9-1.0 on a stencil of one value.
+ * (a sliver across 800 x 480). A covered pixel costs its BAND_TARGET_PIXEL
+ * whatever the stencil holds: a stencil of alternating values (a client's
+ * to write) cuts every row into runs of one pixel.
  */
 #define COST_TARGET_SCAN 0.5
 /* A polygon's point under a motion's pose, transformed for a time sample (then clipped). */
@@ -203,10 +238,10 @@
  */
 #define COST_CONVEX_CALL 50
 #define COST_CONVEX_POINT 15
-#define COST_CONVEX_EDGE_ROW 13
+#define COST_CONVEX_EDGE_ROW 16
 #define COST_CONVEX_CALL_EXACT 80
 #define COST_CONVEX_POINT_EXACT 40
-#define COST_CONVEX_EDGE_ROW_EXACT 20
+#define COST_CONVEX_EDGE_ROW_EXACT 17
 
 /* Textures over this many bytes miss the cache once minified on both axes. */
 #define FAR_BYTES (1u << 20)
@@ -222,9 +257,25 @@ struct sample_cost {
 	double far_near;  /* an image's sample of a texture over FAR_BYTES, minified at all */
 };
 
+/*
+ * Nearest: perspective 3 (a trapezoid of a 64 x 64 texture over 800 x 480
+ * takes 2.2-2.3 ms exact, 1.5 of it without: 2.5 ns a pixel), far_near
+ * 6.5 (a square rotated over the layer from 4096 x 2048 took 1.9-4.2 ms,
+ * its model 4.7 with 4: the taps' misses wait on the other cores' load);
+ * a mesh's far taps stay at most 28 (`rasterbench cost`'s grid mesh over
+ * 800 x 480 from 4096 x 2048 repeated 1 to 1,024 times, exact: 12, 21,
+ * 23, 30-34 ns a pixel in all at rho 5, 20, 80, 160 and more on a quiet
+ * machine, 48 at rho 5,000 under the others' load: 1.17 times under at
+ * most 22).
+ * Bilinear: far_near 5 (the rotated square from 4096 x 2048 took 2.3 ms
+ * on a quiet machine, 5.0 at a load of 10, its model 4.6 with 2); it
+ * keeps 14 per log2(rho / 2): the same mesh took 16, 37, 64,
+ * 94-120, 128-160 ns a pixel at rho 5, 40, 80, 160, 640 and more, so that
+ * at 12 the model came to 1.1 of the time at rho 160 under load.
+ */
 static const struct sample_cost sample_costs[RASTER_FILTER_COUNT] = {
-	[RASTER_FILTER_NEAREST] = {4, 12, 14, 7.5, 28, 6, 4},
-	[RASTER_FILTER_BILINEAR] = {5, 12, 17, 14, 120, 12, 2},
+	[RASTER_FILTER_NEAREST] = {4, 12, 14, 7.5, 28, 3, 6.5},
+	[RASTER_FILTER_BILINEAR] = {5, 12, 17, 14, 120, 12, 5},
 	[RASTER_FILTER_TRILINEAR] = {40, 36, 60, 0, 0, 28, 0},
 };
 
@@ -246,6 +297,7 @@ struct profile {
 	uint64_t *edges; /* the same, counting a sampled fill's edges per row */
 	uint64_t *cols;	 /* the same, an exact fill's pieces' columns (PIECE_COLS) */
 	double edge_row; /* a sampled fill's edge in a row; 0: exact cells */
+	double edge_exact; /* an exact fill's edge in a row (COST_EDGE_ROW, COST_POLYGON_EDGE_ROW) */
 	double pixel;	 /* a pixel of a fill's box */
 	double target;	 /* what a target adds to a pixel of a fill call's box (0: no target) */
 	uint64_t prep;
@@ -260,6 +312,7 @@ struct profile {
 	bool pairs;		    /* the current fill call's pairs are charged: no COST_OVERLAP_WIDE */
 	bool convex;		    /* the current fill call is one convex polygon (COST_CONVEX_*) */
 	bool convex_path;	    /* convex fill calls take their own paths: aliased or exact, plain */
+	bool sparse;		    /* a fill's pixels cost only where it covers (aliased or exact, plain) */
 	const struct raster_sampler *smp; /* the texture sampled, or NULL */
 	/* what the blend operator adds to a pixel blended on its own, and in a run */
 	double op, op_run;
@@ -329,11 +382,13 @@ static double op_cost(enum raster_blend op)
  * What it adds to a pixel of a fill's box (exact or aliased: its runs
  * eight at a time, its edge pixels four at a time), over SRC_OVER:
  * measured on a rectangle over most of the layer, MULTIPLY 0.27 ns,
- * SCREEN 0.21, DST_OUT 0.11 more a pixel, SRC and ADD none.
+ * SCREEN 0.21, DST_OUT 0.11 more a pixel, ADD none, SRC 0.05 less (its
+ * runs stored, not blended: 0.09 ns a pixel exact, 0.14 under SRC_OVER).
  */
 static double op_fill_cost(enum raster_blend op)
 {
 	static const double cost[RASTER_BLEND_COUNT] = {
+		[RASTER_BLEND_SRC] = -0.06,
 		[RASTER_BLEND_MULTIPLY] = 0.3,
 		[RASTER_BLEND_SCREEN] = 0.25,
 		[RASTER_BLEND_DST_OUT] = 0.15,
@@ -527,7 +582,7 @@ static void add_edge(struct profile *pf, struct raster_point a, struct raster_po
 		add_count(pf, ylo, yhi, (uint64_t)1 << PIECE_SHIFT);
 	else if (pf->overlap_n > 0)
 		add_rows(pf, ylo, yhi, overlap_piece(pf->overlap_n, pf->overlap_w, wide));
-	add_rows(pf, ylo, yhi, (COST_EDGE_ROW + cols / rows * COST_CELL) * pf->edge_weight);
+	add_rows(pf, ylo, yhi, (pf->edge_exact + cols / rows * COST_CELL) * pf->edge_weight);
 }
 
 /*
@@ -544,23 +599,23 @@ static double call_cost(const struct profile *pf)
 }
 
 /*
- * The pixels of a fill's box [x0, x1] x [y0, y1] in each of its rows,
- * target_px more each through a target.
+ * The pixels of a fill's box [x0, x1] x [y0, y1] in each of its rows at
+ * per_px each, and the call's set-up.
  */
 static void add_box_px(struct profile *pf, double x0, double y0, double x1, double y1,
-		       double target_px)
+		       double per_px)
 {
 	double w = min_d(x1, pf->clip.x1) - max_d(x0, pf->clip.x0);
 	double rows = min_d(y1, pf->clip.y1) - max_d(y0, pf->clip.y0) + 1;
 
 	if (w >= 0 && rows >= 1)
-		add_rows(pf, y0, y1, (w + 2) * (pf->pixel + target_px) + call_cost(pf) / rows);
+		add_rows(pf, y0, y1, (w + 2) * per_px + call_cost(pf) / rows);
 }
 
-/* The same, every pixel of the box charged as covered through a target. */
+/* The same, every pixel of the box blended, and through a target charged as covered. */
 static void add_box(struct profile *pf, double x0, double y0, double x1, double y1)
 {
-	add_box_px(pf, x0, y0, x1, y1, pf->target);
+	add_box_px(pf, x0, y0, x1, y1, pf->pixel + pf->target);
 }
 
 /* What a target adds over the box [x0, x1] x [y0, y1] of a draw, per pixel per_px. */
@@ -718,10 +773,15 @@ static double ring_width(const struct proto_points *p, enum proto_coords enc, si
 
 /*
  * A fill call's box, its contours [c0, c1) of req (their points from k
- * on) in the box box[4]. Through a target, where it is less, the pixels
- * its edges' triangles from its points' mean reach in each row are
- * charged as covered and the rest of the box as scanned (COST_TARGET_SCAN's
- * comment); both bound the pixels of non-zero winding in every row.
+ * on) in the box box[4]. Where it is less, the pixels its edges'
+ * triangles from its points' mean reach in each row (they bound the
+ * pixels of non-zero winding in every row) are charged as covered:
+ * through a target at its pixel, the box blended into scratch and scanned
+ * (COST_TARGET_SCAN's comment); plain, aliased or exact, blended, the
+ * rest of the box nothing, the spans and cells of those fills lying where
+ * they cover (a star of 10 points over 800 x 480 covers 35 % of its box:
+ * 0.017 ms aliased, 0.027 exact, where its box's pixels alone were charged
+ * 0.046).
  */
 static void add_call_box(struct profile *pf, const struct proto_request *req, uint32_t c0,
 			 uint32_t c1, size_t k, const double box[4])
@@ -740,7 +800,7 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
 				 call_cost(pf) / rows);
 		return;
 	}
-	for (uint32_t i = c0, j = 0; pf->target > 0 && i < c1; j += counts[i++])
+	for (uint32_t i = c0, j = 0; (pf->target > 0 || pf->sparse) && i < c1; j += counts[i++])
 		for (uint32_t e = 0; e < counts[i]; e++, n++) {
 			struct proto_point64 a = proto_points_get(p, enc, k + j + e);
 
@@ -761,7 +821,8 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
 				t[2] = rpt(proto_points_get(p, enc,
 							    k + j + (e + 1 == counts[i] ? 0 : e + 1)));
 				if (pass) {
-					add_convex_reach(pf, t, 3, pf->target, true);
+					add_convex_reach(pf, t, 3,
+							 pf->target > 0 ? pf->target : pf->pixel, true);
 					continue;
 				}
 				slant = triangle_slant(t);
@@ -781,7 +842,8 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
 			return;
 		}
 	}
-	add_box_px(pf, box[0], box[1], box[2], box[3], COST_TARGET_SCAN);
+	add_box_px(pf, box[0], box[1], box[2], box[3],
+		   pf->target > 0 ? pf->pixel + COST_TARGET_SCAN : 0);
 }
 
 /*
@@ -852,26 +914,43 @@ static void add_pair(struct profile *pf, const struct pair_edge *e, const struct
 	add_rows(pf, lo, hi, COST_PAIR * min_d(shared, pf->overlap_w + 2));
 }
 
-/*
- * The pairs of the n edges of the points of p from k on (one contour),
- * each charged where they may meet (COST_PAIR); whether they were
- * (PAIR_POINTS, PAIR_WORK).
- */
-static bool pair_profile(struct profile *pf, const struct proto_points *p, enum proto_coords enc,
-			 size_t k, uint32_t n)
+/* Whether n more edges' pairs may be charged (PAIR_POINTS, PAIR_WORK): counted if so. */
+static bool pairs_fit(struct profile *pf, uint32_t n)
 {
-	struct pair_edge e[PAIR_POINTS];
 	double pairs = (double)n * (n - 1) / 2;
 
 	if (n > PAIR_POINTS || pf->paired + pairs > PAIR_WORK)
 		return false;
 	pf->paired += pairs;
+	return true;
+}
+
+/* The pairs of the n (<= PAIR_POINTS) edges of the ring q, each charged where they may meet. */
+static void pair_ring(struct profile *pf, const struct raster_point *q, uint32_t n)
+{
+	struct pair_edge e[PAIR_POINTS];
+
 	for (uint32_t i = 0; i < n; i++)
-		e[i] = pair_edge(rpt(proto_points_get(p, enc, k + i)),
-				 rpt(proto_points_get(p, enc, k + (i + 1) % n)), pf->clip);
+		e[i] = pair_edge(q[i], q[(i + 1) % n], pf->clip);
 	for (uint32_t i = 0; i < n; i++)
 		for (uint32_t j = i + 1; j < n; j++)
 			add_pair(pf, &e[i], &e[j]);
+}
+
+/*
+ * The pairs of the n edges of the points of p from k on (one contour),
+ * each charged where they may meet (COST_PAIR); whether they were.
+ */
+static bool pair_profile(struct profile *pf, const struct proto_points *p, enum proto_coords enc,
+			 size_t k, uint32_t n)
+{
+	struct raster_point q[PAIR_POINTS];
+
+	if (!pairs_fit(pf, n))
+		return false;
+	for (uint32_t i = 0; i < n; i++)
+		q[i] = rpt(proto_points_get(p, enc, k + i));
+	pair_ring(pf, q, n);
 	return true;
 }
 
@@ -884,8 +963,9 @@ static bool pair_profile(struct profile *pf, const struct proto_points *p, enum 
 static bool polygon_convex(const struct proto_points *p, enum proto_coords enc, size_t k,
 			   uint32_t n, const double box[4], struct raster_rect clip)
 {
-	int turn = 0, xs = 0, ys = 0, fx = 0, lx = 0, fy = 0, ly = 0;
+	struct raster_turns xs = {0}, ys = {0};
 	struct proto_point64 a, b;
+	int turn = 0;
 
 	if (n < 3 || !(box[0] >= clip.x0 + 1 && box[2] <= clip.x1 - 1 && box[1] >= clip.y0 + 1 &&
 		       box[3] <= clip.y1 - 1))
@@ -897,20 +977,17 @@ static bool polygon_convex(const struct proto_points *p, enum proto_coords enc, 
 		struct proto_point64 c = proto_points_get(p, enc, k + (i + 2) % n);
 		double ux = b.x - a.x, uy = b.y - a.y, wx = c.x - b.x, wy = c.y - b.y;
 		double cross = ux * wy - uy * wx;
-		int sx = (ux > 0) - (ux < 0), sy = (uy > 0) - (uy < 0);
 
 		if (!(fabs(cross) > CONVEX_TURN * (fabs(ux) + fabs(uy) + fabs(wx) + fabs(wy))) ||
 		    (turn && (cross > 0 ? 1 : -1) != turn))
 			return false;
 		turn = cross > 0 ? 1 : -1;
-		xs += sx && lx && sx != lx;
-		ys += sy && ly && sy != ly;
-		fx = fx ? fx : sx, fy = fy ? fy : sy;
-		lx = sx ? sx : lx, ly = sy ? sy : ly;
+		raster_turns_step(&xs, (ux > 0) - (ux < 0));
+		raster_turns_step(&ys, (uy > 0) - (uy < 0));
 		a = b;
 		b = c;
 	}
-	return xs + (fx != lx) <= 2 && ys + (fy != ly) <= 2;
+	return raster_turns_closed(&xs) <= 2 && raster_turns_closed(&ys) <= 2;
 }
 
 /*
@@ -923,23 +1000,21 @@ static bool polygon_convex(const struct proto_points *p, enum proto_coords enc, 
 static bool polygon_monotone(const struct proto_points *p, enum proto_coords enc, size_t k,
 			     uint32_t n, const double box[4], struct raster_rect clip)
 {
-	int changes = 0, first = 0, last = 0;
+	struct raster_turns ys = {0};
 	double y0;
 
 	if (n < 3 || !(box[0] >= clip.x0 && box[2] <= clip.x1 && box[1] >= clip.y0 &&
 		       box[3] <= clip.y1))
 		return false;
 	y0 = proto_points_get(p, enc, k).y;
-	for (uint32_t i = 0; i < n && changes <= 2; i++) {
+	/* a third change tells a ring that is not monotone (a star) apart early */
+	for (uint32_t i = 0; i < n && ys.changes <= 2; i++) {
 		double y1 = proto_points_get(p, enc, k + (i + 1 == n ? 0 : i + 1)).y;
-		int sy = (y1 > y0) - (y1 < y0);
 
-		changes += sy && first && sy != last;
-		first = first ? first : sy;
-		last = sy ? sy : last;
+		raster_turns_step(&ys, (y1 > y0) - (y1 < y0));
 		y0 = y1;
 	}
-	return changes + (first != last) == 2;
+	return raster_turns_closed(&ys) == 2;
 }
 
 /*
@@ -1694,7 +1769,7 @@ static void image_profile(struct profile *pf, const struct proto_request *req,
 		add_edge(pf, p[i], p[(i + 1) % 4]);
 	pf->edge_px = 0;
 	pixel = image_aa_cost(st->aa) + pf->op_run + far_cost(smp, lo) +
-		(far_texture(t) && lo > 1 ? c->far_near : 0) +
+		(far_texture(t) && (lo > 1 || hi >= FAR_LINE) ? c->far_near : 0) +
 		(smp->filter == RASTER_FILTER_TRILINEAR && hi <= 1 ? COST_TRILINEAR_MAGNIFIED
 								   : c->image);
 	if (!parallelogram(q))
@@ -1732,7 +1807,10 @@ static void motion_profile(struct profile *pf, const struct proto_request *req)
 		double tx = m->from.tx + t * (m->to.tx - m->from.tx);
 		double ty = m->from.ty + t * (m->to.ty - m->from.ty);
 		double ca = cos(a) * sc, sa = sin(a) * sc;
+		struct raster_point ring[PAIR_POINTS];
 
+		/* one contour: the instant's pairs of edges in place of its wide pieces, as a fill's */
+		pf->pairs = pf->overlap && poly->ncontours == 1 && pairs_fit(pf, poly->npoints);
 		for (uint32_t i = 0, j = 0; i < poly->ncontours; j += poly->counts[i++]) {
 			struct raster_point first = {0, 0}, prev = {0, 0};
 
@@ -1742,6 +1820,8 @@ static void motion_profile(struct profile *pf, const struct proto_request *req)
 				struct raster_point q = {m->pivot_x + ca * dx - sa * dy + tx,
 							 m->pivot_y + sa * dx + ca * dy + ty};
 
+				if (pf->pairs)
+					ring[e] = q;
 				if (e)
 					add_edge(pf, prev, q);
 				else
@@ -1752,6 +1832,9 @@ static void motion_profile(struct profile *pf, const struct proto_request *req)
 			if (poly->counts[i])
 				add_edge(pf, prev, first);
 		}
+		if (pf->pairs)
+			pair_ring(pf, ring, poly->npoints);
+		pf->pairs = false;
 		/* the sample's coverage summed over its box, without the target */
 		w = min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0);
 		if (w >= 0)
@@ -1784,6 +1867,8 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 	struct profile pf = {.clip = raster_surface_box(s), .d = rows};
 	struct pen pen = pen_make(st, s);
 	int32_t h = pf.clip.y1 - pf.clip.y0;
+	bool polygon = req->opcode == PROTO_POLYGON || req->opcode == PROTO_POLYGONS ||
+		       req->opcode == PROTO_MOTION;
 	uint64_t sum = 0, count = 0, cols = 0, most = 0;
 
 	if (!splittable(req->opcode) || (req->opcode == PROTO_IMAGE && !smp))
@@ -1794,13 +1879,21 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 		return true;
 	pf.edges = rows + h + 1;
 	pf.cols = rows + 2 * (h + 1);
-	pf.edge_row = st->aa == RASTER_AA_EXACT ? 0 : edge_row_cost(st->aa);
-	pf.pixel = pixel_cost(st->aa) + op_fill_cost(st->blend);
+	pf.edge_row = st->aa == RASTER_AA_EXACT ? 0
+		      : polygon && st->aa == RASTER_AA_NONE && st->method != RASTER_METHOD_TESSELLATE
+			  ? COST_POLYGON_EDGE_ROW_ALIASED
+			  : edge_row_cost(st->aa);
+	pf.edge_exact = polygon ? COST_POLYGON_EDGE_ROW : COST_EDGE_ROW;
+	pf.pixel = (polygon && (st->aa == RASTER_AA_NONE || st->aa == RASTER_AA_EXACT)
+			    ? COST_POLYGON_PIXEL
+			    : pixel_cost(st->aa)) +
+		   op_fill_cost(st->blend);
 	/* through a target, the pixels covered are blended one by one */
-	pf.target = s->target ? COST_TARGET_PIXEL + op_cost(st->blend) : 0;
+	pf.target = s->target ? BAND_TARGET_PIXEL + op_cost(st->blend) : 0;
 	pf.edge_weight = st->method == RASTER_METHOD_TESSELLATE ? TESS_EDGES : 1;
 	pf.convex_path = (st->aa == RASTER_AA_NONE || st->aa == RASTER_AA_EXACT) && !s->target &&
 			 st->method != RASTER_METHOD_TESSELLATE;
+	pf.sparse = pf.convex_path;
 	pf.triangle = st->aa == RASTER_AA_NONE ? 0 : COST_TRIANGLE_AA;
 	pf.smp = smp;
 	pf.op = op_cost(st->blend);
@@ -2105,7 +2198,7 @@ static bool surely_cheap(const struct proto_request *req, const struct raster_st
 
 	return n * (edge + per_point) + steps +
 		       fills * (w * h * (pixel_cost(st->aa) + op_fill_cost(st->blend) +
-					 (s->target ? COST_TARGET_PIXEL + op_cost(st->blend) : 0)) +
+					 (s->target ? BAND_TARGET_PIXEL + op_cost(st->blend) : 0)) +
 				(s->target ? COST_FILL_COLUMN * w : COST_FILL_CALL)) <=
 	       BAND_BUDGET;
 }

@@ -26,7 +26,10 @@
  *  - every fill call adds the pixels of its bounding box in each row
  *    (blending costs too: a translucent full-surface stroke repeated
  *    32,768 times is 1.2e10 blends), and its set-up over its rows (300;
- *    through a target, its capture's 8 per column of the clip);
+ *    through a target, its capture's 8 per column of the clip); a plain
+ *    aliased or exact polygon's, where they are fewer, only the pixels
+ *    the triangles from its points' mean to its edges reach in each row
+ *    (as through a target, below: its spans lie where it covers);
  *  - through a target, a fill call's box is scanned for fragments (0.5 a
  *    pixel) and each pixel it may cover costs BAND_TARGET_PIXEL: in each
  *    row the pixels the triangles from its points' mean to its edges
@@ -50,8 +53,8 @@
  *    y turns twice, raster/fill_convex.c's span walk, exact a convex one)
  *    costs what those do: its set-up (50, exact 80) and points (15, 40,
  *    in the preparation) for 300 and 150, each edge in each row whose
- *    samples or cells it crosses 13 (exact 20 and its cells) for 30 or
- *    40, a level edge nothing, and in each row the wider of its top and
+ *    samples or cells it crosses 16 (exact 17 and its cells) for 14 or
+ *    30, a level edge nothing, and in each row the wider of its top and
  *    bottom spans where all its points lie on its box's top or bottom (a
  *    trapezoid of level sides: its width is linear between them) for its
  *    box's width;
@@ -65,13 +68,13 @@
  *    met in its pixels (those ending in the row resolved as parts left of
  *    the pixels right of them), and for pieces across many columns, the
  *    pixels each pair of its edges may share (one contour of at most 256
- *    edges) or else each piece's columns at the most parts a pixel has
- *    (band.c);
+ *    edges, a MOTION's in each instant too) or else each piece's columns
+ *    at the most parts a pixel has (band.c);
  *  - an image (IMAGE) costs what the rasterizer's path for it does
  *    (measured with `rasterbench cost` on 800 x 480, the estimate 1.2-2.5
  *    times the time there): texels 1:1 on whole pixels, each pixel of its
  *    box (clipped) a row copied (0.2, opaque under SRC_OVER or SRC) or a
- *    texel blended (0.7, and the operator's in a run); an axis-aligned
+ *    texel blended (0.35, and the operator's in a run); an axis-aligned
  *    rectangle sampled nearest or bilinear (trilinear when magnified)
  *    aliased or on whole pixels, each pixel of its box from tables of taps
  *    (1.6 and 5.5, 3 more times the share of a cache line a tap steps over
@@ -85,8 +88,9 @@
  *    stochastic, 11.5 adaptive: more samples of the mask resolved), plus the
  *    filter's sample (4 nearest, 5 bilinear, 40 trilinear, 5 when it is
  *    magnified and so bilinear), perspective where the quad is no
- *    parallelogram (6, 12, 28), far taps (and 4 nearest, 2 bilinear for
- *    any minified texture over 1 MiB) and the operator;
+ *    parallelogram (3, 12, 28), far taps (and 6.5 nearest, 5 bilinear
+ *    for any texture over 1 MiB minified, or stepped over a cache line a
+ *    pixel along one axis) and the operator;
  *  - a blend operator other than SRC_OVER adds to each pixel a mesh or
  *    an image blends on its own 14 (SRC), 16 (ADD, DST_OUT), 21
  *    (MULTIPLY), 22 (SCREEN): an untextured mesh's pixels, those of a
@@ -97,8 +101,8 @@
  *  - a textured mesh's triangle adds, to each pixel it covers (as an
  *    image's quad), its sample: 12 nearest, 12 bilinear, 36 trilinear
  *    with its u v within 0 .. 1, 14, 17, 60 past them (the wrap's path),
- *    perspective (W) 6, 12, 28 more;
- *  - an exact image's or mesh's outline adds 90 to each pixel it crosses
+ *    perspective (W) 3, 12, 28 more;
+ *  - an exact image's or mesh's outline adds 80 to each pixel it crosses
  *    (the mask's cells, the pixel's nearest triangle found where none
  *    holds its centre, its sample and blend alone);
  *  - far taps: a nearest or bilinear sample of a texture over 1 MiB
@@ -151,11 +155,13 @@
 #define BAND_TESS_SCRATCH (8u << 20)
 /*
  * What a pixel a fill covers costs through a target (a stencil, a clip
- * mask, colour writes off), whatever the target holds: band.c charges it
- * to each pixel a fill call may cover in each row (test_band holds it to
- * the pixels the rasterizer covers).
+ * mask, colour writes off), whatever the target holds (a stencil of
+ * alternating values, every pixel a run of its own: 7.0-7.4 ns measured
+ * over most of 800 x 480): band.c charges it to each pixel a fill call
+ * may cover in each row (test_band holds it to the pixels the rasterizer
+ * covers).
  */
-#define BAND_TARGET_PIXEL 16
+#define BAND_TARGET_PIXEL 11
 /* Rasterizer scratch per point of a fill call, for refusing draws over the memory limit at once. */
 #define BAND_BYTES_PER_POINT 256
 /* The most one band may cost, a single row's included: about 100 ms. */

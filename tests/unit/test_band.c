@@ -8,7 +8,9 @@
  * small requests drawn at once by a bound never under the profile, a
  * fill through a target charged in every row at least its target pixel
  * for each pixel the rasterizer covers there (shapes of little area over
- * many rows, slivers, combs, spikes to 10^7), a convex or monotone
+ * many rows, slivers, combs, spikes to 10^7), a plain aliased or exact
+ * fill charged a pixel in every row for each pixel it covers there (the
+ * same shapes), a convex or monotone
  * ring's fill call in every row it draws at least its walk and pixels
  * (and a ring the clip cuts at the general rates),
  * round caps by the points the stroker makes of them; the flat polygon
@@ -764,6 +766,69 @@ static void target_bound_covers_the_fragments(void)
 }
 
 /*
+ * A plain fill's pixel, aliased or exact, is charged only where its
+ * edges' triangles from its points' mean reach in its row (band.c's
+ * add_call_box): MULTIPLY adds 0.3 to each pixel charged (op_fill_cost),
+ * so the profile under MULTIPLY less under SRC_OVER, over 0.3, counts
+ * the pixels charged in each row, each range of them rounded up once (at
+ * most a pixel for each of the call's points). In every row that count
+ * is at least the pixels the rasterizer covers there (counted on a
+ * surface drawn in process), for the attack shapes above, one polygon or
+ * a batch, both fill rules.
+ */
+static void plain_fills_cost_the_pixels_they_cover(void)
+{
+	static uint32_t px[TW * TH];
+	static uint64_t over[TH];
+	struct raster_ctx *ctx = raster_ctx_create();
+	struct raster_surface s = {px, TW, TH, TW, {0, 0, TW, TH}, NULL};
+
+	CHECK(ctx != NULL, "no context");
+	srand(29);
+	for (int k = 0; ctx && k < 320; k++) {
+		struct raster_style st = raster_style_default();
+		int kind = k % 8;
+		uint32_t ncontours = kind == 7 ? 64 : k / 8 % 3 == 2 ? 4 : 1;
+		uint32_t n = ncontours * (kind == 2 ? 64 : 3 + (uint32_t)rand() % 60);
+		bool each = k / 8 % 2 == 1;
+		float size = 0.5f + 60.0f * (float)rand() / (float)RAND_MAX;
+		static uint32_t counts[PROTO_MAX_CONTOURS];
+		struct proto_request req = {.opcode = each ? PROTO_POLYGONS : PROTO_POLYGON};
+		uint64_t prep;
+		double points;
+
+		n -= n % ncontours;
+		if (kind == 2 || kind == 3)
+			n -= n % 4;
+		st.aa = k / 16 % 2 ? RASTER_AA_EXACT : RASTER_AA_NONE;
+		st.rule = k / 32 % 2 ? RASTER_FILL_EVEN_ODD : RASTER_FILL_NONZERO;
+		attack_points(kind, n, size);
+		for (uint32_t i = 0; i < ncontours; i++)
+			counts[i] = n / ncontours;
+		req.u.polygon.ncontours = ncontours, req.u.polygon.npoints = n;
+		req.u.polygon.counts = counts, req.u.polygon.pts = (const struct proto_points *)pts;
+		band_profile(&req, &st, NULL, &s, rows, &prep, &points);
+		memcpy(over, rows, sizeof(over));
+		st.blend = RASTER_BLEND_MULTIPLY;
+		band_profile(&req, &st, NULL, &s, rows, &prep, &points);
+		st.blend = RASTER_BLEND_SRC_OVER;
+		fill_points(ctx, &s, pts, n, ncontours, each, &st);
+		for (int32_t y = 0; y < TH; y++) {
+			uint64_t c = 0;
+
+			for (int32_t x = 0; x < TW; x++)
+				c += px[y * TW + x] != 0;
+			CHECK((double)(rows[y] - over[y]) / 0.3 + n >= (double)c,
+			      "shape %d (kind %d, %u points, %u contours, aa %d) row %d: %.0f pixels "
+			      "charged, %llu covered",
+			      k, kind, n, ncontours, (int)st.aa, y, (double)(rows[y] - over[y]) / 0.3,
+			      (unsigned long long)c);
+		}
+	}
+	raster_ctx_destroy(ctx);
+}
+
+/*
  * Convex and y-monotone rings, the shapes whose fill calls take the
  * rasterizer's convex paths (band.c's COST_CONVEX_*), made to draw many
  * rows or pixels for little charge: kind 0 random triangles, 1 slivers
@@ -817,19 +882,18 @@ static uint32_t convex_attack(int kind, uint32_t rings, uint32_t n)
  * A convex or monotone ring's fill call walks its rows (aliased: two
  * edges stepped and a span, 9-21 ns a row of a narrow one measured;
  * exact, the closed form's, more) and blends each pixel it draws
- * (0.15-0.25 ns): in every row the profile is at least 16 and 0.25 a
- * pixel drawn there (counted on a surface drawn in process), for the
+ * (0.11 ns aliased, 0.14 exact on a rectangle over most of 800 x 480):
+ * in every row the profile is at least 16 and 0.2 a pixel drawn there (counted on a surface drawn in process), for the
  * attack shapes above, one polygon or a batch, aliased and exact; and
- * an aliased column pushed 1/64 px past the layer's border (clipped, at
- * the general rates) costs half as much again as on it at least.
+ * so does a column on the layer's left border pushed 1/64 px past it
+ * (clipped, so filled by the general paths at their rates: `rasterbench
+ * cost`'s clipped columns take what those on the convex paths do).
  */
 static void convex_fills_cost_the_rows_they_draw(void)
 {
 	static uint32_t px[TW * TH];
-	static uint64_t plain[TH];
 	struct raster_ctx *ctx = raster_ctx_create();
 	struct raster_surface s = {px, TW, TH, TW, {0, 0, TW, TH}, NULL};
-	uint64_t on = 0, past = 0;
 
 	CHECK(ctx != NULL, "no context");
 	srand(23);
@@ -846,28 +910,25 @@ static void convex_fills_cost_the_rows_they_draw(void)
 		st.aa = k / 14 % 2 ? RASTER_AA_EXACT : RASTER_AA_NONE;
 		req.u.polygon.ncontours = rings, req.u.polygon.npoints = total;
 		req.u.polygon.counts = counts, req.u.polygon.pts = (const struct proto_points *)pts;
-		band_profile(&req, &st, NULL, &s, rows, &prep, &points);
-		fill_points(ctx, &s, pts, total, rings, true, &st);
-		for (int32_t y = 0; y < TH; y++) {
-			uint64_t c = 0;
+		/* a column on the border, then pushed past it */
+		for (int past = 0; past < 1 + (kind == 4 && rings == 1); past++) {
+			if (past)
+				pts[0].x = -1.0f / 64;
+			band_profile(&req, &st, NULL, &s, rows, &prep, &points);
+			fill_points(ctx, &s, pts, total, rings, true, &st);
+			for (int32_t y = 0; y < TH; y++) {
+				uint64_t c = 0;
 
-			for (int32_t x = 0; x < TW; x++)
-				c += px[y * TW + x] != 0;
-			CHECK(!c || (double)rows[y] >= 16 + 0.25 * (double)c,
-			      "shape %d (kind %d, %u rings of %u points, aa %d) row %d: %llu charged, "
-			      "%llu pixels drawn",
-			      k, kind, rings, n, (int)st.aa, y, (unsigned long long)rows[y],
-			      (unsigned long long)c);
+				for (int32_t x = 0; x < TW; x++)
+					c += px[y * TW + x] != 0;
+				CHECK(!c || (double)rows[y] >= 16 + 0.2 * (double)c,
+				      "shape %d (kind %d, %u rings of %u points, aa %d%s) row %d: %llu "
+				      "charged, %llu pixels drawn",
+				      k, kind, rings, n, (int)st.aa, past ? ", past the border" : "", y,
+				      (unsigned long long)rows[y], (unsigned long long)c);
+			}
 		}
-		if (kind != 4 || rings > 1 || st.aa != RASTER_AA_NONE)
-			continue;
-		memcpy(plain, rows, sizeof(plain));
-		pts[0].x = -1.0f / 64;
-		band_profile(&req, &st, NULL, &s, rows, &prep, &points);
-		on += sum(plain, TH), past += sum(rows, TH);
 	}
-	CHECK(2 * past > 3 * on, "rings past the border cost %llu, on it %llu", (unsigned long long)past,
-	      (unsigned long long)on);
 	raster_ctx_destroy(ctx);
 }
 
@@ -1190,6 +1251,7 @@ int main(void)
 	RUN(hairline_bound_covers_the_profile);
 	RUN(cheap_bound_covers_the_profile);
 	RUN(target_bound_covers_the_fragments);
+	RUN(plain_fills_cost_the_pixels_they_cover);
 	RUN(convex_fills_cost_the_rows_they_draw);
 	RUN(overlap_bound_covers_the_strips);
 	RUN(round_caps_cost_their_points);
