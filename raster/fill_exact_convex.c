@@ -71,6 +71,8 @@ struct cvx_edge {
 	double nx, ny, c;	/* inner unit normal and offset: nx x + ny y + c > 0 inside (px) */
 	double xt, yt, dxdy;	/* its top end and its slope dx / dy (px) */
 	double k0;		/* in a whole row y, the signed distance of pixel x's centre is nx x + k0 + ny y */
+	double anx, any;	/* |nx|, |ny| */
+	double inx, iny, q;	/* 1 / |nx|, 1 / |ny|, 1 / (2 |nx| |ny|): ramp_of's divisions, made once */
 	struct ramp whole;	/* for a piece a whole row high */
 	int32_t ytop, ybot;	/* fixed point */
 };
@@ -121,16 +123,19 @@ static inline double max2(double a, double b)
 /* The shortest b, relative to a, kept: below it the ramp is taken for linear. */
 #define RAMP_MIN_B 0x1p-12
 
-static struct ramp ramp_of(double anx, double anyh, double h)
+/*
+ * The ramp of e for a piece h high, without a division: a b = |nx| |ny| h
+ * whichever of the two a is, so qs = h / (2 a b) is e's q, and ls = h / a
+ * is the least of h / |nx| and 1 / |ny|.
+ */
+static inline struct ramp ramp_of(const struct cvx_edge *e, double h)
 {
-	double a = max2(anx, anyh), b = min2(anx, anyh);
-
-	double qs;
+	double anyh = e->any * h;
+	double a = max2(e->anx, anyh), b = min2(e->anx, anyh), ls = min2(h * e->inx, e->iny);
 
 	if (b < a * RAMP_MIN_B)
-		return (struct ramp){ a / 2, a / 2, 0, h / a };
-	qs = h / (2 * a * b);
-	return (struct ramp){ (a + b) / 2, (a - b) / 2, qs, 2 * b * qs };
+		return (struct ramp){ a / 2, a / 2, 0, ls };
+	return (struct ramp){ (a + b) / 2, (a - b) / 2, e->q, ls };
 }
 
 /* A_i / h - 1/2, times h, of the term e at pixel x: the file's formula. */
@@ -179,7 +184,13 @@ static struct cvx_edge edge_of(struct fix_point a, struct fix_point b, int s, do
 	};
 
 	e.k0 = nx * 0.5 + ny * 0.5 + e.c;
-	e.whole = ramp_of(fabs(nx), fabs(ny), 1);
+	/* a.y != b.y: nx is not 0; ny is 0 on a vertical edge, whose ramp is linear */
+	e.anx = fabs(nx);
+	e.any = fabs(ny);
+	e.inx = 1 / e.anx;
+	e.iny = 1 / e.any;
+	e.q = e.inx * e.iny / 2;
+	e.whole = ramp_of(&e, 1);
 	return e;
 }
 
@@ -263,7 +274,7 @@ static inline double edge_x(const struct cvx_edge *e, double y)
  * e in the piece ya .. yb (fixed point) of row y, of centre ym (px), h
  * high; the columns it meets there at *c0, *c1.
  */
-static struct term term_of(const struct cvx_edge *e, int32_t ya, int32_t yb, int32_t y, double ym,
+static inline struct term term_of(const struct cvx_edge *e, int32_t ya, int32_t yb, int32_t y, double ym,
 			   double h, double unit, bool whole, int32_t *c0, int32_t *c1)
 {
 	double xa = edge_x(e, ya * unit), xb = edge_x(e, yb * unit);
@@ -271,7 +282,7 @@ static struct term term_of(const struct cvx_edge *e, int32_t ya, int32_t yb, int
 
 	if (!whole) {
 		t.t0 = e->nx * 0.5 + e->ny * ym + e->c;
-		t.r = ramp_of(fabs(e->nx), fabs(e->ny) * h, h);
+		t.r = ramp_of(e, h);
 	}
 	/* x >= 0 up to rounding: truncation is the floor */
 	*c0 = (int32_t)min2(xa, xb);
