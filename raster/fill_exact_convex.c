@@ -255,10 +255,8 @@ static bool chains_of(const struct rings *rg, double unit, struct cvx_edge *e, s
 		struct fix_point a = v[i], b = v[i + 1 < n ? i + 1 : 0];
 		int64_t up = (int64_t)s * (b.y - a.y);
 
-		if (up < 0)
-			(*l)[(*nl)++] = edge_of(a, b, s, unit);
-		else if (up > 0)
-			(*r)[(*nr)++] = edge_of(a, b, s, unit);
+		if (up)
+			*(up < 0 ? &(*l)[(*nl)++] : &(*r)[(*nr)++]) = edge_of(a, b, s, unit);
 	}
 	return chain_order(*l, *nl, s > 0, rg->min.y, rg->max.y) &&
 	       chain_order(*r, *nr, s < 0, rg->min.y, rg->max.y);
