@@ -503,14 +503,21 @@ FLOAT_TARGET __attribute__((always_inline)) static inline __m256i coverage8(__m2
 	return _mm256_cvttps_epi32(a);
 }
 
-/* SRC_OVER of the colour s onto the eight pixels v at the coverages of their areas a. */
+/*
+ * SRC_OVER of the colour s onto the eight pixels v at the coverages of
+ * their areas a; opaque: s is, so that c s has the coverage c for its
+ * alpha (blend_mul of 255 and c is c) and the pixels' factor 255 - c needs
+ * no wait for c s (the same pixels as blend_cover8).
+ */
 FLOAT_TARGET __attribute__((always_inline)) static inline __m256i over8(__m256 a, blend_w8 s,
-								      __m256i v)
+								      __m256i v, bool opaque)
 {
 	__m256i cov = coverage8(a);
+	blend_w16 c = (blend_w16)_mm256_or_si256(cov, _mm256_slli_epi32(cov, 16));
 
-	return (__m256i)blend_cover8((blend_w8)v,
-				     (blend_w16)_mm256_or_si256(cov, _mm256_slli_epi32(cov, 16)), s);
+	if (opaque)
+		return (__m256i)(blend_mul8(s, c) + blend_mul8((blend_w8)v, 255 - c));
+	return (__m256i)blend_cover8((blend_w8)v, c, s);
 }
 
 /*
@@ -530,6 +537,7 @@ struct fsink {
 	blend_w8 s;
 	uint32_t color;
 	enum raster_blend op;
+	bool opaque;	/* color is */
 };
 
 /* n (1 .. 4) coverages c of pixels x .. x + n - 1 to a sink that is not SRC_OVER onto pixels. */
@@ -557,7 +565,7 @@ FLOAT_TARGET __attribute__((always_inline)) static inline void emit8(const struc
 	if (k->d && k->op == RASTER_BLEND_SRC_OVER && n == 8) {
 		__m256i v = _mm256_loadu_si256((const __m256i *)(k->d + x));
 
-		_mm256_storeu_si256((__m256i *)(k->d + x), over8(a, k->s, v));
+		_mm256_storeu_si256((__m256i *)(k->d + x), over8(a, k->s, v, k->opaque));
 		return;
 	}
 	_mm256_storeu_si256((__m256i *)c, coverage8(a));
@@ -589,7 +597,7 @@ FLOAT_TARGET __attribute__((always_inline)) static inline void emit4x2(const str
 			_mm256_castsi128_si256(_mm_loadu_si128((const __m128i *)(k->d + x))),
 			_mm_loadu_si128((const __m128i *)(k1->d + x1)), 1);
 
-		v = over8(a, k->s, v);
+		v = over8(a, k->s, v, k->opaque);
 		_mm_storeu_si128((__m128i *)(k->d + x), _mm256_castsi256_si128(v));
 		_mm_storeu_si128((__m128i *)(k1->d + x1), _mm256_extracti128_si256(v, 1));
 		return;
@@ -620,7 +628,7 @@ FLOAT_TARGET __attribute__((always_inline)) static inline struct fsink fsink_of(
 									       bool frags)
 {
 	const struct paint *p = o->p;
-	struct fsink k = { NULL, NULL, frags ? o->f : NULL, y, s, p->color, p->op };
+	struct fsink k = { NULL, NULL, frags ? o->f : NULL, y, s, p->color, p->op, p->color >> 24 == 255 };
 
 	if (p->a8)
 		k.a8 = p->a8 + (size_t)y * (size_t)p->a8_stride;
@@ -729,24 +737,24 @@ plain_rows8_as(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, i
 	 * the edges and the first row's sink held here, where the pixels'
 	 * stores (of types that may alias anything) do not reach them
 	 */
-	const struct fsink k0 = fsink_of(o, y0, s, frags);
+	struct fsink k = fsink_of(o, y0, s, frags);
 	const size_t stride = p->a8 ? (size_t)p->a8_stride : (size_t)p->s->stride;
 	const struct cvx_edge el = *l, er = *r;
 	double xl = edge_x(&el, y0), xr = edge_x(&er, y0);
 	const int32_t yend = (rg->max.y + (1 << rg->shift) - 1) >> rg->shift;
+	/* prefetch_row's columns, PREFETCH_ROWS rows down, from the next row's */
+	const double pl = (PREFETCH_ROWS - 1) * el.dxdy, pr = PREFETCH_ROWS * er.dxdy;
 
 	l = &el;
 	r = &er;
-	for (int32_t y = y0; y < y1; y++) {
-		const struct fsink k = fsink_down(k0, y - y0, stride);
+	for (int32_t y = y0; y < y1; y++, k = fsink_down(k, 1, stride)) {
 		double xl1 = edge_x(l, y + 1), xr1 = edge_x(r, y + 1);
 		int32_t x = (int32_t)min2(xl, xl1), ml = (int32_t)max2(xl, xl1);
 		int32_t mr = (int32_t)min2(xr, xr1), hi = (int32_t)max2(xr, xr1);
 
 		/* past this run's rows too, on these edges' lines: near the next edges' */
 		if (k.d && y + PREFETCH_ROWS < yend)
-			prefetch_row(k.d + PREFETCH_ROWS * stride, l, r, y + PREFETCH_ROWS, xbeg,
-				     xend);
+			prefetch_cols(k.d + PREFETCH_ROWS * stride, xl1 + pl, xr1 + pr, xbeg, xend);
 
 		fl.t0 = l->k0 + l->ny * y;
 		fr.t0 = r->k0 + r->ny * y;
@@ -767,6 +775,7 @@ plain_rows8_as(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, i
 
 				emit4x2(&k, x, &k1, x1, a);
 				y++;
+				k = k1;
 				xl = xl2;
 				xr = xr2;
 				continue;
