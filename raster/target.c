@@ -434,33 +434,43 @@ INLINE int32_t uniform_run(const struct row *r, int32_t x, int32_t x1, bool only
 }
 
 /*
- * A run x .. x + n of pixels with one coverage c (not 0), stencil value
- * and clip mask value: the clip mask and the stencil test made once, the
- * stencil and mask_out written, and the blend.
+ * The fragment step of a run x .. x + n of pixels with one coverage c (not
+ * 0), stencil value and clip mask value, made once: the clip mask, the
+ * stencil test, the stencil and mask_out written. The coverage the blend
+ * takes (0: none), its clip mask value at *m.
  */
-INLINE void apply_run(const struct target_ops *a, const struct row *r, int32_t x, int32_t n,
-		      uint32_t c, bool only)
+INLINE uint32_t frag_step(const struct target_ops *a, const struct row *r, int32_t x, int32_t n,
+			  uint32_t c, bool only, uint32_t *m)
 {
-	uint32_t m = 255;
-
+	*m = 255;
 	if (!only && r->clip_mask) {
-		m = r->clip_mask[x];
-		c = m ? mul255(c, m) : 0;
+		*m = r->clip_mask[x];
+		c = *m ? mul255(c, *m) : 0;
 	}
-	if (r->stencil && m) {
+	if (r->stencil && *m) {
 		uint8_t v = r->stencil[x];
 
 		if (!a->keep)
 			memset(r->stencil + x, a->pass[v] ? a->on_pass[v] : a->on_fail[v],
 			       (size_t)n);
 		if (!a->pass[v])
-			c = m = 0;
+			c = *m = 0;
 	}
 	if (!only && r->mask_out && a->t->mask_op == RASTER_MASK_REPLACE)
 		memset(r->mask_out + x, (int)c, (size_t)n);
 	else if (!only && r->mask_out)
 		for (int32_t i = x; i < x + n; i++)
 			r->mask_out[i] = mask_write(a->t->mask_op, r->mask_out[i], c);
+	return c;
+}
+
+/* frag_step of the run x .. x + n at coverage c, then the blend. */
+INLINE void apply_run(const struct target_ops *a, const struct row *r, int32_t x, int32_t n,
+		      uint32_t c, bool only)
+{
+	uint32_t m;
+
+	c = frag_step(a, r, x, n, c, only, &m);
 	if (!a->blend || !c)
 		return;
 	if ((only || !r->colors) && a->op == RASTER_BLEND_SRC_OVER && n == 1)
@@ -852,33 +862,15 @@ static void blend_cover_n(const struct target_ops *a, uint32_t *d, int32_t n, co
 /*
  * target_frags_cover of r's row: apply_run of each pixel alone, in steps
  * over the n pixels (an exact edge's coverages mostly differ from pixel
- * to pixel): the clip mask, the stencil test and writes, mask_out, then
- * one blend of all of them.
+ * to pixel): each one's frag_step, then one blend of all of them.
  */
 INLINE void frags_cover(const struct target_ops *a, const struct row *r, int32_t x, int32_t n,
 			const uint32_t *c, bool only)
 {
-	uint32_t e[COVER_MAX];
+	uint32_t e[COVER_MAX], m;
 
-	for (int32_t i = 0; i < n; i++) {
-		uint32_t m = 255, ci = c[i];
-
-		if (!only && r->clip_mask) {
-			m = r->clip_mask[x + i];
-			ci = m ? mul255(ci, m) : 0;
-		}
-		if (r->stencil && m && c[i]) {
-			uint8_t v = r->stencil[x + i];
-
-			if (!a->keep)
-				r->stencil[x + i] = a->pass[v] ? a->on_pass[v] : a->on_fail[v];
-			if (!a->pass[v])
-				ci = 0;
-		}
-		if (!only && r->mask_out && c[i])
-			r->mask_out[x + i] = mask_write(a->t->mask_op, r->mask_out[x + i], ci);
-		e[i] = ci;
-	}
+	for (int32_t i = 0; i < n; i++)
+		e[i] = c[i] ? frag_step(a, r, x + i, 1, c[i], only, &m) : 0;
 	if (a->blend)
 		blend_cover_n(a, r->d + x, n, e);
 }
