@@ -66,7 +66,7 @@ static const size_t buf_offsets[] = {
 };
 #define NBUFS (sizeof(buf_offsets) / sizeof(buf_offsets[0]))
 _Static_assert(NBUFS * sizeof(struct raster_buf) + 2 * sizeof(size_t[2][2]) +
-			       sizeof(const struct target_frags *) + sizeof(struct raster_mem) ==
+			       sizeof(struct raster_mem) ==
 		       sizeof(struct raster_ctx),
 	       "every buffer is listed");
 

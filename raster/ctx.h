@@ -35,8 +35,6 @@ int raster_buf_reserve(struct raster_buf *b, size_t bytes);
 /* Like raster_buf_reserve for a buffer its users keep all zero between calls. */
 int raster_buf_reserve_zeroed(struct raster_buf *b, size_t bytes);
 
-struct target_frags;
-
 struct raster_ctx {
 	/* used by the polygon fill; cells, bits and scan are kept all zero */
 	struct raster_buf edges, cells, scan;
@@ -69,12 +67,6 @@ struct raster_ctx {
 	 * pixels known to be 0 but for those: target.c
 	 */
 	size_t target_dirty[2][2], target_zero[2][2];
-	/*
-	 * set by a draw through a target around its one exact fill
-	 * (target.c): an exact convex fill hands its coverage there in place
-	 * of its paint, and sets it back to NULL to say so
-	 */
-	const struct target_frags *exact_frags;
 	/* used by raster_flood_fill: the region's runs (or the painting fill's spans), the table that finds runs */
 	struct raster_buf flood, flood_hash;
 	/* used by raster_fill_path and raster_path_coverage: the flattened path's points, then its counts */

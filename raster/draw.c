@@ -11,9 +11,9 @@
  * An aliased polygon or single hairline, which sets each of its pixels
  * once, skips the scratch: its pixels go through the target as it draws
  * them (target_frags), unless mask_out is to be zeroed where it does not
- * reach; an exact fill of one contour, rectangle or 1 px line, which
- * makes one fill, lets an exact convex fill do the same with its coverage
- * (target_draw_one).
+ * reach; so does an exact polygon of one contour or 1 px line with its
+ * coverage where its ring is convex (fill_exact_convex.c), each one fill
+ * handed the fragments as paint.frags, and through the scratch where not.
  */
 #include <errno.h>
 #include <math.h>
@@ -22,6 +22,7 @@
 #include "hairline.h"
 #include "image.h"
 #include "line.h"
+#include "line_aa.h"
 #include "mesh.h"
 #include "stroke.h"
 #include "target.h"
@@ -66,20 +67,15 @@ static double line_pad(const struct raster_style *style)
 	return style ? raster_style_reach(style) : NAN;
 }
 
-/*
- * Through the target over box, the apply step visiting only the rows'
- * spans o gives; one: the draw makes at most one fill.
- */
+/* Through the target over box, the apply step visiting only the rows' spans o gives. */
 static int through(struct raster_ctx *ctx, struct raster_surface *s,
 		   int (*draw)(struct raster_ctx *, struct raster_surface *,
 			       const struct raster_style *, const void *, bool),
 		   const void *arg, const struct raster_style *style, struct raster_rect box,
-		   const struct target_outline *o, bool one)
+		   const struct target_outline *o)
 {
 	struct target_draw d = {draw, arg, style, box, false, NULL};
 
-	if (one && style && style->aa == RASTER_AA_EXACT)
-		return target_draw_one(ctx, s, &d, o);
 	return target_draw_near(ctx, s, &d, o);
 }
 
@@ -111,12 +107,16 @@ int raster_fill_polygon(struct raster_ctx *ctx, struct raster_surface *s,
 	struct bbox b = bbox_empty();
 	size_t total = 0;
 	struct target_frags f;
-	int err = style && style->aa == RASTER_AA_NONE && style->method != RASTER_METHOD_TESSELLATE
-			  ? target_frags_init(&f, ctx, s, style)
-			  : 1;
+	/* rings of more contours are never convex */
+	bool frags =
+		style && style->method != RASTER_METHOD_TESSELLATE &&
+		(style->aa == RASTER_AA_NONE || (style->aa == RASTER_AA_EXACT && ncontours == 1));
+	int err = frags ? target_frags_init(&f, ctx, s, style) : 1;
 
+	if (!err)
+		err = polygon_fill_frags(ctx, s, pts, counts, ncontours, style, &f);
 	if (err <= 0)
-		return err ? err : polygon_fill_frags(ctx, s, pts, counts, ncontours, style, &f);
+		return err;
 
 	for (uint32_t i = 0; i < ncontours && counts; i++)
 		total += counts[i];
@@ -124,7 +124,7 @@ int raster_fill_polygon(struct raster_ctx *ctx, struct raster_surface *s,
 
 	struct target_outline o = {pts, counts, ncontours, 1};
 
-	return through(ctx, s, polygon_pass, &a, style, bbox_rect(s, b, 1), &o, ncontours == 1);
+	return through(ctx, s, polygon_pass, &a, style, bbox_rect(s, b, 1), &o);
 }
 
 struct rect_args {
@@ -153,7 +153,7 @@ int raster_fill_rect(struct raster_ctx *ctx, struct raster_surface *s, double x,
 
 	bbox_add(&b, x, y);
 	bbox_add(&b, x + w, y + h);
-	return through(ctx, s, rect_pass, &a, style, bbox_rect(s, b, 1), NULL, true);
+	return through(ctx, s, rect_pass, &a, style, bbox_rect(s, b, 1), NULL);
 }
 
 struct lines_args {
@@ -181,25 +181,26 @@ int raster_draw_line(struct raster_ctx *ctx, struct raster_surface *s, struct ra
 	struct raster_point ab[2] = {a, b};
 	struct bbox bb = bbox_empty();
 	struct target_frags f;
-	int err = style && style->aa == RASTER_AA_NONE && style->line_width <= 1
-			  ? target_frags_init(&f, ctx, s, style)
-			  : 1;
+	bool frags = style && style->line_width <= 1 &&
+		     (style->aa == RASTER_AA_NONE || style->aa == RASTER_AA_EXACT);
+	int err = frags ? target_frags_init(&f, ctx, s, style) : 1;
 
-	if (err < 0)
-		return err;
 	if (!err && !(isfinite(a.x) && isfinite(a.y) && isfinite(b.x) && isfinite(b.y)))
 		return -EINVAL;
-	if (!err) {
+	if (!err && style->aa == RASTER_AA_NONE) {
 		hairline_draw_frags(s, a, b, &f);
 		return 0;
 	}
+	if (!err)
+		err = line_draw_aa(ctx, s, a, b, style, &f);
+	if (err <= 0)
+		return err;
 
 	bbox_points(&bb, ab, 2);
 
 	struct target_outline o = {ab, NULL, 1, line_pad(style)};
 
-	return through(ctx, s, line_pass, ab, style, bbox_rect(s, bb, o.pad), &o,
-		       style && style->line_width <= 1);
+	return through(ctx, s, line_pass, ab, style, bbox_rect(s, bb, o.pad), &o);
 }
 
 static int lines_pass(struct raster_ctx *ctx, struct raster_surface *s,
@@ -228,7 +229,7 @@ int raster_draw_lines(struct raster_ctx *ctx, struct raster_surface *s,
 	struct target_outline o = {ends, NULL, (uint32_t)count, line_pad(style)};
 
 	return through(ctx, s, lines_pass, &a, style, bbox_rect(s, b, o.pad),
-		       count <= UINT32_MAX ? &o : NULL, false);
+		       count <= UINT32_MAX ? &o : NULL);
 }
 
 int raster_draw_lines16(struct raster_ctx *ctx, struct raster_surface *s,
@@ -280,7 +281,7 @@ int raster_stroke_polyline(struct raster_ctx *ctx, struct raster_surface *s,
 	/* the polyline as one ring: its closing segment, if open, only adds pixels */
 	struct target_outline o = {pts, &count, 1, line_pad(style)};
 
-	return through(ctx, s, stroke_pass, &a, style, bbox_rect(s, b, o.pad), &o, false);
+	return through(ctx, s, stroke_pass, &a, style, bbox_rect(s, b, o.pad), &o);
 }
 
 struct mesh_args {

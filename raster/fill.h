@@ -54,8 +54,10 @@ struct rings {
  * exact fill only): each pixel's coverage is stored there, byte x of row
  * y at a8 + y * a8_stride + x, in place of blending onto s (whose pixels
  * are not used, its width and height still bound the rows). frags set
- * (the aliased fills only): each run of pixels goes to target_frags_run
- * (target.h) in place of the blend, row0 0.
+ * (the aliased fills and the exact fill, row0 0): each run of pixels goes
+ * to target_frags_run (target.h) in place of the blend, and each pixel of
+ * an exact fill's coverage to target_frags_span or target_frags_cover;
+ * the exact fill takes them for a convex ring alone (fill_exact).
  */
 struct target_frags;
 
@@ -107,10 +109,12 @@ int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s, const struct 
 		 const uint32_t *counts, uint32_t ncontours, const struct raster_style *style);
 
 /*
- * polygon_fill aliased (style->aa RASTER_AA_NONE, not tessellated) of s's
- * pixels through s->target by f's fragments (target_frags_init), drawn
- * whatever the colour: its stencil and masks are written even where it
- * blends nothing. f NULL: polygon_fill.
+ * polygon_fill aliased or exact (style->aa RASTER_AA_NONE or
+ * RASTER_AA_EXACT, not tessellated) of s's pixels through s->target by
+ * f's fragments (target_frags_init), drawn whatever the colour: its
+ * stencil and masks are written even where it blends nothing. 1, nothing
+ * drawn, where the exact fill does not take them (fill_exact). f NULL:
+ * polygon_fill.
  */
 int polygon_fill_frags(struct raster_ctx *ctx, struct raster_surface *s,
 		       const struct raster_point *pts, const uint32_t *counts, uint32_t ncontours,
@@ -139,7 +143,11 @@ int clip_rings(struct raster_ctx *ctx, const struct raster_point *pts,
 	       const uint32_t *counts, uint32_t ncontours,
 	       struct raster_rect box, bool inside, struct rings *out);
 
-/* Exact area coverage (fill_exact.c). 0 or -ENOMEM. */
+/*
+ * Exact area coverage (fill_exact.c). 0 or -ENOMEM; with p->frags set, 1
+ * and nothing drawn unless r is one convex ring, whose coverage goes to
+ * them (fill_exact_convex): the cell sweep takes none yet.
+ */
 int fill_exact(struct raster_ctx *ctx, const struct rings *r, const struct paint *p);
 
 /*

@@ -985,6 +985,8 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 		return raster_mem_error(&ctx->mem);
 	if (convex && fill_exact_convex(ctx, cv, p))
 		return 0;
+	if (p->frags)
+		return 1;
 	err = fill_exact_reserve(ctx, rg->npts, g.pitch, row1 - row0);
 	if (err)
 		return err;

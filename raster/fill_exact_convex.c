@@ -958,7 +958,7 @@ bool fill_exact_convex(struct raster_ctx *ctx, const struct rings *rg, const str
 	uint32_t nl, nr, li = 0, ri = 0;
 	int32_t one = 1 << rg->shift, row0 = rg->min.y >> rg->shift;
 	int32_t row1 = (rg->max.y + one - 1) >> rg->shift;
-	struct out o = { NULL, NULL, p, ctx->exact_frags, 0, cpu_avx2() };
+	struct out o = { NULL, NULL, p, p->frags, 0, cpu_avx2() };
 	/* once a ring, not a division a row */
 	const double unit = 1.0 / one;
 
@@ -971,8 +971,6 @@ bool fill_exact_convex(struct raster_ctx *ctx, const struct rings *rg, const str
 			      rg->box.x1);
 	if (!chains_of(rg, unit, ctx->edges.data, &l, &nl, &r, &nr))
 		return false;
-	/* the fragments taken, to say so */
-	ctx->exact_frags = NULL;
 
 	struct piece *pc = (struct piece *)(l + nl + nr);
 

@@ -17,11 +17,10 @@ size_t fill_exact_convex_bytes(uint32_t npts);
  * fill_exact of r, one convex ring (fill_exact.c's rings_convex), into
  * ctx->edges, which holds fill_exact_convex_bytes(r->npts): each pixel
  * gets the area of the ring inside it, computed in double from the ring
- * and the pixel alone. With ctx->exact_frags set (target.c's
- * target_draw_one), the coverage goes to those fragments in place of p's
- * pixels or a8, and exact_frags is set back to NULL once the ring is
- * known to be drawn. False, nothing drawn, when the ring's left and
- * right sides do not make up two chains from its top to its bottom.
+ * and the pixel alone. With p->frags set, the coverage goes to those
+ * fragments in place of p's pixels or a8. False, nothing drawn, when the
+ * ring's left and right sides do not make up two chains from its top to
+ * its bottom.
  */
 bool fill_exact_convex(struct raster_ctx *ctx, const struct rings *r, const struct paint *p);
 

@@ -39,7 +39,7 @@ static int draw(struct raster_ctx *ctx, struct raster_surface *s, struct raster_
 		return ctx ? stroke_polyline(ctx, s, pts, 2, false, style) : -EINVAL;
 	}
 	if (style->aa != RASTER_AA_NONE)
-		return line_draw_aa(ctx, s, a, b, style);
+		return line_draw_aa(ctx, s, a, b, style, NULL);
 	hairline_draw(s, a, b, style->color, style->blend);
 	return 0;
 }

@@ -15,7 +15,8 @@
 #include "line_cut.h"
 
 int line_draw_aa(struct raster_ctx *ctx, struct raster_surface *s, struct raster_point a,
-		 struct raster_point b, const struct raster_style *style)
+		 struct raster_point b, const struct raster_style *style,
+		 const struct target_frags *f)
 {
 	struct raster_rect c = raster_surface_box(s);
 	struct raster_style fill = *style;
@@ -35,5 +36,5 @@ int line_draw_aa(struct raster_ctx *ctx, struct raster_surface *s, struct raster
 	uint32_t count = 4;
 
 	fill.rule = RASTER_FILL_NONZERO;
-	return polygon_fill(ctx, s, q, &count, 1, &fill);
+	return polygon_fill_frags(ctx, s, q, &count, 1, &fill, f);
 }

@@ -696,9 +696,8 @@ static int check(const struct raster_ctx *ctx, const struct raster_surface *s,
 	return err;
 }
 
-/* target_draw_near; one: target_draw_one. */
-static int draw_near(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d,
-		     const struct target_outline *o, bool one)
+int target_draw_near(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d,
+		     const struct target_outline *o)
 {
 	int err = check(ctx, s, d->style, d->depth);
 
@@ -728,29 +727,14 @@ static int draw_near(struct raster_ctx *ctx, struct raster_surface *s, const str
 		return err;
 
 	struct raster_style st = *d->style;
-	/* its ops serve the fragments, which read no coverage, and the apply step alike */
-	struct target_frags f;
-	bool offered = one && !colors && !mask_clears(s->target);
+	struct target_ops a;
 
 	st.color = 0xffffffffu;
 	st.blend = RASTER_BLEND_SRC_OVER;
-	f.s = s;
-	f.only = !s->target->clip_mask && !s->target->mask_out;
-	apply_init(&f.ops, s->target, blend_premultiply(d->style->color), d->style->blend, true);
-	if (offered)
-		ctx->exact_frags = &f;
 	err = d->draw(ctx, &cov, &st, d->arg, true);
-
-	/* an exact convex fill took the fragments: the scratch is as it was, all 0 */
-	bool taken = offered && !ctx->exact_frags;
-
-	ctx->exact_frags = NULL;
 	if (err)
 		return err;
-	if (taken) {
-		ctx->target_dirty[0][0] = ctx->target_dirty[0][1] = 0;
-		return 0;
-	}
+
 	struct target_span *spans = ctx->target_rows.data;
 
 	/* the draw has taken o's points as they are: they can be read */
@@ -758,26 +742,15 @@ static int draw_near(struct raster_ctx *ctx, struct raster_surface *s, const str
 		spans = NULL;
 
 	/* the coverage slot is left all 0 again: the next draw clears nothing */
-	apply(&f.ops, s, box, &cov, colors ? &col : NULL, spans);
+	apply_init(&a, s->target, blend_premultiply(d->style->color), d->style->blend, true);
+	apply(&a, s, box, &cov, colors ? &col : NULL, spans);
 	ctx->target_dirty[0][0] = ctx->target_dirty[0][1] = 0;
 	return 0;
 }
 
 int target_draw(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d)
 {
-	return draw_near(ctx, s, d, NULL, false);
-}
-
-int target_draw_near(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d,
-		     const struct target_outline *o)
-{
-	return draw_near(ctx, s, d, o, false);
-}
-
-int target_draw_one(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d,
-		    const struct target_outline *o)
-{
-	return draw_near(ctx, s, d, o, true);
+	return target_draw_near(ctx, s, d, NULL);
 }
 
 int target_frags_init(struct target_frags *f, const struct raster_ctx *ctx,

@@ -10,7 +10,7 @@
  * capture its coverage (motion blur, flood fill) can use the same two
  * calls, with or without a target. An aliased polygon or hairline hands
  * its pixels to target_frags as it makes them, in one step, and so does
- * an exact convex fill its coverage (target_draw_one).
+ * an exact convex fill its coverage (paint.frags, fill.h).
  */
 #ifndef RASTER_TARGET_H
 #define RASTER_TARGET_H
@@ -126,16 +126,6 @@ int target_draw_near(struct raster_ctx *ctx, struct raster_surface *s, const str
 		     const struct target_outline *o);
 
 /*
- * target_draw_near of a draw whose coverage pass makes at most one fill
- * (without colors): an exact convex fill (fill_exact_convex.c) hands its
- * coverage straight to the apply step as fragments (ctx->exact_frags) in
- * place of the scratch, but where mask_out is zeroed beyond the draw. The
- * same pixels, stencil and masks either way.
- */
-int target_draw_one(struct raster_ctx *ctx, struct raster_surface *s, const struct target_draw *d,
-		    const struct target_outline *o);
-
-/*
  * What a draw applies (target.c): the target, its stencil test and ops as
  * tables of the 256 stencil values (keep: both ops leave every value as it
  * is, no stencil writes), the colour, and whether the coverage is zeroed
@@ -151,12 +141,13 @@ struct target_ops {
 };
 
 /*
- * An aliased draw that sets each pixel it draws once, through s->target
- * without scratch: each pixel it would set is a fragment of coverage 255,
- * applied as the draw makes it, which is what target_draw gives for the
- * same draw (its coverage pass and apply step made at once). only: no clip
- * mask and no mask_out, so that the apply reads and writes nothing but
- * the stencil and the pixels.
+ * A draw that makes each of its pixels once, through s->target without
+ * scratch: an aliased draw's pixels are fragments of coverage 255, an
+ * exact convex fill's (fill_exact_convex.c) fragments of its coverage,
+ * applied as the draw makes them, which is what target_draw gives for the
+ * same draw (its coverage pass and apply step made at once). A fill gets
+ * them as paint.frags (fill.h). only: no clip mask and no mask_out, so
+ * that the apply reads and writes nothing but the stencil and the pixels.
  */
 struct target_frags {
 	struct raster_surface *s;
