@@ -307,7 +307,7 @@ struct out {
  * rows are a stride apart, which the CPU's own prefetch does not follow,
  * and a canvas may be larger than its caches.
  */
-#define PREFETCH_ROWS 3
+#define PREFETCH_ROWS 5
 
 /*
  * The cache lines of a row's pixels d at columns xl and xr (px), taken
