@@ -71,6 +71,8 @@ struct cvx_edge {
 	double nx, ny, c;	/* inner unit normal and offset: nx x + ny y + c > 0 inside (px) */
 	double xt, yt, dxdy;	/* its top end and its slope dx / dy (px) */
 	double k0;		/* in a whole row y, the signed distance of pixel x's centre is nx x + k0 + ny y */
+	double anx, any;	/* |nx|, |ny| */
+	double inx, iny, q;	/* 1 / |nx|, 1 / |ny|, 1 / (2 |nx| |ny|): ramp_of's divisions, made once */
 	struct ramp whole;	/* for a piece a whole row high */
 	int32_t ytop, ybot;	/* fixed point */
 };
@@ -121,16 +123,19 @@ static inline double max2(double a, double b)
 /* The shortest b, relative to a, kept: below it the ramp is taken for linear. */
 #define RAMP_MIN_B 0x1p-12
 
-static struct ramp ramp_of(double anx, double anyh, double h)
+/*
+ * The ramp of e for a piece h high, without a division: a b = |nx| |ny| h
+ * whichever of the two a is, so qs = h / (2 a b) is e's q, and ls = h / a
+ * is the least of h / |nx| and 1 / |ny|.
+ */
+static inline struct ramp ramp_of(const struct cvx_edge *e, double h)
 {
-	double a = max2(anx, anyh), b = min2(anx, anyh);
-
-	double qs;
+	double anyh = e->any * h;
+	double a = max2(e->anx, anyh), b = min2(e->anx, anyh), ls = min2(h * e->inx, e->iny);
 
 	if (b < a * RAMP_MIN_B)
-		return (struct ramp){ a / 2, a / 2, 0, h / a };
-	qs = h / (2 * a * b);
-	return (struct ramp){ (a + b) / 2, (a - b) / 2, qs, 2 * b * qs };
+		return (struct ramp){ a / 2, a / 2, 0, ls };
+	return (struct ramp){ (a + b) / 2, (a - b) / 2, e->q, ls };
 }
 
 /* A_i / h - 1/2, times h, of the term e at pixel x: the file's formula. */
@@ -179,7 +184,13 @@ static struct cvx_edge edge_of(struct fix_point a, struct fix_point b, int s, do
 	};
 
 	e.k0 = nx * 0.5 + ny * 0.5 + e.c;
-	e.whole = ramp_of(fabs(nx), fabs(ny), 1);
+	/* a.y != b.y: nx is not 0; ny is 0 on a vertical edge, whose ramp is linear */
+	e.anx = fabs(nx);
+	e.any = fabs(ny);
+	e.inx = 1 / e.anx;
+	e.iny = 1 / e.any;
+	e.q = e.inx * e.iny / 2;
+	e.whole = ramp_of(&e, 1);
 	return e;
 }
 
@@ -244,10 +255,8 @@ static bool chains_of(const struct rings *rg, double unit, struct cvx_edge *e, s
 		struct fix_point a = v[i], b = v[i + 1 < n ? i + 1 : 0];
 		int64_t up = (int64_t)s * (b.y - a.y);
 
-		if (up < 0)
-			(*l)[(*nl)++] = edge_of(a, b, s, unit);
-		else if (up > 0)
-			(*r)[(*nr)++] = edge_of(a, b, s, unit);
+		if (up)
+			*(up < 0 ? &(*l)[(*nl)++] : &(*r)[(*nr)++]) = edge_of(a, b, s, unit);
 	}
 	return chain_order(*l, *nl, s > 0, rg->min.y, rg->max.y) &&
 	       chain_order(*r, *nr, s < 0, rg->min.y, rg->max.y);
@@ -263,7 +272,7 @@ static inline double edge_x(const struct cvx_edge *e, double y)
  * e in the piece ya .. yb (fixed point) of row y, of centre ym (px), h
  * high; the columns it meets there at *c0, *c1.
  */
-static struct term term_of(const struct cvx_edge *e, int32_t ya, int32_t yb, int32_t y, double ym,
+static inline struct term term_of(const struct cvx_edge *e, int32_t ya, int32_t yb, int32_t y, double ym,
 			   double h, double unit, bool whole, int32_t *c0, int32_t *c1)
 {
 	double xa = edge_x(e, ya * unit), xb = edge_x(e, yb * unit);
@@ -271,7 +280,7 @@ static struct term term_of(const struct cvx_edge *e, int32_t ya, int32_t yb, int
 
 	if (!whole) {
 		t.t0 = e->nx * 0.5 + e->ny * ym + e->c;
-		t.r = ramp_of(fabs(e->nx), fabs(e->ny) * h, h);
+		t.r = ramp_of(e, h);
 	}
 	/* x >= 0 up to rounding: truncation is the floor */
 	*c0 = (int32_t)min2(xa, xb);
@@ -298,7 +307,7 @@ struct out {
  * rows are a stride apart, which the CPU's own prefetch does not follow,
  * and a canvas may be larger than its caches.
  */
-#define PREFETCH_ROWS 3
+#define PREFETCH_ROWS 5
 
 /*
  * The cache lines of a row's pixels d at columns xl and xr (px), taken
@@ -494,14 +503,21 @@ FLOAT_TARGET __attribute__((always_inline)) static inline __m256i coverage8(__m2
 	return _mm256_cvttps_epi32(a);
 }
 
-/* SRC_OVER of the colour s onto the eight pixels v at the coverages of their areas a. */
+/*
+ * SRC_OVER of the colour s onto the eight pixels v at the coverages of
+ * their areas a; opaque: s is, so that c s has the coverage c for its
+ * alpha (blend_mul of 255 and c is c) and the pixels' factor 255 - c needs
+ * no wait for c s (the same pixels as blend_cover8).
+ */
 FLOAT_TARGET __attribute__((always_inline)) static inline __m256i over8(__m256 a, blend_w8 s,
-								      __m256i v)
+								      __m256i v, bool opaque)
 {
 	__m256i cov = coverage8(a);
+	blend_w16 c = (blend_w16)_mm256_or_si256(cov, _mm256_slli_epi32(cov, 16));
 
-	return (__m256i)blend_cover8((blend_w8)v,
-				     (blend_w16)_mm256_or_si256(cov, _mm256_slli_epi32(cov, 16)), s);
+	if (opaque)
+		return (__m256i)(blend_mul8(s, c) + blend_mul8((blend_w8)v, 255 - c));
+	return (__m256i)blend_cover8((blend_w8)v, c, s);
 }
 
 /*
@@ -521,6 +537,7 @@ struct fsink {
 	blend_w8 s;
 	uint32_t color;
 	enum raster_blend op;
+	bool opaque;	/* color is */
 };
 
 /* n (1 .. 4) coverages c of pixels x .. x + n - 1 to a sink that is not SRC_OVER onto pixels. */
@@ -548,7 +565,7 @@ FLOAT_TARGET __attribute__((always_inline)) static inline void emit8(const struc
 	if (k->d && k->op == RASTER_BLEND_SRC_OVER && n == 8) {
 		__m256i v = _mm256_loadu_si256((const __m256i *)(k->d + x));
 
-		_mm256_storeu_si256((__m256i *)(k->d + x), over8(a, k->s, v));
+		_mm256_storeu_si256((__m256i *)(k->d + x), over8(a, k->s, v, k->opaque));
 		return;
 	}
 	_mm256_storeu_si256((__m256i *)c, coverage8(a));
@@ -580,7 +597,7 @@ FLOAT_TARGET __attribute__((always_inline)) static inline void emit4x2(const str
 			_mm256_castsi128_si256(_mm_loadu_si128((const __m128i *)(k->d + x))),
 			_mm_loadu_si128((const __m128i *)(k1->d + x1)), 1);
 
-		v = over8(a, k->s, v);
+		v = over8(a, k->s, v, k->opaque);
 		_mm_storeu_si128((__m128i *)(k->d + x), _mm256_castsi256_si128(v));
 		_mm_storeu_si128((__m128i *)(k1->d + x1), _mm256_extracti128_si256(v, 1));
 		return;
@@ -611,7 +628,7 @@ FLOAT_TARGET __attribute__((always_inline)) static inline struct fsink fsink_of(
 									       bool frags)
 {
 	const struct paint *p = o->p;
-	struct fsink k = { NULL, NULL, frags ? o->f : NULL, y, s, p->color, p->op };
+	struct fsink k = { NULL, NULL, frags ? o->f : NULL, y, s, p->color, p->op, p->color >> 24 == 255 };
 
 	if (p->a8)
 		k.a8 = p->a8 + (size_t)y * (size_t)p->a8_stride;
@@ -720,24 +737,24 @@ plain_rows8_as(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, i
 	 * the edges and the first row's sink held here, where the pixels'
 	 * stores (of types that may alias anything) do not reach them
 	 */
-	const struct fsink k0 = fsink_of(o, y0, s, frags);
+	struct fsink k = fsink_of(o, y0, s, frags);
 	const size_t stride = p->a8 ? (size_t)p->a8_stride : (size_t)p->s->stride;
 	const struct cvx_edge el = *l, er = *r;
 	double xl = edge_x(&el, y0), xr = edge_x(&er, y0);
 	const int32_t yend = (rg->max.y + (1 << rg->shift) - 1) >> rg->shift;
+	/* prefetch_row's columns, PREFETCH_ROWS rows down, from the next row's */
+	const double pl = (PREFETCH_ROWS - 1) * el.dxdy, pr = PREFETCH_ROWS * er.dxdy;
 
 	l = &el;
 	r = &er;
-	for (int32_t y = y0; y < y1; y++) {
-		const struct fsink k = fsink_down(k0, y - y0, stride);
+	for (int32_t y = y0; y < y1; y++, k = fsink_down(k, 1, stride)) {
 		double xl1 = edge_x(l, y + 1), xr1 = edge_x(r, y + 1);
 		int32_t x = (int32_t)min2(xl, xl1), ml = (int32_t)max2(xl, xl1);
 		int32_t mr = (int32_t)min2(xr, xr1), hi = (int32_t)max2(xr, xr1);
 
 		/* past this run's rows too, on these edges' lines: near the next edges' */
 		if (k.d && y + PREFETCH_ROWS < yend)
-			prefetch_row(k.d + PREFETCH_ROWS * stride, l, r, y + PREFETCH_ROWS, xbeg,
-				     xend);
+			prefetch_cols(k.d + PREFETCH_ROWS * stride, xl1 + pl, xr1 + pr, xbeg, xend);
 
 		fl.t0 = l->k0 + l->ny * y;
 		fr.t0 = r->k0 + r->ny * y;
@@ -758,6 +775,7 @@ plain_rows8_as(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, i
 
 				emit4x2(&k, x, &k1, x1, a);
 				y++;
+				k = k1;
 				xl = xl2;
 				xr = xr2;
 				continue;
@@ -940,7 +958,7 @@ bool fill_exact_convex(struct raster_ctx *ctx, const struct rings *rg, const str
 	uint32_t nl, nr, li = 0, ri = 0;
 	int32_t one = 1 << rg->shift, row0 = rg->min.y >> rg->shift;
 	int32_t row1 = (rg->max.y + one - 1) >> rg->shift;
-	struct out o = { NULL, NULL, p, ctx->exact_frags, 0, cpu_avx2() };
+	struct out o = { NULL, NULL, p, p->frags, 0, cpu_avx2() };
 	/* once a ring, not a division a row */
 	const double unit = 1.0 / one;
 
@@ -953,8 +971,6 @@ bool fill_exact_convex(struct raster_ctx *ctx, const struct rings *rg, const str
 			      rg->box.x1);
 	if (!chains_of(rg, unit, ctx->edges.data, &l, &nl, &r, &nr))
 		return false;
-	/* the fragments taken, to say so */
-	ctx->exact_frags = NULL;
 
 	struct piece *pc = (struct piece *)(l + nl + nr);
 
