@@ -132,6 +132,13 @@ struct cedge {
 	int32_t x;		/* x where the current row's piece starts */
 	int32_t dy;		/* the whole edge's height: y1 - y0 unless a part */
 	int64_t q, rem, lift, mod;	/* |x - x0| at the next row boundary, and its step */
+	int32_t vx, vy;		/* its direction along its contour */
+	/*
+	 * The step into it from the edge before it in its contour, as
+	 * run_step adds it to a run: RUN_NOT_GRAPH, RUN_NOT_ARC (a fold
+	 * back), and the way it turns (TURN_LEFT, TURN_RIGHT or 0)
+	 */
+	uint32_t into_flags, into_turn;
 };
 
 /* The cells of one row over the bounding box, and the row's edge pieces. */
@@ -164,38 +171,55 @@ static uint32_t prev_id(const struct cedge *e, uint32_t id)
 	return wrap > id ? wrap : id - 1;
 }
 
-/* Cross and dot products of the directions a -> b of edges a and b in their contour. */
-static void turn_of(const struct cedge *a, const struct cedge *b, int64_t *cross, int64_t *dot)
+/* The turn from edge a to the next one b in their contour: TURN_LEFT, TURN_RIGHT or 0. */
+static uint32_t turn_sign(int64_t cross)
 {
-	int64_t ax = a->dir * (int64_t)(a->x1 - a->x0), ay = a->dir * (int64_t)(a->y1 - a->y0);
-	int64_t bx = b->dir * (int64_t)(b->x1 - b->x0), by = b->dir * (int64_t)(b->y1 - b->y0);
+	return cross > 0 ? TURN_LEFT : cross < 0 ? TURN_RIGHT : 0;
+}
 
-	*cross = ax * by - ay * bx;
-	*dot = ax * bx + ay * by;
+/* The cross product of the directions of edges a and b in their contour. */
+static int64_t cross_of(const struct cedge *a, const struct cedge *b)
+{
+	return (int64_t)a->vx * b->vy - (int64_t)a->vy * b->vx;
 }
 
 /*
- * Adds the step from edge a to the next one b to a run of flags (its
- * RUN_NOT_ARC and RUN_NOT_GRAPH) and turn (0 while it went straight on),
- * the run then going from edge first to edge last: whether it is still a
- * convex arc below 180 degrees or a graph x(y) (the file's comment).
+ * Notes in b what the step from edge a to the next one b does to a run
+ * (run_step), once, when the edges are built: either edge horizontal or
+ * the two running different ways in y ends a graph, a fold back (no
+ * turn, the directions opposed) ends an arc, and the turn's side.
  */
-static bool run_step(const struct cedge *a, const struct cedge *b, const struct cedge *first,
-		     const struct cedge *last, uint32_t *flags, uint32_t *turn)
+static void step_into(const struct cedge *a, struct cedge *b)
 {
-	int64_t cross, dot;
+	int64_t cross = cross_of(a, b);
+	int64_t dot = (int64_t)a->vx * b->vx + (int64_t)a->vy * b->vy;
 
+	b->into_flags = 0;
 	if (a->dir != b->dir || a->y0 == a->y1 || b->y0 == b->y1)
-		*flags |= RUN_NOT_GRAPH;
+		b->into_flags |= RUN_NOT_GRAPH;
+	if (!cross && dot <= 0)
+		b->into_flags |= RUN_NOT_ARC;
+	b->into_turn = turn_sign(cross);
+}
+
+/*
+ * Adds the step into edge b from the one before it (step_into) to a run
+ * of flags (its RUN_NOT_ARC and RUN_NOT_GRAPH) and turn (0 while it went
+ * straight on), the run then going from edge first to edge last: whether
+ * it is still a convex arc below 180 degrees or a graph x(y) (the file's
+ * comment).
+ */
+static bool run_step(const struct cedge *b, const struct cedge *first, const struct cedge *last,
+		     uint32_t *flags, uint32_t *turn)
+{
+	*flags |= b->into_flags & RUN_NOT_GRAPH;
 	if (*flags & RUN_NOT_ARC)
 		return !(*flags & RUN_NOT_GRAPH);
-	turn_of(a, b, &cross, &dot);
-	if (cross ? *turn && *turn != (cross > 0 ? TURN_LEFT : TURN_RIGHT) : dot <= 0) {
-		*flags |= RUN_NOT_ARC;	/* turning back, or folding back */
-	} else if (cross) {
-		*turn = cross > 0 ? TURN_LEFT : TURN_RIGHT;
-		turn_of(first, last, &cross, &dot);	/* its sine has the turns' sign */
-		if (!cross || (cross > 0 ? TURN_LEFT : TURN_RIGHT) != *turn)
+	if ((b->into_flags & RUN_NOT_ARC) || (b->into_turn && *turn && *turn != b->into_turn)) {
+		*flags |= RUN_NOT_ARC;	/* folding back, or turning back */
+	} else if (b->into_turn) {
+		*turn = b->into_turn;
+		if (turn_sign(cross_of(first, last)) != *turn)	/* its sine has the turns' sign */
 			*flags |= RUN_NOT_ARC;
 	}
 	return !(*flags & RUN_NOT_ARC) || !(*flags & RUN_NOT_GRAPH);
@@ -223,16 +247,15 @@ static bool run_join(const struct cedge *ed, struct cell *ce, const struct cedge
 		if (at - span > RUN_GAP + 1)
 			return false;
 		for (uint32_t k = hi; k != e->id; k = next_id(ed, k))
-			if (!run_step(&ed[k - 1], &ed[next_id(ed, k) - 1], &ed[lo - 1],
-				      &ed[next_id(ed, k) - 1], &flags, &turn))
+			if (!run_step(&ed[next_id(ed, k) - 1], &ed[lo - 1], &ed[next_id(ed, k) - 1],
+				      &flags, &turn))
 				return false;
 		hi = e->id;
 	} else {
 		if (len - at > RUN_GAP + 1)
 			return false;
 		for (uint32_t k = lo; k != e->id; k = prev_id(ed, k))
-			if (!run_step(&ed[prev_id(ed, k) - 1], &ed[k - 1], &ed[prev_id(ed, k) - 1],
-				      &ed[hi - 1], &flags, &turn))
+			if (!run_step(&ed[k - 1], &ed[prev_id(ed, k) - 1], &ed[hi - 1], &flags, &turn))
 				return false;
 		lo = e->id;
 	}
@@ -537,11 +560,15 @@ static uint32_t build_edges(const struct rings *rg, struct cedge *e, int32_t x0,
 					       .x1 = (b.x - ox) << fine, .y1 = b.y << fine, .dir = dir,
 					       .id = n + 1, .ring = first,
 					       .dy = (b.y - a.y) << fine };
+			e[n].vx = dir * (e[n].x1 - e[n].x0);
+			e[n].vy = dir * e[n].dy;
 			edge_start(&e[n], e[n].y0, (int64_t)abs(b.x - a.x) << fine);
 			n++;
 		}
 		e[first - 1].wrap = n;
 		e[n - 1].wrap = first;
+		for (uint32_t id = first; id <= n; id++)
+			step_into(&e[prev_id(e, id) - 1], &e[id - 1]);
 	}
 	return n;
 }
