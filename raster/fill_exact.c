@@ -363,7 +363,9 @@ static int64_t edge_run(int64_t adx, int32_t dy, int64_t h)
 
 /*
  * Prepares the walk of e, which lies on an edge adx wide whose top is at
- * y = top: |x - x0| at the first row boundary below y0, rounded.
+ * y = top: |x - x0| at the first row boundary below y0, rounded. An edge
+ * within one row (most of a flattened curve's) has no boundary to cross:
+ * its one piece ends at x1, and its walk stays unset (zero).
  */
 static void edge_start(struct cedge *e, int32_t top, int64_t adx)
 {
@@ -371,7 +373,7 @@ static void edge_start(struct cedge *e, int32_t top, int64_t adx)
 	int64_t num = adx * ((e->y0 | (CELL_ONE - 1)) + 1 - top) + dy / 2;
 
 	e->x = e->x0;
-	if (!dy)
+	if (!dy || e->y0 >> CELL_SHIFT == (e->y1 - 1) >> CELL_SHIFT)
 		return;
 	e->q = num / dy - edge_run(adx, dy, e->y0 - top);
 	e->rem = num % dy;
