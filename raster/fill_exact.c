@@ -373,6 +373,7 @@ static void edge_start(struct cedge *e, int32_t top, int64_t adx)
 	int64_t num = adx * ((e->y0 | (CELL_ONE - 1)) + 1 - top) + dy / 2;
 
 	e->x = e->x0;
+	e->q = e->rem = e->lift = e->mod = 0;
 	if (!dy || e->y0 >> CELL_SHIFT == (e->y1 - 1) >> CELL_SHIFT)
 		return;
 	e->q = num / dy - edge_run(adx, dy, e->y0 - top);
@@ -558,13 +559,16 @@ static uint32_t build_edges(const struct rings *rg, struct cedge *e, int32_t x0,
 			/* a horizontal edge on the bottom of the last row lies below it */
 			int32_t row = a.y >> rg->shift < row1 ? a.y >> rg->shift : row1 - 1;
 
-			e[n] = (struct cedge){ .row = row, .x0 = (a.x - ox) << fine, .y0 = a.y << fine,
-					       .x1 = (b.x - ox) << fine, .y1 = b.y << fine, .dir = dir,
-					       .id = n + 1, .ring = first,
-					       .dy = (b.y - a.y) << fine };
-			e[n].vx = dir * (e[n].x1 - e[n].x0);
-			e[n].vy = dir * e[n].dy;
-			edge_start(&e[n], e[n].y0, (int64_t)abs(b.x - a.x) << fine);
+			/* field by field: zeroing the whole edge first costs more than the rest */
+			struct cedge *d = &e[n];
+
+			d->row = row;
+			d->x0 = (a.x - ox) << fine, d->y0 = a.y << fine;
+			d->x1 = (b.x - ox) << fine, d->y1 = b.y << fine;
+			d->dir = dir, d->id = n + 1, d->wrap = 0, d->ring = first;
+			d->dy = (b.y - a.y) << fine;
+			d->vx = dir * (d->x1 - d->x0), d->vy = dir * d->dy;
+			edge_start(d, d->y0, (int64_t)abs(b.x - a.x) << fine);
 			n++;
 		}
 		e[first - 1].wrap = n;
