@@ -130,6 +130,7 @@ struct cedge {
 	uint32_t wrap;		/* for a contour's first or last edge the other one's id */
 	uint32_t ring;		/* id of its contour's first edge */
 	int32_t x;		/* x where the current row's piece starts */
+	int32_t xs;		/* not simple: x where the row just walked had its piece start */
 	int32_t dy;		/* the whole edge's height: y1 - y0 unless a part */
 	int64_t q, rem, lift, mod;	/* |x - x0| at the next row boundary, and its step */
 	int32_t vx, vy;		/* its direction along its contour */
@@ -148,9 +149,11 @@ struct row {
 	int32_t pitch, words;
 	int32_t x0;		/* pixel of cell 0 */
 	int32_t xend;		/* cells from here on lie right of the clip */
-	struct row_piece *pieces;
+	struct row_piece *pieces;	/* the row's, made when a cell first needs them */
 	uint32_t npieces;
 	const struct cedge *e;	/* all edges, by id - 1 */
+	const uint32_t *act;	/* the row's active edges, nact of them */
+	uint32_t nact;
 	bool simple;		/* one simple ring: no cell needs tagging */
 	uint32_t *cover, *area;	/* simple: the band's row the pieces go to, in place of cells */
 	uint64_t *quads;	/* simple: its bits of quads touched */
@@ -209,8 +212,8 @@ static void step_into(const struct cedge *a, struct cedge *b)
  * it is still a convex arc below 180 degrees or a graph x(y) (the file's
  * comment).
  */
-static bool run_step(const struct cedge *b, const struct cedge *first, const struct cedge *last,
-		     uint32_t *flags, uint32_t *turn)
+static inline bool run_step(const struct cedge *b, const struct cedge *first,
+			    const struct cedge *last, uint32_t *flags, uint32_t *turn)
 {
 	*flags |= b->into_flags & RUN_NOT_GRAPH;
 	if (*flags & RUN_NOT_ARC)
@@ -421,8 +424,8 @@ WALK void edge_row(struct row *g, struct cedge *e, int32_t top, bool simple)
 	int32_t xb = ye == e->y1 ? e->x1 : e->x0 + (int32_t)(e->x1 > e->x0 ? e->q : -e->q);
 
 	add_piece(g, e, e->x, xb, ye - ys, simple);
-	if (!simple)	/* the pieces serve the exact overlap only */
-		g->pieces[g->npieces++] = (struct row_piece){ e->x, ys - top, xb, ye - top, e->dir };
+	if (!simple)	/* the exact overlap's pieces, should a cell need them (row_pieces) */
+		e->xs = e->x;
 	e->x = xb;
 	edge_step(e, dy);
 }
@@ -505,11 +508,32 @@ static void paint_rows(const struct paint *p, const struct row *g, int32_t y, ui
 		*d = paint_row(p, y) + g->x0;
 }
 
+/*
+ * The pieces of the row starting at top of its active edges (but the
+ * horizontal ones), from where each edge's walk started and ended in the
+ * row: made only for a row with a cell that needs the exact overlap, as
+ * few are.
+ */
+static void row_pieces(struct row *g, int32_t top)
+{
+	g->npieces = 0;
+	for (uint32_t i = 0; i < g->nact; i++) {
+		const struct cedge *e = &g->e[g->act[i]];
+		int32_t ys = e->y0 > top ? e->y0 : top;
+		int32_t ye = e->y1 < top + CELL_ONE ? e->y1 : top + CELL_ONE;
+
+		if (e->y0 != e->y1)
+			g->pieces[g->npieces++] =
+				(struct row_piece){ e->xs, ys - top, e->x, ye - top, e->dir };
+	}
+}
+
 static void sweep_row(struct row *g, const struct paint *p, int32_t y)
 {
 	uint32_t *dst, acc = 0, cov;
 	uint8_t *a8;
 	int32_t next = 0;
+	bool pieces = false;
 
 	paint_rows(p, g, y, &dst, &a8);
 	for (int32_t w = 0; w < g->words; w++) {
@@ -523,6 +547,10 @@ static void sweep_row(struct row *g, const struct paint *p, int32_t y)
 			acc += ce.cover;
 			cov = cell_coverage((acc << (CELL_SHIFT + 1)) - ce.area, p->evenodd);
 			if (ce.lo & TAG_COMPLEX) {
+				if (!pieces)
+					row_pieces(g, y << CELL_SHIFT);
+				pieces = true;
+
 				int exact = overlap_coverage(g->pieces, g->npieces, c, p->evenodd);
 
 				cov = exact < 0 ? cov : (uint32_t)exact;
@@ -625,7 +653,8 @@ static uint32_t rows_pass(struct row *g, const struct paint *p, struct cedge *e,
 	int32_t top = y << CELL_SHIFT;
 	uint32_t keep = 0;
 
-	g->npieces = 0;
+	g->act = act;
+	g->nact = n;
 	for (uint32_t i = 0; i < n; i++)
 		edge_row(g, &e[act[i]], top, false);
 	prefetch_row(g, p, y + PREFETCH_ROWS);
