@@ -238,6 +238,26 @@ static bool run_join(const struct cedge *ed, struct cell *ce, const struct cedge
 {
 	uint32_t lo = ce->lo & RUN_ID, flags = ce->lo & ~RUN_ID;
 	uint32_t hi = ce->hi & RUN_ID, turn = ce->hi & ~RUN_ID;
+
+	/*
+	 * Most often e is the edge right after hi or right before lo, outside
+	 * the run: the one step the rest would take, past hi when both hold.
+	 */
+	if (e->id != lo && e->id == next_id(ed, hi)) {
+		if (!run_step(e, &ed[lo - 1], e, &flags, &turn))
+			return false;
+		ce->lo = lo | flags;
+		ce->hi = e->id | turn;
+		return true;
+	}
+	if (e->id != hi && e->id == prev_id(ed, lo)) {
+		if (!run_step(&ed[lo - 1], e, &ed[hi - 1], &flags, &turn))
+			return false;
+		ce->lo = e->id | flags;
+		ce->hi = hi | turn;
+		return true;
+	}
+
 	uint32_t first = ed[lo - 1].ring, len = ed[first - 1].wrap - first + 1;
 	uint32_t span = hi >= lo ? hi - lo : hi + len - lo, at;
 
