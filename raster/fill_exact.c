@@ -174,7 +174,7 @@ static uint32_t prev_id(const struct cedge *e, uint32_t id)
 	return wrap > id ? wrap : id - 1;
 }
 
-/* The turn from edge a to the next one b in their contour: TURN_LEFT, TURN_RIGHT or 0. */
+/* The side a cross product of two directions turns to: TURN_LEFT, TURN_RIGHT or 0. */
 static uint32_t turn_sign(int64_t cross)
 {
 	return cross > 0 ? TURN_LEFT : cross < 0 ? TURN_RIGHT : 0;
