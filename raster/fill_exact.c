@@ -131,8 +131,16 @@ struct cedge {
 	uint32_t wrap;		/* for a contour's first or last edge the other one's id */
 	uint32_t ring;		/* id of its contour's first edge */
 	int32_t x;		/* x where the current row's piece starts */
+	int32_t xs;		/* not simple: x where the row just walked had its piece start */
 	int32_t dy;		/* the whole edge's height: y1 - y0 unless a part */
 	int64_t q, rem, lift, mod;	/* |x - x0| at the next row boundary, and its step */
+	int32_t vx, vy;		/* its direction along its contour */
+	/*
+	 * The step into it from the edge before it in its contour, as
+	 * run_step adds it to a run: RUN_NOT_GRAPH, RUN_NOT_ARC (a fold
+	 * back), and the way it turns (TURN_LEFT, TURN_RIGHT or 0)
+	 */
+	uint32_t into_flags, into_turn;
 };
 
 /* The cells of one row over the bounding box, and the row's edge pieces. */
@@ -142,9 +150,11 @@ struct row {
 	int32_t pitch, words;
 	int32_t x0;		/* pixel of cell 0 */
 	int32_t xend;		/* cells from here on lie right of the clip */
-	struct row_piece *pieces;
+	struct row_piece *pieces;	/* the row's, made when a cell first needs them */
 	uint32_t npieces;
 	const struct cedge *e;	/* all edges, by id - 1 */
+	const uint32_t *act;	/* the row's active edges, nact of them */
+	uint32_t nact;
 	bool simple;		/* one simple ring: no cell needs tagging */
 	uint32_t *cover, *area;	/* simple: the band's row the pieces go to, in place of cells */
 	uint64_t *quads;	/* simple: its bits of quads touched */
@@ -165,38 +175,55 @@ static uint32_t prev_id(const struct cedge *e, uint32_t id)
 	return wrap > id ? wrap : id - 1;
 }
 
-/* Cross and dot products of the directions a -> b of edges a and b in their contour. */
-static void turn_of(const struct cedge *a, const struct cedge *b, int64_t *cross, int64_t *dot)
+/* The side a cross product of two directions turns to: TURN_LEFT, TURN_RIGHT or 0. */
+static uint32_t turn_sign(int64_t cross)
 {
-	int64_t ax = a->dir * (int64_t)(a->x1 - a->x0), ay = a->dir * (int64_t)(a->y1 - a->y0);
-	int64_t bx = b->dir * (int64_t)(b->x1 - b->x0), by = b->dir * (int64_t)(b->y1 - b->y0);
+	return cross > 0 ? TURN_LEFT : cross < 0 ? TURN_RIGHT : 0;
+}
 
-	*cross = ax * by - ay * bx;
-	*dot = ax * bx + ay * by;
+/* The cross product of the directions of edges a and b in their contour. */
+static int64_t cross_of(const struct cedge *a, const struct cedge *b)
+{
+	return (int64_t)a->vx * b->vy - (int64_t)a->vy * b->vx;
 }
 
 /*
- * Adds the step from edge a to the next one b to a run of flags (its
- * RUN_NOT_ARC and RUN_NOT_GRAPH) and turn (0 while it went straight on),
- * the run then going from edge first to edge last: whether it is still a
- * convex arc below 180 degrees or a graph x(y) (the file's comment).
+ * Notes in b what the step from edge a to the next one b does to a run
+ * (run_step), once, when the edges are built: either edge horizontal or
+ * the two running different ways in y ends a graph, a fold back (no
+ * turn, the directions opposed) ends an arc, and the turn's side.
  */
-static bool run_step(const struct cedge *a, const struct cedge *b, const struct cedge *first,
-		     const struct cedge *last, uint32_t *flags, uint32_t *turn)
+static void step_into(const struct cedge *a, struct cedge *b)
 {
-	int64_t cross, dot;
+	int64_t cross = cross_of(a, b);
+	int64_t dot = (int64_t)a->vx * b->vx + (int64_t)a->vy * b->vy;
 
+	b->into_flags = 0;
 	if (a->dir != b->dir || a->y0 == a->y1 || b->y0 == b->y1)
-		*flags |= RUN_NOT_GRAPH;
+		b->into_flags |= RUN_NOT_GRAPH;
+	if (!cross && dot <= 0)
+		b->into_flags |= RUN_NOT_ARC;
+	b->into_turn = turn_sign(cross);
+}
+
+/*
+ * Adds the step into edge b from the one before it (step_into) to a run
+ * of flags (its RUN_NOT_ARC and RUN_NOT_GRAPH) and turn (0 while it went
+ * straight on), the run then going from edge first to edge last: whether
+ * it is still a convex arc below 180 degrees or a graph x(y) (the file's
+ * comment).
+ */
+static inline bool run_step(const struct cedge *b, const struct cedge *first,
+			    const struct cedge *last, uint32_t *flags, uint32_t *turn)
+{
+	*flags |= b->into_flags & RUN_NOT_GRAPH;
 	if (*flags & RUN_NOT_ARC)
 		return !(*flags & RUN_NOT_GRAPH);
-	turn_of(a, b, &cross, &dot);
-	if (cross ? *turn && *turn != (cross > 0 ? TURN_LEFT : TURN_RIGHT) : dot <= 0) {
-		*flags |= RUN_NOT_ARC;	/* turning back, or folding back */
-	} else if (cross) {
-		*turn = cross > 0 ? TURN_LEFT : TURN_RIGHT;
-		turn_of(first, last, &cross, &dot);	/* its sine has the turns' sign */
-		if (!cross || (cross > 0 ? TURN_LEFT : TURN_RIGHT) != *turn)
+	if ((b->into_flags & RUN_NOT_ARC) || (b->into_turn && *turn && *turn != b->into_turn)) {
+		*flags |= RUN_NOT_ARC;	/* folding back, or turning back */
+	} else if (b->into_turn) {
+		*turn = b->into_turn;
+		if (turn_sign(cross_of(first, last)) != *turn)	/* its sine has the turns' sign */
 			*flags |= RUN_NOT_ARC;
 	}
 	return !(*flags & RUN_NOT_ARC) || !(*flags & RUN_NOT_GRAPH);
@@ -212,6 +239,26 @@ static bool run_join(const struct cedge *ed, struct cell *ce, const struct cedge
 {
 	uint32_t lo = ce->lo & RUN_ID, flags = ce->lo & ~RUN_ID;
 	uint32_t hi = ce->hi & RUN_ID, turn = ce->hi & ~RUN_ID;
+
+	/*
+	 * Most often e is the edge right after hi or right before lo, outside
+	 * the run: the one step the rest would take, past hi when both hold.
+	 */
+	if (e->id != lo && e->id == next_id(ed, hi)) {
+		if (!run_step(e, &ed[lo - 1], e, &flags, &turn))
+			return false;
+		ce->lo = lo | flags;
+		ce->hi = e->id | turn;
+		return true;
+	}
+	if (e->id != hi && e->id == prev_id(ed, lo)) {
+		if (!run_step(&ed[lo - 1], e, &ed[hi - 1], &flags, &turn))
+			return false;
+		ce->lo = e->id | flags;
+		ce->hi = hi | turn;
+		return true;
+	}
+
 	uint32_t first = ed[lo - 1].ring, len = ed[first - 1].wrap - first + 1;
 	uint32_t span = hi >= lo ? hi - lo : hi + len - lo, at;
 
@@ -224,16 +271,15 @@ static bool run_join(const struct cedge *ed, struct cell *ce, const struct cedge
 		if (at - span > RUN_GAP + 1)
 			return false;
 		for (uint32_t k = hi; k != e->id; k = next_id(ed, k))
-			if (!run_step(&ed[k - 1], &ed[next_id(ed, k) - 1], &ed[lo - 1],
-				      &ed[next_id(ed, k) - 1], &flags, &turn))
+			if (!run_step(&ed[next_id(ed, k) - 1], &ed[lo - 1], &ed[next_id(ed, k) - 1],
+				      &flags, &turn))
 				return false;
 		hi = e->id;
 	} else {
 		if (len - at > RUN_GAP + 1)
 			return false;
 		for (uint32_t k = lo; k != e->id; k = prev_id(ed, k))
-			if (!run_step(&ed[prev_id(ed, k) - 1], &ed[k - 1], &ed[prev_id(ed, k) - 1],
-				      &ed[hi - 1], &flags, &turn))
+			if (!run_step(&ed[k - 1], &ed[prev_id(ed, k) - 1], &ed[hi - 1], &flags, &turn))
 				return false;
 		lo = e->id;
 	}
@@ -341,7 +387,9 @@ static int64_t edge_run(int64_t adx, int32_t dy, int64_t h)
 
 /*
  * Prepares the walk of e, which lies on an edge adx wide whose top is at
- * y = top: |x - x0| at the first row boundary below y0, rounded.
+ * y = top: |x - x0| at the first row boundary below y0, rounded. An edge
+ * within one row (most of a flattened curve's) has no boundary to cross:
+ * its one piece ends at x1, and its walk stays unset (zero).
  */
 static void edge_start(struct cedge *e, int32_t top, int64_t adx)
 {
@@ -349,7 +397,8 @@ static void edge_start(struct cedge *e, int32_t top, int64_t adx)
 	int64_t num = adx * ((e->y0 | (CELL_ONE - 1)) + 1 - top) + dy / 2;
 
 	e->x = e->x0;
-	if (!dy)
+	e->q = e->rem = e->lift = e->mod = 0;
+	if (!dy || e->y0 >> CELL_SHIFT == (e->y1 - 1) >> CELL_SHIFT)
 		return;
 	e->q = num / dy - edge_run(adx, dy, e->y0 - top);
 	e->rem = num % dy;
@@ -396,8 +445,8 @@ WALK void edge_row(struct row *g, struct cedge *e, int32_t top, bool simple)
 	int32_t xb = ye == e->y1 ? e->x1 : e->x0 + (int32_t)(e->x1 > e->x0 ? e->q : -e->q);
 
 	add_piece(g, e, e->x, xb, ye - ys, simple);
-	if (!simple)	/* the pieces serve the exact overlap only */
-		g->pieces[g->npieces++] = (struct row_piece){ e->x, ys - top, xb, ye - top, e->dir };
+	if (!simple)	/* the exact overlap's pieces, should a cell need them (row_pieces) */
+		e->xs = e->x;
 	e->x = xb;
 	edge_step(e, dy);
 }
@@ -480,11 +529,32 @@ static void paint_rows(const struct paint *p, const struct row *g, int32_t y, ui
 		*d = paint_row(p, y) + g->x0;
 }
 
+/*
+ * The pieces of the row starting at top of its active edges (but the
+ * horizontal ones), from where each edge's walk started and ended in the
+ * row: made only for a row with a cell that needs the exact overlap, as
+ * few are.
+ */
+static void row_pieces(struct row *g, int32_t top)
+{
+	g->npieces = 0;
+	for (uint32_t i = 0; i < g->nact; i++) {
+		const struct cedge *e = &g->e[g->act[i]];
+		int32_t ys = e->y0 > top ? e->y0 : top;
+		int32_t ye = e->y1 < top + CELL_ONE ? e->y1 : top + CELL_ONE;
+
+		if (e->y0 != e->y1)
+			g->pieces[g->npieces++] =
+				(struct row_piece){ e->xs, ys - top, e->x, ye - top, e->dir };
+	}
+}
+
 static void sweep_row(struct row *g, const struct paint *p, int32_t y)
 {
 	uint32_t *dst, acc = 0, cov;
 	uint8_t *a8;
 	int32_t next = 0;
+	bool pieces = false;
 
 	paint_rows(p, g, y, &dst, &a8);
 	for (int32_t w = 0; w < g->words; w++) {
@@ -498,6 +568,10 @@ static void sweep_row(struct row *g, const struct paint *p, int32_t y)
 			acc += ce.cover;
 			cov = cell_coverage((acc << (CELL_SHIFT + 1)) - ce.area, p->evenodd);
 			if (ce.lo & TAG_COMPLEX) {
+				if (!pieces)
+					row_pieces(g, y << CELL_SHIFT);
+				pieces = true;
+
 				int exact = overlap_coverage(g->pieces, g->npieces, c, p->evenodd);
 
 				cov = exact < 0 ? cov : (uint32_t)exact;
@@ -534,15 +608,22 @@ static uint32_t build_edges(const struct rings *rg, struct cedge *e, int32_t x0,
 			/* a horizontal edge on the bottom of the last row lies below it */
 			int32_t row = a.y >> rg->shift < row1 ? a.y >> rg->shift : row1 - 1;
 
-			e[n] = (struct cedge){ .row = row, .x0 = (a.x - ox) << fine, .y0 = a.y << fine,
-					       .x1 = (b.x - ox) << fine, .y1 = b.y << fine, .dir = dir,
-					       .id = n + 1, .ring = first,
-					       .dy = (b.y - a.y) << fine };
-			edge_start(&e[n], e[n].y0, (int64_t)abs(b.x - a.x) << fine);
+			/* field by field: zeroing the whole edge first costs more than the rest */
+			struct cedge *d = &e[n];
+
+			d->row = row;
+			d->x0 = (a.x - ox) << fine, d->y0 = a.y << fine;
+			d->x1 = (b.x - ox) << fine, d->y1 = b.y << fine;
+			d->dir = dir, d->id = n + 1, d->wrap = 0, d->ring = first;
+			d->dy = (b.y - a.y) << fine;
+			d->vx = dir * (d->x1 - d->x0), d->vy = dir * d->dy;
+			edge_start(d, d->y0, (int64_t)abs(b.x - a.x) << fine);
 			n++;
 		}
 		e[first - 1].wrap = n;
 		e[n - 1].wrap = first;
+		for (uint32_t id = first; id <= n; id++)
+			step_into(&e[prev_id(e, id) - 1], &e[id - 1]);
 	}
 	return n;
 }
@@ -593,7 +674,8 @@ static uint32_t rows_pass(struct row *g, const struct paint *p, struct cedge *e,
 	int32_t top = y << CELL_SHIFT;
 	uint32_t keep = 0;
 
-	g->npieces = 0;
+	g->act = act;
+	g->nact = n;
 	for (uint32_t i = 0; i < n; i++)
 		edge_row(g, &e[act[i]], top, false);
 	prefetch_row(g, p, y + PREFETCH_ROWS);
