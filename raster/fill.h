@@ -57,7 +57,8 @@ struct rings {
  * (the aliased fills and the exact fill, row0 0): each run of pixels goes
  * to target_frags_run (target.h) in place of the blend, and each pixel of
  * an exact fill's coverage to target_frags_span or target_frags_cover;
- * the exact fill takes them for a convex ring alone (fill_exact).
+ * the exact fill takes them for a convex ring or a simple one alone
+ * (fill_exact).
  */
 struct target_frags;
 
@@ -146,7 +147,8 @@ int clip_rings(struct raster_ctx *ctx, const struct raster_point *pts,
 /*
  * Exact area coverage (fill_exact.c). 0 or -ENOMEM; with p->frags set, 1
  * and nothing drawn unless r is one convex ring, whose coverage goes to
- * them (fill_exact_convex): the cell sweep takes none yet.
+ * them (fill_exact_convex), or one simple ring, whose cell sweep hands
+ * them its coverage (band_sweep).
  */
 int fill_exact(struct raster_ctx *ctx, const struct rings *r, const struct paint *p);
 

@@ -15,6 +15,7 @@
 #include <stddef.h>
 
 #include "fill_band.h"
+#include "target.h"
 
 typedef int32_t quad_v4 __attribute__((vector_size(16)));
 
@@ -114,6 +115,64 @@ void band_sweep4(const struct band_rows *b, const struct paint *p, int32_t n)
 		struct brow w = brow_of(b, p, r);
 
 		row4(&w, p, b->words, b->xend);
+	}
+}
+
+/*
+ * The fragments of the span x .. end of row y at the running sum run, and
+ * of the n (at most 8, those left of the clip) pixels of touched quads
+ * from x at the coverages a: what the a8 sweep stores there (its zeros no
+ * fragment), handed to the target as they are made.
+ */
+static inline void frag_span(const struct paint *p, int32_t y, int32_t x, int32_t end,
+			     uint32_t run)
+{
+	uint32_t cov = cell_coverage(run << (CELL_SHIFT + 1), p->evenodd);
+
+	if (cov)
+		target_frags_span(p->frags, y, x, end, cov);
+}
+
+static inline void frag_quads(const struct paint *p, int32_t y, int32_t x, int32_t n,
+			      const uint32_t *a)
+{
+	target_frags_cover(p->frags, y, x, n, a);
+}
+
+/* row4 of row y (cells at cover and area, its bits) to the paint's fragments, quad by quad. */
+static void frags_row4(uint32_t *cover, uint32_t *area, uint64_t *bits, const struct paint *p,
+		       int32_t y, int32_t x0, int32_t words, int32_t xend)
+{
+	blend_v4 acc = { 0 };
+	int32_t next = 0;
+
+	for (int32_t w = 0; w < words; w++) {
+		for (uint64_t m = bits[w]; m; m &= m - 1) {
+			int32_t c = (w * 64 + __builtin_ctzll(m)) * 4;
+			int32_t stop = c < xend ? c : xend;
+			uint32_t cov[4];
+			blend_v4 a;
+
+			if (stop > next && acc[0])
+				frag_span(p, y, x0 + next, x0 + stop, acc[0]);
+			a = quad_coverage(cover, area, c, &acc);
+			memcpy(cov, &a, sizeof(cov));
+			if (c < xend)
+				frag_quads(p, y, x0 + c, xend - c < 4 ? xend - c : 4, cov);
+			next = c + 4;
+		}
+		bits[w] = 0;
+	}
+}
+
+/* band_sweep4 of rows to the paint's fragments (frags_row4). */
+static void frags_sweep4(const struct band_rows *b, const struct paint *p, int32_t n)
+{
+	for (int32_t r = 0; r < n; r++) {
+		size_t c = (size_t)r * (size_t)b->stride;
+
+		frags_row4(b->cover + c, b->area + c, b->bits + (size_t)r * (size_t)b->words, p,
+			   b->y0 + r, b->x0, b->words, b->xend);
 	}
 }
 
@@ -327,11 +386,58 @@ __attribute__((target("avx2"))) static void band_sweep_any8(const struct band_ro
 	}
 }
 
+/*
+ * row8's pairs of quads to the paint's fragments, a pair's eight
+ * coverages in one target_frags_cover (those left of the clip), the
+ * spans between as frags_row4 has them.
+ */
+__attribute__((target("avx2"))) static void frags_row8(uint32_t *cover, uint32_t *area,
+							uint64_t *bits, const struct paint *p,
+							int32_t y, int32_t x0, int32_t words,
+							int32_t xend)
+{
+	__m256i acc = _mm256_setzero_si256();
+	int32_t next = 0;
+
+	for (int32_t w = 0; w < words; w++) {
+		for (uint64_t m = bits[w]; m;) {
+			int32_t b = __builtin_ctzll(m) & ~1, c = (w * 64 + b) * 4;
+			int32_t stop = c < xend ? c : xend;
+			uint32_t run = (uint32_t)_mm256_cvtsi256_si32(acc), a[8];
+
+			m &= ~(3ull << b);
+			if (stop > next && run)
+				frag_span(p, y, x0 + next, x0 + stop, run);
+			_mm256_storeu_si256((__m256i *)a, oct_coverage(cover, area, c, &acc));
+			if (c < xend)
+				frag_quads(p, y, x0 + c, xend - c < 8 ? xend - c : 8, a);
+			next = c + 8;
+		}
+		bits[w] = 0;
+	}
+}
+
+/* band_sweep4 of rows to the paint's fragments by frags_row8. */
+__attribute__((target("avx2"))) static void frags_sweep8(const struct band_rows *b,
+							  const struct paint *p, int32_t n)
+{
+	for (int32_t r = 0; r < n; r++) {
+		size_t c = (size_t)r * (size_t)b->stride;
+
+		frags_row8(b->cover + c, b->area + c, b->bits + (size_t)r * (size_t)b->words, p,
+			   b->y0 + r, b->x0, b->words, b->xend);
+	}
+}
+
 void band_sweep(const struct band_rows *b, const struct paint *p, int32_t n)
 {
 	bool wide = !p->a8 && __builtin_cpu_supports("avx2");
 
-	if (wide && p->op == RASTER_BLEND_SRC_OVER)
+	if (wide && p->frags)
+		frags_sweep8(b, p, n);
+	else if (p->frags)
+		frags_sweep4(b, p, n);
+	else if (wide && p->op == RASTER_BLEND_SRC_OVER)
 		band_sweep8(b, p, n);
 	else if (wide && blend_oct_op(p->op))
 		band_sweep_any8(b, p, n);
@@ -341,6 +447,9 @@ void band_sweep(const struct band_rows *b, const struct paint *p, int32_t n)
 #else
 void band_sweep(const struct band_rows *b, const struct paint *p, int32_t n)
 {
-	band_sweep4(b, p, n);
+	if (p->frags)
+		frags_sweep4(b, p, n);
+	else
+		band_sweep4(b, p, n);
 }
 #endif

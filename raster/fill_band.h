@@ -57,7 +57,7 @@ static inline void cell_span(const struct paint *p, uint32_t *d, uint8_t *m, int
  * stride cells a row (a multiple of 8), one bit a quad of four cells
  * touched, words words a row; cells from xend on lie right of the clip.
  * Row r is the grid's row y0 + r, whose cell 0 is pixel x0; the pixels go
- * to the paint's surface, or its a8 mask.
+ * to the paint's surface, or its a8 mask, or its fragments.
  */
 struct band_rows {
 	uint32_t *cover, *area;
@@ -77,7 +77,10 @@ void band_sweep4(const struct band_rows *b, const struct paint *p, int32_t n);
 /*
  * band_sweep4, pixel for pixel, eight cells a step (the aligned pairs of
  * quads with one touched) where the CPU has AVX2 and the rows are onto
- * pixels, under SRC_OVER or an operator of blend_oct_op.
+ * pixels, under SRC_OVER or an operator of blend_oct_op. With p->frags
+ * set, the coverages the a8 sweep would store go to the fragments instead
+ * (target_frags_span for a span, target_frags_cover for a touched quad,
+ * or pair of quads under AVX2, its pixels left of the clip), none at 0.
  */
 void band_sweep(const struct band_rows *b, const struct paint *p, int32_t n);
 

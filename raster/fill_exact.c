@@ -985,13 +985,13 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 		return raster_mem_error(&ctx->mem);
 	if (convex && fill_exact_convex(ctx, cv, p))
 		return 0;
-	if (p->frags)
-		return 1;
 	err = fill_exact_reserve(ctx, rg->npts, g.pitch, row1 - row0);
 	if (err)
 		return err;
 	/* order, room for 2 npts + 1 words, is free until the sweep */
 	g.simple = rg->ncontours == 1 && ring_simple(rg, ring_length(rg), ctx->order.data);
+	if (p->frags && !g.simple)
+		return 1;
 
 	uint32_t n = build_edges(rg, ctx->edges.data, g.x0, row1);
 

@@ -977,6 +977,55 @@ static void exact_frags_are_the_scratch_draw(void)
 	frags_match_the_scratch(RASTER_AA_EXACT);
 }
 
+/* The surface of exact_stars_take_no_scratch: one whose scratch is far larger than a band's cells. */
+#define NS_W 512
+#define NS_H 384
+
+/*
+ * An exact star (a simple ring, not convex: the cell sweep) through a
+ * target takes no scratch: the same draw made through the scratch
+ * (target_draw) fails with -E2BIG under a limit of the bytes the star's
+ * own draw took.
+ */
+static void exact_stars_take_no_scratch(void)
+{
+	static uint8_t sv[NS_W * NS_H];
+	struct raster_stencil st = {sv, NS_W, NS_H, NS_W};
+	struct raster_target t = {&st, &invert, NULL, NULL, RASTER_MASK_REPLACE, false};
+	struct img im = img_new(NS_W, NS_H, 0);
+	struct raster_ctx *main_ctx = ctx;
+
+	im.s.target = &t;
+	for (int round = 0; round < 20; round++) {
+		struct draw d = make_draw(POLYGON, RASTER_AA_EXACT,
+					  (enum raster_blend)rnd_int(0, RASTER_BLEND_COUNT - 1));
+		struct target_draw td = {plain_pass, &d, &d.style, raster_surface_box(&im.s), false,
+					 NULL};
+		size_t bytes;
+		int err;
+
+		d.npts = 10;
+		for (uint32_t k = 0; k < d.npts; k++) {
+			double r = k % 2 ? rnd_in(40, 120) : rnd_in(150, 300), a = k * 0.6283185307;
+
+			d.pts[k] = (struct raster_point){NS_W / 2 + r * cos(a), NS_H / 2 + r * sin(a)};
+		}
+		ctx = raster_ctx_create();
+		err = draw_on(&im.s, &d, NULL);
+		bytes = raster_ctx_bytes(ctx);
+		raster_ctx_destroy(ctx);
+		CHECK(err == 0, "round %d: %d", round, err);
+		ctx = raster_ctx_create();
+		raster_ctx_set_limit(ctx, bytes);
+		err = target_draw(ctx, &im.s, &td);
+		CHECK(err == -E2BIG, "round %d: the scratch draw fits in the %zu bytes: %d", round,
+		      bytes, err);
+		raster_ctx_destroy(ctx);
+	}
+	ctx = main_ctx;
+	img_free(&im);
+}
+
 int main(void)
 {
 	ctx = raster_ctx_create();
@@ -988,6 +1037,7 @@ int main(void)
 	RUN(spans_hold_every_pixel_drawn);
 	RUN(frags_are_the_scratch_draw);
 	RUN(exact_frags_are_the_scratch_draw);
+	RUN(exact_stars_take_no_scratch);
 	raster_ctx_destroy(ctx);
 	return check_done();
 }
