@@ -109,15 +109,6 @@ static void row4(const struct brow *r, const struct paint *p, int32_t words, int
 	}
 }
 
-void band_sweep4(const struct band_rows *b, const struct paint *p, int32_t n)
-{
-	for (int32_t r = 0; r < n; r++) {
-		struct brow w = brow_of(b, p, r);
-
-		row4(&w, p, b->words, b->xend);
-	}
-}
-
 /*
  * The fragments of the span x .. end of row y at the running sum run, and
  * of the n (at most 8, those left of the clip) pixels of touched quads
@@ -165,7 +156,7 @@ static void frags_row4(uint32_t *cover, uint32_t *area, uint64_t *bits, const st
 	}
 }
 
-/* band_sweep4 of rows to the paint's fragments (frags_row4). */
+/* band_sweep4's rows to the paint's fragments (frags_row4). */
 static void frags_sweep4(const struct band_rows *b, const struct paint *p, int32_t n)
 {
 	for (int32_t r = 0; r < n; r++) {
@@ -173,6 +164,19 @@ static void frags_sweep4(const struct band_rows *b, const struct paint *p, int32
 
 		frags_row4(b->cover + c, b->area + c, b->bits + (size_t)r * (size_t)b->words, p,
 			   b->y0 + r, b->x0, b->words, b->xend);
+	}
+}
+
+void band_sweep4(const struct band_rows *b, const struct paint *p, int32_t n)
+{
+	if (p->frags) {
+		frags_sweep4(b, p, n);
+		return;
+	}
+	for (int32_t r = 0; r < n; r++) {
+		struct brow w = brow_of(b, p, r);
+
+		row4(&w, p, b->words, b->xend);
 	}
 }
 
@@ -435,8 +439,6 @@ void band_sweep(const struct band_rows *b, const struct paint *p, int32_t n)
 
 	if (wide && p->frags)
 		frags_sweep8(b, p, n);
-	else if (p->frags)
-		frags_sweep4(b, p, n);
 	else if (wide && p->op == RASTER_BLEND_SRC_OVER)
 		band_sweep8(b, p, n);
 	else if (wide && blend_oct_op(p->op))
@@ -447,9 +449,6 @@ void band_sweep(const struct band_rows *b, const struct paint *p, int32_t n)
 #else
 void band_sweep(const struct band_rows *b, const struct paint *p, int32_t n)
 {
-	if (p->frags)
-		frags_sweep4(b, p, n);
-	else
-		band_sweep4(b, p, n);
+	band_sweep4(b, p, n);
 }
 #endif

@@ -70,17 +70,18 @@ struct band_rows {
  * Sweeps rows 0 .. n - 1 of a band, each on its own: touched quads four
  * pixels at a time (one by one under operators but SRC_OVER, and where
  * the clip cuts them), the pixels between them as spans of one coverage;
- * cells and bits zeroed as read.
+ * cells and bits zeroed as read. With p->frags set, the coverages the a8
+ * sweep would store go to the fragments instead (target_frags_span a
+ * span, target_frags_cover a touched quad's pixels left of the clip),
+ * none at 0.
  */
 void band_sweep4(const struct band_rows *b, const struct paint *p, int32_t n);
 
 /*
  * band_sweep4, pixel for pixel, eight cells a step (the aligned pairs of
  * quads with one touched) where the CPU has AVX2 and the rows are onto
- * pixels, under SRC_OVER or an operator of blend_oct_op. With p->frags
- * set, the coverages the a8 sweep would store go to the fragments instead
- * (target_frags_span for a span, target_frags_cover for a touched quad,
- * or pair of quads under AVX2, its pixels left of the clip), none at 0.
+ * pixels, under SRC_OVER or an operator of blend_oct_op; to the
+ * fragments, a pair of quads a target_frags_cover, under any operator.
  */
 void band_sweep(const struct band_rows *b, const struct paint *p, int32_t n);
 

@@ -633,7 +633,7 @@ static void buffers_over_the_limit_are_refused(void)
 {
 	struct client *c = client_open(&d);
 	struct proto_stats_data s;
-	struct raster_point p[10];
+	struct raster_point p[10], q[10];
 	struct proto_accum ret = {PROTO_ACCUM_RETURN, 1}, load = {PROTO_ACCUM_LOAD, 1};
 	uint8_t tail[4 + sizeof(p)];
 	uint32_t w = 2048, h, ten = 10;
@@ -666,9 +666,15 @@ static void buffers_over_the_limit_are_refused(void)
 	s = stats(c);
 	CHECK(holds(&s, 4 * n, n, n, 0) && s.total == base + 14 * n, "and a depth buffer");
 	over_the_limit(c, PROTO_ACCUM, 0, &load, sizeof(load), NULL, 0, "accumulation buffer");
-	/* the masked draw's scratch is over what is left now */
+	/*
+	 * the masked draw's scratch is over what is left now: a star's points
+	 * in a ring that crosses itself (a simple ring's coverage goes to the
+	 * target without scratch)
+	 */
 	memcpy(tail, &ten, 4);
-	star(p, 50, 50, 20);
+	star(q, 50, 50, 20);
+	for (int i = 0; i < 10; i++)
+		p[i] = q[i * 3 % 10];
 	memcpy(tail + 4, p, sizeof(p));
 	over_the_limit(c, PROTO_POLYGON, PROTO_F64, &(struct proto_polygon){1}, 4, tail,
 		       sizeof(tail), "memory limit");

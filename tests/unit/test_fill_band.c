@@ -6,7 +6,9 @@
  * band_sweep4's pixels byte for byte, and both give those of a plain
  * reference that takes the cells one at a time, with every operator, onto
  * pixels and into an a8 mask, clipped anywhere in the row, across bitmap
- * words; both leave every cell and bit zero.
+ * words; both leave every cell and bit zero. Through a target's
+ * fragments, both give what the reference's coverages give handed to
+ * them one pixel at a time.
  */
 #include <stdint.h>
 #include <stdlib.h>
@@ -17,6 +19,7 @@
 #include "../rng.h"
 #include "blend.h"
 #include "fill_band.h"
+#include "target.h"
 
 #define MAX_STRIDE 1040
 #define MAX_ROWS 6
@@ -191,8 +194,116 @@ static void test_sweeps_agree_with_reference(void)
 	}
 }
 
+/*
+ * The reference's coverages handed to p's fragments one pixel at a time,
+ * at their pixels on the target's surface.
+ */
+static void reference_frags(const struct rig *r, const struct paint *p)
+{
+	for (int32_t y = 0; y < r->rows; y++) {
+		const uint32_t *cv = r->cover + y * r->b.stride, *ar = r->area + y * r->b.stride;
+		uint32_t acc = 0;
+
+		for (int32_t x = 0; x < r->b.stride && x < r->b.xend; x++) {
+			uint32_t cov;
+
+			acc += cv[x];
+			cov = cell_coverage((acc << (CELL_SHIFT + 1)) - ar[x], false);
+			target_frags_cover(p->frags, y, r->b.x0 + x, 1, &cov);
+		}
+	}
+}
+
+/* The target of frags_copy: a stencil test and its ops, and maybe a clip mask and mask_out. */
+struct frag_rig {
+	struct raster_ctx *ctx;
+	struct raster_style style;
+	struct raster_stencil_test test;
+	bool masked, out;
+	enum raster_mask_op mop;
+	uint8_t stencil[MAX_ROWS * (MAX_STRIDE + 2 * MARGIN)];
+	uint8_t clip[MAX_ROWS * (MAX_STRIDE + 2 * MARGIN)];
+};
+
+/*
+ * One random band through sweep (NULL: the reference) to the fragments
+ * of a target on a copy of the rig's pixels, its stencil at sv and
+ * mask_out at mv (copies of fr's stencil and of r's a8).
+ */
+static void frags_copy(const struct rig *r, struct rig *out, const struct frag_rig *fr,
+		       uint8_t *sv, int32_t width, bool evenodd,
+		       void (*sweep)(const struct band_rows *, const struct paint *, int32_t))
+{
+	struct raster_stencil st = { sv, width, MAX_ROWS, width };
+	struct raster_mask cm = { (uint8_t *)fr->clip, width, MAX_ROWS, width };
+	struct raster_mask mo = { out->a8, width, MAX_ROWS, width };
+	struct raster_target t = { &st, &fr->test, fr->masked ? &cm : NULL, fr->out ? &mo : NULL,
+				   fr->mop, false };
+	struct raster_surface s = { out->px, width, MAX_ROWS, width, { 0, 0, width, MAX_ROWS },
+				    &t };
+	struct target_frags f;
+	struct paint p = { .s = &s, .color = blend_premultiply(fr->style.color),
+			   .op = fr->style.blend, .evenodd = evenodd, .frags = &f };
+
+	*out = *r;
+	out->b.cover = out->cover;
+	out->b.area = out->area;
+	out->b.bits = out->bits;
+	memcpy(sv, fr->stencil, sizeof(fr->stencil));
+	CHECK(target_frags_init(&f, fr->ctx, &s, &fr->style) == 0, "the target takes fragments");
+	if (sweep)
+		sweep(&out->b, &p, out->rows);
+	else
+		reference_frags(out, &p);
+	CHECK(!sweep || band_zero(out), "cells or bits left set");
+}
+
+static void test_frags_agree_with_reference(void)
+{
+	static struct rig r, wide, four, ref;
+	static struct frag_rig fr;
+	static uint8_t sv[3][sizeof(fr.stencil)];
+	int failures = 0;
+
+	fr.ctx = raster_ctx_create();
+	for (int i = 0; i < 2000 && failures < 5; i++) {
+		int32_t width;
+		bool evenodd = rnd() < 0.5;
+
+		random_band(&r);
+		random_pixels(&r);
+		width = r.b.stride + 2 * MARGIN;
+		fr.style = raster_style_default();
+		fr.style.color = (uint32_t)rnd_int(0, 0xffffff) | (uint32_t)rnd_int(0, 255) << 24;
+		fr.style.blend = (enum raster_blend)rnd_int(0, RASTER_BLEND_COUNT - 1);
+		fr.test = (struct raster_stencil_test){
+			(enum raster_stencil_func)rnd_int(0, RASTER_STENCIL_FUNC_COUNT - 1),
+			(uint8_t)rnd_int(0, 3), 255, RASTER_STENCIL_INVERT, RASTER_STENCIL_INCR_WRAP,
+			255 };
+		fr.masked = rnd() < 0.5;
+		fr.out = rnd() < 0.5;
+		fr.mop = rnd() < 0.5 ? RASTER_MASK_UNION : RASTER_MASK_SUBTRACT;
+		for (size_t k = 0; k < sizeof(fr.stencil); k++) {
+			fr.stencil[k] = (uint8_t)(rnd() < 0.9 ? 0 : rnd_int(0, 3));
+			fr.clip[k] = (uint8_t)(rnd() < 0.8 ? 255 : rnd_int(0, 255));
+		}
+		frags_copy(&r, &wide, &fr, sv[0], width, evenodd, band_sweep);
+		frags_copy(&r, &four, &fr, sv[1], width, evenodd, band_sweep4);
+		frags_copy(&r, &ref, &fr, sv[2], width, evenodd, NULL);
+		if (memcmp(wide.px, ref.px, sizeof(r.px)) || memcmp(four.px, ref.px, sizeof(r.px)) ||
+		    memcmp(wide.a8, ref.a8, sizeof(r.a8)) || memcmp(four.a8, ref.a8, sizeof(r.a8)) ||
+		    memcmp(sv[0], sv[2], sizeof(sv[0])) || memcmp(sv[1], sv[2], sizeof(sv[1]))) {
+			CHECK(0, "case %d: stride %d xend %d op %d: fragments differ", i, r.b.stride,
+			      r.b.xend, fr.style.blend);
+			failures++;
+		}
+	}
+	raster_ctx_destroy(fr.ctx);
+}
+
 int main(void)
 {
 	RUN(test_sweeps_agree_with_reference);
+	RUN(test_frags_agree_with_reference);
 	return check_done();
 }
