@@ -10,7 +10,10 @@
  * blend_any_oct takes eight pixels at once (MULTIPLY, SCREEN, DST_OUT):
  * each aligned pair of quads with one of them touched at once. The
  * untouched quad of a pair then gets the coverage of the span it lies in,
- * by the same arithmetic, so all sweeps give the same pixels.
+ * by the same arithmetic, so all sweeps give the same pixels. A draw
+ * through a target takes the same coverages as fragments (target.h), a
+ * span or a touched quad (a pair under AVX2) a call, in place of its
+ * scratch.
  */
 #include <stddef.h>
 
@@ -391,9 +394,9 @@ __attribute__((target("avx2"))) static void band_sweep_any8(const struct band_ro
 }
 
 /*
- * row8's pairs of quads to the paint's fragments, a pair's eight
- * coverages in one target_frags_cover (those left of the clip), the
- * spans between as frags_row4 has them.
+ * frags_row4 eight cells a step: each aligned pair of quads with one
+ * touched, its eight coverages in one target_frags_cover (those left of
+ * the clip), the spans between as frags_row4 has them.
  */
 __attribute__((target("avx2"))) static void frags_row8(uint32_t *cover, uint32_t *area,
 							uint64_t *bits, const struct paint *p,
@@ -421,7 +424,7 @@ __attribute__((target("avx2"))) static void frags_row8(uint32_t *cover, uint32_t
 	}
 }
 
-/* band_sweep4 of rows to the paint's fragments by frags_row8. */
+/* band_sweep4's rows to the paint's fragments by frags_row8. */
 __attribute__((target("avx2"))) static void frags_sweep8(const struct band_rows *b,
 							  const struct paint *p, int32_t n)
 {
