@@ -78,7 +78,8 @@ uint32_t buffers_kinds(const struct layer_buffers *b)
 {
 	uint32_t bits = 0;
 
-	for (uint32_t k = 1; k <= PROTO_BUFFER_ALL; k <<= 1)
+	/* none is allocated without bytes: the common layer, with none, looks at none */
+	for (uint32_t k = 1; b->bytes && k <= PROTO_BUFFER_ALL; k <<= 1)
 		bits |= memory_of(b, k) ? k : 0;
 	return bits;
 }
@@ -99,7 +100,7 @@ uint64_t buffers_held(const struct layer_buffers *b, uint32_t which)
 
 uint64_t buffers_bytes(const struct layer_buffers *b)
 {
-	return buffers_held(b, PROTO_BUFFER_ALL);
+	return b->bytes;
 }
 
 /*
@@ -114,10 +115,14 @@ static void *map(size_t bytes)
 	return p == MAP_FAILED ? NULL : p;
 }
 
-static void unmap(void *p, uint32_t kind, int32_t w, int32_t h)
+static void unmap(struct layer_buffers *b, void *p, uint32_t kind, int32_t w, int32_t h)
 {
-	if (p)
-		munmap(p, buffers_kind_bytes(kind, (uint32_t)w, (uint32_t)h));
+	uint64_t bytes = buffers_kind_bytes(kind, (uint32_t)w, (uint32_t)h);
+
+	if (!p)
+		return;
+	munmap(p, bytes);
+	b->bytes -= bytes;
 }
 
 /* Allocate one kind's buffer of w x h, filled with its first value: 0 or -ENOMEM. */
@@ -129,6 +134,7 @@ static int alloc_one(struct layer_buffers *b, uint32_t kind, uint32_t w, uint32_
 
 	if (!p)
 		return -ENOMEM;
+	b->bytes += n * pixel_bytes(kind);
 	switch (kind) {
 	case PROTO_BUFFER_DEPTH:
 		b->depth = (struct raster_depth){p, iw, ih, iw};
@@ -183,19 +189,19 @@ int buffers_alloc(struct layer_buffers *b, uint32_t which, uint32_t w, uint32_t 
 void buffers_free(struct layer_buffers *b, uint32_t which)
 {
 	if (which & PROTO_BUFFER_DEPTH) {
-		unmap(b->depth.z, PROTO_BUFFER_DEPTH, b->depth.width, b->depth.height);
+		unmap(b, b->depth.z, PROTO_BUFFER_DEPTH, b->depth.width, b->depth.height);
 		b->depth = (struct raster_depth){0};
 	}
 	if (which & PROTO_BUFFER_STENCIL) {
-		unmap(b->stencil.v, PROTO_BUFFER_STENCIL, b->stencil.width, b->stencil.height);
+		unmap(b, b->stencil.v, PROTO_BUFFER_STENCIL, b->stencil.width, b->stencil.height);
 		b->stencil = (struct raster_stencil){0};
 	}
 	if (which & PROTO_BUFFER_MASK) {
-		unmap(b->mask.a, PROTO_BUFFER_MASK, b->mask.width, b->mask.height);
+		unmap(b, b->mask.a, PROTO_BUFFER_MASK, b->mask.width, b->mask.height);
 		b->mask = (struct raster_mask){0};
 	}
 	if (which & PROTO_BUFFER_ACCUM) {
-		unmap(b->accum.rgba, PROTO_BUFFER_ACCUM, b->accum.width, b->accum.height);
+		unmap(b, b->accum.rgba, PROTO_BUFFER_ACCUM, b->accum.width, b->accum.height);
 		b->accum = (struct raster_accum){0};
 	}
 }

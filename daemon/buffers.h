@@ -23,6 +23,8 @@ struct layer_buffers {
 	struct raster_stencil stencil; /* v NULL until first used */
 	struct raster_mask mask;       /* a NULL until first used */
 	struct raster_accum accum;     /* rgba NULL until first used */
+	uint64_t bytes;		       /* what they all hold: kept as each is mapped and unmapped,
+					  since it is asked before every draw */
 };
 
 /* Bytes a buffer of kind (one PROTO_BUFFER_* bit) takes beside a w x h surface; 0 for no kind. */
@@ -37,7 +39,7 @@ uint32_t buffers_kinds(const struct layer_buffers *b);
 /* Bytes the buffers named by which (PROTO_BUFFER_* bits) hold now. */
 uint64_t buffers_held(const struct layer_buffers *b, uint32_t which);
 
-/* Bytes all the buffers hold now. */
+/* Bytes all the buffers hold now (buffers_held of them all, without the sum). */
 uint64_t buffers_bytes(const struct layer_buffers *b);
 
 /* Which of the buffers named by which a w x h surface lacks (absent, or of another size). */

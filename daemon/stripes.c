@@ -98,16 +98,12 @@ static void redraw(struct stripe_run *run, unsigned i, size_t left)
 	run->err[i] = run->draw(run->arg, i, st->ctx[i], &run->s[i]);
 }
 
-int stripes_draw(struct stripes *st, struct raster_surface *s, int32_t cut, size_t left, bool whole,
-		 stripe_draw_fn *draw, void *arg)
+int stripes_draw_cut(struct stripes *st, struct raster_surface *s, struct raster_rect clip,
+		     int32_t cut, size_t left, bool whole, stripe_draw_fn *draw, void *arg)
 {
 	bool drawn = false;
-
-	struct raster_rect clip = raster_surface_box(s);
 	struct stripe_run run = {st, draw, arg, pthread_self(), {*s, *s}, {0}, {0}};
 
-	if (cut <= clip.y0 || cut >= clip.y1 || s->target)
-		return draw(arg, 0, st->ctx[0], s);
 	run.s[0].clip = clip;
 	run.s[0].clip.y1 = cut;
 	run.s[1].clip = clip;

@@ -41,6 +41,13 @@ int stripes_init(struct stripes *st, struct workers *pool, struct raster_ctx *ct
 void stripes_finish(struct stripes *st);
 
 /*
+ * The cut draw of stripes_draw: cut strictly inside clip's rows (clip is
+ * raster_surface_box(s)) and s without a target.
+ */
+int stripes_draw_cut(struct stripes *st, struct raster_surface *s, struct raster_rect clip,
+		     int32_t cut, size_t left, bool whole, stripe_draw_fn *draw, void *arg);
+
+/*
  * Draw into s with draw(arg, ...): when cut lies strictly inside s's clip
  * rows, in BAND_STRIPES stripes of rows (the first ending at cut) in
  * parallel, scratch within left bytes in all; else as one call with
@@ -51,9 +58,18 @@ void stripes_finish(struct stripes *st);
  * all of left that the other contexts do not hold, so that a draw the
  * room holds whole is never left with some of its stripes only. Only a
  * stripe that needs more than all of left fails then beside a drawn one.
+ * Inline, so that a draw not cut (every small one) pays for the test of
+ * cut and nothing else.
  */
-int stripes_draw(struct stripes *st, struct raster_surface *s, int32_t cut, size_t left, bool whole,
-		 stripe_draw_fn *draw, void *arg);
+static inline int stripes_draw(struct stripes *st, struct raster_surface *s, int32_t cut,
+			       size_t left, bool whole, stripe_draw_fn *draw, void *arg)
+{
+	struct raster_rect clip = raster_surface_box(s);
+
+	if (cut <= clip.y0 || cut >= clip.y1 || s->target)
+		return draw(arg, 0, st->ctx[0], s);
+	return stripes_draw_cut(st, s, clip, cut, left, whole, draw, arg);
+}
 
 /*
  * Limits and trimming of the other stripes' contexts, as request.c does

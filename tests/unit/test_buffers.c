@@ -6,12 +6,17 @@
  * 0.0f), counted per kind at its bytes a pixel (4, 1, 1, 16), kept by a
  * second use, made again for another size, freed by exactly the
  * PROTO_BUFFER_* bits named and all at once; missing names what a use
- * would allocate.
+ * would allocate; the running total buffers_bytes equals a recount of
+ * every kind (buffers_held) and the test's own sum after random sequences
+ * of allocations, sizes, frees and finishes.
  */
 #include <float.h>
 #include <string.h>
 
+#define RNG_SEED 0x6275666665727331ull
+
 #include "../check.h"
+#include "../rng.h"
 #include "buffers.h"
 
 static const uint32_t kinds[4] = {PROTO_BUFFER_DEPTH, PROTO_BUFFER_STENCIL, PROTO_BUFFER_MASK,
@@ -142,6 +147,47 @@ static void free_by_exactly_the_bits_named(void)
 	}
 }
 
+/* The bytes of the kinds present, summed from their sizes here. */
+static uint64_t sum_of_sizes(const struct layer_buffers *b)
+{
+	const int32_t w[4] = {b->depth.width, b->stencil.width, b->mask.width, b->accum.width};
+	const int32_t h[4] = {b->depth.height, b->stencil.height, b->mask.height, b->accum.height};
+	uint64_t sum = 0;
+
+	for (int i = 0; i < 4; i++)
+		sum += buffers_kinds(b) & kinds[i] ? per_pixel[i] * (uint64_t)w[i] * (uint64_t)h[i] : 0;
+	return sum;
+}
+
+static void running_total_equals_a_recount(void)
+{
+	for (int run = 0; run < 200; run++) {
+		struct layer_buffers b = {0};
+
+		for (int step = 0; step < 40; step++) {
+			uint32_t bits = (uint32_t)rnd_int(0, 31);
+			uint32_t w = (uint32_t)rnd_int(1, 9), h = (uint32_t)rnd_int(1, 9);
+			int op = rnd_int(0, 9);
+
+			if (op < 6)
+				CHECK(buffers_alloc(&b, bits, w, h) == 0, "alloc 0x%x %ux%u", bits, w, h);
+			else if (op < 9)
+				buffers_free(&b, bits);
+			else
+				buffers_finish(&b);
+			CHECK(buffers_bytes(&b) == buffers_held(&b, PROTO_BUFFER_ALL) &&
+				      buffers_bytes(&b) == sum_of_sizes(&b),
+			      "run %d step %d: total %llu, recount %llu, sizes %llu", run, step,
+			      (unsigned long long)buffers_bytes(&b),
+			      (unsigned long long)buffers_held(&b, PROTO_BUFFER_ALL),
+			      (unsigned long long)sum_of_sizes(&b));
+		}
+		buffers_finish(&b);
+		CHECK(buffers_bytes(&b) == 0, "run %d: %llu bytes after finish", run,
+		      (unsigned long long)buffers_bytes(&b));
+	}
+}
+
 int main(void)
 {
 	RUN(nothing_before_first_use);
@@ -149,5 +195,6 @@ int main(void)
 	RUN(sizes_and_strides_are_the_surfaces);
 	RUN(a_second_use_keeps_the_values);
 	RUN(free_by_exactly_the_bits_named);
+	RUN(running_total_equals_a_recount);
 	return check_done();
 }
