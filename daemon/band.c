@@ -326,12 +326,50 @@ static void call_end(struct profile *pf)
 	pf->points = 0;
 }
 
-/* Add cost to each of the rows [y0, y1] of the clip (clamped; none if outside). */
+/*
+ * floor and ceil of x for |x| < 2^63 (a clip's coordinates, a cost clamped
+ * to 2^52), whose truncation to an integer is exact: the same values as
+ * floor() and ceil(), in a few instructions where those take some twenty
+ * without SSE4.1.
+ */
+static inline double floor_clip(double x)
+{
+	double t = (double)(int64_t)x;
+
+	return t - (t > x);
+}
+
+static inline double ceil_clip(double x)
+{
+	double t = (double)(int64_t)x;
+
+	return t + (t < x);
+}
+
+/*
+ * The rows [y0, y1] of the clip, floor(y0) and floor(y1) clamped to its
+ * rows: *lo > *hi when none. The ends are clamped before their floor,
+ * which is the same (the clip's ends are whole) and keeps them in
+ * floor_clip's range.
+ */
+static void clip_rows(const struct profile *pf, double y0, double y1, double *lo, double *hi)
+{
+	double c0 = pf->clip.y0, c1 = pf->clip.y1 - 1.0;
+
+	*lo = floor_clip(min_d(max_d(y0, c0), c1 + 1));
+	*hi = floor_clip(max_d(min_d(y1, c1), c0 - 1));
+}
+
+/*
+ * Add cost to each of the rows [y0, y1] of the clip (clamped; none if
+ * outside); a cost of at most 0 adds nothing, as its ceil would.
+ */
 static void add_rows(struct profile *pf, double y0, double y1, double cost)
 {
-	double lo = max_d(floor(y0), pf->clip.y0), hi = min_d(floor(y1), pf->clip.y1 - 1.0);
-	uint64_t c = (uint64_t)ceil(min_d(cost, 0x1p52));
+	double lo, hi, cc = min_d(cost, 0x1p52);
+	uint64_t c = cc > 0 ? (uint64_t)ceil_clip(cc) : 0;
 
+	clip_rows(pf, y0, y1, &lo, &hi);
 	if (!(lo <= hi) || c == 0)
 		return;
 	pf->d[(int32_t)lo - pf->clip.y0] += c;
@@ -467,8 +505,9 @@ static double mesh_sample_most(const struct raster_sampler *smp)
 /* n more edges in each of the rows [y0, y1] of a sampled fill. */
 static void add_count(struct profile *pf, double y0, double y1, uint64_t n)
 {
-	double lo = max_d(floor(y0), pf->clip.y0), hi = min_d(floor(y1), pf->clip.y1 - 1.0);
+	double lo, hi;
 
+	clip_rows(pf, y0, y1, &lo, &hi);
 	if (!(lo <= hi))
 		return;
 	pf->edges[(int32_t)lo - pf->clip.y0] += n;
@@ -527,11 +566,13 @@ static double overlap_piece(double n, double w, double cols)
  */
 static void add_pieces(struct profile *pf, double y0, double y1, uint64_t cols)
 {
-	double lo = max_d(floor(y0), pf->clip.y0), hi = min_d(floor(y1), pf->clip.y1 - 1.0);
-	int32_t a = (int32_t)lo - pf->clip.y0, b = (int32_t)hi - pf->clip.y0;
+	double lo, hi;
+	int32_t a, b;
 
+	clip_rows(pf, y0, y1, &lo, &hi);
 	if (!(lo <= hi))
 		return;
+	a = (int32_t)lo - pf->clip.y0, b = (int32_t)hi - pf->clip.y0;
 	add_count(pf, y0, y1, (uint64_t)1 << PIECE_SHIFT);
 	pf->cols[a] += cols;
 	pf->cols[b + 1] -= cols;
@@ -554,7 +595,7 @@ static void add_edge(struct profile *pf, struct raster_point a, struct raster_po
 
 	if (!(ylo <= yhi) || yhi == pf->clip.y0)
 		return;
-	rows = max_d(ceil(yhi) - floor(ylo), 1);
+	rows = max_d(ceil_clip(yhi) - floor_clip(ylo), 1);
 	xa = dy == 0 ? a.x : a.x + (b.x - a.x) * ((ylo - a.y) / dy);
 	xb = dy == 0 ? b.x : a.x + (b.x - a.x) * ((yhi - a.y) / dy);
 	xa = max_d(min_d(xa, pf->clip.x1), pf->clip.x0);
@@ -564,7 +605,7 @@ static void add_edge(struct profile *pf, struct raster_point a, struct raster_po
 		add_rows(pf, ylo, yhi, (cols / rows + 2) * pf->edge_px);
 	/* a convex polygon's edge: the rows whose samples or cells it crosses; a level one none */
 	if (pf->convex && dy != 0)
-		add_rows(pf, ylo, ceil(yhi) - 1,
+		add_rows(pf, ylo, ceil_clip(yhi) - 1,
 			 pf->edge_row > 0 ? COST_CONVEX_EDGE_ROW
 					  : COST_CONVEX_EDGE_ROW_EXACT + cols / rows * COST_CELL);
 	if (pf->convex)
@@ -854,9 +895,10 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
  */
 static void add_overlap(struct profile *pf, double w, double y0, double y1)
 {
-	double lo = max_d(floor(y0), pf->clip.y0), hi = min_d(floor(y1), pf->clip.y1 - 1.0);
+	double lo, hi;
 	uint64_t count = 0, cols = 0, c = 0;
 
+	clip_rows(pf, y0, y1, &lo, &hi);
 	if (!(lo <= hi))
 		return;
 	/* the cost changes only where the counts do: a run of equal rows is one range */
@@ -1203,19 +1245,59 @@ hairline_bound16(struct proto_point16 a, struct proto_point16 b, int64_t clip_w)
 }
 
 /*
+ * The sum of hairline_bound16 over the lines a -> b of int16 points q
+ * (pairs of them when seg, else each to the next and, closed, the last to
+ * the first) no wider than the clip's width: each is (pixels + rows)
+ * COST_HAIR_PIXEL + rows + COST_HAIR_LINE with rows |dy| + 2 and pixels
+ * 3 |dx| (|dx| <= w <= w rows / 3 when |dy| >= 1) or 2 |dx| (level), so
+ * that the sum needs only the sums of |dx|, |dy| and a level line's |dx|.
+ */
+static inline __attribute__((always_inline)) void
+line_sums16(struct proto_point16 a, struct proto_point16 b, uint64_t s[3])
+{
+	int32_t dx = b.x - a.x, dy = b.y - a.y;
+
+	dx = dx < 0 ? -dx : dx;
+	dy = dy < 0 ? -dy : dy;
+	s[0] += (uint64_t)dx;
+	s[1] += (uint64_t)dy;
+	s[2] += dy == 0 ? (uint64_t)dx : 0;
+}
+
+static uint64_t hairlines16_narrow(const struct proto_point16 *q, uint32_t n, bool seg, bool closed)
+{
+	uint64_t s[3] = {0, 0, 0}, lines = seg ? n / 2 : (uint64_t)n - (n > 0) + closed;
+
+	for (uint32_t i = 1; seg && i < n; i += 2)
+		line_sums16(q[i - 1], q[i], s);
+	for (uint32_t i = 1; !seg && i < n; i++)
+		line_sums16(q[i - 1], q[i], s);
+	if (!seg && closed)
+		line_sums16(q[n - 1], q[0], s);
+	/* |dx|, |dy| and a level line's |dx| summed: s[0], s[1], s[2] */
+	return (3 * s[0] - s[2] + s[1] + 2 * lines) * COST_HAIR_PIXEL + s[1] + 2 * lines +
+	       lines * COST_HAIR_LINE;
+}
+
+/*
  * hairlines_sum of int16 points q (lines from each to the next, or pairs
- * of them when seg): by hairline_bound16 when the points' box lies in the
- * guard, else with the far term of each line too.
+ * of them when seg): by hairlines16_narrow when the points' box lies in
+ * the guard and is no wider than the clip, by hairline_bound16 when it
+ * lies in the guard, else with the far term of each line too.
  */
 static uint64_t hairlines16_sum(const struct proto_point16 *q, uint32_t n, bool seg, bool closed,
 				const struct pen *pen, int64_t w)
 {
 	int32_t box[4];
 	uint64_t sum = 0;
+	bool guarded;
 
 	proto_points16_box(q, n, box);
-	if (box[0] >= pen->guard[0] && box[1] >= pen->guard[1] && box[2] <= pen->guard[2] &&
-	    box[3] <= pen->guard[3]) {
+	guarded = box[0] >= pen->guard[0] && box[1] >= pen->guard[1] && box[2] <= pen->guard[2] &&
+		  box[3] <= pen->guard[3];
+	if (guarded && (int64_t)box[2] - box[0] <= w)
+		return hairlines16_narrow(q, n, seg, closed);
+	if (guarded) {
 		for (uint32_t i = 1; seg && i < n && sum <= BAND_BUDGET; i += 2)
 			sum += hairline_bound16(q[i - 1], q[i], w);
 		for (uint32_t i = 1; !seg && i < n + closed && sum <= BAND_BUDGET; i++)
