@@ -352,7 +352,7 @@ static inline double ceil_clip(double x)
  * which is the same (the clip's ends are whole) and keeps them in
  * floor_clip's range.
  */
-static void clip_rows(const struct profile *pf, double y0, double y1, double *lo, double *hi)
+static inline void clip_rows(const struct profile *pf, double y0, double y1, double *lo, double *hi)
 {
 	double c0 = pf->clip.y0, c1 = pf->clip.y1 - 1.0;
 
