@@ -13,6 +13,7 @@
 #include "blend.h"
 #include "fill.h"
 #include "target.h"
+#include "turns.h"
 
 /* One chain: from the top vertex, walking the ring forwards or backwards. */
 struct chain {
@@ -43,23 +44,17 @@ static bool chain_next(struct chain *c)
  */
 static bool ring_monotone(const struct fix_point *v, uint32_t n, uint32_t *top)
 {
-	int changes = 0, first = 0, last = 0;
+	struct raster_turns t = {0, 0, 0};
 
 	*top = 0;
-	for (uint32_t i = 0; i < n && changes <= 2; i++) {
+	for (uint32_t i = 0; i < n && t.changes <= 2; i++) {
 		int32_t dy = v[i + 1 < n ? i + 1 : 0].y - v[i].y;
 
 		if (v[i].y < v[*top].y)
 			*top = i;
-		if (!dy)
-			continue;
-		int s = dy > 0 ? 1 : -1;
-
-		changes += first && s != last;
-		first = first ? first : s;
-		last = s;
+		raster_turns_step(&t, (dy > 0) - (dy < 0));
 	}
-	return changes + (first != last) == 2;
+	return raster_turns_closed(&t) == 2;
 }
 
 /*

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # The rasterizer: a static library of pure functions, libc and libm only.
-# Its public face is raster/include/ (raster.h, rect.h), the only raster
+# Its public face is raster/include/ (raster.h, rect.h, turns.h), the only raster
 # folder on every compile's include path; the private headers beside the
 # sources are found by raster's own files alone. A unit test of an internal
 # opts in with RASTER_PRIVATE.

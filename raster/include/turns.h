@@ -3,8 +3,9 @@
  * The changes of direction of one axis around a closed ring, counted from
  * the signs of its edges' steps along it (a level step, sign 0, changes
  * nothing): the one count behind the rasterizer's convex test of its
- * fixed-point rings (fill_exact.c) and the daemon's cost model's guess of
- * the paths a ring takes (daemon/band.c). A convex ring changes direction
+ * fixed-point rings (fill_exact.c), its aliased fill's monotone test
+ * (fill_convex.c) and the daemon's cost model's guess of the paths a ring
+ * takes (daemon/band.c). A convex ring changes direction
  * at most twice on each axis, a y-monotone one exactly twice in y. All
  * inline and pure.
  */
