@@ -710,6 +710,43 @@ static uint32_t attack_points(int kind, uint32_t n, float s)
 }
 
 /*
+ * The k-th attack shape of a series: its kind (k % 8), contours (64 tiny
+ * polygons, or 4 every third pair of eights), points, whether its
+ * contours go one POLYGONS each, and its points in pts.
+ */
+struct attack {
+	int kind;
+	uint32_t n, ncontours;
+	bool each;
+};
+
+static struct attack attack_shape(int k)
+{
+	struct attack a = {k % 8, 0, 0, k / 8 % 2 == 1};
+
+	a.ncontours = a.kind == 7 ? 64 : k / 8 % 3 == 2 ? 4 : 1;
+	a.n = a.ncontours * (a.kind == 2 ? 64 : 3 + (uint32_t)rand() % 60);
+
+	float size = 0.5f + 60.0f * (float)rand() / (float)RAND_MAX;
+
+	a.n -= a.n % a.ncontours;
+	if (a.kind == 2 || a.kind == 3)
+		a.n -= a.n % 4;
+	attack_points(a.kind, a.n, size);
+	return a;
+}
+
+/* The pixels of row y of px that a fill has touched. */
+static uint64_t row_covered(const uint32_t *px, int32_t y)
+{
+	uint64_t c = 0;
+
+	for (int32_t x = 0; x < TW; x++)
+		c += px[y * TW + x] != 0;
+	return c;
+}
+
+/*
  * Through a target every pixel a fill covers costs BAND_TARGET_PIXEL
  * (its stencil may cut its row into runs of one pixel): in every row the
  * target's part of the profile is at least that for each pixel the
@@ -731,25 +768,17 @@ static void target_bound_covers_the_fragments(void)
 	srand(17);
 	for (int k = 0; ctx && k < 480; k++) {
 		struct raster_style st = raster_style_default();
-		int kind = k % 8;
-		uint32_t ncontours = kind == 7 ? 64 : k / 8 % 3 == 2 ? 4 : 1;
-		uint32_t n = ncontours * (kind == 2 ? 64 : 3 + (uint32_t)rand() % 60);
-		bool each = k / 8 % 2 == 1;
-		float size = 0.5f + 60.0f * (float)rand() / (float)RAND_MAX;
+		struct attack a = attack_shape(k);
+		int kind = a.kind;
+		uint32_t n = a.n, ncontours = a.ncontours;
 
-		n -= n % ncontours;
-		if (kind == 2 || kind == 3)
-			n -= n % 4;
 		st.aa = modes[k / 16 % 4];
 		st.rule = k / 64 % 2 ? RASTER_FILL_EVEN_ODD : RASTER_FILL_NONZERO;
-		attack_points(kind, n, size);
-		target_rows(pts, n, ncontours, each, &st, diff);
-		fill_points(ctx, &s, pts, n, ncontours, each, &st);
+		target_rows(pts, n, ncontours, a.each, &st, diff);
+		fill_points(ctx, &s, pts, n, ncontours, a.each, &st);
 		for (int32_t y = 0; y < TH; y++) {
-			uint64_t c = 0;
+			uint64_t c = row_covered(px, y);
 
-			for (int32_t x = 0; x < TW; x++)
-				c += px[y * TW + x] != 0;
 			covered += c;
 			charged += diff[y];
 			CHECK(diff[y] >= c * BAND_TARGET_PIXEL,
@@ -787,22 +816,16 @@ static void plain_fills_cost_the_pixels_they_cover(void)
 	srand(29);
 	for (int k = 0; ctx && k < 320; k++) {
 		struct raster_style st = raster_style_default();
-		int kind = k % 8;
-		uint32_t ncontours = kind == 7 ? 64 : k / 8 % 3 == 2 ? 4 : 1;
-		uint32_t n = ncontours * (kind == 2 ? 64 : 3 + (uint32_t)rand() % 60);
-		bool each = k / 8 % 2 == 1;
-		float size = 0.5f + 60.0f * (float)rand() / (float)RAND_MAX;
+		struct attack a = attack_shape(k);
+		int kind = a.kind;
+		uint32_t n = a.n, ncontours = a.ncontours;
 		static uint32_t counts[PROTO_MAX_CONTOURS];
-		struct proto_request req = {.opcode = each ? PROTO_POLYGONS : PROTO_POLYGON};
+		struct proto_request req = {.opcode = a.each ? PROTO_POLYGONS : PROTO_POLYGON};
 		uint64_t prep;
 		double points;
 
-		n -= n % ncontours;
-		if (kind == 2 || kind == 3)
-			n -= n % 4;
 		st.aa = k / 16 % 2 ? RASTER_AA_EXACT : RASTER_AA_NONE;
 		st.rule = k / 32 % 2 ? RASTER_FILL_EVEN_ODD : RASTER_FILL_NONZERO;
-		attack_points(kind, n, size);
 		for (uint32_t i = 0; i < ncontours; i++)
 			counts[i] = n / ncontours;
 		req.u.polygon.ncontours = ncontours, req.u.polygon.npoints = n;
@@ -812,12 +835,10 @@ static void plain_fills_cost_the_pixels_they_cover(void)
 		st.blend = RASTER_BLEND_MULTIPLY;
 		band_profile(&req, &st, NULL, &s, rows, &prep, &points);
 		st.blend = RASTER_BLEND_SRC_OVER;
-		fill_points(ctx, &s, pts, n, ncontours, each, &st);
+		fill_points(ctx, &s, pts, n, ncontours, a.each, &st);
 		for (int32_t y = 0; y < TH; y++) {
-			uint64_t c = 0;
+			uint64_t c = row_covered(px, y);
 
-			for (int32_t x = 0; x < TW; x++)
-				c += px[y * TW + x] != 0;
 			CHECK((double)(rows[y] - over[y]) / 0.3 + n >= (double)c,
 			      "shape %d (kind %d, %u points, %u contours, aa %d) row %d: %.0f pixels "
 			      "charged, %llu covered",
