@@ -49,7 +49,8 @@ int stripes_draw_cut(struct stripes *st, struct raster_surface *s, struct raster
 
 /*
  * Draw into s with draw(arg, ...): when cut lies strictly inside s's clip
- * rows, in BAND_STRIPES stripes of rows (the first ending at cut) in
+ * rows and s has no target (whose stencil and masks are not cut), in
+ * BAND_STRIPES stripes of rows (the first ending at cut) in
  * parallel, scratch within left bytes in all; else as one call with
  * ctx[0] and s, untouched. The first stripe's error that is not 0, else 0.
  * whole: draw draws nothing when it fails (not so POLYGONS and SEGMENTS,

@@ -5,7 +5,8 @@
  * first is drawn is drawn again with all of it, and its pixels are those
  * of the same cut draw given room to spare; a draw that does not draw
  * whole (POLYGONS, SEGMENTS) is not drawn again; a room too small for
- * either stripe draws nothing.
+ * either stripe draws nothing; a draw through a target (its stencil and
+ * masks are not cut) is one call, the draw made directly.
  */
 #include <errno.h>
 #include <stdint.h>
@@ -142,10 +143,46 @@ static void two_threads(void)
 	refused_stripe_is_drawn_again(2);
 }
 
+/*
+ * A draw through a clip mask, cut or not, is one call as stripe 0 with
+ * the server's context: its pixels those of the same draw made directly.
+ */
+static void target_draw_is_not_cut(void)
+{
+	static uint8_t m[W * H];
+	struct raster_mask mask = {m, W, H, W};
+	struct raster_target tg = {.clip_mask = &mask};
+	struct raster_style st = raster_style_default();
+	struct raster_ctx *ctx0 = raster_ctx_create();
+	struct raster_surface s = {px, W, H, W, {0, 0, W, H}, &tg};
+	struct stripes sp;
+	struct tally t = {&st, {0}, {0}};
+
+	if (!ctx0 || stripes_init(&sp, NULL, ctx0) < 0) {
+		CHECK(0, "stripes_init");
+		raster_ctx_destroy(ctx0);
+		return;
+	}
+	for (int i = 0; i < W * H; i++)
+		m[i] = (uint8_t)(i * 7 % 256);
+	st.color = 0xc040a0ffu;
+	for (int i = 0; i < W * H; i++)
+		ref[i] = px[i] = 0xff808080u;
+	s.pixels = ref;
+	CHECK(raster_fill_polygon(ctx0, &s, pts, counts, 2, &st) == 0, "the direct draw");
+	s.pixels = px;
+	CHECK(stripes_draw(&sp, &s, CUT, SIZE_MAX, true, fill, &t) == 0, "the draw");
+	CHECK(t.calls[0] == 1 && t.calls[1] == 0, "stripe calls %u %u", t.calls[0], t.calls[1]);
+	CHECK(!memcmp(px, ref, sizeof(ref)), "the draw differs from the direct one");
+	stripes_finish(&sp);
+	raster_ctx_destroy(ctx0);
+}
+
 int main(void)
 {
 	make_polygon();
 	RUN(one_thread);
 	RUN(two_threads);
+	RUN(target_draw_is_not_cut);
 	return check_done();
 }
