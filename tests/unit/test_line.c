@@ -4,7 +4,9 @@
  * per-column evaluation for moderate endpoints, an exact integer check of
  * every visible column for huge ones, and the properties A->B == B->A and
  * clipped == unclipped; translucent lines on the same pixels, each blended
- * as SRC_OVER in double.
+ * as SRC_OVER in double. The antialiased line against the oracle's exact
+ * area of its 1 px rectangle, on both sides of the range where its
+ * direction takes one sqrt.
  */
 #include <errno.h>
 #include <float.h>
@@ -617,6 +619,75 @@ static void test_vs_oracle(void)
 	oracle_mask_destroy(m);
 }
 
+static int draw_aa(struct canvas *c, struct oracle_pt a, struct oracle_pt b)
+{
+	struct raster_style st = raster_style_default();
+
+	st.aa = RASTER_AA_EXACT;
+	st.color = ON;
+	st.line_width = 0;
+	return raster_draw_line(ctx, &c->s, (struct raster_point){a.x, a.y},
+				(struct raster_point){b.x, b.y}, &st);
+}
+
+/* Largest channel error of the surface against the exact area of p -> q's 1 px rectangle. */
+static double aa_error(const struct canvas *c, struct oracle_pt p, struct oracle_pt q)
+{
+	double dx = q.x - p.x, dy = q.y - p.y, l = hypot(dx, dy);
+	double nx = -dy / l / 2, ny = dx / l / 2;
+	struct oracle_pt r[4] = {
+		{p.x + nx, p.y + ny}, {q.x + nx, q.y + ny}, {q.x - nx, q.y - ny}, {p.x - nx, p.y - ny}};
+	struct oracle_image *img = oracle_image_create(BIG, BIG);
+	struct oracle_error e = {.max = INFINITY};
+	uint32_t n = 4;
+
+	if (img && oracle_area(img, r, &n, 1) == 0)
+		oracle_compare(c->px, BIG, img, ON, 0, &e);
+	oracle_image_destroy(img);
+	return e.max;
+}
+
+/*
+ * Lines on the surface, and lines through far endpoints whose differences
+ * lie below, at and beyond 2^400 (or overflow), against the rectangle of
+ * the part on the surface (the far ones cut to [-8, BIG + 8]^2 by hand,
+ * which is exact for these diagonals and horizontals).
+ */
+static void test_aa_vs_area(void)
+{
+	static struct canvas c;
+	const double fars[] = {0x1p398, 0x1p399, 0x1p400, DBL_MAX};
+	int failures = 0;
+
+	for (int n = 0; n < 400; n++) {
+		struct oracle_pt a = {rnd_coord(-4, BIG + 4), rnd_coord(-4, BIG + 4)};
+		struct oracle_pt b = {rnd_coord(-4, BIG + 4), rnd_coord(-4, BIG + 4)};
+
+		canvas_full(&c);
+		if (a.x == b.x && a.y == b.y)
+			continue;
+		CHECK(draw_aa(&c, a, b) == 0, "AA line refused");
+		double e = aa_error(&c, a, b);
+		if (e > 1.5 && failures++ < 5)
+			CHECK(0, "(%a,%a)-(%a,%a): max error %.2f/255", a.x, a.y, b.x, b.y, e);
+	}
+	for (int k = 0; k < 4; k++) {
+		double L = fars[k];
+		const struct oracle_pt far[2][2] = {{{-L, -L}, {L, L}}, {{L, 40.25}, {-L, 40.25}}};
+		const struct oracle_pt near[2][2] = {{{-8, -8}, {BIG + 8, BIG + 8}},
+						     {{BIG + 8, 40.25}, {-8, 40.25}}};
+
+		for (int j = 0; j < 2; j++) {
+			canvas_full(&c);
+			CHECK(draw_aa(&c, far[j][0], far[j][1]) == 0, "far AA line refused");
+			double e = aa_error(&c, near[j][0], near[j][1]);
+			if (e > 1.5 && failures++ < 5)
+				CHECK(0, "far %a line %d: max error %.2f/255", L, j, e);
+		}
+	}
+	CHECK(failures == 0, "%d AA lines off their exact area", failures);
+}
+
 static void test_nonfinite(void)
 {
 	static struct canvas c;
@@ -726,6 +797,7 @@ int main(void)
 	RUN(test_long_lines);
 	RUN(test_huge_ties);
 	RUN(test_vs_oracle);
+	RUN(test_aa_vs_area);
 	RUN(test_nonfinite);
 	RUN(test_blend);
 	RUN(test_translucent_walk);
