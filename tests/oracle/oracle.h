@@ -88,6 +88,14 @@ int oracle_area(struct oracle_image *img, const struct oracle_pt *pts, const uin
 		uint32_t ncontours);
 
 /*
+ * The rectangle of half width hw > 0 about the segment p -> q (p != q), the
+ * part of a 2 hw wide line or stroke between its ends, in out[0 .. 4),
+ * wound to a positive area.
+ */
+void oracle_segment_rect(struct oracle_pt out[4], struct oracle_pt p, struct oracle_pt q,
+			 double hw);
+
+/*
  * Stratified coverage for any polygon and fill rule: n x n samples per
  * pixel at the sample-cell centres (x + (i + 1/2)/n, y + (j + 1/2)/n), each
  * inside when the winding number there passes rule; crossings of each

@@ -633,14 +633,12 @@ static int draw_aa(struct canvas *c, struct oracle_pt a, struct oracle_pt b)
 /* Largest channel error of the surface against the exact area of p -> q's 1 px rectangle. */
 static double aa_error(const struct canvas *c, struct oracle_pt p, struct oracle_pt q)
 {
-	double dx = q.x - p.x, dy = q.y - p.y, l = hypot(dx, dy);
-	double nx = -dy / l / 2, ny = dx / l / 2;
-	struct oracle_pt r[4] = {
-		{p.x + nx, p.y + ny}, {q.x + nx, q.y + ny}, {q.x - nx, q.y - ny}, {p.x - nx, p.y - ny}};
+	struct oracle_pt r[4];
 	struct oracle_image *img = oracle_image_create(BIG, BIG);
 	struct oracle_error e = {.max = INFINITY};
 	uint32_t n = 4;
 
+	oracle_segment_rect(r, p, q, 0.5);
 	if (img && oracle_area(img, r, &n, 1) == 0)
 		oracle_compare(c->px, BIG, img, ON, 0, &e);
 	oracle_image_destroy(img);

@@ -262,19 +262,6 @@ static void orient(struct oracle_pt *p, int n)
 	}
 }
 
-/* Segment pq as a rectangle of half-width hw (butt ends). */
-static void segment_rect(struct oracle_pt *out, struct oracle_pt p, struct oracle_pt q, double hw)
-{
-	double dx = q.x - p.x, dy = q.y - p.y, l = hypot(dx, dy);
-	double nx = -dy / l * hw, ny = dx / l * hw;
-
-	out[0] = (struct oracle_pt){p.x + nx, p.y + ny};
-	out[1] = (struct oracle_pt){q.x + nx, q.y + ny};
-	out[2] = (struct oracle_pt){q.x - nx, q.y - ny};
-	out[3] = (struct oracle_pt){p.x - nx, p.y - ny};
-	orient(out, 4);
-}
-
 /* 1. Far vertices: the visible part is right and nothing overflows or hangs. */
 static void check_far_polygon(double L, enum raster_fill_method m)
 {
@@ -329,7 +316,7 @@ static void check_far_lines(double L, enum raster_fill_method m)
 		      vs_line(&c, a[k][0], a[k][1]));
 		struct oracle_pt r[4];
 		uint32_t n = 4;
-		segment_rect(r, near[k][0], near[k][1], 0.5);
+		oracle_segment_rect(r, near[k][0], near[k][1], 0.5);
 		clear(&c);
 		CHECK(line(&c, a[k][0], a[k][1], RASTER_AA_EXACT) == 0, "far %g AA line %d failed",
 		      L, k);
@@ -967,7 +954,7 @@ static bool aa_line_exact(const struct canvas *c, struct oracle_pt a, struct ora
 
 	if (a.x == b.x && a.y == b.y)
 		return true;
-	segment_rect(r, a, b, 0.5);
+	oracle_segment_rect(r, a, b, 0.5);
 	struct oracle_error e = vs_area(c, r, &n, 1);
 	return e.max <= EXACT_MAX;
 }
@@ -1037,8 +1024,8 @@ static void test_sharp_miter_is_limited_to_a_bevel(enum raster_fill_method m)
 	st.join = RASTER_JOIN_MITER;
 	st.miter_limit = 4;
 	CHECK(stroke(&c, p, 3, &st) == 0, "stroke failed");
-	segment_rect(o, p[0], p[1], hw);
-	segment_rect(o + 4, p[1], p[2], hw);
+	oracle_segment_rect(o, p[0], p[1], hw);
+	oracle_segment_rect(o + 4, p[1], p[2], hw);
 	/* the bevel: the joint and the two outer corners (the first rectangle's q - n, the second's
 	 * p - n) */
 	o[8] = p[1];
@@ -1072,7 +1059,7 @@ static void check_bevel_stroke(struct canvas *c, const struct oracle_pt *p, int 
 	struct raster_style st = style_of(c, RASTER_AA_EXACT, RASTER_FILL_NONZERO);
 
 	for (int i = 0; i + 1 < n; i++) {
-		segment_rect(o + at, p[i], p[i + 1], hw);
+		oracle_segment_rect(o + at, p[i], p[i + 1], hw);
 		counts[nc++] = 4;
 		at += 4;
 	}
@@ -1160,8 +1147,8 @@ static void test_right_angle_miter_keeps_its_corner(enum raster_fill_method m)
 	st.join = RASTER_JOIN_MITER;
 	st.miter_limit = 4;
 	CHECK(stroke(&c, p, 3, &st) == 0, "stroke failed");
-	segment_rect(o, p[0], p[1], 2);
-	segment_rect(o + 4, p[1], p[2], 2);
+	oracle_segment_rect(o, p[0], p[1], 2);
+	oracle_segment_rect(o + 4, p[1], p[2], 2);
 	o[8] = p[1];
 	o[9] = (struct oracle_pt){25.7, 6.6};
 	o[10] = (struct oracle_pt){27.7, 6.6};
