@@ -127,22 +127,45 @@ static void put(struct walk *w, struct raster_point p)
 	w->npts++;
 }
 
+/*
+ * The n points of a curve after its start, written at w's end with its
+ * contour's count and its box grown once for them all: point i < n is
+ * at[i] (made by the caller), the last one the curve's end point.
+ */
+static void put_run(struct walk *w, struct raster_point *at, uint64_t n, struct raster_point end)
+{
+	double x0 = w->x0, y0 = w->y0, x1 = w->x1, y1 = w->y1;
+
+	at[n - 1] = end;
+	for (uint64_t i = 0; i < n; i++) {
+		double x = at[i].x, y = at[i].y;
+
+		x0 = x < x0 ? x : x0, y0 = y < y0 ? y : y0;
+		x1 = x > x1 ? x : x1, y1 = y > y1 ? y : y1;
+	}
+	w->x0 = x0, w->y0 = y0, w->x1 = x1, w->y1 = y1;
+	w->counts[w->ncontours - 1] += (uint32_t)n;
+	w->npts += n;
+}
+
 /* The points of a quadratic after p0 at t = i / n, i = 1 .. n. */
 static void put_quad(struct walk *w, const struct raster_point *p, uint64_t n)
 {
 	double bx = 2 * (p[1].x - p[0].x), by = 2 * (p[1].y - p[0].y);
 	double ax = p[0].x - 2 * p[1].x + p[2].x, ay = p[0].y - 2 * p[1].y + p[2].y;
+	struct raster_point *at;
 
 	if (!w->pts) {
 		w->npts += n;
 		return;
 	}
+	at = w->pts + w->npts;
 	for (uint64_t i = 1; i < n; i++) {
 		double t = (double)i / (double)n;
 
-		put(w, (struct raster_point){p[0].x + t * (bx + t * ax), p[0].y + t * (by + t * ay)});
+		at[i - 1] = (struct raster_point){p[0].x + t * (bx + t * ax), p[0].y + t * (by + t * ay)};
 	}
-	put(w, p[2]);
+	put_run(w, at, n, p[2]);
 }
 
 /* The points of a cubic after p0 at t = i / n, i = 1 .. n. */
@@ -152,18 +175,20 @@ static void put_cubic(struct walk *w, const struct raster_point *p, uint64_t n)
 	double c2x = 3 * (p[0].x - 2 * p[1].x + p[2].x), c2y = 3 * (p[0].y - 2 * p[1].y + p[2].y);
 	double c3x = p[3].x - p[0].x + 3 * (p[1].x - p[2].x);
 	double c3y = p[3].y - p[0].y + 3 * (p[1].y - p[2].y);
+	struct raster_point *at;
 
 	if (!w->pts) {
 		w->npts += n;
 		return;
 	}
+	at = w->pts + w->npts;
 	for (uint64_t i = 1; i < n; i++) {
 		double t = (double)i / (double)n;
 
-		put(w, (struct raster_point){p[0].x + t * (c1x + t * (c2x + t * c3x)),
-					     p[0].y + t * (c1y + t * (c2y + t * c3y))});
+		at[i - 1] = (struct raster_point){p[0].x + t * (c1x + t * (c2x + t * c3x)),
+						  p[0].y + t * (c1y + t * (c2y + t * c3y))};
 	}
-	put(w, p[3]);
+	put_run(w, at, n, p[3]);
 }
 
 /*
