@@ -452,22 +452,14 @@ WALK void edge_row(struct row *g, struct cedge *e, int32_t top, bool simple)
 }
 
 /*
- * edge_row of a simple ring's edge e (not horizontal) in a row it crosses
- * from top to bottom, bottom not its end: the piece is a whole row high
- * and ends where the walk has got to, so that the cells' arithmetic is
- * that of a constant height.
+ * The rows of a simple ring's edge e (not horizontal) that it crosses from
+ * top to bottom, bottom not its end, are walked by walk_steep or
+ * walk_shallow: each piece is a whole row high and ends where the walk
+ * has got to, so that the cells' arithmetic is that of a constant height.
  */
-WALK void edge_row_whole(struct row *g, struct cedge *e, int32_t sx)
-{
-	int32_t xb = e->x0 + sx * (int32_t)e->q;
-
-	add_piece(g, e, e->x, xb, CELL_ONE, true);
-	e->x = xb;
-	edge_step(e, e->dy);
-}
 
 /*
- * edge_row_whole of the n rows from at of a steep edge, one whose walk
+ * The n whole rows from at of a steep edge, one whose walk
  * steps x by at most a cell a row (lift < CELL_ONE), so that each piece
  * lies in one cell or two: add_piece's arithmetic on the same pieces,
  * with its state in 32 bits (every value below 2^25) and without the
@@ -508,6 +500,66 @@ static void walk_steep(struct row *at, struct cedge *e, const struct band_rows *
 		x = xb;
 		rem -= dy & -carry;
 		xb += step + (sx & -carry);
+	}
+	e->q = sx * (xb - e->x0);
+	e->rem = rem + dy;
+	e->x = x;
+	at->cover = cover;
+	at->area = cover + area;
+	at->quads = quads;
+}
+
+/*
+ * The n whole rows from at of a shallow edge, one whose walk steps x by a
+ * cell or more a row (lift >= CELL_ONE): add_piece's arithmetic on the
+ * same pieces, with its state in 32 bits. A piece is lift or lift + 1
+ * wide, so its middle cells' height step (add_middle's) takes two values,
+ * divided out once.
+ */
+static void walk_shallow(struct row *at, struct cedge *e, const struct band_rows *b, int32_t sx,
+			 int32_t n)
+{
+	const ptrdiff_t area = at->area - at->cover, stride = b->stride, words = b->words;
+	const int32_t full = CELL_ONE << CELL_SHIFT, lift = (int32_t)e->lift, dir = e->dir;
+	const int32_t steps[2] = { full / lift, full / (lift + 1) };
+	const int32_t mods[2] = { full % lift, full % (lift + 1) };
+	uint32_t *cover = at->cover, *end = cover + n * stride;
+	uint64_t *quads = at->quads;
+	int32_t rem = (int32_t)(e->rem - e->dy), mod = (int32_t)e->mod, dy = e->dy;
+	int32_t x = e->x, xb = e->x0 + sx * (int32_t)e->q;
+
+	for (; cover != end; cover += stride, quads += words) {
+		int32_t xl = x < xb ? x : xb, xr = x < xb ? xb : x, dx = xr - xl, k = dx != lift;
+		int32_t c0 = xl >> CELL_SHIFT, c1 = (xr - 1) >> CELL_SHIFT;
+		int32_t num = ((((c0 + 1) << CELL_SHIFT) - xl) << CELL_SHIFT) + dx / 2;
+		int32_t y = num / dx, r = num % dx;
+
+		mark_quads(quads, c0, c1);	/* c1 >= c0: dx >= CELL_ONE */
+		if (c1 == c0) {
+			cover[c0] += (uint32_t)(dir * CELL_ONE);
+			cover[c0 + area] += (uint32_t)(dir * CELL_ONE * (xl + xr - 2 * (c0 << CELL_SHIFT)));
+		} else {
+			cover[c0] += (uint32_t)(dir * y);
+			cover[c0 + area] += (uint32_t)(dir * y * ((xl & (CELL_ONE - 1)) + CELL_ONE));
+			for (int32_t c = c0 + 1; c < c1; c++) {
+				int32_t carry, d;
+
+				r += mods[k];
+				carry = r >= dx;	/* unpredictable: kept free of branches */
+				r -= dx & -carry;
+				d = dir * (steps[k] + carry);
+				y += steps[k] + carry;
+				cover[c] += (uint32_t)d;
+				cover[c + area] += (uint32_t)(d * CELL_ONE);
+			}
+			cover[c1] += (uint32_t)(dir * (CELL_ONE - y));
+			cover[c1 + area] += (uint32_t)(dir * (CELL_ONE - y) * (xr - (c1 << CELL_SHIFT)));
+		}
+		int32_t carry = (rem += mod) >= 0;	/* free of branches */
+
+		x = xb;
+		rem -= dy & -carry;
+		xb += sx * lift + (sx & -carry);
 	}
 	e->q = sx * (xb - e->x0);
 	e->rem = rem + dy;
@@ -955,14 +1007,11 @@ static void edge_band(const struct row *g, struct cedge *e, const struct band_ro
 	}
 	int32_t sx = w.x1 > w.x0 ? 1 : -1, end = y1 < last ? y1 : last;
 
-	if (w.lift < CELL_ONE && end > y) {
+	if (w.lift < CELL_ONE && end > y)
 		walk_steep(&at, &w, b, sx, end - y);
-		y = end;
-	}
-	for (; y < end; y++) {
-		edge_row_whole(&at, &w, sx);
-		band_next(&at, b);
-	}
+	else if (end > y)
+		walk_shallow(&at, &w, b, sx, end - y);
+	y = end > y ? end : y;
 	if (y < y1)
 		edge_row(&at, &w, y << CELL_SHIFT, true);
 	*e = w;

@@ -402,6 +402,62 @@ static void test_clipped_self_crossing_rings(void)
 	       worst_clip, worst_vs);
 }
 
+/*
+ * Pixels of ring p (n + 3 points, the last 3 left free) filled white on
+ * black onto a w x h surface, alone or (with_far) beside a triangle in the
+ * surface's top left 12 x 12 px, which makes the rings two contours.
+ */
+static uint32_t *fill_with_far(int w, int h, struct raster_point *p, uint32_t n, bool with_far)
+{
+	struct raster_surface s = { malloc(sizeof(uint32_t) * (size_t)w * (size_t)h), w, h, w,
+				    { 0, 0, w, h }, NULL };
+	struct raster_style st = raster_style_default();
+	uint32_t counts[2] = { n, 3 };
+
+	for (size_t i = 0; i < (size_t)w * (size_t)h; i++)
+		s.pixels[i] = BLACK;
+	p[n] = (struct raster_point){ 2.3, 2.6 };
+	p[n + 1] = (struct raster_point){ 9.7, 3.1 };
+	p[n + 2] = (struct raster_point){ 4.1, 10.2 };
+	CHECK(raster_fill_polygon(ctx, &s, p, counts, with_far ? 2 : 1, &st) == 0, "fill");
+	return s.pixels;
+}
+
+/*
+ * A simple ring's cells, walked a band at a time (the whole rows of its
+ * steep and of its shallow edges each by a loop of their own), are those
+ * of the row-by-row walk that rings of two contours take: a star-shaped
+ * ring, never convex (so that it is swept into cells alone too), edges at
+ * every slope, has the same pixels bit for bit alone as beside a far
+ * triangle (its edges far apart, so that no cell of it needs the exact
+ * overlap).
+ */
+static void test_band_walk_equals_row_walk(void)
+{
+	const int w = 403, h = 301;
+
+	for (int k = 0; k < 400; k++) {
+		struct raster_point p[35];
+		uint32_t n = 6 + 2 * (uint32_t)(k % 13), diff = 0;
+		double cx = rnd_in(180, 220), cy = rnd_in(140, 160);
+
+		for (uint32_t i = 0; i < n; i++) {	/* every other point in: never convex */
+			double a = (i + rnd_in(0.2, 0.8)) * 2 * PI / n;
+			double r = i & 1 ? rnd_in(30, 60) : rnd_in(100, 135);
+
+			p[i] = (struct raster_point){ cx + r * cos(a), cy + r * sin(a) };
+		}
+		uint32_t *alone = fill_with_far(w, h, p, n, false), *two = fill_with_far(w, h, p, n, true);
+
+		for (int y = 12; y < h; y++)
+			for (int x = 12; x < w; x++)
+				diff += alone[(size_t)y * w + x] != two[(size_t)y * w + x];
+		CHECK(diff == 0, "case %d (%u points): %u pixels differ", k, n, diff);
+		free(alone);
+		free(two);
+	}
+}
+
 int main(void)
 {
 	ctx = raster_ctx_create();
@@ -412,6 +468,7 @@ int main(void)
 	RUN(test_nearly_simple_rings_exact);
 	RUN(test_clipped_self_crossing_rings);
 	RUN(test_striped_rings_within_rounding);
+	RUN(test_band_walk_equals_row_walk);
 	raster_ctx_destroy(ctx);
 	return check_done();
 }
