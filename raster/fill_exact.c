@@ -456,10 +456,7 @@ WALK void edge_row(struct row *g, struct cedge *e, int32_t top, bool simple)
  * top to bottom, bottom not its end, are walked by walk_steep or
  * walk_shallow: each piece is a whole row high and ends where the walk
  * has got to, so that the cells' arithmetic is that of a constant height.
- */
-
-/*
- * The n whole rows from at of a steep edge, one whose walk
+ * walk_steep: the n whole rows from at of a steep edge, one whose walk
  * steps x by at most a cell a row (lift < CELL_ONE), so that each piece
  * lies in one cell or two: add_piece's arithmetic on the same pieces,
  * with its state in 32 bits (every value below 2^25) and without the
@@ -512,9 +509,9 @@ static void walk_steep(struct row *at, struct cedge *e, const struct band_rows *
 /*
  * The n whole rows from at of a shallow edge, one whose walk steps x by a
  * cell or more a row (lift >= CELL_ONE): add_piece's arithmetic on the
- * same pieces, with its state in 32 bits. A piece is lift or lift + 1
- * wide, so its middle cells' height step (add_middle's) takes two values,
- * divided out once.
+ * same pieces, with its state in 32 bits (every value below 2^25). A
+ * piece is lift or lift + 1 wide, so its middle cells' height step
+ * (add_middle's) takes two values, divided out once.
  */
 static void walk_shallow(struct row *at, struct cedge *e, const struct band_rows *b, int32_t sx,
 			 int32_t n)
@@ -537,10 +534,12 @@ static void walk_shallow(struct row *at, struct cedge *e, const struct band_rows
 		mark_quads(quads, c0, c1);	/* c1 >= c0: dx >= CELL_ONE */
 		if (c1 == c0) {
 			cover[c0] += (uint32_t)(dir * CELL_ONE);
-			cover[c0 + area] += (uint32_t)(dir * CELL_ONE * (xl + xr - 2 * (c0 << CELL_SHIFT)));
+			cover[c0 + area] +=
+				(uint32_t)(dir * CELL_ONE * (xl + xr - 2 * (c0 << CELL_SHIFT)));
 		} else {
 			cover[c0] += (uint32_t)(dir * y);
-			cover[c0 + area] += (uint32_t)(dir * y * ((xl & (CELL_ONE - 1)) + CELL_ONE));
+			cover[c0 + area] +=
+				(uint32_t)(dir * y * ((xl & (CELL_ONE - 1)) + CELL_ONE));
 			for (int32_t c = c0 + 1; c < c1; c++) {
 				int32_t carry, d;
 
@@ -553,7 +552,8 @@ static void walk_shallow(struct row *at, struct cedge *e, const struct band_rows
 				cover[c + area] += (uint32_t)(d * CELL_ONE);
 			}
 			cover[c1] += (uint32_t)(dir * (CELL_ONE - y));
-			cover[c1 + area] += (uint32_t)(dir * (CELL_ONE - y) * (xr - (c1 << CELL_SHIFT)));
+			cover[c1 + area] +=
+				(uint32_t)(dir * (CELL_ONE - y) * (xr - (c1 << CELL_SHIFT)));
 		}
 		int32_t carry = (rem += mod) >= 0;	/* free of branches */
 

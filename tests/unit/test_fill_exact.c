@@ -447,7 +447,8 @@ static void test_band_walk_equals_row_walk(void)
 
 			p[i] = (struct raster_point){ cx + r * cos(a), cy + r * sin(a) };
 		}
-		uint32_t *alone = fill_with_far(w, h, p, n, false), *two = fill_with_far(w, h, p, n, true);
+		uint32_t *alone = fill_with_far(w, h, p, n, false);
+		uint32_t *two = fill_with_far(w, h, p, n, true);
 
 		for (int y = 12; y < h; y++)
 			for (int x = 12; x < w; x++)
