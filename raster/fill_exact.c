@@ -452,6 +452,23 @@ WALK void edge_row(struct row *g, struct cedge *e, int32_t top, bool simple)
 }
 
 /*
+ * The end of walk_steep's or walk_shallow's rows: the edge's walk (x, the
+ * next end xb, the remainder rem) and the row pointers (cover, area as its
+ * offset from cover, quads) stored back.
+ */
+static inline __attribute__((always_inline)) void
+walk_done(struct row *at, struct cedge *e, int32_t sx, int32_t x, int32_t xb, int32_t rem,
+	  uint32_t *cover, ptrdiff_t area, uint64_t *quads)
+{
+	e->q = sx * (xb - e->x0);
+	e->rem = rem;
+	e->x = x;
+	at->cover = cover;
+	at->area = cover + area;
+	at->quads = quads;
+}
+
+/*
  * The rows of a simple ring's edge e (not horizontal) that it crosses from
  * top to bottom, bottom not its end, are walked by walk_steep or
  * walk_shallow: each piece is a whole row high and ends where the walk
@@ -498,12 +515,7 @@ static void walk_steep(struct row *at, struct cedge *e, const struct band_rows *
 		rem -= dy & -carry;
 		xb += step + (sx & -carry);
 	}
-	e->q = sx * (xb - e->x0);
-	e->rem = rem + dy;
-	e->x = x;
-	at->cover = cover;
-	at->area = cover + area;
-	at->quads = quads;
+	walk_done(at, e, sx, x, xb, rem + dy, cover, area, quads);
 }
 
 /*
@@ -561,12 +573,7 @@ static void walk_shallow(struct row *at, struct cedge *e, const struct band_rows
 		rem -= dy & -carry;
 		xb += sx * lift + (sx & -carry);
 	}
-	e->q = sx * (xb - e->x0);
-	e->rem = rem + dy;
-	e->x = x;
-	at->cover = cover;
-	at->area = cover + area;
-	at->quads = quads;
+	walk_done(at, e, sx, x, xb, rem + dy, cover, area, quads);
 }
 
 /* The row of pixels (NULL for a8) and of a8 coverage (NULL for pixels) that row y of g writes. */
