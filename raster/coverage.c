@@ -114,6 +114,17 @@ static void row_over(uint32_t *d, const uint8_t *c, int32_t n, uint32_t color)
 }
 
 #if defined(__x86_64__) || defined(__i386__)
+/*
+ * Pixels to the right of a vector step fetched with it: a line of text's
+ * masks come left to right a few pixels apart, each row of a mask a
+ * surface stride from the next, which the CPU's own prefetching does not
+ * follow; without it the first touch of each cache line of the surface
+ * waits on memory when the surface is not in the cache (the bench's page
+ * of text took 1.4 times as long on a core whose cache the surface did
+ * not fit). Two cache lines ahead.
+ */
+#define FETCH_AHEAD 32
+
 /* The eight coverage bytes of w as blend_cover8 takes them: byte i in both halves of lane i. */
 __attribute__((target("avx2"))) static inline blend_w16 lanes8(uint64_t w)
 {
@@ -131,6 +142,7 @@ __attribute__((target("avx2"))) static inline void over8(uint32_t *d, const uint
 	uint64_t w;
 	blend_w8 v;
 
+	__builtin_prefetch(d + FETCH_AHEAD, 1);
 	memcpy(&w, c, sizeof(w));
 	if (w == UINT64_MAX && opaque) {
 		memcpy(d, &s, sizeof(s));
