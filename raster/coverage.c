@@ -5,10 +5,10 @@
  * polygon fill blends a pixel of that exact coverage (blend_op_pixel,
  * blend_cover4 for SRC_OVER), so the two agree bit for bit. SRC_OVER goes
  * eight pixels a step in AVX2 where the CPU has it (asked once a blit),
- * the rows' last four two rows at a time, else four a step; the other
- * operators take runs of one coverage as spans and the rest four pixels
- * at once (blend_any_quad). Through a target the mask is captured as any
- * draw is (target.c).
+ * two rows of them a step in AVX-512, the rows' last four two rows at a
+ * time, else four a step; the other operators take runs of one coverage
+ * as spans and the rest four pixels at once (blend_any_quad). Through a
+ * target the mask is captured as any draw is (target.c).
  */
 #ifdef __SSE2__
 #include <emmintrin.h>
@@ -135,7 +135,10 @@ __attribute__((target("avx2"))) static inline blend_w16 lanes8(uint64_t w)
 	return (blend_w16)_mm256_shuffle_epi8(_mm256_set1_epi64x((int64_t)w), pick);
 }
 
-/* Eight pixels: a zero word skipped, a full one of an opaque s stored. */
+/*
+ * Eight pixels: a zero word skipped, a full one of an opaque s stored; the
+ * pixels FETCH_AHEAD on fetched.
+ */
 __attribute__((target("avx2"))) static inline void over8(uint32_t *d, const uint8_t *c,
 							 blend_w8 s, bool opaque)
 {
@@ -230,9 +233,99 @@ __attribute__((target("avx2"))) static void over_rows_avx2(const struct rows *r,
 	_mm256_zeroupper();
 }
 
-/* Whether r's rows went by over_rows_avx2: the CPU has AVX2. */
+#define AVX512 "avx512f,avx512bw,avx512vl"
+
+typedef uint32_t blend_z16 __attribute__((vector_size(64)));
+typedef uint16_t blend_z32 __attribute__((vector_size(64)));
+
+/* blend_mul8 of sixteen pixels: the same arithmetic, bit for bit. */
+__attribute__((target(AVX512))) static inline blend_z16 mul16(blend_z16 x, blend_z32 a)
+{
+	const __m512i k = (__m512i)((blend_z32){0} + 257);
+	__m512i rb = (__m512i)(((blend_z32)x & 0xff) * a + 0x80);
+	__m512i ag = (__m512i)(((blend_z32)x >> 8) * a + 0x80);
+
+	rb = _mm512_mulhi_epu16(rb, k);
+	ag = _mm512_slli_epi16(_mm512_mulhi_epu16(ag, k), 8);
+	return (blend_z16)_mm512_or_si512(rb, ag);
+}
+
+/*
+ * Eight pixels of two rows, d and d + dp, at the coverages of lo and hi
+ * (eight bytes each) as one sixteen-pixel blend_cover8: the same pixels.
+ * Two zero words are skipped, two full ones of an opaque s stored; both
+ * rows' pixels FETCH_AHEAD on fetched.
+ */
+__attribute__((target(AVX512))) static inline void over8x2(uint32_t *d, size_t dp, uint64_t lo,
+							    uint64_t hi, blend_z16 s, bool opaque)
+{
+	/* each pixel's alpha byte into both 16-bit halves of its lane, as blend_cover8 */
+	const __m512i alpha = _mm512_broadcast_i32x4(
+		_mm_setr_epi8(3, -1, 3, -1, 7, -1, 7, -1, 11, -1, 11, -1, 15, -1, 15, -1));
+	__m256i v0, v1;
+	blend_z16 c, v, a;
+	blend_z32 ia;
+
+	__builtin_prefetch(d + FETCH_AHEAD, 1);
+	__builtin_prefetch(d + dp + FETCH_AHEAD, 1);
+	if (!(lo | hi))
+		return;
+	if ((lo & hi) == UINT64_MAX && opaque) {
+		memcpy(d, &s, sizeof(v0));
+		memcpy(d + dp, &s, sizeof(v0));
+		return;
+	}
+	/* pixel i's coverage in both 16-bit halves of lane i, row d's first */
+	a = (blend_z16)_mm512_cvtepu8_epi32(_mm_set_epi64x((int64_t)hi, (int64_t)lo));
+	a |= a << 16;
+	memcpy(&v0, d, sizeof(v0));
+	memcpy(&v1, d + dp, sizeof(v1));
+	v = (blend_z16)_mm512_inserti64x4(_mm512_castsi256_si512(v0), v1, 1);
+	c = mul16(s, (blend_z32)a);
+	ia = 255 - (blend_z32)_mm512_shuffle_epi8((__m512i)c, alpha);
+	v = c + mul16(v, ia);
+	v0 = _mm512_castsi512_si256((__m512i)v);
+	v1 = _mm512_extracti64x4_epi64((__m512i)v, 1);
+	memcpy(d, &v0, sizeof(v0));
+	memcpy(d + dp, &v1, sizeof(v1));
+}
+
+/* over_rows_avx2 with pixels [0, n8) of each pair of rows by over8x2. */
+__attribute__((target(AVX512))) static void over_rows_avx512(const struct rows *r, uint32_t color)
+{
+	const blend_z16 s = (blend_z16){0} + color;
+	const blend_w8 s8 = (blend_w8){0} + color;
+	bool opaque = color >> 24 == 255;
+	int32_t n8 = r->n & ~7, n4 = r->n & ~3, y = 0;
+	uint32_t *d = r->d;
+	const uint8_t *c = r->c;
+
+	for (; y + 2 <= r->h; y += 2, d += 2 * r->dp, c += 2 * r->cp)
+		for (int32_t i = 0; i < n8; i += 8) {
+			uint64_t lo, hi;
+
+			memcpy(&lo, c + i, sizeof(lo));
+			memcpy(&hi, c + r->cp + i, sizeof(hi));
+			over8x2(d + i, r->dp, lo, hi, s, opaque);
+		}
+	for (int32_t i = 0; y < r->h && i < n8; i += 8)
+		over8(d + i, c + i, s8, opaque);
+	if (n4 > n8)
+		over_fours(r->d + n8, r->dp, r->c + n8, r->cp, r->h, s8);
+	if (r->n > n4)
+		for (y = 0; y < r->h; y++)
+			over_tail(r->d + (size_t)y * r->dp + n4, r->c + (size_t)y * r->cp + n4,
+				  r->n - n4, color);
+	_mm256_zeroupper();
+}
+
+/* Whether r's rows went by over_rows_avx512 or over_rows_avx2: the CPU has AVX-512 or AVX2. */
 static bool over_rows8(const struct rows *r, uint32_t color)
 {
+	if (__builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl")) {
+		over_rows_avx512(r, color);
+		return true;
+	}
 	if (!__builtin_cpu_supports("avx2"))
 		return false;
 	over_rows_avx2(r, color);
