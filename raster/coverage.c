@@ -437,3 +437,30 @@ int raster_draw_coverage(struct raster_ctx *ctx, struct raster_surface *s,
 		coverage_blend(s, cov, x, y, blend_premultiply(style->color), style->blend);
 	return 0;
 }
+
+int raster_draw_coverages(struct raster_ctx *ctx, struct raster_surface *s,
+			  const struct raster_placed_mask *masks, uint32_t n,
+			  const struct raster_style *style)
+{
+	int err = raster_style_check(style);
+	uint32_t color;
+
+	if (!err && (!ctx || raster_surface_check(s) || (n && !masks)))
+		err = -EINVAL;
+	for (uint32_t i = 0; i < n && !err; i++)
+		err = mask_check(&masks[i].mask);
+	if (err)
+		return err;
+	if (s->target) {
+		for (uint32_t i = 0; i < n && !err; i++)
+			err = raster_draw_coverage(ctx, s, &masks[i].mask, masks[i].x, masks[i].y,
+						   style);
+		return err;
+	}
+	if (!blend_visible(style->color, style->blend))
+		return 0;
+	color = blend_premultiply(style->color);
+	for (uint32_t i = 0; i < n; i++)
+		coverage_blend(s, &masks[i].mask, masks[i].x, masks[i].y, color, style->blend);
+	return 0;
+}

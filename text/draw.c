@@ -1,11 +1,12 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * Drawing a layout: each glyph's origin rounded to a quarter pixel, its
- * mask found in the cache (or made there) and blitted by
- * raster_draw_coverage; a glyph too large for the cache filled straight
- * onto the surface by raster_fill_path at the same position. What it
- * costs, in the daemon's units (about a ns on the machine the constants
- * were measured on, an upper estimate), is text_draw_cost's.
+ * mask found in the cache (or made there) and blitted, a run of them at
+ * a time, by raster_draw_coverages; a glyph too large for the cache
+ * filled straight onto the surface by raster_fill_path at the same
+ * position. What it costs, in the daemon's units (about a ns on the
+ * machine the constants were measured on, an upper estimate), is
+ * text_draw_cost's.
  */
 #include <errno.h>
 #include <math.h>
@@ -177,28 +178,62 @@ static int fill_direct(struct raster_ctx *ctx, struct raster_surface *s, const s
 	return raster_fill_path(ctx, s, &o->path, &a, &exact);
 }
 
+/*
+ * Cached masks waiting to be blitted by one raster_draw_coverages (its
+ * checks made once for them all), glyphs first .. first + n - 1 of the
+ * layout. Every mask is an entry of the cache: the queue is drawn before
+ * the cache changes (a mask made, which may let others go).
+ */
+#define QUEUE 64
+
+struct queue {
+	struct raster_placed_mask m[QUEUE];
+	uint32_t n, first;
+};
+
+/* The queue drawn and emptied; on an error *next names its first glyph (none of it drawn). */
+static int flush(struct raster_ctx *ctx, struct raster_surface *s, struct queue *q,
+		 const struct raster_style *style, uint32_t *next)
+{
+	int err = q->n ? raster_draw_coverages(ctx, s, q->m, q->n, style) : 0;
+
+	if (err)
+		*next = q->first;
+	q->n = 0;
+	return err;
+}
+
+/*
+ * Glyph i of p drawn, or queued when its mask is cached (through a target
+ * each is drawn at once: a target's error then names its glyph).
+ */
 static int draw_glyph(struct text_engine *e, struct raster_ctx *ctx, struct raster_surface *s,
-		      const struct text_layout *l, const struct plan *p,
-		      const struct raster_style *style)
+		      const struct text_layout *l, const struct plan *p, uint32_t i,
+		      const struct raster_style *style, struct queue *q, uint32_t *next)
 {
 	struct glyph_entry *g = p->entry;
-	struct raster_mask mask;
 	int err = 0;
 
 	if (!p->visible)
 		return 0;
 	if (g) {
 		cache_touch(&e->cache, g);
-	} else if (p->cacheable) {
-		e->cache.misses++;
-		g = make_mask(e, ctx, l, p, &err);
+	} else {
+		err = flush(ctx, s, q, style, next);
+		if (!err && p->cacheable) {
+			e->cache.misses++;
+			g = make_mask(e, ctx, l, p, &err);
+		}
 		if (err)
 			return err;
 	}
 	if (!g)
 		return fill_direct(ctx, s, l, p, style);
-	mask = (struct raster_mask){g->a, g->w, g->h, g->w};
-	return raster_draw_coverage(ctx, s, &mask, p->ix + g->x0, p->iy + g->y0, style);
+	if (!q->n)
+		q->first = i;
+	q->m[q->n++] = (struct raster_placed_mask){{g->a, g->w, g->h, g->w},
+						   p->ix + g->x0, p->iy + g->y0};
+	return q->n == QUEUE || s->target ? flush(ctx, s, q, style, next) : 0;
 }
 
 int text_draw(struct text_engine *e, struct raster_ctx *ctx, struct raster_surface *s,
@@ -206,6 +241,7 @@ int text_draw(struct text_engine *e, struct raster_ctx *ctx, struct raster_surfa
 	      uint64_t budget)
 {
 	struct raster_rect box;
+	struct queue q = {.n = 0};
 	uint64_t spent = 0;
 	uint32_t first;
 	struct plan p;
@@ -223,10 +259,10 @@ int text_draw(struct text_engine *e, struct raster_ctx *ctx, struct raster_surfa
 		if (i > first && p.cost > budget - spent)
 			break;
 		spent += p.cost < budget - spent ? p.cost : budget - spent;
-		err = draw_glyph(e, ctx, s, l, &p, style);
+		err = draw_glyph(e, ctx, s, l, &p, i, style, &q, next);
 		if (err)
 			return err;
 		*next = i + 1;
 	}
-	return 0;
+	return flush(ctx, s, &q, style, next);
 }

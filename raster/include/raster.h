@@ -919,6 +919,23 @@ int raster_draw_coverage(struct raster_ctx *ctx, struct raster_surface *s,
 			 const struct raster_mask *cov, int32_t x, int32_t y,
 			 const struct raster_style *style);
 
+/* A coverage mask whose pixel (0, 0) lands on the surface's pixel (x, y). */
+struct raster_placed_mask {
+	struct raster_mask mask;
+	int32_t x, y;
+};
+
+/*
+ * raster_draw_coverage of masks[0], masks[1], ... masks[n - 1] in that
+ * order, the same pixels, with what is checked checked once for them all
+ * (a line of text's glyphs in one call). 0, -EINVAL (a bad mask among
+ * them: nothing drawn), -ENOMEM or -E2BIG (a target's: the masks before
+ * the one that failed drawn).
+ */
+int raster_draw_coverages(struct raster_ctx *ctx, struct raster_surface *s,
+			  const struct raster_placed_mask *masks, uint32_t n,
+			  const struct raster_style *style);
+
 /* ---- Tessellation ---- */
 
 struct raster_triangle {

@@ -11,7 +11,8 @@
  * tails). Placed anywhere, it draws what an unclipped draw draws inside
  * clip ∩ surface and nothing else; SRC_OVER stays within raster.h's
  * 1.5/255 of the formula in double; hostile input is refused before
- * anything is written.
+ * anything is written. raster_draw_coverages of a batch is each of its
+ * masks drawn in order.
  */
 #include <errno.h>
 #include <math.h>
@@ -511,6 +512,83 @@ static void test_refusals_draw_nothing(void)
 	CHECK(st[5 * W + 5] == 1 && st[4 * W + 4] == 0, "the stencil written where it covers");
 }
 
+/*
+ * raster_draw_coverages of a batch of overlapping masks (random sizes and
+ * places, some partly or wholly off the surface and its clip) draws what
+ * raster_draw_coverage of each in the batch's order draws: pixels,
+ * stencil and mask out, every operator, every kind of target and none.
+ * A bad mask among them, or none where n asks for some, is refused before
+ * anything is drawn; no masks draw nothing.
+ */
+static void test_batch_is_each_in_order(void)
+{
+	enum { W = 45, H = 29, N = 12, MW = 20, MH = 11 };
+	static uint32_t pa[W * H], pb[W * H];
+	static uint8_t sa[W * H], sb[W * H], ca[W * H], oa[W * H], ob[W * H], m[N][MW * MH];
+	struct raster_placed_mask batch[N];
+	int bad = 0;
+
+	for (int k = 0; k < 2000; k++) {
+		struct raster_style style = raster_style_default();
+		struct raster_rect clip = {rnd_int(-2, W / 3), rnd_int(-2, H / 3),
+					   rnd_int(2 * W / 3, W + 2), rnd_int(2 * H / 3, H + 2)};
+		struct raster_surface a = {pa, W, H, W, clip, NULL}, b = a;
+		uint32_t n = (uint32_t)rnd_int(0, N);
+		struct targets ta, tb;
+		int kind = k % 17;	/* 16: no target */
+
+		b.pixels = pb;
+		for (uint32_t i = 0; i < n; i++) {
+			int32_t mw = rnd_int(1, MW), mh = rnd_int(1, MH);
+
+			random_mask(m[i], sizeof(m[i]));
+			batch[i] = (struct raster_placed_mask){{m[i], mw, mh, mw + rnd_int(0, MW - mw)},
+							       rnd_int(-mw - 2, W + 2), rnd_int(-mh - 2, H + 2)};
+		}
+		style.blend = k % 2 ? RASTER_BLEND_SRC_OVER
+				    : (enum raster_blend)rnd_int(0, RASTER_BLEND_COUNT - 1);
+		style.color = colour();
+		fill_random(pa, W * H);
+		memcpy(pb, pa, sizeof(pa));
+		if (kind < 16) {
+			uint64_t keep = rng;
+
+			targets_init(&ta, sa, ca, oa, W, H, kind, true);
+			rng = keep;
+			targets_init(&tb, sb, ca, ob, W, H, kind, true);
+			a.target = &ta.t, b.target = &tb.t;
+		}
+		CHECK(raster_draw_coverages(ctx, &a, batch, n, &style) == 0, "batch");
+		for (uint32_t i = 0; i < n; i++)
+			CHECK(raster_draw_coverage(ctx, &b, &batch[i].mask, batch[i].x, batch[i].y,
+						   &style) == 0, "one");
+		if (memcmp(pa, pb, sizeof(pa)) || (kind < 16 && (memcmp(sa, sb, sizeof(sa)) ||
+								 memcmp(oa, ob, sizeof(oa))))) {
+			CHECK(bad < 5, "case %d: %u masks, blend %d, target kind %d, colour %08x differ",
+			      k, n, style.blend, kind, style.color);
+			bad++;
+		}
+	}
+	CHECK(!bad, "%d cases differ", bad);
+
+	struct raster_surface s = {pa, W, H, W, {0, 0, W, H}, NULL};
+	struct raster_style style = raster_style_default();
+
+	for (uint32_t i = 0; i < 3; i++)
+		batch[i] = (struct raster_placed_mask){{m[i], MW, MH, MW}, 3 * (int32_t)i, 2};
+	memset(m[0], 255, sizeof(m[0]));
+	fill_random(pa, W * H);
+	memcpy(pb, pa, sizeof(pa));
+	batch[2].mask.stride = MW - 1;
+	CHECK(raster_draw_coverages(ctx, &s, batch, 3, &style) == -EINVAL, "a bad last mask");
+	CHECK(raster_draw_coverages(ctx, &s, NULL, 2, &style) == -EINVAL, "NULL masks");
+	CHECK(raster_draw_coverages(NULL, &s, batch, 2, &style) == -EINVAL, "NULL ctx");
+	CHECK(raster_draw_coverages(ctx, &s, NULL, 0, &style) == 0, "no masks");
+	CHECK(!memcmp(pa, pb, sizeof(pa)), "something was drawn");
+	CHECK(raster_draw_coverages(ctx, &s, batch, 2, &style) == 0 && memcmp(pa, pb, sizeof(pa)),
+	      "the good ones drawn");
+}
+
 int main(void)
 {
 	ctx = raster_ctx_create();
@@ -520,6 +598,7 @@ int main(void)
 	RUN(test_blit_is_the_formula_of_each_pixel);
 	RUN(test_src_over_against_the_formula);
 	RUN(test_refusals_draw_nothing);
+	RUN(test_batch_is_each_in_order);
 	raster_ctx_destroy(ctx);
 	return check_done();
 }

@@ -5,7 +5,8 @@
  * no more than it counts); the least recently used mask goes first; hits
  * and misses are the distinct keys a layout's glyphs make; masks over
  * TEXT_CACHE_MAX_GLYPH_PIXELS or over the bound are drawn but not held; a
- * font's masks go with it; text_draw_cost sees the cache.
+ * font's masks go with it; text_draw_cost sees the cache; a line drawn at
+ * once is the line drawn glyph by glyph.
  */
 #include <malloc.h>
 #include <math.h>
@@ -297,6 +298,77 @@ out:
 	text_engine_destroy(e);
 }
 
+/* A layout drawn twice by text_draw onto e's surface s, whole or glyph by glyph (budget 1); 0 or -1. */
+static int draw_twice(struct text_engine *e, struct raster_surface *s, const struct text_params *p,
+		      const char *text, const struct raster_style *style, bool whole)
+{
+	struct text_layout *l = NULL;
+	const char *why;
+	int err = text_layout_make(e, p, text, strlen(text), &l, &why);
+
+	for (int k = 0; k < 2 && !err; k++)
+		for (uint32_t next = 0; next < text_layout_glyphs(l) && !err;)
+			err = text_draw(e, ctx, s, l, style, &next, whole ? UINT64_MAX : 1);
+	text_layout_destroy(l);
+	return err ? -1 : 0;
+}
+
+/*
+ * A line drawn in one text_draw (cached masks blitted in runs, past the
+ * length of a run, with masks made and let go in between: a cache of 8
+ * KiB holds a fraction of the line's) is the line drawn glyph by glyph,
+ * bit for bit, translucent over itself, with and without a stencil.
+ */
+static void test_whole_is_glyph_by_glyph(void)
+{
+	static uint32_t one[W * H];
+	static uint8_t st_all[W * H], st_one[W * H];
+	static const char line[] = "Whole lines of glyphs, 0123456789 (and some again): glyphs, "
+				   "lines, whole; AV To Wa yo @#%&";
+	struct raster_stencil_test test = {RASTER_STENCIL_ALWAYS, 0, 0xff, RASTER_STENCIL_KEEP,
+					   RASTER_STENCIL_INCR, 0xff};
+	struct raster_stencil sa = {st_all, W, H, W}, so = {st_one, W, H, W};
+	struct raster_target ta = {&sa, &test, NULL, NULL, 0, false}, to = {&so, &test, NULL, NULL,
+									   0, false};
+	struct raster_style style = raster_style_default();
+
+	style.color = 0x9c3060d0u;
+	for (int k = 0; k < 2; k++) {
+		struct raster_surface all = surf, glyphs = surf;
+		struct text_engine *a = text_engine_create(8u << 10), *b = text_engine_create(8u << 10);
+		struct text_font *fa = a ? fixture_font(a, "DejaVu Sans", NULL) : NULL;
+		struct text_font *fb = b ? fixture_font(b, "DejaVu Sans", NULL) : NULL;
+		struct text_params pa, pb;
+
+		CHECK(fa && fb, "fonts");
+		if (!fa || !fb)
+			goto next;
+		pa = text_params_default(fa), pb = text_params_default(fb);
+		pa.size = pb.size = 11.3;
+		pa.x = pb.x = 3.1;
+		pa.y = pb.y = 40.6;
+		glyphs.pixels = one;
+		memset(pixels, 0, sizeof(pixels));
+		memset(one, 0, sizeof(one));
+		memset(st_all, 0, sizeof(st_all));
+		memset(st_one, 0, sizeof(st_one));
+		if (k)
+			all.target = &ta, glyphs.target = &to;
+		CHECK(draw_twice(a, &all, &pa, line, &style, true) == 0 &&
+		      draw_twice(b, &glyphs, &pb, line, &style, false) == 0, "drawn");
+		CHECK(text_cache_misses(a) > 2 * text_cache_glyphs(a), "masks let go: %llu misses, %u held",
+		      (unsigned long long)text_cache_misses(a), text_cache_glyphs(a));
+		CHECK(ink() > 0 && !memcmp(pixels, one, sizeof(one)) &&
+		      !memcmp(st_all, st_one, sizeof(st_one)), "%s: whole and glyph by glyph differ",
+		      k ? "stencil" : "no target");
+next:
+		text_font_destroy(fa);
+		text_font_destroy(fb);
+		text_engine_destroy(a);
+		text_engine_destroy(b);
+	}
+}
+
 /* A font keeps at most max(4 MiB, twice its bytes) of outlines; past that they are loaded at each use. */
 static void test_outlines_bounded(void)
 {
@@ -337,6 +409,7 @@ int main(void)
 	RUN(test_hits_and_misses);
 	RUN(test_too_large);
 	RUN(test_cost);
+	RUN(test_whole_is_glyph_by_glyph);
 	RUN(test_outlines_bounded);
 	raster_ctx_destroy(ctx);
 	return check_done();
