@@ -257,7 +257,7 @@ __attribute__((target(AVX512))) static inline blend_z16 mul16(blend_z16 x, blend
  * rows' pixels FETCH_AHEAD on fetched.
  */
 __attribute__((target(AVX512))) static inline void over8x2(uint32_t *d, size_t dp, uint64_t lo,
-							    uint64_t hi, blend_z16 s, bool opaque)
+							   uint64_t hi, blend_z16 s, bool opaque)
 {
 	/* each pixel's alpha byte into both 16-bit halves of its lane, as blend_cover8 */
 	const __m512i alpha = _mm512_broadcast_i32x4(

@@ -540,10 +540,11 @@ static void test_batch_is_each_in_order(void)
 		b.pixels = pb;
 		for (uint32_t i = 0; i < n; i++) {
 			int32_t mw = rnd_int(1, MW), mh = rnd_int(1, MH);
+			struct raster_mask mask = {m[i], mw, mh, mw + rnd_int(0, MW - mw)};
 
 			random_mask(m[i], sizeof(m[i]));
-			batch[i] = (struct raster_placed_mask){{m[i], mw, mh, mw + rnd_int(0, MW - mw)},
-							       rnd_int(-mw - 2, W + 2), rnd_int(-mh - 2, H + 2)};
+			batch[i] = (struct raster_placed_mask){mask, rnd_int(-mw - 2, W + 2),
+							       rnd_int(-mh - 2, H + 2)};
 		}
 		style.blend = k % 2 ? RASTER_BLEND_SRC_OVER
 				    : (enum raster_blend)rnd_int(0, RASTER_BLEND_COUNT - 1);
@@ -564,8 +565,8 @@ static void test_batch_is_each_in_order(void)
 						   &style) == 0, "one");
 		if (memcmp(pa, pb, sizeof(pa)) || (kind < 16 && (memcmp(sa, sb, sizeof(sa)) ||
 								 memcmp(oa, ob, sizeof(oa))))) {
-			CHECK(bad < 5, "case %d: %u masks, blend %d, target kind %d, colour %08x differ",
-			      k, n, style.blend, kind, style.color);
+			CHECK(bad < 5, "case %d: %u masks, blend %d, target %d, colour %08x", k, n,
+			      style.blend, kind, style.color);
 			bad++;
 		}
 	}

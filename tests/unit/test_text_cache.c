@@ -298,7 +298,7 @@ out:
 	text_engine_destroy(e);
 }
 
-/* A layout drawn twice by text_draw onto e's surface s, whole or glyph by glyph (budget 1); 0 or -1. */
+/* A layout drawn twice by text_draw onto s, whole or glyph by glyph (budget 1): 0, or -1. */
 static int draw_twice(struct text_engine *e, struct raster_surface *s, const struct text_params *p,
 		      const char *text, const struct raster_style *style, bool whole)
 {
@@ -328,14 +328,15 @@ static void test_whole_is_glyph_by_glyph(void)
 	struct raster_stencil_test test = {RASTER_STENCIL_ALWAYS, 0, 0xff, RASTER_STENCIL_KEEP,
 					   RASTER_STENCIL_INCR, 0xff};
 	struct raster_stencil sa = {st_all, W, H, W}, so = {st_one, W, H, W};
-	struct raster_target ta = {&sa, &test, NULL, NULL, 0, false}, to = {&so, &test, NULL, NULL,
-									   0, false};
+	struct raster_target ta = {&sa, &test, NULL, NULL, 0, false};
+	struct raster_target to = {&so, &test, NULL, NULL, 0, false};
 	struct raster_style style = raster_style_default();
 
 	style.color = 0x9c3060d0u;
 	for (int k = 0; k < 2; k++) {
 		struct raster_surface all = surf, glyphs = surf;
-		struct text_engine *a = text_engine_create(8u << 10), *b = text_engine_create(8u << 10);
+		struct text_engine *a = text_engine_create(8u << 10);
+		struct text_engine *b = text_engine_create(8u << 10);
 		struct text_font *fa = a ? fixture_font(a, "DejaVu Sans", NULL) : NULL;
 		struct text_font *fb = b ? fixture_font(b, "DejaVu Sans", NULL) : NULL;
 		struct text_params pa, pb;
@@ -356,11 +357,12 @@ static void test_whole_is_glyph_by_glyph(void)
 			all.target = &ta, glyphs.target = &to;
 		CHECK(draw_twice(a, &all, &pa, line, &style, true) == 0 &&
 		      draw_twice(b, &glyphs, &pb, line, &style, false) == 0, "drawn");
-		CHECK(text_cache_misses(a) > 2 * text_cache_glyphs(a), "masks let go: %llu misses, %u held",
+		CHECK(text_cache_misses(a) > 2 * text_cache_glyphs(a),
+		      "masks let go: %llu misses, %u held",
 		      (unsigned long long)text_cache_misses(a), text_cache_glyphs(a));
 		CHECK(ink() > 0 && !memcmp(pixels, one, sizeof(one)) &&
-		      !memcmp(st_all, st_one, sizeof(st_one)), "%s: whole and glyph by glyph differ",
-		      k ? "stencil" : "no target");
+			      !memcmp(st_all, st_one, sizeof(st_one)),
+		      "%s: whole and glyph by glyph differ", k ? "stencil" : "no target");
 next:
 		text_font_destroy(fa);
 		text_font_destroy(fb);
