@@ -1245,13 +1245,19 @@ hairline_bound16(struct proto_point16 a, struct proto_point16 b, int64_t clip_w)
 }
 
 /*
- * The sum of hairline_bound16 over the lines a -> b of int16 points q
- * (pairs of them when seg, else each to the next and, closed, the last to
- * the first) no wider than the clip's width: each is (pixels + rows)
- * COST_HAIR_PIXEL + rows + COST_HAIR_LINE with rows |dy| + 2 and pixels
- * 3 |dx| (|dx| <= w <= w rows / 3 when |dy| >= 1) or 2 |dx| (level), so
- * that the sum needs only the sums of |dx|, |dy| and a level line's |dx|.
+ * The sum of hairline_bound16 over lines no wider than the clip's width
+ * whose |dx|, |dy| and level lines' |dx| sum to dx, dy and level: each is
+ * (pixels + rows) COST_HAIR_PIXEL + rows + COST_HAIR_LINE with rows
+ * |dy| + 2 and pixels 3 |dx| (|dx| <= w <= w rows / 3 when |dy| >= 1) or
+ * 2 |dx| (level), so that the sum needs only those sums.
  */
+static uint64_t narrow_sum(uint64_t lines, uint64_t dx, uint64_t dy, uint64_t level)
+{
+	return (3 * dx - level + dy + 2 * lines) * COST_HAIR_PIXEL + dy + 2 * lines +
+	       lines * COST_HAIR_LINE;
+}
+
+/* a -> b's |dx|, |dy| and, level, |dx| added to s[0], s[1], s[2] */
 static inline __attribute__((always_inline)) void
 line_sums16(struct proto_point16 a, struct proto_point16 b, uint64_t s[3])
 {
@@ -1264,39 +1270,48 @@ line_sums16(struct proto_point16 a, struct proto_point16 b, uint64_t s[3])
 	s[2] += dy == 0 ? (uint64_t)dx : 0;
 }
 
-static uint64_t hairlines16_narrow(const struct proto_point16 *q, uint32_t n, bool seg, bool closed)
+/* narrow_sum of a polyline of int16 points q (closed: the last to the first too). */
+static uint64_t hairlines16_narrow(const struct proto_point16 *q, uint32_t n, bool closed)
 {
-	uint64_t s[3] = {0, 0, 0}, lines = seg ? n / 2 : (uint64_t)n - (n > 0) + closed;
+	uint64_t s[3] = {0, 0, 0}, lines = (uint64_t)n - (n > 0) + closed;
 
-	for (uint32_t i = 1; seg && i < n; i += 2)
+	for (uint32_t i = 1; i < n; i++)
 		line_sums16(q[i - 1], q[i], s);
-	for (uint32_t i = 1; !seg && i < n; i++)
-		line_sums16(q[i - 1], q[i], s);
-	if (!seg && closed)
+	if (closed)
 		line_sums16(q[n - 1], q[0], s);
-	/* |dx|, |dy| and a level line's |dx| summed: s[0], s[1], s[2] */
-	return (3 * s[0] - s[2] + s[1] + 2 * lines) * COST_HAIR_PIXEL + s[1] + 2 * lines +
-	       lines * COST_HAIR_LINE;
+	return narrow_sum(lines, s[0], s[1], s[2]);
 }
 
 /*
- * hairlines_sum of int16 points q (lines from each to the next, or pairs
- * of them when seg): by hairlines16_narrow when the points' box lies in
- * the guard and is no wider than the clip, by hairline_bound16 when it
- * lies in the guard, else with the far term of each line too.
+ * hairlines_sum of the int16 points of SEGMENTS or POLYLINE (lines from
+ * each to the next, or pairs of them when seg): by narrow_sum when the
+ * points' box lies in the guard and is no wider than the clip (SEGMENTS'
+ * box and sums from the extent found in decoding), by hairline_bound16
+ * when it lies in the guard, else with the far term of each line too.
  */
-static uint64_t hairlines16_sum(const struct proto_point16 *q, uint32_t n, bool seg, bool closed,
+static uint64_t hairlines16_sum(const struct proto_request *req, bool closed,
 				const struct pen *pen, int64_t w)
 {
+	bool seg = req->opcode == PROTO_SEGMENTS;
+	const struct proto_segments16_extent *e = &req->u.segments.extent;
+	const struct proto_point16 *q = (const struct proto_point16 *)(seg ? req->u.segments.pts
+									   : req->u.polyline.pts);
+	uint32_t n = seg ? 2 * req->u.segments.count : req->u.polyline.count;
 	int32_t box[4];
 	uint64_t sum = 0;
 	bool guarded;
 
-	proto_points16_box(q, n, box);
+	if (seg)
+		memcpy(box, e->box, sizeof(box));
+	else
+		proto_points16_box(q, n, box);
 	guarded = box[0] >= pen->guard[0] && box[1] >= pen->guard[1] && box[2] <= pen->guard[2] &&
 		  box[3] <= pen->guard[3];
+	if (guarded && (int64_t)box[2] - box[0] <= w && seg)
+		return narrow_sum(n / 2, (uint64_t)e->dx, (uint64_t)(e->sides - e->dx),
+				  (uint64_t)e->level);
 	if (guarded && (int64_t)box[2] - box[0] <= w)
-		return hairlines16_narrow(q, n, seg, closed);
+		return hairlines16_narrow(q, n, closed);
 	if (guarded) {
 		for (uint32_t i = 1; seg && i < n && sum <= BAND_BUDGET; i += 2)
 			sum += hairline_bound16(q[i - 1], q[i], w);
@@ -1331,8 +1346,7 @@ static bool hairlines_cheap(const struct proto_request *req, const struct pen *p
 	double w = (double)clip.x1 - clip.x0, sum;
 
 	if (enc == PROTO_COORDS_I16)
-		sum = (double)hairlines16_sum((const struct proto_point16 *)p, n, seg, closed, pen,
-					      (int64_t)clip.x1 - clip.x0);
+		sum = (double)hairlines16_sum(req, closed, pen, (int64_t)clip.x1 - clip.x0);
 	else if (enc == PROTO_COORDS_F64)
 		sum = hairlines_sum(p, PROTO_COORDS_F64, n, seg, closed, pen, w);
 	else

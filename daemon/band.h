@@ -263,7 +263,8 @@ int band_cut(struct band *b, struct raster_rect clip, const uint64_t *rows, uint
 	     const char **why);
 
 /*
- * Plan the draw of req with st into s: 0 (split when band_active; a draw
+ * Plan the draw of req (as proto_decode_request() gives it: int16
+ * SEGMENTS' extent is read) with st into s: 0 (split when band_active; a draw
  * done at once has its stripes' cut in b->stripe),
  * -E2BIG (*why names the limit) or -ENOMEM. The row costs take 24 bytes
  * per row of the clip (384 KiB at most), freed before it returns; more

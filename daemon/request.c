@@ -463,22 +463,18 @@ static void batch_damage_add(struct client *c, struct batch_damage *d, double x0
 }
 
 /*
- * The ends' box of n int16 segments as one damage, when it wastes no more
+ * The ends' box of int16 SEGMENTS as one damage, when it wastes no more
  * than batch_damage_add lets a union waste over the segments' own boxes
- * (each grown by pad): the box and the boxes' areas from one pass over
- * the segments' extents (proto_segments16_extent), no end ordered, no
- * union kept per segment. false when it would waste more.
+ * (each grown by pad): the box and the boxes' areas from the extent found
+ * in decoding (proto_segments16_extent), no end ordered, no union kept per
+ * segment. false when it would waste more.
  */
-static bool segments16_damage_whole(struct client *c, const struct raster_point16 *p, uint32_t n,
-				    double pad)
+static bool segments16_damage_whole(struct client *c, const struct proto_request *req, double pad)
 {
-	struct proto_segments16_extent e;
-
-	_Static_assert(sizeof(struct raster_point16) == sizeof(struct proto_point16), "int16 point");
-	proto_segments16_extent((const struct proto_point16 *)p, n, &e);
-
-	const int32_t *box = e.box;
-	double area = (double)e.spans + 2 * pad * (double)e.sides + 4 * pad * pad * n;
+	const struct proto_segments16_extent *e = &req->u.segments.extent;
+	const int32_t *box = e->box;
+	uint32_t n = req->u.segments.count;
+	double area = (double)e->spans + 2 * pad * (double)e->sides + 4 * pad * pad * n;
 	double all = ((double)box[2] - box[0] + 2 * pad) * ((double)box[3] - box[1] + 2 * pad);
 
 	if (n == 0 || all > 2 * area + BATCH_DAMAGE_SLACK)
@@ -499,13 +495,14 @@ static void do_segments16(const struct request_env *env, struct client *c,
 	const struct raster_point16 *p = (const struct raster_point16 *)req->u.segments.pts;
 	double pad = raster_style_reach(&c->style);
 	struct batch_damage d = batch_damage_none;
-	int err = draw_call(env, c,
-			    &(struct draw_call){.req = req, .p16 = p, .style = &c->style});
+	int err;
 
+	_Static_assert(sizeof(struct raster_point16) == sizeof(struct proto_point16), "int16 point");
+	err = draw_call(env, c, &(struct draw_call){.req = req, .p16 = p, .style = &c->style});
 	if (err < 0)
 		/* what was drawn before the failure is damaged below */
 		fail_raster(c, PROTO_SEGMENTS, err);
-	if (segments16_damage_whole(c, p, n, pad))
+	if (segments16_damage_whole(c, req, pad))
 		return;
 	for (uint32_t i = 0; i < n; i++, p += 2) {
 		bool sx = p[0].x < p[1].x, sy = p[0].y < p[1].y;

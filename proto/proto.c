@@ -503,6 +503,9 @@ static enum proto_error decode_segments(const uint8_t *m, size_t len,
 	r->u.segments.pts = (const struct proto_points *)(m + HDR + 4);
 	if (!finite_points(r, r->u.segments.pts, 2 * (size_t)count))
 		return fail(why, PROTO_ERR_BAD_VALUE, "segment end not finite");
+	if (r->flags & PROTO_I16)
+		proto_segments16_extent((const struct proto_point16 *)r->u.segments.pts, count,
+					&r->u.segments.extent);
 	return PROTO_ERR_NONE;
 }
 
@@ -1398,78 +1401,118 @@ void proto_points16_box(const struct proto_point16 *q, size_t n, int32_t box[4])
 }
 
 /* The sums of proto_segments16_extent of segments from, from + 1 .. n - 1, one at a time. */
-static void segment_sums(const struct proto_point16 *q, size_t from, size_t n, int64_t *spans,
-			 int64_t *sides)
+static void segment_sums(const struct proto_point16 *q, size_t from, size_t n,
+			 struct proto_segments16_extent *e)
 {
 	for (size_t i = from; i < n; i++) {
 		int32_t dx = q[2 * i + 1].x - q[2 * i].x, dy = q[2 * i + 1].y - q[2 * i].y;
 
 		dx = dx < 0 ? -dx : dx;
 		dy = dy < 0 ? -dy : dy;
-		*spans += (int64_t)dx * dy;
-		*sides += dx + dy;
+		e->spans += (int64_t)dx * dy;
+		e->sides += dx + dy;
+		e->dx += dx;
+		e->level += dy == 0 ? dx : 0;
 	}
 }
 
 #ifdef __SSE2__
+/* The sum of the four 32-bit lanes of v, each taken unsigned. */
+static int64_t lanes32_sum(__m128i v)
+{
+	uint32_t l[4];
+
+	memcpy(l, &v, sizeof(v));
+	return (int64_t)l[0] + l[1] + l[2] + l[3];
+}
+
 /*
- * The sums of segments 0 .. 4 k - 1, four at a time: each end's |dx|,
- * |dy| as max - min in 16-bit lanes, then pairs of them multiplied and
- * added (pmaddwd) to 2 |dx| |dy| and to |dx| + |dy| in 32-bit lanes,
- * widened into 64-bit sums. Exact when every |dx| and |dy| is below 2^15
- * (2 |dx| |dy| < 2^31); the caller tells by the box.
+ * The box and the sums of segments 0 .. 4 k - 1 in one pass, four at a
+ * time: each end's |dx|, |dy| as max - min in 16-bit lanes (the max and
+ * the min grow the box too), then pairs of them multiplied and added
+ * (pmaddwd) to 2 |dx| |dy|, widened into 64-bit sums, and to |dx| + |dy|,
+ * |dx| and a level segment's |dx| (its |dy| lane's zero mask moved onto
+ * its |dx| lane) in 32-bit sums, at most 2^16 a step, moved into e every
+ * 2^13 steps. The sums are exact when every |dx| and |dy| is below 2^15
+ * (2 |dx| |dy| < 2^31); the caller tells by the box. k >= 1.
  */
-static void lane_sums(const struct proto_point16 *q, size_t k, int64_t *spans, int64_t *sides)
+static void lane_extent(const struct proto_point16 *q, size_t k, struct proto_segments16_extent *e)
 {
 	const __m128i ones = _mm_set1_epi16(1), zero = _mm_setzero_si128();
-	__m128i sp = zero, sd = zero;
+	const __m128i xs = _mm_set1_epi32(1); /* 1 in each |dx| lane, 0 in each |dy| lane */
+	__m128i lo = _mm_set1_epi16(INT16_MAX), hi = _mm_set1_epi16(INT16_MIN), sp = zero;
 
-	for (size_t i = 0; i < k; i++) {
-		__m128i v[2], d[2];
+	for (size_t i = 0; i < k;) {
+		__m128i sd = zero, sx = zero, lv = zero;
 
-		memcpy(v, q + 8 * i, sizeof(v));
-		for (int j = 0; j < 2; j++) {
-			__m128i w = _mm_shuffle_epi32(v[j], _MM_SHUFFLE(2, 3, 0, 1));
+		for (size_t end = k - i < 8192 ? k : i + 8192; i < end; i++) {
+			__m128i v[2], d[2];
 
-			d[j] = _mm_sub_epi16(_mm_max_epi16(v[j], w), _mm_min_epi16(v[j], w));
-			d[j] = _mm_shuffle_epi32(d[j], _MM_SHUFFLE(2, 0, 2, 0));
+			memcpy(v, q + 8 * i, sizeof(v));
+			for (int j = 0; j < 2; j++) {
+				__m128i w = _mm_shuffle_epi32(v[j], _MM_SHUFFLE(2, 3, 0, 1));
+				__m128i big = _mm_max_epi16(v[j], w), small = _mm_min_epi16(v[j], w);
+
+				hi = _mm_max_epi16(hi, big);
+				lo = _mm_min_epi16(lo, small);
+				d[j] = _mm_shuffle_epi32(_mm_sub_epi16(big, small),
+							 _MM_SHUFFLE(2, 0, 2, 0));
+			}
+			/* |dx| |dy| of four segments, and each pair swapped */
+			__m128i a = _mm_unpacklo_epi64(d[0], d[1]);
+			__m128i b = _mm_shufflehi_epi16(_mm_shufflelo_epi16(a, 0xb1), 0xb1);
+			__m128i two_spans = _mm_madd_epi16(a, b);
+			__m128i level = _mm_and_si128(a, _mm_srli_epi32(_mm_cmpeq_epi16(a, zero), 16));
+
+			sp = _mm_add_epi64(sp, _mm_add_epi64(_mm_unpacklo_epi32(two_spans, zero),
+							     _mm_unpackhi_epi32(two_spans, zero)));
+			sd = _mm_add_epi32(sd, _mm_madd_epi16(a, ones));
+			sx = _mm_add_epi32(sx, _mm_madd_epi16(a, xs));
+			lv = _mm_add_epi32(lv, _mm_madd_epi16(level, ones));
 		}
-		/* |dx| |dy| of four segments, and each pair swapped */
-		__m128i a = _mm_unpacklo_epi64(d[0], d[1]);
-		__m128i b = _mm_shufflehi_epi16(_mm_shufflelo_epi16(a, 0xb1), 0xb1);
-		__m128i two_spans = _mm_madd_epi16(a, b), side = _mm_madd_epi16(a, ones);
-
-		sp = _mm_add_epi64(sp, _mm_add_epi64(_mm_unpacklo_epi32(two_spans, zero),
-						     _mm_unpackhi_epi32(two_spans, zero)));
-		sd = _mm_add_epi64(sd, _mm_add_epi64(_mm_unpacklo_epi32(side, zero),
-						     _mm_unpackhi_epi32(side, zero)));
+		e->sides += lanes32_sum(sd);
+		e->dx += lanes32_sum(sx);
+		e->level += lanes32_sum(lv);
 	}
 
-	int64_t l[4];
+	int64_t l[2];
+	lanes16 bl = lanes_fold((lanes16)lo, true), bh = lanes_fold((lanes16)hi, false);
 
 	memcpy(l, &sp, sizeof(sp));
-	memcpy(l + 2, &sd, sizeof(sd));
-	*spans += (l[0] + l[1]) / 2;
-	*sides += l[2] + l[3];
+	e->spans += (l[0] + l[1]) / 2;
+	e->box[0] = bl[0];
+	e->box[1] = bl[1];
+	e->box[2] = bh[0];
+	e->box[3] = bh[1];
 }
-#else
-static void lane_sums(const struct proto_point16 *q, size_t k, int64_t *spans, int64_t *sides)
-{
-	segment_sums(q, 0, 4 * k, spans, sides);
-}
-#endif
 
 void proto_segments16_extent(const struct proto_point16 *q, size_t n,
 			     struct proto_segments16_extent *e)
 {
 	size_t lanes = n / 4 * 4;
+	int32_t tail[4];
 
-	proto_points16_box(q, 2 * n, e->box);
-	e->spans = e->sides = 0;
-	/* every |dx|, |dy| below 2^15 when the box's sides are */
-	if (n && (int64_t)e->box[2] - e->box[0] < 32768 && (int64_t)e->box[3] - e->box[1] < 32768)
-		lane_sums(q, n / 4, &e->spans, &e->sides);
-	else
+	*e = (struct proto_segments16_extent){{INT32_MAX, INT32_MAX, INT32_MIN, INT32_MIN}, 0, 0, 0, 0};
+	if (lanes)
+		lane_extent(q, n / 4, e);
+	proto_points16_box(q + 2 * lanes, 2 * (n - lanes), tail);
+	e->box[0] = tail[0] < e->box[0] ? tail[0] : e->box[0];
+	e->box[1] = tail[1] < e->box[1] ? tail[1] : e->box[1];
+	e->box[2] = tail[2] > e->box[2] ? tail[2] : e->box[2];
+	e->box[3] = tail[3] > e->box[3] ? tail[3] : e->box[3];
+	/* every |dx|, |dy| below 2^15 when the box's sides are: else the sums again, one at a time */
+	if (lanes && ((int64_t)e->box[2] - e->box[0] >= 32768 || (int64_t)e->box[3] - e->box[1] >= 32768)) {
+		e->spans = e->sides = e->dx = e->level = 0;
 		lanes = 0;
-	segment_sums(q, lanes, n, &e->spans, &e->sides);
+	}
+	segment_sums(q, lanes, n, e);
 }
+#else
+void proto_segments16_extent(const struct proto_point16 *q, size_t n,
+			     struct proto_segments16_extent *e)
+{
+	proto_points16_box(q, 2 * n, e->box);
+	e->spans = e->sides = e->dx = e->level = 0;
+	segment_sums(q, 0, n, e);
+}
+#endif

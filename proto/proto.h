@@ -922,6 +922,18 @@ struct proto_runs {
 };
 
 /*
+ * What the boxes of n int16 segments q[2i] -> q[2i + 1] add up to, in one
+ * pass (in lanes where the CPU has them): box, their ends' box as
+ * proto_points16_box gives it; spans, the sum of |dx| |dy|; sides, the sum
+ * of |dx| + |dy|; dx, the sum of |dx|; level, the sum of |dx| of those
+ * with dy 0. q needs 2-byte alignment.
+ */
+struct proto_segments16_extent {
+	int32_t box[4];
+	int64_t spans, sides, dx, level;
+};
+
+/*
  * A decoded request, pointing into the message buffer it came from. LINE
  * and RECT are copied out as doubles whatever their encoding; the points of
  * POLYLINE, POLYGON(S) and SEGMENTS stay in the message, in the encoding
@@ -1004,6 +1016,8 @@ struct proto_request {
 		struct {
 			uint32_t count;
 			const struct proto_points *pts; /* 2 * count: each segment's a, b */
+			/* PROTO_I16: proto_segments16_extent() of them, found in decoding */
+			struct proto_segments16_extent extent;
 		} segments;
 		/* POLYGON and TESSELLATE; also POLYGONS, with ncontours the number of polygons */
 		struct proto_runs polygon;
@@ -1060,17 +1074,7 @@ static inline struct proto_point64 proto_points_get(const struct proto_points *p
  */
 void proto_points16_box(const struct proto_point16 *q, size_t n, int32_t box[4]);
 
-/*
- * What the boxes of n int16 segments q[2i] -> q[2i + 1] add up to, in one
- * pass (in lanes where the CPU has them): box, their ends' box as
- * proto_points16_box gives it; spans, the sum of |dx| |dy|; sides, the sum
- * of |dx| + |dy|. q needs 2-byte alignment.
- */
-struct proto_segments16_extent {
-	int32_t box[4];
-	int64_t spans, sides;
-};
-
+/* The extent (struct proto_segments16_extent) of the n int16 segments q[2i] -> q[2i + 1]. */
 void proto_segments16_extent(const struct proto_point16 *q, size_t n,
 			     struct proto_segments16_extent *e);
 

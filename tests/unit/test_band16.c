@@ -68,7 +68,10 @@ static struct plan_result plan(uint16_t opcode, uint16_t flags, const void *p, u
 	memset(&r, 0, sizeof(r));
 	if (opcode == PROTO_SEGMENTS)
 		req.u.segments.count = n / 2, req.u.segments.pts = (const struct proto_points *)p;
-	else
+	/* as proto_decode_request gives int16 SEGMENTS */
+	if (opcode == PROTO_SEGMENTS && (flags & PROTO_I16))
+		proto_segments16_extent(p, n / 2, &req.u.segments.extent);
+	else if (opcode != PROTO_SEGMENTS)
 		req.u.polyline.count = n, req.u.polyline.pts = (const struct proto_points *)p;
 	r.err = band_plan(&r.b, &req, st, NULL, s, room, &why);
 	return r;

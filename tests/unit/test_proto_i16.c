@@ -71,11 +71,16 @@ static void test_round_trips(void)
 	struct proto_request r;
 	void *copy;
 
+	struct proto_segments16_extent e;
+
 	CHECK(decode_len(encode(PROTO_SEGMENTS, PROTO_I16, 3, pts, sizeof(pts)), &r, &copy) ==
 			      PROTO_ERR_NONE &&
 		      r.u.segments.count == 3 && points_read_back(&r, r.u.segments.pts, 6) &&
 		      (const uint8_t *)r.u.segments.pts == (const uint8_t *)copy + 12,
 	      "segments");
+	/* the decoded extent is the segments' */
+	proto_segments16_extent(pts, 3, &e);
+	CHECK(!memcmp(&e, &r.u.segments.extent, sizeof(e)), "segments' extent");
 	free(copy);
 	CHECK(decode_len(encode(PROTO_POLYLINE, PROTO_I16 | PROTO_POLYLINE_CLOSED, 6, pts,
 				sizeof(pts)),
@@ -226,17 +231,37 @@ static void test_box(void)
 	free(buf);
 }
 
-/* proto_segments16_extent's sums found segment by segment, in int64. */
-static void sums_of(const struct proto_point16 *q, size_t n, int64_t *spans, int64_t *sides)
+/* proto_segments16_extent's sums found segment by segment, in int64: spans, sides, dx, level. */
+static void sums_of(const struct proto_point16 *q, size_t n, int64_t sums[4])
 {
-	*spans = *sides = 0;
+	memset(sums, 0, 4 * sizeof(*sums));
 	for (size_t i = 0; i < n; i++) {
 		int64_t dx = llabs((long long)q[2 * i + 1].x - q[2 * i].x);
 		int64_t dy = llabs((long long)q[2 * i + 1].y - q[2 * i].y);
 
-		*spans += dx * dy;
-		*sides += dx + dy;
+		sums[0] += dx * dy;
+		sums[1] += dx + dy;
+		sums[2] += dx;
+		sums[3] += dy == 0 ? dx : 0;
 	}
+}
+
+/* Point i of an extent test's buffer of kind 0 .. 3 (see test_segments_extent). */
+static struct proto_point16 extent_point(int kind, size_t i)
+{
+	static const int16_t edges[] = {-32768, -32767, -1, 0, 1, 32766, 32767};
+
+	if (kind == 0)
+		return (struct proto_point16){(int16_t)(rand() % 2400 - 200),
+					      (int16_t)(rand() % 1400 - 200)};
+	if (kind == 1)
+		return (struct proto_point16){
+			rand() % 4 ? (int16_t)(rand() % 65536 - 32768) : edges[rand() % 7],
+			rand() % 4 ? (int16_t)(rand() % 65536 - 32768) : edges[rand() % 7]};
+	if (kind == 2)
+		return (struct proto_point16){(int16_t)(i % 2 ? 16383 : -16384),
+					      (int16_t)(rand() % 2 ? 16383 : -16384)};
+	return (struct proto_point16){(int16_t)(rand() % 600), (int16_t)(rand() % 3)};
 }
 
 /*
@@ -244,47 +269,67 @@ static void sums_of(const struct proto_point16 *q, size_t n, int64_t *spans, int
  * a time when a box side reaches 2^15) against the box of the ends and the
  * sums found segment by segment: every count 0 to 40 at every start in a
  * buffer, ends spread over a screen (the lanes), over the whole int16
- * range with the extremes placed at random (sides past 2^15), and ends
- * just under 2^15 apart on both axes, the lanes' greatest products.
+ * range with the extremes placed at random (sides past 2^15), ends just
+ * under 2^15 apart on both axes, the lanes' greatest products, and ends
+ * on three rows (every other segment level, and some of no length).
  */
 static void test_segments_extent(void)
 {
-	static const int16_t edges[] = {-32768, -32767, -1, 0, 1, 32766, 32767};
 	struct proto_point16 *buf = malloc(96 * sizeof(*buf));
 	int bad = 0, runs = 0;
 
 	srand(17);
-	for (int it = 0; it < 30000; it++) {
+	for (int it = 0; it < 40000; it++) {
 		size_t n = (size_t)(it % 41), at = (size_t)(rand() % 8);
-		int kind = it / 41 % 3;
+		int kind = it / 41 % 4;
 		struct proto_segments16_extent got;
 		int32_t box[4];
-		int64_t spans, sides;
+		int64_t sums[4];
 
-		for (size_t i = 0; i < 96; i++) {
-			if (kind == 0)
-				buf[i] = (struct proto_point16){(int16_t)(rand() % 2400 - 200),
-								(int16_t)(rand() % 1400 - 200)};
-			else if (kind == 1)
-				buf[i] = (struct proto_point16){
-					rand() % 4 ? (int16_t)(rand() % 65536 - 32768) : edges[rand() % 7],
-					rand() % 4 ? (int16_t)(rand() % 65536 - 32768) : edges[rand() % 7]};
-			else
-				buf[i] = (struct proto_point16){(int16_t)(i % 2 ? 16383 : -16384),
-								(int16_t)(rand() % 2 ? 16383 : -16384)};
-		}
+		for (size_t i = 0; i < 96; i++)
+			buf[i] = extent_point(kind, i);
 		box_of(buf + at, 2 * n, box);
-		sums_of(buf + at, n, &spans, &sides);
+		sums_of(buf + at, n, sums);
 		proto_segments16_extent(buf + at, n, &got);
 		runs++;
-		if (memcmp(box, got.box, sizeof(box)) || spans != got.spans || sides != got.sides) {
+		if (memcmp(box, got.box, sizeof(box)) || sums[0] != got.spans ||
+		    sums[1] != got.sides || sums[2] != got.dx || sums[3] != got.level) {
 			bad++;
-			CHECK(false, "kind %d n %zu at %zu: spans %lld sides %lld, want %lld %lld", kind,
-			      n, at, (long long)got.spans, (long long)got.sides, (long long)spans,
-			      (long long)sides);
+			CHECK(false,
+			      "kind %d n %zu at %zu: spans %lld sides %lld dx %lld level %lld, "
+			      "want %lld %lld %lld %lld",
+			      kind, n, at, (long long)got.spans, (long long)got.sides,
+			      (long long)got.dx, (long long)got.level, (long long)sums[0],
+			      (long long)sums[1], (long long)sums[2], (long long)sums[3]);
 		}
 	}
 	CHECK(!bad, "%d of %d extents differ", bad, runs);
+	free(buf);
+}
+
+/*
+ * A long extent (2^19 segments, 16 times PROTO_MAX_SEGMENTS, 32767 long on
+ * both axes or level): the lanes' 32-bit sums carried into 64 bits before
+ * they wrap (they would past 2^16 steps of four).
+ */
+static void test_segments_extent_long(void)
+{
+	size_t n = (size_t)1 << 19;
+	struct proto_point16 *buf = malloc(2 * n * sizeof(*buf));
+	struct proto_segments16_extent got;
+	int64_t sums[4];
+
+	for (size_t i = 0; i < n; i++) {
+		buf[2 * i] = (struct proto_point16){-16384, (int16_t)(-16384 + (int)(i % 3))};
+		buf[2 * i + 1] = (struct proto_point16){16383, (int16_t)(i % 2 ? -16384 : 16383)};
+	}
+	sums_of(buf, n, sums);
+	proto_segments16_extent(buf, n, &got);
+	CHECK(sums[0] == got.spans && sums[1] == got.sides && sums[2] == got.dx &&
+		      sums[3] == got.level,
+	      "spans %lld sides %lld dx %lld level %lld, want %lld %lld %lld %lld",
+	      (long long)got.spans, (long long)got.sides, (long long)got.dx, (long long)got.level,
+	      (long long)sums[0], (long long)sums[1], (long long)sums[2], (long long)sums[3]);
 	free(buf);
 }
 
@@ -296,5 +341,6 @@ int main(void)
 	RUN(test_flags);
 	RUN(test_box);
 	RUN(test_segments_extent);
+	RUN(test_segments_extent_long);
 	return check_done();
 }
