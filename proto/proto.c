@@ -1311,8 +1311,8 @@ unsigned proto_texel_bpp(uint32_t format)
 
 /*
  * Four points at a time as eight lanes (x, y, x, y, ...) of GCC's generic
- * vectors, which every target compiles, then the lanes folded and the last
- * points one by one. Lane minima and maxima are SSE2's pminsw and pmaxsw
+ * vectors, which every target compiles, then the lanes folded (see
+ * proto_points16_box for counts not a multiple of four). Lane minima and maxima are SSE2's pminsw and pmaxsw
  * where there is SSE2: one step of the loop's dependency chain in place of
  * a compare, a mask and a merge (a batch of 1000 int16 segments is boxed
  * three times: 15 % of the daemon's time on x11perf's seg10, perf).
@@ -1369,35 +1369,43 @@ static lanes16 lanes_max(lanes16 a, lanes16 b)
 
 void proto_points16_box(const struct proto_point16 *q, size_t n, int32_t box[4])
 {
-	lanes16 lo = {INT16_MAX, INT16_MAX, INT16_MAX, INT16_MAX, INT16_MAX, INT16_MAX, INT16_MAX,
-		      INT16_MAX};
-	lanes16 hi = -lo - 1;
-	/* the box in locals: a store to box[] would wait on nothing, but cost one a point */
-	int32_t x0 = INT32_MAX, y0 = INT32_MAX, x1 = INT32_MIN, y1 = INT32_MIN;
-	size_t i = 0;
+	struct proto_point16 few[4];
+	lanes16 v, lo, hi;
+	size_t i = 4;
 
+	if (!n) {
+		box[0] = box[1] = INT32_MAX;
+		box[2] = box[3] = INT32_MIN;
+		return;
+	}
+	/*
+	 * No point one at a time: fewer than four fill the lanes with copies
+	 * of themselves, and the last four of more are taken again (a point
+	 * boxed twice changes nothing), so that a triangle is one step.
+	 */
+	if (n < 4) {
+		few[0] = q[0], few[1] = q[n / 2], few[2] = few[3] = q[n - 1];
+		memcpy(&v, few, sizeof(v));
+	} else {
+		memcpy(&v, q, sizeof(v));
+	}
+	lo = hi = v;
 	for (; i + 4 <= n; i += 4) {
-		lanes16 v;
-
 		memcpy(&v, q + i, sizeof(v));
 		lo = lanes_min(v, lo);
 		hi = lanes_max(v, hi);
 	}
-	if (i) {
-		lo = lanes_fold(lo, true);
-		hi = lanes_fold(hi, false);
-		x0 = lo[0], y0 = lo[1], x1 = hi[0], y1 = hi[1];
+	if (n > 4 && i < n) {
+		memcpy(&v, q + n - 4, sizeof(v));
+		lo = lanes_min(v, lo);
+		hi = lanes_max(v, hi);
 	}
-	for (; i < n; i++) {
-		x0 = q[i].x < x0 ? q[i].x : x0;
-		y0 = q[i].y < y0 ? q[i].y : y0;
-		x1 = q[i].x > x1 ? q[i].x : x1;
-		y1 = q[i].y > y1 ? q[i].y : y1;
-	}
-	box[0] = x0;
-	box[1] = y0;
-	box[2] = x1;
-	box[3] = y1;
+	lo = lanes_fold(lo, true);
+	hi = lanes_fold(hi, false);
+	box[0] = lo[0];
+	box[1] = lo[1];
+	box[2] = hi[0];
+	box[3] = hi[1];
 }
 
 /* The sums of proto_segments16_extent of segments from, from + 1 .. n - 1, one at a time. */

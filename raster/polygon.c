@@ -6,6 +6,8 @@
 #include <errno.h>
 #include <math.h>
 
+#include <emmintrin.h>
+
 #include "blend.h"
 #include "fill.h"
 #include "tessellate.h"
@@ -25,25 +27,32 @@ static int check_call(const struct raster_ctx *ctx, const struct raster_surface 
 /*
  * -EINVAL unless every point is finite; *inside tells whether all lie in
  * box, *beyond whether all lie on or beyond one side of it, so that the
- * contours, clamped into box, lie on its border and cover nothing.
+ * contours, clamped into box, lie on its border and cover nothing. A
+ * point's x and y in the two lanes of one register, their minima, maxima
+ * and p - p (0 when finite, NaN otherwise) summed, tested once at the end:
+ * no branch a point (a triangle's were a third of its cost before it is
+ * clipped, and all of it for one beyond the rows of a stripe).
  */
 static int check_points(const struct raster_point *pts, size_t n, struct raster_rect box,
 			bool *inside, bool *beyond)
 {
-	double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+	__m128d lo = _mm_set1_pd(INFINITY), hi = _mm_set1_pd(-INFINITY), nan = _mm_setzero_pd();
+	__m128d b0 = _mm_cvtepi32_pd(_mm_set_epi32(0, 0, box.y0, box.x0));
+	__m128d b1 = _mm_cvtepi32_pd(_mm_set_epi32(0, 0, box.y1, box.x1));
 
+	_Static_assert(sizeof(struct raster_point) == 2 * sizeof(double), "x, y in one register");
 	for (size_t i = 0; i < n; i++) {
-		double x = pts[i].x, y = pts[i].y;
+		__m128d p = _mm_loadu_pd(&pts[i].x);
 
-		if (!isfinite(x) || !isfinite(y))
-			return -EINVAL;
-		x0 = x < x0 ? x : x0;
-		x1 = x > x1 ? x : x1;
-		y0 = y < y0 ? y : y0;
-		y1 = y > y1 ? y : y1;
+		nan = _mm_add_pd(nan, _mm_sub_pd(p, p));
+		lo = _mm_min_pd(lo, p);
+		hi = _mm_max_pd(hi, p);
 	}
-	*inside = x0 >= box.x0 && x1 <= box.x1 && y0 >= box.y0 && y1 <= box.y1;
-	*beyond = x1 <= box.x0 || x0 >= box.x1 || y1 <= box.y0 || y0 >= box.y1;
+	if (_mm_movemask_pd(_mm_cmpunord_pd(nan, nan)))
+		return -EINVAL;
+	/* both lanes: x and y */
+	*inside = _mm_movemask_pd(_mm_and_pd(_mm_cmpge_pd(lo, b0), _mm_cmple_pd(hi, b1))) == 3;
+	*beyond = _mm_movemask_pd(_mm_or_pd(_mm_cmple_pd(hi, b0), _mm_cmpge_pd(lo, b1))) != 0;
 	return 0;
 }
 

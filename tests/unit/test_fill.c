@@ -1000,7 +1000,8 @@ static void check_clip(const struct raster_point *p, uint32_t n, int rule, struc
  * with every point on or beyond one side of the clip draw nothing without
  * being clipped: ones touching a side from outside, and, against that
  * shortcut, a triangle round the whole clip whose points lie beyond three
- * different sides, which covers most of it.
+ * different sides, which covers most of it. One inside but for its tip
+ * past y1 is clipped (x and y told apart: its y stay within the clip's x).
  */
 static void test_clipped_equals_unclipped(void)
 {
@@ -1012,9 +1013,10 @@ static void test_clipped_equals_unclipped(void)
 		{ { 21, 7 }, { 28, 19 }, { 21, 19 } },		/* on x1, right of it */
 		{ { -4, 7 }, { 40, 7 }, { 14, -9 } },		/* on y0, above it */
 		{ { -2.5, 4 }, { 30.5, 3.5 }, { 14, 31 } },	/* round the clip */
+		{ { 6, 8 }, { 18, 8 }, { 12, 20.5 } },		/* in but for its tip below y1 */
 	};
 
-	for (int k = 0; k < 5; k++)
+	for (int k = 0; k < 6; k++)
 		for (int aa = 0; aa < RASTER_AA_COUNT; aa++)
 			check_clip(edge[k], 3, k & 1, clips[0], aa, 100 + k);
 
