@@ -1342,6 +1342,24 @@ static lanes16 lanes_fold(lanes16 a, bool min)
 	}
 	return (lanes16)v;
 }
+/* Points q[0], q[n / 2], q[n - 1], q[n - 1] in the lanes, 1 <= n <= 3. */
+static lanes16 lanes_few(const struct proto_point16 *q, size_t n)
+{
+	int32_t a, b, c;
+
+	memcpy(&a, q, sizeof(a));
+	memcpy(&b, q + n / 2, sizeof(b));
+	memcpy(&c, q + n - 1, sizeof(c));
+	return (lanes16)_mm_set_epi32(c, c, b, a);
+}
+
+/* box from the folded lanes: lanes 0 and 1 of lo, then of hi, widened. */
+static void lanes_box(lanes16 lo, lanes16 hi, int32_t box[4])
+{
+	__m128i v = _mm_unpacklo_epi32((__m128i)lo, (__m128i)hi);
+
+	_mm_storeu_si128((__m128i *)box, _mm_srai_epi32(_mm_unpacklo_epi16(v, v), 16));
+}
 #else
 static lanes16 lanes_fold(lanes16 a, bool min)
 {
@@ -1365,11 +1383,26 @@ static lanes16 lanes_max(lanes16 a, lanes16 b)
 
 	return (a & above) | (b & ~above);
 }
+static lanes16 lanes_few(const struct proto_point16 *q, size_t n)
+{
+	struct proto_point16 few[4] = {q[0], q[n / 2], q[n - 1], q[n - 1]};
+	lanes16 v;
+
+	memcpy(&v, few, sizeof(v));
+	return v;
+}
+
+static void lanes_box(lanes16 lo, lanes16 hi, int32_t box[4])
+{
+	box[0] = lo[0];
+	box[1] = lo[1];
+	box[2] = hi[0];
+	box[3] = hi[1];
+}
 #endif
 
 void proto_points16_box(const struct proto_point16 *q, size_t n, int32_t box[4])
 {
-	struct proto_point16 few[4];
 	lanes16 v, lo, hi;
 	size_t i = 4;
 
@@ -1383,12 +1416,10 @@ void proto_points16_box(const struct proto_point16 *q, size_t n, int32_t box[4])
 	 * of themselves, and the last four of more are taken again (a point
 	 * boxed twice changes nothing), so that a triangle is one step.
 	 */
-	if (n < 4) {
-		few[0] = q[0], few[1] = q[n / 2], few[2] = few[3] = q[n - 1];
-		memcpy(&v, few, sizeof(v));
-	} else {
+	if (n < 4)
+		v = lanes_few(q, n);
+	else
 		memcpy(&v, q, sizeof(v));
-	}
 	lo = hi = v;
 	for (; i + 4 <= n; i += 4) {
 		memcpy(&v, q + i, sizeof(v));
@@ -1400,12 +1431,7 @@ void proto_points16_box(const struct proto_point16 *q, size_t n, int32_t box[4])
 		lo = lanes_min(v, lo);
 		hi = lanes_max(v, hi);
 	}
-	lo = lanes_fold(lo, true);
-	hi = lanes_fold(hi, false);
-	box[0] = lo[0];
-	box[1] = lo[1];
-	box[2] = hi[0];
-	box[3] = hi[1];
+	lanes_box(lanes_fold(lo, true), lanes_fold(hi, false), box);
 }
 
 /* The sums of proto_segments16_extent of segments from, from + 1 .. n - 1, one at a time. */
