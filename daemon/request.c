@@ -497,7 +497,7 @@ static void do_segments16(const struct request_env *env, struct client *c,
 	struct batch_damage d = batch_damage_none;
 	int err;
 
-	_Static_assert(sizeof(struct raster_point16) == sizeof(struct proto_point16), "int16 point");
+	_Static_assert(sizeof(struct raster_point16) == sizeof(struct proto_point16), "int16");
 	err = draw_call(env, c, &(struct draw_call){.req = req, .p16 = p, .style = &c->style});
 	if (err < 0)
 		/* what was drawn before the failure is damaged below */

@@ -1312,10 +1312,11 @@ unsigned proto_texel_bpp(uint32_t format)
 /*
  * Four points at a time as eight lanes (x, y, x, y, ...) of GCC's generic
  * vectors, which every target compiles, then the lanes folded (see
- * proto_points16_box for counts not a multiple of four). Lane minima and maxima are SSE2's pminsw and pmaxsw
- * where there is SSE2: one step of the loop's dependency chain in place of
- * a compare, a mask and a merge (a batch of 1000 int16 segments is boxed
- * three times: 15 % of the daemon's time on x11perf's seg10, perf).
+ * proto_points16_box for counts not a multiple of four). Lane minima and
+ * maxima are SSE2's pminsw and pmaxsw where there is SSE2: one step of the
+ * loop's dependency chain in place of a compare, a mask and a merge (a
+ * batch of 1000 int16 segments boxed three times was 15 % of the daemon's
+ * time on x11perf's seg10, perf).
  */
 typedef int16_t lanes16 __attribute__((vector_size(16)));
 
@@ -1485,7 +1486,8 @@ static void lane_extent(const struct proto_point16 *q, size_t k, struct proto_se
 			memcpy(v, q + 8 * i, sizeof(v));
 			for (int j = 0; j < 2; j++) {
 				__m128i w = _mm_shuffle_epi32(v[j], _MM_SHUFFLE(2, 3, 0, 1));
-				__m128i big = _mm_max_epi16(v[j], w), small = _mm_min_epi16(v[j], w);
+				__m128i big = _mm_max_epi16(v[j], w);
+				__m128i small = _mm_min_epi16(v[j], w);
 
 				hi = _mm_max_epi16(hi, big);
 				lo = _mm_min_epi16(lo, small);
@@ -1496,7 +1498,8 @@ static void lane_extent(const struct proto_point16 *q, size_t k, struct proto_se
 			__m128i a = _mm_unpacklo_epi64(d[0], d[1]);
 			__m128i b = _mm_shufflehi_epi16(_mm_shufflelo_epi16(a, 0xb1), 0xb1);
 			__m128i two_spans = _mm_madd_epi16(a, b);
-			__m128i level = _mm_and_si128(a, _mm_srli_epi32(_mm_cmpeq_epi16(a, zero), 16));
+			__m128i flat = _mm_srli_epi32(_mm_cmpeq_epi16(a, zero), 16); /* dy 0 */
+			__m128i level = _mm_and_si128(a, flat);
 
 			sp = _mm_add_epi64(sp, _mm_add_epi64(_mm_unpacklo_epi32(two_spans, zero),
 							     _mm_unpackhi_epi32(two_spans, zero)));
@@ -1510,14 +1513,10 @@ static void lane_extent(const struct proto_point16 *q, size_t k, struct proto_se
 	}
 
 	int64_t l[2];
-	lanes16 bl = lanes_fold((lanes16)lo, true), bh = lanes_fold((lanes16)hi, false);
 
 	memcpy(l, &sp, sizeof(sp));
 	e->spans += (l[0] + l[1]) / 2;
-	e->box[0] = bl[0];
-	e->box[1] = bl[1];
-	e->box[2] = bh[0];
-	e->box[3] = bh[1];
+	lanes_box(lanes_fold((lanes16)lo, true), lanes_fold((lanes16)hi, false), e->box);
 }
 
 void proto_segments16_extent(const struct proto_point16 *q, size_t n,
@@ -1526,7 +1525,8 @@ void proto_segments16_extent(const struct proto_point16 *q, size_t n,
 	size_t lanes = n / 4 * 4;
 	int32_t tail[4];
 
-	*e = (struct proto_segments16_extent){{INT32_MAX, INT32_MAX, INT32_MIN, INT32_MIN}, 0, 0, 0, 0};
+	*e = (struct proto_segments16_extent){{INT32_MAX, INT32_MAX, INT32_MIN, INT32_MIN}, 0, 0,
+					      0, 0};
 	if (lanes)
 		lane_extent(q, n / 4, e);
 	proto_points16_box(q + 2 * lanes, 2 * (n - lanes), tail);
@@ -1534,8 +1534,9 @@ void proto_segments16_extent(const struct proto_point16 *q, size_t n,
 	e->box[1] = tail[1] < e->box[1] ? tail[1] : e->box[1];
 	e->box[2] = tail[2] > e->box[2] ? tail[2] : e->box[2];
 	e->box[3] = tail[3] > e->box[3] ? tail[3] : e->box[3];
-	/* every |dx|, |dy| below 2^15 when the box's sides are: else the sums again, one at a time */
-	if (lanes && ((int64_t)e->box[2] - e->box[0] >= 32768 || (int64_t)e->box[3] - e->box[1] >= 32768)) {
+	/* every |dx|, |dy| below 2^15 when the box's sides are, else the sums one at a time */
+	if (lanes && ((int64_t)e->box[2] - e->box[0] >= 32768 ||
+		      (int64_t)e->box[3] - e->box[1] >= 32768)) {
 		e->spans = e->sides = e->dx = e->level = 0;
 		lanes = 0;
 	}
