@@ -43,6 +43,9 @@ void damage_add(struct damage *d, struct raster_rect r)
 	if (raster_rect_empty(r))
 		return;
 	while (i < d->n) {
+		/* the list is disjoint: inside one rectangle, r meets no other */
+		if (raster_rect_contains(d->r[i], r))
+			return;
 		if (raster_rect_overlap(d->r[i], r)) {
 			r = raster_rect_union(d->r[i], r);
 			remove_at(d, i);
