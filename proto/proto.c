@@ -503,6 +503,9 @@ static enum proto_error decode_segments(const uint8_t *m, size_t len,
 	r->u.segments.pts = (const struct proto_points *)(m + HDR + 4);
 	if (!finite_points(r, r->u.segments.pts, 2 * (size_t)count))
 		return fail(why, PROTO_ERR_BAD_VALUE, "segment end not finite");
+	if (r->flags & PROTO_I16)
+		proto_segments16_extent((const struct proto_point16 *)r->u.segments.pts, count,
+					&r->u.segments.extent);
 	return PROTO_ERR_NONE;
 }
 
@@ -1308,11 +1311,12 @@ unsigned proto_texel_bpp(uint32_t format)
 
 /*
  * Four points at a time as eight lanes (x, y, x, y, ...) of GCC's generic
- * vectors, which every target compiles, then the lanes folded and the last
- * points one by one. Lane minima and maxima are SSE2's pminsw and pmaxsw
- * where there is SSE2: one step of the loop's dependency chain in place of
- * a compare, a mask and a merge (a batch of 1000 int16 segments is boxed
- * three times: 15 % of the daemon's time on x11perf's seg10, perf).
+ * vectors, which every target compiles, then the lanes folded (see
+ * proto_points16_box for counts not a multiple of four). Lane minima and
+ * maxima are SSE2's pminsw and pmaxsw where there is SSE2: one step of the
+ * loop's dependency chain in place of a compare, a mask and a merge (a
+ * batch of 1000 int16 segments boxed three times was 15 % of the daemon's
+ * time on x11perf's seg10, perf).
  */
 typedef int16_t lanes16 __attribute__((vector_size(16)));
 
@@ -1339,6 +1343,24 @@ static lanes16 lanes_fold(lanes16 a, bool min)
 	}
 	return (lanes16)v;
 }
+/* Points q[0], q[n / 2], q[n - 1], q[n - 1] in the lanes, 1 <= n <= 3. */
+static lanes16 lanes_few(const struct proto_point16 *q, size_t n)
+{
+	int32_t a, b, c;
+
+	memcpy(&a, q, sizeof(a));
+	memcpy(&b, q + n / 2, sizeof(b));
+	memcpy(&c, q + n - 1, sizeof(c));
+	return (lanes16)_mm_set_epi32(c, c, b, a);
+}
+
+/* box from the folded lanes: lanes 0 and 1 of lo, then of hi, widened. */
+static void lanes_box(lanes16 lo, lanes16 hi, int32_t box[4])
+{
+	__m128i v = _mm_unpacklo_epi32((__m128i)lo, (__m128i)hi);
+
+	_mm_storeu_si128((__m128i *)box, _mm_srai_epi32(_mm_unpacklo_epi16(v, v), 16));
+}
 #else
 static lanes16 lanes_fold(lanes16 a, bool min)
 {
@@ -1362,114 +1384,170 @@ static lanes16 lanes_max(lanes16 a, lanes16 b)
 
 	return (a & above) | (b & ~above);
 }
+static lanes16 lanes_few(const struct proto_point16 *q, size_t n)
+{
+	struct proto_point16 few[4] = {q[0], q[n / 2], q[n - 1], q[n - 1]};
+	lanes16 v;
+
+	memcpy(&v, few, sizeof(v));
+	return v;
+}
+
+static void lanes_box(lanes16 lo, lanes16 hi, int32_t box[4])
+{
+	box[0] = lo[0];
+	box[1] = lo[1];
+	box[2] = hi[0];
+	box[3] = hi[1];
+}
 #endif
 
 void proto_points16_box(const struct proto_point16 *q, size_t n, int32_t box[4])
 {
-	lanes16 lo = {INT16_MAX, INT16_MAX, INT16_MAX, INT16_MAX, INT16_MAX, INT16_MAX, INT16_MAX,
-		      INT16_MAX};
-	lanes16 hi = -lo - 1;
-	/* the box in locals: a store to box[] would wait on nothing, but cost one a point */
-	int32_t x0 = INT32_MAX, y0 = INT32_MAX, x1 = INT32_MIN, y1 = INT32_MIN;
-	size_t i = 0;
+	lanes16 v, lo, hi;
+	size_t i = 4;
 
+	if (!n) {
+		box[0] = box[1] = INT32_MAX;
+		box[2] = box[3] = INT32_MIN;
+		return;
+	}
+	/*
+	 * No point one at a time: fewer than four fill the lanes with copies
+	 * of themselves, and the last four of more are taken again (a point
+	 * boxed twice changes nothing), so that a triangle is one step.
+	 */
+	if (n < 4)
+		v = lanes_few(q, n);
+	else
+		memcpy(&v, q, sizeof(v));
+	lo = hi = v;
 	for (; i + 4 <= n; i += 4) {
-		lanes16 v;
-
 		memcpy(&v, q + i, sizeof(v));
 		lo = lanes_min(v, lo);
 		hi = lanes_max(v, hi);
 	}
-	if (i) {
-		lo = lanes_fold(lo, true);
-		hi = lanes_fold(hi, false);
-		x0 = lo[0], y0 = lo[1], x1 = hi[0], y1 = hi[1];
+	if (n > 4 && i < n) {
+		memcpy(&v, q + n - 4, sizeof(v));
+		lo = lanes_min(v, lo);
+		hi = lanes_max(v, hi);
 	}
-	for (; i < n; i++) {
-		x0 = q[i].x < x0 ? q[i].x : x0;
-		y0 = q[i].y < y0 ? q[i].y : y0;
-		x1 = q[i].x > x1 ? q[i].x : x1;
-		y1 = q[i].y > y1 ? q[i].y : y1;
-	}
-	box[0] = x0;
-	box[1] = y0;
-	box[2] = x1;
-	box[3] = y1;
+	lanes_box(lanes_fold(lo, true), lanes_fold(hi, false), box);
 }
 
 /* The sums of proto_segments16_extent of segments from, from + 1 .. n - 1, one at a time. */
-static void segment_sums(const struct proto_point16 *q, size_t from, size_t n, int64_t *spans,
-			 int64_t *sides)
+static void segment_sums(const struct proto_point16 *q, size_t from, size_t n,
+			 struct proto_segments16_extent *e)
 {
 	for (size_t i = from; i < n; i++) {
 		int32_t dx = q[2 * i + 1].x - q[2 * i].x, dy = q[2 * i + 1].y - q[2 * i].y;
 
 		dx = dx < 0 ? -dx : dx;
 		dy = dy < 0 ? -dy : dy;
-		*spans += (int64_t)dx * dy;
-		*sides += dx + dy;
+		e->spans += (int64_t)dx * dy;
+		e->sides += dx + dy;
+		e->dx += dx;
+		e->level += dy == 0 ? dx : 0;
 	}
 }
 
 #ifdef __SSE2__
+/* The sum of the four 32-bit lanes of v, each taken unsigned. */
+static int64_t lanes32_sum(__m128i v)
+{
+	uint32_t l[4];
+
+	memcpy(l, &v, sizeof(v));
+	return (int64_t)l[0] + l[1] + l[2] + l[3];
+}
+
 /*
- * The sums of segments 0 .. 4 k - 1, four at a time: each end's |dx|,
- * |dy| as max - min in 16-bit lanes, then pairs of them multiplied and
- * added (pmaddwd) to 2 |dx| |dy| and to |dx| + |dy| in 32-bit lanes,
- * widened into 64-bit sums. Exact when every |dx| and |dy| is below 2^15
- * (2 |dx| |dy| < 2^31); the caller tells by the box.
+ * The box and the sums of segments 0 .. 4 k - 1 in one pass, four at a
+ * time: each end's |dx|, |dy| as max - min in 16-bit lanes (the max and
+ * the min grow the box too), then pairs of them multiplied and added
+ * (pmaddwd) to 2 |dx| |dy|, widened into 64-bit sums, and to |dx| + |dy|,
+ * |dx| and a level segment's |dx| (its |dy| lane's zero mask moved onto
+ * its |dx| lane) in 32-bit sums, at most 2^16 a step, moved into e every
+ * 2^13 steps. The sums are exact when every |dx| and |dy| is below 2^15
+ * (2 |dx| |dy| < 2^31); the caller tells by the box. k >= 1.
  */
-static void lane_sums(const struct proto_point16 *q, size_t k, int64_t *spans, int64_t *sides)
+static void lane_extent(const struct proto_point16 *q, size_t k, struct proto_segments16_extent *e)
 {
 	const __m128i ones = _mm_set1_epi16(1), zero = _mm_setzero_si128();
-	__m128i sp = zero, sd = zero;
+	const __m128i xs = _mm_set1_epi32(1); /* 1 in each |dx| lane, 0 in each |dy| lane */
+	__m128i lo = _mm_set1_epi16(INT16_MAX), hi = _mm_set1_epi16(INT16_MIN), sp = zero;
 
-	for (size_t i = 0; i < k; i++) {
-		__m128i v[2], d[2];
+	for (size_t i = 0; i < k;) {
+		__m128i sd = zero, sx = zero, lv = zero;
 
-		memcpy(v, q + 8 * i, sizeof(v));
-		for (int j = 0; j < 2; j++) {
-			__m128i w = _mm_shuffle_epi32(v[j], _MM_SHUFFLE(2, 3, 0, 1));
+		for (size_t end = k - i < 8192 ? k : i + 8192; i < end; i++) {
+			__m128i v[2], d[2];
 
-			d[j] = _mm_sub_epi16(_mm_max_epi16(v[j], w), _mm_min_epi16(v[j], w));
-			d[j] = _mm_shuffle_epi32(d[j], _MM_SHUFFLE(2, 0, 2, 0));
+			memcpy(v, q + 8 * i, sizeof(v));
+			for (int j = 0; j < 2; j++) {
+				__m128i w = _mm_shuffle_epi32(v[j], _MM_SHUFFLE(2, 3, 0, 1));
+				__m128i big = _mm_max_epi16(v[j], w);
+				__m128i small = _mm_min_epi16(v[j], w);
+
+				hi = _mm_max_epi16(hi, big);
+				lo = _mm_min_epi16(lo, small);
+				d[j] = _mm_shuffle_epi32(_mm_sub_epi16(big, small),
+							 _MM_SHUFFLE(2, 0, 2, 0));
+			}
+			/* |dx| |dy| of four segments, and each pair swapped */
+			__m128i a = _mm_unpacklo_epi64(d[0], d[1]);
+			__m128i b = _mm_shufflehi_epi16(_mm_shufflelo_epi16(a, 0xb1), 0xb1);
+			__m128i two_spans = _mm_madd_epi16(a, b);
+			__m128i flat = _mm_srli_epi32(_mm_cmpeq_epi16(a, zero), 16); /* dy 0 */
+			__m128i level = _mm_and_si128(a, flat);
+
+			sp = _mm_add_epi64(sp, _mm_add_epi64(_mm_unpacklo_epi32(two_spans, zero),
+							     _mm_unpackhi_epi32(two_spans, zero)));
+			sd = _mm_add_epi32(sd, _mm_madd_epi16(a, ones));
+			sx = _mm_add_epi32(sx, _mm_madd_epi16(a, xs));
+			lv = _mm_add_epi32(lv, _mm_madd_epi16(level, ones));
 		}
-		/* |dx| |dy| of four segments, and each pair swapped */
-		__m128i a = _mm_unpacklo_epi64(d[0], d[1]);
-		__m128i b = _mm_shufflehi_epi16(_mm_shufflelo_epi16(a, 0xb1), 0xb1);
-		__m128i two_spans = _mm_madd_epi16(a, b), side = _mm_madd_epi16(a, ones);
-
-		sp = _mm_add_epi64(sp, _mm_add_epi64(_mm_unpacklo_epi32(two_spans, zero),
-						     _mm_unpackhi_epi32(two_spans, zero)));
-		sd = _mm_add_epi64(sd, _mm_add_epi64(_mm_unpacklo_epi32(side, zero),
-						     _mm_unpackhi_epi32(side, zero)));
+		e->sides += lanes32_sum(sd);
+		e->dx += lanes32_sum(sx);
+		e->level += lanes32_sum(lv);
 	}
 
-	int64_t l[4];
+	int64_t l[2];
 
 	memcpy(l, &sp, sizeof(sp));
-	memcpy(l + 2, &sd, sizeof(sd));
-	*spans += (l[0] + l[1]) / 2;
-	*sides += l[2] + l[3];
+	e->spans += (l[0] + l[1]) / 2;
+	lanes_box(lanes_fold((lanes16)lo, true), lanes_fold((lanes16)hi, false), e->box);
 }
-#else
-static void lane_sums(const struct proto_point16 *q, size_t k, int64_t *spans, int64_t *sides)
-{
-	segment_sums(q, 0, 4 * k, spans, sides);
-}
-#endif
 
 void proto_segments16_extent(const struct proto_point16 *q, size_t n,
 			     struct proto_segments16_extent *e)
 {
 	size_t lanes = n / 4 * 4;
+	int32_t tail[4];
 
-	proto_points16_box(q, 2 * n, e->box);
-	e->spans = e->sides = 0;
-	/* every |dx|, |dy| below 2^15 when the box's sides are */
-	if (n && (int64_t)e->box[2] - e->box[0] < 32768 && (int64_t)e->box[3] - e->box[1] < 32768)
-		lane_sums(q, n / 4, &e->spans, &e->sides);
-	else
+	*e = (struct proto_segments16_extent){{INT32_MAX, INT32_MAX, INT32_MIN, INT32_MIN}, 0, 0,
+					      0, 0};
+	if (lanes)
+		lane_extent(q, n / 4, e);
+	proto_points16_box(q + 2 * lanes, 2 * (n - lanes), tail);
+	e->box[0] = tail[0] < e->box[0] ? tail[0] : e->box[0];
+	e->box[1] = tail[1] < e->box[1] ? tail[1] : e->box[1];
+	e->box[2] = tail[2] > e->box[2] ? tail[2] : e->box[2];
+	e->box[3] = tail[3] > e->box[3] ? tail[3] : e->box[3];
+	/* every |dx|, |dy| below 2^15 when the box's sides are, else the sums one at a time */
+	if (lanes && ((int64_t)e->box[2] - e->box[0] >= 32768 ||
+		      (int64_t)e->box[3] - e->box[1] >= 32768)) {
+		e->spans = e->sides = e->dx = e->level = 0;
 		lanes = 0;
-	segment_sums(q, lanes, n, &e->spans, &e->sides);
+	}
+	segment_sums(q, lanes, n, e);
 }
+#else
+void proto_segments16_extent(const struct proto_point16 *q, size_t n,
+			     struct proto_segments16_extent *e)
+{
+	proto_points16_box(q, 2 * n, e->box);
+	e->spans = e->sides = e->dx = e->level = 0;
+	segment_sums(q, 0, n, e);
+}
+#endif
