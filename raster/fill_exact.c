@@ -109,10 +109,14 @@
 /* The most edges a run may skip to join an edge, to be filled in by their own arrival. */
 #define RUN_GAP 4
 
-/* About the most cells a band holds: its covers and areas stay in the nearest caches. */
-#define BAND_CELLS 8192
-#define BAND_WIDE_ROWS 16
-#define BAND_WIDE_CELLS 32768
+/*
+ * About the most cells a band holds: its covers and areas (256 KB, 512 KB
+ * wide) stay in L2, where the walk's scattered adds find them as fast as
+ * in smaller bands, while each band more costs every active edge a start.
+ */
+#define BAND_CELLS 32768
+#define BAND_WIDE_ROWS 32
+#define BAND_WIDE_CELLS 65536
 
 struct cell {
 	uint32_t cover, area;
