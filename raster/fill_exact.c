@@ -879,6 +879,41 @@ static bool kept_convex(const struct rings *rg, struct fix_point *kept, uint32_t
 }
 
 /*
+ * Whether the ring of n >= 3 points at v winds once round the centre c of
+ * its box, every edge turning the same way round c (the cross product of
+ * the vectors from c to its ends of one sign, never 0): then the angles
+ * of its points round c grow through one turn and each ray from c meets
+ * it once, so it is simple, star-shaped from c. Two edges then meet only
+ * at the vertex of neighbours, and none folds back. O(n): most stars and
+ * rings round a centre pass it, sparing them ring_simple's pairs.
+ */
+static bool ring_star_shaped(const struct fix_point *v, uint32_t n)
+{
+	struct fix_point lo = v[0], hi = v[0], c;
+	uint32_t crossings = 0;
+	int turn = 0;
+
+	for (uint32_t i = 1; i < n; i++) {
+		lo.x = v[i].x < lo.x ? v[i].x : lo.x;
+		lo.y = v[i].y < lo.y ? v[i].y : lo.y;
+		hi.x = v[i].x > hi.x ? v[i].x : hi.x;
+		hi.y = v[i].y > hi.y ? v[i].y : hi.y;
+	}
+	c = (struct fix_point){ lo.x + (hi.x - lo.x) / 2, lo.y + (hi.y - lo.y) / 2 };
+	for (uint32_t i = 0; i < n; i++) {
+		struct fix_point a = v[i], b = v[i + 1 < n ? i + 1 : 0];
+		int s = sign(orient(c, a, b));
+
+		if (!s || (turn && s != turn))
+			return false;
+		turn = s;
+		/* the line through c, crossed twice a turn round it */
+		crossings += (a.y <= c.y) != (b.y <= c.y);
+	}
+	return crossings == 2;
+}
+
+/*
  * Whether the ring, of edges length px long, is a simple polygon once its
  * runs along the box's horizontal sides are straightened (ring_kept, into
  * room for its points at kept): no two edges meet except neighbours at
@@ -893,6 +928,8 @@ static bool ring_simple(const struct rings *rg, double length, struct fix_point 
 	uint32_t n = ring_kept(rg, kept);
 	struct seg_box box[SIMPLE_MAX_POINTS];	/* edge i's, from v[i] to the next point */
 
+	if (n >= 3 && ring_star_shaped(v, n))
+		return true;
 	if (n > SIMPLE_MAX_POINTS || (double)n * n > SIMPLE_COST * length)
 		return false;
 	for (uint32_t i = 0; i < n; i++)
