@@ -165,6 +165,7 @@ static void frags_sweep4(const struct band_rows *b, const struct paint *p, int32
 	for (int32_t r = 0; r < n; r++) {
 		size_t c = (size_t)r * (size_t)b->stride;
 
+		band_prefetch_row(p, b->y0 + r + PREFETCH_ROWS, b->x0, b->stride);
 		frags_row4(b->cover + c, b->area + c, b->bits + (size_t)r * (size_t)b->words, p,
 			   b->y0 + r, b->x0, b->words, b->xend);
 	}
@@ -179,6 +180,7 @@ void band_sweep4(const struct band_rows *b, const struct paint *p, int32_t n)
 	for (int32_t r = 0; r < n; r++) {
 		struct brow w = brow_of(b, p, r);
 
+		band_prefetch_row(p, b->y0 + r + PREFETCH_ROWS, b->x0, b->stride);
 		row4(&w, p, b->words, b->xend);
 	}
 }
@@ -326,6 +328,7 @@ rows8(const struct band_rows *b, const struct paint *p, int32_t n, bool opaque)
 	struct oct_colour k = oct_colour_of(p, 0);
 
 	for (int32_t r = 0; r < n; r++) {
+		band_prefetch_row(p, b->y0 + r + PREFETCH_ROWS, b->x0, (int32_t)stride);
 		row8(cover, area, bits, dst, p, s, (int32_t)words, b->xend, opaque, &k);
 		cover += stride;
 		area += stride;
@@ -389,6 +392,7 @@ __attribute__((target("avx2"))) static void band_sweep_any8(const struct band_ro
 	for (int32_t r = 0; r < n; r++) {
 		struct brow w = brow_of(b, p, r);
 
+		band_prefetch_row(p, b->y0 + r + PREFETCH_ROWS, b->x0, b->stride);
 		row_any8(&w, p, b->words, b->xend);
 	}
 }
@@ -431,6 +435,7 @@ __attribute__((target("avx2"))) static void frags_sweep8(const struct band_rows 
 	for (int32_t r = 0; r < n; r++) {
 		size_t c = (size_t)r * (size_t)b->stride;
 
+		band_prefetch_row(p, b->y0 + r + PREFETCH_ROWS, b->x0, b->stride);
 		frags_row8(b->cover + c, b->area + c, b->bits + (size_t)r * (size_t)b->words, p,
 			   b->y0 + r, b->x0, b->words, b->xend);
 	}

@@ -37,6 +37,26 @@ static inline uint32_t cell_coverage(uint32_t v, bool evenodd)
 	return (a * 255 + FULL / 2) >> (2 * CELL_SHIFT + 1);
 }
 
+/* How many rows ahead of the sweep pixels are prefetched, in rows of at most PREFETCH_PITCH. */
+#define PREFETCH_ROWS 4
+#define PREFETCH_PITCH 512
+
+/*
+ * Starts loading the pixels x0 .. x0 + pitch - 1 of row y, a few rows
+ * ahead of the sweep, when the box is narrow: small shapes are bound by
+ * the latency of those loads.
+ */
+static inline void band_prefetch_row(const struct paint *p, int32_t y, int32_t x0, int32_t pitch)
+{
+	if (y >= p->s->height || pitch > PREFETCH_PITCH || p->a8)
+		return;
+
+	const uint32_t *px = paint_row(p, y) + x0;
+
+	for (int32_t x = 0; x < pitch; x += 16)
+		__builtin_prefetch(px + x, 1);
+}
+
 /*
  * The n pixels from x between touched cells, all with the running sum
  * acc, of the row at d (pixels) or m (a8).
@@ -67,7 +87,9 @@ struct band_rows {
 };
 
 /*
- * Sweeps rows 0 .. n - 1 of a band, each on its own: touched quads four
+ * Sweeps rows 0 .. n - 1 of a band, each on its own, the pixels of row
+ * r + PREFETCH_ROWS prefetched (band_prefetch_row) before row r, those
+ * of the next band's first rows too: touched quads four
  * pixels at a time (one by one under operators but SRC_OVER, and where
  * the clip cuts them), the pixels between them as spans of one coverage;
  * cells and bits zeroed as read. With p->frags set, the coverages the a8

@@ -92,9 +92,6 @@
 #include "fill_exact_convex.h"
 #include "turns.h"
 
-/* How many rows ahead of the sweep pixels are prefetched. */
-#define PREFETCH_ROWS 4
-
 /*
  * A cell's lo holds TAG_COMPLEX and what its run is not (RUN_NOT_ARC,
  * RUN_NOT_GRAPH); its hi the run's turn, TURN_LEFT or TURN_RIGHT once it
@@ -715,21 +712,6 @@ static void part_edges(const struct parts *pt, struct cedge *e, int32_t left)
 	}
 }
 
-/*
- * Starts loading the pixels of row y a few rows ahead of the sweep, when
- * the box is narrow: small shapes are bound by the latency of those loads.
- */
-static void prefetch_row(const struct row *g, const struct paint *p, int32_t y)
-{
-	if (y >= p->s->height || g->pitch > 512 || p->a8)
-		return;
-
-	const uint32_t *px = paint_row(p, y) + g->x0;
-
-	for (int32_t x = 0; x < g->pitch; x += 16)
-		__builtin_prefetch(px + x, 1);
-}
-
 /* Steps the active edges past row y, dropping those that end in it. */
 static uint32_t rows_pass(struct row *g, const struct paint *p, struct cedge *e,
 			  uint32_t *act, uint32_t n, int32_t y)
@@ -741,7 +723,7 @@ static uint32_t rows_pass(struct row *g, const struct paint *p, struct cedge *e,
 	g->nact = n;
 	for (uint32_t i = 0; i < n; i++)
 		edge_row(g, &e[act[i]], top, false);
-	prefetch_row(g, p, y + PREFETCH_ROWS);
+	band_prefetch_row(p, y + PREFETCH_ROWS, g->x0, g->pitch);
 	sweep_row(g, p, y);
 	for (uint32_t i = 0; i < n; i++)
 		if (e[act[i]].y1 > top + CELL_ONE)
@@ -1086,8 +1068,6 @@ static void sweep_band(struct raster_ctx *ctx, struct row *g, uint32_t n, int32_
 
 		for (uint32_t k = starts[y0 - row0]; k < starts[y1 - row0]; k++)
 			act[na++] = order[k];
-		for (int32_t y = y0 + PREFETCH_ROWS; y < y1 + PREFETCH_ROWS; y++)
-			prefetch_row(g, p, y);
 		for (uint32_t i = 0; i < na; i++)
 			edge_band(g, &e[act[i]], &b, y0, y1);
 		b.y0 = y0;
@@ -1116,7 +1096,7 @@ static void sweep_edges(struct raster_ctx *ctx, struct row *g, uint32_t n, int32
 	g->e = e;
 	scan_order(order, starts, e, sizeof(*e), n, row0, row1 - row0);
 	for (int32_t y = row0; y < row0 + PREFETCH_ROWS; y++)
-		prefetch_row(g, p, y);
+		band_prefetch_row(p, y, g->x0, g->pitch);
 	if (g->simple) {
 		sweep_band(ctx, g, n, row0, row1, p);
 		return;
