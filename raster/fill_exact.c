@@ -953,18 +953,20 @@ static int32_t band_stride(int32_t pitch)
 }
 
 /*
- * A band's rows for a grid pitch cells wide: BAND_CELLS cells, but for
- * wide grids BAND_WIDE_ROWS rows of up to BAND_WIDE_CELLS cells in all
- * (each band costs every active edge a start, which a few rows do not
- * repay); at least one row.
+ * A band's rows for a grid pitch cells wide and nrows high: BAND_CELLS
+ * cells, but for wide grids BAND_WIDE_ROWS rows of up to BAND_WIDE_CELLS
+ * cells in all (each band costs every active edge a start, which a few
+ * rows do not repay); at most the grid's rows, so that a small shape's
+ * cells take room of its own size; at least one row.
  */
-static int32_t band_rows(int32_t pitch)
+static int32_t band_rows(int32_t pitch, int32_t nrows)
 {
 	int32_t stride = band_stride(pitch), rows = BAND_CELLS / stride;
 	int32_t wide = BAND_WIDE_CELLS / stride < BAND_WIDE_ROWS ? BAND_WIDE_CELLS / stride
 								  : BAND_WIDE_ROWS;
 
 	rows = rows > wide ? rows : wide;
+	rows = rows < nrows ? rows : nrows;
 	return rows > 1 ? rows : 1;
 }
 
@@ -972,7 +974,7 @@ int fill_exact_reserve(struct raster_ctx *ctx, uint32_t npts, int32_t pitch, int
 {
 	size_t order = 2 * (size_t)npts + (size_t)nrows + 1;
 	size_t words = ((size_t)pitch + 63) / 64, cells = (size_t)pitch * sizeof(struct cell);
-	size_t rows = (size_t)band_rows(pitch), stride = (size_t)band_stride(pitch);
+	size_t rows = (size_t)band_rows(pitch, nrows), stride = (size_t)band_stride(pitch);
 	size_t band_words = rows * ((stride + 255) / 256);
 	size_t band_cells = 2 * rows * stride * sizeof(uint32_t);
 	size_t edges = npts * (sizeof(struct cedge) + sizeof(struct row_piece));
@@ -1056,7 +1058,7 @@ static void sweep_band(struct raster_ctx *ctx, struct row *g, uint32_t n, int32_
 {
 	struct cedge *e = ctx->edges.data;
 	uint32_t *order = ctx->order.data, *act = order + n, *starts = act + n;
-	int32_t stride = band_stride(g->pitch), rows = band_rows(g->pitch);
+	int32_t stride = band_stride(g->pitch), rows = band_rows(g->pitch, row1 - row0);
 	struct band_rows b = { .cover = ctx->cells.data, .bits = ctx->bits.data, .stride = stride,
 			       .words = (stride + 255) / 256, .xend = g->xend, .x0 = g->x0 };
 	uint32_t na = 0;
