@@ -92,9 +92,6 @@
 #include "fill_exact_convex.h"
 #include "turns.h"
 
-/* How many rows ahead of the sweep pixels are prefetched. */
-#define PREFETCH_ROWS 4
-
 /*
  * A cell's lo holds TAG_COMPLEX and what its run is not (RUN_NOT_ARC,
  * RUN_NOT_GRAPH); its hi the run's turn, TURN_LEFT or TURN_RIGHT once it
@@ -109,10 +106,14 @@
 /* The most edges a run may skip to join an edge, to be filled in by their own arrival. */
 #define RUN_GAP 4
 
-/* About the most cells a band holds: its covers and areas stay in the nearest caches. */
-#define BAND_CELLS 8192
-#define BAND_WIDE_ROWS 16
-#define BAND_WIDE_CELLS 32768
+/*
+ * About the most cells a band holds: its covers and areas (256 KB, 512 KB
+ * wide) stay in L2, where the walk's scattered adds find them as fast as
+ * in smaller bands, while each band more costs every active edge a start.
+ */
+#define BAND_CELLS 32768
+#define BAND_WIDE_ROWS 32
+#define BAND_WIDE_CELLS 65536
 
 struct cell {
 	uint32_t cover, area;
@@ -711,21 +712,6 @@ static void part_edges(const struct parts *pt, struct cedge *e, int32_t left)
 	}
 }
 
-/*
- * Starts loading the pixels of row y a few rows ahead of the sweep, when
- * the box is narrow: small shapes are bound by the latency of those loads.
- */
-static void prefetch_row(const struct row *g, const struct paint *p, int32_t y)
-{
-	if (y >= p->s->height || g->pitch > 512 || p->a8)
-		return;
-
-	const uint32_t *px = paint_row(p, y) + g->x0;
-
-	for (int32_t x = 0; x < g->pitch; x += 16)
-		__builtin_prefetch(px + x, 1);
-}
-
 /* Steps the active edges past row y, dropping those that end in it. */
 static uint32_t rows_pass(struct row *g, const struct paint *p, struct cedge *e,
 			  uint32_t *act, uint32_t n, int32_t y)
@@ -737,7 +723,7 @@ static uint32_t rows_pass(struct row *g, const struct paint *p, struct cedge *e,
 	g->nact = n;
 	for (uint32_t i = 0; i < n; i++)
 		edge_row(g, &e[act[i]], top, false);
-	prefetch_row(g, p, y + PREFETCH_ROWS);
+	band_prefetch_row(p, y + PREFETCH_ROWS, g->x0, g->pitch);
 	sweep_row(g, p, y);
 	for (uint32_t i = 0; i < n; i++)
 		if (e[act[i]].y1 > top + CELL_ONE)
@@ -875,6 +861,41 @@ static bool kept_convex(const struct rings *rg, struct fix_point *kept, uint32_t
 }
 
 /*
+ * Whether the ring of n >= 3 points at v winds once round the centre c of
+ * its box, every edge turning the same way round c (the cross product of
+ * the vectors from c to its ends of one sign, never 0): then the angles
+ * of its points round c grow through one turn and each ray from c meets
+ * it once, so it is simple, star-shaped from c. Two edges then meet only
+ * at the vertex of neighbours, and none folds back. O(n): most stars and
+ * rings round a centre pass it, sparing them ring_simple's pairs.
+ */
+static bool ring_star_shaped(const struct fix_point *v, uint32_t n)
+{
+	struct fix_point lo = v[0], hi = v[0], c;
+	uint32_t crossings = 0;
+	int turn = 0;
+
+	for (uint32_t i = 1; i < n; i++) {
+		lo.x = v[i].x < lo.x ? v[i].x : lo.x;
+		lo.y = v[i].y < lo.y ? v[i].y : lo.y;
+		hi.x = v[i].x > hi.x ? v[i].x : hi.x;
+		hi.y = v[i].y > hi.y ? v[i].y : hi.y;
+	}
+	c = (struct fix_point){ lo.x + (hi.x - lo.x) / 2, lo.y + (hi.y - lo.y) / 2 };
+	for (uint32_t i = 0; i < n; i++) {
+		struct fix_point a = v[i], b = v[i + 1 < n ? i + 1 : 0];
+		int s = sign(orient(c, a, b));
+
+		if (!s || (turn && s != turn))
+			return false;
+		turn = s;
+		/* the line through c, crossed twice a turn round it */
+		crossings += (a.y <= c.y) != (b.y <= c.y);
+	}
+	return crossings == 2;
+}
+
+/*
  * Whether the ring, of edges length px long, is a simple polygon once its
  * runs along the box's horizontal sides are straightened (ring_kept, into
  * room for its points at kept): no two edges meet except neighbours at
@@ -889,6 +910,8 @@ static bool ring_simple(const struct rings *rg, double length, struct fix_point 
 	uint32_t n = ring_kept(rg, kept);
 	struct seg_box box[SIMPLE_MAX_POINTS];	/* edge i's, from v[i] to the next point */
 
+	if (n >= 3 && ring_star_shaped(v, n))
+		return true;
 	if (n > SIMPLE_MAX_POINTS || (double)n * n > SIMPLE_COST * length)
 		return false;
 	for (uint32_t i = 0; i < n; i++)
@@ -930,18 +953,20 @@ static int32_t band_stride(int32_t pitch)
 }
 
 /*
- * A band's rows for a grid pitch cells wide: BAND_CELLS cells, but for
- * wide grids BAND_WIDE_ROWS rows of up to BAND_WIDE_CELLS cells in all
- * (each band costs every active edge a start, which a few rows do not
- * repay); at least one row.
+ * A band's rows for a grid pitch cells wide and nrows high: BAND_CELLS
+ * cells, but for wide grids BAND_WIDE_ROWS rows of up to BAND_WIDE_CELLS
+ * cells in all (each band costs every active edge a start, which a few
+ * rows do not repay); at most the grid's rows, so that a small shape's
+ * cells take room of its own size; at least one row.
  */
-static int32_t band_rows(int32_t pitch)
+static int32_t band_rows(int32_t pitch, int32_t nrows)
 {
 	int32_t stride = band_stride(pitch), rows = BAND_CELLS / stride;
 	int32_t wide = BAND_WIDE_CELLS / stride < BAND_WIDE_ROWS ? BAND_WIDE_CELLS / stride
 								  : BAND_WIDE_ROWS;
 
 	rows = rows > wide ? rows : wide;
+	rows = rows < nrows ? rows : nrows;
 	return rows > 1 ? rows : 1;
 }
 
@@ -949,7 +974,7 @@ int fill_exact_reserve(struct raster_ctx *ctx, uint32_t npts, int32_t pitch, int
 {
 	size_t order = 2 * (size_t)npts + (size_t)nrows + 1;
 	size_t words = ((size_t)pitch + 63) / 64, cells = (size_t)pitch * sizeof(struct cell);
-	size_t rows = (size_t)band_rows(pitch), stride = (size_t)band_stride(pitch);
+	size_t rows = (size_t)band_rows(pitch, nrows), stride = (size_t)band_stride(pitch);
 	size_t band_words = rows * ((stride + 255) / 256);
 	size_t band_cells = 2 * rows * stride * sizeof(uint32_t);
 	size_t edges = npts * (sizeof(struct cedge) + sizeof(struct row_piece));
@@ -1033,7 +1058,7 @@ static void sweep_band(struct raster_ctx *ctx, struct row *g, uint32_t n, int32_
 {
 	struct cedge *e = ctx->edges.data;
 	uint32_t *order = ctx->order.data, *act = order + n, *starts = act + n;
-	int32_t stride = band_stride(g->pitch), rows = band_rows(g->pitch);
+	int32_t stride = band_stride(g->pitch), rows = band_rows(g->pitch, row1 - row0);
 	struct band_rows b = { .cover = ctx->cells.data, .bits = ctx->bits.data, .stride = stride,
 			       .words = (stride + 255) / 256, .xend = g->xend, .x0 = g->x0 };
 	uint32_t na = 0;
@@ -1045,8 +1070,6 @@ static void sweep_band(struct raster_ctx *ctx, struct row *g, uint32_t n, int32_
 
 		for (uint32_t k = starts[y0 - row0]; k < starts[y1 - row0]; k++)
 			act[na++] = order[k];
-		for (int32_t y = y0 + PREFETCH_ROWS; y < y1 + PREFETCH_ROWS; y++)
-			prefetch_row(g, p, y);
 		for (uint32_t i = 0; i < na; i++)
 			edge_band(g, &e[act[i]], &b, y0, y1);
 		b.y0 = y0;
@@ -1075,7 +1098,7 @@ static void sweep_edges(struct raster_ctx *ctx, struct row *g, uint32_t n, int32
 	g->e = e;
 	scan_order(order, starts, e, sizeof(*e), n, row0, row1 - row0);
 	for (int32_t y = row0; y < row0 + PREFETCH_ROWS; y++)
-		prefetch_row(g, p, y);
+		band_prefetch_row(p, y, g->x0, g->pitch);
 	if (g->simple) {
 		sweep_band(ctx, g, n, row0, row1, p);
 		return;
