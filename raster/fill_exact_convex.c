@@ -311,15 +311,16 @@ struct out {
 
 /*
  * The cache lines of a row's pixels d at columns xl and xr (px), taken
- * into xbeg .. xend - 1. Inlined always: GCC (12, -O2) drops a call to
- * it that it does not inline, as a call without effects.
+ * into first .. last (columns, as doubles: a row's loop converts them
+ * once). Inlined always: GCC (12, -O2) drops a call to it that it does
+ * not inline, as a call without effects.
  */
 __attribute__((always_inline)) static inline void prefetch_cols(const uint32_t *d, double xl,
-							       double xr, int32_t xbeg,
-							       int32_t xend)
+							       double xr, double first,
+							       double last)
 {
-	__builtin_prefetch(d + (int32_t)min2(max2(xl, xbeg), xend - 1));
-	__builtin_prefetch(d + (int32_t)max2(min2(xr, xend - 1), xbeg));
+	__builtin_prefetch(d + (int32_t)min2(max2(xl, first), last));
+	__builtin_prefetch(d + (int32_t)max2(min2(xr, last), first));
 }
 
 /* prefetch_cols of row y's pixels d at edges l and r (their lines). */
@@ -328,7 +329,7 @@ __attribute__((always_inline)) static inline void prefetch_row(const uint32_t *d
 							      const struct cvx_edge *r, int32_t y,
 							      int32_t xbeg, int32_t xend)
 {
-	prefetch_cols(d, edge_x(l, y), edge_x(r, y + 1), xbeg, xend);
+	prefetch_cols(d, edge_x(l, y), edge_x(r, y + 1), xbeg, xend - 1);
 }
 
 /*
@@ -607,14 +608,60 @@ FLOAT_TARGET __attribute__((always_inline)) static inline void emit4x2(const str
 	emit4(k1, x1, 4, c + 4);
 }
 
+/* Spans up to this long onto pixels under SRC_OVER are blended by short_span. */
+#define SHORT_SPAN 16
+
+/*
+ * blend_op_span under SRC_OVER of the n (1 .. SHORT_SPAN) pixels d at
+ * coverage cov (1 .. 255), inline: one by one below four, else two steps
+ * of eight pixels, or of four (the halves of one), whose pixels may
+ * overlap, both loaded before either is stored, so that every pixel is
+ * blended once and as it was. The calls that it saves cost a short row
+ * more than its pixels.
+ */
+FLOAT_TARGET __attribute__((always_inline)) static inline void short_span(uint32_t *d, int32_t n,
+									 const struct fsink *k,
+									 uint32_t cov)
+{
+	const blend_w16 c = (blend_w16){ 0 } + (uint16_t)cov;
+	bool fill = cov == 255 && k->opaque;
+
+	if (n < 4) {
+		for (int32_t i = 0; i < n; i++)
+			blend_pixel(d + i, blend_cover(k->color, cov));
+		return;
+	}
+	if (n >= 8) {
+		__m256i a = _mm256_loadu_si256((const __m256i *)d);
+		__m256i b = _mm256_loadu_si256((const __m256i *)(d + n - 8));
+
+		a = fill ? (__m256i)k->s : (__m256i)blend_cover8((blend_w8)a, c, k->s);
+		b = fill ? (__m256i)k->s : (__m256i)blend_cover8((blend_w8)b, c, k->s);
+		_mm256_storeu_si256((__m256i *)d, a);
+		_mm256_storeu_si256((__m256i *)(d + n - 8), b);
+		return;
+	}
+
+	__m256i v = _mm256_inserti128_si256(
+		_mm256_castsi128_si256(_mm_loadu_si128((const __m128i *)d)),
+		_mm_loadu_si128((const __m128i *)(d + n - 4)), 1);
+
+	v = fill ? (__m256i)k->s : (__m256i)blend_cover8((blend_w8)v, c, k->s);
+	_mm_storeu_si128((__m128i *)d, _mm256_castsi256_si128(v));
+	_mm_storeu_si128((__m128i *)(d + n - 4), _mm256_extracti128_si256(v, 1));
+}
+
 /* The n pixels from x at coverage cov. */
-__attribute__((always_inline)) static inline void emit_span(const struct fsink *k, int32_t x,
-							     int32_t n, uint32_t cov)
+FLOAT_TARGET __attribute__((always_inline)) static inline void emit_span(const struct fsink *k,
+								       int32_t x, int32_t n,
+								       uint32_t cov)
 {
 	if (cov && k->a8)
 		memset(k->a8 + x, (int)cov, (size_t)n);
 	else if (cov && k->f)
 		target_frags_span(k->f, k->y, x, x + n, cov);
+	else if (cov && k->op == RASTER_BLEND_SRC_OVER && n <= SHORT_SPAN)
+		short_span(k->d + x, n, k, cov);
 	else if (cov)
 		blend_op_span(k->d + x, n, k->color, cov, k->op);
 }
@@ -744,6 +791,7 @@ plain_rows8_as(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, i
 	const int32_t yend = (rg->max.y + (1 << rg->shift) - 1) >> rg->shift;
 	/* prefetch_row's columns, PREFETCH_ROWS rows down, from the next row's */
 	const double pl = (PREFETCH_ROWS - 1) * el.dxdy, pr = PREFETCH_ROWS * er.dxdy;
+	const double pfirst = xbeg, plast = xend - 1;
 
 	l = &el;
 	r = &er;
@@ -754,7 +802,7 @@ plain_rows8_as(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, i
 
 		/* past this run's rows too, on these edges' lines: near the next edges' */
 		if (k.d && y + PREFETCH_ROWS < yend)
-			prefetch_cols(k.d + PREFETCH_ROWS * stride, xl1 + pl, xr1 + pr, xbeg, xend);
+			prefetch_cols(k.d + PREFETCH_ROWS * stride, xl1 + pl, xr1 + pr, pfirst, plast);
 
 		fl.t0 = l->k0 + l->ny * y;
 		fr.t0 = r->k0 + r->ny * y;
@@ -968,7 +1016,7 @@ bool fill_exact_convex(struct raster_ctx *ctx, const struct rings *rg, const str
 	 */
 	for (int32_t y = row0; !p->a8 && !o.f && y < row0 + PREFETCH_ROWS && y < row1; y++)
 		prefetch_cols(paint_row(p, y), rg->min.x * unit, rg->max.x * unit, rg->box.x0,
-			      rg->box.x1);
+			      rg->box.x1 - 1);
 	if (!chains_of(rg, unit, ctx->edges.data, &l, &nl, &r, &nr))
 		return false;
 

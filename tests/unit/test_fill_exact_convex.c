@@ -334,6 +334,51 @@ static void test_right_side_stays_inside(void)
 }
 
 /*
+ * The pixels of ring p (n points) filled in colour under op over a random
+ * background of a w x h surface that are not those raster_draw_coverage
+ * gives at the fill's A8 coverage (raster_path_coverage), reported
+ * (the first few) as case k's.
+ */
+static long off_a8(const struct raster_point *p, uint32_t n, int w, int h, enum raster_blend op,
+		   uint32_t colour, int k)
+{
+	uint8_t ops[MAX_POINTS];
+	struct raster_path path = { ops, n, (struct raster_point *)p, n };
+	struct raster_mask m = { malloc((size_t)w * h), w, h, w };
+	struct raster_affine id = raster_affine_identity();
+	struct raster_style st = raster_style_default();
+	struct raster_surface a = surface_new(w, h, 0), b = surface_new(w, h, 0);
+	long off = 0;
+
+	for (uint32_t i = 0; i < n; i++)
+		ops[i] = i ? RASTER_PATH_LINE : RASTER_PATH_MOVE;
+	for (size_t i = 0; i < (size_t)w * h; i++) {
+		uint32_t al = (uint32_t)rnd_in(0, 256), v = (uint32_t)rnd_in(0, 1 << 24);
+		uint32_t px = al << 24;
+
+		for (int c = 0; c < 24; c += 8)
+			px |= (((v >> c) & 0xff) * al / 255) << c;
+		a.pixels[i] = b.pixels[i] = px;
+	}
+	st.blend = op;
+	st.color = colour;
+	CHECK(raster_fill_polygon(ctx, &a, p, &n, 1, &st) == 0, "fill");
+	CHECK(raster_path_coverage(ctx, &m, &path, &id, RASTER_FILL_NONZERO) == 0, "a8");
+	CHECK(raster_draw_coverage(ctx, &b, &m, 0, 0, &st) == 0, "draw a8");
+	for (size_t i = 0; i < (size_t)w * h; i++) {
+		bool same = a.pixels[i] == b.pixels[i];
+
+		off += !same;
+		CHECK(same || off > 5, "case %d op %d: pixel %zu, %08x, not %08x of its a8 %u", k,
+		      op, i, a.pixels[i], b.pixels[i], m.a[i]);
+	}
+	free(a.pixels);
+	free(b.pixels);
+	free(m.a);
+	return off;
+}
+
+/*
  * Every operator, translucent and opaque, over a random background: each
  * pixel of the fill is the pixel raster_draw_coverage gives at the fill's
  * A8 coverage (raster_path_coverage), bit for bit, as raster.h promises:
@@ -352,44 +397,54 @@ static void test_operators_and_a8_agree(void)
 
 		if (k % 8 == 7)
 			continue;	/* far points: the path's flattening maps them apart */
-
-		uint8_t ops[MAX_POINTS];
-		struct raster_path path = { ops, n, p, n };
-		struct raster_mask m = { malloc((size_t)w * h), w, h, w };
-		struct raster_affine id = raster_affine_identity();
-		struct raster_style st = raster_style_default();
-		struct raster_surface a = surface_new(w, h, 0), b = surface_new(w, h, 0);
-
-		for (uint32_t i = 0; i < n; i++)
-			ops[i] = i ? RASTER_PATH_LINE : RASTER_PATH_MOVE;
-		for (size_t i = 0; i < (size_t)w * h; i++) {
-			uint32_t al = (uint32_t)rnd_in(0, 256), v = (uint32_t)rnd_in(0, 1 << 24);
-			uint32_t px = al << 24;
-
-			for (int c = 0; c < 24; c += 8)
-				px |= (((v >> c) & 0xff) * al / 255) << c;
-			a.pixels[i] = b.pixels[i] = px;
-		}
-		st.blend = (enum raster_blend)(k % RASTER_BLEND_COUNT);
-		st.color = colours[(k / RASTER_BLEND_COUNT) & 1];
-		CHECK(raster_fill_polygon(ctx, &a, p, &n, 1, &st) == 0, "fill");
-		CHECK(raster_path_coverage(ctx, &m, &path, &id, RASTER_FILL_NONZERO) == 0, "a8");
-		CHECK(raster_draw_coverage(ctx, &b, &m, 0, 0, &st) == 0, "draw a8");
-		for (size_t i = 0; i < (size_t)w * h; i++) {
-			bool same = a.pixels[i] == b.pixels[i];
-
-			off += !same;
-			CHECK(same || off > 5,
-			      "case %d (kind %d) op %d: pixel %zu, %08x, not %08x of its a8 %u", k,
-			      k % 8, st.blend, i, a.pixels[i], b.pixels[i], m.a[i]);
-		}
+		off += off_a8(p, n, w, h, (enum raster_blend)(k % RASTER_BLEND_COUNT),
+			      colours[(k / RASTER_BLEND_COUNT) & 1], k);
 		pixels += w * h;
-		free(a.pixels);
-		free(b.pixels);
-		free(m.a);
 	}
 	CHECK(off == 0, "%ld of %ld pixels not those of their a8 coverage", off, pixels);
 	printf("#   fill vs its a8 coverage: %ld of %ld pixels apart\n", off, pixels);
+}
+
+/*
+ * Short rows, translucent and opaque, under SRC_OVER and one other
+ * operator: steep parallelograms 4 to 24 px wide, whose edges meet a few
+ * pixels of each row with 0 to 20 between them, and triangles of 8 to 14
+ * px radius (the bench's) take the same coverages as their A8 coverage,
+ * bit for bit.
+ */
+static void test_short_rows_agree(void)
+{
+	const int w = 40, h = 32;
+	const uint32_t colours[2] = { 0x80e05020u, 0xff3060c0u };
+	long off = 0, pixels = 0;
+
+	for (int k = 0; k < 400; k++) {
+		struct raster_point p[4];
+		double x = rnd_in(2, 12), y = rnd_in(1, 4), wide = rnd_in(4, 24);
+		double s = rnd_in(-0.3, 0.3) * (h - 8), a = rnd_in(0, 2 * PI);
+		uint32_t n = 4;
+
+		if (k & 1) {
+			p[0] = (struct raster_point){ x, y };
+			p[1] = (struct raster_point){ x + wide, y };
+			p[2] = (struct raster_point){ x + wide + s, h - y };
+			p[3] = (struct raster_point){ x + s, h - y };
+		} else {
+			for (uint32_t i = 0; i < 3; i++)
+				p[i] = (struct raster_point){
+					w / 2.0 + rnd_in(8, 14) * cos(a + i * 2 * PI / 3),
+					h / 2.0 + rnd_in(8, 14) * sin(a + i * 2 * PI / 3)
+				};
+			n = 3;
+		}
+		enum raster_blend op = k & 2 ? RASTER_BLEND_SRC_OVER
+					     : (enum raster_blend)(k % RASTER_BLEND_COUNT);
+
+		off += off_a8(p, n, w, h, op, colours[(k >> 2) & 1], k);
+		pixels += w * h;
+	}
+	CHECK(off == 0, "%ld of %ld pixels not those of their a8 coverage", off, pixels);
+	printf("#   short rows vs their a8 coverage: %ld of %ld pixels apart\n", off, pixels);
 }
 
 int main(void)
@@ -400,6 +455,7 @@ int main(void)
 	RUN(test_clipped_and_striped_equal_whole);
 	RUN(test_right_side_stays_inside);
 	RUN(test_operators_and_a8_agree);
+	RUN(test_short_rows_agree);
 	raster_ctx_destroy(ctx);
 	return check_done();
 }
