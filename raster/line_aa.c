@@ -8,11 +8,14 @@
  * rectangle on the surface has its foot on the segment within 1/2 px of
  * the surface, inside the grown box) and the cut ends lie off the surface.
  * The surface rather than the clip, so that the outline does not depend
- * on the clip.
+ * on the clip. An exact rectangle inside the clip, a convex ring, goes
+ * to the convex fill at once (quad_exact).
  */
 #include <math.h>
 
+#include "blend.h"
 #include "fill.h"
+#include "fill_exact_convex.h"
 #include "line_aa.h"
 #include "line_cut.h"
 
@@ -45,6 +48,50 @@ static bool half_normal(struct raster_point a, struct raster_point b, struct ras
 	return true;
 }
 
+/*
+ * The least of |dx|, |dy| for which a segment's quad stays convex once
+ * its corners are snapped to the exact fill's cells: each corner moves
+ * by at most half a cell on each axis, each side by at most 2^-CELL_SHIFT
+ * sqrt 2 px, which turns no corner of a 1 x length rectangle over while
+ * that is far below 1 / 16 length / (1 + length) (length >= 1/16 here).
+ */
+#define CONVEX_MIN 0x1p-4
+
+/*
+ * The exact fill of the quad q of a -> b inside box: polygon_fill_frags's
+ * fill of it, the same pixels, without the checks that line_draw_aa's
+ * input has passed, and without the convex test that the quad passes
+ * (CONVEX_MIN): straight from its ring to the convex fill. 1, nothing
+ * drawn, where it does not serve.
+ */
+static int quad_exact(struct raster_ctx *ctx, struct raster_surface *s,
+		      const struct raster_point q[4], struct raster_point a, struct raster_point b,
+		      const struct raster_style *style, const struct target_frags *f)
+{
+	struct raster_rect box = raster_surface_box(s);
+	struct paint p = {
+		.s = s, .color = blend_premultiply(style->color), .op = style->blend, .frags = f,
+	};
+	uint32_t four = 4;
+	struct rings r;
+	int err;
+
+	if (style->aa != RASTER_AA_EXACT || style->method == RASTER_METHOD_TESSELLATE ||
+	    fmax(fabs(b.x - a.x), fabs(b.y - a.y)) < CONVEX_MIN)
+		return 1;
+	for (int i = 0; i < 4; i++)
+		if (!(q[i].x >= box.x0 && q[i].x <= box.x1 && q[i].y >= box.y0 && q[i].y <= box.y1))
+			return 1;
+	if (!f && !blend_visible(style->color, style->blend))
+		return 0;
+	err = clip_rings_fixed(ctx, q, &four, 1, box, true, CELL_SHIFT, &r);
+	if (err || !r.ncontours)
+		return err;
+	if (raster_buf_reserve(&ctx->edges, fill_exact_convex_bytes(r.npts)))
+		return raster_mem_error(&ctx->mem);
+	return fill_exact_convex(ctx, &r, &p) ? 0 : 1;
+}
+
 /* p inside [-2, x1] x [-2, y1]: line_cut leaves such an end as it is. */
 static bool in_grown(struct raster_point p, double x1, double y1)
 {
@@ -71,7 +118,10 @@ int line_draw_aa(struct raster_ctx *ctx, struct raster_surface *s, struct raster
 		{a.x - n.x, a.y - n.y},
 	};
 	uint32_t count = 4;
+	int err = quad_exact(ctx, s, q, a, b, style, f);
 
+	if (err <= 0)
+		return err;
 	fill.rule = RASTER_FILL_NONZERO;
 	return polygon_fill_frags(ctx, s, q, &count, 1, &fill, f);
 }

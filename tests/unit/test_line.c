@@ -783,6 +783,64 @@ static void test_translucent_walk(void)
 	CHECK(bad == 0, "%d channels off the SRC_OVER reference", bad);
 }
 
+/*
+ * An antialiased line is the fill of its 1 px rectangle, bit for bit:
+ * lines of every length (down to 2^-15 px) and direction, on the
+ * surface, across its sides and its clip's, in every operator,
+ * translucent and opaque, over a varied background, give the pixels
+ * raster_fill_polygon gives their quad, its corners the ends offset by
+ * half the unit normal (as line_aa.c makes them). Ends within 2 px of the
+ * surface, which the line keeps uncut.
+ */
+static void test_aa_line_is_its_quad(void)
+{
+	static struct canvas line, quad;
+	int bad = 0;
+
+	for (int k = 0; k < 1200; k++) {
+		double len = k % 3 == 0 ? ldexp(1, -(int)(rnd() % 16)) : rnd_coord(0, 40);
+		double t = rnd_coord(0, 7), x0 = rnd_coord(-2, BIG + 2), y0 = rnd_coord(-2, BIG + 2);
+		struct raster_point a = {x0, y0}, b = {x0 + len * cos(t), y0 + len * sin(t)};
+		struct raster_rect clip = {0, 0, BIG, BIG};
+		struct raster_style st = raster_style_default();
+		uint32_t four = 4;
+
+		b.x = fmin(fmax(b.x, -2), BIG + 2);
+		b.y = fmin(fmax(b.y, -2), BIG + 2);
+		if (k & 4)
+			clip = (struct raster_rect){(int)(rnd() % 40), (int)(rnd() % 40),
+						    48 + (int)(rnd() % 48), 48 + (int)(rnd() % 48)};
+
+		double dx = b.x - a.x, dy = b.y - a.y, l = sqrt(dx * dx + dy * dy);
+		struct raster_point n = {-(dy / l) / 2, (dx / l) / 2};
+		struct raster_point q[4] = {
+			{a.x + n.x, a.y + n.y}, {b.x + n.x, b.y + n.y},
+			{b.x - n.x, b.y - n.y}, {a.x - n.x, a.y - n.y},
+		};
+
+		if (l == 0)
+			continue;
+		canvas_init(&line, BIG, BIG, clip);
+		canvas_init(&quad, BIG, BIG, clip);
+		for (int i = 0; i < BIG * BIG; i++)
+			line.px[i] = quad.px[i] = (uint32_t)(i * 2654435761u) & 0x7f7f7f7fu;
+		st.aa = RASTER_AA_EXACT;
+		st.rule = RASTER_FILL_NONZERO;
+		st.blend = (enum raster_blend)(k % RASTER_BLEND_COUNT);
+		st.color = (k & 8 ? 0xff000000u : 0x80000000u) | ((uint32_t)rnd() & 0xffffffu);
+		CHECK(raster_draw_line(ctx, &line.s, a, b, &st) == 0, "line refused");
+		CHECK(raster_fill_polygon(ctx, &quad.s, q, &four, 1, &st) == 0, "quad refused");
+		for (int i = 0; i < BIG * BIG; i++) {
+			bool same = line.px[i] == quad.px[i];
+
+			if (!same && bad++ < 5)
+				CHECK(0, "(%a,%a)-(%a,%a) op %d: pixel %d, %08x, not the quad's %08x",
+				      a.x, a.y, b.x, b.y, st.blend, i, line.px[i], quad.px[i]);
+		}
+	}
+	CHECK(bad == 0, "%d pixels off the quad's", bad);
+}
+
 int main(void)
 {
 	ctx = raster_ctx_create();
@@ -799,6 +857,7 @@ int main(void)
 	RUN(test_nonfinite);
 	RUN(test_blend);
 	RUN(test_translucent_walk);
+	RUN(test_aa_line_is_its_quad);
 	raster_ctx_destroy(ctx);
 	return check_done();
 }
