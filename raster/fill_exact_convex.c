@@ -367,6 +367,48 @@ static void zone1(const struct piece *pc, uint32_t np, int32_t x0, int32_t x1, c
 	}
 }
 
+/*
+ * The pieces of row y into pc, the chains' edges l and r from *li and *ri
+ * on (moved on past those that end above it), unit as chains_of's; how
+ * many, and their height in all at *h.
+ */
+static uint32_t row_pieces(const struct cvx_edge *l, const struct cvx_edge *r, uint32_t *li,
+			   uint32_t *ri, int32_t y, const struct rings *rg, double unit,
+			   struct piece *pc, double *h)
+{
+	int32_t one = 1 << rg->shift, top = y * one, bot = top + one;
+	int32_t ya = top > rg->min.y ? top : rg->min.y;
+	uint32_t np = 0;
+
+	*h = 0;
+	for (; ya < bot && ya < rg->max.y; np++) {
+		const struct cvx_edge *el, *er;
+
+		while (l[*li].ybot <= ya)
+			++*li;
+		while (r[*ri].ybot <= ya)
+			++*ri;
+		el = &l[*li];
+		er = &r[*ri];
+
+		int32_t yb = bot < el->ybot ? bot : el->ybot;
+
+		yb = yb < er->ybot ? yb : er->ybot;
+
+		bool whole = ya == top && yb == bot;
+		double ym = (double)ya * unit / 2 + (double)yb * unit / 2, hp = (yb - ya) * unit;
+
+		pc[np].l = term_of(el, ya, yb, y, ym, hp, unit, whole, &pc[np].l0, &pc[np].l1);
+		pc[np].r = term_of(er, ya, yb, y, ym, hp, unit, whole, &pc[np].r0, &pc[np].r1);
+		*h += hp;
+		ya = yb;
+	}
+	return np;
+}
+
+static void row_draw(const struct piece *pc, uint32_t np, double h, int32_t y,
+		     struct raster_rect b, struct out o);
+
 #if defined(__x86_64__) || defined(__i386__)
 /* A term's constants in every lane. */
 struct vterm {
@@ -725,7 +767,7 @@ FLOAT_TARGET __attribute__((always_inline)) static inline void pieces8(const str
 
 /*
  * row_draw of row y's np (at most ROW8_PIECES) pieces at pc, eight pixels
- * a step as plain_rows8 goes; frags: fsink_of's.
+ * a step as plain_rows8_as goes; frags: fsink_of's.
  */
 FLOAT_TARGET __attribute__((always_inline)) static inline void
 row_draw8_as(const struct piece *pc, uint32_t np, double h, int32_t y, struct raster_rect b,
@@ -754,14 +796,6 @@ row_draw8_as(const struct piece *pc, uint32_t np, double h, int32_t y, struct ra
 		pieces8(&k, x, xend - x < 8 ? xend - x : 8, l, r, np);
 }
 
-FLOAT_TARGET static void row_draw8(const struct piece *pc, uint32_t np, double h, int32_t y,
-				   struct raster_rect b, const struct out *o)
-{
-	if (o->f)
-		row_draw8_as(pc, np, h, y, b, o, true);
-	else
-		row_draw8_as(pc, np, h, y, b, o, false);
-}
 
 /*
  * Rows y0 .. y1 - 1, each of one piece a whole row high between edges l
@@ -853,14 +887,56 @@ plain_rows8_as(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, i
 	}
 }
 
-/* plain_rows8_as, frags as a constant (fsink_of). */
-FLOAT_TARGET static void plain_rows8(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0,
-				     int32_t y1, const struct rings *rg, const struct out *o)
+/*
+ * The rows of the ring's chains l and r, pc room for a row's pieces,
+ * unit as chains_of's: runs of whole rows between two edges by
+ * plain_rows8_as, the other rows by row_draw8_as, but for those of more
+ * pieces than it takes; frags: fsink_of's. One function for them all,
+ * which no call per run or row leaves and enters again.
+ */
+FLOAT_TARGET __attribute__((always_inline)) static inline void
+rows8_as(const struct cvx_edge *l, const struct cvx_edge *r, const struct rings *rg, double unit,
+	 struct piece *pc, const struct out *o, bool frags)
+{
+	int32_t one = 1 << rg->shift, row0 = rg->min.y >> rg->shift;
+	int32_t row1 = (rg->max.y + one - 1) >> rg->shift;
+	uint32_t li = 0, ri = 0;
+
+	for (int32_t y = row0; y < row1;) {
+		int32_t top = y * one, end;
+		uint32_t np;
+		double h;
+
+		while (l[li].ybot <= top)
+			li++;
+		while (r[ri].ybot <= top)
+			ri++;
+		end = (l[li].ybot < r[ri].ybot ? l[li].ybot : r[ri].ybot) >> rg->shift;
+		if (top >= l[li].ytop && top >= r[ri].ytop && end > y) {
+			plain_rows8_as(&l[li], &r[ri], y, end, rg, o, frags);
+			y = end;
+			continue;
+		}
+		if (y + PREFETCH_ROWS < row1)
+			prefetch_rows(o, &l[li], &r[ri], y + PREFETCH_ROWS, y + PREFETCH_ROWS + 1,
+				      rg->box);
+		np = row_pieces(l, r, &li, &ri, y, rg, unit, pc, &h);
+		if (np && np <= ROW8_PIECES)
+			row_draw8_as(pc, np, h, y, rg->box, o, frags);
+		else if (np)
+			row_draw(pc, np, h, y, rg->box, *o);
+		y++;
+	}
+}
+
+FLOAT_TARGET static void rows8(const struct cvx_edge *l, const struct cvx_edge *r,
+			       const struct rings *rg, double unit, struct piece *pc,
+			       const struct out *o)
 {
 	if (o->f)
-		plain_rows8_as(l, r, y0, y1, rg, o, true);
+		rows8_as(l, r, rg, unit, pc, o, true);
 	else
-		plain_rows8_as(l, r, y0, y1, rg, o, false);
+		rows8_as(l, r, rg, unit, pc, o, false);
 }
 
 static void zone(const struct piece *pc, uint32_t np, int32_t x0, int32_t x1, const struct out *o)
@@ -877,23 +953,13 @@ static bool cpu_avx2(void)
 	return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
 }
 
-/* row_draw8 where it serves (AVX2 and FMA, few pieces); false, nothing drawn, elsewhere. */
-static bool row_fast(const struct piece *pc, uint32_t np, double h, int32_t y,
-		     struct raster_rect b, const struct out *o)
-{
-	if (!o->avx2 || np > ROW8_PIECES)
-		return false;
-	row_draw8(pc, np, h, y, b, o);
-	return true;
-}
-
-/* plain_rows8 where it serves (AVX2 and FMA); false, nothing drawn, elsewhere. */
-static bool plain_rows(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, int32_t y1,
-		       const struct rings *rg, const struct out *o)
+/* rows8 where it serves (AVX2 and FMA); false, nothing drawn, elsewhere. */
+static bool rows_fast(const struct cvx_edge *l, const struct cvx_edge *r, const struct rings *rg,
+		      double unit, struct piece *pc, const struct out *o)
 {
 	if (!o->avx2)
 		return false;
-	plain_rows8(l, r, y0, y1, rg, o);
+	rows8(l, r, rg, unit, pc, o);
 	return true;
 }
 #else
@@ -907,17 +973,10 @@ static bool cpu_avx2(void)
 	return false;
 }
 
-static bool plain_rows(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, int32_t y1,
-		       const struct rings *rg, const struct out *o)
+static bool rows_fast(const struct cvx_edge *l, const struct cvx_edge *r, const struct rings *rg,
+		      double unit, struct piece *pc, const struct out *o)
 {
-	(void)l, (void)r, (void)y0, (void)y1, (void)rg, (void)o;
-	return false;
-}
-
-static bool row_fast(const struct piece *pc, uint32_t np, double h, int32_t y,
-		     struct raster_rect b, const struct out *o)
-{
-	(void)pc, (void)np, (void)h, (void)y, (void)b, (void)o;
+	(void)l, (void)r, (void)rg, (void)unit, (void)pc, (void)o;
 	return false;
 }
 #endif
@@ -941,8 +1000,6 @@ static void row_draw(const struct piece *pc, uint32_t np, double h, int32_t y,
 		o.a8 = p->a8 + (size_t)y * (size_t)p->a8_stride;
 	else if (!o.f)
 		o.d = paint_row(p, y);
-	if (row_fast(pc, np, h, y, b, &o))
-		return;
 	if (xr <= xl + 1 || xl >= hi) {
 		zone(pc, np, lo, hi, &o);
 		return;
@@ -959,45 +1016,6 @@ static void row_draw(const struct piece *pc, uint32_t np, double h, int32_t y,
 	else if (cov)
 		blend_op_span(o.d + xl + 1, end - xl - 1, p->color, cov, p->op);
 	zone(pc, np, xr, hi, &o);
-}
-
-/*
- * The pieces of row y into pc, the chains' edges l and r from *li and *ri
- * on (moved on past those that end above it), unit as chains_of's; how
- * many, and their height in all at *h.
- */
-static uint32_t row_pieces(const struct cvx_edge *l, const struct cvx_edge *r, uint32_t *li,
-			   uint32_t *ri, int32_t y, const struct rings *rg, double unit,
-			   struct piece *pc, double *h)
-{
-	int32_t one = 1 << rg->shift, top = y * one, bot = top + one;
-	int32_t ya = top > rg->min.y ? top : rg->min.y;
-	uint32_t np = 0;
-
-	*h = 0;
-	for (; ya < bot && ya < rg->max.y; np++) {
-		const struct cvx_edge *el, *er;
-
-		while (l[*li].ybot <= ya)
-			++*li;
-		while (r[*ri].ybot <= ya)
-			++*ri;
-		el = &l[*li];
-		er = &r[*ri];
-
-		int32_t yb = bot < el->ybot ? bot : el->ybot;
-
-		yb = yb < er->ybot ? yb : er->ybot;
-
-		bool whole = ya == top && yb == bot;
-		double ym = (double)ya * unit / 2 + (double)yb * unit / 2, hp = (yb - ya) * unit;
-
-		pc[np].l = term_of(el, ya, yb, y, ym, hp, unit, whole, &pc[np].l0, &pc[np].l1);
-		pc[np].r = term_of(er, ya, yb, y, ym, hp, unit, whole, &pc[np].r0, &pc[np].r1);
-		*h += hp;
-		ya = yb;
-	}
-	return np;
 }
 
 bool fill_exact_convex(struct raster_ctx *ctx, const struct rings *rg, const struct paint *p)
@@ -1022,28 +1040,18 @@ bool fill_exact_convex(struct raster_ctx *ctx, const struct rings *rg, const str
 
 	struct piece *pc = (struct piece *)(l + nl + nr);
 
-	for (int32_t y = row0; y < row1;) {
-		int32_t top = y * one, end;
+	if (rows_fast(l, r, rg, unit, pc, &o))
+		return true;
+	for (int32_t y = row0; y < row1; y++) {
 		uint32_t np;
 		double h;
 
-		while (l[li].ybot <= top)
-			li++;
-		while (r[ri].ybot <= top)
-			ri++;
-		end = (l[li].ybot < r[ri].ybot ? l[li].ybot : r[ri].ybot) >> rg->shift;
-		if (top >= l[li].ytop && top >= r[ri].ytop && end > y &&
-		    plain_rows(&l[li], &r[ri], y, end, rg, &o)) {
-			y = end;
-			continue;
-		}
 		if (y + PREFETCH_ROWS < row1)
 			prefetch_rows(&o, &l[li], &r[ri], y + PREFETCH_ROWS, y + PREFETCH_ROWS + 1,
 				      rg->box);
 		np = row_pieces(l, r, &li, &ri, y, rg, unit, pc, &h);
 		if (np)
 			row_draw(pc, np, h, y, rg->box, o);
-		y++;
 	}
 	return true;
 }
