@@ -851,6 +851,11 @@ plain_rows8_as(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, i
 			if (hi1 - x1 < 4 && x1 + 4 <= xend) {
 				const struct fsink k1 = fsink_down(k, 1, stride);
 				double tl1 = l->k0 + l->ny * (y + 1), tr1 = r->k0 + r->ny * (y + 1);
+				/* the next row's prefetch too, which the loop does not come to */
+				if (k1.d && y + 1 + PREFETCH_ROWS < yend)
+					prefetch_cols(k1.d + PREFETCH_ROWS * stride, xl2 + pl, xr2 + pr,
+						      pfirst, plast);
+
 				__m256 a = _mm256_add_ps(
 					fterm_at2(&fl.v, fl.t0 + fl.nx * x, tl1 + fl.nx * x1),
 					fterm_at2(&fr.v, fr.t0 + fr.nx * x, tr1 + fr.nx * x1));
