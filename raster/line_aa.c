@@ -50,10 +50,11 @@ static bool half_normal(struct raster_point a, struct raster_point b, struct ras
 
 /*
  * The least of |dx|, |dy| for which a segment's quad stays convex once
- * its corners are snapped to the exact fill's cells: each corner moves
- * by at most half a cell on each axis, each side by at most 2^-CELL_SHIFT
- * sqrt 2 px, which turns no corner of a 1 x length rectangle over while
- * that is far below 1 / 16 length / (1 + length) (length >= 1/16 here).
+ * its corners are snapped to the exact fill's cells: each corner moves by
+ * at most half a cell on each axis, each side by at most 2^-CELL_SHIFT
+ * sqrt 2 px, and a corner of the 1 x length rectangle turns over only
+ * when those moves times 1 + length reach its cross product, length:
+ * never from length 1/16 on (by a factor of about 40).
  */
 #define CONVEX_MIN 0x1p-4
 
@@ -62,7 +63,8 @@ static bool half_normal(struct raster_point a, struct raster_point b, struct ras
  * fill of it, the same pixels, without the checks that line_draw_aa's
  * input has passed, and without the convex test that the quad passes
  * (CONVEX_MIN): straight from its ring to the convex fill. 1, nothing
- * drawn, where it does not serve.
+ * drawn, where it does not serve (and without ctx, which
+ * polygon_fill_frags refuses).
  */
 static int quad_exact(struct raster_ctx *ctx, struct raster_surface *s,
 		      const struct raster_point q[4], struct raster_point a, struct raster_point b,
@@ -76,7 +78,7 @@ static int quad_exact(struct raster_ctx *ctx, struct raster_surface *s,
 	struct rings r;
 	int err;
 
-	if (style->aa != RASTER_AA_EXACT || style->method == RASTER_METHOD_TESSELLATE ||
+	if (!ctx || style->aa != RASTER_AA_EXACT || style->method == RASTER_METHOD_TESSELLATE ||
 	    fmax(fabs(b.x - a.x), fabs(b.y - a.y)) < CONVEX_MIN)
 		return 1;
 	for (int i = 0; i < 4; i++)

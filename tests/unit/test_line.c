@@ -789,8 +789,8 @@ static void test_translucent_walk(void)
  * surface, across its sides and its clip's, in every operator,
  * translucent and opaque, over a varied background, give the pixels
  * raster_fill_polygon gives their quad, its corners the ends offset by
- * half the unit normal (as line_aa.c makes them). Ends within 2 px of the
- * surface, which the line keeps uncut.
+ * half the unit normal (as line_aa.c makes them); without a context each
+ * is refused. Ends within 2 px of the surface, which the line keeps uncut.
  */
 static void test_aa_line_is_its_quad(void)
 {
@@ -828,6 +828,7 @@ static void test_aa_line_is_its_quad(void)
 		st.rule = RASTER_FILL_NONZERO;
 		st.blend = (enum raster_blend)(k % RASTER_BLEND_COUNT);
 		st.color = (k & 8 ? 0xff000000u : 0x80000000u) | ((uint32_t)rnd() & 0xffffffu);
+		CHECK(raster_draw_line(NULL, &line.s, a, b, &st) == -EINVAL, "line without ctx");
 		CHECK(raster_draw_line(ctx, &line.s, a, b, &st) == 0, "line refused");
 		CHECK(raster_fill_polygon(ctx, &quad.s, q, &four, 1, &st) == 0, "quad refused");
 		for (int i = 0; i < BIG * BIG; i++) {
