@@ -311,15 +311,16 @@ struct out {
 
 /*
  * The cache lines of a row's pixels d at columns xl and xr (px), taken
- * into xbeg .. xend - 1. Inlined always: GCC (12, -O2) drops a call to
- * it that it does not inline, as a call without effects.
+ * into first .. last (columns, as doubles: a row's loop converts them
+ * once). Inlined always: GCC (12, -O2) drops a call to it that it does
+ * not inline, as a call without effects.
  */
 __attribute__((always_inline)) static inline void prefetch_cols(const uint32_t *d, double xl,
-							       double xr, int32_t xbeg,
-							       int32_t xend)
+							       double xr, double first,
+							       double last)
 {
-	__builtin_prefetch(d + (int32_t)min2(max2(xl, xbeg), xend - 1));
-	__builtin_prefetch(d + (int32_t)max2(min2(xr, xend - 1), xbeg));
+	__builtin_prefetch(d + (int32_t)min2(max2(xl, first), last));
+	__builtin_prefetch(d + (int32_t)max2(min2(xr, last), first));
 }
 
 /* prefetch_cols of row y's pixels d at edges l and r (their lines). */
@@ -328,7 +329,7 @@ __attribute__((always_inline)) static inline void prefetch_row(const uint32_t *d
 							      const struct cvx_edge *r, int32_t y,
 							      int32_t xbeg, int32_t xend)
 {
-	prefetch_cols(d, edge_x(l, y), edge_x(r, y + 1), xbeg, xend);
+	prefetch_cols(d, edge_x(l, y), edge_x(r, y + 1), xbeg, xend - 1);
 }
 
 /*
@@ -365,6 +366,48 @@ static void zone1(const struct piece *pc, uint32_t np, int32_t x0, int32_t x1, c
 		out_pixel(o, x, area_coverage(a));
 	}
 }
+
+/*
+ * The pieces of row y into pc, the chains' edges l and r from *li and *ri
+ * on (moved on past those that end above it), unit as chains_of's; how
+ * many, and their height in all at *h.
+ */
+static uint32_t row_pieces(const struct cvx_edge *l, const struct cvx_edge *r, uint32_t *li,
+			   uint32_t *ri, int32_t y, const struct rings *rg, double unit,
+			   struct piece *pc, double *h)
+{
+	int32_t one = 1 << rg->shift, top = y * one, bot = top + one;
+	int32_t ya = top > rg->min.y ? top : rg->min.y;
+	uint32_t np = 0;
+
+	*h = 0;
+	for (; ya < bot && ya < rg->max.y; np++) {
+		const struct cvx_edge *el, *er;
+
+		while (l[*li].ybot <= ya)
+			++*li;
+		while (r[*ri].ybot <= ya)
+			++*ri;
+		el = &l[*li];
+		er = &r[*ri];
+
+		int32_t yb = bot < el->ybot ? bot : el->ybot;
+
+		yb = yb < er->ybot ? yb : er->ybot;
+
+		bool whole = ya == top && yb == bot;
+		double ym = (double)ya * unit / 2 + (double)yb * unit / 2, hp = (yb - ya) * unit;
+
+		pc[np].l = term_of(el, ya, yb, y, ym, hp, unit, whole, &pc[np].l0, &pc[np].l1);
+		pc[np].r = term_of(er, ya, yb, y, ym, hp, unit, whole, &pc[np].r0, &pc[np].r1);
+		*h += hp;
+		ya = yb;
+	}
+	return np;
+}
+
+static void row_draw(const struct piece *pc, uint32_t np, double h, int32_t y,
+		     struct raster_rect b, struct out o);
 
 #if defined(__x86_64__) || defined(__i386__)
 /* A term's constants in every lane. */
@@ -607,14 +650,60 @@ FLOAT_TARGET __attribute__((always_inline)) static inline void emit4x2(const str
 	emit4(k1, x1, 4, c + 4);
 }
 
+/* Spans up to this long onto pixels under SRC_OVER are blended by short_span. */
+#define SHORT_SPAN 16
+
+/*
+ * blend_op_span under SRC_OVER of the n (1 .. SHORT_SPAN) pixels d at
+ * coverage cov (1 .. 255), inline: one by one below four, else two steps
+ * of eight pixels, or of four (the halves of one), whose pixels may
+ * overlap, both loaded before either is stored, so that every pixel is
+ * blended once and as it was. The calls that it saves cost a short row
+ * more than its pixels.
+ */
+FLOAT_TARGET __attribute__((always_inline)) static inline void short_span(uint32_t *d, int32_t n,
+									 const struct fsink *k,
+									 uint32_t cov)
+{
+	const blend_w16 c = (blend_w16){ 0 } + (uint16_t)cov;
+	bool fill = cov == 255 && k->opaque;
+
+	if (n < 4) {
+		for (int32_t i = 0; i < n; i++)
+			blend_pixel(d + i, blend_cover(k->color, cov));
+		return;
+	}
+	if (n >= 8) {
+		__m256i a = _mm256_loadu_si256((const __m256i *)d);
+		__m256i b = _mm256_loadu_si256((const __m256i *)(d + n - 8));
+
+		a = fill ? (__m256i)k->s : (__m256i)blend_cover8((blend_w8)a, c, k->s);
+		b = fill ? (__m256i)k->s : (__m256i)blend_cover8((blend_w8)b, c, k->s);
+		_mm256_storeu_si256((__m256i *)d, a);
+		_mm256_storeu_si256((__m256i *)(d + n - 8), b);
+		return;
+	}
+
+	__m256i v = _mm256_inserti128_si256(
+		_mm256_castsi128_si256(_mm_loadu_si128((const __m128i *)d)),
+		_mm_loadu_si128((const __m128i *)(d + n - 4)), 1);
+
+	v = fill ? (__m256i)k->s : (__m256i)blend_cover8((blend_w8)v, c, k->s);
+	_mm_storeu_si128((__m128i *)d, _mm256_castsi256_si128(v));
+	_mm_storeu_si128((__m128i *)(d + n - 4), _mm256_extracti128_si256(v, 1));
+}
+
 /* The n pixels from x at coverage cov. */
-__attribute__((always_inline)) static inline void emit_span(const struct fsink *k, int32_t x,
-							     int32_t n, uint32_t cov)
+FLOAT_TARGET __attribute__((always_inline)) static inline void emit_span(const struct fsink *k,
+								       int32_t x, int32_t n,
+								       uint32_t cov)
 {
 	if (cov && k->a8)
 		memset(k->a8 + x, (int)cov, (size_t)n);
 	else if (cov && k->f)
 		target_frags_span(k->f, k->y, x, x + n, cov);
+	else if (cov && k->op == RASTER_BLEND_SRC_OVER && n <= SHORT_SPAN)
+		short_span(k->d + x, n, k, cov);
 	else if (cov)
 		blend_op_span(k->d + x, n, k->color, cov, k->op);
 }
@@ -678,7 +767,7 @@ FLOAT_TARGET __attribute__((always_inline)) static inline void pieces8(const str
 
 /*
  * row_draw of row y's np (at most ROW8_PIECES) pieces at pc, eight pixels
- * a step as plain_rows8 goes; frags: fsink_of's.
+ * a step as plain_rows8_as goes; frags: fsink_of's.
  */
 FLOAT_TARGET __attribute__((always_inline)) static inline void
 row_draw8_as(const struct piece *pc, uint32_t np, double h, int32_t y, struct raster_rect b,
@@ -707,14 +796,6 @@ row_draw8_as(const struct piece *pc, uint32_t np, double h, int32_t y, struct ra
 		pieces8(&k, x, xend - x < 8 ? xend - x : 8, l, r, np);
 }
 
-FLOAT_TARGET static void row_draw8(const struct piece *pc, uint32_t np, double h, int32_t y,
-				   struct raster_rect b, const struct out *o)
-{
-	if (o->f)
-		row_draw8_as(pc, np, h, y, b, o, true);
-	else
-		row_draw8_as(pc, np, h, y, b, o, false);
-}
 
 /*
  * Rows y0 .. y1 - 1, each of one piece a whole row high between edges l
@@ -744,6 +825,7 @@ plain_rows8_as(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, i
 	const int32_t yend = (rg->max.y + (1 << rg->shift) - 1) >> rg->shift;
 	/* prefetch_row's columns, PREFETCH_ROWS rows down, from the next row's */
 	const double pl = (PREFETCH_ROWS - 1) * el.dxdy, pr = PREFETCH_ROWS * er.dxdy;
+	const double pfirst = xbeg, plast = xend - 1;
 
 	l = &el;
 	r = &er;
@@ -754,7 +836,7 @@ plain_rows8_as(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, i
 
 		/* past this run's rows too, on these edges' lines: near the next edges' */
 		if (k.d && y + PREFETCH_ROWS < yend)
-			prefetch_cols(k.d + PREFETCH_ROWS * stride, xl1 + pl, xr1 + pr, xbeg, xend);
+			prefetch_cols(k.d + PREFETCH_ROWS * stride, xl1 + pl, xr1 + pr, pfirst, plast);
 
 		fl.t0 = l->k0 + l->ny * y;
 		fr.t0 = r->k0 + r->ny * y;
@@ -769,6 +851,11 @@ plain_rows8_as(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, i
 			if (hi1 - x1 < 4 && x1 + 4 <= xend) {
 				const struct fsink k1 = fsink_down(k, 1, stride);
 				double tl1 = l->k0 + l->ny * (y + 1), tr1 = r->k0 + r->ny * (y + 1);
+				/* the next row's prefetch too, which the loop does not come to */
+				if (k1.d && y + 1 + PREFETCH_ROWS < yend)
+					prefetch_cols(k1.d + PREFETCH_ROWS * stride, xl2 + pl, xr2 + pr,
+						      pfirst, plast);
+
 				__m256 a = _mm256_add_ps(
 					fterm_at2(&fl.v, fl.t0 + fl.nx * x, tl1 + fl.nx * x1),
 					fterm_at2(&fr.v, fr.t0 + fr.nx * x, tr1 + fr.nx * x1));
@@ -805,14 +892,56 @@ plain_rows8_as(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, i
 	}
 }
 
-/* plain_rows8_as, frags as a constant (fsink_of). */
-FLOAT_TARGET static void plain_rows8(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0,
-				     int32_t y1, const struct rings *rg, const struct out *o)
+/*
+ * The rows of the ring's chains l and r, pc room for a row's pieces,
+ * unit as chains_of's: runs of whole rows between two edges by
+ * plain_rows8_as, the other rows by row_draw8_as, but for those of more
+ * pieces than it takes; frags: fsink_of's. One function for them all,
+ * which no call per run or row leaves and enters again.
+ */
+FLOAT_TARGET __attribute__((always_inline)) static inline void
+rows8_as(const struct cvx_edge *l, const struct cvx_edge *r, const struct rings *rg, double unit,
+	 struct piece *pc, const struct out *o, bool frags)
+{
+	int32_t one = 1 << rg->shift, row0 = rg->min.y >> rg->shift;
+	int32_t row1 = (rg->max.y + one - 1) >> rg->shift;
+	uint32_t li = 0, ri = 0;
+
+	for (int32_t y = row0; y < row1;) {
+		int32_t top = y * one, end;
+		uint32_t np;
+		double h;
+
+		while (l[li].ybot <= top)
+			li++;
+		while (r[ri].ybot <= top)
+			ri++;
+		end = (l[li].ybot < r[ri].ybot ? l[li].ybot : r[ri].ybot) >> rg->shift;
+		if (top >= l[li].ytop && top >= r[ri].ytop && end > y) {
+			plain_rows8_as(&l[li], &r[ri], y, end, rg, o, frags);
+			y = end;
+			continue;
+		}
+		if (y + PREFETCH_ROWS < row1)
+			prefetch_rows(o, &l[li], &r[ri], y + PREFETCH_ROWS, y + PREFETCH_ROWS + 1,
+				      rg->box);
+		np = row_pieces(l, r, &li, &ri, y, rg, unit, pc, &h);
+		if (np && np <= ROW8_PIECES)
+			row_draw8_as(pc, np, h, y, rg->box, o, frags);
+		else if (np)
+			row_draw(pc, np, h, y, rg->box, *o);
+		y++;
+	}
+}
+
+FLOAT_TARGET static void rows8(const struct cvx_edge *l, const struct cvx_edge *r,
+			       const struct rings *rg, double unit, struct piece *pc,
+			       const struct out *o)
 {
 	if (o->f)
-		plain_rows8_as(l, r, y0, y1, rg, o, true);
+		rows8_as(l, r, rg, unit, pc, o, true);
 	else
-		plain_rows8_as(l, r, y0, y1, rg, o, false);
+		rows8_as(l, r, rg, unit, pc, o, false);
 }
 
 static void zone(const struct piece *pc, uint32_t np, int32_t x0, int32_t x1, const struct out *o)
@@ -829,23 +958,13 @@ static bool cpu_avx2(void)
 	return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
 }
 
-/* row_draw8 where it serves (AVX2 and FMA, few pieces); false, nothing drawn, elsewhere. */
-static bool row_fast(const struct piece *pc, uint32_t np, double h, int32_t y,
-		     struct raster_rect b, const struct out *o)
-{
-	if (!o->avx2 || np > ROW8_PIECES)
-		return false;
-	row_draw8(pc, np, h, y, b, o);
-	return true;
-}
-
-/* plain_rows8 where it serves (AVX2 and FMA); false, nothing drawn, elsewhere. */
-static bool plain_rows(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, int32_t y1,
-		       const struct rings *rg, const struct out *o)
+/* rows8 where it serves (AVX2 and FMA); false, nothing drawn, elsewhere. */
+static bool rows_fast(const struct cvx_edge *l, const struct cvx_edge *r, const struct rings *rg,
+		      double unit, struct piece *pc, const struct out *o)
 {
 	if (!o->avx2)
 		return false;
-	plain_rows8(l, r, y0, y1, rg, o);
+	rows8(l, r, rg, unit, pc, o);
 	return true;
 }
 #else
@@ -859,17 +978,10 @@ static bool cpu_avx2(void)
 	return false;
 }
 
-static bool plain_rows(const struct cvx_edge *l, const struct cvx_edge *r, int32_t y0, int32_t y1,
-		       const struct rings *rg, const struct out *o)
+static bool rows_fast(const struct cvx_edge *l, const struct cvx_edge *r, const struct rings *rg,
+		      double unit, struct piece *pc, const struct out *o)
 {
-	(void)l, (void)r, (void)y0, (void)y1, (void)rg, (void)o;
-	return false;
-}
-
-static bool row_fast(const struct piece *pc, uint32_t np, double h, int32_t y,
-		     struct raster_rect b, const struct out *o)
-{
-	(void)pc, (void)np, (void)h, (void)y, (void)b, (void)o;
+	(void)l, (void)r, (void)rg, (void)unit, (void)pc, (void)o;
 	return false;
 }
 #endif
@@ -893,8 +1005,6 @@ static void row_draw(const struct piece *pc, uint32_t np, double h, int32_t y,
 		o.a8 = p->a8 + (size_t)y * (size_t)p->a8_stride;
 	else if (!o.f)
 		o.d = paint_row(p, y);
-	if (row_fast(pc, np, h, y, b, &o))
-		return;
 	if (xr <= xl + 1 || xl >= hi) {
 		zone(pc, np, lo, hi, &o);
 		return;
@@ -913,45 +1023,6 @@ static void row_draw(const struct piece *pc, uint32_t np, double h, int32_t y,
 	zone(pc, np, xr, hi, &o);
 }
 
-/*
- * The pieces of row y into pc, the chains' edges l and r from *li and *ri
- * on (moved on past those that end above it), unit as chains_of's; how
- * many, and their height in all at *h.
- */
-static uint32_t row_pieces(const struct cvx_edge *l, const struct cvx_edge *r, uint32_t *li,
-			   uint32_t *ri, int32_t y, const struct rings *rg, double unit,
-			   struct piece *pc, double *h)
-{
-	int32_t one = 1 << rg->shift, top = y * one, bot = top + one;
-	int32_t ya = top > rg->min.y ? top : rg->min.y;
-	uint32_t np = 0;
-
-	*h = 0;
-	for (; ya < bot && ya < rg->max.y; np++) {
-		const struct cvx_edge *el, *er;
-
-		while (l[*li].ybot <= ya)
-			++*li;
-		while (r[*ri].ybot <= ya)
-			++*ri;
-		el = &l[*li];
-		er = &r[*ri];
-
-		int32_t yb = bot < el->ybot ? bot : el->ybot;
-
-		yb = yb < er->ybot ? yb : er->ybot;
-
-		bool whole = ya == top && yb == bot;
-		double ym = (double)ya * unit / 2 + (double)yb * unit / 2, hp = (yb - ya) * unit;
-
-		pc[np].l = term_of(el, ya, yb, y, ym, hp, unit, whole, &pc[np].l0, &pc[np].l1);
-		pc[np].r = term_of(er, ya, yb, y, ym, hp, unit, whole, &pc[np].r0, &pc[np].r1);
-		*h += hp;
-		ya = yb;
-	}
-	return np;
-}
-
 bool fill_exact_convex(struct raster_ctx *ctx, const struct rings *rg, const struct paint *p)
 {
 	struct cvx_edge *l, *r;
@@ -968,34 +1039,24 @@ bool fill_exact_convex(struct raster_ctx *ctx, const struct rings *rg, const str
 	 */
 	for (int32_t y = row0; !p->a8 && !o.f && y < row0 + PREFETCH_ROWS && y < row1; y++)
 		prefetch_cols(paint_row(p, y), rg->min.x * unit, rg->max.x * unit, rg->box.x0,
-			      rg->box.x1);
+			      rg->box.x1 - 1);
 	if (!chains_of(rg, unit, ctx->edges.data, &l, &nl, &r, &nr))
 		return false;
 
 	struct piece *pc = (struct piece *)(l + nl + nr);
 
-	for (int32_t y = row0; y < row1;) {
-		int32_t top = y * one, end;
+	if (rows_fast(l, r, rg, unit, pc, &o))
+		return true;
+	for (int32_t y = row0; y < row1; y++) {
 		uint32_t np;
 		double h;
 
-		while (l[li].ybot <= top)
-			li++;
-		while (r[ri].ybot <= top)
-			ri++;
-		end = (l[li].ybot < r[ri].ybot ? l[li].ybot : r[ri].ybot) >> rg->shift;
-		if (top >= l[li].ytop && top >= r[ri].ytop && end > y &&
-		    plain_rows(&l[li], &r[ri], y, end, rg, &o)) {
-			y = end;
-			continue;
-		}
 		if (y + PREFETCH_ROWS < row1)
 			prefetch_rows(&o, &l[li], &r[ri], y + PREFETCH_ROWS, y + PREFETCH_ROWS + 1,
 				      rg->box);
 		np = row_pieces(l, r, &li, &ri, y, rg, unit, pc, &h);
 		if (np)
 			row_draw(pc, np, h, y, rg->box, o);
-		y++;
 	}
 	return true;
 }
