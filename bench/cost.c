@@ -474,7 +474,12 @@ struct shape {
 	const struct raster_style *st;
 	uint32_t polys; /* over 1: POLYGONS */
 	bool bound;	/* an attack on the model: only ratio >= 1 is the target */
-	bool alternate; /* through the target, its stencil's values alternating pixel by pixel */
+	/*
+	 * through the target, its stencil's values: 0 as the draws before left
+	 * them, 1 alternating pixel by pixel, 2 in runs of 1 or 2 pixels at
+	 * random (the dearest runs a pixel: their ends mispredicted)
+	 */
+	int stencil;
 };
 
 static int fill_shape(struct rig *r, const void *arg)
@@ -504,6 +509,7 @@ static int shape_cost(struct rig *r, const char *name, const struct shape *sh, u
 	struct raster_stencil_test test = {RASTER_STENCIL_ALWAYS,    1,	  0xff, RASTER_STENCIL_KEEP,
 					   RASTER_STENCIL_INCR_WRAP, 0xff};
 	struct raster_target t = {&stencil, &test, &mask, &mask, RASTER_MASK_INTERSECT, false};
+	struct rng g = {SEED};
 	uint32_t polys = sh->polys > 1 ? sh->polys : 1;
 	size_t npts = (size_t)polys * sh->n, tail = 4 * polys + npts * sizeof(struct raster_point);
 	uint8_t *pts = malloc(tail);
@@ -537,12 +543,19 @@ static int shape_cost(struct rig *r, const char *name, const struct shape *sh, u
 	free(pts);
 	memset(mk_a, 255, sizeof(mk_a));
 	/* runs of one pixel: each covered pixel tested, written and blended alone */
-	if (sh->alternate)
+	if (sh->stencil)
 		memcpy(kept, st_v, sizeof(st_v));
-	for (size_t i = 0; sh->alternate && i < sizeof(st_v); i++)
+	for (size_t i = 0; sh->stencil == 1 && i < sizeof(st_v); i++)
 		st_v[i] = (uint8_t)((i + i / WIDTH) % 2 * 7);
+	for (size_t i = 0, len = 0; sh->stencil == 2 && i < sizeof(st_v); i++) {
+		/* a new value after a run of 2, or at random after a run of 1 */
+		bool next = i == 0 || len == 2 || rng_next(&g) % 2;
+
+		st_v[i] = (uint8_t)(i == 0 ? 0 : st_v[i - 1] + (next ? 7 : 0));
+		len = next ? 1 : len + 1;
+	}
 	/* the stencil's values change nothing without the target: no plain line for them */
-	for (int k = sh->alternate; k < 2 && !err; k++) {
+	for (int k = sh->stencil != 0; k < 2 && !err; k++) {
 		r->s.target = k ? &t : NULL;
 		ms = time_fill(r, fill_shape, sh);
 		model = model_ms(r, &req, sh->st, NULL);
@@ -559,7 +572,7 @@ static int shape_cost(struct rig *r, const char *name, const struct shape *sh, u
 	}
 	r->s.target = NULL;
 	/* the others' stencil as it was: each draw leaves its increments for the next */
-	if (sh->alternate)
+	if (sh->stencil)
 		memcpy(st_v, kept, sizeof(st_v));
 	return err;
 }
@@ -615,7 +628,7 @@ static int trapezoids(struct rig *r, int size, enum raster_aa aa, uint8_t *buf, 
 		p[4 * i + 3] = (struct raster_point){x + skew - s, y + s};
 	}
 	snprintf(name, sizeof(name), "polygons=%d trapezoid=%d", TRAPEZOIDS, size);
-	return shape_cost(r, name, &(struct shape){p, 4, NULL, &st, TRAPEZOIDS, false, false}, buf, cap);
+	return shape_cost(r, name, &(struct shape){p, 4, NULL, &st, TRAPEZOIDS, false, 0}, buf, cap);
 }
 
 /*
@@ -647,7 +660,7 @@ static int columns(struct rig *r, double w, bool clipped, enum raster_aa aa, uin
 	}
 	snprintf(name, sizeof(name), "polygons=%d column=%g%s", COLUMNS, w,
 		 clipped ? " clipped" : "");
-	return shape_cost(r, name, &(struct shape){p, 4, NULL, &st, COLUMNS, true, false}, buf, cap);
+	return shape_cost(r, name, &(struct shape){p, 4, NULL, &st, COLUMNS, true, 0}, buf, cap);
 }
 
 /*
@@ -672,7 +685,7 @@ static int flat_slivers(struct rig *r, enum raster_aa aa, uint8_t *buf, size_t c
 		p[4 * i + 3] = (struct raster_point){710, y + 0.5};
 	}
 	return shape_cost(r, "polygons=200 flat_sliver=700",
-			  &(struct shape){p, 4, NULL, &st, COLUMNS, true, false}, buf, cap);
+			  &(struct shape){p, 4, NULL, &st, COLUMNS, true, 0}, buf, cap);
 }
 
 /* One POLYGONS request (1: a POLYGON) of polys polygons of n points p, named kind=n, by aa. */
@@ -685,7 +698,7 @@ static int polygons_cost(struct rig *r, const struct raster_point *p, uint32_t n
 	st.color = 0xc080ff40u;
 	st.aa = aa;
 	snprintf(name, sizeof(name), "polygons=%u %s=%u", polys, kind, n);
-	return shape_cost(r, name, &(struct shape){p, n, NULL, &st, polys, true, false}, buf, cap);
+	return shape_cost(r, name, &(struct shape){p, n, NULL, &st, polys, true, 0}, buf, cap);
 }
 
 /*
@@ -827,15 +840,15 @@ static int targets_and_motions(struct rig *r, bool quick)
 	comb_points(comb);
 	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_GRID4 && !err; aa += 1 + (aa == 1)) {
 		st.aa = (enum raster_aa)aa;
-		err = shape_cost(r, "star", &(struct shape){star, 10, NULL, &st, 1, false, false}, buf,
+		err = shape_cost(r, "star", &(struct shape){star, 10, NULL, &st, 1, false, 0}, buf,
 				 sizeof(buf));
 		if (!err)
 			err = shape_cost(r, "random256",
-					 &(struct shape){poly, 256, NULL, &st, 1, false, false}, buf,
+					 &(struct shape){poly, 256, NULL, &st, 1, false, 0}, buf,
 					 sizeof(buf));
 		if (!err && !quick)
 			err = shape_cost(r, "comb4096",
-					 &(struct shape){comb, 4 * COMB_TEETH, NULL, &st, 1, true, false},
+					 &(struct shape){comb, 4 * COMB_TEETH, NULL, &st, 1, true, 0},
 					 buf, sizeof(buf));
 	}
 	/*
@@ -854,23 +867,24 @@ static int targets_and_motions(struct rig *r, bool quick)
 			snprintf(name, sizeof(name), "star op=%s", op_name[op]);
 			if (op)
 				err = shape_cost(r, name,
-						 &(struct shape){star, 10, NULL, &st, 1, false, false},
+						 &(struct shape){star, 10, NULL, &st, 1, false, 0},
 						 buf, sizeof(buf));
 			snprintf(name, sizeof(name), "rectangle op=%s", op_name[op]);
 			if (!err)
 				err = shape_cost(r, name,
-						 &(struct shape){rect, 4, NULL, &st, 1, false, false}, buf,
+						 &(struct shape){rect, 4, NULL, &st, 1, false, 0}, buf,
 						 sizeof(buf));
 			snprintf(name, sizeof(name), "random256 op=%s", op_name[op]);
 			if (!err && all)
 				err = shape_cost(r, name,
-						 &(struct shape){poly, 256, NULL, &st, 1, false, false},
+						 &(struct shape){poly, 256, NULL, &st, 1, false, 0},
 						 buf, sizeof(buf));
 		}
 	st.blend = RASTER_BLEND_SRC_OVER;
 	/*
 	 * The attacks on the target's terms: every covered pixel a run of its
-	 * own (a stencil of alternating values), and a sliver across the
+	 * own (a stencil of alternating values), runs of 1 or 2 pixels at
+	 * random (each run's end mispredicted), and a sliver across the
 	 * layer, whose box is scanned for its few pixels; the same sliver
 	 * 1/64 px past the layer's left border, clipped and so filled by the
 	 * general paths (an attack on their edges' terms: ratio >= 1 alone).
@@ -883,22 +897,31 @@ static int targets_and_motions(struct rig *r, bool quick)
 
 		st.aa = (enum raster_aa)aa;
 		err = shape_cost(r, "rectangle stencil=alternating",
-				 &(struct shape){rect, 4, NULL, &st, 1, false, true}, buf, sizeof(buf));
+				 &(struct shape){rect, 4, NULL, &st, 1, false, 1}, buf, sizeof(buf));
 		/* and under each other operator, each pixel of a run of its own blended alone */
 		for (int op = RASTER_BLEND_SRC; op < RASTER_BLEND_COUNT && !err; op++) {
 			st.blend = (enum raster_blend)op;
 			snprintf(name, sizeof(name), "rectangle stencil=alternating op=%s",
 				 op_name[op]);
-			err = shape_cost(r, name, &(struct shape){rect, 4, NULL, &st, 1, false, true},
+			err = shape_cost(r, name, &(struct shape){rect, 4, NULL, &st, 1, false, 1},
+					 buf, sizeof(buf));
+		}
+		/* runs of 1 or 2 at random, under SRC_OVER and the dearest operator */
+		for (int i = 0; i < 2 && !err; i++) {
+			int op = i ? RASTER_BLEND_SCREEN : RASTER_BLEND_SRC_OVER;
+
+			st.blend = (enum raster_blend)op;
+			snprintf(name, sizeof(name), "rectangle stencil=runs12 op=%s", op_name[op]);
+			err = shape_cost(r, name, &(struct shape){rect, 4, NULL, &st, 1, false, 2},
 					 buf, sizeof(buf));
 		}
 		st.blend = RASTER_BLEND_SRC_OVER;
 		if (!err)
-			err = shape_cost(r, "sliver", &(struct shape){sliver, 4, NULL, &st, 1, true, false},
+			err = shape_cost(r, "sliver", &(struct shape){sliver, 4, NULL, &st, 1, true, 0},
 					 buf, sizeof(buf));
 		if (!err)
 			err = shape_cost(r, "sliver=clipped",
-					 &(struct shape){clipped, 4, NULL, &st, 1, true, false}, buf,
+					 &(struct shape){clipped, 4, NULL, &st, 1, true, 0}, buf,
 					 sizeof(buf));
 	}
 	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++)
@@ -942,7 +965,7 @@ static int targets_and_motions(struct rig *r, bool quick)
 					  RASTER_TIME_JITTER,	       3};
 
 		snprintf(name, sizeof(name), "motion star samples=%u", samples[i]);
-		err = shape_cost(r, name, &(struct shape){star, 10, &m, &st, 1, false, false}, buf,
+		err = shape_cost(r, name, &(struct shape){star, 10, &m, &st, 1, false, 0}, buf,
 				 sizeof(buf));
 	}
 	if (!err && !quick) {
@@ -952,7 +975,7 @@ static int targets_and_motions(struct rig *r, bool quick)
 					  RASTER_TIME_JITTER,	       3};
 
 		err = shape_cost(r, "motion random256 samples=16",
-				 &(struct shape){poly, 256, &m, &st, 1, false, false}, buf, sizeof(buf));
+				 &(struct shape){poly, 256, &m, &st, 1, false, 0}, buf, sizeof(buf));
 	}
 	return err;
 }

@@ -108,18 +108,21 @@
  * A draw through a target (stencil, mask, colour writes off) captures its
  * coverage into scratch over its box, then applies it there (raster.h):
  * per pixel of each fill call's box, and of a mesh's or an image's, which
- * capture their colours too. A fill's pixel covered costs BAND_TARGET_PIXEL
- * (op_cost more under an operator: on a stencil of alternating values,
- * MULTIPLY and SCREEN 15.5-16 ns a pixel more than SRC_OVER measured, 21
- * and 22 charged): `rasterbench cost`'s
- * rectangle over most of the layer through a target takes 3.6 ns a pixel
- * on a stencil of one value and 7.0-7.4 on one of alternating values (a
- * run of one pixel each: the most a pixel costs, whatever the load of the
- * machine, 2.36-2.48 ms at loads of 1 to 4), where 16 was charged when
- * the apply step took 16 ns a pixel loaded; charged per pixel of a mesh's
- * or an image's box (COST_TARGET_COLOR), and of a fill call's box or of
- * the pixels it may cover (below). The larger of the two bounds
- * surely_cheap's pixels.
+ * capture their colours too. The apply step takes a row as runs of pixels
+ * that share their coverage, stencil and clip mask values, each run one
+ * test, one stencil write and one span of the blend: a pixel covered
+ * costs BAND_TARGET_ONE and a run BAND_TARGET_RUN (band.h; under an
+ * operator, op_run_cost more a pixel and half its op_cost more a run:
+ * runs of 1 to 3 pixels at random take 12-14 ns more a run under SCREEN
+ * than under SRC_OVER, alternating values 15.5-16 ns more a pixel under
+ * MULTIPLY and SCREEN), in a row at most BAND_TARGET_PIXEL (op_cost more)
+ * a pixel of the box. Where what the target holds under a fill call is
+ * not read (strokes, a fill call after one that may have written it, a
+ * call whose box would cost more to read than it may save), each pixel
+ * it may cover is charged as a run of its own, BAND_TARGET_PIXEL. Charged
+ * per pixel of a mesh's or an image's box (COST_TARGET_COLOR), and of a
+ * fill call's box or of the pixels it may cover (below). The larger of
+ * the two bounds surely_cheap's pixels.
  */
 #define COST_TARGET_COLOR 8
 /*
@@ -128,11 +131,19 @@
  * its edges reach there (every pixel of non-zero winding lies in one of
  * them), when they are fewer than its box's; the rest of its box is
  * scanned for fragments 32 pixels a step, 0.12-0.15 ns a pixel measured
- * (a sliver across 800 x 480). A covered pixel costs its BAND_TARGET_PIXEL
- * whatever the stencil holds: a stencil of alternating values (a client's
- * to write) cuts every row into runs of one pixel.
+ * (a sliver across 800 x 480), charged COST_TARGET_SCAN and the pixel's
+ * capture (0.3 in all for a polygon).
  */
-#define COST_TARGET_SCAN 0.5
+#define COST_TARGET_SCAN 0.1
+/*
+ * Reading the stencil and the clip mask under a fill call's box, a word of
+ * 8 pixels a step (band's own time, per pixel): a call's box is read only
+ * when that is at most a quarter of what its pixels charged as runs of
+ * their own would cost beyond BAND_TARGET_ONE, and while a profile has
+ * read no more than TARGET_READ_MAX times its clip's pixels.
+ */
+#define COST_TARGET_READ 0.1
+#define TARGET_READ_MAX 2
 /* A polygon's point under a motion's pose, transformed for a time sample (then clipped). */
 #define COST_MOTION_POINT 20
 /*
@@ -300,6 +311,19 @@ struct profile {
 	double edge_exact; /* an exact fill's edge in a row (COST_EDGE_ROW, COST_POLYGON_EDGE_ROW) */
 	double pixel;	 /* a pixel of a fill's box */
 	double target;	 /* what a target adds to a pixel of a fill call's box (0: no target) */
+	/*
+	 * Through a target, a fill call's price of a pixel as a run of its own
+	 * (BAND_TARGET_PIXEL) and, where its box is read, of a pixel and a run;
+	 * reads: the calls' boxes may be read (nothing written yet that a
+	 * later call reads: writes, a call may write the stencil or the clip
+	 * mask), read_left the pixels that may still be read; the rows read.
+	 */
+	double target_worst, target_one, target_run;
+	bool reads, writes;
+	double read_left;
+	const uint8_t *stencil, *clip_mask;
+	size_t stencil_stride, mask_stride;
+	bool aliased; /* an edge in a row starts one run, not its partial pixels' */
 	uint64_t prep;
 	double points, call_points; /* the fill call's points so far, the most of any call */
 	double edge_weight;	    /* a fill's edge counts so many times (tessellated fills) */
@@ -603,6 +627,14 @@ static void add_edge(struct profile *pf, struct raster_point a, struct raster_po
 	cols = xa > xb ? xa - xb : xb - xa;
 	if (pf->edge_px > 0)
 		add_rows(pf, ylo, yhi, (cols / rows + 2) * pf->edge_px);
+	/*
+	 * through a target read, the runs it starts in a row: its crossing,
+	 * antialiased its partial pixels (as many as its columns in a whole row)
+	 */
+	if (pf->reads)
+		add_rows(pf, ylo, yhi,
+			 (pf->aliased ? 1 : (dy != 0 ? min_d(cols, fabs((b.x - a.x) / dy)) : cols) + 2) *
+				 pf->target_run);
 	/* a convex polygon's edge: the rows whose samples or cells it crosses; a level one none */
 	if (pf->convex && dy != 0)
 		add_rows(pf, ylo, ceil_clip(yhi) - 1,
@@ -667,6 +699,120 @@ static void add_target_box(struct profile *pf, double x0, double y0, double x1, 
 
 	if (pf->target > 0 && w >= 0)
 		add_rows(pf, y0, y1, (w + 2) * per_px);
+}
+
+/* The bytes of t that are not 0. */
+static uint64_t bytes_set(uint64_t t)
+{
+	t |= t >> 4;
+	t |= t >> 2;
+	t |= t >> 1;
+	return ((t & 0x0101010101010101u) * 0x0101010101010101u) >> 56;
+}
+
+/* The 8 bytes at p, as a word. */
+static uint64_t word_at(const uint8_t *p)
+{
+	uint64_t v;
+
+	memcpy(&v, p, sizeof(v));
+	return v;
+}
+
+/*
+ * The pixels x of (x0, x1) whose stencil value s[x] or clip mask value
+ * m[x] (NULL: none) is not pixel x - 1's, a word of 8 a step: each starts
+ * a run of the apply step.
+ */
+static uint64_t row_changes(const uint8_t *s, const uint8_t *m, int32_t x0, int32_t x1)
+{
+	uint64_t n = 0;
+	int32_t x = x0 + 1;
+
+	for (; x + 8 <= x1; x += 8)
+		n += bytes_set((s ? word_at(s + x) ^ word_at(s + x - 1) : 0) |
+			       (m ? word_at(m + x) ^ word_at(m + x - 1) : 0));
+	for (; x < x1; x++)
+		n += (s && s[x] != s[x - 1]) || (m && m[x] != m[x - 1]);
+	return n;
+}
+
+/*
+ * The pixels a fill's box [x0, x1] x [y0, y1] may touch inside the clip:
+ * columns [*c0, *c1) and rows [*r0, *r1]; 0 when none.
+ */
+static double box_pixels(const struct profile *pf, const double box[4], int32_t *c0, int32_t *c1,
+			 double *r0, double *r1)
+{
+	double x0 = floor_clip(max_d(box[0], pf->clip.x0));
+	double x1 = floor_clip(min_d(box[2], pf->clip.x1 - 1.0)) + 1;
+
+	clip_rows(pf, box[1], box[3], r0, r1);
+	if (!(x0 < x1) || !(*r0 <= *r1))
+		return 0;
+	*c0 = (int32_t)x0, *c1 = (int32_t)x1;
+	return (x1 - x0) * (*r1 - *r0 + 1);
+}
+
+/*
+ * Whether what the target holds under a fill call's box is read, where
+ * its pixels charged as runs of their own would be px (COST_TARGET_READ);
+ * its pixels' price in pf->target either way.
+ */
+static bool target_reads(struct profile *pf, const double box[4], double px)
+{
+	int32_t c0, c1;
+	double r0, r1, area = pf->reads ? box_pixels(pf, box, &c0, &c1, &r0, &r1) : 0;
+	bool read = area > 0 && area <= pf->read_left &&
+		    4 * COST_TARGET_READ * area <= px * (pf->target_worst - pf->target_one);
+
+	pf->target = read ? pf->target_one : pf->target_worst;
+	return read;
+}
+
+/*
+ * A read fill call's runs in each row of its box: one for each pixel whose
+ * stencil or clip mask value differs from its left neighbour's, and the
+ * row's first (the runs its edges start are add_edge's).
+ */
+static void add_target_runs(struct profile *pf, const double box[4])
+{
+	int32_t c0, c1;
+	double r0, r1;
+
+	pf->read_left -= box_pixels(pf, box, &c0, &c1, &r0, &r1);
+	for (double y = r0; y <= r1; y++) {
+		size_t r = (size_t)y;
+		const uint8_t *s = pf->stencil ? pf->stencil + r * pf->stencil_stride : NULL;
+		const uint8_t *m = pf->clip_mask ? pf->clip_mask + r * pf->mask_stride : NULL;
+		double runs = (double)(row_changes(s, m, c0, c1) + 1);
+
+		add_rows(pf, y, y,
+			 min_d(runs * pf->target_run, (c1 - c0) * (pf->target_worst - pf->target_one)));
+	}
+}
+
+/*
+ * A fill call through a target is done: after one that may write what the
+ * target holds, the next calls' pixels are charged as runs of their own.
+ */
+static void target_call_end(struct profile *pf)
+{
+	pf->reads = pf->reads && !pf->writes;
+	pf->target = pf->target_worst;
+}
+
+/* A fill call's box, every pixel charged as covered; through a target read where it pays. */
+static void add_call_whole(struct profile *pf, const double box[4])
+{
+	double w = min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0);
+	double rows = min_d(box[3], pf->clip.y1) - max_d(box[1], pf->clip.y0) + 1;
+	bool read = target_reads(pf, box, (w + 2) * rows);
+
+	add_box(pf, box[0], box[1], box[2], box[3]);
+	if (read)
+		add_target_runs(pf, box);
+	target_call_end(pf);
 }
 
 /* The width of the convex polygon p[0, n) at height y (-Inf outside it). */
@@ -834,6 +980,7 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
 	double rows = min_d(box[3], pf->clip.y1) - max_d(box[1], pf->clip.y0) + 1;
 	double cx = 0, cy = 0, n = 0, fan = 0;
 	struct raster_point t[3];
+	bool read = false;
 
 	if (pf->convex && w >= 0 && rows >= 1) {
 		add_rows(pf, box[1], box[3],
@@ -848,7 +995,7 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
 			cx += a.x, cy += a.y;
 		}
 	if (!(n > 0 && w >= 0 && rows >= 1)) {
-		add_box(pf, box[0], box[1], box[2], box[3]);
+		add_call_whole(pf, box);
 		return;
 	}
 	t[0] = (struct raster_point){cx / n, cy / n};
@@ -879,12 +1026,17 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
 						     (tw + 2) * tr);
 			}
 		if (!pass && !(fan < (w + 2) * rows)) {
-			add_box(pf, box[0], box[1], box[2], box[3]);
+			add_call_whole(pf, box);
 			return;
 		}
+		if (!pass)
+			read = target_reads(pf, box, fan);
 	}
 	add_box_px(pf, box[0], box[1], box[2], box[3],
 		   pf->target > 0 ? pf->pixel + COST_TARGET_SCAN : 0);
+	if (read)
+		add_target_runs(pf, box);
+	target_call_end(pf);
 }
 
 /*
@@ -1875,6 +2027,7 @@ static void motion_profile(struct profile *pf, const struct proto_request *req)
 	const struct proto_runs *poly = &req->u.motion.poly;
 	bool f64 = proto_request_f64(req);
 	double all[4] = NO_BOX, w;
+	bool read;
 
 	pf->prep += (uint64_t)m->samples * poly->npoints * (COST_FILL_POINT + COST_MOTION_POINT);
 	pf->points = poly->npoints;
@@ -1928,10 +2081,44 @@ static void motion_profile(struct profile *pf, const struct proto_request *req)
 	}
 	pf->overlap = false;
 	w = min_d(all[2], pf->clip.x1) - max_d(all[0], pf->clip.x0);
+	read = target_reads(pf, all,
+			    (w + 2) * (min_d(all[3], pf->clip.y1) - max_d(all[1], pf->clip.y0) + 1));
 	if (w >= 0)
 		add_rows(pf, all[1], all[3],
 			 (w + 2) * (pf->pixel + pf->target + COST_MOTION_BLEND +
 				    m->samples * COST_MOTION_PIXEL));
+	if (read)
+		add_target_runs(pf, all);
+	target_call_end(pf);
+}
+
+/*
+ * What the profile of a fill (fill: POLYGON, POLYGONS, MOTION) through
+ * s's target reads, a target valid for s (raster_target_check); whether
+ * its fill calls may write it: the stencil under an op that changes it,
+ * the clip mask where a mask is written (it may be the same buffer).
+ */
+static void target_init(struct profile *pf, const struct raster_surface *s, bool fill)
+{
+	const struct raster_target *t = s->target;
+	const struct raster_stencil_test *st = t ? t->stencil_test : NULL;
+
+	pf->reads = t && fill && raster_target_check(t, s->width, s->height) == 0;
+	if (!pf->reads)
+		return;
+	if (t->stencil) {
+		pf->stencil = t->stencil->v;
+		pf->stencil_stride = (size_t)t->stencil->stride;
+		pf->writes = st->write_mask != 0 && (st->op_fail != RASTER_STENCIL_KEEP ||
+						     st->op_pass != RASTER_STENCIL_KEEP);
+	}
+	if (t->clip_mask) {
+		pf->clip_mask = t->clip_mask->a;
+		pf->mask_stride = (size_t)t->clip_mask->stride;
+		pf->writes = pf->writes || t->mask_out;
+	}
+	pf->read_left = TARGET_READ_MAX * ((double)pf->clip.x1 - pf->clip.x0) *
+			((double)pf->clip.y1 - pf->clip.y0);
 }
 
 /* The requests whose draws band_profile knows. */
@@ -1970,8 +2157,12 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 			    ? COST_POLYGON_PIXEL
 			    : pixel_cost(st->aa)) +
 		   op_fill_cost(st->blend);
-	/* through a target, the pixels covered are blended one by one */
-	pf.target = s->target ? BAND_TARGET_PIXEL + op_cost(st->blend) : 0;
+	/* through a target, the pixels covered are blended run by run */
+	pf.target = pf.target_worst = s->target ? BAND_TARGET_PIXEL + op_cost(st->blend) : 0;
+	pf.target_one = BAND_TARGET_ONE + op_run_cost(st->blend);
+	pf.target_run = BAND_TARGET_RUN + op_cost(st->blend) / 2 + op_run_cost(st->blend);
+	pf.aliased = st->aa == RASTER_AA_NONE;
+	target_init(&pf, s, polygon);
 	pf.edge_weight = st->method == RASTER_METHOD_TESSELLATE ? TESS_EDGES : 1;
 	pf.convex_path = (st->aa == RASTER_AA_NONE || st->aa == RASTER_AA_EXACT) && !s->target &&
 			 st->method != RASTER_METHOD_TESSELLATE;

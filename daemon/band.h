@@ -30,12 +30,18 @@
  *    aliased or exact polygon's, where they are fewer, only the pixels
  *    the triangles from its points' mean to its edges reach in each row
  *    (as through a target, below: its spans lie where it covers);
- *  - through a target, a fill call's box is scanned for fragments (0.5 a
+ *  - through a target, a fill call's box is scanned for fragments (0.1 a
  *    pixel) and each pixel it may cover costs BAND_TARGET_PIXEL: in each
  *    row the pixels the triangles from its points' mean to its edges
  *    reach there (their width, and where both sides lean the same way
  *    the slower one's slant: every pixel of non-zero winding lies in one
- *    of them), when these are fewer than its box's;
+ *    of them), when these are fewer than its box's; where the stencil
+ *    and the clip mask under a fill call's box are read (a fill's, not
+ *    after a call of the same request that may write them), such a
+ *    pixel costs BAND_TARGET_ONE and each run of the apply step
+ *    BAND_TARGET_RUN: in each row of the box one for each pixel whose
+ *    values differ from its left neighbour's and one more, and one for
+ *    each edge in the row (antialiased, each of its partial pixels);
  *  - an aliased hairline adds its pixels;
  *  - a mesh's triangle adds each of its rows walked (10), its set-up at
  *    its first row (600), the pixels of
@@ -155,13 +161,22 @@
 #define BAND_TESS_SCRATCH (8u << 20)
 /*
  * What a pixel a fill covers costs through a target (a stencil, a clip
- * mask, colour writes off), whatever the target holds (a stencil of
- * alternating values, every pixel a run of its own: 7.0-7.4 ns measured
- * over most of 800 x 480): band.c charges it to each pixel a fill call
- * may cover in each row (test_band holds it to the pixels the rasterizer
- * covers).
+ * mask, colour writes off): BAND_TARGET_ONE (2.0-2.2 ns measured on a
+ * stencil of one value over 100 x 100 to 760 x 440) and BAND_TARGET_RUN
+ * for each run of pixels of one coverage, stencil and clip mask value
+ * (8-9 ns measured on runs of 2 to 8 pixels, 12 on runs of 1 or 2 at
+ * random, 16 on runs of about 20 at random, 5.4 on runs of one pixel
+ * each), at most BAND_TARGET_PIXEL in all (10 ns measured on runs of 1
+ * or 2 pixels at random, 7.1 on alternating values, the most). band.c
+ * charges a fill call BAND_TARGET_PIXEL for each pixel it may cover in
+ * each row, or, where it reads the stencil and clip mask under the call's
+ * box, the pixels and the runs: a pixel whose values there differ from
+ * its left neighbour's, an edge's partial pixels, a row's first (test_band
+ * holds both to the pixels and runs the rasterizer draws).
  */
-#define BAND_TARGET_PIXEL 11
+#define BAND_TARGET_PIXEL 16
+#define BAND_TARGET_ONE 3.0
+#define BAND_TARGET_RUN 20
 /* Rasterizer scratch per point of a fill call, for refusing draws over the memory limit at once. */
 #define BAND_BYTES_PER_POINT 256
 /* The most one band may cost, a single row's included: about 100 ms. */

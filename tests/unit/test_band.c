@@ -610,14 +610,13 @@ static void crossing_edges_cost_their_meetings(void)
 
 /*
  * Each row's cost of n points p as ncontours contours (POLYGON, or
- * POLYGONS when each) through a target less without one, in out[TH].
+ * POLYGONS when each) through target t less without one, in out[TH].
  */
 static void target_rows(const struct proto_point *p, uint32_t n, uint32_t ncontours, bool each,
-			const struct raster_style *st, uint64_t *out)
+			const struct raster_style *st, struct raster_target *t, uint64_t *out)
 {
 	static uint32_t counts[PROTO_MAX_CONTOURS];
 	static uint64_t plain[TH];
-	struct raster_target t = {0};
 	struct raster_surface s = {NULL, TW, TH, TW, {0, 0, TW, TH}, NULL};
 	struct proto_request req = {.opcode = each ? PROTO_POLYGONS : PROTO_POLYGON};
 	uint64_t prep;
@@ -629,10 +628,26 @@ static void target_rows(const struct proto_point *p, uint32_t n, uint32_t nconto
 	req.u.polygon.counts = counts, req.u.polygon.pts = (const struct proto_points *)p;
 	band_profile(&req, st, NULL, &s, rows, &prep, &points);
 	memcpy(plain, rows, sizeof(plain));
-	s.target = &t;
+	s.target = t;
 	band_profile(&req, st, NULL, &s, rows, &prep, &points);
 	for (int32_t y = 0; y < TH; y++)
 		out[y] = rows[y] - plain[y];
+}
+
+/*
+ * A stencil's values in runs: kind 0 one value, 1 alternating pixel by
+ * pixel, 2 runs of 1 to 8 pixels.
+ */
+static void stencil_runs(uint8_t *v, int kind)
+{
+	for (int32_t i = 0, len = 0; i < TW * TH; i++) {
+		if (kind == 1 || (kind == 2 && len-- == 0)) {
+			len = rand() % 8;
+			v[i] = (uint8_t)(i ? v[i - 1] + 1 : 0);
+			continue;
+		}
+		v[i] = i && kind ? v[i - 1] : 0;
+	}
 }
 
 /* n points p filled as ncontours contours (each: one fill call apiece) onto a cleared s. */
@@ -747,21 +762,45 @@ static uint64_t row_covered(const uint32_t *px, int32_t y)
 }
 
 /*
- * Through a target every pixel a fill covers costs BAND_TARGET_PIXEL
- * (its stencil may cut its row into runs of one pixel): in every row the
- * target's part of the profile is at least that for each pixel the
- * rasterizer covers there (counted on a surface drawn in process), for
- * the attack shapes above, one polygon or a batch, under aliased, exact
- * and sampled AA and both fill rules.
+ * The runs the apply step takes in row y of px (a fill drawn onto a
+ * cleared surface, its colour telling its coverage) over the stencil v:
+ * covered pixels whose left neighbour is not covered, or has another
+ * coverage or stencil value.
+ */
+static uint64_t row_runs(const uint32_t *px, const uint8_t *v, int32_t y)
+{
+	uint64_t n = 0;
+
+	for (int32_t x = 0, i = y * TW; x < TW; x++, i++)
+		n += px[i] && (x == 0 || px[i - 1] != px[i] || v[i - 1] != v[i]);
+	return n;
+}
+
+/*
+ * Through a target a covered pixel costs BAND_TARGET_ONE and a run
+ * BAND_TARGET_RUN, at most BAND_TARGET_PIXEL a pixel in all: in every row
+ * the target's part of the profile is at least that for the pixels the
+ * rasterizer covers there and their runs over the stencil (counted on a
+ * surface drawn in process), for the attack shapes above, one polygon or
+ * a batch, under aliased, exact and sampled AA, both fill rules, over
+ * stencils of one value, of alternating values and of runs of 1 to 8
+ * pixels, tested always and kept or incremented (the batch's later calls
+ * then read what the earlier ones may have written, and are charged
+ * each pixel as a run).
  */
 static void target_bound_covers_the_fragments(void)
 {
 	static uint32_t px[TW * TH];
+	static uint8_t v[TW * TH];
 	static uint64_t diff[TH];
 	static const enum raster_aa modes[] = {RASTER_AA_NONE, RASTER_AA_EXACT, RASTER_AA_GRID4,
 					       RASTER_AA_STOCHASTIC};
 	struct raster_ctx *ctx = raster_ctx_create();
 	struct raster_surface s = {px, TW, TH, TW, {0, 0, TW, TH}, NULL};
+	struct raster_stencil stencil = {v, TW, TH, TW};
+	struct raster_stencil_test test = {RASTER_STENCIL_ALWAYS, 1, 0xff, RASTER_STENCIL_KEEP,
+					   RASTER_STENCIL_KEEP, 0xff};
+	struct raster_target t = {&stencil, &test, NULL, NULL, RASTER_MASK_REPLACE, false};
 	uint64_t covered = 0, charged = 0;
 
 	CHECK(ctx != NULL, "no context");
@@ -774,24 +813,75 @@ static void target_bound_covers_the_fragments(void)
 
 		st.aa = modes[k / 16 % 4];
 		st.rule = k / 64 % 2 ? RASTER_FILL_EVEN_ODD : RASTER_FILL_NONZERO;
-		target_rows(pts, n, ncontours, a.each, &st, diff);
+		test.op_pass = k / 3 % 2 ? RASTER_STENCIL_INCR_WRAP : RASTER_STENCIL_KEEP;
+		stencil_runs(v, k % 3);
+		target_rows(pts, n, ncontours, a.each, &st, &t, diff);
 		fill_points(ctx, &s, pts, n, ncontours, a.each, &st);
 		for (int32_t y = 0; y < TH; y++) {
-			uint64_t c = row_covered(px, y);
+			uint64_t c = row_covered(px, y), runs = row_runs(px, v, y);
+			double least = (double)c * BAND_TARGET_ONE +
+				       fmin((double)runs * BAND_TARGET_RUN,
+					     (double)c * (BAND_TARGET_PIXEL - BAND_TARGET_ONE));
 
 			covered += c;
 			charged += diff[y];
-			CHECK(diff[y] >= c * BAND_TARGET_PIXEL,
-			      "shape %d (kind %d, %u points, %u contours, aa %d) row %d: %llu charged, "
-			      "%llu covered",
-			      k, kind, n, ncontours, (int)st.aa, y, (unsigned long long)diff[y],
-			      (unsigned long long)c);
+			CHECK((double)diff[y] >= least,
+			      "shape %d (kind %d, %u points, %u contours, aa %d, stencil %d) row %d: "
+			      "%llu charged, %llu covered in %llu runs",
+			      k, kind, n, ncontours, (int)st.aa, k % 3, y, (unsigned long long)diff[y],
+			      (unsigned long long)c, (unsigned long long)runs);
 		}
 	}
 	CHECK(charged < 8 * BAND_TARGET_PIXEL * covered,
 	      "the target's rows charged %llu for %llu pixels covered", (unsigned long long)charged,
 	      (unsigned long long)covered);
 	raster_ctx_destroy(ctx);
+}
+
+/*
+ * What the target holds is what its charge grows with: in every row, a
+ * stencil of one value is charged no more than one of runs of 1 to 8
+ * pixels, and that no more than one of alternating values, which is
+ * charged more in all for a shape that covers anything (the attack
+ * shapes, aliased and exact, a stencil tested and kept); a target
+ * without a stencil or masks as one of one value.
+ */
+static void target_charges_grow_with_the_runs(void)
+{
+	static uint8_t v[TW * TH];
+	static uint64_t diff[3][TH], bare[TH];
+	struct raster_stencil stencil = {v, TW, TH, TW};
+	struct raster_stencil_test test = {RASTER_STENCIL_ALWAYS, 1, 0xff, RASTER_STENCIL_KEEP,
+					   RASTER_STENCIL_KEEP, 0xff};
+	struct raster_target t = {&stencil, &test, NULL, NULL, RASTER_MASK_REPLACE, false};
+	struct raster_target none = {0};
+
+	srand(29);
+	for (int k = 0; k < 96; k++) {
+		struct raster_style st = raster_style_default();
+		struct attack a = attack_shape(k);
+		uint64_t sum_one = 0, sum_alt = 0;
+
+		st.aa = k % 2 ? RASTER_AA_EXACT : RASTER_AA_NONE;
+		for (int r = 0; r < 3; r++) {
+			stencil_runs(v, r == 0 ? 0 : r == 1 ? 2 : 1);
+			target_rows(pts, a.n, a.ncontours, a.each, &st, &t, diff[r]);
+		}
+		target_rows(pts, a.n, a.ncontours, a.each, &st, &none, bare);
+		for (int32_t y = 0; y < TH; y++) {
+			CHECK(diff[0][y] <= diff[1][y] && diff[1][y] <= diff[2][y],
+			      "shape %d row %d: one value %llu, runs %llu, alternating %llu", k, y,
+			      (unsigned long long)diff[0][y], (unsigned long long)diff[1][y],
+			      (unsigned long long)diff[2][y]);
+			CHECK(bare[y] == diff[0][y], "shape %d row %d: no stencil %llu, one value %llu",
+			      k, y, (unsigned long long)bare[y], (unsigned long long)diff[0][y]);
+			sum_one += diff[0][y];
+			sum_alt += diff[2][y];
+		}
+		CHECK(sum_alt > sum_one || sum_one == 0,
+		      "shape %d: alternating %llu, one value %llu in all", k,
+		      (unsigned long long)sum_alt, (unsigned long long)sum_one);
+	}
 }
 
 /*
@@ -1272,6 +1362,7 @@ int main(void)
 	RUN(hairline_bound_covers_the_profile);
 	RUN(cheap_bound_covers_the_profile);
 	RUN(target_bound_covers_the_fragments);
+	RUN(target_charges_grow_with_the_runs);
 	RUN(plain_fills_cost_the_pixels_they_cover);
 	RUN(convex_fills_cost_the_rows_they_draw);
 	RUN(overlap_bound_covers_the_strips);
