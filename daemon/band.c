@@ -266,28 +266,36 @@ struct sample_cost {
 	double far_most;  /* at most so much for that */
 	double persp;	  /* perspective (W): the division and its derivatives */
 	double far_near;  /* an image's sample of a texture over FAR_BYTES, minified at all */
+	double far_knee;  /* and per log2 of the texels over FAR_KNEE (their lines miss more) */
 };
+
+/* Texels a pixel steps over past which a far tap's misses grow faster (far_knee). */
+#define FAR_KNEE 32
 
 /*
  * Nearest: perspective 3 (a trapezoid of a 64 x 64 texture over 800 x 480
  * takes 2.2-2.3 ms exact, 1.5 of it without: 2.5 ns a pixel), far_near
- * 6.5 (a square rotated over the layer from 4096 x 2048 took 1.9-4.2 ms,
- * its model 4.7 with 4: the taps' misses wait on the other cores' load);
- * a mesh's far taps stay at most 28 (`rasterbench cost`'s grid mesh over
- * 800 x 480 from 4096 x 2048 repeated 1 to 1,024 times, exact: 12, 21,
- * 23, 30-34 ns a pixel in all at rho 5, 20, 80, 160 and more on a quiet
- * machine, 48 at rho 5,000 under the others' load: 1.17 times under at
- * most 22).
- * Bilinear: far_near 5 (the rotated square from 4096 x 2048 took 2.3 ms
- * on a quiet machine, 5.0 at a load of 10, its model 4.6 with 2); it
- * keeps 14 per log2(rho / 2): the same mesh took 16, 37, 64,
- * 94-120, 128-160 ns a pixel at rho 5, 40, 80, 160, 640 and more, so that
- * at 12 the model came to 1.1 of the time at rho 160 under load.
+ * 4 (a square rotated over the layer from 4096 x 2048 took 1.8-2.1 ms on
+ * a quiet machine, 4.3 under the others' load, its model 5.6 with 6.5);
+ * a mesh's far taps 3.5 per log2(rho / 2), at most 28 (`rasterbench
+ * cost`'s grid mesh over 800 x 480 from 4096 x 2048 repeated 2 to 1,024
+ * times, exact: 6.7-7.2, 7.6, 8.2-9.3, 10-12.7, 10.4-10.8, 11-11.2 and
+ * 11.2-12.9 ms at rho 8, 16, 33, 66, 131, 262-525 and more on a quiet
+ * machine, the model 2.4-2.8 times that at rho 16 to 33 with 7.5 a log2;
+ * 48 ns a pixel at rho 5,000 under the others' load).
+ * Bilinear: far_near 3.5 (the rotated square from 4096 x 2048 took 2.3 ms
+ * on a quiet machine, 5.0 at a load of 10, its model 5.8 with 5); 6 per
+ * log2(rho / 2) and 14 more per log2(rho / FAR_KNEE), at most 130: the
+ * same mesh took 8.9-9.5, 10.9-11.5, 12.8-13, 23.2-23.8, 33-34, 37,
+ * 38-42, 42-49 and 44-50 ms at rho 8, 16, 33, 66, 131, 262, 525, 1,050
+ * and more on a quiet machine (94-120 ns a pixel at rho 160, 128-160 past
+ * 640 under load), the model 2.6-3.2 times that at rho 8 to 33 with 14
+ * per log2(rho / 2) alone.
  */
 static const struct sample_cost sample_costs[RASTER_FILTER_COUNT] = {
-	[RASTER_FILTER_NEAREST] = {4, 12, 14, 7.5, 28, 3, 6.5},
-	[RASTER_FILTER_BILINEAR] = {5, 12, 17, 14, 120, 12, 5},
-	[RASTER_FILTER_TRILINEAR] = {40, 36, 60, 0, 0, 28, 0},
+	[RASTER_FILTER_NEAREST] = {4, 12, 14, 3.5, 28, 3, 4, 0},
+	[RASTER_FILTER_BILINEAR] = {5, 12, 17, 6, 130, 12, 3.5, 14},
+	[RASTER_FILTER_TRILINEAR] = {40, 36, 60, 0, 0, 28, 0, 0},
 };
 
 /* Points of a round join or cap that do not grow with its turn: where it is clamped to the view. */
@@ -515,7 +523,10 @@ static double far_cost(const struct raster_sampler *smp, double rho)
 
 	if (!far_texture(smp->texture) || rho <= 2)
 		return 0;
-	return rho > 2 ? min_d(c->far_slope * log2(rho / 2), c->far_most) : c->far_most;
+	return rho > 2 ? min_d(c->far_slope * log2(rho / 2) +
+				       (rho > FAR_KNEE ? c->far_knee * log2(rho / FAR_KNEE) : 0),
+			       c->far_most)
+		       : c->far_most;
 }
 
 /* The widest a pixel's sample of smp may cost on a textured mesh (surely_cheap). */

@@ -94,7 +94,7 @@
  *    stochastic, 11.5 adaptive: more samples of the mask resolved), plus the
  *    filter's sample (4 nearest, 5 bilinear, 40 trilinear, 5 when it is
  *    magnified and so bilinear), perspective where the quad is no
- *    parallelogram (3, 12, 28), far taps (and 6.5 nearest, 5 bilinear
+ *    parallelogram (3, 12, 28), far taps (and 4 nearest, 3.5 bilinear
  *    for any texture over 1 MiB minified, or stepped over a cache line a
  *    pixel along one axis) and the operator;
  *  - a blend operator other than SRC_OVER adds to each pixel a mesh or
@@ -114,9 +114,10 @@
  *  - far taps: a nearest or bilinear sample of a texture over 1 MiB
  *    minified so that a pixel steps over rho texels along both of its
  *    axes (rho the fewer: a quad's side over the texture's, a triangle's
- *    u v derivatives), each tap a cache line of its own, adds 7.5 or 14
- *    per log2(rho / 2), at most 28 or 120 (39 and 112 ns a pixel measured
- *    at rho 5,000); trilinear samples the level that fits and adds none.
+ *    u v derivatives), each tap a cache line of its own, adds 3.5 or 6
+ *    per log2(rho / 2), bilinear 14 more per log2(rho / 32), at most 28
+ *    or 130 (33 and 128-131 ns a pixel measured in all at rho 5,000);
+ *    trilinear samples the level that fits and adds none.
  * Beside the rows, the preparation of one band: the whole geometry is
  * clipped again, and a stroke's outline built again, for every band; a
  * round join or cap costs the points the stroker makes of it (its sides
