@@ -315,6 +315,7 @@ struct profile {
 	uint64_t *d;	 /* clip height + 1 entries */
 	uint64_t *edges; /* the same, counting a sampled fill's edges per row */
 	uint64_t *cols;	 /* the same, an exact fill's pieces' columns (PIECE_COLS) */
+	uint64_t *runs;	 /* the same, the runs a fill call's edges start through a target */
 	double edge_row; /* a sampled fill's edge in a row; 0: exact cells */
 	double edge_exact; /* an exact fill's edge in a row (COST_EDGE_ROW, COST_POLYGON_EDGE_ROW) */
 	double pixel;	 /* a pixel of a fill's box */
@@ -329,6 +330,7 @@ struct profile {
 	double target_worst, target_one, target_run;
 	bool reads, writes;
 	double read_left;
+	double call_runs; /* what the runs its edges start cost the fill call in all */
 	const uint8_t *stencil, *clip_mask;
 	size_t stencil_stride, mask_stride;
 	bool aliased; /* an edge in a row starts one run, not its partial pixels' */
@@ -396,7 +398,7 @@ static inline void clip_rows(const struct profile *pf, double y0, double y1, dou
  * Add cost to each of the rows [y0, y1] of the clip (clamped; none if
  * outside); a cost of at most 0 adds nothing, as its ceil would.
  */
-static void add_rows(struct profile *pf, double y0, double y1, double cost)
+static void add_rows_to(const struct profile *pf, uint64_t *d, double y0, double y1, double cost)
 {
 	double lo, hi, cc = min_d(cost, 0x1p52);
 	uint64_t c = cc > 0 ? (uint64_t)ceil_clip(cc) : 0;
@@ -404,8 +406,14 @@ static void add_rows(struct profile *pf, double y0, double y1, double cost)
 	clip_rows(pf, y0, y1, &lo, &hi);
 	if (!(lo <= hi) || c == 0)
 		return;
-	pf->d[(int32_t)lo - pf->clip.y0] += c;
-	pf->d[(int32_t)hi - pf->clip.y0 + 1] -= c;
+	d[(int32_t)lo - pf->clip.y0] += c;
+	d[(int32_t)hi - pf->clip.y0 + 1] -= c;
+}
+
+/* The same, into the profile's rows. */
+static void add_rows(struct profile *pf, double y0, double y1, double cost)
+{
+	add_rows_to(pf, pf->d, y0, y1, cost);
 }
 
 /*
@@ -642,10 +650,13 @@ static void add_edge(struct profile *pf, struct raster_point a, struct raster_po
 	 * through a target read, the runs it starts in a row: its crossing,
 	 * antialiased its partial pixels (as many as its columns in a whole row)
 	 */
-	if (pf->reads)
-		add_rows(pf, ylo, yhi,
-			 (pf->aliased ? 1 : (dy != 0 ? min_d(cols, fabs((b.x - a.x) / dy)) : cols) + 2) *
-				 pf->target_run);
+	if (pf->reads) {
+		double run = (pf->aliased ? 1 : (dy != 0 ? min_d(cols, fabs((b.x - a.x) / dy)) : cols) + 2) *
+			     pf->target_run;
+
+		add_rows_to(pf, pf->runs, ylo, yhi, run);
+		pf->call_runs += ceil_clip(run) * (floor_clip(yhi) - floor_clip(ylo) + 1);
+	}
 	/* a convex polygon's edge: the rows whose samples or cells it crosses; a level one none */
 	if (pf->convex && dy != 0)
 		add_rows(pf, ylo, ceil_clip(yhi) - 1,
@@ -766,49 +777,83 @@ static double box_pixels(const struct profile *pf, const double box[4], int32_t 
 }
 
 /*
- * Whether what the target holds under a fill call's box is read, where
- * its pixels charged as runs of their own would be px (COST_TARGET_READ);
- * its pixels' price in pf->target either way.
+ * What the runs the stencil and clip mask start in each row of a fill
+ * call's box cost it: one for each pixel whose values there differ from
+ * its left neighbour's, and the row's first, each row at most its pixels
+ * charged as runs of their own (the runs its edges start are add_edge's);
+ * added to its rows when add, else their sum.
  */
-static bool target_reads(struct profile *pf, const double box[4], double px)
+static double target_runs(struct profile *pf, const double box[4], bool add)
 {
 	int32_t c0, c1;
-	double r0, r1, area = pf->reads ? box_pixels(pf, box, &c0, &c1, &r0, &r1) : 0;
-	bool read = area > 0 && area <= pf->read_left &&
-		    4 * COST_TARGET_READ * area <= px * (pf->target_worst - pf->target_one);
+	double r0, r1, sum = 0;
 
-	pf->target = read ? pf->target_one : pf->target_worst;
-	return read;
-}
-
-/*
- * A read fill call's runs in each row of its box: one for each pixel whose
- * stencil or clip mask value differs from its left neighbour's, and the
- * row's first (the runs its edges start are add_edge's).
- */
-static void add_target_runs(struct profile *pf, const double box[4])
-{
-	int32_t c0, c1;
-	double r0, r1;
-
-	pf->read_left -= box_pixels(pf, box, &c0, &c1, &r0, &r1);
+	if (!(box_pixels(pf, box, &c0, &c1, &r0, &r1) > 0))
+		return 0;
 	for (double y = r0; y <= r1; y++) {
 		size_t r = (size_t)y;
 		const uint8_t *s = pf->stencil ? pf->stencil + r * pf->stencil_stride : NULL;
 		const uint8_t *m = pf->clip_mask ? pf->clip_mask + r * pf->mask_stride : NULL;
 		double runs = (double)(row_changes(s, m, c0, c1) + 1);
+		double c = min_d(runs * pf->target_run, (c1 - c0) * (pf->target_worst - pf->target_one));
 
-		add_rows(pf, y, y,
-			 min_d(runs * pf->target_run, (c1 - c0) * (pf->target_worst - pf->target_one)));
+		if (add)
+			add_rows(pf, y, y, c);
+		sum += c;
 	}
+	return sum;
+}
+
+/*
+ * Whether what the target holds under a fill call's box is read, where
+ * its pixels charged as runs of their own would be px: when reading it
+ * costs at most a quarter of what it may save (COST_TARGET_READ) and its
+ * runs cost less than that; its pixels' price in pf->target either way.
+ */
+static bool target_reads(struct profile *pf, const double box[4], double px)
+{
+	int32_t c0, c1;
+	double r0, r1, area = pf->reads ? box_pixels(pf, box, &c0, &c1, &r0, &r1) : 0;
+	double save = px * (pf->target_worst - pf->target_one);
+	bool read = area > 0 && area <= pf->read_left && 4 * COST_TARGET_READ * area <= save &&
+		    pf->call_runs < save;
+
+	if (read) {
+		pf->read_left -= area;
+		read = pf->call_runs + target_runs(pf, box, false) < save;
+	}
+	pf->target = read ? pf->target_one : pf->target_worst;
+	return read;
+}
+
+/*
+ * A read fill call's runs added to the rows of its box: the stencil's and
+ * clip mask's, and its edges'.
+ */
+static void add_target_runs(struct profile *pf, const double box[4])
+{
+	double r0, r1;
+
+	target_runs(pf, box, true);
+	clip_rows(pf, box[1], box[3], &r0, &r1);
+	for (int32_t i = (int32_t)r0 - pf->clip.y0; r0 <= r1 && i <= (int32_t)r1 - pf->clip.y0 + 1;
+	     i++)
+		pf->d[i] += pf->runs[i];
 }
 
 /*
  * A fill call through a target is done: after one that may write what the
  * target holds, the next calls' pixels are charged as runs of their own.
  */
-static void target_call_end(struct profile *pf)
+static void target_call_end(struct profile *pf, const double box[4])
 {
+	double r0, r1;
+
+	clip_rows(pf, box[1], box[3], &r0, &r1);
+	for (int32_t i = (int32_t)r0 - pf->clip.y0;
+	     pf->call_runs > 0 && r0 <= r1 && i <= (int32_t)r1 - pf->clip.y0 + 1; i++)
+		pf->runs[i] = 0;
+	pf->call_runs = 0;
 	pf->reads = pf->reads && !pf->writes;
 	pf->target = pf->target_worst;
 }
@@ -823,7 +868,7 @@ static void add_call_whole(struct profile *pf, const double box[4])
 	add_box(pf, box[0], box[1], box[2], box[3]);
 	if (read)
 		add_target_runs(pf, box);
-	target_call_end(pf);
+	target_call_end(pf, box);
 }
 
 /* The width of the convex polygon p[0, n) at height y (-Inf outside it). */
@@ -1047,7 +1092,7 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
 		   pf->target > 0 ? pf->pixel + COST_TARGET_SCAN : 0);
 	if (read)
 		add_target_runs(pf, box);
-	target_call_end(pf);
+	target_call_end(pf, box);
 }
 
 /*
@@ -2100,7 +2145,7 @@ static void motion_profile(struct profile *pf, const struct proto_request *req)
 				    m->samples * COST_MOTION_PIXEL));
 	if (read)
 		add_target_runs(pf, all);
-	target_call_end(pf);
+	target_call_end(pf, all);
 }
 
 /*
@@ -2159,6 +2204,7 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 		return true;
 	pf.edges = rows + h + 1;
 	pf.cols = rows + 2 * (h + 1);
+	pf.runs = rows + 3 * (h + 1);
 	pf.edge_row = st->aa == RASTER_AA_EXACT ? 0
 		      : polygon && st->aa == RASTER_AA_NONE && st->method != RASTER_METHOD_TESSELLATE
 			  ? COST_POLYGON_EDGE_ROW_ALIASED

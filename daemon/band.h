@@ -265,7 +265,7 @@ struct band {
  * *points the most points one fill call of it holds (a stroke's outline).
  * False for requests never split (nothing written).
  */
-#define BAND_PROFILE_WORDS 3 /* rows' entries per row of the clip, and one more */
+#define BAND_PROFILE_WORDS 4 /* rows' entries per row of the clip, and one more */
 bool band_profile(const struct proto_request *req, const struct raster_style *st,
 		  const struct raster_sampler *smp, const struct raster_surface *s, uint64_t *rows,
 		  uint64_t *prep, double *points);
@@ -281,8 +281,8 @@ int band_cut(struct band *b, struct raster_rect clip, const uint64_t *rows, uint
 /*
  * Plan the draw of req with st into s: 0 (split when band_active; a draw
  * done at once has its stripes' cut in b->stripe),
- * -E2BIG (*why names the limit) or -ENOMEM. The row costs take 24 bytes
- * per row of the clip (384 KiB at most), freed before it returns; more
+ * -E2BIG (*why names the limit) or -ENOMEM. The row costs take 32 bytes
+ * per row of the clip (512 KiB at most), freed before it returns; more
  * than room is -E2BIG, and so is a draw whose fill calls would need more
  * scratch than room, at BAND_BYTES_PER_POINT a point of geometry (the
  * rasterizer's clipped rings, edges and a stroke's outline: 160-210 bytes

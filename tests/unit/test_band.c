@@ -839,12 +839,13 @@ static void target_bound_covers_the_fragments(void)
 }
 
 /*
- * What the target holds is what its charge grows with: in every row, a
- * stencil of one value is charged no more than one of runs of 1 to 8
- * pixels, and that no more than one of alternating values, which is
- * charged more in all for a shape that covers anything (the attack
- * shapes, aliased and exact, a stencil tested and kept); a target
- * without a stencil or masks as one of one value.
+ * What the target holds is what its charge grows with: in all, a stencil
+ * of one value is charged no more than one of runs of 1 to 8 pixels, and
+ * that no more than one of alternating values, which is charged more for
+ * most shapes (a fill call is charged the less of its runs and its pixels
+ * each as a run of its own: the attack shapes, aliased and exact, a
+ * stencil tested and kept); a target without a stencil or masks as one
+ * of one value, row by row.
  */
 static void target_charges_grow_with_the_runs(void)
 {
@@ -855,33 +856,32 @@ static void target_charges_grow_with_the_runs(void)
 					   RASTER_STENCIL_KEEP, 0xff};
 	struct raster_target t = {&stencil, &test, NULL, NULL, RASTER_MASK_REPLACE, false};
 	struct raster_target none = {0};
+	int more = 0;
 
 	srand(29);
 	for (int k = 0; k < 96; k++) {
 		struct raster_style st = raster_style_default();
 		struct attack a = attack_shape(k);
-		uint64_t sum_one = 0, sum_alt = 0;
+		uint64_t all[3] = {0};
 
 		st.aa = k % 2 ? RASTER_AA_EXACT : RASTER_AA_NONE;
 		for (int r = 0; r < 3; r++) {
 			stencil_runs(v, r == 0 ? 0 : r == 1 ? 2 : 1);
 			target_rows(pts, a.n, a.ncontours, a.each, &st, &t, diff[r]);
+			all[r] = sum(diff[r], TH);
 		}
 		target_rows(pts, a.n, a.ncontours, a.each, &st, &none, bare);
-		for (int32_t y = 0; y < TH; y++) {
-			CHECK(diff[0][y] <= diff[1][y] && diff[1][y] <= diff[2][y],
-			      "shape %d row %d: one value %llu, runs %llu, alternating %llu", k, y,
-			      (unsigned long long)diff[0][y], (unsigned long long)diff[1][y],
-			      (unsigned long long)diff[2][y]);
+		for (int32_t y = 0; y < TH; y++)
 			CHECK(bare[y] == diff[0][y], "shape %d row %d: no stencil %llu, one value %llu",
 			      k, y, (unsigned long long)bare[y], (unsigned long long)diff[0][y]);
-			sum_one += diff[0][y];
-			sum_alt += diff[2][y];
-		}
-		CHECK(sum_alt > sum_one || sum_one == 0,
-		      "shape %d: alternating %llu, one value %llu in all", k,
-		      (unsigned long long)sum_alt, (unsigned long long)sum_one);
+		CHECK(all[0] <= all[1] && all[1] <= all[2],
+		      "shape %d: one value %llu, runs %llu, alternating %llu in all", k,
+		      (unsigned long long)all[0], (unsigned long long)all[1],
+		      (unsigned long long)all[2]);
+		more += all[2] > all[0];
 	}
+	CHECK(more >= 96 / 2, "alternating values charged more than one value for %d shapes of 96",
+	      more);
 }
 
 /*
