@@ -3,6 +3,9 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "band.h"
 #include "minmax.h"
@@ -136,8 +139,10 @@
  */
 #define COST_TARGET_SCAN 0.1
 /*
- * Reading the stencil and the clip mask under a fill call's box, a word of
- * 8 pixels a step (band's own time, per pixel): a call's box is read only
+ * Reading the stencil and the clip mask under a fill call's box, 16
+ * pixels a step (the model's own time, per pixel of the box: 0.9
+ * instructions measured with callgrind, a star of 10 points through a
+ * target 275,000 in all where 56,000 without): a call's box is read only
  * when that is at most a quarter of what its pixels charged as runs of
  * their own would cost beyond BAND_TARGET_ONE, and while a profile has
  * read no more than TARGET_READ_MAX times its clip's pixels.
@@ -723,6 +728,56 @@ static void add_target_box(struct profile *pf, double x0, double y0, double x1, 
 		add_rows(pf, y0, y1, (w + 2) * per_px);
 }
 
+/*
+ * The pixels x of (x0, x1) whose stencil value s[x] or clip mask value
+ * m[x] (NULL: none) is not pixel x - 1's: each starts a run of the apply
+ * step. SSE2: 16 pixels a step, the lanes that differ counted in bytes
+ * (at most 255 steps before they are summed); else a word of 8 a step.
+ */
+#ifdef __SSE2__
+static __m128i lanes_same(const uint8_t *v, int32_t x)
+{
+	__m128i a, b;
+
+	memcpy(&a, v + x, sizeof(a));
+	memcpy(&b, v + x - 1, sizeof(b));
+	return _mm_cmpeq_epi8(a, b);
+}
+
+static uint64_t row_changes(const uint8_t *s, const uint8_t *m, int32_t x0, int32_t x1)
+{
+	const uint8_t *a = s ? s : m, *b = m ? m : s;
+	__m128i zero = _mm_setzero_si128(), all = _mm_set1_epi8(-1), total = zero;
+	uint64_t n, lanes[2];
+	int32_t x = x0 + 1;
+
+	if (!a)
+		return 0;
+	while (x + 16 <= x1) {
+		int32_t end = x + 16 * ((x1 - x) / 16 < 255 ? (x1 - x) / 16 : 255);
+		__m128i count = zero;
+
+		for (; x < end; x += 16)
+			count = _mm_sub_epi8(count, _mm_xor_si128(_mm_and_si128(lanes_same(a, x),
+										 lanes_same(b, x)),
+								  all));
+		total = _mm_add_epi64(total, _mm_sad_epu8(count, zero));
+	}
+	memcpy(lanes, &total, sizeof(lanes));
+	n = lanes[0] + lanes[1];
+	/* the last pixels as the row's last 16, those before x dropped */
+	if (x < x1 && x1 >= 17) {
+		uint32_t differ = ~(uint32_t)_mm_movemask_epi8(
+					  _mm_and_si128(lanes_same(a, x1 - 16), lanes_same(b, x1 - 16))) &
+				  0xffff;
+
+		return n + (uint64_t)__builtin_popcount(differ >> (x - (x1 - 16)));
+	}
+	for (; x < x1; x++)
+		n += a[x] != a[x - 1] || b[x] != b[x - 1];
+	return n;
+}
+#else
 /* The bytes of t that are not 0. */
 static uint64_t bytes_set(uint64_t t)
 {
@@ -741,11 +796,6 @@ static uint64_t word_at(const uint8_t *p)
 	return v;
 }
 
-/*
- * The pixels x of (x0, x1) whose stencil value s[x] or clip mask value
- * m[x] (NULL: none) is not pixel x - 1's, a word of 8 a step: each starts
- * a run of the apply step.
- */
 static uint64_t row_changes(const uint8_t *s, const uint8_t *m, int32_t x0, int32_t x1)
 {
 	uint64_t n = 0;
@@ -758,6 +808,7 @@ static uint64_t row_changes(const uint8_t *s, const uint8_t *m, int32_t x0, int3
 		n += (s && s[x] != s[x - 1]) || (m && m[x] != m[x - 1]);
 	return n;
 }
+#endif
 
 /*
  * The pixels a fill's box [x0, x1] x [y0, y1] may touch inside the clip:
@@ -780,10 +831,10 @@ static double box_pixels(const struct profile *pf, const double box[4], int32_t 
  * What the runs the stencil and clip mask start in each row of a fill
  * call's box cost it: one for each pixel whose values there differ from
  * its left neighbour's, and the row's first, each row at most its pixels
- * charged as runs of their own (the runs its edges start are add_edge's);
- * added to its rows when add, else their sum.
+ * charged as runs of their own; added to the call's runs (pf->runs,
+ * beside those its edges start), their sum returned.
  */
-static double target_runs(struct profile *pf, const double box[4], bool add)
+static double target_runs(struct profile *pf, const double box[4])
 {
 	int32_t c0, c1;
 	double r0, r1, sum = 0;
@@ -797,8 +848,7 @@ static double target_runs(struct profile *pf, const double box[4], bool add)
 		double runs = (double)(row_changes(s, m, c0, c1) + 1);
 		double c = min_d(runs * pf->target_run, (c1 - c0) * (pf->target_worst - pf->target_one));
 
-		if (add)
-			add_rows(pf, y, y, c);
+		add_rows_to(pf, pf->runs, y, y, c);
 		sum += c;
 	}
 	return sum;
@@ -820,7 +870,7 @@ static bool target_reads(struct profile *pf, const double box[4], double px)
 
 	if (read) {
 		pf->read_left -= area;
-		read = pf->call_runs + target_runs(pf, box, false) < save;
+		read = pf->call_runs + target_runs(pf, box) < save;
 	}
 	pf->target = read ? pf->target_one : pf->target_worst;
 	return read;
@@ -834,7 +884,6 @@ static void add_target_runs(struct profile *pf, const double box[4])
 {
 	double r0, r1;
 
-	target_runs(pf, box, true);
 	clip_rows(pf, box[1], box[3], &r0, &r1);
 	for (int32_t i = (int32_t)r0 - pf->clip.y0; r0 <= r1 && i <= (int32_t)r1 - pf->clip.y0 + 1;
 	     i++)
@@ -851,7 +900,7 @@ static void target_call_end(struct profile *pf, const double box[4])
 
 	clip_rows(pf, box[1], box[3], &r0, &r1);
 	for (int32_t i = (int32_t)r0 - pf->clip.y0;
-	     pf->call_runs > 0 && r0 <= r1 && i <= (int32_t)r1 - pf->clip.y0 + 1; i++)
+	     pf->target_worst > 0 && r0 <= r1 && i <= (int32_t)r1 - pf->clip.y0 + 1; i++)
 		pf->runs[i] = 0;
 	pf->call_runs = 0;
 	pf->reads = pf->reads && !pf->writes;
