@@ -885,6 +885,64 @@ static void target_charges_grow_with_the_runs(void)
 }
 
 /*
+ * A batch's fill calls after one that writes the stencil are charged as
+ * what it leaves there, unread: POLYGONS of 40 teeth 3 px wide, each
+ * incrementing the stencil under it, then 4 rectangles across them. In
+ * every row the rectangles' pixels and their runs over the stencil the
+ * teeth left (drawn through the target in process) are charged at least,
+ * aliased and exact.
+ */
+static void written_stencils_are_not_trusted(void)
+{
+	enum { TEETH = 40, RECTS = 4 };
+	static uint32_t px[TW * TH];
+	static uint8_t v[TW * TH];
+	static uint64_t diff[TH];
+	struct raster_ctx *ctx = raster_ctx_create();
+	struct raster_surface s = {px, TW, TH, TW, {0, 0, TW, TH}, NULL};
+	struct raster_stencil stencil = {v, TW, TH, TW};
+	struct raster_stencil_test test = {RASTER_STENCIL_ALWAYS, 1, 0xff, RASTER_STENCIL_KEEP,
+					   RASTER_STENCIL_INCR_WRAP, 0xff};
+	struct raster_target t = {&stencil, &test, NULL, NULL, RASTER_MASK_REPLACE, false};
+	const struct raster_point all[4] = {{5.5, 100.5}, {TW - 5.5, 100.5}, {TW - 5.5, 150.5},
+					    {5.5, 150.5}};
+
+	CHECK(ctx != NULL, "no context");
+	for (int i = 0; i < TEETH; i++)
+		for (int j = 0; j < 4; j++)
+			pts[4 * i + j] = (struct proto_point){
+				(float)(10 * i + 8) + (j == 1 || j == 2 ? 3.0f : 0), j < 2 ? 2.0f : TH - 2.0f};
+	for (int i = TEETH; i < TEETH + RECTS; i++)
+		for (int j = 0; j < 4; j++)
+			pts[4 * i + j] = (struct proto_point){(float)all[j].x, (float)all[j].y};
+	for (int aa = 0; ctx && aa < 2; aa++) {
+		struct raster_style st = raster_style_default();
+
+		st.aa = aa ? RASTER_AA_EXACT : RASTER_AA_NONE;
+		memset(v, 0, sizeof(v));
+		target_rows(pts, 4 * (TEETH + RECTS), TEETH + RECTS, true, &st, &t, diff);
+		/* the teeth drawn through the target; a rectangle's pixels, drawn plainly */
+		s.target = &t;
+		fill_points(ctx, &s, pts, 4 * TEETH, TEETH, true, &st);
+		s.target = NULL;
+		memset(px, 0, sizeof(px));
+		CHECK(raster_fill_polygon(ctx, &s, all, &(uint32_t){4}, 1, &st) >= 0, "fill failed");
+		for (int32_t y = 0; y < TH; y++) {
+			uint64_t c = row_covered(px, y), runs = row_runs(px, v, y);
+			double least = RECTS * ((double)c * BAND_TARGET_ONE +
+						fmin((double)runs * BAND_TARGET_RUN,
+						     (double)c * (BAND_TARGET_PIXEL - BAND_TARGET_ONE)));
+
+			CHECK((double)diff[y] >= least,
+			      "aa %d row %d: %llu charged, %d rectangles of %llu pixels in %llu runs", aa,
+			      y, (unsigned long long)diff[y], RECTS, (unsigned long long)c,
+			      (unsigned long long)runs);
+		}
+	}
+	raster_ctx_destroy(ctx);
+}
+
+/*
  * A plain fill's pixel, aliased or exact, is charged only where its
  * edges' triangles from its points' mean reach in its row (band.c's
  * add_call_box): MULTIPLY adds 0.3 to each pixel charged (op_fill_cost),
@@ -1363,6 +1421,7 @@ int main(void)
 	RUN(cheap_bound_covers_the_profile);
 	RUN(target_bound_covers_the_fragments);
 	RUN(target_charges_grow_with_the_runs);
+	RUN(written_stencils_are_not_trusted);
 	RUN(plain_fills_cost_the_pixels_they_cover);
 	RUN(convex_fills_cost_the_rows_they_draw);
 	RUN(overlap_bound_covers_the_strips);
