@@ -656,8 +656,10 @@ static void add_edge(struct profile *pf, struct raster_point a, struct raster_po
 	 * antialiased its partial pixels (as many as its columns in a whole row)
 	 */
 	if (pf->reads) {
-		double run = (pf->aliased ? 1 : (dy != 0 ? min_d(cols, fabs((b.x - a.x) / dy)) : cols) + 2) *
-			     pf->target_run;
+		double run = min_d((pf->aliased ? 1
+						 : (dy != 0 ? min_d(cols, fabs((b.x - a.x) / dy)) : cols) + 2) *
+					   pf->target_run,
+				   0x1p52);
 
 		add_rows_to(pf, pf->runs, ylo, yhi, run);
 		pf->call_runs += ceil_clip(run) * (floor_clip(yhi) - floor_clip(ylo) + 1);
@@ -812,13 +814,14 @@ static uint64_t row_changes(const uint8_t *s, const uint8_t *m, int32_t x0, int3
 
 /*
  * The pixels a fill's box [x0, x1] x [y0, y1] may touch inside the clip:
- * columns [*c0, *c1) and rows [*r0, *r1]; 0 when none.
+ * columns [*c0, *c1) and rows [*r0, *r1]; 0 when none (its ends clamped
+ * to the clip first: an empty box is infinite, a point may be NaN).
  */
 static double box_pixels(const struct profile *pf, const double box[4], int32_t *c0, int32_t *c1,
 			 double *r0, double *r1)
 {
-	double x0 = floor_clip(max_d(box[0], pf->clip.x0));
-	double x1 = floor_clip(min_d(box[2], pf->clip.x1 - 1.0)) + 1;
+	double x0 = floor_clip(min_d(max_d(box[0], pf->clip.x0), pf->clip.x1));
+	double x1 = floor_clip(max_d(min_d(box[2], pf->clip.x1 - 1.0), pf->clip.x0 - 1.0)) + 1;
 
 	clip_rows(pf, box[1], box[3], r0, r1);
 	if (!(x0 < x1) || !(*r0 <= *r1))
