@@ -3,6 +3,9 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
 
 #include "band.h"
 #include "minmax.h"
@@ -108,18 +111,21 @@
  * A draw through a target (stencil, mask, colour writes off) captures its
  * coverage into scratch over its box, then applies it there (raster.h):
  * per pixel of each fill call's box, and of a mesh's or an image's, which
- * capture their colours too. A fill's pixel covered costs BAND_TARGET_PIXEL
- * (op_cost more under an operator: on a stencil of alternating values,
- * MULTIPLY and SCREEN 15.5-16 ns a pixel more than SRC_OVER measured, 21
- * and 22 charged): `rasterbench cost`'s
- * rectangle over most of the layer through a target takes 3.6 ns a pixel
- * on a stencil of one value and 7.0-7.4 on one of alternating values (a
- * run of one pixel each: the most a pixel costs, whatever the load of the
- * machine, 2.36-2.48 ms at loads of 1 to 4), where 16 was charged when
- * the apply step took 16 ns a pixel loaded; charged per pixel of a mesh's
- * or an image's box (COST_TARGET_COLOR), and of a fill call's box or of
- * the pixels it may cover (below). The larger of the two bounds
- * surely_cheap's pixels.
+ * capture their colours too. The apply step takes a row as runs of pixels
+ * that share their coverage, stencil and clip mask values, each run one
+ * test, one stencil write and one span of the blend: a pixel covered
+ * costs BAND_TARGET_ONE and a run BAND_TARGET_RUN (band.h; under an
+ * operator, op_run_cost more a pixel and half its op_cost more a run:
+ * runs of 1 to 3 pixels at random take 12-14 ns more a run under SCREEN
+ * than under SRC_OVER, alternating values 15.5-16 ns more a pixel under
+ * MULTIPLY and SCREEN), in a row at most BAND_TARGET_PIXEL (op_cost more)
+ * a pixel of the box. Where what the target holds under a fill call is
+ * not read (strokes, a fill call after one that may have written it, a
+ * call whose box would cost more to read than it may save), each pixel
+ * it may cover is charged as a run of its own, BAND_TARGET_PIXEL. Charged
+ * per pixel of a mesh's or an image's box (COST_TARGET_COLOR), and of a
+ * fill call's box or of the pixels it may cover (below). The larger of
+ * the two bounds surely_cheap's pixels.
  */
 #define COST_TARGET_COLOR 8
 /*
@@ -128,11 +134,21 @@
  * its edges reach there (every pixel of non-zero winding lies in one of
  * them), when they are fewer than its box's; the rest of its box is
  * scanned for fragments 32 pixels a step, 0.12-0.15 ns a pixel measured
- * (a sliver across 800 x 480). A covered pixel costs its BAND_TARGET_PIXEL
- * whatever the stencil holds: a stencil of alternating values (a client's
- * to write) cuts every row into runs of one pixel.
+ * (a sliver across 800 x 480), charged COST_TARGET_SCAN and the pixel's
+ * capture (0.3 in all for a polygon).
  */
-#define COST_TARGET_SCAN 0.5
+#define COST_TARGET_SCAN 0.1
+/*
+ * Reading the stencil and the clip mask under a fill call's box, 16
+ * pixels a step (the model's own time, per pixel of the box: 0.9
+ * instructions measured with callgrind, a star of 10 points through a
+ * target 275,000 in all where 56,000 without): a call's box is read only
+ * when that is at most a quarter of what its pixels charged as runs of
+ * their own would cost beyond BAND_TARGET_ONE, and while a profile has
+ * read no more than TARGET_READ_MAX times its clip's pixels.
+ */
+#define COST_TARGET_READ 0.1
+#define TARGET_READ_MAX 2
 /* A polygon's point under a motion's pose, transformed for a time sample (then clipped). */
 #define COST_MOTION_POINT 20
 /*
@@ -255,28 +271,36 @@ struct sample_cost {
 	double far_most;  /* at most so much for that */
 	double persp;	  /* perspective (W): the division and its derivatives */
 	double far_near;  /* an image's sample of a texture over FAR_BYTES, minified at all */
+	double far_knee;  /* and per log2 of the texels over FAR_KNEE (their lines miss more) */
 };
+
+/* Texels a pixel steps over past which a far tap's misses grow faster (far_knee). */
+#define FAR_KNEE 32
 
 /*
  * Nearest: perspective 3 (a trapezoid of a 64 x 64 texture over 800 x 480
  * takes 2.2-2.3 ms exact, 1.5 of it without: 2.5 ns a pixel), far_near
- * 6.5 (a square rotated over the layer from 4096 x 2048 took 1.9-4.2 ms,
- * its model 4.7 with 4: the taps' misses wait on the other cores' load);
- * a mesh's far taps stay at most 28 (`rasterbench cost`'s grid mesh over
- * 800 x 480 from 4096 x 2048 repeated 1 to 1,024 times, exact: 12, 21,
- * 23, 30-34 ns a pixel in all at rho 5, 20, 80, 160 and more on a quiet
- * machine, 48 at rho 5,000 under the others' load: 1.17 times under at
- * most 22).
- * Bilinear: far_near 5 (the rotated square from 4096 x 2048 took 2.3 ms
- * on a quiet machine, 5.0 at a load of 10, its model 4.6 with 2); it
- * keeps 14 per log2(rho / 2): the same mesh took 16, 37, 64,
- * 94-120, 128-160 ns a pixel at rho 5, 40, 80, 160, 640 and more, so that
- * at 12 the model came to 1.1 of the time at rho 160 under load.
+ * 4 (a square rotated over the layer from 4096 x 2048 took 1.8-2.1 ms on
+ * a quiet machine, 4.3 under the others' load, its model 5.6 with 6.5);
+ * a mesh's far taps 3.5 per log2(rho / 2), at most 28 (`rasterbench
+ * cost`'s grid mesh over 800 x 480 from 4096 x 2048 repeated 2 to 1,024
+ * times, exact: 6.7-7.2, 7.6, 8.2-9.3, 10-12.7, 10.4-10.8, 11-11.2 and
+ * 11.2-12.9 ms at rho 8, 16, 33, 66, 131, 262-525 and more on a quiet
+ * machine, the model 2.4-2.8 times that at rho 16 to 33 with 7.5 a log2;
+ * 48 ns a pixel at rho 5,000 under the others' load).
+ * Bilinear: far_near 3.5 (the rotated square from 4096 x 2048 took 2.3 ms
+ * on a quiet machine, 5.0 at a load of 10, its model 5.8 with 5); 6 per
+ * log2(rho / 2) and 14 more per log2(rho / FAR_KNEE), at most 130: the
+ * same mesh took 8.9-9.5, 10.9-11.5, 12.8-13, 23.2-23.8, 33-34, 37,
+ * 38-42, 42-49 and 44-50 ms at rho 8, 16, 33, 66, 131, 262, 525, 1,050
+ * and more on a quiet machine (94-120 ns a pixel at rho 160, 128-160 past
+ * 640 under load), the model 2.6-3.2 times that at rho 8 to 33 with 14
+ * per log2(rho / 2) alone.
  */
 static const struct sample_cost sample_costs[RASTER_FILTER_COUNT] = {
-	[RASTER_FILTER_NEAREST] = {4, 12, 14, 7.5, 28, 3, 6.5},
-	[RASTER_FILTER_BILINEAR] = {5, 12, 17, 14, 120, 12, 5},
-	[RASTER_FILTER_TRILINEAR] = {40, 36, 60, 0, 0, 28, 0},
+	[RASTER_FILTER_NEAREST] = {4, 12, 14, 3.5, 28, 3, 4, 0},
+	[RASTER_FILTER_BILINEAR] = {5, 12, 17, 6, 130, 12, 3.5, 14},
+	[RASTER_FILTER_TRILINEAR] = {40, 36, 60, 0, 0, 28, 0, 0},
 };
 
 /* Points of a round join or cap that do not grow with its turn: where it is clamped to the view. */
@@ -296,10 +320,25 @@ struct profile {
 	uint64_t *d;	 /* clip height + 1 entries */
 	uint64_t *edges; /* the same, counting a sampled fill's edges per row */
 	uint64_t *cols;	 /* the same, an exact fill's pieces' columns (PIECE_COLS) */
+	uint64_t *runs;	 /* the same, the runs a fill call's edges start through a target */
 	double edge_row; /* a sampled fill's edge in a row; 0: exact cells */
 	double edge_exact; /* an exact fill's edge in a row (COST_EDGE_ROW, COST_POLYGON_EDGE_ROW) */
 	double pixel;	 /* a pixel of a fill's box */
 	double target;	 /* what a target adds to a pixel of a fill call's box (0: no target) */
+	/*
+	 * Through a target, a fill call's price of a pixel as a run of its own
+	 * (BAND_TARGET_PIXEL) and, where its box is read, of a pixel and a run;
+	 * reads: the calls' boxes may be read (nothing written yet that a
+	 * later call reads: writes, a call may write the stencil or the clip
+	 * mask), read_left the pixels that may still be read; the rows read.
+	 */
+	double target_worst, target_one, target_run;
+	bool reads, writes;
+	double read_left;
+	double call_runs; /* what the runs its edges start cost the fill call in all */
+	const uint8_t *stencil, *clip_mask;
+	size_t stencil_stride, mask_stride;
+	bool aliased; /* an edge in a row starts one run, not its partial pixels' */
 	uint64_t prep;
 	double points, call_points; /* the fill call's points so far, the most of any call */
 	double edge_weight;	    /* a fill's edge counts so many times (tessellated fills) */
@@ -364,7 +403,7 @@ static inline void clip_rows(const struct profile *pf, double y0, double y1, dou
  * Add cost to each of the rows [y0, y1] of the clip (clamped; none if
  * outside); a cost of at most 0 adds nothing, as its ceil would.
  */
-static void add_rows(struct profile *pf, double y0, double y1, double cost)
+static void add_rows_to(const struct profile *pf, uint64_t *d, double y0, double y1, double cost)
 {
 	double lo, hi, cc = min_d(cost, 0x1p52);
 	uint64_t c = cc > 0 ? (uint64_t)ceil_clip(cc) : 0;
@@ -372,8 +411,14 @@ static void add_rows(struct profile *pf, double y0, double y1, double cost)
 	clip_rows(pf, y0, y1, &lo, &hi);
 	if (!(lo <= hi) || c == 0)
 		return;
-	pf->d[(int32_t)lo - pf->clip.y0] += c;
-	pf->d[(int32_t)hi - pf->clip.y0 + 1] -= c;
+	d[(int32_t)lo - pf->clip.y0] += c;
+	d[(int32_t)hi - pf->clip.y0 + 1] -= c;
+}
+
+/* The same, into the profile's rows. */
+static void add_rows(struct profile *pf, double y0, double y1, double cost)
+{
+	add_rows_to(pf, pf->d, y0, y1, cost);
 }
 
 /*
@@ -491,7 +536,10 @@ static double far_cost(const struct raster_sampler *smp, double rho)
 
 	if (!far_texture(smp->texture) || rho <= 2)
 		return 0;
-	return rho > 2 ? min_d(c->far_slope * log2(rho / 2), c->far_most) : c->far_most;
+	return rho > 2 ? min_d(c->far_slope * log2(rho / 2) +
+				       (rho > FAR_KNEE ? c->far_knee * log2(rho / FAR_KNEE) : 0),
+			       c->far_most)
+		       : c->far_most;
 }
 
 /* The widest a pixel's sample of smp may cost on a textured mesh (surely_cheap). */
@@ -603,6 +651,19 @@ static void add_edge(struct profile *pf, struct raster_point a, struct raster_po
 	cols = xa > xb ? xa - xb : xb - xa;
 	if (pf->edge_px > 0)
 		add_rows(pf, ylo, yhi, (cols / rows + 2) * pf->edge_px);
+	/*
+	 * through a target read, the runs it starts in a row: its crossing,
+	 * antialiased its partial pixels (as many as its columns in a whole row)
+	 */
+	if (pf->reads) {
+		double run = min_d((pf->aliased ? 1
+						 : (dy != 0 ? min_d(cols, fabs((b.x - a.x) / dy)) : cols) + 2) *
+					   pf->target_run,
+				   0x1p52);
+
+		add_rows_to(pf, pf->runs, ylo, yhi, run);
+		pf->call_runs += ceil_clip(run) * (floor_clip(yhi) - floor_clip(ylo) + 1);
+	}
 	/* a convex polygon's edge: the rows whose samples or cells it crosses; a level one none */
 	if (pf->convex && dy != 0)
 		add_rows(pf, ylo, ceil_clip(yhi) - 1,
@@ -667,6 +728,199 @@ static void add_target_box(struct profile *pf, double x0, double y0, double x1, 
 
 	if (pf->target > 0 && w >= 0)
 		add_rows(pf, y0, y1, (w + 2) * per_px);
+}
+
+/*
+ * The pixels x of (x0, x1) whose stencil value s[x] or clip mask value
+ * m[x] (NULL: none) is not pixel x - 1's: each starts a run of the apply
+ * step. SSE2: 16 pixels a step, the lanes that differ counted in bytes
+ * (at most 255 steps before they are summed); else a word of 8 a step.
+ */
+#ifdef __SSE2__
+static __m128i lanes_same(const uint8_t *v, int32_t x)
+{
+	__m128i a, b;
+
+	memcpy(&a, v + x, sizeof(a));
+	memcpy(&b, v + x - 1, sizeof(b));
+	return _mm_cmpeq_epi8(a, b);
+}
+
+static uint64_t row_changes(const uint8_t *s, const uint8_t *m, int32_t x0, int32_t x1)
+{
+	const uint8_t *a = s ? s : m, *b = m ? m : s;
+	__m128i zero = _mm_setzero_si128(), all = _mm_set1_epi8(-1), total = zero;
+	uint64_t n, lanes[2];
+	int32_t x = x0 + 1;
+
+	if (!a)
+		return 0;
+	while (x + 16 <= x1) {
+		int32_t end = x + 16 * ((x1 - x) / 16 < 255 ? (x1 - x) / 16 : 255);
+		__m128i count = zero;
+
+		for (; x < end; x += 16)
+			count = _mm_sub_epi8(count, _mm_xor_si128(_mm_and_si128(lanes_same(a, x),
+										 lanes_same(b, x)),
+								  all));
+		total = _mm_add_epi64(total, _mm_sad_epu8(count, zero));
+	}
+	memcpy(lanes, &total, sizeof(lanes));
+	n = lanes[0] + lanes[1];
+	/* the last pixels as the row's last 16, those before x dropped */
+	if (x < x1 && x1 >= 17) {
+		uint32_t differ = ~(uint32_t)_mm_movemask_epi8(
+					  _mm_and_si128(lanes_same(a, x1 - 16), lanes_same(b, x1 - 16))) &
+				  0xffff;
+
+		return n + (uint64_t)__builtin_popcount(differ >> (x - (x1 - 16)));
+	}
+	for (; x < x1; x++)
+		n += a[x] != a[x - 1] || b[x] != b[x - 1];
+	return n;
+}
+#else
+/* The bytes of t that are not 0. */
+static uint64_t bytes_set(uint64_t t)
+{
+	t |= t >> 4;
+	t |= t >> 2;
+	t |= t >> 1;
+	return ((t & 0x0101010101010101u) * 0x0101010101010101u) >> 56;
+}
+
+/* The 8 bytes at p, as a word. */
+static uint64_t word_at(const uint8_t *p)
+{
+	uint64_t v;
+
+	memcpy(&v, p, sizeof(v));
+	return v;
+}
+
+static uint64_t row_changes(const uint8_t *s, const uint8_t *m, int32_t x0, int32_t x1)
+{
+	uint64_t n = 0;
+	int32_t x = x0 + 1;
+
+	for (; x + 8 <= x1; x += 8)
+		n += bytes_set((s ? word_at(s + x) ^ word_at(s + x - 1) : 0) |
+			       (m ? word_at(m + x) ^ word_at(m + x - 1) : 0));
+	for (; x < x1; x++)
+		n += (s && s[x] != s[x - 1]) || (m && m[x] != m[x - 1]);
+	return n;
+}
+#endif
+
+/*
+ * The pixels a fill's box [x0, x1] x [y0, y1] may touch inside the clip:
+ * columns [*c0, *c1) and rows [*r0, *r1]; 0 when none (its ends clamped
+ * to the clip first: an empty box is infinite, a point may be NaN).
+ */
+static double box_pixels(const struct profile *pf, const double box[4], int32_t *c0, int32_t *c1,
+			 double *r0, double *r1)
+{
+	double x0 = floor_clip(min_d(max_d(box[0], pf->clip.x0), pf->clip.x1));
+	double x1 = floor_clip(max_d(min_d(box[2], pf->clip.x1 - 1.0), pf->clip.x0 - 1.0)) + 1;
+
+	clip_rows(pf, box[1], box[3], r0, r1);
+	if (!(x0 < x1) || !(*r0 <= *r1))
+		return 0;
+	*c0 = (int32_t)x0, *c1 = (int32_t)x1;
+	return (x1 - x0) * (*r1 - *r0 + 1);
+}
+
+/*
+ * What the runs the stencil and clip mask start in each row of a fill
+ * call's box cost it: one for each pixel whose values there differ from
+ * its left neighbour's, and the row's first, each row at most its pixels
+ * charged as runs of their own; added to the call's runs (pf->runs,
+ * beside those its edges start), their sum returned.
+ */
+static double target_runs(struct profile *pf, const double box[4])
+{
+	int32_t c0, c1;
+	double r0, r1, sum = 0;
+
+	if (!(box_pixels(pf, box, &c0, &c1, &r0, &r1) > 0))
+		return 0;
+	for (double y = r0; y <= r1; y++) {
+		size_t r = (size_t)y;
+		const uint8_t *s = pf->stencil ? pf->stencil + r * pf->stencil_stride : NULL;
+		const uint8_t *m = pf->clip_mask ? pf->clip_mask + r * pf->mask_stride : NULL;
+		double runs = (double)(row_changes(s, m, c0, c1) + 1);
+		double c = min_d(runs * pf->target_run, (c1 - c0) * (pf->target_worst - pf->target_one));
+
+		add_rows_to(pf, pf->runs, y, y, c);
+		sum += c;
+	}
+	return sum;
+}
+
+/*
+ * Whether what the target holds under a fill call's box is read, where
+ * its pixels charged as runs of their own would be px: when reading it
+ * costs at most a quarter of what it may save (COST_TARGET_READ) and its
+ * runs cost less than that; its pixels' price in pf->target either way.
+ */
+static bool target_reads(struct profile *pf, const double box[4], double px)
+{
+	int32_t c0, c1;
+	double r0, r1, area = pf->reads ? box_pixels(pf, box, &c0, &c1, &r0, &r1) : 0;
+	double save = px * (pf->target_worst - pf->target_one);
+	bool read = area > 0 && area <= pf->read_left && 4 * COST_TARGET_READ * area <= save &&
+		    pf->call_runs < save;
+
+	if (read) {
+		pf->read_left -= area;
+		read = pf->call_runs + target_runs(pf, box) < save;
+	}
+	pf->target = read ? pf->target_one : pf->target_worst;
+	return read;
+}
+
+/*
+ * A read fill call's runs added to the rows of its box: the stencil's and
+ * clip mask's, and its edges'.
+ */
+static void add_target_runs(struct profile *pf, const double box[4])
+{
+	double r0, r1;
+
+	clip_rows(pf, box[1], box[3], &r0, &r1);
+	for (int32_t i = (int32_t)r0 - pf->clip.y0; r0 <= r1 && i <= (int32_t)r1 - pf->clip.y0 + 1;
+	     i++)
+		pf->d[i] += pf->runs[i];
+}
+
+/*
+ * A fill call through a target is done: after one that may write what the
+ * target holds, the next calls' pixels are charged as runs of their own.
+ */
+static void target_call_end(struct profile *pf, const double box[4])
+{
+	double r0, r1;
+
+	clip_rows(pf, box[1], box[3], &r0, &r1);
+	for (int32_t i = (int32_t)r0 - pf->clip.y0;
+	     pf->target_worst > 0 && r0 <= r1 && i <= (int32_t)r1 - pf->clip.y0 + 1; i++)
+		pf->runs[i] = 0;
+	pf->call_runs = 0;
+	pf->reads = pf->reads && !pf->writes;
+	pf->target = pf->target_worst;
+}
+
+/* A fill call's box, every pixel charged as covered; through a target read where it pays. */
+static void add_call_whole(struct profile *pf, const double box[4])
+{
+	double w = min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0);
+	double rows = min_d(box[3], pf->clip.y1) - max_d(box[1], pf->clip.y0) + 1;
+	bool read = target_reads(pf, box, (w + 2) * rows);
+
+	add_box(pf, box[0], box[1], box[2], box[3]);
+	if (read)
+		add_target_runs(pf, box);
+	target_call_end(pf, box);
 }
 
 /* The width of the convex polygon p[0, n) at height y (-Inf outside it). */
@@ -834,6 +1088,7 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
 	double rows = min_d(box[3], pf->clip.y1) - max_d(box[1], pf->clip.y0) + 1;
 	double cx = 0, cy = 0, n = 0, fan = 0;
 	struct raster_point t[3];
+	bool read = false;
 
 	if (pf->convex && w >= 0 && rows >= 1) {
 		add_rows(pf, box[1], box[3],
@@ -848,7 +1103,7 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
 			cx += a.x, cy += a.y;
 		}
 	if (!(n > 0 && w >= 0 && rows >= 1)) {
-		add_box(pf, box[0], box[1], box[2], box[3]);
+		add_call_whole(pf, box);
 		return;
 	}
 	t[0] = (struct raster_point){cx / n, cy / n};
@@ -879,12 +1134,17 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
 						     (tw + 2) * tr);
 			}
 		if (!pass && !(fan < (w + 2) * rows)) {
-			add_box(pf, box[0], box[1], box[2], box[3]);
+			add_call_whole(pf, box);
 			return;
 		}
+		if (!pass)
+			read = target_reads(pf, box, fan);
 	}
 	add_box_px(pf, box[0], box[1], box[2], box[3],
 		   pf->target > 0 ? pf->pixel + COST_TARGET_SCAN : 0);
+	if (read)
+		add_target_runs(pf, box);
+	target_call_end(pf, box);
 }
 
 /*
@@ -1889,6 +2149,7 @@ static void motion_profile(struct profile *pf, const struct proto_request *req)
 	const struct proto_runs *poly = &req->u.motion.poly;
 	bool f64 = proto_request_f64(req);
 	double all[4] = NO_BOX, w;
+	bool read;
 
 	pf->prep += (uint64_t)m->samples * poly->npoints * (COST_FILL_POINT + COST_MOTION_POINT);
 	pf->points = poly->npoints;
@@ -1942,10 +2203,44 @@ static void motion_profile(struct profile *pf, const struct proto_request *req)
 	}
 	pf->overlap = false;
 	w = min_d(all[2], pf->clip.x1) - max_d(all[0], pf->clip.x0);
+	read = target_reads(pf, all,
+			    (w + 2) * (min_d(all[3], pf->clip.y1) - max_d(all[1], pf->clip.y0) + 1));
 	if (w >= 0)
 		add_rows(pf, all[1], all[3],
 			 (w + 2) * (pf->pixel + pf->target + COST_MOTION_BLEND +
 				    m->samples * COST_MOTION_PIXEL));
+	if (read)
+		add_target_runs(pf, all);
+	target_call_end(pf, all);
+}
+
+/*
+ * What the profile of a fill (fill: POLYGON, POLYGONS, MOTION) through
+ * s's target reads, a target valid for s (raster_target_check); whether
+ * its fill calls may write it: the stencil under an op that changes it,
+ * the clip mask where a mask is written (it may be the same buffer).
+ */
+static void target_init(struct profile *pf, const struct raster_surface *s, bool fill)
+{
+	const struct raster_target *t = s->target;
+	const struct raster_stencil_test *st = t ? t->stencil_test : NULL;
+
+	pf->reads = t && fill && raster_target_check(t, s->width, s->height) == 0;
+	if (!pf->reads)
+		return;
+	if (t->stencil) {
+		pf->stencil = t->stencil->v;
+		pf->stencil_stride = (size_t)t->stencil->stride;
+		pf->writes = st->write_mask != 0 && (st->op_fail != RASTER_STENCIL_KEEP ||
+						     st->op_pass != RASTER_STENCIL_KEEP);
+	}
+	if (t->clip_mask) {
+		pf->clip_mask = t->clip_mask->a;
+		pf->mask_stride = (size_t)t->clip_mask->stride;
+		pf->writes = pf->writes || t->mask_out;
+	}
+	pf->read_left = TARGET_READ_MAX * ((double)pf->clip.x1 - pf->clip.x0) *
+			((double)pf->clip.y1 - pf->clip.y0);
 }
 
 /* The requests whose draws band_profile knows. */
@@ -1975,6 +2270,7 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 		return true;
 	pf.edges = rows + h + 1;
 	pf.cols = rows + 2 * (h + 1);
+	pf.runs = rows + 3 * (h + 1);
 	pf.edge_row = st->aa == RASTER_AA_EXACT ? 0
 		      : polygon && st->aa == RASTER_AA_NONE && st->method != RASTER_METHOD_TESSELLATE
 			  ? COST_POLYGON_EDGE_ROW_ALIASED
@@ -1984,8 +2280,12 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 			    ? COST_POLYGON_PIXEL
 			    : pixel_cost(st->aa)) +
 		   op_fill_cost(st->blend);
-	/* through a target, the pixels covered are blended one by one */
-	pf.target = s->target ? BAND_TARGET_PIXEL + op_cost(st->blend) : 0;
+	/* through a target, the pixels covered are blended run by run */
+	pf.target = pf.target_worst = s->target ? BAND_TARGET_PIXEL + op_cost(st->blend) : 0;
+	pf.target_one = BAND_TARGET_ONE + op_run_cost(st->blend);
+	pf.target_run = BAND_TARGET_RUN + op_cost(st->blend) / 2 + op_run_cost(st->blend);
+	pf.aliased = st->aa == RASTER_AA_NONE;
+	target_init(&pf, s, polygon);
 	pf.edge_weight = st->method == RASTER_METHOD_TESSELLATE ? TESS_EDGES : 1;
 	pf.convex_path = (st->aa == RASTER_AA_NONE || st->aa == RASTER_AA_EXACT) && !s->target &&
 			 st->method != RASTER_METHOD_TESSELLATE;

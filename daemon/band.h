@@ -30,12 +30,18 @@
  *    aliased or exact polygon's, where they are fewer, only the pixels
  *    the triangles from its points' mean to its edges reach in each row
  *    (as through a target, below: its spans lie where it covers);
- *  - through a target, a fill call's box is scanned for fragments (0.5 a
+ *  - through a target, a fill call's box is scanned for fragments (0.1 a
  *    pixel) and each pixel it may cover costs BAND_TARGET_PIXEL: in each
  *    row the pixels the triangles from its points' mean to its edges
  *    reach there (their width, and where both sides lean the same way
  *    the slower one's slant: every pixel of non-zero winding lies in one
- *    of them), when these are fewer than its box's;
+ *    of them), when these are fewer than its box's; where the stencil
+ *    and the clip mask under a fill call's box are read (a fill's, not
+ *    after a call of the same request that may write them), such a
+ *    pixel costs BAND_TARGET_ONE and each run of the apply step
+ *    BAND_TARGET_RUN: in each row of the box one for each pixel whose
+ *    values differ from its left neighbour's and one more, and one for
+ *    each edge in the row (antialiased, each of its partial pixels);
  *  - an aliased hairline adds its pixels;
  *  - a mesh's triangle adds each of its rows walked (10), its set-up at
  *    its first row (600), the pixels of
@@ -88,7 +94,7 @@
  *    stochastic, 11.5 adaptive: more samples of the mask resolved), plus the
  *    filter's sample (4 nearest, 5 bilinear, 40 trilinear, 5 when it is
  *    magnified and so bilinear), perspective where the quad is no
- *    parallelogram (3, 12, 28), far taps (and 6.5 nearest, 5 bilinear
+ *    parallelogram (3, 12, 28), far taps (and 4 nearest, 3.5 bilinear
  *    for any texture over 1 MiB minified, or stepped over a cache line a
  *    pixel along one axis) and the operator;
  *  - a blend operator other than SRC_OVER adds to each pixel a mesh or
@@ -108,9 +114,10 @@
  *  - far taps: a nearest or bilinear sample of a texture over 1 MiB
  *    minified so that a pixel steps over rho texels along both of its
  *    axes (rho the fewer: a quad's side over the texture's, a triangle's
- *    u v derivatives), each tap a cache line of its own, adds 7.5 or 14
- *    per log2(rho / 2), at most 28 or 120 (39 and 112 ns a pixel measured
- *    at rho 5,000); trilinear samples the level that fits and adds none.
+ *    u v derivatives), each tap a cache line of its own, adds 3.5 or 6
+ *    per log2(rho / 2), bilinear 14 more per log2(rho / 32), at most 28
+ *    or 130 (33 and 128-131 ns a pixel measured in all at rho 5,000);
+ *    trilinear samples the level that fits and adds none.
  * Beside the rows, the preparation of one band: the whole geometry is
  * clipped again, and a stroke's outline built again, for every band; a
  * round join or cap costs the points the stroker makes of it (its sides
@@ -155,13 +162,22 @@
 #define BAND_TESS_SCRATCH (8u << 20)
 /*
  * What a pixel a fill covers costs through a target (a stencil, a clip
- * mask, colour writes off), whatever the target holds (a stencil of
- * alternating values, every pixel a run of its own: 7.0-7.4 ns measured
- * over most of 800 x 480): band.c charges it to each pixel a fill call
- * may cover in each row (test_band holds it to the pixels the rasterizer
- * covers).
+ * mask, colour writes off): BAND_TARGET_ONE (2.0-2.2 ns measured on a
+ * stencil of one value over 100 x 100 to 760 x 440) and BAND_TARGET_RUN
+ * for each run of pixels of one coverage, stencil and clip mask value
+ * (8-9 ns measured on runs of 2 to 8 pixels, 12 on runs of 1 or 2 at
+ * random, 16 on runs of about 20 at random, 5.4 on runs of one pixel
+ * each), at most BAND_TARGET_PIXEL in all (10 ns measured on runs of 1
+ * or 2 pixels at random, 7.1 on alternating values, the most). band.c
+ * charges a fill call BAND_TARGET_PIXEL for each pixel it may cover in
+ * each row, or, where it reads the stencil and clip mask under the call's
+ * box, the pixels and the runs: a pixel whose values there differ from
+ * its left neighbour's, an edge's partial pixels, a row's first (test_band
+ * holds both to the pixels and runs the rasterizer draws).
  */
-#define BAND_TARGET_PIXEL 11
+#define BAND_TARGET_PIXEL 16
+#define BAND_TARGET_ONE 3.0
+#define BAND_TARGET_RUN 20
 /* Rasterizer scratch per point of a fill call, for refusing draws over the memory limit at once. */
 #define BAND_BYTES_PER_POINT 256
 /* The most one band may cost, a single row's included: about 100 ms. */
@@ -249,7 +265,7 @@ struct band {
  * *points the most points one fill call of it holds (a stroke's outline).
  * False for requests never split (nothing written).
  */
-#define BAND_PROFILE_WORDS 3 /* rows' entries per row of the clip, and one more */
+#define BAND_PROFILE_WORDS 4 /* rows' entries per row of the clip, and one more */
 bool band_profile(const struct proto_request *req, const struct raster_style *st,
 		  const struct raster_sampler *smp, const struct raster_surface *s, uint64_t *rows,
 		  uint64_t *prep, double *points);
@@ -266,8 +282,8 @@ int band_cut(struct band *b, struct raster_rect clip, const uint64_t *rows, uint
  * Plan the draw of req (as proto_decode_request() gives it: int16
  * SEGMENTS' extent is read) with st into s: 0 (split when band_active; a draw
  * done at once has its stripes' cut in b->stripe),
- * -E2BIG (*why names the limit) or -ENOMEM. The row costs take 24 bytes
- * per row of the clip (384 KiB at most), freed before it returns; more
+ * -E2BIG (*why names the limit) or -ENOMEM. The row costs take 32 bytes
+ * per row of the clip (512 KiB at most), freed before it returns; more
  * than room is -E2BIG, and so is a draw whose fill calls would need more
  * scratch than room, at BAND_BYTES_PER_POINT a point of geometry (the
  * rasterizer's clipped rings, edges and a stroke's outline: 160-210 bytes
