@@ -90,3 +90,17 @@ check-valgrind-umockdev: $(UMOCKDEV_RUN)
 		TEST_TIMEOUT=600 tests/run $(UMOCKDEV_RUN)
 check-valgrind: check-valgrind-umockdev
 endif
+
+# Unit tests of code with an AVX-512 path beside its AVX2 one: valgrind's
+# CPU has no AVX-512, so under it they take, and test, the AVX2 path that
+# an AVX-512 machine never reaches (check-valgrind runs them so).
+VALGRIND_UNITS := $(B)/tests/valgrind/test_coverage
+$(B)/tests/valgrind/%: $(B)/tests/%
+	@mkdir -p $(@D)
+	printf '#!/bin/sh\nexec %s %s "$$@"\n' '$(VALGRIND)' '$(abspath $<)' >$@
+	chmod +x $@
+
+.PHONY: check-valgrind-units
+check-valgrind-units: $(VALGRIND_UNITS)
+	@TEST_JOBS=$(TEST_JOBS) TEST_TIMEOUT=600 tests/run $(VALGRIND_UNITS)
+check-valgrind: check-valgrind-units
