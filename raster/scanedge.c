@@ -7,21 +7,33 @@
 
 #include "fill.h"
 
-/* ceil(n / d) for d > 0. */
+/*
+ * ceil(n / d) and floor(n / d) for d > 0 from C's quotient, which rounds
+ * towards zero, and its remainder: one division gives both.
+ */
 static int64_t ceil_div(int64_t n, int64_t d)
 {
-	int64_t q = n / d;
-
-	return q * d < n ? q + 1 : q;
+	return n / d + (n % d > 0);
 }
 
-/* floor(n / d) for d > 0. */
 static int64_t floor_div(int64_t n, int64_t d)
 {
-	int64_t q = n / d;
-
-	return q * d > n ? q - 1 : q;
+	return n / d - (n % d < 0);
 }
+
+/* ceil_div and floor_div in 32 bits, a shorter division where the terms fit. */
+static int32_t ceil_div32(int32_t n, int32_t d)
+{
+	return n / d + (n % d > 0);
+}
+
+static int32_t floor_div32(int32_t n, int32_t d)
+{
+	return n / d - (n % d < 0);
+}
+
+/* Edges whose dx and dy in 24.8 lie below this set up in 32 bits (scan_edge_init). */
+#define SMALL (1 << 21)
 
 /* ceil(n / FIX_ONE): GCC's >> of a negative integer is arithmetic, a floor. */
 static int32_t ceil_fix(int64_t n)
@@ -35,7 +47,11 @@ static int32_t ceil_fix(int64_t n)
  * 256 i + 128 >= N / dy, so the first such pixel is ceil(M / D) with
  * M = N - 128 dy and D = 256 dy; err = x D - M keeps the remainder for the
  * step of 256 dx in M per row, floor(256 dx / D) = floor(dx / dy) whole
- * pixels and the rest. All terms stay below 2^46.
+ * pixels and the rest. M is taken relative to pixel px = floor(x0 / 256),
+ * m = M - px D, which leaves x - px = ceil(m / D) and err as they were:
+ * with x0 - 256 px and y - y0 in 0 .. 255, |m| < 384 dy + 256 |dx|, below
+ * 2^31 when dy and |dx| are below 2^21 (8192 px), so that 32-bit division
+ * does for all but the longest edges. All terms stay below 2^46.
  */
 bool scan_edge_init(struct scan_edge *e, struct fix_point a, struct fix_point b)
 {
@@ -51,14 +67,22 @@ bool scan_edge_init(struct scan_edge *e, struct fix_point a, struct fix_point b)
 	if (e->row >= e->row_end)
 		return false;
 
+	int32_t px = a.x >> FIX_SHIFT;
 	int64_t dx = b.x - a.x, dy = b.y - a.y;
 	int64_t y = (int64_t)e->row * FIX_ONE + FIX_ONE / 2;
-	int64_t m = a.x * dy + dx * (y - a.y) - FIX_ONE / 2 * dy;
+	int64_t m = (a.x - (int64_t)px * FIX_ONE) * dy + dx * (y - a.y) - FIX_ONE / 2 * dy;
+	int64_t x;
 
 	e->den = FIX_ONE * dy;
-	e->x = (int32_t)ceil_div(m, e->den);
-	e->err = e->x * e->den - m;
-	e->step = floor_div(dx, dy);
+	if (dy < SMALL && dx > -SMALL && dx < SMALL) {
+		x = ceil_div32((int32_t)m, (int32_t)e->den);
+		e->step = floor_div32((int32_t)dx, (int32_t)dy);
+	} else {
+		x = ceil_div(m, e->den);
+		e->step = floor_div(dx, dy);
+	}
+	e->x = px + (int32_t)x;
+	e->err = x * e->den - m;
 	e->step_err = FIX_ONE * (dx - e->step * dy);
 	return true;
 }

@@ -564,6 +564,75 @@ static void test_convex_walk_equals_edge_table(void)
 	img_free(&z);
 }
 
+/*
+ * The first pixel whose centre is at or right of edge t -> u (t.y < u.y)
+ * on sample row r, from its definition: the least i with the centre
+ * (256 i + 128, 256 r + 128) not left of the edge, a cross product (below
+ * 2^50) tested from a guess in doubles onwards, no division.
+ */
+static int64_t first_right(struct fix_point t, struct fix_point u, int64_t r)
+{
+	int64_t dx = u.x - t.x, dy = u.y - t.y, cy = 256 * r + 128 - t.y;
+	int64_t i = (int64_t)floor((t.x + (double)dx * (double)cy / (double)dy - 128) / 256);
+
+	while ((256 * i + 128 - t.x) * dy < dx * cy)
+		i++;
+	while ((256 * (i - 1) + 128 - t.x) * dy >= dx * cy)
+		i--;
+	return i;
+}
+
+/* A coordinate in 24.8 of a random size: within a pixel, a few, or up to 2^24. */
+static int32_t edge_coord(int32_t base)
+{
+	static const int32_t reach[5] = { 1, 256, 4096, 1 << 21, 1 << 24 };
+	int32_t d = (int32_t)(rnd() * reach[(int)(rnd() * 5)]);
+
+	d = base + (rnd() < 0.5 ? -d : d);
+	return d < 0 ? 0 : d > 1 << 24 ? 1 << 24 : d;
+}
+
+/*
+ * scan_edge_init, _step and _skip against first_right on every sample
+ * row of random edges in both directions: within a pixel and up to 2^24
+ * long, near-horizontal and vertical ones, either side of the 2^21 where
+ * the set-up changes from 32 to 64 bits, and rows before the first.
+ */
+static void test_scan_edge_follows_definition(void)
+{
+	int rows = 0;
+
+	for (int k = 0; k < 20000; k++) {
+		int32_t bx = (int32_t)rnd_in(0, (1 << 24) - (1 << 21));
+		int32_t by = (int32_t)rnd_in(0, (1 << 24) - (1 << 21));
+		struct fix_point a = { edge_coord(bx), edge_coord(by) };
+		struct fix_point b = { edge_coord(bx), edge_coord(by) };
+		struct scan_edge e, s;
+
+		if (k % 5 == 0) /* the threshold: dx or dy just below or at 2^21 */
+			b = (struct fix_point){ a.x + (1 << 21) - 1 + (k & 1), a.y + (1 << 21) - (k & 2) };
+		bool any = scan_edge_init(&e, a, b);
+		struct fix_point t = a.y < b.y ? a : b, u = a.y < b.y ? b : a;
+		int64_t r0 = (t.y - 128 + 255) >> 8, r1 = (u.y - 128 + 255) >> 8;
+
+		CHECK(any == (r0 < r1), "edge %d: rows %d", k, (int)(r1 - r0));
+		if (!any)
+			continue;
+		CHECK(e.row == r0 && e.row_end == r1 && e.dir == (a.y < b.y ? 1 : -1), "edge %d rows", k);
+		for (int64_t r = r0, n = 0; r < r1 && n < 64; r++, n++, rows++) {
+			CHECK(e.x == first_right(t, u, r), "edge %d row %lld: x %d, not %lld", k,
+			      (long long)r, e.x, (long long)first_right(t, u, r));
+			scan_edge_step(&e);
+		}
+		int32_t skip = (int32_t)rnd_in(0, (double)(r1 - r0));
+
+		scan_edge_init(&s, a, b);
+		scan_edge_skip(&s, skip);
+		CHECK(s.x == first_right(t, u, r0 + skip), "edge %d: skip %d", k, skip);
+	}
+	CHECK(rows > 200000, "only %d rows", rows);
+}
+
 /* Adds 1 to hits[] for every pixel the triangle a b c sets, aliased. */
 static void count_triangle(int *hits, int w, int h, struct raster_point a,
 			   struct raster_point b, struct raster_point c)
@@ -1237,6 +1306,7 @@ int main(void)
 	RUN(test_aliased_rectangles_take_the_top_left_rule);
 	RUN(test_aliased_large_polygons_and_spans);
 	RUN(test_convex_walk_equals_edge_table);
+	RUN(test_scan_edge_follows_definition);
 	RUN(test_mesh_sets_every_pixel_once);
 	RUN(test_fan_equals_polygon);
 	RUN(test_exact_shared_edge_sums_to_one);
