@@ -22,8 +22,12 @@ struct chain {
 	struct scan_edge e;
 };
 
-/* Moves to the chain's next edge with a sample row; false at its bottom. */
-static bool chain_next(struct chain *c)
+/*
+ * Moves to the chain's next edge with a sample row; false at its bottom.
+ * Inlined: a small polygon's walk calls it about once an edge, and the
+ * call's saves and restores cost as much as its loop.
+ */
+static inline __attribute__((always_inline)) bool chain_next(struct chain *c)
 {
 	for (uint32_t k = 0; k < c->n; k++) {
 		uint32_t from = c->at;
