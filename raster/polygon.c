@@ -5,8 +5,9 @@
  */
 #include <errno.h>
 #include <math.h>
-
+#ifdef __SSE2__
 #include <emmintrin.h>
+#endif
 
 #include "blend.h"
 #include "fill.h"
@@ -27,12 +28,14 @@ static int check_call(const struct raster_ctx *ctx, const struct raster_surface 
 /*
  * -EINVAL unless every point is finite; *inside tells whether all lie in
  * box, *beyond whether all lie on or beyond one side of it, so that the
- * contours, clamped into box, lie on its border and cover nothing. A
- * point's x and y in the two lanes of one register, their minima, maxima
- * and p - p (0 when finite, NaN otherwise) summed, tested once at the end:
- * no branch a point (a triangle's were a third of its cost before it is
- * clipped, and all of it for one beyond the rows of a stripe).
+ * contours, clamped into box, lie on its border and cover nothing. With
+ * SSE2 a point's x and y in the two lanes of one register, their minima,
+ * maxima and p - p (0 when finite, NaN otherwise) summed, tested once at
+ * the end: no branch a point (a triangle's were a third of its cost
+ * before it is clipped, and all of it for one beyond the rows of a
+ * stripe).
  */
+#ifdef __SSE2__
 static int check_points(const struct raster_point *pts, size_t n, struct raster_rect box,
 			bool *inside, bool *beyond)
 {
@@ -55,6 +58,27 @@ static int check_points(const struct raster_point *pts, size_t n, struct raster_
 	*beyond = _mm_movemask_pd(_mm_or_pd(_mm_cmple_pd(hi, b0), _mm_cmpge_pd(lo, b1))) != 0;
 	return 0;
 }
+#else
+static int check_points(const struct raster_point *pts, size_t n, struct raster_rect box,
+			bool *inside, bool *beyond)
+{
+	double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+
+	for (size_t i = 0; i < n; i++) {
+		double x = pts[i].x, y = pts[i].y;
+
+		if (!isfinite(x) || !isfinite(y))
+			return -EINVAL;
+		x0 = x < x0 ? x : x0;
+		x1 = x > x1 ? x : x1;
+		y0 = y < y0 ? y : y0;
+		y1 = y > y1 ? y : y1;
+	}
+	*inside = x0 >= box.x0 && x1 <= box.x1 && y0 >= box.y0 && y1 <= box.y1;
+	*beyond = x1 <= box.x0 || x0 >= box.x1 || y1 <= box.y0 || y0 >= box.y1;
+	return 0;
+}
+#endif
 
 static int fill_rings(struct raster_ctx *ctx, const struct rings *r, const struct paint *p,
 		      const struct raster_style *style)
