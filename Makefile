@@ -11,6 +11,7 @@ WARN      = -std=c11 -Wall -Wextra -Wpedantic -Werror -Wshadow -Wvla
 CPPFLAGS += -D_GNU_SOURCE -MMD -MP -Iproto -Iraster/include
 ALL_CFLAGS = $(WARN) $(CFLAGS)
 PKG_CONFIG ?= pkg-config
+OBJCOPY  ?= objcopy
 # One version for the daemon, the library's rasterd.pc and rasterctl.
 VERSION  := 0.1.0
 
@@ -50,7 +51,7 @@ $(B)/tests/%.o $(B)/fuzz/%.o $(B)/bench/%.o $(B)/vm/%.o $(B)/examples/%.o: CPPFL
 
 include raster/raster.mk
 include $(wildcard text/text.mk proto/proto.mk daemon/daemon.mk client/client.mk tests/tests.mk bench/bench.mk systemd/systemd.mk vm/vm.mk \
-	fuzz/fuzz.mk tests/hostile/hostile.mk man/man.mk python/python.mk tests/package/package.mk)
+	fuzz/fuzz.mk tests/hostile/hostile.mk tests/cross/cross.mk man/man.mk python/python.mk tests/package/package.mk)
 
 # The whole suite built with ASan and UBSan in its own tree.
 check-sanitize:

@@ -33,7 +33,7 @@ $(CLIENT_SO): $(B)/$(CLIENT_SONAME)
 # otherwise clash with an application's own names).
 $(CLIENT_A): $(CLIENT_PIC_OBJ)
 	$(CC) -r -nostdlib -o $(B)/pic/librasterd.o $^
-	objcopy --localize-hidden $(B)/pic/librasterd.o
+	$(OBJCOPY) --localize-hidden $(B)/pic/librasterd.o
 	rm -f $@
 	$(AR) rcs $@ $(B)/pic/librasterd.o
 

@@ -163,7 +163,9 @@ static void test_sweeps_agree_with_reference(void)
 	static struct rig r, wide, four, ref;
 	int failures = 0;
 
+#if defined(__x86_64__) || defined(__i386__)
 	if (!__builtin_cpu_supports("avx2"))
+#endif
 		printf("# no AVX2 here: band_sweep is band_sweep4\n");
 	for (int i = 0; i < 3000 && failures < 5; i++) {
 		struct raster_surface s = { .pixels = r.px, .height = MAX_ROWS };
