@@ -87,6 +87,25 @@ static void targets_init(struct targets *tg, uint8_t *st, uint8_t *clip, uint8_t
 }
 
 /*
+ * Equal targets of kind k for surfaces a and b (the same random draws,
+ * each over its own stencil and mask-out bytes, one clip mask); none for
+ * k 16.
+ */
+static void twin_targets(struct raster_surface *a, struct raster_surface *b, struct targets *ta,
+			 struct targets *tb, uint8_t *sa, uint8_t *sb, uint8_t *clip, uint8_t *oa,
+			 uint8_t *ob, int k, bool replace_ok)
+{
+	uint64_t keep = rng;
+
+	if (k >= 16)
+		return;
+	targets_init(ta, sa, clip, oa, a->width, a->height, k, replace_ok);
+	rng = keep;
+	targets_init(tb, sb, clip, ob, b->width, b->height, k, replace_ok);
+	a->target = &ta->t, b->target = &tb->t;
+}
+
+/*
  * A path's mask drawn with raster_draw_coverage equals raster_fill_polygon
  * of its flattening at exact AA, pixels, stencil and mask out, for every
  * operator, every kind of target and none, on a surface wider than the mask.
@@ -120,14 +139,7 @@ static void test_equals_polygon_fill_of_the_same_shape(void)
 		style.color = colour();
 		fill_random(pa, W * H);
 		memcpy(pb, pa, sizeof(pa));
-		if (kind < 16) {
-			uint64_t keep = rng;
-
-			targets_init(&ta, sa, ca, oa, W, H, kind, true);
-			rng = keep;
-			targets_init(&tb, sb, ca, ob, W, H, kind, true);
-			a.target = &ta.t, b.target = &tb.t;
-		}
+		twin_targets(&a, &b, &ta, &tb, sa, sb, ca, oa, ob, kind, true);
 
 		struct raster_path path = gen_raster(&g);
 
@@ -186,14 +198,7 @@ static void test_each_pixel_is_the_fill_at_its_coverage(void)
 		random_mask(m, (size_t)mw * (size_t)mh);
 		fill_random(pa, W * H);
 		memcpy(pb, pa, sizeof(pa));
-		if (kind < 16) {
-			uint64_t keep = rng;
-
-			targets_init(&ta, sa, ca, oa, W, H, kind, false);
-			rng = keep;
-			targets_init(&tb, sb, ca, ob, W, H, kind, false);
-			a.target = &ta.t, b.target = &tb.t;
-		}
+		twin_targets(&a, &b, &ta, &tb, sa, sb, ca, oa, ob, kind, false);
 		CHECK(raster_draw_coverage(ctx, &a, &mask, x, y, &style) == 0, "draw");
 		for (int j = 0; j < mh; j++)
 			for (int i = 0; i < mw; i++) {
@@ -551,14 +556,7 @@ static void test_batch_is_each_in_order(void)
 		style.color = colour();
 		fill_random(pa, W * H);
 		memcpy(pb, pa, sizeof(pa));
-		if (kind < 16) {
-			uint64_t keep = rng;
-
-			targets_init(&ta, sa, ca, oa, W, H, kind, true);
-			rng = keep;
-			targets_init(&tb, sb, ca, ob, W, H, kind, true);
-			a.target = &ta.t, b.target = &tb.t;
-		}
+		twin_targets(&a, &b, &ta, &tb, sa, sb, ca, oa, ob, kind, true);
 		CHECK(raster_draw_coverages(ctx, &a, batch, n, &style) == 0, "batch");
 		for (uint32_t i = 0; i < n; i++)
 			CHECK(raster_draw_coverage(ctx, &b, &batch[i].mask, batch[i].x, batch[i].y,
