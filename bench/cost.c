@@ -829,12 +829,15 @@ static int targets_and_motions(struct rig *r, bool quick)
 	struct raster_point star[10], poly[256];
 	const struct raster_point rect[4] = {
 		{20.5, 20.5}, {WIDTH - 20.5, 20.5}, {WIDTH - 20.5, HEIGHT - 20.5}, {20.5, HEIGHT - 20.5}};
+	struct raster_point twice[8];
 	struct raster_style st = raster_style_default();
 	struct rng g = {SEED};
 	char name[64];
 	int err = 0;
 
 	st.color = 0xc080ff40u;
+	memcpy(twice, rect, sizeof(rect));
+	memcpy(twice + 4, rect, sizeof(rect));
 	shape_points(&g, star, 10, 220);
 	shape_points(&g, poly, 256, 0);
 	comb_points(comb);
@@ -914,6 +917,17 @@ static int targets_and_motions(struct rig *r, bool quick)
 			snprintf(name, sizeof(name), "rectangle stencil=runs12 op=%s", op_name[op]);
 			err = shape_cost(r, name, &(struct shape){rect, 4, NULL, &st, 1, false, 2},
 					 buf, sizeof(buf));
+			/*
+			 * twice in one batch: the first call writes the stencil, so
+			 * the second is charged each pixel as a run of its own
+			 * (BAND_TARGET_PIXEL) over runs of 1 or 2 at random
+			 */
+			snprintf(name, sizeof(name), "polygons=2 rectangle stencil=runs12 op=%s",
+				 op_name[op]);
+			if (!err)
+				err = shape_cost(r, name,
+						 &(struct shape){twice, 4, NULL, &st, 2, true, 2}, buf,
+						 sizeof(buf));
 		}
 		st.blend = RASTER_BLEND_SRC_OVER;
 		if (!err)

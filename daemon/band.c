@@ -958,12 +958,13 @@ static double width_at(const struct raster_point *p, int n, double y)
  * reach, the pixels it reaches there rather than its area: so many more as
  * the slab's slower side moves by within a row (where both sides lean the
  * same way its reach in a row is the width at one end and that; leaning
- * apart, the wider end's width).
+ * apart, the wider end's width). The pixels so charged returned (per_px
+ * 0: nothing added).
  */
-static void add_convex_reach(struct profile *pf, const struct raster_point *p, int n,
-			     double per_px, bool reach)
+static double add_convex_reach(struct profile *pf, const struct raster_point *p, int n,
+			       double per_px, bool reach)
 {
-	double ys[4], x0 = INFINITY, x1 = -INFINITY, most;
+	double ys[4], x0 = INFINITY, x1 = -INFINITY, most, px = 0;
 
 	for (int i = 0; i < n; i++) {
 		double y = p[i].y;
@@ -976,8 +977,8 @@ static void add_convex_reach(struct profile *pf, const struct raster_point *p, i
 		x1 = max_d(x1, p[i].x);
 	}
 	most = min_d(x1, pf->clip.x1) - max_d(x0, pf->clip.x0);
-	if (!(most >= 0) || !(per_px > 0))
-		return;
+	if (!(most >= 0) || !(per_px >= 0))
+		return 0;
 	for (int i = 0; i + 1 < n; i++) {
 		double ya = max_d(ys[i], pf->clip.y0), yb = min_d(ys[i + 1], pf->clip.y1);
 		double r0 = floor(ya), rows = ceil(yb) - r0, slant = INFINITY;
@@ -997,10 +998,13 @@ static void add_convex_reach(struct profile *pf, const struct raster_point *p, i
 			double w =
 				max_d(width_at(p, n, max_d(ya, rs)), width_at(p, n, min_d(yb, re)));
 
-			if (re > rs)
+			if (re > rs) {
 				add_rows(pf, rs, re - 1, (min_d(w + slant, most) + 2) * per_px);
+				px += (min_d(w + slant, most) + 2) * (re - rs);
+			}
 		}
 	}
+	return px;
 }
 
 /* The pixels it covers in each row (images, meshes). */
@@ -1086,7 +1090,7 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
 	enum proto_coords enc = proto_request_coords(req);
 	double w = min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0);
 	double rows = min_d(box[3], pf->clip.y1) - max_d(box[1], pf->clip.y0) + 1;
-	double cx = 0, cy = 0, n = 0, fan = 0;
+	double cx = 0, cy = 0, n = 0, fan = 0, reach = 0;
 	struct raster_point t[3];
 	bool read = false;
 
@@ -1107,7 +1111,11 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
 		return;
 	}
 	t[0] = (struct raster_point){cx / n, cy / n};
-	/* twice over the edges: what the triangles would cost, then (when less) the cost */
+	/*
+	 * twice over the edges: what the triangles would cost (a quick bound
+	 * against the box, and the pixels the second pass charges, on which
+	 * reading the target is decided), then (when less) the cost
+	 */
 	for (int pass = 0; pass < 2; pass++) {
 		for (uint32_t i = c0, j = 0; i < c1; j += counts[i++])
 			for (uint32_t e = 0; e < counts[i]; e++) {
@@ -1126,6 +1134,7 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
 					grow_box(tb, (struct proto_point64){t[v].x, t[v].y});
 				tw = min_d(tb[2], pf->clip.x1) - max_d(tb[0], pf->clip.x0);
 				tr = min_d(tb[3], pf->clip.y1) - max_d(tb[1], pf->clip.y0) + 1;
+				reach += add_convex_reach(pf, t, 3, 0, true);
 				if (tw >= 0 && tr >= 1)
 					fan += min_d(fabs((t[1].x - t[0].x) * (t[2].y - t[0].y) -
 							  (t[2].x - t[0].x) * (t[1].y - t[0].y)) /
@@ -1138,7 +1147,7 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
 			return;
 		}
 		if (!pass)
-			read = target_reads(pf, box, fan);
+			read = target_reads(pf, box, reach);
 	}
 	add_box_px(pf, box[0], box[1], box[2], box[3],
 		   pf->target > 0 ? pf->pixel + COST_TARGET_SCAN : 0);

@@ -168,14 +168,17 @@
  * (8-9 ns measured on runs of 2 to 8 pixels, 12 on runs of 1 or 2 at
  * random, 16 on runs of about 20 at random, 5.4 on runs of one pixel
  * each), at most BAND_TARGET_PIXEL in all (10 ns measured on runs of 1
- * or 2 pixels at random, 7.1 on alternating values, the most). band.c
+ * or 2 pixels at random, 7.1 on alternating values, the most; 16 before
+ * band.c decided whether to read a call's box on the pixels it charges
+ * rather than a lower estimate of them, without which 14 charged a call
+ * over runs less than one over a stencil of one value). band.c
  * charges a fill call BAND_TARGET_PIXEL for each pixel it may cover in
  * each row, or, where it reads the stencil and clip mask under the call's
  * box, the pixels and the runs: a pixel whose values there differ from
  * its left neighbour's, an edge's partial pixels, a row's first (test_band
  * holds both to the pixels and runs the rasterizer draws).
  */
-#define BAND_TARGET_PIXEL 16
+#define BAND_TARGET_PIXEL 14
 #define BAND_TARGET_ONE 3.0
 #define BAND_TARGET_RUN 20
 /* Rasterizer scratch per point of a fill call, for refusing draws over the memory limit at once. */
