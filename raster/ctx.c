@@ -63,6 +63,7 @@ static const size_t buf_offsets[] = {
 	offsetof(struct raster_ctx, motion),	     offsetof(struct raster_ctx, flood),
 	offsetof(struct raster_ctx, flood_hash),     offsetof(struct raster_ctx, flat),
 	offsetof(struct raster_ctx, ends16),	     offsetof(struct raster_ctx, target_rows),
+	offsetof(struct raster_ctx, dense_stamps),
 };
 #define NBUFS (sizeof(buf_offsets) / sizeof(buf_offsets[0]))
 _Static_assert(NBUFS * sizeof(struct raster_buf) + 2 * sizeof(size_t[2][2]) +

@@ -71,6 +71,8 @@ struct raster_ctx {
 	struct raster_buf flood, flood_hash;
 	/* used by raster_fill_path and raster_path_coverage: the flattened path's points, then its counts */
 	struct raster_buf flat;
+	/* used by raster_path_coverage's dense fill (fill_dense.c): which edges reached each cell */
+	struct raster_buf dense_stamps;
 	/* used by raster_draw_lines16 off the hairline path: its ends as doubles */
 	struct raster_buf ends16;
 	struct raster_mem mem;

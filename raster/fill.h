@@ -191,6 +191,20 @@ int fill_exact_parts(struct raster_ctx *ctx, const struct parts *pt, const struc
  */
 int fill_exact_reserve(struct raster_ctx *ctx, uint32_t npts, int32_t pitch, int32_t nrows);
 
+/* The most cells (pixels of the rings' box) fill_dense takes. */
+#define DENSE_MAX_CELLS (1u << 18)
+
+/*
+ * The rings' coverage stored into every byte of mask (whose box is the
+ * rings' clip box), fill_exact's bit for bit, by a dense accumulator over
+ * the rings' box (fill_dense.c); r has CELL_SHIFT fraction bits. 0, or 1
+ * and the mask untouched where it cannot vouch for fill_exact's pixels
+ * (a ring fill_exact may find convex, a cell it may find complex, a box
+ * past DENSE_MAX_CELLS) or has no room.
+ */
+int fill_dense(struct raster_ctx *ctx, const struct rings *r, const struct raster_mask *mask,
+	       bool evenodd);
+
 /* The exact fill's cells subdivide a pixel into 1024 x 1024 units. */
 #define CELL_SHIFT 10
 #define CELL_ONE (1 << CELL_SHIFT)

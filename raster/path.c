@@ -329,6 +329,8 @@ int raster_path_coverage(struct raster_ctx *ctx, struct raster_mask *mask,
 					 ((r.max.y + CELL_ONE - 1) >> CELL_SHIFT) - (r.min.y >> CELL_SHIFT));
 	if (err)
 		return err;
+	if (r.ncontours && !fill_dense(ctx, &r, mask, rule == RASTER_FILL_EVEN_ODD))
+		return 0;
 	for (int32_t y = 0; y < h; y++)
 		memset(mask->a + (size_t)y * (size_t)mask->stride, 0, (size_t)w);
 	if (!r.ncontours)

@@ -17,7 +17,7 @@ all: $(RASTER_LIB)
 # Files outside raster/ that test its internals: only these see the private
 # headers, through RASTER_PRIVATE.
 RASTER_PRIVATE_USERS := tests/unit/test_fill.c tests/unit/test_fill_band.c tests/unit/test_bigint.c tests/unit/test_line_cut.c \
-	tests/unit/test_blend.c tests/unit/test_sampler.c tests/unit/test_target.c
+	tests/unit/test_blend.c tests/unit/test_sampler.c tests/unit/test_target.c tests/unit/test_path.c
 $(RASTER_PRIVATE_USERS:%.c=$(B)/%.o): CPPFLAGS += $(RASTER_PRIVATE)
 
 # Part of make check: no other file outside raster/ includes a private

@@ -395,6 +395,61 @@ static void test_coverage_against_exact_area(void)
 	       st.max_ft_band[0], st.max_ft_band[1], st.max_ft_band[2]);
 }
 
+/*
+ * A glyph's mask (raster_path_coverage, which a cached glyph's is) holds
+ * raster_fill_path's pixels bit for bit (opaque white onto black: each
+ * colour channel the coverage), under both rules: the glyphs above,
+ * overlapping contours included, at sizes 3 to 250 px, upright, rotated
+ * and sheared, at sub-pixel origins.
+ */
+static void test_mask_is_fill_path(void)
+{
+	static const double sizes[] = {3, 7.5, 12, 17.25, 31, 64.6, 118, 200.4, 250};
+	const double c = cos(23 * PI / 180), s = sin(23 * PI / 180);
+	const double ms[3][4] = {{1, 0, 0, 1}, {c, -s, s, c}, {1.25, 0.4, -0.1, 0.8}};
+	struct raster_style style = raster_style_default();
+	char *path = NULL;
+	struct text_font *f = fixture_font(engine, "DejaVu Sans", &path);
+	uint8_t *a = malloc(512 * 512);
+	uint32_t *px = malloc(512 * 512 * sizeof(*px));
+	FT_Face face = NULL;
+	int images = 0, bad = 0;
+
+	CHECK(f && a && px && FT_New_Face(ft, path, 0, &face) == 0, "set up");
+	for (size_t i = 0; face && i < sizeof(latin) / sizeof(latin[0]); i++) {
+		uint32_t id = FT_Get_Char_Index(face, latin[i]);
+
+		for (size_t k = 0; id && k < sizeof(sizes) / sizeof(sizes[0]); k++) {
+			double x = 2 + 0.13 * (double)k, y = 0.4 * sizes[k] * 1.6 + 2.7 + 0.29 * (double)i;
+			const double *m = ms[(i + k) % 3];
+			struct raster_mask mask = {a, 2 * (int)sizes[k] + 6, 2 * (int)sizes[k] + 6,
+						   2 * (int)sizes[k] + 6};
+			struct raster_surface sf = {px, mask.width, mask.height, mask.width,
+						    {0, 0, mask.width, mask.height}, NULL};
+			struct raster_path gp;
+
+			style.rule = (enum raster_fill_rule)((i + k / 2) & 1);
+			for (int j = 0; j < mask.width * mask.height; j++)
+				px[j] = 0xff000000u;
+			CHECK(text_glyph_path(engine, f, id, sizes[k], m, TEXT_HINT_NONE, x,
+					      y * 1.2, &gp) == 0 &&
+				      raster_path_coverage(ctx, &mask, &gp, NULL, style.rule) == 0 &&
+				      raster_fill_path(ctx, &sf, &gp, NULL, &style) == 0,
+			      "glyph %u size %g", id, sizes[k]);
+			for (int j = 0; j < mask.width * mask.height; j++)
+				bad += a[j] != (px[j] & 0xff);
+			images++;
+		}
+	}
+	CHECK(!bad && images > 300, "%d pixels differ in %d glyph images", bad, images);
+	if (face)
+		FT_Done_Face(face);
+	text_font_destroy(f);
+	free(path);
+	free(a);
+	free(px);
+}
+
 /* text_draw's pixels of a rotated word: each glyph at its quarter-rounded origin, against the oracle. */
 static void test_drawn_word(void)
 {
@@ -463,6 +518,7 @@ int main(void)
 		return check_done();
 	RUN(test_coverage_against_exact_area);
 	RUN(test_drawn_word);
+	RUN(test_mask_is_fill_path);
 	FT_Done_FreeType(ft);
 	raster_ctx_destroy(ctx);
 	text_engine_destroy(engine);

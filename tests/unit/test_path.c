@@ -21,6 +21,7 @@
 #include "../check.h"
 #include "../rng.h"
 #include "path_gen.h"
+#include "fill.h"
 
 /* The oracle flattens within this: its own share of the error, sqrt 2 of it per pixel. */
 #define ORACLE_TOL 1e-4
@@ -461,6 +462,104 @@ static void test_coverage_is_fill_path_exact(void)
 }
 
 /*
+ * A random path for the dense fill: mostly shapes it takes (blobs, with
+ * holes or several side by side, nested rings wound either way, convex
+ * curves), some it must leave to the exact fill (anything at all), at any
+ * size from a few pixels to a glyph's, anywhere on the sub-pixel grid.
+ */
+static void dense_case(struct gen_path *g, int k, double size, struct raster_affine *m)
+{
+	struct raster_point c = {size / 2, size / 2};
+
+	switch (k % 5) {
+	case 0:
+		gen_blob(g, c, size / 2, k & 8);
+		break;
+	case 1:	/* two blobs side by side, close enough to share pixels at times */
+		gen_blob(g, (struct raster_point){size / 4, size / 2}, size / 4, false);
+		gen_ring(g, (struct raster_point){size * 0.74, size / 2}, size * 0.2, size / 4,
+			 rnd_int(4, 9), k & 8);
+		break;
+	case 2:	/* a ring in a ring in a ring, the middle one either way */
+		g->nops = g->npts = 0;
+		gen_ring(g, c, 0.45 * size, 0.5 * size, rnd_int(4, 9), false);
+		gen_ring(g, c, 0.28 * size, 0.38 * size, rnd_int(4, 9), !(k & 8));
+		gen_ring(g, c, 0.1 * size, 0.2 * size, rnd_int(4, 9), false);
+		break;
+	case 3:
+		gen_convex_curve(g, size, k & 8);
+		break;
+	default:
+		gen_any(g, 0, 0, size, size);
+		break;
+	}
+	*m = gen_rotation(rnd_in(0, 7), rnd_in(0.9, 1.1), rnd_in(1, 2), rnd_in(1, 2));
+}
+
+/*
+ * The dense fill's masks (fill_dense, which raster_path_coverage tries
+ * first) are raster_fill_path's exact coverage bit for bit under both
+ * rules, for shapes from 3 to 200 px; it takes most of the simple and
+ * nested shapes, and leaves the rest to the exact fill untouched.
+ */
+static void test_dense_coverage_is_fill_path_exact(void)
+{
+	enum { N = 1200, W = 212 };
+	static uint8_t a[W * W], b[W * W];
+	static uint32_t px[W * W];
+	int bad = 0, taken = 0, taken_nested = 0, left_untouched = 0, left = 0;
+
+	for (int k = 0; k < N; k++) {
+		double size = k % 3 == 0 ? rnd_in(3, 20) : rnd_in(20, 200);
+		int w = (int)size + 6, h = (int)size + 5;
+		struct raster_mask mask = {a, w, h, w}, dense = {b, w, h, w};
+		struct raster_surface s = {px, w, h, w, {0, 0, w, h}, NULL};
+		struct raster_style style = raster_style_default();
+		const struct raster_point *pts;
+		const uint32_t *counts;
+		struct raster_affine m;
+		struct gen_path g;
+		struct rings r;
+		uint32_t nc;
+
+		dense_case(&g, k, size, &m);
+		style.rule = (enum raster_fill_rule)(k / 5 & 1);
+
+		struct raster_path path = gen_raster(&g);
+
+		for (int i = 0; i < w * h; i++)
+			px[i] = 0xff000000u;
+		CHECK(raster_path_coverage(ctx, &mask, &path, &m, style.rule) == 0, "coverage %d", k);
+		CHECK(raster_fill_path(ctx, &s, &path, &m, &style) == 0, "fill %d", k);
+		for (int i = 0; i < w * h; i++)
+			bad += a[i] != (px[i] & 0xff);
+		/* the same rings into fill_dense alone: taken, or the mask left as it was */
+		CHECK(raster_path_flatten(ctx, &path, &m, RASTER_PATH_TOLERANCE, &pts, &counts, &nc) ==
+			      0 && clip_rings_fixed(ctx, pts, counts, nc, raster_rect_of_size(w, h),
+						     false, CELL_SHIFT, &r) == 0,
+		      "rings %d", k);
+		memset(b, 0x5a, sizeof(b));
+		if (!r.ncontours)
+			continue;
+		if (fill_dense(ctx, &r, &dense, style.rule == RASTER_FILL_EVEN_ODD) == 0) {
+			taken++;
+			taken_nested += r.ncontours > 1;
+			bad += memcmp(a, b, (size_t)(w * h)) != 0;
+		} else {
+			left++;
+			for (int i = 0; i < w * h && b[i] == 0x5a; i++)
+				left_untouched += i == w * h - 1;
+		}
+	}
+	CHECK(!bad, "%d pixels differ", bad);
+	CHECK(left_untouched == left, "%d of %d masks left to the exact fill were written",
+	      left - left_untouched, left);
+	CHECK(taken >= N / 3 && taken_nested >= N / 5, "dense fill took %d of %d (%d nested)", taken,
+	      N, taken_nested);
+	printf("# dense fill took %d of %d shapes (%d of several contours)\n", taken, N, taken_nested);
+}
+
+/*
  * A mask that holds part of a path is the part of the whole path's mask
  * that it covers (the path shifted by whole pixels): clipping to the mask
  * may move an edge crossing its border by a cell unit, within 1/255.
@@ -604,6 +703,7 @@ int main(void)
 	RUN(test_fill_path_refusals_draw_nothing);
 	RUN(test_coverage_within_bound_of_exact_area);
 	RUN(test_coverage_is_fill_path_exact);
+	RUN(test_dense_coverage_is_fill_path_exact);
 	RUN(test_coverage_clipped_is_cut_unclipped);
 	RUN(test_coverage_refusals_leave_the_mask);
 	RUN(test_singular_map_covers_nothing);
