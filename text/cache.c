@@ -4,7 +4,13 @@
  * quarter position) in chained buckets, on a list from most to least
  * recently used. Its bytes (entries with their pixels, the bucket array)
  * never pass its bound: the least recently used masks go first to make
- * room, and a mask that would not fit alone is not held.
+ * room, and a mask that would not fit alone is not held. An entry's memory
+ * is of a size class (four a doubling, so at most a quarter more than it
+ * needs), and what entries let go keep, within the bound, is kept for the
+ * next entries of their class: a cache refilled after it is emptied, or
+ * replacing old masks by new ones, writes memory it wrote before instead
+ * of the fresh pages that the C library hands back to the kernel and gets
+ * again (a page fault for every 4 KiB written).
  */
 #include <stdlib.h>
 #include <string.h>
@@ -18,13 +24,63 @@ void cache_init(struct glyph_cache *c, size_t max)
 	*c = (struct glyph_cache){.max = max};
 }
 
+/* The size class of an entry of need bytes (need > 0) and, in *k, its index. */
+static size_t class_of(size_t need, unsigned *k)
+{
+	unsigned e = 63u - (unsigned)__builtin_clzll(need < 64 ? 64 : need);	/* >= 6 */
+	size_t unit = (size_t)1 << (e - 2), size = (need + unit - 1) & ~(unit - 1);
+
+	e = 63u - (unsigned)__builtin_clzll(size);	/* size is 4 .. 7 of its own units */
+	*k = (e - 6) * 4 + (unsigned)(size >> (e - 2)) - 4;
+	return size;
+}
+
+/* Spares let go, the largest first, till size more bytes fit the bound; whether they do. */
+static bool spares_fit(struct glyph_cache *c, size_t size)
+{
+	for (unsigned k = CACHE_CLASSES; k-- > 0 && c->bytes + c->spare_bytes + size > c->max;)
+		while (c->spare[k] && c->bytes + c->spare_bytes + size > c->max) {
+			struct glyph_entry *g = c->spare[k];
+
+			c->spare[k] = g->next;
+			c->spare_bytes -= cache_entry_bytes(g->w, g->h);
+			free(g);
+		}
+	return c->bytes + c->spare_bytes + size <= c->max;
+}
+
+/* Memory of class k, size bytes, for an entry: a spare, or new; NULL when it does not fit. */
+static struct glyph_entry *class_take(struct glyph_cache *c, unsigned k, size_t size)
+{
+	struct glyph_entry *g = c->spare[k];
+
+	if (g) {
+		c->spare[k] = g->next;
+		c->spare_bytes -= size;
+		return g;
+	}
+	return spares_fit(c, size) ? malloc(size) : NULL;
+}
+
+/* Entry g's memory kept as a spare of its class. */
+static void class_keep(struct glyph_cache *c, struct glyph_entry *g)
+{
+	unsigned k;
+	size_t size = cache_entry_bytes(g->w, g->h);
+
+	class_of(size, &k);
+	g->next = c->spare[k];
+	c->spare[k] = g;
+	c->spare_bytes += size;
+}
+
 void cache_clear(struct glyph_cache *c)
 {
 	struct glyph_entry *g = c->newest, *older;
 
 	for (; g; g = older) {
 		older = g->older;
-		free(g);
+		class_keep(c, g);
 	}
 	c->newest = c->oldest = NULL;
 	c->count = 0;
@@ -36,6 +92,14 @@ void cache_clear(struct glyph_cache *c)
 void cache_fini(struct glyph_cache *c)
 {
 	cache_clear(c);
+	for (unsigned k = 0; k < CACHE_CLASSES; k++)
+		while (c->spare[k]) {
+			struct glyph_entry *g = c->spare[k];
+
+			c->spare[k] = g->next;
+			free(g);
+		}
+	c->spare_bytes = 0;
 	free(c->buckets);
 	c->buckets = NULL;
 	c->nbuckets = 0;
@@ -119,7 +183,9 @@ void cache_touch(struct glyph_cache *c, struct glyph_entry *g)
 
 size_t cache_entry_bytes(int32_t w, int32_t h)
 {
-	return (sizeof(struct glyph_entry) + (size_t)w * (size_t)h + 15) & ~(size_t)15;
+	unsigned k;
+
+	return class_of(sizeof(struct glyph_entry) + (size_t)w * (size_t)h, &k);
 }
 
 void cache_remove(struct glyph_cache *c, struct glyph_entry *g)
@@ -132,7 +198,7 @@ void cache_remove(struct glyph_cache *c, struct glyph_entry *g)
 	unlink_lru(c, g);
 	c->bytes -= cache_entry_bytes(g->w, g->h);
 	c->count--;
-	free(g);
+	class_keep(c, g);
 }
 
 /* Let the least recent entries go until need more bytes fit; false if they cannot. */
@@ -152,7 +218,7 @@ static bool grow_buckets(struct glyph_cache *c)
 	size_t add = (size_t)(n - c->nbuckets) * sizeof(*c->buckets);
 	struct glyph_entry **b;
 
-	if (n == 0 || !make_room(c, add))
+	if (n == 0 || !make_room(c, add) || !spares_fit(c, add))
 		return false;
 	b = calloc(n, sizeof(*b));
 	if (!b)
@@ -173,12 +239,14 @@ struct glyph_entry *cache_insert(struct glyph_cache *c, const struct glyph_key *
 {
 	size_t need = cache_entry_bytes(w, h);
 	struct glyph_entry *g;
+	unsigned cls;
 
 	if (c->count >= c->nbuckets && !grow_buckets(c) && !c->nbuckets)
 		return NULL;
 	if (!make_room(c, need))
 		return NULL;
-	g = malloc(need);
+	class_of(need, &cls);
+	g = class_take(c, cls, need);
 	if (!g)
 		return NULL;
 	*g = (struct glyph_entry){.key = *k, .hash = hash, .x0 = x0, .y0 = y0, .w = w, .h = h};

@@ -120,7 +120,7 @@ int engine_scratch(struct text_engine *e, uint32_t nops, uint32_t npts)
 
 size_t text_cache_bytes(const struct text_engine *e)
 {
-	return e->cache.bytes;
+	return e->cache.bytes + e->cache.spare_bytes;
 }
 
 uint32_t text_cache_glyphs(const struct text_engine *e)

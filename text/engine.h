@@ -44,13 +44,23 @@ struct glyph_entry {
 	uint8_t a[];
 };
 
-/* Masks by key in chained buckets, most recently used first on a list, at most max bytes. */
+/* Size classes of entries' memory: four a doubling, from 64 bytes up. */
+#define CACHE_CLASSES (4 * 58)
+
+/*
+ * Masks by key in chained buckets, most recently used first on a list;
+ * the memory of entries let go kept by size class for the masks to come
+ * (reused without the kernel's page faults on fresh memory); bytes and
+ * spare bytes at most max together.
+ */
 struct glyph_cache {
 	struct glyph_entry **buckets;
 	uint32_t nbuckets;	/* a power of two, or 0 */
 	uint32_t count;
 	size_t bytes, max;
 	struct glyph_entry *newest, *oldest;
+	struct glyph_entry *spare[CACHE_CLASSES];	/* chained by next */
+	size_t spare_bytes;
 	uint64_t hits, misses;
 };
 
@@ -147,7 +157,7 @@ void cache_touch(struct glyph_cache *c, struct glyph_entry *g);
 /* The entry of k, or NULL, without touching the order or the counters. */
 const struct glyph_entry *cache_peek(const struct glyph_cache *c, const struct glyph_key *k,
 				     uint64_t hash);
-/* Bytes an entry of w x h pixels counts. */
+/* Bytes an entry of w x h pixels counts: its size class's. */
 size_t cache_entry_bytes(int32_t w, int32_t h);
 /*
  * A new entry of w x h for k, its pixels for the caller to write, inserted
@@ -156,7 +166,7 @@ size_t cache_entry_bytes(int32_t w, int32_t h);
  */
 struct glyph_entry *cache_insert(struct glyph_cache *c, const struct glyph_key *k, uint64_t hash,
 				 int32_t x0, int32_t y0, int32_t w, int32_t h);
-/* Let entry g go. */
+/* Let entry g go (its memory kept as a spare). */
 void cache_remove(struct glyph_cache *c, struct glyph_entry *g);
 /* Let go every entry of font serial. */
 void cache_drop_font(struct glyph_cache *c, uint32_t font);

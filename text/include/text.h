@@ -52,13 +52,16 @@ struct text_layout;
 struct text_engine *text_engine_create(size_t cache_bytes);
 void text_engine_destroy(struct text_engine *e); /* NULL-safe; after every font and layout */
 
-/* Bytes the glyph cache holds now, and the glyphs it holds. */
+/*
+ * Bytes the glyph cache holds now (its masks, and the memory of masks let
+ * go that it keeps for the next ones), and the glyphs it holds.
+ */
 size_t text_cache_bytes(const struct text_engine *e);
 uint32_t text_cache_glyphs(const struct text_engine *e);
 /* Counters since creation: masks found in the cache, masks made. */
 uint64_t text_cache_hits(const struct text_engine *e);
 uint64_t text_cache_misses(const struct text_engine *e);
-/* Empty the cache (benchmarks, tests). */
+/* Empty the cache of masks (benchmarks, tests); it keeps their memory for the next ones. */
 void text_cache_clear(struct text_engine *e);
 
 /*
