@@ -50,444 +50,13 @@
 #define SIMPLE_MAX_POINTS 128
 #define SIMPLE_COST 16
 
-/* An edge's step from the one before it in its contour: as fill_exact.c's step_into. */
-#define STEP_NOT_GRAPH 1u	/* the two run different ways in y, or either is horizontal */
-#define STEP_FOLD 2u		/* the directions opposed: an arc ends */
-
-/* An edge of a contour: its direction along it, the step into it from the one before. */
-struct dstep {
-	int32_t vx, vy;
-	uint8_t flags;		/* STEP_* */
-	uint8_t graph;		/* steps in a row up to it that keep a graph, at most MAX_RUN - 1 */
-};
-
-/* The edges that reached a cell: ids lo .. hi of one contour, round its end. */
-struct stamp {
-	uint32_t lo, hi;
-};
-
-/* An edge top to bottom, x relative to the grid's left, and its walk (fill_exact.c's cedge). */
-struct dedge {
-	int32_t x0, y0, x1, y1, dir, dy;
-	int32_t x;		/* x where the current row's piece starts */
-	int64_t q, rem, lift, mod;	/* |x - x0| at the next row boundary, and its step */
-};
-
-/* The accumulator and stamps of a shape, and the contour whose edges walk now. */
-struct dense {
-	uint32_t *acc;
-	struct stamp *st;
-	int32_t stride;		/* accumulator cells a row */
-	int32_t pitch;		/* stamps a row: the grid's cells */
-	uint32_t base;		/* ids up to base are earlier calls' */
-	uint32_t first, n;	/* the contour's first id and its edges */
-	const struct dstep *steps;	/* the contour's edges, by id - first */
-	uint32_t *flagged;	/* cells (stamp indices) fill_exact might find complex */
-	uint32_t nflagged;
-	bool bad;		/* more of them than MAX_FLAGGED */
-};
-
-/* (a - b) modulo n, for a, b in 0 .. n - 1. */
-static uint32_t mod_sub(uint32_t a, uint32_t b, uint32_t n)
-{
-	return a >= b ? a - b : a + n - b;
-}
-
-/* The side a cross product turns to: 1, -1 or 0. */
-static int sign(int64_t v)
-{
-	return (v > 0) - (v < 0);
-}
-
-static int64_t cross(const struct dstep *a, const struct dstep *b)
-{
-	return (int64_t)a->vx * b->vy - (int64_t)a->vy * b->vx;
-}
-
-/*
- * Whether the interval of k edges (2 <= k <= MAX_RUN) from position lo of
- * the contour is a run fill_exact keeps whatever the order its edges
- * arrive in: two edges not folding back; or, in a contour long enough
- * that the near way round is through the interval, a graph (every step
- * one way in y, none horizontal), or an arc whose turns all go one way
- * and whose directions stay within 180 degrees of its first (then so do
- * those of every part of it, which is what fill_exact checks as it grows).
- */
-static bool run_ok(const struct dense *d, uint32_t lo, uint32_t k)
-{
-	const struct dstep *e = d->steps, *first = &e[lo];
-	bool graph = true, arc = true;
-	int turn = 0;
-
-	if (k == 2)
-		return !(e[(lo + 1) % d->n].flags & STEP_FOLD);
-	if (d->n < MIN_CONTOUR)
-		return false;
-	for (uint32_t i = 1; i < k && (graph || arc); i++) {
-		const struct dstep *b = &e[(lo + i) % d->n], *a = &e[(lo + i - 1) % d->n];
-		int s = sign(cross(a, b));
-
-		graph = graph && !(b->flags & STEP_NOT_GRAPH);
-		if ((b->flags & STEP_FOLD) || (s && turn && s != turn))
-			arc = false;
-		turn = s ? s : turn;
-		if (turn && sign(cross(first, b)) != turn)
-			arc = false;
-	}
-	return graph || arc;
-}
-
-/* Edge id joins the cell's interval s, when it is one of its contour; false if it cannot. */
-static bool join(const struct dense *d, struct stamp *s, uint32_t id)
-{
-	uint32_t n = d->n, lo, hi, at, len, past, before;
-
-	if (s->lo < d->first || s->lo - d->first >= n)
-		return false;	/* another contour's */
-	lo = s->lo - d->first, hi = s->hi - d->first, at = id - d->first;
-	len = mod_sub(hi, lo, n) + 1;
-	if (mod_sub(at, lo, n) < len)
-		return true;
-	past = mod_sub(at, hi, n), before = mod_sub(lo, at, n);
-	if (past <= before) {
-		if (len + past > MAX_RUN || !run_ok(d, lo, len + past))
-			return false;
-		s->hi = id;
-	} else {
-		if (len + before > MAX_RUN || !run_ok(d, at, len + before))
-			return false;
-		s->lo = id;
-	}
-	return true;
-}
-
-/*
- * Edge id (of the contour walking now) reaches cell c of the row at st; a
- * cell it cannot vouch for is listed once (its stamp's lo 0 from then on).
- */
-static inline void touch(struct dense *d, struct stamp *st, int32_t c, uint32_t id)
-{
-	struct stamp *s = &st[c];
-
-	if (s->hi <= d->base) {
-		s->lo = s->hi = id;
-	} else if (s->hi + 1 == id && id != d->first && s->lo <= s->hi && d->n >= MIN_CONTOUR &&
-		   id - s->lo <= d->steps[id - d->first].graph) {
-		s->hi = id;	/* the next edge, the steps up to it a graph: the usual case */
-	} else if (!s->lo) {
-		s->hi = id;
-	} else if (!join(d, s, id)) {
-		if (d->nflagged < MAX_FLAGGED)
-			d->flagged[d->nflagged++] = (uint32_t)(s - d->st);
-		else
-			d->bad = true;
-		s->lo = 0, s->hi = id;
-	}
-}
-
-/* fill_exact.c's cell_add, into the accumulator's row at acc and the stamps' at st. */
-static inline void cell_add(struct dense *d, uint32_t *acc, struct stamp *st, int32_t c,
-			    int32_t cover, int32_t area, uint32_t id)
-{
-	acc[c] += ((uint32_t)cover << (CELL_SHIFT + 1)) - (uint32_t)area;
-	acc[c + 1] += (uint32_t)area;
-	touch(d, st, c, id);
-}
-
-/* fill_exact.c's add_middle: the whole cells c0 .. c1 - 1 of a piece, from height y up to c0. */
-static int32_t add_middle(struct dense *d, uint32_t *acc, struct stamp *st, const struct dedge *e,
-			  int32_t c0, int32_t c1, int32_t y, int32_t rem, int32_t h, int32_t dx,
-			  uint32_t id)
-{
-	int32_t lift = (h << CELL_SHIFT) / dx, mod = (h << CELL_SHIFT) % dx;
-	int32_t dir = e->dir, prev = y;
-
-	for (int32_t c = c0; c < c1; c++) {
-		int32_t carry;
-
-		rem += mod;
-		carry = rem >= dx;
-		rem -= dx & -carry;
-		y += lift + carry;
-		cell_add(d, acc, st, c, dir * (y - prev), dir * (y - prev) * CELL_ONE, id);
-		prev = y;
-	}
-	return y;
-}
-
-/* fill_exact.c's add_piece: the piece from xa to xb, h > 0 high, split at cell boundaries. */
-static void add_piece(struct dense *d, uint32_t *acc, struct stamp *st, const struct dedge *e,
-		      int32_t xa, int32_t xb, int32_t h, uint32_t id)
-{
-	int32_t xl = xa < xb ? xa : xb, xr = xa < xb ? xb : xa;
-	int32_t c0 = xl >> CELL_SHIFT, c1 = (xr - 1) >> CELL_SHIFT;
-	int32_t dir = e->dir, dh = dir * h;
-
-	if (c1 <= c0) {
-		cell_add(d, acc, st, c0, dh, dh * (xl + xr - 2 * (c0 << CELL_SHIFT)), id);
-		return;
-	}
-
-	int32_t dx = xr - xl;
-	int32_t num = h * (((c0 + 1) << CELL_SHIFT) - xl) + dx / 2;
-	int32_t y = num / dx;
-
-	cell_add(d, acc, st, c0, dir * y, dir * y * ((xl & (CELL_ONE - 1)) + CELL_ONE), id);
-	if (c1 > c0 + 1)
-		y = add_middle(d, acc, st, e, c0 + 1, c1, y, num % dx, h, dx, id);
-	cell_add(d, acc, st, c1, dir * (h - y), dir * (h - y) * (xr - (c1 << CELL_SHIFT)), id);
-}
-
-/*
- * fill_exact.c's edge_start for an edge of a ring (its top y0) crossing a
- * row boundary: |x - x0| at the first one, and its step.
- */
-static void edge_start(struct dedge *e, int64_t adx)
-{
-	int32_t dy = e->dy;
-	int64_t num = adx * ((e->y0 | (CELL_ONE - 1)) + 1 - e->y0) + dy / 2;
-
-	e->q = num / dy;
-	e->rem = num % dy;
-	e->lift = (adx << CELL_SHIFT) / dy;
-	e->mod = (adx << CELL_SHIFT) % dy;
-}
-
-/* Every row of edge e (not horizontal) from row0 of the grid on, as fill_exact.c's edge_row. */
-static void edge_rows(struct dense *d, struct dedge *e, int32_t row0, uint32_t id)
-{
-	int32_t y = e->y0 >> CELL_SHIFT, last = (e->y1 - 1) >> CELL_SHIFT;
-	uint32_t *acc = d->acc + (size_t)(y - row0) * (size_t)d->stride;
-	struct stamp *st = d->st + (size_t)(y - row0) * (size_t)d->pitch;
-
-	for (; y <= last; y++, acc += d->stride, st += d->pitch) {
-		int32_t top = y << CELL_SHIFT;
-		int32_t ys = e->y0 > top ? e->y0 : top;
-		int32_t ye = e->y1 < top + CELL_ONE ? e->y1 : top + CELL_ONE;
-		int32_t xb = ye == e->y1 ? e->x1 : e->x0 + (int32_t)(e->x1 > e->x0 ? e->q : -e->q);
-		int64_t rem = e->rem + e->mod, carry = rem >= e->dy;
-
-		add_piece(d, acc, st, e, e->x, xb, ye - ys, id);
-		e->x = xb;
-		e->rem = rem - (e->dy & -carry);
-		e->q += e->lift + carry;
-	}
-}
-
-/* A horizontal edge's cells, stamped as fill_exact.c's edge_flat tags them. */
-static void edge_flat(struct dense *d, const struct dedge *e, int32_t row0, uint32_t id)
-{
-	int32_t xl = e->x0 < e->x1 ? e->x0 : e->x1, xr = e->x0 < e->x1 ? e->x1 : e->x0;
-	struct stamp *st;
-
-	if (!(e->y0 & (CELL_ONE - 1)))
-		return;
-	st = d->st + (size_t)((e->y0 >> CELL_SHIFT) - row0) * (size_t)d->pitch;
-	for (int32_t c = xl >> CELL_SHIFT; c <= (xr - 1) >> CELL_SHIFT; c++)
-		touch(d, st, c, id);
-}
-
-/* Edge i of the ring of n points at v, top to bottom, relative to the grid's left ox. */
-static struct dedge edge_of(const struct fix_point *v, uint32_t n, uint32_t i, int32_t ox)
-{
-	struct fix_point a = v[i], b = v[i + 1 < n ? i + 1 : 0];
-	int32_t dir = a.y < b.y ? 1 : -1;
-	struct dedge e;
-
-	if (dir < 0) {
-		struct fix_point t = a;
-
-		a = b, b = t;
-	}
-	e.x0 = a.x - ox, e.y0 = a.y, e.x1 = b.x - ox, e.y1 = b.y;
-	e.dir = dir, e.dy = b.y - a.y;
-	e.x = e.x0;
-	e.q = e.rem = e.lift = e.mod = 0;	/* an edge within a row has no boundary to cross */
-	if (e.dy && a.y >> CELL_SHIFT != (b.y - 1) >> CELL_SHIFT)
-		edge_start(&e, (int64_t)(b.x > a.x ? b.x - a.x : a.x - b.x));
-	return e;
-}
-
-/*
- * The edges of the ring of n points at v: each one's direction, its step
- * from the one before (step_into's flags) and how many steps in a row up
- * to it keep a graph (the contour's first edge counts none before it).
- */
-static void ring_steps(const struct fix_point *v, uint32_t n, struct dstep *e)
-{
-	for (uint32_t i = 0; i < n; i++) {
-		struct fix_point a = v[i], b = v[i + 1 < n ? i + 1 : 0];
-
-		e[i].vx = b.x - a.x, e[i].vy = b.y - a.y;
-	}
-	for (uint32_t i = 0; i < n; i++) {
-		const struct dstep *p = &e[i ? i - 1 : n - 1];
-		int64_t dot = (int64_t)p->vx * e[i].vx + (int64_t)p->vy * e[i].vy;
-		uint8_t f = 0;
-
-		if ((p->vy > 0) != (e[i].vy > 0) || !p->vy || !e[i].vy)
-			f |= STEP_NOT_GRAPH;
-		if (!cross(p, &e[i]) && dot <= 0)
-			f |= STEP_FOLD;
-		e[i].flags = f;
-		e[i].graph = (f & STEP_NOT_GRAPH) || !i ? 0
-			     : e[i - 1].graph < MAX_RUN - 1 ? e[i - 1].graph + 1 : MAX_RUN - 1;
-	}
-}
-
-/* Whether the ring of n points at v (kept, when not NULL, drops them) turns one way only. */
-static bool turns_one_way(const struct fix_point *v, uint32_t n, const bool *dropped)
-{
-	int turn = 0;
-
-	for (uint32_t i = 0, k = 0; i < n; i++) {
-		struct fix_point a, b, c;
-		uint32_t j;
-
-		if (dropped && dropped[i])
-			continue;
-		for (j = (i + 1) % n; dropped && dropped[j]; j = (j + 1) % n)
-			;
-		for (k = (j + 1) % n; dropped && dropped[k]; k = (k + 1) % n)
-			;
-		a = v[i], b = v[j], c = v[k];
-
-		int s = sign((int64_t)(b.x - a.x) * (c.y - b.y) - (int64_t)(b.y - a.y) * (c.x - b.x));
-
-		if (s && turn && s != turn)
-			return false;
-		turn = s ? s : turn;
-	}
-	return true;
-}
-
-/*
- * Whether fill_exact might fill the rings in closed form: one ring whose
- * turns all go one way (every convex ring's), or, where its box is on the
- * top or bottom of the clip, whose points but those inside runs along
- * those sides do (fill_exact.c's ring_kept, straightened before its test).
- * dropped: room for a flag a point.
- */
-static bool maybe_convex(const struct rings *rg, bool *dropped)
-{
-	const struct fix_point *v = rg->pts;
-	int32_t top = rg->box.y0 * (1 << rg->shift), bottom = rg->box.y1 * (1 << rg->shift);
-	uint32_t n = rg->npts, kept = 0;
-
-	if (rg->ncontours != 1)
-		return false;
-	if (turns_one_way(v, n, NULL))
-		return true;
-	if (rg->min.y != top && rg->max.y != bottom)
-		return false;
-	for (uint32_t i = 0; i < n; i++) {
-		int32_t y = v[i].y;
-
-		dropped[i] = (y == top || y == bottom) && v[i ? i - 1 : n - 1].y == y &&
-			     v[i + 1 < n ? i + 1 : 0].y == y;
-		kept += !dropped[i];
-	}
-	return kept >= 3 && turns_one_way(v, n, dropped);
-}
-
-/*
- * Cells c .. n - 1 of a row of the accumulator, whose running sum before c
- * is sum, as coverage bytes at m, zeroed as they are read.
- */
-static void sweep_cells(uint32_t *acc, uint8_t *m, int32_t c, int32_t n, uint32_t sum,
-			bool evenodd)
-{
-	for (; c < n; c++) {
-		sum += acc[c];
-		acc[c] = 0;
-		m[c] = (uint8_t)cell_coverage(sum, evenodd);
-	}
-}
-
-#if defined(__x86_64__)
-#include <immintrin.h>
-
-/* cell_coverage of eight running sums (|INT32_MIN| is 2^31 as in cell_coverage). */
-__attribute__((target("avx2"))) static inline __m256i coverage8(__m256i v, bool evenodd)
-{
-	const __m256i full = _mm256_set1_epi32((int)FULL);
-	__m256i a = _mm256_abs_epi32(v);
-
-	if (evenodd) {
-		a = _mm256_and_si256(a, _mm256_set1_epi32((int)(2 * FULL - 1)));
-		a = _mm256_min_epu32(a, _mm256_sub_epi32(_mm256_add_epi32(full, full), a));
-	} else {
-		a = _mm256_min_epu32(a, full);
-	}
-	a = _mm256_add_epi32(_mm256_sub_epi32(_mm256_slli_epi32(a, 8), a),
-			     _mm256_set1_epi32((int)(FULL / 2)));
-	return _mm256_srli_epi32(a, 2 * CELL_SHIFT + 1);
-}
-
-/* The running sums of eight cells after sum (its value in every lane), sum then the last. */
-__attribute__((target("avx2"))) static inline __m256i prefix8(const uint32_t *acc, __m256i *sum)
-{
-	__m256i x = _mm256_loadu_si256((const __m256i *)acc);
-
-	x = _mm256_add_epi32(x, _mm256_slli_si256(x, 4));
-	x = _mm256_add_epi32(x, _mm256_slli_si256(x, 8));
-	/* the low half's total into the high half */
-	x = _mm256_add_epi32(x, _mm256_permute2x128_si256(_mm256_shuffle_epi32(x, 0xff), x, 0x08));
-	x = _mm256_add_epi32(x, *sum);
-	*sum = _mm256_permutevar8x32_epi32(x, _mm256_set1_epi32(7));
-	return x;
-}
-
-/* A row's n cells as coverage bytes at m, thirty-two a step; returns the cells done, sum after them. */
-__attribute__((target("avx2"))) static int32_t sweep_row8(uint32_t *acc, uint8_t *m, int32_t n,
-							  bool evenodd, uint32_t *sum_out)
-{
-	const __m256i order = _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7);
-	__m256i sum = _mm256_setzero_si256();
-	int32_t c = 0;
-
-	for (; c + 32 <= n; c += 32) {
-		__m256i a = coverage8(prefix8(acc + c, &sum), evenodd);
-		__m256i b = coverage8(prefix8(acc + c + 8, &sum), evenodd);
-		__m256i e = coverage8(prefix8(acc + c + 16, &sum), evenodd);
-		__m256i f = coverage8(prefix8(acc + c + 24, &sum), evenodd);
-		/* packs work within halves: bytes of a, b, e, f's low halves, then their high ones */
-		__m256i bytes = _mm256_packus_epi16(_mm256_packs_epi32(a, b), _mm256_packs_epi32(e, f));
-
-		_mm256_storeu_si256((__m256i *)(m + c), _mm256_permutevar8x32_epi32(bytes, order));
-	}
-	*sum_out = (uint32_t)_mm256_cvtsi256_si32(sum);
-	return c;
-}
-
-/* A row's n cells as coverage bytes at m, thirty-two a step in AVX2; its stride cells zeroed. */
-static void sweep_row(uint32_t *acc, uint8_t *m, int32_t n, int32_t stride, bool evenodd)
-{
-	uint32_t sum = 0;
-	int32_t c = 0;
-
-	if (__builtin_cpu_supports("avx2"))
-		c = sweep_row8(acc, m, n, evenodd, &sum);
-	memset(acc, 0, (size_t)c * sizeof(*acc));
-	sweep_cells(acc, m, c, n, sum, evenodd);
-	memset(acc + n, 0, (size_t)(stride - n) * sizeof(*acc));
-}
-#else
-/* A row's n cells as coverage bytes at m; its stride cells zeroed. */
-static void sweep_row(uint32_t *acc, uint8_t *m, int32_t n, int32_t stride, bool evenodd)
-{
-	sweep_cells(acc, m, 0, n, 0, evenodd);
-	memset(acc + n, 0, (size_t)(stride - n) * sizeof(*acc));
-}
-#endif
-
 /*
  * The cells listed as fill_exact might find them complex are tagged again
  * exactly as fill_exact.c tags them: each row's edges in the order of its
  * active edge list (by first row, then id), each cell's run grown by the
  * same run_join, on the same edge ids and steps; a complex cell then takes
  * fill_overlap.c's coverage from the same row pieces. The functions from
- * here to tag_cell are fill_exact.c's, on struct tedge.
+ * here to run_join are fill_exact.c's, on struct tedge.
  */
 #define TAG_COMPLEX 0x80000000u
 #define RUN_NOT_ARC 0x40000000u
@@ -496,12 +65,18 @@ static void sweep_row(uint32_t *acc, uint8_t *m, int32_t n, int32_t stride, bool
 #define TURN_RIGHT 0x40000000u
 #define RUN_ID (RUN_NOT_GRAPH - 1)
 
-/* An edge as fill_exact.c's run_join sees it. */
+/*
+ * An edge as fill_exact.c's run_join sees it (id 1 .. npts in the rings'
+ * order, its contour's first and last ids, its direction along it, the
+ * step into it), and the steps in a row up to it that keep a graph (at
+ * most MAX_RUN - 1; none before its contour's first).
+ */
 struct tedge {
 	uint32_t id, wrap, ring;
 	int32_t dir, flat;
 	int32_t vx, vy;
 	uint32_t into_flags, into_turn;
+	uint32_t graph;
 };
 
 static uint32_t next_id(const struct tedge *e, uint32_t id)
@@ -606,6 +181,433 @@ static bool run_join(const struct tedge *ed, uint32_t *clo, uint32_t *chi, const
 	return true;
 }
 
+/*
+ * The edges of the contour of cnt points at v as run_join sees them, ids
+ * first .. first + cnt - 1, into e (fill_exact.c's build_edges), and their
+ * steps that keep a graph.
+ */
+static void contour_edges(const struct fix_point *v, uint32_t cnt, uint32_t first, struct tedge *e)
+{
+	for (uint32_t i = 0; i < cnt; i++) {
+		struct fix_point a = v[i], b = v[i + 1 < cnt ? i + 1 : 0];
+
+		e[i] = (struct tedge){ .id = first + i, .ring = first, .dir = a.y < b.y ? 1 : -1,
+				       .flat = a.y == b.y, .vx = b.x - a.x, .vy = b.y - a.y };
+	}
+	e[0].wrap = first + cnt - 1;
+	e[cnt - 1].wrap = first;
+	for (uint32_t i = 0; i < cnt; i++) {
+		step_into(&e[i ? i - 1 : cnt - 1], &e[i]);
+		e[i].graph = (e[i].into_flags & RUN_NOT_GRAPH) || !i ? 0
+			     : e[i - 1].graph < MAX_RUN - 1 ? e[i - 1].graph + 1 : MAX_RUN - 1;
+	}
+}
+
+/* The edges that reached a cell: ids lo .. hi of one contour, round its end. */
+struct stamp {
+	uint32_t lo, hi;
+};
+
+/* An edge top to bottom, x relative to the grid's left, and its walk (fill_exact.c's cedge). */
+struct dedge {
+	int32_t x0, y0, x1, y1, dir, dy;
+	int32_t x;		/* x where the current row's piece starts */
+	int64_t q, rem, lift, mod;	/* |x - x0| at the next row boundary, and its step */
+};
+
+/* The accumulator and stamps of a shape, and the contour whose edges walk now. */
+struct dense {
+	uint32_t *acc;
+	struct stamp *st;
+	int32_t stride;		/* accumulator cells a row */
+	int32_t pitch;		/* stamps a row: the grid's cells */
+	uint32_t base;		/* ids up to base are earlier calls' */
+	uint32_t first, n;	/* the contour's first id and its edges */
+	const struct tedge *steps;	/* the contour's edges, by id - first */
+	uint32_t *flagged;	/* cells (stamp indices) fill_exact might find complex */
+	uint32_t nflagged;
+	bool bad;		/* more of them than MAX_FLAGGED */
+};
+
+/* (a - b) modulo n, for a, b in 0 .. n - 1. */
+static uint32_t mod_sub(uint32_t a, uint32_t b, uint32_t n)
+{
+	return a >= b ? a - b : a + n - b;
+}
+
+/* The side a cross product turns to: 1, -1 or 0. */
+static int sign(int64_t v)
+{
+	return (v > 0) - (v < 0);
+}
+
+
+/*
+ * Whether the interval of k edges (2 <= k <= MAX_RUN) from position lo of
+ * the contour is a run fill_exact keeps whatever the order its edges
+ * arrive in: two edges not folding back; or, in a contour long enough
+ * that the near way round is through the interval, a graph (every step
+ * one way in y, none horizontal), or an arc whose turns all go one way
+ * and whose directions stay within 180 degrees of its first (then so do
+ * those of every part of it, which is what fill_exact checks as it grows).
+ */
+static bool run_ok(const struct dense *d, uint32_t lo, uint32_t k)
+{
+	const struct tedge *e = d->steps, *first = &e[lo];
+	bool graph = true, arc = true;
+	int turn = 0;
+
+	if (k == 2)
+		return !(e[(lo + 1) % d->n].into_flags & RUN_NOT_ARC);
+	if (d->n < MIN_CONTOUR)
+		return false;
+	for (uint32_t i = 1; i < k && (graph || arc); i++) {
+		const struct tedge *b = &e[(lo + i) % d->n], *a = &e[(lo + i - 1) % d->n];
+		int s = sign(cross_of(a, b));
+
+		graph = graph && !(b->into_flags & RUN_NOT_GRAPH);
+		if ((b->into_flags & RUN_NOT_ARC) || (s && turn && s != turn))
+			arc = false;
+		turn = s ? s : turn;
+		if (turn && sign(cross_of(first, b)) != turn)
+			arc = false;
+	}
+	return graph || arc;
+}
+
+/* Edge id joins the cell's interval s, when it is one of its contour; false if it cannot. */
+static bool join(const struct dense *d, struct stamp *s, uint32_t id)
+{
+	uint32_t n = d->n, lo, hi, at, len, past, before;
+
+	if (s->lo < d->first || s->lo - d->first >= n)
+		return false;	/* another contour's */
+	lo = s->lo - d->first, hi = s->hi - d->first, at = id - d->first;
+	len = mod_sub(hi, lo, n) + 1;
+	if (mod_sub(at, lo, n) < len)
+		return true;
+	past = mod_sub(at, hi, n), before = mod_sub(lo, at, n);
+	if (past <= before) {
+		if (len + past > MAX_RUN || !run_ok(d, lo, len + past))
+			return false;
+		s->hi = id;
+	} else {
+		if (len + before > MAX_RUN || !run_ok(d, at, len + before))
+			return false;
+		s->lo = id;
+	}
+	return true;
+}
+
+/*
+ * Edge id (of the contour walking now) reaches cell c of the row at st; a
+ * cell it cannot vouch for is listed once (its stamp's lo 0 from then on).
+ */
+static inline __attribute__((always_inline)) void touch(struct dense *d, struct stamp *st, int32_t c, uint32_t id)
+{
+	struct stamp *s = &st[c];
+
+	if (s->hi <= d->base) {
+		s->lo = s->hi = id;
+	} else if (s->hi + 1 == id && id != d->first && s->lo <= s->hi && d->n >= MIN_CONTOUR &&
+		   id - s->lo <= d->steps[id - d->first].graph) {
+		s->hi = id;	/* the next edge, the steps up to it a graph: the usual case */
+	} else if (!s->lo) {
+		s->hi = id;
+	} else if (!join(d, s, id)) {
+		if (d->nflagged < MAX_FLAGGED)
+			d->flagged[d->nflagged++] = (uint32_t)(s - d->st);
+		else
+			d->bad = true;
+		s->lo = 0, s->hi = id;
+	}
+}
+
+/* fill_exact.c's cell_add, into the accumulator's row at acc and the stamps' at st. */
+static inline __attribute__((always_inline)) void cell_add(struct dense *d, uint32_t *acc, struct stamp *st, int32_t c,
+			    int32_t cover, int32_t area, uint32_t id)
+{
+	acc[c] += ((uint32_t)cover << (CELL_SHIFT + 1)) - (uint32_t)area;
+	acc[c + 1] += (uint32_t)area;
+	touch(d, st, c, id);
+}
+
+/* fill_exact.c's add_middle: the whole cells c0 .. c1 - 1 of a piece, from height y up to c0. */
+static int32_t add_middle(struct dense *d, uint32_t *acc, struct stamp *st, const struct dedge *e,
+			  int32_t c0, int32_t c1, int32_t y, int32_t rem, int32_t h, int32_t dx,
+			  uint32_t id)
+{
+	int32_t lift = (h << CELL_SHIFT) / dx, mod = (h << CELL_SHIFT) % dx;
+	int32_t dir = e->dir, prev = y;
+
+	for (int32_t c = c0; c < c1; c++) {
+		int32_t carry;
+
+		rem += mod;
+		carry = rem >= dx;
+		rem -= dx & -carry;
+		y += lift + carry;
+		cell_add(d, acc, st, c, dir * (y - prev), dir * (y - prev) * CELL_ONE, id);
+		prev = y;
+	}
+	return y;
+}
+
+/* fill_exact.c's add_piece: the piece from xa to xb, h > 0 high, split at cell boundaries. */
+static inline __attribute__((always_inline)) void add_piece(struct dense *d, uint32_t *acc, struct stamp *st, const struct dedge *e,
+		      int32_t xa, int32_t xb, int32_t h, uint32_t id)
+{
+	int32_t xl = xa < xb ? xa : xb, xr = xa < xb ? xb : xa;
+	int32_t c0 = xl >> CELL_SHIFT, c1 = (xr - 1) >> CELL_SHIFT;
+	int32_t dir = e->dir, dh = dir * h;
+
+	if (c1 <= c0) {
+		cell_add(d, acc, st, c0, dh, dh * (xl + xr - 2 * (c0 << CELL_SHIFT)), id);
+		return;
+	}
+
+	int32_t dx = xr - xl;
+	int32_t num = h * (((c0 + 1) << CELL_SHIFT) - xl) + dx / 2;
+	int32_t y = num / dx;
+
+	cell_add(d, acc, st, c0, dir * y, dir * y * ((xl & (CELL_ONE - 1)) + CELL_ONE), id);
+	if (c1 > c0 + 1)
+		y = add_middle(d, acc, st, e, c0 + 1, c1, y, num % dx, h, dx, id);
+	cell_add(d, acc, st, c1, dir * (h - y), dir * (h - y) * (xr - (c1 << CELL_SHIFT)), id);
+}
+
+/*
+ * fill_exact.c's edge_start for an edge of a ring (its top y0) crossing a
+ * row boundary: |x - x0| at the first one, and its step.
+ */
+static void edge_start(struct dedge *e, int64_t adx)
+{
+	int32_t dy = e->dy;
+	int64_t num = adx * ((e->y0 | (CELL_ONE - 1)) + 1 - e->y0) + dy / 2;
+
+	e->q = num / dy;
+	e->rem = num % dy;
+	e->lift = (adx << CELL_SHIFT) / dy;
+	e->mod = (adx << CELL_SHIFT) % dy;
+}
+
+/* Every row of edge e (not horizontal) from row0 of the grid on, as fill_exact.c's edge_row. */
+static void edge_rows(struct dense *d, struct dedge *e, int32_t row0, uint32_t id)
+{
+	int32_t y = e->y0 >> CELL_SHIFT, last = (e->y1 - 1) >> CELL_SHIFT;
+	uint32_t *acc = d->acc + (size_t)(y - row0) * (size_t)d->stride;
+	struct stamp *st = d->st + (size_t)(y - row0) * (size_t)d->pitch;
+
+	for (; y <= last; y++, acc += d->stride, st += d->pitch) {
+		int32_t top = y << CELL_SHIFT;
+		int32_t ys = e->y0 > top ? e->y0 : top;
+		int32_t ye = e->y1 < top + CELL_ONE ? e->y1 : top + CELL_ONE;
+		int32_t xb = ye == e->y1 ? e->x1 : e->x0 + (int32_t)(e->x1 > e->x0 ? e->q : -e->q);
+		int64_t rem = e->rem + e->mod, carry = rem >= e->dy;
+
+		add_piece(d, acc, st, e, e->x, xb, ye - ys, id);
+		e->x = xb;
+		e->rem = rem - (e->dy & -carry);
+		e->q += e->lift + carry;
+	}
+}
+
+/* A horizontal edge's cells, stamped as fill_exact.c's edge_flat tags them. */
+static void edge_flat(struct dense *d, const struct dedge *e, int32_t row0, uint32_t id)
+{
+	int32_t xl = e->x0 < e->x1 ? e->x0 : e->x1, xr = e->x0 < e->x1 ? e->x1 : e->x0;
+	struct stamp *st;
+
+	if (!(e->y0 & (CELL_ONE - 1)))
+		return;
+	st = d->st + (size_t)((e->y0 >> CELL_SHIFT) - row0) * (size_t)d->pitch;
+	for (int32_t c = xl >> CELL_SHIFT; c <= (xr - 1) >> CELL_SHIFT; c++)
+		touch(d, st, c, id);
+}
+
+/* Edge i of the ring of n points at v, top to bottom, relative to the grid's left ox. */
+static inline __attribute__((always_inline)) struct dedge edge_of(const struct fix_point *v, uint32_t n, uint32_t i, int32_t ox)
+{
+	struct fix_point a = v[i], b = v[i + 1 < n ? i + 1 : 0];
+	int32_t dir = a.y < b.y ? 1 : -1;
+	struct dedge e;
+
+	if (dir < 0) {
+		struct fix_point t = a;
+
+		a = b, b = t;
+	}
+	e.x0 = a.x - ox, e.y0 = a.y, e.x1 = b.x - ox, e.y1 = b.y;
+	e.dir = dir, e.dy = b.y - a.y;
+	e.x = e.x0;
+	e.q = e.rem = e.lift = e.mod = 0;	/* an edge within a row has no boundary to cross */
+	if (e.dy && a.y >> CELL_SHIFT != (b.y - 1) >> CELL_SHIFT)
+		edge_start(&e, (int64_t)(b.x > a.x ? b.x - a.x : a.x - b.x));
+	return e;
+}
+
+
+/* Whether the ring of n points at v (kept, when not NULL, drops them) turns one way only. */
+static bool turns_one_way(const struct fix_point *v, uint32_t n, const bool *dropped)
+{
+	int turn = 0;
+
+	for (uint32_t i = 0, k = 0; i < n; i++) {
+		struct fix_point a, b, c;
+		uint32_t j;
+
+		if (dropped && dropped[i])
+			continue;
+		for (j = (i + 1) % n; dropped && dropped[j]; j = (j + 1) % n)
+			;
+		for (k = (j + 1) % n; dropped && dropped[k]; k = (k + 1) % n)
+			;
+		a = v[i], b = v[j], c = v[k];
+
+		int s = sign((int64_t)(b.x - a.x) * (c.y - b.y) - (int64_t)(b.y - a.y) * (c.x - b.x));
+
+		if (s && turn && s != turn)
+			return false;
+		turn = s ? s : turn;
+	}
+	return true;
+}
+
+/*
+ * Whether fill_exact might fill the rings in closed form: one ring whose
+ * turns all go one way (every convex ring's), or, where its box is on the
+ * top or bottom of the clip, whose points but those inside runs along
+ * those sides do (fill_exact.c's ring_kept, straightened before its test).
+ * dropped: room for a flag a point.
+ */
+static bool maybe_convex(const struct rings *rg, bool *dropped)
+{
+	const struct fix_point *v = rg->pts;
+	int32_t top = rg->box.y0 * (1 << rg->shift), bottom = rg->box.y1 * (1 << rg->shift);
+	uint32_t n = rg->npts, kept = 0;
+
+	if (rg->ncontours != 1)
+		return false;
+	if (turns_one_way(v, n, NULL))
+		return true;
+	if (rg->min.y != top && rg->max.y != bottom)
+		return false;
+	for (uint32_t i = 0; i < n; i++) {
+		int32_t y = v[i].y;
+
+		dropped[i] = (y == top || y == bottom) && v[i ? i - 1 : n - 1].y == y &&
+			     v[i + 1 < n ? i + 1 : 0].y == y;
+		kept += !dropped[i];
+	}
+	return kept >= 3 && turns_one_way(v, n, dropped);
+}
+
+/*
+ * Cells c .. n - 1 of a row of the accumulator, whose running sum before c
+ * is sum, as coverage bytes at m, zeroed as they are read.
+ */
+static void sweep_cells(uint32_t *acc, uint8_t *m, int32_t c, int32_t n, uint32_t sum,
+			bool evenodd)
+{
+	for (; c < n; c++) {
+		sum += acc[c];
+		acc[c] = 0;
+		m[c] = (uint8_t)cell_coverage(sum, evenodd);
+	}
+}
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+
+/* cell_coverage of eight running sums (|INT32_MIN| is 2^31 as in cell_coverage). */
+__attribute__((target("avx2"))) static inline __m256i coverage8(__m256i v, bool evenodd)
+{
+	const __m256i full = _mm256_set1_epi32((int)FULL);
+	__m256i a = _mm256_abs_epi32(v);
+
+	if (evenodd) {
+		a = _mm256_and_si256(a, _mm256_set1_epi32((int)(2 * FULL - 1)));
+		a = _mm256_min_epu32(a, _mm256_sub_epi32(_mm256_add_epi32(full, full), a));
+	} else {
+		a = _mm256_min_epu32(a, full);
+	}
+	a = _mm256_add_epi32(_mm256_sub_epi32(_mm256_slli_epi32(a, 8), a),
+			     _mm256_set1_epi32((int)(FULL / 2)));
+	return _mm256_srli_epi32(a, 2 * CELL_SHIFT + 1);
+}
+
+/* The running sums of eight cells after sum (its value in every lane), sum then the last. */
+__attribute__((target("avx2"))) static inline __m256i prefix8(const uint32_t *acc, __m256i *sum)
+{
+	__m256i x = _mm256_loadu_si256((const __m256i *)acc);
+
+	x = _mm256_add_epi32(x, _mm256_slli_si256(x, 4));
+	x = _mm256_add_epi32(x, _mm256_slli_si256(x, 8));
+	/* the low half's total into the high half */
+	x = _mm256_add_epi32(x, _mm256_permute2x128_si256(_mm256_shuffle_epi32(x, 0xff), x, 0x08));
+	x = _mm256_add_epi32(x, *sum);
+	*sum = _mm256_permutevar8x32_epi32(x, _mm256_set1_epi32(7));
+	return x;
+}
+
+/*
+ * A row's n cells as coverage bytes at m, thirty-two a step, then eight,
+ * zeroed as they are read; returns the cells done, and the sum after them.
+ */
+__attribute__((target("avx2"))) static int32_t sweep_row8(uint32_t *acc, uint8_t *m, int32_t n,
+							  bool evenodd, uint32_t *sum_out)
+{
+	const __m256i order = _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7);
+	__m256i sum = _mm256_setzero_si256();
+	int32_t c = 0;
+
+	const __m256i zero = _mm256_setzero_si256();
+
+	for (; c + 32 <= n; c += 32) {
+		__m256i a = coverage8(prefix8(acc + c, &sum), evenodd);
+		__m256i b = coverage8(prefix8(acc + c + 8, &sum), evenodd);
+		__m256i e = coverage8(prefix8(acc + c + 16, &sum), evenodd);
+		__m256i f = coverage8(prefix8(acc + c + 24, &sum), evenodd);
+
+		for (int i = 0; i < 32; i += 8)
+			_mm256_storeu_si256((__m256i *)(acc + c + i), zero);
+		/* packs work within halves: bytes of a, b, e, f's low halves, then their high ones */
+		__m256i bytes = _mm256_packus_epi16(_mm256_packs_epi32(a, b), _mm256_packs_epi32(e, f));
+
+		_mm256_storeu_si256((__m256i *)(m + c), _mm256_permutevar8x32_epi32(bytes, order));
+	}
+	for (; c + 8 <= n; c += 8) {
+		__m256i a = coverage8(prefix8(acc + c, &sum), evenodd);
+
+		_mm256_storeu_si256((__m256i *)(acc + c), zero);
+		__m128i w = _mm_packs_epi32(_mm256_castsi256_si128(a), _mm256_extracti128_si256(a, 1));
+
+		_mm_storel_epi64((__m128i *)(m + c), _mm_packus_epi16(w, w));
+	}
+	*sum_out = (uint32_t)_mm256_cvtsi256_si32(sum);
+	return c;
+}
+
+/* A row's n cells as coverage bytes at m, thirty-two a step in AVX2; its stride cells zeroed. */
+static void sweep_row(uint32_t *acc, uint8_t *m, int32_t n, int32_t stride, bool evenodd)
+{
+	uint32_t sum = 0;
+	int32_t c = 0;
+
+	if (__builtin_cpu_supports("avx2"))
+		c = sweep_row8(acc, m, n, evenodd, &sum);
+	sweep_cells(acc, m, c, n, sum, evenodd);
+	memset(acc + n, 0, (size_t)(stride - n) * sizeof(*acc));
+}
+#else
+/* A row's n cells as coverage bytes at m; its stride cells zeroed. */
+static void sweep_row(uint32_t *acc, uint8_t *m, int32_t n, int32_t stride, bool evenodd)
+{
+	sweep_cells(acc, m, 0, n, 0, evenodd);
+	memset(acc + n, 0, (size_t)(stride - n) * sizeof(*acc));
+}
+#endif
+
 /* An edge's piece in a row with listed cells, as that row's active edge list holds it. */
 struct titem {
 	int32_t row, first_row;		/* the row; the edge's first row (its place in the list) */
@@ -658,27 +660,6 @@ static bool tag_cell(const struct tedge *ed, const struct titem *t, uint32_t n, 
 	return lo & TAG_COMPLEX;
 }
 
-/* The rings' edges as run_join sees them, ids 1 .. npts (fill_exact.c's build_edges). */
-static void tag_edges(const struct rings *rg, struct tedge *e)
-{
-	const struct fix_point *v = rg->pts;
-	uint32_t n = 0;
-
-	for (uint32_t k = 0; k < rg->ncontours; v += rg->counts[k], k++) {
-		uint32_t first = n + 1, cnt = rg->counts[k];
-
-		for (uint32_t i = 0; i < cnt; i++, n++) {
-			struct fix_point a = v[i], b = v[i + 1 < cnt ? i + 1 : 0];
-
-			e[n] = (struct tedge){ .id = n + 1, .ring = first, .dir = a.y < b.y ? 1 : -1,
-					       .flat = a.y == b.y, .vx = b.x - a.x, .vy = b.y - a.y };
-		}
-		e[first - 1].wrap = n;
-		e[n - 1].wrap = first;
-		for (uint32_t id = first; id <= n; id++)
-			step_into(&e[prev_id(e, id) - 1], &e[id - 1]);
-	}
-}
 
 /*
  * The items of the rows with listed cells (rows[r + 1] - rows[r] is 1 for
@@ -777,7 +758,6 @@ static int retag(struct raster_ctx *ctx, struct dense *d, const struct rings *rg
 	ed = ctx->edges.data;
 	t = (struct titem *)(ed + rg->npts);
 	pc = (struct row_piece *)(t + n);
-	tag_edges(rg, ed);
 	n = tag_items(rg, rows, ox, row0, t);
 	qsort(t, n, sizeof(*t), item_order);
 	for (uint32_t f = 0; f < d->nflagged; f++) {
@@ -854,30 +834,31 @@ static int ring_swept(const struct rings *rg, struct fix_point *kept)
 	return m > SIMPLE_MAX_POINTS || (double)m * m > SIMPLE_COST * ldexp(len, -rg->shift) ? 0 : -1;
 }
 
-/* Every edge of the rings walked into d, until too many cells are listed. */
-static void walk_rings(struct dense *d, const struct rings *rg, struct dstep *steps, int32_t ox,
+/* Every edge of the rings walked into d (their run_join edges into e), until too many cells are listed. */
+static void walk_rings(struct dense *d, const struct rings *rg, struct tedge *e, int32_t ox,
 		       int32_t row0)
 {
 	const struct fix_point *v = rg->pts;
-	uint32_t id = d->base;
+	uint32_t id = d->base, local = 0;
 
 	for (uint32_t k = 0; k < rg->ncontours && !d->bad; v += rg->counts[k], k++) {
 		uint32_t n = rg->counts[k];
 
-		ring_steps(v, n, steps);
-		d->first = id + 1, d->n = n, d->steps = steps;
+		contour_edges(v, n, local + 1, e + local);
+		d->first = id + 1, d->n = n, d->steps = e + local;
+		local += n;
 		for (uint32_t i = 0; i < n && !d->bad; i++) {
-			struct dedge e = edge_of(v, n, i, ox);
+			struct dedge w = edge_of(v, n, i, ox);
 
 			id++;
-			if (!e.dy)
-				edge_flat(d, &e, row0, id);
-			else if (e.y0 >> CELL_SHIFT == (e.y1 - 1) >> CELL_SHIFT)	/* within a row */
-				add_piece(d, d->acc + (size_t)((e.y0 >> CELL_SHIFT) - row0) * (size_t)d->stride,
-					  d->st + (size_t)((e.y0 >> CELL_SHIFT) - row0) * (size_t)d->pitch, &e,
-					  e.x0, e.x1, e.dy, id);
+			if (!w.dy)
+				edge_flat(d, &w, row0, id);
+			else if (w.y0 >> CELL_SHIFT == (w.y1 - 1) >> CELL_SHIFT)	/* within a row */
+				add_piece(d, d->acc + (size_t)((w.y0 >> CELL_SHIFT) - row0) * (size_t)d->stride,
+					  d->st + (size_t)((w.y0 >> CELL_SHIFT) - row0) * (size_t)d->pitch, &w,
+					  w.x0, w.x1, w.dy, id);
 			else
-				edge_rows(d, &e, row0, id);
+				edge_rows(d, &w, row0, id);
 		}
 	}
 }
@@ -891,18 +872,14 @@ int fill_dense(struct raster_ctx *ctx, const struct rings *rg, const struct rast
 	int32_t stride = (pitch + 1 + 15) & ~15;
 	int32_t width = rg->box.x1 - gx0 < pitch ? rg->box.x1 - gx0 : pitch;
 	size_t cells = (size_t)rows * (size_t)stride, stamps = (size_t)rows * (size_t)pitch + 1;
-	size_t most = rg->npts * sizeof(struct fix_point);
 	int swept = 0;
 	struct dense d;
 
 	if (rg->shift != CELL_SHIFT || cells > DENSE_MAX_CELLS)
 		return 1;
-	for (uint32_t k = 0; k < rg->ncontours; k++)
-		most = rg->counts[k] * sizeof(struct dstep) > most ? rg->counts[k] * sizeof(struct dstep)
-								    : most;
 	if (raster_buf_reserve_zeroed(&ctx->cells, cells * sizeof(uint32_t)) ||
 	    raster_buf_reserve_zeroed(&ctx->dense_stamps, stamps * sizeof(struct stamp)) ||
-	    raster_buf_reserve(&ctx->edges, most) ||
+	    raster_buf_reserve(&ctx->edges, rg->npts * sizeof(struct tedge)) ||
 	    raster_buf_reserve(&ctx->order, (MAX_FLAGGED + (size_t)rows + 1) * sizeof(uint32_t)) ||
 	    maybe_convex(rg, ctx->edges.data))
 		return 1;
