@@ -199,8 +199,10 @@ int fill_exact_reserve(struct raster_ctx *ctx, uint32_t npts, int32_t pitch, int
  * rings' clip box), fill_exact's bit for bit, by a dense accumulator over
  * the rings' box (fill_dense.c); r has CELL_SHIFT fraction bits. 0, or 1
  * and the mask untouched where it cannot vouch for fill_exact's pixels
- * (a ring fill_exact may find convex, a cell it may find complex, a box
- * past DENSE_MAX_CELLS) or has no room.
+ * (a ring fill_exact may find convex, a single ring whose sweep only
+ * fill_exact's test of every pair of edges would choose, more than a few
+ * thousand cells it may find complex, a box past DENSE_MAX_CELLS) or has
+ * no room.
  */
 int fill_dense(struct raster_ctx *ctx, const struct rings *r, const struct raster_mask *mask,
 	       bool evenodd);

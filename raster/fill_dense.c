@@ -20,17 +20,22 @@
  * fill_overlap.c from unrounded pieces) or the ring is convex (each pixel
  * in closed form by fill_exact_convex.c). So this fill refuses (returns 1)
  * a single ring that turns one way only or touches the box's top or bottom
- * (the two ways fill_exact may find it convex), and any shape with a cell
- * that fill_exact might find complex. It keeps, per cell, the edges that
- * reached it as an interval of consecutive edges of one contour (stamped
- * with ids that grow from call to call, so that the stamps need no
- * clearing) and gives up when a cell's edges are not such an interval of
- * at most RUN_GAP + 2 edges that either is two edges not folding back, or
- * runs one way in y without a horizontal edge in a contour of at least
- * 2 (RUN_GAP + 2) + 2 edges. fill_exact's run of such a cell, in whatever
- * order its edges arrive, stays one: each joins within RUN_GAP + 1 edges
- * by the near way round, over steps that keep a graph (or the one step of
- * two edges, which keeps an arc), so none is complex there.
+ * (the two ways fill_exact may find it convex). It keeps, per cell, the
+ * edges that reached it as an interval of consecutive edges of one contour
+ * (stamped with ids that grow from call to call, so that the stamps need
+ * no clearing), and lists the cells whose edges are not such an interval
+ * of at most RUN_GAP + 2 edges that is two edges not folding back, or, in
+ * a contour of at least 2 (RUN_GAP + 2) + 2 edges, runs one way in y
+ * without a horizontal edge or is an arc within 180 degrees. fill_exact's
+ * run of an unlisted cell, in whatever order its edges arrive, stays one:
+ * each joins within RUN_GAP + 1 edges by the near way round, over steps
+ * that keep the graph or the arc, so none is complex there. The listed
+ * cells are tagged again afterwards as fill_exact tags them (retag), and
+ * take fill_overlap.c's coverage where it finds them complex. A single
+ * ring with listed cells needs fill_exact's choice of its sweep: without
+ * tags when it finds the ring simple, which is told here when the ring is
+ * star-shaped (simple) or has too many points to be tested (not), and
+ * refused otherwise.
  */
 #include <math.h>
 #include <stdint.h>
