@@ -560,6 +560,55 @@ static void test_dense_coverage_is_fill_path_exact(void)
 }
 
 /*
+ * A curl of three edges inside one pixel, turning past 180 degrees and
+ * crossing itself (winding numbers 0, 1 and 2 there), in a contour of
+ * more than 2 (RUN_GAP + 2) + 2 edges beside a second contour: fill_exact
+ * resolves that pixel by its exact overlap; the dense fill takes the
+ * shape and gives its pixels, at many sub-pixel offsets, under both rules.
+ */
+static void test_dense_curl_is_resolved_exactly(void)
+{
+	static const double ring[][2] = {
+		{2, 10.25}, {10.05, 10.25}, {10.45, 10.25}, {10.25, 10.45}, {10.25, 10.05}, {18, 10.05},
+		{18, 12}, {18, 14}, {18, 16}, {18, 18}, {16, 18}, {12, 18}, {8, 18},
+		{4, 18}, {2, 18}, {2, 16}, {2, 14}, {2, 12},
+	};
+	const int w = 24, h = 24, n = sizeof(ring) / sizeof(ring[0]);
+	uint8_t b[24 * 24];
+	uint32_t px[24 * 24];
+	int bad = 0, taken = 0;
+
+	for (int k = 0; k < 64; k++) {
+		struct raster_point pts[sizeof(ring) / sizeof(ring[0]) + 4];
+		uint32_t counts[2] = {(uint32_t)n, 4};
+		double dx = (k % 8) / 16.0 + 0.01, dy = (k / 8) / 16.0 + 0.02;	/* the curl in one pixel */
+		struct raster_mask dense = {b, w, h, w};
+		struct raster_surface sf = {px, w, h, w, {0, 0, w, h}, NULL};
+		struct raster_style style = raster_style_default();
+		struct rings r;
+
+		for (int i = 0; i < n; i++)
+			pts[i] = (struct raster_point){ring[i][0] + dx, ring[i][1] + dy};
+		pts[n] = (struct raster_point){3 + dx, 3 + dy};
+		pts[n + 1] = (struct raster_point){7 + dx, 3 + dy};
+		pts[n + 2] = (struct raster_point){7 + dx, 6 + dy};
+		pts[n + 3] = (struct raster_point){3 + dx, 6 + dy};
+		style.rule = (enum raster_fill_rule)(k & 1);
+		for (int i = 0; i < w * h; i++)
+			px[i] = 0xff000000u;
+		CHECK(raster_fill_polygon(ctx, &sf, pts, counts, 2, &style) == 0, "fill %d", k);
+		CHECK(clip_rings_fixed(ctx, pts, counts, 2, raster_rect_of_size(w, h), false,
+				       CELL_SHIFT, &r) == 0, "rings %d", k);
+		memset(b, 0x5a, sizeof(b));
+		if (fill_dense(ctx, &r, &dense, k & 1) == 0)
+			taken++;
+		for (int i = 0; i < w * h; i++)
+			bad += b[i] != (px[i] & 0xff);
+	}
+	CHECK(!bad && taken == 64, "%d pixels differ; dense fill took %d of 64", bad, taken);
+}
+
+/*
  * A mask that holds part of a path is the part of the whole path's mask
  * that it covers (the path shifted by whole pixels): clipping to the mask
  * may move an edge crossing its border by a cell unit, within 1/255.
@@ -704,6 +753,7 @@ int main(void)
 	RUN(test_coverage_within_bound_of_exact_area);
 	RUN(test_coverage_is_fill_path_exact);
 	RUN(test_dense_coverage_is_fill_path_exact);
+	RUN(test_dense_curl_is_resolved_exactly);
 	RUN(test_coverage_clipped_is_cut_unclipped);
 	RUN(test_coverage_refusals_leave_the_mask);
 	RUN(test_singular_map_covers_nothing);
