@@ -289,6 +289,27 @@ int clip_rings_fixed(struct raster_ctx *ctx, const struct raster_point *pts,
 	return 0;
 }
 
+bool clip_triangle_inside(const struct raster_point *pts, struct raster_rect box, int32_t shift,
+			  struct fix_point v[3], struct rings *out)
+{
+	static const uint32_t three = 3;
+	struct fix_point lo = { INT32_MAX, INT32_MAX }, hi = { INT32_MIN, INT32_MIN };
+
+	for (int i = 0; i < 3; i++) {
+		v[i] = (struct fix_point){ fix_round(pts[i].x, shift), fix_round(pts[i].y, shift) };
+		lo.x = v[i].x < lo.x ? v[i].x : lo.x;
+		lo.y = v[i].y < lo.y ? v[i].y : lo.y;
+		hi.x = v[i].x > hi.x ? v[i].x : hi.x;
+		hi.y = v[i].y > hi.y ? v[i].y : hi.y;
+	}
+	/* collinear (two equal among them): the ring ring_finish drops */
+	if (!ring_has_area(v, 3))
+		return false;
+	*out = (struct rings){ .pts = v, .counts = &three, .ncontours = 1, .npts = 3,
+			       .shift = shift, .box = box, .min = lo, .max = hi };
+	return true;
+}
+
 int clip_rings(struct raster_ctx *ctx, const struct raster_point *pts,
 	       const uint32_t *counts, uint32_t ncontours,
 	       struct raster_rect box, bool inside, struct rings *out)

@@ -139,6 +139,14 @@ int clip_rings_fixed(struct raster_ctx *ctx, const struct raster_point *pts,
  */
 int clip_rings_reserve(struct raster_ctx *ctx, size_t total, uint32_t ncontours);
 
+/*
+ * The ring clip_rings_fixed makes of one contour of three points that all
+ * lie in box (inside), without its buffer: in v, which out points to.
+ * False when the ring has no area (clip_rings_fixed keeps no ring).
+ */
+bool clip_triangle_inside(const struct raster_point *pts, struct raster_rect box, int32_t shift,
+			  struct fix_point v[3], struct rings *out);
+
 /* clip_rings_fixed to 24.8. */
 int clip_rings(struct raster_ctx *ctx, const struct raster_point *pts,
 	       const uint32_t *counts, uint32_t ncontours,

@@ -121,6 +121,7 @@ int polygon_fill_frags(struct raster_ctx *ctx, struct raster_surface *s,
 		return err;
 
 	struct rings r;
+	struct fix_point tri[3];
 	struct paint p = {
 		.s = s,
 		.color = blend_premultiply(style->color),
@@ -130,10 +131,17 @@ int polygon_fill_frags(struct raster_ctx *ctx, struct raster_surface *s,
 	};
 
 	/* the exact fill's cells are finer than 24.8: its vertices are snapped to them */
-	err = clip_rings_fixed(ctx, pts, counts, ncontours, box, inside,
-			       style->aa == RASTER_AA_EXACT ? CELL_SHIFT : FIX_SHIFT, &r);
-	if (err || !r.ncontours)
-		return err;
+	int32_t shift = style->aa == RASTER_AA_EXACT ? CELL_SHIFT : FIX_SHIFT;
+
+	/* a triangle in the box, the common small shape, needs neither clip nor buffer */
+	if (inside && ncontours == 1 && counts[0] == 3) {
+		if (!clip_triangle_inside(pts, box, shift, tri, &r))
+			return 0;
+	} else {
+		err = clip_rings_fixed(ctx, pts, counts, ncontours, box, inside, shift, &r);
+		if (err || !r.ncontours)
+			return err;
+	}
 	if (style->method == RASTER_METHOD_TESSELLATE)
 		return fill_tessellated(ctx, &r, &p, style->aa, style->seed);
 	return fill_rings(ctx, &r, &p, style);

@@ -521,6 +521,59 @@ static struct rings rings_of(struct img *im, const struct raster_point *p, uint3
 	return r;
 }
 
+/* A random coordinate in 0 .. 40: whole, half, on the border, or any, so that rings degenerate. */
+static double tri_coord(void)
+{
+	double v = rnd_in(0, 40);
+	int k = (int)(rnd() * 5);
+
+	return k == 0 ? round(v) : k == 1 ? round(v) + 0.5 : k == 2 ? (rnd() < 0.5 ? 0 : 40)
+	       : k == 3 ? 7.0 : v;
+}
+
+/*
+ * clip_triangle_inside makes the ring clip_rings_fixed makes of a triangle
+ * inside the box, point for point, in 24.8 and 22.10: collinear, repeated
+ * and border points among them (no ring from either for those).
+ */
+static void test_triangle_ring_equals_clip(void)
+{
+	static const int32_t shifts[2] = { FIX_SHIFT, CELL_SHIFT };
+	struct raster_rect box = { 0, 0, 40, 40 };
+	uint32_t three = 3;
+	int bad = 0, rings = 0, none = 0;
+
+	for (int k = 0; k < 20000; k++) {
+		struct raster_point p[3];
+		struct fix_point v[3];
+		struct rings a, b;
+		int32_t shift = shifts[k & 1];
+
+		for (int i = 0; i < 3; i++)
+			p[i] = (struct raster_point){ tri_coord(), tri_coord() };
+		if (k % 7 == 0)
+			p[2] = p[k % 2];
+		if (k % 11 == 0) /* on one line */
+			p[2] = (struct raster_point){ 2 * p[1].x - p[0].x, 2 * p[1].y - p[0].y };
+		for (int i = 0; i < 3; i++)
+			p[i] = (struct raster_point){ fmin(fmax(p[i].x, 0), 40), fmin(fmax(p[i].y, 0), 40) };
+		CHECK(clip_rings_fixed(ctx, p, &three, 1, box, true, shift, &a) == 0, "clip");
+		bool made = clip_triangle_inside(p, box, shift, v, &b);
+
+		rings += made;
+		none += !a.ncontours;
+		bad += made != (a.ncontours == 1);
+		if (!made || a.ncontours != 1)
+			continue;
+		bad += b.ncontours != 1 || b.counts[0] != 3 || a.counts[0] != 3 || b.npts != a.npts ||
+		       b.shift != a.shift || b.pts != v || memcmp(b.pts, a.pts, sizeof(v)) ||
+		       memcmp(&b.box, &a.box, sizeof(box)) || memcmp(&b.min, &a.min, sizeof(b.min)) ||
+		       memcmp(&b.max, &a.max, sizeof(b.max));
+	}
+	CHECK(bad == 0, "%d triangles made other rings than the clip", bad);
+	CHECK(rings > 10000 && none > 3000, "%d rings, %d without area: not both kinds", rings, none);
+}
+
 /* The convex span walk sets exactly the pixels the edge table sets. */
 static void test_convex_walk_equals_edge_table(void)
 {
@@ -1306,6 +1359,7 @@ int main(void)
 	RUN(test_aliased_rectangles_take_the_top_left_rule);
 	RUN(test_aliased_large_polygons_and_spans);
 	RUN(test_convex_walk_equals_edge_table);
+	RUN(test_triangle_ring_equals_clip);
 	RUN(test_scan_edge_follows_definition);
 	RUN(test_mesh_sets_every_pixel_once);
 	RUN(test_fan_equals_polygon);
