@@ -289,25 +289,86 @@ int clip_rings_fixed(struct raster_ctx *ctx, const struct raster_point *pts,
 	return 0;
 }
 
-bool clip_triangle_inside(const struct raster_point *pts, struct raster_rect box, int32_t shift,
-			  struct fix_point v[3], struct rings *out)
+/*
+ * One contour inside the box through clip_contour into v, the emitter's
+ * buffer: what the emitter keeps of it (0: no ring).
+ */
+static uint32_t small_emitted(const struct raster_point *pts, uint32_t n, struct raster_rect box,
+			      int32_t shift, struct fix_point *v, struct fix_point *min,
+			      struct fix_point *max)
 {
-	static const uint32_t three = 3;
-	struct fix_point lo = { INT32_MAX, INT32_MAX }, hi = { INT32_MIN, INT32_MIN };
+	struct emitter em = {
+		.pts = v, .start = v,
+		.lo = { box.x0 * (1 << shift), box.y0 * (1 << shift) },
+		.hi = { box.x1 * (1 << shift), box.y1 * (1 << shift) },
+		.min = { INT32_MAX, INT32_MAX }, .max = { INT32_MIN, INT32_MIN }, .shift = shift,
+	};
 
-	for (int i = 0; i < 3; i++) {
-		v[i] = (struct fix_point){ fix_round(pts[i].x, shift), fix_round(pts[i].y, shift) };
-		lo.x = v[i].x < lo.x ? v[i].x : lo.x;
-		lo.y = v[i].y < lo.y ? v[i].y : lo.y;
-		hi.x = v[i].x > hi.x ? v[i].x : hi.x;
-		hi.y = v[i].y > hi.y ? v[i].y : hi.y;
+	clip_contour(&em, pts, n, true);
+	if (!ring_finish(&em))
+		return 0;
+	*min = em.min;
+	*max = em.max;
+	return (uint32_t)(em.pts - v);
+}
+
+/* A point's two coordinates in one word, so that one compare tells two points apart. */
+static uint64_t fix_key(struct fix_point q)
+{
+	return (uint64_t)(uint32_t)q.x << 32 | (uint32_t)q.y;
+}
+
+/*
+ * The points converted in one pass, their bounds in registers. A contour
+ * with no point equal to the one before it (the last before the first)
+ * and none on the border of the box (where on_one_side looks; all lie in
+ * it, so the bounds tell) leaves emit_to and ring_finish nothing to drop
+ * or replace: it is kept whole when it has area. Any other goes through
+ * the emitter.
+ */
+static inline __attribute__((always_inline)) bool
+small_inside(const struct raster_point *pts, uint32_t n, struct raster_rect box, int32_t shift,
+	     struct fix_point *v, uint32_t *count, struct rings *out)
+{
+	struct fix_point min = { INT32_MAX, INT32_MAX }, max = { INT32_MIN, INT32_MIN };
+	uint64_t repeats = 0, last;
+
+	for (uint32_t i = 0; i < n; i++) {
+		struct fix_point q = { fix_round(pts[i].x, shift), fix_round(pts[i].y, shift) };
+
+		min.x = q.x < min.x ? q.x : min.x;
+		min.y = q.y < min.y ? q.y : min.y;
+		max.x = q.x > max.x ? q.x : max.x;
+		max.y = q.y > max.y ? q.y : max.y;
+		v[i] = q;
 	}
-	/* collinear (two equal among them): the ring ring_finish drops */
-	if (!ring_has_area(v, 3))
+	last = fix_key(v[n - 1]);
+	for (uint32_t i = 0; i < n; i++) {
+		uint64_t k = fix_key(v[i]);
+
+		repeats |= k == last;
+		last = k;
+	}
+	if (!repeats && min.x != box.x0 * (1 << shift) && min.y != box.y0 * (1 << shift) &&
+	    max.x != box.x1 * (1 << shift) && max.y != box.y1 * (1 << shift))
+		*count = ring_has_area(v, n) ? n : 0;
+	else
+		*count = small_emitted(pts, n, box, shift, v, &min, &max);
+	if (!*count)
 		return false;
-	*out = (struct rings){ .pts = v, .counts = &three, .ncontours = 1, .npts = 3,
-			       .shift = shift, .box = box, .min = lo, .max = hi };
+	*out = (struct rings){ .pts = v, .counts = count, .ncontours = 1, .npts = *count,
+			       .shift = shift, .box = box, .min = min, .max = max };
 	return true;
+}
+
+/* A triangle's loops unrolled: the common small shape. */
+bool clip_small_inside(const struct raster_point *pts, uint32_t n, struct raster_rect box,
+		       int32_t shift, struct fix_point v[CLIP_SMALL], uint32_t *count,
+		       struct rings *out)
+{
+	if (n == 3)
+		return small_inside(pts, 3, box, shift, v, count, out);
+	return small_inside(pts, n, box, shift, v, count, out);
 }
 
 int clip_rings(struct raster_ctx *ctx, const struct raster_point *pts,

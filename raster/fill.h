@@ -139,13 +139,18 @@ int clip_rings_fixed(struct raster_ctx *ctx, const struct raster_point *pts,
  */
 int clip_rings_reserve(struct raster_ctx *ctx, size_t total, uint32_t ncontours);
 
+/* The most points clip_small_inside takes. */
+#define CLIP_SMALL 8
+
 /*
- * The ring clip_rings_fixed makes of one contour of three points that all
- * lie in box (inside), without its buffer: in v, which out points to.
- * False when the ring has no area (clip_rings_fixed keeps no ring).
+ * The ring clip_rings_fixed makes of one contour of n (3 .. CLIP_SMALL)
+ * points that all lie in box (inside), without its buffer: in v, which
+ * out points to, and *count, out's count. False when clip_rings_fixed
+ * keeps no ring (no area).
  */
-bool clip_triangle_inside(const struct raster_point *pts, struct raster_rect box, int32_t shift,
-			  struct fix_point v[3], struct rings *out);
+bool clip_small_inside(const struct raster_point *pts, uint32_t n, struct raster_rect box,
+		       int32_t shift, struct fix_point v[CLIP_SMALL], uint32_t *count,
+		       struct rings *out);
 
 /* clip_rings_fixed to 24.8. */
 int clip_rings(struct raster_ctx *ctx, const struct raster_point *pts,

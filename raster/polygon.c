@@ -121,7 +121,8 @@ int polygon_fill_frags(struct raster_ctx *ctx, struct raster_surface *s,
 		return err;
 
 	struct rings r;
-	struct fix_point tri[3];
+	struct fix_point small[CLIP_SMALL];
+	uint32_t nsmall;
 	struct paint p = {
 		.s = s,
 		.color = blend_premultiply(style->color),
@@ -133,9 +134,9 @@ int polygon_fill_frags(struct raster_ctx *ctx, struct raster_surface *s,
 	/* the exact fill's cells are finer than 24.8: its vertices are snapped to them */
 	int32_t shift = style->aa == RASTER_AA_EXACT ? CELL_SHIFT : FIX_SHIFT;
 
-	/* a triangle in the box, the common small shape, needs neither clip nor buffer */
-	if (inside && ncontours == 1 && counts[0] == 3) {
-		if (!clip_triangle_inside(pts, box, shift, tri, &r))
+	/* a small shape in the box needs neither the clip's splits nor its buffer */
+	if (inside && ncontours == 1 && counts[0] >= 3 && counts[0] <= CLIP_SMALL) {
+		if (!clip_small_inside(pts, counts[0], box, shift, small, &nsmall, &r))
 			return 0;
 	} else {
 		err = clip_rings_fixed(ctx, pts, counts, ncontours, box, inside, shift, &r);

@@ -521,7 +521,7 @@ static struct rings rings_of(struct img *im, const struct raster_point *p, uint3
 	return r;
 }
 
-/* A random coordinate in 0 .. 40: whole, half, on the border, or any, so that rings degenerate. */
+/* A random coordinate in 0 .. 40: whole, half, on the border, 7 or any, so that rings degenerate. */
 static double tri_coord(void)
 {
 	double v = rnd_in(0, 40);
@@ -532,46 +532,50 @@ static double tri_coord(void)
 }
 
 /*
- * clip_triangle_inside makes the ring clip_rings_fixed makes of a triangle
- * inside the box, point for point, in 24.8 and 22.10: collinear, repeated
- * and border points among them (no ring from either for those).
+ * clip_small_inside makes the ring clip_rings_fixed makes of a small
+ * contour (3 .. CLIP_SMALL points) inside the box, point for point, in
+ * 24.8 and 22.10: collinear, repeated and border points among them (no
+ * ring from either for some, fewer points for others).
  */
-static void test_triangle_ring_equals_clip(void)
+static void test_small_ring_equals_clip(void)
 {
 	static const int32_t shifts[2] = { FIX_SHIFT, CELL_SHIFT };
 	struct raster_rect box = { 0, 0, 40, 40 };
-	uint32_t three = 3;
-	int bad = 0, rings = 0, none = 0;
+	int bad = 0, rings = 0, none = 0, fewer = 0;
 
-	for (int k = 0; k < 20000; k++) {
-		struct raster_point p[3];
-		struct fix_point v[3];
+	for (int k = 0; k < 30000; k++) {
+		struct raster_point p[CLIP_SMALL];
+		struct fix_point v[CLIP_SMALL];
+		uint32_t n = 3 + (uint32_t)(k / 2 % (CLIP_SMALL - 2)), count = 0;
 		struct rings a, b;
 		int32_t shift = shifts[k & 1];
 
-		for (int i = 0; i < 3; i++)
+		for (uint32_t i = 0; i < n; i++)
 			p[i] = (struct raster_point){ tri_coord(), tri_coord() };
 		if (k % 7 == 0)
-			p[2] = p[k % 2];
+			p[n - 1] = p[k % 2];
 		if (k % 11 == 0) /* on one line */
 			p[2] = (struct raster_point){ 2 * p[1].x - p[0].x, 2 * p[1].y - p[0].y };
-		for (int i = 0; i < 3; i++)
+		for (uint32_t i = 0; i < n; i++)
 			p[i] = (struct raster_point){ fmin(fmax(p[i].x, 0), 40), fmin(fmax(p[i].y, 0), 40) };
-		CHECK(clip_rings_fixed(ctx, p, &three, 1, box, true, shift, &a) == 0, "clip");
-		bool made = clip_triangle_inside(p, box, shift, v, &b);
+		CHECK(clip_rings_fixed(ctx, p, &n, 1, box, true, shift, &a) == 0, "clip");
+		bool made = clip_small_inside(p, n, box, shift, v, &count, &b);
 
 		rings += made;
 		none += !a.ncontours;
 		bad += made != (a.ncontours == 1);
 		if (!made || a.ncontours != 1)
 			continue;
-		bad += b.ncontours != 1 || b.counts[0] != 3 || a.counts[0] != 3 || b.npts != a.npts ||
-		       b.shift != a.shift || b.pts != v || memcmp(b.pts, a.pts, sizeof(v)) ||
+		fewer += a.counts[0] < n;
+		bad += b.ncontours != 1 || b.counts != &count || count != a.counts[0] ||
+		       b.npts != a.npts || b.shift != a.shift || b.pts != v ||
+		       memcmp(b.pts, a.pts, count * sizeof(*v)) ||
 		       memcmp(&b.box, &a.box, sizeof(box)) || memcmp(&b.min, &a.min, sizeof(b.min)) ||
 		       memcmp(&b.max, &a.max, sizeof(b.max));
 	}
-	CHECK(bad == 0, "%d triangles made other rings than the clip", bad);
-	CHECK(rings > 10000 && none > 3000, "%d rings, %d without area: not both kinds", rings, none);
+	CHECK(bad == 0, "%d contours made other rings than the clip", bad);
+	CHECK(rings > 10000 && none > 500 && fewer > 1000,
+	      "%d rings (%d of fewer points), %d without area: not every kind", rings, fewer, none);
 }
 
 /* The convex span walk sets exactly the pixels the edge table sets. */
@@ -1359,7 +1363,7 @@ int main(void)
 	RUN(test_aliased_rectangles_take_the_top_left_rule);
 	RUN(test_aliased_large_polygons_and_spans);
 	RUN(test_convex_walk_equals_edge_table);
-	RUN(test_triangle_ring_equals_clip);
+	RUN(test_small_ring_equals_clip);
 	RUN(test_scan_edge_follows_definition);
 	RUN(test_mesh_sets_every_pixel_once);
 	RUN(test_fan_equals_polygon);
