@@ -32,7 +32,8 @@ static inline __attribute__((always_inline)) bool chain_next(struct chain *c)
 	for (uint32_t k = 0; k < c->n; k++) {
 		uint32_t from = c->at;
 
-		c->at = c->back ? (c->at ? c->at - 1 : c->n - 1) : (c->at + 1) % c->n;
+		/* no % c->n: a division an edge costs more than the edge's rows */
+		c->at = c->back ? (c->at ? c->at - 1 : c->n - 1) : (c->at + 1 < c->n ? c->at + 1 : 0);
 		if (c->v[c->at].y < c->v[from].y)
 			return false;
 		if (scan_edge_init(&c->e, c->v[from], c->v[c->at]))
@@ -51,6 +52,11 @@ static bool ring_monotone(const struct fix_point *v, uint32_t n, uint32_t *top)
 	struct raster_turns t = {0, 0, 0};
 
 	*top = 0;
+	if (n == 3) { /* a triangle (with area, as every ring) turns twice */
+		*top = v[1].y < v[0].y ? 1 : 0;
+		*top = v[2].y < v[*top].y ? 2 : *top;
+		return true;
+	}
 	for (uint32_t i = 0; i < n && t.changes <= 2; i++) {
 		int32_t dy = v[i + 1 < n ? i + 1 : 0].y - v[i].y;
 
