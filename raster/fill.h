@@ -110,6 +110,37 @@ int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s, const struct 
 		 const uint32_t *counts, uint32_t ncontours, const struct raster_style *style);
 
 /*
+ * raster_style_check and raster_surface_check, inline for the fills that
+ * check every call (a shape missing the clip costs little more than its
+ * checks): one test of all the fields, | and & in place of || and &&.
+ * w - w is 0 for a finite w, NaN otherwise.
+ */
+static inline int style_check(const struct raster_style *st)
+{
+	if (!st)
+		return -EINVAL;
+
+	bool bad = ((unsigned)st->aa >= RASTER_AA_COUNT) | ((unsigned)st->rule >= RASTER_FILL_COUNT) |
+		   ((unsigned)st->cap >= RASTER_CAP_COUNT) | ((unsigned)st->join >= RASTER_JOIN_COUNT) |
+		   ((unsigned)st->method >= RASTER_METHOD_COUNT) |
+		   ((unsigned)st->blend >= RASTER_BLEND_COUNT);
+
+	bad |= !((st->line_width - st->line_width) + (st->miter_limit - st->miter_limit) == 0);
+	return bad ? -EINVAL : 0;
+}
+
+static inline int surface_check(const struct raster_surface *s)
+{
+	if (!s || !s->pixels)
+		return -EINVAL;
+
+	bool bad = (s->width < 1) | (s->width > RASTER_MAX_DIM) | (s->height < 1) |
+		   (s->height > RASTER_MAX_DIM) | (s->stride < s->width);
+
+	return bad ? -EINVAL : 0;
+}
+
+/*
  * polygon_fill aliased or exact (style->aa RASTER_AA_NONE or
  * RASTER_AA_EXACT, not tessellated) of s's pixels through s->target by
  * f's fragments (target_frags_init), drawn whatever the colour: its

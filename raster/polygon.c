@@ -16,13 +16,13 @@
 static int check_call(const struct raster_ctx *ctx, const struct raster_surface *s,
 		      const struct raster_style *style)
 {
-	int err = raster_style_check(style);
+	int err = style_check(style);
 
 	if (err)
 		return err;
 	if (!ctx)
 		return -EINVAL;
-	return raster_surface_check(s);
+	return surface_check(s);
 }
 
 /*

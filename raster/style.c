@@ -1,9 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 /* The drawing style: its default, its validation and how far a stroke reaches. */
-#include <errno.h>
 #include <math.h>
 
-#include "raster.h"
+#include "fill.h"
 
 struct raster_style raster_style_default(void)
 {
@@ -23,16 +22,7 @@ struct raster_style raster_style_default(void)
 
 int raster_style_check(const struct raster_style *style)
 {
-	if (!style)
-		return -EINVAL;
-	if ((unsigned)style->aa >= RASTER_AA_COUNT || (unsigned)style->rule >= RASTER_FILL_COUNT ||
-	    (unsigned)style->cap >= RASTER_CAP_COUNT || (unsigned)style->join >= RASTER_JOIN_COUNT ||
-	    (unsigned)style->method >= RASTER_METHOD_COUNT ||
-	    (unsigned)style->blend >= RASTER_BLEND_COUNT)
-		return -EINVAL;
-	if (!isfinite(style->line_width) || !isfinite(style->miter_limit))
-		return -EINVAL;
-	return 0;
+	return style_check(style);
 }
 
 double raster_style_half_width(const struct raster_style *style)

@@ -1,18 +1,12 @@
 /* SPDX-License-Identifier: MIT */
 /* Surfaces: their validation, their drawable box, and SRC clears. */
-#include <errno.h>
 
 #include "blend.h"
 #include "fill.h"
 
 int raster_surface_check(const struct raster_surface *s)
 {
-	if (!s || !s->pixels)
-		return -EINVAL;
-	if (s->width < 1 || s->width > RASTER_MAX_DIM ||
-	    s->height < 1 || s->height > RASTER_MAX_DIM || s->stride < s->width)
-		return -EINVAL;
-	return 0;
+	return surface_check(s);
 }
 
 int raster_clear(struct raster_surface *s, const struct raster_rect *rect, uint32_t argb)

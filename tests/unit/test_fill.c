@@ -897,6 +897,78 @@ static void test_random_modes_follow_seed(void)
 	}
 }
 
+/*
+ * Every style field out of its range and every impossible surface is
+ * refused (-EINVAL, nothing drawn) by the fill, field by field, and the
+ * edges of the ranges are taken: the definitions in raster.h, one field
+ * at a time, against the checks that test them all at once.
+ */
+static void test_bad_style_and_surface_refused(void)
+{
+	const double widths[] = { NAN, INFINITY, -INFINITY };
+	struct raster_point p[3] = { { 1, 1 }, { 20, 2 }, { 15, 18 } };
+	uint32_t n = 3;
+	struct img ref = img_new(24, 24, 0x80402010u), im = img_new(24, 24, 0x80402010u);
+	struct raster_style ok = raster_style_default();
+	int bad = 0;
+
+	for (int f = 0; f < 6; f++) {
+		static const unsigned limits[6] = { RASTER_AA_COUNT, RASTER_FILL_COUNT, RASTER_CAP_COUNT,
+						    RASTER_JOIN_COUNT, RASTER_METHOD_COUNT,
+						    RASTER_BLEND_COUNT };
+		const unsigned values[4] = { limits[f], limits[f] + 1, ~0u, limits[f] - 1 };
+
+		for (int v = 0; v < 4; v++) {
+			struct raster_style st = ok;
+			unsigned *field[6] = { (unsigned *)&st.aa, (unsigned *)&st.rule, (unsigned *)&st.cap,
+					       (unsigned *)&st.join, (unsigned *)&st.method,
+					       (unsigned *)&st.blend };
+			int want = v == 3 ? 0 : -EINVAL;
+
+			*field[f] = values[v];
+			st.color = 0; /* an accepted style draws nothing either */
+			bad += raster_style_check(&st) != want;
+			bad += raster_fill_polygon(ctx, &im.s, p, &n, 1, &st) != want;
+		}
+	}
+	for (int w = 0; w < 3; w++) {
+		struct raster_style a = ok, b = ok;
+
+		a.line_width = widths[w];
+		b.miter_limit = widths[w];
+		bad += raster_style_check(&a) != -EINVAL || raster_style_check(&b) != -EINVAL;
+		bad += raster_fill_polygon(ctx, &im.s, p, &n, 1, &a) != -EINVAL;
+		bad += raster_fill_polygon(ctx, &im.s, p, &n, 1, &b) != -EINVAL;
+	}
+	ok.line_width = -1e300, ok.miter_limit = 1e300;
+	bad += raster_style_check(&ok) != 0;
+	CHECK(bad == 0, "%d style fields judged otherwise than their ranges", bad);
+
+	const struct { int32_t w, h, stride; bool pixels; int want; } surfaces[] = {
+		{ 0, 24, 24, true, -EINVAL }, { 24, 0, 24, true, -EINVAL },
+		{ -1, 24, 24, true, -EINVAL }, { 24, 24, 23, true, -EINVAL },
+		{ RASTER_MAX_DIM + 1, 1, RASTER_MAX_DIM + 1, true, -EINVAL },
+		{ 1, RASTER_MAX_DIM + 1, 1, true, -EINVAL }, { 24, 24, 24, false, -EINVAL },
+		{ 24, 1, 24, true, 0 }, { 1, 24, 24, true, 0 }, { 12, 12, 24, true, 0 },
+	};
+
+	bad = 0;
+	ok = raster_style_default();
+	for (size_t k = 0; k < sizeof(surfaces) / sizeof(surfaces[0]); k++) {
+		struct raster_surface s = im.s;
+
+		s.width = surfaces[k].w, s.height = surfaces[k].h, s.stride = surfaces[k].stride;
+		s.pixels = surfaces[k].pixels ? s.pixels : NULL;
+		s.clip = raster_rect_of_size(0, 0); /* accepted, nothing drawn */
+		bad += raster_surface_check(&s) != surfaces[k].want;
+		bad += raster_fill_polygon(ctx, &s, p, &n, 1, &ok) != surfaces[k].want;
+	}
+	CHECK(bad == 0, "%d surfaces judged otherwise than their bounds", bad);
+	CHECK(img_same(&im, &ref), "a refused call drew");
+	img_free(&im);
+	img_free(&ref);
+}
+
 /* NaN or Inf anywhere: -EINVAL for every mode and rule, nothing drawn. */
 static void test_non_finite_rejected_untouched(void)
 {
@@ -1371,6 +1443,7 @@ int main(void)
 	RUN(test_aa_modes_approach_exact);
 	RUN(test_random_modes_follow_seed);
 	RUN(test_non_finite_rejected_untouched);
+	RUN(test_bad_style_and_surface_refused);
 	RUN(test_huge_coordinates);
 	RUN(test_far_polygon_visible_piece);
 	RUN(test_degenerate_polygons);
