@@ -193,16 +193,10 @@ struct draw_call {
 static int fill_each(struct draw_call *d, unsigned i, struct raster_ctx *ctx,
 		     struct raster_surface *s)
 {
-	const uint32_t *counts = d->req->u.polygon.counts;
-	const struct raster_point *p = d->p;
+	int err = raster_fill_polygons(ctx, s, d->p, d->req->u.polygon.counts,
+				       d->req->u.polygon.ncontours, d->style, &d->drawn[i]);
 
-	for (d->drawn[i] = 0; d->drawn[i] < d->req->u.polygon.ncontours; p += counts[d->drawn[i]++]) {
-		int err = raster_fill_polygon(ctx, s, p, &counts[d->drawn[i]], 1, d->style);
-
-		if (err < 0)
-			return err;
-	}
-	return 0;
+	return err < 0 ? err : 0;
 }
 
 static int call_stripe(void *arg, unsigned i, struct raster_ctx *ctx, struct raster_surface *s)

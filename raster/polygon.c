@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * raster_fill_polygon and raster_fill_rect: validation of every input before
+ * raster_fill_polygon, raster_fill_polygons and raster_fill_rect: validation of every input before
  * anything is drawn, then the path that the style and the shape need.
  */
 #include <errno.h>
@@ -95,17 +95,15 @@ static int fill_rings(struct raster_ctx *ctx, const struct rings *r, const struc
 	}
 }
 
-/* f NULL: polygon_fill. */
-int polygon_fill_frags(struct raster_ctx *ctx, struct raster_surface *s,
-		       const struct raster_point *pts, const uint32_t *counts, uint32_t ncontours,
-		       const struct raster_style *style, const struct target_frags *f)
+/* polygon_fill_frags once check_call has passed. */
+static int fill_checked(struct raster_ctx *ctx, struct raster_surface *s,
+			const struct raster_point *pts, const uint32_t *counts, uint32_t ncontours,
+			const struct raster_style *style, const struct target_frags *f)
 {
-	int err = check_call(ctx, s, style);
 	size_t total = 0;
 	bool inside, beyond;
+	int err;
 
-	if (err)
-		return err;
 	if (ncontours && !counts)
 		return -EINVAL;
 	for (uint32_t i = 0; i < ncontours; i++)
@@ -146,6 +144,40 @@ int polygon_fill_frags(struct raster_ctx *ctx, struct raster_surface *s,
 	if (style->method == RASTER_METHOD_TESSELLATE)
 		return fill_tessellated(ctx, &r, &p, style->aa, style->seed);
 	return fill_rings(ctx, &r, &p, style);
+}
+
+/* f NULL: polygon_fill. */
+int polygon_fill_frags(struct raster_ctx *ctx, struct raster_surface *s,
+		       const struct raster_point *pts, const uint32_t *counts, uint32_t ncontours,
+		       const struct raster_style *style, const struct target_frags *f)
+{
+	int err = check_call(ctx, s, style);
+
+	return err ? err : fill_checked(ctx, s, pts, counts, ncontours, style, f);
+}
+
+/*
+ * Without a target the call is checked once for all the polygons (a
+ * batch of small ones spent a good part of each on the checks); through
+ * a target each goes through raster_fill_polygon.
+ */
+int raster_fill_polygons(struct raster_ctx *ctx, struct raster_surface *s,
+			 const struct raster_point *pts, const uint32_t *counts, uint32_t n,
+			 const struct raster_style *style, uint32_t *drawn)
+{
+	bool whole = s && !s->target;
+	int err = whole && n ? check_call(ctx, s, style) : 0;
+
+	*drawn = 0;
+	if (err || (n && !counts))
+		return err ? err : -EINVAL;
+	for (; *drawn < n; pts += counts[(*drawn)++]) {
+		err = whole ? fill_checked(ctx, s, pts, &counts[*drawn], 1, style, NULL)
+			    : raster_fill_polygon(ctx, s, pts, &counts[*drawn], 1, style);
+		if (err < 0)
+			return err;
+	}
+	return 0;
 }
 
 int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s, const struct raster_point *pts,

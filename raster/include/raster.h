@@ -219,6 +219,16 @@ int raster_fill_polygon(struct raster_ctx *ctx, struct raster_surface *s,
 			const struct raster_point *pts, const uint32_t *counts,
 			uint32_t ncontours, const struct raster_style *style);
 
+/*
+ * n polygons of one contour each, polygon i of counts[i] points, one after
+ * another in pts: each as raster_fill_polygon fills it, in order. The
+ * first error is returned, *drawn the polygons filled before it (all n
+ * when 0).
+ */
+int raster_fill_polygons(struct raster_ctx *ctx, struct raster_surface *s,
+			 const struct raster_point *pts, const uint32_t *counts, uint32_t n,
+			 const struct raster_style *style, uint32_t *drawn);
+
 /* Fill the axis-aligned rectangle [x, x+w) x [y, y+h); w, h may be negative. */
 int raster_fill_rect(struct raster_ctx *ctx, struct raster_surface *s,
 		     double x, double y, double w, double h,

@@ -898,6 +898,63 @@ static void test_random_modes_follow_seed(void)
 }
 
 /*
+ * raster_fill_polygons equals raster_fill_polygon called on each polygon
+ * in turn, the loop the daemon ran: the same pixels, the same error and
+ * the polygons drawn before it, in every mode, for batches of convex and
+ * concave polygons in, across and outside the surface, with a non-finite
+ * point somewhere in some.
+ */
+static void test_polygons_equal_one_by_one(void)
+{
+	int bad = 0, failed = 0;
+
+	for (int k = 0; k < 300; k++) {
+		struct raster_point p[40 * 8];
+		uint32_t counts[40], n = (uint32_t)(rnd() * 40), total = 0, drawn = 7, one = 0;
+		struct raster_style st = raster_style_default();
+		struct img a = img_new(48, 48, 0x40201008u), b = img_new(48, 48, 0x40201008u);
+		int ea = 0, eb;
+
+		st.aa = (enum raster_aa)(k % RASTER_AA_COUNT);
+		st.rule = (enum raster_fill_rule)(k / 2 % 2);
+		st.color = k & 4 ? 0x80c0a060u : 0xff3060c0u;
+		for (uint32_t i = 0; i < n; i++) {
+			counts[i] = 3 + (uint32_t)(rnd() * 6);
+			random_convex(p + total, counts[i], rnd_in(-10, 58), rnd_in(-10, 58), rnd_in(0.2, 20));
+			if (i % 3 == 2) /* a concave one */
+				p[total + 1] = (struct raster_point){ rnd_in(-10, 58), rnd_in(-10, 58) };
+			total += counts[i];
+		}
+		if (n && k % 5 == 0)
+			p[(uint32_t)(rnd() * total)].y = NAN;
+		eb = raster_fill_polygons(ctx, &b.s, p, counts, n, &st, &drawn);
+		for (const struct raster_point *q = p; one < n; q += counts[one++]) {
+			ea = raster_fill_polygon(ctx, &a.s, q, &counts[one], 1, &st);
+			if (ea < 0)
+				break;
+		}
+		failed += eb < 0;
+		bad += ea != eb || drawn != one || !img_same(&a, &b);
+		img_free(&a);
+		img_free(&b);
+	}
+	CHECK(bad == 0, "%d batches differ from their polygons one by one", bad);
+	CHECK(failed > 20, "only %d batches failed", failed);
+
+	struct raster_style st = raster_style_default();
+	struct raster_point t[3] = { { 1, 1 }, { 9, 2 }, { 5, 8 } };
+	uint32_t three = 3, drawn = 7;
+	struct img im = img_new(12, 12, 0);
+
+	st.blend = RASTER_BLEND_COUNT;
+	CHECK(raster_fill_polygons(ctx, &im.s, t, &three, 0, &st, &drawn) == 0 && drawn == 0,
+	      "no polygons: the style is not looked at, as by none of raster_fill_polygon");
+	CHECK(raster_fill_polygons(ctx, &im.s, t, &three, 1, &st, &drawn) == -EINVAL && drawn == 0,
+	      "a bad style refused");
+	img_free(&im);
+}
+
+/*
  * Every style field out of its range and every impossible surface is
  * refused (-EINVAL, nothing drawn) by the fill, field by field, and the
  * edges of the ranges are taken: the definitions in raster.h, one field
@@ -1444,6 +1501,7 @@ int main(void)
 	RUN(test_random_modes_follow_seed);
 	RUN(test_non_finite_rejected_untouched);
 	RUN(test_bad_style_and_surface_refused);
+	RUN(test_polygons_equal_one_by_one);
 	RUN(test_huge_coordinates);
 	RUN(test_far_polygon_visible_piece);
 	RUN(test_degenerate_polygons);
