@@ -323,15 +323,15 @@ static uint64_t fix_key(struct fix_point q)
  * with no point equal to the one before it (the last before the first)
  * and none on the border of the box (where on_one_side looks; all lie in
  * it, so the bounds tell) leaves emit_to and ring_finish nothing to drop
- * or replace: it is kept whole when it has area. Any other goes through
- * the emitter.
+ * or replace: it is kept whole when it has area, as any triangle is. Any
+ * other goes through the emitter.
  */
 static inline __attribute__((always_inline)) bool
 small_inside(const struct raster_point *pts, uint32_t n, struct raster_rect box, int32_t shift,
 	     struct fix_point *v, uint32_t *count, struct rings *out)
 {
 	struct fix_point min = { INT32_MAX, INT32_MAX }, max = { INT32_MIN, INT32_MIN };
-	uint64_t repeats = 0, last;
+	bool plain;
 
 	for (uint32_t i = 0; i < n; i++) {
 		struct fix_point q = { fix_round(pts[i].x, shift), fix_round(pts[i].y, shift) };
@@ -342,15 +342,21 @@ small_inside(const struct raster_point *pts, uint32_t n, struct raster_rect box,
 		max.y = q.y > max.y ? q.y : max.y;
 		v[i] = q;
 	}
-	last = fix_key(v[n - 1]);
-	for (uint32_t i = 0; i < n; i++) {
-		uint64_t k = fix_key(v[i]);
+	/* a triangle with area repeats no point, nor are three on one side of the box */
+	plain = n == 3;
+	if (!plain) {
+		uint64_t repeats = 0, last = fix_key(v[n - 1]);
 
-		repeats |= k == last;
-		last = k;
+		for (uint32_t i = 0; i < n; i++) {
+			uint64_t k = fix_key(v[i]);
+
+			repeats |= k == last;
+			last = k;
+		}
+		plain = !repeats && min.x != box.x0 * (1 << shift) && min.y != box.y0 * (1 << shift) &&
+			max.x != box.x1 * (1 << shift) && max.y != box.y1 * (1 << shift);
 	}
-	if (!repeats && min.x != box.x0 * (1 << shift) && min.y != box.y0 * (1 << shift) &&
-	    max.x != box.x1 * (1 << shift) && max.y != box.y1 * (1 << shift))
+	if (plain)
 		*count = ring_has_area(v, n) ? n : 0;
 	else
 		*count = small_emitted(pts, n, box, shift, v, &min, &max);
