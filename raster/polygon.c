@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * raster_fill_polygon, raster_fill_polygons and raster_fill_rect: validation of every input before
- * anything is drawn, then the path that the style and the shape need.
+ * raster_fill_polygon, raster_fill_polygons and raster_fill_rect:
+ * validation of every input before anything is drawn, then the path that
+ * the style and the shape need.
  */
 #include <errno.h>
 #include <math.h>
