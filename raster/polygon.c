@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * raster_fill_polygon and raster_fill_rect: validation of every input before
- * anything is drawn, then the path that the style and the shape need.
+ * raster_fill_polygon, raster_fill_polygons and raster_fill_rect:
+ * validation of every input before anything is drawn, then the path that
+ * the style and the shape need.
  */
 #include <errno.h>
 #include <math.h>
@@ -16,13 +17,13 @@
 static int check_call(const struct raster_ctx *ctx, const struct raster_surface *s,
 		      const struct raster_style *style)
 {
-	int err = raster_style_check(style);
+	int err = style_check(style);
 
 	if (err)
 		return err;
 	if (!ctx)
 		return -EINVAL;
-	return raster_surface_check(s);
+	return surface_check(s);
 }
 
 /*
@@ -95,17 +96,15 @@ static int fill_rings(struct raster_ctx *ctx, const struct rings *r, const struc
 	}
 }
 
-/* f NULL: polygon_fill. */
-int polygon_fill_frags(struct raster_ctx *ctx, struct raster_surface *s,
-		       const struct raster_point *pts, const uint32_t *counts, uint32_t ncontours,
-		       const struct raster_style *style, const struct target_frags *f)
+/* polygon_fill_frags once check_call has passed. */
+static int fill_checked(struct raster_ctx *ctx, struct raster_surface *s,
+			const struct raster_point *pts, const uint32_t *counts, uint32_t ncontours,
+			const struct raster_style *style, const struct target_frags *f)
 {
-	int err = check_call(ctx, s, style);
 	size_t total = 0;
 	bool inside, beyond;
+	int err;
 
-	if (err)
-		return err;
 	if (ncontours && !counts)
 		return -EINVAL;
 	for (uint32_t i = 0; i < ncontours; i++)
@@ -121,6 +120,8 @@ int polygon_fill_frags(struct raster_ctx *ctx, struct raster_surface *s,
 		return err;
 
 	struct rings r;
+	struct fix_point small[CLIP_SMALL];
+	uint32_t nsmall;
 	struct paint p = {
 		.s = s,
 		.color = blend_premultiply(style->color),
@@ -130,13 +131,54 @@ int polygon_fill_frags(struct raster_ctx *ctx, struct raster_surface *s,
 	};
 
 	/* the exact fill's cells are finer than 24.8: its vertices are snapped to them */
-	err = clip_rings_fixed(ctx, pts, counts, ncontours, box, inside,
-			       style->aa == RASTER_AA_EXACT ? CELL_SHIFT : FIX_SHIFT, &r);
-	if (err || !r.ncontours)
-		return err;
+	int32_t shift = style->aa == RASTER_AA_EXACT ? CELL_SHIFT : FIX_SHIFT;
+
+	/* a small shape in the box needs neither the clip's splits nor its buffer */
+	if (inside && ncontours == 1 && counts[0] >= 3 && counts[0] <= CLIP_SMALL) {
+		if (!clip_small_inside(pts, counts[0], box, shift, small, &nsmall, &r))
+			return 0;
+	} else {
+		err = clip_rings_fixed(ctx, pts, counts, ncontours, box, inside, shift, &r);
+		if (err || !r.ncontours)
+			return err;
+	}
 	if (style->method == RASTER_METHOD_TESSELLATE)
 		return fill_tessellated(ctx, &r, &p, style->aa, style->seed);
 	return fill_rings(ctx, &r, &p, style);
+}
+
+/* f NULL: polygon_fill. */
+int polygon_fill_frags(struct raster_ctx *ctx, struct raster_surface *s,
+		       const struct raster_point *pts, const uint32_t *counts, uint32_t ncontours,
+		       const struct raster_style *style, const struct target_frags *f)
+{
+	int err = check_call(ctx, s, style);
+
+	return err ? err : fill_checked(ctx, s, pts, counts, ncontours, style, f);
+}
+
+/*
+ * Without a target the call is checked once for all the polygons (a
+ * batch of small ones spent a good part of each on the checks); through
+ * a target each goes through raster_fill_polygon.
+ */
+int raster_fill_polygons(struct raster_ctx *ctx, struct raster_surface *s,
+			 const struct raster_point *pts, const uint32_t *counts, uint32_t n,
+			 const struct raster_style *style, uint32_t *drawn)
+{
+	bool whole = s && !s->target;
+	int err = whole && n ? check_call(ctx, s, style) : 0;
+
+	*drawn = 0;
+	if (err || (n && !counts))
+		return err ? err : -EINVAL;
+	for (; *drawn < n; pts += counts[(*drawn)++]) {
+		err = whole ? fill_checked(ctx, s, pts, &counts[*drawn], 1, style, NULL)
+			    : raster_fill_polygon(ctx, s, pts, &counts[*drawn], 1, style);
+		if (err < 0)
+			return err;
+	}
+	return 0;
 }
 
 int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s, const struct raster_point *pts,

@@ -521,6 +521,63 @@ static struct rings rings_of(struct img *im, const struct raster_point *p, uint3
 	return r;
 }
 
+/* A random coordinate in 0 .. 40: whole, half, on the border, 7 or any, so that rings degenerate. */
+static double tri_coord(void)
+{
+	double v = rnd_in(0, 40);
+	int k = (int)(rnd() * 5);
+
+	return k == 0 ? round(v) : k == 1 ? round(v) + 0.5 : k == 2 ? (rnd() < 0.5 ? 0 : 40)
+	       : k == 3 ? 7.0 : v;
+}
+
+/*
+ * clip_small_inside makes the ring clip_rings_fixed makes of a small
+ * contour (3 .. CLIP_SMALL points) inside the box, point for point, in
+ * 24.8 and 22.10: collinear, repeated and border points among them (no
+ * ring from either for some, fewer points for others).
+ */
+static void test_small_ring_equals_clip(void)
+{
+	static const int32_t shifts[2] = { FIX_SHIFT, CELL_SHIFT };
+	struct raster_rect box = { 0, 0, 40, 40 };
+	int bad = 0, rings = 0, none = 0, fewer = 0;
+
+	for (int k = 0; k < 30000; k++) {
+		struct raster_point p[CLIP_SMALL];
+		struct fix_point v[CLIP_SMALL];
+		uint32_t n = 3 + (uint32_t)(k / 2 % (CLIP_SMALL - 2)), count = 0;
+		struct rings a, b;
+		int32_t shift = shifts[k & 1];
+
+		for (uint32_t i = 0; i < n; i++)
+			p[i] = (struct raster_point){ tri_coord(), tri_coord() };
+		if (k % 7 == 0)
+			p[n - 1] = p[k % 2];
+		if (k % 11 == 0) /* on one line */
+			p[2] = (struct raster_point){ 2 * p[1].x - p[0].x, 2 * p[1].y - p[0].y };
+		for (uint32_t i = 0; i < n; i++)
+			p[i] = (struct raster_point){ fmin(fmax(p[i].x, 0), 40), fmin(fmax(p[i].y, 0), 40) };
+		CHECK(clip_rings_fixed(ctx, p, &n, 1, box, true, shift, &a) == 0, "clip");
+		bool made = clip_small_inside(p, n, box, shift, v, &count, &b);
+
+		rings += made;
+		none += !a.ncontours;
+		bad += made != (a.ncontours == 1);
+		if (!made || a.ncontours != 1)
+			continue;
+		fewer += a.counts[0] < n;
+		bad += b.ncontours != 1 || b.counts != &count || count != a.counts[0] ||
+		       b.npts != a.npts || b.shift != a.shift || b.pts != v ||
+		       memcmp(b.pts, a.pts, count * sizeof(*v)) ||
+		       memcmp(&b.box, &a.box, sizeof(box)) || memcmp(&b.min, &a.min, sizeof(b.min)) ||
+		       memcmp(&b.max, &a.max, sizeof(b.max));
+	}
+	CHECK(bad == 0, "%d contours made other rings than the clip", bad);
+	CHECK(rings > 10000 && none > 500 && fewer > 1000,
+	      "%d rings (%d of fewer points), %d without area: not every kind", rings, fewer, none);
+}
+
 /* The convex span walk sets exactly the pixels the edge table sets. */
 static void test_convex_walk_equals_edge_table(void)
 {
@@ -838,6 +895,135 @@ static void test_random_modes_follow_seed(void)
 		img_free(&b);
 		img_free(&c);
 	}
+}
+
+/*
+ * raster_fill_polygons equals raster_fill_polygon called on each polygon
+ * in turn, the loop the daemon ran: the same pixels, the same error and
+ * the polygons drawn before it, in every mode, for batches of convex and
+ * concave polygons in, across and outside the surface, with a non-finite
+ * point somewhere in some.
+ */
+static void test_polygons_equal_one_by_one(void)
+{
+	int bad = 0, failed = 0;
+
+	for (int k = 0; k < 300; k++) {
+		struct raster_point p[40 * 8];
+		uint32_t counts[40], n = (uint32_t)(rnd() * 40), total = 0, drawn = 7, one = 0;
+		struct raster_style st = raster_style_default();
+		struct img a = img_new(48, 48, 0x40201008u), b = img_new(48, 48, 0x40201008u);
+		int ea = 0, eb;
+
+		st.aa = (enum raster_aa)(k % RASTER_AA_COUNT);
+		st.rule = (enum raster_fill_rule)(k / 2 % 2);
+		st.color = k & 4 ? 0x80c0a060u : 0xff3060c0u;
+		for (uint32_t i = 0; i < n; i++) {
+			counts[i] = 3 + (uint32_t)(rnd() * 6);
+			random_convex(p + total, counts[i], rnd_in(-10, 58), rnd_in(-10, 58), rnd_in(0.2, 20));
+			if (i % 3 == 2) /* a concave one */
+				p[total + 1] = (struct raster_point){ rnd_in(-10, 58), rnd_in(-10, 58) };
+			total += counts[i];
+		}
+		if (n && k % 5 == 0)
+			p[(uint32_t)(rnd() * total)].y = NAN;
+		eb = raster_fill_polygons(ctx, &b.s, p, counts, n, &st, &drawn);
+		for (const struct raster_point *q = p; one < n; q += counts[one++]) {
+			ea = raster_fill_polygon(ctx, &a.s, q, &counts[one], 1, &st);
+			if (ea < 0)
+				break;
+		}
+		failed += eb < 0;
+		bad += ea != eb || drawn != one || !img_same(&a, &b);
+		img_free(&a);
+		img_free(&b);
+	}
+	CHECK(bad == 0, "%d batches differ from their polygons one by one", bad);
+	CHECK(failed > 20, "only %d batches failed", failed);
+
+	struct raster_style st = raster_style_default();
+	struct raster_point t[3] = { { 1, 1 }, { 9, 2 }, { 5, 8 } };
+	uint32_t three = 3, drawn = 7;
+	struct img im = img_new(12, 12, 0);
+
+	st.blend = RASTER_BLEND_COUNT;
+	CHECK(raster_fill_polygons(ctx, &im.s, t, &three, 0, &st, &drawn) == 0 && drawn == 0,
+	      "no polygons: the style is not looked at, as by none of raster_fill_polygon");
+	CHECK(raster_fill_polygons(ctx, &im.s, t, &three, 1, &st, &drawn) == -EINVAL && drawn == 0,
+	      "a bad style refused");
+	img_free(&im);
+}
+
+/*
+ * Every style field out of its range and every impossible surface is
+ * refused (-EINVAL, nothing drawn) by the fill, field by field, and the
+ * edges of the ranges are taken: the definitions in raster.h, one field
+ * at a time, against the checks that test them all at once.
+ */
+static void test_bad_style_and_surface_refused(void)
+{
+	const double widths[] = { NAN, INFINITY, -INFINITY };
+	struct raster_point p[3] = { { 1, 1 }, { 20, 2 }, { 15, 18 } };
+	uint32_t n = 3;
+	struct img ref = img_new(24, 24, 0x80402010u), im = img_new(24, 24, 0x80402010u);
+	struct raster_style ok = raster_style_default();
+	int bad = 0;
+
+	for (int f = 0; f < 6; f++) {
+		static const unsigned limits[6] = { RASTER_AA_COUNT, RASTER_FILL_COUNT, RASTER_CAP_COUNT,
+						    RASTER_JOIN_COUNT, RASTER_METHOD_COUNT,
+						    RASTER_BLEND_COUNT };
+		const unsigned values[4] = { limits[f], limits[f] + 1, ~0u, limits[f] - 1 };
+
+		for (int v = 0; v < 4; v++) {
+			struct raster_style st = ok;
+			unsigned *field[6] = { (unsigned *)&st.aa, (unsigned *)&st.rule, (unsigned *)&st.cap,
+					       (unsigned *)&st.join, (unsigned *)&st.method,
+					       (unsigned *)&st.blend };
+			int want = v == 3 ? 0 : -EINVAL;
+
+			*field[f] = values[v];
+			st.color = 0; /* an accepted style draws nothing either */
+			bad += raster_style_check(&st) != want;
+			bad += raster_fill_polygon(ctx, &im.s, p, &n, 1, &st) != want;
+		}
+	}
+	for (int w = 0; w < 3; w++) {
+		struct raster_style a = ok, b = ok;
+
+		a.line_width = widths[w];
+		b.miter_limit = widths[w];
+		bad += raster_style_check(&a) != -EINVAL || raster_style_check(&b) != -EINVAL;
+		bad += raster_fill_polygon(ctx, &im.s, p, &n, 1, &a) != -EINVAL;
+		bad += raster_fill_polygon(ctx, &im.s, p, &n, 1, &b) != -EINVAL;
+	}
+	ok.line_width = -1e300, ok.miter_limit = 1e300;
+	bad += raster_style_check(&ok) != 0;
+	CHECK(bad == 0, "%d style fields judged otherwise than their ranges", bad);
+
+	const struct { int32_t w, h, stride; bool pixels; int want; } surfaces[] = {
+		{ 0, 24, 24, true, -EINVAL }, { 24, 0, 24, true, -EINVAL },
+		{ -1, 24, 24, true, -EINVAL }, { 24, 24, 23, true, -EINVAL },
+		{ RASTER_MAX_DIM + 1, 1, RASTER_MAX_DIM + 1, true, -EINVAL },
+		{ 1, RASTER_MAX_DIM + 1, 1, true, -EINVAL }, { 24, 24, 24, false, -EINVAL },
+		{ 24, 1, 24, true, 0 }, { 1, 24, 24, true, 0 }, { 12, 12, 24, true, 0 },
+	};
+
+	bad = 0;
+	ok = raster_style_default();
+	for (size_t k = 0; k < sizeof(surfaces) / sizeof(surfaces[0]); k++) {
+		struct raster_surface s = im.s;
+
+		s.width = surfaces[k].w, s.height = surfaces[k].h, s.stride = surfaces[k].stride;
+		s.pixels = surfaces[k].pixels ? s.pixels : NULL;
+		s.clip = raster_rect_of_size(0, 0); /* accepted, nothing drawn */
+		bad += raster_surface_check(&s) != surfaces[k].want;
+		bad += raster_fill_polygon(ctx, &s, p, &n, 1, &ok) != surfaces[k].want;
+	}
+	CHECK(bad == 0, "%d surfaces judged otherwise than their bounds", bad);
+	CHECK(img_same(&im, &ref), "a refused call drew");
+	img_free(&im);
+	img_free(&ref);
 }
 
 /* NaN or Inf anywhere: -EINVAL for every mode and rule, nothing drawn. */
@@ -1306,6 +1492,7 @@ int main(void)
 	RUN(test_aliased_rectangles_take_the_top_left_rule);
 	RUN(test_aliased_large_polygons_and_spans);
 	RUN(test_convex_walk_equals_edge_table);
+	RUN(test_small_ring_equals_clip);
 	RUN(test_scan_edge_follows_definition);
 	RUN(test_mesh_sets_every_pixel_once);
 	RUN(test_fan_equals_polygon);
@@ -1313,6 +1500,8 @@ int main(void)
 	RUN(test_aa_modes_approach_exact);
 	RUN(test_random_modes_follow_seed);
 	RUN(test_non_finite_rejected_untouched);
+	RUN(test_bad_style_and_surface_refused);
+	RUN(test_polygons_equal_one_by_one);
 	RUN(test_huge_coordinates);
 	RUN(test_far_polygon_visible_piece);
 	RUN(test_degenerate_polygons);
