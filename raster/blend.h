@@ -163,6 +163,26 @@ __attribute__((target("avx2"))) static inline blend_w8 blend_cover8(blend_w8 d, 
 	return c + blend_mul8(d, ia);
 }
 
+/* Sixteen pixels as one AVX-512 vector, and as its thirty-two 16-bit lanes. */
+typedef uint32_t blend_z16 __attribute__((vector_size(64)));
+typedef uint16_t blend_z32 __attribute__((vector_size(64)));
+
+/*
+ * blend_mul4 of sixteen pixels, for functions built for AVX-512 (F and BW,
+ * behind a check that the CPU has them): the same arithmetic, bit for bit.
+ */
+__attribute__((target("avx512f,avx512bw"))) static inline blend_z16 blend_mul16(blend_z16 x,
+										blend_z32 a)
+{
+	const __m512i k = (__m512i)((blend_z32){ 0 } + 257);
+	__m512i rb = (__m512i)(((blend_z32)x & 0xff) * a + 0x80);
+	__m512i ag = (__m512i)(((blend_z32)x >> 8) * a + 0x80);
+
+	rb = _mm512_mulhi_epu16(rb, k);
+	ag = _mm512_slli_epi16(_mm512_mulhi_epu16(ag, k), 8);
+	return (blend_z16)_mm512_or_si512(rb, ag);
+}
+
 /*
  * blend_any_quad of the eight pixels at d, lo the first four's coverages
  * and hi the last four's, for functions built for AVX2 (behind a check

@@ -8,9 +8,11 @@
  * Where the CPU has AVX2 (asked once a band), a row onto pixels is swept
  * eight cells a step instead, under SRC_OVER and the operators that
  * blend_any_oct takes eight pixels at once (MULTIPLY, SCREEN, DST_OUT):
- * each aligned pair of quads with one of them touched at once. The
- * untouched quad of a pair then gets the coverage of the span it lies in,
- * by the same arithmetic, so all sweeps give the same pixels. A draw
+ * each aligned pair of quads with one of them touched at once, and under
+ * SRC_OVER a translucent span of 16 pixels or more sixteen at a time
+ * where the CPU has AVX-512 too. The untouched quad of a pair then gets
+ * the coverage of the span it lies in, by the same arithmetic, so all
+ * sweeps give the same pixels. A draw
  * through a target takes the same coverages as fragments (target.h), a
  * span or a touched quad (a pair under AVX2) a call, in place of its
  * scratch.
@@ -221,6 +223,29 @@ __attribute__((target("avx2"))) static inline void oct_blend(uint32_t *d, __m256
 }
 
 /*
+ * oct_span's translucent colour c over the n >= 16 pixels at d, sixteen
+ * a step in AVX-512 (the last sixteen, blended from the pixels as they
+ * were, stored last): the same pixels, the arithmetic of blend_mul4. Out
+ * of line: row8's loop keeps its constants in registers when the call is
+ * not taken.
+ */
+__attribute__((target("avx512f,avx512bw"), noinline)) static void span16(uint32_t *d, int32_t n,
+									uint32_t c)
+{
+	const blend_z32 a = (blend_z32){ 0 } + (uint16_t)(255 - (c >> 24));
+	blend_z16 v, last;
+
+	memcpy(&last, d + n - 16, sizeof(last));
+	last = blend_mul16(last, a) + c;
+	for (int32_t i = 0; i + 16 < n; i += 16) {
+		memcpy(&v, d + i, sizeof(v));
+		v = blend_mul16(v, a) + c;
+		memcpy(d + i, &v, sizeof(v));
+	}
+	memcpy(d + n - 16, &last, sizeof(last));
+}
+
+/*
  * A span's colour for its running sum run: the paint's at the coverage
  * of run (0 for 0), and the factor and colour of its eight-pixel blend.
  * Kept from span to span: the sum takes few values, the rows' windings.
@@ -248,11 +273,12 @@ oct_colour_of(const struct paint *p, uint32_t run)
  * loop keeps its constants in vector registers (a call clobbers them).
  * Where the paint's colour is opaque (opaque, a constant), a span of it
  * goes to blend_fill instead, whose wmemset stores long runs faster than
- * this loop would.
+ * this loop would; where the CPU has AVX-512 (avx512, a constant), a
+ * translucent span of 16 pixels or more goes to span16.
  */
 __attribute__((target("avx2"), always_inline)) static inline void
 oct_span(const struct paint *p, uint32_t *d, int32_t x, int32_t end, uint32_t run, bool opaque,
-	 struct oct_colour *k)
+	 bool avx512, struct oct_colour *k)
 {
 	if (run != k->run)
 		*k = oct_colour_of(p, run);
@@ -265,6 +291,10 @@ oct_span(const struct paint *p, uint32_t *d, int32_t x, int32_t end, uint32_t ru
 		return;
 	if (opaque && c >> 24 == 255) {
 		blend_fill(d + x, (size_t)(end - x), c);
+		return;
+	}
+	if (avx512 && end - x >= 16) {
+		span16(d + x, end - x, c);
 		return;
 	}
 	for (; x + 8 <= end; x += 8) {
@@ -281,13 +311,14 @@ oct_span(const struct paint *p, uint32_t *d, int32_t x, int32_t end, uint32_t ru
 /*
  * row4 of a SRC_OVER row onto pixels, eight cells a step: the row's
  * cells at cover and area, its bits, its pixels at dst, s the colour,
- * opaque whether it is (a constant), k the colour of the last span's sum. The pair the clip cuts is blended
- * after the loop, its pixels left of the clip one by one, so that the
- * loop makes no calls but blend_fill's.
+ * opaque whether it is and avx512 whether the CPU has AVX-512 (constants,
+ * for oct_span), k the colour of the last span's sum. The pair the clip
+ * cuts is blended after the loop, its pixels left of the clip one by one,
+ * so that the loop makes no calls but blend_fill's and span16's.
  */
 __attribute__((target("avx2"), always_inline)) static inline void
 row8(uint32_t *cover, uint32_t *area, uint64_t *bits, uint32_t *dst, const struct paint *p,
-     blend_w8 s, int32_t words, int32_t xend, bool opaque, struct oct_colour *k)
+     blend_w8 s, int32_t words, int32_t xend, bool opaque, bool avx512, struct oct_colour *k)
 {
 	__m256i acc = _mm256_setzero_si256(), cut_a = acc;
 	int32_t next = 0, cut = -1;
@@ -301,7 +332,7 @@ row8(uint32_t *cover, uint32_t *area, uint64_t *bits, uint32_t *dst, const struc
 
 			m &= ~(3ull << b);
 			if (stop > next && run)
-				oct_span(p, dst, next, stop, run, opaque, k);
+				oct_span(p, dst, next, stop, run, opaque, avx512, k);
 			a = oct_coverage(cover, area, c, &acc);
 			if (c + 8 <= xend)
 				oct_blend(dst + c, a, s);
@@ -319,7 +350,7 @@ row8(uint32_t *cover, uint32_t *area, uint64_t *bits, uint32_t *dst, const struc
 
 /* band_sweep4's rows by row8, stepping from row to row. */
 __attribute__((target("avx2"), always_inline)) static inline void
-rows8(const struct band_rows *b, const struct paint *p, int32_t n, bool opaque)
+rows8(const struct band_rows *b, const struct paint *p, int32_t n, bool opaque, bool avx512)
 {
 	const blend_w8 s = (blend_w8){ 0 } + p->color;
 	const ptrdiff_t stride = b->stride, words = b->words, pitch = p->s->stride;
@@ -329,7 +360,7 @@ rows8(const struct band_rows *b, const struct paint *p, int32_t n, bool opaque)
 
 	for (int32_t r = 0; r < n; r++) {
 		band_prefetch_row(p, b->y0 + r + PREFETCH_ROWS, b->x0, (int32_t)stride);
-		row8(cover, area, bits, dst, p, s, (int32_t)words, b->xend, opaque, &k);
+		row8(cover, area, bits, dst, p, s, (int32_t)words, b->xend, opaque, avx512, &k);
 		cover += stride;
 		area += stride;
 		bits += words;
@@ -337,14 +368,20 @@ rows8(const struct band_rows *b, const struct paint *p, int32_t n, bool opaque)
 	}
 }
 
-/* rows8 of an opaque colour apart from the others: only they take blend_fill's call. */
+/*
+ * rows8 of an opaque colour apart from the others: only they take
+ * blend_fill's call, and only translucent ones span16's, where the CPU
+ * has AVX-512 (asked once a band).
+ */
 __attribute__((target("avx2"))) static void band_sweep8(const struct band_rows *b,
 							 const struct paint *p, int32_t n)
 {
 	if (p->color >> 24 == 255)
-		rows8(b, p, n, true);
+		rows8(b, p, n, true, false);
+	else if (__builtin_cpu_supports("avx512bw"))
+		rows8(b, p, n, false, true);
 	else
-		rows8(b, p, n, false);
+		rows8(b, p, n, false, false);
 }
 
 /*

@@ -102,8 +102,10 @@ void band_sweep4(const struct band_rows *b, const struct paint *p, int32_t n);
 /*
  * band_sweep4, pixel for pixel, eight cells a step (the aligned pairs of
  * quads with one touched) where the CPU has AVX2 and the rows are onto
- * pixels, under SRC_OVER or an operator of blend_oct_op; to the
- * fragments, a pair of quads a target_frags_cover, under any operator.
+ * pixels, under SRC_OVER or an operator of blend_oct_op (under SRC_OVER
+ * a translucent span of 16 pixels or more sixteen a step where it has
+ * AVX-512 too); to the fragments, a pair of quads a target_frags_cover,
+ * under any operator.
  */
 void band_sweep(const struct band_rows *b, const struct paint *p, int32_t n);
 

@@ -2,7 +2,9 @@
 /*
  * The sweep of a simple ring's band rows (raster/fill_band.c) on random
  * rows: band_sweep (eight cells a step in AVX2 where the CPU has it, under
- * SRC_OVER and under MULTIPLY, SCREEN and DST_OUT) gives
+ * SRC_OVER and under MULTIPLY, SCREEN and DST_OUT; translucent SRC_OVER
+ * spans sixteen pixels a step in AVX-512 where it has that too, the AVX2
+ * loop then tested under valgrind, whose CPU has no AVX-512) gives
  * band_sweep4's pixels byte for byte, and both give those of a plain
  * reference that takes the cells one at a time, with every operator, onto
  * pixels and into an a8 mask, clipped anywhere in the row, across bitmap
