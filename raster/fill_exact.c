@@ -809,6 +809,8 @@ static bool segments_meet(struct fix_point a, struct fix_point b, struct fix_poi
  */
 #define SIMPLE_MAX_POINTS 128
 #define SIMPLE_COST 16
+/* The most points ring_star_shaped tries before those pairs. */
+#define STAR_TRIES 4
 
 /*
  * The points of a ring that are not inside a run along a horizontal side
@@ -861,27 +863,18 @@ static bool kept_convex(const struct rings *rg, struct fix_point *kept, uint32_t
 }
 
 /*
- * Whether the ring of n >= 3 points at v winds once round the centre c of
- * its box, every edge turning the same way round c (the cross product of
- * the vectors from c to its ends of one sign, never 0): then the angles
- * of its points round c grow through one turn and each ray from c meets
- * it once, so it is simple, star-shaped from c. Two edges then meet only
- * at the vertex of neighbours, and none folds back. O(n): most stars and
- * rings round a centre pass it, sparing them ring_simple's pairs.
+ * Whether the ring of n >= 3 points at v winds once round the point c,
+ * every edge turning the same way round c (the sign of the cross product
+ * of the vectors from c to its ends, never 0), the way turn if not 0:
+ * then the angles of its points round c grow through one turn and each
+ * ray from c meets it once, so it is simple, star-shaped from c. Two
+ * edges then meet only at the vertex of neighbours, and none folds back.
+ * O(n).
  */
-static bool ring_star_shaped(const struct fix_point *v, uint32_t n)
+static bool star_from(const struct fix_point *v, uint32_t n, struct fix_point c, int turn)
 {
-	struct fix_point lo = v[0], hi = v[0], c;
 	uint32_t crossings = 0;
-	int turn = 0;
 
-	for (uint32_t i = 1; i < n; i++) {
-		lo.x = v[i].x < lo.x ? v[i].x : lo.x;
-		lo.y = v[i].y < lo.y ? v[i].y : lo.y;
-		hi.x = v[i].x > hi.x ? v[i].x : hi.x;
-		hi.y = v[i].y > hi.y ? v[i].y : hi.y;
-	}
-	c = (struct fix_point){ lo.x + (hi.x - lo.x) / 2, lo.y + (hi.y - lo.y) / 2 };
 	for (uint32_t i = 0; i < n; i++) {
 		struct fix_point a = v[i], b = v[i + 1 < n ? i + 1 : 0];
 		int s = sign(orient(c, a, b));
@@ -893,6 +886,76 @@ static bool ring_star_shaped(const struct fix_point *v, uint32_t n)
 		crossings += (a.y <= c.y) != (b.y <= c.y);
 	}
 	return crossings == 2;
+}
+
+/*
+ * How far past an edge's line (in units of the points) ring_star_shaped
+ * moves a point off the edge's wrong side: beyond the point's rounding to
+ * the grid.
+ */
+#define STAR_MARGIN 2.0
+
+/*
+ * Moves the point (*cx, *cy) to the side of each edge of the ring of n
+ * points at v that the ring's area turns to (turn), STAR_MARGIN past the
+ * edge's line, where it lies on the other side, edge by edge; then into
+ * the ring's box lo .. hi, where any point it is star-shaped from lies.
+ */
+static void star_move(const struct fix_point *v, uint32_t n, int turn, struct fix_point lo,
+		      struct fix_point hi, double *cx, double *cy)
+{
+	for (uint32_t i = 0; i < n; i++) {
+		struct fix_point a = v[i], b = v[i + 1 < n ? i + 1 : 0];
+		double dx = (double)b.x - a.x, dy = (double)b.y - a.y, len = hypot(dx, dy);
+		/* len times the point's distance past the edge's line, on the ring's side */
+		double past = turn * (dx * (*cy - a.y) - dy * (*cx - a.x));
+
+		if (len > 0 && past < STAR_MARGIN * len) {
+			double t = (STAR_MARGIN * len - past) / (len * len);
+
+			*cx -= t * turn * dy;
+			*cy += t * turn * dx;
+		}
+	}
+	*cx = fmin(fmax(*cx, lo.x), hi.x);
+	*cy = fmin(fmax(*cy, lo.y), hi.y);
+}
+
+/*
+ * Whether the ring of n >= 3 points at v is star-shaped (star_from) from
+ * the centre of its box, or, in up to tries - 1 more tries, from that
+ * point moved off the edges it lies beyond (star_move): a ring round a
+ * point its box's centre misses (a polygon of random radii round a point,
+ * its box lopsided) is mostly found in a try or two. Most stars and
+ * rings round a centre pass it, sparing them ring_simple's pairs; a
+ * point that fails proves nothing.
+ */
+static bool ring_star_shaped(const struct fix_point *v, uint32_t n, int tries)
+{
+	struct fix_point lo = v[0], hi = v[0];
+	int64_t area = 0;
+	double cx, cy;
+	int turn;
+
+	for (uint32_t i = 1; i < n; i++) {
+		lo.x = v[i].x < lo.x ? v[i].x : lo.x;
+		lo.y = v[i].y < lo.y ? v[i].y : lo.y;
+		hi.x = v[i].x > hi.x ? v[i].x : hi.x;
+		hi.y = v[i].y > hi.y ? v[i].y : hi.y;
+	}
+	cx = lo.x + (hi.x - lo.x) / 2;
+	cy = lo.y + (hi.y - lo.y) / 2;
+	if (star_from(v, n, (struct fix_point){ (int32_t)cx, (int32_t)cy }, 0))
+		return true;
+	for (uint32_t i = 1; tries > 1 && i + 1 < n; i++)
+		area += orient(v[0], v[i], v[i + 1]);
+	turn = sign(area);
+	for (int k = 1; turn && k < tries; k++) {
+		star_move(v, n, turn, lo, hi, &cx, &cy);
+		if (star_from(v, n, (struct fix_point){ (int32_t)lrint(cx), (int32_t)lrint(cy) }, turn))
+			return true;
+	}
+	return false;
 }
 
 /*
@@ -909,10 +972,12 @@ static bool ring_simple(const struct rings *rg, double length, struct fix_point 
 	const struct fix_point *v = kept;
 	uint32_t n = ring_kept(rg, kept);
 	struct seg_box box[SIMPLE_MAX_POINTS];	/* edge i's, from v[i] to the next point */
+	bool pairs = n <= SIMPLE_MAX_POINTS && (double)n * n <= SIMPLE_COST * length;
 
-	if (n >= 3 && ring_star_shaped(v, n))
+	/* more tries at star-shaped only where the pairs would be tried after them */
+	if (n >= 3 && ring_star_shaped(v, n, pairs ? STAR_TRIES : 1))
 		return true;
-	if (n > SIMPLE_MAX_POINTS || (double)n * n > SIMPLE_COST * length)
+	if (!pairs)
 		return false;
 	for (uint32_t i = 0; i < n; i++)
 		box[i] = box_of(v[i], v[i + 1 < n ? i + 1 : 0]);

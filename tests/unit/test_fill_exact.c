@@ -6,7 +6,8 @@
  * of the fixed-point range or far outside it, neither overflow nor wrap.
  * Simple rings skip the checks for edges meeting in a cell: they stay
  * exact, small ones and ones wider than a word of quads and taller than a
- * band of rows, and rings that are simple but for one touch, fold or second turn
+ * band of rows, and ones round a point far off their box's centre (crossing
+ * themselves, too), and rings that are simple but for one touch, fold or second turn
  * are still computed exactly (against the sampling oracle), and so are
  * self-crossing rings, clipped or not, clipped equal to unclipped inside,
  * and rings drawn as two stripes of rows, each with its own clip.
@@ -208,6 +209,33 @@ static void test_large_simple_rings_within_rounding(void)
 
 	for (int k = 0; k < 16; k++)
 		star_within_rounding(&s, k, 5 + (uint32_t)(k * 6));
+}
+
+/*
+ * Rings of random radii, from a tenth of the farthest, round a point off
+ * their box's centre, which the test for simple rings proves star-shaped
+ * from a point it moves off the edges it lies beyond: within the rounding
+ * of the area oracle. The same rings with two neighbours' angles swapped,
+ * most crossing themselves there, whichever point is tried: as the
+ * sampling oracle has them.
+ */
+static void test_lopsided_rings_within_rounding(void)
+{
+	for (int k = 0; k < 80; k++) {
+		struct raster_point p[60], t;
+		uint32_t n = 12 + (uint32_t)(k % 48), j = (uint32_t)rnd_in(0, n - 1);
+		enum raster_fill_rule rule = k & 1 ? RASTER_FILL_EVEN_ODD : RASTER_FILL_NONZERO;
+		struct oracle_error e;
+
+		star_ring(p, n, rnd_in(75, 85), rnd_in(60, 70), 6, 60);
+		e = exact_error(160, 130, p, n, rule);
+		CHECK(e.max <= FINE_MAX, "case %d rule %d: max %.3f at %d,%d", k, rule, e.max,
+		      e.max_x, e.max_y);
+		t = p[j], p[j] = p[j + 1], p[j + 1] = t;
+		e = oracle_error(160, 130, p, n, rule, true, 0);
+		CHECK(e.max <= SAMPLED_MAX, "case %d rule %d swapped at %u: max %.3f at %d,%d", k,
+		      rule, j, e.max, e.max_x, e.max_y);
+	}
 }
 
 /*
@@ -466,6 +494,7 @@ int main(void)
 	RUN(test_largest_side_no_overflow);
 	RUN(test_simple_rings_within_rounding);
 	RUN(test_large_simple_rings_within_rounding);
+	RUN(test_lopsided_rings_within_rounding);
 	RUN(test_nearly_simple_rings_exact);
 	RUN(test_clipped_self_crossing_rings);
 	RUN(test_striped_rings_within_rounding);
