@@ -991,6 +991,37 @@ static int targets_and_motions(struct rig *r, bool quick)
 		err = shape_cost(r, "motion random256 samples=16",
 				 &(struct shape){poly, 256, &m, &st, 1, false, 0}, buf, sizeof(buf));
 	}
+	if (!err) {
+		/*
+		 * Attacks on the instants' terms (ratio >= 1 alone): the random
+		 * polygon's one stochastic sample posed over the layer, far above
+		 * or below it at the shutter's middle (the instant a regular time
+		 * would take); the star crossing the layer in 16 samples, each
+		 * instant's box apart from the others' (their sums over their
+		 * own boxes, not the sweep's).
+		 */
+		struct raster_motion m = {{WIDTH / 2.0, HEIGHT / 2.0}, {0, 0, 0, 1},
+					  {0, 0, 0, 1},		       1,
+					  RASTER_TIME_STOCHASTIC,      3};
+		double t;
+
+		while (fabs(raster_motion_time(&m, 0) - 0.5) < 0.25)
+			m.seed++;
+		t = raster_motion_time(&m, 0);
+		m.from.ty = -1e4 * t;
+		m.to.ty = 1e4 * (1 - t);
+		err = shape_cost(r, "motion random256 stochastic samples=1",
+				 &(struct shape){poly, 256, &m, &st, 1, true, 0}, buf, sizeof(buf));
+		shape_points(&g, star, 10, 20);
+		for (int i = 0; i < 10; i++)
+			star[i].x -= WIDTH / 2.0 - 30;
+		m = (struct raster_motion){{30, HEIGHT / 2.0}, {0, 0, 0, 1}, {WIDTH - 60, 0, 0, 1},
+					   16, RASTER_TIME_JITTER, 3};
+		if (!err)
+			err = shape_cost(r, "motion star fast samples=16",
+					 &(struct shape){star, 10, &m, &st, 1, true, 0}, buf,
+					 sizeof(buf));
+	}
 	return err;
 }
 

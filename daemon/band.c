@@ -152,10 +152,13 @@
 /* A polygon's point under a motion's pose, transformed for a time sample (then clipped). */
 #define COST_MOTION_POINT 20
 /*
- * A pixel of a motion's swept box, per time sample (each instant's
- * coverage drawn onto scratch over the box and summed), and once (the
- * mean resolved and blended): rasterbench cost measures 0.23 ns an
- * instant and about 1 ns once on a star sweeping 91,000 pixels.
+ * A pixel of an instant's box grown by a pixel, per time sample (each
+ * instant's coverage drawn onto scratch over its own box, summed and
+ * cleared there), and of the swept box once (the mean resolved and
+ * blended): rasterbench cost's star of 10 points, its instants' boxes
+ * some 20,500 pixels within a sweep of 69,000, takes 15 us an instant,
+ * its fill included, where the model says 26 (it was 37 with this term
+ * over the swept box), and about 1 ns a pixel of the sweep once.
  */
 #define COST_MOTION_PIXEL 0.25
 #define COST_MOTION_BLEND 3
@@ -2143,19 +2146,27 @@ static void image_profile(struct profile *pf, const struct proto_request *req,
 }
 
 /*
- * A MOTION: the polygon once per time sample (taken at the regular
- * times: the others lie in the same poses), its points transformed,
- * clipped and converted in every band, its edges and box as a fill's
- * (exact: the pixels where its edges meet, instant by instant); the
- * swept box's pixels summed at every sample, and once more resolved and
- * blended. A motion whose preparation alone is over what a band may cost
- * (256 samples of 65,536 points is 2.9e9) gets no rows: no split bounds
- * it, and band_cut refuses it at once.
+ * A MOTION: the polygon once per time sample, posed at the instant the
+ * rasterizer takes it (raster_motion_time: jittered and stochastic
+ * instants lie anywhere in the shutter, not at the regular times), its
+ * points transformed, clipped and converted in every band, its edges and
+ * box as a fill's (exact: the pixels where its edges meet, instant by
+ * instant), its coverage summed over its own box grown by a pixel
+ * (raster/motion.c); the swept box's pixels (the union of those boxes)
+ * once more resolved and blended. A motion whose preparation alone is
+ * over what a band may cost (256 samples of 65,536 points is 2.9e9) gets
+ * no rows: no split bounds it, and band_cut refuses it at once.
  */
 static void motion_profile(struct profile *pf, const struct proto_request *req)
 {
 	const struct proto_motion *m = &req->u.motion.m;
 	const struct proto_runs *poly = &req->u.motion.poly;
+	const struct raster_motion rm = {{m->pivot_x, m->pivot_y},
+					 {m->from.tx, m->from.ty, m->from.angle, m->from.scale},
+					 {m->to.tx, m->to.ty, m->to.angle, m->to.scale},
+					 m->samples,
+					 (enum raster_time)m->time,
+					 m->seed};
 	bool f64 = proto_request_f64(req);
 	double all[4] = NO_BOX, w;
 	bool read;
@@ -2167,7 +2178,7 @@ static void motion_profile(struct profile *pf, const struct proto_request *req)
 		return;
 	pf->overlap = pf->edge_row == 0 && pf->edge_weight == 1;
 	for (uint32_t k = 0; k < m->samples; k++) {
-		double t = (k + 0.5) / m->samples, box[4] = NO_BOX;
+		double t = raster_motion_time(&rm, k), box[4] = NO_BOX;
 		double a = m->from.angle + t * (m->to.angle - m->from.angle);
 		double sc = m->from.scale + t * (m->to.scale - m->from.scale);
 		double tx = m->from.tx + t * (m->to.tx - m->from.tx);
@@ -2201,23 +2212,25 @@ static void motion_profile(struct profile *pf, const struct proto_request *req)
 		if (pf->pairs)
 			pair_ring(pf, ring, poly->npoints);
 		pf->pairs = false;
-		/* the sample's coverage summed over its box, without the target */
+		/* the sample drawn over its box, without the target, and summed over it grown */
 		w = min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0);
 		if (w >= 0)
 			add_rows(pf, box[1], box[3], (w + 2) * pf->pixel);
+		w = min_d(box[2] + 1, pf->clip.x1) - max_d(box[0] - 1, pf->clip.x0);
+		if (w >= 0)
+			add_rows(pf, box[1] - 1, box[3] + 1, (w + 2) * COST_MOTION_PIXEL);
 		if (pf->overlap)
-			add_overlap(pf, max_d(w, 1), box[1], box[3]);
-		grow_box(all, (struct proto_point64){box[0], box[1]});
-		grow_box(all, (struct proto_point64){box[2], box[3]});
+			add_overlap(pf, max_d(min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0), 1),
+				    box[1], box[3]);
+		grow_box(all, (struct proto_point64){box[0] - 1, box[1] - 1});
+		grow_box(all, (struct proto_point64){box[2] + 1, box[3] + 1});
 	}
 	pf->overlap = false;
 	w = min_d(all[2], pf->clip.x1) - max_d(all[0], pf->clip.x0);
 	read = target_reads(pf, all,
 			    (w + 2) * (min_d(all[3], pf->clip.y1) - max_d(all[1], pf->clip.y0) + 1));
 	if (w >= 0)
-		add_rows(pf, all[1], all[3],
-			 (w + 2) * (pf->pixel + pf->target + COST_MOTION_BLEND +
-				    m->samples * COST_MOTION_PIXEL));
+		add_rows(pf, all[1], all[3], (w + 2) * (pf->pixel + pf->target + COST_MOTION_BLEND));
 	if (read)
 		add_target_runs(pf, all);
 	target_call_end(pf, all);

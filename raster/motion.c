@@ -43,8 +43,7 @@ static double lerp(double a, double b, double t)
 	return a == b ? a : a * (1 - t) + b * t;
 }
 
-/* When sample i of the shutter [0, 1) is taken. */
-static double sample_time(const struct raster_motion *mo, uint32_t i)
+double raster_motion_time(const struct raster_motion *mo, uint32_t i)
 {
 	double u = (double)(hash_of(mo->seed ^ TIME_SALT, (int32_t)i, 0, 0) >> 8) * 0x1p-24;
 	double n = mo->samples;
@@ -114,7 +113,7 @@ static int instant_boxes(const struct raster_point *pts, size_t n, const struct 
 {
 	*all = (struct raster_rect){0, 0, 0, 0};
 	for (uint32_t i = 0; i < mo->samples; i++) {
-		struct instant in = instant_at(mo, sample_time(mo, i));
+		struct instant in = instant_at(mo, raster_motion_time(mo, i));
 		double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
 
 		for (size_t j = 0; j < n; j++) {
@@ -186,7 +185,7 @@ static int sum_instants(struct raster_ctx *ctx, struct raster_surface cov,
 	white.color = 0xffffffffu;
 	white.blend = RASTER_BLEND_SRC_OVER;
 	for (uint32_t i = 0; i < mo->samples && !err; i++) {
-		struct instant in = instant_at(mo, sample_time(mo, i));
+		struct instant in = instant_at(mo, raster_motion_time(mo, i));
 
 		if (raster_rect_empty(boxes[i]))
 			continue;

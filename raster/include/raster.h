@@ -757,6 +757,13 @@ int raster_fill_polygon_motion(struct raster_ctx *ctx, struct raster_surface *s,
 			       uint32_t ncontours, const struct raster_motion *motion,
 			       const struct raster_style *style);
 
+/*
+ * When time sample i (< motion->samples) of the shutter [0, 1) is taken, as
+ * raster_fill_polygon_motion takes it (the daemon's cost model poses its
+ * instants there).
+ */
+double raster_motion_time(const struct raster_motion *motion, uint32_t i);
+
 /* ---- Flood fill ---- */
 
 enum raster_flood_mode {

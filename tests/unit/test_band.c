@@ -13,6 +13,9 @@
  * same shapes), a convex or monotone
  * ring's fill call in every row it draws at least its walk and pixels
  * (and a ring the clip cuts at the general rates),
+ * a MOTION in every row at least each instant's box, posed where the
+ * rasterizer takes it (jittered and stochastic times too), and its
+ * picture's pixels blended,
  * round caps by the points the stroker makes of them; the flat polygon
  * that lies in one row is refused, and heavy legitimate draws are not.
  * Meshes cost their triangles' rows (only those), a full-layer mesh of a
@@ -942,6 +945,111 @@ static void written_stencils_are_not_trusted(void)
 	raster_ctx_destroy(ctx);
 }
 
+/* per (1/100) more in out[y] for each pixel of row y of the box of px's covered pixels. */
+static void add_box_rows(const uint32_t *px, uint64_t *out, uint64_t per)
+{
+	int32_t x0 = TW, x1 = -1, y0 = TH, y1 = -1;
+
+	for (int32_t y = 0; y < TH; y++)
+		for (int32_t x = 0; x < TW; x++)
+			if (px[y * TW + x]) {
+				x0 = x < x0 ? x : x0, x1 = x > x1 ? x : x1;
+				y0 = y < y0 ? y : y0, y1 = y;
+			}
+	for (int32_t y = y0; y <= y1; y++)
+		out[y] += (uint64_t)(x1 - x0 + 1) * per;
+}
+
+/*
+ * A MOTION's instants lie where the rasterizer takes them: its regular,
+ * jittered and stochastic times (raster_motion_time), not the regular
+ * ones alone. Motions of 1 to 8 samples of random polygons and stars a
+ * third of the layer's size that cross it so fast that only an instant
+ * within 10^-3 of the shutter of one chosen sample is near it (an instant
+ * the regular times miss), or of 1 to 64 samples of polygons of 3 to 6
+ * points over the layer moving slowly (their boxes' pixels the most of
+ * their work): in every row the profile charges at
+ * least 0.45 for each pixel of the box of what each instant covers (the
+ * instant drawn alone, a motion of one pose: drawn and summed over its
+ * box) and 3 for each pixel of the motion's picture (its blend).
+ */
+static void motions_cost_their_instants(void)
+{
+	static uint32_t px[TW * TH];
+	static uint64_t covered[TH];
+	struct raster_ctx *ctx = raster_ctx_create();
+	struct raster_surface s = {px, TW, TH, TW, {0, 0, TW, TH}, NULL};
+
+	CHECK(ctx != NULL, "no context");
+	srand(31);
+	for (int k = 0; ctx && k < 240; k++) {
+		struct raster_style st = raster_style_default();
+		bool slow = k / 3 % 2 == 0;
+		uint32_t n = 3 + (uint32_t)rand() % (slow ? 4 : 30), count = n;
+		static struct raster_point q[64];
+		struct raster_motion m = {{TW / 2.0, TH / 2.0},
+					  {0, 0, 0, 1},
+					  {0, 0, 0, 1},
+					  1 + (uint32_t)rand() % (slow ? 64 : 8),
+					  (enum raster_time)(k % 3),
+					  (uint32_t)rand()};
+		double fast = slow ? 60 : 1e6, t, sx = rand() % 2 ? 1 : -1, shrink = slow ? 1 : 3;
+		struct proto_request req = {.opcode = PROTO_MOTION};
+		uint64_t prep;
+		double points;
+
+		st.aa = k / 6 % 2 ? RASTER_AA_EXACT : RASTER_AA_NONE;
+		attack_points(k % 2 ? 6 : 0, n, 10);
+		for (uint32_t i = 0; i < n; i++)
+			q[i] = (struct raster_point){(pts[i].x - TW / 2.0) / shrink + TW / 2.0,
+						     (pts[i].y - TH / 2.0) / shrink + TH / 2.0};
+		/* the chosen sample's instant over the layer, the others far from it when fast */
+		t = raster_motion_time(&m, (uint32_t)rand() % m.samples);
+		m.from = (struct raster_pose){-sx * fast * t, -fast * t / 3, -t, 1 + t};
+		m.to = (struct raster_pose){sx * fast * (1 - t), fast * (1 - t) / 3, 1 - t,
+					    1 - (1 - t) / 2};
+		memset(covered, 0, sizeof(covered));
+		for (uint32_t i = 0; i < m.samples; i++) {
+			double u = raster_motion_time(&m, i);
+			struct raster_pose at = {m.from.tx + u * (m.to.tx - m.from.tx),
+						 m.from.ty + u * (m.to.ty - m.from.ty),
+						 m.from.angle + u * (m.to.angle - m.from.angle),
+						 m.from.scale + u * (m.to.scale - m.from.scale)};
+			struct raster_motion one = {m.pivot, at, at, 1, RASTER_TIME_REGULAR, 0};
+
+			memset(px, 0, sizeof(px));
+			CHECK(raster_fill_polygon_motion(ctx, &s, q, &count, 1, &one, &st) >= 0,
+			      "instant %u failed", i);
+			add_box_rows(px, covered, 45);
+		}
+		memset(px, 0, sizeof(px));
+		CHECK(raster_fill_polygon_motion(ctx, &s, q, &count, 1, &m, &st) >= 0,
+		      "motion %d failed", k);
+		for (int32_t y = 0; y < TH; y++)
+			if (row_covered(px, y) * 300 > covered[y])
+				covered[y] = row_covered(px, y) * 300;
+		for (uint32_t i = 0; i < n; i++)
+			pts[i] = (struct proto_point){(float)q[i].x, (float)q[i].y};
+		req.u.motion.m = (struct proto_motion){m.samples,
+						       (uint32_t)m.time,
+						       m.seed,
+						       1,
+						       m.pivot.x,
+						       m.pivot.y,
+						       {m.from.tx, m.from.ty, m.from.angle, m.from.scale},
+						       {m.to.tx, m.to.ty, m.to.angle, m.to.scale}};
+		req.u.motion.poly = (struct proto_runs){1, n, &count, (const struct proto_points *)pts};
+		band_profile(&req, &st, NULL, &s, rows, &prep, &points);
+		for (int32_t y = 0; y < TH; y++)
+			CHECK(rows[y] * 100 >= covered[y],
+			      "motion %d (%u points, %u samples, time %d, aa %d) row %d: %llu charged, "
+			      "%.2f covered",
+			      k, n, m.samples, (int)m.time, (int)st.aa, y, (unsigned long long)rows[y],
+			      covered[y] / 100.0);
+	}
+	raster_ctx_destroy(ctx);
+}
+
 /*
  * A plain fill's pixel, aliased or exact, is charged only where its
  * edges' triangles from its points' mean reach in its row (band.c's
@@ -1423,6 +1531,7 @@ int main(void)
 	RUN(target_charges_grow_with_the_runs);
 	RUN(written_stencils_are_not_trusted);
 	RUN(plain_fills_cost_the_pixels_they_cover);
+	RUN(motions_cost_their_instants);
 	RUN(convex_fills_cost_the_rows_they_draw);
 	RUN(overlap_bound_covers_the_strips);
 	RUN(round_caps_cost_their_points);
