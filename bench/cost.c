@@ -919,8 +919,10 @@ static int targets_and_motions(struct rig *r, bool quick)
 					 buf, sizeof(buf));
 			/*
 			 * twice in one batch: the first call writes the stencil, so
-			 * the second is charged each pixel as a run of its own
-			 * (BAND_TARGET_PIXEL) over runs of 1 or 2 at random
+			 * the second is charged the runs it read before the batch
+			 * and those the first call's box and edges may leave, or
+			 * each pixel as a run of its own (BAND_TARGET_PIXEL), over
+			 * runs of 1 or 2 at random
 			 */
 			snprintf(name, sizeof(name), "polygons=2 rectangle stencil=runs12 op=%s",
 				 op_name[op]);

@@ -145,10 +145,35 @@
  * target 275,000 in all where 56,000 without): a call's box is read only
  * when that is at most a quarter of what its pixels charged as runs of
  * their own would cost beyond BAND_TARGET_ONE, and while a profile has
- * read no more than TARGET_READ_MAX times its clip's pixels.
+ * read no more than TARGET_READ_MAX times its clip's pixels in boxes
+ * whose runs were too many to pay, and TARGET_READ_MOST pixels in all
+ * (about 3 ms of profile: a batch of 1,000 trapezoids of 100 px reads
+ * 2e7).
  */
 #define COST_TARGET_READ 0.1
 #define TARGET_READ_MAX 2
+#define TARGET_READ_MOST ((double)(1u << 25))
+/*
+ * A fill call of a batch (POLYGONS) after calls that may write the stencil
+ * or the clip mask reads what they leave: a value there differs from its
+ * left neighbour's only where it did before the batch, or where an
+ * earlier call's coverage does (its edges' partial pixels, one a row
+ * aliased) or its box ends (the target is written pixel by pixel from
+ * its old values and the coverage, over the call's box grown by a pixel).
+ * So the call is charged, beside the runs read before the batch, those of
+ * each earlier call whose box (grown by WRITTEN_PAD) meets its own: two
+ * a row for the box's sides and each edge's in the rows where its pixels
+ * lie in the call's columns, when these cost less than its pixels each a
+ * run of its own (rasterbench cost through a target that increments:
+ * 200 slivers along 700 px of a row 3.0 -> 1.8 ms by the model, 0.75
+ * measured; 1,000 trapezoids of 10 px 10.0 -> 9.4, 4.0-4.4 measured; of
+ * 100 px, piled 167 deep in each of 6 cells, their earlier edges more
+ * than a later one's pixels: 197 -> 192, 41-63 measured). Past
+ * WRITTEN_WORK box tests and edges (a few ms of profile) each pixel of
+ * the later calls is a run of its own again.
+ */
+#define WRITTEN_PAD 2
+#define WRITTEN_WORK (1u << 20)
 /* A polygon's point under a motion's pose, transformed for a time sample (then clipped). */
 #define COST_MOTION_POINT 20
 /*
@@ -317,6 +342,13 @@ static const struct sample_cost sample_costs[RASTER_FILTER_COUNT] = {
 	"draw over the cost limit: its finest band (one row) takes over 100 ms (BAND_TURN_MAX)"
 #define WHY_REQUEST "draw over the cost limit: over 10 s in all (BAND_REQUEST_MAX)"
 
+/* An earlier fill call of a batch through a target it may write: its box (grown), its points. */
+struct written_call {
+	double box[4];
+	size_t k;
+	uint32_t n;
+};
+
 /* The difference array of the clip's row costs. */
 struct profile {
 	struct raster_rect clip;
@@ -333,12 +365,23 @@ struct profile {
 	 * (BAND_TARGET_PIXEL) and, where its box is read, of a pixel and a run;
 	 * reads: the calls' boxes may be read (nothing written yet that a
 	 * later call reads: writes, a call may write the stencil or the clip
-	 * mask), read_left the pixels that may still be read; the rows read.
+	 * mask), read_left the pixels that may still be read in boxes not
+	 * read after all, read_most in all; the rows read.
 	 */
 	double target_worst, target_one, target_run;
 	bool reads, writes;
-	double read_left;
+	double read_left, read_most;
 	double call_runs; /* what the runs its edges start cost the fill call in all */
+	/*
+	 * a batch's fill calls so far that may have written the target, read
+	 * from wpts (NULL: none kept, nothing written is read), and the box
+	 * tests and edges left to read them (WRITTEN_WORK)
+	 */
+	struct written_call *written;
+	uint32_t nwritten;
+	double written_work;
+	const struct proto_points *wpts;
+	enum proto_coords wenc;
 	const uint8_t *stencil, *clip_mask;
 	size_t stencil_stride, mask_stride;
 	bool aliased; /* an edge in a row starts one run, not its partial pixels' */
@@ -860,6 +903,85 @@ static double target_runs(struct profile *pf, const double box[4])
 	return sum;
 }
 
+static struct raster_point rpt(struct proto_point64 p)
+{
+	return (struct raster_point){p.x, p.y};
+}
+
+/* run more in each of the rows [y0, y1] of the clip for a fill call's runs (pf->runs): their sum. */
+static double add_runs(struct profile *pf, double y0, double y1, double run)
+{
+	double lo, hi, c;
+
+	if (!(run >= 0))
+		return INFINITY;
+	c = ceil_clip(min_d(run, 0x1p52));
+	clip_rows(pf, y0, y1, &lo, &hi);
+	if (!(lo <= hi))
+		return 0;
+	add_rows_to(pf, pf->runs, lo, hi, c);
+	return c * (hi - lo + 1);
+}
+
+/*
+ * The runs an earlier call's edge a -> b may leave in a later call's box
+ * bx[4] (grown), charged in the rows of box[4] (the call's runs lie in
+ * its box's rows): in each row where its pixels may lie within the box's
+ * columns, one aliased, else its partial pixels there (add_edge's); their
+ * sum.
+ */
+static double written_edge(struct profile *pf, struct raster_point a, struct raster_point b,
+			   const double bx[4], const double box[4])
+{
+	double dy = b.y - a.y, slope = dy != 0 ? (b.x - a.x) / dy : 0, reach = fabs(slope) + 1;
+	double y0 = max_d(min_d(a.y, b.y), box[1]), y1 = min_d(max_d(a.y, b.y), box[3]);
+	double cols = min_d(fabs(b.x - a.x), bx[2] - bx[0]);
+
+	if (!(max_d(a.x, b.x) >= bx[0] - 1 && min_d(a.x, b.x) <= bx[2] + 1))
+		return isnan(a.x + b.x) ? INFINITY : 0;
+	if (slope != 0 && fabs(slope) < 0x1p40) {
+		/* the rows where x lies within a row's reach of the columns */
+		double ta = a.y + (bx[0] - reach - a.x) / slope, tb = a.y + (bx[2] + reach - a.x) / slope;
+
+		y0 = max_d(y0, min_d(ta, tb) - 1);
+		y1 = min_d(y1, max_d(ta, tb) + 1);
+	}
+	if (!(y0 <= y1))
+		return isnan(y0 + y1) ? INFINITY : 0;
+	return add_runs(pf, y0, y1,
+			(pf->aliased ? 1 : (dy != 0 ? min_d(cols, fabs(slope)) : cols) + 2) *
+				pf->target_run);
+}
+
+/*
+ * The runs the batch's earlier calls may have left under a fill call's box
+ * (WRITTEN_PAD's comment), added to pf->runs: their sum, or INFINITY past
+ * WRITTEN_WORK (nothing written is read after it).
+ */
+static double written_runs(struct profile *pf, const double box[4])
+{
+	double bx[4] = {box[0] - WRITTEN_PAD, box[1] - WRITTEN_PAD, box[2] + WRITTEN_PAD,
+			box[3] + WRITTEN_PAD};
+	double sum = 0;
+
+	pf->written_work -= pf->nwritten;
+	for (uint32_t i = 0; i < pf->nwritten && pf->written_work >= 0 && sum < INFINITY; i++) {
+		const struct written_call *c = &pf->written[i];
+		const double *cb = c->box;
+
+		if (!(cb[0] <= bx[2] && cb[2] >= bx[0] && cb[1] <= bx[3] && cb[3] >= bx[1]))
+			continue;
+		pf->written_work -= c->n;
+		sum += add_runs(pf, max_d(cb[1], box[1]), min_d(cb[3], box[3]), 2 * pf->target_run);
+		for (uint32_t e = 0; e < c->n && pf->written_work >= 0; e++)
+			sum += written_edge(pf, rpt(proto_points_get(pf->wpts, pf->wenc, c->k + e)),
+					    rpt(proto_points_get(pf->wpts, pf->wenc,
+								 c->k + (e + 1 == c->n ? 0 : e + 1))),
+					    bx, box);
+	}
+	return pf->written_work >= 0 && !isnan(sum) ? sum : INFINITY;
+}
+
 /*
  * Whether what the target holds under a fill call's box is read, where
  * its pixels charged as runs of their own would be px: when reading it
@@ -870,13 +992,15 @@ static bool target_reads(struct profile *pf, const double box[4], double px)
 {
 	int32_t c0, c1;
 	double r0, r1, area = pf->reads ? box_pixels(pf, box, &c0, &c1, &r0, &r1) : 0;
-	double save = px * (pf->target_worst - pf->target_one);
-	bool read = area > 0 && area <= pf->read_left && 4 * COST_TARGET_READ * area <= save &&
-		    pf->call_runs < save;
+	double save = px * (pf->target_worst - pf->target_one), runs;
+	bool read = area > 0 && area <= pf->read_left && area <= pf->read_most &&
+		    4 * COST_TARGET_READ * area <= save && pf->call_runs < save;
 
 	if (read) {
-		pf->read_left -= area;
-		read = pf->call_runs + target_runs(pf, box) < save;
+		pf->read_most -= area;
+		runs = pf->call_runs + target_runs(pf, box);
+		read = runs < save && (!pf->nwritten || runs + written_runs(pf, box) < save);
+		pf->read_left -= read ? 0 : area;
 	}
 	pf->target = read ? pf->target_one : pf->target_worst;
 	return read;
@@ -898,7 +1022,8 @@ static void add_target_runs(struct profile *pf, const double box[4])
 
 /*
  * A fill call through a target is done: after one that may write what the
- * target holds, the next calls' pixels are charged as runs of their own.
+ * target holds, the next calls' pixels are charged as runs of their own,
+ * unless the batch's calls are kept (written_runs).
  */
 static void target_call_end(struct profile *pf, const double box[4])
 {
@@ -909,7 +1034,7 @@ static void target_call_end(struct profile *pf, const double box[4])
 	     pf->target_worst > 0 && r0 <= r1 && i <= (int32_t)r1 - pf->clip.y0 + 1; i++)
 		pf->runs[i] = 0;
 	pf->call_runs = 0;
-	pf->reads = pf->reads && !pf->writes;
+	pf->reads = pf->reads && (!pf->writes || (pf->written && pf->written_work >= 0));
 	pf->target = pf->target_worst;
 }
 
@@ -1029,11 +1154,6 @@ static void grow_box(double box[4], struct proto_point64 p)
 	{                                                                                          \
 		INFINITY, INFINITY, -INFINITY, -INFINITY                                           \
 	}
-
-static struct raster_point rpt(struct proto_point64 p)
-{
-	return (struct raster_point){p.x, p.y};
-}
 
 /* At least what add_convex_reach adds to a row of the triangle t for its slant. */
 static double triangle_slant(const struct raster_point t[3])
@@ -1372,6 +1492,8 @@ static void fill_profile(struct profile *pf, const struct proto_request *req)
 	bool exact = pf->edge_row == 0 && pf->edge_weight == 1;
 
 	pf->overlap = !each && exact;
+	pf->written = each && pf->reads && pf->writes ? malloc(nc * sizeof(*pf->written)) : NULL;
+	pf->wpts = p, pf->wenc = enc, pf->written_work = WRITTEN_WORK;
 	for (size_t i = 0, k = 0; i < nc; k += counts[i++]) {
 		double box[4] = NO_BOX;
 		bool convex;
@@ -1410,8 +1532,18 @@ static void fill_profile(struct profile *pf, const struct proto_request *req)
 			call_end(pf);
 		if (each && counts[i] >= 3)
 			add_call_box(pf, req, i, i + 1, k, box);
+		/* what it may write (its box, even a call of no area writes the masks there) */
+		if (pf->written && counts[i])
+			pf->written[pf->nwritten++] = (struct written_call){
+				{box[0] - WRITTEN_PAD, box[1] - WRITTEN_PAD, box[2] + WRITTEN_PAD,
+				 box[3] + WRITTEN_PAD},
+				k,
+				counts[i]};
 		pf->convex = pf->convex && !each;
 	}
+	free(pf->written);
+	pf->written = NULL;
+	pf->nwritten = 0;
 	if (!each)
 		add_call_box(pf, req, 0, nc, 0, all);
 	pf->convex = false;
@@ -2261,6 +2393,7 @@ static void target_init(struct profile *pf, const struct raster_surface *s, bool
 		pf->mask_stride = (size_t)t->clip_mask->stride;
 		pf->writes = pf->writes || t->mask_out;
 	}
+	pf->read_most = TARGET_READ_MOST;
 	pf->read_left = TARGET_READ_MAX * ((double)pf->clip.x1 - pf->clip.x0) *
 			((double)pf->clip.y1 - pf->clip.y0);
 }

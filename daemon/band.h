@@ -36,12 +36,14 @@
  *    reach there (their width, and where both sides lean the same way
  *    the slower one's slant: every pixel of non-zero winding lies in one
  *    of them), when these are fewer than its box's; where the stencil
- *    and the clip mask under a fill call's box are read (a fill's, not
- *    after a call of the same request that may write them), such a
- *    pixel costs BAND_TARGET_ONE and each run of the apply step
+ *    and the clip mask under a fill call's box are read (a fill's), such
+ *    a pixel costs BAND_TARGET_ONE and each run of the apply step
  *    BAND_TARGET_RUN: in each row of the box one for each pixel whose
  *    values differ from its left neighbour's and one more, and one for
  *    each edge in the row (antialiased, each of its partial pixels);
+ *    after calls of the same POLYGONS that may write them, also two for
+ *    each such call's box that meets its own and one for each of their
+ *    edges' (as its own) whose pixels may lie in its columns;
  *  - an aliased hairline adds its pixels;
  *  - a mesh's triangle adds each of its rows walked (10), its set-up at
  *    its first row (600), the pixels of

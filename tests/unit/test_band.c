@@ -945,6 +945,149 @@ static void written_stencils_are_not_trusted(void)
 	raster_ctx_destroy(ctx);
 }
 
+/*
+ * The runs the apply step may take in row y of px (a fill drawn onto a
+ * cleared surface) over the stencil v and the clip mask m: covered pixels
+ * whose left neighbour is not covered, or has another coverage, stencil
+ * or mask value (a pixel of mask 0 is no fragment at all: more than the
+ * rasterizer takes).
+ */
+static uint64_t row_runs_masked(const uint32_t *px, const uint8_t *v, const uint8_t *m, int32_t y)
+{
+	uint64_t n = 0;
+
+	for (int32_t x = 0, i = y * TW; x < TW; x++, i++)
+		n += px[i] && (x == 0 || px[i - 1] != px[i] || v[i - 1] != v[i] || m[i - 1] != m[i]);
+	return n;
+}
+
+/*
+ * The points of call c of a pile of calls polygons of per points around
+ * (cx, cy) into pts: kind 0 random, 1 stars, 2 spikes, 3 slivers 1 px
+ * across moving 2.5 px a row down the pile (partial pixels all along,
+ * antialiased), and last a square of per (12) points over them all (each
+ * of its rows' runs those the slivers' edges left).
+ */
+static void pile_points(int kind, uint32_t c, uint32_t calls, uint32_t per, float cx, float cy,
+			float size)
+{
+	for (uint32_t i = 0; i < per; i++) {
+		float a = (float)(2 * M_PI * i / per) + (float)c * 0.37f;
+		float r = kind == 0   ? size * (float)rand() / (float)RAND_MAX
+			  : kind == 1 ? (i % 2 ? 0.3f : 1) * size
+				      : (i % 2 ? 0.02f : 1) * size;
+		float x = cx + r * cosf(a) + (float)(c % 5), y = cy + r * sinf(a) - (float)(c % 3);
+		/* along one side down, the other up; the square's sides 3 points each */
+		float t = (float)(i < per / 2 ? i : per - 1 - i) / (float)(per / 2 - 1);
+		float side = (float)(i % 3) / 3, x0 = cx - size + 2 * size * (float)c / (float)calls;
+
+		if (kind == 3 && c + 1 < calls) {
+			x = x0 + 5 * size * (t - 0.5f) + (i < per / 2 ? 0 : 1);
+			y = cy - size + 2 * size * t;
+		} else if (kind == 3) {
+			x = cx + size * (i < 3 ? 2 * side - 1 : i < 6 ? 1 : i < 9 ? 1 - 2 * side : -1);
+			y = cy + size * (i < 3 ? -1 : i < 6 ? 2 * side - 1 : i < 9 ? 1 : 1 - 2 * side);
+		}
+		pts[c * per + i] = (struct proto_point){x, y};
+	}
+}
+
+/*
+ * A batch's fill call after calls that wrote the stencil and the clip
+ * mask is charged the runs they may have left under it (band.c's
+ * written_runs): batches of 2 to 40 polygons of 3 to 12 points piled on
+ * one another (random, stars, spikes, and slivers under a square over
+ * them all), through a target that
+ * increments the stencil and intersects or replaces the clip mask, or
+ * writes one of them, aliased, exact and grid4, over stencils of one
+ * value and of runs. Drawn call by call in process, each call's pixels and
+ * runs over what the calls before it left: in every row the target's part
+ * of the profile is at least their sum (at BAND_TARGET_ONE a pixel and
+ * BAND_TARGET_RUN a run, or BAND_TARGET_PIXEL a pixel), and what the last
+ * call adds to it (the profile less that of the batch without it) at
+ * least the last call's.
+ */
+static void written_targets_bound_the_runs_left(void)
+{
+	static uint32_t px[TW * TH];
+	static uint8_t v[TW * TH], mk[TW * TH];
+	static uint64_t diff[TH], prior[TH];
+	static double least[TH], least_last[TH];
+	static const enum raster_aa modes[] = {RASTER_AA_NONE, RASTER_AA_EXACT, RASTER_AA_GRID4};
+	struct raster_ctx *ctx = raster_ctx_create();
+	struct raster_surface s = {px, TW, TH, TW, {0, 0, TW, TH}, NULL};
+	struct raster_stencil stencil = {v, TW, TH, TW};
+	struct raster_mask mask = {mk, TW, TH, TW};
+	struct raster_stencil_test test = {RASTER_STENCIL_ALWAYS,    1,	  0xff, RASTER_STENCIL_KEEP,
+					   RASTER_STENCIL_INCR_WRAP, 0xff};
+
+	CHECK(ctx != NULL, "no context");
+	srand(37);
+	for (int k = 0; ctx && k < 216; k++) {
+		struct raster_style st = raster_style_default();
+		struct raster_target t = {&stencil, &test, &mask, &mask,
+					  k % 2 ? RASTER_MASK_INTERSECT : RASTER_MASK_REPLACE, false};
+		uint32_t calls = 2 + (uint32_t)rand() % 39, per = 3 + (uint32_t)rand() % 10;
+		float cx = TW * (0.2f + 0.6f * (float)rand() / (float)RAND_MAX);
+		float cy = TH * (0.2f + 0.6f * (float)rand() / (float)RAND_MAX);
+		float size = 2 + 80 * (float)rand() / (float)RAND_MAX;
+		bool rough = k / 54 % 2 && k / 18 % 4 != 3;
+
+		st.aa = modes[k / 2 % 3];
+		if (k / 6 % 3 == 1)
+			t.stencil = NULL;
+		else if (k / 6 % 3 == 2)
+			t.mask_out = NULL;
+		/* few slivers over a large polygon: its pixels' runs those they leave */
+		if (k / 18 % 4 == 3)
+			per = 12, calls = 6 + calls % 10, size = 60 + size / 4;
+		for (uint32_t c = 0; c < calls; c++)
+			pile_points(k / 18 % 4, c, calls, per, cx, cy, size);
+		/* one value under the slivers, so that their runs decide */
+		stencil_runs(v, rough ? 2 : 0);
+		for (int32_t i = 0; i < TW * TH; i++)
+			mk[i] = (uint8_t)(rough ? 255 - i % 7 * 20 : 255);
+		target_rows(pts, (calls - 1) * per, calls - 1, true, &st, &t, prior);
+		target_rows(pts, calls * per, calls, true, &st, &t, diff);
+		memset(least, 0, sizeof(least));
+		for (uint32_t c = 0; c < calls; c++) {
+			static struct raster_point q[16];
+
+			for (uint32_t i = 0; i < per; i++)
+				q[i] = (struct raster_point){pts[c * per + i].x, pts[c * per + i].y};
+			memset(px, 0, sizeof(px));
+			s.target = NULL;
+			CHECK(raster_fill_polygon(ctx, &s, q, &per, 1, &st) >= 0, "fill failed");
+			for (int32_t y = 0; y < TH; y++) {
+				uint64_t n = row_covered(px, y), runs = row_runs_masked(px, v, mk, y);
+
+				double one = (double)n * BAND_TARGET_ONE +
+					     fmin((double)runs * BAND_TARGET_RUN,
+						  (double)n * (BAND_TARGET_PIXEL - BAND_TARGET_ONE));
+
+				least[y] += one;
+				least_last[y] = one;
+			}
+			s.target = &t;
+			CHECK(raster_fill_polygon(ctx, &s, q, &per, 1, &st) >= 0, "fill failed");
+		}
+		s.target = NULL;
+		for (int32_t y = 0; y < TH; y++) {
+			CHECK((double)diff[y] >= least[y],
+			      "batch %d (%u calls of %u points, aa %d, mask op %d) row %d: %llu "
+			      "charged, %.0f least",
+			      k, calls, per, (int)st.aa, (int)t.mask_op, y, (unsigned long long)diff[y],
+			      least[y]);
+			CHECK((double)diff[y] - (double)prior[y] >= least_last[y],
+			      "batch %d (%u calls of %u points, aa %d, mask op %d) row %d: the last "
+			      "call charged %.0f, %.0f least",
+			      k, calls, per, (int)st.aa, (int)t.mask_op, y,
+			      (double)diff[y] - (double)prior[y], least_last[y]);
+		}
+	}
+	raster_ctx_destroy(ctx);
+}
+
 /* per (1/100) more in out[y] for each pixel of row y of the box of px's covered pixels. */
 static void add_box_rows(const uint32_t *px, uint64_t *out, uint64_t per)
 {
@@ -1530,6 +1673,7 @@ int main(void)
 	RUN(target_bound_covers_the_fragments);
 	RUN(target_charges_grow_with_the_runs);
 	RUN(written_stencils_are_not_trusted);
+	RUN(written_targets_bound_the_runs_left);
 	RUN(plain_fills_cost_the_pixels_they_cover);
 	RUN(motions_cost_their_instants);
 	RUN(convex_fills_cost_the_rows_they_draw);
