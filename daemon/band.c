@@ -1038,12 +1038,17 @@ static void target_call_end(struct profile *pf, const double box[4])
 	pf->target = pf->target_worst;
 }
 
-/* A fill call's box, every pixel charged as covered; through a target read where it pays. */
+/*
+ * A fill call's box, every pixel charged as covered; through a target read
+ * where it pays, decided on the pixels add_box charges (its whole rows).
+ */
 static void add_call_whole(struct profile *pf, const double box[4])
 {
-	double w = min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0);
-	double rows = min_d(box[3], pf->clip.y1) - max_d(box[1], pf->clip.y0) + 1;
-	bool read = target_reads(pf, box, (w + 2) * rows);
+	double w = min_d(box[2], pf->clip.x1) - max_d(box[0], pf->clip.x0), r0, r1;
+	bool read;
+
+	clip_rows(pf, box[1], box[3], &r0, &r1);
+	read = target_reads(pf, box, r0 <= r1 && w >= 0 ? (w + 2) * (r1 - r0 + 1) : 0);
 
 	add_box(pf, box[0], box[1], box[2], box[3]);
 	if (read)

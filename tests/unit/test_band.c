@@ -978,10 +978,11 @@ static void pile_points(int kind, uint32_t c, uint32_t calls, uint32_t per, floa
 				      : (i % 2 ? 0.02f : 1) * size;
 		float x = cx + r * cosf(a) + (float)(c % 5), y = cy + r * sinf(a) - (float)(c % 3);
 		/* along one side down, the other up; the square's sides 3 points each */
-		float t = (float)(i < per / 2 ? i : per - 1 - i) / (float)(per / 2 - 1);
 		float side = (float)(i % 3) / 3, x0 = cx - size + 2 * size * (float)c / (float)calls;
 
 		if (kind == 3 && c + 1 < calls) {
+			float t = (float)(i < per / 2 ? i : per - 1 - i) / (float)(per / 2 - 1);
+
 			x = x0 + 5 * size * (t - 0.5f) + (i < per / 2 ? 0 : 1);
 			y = cy - size + 2 * size * t;
 		} else if (kind == 3) {
