@@ -110,6 +110,37 @@ int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s, const struct 
 		 const uint32_t *counts, uint32_t ncontours, const struct raster_style *style);
 
 /*
+ * raster_style_check and raster_surface_check, inline for the fills that
+ * check every call (a shape missing the clip costs little more than its
+ * checks): one test of all the fields, | and & in place of || and &&.
+ * w - w is 0 for a finite w, NaN otherwise.
+ */
+static inline int style_check(const struct raster_style *st)
+{
+	if (!st)
+		return -EINVAL;
+
+	bool bad = ((unsigned)st->aa >= RASTER_AA_COUNT) | ((unsigned)st->rule >= RASTER_FILL_COUNT) |
+		   ((unsigned)st->cap >= RASTER_CAP_COUNT) | ((unsigned)st->join >= RASTER_JOIN_COUNT) |
+		   ((unsigned)st->method >= RASTER_METHOD_COUNT) |
+		   ((unsigned)st->blend >= RASTER_BLEND_COUNT);
+
+	bad |= !((st->line_width - st->line_width) + (st->miter_limit - st->miter_limit) == 0);
+	return bad ? -EINVAL : 0;
+}
+
+static inline int surface_check(const struct raster_surface *s)
+{
+	if (!s || !s->pixels)
+		return -EINVAL;
+
+	bool bad = (s->width < 1) | (s->width > RASTER_MAX_DIM) | (s->height < 1) |
+		   (s->height > RASTER_MAX_DIM) | (s->stride < s->width);
+
+	return bad ? -EINVAL : 0;
+}
+
+/*
  * polygon_fill aliased or exact (style->aa RASTER_AA_NONE or
  * RASTER_AA_EXACT, not tessellated) of s's pixels through s->target by
  * f's fragments (target_frags_init), drawn whatever the colour: its
@@ -138,6 +169,19 @@ int clip_rings_fixed(struct raster_ctx *ctx, const struct raster_point *pts,
  * 0 or -ENOMEM / -E2BIG.
  */
 int clip_rings_reserve(struct raster_ctx *ctx, size_t total, uint32_t ncontours);
+
+/* The most points clip_small_inside takes. */
+#define CLIP_SMALL 8
+
+/*
+ * The ring clip_rings_fixed makes of one contour of n (3 .. CLIP_SMALL)
+ * points that all lie in box (inside), without its buffer: in v, which
+ * out points to, and *count, out's count. False when clip_rings_fixed
+ * keeps no ring (no area).
+ */
+bool clip_small_inside(const struct raster_point *pts, uint32_t n, struct raster_rect box,
+		       int32_t shift, struct fix_point v[CLIP_SMALL], uint32_t *count,
+		       struct rings *out);
 
 /* clip_rings_fixed to 24.8. */
 int clip_rings(struct raster_ctx *ctx, const struct raster_point *pts,

@@ -13,6 +13,9 @@
  * same shapes), a convex or monotone
  * ring's fill call in every row it draws at least its walk and pixels
  * (and a ring the clip cuts at the general rates),
+ * a MOTION in every row at least each instant's box, posed where the
+ * rasterizer takes it (jittered and stochastic times too), and its
+ * picture's pixels blended,
  * round caps by the points the stroker makes of them; the flat polygon
  * that lies in one row is refused, and heavy legitimate draws are not.
  * Meshes cost their triangles' rows (only those), a full-layer mesh of a
@@ -943,6 +946,255 @@ static void written_stencils_are_not_trusted(void)
 }
 
 /*
+ * The runs the apply step may take in row y of px (a fill drawn onto a
+ * cleared surface) over the stencil v and the clip mask m: covered pixels
+ * whose left neighbour is not covered, or has another coverage, stencil
+ * or mask value (a pixel of mask 0 is no fragment at all: more than the
+ * rasterizer takes).
+ */
+static uint64_t row_runs_masked(const uint32_t *px, const uint8_t *v, const uint8_t *m, int32_t y)
+{
+	uint64_t n = 0;
+
+	for (int32_t x = 0, i = y * TW; x < TW; x++, i++)
+		n += px[i] && (x == 0 || px[i - 1] != px[i] || v[i - 1] != v[i] || m[i - 1] != m[i]);
+	return n;
+}
+
+/*
+ * The points of call c of a pile of calls polygons of per points around
+ * (cx, cy) into pts: kind 0 random, 1 stars, 2 spikes, 3 slivers 1 px
+ * across moving 2.5 px a row down the pile (partial pixels all along,
+ * antialiased), and last a square of per (12) points over them all (each
+ * of its rows' runs those the slivers' edges left).
+ */
+static void pile_points(int kind, uint32_t c, uint32_t calls, uint32_t per, float cx, float cy,
+			float size)
+{
+	for (uint32_t i = 0; i < per; i++) {
+		float a = (float)(2 * M_PI * i / per) + (float)c * 0.37f;
+		float r = kind == 0   ? size * (float)rand() / (float)RAND_MAX
+			  : kind == 1 ? (i % 2 ? 0.3f : 1) * size
+				      : (i % 2 ? 0.02f : 1) * size;
+		float x = cx + r * cosf(a) + (float)(c % 5), y = cy + r * sinf(a) - (float)(c % 3);
+		/* along one side down, the other up; the square's sides 3 points each */
+		float side = (float)(i % 3) / 3, x0 = cx - size + 2 * size * (float)c / (float)calls;
+
+		if (kind == 3 && c + 1 < calls) {
+			float t = (float)(i < per / 2 ? i : per - 1 - i) / (float)(per / 2 - 1);
+
+			x = x0 + 5 * size * (t - 0.5f) + (i < per / 2 ? 0 : 1);
+			y = cy - size + 2 * size * t;
+		} else if (kind == 3) {
+			x = cx + size * (i < 3 ? 2 * side - 1 : i < 6 ? 1 : i < 9 ? 1 - 2 * side : -1);
+			y = cy + size * (i < 3 ? -1 : i < 6 ? 2 * side - 1 : i < 9 ? 1 : 1 - 2 * side);
+		}
+		pts[c * per + i] = (struct proto_point){x, y};
+	}
+}
+
+/*
+ * A batch's fill call after calls that wrote the stencil and the clip
+ * mask is charged the runs they may have left under it (band.c's
+ * written_runs): batches of 2 to 40 polygons of 3 to 12 points piled on
+ * one another (random, stars, spikes, and slivers under a square over
+ * them all), through a target that
+ * increments the stencil and intersects or replaces the clip mask, or
+ * writes one of them, aliased, exact and grid4, over stencils of one
+ * value and of runs. Drawn call by call in process, each call's pixels and
+ * runs over what the calls before it left: in every row the target's part
+ * of the profile is at least their sum (at BAND_TARGET_ONE a pixel and
+ * BAND_TARGET_RUN a run, or BAND_TARGET_PIXEL a pixel), and what the last
+ * call adds to it (the profile less that of the batch without it) at
+ * least the last call's.
+ */
+static void written_targets_bound_the_runs_left(void)
+{
+	static uint32_t px[TW * TH];
+	static uint8_t v[TW * TH], mk[TW * TH];
+	static uint64_t diff[TH], prior[TH];
+	static double least[TH], least_last[TH];
+	static const enum raster_aa modes[] = {RASTER_AA_NONE, RASTER_AA_EXACT, RASTER_AA_GRID4};
+	struct raster_ctx *ctx = raster_ctx_create();
+	struct raster_surface s = {px, TW, TH, TW, {0, 0, TW, TH}, NULL};
+	struct raster_stencil stencil = {v, TW, TH, TW};
+	struct raster_mask mask = {mk, TW, TH, TW};
+	struct raster_stencil_test test = {RASTER_STENCIL_ALWAYS,    1,	  0xff, RASTER_STENCIL_KEEP,
+					   RASTER_STENCIL_INCR_WRAP, 0xff};
+
+	CHECK(ctx != NULL, "no context");
+	srand(37);
+	for (int k = 0; ctx && k < 216; k++) {
+		struct raster_style st = raster_style_default();
+		struct raster_target t = {&stencil, &test, &mask, &mask,
+					  k % 2 ? RASTER_MASK_INTERSECT : RASTER_MASK_REPLACE, false};
+		uint32_t calls = 2 + (uint32_t)rand() % 39, per = 3 + (uint32_t)rand() % 10;
+		float cx = TW * (0.2f + 0.6f * (float)rand() / (float)RAND_MAX);
+		float cy = TH * (0.2f + 0.6f * (float)rand() / (float)RAND_MAX);
+		float size = 2 + 80 * (float)rand() / (float)RAND_MAX;
+		bool rough = k / 54 % 2 && k / 18 % 4 != 3;
+
+		st.aa = modes[k / 2 % 3];
+		if (k / 6 % 3 == 1)
+			t.stencil = NULL;
+		else if (k / 6 % 3 == 2)
+			t.mask_out = NULL;
+		/* few slivers over a large polygon: its pixels' runs those they leave */
+		if (k / 18 % 4 == 3)
+			per = 12, calls = 6 + calls % 10, size = 60 + size / 4;
+		for (uint32_t c = 0; c < calls; c++)
+			pile_points(k / 18 % 4, c, calls, per, cx, cy, size);
+		/* one value under the slivers, so that their runs decide */
+		stencil_runs(v, rough ? 2 : 0);
+		for (int32_t i = 0; i < TW * TH; i++)
+			mk[i] = (uint8_t)(rough ? 255 - i % 7 * 20 : 255);
+		target_rows(pts, (calls - 1) * per, calls - 1, true, &st, &t, prior);
+		target_rows(pts, calls * per, calls, true, &st, &t, diff);
+		memset(least, 0, sizeof(least));
+		for (uint32_t c = 0; c < calls; c++) {
+			static struct raster_point q[16];
+
+			for (uint32_t i = 0; i < per; i++)
+				q[i] = (struct raster_point){pts[c * per + i].x, pts[c * per + i].y};
+			memset(px, 0, sizeof(px));
+			s.target = NULL;
+			CHECK(raster_fill_polygon(ctx, &s, q, &per, 1, &st) >= 0, "fill failed");
+			for (int32_t y = 0; y < TH; y++) {
+				uint64_t n = row_covered(px, y), runs = row_runs_masked(px, v, mk, y);
+
+				double one = (double)n * BAND_TARGET_ONE +
+					     fmin((double)runs * BAND_TARGET_RUN,
+						  (double)n * (BAND_TARGET_PIXEL - BAND_TARGET_ONE));
+
+				least[y] += one;
+				least_last[y] = one;
+			}
+			s.target = &t;
+			CHECK(raster_fill_polygon(ctx, &s, q, &per, 1, &st) >= 0, "fill failed");
+		}
+		s.target = NULL;
+		for (int32_t y = 0; y < TH; y++) {
+			CHECK((double)diff[y] >= least[y],
+			      "batch %d (%u calls of %u points, aa %d, mask op %d) row %d: %llu "
+			      "charged, %.0f least",
+			      k, calls, per, (int)st.aa, (int)t.mask_op, y, (unsigned long long)diff[y],
+			      least[y]);
+			CHECK((double)diff[y] - (double)prior[y] >= least_last[y],
+			      "batch %d (%u calls of %u points, aa %d, mask op %d) row %d: the last "
+			      "call charged %.0f, %.0f least",
+			      k, calls, per, (int)st.aa, (int)t.mask_op, y,
+			      (double)diff[y] - (double)prior[y], least_last[y]);
+		}
+	}
+	raster_ctx_destroy(ctx);
+}
+
+/* per (1/100) more in out[y] for each pixel of row y of the box of px's covered pixels. */
+static void add_box_rows(const uint32_t *px, uint64_t *out, uint64_t per)
+{
+	int32_t x0 = TW, x1 = -1, y0 = TH, y1 = -1;
+
+	for (int32_t y = 0; y < TH; y++)
+		for (int32_t x = 0; x < TW; x++)
+			if (px[y * TW + x]) {
+				x0 = x < x0 ? x : x0, x1 = x > x1 ? x : x1;
+				y0 = y < y0 ? y : y0, y1 = y;
+			}
+	for (int32_t y = y0; y <= y1; y++)
+		out[y] += (uint64_t)(x1 - x0 + 1) * per;
+}
+
+/*
+ * A MOTION's instants lie where the rasterizer takes them: its regular,
+ * jittered and stochastic times (raster_motion_time), not the regular
+ * ones alone. Motions of 1 to 8 samples of random polygons and stars a
+ * third of the layer's size that cross it so fast that only an instant
+ * within 10^-3 of the shutter of one chosen sample is near it (an instant
+ * the regular times miss), or of 1 to 64 samples of polygons of 3 to 6
+ * points over the layer moving slowly (their boxes' pixels the most of
+ * their work): in every row the profile charges at
+ * least 0.45 for each pixel of the box of what each instant covers (the
+ * instant drawn alone, a motion of one pose: drawn and summed over its
+ * box) and 3 for each pixel of the motion's picture (its blend).
+ */
+static void motions_cost_their_instants(void)
+{
+	static uint32_t px[TW * TH];
+	static uint64_t covered[TH];
+	struct raster_ctx *ctx = raster_ctx_create();
+	struct raster_surface s = {px, TW, TH, TW, {0, 0, TW, TH}, NULL};
+
+	CHECK(ctx != NULL, "no context");
+	srand(31);
+	for (int k = 0; ctx && k < 240; k++) {
+		struct raster_style st = raster_style_default();
+		bool slow = k / 3 % 2 == 0;
+		uint32_t n = 3 + (uint32_t)rand() % (slow ? 4 : 30), count = n;
+		static struct raster_point q[64];
+		struct raster_motion m = {{TW / 2.0, TH / 2.0},
+					  {0, 0, 0, 1},
+					  {0, 0, 0, 1},
+					  1 + (uint32_t)rand() % (slow ? 64 : 8),
+					  (enum raster_time)(k % 3),
+					  (uint32_t)rand()};
+		double fast = slow ? 60 : 1e6, t, sx = rand() % 2 ? 1 : -1, shrink = slow ? 1 : 3;
+		struct proto_request req = {.opcode = PROTO_MOTION};
+		uint64_t prep;
+		double points;
+
+		st.aa = k / 6 % 2 ? RASTER_AA_EXACT : RASTER_AA_NONE;
+		attack_points(k % 2 ? 6 : 0, n, 10);
+		for (uint32_t i = 0; i < n; i++)
+			q[i] = (struct raster_point){(pts[i].x - TW / 2.0) / shrink + TW / 2.0,
+						     (pts[i].y - TH / 2.0) / shrink + TH / 2.0};
+		/* the chosen sample's instant over the layer, the others far from it when fast */
+		t = raster_motion_time(&m, (uint32_t)rand() % m.samples);
+		m.from = (struct raster_pose){-sx * fast * t, -fast * t / 3, -t, 1 + t};
+		m.to = (struct raster_pose){sx * fast * (1 - t), fast * (1 - t) / 3, 1 - t,
+					    1 - (1 - t) / 2};
+		memset(covered, 0, sizeof(covered));
+		for (uint32_t i = 0; i < m.samples; i++) {
+			double u = raster_motion_time(&m, i);
+			struct raster_pose at = {m.from.tx + u * (m.to.tx - m.from.tx),
+						 m.from.ty + u * (m.to.ty - m.from.ty),
+						 m.from.angle + u * (m.to.angle - m.from.angle),
+						 m.from.scale + u * (m.to.scale - m.from.scale)};
+			struct raster_motion one = {m.pivot, at, at, 1, RASTER_TIME_REGULAR, 0};
+
+			memset(px, 0, sizeof(px));
+			CHECK(raster_fill_polygon_motion(ctx, &s, q, &count, 1, &one, &st) >= 0,
+			      "instant %u failed", i);
+			add_box_rows(px, covered, 45);
+		}
+		memset(px, 0, sizeof(px));
+		CHECK(raster_fill_polygon_motion(ctx, &s, q, &count, 1, &m, &st) >= 0,
+		      "motion %d failed", k);
+		for (int32_t y = 0; y < TH; y++)
+			if (row_covered(px, y) * 300 > covered[y])
+				covered[y] = row_covered(px, y) * 300;
+		for (uint32_t i = 0; i < n; i++)
+			pts[i] = (struct proto_point){(float)q[i].x, (float)q[i].y};
+		req.u.motion.m = (struct proto_motion){m.samples,
+						       (uint32_t)m.time,
+						       m.seed,
+						       1,
+						       m.pivot.x,
+						       m.pivot.y,
+						       {m.from.tx, m.from.ty, m.from.angle, m.from.scale},
+						       {m.to.tx, m.to.ty, m.to.angle, m.to.scale}};
+		req.u.motion.poly = (struct proto_runs){1, n, &count, (const struct proto_points *)pts};
+		band_profile(&req, &st, NULL, &s, rows, &prep, &points);
+		for (int32_t y = 0; y < TH; y++)
+			CHECK(rows[y] * 100 >= covered[y],
+			      "motion %d (%u points, %u samples, time %d, aa %d) row %d: %llu charged, "
+			      "%.2f covered",
+			      k, n, m.samples, (int)m.time, (int)st.aa, y, (unsigned long long)rows[y],
+			      covered[y] / 100.0);
+	}
+	raster_ctx_destroy(ctx);
+}
+
+/*
  * A plain fill's pixel, aliased or exact, is charged only where its
  * edges' triangles from its points' mean reach in its row (band.c's
  * add_call_box): MULTIPLY adds 0.3 to each pixel charged (op_fill_cost),
@@ -1422,7 +1674,9 @@ int main(void)
 	RUN(target_bound_covers_the_fragments);
 	RUN(target_charges_grow_with_the_runs);
 	RUN(written_stencils_are_not_trusted);
+	RUN(written_targets_bound_the_runs_left);
 	RUN(plain_fills_cost_the_pixels_they_cover);
+	RUN(motions_cost_their_instants);
 	RUN(convex_fills_cost_the_rows_they_draw);
 	RUN(overlap_bound_covers_the_strips);
 	RUN(round_caps_cost_their_points);
