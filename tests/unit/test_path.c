@@ -21,6 +21,7 @@
 #include "../check.h"
 #include "../rng.h"
 #include "path_gen.h"
+#include "fill.h"
 
 /* The oracle flattens within this: its own share of the error, sqrt 2 of it per pixel. */
 #define ORACLE_TOL 1e-4
@@ -461,6 +462,153 @@ static void test_coverage_is_fill_path_exact(void)
 }
 
 /*
+ * A random path for the dense fill: mostly shapes it takes (blobs, with
+ * holes or several side by side, nested rings wound either way, convex
+ * curves), some it must leave to the exact fill (anything at all), at any
+ * size from a few pixels to a glyph's, anywhere on the sub-pixel grid.
+ */
+static void dense_case(struct gen_path *g, int k, double size, struct raster_affine *m)
+{
+	struct raster_point c = {size / 2, size / 2};
+
+	switch (k % 5) {
+	case 0:
+		gen_blob(g, c, size / 2, k & 8);
+		break;
+	case 1:	/* two blobs side by side, close enough to share pixels at times */
+		gen_blob(g, (struct raster_point){size / 4, size / 2}, size / 4, false);
+		gen_ring(g, (struct raster_point){size * 0.74, size / 2}, size * 0.2, size / 4,
+			 rnd_int(4, 9), k & 8);
+		break;
+	case 2:	/* a ring in a ring in a ring, the middle one either way */
+		g->nops = g->npts = 0;
+		gen_ring(g, c, 0.45 * size, 0.5 * size, rnd_int(4, 9), false);
+		gen_ring(g, c, 0.28 * size, 0.38 * size, rnd_int(4, 9), !(k & 8));
+		gen_ring(g, c, 0.1 * size, 0.2 * size, rnd_int(4, 9), false);
+		break;
+	case 3:
+		gen_convex_curve(g, size, k & 8);
+		break;
+	default:
+		gen_any(g, 0, 0, size, size);
+		break;
+	}
+	*m = gen_rotation(rnd_in(0, 7), rnd_in(0.9, 1.1), rnd_in(1, 2), rnd_in(1, 2));
+}
+
+/*
+ * The dense fill's masks (fill_dense, which raster_path_coverage tries
+ * first) are raster_fill_path's exact coverage bit for bit under both
+ * rules, for shapes from 3 to 200 px; it takes most of the simple and
+ * nested shapes, and leaves the rest to the exact fill untouched.
+ */
+static void test_dense_coverage_is_fill_path_exact(void)
+{
+	enum { N = 1200, W = 212 };
+	static uint8_t a[W * W], b[W * W];
+	static uint32_t px[W * W];
+	int bad = 0, taken = 0, taken_nested = 0, left_untouched = 0, left = 0;
+
+	for (int k = 0; k < N; k++) {
+		double size = k % 3 == 0 ? rnd_in(3, 20) : rnd_in(20, 200);
+		int w = (int)size + 6, h = (int)size + 5;
+		struct raster_mask mask = {a, w, h, w}, dense = {b, w, h, w};
+		struct raster_surface s = {px, w, h, w, {0, 0, w, h}, NULL};
+		struct raster_style style = raster_style_default();
+		const struct raster_point *pts;
+		const uint32_t *counts;
+		struct raster_affine m;
+		struct gen_path g;
+		struct rings r;
+		uint32_t nc;
+
+		dense_case(&g, k, size, &m);
+		style.rule = (enum raster_fill_rule)(k / 5 & 1);
+
+		struct raster_path path = gen_raster(&g);
+
+		for (int i = 0; i < w * h; i++)
+			px[i] = 0xff000000u;
+		CHECK(raster_path_coverage(ctx, &mask, &path, &m, style.rule) == 0, "coverage %d", k);
+		CHECK(raster_fill_path(ctx, &s, &path, &m, &style) == 0, "fill %d", k);
+		for (int i = 0; i < w * h; i++)
+			bad += a[i] != (px[i] & 0xff);
+		/* the same rings into fill_dense alone: taken, or the mask left as it was */
+		CHECK(raster_path_flatten(ctx, &path, &m, RASTER_PATH_TOLERANCE, &pts, &counts, &nc) ==
+			      0 && clip_rings_fixed(ctx, pts, counts, nc, raster_rect_of_size(w, h),
+						     false, CELL_SHIFT, &r) == 0,
+		      "rings %d", k);
+		memset(b, 0x5a, sizeof(b));
+		if (!r.ncontours)
+			continue;
+		if (fill_dense(ctx, &r, &dense, style.rule == RASTER_FILL_EVEN_ODD) == 0) {
+			taken++;
+			taken_nested += r.ncontours > 1;
+			bad += memcmp(a, b, (size_t)(w * h)) != 0;
+		} else {
+			left++;
+			for (int i = 0; i < w * h && b[i] == 0x5a; i++)
+				left_untouched += i == w * h - 1;
+		}
+	}
+	CHECK(!bad, "%d pixels differ", bad);
+	CHECK(left_untouched == left, "%d of %d masks left to the exact fill were written",
+	      left - left_untouched, left);
+	CHECK(taken >= N / 3 && taken_nested >= N / 5, "dense fill took %d of %d (%d nested)", taken,
+	      N, taken_nested);
+	printf("# dense fill took %d of %d shapes (%d of several contours)\n", taken, N, taken_nested);
+}
+
+/*
+ * A curl of three edges inside one pixel, turning past 180 degrees and
+ * crossing itself (winding numbers 0, 1 and 2 there), in a contour of
+ * more than 2 (RUN_GAP + 2) + 2 edges beside a second contour: fill_exact
+ * resolves that pixel by its exact overlap; the dense fill takes the
+ * shape and gives its pixels, at many sub-pixel offsets, under both rules.
+ */
+static void test_dense_curl_is_resolved_exactly(void)
+{
+	static const double ring[][2] = {
+		{2, 10.25}, {10.05, 10.25}, {10.45, 10.25}, {10.25, 10.45}, {10.25, 10.05}, {18, 10.05},
+		{18, 12}, {18, 14}, {18, 16}, {18, 18}, {16, 18}, {12, 18}, {8, 18},
+		{4, 18}, {2, 18}, {2, 16}, {2, 14}, {2, 12},
+	};
+	const int w = 24, h = 24, n = sizeof(ring) / sizeof(ring[0]);
+	uint8_t b[24 * 24];
+	uint32_t px[24 * 24];
+	int bad = 0, taken = 0;
+
+	for (int k = 0; k < 64; k++) {
+		struct raster_point pts[sizeof(ring) / sizeof(ring[0]) + 4];
+		uint32_t counts[2] = {(uint32_t)n, 4};
+		double dx = (k % 8) / 16.0 + 0.01, dy = (k / 8) / 16.0 + 0.02;	/* the curl in one pixel */
+		struct raster_mask dense = {b, w, h, w};
+		struct raster_surface sf = {px, w, h, w, {0, 0, w, h}, NULL};
+		struct raster_style style = raster_style_default();
+		struct rings r;
+
+		for (int i = 0; i < n; i++)
+			pts[i] = (struct raster_point){ring[i][0] + dx, ring[i][1] + dy};
+		pts[n] = (struct raster_point){3 + dx, 3 + dy};
+		pts[n + 1] = (struct raster_point){7 + dx, 3 + dy};
+		pts[n + 2] = (struct raster_point){7 + dx, 6 + dy};
+		pts[n + 3] = (struct raster_point){3 + dx, 6 + dy};
+		style.rule = (enum raster_fill_rule)(k & 1);
+		for (int i = 0; i < w * h; i++)
+			px[i] = 0xff000000u;
+		CHECK(raster_fill_polygon(ctx, &sf, pts, counts, 2, &style) == 0, "fill %d", k);
+		CHECK(clip_rings_fixed(ctx, pts, counts, 2, raster_rect_of_size(w, h), false,
+				       CELL_SHIFT, &r) == 0, "rings %d", k);
+		memset(b, 0x5a, sizeof(b));
+		if (fill_dense(ctx, &r, &dense, k & 1) == 0)
+			taken++;
+		for (int i = 0; i < w * h; i++)
+			bad += b[i] != (px[i] & 0xff);
+	}
+	CHECK(!bad && taken == 64, "%d pixels differ; dense fill took %d of 64", bad, taken);
+}
+
+/*
  * A mask that holds part of a path is the part of the whole path's mask
  * that it covers (the path shifted by whole pixels): clipping to the mask
  * may move an edge crossing its border by a cell unit, within 1/255.
@@ -604,6 +752,8 @@ int main(void)
 	RUN(test_fill_path_refusals_draw_nothing);
 	RUN(test_coverage_within_bound_of_exact_area);
 	RUN(test_coverage_is_fill_path_exact);
+	RUN(test_dense_coverage_is_fill_path_exact);
+	RUN(test_dense_curl_is_resolved_exactly);
 	RUN(test_coverage_clipped_is_cut_unclipped);
 	RUN(test_coverage_refusals_leave_the_mask);
 	RUN(test_singular_map_covers_nothing);
