@@ -8,8 +8,11 @@
  * rectangle on the surface has its foot on the segment within 1/2 px of
  * the surface, inside the grown box) and the cut ends lie off the surface.
  * The surface rather than the clip, so that the outline does not depend
- * on the clip. An exact rectangle inside the clip, a convex ring, goes
- * to the convex fill at once (quad_exact).
+ * on the clip. A segment whose rectangle lies beyond a side of the clip
+ * (as most do in a stripe of a frame) is dropped before its normal is
+ * taken; an exact rectangle, a convex ring, goes to the convex fill at
+ * once where it lies inside the clip, else clipped straight to the exact
+ * fill (quad_exact).
  */
 #include <math.h>
 
@@ -34,7 +37,7 @@
 static bool half_normal(struct raster_point a, struct raster_point b, struct raster_point *n)
 {
 	double dx = b.x - a.x, dy = b.y - a.y;
-	double m = fmax(fabs(dx), fabs(dy));
+	double m = fabs(dx) > fabs(dy) ? fabs(dx) : fabs(dy);
 	struct raster_point d;
 
 	if (m < DIRECT_MAX && m > DIRECT_MIN) {
@@ -59,11 +62,12 @@ static bool half_normal(struct raster_point a, struct raster_point b, struct ras
 #define CONVEX_MIN 0x1p-4
 
 /*
- * The exact fill of the quad q of a -> b inside box: polygon_fill_frags's
- * fill of it, the same pixels, without the checks that line_draw_aa's
- * input has passed, and without the convex test that the quad passes
- * (CONVEX_MIN): straight from its ring to the convex fill. 1, nothing
- * drawn, where it does not serve (and without ctx, which
+ * The exact fill of the quad q of a -> b: polygon_fill_frags's fill of
+ * it, the same pixels, without the checks that line_draw_aa's input has
+ * passed. Inside box, without the convex test that the quad passes
+ * (CONVEX_MIN): straight from its ring to the convex fill; across box's
+ * sides, clipped as polygon_fill_frags clips it, to the exact fill. 1,
+ * nothing drawn, where it does not serve (and without ctx, which
  * polygon_fill_frags refuses).
  */
 static int quad_exact(struct raster_ctx *ctx, struct raster_surface *s,
@@ -74,24 +78,46 @@ static int quad_exact(struct raster_ctx *ctx, struct raster_surface *s,
 	struct paint p = {
 		.s = s, .color = blend_premultiply(style->color), .op = style->blend, .frags = f,
 	};
+	struct raster_point lo = q[0], hi = q[0];
 	uint32_t four = 4;
+	bool inside;
 	struct rings r;
 	int err;
 
 	if (!ctx || style->aa != RASTER_AA_EXACT || style->method == RASTER_METHOD_TESSELLATE ||
-	    fmax(fabs(b.x - a.x), fabs(b.y - a.y)) < CONVEX_MIN)
+	    (fabs(b.x - a.x) < CONVEX_MIN && fabs(b.y - a.y) < CONVEX_MIN))
 		return 1;
-	for (int i = 0; i < 4; i++)
-		if (!(q[i].x >= box.x0 && q[i].x <= box.x1 && q[i].y >= box.y0 && q[i].y <= box.y1))
-			return 1;
-	if (!f && !blend_visible(style->color, style->blend))
+	for (int i = 1; i < 4; i++) {
+		lo.x = q[i].x < lo.x ? q[i].x : lo.x;
+		lo.y = q[i].y < lo.y ? q[i].y : lo.y;
+		hi.x = q[i].x > hi.x ? q[i].x : hi.x;
+		hi.y = q[i].y > hi.y ? q[i].y : hi.y;
+	}
+	/* polygon_fill_frags's tests of its points, on the quad's */
+	inside = lo.x >= box.x0 && hi.x <= box.x1 && lo.y >= box.y0 && hi.y <= box.y1;
+	if (hi.x <= box.x0 || lo.x >= box.x1 || hi.y <= box.y0 || lo.y >= box.y1 ||
+	    (!f && !blend_visible(style->color, style->blend)))
 		return 0;
-	err = clip_rings_fixed(ctx, q, &four, 1, box, true, CELL_SHIFT, &r);
+	err = clip_rings_fixed(ctx, q, &four, 1, box, inside, CELL_SHIFT, &r);
 	if (err || !r.ncontours)
 		return err;
+	if (!inside)
+		return fill_exact(ctx, &r, &p);
 	if (raster_buf_reserve(&ctx->edges, fill_exact_convex_bytes(r.npts)))
 		return raster_mem_error(&ctx->mem);
 	return fill_exact_convex(ctx, &r, &p) ? 0 : 1;
+}
+
+/*
+ * Whether the rectangle of a -> b lies on or beyond a side of box, with
+ * room to spare: its corners lie within 1/2 px of the segment (and of its
+ * cut, within 1/512 px of it), so that polygon_fill_frags, which draws
+ * nothing of a ring whose points all do, would draw nothing of it.
+ */
+static bool beyond(struct raster_point a, struct raster_point b, struct raster_rect box)
+{
+	return (a.x > b.x ? a.x : b.x) + 1 <= box.x0 || (a.x < b.x ? a.x : b.x) - 1 >= box.x1 ||
+	       (a.y > b.y ? a.y : b.y) + 1 <= box.y0 || (a.y < b.y ? a.y : b.y) - 1 >= box.y1;
 }
 
 /* p inside [-2, x1] x [-2, y1]: line_cut leaves such an end as it is. */
@@ -105,11 +131,10 @@ int line_draw_aa(struct raster_ctx *ctx, struct raster_surface *s, struct raster
 		 const struct target_frags *f)
 {
 	struct raster_rect c = raster_surface_box(s);
-	struct raster_style fill = *style;
 	double x1 = s->width + 2, y1 = s->height + 2;
 	struct raster_point n;
 
-	if (c.x0 >= c.x1 || c.y0 >= c.y1 || !half_normal(a, b, &n))
+	if (c.x0 >= c.x1 || c.y0 >= c.y1 || (ctx && beyond(a, b, c)) || !half_normal(a, b, &n))
 		return 0;
 	if (!(in_grown(a, x1, y1) && in_grown(b, x1, y1)) && !line_cut(&a, &b, -2, -2, x1, y1))
 		return 0;
@@ -121,6 +146,7 @@ int line_draw_aa(struct raster_ctx *ctx, struct raster_surface *s, struct raster
 	};
 	uint32_t count = 4;
 	int err = quad_exact(ctx, s, q, a, b, style, f);
+	struct raster_style fill = *style;
 
 	if (err <= 0)
 		return err;

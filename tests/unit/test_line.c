@@ -790,14 +790,16 @@ static void test_translucent_walk(void)
  * translucent and opaque, over a varied background, give the pixels
  * raster_fill_polygon gives their quad, its corners the ends offset by
  * half the unit normal (as line_aa.c makes them); without a context each
- * is refused. Ends within 2 px of the surface, which the line keeps uncut.
+ * is refused. Ends within 2 px of the surface, which the line keeps uncut;
+ * a quarter of the lines along a side of the clip, within 1.5 px of it on
+ * either side, where the line is dropped, clipped or drawn whole.
  */
 static void test_aa_line_is_its_quad(void)
 {
 	static struct canvas line, quad;
 	int bad = 0;
 
-	for (int k = 0; k < 1200; k++) {
+	for (int k = 0; k < 2400; k++) {
 		double len = k % 3 == 0 ? ldexp(1, -(int)(rnd() % 16)) : rnd_coord(0, 40);
 		double t = rnd_coord(0, 7), x0 = rnd_coord(-2, BIG + 2), y0 = rnd_coord(-2, BIG + 2);
 		struct raster_point a = {x0, y0}, b = {x0 + len * cos(t), y0 + len * sin(t)};
@@ -805,11 +807,23 @@ static void test_aa_line_is_its_quad(void)
 		struct raster_style st = raster_style_default();
 		uint32_t four = 4;
 
-		b.x = fmin(fmax(b.x, -2), BIG + 2);
-		b.y = fmin(fmax(b.y, -2), BIG + 2);
 		if (k & 4)
 			clip = (struct raster_rect){(int)(rnd() % 40), (int)(rnd() % 40),
 						    48 + (int)(rnd() % 48), 48 + (int)(rnd() % 48)};
+		if (k & 16) {
+			/* along a side of the clip, within 1.5 px of it, either side */
+			int side = (int)(rnd() % 4);
+			double at = (side & 1 ? side & 2 ? clip.y1 : clip.y0
+					      : side & 2 ? clip.x1 : clip.x0) + rnd_coord(-1.5, 1.5);
+			double off = rnd_coord(-1, 1);
+
+			if (side & 1)
+				a.y = at, b.y = at + off;
+			else
+				a.x = at, b.x = at + off;
+		}
+		b.x = fmin(fmax(b.x, -2), BIG + 2);
+		b.y = fmin(fmax(b.y, -2), BIG + 2);
 
 		double dx = b.x - a.x, dy = b.y - a.y, l = sqrt(dx * dx + dy * dy);
 		struct raster_point n = {-(dy / l) / 2, (dx / l) / 2};
