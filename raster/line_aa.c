@@ -116,8 +116,8 @@ static int quad_exact(struct raster_ctx *ctx, struct raster_surface *s,
  */
 static bool beyond(struct raster_point a, struct raster_point b, struct raster_rect box)
 {
-	return (a.x > b.x ? a.x : b.x) + 1 <= box.x0 || (a.x < b.x ? a.x : b.x) - 1 >= box.x1 ||
-	       (a.y > b.y ? a.y : b.y) + 1 <= box.y0 || (a.y < b.y ? a.y : b.y) - 1 >= box.y1;
+	return (a.y > b.y ? a.y : b.y) + 1 <= box.y0 || (a.y < b.y ? a.y : b.y) - 1 >= box.y1 ||
+	       (a.x > b.x ? a.x : b.x) + 1 <= box.x0 || (a.x < b.x ? a.x : b.x) - 1 >= box.x1;
 }
 
 /* p inside [-2, x1] x [-2, y1]: line_cut leaves such an end as it is. */
@@ -126,15 +126,20 @@ static bool in_grown(struct raster_point p, double x1, double y1)
 	return p.x >= -2 && p.x <= x1 && p.y >= -2 && p.y <= y1;
 }
 
-int line_draw_aa(struct raster_ctx *ctx, struct raster_surface *s, struct raster_point a,
-		 struct raster_point b, const struct raster_style *style,
-		 const struct target_frags *f)
+/*
+ * line_draw_aa of a line not dropped at once. Not inlined: a line dropped
+ * at once then saves none of the registers that this needs.
+ */
+__attribute__((noinline)) static int line_draw_aa_near(struct raster_ctx *ctx,
+							struct raster_surface *s,
+							struct raster_point a, struct raster_point b,
+							const struct raster_style *style,
+							const struct target_frags *f)
 {
-	struct raster_rect c = raster_surface_box(s);
 	double x1 = s->width + 2, y1 = s->height + 2;
 	struct raster_point n;
 
-	if (c.x0 >= c.x1 || c.y0 >= c.y1 || (ctx && beyond(a, b, c)) || !half_normal(a, b, &n))
+	if (!half_normal(a, b, &n))
 		return 0;
 	if (!(in_grown(a, x1, y1) && in_grown(b, x1, y1)) && !line_cut(&a, &b, -2, -2, x1, y1))
 		return 0;
@@ -152,4 +157,15 @@ int line_draw_aa(struct raster_ctx *ctx, struct raster_surface *s, struct raster
 		return err;
 	fill.rule = RASTER_FILL_NONZERO;
 	return polygon_fill_frags(ctx, s, q, &count, 1, &fill, f);
+}
+
+int line_draw_aa(struct raster_ctx *ctx, struct raster_surface *s, struct raster_point a,
+		 struct raster_point b, const struct raster_style *style,
+		 const struct target_frags *f)
+{
+	struct raster_rect c = raster_surface_box(s);
+
+	if (c.x0 >= c.x1 || c.y0 >= c.y1 || (ctx && beyond(a, b, c)))
+		return 0;
+	return line_draw_aa_near(ctx, s, a, b, style, f);
 }
