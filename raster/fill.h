@@ -235,6 +235,17 @@ int fill_exact_parts(struct raster_ctx *ctx, const struct parts *pt, const struc
  */
 int fill_exact_reserve(struct raster_ctx *ctx, uint32_t npts, int32_t pitch, int32_t nrows);
 
+/*
+ * Whether the ring of n >= 3 points at v is star-shaped (so simple) from
+ * the centre of its box, or, in up to tries - 1 more tries, from that
+ * point moved off the edges it lies beyond: a ring round a point its
+ * box's centre misses (a polygon of random radii round a point, its box
+ * lopsided) is mostly found in a try or two. Most stars and rings round a
+ * centre pass it, sparing a test of every pair of edges; false proves
+ * nothing (fill_exact.c).
+ */
+bool ring_star_shaped(const struct fix_point *v, uint32_t n, int tries);
+
 /* The most cells (pixels of the rings' box) fill_dense takes. */
 #define DENSE_MAX_CELLS (1u << 18)
 

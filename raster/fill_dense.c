@@ -44,146 +44,31 @@
 
 #include "fill.h"
 #include "fill_band.h"
+#include "fill_run.h"
 
-/* fill_exact.c's: the most edges a run may skip to join an edge. */
-#define RUN_GAP 4
+/* Runs of at most MAX_RUN edges are vouched for, in contours of at least MIN_CONTOUR. */
 #define MAX_RUN (RUN_GAP + 2)
 #define MIN_CONTOUR (2 * MAX_RUN + 2)
 /* The most cells whose tags are made again as fill_exact makes them. */
 #define MAX_FLAGGED 4096u
-/* fill_exact.c's: a ring is tested for being simple only up to this many points, and n^2 up to this times its length. */
-#define SIMPLE_MAX_POINTS 128
-#define SIMPLE_COST 16
 
 /*
- * The cells listed as fill_exact might find them complex are tagged again
+ * An edge as run_join sees it, and the steps in a row up to it that keep
+ * a graph (at most MAX_RUN - 1; none before its contour's first). The
+ * cells listed as fill_exact might find them complex are tagged again
  * exactly as fill_exact.c tags them: each row's edges in the order of its
  * active edge list (by first row, then id), each cell's run grown by the
- * same run_join, on the same edge ids and steps; a complex cell then takes
- * fill_overlap.c's coverage from the same row pieces. The functions from
- * here to run_join are fill_exact.c's, on struct tedge.
- */
-#define TAG_COMPLEX 0x80000000u
-#define RUN_NOT_ARC 0x40000000u
-#define RUN_NOT_GRAPH 0x20000000u
-#define TURN_LEFT 0x80000000u
-#define TURN_RIGHT 0x40000000u
-#define RUN_ID (RUN_NOT_GRAPH - 1)
-
-/*
- * An edge as fill_exact.c's run_join sees it (id 1 .. npts in the rings'
- * order, its contour's first and last ids, its direction along it, the
- * step into it), and the steps in a row up to it that keep a graph (at
- * most MAX_RUN - 1; none before its contour's first).
+ * same run_join (fill_run.h), on the same edge ids; a complex cell then
+ * takes fill_overlap.c's coverage from the same row pieces.
  */
 struct tedge {
-	uint32_t id, wrap, ring;
-	int32_t dir, flat;
-	int32_t vx, vy;
-	uint32_t into_flags, into_turn;
+	struct run_edge run;
 	uint32_t graph;
 };
 
-static uint32_t next_id(const struct tedge *e, uint32_t id)
+static inline struct run_edges tedge_runs(const struct tedge *e)
 {
-	uint32_t wrap = e[id - 1].wrap;
-
-	return wrap && wrap < id ? wrap : id + 1;
-}
-
-static uint32_t prev_id(const struct tedge *e, uint32_t id)
-{
-	uint32_t wrap = e[id - 1].wrap;
-
-	return wrap > id ? wrap : id - 1;
-}
-
-static uint32_t turn_sign(int64_t c)
-{
-	return c > 0 ? TURN_LEFT : c < 0 ? TURN_RIGHT : 0;
-}
-
-static int64_t cross_of(const struct tedge *a, const struct tedge *b)
-{
-	return (int64_t)a->vx * b->vy - (int64_t)a->vy * b->vx;
-}
-
-static void step_into(const struct tedge *a, struct tedge *b)
-{
-	int64_t c = cross_of(a, b);
-	int64_t dot = (int64_t)a->vx * b->vx + (int64_t)a->vy * b->vy;
-
-	b->into_flags = 0;
-	if (a->dir != b->dir || a->flat || b->flat)
-		b->into_flags |= RUN_NOT_GRAPH;
-	if (!c && dot <= 0)
-		b->into_flags |= RUN_NOT_ARC;
-	b->into_turn = turn_sign(c);
-}
-
-static bool run_step(const struct tedge *b, const struct tedge *first, const struct tedge *last,
-		     uint32_t *flags, uint32_t *turn)
-{
-	*flags |= b->into_flags & RUN_NOT_GRAPH;
-	if (*flags & RUN_NOT_ARC)
-		return !(*flags & RUN_NOT_GRAPH);
-	if ((b->into_flags & RUN_NOT_ARC) || (b->into_turn && *turn && *turn != b->into_turn)) {
-		*flags |= RUN_NOT_ARC;
-	} else if (b->into_turn) {
-		*turn = b->into_turn;
-		if (turn_sign(cross_of(first, last)) != *turn)
-			*flags |= RUN_NOT_ARC;
-	}
-	return !(*flags & RUN_NOT_ARC) || !(*flags & RUN_NOT_GRAPH);
-}
-
-static bool run_join(const struct tedge *ed, uint32_t *clo, uint32_t *chi, const struct tedge *e)
-{
-	uint32_t lo = *clo & RUN_ID, flags = *clo & ~RUN_ID;
-	uint32_t hi = *chi & RUN_ID, turn = *chi & ~RUN_ID;
-
-	if (e->id != lo && e->id == next_id(ed, hi)) {
-		if (!run_step(e, &ed[lo - 1], e, &flags, &turn))
-			return false;
-		*clo = lo | flags;
-		*chi = e->id | turn;
-		return true;
-	}
-	if (e->id != hi && e->id == prev_id(ed, lo)) {
-		if (!run_step(&ed[lo - 1], e, &ed[hi - 1], &flags, &turn))
-			return false;
-		*clo = e->id | flags;
-		*chi = hi | turn;
-		return true;
-	}
-
-	uint32_t first = ed[lo - 1].ring, len = ed[first - 1].wrap - first + 1;
-	uint32_t span = hi >= lo ? hi - lo : hi + len - lo, at;
-
-	if (e->ring != first)
-		return false;
-	at = e->id >= lo ? e->id - lo : e->id + len - lo;
-	if (at <= span)
-		return true;
-	if (at - span <= len - at) {
-		if (at - span > RUN_GAP + 1)
-			return false;
-		for (uint32_t k = hi; k != e->id; k = next_id(ed, k))
-			if (!run_step(&ed[next_id(ed, k) - 1], &ed[lo - 1], &ed[next_id(ed, k) - 1],
-				      &flags, &turn))
-				return false;
-		hi = e->id;
-	} else {
-		if (len - at > RUN_GAP + 1)
-			return false;
-		for (uint32_t k = lo; k != e->id; k = prev_id(ed, k))
-			if (!run_step(&ed[k - 1], &ed[prev_id(ed, k) - 1], &ed[hi - 1], &flags, &turn))
-				return false;
-		lo = e->id;
-	}
-	*clo = lo | flags;
-	*chi = hi | turn;
-	return true;
+	return (struct run_edges){ (const char *)&e->run, sizeof *e };
 }
 
 /*
@@ -196,14 +81,14 @@ static void contour_edges(const struct fix_point *v, uint32_t cnt, uint32_t firs
 	for (uint32_t i = 0; i < cnt; i++) {
 		struct fix_point a = v[i], b = v[i + 1 < cnt ? i + 1 : 0];
 
-		e[i] = (struct tedge){ .id = first + i, .ring = first, .dir = a.y < b.y ? 1 : -1,
-				       .flat = a.y == b.y, .vx = b.x - a.x, .vy = b.y - a.y };
+		e[i] = (struct tedge){ .run = { .id = first + i, .ring = first, .vx = b.x - a.x,
+						.vy = b.y - a.y } };
 	}
-	e[0].wrap = first + cnt - 1;
-	e[cnt - 1].wrap = first;
+	e[0].run.wrap = first + cnt - 1;
+	e[cnt - 1].run.wrap = first;
 	for (uint32_t i = 0; i < cnt; i++) {
-		step_into(&e[i ? i - 1 : cnt - 1], &e[i]);
-		e[i].graph = (e[i].into_flags & RUN_NOT_GRAPH) || !i ? 0
+		run_step_into(&e[i ? i - 1 : cnt - 1].run, &e[i].run);
+		e[i].graph = (e[i].run.into_flags & RUN_NOT_GRAPH) || !i ? 0
 			     : e[i - 1].graph < MAX_RUN - 1 ? e[i - 1].graph + 1 : MAX_RUN - 1;
 	}
 }
@@ -263,18 +148,18 @@ static bool run_ok(const struct dense *d, uint32_t lo, uint32_t k)
 	int turn = 0;
 
 	if (k == 2)
-		return !(e[(lo + 1) % d->n].into_flags & RUN_NOT_ARC);
+		return !(e[(lo + 1) % d->n].run.into_flags & RUN_NOT_ARC);
 	if (d->n < MIN_CONTOUR)
 		return false;
 	for (uint32_t i = 1; i < k && (graph || arc); i++) {
 		const struct tedge *b = &e[(lo + i) % d->n], *a = &e[(lo + i - 1) % d->n];
-		int s = sign(cross_of(a, b));
+		int s = sign(run_cross(&a->run, &b->run));
 
-		graph = graph && !(b->into_flags & RUN_NOT_GRAPH);
-		if ((b->into_flags & RUN_NOT_ARC) || (s && turn && s != turn))
+		graph = graph && !(b->run.into_flags & RUN_NOT_GRAPH);
+		if ((b->run.into_flags & RUN_NOT_ARC) || (s && turn && s != turn))
 			arc = false;
 		turn = s ? s : turn;
-		if (turn && sign(cross_of(first, b)) != turn)
+		if (turn && sign(run_cross(&first->run, &b->run)) != turn)
 			arc = false;
 	}
 	return graph || arc;
@@ -659,7 +544,7 @@ static bool tag_cell(const struct tedge *ed, const struct titem *t, uint32_t n, 
 			continue;
 		if (!lo)
 			lo = hi = t[i].id;
-		else if (!(lo & TAG_COMPLEX) && !run_join(ed, &lo, &hi, &ed[t[i].id - 1]))
+		else if (!(lo & TAG_COMPLEX) && !run_join(tedge_runs(ed), &lo, &hi, &ed[t[i].id - 1].run))
 			lo |= TAG_COMPLEX;
 	}
 	return lo & TAG_COMPLEX;
@@ -786,32 +671,6 @@ static int retag(struct raster_ctx *ctx, struct dense *d, const struct rings *rg
 	return 0;
 }
 
-/* fill_exact.c's ring_star_shaped: winds once round its box's centre, every edge turning one way. */
-static bool star_shaped(const struct fix_point *v, uint32_t n)
-{
-	struct fix_point lo = v[0], hi = v[0], c;
-	uint32_t crossings = 0;
-	int turn = 0;
-
-	for (uint32_t i = 1; i < n; i++) {
-		lo.x = v[i].x < lo.x ? v[i].x : lo.x;
-		lo.y = v[i].y < lo.y ? v[i].y : lo.y;
-		hi.x = v[i].x > hi.x ? v[i].x : hi.x;
-		hi.y = v[i].y > hi.y ? v[i].y : hi.y;
-	}
-	c = (struct fix_point){ lo.x + (hi.x - lo.x) / 2, lo.y + (hi.y - lo.y) / 2 };
-	for (uint32_t i = 0; i < n; i++) {
-		struct fix_point a = v[i], b = v[i + 1 < n ? i + 1 : 0];
-		int s = sign((int64_t)(a.x - c.x) * (b.y - c.y) - (int64_t)(a.y - c.y) * (b.x - c.x));
-
-		if (!s || (turn && s != turn))
-			return false;
-		turn = s;
-		crossings += (a.y <= c.y) != (b.y <= c.y);
-	}
-	return crossings == 2;
-}
-
 /*
  * How fill_exact takes one ring that is not convex: 1 swept without tags
  * (its ring_simple finds it simple: star-shaped once straightened along
@@ -834,7 +693,7 @@ static int ring_swept(const struct rings *rg, struct fix_point *kept)
 		if ((y != top && y != bottom) || v[i ? i - 1 : n - 1].y != y || b.y != y)
 			kept[m++] = a;
 	}
-	if (m >= 3 && star_shaped(kept, m))
+	if (m >= 3 && ring_star_shaped(kept, m, 1))
 		return 1;
 	return m > SIMPLE_MAX_POINTS || (double)m * m > SIMPLE_COST * ldexp(len, -rg->shift) ? 0 : -1;
 }

@@ -90,21 +90,8 @@
 #include "fill.h"
 #include "fill_band.h"
 #include "fill_exact_convex.h"
+#include "fill_run.h"
 #include "turns.h"
-
-/*
- * A cell's lo holds TAG_COMPLEX and what its run is not (RUN_NOT_ARC,
- * RUN_NOT_GRAPH); its hi the run's turn, TURN_LEFT or TURN_RIGHT once it
- * turned. Edge ids stay below all of them.
- */
-#define TAG_COMPLEX 0x80000000u
-#define RUN_NOT_ARC 0x40000000u
-#define RUN_NOT_GRAPH 0x20000000u
-#define TURN_LEFT 0x80000000u
-#define TURN_RIGHT 0x40000000u
-#define RUN_ID (RUN_NOT_GRAPH - 1)
-/* The most edges a run may skip to join an edge, to be filled in by their own arrival. */
-#define RUN_GAP 4
 
 /*
  * About the most cells a band holds: its covers and areas (256 KB, 512 KB
@@ -128,21 +115,18 @@ struct cell {
 struct cedge {
 	int32_t row;		/* first pixel row; the sort key */
 	int32_t x0, y0, x1, y1, dir;
-	uint32_t id;		/* index + 1 */
-	uint32_t wrap;		/* for a contour's first or last edge the other one's id */
-	uint32_t ring;		/* id of its contour's first edge */
+	struct run_edge run;	/* id: index + 1 */
 	int32_t x;		/* x where the current row's piece starts */
 	int32_t xs;		/* not simple: x where the row just walked had its piece start */
 	int32_t dy;		/* the whole edge's height: y1 - y0 unless a part */
 	int64_t q, rem, lift, mod;	/* |x - x0| at the next row boundary, and its step */
-	int32_t vx, vy;		/* its direction along its contour */
-	/*
-	 * The step into it from the edge before it in its contour, as
-	 * run_step adds it to a run: RUN_NOT_GRAPH, RUN_NOT_ARC (a fold
-	 * back), and the way it turns (TURN_LEFT, TURN_RIGHT or 0)
-	 */
-	uint32_t into_flags, into_turn;
 };
+
+/* Edges as their runs see them (fill_run.h). */
+static inline struct run_edges cedge_runs(const struct cedge *e)
+{
+	return (struct run_edges){ (const char *)&e->run, sizeof *e };
+}
 
 /* The cells of one row over the bounding box, and the row's edge pieces. */
 struct row {
@@ -160,134 +144,6 @@ struct row {
 	uint32_t *cover, *area;	/* simple: the band's row the pieces go to, in place of cells */
 	uint64_t *quads;	/* simple: its bits of quads touched */
 };
-
-/* The id of the edge after edge id in its contour, and of the one before it. */
-static uint32_t next_id(const struct cedge *e, uint32_t id)
-{
-	uint32_t wrap = e[id - 1].wrap;
-
-	return wrap && wrap < id ? wrap : id + 1;
-}
-
-static uint32_t prev_id(const struct cedge *e, uint32_t id)
-{
-	uint32_t wrap = e[id - 1].wrap;
-
-	return wrap > id ? wrap : id - 1;
-}
-
-/* The side a cross product of two directions turns to: TURN_LEFT, TURN_RIGHT or 0. */
-static uint32_t turn_sign(int64_t cross)
-{
-	return cross > 0 ? TURN_LEFT : cross < 0 ? TURN_RIGHT : 0;
-}
-
-/* The cross product of the directions of edges a and b in their contour. */
-static int64_t cross_of(const struct cedge *a, const struct cedge *b)
-{
-	return (int64_t)a->vx * b->vy - (int64_t)a->vy * b->vx;
-}
-
-/*
- * Notes in b what the step from edge a to the next one b does to a run
- * (run_step), once, when the edges are built: either edge horizontal or
- * the two running different ways in y ends a graph, a fold back (no
- * turn, the directions opposed) ends an arc, and the turn's side.
- */
-static void step_into(const struct cedge *a, struct cedge *b)
-{
-	int64_t cross = cross_of(a, b);
-	int64_t dot = (int64_t)a->vx * b->vx + (int64_t)a->vy * b->vy;
-
-	b->into_flags = 0;
-	if (a->dir != b->dir || a->y0 == a->y1 || b->y0 == b->y1)
-		b->into_flags |= RUN_NOT_GRAPH;
-	if (!cross && dot <= 0)
-		b->into_flags |= RUN_NOT_ARC;
-	b->into_turn = turn_sign(cross);
-}
-
-/*
- * Adds the step into edge b from the one before it (step_into) to a run
- * of flags (its RUN_NOT_ARC and RUN_NOT_GRAPH) and turn (0 while it went
- * straight on), the run then going from edge first to edge last: whether
- * it is still a convex arc below 180 degrees or a graph x(y) (the file's
- * comment).
- */
-static inline bool run_step(const struct cedge *b, const struct cedge *first,
-			    const struct cedge *last, uint32_t *flags, uint32_t *turn)
-{
-	*flags |= b->into_flags & RUN_NOT_GRAPH;
-	if (*flags & RUN_NOT_ARC)
-		return !(*flags & RUN_NOT_GRAPH);
-	if ((b->into_flags & RUN_NOT_ARC) || (b->into_turn && *turn && *turn != b->into_turn)) {
-		*flags |= RUN_NOT_ARC;	/* folding back, or turning back */
-	} else if (b->into_turn) {
-		*turn = b->into_turn;
-		if (turn_sign(cross_of(first, last)) != *turn)	/* its sine has the turns' sign */
-			*flags |= RUN_NOT_ARC;
-	}
-	return !(*flags & RUN_NOT_ARC) || !(*flags & RUN_NOT_GRAPH);
-}
-
-/*
- * Edge e reaches a cell whose run is lo .. hi: whether e lies in the run or
- * joins it at an end, over at most RUN_GAP edges of the contour that have
- * not reached the cell (yet: the active edges come in order of their tops,
- * not of the contour), every step as run_step allows.
- */
-static bool run_join(const struct cedge *ed, struct cell *ce, const struct cedge *e)
-{
-	uint32_t lo = ce->lo & RUN_ID, flags = ce->lo & ~RUN_ID;
-	uint32_t hi = ce->hi & RUN_ID, turn = ce->hi & ~RUN_ID;
-
-	/*
-	 * Most often e is the edge right after hi or right before lo, outside
-	 * the run: the one step the rest would take, past hi when both hold.
-	 */
-	if (e->id != lo && e->id == next_id(ed, hi)) {
-		if (!run_step(e, &ed[lo - 1], e, &flags, &turn))
-			return false;
-		ce->lo = lo | flags;
-		ce->hi = e->id | turn;
-		return true;
-	}
-	if (e->id != hi && e->id == prev_id(ed, lo)) {
-		if (!run_step(&ed[lo - 1], e, &ed[hi - 1], &flags, &turn))
-			return false;
-		ce->lo = e->id | flags;
-		ce->hi = hi | turn;
-		return true;
-	}
-
-	uint32_t first = ed[lo - 1].ring, len = ed[first - 1].wrap - first + 1;
-	uint32_t span = hi >= lo ? hi - lo : hi + len - lo, at;
-
-	if (e->ring != first)
-		return false;
-	at = e->id >= lo ? e->id - lo : e->id + len - lo;
-	if (at <= span)
-		return true;
-	if (at - span <= len - at) {	/* nearer past hi */
-		if (at - span > RUN_GAP + 1)
-			return false;
-		for (uint32_t k = hi; k != e->id; k = next_id(ed, k))
-			if (!run_step(&ed[next_id(ed, k) - 1], &ed[lo - 1], &ed[next_id(ed, k) - 1],
-				      &flags, &turn))
-				return false;
-		hi = e->id;
-	} else {
-		if (len - at > RUN_GAP + 1)
-			return false;
-		for (uint32_t k = lo; k != e->id; k = prev_id(ed, k))
-			if (!run_step(&ed[k - 1], &ed[prev_id(ed, k) - 1], &ed[hi - 1], &flags, &turn))
-				return false;
-		lo = e->id;
-	}
-	ce->lo = lo | flags;
-	ce->hi = hi | turn;
-	return true;
-}
 
 /* Marks quads c0 / 4 .. c1 / 4 of a band's row touched (c0 <= c1). */
 static inline void mark_quads(uint64_t *quads, int32_t c0, int32_t c1)
@@ -323,8 +179,8 @@ WALK void cell_add(struct row *g, int32_t c, int32_t cover, int32_t area, const 
 	ce->area += (uint32_t)area;
 	g->bits[c >> 6] |= 1ull << (c & 63);
 	if (!ce->lo)
-		ce->lo = ce->hi = e->id;
-	else if (!(ce->lo & TAG_COMPLEX) && !run_join(g->e, ce, e))
+		ce->lo = ce->hi = e->run.id;
+	else if (!(ce->lo & TAG_COMPLEX) && !run_join(cedge_runs(g->e), &ce->lo, &ce->hi, &e->run))
 		ce->lo |= TAG_COMPLEX;
 }
 
@@ -674,16 +530,16 @@ static uint32_t build_edges(const struct rings *rg, struct cedge *e, int32_t x0,
 			d->row = row;
 			d->x0 = (a.x - ox) << fine, d->y0 = a.y << fine;
 			d->x1 = (b.x - ox) << fine, d->y1 = b.y << fine;
-			d->dir = dir, d->id = n + 1, d->wrap = 0, d->ring = first;
+			d->dir = dir, d->run.id = n + 1, d->run.wrap = 0, d->run.ring = first;
 			d->dy = (b.y - a.y) << fine;
-			d->vx = dir * (d->x1 - d->x0), d->vy = dir * d->dy;
+			d->run.vx = dir * (d->x1 - d->x0), d->run.vy = dir * d->dy;
 			edge_start(d, d->y0, (int64_t)abs(b.x - a.x) << fine);
 			n++;
 		}
-		e[first - 1].wrap = n;
-		e[n - 1].wrap = first;
+		e[first - 1].run.wrap = n;
+		e[n - 1].run.wrap = first;
 		for (uint32_t id = first; id <= n; id++)
-			step_into(&e[prev_id(e, id) - 1], &e[id - 1]);
+			run_step_into(&e[run_prev(cedge_runs(e), id) - 1].run, &e[id - 1].run);
 	}
 	return n;
 }
@@ -706,7 +562,7 @@ static void part_edges(const struct parts *pt, struct cedge *e, int32_t left)
 		int32_t x1 = tx + sx * (int32_t)edge_run(adx, dy, y1 - top);
 
 		e[i] = (struct cedge){ .row = y0 >> CELL_SHIFT, .x0 = x0, .y0 = y0, .x1 = x1,
-				       .y1 = y1, .dir = a->dir, .id = i + 1,
+				       .y1 = y1, .dir = a->dir, .run.id = i + 1,
 				       .dy = dy };
 		edge_start(&e[i], top, adx);
 	}
@@ -801,14 +657,6 @@ static bool segments_meet(struct fix_point a, struct fix_point b, struct fix_poi
 	return s1 * s2 <= 0 && s3 * s4 <= 0;	/* touching or collinear counts */
 }
 
-/*
- * A ring of n points is tested for being simple only while n is at most
- * SIMPLE_MAX_POINTS and n^2 at most SIMPLE_COST times the length of its
- * edges in px, so that the test costs less than the cells it can save
- * work on.
- */
-#define SIMPLE_MAX_POINTS 128
-#define SIMPLE_COST 16
 /* The most points ring_star_shaped tries before those pairs. */
 #define STAR_TRIES 4
 
@@ -921,16 +769,8 @@ static void star_move(const struct fix_point *v, uint32_t n, int turn, struct fi
 	*cy = fmin(fmax(*cy, lo.y), hi.y);
 }
 
-/*
- * Whether the ring of n >= 3 points at v is star-shaped (star_from) from
- * the centre of its box, or, in up to tries - 1 more tries, from that
- * point moved off the edges it lies beyond (star_move): a ring round a
- * point its box's centre misses (a polygon of random radii round a point,
- * its box lopsided) is mostly found in a try or two. Most stars and
- * rings round a centre pass it, sparing them ring_simple's pairs; a
- * point that fails proves nothing.
- */
-static bool ring_star_shaped(const struct fix_point *v, uint32_t n, int tries)
+/* fill.h; star_from the box's centre, then from points star_move finds. */
+bool ring_star_shaped(const struct fix_point *v, uint32_t n, int tries)
 {
 	struct fix_point lo = v[0], hi = v[0];
 	int64_t area = 0;
