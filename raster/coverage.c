@@ -235,21 +235,6 @@ __attribute__((target("avx2"))) static void over_rows_avx2(const struct rows *r,
 
 #define AVX512 "avx512f,avx512bw,avx512vl"
 
-typedef uint32_t blend_z16 __attribute__((vector_size(64)));
-typedef uint16_t blend_z32 __attribute__((vector_size(64)));
-
-/* blend_mul8 of sixteen pixels: the same arithmetic, bit for bit. */
-__attribute__((target(AVX512))) static inline blend_z16 mul16(blend_z16 x, blend_z32 a)
-{
-	const __m512i k = (__m512i)((blend_z32){0} + 257);
-	__m512i rb = (__m512i)(((blend_z32)x & 0xff) * a + 0x80);
-	__m512i ag = (__m512i)(((blend_z32)x >> 8) * a + 0x80);
-
-	rb = _mm512_mulhi_epu16(rb, k);
-	ag = _mm512_slli_epi16(_mm512_mulhi_epu16(ag, k), 8);
-	return (blend_z16)_mm512_or_si512(rb, ag);
-}
-
 /*
  * Eight pixels of two rows, d and d + dp, at the coverages of lo and hi
  * (eight bytes each) as one sixteen-pixel blend_cover8: the same pixels.
@@ -281,9 +266,9 @@ __attribute__((target(AVX512))) static inline void over8x2(uint32_t *d, size_t d
 	memcpy(&v0, d, sizeof(v0));
 	memcpy(&v1, d + dp, sizeof(v1));
 	v = (blend_z16)_mm512_inserti64x4(_mm512_castsi256_si512(v0), v1, 1);
-	c = mul16(s, (blend_z32)a);
+	c = blend_mul16(s, (blend_z32)a);
 	ia = 255 - (blend_z32)_mm512_shuffle_epi8((__m512i)c, alpha);
-	v = c + mul16(v, ia);
+	v = c + blend_mul16(v, ia);
 	v0 = _mm512_castsi512_si256((__m512i)v);
 	v1 = _mm512_extracti64x4_epi64((__m512i)v, 1);
 	memcpy(d, &v0, sizeof(v0));
