@@ -1210,6 +1210,7 @@ static bool draw_prepare(struct client *c, const struct proto_request *req, uint
 {
 	struct layer_buffers *b = &c->layer.buffers;
 	uint32_t had = buffers_kinds(b);
+	uint64_t had_bytes = buffers_bytes(b);
 	bool ready = texture_ready(c, req->opcode, id, t, smp, wait);
 	const char *why = "";
 	int err = -EINVAL;
@@ -1220,7 +1221,7 @@ static bool draw_prepare(struct client *c, const struct proto_request *req, uint
 	left = ready ? request_memory_left(c) : 0;
 	if (ready && request_buffers_ready(c, req, left)) {
 		/* buffers it uses may have been made (or made again at a new size) just now */
-		if (request_buffers_used(c, req))
+		if (buffers_bytes(b) != had_bytes)
 			left = request_memory_left(c);
 		/* the cost model prices the target's two steps */
 		c->layer.draw.target = request_target(c, req->opcode);

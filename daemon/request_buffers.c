@@ -29,24 +29,17 @@ _Static_assert((int)PROTO_ACCUM_LOAD == (int)RASTER_ACCUM_LOAD &&
 		       (int)PROTO_ACCUM_OP_COUNT == (int)RASTER_ACCUM_OP_COUNT,
 	       "accumulation operations");
 
+/* The opcodes that draw, one bit each: asked several times a request. */
+#define DRAWS                                                                                      \
+	(1ull << PROTO_LINE | 1ull << PROTO_POLYLINE | 1ull << PROTO_POLYGON |                     \
+	 1ull << PROTO_RECT | 1ull << PROTO_SEGMENTS | 1ull << PROTO_POLYGONS |                    \
+	 1ull << PROTO_MESH | 1ull << PROTO_IMAGE | 1ull << PROTO_MOTION | 1ull << PROTO_FLOOD |   \
+	 1ull << PROTO_TEXT)
+_Static_assert(PROTO_TEXT < 64, "the drawing opcodes are bits of a uint64_t");
+
 bool request_draws(uint16_t opcode)
 {
-	switch (opcode) {
-	case PROTO_LINE:
-	case PROTO_POLYLINE:
-	case PROTO_POLYGON:
-	case PROTO_RECT:
-	case PROTO_SEGMENTS:
-	case PROTO_POLYGONS:
-	case PROTO_MESH:
-	case PROTO_IMAGE:
-	case PROTO_MOTION:
-	case PROTO_FLOOD:
-	case PROTO_TEXT:
-		return true;
-	default:
-		return false;
-	}
+	return opcode < 64 && (DRAWS >> opcode & 1);
 }
 
 /* The buffers a draw's target uses (none when no target). */
@@ -78,10 +71,13 @@ bool request_buffers_ready(struct client *c, const struct proto_request *req, ui
 {
 	struct layer_buffers *b = &c->layer.buffers;
 	uint32_t w = (uint32_t)c->layer.draw.width, h = (uint32_t)c->layer.draw.height;
-	uint32_t need = buffers_missing(b, request_buffers_used(c, req), w, h);
+	uint32_t used = request_buffers_used(c, req), need;
 	uint64_t bytes = 0;
 	char text[80];
 
+	if (!used) /* the common draw, with no buffers, looks at none */
+		return true;
+	need = buffers_missing(b, used, w, h);
 	if (!need)
 		return true;
 	for (uint32_t k = 1; k <= PROTO_BUFFER_ALL; k <<= 1) {
@@ -108,7 +104,8 @@ struct raster_target *request_target(struct client *c, uint16_t opcode)
 	struct target_state *t = &c->target;
 	struct layer_buffers *b = &c->layer.buffers;
 
-	if (!request_draws(opcode) || (!target_buffers(t) && !t->no_color))
+	/* the state first: with none on, as is common, the opcode is not looked at */
+	if ((!target_buffers(t) && !t->no_color) || !request_draws(opcode))
 		return NULL;
 	t->target = (struct raster_target){
 		.stencil = t->stencil ? &b->stencil : NULL,

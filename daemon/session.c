@@ -155,8 +155,13 @@ bool session_done(const struct client *c)
 
 uint64_t session_memory(const struct client *c)
 {
-	uint64_t held = textures_bytes(&c->textures) + request_text_bytes(c);
+	uint64_t held = 0;
 
+	/* asked before every draw: a client without textures, fonts or a text asks neither */
+	if (c->textures.count)
+		held += textures_bytes(&c->textures);
+	if (c->fonts.count || c->text.bytes)
+		held += request_text_bytes(c);
 	if (c->hello_done)
 		held += layer_memory(&c->layer, (uint32_t)c->layer.draw.width,
 				     (uint32_t)c->layer.draw.height);

@@ -8,7 +8,8 @@
  * WELCOME offers meshes, tessellation, textures and blending; SET_BLEND
  * and SET_TEXTURE are drawing state; the depth state and fill method
  * are drawing state; a MESH without depth holds no depth buffer and one
- * with depth allocates it (counted in the layer's memory); CLEAR_DEPTH
+ * with depth allocates it (counted in the layer's memory) and draws within
+ * the memory left after it; exactly the drawing opcodes draw; CLEAR_DEPTH
  * sets the clip's values, FREE_BUFFERS drops the buffer; TESSELLATE is
  * answered by TRIANGLES covering the polygon's area. Draws at once are
  * charged to the turn from the end of the one before, and give back the
@@ -496,6 +497,54 @@ static void meshes_hold_a_depth_buffer_only_with_depth(void)
 	rig_close();
 }
 
+/*
+ * A draw is given what the client may use once the buffers it uses are
+ * made: a MESH with depth that allocates the depth buffer draws within
+ * the memory left after it, one without within all that was left.
+ */
+static void a_draw_is_given_the_memory_left_after_its_buffers(void)
+{
+	struct proto_set_depth depth = {1, PROTO_DEPTH_LESS, 1};
+	size_t before;
+
+	CHECK(rig_open() == 0, "setup");
+	hello();
+	before = request_memory_left(rig.c);
+	mesh_request();
+	CHECK(rig.c->draw_left == before && request_memory_left(rig.c) == before,
+	      "a MESH without depth given %zu bytes of %zu", rig.c->draw_left, before);
+	request(PROTO_SET_DEPTH, 0, &depth, sizeof(depth));
+	mesh_request();
+	CHECK(request_memory_left(rig.c) == before - 4 * W * H &&
+		      rig.c->draw_left == request_memory_left(rig.c),
+	      "a MESH that made the depth buffer given %zu bytes, %zu left after it of %zu",
+	      rig.c->draw_left, request_memory_left(rig.c), before);
+	mesh_request();
+	CHECK(rig.c->draw_left == before - 4 * W * H, "a MESH with the depth buffer given %zu bytes",
+	      rig.c->draw_left);
+	rig_close();
+}
+
+/* The opcodes that draw, as the protocol lists them (request.h); no other number does. */
+static void exactly_the_drawing_opcodes_draw(void)
+{
+	static const uint16_t draws[] = {PROTO_LINE,	 PROTO_POLYLINE, PROTO_POLYGON, PROTO_RECT,
+					 PROTO_SEGMENTS, PROTO_POLYGONS, PROTO_MESH,	PROTO_IMAGE,
+					 PROTO_MOTION,	 PROTO_FLOOD,	 PROTO_TEXT};
+	unsigned wrong = 0;
+
+	for (uint32_t op = 0; op <= UINT16_MAX; op++) {
+		bool listed = false;
+
+		for (size_t i = 0; i < sizeof(draws) / sizeof(draws[0]); i++)
+			listed |= draws[i] == op;
+		if (request_draws((uint16_t)op) != listed && !wrong++)
+			CHECK(0, "opcode %u (%s) draws: %d", op, proto_opcode_name((uint16_t)op),
+			      request_draws((uint16_t)op));
+	}
+	CHECK(wrong == 0, "%u opcodes wrong", wrong);
+}
+
 /* 80,000 triangles over the whole of an 800 x 480 layer: refused by the cost model. */
 static void a_refused_mesh_leaves_no_depth_buffer(void)
 {
@@ -703,6 +752,8 @@ int main(void)
 	RUN(depth_and_fill_method_are_drawing_state);
 	RUN(server_info_names_the_daemon);
 	RUN(meshes_hold_a_depth_buffer_only_with_depth);
+	RUN(a_draw_is_given_the_memory_left_after_its_buffers);
+	RUN(exactly_the_drawing_opcodes_draw);
 	RUN(a_refused_mesh_leaves_no_depth_buffer);
 	RUN(clear_depth_sets_the_clip_and_free_buffers_drops_it);
 	RUN(tessellate_answers_triangles_of_the_polygon);
