@@ -149,9 +149,11 @@ static bool tessellates(const struct client *c, const struct proto_request *req)
 static void scratch_limit(const struct request_env *env, const struct client *c,
 			  const struct proto_request *req, size_t left)
 {
-	if (tessellates(c, req) && left > BAND_TESS_SCRATCH)
+	bool tess = tessellates(c, req);
+
+	if (tess && left > BAND_TESS_SCRATCH)
 		left = BAND_TESS_SCRATCH;
-	if (raster_ctx_bytes(env->raster) > left || tessellates(c, req))
+	if (tess || raster_ctx_bytes(env->raster) > left)
 		raster_ctx_trim(env->raster, 0);
 	raster_ctx_set_limit(env->raster, left);
 }

@@ -137,7 +137,8 @@ bool session_process(struct client *c, const struct request_env *env)
 	c->turn_start = 0;
 	for (int i = 0; i < SESSION_BATCH && more && !c->conn->dead && c->turn_work < BAND_BUDGET;
 	     i++) {
-		snapshot_send(&c->snapshot, c->conn);
+		if (snapshot_active(&c->snapshot)) /* a call a request saved while none is sent */
+			snapshot_send(&c->snapshot, c->conn);
 		if (damages_busy(c) || !c->busy || !texture_step(c))
 			more = process_one(c, env);
 	}
