@@ -137,7 +137,8 @@ bool session_process(struct client *c, const struct request_env *env)
 	c->turn_start = 0;
 	for (int i = 0; i < SESSION_BATCH && more && !c->conn->dead && c->turn_work < BAND_BUDGET;
 	     i++) {
-		snapshot_send(&c->snapshot, c->conn);
+		if (snapshot_active(&c->snapshot)) /* a call a request saved while none is sent */
+			snapshot_send(&c->snapshot, c->conn);
 		if (damages_busy(c) || !c->busy || !texture_step(c))
 			more = process_one(c, env);
 	}
@@ -155,8 +156,13 @@ bool session_done(const struct client *c)
 
 uint64_t session_memory(const struct client *c)
 {
-	uint64_t held = textures_bytes(&c->textures) + request_text_bytes(c);
+	uint64_t held = 0;
 
+	/* asked before every draw: a client without textures, fonts or a text asks neither */
+	if (c->textures.count)
+		held += textures_bytes(&c->textures);
+	if (c->fonts.count || c->text.bytes)
+		held += request_text_bytes(c);
 	if (c->hello_done)
 		held += layer_memory(&c->layer, (uint32_t)c->layer.draw.width,
 				     (uint32_t)c->layer.draw.height);
