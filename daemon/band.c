@@ -349,6 +349,11 @@ struct written_call {
 	uint32_t n;
 };
 
+/* Columns [lo, hi) of a row: those a fill call may cover in a block of rows (call_extents). */
+struct extent {
+	int32_t lo, hi;
+};
+
 /* The difference array of the clip's row costs. */
 struct profile {
 	struct raster_rect clip;
@@ -384,6 +389,16 @@ struct profile {
 	enum proto_coords wenc;
 	const uint8_t *stencil, *clip_mask;
 	size_t stencil_stride, mask_stride;
+	/*
+	 * the fill call whose box may be read: req's contours [call_c0,
+	 * call_c1), their points from call_k on (call NULL: none known, its
+	 * whole box read); ext (clip height entries, NULL: none) the columns
+	 * it may cover in each block of rows, found when it is read
+	 */
+	const struct proto_request *call;
+	uint32_t call_c0, call_c1;
+	size_t call_k;
+	struct extent *ext;
 	bool aliased; /* an edge in a row starts one run, not its partial pixels' */
 	uint64_t prep;
 	double points, call_points; /* the fill call's points so far, the most of any call */
@@ -876,36 +891,132 @@ static double box_pixels(const struct profile *pf, const double box[4], int32_t 
 	return (x1 - x0) * (*r1 - *r0 + 1);
 }
 
+static struct raster_point rpt(struct proto_point64 p)
+{
+	return (struct raster_point){p.x, p.y};
+}
+
+/*
+ * Points within EXTENT_COORD of the origin keep an edge's x in a row
+ * exact to far below a pixel; the rasterizer's rounding of a point moves
+ * an edge by far less than EXTENT_ROUND (at most 1/512 px).
+ */
+#define EXTENT_COORD 0x1p24
+#define EXTENT_ROUND 0.015625
+
+/* The edge from the e-th point of contour i (its first point j from pf->call_k) to the next. */
+static void call_edge(const struct profile *pf, uint32_t i, uint32_t j, uint32_t e,
+		      struct raster_point *a, struct raster_point *b)
+{
+	const struct proto_points *p = pf->call->u.polygon.pts;
+	enum proto_coords enc = proto_request_coords(pf->call);
+	uint32_t n = pf->call->u.polygon.counts[i];
+
+	*a = rpt(proto_points_get(p, enc, pf->call_k + j + e));
+	*b = rpt(proto_points_get(p, enc, pf->call_k + j + (e + 1 == n ? 0 : e + 1)));
+}
+
+/*
+ * Edge a -> b's columns in the rows between heights y0 and y1 (its x
+ * there, grown by EXTENT_ROUND and a pixel each side), into ext.
+ */
+static void extent_grow(struct extent *ext, struct raster_point a, struct raster_point b, double y0,
+			double y1, int32_t c0, int32_t c1)
+{
+	double lo = min_d(a.y, b.y), hi = max_d(a.y, b.y), xa = a.x, xb = b.x;
+	double ya = min_d(max_d(y0 - EXTENT_ROUND, lo), hi),
+	       yb = max_d(min_d(y1 + EXTENT_ROUND, hi), lo);
+
+	if (a.y != b.y) {
+		xa = a.x + (b.x - a.x) * ((ya - a.y) / (b.y - a.y));
+		xb = a.x + (b.x - a.x) * ((yb - a.y) / (b.y - a.y));
+	}
+	ext->lo = (int32_t)max_d(min_d(ext->lo, floor_clip(min_d(xa, xb)) - 1), c0);
+	ext->hi = (int32_t)min_d(max_d(ext->hi, floor_clip(max_d(xa, xb)) + 2), c1);
+}
+
+/*
+ * The columns of [c0, c1) the fill call pf->call may cover in each block
+ * of 2^*shift rows from row r0 to r1 of the clip, into pf->ext: a pixel
+ * of non-zero winding lies between the leftmost and the rightmost of the
+ * edges' points in its row (a ray each way from it crosses an edge), the
+ * rows grown by EXTENT_ROUND and the columns by a pixel each side for the
+ * rounding of the points. The blocks are the fewest rows for which the
+ * edges' blocks are at most a sixteenth of the box's pixels (the work of
+ * reading them). Whether they were found: not without pf->ext or when a
+ * point is not finite or far out.
+ */
+static bool call_extents(struct profile *pf, int32_t c0, int32_t c1, double r0, double r1,
+			 int *shift)
+{
+	double spans = 0, edges = 0, most = (c1 - c0) * (r1 - r0 + 1) / 16;
+	struct raster_point a, b;
+
+	if (!pf->call || !pf->ext)
+		return false;
+	for (uint32_t i = pf->call_c0, j = 0; i < pf->call_c1; j += pf->call->u.polygon.counts[i++])
+		for (uint32_t e = 0; e < pf->call->u.polygon.counts[i]; e++, edges++) {
+			call_edge(pf, i, j, e, &a, &b);
+			if (!(fabs(a.x) <= EXTENT_COORD && fabs(a.y) <= EXTENT_COORD))
+				return false;
+			spans += max_d(min_d(max_d(a.y, b.y), r1) - max_d(min_d(a.y, b.y), r0), 0) +
+				 3;
+		}
+	for (*shift = 0; *shift < 16 && spans / (1 << *shift) + 2 * edges > most; (*shift)++)
+		;
+	if (*shift == 16)
+		return false;
+	for (int32_t k = 0; k <= ((int32_t)(r1 - r0) >> *shift); k++)
+		pf->ext[k] = (struct extent){c1, c0};
+	for (uint32_t i = pf->call_c0, j = 0; i < pf->call_c1; j += pf->call->u.polygon.counts[i++])
+		for (uint32_t e = 0; e < pf->call->u.polygon.counts[i]; e++) {
+			double lo, hi;
+
+			call_edge(pf, i, j, e, &a, &b);
+			lo = floor_clip(max_d(min_d(a.y, b.y) - EXTENT_ROUND, r0));
+			hi = floor_clip(min_d(max_d(a.y, b.y) + EXTENT_ROUND, r1));
+			if (!(lo <= r1 && hi >= r0))
+				continue;
+			for (int32_t k = (int32_t)(max_d(lo, r0) - r0) >> *shift;
+			     k <= ((int32_t)(min_d(hi, r1) - r0) >> *shift); k++)
+				extent_grow(&pf->ext[k], a, b, r0 + (double)(k << *shift),
+					    r0 + (double)((k + 1) << *shift), c0, c1);
+		}
+	return true;
+}
+
 /*
  * What the runs the stencil and clip mask start in each row of a fill
  * call's box cost it: one for each pixel whose values there differ from
  * its left neighbour's, and the row's first, each row at most its pixels
- * charged as runs of their own; added to the call's runs (pf->runs,
- * beside those its edges start), their sum returned.
+ * charged as runs of their own, where the call may cover them when that
+ * is known (call_extents: the apply step skips the pixels of no
+ * coverage); added to the call's runs (pf->runs, beside those its edges
+ * start), their sum returned.
  */
 static double target_runs(struct profile *pf, const double box[4])
 {
-	int32_t c0, c1;
+	int32_t c0, c1, shift = 0;
 	double r0, r1, sum = 0;
+	bool known;
 
 	if (!(box_pixels(pf, box, &c0, &c1, &r0, &r1) > 0))
 		return 0;
+	known = call_extents(pf, c0, c1, r0, r1, &shift);
 	for (double y = r0; y <= r1; y++) {
 		size_t r = (size_t)y;
 		const uint8_t *s = pf->stencil ? pf->stencil + r * pf->stencil_stride : NULL;
 		const uint8_t *m = pf->clip_mask ? pf->clip_mask + r * pf->mask_stride : NULL;
-		double runs = (double)(row_changes(s, m, c0, c1) + 1);
-		double c = min_d(runs * pf->target_run, (c1 - c0) * (pf->target_worst - pf->target_one));
+		struct extent x =
+			known ? pf->ext[(int32_t)(y - r0) >> shift] : (struct extent){c0, c1};
+		double runs = x.lo < x.hi ? (double)(row_changes(s, m, x.lo, x.hi) + 1) : 0;
+		double c = min_d(runs * pf->target_run,
+				 (x.hi - x.lo) * (pf->target_worst - pf->target_one));
 
 		add_rows_to(pf, pf->runs, y, y, c);
 		sum += c;
 	}
 	return sum;
-}
-
-static struct raster_point rpt(struct proto_point64 p)
-{
-	return (struct raster_point){p.x, p.y};
 }
 
 /* run more in each of the rows [y0, y1] of the clip for a fill call's runs (pf->runs): their sum. */
@@ -1034,6 +1145,7 @@ static void target_call_end(struct profile *pf, const double box[4])
 	     pf->target_worst > 0 && r0 <= r1 && i <= (int32_t)r1 - pf->clip.y0 + 1; i++)
 		pf->runs[i] = 0;
 	pf->call_runs = 0;
+	pf->call = NULL;
 	pf->reads = pf->reads && (!pf->writes || (pf->written && pf->written_work >= 0));
 	pf->target = pf->target_worst;
 }
@@ -1239,6 +1351,7 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
 		return;
 	}
 	t[0] = (struct raster_point){cx / n, cy / n};
+	pf->call = req, pf->call_c0 = c0, pf->call_c1 = c1, pf->call_k = k;
 	/*
 	 * twice over the edges: what the triangles would cost (a quick bound
 	 * against the box, and the pixels the second pass charges, on which
@@ -1499,6 +1612,9 @@ static void fill_profile(struct profile *pf, const struct proto_request *req)
 	pf->overlap = !each && exact;
 	pf->written = each && pf->reads && pf->writes ? malloc(nc * sizeof(*pf->written)) : NULL;
 	pf->wpts = p, pf->wenc = enc, pf->written_work = WRITTEN_WORK;
+	pf->ext = pf->reads && pf->target_worst > 0
+			  ? malloc((size_t)(pf->clip.y1 - pf->clip.y0) * sizeof(*pf->ext))
+			  : NULL;
 	for (size_t i = 0, k = 0; i < nc; k += counts[i++]) {
 		double box[4] = NO_BOX;
 		bool convex;
@@ -1551,6 +1667,8 @@ static void fill_profile(struct profile *pf, const struct proto_request *req)
 	pf->nwritten = 0;
 	if (!each)
 		add_call_box(pf, req, 0, nc, 0, all);
+	free(pf->ext);
+	pf->ext = NULL;
 	pf->convex = false;
 	pf->overlap_w = max_d(min_d(all[2], pf->clip.x1) - max_d(all[0], pf->clip.x0), 1);
 	call_end(pf);

@@ -39,8 +39,11 @@
  *    and the clip mask under a fill call's box are read (a fill's), such
  *    a pixel costs BAND_TARGET_ONE and each run of the apply step
  *    BAND_TARGET_RUN: in each row of the box one for each pixel whose
- *    values differ from its left neighbour's and one more, and one for
- *    each edge in the row (antialiased, each of its partial pixels);
+ *    values differ from its left neighbour's where the call may cover
+ *    (between its leftmost and rightmost edges in the row or a block of
+ *    rows, grown by a pixel; the apply step skips pixels of no coverage)
+ *    and one more, and one for each edge in the row (antialiased, each
+ *    of its partial pixels);
  *    after calls of the same POLYGONS that may write them, also two for
  *    each such call's box that meets its own and one for each of their
  *    edges' (as its own) whose pixels may lie in its columns;

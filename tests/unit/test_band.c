@@ -786,10 +786,11 @@ static uint64_t row_runs(const uint32_t *px, const uint8_t *v, int32_t y)
  * rasterizer covers there and their runs over the stencil (counted on a
  * surface drawn in process), for the attack shapes above, one polygon or
  * a batch, under aliased, exact and sampled AA, both fill rules, over
- * stencils of one value, of alternating values and of runs of 1 to 8
- * pixels, tested always and kept or incremented (the batch's later calls
- * then read what the earlier ones may have written, and are charged
- * each pixel as a run).
+ * stencils of one value, of alternating values, of runs of 1 to 8 pixels
+ * and of alternating values only where the fill covers (the runs all
+ * where the model counts them), tested always and kept or incremented
+ * (the batch's later calls then read what the earlier ones may have
+ * written, and are charged each pixel as a run).
  */
 static void target_bound_covers_the_fragments(void)
 {
@@ -816,10 +817,12 @@ static void target_bound_covers_the_fragments(void)
 
 		st.aa = modes[k / 16 % 4];
 		st.rule = k / 64 % 2 ? RASTER_FILL_EVEN_ODD : RASTER_FILL_NONZERO;
-		test.op_pass = k / 3 % 2 ? RASTER_STENCIL_INCR_WRAP : RASTER_STENCIL_KEEP;
-		stencil_runs(v, k % 3);
-		target_rows(pts, n, ncontours, a.each, &st, &t, diff);
+		test.op_pass = k / 4 % 2 ? RASTER_STENCIL_INCR_WRAP : RASTER_STENCIL_KEEP;
 		fill_points(ctx, &s, pts, n, ncontours, a.each, &st);
+		stencil_runs(v, k % 4 == 3 ? 1 : k % 4);
+		for (int32_t i = 0; k % 4 == 3 && i < TW * TH; i++)
+			v[i] = px[i] ? v[i] : 0;
+		target_rows(pts, n, ncontours, a.each, &st, &t, diff);
 		for (int32_t y = 0; y < TH; y++) {
 			uint64_t c = row_covered(px, y), runs = row_runs(px, v, y);
 			double least = (double)c * BAND_TARGET_ONE +
@@ -831,7 +834,7 @@ static void target_bound_covers_the_fragments(void)
 			CHECK((double)diff[y] >= least,
 			      "shape %d (kind %d, %u points, %u contours, aa %d, stencil %d) row %d: "
 			      "%llu charged, %llu covered in %llu runs",
-			      k, kind, n, ncontours, (int)st.aa, k % 3, y, (unsigned long long)diff[y],
+			      k, kind, n, ncontours, (int)st.aa, k % 4, y, (unsigned long long)diff[y],
 			      (unsigned long long)c, (unsigned long long)runs);
 		}
 	}
@@ -885,6 +888,70 @@ static void target_charges_grow_with_the_runs(void)
 	}
 	CHECK(more >= 96 / 2, "alternating values charged more than one value for %d shapes of 96",
 	      more);
+}
+
+/*
+ * The stencil's runs are charged only where a fill call may cover: a
+ * triangle over half its box, and a star of 10 points, whose rows are
+ * charged as much over a stencil alternating 6 pixels or more beyond
+ * the pixels they cover in each row they cover (the plain fill's) as
+ * over one value, and more over one alternating everywhere; aliased and
+ * exact, one polygon and POLYGONS.
+ */
+static void target_runs_beyond_a_call_cost_nothing(void)
+{
+	static uint32_t px[TW * TH];
+	static uint8_t v[TW * TH];
+	static uint64_t one[TH], beyond[TH], all[TH];
+	struct raster_ctx *ctx = raster_ctx_create();
+	struct raster_surface s = {px, TW, TH, TW, {0, 0, TW, TH}, NULL};
+	struct raster_stencil stencil = {v, TW, TH, TW};
+	struct raster_stencil_test test = {RASTER_STENCIL_ALWAYS, 1, 0xff, RASTER_STENCIL_KEEP,
+					   RASTER_STENCIL_KEEP, 0xff};
+	struct raster_target t = {&stencil, &test, NULL, NULL, RASTER_MASK_REPLACE, false};
+
+	CHECK(ctx != NULL, "no context");
+	for (int k = 0; ctx && k < 8; k++) {
+		struct raster_style st = raster_style_default();
+		uint32_t n = k % 2 ? 10 : 3;
+
+		st.aa = k / 2 % 2 ? RASTER_AA_EXACT : RASTER_AA_NONE;
+		if (n == 3) {
+			pts[0] = (struct proto_point){10.5f, 10.25f};
+			pts[1] = (struct proto_point){TW - 10.5f, 10.25f};
+			pts[2] = (struct proto_point){10.5f, TH - 10.75f};
+		} else {
+			attack_points(6, n, 0);
+		}
+		fill_points(ctx, &s, pts, n, 1, k / 4, &st);
+		stencil_runs(v, 0);
+		target_rows(pts, n, 1, k / 4, &st, &t, one);
+		stencil_runs(v, 1);
+		target_rows(pts, n, 1, k / 4, &st, &t, all);
+		/* alternating from 6 pixels past a row's last covered one, and before its first */
+		for (int32_t y = 0; y < TH; y++) {
+			int32_t x0 = TW, x1 = -1;
+
+			for (int32_t x = 0; x < TW; x++)
+				if (px[y * TW + x]) {
+					x0 = x < x0 ? x : x0;
+					x1 = x;
+				}
+			for (int32_t x = 0; x < TW; x++)
+				v[y * TW + x] = x1 >= 0 && (x >= x1 + 6 || x <= x0 - 6)
+							? (uint8_t)(x % 2)
+							: 0;
+		}
+		target_rows(pts, n, 1, k / 4, &st, &t, beyond);
+		for (int32_t y = 0; y < TH; y++)
+			CHECK(beyond[y] == one[y],
+			      "shape %d row %d: %llu charged over runs beyond it, %llu over one value", k,
+			      y, (unsigned long long)beyond[y], (unsigned long long)one[y]);
+		CHECK(sum(all, TH) > sum(one, TH),
+		      "shape %d: alternating everywhere %llu, one value %llu in all", k,
+		      (unsigned long long)sum(all, TH), (unsigned long long)sum(one, TH));
+	}
+	raster_ctx_destroy(ctx);
 }
 
 /*
@@ -1673,6 +1740,7 @@ int main(void)
 	RUN(cheap_bound_covers_the_profile);
 	RUN(target_bound_covers_the_fragments);
 	RUN(target_charges_grow_with_the_runs);
+	RUN(target_runs_beyond_a_call_cost_nothing);
 	RUN(written_stencils_are_not_trusted);
 	RUN(written_targets_bound_the_runs_left);
 	RUN(plain_fills_cost_the_pixels_they_cover);
