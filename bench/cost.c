@@ -477,7 +477,9 @@ struct shape {
 	/*
 	 * through the target, its stencil's values: 0 as the draws before left
 	 * them, 1 alternating pixel by pixel, 2 in runs of 1 or 2 pixels at
-	 * random (the dearest runs a pixel: their ends mispredicted)
+	 * random (the dearest runs a pixel: their ends mispredicted), 3
+	 * alternating where the shape covers (drawn plainly first), one value
+	 * elsewhere: its runs all where it covers
 	 */
 	int stencil;
 };
@@ -493,6 +495,19 @@ static int fill_shape(struct rig *r, const void *arg)
 		err = raster_fill_polygon(r->ctx, &r->s, sh->p + (size_t)i * sh->n, &sh->n, 1,
 					  sh->st);
 	return err < 0 ? err : 0;
+}
+
+/* The stencil v alternating pixel by pixel where sh, drawn plainly, covers; 0 elsewhere. */
+static int stencil_covered(struct rig *r, const struct shape *sh, uint8_t *v)
+{
+	const uint32_t *px = r->s.pixels;
+	int err;
+
+	memcpy(r->s.pixels, r->bg, sizeof(uint32_t) * WIDTH * HEIGHT);
+	err = fill_shape(r, sh);
+	for (size_t i = 0; i < (size_t)WIDTH * HEIGHT; i++)
+		v[i] = px[i] != r->bg[i] ? (uint8_t)((i + i / WIDTH) % 2 * 7) : 0;
+	return err;
 }
 
 /*
@@ -554,6 +569,8 @@ static int shape_cost(struct rig *r, const char *name, const struct shape *sh, u
 		st_v[i] = (uint8_t)(i == 0 ? 0 : st_v[i - 1] + (next ? 7 : 0));
 		len = next ? 1 : len + 1;
 	}
+	if (sh->stencil == 3 && !err)
+		err = stencil_covered(r, sh, st_v);
 	/* the stencil's values change nothing without the target: no plain line for them */
 	for (int k = sh->stencil != 0; k < 2 && !err; k++) {
 		r->s.target = k ? &t : NULL;
@@ -930,6 +947,26 @@ static int targets_and_motions(struct rig *r, bool quick)
 				err = shape_cost(r, name,
 						 &(struct shape){twice, 4, NULL, &st, 2, true, 2}, buf,
 						 sizeof(buf));
+		}
+		/*
+		 * the star and the random polygon, whose boxes are mostly empty,
+		 * each covered pixel a run of its own and no run elsewhere: the
+		 * runs all where the model counts them (in each row between the
+		 * call's edges there), under SRC_OVER and the dearest operator
+		 */
+		for (int i = 0; i < 2 && !err; i++) {
+			int op = i ? RASTER_BLEND_SCREEN : RASTER_BLEND_SRC_OVER;
+
+			st.blend = (enum raster_blend)op;
+			snprintf(name, sizeof(name), "star stencil=covered op=%s", op_name[op]);
+			err = shape_cost(r, name, &(struct shape){star, 10, NULL, &st, 1, true, 3},
+					 buf, sizeof(buf));
+			snprintf(name, sizeof(name), "random256 stencil=covered op=%s",
+				 op_name[op]);
+			if (!err)
+				err = shape_cost(r, name,
+						 &(struct shape){poly, 256, NULL, &st, 1, true, 3},
+						 buf, sizeof(buf));
 		}
 		st.blend = RASTER_BLEND_SRC_OVER;
 		if (!err)
