@@ -184,6 +184,12 @@ __attribute__((target("avx512f,avx512bw"))) static inline blend_z16 blend_mul16(
 }
 
 /*
+ * blend_span4 of n >= 16 pixels, bit for bit, sixteen a step, for callers
+ * that have checked the CPU has AVX-512 F and BW (blend_span.c).
+ */
+void blend_span16(uint32_t *d, int32_t n, uint32_t src);
+
+/*
  * blend_any_quad of the eight pixels at d, lo the first four's coverages
  * and hi the last four's, for functions built for AVX2 (behind a check
  * that the CPU has it): the same pixels, eight in one step in 32-bit
@@ -231,8 +237,9 @@ static inline void blend_span4(uint32_t *d, int32_t n, uint32_t src)
 #define BLEND_SPAN_LONG 32
 
 /*
- * blend_span4 of n >= BLEND_SPAN_LONG pixels, bit for bit, eight pixels a
- * step where the CPU has AVX2 (blend_span.c).
+ * blend_span4 of n >= BLEND_SPAN_LONG pixels, bit for bit, sixteen pixels
+ * a step where the CPU has AVX-512 (blend_span16), else eight where it has
+ * AVX2 (blend_span.c).
  */
 void blend_span_long(uint32_t *d, int32_t n, uint32_t src);
 

@@ -1,9 +1,10 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * SRC_OVER of a translucent solid colour over long runs: the arithmetic
- * of blend_mul4, eight pixels a step in AVX2 where the CPU has it (asked
- * once a run, a load and a test), else blend_span4's four. Both give
- * blend_pixel's result bit for bit.
+ * of blend_mul4, sixteen pixels a step in AVX-512 where the CPU has it
+ * (F and BW), else eight in AVX2 where it has that (asked once a run, a
+ * load and a test each), else blend_span4's four. All give blend_pixel's
+ * result bit for bit.
  */
 #include "blend.h"
 
@@ -25,9 +26,29 @@ __attribute__((target("avx2"))) static void span_avx2(uint32_t *d, int32_t n, ui
 	memcpy(d + n - 8, &last, sizeof(last));
 }
 
+/* blend_span4 sixteen pixels a step: n >= 16; the last sixteen as its last four. */
+__attribute__((target("avx512f,avx512bw"))) void blend_span16(uint32_t *d, int32_t n,
+							       uint32_t src)
+{
+	const blend_z32 a = (blend_z32){ 0 } + (uint16_t)(255 - (src >> 24));
+	blend_z16 v, last;
+	int32_t i = 0;
+
+	memcpy(&last, d + n - 16, sizeof(last));
+	last = blend_mul16(last, a) + src;
+	for (; i + 16 < n; i += 16) {
+		memcpy(&v, d + i, sizeof(v));
+		v = blend_mul16(v, a) + src;
+		memcpy(d + i, &v, sizeof(v));
+	}
+	memcpy(d + n - 16, &last, sizeof(last));
+}
+
 void blend_span_long(uint32_t *d, int32_t n, uint32_t src)
 {
-	if (__builtin_cpu_supports("avx2"))
+	if (__builtin_cpu_supports("avx512bw"))
+		blend_span16(d, n, src);
+	else if (__builtin_cpu_supports("avx2"))
 		span_avx2(d, n, src);
 	else
 		blend_span4(d, n, src);

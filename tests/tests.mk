@@ -94,7 +94,8 @@ endif
 # Unit tests of code with an AVX-512 path beside its AVX2 one: valgrind's
 # CPU has no AVX-512, so under it they take, and test, the AVX2 path that
 # an AVX-512 machine never reaches (check-valgrind runs them so).
-VALGRIND_UNITS := $(B)/tests/valgrind/test_coverage $(B)/tests/valgrind/test_fill_band
+VALGRIND_UNITS := $(B)/tests/valgrind/test_blend $(B)/tests/valgrind/test_coverage \
+		  $(B)/tests/valgrind/test_fill_band
 $(B)/tests/valgrind/%: $(B)/tests/%
 	@mkdir -p $(@D)
 	printf '#!/bin/sh\nexec %s %s "$$@"\n' '$(VALGRIND)' '$(abspath $<)' >$@

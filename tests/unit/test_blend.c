@@ -496,6 +496,86 @@ static void test_long_runs_equal_their_pixels(void)
 	CHECK(bad == 0, "%d runs differ from their pixels one by one", bad);
 }
 
+/* SRC_OVER's formula for one pixel: s + d (255 - a_s) / 255 in each channel, correctly rounded. */
+static uint32_t over_formula(uint32_t d, uint32_t s)
+{
+	uint32_t ia = 255 - (s >> 24), r = 0;
+
+	for (int k = 0; k < 4; k++)
+		r |= (ch(s, k) + (2 * ch(d, k) * ia + 255) / 510) << 8 * k;
+	return r;
+}
+
+#if defined(__x86_64__) || defined(__i386__)
+/* blend_span16 of the n >= 16 pixels at d, if the CPU has AVX-512 F and BW; whether it ran. */
+static bool span16_if_cpu(uint32_t *d, int32_t n, uint32_t s)
+{
+	if (!__builtin_cpu_supports("avx512bw"))
+		return false;
+	blend_span16(d, n, s);
+	return true;
+}
+#else
+static bool span16_if_cpu(uint32_t *d, int32_t n, uint32_t s)
+{
+	(void)d, (void)n, (void)s;
+	return false;
+}
+#endif
+
+enum { RUN_MAX = 80, RUN_PAD = 16 };
+
+/*
+ * A translucent run of n pixels at offset at past a 64-byte boundary, by
+ * blend_span16 if sixteen, else blend_span, onto random premultiplied
+ * pixels: whether it differs from SRC_OVER's formula pixel by pixel or
+ * touches a pixel around it; -1 if the CPU cannot run blend_span16.
+ */
+static int run_differs(bool sixteen, int32_t n, int32_t at, uint32_t s)
+{
+	static _Alignas(64) uint32_t d[RUN_MAX + 2 * RUN_PAD], e[RUN_MAX + 2 * RUN_PAD];
+	uint32_t *r = d + RUN_PAD + at, *q = e + RUN_PAD + at;
+
+	for (int k = 0; k < RUN_MAX + 2 * RUN_PAD; k++)
+		d[k] = e[k] = rnd_premul();
+	for (int k = 0; k < n; k++)
+		q[k] = over_formula(q[k], s);
+	if (!sixteen)
+		blend_span(r, n, s);
+	else if (!span16_if_cpu(r, n, s))
+		return -1;
+	return memcmp(d, e, sizeof(d)) != 0;
+}
+
+/*
+ * Translucent runs of every length 0 .. 80 from every offset 0 .. 15 past
+ * a 64-byte boundary equal SRC_OVER's formula pixel by pixel, the pixels
+ * around them untouched: blend_span (whichever path the CPU takes:
+ * sixteen pixels a step past BLEND_SPAN_LONG where it has AVX-512, eight
+ * under valgrind, whose CPU has none) and, where the CPU has AVX-512,
+ * blend_span16 itself at every length from 16. Colours of alpha 0, 1, 254
+ * and random, over random premultiplied pixels.
+ */
+static void test_sixteen_wide_runs_equal_the_formula(void)
+{
+	int bad = 0, bad16 = 0, runs16 = 0;
+
+	for (int i = 0; i < (RUN_MAX + 1) * 16 * 4; i++) {
+		int32_t n = i / 64, at = i / 4 % 16, c = i % 4;
+		uint32_t a = c == 0 ? 0 : c == 1 ? 1 : c == 2 ? 254 : rnd32() % 255;
+		uint32_t s = blend_premultiply(a << 24 | (rnd32() & 0xffffff));
+		int r16 = n >= 16 ? run_differs(true, n, at, s) : -1;
+
+		bad += run_differs(false, n, at, s);
+		bad16 += r16 > 0;
+		runs16 += r16 >= 0;
+	}
+	if (!runs16)
+		printf("# no AVX-512 here: blend_span16 is not called\n");
+	CHECK(bad == 0, "%d runs of blend_span differ from the formula", bad);
+	CHECK(bad16 == 0, "%d of %d runs of blend_span16 differ from the formula", bad16, runs16);
+}
+
 /* ---- drawing ---- */
 
 /* A W x H image of random premultiplied pixels, the stride's columns too. */
@@ -1341,6 +1421,7 @@ int main(void)
 	RUN(test_octs_are_blend_any_of_each);
 	RUN(test_spans_are_blend_any_of_each);
 	RUN(test_long_runs_equal_their_pixels);
+	RUN(test_sixteen_wide_runs_equal_the_formula);
 	RUN(test_solid_pixels_over_varied_destination);
 	RUN(test_edge_pixels_take_their_coverage);
 	RUN(test_polygons_every_mode_take_the_operator);
