@@ -27,8 +27,7 @@ __attribute__((target("avx2"))) static void span_avx2(uint32_t *d, int32_t n, ui
 }
 
 /* blend_span4 sixteen pixels a step: n >= 16; the last sixteen as its last four. */
-__attribute__((target("avx512f,avx512bw"))) void blend_span16(uint32_t *d, int32_t n,
-							       uint32_t src)
+__attribute__((target("avx512f,avx512bw"))) void blend_span16(uint32_t *d, int32_t n, uint32_t src)
 {
 	const blend_z32 a = (blend_z32){ 0 } + (uint16_t)(255 - (src >> 24));
 	blend_z16 v, last;

@@ -223,29 +223,6 @@ __attribute__((target("avx2"))) static inline void oct_blend(uint32_t *d, __m256
 }
 
 /*
- * oct_span's translucent colour c over the n >= 16 pixels at d, sixteen
- * a step in AVX-512 (the last sixteen, blended from the pixels as they
- * were, stored last): the same pixels, the arithmetic of blend_mul4. Out
- * of line: row8's loop keeps its constants in registers when the call is
- * not taken.
- */
-__attribute__((target("avx512f,avx512bw"), noinline)) static void span16(uint32_t *d, int32_t n,
-									uint32_t c)
-{
-	const blend_z32 a = (blend_z32){ 0 } + (uint16_t)(255 - (c >> 24));
-	blend_z16 v, last;
-
-	memcpy(&last, d + n - 16, sizeof(last));
-	last = blend_mul16(last, a) + c;
-	for (int32_t i = 0; i + 16 < n; i += 16) {
-		memcpy(&v, d + i, sizeof(v));
-		v = blend_mul16(v, a) + c;
-		memcpy(d + i, &v, sizeof(v));
-	}
-	memcpy(d + n - 16, &last, sizeof(last));
-}
-
-/*
  * A span's colour for its running sum run: the paint's at the coverage
  * of run (0 for 0), and the factor and colour of its eight-pixel blend.
  * Kept from span to span: the sum takes few values, the rows' windings.
@@ -274,7 +251,7 @@ oct_colour_of(const struct paint *p, uint32_t run)
  * Where the paint's colour is opaque (opaque, a constant), a span of it
  * goes to blend_fill instead, whose wmemset stores long runs faster than
  * this loop would; where the CPU has AVX-512 (avx512, a constant), a
- * translucent span of 16 pixels or more goes to span16.
+ * translucent span of 16 pixels or more goes to blend_span16.
  */
 __attribute__((target("avx2"), always_inline)) static inline void
 oct_span(const struct paint *p, uint32_t *d, int32_t x, int32_t end, uint32_t run, bool opaque,
@@ -294,7 +271,7 @@ oct_span(const struct paint *p, uint32_t *d, int32_t x, int32_t end, uint32_t ru
 		return;
 	}
 	if (avx512 && end - x >= 16) {
-		span16(d + x, end - x, c);
+		blend_span16(d + x, end - x, c);
 		return;
 	}
 	for (; x + 8 <= end; x += 8) {
@@ -314,7 +291,7 @@ oct_span(const struct paint *p, uint32_t *d, int32_t x, int32_t end, uint32_t ru
  * opaque whether it is and avx512 whether the CPU has AVX-512 (constants,
  * for oct_span), k the colour of the last span's sum. The pair the clip
  * cuts is blended after the loop, its pixels left of the clip one by one,
- * so that the loop makes no calls but blend_fill's and span16's.
+ * so that the loop makes no calls but blend_fill's and blend_span16's.
  */
 __attribute__((target("avx2"), always_inline)) static inline void
 row8(uint32_t *cover, uint32_t *area, uint64_t *bits, uint32_t *dst, const struct paint *p,
@@ -370,7 +347,7 @@ rows8(const struct band_rows *b, const struct paint *p, int32_t n, bool opaque, 
 
 /*
  * rows8 of an opaque colour apart from the others: only they take
- * blend_fill's call, and only translucent ones span16's, where the CPU
+ * blend_fill's call, and only translucent ones blend_span16's, where the CPU
  * has AVX-512 (asked once a band).
  */
 __attribute__((target("avx2"))) static void band_sweep8(const struct band_rows *b,
