@@ -2,9 +2,9 @@
 /*
  * SRC_OVER of a translucent solid colour over long runs: the arithmetic
  * of blend_mul4, sixteen pixels a step in AVX-512 where the CPU has it
- * (F and BW), else eight in AVX2 where it has that (asked once a run, a
- * load and a test each), else blend_span4's four. All give blend_pixel's
- * result bit for bit.
+ * (F and BW) and the run is 64 pixels or more, else eight in AVX2 where
+ * it has that (asked once a run, a load and a test each), else
+ * blend_span4's four. All give blend_pixel's result bit for bit.
  */
 #include "blend.h"
 
@@ -43,9 +43,15 @@ __attribute__((target("avx512f,avx512bw"))) void blend_span16(uint32_t *d, int32
 	memcpy(d + n - 16, &last, sizeof(last));
 }
 
+/*
+ * Runs at least this long take blend_span16 where the CPU has AVX-512:
+ * below it, AVX2's eight a step are faster (aliased triangles' runs).
+ */
+#define SPAN16_LONG 64
+
 void blend_span_long(uint32_t *d, int32_t n, uint32_t src)
 {
-	if (__builtin_cpu_supports("avx512bw"))
+	if (n >= SPAN16_LONG && __builtin_cpu_supports("avx512bw"))
 		blend_span16(d, n, src);
 	else if (__builtin_cpu_supports("avx2"))
 		span_avx2(d, n, src);

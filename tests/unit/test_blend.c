@@ -551,10 +551,10 @@ static int run_differs(bool sixteen, int32_t n, int32_t at, uint32_t s)
  * Translucent runs of every length 0 .. 80 from every offset 0 .. 15 past
  * a 64-byte boundary equal SRC_OVER's formula pixel by pixel, the pixels
  * around them untouched: blend_span (whichever path the CPU takes:
- * sixteen pixels a step past BLEND_SPAN_LONG where it has AVX-512, eight
- * under valgrind, whose CPU has none) and, where the CPU has AVX-512,
- * blend_span16 itself at every length from 16. Colours of alpha 0, 1, 254
- * and random, over random premultiplied pixels.
+ * sixteen pixels a step from 64 where it has AVX-512, else eight past
+ * BLEND_SPAN_LONG, as under valgrind, whose CPU has none) and, where it
+ * has AVX-512, blend_span16 itself at every length from 16. Colours of
+ * alpha 0, 1, 254 and random, over random premultiplied pixels.
  */
 static void test_sixteen_wide_runs_equal_the_formula(void)
 {
