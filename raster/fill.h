@@ -257,7 +257,7 @@ bool ring_star_shaped(const struct fix_point *v, uint32_t n, int tries);
  * (a ring fill_exact may find convex, a single ring whose sweep only
  * fill_exact's test of every pair of edges would choose, more than a few
  * thousand cells it may find complex, a box past DENSE_MAX_CELLS) or has
- * no room.
+ * no room (then the mask may be written: the caller clears it).
  */
 int fill_dense(struct raster_ctx *ctx, const struct rings *r, const struct raster_mask *mask,
 	       bool evenodd);

@@ -19,8 +19,9 @@
  * edges not one run that fill_exact.c vouches for, resolved exactly by
  * fill_overlap.c from unrounded pieces) or the ring is convex (each pixel
  * in closed form by fill_exact_convex.c). So this fill refuses (returns 1)
- * a single ring that turns one way only or touches the box's top or bottom
- * (the two ways fill_exact may find it convex). It keeps, per cell, the
+ * a single ring that turns one way only, or does once its runs along the
+ * clip's top or bottom are set aside (the two ways fill_exact may find it
+ * convex: maybe_convex). It keeps, per cell, the
  * edges that reached it as an interval of consecutive edges of one contour
  * (stamped with ids that grow from call to call, so that the stamps need
  * no clearing), and lists the cells whose edges are not such an interval
@@ -568,15 +569,20 @@ static uint32_t tag_items(const struct rings *rg, const int32_t *rows, int32_t o
 			int32_t y0 = a.y < b.y ? a.y : b.y, y1 = a.y < b.y ? b.y : a.y;
 
 			id++;
-			if (rows[((y1 - (y1 > y0)) >> CELL_SHIFT) - row0 + 1] == rows[(y0 >> CELL_SHIFT) - row0])
-				continue;	/* no listed row */
+			/*
+			 * no listed row; a horizontal edge reaches cells only inside a row
+			 * (one on the bottom of the last row lies past rows[])
+			 */
+			if (y0 == y1 ? !(y0 & (CELL_ONE - 1)) ||
+					       rows[(y0 >> CELL_SHIFT) - row0 + 1] == rows[(y0 >> CELL_SHIFT) - row0]
+				     : rows[((y1 - 1) >> CELL_SHIFT) - row0 + 1] == rows[(y0 >> CELL_SHIFT) - row0])
+				continue;
 
 			struct dedge e = edge_of(v, rg->counts[k], i, ox);
 			int32_t y = e.y0 >> CELL_SHIFT, last = (e.y1 - 1) >> CELL_SHIFT;
 
 			if (!e.dy) {
-				if ((e.y0 & (CELL_ONE - 1)) && rows[y - row0 + 1] > rows[y - row0])
-					t[n++] = (struct titem){ y, y, id, { e.x0, 0, e.x1, 0, e.dir } };
+				t[n++] = (struct titem){ y, y, id, { e.x0, 0, e.x1, 0, e.dir } };
 				continue;
 			}
 			for (; y <= last; y++) {
