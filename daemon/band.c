@@ -2403,8 +2403,10 @@ static void image_profile(struct profile *pf, const struct proto_request *req,
 /*
  * A MOTION: the polygon once per time sample, posed at the instant the
  * rasterizer takes it (raster_motion_time: jittered and stochastic
- * instants lie anywhere in the shutter, not at the regular times), its
- * points transformed, clipped and converted in every band, its edges and
+ * instants lie anywhere in the shutter, not at the regular times) and
+ * where it poses it (raster_motion_instant: from +1e308 to -1e308 is 0
+ * half way there, not the overflow of their difference), its points
+ * transformed, clipped and converted in every band, its edges and
  * box as a fill's (exact: the pixels where its edges meet, instant by
  * instant), its coverage summed over its own box grown by a pixel
  * (raster/motion.c); the swept box's pixels (the union of those boxes)
@@ -2433,12 +2435,8 @@ static void motion_profile(struct profile *pf, const struct proto_request *req)
 		return;
 	pf->overlap = pf->edge_row == 0 && pf->edge_weight == 1;
 	for (uint32_t k = 0; k < m->samples; k++) {
-		double t = raster_motion_time(&rm, k), box[4] = NO_BOX;
-		double a = m->from.angle + t * (m->to.angle - m->from.angle);
-		double sc = m->from.scale + t * (m->to.scale - m->from.scale);
-		double tx = m->from.tx + t * (m->to.tx - m->from.tx);
-		double ty = m->from.ty + t * (m->to.ty - m->from.ty);
-		double ca = cos(a) * sc, sa = sin(a) * sc;
+		struct raster_instant in = raster_motion_instant(&rm, raster_motion_time(&rm, k));
+		double box[4] = NO_BOX;
 		struct raster_point ring[PAIR_POINTS];
 
 		/* one contour: the instant's pairs of edges in place of its wide pieces, as a fill's */
@@ -2448,9 +2446,8 @@ static void motion_profile(struct profile *pf, const struct proto_request *req)
 
 			for (uint32_t e = 0; e < poly->counts[i]; e++) {
 				struct proto_point64 p = proto_points_get(poly->pts, f64, j + e);
-				double dx = p.x - m->pivot_x, dy = p.y - m->pivot_y;
-				struct raster_point q = {m->pivot_x + ca * dx - sa * dy + tx,
-							 m->pivot_y + sa * dx + ca * dy + ty};
+				struct raster_point q = raster_motion_move(&in, rm.pivot,
+									   (struct raster_point){p.x, p.y});
 
 				if (pf->pairs)
 					ring[e] = q;

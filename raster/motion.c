@@ -30,13 +30,6 @@
 /* Salt of the time samples' hash, apart from the spatial samples' seeds. */
 #define TIME_SALT 0x74696d65
 
-/* The map p -> p + m (p - pivot) + t of one instant: m = scale R(angle) - I. */
-struct instant {
-	double m00, m01, m10, m11;
-	double tx, ty;
-	bool still; /* m = 0: p + t alone, whatever p - pivot would be */
-};
-
 /* The linear interpolation of a to b at t, exactly a when they are equal, never overflowing. */
 static double lerp(double a, double b, double t)
 {
@@ -58,24 +51,19 @@ double raster_motion_time(const struct raster_motion *mo, uint32_t i)
 	}
 }
 
-static struct instant instant_at(const struct raster_motion *mo, double t)
+struct raster_instant raster_motion_instant(const struct raster_motion *mo, double t)
 {
 	double a = lerp(mo->from.angle, mo->to.angle, t);
 	double k = lerp(mo->from.scale, mo->to.scale, t);
 	double c = a == 0 ? k : cos(a) * k, s = a == 0 ? 0 : sin(a) * k;
 
-	return (struct instant){c - 1,
-				-s,
-				s,
-				c - 1,
-				lerp(mo->from.tx, mo->to.tx, t),
-				lerp(mo->from.ty, mo->to.ty, t),
-				c == 1 && s == 0};
+	return (struct raster_instant){ c - 1, -s, s, c - 1, lerp(mo->from.tx, mo->to.tx, t),
+					lerp(mo->from.ty, mo->to.ty, t), c == 1 && s == 0 };
 }
 
 /* p at the instant: written as p plus a correction, so the identity leaves p exactly. */
-static struct raster_point move(const struct instant *in, struct raster_point pivot,
-				struct raster_point p)
+struct raster_point raster_motion_move(const struct raster_instant *in, struct raster_point pivot,
+				       struct raster_point p)
 {
 	double dx = p.x - pivot.x, dy = p.y - pivot.y;
 
@@ -113,11 +101,11 @@ static int instant_boxes(const struct raster_point *pts, size_t n, const struct 
 {
 	*all = (struct raster_rect){0, 0, 0, 0};
 	for (uint32_t i = 0; i < mo->samples; i++) {
-		struct instant in = instant_at(mo, raster_motion_time(mo, i));
+		struct raster_instant in = raster_motion_instant(mo, raster_motion_time(mo, i));
 		double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
 
 		for (size_t j = 0; j < n; j++) {
-			struct raster_point q = move(&in, mo->pivot, pts[j]);
+			struct raster_point q = raster_motion_move(&in, mo->pivot, pts[j]);
 
 			if (!isfinite(pts[j].x) || !isfinite(pts[j].y) || !isfinite(q.x) ||
 			    !isfinite(q.y))
@@ -185,12 +173,12 @@ static int sum_instants(struct raster_ctx *ctx, struct raster_surface cov,
 	white.color = 0xffffffffu;
 	white.blend = RASTER_BLEND_SRC_OVER;
 	for (uint32_t i = 0; i < mo->samples && !err; i++) {
-		struct instant in = instant_at(mo, raster_motion_time(mo, i));
+		struct raster_instant in = raster_motion_instant(mo, raster_motion_time(mo, i));
 
 		if (raster_rect_empty(boxes[i]))
 			continue;
 		for (size_t j = 0; j < n; j++)
-			q[j] = move(&in, mo->pivot, pts[j]);
+			q[j] = raster_motion_move(&in, mo->pivot, pts[j]);
 		cov.clip = boxes[i];
 		err = polygon_fill(ctx, &cov, q, counts, ncontours, &white);
 		if (!err)

@@ -774,6 +774,22 @@ int raster_fill_polygon_motion(struct raster_ctx *ctx, struct raster_surface *s,
  */
 double raster_motion_time(const struct raster_motion *motion, uint32_t i);
 
+/*
+ * Instant t of the shutter as raster_fill_polygon_motion moves the polygon
+ * there: p -> p + m (p - pivot) + (tx, ty), m = scale R(angle) - I of the
+ * pose interpolated between from and to without overflow (still: m = 0,
+ * p moved by (tx, ty) alone); raster_motion_move moves a point by it, as
+ * the fill does (the daemon's cost model poses its instants so).
+ */
+struct raster_instant {
+	double m00, m01, m10, m11;
+	double tx, ty;
+	bool still;
+};
+struct raster_instant raster_motion_instant(const struct raster_motion *motion, double t);
+struct raster_point raster_motion_move(const struct raster_instant *in, struct raster_point pivot,
+				       struct raster_point p);
+
 /* ---- Flood fill ---- */
 
 enum raster_flood_mode {

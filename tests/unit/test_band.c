@@ -1262,6 +1262,62 @@ static void motions_cost_their_instants(void)
 }
 
 /*
+ * Poses whose differences overflow (from -1e308 to +1e308) are posed half
+ * way at 0, as the rasterizer interpolates them, not at the infinity of
+ * from + t (to - from): a rectangle over most of the layer, its one
+ * instant drawn in process, is charged at least 3 a pixel it covers in
+ * every row (the row test above), aliased and exact, moving in x, y,
+ * angle and all three.
+ */
+static void motions_pose_as_drawn(void)
+{
+	static uint32_t px[TW * TH];
+	struct raster_ctx *ctx = raster_ctx_create();
+	struct raster_surface s = {px, TW, TH, TW, {0, 0, TW, TH}, NULL};
+	static struct raster_point q[4] = {{2, 2}, {TW - 2, 2}, {TW - 2, TH - 2}, {2, TH - 2}};
+	uint32_t count = 4;
+
+	CHECK(ctx != NULL, "no context");
+	for (int k = 0; ctx && k < 8; k++) {
+		struct raster_style st = raster_style_default();
+		double big = 1e308, x = k % 4 == 0 || k % 4 == 3 ? big : 0;
+		double y = k % 4 == 1 || k % 4 == 3 ? big : 0, a = k % 4 >= 2 ? big : 0;
+		struct raster_motion m = {{TW / 2.0, TH / 2.0},
+					  {-x, -y, -a, 1},
+					  {x, y, a, 1},
+					  1,
+					  RASTER_TIME_REGULAR,
+					  0};
+		struct proto_request req = {.opcode = PROTO_MOTION};
+		uint64_t prep;
+		double points;
+
+		st.aa = k >= 4 ? RASTER_AA_EXACT : RASTER_AA_NONE;
+		memset(px, 0, sizeof(px));
+		CHECK(raster_fill_polygon_motion(ctx, &s, q, &count, 1, &m, &st) >= 0,
+		      "motion %d failed", k);
+		for (uint32_t i = 0; i < 4; i++)
+			pts[i] = (struct proto_point){(float)q[i].x, (float)q[i].y};
+		req.u.motion.m = (struct proto_motion){m.samples,
+						       (uint32_t)m.time,
+						       m.seed,
+						       1,
+						       m.pivot.x,
+						       m.pivot.y,
+						       {m.from.tx, m.from.ty, m.from.angle, m.from.scale},
+						       {m.to.tx, m.to.ty, m.to.angle, m.to.scale}};
+		req.u.motion.poly = (struct proto_runs){1, 4, &count, (const struct proto_points *)pts};
+		band_profile(&req, &st, NULL, &s, rows, &prep, &points);
+		for (int32_t y0 = 0; y0 < TH; y0++)
+			CHECK(rows[y0] >= row_covered(px, y0) * 3,
+			      "motion %d (aa %d) row %d: %llu charged, %llu pixels covered", k,
+			      (int)st.aa, y0, (unsigned long long)rows[y0],
+			      (unsigned long long)row_covered(px, y0));
+	}
+	raster_ctx_destroy(ctx);
+}
+
+/*
  * A plain fill's pixel, aliased or exact, is charged only where its
  * edges' triangles from its points' mean reach in its row (band.c's
  * add_call_box): MULTIPLY adds 0.3 to each pixel charged (op_fill_cost),
@@ -1745,6 +1801,7 @@ int main(void)
 	RUN(written_targets_bound_the_runs_left);
 	RUN(plain_fills_cost_the_pixels_they_cover);
 	RUN(motions_cost_their_instants);
+	RUN(motions_pose_as_drawn);
 	RUN(convex_fills_cost_the_rows_they_draw);
 	RUN(overlap_bound_covers_the_strips);
 	RUN(round_caps_cost_their_points);
