@@ -1172,6 +1172,32 @@ static void add_box_rows(const uint32_t *px, uint64_t *out, uint64_t per)
 }
 
 /*
+ * rows: the profile of a MOTION of the one contour of *count points at q
+ * (put in pts, as f32) moving by m, in style st onto s.
+ */
+static void profile_motion(const struct raster_motion *m, const struct raster_point *q,
+			   const uint32_t *count, const struct raster_style *st,
+			   const struct raster_surface *s)
+{
+	struct proto_request req = {.opcode = PROTO_MOTION};
+	uint64_t prep;
+	double points;
+
+	for (uint32_t i = 0; i < *count; i++)
+		pts[i] = (struct proto_point){(float)q[i].x, (float)q[i].y};
+	req.u.motion.m = (struct proto_motion){m->samples,
+					       (uint32_t)m->time,
+					       m->seed,
+					       1,
+					       m->pivot.x,
+					       m->pivot.y,
+					       {m->from.tx, m->from.ty, m->from.angle, m->from.scale},
+					       {m->to.tx, m->to.ty, m->to.angle, m->to.scale}};
+	req.u.motion.poly = (struct proto_runs){1, *count, count, (const struct proto_points *)pts};
+	band_profile(&req, st, NULL, s, rows, &prep, &points);
+}
+
+/*
  * A MOTION's instants lie where the rasterizer takes them: its regular,
  * jittered and stochastic times (raster_motion_time), not the regular
  * ones alone. Motions of 1 to 8 samples of random polygons and stars a
@@ -1205,9 +1231,6 @@ static void motions_cost_their_instants(void)
 					  (enum raster_time)(k % 3),
 					  (uint32_t)rand()};
 		double fast = slow ? 60 : 1e6, t, sx = rand() % 2 ? 1 : -1, shrink = slow ? 1 : 3;
-		struct proto_request req = {.opcode = PROTO_MOTION};
-		uint64_t prep;
-		double points;
 
 		st.aa = k / 6 % 2 ? RASTER_AA_EXACT : RASTER_AA_NONE;
 		attack_points(k % 2 ? 6 : 0, n, 10);
@@ -1239,18 +1262,7 @@ static void motions_cost_their_instants(void)
 		for (int32_t y = 0; y < TH; y++)
 			if (row_covered(px, y) * 300 > covered[y])
 				covered[y] = row_covered(px, y) * 300;
-		for (uint32_t i = 0; i < n; i++)
-			pts[i] = (struct proto_point){(float)q[i].x, (float)q[i].y};
-		req.u.motion.m = (struct proto_motion){m.samples,
-						       (uint32_t)m.time,
-						       m.seed,
-						       1,
-						       m.pivot.x,
-						       m.pivot.y,
-						       {m.from.tx, m.from.ty, m.from.angle, m.from.scale},
-						       {m.to.tx, m.to.ty, m.to.angle, m.to.scale}};
-		req.u.motion.poly = (struct proto_runs){1, n, &count, (const struct proto_points *)pts};
-		band_profile(&req, &st, NULL, &s, rows, &prep, &points);
+		profile_motion(&m, q, &count, &st, &s);
 		for (int32_t y = 0; y < TH; y++)
 			CHECK(rows[y] * 100 >= covered[y],
 			      "motion %d (%u points, %u samples, time %d, aa %d) row %d: %llu charged, "
@@ -1288,26 +1300,12 @@ static void motions_pose_as_drawn(void)
 					  1,
 					  RASTER_TIME_REGULAR,
 					  0};
-		struct proto_request req = {.opcode = PROTO_MOTION};
-		uint64_t prep;
-		double points;
 
 		st.aa = k >= 4 ? RASTER_AA_EXACT : RASTER_AA_NONE;
 		memset(px, 0, sizeof(px));
 		CHECK(raster_fill_polygon_motion(ctx, &s, q, &count, 1, &m, &st) >= 0,
 		      "motion %d failed", k);
-		for (uint32_t i = 0; i < 4; i++)
-			pts[i] = (struct proto_point){(float)q[i].x, (float)q[i].y};
-		req.u.motion.m = (struct proto_motion){m.samples,
-						       (uint32_t)m.time,
-						       m.seed,
-						       1,
-						       m.pivot.x,
-						       m.pivot.y,
-						       {m.from.tx, m.from.ty, m.from.angle, m.from.scale},
-						       {m.to.tx, m.to.ty, m.to.angle, m.to.scale}};
-		req.u.motion.poly = (struct proto_runs){1, 4, &count, (const struct proto_points *)pts};
-		band_profile(&req, &st, NULL, &s, rows, &prep, &points);
+		profile_motion(&m, q, &count, &st, &s);
 		for (int32_t y0 = 0; y0 < TH; y0++)
 			CHECK(rows[y0] >= row_covered(px, y0) * 3,
 			      "motion %d (aa %d) row %d: %llu charged, %llu pixels covered", k,
