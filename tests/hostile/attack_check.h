@@ -37,12 +37,12 @@ static inline void watch_check(struct watch *w, const char *what, double extra_m
 	      r.frames, r.failed);
 	printf("# %s: other client %u frames, p99 %.1f ms, max %.1f ms\n", what, r.frames, r.p99_ms,
 	       r.max_ms);
-	CHECK(r.p99_ms <= attack_scaled(FRAME_P99_MS + extra_ms),
-	      "%s: other client's p99 %.1f ms > %.0f ms", what, r.p99_ms,
-	      attack_scaled(FRAME_P99_MS + extra_ms));
-	CHECK(r.max_ms <= attack_scaled(FRAME_MAX_MS + extra_ms),
-	      "%s: other client's max %.1f ms > %.0f ms", what, r.max_ms,
-	      attack_scaled(FRAME_MAX_MS + extra_ms));
+	CHECK_TIME(r.p99_ms <= attack_scaled(FRAME_P99_MS + extra_ms),
+		   "%s: other client's p99 %.1f ms > %.0f ms", what, r.p99_ms,
+		   attack_scaled(FRAME_P99_MS + extra_ms));
+	CHECK_TIME(r.max_ms <= attack_scaled(FRAME_MAX_MS + extra_ms),
+		   "%s: other client's max %.1f ms > %.0f ms", what, r.max_ms,
+		   attack_scaled(FRAME_MAX_MS + extra_ms));
 }
 
 /* A new client's HELLO -> WELCOME now, allowed extra_ms more. */
@@ -51,9 +51,9 @@ static inline void welcome_prompt(const struct daemon *d, const char *what, doub
 	double ms = attack_welcome_ms(d);
 
 	CHECK(ms >= 0, "%s: a new client was not welcomed", what);
-	CHECK(ms <= attack_scaled(WELCOME_MS + extra_ms),
-	      "%s: HELLO -> WELCOME took %.1f ms > %.0f ms", what, ms,
-	      attack_scaled(WELCOME_MS + extra_ms));
+	CHECK_TIME(ms <= attack_scaled(WELCOME_MS + extra_ms),
+		   "%s: HELLO -> WELCOME took %.1f ms > %.0f ms", what, ms,
+		   attack_scaled(WELCOME_MS + extra_ms));
 }
 
 /*

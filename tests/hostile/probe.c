@@ -86,6 +86,7 @@ int probe_frame_within(struct probe *p, double extra_ms)
 {
 	uint32_t argb = frame_color(++p->frames);
 	double t0, ms;
+	int ret;
 
 	if (!p->c)
 		return -1;
@@ -98,12 +99,13 @@ int probe_frame_within(struct probe *p, double extra_ms)
 	ms = now_ms() - t0;
 	if (ms > p->max_ms)
 		p->max_ms = ms;
-	if (ms > probe_bound_ms() + extra_ms) {
+	ret = front_shows(p->d, argb & 0xffffff);
+	if (ret == 0 && ms > probe_bound_ms() + extra_ms) {
 		printf("#   probe frame %u took %.1f ms (bound %.0f ms)\n", p->frames, ms,
 		       probe_bound_ms() + extra_ms);
-		return -1;
+		ret = PROBE_LATE;
 	}
-	return front_shows(p->d, argb & 0xffffff);
+	return ret;
 }
 
 long proc_rss_kb(pid_t pid)

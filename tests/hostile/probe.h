@@ -33,8 +33,11 @@ void probe_close(struct probe *p);
 
 /*
  * One frame in a new colour: 0 when PRESENTED came within the bound and the
- * front page shows the colour, else -1 (with a # line saying why).
+ * front page shows the colour, PROBE_LATE when it came later but shows it,
+ * else -1 (with a # line saying why). Callers CHECK r >= 0 and CHECK_TIME
+ * r == 0.
  */
+#define PROBE_LATE 1
 int probe_frame(struct probe *p);
 /* The same, allowing extra_ms on top of the bound (a request known to cost that). */
 int probe_frame_within(struct probe *p, double extra_ms);

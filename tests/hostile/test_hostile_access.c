@@ -18,7 +18,7 @@
 #include <unistd.h>
 
 #include "check.h"
-#include "probe.h"
+#include "probe_check.h"
 
 #define NOBODY 65534 /* Debian's nobody and nogroup */
 #define OTHER_UID 65533
@@ -129,7 +129,8 @@ static void other_user_refused_by_peercred(void)
 
 	CHECK(start(&d, extra) == 0, "start");
 	expect(&d, NOBODY, NOBODY, NULL, 0, REFUSED, "nobody, socket 0666");
-	CHECK(probe_open(&p, &d) == 0 && probe_frame(&p) == 0, "root's frames after a refusal");
+	CHECK(probe_open(&p, &d) == 0, "root's probe after a refusal");
+	probe_checked(&p, 0, "of root after a refusal");
 	probe_close(&p);
 	stop(&d);
 }
@@ -196,7 +197,8 @@ static void user_drops_privileges_after_opening(void)
 
 	CHECK(start(&d, extra) == 0, "start");
 	/* The socket accepts before the display is open; a frame shows the drop is done. */
-	CHECK(probe_open(&p, &d) == 0 && probe_frame(&p) == 0, "no frames after the drop");
+	CHECK(probe_open(&p, &d) == 0, "no probe after the drop");
+	probe_checked(&p, 0, "after the drop");
 	proc_ids(d.pid, ids, sizeof(ids));
 	snprintf(want, sizeof(want), "Uid:\t%d\t%d\t%d\t%d\nGid:\t%d\t%d\t%d\t%d\nGroups:\t%d",
 		 NOBODY, NOBODY, NOBODY, NOBODY, NOBODY, NOBODY, NOBODY, NOBODY, NOBODY);

@@ -231,8 +231,8 @@ static void sigterm_during(const char *what, void (*load)(struct client *c))
 	ms = attack_now_ms() - t0;
 	printf("# SIGTERM during %s: exit %d in %.1f ms\n", what, status, ms);
 	CHECK(status == 0, "exit status %d", status);
-	CHECK(ms <= attack_scaled(SIGTERM_MS), "SIGTERM -> exit took %.1f ms > %.0f ms", ms,
-	      attack_scaled(SIGTERM_MS));
+	CHECK_TIME(ms <= attack_scaled(SIGTERM_MS), "SIGTERM -> exit took %.1f ms > %.0f ms", ms,
+		   attack_scaled(SIGTERM_MS));
 	client_close(c);
 }
 

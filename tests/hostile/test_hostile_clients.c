@@ -19,7 +19,7 @@
 
 #include "check.h"
 #include "attack.h"
-#include "probe.h"
+#include "probe_check.h"
 #include "raster.h"
 
 #define W 64
@@ -33,7 +33,7 @@ static struct probe probe;
 static void others_unharmed(const char *after)
 {
 	for (int i = 0; i < 3; i++)
-		CHECK(probe_frame(&probe) == 0, "probe frame after %s", after);
+		probe_checked(&probe, 0, after);
 }
 
 /* A new client; closed ones leave their slot once the daemon has reaped them. */
@@ -437,8 +437,7 @@ static void costly_geometry_does_not_stall_others(void)
 		costly_child(ready[1]);
 	CHECK(pid > 0 && read(ready[0], &b, 1) == 1, "costly client never sent");
 	for (int i = 0; i < 3; i++)
-		CHECK(probe_frame_within(&probe, cost / 2) == 0,
-		      "probe frame %d during the costly requests", i);
+		probe_checked(&probe, cost / 2, "during the costly requests");
 	waitpid(pid, &status, 0);
 	close(ready[0]);
 	close(ready[1]);

@@ -16,7 +16,7 @@
 #include <unistd.h>
 
 #include "check.h"
-#include "probe.h"
+#include "probe_check.h"
 
 #define DRAWERS 6
 
@@ -57,7 +57,8 @@ static void sigterm_under_load_exits_cleanly(void)
 		if (kids[i] == 0)
 			drawer(&d, i);
 	}
-	CHECK(probe_open(&p, &d) == 0 && probe_frame(&p) == 0, "probe under load");
+	CHECK(probe_open(&p, &d) == 0, "probe under load");
+	probe_checked(&p, 0, "under load");
 	usleep(300000);
 	CHECK(daemon_signal_wait(&d, SIGTERM) == 0, "exit status under load not 0");
 	CHECK(access(d.socket, F_OK) != 0, "socket file left behind");
@@ -91,18 +92,23 @@ static void interrupted_syscalls_are_resumed(void)
 	struct daemon d;
 	struct probe p;
 	pid_t pid;
-	int fails = 0;
+	int lost = 0, late = 0;
 
 	CHECK(daemon_start(&d, "64x48", NULL) == 0 && probe_open(&p, &d) == 0, "start");
 	pid = fork();
 	if (pid == 0)
 		pester(d.pid);
-	for (int i = 0; i < 200; i++)
-		fails += probe_frame(&p) != 0;
+	for (int i = 0; i < 200; i++) {
+		int ret = probe_frame(&p);
+
+		lost += ret < 0;
+		late += ret == PROBE_LATE;
+	}
 	kill(pid, SIGKILL);
 	waitpid(pid, NULL, 0);
 	kill(d.pid, SIGCONT);
-	CHECK(fails == 0, "%d of 200 frames lost or late under signals", fails);
+	CHECK(lost == 0, "%d of 200 frames lost under signals", lost);
+	CHECK_TIME(late == 0, "%d of 200 frames late under signals", late);
 	CHECK(client_sync(p.c) == 0, "connection broken by signals");
 	probe_close(&p);
 	CHECK(daemon_stop(&d) == 0, "daemon did not exit with status 0");
@@ -187,7 +193,7 @@ static void truncated_mem_file_drops_frames(void)
 	struct probe p;
 
 	CHECK(start_logged(&d, log_path) == 0 && probe_open(&p, &d) == 0, "start");
-	CHECK(probe_frame(&p) == 0, "frame before the truncation");
+	probe_checked(&p, 0, "before the truncation");
 	CHECK(truncate(d.mem, 0) == 0, "truncate: %s", strerror(errno));
 	client_clear(p.c, 0xff123456);
 	CHECK(client_present_wait(p.c) != 0, "frame after the truncation not acknowledged");

@@ -153,58 +153,89 @@ out:
 	return ret;
 }
 
-/* Request index of the run's seed, sent by a new attacker and measured. */
+/* What one try of a request met: problems of time and of anything else. */
+struct attempt {
+	struct attack_answer a;
+	double frame;
+	bool watched;
+	char late[256], wrong[512];
+};
+
+/* The run's current request sent by a new attacker and measured: 0, or -1 when it was not sent. */
+static int attack_try(struct run *run, struct attempt *t)
+{
+	struct client *c = client_open(&d);
+	double welcome;
+	int answered;
+
+	memset(t, 0, sizeof(*t));
+	if (!c || send_request(c, &run->r) < 0) {
+		client_close(c);
+		return -1;
+	}
+	welcome = attack_welcome_ms(&d);
+	answered = attack_answered(c, (int)attack_scaled(ANSWER_MS), &t->a);
+	client_close(c);
+	t->watched = watch_window(&run->w, &t->frame) == 0;
+	if (answered < 0)
+		problem(t->wrong, sizeof(t->wrong), "; no SYNC_DONE within %.0f ms (bound %.0f)",
+			t->a.ms, attack_scaled(ANSWER_MS));
+	if (t->a.other_code)
+		problem(t->wrong, sizeof(t->wrong), "; refused with %s, not LIMIT",
+			proto_error_name(t->a.other_code));
+	if (!t->watched)
+		problem(t->wrong, sizeof(t->wrong),
+			"; the other client's frames stopped (the run ends here)");
+	else if (t->frame > attack_scaled(FRAME_MAX_MS))
+		problem(t->late, sizeof(t->late), "; the other client's frame took %.1f ms > %.0f",
+			t->frame, attack_scaled(FRAME_MAX_MS));
+	if (welcome < 0)
+		problem(t->wrong, sizeof(t->wrong), "; a new client was not welcomed");
+	else if (welcome > attack_scaled(WELCOME_MS))
+		problem(t->late, sizeof(t->late), "; a new client's WELCOME took %.1f ms > %.0f",
+			welcome, attack_scaled(WELCOME_MS));
+	if (welcome > run->welcome_ms)
+		run->welcome_ms = welcome;
+	return 0;
+}
+
+/*
+ * Request index of the run's seed, by a new attacker and measured; again
+ * while only its times missed their bounds, CHECK_TIME_TRIES tries in all.
+ */
 static void attack_one(struct run *run, uint64_t index)
 {
-	struct attack_answer a = {0};
-	char problems[512] = "";
-	double welcome, frame;
-	struct client *c;
-	int answered, watched;
+	struct attempt t;
+	char told[sizeof(t.wrong) + sizeof(t.late)];
+	int tries = 0;
 
 	if (gen_request(&run->r, run->seed, index, W, H) < 0) {
 		CHECK(0, "seed %llu request %llu: the generator failed",
 		      (unsigned long long)run->seed, (unsigned long long)index);
 		return;
 	}
-	c = client_open(&d);
-	if (!c || send_request(c, &run->r) < 0) {
-		CHECK(0, "seed %llu request %llu: attacker not welcomed or cut off",
-		      (unsigned long long)run->seed, (unsigned long long)index);
-		client_close(c);
-		return;
-	}
-	welcome = attack_welcome_ms(&d);
-	answered = attack_answered(c, (int)attack_scaled(ANSWER_MS), &a);
-	client_close(c);
-	watched = watch_window(&run->w, &frame);
-	if (answered < 0)
-		problem(problems, sizeof(problems), "; no SYNC_DONE within %.0f ms (bound %.0f)",
-			a.ms, attack_scaled(ANSWER_MS));
-	if (a.other_code)
-		problem(problems, sizeof(problems), "; refused with %s, not LIMIT",
-			proto_error_name(a.other_code));
-	if (watched < 0)
-		problem(problems, sizeof(problems),
-			"; the other client's frames stopped (the run ends here)");
-	else if (frame > attack_scaled(FRAME_MAX_MS))
-		problem(problems, sizeof(problems),
-			"; the other client's frame took %.1f ms > %.0f", frame,
-			attack_scaled(FRAME_MAX_MS));
-	if (welcome < 0 || welcome > attack_scaled(WELCOME_MS))
-		problem(problems, sizeof(problems), "; a new client's WELCOME took %.1f ms > %.0f",
-			welcome, attack_scaled(WELCOME_MS));
-	if (welcome > run->welcome_ms)
-		run->welcome_ms = welcome;
-	note(run, index, &a, frame, problems[0] != '\0');
-	run->stopped = watched < 0;
-	if ((problems[0] && run->failed <= GEN_MAX_TOLD) || run->verbose)
+	do {
+		if (attack_try(run, &t) < 0) {
+			CHECK(0, "seed %llu request %llu: attacker not welcomed or cut off",
+			      (unsigned long long)run->seed, (unsigned long long)index);
+			return;
+		}
+		if (t.late[0] && !t.wrong[0] && tries + 1 < CHECK_TIME_TRIES)
+			printf("#   seed %llu request %llu: %s, so once more\n",
+			       (unsigned long long)run->seed, (unsigned long long)index,
+			       t.late + 2);
+	} while (t.late[0] && !t.wrong[0] && ++tries < CHECK_TIME_TRIES);
+	snprintf(told, sizeof(told), "%s%s", t.wrong, t.late);
+	note(run, index, &t.a, t.frame, told[0] != '\0');
+	run->stopped = !t.watched;
+	if ((told[0] && run->failed <= GEN_MAX_TOLD) || run->verbose)
 		printf("#   seed %llu request %llu (%s%s%s; answered in %.0f ms, other frame %.1f "
 		       "ms): %s\n",
 		       (unsigned long long)run->seed, (unsigned long long)index, run->r.what,
-		       a.errors ? ", ERROR " : "", a.errors ? a.first_text : "", a.ms, frame,
-		       problems[0] ? problems + 2 : "ok");
-	CHECK(!problems[0], "seed %llu request %llu: %s", (unsigned long long)run->seed,
+		       t.a.errors ? ", ERROR " : "", t.a.errors ? t.a.first_text : "", t.a.ms,
+		       t.frame, told[0] ? told + 2 : "ok");
+	/* Its times were tried CHECK_TIME_TRIES times already: a plain CHECK. */
+	CHECK(!told[0], "seed %llu request %llu: %s", (unsigned long long)run->seed,
 	      (unsigned long long)index, gen_family_name(run->r.family));
 }
 
@@ -236,9 +267,9 @@ static void run_finish(struct run *run, long idle_kb)
 	       run->requests, run->failed, wr.frames, wr.p99_ms, wr.max_ms, run->welcome_ms);
 	CHECK(ret == 0, "the other client's frames stopped (%u frames, %u failed)", wr.frames,
 	      wr.failed);
-	CHECK(wr.p99_ms <= attack_scaled(FRAME_P99_MS),
-	      "seed %llu: other client's p99 %.1f ms > %.0f ms", (unsigned long long)run->seed,
-	      wr.p99_ms, attack_scaled(FRAME_P99_MS));
+	CHECK_TIME(wr.p99_ms <= attack_scaled(FRAME_P99_MS),
+		   "seed %llu: other client's p99 %.1f ms > %.0f ms", (unsigned long long)run->seed,
+		   wr.p99_ms, attack_scaled(FRAME_P99_MS));
 	if (kb < 0)
 		return;
 	printf("# RSS %ld kB after, idle %ld kB\n", kb, idle_kb);

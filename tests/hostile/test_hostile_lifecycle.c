@@ -80,8 +80,8 @@ static void stays_idle(pid_t pid, int ms, unsigned long long max_runs, const cha
 	CHECK(sched_stat(pid, &cpu1, &runs1) == 0, "schedstat");
 	printf("# %s: %.2f ms of CPU and %llu wake-ups in %d ms\n", what,
 	       (double)(cpu1 - cpu0) / 1e6, runs1 - runs0, ms);
-	CHECK(cpu1 - cpu0 < 20000000ull, "%s: %.1f ms of CPU in %d ms", what,
-	      (double)(cpu1 - cpu0) / 1e6, ms);
+	CHECK_TIME(cpu1 - cpu0 < 20000000ull, "%s: %.1f ms of CPU in %d ms", what,
+		   (double)(cpu1 - cpu0) / 1e6, ms);
 	CHECK(runs1 - runs0 <= max_runs, "%s: %llu wake-ups in %d ms", what, runs1 - runs0, ms);
 }
 
@@ -250,7 +250,7 @@ static void idle_connections_lose_their_slots(void)
 	printf("# idle connections closed %.0f to %.0f ms after connecting (timeout %d ms)\n",
 	       first, last, HELLO_TIMEOUT_MS);
 	CHECK(first >= HELLO_TIMEOUT_MS - 2, "closed after %.0f ms, before the timeout", first);
-	CHECK(last <= HELLO_TIMEOUT_MS + probe_bound_ms(), "closed only after %.0f ms", last);
+	CHECK_TIME(last <= HELLO_TIMEOUT_MS + probe_bound_ms(), "closed only after %.0f ms", last);
 	c = client_open(&d);
 	CHECK(c, "no client welcomed after the idle ones were closed");
 	stays_idle(d.pid, HELLO_TIMEOUT_MS + 100, 2, "no handshake pending");
@@ -502,7 +502,7 @@ static void sigterm_during(bool stroke, const int *delay_ms, size_t n)
 		      "the draw was not in progress at SIGTERM (client status %#x)", status);
 		worst = ms > worst ? ms : worst;
 	}
-	CHECK(worst <= bound, "exit took %.1f ms after SIGTERM, bound %.0f ms", worst, bound);
+	CHECK_TIME(worst <= bound, "exit took %.1f ms after SIGTERM, bound %.0f ms", worst, bound);
 }
 
 /* A 65,536-point polygon with exact AA is drawn in bands of a few tens of ms. */

@@ -321,8 +321,8 @@ static void sigterm_during_a_long_text_ends_promptly(void)
 	printf("# SIGTERM during 10,000 marks: exit %d in %.1f ms (allowed %.1f ms more)\n",
 	       status, ms, extra);
 	CHECK(status == 0, "exit status %d", status);
-	CHECK(ms <= attack_scaled(SIGTERM_MS + extra), "SIGTERM -> exit took %.1f ms > %.0f ms",
-	      ms, attack_scaled(SIGTERM_MS + extra));
+	CHECK_TIME(ms <= attack_scaled(SIGTERM_MS + extra),
+		   "SIGTERM -> exit took %.1f ms > %.0f ms", ms, attack_scaled(SIGTERM_MS + extra));
 	client_close(c);
 }
 

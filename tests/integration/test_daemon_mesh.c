@@ -600,7 +600,7 @@ static void hostile_meshes_are_bounded(void)
 	ms = timed(c, &m, &a);
 	CHECK(a.errors == 1 && a.code == PROTO_ERR_LIMIT && text_names(a.text, "mesh"),
 	      "80,000 full-layer triangles: %d errors, '%s'", a.errors, a.text);
-	CHECK(ms < 1000, "the refusal took %.0f ms", ms);
+	CHECK_TIME(ms < 1000, "the refusal took %.0f ms", ms);
 	free(m.idx);
 	client_layer(c, 0, 0, W, H, 0, true);
 

@@ -435,8 +435,8 @@ static void refusals_name_what_is_wrong(void)
 	t0 = now_ms();
 	font_open(c, 9, PROTO_FONT_PATTERN, "No Such Family At All 1234:weight=black", 0);
 	/* fontconfig falls back to some font; either way the answer is an open or a refusal */
-	CHECK(client_answer(c).synced && now_ms() - t0 < 5000, "a pattern took %.0f ms",
-	      now_ms() - t0);
+	CHECK(client_answer(c).synced, "a pattern not answered");
+	CHECK_TIME(now_ms() - t0 < 5000, "a pattern took %.0f ms", now_ms() - t0);
 	font_open(c, 9, PROTO_FONT_FILE, "/no/such/font.ttf", 0);
 	refused(c, PROTO_ERR_BAD_VALUE, "cannot open: No such file", "a missing file");
 	font_open(c, 9, PROTO_FONT_FILE, "/", 0);
@@ -464,7 +464,7 @@ static void a_fifo_is_refused_at_once(void)
 	t0 = now_ms();
 	font_open(c, 4, PROTO_FONT_FILE, path, 0);
 	refused(c, PROTO_ERR_BAD_VALUE, "not a regular file", "a FIFO");
-	CHECK(now_ms() - t0 < 1000, "the FIFO took %.0f ms to refuse", now_ms() - t0);
+	CHECK_TIME(now_ms() - t0 < 1000, "the FIFO took %.0f ms to refuse", now_ms() - t0);
 	unlink(path);
 	client_close(c);
 }

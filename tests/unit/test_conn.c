@@ -94,7 +94,10 @@ static void messages_are_framed_across_partial_reads(void)
 	size_t na = sync_request(a, 7), nb = sync_request(b, 8);
 	struct pair p;
 
-	CHECK(pair_open(&p) == 0, "setup");
+	if (pair_open(&p) < 0) {
+		CHECK(0, "setup");
+		return;
+	}
 	memcpy(both, a, na);
 	memcpy(both + na, b, nb);
 	deliver(&p, both, 5); /* not even a header */
@@ -115,7 +118,10 @@ static void a_broken_header_marks_the_connection_dead(void)
 	struct proto_header out;
 	struct pair p;
 
-	CHECK(pair_open(&p) == 0, "setup");
+	if (pair_open(&p) < 0) {
+		CHECK(0, "setup");
+		return;
+	}
 	deliver(&p, &h, sizeof(h));
 	CHECK(!conn_next(p.c, &out) && p.c->dead, "a 6-byte message accepted");
 	pair_close(&p);
@@ -128,7 +134,10 @@ static void compaction_moves_little_and_keeps_alignment(void)
 	uint8_t s[64];
 	struct pair p;
 
-	CHECK(pair_open(&p) == 0, "setup");
+	if (pair_open(&p) < 0) {
+		CHECK(0, "setup");
+		return;
+	}
 	small = sync_request(s, 1);
 	/* One small message consumed, a big one and half a SYNC after it: nothing moves. */
 	deliver(&p, s, small);
@@ -158,7 +167,10 @@ static void a_message_that_cannot_complete_in_place_is_moved(void)
 	struct proto_header h = {PROTO_POLYLINE, 0, CONN_IN_SIZE};
 	struct pair p;
 
-	CHECK(pair_open(&p) == 0, "setup");
+	if (pair_open(&p) < 0) {
+		CHECK(0, "setup");
+		return;
+	}
 	/* A SYNC, then the start of a largest message: 24 bytes of it. */
 	memcpy(msg + small, &h, sizeof(h));
 	deliver(&p, msg, small + 24);
@@ -176,7 +188,10 @@ static void an_event_queue_over_its_bound_marks_dead(void)
 	struct pair p;
 	int sent = 0;
 
-	CHECK(pair_open(&p) == 0, "setup");
+	if (pair_open(&p) < 0) {
+		CHECK(0, "setup");
+		return;
+	}
 	while (!p.c->dead && sent < 100) {
 		conn_send(p.c, PROTO_SNAPSHOT_DATA, 0, &d, sizeof(d), pixels, sizeof(pixels));
 		sent++;
@@ -204,7 +219,10 @@ static void error_text_is_cut_at_the_protocol_limit(void)
 	struct pair p;
 
 	long_text(text, sizeof(text) - 1);
-	CHECK(pair_open(&p) == 0, "setup");
+	if (pair_open(&p) < 0) {
+		CHECK(0, "setup");
+		return;
+	}
 	conn_send_error(p.c, 5, PROTO_ERR_BAD_VALUE, text);
 	conn_flush(p.c);
 	CHECK(peer_event(p.peer, buf, sizeof(buf), &ev) && ev.opcode == PROTO_ERROR, "no ERROR");
@@ -299,7 +317,10 @@ static void each_message_takes_the_descriptor_it_came_with(void)
 	struct proto_header h;
 	struct pair p;
 
-	CHECK(pair_open(&p) == 0, "setup");
+	if (pair_open(&p) < 0) {
+		CHECK(0, "setup");
+		return;
+	}
 	for (int i = 0; i < 6; i++) {
 		sync_request(msgs[i], (uint32_t)i);
 		pipe_of(pipes[i]);
@@ -336,7 +357,10 @@ static void descriptors_no_message_takes_are_closed(void)
 	struct proto_header h;
 	struct pair p;
 
-	CHECK(pair_open(&p) == 0, "setup");
+	if (pair_open(&p) < 0) {
+		CHECK(0, "setup");
+		return;
+	}
 	pipe_of(a);
 	pipe_of(b);
 	pipe_of(many);
