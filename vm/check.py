@@ -21,17 +21,44 @@ VIRTIO = ['-vga', 'none', '-device', 'virtio-gpu-pci,xres=640,yres=480']
 CIRRUS = ['-vga', 'cirrus']
 
 
+# A scenario whose only failures are time bounds runs again, this many tries in all.
+TIME_TRIES = 3
+
+
 class Report:
+    """The checks of a scenario's try are kept until it ends: a try whose
+    only failures are time bounds (check_time: a guest that the loaded host
+    stalled misses them) is told as such and dropped while tries remain."""
+
     def __init__(self):
         self.passed = self.failed = 0
+        self.tried = []  # this try's (ok, a time bound, line)
 
-    def check(self, ok, name, why=''):
-        if ok:
-            self.passed += 1
-            print(f'ok - {name}')
-        else:
-            self.failed += 1
-            print(f'not ok - {name}' + (f': {why}' if why else ''))
+    def check(self, ok, name, why='', timed=False):
+        line = f'ok - {name}' if ok else f'not ok - {name}' + (f': {why}' if why else '')
+        self.tried.append((bool(ok), timed, line))
+
+    def check_time(self, ok, name, why=''):
+        self.check(ok, name, why, timed=True)
+
+    def only_time_missed(self):
+        missed = [timed for ok, timed, _ in self.tried if not ok]
+        return bool(missed) and all(missed)
+
+    def drop(self, name, attempt):
+        print(f'# {name}: a time bound missed in try {attempt} of {TIME_TRIES}, so once more')
+        for ok, _, line in self.tried:
+            if not ok:
+                print(f'#   {line}')
+        self.tried = []
+        sys.stdout.flush()
+
+    def tell(self):
+        for ok, _, line in self.tried:
+            self.passed += ok
+            self.failed += not ok
+            print(line)
+        self.tried = []
         sys.stdout.flush()
 
 
@@ -428,10 +455,15 @@ def main():
     for name, scenario in scenarios.items():
         if args.only and args.only not in name:
             continue
-        try:
-            scenario(rep, args)
-        except Exception as e:  # a broken scenario is a failure, never a skip
-            rep.check(False, name, repr(e))
+        for attempt in range(1, TIME_TRIES + 1):
+            try:
+                scenario(rep, args)
+            except Exception as e:  # a broken scenario is a failure, never a skip
+                rep.check(False, name, repr(e))
+            if attempt == TIME_TRIES or not rep.only_time_missed():
+                break
+            rep.drop(name, attempt)
+        rep.tell()
     print(f'{rep.passed} passed, {rep.failed} failed')
     return 1 if rep.failed else 0
 

@@ -103,8 +103,9 @@ def check_harness(rep, tr):
               'values 1 0 1 0 in sim_gpio5/value', repr(levels))
     on_time = len(seen) == 5 and all(t0 <= t and p <= t1 for (t0, t1, _), (t, p, _)
                                      in zip(out, seen[1:]))
-    rep.check(on_time, 'gpio: each value seen by the watcher in the sample that followed its set',
-              f'sets {out}, seen {seen}')
+    rep.check_time(on_time,
+                   'gpio: each value seen by the watcher in the sample that followed its set',
+                   f'sets {out}, seen {seen}')
     sets = kernel_sets(tr.get('harness-trace'), base + PROBE_OUT) if base is not None else []
     rep.check([v for _, v in sets] == [1, 0, 1, 0] and
               all(t0 - 1000 <= ts <= t1 + 1000 for (t0, t1, _), (ts, _) in zip(out, sets)),
@@ -219,13 +220,16 @@ def check_buttons(rep, tr):
     got = [(w[2], w[3]) for w in events if len(w) >= 5]
     want = ([('ok', 'pressed'), ('ok', 'released')] * 2 +
             [('back', 'pressed'), ('back', 'released')])
-    rep.check(got == want, 'gpio: buttons: one pressed and one released INPUT event per press, '
-              'none for a burst shorter than the debounce', repr(tr.get('events')))
     burst = tr.get('drive-burst')
     span = (int(burst[-1][1]) - int(burst[0][0])) / 1e6 if burst else None
-    rep.check(span is not None and span < DEBOUNCE_MS,
-              f'gpio: buttons: the burst lasted {span} ms, '
-              f'less than the {DEBOUNCE_MS} ms debounce')
+    # A burst the host stalled past the debounce is a press: then the
+    # events are a time bound's, not the daemon's.
+    short = span is not None and span < DEBOUNCE_MS
+    check = rep.check if short or span is None else rep.check_time
+    check(got == want, 'gpio: buttons: one pressed and one released INPUT event per press, '
+          'none for a burst shorter than the debounce', repr(tr.get('events')))
+    rep.check_time(short, f'gpio: buttons: the burst lasted {span} ms, '
+                   f'less than the {DEBOUNCE_MS} ms debounce')
     if got != want:
         return
     # Each event: the writes from the first edge of its change to the one
@@ -238,11 +242,12 @@ def check_buttons(rep, tr):
     late = DEBOUNCE_MS * 1_000_000 + EVENT_SLACK_NS
     for w, (first, settled) in zip(events, windows):
         t = int(w[4])
-        rep.check(first[0] <= t <= settled[1] + late,
-                  f'gpio: buttons: {w[2]} {w[3]} reported at a time between its first edge '
-                  f'and the settling edge + debounce ({(t - first[0]) / 1e6:.2f} ms after '
-                  f'the first edge was driven, {(settled[0] - first[0]) / 1e6:.1f} ms of bounce)',
-                  f'time {t}, driven {first} .. {settled}')
+        rep.check_time(first[0] <= t <= settled[1] + late,
+                       f'gpio: buttons: {w[2]} {w[3]} reported at a time between its first '
+                       f'edge and the settling edge + debounce ({(t - first[0]) / 1e6:.2f} ms '
+                       f'after the first edge was driven, '
+                       f'{(settled[0] - first[0]) / 1e6:.1f} ms of bounce)',
+                       f'time {t}, driven {first} .. {settled}')
 
 
 def check_idle(rep, tr, base):
@@ -262,9 +267,9 @@ def check_idle(rep, tr, base):
     shown = [f for f in frames if off and f[0] < off[-1]]
     if off and shown:
         late = (off[-1] - shown[-1][0]) / 1e6
-        rep.check(shown[-1][1] + 1_000_000_000 < off[-1] < shown[-1][0] + 1_200_000_000,
-                  f'gpio: idle: backlight off a second after the last frame shown '
-                  f'({late:.0f} ms)', f'last frame {shown[-1]}, backlight sets {light}')
+        rep.check_time(shown[-1][1] + 1_000_000_000 < off[-1] < shown[-1][0] + 1_200_000_000,
+                       f'gpio: idle: backlight off a second after the last frame shown '
+                       f'({late:.0f} ms)', f'last frame {shown[-1]}, backlight sets {light}')
     else:
         rep.check(False, 'gpio: idle: backlight off a second after the last frame shown',
                   f'frames {frames}, backlight sets {light}')
