@@ -67,6 +67,13 @@ static void exec_daemon(const struct daemon *d, const char *mem_args, const char
 	_exit(127);
 }
 
+int harness_timeout_ms(void)
+{
+	const char *w = getenv("RASTERD_WRAPPER");
+
+	return w && *w ? 120000 : 20000;
+}
+
 int daemon_start(struct daemon *d, const char *mem_args, const char *const *extra)
 {
 	snprintf(d->dir, sizeof(d->dir), "/tmp/rasterd-test-XXXXXX");

@@ -15,8 +15,14 @@
 #include "proto.h"
 #include "raster.h"
 
-/* How long the tests wait for an answer: generous, the daemon may run under valgrind. */
-#define HARNESS_TIMEOUT_MS 20000
+/*
+ * How long the tests wait for an answer, in ms: 20 s, or 120 s when the
+ * daemon runs under $RASTERD_WRAPPER (valgrind: a large draw takes 20-50
+ * times as long, more on a loaded machine). A wait, not a bound: what
+ * the daemon must answer within is a CHECK_TIME of its own.
+ */
+#define HARNESS_TIMEOUT_MS harness_timeout_ms()
+int harness_timeout_ms(void);
 
 struct daemon {
 	pid_t pid;
