@@ -654,6 +654,25 @@ FLOAT_TARGET __attribute__((always_inline)) static inline void emit4x2(const str
 #define SHORT_SPAN 16
 
 /*
+ * The n (1 .. SHORT_SPAN) pixels d set to s, whose lanes are one opaque
+ * colour, without reading them: a store waits for no load that misses.
+ */
+FLOAT_TARGET __attribute__((always_inline)) static inline void fill_span(uint32_t *d, int32_t n,
+									blend_w8 s)
+{
+	if (n < 4) {
+		for (int32_t i = 0; i < n; i++)
+			d[i] = s[0];
+	} else if (n < 8) {
+		_mm_storeu_si128((__m128i *)d, _mm256_castsi256_si128((__m256i)s));
+		_mm_storeu_si128((__m128i *)(d + n - 4), _mm256_castsi256_si128((__m256i)s));
+	} else {
+		_mm256_storeu_si256((__m256i *)d, (__m256i)s);
+		_mm256_storeu_si256((__m256i *)(d + n - 8), (__m256i)s);
+	}
+}
+
+/*
  * blend_op_span under SRC_OVER of the n (1 .. SHORT_SPAN) pixels d at
  * coverage cov (1 .. 255), inline: one by one below four, else two steps
  * of eight pixels, or of four (the halves of one), whose pixels may
@@ -668,6 +687,10 @@ FLOAT_TARGET __attribute__((always_inline)) static inline void short_span(uint32
 	const blend_w16 c = (blend_w16){ 0 } + (uint16_t)cov;
 	bool fill = cov == 255 && k->opaque;
 
+	if (fill) {
+		fill_span(d, n, k->s);
+		return;
+	}
 	if (n < 4) {
 		for (int32_t i = 0; i < n; i++)
 			blend_pixel(d + i, blend_cover(k->color, cov));
