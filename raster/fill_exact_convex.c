@@ -312,15 +312,21 @@ struct out {
 /*
  * The cache lines of a row's pixels d at columns xl and xr (px), taken
  * into first .. last (columns, as doubles: a row's loop converts them
- * once). Inlined always: GCC (12, -O2) drops a call to it that it does
- * not inline, as a call without effects.
+ * once), and the line midway, where a row of a small shape between
+ * its edges lies in a third line (the middle of a triangle of 20 px).
+ * Inlined always:
+ * GCC (12, -O2) drops a call to it that it does not inline, as a call
+ * without effects.
  */
 __attribute__((always_inline)) static inline void prefetch_cols(const uint32_t *d, double xl,
 							       double xr, double first,
 							       double last)
 {
-	__builtin_prefetch(d + (int32_t)min2(max2(xl, first), last));
-	__builtin_prefetch(d + (int32_t)max2(min2(xr, last), first));
+	int32_t c0 = (int32_t)min2(max2(xl, first), last), c1 = (int32_t)max2(min2(xr, last), first);
+
+	__builtin_prefetch(d + c0);
+	__builtin_prefetch(d + c1);
+	__builtin_prefetch(d + ((c0 + c1) >> 1));
 }
 
 /* prefetch_cols of row y's pixels d at edges l and r (their lines). */
