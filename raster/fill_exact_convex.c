@@ -314,15 +314,15 @@ struct out {
  * into first .. last (columns, as doubles: a row's loop converts them
  * once), and the line midway, where a row of a small shape between
  * its edges lies in a third line (the middle of a triangle of 20 px).
- * Inlined always:
- * GCC (12, -O2) drops a call to it that it does not inline, as a call
- * without effects.
+ * Inlined always: GCC (12, -O2) drops a call to it that it does not
+ * inline, as a call without effects.
  */
 __attribute__((always_inline)) static inline void prefetch_cols(const uint32_t *d, double xl,
 							       double xr, double first,
 							       double last)
 {
-	int32_t c0 = (int32_t)min2(max2(xl, first), last), c1 = (int32_t)max2(min2(xr, last), first);
+	int32_t c0 = (int32_t)min2(max2(xl, first), last);
+	int32_t c1 = (int32_t)max2(min2(xr, last), first);
 
 	__builtin_prefetch(d + c0);
 	__builtin_prefetch(d + c1);
@@ -680,7 +680,8 @@ FLOAT_TARGET __attribute__((always_inline)) static inline void fill_span(uint32_
 
 /*
  * blend_op_span under SRC_OVER of the n (1 .. SHORT_SPAN) pixels d at
- * coverage cov (1 .. 255), inline: one by one below four, else two steps
+ * coverage cov (1 .. 255), inline: the colour itself where it is opaque
+ * and cov 255 (fill_span), else one by one below four, else two steps
  * of eight pixels, or of four (the halves of one), whose pixels may
  * overlap, both loaded before either is stored, so that every pixel is
  * blended once and as it was. The calls that it saves cost a short row
@@ -691,9 +692,8 @@ FLOAT_TARGET __attribute__((always_inline)) static inline void short_span(uint32
 									 uint32_t cov)
 {
 	const blend_w16 c = (blend_w16){ 0 } + (uint16_t)cov;
-	bool fill = cov == 255 && k->opaque;
 
-	if (fill) {
+	if (cov == 255 && k->opaque) {
 		fill_span(d, n, k->s);
 		return;
 	}
@@ -706,8 +706,8 @@ FLOAT_TARGET __attribute__((always_inline)) static inline void short_span(uint32
 		__m256i a = _mm256_loadu_si256((const __m256i *)d);
 		__m256i b = _mm256_loadu_si256((const __m256i *)(d + n - 8));
 
-		a = fill ? (__m256i)k->s : (__m256i)blend_cover8((blend_w8)a, c, k->s);
-		b = fill ? (__m256i)k->s : (__m256i)blend_cover8((blend_w8)b, c, k->s);
+		a = (__m256i)blend_cover8((blend_w8)a, c, k->s);
+		b = (__m256i)blend_cover8((blend_w8)b, c, k->s);
 		_mm256_storeu_si256((__m256i *)d, a);
 		_mm256_storeu_si256((__m256i *)(d + n - 8), b);
 		return;
@@ -717,7 +717,7 @@ FLOAT_TARGET __attribute__((always_inline)) static inline void short_span(uint32
 		_mm256_castsi128_si256(_mm_loadu_si128((const __m128i *)d)),
 		_mm_loadu_si128((const __m128i *)(d + n - 4)), 1);
 
-	v = fill ? (__m256i)k->s : (__m256i)blend_cover8((blend_w8)v, c, k->s);
+	v = (__m256i)blend_cover8((blend_w8)v, c, k->s);
 	_mm_storeu_si128((__m128i *)d, _mm256_castsi256_si128(v));
 	_mm_storeu_si128((__m128i *)(d + n - 4), _mm256_extracti128_si256(v, 1));
 }
