@@ -168,17 +168,20 @@ int raster_fill_polygons(struct raster_ctx *ctx, struct raster_surface *s,
 {
 	bool whole = s && !s->target;
 	int err = whole && n ? check_call(ctx, s, style) : 0;
+	uint32_t i = 0;
 
-	*drawn = 0;
-	if (err || (n && !counts))
-		return err ? err : -EINVAL;
-	for (; *drawn < n; pts += counts[(*drawn)++]) {
-		err = whole ? fill_checked(ctx, s, pts, &counts[*drawn], 1, style, NULL)
-			    : raster_fill_polygon(ctx, s, pts, &counts[*drawn], 1, style);
+	if (!err && n && !counts)
+		err = -EINVAL;
+	for (; !err && i < n; pts += counts[i++]) {
+		err = whole ? fill_checked(ctx, s, pts, &counts[i], 1, style, NULL)
+			    : raster_fill_polygon(ctx, s, pts, &counts[i], 1, style);
 		if (err < 0)
-			return err;
+			break;
+		err = 0;
 	}
-	return 0;
+	if (drawn)
+		*drawn = i;
+	return err;
 }
 
 int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s, const struct raster_point *pts,

@@ -223,7 +223,7 @@ int raster_fill_polygon(struct raster_ctx *ctx, struct raster_surface *s,
  * n polygons of one contour each, polygon i of counts[i] points, one after
  * another in pts: each as raster_fill_polygon fills it, in order. The
  * first error is returned, *drawn the polygons filled before it (all n
- * when 0).
+ * when 0); drawn may be NULL when the count is not wanted.
  */
 int raster_fill_polygons(struct raster_ctx *ctx, struct raster_surface *s,
 			 const struct raster_point *pts, const uint32_t *counts, uint32_t n,

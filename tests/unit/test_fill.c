@@ -902,7 +902,8 @@ static void test_random_modes_follow_seed(void)
  * in turn, the loop the daemon ran: the same pixels, the same error and
  * the polygons drawn before it, in every mode, for batches of convex and
  * concave polygons in, across and outside the surface, with a non-finite
- * point somewhere in some.
+ * point somewhere in some. A NULL drawn changes nothing but the count
+ * not being written.
  */
 static void test_polygons_equal_one_by_one(void)
 {
@@ -913,7 +914,8 @@ static void test_polygons_equal_one_by_one(void)
 		uint32_t counts[40], n = (uint32_t)(rnd() * 40), total = 0, drawn = 7, one = 0;
 		struct raster_style st = raster_style_default();
 		struct img a = img_new(48, 48, 0x40201008u), b = img_new(48, 48, 0x40201008u);
-		int ea = 0, eb;
+		struct img c = img_new(48, 48, 0x40201008u);
+		int ea = 0, eb, ec;
 
 		st.aa = (enum raster_aa)(k % RASTER_AA_COUNT);
 		st.rule = (enum raster_fill_rule)(k / 2 % 2);
@@ -928,6 +930,7 @@ static void test_polygons_equal_one_by_one(void)
 		if (n && k % 5 == 0)
 			p[(uint32_t)(rnd() * total)].y = NAN;
 		eb = raster_fill_polygons(ctx, &b.s, p, counts, n, &st, &drawn);
+		ec = raster_fill_polygons(ctx, &c.s, p, counts, n, &st, NULL);
 		for (const struct raster_point *q = p; one < n; q += counts[one++]) {
 			ea = raster_fill_polygon(ctx, &a.s, q, &counts[one], 1, &st);
 			if (ea < 0)
@@ -935,8 +938,10 @@ static void test_polygons_equal_one_by_one(void)
 		}
 		failed += eb < 0;
 		bad += ea != eb || drawn != one || !img_same(&a, &b);
+		bad += ec != eb || !img_same(&c, &b);
 		img_free(&a);
 		img_free(&b);
+		img_free(&c);
 	}
 	CHECK(bad == 0, "%d batches differ from their polygons one by one", bad);
 	CHECK(failed > 20, "only %d batches failed", failed);
@@ -951,6 +956,11 @@ static void test_polygons_equal_one_by_one(void)
 	      "no polygons: the style is not looked at, as by none of raster_fill_polygon");
 	CHECK(raster_fill_polygons(ctx, &im.s, t, &three, 1, &st, &drawn) == -EINVAL && drawn == 0,
 	      "a bad style refused");
+	CHECK(raster_fill_polygons(ctx, &im.s, t, &three, 1, &st, NULL) == -EINVAL,
+	      "a bad style refused without a count");
+	st = raster_style_default();
+	CHECK(raster_fill_polygons(ctx, &im.s, t, NULL, 1, &st, NULL) == -EINVAL,
+	      "no counts refused without a count");
 	img_free(&im);
 }
 
