@@ -181,7 +181,7 @@ void request_scratch_release(const struct request_env *env)
 struct draw_call {
 	const struct proto_request *req;
 	const struct raster_point *p; /* its points, converted */
-	const struct raster_point16 *p16; /* SEGMENTS' int16 ends, in place of p */
+	const struct raster_point16 *p16; /* SEGMENTS' and POLYGON's int16 points, in place of p */
 	const struct raster_style *style;
 	const struct raster_sampler *sampler;	    /* IMAGE */
 	const struct raster_mesh *mesh;		    /* MESH */
@@ -211,6 +211,9 @@ static int call_stripe(void *arg, unsigned i, struct raster_ctx *ctx, struct ras
 		return raster_stroke_polyline(ctx, s, d->p, req->u.polyline.count,
 					      req->flags & PROTO_POLYLINE_CLOSED, d->style);
 	case PROTO_POLYGON:
+		if (d->p16)
+			return raster_fill_polygon16(ctx, s, d->p16, req->u.polygon.counts,
+						     req->u.polygon.ncontours, d->style);
 		return raster_fill_polygon(ctx, s, d->p, req->u.polygon.counts,
 					   req->u.polygon.ncontours, d->style);
 	case PROTO_POLYGONS:
@@ -401,24 +404,42 @@ static void do_polyline(const struct request_env *env, struct client *c,
 	damage_points(c, p, n, raster_style_reach(&c->style));
 }
 
+/*
+ * POLYGON of int16 points, drawn from the message (raster_fill_polygon16:
+ * no conversion of a small one) and damaged in integers.
+ */
+static void do_polygon16(const struct request_env *env, struct client *c,
+			 const struct proto_request *req)
+{
+	uint32_t n = req->u.polygon.npoints;
+	const struct raster_point16 *p = (const struct raster_point16 *)req->u.polygon.pts;
+	int err = draw_call(env, c, &(struct draw_call){.req = req, .p16 = p, .style = &c->style});
+
+	if (err < 0)
+		fail_raster(c, PROTO_POLYGON, err);
+	else if (n)
+		damage_points16(c, req->u.polygon.pts, n, 1);
+}
+
 static void do_polygon(const struct request_env *env, struct client *c,
 		       const struct proto_request *req)
 {
 	uint32_t n = req->u.polygon.npoints;
-	struct raster_point *p = convert_points(env, req, req->u.polygon.pts, n);
+	struct raster_point *p;
 	int err;
 
+	if (proto_request_coords(req) == PROTO_COORDS_I16) {
+		do_polygon16(env, c, req);
+		return;
+	}
+	p = convert_points(env, req, req->u.polygon.pts, n);
 	if (!p) {
 		fail_points(env, c, PROTO_POLYGON, n);
 		return;
 	}
 	err = draw_call(env, c, &(struct draw_call){.req = req, .p = p, .style = &c->style});
-	if (err < 0) {
+	if (err < 0)
 		fail_raster(c, PROTO_POLYGON, err);
-		return;
-	}
-	if (proto_request_coords(req) == PROTO_COORDS_I16 && n)
-		damage_points16(c, req->u.polygon.pts, n, 1);
 	else
 		damage_points(c, p, n, 1);
 }

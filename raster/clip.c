@@ -319,19 +319,50 @@ static uint64_t fix_key(struct fix_point q)
 }
 
 /*
- * The points converted in one pass, their bounds in registers. A contour
- * with no point equal to the one before it (the last before the first)
- * and none on the border of the box (where on_one_side looks; all lie in
- * it, so the bounds tell) leaves emit_to and ring_finish nothing to drop
- * or replace: it is kept whole when it has area, as any triangle is. Any
- * other goes through the emitter.
+ * Whether the ring of n points v (all in box, min and max their bounds)
+ * is kept whole when it has area: with no point equal to the one before
+ * it (the last before the first) and none on the border of the box
+ * (where on_one_side looks; all lie in it, so the bounds tell) it leaves
+ * emit_to and ring_finish nothing to drop or replace, as any triangle.
+ * Any other goes through the emitter.
  */
+static inline __attribute__((always_inline)) bool
+small_plain(const struct fix_point *v, uint32_t n, struct raster_rect box, int32_t shift,
+	    struct fix_point min, struct fix_point max)
+{
+	/* a triangle with area repeats no point, nor are three on one side of the box */
+	if (n == 3)
+		return true;
+
+	uint64_t repeats = 0, last = fix_key(v[n - 1]);
+
+	for (uint32_t i = 0; i < n; i++) {
+		uint64_t k = fix_key(v[i]);
+
+		repeats |= k == last;
+		last = k;
+	}
+	return !repeats && min.x != box.x0 * (1 << shift) && min.y != box.y0 * (1 << shift) &&
+	       max.x != box.x1 * (1 << shift) && max.y != box.y1 * (1 << shift);
+}
+
+/* The ring of *count points v (none: false) in out. */
+static bool small_ring(const struct fix_point *v, const uint32_t *count, struct raster_rect box,
+		       int32_t shift, struct fix_point min, struct fix_point max, struct rings *out)
+{
+	if (!*count)
+		return false;
+	*out = (struct rings){ .pts = v, .counts = count, .ncontours = 1, .npts = *count,
+			       .shift = shift, .box = box, .min = min, .max = max };
+	return true;
+}
+
+/* The points converted in one pass, their bounds in registers. */
 static inline __attribute__((always_inline)) bool
 small_inside(const struct raster_point *pts, uint32_t n, struct raster_rect box, int32_t shift,
 	     struct fix_point *v, uint32_t *count, struct rings *out)
 {
 	struct fix_point min = { INT32_MAX, INT32_MAX }, max = { INT32_MIN, INT32_MIN };
-	bool plain;
 
 	for (uint32_t i = 0; i < n; i++) {
 		struct fix_point q = { fix_round(pts[i].x, shift), fix_round(pts[i].y, shift) };
@@ -342,29 +373,11 @@ small_inside(const struct raster_point *pts, uint32_t n, struct raster_rect box,
 		max.y = q.y > max.y ? q.y : max.y;
 		v[i] = q;
 	}
-	/* a triangle with area repeats no point, nor are three on one side of the box */
-	plain = n == 3;
-	if (!plain) {
-		uint64_t repeats = 0, last = fix_key(v[n - 1]);
-
-		for (uint32_t i = 0; i < n; i++) {
-			uint64_t k = fix_key(v[i]);
-
-			repeats |= k == last;
-			last = k;
-		}
-		plain = !repeats && min.x != box.x0 * (1 << shift) && min.y != box.y0 * (1 << shift) &&
-			max.x != box.x1 * (1 << shift) && max.y != box.y1 * (1 << shift);
-	}
-	if (plain)
+	if (small_plain(v, n, box, shift, min, max))
 		*count = ring_has_area(v, n) ? n : 0;
 	else
 		*count = small_emitted(pts, n, box, shift, v, &min, &max);
-	if (!*count)
-		return false;
-	*out = (struct rings){ .pts = v, .counts = count, .ncontours = 1, .npts = *count,
-			       .shift = shift, .box = box, .min = min, .max = max };
-	return true;
+	return small_ring(v, count, box, shift, min, max, out);
 }
 
 /* A triangle's loops unrolled: the common small shape. */
@@ -375,6 +388,52 @@ bool clip_small_inside(const struct raster_point *pts, uint32_t n, struct raster
 	if (n == 3)
 		return small_inside(pts, 3, box, shift, v, count, out);
 	return small_inside(pts, n, box, shift, v, count, out);
+}
+
+/*
+ * clip_small16 with its loops unrolled for a triangle: the points
+ * converted and bounded in one pass, the bounds compared with the box's
+ * in fixed point (the same comparisons as of the doubles with the box's).
+ */
+static inline __attribute__((always_inline)) int
+small16(const struct raster_point16 *pts, uint32_t n, struct raster_rect box, int32_t shift,
+	struct fix_point *v, uint32_t *count, struct rings *out)
+{
+	struct fix_point min = { INT32_MAX, INT32_MAX }, max = { INT32_MIN, INT32_MIN };
+	struct fix_point lo = { box.x0 * (1 << shift), box.y0 * (1 << shift) };
+	struct fix_point hi = { box.x1 * (1 << shift), box.y1 * (1 << shift) };
+
+	for (uint32_t i = 0; i < n; i++) {
+		struct fix_point q = { pts[i].x * (1 << shift), pts[i].y * (1 << shift) };
+
+		min.x = q.x < min.x ? q.x : min.x;
+		min.y = q.y < min.y ? q.y : min.y;
+		max.x = q.x > max.x ? q.x : max.x;
+		max.y = q.y > max.y ? q.y : max.y;
+		v[i] = q;
+	}
+	if (max.x <= lo.x || min.x >= hi.x || max.y <= lo.y || min.y >= hi.y)
+		return 0;
+	if (min.x < lo.x || max.x > hi.x || min.y < lo.y || max.y > hi.y)
+		return -1;
+	if (small_plain(v, n, box, shift, min, max)) {
+		*count = ring_has_area(v, n) ? n : 0;
+	} else {
+		struct raster_point wide[CLIP_SMALL];
+
+		for (uint32_t i = 0; i < n; i++)
+			wide[i] = (struct raster_point){ pts[i].x, pts[i].y };
+		*count = small_emitted(wide, n, box, shift, v, &min, &max);
+	}
+	return small_ring(v, count, box, shift, min, max, out);
+}
+
+int clip_small16(const struct raster_point16 *pts, uint32_t n, struct raster_rect box,
+		 int32_t shift, struct fix_point v[CLIP_SMALL], uint32_t *count, struct rings *out)
+{
+	if (n == 3)
+		return small16(pts, 3, box, shift, v, count, out);
+	return small16(pts, n, box, shift, v, count, out);
 }
 
 int clip_rings(struct raster_ctx *ctx, const struct raster_point *pts,

@@ -183,6 +183,16 @@ bool clip_small_inside(const struct raster_point *pts, uint32_t n, struct raster
 		       int32_t shift, struct fix_point v[CLIP_SMALL], uint32_t *count,
 		       struct rings *out);
 
+/*
+ * clip_small_inside of n (3 .. CLIP_SMALL) whole points, converted by a
+ * shift (exactly what fix_round makes of the same values as doubles): 1
+ * and the ring in out when all lie in box; 0 when nothing is drawn (no
+ * area, or all on or beyond one side of box, where clamped they would
+ * cover nothing); -1 when some lie outside box (for clip_rings_fixed).
+ */
+int clip_small16(const struct raster_point16 *pts, uint32_t n, struct raster_rect box,
+		 int32_t shift, struct fix_point v[CLIP_SMALL], uint32_t *count, struct rings *out);
+
 /* clip_rings_fixed to 24.8. */
 int clip_rings(struct raster_ctx *ctx, const struct raster_point *pts,
 	       const uint32_t *counts, uint32_t ncontours,

@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * raster_fill_polygon, raster_fill_polygons and raster_fill_rect:
+ * raster_fill_polygon, raster_fill_polygons, raster_fill_polygon16 and
+ * raster_fill_rect:
  * validation of every input before anything is drawn, then the path that
  * the style and the shape need.
  */
@@ -96,6 +97,29 @@ static int fill_rings(struct raster_ctx *ctx, const struct rings *r, const struc
 	}
 }
 
+/* The rings r, clipped into s's box, filled in style (f NULL) or handed to f. */
+static int fill_clipped(struct raster_ctx *ctx, struct raster_surface *s, const struct rings *r,
+			const struct raster_style *style, const struct target_frags *f)
+{
+	struct paint p = {
+		.s = s,
+		.color = blend_premultiply(style->color),
+		.op = style->blend,
+		.evenodd = style->rule == RASTER_FILL_EVEN_ODD,
+		.frags = f,
+	};
+
+	if (style->method == RASTER_METHOD_TESSELLATE)
+		return fill_tessellated(ctx, r, &p, style->aa, style->seed);
+	return fill_rings(ctx, r, &p, style);
+}
+
+/* The fixed-point fraction bits of style's fill: the exact fill's cells are finer than 24.8. */
+static int32_t fill_shift(const struct raster_style *style)
+{
+	return style->aa == RASTER_AA_EXACT ? CELL_SHIFT : FIX_SHIFT;
+}
+
 /* polygon_fill_frags once check_call has passed. */
 static int fill_checked(struct raster_ctx *ctx, struct raster_surface *s,
 			const struct raster_point *pts, const uint32_t *counts, uint32_t ncontours,
@@ -122,29 +146,18 @@ static int fill_checked(struct raster_ctx *ctx, struct raster_surface *s,
 	struct rings r;
 	struct fix_point small[CLIP_SMALL];
 	uint32_t nsmall;
-	struct paint p = {
-		.s = s,
-		.color = blend_premultiply(style->color),
-		.op = style->blend,
-		.evenodd = style->rule == RASTER_FILL_EVEN_ODD,
-		.frags = f,
-	};
-
-	/* the exact fill's cells are finer than 24.8: its vertices are snapped to them */
-	int32_t shift = style->aa == RASTER_AA_EXACT ? CELL_SHIFT : FIX_SHIFT;
 
 	/* a small shape in the box needs neither the clip's splits nor its buffer */
 	if (inside && ncontours == 1 && counts[0] >= 3 && counts[0] <= CLIP_SMALL) {
-		if (!clip_small_inside(pts, counts[0], box, shift, small, &nsmall, &r))
+		if (!clip_small_inside(pts, counts[0], box, fill_shift(style), small, &nsmall, &r))
 			return 0;
 	} else {
-		err = clip_rings_fixed(ctx, pts, counts, ncontours, box, inside, shift, &r);
+		err = clip_rings_fixed(ctx, pts, counts, ncontours, box, inside, fill_shift(style),
+				       &r);
 		if (err || !r.ncontours)
 			return err;
 	}
-	if (style->method == RASTER_METHOD_TESSELLATE)
-		return fill_tessellated(ctx, &r, &p, style->aa, style->seed);
-	return fill_rings(ctx, &r, &p, style);
+	return fill_clipped(ctx, s, &r, style, f);
 }
 
 /* f NULL: polygon_fill. */
@@ -182,6 +195,70 @@ int raster_fill_polygons(struct raster_ctx *ctx, struct raster_surface *s,
 	if (drawn)
 		*drawn = i;
 	return err;
+}
+
+/*
+ * One small contour of whole points without a target, as fill_checked
+ * fills it; 1 when some lie outside the box, for fill_widened.
+ */
+static int fill_small16(struct raster_ctx *ctx, struct raster_surface *s,
+			const struct raster_point16 *pts, uint32_t n,
+			const struct raster_style *style)
+{
+	struct raster_rect box = raster_surface_box(s);
+	struct fix_point small[CLIP_SMALL];
+	uint32_t nsmall;
+	struct rings r;
+	int in;
+
+	if (box.x0 >= box.x1 || box.y0 >= box.y1 || !blend_visible(style->color, style->blend))
+		return 0;
+	in = clip_small16(pts, n, box, fill_shift(style), small, &nsmall, &r);
+	if (in <= 0)
+		return -in;
+	return fill_clipped(ctx, s, &r, style, NULL);
+}
+
+/* Every point of the contours as doubles in ctx's scratch, then raster_fill_polygon. */
+static int fill_widened(struct raster_ctx *ctx, struct raster_surface *s,
+			const struct raster_point16 *pts, const uint32_t *counts,
+			uint32_t ncontours, const struct raster_style *style)
+{
+	size_t total = 0;
+	struct raster_point *p;
+	int err;
+
+	if (!ctx || (ncontours && !counts))
+		return -EINVAL;
+	for (uint32_t i = 0; i < ncontours; i++)
+		total += counts[i];
+	if (total && !pts)
+		return -EINVAL;
+	if (total > SIZE_MAX / sizeof(*p))
+		return -E2BIG;
+	err = raster_buf_reserve(&ctx->ends16, total * sizeof(*p) + 1);
+	if (err)
+		return err;
+	p = ctx->ends16.data;
+	for (size_t i = 0; i < total; i++)
+		p[i] = (struct raster_point){ pts[i].x, pts[i].y };
+	return raster_fill_polygon(ctx, s, p, counts, ncontours, style);
+}
+
+int raster_fill_polygon16(struct raster_ctx *ctx, struct raster_surface *s,
+			  const struct raster_point16 *pts, const uint32_t *counts,
+			  uint32_t ncontours, const struct raster_style *style)
+{
+	if (s && !s->target && ncontours == 1 && counts && pts && counts[0] >= 3 &&
+	    counts[0] <= CLIP_SMALL) {
+		int err = check_call(ctx, s, style);
+
+		if (!err)
+			err = fill_small16(ctx, s, pts, counts[0], style);
+		if (err <= 0)
+			return err;
+	}
+	return fill_widened(ctx, s, pts, counts, ncontours, style);
 }
 
 int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s, const struct raster_point *pts,

@@ -55,7 +55,7 @@ struct raster_point {
 	double x, y;
 };
 
-/* A point of whole pixels, for raster_draw_lines16. */
+/* A point of whole pixels, for raster_draw_lines16 and raster_fill_polygon16. */
 struct raster_point16 {
 	int16_t x, y;
 };
@@ -228,6 +228,17 @@ int raster_fill_polygon(struct raster_ctx *ctx, struct raster_surface *s,
 int raster_fill_polygons(struct raster_ctx *ctx, struct raster_surface *s,
 			 const struct raster_point *pts, const uint32_t *counts, uint32_t n,
 			 const struct raster_style *style, uint32_t *drawn);
+
+/*
+ * raster_fill_polygon of integer points: exactly the pixels of the same
+ * values as doubles, every value valid. One contour of 3 to 8 points in
+ * the clip, without a target (x11perf's triangles), takes no conversion
+ * to doubles; any other polygon is widened into ctx's scratch first
+ * (-ENOMEM, -E2BIG, nothing drawn; -EINVAL when ctx is NULL then).
+ */
+int raster_fill_polygon16(struct raster_ctx *ctx, struct raster_surface *s,
+			  const struct raster_point16 *pts, const uint32_t *counts,
+			  uint32_t ncontours, const struct raster_style *style);
 
 /* Fill the axis-aligned rectangle [x, x+w) x [y, y+h); w, h may be negative. */
 int raster_fill_rect(struct raster_ctx *ctx, struct raster_surface *s,
