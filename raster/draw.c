@@ -249,6 +249,21 @@ int raster_draw_lines16(struct raster_ctx *ctx, struct raster_surface *s,
 	return p ? raster_draw_lines(ctx, s, p, count, style) : err;
 }
 
+int raster_fill_polygon16(struct raster_ctx *ctx, struct raster_surface *s,
+			  const struct raster_point16 *pts, const uint32_t *counts,
+			  uint32_t ncontours, const struct raster_style *style)
+{
+	const struct raster_point *p;
+	int err;
+
+	if (!s)
+		return -EINVAL;
+	if (!s->target)
+		return polygon_fill16(ctx, s, pts, counts, ncontours, style);
+	p = polygon_widen16(ctx, pts, counts, ncontours, &err);
+	return p ? raster_fill_polygon(ctx, s, p, counts, ncontours, style) : err;
+}
+
 struct stroke_args {
 	const struct raster_point *pts;
 	uint32_t count;

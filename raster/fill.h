@@ -110,6 +110,22 @@ int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s, const struct 
 		 const uint32_t *counts, uint32_t ncontours, const struct raster_style *style);
 
 /*
+ * raster_fill_polygon16 on s's pixels alone: a small contour inside the
+ * clip without doubles, any other through polygon_widen16 and polygon_fill.
+ */
+int polygon_fill16(struct raster_ctx *ctx, struct raster_surface *s,
+		   const struct raster_point16 *pts, const uint32_t *counts, uint32_t ncontours,
+		   const struct raster_style *style);
+
+/*
+ * The contours' points as doubles in ctx's scratch, or NULL with *err
+ * -EINVAL (no ctx, NULL counts or points), -ENOMEM or -E2BIG.
+ */
+const struct raster_point *polygon_widen16(struct raster_ctx *ctx,
+					   const struct raster_point16 *pts, const uint32_t *counts,
+					   uint32_t ncontours, int *err);
+
+/*
  * raster_style_check and raster_surface_check, inline for the fills that
  * check every call (a shape missing the clip costs little more than its
  * checks): one test of all the fields, | and & in place of || and &&.

@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * raster_fill_polygon, raster_fill_polygons, raster_fill_polygon16 and
- * raster_fill_rect:
+ * raster_fill_polygon, raster_fill_polygons and raster_fill_rect, and
+ * raster_fill_polygon16 without a target:
  * validation of every input before anything is drawn, then the path that
  * the style and the shape need.
  */
@@ -199,7 +199,7 @@ int raster_fill_polygons(struct raster_ctx *ctx, struct raster_surface *s,
 
 /*
  * One small contour of whole points without a target, as fill_checked
- * fills it; 1 when some lie outside the box, for fill_widened.
+ * fills it; 1 when some lie outside the box, for polygon_widen16.
  */
 static int fill_small16(struct raster_ctx *ctx, struct raster_surface *s,
 			const struct raster_point16 *pts, uint32_t n,
@@ -219,46 +219,48 @@ static int fill_small16(struct raster_ctx *ctx, struct raster_surface *s,
 	return fill_clipped(ctx, s, &r, style, NULL);
 }
 
-/* Every point of the contours as doubles in ctx's scratch, then raster_fill_polygon. */
-static int fill_widened(struct raster_ctx *ctx, struct raster_surface *s,
-			const struct raster_point16 *pts, const uint32_t *counts,
-			uint32_t ncontours, const struct raster_style *style)
+const struct raster_point *polygon_widen16(struct raster_ctx *ctx,
+					   const struct raster_point16 *pts, const uint32_t *counts,
+					   uint32_t ncontours, int *err)
 {
 	size_t total = 0;
 	struct raster_point *p;
-	int err;
 
+	*err = -EINVAL;
 	if (!ctx || (ncontours && !counts))
-		return -EINVAL;
+		return NULL;
 	for (uint32_t i = 0; i < ncontours; i++)
 		total += counts[i];
 	if (total && !pts)
-		return -EINVAL;
+		return NULL;
+	*err = -E2BIG;
 	if (total > SIZE_MAX / sizeof(*p))
-		return -E2BIG;
-	err = raster_buf_reserve(&ctx->ends16, total * sizeof(*p) + 1);
-	if (err)
-		return err;
+		return NULL;
+	*err = raster_buf_reserve(&ctx->ends16, total * sizeof(*p) + 1);
+	if (*err)
+		return NULL;
 	p = ctx->ends16.data;
 	for (size_t i = 0; i < total; i++)
 		p[i] = (struct raster_point){ pts[i].x, pts[i].y };
-	return raster_fill_polygon(ctx, s, p, counts, ncontours, style);
+	return p;
 }
 
-int raster_fill_polygon16(struct raster_ctx *ctx, struct raster_surface *s,
-			  const struct raster_point16 *pts, const uint32_t *counts,
-			  uint32_t ncontours, const struct raster_style *style)
+int polygon_fill16(struct raster_ctx *ctx, struct raster_surface *s,
+		   const struct raster_point16 *pts, const uint32_t *counts, uint32_t ncontours,
+		   const struct raster_style *style)
 {
-	if (s && !s->target && ncontours == 1 && counts && pts && counts[0] >= 3 &&
-	    counts[0] <= CLIP_SMALL) {
-		int err = check_call(ctx, s, style);
+	const struct raster_point *p;
+	int err;
 
+	if (ncontours == 1 && counts && pts && counts[0] >= 3 && counts[0] <= CLIP_SMALL) {
+		err = check_call(ctx, s, style);
 		if (!err)
 			err = fill_small16(ctx, s, pts, counts[0], style);
 		if (err <= 0)
 			return err;
 	}
-	return fill_widened(ctx, s, pts, counts, ncontours, style);
+	p = polygon_widen16(ctx, pts, counts, ncontours, &err);
+	return p ? polygon_fill(ctx, s, p, counts, ncontours, style) : err;
 }
 
 int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s, const struct raster_point *pts,
