@@ -392,30 +392,30 @@ bool clip_small_inside(const struct raster_point *pts, uint32_t n, struct raster
 
 /*
  * clip_small16 with its loops unrolled for a triangle: the points
- * converted and bounded in one pass, the bounds compared with the box's
- * in fixed point (the same comparisons as of the doubles with the box's).
+ * converted and bounded in one pass, the bounds (in pixels) compared with
+ * the box's (the same comparisons as of the doubles with the box's).
  */
 static inline __attribute__((always_inline)) int
 small16(const struct raster_point16 *pts, uint32_t n, struct raster_rect box, int32_t shift,
 	struct fix_point *v, uint32_t *count, struct rings *out)
 {
 	struct fix_point min = { INT32_MAX, INT32_MAX }, max = { INT32_MIN, INT32_MIN };
-	struct fix_point lo = { box.x0 * (1 << shift), box.y0 * (1 << shift) };
-	struct fix_point hi = { box.x1 * (1 << shift), box.y1 * (1 << shift) };
 
 	for (uint32_t i = 0; i < n; i++) {
-		struct fix_point q = { pts[i].x * (1 << shift), pts[i].y * (1 << shift) };
+		struct fix_point q = { pts[i].x, pts[i].y };
 
 		min.x = q.x < min.x ? q.x : min.x;
 		min.y = q.y < min.y ? q.y : min.y;
 		max.x = q.x > max.x ? q.x : max.x;
 		max.y = q.y > max.y ? q.y : max.y;
-		v[i] = q;
+		v[i] = (struct fix_point){ q.x * (1 << shift), q.y * (1 << shift) };
 	}
-	if (max.x <= lo.x || min.x >= hi.x || max.y <= lo.y || min.y >= hi.y)
+	if (max.x <= box.x0 || min.x >= box.x1 || max.y <= box.y0 || min.y >= box.y1)
 		return 0;
-	if (min.x < lo.x || max.x > hi.x || min.y < lo.y || max.y > hi.y)
+	if (min.x < box.x0 || max.x > box.x1 || min.y < box.y0 || max.y > box.y1)
 		return -1;
+	min = (struct fix_point){ min.x * (1 << shift), min.y * (1 << shift) };
+	max = (struct fix_point){ max.x * (1 << shift), max.y * (1 << shift) };
 	if (small_plain(v, n, box, shift, min, max)) {
 		*count = ring_has_area(v, n) ? n : 0;
 	} else {

@@ -68,36 +68,52 @@ static bool ring_monotone(const struct fix_point *v, uint32_t n, uint32_t *top)
 }
 
 /*
+ * Two edges' crossings stepped at once, one edge a lane (the last two
+ * unused): GCC's generic vectors, which every target compiles, SSE2's
+ * where there is SSE2. In 32 bits: the rings lie in the surface, so an
+ * edge's den = 256 dy is at most 2^30, and 0 <= err, step_err < den.
+ */
+typedef int32_t lanes32 __attribute__((vector_size(16)));
+_Static_assert((int64_t)FIX_ONE * FIX_ONE * RASTER_MAX_DIM <= INT32_MAX, "den in 32 bits");
+
+/*
  * Rows y .. end - 1 between the edges a and b, which both cross them,
- * blended onto the paint's pixels: the edges' state and the paint's in
- * locals, so that no row waits on a store of the last nor reloads what a
- * pixel store might have changed, and the row's pixels by a step of the
- * stride. store: the colour is opaque under SRC_OVER, so each run is
- * stored (blend_fill) with no test of the operator or the alpha a row
- * (inlined, a loop of its own). a and b are left at row end.
+ * blended onto the paint's pixels: the edges' state in the lanes of
+ * registers (scan_edge_step of both in one step of each lane) and the
+ * paint's in locals, so that no row waits on a store of the last nor
+ * reloads what a pixel store might have changed, and the row's pixels by
+ * a step of the stride. store: the colour is opaque under SRC_OVER, so
+ * each run is stored (blend_fill) with no test of the operator or the
+ * alpha a row (inlined, a loop of its own). a and b are left at row end.
  */
 static inline __attribute__((always_inline)) void
 rows_put(const struct paint *p, struct scan_edge *a, struct scan_edge *b, int32_t y, int32_t end,
 	 bool store)
 {
-	struct scan_edge ea = *a, eb = *b;
+	lanes32 x = {a->x, b->x, 0, 0}, err = {(int32_t)a->err, (int32_t)b->err, 0, 0};
+	lanes32 step = {(int32_t)a->step, (int32_t)b->step, 0, 0};
+	lanes32 step_err = {(int32_t)a->step_err, (int32_t)b->step_err, 0, 0};
+	lanes32 den = {(int32_t)a->den, (int32_t)b->den, 0, 0};
 	uint32_t *row = paint_row(p, y), color = p->color;
 	ptrdiff_t stride = p->s->stride;
 	enum raster_blend op = p->op;
 
 	for (; y < end; y++, row += stride) {
-		int32_t x0 = ea.x < eb.x ? ea.x : eb.x;
-		int32_t x1 = ea.x < eb.x ? eb.x : ea.x;
+		int32_t x0 = x[0] < x[1] ? x[0] : x[1];
+		int32_t x1 = x[0] < x[1] ? x[1] : x[0];
+		lanes32 carry;
 
 		if (store)
 			blend_fill(row + x0, (size_t)(x1 - x0), color);
 		else
 			blend_op_span(row + x0, x1 - x0, color, 255, op);
-		scan_edge_step(&ea);
-		scan_edge_step(&eb);
+		err -= step_err;
+		carry = err >> 31; /* -1 where the remainder went below 0 */
+		x += step - carry;
+		err += den & carry;
 	}
-	a->x = ea.x, a->err = ea.err; /* what a step changes */
-	b->x = eb.x, b->err = eb.err;
+	a->x = x[0], a->err = err[0]; /* what a step changes */
+	b->x = x[1], b->err = err[1];
 }
 
 static void fill_rows(const struct paint *p, struct scan_edge *a, struct scan_edge *b, int32_t y,
