@@ -354,6 +354,9 @@ struct scan_edge {
 /* Set up e for the segment a -> b; false when it covers no sample row. */
 bool scan_edge_init(struct scan_edge *e, struct fix_point a, struct fix_point b);
 
+/* scan_edge_init of a segment known to go down (a.y <= b.y), as a convex chain's do. */
+bool scan_edge_down(struct scan_edge *e, struct fix_point a, struct fix_point b);
+
 /* Advance e to the next sample row. */
 static inline void scan_edge_step(struct scan_edge *e)
 {

@@ -18,25 +18,26 @@
 /* One chain: from the top vertex, walking the ring forwards or backwards. */
 struct chain {
 	const struct fix_point *v;
-	uint32_t n, at, back;
+	uint32_t n, at;
 	struct scan_edge e;
 };
 
 /*
- * Moves to the chain's next edge with a sample row; false at its bottom.
- * Inlined: a small polygon's walk calls it about once an edge, and the
- * call's saves and restores cost as much as its loop.
+ * Moves to the chain's next edge with a sample row, backwards along the
+ * ring (back) or forwards; false at its bottom. Inlined: a small polygon's
+ * walk calls it about once an edge, and the call's saves and restores cost
+ * as much as its loop; back is known where it is called.
  */
-static inline __attribute__((always_inline)) bool chain_next(struct chain *c)
+static inline __attribute__((always_inline)) bool chain_next(struct chain *c, bool back)
 {
 	for (uint32_t k = 0; k < c->n; k++) {
 		uint32_t from = c->at;
 
 		/* no % c->n: a division an edge costs more than the edge's rows */
-		c->at = c->back ? (c->at ? c->at - 1 : c->n - 1) : (c->at + 1 < c->n ? c->at + 1 : 0);
+		c->at = back ? (c->at ? c->at - 1 : c->n - 1) : (c->at + 1 < c->n ? c->at + 1 : 0);
 		if (c->v[c->at].y < c->v[from].y)
 			return false;
-		if (scan_edge_init(&c->e, c->v[from], c->v[c->at]))
+		if (scan_edge_down(&c->e, c->v[from], c->v[c->at]))
 			return true;
 	}
 	return false;
@@ -151,10 +152,10 @@ bool fill_convex(const struct rings *r, const struct paint *p)
 	if (r->ncontours != 1 || !ring_monotone(r->pts, r->npts, &top))
 		return false;
 
-	struct chain a = { .v = r->pts, .n = r->npts, .at = top, .back = 0 };
-	struct chain b = { .v = r->pts, .n = r->npts, .at = top, .back = 1 };
+	struct chain a = { .v = r->pts, .n = r->npts, .at = top };
+	struct chain b = { .v = r->pts, .n = r->npts, .at = top };
 
-	if (!chain_next(&a) || !chain_next(&b))
+	if (!chain_next(&a, false) || !chain_next(&b, true))
 		return true;
 	if (a.e.row != b.e.row)
 		return false;
@@ -166,7 +167,8 @@ bool fill_convex(const struct rings *r, const struct paint *p)
 		else
 			fill_rows(p, &a.e, &b.e, y, end);
 		y = end;
-		if ((a.e.row_end <= y && !chain_next(&a)) || (b.e.row_end <= y && !chain_next(&b)))
+		if ((a.e.row_end <= y && !chain_next(&a, false)) ||
+		    (b.e.row_end <= y && !chain_next(&b, true)))
 			return true;
 	}
 }

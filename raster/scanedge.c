@@ -53,15 +53,9 @@ static int32_t ceil_fix(int64_t n)
  * 2^31 when dy and |dx| are below 2^21 (8192 px), so that 32-bit division
  * does for all but the longest edges. All terms stay below 2^46.
  */
-bool scan_edge_init(struct scan_edge *e, struct fix_point a, struct fix_point b)
+bool scan_edge_down(struct scan_edge *e, struct fix_point a, struct fix_point b)
 {
 	e->dir = 1;
-	if (a.y > b.y) {
-		struct fix_point t = a;
-
-		a = b, b = t;
-		e->dir = -1;
-	}
 	e->row = ceil_fix(a.y - FIX_ONE / 2);
 	e->row_end = ceil_fix(b.y - FIX_ONE / 2);
 	if (e->row >= e->row_end)
@@ -85,6 +79,17 @@ bool scan_edge_init(struct scan_edge *e, struct fix_point a, struct fix_point b)
 	e->err = x * e->den - m;
 	e->step_err = FIX_ONE * (dx - e->step * dy);
 	return true;
+}
+
+bool scan_edge_init(struct scan_edge *e, struct fix_point a, struct fix_point b)
+{
+	bool any;
+
+	if (a.y <= b.y)
+		return scan_edge_down(e, a, b);
+	any = scan_edge_down(e, b, a);
+	e->dir = -1;
+	return any;
 }
 
 void scan_edge_skip(struct scan_edge *e, int32_t rows)
