@@ -77,27 +77,39 @@ static bool ring_monotone(const struct fix_point *v, uint32_t n, uint32_t *top)
 typedef int32_t lanes32 __attribute__((vector_size(16)));
 _Static_assert((int64_t)FIX_ONE * FIX_ONE * RASTER_MAX_DIM <= INT32_MAX, "den in 32 bits");
 
+/* The two chains' edges in lanes 0 and 1: scan_edge's x, err, step, step_err and den. */
+struct lanes {
+	lanes32 x, err, step, step_err, den;
+};
+
+/* Edge e into lane i. */
+static inline __attribute__((always_inline)) void lanes_set(struct lanes *l, int i,
+							    const struct scan_edge *e)
+{
+	l->x[i] = e->x;
+	l->err[i] = (int32_t)e->err;
+	l->step[i] = (int32_t)e->step;
+	l->step_err[i] = (int32_t)e->step_err;
+	l->den[i] = (int32_t)e->den;
+}
+
 /*
- * Rows y .. end - 1 between the edges a and b, which both cross them,
- * blended onto the paint's pixels: the edges' state in the lanes of
- * registers (scan_edge_step of both in one step of each lane) and the
- * paint's in locals, so that no row waits on a store of the last nor
- * reloads what a pixel store might have changed, and the row's pixels by
- * a step of the stride. store: the colour is opaque under SRC_OVER, so
- * each run is stored (blend_fill) with no test of the operator or the
- * alpha a row (inlined, a loop of its own). a and b are left at row end.
+ * Rows y .. end - 1 between the two edges, which both cross them, blended
+ * onto the paint's pixels: the edges' state in the lanes of registers
+ * (scan_edge_step of both in one step of each lane) and the paint's in
+ * locals, so that no row waits on a store of the last nor reloads what a
+ * pixel store might have changed, and the row's pixels by a step of the
+ * stride. store: the colour is opaque under SRC_OVER, so each run is
+ * stored (blend_fill) with no test of the operator or the alpha a row
+ * (inlined, a loop of its own). The lanes are left at row end.
  */
 static inline __attribute__((always_inline)) void
-rows_put(const struct paint *p, struct scan_edge *a, struct scan_edge *b, int32_t y, int32_t end,
-	 bool store)
+rows_put(const struct paint *p, struct lanes *l, int32_t y, int32_t end, bool store)
 {
-	lanes32 x = {a->x, b->x, 0, 0}, err = {(int32_t)a->err, (int32_t)b->err, 0, 0};
-	lanes32 step = {(int32_t)a->step, (int32_t)b->step, 0, 0};
-	lanes32 step_err = {(int32_t)a->step_err, (int32_t)b->step_err, 0, 0};
-	lanes32 den = {(int32_t)a->den, (int32_t)b->den, 0, 0};
 	uint32_t *row = paint_row(p, y), color = p->color;
 	ptrdiff_t stride = p->s->stride;
 	enum raster_blend op = p->op;
+	lanes32 x = l->x, err = l->err;
 
 	for (; y < end; y++, row += stride) {
 		int32_t x0 = x[0] < x[1] ? x[0] : x[1];
@@ -108,25 +120,45 @@ rows_put(const struct paint *p, struct scan_edge *a, struct scan_edge *b, int32_
 			blend_fill(row + x0, (size_t)(x1 - x0), color);
 		else
 			blend_op_span(row + x0, x1 - x0, color, 255, op);
-		err -= step_err;
+		err -= l->step_err;
 		carry = err >> 31; /* -1 where the remainder went below 0 */
-		x += step - carry;
-		err += den & carry;
+		x += l->step - carry;
+		err += l->den & carry;
 	}
-	a->x = x[0], a->err = err[0]; /* what a step changes */
-	b->x = x[1], b->err = err[1];
+	l->x = x, l->err = err;
 }
 
-static void fill_rows(const struct paint *p, struct scan_edge *a, struct scan_edge *b, int32_t y,
-		      int32_t end)
+/*
+ * The walk from the chains' first edges (a's in lane 0, b's in lane 1)
+ * down to the bottom: the rows of each pair of edges, then the next edge
+ * of the chain whose edge ended, put into its lane.
+ */
+static inline __attribute__((always_inline)) void
+walk_put(const struct paint *p, struct chain *a, struct chain *b, bool store)
 {
-	if (p->op == RASTER_BLEND_SRC_OVER && p->color >> 24 == 255)
-		rows_put(p, a, b, y, end, true);
-	else
-		rows_put(p, a, b, y, end, false);
+	struct lanes l;
+
+	lanes_set(&l, 0, &a->e);
+	lanes_set(&l, 1, &b->e);
+	for (int32_t y = a->e.row;;) {
+		int32_t end = a->e.row_end < b->e.row_end ? a->e.row_end : b->e.row_end;
+
+		rows_put(p, &l, y, end, store);
+		y = end;
+		if (a->e.row_end <= y) {
+			if (!chain_next(a, false))
+				return;
+			lanes_set(&l, 0, &a->e);
+		}
+		if (b->e.row_end <= y) {
+			if (!chain_next(b, true))
+				return;
+			lanes_set(&l, 1, &b->e);
+		}
+	}
 }
 
-/* The rows of fill_rows handed to the paint's target fragments, run by run. */
+/* The rows y .. end - 1 of rows_put handed to the paint's target fragments, run by run. */
 static void frag_rows(const struct paint *p, struct scan_edge *a, struct scan_edge *b, int32_t y,
 		      int32_t end)
 {
@@ -145,6 +177,20 @@ static void frag_rows(const struct paint *p, struct scan_edge *a, struct scan_ed
 	b->x = eb.x, b->err = eb.err;
 }
 
+/* walk_put's walk by frag_rows. */
+static void walk_frags(const struct paint *p, struct chain *a, struct chain *b)
+{
+	for (int32_t y = a->e.row;;) {
+		int32_t end = a->e.row_end < b->e.row_end ? a->e.row_end : b->e.row_end;
+
+		frag_rows(p, &a->e, &b->e, y, end);
+		y = end;
+		if ((a->e.row_end <= y && !chain_next(a, false)) ||
+		    (b->e.row_end <= y && !chain_next(b, true)))
+			return;
+	}
+}
+
 bool fill_convex(const struct rings *r, const struct paint *p)
 {
 	uint32_t top;
@@ -159,16 +205,11 @@ bool fill_convex(const struct rings *r, const struct paint *p)
 		return true;
 	if (a.e.row != b.e.row)
 		return false;
-	for (int32_t y = a.e.row;;) {
-		int32_t end = a.e.row_end < b.e.row_end ? a.e.row_end : b.e.row_end;
-
-		if (p->frags)
-			frag_rows(p, &a.e, &b.e, y, end);
-		else
-			fill_rows(p, &a.e, &b.e, y, end);
-		y = end;
-		if ((a.e.row_end <= y && !chain_next(&a, false)) ||
-		    (b.e.row_end <= y && !chain_next(&b, true)))
-			return true;
-	}
+	if (p->frags)
+		walk_frags(p, &a, &b);
+	else if (p->op == RASTER_BLEND_SRC_OVER && p->color >> 24 == 255)
+		walk_put(p, &a, &b, true);
+	else
+		walk_put(p, &a, &b, false);
+	return true;
 }
