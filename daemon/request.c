@@ -181,7 +181,7 @@ void request_scratch_release(const struct request_env *env)
 struct draw_call {
 	const struct proto_request *req;
 	const struct raster_point *p; /* its points, converted */
-	const struct raster_point16 *p16; /* SEGMENTS' and POLYGON's int16 points, in place of p */
+	const struct raster_point16 *p16; /* int16 points (SEGMENTS, POLYGON, POLYGONS), in place of p */
 	const struct raster_style *style;
 	const struct raster_sampler *sampler;	    /* IMAGE */
 	const struct raster_mesh *mesh;		    /* MESH */
@@ -195,8 +195,11 @@ struct draw_call {
 static int fill_each(struct draw_call *d, unsigned i, struct raster_ctx *ctx,
 		     struct raster_surface *s)
 {
-	int err = raster_fill_polygons(ctx, s, d->p, d->req->u.polygon.counts,
-				       d->req->u.polygon.ncontours, d->style, &d->drawn[i]);
+	const struct proto_runs *r = &d->req->u.polygon;
+	int err = d->p16 ? raster_fill_polygons16(ctx, s, d->p16, r->counts, r->ncontours, d->style,
+						  &d->drawn[i])
+			 : raster_fill_polygons(ctx, s, d->p, r->counts, r->ncontours, d->style,
+						&d->drawn[i]);
 
 	return err < 0 ? err : 0;
 }
@@ -580,32 +583,57 @@ static void polygons16_damage(struct client *c, const struct proto_request *req,
 	batch_damage_flush(c, &d);
 }
 
+/* The most polygons of call some stripe drew before a failure (all when none failed). */
+static uint32_t polygons_drawn(const struct draw_call *call)
+{
+	uint32_t drawn = 0;
+
+	for (unsigned i = 0; i < BAND_STRIPES; i++)
+		drawn = call->drawn[i] > drawn ? call->drawn[i] : drawn;
+	return drawn;
+}
+
+/* POLYGONS of int16 points, drawn from the message (raster_fill_polygons16). */
+static void do_polygons16(const struct request_env *env, struct client *c,
+			  const struct proto_request *req)
+{
+	struct draw_call call = {.req = req,
+				 .p16 = (const struct raster_point16 *)req->u.polygon.pts,
+				 .style = &c->style};
+	int err = draw_call(env, c, &call);
+
+	if (err < 0)
+		fail_raster(c, PROTO_POLYGONS, err);
+	/* the polygons some stripe drew before a failure are damaged */
+	polygons16_damage(c, req, polygons_drawn(&call));
+}
+
 static void do_polygons(const struct request_env *env, struct client *c,
 			const struct proto_request *req)
 {
 	const uint32_t *counts = req->u.polygon.counts;
-	struct raster_point *p =
-		convert_points(env, req, req->u.polygon.pts, req->u.polygon.npoints);
-	struct draw_call call = {.req = req, .p = p, .style = &c->style};
+	struct raster_point *p;
+	struct draw_call call;
 	struct batch_damage d = batch_damage_none;
-	uint32_t drawn = 0;
+	uint32_t drawn;
 	double box[4];
 	int err;
 
+	if (proto_request_coords(req) == PROTO_COORDS_I16) {
+		do_polygons16(env, c, req);
+		return;
+	}
+	p = convert_points(env, req, req->u.polygon.pts, req->u.polygon.npoints);
 	if (!p) {
 		fail_points(env, c, PROTO_POLYGONS, req->u.polygon.npoints);
 		return;
 	}
+	call = (struct draw_call){.req = req, .p = p, .style = &c->style};
 	err = draw_call(env, c, &call);
 	if (err < 0)
 		fail_raster(c, PROTO_POLYGONS, err);
 	/* the polygons some stripe drew before a failure are damaged */
-	for (unsigned i = 0; i < BAND_STRIPES; i++)
-		drawn = call.drawn[i] > drawn ? call.drawn[i] : drawn;
-	if (proto_request_coords(req) == PROTO_COORDS_I16) {
-		polygons16_damage(c, req, drawn);
-		return;
-	}
+	drawn = polygons_drawn(&call);
 	for (uint32_t i = 0; i < drawn; p += counts[i++]) {
 		if (points_box(p, counts[i], box))
 			batch_damage_add(c, &d, box[0] - 1, box[1] - 1, box[2] + 1, box[3] + 1);

@@ -347,8 +347,9 @@ small_plain(const struct fix_point *v, uint32_t n, struct raster_rect box, int32
 }
 
 /* The ring of *count points v (none: false) in out. */
-static bool small_ring(const struct fix_point *v, const uint32_t *count, struct raster_rect box,
-		       int32_t shift, struct fix_point min, struct fix_point max, struct rings *out)
+static inline __attribute__((always_inline)) bool
+small_ring(const struct fix_point *v, const uint32_t *count, struct raster_rect box, int32_t shift,
+	   struct fix_point min, struct fix_point max, struct rings *out)
 {
 	if (!*count)
 		return false;

@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * raster_fill_polygon, raster_fill_polygons and raster_fill_rect, and
- * raster_fill_polygon16 without a target:
+ * raster_fill_polygon, raster_fill_polygons, raster_fill_polygons16 and
+ * raster_fill_rect, and raster_fill_polygon16 without a target:
  * validation of every input before anything is drawn, then the path that
  * the style and the shape need.
  */
@@ -98,8 +98,9 @@ static int fill_rings(struct raster_ctx *ctx, const struct rings *r, const struc
 }
 
 /* The rings r, clipped into s's box, filled in style (f NULL) or handed to f. */
-static int fill_clipped(struct raster_ctx *ctx, struct raster_surface *s, const struct rings *r,
-			const struct raster_style *style, const struct target_frags *f)
+static inline __attribute__((always_inline)) int
+fill_clipped(struct raster_ctx *ctx, struct raster_surface *s, const struct rings *r,
+	     const struct raster_style *style, const struct target_frags *f)
 {
 	struct paint p = {
 		.s = s,
@@ -245,22 +246,53 @@ const struct raster_point *polygon_widen16(struct raster_ctx *ctx,
 	return p;
 }
 
-int polygon_fill16(struct raster_ctx *ctx, struct raster_surface *s,
-		   const struct raster_point16 *pts, const uint32_t *counts, uint32_t ncontours,
-		   const struct raster_style *style)
+/* polygon_fill16 once check_call has passed. */
+static int fill_checked16(struct raster_ctx *ctx, struct raster_surface *s,
+			  const struct raster_point16 *pts, const uint32_t *counts,
+			  uint32_t ncontours, const struct raster_style *style)
 {
 	const struct raster_point *p;
 	int err;
 
 	if (ncontours == 1 && counts && pts && counts[0] >= 3 && counts[0] <= CLIP_SMALL) {
-		err = check_call(ctx, s, style);
-		if (!err)
-			err = fill_small16(ctx, s, pts, counts[0], style);
+		err = fill_small16(ctx, s, pts, counts[0], style);
 		if (err <= 0)
 			return err;
 	}
 	p = polygon_widen16(ctx, pts, counts, ncontours, &err);
-	return p ? polygon_fill(ctx, s, p, counts, ncontours, style) : err;
+	return p ? fill_checked(ctx, s, p, counts, ncontours, style, NULL) : err;
+}
+
+int polygon_fill16(struct raster_ctx *ctx, struct raster_surface *s,
+		   const struct raster_point16 *pts, const uint32_t *counts, uint32_t ncontours,
+		   const struct raster_style *style)
+{
+	int err = check_call(ctx, s, style);
+
+	return err ? err : fill_checked16(ctx, s, pts, counts, ncontours, style);
+}
+
+/* raster_fill_polygons of int16 points: the same loop, through fill_checked16. */
+int raster_fill_polygons16(struct raster_ctx *ctx, struct raster_surface *s,
+			   const struct raster_point16 *pts, const uint32_t *counts, uint32_t n,
+			   const struct raster_style *style, uint32_t *drawn)
+{
+	bool whole = s && !s->target;
+	int err = whole && n ? check_call(ctx, s, style) : 0;
+	uint32_t i = 0;
+
+	if (!err && n && !counts)
+		err = -EINVAL;
+	for (; !err && i < n; pts += counts[i++]) {
+		err = whole ? fill_checked16(ctx, s, pts, &counts[i], 1, style)
+			    : raster_fill_polygon16(ctx, s, pts, &counts[i], 1, style);
+		if (err < 0)
+			break;
+		err = 0;
+	}
+	if (drawn)
+		*drawn = i;
+	return err;
 }
 
 int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s, const struct raster_point *pts,

@@ -55,7 +55,7 @@ struct raster_point {
 	double x, y;
 };
 
-/* A point of whole pixels, for raster_draw_lines16 and raster_fill_polygon16. */
+/* A point of whole pixels, for raster_draw_lines16 and raster_fill_polygon16(s). */
 struct raster_point16 {
 	int16_t x, y;
 };
@@ -239,6 +239,11 @@ int raster_fill_polygons(struct raster_ctx *ctx, struct raster_surface *s,
 int raster_fill_polygon16(struct raster_ctx *ctx, struct raster_surface *s,
 			  const struct raster_point16 *pts, const uint32_t *counts,
 			  uint32_t ncontours, const struct raster_style *style);
+
+/* raster_fill_polygons of integer points, each polygon as raster_fill_polygon16 fills it. */
+int raster_fill_polygons16(struct raster_ctx *ctx, struct raster_surface *s,
+			   const struct raster_point16 *pts, const uint32_t *counts, uint32_t n,
+			   const struct raster_style *style, uint32_t *drawn);
 
 /* Fill the axis-aligned rectangle [x, x+w) x [y, y+h); w, h may be negative. */
 int raster_fill_rect(struct raster_ctx *ctx, struct raster_surface *s,

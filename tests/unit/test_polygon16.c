@@ -9,7 +9,8 @@
  * or outside the clip, of more than 8 points or several, and through a
  * target, which widen the points first), with points inside the clip, on
  * its and the surface's edges, one past them, and at the extremes -32768
- * and 32767; bad input is refused as raster_fill_polygon refuses it.
+ * and 32767; the same for a batch (raster_fill_polygons16); bad input is
+ * refused as raster_fill_polygon refuses it.
  */
 #include <errno.h>
 #include <stdio.h>
@@ -161,6 +162,62 @@ static void test_int16_equals_doubles(void)
 	raster_ctx_destroy(ctx);
 }
 
+/*
+ * raster_fill_polygons16 of the one-contour polygons in one batch draws
+ * what raster_fill_polygons draws of the same doubles, with and without
+ * a target, and counts them all drawn (drawn may be NULL).
+ */
+static void test_batch_equals_doubles(void)
+{
+	static struct raster_point one[N * MOST];
+	static struct raster_point16 one16[N * MOST];
+	static uint32_t one_counts[N];
+	struct raster_ctx *ctx = raster_ctx_create();
+	uint32_t n = 0, total = 0;
+	size_t at = 0;
+
+	CHECK(ctx, "context");
+	if (!ctx)
+		return;
+	for (uint32_t i = 0; i < N; i++) {
+		uint32_t k = counts[2 * i];
+
+		if (ncontours[i] == 1) {
+			memcpy(one + total, pts + at, k * sizeof(*one));
+			memcpy(one16 + total, pts16 + at, k * sizeof(*one16));
+			one_counts[n++] = k;
+			total += k;
+		}
+		at += k + (ncontours[i] == 2 ? counts[2 * i + 1] : 0);
+	}
+	for (int k = 0; k < 4; k++) {
+		struct raster_style st = raster_style_default();
+		struct raster_surface a = surface(wide), b = surface(narrow);
+		struct raster_target t = {0};
+		uint32_t da = 0, db = 0;
+		int ea, eb, differ = 0;
+
+		st.aa = k % 2 ? RASTER_AA_EXACT : RASTER_AA_NONE;
+		st.color = 0x9060c0e0u;
+		if (k >= 2)
+			a.target = b.target = &t;
+		ea = raster_fill_polygons(ctx, &a, one, one_counts, n, &st, &da);
+		eb = raster_fill_polygons16(ctx, &b, one16, one_counts, n, &st, k == 3 ? NULL : &db);
+		for (int i = 0; i < W * H; i++)
+			differ += wide[i] != narrow[i];
+		CHECK(ea == 0 && eb == 0 && da == n && (k == 3 || db == n),
+		      "batch %d: errors %d, %d, drawn %u, %u of %u", k, ea, eb, da, db, n);
+		CHECK(differ == 0, "batch %d: %d pixels differ", k, differ);
+	}
+	CHECK(n > N / 2, "only %u polygons in the batch", n);
+	struct raster_surface s = surface(wide);
+	struct raster_style st = raster_style_default();
+
+	CHECK(raster_fill_polygons16(NULL, &s, one16, one_counts, n, &st, NULL) == -EINVAL,
+	      "a batch without a context refused");
+	raster_ctx_destroy(ctx);
+}
+
 /* Each refusal as raster_fill_polygon's of the same doubles, and nothing drawn. */
 static void test_bad_input_refused_alike(void)
 {
@@ -206,6 +263,7 @@ int main(void)
 {
 	make_polygons();
 	RUN(test_int16_equals_doubles);
+	RUN(test_batch_equals_doubles);
 	RUN(test_bad_input_refused_alike);
 	return check_done();
 }
