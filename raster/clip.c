@@ -402,6 +402,7 @@ small16(const struct raster_point16 *pts, uint32_t n, struct raster_rect box, in
 {
 	struct fix_point min = { INT32_MAX, INT32_MAX }, max = { INT32_MIN, INT32_MIN };
 
+#pragma GCC unroll 8
 	for (uint32_t i = 0; i < n; i++) {
 		struct fix_point q = { pts[i].x, pts[i].y };
 
