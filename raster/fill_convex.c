@@ -101,10 +101,12 @@ static inline __attribute__((always_inline)) void lanes_set(struct lanes *l, int
  * pixel store might have changed, and the row's pixels by a step of the
  * stride. store: the colour is opaque under SRC_OVER, so each run is
  * stored (blend_fill) with no test of the operator or the alpha a row
- * (inlined, a loop of its own). The lanes are left at row end.
+ * (inlined, a loop of its own). sorted: lane 0's crossing is never right
+ * of lane 1's, else each row takes the lesser. The lanes are left at row
+ * end.
  */
 static inline __attribute__((always_inline)) void
-rows_put(const struct paint *p, struct lanes *l, int32_t y, int32_t end, bool store)
+rows_put(const struct paint *p, struct lanes *l, int32_t y, int32_t end, bool store, bool sorted)
 {
 	uint32_t *row = paint_row(p, y), color = p->color;
 	ptrdiff_t stride = p->s->stride;
@@ -112,8 +114,8 @@ rows_put(const struct paint *p, struct lanes *l, int32_t y, int32_t end, bool st
 	lanes32 x = l->x, err = l->err;
 
 	for (; y < end; y++, row += stride) {
-		int32_t x0 = x[0] < x[1] ? x[0] : x[1];
-		int32_t x1 = x[0] < x[1] ? x[1] : x[0];
+		int32_t x0 = sorted || x[0] < x[1] ? x[0] : x[1];
+		int32_t x1 = sorted || x[0] < x[1] ? x[1] : x[0];
 		lanes32 carry;
 
 		if (store)
@@ -129,32 +131,55 @@ rows_put(const struct paint *p, struct lanes *l, int32_t y, int32_t end, bool st
 }
 
 /*
- * The walk from the chains' first edges (a's in lane 0, b's in lane 1)
+ * The walk from the chains' first edges (a's in lane la, b's in the other)
  * down to the bottom: the rows of each pair of edges, then the next edge
- * of the chain whose edge ended, put into its lane.
+ * of the chain whose edge ended, put into its lane. sorted as rows_put's.
  */
 static inline __attribute__((always_inline)) void
-walk_put(const struct paint *p, struct chain *a, struct chain *b, bool store)
+walk_put(const struct paint *p, struct chain *a, struct chain *b, bool store, bool sorted, int la)
 {
 	struct lanes l;
 
-	lanes_set(&l, 0, &a->e);
-	lanes_set(&l, 1, &b->e);
+	lanes_set(&l, la, &a->e);
+	lanes_set(&l, 1 - la, &b->e);
 	for (int32_t y = a->e.row;;) {
 		int32_t end = a->e.row_end < b->e.row_end ? a->e.row_end : b->e.row_end;
 
-		rows_put(p, &l, y, end, store);
+		rows_put(p, &l, y, end, store, sorted);
 		y = end;
 		if (a->e.row_end <= y) {
 			if (!chain_next(a, false))
 				return;
-			lanes_set(&l, 0, &a->e);
+			lanes_set(&l, la, &a->e);
 		}
 		if (b->e.row_end <= y) {
 			if (!chain_next(b, true))
 				return;
-			lanes_set(&l, 1, &b->e);
+			lanes_set(&l, 1 - la, &b->e);
 		}
+	}
+}
+
+/*
+ * walk_put, whose rows need not be sorted for a triangle: it is convex, so
+ * on every sample row the edge on its left crosses at or left of the one
+ * on its right, and so do their first pixels at or right of the crossings.
+ * The chain forwards along the ring (a) is the right one when the ring
+ * turns clockwise on the screen (y down): a positive cross product.
+ */
+static inline __attribute__((always_inline)) void
+walk_put_ring(const struct paint *p, const struct rings *r, struct chain *a, struct chain *b,
+	      bool store)
+{
+	const struct fix_point *v = r->pts;
+
+	if (r->npts == 3) {
+		int64_t turn = (int64_t)(v[1].x - v[0].x) * (v[2].y - v[0].y) -
+			       (int64_t)(v[1].y - v[0].y) * (v[2].x - v[0].x);
+
+		walk_put(p, a, b, store, true, turn > 0);
+	} else {
+		walk_put(p, a, b, store, false, 0);
 	}
 }
 
@@ -208,8 +233,8 @@ bool fill_convex(const struct rings *r, const struct paint *p)
 	if (p->frags)
 		walk_frags(p, &a, &b);
 	else if (p->op == RASTER_BLEND_SRC_OVER && p->color >> 24 == 255)
-		walk_put(p, &a, &b, true);
+		walk_put_ring(p, r, &a, &b, true);
 	else
-		walk_put(p, &a, &b, false);
+		walk_put_ring(p, r, &a, &b, false);
 	return true;
 }
