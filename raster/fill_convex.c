@@ -77,20 +77,28 @@ static bool ring_monotone(const struct fix_point *v, uint32_t n, uint32_t *top)
 typedef int32_t lanes32 __attribute__((vector_size(16)));
 _Static_assert((int64_t)FIX_ONE * FIX_ONE * RASTER_MAX_DIM <= INT32_MAX, "den in 32 bits");
 
-/* The two chains' edges in lanes 0 and 1: scan_edge's x, err, step, step_err and den. */
+/* Two edges in lanes 0 and 1: scan_edge's x, err, step, step_err and den. */
 struct lanes {
 	lanes32 x, err, step, step_err, den;
 };
 
-/* Edge e into lane i. */
-static inline __attribute__((always_inline)) void lanes_set(struct lanes *l, int i,
-							    const struct scan_edge *e)
+/* Edges e0 and e1 into lanes 0 and 1, built in registers (no lane stored alone). */
+static inline __attribute__((always_inline)) void
+lanes_of(struct lanes *l, const struct scan_edge *e0, const struct scan_edge *e1)
 {
-	l->x[i] = e->x;
-	l->err[i] = (int32_t)e->err;
-	l->step[i] = (int32_t)e->step;
-	l->step_err[i] = (int32_t)e->step_err;
-	l->den[i] = (int32_t)e->den;
+	l->x = (lanes32){e0->x, e1->x, 0, 0};
+	l->err = (lanes32){(int32_t)e0->err, (int32_t)e1->err, 0, 0};
+	l->step = (lanes32){(int32_t)e0->step, (int32_t)e1->step, 0, 0};
+	l->step_err = (lanes32){(int32_t)e0->step_err, (int32_t)e1->step_err, 0, 0};
+	l->den = (lanes32){(int32_t)e0->den, (int32_t)e1->den, 0, 0};
+}
+
+/* What rows_put changed of lanes 0 and 1, back into e0 and e1. */
+static inline __attribute__((always_inline)) void
+lanes_back(const struct lanes *l, struct scan_edge *e0, struct scan_edge *e1)
+{
+	e0->x = l->x[0], e0->err = l->err[0];
+	e1->x = l->x[1], e1->err = l->err[1];
 }
 
 /*
@@ -131,32 +139,28 @@ rows_put(const struct paint *p, struct lanes *l, int32_t y, int32_t end, bool st
 }
 
 /*
- * The walk from the chains' first edges (a's in lane la, b's in the other)
- * down to the bottom: the rows of each pair of edges, then the next edge
- * of the chain whose edge ended, put into its lane. sorted as rows_put's.
+ * The walk from the chains' first edges down to the bottom, a's in lane
+ * 1 when la, else in lane 0: the rows of each pair of edges, then the
+ * next edge of the chain whose edge ended, and the lanes built again.
+ * sorted as rows_put's.
  */
 static inline __attribute__((always_inline)) void
-walk_put(const struct paint *p, struct chain *a, struct chain *b, bool store, bool sorted, int la)
+walk_put(const struct paint *p, struct chain *a, struct chain *b, bool store, bool sorted, bool la)
 {
+	struct scan_edge *e0 = la ? &b->e : &a->e, *e1 = la ? &a->e : &b->e;
 	struct lanes l;
 
-	lanes_set(&l, la, &a->e);
-	lanes_set(&l, 1 - la, &b->e);
+	lanes_of(&l, e0, e1);
 	for (int32_t y = a->e.row;;) {
 		int32_t end = a->e.row_end < b->e.row_end ? a->e.row_end : b->e.row_end;
 
 		rows_put(p, &l, y, end, store, sorted);
+		lanes_back(&l, e0, e1);
 		y = end;
-		if (a->e.row_end <= y) {
-			if (!chain_next(a, false))
-				return;
-			lanes_set(&l, la, &a->e);
-		}
-		if (b->e.row_end <= y) {
-			if (!chain_next(b, true))
-				return;
-			lanes_set(&l, 1 - la, &b->e);
-		}
+		if ((a->e.row_end <= y && !chain_next(a, false)) ||
+		    (b->e.row_end <= y && !chain_next(b, true)))
+			return;
+		lanes_of(&l, e0, e1);
 	}
 }
 
