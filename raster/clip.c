@@ -430,12 +430,18 @@ small16(const struct raster_point16 *pts, uint32_t n, struct raster_rect box, in
 	return small_ring(v, count, box, shift, min, max, out);
 }
 
-int clip_small16(const struct raster_point16 *pts, uint32_t n, struct raster_rect box,
+/*
+ * The box by address, read field by field: passed in two registers it was
+ * spilled and reloaded as one vector, a load that waits on both stores.
+ */
+int clip_small16(const struct raster_point16 *pts, uint32_t n, const struct raster_rect *box,
 		 int32_t shift, struct fix_point v[CLIP_SMALL], uint32_t *count, struct rings *out)
 {
+	struct raster_rect b = { box->x0, box->y0, box->x1, box->y1 };
+
 	if (n == 3)
-		return small16(pts, 3, box, shift, v, count, out);
-	return small16(pts, n, box, shift, v, count, out);
+		return small16(pts, 3, b, shift, v, count, out);
+	return small16(pts, n, b, shift, v, count, out);
 }
 
 int clip_rings(struct raster_ctx *ctx, const struct raster_point *pts,

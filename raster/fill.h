@@ -206,7 +206,7 @@ bool clip_small_inside(const struct raster_point *pts, uint32_t n, struct raster
  * area, or all on or beyond one side of box, where clamped they would
  * cover nothing); -1 when some lie outside box (for clip_rings_fixed).
  */
-int clip_small16(const struct raster_point16 *pts, uint32_t n, struct raster_rect box,
+int clip_small16(const struct raster_point16 *pts, uint32_t n, const struct raster_rect *box,
 		 int32_t shift, struct fix_point v[CLIP_SMALL], uint32_t *count, struct rings *out);
 
 /* clip_rings_fixed to 24.8. */

@@ -214,7 +214,7 @@ static int fill_small16(struct raster_ctx *ctx, struct raster_surface *s,
 
 	if (box.x0 >= box.x1 || box.y0 >= box.y1 || !blend_visible(style->color, style->blend))
 		return 0;
-	in = clip_small16(pts, n, box, fill_shift(style), small, &nsmall, &r);
+	in = clip_small16(pts, n, &box, fill_shift(style), small, &nsmall, &r);
 	if (in <= 0)
 		return -in;
 	return fill_clipped(ctx, s, &r, style, NULL);
