@@ -181,7 +181,7 @@ void request_scratch_release(const struct request_env *env)
 struct draw_call {
 	const struct proto_request *req;
 	const struct raster_point *p; /* its points, converted */
-	const struct raster_point16 *p16; /* int16 points (SEGMENTS, POLYGON, POLYGONS), in place of p */
+	const struct raster_point16 *p16; /* SEGMENTS', POLYGON(S)' int16 points, in place of p */
 	const struct raster_style *style;
 	const struct raster_sampler *sampler;	    /* IMAGE */
 	const struct raster_mesh *mesh;		    /* MESH */

@@ -73,7 +73,10 @@ struct raster_ctx {
 	struct raster_buf flat;
 	/* used by raster_path_coverage's dense fill (fill_dense.c): which edges reached each cell */
 	struct raster_buf dense_stamps;
-	/* used by raster_draw_lines16 off the hairline path, raster_fill_polygon16 off its small one: the points as doubles */
+	/*
+	 * used by raster_draw_lines16 off the hairline path and
+	 * raster_fill_polygon16 off its small one: the points as doubles
+	 */
 	struct raster_buf ends16;
 	struct raster_mem mem;
 };

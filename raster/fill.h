@@ -121,9 +121,8 @@ int polygon_fill16(struct raster_ctx *ctx, struct raster_surface *s,
  * The contours' points as doubles in ctx's scratch, or NULL with *err
  * -EINVAL (no ctx, NULL counts or points), -ENOMEM or -E2BIG.
  */
-const struct raster_point *polygon_widen16(struct raster_ctx *ctx,
-					   const struct raster_point16 *pts, const uint32_t *counts,
-					   uint32_t ncontours, int *err);
+const struct raster_point *polygon_widen16(struct raster_ctx *ctx, const struct raster_point16 *pts,
+					   const uint32_t *counts, uint32_t ncontours, int *err);
 
 /*
  * raster_style_check and raster_surface_check, inline for the fills that

@@ -220,9 +220,8 @@ static int fill_small16(struct raster_ctx *ctx, struct raster_surface *s,
 	return fill_clipped(ctx, s, &r, style, NULL);
 }
 
-const struct raster_point *polygon_widen16(struct raster_ctx *ctx,
-					   const struct raster_point16 *pts, const uint32_t *counts,
-					   uint32_t ncontours, int *err)
+const struct raster_point *polygon_widen16(struct raster_ctx *ctx, const struct raster_point16 *pts,
+					   const uint32_t *counts, uint32_t ncontours, int *err)
 {
 	size_t total = 0;
 	struct raster_point *p;
@@ -242,7 +241,7 @@ const struct raster_point *polygon_widen16(struct raster_ctx *ctx,
 		return NULL;
 	p = ctx->ends16.data;
 	for (size_t i = 0; i < total; i++)
-		p[i] = (struct raster_point){ pts[i].x, pts[i].y };
+		p[i] = (struct raster_point){pts[i].x, pts[i].y};
 	return p;
 }
 

@@ -22,8 +22,8 @@
 
 #define W 61
 #define H 53
-#define N 400	   /* polygons */
-#define MOST 12	   /* points a contour */
+#define N 400	/* polygons */
+#define MOST 12 /* points a contour */
 #define BACKGROUND 0xff203040u
 
 static uint32_t wide[W * H], narrow[W * H];
@@ -114,8 +114,10 @@ static void compare(struct raster_ctx *ctx, const struct raster_style *st, bool 
 	if (target)
 		a.target = b.target = &t;
 	for (uint32_t i = 0; i < N; i++) {
-		errs += raster_fill_polygon(ctx, &a, pts + at, counts + 2 * i, ncontours[i], st) != 0;
-		errs += raster_fill_polygon16(ctx, &b, pts16 + at, counts + 2 * i, ncontours[i], st) != 0;
+		errs += raster_fill_polygon(ctx, &a, pts + at, counts + 2 * i, ncontours[i], st) !=
+			0;
+		errs += raster_fill_polygon16(ctx, &b, pts16 + at, counts + 2 * i, ncontours[i],
+					      st) != 0;
 		for (uint32_t k = 0; k < ncontours[i]; k++)
 			at += counts[2 * i + k];
 	}
@@ -202,7 +204,8 @@ static void test_batch_equals_doubles(void)
 		if (k >= 2)
 			a.target = b.target = &t;
 		ea = raster_fill_polygons(ctx, &a, one, one_counts, n, &st, &da);
-		eb = raster_fill_polygons16(ctx, &b, one16, one_counts, n, &st, k == 3 ? NULL : &db);
+		eb = raster_fill_polygons16(ctx, &b, one16, one_counts, n, &st,
+					    k == 3 ? NULL : &db);
 		for (int i = 0; i < W * H; i++)
 			differ += wide[i] != narrow[i];
 		CHECK(ea == 0 && eb == 0 && da == n && (k == 3 || db == n),
