@@ -181,7 +181,7 @@ void request_scratch_release(const struct request_env *env)
 struct draw_call {
 	const struct proto_request *req;
 	const struct raster_point *p; /* its points, converted */
-	const struct raster_point16 *p16; /* SEGMENTS' int16 ends, in place of p */
+	const struct raster_point16 *p16; /* SEGMENTS', POLYGON(S)' int16 points, in place of p */
 	const struct raster_style *style;
 	const struct raster_sampler *sampler;	    /* IMAGE */
 	const struct raster_mesh *mesh;		    /* MESH */
@@ -195,8 +195,11 @@ struct draw_call {
 static int fill_each(struct draw_call *d, unsigned i, struct raster_ctx *ctx,
 		     struct raster_surface *s)
 {
-	int err = raster_fill_polygons(ctx, s, d->p, d->req->u.polygon.counts,
-				       d->req->u.polygon.ncontours, d->style, &d->drawn[i]);
+	const struct proto_runs *r = &d->req->u.polygon;
+	int err = d->p16 ? raster_fill_polygons16(ctx, s, d->p16, r->counts, r->ncontours, d->style,
+						  &d->drawn[i])
+			 : raster_fill_polygons(ctx, s, d->p, r->counts, r->ncontours, d->style,
+						&d->drawn[i]);
 
 	return err < 0 ? err : 0;
 }
@@ -211,6 +214,9 @@ static int call_stripe(void *arg, unsigned i, struct raster_ctx *ctx, struct ras
 		return raster_stroke_polyline(ctx, s, d->p, req->u.polyline.count,
 					      req->flags & PROTO_POLYLINE_CLOSED, d->style);
 	case PROTO_POLYGON:
+		if (d->p16)
+			return raster_fill_polygon16(ctx, s, d->p16, req->u.polygon.counts,
+						     req->u.polygon.ncontours, d->style);
 		return raster_fill_polygon(ctx, s, d->p, req->u.polygon.counts,
 					   req->u.polygon.ncontours, d->style);
 	case PROTO_POLYGONS:
@@ -401,24 +407,42 @@ static void do_polyline(const struct request_env *env, struct client *c,
 	damage_points(c, p, n, raster_style_reach(&c->style));
 }
 
+/*
+ * POLYGON of int16 points, drawn from the message (raster_fill_polygon16:
+ * no conversion of a small one) and damaged in integers.
+ */
+static void do_polygon16(const struct request_env *env, struct client *c,
+			 const struct proto_request *req)
+{
+	uint32_t n = req->u.polygon.npoints;
+	const struct raster_point16 *p = (const struct raster_point16 *)req->u.polygon.pts;
+	int err = draw_call(env, c, &(struct draw_call){.req = req, .p16 = p, .style = &c->style});
+
+	if (err < 0)
+		fail_raster(c, PROTO_POLYGON, err);
+	else if (n)
+		damage_points16(c, req->u.polygon.pts, n, 1);
+}
+
 static void do_polygon(const struct request_env *env, struct client *c,
 		       const struct proto_request *req)
 {
 	uint32_t n = req->u.polygon.npoints;
-	struct raster_point *p = convert_points(env, req, req->u.polygon.pts, n);
+	struct raster_point *p;
 	int err;
 
+	if (proto_request_coords(req) == PROTO_COORDS_I16) {
+		do_polygon16(env, c, req);
+		return;
+	}
+	p = convert_points(env, req, req->u.polygon.pts, n);
 	if (!p) {
 		fail_points(env, c, PROTO_POLYGON, n);
 		return;
 	}
 	err = draw_call(env, c, &(struct draw_call){.req = req, .p = p, .style = &c->style});
-	if (err < 0) {
+	if (err < 0)
 		fail_raster(c, PROTO_POLYGON, err);
-		return;
-	}
-	if (proto_request_coords(req) == PROTO_COORDS_I16 && n)
-		damage_points16(c, req->u.polygon.pts, n, 1);
 	else
 		damage_points(c, p, n, 1);
 }
@@ -559,32 +583,57 @@ static void polygons16_damage(struct client *c, const struct proto_request *req,
 	batch_damage_flush(c, &d);
 }
 
+/* The most polygons of call some stripe drew before a failure (all when none failed). */
+static uint32_t polygons_drawn(const struct draw_call *call)
+{
+	uint32_t drawn = 0;
+
+	for (unsigned i = 0; i < BAND_STRIPES; i++)
+		drawn = call->drawn[i] > drawn ? call->drawn[i] : drawn;
+	return drawn;
+}
+
+/* POLYGONS of int16 points, drawn from the message (raster_fill_polygons16). */
+static void do_polygons16(const struct request_env *env, struct client *c,
+			  const struct proto_request *req)
+{
+	struct draw_call call = {.req = req,
+				 .p16 = (const struct raster_point16 *)req->u.polygon.pts,
+				 .style = &c->style};
+	int err = draw_call(env, c, &call);
+
+	if (err < 0)
+		fail_raster(c, PROTO_POLYGONS, err);
+	/* the polygons some stripe drew before a failure are damaged */
+	polygons16_damage(c, req, polygons_drawn(&call));
+}
+
 static void do_polygons(const struct request_env *env, struct client *c,
 			const struct proto_request *req)
 {
 	const uint32_t *counts = req->u.polygon.counts;
-	struct raster_point *p =
-		convert_points(env, req, req->u.polygon.pts, req->u.polygon.npoints);
-	struct draw_call call = {.req = req, .p = p, .style = &c->style};
+	struct raster_point *p;
+	struct draw_call call;
 	struct batch_damage d = batch_damage_none;
-	uint32_t drawn = 0;
+	uint32_t drawn;
 	double box[4];
 	int err;
 
+	if (proto_request_coords(req) == PROTO_COORDS_I16) {
+		do_polygons16(env, c, req);
+		return;
+	}
+	p = convert_points(env, req, req->u.polygon.pts, req->u.polygon.npoints);
 	if (!p) {
 		fail_points(env, c, PROTO_POLYGONS, req->u.polygon.npoints);
 		return;
 	}
+	call = (struct draw_call){.req = req, .p = p, .style = &c->style};
 	err = draw_call(env, c, &call);
 	if (err < 0)
 		fail_raster(c, PROTO_POLYGONS, err);
 	/* the polygons some stripe drew before a failure are damaged */
-	for (unsigned i = 0; i < BAND_STRIPES; i++)
-		drawn = call.drawn[i] > drawn ? call.drawn[i] : drawn;
-	if (proto_request_coords(req) == PROTO_COORDS_I16) {
-		polygons16_damage(c, req, drawn);
-		return;
-	}
+	drawn = polygons_drawn(&call);
 	for (uint32_t i = 0; i < drawn; p += counts[i++]) {
 		if (points_box(p, counts[i], box))
 			batch_damage_add(c, &d, box[0] - 1, box[1] - 1, box[2] + 1, box[3] + 1);

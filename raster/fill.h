@@ -110,6 +110,21 @@ int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s, const struct 
 		 const uint32_t *counts, uint32_t ncontours, const struct raster_style *style);
 
 /*
+ * raster_fill_polygon16 on s's pixels alone: a small contour inside the
+ * clip without doubles, any other through polygon_widen16 and polygon_fill.
+ */
+int polygon_fill16(struct raster_ctx *ctx, struct raster_surface *s,
+		   const struct raster_point16 *pts, const uint32_t *counts, uint32_t ncontours,
+		   const struct raster_style *style);
+
+/*
+ * The contours' points as doubles in ctx's scratch, or NULL with *err
+ * -EINVAL (no ctx, NULL counts or points), -ENOMEM or -E2BIG.
+ */
+const struct raster_point *polygon_widen16(struct raster_ctx *ctx, const struct raster_point16 *pts,
+					   const uint32_t *counts, uint32_t ncontours, int *err);
+
+/*
  * raster_style_check and raster_surface_check, inline for the fills that
  * check every call (a shape missing the clip costs little more than its
  * checks): one test of all the fields, | and & in place of || and &&.
@@ -182,6 +197,16 @@ int clip_rings_reserve(struct raster_ctx *ctx, size_t total, uint32_t ncontours)
 bool clip_small_inside(const struct raster_point *pts, uint32_t n, struct raster_rect box,
 		       int32_t shift, struct fix_point v[CLIP_SMALL], uint32_t *count,
 		       struct rings *out);
+
+/*
+ * clip_small_inside of n (3 .. CLIP_SMALL) whole points, converted by a
+ * shift (exactly what fix_round makes of the same values as doubles): 1
+ * and the ring in out when all lie in box; 0 when nothing is drawn (no
+ * area, or all on or beyond one side of box, where clamped they would
+ * cover nothing); -1 when some lie outside box (for clip_rings_fixed).
+ */
+int clip_small16(const struct raster_point16 *pts, uint32_t n, const struct raster_rect *box,
+		 int32_t shift, struct fix_point v[CLIP_SMALL], uint32_t *count, struct rings *out);
 
 /* clip_rings_fixed to 24.8. */
 int clip_rings(struct raster_ctx *ctx, const struct raster_point *pts,
@@ -327,6 +352,9 @@ struct scan_edge {
 
 /* Set up e for the segment a -> b; false when it covers no sample row. */
 bool scan_edge_init(struct scan_edge *e, struct fix_point a, struct fix_point b);
+
+/* scan_edge_init of a segment known to go down (a.y <= b.y), as a convex chain's do. */
+bool scan_edge_down(struct scan_edge *e, struct fix_point a, struct fix_point b);
 
 /* Advance e to the next sample row. */
 static inline void scan_edge_step(struct scan_edge *e)

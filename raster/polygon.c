@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * raster_fill_polygon, raster_fill_polygons and raster_fill_rect:
+ * raster_fill_polygon, raster_fill_polygons, raster_fill_polygons16 and
+ * raster_fill_rect, and raster_fill_polygon16 without a target:
  * validation of every input before anything is drawn, then the path that
  * the style and the shape need.
  */
@@ -96,6 +97,30 @@ static int fill_rings(struct raster_ctx *ctx, const struct rings *r, const struc
 	}
 }
 
+/* The rings r, clipped into s's box, filled in style (f NULL) or handed to f. */
+static inline __attribute__((always_inline)) int
+fill_clipped(struct raster_ctx *ctx, struct raster_surface *s, const struct rings *r,
+	     const struct raster_style *style, const struct target_frags *f)
+{
+	struct paint p = {
+		.s = s,
+		.color = blend_premultiply(style->color),
+		.op = style->blend,
+		.evenodd = style->rule == RASTER_FILL_EVEN_ODD,
+		.frags = f,
+	};
+
+	if (style->method == RASTER_METHOD_TESSELLATE)
+		return fill_tessellated(ctx, r, &p, style->aa, style->seed);
+	return fill_rings(ctx, r, &p, style);
+}
+
+/* The fixed-point fraction bits of style's fill: the exact fill's cells are finer than 24.8. */
+static int32_t fill_shift(const struct raster_style *style)
+{
+	return style->aa == RASTER_AA_EXACT ? CELL_SHIFT : FIX_SHIFT;
+}
+
 /* polygon_fill_frags once check_call has passed. */
 static int fill_checked(struct raster_ctx *ctx, struct raster_surface *s,
 			const struct raster_point *pts, const uint32_t *counts, uint32_t ncontours,
@@ -122,29 +147,18 @@ static int fill_checked(struct raster_ctx *ctx, struct raster_surface *s,
 	struct rings r;
 	struct fix_point small[CLIP_SMALL];
 	uint32_t nsmall;
-	struct paint p = {
-		.s = s,
-		.color = blend_premultiply(style->color),
-		.op = style->blend,
-		.evenodd = style->rule == RASTER_FILL_EVEN_ODD,
-		.frags = f,
-	};
-
-	/* the exact fill's cells are finer than 24.8: its vertices are snapped to them */
-	int32_t shift = style->aa == RASTER_AA_EXACT ? CELL_SHIFT : FIX_SHIFT;
 
 	/* a small shape in the box needs neither the clip's splits nor its buffer */
 	if (inside && ncontours == 1 && counts[0] >= 3 && counts[0] <= CLIP_SMALL) {
-		if (!clip_small_inside(pts, counts[0], box, shift, small, &nsmall, &r))
+		if (!clip_small_inside(pts, counts[0], box, fill_shift(style), small, &nsmall, &r))
 			return 0;
 	} else {
-		err = clip_rings_fixed(ctx, pts, counts, ncontours, box, inside, shift, &r);
+		err = clip_rings_fixed(ctx, pts, counts, ncontours, box, inside, fill_shift(style),
+				       &r);
 		if (err || !r.ncontours)
 			return err;
 	}
-	if (style->method == RASTER_METHOD_TESSELLATE)
-		return fill_tessellated(ctx, &r, &p, style->aa, style->seed);
-	return fill_rings(ctx, &r, &p, style);
+	return fill_clipped(ctx, s, &r, style, f);
 }
 
 /* f NULL: polygon_fill. */
@@ -168,17 +182,116 @@ int raster_fill_polygons(struct raster_ctx *ctx, struct raster_surface *s,
 {
 	bool whole = s && !s->target;
 	int err = whole && n ? check_call(ctx, s, style) : 0;
+	uint32_t i = 0;
 
-	*drawn = 0;
-	if (err || (n && !counts))
-		return err ? err : -EINVAL;
-	for (; *drawn < n; pts += counts[(*drawn)++]) {
-		err = whole ? fill_checked(ctx, s, pts, &counts[*drawn], 1, style, NULL)
-			    : raster_fill_polygon(ctx, s, pts, &counts[*drawn], 1, style);
+	if (!err && n && !counts)
+		err = -EINVAL;
+	for (; !err && i < n; pts += counts[i++]) {
+		err = whole ? fill_checked(ctx, s, pts, &counts[i], 1, style, NULL)
+			    : raster_fill_polygon(ctx, s, pts, &counts[i], 1, style);
 		if (err < 0)
+			break;
+		err = 0;
+	}
+	if (drawn)
+		*drawn = i;
+	return err;
+}
+
+/*
+ * One small contour of whole points without a target, as fill_checked
+ * fills it; 1 when some lie outside the box, for polygon_widen16.
+ */
+static int fill_small16(struct raster_ctx *ctx, struct raster_surface *s,
+			const struct raster_point16 *pts, uint32_t n,
+			const struct raster_style *style)
+{
+	struct raster_rect box = raster_surface_box(s);
+	struct fix_point small[CLIP_SMALL];
+	uint32_t nsmall;
+	struct rings r;
+	int in;
+
+	if (box.x0 >= box.x1 || box.y0 >= box.y1 || !blend_visible(style->color, style->blend))
+		return 0;
+	in = clip_small16(pts, n, &box, fill_shift(style), small, &nsmall, &r);
+	if (in <= 0)
+		return -in;
+	return fill_clipped(ctx, s, &r, style, NULL);
+}
+
+const struct raster_point *polygon_widen16(struct raster_ctx *ctx, const struct raster_point16 *pts,
+					   const uint32_t *counts, uint32_t ncontours, int *err)
+{
+	size_t total = 0;
+	struct raster_point *p;
+
+	*err = -EINVAL;
+	if (!ctx || (ncontours && !counts))
+		return NULL;
+	for (uint32_t i = 0; i < ncontours; i++)
+		total += counts[i];
+	if (total && !pts)
+		return NULL;
+	*err = -E2BIG;
+	if (total > SIZE_MAX / sizeof(*p))
+		return NULL;
+	*err = raster_buf_reserve(&ctx->ends16, total * sizeof(*p) + 1);
+	if (*err)
+		return NULL;
+	p = ctx->ends16.data;
+	for (size_t i = 0; i < total; i++)
+		p[i] = (struct raster_point){pts[i].x, pts[i].y};
+	return p;
+}
+
+/* polygon_fill16 once check_call has passed. */
+static int fill_checked16(struct raster_ctx *ctx, struct raster_surface *s,
+			  const struct raster_point16 *pts, const uint32_t *counts,
+			  uint32_t ncontours, const struct raster_style *style)
+{
+	const struct raster_point *p;
+	int err;
+
+	if (ncontours == 1 && counts && pts && counts[0] >= 3 && counts[0] <= CLIP_SMALL) {
+		err = fill_small16(ctx, s, pts, counts[0], style);
+		if (err <= 0)
 			return err;
 	}
-	return 0;
+	p = polygon_widen16(ctx, pts, counts, ncontours, &err);
+	return p ? fill_checked(ctx, s, p, counts, ncontours, style, NULL) : err;
+}
+
+int polygon_fill16(struct raster_ctx *ctx, struct raster_surface *s,
+		   const struct raster_point16 *pts, const uint32_t *counts, uint32_t ncontours,
+		   const struct raster_style *style)
+{
+	int err = check_call(ctx, s, style);
+
+	return err ? err : fill_checked16(ctx, s, pts, counts, ncontours, style);
+}
+
+/* raster_fill_polygons of int16 points: the same loop, through fill_checked16. */
+int raster_fill_polygons16(struct raster_ctx *ctx, struct raster_surface *s,
+			   const struct raster_point16 *pts, const uint32_t *counts, uint32_t n,
+			   const struct raster_style *style, uint32_t *drawn)
+{
+	bool whole = s && !s->target;
+	int err = whole && n ? check_call(ctx, s, style) : 0;
+	uint32_t i = 0;
+
+	if (!err && n && !counts)
+		err = -EINVAL;
+	for (; !err && i < n; pts += counts[i++]) {
+		err = whole ? fill_checked16(ctx, s, pts, &counts[i], 1, style)
+			    : raster_fill_polygon16(ctx, s, pts, &counts[i], 1, style);
+		if (err < 0)
+			break;
+		err = 0;
+	}
+	if (drawn)
+		*drawn = i;
+	return err;
 }
 
 int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s, const struct raster_point *pts,
