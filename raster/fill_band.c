@@ -10,7 +10,12 @@
  * blend_any_oct takes eight pixels at once (MULTIPLY, SCREEN, DST_OUT):
  * each aligned pair of quads with one of them touched at once, and under
  * SRC_OVER a translucent span of 16 pixels or more sixteen at a time
- * where the CPU has AVX-512 too. The untouched quad of a pair then gets
+ * where the CPU has AVX-512 too. Where it has AVX-512 VBMI2, a SRC_OVER
+ * band's touched pairs are listed first, row by row, 32 bits of pairs a
+ * vpcompressw, and each row's pass over its list blends the pairs and
+ * lists the spans between them without a branch the cells decide (those
+ * of the bit by bit loop cost more than its arithmetic), the spans filled
+ * after it. The untouched quad of a pair then gets
  * the coverage of the span it lies in, by the same arithmetic, so all
  * sweeps give the same pixels. A draw
  * through a target takes the same coverages as fragments (target.h), a
@@ -285,6 +290,55 @@ oct_span(const struct paint *p, uint32_t *d, int32_t x, int32_t end, uint32_t ru
 		blend_pixel(d + x, c);
 }
 
+/* Where a band's scratch holds its spans, the first pair of each row and the pairs. */
+struct pair_lists {
+	struct band_span *spans;
+	int32_t *first;
+	uint16_t *pairs;
+};
+
+static struct pair_lists pair_lists_of(const struct band_rows *b, int32_t n)
+{
+	struct pair_lists l;
+
+	l.spans = b->scratch;
+	l.first = (int32_t *)(l.spans + b->stride / 8 + 1);
+	l.pairs = (uint16_t *)(l.first + n + 1);
+	return l;
+}
+
+#define VBMI2 "avx512f,avx512bw,avx512vbmi2,bmi2"
+
+/*
+ * Lists the touched pairs of rows 0 .. n - 1 of b, each by its first
+ * cell / 8, in x order, 32 pairs a vpcompressw, and zeroes their bits
+ * (where the CPU has AVX-512 VBMI2: a loop over the bits, pair by pair,
+ * costs more than row8_listed saves).
+ */
+__attribute__((target(VBMI2))) static void band_pairs_vbmi2(const struct band_rows *b, int32_t n)
+{
+	const __m512i lane = _mm512_set_epi16(31, 30, 29, 28, 27, 26, 25, 24, 23, 22, 21, 20, 19,
+					      18, 17, 16, 15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5,
+					      4, 3, 2, 1, 0);
+	struct pair_lists l = pair_lists_of(b, n);
+	uint64_t *bits = b->bits;
+	int32_t k = 0;
+
+	for (int32_t r = 0; r < n; r++) {
+		l.first[r] = k;
+		for (int32_t w = 0; w < b->words; w++, bits++) {
+			/* bit i of pairs: pair w * 32 + i touched */
+			uint32_t pairs = (uint32_t)_pext_u64(*bits | *bits >> 1, 0x5555555555555555ull);
+			__m512i id = _mm512_add_epi16(lane, _mm512_set1_epi16((int16_t)(w * 32)));
+
+			_mm512_storeu_si512(l.pairs + k, _mm512_maskz_compress_epi16(pairs, id));
+			k += __builtin_popcount(pairs);
+			*bits = 0;
+		}
+	}
+	l.first[n] = k;
+}
+
 /*
  * row4 of a SRC_OVER row onto pixels, eight cells a step: the row's
  * cells at cover and area, its bits, its pixels at dst, s the colour,
@@ -325,19 +379,69 @@ row8(uint32_t *cover, uint32_t *area, uint64_t *bits, uint32_t *dst, const struc
 	}
 }
 
-/* band_sweep4's rows by row8, stepping from row to row. */
+/*
+ * row8 over the row's touched pairs as band_pairs_vbmi2 lists them
+ * (npairs at pairs), the same pixels: each pair is blended as it comes, and
+ * the span before it listed at spans (kept when it has pixels and is
+ * inside), so that the pass has no branch that the cells decide; the
+ * spans are filled after it, their pixels apart from the pairs'. The
+ * pair the clip cuts is blended last, its pixels left of the clip one
+ * by one.
+ */
 __attribute__((target("avx2"), always_inline)) static inline void
-rows8(const struct band_rows *b, const struct paint *p, int32_t n, bool opaque, bool avx512)
+row8_listed(uint32_t *cover, uint32_t *area, const uint16_t *pairs, int32_t npairs,
+	    struct band_span *spans, uint32_t *dst, const struct paint *p, blend_w8 s,
+	    int32_t xend, bool opaque, bool avx512, struct oct_colour *k)
+{
+	__m256i acc = _mm256_setzero_si256(), cut_a = acc;
+	int32_t next = 0, cut = -1, nspans = 0;
+
+	for (int32_t i = 0; i < npairs; i++) {
+		int32_t c = pairs[i] * 8, stop = c < xend ? c : xend;
+		uint32_t run = (uint32_t)_mm256_cvtsi256_si32(acc);
+		__m256i a;
+
+		spans[nspans] = (struct band_span){ next, stop, run };
+		nspans += (stop > next) & (run != 0);
+		a = oct_coverage(cover, area, c, &acc);
+		if (c + 8 <= xend)
+			oct_blend(dst + c, a, s);
+		else if (c < xend)
+			cut = c, cut_a = a;
+		next = c + 8;
+	}
+	for (int32_t i = 0; i < nspans; i++)
+		oct_span(p, dst, spans[i].x, spans[i].end, spans[i].run, opaque, avx512, k);
+	if (cut >= 0) {
+		quad_pixels(p, dst, NULL, cut, (blend_v4)_mm256_castsi256_si128(cut_a), xend);
+		quad_pixels(p, dst, NULL, cut + 4, (blend_v4)_mm256_extracti128_si256(cut_a, 1), xend);
+	}
+}
+
+/*
+ * band_sweep4's rows by row8, stepping from row to row, or by
+ * row8_listed over the pairs band_pairs_vbmi2 has listed (listed, a
+ * constant).
+ */
+__attribute__((target("avx2"), always_inline)) static inline void
+rows8(const struct band_rows *b, const struct paint *p, int32_t n, bool opaque, bool avx512,
+      bool listed)
 {
 	const blend_w8 s = (blend_w8){ 0 } + p->color;
 	const ptrdiff_t stride = b->stride, words = b->words, pitch = p->s->stride;
 	uint32_t *cover = b->cover, *area = b->area, *dst = paint_row(p, b->y0) + b->x0;
 	uint64_t *bits = b->bits;
 	struct oct_colour k = oct_colour_of(p, 0);
+	struct pair_lists l = listed ? pair_lists_of(b, n) : (struct pair_lists){ 0 };
 
 	for (int32_t r = 0; r < n; r++) {
 		band_prefetch_row(p, b->y0 + r + PREFETCH_ROWS, b->x0, (int32_t)stride);
-		row8(cover, area, bits, dst, p, s, (int32_t)words, b->xend, opaque, avx512, &k);
+		if (listed)
+			row8_listed(cover, area, l.pairs + l.first[r], l.first[r + 1] - l.first[r],
+				    l.spans, dst, p, s, b->xend, opaque, avx512, &k);
+		else
+			row8(cover, area, bits, dst, p, s, (int32_t)words, b->xend, opaque, avx512,
+			     &k);
 		cover += stride;
 		area += stride;
 		bits += words;
@@ -347,18 +451,28 @@ rows8(const struct band_rows *b, const struct paint *p, int32_t n, bool opaque, 
 
 /*
  * rows8 of an opaque colour apart from the others: only they take
- * blend_fill's call, and only translucent ones blend_span16's, where the CPU
- * has AVX-512 (asked once a band).
+ * blend_fill's call, and only translucent ones blend_span16's, where the
+ * CPU has AVX-512 (asked once a band); over listed pairs where it has
+ * AVX-512 VBMI2.
  */
 __attribute__((target("avx2"))) static void band_sweep8(const struct band_rows *b,
 							 const struct paint *p, int32_t n)
 {
-	if (p->color >> 24 == 255)
-		rows8(b, p, n, true, false);
-	else if (__builtin_cpu_supports("avx512bw"))
-		rows8(b, p, n, false, true);
-	else
-		rows8(b, p, n, false, false);
+	bool opaque = p->color >> 24 == 255;
+
+	if (__builtin_cpu_supports("avx512vbmi2") && __builtin_cpu_supports("bmi2")) {
+		band_pairs_vbmi2(b, n);
+		if (opaque)
+			rows8(b, p, n, true, false, true);
+		else
+			rows8(b, p, n, false, true, true);
+	} else if (opaque) {
+		rows8(b, p, n, true, false, false);
+	} else if (__builtin_cpu_supports("avx512bw")) {
+		rows8(b, p, n, false, true, false);
+	} else {
+		rows8(b, p, n, false, false, false);
+	}
 }
 
 /*

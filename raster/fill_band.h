@@ -8,6 +8,7 @@
 #define RASTER_FILL_BAND_H
 
 #include <stdbool.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <string.h>
 
@@ -72,19 +73,46 @@ static inline void cell_span(const struct paint *p, uint32_t *d, uint8_t *m, int
 		blend_op_span(d + x, n, p->color, cov, p->op);
 }
 
+/* A span of one coverage between a row's touched pairs of quads: pixels x .. end - 1, sum run. */
+struct band_span {
+	int32_t x, end;
+	uint32_t run;
+};
+
 /*
  * The rows of a simple ring's band: covers and areas of their cells,
  * stride cells a row (a multiple of 8), one bit a quad of four cells
  * touched, words words a row; cells from xend on lie right of the clip.
  * Row r is the grid's row y0 + r, whose cell 0 is pixel x0; the pixels go
- * to the paint's surface, or its a8 mask, or its fragments.
+ * to the paint's surface, or its a8 mask, or its fragments. px: the
+ * pixels of cell 0 of row 0, pitch pixels from row to row, that the walk
+ * of the band's edges prefetches where it stores a cell (NULL: none, as
+ * into an a8 mask or to fragments). scratch: band_scratch_bytes for the
+ * band's rows, which the sweep onto pixels under SRC_OVER takes.
  */
 struct band_rows {
 	uint32_t *cover, *area;
 	uint64_t *bits;
 	int32_t stride, words, xend;
 	int32_t x0, y0;
+	const uint32_t *px;
+	ptrdiff_t pitch;
+	void *scratch;
 };
+
+/*
+ * The scratch of a band of rows rows of stride cells: one row's spans
+ * (at most one a pair and one more), the first pair of each row and one
+ * past the last, and each row's touched pairs of quads (stride / 8 at
+ * most), with room for 32 more past them, the width of one vector store.
+ */
+static inline size_t band_scratch_bytes(int32_t stride, int32_t rows)
+{
+	size_t pairs = (size_t)stride / 8;
+
+	return (pairs + 1) * sizeof(struct band_span) + ((size_t)rows + 1) * sizeof(int32_t) +
+	       ((size_t)rows * pairs + 32) * sizeof(uint16_t);
+}
 
 /*
  * Sweeps rows 0 .. n - 1 of a band, each on its own, the pixels of row
@@ -105,7 +133,11 @@ void band_sweep4(const struct band_rows *b, const struct paint *p, int32_t n);
  * pixels, under SRC_OVER or an operator of blend_oct_op (under SRC_OVER
  * a translucent span of 16 pixels or more sixteen a step where it has
  * AVX-512 too); to the fragments, a pair of quads a target_frags_cover,
- * under any operator.
+ * under any operator. Under SRC_OVER onto pixels, each row's touched
+ * pairs are listed first, in b's scratch (32 a vector instruction where
+ * the CPU has AVX-512 VBMI2), then blended in one pass free of
+ * unpredictable branches that lists the spans between them, which are
+ * filled after.
  */
 void band_sweep(const struct band_rows *b, const struct paint *p, int32_t n);
 

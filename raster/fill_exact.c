@@ -330,6 +330,9 @@ walk_done(struct row *at, struct cedge *e, int32_t sx, int32_t x, int32_t xb, in
  * top to bottom, bottom not its end, are walked by walk_steep or
  * walk_shallow: each piece is a whole row high and ends where the walk
  * has got to, so that the cells' arithmetic is that of a constant height.
+ * Each row prefetches the pixel of its first cell in the pixels at px
+ * (cell 0 of the first row, b->pitch from row to row; NULL: none), which
+ * the band's sweep blends long after: its loads then find them cached.
  * walk_steep: the n whole rows from at of a steep edge, one whose walk
  * steps x by at most a cell a row (lift < CELL_ONE), so that each piece
  * lies in one cell or two: add_piece's arithmetic on the same pieces,
@@ -337,20 +340,23 @@ walk_done(struct row *at, struct cedge *e, int32_t sx, int32_t x, int32_t xb, in
  * cases of pieces three cells wide.
  */
 static void walk_steep(struct row *at, struct cedge *e, const struct band_rows *b, int32_t sx,
-		       int32_t n)
+		       int32_t n, const uint32_t *px)
 {
 	const ptrdiff_t area = at->area - at->cover, stride = b->stride, words = b->words;
+	const ptrdiff_t pitch = b->pitch;
 	uint32_t *cover = at->cover, *end = cover + n * stride;
 	uint64_t *quads = at->quads;
 	int32_t rem = (int32_t)(e->rem - e->dy), mod = (int32_t)e->mod, dy = e->dy;
 	int32_t step = sx * (int32_t)e->lift, x = e->x, xb = e->x0 + sx * (int32_t)e->q;
 	const int32_t dir = e->dir;
 
-	for (; cover != end; cover += stride, quads += words) {
+	for (ptrdiff_t at_px = 0; cover != end; cover += stride, quads += words, at_px += pitch) {
 		int32_t xl = x < xb ? x : xb, xr = x < xb ? xb : x;
 		int32_t c0 = xl >> CELL_SHIFT, f0 = xl & (CELL_ONE - 1), r = xr - xl + f0;
 		uint32_t *c = cover + c0;
 
+		if (px)
+			__builtin_prefetch(px + at_px + c0, 1);
 		quads[c0 >> 8] |= 1ull << ((c0 >> 2) & 63);
 		if (r <= CELL_ONE) {
 			c[0] += (uint32_t)(dir * CELL_ONE);
@@ -383,9 +389,10 @@ static void walk_steep(struct row *at, struct cedge *e, const struct band_rows *
  * (add_middle's) takes two values, divided out once.
  */
 static void walk_shallow(struct row *at, struct cedge *e, const struct band_rows *b, int32_t sx,
-			 int32_t n)
+			 int32_t n, const uint32_t *px)
 {
 	const ptrdiff_t area = at->area - at->cover, stride = b->stride, words = b->words;
+	const ptrdiff_t pitch = b->pitch;
 	const int32_t full = CELL_ONE << CELL_SHIFT, lift = (int32_t)e->lift, dir = e->dir;
 	const int32_t steps[2] = { full / lift, full / (lift + 1) };
 	const int32_t mods[2] = { full % lift, full % (lift + 1) };
@@ -394,11 +401,14 @@ static void walk_shallow(struct row *at, struct cedge *e, const struct band_rows
 	int32_t rem = (int32_t)(e->rem - e->dy), mod = (int32_t)e->mod, dy = e->dy;
 	int32_t x = e->x, xb = e->x0 + sx * (int32_t)e->q;
 
-	for (; cover != end; cover += stride, quads += words) {
+	for (ptrdiff_t at_px = 0; cover != end; cover += stride, quads += words, at_px += pitch) {
 		int32_t xl = x < xb ? x : xb, xr = x < xb ? xb : x, dx = xr - xl, k = dx != lift;
 		int32_t c0 = xl >> CELL_SHIFT, c1 = (xr - 1) >> CELL_SHIFT;
 		int32_t num = ((((c0 + 1) << CELL_SHIFT) - xl) << CELL_SHIFT) + dx / 2;
 		int32_t y = num / dx, r = num % dx;
+
+		if (px)
+			__builtin_prefetch(px + at_px + c0, 1);
 
 		mark_quads(quads, c0, c1);	/* c1 >= c0: dx >= CELL_ONE */
 		if (c1 == c0) {
@@ -877,7 +887,8 @@ static int32_t band_rows(int32_t pitch, int32_t nrows)
 
 int fill_exact_reserve(struct raster_ctx *ctx, uint32_t npts, int32_t pitch, int32_t nrows)
 {
-	size_t order = 2 * (size_t)npts + (size_t)nrows + 1;
+	size_t order = (2 * (size_t)npts + (size_t)nrows + 1) * sizeof(uint32_t) +
+		       band_scratch_bytes(band_stride(pitch), band_rows(pitch, nrows));
 	size_t words = ((size_t)pitch + 63) / 64, cells = (size_t)pitch * sizeof(struct cell);
 	size_t rows = (size_t)band_rows(pitch, nrows), stride = (size_t)band_stride(pitch);
 	size_t band_words = rows * ((stride + 255) / 256);
@@ -891,7 +902,7 @@ int fill_exact_reserve(struct raster_ctx *ctx, uint32_t npts, int32_t pitch, int
 	    raster_buf_reserve_zeroed(&ctx->bits, (words > band_words ? words : band_words) *
 				      sizeof(uint64_t)) ||
 	    raster_buf_reserve(&ctx->edges, edges > convex ? edges : convex) ||
-	    raster_buf_reserve(&ctx->order, order * sizeof(uint32_t)))
+	    raster_buf_reserve(&ctx->order, order))
 		return raster_mem_error(&ctx->mem);
 	return 0;
 }
@@ -943,11 +954,12 @@ static void edge_band(const struct row *g, struct cedge *e, const struct band_ro
 		band_next(&at, b);
 	}
 	int32_t sx = w.x1 > w.x0 ? 1 : -1, end = y1 < last ? y1 : last;
+	const uint32_t *px = b->px ? b->px + (y - y0) * b->pitch : NULL;
 
 	if (w.lift < CELL_ONE && end > y)
-		walk_steep(&at, &w, b, sx, end - y);
+		walk_steep(&at, &w, b, sx, end - y, px);
 	else if (end > y)
-		walk_shallow(&at, &w, b, sx, end - y);
+		walk_shallow(&at, &w, b, sx, end - y, px);
 	y = end > y ? end : y;
 	if (y < y1)
 		edge_row(&at, &w, y << CELL_SHIFT, true);
@@ -965,7 +977,8 @@ static void sweep_band(struct raster_ctx *ctx, struct row *g, uint32_t n, int32_
 	uint32_t *order = ctx->order.data, *act = order + n, *starts = act + n;
 	int32_t stride = band_stride(g->pitch), rows = band_rows(g->pitch, row1 - row0);
 	struct band_rows b = { .cover = ctx->cells.data, .bits = ctx->bits.data, .stride = stride,
-			       .words = (stride + 255) / 256, .xend = g->xend, .x0 = g->x0 };
+			       .words = (stride + 255) / 256, .xend = g->xend, .x0 = g->x0,
+			       .pitch = p->s->stride, .scratch = starts + (row1 - row0) + 1 };
 	uint32_t na = 0;
 
 	b.area = b.cover + (size_t)rows * (size_t)stride;
@@ -975,9 +988,10 @@ static void sweep_band(struct raster_ctx *ctx, struct row *g, uint32_t n, int32_
 
 		for (uint32_t k = starts[y0 - row0]; k < starts[y1 - row0]; k++)
 			act[na++] = order[k];
+		b.y0 = y0;
+		b.px = p->a8 || p->frags ? NULL : paint_row(p, y0) + b.x0;
 		for (uint32_t i = 0; i < na; i++)
 			edge_band(g, &e[act[i]], &b, y0, y1);
-		b.y0 = y0;
 		band_sweep(&b, p, y1 - y0);
 		for (uint32_t i = 0; i < na; i++)
 			if (e[act[i]].y1 > y1 << CELL_SHIFT)

@@ -3,8 +3,10 @@
  * The sweep of a simple ring's band rows (raster/fill_band.c) on random
  * rows: band_sweep (eight cells a step in AVX2 where the CPU has it, under
  * SRC_OVER and under MULTIPLY, SCREEN and DST_OUT; translucent SRC_OVER
- * spans sixteen pixels a step in AVX-512 where it has that too, the AVX2
- * loop then tested under valgrind, whose CPU has no AVX-512) gives
+ * spans sixteen pixels a step in AVX-512 where it has that too, and
+ * SRC_OVER rows over their touched pairs listed first where it has
+ * AVX-512 VBMI2, the AVX2 loops then tested under valgrind, whose CPU has
+ * no AVX-512) gives
  * band_sweep4's pixels byte for byte, and both give those of a plain
  * reference that takes the cells one at a time, with every operator, onto
  * pixels and into an a8 mask, clipped anywhere in the row, across bitmap
@@ -32,6 +34,7 @@ struct rig {
 	uint64_t bits[MAX_ROWS * 5];
 	uint32_t px[MAX_ROWS * (MAX_STRIDE + 2 * MARGIN)];
 	uint8_t a8[MAX_ROWS * (MAX_STRIDE + 2 * MARGIN)];
+	uint32_t scratch[1024];	/* band_scratch_bytes(MAX_STRIDE, MAX_ROWS) and more */
 	struct band_rows b;
 	int32_t rows;
 };
@@ -150,6 +153,7 @@ static void sweep_copy(const struct rig *r, struct rig *out, const struct paint 
 	out->b.cover = out->cover;
 	out->b.area = out->area;
 	out->b.bits = out->bits;
+	out->b.scratch = out->scratch;
 	s.pixels = out->px;
 	q.s = &s;
 	q.a8 = p->a8 ? out->a8 : NULL;
@@ -169,6 +173,7 @@ static void test_sweeps_agree_with_reference(void)
 	if (!__builtin_cpu_supports("avx2"))
 #endif
 		printf("# no AVX2 here: band_sweep is band_sweep4\n");
+	CHECK(band_scratch_bytes(MAX_STRIDE, MAX_ROWS) <= sizeof(r.scratch), "the rig holds the scratch");
 	for (int i = 0; i < 3000 && failures < 5; i++) {
 		struct raster_surface s = { .pixels = r.px, .height = MAX_ROWS };
 		struct paint p = { .s = &s, .op = (enum raster_blend)rnd_int(0, RASTER_BLEND_COUNT - 1),
@@ -253,6 +258,7 @@ static void frags_copy(const struct rig *r, struct rig *out, const struct frag_r
 	out->b.cover = out->cover;
 	out->b.area = out->area;
 	out->b.bits = out->bits;
+	out->b.scratch = out->scratch;
 	memcpy(sv, fr->stencil, sizeof(fr->stencil));
 	CHECK(target_frags_init(&f, fr->ctx, &s, &fr->style) == 0, "the target takes fragments");
 	if (sweep)
