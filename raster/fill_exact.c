@@ -333,14 +333,14 @@ walk_done(struct row *at, struct cedge *e, int32_t sx, int32_t x, int32_t xb, in
  * Each row prefetches the pixel of its first cell in the pixels at px
  * (cell 0 of the first row, b->pitch from row to row; NULL: none), which
  * the band's sweep blends long after: its loads then find them cached.
- * walk_steep: the n whole rows from at of a steep edge, one whose walk
+ * steep_rows: the n whole rows from at of a steep edge, one whose walk
  * steps x by at most a cell a row (lift < CELL_ONE), so that each piece
  * lies in one cell or two: add_piece's arithmetic on the same pieces,
  * with its state in 32 bits (every value below 2^25) and without the
  * cases of pieces three cells wide.
  */
-static void walk_steep(struct row *at, struct cedge *e, const struct band_rows *b, int32_t sx,
-		       int32_t n, const uint32_t *px)
+WALK void steep_rows(struct row *at, struct cedge *e, const struct band_rows *b, int32_t n,
+		     const uint32_t *px, const int32_t sx, const int32_t dir)
 {
 	const ptrdiff_t area = at->area - at->cover, stride = b->stride, words = b->words;
 	const ptrdiff_t pitch = b->pitch;
@@ -348,10 +348,9 @@ static void walk_steep(struct row *at, struct cedge *e, const struct band_rows *
 	uint64_t *quads = at->quads;
 	int32_t rem = (int32_t)(e->rem - e->dy), mod = (int32_t)e->mod, dy = e->dy;
 	int32_t step = sx * (int32_t)e->lift, x = e->x, xb = e->x0 + sx * (int32_t)e->q;
-	const int32_t dir = e->dir;
 
 	for (ptrdiff_t at_px = 0; cover != end; cover += stride, quads += words, at_px += pitch) {
-		int32_t xl = x < xb ? x : xb, xr = x < xb ? xb : x;
+		int32_t xl = sx > 0 ? x : xb, xr = sx > 0 ? xb : x;
 		int32_t c0 = xl >> CELL_SHIFT, f0 = xl & (CELL_ONE - 1), r = xr - xl + f0;
 		uint32_t *c = cover + c0;
 
@@ -382,18 +381,36 @@ static void walk_steep(struct row *at, struct cedge *e, const struct band_rows *
 }
 
 /*
- * The n whole rows from at of a shallow edge, one whose walk steps x by a
- * cell or more a row (lift >= CELL_ONE): add_piece's arithmetic on the
- * same pieces, with its state in 32 bits (every value below 2^25). A
- * piece is lift or lift + 1 wide, so its middle cells' height step
- * (add_middle's) takes two values, divided out once.
+ * steep_rows with its directions in x (sx) and y (e->dir) constants, so
+ * that each row takes its piece's ends in order without comparing them
+ * and its heights without multiplying by dir.
  */
-static void walk_shallow(struct row *at, struct cedge *e, const struct band_rows *b, int32_t sx,
-			 int32_t n, const uint32_t *px)
+static void walk_steep(struct row *at, struct cedge *e, const struct band_rows *b, int32_t sx,
+		       int32_t n, const uint32_t *px)
+{
+	if (sx > 0 && e->dir > 0)
+		steep_rows(at, e, b, n, px, 1, 1);
+	else if (sx > 0)
+		steep_rows(at, e, b, n, px, 1, -1);
+	else if (e->dir > 0)
+		steep_rows(at, e, b, n, px, -1, 1);
+	else
+		steep_rows(at, e, b, n, px, -1, -1);
+}
+
+/*
+ * shallow_rows: the n whole rows from at of a shallow edge, one whose
+ * walk steps x by a cell or more a row (lift >= CELL_ONE): add_piece's
+ * arithmetic on the same pieces, with its state in 32 bits (every value
+ * below 2^25). A piece is lift or lift + 1 wide, so its middle cells'
+ * height step (add_middle's) takes two values, divided out once.
+ */
+WALK void shallow_rows(struct row *at, struct cedge *e, const struct band_rows *b, int32_t n,
+		       const uint32_t *px, const int32_t sx, const int32_t dir)
 {
 	const ptrdiff_t area = at->area - at->cover, stride = b->stride, words = b->words;
 	const ptrdiff_t pitch = b->pitch;
-	const int32_t full = CELL_ONE << CELL_SHIFT, lift = (int32_t)e->lift, dir = e->dir;
+	const int32_t full = CELL_ONE << CELL_SHIFT, lift = (int32_t)e->lift;
 	const int32_t steps[2] = { full / lift, full / (lift + 1) };
 	const int32_t mods[2] = { full % lift, full % (lift + 1) };
 	uint32_t *cover = at->cover, *end = cover + n * stride;
@@ -402,7 +419,7 @@ static void walk_shallow(struct row *at, struct cedge *e, const struct band_rows
 	int32_t x = e->x, xb = e->x0 + sx * (int32_t)e->q;
 
 	for (ptrdiff_t at_px = 0; cover != end; cover += stride, quads += words, at_px += pitch) {
-		int32_t xl = x < xb ? x : xb, xr = x < xb ? xb : x, dx = xr - xl, k = dx != lift;
+		int32_t xl = sx > 0 ? x : xb, xr = sx > 0 ? xb : x, dx = xr - xl, k = dx != lift;
 		int32_t c0 = xl >> CELL_SHIFT, c1 = (xr - 1) >> CELL_SHIFT;
 		int32_t num = ((((c0 + 1) << CELL_SHIFT) - xl) << CELL_SHIFT) + dx / 2;
 		int32_t y = num / dx, r = num % dx;
@@ -441,6 +458,20 @@ static void walk_shallow(struct row *at, struct cedge *e, const struct band_rows
 		xb += sx * lift + (sx & -carry);
 	}
 	walk_done(at, e, sx, x, xb, rem + dy, cover, area, quads);
+}
+
+/* shallow_rows with sx and e->dir constants, as walk_steep. */
+static void walk_shallow(struct row *at, struct cedge *e, const struct band_rows *b, int32_t sx,
+			 int32_t n, const uint32_t *px)
+{
+	if (sx > 0 && e->dir > 0)
+		shallow_rows(at, e, b, n, px, 1, 1);
+	else if (sx > 0)
+		shallow_rows(at, e, b, n, px, 1, -1);
+	else if (e->dir > 0)
+		shallow_rows(at, e, b, n, px, -1, 1);
+	else
+		shallow_rows(at, e, b, n, px, -1, -1);
 }
 
 /* The row of pixels (NULL for a8) and of a8 coverage (NULL for pixels) that row y of g writes. */
