@@ -12,10 +12,10 @@
  * SRC_OVER a translucent span of 16 pixels or more sixteen at a time
  * where the CPU has AVX-512 too. Where it has AVX-512 VBMI2, a SRC_OVER
  * band's touched pairs are listed first, row by row, 32 bits of pairs a
- * vpcompressw, and each row's pass over its list blends the pairs and
- * lists the spans between them without a branch the cells decide (those
- * of the bit by bit loop cost more than its arithmetic), the spans filled
- * after it. The untouched quad of a pair then gets
+ * vpcompressw, and each row's pass over its list blends the pairs, two
+ * in one AVX-512 step, and lists the spans between them without a branch
+ * the cells decide (those of the bit by bit loop cost more than its
+ * arithmetic), the spans filled after it. The untouched quad of a pair then gets
  * the coverage of the span it lies in, by the same arithmetic, so all
  * sweeps give the same pixels. A draw
  * through a target takes the same coverages as fragments (target.h), a
@@ -379,69 +379,149 @@ row8(uint32_t *cover, uint32_t *area, uint64_t *bits, uint32_t *dst, const struc
 	}
 }
 
+#define LISTED VBMI2 ",avx2"
+
+/*
+ * oct_blend of the eight pixels at d0 and the eight at d1 (apart) at
+ * coverages a0 and a1, in one AVX-512 step: the same pixels.
+ */
+__attribute__((target(LISTED), always_inline)) static inline void
+oct_blend2(uint32_t *d0, uint32_t *d1, __m256i a0, __m256i a1, blend_z16 s)
+{
+	const __m512i alpha = _mm512_broadcast_i32x4(
+		_mm_setr_epi8(3, -1, 3, -1, 7, -1, 7, -1, 11, -1, 11, -1, 15, -1, 15, -1));
+	__m512i a = _mm512_inserti64x4(_mm512_castsi256_si512(a0), a1, 1);
+	__m512i d = _mm512_inserti64x4(
+		_mm512_castsi256_si512(_mm256_loadu_si256((const __m256i *)d0)),
+		_mm256_loadu_si256((const __m256i *)d1), 1);
+	blend_z16 c, v;
+	blend_z32 ia;
+
+	a = _mm512_or_si512(a, _mm512_slli_epi32(a, 16));
+	c = blend_mul16(s, (blend_z32)a);
+	ia = 255 - (blend_z32)_mm512_shuffle_epi8((__m512i)c, alpha);
+	v = c + blend_mul16((blend_z16)d, ia);
+	_mm256_storeu_si256((__m256i *)d0, _mm512_castsi512_si256((__m512i)v));
+	_mm256_storeu_si256((__m256i *)d1, _mm512_extracti64x4_epi64((__m512i)v, 1));
+}
+
+/*
+ * One touched pair of row8_listed at cell c: the span before it listed
+ * at spans + *nspans (kept when it has pixels and is inside), its
+ * coverages into *a, acc and *next stepped past it.
+ */
+__attribute__((target(LISTED), always_inline)) static inline void
+listed_pair(uint32_t *cover, uint32_t *area, int32_t c, int32_t xend, struct band_span *spans,
+	    int32_t *nspans, int32_t *next, __m256i *acc, __m256i *a)
+{
+	int32_t stop = c < xend ? c : xend;
+	uint32_t run = (uint32_t)_mm256_cvtsi256_si32(*acc);
+
+	spans[*nspans] = (struct band_span){ *next, stop, run };
+	*nspans += (stop > *next) & (run != 0);
+	*a = oct_coverage(cover, area, c, acc);
+	*next = c + 8;
+}
+
+/*
+ * A pair of row8_listed at cell c, coverages a, that is not blended with
+ * another: blended, or kept as the pair the clip cuts.
+ */
+__attribute__((target(LISTED), always_inline)) static inline void
+listed_one(uint32_t *dst, int32_t c, __m256i a, blend_w8 s, int32_t xend, int32_t *cut,
+	   __m256i *cut_a)
+{
+	if (c + 8 <= xend)
+		oct_blend(dst + c, a, s);
+	else if (c < xend)
+		*cut = c, *cut_a = a;
+}
+
 /*
  * row8 over the row's touched pairs as band_pairs_vbmi2 lists them
- * (npairs at pairs), the same pixels: each pair is blended as it comes, and
- * the span before it listed at spans (kept when it has pixels and is
- * inside), so that the pass has no branch that the cells decide; the
- * spans are filled after it, their pixels apart from the pairs'. The
- * pair the clip cuts is blended last, its pixels left of the clip one
- * by one.
+ * (npairs at pairs), the same pixels: the pairs two at a time, blended
+ * in one AVX-512 step, and the span before each listed at spans, so that
+ * the pass has no branch that the cells decide; the spans are filled
+ * after it, their pixels apart from the pairs'. The pair the clip cuts
+ * is blended last, its pixels left of the clip one by one.
  */
-__attribute__((target("avx2"), always_inline)) static inline void
+__attribute__((target(LISTED), always_inline)) static inline void
 row8_listed(uint32_t *cover, uint32_t *area, const uint16_t *pairs, int32_t npairs,
 	    struct band_span *spans, uint32_t *dst, const struct paint *p, blend_w8 s,
-	    int32_t xend, bool opaque, bool avx512, struct oct_colour *k)
+	    blend_z16 s16, int32_t xend, bool opaque, struct oct_colour *k)
 {
-	__m256i acc = _mm256_setzero_si256(), cut_a = acc;
-	int32_t next = 0, cut = -1, nspans = 0;
+	__m256i acc = _mm256_setzero_si256(), cut_a = acc, a0, a1;
+	int32_t next = 0, cut = -1, nspans = 0, i = 0;
 
-	for (int32_t i = 0; i < npairs; i++) {
-		int32_t c = pairs[i] * 8, stop = c < xend ? c : xend;
-		uint32_t run = (uint32_t)_mm256_cvtsi256_si32(acc);
-		__m256i a;
+	for (; i + 2 <= npairs; i += 2) {
+		int32_t c0 = pairs[i] * 8, c1 = pairs[i + 1] * 8;
 
-		spans[nspans] = (struct band_span){ next, stop, run };
-		nspans += (stop > next) & (run != 0);
-		a = oct_coverage(cover, area, c, &acc);
-		if (c + 8 <= xend)
-			oct_blend(dst + c, a, s);
-		else if (c < xend)
-			cut = c, cut_a = a;
-		next = c + 8;
+		listed_pair(cover, area, c0, xend, spans, &nspans, &next, &acc, &a0);
+		listed_pair(cover, area, c1, xend, spans, &nspans, &next, &acc, &a1);
+		if (c1 + 8 <= xend) {
+			oct_blend2(dst + c0, dst + c1, a0, a1, s16);
+		} else {
+			listed_one(dst, c0, a0, s, xend, &cut, &cut_a);
+			listed_one(dst, c1, a1, s, xend, &cut, &cut_a);
+		}
 	}
-	for (int32_t i = 0; i < nspans; i++)
-		oct_span(p, dst, spans[i].x, spans[i].end, spans[i].run, opaque, avx512, k);
+	if (i < npairs) {
+		listed_pair(cover, area, pairs[i] * 8, xend, spans, &nspans, &next, &acc, &a0);
+		listed_one(dst, pairs[i] * 8, a0, s, xend, &cut, &cut_a);
+	}
+	for (int32_t j = 0; j < nspans; j++)
+		oct_span(p, dst, spans[j].x, spans[j].end, spans[j].run, opaque, !opaque, k);
 	if (cut >= 0) {
 		quad_pixels(p, dst, NULL, cut, (blend_v4)_mm256_castsi256_si128(cut_a), xend);
 		quad_pixels(p, dst, NULL, cut + 4, (blend_v4)_mm256_extracti128_si256(cut_a, 1), xend);
 	}
 }
 
-/*
- * band_sweep4's rows by row8, stepping from row to row, or by
- * row8_listed over the pairs band_pairs_vbmi2 has listed (listed, a
- * constant).
- */
+/* rows8 by row8_listed, after band_pairs_vbmi2 has listed the rows' pairs. */
+__attribute__((target(LISTED), always_inline)) static inline void
+rows8_listed(const struct band_rows *b, const struct paint *p, int32_t n, bool opaque)
+{
+	const blend_w8 s = (blend_w8){ 0 } + p->color;
+	const blend_z16 s16 = (blend_z16){ 0 } + p->color;
+	const ptrdiff_t stride = b->stride, pitch = p->s->stride;
+	uint32_t *cover = b->cover, *area = b->area, *dst = paint_row(p, b->y0) + b->x0;
+	struct oct_colour k = oct_colour_of(p, 0);
+	struct pair_lists l = pair_lists_of(b, n);
+
+	band_pairs_vbmi2(b, n);
+	for (int32_t r = 0; r < n; r++) {
+		band_prefetch_row(p, b->y0 + r + PREFETCH_ROWS, b->x0, (int32_t)stride);
+		row8_listed(cover, area, l.pairs + l.first[r], l.first[r + 1] - l.first[r],
+			    l.spans, dst, p, s, s16, b->xend, opaque, &k);
+		cover += stride;
+		area += stride;
+		dst += pitch;
+	}
+}
+
+/* rows8_listed of an opaque colour apart from the others, as band_sweep8. */
+__attribute__((target(LISTED))) static void band_sweep8_listed(const struct band_rows *b,
+								 const struct paint *p, int32_t n)
+{
+	if (p->color >> 24 == 255)
+		rows8_listed(b, p, n, true);
+	else
+		rows8_listed(b, p, n, false);
+}
+
+/* band_sweep4's rows by row8, stepping from row to row. */
 __attribute__((target("avx2"), always_inline)) static inline void
-rows8(const struct band_rows *b, const struct paint *p, int32_t n, bool opaque, bool avx512,
-      bool listed)
+rows8(const struct band_rows *b, const struct paint *p, int32_t n, bool opaque, bool avx512)
 {
 	const blend_w8 s = (blend_w8){ 0 } + p->color;
 	const ptrdiff_t stride = b->stride, words = b->words, pitch = p->s->stride;
 	uint32_t *cover = b->cover, *area = b->area, *dst = paint_row(p, b->y0) + b->x0;
 	uint64_t *bits = b->bits;
 	struct oct_colour k = oct_colour_of(p, 0);
-	struct pair_lists l = listed ? pair_lists_of(b, n) : (struct pair_lists){ 0 };
 
 	for (int32_t r = 0; r < n; r++) {
 		band_prefetch_row(p, b->y0 + r + PREFETCH_ROWS, b->x0, (int32_t)stride);
-		if (listed)
-			row8_listed(cover, area, l.pairs + l.first[r], l.first[r + 1] - l.first[r],
-				    l.spans, dst, p, s, b->xend, opaque, avx512, &k);
-		else
-			row8(cover, area, bits, dst, p, s, (int32_t)words, b->xend, opaque, avx512,
-			     &k);
+		row8(cover, area, bits, dst, p, s, (int32_t)words, b->xend, opaque, avx512, &k);
 		cover += stride;
 		area += stride;
 		bits += words;
@@ -452,27 +532,20 @@ rows8(const struct band_rows *b, const struct paint *p, int32_t n, bool opaque, 
 /*
  * rows8 of an opaque colour apart from the others: only they take
  * blend_fill's call, and only translucent ones blend_span16's, where the
- * CPU has AVX-512 (asked once a band); over listed pairs where it has
+ * CPU has AVX-512 (asked once a band); band_sweep8_listed where it has
  * AVX-512 VBMI2.
  */
 __attribute__((target("avx2"))) static void band_sweep8(const struct band_rows *b,
 							 const struct paint *p, int32_t n)
 {
-	bool opaque = p->color >> 24 == 255;
-
-	if (__builtin_cpu_supports("avx512vbmi2") && __builtin_cpu_supports("bmi2")) {
-		band_pairs_vbmi2(b, n);
-		if (opaque)
-			rows8(b, p, n, true, false, true);
-		else
-			rows8(b, p, n, false, true, true);
-	} else if (opaque) {
-		rows8(b, p, n, true, false, false);
-	} else if (__builtin_cpu_supports("avx512bw")) {
-		rows8(b, p, n, false, true, false);
-	} else {
-		rows8(b, p, n, false, false, false);
-	}
+	if (__builtin_cpu_supports("avx512vbmi2") && __builtin_cpu_supports("bmi2"))
+		band_sweep8_listed(b, p, n);
+	else if (p->color >> 24 == 255)
+		rows8(b, p, n, true, false);
+	else if (__builtin_cpu_supports("avx512bw"))
+		rows8(b, p, n, false, true);
+	else
+		rows8(b, p, n, false, false);
 }
 
 /*

@@ -133,11 +133,11 @@ void band_sweep4(const struct band_rows *b, const struct paint *p, int32_t n);
  * pixels, under SRC_OVER or an operator of blend_oct_op (under SRC_OVER
  * a translucent span of 16 pixels or more sixteen a step where it has
  * AVX-512 too); to the fragments, a pair of quads a target_frags_cover,
- * under any operator. Under SRC_OVER onto pixels, each row's touched
- * pairs are listed first, in b's scratch (32 a vector instruction where
- * the CPU has AVX-512 VBMI2), then blended in one pass free of
- * unpredictable branches that lists the spans between them, which are
- * filled after.
+ * under any operator. Under SRC_OVER onto pixels where the CPU has
+ * AVX-512 VBMI2, each row's touched pairs are listed first, in b's
+ * scratch, 32 a vector instruction, then blended two at a time in a pass
+ * free of unpredictable branches that lists the spans between them,
+ * which are filled after.
  */
 void band_sweep(const struct band_rows *b, const struct paint *p, int32_t n);
 
