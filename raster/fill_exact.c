@@ -403,7 +403,10 @@ static void walk_steep(struct row *at, struct cedge *e, const struct band_rows *
  * walk steps x by a cell or more a row (lift >= CELL_ONE): add_piece's
  * arithmetic on the same pieces, with its state in 32 bits (every value
  * below 2^25). A piece is lift or lift + 1 wide, so its middle cells'
- * height step (add_middle's) takes two values, divided out once.
+ * height step (add_middle's) takes two values, divided out once, and it
+ * crosses the same number of them in every row or one more: the loop over
+ * them has the edge's count, and the one more is added, or 0 where there
+ * is none, without a branch that the row decides.
  */
 WALK void shallow_rows(struct row *at, struct cedge *e, const struct band_rows *b, int32_t n,
 		       const uint32_t *px, const int32_t sx, const int32_t dir)
@@ -417,6 +420,8 @@ WALK void shallow_rows(struct row *at, struct cedge *e, const struct band_rows *
 	uint64_t *quads = at->quads;
 	int32_t rem = (int32_t)(e->rem - e->dy), mod = (int32_t)e->mod, dy = e->dy;
 	int32_t x = e->x, xb = e->x0 + sx * (int32_t)e->q;
+	/* the middle cells a piece crosses: fixed of them, or one more */
+	const int32_t fixed = ((lift - 1) >> CELL_SHIFT) > 1 ? ((lift - 1) >> CELL_SHIFT) - 1 : 0;
 
 	for (ptrdiff_t at_px = 0; cover != end; cover += stride, quads += words, at_px += pitch) {
 		int32_t xl = sx > 0 ? x : xb, xr = sx > 0 ? xb : x, dx = xr - xl, k = dx != lift;
@@ -436,7 +441,9 @@ WALK void shallow_rows(struct row *at, struct cedge *e, const struct band_rows *
 			cover[c0] += (uint32_t)(dir * y);
 			cover[c0 + area] +=
 				(uint32_t)(dir * y * ((xl & (CELL_ONE - 1)) + CELL_ONE));
-			for (int32_t c = c0 + 1; c < c1; c++) {
+			int32_t c = c0 + 1;
+
+			for (int32_t j = 0; j < fixed; j++, c++) {
 				int32_t carry, d;
 
 				r += mods[k];
@@ -444,6 +451,15 @@ WALK void shallow_rows(struct row *at, struct cedge *e, const struct band_rows *
 				r -= dx & -carry;
 				d = dir * (steps[k] + carry);
 				y += steps[k] + carry;
+				cover[c] += (uint32_t)d;
+				cover[c + area] += (uint32_t)(d * CELL_ONE);
+			}
+			/* the one more a piece may cross, its height masked to 0 where it does not */
+			{
+				int32_t on = -(c < c1), carry = r + mods[k] >= dx;
+				int32_t h = (steps[k] + carry) & on, d = dir * h;
+
+				y += h;
 				cover[c] += (uint32_t)d;
 				cover[c + area] += (uint32_t)(d * CELL_ONE);
 			}
