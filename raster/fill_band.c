@@ -438,6 +438,28 @@ listed_one(uint32_t *dst, int32_t c, __m256i a, blend_w8 s, int32_t xend, int32_
 }
 
 /*
+ * oct_span of row8_listed, but that a span of 16 pixels or more of an
+ * opaque colour is stored sixteen pixels a step, the last sixteen
+ * overlapping, in place of blend_fill's call (measured faster here).
+ */
+__attribute__((target(LISTED), always_inline)) static inline void
+listed_span(const struct paint *p, uint32_t *d, int32_t x, int32_t end, uint32_t run,
+	    bool opaque, struct oct_colour *k)
+{
+	if (run != k->run)
+		*k = oct_colour_of(p, run);
+	if (opaque && k->c >> 24 == 255 && end - x >= 16) {
+		const __m512i v = _mm512_set1_epi32((int)k->c);
+
+		for (; x + 16 <= end; x += 16)
+			_mm512_storeu_si512(d + x, v);
+		_mm512_storeu_si512(d + end - 16, v);
+		return;
+	}
+	oct_span(p, d, x, end, run, opaque, !opaque, k);
+}
+
+/*
  * row8 over the row's touched pairs as band_pairs_vbmi2 lists them
  * (npairs at pairs), the same pixels: the pairs two at a time, blended
  * in one AVX-512 step, and the span before each listed at spans, so that
@@ -470,7 +492,7 @@ row8_listed(uint32_t *cover, uint32_t *area, const uint16_t *pairs, int32_t npai
 		listed_one(dst, pairs[i] * 8, a0, s, xend, &cut, &cut_a);
 	}
 	for (int32_t j = 0; j < nspans; j++)
-		oct_span(p, dst, spans[j].x, spans[j].end, spans[j].run, opaque, !opaque, k);
+		listed_span(p, dst, spans[j].x, spans[j].end, spans[j].run, opaque, k);
 	if (cut >= 0) {
 		quad_pixels(p, dst, NULL, cut, (blend_v4)_mm256_castsi256_si128(cut_a), xend);
 		quad_pixels(p, dst, NULL, cut + 4, (blend_v4)_mm256_extracti128_si256(cut_a, 1), xend);
