@@ -190,6 +190,28 @@ __attribute__((target("avx512f,avx512bw"))) static inline blend_z16 blend_mul16(
 void blend_span16(uint32_t *d, int32_t n, uint32_t src);
 
 /*
+ * blend_span16 inline, for functions built for AVX-512 F and BW whose
+ * loops keep constants in vector registers that a call would clobber:
+ * n >= 16; the last sixteen as its last four.
+ */
+__attribute__((target("avx512f,avx512bw"))) static inline void
+blend_span16_inline(uint32_t *d, int32_t n, uint32_t src)
+{
+	const blend_z32 a = (blend_z32){ 0 } + (uint16_t)(255 - (src >> 24));
+	blend_z16 v, last;
+	int32_t i = 0;
+
+	memcpy(&last, d + n - 16, sizeof(last));
+	last = blend_mul16(last, a) + src;
+	for (; i + 16 < n; i += 16) {
+		memcpy(&v, d + i, sizeof(v));
+		v = blend_mul16(v, a) + src;
+		memcpy(d + i, &v, sizeof(v));
+	}
+	memcpy(d + n - 16, &last, sizeof(last));
+}
+
+/*
  * blend_any_quad of the eight pixels at d, lo the first four's coverages
  * and hi the last four's, for functions built for AVX2 (behind a check
  * that the CPU has it): the same pixels, eight in one step in 32-bit

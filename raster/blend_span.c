@@ -29,18 +29,7 @@ __attribute__((target("avx2"))) static void span_avx2(uint32_t *d, int32_t n, ui
 /* blend_span4 sixteen pixels a step: n >= 16; the last sixteen as its last four. */
 __attribute__((target("avx512f,avx512bw"))) void blend_span16(uint32_t *d, int32_t n, uint32_t src)
 {
-	const blend_z32 a = (blend_z32){ 0 } + (uint16_t)(255 - (src >> 24));
-	blend_z16 v, last;
-	int32_t i = 0;
-
-	memcpy(&last, d + n - 16, sizeof(last));
-	last = blend_mul16(last, a) + src;
-	for (; i + 16 < n; i += 16) {
-		memcpy(&v, d + i, sizeof(v));
-		v = blend_mul16(v, a) + src;
-		memcpy(d + i, &v, sizeof(v));
-	}
-	memcpy(d + n - 16, &last, sizeof(last));
+	blend_span16_inline(d, n, src);
 }
 
 /*

@@ -438,9 +438,10 @@ listed_one(uint32_t *dst, int32_t c, __m256i a, blend_w8 s, int32_t xend, int32_
 }
 
 /*
- * oct_span of row8_listed, but that a span of 16 pixels or more of an
- * opaque colour is stored sixteen pixels a step, the last sixteen
- * overlapping, in place of blend_fill's call (measured faster here).
+ * oct_span of row8_listed, but that a span of 16 pixels or more goes
+ * sixteen pixels an AVX-512 step inline, in place of a call (measured
+ * faster here): of an opaque colour stored, the last sixteen
+ * overlapping, else blended by blend_span16_inline.
  */
 __attribute__((target(LISTED), always_inline)) static inline void
 listed_span(const struct paint *p, uint32_t *d, int32_t x, int32_t end, uint32_t run,
@@ -448,7 +449,11 @@ listed_span(const struct paint *p, uint32_t *d, int32_t x, int32_t end, uint32_t
 {
 	if (run != k->run)
 		*k = oct_colour_of(p, run);
-	if (opaque && k->c >> 24 == 255 && end - x >= 16) {
+	if (k->c && end - x >= 16 && !opaque) {
+		blend_span16_inline(d + x, end - x, k->c);
+		return;
+	}
+	if (k->c >> 24 == 255 && end - x >= 16 && opaque) {
 		const __m512i v = _mm512_set1_epi32((int)k->c);
 
 		for (; x + 16 <= end; x += 16)
