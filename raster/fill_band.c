@@ -327,8 +327,10 @@ __attribute__((target(VBMI2))) static void band_pairs_vbmi2(const struct band_ro
 	for (int32_t r = 0; r < n; r++) {
 		l.first[r] = k;
 		for (int32_t w = 0; w < b->words; w++, bits++) {
-			/* bit i of pairs: pair w * 32 + i touched */
-			uint32_t pairs = (uint32_t)_pext_u64(*bits | *bits >> 1, 0x5555555555555555ull);
+			/* bit i of pairs: pair w * 32 + i touched (by halves, for 32-bit x86 too) */
+			uint64_t m = *bits | *bits >> 1;
+			uint32_t pairs = _pext_u32((uint32_t)m, 0x55555555u) |
+					 _pext_u32((uint32_t)(m >> 32), 0x55555555u) << 16;
 			__m512i id = _mm512_add_epi16(lane, _mm512_set1_epi16((int16_t)(w * 32)));
 
 			_mm512_storeu_si512(l.pairs + k, _mm512_maskz_compress_epi16(pairs, id));
