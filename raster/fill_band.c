@@ -10,7 +10,12 @@
  * blend_any_oct takes eight pixels at once (MULTIPLY, SCREEN, DST_OUT):
  * each aligned pair of quads with one of them touched at once, and under
  * SRC_OVER a translucent span of 16 pixels or more sixteen at a time
- * where the CPU has AVX-512 too. The untouched quad of a pair then gets
+ * where the CPU has AVX-512 too. Where it has AVX-512 VBMI2, a SRC_OVER
+ * band's touched pairs are listed first, row by row, 32 bits of pairs a
+ * vpcompressw, and each row's pass over its list blends the pairs, two
+ * in one AVX-512 step, and lists the spans between them without a branch
+ * the cells decide (those of the bit by bit loop cost more than its
+ * arithmetic), the spans filled after it. The untouched quad of a pair then gets
  * the coverage of the span it lies in, by the same arithmetic, so all
  * sweeps give the same pixels. A draw
  * through a target takes the same coverages as fragments (target.h), a
@@ -285,6 +290,57 @@ oct_span(const struct paint *p, uint32_t *d, int32_t x, int32_t end, uint32_t ru
 		blend_pixel(d + x, c);
 }
 
+/* Where a band's scratch holds its spans, the first pair of each row and the pairs. */
+struct pair_lists {
+	struct band_span *spans;
+	int32_t *first;
+	uint16_t *pairs;
+};
+
+static struct pair_lists pair_lists_of(const struct band_rows *b, int32_t n)
+{
+	struct pair_lists l;
+
+	l.spans = b->scratch;
+	l.first = (int32_t *)(l.spans + b->stride / 8 + 1);
+	l.pairs = (uint16_t *)(l.first + n + 1);
+	return l;
+}
+
+#define VBMI2 "avx512f,avx512bw,avx512vbmi2,bmi2"
+
+/*
+ * Lists the touched pairs of rows 0 .. n - 1 of b, each by its first
+ * cell / 8, in x order, 32 pairs a vpcompressw, and zeroes their bits
+ * (where the CPU has AVX-512 VBMI2: a loop over the bits, pair by pair,
+ * costs more than row8_listed saves).
+ */
+__attribute__((target(VBMI2))) static void band_pairs_vbmi2(const struct band_rows *b, int32_t n)
+{
+	const __m512i lane = _mm512_set_epi16(31, 30, 29, 28, 27, 26, 25, 24, 23, 22, 21, 20, 19,
+					      18, 17, 16, 15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5,
+					      4, 3, 2, 1, 0);
+	struct pair_lists l = pair_lists_of(b, n);
+	uint64_t *bits = b->bits;
+	int32_t k = 0;
+
+	for (int32_t r = 0; r < n; r++) {
+		l.first[r] = k;
+		for (int32_t w = 0; w < b->words; w++, bits++) {
+			/* bit i of pairs: pair w * 32 + i touched (by halves, for 32-bit x86 too) */
+			uint64_t m = *bits | *bits >> 1;
+			uint32_t pairs = _pext_u32((uint32_t)m, 0x55555555u) |
+					 _pext_u32((uint32_t)(m >> 32), 0x55555555u) << 16;
+			__m512i id = _mm512_add_epi16(lane, _mm512_set1_epi16((int16_t)(w * 32)));
+
+			_mm512_storeu_si512(l.pairs + k, _mm512_maskz_compress_epi16(pairs, id));
+			k += __builtin_popcount(pairs);
+			*bits = 0;
+		}
+	}
+	l.first[n] = k;
+}
+
 /*
  * row4 of a SRC_OVER row onto pixels, eight cells a step: the row's
  * cells at cover and area, its bits, its pixels at dst, s the colour,
@@ -325,6 +381,163 @@ row8(uint32_t *cover, uint32_t *area, uint64_t *bits, uint32_t *dst, const struc
 	}
 }
 
+#define LISTED VBMI2 ",avx2"
+
+/*
+ * oct_blend of the eight pixels at d0 and the eight at d1 (apart) at
+ * coverages a0 and a1, in one AVX-512 step: the same pixels.
+ */
+__attribute__((target(LISTED), always_inline)) static inline void
+oct_blend2(uint32_t *d0, uint32_t *d1, __m256i a0, __m256i a1, blend_z16 s)
+{
+	const __m512i alpha = _mm512_broadcast_i32x4(
+		_mm_setr_epi8(3, -1, 3, -1, 7, -1, 7, -1, 11, -1, 11, -1, 15, -1, 15, -1));
+	__m512i a = _mm512_inserti64x4(_mm512_castsi256_si512(a0), a1, 1);
+	__m512i d = _mm512_inserti64x4(
+		_mm512_castsi256_si512(_mm256_loadu_si256((const __m256i *)d0)),
+		_mm256_loadu_si256((const __m256i *)d1), 1);
+	blend_z16 c, v;
+	blend_z32 ia;
+
+	a = _mm512_or_si512(a, _mm512_slli_epi32(a, 16));
+	c = blend_mul16(s, (blend_z32)a);
+	ia = 255 - (blend_z32)_mm512_shuffle_epi8((__m512i)c, alpha);
+	v = c + blend_mul16((blend_z16)d, ia);
+	_mm256_storeu_si256((__m256i *)d0, _mm512_castsi512_si256((__m512i)v));
+	_mm256_storeu_si256((__m256i *)d1, _mm512_extracti64x4_epi64((__m512i)v, 1));
+}
+
+/*
+ * One touched pair of row8_listed at cell c: the span before it listed
+ * at spans + *nspans (kept when it has pixels and is inside), its
+ * coverages into *a, acc and *next stepped past it.
+ */
+__attribute__((target(LISTED), always_inline)) static inline void
+listed_pair(uint32_t *cover, uint32_t *area, int32_t c, int32_t xend, struct band_span *spans,
+	    int32_t *nspans, int32_t *next, __m256i *acc, __m256i *a)
+{
+	int32_t stop = c < xend ? c : xend;
+	uint32_t run = (uint32_t)_mm256_cvtsi256_si32(*acc);
+
+	spans[*nspans] = (struct band_span){ *next, stop, run };
+	*nspans += (stop > *next) & (run != 0);
+	*a = oct_coverage(cover, area, c, acc);
+	*next = c + 8;
+}
+
+/*
+ * A pair of row8_listed at cell c, coverages a, that is not blended with
+ * another: blended, or kept as the pair the clip cuts.
+ */
+__attribute__((target(LISTED), always_inline)) static inline void
+listed_one(uint32_t *dst, int32_t c, __m256i a, blend_w8 s, int32_t xend, int32_t *cut,
+	   __m256i *cut_a)
+{
+	if (c + 8 <= xend)
+		oct_blend(dst + c, a, s);
+	else if (c < xend)
+		*cut = c, *cut_a = a;
+}
+
+/*
+ * oct_span of row8_listed, but that a span of 16 pixels or more goes
+ * sixteen pixels an AVX-512 step inline, in place of a call (measured
+ * faster here): of an opaque colour stored, the last sixteen
+ * overlapping, else blended by blend_span16_inline.
+ */
+__attribute__((target(LISTED), always_inline)) static inline void
+listed_span(const struct paint *p, uint32_t *d, int32_t x, int32_t end, uint32_t run,
+	    bool opaque, struct oct_colour *k)
+{
+	if (run != k->run)
+		*k = oct_colour_of(p, run);
+	if (k->c && end - x >= 16 && !opaque) {
+		blend_span16_inline(d + x, end - x, k->c);
+		return;
+	}
+	if (k->c >> 24 == 255 && end - x >= 16 && opaque) {
+		const __m512i v = _mm512_set1_epi32((int)k->c);
+
+		for (; x + 16 <= end; x += 16)
+			_mm512_storeu_si512(d + x, v);
+		_mm512_storeu_si512(d + end - 16, v);
+		return;
+	}
+	oct_span(p, d, x, end, run, opaque, !opaque, k);
+}
+
+/*
+ * row8 over the row's touched pairs as band_pairs_vbmi2 lists them
+ * (npairs at pairs), the same pixels: the pairs two at a time, blended
+ * in one AVX-512 step, and the span before each listed at spans, so that
+ * the pass has no branch that the cells decide; the spans are filled
+ * after it, their pixels apart from the pairs'. The pair the clip cuts
+ * is blended last, its pixels left of the clip one by one.
+ */
+__attribute__((target(LISTED), always_inline)) static inline void
+row8_listed(uint32_t *cover, uint32_t *area, const uint16_t *pairs, int32_t npairs,
+	    struct band_span *spans, uint32_t *dst, const struct paint *p, blend_w8 s,
+	    blend_z16 s16, int32_t xend, bool opaque, struct oct_colour *k)
+{
+	__m256i acc = _mm256_setzero_si256(), cut_a = acc, a0, a1;
+	int32_t next = 0, cut = -1, nspans = 0, i = 0;
+
+	for (; i + 2 <= npairs; i += 2) {
+		int32_t c0 = pairs[i] * 8, c1 = pairs[i + 1] * 8;
+
+		listed_pair(cover, area, c0, xend, spans, &nspans, &next, &acc, &a0);
+		listed_pair(cover, area, c1, xend, spans, &nspans, &next, &acc, &a1);
+		if (c1 + 8 <= xend) {
+			oct_blend2(dst + c0, dst + c1, a0, a1, s16);
+		} else {
+			listed_one(dst, c0, a0, s, xend, &cut, &cut_a);
+			listed_one(dst, c1, a1, s, xend, &cut, &cut_a);
+		}
+	}
+	if (i < npairs) {
+		listed_pair(cover, area, pairs[i] * 8, xend, spans, &nspans, &next, &acc, &a0);
+		listed_one(dst, pairs[i] * 8, a0, s, xend, &cut, &cut_a);
+	}
+	for (int32_t j = 0; j < nspans; j++)
+		listed_span(p, dst, spans[j].x, spans[j].end, spans[j].run, opaque, k);
+	if (cut >= 0) {
+		quad_pixels(p, dst, NULL, cut, (blend_v4)_mm256_castsi256_si128(cut_a), xend);
+		quad_pixels(p, dst, NULL, cut + 4, (blend_v4)_mm256_extracti128_si256(cut_a, 1), xend);
+	}
+}
+
+/* rows8 by row8_listed, after band_pairs_vbmi2 has listed the rows' pairs. */
+__attribute__((target(LISTED), always_inline)) static inline void
+rows8_listed(const struct band_rows *b, const struct paint *p, int32_t n, bool opaque)
+{
+	const blend_w8 s = (blend_w8){ 0 } + p->color;
+	const blend_z16 s16 = (blend_z16){ 0 } + p->color;
+	const ptrdiff_t stride = b->stride, pitch = p->s->stride;
+	uint32_t *cover = b->cover, *area = b->area, *dst = paint_row(p, b->y0) + b->x0;
+	struct oct_colour k = oct_colour_of(p, 0);
+	struct pair_lists l = pair_lists_of(b, n);
+
+	band_pairs_vbmi2(b, n);
+	for (int32_t r = 0; r < n; r++) {
+		band_prefetch_row(p, b->y0 + r + PREFETCH_ROWS, b->x0, (int32_t)stride);
+		row8_listed(cover, area, l.pairs + l.first[r], l.first[r + 1] - l.first[r],
+			    l.spans, dst, p, s, s16, b->xend, opaque, &k);
+		cover += stride;
+		area += stride;
+		dst += pitch;
+	}
+}
+
+/* rows8_listed of an opaque colour apart from the others, as band_sweep8. */
+__attribute__((target(LISTED))) static void band_sweep8_listed(const struct band_rows *b,
+								 const struct paint *p, int32_t n)
+{
+	if (p->color >> 24 == 255)
+		rows8_listed(b, p, n, true);
+	else
+		rows8_listed(b, p, n, false);
+}
+
 /* band_sweep4's rows by row8, stepping from row to row. */
 __attribute__((target("avx2"), always_inline)) static inline void
 rows8(const struct band_rows *b, const struct paint *p, int32_t n, bool opaque, bool avx512)
@@ -347,13 +560,16 @@ rows8(const struct band_rows *b, const struct paint *p, int32_t n, bool opaque, 
 
 /*
  * rows8 of an opaque colour apart from the others: only they take
- * blend_fill's call, and only translucent ones blend_span16's, where the CPU
- * has AVX-512 (asked once a band).
+ * blend_fill's call, and only translucent ones blend_span16's, where the
+ * CPU has AVX-512 (asked once a band); band_sweep8_listed where it has
+ * AVX-512 VBMI2.
  */
 __attribute__((target("avx2"))) static void band_sweep8(const struct band_rows *b,
 							 const struct paint *p, int32_t n)
 {
-	if (p->color >> 24 == 255)
+	if (__builtin_cpu_supports("avx512vbmi2") && __builtin_cpu_supports("bmi2"))
+		band_sweep8_listed(b, p, n);
+	else if (p->color >> 24 == 255)
 		rows8(b, p, n, true, false);
 	else if (__builtin_cpu_supports("avx512bw"))
 		rows8(b, p, n, false, true);

@@ -330,27 +330,32 @@ walk_done(struct row *at, struct cedge *e, int32_t sx, int32_t x, int32_t xb, in
  * top to bottom, bottom not its end, are walked by walk_steep or
  * walk_shallow: each piece is a whole row high and ends where the walk
  * has got to, so that the cells' arithmetic is that of a constant height.
- * walk_steep: the n whole rows from at of a steep edge, one whose walk
+ * Each row prefetches the pixel of its first cell in the pixels at px
+ * (cell 0 of the first row, b->pitch from row to row; NULL: none), which
+ * the band's sweep blends long after: its loads then find them cached.
+ * steep_rows: the n whole rows from at of a steep edge, one whose walk
  * steps x by at most a cell a row (lift < CELL_ONE), so that each piece
  * lies in one cell or two: add_piece's arithmetic on the same pieces,
  * with its state in 32 bits (every value below 2^25) and without the
  * cases of pieces three cells wide.
  */
-static void walk_steep(struct row *at, struct cedge *e, const struct band_rows *b, int32_t sx,
-		       int32_t n)
+WALK void steep_rows(struct row *at, struct cedge *e, const struct band_rows *b, int32_t n,
+		     const uint32_t *px, const int32_t sx, const int32_t dir)
 {
 	const ptrdiff_t area = at->area - at->cover, stride = b->stride, words = b->words;
+	const ptrdiff_t pitch = b->pitch;
 	uint32_t *cover = at->cover, *end = cover + n * stride;
 	uint64_t *quads = at->quads;
 	int32_t rem = (int32_t)(e->rem - e->dy), mod = (int32_t)e->mod, dy = e->dy;
 	int32_t step = sx * (int32_t)e->lift, x = e->x, xb = e->x0 + sx * (int32_t)e->q;
-	const int32_t dir = e->dir;
 
-	for (; cover != end; cover += stride, quads += words) {
-		int32_t xl = x < xb ? x : xb, xr = x < xb ? xb : x;
+	for (ptrdiff_t at_px = 0; cover != end; cover += stride, quads += words, at_px += pitch) {
+		int32_t xl = sx > 0 ? x : xb, xr = sx > 0 ? xb : x;
 		int32_t c0 = xl >> CELL_SHIFT, f0 = xl & (CELL_ONE - 1), r = xr - xl + f0;
 		uint32_t *c = cover + c0;
 
+		if (px)
+			__builtin_prefetch(px + at_px + c0, 1);
 		quads[c0 >> 8] |= 1ull << ((c0 >> 2) & 63);
 		if (r <= CELL_ONE) {
 			c[0] += (uint32_t)(dir * CELL_ONE);
@@ -376,29 +381,56 @@ static void walk_steep(struct row *at, struct cedge *e, const struct band_rows *
 }
 
 /*
- * The n whole rows from at of a shallow edge, one whose walk steps x by a
- * cell or more a row (lift >= CELL_ONE): add_piece's arithmetic on the
- * same pieces, with its state in 32 bits (every value below 2^25). A
- * piece is lift or lift + 1 wide, so its middle cells' height step
- * (add_middle's) takes two values, divided out once.
+ * steep_rows with its directions in x (sx) and y (e->dir) constants, so
+ * that each row takes its piece's ends in order without comparing them
+ * and its heights without multiplying by dir.
  */
-static void walk_shallow(struct row *at, struct cedge *e, const struct band_rows *b, int32_t sx,
-			 int32_t n)
+static void walk_steep(struct row *at, struct cedge *e, const struct band_rows *b, int32_t sx,
+		       int32_t n, const uint32_t *px)
+{
+	if (sx > 0 && e->dir > 0)
+		steep_rows(at, e, b, n, px, 1, 1);
+	else if (sx > 0)
+		steep_rows(at, e, b, n, px, 1, -1);
+	else if (e->dir > 0)
+		steep_rows(at, e, b, n, px, -1, 1);
+	else
+		steep_rows(at, e, b, n, px, -1, -1);
+}
+
+/*
+ * shallow_rows: the n whole rows from at of a shallow edge, one whose
+ * walk steps x by a cell or more a row (lift >= CELL_ONE): add_piece's
+ * arithmetic on the same pieces, with its state in 32 bits (every value
+ * below 2^25). A piece is lift or lift + 1 wide, so its middle cells'
+ * height step (add_middle's) takes two values, divided out once, and it
+ * crosses the same number of them in every row or one more: the loop over
+ * them has the edge's count, and the one more is added, or 0 where there
+ * is none, without a branch that the row decides.
+ */
+WALK void shallow_rows(struct row *at, struct cedge *e, const struct band_rows *b, int32_t n,
+		       const uint32_t *px, const int32_t sx, const int32_t dir)
 {
 	const ptrdiff_t area = at->area - at->cover, stride = b->stride, words = b->words;
-	const int32_t full = CELL_ONE << CELL_SHIFT, lift = (int32_t)e->lift, dir = e->dir;
+	const ptrdiff_t pitch = b->pitch;
+	const int32_t full = CELL_ONE << CELL_SHIFT, lift = (int32_t)e->lift;
 	const int32_t steps[2] = { full / lift, full / (lift + 1) };
 	const int32_t mods[2] = { full % lift, full % (lift + 1) };
 	uint32_t *cover = at->cover, *end = cover + n * stride;
 	uint64_t *quads = at->quads;
 	int32_t rem = (int32_t)(e->rem - e->dy), mod = (int32_t)e->mod, dy = e->dy;
 	int32_t x = e->x, xb = e->x0 + sx * (int32_t)e->q;
+	/* the middle cells a piece crosses: fixed of them, or one more */
+	const int32_t fixed = ((lift - 1) >> CELL_SHIFT) > 1 ? ((lift - 1) >> CELL_SHIFT) - 1 : 0;
 
-	for (; cover != end; cover += stride, quads += words) {
-		int32_t xl = x < xb ? x : xb, xr = x < xb ? xb : x, dx = xr - xl, k = dx != lift;
+	for (ptrdiff_t at_px = 0; cover != end; cover += stride, quads += words, at_px += pitch) {
+		int32_t xl = sx > 0 ? x : xb, xr = sx > 0 ? xb : x, dx = xr - xl, k = dx != lift;
 		int32_t c0 = xl >> CELL_SHIFT, c1 = (xr - 1) >> CELL_SHIFT;
 		int32_t num = ((((c0 + 1) << CELL_SHIFT) - xl) << CELL_SHIFT) + dx / 2;
 		int32_t y = num / dx, r = num % dx;
+
+		if (px)
+			__builtin_prefetch(px + at_px + c0, 1);
 
 		mark_quads(quads, c0, c1);	/* c1 >= c0: dx >= CELL_ONE */
 		if (c1 == c0) {
@@ -409,7 +441,9 @@ static void walk_shallow(struct row *at, struct cedge *e, const struct band_rows
 			cover[c0] += (uint32_t)(dir * y);
 			cover[c0 + area] +=
 				(uint32_t)(dir * y * ((xl & (CELL_ONE - 1)) + CELL_ONE));
-			for (int32_t c = c0 + 1; c < c1; c++) {
+			int32_t c = c0 + 1;
+
+			for (int32_t j = 0; j < fixed; j++, c++) {
 				int32_t carry, d;
 
 				r += mods[k];
@@ -417,6 +451,15 @@ static void walk_shallow(struct row *at, struct cedge *e, const struct band_rows
 				r -= dx & -carry;
 				d = dir * (steps[k] + carry);
 				y += steps[k] + carry;
+				cover[c] += (uint32_t)d;
+				cover[c + area] += (uint32_t)(d * CELL_ONE);
+			}
+			/* the one more a piece may cross, its height masked to 0 where it does not */
+			{
+				int32_t on = -(c < c1), carry = r + mods[k] >= dx;
+				int32_t h = (steps[k] + carry) & on, d = dir * h;
+
+				y += h;
 				cover[c] += (uint32_t)d;
 				cover[c + area] += (uint32_t)(d * CELL_ONE);
 			}
@@ -431,6 +474,20 @@ static void walk_shallow(struct row *at, struct cedge *e, const struct band_rows
 		xb += sx * lift + (sx & -carry);
 	}
 	walk_done(at, e, sx, x, xb, rem + dy, cover, area, quads);
+}
+
+/* shallow_rows with sx and e->dir constants, as walk_steep. */
+static void walk_shallow(struct row *at, struct cedge *e, const struct band_rows *b, int32_t sx,
+			 int32_t n, const uint32_t *px)
+{
+	if (sx > 0 && e->dir > 0)
+		shallow_rows(at, e, b, n, px, 1, 1);
+	else if (sx > 0)
+		shallow_rows(at, e, b, n, px, 1, -1);
+	else if (e->dir > 0)
+		shallow_rows(at, e, b, n, px, -1, 1);
+	else
+		shallow_rows(at, e, b, n, px, -1, -1);
 }
 
 /* The row of pixels (NULL for a8) and of a8 coverage (NULL for pixels) that row y of g writes. */
@@ -877,7 +934,8 @@ static int32_t band_rows(int32_t pitch, int32_t nrows)
 
 int fill_exact_reserve(struct raster_ctx *ctx, uint32_t npts, int32_t pitch, int32_t nrows)
 {
-	size_t order = 2 * (size_t)npts + (size_t)nrows + 1;
+	size_t order = (2 * (size_t)npts + (size_t)nrows + 1) * sizeof(uint32_t) +
+		       band_scratch_bytes(band_stride(pitch), band_rows(pitch, nrows));
 	size_t words = ((size_t)pitch + 63) / 64, cells = (size_t)pitch * sizeof(struct cell);
 	size_t rows = (size_t)band_rows(pitch, nrows), stride = (size_t)band_stride(pitch);
 	size_t band_words = rows * ((stride + 255) / 256);
@@ -891,7 +949,7 @@ int fill_exact_reserve(struct raster_ctx *ctx, uint32_t npts, int32_t pitch, int
 	    raster_buf_reserve_zeroed(&ctx->bits, (words > band_words ? words : band_words) *
 				      sizeof(uint64_t)) ||
 	    raster_buf_reserve(&ctx->edges, edges > convex ? edges : convex) ||
-	    raster_buf_reserve(&ctx->order, order * sizeof(uint32_t)))
+	    raster_buf_reserve(&ctx->order, order))
 		return raster_mem_error(&ctx->mem);
 	return 0;
 }
@@ -943,11 +1001,12 @@ static void edge_band(const struct row *g, struct cedge *e, const struct band_ro
 		band_next(&at, b);
 	}
 	int32_t sx = w.x1 > w.x0 ? 1 : -1, end = y1 < last ? y1 : last;
+	const uint32_t *px = b->px ? b->px + (y - y0) * b->pitch : NULL;
 
 	if (w.lift < CELL_ONE && end > y)
-		walk_steep(&at, &w, b, sx, end - y);
+		walk_steep(&at, &w, b, sx, end - y, px);
 	else if (end > y)
-		walk_shallow(&at, &w, b, sx, end - y);
+		walk_shallow(&at, &w, b, sx, end - y, px);
 	y = end > y ? end : y;
 	if (y < y1)
 		edge_row(&at, &w, y << CELL_SHIFT, true);
@@ -965,7 +1024,8 @@ static void sweep_band(struct raster_ctx *ctx, struct row *g, uint32_t n, int32_
 	uint32_t *order = ctx->order.data, *act = order + n, *starts = act + n;
 	int32_t stride = band_stride(g->pitch), rows = band_rows(g->pitch, row1 - row0);
 	struct band_rows b = { .cover = ctx->cells.data, .bits = ctx->bits.data, .stride = stride,
-			       .words = (stride + 255) / 256, .xend = g->xend, .x0 = g->x0 };
+			       .words = (stride + 255) / 256, .xend = g->xend, .x0 = g->x0,
+			       .pitch = p->s->stride, .scratch = starts + (row1 - row0) + 1 };
 	uint32_t na = 0;
 
 	b.area = b.cover + (size_t)rows * (size_t)stride;
@@ -975,9 +1035,10 @@ static void sweep_band(struct raster_ctx *ctx, struct row *g, uint32_t n, int32_
 
 		for (uint32_t k = starts[y0 - row0]; k < starts[y1 - row0]; k++)
 			act[na++] = order[k];
+		b.y0 = y0;
+		b.px = p->a8 || p->frags ? NULL : paint_row(p, y0) + b.x0;
 		for (uint32_t i = 0; i < na; i++)
 			edge_band(g, &e[act[i]], &b, y0, y1);
-		b.y0 = y0;
 		band_sweep(&b, p, y1 - y0);
 		for (uint32_t i = 0; i < na; i++)
 			if (e[act[i]].y1 > y1 << CELL_SHIFT)
