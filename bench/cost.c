@@ -705,6 +705,33 @@ static int flat_slivers(struct rig *r, enum raster_aa aa, uint8_t *buf, size_t c
 			  &(struct shape){p, 4, NULL, &st, COLUMNS, true, 0}, buf, cap);
 }
 
+/*
+ * polys polygons of n points each (0: none) in one POLYGONS request, each
+ * a triangle of about a pixel at random over the layer: through the
+ * target, whose mask is intersected, each fill call zeroes the mask over
+ * the whole clip outside its box (raster/target.c), however little it
+ * covers (an attack on the target's per-call terms: ratio >= 1 alone).
+ */
+static int tiny_calls(struct rig *r, uint32_t n, uint32_t polys, enum raster_aa aa, uint8_t *buf,
+		      size_t cap)
+{
+	static struct raster_point p[PROTO_MAX_POINTS];
+	struct raster_style st = raster_style_default();
+	struct rng g = {SEED};
+	char name[64];
+
+	st.color = 0xc080ff40u;
+	st.aa = aa;
+	for (uint32_t c = 0; c < polys; c++) {
+		double x = rng_range(&g, 1, WIDTH - 2), y = rng_range(&g, 1, HEIGHT - 2);
+
+		for (uint32_t i = 0; i < n; i++)
+			p[c * n + i] = (struct raster_point){x + (i == 1), y + (i == 2)};
+	}
+	snprintf(name, sizeof(name), "polygons=%u tiny=%u", polys, n);
+	return shape_cost(r, name, &(struct shape){p, n, NULL, &st, polys, true, 0}, buf, cap);
+}
+
 /* One POLYGONS request (1: a POLYGON) of polys polygons of n points p, named kind=n, by aa. */
 static int polygons_cost(struct rig *r, const struct raster_point *p, uint32_t n, uint32_t polys,
 			 enum raster_aa aa, const char *kind, uint8_t *buf, size_t cap)
@@ -988,6 +1015,11 @@ static int targets_and_motions(struct rig *r, bool quick)
 			err = columns(r, w, true, (enum raster_aa)aa, buf, sizeof(buf));
 	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++)
 		err = flat_slivers(r, (enum raster_aa)aa, buf, sizeof(buf));
+	/* many fill calls of a pixel or none, each clearing the mask over the clip */
+	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++)
+		for (uint32_t n = 0; n <= 3 && !err; n += 3)
+			err = tiny_calls(r, n, PROTO_MAX_CONTOURS, (enum raster_aa)aa, buf,
+					 sizeof(buf));
 	/* batches within a message in float64; and one polygon */
 	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++) {
 		for (uint32_t n = 3; n <= 48 && !err; n *= 4)

@@ -39,6 +39,18 @@
 #define COST_PIXEL 0.25	     /* a pixel of a fill's box, blended */
 #define COST_FILL_CALL 300   /* a fill call, set up (a 10 px trapezoid in all: 0.15-0.45 us) */
 #define COST_FILL_COLUMN 8   /* a fill call through a target, per column of the clip */
+/*
+ * A polygon of POLYGONS, called in every band even when it holds no point
+ * or its box misses the band (8 ns measured a call of no point)
+ */
+#define COST_POLYGON_CALL 16
+/*
+ * A fill call through a target, in every band (each band makes every
+ * call, even one whose box misses its rows or holds no point): its checks,
+ * scratch and apply step set up (290-520 ns measured for a call of no
+ * pixel or of one, over clips of 16 to 16,000 columns).
+ */
+#define COST_TARGET_CALL 600
 #define COST_FILL_POINT 150  /* a fill's point, clipped and converted */
 #define COST_SORT 0.45	     /* a sampled fill's first sort of a band, per (edges in a row)^2 */
 #define COST_STROKE_POINT 60 /* a stroke's point, joined and offset */
@@ -375,6 +387,7 @@ struct profile {
 	 */
 	double target_worst, target_one, target_run;
 	bool reads, writes;
+	bool clears; /* each fill call zeroes the mask over the clip outside its box */
 	double read_left, read_most;
 	double call_runs; /* what the runs its edges start cost the fill call in all */
 	/*
@@ -750,12 +763,13 @@ static void add_edge(struct profile *pf, struct raster_point a, struct raster_po
 
 /*
  * What a fill call costs beside its edges and pixels: its set-up; through
- * a target, its capture's scratch over the clip's width.
+ * a target, its capture's scratch over the clip's width (where the mask is
+ * zeroed over the clip, target_calls charges that instead).
  */
 static double call_cost(const struct profile *pf)
 {
 	if (pf->target > 0)
-		return COST_FILL_COLUMN * ((double)pf->clip.x1 - pf->clip.x0);
+		return pf->clears ? 0 : COST_FILL_COLUMN * ((double)pf->clip.x1 - pf->clip.x0);
 	if (pf->convex)
 		return pf->edge_row > 0 ? COST_CONVEX_CALL : COST_CONVEX_CALL_EXACT;
 	return COST_FILL_CALL;
@@ -1615,6 +1629,8 @@ static void fill_profile(struct profile *pf, const struct proto_request *req)
 	pf->ext = pf->reads && pf->target_worst > 0
 			  ? malloc((size_t)(pf->clip.y1 - pf->clip.y0) * sizeof(*pf->ext))
 			  : NULL;
+	if (each)
+		pf->prep += (uint64_t)nc * COST_POLYGON_CALL;
 	for (size_t i = 0, k = 0; i < nc; k += counts[i++]) {
 		double box[4] = NO_BOX;
 		bool convex;
@@ -2518,6 +2534,30 @@ static void target_init(struct profile *pf, const struct raster_surface *s, bool
 			((double)pf->clip.y1 - pf->clip.y0);
 }
 
+/* Whether t's mask is zeroed outside each fill call's box: replaced or intersected. */
+static bool mask_cleared(const struct raster_target *t)
+{
+	return t && t->mask_out &&
+	       (t->mask_op == RASTER_MASK_REPLACE || t->mask_op == RASTER_MASK_INTERSECT);
+}
+
+/*
+ * What req's fill calls through a target cost in every band beside their
+ * boxes (a POLYGONS' polygons, empty ones too, each a call; any other
+ * request one): each call's set-up (COST_TARGET_CALL), in the
+ * preparation, and where the mask is cleared, its rows of the clip.
+ */
+static void target_calls(struct profile *pf, const struct proto_request *req)
+{
+	double calls = req->opcode == PROTO_POLYGONS ? req->u.polygon.ncontours : 1;
+	double w = (double)pf->clip.x1 - pf->clip.x0, h = (double)pf->clip.y1 - pf->clip.y0;
+	double px = w * h > BAND_MASK_NEAR ? BAND_MASK_PIXEL_FAR : BAND_MASK_PIXEL;
+
+	pf->prep += (uint64_t)(calls * COST_TARGET_CALL);
+	if (pf->clears)
+		add_rows(pf, pf->clip.y0, pf->clip.y1 - 1, calls * (BAND_MASK_ROW + px * w));
+}
+
 /* The requests whose draws band_profile knows. */
 static bool splittable(uint16_t opcode)
 {
@@ -2557,6 +2597,7 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 		   op_fill_cost(st->blend);
 	/* through a target, the pixels covered are blended run by run */
 	pf.target = pf.target_worst = s->target ? BAND_TARGET_PIXEL + op_cost(st->blend) : 0;
+	pf.clears = mask_cleared(s->target);
 	pf.target_one = BAND_TARGET_ONE + op_run_cost(st->blend);
 	pf.target_run = BAND_TARGET_RUN + op_cost(st->blend) / 2 + op_run_cost(st->blend);
 	pf.aliased = st->aa == RASTER_AA_NONE;
@@ -2585,6 +2626,8 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 		motion_profile(&pf, req);
 	else
 		segments_profile(&pf, &pen, req);
+	if (s->target)
+		target_calls(&pf, req);
 	for (int32_t i = 0; i < h; i++) {
 		rows[i] = sum += rows[i];
 		count += pf.edges[i];
@@ -2870,7 +2913,7 @@ static bool surely_cheap(const struct proto_request *req, const struct raster_st
 	return n * (edge + per_point) + steps +
 		       fills * (w * h * (pixel_cost(st->aa) + op_fill_cost(st->blend) +
 					 (s->target ? BAND_TARGET_PIXEL + op_cost(st->blend) : 0)) +
-				(s->target ? COST_FILL_COLUMN * w : COST_FILL_CALL)) <=
+				(s->target ? COST_FILL_COLUMN * w + COST_TARGET_CALL : COST_FILL_CALL)) <=
 	       BAND_BUDGET;
 }
 

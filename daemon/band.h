@@ -186,6 +186,22 @@
 #define BAND_TARGET_PIXEL 14
 #define BAND_TARGET_ONE 3.0
 #define BAND_TARGET_RUN 20
+/*
+ * Where the target's mask is replaced or intersected, each fill call
+ * zeroes it over the whole clip outside the call's box (raster/target.c),
+ * however little the call covers, even one of no point: band.c charges
+ * every call each row of the clip BAND_MASK_ROW and each of its pixels
+ * BAND_MASK_PIXEL more, BAND_MASK_PIXEL_FAR where the clip holds over
+ * BAND_MASK_NEAR pixels (its mask no longer stays in the cache between
+ * calls). Measured, 4,096 calls of no pixel: 2.0-4.1 ns a row of 16
+ * columns; 0.0083-0.0119 ns a pixel of 800 x 480, 0.0086-0.012 of 4000 x
+ * 64 to 1920 x 1080; 0.016 of 2560 x 1440 and 2600 x 2600. test_band
+ * holds the charge to the bytes the rasterizer zeroes.
+ */
+#define BAND_MASK_ROW 4
+#define BAND_MASK_PIXEL 0.012
+#define BAND_MASK_PIXEL_FAR 0.02
+#define BAND_MASK_NEAR (1u << 20)
 /* Rasterizer scratch per point of a fill call, for refusing draws over the memory limit at once. */
 #define BAND_BYTES_PER_POINT 256
 /* The most one band may cost, a single row's included: about 100 ms. */

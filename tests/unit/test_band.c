@@ -1156,6 +1156,82 @@ static void written_targets_bound_the_runs_left(void)
 	raster_ctx_destroy(ctx);
 }
 
+/*
+ * Through a target whose mask is replaced or intersected, each fill call
+ * zeroes the mask over the whole clip outside its box, however little it
+ * covers: batches of polygons of no point, of a pixel, outside the clip
+ * and across it, drawn call by call in process over a clip inside the
+ * surface with the mask set to 255 before each call, so that every byte
+ * a call zeroes shows. In every row the profile charges at least
+ * BAND_MASK_ROW for each call that wrote the row and BAND_MASK_PIXEL for
+ * each byte written there.
+ */
+static void cleared_masks_cost_every_call_the_clip(void)
+{
+	static uint32_t px[TW * TH];
+	static uint8_t mk[TW * TH];
+	static uint32_t counts[PROTO_MAX_CONTOURS];
+	static struct raster_point q[PROTO_MAX_POINTS];
+	static double least[TH];
+	static const enum raster_aa modes[] = {RASTER_AA_NONE, RASTER_AA_EXACT, RASTER_AA_GRID4};
+	const struct raster_rect clip = {30, 20, TW - 30, TH - 20};
+	struct raster_ctx *ctx = raster_ctx_create();
+	struct raster_surface s = {px, TW, TH, TW, clip, NULL};
+	struct raster_mask mask = {mk, TW, TH, TW};
+	struct proto_request req = {.opcode = PROTO_POLYGONS};
+	uint64_t prep;
+	double points;
+
+	CHECK(ctx != NULL, "no context");
+	srand(41);
+	for (int k = 0; ctx && k < 12; k++) {
+		struct raster_style st = raster_style_default();
+		struct raster_target t = {NULL, NULL, NULL, &mask,
+					  k % 2 ? RASTER_MASK_INTERSECT : RASTER_MASK_REPLACE, false};
+		uint32_t calls = 8 + (uint32_t)rand() % 24, n = 0;
+
+		st.aa = modes[k / 2 % 3];
+		for (uint32_t c = 0; c < calls; c++) {
+			/* none, a pixel in the clip, one beyond it, a triangle across it */
+			float x = (float)(rand() % TW), y = (float)(rand() % TH);
+			float big = c % 4 == 3 ? TW : 1;
+
+			counts[c] = c % 4 ? 3 : 0;
+			if (c % 4 == 2)
+				y = (float)(rand() % clip.y0);
+			for (uint32_t i = 0; i < counts[c]; i++)
+				pts[n + i] = (struct proto_point){x + (i == 1 ? big : 0),
+								  y + (i == 2 ? big : 0)};
+			n += counts[c];
+		}
+		req.u.polygon.ncontours = calls, req.u.polygon.npoints = n;
+		req.u.polygon.counts = counts, req.u.polygon.pts = (const struct proto_points *)pts;
+		s.target = &t;
+		band_profile(&req, &st, NULL, &s, rows, &prep, &points);
+		memset(least, 0, sizeof(least));
+		for (uint32_t c = 0, j = 0; c < calls; j += counts[c++]) {
+			for (uint32_t i = 0; i < counts[c]; i++)
+				q[i] = (struct raster_point){pts[j + i].x, pts[j + i].y};
+			memset(mk, 255, sizeof(mk));
+			CHECK(raster_fill_polygon(ctx, &s, q, &counts[c], 1, &st) >= 0,
+			      "fill failed");
+			for (int32_t y = 0; y < TH; y++) {
+				uint32_t zeroed = 0;
+
+				for (int32_t x = 0; x < TW; x++)
+					zeroed += mk[y * TW + x] != 255;
+				least[y] += zeroed ? BAND_MASK_ROW + zeroed * BAND_MASK_PIXEL : 0;
+			}
+		}
+		for (int32_t y = clip.y0; y < clip.y1; y++)
+			CHECK((double)rows[y - clip.y0] >= least[y],
+			      "batch %d (%u calls, aa %d, mask op %d) row %d: %llu charged, %.0f least",
+			      k, calls, (int)st.aa, (int)t.mask_op, y,
+			      (unsigned long long)rows[y - clip.y0], least[y]);
+	}
+	raster_ctx_destroy(ctx);
+}
+
 /* per (1/100) more in out[y] for each pixel of row y of the box of px's covered pixels. */
 static void add_box_rows(const uint32_t *px, uint64_t *out, uint64_t per)
 {
@@ -1797,6 +1873,7 @@ int main(void)
 	RUN(target_runs_beyond_a_call_cost_nothing);
 	RUN(written_stencils_are_not_trusted);
 	RUN(written_targets_bound_the_runs_left);
+	RUN(cleared_masks_cost_every_call_the_clip);
 	RUN(plain_fills_cost_the_pixels_they_cover);
 	RUN(motions_cost_their_instants);
 	RUN(motions_pose_as_drawn);
