@@ -26,7 +26,11 @@
  *  - every fill call adds the pixels of its bounding box in each row
  *    (blending costs too: a translucent full-surface stroke repeated
  *    32,768 times is 1.2e10 blends), and its set-up over its rows (300;
- *    through a target, its capture's 8 per column of the clip); a plain
+ *    through a target, its capture's 8 per column of the clip, or where
+ *    the mask is replaced or intersected, that mask zeroed over every row
+ *    of the clip, BAND_MASK_ROW and BAND_MASK_PIXEL; and its set-up, 600,
+ *    in each band's preparation, a call of no point too); a POLYGONS'
+ *    polygon 16 more in each band's preparation, for its call; a plain
  *    aliased or exact polygon's, where they are fewer, only the pixels
  *    the triangles from its points' mean to its edges reach in each row
  *    (as through a target, below: its spans lie where it covers);
