@@ -298,6 +298,12 @@
 #define COST_CONVEX_CALL_EXACT 80
 #define COST_CONVEX_POINT_EXACT 40
 #define COST_CONVEX_EDGE_ROW_EXACT 17
+/*
+ * A pixel an aliased convex fill call blends (its spans are runs of whole
+ * pixels; exact ones keep COST_POLYGON_PIXEL): a rectangle over most of
+ * 800 x 480 takes 0.084 ns a pixel (0.027-0.029 ms, edges included).
+ */
+#define COST_CONVEX_PIXEL 0.14
 
 /* Textures over this many bytes miss the cache once minified on both axes. */
 #define FAR_BYTES (1u << 20)
@@ -376,6 +382,7 @@ struct profile {
 	double edge_row; /* a sampled fill's edge in a row; 0: exact cells */
 	double edge_exact; /* an exact fill's edge in a row (COST_EDGE_ROW, COST_POLYGON_EDGE_ROW) */
 	double pixel;	 /* a pixel of a fill's box */
+	double convex_pixel; /* and of a convex fill call's (COST_CONVEX_*) */
 	double target;	 /* what a target adds to a pixel of a fill call's box (0: no target) */
 	/*
 	 * Through a target, a fill call's price of a pixel as a run of its own
@@ -1350,7 +1357,7 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
 
 	if (pf->convex && w >= 0 && rows >= 1) {
 		add_rows(pf, box[1], box[3],
-			 (ring_width(p, enc, k, counts[c0], box, w) + 2) * pf->pixel +
+			 (ring_width(p, enc, k, counts[c0], box, w) + 2) * pf->convex_pixel +
 				 call_cost(pf) / rows);
 		return;
 	}
@@ -2595,6 +2602,8 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 			    ? COST_POLYGON_PIXEL
 			    : pixel_cost(st->aa)) +
 		   op_fill_cost(st->blend);
+	pf.convex_pixel = (st->aa == RASTER_AA_NONE ? COST_CONVEX_PIXEL : COST_POLYGON_PIXEL) +
+			  op_fill_cost(st->blend);
 	/* through a target, the pixels covered are blended run by run */
 	pf.target = pf.target_worst = s->target ? BAND_TARGET_PIXEL + op_cost(st->blend) : 0;
 	pf.clears = mask_cleared(s->target);
