@@ -66,7 +66,7 @@
 #define COST_SHADE 0.1	      /* a pixel of a triangle's box: its owner, attributes and depth */
 #define COST_MESH_ROW 10      /* a row of a triangle, walked */
 #define COST_MESH_SETUP 600   /* a triangle set up for its strip, at its first row */
-#define COST_MESH_SHADE 1     /* a pixel a triangle covers, shaded */
+#define COST_MESH_SHADE 0.8   /* a pixel a triangle covers, shaded */
 #define COST_TRIANGLE_AA 600  /* an antialiased triangle's share of its strip's outline */
 #define COST_MESH_PIXEL 0.5   /* a pixel of the mesh's box: its mask resolved and blended */
 #define COST_TESS_POINT 50    /* a tessellated point, per log2 of the points */
@@ -586,8 +586,8 @@ static double image_aa_cost(enum raster_aa aa)
 {
 	static const double cost[RASTER_AA_COUNT] = {
 		[RASTER_AA_NONE] = 3,	 [RASTER_AA_EXACT] = 3,	      [RASTER_AA_GRID2] = 4.5,
-		[RASTER_AA_GRID4] = 6,	 [RASTER_AA_GRID8] = 9.5,     [RASTER_AA_GRID16] = 15.5,
-		[RASTER_AA_JITTER] = 7.5, [RASTER_AA_STOCHASTIC] = 15.5, [RASTER_AA_ADAPTIVE] = 11.5,
+		[RASTER_AA_GRID4] = 6,	 [RASTER_AA_GRID8] = 9.5,     [RASTER_AA_GRID16] = 14.5,
+		[RASTER_AA_JITTER] = 6.5, [RASTER_AA_STOCHASTIC] = 15.5, [RASTER_AA_ADAPTIVE] = 11.5,
 	};
 
 	return (unsigned)aa < RASTER_AA_COUNT ? cost[aa] : 18;

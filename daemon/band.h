@@ -99,7 +99,7 @@
  *    in each row (its width between its corners is linear in y: each slab
  *    between two corners' heights is costed in four parts of rows at
  *    their wider ends, clipped) at the AA mode's cost (3 aliased or
- *    exact, 4.5, 6, 9.5, 15.5 for grid 2, 4, 8, 16, 7.5 jitter, 15.5
+ *    exact, 4.5, 6, 9.5, 14.5 for grid 2, 4, 8, 16, 6.5 jitter, 15.5
  *    stochastic, 11.5 adaptive: more samples of the mask resolved), plus the
  *    filter's sample (4 nearest, 5 bilinear, 40 trilinear, 5 when it is
  *    magnified and so bilinear), perspective where the quad is no
