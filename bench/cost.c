@@ -732,6 +732,61 @@ static int tiny_calls(struct rig *r, uint32_t n, uint32_t polys, enum raster_aa 
 	return shape_cost(r, name, &(struct shape){p, n, NULL, &st, polys, true, 0}, buf, cap);
 }
 
+/* The layer of far_mask_calls: 2 Mi pixels, over BAND_MASK_NEAR. */
+#define FAR_W 1920
+#define FAR_H 1080
+
+/*
+ * The tiny calls' attack (PROTO_MAX_CONTOURS polygons of no point) on a
+ * layer of FAR_W x FAR_H through a mask replaced, whose 2 MiB no longer
+ * stay in the cache between calls (an attack on BAND_MASK_PIXEL_FAR:
+ * ratio >= 1 alone).
+ */
+static int far_mask_calls(struct rig *r, uint8_t *buf, size_t cap)
+{
+	static uint32_t counts[PROTO_MAX_CONTOURS];
+	struct raster_point none = {0, 0};
+	uint8_t *mk = malloc((size_t)FAR_W * FAR_H);
+	uint64_t *rows = malloc(BAND_PROFILE_WORDS * (FAR_H + 1) * sizeof(*rows));
+	struct raster_mask mask = {mk, FAR_W, FAR_H, FAR_W};
+	struct raster_target t = {NULL, NULL, NULL, &mask, RASTER_MASK_REPLACE, false};
+	struct raster_style st = raster_style_default();
+	uint32_t polys = PROTO_MAX_CONTOURS;
+	struct raster_surface s;
+	struct proto_request req;
+	double v[MAX_REPS + 1], points, model = 0;
+	uint64_t prep;
+	int err = canvas_init(&s, FAR_W, FAR_H);
+
+	if (!mk || !rows || err) {
+		err = -ENOMEM;
+		goto out;
+	}
+	err = request_of(buf, cap, PROTO_POLYGONS, PROTO_F64, &polys, 4, counts, sizeof(counts),
+			 &req);
+	s.target = &t;
+	memset(mk, 255, (size_t)FAR_W * FAR_H);
+	for (unsigned i = 0; i <= r->reps && !err; i++) {
+		double t0 = timing_now_ms();
+
+		for (uint32_t c = 0; c < polys && !err; c++)
+			err = raster_fill_polygon(r->ctx, &s, &none, &counts[c], 1, &st);
+		v[i] = timing_now_ms() - t0;
+	}
+	if (!err) {
+		band_profile(&req, &st, NULL, &s, rows, &prep, &points);
+		for (int32_t i = 0; i < FAR_H; i++)
+			model += (double)rows[i];
+		report_bound(r, "target=mask_replace layer=1920x1080 polygons=4096 tiny=0 aa=exact",
+			     timing_median(v + 1, r->reps), (model + (double)prep) * 1e-6);
+	}
+out:
+	canvas_finish(&s);
+	free(rows);
+	free(mk);
+	return err < 0 ? err : 0;
+}
+
 /* One POLYGONS request (1: a POLYGON) of polys polygons of n points p, named kind=n, by aa. */
 static int polygons_cost(struct rig *r, const struct raster_point *p, uint32_t n, uint32_t polys,
 			 enum raster_aa aa, const char *kind, uint8_t *buf, size_t cap)
@@ -1020,6 +1075,8 @@ static int targets_and_motions(struct rig *r, bool quick)
 		for (uint32_t n = 0; n <= 3 && !err; n += 3)
 			err = tiny_calls(r, n, PROTO_MAX_CONTOURS, (enum raster_aa)aa, buf,
 					 sizeof(buf));
+	if (!err)
+		err = far_mask_calls(r, buf, sizeof(buf));
 	/* batches within a message in float64; and one polygon */
 	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++) {
 		for (uint32_t n = 3; n <= 48 && !err; n *= 4)
