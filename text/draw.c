@@ -29,6 +29,19 @@
 #define COST_FILL_CELL 45
 #define COST_FILL_PIXEL 2	/* each pixel of the box filled (mask or surface) */
 #define COST_HINT 6000		/* a hinted outline loaded at size */
+/*
+ * A glyph drawn through a target is a target call of its own
+ * (raster_draw_coverage): its set-up (2,000 combining marks through a
+ * target that clears nothing: 0.35 ms, 0.15 by the glyphs' costs) and,
+ * where the target's mask is replaced or intersected, the mask zeroed over
+ * the whole box outside the glyph (raster/target.c), each row of the box
+ * COST_MASK_ROW and each of its pixels COST_MASK_PIXEL more, the rates of
+ * daemon/band.h's BAND_MASK_ROW and BAND_MASK_PIXEL_FAR (the same marks
+ * through a mask replaced: 7.7 ms on 800 x 480, 45 ms on 1920 x 1080).
+ */
+#define COST_TARGET_GLYPH 300
+#define COST_MASK_ROW 4
+#define COST_MASK_PIXEL 0.02
 
 /* Where glyph g lands and what drawing it takes. */
 struct plan {
@@ -106,6 +119,17 @@ uint64_t text_draw_cost(struct text_engine *e, const struct text_layout *l, uint
 		cost += p.cost;
 	}
 	return cost;
+}
+
+/* What drawing a glyph through target t adds, the drawing box box. */
+static uint64_t target_cost(const struct raster_target *t, struct raster_rect box)
+{
+	bool clears = t->mask_out &&
+		      (t->mask_op == RASTER_MASK_REPLACE || t->mask_op == RASTER_MASK_INTERSECT);
+	double rows = (double)box.y1 - box.y0, cols = (double)box.x1 - box.x0;
+
+	return COST_TARGET_GLYPH +
+	       (clears ? (uint64_t)(rows * (COST_MASK_ROW + COST_MASK_PIXEL * cols)) : 0);
 }
 
 /* The glyph's outline and the map of its units for p, whose origin lands at (x, y). */
@@ -256,6 +280,8 @@ int text_draw(struct text_engine *e, struct raster_ctx *ctx, struct raster_surfa
 		int err;
 
 		plan_glyph(e, l, i, box, &p);
+		if (p.visible && s->target)
+			p.cost += target_cost(s->target, box);
 		if (i > first && p.cost > budget - spent)
 			break;
 		spent += p.cost < budget - spent ? p.cost : budget - spent;

@@ -298,6 +298,70 @@ out:
 	text_engine_destroy(e);
 }
 
+/*
+ * Through a target whose mask is replaced, each glyph drawn zeroes the
+ * mask over the whole box outside it: text_draw's budget counts that, at
+ * least 4 for each row a glyph wrote and 0.012 for each byte (daemon/band.h's
+ * BAND_MASK_ROW and BAND_MASK_PIXEL), counted on the mask set to 255
+ * before each glyph of 100 combining marks drawn one by one.
+ */
+static void test_target_cost(void)
+{
+	static uint8_t mk[W * H];
+	struct text_engine *e = text_engine_create(TEXT_CACHE_DEFAULT);
+	struct text_font *f = e ? fixture_font(e, "DejaVu Sans", NULL) : NULL;
+	struct raster_style style = raster_style_default();
+	struct raster_mask mask = {mk, W, H, W};
+	struct raster_target t = {NULL, NULL, NULL, &mask, RASTER_MASK_REPLACE, false};
+	struct raster_surface s = surf;
+	struct text_layout *l = NULL;
+	char text[1 + 2 * 100];
+	double least = 0;
+	struct text_params p;
+	const char *why;
+	uint32_t next = 0, n;
+
+	CHECK(f, "font");
+	if (!f)
+		goto out;
+	text[0] = 'o';
+	for (int i = 0; i < 100; i++)
+		text[1 + 2 * i] = (char)0xcc, text[2 + 2 * i] = (char)0x80; /* U+0300 */
+	p = text_params_default(f);
+	p.size = 12;
+	p.x = p.y = 100;
+	CHECK(text_layout_make(e, &p, text, sizeof(text), &l, &why) == 0, "layout");
+	if (!l)
+		goto out;
+	s.target = &t;
+	n = text_layout_glyphs(l);
+	for (uint32_t i = 0; i < n; i = next) {
+		uint32_t rows = 0, zeroed = 0;
+
+		memset(mk, 255, sizeof(mk));
+		CHECK(text_draw(e, ctx, &s, l, &style, &next, 1) == 0 && next == i + 1, "glyph %u",
+		      i);
+		for (int32_t y = 0; y < H; y++) {
+			uint32_t z = 0;
+
+			for (int32_t x = 0; x < W; x++)
+				z += mk[y * W + x] != 255;
+			rows += z > 0;
+			zeroed += z;
+		}
+		if (i)
+			least += rows * 4.0 + zeroed * 0.012;
+	}
+	/* all within a budget of what those after the first cost at least: not drawn at once */
+	next = 0;
+	CHECK(text_draw(e, ctx, &s, l, &style, &next, (uint64_t)least) == 0 && next < n,
+	      "%u of %u glyphs drawn within %.0f, what all but the first zero", next, n, least);
+out:
+	text_layout_destroy(l);
+	text_font_destroy(f);
+	text_engine_destroy(e);
+}
+
 /* A layout drawn twice by text_draw onto s, whole or glyph by glyph (budget 1): 0, or -1. */
 static int draw_twice(struct text_engine *e, struct raster_surface *s, const struct text_params *p,
 		      const char *text, const struct raster_style *style, bool whole)
@@ -411,6 +475,7 @@ int main(void)
 	RUN(test_hits_and_misses);
 	RUN(test_too_large);
 	RUN(test_cost);
+	RUN(test_target_cost);
 	RUN(test_whole_is_glyph_by_glyph);
 	RUN(test_outlines_bounded);
 	raster_ctx_destroy(ctx);
