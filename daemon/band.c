@@ -2919,10 +2919,16 @@ static bool surely_cheap(const struct proto_request *req, const struct raster_st
 	else if (st->aa == RASTER_AA_EXACT && req->opcode != PROTO_MESH && req->opcode != PROTO_IMAGE)
 		steps = h * COST_OVERLAP_STEP * n * min_d(n, OVERLAP_SEGS) * min_d(n, OVERLAP_SEGS);
 
+	/*
+	 * a fill call's set-up (through a target, the mask it may zero over
+	 * the clip costs less than the clip's pixels at BAND_TARGET_PIXEL)
+	 */
+	double call = s->target ? COST_FILL_COLUMN * w + COST_TARGET_CALL : COST_FILL_CALL;
+
 	return n * (edge + per_point) + steps +
 		       fills * (w * h * (pixel_cost(st->aa) + op_fill_cost(st->blend) +
 					 (s->target ? BAND_TARGET_PIXEL + op_cost(st->blend) : 0)) +
-				(s->target ? COST_FILL_COLUMN * w + COST_TARGET_CALL : COST_FILL_CALL)) <=
+				call) <=
 	       BAND_BUDGET;
 }
 
