@@ -545,17 +545,19 @@ static double op_cost(enum raster_blend op)
 /*
  * What it adds to a pixel of a fill's box (exact or aliased: its runs
  * eight at a time, its edge pixels four at a time), over SRC_OVER:
- * measured on a rectangle over most of the layer, MULTIPLY 0.27 ns,
- * SCREEN 0.21, DST_OUT 0.11 more a pixel, ADD none, SRC 0.05 less (its
- * runs stored, not blended: 0.09 ns a pixel exact, 0.14 under SRC_OVER).
+ * measured on a rectangle over most of the layer, MULTIPLY 0.27-0.32 ns,
+ * SCREEN 0.21-0.30, DST_OUT 0.11-0.17 more a pixel, ADD none, SRC 0.05
+ * less (its runs stored, not blended: 0.09 ns a pixel exact, 0.105-0.14
+ * under SRC_OVER); at 0.3, 0.25 and 0.15 the exact rectangle under
+ * MULTIPLY came to 1.0 at a load of 9.
  */
 static double op_fill_cost(enum raster_blend op)
 {
 	static const double cost[RASTER_BLEND_COUNT] = {
 		[RASTER_BLEND_SRC] = -0.06,
-		[RASTER_BLEND_MULTIPLY] = 0.3,
-		[RASTER_BLEND_SCREEN] = 0.25,
-		[RASTER_BLEND_DST_OUT] = 0.15,
+		[RASTER_BLEND_MULTIPLY] = 0.4,
+		[RASTER_BLEND_SCREEN] = 0.35,
+		[RASTER_BLEND_DST_OUT] = 0.2,
 	};
 
 	return (unsigned)op < RASTER_BLEND_COUNT ? cost[op] : 0.3;
