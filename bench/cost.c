@@ -705,6 +705,88 @@ static int flat_slivers(struct rig *r, enum raster_aa aa, uint8_t *buf, size_t c
 			  &(struct shape){p, 4, NULL, &st, COLUMNS, true, 0}, buf, cap);
 }
 
+/*
+ * polys polygons of n points each (0: none) in one POLYGONS request, each
+ * a triangle of about a pixel at random over the layer: through the
+ * target, whose mask is intersected, each fill call zeroes the mask over
+ * the whole clip outside its box (raster/target.c), however little it
+ * covers (an attack on the target's per-call terms: ratio >= 1 alone).
+ */
+static int tiny_calls(struct rig *r, uint32_t n, uint32_t polys, enum raster_aa aa, uint8_t *buf,
+		      size_t cap)
+{
+	static struct raster_point p[PROTO_MAX_POINTS];
+	struct raster_style st = raster_style_default();
+	struct rng g = {SEED};
+	char name[64];
+
+	st.color = 0xc080ff40u;
+	st.aa = aa;
+	for (uint32_t c = 0; c < polys; c++) {
+		double x = rng_range(&g, 1, WIDTH - 2), y = rng_range(&g, 1, HEIGHT - 2);
+
+		for (uint32_t i = 0; i < n; i++)
+			p[c * n + i] = (struct raster_point){x + (i == 1), y + (i == 2)};
+	}
+	snprintf(name, sizeof(name), "polygons=%u tiny=%u", polys, n);
+	return shape_cost(r, name, &(struct shape){p, n, NULL, &st, polys, true, 0}, buf, cap);
+}
+
+/* The layer of far_mask_calls: 2 Mi pixels, over BAND_MASK_NEAR. */
+#define FAR_W 1920
+#define FAR_H 1080
+
+/*
+ * The tiny calls' attack (PROTO_MAX_CONTOURS polygons of no point) on a
+ * layer of FAR_W x FAR_H through a mask replaced, whose 2 MiB no longer
+ * stay in the cache between calls (an attack on BAND_MASK_PIXEL_FAR:
+ * ratio >= 1 alone).
+ */
+static int far_mask_calls(struct rig *r, uint8_t *buf, size_t cap)
+{
+	static uint32_t counts[PROTO_MAX_CONTOURS];
+	struct raster_point none = {0, 0};
+	uint8_t *mk = malloc((size_t)FAR_W * FAR_H);
+	uint64_t *rows = malloc(BAND_PROFILE_WORDS * (FAR_H + 1) * sizeof(*rows));
+	struct raster_mask mask = {mk, FAR_W, FAR_H, FAR_W};
+	struct raster_target t = {NULL, NULL, NULL, &mask, RASTER_MASK_REPLACE, false};
+	struct raster_style st = raster_style_default();
+	uint32_t polys = PROTO_MAX_CONTOURS;
+	struct raster_surface s;
+	struct proto_request req;
+	double v[MAX_REPS + 1], points, model = 0;
+	uint64_t prep;
+	int err = canvas_init(&s, FAR_W, FAR_H);
+
+	if (!mk || !rows || err) {
+		err = -ENOMEM;
+		goto out;
+	}
+	err = request_of(buf, cap, PROTO_POLYGONS, PROTO_F64, &polys, 4, counts, sizeof(counts),
+			 &req);
+	s.target = &t;
+	memset(mk, 255, (size_t)FAR_W * FAR_H);
+	for (unsigned i = 0; i <= r->reps && !err; i++) {
+		double t0 = timing_now_ms();
+
+		for (uint32_t c = 0; c < polys && !err; c++)
+			err = raster_fill_polygon(r->ctx, &s, &none, &counts[c], 1, &st);
+		v[i] = timing_now_ms() - t0;
+	}
+	if (!err) {
+		band_profile(&req, &st, NULL, &s, rows, &prep, &points);
+		for (int32_t i = 0; i < FAR_H; i++)
+			model += (double)rows[i];
+		report_bound(r, "target=mask_replace layer=1920x1080 polygons=4096 tiny=0 aa=exact",
+			     timing_median(v + 1, r->reps), (model + (double)prep) * 1e-6);
+	}
+out:
+	canvas_finish(&s);
+	free(rows);
+	free(mk);
+	return err < 0 ? err : 0;
+}
+
 /* One POLYGONS request (1: a POLYGON) of polys polygons of n points p, named kind=n, by aa. */
 static int polygons_cost(struct rig *r, const struct raster_point *p, uint32_t n, uint32_t polys,
 			 enum raster_aa aa, const char *kind, uint8_t *buf, size_t cap)
@@ -988,6 +1070,13 @@ static int targets_and_motions(struct rig *r, bool quick)
 			err = columns(r, w, true, (enum raster_aa)aa, buf, sizeof(buf));
 	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++)
 		err = flat_slivers(r, (enum raster_aa)aa, buf, sizeof(buf));
+	/* many fill calls of a pixel or none, each clearing the mask over the clip */
+	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++)
+		for (uint32_t n = 0; n <= 3 && !err; n += 3)
+			err = tiny_calls(r, n, PROTO_MAX_CONTOURS, (enum raster_aa)aa, buf,
+					 sizeof(buf));
+	if (!err)
+		err = far_mask_calls(r, buf, sizeof(buf));
 	/* batches within a message in float64; and one polygon */
 	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_EXACT && !err; aa++) {
 		for (uint32_t n = 3; n <= 48 && !err; n *= 4)

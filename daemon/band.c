@@ -39,6 +39,18 @@
 #define COST_PIXEL 0.25	     /* a pixel of a fill's box, blended */
 #define COST_FILL_CALL 300   /* a fill call, set up (a 10 px trapezoid in all: 0.15-0.45 us) */
 #define COST_FILL_COLUMN 8   /* a fill call through a target, per column of the clip */
+/*
+ * A polygon of POLYGONS, called in every band even when it holds no point
+ * or its box misses the band (8 ns measured a call of no point)
+ */
+#define COST_POLYGON_CALL 16
+/*
+ * A fill call through a target, in every band (each band makes every
+ * call, even one whose box misses its rows or holds no point): its checks,
+ * scratch and apply step set up (290-520 ns measured for a call of no
+ * pixel or of one, over clips of 16 to 16,000 columns).
+ */
+#define COST_TARGET_CALL 600
 #define COST_FILL_POINT 150  /* a fill's point, clipped and converted */
 #define COST_SORT 0.45	     /* a sampled fill's first sort of a band, per (edges in a row)^2 */
 #define COST_STROKE_POINT 60 /* a stroke's point, joined and offset */
@@ -54,7 +66,7 @@
 #define COST_SHADE 0.1	      /* a pixel of a triangle's box: its owner, attributes and depth */
 #define COST_MESH_ROW 10      /* a row of a triangle, walked */
 #define COST_MESH_SETUP 600   /* a triangle set up for its strip, at its first row */
-#define COST_MESH_SHADE 1     /* a pixel a triangle covers, shaded */
+#define COST_MESH_SHADE 0.8   /* a pixel a triangle covers, shaded */
 #define COST_TRIANGLE_AA 600  /* an antialiased triangle's share of its strip's outline */
 #define COST_MESH_PIXEL 0.5   /* a pixel of the mesh's box: its mask resolved and blended */
 #define COST_TESS_POINT 50    /* a tessellated point, per log2 of the points */
@@ -286,6 +298,12 @@
 #define COST_CONVEX_CALL_EXACT 80
 #define COST_CONVEX_POINT_EXACT 40
 #define COST_CONVEX_EDGE_ROW_EXACT 17
+/*
+ * A pixel an aliased convex fill call blends (its spans are runs of whole
+ * pixels; exact ones keep COST_POLYGON_PIXEL): a rectangle over most of
+ * 800 x 480 takes 0.084 ns a pixel (0.027-0.029 ms, edges included).
+ */
+#define COST_CONVEX_PIXEL 0.14
 
 /* Textures over this many bytes miss the cache once minified on both axes. */
 #define FAR_BYTES (1u << 20)
@@ -364,6 +382,7 @@ struct profile {
 	double edge_row; /* a sampled fill's edge in a row; 0: exact cells */
 	double edge_exact; /* an exact fill's edge in a row (COST_EDGE_ROW, COST_POLYGON_EDGE_ROW) */
 	double pixel;	 /* a pixel of a fill's box */
+	double convex_pixel; /* and of a convex fill call's (COST_CONVEX_*) */
 	double target;	 /* what a target adds to a pixel of a fill call's box (0: no target) */
 	/*
 	 * Through a target, a fill call's price of a pixel as a run of its own
@@ -375,6 +394,7 @@ struct profile {
 	 */
 	double target_worst, target_one, target_run;
 	bool reads, writes;
+	bool clears; /* each fill call zeroes the mask over the clip outside its box */
 	double read_left, read_most;
 	double call_runs; /* what the runs its edges start cost the fill call in all */
 	/*
@@ -525,17 +545,19 @@ static double op_cost(enum raster_blend op)
 /*
  * What it adds to a pixel of a fill's box (exact or aliased: its runs
  * eight at a time, its edge pixels four at a time), over SRC_OVER:
- * measured on a rectangle over most of the layer, MULTIPLY 0.27 ns,
- * SCREEN 0.21, DST_OUT 0.11 more a pixel, ADD none, SRC 0.05 less (its
- * runs stored, not blended: 0.09 ns a pixel exact, 0.14 under SRC_OVER).
+ * measured on a rectangle over most of the layer, MULTIPLY 0.27-0.32 ns,
+ * SCREEN 0.21-0.30, DST_OUT 0.11-0.17 more a pixel, ADD none, SRC 0.05
+ * less (its runs stored, not blended: 0.09 ns a pixel exact, 0.105-0.14
+ * under SRC_OVER); at 0.3, 0.25 and 0.15 the exact rectangle under
+ * MULTIPLY came to 1.0 at a load of 9.
  */
 static double op_fill_cost(enum raster_blend op)
 {
 	static const double cost[RASTER_BLEND_COUNT] = {
 		[RASTER_BLEND_SRC] = -0.06,
-		[RASTER_BLEND_MULTIPLY] = 0.3,
-		[RASTER_BLEND_SCREEN] = 0.25,
-		[RASTER_BLEND_DST_OUT] = 0.15,
+		[RASTER_BLEND_MULTIPLY] = 0.4,
+		[RASTER_BLEND_SCREEN] = 0.35,
+		[RASTER_BLEND_DST_OUT] = 0.2,
 	};
 
 	return (unsigned)op < RASTER_BLEND_COUNT ? cost[op] : 0.3;
@@ -566,8 +588,8 @@ static double image_aa_cost(enum raster_aa aa)
 {
 	static const double cost[RASTER_AA_COUNT] = {
 		[RASTER_AA_NONE] = 3,	 [RASTER_AA_EXACT] = 3,	      [RASTER_AA_GRID2] = 4.5,
-		[RASTER_AA_GRID4] = 6,	 [RASTER_AA_GRID8] = 9.5,     [RASTER_AA_GRID16] = 15.5,
-		[RASTER_AA_JITTER] = 7.5, [RASTER_AA_STOCHASTIC] = 15.5, [RASTER_AA_ADAPTIVE] = 11.5,
+		[RASTER_AA_GRID4] = 6,	 [RASTER_AA_GRID8] = 9.5,     [RASTER_AA_GRID16] = 14.5,
+		[RASTER_AA_JITTER] = 6.5, [RASTER_AA_STOCHASTIC] = 15.5, [RASTER_AA_ADAPTIVE] = 11.5,
 	};
 
 	return (unsigned)aa < RASTER_AA_COUNT ? cost[aa] : 18;
@@ -750,12 +772,13 @@ static void add_edge(struct profile *pf, struct raster_point a, struct raster_po
 
 /*
  * What a fill call costs beside its edges and pixels: its set-up; through
- * a target, its capture's scratch over the clip's width.
+ * a target, its capture's scratch over the clip's width (where the mask is
+ * zeroed over the clip, target_calls charges that instead).
  */
 static double call_cost(const struct profile *pf)
 {
 	if (pf->target > 0)
-		return COST_FILL_COLUMN * ((double)pf->clip.x1 - pf->clip.x0);
+		return pf->clears ? 0 : COST_FILL_COLUMN * ((double)pf->clip.x1 - pf->clip.x0);
 	if (pf->convex)
 		return pf->edge_row > 0 ? COST_CONVEX_CALL : COST_CONVEX_CALL_EXACT;
 	return COST_FILL_CALL;
@@ -1336,7 +1359,7 @@ static void add_call_box(struct profile *pf, const struct proto_request *req, ui
 
 	if (pf->convex && w >= 0 && rows >= 1) {
 		add_rows(pf, box[1], box[3],
-			 (ring_width(p, enc, k, counts[c0], box, w) + 2) * pf->pixel +
+			 (ring_width(p, enc, k, counts[c0], box, w) + 2) * pf->convex_pixel +
 				 call_cost(pf) / rows);
 		return;
 	}
@@ -1615,6 +1638,8 @@ static void fill_profile(struct profile *pf, const struct proto_request *req)
 	pf->ext = pf->reads && pf->target_worst > 0
 			  ? malloc((size_t)(pf->clip.y1 - pf->clip.y0) * sizeof(*pf->ext))
 			  : NULL;
+	if (each)
+		pf->prep += (uint64_t)nc * COST_POLYGON_CALL;
 	for (size_t i = 0, k = 0; i < nc; k += counts[i++]) {
 		double box[4] = NO_BOX;
 		bool convex;
@@ -2518,6 +2543,30 @@ static void target_init(struct profile *pf, const struct raster_surface *s, bool
 			((double)pf->clip.y1 - pf->clip.y0);
 }
 
+/* Whether t's mask is zeroed outside each fill call's box: replaced or intersected. */
+static bool mask_cleared(const struct raster_target *t)
+{
+	return t && t->mask_out &&
+	       (t->mask_op == RASTER_MASK_REPLACE || t->mask_op == RASTER_MASK_INTERSECT);
+}
+
+/*
+ * What req's fill calls through a target cost in every band beside their
+ * boxes (a POLYGONS' polygons, empty ones too, each a call; any other
+ * request one): each call's set-up (COST_TARGET_CALL), in the
+ * preparation, and where the mask is cleared, its rows of the clip.
+ */
+static void target_calls(struct profile *pf, const struct proto_request *req)
+{
+	double calls = req->opcode == PROTO_POLYGONS ? req->u.polygon.ncontours : 1;
+	double w = (double)pf->clip.x1 - pf->clip.x0, h = (double)pf->clip.y1 - pf->clip.y0;
+	double px = w * h > BAND_MASK_NEAR ? BAND_MASK_PIXEL_FAR : BAND_MASK_PIXEL;
+
+	pf->prep += (uint64_t)(calls * COST_TARGET_CALL);
+	if (pf->clears)
+		add_rows(pf, pf->clip.y0, pf->clip.y1 - 1, calls * (BAND_MASK_ROW + px * w));
+}
+
 /* The requests whose draws band_profile knows. */
 static bool splittable(uint16_t opcode)
 {
@@ -2555,8 +2604,11 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 			    ? COST_POLYGON_PIXEL
 			    : pixel_cost(st->aa)) +
 		   op_fill_cost(st->blend);
+	pf.convex_pixel = (st->aa == RASTER_AA_NONE ? COST_CONVEX_PIXEL : COST_POLYGON_PIXEL) +
+			  op_fill_cost(st->blend);
 	/* through a target, the pixels covered are blended run by run */
 	pf.target = pf.target_worst = s->target ? BAND_TARGET_PIXEL + op_cost(st->blend) : 0;
+	pf.clears = mask_cleared(s->target);
 	pf.target_one = BAND_TARGET_ONE + op_run_cost(st->blend);
 	pf.target_run = BAND_TARGET_RUN + op_cost(st->blend) / 2 + op_run_cost(st->blend);
 	pf.aliased = st->aa == RASTER_AA_NONE;
@@ -2585,6 +2637,8 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 		motion_profile(&pf, req);
 	else
 		segments_profile(&pf, &pen, req);
+	if (s->target)
+		target_calls(&pf, req);
 	for (int32_t i = 0; i < h; i++) {
 		rows[i] = sum += rows[i];
 		count += pf.edges[i];
@@ -2867,10 +2921,16 @@ static bool surely_cheap(const struct proto_request *req, const struct raster_st
 	else if (st->aa == RASTER_AA_EXACT && req->opcode != PROTO_MESH && req->opcode != PROTO_IMAGE)
 		steps = h * COST_OVERLAP_STEP * n * min_d(n, OVERLAP_SEGS) * min_d(n, OVERLAP_SEGS);
 
+	/*
+	 * a fill call's set-up (through a target, the mask it may zero over
+	 * the clip costs less than the clip's pixels at BAND_TARGET_PIXEL)
+	 */
+	double call = s->target ? COST_FILL_COLUMN * w + COST_TARGET_CALL : COST_FILL_CALL;
+
 	return n * (edge + per_point) + steps +
 		       fills * (w * h * (pixel_cost(st->aa) + op_fill_cost(st->blend) +
 					 (s->target ? BAND_TARGET_PIXEL + op_cost(st->blend) : 0)) +
-				(s->target ? COST_FILL_COLUMN * w : COST_FILL_CALL)) <=
+				call) <=
 	       BAND_BUDGET;
 }
 

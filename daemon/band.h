@@ -26,7 +26,11 @@
  *  - every fill call adds the pixels of its bounding box in each row
  *    (blending costs too: a translucent full-surface stroke repeated
  *    32,768 times is 1.2e10 blends), and its set-up over its rows (300;
- *    through a target, its capture's 8 per column of the clip); a plain
+ *    through a target, its capture's 8 per column of the clip, or where
+ *    the mask is replaced or intersected, that mask zeroed over every row
+ *    of the clip, BAND_MASK_ROW and BAND_MASK_PIXEL; and its set-up, 600,
+ *    in each band's preparation, a call of no point too); a POLYGONS'
+ *    polygon 16 more in each band's preparation, for its call; a plain
  *    aliased or exact polygon's, where they are fewer, only the pixels
  *    the triangles from its points' mean to its edges reach in each row
  *    (as through a target, below: its spans lie where it covers);
@@ -95,7 +99,7 @@
  *    in each row (its width between its corners is linear in y: each slab
  *    between two corners' heights is costed in four parts of rows at
  *    their wider ends, clipped) at the AA mode's cost (3 aliased or
- *    exact, 4.5, 6, 9.5, 15.5 for grid 2, 4, 8, 16, 7.5 jitter, 15.5
+ *    exact, 4.5, 6, 9.5, 14.5 for grid 2, 4, 8, 16, 6.5 jitter, 15.5
  *    stochastic, 11.5 adaptive: more samples of the mask resolved), plus the
  *    filter's sample (4 nearest, 5 bilinear, 40 trilinear, 5 when it is
  *    magnified and so bilinear), perspective where the quad is no
@@ -186,6 +190,22 @@
 #define BAND_TARGET_PIXEL 14
 #define BAND_TARGET_ONE 3.0
 #define BAND_TARGET_RUN 20
+/*
+ * Where the target's mask is replaced or intersected, each fill call
+ * zeroes it over the whole clip outside the call's box (raster/target.c),
+ * however little the call covers, even one of no point: band.c charges
+ * every call each row of the clip BAND_MASK_ROW and each of its pixels
+ * BAND_MASK_PIXEL more, BAND_MASK_PIXEL_FAR where the clip holds over
+ * BAND_MASK_NEAR pixels (its mask no longer stays in the cache between
+ * calls). Measured, 4,096 calls of no pixel: 2.0-4.1 ns a row of 16
+ * columns; 0.0083-0.0119 ns a pixel of 800 x 480, 0.0086-0.012 of 4000 x
+ * 64 to 1920 x 1080; 0.016 of 2560 x 1440 and 2600 x 2600. test_band
+ * holds the charge to the bytes the rasterizer zeroes.
+ */
+#define BAND_MASK_ROW 4
+#define BAND_MASK_PIXEL 0.012
+#define BAND_MASK_PIXEL_FAR 0.02
+#define BAND_MASK_NEAR (1u << 20)
 /* Rasterizer scratch per point of a fill call, for refusing draws over the memory limit at once. */
 #define BAND_BYTES_PER_POINT 256
 /* The most one band may cost, a single row's included: about 100 ms. */
