@@ -5,7 +5,8 @@
 # none for the cross build).
 CROSS_B     := build-arm64
 CROSS_TESTS := test_fill test_fill_exact test_fill_exact_convex test_fill_band test_coverage \
-	       test_blend test_line test_stencil test_target test_proto_i16 test_band test_band16
+	       test_blend test_line test_stencil test_target test_proto_i16 test_band test_band16 \
+	       test_polygon16
 CROSS_MAKE   = $(MAKE) B=$(CROSS_B) CC=aarch64-linux-gnu-gcc OBJCOPY=aarch64-linux-gnu-objcopy \
 	       PKG_CONFIG=/bin/false
 

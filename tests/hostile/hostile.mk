@@ -43,10 +43,11 @@ soak: $(SOAK_BIN) $(B)/rasterd
 VALGRIND := valgrind --quiet --vgdb=no --error-exitcode=99 --leak-check=full \
 	--show-leak-kinds=definite,indirect,possible \
 	--errors-for-leak-kinds=definite,indirect,possible
-# A daemon under valgrind is slow: each program may take 600 s.
+# A daemon under valgrind is slow: each program may take 1200 s (at a load
+# of 8-10 test_hostile_bounds took over 600 s).
 check-valgrind: $(INTEG_BIN) $(HOSTILE_BIN) $(B)/rasterd
 	@.ci/deps check
-	@RASTERD_WRAPPER="$(VALGRIND)" TEST_JOBS=$(TEST_JOBS) TEST_TIMEOUT=600 \
+	@RASTERD_WRAPPER="$(VALGRIND)" TEST_JOBS=$(TEST_JOBS) TEST_TIMEOUT=1200 \
 		tests/run $(INTEG_BIN) -- $(HOSTILE_BIN)
 
 CI_SUITES += check-sanitize
