@@ -408,8 +408,18 @@ static void do_polyline(const struct request_env *env, struct client *c,
 }
 
 /*
- * POLYGON of int16 points, drawn from the message (raster_fill_polygon16:
- * no conversion of a small one) and damaged in integers.
+ * An int16 POLYGON of at most this many points is drawn from the message:
+ * a contour this small is converted as it is filled, with no scratch. A
+ * larger one is converted once, before its stripes, as a float one is:
+ * drawn from the message, each of the two stripes would widen it into its
+ * own half of the client's room (a 65,536-point polygon refused with 9.5
+ * to 12.5 MiB left, drawn before).
+ */
+#define POLYGON16_IN_PLACE 8
+
+/*
+ * A small POLYGON of int16 points, drawn from the message
+ * (raster_fill_polygon16) and damaged in integers.
  */
 static void do_polygon16(const struct request_env *env, struct client *c,
 			 const struct proto_request *req)
@@ -431,7 +441,7 @@ static void do_polygon(const struct request_env *env, struct client *c,
 	struct raster_point *p;
 	int err;
 
-	if (proto_request_coords(req) == PROTO_COORDS_I16) {
+	if (proto_request_coords(req) == PROTO_COORDS_I16 && n <= POLYGON16_IN_PLACE) {
 		do_polygon16(env, c, req);
 		return;
 	}

@@ -183,7 +183,7 @@ walk_put_ring(const struct paint *p, const struct rings *r, struct chain *a, str
 
 		walk_put(p, a, b, store, true, turn > 0);
 	} else {
-		walk_put(p, a, b, store, false, 0);
+		walk_put(p, a, b, store, false, false);
 	}
 }
 
