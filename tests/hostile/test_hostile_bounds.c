@@ -76,17 +76,20 @@ static void wide_segments(struct client *c, uint32_t n)
 	free(l);
 }
 
-/*
- * Whether the daemon runs under valgrind: draws that take seconds take
- * minutes there, so those attacks are left to the native runs.
- */
-static bool skipped_when_wrapped(void)
+/* Whether the daemon runs under a wrapper (valgrind): draws take 20-50 times as long. */
+static bool wrapped(void)
 {
 	const char *w = getenv("RASTERD_WRAPPER");
 
-	if (w && *w)
-		printf("# skipped under a wrapper: the draw takes minutes there\n");
 	return w && *w;
+}
+
+/* Whether so: draws that take seconds take minutes there, left to the native runs. */
+static bool skipped_when_wrapped(void)
+{
+	if (wrapped())
+		printf("# skipped under a wrapper: the draw takes minutes there\n");
+	return wrapped();
 }
 
 /* Drawn, in bands for about 3 s. */
@@ -304,9 +307,7 @@ static void motion_256(struct client *c, uint32_t n)
  */
 static uint32_t masked_samples(void)
 {
-	const char *w = getenv("RASTERD_WRAPPER");
-
-	return w && *w ? 8 : 64;
+	return wrapped() ? 8 : 64;
 }
 
 static void motion_masked(struct client *c, uint32_t n)
@@ -445,6 +446,50 @@ static void accum_at_the_memory_limit_is_refused(void)
 }
 
 /*
+ * Through a mask replaced, every fill call zeroes the mask over the whole
+ * clip outside its box, a polygon of no point or one outside the layer
+ * too. n POLYGONS of PROTO_MAX_CONTOURS such polygons (of no point and of
+ * a triangle left of the layer, by turns) on a layer of 2048 x 2040, the
+ * largest whose target scratch (4 bytes a pixel, grown in powers of two:
+ * 16 MiB) fits in the client's memory beside the layer and its mask, or
+ * under valgrind on the output's, where one of them takes seconds. Each
+ * zeroes 4,096 times 4 million bytes, 130-220 ms here, which the model
+ * once charged nothing and drew at once: a new client's WELCOME took
+ * 450-660 ms, the other client's slowest frame 180-340 ms.
+ */
+static void cleared_mask_calls(struct client *c, uint32_t n)
+{
+	const uint32_t np = PROTO_MAX_CONTOURS;
+	struct proto_set_mask mk = {0, 1, PROTO_MASK_REPLACE};
+	struct proto_set_layer layer = {0, 0, 2048, 2040, 0, 1};
+	struct proto_polygons pg = {np};
+	size_t empty = np * sizeof(uint32_t), full = empty + 3 * np * sizeof(struct proto_point);
+	uint32_t *counts = malloc(full);
+	struct proto_point *p;
+
+	if (!counts)
+		return;
+	p = (struct proto_point *)(counts + np);
+	if (!wrapped())
+		client_send(c, PROTO_SET_LAYER, 0, &layer, sizeof(layer), NULL, 0);
+	for (uint32_t i = 0; i < 3 * np; i++)
+		p[i] = (struct proto_point){-10 + (float)(i % 3 == 1), 10 + (float)(i % 3 == 2)};
+	client_send(c, PROTO_SET_MASK, 0, &mk, sizeof(mk), NULL, 0);
+	for (uint32_t i = 0; i < n; i++) {
+		for (uint32_t k = 0; k < np; k++)
+			counts[k] = i % 2 ? 3 : 0;
+		client_send(c, PROTO_POLYGONS, 0, &pg, sizeof(pg), counts, i % 2 ? full : empty);
+	}
+	free(counts);
+}
+
+static void cleared_mask_calls_are_charged(void)
+{
+	attack("POLYGONS of 4,096 empty or outside polygons through a mask replaced",
+	       cleared_mask_calls, wrapped() ? 1 : 8);
+}
+
+/*
  * Four MOTIONs of 64 instants of a 500-point polygon, drawn in bands (256
  * instants of 2,000 points are refused at once, see above).
  */
@@ -534,6 +579,7 @@ int main(void)
 	RUN(floods_over_the_memory_limit_are_refused);
 	RUN(stencil_and_mask_spam_is_spread);
 	RUN(accum_at_the_memory_limit_is_refused);
+	RUN(cleared_mask_calls_are_charged);
 	RUN(sigterm_during_a_long_motion_ends_promptly);
 	CHECK(daemon_stop(&d) == 0, "daemon exits cleanly");
 	return check_done();
