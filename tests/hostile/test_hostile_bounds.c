@@ -455,7 +455,7 @@ static void accum_at_the_memory_limit_is_refused(void)
  * under valgrind on the output's, where one of them takes seconds. Each
  * zeroes 4,096 times 4 million bytes, 130-220 ms here, which the model
  * once charged nothing and drew at once: a new client's WELCOME took
- * 450-660 ms, the other client's slowest frame 180-340 ms.
+ * 280-480 ms, the other client's slowest frame 170-345 ms (now 10-14).
  */
 static void cleared_mask_calls(struct client *c, uint32_t n)
 {
