@@ -451,11 +451,12 @@ static void accum_at_the_memory_limit_is_refused(void)
  * too. n POLYGONS of PROTO_MAX_CONTOURS such polygons (of no point and of
  * a triangle left of the layer, by turns) on a layer of 2048 x 2040, the
  * largest whose target scratch (4 bytes a pixel, grown in powers of two:
- * 16 MiB) fits in the client's memory beside the layer and its mask, or
- * under valgrind on the output's, where one of them takes seconds. Each
- * zeroes 4,096 times 4 million bytes, 130-220 ms here, which the model
- * once charged nothing and drew at once: a new client's WELCOME took
- * 280-480 ms, the other client's slowest frame 170-345 ms (now 10-14).
+ * 16 MiB) fits in the client's memory beside the layer and its mask;
+ * under valgrind one on the output's layer (about 1 s there; the eight on
+ * the large layer would take a minute). Each of the eight zeroes 4,096
+ * times 4 million bytes, 130-220 ms here, which the model once charged
+ * nothing and drew at once: a new client's WELCOME took 280-480 ms, the
+ * other client's slowest frame 170-345 ms (now 10-14 ms).
  */
 static void cleared_mask_calls(struct client *c, uint32_t n)
 {
