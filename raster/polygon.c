@@ -172,23 +172,27 @@ int polygon_fill_frags(struct raster_ctx *ctx, struct raster_surface *s,
 }
 
 /*
- * Without a target the call is checked once for all the polygons (a
- * batch of small ones spent a good part of each on the checks); through
- * a target each goes through raster_fill_polygon.
+ * The polygons of a batch one by one, each counts[i] points of size bytes
+ * from pts: without a target the call is checked once for all of them (a
+ * batch of small ones spent a good part of each on the checks) and each
+ * filled by one(.., true); through a target each by one(.., false), which
+ * checks it alone. The count drawn in *drawn (when not NULL).
  */
-int raster_fill_polygons(struct raster_ctx *ctx, struct raster_surface *s,
-			 const struct raster_point *pts, const uint32_t *counts, uint32_t n,
-			 const struct raster_style *style, uint32_t *drawn)
+static inline __attribute__((always_inline)) int
+fill_batch(struct raster_ctx *ctx, struct raster_surface *s, const void *pts, size_t size,
+	   const uint32_t *counts, uint32_t n, const struct raster_style *style, uint32_t *drawn,
+	   int (*one)(struct raster_ctx *, struct raster_surface *, const void *, const uint32_t *,
+		      const struct raster_style *, bool))
 {
 	bool whole = s && !s->target;
 	int err = whole && n ? check_call(ctx, s, style) : 0;
+	const char *at = pts;
 	uint32_t i = 0;
 
 	if (!err && n && !counts)
 		err = -EINVAL;
-	for (; !err && i < n; pts += counts[i++]) {
-		err = whole ? fill_checked(ctx, s, pts, &counts[i], 1, style, NULL)
-			    : raster_fill_polygon(ctx, s, pts, &counts[i], 1, style);
+	for (; !err && i < n; at += (size_t)counts[i++] * size) {
+		err = one(ctx, s, at, &counts[i], style, whole);
 		if (err < 0)
 			break;
 		err = 0;
@@ -196,6 +200,20 @@ int raster_fill_polygons(struct raster_ctx *ctx, struct raster_surface *s,
 	if (drawn)
 		*drawn = i;
 	return err;
+}
+
+static int fill_one(struct raster_ctx *ctx, struct raster_surface *s, const void *pts,
+		    const uint32_t *count, const struct raster_style *style, bool checked)
+{
+	return checked ? fill_checked(ctx, s, pts, count, 1, style, NULL)
+		       : raster_fill_polygon(ctx, s, pts, count, 1, style);
+}
+
+int raster_fill_polygons(struct raster_ctx *ctx, struct raster_surface *s,
+			 const struct raster_point *pts, const uint32_t *counts, uint32_t n,
+			 const struct raster_style *style, uint32_t *drawn)
+{
+	return fill_batch(ctx, s, pts, sizeof(*pts), counts, n, style, drawn, fill_one);
 }
 
 /*
@@ -271,27 +289,19 @@ int polygon_fill16(struct raster_ctx *ctx, struct raster_surface *s,
 	return err ? err : fill_checked16(ctx, s, pts, counts, ncontours, style);
 }
 
-/* raster_fill_polygons of int16 points: the same loop, through fill_checked16. */
+static int fill_one16(struct raster_ctx *ctx, struct raster_surface *s, const void *pts,
+		      const uint32_t *count, const struct raster_style *style, bool checked)
+{
+	return checked ? fill_checked16(ctx, s, pts, count, 1, style)
+		       : raster_fill_polygon16(ctx, s, pts, count, 1, style);
+}
+
+/* raster_fill_polygons of int16 points: the same batch, through fill_checked16. */
 int raster_fill_polygons16(struct raster_ctx *ctx, struct raster_surface *s,
 			   const struct raster_point16 *pts, const uint32_t *counts, uint32_t n,
 			   const struct raster_style *style, uint32_t *drawn)
 {
-	bool whole = s && !s->target;
-	int err = whole && n ? check_call(ctx, s, style) : 0;
-	uint32_t i = 0;
-
-	if (!err && n && !counts)
-		err = -EINVAL;
-	for (; !err && i < n; pts += counts[i++]) {
-		err = whole ? fill_checked16(ctx, s, pts, &counts[i], 1, style)
-			    : raster_fill_polygon16(ctx, s, pts, &counts[i], 1, style);
-		if (err < 0)
-			break;
-		err = 0;
-	}
-	if (drawn)
-		*drawn = i;
-	return err;
+	return fill_batch(ctx, s, pts, sizeof(*pts), counts, n, style, drawn, fill_one16);
 }
 
 int polygon_fill(struct raster_ctx *ctx, struct raster_surface *s, const struct raster_point *pts,
