@@ -411,9 +411,11 @@ static void do_polyline(const struct request_env *env, struct client *c,
  * An int16 POLYGON of at most this many points is drawn from the message:
  * a contour this small is converted as it is filled, with no scratch. A
  * larger one is converted once, before its stripes, as a float one is:
- * drawn from the message, each of the two stripes would widen it into its
- * own half of the client's room (a 65,536-point polygon refused with 9.5
- * to 12.5 MiB left, drawn before).
+ * drawn from the message, each of the two stripes would widen it into
+ * scratch of its own, twice the conversion's memory and work (called
+ * directly, two stripes of a 65,536-point polygon needed 12.5 MiB against
+ * 8.5; band_plan, asking 256 bytes a point twice before it cuts a draw in
+ * two, keeps the daemon from reaching that).
  */
 #define POLYGON16_IN_PLACE 8
 
