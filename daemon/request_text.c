@@ -7,13 +7,13 @@
  * again; what depends on the client's fonts and memory is.
  *
  * TEXT is laid out once, costed by text_draw_cost over the layer's clip
- * and refused (LIMIT, nothing drawn) when the whole would pass
- * BAND_REQUEST_MAX; then drawn a slice of glyphs at a time, each within
- * what the loop turn has left of BAND_BUDGET, every other turn (as bands
- * are, band.h), the layout kept in the client meanwhile, its bytes
- * counted, and the client's later requests waiting. Its damage is the
- * ink box of the glyphs (grown by a pixel for the quarter-pixel rounding
- * of their origins), inside the clip.
+ * through the target it is drawn through and refused (LIMIT, nothing
+ * drawn) when the whole would pass BAND_REQUEST_MAX; then drawn a slice
+ * of glyphs at a time, each within what the loop turn has left of
+ * BAND_BUDGET, every other turn (as bands are, band.h), the layout kept
+ * in the client meanwhile, its bytes counted, and the client's later
+ * requests waiting. Its damage is the ink box of the glyphs (grown by a
+ * pixel for the quarter-pixel rounding of their origins), inside the clip.
  */
 #include <errno.h>
 #include <stdio.h>
@@ -292,7 +292,9 @@ static bool text_prepare(const struct request_env *env, struct client *c,
 			       "text layout over the per-client memory limit");
 		return false;
 	}
-	cost = text_draw_cost(env->text, l, 0, text_layout_glyphs(l), raster_surface_box(&c->layer.draw));
+	/* through the target it will be drawn through, its buffers not made yet (not looked at) */
+	cost = text_draw_cost(env->text, l, 0, text_layout_glyphs(l),
+			      raster_surface_box(&c->layer.draw), request_target(c, PROTO_TEXT));
 	if (cost > BAND_REQUEST_MAX) {
 		text_layout_destroy(l);
 		snprintf(text, sizeof(text), "text would cost %.3g, over %.3g (about 10 s) to draw",

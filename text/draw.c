@@ -59,14 +59,26 @@ static int64_t quarters_floor(int64_t v)
 	return (v - (v & 3)) / 4;
 }
 
+/* What drawing a glyph through target t adds, the drawing box box. */
+static uint64_t target_cost(const struct raster_target *t, struct raster_rect box)
+{
+	bool clears = t->mask_out &&
+		      (t->mask_op == RASTER_MASK_REPLACE || t->mask_op == RASTER_MASK_INTERSECT);
+	double rows = (double)box.y1 - box.y0, cols = (double)box.x1 - box.x0;
+
+	return COST_TARGET_GLYPH +
+	       (clears ? (uint64_t)(rows * (COST_MASK_ROW + COST_MASK_PIXEL * cols)) : 0);
+}
+
+/* Glyph i of l planned for the drawing box box, through target (or none). */
 static void plan_glyph(struct text_engine *e, const struct text_layout *l, uint32_t i,
-		       struct raster_rect box, struct plan *p)
+		       struct raster_rect box, const struct raster_target *target, struct plan *p)
 {
 	const struct layout_glyph *g = &l->glyphs[i];
 	int64_t ix = quarters_floor(g->qx), iy = quarters_floor(g->qy);
 	struct raster_rect on;
 	struct glyph_key key;
-	uint64_t pixels, seen;
+	uint64_t pixels, seen, through;
 
 	p->g = g;
 	p->visible = false;
@@ -83,6 +95,8 @@ static void plan_glyph(struct text_engine *e, const struct text_layout *l, uint3
 	on = raster_rect_intersect(box, (struct raster_rect){p->ix + g->mask.x0, p->iy + g->mask.y0,
 							     p->ix + g->mask.x1, p->iy + g->mask.y1});
 	seen = (uint64_t)raster_rect_area(on);
+	/* through a target each visible glyph is a target call of its own */
+	through = target ? target_cost(target, box) : 0;
 	p->cacheable = pixels <= TEXT_CACHE_MAX_GLYPH_PIXELS &&
 		       cache_entry_bytes((g->mask.x1 - g->mask.x0 + 3) & ~3, g->mask.y1 - g->mask.y0) <=
 			       e->cache.max;
@@ -90,11 +104,11 @@ static void plan_glyph(struct text_engine *e, const struct text_layout *l, uint3
 		layout_key(l, g, &key);
 		p->entry = (struct glyph_entry *)cache_peek(&e->cache, &key, g->hash);
 		if (p->entry) {
-			p->cost = COST_HIT + seen * COST_BLIT_PIXEL;
+			p->cost = COST_HIT + seen * COST_BLIT_PIXEL + through;
 			return;
 		}
 	}
-	p->cost = COST_MAKE + (l->hinting == TEXT_HINT_LIGHT ? COST_HINT : 0);
+	p->cost = COST_MAKE + (l->hinting == TEXT_HINT_LIGHT ? COST_HINT : 0) + through;
 	if (p->cacheable)
 		p->cost += (uint64_t)g->segments * COST_SEGMENT + (uint64_t)g->length * COST_CELL +
 			   pixels * COST_FILL_PIXEL + seen * COST_BLIT_PIXEL;
@@ -104,7 +118,7 @@ static void plan_glyph(struct text_engine *e, const struct text_layout *l, uint3
 }
 
 uint64_t text_draw_cost(struct text_engine *e, const struct text_layout *l, uint32_t from,
-			uint32_t to, struct raster_rect box)
+			uint32_t to, struct raster_rect box, const struct raster_target *target)
 {
 	uint64_t cost = 0;
 	struct plan p;
@@ -115,21 +129,10 @@ uint64_t text_draw_cost(struct text_engine *e, const struct text_layout *l, uint
 	if (from < to)
 		cost = COST_CALL;
 	for (uint32_t i = from; i < to; i++) {
-		plan_glyph(e, l, i, box, &p);
+		plan_glyph(e, l, i, box, target, &p);
 		cost += p.cost;
 	}
 	return cost;
-}
-
-/* What drawing a glyph through target t adds, the drawing box box. */
-static uint64_t target_cost(const struct raster_target *t, struct raster_rect box)
-{
-	bool clears = t->mask_out &&
-		      (t->mask_op == RASTER_MASK_REPLACE || t->mask_op == RASTER_MASK_INTERSECT);
-	double rows = (double)box.y1 - box.y0, cols = (double)box.x1 - box.x0;
-
-	return COST_TARGET_GLYPH +
-	       (clears ? (uint64_t)(rows * (COST_MASK_ROW + COST_MASK_PIXEL * cols)) : 0);
 }
 
 /* The glyph's outline and the map of its units for p, whose origin lands at (x, y). */
@@ -279,9 +282,7 @@ int text_draw(struct text_engine *e, struct raster_ctx *ctx, struct raster_surfa
 	for (uint32_t i = first; i < l->count; i++) {
 		int err;
 
-		plan_glyph(e, l, i, box, &p);
-		if (p.visible && s->target)
-			p.cost += target_cost(s->target, box);
+		plan_glyph(e, l, i, box, s->target, &p);
 		if (i > first && p.cost > budget - spent)
 			break;
 		spent += p.cost < budget - spent ? p.cost : budget - spent;

@@ -5,8 +5,9 @@
  * no more than it counts); the least recently used mask goes first; hits
  * and misses are the distinct keys a layout's glyphs make; masks over
  * TEXT_CACHE_MAX_GLYPH_PIXELS or over the bound are drawn but not held; a
- * font's masks go with it; text_draw_cost sees the cache; a line drawn at
- * once is the line drawn glyph by glyph.
+ * font's masks go with it; text_draw_cost sees the cache and, through a
+ * target, charges what text_draw does; a line drawn at once is the line
+ * drawn glyph by glyph.
  */
 #include <malloc.h>
 #include <math.h>
@@ -279,12 +280,12 @@ static void test_cost(void)
 	if (!l)
 		goto out;
 	n = text_layout_glyphs(l);
-	cold = text_draw_cost(e, l, 0, n, surf.clip);
+	cold = text_draw_cost(e, l, 0, n, surf.clip, NULL);
 	CHECK(text_draw(e, ctx, &surf, l, &style, &next, UINT64_MAX) == 0 && next == n, "drawn");
-	warm = text_draw_cost(e, l, 0, n, surf.clip);
+	warm = text_draw_cost(e, l, 0, n, surf.clip, NULL);
 	/* what each glyph outside the box adds to the call's own cost */
-	away = text_draw_cost(e, l, 0, n, (struct raster_rect){0, 200, W, H}) -
-	       text_draw_cost(e, l, 0, 1, (struct raster_rect){0, 200, W, H});
+	away = text_draw_cost(e, l, 0, n, (struct raster_rect){0, 200, W, H}, NULL) -
+	       text_draw_cost(e, l, 0, 1, (struct raster_rect){0, 200, W, H}, NULL);
 	CHECK(warm * 3 < cold, "cached %llu, uncached %llu", (unsigned long long)warm,
 	      (unsigned long long)cold);
 	CHECK(away <= 8u * (n - 1), "outside the box: %llu", (unsigned long long)away);
@@ -356,6 +357,108 @@ static void test_target_cost(void)
 	next = 0;
 	CHECK(text_draw(e, ctx, &s, l, &style, &next, (uint64_t)least) == 0 && next < n,
 	      "%u of %u glyphs drawn within %.0f, what all but the first zero", next, n, least);
+out:
+	text_layout_destroy(l);
+	text_font_destroy(f);
+	text_engine_destroy(e);
+}
+
+/*
+ * The least budget with which one text_draw draws all of l onto s, from
+ * an empty cache each time when cold: limit + 1 when none up to limit
+ * does, 0 on an error.
+ */
+static uint64_t least_budget(struct text_engine *e, struct raster_surface *s,
+			     const struct text_layout *l, uint64_t limit, bool cold)
+{
+	struct raster_style style = raster_style_default();
+	uint64_t lo = 1, hi = limit + 1;
+
+	while (lo < hi) {
+		uint64_t mid = lo + (hi - lo) / 2;
+		uint32_t next = 0;
+
+		if (cold)
+			text_cache_clear(e);
+		if (text_draw(e, ctx, s, l, &style, &next, mid))
+			return 0;
+		if (next == text_layout_glyphs(l))
+			hi = mid;
+		else
+			lo = mid + 1;
+	}
+	return lo;
+}
+
+/*
+ * The cost up front through a target is what text_draw charges through
+ * it: with the glyphs cached (nothing to make, every glyph's charge known
+ * before), text_draw_cost less a call's own set-up (what two calls cost
+ * more than one) is the least budget with which text_draw draws the
+ * layout at once, for no target, a stencil, a mask added to and a mask
+ * replaced or intersected (zeroed over the box at each glyph); with the
+ * cache cold (each mark counted as made, where the draw makes it once)
+ * that budget is within it. 'o' and 100 combining marks.
+ */
+static void test_target_cost_up_front(void)
+{
+	static uint8_t mk[W * H], st[W * H];
+	struct raster_stencil_test test = {RASTER_STENCIL_ALWAYS, 0, 0xff, RASTER_STENCIL_KEEP,
+					   RASTER_STENCIL_KEEP, 0xff};
+	struct raster_stencil stencil = {st, W, H, W};
+	struct raster_mask mask = {mk, W, H, W};
+	const struct raster_target targets[] = {
+		{&stencil, &test, NULL, NULL, RASTER_MASK_REPLACE, false},
+		{NULL, NULL, NULL, &mask, RASTER_MASK_UNION, false},
+		{NULL, NULL, NULL, &mask, RASTER_MASK_REPLACE, false},
+		{NULL, NULL, NULL, &mask, RASTER_MASK_INTERSECT, false},
+	};
+	static const char *const names[] = {"none", "stencil", "mask union", "mask replace",
+					    "mask intersect"};
+	struct text_engine *e = text_engine_create(TEXT_CACHE_DEFAULT);
+	struct text_font *f = e ? fixture_font(e, "DejaVu Sans", NULL) : NULL;
+	const uint64_t limit = 1ull << 32; /* over what any of these costs */
+	struct text_layout *l = NULL;
+	char text[1 + 2 * 100];
+	struct text_params p;
+	const char *why;
+	uint32_t n;
+
+	CHECK(f, "font");
+	if (!f)
+		goto out;
+	text[0] = 'o';
+	for (int i = 0; i < 100; i++)
+		text[1 + 2 * i] = (char)0xcc, text[2 + 2 * i] = (char)0x80; /* U+0300 */
+	p = text_params_default(f);
+	p.size = 12;
+	p.x = p.y = 100;
+	CHECK(text_layout_make(e, &p, text, sizeof(text), &l, &why) == 0, "layout");
+	if (!l)
+		goto out;
+	n = text_layout_glyphs(l);
+	for (size_t k = 0; k <= sizeof(targets) / sizeof(targets[0]); k++) {
+		const struct raster_target *t = k ? &targets[k - 1] : NULL;
+		struct raster_surface s = surf;
+		uint64_t cold, warm, call, least;
+
+		/* a box about the glyphs, so that each draw zeroes a little of the mask */
+		s.clip = (struct raster_rect){60, 60, 160, 160};
+		s.target = (struct raster_target *)t;
+		text_cache_clear(e);
+		cold = text_draw_cost(e, l, 0, n, s.clip, t);
+		least = least_budget(e, &s, l, limit, true);
+		CHECK(least && least <= cold, "%s, cold: %llu up front, %llu drawn", names[k],
+		      (unsigned long long)cold, (unsigned long long)least);
+		warm = text_draw_cost(e, l, 0, n, s.clip, t);
+		call = text_draw_cost(e, l, 0, 1, s.clip, t) +
+		       text_draw_cost(e, l, 1, n, s.clip, t) - warm;
+		/* the last draw left every glyph cached */
+		least = least_budget(e, &s, l, limit, false);
+		CHECK(warm - call == least, "%s, cached: %llu up front (%llu a call), %llu drawn",
+		      names[k], (unsigned long long)warm, (unsigned long long)call,
+		      (unsigned long long)least);
+	}
 out:
 	text_layout_destroy(l);
 	text_font_destroy(f);
@@ -476,6 +579,7 @@ int main(void)
 	RUN(test_too_large);
 	RUN(test_cost);
 	RUN(test_target_cost);
+	RUN(test_target_cost_up_front);
 	RUN(test_whole_is_glyph_by_glyph);
 	RUN(test_outlines_bounded);
 	raster_ctx_destroy(ctx);

@@ -565,7 +565,7 @@ static void test_hostile_lengths(void)
 		CHECK(text_layout_bytes(l) <= 128u * TEXT_MAX_BYTES, "%llu bytes",
 		      (unsigned long long)text_layout_bytes(l));
 		CHECK(t < 10, "laid out in %.2f s", t);
-		cost = text_draw_cost(engine, l, 0, text_layout_glyphs(l), surf.clip);
+		cost = text_draw_cost(engine, l, 0, text_layout_glyphs(l), surf.clip, NULL);
 		printf("# 64 KiB at 4096 px rotated: %u glyphs laid out in %.3f s, %llu bytes, cost on "
 		       "%dx%d %llu\n", text_layout_glyphs(l), t, (unsigned long long)text_layout_bytes(l),
 		       W, H, (unsigned long long)cost);

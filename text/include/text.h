@@ -213,21 +213,27 @@ struct text_glyph text_layout_glyph(const struct text_layout *l, uint32_t i);
 
 /*
  * What drawing glyphs [from, to) of l onto a surface whose drawing box is
- * box costs, in the daemon's cost units (daemon/band.h: about a ns): a
- * cached glyph the pixels of its mask within box, a glyph to be rendered
- * the cells its outline crosses and the pixels of its box (clipped), and
- * a glyph outside box almost nothing. It looks at the cache, changes
- * nothing.
+ * box and whose target is target (NULL: none) costs, in the daemon's cost
+ * units (daemon/band.h: about a ns): a cached glyph the pixels of its mask
+ * within box, a glyph to be rendered the cells its outline crosses and
+ * the pixels of its box (clipped), and a glyph outside box almost
+ * nothing; through a target each glyph within box its own target call
+ * and, where the target replaces or intersects its mask, that mask zeroed
+ * over box, as text_draw charges it. Of target only whether it writes a
+ * mask and its operator are looked at (its buffers may not exist yet). It
+ * looks at the cache, changes nothing.
  */
 uint64_t text_draw_cost(struct text_engine *e, const struct text_layout *l, uint32_t from,
-			uint32_t to, struct raster_rect box);
+			uint32_t to, struct raster_rect box, const struct raster_target *target);
 
 /*
  * Draw glyphs *next, *next + 1, ... of l onto s with style's colour, blend
  * and target (its aa mode and rule do not matter: glyphs are exact and
- * nonzero), until all are drawn or what they cost by text_draw_cost passes
- * budget (one glyph at least); *next then names the first glyph not drawn
- * (text_layout_glyphs when done). Each glyph's origin is rounded to 1/4
+ * nonzero), until all are drawn or what they cost by text_draw_cost over
+ * s's drawing box and target passes budget (one glyph at least); *next
+ * then names the first glyph not drawn (text_layout_glyphs when done),
+ * what each glyph costs seen as it comes (a mask made by one is cached
+ * for those after it). Each glyph's origin is rounded to 1/4
  * px, its mask cached by (font, glyph, size, matrix, hinting, quarter
  * position); a glyph the cache does not hold is filled straight onto s at
  * the same position, with the same pixels. Masks are made in ctx's
