@@ -13,7 +13,8 @@
  * sets the clip's values, FREE_BUFFERS drops the buffer; TESSELLATE is
  * answered by TRIANGLES covering the polygon's area. Draws at once are
  * charged to the turn from the end of the one before, and give back the
- * rasterizer's scratch only when they grew it (texts too).
+ * rasterizer's scratch only when they grew it (texts too). A TEXT's cost
+ * up front counts the mask its target zeroes.
  */
 #include <float.h>
 #include <math.h>
@@ -735,6 +736,54 @@ static void a_text_at_once_gives_back_only_the_scratch_it_grew(void)
 	      raster_ctx_bytes(rig.env.raster), big);
 	rig_close();
 }
+
+/*
+ * A TEXT through a mask replaced is refused by its cost up front, nothing
+ * drawn, when zeroing the mask at each glyph would pass BAND_REQUEST_MAX:
+ * 65,536 tiny glyphs down a layer of 340 x 16384 (each 16384 rows at 4
+ * and 0.02 a pixel, 1.16e10 in all); without the mask they are drawn in
+ * slices. (Costed without the target, this one was stopped at its first
+ * glyph by the scratch the target's draw takes, the layer's size in
+ * 32-bit words, past the per-client memory limit.)
+ */
+static void a_text_through_a_mask_replaced_is_costed_so(void)
+{
+	enum { GLYPHS = PROTO_MAX_TEXT };
+	static const char pattern[] = "DejaVu Sans";
+	static uint8_t text[sizeof(struct proto_text) + GLYPHS];
+	struct {
+		struct proto_font_open o;
+		char name[sizeof(pattern) - 1];
+	} font = {{1, PROTO_FONT_PATTERN, 0, sizeof(pattern) - 1}, {0}};
+	struct proto_text t = {.font = 1, .size = 0.25, .x = 200, .y = 100, .m = {0, -1, 1, 0},
+			       .len = GLYPHS};
+	struct proto_set_layer layer = {0, 0, 340, RASTER_MAX_DIM, 0, 1};
+	struct proto_set_mask replace = {0, 1, PROTO_MASK_REPLACE}, off = {0, 0, 0};
+	struct proto_event ev;
+
+	memcpy(font.name, pattern, sizeof(font.name));
+	memcpy(text, &t, sizeof(t));
+	memset(text + sizeof(t), 'l', GLYPHS);
+	CHECK(rig_open() == 0, "setup");
+	rig.env.text = text_engine_create(TEXT_CACHE_DEFAULT);
+	CHECK(rig.env.text != NULL, "no text engine");
+	hello();
+	request(PROTO_FONT_OPEN, 0, &font, sizeof(font));
+	request(PROTO_SET_LAYER, 0, &layer, sizeof(layer));
+	CHECK(next_event().opcode == 0, "FONT_OPEN or SET_LAYER refused");
+	request(PROTO_SET_MASK, 0, &replace, sizeof(replace));
+	CHECK(request(PROTO_TEXT, 0, text, sizeof(text)),
+	      "the TEXT through the mask not done at once");
+	ev = next_event();
+	CHECK(ev.opcode == PROTO_ERROR && ev.u.error.e.code == PROTO_ERR_LIMIT &&
+		      strstr(ev.u.error.text, "would cost"),
+	      "the TEXT through the mask not refused by its cost: %s",
+	      ev.opcode == PROTO_ERROR ? ev.u.error.text : "no error");
+	request(PROTO_SET_MASK, 0, &off, sizeof(off));
+	CHECK(!request(PROTO_TEXT, 0, text, sizeof(text)) && next_event().opcode == 0,
+	      "the TEXT without the mask not drawn in slices");
+	rig_close();
+}
 #endif
 
 int main(void)
@@ -760,6 +809,7 @@ int main(void)
 	RUN(draws_at_once_give_back_only_the_scratch_they_grew);
 #ifdef HAVE_TEXT
 	RUN(a_text_at_once_gives_back_only_the_scratch_it_grew);
+	RUN(a_text_through_a_mask_replaced_is_costed_so);
 #endif
 	return check_done();
 }
