@@ -407,7 +407,7 @@ static void test_target_cost_up_front(void)
 					   RASTER_STENCIL_KEEP, 0xff};
 	struct raster_stencil stencil = {st, W, H, W};
 	struct raster_mask mask = {mk, W, H, W};
-	const struct raster_target targets[] = {
+	struct raster_target targets[] = {
 		{&stencil, &test, NULL, NULL, RASTER_MASK_REPLACE, false},
 		{NULL, NULL, NULL, &mask, RASTER_MASK_UNION, false},
 		{NULL, NULL, NULL, &mask, RASTER_MASK_REPLACE, false},
@@ -438,13 +438,13 @@ static void test_target_cost_up_front(void)
 		goto out;
 	n = text_layout_glyphs(l);
 	for (size_t k = 0; k <= sizeof(targets) / sizeof(targets[0]); k++) {
-		const struct raster_target *t = k ? &targets[k - 1] : NULL;
+		struct raster_target *t = k ? &targets[k - 1] : NULL;
 		struct raster_surface s = surf;
 		uint64_t cold, warm, call, least;
 
 		/* a box about the glyphs, so that each draw zeroes a little of the mask */
 		s.clip = (struct raster_rect){60, 60, 160, 160};
-		s.target = (struct raster_target *)t;
+		s.target = t;
 		text_cache_clear(e);
 		cold = text_draw_cost(e, l, 0, n, s.clip, t);
 		least = least_budget(e, &s, l, limit, true);
