@@ -299,6 +299,23 @@ out:
 	text_engine_destroy(e);
 }
 
+/* 'o' under 100 combining graves (U+0300) at 12 px, its origin at (100, 100); NULL if not made. */
+static struct text_layout *marks_layout(struct text_engine *e, struct text_font *f)
+{
+	struct text_params p = text_params_default(f);
+	struct text_layout *l = NULL;
+	char text[1 + 2 * 100];
+	const char *why;
+
+	text[0] = 'o';
+	for (int i = 0; i < 100; i++)
+		text[1 + 2 * i] = (char)0xcc, text[2 + 2 * i] = (char)0x80;
+	p.size = 12;
+	p.x = p.y = 100;
+	CHECK(text_layout_make(e, &p, text, sizeof(text), &l, &why) == 0, "layout");
+	return l;
+}
+
 /*
  * Through a target whose mask is replaced, each glyph drawn zeroes the
  * mask over the whole box outside it: text_draw's budget counts that, at
@@ -316,22 +333,13 @@ static void test_target_cost(void)
 	struct raster_target t = {NULL, NULL, NULL, &mask, RASTER_MASK_REPLACE, false};
 	struct raster_surface s = surf;
 	struct text_layout *l = NULL;
-	char text[1 + 2 * 100];
 	double least = 0;
-	struct text_params p;
-	const char *why;
 	uint32_t next = 0, n;
 
 	CHECK(f, "font");
 	if (!f)
 		goto out;
-	text[0] = 'o';
-	for (int i = 0; i < 100; i++)
-		text[1 + 2 * i] = (char)0xcc, text[2 + 2 * i] = (char)0x80; /* U+0300 */
-	p = text_params_default(f);
-	p.size = 12;
-	p.x = p.y = 100;
-	CHECK(text_layout_make(e, &p, text, sizeof(text), &l, &why) == 0, "layout");
+	l = marks_layout(e, f);
 	if (!l)
 		goto out;
 	s.target = &t;
@@ -419,21 +427,12 @@ static void test_target_cost_up_front(void)
 	struct text_font *f = e ? fixture_font(e, "DejaVu Sans", NULL) : NULL;
 	const uint64_t limit = 1ull << 32; /* over what any of these costs */
 	struct text_layout *l = NULL;
-	char text[1 + 2 * 100];
-	struct text_params p;
-	const char *why;
 	uint32_t n;
 
 	CHECK(f, "font");
 	if (!f)
 		goto out;
-	text[0] = 'o';
-	for (int i = 0; i < 100; i++)
-		text[1 + 2 * i] = (char)0xcc, text[2 + 2 * i] = (char)0x80; /* U+0300 */
-	p = text_params_default(f);
-	p.size = 12;
-	p.x = p.y = 100;
-	CHECK(text_layout_make(e, &p, text, sizeof(text), &l, &why) == 0, "layout");
+	l = marks_layout(e, f);
 	if (!l)
 		goto out;
 	n = text_layout_glyphs(l);
