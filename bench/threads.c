@@ -30,6 +30,7 @@
 #define WIDTH 1920
 #define HEIGHT 1080
 #define MAX_REPS 64
+#define MAX_WAYS 3
 #define SEED 2
 
 struct stripes_job {
@@ -74,19 +75,36 @@ static void compose_half(void *arg, unsigned i)
 				   WIDTH);
 }
 
-/* Median wall ms of reps runs of job's n parts on pool (NULL: the caller), the canvas zeroed first. */
-static double time_runs(struct workers *pool, struct stripes_job *j, void (*job)(void *, unsigned),
-			unsigned n, unsigned reps)
+/* One way of drawing a job: its parts, the pool that runs them (NULL: the caller), its canvas. */
+struct timed {
+	struct workers *pool;
+	void (*job)(void *, unsigned);
+	unsigned n;
+	struct raster_surface s;
+	double ms; /* the median */
+};
+
+/*
+ * The median wall ms of reps runs of each way, the canvas zeroed first,
+ * the ways taking turns in every repetition: a change of the cores' speed
+ * during the measurement (seen on this shared machine) then moves all of
+ * them alike, not one block of runs. nways <= MAX_WAYS.
+ */
+static void time_runs(struct stripes_job *j, struct timed *w, size_t nways, unsigned reps)
 {
-	double t[MAX_REPS], t0;
+	double t[MAX_WAYS][MAX_REPS], t0;
 
 	for (unsigned i = 0; i <= reps; i++) {
-		canvas_zero(&j->s);
-		t0 = wall_ms();
-		workers_run(pool, job, j, n);
-		t[i ? i - 1 : 0] = wall_ms() - t0; /* i == 0 is the untimed warm-up */
+		for (size_t k = 0; k < nways; k++) {
+			j->s = w[k].s;
+			canvas_zero(&j->s);
+			t0 = wall_ms();
+			workers_run(w[k].pool, w[k].job, j, w[k].n);
+			t[k][i ? i - 1 : 0] = wall_ms() - t0; /* i == 0 is the untimed warm-up */
+		}
 	}
-	return timing_median(t, reps);
+	for (size_t k = 0; k < nways; k++)
+		w[k].ms = timing_median(t[k], reps);
 }
 
 static void whole(void *arg, unsigned i)
@@ -101,18 +119,23 @@ static int scene_line(struct workers *pool, struct stripes_job *j, struct raster
 		      const struct scene_workload *w, unsigned reps, bool quick)
 {
 	struct scene *sc = scene_create(w->id, quick ? w->count / 5 : w->count, WIDTH, HEIGHT, SEED);
-	double ms1, ms1s, ms2, speedup;
 	struct raster_surface one = j->s;
+	struct timed ways[] = {
+		{NULL, whole, 1, one, 0},
+		{NULL, draw_stripe, 2, one, 0},
+		{pool, draw_stripe, 2, *two, 0},
+	};
+	double ms1, ms1s, ms2, speedup;
 	bool same;
 
 	if (!sc)
 		return -ENOMEM;
 	j->sc = sc;
-	ms1 = time_runs(NULL, j, whole, 1, reps);
-	ms1s = time_runs(NULL, j, draw_stripe, 2, reps);
-	j->s = *two;
-	ms2 = time_runs(pool, j, draw_stripe, 2, reps);
+	time_runs(j, ways, 3, reps);
 	j->s = one;
+	ms1 = ways[0].ms;
+	ms1s = ways[1].ms;
+	ms2 = ways[2].ms;
 	same = !memcmp(one.pixels, two->pixels, (size_t)WIDTH * HEIGHT * 4);
 	speedup = ms1 / ms2;
 	printf("threads scene=%s mode=%s alpha=0.50 shapes=%u ms_1=%.3f ms_1s=%.3f ms_2=%.3f "
@@ -127,6 +150,10 @@ static int scene_line(struct workers *pool, struct stripes_job *j, struct raster
 static void compose_line(struct workers *pool, struct stripes_job *j, unsigned reps)
 {
 	uint32_t *src = malloc((size_t)WIDTH * HEIGHT * 4);
+	struct timed ways[] = {
+		{NULL, compose_half, 2, j->s, 0},
+		{pool, compose_half, 2, j->s, 0},
+	};
 	double ms1, ms2;
 
 	if (!src)
@@ -134,8 +161,9 @@ static void compose_line(struct workers *pool, struct stripes_job *j, unsigned r
 	for (size_t i = 0; i < (size_t)WIDTH * HEIGHT; i++)
 		src[i] = (uint32_t)(i * 2654435761u) & 0x7f7f7f7fu; /* translucent, premultiplied */
 	j->src = src;
-	ms1 = time_runs(NULL, j, compose_half, 2, reps);
-	ms2 = time_runs(pool, j, compose_half, 2, reps);
+	time_runs(j, ways, 2, reps);
+	ms1 = ways[0].ms;
+	ms2 = ways[1].ms;
 	printf("threads scene=compose size=%dx%d ms_1=%.3f ms_2=%.3f speedup=%.2f "
 	       "target=speedup>=1.5 pass=%s\n",
 	       WIDTH, HEIGHT, ms1, ms2, ms1 / ms2, ms1 / ms2 >= 1.5 ? "yes" : "no");
