@@ -184,6 +184,28 @@ __attribute__((target("avx512f,avx512bw"))) static inline blend_z16 blend_mul16(
 }
 
 /*
+ * SRC_OVER of src onto the n >= W pixels at d, W a step in vectors of
+ * type V, by MUL(pixels, a) + src (a: 255 - src's alpha in every 16-bit
+ * lane): the last W are blended before the others are written and stored
+ * after them, so where they overlap the steps before, both wrote the same
+ * values. blend_span4, span_avx2 and blend_span16_inline are this loop at
+ * their widths.
+ */
+#define BLEND_SPAN_STEPS(V, W, MUL, d, n, a, src) \
+	do { \
+		V span_v, span_last; \
+		int32_t span_i = 0; \
+		memcpy(&span_last, (d) + (n) - (W), sizeof(span_last)); \
+		span_last = MUL(span_last, a) + (src); \
+		for (; span_i + (W) < (n); span_i += (W)) { \
+			memcpy(&span_v, (d) + span_i, sizeof(span_v)); \
+			span_v = MUL(span_v, a) + (src); \
+			memcpy((d) + span_i, &span_v, sizeof(span_v)); \
+		} \
+		memcpy((d) + (n) - (W), &span_last, sizeof(span_last)); \
+	} while (0)
+
+/*
  * blend_span4 of n >= 16 pixels, bit for bit, sixteen a step, for callers
  * that have checked the CPU has AVX-512 F and BW (blend_span.c).
  */
@@ -198,17 +220,8 @@ __attribute__((target("avx512f,avx512bw"))) static inline void
 blend_span16_inline(uint32_t *d, int32_t n, uint32_t src)
 {
 	const blend_z32 a = (blend_z32){ 0 } + (uint16_t)(255 - (src >> 24));
-	blend_z16 v, last;
-	int32_t i = 0;
 
-	memcpy(&last, d + n - 16, sizeof(last));
-	last = blend_mul16(last, a) + src;
-	for (; i + 16 < n; i += 16) {
-		memcpy(&v, d + i, sizeof(v));
-		v = blend_mul16(v, a) + src;
-		memcpy(d + i, &v, sizeof(v));
-	}
-	memcpy(d + n - 16, &last, sizeof(last));
+	BLEND_SPAN_STEPS(blend_z16, 16, blend_mul16, d, n, a, src);
 }
 
 /*
@@ -229,30 +242,19 @@ static inline bool blend_oct_op(enum raster_blend op)
 
 /*
  * SRC_OVER of a translucent src (alpha below 255) onto n pixels, four a
- * step; the last four are blended before the others are written and
- * stored after them, so where they overlap the steps before, both wrote
- * the same values.
+ * step (BLEND_SPAN_STEPS).
  */
 static inline void blend_span4(uint32_t *d, int32_t n, uint32_t src)
 {
 	uint32_t ia = 255 - (src >> 24);
 	blend_v8 a = (blend_v8){ 0 } + (uint16_t)ia;
-	blend_v4 v, last;
-	int32_t i = 0;
 
 	if (n < 4) {
-		for (; i < n; i++)
+		for (int32_t i = 0; i < n; i++)
 			d[i] = src + blend_mul(d[i], ia);
 		return;
 	}
-	memcpy(&last, d + n - 4, sizeof(last));
-	last = blend_mul4(last, a) + src;
-	for (; i + 4 < n; i += 4) {
-		memcpy(&v, d + i, sizeof(v));
-		v = blend_mul4(v, a) + src;
-		memcpy(d + i, &v, sizeof(v));
-	}
-	memcpy(d + n - 4, &last, sizeof(last));
+	BLEND_SPAN_STEPS(blend_v4, 4, blend_mul4, d, n, a, src);
 }
 
 /* Runs at least this long are blended by blend_span_long. */

@@ -13,17 +13,8 @@
 __attribute__((target("avx2"))) static void span_avx2(uint32_t *d, int32_t n, uint32_t src)
 {
 	const blend_w16 a = (blend_w16){ 0 } + (uint16_t)(255 - (src >> 24));
-	blend_w8 v, last;
-	int32_t i = 0;
 
-	memcpy(&last, d + n - 8, sizeof(last));
-	last = blend_mul8(last, a) + src;
-	for (; i + 8 < n; i += 8) {
-		memcpy(&v, d + i, sizeof(v));
-		v = blend_mul8(v, a) + src;
-		memcpy(d + i, &v, sizeof(v));
-	}
-	memcpy(d + n - 8, &last, sizeof(last));
+	BLEND_SPAN_STEPS(blend_w8, 8, blend_mul8, d, n, a, src);
 }
 
 /* blend_span4 sixteen pixels a step: n >= 16; the last sixteen as its last four. */
