@@ -304,26 +304,17 @@ int raster_fill_path(struct raster_ctx *ctx, struct raster_surface *s,
 	return raster_fill_polygon(ctx, s, f.pts, f.counts, f.ncontours, style);
 }
 
-int raster_path_coverage(struct raster_ctx *ctx, struct raster_mask *mask,
-			 const struct raster_path *path, const struct raster_affine *m,
+/* The exact area coverage of the flattening f under rule into mask (checked). */
+static int flat_coverage(struct raster_ctx *ctx, struct raster_mask *mask, const struct flat *f,
 			 enum raster_fill_rule rule)
 {
-	struct flat f;
-	int err = 0;
-
-	if (!ctx || mask_check(mask) || (unsigned)rule >= RASTER_FILL_COUNT)
-		return -EINVAL;
-	err = path_flatten(&ctx->flat, path, m, RASTER_PATH_TOLERANCE, &f);
-	if (err)
-		return err;
-
 	int32_t w = mask->width, h = mask->height;
 	struct raster_rect box = raster_rect_of_size(w, h);
 	struct raster_surface area = {NULL, w, h, w, box, NULL};
-	bool inside = f.x0 >= 0 && f.y0 >= 0 && f.x1 <= w && f.y1 <= h;
+	bool inside = f->x0 >= 0 && f->y0 >= 0 && f->x1 <= w && f->y1 <= h;
 	struct rings r;
+	int err = clip_rings_fixed(ctx, f->pts, f->counts, f->ncontours, box, inside, CELL_SHIFT, &r);
 
-	err = clip_rings_fixed(ctx, f.pts, f.counts, f.ncontours, box, inside, CELL_SHIFT, &r);
 	if (!err && r.ncontours)
 		err = fill_exact_reserve(ctx, r.npts, (r.max.x >> CELL_SHIFT) - (r.min.x >> CELL_SHIFT) + 1,
 					 ((r.max.y + CELL_ONE - 1) >> CELL_SHIFT) - (r.min.y >> CELL_SHIFT));
@@ -344,4 +335,43 @@ int raster_path_coverage(struct raster_ctx *ctx, struct raster_mask *mask,
 	};
 
 	return fill_exact(ctx, &r, &p);
+}
+
+int raster_path_coverage(struct raster_ctx *ctx, struct raster_mask *mask,
+			 const struct raster_path *path, const struct raster_affine *m,
+			 enum raster_fill_rule rule)
+{
+	struct flat f;
+	int err = 0;
+
+	if (!ctx || mask_check(mask) || (unsigned)rule >= RASTER_FILL_COUNT)
+		return -EINVAL;
+	err = path_flatten(&ctx->flat, path, m, RASTER_PATH_TOLERANCE, &f);
+	if (err)
+		return err;
+	return flat_coverage(ctx, mask, &f, rule);
+}
+
+int raster_polygon_coverage(struct raster_ctx *ctx, struct raster_mask *mask,
+			    const struct raster_point *pts, const uint32_t *counts,
+			    uint32_t ncontours, enum raster_fill_rule rule)
+{
+	struct flat f = {pts, counts, ncontours, 0, INFINITY, INFINITY, -INFINITY, -INFINITY};
+
+	if (!ctx || mask_check(mask) || (unsigned)rule >= RASTER_FILL_COUNT ||
+	    (ncontours && !counts))
+		return -EINVAL;
+	for (uint32_t i = 0; i < ncontours; i++)
+		f.npts += counts[i];
+	if (f.npts && !pts)
+		return -EINVAL;
+	for (size_t i = 0; i < f.npts; i++) {
+		double x = pts[i].x, y = pts[i].y;
+
+		if (!isfinite(x) || !isfinite(y))
+			return -EINVAL;
+		f.x0 = x < f.x0 ? x : f.x0, f.y0 = y < f.y0 ? y : f.y0;
+		f.x1 = x > f.x1 ? x : f.x1, f.y1 = y > f.y1 ? y : f.y1;
+	}
+	return flat_coverage(ctx, mask, &f, rule);
 }

@@ -153,6 +153,19 @@ static int glyph_outline(struct text_font *f, const struct text_layout *l, uint3
 	return err;
 }
 
+/* The coverage of o mapped by a into mask, its curves flattened as outline_flatten says. */
+static int coverage_of(struct text_engine *e, struct raster_ctx *ctx, struct raster_mask *mask,
+		       const struct outline *o, const struct raster_affine *a)
+{
+	struct glyph_poly g;
+	int err = outline_flatten(e, o, a, &g);
+
+	if (err == 1)
+		return raster_path_coverage(ctx, mask, &o->path, a, RASTER_FILL_NONZERO);
+	return err ? err : raster_polygon_coverage(ctx, mask, g.pts, g.counts, g.ncontours,
+						   RASTER_FILL_NONZERO);
+}
+
 /* The mask of p made into a new cache entry; NULL when the cache cannot hold it. */
 static struct glyph_entry *make_mask(struct text_engine *e, struct raster_ctx *ctx,
 				     const struct text_layout *l, const struct plan *p, int *err)
@@ -177,7 +190,7 @@ static struct glyph_entry *make_mask(struct text_engine *e, struct raster_ctx *c
 			     (double)(lg->qy & 3) / 4 - lg->mask.y0, &hinted, &o, &a);
 	mask = (struct raster_mask){g->a, w, h, w};
 	if (!*err)
-		*err = raster_path_coverage(ctx, &mask, &o->path, &a, RASTER_FILL_NONZERO);
+		*err = coverage_of(e, ctx, &mask, o, &a);
 	if (*err) {
 		cache_remove(&e->cache, g);
 		return NULL;
@@ -185,13 +198,15 @@ static struct glyph_entry *make_mask(struct text_engine *e, struct raster_ctx *c
 	return g;
 }
 
-static int fill_direct(struct raster_ctx *ctx, struct raster_surface *s, const struct text_layout *l,
-		       const struct plan *p, const struct raster_style *style)
+static int fill_direct(struct text_engine *e, struct raster_ctx *ctx, struct raster_surface *s,
+		       const struct text_layout *l, const struct plan *p,
+		       const struct raster_style *style)
 {
 	const struct layout_glyph *lg = p->g;
 	struct text_font *f = (struct text_font *)(lg->fallback ? l->fallback : l->font);
 	struct raster_style exact = *style;
 	const struct outline *o;
+	struct glyph_poly g;
 	struct raster_affine a;
 	struct outline hinted;
 	int err = glyph_outline(f, l, lg->id, p->ix + (double)(lg->qx & 3) / 4,
@@ -202,7 +217,10 @@ static int fill_direct(struct raster_ctx *ctx, struct raster_surface *s, const s
 	exact.aa = RASTER_AA_EXACT;
 	exact.rule = RASTER_FILL_NONZERO;
 	exact.method = RASTER_METHOD_SCANLINE;
-	return raster_fill_path(ctx, s, &o->path, &a, &exact);
+	err = outline_flatten(e, o, &a, &g);
+	if (err == 1)
+		return raster_fill_path(ctx, s, &o->path, &a, &exact);
+	return err ? err : raster_fill_polygon(ctx, s, g.pts, g.counts, g.ncontours, &exact);
 }
 
 /*
@@ -255,7 +273,7 @@ static int draw_glyph(struct text_engine *e, struct raster_ctx *ctx, struct rast
 			return err;
 	}
 	if (!g)
-		return fill_direct(ctx, s, l, p, style);
+		return fill_direct(e, ctx, s, l, p, style);
 	if (!q->n)
 		q->first = i;
 	q->m[q->n++] = (struct raster_placed_mask){{g->a, g->w, g->h, g->w},

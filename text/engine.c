@@ -94,26 +94,59 @@ void text_engine_destroy(struct text_engine *e)
 	free(e->memory);
 	free(e->pts);
 	free(e->ops);
+	free(e->flat_pts);
+	free(e->flat_counts);
 	free(e);
+}
+
+/* p, of *cap elements of size bytes, grown to hold n > *cap (doubling); NULL when out of memory. */
+static void *grow(void *p, uint32_t *cap, uint32_t n, size_t size)
+{
+	uint64_t want = *cap ? *cap : 256;
+
+	while (want < n)
+		want *= 2;
+	want = want > UINT32_MAX ? n : want;
+	p = realloc(p, (size_t)want * size);
+	if (p)
+		*cap = (uint32_t)want;
+	return p;
 }
 
 int engine_scratch(struct text_engine *e, uint32_t nops, uint32_t npts)
 {
-	if (nops > e->ops_cap) {
-		uint8_t *ops = realloc(e->ops, nops);
+	void *p;
 
-		if (!ops)
+	if (nops > e->ops_cap) {
+		p = grow(e->ops, &e->ops_cap, nops, 1);
+		if (!p)
 			return -ENOMEM;
-		e->ops = ops;
-		e->ops_cap = nops;
+		e->ops = p;
 	}
 	if (npts > e->pts_cap) {
-		struct raster_point *pts = realloc(e->pts, (size_t)npts * sizeof(*pts));
-
-		if (!pts)
+		p = grow(e->pts, &e->pts_cap, npts, sizeof(*e->pts));
+		if (!p)
 			return -ENOMEM;
-		e->pts = pts;
-		e->pts_cap = npts;
+		e->pts = p;
+	}
+	return 0;
+}
+
+int engine_flat_scratch(struct text_engine *e, uint32_t npts, uint32_t ncontours)
+{
+	void *p;
+
+	if (npts > e->flat_pts_cap) {
+		p = grow(e->flat_pts, &e->flat_pts_cap, npts, sizeof(*e->flat_pts));
+		if (!p)
+			return -ENOMEM;
+		e->flat_pts = p;
+	}
+	if (ncontours > e->flat_counts_cap) {
+		p = grow(e->flat_counts, &e->flat_counts_cap, ncontours, sizeof(*e->flat_counts));
+		if (!p)
+			return -ENOMEM;
+		e->flat_counts = p;
 	}
 	return 0;
 }

@@ -73,10 +73,14 @@ struct text_engine {
 	uint32_t serial;	/* the last font's */
 	/* an outline a font does not keep, until the next one */
 	struct outline outline;
-	/* text_glyph_path's points and a hinted (or not kept) outline's, grown as needed */
+	/* a hinted (or not kept) outline's points, grown as needed */
 	struct raster_point *pts;
 	uint8_t *ops;
 	uint32_t pts_cap, ops_cap;
+	/* the flattening of the glyph filled now or text_glyph_path's (flatten.c), grown as needed */
+	struct raster_point *flat_pts;
+	uint32_t *flat_counts;
+	uint32_t flat_pts_cap, flat_counts_cap;
 };
 
 struct text_font {
@@ -135,6 +139,8 @@ int font_outline_hinted(struct text_font *f, uint32_t id, double size, struct ou
 /* outline.c */
 /* The affine map from an outline's units to the surface: scale s, y flipped, matrix m, origin (x, y). */
 struct raster_affine outline_map(double s, const double m[4], double x, double y);
+/* Point p of an outline mapped by a. */
+struct raster_point outline_point(const struct raster_affine *a, struct raster_point p);
 /* The exact box of o's curves mapped by a: false when o has no ink. */
 bool outline_box(const struct outline *o, const struct raster_affine *a, double box[4]);
 /*
@@ -146,6 +152,26 @@ void outline_work(const struct outline *o, const struct raster_affine *a, double
 		  double *length);
 /* Grow e's scratch to hold nops ops and npts points: 0 or -ENOMEM. */
 int engine_scratch(struct text_engine *e, uint32_t nops, uint32_t npts);
+/* Grow e's flattening scratch to hold npts points and ncontours counts (doubling): 0 or -ENOMEM. */
+int engine_flat_scratch(struct text_engine *e, uint32_t npts, uint32_t ncontours);
+
+/* flatten.c */
+/* An outline flattened: contours as raster_fill_polygon takes them. */
+struct glyph_poly {
+	const struct raster_point *pts;
+	const uint32_t *counts;
+	uint32_t ncontours, npts;
+};
+/*
+ * o mapped by a, its quadratics cut into chords that straddle them within
+ * RASTER_PATH_TOLERANCE (fewer than raster_path_flatten makes), into *out
+ * in e's flattening scratch (until its next use): what text_draw fills.
+ * 1 when o has cubics (left to raster_path_flatten, nothing made), 0,
+ * -EINVAL (o not begun by a move), -ENOMEM, -E2BIG (past
+ * RASTER_PATH_MAX_POINTS).
+ */
+int outline_flatten(struct text_engine *e, const struct outline *o, const struct raster_affine *a,
+		    struct glyph_poly *out);
 
 /* cache.c */
 void cache_init(struct glyph_cache *c, size_t max);

@@ -2,7 +2,7 @@
 /*
  * Outlines mapped onto the surface: the map from font units (or hinted
  * pixels), their exact box under it, their length (what filling costs) and
- * text_glyph_path.
+ * text_glyph_path (their flattening, flatten.c).
  */
 #include <errno.h>
 #include <math.h>
@@ -14,7 +14,7 @@ struct raster_affine outline_map(double s, const double m[4], double x, double y
 	return (struct raster_affine){m[0] * s, -m[1] * s, m[2] * s, -m[3] * s, x, y};
 }
 
-static struct raster_point map(const struct raster_affine *a, struct raster_point p)
+struct raster_point outline_point(const struct raster_affine *a, struct raster_point p)
 {
 	return (struct raster_point){a->xx * p.x + a->xy * p.y + a->x0,
 				     a->yx * p.x + a->yy * p.y + a->y0};
@@ -98,12 +98,12 @@ bool outline_box(const struct outline *o, const struct raster_affine *a, double 
 		switch (p->ops[i]) {
 		case RASTER_PATH_MOVE:
 		case RASTER_PATH_LINE:
-			cur = map(a, p->pts[k++]);
+			cur = outline_point(a, p->pts[k++]);
 			grow(box, cur.x, cur.y);
 			break;
 		case RASTER_PATH_QUAD:
-			q[0] = map(a, p->pts[k]);
-			q[1] = map(a, p->pts[k + 1]);
+			q[0] = outline_point(a, p->pts[k]);
+			q[1] = outline_point(a, p->pts[k + 1]);
 			k += 2;
 			grow(box, q[1].x, q[1].y);
 			if (!inside(box, q[0])) {
@@ -113,9 +113,9 @@ bool outline_box(const struct outline *o, const struct raster_affine *a, double 
 			cur = q[1];
 			break;
 		default:
-			q[0] = map(a, p->pts[k]);
-			q[1] = map(a, p->pts[k + 1]);
-			q[2] = map(a, p->pts[k + 2]);
+			q[0] = outline_point(a, p->pts[k]);
+			q[1] = outline_point(a, p->pts[k + 1]);
+			q[2] = outline_point(a, p->pts[k + 2]);
 			k += 3;
 			grow(box, q[2].x, q[2].y);
 			if (!inside(box, q[0]) || !inside(box, q[1])) {
@@ -148,7 +148,7 @@ void outline_work(const struct outline *o, const struct raster_affine *a, double
 		uint32_t n = p->ops[i] == RASTER_PATH_QUAD ? 2 : p->ops[i] == RASTER_PATH_CUBIC ? 3 : 1;
 
 		for (uint32_t j = 0; j < n; j++)
-			q[j] = map(a, p->pts[k++]);
+			q[j] = outline_point(a, p->pts[k++]);
 		if (p->ops[i] == RASTER_PATH_MOVE) {
 			len += hypot(prev.x - start.x, prev.y - start.y);
 			start = prev = q[0];
@@ -173,6 +173,20 @@ void outline_work(const struct outline *o, const struct raster_affine *a, double
 	*length = len + hypot(prev.x - start.x, prev.y - start.y);
 }
 
+/* o mapped by a, curves and all, into e's scratch (where a hinted o lies already: in place). */
+static int mapped(struct text_engine *e, const struct outline *o, const struct raster_affine *a,
+		  struct raster_path *path)
+{
+	int err = engine_scratch(e, 0, o->path.npts);
+
+	if (err)
+		return err;
+	for (uint32_t i = 0; i < o->path.npts; i++)
+		e->pts[i] = outline_point(a, o->path.pts[i]);
+	*path = (struct raster_path){o->path.ops, o->path.nops, e->pts, o->path.npts};
+	return 0;
+}
+
 int text_glyph_path(struct text_engine *e, const struct text_font *f, uint32_t id, double size,
 		    const double m[4], enum text_hinting hinting, double x, double y,
 		    struct raster_path *path)
@@ -181,6 +195,7 @@ int text_glyph_path(struct text_engine *e, const struct text_font *f, uint32_t i
 	struct raster_affine a;
 	struct outline hinted;
 	const struct outline *o;
+	struct glyph_poly g;
 	const char *why;
 	int err;
 
@@ -200,12 +215,17 @@ int text_glyph_path(struct text_engine *e, const struct text_font *f, uint32_t i
 			return err;
 		a = outline_map(size / f->upem, m, x, y);
 	}
-	err = engine_scratch(e, 0, o->path.npts);
+	err = outline_flatten(e, o, &a, &g);
+	if (err == 1)
+		return mapped(e, o, &a, path);
+	if (!err)
+		err = engine_scratch(e, g.npts, 0);
 	if (err)
 		return err;
-	/* a hinted outline is in the scratch already: mapped in place */
-	for (uint32_t i = 0; i < o->path.npts; i++)
-		e->pts[i] = map(&a, o->path.pts[i]);
-	*path = (struct raster_path){o->path.ops, o->path.nops, e->pts, o->path.npts};
+	/* the contours as moves and lines */
+	for (uint32_t c = 0, i = 0; c < g.ncontours; i += g.counts[c++])
+		for (uint32_t j = 0; j < g.counts[c]; j++)
+			e->ops[i + j] = j ? RASTER_PATH_LINE : RASTER_PATH_MOVE;
+	*path = (struct raster_path){e->ops, g.npts, g.pts, g.npts};
 	return 0;
 }

@@ -954,6 +954,18 @@ int raster_path_coverage(struct raster_ctx *ctx, struct raster_mask *mask,
 			 enum raster_fill_rule rule);
 
 /*
+ * The exact area coverage of the polygon pts, counts, ncontours (as
+ * raster_fill_polygon takes it) under rule into mask, as
+ * raster_path_coverage writes it: the same bytes as raster_path_coverage
+ * of a path of those points as lines with the identity map. 0, -EINVAL (a
+ * bad mask or rule, a point not finite; the mask unchanged), -ENOMEM or
+ * -E2BIG (unchanged too).
+ */
+int raster_polygon_coverage(struct raster_ctx *ctx, struct raster_mask *mask,
+			    const struct raster_point *pts, const uint32_t *counts,
+			    uint32_t ncontours, enum raster_fill_rule rule);
+
+/*
  * Draw style's colour at the coverage cov gives, with cov's pixel (0, 0)
  * on the surface's pixel (x, y) (any integers: the part of cov that falls
  * outside clip ∩ surface is not drawn), blended with style->blend, through

@@ -396,11 +396,12 @@ static void test_coverage_against_exact_area(void)
 }
 
 /*
- * A glyph's mask (raster_path_coverage, which a cached glyph's is) holds
- * raster_fill_path's pixels bit for bit (opaque white onto black: each
- * colour channel the coverage), under both rules: the glyphs above,
- * overlapping contours included, at sizes 3 to 250 px, upright, rotated
- * and sheared, at sub-pixel origins.
+ * A glyph's mask (raster_path_coverage of text_glyph_path's moves and
+ * lines) holds raster_fill_path's pixels bit for bit (opaque white onto
+ * black: each colour channel the coverage), and raster_polygon_coverage
+ * of the same points (a cached glyph's mask) its bytes, under both rules:
+ * the glyphs above, overlapping contours included, at sizes 3 to 250 px,
+ * upright, rotated and sheared, at sub-pixel origins.
  */
 static void test_mask_is_fill_path(void)
 {
@@ -410,12 +411,12 @@ static void test_mask_is_fill_path(void)
 	struct raster_style style = raster_style_default();
 	char *path = NULL;
 	struct text_font *f = fixture_font(engine, "DejaVu Sans", &path);
-	uint8_t *a = malloc(512 * 512);
-	uint32_t *px = malloc(512 * 512 * sizeof(*px));
+	uint8_t *a = malloc(512 * 512), *b = malloc(512 * 512);
+	uint32_t *px = malloc(512 * 512 * sizeof(*px)), counts[4096];
 	FT_Face face = NULL;
 	int images = 0, bad = 0;
 
-	CHECK(f && a && px && FT_New_Face(ft, path, 0, &face) == 0, "set up");
+	CHECK(f && a && b && px && FT_New_Face(ft, path, 0, &face) == 0, "set up");
 	for (size_t i = 0; face && i < sizeof(latin) / sizeof(latin[0]); i++) {
 		uint32_t id = FT_Get_Char_Index(face, latin[i]);
 
@@ -424,9 +425,11 @@ static void test_mask_is_fill_path(void)
 			const double *m = ms[(i + k) % 3];
 			struct raster_mask mask = {a, 2 * (int)sizes[k] + 6, 2 * (int)sizes[k] + 6,
 						   2 * (int)sizes[k] + 6};
+			struct raster_mask poly = {b, mask.width, mask.height, mask.width};
 			struct raster_surface sf = {px, mask.width, mask.height, mask.width,
 						    {0, 0, mask.width, mask.height}, NULL};
 			struct raster_path gp;
+			uint32_t nc;
 
 			style.rule = (enum raster_fill_rule)((i + k / 2) & 1);
 			for (int j = 0; j < mask.width * mask.height; j++)
@@ -438,6 +441,18 @@ static void test_mask_is_fill_path(void)
 			      "glyph %u size %g", id, sizes[k]);
 			for (int j = 0; j < mask.width * mask.height; j++)
 				bad += a[j] != (px[j] & 0xff);
+			/* the same path's points as polygons: the same bytes */
+			nc = 0;
+			for (uint32_t j = 0; j < gp.npts && j < 4096; j++) {
+				if (gp.ops[j] == RASTER_PATH_MOVE)
+					counts[nc++] = 0;
+				counts[nc - 1]++;
+			}
+			CHECK(gp.npts < 4096 && raster_polygon_coverage(ctx, &poly, gp.pts, counts, nc,
+								       style.rule) == 0,
+			      "glyph %u size %g as polygons", id, sizes[k]);
+			for (int j = 0; j < mask.width * mask.height; j++)
+				bad += a[j] != poly.a[j];
 			images++;
 		}
 	}
@@ -447,7 +462,198 @@ static void test_mask_is_fill_path(void)
 	text_font_destroy(f);
 	free(path);
 	free(a);
+	free(b);
 	free(px);
+}
+
+/* The quadratic a, c, b at t. */
+static struct oracle_pt quad_at(struct oracle_pt a, struct oracle_pt c, struct oracle_pt b,
+				double t)
+{
+	double u = 1 - t;
+
+	return (struct oracle_pt){u * u * a.x + 2 * u * t * c.x + t * t * b.x,
+				  u * u * a.y + 2 * u * t * c.y + t * t * b.y};
+}
+
+/* The distance from x to the quadratic a, c, b: the nearest of 64 steps, then Newton's. */
+static double quad_distance(struct oracle_pt a, struct oracle_pt c, struct oracle_pt b,
+			    struct oracle_pt x)
+{
+	double best = INFINITY, t = 0;
+
+	for (int i = 0; i <= 64; i++) {
+		struct oracle_pt p = quad_at(a, c, b, i / 64.0);
+		double d = hypot(p.x - x.x, p.y - x.y);
+
+		if (d < best)
+			best = d, t = i / 64.0;
+	}
+	for (int k = 0; k < 8; k++) {
+		struct oracle_pt p = quad_at(a, c, b, t);
+		/* B' and B'' of the curve at t */
+		double dx = 2 * ((1 - t) * (c.x - a.x) + t * (b.x - c.x));
+		double dy = 2 * ((1 - t) * (c.y - a.y) + t * (b.y - c.y));
+		double ex = 2 * (a.x - 2 * c.x + b.x), ey = 2 * (a.y - 2 * c.y + b.y);
+		double f = (p.x - x.x) * dx + (p.y - x.y) * dy;
+		double g = dx * dx + dy * dy + (p.x - x.x) * ex + (p.y - x.y) * ey;
+
+		if (g <= 0)
+			break;
+		t = fmin(1, fmax(0, t - f / g));
+		p = quad_at(a, c, b, t);
+		best = fmin(best, hypot(p.x - x.x, p.y - x.y));
+	}
+	return best;
+}
+
+/* The distance from x to the segment p q. */
+static double segment_distance(struct oracle_pt p, struct oracle_pt q, struct oracle_pt x)
+{
+	double vx = q.x - p.x, vy = q.y - p.y, l = vx * vx + vy * vy;
+	double t = l > 0 ? fmin(1, fmax(0, ((x.x - p.x) * vx + (x.y - p.y) * vy) / l)) : 0;
+
+	return hypot(p.x + t * vx - x.x, p.y + t * vy - x.y);
+}
+
+/*
+ * The chords pts[0 .. n - 1] of the quadratic a, c, b (pts[0] == a, pts[n - 1]
+ * on b): the most a point on them strays from the curve, or the curve from them.
+ */
+static double chords_stray(const struct raster_point *pts, uint32_t n, struct oracle_pt a,
+			   struct oracle_pt c, struct oracle_pt b)
+{
+	static const double at[] = {0.25, 0.41, 0.5, 0.59, 0.75, 1};
+	double worst = 0;
+
+	for (uint32_t i = 0; i + 1 < n; i++)
+		for (size_t k = 0; k < sizeof(at) / sizeof(at[0]); k++) {
+			struct oracle_pt x = {pts[i].x + at[k] * (pts[i + 1].x - pts[i].x),
+					      pts[i].y + at[k] * (pts[i + 1].y - pts[i].y)};
+
+			worst = fmax(worst, quad_distance(a, c, b, x));
+		}
+	for (int k = 0; k <= 64; k++) {
+		struct oracle_pt x = quad_at(a, c, b, k / 64.0);
+		double d = INFINITY;
+
+		for (uint32_t i = 0; i + 1 < n; i++)
+			d = fmin(d, segment_distance((struct oracle_pt){pts[i].x, pts[i].y},
+						     (struct oracle_pt){pts[i + 1].x, pts[i + 1].y}, x));
+		worst = fmax(worst, d);
+	}
+	return worst;
+}
+
+/* Whether point i of p is x (within 1e-9 px). */
+static bool path_at(const struct raster_path *p, uint32_t i, struct oracle_pt x)
+{
+	return hypot(p->pts[i].x - x.x, p->pts[i].y - x.y) <= 1e-9;
+}
+
+/*
+ * Walks the reference r (the outline FreeType decomposes) along the
+ * glyph's path p (moves and lines): how far p strays from r's quadratics
+ * at most; -1 when p does not follow r (its moves, lines and curves' ends).
+ */
+static double path_stray(const struct ref *r, const struct raster_path *p)
+{
+	struct oracle_pt cur = {0, 0};
+	double worst = 0;
+	uint32_t k = 0, at = 0;
+
+	for (uint32_t i = 0; i < r->nops; i++) {
+		uint32_t n = r->ops[i] == ORACLE_QUAD ? 2 : 1, next = i ? at + 1 : 0;
+		struct oracle_pt end = r->pts[k + n - 1];
+
+		if (r->ops[i] == ORACLE_CUBIC)
+			return -1;
+		/* a quadratic's chords up to the first point of p on its end */
+		while (r->ops[i] == ORACLE_QUAD && next < p->npts &&
+		       p->ops[next] == RASTER_PATH_LINE && !path_at(p, next, end))
+			next++;
+		if (next >= p->npts || !path_at(p, next, end) ||
+		    (p->ops[next] == RASTER_PATH_MOVE) != (r->ops[i] == ORACLE_MOVE))
+			return -1;
+		if (r->ops[i] == ORACLE_QUAD)
+			worst = fmax(worst, chords_stray(p->pts + at, next - at + 1, cur, r->pts[k], end));
+		cur = end;
+		k += n;
+		at = next;
+	}
+	return r->nops && at + 1 == p->npts ? worst : -1;
+}
+
+/*
+ * The path text_draw fills (text_glyph_path) stays within
+ * RASTER_PATH_TOLERANCE of the curves of the outline FreeType decomposes,
+ * its chords straddling them, with fewer points than raster_path_flatten
+ * keeping them on one side makes (at least a fifth fewer from 100 px up):
+ * DejaVu's glyphs at sizes 4 to 2000 px, upright, rotated and sheared, at
+ * sub-pixel origins.
+ */
+static void test_path_within_tolerance(void)
+{
+	static const double sizes[] = {4, 12, 37, 100, 200.4, 700, 2000};
+	const double c = cos(23 * PI / 180), s = sin(23 * PI / 180);
+	const double ms[3][4] = {{1, 0, 0, 1}, {c, -s, s, c}, {1.25, 0.4, -0.1, 0.8}};
+	char *path = NULL;
+	struct text_font *f = fixture_font(engine, "DejaVu Sans", &path);
+	struct ref r = {0};
+	FT_Face face = NULL;
+	double worst = 0, ours = 0, uniform = 0;
+	int images = 0;
+
+	CHECK(f && FT_New_Face(ft, path, 0, &face) == 0, "set up");
+	for (size_t i = 0; face && i < sizeof(latin) / sizeof(latin[0]); i += 2) {
+		uint32_t id = FT_Get_Char_Index(face, latin[i]);
+
+		for (size_t k = 0; id && k < sizeof(sizes) / sizeof(sizes[0]); k++) {
+			const double *m = ms[(i / 2 + k) % 3];
+			double x = 3.3 + 0.17 * (double)k, y = 5.6 + 0.31 * (double)i, stray;
+			const struct raster_point *pts;
+			struct raster_point *curves;
+			const uint32_t *counts;
+			struct raster_path gp, rp;
+			uint32_t nc, n = 0;
+
+			ref_make(&r, face, id, sizes[k], m, x, y);
+			CHECK(text_glyph_path(engine, f, id, sizes[k], m, TEXT_HINT_NONE, x, y, &gp) == 0,
+			      "glyph %u size %g", id, sizes[k]);
+			stray = path_stray(&r, &gp);
+			CHECK(stray >= 0 && stray <= RASTER_PATH_TOLERANCE * (1 + 1e-6),
+			      "glyph %u size %g m %g %g %g %g: %.3g px from its curves", id, sizes[k], m[0],
+			      m[1], m[2], m[3], stray);
+			worst = fmax(worst, stray);
+			/* the outline's curves as raster_path_flatten cuts them */
+			curves = malloc(r.npts * sizeof(*curves));
+			for (uint32_t j = 0; curves && j < r.npts; j++)
+				curves[j] = (struct raster_point){r.pts[j].x, r.pts[j].y};
+			rp = (struct raster_path){r.ops, r.nops, curves, r.npts};
+			CHECK(curves && raster_path_flatten(ctx, &rp, NULL, RASTER_PATH_TOLERANCE, &pts,
+							    &counts, &nc) == 0, "flattened");
+			free(curves);
+			for (uint32_t j = 0; j < nc; j++)
+				n += counts[j];
+			CHECK(gp.npts <= n, "glyph %u size %g: %u points, %u on one side", id, sizes[k],
+			      gp.npts, n);
+			if (sizes[k] >= 100) {
+				ours += gp.npts;
+				uniform += n;
+			}
+			images++;
+		}
+	}
+	CHECK(images > 100 && ours <= 0.8 * uniform, "%d images: %.0f points, %.0f on one side", images,
+	      ours, uniform);
+	printf("# %d glyph images: at most %.3g px from the curves (tolerance %.3g); from 100 px up "
+	       "%.0f points where raster_path_flatten makes %.0f (%.2f)\n",
+	       images, worst, RASTER_PATH_TOLERANCE, ours, uniform, ours / uniform);
+	if (face)
+		FT_Done_Face(face);
+	text_font_destroy(f);
+	free(path);
+	ref_free(&r);
 }
 
 /* text_draw's pixels of a rotated word: each glyph at its quarter-rounded origin, against the oracle. */
@@ -517,6 +723,7 @@ int main(void)
 	if (!engine || !ctx)
 		return check_done();
 	RUN(test_coverage_against_exact_area);
+	RUN(test_path_within_tolerance);
 	RUN(test_drawn_word);
 	RUN(test_mask_is_fill_path);
 	FT_Done_FreeType(ft);

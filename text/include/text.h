@@ -247,7 +247,9 @@ int text_draw(struct text_engine *e, struct raster_ctx *ctx, struct raster_surfa
 /*
  * The outline of glyph id of f at size px and matrix m (xx xy yx yy),
  * origin at (x, y), hinted as hinting says, as a raster path held in the
- * engine until the next call: what text_draw fills. 0, -EINVAL, -ENOMEM.
+ * engine until its next text_glyph_path or text_draw: what text_draw
+ * fills (its curves flattened as text_draw flattens them). 0, -EINVAL,
+ * -ENOMEM, -E2BIG.
  */
 int text_glyph_path(struct text_engine *e, const struct text_font *f, uint32_t id, double size,
 		    const double m[4], enum text_hinting hinting, double x, double y,
