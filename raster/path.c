@@ -357,6 +357,7 @@ int raster_polygon_coverage(struct raster_ctx *ctx, struct raster_mask *mask,
 			    uint32_t ncontours, enum raster_fill_rule rule)
 {
 	struct flat f = {pts, counts, ncontours, 0, INFINITY, INFINITY, -INFINITY, -INFINITY};
+	double nan = 0;
 
 	if (!ctx || mask_check(mask) || (unsigned)rule >= RASTER_FILL_COUNT ||
 	    (ncontours && !counts))
@@ -365,13 +366,15 @@ int raster_polygon_coverage(struct raster_ctx *ctx, struct raster_mask *mask,
 		f.npts += counts[i];
 	if (f.npts && !pts)
 		return -EINVAL;
+	/* x - x is 0 unless x is not finite: summed, tested once (no branch a point) */
 	for (size_t i = 0; i < f.npts; i++) {
 		double x = pts[i].x, y = pts[i].y;
 
-		if (!isfinite(x) || !isfinite(y))
-			return -EINVAL;
+		nan += (x - x) + (y - y);
 		f.x0 = x < f.x0 ? x : f.x0, f.y0 = y < f.y0 ? y : f.y0;
 		f.x1 = x > f.x1 ? x : f.x1, f.y1 = y > f.y1 ? y : f.y1;
 	}
+	if (nan != 0)
+		return -EINVAL;
 	return flat_coverage(ctx, mask, &f, rule);
 }

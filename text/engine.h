@@ -140,7 +140,11 @@ int font_outline_hinted(struct text_font *f, uint32_t id, double size, struct ou
 /* The affine map from an outline's units to the surface: scale s, y flipped, matrix m, origin (x, y). */
 struct raster_affine outline_map(double s, const double m[4], double x, double y);
 /* Point p of an outline mapped by a. */
-struct raster_point outline_point(const struct raster_affine *a, struct raster_point p);
+static inline struct raster_point outline_point(const struct raster_affine *a, struct raster_point p)
+{
+	return (struct raster_point){a->xx * p.x + a->xy * p.y + a->x0,
+				     a->yx * p.x + a->yy * p.y + a->y0};
+}
 /* The exact box of o's curves mapped by a: false when o has no ink. */
 bool outline_box(const struct outline *o, const struct raster_affine *a, double box[4]);
 /*

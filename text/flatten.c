@@ -106,9 +106,11 @@ int outline_flatten(struct text_engine *e, const struct outline *o, const struct
 
 		for (uint32_t j = 0; j < n; j++)
 			q[j] = outline_point(a, p->pts[k++]);
-		if (op == RASTER_PATH_QUAD)
-			c = cut_quad(hypot(cur.x - 2 * q[0].x + q[1].x, cur.y - 2 * q[0].y + q[1].y),
-				     RASTER_PATH_TOLERANCE);
+		if (op == RASTER_PATH_QUAD) {
+			double ax = cur.x - 2 * q[0].x + q[1].x, ay = cur.y - 2 * q[0].y + q[1].y;
+
+			c = cut_quad(sqrt(ax * ax + ay * ay), RASTER_PATH_TOLERANCE);
+		}
 		if (!nc && op != RASTER_PATH_MOVE)
 			return -EINVAL;
 		err = room(e, npts, c.n);

@@ -14,12 +14,6 @@ struct raster_affine outline_map(double s, const double m[4], double x, double y
 	return (struct raster_affine){m[0] * s, -m[1] * s, m[2] * s, -m[3] * s, x, y};
 }
 
-struct raster_point outline_point(const struct raster_affine *a, struct raster_point p)
-{
-	return (struct raster_point){a->xx * p.x + a->xy * p.y + a->x0,
-				     a->yx * p.x + a->yy * p.y + a->y0};
-}
-
 static void grow(double box[4], double x, double y)
 {
 	box[0] = fmin(box[0], x);
