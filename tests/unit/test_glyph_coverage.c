@@ -615,7 +615,7 @@ static void test_path_within_tolerance(void)
 			struct raster_point *curves;
 			const uint32_t *counts;
 			struct raster_path gp, rp;
-			uint32_t nc, n = 0;
+			uint32_t nc = 0, n = 0;
 
 			ref_make(&r, face, id, sizes[k], m, x, y);
 			CHECK(text_glyph_path(engine, f, id, sizes[k], m, TEXT_HINT_NONE, x, y, &gp) == 0,
