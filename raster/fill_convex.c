@@ -102,16 +102,26 @@ lanes_back(const struct lanes *l, struct scan_edge *e0, struct scan_edge *e1)
 }
 
 /*
+ * How many rows ahead rows_put fetches the pixels where its next rows'
+ * spans start (to a pixel a row: the edges' steps without their carries).
+ * A tall thin span walk misses a cache line a row, at a stride the
+ * hardware's prefetch does not follow (the stride plus the edges' slant):
+ * a sliver 2 px wide across 800 x 480 took 19 ns a row after a system
+ * call, 7 with this.
+ */
+#define ROWS_AHEAD 4
+
+/*
  * Rows y .. end - 1 between the two edges, which both cross them, blended
  * onto the paint's pixels: the edges' state in the lanes of registers
  * (scan_edge_step of both in one step of each lane) and the paint's in
  * locals, so that no row waits on a store of the last nor reloads what a
  * pixel store might have changed, and the row's pixels by a step of the
- * stride. store: the colour is opaque under SRC_OVER, so each run is
- * stored (blend_fill) with no test of the operator or the alpha a row
- * (inlined, a loop of its own). sorted: lane 0's crossing is never right
- * of lane 1's, else each row takes the lesser. The lanes are left at row
- * end.
+ * stride, the row ROWS_AHEAD below fetched. store: the colour is opaque
+ * under SRC_OVER, so each run is stored (blend_fill) with no test of the
+ * operator or the alpha a row (inlined, a loop of its own). sorted: lane
+ * 0's crossing is never right of lane 1's, else each row takes the
+ * lesser. The lanes are left at row end.
  */
 static inline __attribute__((always_inline)) void
 rows_put(const struct paint *p, struct lanes *l, int32_t y, int32_t end, bool store, bool sorted)
@@ -124,8 +134,11 @@ rows_put(const struct paint *p, struct lanes *l, int32_t y, int32_t end, bool st
 	for (; y < end; y++, row += stride) {
 		int32_t x0 = sorted || x[0] < x[1] ? x[0] : x[1];
 		int32_t x1 = sorted || x[0] < x[1] ? x[1] : x[0];
-		lanes32 carry;
+		lanes32 carry, ahead = x + ROWS_AHEAD * l->step;
+		int32_t xa = sorted || ahead[0] < ahead[1] ? ahead[0] : ahead[1];
 
+		if (y + ROWS_AHEAD < end)
+			__builtin_prefetch(row + ROWS_AHEAD * stride + xa, 1);
 		if (store)
 			blend_fill(row + x0, (size_t)(x1 - x0), color);
 		else
