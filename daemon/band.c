@@ -287,14 +287,15 @@
  * down 470 rows, slivers across the layer, polygons of 3-65,536 points):
  * a call of four points 85-100 ns aliased (100 a flat sliver's, its
  * edges 700 px across) and 160-200 exact, 12-16 ns a point beyond (32
- * exact, a 65,536-point circle); a row of two edges 5-7 ns aliased in a
- * trapezoid, up to 16-21 where each row's pixels are a cache line missed
- * (a sliver 2 px across the layer, the attack these bound), 22-33 exact
- * (a column's pixels 0.14 more: the pixel term).
+ * exact, a 65,536-point circle); a row of two edges 4-7 ns aliased in a
+ * trapezoid, up to 10-11 where each row's pixels are a cache line missed
+ * (a sliver 2 px across the layer, the attack these bound: 16-21 before
+ * the span walk fetched the row 4 below, 5-5.5 us for its 480 rows),
+ * 22-33 exact (a column's pixels 0.14 more: the pixel term).
  */
 #define COST_CONVEX_CALL 50
 #define COST_CONVEX_POINT 15
-#define COST_CONVEX_EDGE_ROW 16
+#define COST_CONVEX_EDGE_ROW 7
 #define COST_CONVEX_CALL_EXACT 80
 #define COST_CONVEX_POINT_EXACT 40
 #define COST_CONVEX_EDGE_ROW_EXACT 17

@@ -1498,12 +1498,13 @@ static uint32_t convex_attack(int kind, uint32_t rings, uint32_t n)
 
 /*
  * A convex or monotone ring's fill call walks its rows (aliased: two
- * edges stepped and a span, 9-21 ns a row of a narrow one measured;
- * exact, the closed form's, more) and blends each pixel it draws
- * (0.084-0.11 ns aliased, 0.14 exact on a rectangle over most of 800 x
- * 480): in every row the profile is at least 16 and a pixel drawn there
- * 0.14 aliased, 0.2 exact (counted on a surface drawn in process), for the
- * attack shapes above, one polygon or a batch, aliased and exact; and
+ * edges stepped and a span, 4-11 ns a row of a narrow one measured, the
+ * row 4 below fetched; exact, the closed form's, more) and blends each
+ * pixel it draws (0.084-0.11 ns aliased, 0.14 exact on a rectangle over
+ * most of 800 x 480): in every row the profile is at least 14 and a
+ * pixel drawn there 0.14 aliased, 0.2 exact (counted on a surface drawn
+ * in process), for the attack shapes above, one polygon or a batch,
+ * aliased and exact; and
  * so does a column on the layer's left border pushed 1/64 px past it
  * (clipped, so filled by the general paths at their rates: `rasterbench
  * cost`'s clipped columns take what those on the convex paths do).
@@ -1540,7 +1541,7 @@ static void convex_fills_cost_the_rows_they_draw(void)
 
 				for (int32_t x = 0; x < TW; x++)
 					c += px[y * TW + x] != 0;
-				CHECK(!c || (double)rows[y] >= 16 + (st.aa ? 0.2 : 0.14) * (double)c,
+				CHECK(!c || (double)rows[y] >= 14 + (st.aa ? 0.2 : 0.14) * (double)c,
 				      "shape %d (kind %d, %u rings of %u points, aa %d%s) row %d: %llu "
 				      "charged, %llu pixels drawn",
 				      k, kind, rings, n, (int)st.aa, past ? ", past the border" : "", y,
