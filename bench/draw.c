@@ -15,12 +15,29 @@ int draw_shape(struct raster_ctx *ctx, struct raster_surface *s, const struct sc
 	return raster_fill_polygon(ctx, s, p, &n, 1, &st);
 }
 
+/* The most polygons of a scene drawn by one call (the daemon draws a POLYGONS request by one). */
+#define DRAW_BATCH 256
+
 int draw_scene(struct raster_ctx *ctx, struct raster_surface *s, const struct scene *sc,
 	       const struct raster_style *style)
 {
-	for (uint32_t i = 0; i < sc->nshapes; i++) {
+	struct raster_style st = *style;
+	uint32_t counts[DRAW_BATCH];
+
+	for (uint32_t i = 0; sc->id == SCENE_LINES && i < sc->nshapes; i++) {
 		int err = draw_shape(ctx, s, sc, i, style);
 
+		if (err)
+			return err;
+	}
+	st.rule = sc->rule;
+	for (uint32_t i = 0; sc->id != SCENE_LINES && i < sc->nshapes; i += DRAW_BATCH) {
+		uint32_t n = sc->nshapes - i < DRAW_BATCH ? sc->nshapes - i : DRAW_BATCH;
+		int err;
+
+		for (uint32_t k = 0; k < n; k++)
+			counts[k] = scene_npoints(sc, i + k);
+		err = raster_fill_polygons(ctx, s, scene_points(sc, i), counts, n, &st, NULL);
 		if (err)
 			return err;
 	}

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* Drawing a scene with our rasterizer: one call per shape, as a client would. */
+/* Drawing a scene with our rasterizer, as a client would. */
 #ifndef BENCH_DRAW_H
 #define BENCH_DRAW_H
 
@@ -13,7 +13,11 @@
 int draw_shape(struct raster_ctx *ctx, struct raster_surface *s, const struct scene *sc, uint32_t i,
 	       const struct raster_style *style);
 
-/* Every shape of sc; the first error stops it. */
+/*
+ * Every shape of sc; the first error stops it. Polygons by
+ * raster_fill_polygons, up to 256 a call, as the daemon draws a POLYGONS
+ * request (pixels equal to draw_shape's one by one); lines one by one.
+ */
 int draw_scene(struct raster_ctx *ctx, struct raster_surface *s, const struct scene *sc,
 	       const struct raster_style *style);
 

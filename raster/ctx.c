@@ -63,11 +63,13 @@ static const size_t buf_offsets[] = {
 	offsetof(struct raster_ctx, motion),	     offsetof(struct raster_ctx, flood),
 	offsetof(struct raster_ctx, flood_hash),     offsetof(struct raster_ctx, flat),
 	offsetof(struct raster_ctx, ends16),	     offsetof(struct raster_ctx, target_rows),
-	offsetof(struct raster_ctx, dense_stamps),
+	offsetof(struct raster_ctx, dense_stamps),   offsetof(struct raster_ctx, held.fills),
+	offsetof(struct raster_ctx, held.edges),
 };
 #define NBUFS (sizeof(buf_offsets) / sizeof(buf_offsets[0]))
 _Static_assert(NBUFS * sizeof(struct raster_buf) + 2 * sizeof(size_t[2][2]) +
-			       sizeof(struct raster_mem) ==
+			       sizeof(struct raster_mem) + sizeof(struct raster_held) -
+			       2 * sizeof(struct raster_buf) ==
 		       sizeof(struct raster_ctx),
 	       "every buffer is listed");
 
@@ -88,7 +90,7 @@ struct raster_ctx *raster_ctx_create(void)
 	return ctx;
 }
 
-static void buf_finish(struct raster_buf *b)
+void raster_buf_release(struct raster_buf *b)
 {
 	b->mem->used -= b->size;
 	free(b->data);
@@ -101,7 +103,7 @@ void raster_ctx_destroy(struct raster_ctx *ctx)
 	if (!ctx)
 		return;
 	for (size_t i = 0; i < NBUFS; i++)
-		buf_finish(buf_at(ctx, i));
+		raster_buf_release(buf_at(ctx, i));
 	free(ctx);
 }
 
@@ -119,7 +121,7 @@ void raster_ctx_trim(struct raster_ctx *ctx, size_t keep)
 {
 	for (size_t i = 0; i < NBUFS; i++) {
 		if (buf_at(ctx, i)->size > keep)
-			buf_finish(buf_at(ctx, i));
+			raster_buf_release(buf_at(ctx, i));
 	}
 }
 

@@ -35,6 +35,21 @@ int raster_buf_reserve(struct raster_buf *b, size_t bytes);
 /* Like raster_buf_reserve for a buffer its users keep all zero between calls. */
 int raster_buf_reserve_zeroed(struct raster_buf *b, size_t bytes);
 
+/* Frees b's memory: it holds nothing. */
+void raster_buf_release(struct raster_buf *b);
+
+/*
+ * Exact fills raster_fill_polygons holds to draw them band by band
+ * together (fill_exact.c): n of them in fills, their edges and orders in
+ * the first used bytes of edges; held only while on.
+ */
+struct raster_held {
+	struct raster_buf fills, edges;
+	size_t used;
+	uint32_t n;
+	bool on;
+};
+
 struct raster_ctx {
 	/* used by the polygon fill; cells, bits and scan are kept all zero */
 	struct raster_buf edges, cells, scan;
@@ -78,6 +93,8 @@ struct raster_ctx {
 	 * raster_fill_polygon16 off its small one: the points as doubles
 	 */
 	struct raster_buf ends16;
+	/* used by raster_fill_polygons: the exact fills it holds */
+	struct raster_held held;
 	struct raster_mem mem;
 };
 

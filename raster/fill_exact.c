@@ -1014,37 +1014,69 @@ static void edge_band(const struct row *g, struct cedge *e, const struct band_ro
 }
 
 /*
+ * The walk of a simple ring's n edges e by bands over rows row0 .. row1 -
+ * 1 of the grid g: order holds them by first row (scan_order), starts the
+ * first of each row in order, act the na active ones.
+ */
+struct band_walk {
+	struct row g;
+	struct cedge *e;
+	uint32_t *order, *act, *starts;
+	uint32_t n, na;
+	int32_t row0, row1;
+};
+
+/* The band of rows rows of g's cells in ctx's cells and bits onto p, its sweep's scratch at scratch. */
+static struct band_rows band_of(struct raster_ctx *ctx, const struct row *g, int32_t rows,
+				const struct paint *p, void *scratch)
+{
+	int32_t stride = band_stride(g->pitch);
+	struct band_rows b = { .cover = ctx->cells.data, .bits = ctx->bits.data, .stride = stride,
+			       .words = (stride + 255) / 256, .xend = g->xend, .x0 = g->x0,
+			       .pitch = p->s->stride, .scratch = scratch };
+
+	b.area = b.cover + (size_t)rows * (size_t)stride;
+	return b;
+}
+
+/*
+ * Walks w's edges through rows y0 .. y1 - 1 in band b, whose first row is
+ * y0, and sweeps them: the edges starting there join the active ones,
+ * those ending there leave.
+ */
+static void band_pass(struct band_walk *w, struct band_rows *b, const struct paint *p, int32_t y0,
+		      int32_t y1)
+{
+	uint32_t keep = 0;
+
+	for (uint32_t k = w->starts[y0 - w->row0]; k < w->starts[y1 - w->row0]; k++)
+		w->act[w->na++] = w->order[k];
+	b->y0 = y0;
+	b->px = p->a8 || p->frags ? NULL : paint_row(p, y0) + b->x0;
+	for (uint32_t i = 0; i < w->na; i++)
+		edge_band(&w->g, &w->e[w->act[i]], b, y0, y1);
+	band_sweep(b, p, y1 - y0);
+	for (uint32_t i = 0; i < w->na; i++)
+		if (w->e[w->act[i]].y1 > y1 << CELL_SHIFT)
+			w->act[keep++] = w->act[i];
+	w->na = keep;
+}
+
+/*
  * Sweeps rows row0 .. row1 - 1 of a simple ring's n edges in ctx->edges,
- * by bands: order holds them by first row (scan_order), act the active ones.
+ * by bands, their order in ctx->order (sweep_edges).
  */
 static void sweep_band(struct raster_ctx *ctx, struct row *g, uint32_t n, int32_t row0,
 		       int32_t row1, const struct paint *p)
 {
-	struct cedge *e = ctx->edges.data;
-	uint32_t *order = ctx->order.data, *act = order + n, *starts = act + n;
-	int32_t stride = band_stride(g->pitch), rows = band_rows(g->pitch, row1 - row0);
-	struct band_rows b = { .cover = ctx->cells.data, .bits = ctx->bits.data, .stride = stride,
-			       .words = (stride + 255) / 256, .xend = g->xend, .x0 = g->x0,
-			       .pitch = p->s->stride, .scratch = starts + (row1 - row0) + 1 };
-	uint32_t na = 0;
+	uint32_t *order = ctx->order.data;
+	struct band_walk w = { *g, ctx->edges.data, order, order + n, order + 2 * n, n, 0, row0,
+			       row1 };
+	int32_t rows = band_rows(g->pitch, row1 - row0);
+	struct band_rows b = band_of(ctx, g, rows, p, w.starts + (row1 - row0) + 1);
 
-	b.area = b.cover + (size_t)rows * (size_t)stride;
-	for (int32_t y0 = row0; y0 < row1; y0 += rows) {
-		int32_t y1 = row1 - y0 < rows ? row1 : y0 + rows;
-		uint32_t keep = 0;
-
-		for (uint32_t k = starts[y0 - row0]; k < starts[y1 - row0]; k++)
-			act[na++] = order[k];
-		b.y0 = y0;
-		b.px = p->a8 || p->frags ? NULL : paint_row(p, y0) + b.x0;
-		for (uint32_t i = 0; i < na; i++)
-			edge_band(g, &e[act[i]], &b, y0, y1);
-		band_sweep(&b, p, y1 - y0);
-		for (uint32_t i = 0; i < na; i++)
-			if (e[act[i]].y1 > y1 << CELL_SHIFT)
-				act[keep++] = act[i];
-		na = keep;
-	}
+	for (int32_t y0 = row0; y0 < row1; y0 += rows)
+		band_pass(&w, &b, p, y0, row1 - y0 < rows ? row1 : y0 + rows);
 }
 
 /*
@@ -1077,6 +1109,122 @@ static void sweep_edges(struct raster_ctx *ctx, struct row *g, uint32_t n, int32
 	}
 }
 
+/*
+ * Held fills are drawn by bands of HELD_ROWS rows across all of them: a
+ * band's pixels (HELD_ROWS rows of a frame 1920 wide take 240 KB) and its
+ * cells stay in L2 while every fill composites into it, where each frame-
+ * sized fill drawn alone sweeps the whole frame through L3. Only a ring
+ * whose box holds HELD_MIN_PIXELS pixels or more (half of an L2 of 1 MB)
+ * and HELD_MIN_ROWS rows is held: a smaller one stays in L2 alone, and
+ * held it only pays more bands (measured: 1,000 stars 100 px wide, 12%
+ * slower held).
+ */
+#define HELD_ROWS 32
+#define HELD_MIN_ROWS (2 * HELD_ROWS)
+#define HELD_MIN_PIXELS (1 << 17)
+
+/* A fill held: its paint, its walk, and where its edges and orders lie in held.edges. */
+struct held_fill {
+	struct paint p;
+	struct band_walk w;
+	size_t at;
+};
+
+/* The bytes in held.edges of a walk of n edges over nrows rows: edges, order, act and starts. */
+static size_t held_bytes(uint32_t n, int32_t nrows)
+{
+	size_t words = 2 * (size_t)n + (size_t)nrows + 1;
+
+	return n * sizeof(struct cedge) + (words * sizeof(uint32_t) + 7) / 8 * 8;
+}
+
+/* Points w's edges and orders at at, held_bytes of them. */
+static void walk_at(struct band_walk *w, char *at)
+{
+	w->e = (struct cedge *)(void *)at;
+	w->order = (uint32_t *)(void *)(w->e + w->n);
+	w->act = w->order + w->n;
+	w->starts = w->act + w->n;
+}
+
+/* Holds the fill of rg (its grid g, rows row0 .. row1 - 1): 0, or an error when held has no room. */
+static int held_add(struct raster_ctx *ctx, const struct rings *rg, const struct row *g,
+		    int32_t row0, int32_t row1, const struct paint *p)
+{
+	struct raster_held *h = &ctx->held;
+	size_t bytes = held_bytes(rg->npts, row1 - row0);
+	struct held_fill *f;
+
+	if (raster_buf_reserve(&h->fills, (h->n + 1) * sizeof(*f)) ||
+	    raster_buf_reserve(&h->edges, h->used + bytes))
+		return raster_mem_error(&ctx->mem);
+	f = (struct held_fill *)h->fills.data + h->n++;
+	*f = (struct held_fill){ .p = *p, .w = { .g = *g, .n = rg->npts, .row0 = row0, .row1 = row1 },
+				 .at = h->used };
+	walk_at(&f->w, (char *)h->edges.data + h->used);
+	build_edges(rg, f->w.e, g->x0, row1);
+	scan_order(f->w.order, f->w.starts, f->w.e, sizeof(struct cedge), f->w.n, row0,
+		   row1 - row0);
+	h->used += bytes;
+	return 0;
+}
+
+/*
+ * Whether the fill of a simple ring rg (grid g, rows row0 .. row1 - 1) is
+ * held, with room for it made by drawing those held before where needed.
+ * A held ring's band of HELD_ROWS rows takes no more cells, bits and
+ * scratch than fill_exact_reserve has reserved for its own bands.
+ */
+static bool hold(struct raster_ctx *ctx, const struct rings *rg, const struct row *g,
+		 int32_t row0, int32_t row1, const struct paint *p)
+{
+	if (!ctx->held.on || p->a8 || p->frags || row1 - row0 < HELD_MIN_ROWS ||
+	    (int64_t)g->pitch * (row1 - row0) < HELD_MIN_PIXELS ||
+	    band_rows(g->pitch, row1 - row0) < HELD_ROWS)
+		return false;
+	if (!held_add(ctx, rg, g, row0, row1, p))
+		return true;
+	fill_exact_flush(ctx);
+	return !held_add(ctx, rg, g, row0, row1, p);
+}
+
+void fill_exact_flush(struct raster_ctx *ctx)
+{
+	struct raster_held *h = &ctx->held;
+	struct held_fill *f = h->fills.data;
+	int32_t top = INT32_MAX, bottom = INT32_MIN;
+
+	for (uint32_t i = 0; i < h->n; i++) {
+		walk_at(&f[i].w, (char *)h->edges.data + f[i].at);
+		top = f[i].w.row0 < top ? f[i].w.row0 : top;
+		bottom = f[i].w.row1 > bottom ? f[i].w.row1 : bottom;
+	}
+	for (int32_t y = top; y < bottom; y += HELD_ROWS) {
+		for (uint32_t i = 0; i < h->n; i++) {
+			struct band_walk *w = &f[i].w;
+			int32_t y0 = y > w->row0 ? y : w->row0;
+			int32_t y1 = bottom - y > HELD_ROWS ? y + HELD_ROWS : bottom;
+			struct band_rows b;
+
+			y1 = y1 < w->row1 ? y1 : w->row1;
+			if (y0 >= y1)
+				continue;
+			b = band_of(ctx, &w->g, HELD_ROWS, &f[i].p, ctx->order.data);
+			band_pass(w, &b, &f[i].p, y0, y1);
+		}
+	}
+	h->n = 0;
+	h->used = 0;
+}
+
+void fill_exact_release(struct raster_ctx *ctx)
+{
+	fill_exact_flush(ctx);
+	raster_buf_release(&ctx->held.fills);
+	raster_buf_release(&ctx->held.edges);
+	ctx->held.on = false;
+}
+
 int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct paint *p)
 {
 	int32_t row0 = rg->min.y >> rg->shift;
@@ -1097,7 +1245,9 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 		convex = kept_convex(rg, ctx->order.data, &nkept, &kept);
 		cv = &kept;
 	}
-	/* a convex ring needs no cells */
+	/* a convex ring needs no cells; those held are drawn before it */
+	if (convex && ctx->held.n)
+		fill_exact_flush(ctx);
 	if (convex && raster_buf_reserve(&ctx->edges, fill_exact_convex_bytes(cv->npts)))
 		return raster_mem_error(&ctx->mem);
 	if (convex && fill_exact_convex(ctx, cv, p))
@@ -1109,6 +1259,10 @@ int fill_exact(struct raster_ctx *ctx, const struct rings *rg, const struct pain
 	g.simple = rg->ncontours == 1 && ring_simple(rg, ring_length(rg), ctx->order.data);
 	if (p->frags && !g.simple)
 		return 1;
+	if (g.simple && hold(ctx, rg, &g, row0, row1, p))
+		return 0;
+	if (ctx->held.n)
+		fill_exact_flush(ctx);
 
 	uint32_t n = build_edges(rg, ctx->edges.data, g.x0, row1);
 

@@ -176,7 +176,11 @@ int polygon_fill_frags(struct raster_ctx *ctx, struct raster_surface *s,
  * from pts: without a target the call is checked once for all of them (a
  * batch of small ones spent a good part of each on the checks) and each
  * filled by one(.., true); through a target each by one(.., false), which
- * checks it alone. The count drawn in *drawn (when not NULL).
+ * checks it alone. The count drawn in *drawn (when not NULL). Exact
+ * fills without a target are held meanwhile (fill_exact_flush), to be
+ * drawn band by band together at the end, or before a polygon fill_exact
+ * does not hold; a polygon refused for room while they are is filled
+ * again once their room is given back, as it would have been without.
  */
 static inline __attribute__((always_inline)) int
 fill_batch(struct raster_ctx *ctx, struct raster_surface *s, const void *pts, size_t size,
@@ -186,16 +190,29 @@ fill_batch(struct raster_ctx *ctx, struct raster_surface *s, const void *pts, si
 {
 	bool whole = s && !s->target;
 	int err = whole && n ? check_call(ctx, s, style) : 0;
+	bool hold = whole && n && !err && style->aa == RASTER_AA_EXACT &&
+		    style->method == RASTER_METHOD_SCANLINE;
 	const char *at = pts;
 	uint32_t i = 0;
 
 	if (!err && n && !counts)
 		err = -EINVAL;
+	if (hold)
+		ctx->held.on = true;
 	for (; !err && i < n; at += (size_t)counts[i++] * size) {
 		err = one(ctx, s, at, &counts[i], style, whole);
+		/* out of room with fills held: theirs given back, and the rest one by one */
+		if ((err == -E2BIG || err == -ENOMEM) && hold && ctx->held.on) {
+			fill_exact_release(ctx);
+			err = one(ctx, s, at, &counts[i], style, whole);
+		}
 		if (err < 0)
 			break;
 		err = 0;
+	}
+	if (hold) {
+		fill_exact_flush(ctx);
+		ctx->held.on = false;
 	}
 	if (drawn)
 		*drawn = i;

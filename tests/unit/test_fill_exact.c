@@ -16,6 +16,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "../check.h"
 #include "../oracle/oracle.h"
@@ -487,6 +488,164 @@ static void test_band_walk_equals_row_walk(void)
 	}
 }
 
+/* A w x h surface, stride w + 3, of a pattern of colours and alphas, so that every operator changes it. */
+static struct raster_surface patterned(int w, int h)
+{
+	struct raster_surface s = { malloc(sizeof(uint32_t) * (size_t)(w + 3) * (size_t)h), w, h,
+				    w + 3, { 0, 0, w, h }, NULL };
+
+	for (int y = 0; y < h; y++)
+		for (int x = 0; x < w + 3; x++) {
+			uint32_t a = (uint32_t)(x * 7 + y * 3) & 255;
+			uint32_t c = (uint32_t)(x * 5 ^ y * 11) * 0x010203u;
+
+			s.pixels[(size_t)y * (size_t)s.stride + (size_t)x] =
+				a << 24 | (((c >> 16 & 255) * a / 255) << 16) |
+				(((c >> 8 & 255) * a / 255) << 8) | ((c & 255) * a / 255);
+		}
+	return s;
+}
+
+/*
+ * Shape kind of a batch at p, its points' count: a star-shaped ring over
+ * most of the surface (the batch holds those), one across the surface's
+ * side, a convex one, a small star-shaped one, a ring crossing itself.
+ */
+static uint32_t batch_shape(struct raster_point *p, int kind, int w, int h)
+{
+	uint32_t n = 5 + (uint32_t)rnd_in(0, 60);
+	double cx = rnd_in(0.4 * w, 0.6 * w), cy = rnd_in(0.4 * h, 0.6 * h);
+
+	switch (kind) {
+	case 0:	/* stretched across: star-shaped still */
+		n += 20;
+		star_ring(p, n, cx, cy, rnd_in(5, 40), 0.48 * h);
+		for (uint32_t i = 0; i < n; i++)
+			p[i].x = cx + (p[i].x - cx) * w / h;
+		return n;
+	case 1:
+		star_ring(p, n, rnd_in(-20, w + 20), rnd_in(-20, h + 20), 10, 0.7 * h);
+		return n;
+	case 2:
+		star_ring(p, n, cx, cy, 0.45 * h, 0.45 * h);
+		return n;
+	case 3:
+		star_ring(p, n, cx, cy, 2, 12);
+		return n;
+	default:
+		for (uint32_t i = 0; i < n; i++)
+			p[i] = (struct raster_point){ rnd_in(-10, w + 10), rnd_in(-10, h + 10) };
+		return n;
+	}
+}
+
+/* Polygons of a batch, as doubles or (small) int16 points, each by raster_fill_polygon(16): the error, *one those drawn. */
+static int fill_one_by_one(struct raster_ctx *c, struct raster_surface *s,
+			   const struct raster_point *p, const struct raster_point16 *p16,
+			   const uint32_t *counts, uint32_t n, const struct raster_style *st,
+			   bool small, uint32_t *one)
+{
+	int err = 0;
+
+	*one = 0;
+	for (uint32_t at = 0; *one < n; at += counts[(*one)++]) {
+		err = small ? raster_fill_polygon16(c, s, p16 + at, &counts[*one], 1, st)
+			    : raster_fill_polygon(c, s, p + at, &counts[*one], 1, st);
+		if (err < 0)
+			break;
+	}
+	return err;
+}
+
+/*
+ * The memory limit of case k, for its batch drawn one by one into a fresh
+ * context: what that takes and a little more (room for the polygons, not
+ * for holding them too), or less than it takes (some refused).
+ */
+static size_t batch_limit(int k, struct raster_surface *s, const struct raster_point *p,
+			  const struct raster_point16 *p16, const uint32_t *counts, uint32_t n,
+			  const struct raster_style *st, bool small)
+{
+	struct raster_ctx *c = raster_ctx_create();
+	uint32_t one;
+	size_t used;
+
+	fill_one_by_one(c, s, p, p16, counts, n, st, small, &one);
+	used = raster_ctx_bytes(c);
+	raster_ctx_destroy(c);
+	return k % 16 == 7 ? used + (size_t)rnd_in(0, 4096) : (size_t)(used * rnd_in(0.3, 1));
+}
+
+/*
+ * raster_fill_polygons, which holds the exact fills of simple rings over
+ * most of the surface to draw them band by band of rows across all of
+ * them, has the pixels of raster_fill_polygon on each in turn bit for
+ * bit, the same error and count drawn: batches of held rings among
+ * convex, small, self-crossing and clipped ones, under both rules, every
+ * operator, opaque and translucent, inside a clip, as int16 points, and
+ * under a memory limit (the same for both contexts) with room for the
+ * polygons one by one but not for holding them, or without room for some.
+ */
+static void test_batch_equals_one_by_one(void)
+{
+	const int w = 720, h = 300;	/* a held ring's box holds 2^17 pixels or more */
+	int bad = 0, refused = 0;
+
+	for (int k = 0; k < 96; k++) {
+		struct raster_point p[12 * 85];
+		struct raster_point16 p16[12 * 85];
+		uint32_t counts[12], n = 1 + (uint32_t)(k % 12), total = 0, drawn = 0, one = 0;
+		struct raster_style st = raster_style_default();
+		struct raster_surface a = patterned(w, h), b = patterned(w, h);
+		bool limited = k % 8 == 7, small = k % 4 == 1;
+		struct raster_ctx *ca = limited ? raster_ctx_create() : ctx;
+		struct raster_ctx *cb = limited ? raster_ctx_create() : ctx;
+		int ea, eb;
+
+		st.rule = (enum raster_fill_rule)(k / 2 % 2);
+		st.blend = (enum raster_blend)(k % RASTER_BLEND_COUNT);
+		st.color = (k & 1 ? 0x80000000u : 0xff000000u) | ((uint32_t)k * 0x2f1b37u & 0xffffff);
+		if (k % 3 == 2)
+			a.clip = b.clip = (struct raster_rect){ (int32_t)rnd_in(0, 40), (int32_t)rnd_in(0, 40),
+						       (int32_t)rnd_in(640, w), (int32_t)rnd_in(240, h) };
+		for (uint32_t i = 0; i < n; i++) {
+			counts[i] = batch_shape(p + total, i % 3 ? 0 : (int)rnd_in(1, 5), w, h);
+			total += counts[i];
+		}
+		for (uint32_t i = 0; i < total; i++)
+			p16[i] = (struct raster_point16){ (int16_t)lrint(p[i].x), (int16_t)lrint(p[i].y) };
+		if (limited) {
+			size_t limit = batch_limit(k, &a, p, p16, counts, n, &st, small);
+
+			free(a.pixels);
+			a = patterned(w, h);
+			a.clip = b.clip;
+			raster_ctx_set_limit(ca, limit);
+			raster_ctx_set_limit(cb, limit);
+		}
+		if (small)
+			eb = raster_fill_polygons16(cb, &b, p16, counts, n, &st, &drawn);
+		else
+			eb = raster_fill_polygons(cb, &b, p, counts, n, &st, &drawn);
+		ea = fill_one_by_one(ca, &a, p, p16, counts, n, &st, small, &one);
+		refused += eb < 0;
+		for (int y = 0; y < h; y++)
+			bad += memcmp(a.pixels + (size_t)y * (size_t)a.stride,
+				      b.pixels + (size_t)y * (size_t)b.stride,
+				      sizeof(uint32_t) * (size_t)a.stride) != 0;
+		CHECK(ea == eb && drawn == one, "case %d: error %d, %u drawn; one by one %d, %u", k,
+		      eb, drawn, ea, one);
+		if (limited) {
+			raster_ctx_destroy(ca);
+			raster_ctx_destroy(cb);
+		}
+		free(a.pixels);
+		free(b.pixels);
+	}
+	CHECK(bad == 0, "%d rows differ between batches and their polygons one by one", bad);
+	CHECK(refused > 0, "the memory limit refused no batch");
+}
+
 int main(void)
 {
 	ctx = raster_ctx_create();
@@ -499,6 +658,7 @@ int main(void)
 	RUN(test_clipped_self_crossing_rings);
 	RUN(test_striped_rings_within_rounding);
 	RUN(test_band_walk_equals_row_walk);
+	RUN(test_batch_equals_one_by_one);
 	raster_ctx_destroy(ctx);
 	return check_done();
 }
