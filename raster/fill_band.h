@@ -137,7 +137,8 @@ void band_sweep4(const struct band_rows *b, const struct paint *p, int32_t n);
  * AVX-512 VBMI2, each row's touched pairs are listed first, in b's
  * scratch, 32 a vector instruction, then blended two at a time in a pass
  * free of unpredictable branches that lists the spans between them,
- * which are filled after.
+ * which are filled after; under the operators of blend_oct_op too, their
+ * pairs blended one at a time.
  */
 void band_sweep(const struct band_rows *b, const struct paint *p, int32_t n);
 

@@ -1188,6 +1188,18 @@ static bool hold(struct raster_ctx *ctx, const struct rings *rg, const struct ro
 	return !held_add(ctx, rg, g, row0, row1, p);
 }
 
+/*
+ * Starts loading w's active edges, which its band's pass walks next: a
+ * band of all held fills does not leave them cached from the band before.
+ */
+static void walk_prefetch(const struct band_walk *w)
+{
+	for (uint32_t i = 0; i < w->na; i++) {
+		__builtin_prefetch(&w->e[w->act[i]], 1);
+		__builtin_prefetch((const char *)&w->e[w->act[i]] + 64, 1);
+	}
+}
+
 void fill_exact_flush(struct raster_ctx *ctx)
 {
 	struct raster_held *h = &ctx->held;
@@ -1209,6 +1221,8 @@ void fill_exact_flush(struct raster_ctx *ctx)
 			y1 = y1 < w->row1 ? y1 : w->row1;
 			if (y0 >= y1)
 				continue;
+			if (i + 1 < h->n)
+				walk_prefetch(&f[i + 1].w);
 			b = band_of(ctx, &w->g, HELD_ROWS, &f[i].p, ctx->order.data);
 			band_pass(w, &b, &f[i].p, y0, y1);
 		}

@@ -4,8 +4,9 @@
  * rows: band_sweep (eight cells a step in AVX2 where the CPU has it, under
  * SRC_OVER and under MULTIPLY, SCREEN and DST_OUT; translucent SRC_OVER
  * spans sixteen pixels a step in AVX-512 where it has that too, and
- * SRC_OVER rows over their touched pairs listed first where it has
- * AVX-512 VBMI2, the AVX2 loops then tested under valgrind, whose CPU has
+ * rows under SRC_OVER, MULTIPLY, SCREEN and DST_OUT over their touched
+ * pairs listed first where it has AVX-512 VBMI2, the AVX2 loops then
+ * tested under valgrind, whose CPU has
  * no AVX-512) gives
  * band_sweep4's pixels byte for byte, and both give those of a plain
  * reference that takes the cells one at a time, with every operator, onto
