@@ -286,12 +286,70 @@ __attribute__((target("avx2"))) static void solid_run8(uint32_t *d, int32_t n,
 		run4(d + i, n - i, t, solid_multiply, op_multiply);
 }
 
-/* Whether a MULTIPLY or ADD run went eight pixels a step: full coverage, AVX2. */
+typedef int16_t blend_zs32 __attribute__((vector_size(64)));
+
+#define AVX512 "avx512f,avx512bw"
+
+/* div255_8 of sixteen pixels. */
+__attribute__((target(AVX512))) static inline blend_z16 div255_16(blend_z32 rb, blend_z32 ag)
+{
+	rb += 0x80;
+	ag += 0x80;
+	rb = (rb + (rb >> 8)) >> 8;
+	ag = (ag + (ag >> 8)) & 0xff00;
+	return (blend_z16)(rb | ag);
+}
+
+/* solid_multiply8 of sixteen pixels: the same arithmetic in 32 16-bit lanes. */
+__attribute__((target(AVX512))) static inline blend_z16 solid_multiply16(blend_z16 d, blend_z16 s)
+{
+	blend_z16 a = d >> 24, b = s >> 24;
+	blend_z32 da = (blend_z32)(a | a << 16), ia = 255 - (blend_z32)(b | b << 16);
+	blend_z32 rb = (blend_z32)d & 0xff, ag = (blend_z32)d >> 8, m;
+
+	m = (blend_z32)((blend_zs32)rb > (blend_zs32)da);
+	rb = (rb & ~m) | (da & m);
+	m = (blend_z32)((blend_zs32)ag > (blend_zs32)da);
+	ag = (ag & ~m) | (da & m);
+	return div255_16(((blend_z32)s & 0xff) * (rb + 255 - da) + rb * ia,
+			 ((blend_z32)s >> 8) * (ag + 255 - da) + ag * ia);
+}
+
+/*
+ * MULTIPLY's run of n >= 16 pixels at full coverage sixteen a step, the
+ * last sixteen blended before the others are stored and stored after
+ * them: where they overlap the steps before, both wrote the same values.
+ */
+__attribute__((target(AVX512))) static void multiply_run16(uint32_t *d, int32_t n, uint32_t src)
+{
+	blend_z16 s = (blend_z16){0} + src, v, last;
+	int32_t i = 0;
+
+	memcpy(&last, d + n - 16, sizeof(last));
+	last = solid_multiply16(last, s);
+	for (; i + 16 < n; i += 16) {
+		memcpy(&v, d + i, sizeof(v));
+		v = solid_multiply16(v, s);
+		memcpy(d + i, &v, sizeof(v));
+	}
+	memcpy(d + n - 16, &last, sizeof(last));
+}
+
+/*
+ * Whether a MULTIPLY or ADD run went eight pixels a step: full coverage,
+ * AVX2; a MULTIPLY run of sixteen or more sixteen a step where the CPU
+ * has AVX-512 (measured: 100 frame-sized polygons' MULTIPLY spans took a
+ * third of their frame eight a step).
+ */
 static bool solid_wide(uint32_t *d, int32_t n, const struct term *t, bool add)
 {
 	if (t->cov != 255 || n < 8 || !__builtin_cpu_supports("avx2"))
 		return false;
-	solid_run8(d, n, t, add);
+	if (!add && n >= 16 && __builtin_cpu_supports("avx512f") &&
+	    __builtin_cpu_supports("avx512bw"))
+		multiply_run16(d, n, t->src);
+	else
+		solid_run8(d, n, t, add);
 	return true;
 }
 #else
