@@ -1,8 +1,9 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * The benchmark's scenes: deterministic sets of shapes, each drawn by one
- * call (one polygon fill or one line), the same for our rasterizer, the
- * oracle and cairo.
+ * The benchmark's scenes: deterministic sets of shapes, the same for our
+ * rasterizer, the oracle and cairo; our rasterizer draws a scene's
+ * polygons by raster_fill_polygons, as the daemon draws a POLYGONS
+ * request, and its lines one call each (draw.h).
  *
  *  triangles  random triangles with sides of about 20 px
  *  stars      concave 10-point stars (20 vertices, outer radius about 50,
