@@ -315,44 +315,65 @@ __attribute__((target(AVX512))) static inline blend_z16 solid_multiply16(blend_z
 			 ((blend_z32)s >> 8) * (ag + 255 - da) + ag * ia);
 }
 
+/* solid_screen of sixteen pixels. */
+__attribute__((target(AVX512))) static inline blend_z16 solid_screen16(blend_z16 d, blend_z16 s)
+{
+	blend_z32 rb = (blend_z32)d & 0xff, ag = (blend_z32)d >> 8;
+
+	return div255_16(rb * (255 - ((blend_z32)s & 0xff)), ag * (255 - ((blend_z32)s >> 8))) + s;
+}
+
 /*
- * MULTIPLY's run of n >= 16 pixels at full coverage sixteen a step, the
- * last sixteen blended before the others are stored and stored after
- * them: where they overlap the steps before, both wrote the same values.
+ * MULTIPLY's (or SCREEN's) run of n >= 16 pixels at full coverage
+ * sixteen a step, the last sixteen blended before the others are stored
+ * and stored after them: where they overlap the steps before, both wrote
+ * the same values.
  */
-__attribute__((target(AVX512))) static void multiply_run16(uint32_t *d, int32_t n, uint32_t src)
+__attribute__((target(AVX512))) static void solid_run16(uint32_t *d, int32_t n, uint32_t src,
+							bool screen)
 {
 	blend_z16 s = (blend_z16){0} + src, v, last;
 	int32_t i = 0;
 
 	memcpy(&last, d + n - 16, sizeof(last));
-	last = solid_multiply16(last, s);
+	last = screen ? solid_screen16(last, s) : solid_multiply16(last, s);
 	for (; i + 16 < n; i += 16) {
 		memcpy(&v, d + i, sizeof(v));
-		v = solid_multiply16(v, s);
+		v = screen ? solid_screen16(v, s) : solid_multiply16(v, s);
 		memcpy(d + i, &v, sizeof(v));
 	}
 	memcpy(d + n - 16, &last, sizeof(last));
 }
 
 /*
- * Whether a MULTIPLY or ADD run went eight pixels a step: full coverage,
- * AVX2; a MULTIPLY run of sixteen or more sixteen a step where the CPU
- * has AVX-512 (measured: 100 frame-sized polygons' MULTIPLY spans took a
- * third of their frame eight a step).
+ * Whether a MULTIPLY or SCREEN run went sixteen pixels a step: full
+ * coverage, 16 or more, AVX-512 (measured: 100 frame-sized polygons'
+ * MULTIPLY spans took a third of their frame eight a step).
  */
+static bool solid_wide16(uint32_t *d, int32_t n, const struct term *t, bool screen)
+{
+	if (t->cov != 255 || n < 16 || !__builtin_cpu_supports("avx512f") ||
+	    !__builtin_cpu_supports("avx512bw"))
+		return false;
+	solid_run16(d, n, t->src, screen);
+	return true;
+}
+
+/* Whether a MULTIPLY or ADD run went eight pixels a step: full coverage, AVX2. */
 static bool solid_wide(uint32_t *d, int32_t n, const struct term *t, bool add)
 {
 	if (t->cov != 255 || n < 8 || !__builtin_cpu_supports("avx2"))
 		return false;
-	if (!add && n >= 16 && __builtin_cpu_supports("avx512f") &&
-	    __builtin_cpu_supports("avx512bw"))
-		multiply_run16(d, n, t->src);
-	else
-		solid_run8(d, n, t, add);
+	solid_run8(d, n, t, add);
 	return true;
 }
 #else
+static bool solid_wide16(uint32_t *d, int32_t n, const struct term *t, bool screen)
+{
+	(void)d, (void)n, (void)t, (void)screen;
+	return false;
+}
+
 static bool solid_wide(uint32_t *d, int32_t n, const struct term *t, bool add)
 {
 	(void)d, (void)n, (void)t, (void)add;
@@ -376,11 +397,12 @@ void blend_any_span(uint32_t *d, int32_t n, uint32_t src, uint32_t cov, enum ras
 			run(d, n, &t, solid_add, op_add);
 		break;
 	case RASTER_BLEND_MULTIPLY:
-		if (!solid_wide(d, n, &t, false))
+		if (!solid_wide16(d, n, &t, false) && !solid_wide(d, n, &t, false))
 			run(d, n, &t, solid_multiply, op_multiply);
 		break;
 	case RASTER_BLEND_SCREEN:
-		run(d, n, &t, solid_screen, op_screen);
+		if (!solid_wide16(d, n, &t, true))
+			run(d, n, &t, solid_screen, op_screen);
 		break;
 	case RASTER_BLEND_DST_OUT:
 		run(d, n, &t, solid_dst_out, op_dst_out);
