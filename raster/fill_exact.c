@@ -1052,7 +1052,7 @@ static void band_pass(struct band_walk *w, struct band_rows *b, const struct pai
 	for (uint32_t k = w->starts[y0 - w->row0]; k < w->starts[y1 - w->row0]; k++)
 		w->act[w->na++] = w->order[k];
 	b->y0 = y0;
-	b->px = p->a8 || p->frags || getenv("NOPX") ? NULL : paint_row(p, y0) + b->x0;
+	b->px = p->a8 || p->frags ? NULL : paint_row(p, y0) + b->x0;
 	for (uint32_t i = 0; i < w->na; i++)
 		edge_band(&w->g, &w->e[w->act[i]], b, y0, y1);
 	band_sweep(b, p, y1 - y0);
