@@ -41,11 +41,12 @@ void raster_buf_release(struct raster_buf *b);
 /*
  * Exact fills raster_fill_polygons holds to draw them band by band
  * together (fill_exact.c): n of them in fills, their edges and orders in
- * the first used bytes of edges; held only while on.
+ * the first used bytes of edges, room for scratch bytes more past them
+ * (their bands' sweep's); held only while on.
  */
 struct raster_held {
 	struct raster_buf fills, edges;
-	size_t used;
+	size_t used, scratch;
 	uint32_t n;
 	bool on;
 };

@@ -168,13 +168,14 @@ static inline void mark_quads(uint64_t *quads, int32_t c0, int32_t c1)
 WALK void cell_add(struct row *g, int32_t c, int32_t cover, int32_t area, const struct cedge *e,
 		   bool simple)
 {
-	struct cell *ce = &g->cells[c];
+	struct cell *ce;
 
-	if (simple) {
+	if (simple) {	/* a held fill's grid has no cells */
 		g->cover[c] += (uint32_t)cover;
 		g->area[c] += (uint32_t)area;
 		return;
 	}
+	ce = &g->cells[c];
 	ce->cover += (uint32_t)cover;
 	ce->area += (uint32_t)area;
 	g->bits[c >> 6] |= 1ull << (c & 63);
@@ -1153,11 +1154,14 @@ static int held_add(struct raster_ctx *ctx, const struct rings *rg, const struct
 {
 	struct raster_held *h = &ctx->held;
 	size_t bytes = held_bytes(rg->npts, row1 - row0);
+	size_t scratch = band_scratch_bytes(band_stride(g->pitch), HELD_ROWS);
 	struct held_fill *f;
 
+	scratch = scratch > h->scratch ? scratch : h->scratch;
 	if (raster_buf_reserve(&h->fills, (h->n + 1) * sizeof(*f)) ||
-	    raster_buf_reserve(&h->edges, h->used + bytes))
+	    raster_buf_reserve(&h->edges, h->used + bytes + scratch))
 		return raster_mem_error(&ctx->mem);
+	h->scratch = scratch;
 	f = (struct held_fill *)h->fills.data + h->n++;
 	*f = (struct held_fill){ .p = *p, .w = { .g = *g, .n = rg->npts, .row0 = row0, .row1 = row1 },
 				 .at = h->used };
@@ -1172,8 +1176,10 @@ static int held_add(struct raster_ctx *ctx, const struct rings *rg, const struct
 /*
  * Whether the fill of a simple ring rg (grid g, rows row0 .. row1 - 1) is
  * held, with room for it made by drawing those held before where needed.
- * A held ring's band of HELD_ROWS rows takes no more cells, bits and
- * scratch than fill_exact_reserve has reserved for its own bands.
+ * A held ring's band of HELD_ROWS rows takes no more cells and bits than
+ * fill_exact_reserve has reserved for its own bands; its sweep's scratch
+ * is held's own, since the fill that draws those held before it may keep
+ * its points in ctx->order (kept_convex).
  */
 static bool hold(struct raster_ctx *ctx, const struct rings *rg, const struct row *g,
 		 int32_t row0, int32_t row1, const struct paint *p)
@@ -1223,12 +1229,13 @@ void fill_exact_flush(struct raster_ctx *ctx)
 				continue;
 			if (i + 1 < h->n)
 				walk_prefetch(&f[i + 1].w);
-			b = band_of(ctx, &w->g, HELD_ROWS, &f[i].p, ctx->order.data);
+			b = band_of(ctx, &w->g, HELD_ROWS, &f[i].p,
+				    (char *)h->edges.data + h->used);
 			band_pass(w, &b, &f[i].p, y0, y1);
 		}
 	}
 	h->n = 0;
-	h->used = 0;
+	h->used = h->scratch = 0;
 }
 
 void fill_exact_release(struct raster_ctx *ctx)

@@ -509,7 +509,9 @@ static struct raster_surface patterned(int w, int h)
 /*
  * Shape kind of a batch at p, its points' count: a star-shaped ring over
  * most of the surface (the batch holds those), one across the surface's
- * side, a convex one, a small star-shaped one, a ring crossing itself.
+ * side, a convex one, a small star-shaped one, a ring crossing itself, a
+ * convex one across the top or bottom (convex once the folds its clamping
+ * lays along the side are straightened).
  */
 static uint32_t batch_shape(struct raster_point *p, int kind, int w, int h)
 {
@@ -532,9 +534,14 @@ static uint32_t batch_shape(struct raster_point *p, int kind, int w, int h)
 	case 3:
 		star_ring(p, n, cx, cy, 2, 12);
 		return n;
+	case 4:
+		for (uint32_t i = 0; i < n; i++) {
+			p[i].x = rnd_in(-10, w + 10);
+			p[i].y = rnd_in(-10, h + 10);
+		}
+		return n;
 	default:
-		for (uint32_t i = 0; i < n; i++)
-			p[i] = (struct raster_point){ rnd_in(-10, w + 10), rnd_in(-10, h + 10) };
+		star_ring(p, n, cx, cy < h / 2 ? 0 : h, 40, 40);
 		return n;
 	}
 }
@@ -605,11 +612,15 @@ static void test_batch_equals_one_by_one(void)
 		st.rule = (enum raster_fill_rule)(k / 2 % 2);
 		st.blend = (enum raster_blend)(k % RASTER_BLEND_COUNT);
 		st.color = (k & 1 ? 0x80000000u : 0xff000000u) | ((uint32_t)k * 0x2f1b37u & 0xffffff);
-		if (k % 3 == 2)
-			a.clip = b.clip = (struct raster_rect){ (int32_t)rnd_in(0, 40), (int32_t)rnd_in(0, 40),
-						       (int32_t)rnd_in(640, w), (int32_t)rnd_in(240, h) };
+		if (k % 3 == 2) {	/* drawn in turn: an initializer's order is unspecified */
+			a.clip.x0 = (int32_t)rnd_in(0, 40);
+			a.clip.y0 = (int32_t)rnd_in(0, 40);
+			a.clip.x1 = (int32_t)rnd_in(640, w);
+			a.clip.y1 = (int32_t)rnd_in(240, h);
+			b.clip = a.clip;
+		}
 		for (uint32_t i = 0; i < n; i++) {
-			counts[i] = batch_shape(p + total, i % 3 ? 0 : (int)rnd_in(1, 5), w, h);
+			counts[i] = batch_shape(p + total, i % 3 ? 0 : (int)rnd_in(1, 6), w, h);
 			total += counts[i];
 		}
 		for (uint32_t i = 0; i < total; i++)
