@@ -222,13 +222,13 @@ int clip_rings(struct raster_ctx *ctx, const struct raster_point *pts,
 int fill_exact(struct raster_ctx *ctx, const struct rings *r, const struct paint *p);
 
 /*
- * While ctx->held.on, fill_exact holds the fills of simple rings many
- * rows tall onto pixels instead of drawing them, while it has room (else
- * it draws them at once): fill_exact_flush draws them, band by band of
- * rows across all of them, each pixel's in the order they came, bit for
- * bit the pixels fill_exact draws them one by one; fill_exact draws those
- * held before it draws any other fill, and fill_exact_parts never runs
- * while any are. None held after it.
+ * While ctx->held.on, fill_exact holds the fills of simple rings whose
+ * box holds many pixels (fill_exact.c) onto pixels instead of drawing
+ * them, while it has room (else it draws them at once): fill_exact_flush
+ * draws them, band by band of rows across all of them, each pixel's in
+ * the order they came, bit for bit the pixels fill_exact draws them one
+ * by one; fill_exact draws those held before it draws any other fill,
+ * and fill_exact_parts never runs while any are. None held after it.
  */
 void fill_exact_flush(struct raster_ctx *ctx);
 
