@@ -286,6 +286,79 @@ __attribute__((target("avx2"))) static void solid_run8(uint32_t *d, int32_t n,
 		run4(d + i, n - i, t, solid_multiply, op_multiply);
 }
 
+typedef int16_t blend_zs32 __attribute__((vector_size(64)));
+
+#define AVX512 "avx512f,avx512bw"
+
+/* div255_8 of sixteen pixels. */
+__attribute__((target(AVX512))) static inline blend_z16 div255_16(blend_z32 rb, blend_z32 ag)
+{
+	rb += 0x80;
+	ag += 0x80;
+	rb = (rb + (rb >> 8)) >> 8;
+	ag = (ag + (ag >> 8)) & 0xff00;
+	return (blend_z16)(rb | ag);
+}
+
+/* solid_multiply8 of sixteen pixels: the same arithmetic in 32 16-bit lanes. */
+__attribute__((target(AVX512))) static inline blend_z16 solid_multiply16(blend_z16 d, blend_z16 s)
+{
+	blend_z16 a = d >> 24, b = s >> 24;
+	blend_z32 da = (blend_z32)(a | a << 16), ia = 255 - (blend_z32)(b | b << 16);
+	blend_z32 rb = (blend_z32)d & 0xff, ag = (blend_z32)d >> 8, m;
+
+	m = (blend_z32)((blend_zs32)rb > (blend_zs32)da);
+	rb = (rb & ~m) | (da & m);
+	m = (blend_z32)((blend_zs32)ag > (blend_zs32)da);
+	ag = (ag & ~m) | (da & m);
+	return div255_16(((blend_z32)s & 0xff) * (rb + 255 - da) + rb * ia,
+			 ((blend_z32)s >> 8) * (ag + 255 - da) + ag * ia);
+}
+
+/* solid_screen of sixteen pixels. */
+__attribute__((target(AVX512))) static inline blend_z16 solid_screen16(blend_z16 d, blend_z16 s)
+{
+	blend_z32 rb = (blend_z32)d & 0xff, ag = (blend_z32)d >> 8;
+
+	return div255_16(rb * (255 - ((blend_z32)s & 0xff)), ag * (255 - ((blend_z32)s >> 8))) + s;
+}
+
+/*
+ * MULTIPLY's (or SCREEN's) run of n >= 16 pixels at full coverage
+ * sixteen a step, the last sixteen blended before the others are stored
+ * and stored after them: where they overlap the steps before, both wrote
+ * the same values.
+ */
+__attribute__((target(AVX512))) static void solid_run16(uint32_t *d, int32_t n, uint32_t src,
+							bool screen)
+{
+	blend_z16 s = (blend_z16){0} + src, v, last;
+	int32_t i = 0;
+
+	memcpy(&last, d + n - 16, sizeof(last));
+	last = screen ? solid_screen16(last, s) : solid_multiply16(last, s);
+	for (; i + 16 < n; i += 16) {
+		memcpy(&v, d + i, sizeof(v));
+		v = screen ? solid_screen16(v, s) : solid_multiply16(v, s);
+		memcpy(d + i, &v, sizeof(v));
+	}
+	memcpy(d + n - 16, &last, sizeof(last));
+}
+
+/*
+ * Whether a MULTIPLY or SCREEN run went sixteen pixels a step: full
+ * coverage, 16 or more, AVX-512 (measured: 100 frame-sized polygons'
+ * MULTIPLY spans took a third of their frame eight a step).
+ */
+static bool solid_wide16(uint32_t *d, int32_t n, const struct term *t, bool screen)
+{
+	if (t->cov != 255 || n < 16 || !__builtin_cpu_supports("avx512f") ||
+	    !__builtin_cpu_supports("avx512bw"))
+		return false;
+	solid_run16(d, n, t->src, screen);
+	return true;
+}
+
 /* Whether a MULTIPLY or ADD run went eight pixels a step: full coverage, AVX2. */
 static bool solid_wide(uint32_t *d, int32_t n, const struct term *t, bool add)
 {
@@ -295,6 +368,12 @@ static bool solid_wide(uint32_t *d, int32_t n, const struct term *t, bool add)
 	return true;
 }
 #else
+static bool solid_wide16(uint32_t *d, int32_t n, const struct term *t, bool screen)
+{
+	(void)d, (void)n, (void)t, (void)screen;
+	return false;
+}
+
 static bool solid_wide(uint32_t *d, int32_t n, const struct term *t, bool add)
 {
 	(void)d, (void)n, (void)t, (void)add;
@@ -318,11 +397,12 @@ void blend_any_span(uint32_t *d, int32_t n, uint32_t src, uint32_t cov, enum ras
 			run(d, n, &t, solid_add, op_add);
 		break;
 	case RASTER_BLEND_MULTIPLY:
-		if (!solid_wide(d, n, &t, false))
+		if (!solid_wide16(d, n, &t, false) && !solid_wide(d, n, &t, false))
 			run(d, n, &t, solid_multiply, op_multiply);
 		break;
 	case RASTER_BLEND_SCREEN:
-		run(d, n, &t, solid_screen, op_screen);
+		if (!solid_wide16(d, n, &t, true))
+			run(d, n, &t, solid_screen, op_screen);
 		break;
 	case RASTER_BLEND_DST_OUT:
 		run(d, n, &t, solid_dst_out, op_dst_out);
