@@ -1123,6 +1123,8 @@ static void sweep_edges(struct raster_ctx *ctx, struct row *g, uint32_t n, int32
 #define HELD_ROWS 32
 #define HELD_MIN_ROWS (2 * HELD_ROWS)
 #define HELD_MIN_PIXELS (1 << 17)
+/* Held edges and orders past this are drawn first: a batch holds this much, not all its points. */
+#define HELD_MAX_BYTES (4u << 20)
 
 /* A fill held: its paint, its walk, and where its edges and orders lie in held.edges. */
 struct held_fill {
@@ -1188,6 +1190,8 @@ static bool hold(struct raster_ctx *ctx, const struct rings *rg, const struct ro
 	    (int64_t)g->pitch * (row1 - row0) < HELD_MIN_PIXELS ||
 	    band_rows(g->pitch, row1 - row0) < HELD_ROWS)
 		return false;
+	if (ctx->held.used + held_bytes(rg->npts, row1 - row0) > HELD_MAX_BYTES)
+		fill_exact_flush(ctx);
 	if (!held_add(ctx, rg, g, row0, row1, p))
 		return true;
 	fill_exact_flush(ctx);

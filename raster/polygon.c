@@ -181,6 +181,8 @@ int polygon_fill_frags(struct raster_ctx *ctx, struct raster_surface *s,
  * drawn band by band together at the end, or before a polygon fill_exact
  * does not hold; a polygon refused for room while they are is filled
  * again once their room is given back, as it would have been without.
+ * The room they took is given back at the end, so a later call has what
+ * it would have had.
  */
 static inline __attribute__((always_inline)) int
 fill_batch(struct raster_ctx *ctx, struct raster_surface *s, const void *pts, size_t size,
@@ -210,10 +212,9 @@ fill_batch(struct raster_ctx *ctx, struct raster_surface *s, const void *pts, si
 			break;
 		err = 0;
 	}
-	if (hold) {
-		fill_exact_flush(ctx);
-		ctx->held.on = false;
-	}
+	/* the held buffers given back: they hold a batch, not one polygon, and count against the limit */
+	if (hold)
+		fill_exact_release(ctx);
 	if (drawn)
 		*drawn = i;
 	return err;

@@ -657,6 +657,37 @@ static void test_batch_equals_one_by_one(void)
 	CHECK(refused > 0, "the memory limit refused no batch");
 }
 
+/*
+ * A batch that held its fills leaves its context no larger than the same
+ * polygons drawn one by one leave theirs: the held edges are a batch's,
+ * not one polygon's, and a later call under the limit must find the room
+ * it would have had.
+ */
+static void test_batch_gives_room_back(void)
+{
+	const int w = 720, h = 300;
+	struct raster_point p[24 * 85];
+	uint32_t counts[24], total = 0, one = 0;
+	struct raster_style st = raster_style_default();
+	struct raster_surface a = patterned(w, h), b = patterned(w, h);
+	struct raster_ctx *ca = raster_ctx_create(), *cb = raster_ctx_create();
+
+	st.color = 0x80402010u;
+	for (uint32_t i = 0; i < 24; i++) {
+		counts[i] = batch_shape(p + total, 0, w, h);
+		total += counts[i];
+	}
+	CHECK(!raster_fill_polygons(cb, &b, p, counts, 24, &st, NULL), "the batch drawn");
+	CHECK(!fill_one_by_one(ca, &a, p, NULL, counts, 24, &st, false, &one), "one by one drawn");
+	CHECK(raster_ctx_bytes(cb) <= raster_ctx_bytes(ca),
+	      "the batch left %zu bytes in its context, one by one %zu", raster_ctx_bytes(cb),
+	      raster_ctx_bytes(ca));
+	raster_ctx_destroy(ca);
+	raster_ctx_destroy(cb);
+	free(a.pixels);
+	free(b.pixels);
+}
+
 int main(void)
 {
 	ctx = raster_ctx_create();
@@ -670,6 +701,7 @@ int main(void)
 	RUN(test_striped_rings_within_rounding);
 	RUN(test_band_walk_equals_row_walk);
 	RUN(test_batch_equals_one_by_one);
+	RUN(test_batch_gives_room_back);
 	raster_ctx_destroy(ctx);
 	return check_done();
 }
