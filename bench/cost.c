@@ -861,6 +861,25 @@ static int fans(struct rig *r, uint32_t n, uint32_t polys, enum raster_aa aa, ui
 	return polygons_cost(r, p, n, polys, aa, "fan", buf, cap);
 }
 
+/*
+ * A random polygon of n points in a box of w x h px (one POLYGON): its
+ * many edges cross in every pixel of a small box, wide pieces sharing
+ * pixels with many others (an attack on the exact overlap's pair and step
+ * terms, and on the other modes' edges in a row: ratio >= 1 alone).
+ */
+static int boxed_random(struct rig *r, uint32_t n, double w, double h, enum raster_aa aa,
+			uint8_t *buf, size_t cap)
+{
+	static struct raster_point p[1024];
+	struct rng g = {SEED + n};
+	char kind[32];
+
+	for (uint32_t i = 0; i < n; i++)
+		p[i] = (struct raster_point){5.25 + rng_range(&g, 0, w), 40.25 + rng_range(&g, 0, h)};
+	snprintf(kind, sizeof(kind), "random%.0fx%.0f", w, h);
+	return polygons_cost(r, p, n, 1, aa, kind, buf, cap);
+}
+
 struct lines {
 	const struct raster_point *ends;
 	size_t count;
@@ -1097,6 +1116,12 @@ static int targets_and_motions(struct rig *r, bool quick)
 		err = zigzags(r, 24, 1365, RASTER_AA_EXACT, buf, sizeof(buf));
 	for (uint32_t n = 4; n <= 24 && !err; n *= 6)
 		err = flat_zigzags(r, n, n == 4 ? 256 : 32, buf, sizeof(buf));
+	/* random polygons of 64 to 1,024 points in boxes of 30 x 30, 60 x 60 and 790 x 60 */
+	for (int aa = RASTER_AA_NONE; aa <= RASTER_AA_GRID4 && !err; aa += 1 + (aa == 1))
+		for (int b = 0; b < 3 && !err; b++)
+			for (uint32_t n = 64; n <= 1024 && !err; n *= 4)
+				err = boxed_random(r, n, b == 2 ? 790 : 30 * (b + 1), b ? 60 : 30,
+						   (enum raster_aa)aa, buf, sizeof(buf));
 	for (int size = 10; size <= 100 && !err; size *= 10)
 		err = short_segments(r, size, RASTER_AA_EXACT, buf, sizeof(buf));
 	st.aa = RASTER_AA_EXACT;
