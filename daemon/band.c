@@ -223,6 +223,20 @@
 #define COST_OVERLAP_STEP 0.36
 #define OVERLAP_SEGS 24
 /*
+ * Each piece ending inside the row is a part left of every pixel right
+ * of it, two more events there stepped through all the pixel's parts: a
+ * row of e pieces, d of them ending in it, resolves its min(w, (e - 2) *
+ * OVERLAP_SPAN) pixels with about d / 2 such parts each (each pixel
+ * aborted past OVERLAP_LEFT of them, so d counts to twice that), its
+ * events qsorted. The step term above charges them per piece, not per
+ * pixel: random polygons of 256 points in boxes of 30 x 30, 60 x 60 and
+ * 790 x 60 (17, 8.5 and 8.5 ends a row, 4-6 us a resolved pixel in the
+ * smallest) were charged 0.76-0.94 of their time. So each such pixel
+ * adds COST_OVERLAP_ENDS for each ordered pair of the row's ends (10 ns
+ * fitted the three boxes at 1.3; nothing where one piece ends in a row).
+ */
+#define COST_OVERLAP_ENDS 12
+/*
  * A piece's parts left of a pixel it crosses (or that end left of it in
  * the row) are resolved there too, up to OVERLAP_LEFT of them: a pixel of
  * m parts has about 2 m events and a strip of m steps for each, and a
@@ -654,6 +668,15 @@ static double overlap_wide(double e, double cols)
 	return COST_OVERLAP_WIDE * (2 * parts + OVERLAP_COLUMN) * cols;
 }
 
+/* What the ends of e pieces (e > 2), d of them, add to their row's pixels in a box of width w. */
+static double overlap_ends(double e, double d, double w)
+{
+	double ends = min_d(d, 2 * OVERLAP_LEFT);
+
+	return ends > 2 ? COST_OVERLAP_ENDS * min_d(w, (e - 2) * OVERLAP_SPAN) * ends * (ends - 2)
+			: 0;
+}
+
 /*
  * What an exact fill's row of e pieces across cols columns in all adds
  * for the pixels where they meet (COST_OVERLAP, COST_OVERLAP_STEP,
@@ -669,7 +692,7 @@ static double overlap_cost(double e, double ends, double w, double cols)
 	if (!(n > 2))
 		return 0;
 	return COST_OVERLAP * n * min_d(w, (n - 2) * OVERLAP_SPAN) + COST_OVERLAP_STEP * n * m * m +
-	       (e <= OVERLAP_PIECES ? overlap_wide(n, cols) : 0);
+	       (e <= OVERLAP_PIECES ? overlap_wide(n, cols) + overlap_ends(n, ends, w) : 0);
 }
 
 /* The same of a row's counts in pf->edges and pf->cols. */
@@ -2814,15 +2837,16 @@ static bool stripe_worth(const struct proto_request *req, const struct raster_st
  * At least what band_profile charges an exact fill's n edges in a box of
  * w columns (two more) and h rows for where they meet: every row holding
  * all of them, each across the box (overlap_cost), or each pair of them
- * (add_pair).
+ * (add_pair), and all of them ending in every row (overlap_ends).
  */
 static double cheap_overlap(double n, double w, double h)
 {
 	double k = min_d(n, OVERLAP_SEGS), m = k + min_d(n, OVERLAP_LEFT);
 
 	return h * n *
-	       (COST_OVERLAP * w + COST_OVERLAP_STEP * m * m +
-		w * max_d(COST_PAIR * n / 2, overlap_wide(n, 1)));
+		       (COST_OVERLAP * w + COST_OVERLAP_STEP * m * m +
+			w * max_d(COST_PAIR * n / 2, overlap_wide(n, 1))) +
+	       (n > 2 ? h * overlap_ends(n, n, w) : 0);
 }
 
 /*

@@ -1552,26 +1552,34 @@ static void convex_fills_cost_the_rows_they_draw(void)
 	raster_ctx_destroy(ctx);
 }
 
+/* Past this many pieces in a row, the exact fill resolves none of its pixels. */
+#define ROW_PIECES 256
+
 /*
  * The steps the exact fill takes where pieces of one polygon's row y
  * meet (raster/fill_overlap.c), from the polygon's n points p alone: in
  * each pixel its fill wrote (px, row y of TW) holding k >= 2 pieces
  * inside it (at most 24) and l parts left of it (those not a whole row
  * high; at most 48), 2 + 2 (k + l) events and the crossings of its
- * inside parts, each strip between two events k + l steps.
+ * inside parts, each strip between two events k + l steps; each such
+ * pixel also scans the row's m pieces and sorts its ev events (by
+ * insertion, about ev^2 / 4 moves, up to 32; past that by qsort, some
+ * ev log2(ev) calls of its comparison, 3 steps each).
  */
 static double strip_steps(const struct proto_point *p, uint32_t n, int32_t y, const uint32_t *px)
 {
-	double xa[64], xb[64], ya[64], yb[64];
+	static double xa[ROW_PIECES], xb[ROW_PIECES], ya[ROW_PIECES], yb[ROW_PIECES];
 	uint32_t m = 0;
 	double steps = 0;
 
-	for (uint32_t i = 0; i < n && m < 64; i++) {
+	for (uint32_t i = 0; i < n; i++) {
 		struct proto_point a = p[i], e = p[(i + 1) % n];
 		double y0 = fmax(fmin(a.y, e.y), y), y1 = fmin(fmax(a.y, e.y), y + 1.0);
 
 		if (a.y == e.y || !(y0 < y1))
 			continue;
+		if (m == ROW_PIECES)
+			return 0;
 		xa[m] = a.x + (e.x - a.x) * ((y0 - a.y) / (e.y - a.y));
 		xb[m] = a.x + (e.x - a.x) * ((y1 - a.y) / (e.y - a.y));
 		ya[m] = y0, yb[m++] = y1;
@@ -1592,6 +1600,8 @@ static double strip_steps(const struct proto_point *p, uint32_t n, int32_t y, co
 				continue;
 			}
 			l += lo < c, ev += 2 * (lo < c);
+			if (k == 25)
+				continue;
 			/* the part inside [c, c + 1] */
 			t0 = xa[i] == xb[i] ? 0 : ((xa[i] < xb[i] ? c : c + 1.0) - xa[i]) / (xb[i] - xa[i]);
 			t1 = xa[i] == xb[i] ? 1 : ((xa[i] < xb[i] ? c + 1.0 : c) - xa[i]) / (xb[i] - xa[i]);
@@ -1611,7 +1621,7 @@ static double strip_steps(const struct proto_point *p, uint32_t n, int32_t y, co
 
 				ev += d1 * d2 < 0 && d3 * d4 < 0;
 			}
-		steps += (ev - 1.0) * (k + l);
+		steps += (ev - 1.0) * (k + l) + m + (ev > 32 ? 3 * ev * log2(ev) : ev * ev / 4.0);
 	}
 	return steps;
 }
@@ -1703,6 +1713,60 @@ static void overlap_bound_covers_the_strips(void)
 	}
 	CHECK(stepped > 1e7, "the attacks took only %.0f steps", stepped);
 	CHECK(charged < 40 * stepped, "the rows charged %.0f for %.0f steps", charged, stepped);
+	raster_ctx_destroy(ctx);
+}
+
+/*
+ * A random polygon of 64 to 256 points in a small box (30 x 30, 60 x 60,
+ * 100 x 20, 390 x 60), one POLYGON: nearly every pixel of its box holds
+ * pieces crossing and parts left of it that end in the row: the polygon
+ * costs at least 3 (ns) for each step its overlap pixels take (strip_steps;
+ * 2.9-3.2 measured for 256 points in 30 x 30 and 60 x 60, 1.9-2.3 in
+ * 790 x 60 and 390 x 60, more for fewer points), and each row at least
+ * 1.2 (the pair and step terms alone charged 2.1-2.8 a step in all, down
+ * to 1.0 in a row).
+ */
+static void boxed_random_polygons_cost_their_pixels(void)
+{
+	static const float box[][2] = {{30, 30}, {60, 60}, {100, 20}, {390, 60}};
+	static uint32_t px[TW * TH];
+	static struct raster_point q[ROW_PIECES];
+	struct raster_ctx *ctx = raster_ctx_create();
+	struct raster_surface s = {px, TW, TH, TW, {0, 0, TW, TH}, NULL};
+	struct raster_style st = raster_style_default();
+	double stepped = 0;
+
+	CHECK(ctx != NULL, "no context");
+	st.aa = RASTER_AA_EXACT;
+	for (size_t k = 0; ctx && k < sizeof(box) / sizeof(*box); k++)
+		for (uint32_t n = 64; n <= 256; n *= 2) {
+			struct proto_request req = {.opcode = PROTO_POLYGON};
+			uint64_t prep;
+			double points, steps = 0, charged = 0;
+
+			random_points(n, 5.25f, 20.25f, box[k][0], box[k][1]);
+			req.u.polygon.ncontours = 1, req.u.polygon.npoints = n;
+			req.u.polygon.counts = &n, req.u.polygon.pts = (const struct proto_points *)pts;
+			band_profile(&req, &st, NULL, &s, rows, &prep, &points);
+			memset(px, 0, sizeof(px));
+			for (uint32_t i = 0; i < n; i++)
+				q[i] = (struct raster_point){pts[i].x, pts[i].y};
+			CHECK(raster_fill_polygon(ctx, &s, q, &n, 1, &st) >= 0, "fill failed");
+			for (int32_t y = 0; y < TH; y++) {
+				double row = strip_steps(pts, n, y, px + y * TW);
+
+				steps += row;
+				charged += (double)rows[y];
+				CHECK((double)rows[y] >= 1.2 * row,
+				      "%u points in %.0f x %.0f, row %d: %llu charged, %.0f steps", n,
+				      (double)box[k][0], (double)box[k][1], y,
+				      (unsigned long long)rows[y], row);
+			}
+			CHECK(charged >= 3 * steps, "%u points in %.0f x %.0f: %.0f charged, %.0f steps",
+			      n, (double)box[k][0], (double)box[k][1], charged, steps);
+			stepped += steps;
+		}
+	CHECK(stepped > 1e7, "the polygons took only %.0f steps", stepped);
 	raster_ctx_destroy(ctx);
 }
 
@@ -1881,6 +1945,7 @@ int main(void)
 	RUN(motions_pose_as_drawn);
 	RUN(convex_fills_cost_the_rows_they_draw);
 	RUN(overlap_bound_covers_the_strips);
+	RUN(boxed_random_polygons_cost_their_pixels);
 	RUN(round_caps_cost_their_points);
 	RUN(flat_polygon_is_refused);
 	RUN(heavy_legitimate_draws_are_planned);
