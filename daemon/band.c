@@ -35,6 +35,24 @@
  * layer 0.11 ns a pixel aliased, 0.14 exact.
  */
 #define COST_POLYGON_EDGE_ROW_ALIASED 14
+/*
+ * That rate holds where a row's edges change order little. Each row the
+ * aliased fill sorts its edges by insertion, up to SORTED_MOVES moves an
+ * edge and SORTED_MOVES_ROW more, then sorts them again by their
+ * crossings' bytes (raster/fill_aliased.c). A row of e edges crossing c
+ * columns in all in a box of width w reorders about e c / w pairs (two
+ * edges swap where their distance is under the difference of their
+ * moves), COST_SORT_MOVE each up to the cap, and past it every edge
+ * costs COST_SORT_RADIX more: a random polygon of 1,024 points in 60 x 60
+ * or 790 x 60 (341 edges a row, every row past the cap) took 20-24 ns an
+ * edge row, 0.95-1.07 of the model's time; one over 800 x 480 reorders
+ * about 45 pairs a row of 85 edges, far under it. A POLYGON's call only
+ * (each polygon of POLYGONS is sorted alone).
+ */
+#define COST_SORT_MOVE 2
+#define COST_SORT_RADIX 8
+#define SORTED_MOVES 4
+#define SORTED_MOVES_ROW 64
 #define COST_POLYGON_PIXEL 0.2
 #define COST_PIXEL 0.25	     /* a pixel of a fill's box, blended */
 #define COST_FILL_CALL 300   /* a fill call, set up (a 10 px trapezoid in all: 0.15-0.45 us) */
@@ -440,6 +458,7 @@ struct profile {
 	double edge_weight;	    /* a fill's edge counts so many times (tessellated fills) */
 	double triangle;	    /* a mesh triangle's outline work over its rows (antialiased) */
 	bool overlap;		    /* an exact fill of one polygon: its edges counted per row */
+	bool reorders;		    /* an aliased POLYGON: its edges' columns counted per row */
 	double overlap_w;	    /* the width of its box in the clip */
 	double overlap_n;	    /* a polygon of POLYGONS not counted: its edges, each charged alone */
 	double scanned;		    /* the rows of POLYGONS' polygons counted so far */
@@ -716,6 +735,17 @@ static double overlap_piece(double n, double w, double cols)
 }
 
 /*
+ * What an aliased fill's row of e edges crossing cols columns in all in a
+ * box of width w adds for reordering them (COST_SORT_MOVE, COST_SORT_RADIX).
+ */
+static double reorder_row(double e, double cols, double w)
+{
+	double pairs = e * cols / w, most = SORTED_MOVES * e + SORTED_MOVES_ROW;
+
+	return pairs > most ? COST_SORT_MOVE * most + COST_SORT_RADIX * e : COST_SORT_MOVE * pairs;
+}
+
+/*
  * An exact fill's edge (not level) over the rows [y0, y1] of the clip, a
  * piece of cols columns in each: counted, with its ends inside a row.
  */
@@ -781,6 +811,8 @@ static void add_edge(struct profile *pf, struct raster_point a, struct raster_po
 	if (pf->edge_row > 0) {
 		add_rows(pf, ylo, yhi, pf->edge_row * pf->edge_weight);
 		add_count(pf, ylo, yhi, (uint64_t)pf->edge_weight);
+		if (pf->reorders && dy != 0)
+			add_rows_to(pf, pf->cols, ylo, yhi, cols / rows * PIECE_COLS);
 		return;
 	}
 	/* a level edge makes no piece, but its cells are checked against the others' */
@@ -2636,6 +2668,8 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 	pf.target_one = BAND_TARGET_ONE + op_run_cost(st->blend);
 	pf.target_run = BAND_TARGET_RUN + op_cost(st->blend) / 2 + op_run_cost(st->blend);
 	pf.aliased = st->aa == RASTER_AA_NONE;
+	pf.reorders = req->opcode == PROTO_POLYGON && pf.aliased &&
+		      st->method != RASTER_METHOD_TESSELLATE;
 	target_init(&pf, s, polygon);
 	pf.edge_weight = st->method == RASTER_METHOD_TESSELLATE ? TESS_EDGES : 1;
 	pf.convex_path = (st->aa == RASTER_AA_NONE || st->aa == RASTER_AA_EXACT) && !s->target &&
@@ -2670,6 +2704,9 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 		most = count > most ? count : most;
 		if (pf.overlap)
 			rows[i] += overlap_row(count, cols, pf.overlap_w);
+		else if (pf.reorders)
+			rows[i] += (uint64_t)reorder_row((double)count, (double)cols / PIECE_COLS,
+							 pf.overlap_w);
 	}
 	/* a sampled fill sorts a band's first row's edges from scratch */
 	if (st->aa != RASTER_AA_EXACT && st->aa != RASTER_AA_NONE)
@@ -2883,7 +2920,8 @@ static double cheap_fill_overlap(const struct proto_request *req, struct raster_
 
 /*
  * Whether a bound of the cost, found without a profile, is within the
- * budget: every edge over every row of the clip, every pixel of the clip
+ * budget: every edge over every row of the clip (an aliased POLYGON's
+ * every row sorted again), every pixel of the clip
  * per fill call, every round join or cap a whole circle. Small requests
  * are drawn at once without profiling; so is a batch of aliased hairlines
  * of any size whose lines' bounds (hairline_bound, never below what the
@@ -2945,6 +2983,9 @@ static bool surely_cheap(const struct proto_request *req, const struct raster_st
 		steps = cheap_fill_overlap(req, clip);
 	else if (st->aa == RASTER_AA_EXACT && req->opcode != PROTO_MESH && req->opcode != PROTO_IMAGE)
 		steps = h * COST_OVERLAP_STEP * n * min_d(n, OVERLAP_SEGS) * min_d(n, OVERLAP_SEGS);
+	else if (st->aa == RASTER_AA_NONE && req->opcode == PROTO_POLYGON)
+		steps = h * (COST_SORT_MOVE * (SORTED_MOVES * n + SORTED_MOVES_ROW) +
+			     COST_SORT_RADIX * n);
 
 	/*
 	 * a fill call's set-up (through a target, the mask it may zero over
