@@ -1770,6 +1770,81 @@ static void boxed_random_polygons_cost_their_pixels(void)
 	raster_ctx_destroy(ctx);
 }
 
+/*
+ * The aliased fill's sort of row y's edges (raster/fill_aliased.c) from
+ * the n points p alone: the pairs of edges sampled both at row y and the
+ * next whose order there differs (the insertion sort's moves) in *moves,
+ * the edges sampled at y returned.
+ */
+static uint32_t row_reorders(const struct proto_point *p, uint32_t n, int32_t y, double *moves)
+{
+	static double x0[PROTO_MAX_POINTS], x1[PROTO_MAX_POINTS];
+	double c0 = y + 0.5, c1 = y + 1.5;
+	uint32_t e = 0, m = 0;
+
+	for (uint32_t i = 0; i < n; i++) {
+		struct proto_point a = p[i], c = p[(i + 1) % n];
+		double lo = fmin(a.y, c.y), hi = fmax(a.y, c.y);
+
+		if (!(lo <= c0 && c0 < hi))
+			continue;
+		e++;
+		if (!(c1 < hi))
+			continue;
+		x0[m] = a.x + (c.x - a.x) * ((c0 - a.y) / (c.y - a.y));
+		x1[m++] = a.x + (c.x - a.x) * ((c1 - a.y) / (c.y - a.y));
+	}
+	*moves = 0;
+	for (uint32_t i = 0; i < m; i++)
+		for (uint32_t j = 0; j < i; j++)
+			*moves += (x0[i] - x0[j]) * (x1[i] - x1[j]) < 0;
+	return e;
+}
+
+/*
+ * A random aliased polygon of 256 to 2,048 points in a box of 60 x 60,
+ * 390 x 60 or 200 x 200 (one POLYGON) reorders many of its edges every
+ * row: each row costs at least 8 (ns) for each of its e edges, 1.5 for
+ * each move of its insertion sort up to 4 e + 64 (fill_aliased.c's
+ * cap) and 6 an edge more past it (measured: 20-24 ns an edge row in
+ * such rows of 341 edges, 8 where edges change order little; the edge
+ * rate alone charged 14).
+ */
+static void aliased_reorders_cost_their_moves(void)
+{
+	static const float box[][2] = {{60, 60}, {390, 60}, {200, 200}};
+	struct raster_surface s = {NULL, TW, TH, TW, {0, 0, TW, TH}, NULL};
+	struct raster_style st = raster_style_default();
+	double over = 0;
+
+	st.aa = RASTER_AA_NONE;
+	for (size_t k = 0; k < sizeof(box) / sizeof(*box); k++)
+		for (uint32_t n = 256; n <= 2048; n *= 2) {
+			struct proto_request req = {.opcode = PROTO_POLYGON};
+			uint64_t prep;
+			double points;
+
+			random_points(n, 5.25f, 20.25f, box[k][0], box[k][1]);
+			req.u.polygon.ncontours = 1, req.u.polygon.npoints = n;
+			req.u.polygon.counts = &n, req.u.polygon.pts = (const struct proto_points *)pts;
+			band_profile(&req, &st, NULL, &s, rows, &prep, &points);
+			for (int32_t y = 0; y < TH; y++) {
+				double moves, most, work;
+				uint32_t e = row_reorders(pts, n, y, &moves);
+
+				most = 4.0 * e + 64;
+				over += moves > most;
+				work = 8.0 * e + 1.5 * fmin(moves, most) + (moves > most ? 6.0 * e : 0);
+				CHECK((double)rows[y] >= work,
+				      "%u points in %.0f x %.0f, row %d: %llu charged, %u edges, %.0f "
+				      "moves",
+				      n, (double)box[k][0], (double)box[k][1], y,
+				      (unsigned long long)rows[y], e, moves);
+			}
+		}
+	CHECK(over > 100, "only %.0f rows were sorted past the insertion's cap", over);
+}
+
 /* The whole profile's cost of an IMAGE of t into q with filter and blend on a 640 x 480 layer. */
 static uint64_t image_cost_aa(const struct raster_texture *t, const double q[8],
 			      enum raster_filter filter, enum raster_blend blend, enum raster_aa aa,
@@ -1946,6 +2021,7 @@ int main(void)
 	RUN(convex_fills_cost_the_rows_they_draw);
 	RUN(overlap_bound_covers_the_strips);
 	RUN(boxed_random_polygons_cost_their_pixels);
+	RUN(aliased_reorders_cost_their_moves);
 	RUN(round_caps_cost_their_points);
 	RUN(flat_polygon_is_refused);
 	RUN(heavy_legitimate_draws_are_planned);
