@@ -22,7 +22,9 @@
  * message's worth of triangles is refused and huge coordinates cost no
  * more than the layer; a fill by tessellation costs more than the
  * scanline one (aliased), an exact fill crossing itself more than its
- * points in the order of their angle, a random polygon of 65,536 points by tessellation is
+ * points in the order of their angle, random polygons in small boxes at
+ * least the steps of their exact pixels and the moves of their aliased
+ * rows' sort, a random polygon of 65,536 points by tessellation is
  * never drawn in one turn, and a batch of 8 such polygons, each at its
  * tessellation's bound, is refused. An image costs its box's rows only,
  * a 1:1 opaque one less than a translucent one and that less than one
