@@ -244,14 +244,19 @@
  * Each piece ending inside the row is a part left of every pixel right
  * of it, two more events there stepped through all the pixel's parts: a
  * row of e pieces, d of them ending in it, resolves its min(w, (e - 2) *
- * OVERLAP_SPAN) pixels with about d / 2 such parts each (each pixel
- * aborted past OVERLAP_LEFT of them, so d counts to twice that), its
- * events qsorted. The step term above charges them per piece, not per
- * pixel: random polygons of 256 points in boxes of 30 x 30, 60 x 60 and
- * 790 x 60 (17, 8.5 and 8.5 ends a row, 4-6 us a resolved pixel in the
- * smallest) were charged 0.76-0.94 of their time. So each such pixel
- * adds COST_OVERLAP_ENDS for each ordered pair of the row's ends (10 ns
- * fitted the three boxes at 1.3; nothing where one piece ends in a row).
+ * OVERLAP_SPAN) pixels with about d / 2 such parts each, its events
+ * qsorted (a pixel past OVERLAP_LEFT of them is aborted, so d counts up
+ * to that: every pixel as if it held them all). The step term above
+ * charges them per piece, not per pixel: random polygons of 256 points
+ * in boxes of 30 x 30, 60 x 60 and 790 x 60 (17, 8.5 and 8.5 ends a row,
+ * 4-6 us a resolved pixel in the smallest) were charged 0.76-0.94 of
+ * their time. So each such pixel adds COST_OVERLAP_ENDS for each pair of
+ * the row's ends not at one vertex, d (d - 2) (10 fitted the three boxes
+ * at 1.3). Only a call whose pairs are charged (one contour of at most
+ * PAIR_POINTS, add_pair) pays it: its rows are those of a small polygon,
+ * where the pixels it takes as resolved are; a larger call's edges, or
+ * an outline of many contours (text, whose pieces rarely meet), keep the
+ * terms above.
  */
 #define COST_OVERLAP_ENDS 12
 /*
@@ -464,6 +469,7 @@ struct profile {
 	double scanned;		    /* the rows of POLYGONS' polygons counted so far */
 	double paired;		    /* the pairs of edges charged so far (PAIR_WORK) */
 	bool pairs;		    /* the current fill call's pairs are charged: no COST_OVERLAP_WIDE */
+	bool paired_rows;	    /* and so the rows counted last (COST_OVERLAP_ENDS) */
 	bool convex;		    /* the current fill call is one convex polygon (COST_CONVEX_*) */
 	bool convex_path;	    /* convex fill calls take their own paths: aliased or exact, plain */
 	bool sparse;		    /* a fill's pixels cost only where it covers (aliased or exact, plain) */
@@ -690,7 +696,7 @@ static double overlap_wide(double e, double cols)
 /* What the ends of e pieces (e > 2), d of them, add to their row's pixels in a box of width w. */
 static double overlap_ends(double e, double d, double w)
 {
-	double ends = min_d(d, 2 * OVERLAP_LEFT);
+	double ends = min_d(d, OVERLAP_LEFT);
 
 	return ends > 2 ? COST_OVERLAP_ENDS * min_d(w, (e - 2) * OVERLAP_SPAN) * ends * (ends - 2)
 			: 0;
@@ -700,10 +706,11 @@ static double overlap_ends(double e, double d, double w)
  * What an exact fill's row of e pieces across cols columns in all adds
  * for the pixels where they meet (COST_OVERLAP, COST_OVERLAP_STEP,
  * COST_OVERLAP_WIDE), ends of them ending inside the row, in a box of
- * width w. Past OVERLAP_PIECES no pixel is resolved beyond its pieces'
+ * width w; paired, a call whose pairs are charged (the ends' term is
+ * theirs). Past OVERLAP_PIECES no pixel is resolved beyond its pieces'
  * scan.
  */
-static double overlap_cost(double e, double ends, double w, double cols)
+static double overlap_cost(double e, double ends, double w, double cols, bool paired)
 {
 	double n = min_d(e, OVERLAP_PIECES), k = min_d(n, OVERLAP_SEGS);
 	double m = k + min_d(ends, OVERLAP_LEFT);
@@ -711,15 +718,16 @@ static double overlap_cost(double e, double ends, double w, double cols)
 	if (!(n > 2))
 		return 0;
 	return COST_OVERLAP * n * min_d(w, (n - 2) * OVERLAP_SPAN) + COST_OVERLAP_STEP * n * m * m +
-	       (e <= OVERLAP_PIECES ? overlap_wide(n, cols) + overlap_ends(n, ends, w) : 0);
+	       (e <= OVERLAP_PIECES ? overlap_wide(n, cols) + (paired ? overlap_ends(n, ends, w) : 0)
+				    : 0);
 }
 
 /* The same of a row's counts in pf->edges and pf->cols. */
-static uint64_t overlap_row(uint64_t count, uint64_t cols, double w)
+static uint64_t overlap_row(uint64_t count, uint64_t cols, double w, bool paired)
 {
 	return (uint64_t)overlap_cost((double)(count >> PIECE_SHIFT),
 				      (double)(count & (((uint64_t)1 << PIECE_SHIFT) - 1)), w,
-				      (double)cols / PIECE_COLS);
+				      (double)cols / PIECE_COLS, paired);
 }
 
 /*
@@ -731,7 +739,7 @@ static double overlap_piece(double n, double w, double cols)
 {
 	double m = min_d(n, OVERLAP_PIECES);
 
-	return n > 2 ? overlap_cost(m, n, w, 0) / m + overlap_wide(n, cols) : 0;
+	return n > 2 ? overlap_cost(m, n, w, 0, false) / m + overlap_wide(n, cols) : 0;
 }
 
 /*
@@ -1498,7 +1506,7 @@ static void add_overlap(struct profile *pf, double w, double y0, double y1)
 		cols += pf->cols[i];
 		pf->edges[i] = pf->cols[i] = 0;
 		pf->d[i] -= c;
-		c = overlap_row(count, cols, w);
+		c = overlap_row(count, cols, w, pf->paired_rows);
 		pf->d[i] += c;
 	}
 	pf->d[(int32_t)hi - pf->clip.y0 + 1] -= c;
@@ -1719,6 +1727,7 @@ static void fill_profile(struct profile *pf, const struct proto_request *req)
 		pf->pairs = (pf->overlap || pf->overlap_n > 0) &&
 			    (each || req->u.polygon.ncontours == 1) &&
 			    pair_profile(pf, p, enc, k, counts[i]);
+		pf->paired_rows = pf->pairs;
 		for (uint32_t j = 0; j < counts[i]; j++)
 			add_edge(pf, rpt(proto_points_get(p, enc, k + j)),
 				 rpt(proto_points_get(p, enc,
@@ -2522,6 +2531,7 @@ static void motion_profile(struct profile *pf, const struct proto_request *req)
 
 		/* one contour: the instant's pairs of edges in place of its wide pieces, as a fill's */
 		pf->pairs = pf->overlap && poly->ncontours == 1 && pairs_fit(pf, poly->npoints);
+		pf->paired_rows = pf->pairs;
 		for (uint32_t i = 0, j = 0; i < poly->ncontours; j += poly->counts[i++]) {
 			struct raster_point first = {0, 0}, prev = {0, 0};
 
@@ -2703,7 +2713,7 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 		cols += pf.cols[i];
 		most = count > most ? count : most;
 		if (pf.overlap)
-			rows[i] += overlap_row(count, cols, pf.overlap_w);
+			rows[i] += overlap_row(count, cols, pf.overlap_w, pf.paired_rows);
 		else if (pf.reorders)
 			rows[i] += (uint64_t)reorder_row((double)count, (double)cols / PIECE_COLS,
 							 pf.overlap_w);
