@@ -252,13 +252,14 @@
  * 4-6 us a resolved pixel in the smallest) were charged 0.76-0.94 of
  * their time. So each such pixel adds COST_OVERLAP_ENDS for each pair of
  * the row's ends not at one vertex, d (d - 2) (10 fitted the three boxes
- * at 1.3). Only a call whose pairs are charged (one contour of at most
- * PAIR_POINTS, add_pair) pays it: its rows are those of a small polygon,
- * where the pixels it takes as resolved are; a larger call's edges, or
- * an outline of many contours (text, whose pieces rarely meet), keep the
- * terms above.
+ * at 1.3). Only a call of one contour of at most ENDS_POINTS pays it:
+ * its rows of many pieces are those of a small box, where the pixels it
+ * takes as resolved are (257-300 points in 30 x 30 were at 0.68-0.71);
+ * a larger call's edges, or an outline of many contours (text, whose
+ * pieces rarely meet), keep the terms above.
  */
 #define COST_OVERLAP_ENDS 12
+#define ENDS_POINTS 1024
 /*
  * A piece's parts left of a pixel it crosses (or that end left of it in
  * the row) are resolved there too, up to OVERLAP_LEFT of them: a pixel of
@@ -469,7 +470,7 @@ struct profile {
 	double scanned;		    /* the rows of POLYGONS' polygons counted so far */
 	double paired;		    /* the pairs of edges charged so far (PAIR_WORK) */
 	bool pairs;		    /* the current fill call's pairs are charged: no COST_OVERLAP_WIDE */
-	bool paired_rows;	    /* and so the rows counted last (COST_OVERLAP_ENDS) */
+	bool paired_rows;	    /* the rows counted last are one contour's (COST_OVERLAP_ENDS) */
 	bool convex;		    /* the current fill call is one convex polygon (COST_CONVEX_*) */
 	bool convex_path;	    /* convex fill calls take their own paths: aliased or exact, plain */
 	bool sparse;		    /* a fill's pixels cost only where it covers (aliased or exact, plain) */
@@ -706,8 +707,8 @@ static double overlap_ends(double e, double d, double w)
  * What an exact fill's row of e pieces across cols columns in all adds
  * for the pixels where they meet (COST_OVERLAP, COST_OVERLAP_STEP,
  * COST_OVERLAP_WIDE), ends of them ending inside the row, in a box of
- * width w; paired, a call whose pairs are charged (the ends' term is
- * theirs). Past OVERLAP_PIECES no pixel is resolved beyond its pieces'
+ * width w; paired, a call of one contour of at most ENDS_POINTS (the
+ * ends' term is theirs). Past OVERLAP_PIECES no pixel is resolved beyond its pieces'
  * scan.
  */
 static double overlap_cost(double e, double ends, double w, double cols, bool paired)
@@ -1727,7 +1728,7 @@ static void fill_profile(struct profile *pf, const struct proto_request *req)
 		pf->pairs = (pf->overlap || pf->overlap_n > 0) &&
 			    (each || req->u.polygon.ncontours == 1) &&
 			    pair_profile(pf, p, enc, k, counts[i]);
-		pf->paired_rows = pf->pairs;
+		pf->paired_rows = (each || req->u.polygon.ncontours == 1) && counts[i] <= ENDS_POINTS;
 		for (uint32_t j = 0; j < counts[i]; j++)
 			add_edge(pf, rpt(proto_points_get(p, enc, k + j)),
 				 rpt(proto_points_get(p, enc,
@@ -2531,7 +2532,7 @@ static void motion_profile(struct profile *pf, const struct proto_request *req)
 
 		/* one contour: the instant's pairs of edges in place of its wide pieces, as a fill's */
 		pf->pairs = pf->overlap && poly->ncontours == 1 && pairs_fit(pf, poly->npoints);
-		pf->paired_rows = pf->pairs;
+		pf->paired_rows = pf->overlap && poly->ncontours == 1 && poly->npoints <= ENDS_POINTS;
 		for (uint32_t i = 0, j = 0; i < poly->ncontours; j += poly->counts[i++]) {
 			struct raster_point first = {0, 0}, prev = {0, 0};
 

@@ -1719,8 +1719,8 @@ static void overlap_bound_covers_the_strips(void)
 }
 
 /*
- * A random polygon of 64 to 256 points in a small box (30 x 30, 60 x 60,
- * 100 x 20, 390 x 60), one POLYGON: nearly every pixel of its box holds
+ * A random polygon of 64 to 320 points in a small box (30 x 30, 60 x 60,
+ * 100 x 20, 390 x 60), one POLYGON (its pairs charged up to 256): nearly every pixel of its box holds
  * pieces crossing and parts left of it that end in the row: the polygon
  * costs at least 3 (ns) for each step its overlap pixels take (strip_steps;
  * 2.9-3.2 measured for 256 points in 30 x 30 and 60 x 60, 1.9-2.3 in
@@ -1731,8 +1731,9 @@ static void overlap_bound_covers_the_strips(void)
 static void boxed_random_polygons_cost_their_pixels(void)
 {
 	static const float box[][2] = {{30, 30}, {60, 60}, {100, 20}, {390, 60}};
+	static const uint32_t points[] = {64, 128, 256, 320};
 	static uint32_t px[TW * TH];
-	static struct raster_point q[ROW_PIECES];
+	static struct raster_point q[320];
 	struct raster_ctx *ctx = raster_ctx_create();
 	struct raster_surface s = {px, TW, TH, TW, {0, 0, TW, TH}, NULL};
 	struct raster_style st = raster_style_default();
@@ -1741,15 +1742,16 @@ static void boxed_random_polygons_cost_their_pixels(void)
 	CHECK(ctx != NULL, "no context");
 	st.aa = RASTER_AA_EXACT;
 	for (size_t k = 0; ctx && k < sizeof(box) / sizeof(*box); k++)
-		for (uint32_t n = 64; n <= 256; n *= 2) {
+		for (size_t j = 0; j < sizeof(points) / sizeof(*points); j++) {
 			struct proto_request req = {.opcode = PROTO_POLYGON};
+			uint32_t n = points[j];
 			uint64_t prep;
-			double points, steps = 0, charged = 0;
+			double pts_kept, steps = 0, charged = 0;
 
 			random_points(n, 5.25f, 20.25f, box[k][0], box[k][1]);
 			req.u.polygon.ncontours = 1, req.u.polygon.npoints = n;
 			req.u.polygon.counts = &n, req.u.polygon.pts = (const struct proto_points *)pts;
-			band_profile(&req, &st, NULL, &s, rows, &prep, &points);
+			band_profile(&req, &st, NULL, &s, rows, &prep, &pts_kept);
 			memset(px, 0, sizeof(px));
 			for (uint32_t i = 0; i < n; i++)
 				q[i] = (struct raster_point){pts[i].x, pts[i].y};
