@@ -35,6 +35,24 @@
  * layer 0.11 ns a pixel aliased, 0.14 exact.
  */
 #define COST_POLYGON_EDGE_ROW_ALIASED 14
+/*
+ * That rate holds where a row's edges change order little. Each row the
+ * aliased fill sorts its edges by insertion, up to SORTED_MOVES moves an
+ * edge and SORTED_MOVES_ROW more, then sorts them again by their
+ * crossings' bytes (raster/fill_aliased.c). A row of e edges crossing c
+ * columns in all in a box of width w reorders about e c / w pairs (two
+ * edges swap where their distance is under the difference of their
+ * moves), COST_SORT_MOVE each up to the cap, and past it every edge
+ * costs COST_SORT_RADIX more: a random polygon of 1,024 points in 60 x 60
+ * or 790 x 60 (341 edges a row, every row past the cap) took 20-24 ns an
+ * edge row, 0.95-1.07 of the model's time; one over 800 x 480 reorders
+ * about 45 pairs a row of 85 edges, far under it. A POLYGON's call only
+ * (each polygon of POLYGONS is sorted alone).
+ */
+#define COST_SORT_MOVE 2
+#define COST_SORT_RADIX 8
+#define SORTED_MOVES 4
+#define SORTED_MOVES_ROW 64
 #define COST_POLYGON_PIXEL 0.2
 #define COST_PIXEL 0.25	     /* a pixel of a fill's box, blended */
 #define COST_FILL_CALL 300   /* a fill call, set up (a 10 px trapezoid in all: 0.15-0.45 us) */
@@ -222,6 +240,26 @@
  */
 #define COST_OVERLAP_STEP 0.36
 #define OVERLAP_SEGS 24
+/*
+ * Each piece ending inside the row is a part left of every pixel right
+ * of it, two more events there stepped through all the pixel's parts: a
+ * row of e pieces, d of them ending in it, resolves its min(w, (e - 2) *
+ * OVERLAP_SPAN) pixels with about d / 2 such parts each, its events
+ * qsorted (a pixel past OVERLAP_LEFT of them is aborted, so d counts up
+ * to that: every pixel as if it held them all). The step term above
+ * charges them per piece, not per pixel: random polygons of 256 points
+ * in boxes of 30 x 30, 60 x 60 and 790 x 60 (17, 8.5 and 8.5 ends a row,
+ * 4-6 us a resolved pixel in the smallest) were charged 0.76-0.94 of
+ * their time. So each such pixel adds COST_OVERLAP_ENDS for each pair of
+ * the row's ends not at one vertex, d (d - 2) (10 fitted the three boxes
+ * at 1.3). Only a call of one contour of at most ENDS_POINTS pays it:
+ * its rows of many pieces are those of a small box, where the pixels it
+ * takes as resolved are (257-300 points in 30 x 30 were at 0.68-0.71);
+ * a larger call's edges, or an outline of many contours (text, whose
+ * pieces rarely meet), keep the terms above.
+ */
+#define COST_OVERLAP_ENDS 12
+#define ENDS_POINTS 1024
 /*
  * A piece's parts left of a pixel it crosses (or that end left of it in
  * the row) are resolved there too, up to OVERLAP_LEFT of them: a pixel of
@@ -426,11 +464,13 @@ struct profile {
 	double edge_weight;	    /* a fill's edge counts so many times (tessellated fills) */
 	double triangle;	    /* a mesh triangle's outline work over its rows (antialiased) */
 	bool overlap;		    /* an exact fill of one polygon: its edges counted per row */
+	bool reorders;		    /* an aliased POLYGON: its edges' columns counted per row */
 	double overlap_w;	    /* the width of its box in the clip */
 	double overlap_n;	    /* a polygon of POLYGONS not counted: its edges, each charged alone */
 	double scanned;		    /* the rows of POLYGONS' polygons counted so far */
 	double paired;		    /* the pairs of edges charged so far (PAIR_WORK) */
 	bool pairs;		    /* the current fill call's pairs are charged: no COST_OVERLAP_WIDE */
+	bool paired_rows;	    /* the rows counted last are one contour's (COST_OVERLAP_ENDS) */
 	bool convex;		    /* the current fill call is one convex polygon (COST_CONVEX_*) */
 	bool convex_path;	    /* convex fill calls take their own paths: aliased or exact, plain */
 	bool sparse;		    /* a fill's pixels cost only where it covers (aliased or exact, plain) */
@@ -654,14 +694,24 @@ static double overlap_wide(double e, double cols)
 	return COST_OVERLAP_WIDE * (2 * parts + OVERLAP_COLUMN) * cols;
 }
 
+/* What the ends of e pieces (e > 2), d of them, add to their row's pixels in a box of width w. */
+static double overlap_ends(double e, double d, double w)
+{
+	double ends = min_d(d, OVERLAP_LEFT);
+
+	return ends > 2 ? COST_OVERLAP_ENDS * min_d(w, (e - 2) * OVERLAP_SPAN) * ends * (ends - 2)
+			: 0;
+}
+
 /*
  * What an exact fill's row of e pieces across cols columns in all adds
  * for the pixels where they meet (COST_OVERLAP, COST_OVERLAP_STEP,
  * COST_OVERLAP_WIDE), ends of them ending inside the row, in a box of
- * width w. Past OVERLAP_PIECES no pixel is resolved beyond its pieces'
+ * width w; paired, a call of one contour of at most ENDS_POINTS (the
+ * ends' term is theirs). Past OVERLAP_PIECES no pixel is resolved beyond its pieces'
  * scan.
  */
-static double overlap_cost(double e, double ends, double w, double cols)
+static double overlap_cost(double e, double ends, double w, double cols, bool paired)
 {
 	double n = min_d(e, OVERLAP_PIECES), k = min_d(n, OVERLAP_SEGS);
 	double m = k + min_d(ends, OVERLAP_LEFT);
@@ -669,15 +719,16 @@ static double overlap_cost(double e, double ends, double w, double cols)
 	if (!(n > 2))
 		return 0;
 	return COST_OVERLAP * n * min_d(w, (n - 2) * OVERLAP_SPAN) + COST_OVERLAP_STEP * n * m * m +
-	       (e <= OVERLAP_PIECES ? overlap_wide(n, cols) : 0);
+	       (e <= OVERLAP_PIECES ? overlap_wide(n, cols) + (paired ? overlap_ends(n, ends, w) : 0)
+				    : 0);
 }
 
 /* The same of a row's counts in pf->edges and pf->cols. */
-static uint64_t overlap_row(uint64_t count, uint64_t cols, double w)
+static uint64_t overlap_row(uint64_t count, uint64_t cols, double w, bool paired)
 {
 	return (uint64_t)overlap_cost((double)(count >> PIECE_SHIFT),
 				      (double)(count & (((uint64_t)1 << PIECE_SHIFT) - 1)), w,
-				      (double)cols / PIECE_COLS);
+				      (double)cols / PIECE_COLS, paired);
 }
 
 /*
@@ -689,7 +740,18 @@ static double overlap_piece(double n, double w, double cols)
 {
 	double m = min_d(n, OVERLAP_PIECES);
 
-	return n > 2 ? overlap_cost(m, n, w, 0) / m + overlap_wide(n, cols) : 0;
+	return n > 2 ? overlap_cost(m, n, w, 0, false) / m + overlap_wide(n, cols) : 0;
+}
+
+/*
+ * What an aliased fill's row of e edges crossing cols columns in all in a
+ * box of width w adds for reordering them (COST_SORT_MOVE, COST_SORT_RADIX).
+ */
+static double reorder_row(double e, double cols, double w)
+{
+	double pairs = e * cols / w, most = SORTED_MOVES * e + SORTED_MOVES_ROW;
+
+	return pairs > most ? COST_SORT_MOVE * most + COST_SORT_RADIX * e : COST_SORT_MOVE * pairs;
 }
 
 /*
@@ -758,6 +820,8 @@ static void add_edge(struct profile *pf, struct raster_point a, struct raster_po
 	if (pf->edge_row > 0) {
 		add_rows(pf, ylo, yhi, pf->edge_row * pf->edge_weight);
 		add_count(pf, ylo, yhi, (uint64_t)pf->edge_weight);
+		if (pf->reorders && dy != 0)
+			add_rows_to(pf, pf->cols, ylo, yhi, cols / rows * PIECE_COLS);
 		return;
 	}
 	/* a level edge makes no piece, but its cells are checked against the others' */
@@ -1443,7 +1507,7 @@ static void add_overlap(struct profile *pf, double w, double y0, double y1)
 		cols += pf->cols[i];
 		pf->edges[i] = pf->cols[i] = 0;
 		pf->d[i] -= c;
-		c = overlap_row(count, cols, w);
+		c = overlap_row(count, cols, w, pf->paired_rows);
 		pf->d[i] += c;
 	}
 	pf->d[(int32_t)hi - pf->clip.y0 + 1] -= c;
@@ -1664,6 +1728,7 @@ static void fill_profile(struct profile *pf, const struct proto_request *req)
 		pf->pairs = (pf->overlap || pf->overlap_n > 0) &&
 			    (each || req->u.polygon.ncontours == 1) &&
 			    pair_profile(pf, p, enc, k, counts[i]);
+		pf->paired_rows = (each || req->u.polygon.ncontours == 1) && counts[i] <= ENDS_POINTS;
 		for (uint32_t j = 0; j < counts[i]; j++)
 			add_edge(pf, rpt(proto_points_get(p, enc, k + j)),
 				 rpt(proto_points_get(p, enc,
@@ -2467,6 +2532,7 @@ static void motion_profile(struct profile *pf, const struct proto_request *req)
 
 		/* one contour: the instant's pairs of edges in place of its wide pieces, as a fill's */
 		pf->pairs = pf->overlap && poly->ncontours == 1 && pairs_fit(pf, poly->npoints);
+		pf->paired_rows = pf->overlap && poly->ncontours == 1 && poly->npoints <= ENDS_POINTS;
 		for (uint32_t i = 0, j = 0; i < poly->ncontours; j += poly->counts[i++]) {
 			struct raster_point first = {0, 0}, prev = {0, 0};
 
@@ -2613,6 +2679,8 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 	pf.target_one = BAND_TARGET_ONE + op_run_cost(st->blend);
 	pf.target_run = BAND_TARGET_RUN + op_cost(st->blend) / 2 + op_run_cost(st->blend);
 	pf.aliased = st->aa == RASTER_AA_NONE;
+	pf.reorders = req->opcode == PROTO_POLYGON && pf.aliased &&
+		      st->method != RASTER_METHOD_TESSELLATE;
 	target_init(&pf, s, polygon);
 	pf.edge_weight = st->method == RASTER_METHOD_TESSELLATE ? TESS_EDGES : 1;
 	pf.convex_path = (st->aa == RASTER_AA_NONE || st->aa == RASTER_AA_EXACT) && !s->target &&
@@ -2646,7 +2714,10 @@ bool band_profile(const struct proto_request *req, const struct raster_style *st
 		cols += pf.cols[i];
 		most = count > most ? count : most;
 		if (pf.overlap)
-			rows[i] += overlap_row(count, cols, pf.overlap_w);
+			rows[i] += overlap_row(count, cols, pf.overlap_w, pf.paired_rows);
+		else if (pf.reorders)
+			rows[i] += (uint64_t)reorder_row((double)count, (double)cols / PIECE_COLS,
+							 pf.overlap_w);
 	}
 	/* a sampled fill sorts a band's first row's edges from scratch */
 	if (st->aa != RASTER_AA_EXACT && st->aa != RASTER_AA_NONE)
@@ -2814,15 +2885,16 @@ static bool stripe_worth(const struct proto_request *req, const struct raster_st
  * At least what band_profile charges an exact fill's n edges in a box of
  * w columns (two more) and h rows for where they meet: every row holding
  * all of them, each across the box (overlap_cost), or each pair of them
- * (add_pair).
+ * (add_pair), and all of them ending in every row (overlap_ends).
  */
 static double cheap_overlap(double n, double w, double h)
 {
 	double k = min_d(n, OVERLAP_SEGS), m = k + min_d(n, OVERLAP_LEFT);
 
 	return h * n *
-	       (COST_OVERLAP * w + COST_OVERLAP_STEP * m * m +
-		w * max_d(COST_PAIR * n / 2, overlap_wide(n, 1)));
+		       (COST_OVERLAP * w + COST_OVERLAP_STEP * m * m +
+			w * max_d(COST_PAIR * n / 2, overlap_wide(n, 1))) +
+	       (n > 2 ? h * overlap_ends(n, n, w) : 0);
 }
 
 /*
@@ -2859,7 +2931,8 @@ static double cheap_fill_overlap(const struct proto_request *req, struct raster_
 
 /*
  * Whether a bound of the cost, found without a profile, is within the
- * budget: every edge over every row of the clip, every pixel of the clip
+ * budget: every edge over every row of the clip (an aliased POLYGON's
+ * every row sorted again), every pixel of the clip
  * per fill call, every round join or cap a whole circle. Small requests
  * are drawn at once without profiling; so is a batch of aliased hairlines
  * of any size whose lines' bounds (hairline_bound, never below what the
@@ -2921,6 +2994,9 @@ static bool surely_cheap(const struct proto_request *req, const struct raster_st
 		steps = cheap_fill_overlap(req, clip);
 	else if (st->aa == RASTER_AA_EXACT && req->opcode != PROTO_MESH && req->opcode != PROTO_IMAGE)
 		steps = h * COST_OVERLAP_STEP * n * min_d(n, OVERLAP_SEGS) * min_d(n, OVERLAP_SEGS);
+	else if (st->aa == RASTER_AA_NONE && req->opcode == PROTO_POLYGON)
+		steps = h * (COST_SORT_MOVE * (SORTED_MOVES * n + SORTED_MOVES_ROW) +
+			     COST_SORT_RADIX * n);
 
 	/*
 	 * a fill call's set-up (through a target, the mask it may zero over

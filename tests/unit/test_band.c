@@ -22,7 +22,9 @@
  * message's worth of triangles is refused and huge coordinates cost no
  * more than the layer; a fill by tessellation costs more than the
  * scanline one (aliased), an exact fill crossing itself more than its
- * points in the order of their angle, a random polygon of 65,536 points by tessellation is
+ * points in the order of their angle, random polygons in small boxes at
+ * least the steps of their exact pixels and the moves of their aliased
+ * rows' sort, a random polygon of 65,536 points by tessellation is
  * never drawn in one turn, and a batch of 8 such polygons, each at its
  * tessellation's bound, is refused. An image costs its box's rows only,
  * a 1:1 opaque one less than a translucent one and that less than one
@@ -1552,26 +1554,34 @@ static void convex_fills_cost_the_rows_they_draw(void)
 	raster_ctx_destroy(ctx);
 }
 
+/* Past this many pieces in a row, the exact fill resolves none of its pixels. */
+#define ROW_PIECES 256
+
 /*
  * The steps the exact fill takes where pieces of one polygon's row y
  * meet (raster/fill_overlap.c), from the polygon's n points p alone: in
  * each pixel its fill wrote (px, row y of TW) holding k >= 2 pieces
  * inside it (at most 24) and l parts left of it (those not a whole row
  * high; at most 48), 2 + 2 (k + l) events and the crossings of its
- * inside parts, each strip between two events k + l steps.
+ * inside parts, each strip between two events k + l steps; each such
+ * pixel also scans the row's m pieces and sorts its ev events (by
+ * insertion, about ev^2 / 4 moves, up to 32; past that by qsort, some
+ * ev log2(ev) calls of its comparison, 3 steps each).
  */
 static double strip_steps(const struct proto_point *p, uint32_t n, int32_t y, const uint32_t *px)
 {
-	double xa[64], xb[64], ya[64], yb[64];
+	static double xa[ROW_PIECES], xb[ROW_PIECES], ya[ROW_PIECES], yb[ROW_PIECES];
 	uint32_t m = 0;
 	double steps = 0;
 
-	for (uint32_t i = 0; i < n && m < 64; i++) {
+	for (uint32_t i = 0; i < n; i++) {
 		struct proto_point a = p[i], e = p[(i + 1) % n];
 		double y0 = fmax(fmin(a.y, e.y), y), y1 = fmin(fmax(a.y, e.y), y + 1.0);
 
 		if (a.y == e.y || !(y0 < y1))
 			continue;
+		if (m == ROW_PIECES)
+			return 0;
 		xa[m] = a.x + (e.x - a.x) * ((y0 - a.y) / (e.y - a.y));
 		xb[m] = a.x + (e.x - a.x) * ((y1 - a.y) / (e.y - a.y));
 		ya[m] = y0, yb[m++] = y1;
@@ -1592,6 +1602,8 @@ static double strip_steps(const struct proto_point *p, uint32_t n, int32_t y, co
 				continue;
 			}
 			l += lo < c, ev += 2 * (lo < c);
+			if (k == 25)
+				continue;
 			/* the part inside [c, c + 1] */
 			t0 = xa[i] == xb[i] ? 0 : ((xa[i] < xb[i] ? c : c + 1.0) - xa[i]) / (xb[i] - xa[i]);
 			t1 = xa[i] == xb[i] ? 1 : ((xa[i] < xb[i] ? c + 1.0 : c) - xa[i]) / (xb[i] - xa[i]);
@@ -1611,7 +1623,7 @@ static double strip_steps(const struct proto_point *p, uint32_t n, int32_t y, co
 
 				ev += d1 * d2 < 0 && d3 * d4 < 0;
 			}
-		steps += (ev - 1.0) * (k + l);
+		steps += (ev - 1.0) * (k + l) + m + (ev > 32 ? 3 * ev * log2(ev) : ev * ev / 4.0);
 	}
 	return steps;
 }
@@ -1704,6 +1716,137 @@ static void overlap_bound_covers_the_strips(void)
 	CHECK(stepped > 1e7, "the attacks took only %.0f steps", stepped);
 	CHECK(charged < 40 * stepped, "the rows charged %.0f for %.0f steps", charged, stepped);
 	raster_ctx_destroy(ctx);
+}
+
+/*
+ * A random polygon of 64 to 320 points in a small box (30 x 30, 60 x 60,
+ * 100 x 20, 390 x 60), one POLYGON (its pairs charged up to 256): nearly every pixel of its box holds
+ * pieces crossing and parts left of it that end in the row: the polygon
+ * costs at least 3 (ns) for each step its overlap pixels take (strip_steps;
+ * 2.9-3.2 measured for 256 points in 30 x 30 and 60 x 60, 1.9-2.3 in
+ * 790 x 60 and 390 x 60, more for fewer points), and each row at least
+ * 1.2 (the pair and step terms alone charged 2.1-2.8 a step in all, down
+ * to 1.0 in a row).
+ */
+static void boxed_random_polygons_cost_their_pixels(void)
+{
+	static const float box[][2] = {{30, 30}, {60, 60}, {100, 20}, {390, 60}};
+	static const uint32_t points[] = {64, 128, 256, 320};
+	static uint32_t px[TW * TH];
+	static struct raster_point q[320];
+	struct raster_ctx *ctx = raster_ctx_create();
+	struct raster_surface s = {px, TW, TH, TW, {0, 0, TW, TH}, NULL};
+	struct raster_style st = raster_style_default();
+	double stepped = 0;
+
+	CHECK(ctx != NULL, "no context");
+	st.aa = RASTER_AA_EXACT;
+	for (size_t k = 0; ctx && k < sizeof(box) / sizeof(*box); k++)
+		for (size_t j = 0; j < sizeof(points) / sizeof(*points); j++) {
+			struct proto_request req = {.opcode = PROTO_POLYGON};
+			uint32_t n = points[j];
+			uint64_t prep;
+			double pts_kept, steps = 0, charged = 0;
+
+			random_points(n, 5.25f, 20.25f, box[k][0], box[k][1]);
+			req.u.polygon.ncontours = 1, req.u.polygon.npoints = n;
+			req.u.polygon.counts = &n, req.u.polygon.pts = (const struct proto_points *)pts;
+			band_profile(&req, &st, NULL, &s, rows, &prep, &pts_kept);
+			memset(px, 0, sizeof(px));
+			for (uint32_t i = 0; i < n; i++)
+				q[i] = (struct raster_point){pts[i].x, pts[i].y};
+			CHECK(raster_fill_polygon(ctx, &s, q, &n, 1, &st) >= 0, "fill failed");
+			for (int32_t y = 0; y < TH; y++) {
+				double row = strip_steps(pts, n, y, px + y * TW);
+
+				steps += row;
+				charged += (double)rows[y];
+				CHECK((double)rows[y] >= 1.2 * row,
+				      "%u points in %.0f x %.0f, row %d: %llu charged, %.0f steps", n,
+				      (double)box[k][0], (double)box[k][1], y,
+				      (unsigned long long)rows[y], row);
+			}
+			CHECK(charged >= 3 * steps, "%u points in %.0f x %.0f: %.0f charged, %.0f steps",
+			      n, (double)box[k][0], (double)box[k][1], charged, steps);
+			stepped += steps;
+		}
+	CHECK(stepped > 1e7, "the polygons took only %.0f steps", stepped);
+	raster_ctx_destroy(ctx);
+}
+
+/*
+ * The aliased fill's sort of row y's edges (raster/fill_aliased.c) from
+ * the n points p alone: the pairs of edges sampled both at row y and the
+ * next whose order there differs (the insertion sort's moves) in *moves,
+ * the edges sampled at y returned.
+ */
+static uint32_t row_reorders(const struct proto_point *p, uint32_t n, int32_t y, double *moves)
+{
+	static double x0[PROTO_MAX_POINTS], x1[PROTO_MAX_POINTS];
+	double c0 = y + 0.5, c1 = y + 1.5;
+	uint32_t e = 0, m = 0;
+
+	for (uint32_t i = 0; i < n; i++) {
+		struct proto_point a = p[i], c = p[(i + 1) % n];
+		double lo = fmin(a.y, c.y), hi = fmax(a.y, c.y);
+
+		if (!(lo <= c0 && c0 < hi))
+			continue;
+		e++;
+		if (!(c1 < hi))
+			continue;
+		x0[m] = a.x + (c.x - a.x) * ((c0 - a.y) / (c.y - a.y));
+		x1[m++] = a.x + (c.x - a.x) * ((c1 - a.y) / (c.y - a.y));
+	}
+	*moves = 0;
+	for (uint32_t i = 0; i < m; i++)
+		for (uint32_t j = 0; j < i; j++)
+			*moves += (x0[i] - x0[j]) * (x1[i] - x1[j]) < 0;
+	return e;
+}
+
+/*
+ * A random aliased polygon of 256 to 2,048 points in a box of 60 x 60,
+ * 390 x 60 or 200 x 200 (one POLYGON) reorders many of its edges every
+ * row: each row costs at least 8 (ns) for each of its e edges, 1.5 for
+ * each move of its insertion sort up to 4 e + 64 (fill_aliased.c's
+ * cap) and 6 an edge more past it (measured: 20-24 ns an edge row in
+ * such rows of 341 edges, 8 where edges change order little; the edge
+ * rate alone charged 14).
+ */
+static void aliased_reorders_cost_their_moves(void)
+{
+	static const float box[][2] = {{60, 60}, {390, 60}, {200, 200}};
+	struct raster_surface s = {NULL, TW, TH, TW, {0, 0, TW, TH}, NULL};
+	struct raster_style st = raster_style_default();
+	double over = 0;
+
+	st.aa = RASTER_AA_NONE;
+	for (size_t k = 0; k < sizeof(box) / sizeof(*box); k++)
+		for (uint32_t n = 256; n <= 2048; n *= 2) {
+			struct proto_request req = {.opcode = PROTO_POLYGON};
+			uint64_t prep;
+			double points;
+
+			random_points(n, 5.25f, 20.25f, box[k][0], box[k][1]);
+			req.u.polygon.ncontours = 1, req.u.polygon.npoints = n;
+			req.u.polygon.counts = &n, req.u.polygon.pts = (const struct proto_points *)pts;
+			band_profile(&req, &st, NULL, &s, rows, &prep, &points);
+			for (int32_t y = 0; y < TH; y++) {
+				double moves, most, work;
+				uint32_t e = row_reorders(pts, n, y, &moves);
+
+				most = 4.0 * e + 64;
+				over += moves > most;
+				work = 8.0 * e + 1.5 * fmin(moves, most) + (moves > most ? 6.0 * e : 0);
+				CHECK((double)rows[y] >= work,
+				      "%u points in %.0f x %.0f, row %d: %llu charged, %u edges, %.0f "
+				      "moves",
+				      n, (double)box[k][0], (double)box[k][1], y,
+				      (unsigned long long)rows[y], e, moves);
+			}
+		}
+	CHECK(over > 100, "only %.0f rows were sorted past the insertion's cap", over);
 }
 
 /* The whole profile's cost of an IMAGE of t into q with filter and blend on a 640 x 480 layer. */
@@ -1881,6 +2024,8 @@ int main(void)
 	RUN(motions_pose_as_drawn);
 	RUN(convex_fills_cost_the_rows_they_draw);
 	RUN(overlap_bound_covers_the_strips);
+	RUN(boxed_random_polygons_cost_their_pixels);
+	RUN(aliased_reorders_cost_their_moves);
 	RUN(round_caps_cost_their_points);
 	RUN(flat_polygon_is_refused);
 	RUN(heavy_legitimate_draws_are_planned);
