@@ -581,6 +581,25 @@ __attribute__((target("avx2"))) static void band_sweep8(const struct band_rows *
 }
 
 /*
+ * The pair of quads at cell c, coverages a, under an operator but
+ * SRC_OVER: blended at once by blend_any_oct, or where the clip cuts the
+ * pair, its pixels left of the clip by quad_pixels.
+ */
+__attribute__((target("avx2"), always_inline)) static inline void
+pair_any(const struct brow *r, const struct paint *p, int32_t c, __m256i a, int32_t xend)
+{
+	blend_v4 lo = (blend_v4)_mm256_castsi256_si128(a);
+	blend_v4 hi = (blend_v4)_mm256_extracti128_si256(a, 1);
+
+	if (c + 8 <= xend) {
+		blend_any_oct(r->dst + c, lo, hi, p->color, p->op);
+	} else if (c < xend) {
+		quad_pixels(p, r->dst, NULL, c, lo, xend);
+		quad_pixels(p, r->dst, NULL, c + 4, hi, xend);
+	}
+}
+
+/*
  * row4 of a row onto pixels under an operator but SRC_OVER, eight cells a
  * step: each aligned pair of quads with one touched blended at once by
  * blend_any_oct, one call a pair (where the clip cuts the pair, its pixels
@@ -598,20 +617,12 @@ __attribute__((target("avx2"))) static void row_any8(const struct brow *r, const
 			int32_t stop = c < xend ? c : xend;
 			uint32_t run = (uint32_t)_mm256_cvtsi256_si32(acc);
 			__m256i a;
-			blend_v4 lo, hi;
 
 			m &= ~(3ull << b);
 			if (stop > next && run)
 				cell_span(p, r->dst, NULL, next, stop - next, run);
 			a = oct_coverage(r->cover, r->area, c, &acc);
-			lo = (blend_v4)_mm256_castsi256_si128(a);
-			hi = (blend_v4)_mm256_extracti128_si256(a, 1);
-			if (c + 8 <= xend) {
-				blend_any_oct(r->dst + c, lo, hi, p->color, p->op);
-			} else if (c < xend) {
-				quad_pixels(p, r->dst, NULL, c, lo, xend);
-				quad_pixels(p, r->dst, NULL, c + 4, hi, xend);
-			}
+			pair_any(r, p, c, a, xend);
 			next = c + 8;
 		}
 		r->bits[w] = 0;
@@ -633,17 +644,9 @@ row_any8_listed(const struct brow *r, const struct paint *p, const uint16_t *pai
 
 	for (int32_t i = 0; i < npairs; i++) {
 		int32_t c = pairs[i] * 8;
-		blend_v4 lo, hi;
 
 		listed_pair(r->cover, r->area, c, xend, spans, &nspans, &next, &acc, &a);
-		lo = (blend_v4)_mm256_castsi256_si128(a);
-		hi = (blend_v4)_mm256_extracti128_si256(a, 1);
-		if (c + 8 <= xend) {
-			blend_any_oct(r->dst + c, lo, hi, p->color, p->op);
-		} else if (c < xend) {
-			quad_pixels(p, r->dst, NULL, c, lo, xend);
-			quad_pixels(p, r->dst, NULL, c + 4, hi, xend);
-		}
+		pair_any(r, p, c, a, xend);
 	}
 	for (int32_t j = 0; j < nspans; j++)
 		cell_span(p, r->dst, NULL, spans[j].x, spans[j].end - spans[j].x, spans[j].run);
