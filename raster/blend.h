@@ -123,6 +123,28 @@ static inline blend_v4 blend_mul4(blend_v4 x, blend_v8 a)
 	return (blend_v4)(blend_mulhi8(rb, k) | blend_mulhi8(ag, k) << 8);
 }
 
+/*
+ * SRC_OVER of src onto the n >= W pixels at d, W a step in vectors of
+ * type V, by MUL(pixels, a) + src (a: 255 - src's alpha in every 16-bit
+ * lane): the last W are blended before the others are written and stored
+ * after them, so where they overlap the steps before, both wrote the same
+ * values. blend_span4, span_avx2 and blend_span16_inline are this loop at
+ * their widths.
+ */
+#define BLEND_SPAN_STEPS(V, W, MUL, d, n, a, src) \
+	do { \
+		V span_v, span_last; \
+		int32_t span_i = 0; \
+		memcpy(&span_last, (d) + (n) - (W), sizeof(span_last)); \
+		span_last = MUL(span_last, a) + (src); \
+		for (; span_i + (W) < (n); span_i += (W)) { \
+			memcpy(&span_v, (d) + span_i, sizeof(span_v)); \
+			span_v = MUL(span_v, a) + (src); \
+			memcpy((d) + span_i, &span_v, sizeof(span_v)); \
+		} \
+		memcpy((d) + (n) - (W), &span_last, sizeof(span_last)); \
+	} while (0)
+
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
 
@@ -182,28 +204,6 @@ __attribute__((target("avx512f,avx512bw"))) static inline blend_z16 blend_mul16(
 	ag = _mm512_slli_epi16(_mm512_mulhi_epu16(ag, k), 8);
 	return (blend_z16)_mm512_or_si512(rb, ag);
 }
-
-/*
- * SRC_OVER of src onto the n >= W pixels at d, W a step in vectors of
- * type V, by MUL(pixels, a) + src (a: 255 - src's alpha in every 16-bit
- * lane): the last W are blended before the others are written and stored
- * after them, so where they overlap the steps before, both wrote the same
- * values. blend_span4, span_avx2 and blend_span16_inline are this loop at
- * their widths.
- */
-#define BLEND_SPAN_STEPS(V, W, MUL, d, n, a, src) \
-	do { \
-		V span_v, span_last; \
-		int32_t span_i = 0; \
-		memcpy(&span_last, (d) + (n) - (W), sizeof(span_last)); \
-		span_last = MUL(span_last, a) + (src); \
-		for (; span_i + (W) < (n); span_i += (W)) { \
-			memcpy(&span_v, (d) + span_i, sizeof(span_v)); \
-			span_v = MUL(span_v, a) + (src); \
-			memcpy((d) + span_i, &span_v, sizeof(span_v)); \
-		} \
-		memcpy((d) + (n) - (W), &span_last, sizeof(span_last)); \
-	} while (0)
 
 /*
  * blend_span4 of n >= 16 pixels, bit for bit, sixteen a step, for callers
